@@ -311,6 +311,22 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             s,
         }
     }
+    fn reduced_bias(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SVector<T, NV> {
+        reduced_bias(&self.params, &self.k, q, nu)
+    }
+    fn reduced_forward_terms(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> crate::ForwardTerms<T, NQ, NV, NU> {
+        let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
+        crate::ForwardTerms {
+            mbar,
+            bias,
+            bbar,
+            qd,
+        }
+    }
 }
 ///  M(q), the 10 x 10 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
 #[allow(
@@ -10728,6 +10744,6197 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out4[(8, 7)] = T::one();
     out4[(9, 8)] = T::one();
     (out0, out1, out2, out3, out4)
+}
+///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 9: the reduced bias, contracted with nu before
+///  common subexpression elimination instead of forming Cbar.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_bias<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    _k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> nalgebra::SVector<T, 9> {
+    let (
+        t0,
+        t1,
+        t2,
+        t3,
+        t4,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+    ) = {
+        let t0 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t1 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t2 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t6 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t10 = crate::trig::sin_cos(q[3]);
+        let t11 = t7 * t10.1 - t8 * t10.0;
+        let t12 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t10.1
+            + t7 * t10.0;
+        let t13 = crate::trig::sin_cos(q[4]);
+        let t14 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t16 = crate::trig::sin_cos(q[5]);
+        let t17 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t19 = crate::trig::sin_cos(q[6]);
+        let t20 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t21 = crate::trig::sin_cos(q[7]);
+        let t22 = crate::trig::sin_cos(q[8]);
+        let t23 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t24 = crate::trig::sin_cos(q[9]);
+        let t25 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t26 = t13.1 * t13.1;
+        let t27 = t13.0 * t13.0;
+        let t28 = t16.1 * t16.1;
+        let t29 = t16.0 * t16.0;
+        (
+            t0,
+            t1,
+            t2,
+            t3,
+            t4,
+            t5,
+            t6,
+            t7,
+            t8,
+            t9,
+            t10,
+            t11,
+            t12,
+            t13,
+            t14,
+            t15,
+            t16,
+            t17,
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+        )
+    };
+    let (
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+        t38,
+        t39,
+        t40,
+        t41,
+        t42,
+        t43,
+        t44,
+        t45,
+        t46,
+        t47,
+        t48,
+        t49,
+        t50,
+        t51,
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+    ) = {
+        let t30 = t28 - t29;
+        let t31 = t19.1 * t19.1;
+        let t32 = t19.0 * t19.0;
+        let t33 = t31 - t32;
+        let t34 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t35 = t21.1 * t21.1;
+        let t36 = t21.0 * t21.0;
+        let t37 = t35 - t36;
+        let t38 = t22.1 * t22.1;
+        let t39 = t22.0 * t22.0;
+        let t40 = t38 - t39;
+        let t41 = t24.1 * t24.1;
+        let t42 = t24.0 * t24.0;
+        let t43 = t41 - t42;
+        let t44 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.065_f64);
+        (
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+            t38,
+            t39,
+            t40,
+            t41,
+            t42,
+            t43,
+            t44,
+            t45,
+            t46,
+            t47,
+            t48,
+            t49,
+            t50,
+            t51,
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+        )
+    };
+    let (
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+    ) = {
+        let t60 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.5_f64);
+        (
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+        )
+    };
+    let (
+        t90,
+        t91,
+        t92,
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
+    ) = {
+        let t90 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t43
+            + t93 * t24.1 * t24.0;
+        let t95 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t96 = t87 * t24.1 + t95 * t24.0;
+        let t97 = t88 * t24.1 - t87 * t24.0;
+        let t98 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t99 = t81 * t24.1 - t98 * t24.0;
+        let t100 = t81 * t24.0 + t82 * t24.1;
+        let t101 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t102 = t101 * t99;
+        let t103 = t72 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t99;
+        let t104 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t105 = t74 + t100;
+        let t106 = t75 + t91 + t94;
+        let t107 = t76 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t102;
+        let t108 = t77 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t91
+            - t94 + t102;
+        let t109 = t78 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t96);
+        let t110 = t79 + t23 * t100 - ((t90 * t24.1 * t24.0 - t86 * t43));
+        let t111 = t80 + t97;
+        let t112 = t106 - t107;
+        let t113 = t89 * (t106 + t107);
+        let t114 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t115 = t89 * t40 * t112 - t114 * t22.1 * t22.0 * t109;
+        let t116 = t22.1 * t110 + t22.0 * t111;
+        let t117 = t22.0 * t110 - t22.1 * t111;
+        let t118 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t119 = t22.1 * t103 - t118 * t22.0;
+        (
+            t90,
+            t91,
+            t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+        )
+    };
+    let (
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
+        t125,
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+    ) = {
+        let t120 = t66 - t105;
+        let t121 = t67 + (t22.0 * t103 + t104 * t22.1);
+        let t122 = t68 + t113 + t115;
+        let t123 = t69 + t108;
+        let t124 = t70 + t113 - t115;
+        let t125 = t3 + t116;
+        let t126 = t4 + (t22.1 * t22.0 * t112 + t40 * t109);
+        let t127 = t71 - t117;
+        let t128 = t122 - t123;
+        let t129 = t89 * (t122 + t123);
+        let t130 = t89 * t37 * t128 - t114 * t21.1 * t21.0 * t125;
+        let t131 = t21.1 * t126 + t21.0 * t127;
+        let t132 = t21.1 * t127 - t21.0 * t126;
+        let t133 = t21.1 * t119 - t21.0 * t120;
+        let t134 = t21.0 * t119 + t21.1 * t120;
+        let t135 = nalgebra::convert::<f64, T>(0.768_f64) * t121;
+        let t136 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t137 = t136 * t133;
+        let t138 = t133 - nalgebra::convert::<f64, T>(0.423225_f64) - t57;
+        let t139 = t121 - nalgebra::convert::<f64, T>(1.96992_f64) - t58;
+        let t140 = t134 - t59;
+        let t141 = t60 + nalgebra::convert::<f64, T>(0.75644928_f64) + t129 + t130
+            - t135;
+        let t142 = t61 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t124
+            - t137;
+        let t143 = t62 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t129 - t130
+            - t135 - t137;
+        let t144 = t131 - nalgebra::convert::<f64, T>(0.1625184_f64) + t20 * t133
+            + t18 * t121 - t63;
+        let t145 = t21.1 * t21.0 * t128 + t37 * t125 + t17 * t134 - t64;
+        let t146 = t20 * t134 - t132 - t65;
+        let t147 = t141 - t142;
+        let t148 = t89 * (t141 + t142);
+        let t149 = t89 * t33 * t147 - t114 * t19.1 * t19.0 * t144;
+        (
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+        )
+    };
+    let (
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+    ) = {
+        let t150 = t19.1 * t145 - t19.0 * t146;
+        let t151 = t19.0 * t145 + t19.1 * t146;
+        let t152 = t19.1 * t138 - t19.0 * t139;
+        let t153 = t19.0 * t138 + t19.1 * t139;
+        let t154 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t155 = t154 * t152;
+        let t156 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t157 = t48 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t152;
+        let t158 = t49 + t140;
+        let t159 = t50 + t153;
+        let t160 = t51 + t148 + t149;
+        let t161 = t52 + t156 + t143 + t155;
+        let t162 = t53 + t156 + t148 - t149 + t155;
+        let t163 = t150 - t18 * t140 - t54;
+        let t164 = t55 + t17 * t153 - ((t19.1 * t19.0 * t147 + t33 * t144));
+        let t165 = t56 - t151;
+        let t166 = t160 - t161;
+        let t167 = t89 * (t160 + t161);
+        let t168 = t89 * t30 * t166 - t114 * t16.1 * t16.0 * t163;
+        let t169 = t16.1 * t164 - t16.0 * t165;
+        let t170 = t16.1 * t157 - t16.0 * t158;
+        let t171 = t16.0 * t157 + t16.1 * t158;
+        let t172 = nalgebra::convert::<f64, T>(0.632_f64) * t159;
+        let t173 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t174 = t159 - nalgebra::convert::<f64, T>(3.20108_f64) - t45;
+        let t175 = t46 + t171;
+        let t176 = nalgebra::convert::<f64, T>(0.0508752_f64) + t173 + t167 + t168
+            - t172;
+        let t177 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t162;
+        let t178 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t173 + t167
+            - t168 - t172;
+        let t179 = nalgebra::convert::<f64, T>(0.00298574_f64) + t15 * t170 - t169;
+        (
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+        )
+    };
+    let (
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+    ) = {
+        let t180 = t13.1 * t170 - t13.0 * t174;
+        let t181 = t175 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t182 = t11 * t180;
+        let t183 = t12 * t181;
+        let t184 = t182 - t183;
+        let t185 = t13.1 * t174 + t13.0 * t170;
+        let t186 = t16.1 * t158 + t16.0 * t157;
+        let t187 = t11 * t170 - t12 * t13.1 * t186;
+        let t188 = t19.1 * t139 + t19.0 * t138;
+        let t189 = t143 + t17 * t152;
+        let t190 = t13.1 * t16.1 * t188 + t13.0 * t152;
+        let t191 = t12 * t190 + t11 * t16.0 * t188;
+        let t192 = t21.1 * t120 + t21.0 * t119;
+        let t193 = t17 * t133;
+        let t194 = t131 + t34 * t133;
+        let t195 = t193 - t124;
+        let t196 = t19.1 * t194 + t19.0 * t195;
+        let t197 = t132 - t20 * t192 - t17 * t19.0 * t192;
+        let t198 = t16.1 * t19.1 * t192 + t16.0 * t133;
+        let t199 = t16.1 * t133 - t16.0 * t19.1 * t192;
+        let t200 = t13.0 * t19.0 * t192 - t13.1 * t198;
+        let t201 = t12 * t200 + t11 * t199;
+        let t202 = t118 * t22.1 + t22.0 * t103;
+        let t203 = t17 * t21.0 * t202;
+        let t204 = t21.1 * t116 - t21.0 * t108 + t34 * t21.0 * t202;
+        let t205 = t117 - t203;
+        let t206 = t19.1 * t204 - t19.0 * t205;
+        let t207 = t19.1 * t21.1 * t202 + t19.0 * t119;
+        let t208 = t19.1 * t119 - t19.0 * t21.1 * t202;
+        let t209 = t21.0 * t116 + t21.1 * t108 - (t18 * t119 + t20 * t21.1 * t202)
+            + t17 * t208;
+        (
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+        )
+    };
+    let (
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+    ) = {
+        let t210 = t16.0 * t21.0 * t202 - t16.1 * t207;
+        let t211 = t16.0 * t207 + t16.1 * t21.0 * t202;
+        let t212 = t13.1 * t210 - t13.0 * t208;
+        let t213 = t12 * t212 - t11 * t211;
+        let t214 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t215 = t98 * t24.1 + t214 * t24.0;
+        let t216 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t217 = t85 + t23 * t99;
+        let t218 = t22.1 * t96 + t22.0 * t217;
+        let t219 = t21.0 * t99 - t21.1 * t22.1 * t215;
+        let t220 = t21.0 * t22.1 * t215 + t21.1 * t99;
+        let t221 = t17 * t220;
+        let t222 = t21.0 * t97 - t21.1 * t218 + t34 * t220;
+        let t223 = t22.1 * t217 - t22.0 * t96 - t221;
+        let t224 = t19.1 * t222 - t19.0 * t223;
+        let t225 = t19.1 * t219 + t19.0 * t22.0 * t215;
+        let t226 = t19.0 * t219 - t19.1 * t22.0 * t215;
+        let t227 = t18 * t22.0 * t215 + t20 * t219 - (t21.0 * t218 + t21.1 * t97)
+            + t17 * t226;
+        let t228 = t16.1 * t225 + t16.0 * t220;
+        let t229 = t16.0 * t225 - t16.1 * t220;
+        let t230 = t13.1 * t228 - t13.0 * t226;
+        let t231 = t12 * t230 + t11 * t229;
+        let t232 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t233 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t234 = t233 * t13.0 * t16.1 * t19.1 + t233 * t13.1 * t19.0;
+        let t235 = t233 * t13.1 * t19.1 - t232 * t13.0 * t16.1 * t19.0;
+        let t236 = t21.1 * t234 - t232 * t13.0 * t16.0 * t21.0;
+        let t237 = t232 * t13.0 * t16.0 * t21.1 + t21.0 * t234;
+        let t238 = t22.1 * t236 + t22.0 * t235;
+        let t239 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        (
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+        )
+    };
+    let (
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
+    ) = {
+        let t240 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t241 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t242 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t243 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t244 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t245 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t246 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t247 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t248 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t249 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t250 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t251 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t252 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t253 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t254 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t255 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t256 = t9 * nu[1] * t11;
+        let t257 = nu[1] + nu[2];
+        let t258 = nu[3] * t16.1;
+        let t259 = nu[3] * t16.0 - t13.0 * t16.1 * t257;
+        let t260 = t13.0 * t16.0 * t257;
+        let t261 = t258 + t260;
+        let t262 = nu[4] + t13.1 * t257;
+        let t263 = t17 * t262;
+        let t264 = t19.1 * t259 - t19.0 * t262;
+        let t265 = t19.1 * t262 + t19.0 * t259;
+        let t266 = nu[5] + t258 + t260;
+        let t267 = t21.1 * t266;
+        let t268 = t21.1 * t264 + t21.0 * t266;
+        let t269 = t21.0 * t264;
+        (
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+        )
+    };
+    let (
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+        t299,
+    ) = {
+        let t270 = t267 - t269;
+        let t271 = nu[6] + t265;
+        let t272 = t22.1 * t271;
+        let t273 = t22.1 * t268 - t22.0 * t271;
+        let t274 = t22.0 * t268;
+        let t275 = t272 + t274;
+        let t276 = nu[7] + t267 - t269;
+        let t277 = t24.1 * t273 - t24.0 * t276;
+        let t278 = t24.1 * t276 + t24.0 * t273;
+        let t279 = nu[8] - t272 - t274;
+        let t280 = t44 * nu[1];
+        let t281 = nalgebra::convert::<f64, T>(0.1365_f64) * t257;
+        let t282 = nalgebra::convert::<f64, T>(0.0508752_f64) * t13.0 * t257;
+        let t283 = t239 * t13.1 * t257;
+        let t284 = t0 * nu[3];
+        let t285 = (t46 * t13.1 * t257 - t45 * nu[3]);
+        let t286 = t51 * t259;
+        let t287 = t54 * t261;
+        let t288 = t55 * t262;
+        let t289 = (t49 * t262 + t240 * t261);
+        let t290 = t60 * t264;
+        let t291 = t63 * t265;
+        let t292 = t64 * t266;
+        let t293 = (t58 * t266 + t243 * t265);
+        let t294 = (t57 * t265 + t245 * t264);
+        let t295 = t68 * t268;
+        let t296 = t3 * t270;
+        let t297 = t4 * t271;
+        let t298 = (t66 * t271 + t247 * t270);
+        let t299 = t75 * t273;
+        (
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+        )
+    };
+    let (
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
+        t306,
+        t307,
+        t308,
+        t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+    ) = {
+        let t300 = t78 * t275;
+        let t301 = t79 * t276;
+        let t302 = (t73 * t276 + t248 * t275);
+        let t303 = t87 * t279;
+        let t304 = t251 * t278;
+        let t305 = t214 * t279;
+        let t306 = (t82 * t279 + t304);
+        let t307 = (t81 * t278 + t98 * t277);
+        let t308 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t184 - t44);
+        let t309 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t10.0
+            + t8 * nu[2] * t10.1;
+        let t310 = t7 * nu[2] * t10.1 - t8 * nu[2] * t10.0;
+        let t311 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t24.1
+            * t24.0;
+        let t312 = t92 * nu[8] * t42;
+        let t313 = t93 * nu[8] * t41;
+        let t314 = t253 * nu[8] * t24.0 - t95 * nu[8] * t24.1;
+        let t315 = t87 * nu[8] * t24.1 + t95 * nu[8] * t24.0;
+        let t316 = t214 * nu[8] * t24.0;
+        let t317 = t81 * nu[8] * t24.1;
+        let t318 = t98 * nu[8] * t24.0;
+        let t319 = t98 * nu[8] * t24.1;
+        let t320 = t316 + t319;
+        let t321 = t317 - t318;
+        let t322 = (t313 - t311 - t312);
+        let t323 = (t90 * nu[8] * t41
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t42
+            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t24.1
+                * t24.0);
+        let t324 = t315;
+        let t325 = t101 * t320;
+        let t326 = t322 + t325;
+        let t327 = t23 * t321;
+        let t328 = t327 - t323;
+        let t329 = t313 - t311 - t312 + nalgebra::convert::<f64, T>(0.176_f64) * t320;
+        (
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+        )
+    };
+    let (
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
+    ) = {
+        let t330 = t89 * (t313 - t311 - t312 - t325);
+        let t331 = t114 * nu[7] * t22.1 * t22.0 * t112;
+        let t332 = t89 * t40 * t329;
+        let t333 = t25 * nu[7] * t39 * t109;
+        let t334 = t114 * nu[7] * t38 * t109;
+        let t335 = t114 * t22.1 * t22.0 * t314;
+        let t336 = t22.1 * t328 - nu[7] * t22.0 * t110 + nu[7] * t22.1 * t111
+            - t22.0 * t315;
+        let t337 = nu[7] * t22.1 * t110 + t22.0 * t328 + nu[7] * t22.0 * t111
+            + t22.1 * t315;
+        let t338 = nu[7] * t22.0 * t103;
+        let t339 = t22.1 * t320;
+        let t340 = t118 * nu[7] * t22.1;
+        let t341 = t338 + t339 + t340;
+        let t342 = nu[7] * t22.1 * t103 - t22.0 * t320 - t118 * nu[7] * t22.0;
+        let t343 = (t332 - t331 + t333 - t334 - t335);
+        let t344 = t330 - t343;
+        let t345 = nu[7] * t38 * t112 - nu[7] * t39 * t112 + t22.1 * t22.0 * t329
+            - t252 * nu[7] * t22.1 * t22.0 * t109 + t40 * t314;
+        let t346 = t345;
+        let t347 = t337;
+        let t348 = t342;
+        let t349 = t330 - t331 + t332 + t333 - t334 - t335 + t326;
+        let t350 = t89 * (t330 - t322 - t325 - t331 + t332 + t333 - t334 - t335);
+        let t351 = t114 * nu[6] * t21.1 * t21.0 * t128;
+        let t352 = t89 * t37 * t349;
+        let t353 = t25 * nu[6] * t36 * t125;
+        let t354 = t114 * nu[6] * t35 * t125;
+        let t355 = t114 * t21.1 * t21.0 * t336;
+        let t356 = nu[6] * t36 * t128;
+        let t357 = nu[6] * t35 * t128;
+        let t358 = t21.1 * t21.0 * t349;
+        let t359 = t252 * nu[6] * t21.1 * t21.0 * t125;
+        (
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+        )
+    };
+    let (
+        t360,
+        t361,
+        t362,
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
+        t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+    ) = {
+        let t360 = t37 * t336;
+        let t361 = nu[6] * t21.0 * t119;
+        let t362 = t21.1 * t341;
+        let t363 = nu[6] * t21.1 * t120;
+        let t364 = t21.0 * t321;
+        let t365 = t364 - t361 - t362 - t363;
+        let t366 = nu[6] * t21.1 * t119 - t21.0 * t341 - nu[6] * t21.0 * t120
+            - t21.1 * t321;
+        let t367 = (t352 - t351 + t353 - t354 - t355);
+        let t368 = (nu[6] * t21.1 * t126 + t21.0 * t345 + nu[6] * t21.0 * t127
+            + t21.1 * t337);
+        let t369 = nalgebra::convert::<f64, T>(0.768_f64) * t342;
+        let t370 = t136 * t365;
+        let t371 = t350 - t367 - t369 - t370;
+        let t372 = t20 * t365
+            - ((nu[6] * t21.0 * t126 - t21.1 * t345 - nu[6] * t21.1 * t127
+                + t21.0 * t337)) + t17 * t342;
+        let t373 = t17 * t366;
+        let t374 = t357 - t356 + t358 - t359 + t360 + t373;
+        let t375 = t20 * t366;
+        let t376 = t368 + t375;
+        let t377 = t350 - t351 + t352 + t353 - t354 - t355 - t369
+            - ((t330 - t343 - t370));
+        let t378 = t89
+            * (t330 - t343 + t350 - t351 + t352 + t353 - t354 - t355 - t369 - t370);
+        let t379 = t114 * nu[5] * t19.1 * t19.0 * t147;
+        let t380 = t89 * t33 * t377;
+        let t381 = t25 * nu[5] * t32 * t144;
+        let t382 = t114 * nu[5] * t31 * t144;
+        let t383 = t114 * t19.1 * t19.0 * t372;
+        let t384 = nu[5] * t19.1 * t145 + t19.0 * t374 - nu[5] * t19.0 * t146
+            + t19.1 * t376;
+        let t385 = nu[5] * t19.0 * t138;
+        let t386 = t19.1 * t365;
+        let t387 = nu[5] * t19.1 * t139;
+        let t388 = t19.0 * t342;
+        let t389 = t386 - t385 - t387 - t388;
+        (
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+        )
+    };
+    let (
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
+    ) = {
+        let t390 = nu[5] * t19.1 * t138 + t19.0 * t365 - nu[5] * t19.0 * t139
+            + t19.1 * t342;
+        let t391 = (t380 - t379 + t381 - t382 - t383);
+        let t392 = (nu[5] * t31 * t147 - nu[5] * t32 * t147 + t19.1 * t19.0 * t377
+            - t252 * nu[5] * t19.1 * t19.0 * t144 + t33 * t372);
+        let t393 = t384;
+        let t394 = t390;
+        let t395 = t154 * t389;
+        let t396 = t378 - t391 + t395;
+        let t397 = t19.1 * t374 - nu[5] * t19.0 * t145 - nu[5] * t19.1 * t146
+            - t19.0 * t376 - t18 * t366;
+        let t398 = t17 * t390;
+        let t399 = t398 - t392;
+        let t400 = t378 - t379 + t380 + t381 - t382 - t383
+            - ((t350 - t367 - t369 - t370 + t395));
+        let t401 = t89
+            * (t350 - t367 - t369 - t370 + t378 - t379 + t380 + t381 - t382 - t383
+                + t395);
+        let t402 = t114 * nu[4] * t16.1 * t16.0 * t166;
+        let t403 = t89 * t30 * t400;
+        let t404 = t25 * nu[4] * t29 * t163;
+        let t405 = t114 * nu[4] * t28 * t163;
+        let t406 = t114 * t16.1 * t16.0 * t397;
+        let t407 = nu[4] * t29 * t166;
+        let t408 = nu[4] * t28 * t166;
+        let t409 = t16.1 * t16.0 * t400;
+        let t410 = t252 * nu[4] * t16.1 * t16.0 * t163;
+        let t411 = t30 * t397;
+        let t412 = nu[4] * t16.0 * t157;
+        let t413 = t16.1 * t389;
+        let t414 = nu[4] * t16.1 * t158;
+        let t415 = t16.0 * t366;
+        let t416 = t413 - t412 - t414 - t415;
+        let t417 = nu[4] * t16.1 * t157 + t16.0 * t389 - nu[4] * t16.0 * t158
+            + t16.1 * t366;
+        let t418 = (nu[4] * t16.1 * t164 + t16.0 * t399 - nu[4] * t16.0 * t165
+            - t16.1 * t384);
+        let t419 = nalgebra::convert::<f64, T>(0.632_f64) * t390;
+        (
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
+        )
+    };
+    let (
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
+        t447,
+        t448,
+        t449,
+    ) = {
+        let t420 = t15 * t417;
+        let t421 = t89
+            * (t378 - t391 + t395 + t401 - t402 + t403 + t404 - t405 - t406 - t419);
+        let t422 = nu[3] * t13.0 * t170;
+        let t423 = t13.1 * t416;
+        let t424 = nu[3] * t13.1 * t174;
+        let t425 = t13.0 * t390;
+        let t426 = t423 - t422 - t424 - t425;
+        let t427 = (t89 * (t26 - t27)
+            * (t401 - t402 + t403 + t404 - t405 - t406 - t419 - t396)
+            - t114 * nu[3] * t13.1 * t13.0 * (t176 - t177) + t25 * nu[3] * t27 * t179
+            - t114 * nu[3] * t26 * t179
+            - t114 * t13.1 * t13.0
+                * (t15 * t416
+                    - ((t16.1 * t399 - nu[4] * t16.0 * t164 - nu[4] * t16.1 * t165
+                        + t16.0 * t384))));
+        let t428 = t421 - t427;
+        let t429 = (t180 * t310 + t12 * t426 - t181 * t309 + t11 * t417);
+        let t430 = t180 * t257;
+        let t431 = t181 * t257;
+        let t432 = t417;
+        let t433 = t13.1 * t176 * t257;
+        let t434 = t13.0 * t179 * t257;
+        let t435 = t13.1 * t179 * t257;
+        let t436 = t13.0 * t177 * t257;
+        let t437 = t13.0 * t175 * t257;
+        let t438 = t13.1 * t175 * t257;
+        let t439 = t13.1 * t178 * t257;
+        let t440 = nu[3] * (t47 + t15 * t171 - ((t16.0 * t164 + t16.1 * t165)));
+        let t441 = nu[3] * (t0 + t16.1 * t16.0 * t166 + t30 * t163);
+        let t442 = t13.0 * t178 * t257;
+        let t443 = nu[3] * t170;
+        let t444 = nu[3] * t174;
+        let t445 = t13.1 * t174 * t257 + (t13.0 * t170 * t257 + t13.1 * t174 * t257)
+            + t13.0 * t170 * t257;
+        let t446 = t160 * t261;
+        let t447 = t163 * t259;
+        let t448 = t163 * t261;
+        let t449 = t161 * t259;
+        (
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
+            t448,
+            t449,
+        )
+    };
+    let (
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+    ) = {
+        let t450 = t159 * t259;
+        let t451 = t159 * t261;
+        let t452 = t162 * t261;
+        let t453 = t165 * t262;
+        let t454 = t164 * t262;
+        let t455 = t162 * t259;
+        let t456 = t157 * t262;
+        let t457 = t158 * t262;
+        let t458 = t366;
+        let t459 = t141 * t265;
+        let t460 = t144 * t264;
+        let t461 = t144 * t265;
+        let t462 = t142 * t264;
+        let t463 = t140 * t264;
+        let t464 = t140 * t265;
+        let t465 = t143 * t265;
+        let t466 = t146 * t266;
+        let t467 = t145 * t266;
+        let t468 = t143 * t264;
+        let t469 = t138 * t266;
+        let t470 = t139 * t266;
+        let t471 = t138 * t264 - t139 * t265 - ((t139 * t265 - t138 * t264));
+        let t472 = t122 * t270;
+        let t473 = t125 * t268;
+        let t474 = t125 * t270;
+        let t475 = t123 * t268;
+        let t476 = t121 * t268;
+        let t477 = t121 * t270;
+        let t478 = t124 * t270;
+        let t479 = t127 * t271;
+        (
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
+            t462,
+            t463,
+            t464,
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
+        )
+    };
+    let (
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
+        t504,
+        t505,
+        t506,
+        t507,
+        t508,
+        t509,
+    ) = {
+        let t480 = t126 * t271;
+        let t481 = t124 * t268;
+        let t482 = t119 * t271;
+        let t483 = t120 * t271;
+        let t484 = t120 * t270 + t119 * t268 + (t119 * t268 + t120 * t270);
+        let t485 = t255 * t484;
+        let t486 = t106 * t275;
+        let t487 = t109 * t273;
+        let t488 = t109 * t275;
+        let t489 = t107 * t273;
+        let t490 = t105 * t273;
+        let t491 = t105 * t275;
+        let t492 = t108 * t275;
+        let t493 = t111 * t276;
+        let t494 = t110 * t276;
+        let t495 = t108 * t273;
+        let t496 = t103 * t276;
+        let t497 = t118 * t276;
+        let t498 = t103 * t273 - t104 * t275 - ((t118 * t275 - t103 * t273));
+        let t499 = t89 * t21.1 * t326;
+        let t500 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t277;
+        let t501 = t251 * t277;
+        let t502 = t95 * t279;
+        let t503 = t98 * t279;
+        let t504 = t92 * t278;
+        let t505 = t504 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t277
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t279;
+        let t506 = t304 - t306 - t503;
+        let t507 = t503 + (t304 - t306);
+        let t508 = t81 * t277 - t82 * t278 - ((t98 * t278 - t214 * t277));
+        let t509 = t9 * nu[1] * t12 + nu[0] * t11;
+        (
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
+            t504,
+            t505,
+            t506,
+            t507,
+            t508,
+            t509,
+        )
+    };
+    let (
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+    ) = {
+        let t510 = nu[0] * t12;
+        let t511 = t256 - t510;
+        let t512 = t15 * nu[3] + t13.1 * t509;
+        let t513 = t256 + t15 * t13.0 * t257 - t510;
+        let t514 = t16.1 * t513;
+        let t515 = t16.1 * t512 + t16.0 * t513;
+        let t516 = t16.0 * t512;
+        let t517 = t514 - t516;
+        let t518 = t263 + t514 - t516;
+        let t519 = t13.0 * t509 - t18 * t261;
+        let t520 = t19.1 * t515;
+        let t521 = t19.0 * t519;
+        let t522 = t19.1 * t519;
+        let t523 = t520 - t521;
+        let t524 = t19.0 * t515;
+        let t525 = t522 + t524;
+        let t526 = t20 * t266 + t520 - t521;
+        let t527 = t18 * t266 + t522 + t524;
+        let t528 = t263 - t34 * t264 - t17 * t265 + t514 - t516;
+        let t529 = t21.1 * t528;
+        let t530 = t21.1 * t526 + t21.0 * t528;
+        let t531 = t21.0 * t526;
+        let t532 = t529 - t531;
+        let t533 = t22.1 * t527;
+        let t534 = t22.1 * t530 - t22.0 * t527;
+        let t535 = t22.0 * t530;
+        let t536 = t533 + t535;
+        let t537 = t23 * t276 - t533 - t535;
+        let t538 = t216 * t275 + t529 - t531;
+        let t539 = t24.1 * t534 - t24.0 * t538;
+        (
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+            t527,
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
+        )
+    };
+    let (
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+        t558,
+        t559,
+        t560,
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+    ) = {
+        let t540 = t24.1 * t538 + t24.0 * t534;
+        let t541 = t45 * t511;
+        let t542 = t46 * t13.0 * t509;
+        let t543 = t49 * t13.0 * t509;
+        let t544 = t240 * t517;
+        let t545 = t58 * t518;
+        let t546 = t243 * t525;
+        let t547 = t2 * t518;
+        let t548 = t246 * t527;
+        let t549 = t247 * t532;
+        let t550 = t73 * t532;
+        let t551 = t248 * t536;
+        let t552 = t82 * t537;
+        let t553 = t83 * t539;
+        let t554 = t214 * t537;
+        let t555 = t84 * t277 + t86 * t278 - t303 + t552 + t251 * t540;
+        let t556 = t88 * t279 - t86 * t277
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t278 + t553 - t554;
+        let t557 = t6 * t539 - t306;
+        let t558 = t6 * t540;
+        let t559 = (t83 * t277 - t305) + t558;
+        let t560 = t6 * t537;
+        let t561 = t24.1 * t555;
+        let t562 = t24.0 * t556;
+        let t563 = t24.1 * t557;
+        let t564 = t24.0 * t559;
+        let t565 = t24.0 * t557 - t24.1 * t559;
+        let t566 = t299 - t300 + t301 - t550 - t551 + t561 - t562;
+        let t567 = t78 * t273 - t76 * t275 - t80 * t276 - t87 * t277 - t88 * t278
+            + t85 * t279 - t74 * t534 - t249 * t532 - t81 * t540 - t98 * t539
+            + t23 * t565;
+        let t568 = t302 + t5 * t534 + t563 + t564;
+        let t569 = (t74 * t273 + t249 * t276) + t307 - t5 * t536 + t560;
+        (
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+            t558,
+            t559,
+            t560,
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
+        )
+    };
+    let (
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
+        t589,
+        t590,
+        t591,
+        t592,
+        t593,
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
+    ) = {
+        let t570 = t22.1 * t566;
+        let t571 = t22.0 * t567;
+        let t572 = t22.1 * t568;
+        let t573 = t22.0 * t569;
+        let t574 = t295 + t296 - t297 + t548 + t549 + t570 - t571;
+        let t575 = t3 * t268 + t69 * t270 + t71 * t271 + t79 * t273 + t80 * t275
+            + t77 * t276 - t67 * t530 - t72 * t536 + t250 * t534
+            - ((t24.0 * t555 + t24.1 * t556)) + t23 * (t307 + t560);
+        let t576 = nalgebra::convert::<f64, T>(1.9_f64) * t530 - t298 + t572 - t573;
+        let t577 = t247 * t268 - ((t250 * t273 - t72 * t275)) - t565
+            + nalgebra::convert::<f64, T>(3.5_f64) * t532;
+        let t578 = t66 * t268 + nalgebra::convert::<f64, T>(1.9_f64) * t527
+            - ((t22.0 * t568 + t22.1 * t569));
+        let t579 = t21.1 * t574;
+        let t580 = t21.0 * t575;
+        let t581 = t21.1 * t576;
+        let t582 = t21.0 * t576;
+        let t583 = t21.1 * t577;
+        let t584 = t21.0 * t577;
+        let t585 = t582 + t583;
+        let t586 = t34 * t585;
+        let t587 = t290 + t291 - t292 - t545 - t546 + t579 - t580 - t586;
+        let t588 = t244 * t518 - t63 * t264 - t61 * t265 - t65 * t266 - t59 * t523
+            - ((t71 * t270 - t4 * t268 + t70 * t271 - t246 * t530
+                - ((t22.0 * t566 + t22.1 * t567)))) + t17 * t585;
+        let t589 = t293 + t2 * t523 + t581 - t584;
+        let t590 = (t244 * t266 - t59 * t264) + t2 * t525 + t578;
+        let t591 = t19.1 * t587;
+        let t592 = t19.0 * t588;
+        let t593 = t19.1 * t589;
+        let t594 = t19.0 * t590;
+        let t595 = t19.0 * t589 - t19.1 * t590;
+        let t596 = t52 * t261 - t54 * t259 + t56 * t262 - t64 * t264 + t65 * t265
+            + t62 * t266 - t50 * t515 - t241 * t13.0 * t509 + t57 * t525 + t245 * t523
+            + t21.0 * t574 + t21.1 * t575 + t17 * t578 + t20 * (t581 - t584)
+            + t17 * t595;
+        let t597 = t1 * t515 - t289 + t593 + t594;
+        let t598 = (t50 * t259 + t241 * t262) - t294 + t1 * t517 + t547 + t582 + t583;
+        let t599 = t16.1 * (t286 - t287 + t288 + t543 + t544 + t591 - t592);
+        (
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
+        )
+    };
+    let (
+        t600,
+        t601,
+        t602,
+        t603,
+        t604,
+        t605,
+        t606,
+        t607,
+        t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
+        t620,
+        t621,
+        t622,
+        t623,
+        t624,
+        t625,
+        t626,
+        t627,
+        t628,
+        t629,
+    ) = {
+        let t600 = t16.0 * t596;
+        let t601 = t16.1 * t597;
+        let t602 = t16.0 * t597;
+        let t603 = t16.1 * t598;
+        let t604 = t16.0 * t598;
+        let t605 = t14 * (t602 + t603);
+        let t606 = t46 * t13.0 * t257
+            - nalgebra::convert::<f64, T>(3.6_f64) * t13.0 * t509
+            - ((t1 * t13.0 * t509 - ((t48 * t261 - t242 * t259)) - t595));
+        let t607 = t13.1
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t13.1 * t509 - t285 + t601 - t604);
+        let t608 = t13.0 * t606;
+        let t609 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t13.0 * t257
+            + t602 + t603 + nalgebra::convert::<f64, T>(7.5_f64) * t511;
+        let t610 = t12
+            * (t281 + nalgebra::convert::<f64, T>(3.9_f64) * t509 + t607 - t608);
+        let t611 = t11 * t609;
+        let t612 = nalgebra::convert::<f64, T>(17.63_f64) * t511;
+        let t613 = t609;
+        let t614 = t612 - t430 - t432 - t613;
+        let t615 = t430 + t432 + (t612 - t613);
+        let t616 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t509;
+        let t617 = t281 - t422 + t423 - t424 - t425 - t431 + t607 - t608 - t616;
+        let t618 = t423 - t422 - t424 - t425 - t431 - ((t281 + t607 - t608 - t616));
+        let t619 = t13.1 * t175 * t509;
+        let t620 = t13.0 * t175 * t509;
+        let t621 = nalgebra::convert::<f64, T>(13.73_f64) * t13.0 * t509;
+        let t622 = t170 * t511;
+        let t623 = t174 * t511;
+        let t624 = (t47 * nu[3] - t239 * t13.0 * t257
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t13.1 * t257
+            + t46 * t13.1 * t509
+            - ((t55 * t259 + t56 * t261 + t53 * t262 + t48 * t517 - t242 * t515
+                - ((t19.0 * t587 + t19.1 * t588)) + t17 * (t547 - t294 + t582 + t583))));
+        let t625 = t606;
+        let t626 = nalgebra::convert::<f64, T>(10.13_f64) * t13.1 * t509;
+        let t627 = t89 * t13.0
+            * (t408 - t407 + t409 - t410 + t411 - t433 + t434 - t439 - t440 + t619 - t622
+                - t624)
+            + t89 * t13.1
+                * (t284 - t282 - t283 - t418 + t420 - t435 + t436 + t441 + t442 - t541
+                    + t542 + t599 - t600 - t605 - t620 - t623);
+        let t628 = t89 * t13.1 * (t437 - t394 - t443 - t621 - t625)
+            - t254 * t13.0
+                * (t413 - t285 - t412 - t414 - t415 + t438 - t444 + t601 - t604 - t626);
+        let t629 = t89 * t13.1 * (t394 + t443 + (t437 - t621 - t625))
+            + t254 * t13.0
+                * (t413 - t412 - t414 - t415 - t444
+                    - ((t438 - t285 + t601 - t604 - t626)));
+        (
+            t600,
+            t601,
+            t602,
+            t603,
+            t604,
+            t605,
+            t606,
+            t607,
+            t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
+            t620,
+            t621,
+            t622,
+            t623,
+            t624,
+            t625,
+            t626,
+            t627,
+            t628,
+            t629,
+        )
+    };
+    let (
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
+        t651,
+        t652,
+        t653,
+        t654,
+        t655,
+        t656,
+        t657,
+        t658,
+        t659,
+    ) = {
+        let t630 = (t89 * t13.0
+            * (t408 - t407 + t409 - t410 + t411 - t439 - t440 - t622
+                - ((t434 - t433 + t619 - t624)))
+            + t89 * t13.1
+                * (t420 - t418 + t441 + t442 - t623
+                    - ((t284 - t282 - t283 - t435 + t436 - t541 + t542 + t599 - t600
+                        - t605 - t620))));
+        let t631 = t159 * t515;
+        let t632 = t159 * t517;
+        let t633 = nalgebra::convert::<f64, T>(10.13_f64) * t517;
+        let t634 = t13.0 * t157 * t509;
+        let t635 = t13.0 * t158 * t509;
+        let t636 = t596;
+        let t637 = t598;
+        let t638 = t398 - t392 + t446 - t447 + t452 - t453 - t631 - t634 - t636;
+        let t639 = t398 - t392 + t452 - t453 - t634 - ((t446 - t447 - t631 - t636));
+        let t640 = t286 - t287 + t288 - t393 + t448 - t449 + t454 - t455 + t543 + t544
+            + t591 - t592 - t632 - t635;
+        let t641 = t454 - t393 - t455 - t635
+            - ((t286 - t287 + t288 + t448 - t449 + t543 + t544 + t591 - t592 - t632));
+        let t642 = t450 - t456 - t458 + t633 - t637;
+        let t643 = t456 + t458 + (t450 + t633 - t637);
+        let t644 = nalgebra::convert::<f64, T>(7.73_f64) * t515;
+        let t645 = t386 - t289 - t385 - t387 - t388 + t451 - t457 + t593 + t594 - t644;
+        let t646 = t386 - t385 - t387 - t388 - t457
+            - ((t451 - t289 + t593 + t594 - t644));
+        let t647 = t89 * t16.1 * t642 - t254 * t16.0 * t645;
+        let t648 = t89 * t16.0 * t642 + t89 * t16.1 * t645;
+        let t649 = t89 * t16.1 * t643 + t254 * t16.0 * t646;
+        let t650 = t89 * t16.1 * t646 - t89 * t16.0 * t643;
+        let t651 = t13.0 * (t89 * t16.1 * t638 - t254 * t16.0 * t640 - t14 * t648)
+            - t254 * t13.1 * t396;
+        let t652 = t89 * t13.0
+            * (t158 * t261 + t157 * t259 + (t157 * t259 + t158 * t261)) + t13.1 * t647;
+        let t653 = (t13.0 * (t89 * t16.1 * t639 - t254 * t16.0 * t641 - t14 * t650)
+            - t254 * t13.1
+                * (t378 - t391 + t395 + t165 * t259 - t164 * t261 + t158 * t517
+                    + t157 * t515
+                    - ((t164 * t261 - t165 * t259 - t157 * t515 - t158 * t517))));
+        let t654 = t140 * t523;
+        let t655 = t140 * t525;
+        let t656 = nalgebra::convert::<f64, T>(7.73_f64) * t525;
+        let t657 = t138 * t518;
+        let t658 = t139 * t518;
+        let t659 = t588;
+        (
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
+            t651,
+            t652,
+            t653,
+            t654,
+            t655,
+            t656,
+            t657,
+            t658,
+            t659,
+        )
+    };
+    let (
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+    ) = {
+        let t660 = t590;
+        let t661 = t357 - t356 + t358 - t359 + t360 + t373 - t459 - t460 - t465 - t466
+            + t654 - t657 - t659;
+        let t662 = t357 - t356 + t358 - t359 + t360 + t373 - t465 - t466 - t657
+            - ((t654 - t459 - t460 - t659));
+        let t663 = t290 + t291 - t292 + t368 + t375 - t461 - t462 + t467 - t468 - t545
+            - t546 + t579 - t580 - t586 - t655 - t658;
+        let t664 = t368 + t375 + t467 - t468 - t658
+            - ((t290 + t291 - t292 - t461 - t462 - t545 - t546 + t579 - t580 - t586
+                - t655));
+        let t665 = t660 - t348 - t463 - t469 - t656;
+        let t666 = t348 + t469 + (t660 - t463 - t656);
+        let t667 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t523;
+        let t668 = t293 - t361 - t362 - t363 + t364 + t464 - t470 + t581 - t584 - t667;
+        let t669 = t364 - t361 - t362 - t363 - t470
+            - ((t293 + t464 + t581 - t584 - t667));
+        let t670 = t89 * t19.1 * t661 - t254 * t19.0 * t663;
+        let t671 = t89 * t19.1 * t665 - t254 * t19.0 * t668;
+        let t672 = t89 * t19.0 * t665 + t89 * t19.1 * t668;
+        let t673 = t89 * t371 + t17 * t672;
+        let t674 = t255 * t471 - ((t89 * t19.0 * t661 + t89 * t19.1 * t663));
+        let t675 = t89 * t19.1 * t662 - t254 * t19.0 * t664;
+        let t676 = t89 * t19.0 * t662 + t89 * t19.1 * t664;
+        let t677 = t89 * t19.1 * t666 + t254 * t19.0 * t669;
+        let t678 = t89 * t19.1 * t669 - t89 * t19.0 * t666;
+        let t679 = t89
+            * (t350 - t367 - t369 - t370 + t146 * t264 + t145 * t265 - t139 * t525
+                + t138 * t523
+                - ((t139 * t525 - t145 * t265 - t146 * t264 - t138 * t523)))
+            + t17 * t678;
+        let t680 = t16.1 * t671 - t254 * t16.0 * t471;
+        let t681 = t89 * t16.1 * t471 + t16.0 * t671;
+        let t682 = t13.0 * (t16.1 * t670 - t16.0 * t673 - t14 * t681) - t13.1 * t674;
+        let t683 = t13.1 * t680 - t13.0 * t672;
+        let t684 = t13.1 * t16.1 * t677 + t13.0 * t678;
+        let t685 = (t13.0 * (t16.1 * t675 - t16.0 * t679 + t14 * t16.0 * t677)
+            + t13.1 * t676);
+        let t686 = t121 * t530;
+        let t687 = t121 * t532;
+        let t688 = nalgebra::convert::<f64, T>(5.13_f64) * t532;
+        let t689 = t119 * t527;
+        (
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+        )
+    };
+    let (
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+    ) = {
+        let t690 = t120 * t527;
+        let t691 = t575;
+        let t692 = t577;
+        let t693 = t472 - t346 - t473 + t478 - t479 - t686 - t689 - t691;
+        let t694 = t478 - t346 - t479 - t689 - ((t472 - t473 - t686 - t691));
+        let t695 = t295 + t296 - t297 - t347 + t474 - t475 - t480 - t481 + t548 + t549
+            + t570 - t571 - t687 - t690;
+        let t696 = t347 + t480 + t481 + t690
+            + (t295 + t296 - t297 + t474 - t475 + t548 + t549 + t570 - t571 - t687);
+        let t697 = t317 - t318 + t476 - t482 + t688 - t692;
+        let t698 = t317 - t318 - t482 - ((t476 + t688 - t692));
+        let t699 = nalgebra::convert::<f64, T>(3.23_f64) * t530;
+        let t700 = t477 - t298 - t338 - t339 - t340 - t483 + t572 - t573 - t699;
+        let t701 = t338 + t339 + t340 + t483 + (t477 - t298 + t572 - t573 - t699);
+        let t702 = t89 * t21.0 * t693;
+        let t703 = t89 * t21.1 * t695;
+        let t704 = t89 * t21.1 * t697 - t254 * t21.0 * t700;
+        let t705 = t89 * t21.0 * t697 + t89 * t21.1 * t700;
+        let t706 = t17 * t705;
+        let t707 = t20 * t704;
+        let t708 = t89 * t21.1 * t693 - t254 * t21.0 * t695 - t34 * t705;
+        let t709 = t706 - t254 * t344;
+        let t710 = t89 * t21.0 * t694;
+        let t711 = t89 * t21.1 * t696;
+        let t712 = t89 * t21.1 * t698 + t254 * t21.0 * t701;
+        let t713 = t89 * t21.0 * t698 - t89 * t21.1 * t701;
+        let t714 = t17 * t713;
+        let t715 = t20 * t712;
+        let t716 = t89 * t21.1 * t694 + t254 * t21.0 * t696 - t34 * t713;
+        let t717 = t714
+            - t254
+                * (t330 - t343 + t127 * t268 + t126 * t270 + t120 * t532 + t119 * t530
+                    + (t126 * t270 + t127 * t268 + t119 * t530 + t120 * t532));
+        let t718 = t19.1 * t708 - t19.0 * t709;
+        let t719 = t89 * t19.0 * t484 + t19.1 * t704;
+        (
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+        )
+    };
+    let (
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
+        t736,
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+        t742,
+        t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+    ) = {
+        let t720 = t19.0 * t704 - t254 * t19.1 * t484;
+        let t721 = t485 + t702 + t703 + t707 + t17 * t720;
+        let t722 = t706 - ((t19.0 * t708 + t19.1 * t709));
+        let t723 = t19.1 * t716 - t19.0 * t717;
+        let t724 = (t19.0 * t716 + t19.1 * t717);
+        let t725 = t710 - t711 + t715 + t17 * t19.0 * t712;
+        let t726 = t16.1 * t719 - t16.0 * t705;
+        let t727 = t16.0 * t719 + t16.1 * t705;
+        let t728 = t16.1 * t19.1 * t712 - t16.0 * t713;
+        let t729 = t16.0 * t19.1 * t712 + t16.1 * t713;
+        let t730 = t13.0 * (t16.1 * t718 - t16.0 * t721 - t14 * t727) - t13.1 * t722;
+        let t731 = t13.1 * t726 - t13.0 * t720;
+        let t732 = t13.1 * t728 - t13.0 * t19.0 * t712;
+        let t733 = (t13.0 * (t16.1 * t723 - t16.0 * t725 - t14 * t729)
+            - t13.1 * (t714 - t724));
+        let t734 = t105 * t534;
+        let t735 = t105 * t536;
+        let t736 = nalgebra::convert::<f64, T>(3.23_f64) * t536;
+        let t737 = t103 * t532;
+        let t738 = t567;
+        let t739 = t569;
+        let t740 = t327 - t323 - t486 - t487 - t492 + t493 - t734 - t737 - t738;
+        let t741 = t327 - t323 - t492 + t493 - t737 + (t486 + t487 + t734 + t738);
+        let t742 = t299 - t300 + t301 + t324 - t488 - t489 + t494 - t495 - t551 + t561
+            - t562 + t735 - t251 * t532;
+        let t743 = t324 + t494 - t495 - t118 * t532
+            - ((t299 - t300 + t301 - t488 - t489 - t550 - t551 + t561 - t562 + t735));
+        let t744 = t110 * t275 - t322 - t325 - t111 * t273 - t104 * t536 + t103 * t534
+            - ((t111 * t273 - t110 * t275 - t103 * t534 + t118 * t536));
+        let t745 = t490 - t496 - t736 - t739;
+        let t746 = t496 + (t490 - t736 - t739);
+        let t747 = nalgebra::convert::<f64, T>(1.63_f64) * t534;
+        let t748 = t302 - t316 - t319 - t491 - t497 + t563 + t564 - t747;
+        let t749 = t316 + t319 + t497 + (t302 - t491 + t563 + t564 - t747);
+        (
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+            t726,
+            t727,
+            t728,
+            t729,
+            t730,
+            t731,
+            t732,
+            t733,
+            t734,
+            t735,
+            t736,
+            t737,
+            t738,
+            t739,
+            t740,
+            t741,
+            t742,
+            t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+        )
+    };
+    let (
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
+        t766,
+        t767,
+        t768,
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+    ) = {
+        let t750 = t89 * t22.0 * t740;
+        let t751 = t89 * t22.1 * t742;
+        let t752 = t89 * t22.1 * t740 - t254 * t22.0 * t742;
+        let t753 = t89 * t22.1 * t745 - t254 * t22.0 * t748;
+        let t754 = t89 * t22.0 * t745 + t89 * t22.1 * t748;
+        let t755 = t89 * t22.0 * t741;
+        let t756 = t89 * t22.1 * t743;
+        let t757 = t89 * t22.1 * t741 - t254 * t22.0 * t743;
+        let t758 = t254 * t22.0 * t749 - t89 * t22.1 * t746;
+        let t759 = t89 * t22.0 * t746 + t89 * t22.1 * t749;
+        let t760 = t21.0 * t752;
+        let t761 = t21.1 * t753 - t254 * t21.0 * t498;
+        let t762 = t89 * t21.1 * t498 + t21.0 * t753;
+        let t763 = t17 * t762;
+        let t764 = t18 * t754;
+        let t765 = t20 * t761;
+        let t766 = t254 * t21.0 * t326 + t21.1 * t752 - t34 * t762;
+        let t767 = t750 + t751 + t763;
+        let t768 = t21.0 * t757;
+        let t769 = t89 * t21.1 * t744;
+        let t770 = t17 * t21.0 * t758;
+        let t771 = t18 * t759;
+        let t772 = t20 * t21.1 * t758;
+        let t773 = t21.1 * t757 - t254 * t21.0 * t744 - t34 * t21.0 * t758;
+        let t774 = t755 + t756 + t770;
+        let t775 = t19.1 * t766 - t19.0 * t767;
+        let t776 = t19.1 * t761 - t19.0 * t754;
+        let t777 = t19.0 * t761 + t19.1 * t754;
+        let t778 = t760 - t499 - t764 + t765 + t17 * t777;
+        let t779 = t763 - ((t19.0 * t766 + t19.1 * t767));
+        (
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
+            t766,
+            t767,
+            t768,
+            t769,
+            t770,
+            t771,
+            t772,
+            t773,
+            t774,
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+        )
+    };
+    let (
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
+    ) = {
+        let t780 = t19.1 * t773 - t19.0 * t774;
+        let t781 = t19.1 * t21.1 * t758 + t19.0 * t759;
+        let t782 = t19.0 * t21.1 * t758 - t19.1 * t759;
+        let t783 = (t19.0 * t773 + t19.1 * t774);
+        let t784 = t768 + t769 + t771 + t772 + t17 * t782;
+        let t785 = t16.1 * t776 - t16.0 * t762;
+        let t786 = t16.0 * t776 + t16.1 * t762;
+        let t787 = t16.1 * t781 - t16.0 * t21.0 * t758;
+        let t788 = t16.0 * t781 + t16.1 * t21.0 * t758;
+        let t789 = t13.0 * (t16.1 * t775 - t16.0 * t778 - t14 * t786) - t13.1 * t779;
+        let t790 = t13.1 * t785 - t13.0 * t777;
+        let t791 = t13.1 * t787 - t13.0 * t782;
+        let t792 = (t13.0 * (t16.1 * t780 - t16.0 * t784 - t14 * t788)
+            - t13.1 * (t770 - t783));
+        let t793 = t556;
+        let t794 = t559;
+        let t795 = t500 - t502 - nalgebra::convert::<f64, T>(0.041059595_f64) * t278
+            + t553 - t554 - t793;
+        let t796 = t85 * t278 + t502 + t554 + (t500 - t84 * t278 + t553 - t793);
+        let t797 = t303 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t277
+            + t98 * t537 + (t90 * t277 - t303 + t504 + t552);
+        let t798 = t794 - t305 - t501 - t558;
+        let t799 = t305 + (t794 - t501 - t558);
+        let t800 = t89 * t24.1 * t795 - t254 * t24.0 * t505;
+        let t801 = t89 * t24.1 * t798 - t254 * t24.0 * t506;
+        let t802 = t89 * t24.1 * t506 + t89 * t24.0 * t798;
+        let t803 = nalgebra::convert::<f64, T>(0.044_f64) * t508
+            - ((t89 * t24.1 * t505 + t89 * t24.0 * t795));
+        let t804 = t254 * t24.0 * t797 - t89 * t24.1 * t796;
+        let t805 = t89 * t24.0 * t796 + t89 * t24.1 * t797;
+        let t806 = t254 * t24.0 * t507 - t89 * t24.1 * t799;
+        let t807 = t89 * t24.1 * t507 + t89 * t24.0 * t799;
+        let t808 = t89
+            * (t88 * t277 - t253 * t278 - t82 * t540 + t81 * t539
+                - ((t87 * t278 - t95 * t277 - t214 * t539 + t98 * t540))) - t23 * t807;
+        let t809 = t22.0 * t800;
+        (
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
+        )
+    };
+    let (
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+        t837,
+        t838,
+        t839,
+    ) = {
+        let t810 = t23 * t22.1 * t802;
+        let t811 = t22.1 * t800 - t216 * t22.0 * t802;
+        let t812 = t22.1 * t801 - t254 * t22.0 * t508;
+        let t813 = t89 * t22.1 * t508 + t22.0 * t801;
+        let t814 = t22.0 * t804;
+        let t815 = t22.1 * t808;
+        let t816 = t22.1 * t804 - t22.0 * t808;
+        let t817 = t21.0 * t811;
+        let t818 = t21.1 * t803;
+        let t819 = t21.1 * t812 + t21.0 * t802;
+        let t820 = t21.0 * t812 - t21.1 * t802;
+        let t821 = t17 * t820;
+        let t822 = t18 * t813;
+        let t823 = t20 * t819;
+        let t824 = t21.1 * t811 - t21.0 * t803 - t34 * t820;
+        let t825 = t809 + t810 + t821;
+        let t826 = t21.0 * t816;
+        let t827 = t21.1 * t805;
+        let t828 = t21.1 * t22.1 * t806 - t21.0 * t807;
+        let t829 = t21.0 * t22.1 * t806 + t21.1 * t807;
+        let t830 = t17 * t829;
+        let t831 = t18 * t22.0 * t806;
+        let t832 = t20 * t828;
+        let t833 = t21.1 * t816 - t21.0 * t805 - t34 * t829;
+        let t834 = t814 + t815 + t830;
+        let t835 = t19.1 * t824 - t19.0 * t825;
+        let t836 = t19.1 * t819 - t19.0 * t813;
+        let t837 = t19.0 * t819 + t19.1 * t813;
+        let t838 = t817 + t818 - t822 + t823 + t17 * t837;
+        let t839 = t821 - ((t19.0 * t824 + t19.1 * t825));
+        (
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+            t837,
+            t838,
+            t839,
+        )
+    };
+    let (t840, t841, t842, t843, t844, t845, t846, t847, t848, t849, t850, t851, t852) = {
+        let t840 = t19.1 * t833 - t19.0 * t834;
+        let t841 = t19.1 * t828 - t19.0 * t22.0 * t806;
+        let t842 = t19.0 * t828 + t19.1 * t22.0 * t806;
+        let t843 = (t19.0 * t833 + t19.1 * t834);
+        let t844 = t826 + t827 - t831 + t832 + t17 * t842;
+        let t845 = t16.1 * t836 - t16.0 * t820;
+        let t846 = t16.0 * t836 + t16.1 * t820;
+        let t847 = t16.1 * t841 - t16.0 * t829;
+        let t848 = t16.0 * t841 + t16.1 * t829;
+        let t849 = t13.0 * (t16.1 * t835 - t16.0 * t838 - t14 * t846) - t13.1 * t839;
+        let t850 = t13.1 * t845 - t13.0 * t837;
+        let t851 = t13.1 * t847 - t13.0 * t842;
+        let t852 = (t13.0 * (t16.1 * t840 - t16.0 * t844 - t14 * t848)
+            - t13.1 * (t830 - t843));
+        (t840, t841, t842, t843, t844, t845, t846, t847, t848, t849, t850, t851, t852)
+    };
+    let mut out0 = nalgebra::SVector::<T, 9>::zeros();
+    out0[0] = nu[2] * (t89 * t11 * t614 - t254 * t12 * t617)
+        - t89 * nu[1] * (t308 + t429 + (t610 - t280 + t611))
+        + nu[3] * (t254 * t12 * t445 + t11 * t628) + nu[4] * (t11 * t652 - t12 * t648)
+        + nu[5] * (t11 * t683 - t12 * t681) + nu[6] * (t11 * t731 - t12 * t727)
+        + nu[7] * (t11 * t790 - t12 * t786) + nu[8] * (t11 * t850 - t12 * t846);
+    out0[1] = nu[0]
+        * (t89 * (t610 - t280 - t308 - t429 + t611)
+            + nu[1]
+                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t182 - t183))
+        + t89 * nu[1]
+            * (t421 - t427
+                + nalgebra::convert::<f64, T>(0.24_f64)
+                    * (t11 * t426 - t180 * t309 - t181 * t310 - t12 * t417))
+        + nu[2] * (t89 * t428 + t9 * (t89 * t12 * t614 + t89 * t11 * t617))
+        + nu[3] * (t9 * (t12 * t628 - t89 * t11 * t445) - t627)
+        + nu[4] * (t9 * (t12 * t652 + t11 * t648) - t651)
+        + nu[5] * (t9 * (t12 * t683 + t11 * t681) - t682)
+        + nu[6] * (t9 * (t12 * t731 + t11 * t727) - t730)
+        + nu[7] * (t9 * (t12 * t790 + t11 * t786) - t789)
+        + nu[8] * (t9 * (t12 * t850 + t11 * t846) - t849);
+    out0[2] = nu[0] * (nu[1] * t184 - t89 * t11 * t615 - t254 * t12 * t618)
+        + nu[1]
+            * (t89
+                * (t421 - t427 + t181 * t511 + t180 * t509 + (t180 * t509 + t181 * t511))
+                + t9 * (t89 * t11 * t618 - t89 * t12 * t615) - nu[0] * t184)
+        + t89 * nu[2] * t428 - nu[3] * t627 - nu[4] * t651 - nu[5] * t682 - nu[6] * t730
+        - nu[7] * t789 - nu[8] * t849;
+    out0[3] = t233 * t13.0 * t174 - t232 * t13.1 * t170
+        - nu[0] * (t11 * t629 + nu[1] * t12 * t185)
+        + nu[1] * (nu[0] * t12 * t185 - t630 - t9 * t12 * t629)
+        - nu[2] * (t630 + t185 * t511)
+        + t89 * nu[3] * (t401 - t419 - ((t403 - t402 + t404 - t405 - t406)))
+        + nu[4] * (t89 * t16.0 * t638 + t89 * t16.1 * t640 + t15 * t647)
+        + nu[5] * (t16.0 * t670 + t16.1 * t673 + t15 * t680)
+        + nu[6] * (t16.0 * t718 + t16.1 * t721 + t15 * t726)
+        + nu[7] * (t16.0 * t775 + t16.1 * t778 + t15 * t785)
+        + nu[8] * (t16.0 * t835 + t16.1 * t838 + t15 * t845);
+    out0[4] = t233 * t13.0 * t16.1 * t158 + t233 * t13.0 * t16.0 * t157
+        + nu[0] * (nu[1] * t187 - t11 * t13.1 * t649 - t12 * t650)
+        + nu[1] * (t9 * (t11 * t650 - t12 * t13.1 * t649) - t653 - nu[0] * t187)
+        - nu[2] * (t653 + t13.1 * t186 * t511 + t170 * t509)
+        + nu[3]
+            * (t89 * t16.0 * t639 - t13.1 * (t169 - t14 * t170) * t257
+                - t13.0 * t162 * t257 + t89 * t16.1 * t641 - t15 * t649
+                + t13.0 * t186 * t509) + t89 * nu[4] * t396 + nu[5] * t674 + nu[6] * t722
+        + nu[7] * t779 + nu[8] * t839;
+    out0[5] = t139 * t234 - t138 * t235
+        + nu[0] * (t12 * t16.0 * t677 - t11 * t684 - nu[1] * t191)
+        + nu[1] * (nu[0] * t191 - t685 - t9 * (t12 * t684 + t11 * t16.0 * t677))
+        + nu[2] * (t16.0 * t188 * t509 - t685 - t190 * t511)
+        + nu[3]
+            * (t13.0 * t151 * t257
+                - t13.1 * (t16.1 * t150 - t16.0 * t189 + t14 * t16.0 * t188) * t257
+                + t16.0 * t675 + t16.1 * t679 - t15 * t16.1 * t677
+                + t13.0 * t16.1 * t188 * t509 - t13.1 * t152 * t509)
+        + nu[4] * (t150 * t261 - t189 * t259 - t676 - t188 * t517) + t89 * nu[5] * t371
+        + nu[6] * (t485 + t702 + t703 + t707) + nu[7] * (t760 - t499 - t764 + t765)
+        + nu[8] * (t817 + t818 - t822 + t823);
+    out0[6] = t120 * t236 + t119 * t237
+        + nu[0] * (t11 * t732 - t12 * t729 + nu[1] * t201)
+        + nu[1] * (t9 * (t12 * t732 + t11 * t729) - t733 - nu[0] * t201)
+        + nu[2] * (t200 * t511 - t733 - t199 * t509)
+        + nu[3]
+            * (t13.1 * (t16.1 * t196 + t16.0 * t197 + t14 * t199) * t257
+                - t13.0 * (t193 - ((t19.1 * t195 - t19.0 * t194))) * t257 + t16.0 * t723
+                + t16.1 * t725 + t15 * t728 + t13.0 * t198 * t509
+                + t13.1 * t19.0 * t192 * t509)
+        + nu[4]
+            * (t714 - t196 * t261 - t197 * t259 - t724 - t19.1 * t192 * t517
+                - t133 * t515)
+        + nu[5] * (t194 * t265 - t195 * t264 + t710 - t711 + t715 + t192 * t525)
+        + t89 * nu[6] * t344 - nu[7] * (t750 + t751) - nu[8] * (t809 + t810);
+    out0[7] = t104 * t238 - t103 * (t22.1 * t235 - t22.0 * t236)
+        + nu[0] * (t11 * t791 - t12 * t788 + nu[1] * t213)
+        + nu[1] * (t9 * (t12 * t791 + t11 * t788) - t792 - nu[0] * t213)
+        + nu[2] * (t212 * t511 - t792 + t211 * t509)
+        + nu[3]
+            * (t13.0 * (t203 + (t19.0 * t204 + t19.1 * t205)) * t257
+                - t13.1 * (t16.1 * t206 - t16.0 * t209 + t14 * t211) * t257
+                + t16.0 * t780 + t16.1 * t784 + t15 * t787 - t13.0 * t210 * t509
+                - t13.1 * t208 * t509)
+        + nu[4]
+            * (t206 * t261 - t209 * t259 + t770 - t783 - t207 * t517
+                + t21.0 * t202 * t515)
+        + nu[5]
+            * (t768 - t204 * t265 - t205 * t264 + t769 + t771 + t772
+                + t21.1 * t202 * t525 - t119 * t523)
+        + nu[6] * (t116 * t270 - t108 * t268 - ((t755 + t756)) - t202 * t532)
+        - t89 * nu[7] * t326 + nu[8] * t803;
+    out0[8] = t82 * (t24.1 * t238 + t24.0 * t237) - t214 * (t24.1 * t237 - t24.0 * t238)
+        + nu[0] * (t11 * t851 - t12 * t848 + nu[1] * t231)
+        + nu[1] * (t9 * (t12 * t851 + t11 * t848) - t852 - nu[0] * t231)
+        + nu[2] * (t230 * t511 - t852 - t229 * t509)
+        + nu[3]
+            * (t13.0 * (t221 + (t19.0 * t222 + t19.1 * t223)) * t257
+                - t13.1 * (t16.1 * t224 - t16.0 * t227 - t14 * t229) * t257
+                + t16.0 * t840 + t16.1 * t844 + t15 * t847 - t13.0 * t228 * t509
+                - t13.1 * t226 * t509)
+        + nu[4] * (t224 * t261 - t227 * t259 + t830 - t843 + t225 * t517 + t220 * t515)
+        + nu[5]
+            * (t826 - t222 * t265 - t223 * t264 + t827 - t831 + t832 - t219 * t525
+                + t22.0 * t215 * t523)
+        + nu[6]
+            * (t97 * t268 - t218 * t270 - ((t814 + t815)) - t22.1 * t215 * t532
+                + t99 * t530) + nu[7] * (t96 * t275 - t217 * t273 + t805 + t215 * t536);
+    out0
+}
+///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
+///  step Mbar nudot = Bbar tau - h, qd = S nu reads, sharing trigonometry and subexpressions.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    _k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> (
+    nalgebra::SMatrix<T, 9, 9>,
+    nalgebra::SVector<T, 9>,
+    nalgebra::SMatrix<T, 9, 9>,
+    nalgebra::SVector<T, 10>,
+) {
+    let (
+        t0,
+        t1,
+        t2,
+        t3,
+        t4,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+    ) = {
+        let t0 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t1 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t2 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t6 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t11 = crate::trig::sin_cos(q[3]);
+        let t12 = t8 * t11.1 - t9 * t11.0;
+        let t13 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t11.1
+            + t8 * t11.0;
+        let t14 = crate::trig::sin_cos(q[4]);
+        let t15 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t17 = crate::trig::sin_cos(q[5]);
+        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t20 = crate::trig::sin_cos(q[6]);
+        let t21 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t22 = crate::trig::sin_cos(q[7]);
+        let t23 = crate::trig::sin_cos(q[8]);
+        let t24 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t25 = crate::trig::sin_cos(q[9]);
+        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t27 = t14.1 * t14.1;
+        let t28 = t14.0 * t14.0;
+        let t29 = t27 - t28;
+        let t30 = t17.1 * t17.1;
+        (
+            t0,
+            t1,
+            t2,
+            t3,
+            t4,
+            t5,
+            t6,
+            t7,
+            t8,
+            t9,
+            t10,
+            t11,
+            t12,
+            t13,
+            t14,
+            t15,
+            t16,
+            t17,
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+        )
+    };
+    let (
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+        t38,
+        t39,
+        t40,
+        t41,
+        t42,
+        t43,
+        t44,
+        t45,
+        t46,
+        t47,
+        t48,
+        t49,
+        t50,
+        t51,
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+    ) = {
+        let t31 = t17.0 * t17.0;
+        let t32 = t30 - t31;
+        let t33 = t20.1 * t20.1;
+        let t34 = t20.0 * t20.0;
+        let t35 = t33 - t34;
+        let t36 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t37 = t22.1 * t22.1;
+        let t38 = t22.0 * t22.0;
+        let t39 = t37 - t38;
+        let t40 = t23.1 * t23.1;
+        let t41 = t23.0 * t23.0;
+        let t42 = t40 - t41;
+        let t43 = t25.1 * t25.1;
+        let t44 = t25.0 * t25.0;
+        let t45 = t43 - t44;
+        let t46 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.1014_f64);
+        (
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+            t38,
+            t39,
+            t40,
+            t41,
+            t42,
+            t43,
+            t44,
+            t45,
+            t46,
+            t47,
+            t48,
+            t49,
+            t50,
+            t51,
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+        )
+    };
+    let (
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+    ) = {
+        let t62 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.5_f64);
+        (
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
+        )
+    };
+    let (
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
+    ) = {
+        let t93 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t45
+            + t96 * t25.1 * t25.0;
+        let t98 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t99 = t90 * t25.1 + t98 * t25.0;
+        let t100 = t91 * t25.1 - t90 * t25.0;
+        let t101 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t102 = t84 * t25.1 - t101 * t25.0;
+        let t103 = t84 * t25.0 + t85 * t25.1;
+        let t104 = t97;
+        let t105 = t100;
+        let t106 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t107 = t106 * t102;
+        let t108 = t75 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t102;
+        let t109 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t110 = t77 + t103;
+        let t111 = t78 + t94 + t97;
+        let t112 = t79 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t107;
+        let t113 = t80 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t94
+            - t104 + t107;
+        let t114 = t81 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t99);
+        let t115 = t82 + t24 * t103 - ((t93 * t25.1 * t25.0 - t89 * t45));
+        let t116 = t83 + t105;
+        let t117 = t111 - t112;
+        let t118 = t92 * (t111 + t112);
+        let t119 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t120 = t92 * t42 * t117 - t119 * t23.1 * t23.0 * t114;
+        let t121 = t23.1 * t115 + t23.0 * t116;
+        let t122 = t23.0 * t115 - t23.1 * t116;
+        let t123 = nalgebra::convert::<f64, T>(0.15571_f64);
+        (
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+        )
+    };
+    let (
+        t124,
+        t125,
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+    ) = {
+        let t124 = t23.1 * t108 - t123 * t23.0;
+        let t125 = t120;
+        let t126 = t122;
+        let t127 = t69 - t110;
+        let t128 = t70 + (t23.0 * t108 + t109 * t23.1);
+        let t129 = t71 + t118 + t120;
+        let t130 = t72 + t113;
+        let t131 = t73 + t118 - t125;
+        let t132 = t3 + t121;
+        let t133 = t4 + (t23.1 * t23.0 * t117 + t42 * t114);
+        let t134 = t74 - t126;
+        let t135 = t129 - t130;
+        let t136 = t92 * (t129 + t130);
+        let t137 = t92 * t39 * t135 - t119 * t22.1 * t22.0 * t132;
+        let t138 = t22.0 * t133;
+        let t139 = t22.1 * t134;
+        let t140 = t22.1 * t133 + t22.0 * t134;
+        let t141 = t139 - t138;
+        let t142 = t22.1 * t124 - t22.0 * t127;
+        let t143 = t22.0 * t124 + t22.1 * t127;
+        let t144 = t137;
+        let t145 = nalgebra::convert::<f64, T>(0.768_f64) * t128;
+        let t146 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t147 = t146 * t142;
+        let t148 = t142 - nalgebra::convert::<f64, T>(0.423225_f64) - t60;
+        let t149 = t128 - nalgebra::convert::<f64, T>(1.96992_f64) - t61;
+        let t150 = t143 - t62;
+        let t151 = t63 + nalgebra::convert::<f64, T>(0.75644928_f64) + t136 + t137
+            - t145;
+        let t152 = t64 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t131
+            - t147;
+        let t153 = t65 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t136 - t144
+            - t145 - t147;
+        let t154 = t140 - nalgebra::convert::<f64, T>(0.1625184_f64) + t21 * t142
+            + t19 * t128 - t66;
+        (
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+        )
+    };
+    let (
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+    ) = {
+        let t155 = t22.1 * t22.0 * t135 + t39 * t132 + t18 * t143 - t67;
+        let t156 = t21 * t143 - t141 - t68;
+        let t157 = t151 - t152;
+        let t158 = t92 * (t151 + t152);
+        let t159 = t92 * t35 * t157 - t119 * t20.1 * t20.0 * t154;
+        let t160 = t20.1 * t155 - t20.0 * t156;
+        let t161 = t20.0 * t155 + t20.1 * t156;
+        let t162 = t20.1 * t148 - t20.0 * t149;
+        let t163 = t20.0 * t148 + t20.1 * t149;
+        let t164 = t159;
+        let t165 = t161;
+        let t166 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t167 = t166 * t162;
+        let t168 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t169 = t51 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t162;
+        let t170 = t52 + t150;
+        let t171 = t53 + t163;
+        let t172 = t54 + t158 + t159;
+        let t173 = t55 + t168 + t153 + t167;
+        let t174 = t56 + t168 + t158 - t164 + t167;
+        let t175 = t160 - t19 * t150 - t57;
+        let t176 = t58 + t18 * t163 - ((t20.1 * t20.0 * t157 + t35 * t154));
+        let t177 = t59 - t165;
+        let t178 = t172 - t173;
+        let t179 = t92 * (t172 + t173);
+        let t180 = t92 * t32 * t178 - t119 * t17.1 * t17.0 * t175;
+        let t181 = t17.0 * t176;
+        let t182 = t17.1 * t177;
+        let t183 = t17.1 * t176 - t17.0 * t177;
+        let t184 = t17.1 * t169 - t17.0 * t170;
+        let t185 = t17.0 * t169 + t17.1 * t170;
+        (
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+        )
+    };
+    let (
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
+    ) = {
+        let t186 = t180;
+        let t187 = nalgebra::convert::<f64, T>(0.632_f64) * t171;
+        let t188 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t189 = t171 - nalgebra::convert::<f64, T>(3.20108_f64) - t48;
+        let t190 = t49 + t185;
+        let t191 = nalgebra::convert::<f64, T>(0.0508752_f64) + t188 + t179 + t180
+            - t187;
+        let t192 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t174;
+        let t193 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t188 + t179
+            - t186 - t187;
+        let t194 = nalgebra::convert::<f64, T>(0.00298574_f64) + t16 * t184 - t183;
+        let t195 = t0 + t17.1 * t17.0 * t178 + t32 * t175;
+        let t196 = t50 + t16 * t185 - ((t181 + t182));
+        let t197 = t191 - t192;
+        let t198 = t92 * (t191 + t192);
+        let t199 = t14.1 * t184 - t14.0 * t189;
+        let t200 = (t92 * t29 * t197 - t119 * t14.1 * t14.0 * t194);
+        let t201 = (t14.0 * t195 + t14.1 * t196);
+        let t202 = t190 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t203 = t12 * t199;
+        let t204 = t13 * t202;
+        let t205 = t203 - t204;
+        let t206 = crate::trig::sin_cos(q[2]);
+        let t207 = (t13 * t199 + t12 * t202
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
+        let t208 = t12 * t202 + t13 * t199;
+        let t209 = t14.1 * t189 + t14.0 * t184;
+        let t210 = t12 * t209;
+        let t211 = t201 + t10 * t13 * t209;
+        let t212 = t17.1 * t170 + t17.0 * t169;
+        let t213 = t183 - t15 * t184;
+        let t214 = (t14.0 * t213 - t14.1 * t174);
+        let t215 = t12 * t14.1 * t212 + t13 * t184;
+        let t216 = t12 * t184 - t13 * t14.1 * t212;
+        (
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+        )
+    };
+    let (
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+    ) = {
+        let t217 = t10 * t216 - t214;
+        let t218 = t20.1 * t149 + t20.0 * t148;
+        let t219 = t153 + t18 * t162;
+        let t220 = t17.1 * t160 - t17.0 * t219 + t15 * t17.0 * t218;
+        let t221 = t14.1 * t17.1 * t218 + t14.0 * t162;
+        let t222 = (t14.0 * t220 + t14.1 * t161);
+        let t223 = t13 * t17.0 * t218 - t12 * t221;
+        let t224 = t13 * t221 + t12 * t17.0 * t218;
+        let t225 = t222 + t10 * t224;
+        let t226 = t22.1 * t127 + t22.0 * t124;
+        let t227 = t18 * t142;
+        let t228 = t21 * t226;
+        let t229 = t140 + t36 * t142;
+        let t230 = t227 - t131;
+        let t231 = t20.1 * t229 + t20.0 * t230;
+        let t232 = t141 - t228 - t18 * t20.0 * t226;
+        let t233 = t227 - ((t20.1 * t230 - t20.0 * t229));
+        let t234 = t17.1 * t20.1 * t226 + t17.0 * t142;
+        let t235 = t17.1 * t142 - t17.0 * t20.1 * t226;
+        let t236 = t17.1 * t231 + t17.0 * t232 + t15 * t235;
+        let t237 = t14.0 * t20.0 * t226 - t14.1 * t234;
+        let t238 = (t14.0 * t236 + t14.1 * t233);
+        let t239 = t12 * t237 - t13 * t235;
+        let t240 = t13 * t237 + t12 * t235;
+        let t241 = t238 + t10 * t240;
+        let t242 = t123 * t23.1 + t23.0 * t108;
+        let t243 = t22.0 * t121;
+        let t244 = t22.1 * t113;
+        let t245 = t18 * t22.0 * t242;
+        let t246 = t19 * t124;
+        let t247 = t21 * t22.1 * t242;
+        (
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+        )
+    };
+    let (
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+    ) = {
+        let t248 = t22.1 * t121 - t22.0 * t113 + t36 * t22.0 * t242;
+        let t249 = t122 - t245;
+        let t250 = t20.1 * t248 - t20.0 * t249;
+        let t251 = t20.1 * t22.1 * t242 + t20.0 * t124;
+        let t252 = t20.1 * t124 - t20.0 * t22.1 * t242;
+        let t253 = t243 + t244 - (t246 + t247) + t18 * t252;
+        let t254 = t245 + (t20.0 * t248 + t20.1 * t249);
+        let t255 = t17.0 * t22.0 * t242 - t17.1 * t251;
+        let t256 = t17.0 * t251 + t17.1 * t22.0 * t242;
+        let t257 = t17.1 * t250 - t17.0 * t253 + t15 * t256;
+        let t258 = t14.1 * t255 - t14.0 * t252;
+        let t259 = (t14.0 * t257 + t14.1 * t254);
+        let t260 = t12 * t258 + t13 * t256;
+        let t261 = t13 * t258 - t12 * t256;
+        let t262 = t10 * t261 - t259;
+        let t263 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t264 = t101 * t25.1 + t263 * t25.0;
+        let t265 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t266 = t88 + t24 * t102;
+        let t267 = t23.1 * t99 + t23.0 * t266;
+        let t268 = t23.1 * t266 - t23.0 * t99;
+        let t269 = t268;
+        let t270 = t22.0 * t267;
+        let t271 = t22.1 * t100;
+        let t272 = t22.0 * t102 - t22.1 * t23.1 * t264;
+        let t273 = t22.0 * t23.1 * t264 + t22.1 * t102;
+        let t274 = t18 * t273;
+        let t275 = t19 * t23.0 * t264;
+        let t276 = t21 * t272;
+        let t277 = t22.0 * t100 - t22.1 * t267 + t36 * t273;
+        let t278 = t268 - t274;
+        (
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+        )
+    };
+    let (
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
+        t306,
+        t307,
+        t308,
+        t309,
+    ) = {
+        let t279 = t20.1 * t277 - t20.0 * t278;
+        let t280 = t20.1 * t272 + t20.0 * t23.0 * t264;
+        let t281 = t20.0 * t272 - t20.1 * t23.0 * t264;
+        let t282 = t275 + t276 - (t270 + t271) + t18 * t281;
+        let t283 = t274 + (t20.0 * t277 + t20.1 * t278);
+        let t284 = t17.1 * t280 + t17.0 * t273;
+        let t285 = t17.0 * t280 - t17.1 * t273;
+        let t286 = t17.1 * t279 - t17.0 * t282 - t15 * t285;
+        let t287 = t14.1 * t284 - t14.0 * t281;
+        let t288 = (t14.0 * t286 + t14.1 * t283);
+        let t289 = t12 * t287 - t13 * t285;
+        let t290 = t13 * t287 + t12 * t285;
+        let t291 = t10 * t290 - t288;
+        let t292 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t293 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t294 = t293 * t14.0 * t17.1 * t20.1 + t293 * t14.1 * t20.0;
+        let t295 = t293 * t14.1 * t20.1 - t292 * t14.0 * t17.1 * t20.0;
+        let t296 = t22.1 * t294 - t292 * t14.0 * t17.0 * t22.0;
+        let t297 = t292 * t14.0 * t17.0 * t22.1 + t22.0 * t294;
+        let t298 = t23.1 * t296 + t23.0 * t295;
+        let t299 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        let t300 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t301 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t302 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t303 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t304 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t305 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t306 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t307 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t308 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t309 = nalgebra::convert::<f64, T>(0.01392_f64);
+        (
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
+        )
+    };
+    let (
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+    ) = {
+        let t310 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t311 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t312 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t313 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t314 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t315 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t316 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t317 = t47 + t198 - t200 + t10 * t205;
+        let t318 = t181 + t182 - t16 * t212;
+        let t319 = t17.0 * t160 + t17.1 * t219 - t16 * t17.1 * t218;
+        let t320 = t17.1 * t232 - t17.0 * t231 - t16 * t234;
+        let t321 = t17.0 * t250 + t17.1 * t253 + t16 * t255;
+        let t322 = t17.0 * t279 + t17.1 * t282 + t16 * t284;
+        let t323 = t139 - t138 - t228;
+        let t324 = t243 + t244 - t246 - t247;
+        let t325 = t275 - t270 - t271 + t276;
+        let t326 = t10 * nu[1] * t12;
+        let t327 = nu[1] + nu[2];
+        let t328 = nu[3] * t17.1;
+        let t329 = nu[3] * t17.0 - t14.0 * t17.1 * t327;
+        let t330 = t14.0 * t17.0 * t327;
+        let t331 = t328 + t330;
+        let t332 = nu[4] + t14.1 * t327;
+        let t333 = t18 * t332;
+        let t334 = t20.1 * t329 - t20.0 * t332;
+        let t335 = t20.1 * t332 + t20.0 * t329;
+        let t336 = nu[5] + t328 + t330;
+        let t337 = t22.1 * t336;
+        let t338 = t22.1 * t334 + t22.0 * t336;
+        let t339 = t22.0 * t334;
+        let t340 = t337 - t339;
+        (
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+        )
+    };
+    let (
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
+        t371,
+    ) = {
+        let t341 = nu[6] + t335;
+        let t342 = t23.1 * t341;
+        let t343 = t23.1 * t338 - t23.0 * t341;
+        let t344 = t23.0 * t338;
+        let t345 = t342 + t344;
+        let t346 = nu[7] + t337 - t339;
+        let t347 = t25.1 * t343 - t25.0 * t346;
+        let t348 = t25.1 * t346 + t25.0 * t343;
+        let t349 = nu[8] - t342 - t344;
+        let t350 = t46 * nu[1];
+        let t351 = nalgebra::convert::<f64, T>(0.1365_f64) * t327;
+        let t352 = nalgebra::convert::<f64, T>(0.0508752_f64) * t14.0 * t327;
+        let t353 = t300 * t14.1 * t327;
+        let t354 = t0 * nu[3];
+        let t355 = (t49 * t14.1 * t327 - t48 * nu[3]);
+        let t356 = t54 * t329;
+        let t357 = t57 * t331;
+        let t358 = t58 * t332;
+        let t359 = (t52 * t332 + t301 * t331);
+        let t360 = t63 * t334;
+        let t361 = t66 * t335;
+        let t362 = t67 * t336;
+        let t363 = (t61 * t336 + t304 * t335);
+        let t364 = (t60 * t335 + t306 * t334);
+        let t365 = t71 * t338;
+        let t366 = t3 * t340;
+        let t367 = t4 * t341;
+        let t368 = (t69 * t341 + t308 * t340);
+        let t369 = t78 * t343;
+        let t370 = t81 * t345;
+        let t371 = t82 * t346;
+        (
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+        )
+    };
+    let (
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+    ) = {
+        let t372 = (t76 * t346 + t309 * t345);
+        let t373 = t90 * t349;
+        let t374 = t312 * t348;
+        let t375 = t263 * t349;
+        let t376 = (t85 * t349 + t374);
+        let t377 = (t84 * t348 + t101 * t347);
+        let t378 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t205 - t46);
+        let t379 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t11.0
+            + t9 * nu[2] * t11.1;
+        let t380 = t8 * nu[2] * t11.1 - t9 * nu[2] * t11.0;
+        let t381 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t25.1
+            * t25.0;
+        let t382 = t95 * nu[8] * t44;
+        let t383 = t96 * nu[8] * t43;
+        let t384 = t314 * nu[8] * t25.0 - t98 * nu[8] * t25.1;
+        let t385 = t90 * nu[8] * t25.1 + t98 * nu[8] * t25.0;
+        let t386 = t263 * nu[8] * t25.0;
+        let t387 = t84 * nu[8] * t25.1;
+        let t388 = t101 * nu[8] * t25.0;
+        let t389 = t101 * nu[8] * t25.1;
+        let t390 = t386 + t389;
+        let t391 = t387 - t388;
+        let t392 = (t383 - t381 - t382);
+        let t393 = (t93 * nu[8] * t43
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t44
+            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t25.1
+                * t25.0);
+        let t394 = t385;
+        let t395 = t106 * t390;
+        let t396 = t392 + t395;
+        let t397 = t24 * t391;
+        let t398 = t397 - t393;
+        let t399 = t383 - t381 - t382 + nalgebra::convert::<f64, T>(0.176_f64) * t390;
+        let t400 = t92 * (t383 - t381 - t382 - t395);
+        let t401 = t119 * nu[7] * t23.1 * t23.0 * t117;
+        let t402 = t92 * t42 * t399;
+        (
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
+        )
+    };
+    let (
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+    ) = {
+        let t403 = t26 * nu[7] * t41 * t114;
+        let t404 = t119 * nu[7] * t40 * t114;
+        let t405 = t119 * t23.1 * t23.0 * t384;
+        let t406 = t23.1 * t398 - nu[7] * t23.0 * t115 + nu[7] * t23.1 * t116
+            - t23.0 * t385;
+        let t407 = nu[7] * t23.1 * t115 + t23.0 * t398 + nu[7] * t23.0 * t116
+            + t23.1 * t385;
+        let t408 = nu[7] * t23.0 * t108;
+        let t409 = t23.1 * t390;
+        let t410 = t123 * nu[7] * t23.1;
+        let t411 = t408 + t409 + t410;
+        let t412 = nu[7] * t23.1 * t108 - t23.0 * t390 - t123 * nu[7] * t23.0;
+        let t413 = (t402 - t401 + t403 - t404 - t405);
+        let t414 = t400 - t413;
+        let t415 = nu[7] * t40 * t117 - nu[7] * t41 * t117 + t23.1 * t23.0 * t399
+            - t313 * nu[7] * t23.1 * t23.0 * t114 + t42 * t384;
+        let t416 = t415;
+        let t417 = t407;
+        let t418 = t412;
+        let t419 = t400 - t401 + t402 + t403 - t404 - t405 + t396;
+        let t420 = t92 * (t400 - t392 - t395 - t401 + t402 + t403 - t404 - t405);
+        let t421 = t119 * nu[6] * t22.1 * t22.0 * t135;
+        let t422 = t92 * t39 * t419;
+        let t423 = t26 * nu[6] * t38 * t132;
+        let t424 = t119 * nu[6] * t37 * t132;
+        let t425 = t119 * t22.1 * t22.0 * t406;
+        let t426 = nu[6] * t38 * t135;
+        let t427 = nu[6] * t37 * t135;
+        let t428 = t22.1 * t22.0 * t419;
+        let t429 = t313 * nu[6] * t22.1 * t22.0 * t132;
+        let t430 = t39 * t406;
+        let t431 = nu[6] * t22.0 * t124;
+        let t432 = t22.1 * t411;
+        let t433 = nu[6] * t22.1 * t127;
+        (
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+        )
+    };
+    let (
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
+        t447,
+        t448,
+        t449,
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
+    ) = {
+        let t434 = t22.0 * t391;
+        let t435 = t434 - t431 - t432 - t433;
+        let t436 = nu[6] * t22.1 * t124 - t22.0 * t411 - nu[6] * t22.0 * t127
+            - t22.1 * t391;
+        let t437 = (t422 - t421 + t423 - t424 - t425);
+        let t438 = (nu[6] * t22.1 * t133 + t22.0 * t415 + nu[6] * t22.0 * t134
+            + t22.1 * t407);
+        let t439 = nalgebra::convert::<f64, T>(0.768_f64) * t412;
+        let t440 = t146 * t435;
+        let t441 = t420 - t437 - t439 - t440;
+        let t442 = t21 * t435
+            - ((nu[6] * t22.0 * t133 - t22.1 * t415 - nu[6] * t22.1 * t134
+                + t22.0 * t407)) + t18 * t412;
+        let t443 = t18 * t436;
+        let t444 = t427 - t426 + t428 - t429 + t430 + t443;
+        let t445 = t21 * t436;
+        let t446 = t438 + t445;
+        let t447 = t420 - t421 + t422 + t423 - t424 - t425 - t439
+            - ((t400 - t413 - t440));
+        let t448 = t92
+            * (t400 - t413 + t420 - t421 + t422 + t423 - t424 - t425 - t439 - t440);
+        let t449 = t119 * nu[5] * t20.1 * t20.0 * t157;
+        let t450 = t92 * t35 * t447;
+        let t451 = t26 * nu[5] * t34 * t154;
+        let t452 = t119 * nu[5] * t33 * t154;
+        let t453 = t119 * t20.1 * t20.0 * t442;
+        let t454 = nu[5] * t20.1 * t155 + t20.0 * t444 - nu[5] * t20.0 * t156
+            + t20.1 * t446;
+        let t455 = nu[5] * t20.0 * t148;
+        let t456 = t20.1 * t435;
+        let t457 = nu[5] * t20.1 * t149;
+        let t458 = t20.0 * t412;
+        let t459 = t456 - t455 - t457 - t458;
+        let t460 = nu[5] * t20.1 * t148 + t20.0 * t435 - nu[5] * t20.0 * t149
+            + t20.1 * t412;
+        let t461 = (t450 - t449 + t451 - t452 - t453);
+        let t462 = (nu[5] * t33 * t157 - nu[5] * t34 * t157 + t20.1 * t20.0 * t447
+            - t313 * nu[5] * t20.1 * t20.0 * t154 + t35 * t442);
+        let t463 = t454;
+        let t464 = t460;
+        (
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
+            t448,
+            t449,
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
+            t462,
+            t463,
+            t464,
+        )
+    };
+    let (
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
+        t495,
+    ) = {
+        let t465 = t166 * t459;
+        let t466 = t448 - t461 + t465;
+        let t467 = t20.1 * t444 - nu[5] * t20.0 * t155 - nu[5] * t20.1 * t156
+            - t20.0 * t446 - t19 * t436;
+        let t468 = t18 * t460;
+        let t469 = t468 - t462;
+        let t470 = t448 - t449 + t450 + t451 - t452 - t453
+            - ((t420 - t437 - t439 - t440 + t465));
+        let t471 = t92
+            * (t420 - t437 - t439 - t440 + t448 - t449 + t450 + t451 - t452 - t453
+                + t465);
+        let t472 = t119 * nu[4] * t17.1 * t17.0 * t178;
+        let t473 = t92 * t32 * t470;
+        let t474 = t26 * nu[4] * t31 * t175;
+        let t475 = t119 * nu[4] * t30 * t175;
+        let t476 = t119 * t17.1 * t17.0 * t467;
+        let t477 = nu[4] * t31 * t178;
+        let t478 = nu[4] * t30 * t178;
+        let t479 = t17.1 * t17.0 * t470;
+        let t480 = t313 * nu[4] * t17.1 * t17.0 * t175;
+        let t481 = t32 * t467;
+        let t482 = nu[4] * t17.0 * t169;
+        let t483 = t17.1 * t459;
+        let t484 = nu[4] * t17.1 * t170;
+        let t485 = t17.0 * t436;
+        let t486 = t483 - t482 - t484 - t485;
+        let t487 = nu[4] * t17.1 * t169 + t17.0 * t459 - nu[4] * t17.0 * t170
+            + t17.1 * t436;
+        let t488 = (nu[4] * t17.1 * t176 + t17.0 * t469 - nu[4] * t17.0 * t177
+            - t17.1 * t454);
+        let t489 = nalgebra::convert::<f64, T>(0.632_f64) * t460;
+        let t490 = t16 * t487;
+        let t491 = t92
+            * (t448 - t461 + t465 + t471 - t472 + t473 + t474 - t475 - t476 - t489);
+        let t492 = nu[3] * t14.0 * t184;
+        let t493 = t14.1 * t486;
+        let t494 = nu[3] * t14.1 * t189;
+        let t495 = t14.0 * t460;
+        (
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+            t495,
+        )
+    };
+    let (
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
+        t504,
+        t505,
+        t506,
+        t507,
+        t508,
+        t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+    ) = {
+        let t496 = t493 - t492 - t494 - t495;
+        let t497 = (t92 * t29 * (t471 - t472 + t473 + t474 - t475 - t476 - t489 - t466)
+            - t119 * nu[3] * t14.1 * t14.0 * t197 + t26 * nu[3] * t28 * t194
+            - t119 * nu[3] * t27 * t194
+            - t119 * t14.1 * t14.0
+                * (t16 * t486
+                    - ((t17.1 * t469 - nu[4] * t17.0 * t176 - nu[4] * t17.1 * t177
+                        + t17.0 * t454))));
+        let t498 = t491 - t497;
+        let t499 = (t199 * t380 + t13 * t496 - t202 * t379 + t12 * t487);
+        let t500 = t199 * t327;
+        let t501 = t202 * t327;
+        let t502 = t487;
+        let t503 = t14.1 * t191 * t327;
+        let t504 = t14.0 * t194 * t327;
+        let t505 = t14.1 * t194 * t327;
+        let t506 = t14.0 * t192 * t327;
+        let t507 = t14.0 * t190 * t327;
+        let t508 = t14.1 * t190 * t327;
+        let t509 = t14.1 * t193 * t327;
+        let t510 = nu[3] * t196;
+        let t511 = nu[3] * t195;
+        let t512 = t14.0 * t193 * t327;
+        let t513 = nu[3] * t184;
+        let t514 = nu[3] * t189;
+        let t515 = t14.1 * t189 * t327 + (t14.0 * t184 * t327 + t14.1 * t189 * t327)
+            + t14.0 * t184 * t327;
+        let t516 = t172 * t331;
+        let t517 = t175 * t329;
+        let t518 = t175 * t331;
+        let t519 = t173 * t329;
+        let t520 = t171 * t329;
+        let t521 = t171 * t331;
+        let t522 = t174 * t331;
+        let t523 = t177 * t332;
+        let t524 = t176 * t332;
+        let t525 = t174 * t329;
+        let t526 = t169 * t332;
+        (
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
+            t504,
+            t505,
+            t506,
+            t507,
+            t508,
+            t509,
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+        )
+    };
+    let (
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+    ) = {
+        let t527 = t170 * t332;
+        let t528 = t436;
+        let t529 = t151 * t335;
+        let t530 = t154 * t334;
+        let t531 = t154 * t335;
+        let t532 = t152 * t334;
+        let t533 = t150 * t334;
+        let t534 = t150 * t335;
+        let t535 = t153 * t335;
+        let t536 = t156 * t336;
+        let t537 = t155 * t336;
+        let t538 = t153 * t334;
+        let t539 = t148 * t336;
+        let t540 = t149 * t336;
+        let t541 = t148 * t334 - t149 * t335 - ((t149 * t335 - t148 * t334));
+        let t542 = t129 * t340;
+        let t543 = t132 * t338;
+        let t544 = t132 * t340;
+        let t545 = t130 * t338;
+        let t546 = t128 * t338;
+        let t547 = t128 * t340;
+        let t548 = t131 * t340;
+        let t549 = t134 * t341;
+        let t550 = t133 * t341;
+        let t551 = t131 * t338;
+        let t552 = t124 * t341;
+        let t553 = t127 * t341;
+        let t554 = t127 * t340 + t124 * t338 + (t124 * t338 + t127 * t340);
+        let t555 = t316 * t554;
+        let t556 = t111 * t345;
+        let t557 = t114 * t343;
+        (
+            t527,
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+        )
+    };
+    let (
+        t558,
+        t559,
+        t560,
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
+    ) = {
+        let t558 = t114 * t345;
+        let t559 = t112 * t343;
+        let t560 = t110 * t343;
+        let t561 = t110 * t345;
+        let t562 = t113 * t345;
+        let t563 = t116 * t346;
+        let t564 = t115 * t346;
+        let t565 = t113 * t343;
+        let t566 = t108 * t346;
+        let t567 = t123 * t346;
+        let t568 = t108 * t343 - t109 * t345 - ((t123 * t345 - t108 * t343));
+        let t569 = t92 * t22.1 * t396;
+        let t570 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t347;
+        let t571 = t312 * t347;
+        let t572 = t98 * t349;
+        let t573 = t101 * t349;
+        let t574 = t95 * t348;
+        let t575 = t574 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t347
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t349;
+        let t576 = t374 - t376 - t573;
+        let t577 = t573 + (t374 - t376);
+        let t578 = t84 * t347 - t85 * t348 - ((t101 * t348 - t263 * t347));
+        let t579 = t10 * nu[1] * t13 + nu[0] * t12;
+        let t580 = nu[0] * t13;
+        let t581 = t326 - t580;
+        let t582 = t16 * nu[3] + t14.1 * t579;
+        let t583 = t326 + t16 * t14.0 * t327 - t580;
+        let t584 = t17.1 * t583;
+        let t585 = t17.1 * t582 + t17.0 * t583;
+        let t586 = t17.0 * t582;
+        let t587 = t584 - t586;
+        let t588 = t333 + t584 - t586;
+        (
+            t558,
+            t559,
+            t560,
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
+        )
+    };
+    let (
+        t589,
+        t590,
+        t591,
+        t592,
+        t593,
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
+        t600,
+        t601,
+        t602,
+        t603,
+        t604,
+        t605,
+        t606,
+        t607,
+        t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
+    ) = {
+        let t589 = t14.0 * t579 - t19 * t331;
+        let t590 = t20.1 * t585;
+        let t591 = t20.0 * t589;
+        let t592 = t20.1 * t589;
+        let t593 = t590 - t591;
+        let t594 = t20.0 * t585;
+        let t595 = t592 + t594;
+        let t596 = t21 * t336 + t590 - t591;
+        let t597 = t19 * t336 + t592 + t594;
+        let t598 = t333 - t36 * t334 - t18 * t335 + t584 - t586;
+        let t599 = t22.1 * t598;
+        let t600 = t22.1 * t596 + t22.0 * t598;
+        let t601 = t22.0 * t596;
+        let t602 = t599 - t601;
+        let t603 = t23.1 * t597;
+        let t604 = t23.1 * t600 - t23.0 * t597;
+        let t605 = t23.0 * t600;
+        let t606 = t603 + t605;
+        let t607 = t24 * t346 - t603 - t605;
+        let t608 = t265 * t345 + t599 - t601;
+        let t609 = t25.1 * t604 - t25.0 * t608;
+        let t610 = t25.1 * t608 + t25.0 * t604;
+        let t611 = t48 * t581;
+        let t612 = t49 * t14.0 * t579;
+        let t613 = t52 * t14.0 * t579;
+        let t614 = t301 * t587;
+        let t615 = t61 * t588;
+        let t616 = t304 * t595;
+        let t617 = t2 * t588;
+        let t618 = t307 * t597;
+        let t619 = t308 * t602;
+        (
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
+            t600,
+            t601,
+            t602,
+            t603,
+            t604,
+            t605,
+            t606,
+            t607,
+            t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
+        )
+    };
+    let (
+        t620,
+        t621,
+        t622,
+        t623,
+        t624,
+        t625,
+        t626,
+        t627,
+        t628,
+        t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
+    ) = {
+        let t620 = t76 * t602;
+        let t621 = t309 * t606;
+        let t622 = t85 * t607;
+        let t623 = t86 * t609;
+        let t624 = t263 * t607;
+        let t625 = t87 * t347 + t89 * t348 - t373 + t622 + t312 * t610;
+        let t626 = t91 * t349 - t89 * t347
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t348 + t623 - t624;
+        let t627 = t6 * t609 - t376;
+        let t628 = t6 * t610;
+        let t629 = (t86 * t347 - t375) + t628;
+        let t630 = t6 * t607;
+        let t631 = t25.1 * t625;
+        let t632 = t25.0 * t626;
+        let t633 = t25.1 * t627;
+        let t634 = t25.0 * t629;
+        let t635 = t25.0 * t627 - t25.1 * t629;
+        let t636 = t369 - t370 + t371 - t620 - t621 + t631 - t632;
+        let t637 = t81 * t343 - t79 * t345 - t83 * t346 - t90 * t347 - t91 * t348
+            + t88 * t349 - t77 * t604 - t310 * t602 - t84 * t610 - t101 * t609
+            + t24 * t635;
+        let t638 = t372 + t5 * t604 + t633 + t634;
+        let t639 = (t77 * t343 + t310 * t346) + t377 - t5 * t606 + t630;
+        let t640 = t23.1 * t636;
+        let t641 = t23.0 * t637;
+        let t642 = t23.1 * t638;
+        let t643 = t23.0 * t639;
+        let t644 = t365 + t366 - t367 + t618 + t619 + t640 - t641;
+        let t645 = t3 * t338 + t72 * t340 + t74 * t341 + t82 * t343 + t83 * t345
+            + t80 * t346 - t70 * t600 - t75 * t606 + t311 * t604
+            - ((t25.0 * t625 + t25.1 * t626)) + t24 * (t377 + t630);
+        let t646 = nalgebra::convert::<f64, T>(1.9_f64) * t600 - t368 + t642 - t643;
+        let t647 = t308 * t338 - ((t311 * t343 - t75 * t345)) - t635
+            + nalgebra::convert::<f64, T>(3.5_f64) * t602;
+        let t648 = t69 * t338 + nalgebra::convert::<f64, T>(1.9_f64) * t597
+            - ((t23.0 * t638 + t23.1 * t639));
+        let t649 = t22.1 * t644;
+        let t650 = t22.0 * t645;
+        (
+            t620,
+            t621,
+            t622,
+            t623,
+            t624,
+            t625,
+            t626,
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
+        )
+    };
+    let (
+        t651,
+        t652,
+        t653,
+        t654,
+        t655,
+        t656,
+        t657,
+        t658,
+        t659,
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+    ) = {
+        let t651 = t22.1 * t646;
+        let t652 = t22.0 * t646;
+        let t653 = t22.1 * t647;
+        let t654 = t22.0 * t647;
+        let t655 = t652 + t653;
+        let t656 = t36 * t655;
+        let t657 = t360 + t361 - t362 - t615 - t616 + t649 - t650 - t656;
+        let t658 = t305 * t588 - t66 * t334 - t64 * t335 - t68 * t336 - t62 * t593
+            - ((t74 * t340 - t4 * t338 + t73 * t341 - t307 * t600
+                - ((t23.0 * t636 + t23.1 * t637)))) + t18 * t655;
+        let t659 = t363 + t2 * t593 + t651 - t654;
+        let t660 = (t305 * t336 - t62 * t334) + t2 * t595 + t648;
+        let t661 = t20.1 * t657;
+        let t662 = t20.0 * t658;
+        let t663 = t20.1 * t659;
+        let t664 = t20.0 * t660;
+        let t665 = t20.0 * t659 - t20.1 * t660;
+        let t666 = t55 * t331 - t57 * t329 + t59 * t332 - t67 * t334 + t68 * t335
+            + t65 * t336 - t53 * t585 - t302 * t14.0 * t579 + t60 * t595 + t306 * t593
+            + t22.0 * t644 + t22.1 * t645 + t18 * t648 + t21 * (t651 - t654)
+            + t18 * t665;
+        let t667 = t1 * t585 - t359 + t663 + t664;
+        let t668 = (t53 * t329 + t302 * t332) - t364 + t1 * t587 + t617 + t652 + t653;
+        let t669 = t17.1 * (t356 - t357 + t358 + t613 + t614 + t661 - t662);
+        let t670 = t17.0 * t666;
+        let t671 = t17.1 * t667;
+        let t672 = t17.0 * t667;
+        let t673 = t17.1 * t668;
+        let t674 = t17.0 * t668;
+        let t675 = t15 * (t672 + t673);
+        let t676 = t49 * t14.0 * t327
+            - nalgebra::convert::<f64, T>(3.6_f64) * t14.0 * t579
+            - ((t1 * t14.0 * t579 - ((t51 * t331 - t303 * t329)) - t665));
+        let t677 = t14.1
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t14.1 * t579 - t355 + t671 - t674);
+        let t678 = t14.0 * t676;
+        let t679 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t14.0 * t327
+            + t672 + t673 + nalgebra::convert::<f64, T>(7.5_f64) * t581;
+        let t680 = t13
+            * (t351 + nalgebra::convert::<f64, T>(3.9_f64) * t579 + t677 - t678);
+        let t681 = t12 * t679;
+        (
+            t651,
+            t652,
+            t653,
+            t654,
+            t655,
+            t656,
+            t657,
+            t658,
+            t659,
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+        )
+    };
+    let (
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
+    ) = {
+        let t682 = nalgebra::convert::<f64, T>(17.63_f64) * t581;
+        let t683 = t679;
+        let t684 = t682 - t500 - t502 - t683;
+        let t685 = t500 + t502 + (t682 - t683);
+        let t686 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t579;
+        let t687 = t351 - t492 + t493 - t494 - t495 - t501 + t677 - t678 - t686;
+        let t688 = t493 - t492 - t494 - t495 - t501 - ((t351 + t677 - t678 - t686));
+        let t689 = t14.1 * t190 * t579;
+        let t690 = t14.0 * t190 * t579;
+        let t691 = nalgebra::convert::<f64, T>(13.73_f64) * t14.0 * t579;
+        let t692 = t184 * t581;
+        let t693 = t189 * t581;
+        let t694 = (t50 * nu[3] - t300 * t14.0 * t327
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t14.1 * t327
+            + t49 * t14.1 * t579
+            - ((t58 * t329 + t59 * t331 + t56 * t332 + t51 * t587 - t303 * t585
+                - ((t20.0 * t657 + t20.1 * t658)) + t18 * (t617 - t364 + t652 + t653))));
+        let t695 = t676;
+        let t696 = nalgebra::convert::<f64, T>(10.13_f64) * t14.1 * t579;
+        let t697 = t92 * t14.0
+            * (t478 - t477 + t479 - t480 + t481 - t503 + t504 - t509 - t510 + t689 - t692
+                - t694)
+            + t92 * t14.1
+                * (t354 - t352 - t353 - t488 + t490 - t505 + t506 + t511 + t512 - t611
+                    + t612 + t669 - t670 - t675 - t690 - t693);
+        let t698 = t92 * t14.1 * (t507 - t464 - t513 - t691 - t695)
+            - t315 * t14.0
+                * (t483 - t355 - t482 - t484 - t485 + t508 - t514 + t671 - t674 - t696);
+        let t699 = t92 * t14.1 * (t464 + t513 + (t507 - t691 - t695))
+            + t315 * t14.0
+                * (t483 - t482 - t484 - t485 - t514
+                    - ((t508 - t355 + t671 - t674 - t696)));
+        let t700 = (t92 * t14.0
+            * (t478 - t477 + t479 - t480 + t481 - t509 - t510 - t692
+                - ((t504 - t503 + t689 - t694)))
+            + t92 * t14.1
+                * (t490 - t488 + t511 + t512 - t693
+                    - ((t354 - t352 - t353 - t505 + t506 - t611 + t612 + t669 - t670
+                        - t675 - t690))));
+        let t701 = t171 * t585;
+        let t702 = t171 * t587;
+        let t703 = nalgebra::convert::<f64, T>(10.13_f64) * t587;
+        let t704 = t14.0 * t169 * t579;
+        let t705 = t14.0 * t170 * t579;
+        let t706 = t666;
+        let t707 = t668;
+        let t708 = t468 - t462 + t516 - t517 + t522 - t523 - t701 - t704 - t706;
+        let t709 = t468 - t462 + t522 - t523 - t704 - ((t516 - t517 - t701 - t706));
+        let t710 = t356 - t357 + t358 - t463 + t518 - t519 + t524 - t525 + t613 + t614
+            + t661 - t662 - t702 - t705;
+        let t711 = t524 - t463 - t525 - t705
+            - ((t356 - t357 + t358 + t518 - t519 + t613 + t614 + t661 - t662 - t702));
+        let t712 = t520 - t526 - t528 + t703 - t707;
+        (
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
+        )
+    };
+    let (
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
+        t736,
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+        t742,
+        t743,
+    ) = {
+        let t713 = t526 + t528 + (t520 + t703 - t707);
+        let t714 = nalgebra::convert::<f64, T>(7.73_f64) * t585;
+        let t715 = t456 - t359 - t455 - t457 - t458 + t521 - t527 + t663 + t664 - t714;
+        let t716 = t456 - t455 - t457 - t458 - t527
+            - ((t521 - t359 + t663 + t664 - t714));
+        let t717 = t92 * t17.1 * t712 - t315 * t17.0 * t715;
+        let t718 = t92 * t17.0 * t712 + t92 * t17.1 * t715;
+        let t719 = t92 * t17.1 * t713 + t315 * t17.0 * t716;
+        let t720 = t92 * t17.1 * t716 - t92 * t17.0 * t713;
+        let t721 = t14.0 * (t92 * t17.1 * t708 - t315 * t17.0 * t710 - t15 * t718)
+            - t315 * t14.1 * t466;
+        let t722 = t92 * t14.0
+            * (t170 * t331 + t169 * t329 + (t169 * t329 + t170 * t331)) + t14.1 * t717;
+        let t723 = (t14.0 * (t92 * t17.1 * t709 - t315 * t17.0 * t711 - t15 * t720)
+            - t315 * t14.1
+                * (t448 - t461 + t465 + t177 * t329 - t176 * t331 + t170 * t587
+                    + t169 * t585
+                    - ((t176 * t331 - t177 * t329 - t169 * t585 - t170 * t587))));
+        let t724 = t150 * t593;
+        let t725 = t150 * t595;
+        let t726 = nalgebra::convert::<f64, T>(7.73_f64) * t595;
+        let t727 = t148 * t588;
+        let t728 = t149 * t588;
+        let t729 = t658;
+        let t730 = t660;
+        let t731 = t427 - t426 + t428 - t429 + t430 + t443 - t529 - t530 - t535 - t536
+            + t724 - t727 - t729;
+        let t732 = t427 - t426 + t428 - t429 + t430 + t443 - t535 - t536 - t727
+            - ((t724 - t529 - t530 - t729));
+        let t733 = t360 + t361 - t362 + t438 + t445 - t531 - t532 + t537 - t538 - t615
+            - t616 + t649 - t650 - t656 - t725 - t728;
+        let t734 = t438 + t445 + t537 - t538 - t728
+            - ((t360 + t361 - t362 - t531 - t532 - t615 - t616 + t649 - t650 - t656
+                - t725));
+        let t735 = t730 - t418 - t533 - t539 - t726;
+        let t736 = t418 + t539 + (t730 - t533 - t726);
+        let t737 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t593;
+        let t738 = t363 - t431 - t432 - t433 + t434 + t534 - t540 + t651 - t654 - t737;
+        let t739 = t434 - t431 - t432 - t433 - t540
+            - ((t363 + t534 + t651 - t654 - t737));
+        let t740 = t92 * t20.1 * t731 - t315 * t20.0 * t733;
+        let t741 = t92 * t20.1 * t735 - t315 * t20.0 * t738;
+        let t742 = t92 * t20.0 * t735 + t92 * t20.1 * t738;
+        let t743 = t92 * t441 + t18 * t742;
+        (
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+            t726,
+            t727,
+            t728,
+            t729,
+            t730,
+            t731,
+            t732,
+            t733,
+            t734,
+            t735,
+            t736,
+            t737,
+            t738,
+            t739,
+            t740,
+            t741,
+            t742,
+            t743,
+        )
+    };
+    let (
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
+        t766,
+        t767,
+        t768,
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
+    ) = {
+        let t744 = t316 * t541 - ((t92 * t20.0 * t731 + t92 * t20.1 * t733));
+        let t745 = t92 * t20.1 * t732 - t315 * t20.0 * t734;
+        let t746 = t92 * t20.0 * t732 + t92 * t20.1 * t734;
+        let t747 = t92 * t20.1 * t736 + t315 * t20.0 * t739;
+        let t748 = t92 * t20.1 * t739 - t92 * t20.0 * t736;
+        let t749 = t92
+            * (t420 - t437 - t439 - t440 + t156 * t334 + t155 * t335 - t149 * t595
+                + t148 * t593
+                - ((t149 * t595 - t155 * t335 - t156 * t334 - t148 * t593)))
+            + t18 * t748;
+        let t750 = t17.1 * t741 - t315 * t17.0 * t541;
+        let t751 = t92 * t17.1 * t541 + t17.0 * t741;
+        let t752 = t14.0 * (t17.1 * t740 - t17.0 * t743 - t15 * t751) - t14.1 * t744;
+        let t753 = t14.1 * t750 - t14.0 * t742;
+        let t754 = t14.1 * t17.1 * t747 + t14.0 * t748;
+        let t755 = (t14.0 * (t17.1 * t745 - t17.0 * t749 + t15 * t17.0 * t747)
+            + t14.1 * t746);
+        let t756 = t128 * t600;
+        let t757 = t128 * t602;
+        let t758 = nalgebra::convert::<f64, T>(5.13_f64) * t602;
+        let t759 = t124 * t597;
+        let t760 = t127 * t597;
+        let t761 = t645;
+        let t762 = t647;
+        let t763 = t542 - t416 - t543 + t548 - t549 - t756 - t759 - t761;
+        let t764 = t548 - t416 - t549 - t759 - ((t542 - t543 - t756 - t761));
+        let t765 = t365 + t366 - t367 - t417 + t544 - t545 - t550 - t551 + t618 + t619
+            + t640 - t641 - t757 - t760;
+        let t766 = t417 + t550 + t551 + t760
+            + (t365 + t366 - t367 + t544 - t545 + t618 + t619 + t640 - t641 - t757);
+        let t767 = t387 - t388 + t546 - t552 + t758 - t762;
+        let t768 = t387 - t388 - t552 - ((t546 + t758 - t762));
+        let t769 = nalgebra::convert::<f64, T>(3.23_f64) * t600;
+        let t770 = t547 - t368 - t408 - t409 - t410 - t553 + t642 - t643 - t769;
+        let t771 = t408 + t409 + t410 + t553 + (t547 - t368 + t642 - t643 - t769);
+        let t772 = t92 * t22.0 * t763;
+        let t773 = t92 * t22.1 * t765;
+        let t774 = t92 * t22.1 * t767 - t315 * t22.0 * t770;
+        (
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
+            t766,
+            t767,
+            t768,
+            t769,
+            t770,
+            t771,
+            t772,
+            t773,
+            t774,
+        )
+    };
+    let (
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+    ) = {
+        let t775 = t92 * t22.0 * t767 + t92 * t22.1 * t770;
+        let t776 = t18 * t775;
+        let t777 = t21 * t774;
+        let t778 = t92 * t22.1 * t763 - t315 * t22.0 * t765 - t36 * t775;
+        let t779 = t776 - t315 * t414;
+        let t780 = t92 * t22.0 * t764;
+        let t781 = t92 * t22.1 * t766;
+        let t782 = t92 * t22.1 * t768 + t315 * t22.0 * t771;
+        let t783 = t92 * t22.0 * t768 - t92 * t22.1 * t771;
+        let t784 = t18 * t783;
+        let t785 = t21 * t782;
+        let t786 = t92 * t22.1 * t764 + t315 * t22.0 * t766 - t36 * t783;
+        let t787 = t784
+            - t315
+                * (t400 - t413 + t134 * t338 + t133 * t340 + t127 * t602 + t124 * t600
+                    + (t133 * t340 + t134 * t338 + t124 * t600 + t127 * t602));
+        let t788 = t20.1 * t778 - t20.0 * t779;
+        let t789 = t92 * t20.0 * t554 + t20.1 * t774;
+        let t790 = t20.0 * t774 - t315 * t20.1 * t554;
+        let t791 = t555 + t772 + t773 + t777 + t18 * t790;
+        let t792 = t776 - ((t20.0 * t778 + t20.1 * t779));
+        let t793 = t20.1 * t786 - t20.0 * t787;
+        let t794 = (t20.0 * t786 + t20.1 * t787);
+        let t795 = t780 - t781 + t785 + t18 * t20.0 * t782;
+        let t796 = t17.1 * t789 - t17.0 * t775;
+        let t797 = t17.0 * t789 + t17.1 * t775;
+        let t798 = t17.1 * t20.1 * t782 - t17.0 * t783;
+        let t799 = t17.0 * t20.1 * t782 + t17.1 * t783;
+        let t800 = t14.0 * (t17.1 * t788 - t17.0 * t791 - t15 * t797) - t14.1 * t792;
+        let t801 = t14.1 * t796 - t14.0 * t790;
+        let t802 = t14.1 * t798 - t14.0 * t20.0 * t782;
+        let t803 = (t14.0 * (t17.1 * t793 - t17.0 * t795 - t15 * t799)
+            - t14.1 * (t784 - t794));
+        let t804 = t110 * t604;
+        let t805 = t110 * t606;
+        (
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
+        )
+    };
+    let (
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+    ) = {
+        let t806 = nalgebra::convert::<f64, T>(3.23_f64) * t606;
+        let t807 = t108 * t602;
+        let t808 = t637;
+        let t809 = t639;
+        let t810 = t397 - t393 - t556 - t557 - t562 + t563 - t804 - t807 - t808;
+        let t811 = t397 - t393 - t562 + t563 - t807 + (t556 + t557 + t804 + t808);
+        let t812 = t369 - t370 + t371 + t394 - t558 - t559 + t564 - t565 - t621 + t631
+            - t632 + t805 - t312 * t602;
+        let t813 = t394 + t564 - t565 - t123 * t602
+            - ((t369 - t370 + t371 - t558 - t559 - t620 - t621 + t631 - t632 + t805));
+        let t814 = t115 * t345 - t392 - t395 - t116 * t343 - t109 * t606 + t108 * t604
+            - ((t116 * t343 - t115 * t345 - t108 * t604 + t123 * t606));
+        let t815 = t560 - t566 - t806 - t809;
+        let t816 = t566 + (t560 - t806 - t809);
+        let t817 = nalgebra::convert::<f64, T>(1.63_f64) * t604;
+        let t818 = t372 - t386 - t389 - t561 - t567 + t633 + t634 - t817;
+        let t819 = t386 + t389 + t567 + (t372 - t561 + t633 + t634 - t817);
+        let t820 = t92 * t23.0 * t810;
+        let t821 = t92 * t23.1 * t812;
+        let t822 = t92 * t23.1 * t810 - t315 * t23.0 * t812;
+        let t823 = t92 * t23.1 * t815 - t315 * t23.0 * t818;
+        let t824 = t92 * t23.0 * t815 + t92 * t23.1 * t818;
+        let t825 = t92 * t23.0 * t811;
+        let t826 = t92 * t23.1 * t813;
+        let t827 = t92 * t23.1 * t811 - t315 * t23.0 * t813;
+        let t828 = t315 * t23.0 * t819 - t92 * t23.1 * t816;
+        let t829 = t92 * t23.0 * t816 + t92 * t23.1 * t819;
+        let t830 = t22.0 * t822;
+        let t831 = t22.1 * t823 - t315 * t22.0 * t568;
+        let t832 = t92 * t22.1 * t568 + t22.0 * t823;
+        let t833 = t18 * t832;
+        let t834 = t19 * t824;
+        let t835 = t21 * t831;
+        let t836 = t315 * t22.0 * t396 + t22.1 * t822 - t36 * t832;
+        (
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+        )
+    };
+    let (
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+    ) = {
+        let t837 = t820 + t821 + t833;
+        let t838 = t22.0 * t827;
+        let t839 = t92 * t22.1 * t814;
+        let t840 = t18 * t22.0 * t828;
+        let t841 = t19 * t829;
+        let t842 = t21 * t22.1 * t828;
+        let t843 = t22.1 * t827 - t315 * t22.0 * t814 - t36 * t22.0 * t828;
+        let t844 = t825 + t826 + t840;
+        let t845 = t20.1 * t836 - t20.0 * t837;
+        let t846 = t20.1 * t831 - t20.0 * t824;
+        let t847 = t20.0 * t831 + t20.1 * t824;
+        let t848 = t830 - t569 - t834 + t835 + t18 * t847;
+        let t849 = t833 - ((t20.0 * t836 + t20.1 * t837));
+        let t850 = t20.1 * t843 - t20.0 * t844;
+        let t851 = t20.1 * t22.1 * t828 + t20.0 * t829;
+        let t852 = t20.0 * t22.1 * t828 - t20.1 * t829;
+        let t853 = (t20.0 * t843 + t20.1 * t844);
+        let t854 = t838 + t839 + t841 + t842 + t18 * t852;
+        let t855 = t17.1 * t846 - t17.0 * t832;
+        let t856 = t17.0 * t846 + t17.1 * t832;
+        let t857 = t17.1 * t851 - t17.0 * t22.0 * t828;
+        let t858 = t17.0 * t851 + t17.1 * t22.0 * t828;
+        let t859 = t14.0 * (t17.1 * t845 - t17.0 * t848 - t15 * t856) - t14.1 * t849;
+        let t860 = t14.1 * t855 - t14.0 * t847;
+        let t861 = t14.1 * t857 - t14.0 * t852;
+        let t862 = (t14.0 * (t17.1 * t850 - t17.0 * t854 - t15 * t858)
+            - t14.1 * (t840 - t853));
+        let t863 = t626;
+        let t864 = t629;
+        let t865 = t570 - t572 - nalgebra::convert::<f64, T>(0.041059595_f64) * t348
+            + t623 - t624 - t863;
+        let t866 = t88 * t348 + t572 + t624 + (t570 - t87 * t348 + t623 - t863);
+        let t867 = t373 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t347
+            + t101 * t607 + (t93 * t347 - t373 + t574 + t622);
+        (
+            t837,
+            t838,
+            t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
+        )
+    };
+    let (
+        t868,
+        t869,
+        t870,
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
+        t876,
+        t877,
+        t878,
+        t879,
+        t880,
+        t881,
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+        t897,
+        t898,
+    ) = {
+        let t868 = t864 - t375 - t571 - t628;
+        let t869 = t375 + (t864 - t571 - t628);
+        let t870 = t92 * t25.1 * t865 - t315 * t25.0 * t575;
+        let t871 = t92 * t25.1 * t868 - t315 * t25.0 * t576;
+        let t872 = t92 * t25.1 * t576 + t92 * t25.0 * t868;
+        let t873 = nalgebra::convert::<f64, T>(0.044_f64) * t578
+            - ((t92 * t25.1 * t575 + t92 * t25.0 * t865));
+        let t874 = t315 * t25.0 * t867 - t92 * t25.1 * t866;
+        let t875 = t92 * t25.0 * t866 + t92 * t25.1 * t867;
+        let t876 = t315 * t25.0 * t577 - t92 * t25.1 * t869;
+        let t877 = t92 * t25.1 * t577 + t92 * t25.0 * t869;
+        let t878 = t92
+            * (t91 * t347 - t314 * t348 - t85 * t610 + t84 * t609
+                - ((t90 * t348 - t98 * t347 - t263 * t609 + t101 * t610))) - t24 * t877;
+        let t879 = t23.0 * t870;
+        let t880 = t24 * t23.1 * t872;
+        let t881 = t23.1 * t870 - t265 * t23.0 * t872;
+        let t882 = t23.1 * t871 - t315 * t23.0 * t578;
+        let t883 = t92 * t23.1 * t578 + t23.0 * t871;
+        let t884 = t23.0 * t874;
+        let t885 = t23.1 * t878;
+        let t886 = t23.1 * t874 - t23.0 * t878;
+        let t887 = t22.0 * t881;
+        let t888 = t22.1 * t873;
+        let t889 = t22.1 * t882 + t22.0 * t872;
+        let t890 = t22.0 * t882 - t22.1 * t872;
+        let t891 = t18 * t890;
+        let t892 = t19 * t883;
+        let t893 = t21 * t889;
+        let t894 = t22.1 * t881 - t22.0 * t873 - t36 * t890;
+        let t895 = t879 + t880 + t891;
+        let t896 = t22.0 * t886;
+        let t897 = t22.1 * t875;
+        let t898 = t22.1 * t23.1 * t876 - t22.0 * t877;
+        (
+            t868,
+            t869,
+            t870,
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
+            t876,
+            t877,
+            t878,
+            t879,
+            t880,
+            t881,
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+            t897,
+            t898,
+        )
+    };
+    let (
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
+        t906,
+        t907,
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+        t920,
+        t921,
+        t922,
+    ) = {
+        let t899 = t22.0 * t23.1 * t876 + t22.1 * t877;
+        let t900 = t18 * t899;
+        let t901 = t19 * t23.0 * t876;
+        let t902 = t21 * t898;
+        let t903 = t22.1 * t886 - t22.0 * t875 - t36 * t899;
+        let t904 = t884 + t885 + t900;
+        let t905 = t20.1 * t894 - t20.0 * t895;
+        let t906 = t20.1 * t889 - t20.0 * t883;
+        let t907 = t20.0 * t889 + t20.1 * t883;
+        let t908 = t887 + t888 - t892 + t893 + t18 * t907;
+        let t909 = t891 - ((t20.0 * t894 + t20.1 * t895));
+        let t910 = t20.1 * t903 - t20.0 * t904;
+        let t911 = t20.1 * t898 - t20.0 * t23.0 * t876;
+        let t912 = t20.0 * t898 + t20.1 * t23.0 * t876;
+        let t913 = (t20.0 * t903 + t20.1 * t904);
+        let t914 = t896 + t897 - t901 + t902 + t18 * t912;
+        let t915 = t17.1 * t906 - t17.0 * t890;
+        let t916 = t17.0 * t906 + t17.1 * t890;
+        let t917 = t17.1 * t911 - t17.0 * t899;
+        let t918 = t17.0 * t911 + t17.1 * t899;
+        let t919 = t14.0 * (t17.1 * t905 - t17.0 * t908 - t15 * t916) - t14.1 * t909;
+        let t920 = t14.1 * t915 - t14.0 * t907;
+        let t921 = t14.1 * t917 - t14.0 * t912;
+        let t922 = (t14.0 * (t17.1 * t910 - t17.0 * t914 - t15 * t918)
+            - t14.1 * (t900 - t913));
+        (
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
+            t906,
+            t907,
+            t908,
+            t909,
+            t910,
+            t911,
+            t912,
+            t913,
+            t914,
+            t915,
+            t916,
+            t917,
+            t918,
+            t919,
+            t920,
+            t921,
+            t922,
+        )
+    };
+    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
+    out0[(0, 1)] = -t207;
+    out0[(0, 2)] = -t208;
+    out0[(0, 3)] = -t210;
+    out0[(0, 4)] = -t215;
+    out0[(0, 5)] = t223;
+    out0[(0, 6)] = t239;
+    out0[(0, 7)] = t260;
+    out0[(0, 8)] = t289;
+    out0[(1, 0)] = -t207;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t198 - t200
+        + t7 * t205;
+    out0[(1, 2)] = t317;
+    out0[(1, 3)] = -t211;
+    out0[(1, 4)] = t217;
+    out0[(1, 5)] = -t225;
+    out0[(1, 6)] = t241;
+    out0[(1, 7)] = t262;
+    out0[(1, 8)] = t291;
+    out0[(2, 0)] = -t208;
+    out0[(2, 1)] = t317;
+    out0[(2, 2)] = t47 + t198 - t200;
+    out0[(2, 3)] = -t201;
+    out0[(2, 4)] = -t214;
+    out0[(2, 5)] = -t222;
+    out0[(2, 6)] = t238;
+    out0[(2, 7)] = -t259;
+    out0[(2, 8)] = -t288;
+    out0[(3, 0)] = -t210;
+    out0[(3, 1)] = -t211;
+    out0[(3, 2)] = -t201;
+    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t179 - t186
+        - t187;
+    out0[(3, 4)] = t318;
+    out0[(3, 5)] = t319;
+    out0[(3, 6)] = t320;
+    out0[(3, 7)] = t321;
+    out0[(3, 8)] = t322;
+    out0[(4, 0)] = -t215;
+    out0[(4, 1)] = t217;
+    out0[(4, 2)] = -t214;
+    out0[(4, 3)] = t318;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t158 - t164 + t167;
+    out0[(4, 5)] = -t165;
+    out0[(4, 6)] = t233;
+    out0[(4, 7)] = -t254;
+    out0[(4, 8)] = -t283;
+    out0[(5, 0)] = t223;
+    out0[(5, 1)] = -t225;
+    out0[(5, 2)] = -t222;
+    out0[(5, 3)] = t319;
+    out0[(5, 4)] = -t165;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t136 - t144 - t145
+        - t147;
+    out0[(5, 6)] = t323;
+    out0[(5, 7)] = t324;
+    out0[(5, 8)] = t325;
+    out0[(6, 0)] = t239;
+    out0[(6, 1)] = t241;
+    out0[(6, 2)] = t238;
+    out0[(6, 3)] = t320;
+    out0[(6, 4)] = t233;
+    out0[(6, 5)] = t323;
+    out0[(6, 6)] = t73 + t118 - t125;
+    out0[(6, 7)] = -t126;
+    out0[(6, 8)] = -t269;
+    out0[(7, 0)] = t260;
+    out0[(7, 1)] = t262;
+    out0[(7, 2)] = -t259;
+    out0[(7, 3)] = t321;
+    out0[(7, 4)] = -t254;
+    out0[(7, 5)] = t324;
+    out0[(7, 6)] = -t126;
+    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t104 + t107;
+    out0[(7, 8)] = -t105;
+    out0[(8, 0)] = t289;
+    out0[(8, 1)] = t291;
+    out0[(8, 2)] = -t288;
+    out0[(8, 3)] = t322;
+    out0[(8, 4)] = -t283;
+    out0[(8, 5)] = t325;
+    out0[(8, 6)] = -t269;
+    out0[(8, 7)] = -t105;
+    out0[(8, 8)] = t88;
+    let mut out1 = nalgebra::SVector::<T, 9>::zeros();
+    out1[0] = nu[2] * (t92 * t12 * t684 - t315 * t13 * t687)
+        - t92 * nu[1] * (t378 + t499 + (t680 - t350 + t681))
+        + nu[3] * (t315 * t13 * t515 + t12 * t698) + nu[4] * (t12 * t722 - t13 * t718)
+        + nu[5] * (t12 * t753 - t13 * t751) + nu[6] * (t12 * t801 - t13 * t797)
+        + nu[7] * (t12 * t860 - t13 * t856) + nu[8] * (t12 * t920 - t13 * t916);
+    out1[1] = nu[0]
+        * (t92 * (t680 - t350 - t378 - t499 + t681)
+            + nu[1]
+                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t203 - t204))
+        + t92 * nu[1]
+            * (t491 - t497 + t7 * (t12 * t496 - t199 * t379 - t202 * t380 - t13 * t487))
+        + nu[2] * (t92 * t498 + t10 * (t92 * t13 * t684 + t92 * t12 * t687))
+        + nu[3] * (t10 * (t13 * t698 - t92 * t12 * t515) - t697)
+        + nu[4] * (t10 * (t13 * t722 + t12 * t718) - t721)
+        + nu[5] * (t10 * (t13 * t753 + t12 * t751) - t752)
+        + nu[6] * (t10 * (t13 * t801 + t12 * t797) - t800)
+        + nu[7] * (t10 * (t13 * t860 + t12 * t856) - t859)
+        + nu[8] * (t10 * (t13 * t920 + t12 * t916) - t919);
+    out1[2] = nu[0] * (nu[1] * t205 - t92 * t12 * t685 - t315 * t13 * t688)
+        + nu[1]
+            * (t92
+                * (t491 - t497 + t202 * t581 + t199 * t579 + (t199 * t579 + t202 * t581))
+                + t10 * (t92 * t12 * t688 - t92 * t13 * t685) - nu[0] * t205)
+        + t92 * nu[2] * t498 - nu[3] * t697 - nu[4] * t721 - nu[5] * t752 - nu[6] * t800
+        - nu[7] * t859 - nu[8] * t919;
+    out1[3] = t293 * t14.0 * t189 - t292 * t14.1 * t184
+        - nu[0] * (t12 * t699 + nu[1] * t13 * t209)
+        + nu[1] * (nu[0] * t13 * t209 - t700 - t10 * t13 * t699)
+        - nu[2] * (t700 + t209 * t581)
+        + t92 * nu[3] * (t471 - t489 - ((t473 - t472 + t474 - t475 - t476)))
+        + nu[4] * (t92 * t17.0 * t708 + t92 * t17.1 * t710 + t16 * t717)
+        + nu[5] * (t17.0 * t740 + t17.1 * t743 + t16 * t750)
+        + nu[6] * (t17.0 * t788 + t17.1 * t791 + t16 * t796)
+        + nu[7] * (t17.0 * t845 + t17.1 * t848 + t16 * t855)
+        + nu[8] * (t17.0 * t905 + t17.1 * t908 + t16 * t915);
+    out1[4] = t293 * t14.0 * t17.1 * t170 + t293 * t14.0 * t17.0 * t169
+        + nu[0] * (nu[1] * t216 - t12 * t14.1 * t719 - t13 * t720)
+        + nu[1] * (t10 * (t12 * t720 - t13 * t14.1 * t719) - t723 - nu[0] * t216)
+        - nu[2] * (t723 + t14.1 * t212 * t581 + t184 * t579)
+        + nu[3]
+            * (t92 * t17.0 * t709 - t14.1 * t213 * t327 - t14.0 * t174 * t327
+                + t92 * t17.1 * t711 - t16 * t719 + t14.0 * t212 * t579)
+        + t92 * nu[4] * t466 + nu[5] * t744 + nu[6] * t792 + nu[7] * t849 + nu[8] * t909;
+    out1[5] = t149 * t294 - t148 * t295
+        + nu[0] * (t13 * t17.0 * t747 - t12 * t754 - nu[1] * t224)
+        + nu[1] * (nu[0] * t224 - t755 - t10 * (t13 * t754 + t12 * t17.0 * t747))
+        + nu[2] * (t17.0 * t218 * t579 - t755 - t221 * t581)
+        + nu[3]
+            * (t14.0 * t161 * t327 - t14.1 * t220 * t327 + t17.0 * t745 + t17.1 * t749
+                - t16 * t17.1 * t747 + t14.0 * t17.1 * t218 * t579 - t14.1 * t162 * t579)
+        + nu[4] * (t160 * t331 - t219 * t329 - t746 - t218 * t587) + t92 * nu[5] * t441
+        + nu[6] * (t555 + t772 + t773 + t777) + nu[7] * (t830 - t569 - t834 + t835)
+        + nu[8] * (t887 + t888 - t892 + t893);
+    out1[6] = t127 * t296 + t124 * t297
+        + nu[0] * (t12 * t802 - t13 * t799 + nu[1] * t240)
+        + nu[1] * (t10 * (t13 * t802 + t12 * t799) - t803 - nu[0] * t240)
+        + nu[2] * (t237 * t581 - t803 - t235 * t579)
+        + nu[3]
+            * (t14.1 * t236 * t327 - t14.0 * t233 * t327 + t17.0 * t793 + t17.1 * t795
+                + t16 * t798 + t14.0 * t234 * t579 + t14.1 * t20.0 * t226 * t579)
+        + nu[4]
+            * (t784 - t231 * t331 - t232 * t329 - t794 - t20.1 * t226 * t587
+                - t142 * t585)
+        + nu[5] * (t229 * t335 - t230 * t334 + t780 - t781 + t785 + t226 * t595)
+        + t92 * nu[6] * t414 - nu[7] * (t820 + t821) - nu[8] * (t879 + t880);
+    out1[7] = t109 * t298 - t108 * (t23.1 * t295 - t23.0 * t296)
+        + nu[0] * (t12 * t861 - t13 * t858 + nu[1] * t261)
+        + nu[1] * (t10 * (t13 * t861 + t12 * t858) - t862 - nu[0] * t261)
+        + nu[2] * (t258 * t581 - t862 + t256 * t579)
+        + nu[3]
+            * (t14.0 * t254 * t327 - t14.1 * t257 * t327 + t17.0 * t850 + t17.1 * t854
+                + t16 * t857 - t14.0 * t255 * t579 - t14.1 * t252 * t579)
+        + nu[4]
+            * (t250 * t331 - t253 * t329 + t840 - t853 - t251 * t587
+                + t22.0 * t242 * t585)
+        + nu[5]
+            * (t838 - t248 * t335 - t249 * t334 + t839 + t841 + t842
+                + t22.1 * t242 * t595 - t124 * t593)
+        + nu[6] * (t121 * t340 - t113 * t338 - ((t825 + t826)) - t242 * t602)
+        - t92 * nu[7] * t396 + nu[8] * t873;
+    out1[8] = t85 * (t25.1 * t298 + t25.0 * t297) - t263 * (t25.1 * t297 - t25.0 * t298)
+        + nu[0] * (t12 * t921 - t13 * t918 + nu[1] * t290)
+        + nu[1] * (t10 * (t13 * t921 + t12 * t918) - t922 - nu[0] * t290)
+        + nu[2] * (t287 * t581 - t922 - t285 * t579)
+        + nu[3]
+            * (t14.0 * t283 * t327 - t14.1 * t286 * t327 + t17.0 * t910 + t17.1 * t914
+                + t16 * t917 - t14.0 * t284 * t579 - t14.1 * t281 * t579)
+        + nu[4] * (t279 * t331 - t282 * t329 + t900 - t913 + t280 * t587 + t273 * t585)
+        + nu[5]
+            * (t896 - t277 * t335 - t278 * t334 + t897 - t901 + t902 - t272 * t595
+                + t23.0 * t264 * t593)
+        + nu[6]
+            * (t100 * t338 - t267 * t340 - ((t884 + t885)) - t23.1 * t264 * t602
+                + t102 * t600) + nu[7] * (t99 * t345 - t266 * t343 + t875 + t264 * t606);
+    let mut out2 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    out2[(0, 0)] = t299;
+    out2[(0, 1)] = t299;
+    out2[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+    out2[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+    out2[(2, 2)] = T::one();
+    out2[(3, 3)] = T::one();
+    out2[(4, 4)] = T::one();
+    out2[(5, 5)] = T::one();
+    out2[(6, 6)] = T::one();
+    out2[(7, 7)] = T::one();
+    out2[(8, 8)] = T::one();
+    let mut out3 = nalgebra::SVector::<T, 10>::zeros();
+    out3[0] = nu[0] * t206.1;
+    out3[1] = nu[0] * t206.0;
+    out3[2] = nu[1];
+    out3[3] = nu[2];
+    out3[4] = nu[3];
+    out3[5] = nu[4];
+    out3[6] = nu[5];
+    out3[7] = nu[6];
+    out3[8] = nu[7];
+    out3[9] = nu[8];
+    (out0, out1, out2, out3)
 }
 /// The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 /// monomial read (`Model::new` computes them once); empty for a model without parameters.

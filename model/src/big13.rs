@@ -344,6 +344,22 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             s,
         }
     }
+    fn reduced_bias(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SVector<T, NV> {
+        reduced_bias(&self.params, &self.k, q, nu)
+    }
+    fn reduced_forward_terms(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> crate::ForwardTerms<T, NQ, NV, NU> {
+        let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
+        crate::ForwardTerms {
+            mbar,
+            bias,
+            bbar,
+            qd,
+        }
+    }
 }
 ///  M(q), the 13 x 13 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
 #[allow(
@@ -12174,6 +12190,6928 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out4[(11, 10)] = T::one();
     out4[(12, 11)] = T::one();
     (out0, out1, out2, out3, out4)
+}
+///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 12: the reduced bias, contracted with nu before
+///  common subexpression elimination instead of forming Cbar.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_bias<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    _k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> nalgebra::SVector<T, 12> {
+    let (
+        t0,
+        t1,
+        t2,
+        t3,
+        t4,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+    ) = {
+        let t0 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t1 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t2 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t3 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t4 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t8 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t10 = crate::trig::sin_cos(q[4]);
+        let t11 = crate::trig::sin_cos(q[5]);
+        let t12 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t14 = crate::trig::sin_cos(q[6]);
+        let t15 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t17 = crate::trig::sin_cos(q[7]);
+        let t18 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t19 = crate::trig::sin_cos(q[8]);
+        let t20 = crate::trig::sin_cos(q[9]);
+        let t21 = crate::trig::sin_cos(q[10]);
+        let t22 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t23 = crate::trig::sin_cos(q[11]);
+        let t24 = crate::trig::sin_cos(q[12]);
+        let t25 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t27 = t11.1 * t11.1;
+        let t28 = t11.0 * t11.0;
+        let t29 = t14.1 * t14.1;
+        let t30 = t14.0 * t14.0;
+        (
+            t0,
+            t1,
+            t2,
+            t3,
+            t4,
+            t5,
+            t6,
+            t7,
+            t8,
+            t9,
+            t10,
+            t11,
+            t12,
+            t13,
+            t14,
+            t15,
+            t16,
+            t17,
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+        )
+    };
+    let (
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+        t38,
+        t39,
+        t40,
+        t41,
+        t42,
+        t43,
+        t44,
+        t45,
+        t46,
+        t47,
+        t48,
+        t49,
+        t50,
+        t51,
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+    ) = {
+        let t31 = t29 - t30;
+        let t32 = t17.1 * t17.1;
+        let t33 = t17.0 * t17.0;
+        let t34 = t32 - t33;
+        let t35 = t19.1 * t19.1;
+        let t36 = t19.0 * t19.0;
+        let t37 = t35 - t36;
+        let t38 = t20.1 * t20.1;
+        let t39 = t20.0 * t20.0;
+        let t40 = t38 - t39;
+        let t41 = t21.1 * t21.1;
+        let t42 = t21.0 * t21.0;
+        let t43 = t41 - t42;
+        let t44 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        (
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+            t38,
+            t39,
+            t40,
+            t41,
+            t42,
+            t43,
+            t44,
+            t45,
+            t46,
+            t47,
+            t48,
+            t49,
+            t50,
+            t51,
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+        )
+    };
+    let (
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+    ) = {
+        let t62 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0062_f64);
+        (
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
+        )
+    };
+    let (
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
+    ) = {
+        let t93 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t95 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t99 = t92 + nalgebra::convert::<f64, T>(0.08400008_f64) + t93 * t24.1
+            + t98 * t24.0;
+        let t100 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t101 = t23.1 * t99;
+        let t102 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t103 = t102 * t23.0;
+        let t104 = t101 - t103;
+        let t105 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t109 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t43
+            + t108 * t21.1 * t21.0;
+        let t110 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t111 = t110 * t21.0 - t90 * t21.1;
+        let t112 = t90 * t21.0 + t91 * t21.1;
+        let t113 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t114 = t84 * t21.1 + t113 * t21.0;
+        let t115 = t84 * t21.0 - t85 * t21.1;
+        let t116 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t118 = t117 * t114;
+        let t119 = t76 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t114;
+        let t120 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t121 = t115 - t77;
+        let t122 = t78 + t106 + t109;
+        let t123 = t79 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t118;
+        (
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+        )
+    };
+    let (
+        t124,
+        t125,
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+    ) = {
+        let t124 = t80 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t106
+            - t109 + t118;
+        let t125 = t81 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t111;
+        let t126 = t105 * t21.1 * t21.0 - t89 * t43 - t25 * t115 - t82;
+        let t127 = t112 - t83;
+        let t128 = t122 - t123;
+        let t129 = t96 * (t122 + t123);
+        let t130 = t96 * t40 * t128 - t100 * t20.1 * t20.0 * t125;
+        let t131 = t20.1 * t126 - t20.0 * t127;
+        let t132 = t20.0 * t126 + t20.1 * t127;
+        let t133 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t134 = t20.1 * t119 + t133 * t20.0;
+        let t135 = t134 - t67;
+        let t136 = t68 - t121;
+        let t137 = t20.0 * t119 - t120 * t20.1 - t69;
+        let t138 = t70 + t129 + t130;
+        let t139 = t71 + t124;
+        let t140 = t72 + t129 - t130;
+        let t141 = t73 + t131;
+        let t142 = t20.1 * t20.0 * t128 + t40 * t125 - t74;
+        let t143 = t75 - t132;
+        let t144 = t138 - t139;
+        let t145 = t96 * (t138 + t139);
+        let t146 = t96 * t37 * t144 + t100 * t19.1 * t19.0 * t141;
+        let t147 = t19.1 * t142 - t19.0 * t143;
+        let t148 = t19.1 * t135 - t19.0 * t136;
+        let t149 = t19.0 * t135 + t19.1 * t136;
+        let t150 = (t19.0 * t142 + t19.1 * t143);
+        let t151 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t152 = t151 * t137;
+        let t153 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t154 = t153 * t148;
+        (
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+        )
+    };
+    let (
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+    ) = {
+        let t155 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t156 = t155 * t148;
+        let t157 = t148 - nalgebra::convert::<f64, T>(0.359370165_f64) - t58;
+        let t158 = t59 + nalgebra::convert::<f64, T>(1.672704768_f64) + t137;
+        let t159 = t60 - t149;
+        let t160 = t61 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t145 + t146
+            + t152;
+        let t161 = t62 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t140
+            - t154;
+        let t162 = t63 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t145 - t146
+            + t152 - t154;
+        let t163 = t64 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t147
+            - t156 + t15 * t137;
+        let t164 = t65 - ((t19.1 * t19.0 * t144 - t37 * t141) + t16 * t149);
+        let t165 = t18 * t149 - t150 - t66;
+        let t166 = t160 - t161;
+        let t167 = t96 * (t160 + t161);
+        let t168 = t96 * t34 * t166 - t100 * t17.1 * t17.0 * t163;
+        let t169 = t17.1 * t164 - t17.0 * t165;
+        let t170 = t17.0 * t164 + t17.1 * t165;
+        let t171 = t17.1 * t157 - t17.0 * t158;
+        let t172 = t17.0 * t157 + t17.1 * t158;
+        let t173 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t174 = t173 * t171;
+        let t175 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t176 = t49 + nalgebra::convert::<f64, T>(0.655297665_f64) + t171;
+        let t177 = t50 - t159;
+        let t178 = t172 - t51;
+        let t179 = t52 + t167 + t168;
+        let t180 = t53 + t175 + t162 + t174;
+        let t181 = t54 + t175 + t167 - t168 + t174;
+        let t182 = t15 * t159 - t169 - t55;
+        let t183 = t17.1 * t17.0 * t166 + t34 * t163 - t16 * t172 - t56;
+        let t184 = t57 + t170;
+        let t185 = t179 - t180;
+        (
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+        )
+    };
+    let (
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
+    ) = {
+        let t186 = t96 * (t179 + t180);
+        let t187 = t96 * t31 * t185 - t100 * t14.1 * t14.0 * t182;
+        let t188 = t14.1 * t183 + t14.0 * t184;
+        let t189 = t14.1 * t176 - t14.0 * t177;
+        let t190 = t14.0 * t176 + t14.1 * t177;
+        let t191 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t192 = t191 * t178;
+        let t193 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t194 = t189 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t195 = t45 + nalgebra::convert::<f64, T>(3.530036632_f64) + t178;
+        let t196 = t46 + t190;
+        let t197 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t193 + t186
+            + t187 + t192;
+        let t198 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t181;
+        let t199 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t193 + t186 - t187
+            + t192;
+        let t200 = t13 * t189 - t188 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t201 = t44 + t11.1 * t194 + t11.0 * t195;
+        let t202 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t196;
+        let t203 = t10.1 * t201;
+        let t204 = t10.0 * t202;
+        let t205 = t203 - t204;
+        let t206 = t11.1 * t195 - t11.0 * t194;
+        let t207 = t14.1 * t177 + t14.0 * t176;
+        let t208 = t10.1 * t189 - t10.0 * t11.1 * t207;
+        let t209 = t17.1 * t158 + t17.0 * t157;
+        let t210 = t162 + t16 * t171;
+        let t211 = t11.0 * t171 - t11.1 * t14.1 * t209;
+        let t212 = t10.0 * t211 - t10.1 * t14.0 * t209;
+        let t213 = t19.1 * t136 + t19.0 * t135;
+        let t214 = t147 - t156;
+        let t215 = t140 - t16 * t148;
+        let t216 = t17.1 * t214 - t17.0 * t215;
+        (
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+        )
+    };
+    let (
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+    ) = {
+        let t217 = t16 * t17.0 * t213 - ((t155 * t213 - t150));
+        let t218 = t14.1 * t17.1 * t213 + t14.0 * t148;
+        let t219 = t14.1 * t148 - t14.0 * t17.1 * t213;
+        let t220 = t11.1 * t218 + t11.0 * t17.0 * t213;
+        let t221 = t10.1 * t219 - t10.0 * t220;
+        let t222 = t133 * t20.1 - t20.0 * t119;
+        let t223 = t19.1 * t131 + t19.0 * t124 - t155 * t19.0 * t222;
+        let t224 = t132 - t16 * t19.0 * t222;
+        let t225 = t17.1 * t223 - t17.0 * t224;
+        let t226 = t17.1 * t19.1 * t222 - t17.0 * t134;
+        let t227 = t17.0 * t19.1 * t222 + t17.1 * t134;
+        let t228 = ((t19.0 * t131 - t19.1 * t124) + t16 * t134 + t155 * t19.1 * t222)
+            - t16 * t227;
+        let t229 = t14.1 * t226 - t14.0 * t19.0 * t222;
+        let t230 = t14.0 * t226 + t14.1 * t19.0 * t222;
+        let t231 = t11.1 * t229 + t11.0 * t227;
+        let t232 = t10.0 * t231 + t10.1 * t230;
+        let t233 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t234 = t113 * t21.1 - t233 * t21.0;
+        let t235 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t236 = t235 + t25 * t114;
+        let t237 = t20.1 * t111 + t20.0 * t236;
+        let t238 = t19.1 * t20.1 * t234 + t19.0 * t114;
+        let t239 = t19.0 * t20.1 * t234 - t19.1 * t114;
+        let t240 = t19.1 * t237 - t19.0 * t112 - t155 * t239;
+        let t241 = t20.0 * t111 - t20.1 * t236 - t16 * t239;
+        let t242 = t17.1 * t240 - t17.0 * t241;
+        let t243 = t17.1 * t238 - t17.0 * t20.0 * t234;
+        let t244 = t17.0 * t238 + t17.1 * t20.0 * t234;
+        let t245 = ((t19.0 * t237 + t19.1 * t112) + t16 * t20.0 * t234 + t155 * t238)
+            - t16 * t244;
+        let t246 = t14.1 * t243 - t14.0 * t239;
+        let t247 = t14.0 * t243 + t14.1 * t239;
+        (
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+        )
+    };
+    let (
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+    ) = {
+        let t248 = t11.1 * t246 + t11.0 * t244;
+        let t249 = t10.0 * t248 + t10.1 * t247;
+        let t250 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t251 = t98 * t24.1 - t250 * t24.0;
+        let t252 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t253 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t254 = t253 * t11.0 * t14.1 * t17.1 - t252 * t11.1 * t17.0;
+        let t255 = t252 * t11.1 * t17.1 + t252 * t11.0 * t14.1 * t17.0;
+        let t256 = t19.1 * t254 - t252 * t11.0 * t14.0 * t19.0;
+        let t257 = t252 * t11.0 * t14.0 * t19.1 + t19.0 * t254;
+        let t258 = t20.1 * t256 - t20.0 * t255;
+        let t259 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t260 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t261 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t262 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t263 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t264 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t265 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t266 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t267 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t268 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t269 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t270 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t271 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t272 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t273 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t274 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t275 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t276 = t9 * nu[1] * t10.1;
+        let t277 = nu[1] + nu[3];
+        let t278 = nu[2] * t11.0;
+        (
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+        )
+    };
+    let (
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
+        t306,
+        t307,
+        t308,
+        t309,
+    ) = {
+        let t279 = nu[4] * t14.0 - t11.0 * t14.1 * t277;
+        let t280 = nu[4] * t14.1 + t11.0 * t14.0 * t277;
+        let t281 = nu[5] + t11.1 * t277;
+        let t282 = t17.1 * t281;
+        let t283 = t17.1 * t279 + t17.0 * t281;
+        let t284 = t17.0 * t279;
+        let t285 = t282 - t284;
+        let t286 = nu[6] - t280;
+        let t287 = t19.1 * t283 - t19.0 * t286;
+        let t288 = t19.1 * t286 + t19.0 * t283;
+        let t289 = nu[7] + t282 - t284;
+        let t290 = t20.1 * t287 + t20.0 * t289;
+        let t291 = t20.1 * t289 - t20.0 * t287;
+        let t292 = nu[8] + t288;
+        let t293 = t21.1 * t290 + t21.0 * t292;
+        let t294 = t21.1 * t292 - t21.0 * t290;
+        let t295 = nu[9] - t291;
+        let t296 = t22 * nu[1] * t23.1;
+        let t297 = nu[1] + nu[10];
+        let t298 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t277;
+        let t299 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t277;
+        let t300 = t259 * t11.1 * t277;
+        let t301 = t47 * nu[4];
+        let t302 = (t46 * t11.1 * t277 - t45 * nu[4]);
+        let t303 = t52 * t279;
+        let t304 = t55 * t280;
+        let t305 = t56 * t281;
+        let t306 = (t50 * t281 + t263 * t280);
+        let t307 = t61 * t283;
+        let t308 = t64 * t285;
+        let t309 = t65 * t286;
+        (
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
+        )
+    };
+    let (
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+    ) = {
+        let t310 = (t59 * t286 - t265 * t285);
+        let t311 = t70 * t287;
+        let t312 = t73 * t288;
+        let t313 = t74 * t289;
+        let t314 = (t68 * t289 - t266 * t288);
+        let t315 = (t67 * t288 - t268 * t287);
+        let t316 = t78 * t290;
+        let t317 = t81 * t291;
+        let t318 = t82 * t292;
+        let t319 = (t270 * t291
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t292);
+        let t320 = t90 * t295;
+        let t321 = t116 * t294;
+        let t322 = t233 * t295;
+        let t323 = (t85 * t295 + t321);
+        let t324 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11];
+        let t325 = t95 * t24.1 * t297;
+        let t326 = t250 * nu[11];
+        let t327 = (t325 - t94 * nu[11]);
+        let t328 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
+        let t329 = nu[1]
+            * (nalgebra::convert::<f64, T>(0.03340002_f64) + t104
+                - nalgebra::convert::<f64, T>(0.01625_f64)
+                + nalgebra::convert::<f64, T>(2.5180503_f64) + t205
+                - nalgebra::convert::<f64, T>(1.772394186_f64)
+                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
+        let t330 = t250 * nu[11] * t24.0;
+        let t331 = t98 * nu[11] * t24.1;
+        let t332 = t331 - t330;
+        let t333 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
+            * t24.1 * t24.0
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t24.0
+                * t24.0 - t97 * nu[11] * t24.1 * t24.1);
+        let t334 = nalgebra::convert::<f64, T>(0.16_f64) * t332;
+        let t335 = t334 - t333;
+        let t336 = nu[10] * t23.0 * t99;
+        let t337 = t23.1 * t332;
+        let t338 = t102 * nu[10] * t23.1;
+        let t339 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
+            * t21.0;
+        let t340 = t107 * nu[9] * t42;
+        (
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+        )
+    };
+    let (
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
+        t371,
+    ) = {
+        let t341 = t108 * nu[9] * t41;
+        let t342 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t42;
+        let t343 = t105 * nu[9] * t41;
+        let t344 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t21.1
+            * t21.0;
+        let t345 = t273 * nu[9] * t21.0 + t110 * nu[9] * t21.1;
+        let t346 = t110 * nu[9] * t21.0 - t90 * nu[9] * t21.1;
+        let t347 = t233 * nu[9] * t21.0;
+        let t348 = t84 * nu[9] * t21.1;
+        let t349 = t113 * nu[9] * t21.0;
+        let t350 = t113 * nu[9] * t21.1;
+        let t351 = t350 - t347;
+        let t352 = t348 + t349;
+        let t353 = (t341 - t339 - t340);
+        let t354 = t346;
+        let t355 = t117 * t351;
+        let t356 = t355 - t353;
+        let t357 = t25 * t352;
+        let t358 = t343 - t342 + t344 - t357;
+        let t359 = t341 - t339 - t340 - nalgebra::convert::<f64, T>(0.176_f64) * t351;
+        let t360 = t96 * (t341 - t339 - t340 + t355);
+        let t361 = t100 * nu[8] * t20.1 * t20.0 * t128;
+        let t362 = t96 * t40 * t359;
+        let t363 = t26 * nu[8] * t39 * t125;
+        let t364 = t100 * nu[8] * t38 * t125;
+        let t365 = t26 * t20.1 * t20.0 * t345;
+        let t366 = nu[8] * t39 * t128;
+        let t367 = nu[8] * t38 * t128;
+        let t368 = t20.1 * t20.0 * t359;
+        let t369 = t272 * nu[8] * t20.1 * t20.0 * t125;
+        let t370 = t40 * t345;
+        let t371 = t20.1 * t358 - nu[8] * t20.0 * t126 - nu[8] * t20.1 * t127
+            + t20.0 * t346;
+        (
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+        )
+    };
+    let (
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+    ) = {
+        let t372 = nu[8] * t20.1 * t126 + t20.0 * t358 - nu[8] * t20.0 * t127
+            - t20.1 * t346;
+        let t373 = nu[8] * t20.0 * t119;
+        let t374 = t20.1 * t351;
+        let t375 = t133 * nu[8] * t20.1;
+        let t376 = t374 - t373 + t375;
+        let t377 = nu[8] * t20.1 * t119 + t20.0 * t351 + t133 * nu[8] * t20.0;
+        let t378 = (t362 - t361 + t363 - t364 + t365);
+        let t379 = t360 - t378;
+        let t380 = t367 - t366 + t368 - t369 - t370;
+        let t381 = t372;
+        let t382 = t360 - t361 + t362 + t363 - t364 + t365 - t356;
+        let t383 = t96 * (t355 - t353 + t360 - t361 + t362 + t363 - t364 + t365);
+        let t384 = t100 * nu[7] * t19.1 * t19.0 * t144;
+        let t385 = t96 * t37 * t382;
+        let t386 = t26 * nu[7] * t36 * t141;
+        let t387 = t100 * nu[7] * t35 * t141;
+        let t388 = t26 * t19.1 * t19.0 * t371;
+        let t389 = nu[7] * t19.0 * t135;
+        let t390 = t19.1 * t376;
+        let t391 = nu[7] * t19.1 * t136;
+        let t392 = t19.0 * t352;
+        let t393 = t390 - t389 - t391 + t392;
+        let t394 = nu[7] * t19.1 * t135 + t19.0 * t376 - nu[7] * t19.0 * t136
+            - t19.1 * t352;
+        let t395 = (t385 - t384 - t386 + t387 + t388);
+        let t396 = (nu[7] * t35 * t144 - nu[7] * t36 * t144 + t19.1 * t19.0 * t382
+            + t272 * nu[7] * t19.1 * t19.0 * t141 - t37 * t371);
+        let t397 = (nu[7] * t19.1 * t142 + t19.0 * t380 - nu[7] * t19.0 * t143
+            - t19.1 * t372);
+        let t398 = t394;
+        let t399 = t151 * t377;
+        let t400 = t153 * t393;
+        let t401 = t383 - t395 + t399 - t400;
+        let t402 = t19.1 * t380 - nu[7] * t19.0 * t142 - nu[7] * t19.1 * t143
+            + t19.0 * t372 - t155 * t393 + t15 * t377;
+        (
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
+        )
+    };
+    let (
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+    ) = {
+        let t403 = t16 * t394;
+        let t404 = t396 + t403;
+        let t405 = t18 * t394;
+        let t406 = t405 - t397;
+        let t407 = t383 - t384 + t385 - t386 + t387 + t388 + t399
+            - ((t360 - t378 - t400));
+        let t408 = t96
+            * (t360 - t378 + t383 - t384 + t385 - t386 + t387 + t388 + t399 - t400);
+        let t409 = t100 * nu[6] * t17.1 * t17.0 * t166;
+        let t410 = t96 * t34 * t407;
+        let t411 = t26 * nu[6] * t33 * t163;
+        let t412 = t100 * nu[6] * t32 * t163;
+        let t413 = t100 * t17.1 * t17.0 * t402;
+        let t414 = nu[6] * t33 * t166;
+        let t415 = nu[6] * t32 * t166;
+        let t416 = t17.1 * t17.0 * t407;
+        let t417 = t272 * nu[6] * t17.1 * t17.0 * t163;
+        let t418 = t34 * t402;
+        let t419 = nu[6] * t17.1 * t164 - t17.0 * t404 - nu[6] * t17.0 * t165
+            + t17.1 * t406;
+        let t420 = nu[6] * t17.0 * t157;
+        let t421 = t17.1 * t393;
+        let t422 = nu[6] * t17.1 * t157;
+        let t423 = t17.0 * t393;
+        let t424 = nu[6] * t17.0 * t158;
+        let t425 = t17.1 * t377;
+        let t426 = nu[6] * t17.1 * t158;
+        let t427 = t17.0 * t377;
+        let t428 = t421 - t420 - t426 - t427;
+        let t429 = t422 + t423 - t424 + t425;
+        let t430 = (t410 - t409 + t411 - t412 - t413);
+        let t431 = t419;
+        let t432 = t173 * t428;
+        let t433 = t408 - t430 + t432;
+        (
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+        )
+    };
+    let (
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
+        t447,
+        t448,
+        t449,
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
+    ) = {
+        let t434 = (nu[6] * t17.0 * t164 + t17.1 * t404 + nu[6] * t17.1 * t165
+            + t17.0 * t406) - t403;
+        let t435 = t16 * t429;
+        let t436 = t415 - t414 + t416 - t417 + t418 - t435;
+        let t437 = t408 - t409 + t410 + t411 - t412 - t413
+            - ((t383 - t395 + t399 - t400 + t432));
+        let t438 = t96
+            * (t383 - t395 + t399 - t400 + t408 - t409 + t410 + t411 - t412 - t413
+                + t432);
+        let t439 = t100 * nu[5] * t14.1 * t14.0 * t185;
+        let t440 = t96 * t31 * t437;
+        let t441 = t26 * nu[5] * t30 * t182;
+        let t442 = t100 * nu[5] * t29 * t182;
+        let t443 = t100 * t14.1 * t14.0 * t434;
+        let t444 = nu[5] * t30 * t185;
+        let t445 = nu[5] * t29 * t185;
+        let t446 = t14.1 * t14.0 * t437;
+        let t447 = t272 * nu[5] * t14.1 * t14.0 * t182;
+        let t448 = t31 * t434;
+        let t449 = nu[5] * t14.0 * t176;
+        let t450 = t14.1 * t428;
+        let t451 = nu[5] * t14.1 * t177;
+        let t452 = t14.0 * t394;
+        let t453 = t450 - t449 - t451 - t452;
+        let t454 = nu[5] * t14.1 * t176 + t14.0 * t428 - nu[5] * t14.0 * t177
+            + t14.1 * t394;
+        let t455 = (nu[5] * t14.1 * t183 + t14.0 * t436 + nu[5] * t14.0 * t184
+            - t14.1 * t419);
+        let t456 = t191 * t429;
+        let t457 = t13 * t454;
+        let t458 = t96
+            * (t408 - t430 + t432 + t438 - t439 + t440 + t441 - t442 - t443 + t456);
+        let t459 = nu[4] * t11.0 * t194;
+        let t460 = t11.1 * t453;
+        let t461 = nu[4] * t11.1 * t195;
+        let t462 = t11.0 * t429;
+        let t463 = t460 - t459 + t461 + t462;
+        let t464 = (t96 * (t27 - t28)
+            * (t438 - t439 + t440 + t441 - t442 - t443 + t456 - t433)
+            - t100 * nu[4] * t11.1 * t11.0 * (t197 - t198) + t26 * nu[4] * t28 * t200
+            - t100 * nu[4] * t27 * t200
+            - t100 * t11.1 * t11.0
+                * (t13 * t453
+                    - ((t14.1 * t436 - nu[5] * t14.0 * t183 + nu[5] * t14.1 * t184
+                        + t14.0 * t419))));
+        (
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
+            t448,
+            t449,
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
+            t462,
+            t463,
+            t464,
+        )
+    };
+    let (
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
+        t495,
+    ) = {
+        let t465 = t458 - t464;
+        let t466 = nu[3] * t10.0 * t201;
+        let t467 = t10.1 * t463;
+        let t468 = nu[3] * t10.1 * t202;
+        let t469 = t10.0 * t454;
+        let t470 = (nu[10] * t23.1 * t99 + t23.0 * t332 - t102 * nu[10] * t23.0
+            + nu[3] * t10.1 * t201 + t10.0 * t463 - nu[3] * t10.0 * t202 + t10.1 * t454);
+        let t471 = t201 * t277;
+        let t472 = t202 * t277;
+        let t473 = t454;
+        let t474 = t11.1 * t197 * t277;
+        let t475 = t11.0 * t200 * t277;
+        let t476 = t11.1 * t200 * t277;
+        let t477 = t11.0 * t198 * t277;
+        let t478 = t11.0 * t196 * t277;
+        let t479 = t11.1 * t196 * t277;
+        let t480 = t11.1 * t199 * t277;
+        let t481 = nu[4] * (t48 + t13 * t190 - ((t14.0 * t183 - t14.1 * t184)));
+        let t482 = nu[4] * (t47 + t14.1 * t14.0 * t185 + t31 * t182);
+        let t483 = t11.0 * t199 * t277;
+        let t484 = nu[4] * t194;
+        let t485 = nu[4] * t195;
+        let t486 = t11.1 * t195 * t277 - ((t11.0 * t194 * t277 - t11.1 * t195 * t277))
+            - t11.0 * t194 * t277;
+        let t487 = t179 * t280;
+        let t488 = t182 * t279;
+        let t489 = t182 * t280;
+        let t490 = t180 * t279;
+        let t491 = t178 * t279;
+        let t492 = t178 * t280;
+        let t493 = t181 * t280;
+        let t494 = t184 * t281;
+        let t495 = t183 * t281;
+        (
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+            t495,
+        )
+    };
+    let (
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
+        t504,
+        t505,
+        t506,
+        t507,
+        t508,
+        t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+    ) = {
+        let t496 = t181 * t279;
+        let t497 = t176 * t281;
+        let t498 = t177 * t281;
+        let t499 = t177 * t280 + t176 * t279 + (t176 * t279 + t177 * t280);
+        let t500 = t160 * t285;
+        let t501 = t163 * t283;
+        let t502 = t163 * t285;
+        let t503 = t161 * t283;
+        let t504 = t159 * t283;
+        let t505 = t159 * t285;
+        let t506 = t162 * t285;
+        let t507 = t165 * t286;
+        let t508 = t164 * t286;
+        let t509 = t162 * t283;
+        let t510 = t157 * t286;
+        let t511 = t158 * t286;
+        let t512 = t377;
+        let t513 = t158 * t285 + t157 * t283 + (t157 * t283 + t158 * t285);
+        let t514 = t138 * t288;
+        let t515 = t141 * t287;
+        let t516 = t141 * t288;
+        let t517 = t139 * t287;
+        let t518 = t137 * t287;
+        let t519 = t137 * t288;
+        let t520 = t140 * t288;
+        let t521 = t143 * t289;
+        let t522 = t142 * t289;
+        let t523 = t140 * t287;
+        let t524 = t135 * t289;
+        let t525 = t136 * t289;
+        let t526 = t135 * t287 - t136 * t288 - ((t136 * t288 - t135 * t287));
+        (
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
+            t504,
+            t505,
+            t506,
+            t507,
+            t508,
+            t509,
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+        )
+    };
+    let (
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+    ) = {
+        let t527 = t122 * t291;
+        let t528 = t125 * t290;
+        let t529 = t125 * t291;
+        let t530 = t123 * t290;
+        let t531 = t121 * t290;
+        let t532 = t121 * t291;
+        let t533 = t124 * t291;
+        let t534 = t127 * t292;
+        let t535 = t126 * t292;
+        let t536 = t124 * t290;
+        let t537 = t119 * t292;
+        let t538 = t133 * t292;
+        let t539 = t119 * t290 - t120 * t291 - ((t133 * t291 - t119 * t290));
+        let t540 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t293;
+        let t541 = t116 * t293;
+        let t542 = t110 * t295;
+        let t543 = t113 * t295;
+        let t544 = t107 * t294;
+        let t545 = t544 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t293
+            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t295;
+        let t546 = t323 - t321 + t543;
+        let t547 = t543 - ((t323 - t321));
+        let t548 = t84 * t293 - t85 * t294 - ((t113 * t294 - t233 * t293));
+        let t549 = t99 * t297;
+        let t550 = t102 * t297;
+        let t551 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t297;
+        let t552 = t95 * t24.0 * t297;
+        let t553 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
+        let t554 = t98 * nu[11];
+        let t555 = t97 * t24.1 * t297;
+        let t556 = t325 - t327 + t554;
+        let t557 = t554 - ((t325 - t327));
+        (
+            t527,
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+        )
+    };
+    let (
+        t558,
+        t559,
+        t560,
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
+    ) = {
+        let t558 = t98 * t24.1 * t297 - ((t93 * t24.0 * t297 - t94 * t24.1 * t297))
+            - t250 * t24.0 * t297;
+        let t559 = t7 * t558;
+        let t560 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
+        let t561 = nu[0] * t10.0;
+        let t562 = t276 - t561;
+        let t563 = t11.1 * t560;
+        let t564 = t563 - t278;
+        let t565 = nu[2] * t11.1 + t11.0 * t560;
+        let t566 = t13 * nu[4] - t278 + t563;
+        let t567 = t276 + t13 * t11.0 * t277 - t561;
+        let t568 = t14.1 * t567;
+        let t569 = t14.1 * t566 + t14.0 * t567;
+        let t570 = t14.0 * t566;
+        let t571 = t568 - t570;
+        let t572 = t15 * t281 + t568 - t570;
+        let t573 = t565 - t16 * t280;
+        let t574 = t17.1 * t569;
+        let t575 = t17.0 * t573;
+        let t576 = t17.1 * t573;
+        let t577 = t574 + t575;
+        let t578 = t17.0 * t569;
+        let t579 = t576 - t578;
+        let t580 = t574 - t155 * t286 + t575;
+        let t581 = t576 - t16 * t286 - t578;
+        let t582 = t18 * t283 + t15 * t285 - t572;
+        let t583 = t19.1 * t580 - t19.0 * t582;
+        let t584 = t19.1 * t582 + t19.0 * t580;
+        let t585 = t20.1 * t581;
+        let t586 = t20.1 * t583 + t20.0 * t581;
+        let t587 = t20.0 * t583;
+        let t588 = t585 - t587;
+        (
+            t558,
+            t559,
+            t560,
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
+        )
+    };
+    let (
+        t589,
+        t590,
+        t591,
+        t592,
+        t593,
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
+        t600,
+        t601,
+        t602,
+        t603,
+        t604,
+        t605,
+        t606,
+        t607,
+        t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
+    ) = {
+        let t589 = t9 * t292 + t585 - t587;
+        let t590 = t584 - t25 * t291;
+        let t591 = t21.1 * t586 + t21.0 * t590;
+        let t592 = t21.1 * t590 - t21.0 * t586;
+        let t593 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
+        let t594 = nu[0] * t23.0;
+        let t595 = t296 + t594;
+        let t596 = nalgebra::convert::<f64, T>(0.08_f64) * t297 - t296 - t594;
+        let t597 = t24.1 * t593 - nu[2] * t24.0;
+        let t598 = t45 * t562;
+        let t599 = t260 * t565;
+        let t600 = t262 * t565;
+        let t601 = t263 * t571;
+        let t602 = t264 * t572;
+        let t603 = t265 * t579;
+        let t604 = t68 * t581;
+        let t605 = t266 * t584;
+        let t606 = t3 * t581;
+        let t607 = t269 * t584;
+        let t608 = t270 * t588;
+        let t609 = t113 * t589;
+        let t610 = t86 * t591;
+        let t611 = t84 * t589;
+        let t612 = t87 * t293 - t89 * t294 - t320 + t609 - t116 * t592;
+        let t613 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t294 - t89 * t293
+            - t91 * t295 + t610 + t611;
+        let t614 = t323 + t5 * t591;
+        let t615 = t5 * t592;
+        let t616 = t615 - ((t86 * t293 - t322));
+        let t617 = (t84 * t294 + t113 * t293) + t271 * t589;
+        let t618 = t95 * t597;
+        let t619 = t250 * t596;
+        (
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
+            t600,
+            t601,
+            t602,
+            t603,
+            t604,
+            t605,
+            t606,
+            t607,
+            t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
+        )
+    };
+    let (
+        t620,
+        t621,
+        t622,
+        t623,
+        t624,
+        t625,
+        t626,
+        t627,
+        t628,
+        t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
+    ) = {
+        let t620 = t8 * (nu[2] * t24.1 + t24.0 * t593);
+        let t621 = (t102 * t24.0 * t297 + t326) - t620;
+        let t622 = t24.1 * (t8 * t597 - t327);
+        let t623 = t24.0 * t621;
+        let t624 = t92 * t297 + (t250 * t24.1 * t297 + t94 * t24.0 * t297) - t6 * t595
+            + t8 * t596;
+        let t625 = t23.0 * (t6 * t593 + t622 - t623);
+        let t626 = t23.1 * t624;
+        let t627 = t21.1 * t612;
+        let t628 = t21.0 * t613;
+        let t629 = t21.1 * t614;
+        let t630 = t21.0 * t614;
+        let t631 = t21.1 * t616;
+        let t632 = t21.0 * t616;
+        let t633 = t316 + t317 - t318 - t607 + t608 + t627 - t628;
+        let t634 = t81 * t290 + t79 * t291 - t83 * t292 - t77 * t586 - t76 * t584
+            - ((t88 * t295 - t90 * t293 - t91 * t294 + t84 * t592 + t113 * t591))
+            - t25 * (t630 + t631);
+        let t635 = t4 * t586 - t319 + t629 - t632;
+        let t636 = (t77 * t290 + nalgebra::convert::<f64, T>(0.09996_f64) * t292)
+            + t4 * t588 + t617;
+        let t637 = t20.1 * t633;
+        let t638 = t20.0 * t634;
+        let t639 = t20.1 * t635;
+        let t640 = t20.0 * t635;
+        let t641 = t20.1 * t636;
+        let t642 = t20.0 * t636;
+        let t643 = t311 + t312 - t313 + t604 - t605 + t637 - t638;
+        let t644 = t75 * t289 - t73 * t287 - t71 * t288 - t69 * t583 + t267 * t581
+            - ((t80 * t292 - t82 * t290 - t83 * t291 + t76 * t588 + t269 * t586
+                + t21.0 * t612 + t21.1 * t613 + t25 * t617));
+        let t645 = t3 * t583 - t314 + t639 - t642;
+        let t646 = (t267 * t289 - t69 * t287) + t3 * t584
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t584
+                - ((t76 * t291 + t269 * t290)) + t630 + t631);
+        let t647 = t19.1 * t643;
+        let t648 = t19.0 * t644;
+        let t649 = t19.1 * t645;
+        let t650 = t19.0 * t646;
+        (
+            t620,
+            t621,
+            t622,
+            t623,
+            t624,
+            t625,
+            t626,
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
+        )
+    };
+    let (
+        t651,
+        t652,
+        t653,
+        t654,
+        t655,
+        t656,
+        t657,
+        t658,
+        t659,
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+    ) = {
+        let t651 = t19.0 * t645 - t19.1 * t646;
+        let t652 = t155 * t651;
+        let t653 = t307 + t308 + t309 - t602 - t603 + t647 - t648 - t652;
+        let t654 = t64 * t283 + t62 * t285 - t66 * t286 - t74 * t287 - t75 * t288
+            + t72 * t289 + t60 * t577 - t58 * t572 + t67 * t584 - t268 * t583
+            + t20.0 * t633 + t20.1 * t634 - t16 * t651;
+        let t655 = t2 * t577 - t310 + t649 + t650;
+        let t656 = t2 * t579
+            - ((t60 * t283 + nalgebra::convert::<f64, T>(0.1908284_f64) * t286)) - t315
+            + t606 + t640 + t641;
+        let t657 = (t58 * t285 + t264 * t283)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t572 - t651;
+        let t658 = t17.1 * t653;
+        let t659 = t17.0 * t654;
+        let t660 = t17.1 * t655;
+        let t661 = t17.0 * t655;
+        let t662 = t17.1 * t656;
+        let t663 = t17.0 * t656;
+        let t664 = t53 * t280 - t55 * t279 - t57 * t281 - t51 * t569 - t49 * t565
+            - ((t65 * t283 - t66 * t285 + t63 * t286 - t58 * t579 - t264 * t577
+                - ((t19.0 * t643 + t19.1 * t644)) - t16 * (t606 - t315 + t640 + t641)
+                - t155 * (t649 + t650))) - t16 * (t661 + t662);
+        let t665 = t1 * t569 - t306 + t660 - t663;
+        let t666 = (t51 * t279 + nalgebra::convert::<f64, T>(0.08877_f64) * t281)
+            + t1 * t571 - t657;
+        let t667 = t14.1 * (t303 - t304 - t305 + t600 + t601 + t658 - t659);
+        let t668 = t14.0 * t664;
+        let t669 = t14.1 * t665;
+        let t670 = t14.0 * t665;
+        let t671 = t14.1 * t666;
+        let t672 = t14.0 * t666;
+        let t673 = t12 * (t670 + t671);
+        let t674 = (t261 * nu[4] - t260 * t11.0 * t277) + t0 * t565
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t565
+                - ((t49 * t280 - t262 * t279)) + t661 + t662);
+        let t675 = t11.1 * (t0 * t564 - t302 + t669 - t672);
+        let t676 = t11.0 * t674;
+        let t677 = t44 * t277 - ((t261 * t11.1 * t277 - t45 * t11.0 * t277)) + t670
+            + t671 + nalgebra::convert::<f64, T>(5.616_f64) * t562;
+        let t678 = t10.0
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t560 - t298 + t675 + t676);
+        let t679 = t10.1 * t677;
+        let t680 = nalgebra::convert::<f64, T>(16.787002_f64) * t562;
+        let t681 = t677;
+        (
+            t651,
+            t652,
+            t653,
+            t654,
+            t655,
+            t656,
+            t657,
+            t658,
+            t659,
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+        )
+    };
+    let (
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
+    ) = {
+        let t682 = t680 - t471 - t473 - t681;
+        let t683 = t471 + t473 + (t680 - t681);
+        let t684 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t560;
+        let t685 = t460 - t298 - t459 + t461 + t462 - t472 + t675 + t676 - t684;
+        let t686 = t460 - t459 + t461 + t462 - t472 - ((t675 - t298 + t676 - t684));
+        let t687 = t196 * t564;
+        let t688 = t196 * t565;
+        let t689 = nalgebra::convert::<f64, T>(11.817002_f64) * t565;
+        let t690 = t194 * t562;
+        let t691 = t195 * t562;
+        let t692 = (t259 * t11.0 * t277
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t277
+            + t48 * nu[4] + t46 * t564 + t261 * t562
+            - ((t54 * t281 - t56 * t279 - t57 * t280 + t49 * t571 - t262 * t569
+                + t17.0 * t653 + t17.1 * t654 - t16 * t657)));
+        let t693 = t674;
+        let t694 = t422 + t423 - t424 + t425 + t478 - t484 - t689 + t693;
+        let t695 = t422 + t423 - t424 + t425 - t484 - ((t478 - t689 + t693));
+        let t696 = nalgebra::convert::<f64, T>(11.171002_f64) * t564;
+        let t697 = t450 - t302 - t449 - t451 - t452 + t479 + t485 + t669 - t672 - t696;
+        let t698 = t450 - t449 - t451 - t452 + t485
+            - ((t479 - t302 + t669 - t672 - t696));
+        let t699 = t96 * t11.0
+            * (t445 - t444 + t446 - t447 + t448 - t474 + t475 - t480 - t481 + t687 - t690
+                - t692)
+            + t96 * t11.1
+                * (t300 - t299 + t301 - t455 + t457 - t476 + t477 + t482 + t483 - t598
+                    + t599 + t667 - t668 - t673 - t688 + t691);
+        let t700 = t96 * t11.1 * t694 - t274 * t11.0 * t697;
+        let t701 = t96 * t11.1 * t695 - t274 * t11.0 * t698;
+        let t702 = (t96 * t11.0
+            * (t445 - t444 + t446 - t447 + t448 - t480 - t481 - t690
+                - ((t475 - t474 + t687 - t692)))
+            + t96 * t11.1
+                * (t457 - t455 + t482 + t483 + t691
+                    - ((t300 - t299 + t301 - t476 + t477 - t598 + t599 + t667 - t668
+                        - t673 - t688))));
+        let t703 = t178 * t569;
+        let t704 = t178 * t571;
+        let t705 = nalgebra::convert::<f64, T>(11.171002_f64) * t571;
+        let t706 = t176 * t565;
+        let t707 = t177 * t565;
+        let t708 = t664;
+        let t709 = t666;
+        let t710 = t415 - t414 + t416 - t417 + t418 - t435 + t487 - t488 + t493 + t494
+            + t703 - t706 - t708;
+        let t711 = t415 - t414 + t416 - t417 + t418 - t435 + t493 + t494 - t706
+            - ((t487 - t488 + t703 - t708));
+        let t712 = t303 - t304 - t305 - t431 + t489 - t490 + t495 - t496 + t600 + t601
+            + t658 - t659 + t704 - t707;
+        (
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
+        )
+    };
+    let (
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
+        t736,
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+        t742,
+        t743,
+    ) = {
+        let t713 = t495 - t431 - t496 - t707
+            - ((t303 - t304 - t305 + t489 - t490 + t600 + t601 + t658 - t659 + t704));
+        let t714 = t705 - t398 - t491 - t497 - t709;
+        let t715 = t398 + t497 + (t705 - t491 - t709);
+        let t716 = nalgebra::convert::<f64, T>(7.943002_f64) * t569;
+        let t717 = t421 - t306 - t420 - t426 - t427 - t492 - t498 + t660 - t663 - t716;
+        let t718 = t421 - t420 - t426 - t427 - t498
+            - ((t660 - t306 - t492 - t663 - t716));
+        let t719 = t96 * t14.1 * t714 - t274 * t14.0 * t717;
+        let t720 = t96 * t14.0 * t714 + t96 * t14.1 * t717;
+        let t721 = t96 * t14.1 * t715 + t274 * t14.0 * t718;
+        let t722 = t96 * t14.1 * t718 - t96 * t14.0 * t715;
+        let t723 = t11.0 * (t96 * t14.1 * t710 - t274 * t14.0 * t712 - t12 * t720)
+            - t274 * t11.1 * t433;
+        let t724 = t96 * t11.0 * t499 + t11.1 * t719;
+        let t725 = (t11.0 * (t96 * t14.1 * t711 - t274 * t14.0 * t713 - t12 * t722)
+            - t274 * t11.1
+                * (t408 - t430 + t432 - t184 * t279 - t183 * t280 + t177 * t571
+                    + t176 * t569
+                    - ((t183 * t280 + t184 * t279 - t176 * t569 - t177 * t571))));
+        let t726 = t159 * t577;
+        let t727 = t159 * t579;
+        let t728 = nalgebra::convert::<f64, T>(7.943002_f64) * t579;
+        let t729 = t157 * t572;
+        let t730 = t158 * t572;
+        let t731 = t654;
+        let t732 = t656;
+        let t733 = t500 - t396 - t403 - t501 + t506 - t507 + t726 + t729 - t731;
+        let t734 = t506 - t396 - t403 - t507 + t729 - ((t500 - t501 + t726 - t731));
+        let t735 = t307 + t308 + t309 - t397 + t405 + t502 - t503 + t508 - t509 - t602
+            - t603 + t647 - t648 - t652 + t727 + t730;
+        let t736 = t405 - t397 + t508 - t509 + t730
+            - ((t307 + t308 + t309 + t502 - t503 - t602 - t603 + t647 - t648 - t652
+                + t727));
+        let t737 = t728 - t504 - t510 - t512 - t732;
+        let t738 = t510 + t512 + (t728 - t504 - t732);
+        let t739 = nalgebra::convert::<f64, T>(4.356002_f64) * t577;
+        let t740 = t390 - t310 - t389 - t391 + t392 - t505 - t511 + t649 + t650 - t739;
+        let t741 = t390 - t389 - t391 + t392 - t511
+            - ((t649 - t310 - t505 + t650 - t739));
+        let t742 = t96 * t17.1 * t733 - t274 * t17.0 * t735;
+        let t743 = t96 * t17.1 * t737 - t274 * t17.0 * t740;
+        (
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+            t726,
+            t727,
+            t728,
+            t729,
+            t730,
+            t731,
+            t732,
+            t733,
+            t734,
+            t735,
+            t736,
+            t737,
+            t738,
+            t739,
+            t740,
+            t741,
+            t742,
+            t743,
+        )
+    };
+    let (
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
+        t766,
+        t767,
+        t768,
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
+    ) = {
+        let t744 = t96 * t17.0 * t737 + t96 * t17.1 * t740;
+        let t745 = t274 * t401 + t16 * t744;
+        let t746 = t96 * t17.0 * t733 - t275 * t513 + t96 * t17.1 * t735;
+        let t747 = t96 * t17.0 * t734;
+        let t748 = t96 * t17.1 * t736;
+        let t749 = t96 * t17.1 * t734 - t274 * t17.0 * t736;
+        let t750 = t96 * t17.1 * t738 + t274 * t17.0 * t741;
+        let t751 = t96 * t17.1 * t741 - t96 * t17.0 * t738;
+        let t752 = t274
+            * (t383 - t395 + t399 - t400 + t165 * t283 - t164 * t285 + t158 * t579
+                + t157 * t577
+                - ((t164 * t285 - t165 * t283 - t157 * t577 - t158 * t579)))
+            + t16 * t751;
+        let t753 = t96 * t14.0 * t513 + t14.1 * t743;
+        let t754 = t14.0 * t743 - t274 * t14.1 * t513;
+        let t755 = t11.0 * (t14.1 * t742 + t14.0 * t745 - t12 * t754) - t11.1 * t746;
+        let t756 = t11.1 * t753 + t11.0 * t744;
+        let t757 = t11.0 * t751 - t11.1 * t14.1 * t750;
+        let t758 = (t11.0 * (t14.1 * t749 + t14.0 * t752 + t12 * t14.0 * t750)
+            - t11.1 * (t747 + t748));
+        let t759 = t137 * t583;
+        let t760 = t137 * t584;
+        let t761 = nalgebra::convert::<f64, T>(4.356002_f64) * t584;
+        let t762 = t135 * t581;
+        let t763 = t136 * t581;
+        let t764 = t644;
+        let t765 = t646;
+        let t766 = t367 - t366 + t368 - t369 - t370 - t514 + t515 - t520 - t521 + t759
+            - t762 - t764;
+        let t767 = t367 - t366 + t368 - t369 - t370 - t520 - t521 - t762
+            - ((t515 - t514 + t759 - t764));
+        let t768 = t311 + t312 - t313 - t381 + t516 - t517 + t522 - t523 + t604 - t605
+            + t637 - t638 - t760 - t763;
+        let t769 = t522 - t381 - t523 - t763
+            - ((t311 + t312 - t313 + t516 - t517 + t604 - t605 + t637 - t638 - t760));
+        let t770 = t348 + t349 - t518 - t524 - t761 + t765;
+        let t771 = t348 + t349 - t524 - ((t765 - t518 - t761));
+        let t772 = nalgebra::convert::<f64, T>(3.131002_f64) * t583;
+        let t773 = t374 - t314 - t373 + t375 + t519 - t525 + t639 - t642 - t772;
+        let t774 = t374 - t373 + t375 - t525 - ((t519 - t314 + t639 - t642 - t772));
+        (
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
+            t766,
+            t767,
+            t768,
+            t769,
+            t770,
+            t771,
+            t772,
+            t773,
+            t774,
+        )
+    };
+    let (
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+    ) = {
+        let t775 = t96 * t19.1 * t770 - t274 * t19.0 * t773;
+        let t776 = t96 * t19.0 * t770 + t96 * t19.1 * t773;
+        let t777 = t96 * t19.1 * t766 - t274 * t19.0 * t768 - t155 * t776;
+        let t778 = t96 * t379 - t16 * t776;
+        let t779 = t275 * t526 + (t96 * t19.0 * t766 + t96 * t19.1 * t768) + t155 * t775;
+        let t780 = t96 * t19.1 * t771 - t274 * t19.0 * t774;
+        let t781 = t96 * t19.0 * t771 + t96 * t19.1 * t774;
+        let t782 = (t96 * t19.0 * t767 + t96 * t19.1 * t769);
+        let t783 = t15 * t781;
+        let t784 = t155 * t780;
+        let t785 = t96 * t19.1 * t767 - t274 * t19.0 * t769 - t155 * t781;
+        let t786 = t96
+            * (t360 - t378 + t143 * t287 + t142 * t288 - t136 * t584 + t135 * t583
+                - ((t136 * t584 - t142 * t288 - t143 * t287 - t135 * t583)))
+            - t16 * t781;
+        let t787 = t17.1 * t777 - t17.0 * t778;
+        let t788 = t17.1 * t775 - t274 * t17.0 * t526;
+        let t789 = t96 * t17.1 * t526 + t17.0 * t775;
+        let t790 = t779 - t16 * t789;
+        let t791 = t15 * t776 + t17.0 * t777 + t17.1 * t778;
+        let t792 = t17.0 * t785;
+        let t793 = t17.1 * t786;
+        let t794 = t17.1 * t785 - t17.0 * t786;
+        let t795 = (t782 + t784) - t16 * t17.0 * t780;
+        let t796 = t14.1 * t788 - t14.0 * t776;
+        let t797 = t14.0 * t788 + t14.1 * t776;
+        let t798 = t14.1 * t17.1 * t780 - t14.0 * t781;
+        let t799 = t14.0 * t17.1 * t780 + t14.1 * t781;
+        let t800 = t11.0 * (t14.1 * t787 - t14.0 * t790 - t12 * t797) - t11.1 * t791;
+        let t801 = t11.1 * t796 + t11.0 * t789;
+        let t802 = t11.1 * t798 + t11.0 * t17.0 * t780;
+        let t803 = (t11.0 * (t14.1 * t794 - t14.0 * t795 - t12 * t799)
+            - t11.1 * (t783 + t792 + t793));
+        let t804 = t121 * t586;
+        let t805 = t121 * t588;
+        (
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
+        )
+    };
+    let (
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+    ) = {
+        let t806 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t588;
+        let t807 = t119 * t584;
+        let t808 = t634;
+        let t809 = t636;
+        let t810 = t343 - t342 + t344 - t357 + t527 - t528 + t533 - t534 + t804 - t807
+            - t808;
+        let t811 = t343 - t342 + t344 - t357 + t533 - t534 - t807
+            - ((t527 - t528 + t804 - t808));
+        let t812 = t316 + t317 - t318 - t354 + t529 - t530 + t535 - t536 + t608 + t627
+            - t628 + t805 + t116 * t584;
+        let t813 = t535 - t354 - t536 + t120 * t584
+            - ((t316 + t317 - t318 + t529 - t530 - t607 + t608 + t627 - t628 + t805));
+        let t814 = t355 - t353 + t127 * t290 - t126 * t291 - t120 * t588 + t119 * t586
+            - ((t126 * t291 - t127 * t290 - t119 * t586 + t133 * t588));
+        let t815 = t806 - t531 - t537 - t809;
+        let t816 = t537 + (t806 - t531 - t809);
+        let t817 = t271 * t586;
+        let t818 = t350 - t319 - t347 - t532 + t538 + t629 - t632 - t817;
+        let t819 = t350 - t347 + t538 - ((t629 - t319 - t532 - t632 - t817));
+        let t820 = t96 * t20.0 * t810;
+        let t821 = t96 * t20.1 * t812;
+        let t822 = t96 * t20.1 * t810 - t274 * t20.0 * t812;
+        let t823 = t96 * t20.1 * t815 - t274 * t20.0 * t818;
+        let t824 = t96 * t20.0 * t815 + t96 * t20.1 * t818;
+        let t825 = t96 * t20.0 * t811;
+        let t826 = t96 * t20.1 * t813;
+        let t827 = t96 * t20.1 * t811 - t274 * t20.0 * t813;
+        let t828 = t96 * t20.1 * t816 + t274 * t20.0 * t819;
+        let t829 = t96 * t20.1 * t819 - t96 * t20.0 * t816;
+        let t830 = t96 * t19.0 * t539 + t19.1 * t823;
+        let t831 = t19.0 * t823 - t274 * t19.1 * t539;
+        let t832 = t96 * t19.0 * t356 + t19.1 * t822 - t155 * t831;
+        let t833 = t820 + t821 - t16 * t831;
+        let t834 = (t19.0 * t822 - t274 * t19.1 * t356) + t16 * t824 + t155 * t830;
+        let t835 = (t19.0 * t827 - t274 * t19.1 * t814);
+        let t836 = t15 * t19.0 * t828;
+        (
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+        )
+    };
+    let (
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+    ) = {
+        let t837 = t16 * t829;
+        let t838 = t155 * t19.1 * t828;
+        let t839 = t19.1 * t827 + t96 * t19.0 * t814 + t155 * t19.0 * t828;
+        let t840 = t825 + t826 + t16 * t19.0 * t828;
+        let t841 = t17.1 * t832 - t17.0 * t833;
+        let t842 = t17.1 * t830 - t17.0 * t824;
+        let t843 = t17.0 * t830 + t17.1 * t824;
+        let t844 = t834 - t16 * t843;
+        let t845 = t15 * t831 + t17.0 * t832 + t17.1 * t833;
+        let t846 = t17.0 * t839;
+        let t847 = t17.1 * t840;
+        let t848 = t17.1 * t839 - t17.0 * t840;
+        let t849 = t17.1 * t19.1 * t828 + t17.0 * t829;
+        let t850 = t17.1 * t829 - t17.0 * t19.1 * t828;
+        let t851 = (t838 - t835 - t837) + t16 * t850;
+        let t852 = t14.1 * t842 - t14.0 * t831;
+        let t853 = t14.0 * t842 + t14.1 * t831;
+        let t854 = t14.0 * t19.0 * t828 - t14.1 * t849;
+        let t855 = t14.0 * t849 + t14.1 * t19.0 * t828;
+        let t856 = t11.0 * (t14.1 * t841 - t14.0 * t844 - t12 * t853) - t11.1 * t845;
+        let t857 = t11.1 * t852 + t11.0 * t843;
+        let t858 = t11.1 * t854 + t11.0 * t850;
+        let t859 = (t11.0 * (t14.1 * t848 + t14.0 * t851 + t12 * t855)
+            - t11.1 * (t846 - t836 + t847));
+        let t860 = t613;
+        let t861 = t616;
+        let t862 = t540 + t542 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t294
+            + t610 + t611 - t860;
+        let t863 = t88 * t294 + t542 + t611 - ((t87 * t294 + t540 + t610 - t860));
+        let t864 = t320 + t235 * t293 + t85 * t589 + (t105 * t293 - t320 - t544 + t609);
+        let t865 = t615 - t322 - t541 - t861;
+        let t866 = t322 + (t615 - t541 - t861);
+        let t867 = t274 * t21.0 * t545 + t96 * t21.1 * t862;
+        (
+            t837,
+            t838,
+            t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
+        )
+    };
+    let (
+        t868,
+        t869,
+        t870,
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
+        t876,
+        t877,
+        t878,
+        t879,
+        t880,
+        t881,
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+        t897,
+        t898,
+    ) = {
+        let t868 = t96 * t21.1 * t865 - t274 * t21.0 * t546;
+        let t869 = t96 * t21.1 * t546 + t96 * t21.0 * t865;
+        let t870 = t96 * t21.0 * t862 - t96 * t21.1 * t545
+            - nalgebra::convert::<f64, T>(0.044_f64) * t548;
+        let t871 = t96 * t21.0 * t863;
+        let t872 = t96 * t21.1 * t864;
+        let t873 = t96 * t21.1 * t863 + t274 * t21.0 * t864;
+        let t874 = t871 - t872;
+        let t875 = t274 * t21.0 * t547 + t96 * t21.1 * t866;
+        let t876 = t96 * t21.1 * t547 - t96 * t21.0 * t866;
+        let t877 = t274
+            * (t273 * t294 - t91 * t293 - t85 * t592 + t84 * t591
+                - ((t110 * t293 - t90 * t294 - t233 * t591 + t113 * t592))) + t25 * t876;
+        let t878 = t20.0 * t867;
+        let t879 = t25 * t20.1 * t869;
+        let t880 = t20.1 * t867 + t9 * t20.0 * t869;
+        let t881 = t96 * t20.0 * t548 + t20.1 * t868;
+        let t882 = t20.0 * t868 - t274 * t20.1 * t548;
+        let t883 = t20.0 * t873;
+        let t884 = t20.1 * t877;
+        let t885 = t20.1 * t873 + t20.0 * t877;
+        let t886 = t19.1 * t881 + t19.0 * t869;
+        let t887 = t19.0 * t881 - t19.1 * t869;
+        let t888 = t19.1 * t880 + t19.0 * t870 - t155 * t887;
+        let t889 = t878 - t879 - t16 * t887;
+        let t890 = (t19.0 * t880 - t19.1 * t870) + t16 * t882 + t155 * t886;
+        let t891 = t19.0 * t876 - t19.1 * t20.1 * t875;
+        let t892 = t19.0 * t20.1 * t875 + t19.1 * t876;
+        let t893 = (t19.0 * t885 - t19.1 * t874);
+        let t894 = t15 * t892;
+        let t895 = t16 * t20.0 * t875;
+        let t896 = t155 * t891;
+        let t897 = t19.1 * t885 + t19.0 * t874 + t155 * t892;
+        let t898 = t883 - t884 + t16 * t892;
+        (
+            t868,
+            t869,
+            t870,
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
+            t876,
+            t877,
+            t878,
+            t879,
+            t880,
+            t881,
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+            t897,
+            t898,
+        )
+    };
+    let (
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
+        t906,
+        t907,
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+        t920,
+        t921,
+        t922,
+        t923,
+        t924,
+        t925,
+        t926,
+        t927,
+        t928,
+        t929,
+    ) = {
+        let t899 = t17.1 * t888 - t17.0 * t889;
+        let t900 = t17.1 * t886 - t17.0 * t882;
+        let t901 = t17.0 * t886 + t17.1 * t882;
+        let t902 = t890 - t16 * t901;
+        let t903 = t15 * t887 + t17.0 * t888 + t17.1 * t889;
+        let t904 = t17.0 * t897;
+        let t905 = t17.1 * t898;
+        let t906 = t17.1 * t897 - t17.0 * t898;
+        let t907 = t17.1 * t891 + t17.0 * t20.0 * t875;
+        let t908 = t17.0 * t891 - t17.1 * t20.0 * t875;
+        let t909 = (t895 - t893 - t896) + t16 * t908;
+        let t910 = t14.1 * t900 - t14.0 * t887;
+        let t911 = t14.0 * t900 + t14.1 * t887;
+        let t912 = t14.1 * t907 + t14.0 * t892;
+        let t913 = t14.0 * t907 - t14.1 * t892;
+        let t914 = t11.0 * (t14.1 * t899 - t14.0 * t902 - t12 * t911) - t11.1 * t903;
+        let t915 = t11.1 * t910 + t11.0 * t901;
+        let t916 = t11.1 * t912 + t11.0 * t908;
+        let t917 = (t11.0 * (t14.1 * t906 + t14.0 * t909 - t12 * t913)
+            - t11.1 * (t904 - t894 + t905));
+        let t918 = nalgebra::convert::<f64, T>(1.670001_f64) * t595;
+        let t919 = t624;
+        let t920 = t549 + t918 + t919;
+        let t921 = (t918 + t919) - t549;
+        let t922 = nalgebra::convert::<f64, T>(1.050001_f64) * t593;
+        let t923 = t331 - t330 - t550 + t622 - t623 - t922;
+        let t924 = t331 - t330 - t550 - ((t622 - t623 - t922));
+        let t925 = (t618
+            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t297
+            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t24.1 * t297
+            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11] - t619);
+        let t926 = t621;
+        let t927 = t552 - t326 - t620 - t926;
+        let t928 = t326 + (t552 - t620 - t926);
+        let t929 = t96 * t24.1 * t927 - t274 * t24.0 * t556;
+        (
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
+            t906,
+            t907,
+            t908,
+            t909,
+            t910,
+            t911,
+            t912,
+            t913,
+            t914,
+            t915,
+            t916,
+            t917,
+            t918,
+            t919,
+            t920,
+            t921,
+            t922,
+            t923,
+            t924,
+            t925,
+            t926,
+            t927,
+            t928,
+            t929,
+        )
+    };
+    let (t930, t931, t932) = {
+        let t930 = (t96 * t24.1
+            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t555
+                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t24.0 * t297)
+            + t96 * t24.0
+                * (t551 + t553
+                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t24.1
+                        * t297 + t618 - t619 - t925));
+        let t931 = t274 * t24.0 * t557 + t96 * t24.1 * t928;
+        let t932 = (t96 * t24.0
+            * (t553 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.1 * t297 - t619
+                - ((t551
+                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t24.1
+                        * t297 + t618 - t925)))
+            + t96 * t24.1
+                * (t324 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.0 * t297
+                    + t98 * t596
+                    - ((t324
+                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t24.0
+                            * t297 - t555 - t94 * t596))));
+        (t930, t931, t932)
+    };
+    let mut out0 = nalgebra::SVector::<T, 12>::zeros();
+    out0[0] = nu[3] * (t96 * t10.1 * t682 - t274 * t10.0 * t685)
+        - t96 * nu[1] * (t329 + t470 + (t625 - t328 + t626 + t678 + t679))
+        + nu[4] * (t10.1 * t700 - t274 * t10.0 * t486)
+        + nu[5] * (t10.1 * t724 - t10.0 * t720) + nu[6] * (t10.1 * t756 - t10.0 * t754)
+        + nu[7] * (t10.1 * t801 - t10.0 * t797) + nu[8] * (t10.1 * t857 - t10.0 * t853)
+        + nu[9] * (t10.1 * t915 - t10.0 * t911)
+        - nu[10] * (t96 * t23.1 * t920 + t274 * t23.0 * t923)
+        + nu[11] * (t23.1 * t929 - t274 * t23.0 * t558);
+    out0[1] = nu[0]
+        * (t96 * (t625 - t328 - t329 - t470 + t626 + t678 + t679)
+            + nu[1]
+                * (t101 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t103
+                    + t203 - t204))
+        + t96 * nu[1]
+            * (t334 - t333 + t7 * (t337 - t336 - t338) + t458 - t464
+                + nalgebra::convert::<f64, T>(0.3_f64) * (t467 - t466 - t468 - t469)
+                - nalgebra::convert::<f64, T>(0.124_f64)
+                    * (t337 - t336 - t338 - t466 + t467 - t468 - t469))
+        + nu[3] * (t96 * t465 + t9 * (t96 * t10.0 * t682 + t96 * t10.1 * t685))
+        + nu[4] * (t9 * (t96 * t10.1 * t486 + t10.0 * t700) - t699)
+        + nu[5] * (t9 * (t10.0 * t724 + t10.1 * t720) - t723)
+        + nu[6] * (t9 * (t10.0 * t756 + t10.1 * t754) - t755)
+        + nu[7] * (t9 * (t10.0 * t801 + t10.1 * t797) - t800)
+        + nu[8] * (t9 * (t10.0 * t857 + t10.1 * t853) - t856)
+        + nu[9] * (t9 * (t10.0 * t915 + t10.1 * t911) - t914)
+        + nu[10] * (t96 * t335 - t22 * (t96 * t23.1 * t923 - t96 * t23.0 * t920))
+        + nu[11] * (t559 - t930 - t22 * (t96 * t23.1 * t558 + t23.0 * t929));
+    out0[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
+        - nu[4] * (t96 * t11.0 * t694 + t96 * t11.1 * t697)
+        - nu[5] * (t11.0 * t719 - t274 * t11.1 * t499)
+        - nu[6] * (t11.0 * t753 - t11.1 * t744) - nu[7] * (t11.0 * t796 - t11.1 * t789)
+        - nu[8] * (t11.0 * t852 - t11.1 * t843) - nu[9] * (t11.0 * t910 - t11.1 * t901)
+        - nu[11] * (t96 * t24.1 * t556 + t96 * t24.0 * t927);
+    out0[3] = nu[0] * (nu[1] * t205 - t96 * t10.1 * t683 - t274 * t10.0 * t686)
+        + nu[1]
+            * (t96
+                * (t458 - t464 + t202 * t562 + t201 * t560 + (t201 * t560 + t202 * t562))
+                - nu[0] * t205 + t9 * (t96 * t10.1 * t686 - t96 * t10.0 * t683))
+        + t96 * nu[3] * t465 - nu[4] * t699 - nu[5] * t723 - nu[6] * t755 - nu[7] * t800
+        - nu[8] * t856 - nu[9] * t914;
+    out0[4] = nu[0] * (t10.1 * t701 + nu[1] * t10.0 * t206) - t253 * t11.0 * t195
+        - t252 * t11.1 * t194 + nu[1] * (t9 * t10.0 * t701 - t702 - nu[0] * t10.0 * t206)
+        - nu[2] * (t96 * t11.0 * t695 + t96 * t11.1 * t698)
+        + nu[3] * (t206 * t562 - t702)
+        + t96 * nu[4] * (t438 + t456 - ((t440 - t439 + t441 - t442 - t443)))
+        + nu[5] * (t96 * t14.0 * t710 + t96 * t14.1 * t712 + t13 * t719)
+        + nu[6] * (t14.0 * t742 - t14.1 * t745 + t13 * t753)
+        + nu[7] * (t14.0 * t787 + t14.1 * t790 + t13 * t796)
+        + nu[8] * (t14.0 * t841 + t14.1 * t844 + t13 * t852)
+        + nu[9] * (t14.0 * t899 + t14.1 * t902 + t13 * t910);
+    out0[5] = t253 * t11.0 * t14.1 * t177 + t253 * t11.0 * t14.0 * t176
+        + nu[0] * (nu[1] * t208 - t10.1 * t11.1 * t721 - t10.0 * t722)
+        + nu[1] * (t9 * (t10.1 * t722 - t10.0 * t11.1 * t721) - t725 - nu[0] * t208)
+        + nu[2] * t11.0 * t721 - nu[3] * (t725 + t11.1 * t207 * t562 + t189 * t560)
+        + nu[4]
+            * (t96 * t14.0 * t711 - t11.1 * (t188 - t12 * t189) * t277
+                - t11.0 * t181 * t277 + t96 * t14.1 * t713 - t13 * t721 + t207 * t565)
+        + t96 * nu[5] * t433 + nu[6] * t746 + nu[7] * t791 + nu[8] * t845 + nu[9] * t903;
+    out0[6] = t158 * t254 + t157 * t255
+        + nu[0] * (t10.1 * t757 + t10.0 * t14.0 * t750 + nu[1] * t212)
+        + nu[1] * (t9 * (t10.0 * t757 - t10.1 * t14.0 * t750) - t758 - nu[0] * t212)
+        + nu[2] * (t11.0 * t14.1 * t750 + t11.1 * t751)
+        + nu[3] * (t211 * t562 - t758 + t14.0 * t209 * t560)
+        + nu[4]
+            * (t14.0 * t749
+                - t11.1 * (t14.1 * t169 + t14.0 * t210 + t12 * t14.0 * t209) * t277
+                - t11.0 * t170 * t277 - t14.1 * t752 - t13 * t14.1 * t750
+                + t14.1 * t209 * t565 + t171 * t564)
+        + nu[5] * (t169 * t280 + t210 * t279 + t747 + t748 - t209 * t571)
+        + t96 * nu[6] * t401 - nu[7] * t779 - nu[8] * t834 - nu[9] * t890;
+    out0[7] = t136 * t256 + t135 * t257
+        + nu[0] * (t10.1 * t802 - t10.0 * t799 + nu[1] * t221)
+        + nu[1] * (t9 * (t10.0 * t802 + t10.1 * t799) - t803 - nu[0] * t221)
+        - nu[2] * (t11.0 * t798 - t11.1 * t17.0 * t780)
+        - nu[3] * (t803 + t220 * t562 + t219 * t560)
+        + nu[4]
+            * (t14.0 * t794 - t11.1 * (t14.1 * t216 - t14.0 * t217 - t12 * t219) * t277
+                - t11.0 * (t15 * t148 + t17.0 * t214 + t17.1 * t215) * t277
+                + t14.1 * t795 + t13 * t798 + t218 * t565 - t17.0 * t213 * t564)
+        + nu[5]
+            * (t216 * t280 - t217 * t279 + t783 + t792 + t793 - t17.1 * t213 * t571
+                - t148 * t569)
+        + nu[6] * (t214 * t285 - t215 * t283 - t782 - t784 - t213 * t579)
+        + t96 * nu[7] * t379 + nu[8] * (t820 + t821) + nu[9] * (t878 - t879);
+    out0[8] = t119 * (t20.1 * t255 + t20.0 * t256) - t120 * t258
+        + nu[0] * (t10.1 * t858 + t10.0 * t855 + nu[1] * t232)
+        + nu[1] * (t9 * (t10.0 * t858 - t10.1 * t855) - t859 - nu[0] * t232)
+        - nu[2] * (t11.0 * t854 - t11.1 * t850)
+        + nu[3] * (t231 * t562 - t859 - t230 * t560)
+        + nu[4]
+            * (t14.0 * t848 - t11.1 * (t14.1 * t225 - t14.0 * t228 - t12 * t230) * t277
+                - t11.0 * (t15 * t19.0 * t222 + t17.0 * t223 + t17.1 * t224) * t277
+                - t14.1 * t851 + t13 * t854 - t229 * t565 + t227 * t564)
+        + nu[5]
+            * (t225 * t280 - t228 * t279 - t836 + t846 + t847 + t226 * t571
+                - t19.0 * t222 * t569)
+        + nu[6]
+            * (t223 * t285 - t224 * t283 - t835 - t837 + t838 + t19.1 * t222 * t579
+                - t134 * t577)
+        + nu[7] * (t124 * t287 - t131 * t288 + t825 + t826 - t222 * t584)
+        + t96 * nu[8] * t356 + nu[9] * t870;
+    out0[9] = nu[0] * (t10.1 * t916 - t10.0 * t913 + nu[1] * t249)
+        - t85 * (t21.1 * t258 + t21.0 * t257) - t233 * (t21.1 * t257 - t21.0 * t258)
+        + nu[1] * (t9 * (t10.0 * t916 + t10.1 * t913) - t917 - nu[0] * t249)
+        - nu[2] * (t11.0 * t912 - t11.1 * t908)
+        + nu[3] * (t248 * t562 - t917 - t247 * t560)
+        + nu[4]
+            * (t14.0 * t906 - t11.1 * (t14.1 * t242 - t14.0 * t245 - t12 * t247) * t277
+                - t11.0 * (t15 * t239 + t17.0 * t240 + t17.1 * t241) * t277
+                - t14.1 * t909 + t13 * t912 - t246 * t565 + t244 * t564)
+        + nu[5]
+            * (t242 * t280 - t245 * t279 - t894 + t904 + t905 + t243 * t571
+                - t239 * t569)
+        + nu[6]
+            * (t240 * t285 - t241 * t283 - t893 + t895 - t896 + t238 * t579
+                - t20.0 * t234 * t577)
+        + nu[7]
+            * (t883 - t237 * t288 - t112 * t287 - t884 - t20.1 * t234 * t584
+                + t114 * t583)
+        + nu[8] * (t111 * t291 + t236 * t290 + t871 - t872 + t234 * t588);
+    out0[10] = nu[0] * (t96 * t23.1 * t921 - t274 * t23.0 * t924 + nu[1] * t104)
+        + nu[1]
+            * (t96
+                * (t334 - t333 - t95 * t595 + t99 * t593 - ((t102 * t595 - t99 * t593)))
+                - nu[0] * t104 - t22 * (t96 * t23.0 * t921 + t96 * t23.1 * t924))
+        + t96 * nu[10] * t335 + nu[11] * (t559 - t930);
+    out0[11] = nu[0] * (nu[1] * t23.0 * t251 - t23.1 * t931)
+        - nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t24.0
+        - nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t24.1
+        + nu[1] * (t22 * t23.0 * t931 - t932 - nu[0] * t23.0 * t251)
+        - nu[2] * (t96 * t24.1 * t557 - t96 * t24.0 * t928)
+        - nu[10] * (t932 + t251 * t595);
+    out0
+}
+///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
+///  step Mbar nudot = Bbar tau - h, qd = S nu reads, sharing trigonometry and subexpressions.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    _k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> (
+    nalgebra::SMatrix<T, 12, 12>,
+    nalgebra::SVector<T, 12>,
+    nalgebra::SMatrix<T, 12, 12>,
+    nalgebra::SVector<T, 13>,
+) {
+    let (
+        t0,
+        t1,
+        t2,
+        t3,
+        t4,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+    ) = {
+        let t0 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t1 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t2 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t3 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t4 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t8 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t10 = crate::trig::sin_cos(q[4]);
+        let t11 = crate::trig::sin_cos(q[5]);
+        let t12 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t14 = crate::trig::sin_cos(q[6]);
+        let t15 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t17 = crate::trig::sin_cos(q[7]);
+        let t18 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t19 = crate::trig::sin_cos(q[8]);
+        let t20 = crate::trig::sin_cos(q[9]);
+        let t21 = crate::trig::sin_cos(q[10]);
+        let t22 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t23 = crate::trig::sin_cos(q[11]);
+        let t24 = crate::trig::sin_cos(q[12]);
+        let t25 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t27 = t11.1 * t11.1;
+        let t28 = t11.0 * t11.0;
+        let t29 = t27 - t28;
+        let t30 = t14.1 * t14.1;
+        let t31 = t14.0 * t14.0;
+        let t32 = t30 - t31;
+        (
+            t0,
+            t1,
+            t2,
+            t3,
+            t4,
+            t5,
+            t6,
+            t7,
+            t8,
+            t9,
+            t10,
+            t11,
+            t12,
+            t13,
+            t14,
+            t15,
+            t16,
+            t17,
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+        )
+    };
+    let (
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+        t38,
+        t39,
+        t40,
+        t41,
+        t42,
+        t43,
+        t44,
+        t45,
+        t46,
+        t47,
+        t48,
+        t49,
+        t50,
+        t51,
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+    ) = {
+        let t33 = t17.1 * t17.1;
+        let t34 = t17.0 * t17.0;
+        let t35 = t33 - t34;
+        let t36 = t19.1 * t19.1;
+        let t37 = t19.0 * t19.0;
+        let t38 = t36 - t37;
+        let t39 = t20.1 * t20.1;
+        let t40 = t20.0 * t20.0;
+        let t41 = t39 - t40;
+        let t42 = t21.1 * t21.1;
+        let t43 = t21.0 * t21.0;
+        let t44 = t42 - t43;
+        let t45 = t24.1 * t24.1;
+        let t46 = t24.0 * t24.0;
+        let t47 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        (
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+            t38,
+            t39,
+            t40,
+            t41,
+            t42,
+            t43,
+            t44,
+            t45,
+            t46,
+            t47,
+            t48,
+            t49,
+            t50,
+            t51,
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+        )
+    };
+    let (
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+    ) = {
+        let t66 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.050414865_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.04236840125_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.01099340825_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.001493576_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.0054898205_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.007508112_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        (
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+        )
+    };
+    let (
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
+        t125,
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+    ) = {
+        let t99 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.0041600489_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t102 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t106 = t97 * t24.1 + t105 * t24.0;
+        let t107 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64) * (t45 - t46)
+            + t104 * t24.1 * t24.0);
+        let t108 = (t101 * t24.0 - t102 * t24.1);
+        let t109 = nalgebra::convert::<f64, T>(0.16_f64);
+        let t110 = t109 * t106;
+        let t111 = t96 + nalgebra::convert::<f64, T>(0.08400008_f64) + t106;
+        let t112 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t113 = t23.1 * t111;
+        let t114 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t115 = t114 * t23.0;
+        let t116 = t113 - t115;
+        let t117 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t118 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t119 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t120 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t121 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t44
+            + t120 * t21.1 * t21.0;
+        let t122 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t123 = t122 * t21.0 - t94 * t21.1;
+        let t124 = t94 * t21.0 + t95 * t21.1;
+        let t125 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t126 = t88 * t21.1 + t125 * t21.0;
+        let t127 = t88 * t21.0 - t89 * t21.1;
+        let t128 = t121;
+        let t129 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t130 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t131 = t130 * t126;
+        (
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+        )
+    };
+    let (
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+    ) = {
+        let t132 = t80 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t126;
+        let t133 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t134 = t127 - t81;
+        let t135 = t82 + t118 + t121;
+        let t136 = t83 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t131;
+        let t137 = t84 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t118
+            - t128 + t131;
+        let t138 = t85 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t123;
+        let t139 = t117 * t21.1 * t21.0 - t93 * t44 - t25 * t127 - t86;
+        let t140 = t124 - t87;
+        let t141 = t135 - t136;
+        let t142 = t103 * (t135 + t136);
+        let t143 = t103 * t41 * t141 - t112 * t20.1 * t20.0 * t138;
+        let t144 = t20.1 * t139 - t20.0 * t140;
+        let t145 = t20.0 * t139 + t20.1 * t140;
+        let t146 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t147 = t20.1 * t132 + t146 * t20.0;
+        let t148 = t143;
+        let t149 = t147 - t71;
+        let t150 = t72 - t134;
+        let t151 = t20.0 * t132 - t133 * t20.1 - t73;
+        let t152 = t74 + t142 + t143;
+        let t153 = t75 + t137;
+        let t154 = t76 + t142 - t148;
+        let t155 = t77 + t144;
+        let t156 = t20.1 * t20.0 * t141 + t41 * t138 - t78;
+        let t157 = t79 - t145;
+        let t158 = t152 - t153;
+        let t159 = t103 * (t152 + t153);
+        let t160 = t103 * t38 * t158 + t112 * t19.1 * t19.0 * t155;
+        let t161 = t19.1 * t156 - t19.0 * t157;
+        let t162 = t19.1 * t149 - t19.0 * t150;
+        let t163 = t19.0 * t149 + t19.1 * t150;
+        let t164 = t160;
+        (
+            t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+        )
+    };
+    let (
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+    ) = {
+        let t165 = (t19.0 * t156 + t19.1 * t157);
+        let t166 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t167 = t166 * t151;
+        let t168 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t169 = t168 * t162;
+        let t170 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t171 = t170 * t162;
+        let t172 = t162 - nalgebra::convert::<f64, T>(0.359370165_f64) - t62;
+        let t173 = t63 + nalgebra::convert::<f64, T>(1.672704768_f64) + t151;
+        let t174 = t64 - t163;
+        let t175 = t65 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t159 + t160
+            + t167;
+        let t176 = t66 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t154
+            - t169;
+        let t177 = t67 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t159 - t164
+            + t167 - t169;
+        let t178 = t68 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t161
+            - t171 + t15 * t151;
+        let t179 = t69 - ((t19.1 * t19.0 * t158 - t38 * t155) + t16 * t163);
+        let t180 = t18 * t163 - t165 - t70;
+        let t181 = t175 - t176;
+        let t182 = t103 * (t175 + t176);
+        let t183 = t103 * t35 * t181 - t112 * t17.1 * t17.0 * t178;
+        let t184 = t17.1 * t179 - t17.0 * t180;
+        let t185 = t17.0 * t179 + t17.1 * t180;
+        let t186 = t17.1 * t172 - t17.0 * t173;
+        let t187 = t17.0 * t172 + t17.1 * t173;
+        let t188 = t183;
+        let t189 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t190 = t189 * t186;
+        let t191 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t192 = t53 + nalgebra::convert::<f64, T>(0.655297665_f64) + t186;
+        let t193 = t54 - t174;
+        let t194 = t187 - t55;
+        let t195 = t56 + t182 + t183;
+        let t196 = t57 + t191 + t177 + t190;
+        let t197 = t58 + t191 + t182 - t188 + t190;
+        (
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
+        )
+    };
+    let (
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+    ) = {
+        let t198 = t15 * t174 - t184 - t59;
+        let t199 = t17.1 * t17.0 * t181 + t35 * t178 - t16 * t187 - t60;
+        let t200 = t61 + t185;
+        let t201 = t195 - t196;
+        let t202 = t103 * (t195 + t196);
+        let t203 = t103 * t32 * t201 - t112 * t14.1 * t14.0 * t198;
+        let t204 = t14.0 * t199;
+        let t205 = t14.1 * t200;
+        let t206 = t14.1 * t199 + t14.0 * t200;
+        let t207 = t14.1 * t192 - t14.0 * t193;
+        let t208 = t14.0 * t192 + t14.1 * t193;
+        let t209 = t203;
+        let t210 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t211 = t210 * t194;
+        let t212 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t213 = t207 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t214 = t49 + nalgebra::convert::<f64, T>(3.530036632_f64) + t194;
+        let t215 = t50 + t208;
+        let t216 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t212 + t202
+            + t203 + t211;
+        let t217 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t197;
+        let t218 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t212 + t202 - t209
+            + t211;
+        let t219 = t13 * t207 - t206 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t220 = t51 + t14.1 * t14.0 * t201 + t32 * t198;
+        let t221 = t52 + t13 * t208 - ((t204 - t205));
+        let t222 = t216 - t217;
+        let t223 = t103 * (t216 + t217);
+        let t224 = t11.1 * t213 + t11.0 * t214;
+        let t225 = (t103 * t29 * t222 - t112 * t11.1 * t11.0 * t219);
+        let t226 = (t11.0 * t220 + t11.1 * t221);
+        let t227 = t47 + t224;
+        let t228 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t215;
+        let t229 = t10.1 * t227;
+        let t230 = t10.0 * t228;
+        (
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+        )
+    };
+    let (
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+    ) = {
+        let t231 = t229 - t230;
+        let t232 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t233 = nalgebra::convert::<f64, T>(0.03340002_f64) + t116
+            - nalgebra::convert::<f64, T>(0.01625_f64)
+            + nalgebra::convert::<f64, T>(2.5180503_f64) + t231;
+        let t234 = nalgebra::convert::<f64, T>(0.124_f64);
+        let t235 = crate::trig::sin_cos(q[2]);
+        let t236 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t23.0 * t111 + t99 * t23.1
+            + t10.0 * t227 + t10.1 * t228);
+        let t237 = t10.1 * t228 + t10.0 * t227;
+        let t238 = t11.1 * t214 - t11.0 * t213;
+        let t239 = t224;
+        let t240 = t10.1 * t238;
+        let t241 = t14.1 * t193 + t14.0 * t192;
+        let t242 = t206 - t12 * t207;
+        let t243 = t11.0 * t241;
+        let t244 = (t11.0 * t242 - t11.1 * t197);
+        let t245 = t10.1 * t11.1 * t241 + t10.0 * t207;
+        let t246 = t10.1 * t207 - t10.0 * t11.1 * t241;
+        let t247 = t17.1 * t173 + t17.0 * t172;
+        let t248 = t177 + t16 * t186;
+        let t249 = t14.1 * t184 + t14.0 * t248 + t12 * t14.0 * t247;
+        let t250 = t11.0 * t186 - t11.1 * t14.1 * t247;
+        let t251 = (t11.0 * t14.1 * t247 + t11.1 * t186);
+        let t252 = (t11.0 * t249 - t11.1 * t185);
+        let t253 = t10.1 * t250 + t10.0 * t14.0 * t247;
+        let t254 = t10.0 * t250 - t10.1 * t14.0 * t247;
+        let t255 = t19.1 * t150 + t19.0 * t149;
+        let t256 = t15 * t162;
+        let t257 = t161 - t171;
+        let t258 = t154 - t16 * t162;
+        let t259 = t170 * t255 - t165;
+        let t260 = t17.0 * t257;
+        let t261 = t17.1 * t258;
+        let t262 = t17.1 * t257 - t17.0 * t258;
+        let t263 = t16 * t17.0 * t255 - t259;
+        (
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
+        )
+    };
+    let (
+        t264,
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+    ) = {
+        let t264 = t256 + t260 + t261;
+        let t265 = t14.1 * t17.1 * t255 + t14.0 * t162;
+        let t266 = t14.1 * t162 - t14.0 * t17.1 * t255;
+        let t267 = t14.1 * t262 - t14.0 * t263 - t12 * t266;
+        let t268 = t11.1 * t265 + t11.0 * t17.0 * t255;
+        let t269 = (t11.1 * t17.0 * t255 - t11.0 * t265);
+        let t270 = (t11.0 * t267 - t11.1 * t264);
+        let t271 = t10.1 * t268 + t10.0 * t266;
+        let t272 = t10.1 * t266 - t10.0 * t268;
+        let t273 = t146 * t20.1 - t20.0 * t132;
+        let t274 = (t19.0 * t144 - t19.1 * t137);
+        let t275 = t15 * t19.0 * t273;
+        let t276 = t16 * t147;
+        let t277 = t170 * t19.1 * t273;
+        let t278 = t19.1 * t144 + t19.0 * t137 - t170 * t19.0 * t273;
+        let t279 = t145 - t16 * t19.0 * t273;
+        let t280 = t17.0 * t278;
+        let t281 = t17.1 * t279;
+        let t282 = t17.1 * t278 - t17.0 * t279;
+        let t283 = t17.1 * t19.1 * t273 - t17.0 * t147;
+        let t284 = t17.0 * t19.1 * t273 + t17.1 * t147;
+        let t285 = (t274 + t276 + t277) - t16 * t284;
+        let t286 = t275 + t280 + t281;
+        let t287 = t14.1 * t283 - t14.0 * t19.0 * t273;
+        let t288 = t14.0 * t283 + t14.1 * t19.0 * t273;
+        let t289 = t14.1 * t282 - t14.0 * t285 - t12 * t288;
+        let t290 = t11.1 * t287 + t11.0 * t284;
+        let t291 = (t11.0 * t287 - t11.1 * t284);
+        let t292 = (t11.0 * t289 - t11.1 * t286);
+        let t293 = t10.1 * t290 - t10.0 * t288;
+        let t294 = t10.0 * t290 + t10.1 * t288;
+        let t295 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t296 = t125 * t21.1 - t295 * t21.0;
+        (
+            t264,
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+        )
+    };
+    let (
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
+        t306,
+        t307,
+        t308,
+        t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+    ) = {
+        let t297 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t298 = t297 + t25 * t126;
+        let t299 = t20.1 * t123 + t20.0 * t298;
+        let t300 = t20.0 * t123 - t20.1 * t298;
+        let t301 = t19.1 * t20.1 * t296 + t19.0 * t126;
+        let t302 = t19.0 * t20.1 * t296 - t19.1 * t126;
+        let t303 = (t19.0 * t299 + t19.1 * t124);
+        let t304 = t15 * t302;
+        let t305 = t16 * t20.0 * t296;
+        let t306 = t170 * t301;
+        let t307 = t19.1 * t299 - t19.0 * t124 - t170 * t302;
+        let t308 = t300 - t16 * t302;
+        let t309 = t17.0 * t307;
+        let t310 = t17.1 * t308;
+        let t311 = t17.1 * t307 - t17.0 * t308;
+        let t312 = t17.1 * t301 - t17.0 * t20.0 * t296;
+        let t313 = t17.0 * t301 + t17.1 * t20.0 * t296;
+        let t314 = (t303 + t305 + t306) - t16 * t313;
+        let t315 = t304 + t309 + t310;
+        let t316 = t14.1 * t312 - t14.0 * t302;
+        let t317 = t14.0 * t312 + t14.1 * t302;
+        let t318 = t14.1 * t311 - t14.0 * t314 - t12 * t317;
+        let t319 = t11.1 * t316 + t11.0 * t313;
+        let t320 = (t11.0 * t316 - t11.1 * t313);
+        let t321 = (t11.0 * t318 - t11.1 * t315);
+        let t322 = t10.1 * t319 - t10.0 * t317;
+        let t323 = t10.0 * t319 + t10.1 * t317;
+        let t324 = t114 * t23.1 + t23.0 * t111;
+        let t325 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t326 = t105 * t24.1 - t325 * t24.0;
+        let t327 = t106;
+        let t328 = t23.1 * t326;
+        let t329 = nalgebra::convert::<f64, T>(9.81_f64);
+        (
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+        )
+    };
+    let (
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
+    ) = {
+        let t330 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t331 = t330 * t11.0 * t14.1 * t17.1 - t329 * t11.1 * t17.0;
+        let t332 = t329 * t11.1 * t17.1 + t329 * t11.0 * t14.1 * t17.0;
+        let t333 = t19.1 * t331 - t329 * t11.0 * t14.0 * t19.0;
+        let t334 = t329 * t11.0 * t14.0 * t19.1 + t19.0 * t331;
+        let t335 = t20.1 * t333 - t20.0 * t332;
+        let t336 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t338 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t339 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t340 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t341 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t342 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t343 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t344 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t345 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t346 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t347 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t348 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t349 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t350 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t351 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t352 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t353 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t354 = t48 + t223 - t225 + t9 * t231;
+        let t355 = t9 * t10.0 * t238 - t226;
+        let t356 = t9 * t246 - t244;
+        let t357 = t9 * t254 - t252;
+        let t358 = t9 * t272 - t270;
+        let t359 = t9 * t294 - t292;
+        let t360 = t9 * t323 - t321;
+        let t361 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
+        let t362 = t361 + t107 + t110 - t22 * t116;
+        (
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+        )
+    };
+    let (
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
+        t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+    ) = {
+        let t363 = t108 + t22 * t23.0 * t326;
+        let t364 = t204 - t205 - t13 * t241;
+        let t365 = t14.0 * t184 - t14.1 * t248 - t13 * t14.1 * t247;
+        let t366 = t14.0 * t262 + t14.1 * t263 - t13 * t265;
+        let t367 = t14.0 * t282 + t14.1 * t285 + t13 * t287;
+        let t368 = t14.0 * t311 + t14.1 * t314 + t13 * t316;
+        let t369 = t256 + t260 + t261;
+        let t370 = t275 + t280 + t281;
+        let t371 = t304 + t309 + t310;
+        let t372 = t274 + t276 + t277;
+        let t373 = t303 + t305 + t306;
+        let t374 = t9 * nu[1] * t10.1;
+        let t375 = nu[1] + nu[3];
+        let t376 = nu[2] * t11.0;
+        let t377 = nu[4] * t14.0 - t11.0 * t14.1 * t375;
+        let t378 = nu[4] * t14.1 + t11.0 * t14.0 * t375;
+        let t379 = nu[5] + t11.1 * t375;
+        let t380 = t17.1 * t379;
+        let t381 = t17.1 * t377 + t17.0 * t379;
+        let t382 = t17.0 * t377;
+        let t383 = t380 - t382;
+        let t384 = nu[6] - t378;
+        let t385 = t19.1 * t381 - t19.0 * t384;
+        let t386 = t19.1 * t384 + t19.0 * t381;
+        let t387 = nu[7] + t380 - t382;
+        let t388 = t20.1 * t385 + t20.0 * t387;
+        let t389 = t20.1 * t387 - t20.0 * t385;
+        let t390 = nu[8] + t386;
+        let t391 = t21.1 * t388 + t21.0 * t390;
+        let t392 = t21.1 * t390 - t21.0 * t388;
+        let t393 = nu[9] - t389;
+        let t394 = t22 * nu[1] * t23.1;
+        let t395 = nu[1] + nu[10];
+        (
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+        )
+    };
+    let (
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
+    ) = {
+        let t396 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t375;
+        let t397 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t375;
+        let t398 = t337 * t11.1 * t375;
+        let t399 = t51 * nu[4];
+        let t400 = (t50 * t11.1 * t375 - t49 * nu[4]);
+        let t401 = t56 * t377;
+        let t402 = t59 * t378;
+        let t403 = t60 * t379;
+        let t404 = (t54 * t379 + t341 * t378);
+        let t405 = t65 * t381;
+        let t406 = t68 * t383;
+        let t407 = t69 * t384;
+        let t408 = (t63 * t384 - t343 * t383);
+        let t409 = t74 * t385;
+        let t410 = t77 * t386;
+        let t411 = t78 * t387;
+        let t412 = (t72 * t387 - t344 * t386);
+        let t413 = (t71 * t386 - t346 * t385);
+        let t414 = t82 * t388;
+        let t415 = t85 * t389;
+        let t416 = t86 * t390;
+        let t417 = (t348 * t389
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t390);
+        let t418 = t94 * t393;
+        let t419 = t129 * t392;
+        let t420 = t295 * t393;
+        let t421 = (t89 * t393 + t419);
+        let t422 = t101 * nu[11];
+        let t423 = t99 * t24.1 * t395;
+        let t424 = t325 * nu[11];
+        let t425 = (t423 - t98 * nu[11]);
+        let t426 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
+        let t427 = nu[1]
+            * (t233 - nalgebra::convert::<f64, T>(1.772394186_f64)
+                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
+        let t428 = t325 * nu[11] * t24.0;
+        (
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
+        )
+    };
+    let (
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
+        t447,
+        t448,
+        t449,
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
+    ) = {
+        let t429 = t105 * nu[11] * t24.1;
+        let t430 = t429 - t428;
+        let t431 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
+            * t24.1 * t24.0
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t46
+            - t104 * nu[11] * t45);
+        let t432 = t109 * t430;
+        let t433 = t432 - t431;
+        let t434 = nu[10] * t23.0 * t111;
+        let t435 = t23.1 * t430;
+        let t436 = t114 * nu[10] * t23.1;
+        let t437 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
+            * t21.0;
+        let t438 = t119 * nu[9] * t43;
+        let t439 = t120 * nu[9] * t42;
+        let t440 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t43;
+        let t441 = t117 * nu[9] * t42;
+        let t442 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t21.1
+            * t21.0;
+        let t443 = t351 * nu[9] * t21.0 + t122 * nu[9] * t21.1;
+        let t444 = t122 * nu[9] * t21.0 - t94 * nu[9] * t21.1;
+        let t445 = t295 * nu[9] * t21.0;
+        let t446 = t88 * nu[9] * t21.1;
+        let t447 = t125 * nu[9] * t21.0;
+        let t448 = t125 * nu[9] * t21.1;
+        let t449 = t448 - t445;
+        let t450 = t446 + t447;
+        let t451 = (t439 - t437 - t438);
+        let t452 = t444;
+        let t453 = t130 * t449;
+        let t454 = t453 - t451;
+        let t455 = t25 * t450;
+        let t456 = t441 - t440 + t442 - t455;
+        let t457 = t439 - t437 - t438 - nalgebra::convert::<f64, T>(0.176_f64) * t449;
+        let t458 = t103 * (t439 - t437 - t438 + t453);
+        let t459 = t112 * nu[8] * t20.1 * t20.0 * t141;
+        let t460 = t103 * t41 * t457;
+        let t461 = t26 * nu[8] * t40 * t138;
+        (
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
+            t448,
+            t449,
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
+        )
+    };
+    let (
+        t462,
+        t463,
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
+    ) = {
+        let t462 = t112 * nu[8] * t39 * t138;
+        let t463 = t26 * t20.1 * t20.0 * t443;
+        let t464 = nu[8] * t40 * t141;
+        let t465 = nu[8] * t39 * t141;
+        let t466 = t20.1 * t20.0 * t457;
+        let t467 = t350 * nu[8] * t20.1 * t20.0 * t138;
+        let t468 = t41 * t443;
+        let t469 = t20.1 * t456 - nu[8] * t20.0 * t139 - nu[8] * t20.1 * t140
+            + t20.0 * t444;
+        let t470 = nu[8] * t20.1 * t139 + t20.0 * t456 - nu[8] * t20.0 * t140
+            - t20.1 * t444;
+        let t471 = nu[8] * t20.0 * t132;
+        let t472 = t20.1 * t449;
+        let t473 = t146 * nu[8] * t20.1;
+        let t474 = t472 - t471 + t473;
+        let t475 = nu[8] * t20.1 * t132 + t20.0 * t449 + t146 * nu[8] * t20.0;
+        let t476 = (t460 - t459 + t461 - t462 + t463);
+        let t477 = t458 - t476;
+        let t478 = t465 - t464 + t466 - t467 - t468;
+        let t479 = t470;
+        let t480 = t458 - t459 + t460 + t461 - t462 + t463 - t454;
+        let t481 = t103 * (t453 - t451 + t458 - t459 + t460 + t461 - t462 + t463);
+        let t482 = t112 * nu[7] * t19.1 * t19.0 * t158;
+        let t483 = t103 * t38 * t480;
+        let t484 = t26 * nu[7] * t37 * t155;
+        let t485 = t112 * nu[7] * t36 * t155;
+        let t486 = t26 * t19.1 * t19.0 * t469;
+        let t487 = nu[7] * t19.0 * t149;
+        let t488 = t19.1 * t474;
+        let t489 = nu[7] * t19.1 * t150;
+        let t490 = t19.0 * t450;
+        let t491 = t488 - t487 - t489 + t490;
+        let t492 = nu[7] * t19.1 * t149 + t19.0 * t474 - nu[7] * t19.0 * t150
+            - t19.1 * t450;
+        let t493 = (t483 - t482 - t484 + t485 + t486);
+        let t494 = (nu[7] * t36 * t158 - nu[7] * t37 * t158 + t19.1 * t19.0 * t480
+            + t350 * nu[7] * t19.1 * t19.0 * t155 - t38 * t469);
+        (
+            t462,
+            t463,
+            t464,
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+        )
+    };
+    let (
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
+        t504,
+        t505,
+        t506,
+        t507,
+        t508,
+        t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+    ) = {
+        let t495 = (nu[7] * t19.1 * t156 + t19.0 * t478 - nu[7] * t19.0 * t157
+            - t19.1 * t470);
+        let t496 = t492;
+        let t497 = t166 * t475;
+        let t498 = t168 * t491;
+        let t499 = t481 - t493 + t497 - t498;
+        let t500 = t19.1 * t478 - nu[7] * t19.0 * t156 - nu[7] * t19.1 * t157
+            + t19.0 * t470 - t170 * t491 + t15 * t475;
+        let t501 = t16 * t492;
+        let t502 = t494 + t501;
+        let t503 = t18 * t492;
+        let t504 = t503 - t495;
+        let t505 = t481 - t482 + t483 - t484 + t485 + t486 + t497
+            - ((t458 - t476 - t498));
+        let t506 = t103
+            * (t458 - t476 + t481 - t482 + t483 - t484 + t485 + t486 + t497 - t498);
+        let t507 = t112 * nu[6] * t17.1 * t17.0 * t181;
+        let t508 = t103 * t35 * t505;
+        let t509 = t26 * nu[6] * t34 * t178;
+        let t510 = t112 * nu[6] * t33 * t178;
+        let t511 = t112 * t17.1 * t17.0 * t500;
+        let t512 = nu[6] * t34 * t181;
+        let t513 = nu[6] * t33 * t181;
+        let t514 = t17.1 * t17.0 * t505;
+        let t515 = t350 * nu[6] * t17.1 * t17.0 * t178;
+        let t516 = t35 * t500;
+        let t517 = nu[6] * t17.1 * t179 - t17.0 * t502 - nu[6] * t17.0 * t180
+            + t17.1 * t504;
+        let t518 = nu[6] * t17.0 * t172;
+        let t519 = t17.1 * t491;
+        let t520 = nu[6] * t17.1 * t172;
+        let t521 = t17.0 * t491;
+        let t522 = nu[6] * t17.0 * t173;
+        let t523 = t17.1 * t475;
+        let t524 = nu[6] * t17.1 * t173;
+        let t525 = t17.0 * t475;
+        let t526 = t519 - t518 - t524 - t525;
+        let t527 = t520 + t521 - t522 + t523;
+        (
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
+            t504,
+            t505,
+            t506,
+            t507,
+            t508,
+            t509,
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+            t527,
+        )
+    };
+    let (
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+        t558,
+        t559,
+        t560,
+    ) = {
+        let t528 = (t508 - t507 + t509 - t510 - t511);
+        let t529 = t517;
+        let t530 = t189 * t526;
+        let t531 = t506 - t528 + t530;
+        let t532 = (nu[6] * t17.0 * t179 + t17.1 * t502 + nu[6] * t17.1 * t180
+            + t17.0 * t504) - t501;
+        let t533 = t16 * t527;
+        let t534 = t513 - t512 + t514 - t515 + t516 - t533;
+        let t535 = t506 - t507 + t508 + t509 - t510 - t511
+            - ((t481 - t493 + t497 - t498 + t530));
+        let t536 = t103
+            * (t481 - t493 + t497 - t498 + t506 - t507 + t508 + t509 - t510 - t511
+                + t530);
+        let t537 = t112 * nu[5] * t14.1 * t14.0 * t201;
+        let t538 = t103 * t32 * t535;
+        let t539 = t26 * nu[5] * t31 * t198;
+        let t540 = t112 * nu[5] * t30 * t198;
+        let t541 = t112 * t14.1 * t14.0 * t532;
+        let t542 = nu[5] * t31 * t201;
+        let t543 = nu[5] * t30 * t201;
+        let t544 = t14.1 * t14.0 * t535;
+        let t545 = t350 * nu[5] * t14.1 * t14.0 * t198;
+        let t546 = t32 * t532;
+        let t547 = nu[5] * t14.0 * t192;
+        let t548 = t14.1 * t526;
+        let t549 = nu[5] * t14.1 * t193;
+        let t550 = t14.0 * t492;
+        let t551 = t548 - t547 - t549 - t550;
+        let t552 = nu[5] * t14.1 * t192 + t14.0 * t526 - nu[5] * t14.0 * t193
+            + t14.1 * t492;
+        let t553 = (nu[5] * t14.1 * t199 + t14.0 * t534 + nu[5] * t14.0 * t200
+            - t14.1 * t517);
+        let t554 = t210 * t527;
+        let t555 = t13 * t552;
+        let t556 = t103
+            * (t506 - t528 + t530 + t536 - t537 + t538 + t539 - t540 - t541 + t554);
+        let t557 = nu[4] * t11.0 * t213;
+        let t558 = t11.1 * t551;
+        let t559 = nu[4] * t11.1 * t214;
+        let t560 = t11.0 * t527;
+        (
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+            t558,
+            t559,
+            t560,
+        )
+    };
+    let (
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
+        t589,
+        t590,
+        t591,
+        t592,
+        t593,
+    ) = {
+        let t561 = t558 - t557 + t559 + t560;
+        let t562 = (t103 * t29 * (t536 - t537 + t538 + t539 - t540 - t541 + t554 - t531)
+            - t112 * nu[4] * t11.1 * t11.0 * t222 + t26 * nu[4] * t28 * t219
+            - t112 * nu[4] * t27 * t219
+            - t112 * t11.1 * t11.0
+                * (t13 * t551
+                    - ((t14.1 * t534 - nu[5] * t14.0 * t199 + nu[5] * t14.1 * t200
+                        + t14.0 * t517))));
+        let t563 = t556 - t562;
+        let t564 = nu[3] * t10.0 * t227;
+        let t565 = t10.1 * t561;
+        let t566 = nu[3] * t10.1 * t228;
+        let t567 = t10.0 * t552;
+        let t568 = (nu[10] * t23.1 * t111 + t23.0 * t430 - t114 * nu[10] * t23.0
+            + nu[3] * t10.1 * t227 + t10.0 * t561 - nu[3] * t10.0 * t228 + t10.1 * t552);
+        let t569 = t227 * t375;
+        let t570 = t228 * t375;
+        let t571 = t552;
+        let t572 = t11.1 * t216 * t375;
+        let t573 = t11.0 * t219 * t375;
+        let t574 = t11.1 * t219 * t375;
+        let t575 = t11.0 * t217 * t375;
+        let t576 = t11.0 * t215 * t375;
+        let t577 = t11.1 * t215 * t375;
+        let t578 = t11.1 * t218 * t375;
+        let t579 = nu[4] * t221;
+        let t580 = nu[4] * t220;
+        let t581 = t11.0 * t218 * t375;
+        let t582 = nu[4] * t213;
+        let t583 = nu[4] * t214;
+        let t584 = t11.1 * t214 * t375 - ((t11.0 * t213 * t375 - t11.1 * t214 * t375))
+            - t11.0 * t213 * t375;
+        let t585 = t195 * t378;
+        let t586 = t198 * t377;
+        let t587 = t198 * t378;
+        let t588 = t196 * t377;
+        let t589 = t194 * t377;
+        let t590 = t194 * t378;
+        let t591 = t197 * t378;
+        let t592 = t200 * t379;
+        let t593 = t199 * t379;
+        (
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+        )
+    };
+    let (
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
+        t600,
+        t601,
+        t602,
+        t603,
+        t604,
+        t605,
+        t606,
+        t607,
+        t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
+        t620,
+        t621,
+        t622,
+        t623,
+        t624,
+        t625,
+        t626,
+    ) = {
+        let t594 = t197 * t377;
+        let t595 = t192 * t379;
+        let t596 = t193 * t379;
+        let t597 = t193 * t378 + t192 * t377 + (t192 * t377 + t193 * t378);
+        let t598 = t175 * t383;
+        let t599 = t178 * t381;
+        let t600 = t178 * t383;
+        let t601 = t176 * t381;
+        let t602 = t174 * t381;
+        let t603 = t174 * t383;
+        let t604 = t177 * t383;
+        let t605 = t180 * t384;
+        let t606 = t179 * t384;
+        let t607 = t177 * t381;
+        let t608 = t172 * t384;
+        let t609 = t173 * t384;
+        let t610 = t475;
+        let t611 = t173 * t383 + t172 * t381 + (t172 * t381 + t173 * t383);
+        let t612 = t152 * t386;
+        let t613 = t155 * t385;
+        let t614 = t155 * t386;
+        let t615 = t153 * t385;
+        let t616 = t151 * t385;
+        let t617 = t151 * t386;
+        let t618 = t154 * t386;
+        let t619 = t157 * t387;
+        let t620 = t156 * t387;
+        let t621 = t154 * t385;
+        let t622 = t149 * t387;
+        let t623 = t150 * t387;
+        let t624 = t149 * t385 - t150 * t386 - ((t150 * t386 - t149 * t385));
+        let t625 = t135 * t389;
+        let t626 = t138 * t388;
+        (
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
+            t600,
+            t601,
+            t602,
+            t603,
+            t604,
+            t605,
+            t606,
+            t607,
+            t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
+            t620,
+            t621,
+            t622,
+            t623,
+            t624,
+            t625,
+            t626,
+        )
+    };
+    let (
+        t627,
+        t628,
+        t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
+        t651,
+        t652,
+        t653,
+        t654,
+        t655,
+        t656,
+        t657,
+        t658,
+        t659,
+    ) = {
+        let t627 = t138 * t389;
+        let t628 = t136 * t388;
+        let t629 = t134 * t388;
+        let t630 = t134 * t389;
+        let t631 = t137 * t389;
+        let t632 = t140 * t390;
+        let t633 = t139 * t390;
+        let t634 = t137 * t388;
+        let t635 = t132 * t390;
+        let t636 = t146 * t390;
+        let t637 = t132 * t388 - t133 * t389 - ((t146 * t389 - t132 * t388));
+        let t638 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t391;
+        let t639 = t129 * t391;
+        let t640 = t122 * t393;
+        let t641 = t125 * t393;
+        let t642 = t119 * t392;
+        let t643 = t642 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t391
+            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t393;
+        let t644 = t421 - t419 + t641;
+        let t645 = t641 - ((t421 - t419));
+        let t646 = t88 * t391 - t89 * t392 - ((t125 * t392 - t295 * t391));
+        let t647 = t111 * t395;
+        let t648 = t114 * t395;
+        let t649 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t395;
+        let t650 = t99 * t24.0 * t395;
+        let t651 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
+        let t652 = t105 * nu[11];
+        let t653 = t104 * t24.1 * t395;
+        let t654 = t423 - t425 + t652;
+        let t655 = t652 - ((t423 - t425));
+        let t656 = t105 * t24.1 * t395 - ((t97 * t24.0 * t395 - t98 * t24.1 * t395))
+            - t325 * t24.0 * t395;
+        let t657 = t7 * t656;
+        let t658 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
+        let t659 = nu[0] * t10.0;
+        (
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
+            t651,
+            t652,
+            t653,
+            t654,
+            t655,
+            t656,
+            t657,
+            t658,
+            t659,
+        )
+    };
+    let (
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+    ) = {
+        let t660 = t374 - t659;
+        let t661 = t11.1 * t658;
+        let t662 = t661 - t376;
+        let t663 = nu[2] * t11.1 + t11.0 * t658;
+        let t664 = t13 * nu[4] - t376 + t661;
+        let t665 = t374 + t13 * t11.0 * t375 - t659;
+        let t666 = t14.1 * t665;
+        let t667 = t14.1 * t664 + t14.0 * t665;
+        let t668 = t14.0 * t664;
+        let t669 = t666 - t668;
+        let t670 = t15 * t379 + t666 - t668;
+        let t671 = t663 - t16 * t378;
+        let t672 = t17.1 * t667;
+        let t673 = t17.0 * t671;
+        let t674 = t17.1 * t671;
+        let t675 = t672 + t673;
+        let t676 = t17.0 * t667;
+        let t677 = t674 - t676;
+        let t678 = t672 - t170 * t384 + t673;
+        let t679 = t674 - t16 * t384 - t676;
+        let t680 = t18 * t381 + t15 * t383 - t670;
+        let t681 = t19.1 * t678 - t19.0 * t680;
+        let t682 = t19.1 * t680 + t19.0 * t678;
+        let t683 = t20.1 * t679;
+        let t684 = t20.1 * t681 + t20.0 * t679;
+        let t685 = t20.0 * t681;
+        let t686 = t683 - t685;
+        let t687 = t9 * t390 + t683 - t685;
+        let t688 = t682 - t25 * t389;
+        let t689 = t21.1 * t684 + t21.0 * t688;
+        let t690 = t21.1 * t688 - t21.0 * t684;
+        let t691 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
+        let t692 = nu[0] * t23.0;
+        (
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+        )
+    };
+    let (
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+    ) = {
+        let t693 = t394 + t692;
+        let t694 = nalgebra::convert::<f64, T>(0.08_f64) * t395 - t394 - t692;
+        let t695 = t24.1 * t691 - nu[2] * t24.0;
+        let t696 = t49 * t660;
+        let t697 = t338 * t663;
+        let t698 = t340 * t663;
+        let t699 = t341 * t669;
+        let t700 = t342 * t670;
+        let t701 = t343 * t677;
+        let t702 = t72 * t679;
+        let t703 = t344 * t682;
+        let t704 = t3 * t679;
+        let t705 = t347 * t682;
+        let t706 = t348 * t686;
+        let t707 = t125 * t687;
+        let t708 = t90 * t689;
+        let t709 = t88 * t687;
+        let t710 = t91 * t391 - t93 * t392 - t418 + t707 - t129 * t690;
+        let t711 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t392 - t93 * t391
+            - t95 * t393 + t708 + t709;
+        let t712 = t421 + t5 * t689;
+        let t713 = t5 * t690;
+        let t714 = t713 - ((t90 * t391 - t420));
+        let t715 = (t88 * t392 + t125 * t391) + t349 * t687;
+        let t716 = t99 * t695;
+        let t717 = t325 * t694;
+        let t718 = t8 * (nu[2] * t24.1 + t24.0 * t691);
+        let t719 = (t114 * t24.0 * t395 + t424) - t718;
+        let t720 = t24.1 * (t8 * t695 - t425);
+        let t721 = t24.0 * t719;
+        let t722 = t96 * t395 + (t325 * t24.1 * t395 + t98 * t24.0 * t395) - t6 * t693
+            + t8 * t694;
+        let t723 = t23.0 * (t6 * t691 + t720 - t721);
+        let t724 = t23.1 * t722;
+        let t725 = t21.1 * t710;
+        (
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+        )
+    };
+    let (
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
+        t736,
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+        t742,
+        t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
+    ) = {
+        let t726 = t21.0 * t711;
+        let t727 = t21.1 * t712;
+        let t728 = t21.0 * t712;
+        let t729 = t21.1 * t714;
+        let t730 = t21.0 * t714;
+        let t731 = t414 + t415 - t416 - t705 + t706 + t725 - t726;
+        let t732 = t85 * t388 + t83 * t389 - t87 * t390 - t81 * t684 - t80 * t682
+            - ((t92 * t393 - t94 * t391 - t95 * t392 + t88 * t690 + t125 * t689))
+            - t25 * (t728 + t729);
+        let t733 = t4 * t684 - t417 + t727 - t730;
+        let t734 = (t81 * t388 + nalgebra::convert::<f64, T>(0.09996_f64) * t390)
+            + t4 * t686 + t715;
+        let t735 = t20.1 * t731;
+        let t736 = t20.0 * t732;
+        let t737 = t20.1 * t733;
+        let t738 = t20.0 * t733;
+        let t739 = t20.1 * t734;
+        let t740 = t20.0 * t734;
+        let t741 = t409 + t410 - t411 + t702 - t703 + t735 - t736;
+        let t742 = t79 * t387 - t77 * t385 - t75 * t386 - t73 * t681 + t345 * t679
+            - ((t84 * t390 - t86 * t388 - t87 * t389 + t80 * t686 + t347 * t684
+                + t21.0 * t710 + t21.1 * t711 + t25 * t715));
+        let t743 = t3 * t681 - t412 + t737 - t740;
+        let t744 = (t345 * t387 - t73 * t385) + t3 * t682
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t682
+                - ((t80 * t389 + t347 * t388)) + t728 + t729);
+        let t745 = t19.1 * t741;
+        let t746 = t19.0 * t742;
+        let t747 = t19.1 * t743;
+        let t748 = t19.0 * t744;
+        let t749 = t19.0 * t743 - t19.1 * t744;
+        let t750 = t170 * t749;
+        let t751 = t405 + t406 + t407 - t700 - t701 + t745 - t746 - t750;
+        let t752 = t68 * t381 + t66 * t383 - t70 * t384 - t78 * t385 - t79 * t386
+            + t76 * t387 + t64 * t675 - t62 * t670 + t71 * t682 - t346 * t681
+            + t20.0 * t731 + t20.1 * t732 - t16 * t749;
+        let t753 = t2 * t675 - t408 + t747 + t748;
+        let t754 = t2 * t677
+            - ((t64 * t381 + nalgebra::convert::<f64, T>(0.1908284_f64) * t384)) - t413
+            + t704 + t738 + t739;
+        let t755 = (t62 * t383 + t342 * t381)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t670 - t749;
+        let t756 = t17.1 * t751;
+        let t757 = t17.0 * t752;
+        let t758 = t17.1 * t753;
+        (
+            t726,
+            t727,
+            t728,
+            t729,
+            t730,
+            t731,
+            t732,
+            t733,
+            t734,
+            t735,
+            t736,
+            t737,
+            t738,
+            t739,
+            t740,
+            t741,
+            t742,
+            t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+        )
+    };
+    let (
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
+        t766,
+        t767,
+        t768,
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+    ) = {
+        let t759 = t17.0 * t753;
+        let t760 = t17.1 * t754;
+        let t761 = t17.0 * t754;
+        let t762 = t57 * t378 - t59 * t377 - t61 * t379 - t55 * t667 - t53 * t663
+            - ((t69 * t381 - t70 * t383 + t67 * t384 - t62 * t677 - t342 * t675
+                - ((t19.0 * t741 + t19.1 * t742)) - t16 * (t704 - t413 + t738 + t739)
+                - t170 * (t747 + t748))) - t16 * (t759 + t760);
+        let t763 = t1 * t667 - t404 + t758 - t761;
+        let t764 = (t55 * t377 + nalgebra::convert::<f64, T>(0.08877_f64) * t379)
+            + t1 * t669 - t755;
+        let t765 = t14.1 * (t401 - t402 - t403 + t698 + t699 + t756 - t757);
+        let t766 = t14.0 * t762;
+        let t767 = t14.1 * t763;
+        let t768 = t14.0 * t763;
+        let t769 = t14.1 * t764;
+        let t770 = t14.0 * t764;
+        let t771 = t12 * (t768 + t769);
+        let t772 = (t339 * nu[4] - t338 * t11.0 * t375) + t0 * t663
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t663
+                - ((t53 * t378 - t340 * t377)) + t759 + t760);
+        let t773 = t11.1 * (t0 * t662 - t400 + t767 - t770);
+        let t774 = t11.0 * t772;
+        let t775 = t47 * t375 - ((t339 * t11.1 * t375 - t49 * t11.0 * t375)) + t768
+            + t769 + nalgebra::convert::<f64, T>(5.616_f64) * t660;
+        let t776 = t10.0
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t658 - t396 + t773 + t774);
+        let t777 = t10.1 * t775;
+        let t778 = nalgebra::convert::<f64, T>(16.787002_f64) * t660;
+        let t779 = t775;
+        let t780 = t778 - t569 - t571 - t779;
+        let t781 = t569 + t571 + (t778 - t779);
+        let t782 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t658;
+        let t783 = t558 - t396 - t557 + t559 + t560 - t570 + t773 + t774 - t782;
+        let t784 = t558 - t557 + t559 + t560 - t570 - ((t773 - t396 + t774 - t782));
+        let t785 = t215 * t662;
+        let t786 = t215 * t663;
+        let t787 = nalgebra::convert::<f64, T>(11.817002_f64) * t663;
+        let t788 = t213 * t660;
+        let t789 = t214 * t660;
+        let t790 = (t337 * t11.0 * t375
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t375
+            + t52 * nu[4] + t50 * t662 + t339 * t660
+            - ((t58 * t379 - t60 * t377 - t61 * t378 + t53 * t669 - t340 * t667
+                + t17.0 * t751 + t17.1 * t752 - t16 * t755)));
+        let t791 = t772;
+        (
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
+            t766,
+            t767,
+            t768,
+            t769,
+            t770,
+            t771,
+            t772,
+            t773,
+            t774,
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
+        )
+    };
+    let (
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+    ) = {
+        let t792 = t520 + t521 - t522 + t523 + t576 - t582 - t787 + t791;
+        let t793 = t520 + t521 - t522 + t523 - t582 - ((t576 - t787 + t791));
+        let t794 = nalgebra::convert::<f64, T>(11.171002_f64) * t662;
+        let t795 = t548 - t400 - t547 - t549 - t550 + t577 + t583 + t767 - t770 - t794;
+        let t796 = t548 - t547 - t549 - t550 + t583
+            - ((t577 - t400 + t767 - t770 - t794));
+        let t797 = t103 * t11.0
+            * (t543 - t542 + t544 - t545 + t546 - t572 + t573 - t578 - t579 + t785 - t788
+                - t790)
+            + t103 * t11.1
+                * (t398 - t397 + t399 - t553 + t555 - t574 + t575 + t580 + t581 - t696
+                    + t697 + t765 - t766 - t771 - t786 + t789);
+        let t798 = t103 * t11.1 * t792 - t352 * t11.0 * t795;
+        let t799 = t103 * t11.1 * t793 - t352 * t11.0 * t796;
+        let t800 = (t103 * t11.0
+            * (t543 - t542 + t544 - t545 + t546 - t578 - t579 - t788
+                - ((t573 - t572 + t785 - t790)))
+            + t103 * t11.1
+                * (t555 - t553 + t580 + t581 + t789
+                    - ((t398 - t397 + t399 - t574 + t575 - t696 + t697 + t765 - t766
+                        - t771 - t786))));
+        let t801 = t194 * t667;
+        let t802 = t194 * t669;
+        let t803 = nalgebra::convert::<f64, T>(11.171002_f64) * t669;
+        let t804 = t192 * t663;
+        let t805 = t193 * t663;
+        let t806 = t762;
+        let t807 = t764;
+        let t808 = t513 - t512 + t514 - t515 + t516 - t533 + t585 - t586 + t591 + t592
+            + t801 - t804 - t806;
+        let t809 = t513 - t512 + t514 - t515 + t516 - t533 + t591 + t592 - t804
+            - ((t585 - t586 + t801 - t806));
+        let t810 = t401 - t402 - t403 - t529 + t587 - t588 + t593 - t594 + t698 + t699
+            + t756 - t757 + t802 - t805;
+        let t811 = t593 - t529 - t594 - t805
+            - ((t401 - t402 - t403 + t587 - t588 + t698 + t699 + t756 - t757 + t802));
+        let t812 = t803 - t496 - t589 - t595 - t807;
+        let t813 = t496 + t595 + (t803 - t589 - t807);
+        let t814 = nalgebra::convert::<f64, T>(7.943002_f64) * t667;
+        let t815 = t519 - t404 - t518 - t524 - t525 - t590 - t596 + t758 - t761 - t814;
+        let t816 = t519 - t518 - t524 - t525 - t596
+            - ((t758 - t404 - t590 - t761 - t814));
+        let t817 = t103 * t14.1 * t812 - t352 * t14.0 * t815;
+        let t818 = t103 * t14.0 * t812 + t103 * t14.1 * t815;
+        let t819 = t103 * t14.1 * t813 + t352 * t14.0 * t816;
+        let t820 = t103 * t14.1 * t816 - t103 * t14.0 * t813;
+        let t821 = t11.0 * (t103 * t14.1 * t808 - t352 * t14.0 * t810 - t12 * t818)
+            - t352 * t11.1 * t531;
+        let t822 = t103 * t11.0 * t597 + t11.1 * t817;
+        let t823 = (t11.0 * (t103 * t14.1 * t809 - t352 * t14.0 * t811 - t12 * t820)
+            - t352 * t11.1
+                * (t506 - t528 + t530 - t200 * t377 - t199 * t378 + t193 * t669
+                    + t192 * t667
+                    - ((t199 * t378 + t200 * t377 - t192 * t667 - t193 * t669))));
+        let t824 = t174 * t675;
+        (
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+        )
+    };
+    let (
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
+    ) = {
+        let t825 = t174 * t677;
+        let t826 = nalgebra::convert::<f64, T>(7.943002_f64) * t677;
+        let t827 = t172 * t670;
+        let t828 = t173 * t670;
+        let t829 = t752;
+        let t830 = t754;
+        let t831 = t598 - t494 - t501 - t599 + t604 - t605 + t824 + t827 - t829;
+        let t832 = t604 - t494 - t501 - t605 + t827 - ((t598 - t599 + t824 - t829));
+        let t833 = t405 + t406 + t407 - t495 + t503 + t600 - t601 + t606 - t607 - t700
+            - t701 + t745 - t746 - t750 + t825 + t828;
+        let t834 = t503 - t495 + t606 - t607 + t828
+            - ((t405 + t406 + t407 + t600 - t601 - t700 - t701 + t745 - t746 - t750
+                + t825));
+        let t835 = t826 - t602 - t608 - t610 - t830;
+        let t836 = t608 + t610 + (t826 - t602 - t830);
+        let t837 = nalgebra::convert::<f64, T>(4.356002_f64) * t675;
+        let t838 = t488 - t408 - t487 - t489 + t490 - t603 - t609 + t747 + t748 - t837;
+        let t839 = t488 - t487 - t489 + t490 - t609
+            - ((t747 - t408 - t603 + t748 - t837));
+        let t840 = t103 * t17.1 * t831 - t352 * t17.0 * t833;
+        let t841 = t103 * t17.1 * t835 - t352 * t17.0 * t838;
+        let t842 = t103 * t17.0 * t835 + t103 * t17.1 * t838;
+        let t843 = t352 * t499 + t16 * t842;
+        let t844 = t103 * t17.0 * t831 - t353 * t611 + t103 * t17.1 * t833;
+        let t845 = t103 * t17.0 * t832;
+        let t846 = t103 * t17.1 * t834;
+        let t847 = t103 * t17.1 * t832 - t352 * t17.0 * t834;
+        let t848 = t103 * t17.1 * t836 + t352 * t17.0 * t839;
+        let t849 = t103 * t17.1 * t839 - t103 * t17.0 * t836;
+        let t850 = t352
+            * (t481 - t493 + t497 - t498 + t180 * t381 - t179 * t383 + t173 * t677
+                + t172 * t675
+                - ((t179 * t383 - t180 * t381 - t172 * t675 - t173 * t677)))
+            + t16 * t849;
+        let t851 = t103 * t14.0 * t611 + t14.1 * t841;
+        let t852 = t14.0 * t841 - t352 * t14.1 * t611;
+        let t853 = t11.0 * (t14.1 * t840 + t14.0 * t843 - t12 * t852) - t11.1 * t844;
+        let t854 = t11.1 * t851 + t11.0 * t842;
+        let t855 = t11.0 * t849 - t11.1 * t14.1 * t848;
+        let t856 = (t11.0 * (t14.1 * t847 + t14.0 * t850 + t12 * t14.0 * t848)
+            - t11.1 * (t845 + t846));
+        let t857 = t151 * t681;
+        (
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+            t837,
+            t838,
+            t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
+        )
+    };
+    let (
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+        t868,
+        t869,
+        t870,
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
+        t876,
+        t877,
+        t878,
+        t879,
+        t880,
+        t881,
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+        t890,
+    ) = {
+        let t858 = t151 * t682;
+        let t859 = nalgebra::convert::<f64, T>(4.356002_f64) * t682;
+        let t860 = t149 * t679;
+        let t861 = t150 * t679;
+        let t862 = t742;
+        let t863 = t744;
+        let t864 = t465 - t464 + t466 - t467 - t468 - t612 + t613 - t618 - t619 + t857
+            - t860 - t862;
+        let t865 = t465 - t464 + t466 - t467 - t468 - t618 - t619 - t860
+            - ((t613 - t612 + t857 - t862));
+        let t866 = t409 + t410 - t411 - t479 + t614 - t615 + t620 - t621 + t702 - t703
+            + t735 - t736 - t858 - t861;
+        let t867 = t620 - t479 - t621 - t861
+            - ((t409 + t410 - t411 + t614 - t615 + t702 - t703 + t735 - t736 - t858));
+        let t868 = t446 + t447 - t616 - t622 - t859 + t863;
+        let t869 = t446 + t447 - t622 - ((t863 - t616 - t859));
+        let t870 = nalgebra::convert::<f64, T>(3.131002_f64) * t681;
+        let t871 = t472 - t412 - t471 + t473 + t617 - t623 + t737 - t740 - t870;
+        let t872 = t472 - t471 + t473 - t623 - ((t617 - t412 + t737 - t740 - t870));
+        let t873 = t103 * t19.1 * t868 - t352 * t19.0 * t871;
+        let t874 = t103 * t19.0 * t868 + t103 * t19.1 * t871;
+        let t875 = t103 * t19.1 * t864 - t352 * t19.0 * t866 - t170 * t874;
+        let t876 = t103 * t477 - t16 * t874;
+        let t877 = t353 * t624 + (t103 * t19.0 * t864 + t103 * t19.1 * t866)
+            + t170 * t873;
+        let t878 = t103 * t19.1 * t869 - t352 * t19.0 * t872;
+        let t879 = t103 * t19.0 * t869 + t103 * t19.1 * t872;
+        let t880 = (t103 * t19.0 * t865 + t103 * t19.1 * t867);
+        let t881 = t15 * t879;
+        let t882 = t170 * t878;
+        let t883 = t103 * t19.1 * t865 - t352 * t19.0 * t867 - t170 * t879;
+        let t884 = t103
+            * (t458 - t476 + t157 * t385 + t156 * t386 - t150 * t682 + t149 * t681
+                - ((t150 * t682 - t156 * t386 - t157 * t385 - t149 * t681)))
+            - t16 * t879;
+        let t885 = t17.1 * t875 - t17.0 * t876;
+        let t886 = t17.1 * t873 - t352 * t17.0 * t624;
+        let t887 = t103 * t17.1 * t624 + t17.0 * t873;
+        let t888 = t877 - t16 * t887;
+        let t889 = t15 * t874 + t17.0 * t875 + t17.1 * t876;
+        let t890 = t17.0 * t883;
+        (
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
+            t868,
+            t869,
+            t870,
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
+            t876,
+            t877,
+            t878,
+            t879,
+            t880,
+            t881,
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+            t890,
+        )
+    };
+    let (
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+        t897,
+        t898,
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
+        t906,
+        t907,
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+        t920,
+        t921,
+        t922,
+        t923,
+    ) = {
+        let t891 = t17.1 * t884;
+        let t892 = t17.1 * t883 - t17.0 * t884;
+        let t893 = (t880 + t882) - t16 * t17.0 * t878;
+        let t894 = t14.1 * t886 - t14.0 * t874;
+        let t895 = t14.0 * t886 + t14.1 * t874;
+        let t896 = t14.1 * t17.1 * t878 - t14.0 * t879;
+        let t897 = t14.0 * t17.1 * t878 + t14.1 * t879;
+        let t898 = t11.0 * (t14.1 * t885 - t14.0 * t888 - t12 * t895) - t11.1 * t889;
+        let t899 = t11.1 * t894 + t11.0 * t887;
+        let t900 = t11.1 * t896 + t11.0 * t17.0 * t878;
+        let t901 = (t11.0 * (t14.1 * t892 - t14.0 * t893 - t12 * t897)
+            - t11.1 * (t881 + t890 + t891));
+        let t902 = t134 * t684;
+        let t903 = t134 * t686;
+        let t904 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t686;
+        let t905 = t132 * t682;
+        let t906 = t732;
+        let t907 = t734;
+        let t908 = t441 - t440 + t442 - t455 + t625 - t626 + t631 - t632 + t902 - t905
+            - t906;
+        let t909 = t441 - t440 + t442 - t455 + t631 - t632 - t905
+            - ((t625 - t626 + t902 - t906));
+        let t910 = t414 + t415 - t416 - t452 + t627 - t628 + t633 - t634 + t706 + t725
+            - t726 + t903 + t129 * t682;
+        let t911 = t633 - t452 - t634 + t133 * t682
+            - ((t414 + t415 - t416 + t627 - t628 - t705 + t706 + t725 - t726 + t903));
+        let t912 = t453 - t451 + t140 * t388 - t139 * t389 - t133 * t686 + t132 * t684
+            - ((t139 * t389 - t140 * t388 - t132 * t684 + t146 * t686));
+        let t913 = t904 - t629 - t635 - t907;
+        let t914 = t635 + (t904 - t629 - t907);
+        let t915 = t349 * t684;
+        let t916 = t448 - t417 - t445 - t630 + t636 + t727 - t730 - t915;
+        let t917 = t448 - t445 + t636 - ((t727 - t417 - t630 - t730 - t915));
+        let t918 = t103 * t20.0 * t908;
+        let t919 = t103 * t20.1 * t910;
+        let t920 = t103 * t20.1 * t908 - t352 * t20.0 * t910;
+        let t921 = t103 * t20.1 * t913 - t352 * t20.0 * t916;
+        let t922 = t103 * t20.0 * t913 + t103 * t20.1 * t916;
+        let t923 = t103 * t20.0 * t909;
+        (
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+            t897,
+            t898,
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
+            t906,
+            t907,
+            t908,
+            t909,
+            t910,
+            t911,
+            t912,
+            t913,
+            t914,
+            t915,
+            t916,
+            t917,
+            t918,
+            t919,
+            t920,
+            t921,
+            t922,
+            t923,
+        )
+    };
+    let (
+        t924,
+        t925,
+        t926,
+        t927,
+        t928,
+        t929,
+        t930,
+        t931,
+        t932,
+        t933,
+        t934,
+        t935,
+        t936,
+        t937,
+        t938,
+        t939,
+        t940,
+        t941,
+        t942,
+        t943,
+        t944,
+        t945,
+        t946,
+        t947,
+        t948,
+        t949,
+        t950,
+        t951,
+        t952,
+        t953,
+        t954,
+        t955,
+        t956,
+    ) = {
+        let t924 = t103 * t20.1 * t911;
+        let t925 = t103 * t20.1 * t909 - t352 * t20.0 * t911;
+        let t926 = t103 * t20.1 * t914 + t352 * t20.0 * t917;
+        let t927 = t103 * t20.1 * t917 - t103 * t20.0 * t914;
+        let t928 = t103 * t19.0 * t637 + t19.1 * t921;
+        let t929 = t19.0 * t921 - t352 * t19.1 * t637;
+        let t930 = t103 * t19.0 * t454 + t19.1 * t920 - t170 * t929;
+        let t931 = t918 + t919 - t16 * t929;
+        let t932 = (t19.0 * t920 - t352 * t19.1 * t454) + t16 * t922 + t170 * t928;
+        let t933 = (t19.0 * t925 - t352 * t19.1 * t912);
+        let t934 = t15 * t19.0 * t926;
+        let t935 = t16 * t927;
+        let t936 = t170 * t19.1 * t926;
+        let t937 = t19.1 * t925 + t103 * t19.0 * t912 + t170 * t19.0 * t926;
+        let t938 = t923 + t924 + t16 * t19.0 * t926;
+        let t939 = t17.1 * t930 - t17.0 * t931;
+        let t940 = t17.1 * t928 - t17.0 * t922;
+        let t941 = t17.0 * t928 + t17.1 * t922;
+        let t942 = t932 - t16 * t941;
+        let t943 = t15 * t929 + t17.0 * t930 + t17.1 * t931;
+        let t944 = t17.0 * t937;
+        let t945 = t17.1 * t938;
+        let t946 = t17.1 * t937 - t17.0 * t938;
+        let t947 = t17.1 * t19.1 * t926 + t17.0 * t927;
+        let t948 = t17.1 * t927 - t17.0 * t19.1 * t926;
+        let t949 = (t936 - t933 - t935) + t16 * t948;
+        let t950 = t14.1 * t940 - t14.0 * t929;
+        let t951 = t14.0 * t940 + t14.1 * t929;
+        let t952 = t14.0 * t19.0 * t926 - t14.1 * t947;
+        let t953 = t14.0 * t947 + t14.1 * t19.0 * t926;
+        let t954 = t11.0 * (t14.1 * t939 - t14.0 * t942 - t12 * t951) - t11.1 * t943;
+        let t955 = t11.1 * t950 + t11.0 * t941;
+        let t956 = t11.1 * t952 + t11.0 * t948;
+        (
+            t924,
+            t925,
+            t926,
+            t927,
+            t928,
+            t929,
+            t930,
+            t931,
+            t932,
+            t933,
+            t934,
+            t935,
+            t936,
+            t937,
+            t938,
+            t939,
+            t940,
+            t941,
+            t942,
+            t943,
+            t944,
+            t945,
+            t946,
+            t947,
+            t948,
+            t949,
+            t950,
+            t951,
+            t952,
+            t953,
+            t954,
+            t955,
+            t956,
+        )
+    };
+    let (
+        t957,
+        t958,
+        t959,
+        t960,
+        t961,
+        t962,
+        t963,
+        t964,
+        t965,
+        t966,
+        t967,
+        t968,
+        t969,
+        t970,
+        t971,
+        t972,
+        t973,
+        t974,
+        t975,
+        t976,
+        t977,
+        t978,
+        t979,
+        t980,
+        t981,
+        t982,
+        t983,
+        t984,
+        t985,
+        t986,
+        t987,
+        t988,
+        t989,
+    ) = {
+        let t957 = (t11.0 * (t14.1 * t946 + t14.0 * t949 + t12 * t953)
+            - t11.1 * (t944 - t934 + t945));
+        let t958 = t711;
+        let t959 = t714;
+        let t960 = t638 + t640 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t392
+            + t708 + t709 - t958;
+        let t961 = t92 * t392 + t640 + t709 - ((t91 * t392 + t638 + t708 - t958));
+        let t962 = t418 + t297 * t391 + t89 * t687 + (t117 * t391 - t418 - t642 + t707);
+        let t963 = t713 - t420 - t639 - t959;
+        let t964 = t420 + (t713 - t639 - t959);
+        let t965 = t352 * t21.0 * t643 + t103 * t21.1 * t960;
+        let t966 = t103 * t21.1 * t963 - t352 * t21.0 * t644;
+        let t967 = t103 * t21.1 * t644 + t103 * t21.0 * t963;
+        let t968 = t103 * t21.0 * t960 - t103 * t21.1 * t643
+            - nalgebra::convert::<f64, T>(0.044_f64) * t646;
+        let t969 = t103 * t21.0 * t961;
+        let t970 = t103 * t21.1 * t962;
+        let t971 = t103 * t21.1 * t961 + t352 * t21.0 * t962;
+        let t972 = t969 - t970;
+        let t973 = t352 * t21.0 * t645 + t103 * t21.1 * t964;
+        let t974 = t103 * t21.1 * t645 - t103 * t21.0 * t964;
+        let t975 = t352
+            * (t351 * t392 - t95 * t391 - t89 * t690 + t88 * t689
+                - ((t122 * t391 - t94 * t392 - t295 * t689 + t125 * t690))) + t25 * t974;
+        let t976 = t20.0 * t965;
+        let t977 = t25 * t20.1 * t967;
+        let t978 = t20.1 * t965 + t9 * t20.0 * t967;
+        let t979 = t103 * t20.0 * t646 + t20.1 * t966;
+        let t980 = t20.0 * t966 - t352 * t20.1 * t646;
+        let t981 = t20.0 * t971;
+        let t982 = t20.1 * t975;
+        let t983 = t20.1 * t971 + t20.0 * t975;
+        let t984 = t19.1 * t979 + t19.0 * t967;
+        let t985 = t19.0 * t979 - t19.1 * t967;
+        let t986 = t19.1 * t978 + t19.0 * t968 - t170 * t985;
+        let t987 = t976 - t977 - t16 * t985;
+        let t988 = (t19.0 * t978 - t19.1 * t968) + t16 * t980 + t170 * t984;
+        let t989 = t19.0 * t974 - t19.1 * t20.1 * t973;
+        (
+            t957,
+            t958,
+            t959,
+            t960,
+            t961,
+            t962,
+            t963,
+            t964,
+            t965,
+            t966,
+            t967,
+            t968,
+            t969,
+            t970,
+            t971,
+            t972,
+            t973,
+            t974,
+            t975,
+            t976,
+            t977,
+            t978,
+            t979,
+            t980,
+            t981,
+            t982,
+            t983,
+            t984,
+            t985,
+            t986,
+            t987,
+            t988,
+            t989,
+        )
+    };
+    let (
+        t990,
+        t991,
+        t992,
+        t993,
+        t994,
+        t995,
+        t996,
+        t997,
+        t998,
+        t999,
+        t1000,
+        t1001,
+        t1002,
+        t1003,
+        t1004,
+        t1005,
+        t1006,
+        t1007,
+        t1008,
+        t1009,
+        t1010,
+        t1011,
+        t1012,
+        t1013,
+        t1014,
+        t1015,
+        t1016,
+        t1017,
+        t1018,
+        t1019,
+        t1020,
+        t1021,
+        t1022,
+    ) = {
+        let t990 = t19.0 * t20.1 * t973 + t19.1 * t974;
+        let t991 = (t19.0 * t983 - t19.1 * t972);
+        let t992 = t15 * t990;
+        let t993 = t16 * t20.0 * t973;
+        let t994 = t170 * t989;
+        let t995 = t19.1 * t983 + t19.0 * t972 + t170 * t990;
+        let t996 = t981 - t982 + t16 * t990;
+        let t997 = t17.1 * t986 - t17.0 * t987;
+        let t998 = t17.1 * t984 - t17.0 * t980;
+        let t999 = t17.0 * t984 + t17.1 * t980;
+        let t1000 = t988 - t16 * t999;
+        let t1001 = t15 * t985 + t17.0 * t986 + t17.1 * t987;
+        let t1002 = t17.0 * t995;
+        let t1003 = t17.1 * t996;
+        let t1004 = t17.1 * t995 - t17.0 * t996;
+        let t1005 = t17.1 * t989 + t17.0 * t20.0 * t973;
+        let t1006 = t17.0 * t989 - t17.1 * t20.0 * t973;
+        let t1007 = (t993 - t991 - t994) + t16 * t1006;
+        let t1008 = t14.1 * t998 - t14.0 * t985;
+        let t1009 = t14.0 * t998 + t14.1 * t985;
+        let t1010 = t14.1 * t1005 + t14.0 * t990;
+        let t1011 = t14.0 * t1005 - t14.1 * t990;
+        let t1012 = t11.0 * (t14.1 * t997 - t14.0 * t1000 - t12 * t1009) - t11.1 * t1001;
+        let t1013 = t11.1 * t1008 + t11.0 * t999;
+        let t1014 = t11.1 * t1010 + t11.0 * t1006;
+        let t1015 = (t11.0 * (t14.1 * t1004 + t14.0 * t1007 - t12 * t1011)
+            - t11.1 * (t1002 - t992 + t1003));
+        let t1016 = nalgebra::convert::<f64, T>(1.670001_f64) * t693;
+        let t1017 = t722;
+        let t1018 = t647 + t1016 + t1017;
+        let t1019 = (t1016 + t1017) - t647;
+        let t1020 = nalgebra::convert::<f64, T>(1.050001_f64) * t691;
+        let t1021 = t429 - t428 - t648 + t720 - t721 - t1020;
+        let t1022 = t429 - t428 - t648 - ((t720 - t721 - t1020));
+        (
+            t990,
+            t991,
+            t992,
+            t993,
+            t994,
+            t995,
+            t996,
+            t997,
+            t998,
+            t999,
+            t1000,
+            t1001,
+            t1002,
+            t1003,
+            t1004,
+            t1005,
+            t1006,
+            t1007,
+            t1008,
+            t1009,
+            t1010,
+            t1011,
+            t1012,
+            t1013,
+            t1014,
+            t1015,
+            t1016,
+            t1017,
+            t1018,
+            t1019,
+            t1020,
+            t1021,
+            t1022,
+        )
+    };
+    let (t1023, t1024, t1025, t1026, t1027, t1028, t1029, t1030) = {
+        let t1023 = (t716
+            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t395
+            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t24.1 * t395
+            - t102 * nu[11] - t717);
+        let t1024 = t719;
+        let t1025 = t650 - t424 - t718 - t1024;
+        let t1026 = t424 + (t650 - t718 - t1024);
+        let t1027 = t103 * t24.1 * t1025 - t352 * t24.0 * t654;
+        let t1028 = (t103 * t24.1
+            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t653
+                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t24.0 * t395)
+            + t103 * t24.0
+                * (t649 + t651
+                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t24.1
+                        * t395 + t716 - t717 - t1023));
+        let t1029 = t352 * t24.0 * t655 + t103 * t24.1 * t1026;
+        let t1030 = (t103 * t24.0
+            * (t651 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.1 * t395 - t717
+                - ((t649
+                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t24.1
+                        * t395 + t716 - t1023)))
+            + t103 * t24.1
+                * (t422 + t100 * t24.0 * t395 + t105 * t694
+                    - ((t422
+                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t24.0
+                            * t395 - t653 - t98 * t694))));
+        (t1023, t1024, t1025, t1026, t1027, t1028, t1029, t1030)
+    };
+    let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
+    out0[(0, 1)] = -t236;
+    out0[(0, 3)] = -t237;
+    out0[(0, 4)] = t240;
+    out0[(0, 5)] = -t245;
+    out0[(0, 6)] = t253;
+    out0[(0, 7)] = -t271;
+    out0[(0, 8)] = t293;
+    out0[(0, 9)] = t322;
+    out0[(0, 10)] = -t324;
+    out0[(0, 11)] = t328;
+    out0[(1, 0)] = -t236;
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t107 + t110
+        + t7 * t116 + t223 - t225 + t232 * t231 - t234 * t233;
+    out0[(1, 3)] = t354;
+    out0[(1, 4)] = t355;
+    out0[(1, 5)] = t356;
+    out0[(1, 6)] = t357;
+    out0[(1, 7)] = t358;
+    out0[(1, 8)] = t359;
+    out0[(1, 9)] = t360;
+    out0[(1, 10)] = t362;
+    out0[(1, 11)] = -t363;
+    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+    out0[(2, 4)] = -t239;
+    out0[(2, 5)] = t243;
+    out0[(2, 6)] = t251;
+    out0[(2, 7)] = -t269;
+    out0[(2, 8)] = -t291;
+    out0[(2, 9)] = -t320;
+    out0[(2, 11)] = -t327;
+    out0[(3, 0)] = -t237;
+    out0[(3, 1)] = t354;
+    out0[(3, 3)] = t48 + t223 - t225;
+    out0[(3, 4)] = -t226;
+    out0[(3, 5)] = -t244;
+    out0[(3, 6)] = -t252;
+    out0[(3, 7)] = -t270;
+    out0[(3, 8)] = -t292;
+    out0[(3, 9)] = -t321;
+    out0[(4, 0)] = t240;
+    out0[(4, 1)] = t355;
+    out0[(4, 2)] = -t239;
+    out0[(4, 3)] = -t226;
+    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t202 - t209
+        + t211;
+    out0[(4, 5)] = t364;
+    out0[(4, 6)] = t365;
+    out0[(4, 7)] = t366;
+    out0[(4, 8)] = t367;
+    out0[(4, 9)] = t368;
+    out0[(5, 0)] = -t245;
+    out0[(5, 1)] = t356;
+    out0[(5, 2)] = t243;
+    out0[(5, 3)] = -t244;
+    out0[(5, 4)] = t364;
+    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t182 - t188 + t190;
+    out0[(5, 6)] = t185;
+    out0[(5, 7)] = t369;
+    out0[(5, 8)] = t370;
+    out0[(5, 9)] = t371;
+    out0[(6, 0)] = t253;
+    out0[(6, 1)] = t357;
+    out0[(6, 2)] = t251;
+    out0[(6, 3)] = -t252;
+    out0[(6, 4)] = t365;
+    out0[(6, 5)] = t185;
+    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t159 - t164 + t167
+        - t169;
+    out0[(6, 7)] = t259;
+    out0[(6, 8)] = -t372;
+    out0[(6, 9)] = -t373;
+    out0[(7, 0)] = -t271;
+    out0[(7, 1)] = t358;
+    out0[(7, 2)] = -t269;
+    out0[(7, 3)] = -t270;
+    out0[(7, 4)] = t366;
+    out0[(7, 5)] = t369;
+    out0[(7, 6)] = t259;
+    out0[(7, 7)] = t76 + t142 - t148;
+    out0[(7, 8)] = t145;
+    out0[(7, 9)] = t300;
+    out0[(8, 0)] = t293;
+    out0[(8, 1)] = t359;
+    out0[(8, 2)] = -t291;
+    out0[(8, 3)] = -t292;
+    out0[(8, 4)] = t367;
+    out0[(8, 5)] = t370;
+    out0[(8, 6)] = -t372;
+    out0[(8, 7)] = t145;
+    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t128 + t131;
+    out0[(8, 9)] = -t124;
+    out0[(9, 0)] = t322;
+    out0[(9, 1)] = t360;
+    out0[(9, 2)] = -t320;
+    out0[(9, 3)] = -t321;
+    out0[(9, 4)] = t368;
+    out0[(9, 5)] = t371;
+    out0[(9, 6)] = -t373;
+    out0[(9, 7)] = t300;
+    out0[(9, 8)] = -t124;
+    out0[(9, 9)] = t92;
+    out0[(10, 0)] = -t324;
+    out0[(10, 1)] = t362;
+    out0[(10, 10)] = t361 + t107 + t110;
+    out0[(10, 11)] = -t108;
+    out0[(11, 0)] = t328;
+    out0[(11, 1)] = -t363;
+    out0[(11, 2)] = -t327;
+    out0[(11, 10)] = -t108;
+    out0[(11, 11)] = t100;
+    let mut out1 = nalgebra::SVector::<T, 12>::zeros();
+    out1[0] = nu[3] * (t103 * t10.1 * t780 - t352 * t10.0 * t783)
+        - t103 * nu[1] * (t427 + t568 + (t723 - t426 + t724 + t776 + t777))
+        + nu[4] * (t10.1 * t798 - t352 * t10.0 * t584)
+        + nu[5] * (t10.1 * t822 - t10.0 * t818) + nu[6] * (t10.1 * t854 - t10.0 * t852)
+        + nu[7] * (t10.1 * t899 - t10.0 * t895) + nu[8] * (t10.1 * t955 - t10.0 * t951)
+        + nu[9] * (t10.1 * t1013 - t10.0 * t1009)
+        - nu[10] * (t103 * t23.1 * t1018 + t352 * t23.0 * t1021)
+        + nu[11] * (t23.1 * t1027 - t352 * t23.0 * t656);
+    out1[1] = nu[0]
+        * (t103 * (t723 - t426 - t427 - t568 + t724 + t776 + t777)
+            + nu[1]
+                * (t113 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t115
+                    + t229 - t230))
+        + t103 * nu[1]
+            * (t432 - t431 + t7 * (t435 - t434 - t436) + t556 - t562
+                + t232 * (t565 - t564 - t566 - t567)
+                - t234 * (t435 - t434 - t436 - t564 + t565 - t566 - t567))
+        + nu[3] * (t103 * t563 + t9 * (t103 * t10.0 * t780 + t103 * t10.1 * t783))
+        + nu[4] * (t9 * (t103 * t10.1 * t584 + t10.0 * t798) - t797)
+        + nu[5] * (t9 * (t10.0 * t822 + t10.1 * t818) - t821)
+        + nu[6] * (t9 * (t10.0 * t854 + t10.1 * t852) - t853)
+        + nu[7] * (t9 * (t10.0 * t899 + t10.1 * t895) - t898)
+        + nu[8] * (t9 * (t10.0 * t955 + t10.1 * t951) - t954)
+        + nu[9] * (t9 * (t10.0 * t1013 + t10.1 * t1009) - t1012)
+        + nu[10] * (t103 * t433 - t22 * (t103 * t23.1 * t1021 - t103 * t23.0 * t1018))
+        + nu[11] * (t657 - t1028 - t22 * (t103 * t23.1 * t656 + t23.0 * t1027));
+    out1[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
+        - nu[4] * (t103 * t11.0 * t792 + t103 * t11.1 * t795)
+        - nu[5] * (t11.0 * t817 - t352 * t11.1 * t597)
+        - nu[6] * (t11.0 * t851 - t11.1 * t842) - nu[7] * (t11.0 * t894 - t11.1 * t887)
+        - nu[8] * (t11.0 * t950 - t11.1 * t941) - nu[9] * (t11.0 * t1008 - t11.1 * t999)
+        - nu[11] * (t103 * t24.1 * t654 + t103 * t24.0 * t1025);
+    out1[3] = nu[0] * (nu[1] * t231 - t103 * t10.1 * t781 - t352 * t10.0 * t784)
+        + nu[1]
+            * (t103
+                * (t556 - t562 + t228 * t660 + t227 * t658 + (t227 * t658 + t228 * t660))
+                - nu[0] * t231 + t9 * (t103 * t10.1 * t784 - t103 * t10.0 * t781))
+        + t103 * nu[3] * t563 - nu[4] * t797 - nu[5] * t821 - nu[6] * t853 - nu[7] * t898
+        - nu[8] * t954 - nu[9] * t1012;
+    out1[4] = nu[0] * (t10.1 * t799 + nu[1] * t10.0 * t238) - t330 * t11.0 * t214
+        - t329 * t11.1 * t213 + nu[1] * (t9 * t10.0 * t799 - t800 - nu[0] * t10.0 * t238)
+        - nu[2] * (t103 * t11.0 * t793 + t103 * t11.1 * t796)
+        + nu[3] * (t238 * t660 - t800)
+        + t103 * nu[4] * (t536 + t554 - ((t538 - t537 + t539 - t540 - t541)))
+        + nu[5] * (t103 * t14.0 * t808 + t103 * t14.1 * t810 + t13 * t817)
+        + nu[6] * (t14.0 * t840 - t14.1 * t843 + t13 * t851)
+        + nu[7] * (t14.0 * t885 + t14.1 * t888 + t13 * t894)
+        + nu[8] * (t14.0 * t939 + t14.1 * t942 + t13 * t950)
+        + nu[9] * (t14.0 * t997 + t14.1 * t1000 + t13 * t1008);
+    out1[5] = t330 * t11.0 * t14.1 * t193 + t330 * t11.0 * t14.0 * t192
+        + nu[0] * (nu[1] * t246 - t10.1 * t11.1 * t819 - t10.0 * t820)
+        + nu[1] * (t9 * (t10.1 * t820 - t10.0 * t11.1 * t819) - t823 - nu[0] * t246)
+        + nu[2] * t11.0 * t819 - nu[3] * (t823 + t11.1 * t241 * t660 + t207 * t658)
+        + nu[4]
+            * (t103 * t14.0 * t809 - t11.1 * t242 * t375 - t11.0 * t197 * t375
+                + t103 * t14.1 * t811 - t13 * t819 + t241 * t663) + t103 * nu[5] * t531
+        + nu[6] * t844 + nu[7] * t889 + nu[8] * t943 + nu[9] * t1001;
+    out1[6] = t173 * t331 + t172 * t332
+        + nu[0] * (t10.1 * t855 + t10.0 * t14.0 * t848 + nu[1] * t254)
+        + nu[1] * (t9 * (t10.0 * t855 - t10.1 * t14.0 * t848) - t856 - nu[0] * t254)
+        + nu[2] * (t11.0 * t14.1 * t848 + t11.1 * t849)
+        + nu[3] * (t250 * t660 - t856 + t14.0 * t247 * t658)
+        + nu[4]
+            * (t14.0 * t847 - t11.1 * t249 * t375 - t11.0 * t185 * t375 - t14.1 * t850
+                - t13 * t14.1 * t848 + t14.1 * t247 * t663 + t186 * t662)
+        + nu[5] * (t184 * t378 + t248 * t377 + t845 + t846 - t247 * t669)
+        + t103 * nu[6] * t499 - nu[7] * t877 - nu[8] * t932 - nu[9] * t988;
+    out1[7] = t150 * t333 + t149 * t334
+        + nu[0] * (t10.1 * t900 - t10.0 * t897 + nu[1] * t272)
+        + nu[1] * (t9 * (t10.0 * t900 + t10.1 * t897) - t901 - nu[0] * t272)
+        - nu[2] * (t11.0 * t896 - t11.1 * t17.0 * t878)
+        - nu[3] * (t901 + t268 * t660 + t266 * t658)
+        + nu[4]
+            * (t14.0 * t892 - t11.1 * t267 * t375 - t11.0 * t264 * t375 + t14.1 * t893
+                + t13 * t896 + t265 * t663 - t17.0 * t255 * t662)
+        + nu[5]
+            * (t262 * t378 - t263 * t377 + t881 + t890 + t891 - t17.1 * t255 * t669
+                - t162 * t667)
+        + nu[6] * (t257 * t383 - t258 * t381 - t880 - t882 - t255 * t677)
+        + t103 * nu[7] * t477 + nu[8] * (t918 + t919) + nu[9] * (t976 - t977);
+    out1[8] = t132 * (t20.1 * t332 + t20.0 * t333) - t133 * t335
+        + nu[0] * (t10.1 * t956 + t10.0 * t953 + nu[1] * t294)
+        + nu[1] * (t9 * (t10.0 * t956 - t10.1 * t953) - t957 - nu[0] * t294)
+        - nu[2] * (t11.0 * t952 - t11.1 * t948)
+        + nu[3] * (t290 * t660 - t957 - t288 * t658)
+        + nu[4]
+            * (t14.0 * t946 - t11.1 * t289 * t375 - t11.0 * t286 * t375 - t14.1 * t949
+                + t13 * t952 - t287 * t663 + t284 * t662)
+        + nu[5]
+            * (t282 * t378 - t285 * t377 - t934 + t944 + t945 + t283 * t669
+                - t19.0 * t273 * t667)
+        + nu[6]
+            * (t278 * t383 - t279 * t381 - t933 - t935 + t936 + t19.1 * t273 * t677
+                - t147 * t675)
+        + nu[7] * (t137 * t385 - t144 * t386 + t923 + t924 - t273 * t682)
+        + t103 * nu[8] * t454 + nu[9] * t968;
+    out1[9] = nu[0] * (t10.1 * t1014 - t10.0 * t1011 + nu[1] * t323)
+        - t89 * (t21.1 * t335 + t21.0 * t334) - t295 * (t21.1 * t334 - t21.0 * t335)
+        + nu[1] * (t9 * (t10.0 * t1014 + t10.1 * t1011) - t1015 - nu[0] * t323)
+        - nu[2] * (t11.0 * t1010 - t11.1 * t1006)
+        + nu[3] * (t319 * t660 - t1015 - t317 * t658)
+        + nu[4]
+            * (t14.0 * t1004 - t11.1 * t318 * t375 - t11.0 * t315 * t375 - t14.1 * t1007
+                + t13 * t1010 - t316 * t663 + t313 * t662)
+        + nu[5]
+            * (t311 * t378 - t314 * t377 - t992 + t1002 + t1003 + t312 * t669
+                - t302 * t667)
+        + nu[6]
+            * (t307 * t383 - t308 * t381 - t991 + t993 - t994 + t301 * t677
+                - t20.0 * t296 * t675)
+        + nu[7]
+            * (t981 - t299 * t386 - t124 * t385 - t982 - t20.1 * t296 * t682
+                + t126 * t681)
+        + nu[8] * (t123 * t389 + t298 * t388 + t969 - t970 + t296 * t686);
+    out1[10] = nu[0] * (t103 * t23.1 * t1019 - t352 * t23.0 * t1022 + nu[1] * t116)
+        + nu[1]
+            * (t103
+                * (t432 - t431 - t99 * t693 + t111 * t691
+                    - ((t114 * t693 - t111 * t691))) - nu[0] * t116
+                - t22 * (t103 * t23.0 * t1019 + t103 * t23.1 * t1022))
+        + t103 * nu[10] * t433 + nu[11] * (t657 - t1028);
+    out1[11] = nu[0] * (nu[1] * t23.0 * t326 - t23.1 * t1029)
+        - nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t24.0
+        - nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t24.1
+        + nu[1] * (t22 * t23.0 * t1029 - t1030 - nu[0] * t23.0 * t326)
+        - nu[2] * (t103 * t24.1 * t655 - t103 * t24.0 * t1026)
+        - nu[10] * (t1030 + t326 * t693);
+    let mut out2 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    out2[(0, 0)] = t336;
+    out2[(0, 1)] = t336;
+    out2[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
+    out2[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
+    out2[(2, 2)] = T::one();
+    out2[(3, 3)] = T::one();
+    out2[(4, 4)] = T::one();
+    out2[(5, 5)] = T::one();
+    out2[(6, 6)] = T::one();
+    out2[(7, 7)] = T::one();
+    out2[(8, 8)] = T::one();
+    out2[(9, 9)] = T::one();
+    out2[(10, 10)] = T::one();
+    out2[(11, 11)] = T::one();
+    let mut out3 = nalgebra::SVector::<T, 13>::zeros();
+    out3[0] = nu[0] * t235.1;
+    out3[1] = nu[0] * t235.0;
+    out3[2] = nu[1];
+    out3[3] = nu[2];
+    out3[4] = nu[3];
+    out3[5] = nu[4];
+    out3[6] = nu[5];
+    out3[7] = nu[6];
+    out3[8] = nu[7];
+    out3[9] = nu[8];
+    out3[10] = nu[9];
+    out3[11] = nu[10];
+    out3[12] = nu[11];
+    (out0, out1, out2, out3)
 }
 /// The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 /// monomial read (`Model::new` computes them once); empty for a model without parameters.

@@ -68,6 +68,20 @@ pub struct ReducedTerms<T: RealField + Copy, const NQ: usize, const NV: usize, c
     pub s: SMatrix<T, NQ, NV>,
 }
 
+/// What one forward-dynamics evaluation reads, as [`Dynamics::reduced_forward_terms`] returns it:
+/// Mbar nudot = Bbar tau - h and qd = S nu.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForwardTerms<T: RealField + Copy, const NQ: usize, const NV: usize, const NU: usize> {
+    /// Mbar(q) = S^T M S, NV x NV.
+    pub mbar: SMatrix<T, NV, NV>,
+    /// h(q, nu) = Cbar(q, nu) nu + Gbar(q), NV.
+    pub bias: SVector<T, NV>,
+    /// Bbar(q) = S^T B, NV x NU.
+    pub bbar: SMatrix<T, NV, NU>,
+    /// qd = S(q) nu, NQ.
+    pub qd: SVector<T, NQ>,
+}
+
 /// Constrained Lagrangian dynamics M qdd + C qd + G = B tau + A^T lambda, A qd = 0,
 /// and the reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau with qd = S nu.
 pub trait Dynamics<
@@ -141,6 +155,30 @@ pub trait Dynamics<
             gbar: self.reduced_gravity_vector(q),
             bbar: self.reduced_input_matrix(q),
             s: self.null_space(q),
+        }
+    }
+
+    /// The reduced bias h(q, nu) = Cbar(q, nu) nu + Gbar(q), NV. Generated models override this
+    /// with Cbar contracted with nu symbolically, which never forms the NV x NV matrix; this
+    /// default forms it and multiplies.
+    fn reduced_bias(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SVector<T, NV> {
+        self.reduced_coriolis_matrix(q, nu) * nu + self.reduced_gravity_vector(q)
+    }
+
+    /// (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call, what a forward-dynamics
+    /// step Mbar nudot = Bbar tau - h reads. Generated models override this with one fused
+    /// function; this default builds it from [`Dynamics::reduced_dynamics`].
+    fn reduced_forward_terms(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> ForwardTerms<T, NQ, NV, NU> {
+        let r = self.reduced_dynamics(q, nu);
+        ForwardTerms {
+            mbar: r.mbar,
+            bias: r.cbar * nu + r.gbar,
+            bbar: r.bbar,
+            qd: r.s * nu,
         }
     }
 }

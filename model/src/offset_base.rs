@@ -456,7 +456,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 35;
+pub const NK: usize = 37;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -560,6 +560,22 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             gbar,
             bbar,
             s,
+        }
+    }
+    fn reduced_bias(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SVector<T, NV> {
+        reduced_bias(&self.params, &self.k, q, nu)
+    }
+    fn reduced_forward_terms(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> crate::ForwardTerms<T, NQ, NV, NU> {
+        let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
+        crate::ForwardTerms {
+            mbar,
+            bias,
+            bbar,
+            qd,
         }
     }
 }
@@ -961,6 +977,96 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out4[(3, 2)] = T::one();
     (out0, out1, out2, out3, out4)
 }
+///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 3: the reduced bias, contracted with nu before
+///  common subexpression elimination instead of forming Cbar.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_bias<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    k: &Coefficients<T>,
+    _q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> nalgebra::SVector<T, 3> {
+    let w0 = nu[0] * nu[1];
+    let w1 = nu[0] * nu[0];
+    let w2 = nu[1] * nu[1];
+    let mut out0 = nalgebra::SVector::<T, 3>::zeros();
+    out0[0] = -(k[19] + w0 * k[35] + w1 * k[7] + w2 * k[28]);
+    out0[1] = w0 * k[36] - k[33] + w1 * k[29] + w2 * k[32];
+    out0[2] = k[21];
+    out0
+}
+///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
+///  step Mbar nudot = Bbar tau - h, qd = S nu reads, sharing trigonometry and subexpressions.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> (
+    nalgebra::SMatrix<T, 3, 3>,
+    nalgebra::SVector<T, 3>,
+    nalgebra::SMatrix<T, 3, 3>,
+    nalgebra::SVector<T, 4>,
+) {
+    let sc0 = crate::trig::sin_cos(q[2]);
+    let w1 = nu[1] * nu[0];
+    let w2 = nu[0] * sc0.1;
+    let w3 = nu[0] * sc0.0;
+    let w4 = nu[0] * nu[0];
+    let w5 = nu[1] * sc0.1;
+    let w6 = nu[1] * sc0.0;
+    let w7 = nu[1] * nu[1];
+    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
+    let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    out0[(0, 0)] = k[4];
+    out0[(0, 1)] = k[25];
+    out0[(1, 0)] = k[25];
+    out0[(1, 1)] = k[26];
+    out0[(2, 2)] = k[6];
+    let mut out1 = nalgebra::SVector::<T, 3>::zeros();
+    out1[0] = -(k[19] + w1 * k[35] + w4 * k[7] + w7 * k[28]);
+    out1[1] = w1 * k[36] - k[33] + w4 * k[29] + w7 * k[32];
+    out1[2] = k[21];
+    let mut out2 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    out2[(0, 0)] = k[22];
+    out2[(0, 1)] = -k[22];
+    out2[(1, 0)] = k[34];
+    out2[(1, 1)] = k[34];
+    out2[(2, 2)] = T::one();
+    let mut out3 = nalgebra::SVector::<T, 4>::zeros();
+    out3[0] = w2 + t0 * w5 - nalgebra::convert::<f64, T>(0.2_f64) * w6;
+    out3[1] = w3 + nalgebra::convert::<f64, T>(0.2_f64) * w5 + t0 * w6;
+    out3[2] = nu[1];
+    out3[3] = nu[2];
+    (out0, out1, out2, out3)
+}
 ///  The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 ///  monomial read (`Model::new` computes them once); empty for a model without parameters.
 #[allow(
@@ -979,7 +1085,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 35> {
+) -> nalgebra::SVector<T, 37> {
     let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.2_f64);
         let t1 = nalgebra::convert::<f64, T>(0.15_f64);
@@ -1084,7 +1190,7 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t79 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
         (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let (t80, t81, t82, t83, t84, t85, t86) = {
+    let (t80, t81, t82, t83, t84, t85, t86, t87) = {
         let t80 = t5 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44;
         let t81 = nalgebra::convert::<f64, T>(0.04_f64);
         let t82 = t81 * p.m_right_wheel * p.cx_right_wheel * t44;
@@ -1092,9 +1198,10 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t84 = t0 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44;
         let t85 = t81 * p.m_left_wheel * p.cx_left_wheel * t44;
         let t86 = t5 * p.ixy_left_wheel * t44;
-        (t80, t81, t82, t83, t84, t85, t86)
+        let t87 = nalgebra::convert::<f64, T>(0.08_f64);
+        (t80, t81, t82, t83, t84, t85, t86, t87)
     };
-    let mut out0 = nalgebra::SVector::<T, 35>::zeros();
+    let mut out0 = nalgebra::SVector::<T, 37>::zeros();
     out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
     out0[1] = t45 + t46 + t47 + t48 + t49 + t50 + t51 + t52;
     out0[2] = t8 + t13 + t19 + t25 + t29 + t33 - t38 - t1 * p.m_right_wheel * t16 * t44
@@ -1217,5 +1324,12 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
             * t41;
     out0[34] = t5 * t41;
+    out0[35] = t76 * p.m_right_wheel * p.cx_right_wheel * t44
+        - t36 * p.m_left_wheel * p.cx_left_wheel * t44;
+    out0[36] = t7 + t12 + t18 + t24 + t56 - t58 + t59 - t61 + t78 + t79
+        + t76 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
+        - t87 * p.m_right_wheel * p.cx_right_wheel * t44 - t36 * p.ixy_right_wheel * t44
+        - t36 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
+        - t87 * p.m_left_wheel * p.cx_left_wheel * t44 + t76 * p.ixy_left_wheel * t44;
     out0
 }

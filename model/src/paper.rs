@@ -544,7 +544,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 46;
+pub const NK: usize = 54;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -648,6 +648,22 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             gbar,
             bbar,
             s,
+        }
+    }
+    fn reduced_bias(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SVector<T, NV> {
+        reduced_bias(&self.params, &self.k, q, nu)
+    }
+    fn reduced_forward_terms(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> crate::ForwardTerms<T, NQ, NV, NU> {
+        let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
+        crate::ForwardTerms {
+            mbar,
+            bias,
+            bbar,
+            qd,
         }
     }
 }
@@ -1550,6 +1566,371 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out4[(4, 3)] = T::one();
     (out0, out1, out2, out3, out4)
 }
+///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 4: the reduced bias, contracted with nu before
+///  common subexpression elimination instead of forming Cbar.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_bias<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> nalgebra::SVector<T, 4> {
+    let (sc0, sc1, w2, w3, w4, w5, w6, w7, w8) = {
+        let sc0 = crate::trig::sin_cos(q[4]);
+        let sc1 = crate::trig::sin_cos(q[3]);
+        let w2 = nu[0] * nu[1];
+        let w3 = nu[0] * nu[0];
+        let w4 = nu[1] * nu[2];
+        let w5 = nu[1] * nu[3];
+        let w6 = nu[1] * nu[1];
+        let w7 = nu[2] * nu[3];
+        let w8 = nu[2] * nu[2];
+        (sc0, sc1, w2, w3, w4, w5, w6, w7, w8)
+    };
+    let (w9, w10, w11, w12, w13, w14, w15, w16, w17) = {
+        let w9 = w2 * sc1.1;
+        let w10 = w2 * sc1.0;
+        let w11 = w4 * sc1.1;
+        let w12 = w4 * sc1.0;
+        let w13 = w6 * sc1.1;
+        let w14 = w6 * sc1.0;
+        let w15 = w8 * sc1.1;
+        let w16 = w8 * sc1.0;
+        let w17 = nu[3] * nu[3];
+        (w9, w10, w11, w12, w13, w14, w15, w16, w17)
+    };
+    let (w18, w19, w20, w21, w22, w23, w24, w25, w26) = {
+        let w18 = w17 * sc0.1;
+        let w19 = w17 * sc0.0;
+        let w20 = w9 * sc0.1;
+        let w21 = w9 * sc0.0;
+        let w22 = w10 * sc0.1;
+        let w23 = w10 * sc0.0;
+        let w24 = w11 * sc0.1;
+        let w25 = w11 * sc0.0;
+        let w26 = w12 * sc0.1;
+        (w18, w19, w20, w21, w22, w23, w24, w25, w26)
+    };
+    let (w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
+        let w27 = w4 * sc0.1;
+        let w28 = w27 * sc0.0;
+        let w29 = w27 * sc0.1;
+        let w30 = w12 * sc0.0;
+        let w31 = w5 * sc1.1;
+        let w32 = w31 * sc0.1;
+        let w33 = w31 * sc0.0;
+        let w34 = w5 * sc0.1;
+        let w35 = w34 * sc1.0;
+        (w27, w28, w29, w30, w31, w32, w33, w34, w35)
+    };
+    let (w36, w37, w38, w39, w40, w41, w42, w43, w44) = {
+        let w36 = w34 * sc0.0;
+        let w37 = w34 * sc0.1;
+        let w38 = w5 * sc1.0;
+        let w39 = w38 * sc0.0;
+        let w40 = w13 * sc0.1;
+        let w41 = w13 * sc0.0;
+        let w42 = w14 * sc0.1;
+        let w43 = w6 * sc0.1;
+        let w44 = w43 * sc0.0;
+        (w36, w37, w38, w39, w40, w41, w42, w43, w44)
+    };
+    let (w45, w46, w47, w48, w49, w50, w51, w52, w53) = {
+        let w45 = w43 * sc0.1;
+        let w46 = w14 * sc0.0;
+        let w47 = w7 * sc1.1;
+        let w48 = w47 * sc0.1;
+        let w49 = w47 * sc0.0;
+        let w50 = w7 * sc0.1;
+        let w51 = w50 * sc1.0;
+        let w52 = w50 * sc0.0;
+        let w53 = w50 * sc0.1;
+        (w45, w46, w47, w48, w49, w50, w51, w52, w53)
+    };
+    let (w54, w55, w56, w57, w58, w59, w60, w61, w62) = {
+        let w54 = w7 * sc1.0;
+        let w55 = w54 * sc0.0;
+        let w56 = w15 * sc0.1;
+        let w57 = w15 * sc0.0;
+        let w58 = w16 * sc0.1;
+        let w59 = w8 * sc0.1;
+        let w60 = w59 * sc0.0;
+        let w61 = w59 * sc0.1;
+        let w62 = w16 * sc0.0;
+        (w54, w55, w56, w57, w58, w59, w60, w61, w62)
+    };
+    let (w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
+        let w63 = w18 * sc1.1;
+        let w64 = w19 * sc1.1;
+        let w65 = w18 * sc1.0;
+        let w66 = w19 * sc1.0;
+        let w67 = k[3] * w10;
+        let w68 = k[4] * w20;
+        let w69 = k[5] * w9;
+        let w70 = k[6] * w21;
+        let w71 = k[10] * w5;
+        (w63, w64, w65, w66, w67, w68, w69, w70, w71)
+    };
+    let (w72, w73, w74, w75, w76, w77, w78) = {
+        let w72 = k[10] * w7;
+        let w73 = k[13] * w19;
+        let w74 = k[14] * w18;
+        let w75 = k[52] * w36;
+        let w76 = k[52] * w52;
+        let w77 = k[53] * w37;
+        let w78 = k[53] * w53;
+        (w72, w73, w74, w75, w76, w77, w78)
+    };
+    let mut out0 = nalgebra::SVector::<T, 4>::zeros();
+    out0[0] = w12 * k[50] - k[4] * w63 - k[29] - w2 * k[46] - w3 * k[16] - w11 * k[47]
+        - w24 * k[48] - w25 * k[49] - w35 * k[49] + w39 * k[48] - w6 * k[44] - k[5] * w13
+        - k[4] * w40 - k[6] * w41 + k[3] * w14 - w51 * k[49] + w55 * k[48] - k[5] * w15
+        - k[4] * w56 - k[6] * w57 + k[3] * w16 - k[6] * w64;
+    out0[1] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67
+        + w3 * k[23] - k[30] - w75 + w2 * k[51] - w11 * k[39] - w26 * k[37] - w12 * k[36]
+        - w30 * k[38] + w32 * k[38] - w33 * k[37] + w6 * k[27] + w48 * k[38]
+        - w49 * k[37] - w15 * k[43] - w58 * k[41] - w16 * k[40] - w62 * k[42]
+        - w65 * k[41] - w66 * k[42];
+    out0[2] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67 - w75
+        + w13 * k[43] + w42 * k[41] + w14 * k[40] + w46 * k[42];
+    out0[3] = w22 * k[6] - w23 * k[4] + w4 * k[10] + w28 * k[52] - w29 * k[53]
+        + w6 * k[28] - w40 * k[42] + w41 * k[41] + k[11] * w44 - k[10] * w45 + w8 * k[28]
+        + k[11] * w60 - k[10] * w61 - sc0.1 * k[31] - sc0.0 * k[32];
+    out0
+}
+///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
+///  step Mbar nudot = Bbar tau - h, qd = S nu reads, sharing trigonometry and subexpressions.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> (
+    nalgebra::SMatrix<T, 4, 4>,
+    nalgebra::SVector<T, 4>,
+    nalgebra::SMatrix<T, 4, 4>,
+    nalgebra::SVector<T, 5>,
+) {
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10) = {
+        let sc0 = crate::trig::sin_cos(q[3]);
+        let sc1 = crate::trig::sin_cos(q[4]);
+        let sc2 = crate::trig::sin_cos(q[2]);
+        let w3 = nu[1] * nu[0];
+        let w4 = nu[0] * sc2.1;
+        let w5 = nu[0] * sc2.0;
+        let w6 = nu[0] * nu[0];
+        let w7 = nu[2] * nu[1];
+        let w8 = nu[3] * nu[1];
+        let w9 = nu[1] * sc2.1;
+        let w10 = nu[1] * sc2.0;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10)
+    };
+    let (w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21) = {
+        let w11 = nu[1] * nu[1];
+        let w12 = nu[3] * nu[2];
+        let w13 = nu[2] * nu[2];
+        let w14 = sc1.1 * sc0.1;
+        let w15 = sc1.0 * sc0.1;
+        let w16 = sc0.0 * sc1.1;
+        let w17 = sc1.0 * sc1.1;
+        let w18 = sc1.1 * sc1.1;
+        let w19 = sc1.0 * sc0.0;
+        let w20 = w3 * sc0.1;
+        let w21 = w3 * sc0.0;
+        (w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21)
+    };
+    let (w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32) = {
+        let w22 = w7 * sc0.1;
+        let w23 = w7 * sc0.0;
+        let w24 = w11 * sc0.1;
+        let w25 = w11 * sc0.0;
+        let w26 = w13 * sc0.1;
+        let w27 = w13 * sc0.0;
+        let w28 = nu[3] * nu[3];
+        let w29 = w28 * sc1.1;
+        let w30 = w28 * sc1.0;
+        let w31 = w20 * sc1.1;
+        let w32 = w20 * sc1.0;
+        (w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32)
+    };
+    let (w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43) = {
+        let w33 = w21 * sc1.1;
+        let w34 = w21 * sc1.0;
+        let w35 = w22 * sc1.1;
+        let w36 = w22 * sc1.0;
+        let w37 = w23 * sc1.1;
+        let w38 = w7 * sc1.1;
+        let w39 = w38 * sc1.0;
+        let w40 = w38 * sc1.1;
+        let w41 = w23 * sc1.0;
+        let w42 = w8 * sc0.1;
+        let w43 = w42 * sc1.1;
+        (w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43)
+    };
+    let (w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54) = {
+        let w44 = w42 * sc1.0;
+        let w45 = w8 * sc1.1;
+        let w46 = w45 * sc0.0;
+        let w47 = w45 * sc1.0;
+        let w48 = w45 * sc1.1;
+        let w49 = w8 * sc0.0;
+        let w50 = w49 * sc1.0;
+        let w51 = w24 * sc1.1;
+        let w52 = w24 * sc1.0;
+        let w53 = w25 * sc1.1;
+        let w54 = w11 * sc1.1;
+        (w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54)
+    };
+    let (w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65) = {
+        let w55 = w54 * sc1.0;
+        let w56 = w54 * sc1.1;
+        let w57 = w25 * sc1.0;
+        let w58 = w12 * sc0.1;
+        let w59 = w58 * sc1.1;
+        let w60 = w58 * sc1.0;
+        let w61 = w12 * sc1.1;
+        let w62 = w61 * sc0.0;
+        let w63 = w61 * sc1.0;
+        let w64 = w61 * sc1.1;
+        let w65 = w12 * sc0.0;
+        (w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65)
+    };
+    let (w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76) = {
+        let w66 = w65 * sc1.0;
+        let w67 = w26 * sc1.1;
+        let w68 = w26 * sc1.0;
+        let w69 = w27 * sc1.1;
+        let w70 = w13 * sc1.1;
+        let w71 = w70 * sc1.0;
+        let w72 = w70 * sc1.1;
+        let w73 = w27 * sc1.0;
+        let w74 = w29 * sc0.1;
+        let w75 = w30 * sc0.1;
+        let w76 = w29 * sc0.0;
+        (w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76)
+    };
+    let (w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87) = {
+        let w77 = w30 * sc0.0;
+        let w78 = k[3] * w21;
+        let w79 = k[3] * sc0.1;
+        let w80 = k[4] * w31;
+        let w81 = k[4] * w15;
+        let w82 = k[4] * w16;
+        let w83 = k[5] * w20;
+        let w84 = k[5] * sc0.0;
+        let w85 = k[6] * w32;
+        let w86 = k[6] * w14;
+        let w87 = k[6] * w19;
+        (w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87)
+    };
+    let (w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98) = {
+        let w88 = k[10] * w8;
+        let w89 = k[10] * w12;
+        let w90 = k[10] * w17;
+        let w91 = k[11] * w18;
+        let w92 = k[13] * w30;
+        let w93 = k[13] * sc1.1;
+        let w94 = k[14] * w29;
+        let w95 = k[14] * sc1.0;
+        let w96 = k[40] * sc0.1;
+        let w97 = k[41] * w14;
+        let w98 = k[41] * w19;
+        (w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98)
+    };
+    let (w99, w100, w101, w102, w103, w104, w105, t0, t1, t2, t3) = {
+        let w99 = k[42] * w15;
+        let w100 = k[42] * w16;
+        let w101 = k[43] * sc0.0;
+        let w102 = k[52] * w47;
+        let w103 = k[52] * w63;
+        let w104 = k[53] * w48;
+        let w105 = k[53] * w64;
+        let t0 = w82 + w87 + w79 + w84 + k[2];
+        let t1 = w82 + w87 + w79 + w84;
+        let t2 = w86 - w81;
+        let t3 = k[12] + w90 + w91 + w96 + w97 + w99 - w101;
+        (w99, w100, w101, w102, w103, w104, w105, t0, t1, t2, t3)
+    };
+    let (t4, t5) = {
+        let t4 = w95 + w100 - w93 - w98;
+        let t5 = w95 - w93;
+        (t4, t5)
+    };
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    out0[(0, 0)] = k[8];
+    out0[(0, 1)] = -t0;
+    out0[(0, 2)] = -t1;
+    out0[(0, 3)] = t2;
+    out0[(1, 0)] = -t0;
+    out0[(1, 1)] = w90 + w91 + k[35] + sc0.1 * k[36] + w14 * k[37] + k[38] * w15
+        - k[39] * sc0.0;
+    out0[(1, 2)] = t3;
+    out0[(1, 3)] = t4;
+    out0[(2, 0)] = -t1;
+    out0[(2, 1)] = t3;
+    out0[(2, 2)] = k[12] + w90 + w91;
+    out0[(2, 3)] = t5;
+    out0[(3, 0)] = t2;
+    out0[(3, 1)] = t4;
+    out0[(3, 2)] = t5;
+    out0[(3, 3)] = k[15];
+    let mut out1 = nalgebra::SVector::<T, 4>::zeros();
+    out1[0] = w23 * k[50] - k[29] - w3 * k[46] - w6 * k[16] - w22 * k[47] - w35 * k[48]
+        - w36 * k[49] - w46 * k[49] + w50 * k[48] - w11 * k[44] - k[5] * w24 - k[4] * w51
+        - k[6] * w52 + k[3] * w25 - w62 * k[49] + w66 * k[48] - k[5] * w26 - k[4] * w67
+        - k[6] * w68 + k[3] * w27 - k[4] * w74 - k[6] * w75;
+    out1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78 - w102
+        - k[30] + w3 * k[51] + w6 * k[23] - w22 * k[39] - w37 * k[37] - w23 * k[36]
+        - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[27] + w59 * k[38]
+        - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40] - w73 * k[42]
+        - w76 * k[41] - w77 * k[42];
+    out1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78 - w102
+        + w24 * k[43] + w53 * k[41] + w25 * k[40] + w57 * k[42];
+    out1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[52] - w40 * k[53]
+        + w11 * k[28] - w51 * k[42] + w52 * k[41] + k[11] * w55 - k[10] * w56
+        + w13 * k[28] + k[11] * w71 - k[10] * w72 - k[31] * sc1.1 - k[32] * sc1.0;
+    let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    out2[(0, 0)] = k[33];
+    out2[(0, 1)] = k[33];
+    out2[(1, 0)] = k[34];
+    out2[(1, 1)] = -k[34];
+    out2[(2, 2)] = T::one();
+    out2[(3, 3)] = T::one();
+    let mut out3 = nalgebra::SVector::<T, 5>::zeros();
+    out3[0] = w4 - nalgebra::convert::<f64, T>(0.001_f64) * w10;
+    out3[1] = w5 + nalgebra::convert::<f64, T>(0.001_f64) * w9;
+    out3[2] = nu[1];
+    out3[3] = nu[2];
+    out3[4] = nu[3];
+    (out0, out1, out2, out3)
+}
 ///  The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 ///  monomial read (`Model::new` computes them once); empty for a model without parameters.
 #[allow(
@@ -1568,7 +1949,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 46> {
+) -> nalgebra::SVector<T, 54> {
     let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
@@ -1602,171 +1983,188 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t23 = p.cz_link2 * p.cz_link2;
         let t24 = p.m_link2 * t23;
         let t25 = p.m_link2 * p.cy_link2 * p.cy_link2;
-        let t26 = p.m_link2 * p.cx_link2 * p.cx_link2;
-        let t27 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t28 = t0 * p.m_wheel_l;
-        let t29 = t2 * p.m_wheel_l;
+        let t26 = p.cx_link2 * p.cx_link2;
+        let t27 = p.m_link2 * t26;
+        let t28 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
         (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
     };
     let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t31 = t30 * p.m_wheel_l * p.cy_wheel_l;
-        let t32 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t34 = nalgebra::convert::<f64, T>(1e-6_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
-        let t36 = t0 * p.m_wheel_r;
-        let t37 = t1 * p.m_wheel_r;
-        let t38 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t39 = t38 * p.m_wheel_r * p.cy_wheel_r;
+        let t30 = t0 * p.m_wheel_l;
+        let t31 = t2 * p.m_wheel_l;
+        let t32 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t33 = t32 * p.m_wheel_l * p.cy_wheel_l;
+        let t34 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t36 = nalgebra::convert::<f64, T>(1e-6_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
+        let t38 = t0 * p.m_wheel_r;
+        let t39 = t1 * p.m_wheel_r;
         (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
     };
     let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t41 = T::one() / p.r;
-        let t42 = p.m_wheel_r * p.cz_wheel_r * t41;
-        let t43 = p.m_wheel_l * p.cz_wheel_l * t41;
-        let t44 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t45 = T::one() / (p.r * p.r);
-        let t46 = p.m_wheel_r * t13 * t45;
-        let t47 = t4 * p.m_wheel_r * p.cz_wheel_r * t41;
-        let t48 = p.m_wheel_r * t11 * t45;
-        let t49 = p.iyy_wheel_r * t45;
+        let t40 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t41 = t40 * p.m_wheel_r * p.cy_wheel_r;
+        let t42 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t43 = T::one() / p.r;
+        let t44 = p.m_wheel_r * p.cz_wheel_r * t43;
+        let t45 = p.m_wheel_l * p.cz_wheel_l * t43;
+        let t46 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t47 = T::one() / (p.r * p.r);
+        let t48 = p.m_wheel_r * t13 * t47;
+        let t49 = t4 * p.m_wheel_r * p.cz_wheel_r * t43;
         (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
     let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = p.m_wheel_l * t19 * t45;
-        let t51 = t4 * p.m_wheel_l * p.cz_wheel_l * t41;
-        let t52 = p.m_wheel_l * t17 * t45;
-        let t53 = p.iyy_wheel_l * t45;
-        let t54 = t32 * p.m_wheel_r * t13 * t45;
-        let t55 = t38 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t41;
-        let t56 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t57 = t56 * p.m_wheel_r * p.cz_wheel_r * t41;
-        let t58 = t32 * p.m_wheel_r * t11 * t45;
-        let t59 = t32 * p.iyy_wheel_r * t45;
+        let t50 = p.m_wheel_r * t11 * t47;
+        let t51 = p.iyy_wheel_r * t47;
+        let t52 = p.m_wheel_l * t19 * t47;
+        let t53 = t4 * p.m_wheel_l * p.cz_wheel_l * t43;
+        let t54 = p.m_wheel_l * t17 * t47;
+        let t55 = p.iyy_wheel_l * t47;
+        let t56 = t34 * p.m_wheel_r * t13 * t47;
+        let t57 = t40 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43;
+        let t58 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t59 = t58 * p.m_wheel_r * p.cz_wheel_r * t43;
         (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
     let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = t30 * p.iyz_wheel_r * t41;
-        let t61 = t32 * p.m_wheel_l * t19 * t45;
-        let t62 = t30 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t41;
-        let t63 = t56 * p.m_wheel_l * p.cz_wheel_l * t41;
-        let t64 = t32 * p.m_wheel_l * t17 * t45;
-        let t65 = t32 * p.iyy_wheel_l * t45;
-        let t66 = t38 * p.iyz_wheel_l * t41;
-        let t67 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t41;
-        let t68 = t32 * p.m_wheel_r * p.cx_wheel_r * t45;
-        let t69 = t0 * p.m_wheel_r * p.cz_wheel_r * t41;
+        let t60 = t34 * p.m_wheel_r * t11 * t47;
+        let t61 = t34 * p.iyy_wheel_r * t47;
+        let t62 = t32 * p.iyz_wheel_r * t43;
+        let t63 = t34 * p.m_wheel_l * t19 * t47;
+        let t64 = t32 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43;
+        let t65 = t58 * p.m_wheel_l * p.cz_wheel_l * t43;
+        let t66 = t34 * p.m_wheel_l * t17 * t47;
+        let t67 = t34 * p.iyy_wheel_l * t47;
+        let t68 = t40 * p.iyz_wheel_l * t43;
+        let t69 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43;
         (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
     let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = p.ixz_wheel_r * t41;
-        let t71 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t41;
-        let t72 = t32 * p.m_wheel_l * p.cx_wheel_l * t45;
-        let t73 = t0 * p.m_wheel_l * p.cz_wheel_l * t41;
-        let t74 = p.ixz_wheel_l * t41;
-        let t75 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45;
-        let t76 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t77 = t76 * p.m_wheel_r * p.cx_wheel_r * t45;
-        let t78 = t1 * p.ixy_wheel_r * t45;
-        let t79 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45;
+        let t70 = t34 * p.m_wheel_r * p.cx_wheel_r * t47;
+        let t71 = t0 * p.m_wheel_r * p.cz_wheel_r * t43;
+        let t72 = p.ixz_wheel_r * t43;
+        let t73 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43;
+        let t74 = t34 * p.m_wheel_l * p.cx_wheel_l * t47;
+        let t75 = t0 * p.m_wheel_l * p.cz_wheel_l * t43;
+        let t76 = p.ixz_wheel_l * t43;
+        let t77 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
+        let t78 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t79 = t78 * p.m_wheel_r * p.cx_wheel_r * t47;
         (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let (t80, t81, t82, t83, t84) = {
-        let t80 = t76 * p.m_wheel_l * p.cx_wheel_l * t45;
-        let t81 = t2 * p.ixy_wheel_l * t45;
-        let t82 = t3 * p.m_base_link;
-        let t83 = t3 * p.m_link1;
-        let t84 = t3 * p.m_link2;
-        (t80, t81, t82, t83, t84)
+    let (t80, t81, t82, t83, t84, t85, t86, t87) = {
+        let t80 = t1 * p.ixy_wheel_r * t47;
+        let t81 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
+        let t82 = t78 * p.m_wheel_l * p.cx_wheel_l * t47;
+        let t83 = t2 * p.ixy_wheel_l * t47;
+        let t84 = t3 * p.m_base_link;
+        let t85 = t3 * p.m_link1;
+        let t86 = t3 * p.m_link2;
+        let t87 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        (t80, t81, t82, t83, t84, t85, t86, t87)
     };
-    let mut out0 = nalgebra::SVector::<T, 46>::zeros();
+    let mut out0 = nalgebra::SVector::<T, 54>::zeros();
     out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
-    out0[1] = t46 + t47 + t48 + t49 + t50 + t51 + t52 + t53;
-    out0[2] = t6 + t10 + t16 + t29 - t37 - t1 * p.m_wheel_r * t13 * t45
-        + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t41
-        - t38 * p.m_wheel_r * p.cz_wheel_r * t41 - t1 * p.m_wheel_r * t11 * t45
-        - t1 * p.iyy_wheel_r * t45 - p.iyz_wheel_r * t41 + t2 * p.m_wheel_l * t19 * t45
-        + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t41
-        + t30 * p.m_wheel_l * p.cz_wheel_l * t41 + t2 * p.m_wheel_l * t17 * t45
-        + t2 * p.iyy_wheel_l * t45 - p.iyz_wheel_l * t41;
+    out0[1] = t48 + t49 + t50 + t51 + t52 + t53 + t54 + t55;
+    out0[2] = t6 + t10 + t16 + t31 - t39 - t1 * p.m_wheel_r * t13 * t47
+        + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43
+        - t40 * p.m_wheel_r * p.cz_wheel_r * t43 - t1 * p.m_wheel_r * t11 * t47
+        - t1 * p.iyy_wheel_r * t47 - p.iyz_wheel_r * t43 + t2 * p.m_wheel_l * t19 * t47
+        + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
+        + t32 * p.m_wheel_l * p.cz_wheel_l * t43 + t2 * p.m_wheel_l * t17 * t47
+        + t2 * p.iyy_wheel_l * t47 - p.iyz_wheel_l * t43;
     out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
     out0[4] = p.m_link2 * p.cx_link2;
     out0[5] = p.m_link1 * p.cx_link1;
     out0[6] = p.m_link2 * p.cz_link2;
-    out0[7] = t5 + t9 + t15 - t28 - t36;
-    out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t46
-        + t47 + t48 + t49 + t50 + t51 + t52 + t53;
+    out0[7] = t5 + t9 + t15 - t30 - t38;
+    out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t48
+        + t49 + t50 + t51 + t52 + t53 + t54 + t55;
     out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1 + p.ixx_link2
-        + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t31
-        - t33 * p.m_wheel_l * p.cx_wheel_l + t35 * p.m_wheel_l - t39
-        - t33 * p.m_wheel_r * p.cx_wheel_r + t35 * p.m_wheel_r + t54 - t55 + t57 + t58
-        + t59 + t60 + t61 + t62 + t63 + t64 + t65 - t66;
-    out0[10] = t4 * p.m_link2 * p.cx_link2 * p.cz_link2
-        - nalgebra::convert::<f64, T>(2.0_f64) * p.ixz_link2;
-    out0[11] = p.izz_link2 + t26 - p.m_link2 * t23 - p.ixx_link2;
+        + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t33
+        - t35 * p.m_wheel_l * p.cx_wheel_l + t37 * p.m_wheel_l - t41
+        - t35 * p.m_wheel_r * p.cx_wheel_r + t37 * p.m_wheel_r + t56 - t57 + t59 + t60
+        + t61 + t62 + t63 + t64 + t65 + t66 + t67 - t68;
+    out0[10] = t4 * p.m_link2 * p.cx_link2 * p.cz_link2 - t29 * p.ixz_link2;
+    out0[11] = p.izz_link2 + t27 - p.m_link2 * t23 - p.ixx_link2;
     out0[12] = p.izz_link1 + p.ixx_link2 + t21 + t22 + t24 + t25;
     out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
     out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
-    out0[15] = p.iyy_link2 + t24 + t26;
-    out0[16] = p.m_wheel_r * p.cx_wheel_r * t45 + p.m_wheel_l * p.cx_wheel_l * t45;
-    out0[17] = t2 * p.m_wheel_r * p.cx_wheel_r * t45
-        - t1 * p.m_wheel_l * p.cx_wheel_l * t45;
-    out0[18] = t42 + t43;
-    out0[19] = t27 * p.m_wheel_r * p.cz_wheel_r * t41
-        + t27 * p.m_wheel_l * p.cz_wheel_l * t41;
-    out0[20] = t5 + t9 + t15 - t28 - t36 + t67 + t68 - t69 - t70 + t71 + t72 - t73 - t74;
-    out0[21] = t6 + t10 + t16 + t29 - t37
+    out0[15] = p.iyy_link2 + t24 + t27;
+    out0[16] = p.m_wheel_r * p.cx_wheel_r * t47 + p.m_wheel_l * p.cx_wheel_l * t47;
+    out0[17] = t2 * p.m_wheel_r * p.cx_wheel_r * t47
+        - t1 * p.m_wheel_l * p.cx_wheel_l * t47;
+    out0[18] = t44 + t45;
+    out0[19] = t28 * p.m_wheel_r * p.cz_wheel_r * t43
+        + t28 * p.m_wheel_l * p.cz_wheel_l * t43;
+    out0[20] = t5 + t9 + t15 - t30 - t38 + t69 + t70 - t71 - t72 + t73 + t74 - t75 - t76;
+    out0[21] = t6 + t10 + t16 + t31 - t39
         - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
-            * p.cz_wheel_r * t41
+            * p.cz_wheel_r * t43
         + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
-            * p.cz_wheel_l * t41;
-    out0[22] = t42 + t43 + t46 + t48 + t49 + t50 + t52 + t53;
-    out0[23] = p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45
-        - t1 * p.m_wheel_r * p.cx_wheel_r * t45 - p.ixy_wheel_r * t45
-        + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45
-        + t2 * p.m_wheel_l * p.cx_wheel_l * t45 - p.ixy_wheel_l * t45;
-    out0[24] = t67 - t69 - t70 + t71 - t73 - t74 + t75 - t77 - t78 - t79 - t80 + t81;
-    out0[25] = p.iyz_wheel_r * t41 + p.iyz_wheel_l * t41 + t2 * p.m_wheel_r * t13 * t45
-        - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t41
-        + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t41
-        + t2 * p.m_wheel_r * t11 * t45 + t2 * p.iyy_wheel_r * t45
-        - t1 * p.m_wheel_l * t19 * t45 - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t41
-        - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t41
-        - t1 * p.m_wheel_l * t17 * t45 - t1 * p.iyy_wheel_l * t45;
-    out0[26] = t75 - t77 - t78 - t79 - t80 + t81;
-    out0[27] = t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t45
+            * p.cz_wheel_l * t43;
+    out0[22] = t44 + t45 + t48 + t50 + t51 + t52 + t54 + t55;
+    out0[23] = p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
+        - t1 * p.m_wheel_r * p.cx_wheel_r * t47 - p.ixy_wheel_r * t47
+        + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
+        + t2 * p.m_wheel_l * p.cx_wheel_l * t47 - p.ixy_wheel_l * t47;
+    out0[24] = t69 - t71 - t72 + t73 - t75 - t76 + t77 - t79 - t80 - t81 - t82 + t83;
+    out0[25] = p.iyz_wheel_r * t43 + p.iyz_wheel_l * t43 + t2 * p.m_wheel_r * t13 * t47
+        - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43
+        + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t43
+        + t2 * p.m_wheel_r * t11 * t47 + t2 * p.iyy_wheel_r * t47
+        - t1 * p.m_wheel_l * t19 * t47 - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
+        - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t43
+        - t1 * p.m_wheel_l * t17 * t47 - t1 * p.iyy_wheel_l * t47;
+    out0[26] = t77 - t79 - t80 - t81 - t82 + t83;
+    out0[27] = t34 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
         - nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
-            * p.cx_wheel_r * t45 - t76 * p.ixy_wheel_r * t45
-        + t32 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t45
+            * p.cx_wheel_r * t47 - t78 * p.ixy_wheel_r * t47
+        + t34 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
         + nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
-            * p.cx_wheel_l * t45 - t76 * p.ixy_wheel_l * t45;
+            * p.cx_wheel_l * t47 - t78 * p.ixy_wheel_l * t47;
     out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
-    out0[29] = t40 * p.m_wheel_r * p.cx_wheel_r * t41
-        + t40 * p.m_wheel_l * p.cx_wheel_l * t41;
+    out0[29] = t42 * p.m_wheel_r * p.cx_wheel_r * t43
+        + t42 * p.m_wheel_l * p.cx_wheel_l * t43;
     out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
-        * t41
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t41;
-    out0[31] = t40 * p.m_link2 * p.cx_link2;
-    out0[32] = t40 * p.m_link2 * p.cz_link2;
-    out0[33] = t41;
-    out0[34] = t2 * t41;
+        * t43
+        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t43;
+    out0[31] = t42 * p.m_link2 * p.cx_link2;
+    out0[32] = t42 * p.m_link2 * p.cz_link2;
+    out0[33] = t43;
+    out0[34] = t2 * t43;
     out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-        + p.ixx_link2 + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t31
-        + t32 * p.m_wheel_l - t39 + t32 * p.m_wheel_r + t54 - t55 + t57 + t58 + t59 + t60
-        + t61 + t62 + t63 + t64 + t65 - t66 + t34 * p.m_base_link
-        + t44 * p.m_base_link * p.cx_base_link + t34 * p.m_link1 + t34 * p.m_link2;
-    out0[36] = t44 * p.m_link1 * p.cx_link1;
-    out0[37] = t44 * p.m_link2 * p.cx_link2;
-    out0[38] = t44 * p.m_link2 * p.cz_link2;
-    out0[39] = t44 * p.m_link1 * p.cy_link1 + t44 * p.m_link2 * p.cy_link2;
+        + p.ixx_link2 + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t33
+        + t34 * p.m_wheel_l - t41 + t34 * p.m_wheel_r + t56 - t57 + t59 + t60 + t61 + t62
+        + t63 + t64 + t65 + t66 + t67 - t68 + t36 * p.m_base_link
+        + t46 * p.m_base_link * p.cx_base_link + t36 * p.m_link1 + t36 * p.m_link2;
+    out0[36] = t46 * p.m_link1 * p.cx_link1;
+    out0[37] = t46 * p.m_link2 * p.cx_link2;
+    out0[38] = t46 * p.m_link2 * p.cz_link2;
+    out0[39] = t46 * p.m_link1 * p.cy_link1 + t46 * p.m_link2 * p.cy_link2;
     out0[40] = t3 * p.m_link1 * p.cx_link1;
     out0[41] = t3 * p.m_link2 * p.cx_link2;
     out0[42] = t3 * p.m_link2 * p.cz_link2;
     out0[43] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
-    out0[44] = t5 + t9 + t15 + t67 + t68 - t70 + t71 + t72 - t74 + t82 + t83 + t84;
-    out0[45] = t5 + t9 + t15 + t67 - t70 + t71 - t74 + t75 - t77 - t78 - t79 - t80 + t81
-        + t82 + t83 + t84;
+    out0[44] = t5 + t9 + t15 + t69 + t70 - t72 + t73 + t74 - t76 + t84 + t85 + t86;
+    out0[45] = t5 + t9 + t15 + t69 - t72 + t73 - t76 + t77 - t79 - t80 - t81 - t82 + t83
+        + t84 + t85 + t86;
+    out0[46] = t32 * p.m_wheel_r * p.cx_wheel_r * t47
+        - t40 * p.m_wheel_l * p.cx_wheel_l * t47;
+    out0[47] = t4 * p.m_link1 * p.cx_link1;
+    out0[48] = t4 * p.m_link2 * p.cx_link2;
+    out0[49] = t4 * p.m_link2 * p.cz_link2;
+    out0[50] = t4 * p.m_link1 * p.cy_link1 + t4 * p.m_link2 * p.cy_link2;
+    out0[51] = t5 + t9 + t15 + t69 - t72 + t73 - t76 + t84 + t85 + t86
+        + t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
+        - t87 * p.m_wheel_r * p.cx_wheel_r * t47 - t40 * p.ixy_wheel_r * t47
+        - t40 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
+        - t87 * p.m_wheel_l * p.cx_wheel_l * t47 + t32 * p.ixy_wheel_l * t47;
+    out0[52] = t4 * p.m_link2 * t26 - t29 * p.m_link2 * t23 - t29 * p.ixx_link2
+        + t4 * p.izz_link2;
+    out0[53] = nalgebra::convert::<f64, T>(4.0_f64) * p.m_link2 * p.cx_link2 * p.cz_link2
+        - nalgebra::convert::<f64, T>(4.0_f64) * p.ixz_link2;
     out0
 }

@@ -192,6 +192,17 @@ pub(crate) fn items(
                 let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, &self.k, q, nu);
                 crate::ReducedTerms { mbar, cbar, gbar, bbar, s }
             }
+            fn reduced_bias(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SVector<T, NV> {
+                reduced_bias(&self.params, &self.k, q, nu)
+            }
+            fn reduced_forward_terms(
+                &self,
+                q: &SVector<T, NQ>,
+                nu: &SVector<T, NV>,
+            ) -> crate::ForwardTerms<T, NQ, NV, NU> {
+                let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
+                crate::ForwardTerms { mbar, bias, bbar, qd }
+            }
         }
     })
 }

@@ -12,6 +12,7 @@
 //! - `shared`: the names and the error every other part uses (a leaf, so the parts form a DAG:
 //!   `module` -> `items`, `doc`; `summary` -> `doc`; all of them -> `print`, `shared`).
 
+mod bias;
 pub mod doc;
 mod items;
 mod meta;

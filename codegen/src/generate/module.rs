@@ -1,13 +1,13 @@
-//! Emits the Rust module of one derived robot: constants, `Params`, ten functions, `Model`.
+//! Emits the Rust module of one derived robot: constants, `Params`, its functions, `Model`.
 //!
-//! Each of the ten functions is one straight-line function from the expression
+//! Each function is one straight-line function from the expression
 //! engine's `emit_fn`; everything around them (names, parameter struct, geometry
 //! constants, the `Dynamics` impl from `items`, the module documentation from `doc`) is
 //! assembled here with `quote` and rendered once by `render_file`, so the bytes are
 //! deterministic.
 
 use super::shared::{gen_error, names};
-use super::{HEADER, add_counts, doc, items};
+use super::{HEADER, add_counts, bias, doc, items};
 use crate::Error;
 use crate::derive::Derived;
 use crate::derive::VerifyReport;
@@ -26,6 +26,9 @@ use std::collections::{BTreeMap, BTreeSet};
 /// M and C, where the DAG wins by far, exceed it early. At 4000 the failed attempts took most
 /// of the arm's generation time (0.89 s in the bench, against 0.2 s before the rewrite).
 const POLY_MAX_TERMS: usize = 1000;
+
+/// The functions built by [`bias::contract`], left out of the module's operation totals.
+const CONTRACTED: [&str; 2] = ["reduced_bias", "reduced_forward_terms"];
 
 /// One way of emitting a function: its entries, bindings and prelude.
 struct Candidate {
@@ -199,6 +202,10 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
     let nq = d.q.len();
     let nv = d.nu.len();
     let (coords, vels, inputs) = names(d);
+    // Rewrites add coefficient and monomial symbols, and the contracted terms their products; they
+    // live in a copy of the arena.
+    let mut arena = d.arena.clone();
+    let contracted = bias::contract(&mut arena, d);
     let defs = [
         FnDef {
             name: "mass_matrix",
@@ -289,6 +296,25 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
             ],
             extra: Extra::Nu,
         },
+        FnDef {
+            name: "reduced_bias",
+            doc: format!(
+                "h(q, nu) = Cbar(q, nu) nu + Gbar(q), {nv}: the reduced bias, contracted with nu before\ncommon subexpression elimination instead of forming Cbar."
+            ),
+            outputs: vec![("reduced_bias", &contracted.bias)],
+            extra: Extra::Nu,
+        },
+        FnDef {
+            name: "reduced_forward_terms",
+            doc: "(Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics\nstep Mbar nudot = Bbar tau - h, qd = S nu reads, sharing trigonometry and subexpressions.".to_owned(),
+            outputs: vec![
+                ("mbar", &d.mbar),
+                ("bias", &contracted.bias),
+                ("bbar", &d.bbar),
+                ("qd", &contracted.qd),
+            ],
+            extra: Extra::Nu,
+        },
     ];
 
     let param_syms: BTreeSet<Id> = d.params.iter().map(|p| p.symbol).collect();
@@ -303,8 +329,6 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
         })
         .collect();
     let sin_cos = quote!(crate::trig::sin_cos);
-    // Rewrites add coefficient and monomial symbols; they live in a copy of the arena.
-    let mut arena = d.arena.clone();
     let mut table = Coefficients::default();
     let mut fns = Vec::new();
     let (mut before, mut after) = (OpCount::default(), OpCount::default());
@@ -403,8 +427,12 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
                 table.truncate(mark);
             }
         }
-        before = add_counts(before, stats.ops_before);
-        after = add_counts(after, stats.ops_after);
+        // The totals keep describing the matrices of the API; the contracted terms are extra
+        // fast paths over the same expressions.
+        if !CONTRACTED.contains(&def.name) {
+            before = add_counts(before, stats.ops_before);
+            after = add_counts(after, stats.ops_after);
+        }
         fns.push(tokens);
     }
     fns.push(emit_coefficients(&arena, &table, &param_bindings)?);

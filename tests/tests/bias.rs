@@ -1,0 +1,177 @@
+//! The generated contracted terms equal the matrices they contract, at random states of every robot.
+//!
+//! `reduced_bias` must equal Cbar(q, nu) nu + Gbar(q) and `reduced_forward_terms` must equal
+//! (Mbar, Cbar nu + Gbar, Bbar, S nu), each formed from the separately generated functions (which the
+//! oracle tests check against the numeric rigid-body model). The tolerance is relative to the size of
+//! the terms summed in each entry, sum_j |Cbar_ij nu_j| + |Gbar_i|, so it scales with the robot.
+
+use model::Dynamics;
+use nalgebra::SVector;
+
+/// A small deterministic generator, so the states differ without a dependency.
+fn states<const NQ: usize, const NV: usize>(n: usize) -> Vec<(SVector<f64, NQ>, SVector<f64, NV>)> {
+    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+    let mut next = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+    };
+    (0..n)
+        .map(|_| {
+            (
+                SVector::from_fn(|_, _| next()),
+                SVector::from_fn(|_, _| next()),
+            )
+        })
+        .collect()
+}
+
+/// Relative rounding allowance of one entry against its scale.
+const REL: f64 = 1e-12;
+
+fn check<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(m: &D)
+where
+    D: Dynamics<f64, NQ, NV, NU, NC>,
+{
+    for (q, nu) in states::<NQ, NV>(50) {
+        let cbar = m.reduced_coriolis_matrix(&q, &nu);
+        let gbar = m.reduced_gravity_vector(&q);
+        let expected = cbar * nu + gbar;
+        let scale: SVector<f64, NV> = SVector::from_fn(|i, _| {
+            (0..NV).map(|j| (cbar[(i, j)] * nu[j]).abs()).sum::<f64>() + gbar[i].abs()
+        });
+        let bias = m.reduced_bias(&q, &nu);
+        let f = m.reduced_forward_terms(&q, &nu);
+        for i in 0..NV {
+            let tol = REL * (1.0 + scale[i]);
+            assert!(
+                (bias[i] - expected[i]).abs() <= tol,
+                "{}: reduced_bias[{i}] = {} but Cbar nu + Gbar = {} at q = {q:?}, nu = {nu:?}",
+                D::NAME,
+                bias[i],
+                expected[i]
+            );
+            assert!(
+                (f.bias[i] - expected[i]).abs() <= tol,
+                "{}: forward-terms bias[{i}] = {} but Cbar nu + Gbar = {}",
+                D::NAME,
+                f.bias[i],
+                expected[i]
+            );
+        }
+        let close = |a: f64, b: f64| (a - b).abs() <= REL * (1.0 + a.abs().max(b.abs()));
+        let mbar = m.reduced_mass_matrix(&q);
+        assert!(
+            f.mbar.iter().zip(mbar.iter()).all(|(a, b)| close(*a, *b)),
+            "{}: Mbar",
+            D::NAME
+        );
+        let bbar = m.reduced_input_matrix(&q);
+        assert!(
+            f.bbar.iter().zip(bbar.iter()).all(|(a, b)| close(*a, *b)),
+            "{}: Bbar",
+            D::NAME
+        );
+        let qd = m.null_space(&q) * nu;
+        assert!(
+            f.qd.iter().zip(qd.iter()).all(|(a, b)| close(*a, *b)),
+            "{}: S nu",
+            D::NAME
+        );
+    }
+}
+
+#[test]
+fn reduced_bias_equals_cbar_nu_plus_gbar_on_the_small_robots() {
+    check(&model::paper::Model::<f64>::default());
+    check(&model::offset_base::Model::<f64>::default());
+}
+
+#[test]
+fn reduced_bias_equals_cbar_nu_plus_gbar_on_the_arms() {
+    // A 10-coordinate and a 13-coordinate robot: the contraction must hold beyond the paper's robot.
+    check(&model::arm7::Model::<f64>::default());
+    check(&model::big13::Model::<f64>::default());
+}
+
+#[test]
+fn the_default_reduced_bias_equals_the_generated_one() {
+    // The trait's default (Cbar formed, then multiplied) on a wrapper that overrides nothing must agree
+    // with the generated contraction, so a hand-written model gets the same physics.
+    use model::paper::{NC, NQ, NU, NV};
+    struct Plain(model::paper::Model<f64>);
+    // Only the required methods are forwarded; `reduced_bias` and `reduced_forward_terms` use the defaults.
+    impl Dynamics<f64, NQ, NV, NU, NC> for Plain {
+        const NAME: &'static str = "plain";
+        const COORDINATES: [&'static str; NQ] = model::paper::COORDINATES;
+        const VELOCITIES: [&'static str; NV] = model::paper::VELOCITIES;
+        const INPUTS: [&'static str; NU] = model::paper::INPUTS;
+        const ARM_JOINTS: &'static [model::ArmJoint] = &model::paper::ARM_JOINTS;
+        const PARAM_NAMES: &'static [&'static str] = &[];
+        fn wheel_radius(&self) -> f64 {
+            self.0.wheel_radius()
+        }
+        fn axle_half_length(&self) -> f64 {
+            self.0.axle_half_length()
+        }
+        fn axle_offset(&self) -> [f64; 2] {
+            self.0.axle_offset()
+        }
+        fn wheel_signs(&self) -> [f64; 2] {
+            self.0.wheel_signs()
+        }
+        fn mass_matrix(&self, q: &SVector<f64, NQ>) -> nalgebra::SMatrix<f64, NQ, NQ> {
+            self.0.mass_matrix(q)
+        }
+        fn coriolis_matrix(
+            &self,
+            q: &SVector<f64, NQ>,
+            qd: &SVector<f64, NQ>,
+        ) -> nalgebra::SMatrix<f64, NQ, NQ> {
+            self.0.coriolis_matrix(q, qd)
+        }
+        fn gravity_vector(&self, q: &SVector<f64, NQ>) -> SVector<f64, NQ> {
+            self.0.gravity_vector(q)
+        }
+        fn constraint_matrix(&self, q: &SVector<f64, NQ>) -> nalgebra::SMatrix<f64, NC, NQ> {
+            self.0.constraint_matrix(q)
+        }
+        fn null_space(&self, q: &SVector<f64, NQ>) -> nalgebra::SMatrix<f64, NQ, NV> {
+            self.0.null_space(q)
+        }
+        fn input_matrix(&self, q: &SVector<f64, NQ>) -> nalgebra::SMatrix<f64, NQ, NU> {
+            self.0.input_matrix(q)
+        }
+        fn reduced_mass_matrix(&self, q: &SVector<f64, NQ>) -> nalgebra::SMatrix<f64, NV, NV> {
+            self.0.reduced_mass_matrix(q)
+        }
+        fn reduced_coriolis_matrix(
+            &self,
+            q: &SVector<f64, NQ>,
+            nu: &SVector<f64, NV>,
+        ) -> nalgebra::SMatrix<f64, NV, NV> {
+            self.0.reduced_coriolis_matrix(q, nu)
+        }
+        fn reduced_gravity_vector(&self, q: &SVector<f64, NQ>) -> SVector<f64, NV> {
+            self.0.reduced_gravity_vector(q)
+        }
+        fn reduced_input_matrix(&self, q: &SVector<f64, NQ>) -> nalgebra::SMatrix<f64, NV, NU> {
+            self.0.reduced_input_matrix(q)
+        }
+    }
+    let generated = model::paper::Model::<f64>::default();
+    let plain = Plain(generated);
+    for (q, nu) in states::<NQ, NV>(20) {
+        let a = generated.reduced_bias(&q, &nu);
+        let b = plain.reduced_bias(&q, &nu);
+        let c = plain.reduced_forward_terms(&q, &nu);
+        for i in 0..NV {
+            let tol = REL * (1.0 + a[i].abs().max(b[i].abs()));
+            assert!(
+                (a[i] - b[i]).abs() <= tol && (a[i] - c.bias[i]).abs() <= tol,
+                "entry {i}: {a} vs {b}"
+            );
+        }
+    }
+}
