@@ -12,7 +12,8 @@
 //! Friction f (NU) acts on w. Sticking coordinates K get the force that keeps wdot_K = 0: with
 //! P = Mbar^-1 and A_w = Bbar^T P Bbar (the inverse inertia seen by the joints), row i of
 //! A_w f = Bbar^T P (Bbar tau - h) for i in K, f_i = slip law for i not in K (h = Cbar nu + Gbar + taubar_d).
-//! That NU x NU system is solved by LU with fixed sizes, so a step allocates nothing.
+//! That system needs P b_k only for the stuck coordinates k and is solved by a fixed-size Cholesky
+//! factorisation (identity off K), so a step allocates nothing.
 
 use super::disturbance::Disturbance;
 use super::error::Error;
@@ -218,18 +219,19 @@ where
         q: &SVector<f64, NQ>,
         nu: &SVector<f64, NV>,
     ) -> Result<Terms<NQ, NV, NU>, Error> {
-        // One fused call: the five terms share their trigonometry (the plant's hot path).
-        let r = self.model.reduced_dynamics(q, nu);
+        // One fused call for exactly what the step reads (the plant's hot path): Mbar, the bias
+        // Cbar nu + Gbar contracted with nu when generated (Cbar is never formed), Bbar and S nu.
+        let r = self.model.reduced_forward_terms(q, nu);
         let chol = r.mbar.cholesky().ok_or_else(|| Error::Plant {
             time: t,
             problem: "reduced mass matrix is not positive definite".into(),
         })?;
-        let h = r.cbar * nu + r.gbar + self.disturbance.at(t);
+        let h = r.bias + self.disturbance.at(t);
         Ok(Terms {
             chol,
             bbar: r.bbar,
             h,
-            qd: r.s * nu,
+            qd: r.qd,
         })
     }
 
@@ -335,11 +337,14 @@ where
         if !stuck.contains(&true) {
             return rhs;
         }
-        // Joint accelerations without friction g0 = J P (Bbar tau - h), and A_w = J P J^T.
+        // With J = Bbar^T, P = Mbar^-1 and A_w = J P J^T, the stuck rows K solve
+        // A_KK f_K = [J P (Bbar tau - h)]_K - [A_w f_N]_K = [J P (Bbar (tau - f_N) - h)]_K, f_N the slip
+        // forces (rhs, zero on K): one solve for the right-hand side, and P J_K^T only for the stuck
+        // columns, instead of the whole NU x NU A_w (most steps have few stuck joints).
         let j = bbar.transpose();
-        let g0 = j * chol.solve(&(bbar * tau - h));
-        let aw = j * chol.solve(bbar);
-        solve_masked(&aw, &stuck, &g0, &rhs).unwrap_or(rhs)
+        let g = j * chol.solve(&(bbar * (tau - rhs) - h));
+        let pjk = stuck_columns(bbar, chol, &stuck);
+        solve_stuck(bbar, &pjk, &stuck, &g, &rhs).unwrap_or(rhs)
     }
 
     /// Projects the rates of the sticking coordinates to exactly zero with the impulse
@@ -356,10 +361,11 @@ where
         let bbar = self.model.reduced_input_matrix(&q);
         let j = bbar.transpose();
         let w = j * self.state.nu;
-        let aw = j * chol.solve(&bbar);
         let stuck: [bool; NU] = core::array::from_fn(|i| self.sticks(i));
-        if let Some(lambda) = solve_masked(&aw, &stuck, &(-w), &SVector::zeros()) {
-            let nu = self.state.nu + chol.solve(&(bbar * lambda));
+        // lambda is zero off K, so P J^T lambda = sum over K of (P J_K^T) lambda_K.
+        let pjk = stuck_columns(&bbar, &chol, &stuck);
+        if let Some(lambda) = solve_stuck(&bbar, &pjk, &stuck, &(-w), &SVector::zeros()) {
+            let nu = self.state.nu + pjk * lambda;
             // Zero the stuck rates exactly and map back through nu = (J^T J)^-1 J^T w, so that a body at
             // rest keeps nu = 0 bit for bit instead of accumulating rounding-level creep.
             let mut w_new = j * nu;
@@ -434,27 +440,46 @@ where
     }
 }
 
-/// Solves the partitioned system (A x)_i = r_i for the `stuck` rows and x_j = fixed_j for the others,
-/// i.e. A_KK x_K = r_K - A_KN fixed_N, as one symmetric positive definite NU x NU system (identity on
-/// the fixed block) so that a fixed-size Cholesky factorisation applies. A must be SPD.
-fn solve_masked<const N: usize>(
-    a: &SMatrix<f64, N, N>,
-    stuck: &[bool; N],
-    r: &SVector<f64, N>,
-    fixed: &SVector<f64, N>,
-) -> Option<SVector<f64, N>> {
-    let mut sys = SMatrix::<f64, N, N>::identity();
+/// P J^T restricted to the stuck columns: column i is P b_i (b_i column i of Bbar, P = Mbar^-1) when
+/// `stuck[i]`, zero otherwise, so that (P J^T x) = pjk x for any x that vanishes off the stuck set.
+#[inline(always)]
+fn stuck_columns<const NV: usize, const NU: usize>(
+    bbar: &SMatrix<f64, NV, NU>,
+    chol: &nalgebra::Cholesky<f64, nalgebra::Const<NV>>,
+    stuck: &[bool; NU],
+) -> SMatrix<f64, NV, NU> {
+    let mut pjk = SMatrix::<f64, NV, NU>::zeros();
+    for i in 0..NU {
+        if stuck[i] {
+            let mut c = bbar.column(i).into_owned();
+            chol.solve_mut(&mut c);
+            pjk.set_column(i, &c);
+        }
+    }
+    pjk
+}
+
+/// Solves A_KK x_K = r_K with x_j = fixed_j off the stuck set K, where A = J P J^T (J = Bbar^T) and
+/// `pjk` = P J^T on the stuck columns ([`stuck_columns`]), so A_ik = b_i . (P b_k) for i, k in K.
+/// The system is one symmetric positive definite NU x NU system (identity off K) so that a fixed-size
+/// Cholesky factorisation applies; `r` must already hold r_K - A_KN fixed_N on K.
+fn solve_stuck<const NV: usize, const NU: usize>(
+    bbar: &SMatrix<f64, NV, NU>,
+    pjk: &SMatrix<f64, NV, NU>,
+    stuck: &[bool; NU],
+    r: &SVector<f64, NU>,
+    fixed: &SVector<f64, NU>,
+) -> Option<SVector<f64, NU>> {
+    let mut sys = SMatrix::<f64, NU, NU>::identity();
     let mut rhs = *fixed;
-    for i in 0..N {
+    for i in 0..NU {
         if !stuck[i] {
             continue;
         }
         rhs[i] = r[i];
-        for j in 0..N {
-            if stuck[j] {
-                sys[(i, j)] = a[(i, j)];
-            } else {
-                rhs[i] -= a[(i, j)] * fixed[j];
+        for k in 0..NU {
+            if stuck[k] {
+                sys[(i, k)] = bbar.column(i).dot(&pjk.column(k));
             }
         }
     }
