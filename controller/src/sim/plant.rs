@@ -449,20 +449,19 @@ fn stuck_columns<const NV: usize, const NU: usize>(
     stuck: &[bool; NU],
 ) -> SMatrix<f64, NV, NU> {
     let mut pjk = SMatrix::<f64, NV, NU>::zeros();
-    for i in 0..NU {
-        if stuck[i] {
-            let mut c = bbar.column(i).into_owned();
-            chol.solve_mut(&mut c);
-            pjk.set_column(i, &c);
-        }
+    for (i, _) in stuck.iter().enumerate().filter(|(_, s)| **s) {
+        let mut c = bbar.column(i).into_owned();
+        chol.solve_mut(&mut c);
+        pjk.set_column(i, &c);
     }
     pjk
 }
 
 /// Solves A_KK x_K = r_K with x_j = fixed_j off the stuck set K, where A = J P J^T (J = Bbar^T) and
 /// `pjk` = P J^T on the stuck columns ([`stuck_columns`]), so A_ik = b_i . (P b_k) for i, k in K.
-/// The system is one symmetric positive definite NU x NU system (identity off K) so that a fixed-size
-/// Cholesky factorisation applies; `r` must already hold r_K - A_KN fixed_N on K.
+/// A_KK is symmetric positive definite; it is gathered into the leading |K| x |K| block of a fixed-size
+/// array and factored there (Cholesky, A_KK = L L^T), so the cost follows |K|, not NU, and nothing is
+/// allocated. `r` must already hold r_K - A_KN fixed_N on K. None when A_KK is not positive definite.
 fn solve_stuck<const NV: usize, const NU: usize>(
     bbar: &SMatrix<f64, NV, NU>,
     pjk: &SMatrix<f64, NV, NU>,
@@ -470,18 +469,47 @@ fn solve_stuck<const NV: usize, const NU: usize>(
     r: &SVector<f64, NU>,
     fixed: &SVector<f64, NU>,
 ) -> Option<SVector<f64, NU>> {
-    let mut sys = SMatrix::<f64, NU, NU>::identity();
-    let mut rhs = *fixed;
-    for i in 0..NU {
-        if !stuck[i] {
-            continue;
-        }
-        rhs[i] = r[i];
-        for k in 0..NU {
-            if stuck[k] {
-                sys[(i, k)] = bbar.column(i).dot(&pjk.column(k));
-            }
+    // idx[..n]: the stuck coordinates in order.
+    let mut idx = [0usize; NU];
+    let mut n = 0;
+    for (i, s) in stuck.iter().enumerate() {
+        if *s {
+            idx[n] = i;
+            n += 1;
         }
     }
-    sys.cholesky().map(|c| c.solve(&rhs))
+    let mut l = [[0.0f64; NU]; NU];
+    let mut y = [0.0f64; NU];
+    for a in 0..n {
+        // Row a of L from the lower triangle of A_KK (Cholesky-Banachiewicz), then forward substitution.
+        for b in 0..=a {
+            let mut v = bbar.column(idx[a]).dot(&pjk.column(idx[b]));
+            for (x, z) in l[a][..b].iter().zip(&l[b][..b]) {
+                v -= x * z;
+            }
+            if a == b {
+                if v.is_nan() || v <= 0.0 {
+                    return None;
+                }
+                l[a][a] = v.sqrt();
+            } else {
+                l[a][b] = v / l[b][b];
+            }
+        }
+        let mut v = r[idx[a]];
+        for (x, z) in l[a][..a].iter().zip(&y[..a]) {
+            v -= x * z;
+        }
+        y[a] = v / l[a][a];
+    }
+    // Back substitution L^T x_K = y.
+    let mut x = *fixed;
+    for a in (0..n).rev() {
+        let mut v = y[a];
+        for (row, &i) in l[a + 1..n].iter().zip(&idx[a + 1..n]) {
+            v -= row[a] * x[i];
+        }
+        x[idx[a]] = v / l[a][a];
+    }
+    Some(x)
 }
