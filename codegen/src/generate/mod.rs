@@ -13,6 +13,7 @@
 //!   this file -> `module`, `summary`; `module` -> `items`, `doc`; `summary` -> `doc`; all of
 //!   them -> `print`, `shared`).
 
+mod bias;
 pub mod doc;
 mod items;
 mod meta;
