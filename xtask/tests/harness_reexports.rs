@@ -53,7 +53,10 @@ fn every_item_generated_modules_name_is_reexported_by_the_harnesses() {
             needed.extend(crate_items(&text));
         }
     }
-    assert!(needed.contains("Dynamics"), "no generated module read: {needed:?}");
+    assert!(
+        needed.contains("Dynamics"),
+        "no generated module read: {needed:?}"
+    );
     for (rel, what) in [
         ("xtask/src/bench/template/robot_lib.rs", "bench harness"),
         ("xtask/src/sim/harness.rs", "simulator harness"),
@@ -61,6 +64,9 @@ fn every_item_generated_modules_name_is_reexported_by_the_harnesses() {
     ] {
         let have = reexports(&read(rel), what);
         let missing: Vec<_> = needed.difference(&have).collect();
-        assert!(missing.is_empty(), "{what} ({rel}) does not re-export {missing:?}");
+        assert!(
+            missing.is_empty(),
+            "{what} ({rel}) does not re-export {missing:?}"
+        );
     }
 }
