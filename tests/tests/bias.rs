@@ -8,24 +8,8 @@
 use model::Dynamics;
 use nalgebra::SVector;
 
-/// A small deterministic generator, so the states differ without a dependency.
-fn states<const NQ: usize, const NV: usize>(n: usize) -> Vec<(SVector<f64, NQ>, SVector<f64, NV>)> {
-    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-    let mut next = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-    };
-    (0..n)
-        .map(|_| {
-            (
-                SVector::from_fn(|_, _| next()),
-                SVector::from_fn(|_, _| next()),
-            )
-        })
-        .collect()
-}
+/// Seed of this file's random states.
+const SEED: u64 = 0x2545_F491_4F6C_DD1D;
 
 /// Relative rounding allowance of one entry against its scale.
 const REL: f64 = 1e-12;
@@ -34,7 +18,7 @@ fn check<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
 where
     D: Dynamics<f64, NQ, NV, NU, NC>,
 {
-    for (q, nu) in states::<NQ, NV>(50) {
+    for (q, nu) in tests::random_states::<NQ, NV>(SEED, 50) {
         let cbar = m.reduced_coriolis_matrix(&q, &nu);
         let gbar = m.reduced_gravity_vector(&q);
         let expected = cbar * nu + gbar;
@@ -162,7 +146,7 @@ fn the_default_reduced_bias_equals_the_generated_one() {
     }
     let generated = model::paper::Model::<f64>::default();
     let plain = Plain(generated);
-    for (q, nu) in states::<NQ, NV>(20) {
+    for (q, nu) in tests::random_states::<NQ, NV>(SEED, 20) {
         let a = generated.reduced_bias(&q, &nu);
         let b = plain.reduced_bias(&q, &nu);
         let c = plain.reduced_forward_terms(&q, &nu);

@@ -1,32 +1,15 @@
 //! The fused `reduced_dynamics` of a generated model equals its five separate functions.
 
 use model::Dynamics;
-use nalgebra::SVector;
 
-/// A small deterministic generator, so the states differ without a dependency.
-fn states<const NQ: usize, const NV: usize>(n: usize) -> Vec<(SVector<f64, NQ>, SVector<f64, NV>)> {
-    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut next = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
-    };
-    (0..n)
-        .map(|_| {
-            (
-                SVector::from_fn(|_, _| next()),
-                SVector::from_fn(|_, _| next()),
-            )
-        })
-        .collect()
-}
+/// Seed of this file's random states.
+const SEED: u64 = 0x9E37_79B9_7F4A_7C15;
 
 fn check<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(m: &D)
 where
     D: Dynamics<f64, NQ, NV, NU, NC>,
 {
-    for (q, nu) in states::<NQ, NV>(50) {
+    for (q, nu) in tests::random_states::<NQ, NV>(SEED, 50) {
         let r = m.reduced_dynamics(&q, &nu);
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + a.abs().max(b.abs()));
         assert!(

@@ -19,6 +19,7 @@ use nalgebra::{DMatrix, DVector};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use tests::oracle::Oracle;
+use tests::{QUANTITIES, error_floor};
 
 const TOL: f64 = 1e-9;
 
@@ -110,7 +111,7 @@ fn check(rel_path: &str, mode: ParamMode, states: usize) {
     let oracle = Oracle::with_params(&robot, &overrides);
     let e = Eval::new(&d);
     let mut sampler = Sampler::new(&d, 7);
-    let names = ["M", "C", "G", "A", "S", "B", "Mbar", "Cbar", "Gbar", "Bbar"];
+    let names = QUANTITIES;
     let mut worst = [0.0f64; 14];
     for _ in 0..states {
         let mut env = sampler.next_state();
@@ -141,15 +142,7 @@ fn check(rel_path: &str, mode: ParamMode, states: usize) {
         let qd_max = qd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let nu_max = nu.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         for (k, (x, y)) in got.iter().zip(&want).enumerate() {
-            // C and Cbar are sums of M-sized entries times rates that may cancel, and the
-            // oracle differentiates M numerically: their error scale is |M| |qd| (|Mbar| |nu|).
-            // G vanishes for some arms at rest: compare against a fraction of the mass scale then.
-            let floor = match names[k] {
-                "C" => want[0].amax() * qd_max,
-                "Cbar" => want[6].amax() * nu_max,
-                n if n.starts_with('G') => want[0].amax() * 1e-3,
-                _ => 1e-12,
-            };
+            let floor = error_floor(names[k], want[0].amax(), want[6].amax(), qd_max, nu_max);
             let r = rel(x, y, floor);
             worst[k] = worst[k].max(r);
             assert!(
@@ -177,11 +170,7 @@ fn check(rel_path: &str, mode: ParamMode, states: usize) {
             (9, sf.transpose() * ef),
         ];
         for (i, (k, y)) in proj.iter().enumerate() {
-            let floor = if *k == 8 {
-                want[0].amax() * 1e-3
-            } else {
-                1e-12
-            };
+            let floor = error_floor(names[*k], want[0].amax(), want[6].amax(), qd_max, nu_max);
             let r = rel(&got[*k], y, floor);
             worst[10 + i] = worst[10 + i].max(r);
             assert!(

@@ -21,6 +21,7 @@ use codegen::expr::eval::Evaluator;
 use nalgebra::DMatrix;
 use std::path::{Path, PathBuf};
 use tests::oracle::Oracle;
+use tests::{QUANTITIES, error_floor};
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -90,16 +91,9 @@ fn check_robot(yaml: &Path, robot: &Robot, expected: &[String], states: usize) -
         ];
         let qd_max = qd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let nu_max = nu.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let names = ["M", "C", "G", "A", "S", "B", "Mbar", "Cbar", "Gbar", "Bbar"];
+        let names = QUANTITIES;
         for (k, (x, y)) in got.iter().zip(&want).enumerate() {
-            // C is linear in the rates and can cancel: its scale is |M| |qd|; G can vanish at
-            // rest poses: its floor is a fraction of the mass scale (as in oracle_agreement).
-            let floor = match names[k] {
-                "C" => want[0].amax() * qd_max,
-                "Cbar" => want[6].amax() * nu_max,
-                n if n.starts_with('G') => want[0].amax() * 1e-3,
-                _ => 1e-12,
-            };
+            let floor = error_floor(names[k], want[0].amax(), want[6].amax(), qd_max, nu_max);
             let r = (x - y).amax() / y.amax().max(floor);
             assert!(
                 r.is_finite(),
