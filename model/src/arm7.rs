@@ -327,6 +327,27 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             qd,
         }
     }
+    fn reduced_dynamics_partials(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        a: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> crate::ResidualPartials<T, NQ, NV> {
+        let (dr_dq, dr_dnu, dqd_dq) = reduced_dynamics_partials(
+            &self.params,
+            &self.k,
+            q,
+            nu,
+            a,
+            tau,
+        );
+        crate::ResidualPartials {
+            dr_dq,
+            dr_dnu,
+            dqd_dq,
+        }
+    }
 }
 ///  M(q), the 10 x 10 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
 #[allow(
@@ -16935,6 +16956,26503 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     out3[8] = nu[7];
     out3[9] = nu[8];
     (out0, out1, out2, out3)
+}
+///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 9 x 10, 9 x 9 and 10 x 10, with the
+///  residual r = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau contracted with a and tau before
+///  differentiation; at a = nudot of the forward dynamics, dnudot/dq = -Mbar^-1 dr/dq and
+///  dnudot/dnu = -Mbar^-1 dr/dnu. Columns of coordinates the terms do not read are zero.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    _k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+    a: &nalgebra::SVector<T, NV>,
+    _tau: &nalgebra::SVector<T, NU>,
+) -> (
+    nalgebra::SMatrix<T, 9, 10>,
+    nalgebra::SMatrix<T, 9, 9>,
+    nalgebra::SMatrix<T, 10, 10>,
+) {
+    let (
+        t0,
+        t1,
+        t2,
+        t3,
+        t4,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+        t38,
+        t39,
+        t40,
+        t41,
+        t42,
+        t43,
+        t44,
+        t45,
+        t46,
+        t47,
+        t48,
+        t49,
+        t50,
+        t51,
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+    ) = {
+        let t0 = nalgebra::convert::<f64, T>(3.9_f64);
+        let t1 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t4 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t6 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t7 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t10 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t11 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t17 = crate::trig::sin_cos(q[3]);
+        let t18 = t13 * t17.1 - t14 * t17.0;
+        let t19 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t20 = t19 * t17.0 + t14 * t17.1;
+        let t21 = t15 * t17.1 + t13 * t17.0;
+        let t22 = crate::trig::sin_cos(q[4]);
+        let t23 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t25 = crate::trig::sin_cos(q[5]);
+        let t26 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t28 = crate::trig::sin_cos(q[6]);
+        let t29 = t22.0 * t25.1 * t28.1 + t22.1 * t28.0;
+        let t30 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t31 = crate::trig::sin_cos(q[7]);
+        let t32 = t22.0 * t25.0 * t31.0 - t29 * t31.1;
+        let t33 = t29 * t31.0 + t22.0 * t25.0 * t31.1;
+        let t34 = t25.0 * t28.1 * t31.1 + t25.1 * t31.0;
+        let t35 = t25.1 * t31.1 - t25.0 * t28.1 * t31.0;
+        let t36 = crate::trig::sin_cos(q[8]);
+        let t37 = t34 * t36.1 - t25.0 * t28.0 * t36.0;
+        let t38 = t28.0 * t31.1 * t36.1 + t28.1 * t36.0;
+        let t39 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t40 = crate::trig::sin_cos(q[9]);
+        let t41 = t37 * t40.1 - t35 * t40.0;
+        let t42 = t37 * t40.0 + t35 * t40.1;
+        let t43 = t38 * t40.1 + t28.0 * t31.0 * t40.0;
+        let t44 = t38 * t40.0 - t28.0 * t31.0 * t40.1;
+        let t45 = t31.0 * t36.1 * t40.1 - t31.1 * t40.0;
+        let t46 = t31.0 * t36.1 * t40.0 + t31.1 * t40.1;
+        let t47 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t48 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t49 = t22.1 * t22.1;
+        let t50 = t22.0 * t22.0;
+        let t51 = t49 - t50;
+        let t52 = t25.1 * t25.1;
+        let t53 = t25.0 * t25.0;
+        let t54 = t52 - t53;
+        let t55 = t28.1 * t28.1;
+        let t56 = t28.0 * t28.0;
+        let t57 = t55 - t56;
+        let t58 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t59 = t31.1 * t31.1;
+        let t60 = t31.0 * t31.0;
+        let t61 = t59 - t60;
+        let t62 = t36.1 * t36.1;
+        let t63 = t36.0 * t36.0;
+        let t64 = t62 - t63;
+        let t65 = t40.1 * t40.1;
+        let t66 = t40.0 * t40.0;
+        let t67 = t65 - t66;
+        let t68 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.013930999999999999_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t75 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t76 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        (
+            t0,
+            t1,
+            t2,
+            t3,
+            t4,
+            t5,
+            t6,
+            t7,
+            t8,
+            t9,
+            t10,
+            t11,
+            t12,
+            t13,
+            t14,
+            t15,
+            t16,
+            t17,
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+            t38,
+            t39,
+            t40,
+            t41,
+            t42,
+            t43,
+            t44,
+            t45,
+            t46,
+            t47,
+            t48,
+            t49,
+            t50,
+            t51,
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+        )
+    };
+    let (
+        t89,
+        t90,
+        t91,
+        t92,
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
+        t125,
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+    ) = {
+        let t89 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t109 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.030064214999999995_f64);
+        let t111 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t112 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t114 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t115 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t116 = nalgebra::convert::<f64, T>(0.030064214999999995_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t118 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t119 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t120 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t121 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t67
+            + t120 * t40.1 * t40.0;
+        let t122 = t113 * t40.1;
+        let t123 = t113 * t40.0;
+        let t124 = t114 * t40.1;
+        let t125 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t126 = t125 * t40.0;
+        let t127 = t122 + t126;
+        let t128 = t124 - t123;
+        let t129 = t106 * t40.1;
+        let t130 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t131 = t130 * t40.0;
+        let t132 = t129 - t131;
+        let t133 = t106 * t40.0 + t107 * t40.1;
+        let t134 = (t117 * t40.1 * t40.0 - t112 * t67);
+        let t135 = t128;
+        let t136 = t133;
+        let t137 = nalgebra::convert::<f64, T>(0.14343999999999998_f64);
+        let t138 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t139 = t138 * t132;
+        let t140 = nalgebra::convert::<f64, T>(0.014617679999999997_f64);
+        let t141 = t39 * t133;
+        let t142 = nalgebra::convert::<f64, T>(3.23_f64);
+        let t143 = t97 + t137 + t132;
+        let t144 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t145 = t99 + t136;
+        let t146 = t100 + t118 + t121;
+        let t147 = t101 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t139;
+        let t148 = t102 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t118
+            - t121 + t139;
+        let t149 = t103 - (t140 + t127);
+        let t150 = t104 + t141 - t134;
+        let t151 = t105 + t135;
+        let t152 = t146 - t147;
+        let t153 = t115 * (t146 + t147);
+        let t154 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t155 = t115 * t64 * t152 - t154 * t36.1 * t36.0 * t149;
+        let t156 = t36.1 * t150;
+        let t157 = t36.0 * t151;
+        let t158 = t156 + t157;
+        let t159 = t36.0 * t150 - t36.1 * t151;
+        let t160 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t161 = t36.1 * t143 - t160 * t36.0;
+        let t162 = (t36.1 * t36.0 * t152 + t64 * t149);
+        let t163 = (t36.0 * t143 + t144 * t36.1);
+        let t164 = nalgebra::convert::<f64, T>(5.13_f64);
+        let t165 = t91 - t145;
+        let t166 = t92 + t163;
+        let t167 = t93 + t153 + t155;
+        let t168 = t94 + t148;
+        let t169 = t95 + t153 - t155;
+        let t170 = t8 + t158;
+        let t171 = t9 + t162;
+        let t172 = t96 - t159;
+        let t173 = t167 - t168;
+        let t174 = t115 * (t167 + t168);
+        let t175 = t115 * t61 * t173 - t154 * t31.1 * t31.0 * t170;
+        let t176 = t31.1 * t31.0 * t173;
+        let t177 = t61 * t170;
+        (
+            t89,
+            t90,
+            t91,
+            t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+        )
+    };
+    let (
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
+        t266,
+    ) = {
+        let t178 = t31.1 * t171;
+        let t179 = t31.0 * t172;
+        let t180 = t178 + t179;
+        let t181 = t31.1 * t172 - t31.0 * t171;
+        let t182 = t31.0 * t161;
+        let t183 = t31.1 * t165;
+        let t184 = t31.1 * t161 - t31.0 * t165;
+        let t185 = t182 + t183;
+        let t186 = t180;
+        let t187 = nalgebra::convert::<f64, T>(1.96992_f64);
+        let t188 = nalgebra::convert::<f64, T>(0.768_f64) * t166;
+        let t189 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t190 = t189 * t184;
+        let t191 = t30 * t184;
+        let t192 = t26 * t185;
+        let t193 = nalgebra::convert::<f64, T>(7.73_f64);
+        let t194 = t184 - nalgebra::convert::<f64, T>(0.423225_f64) - t82;
+        let t195 = t166 - t187 - t83;
+        let t196 = t185 - t84;
+        let t197 = t85 + nalgebra::convert::<f64, T>(0.75644928_f64) + t174 + t175
+            - t188;
+        let t198 = t86 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t169
+            - t190;
+        let t199 = t87 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t174 - t175
+            - t188 - t190;
+        let t200 = t186 - nalgebra::convert::<f64, T>(0.1625184_f64) + t191 + t27 * t166
+            - t88;
+        let t201 = t176 + t177 + t192 - t89;
+        let t202 = t30 * t185 - t181 - t90;
+        let t203 = t197 - t198;
+        let t204 = t115 * (t197 + t198);
+        let t205 = t115 * t57 * t203 - t154 * t28.1 * t28.0 * t200;
+        let t206 = t28.1 * t201;
+        let t207 = t28.0 * t202;
+        let t208 = t206 - t207;
+        let t209 = t28.0 * t201 + t28.1 * t202;
+        let t210 = t28.1 * t194 - t28.0 * t195;
+        let t211 = t28.0 * t194 + t28.1 * t195;
+        let t212 = (t28.1 * t28.0 * t203 + t57 * t200);
+        let t213 = t211;
+        let t214 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t215 = t214 * t210;
+        let t216 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t217 = t26 * t211;
+        let t218 = nalgebra::convert::<f64, T>(10.13_f64);
+        let t219 = t73 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t210;
+        let t220 = t74 + t196;
+        let t221 = t75 + t213;
+        let t222 = t76 + t204 + t205;
+        let t223 = t77 + t216 + t199 + t215;
+        let t224 = t78 + t216 + t204 - t205 + t215;
+        let t225 = t208 - t27 * t196 - t79;
+        let t226 = t80 + t217 - t212;
+        let t227 = t81 - t209;
+        let t228 = t222 - t223;
+        let t229 = t115 * (t222 + t223);
+        let t230 = t115 * t54 * t228 - t154 * t25.1 * t25.0 * t225;
+        let t231 = t25.1 * t25.0 * t228;
+        let t232 = t54 * t225;
+        let t233 = t25.1 * t226;
+        let t234 = t25.0 * t227;
+        let t235 = t233 - t234;
+        let t236 = t25.0 * t219;
+        let t237 = t25.1 * t220;
+        let t238 = t25.1 * t219 - t25.0 * t220;
+        let t239 = t236 + t237;
+        let t240 = t235;
+        let t241 = nalgebra::convert::<f64, T>(3.20108_f64);
+        let t242 = nalgebra::convert::<f64, T>(0.632_f64) * t221;
+        let t243 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t244 = t24 * t238;
+        let t245 = t244 - t240;
+        let t246 = t221 - t241 - t69;
+        let t247 = t70 + t239;
+        let t248 = nalgebra::convert::<f64, T>(0.0508752_f64) + t243 + t229 + t230
+            - t242;
+        let t249 = t71 + t224;
+        let t250 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t243 + t229
+            - t230 - t242;
+        let t251 = t2 + t245;
+        let t252 = t3 + t231 + t232;
+        let t253 = t72 + t24 * t239 - ((t25.0 * t226 + t25.1 * t227));
+        let t254 = t248 - t249;
+        let t255 = t22.1 * t252 - t22.0 * t253;
+        let t256 = t22.1 * t238 - t22.0 * t246;
+        let t257 = nalgebra::convert::<f64, T>(17.63_f64);
+        let t258 = t247 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t259 = t18 * t256;
+        let t260 = t21 * t258;
+        let t261 = t259 - t260;
+        let t262 = nalgebra::convert::<f64, T>(2.1155999999999997_f64);
+        let t263 = t262 + t261 - t68;
+        let t264 = crate::trig::sin_cos(q[2]);
+        let t265 = t263;
+        let t266 = t256;
+        (
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
+            t266,
+        )
+    };
+    let (
+        t267,
+        t268,
+        t269,
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
+        t306,
+        t307,
+        t308,
+        t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+    ) = {
+        let t267 = t258;
+        let t268 = t238;
+        let t269 = t246;
+        let t270 = t22.1 * t246;
+        let t271 = t22.0 * t238;
+        let t272 = t270 + t271;
+        let t273 = t219;
+        let t274 = t220;
+        let t275 = t25.1 * t220;
+        let t276 = t25.0 * t219;
+        let t277 = t275 + t276;
+        let t278 = t235 - t23 * t238;
+        let t279 = t22.0 * t224;
+        let t280 = t22.1 * t278 + t22.0 * t224;
+        let t281 = t22.1 * t277;
+        let t282 = t18 * t22.1 * t277;
+        let t283 = t21 * t238;
+        let t284 = t21 * t22.1 * t277;
+        let t285 = t18 * t238;
+        let t286 = t282 + t21 * t238;
+        let t287 = t285 - t284;
+        let t288 = t194;
+        let t289 = t195;
+        let t290 = t28.1 * t195;
+        let t291 = t28.0 * t194;
+        let t292 = t290 + t291;
+        let t293 = t210;
+        let t294 = t26 * t210;
+        let t295 = t199 + t294;
+        let t296 = t25.1 * t208;
+        let t297 = t25.0 * t295;
+        let t298 = t25.1 * t292;
+        let t299 = t23 * t25.0 * t292;
+        let t300 = t23 * t25.1 * t292;
+        let t301 = t296 - t297 + t299;
+        let t302 = t22.0 * t209;
+        let t303 = t22.1 * t301 - t22.0 * t209;
+        let t304 = t22.1 * t25.1 * t292;
+        let t305 = t22.0 * t210;
+        let t306 = t304 + t305;
+        let t307 = t18 * t306;
+        let t308 = t21 * t306;
+        let t309 = t18 * t25.0 * t292;
+        let t310 = t21 * t25.0 * t292 - t307;
+        let t311 = t308 + t309;
+        let t312 = t161;
+        let t313 = t165;
+        let t314 = t31.1 * t165;
+        let t315 = t31.0 * t161;
+        let t316 = t314 + t315;
+        let t317 = t27 * t184;
+        let t318 = t26 * t184;
+        let t319 = t30 * t316;
+        let t320 = t180 + t58 * t184;
+        let t321 = t318 - t169;
+        let t322 = t28.1 * t320 + t28.0 * t321;
+        let t323 = t28.1 * t316;
+        let t324 = t28.0 * t316;
+        let t325 = t26 * t28.0 * t316;
+        let t326 = t181 - t319 - t325;
+        let t327 = t318 - ((t28.1 * t321 - t28.0 * t320));
+        let t328 = t25.1 * t322;
+        let t329 = t25.0 * t326;
+        let t330 = t25.1 * t28.1 * t316;
+        let t331 = t25.0 * t184;
+        let t332 = t330 + t331;
+        let t333 = t25.1 * t184 - t25.0 * t28.1 * t316;
+        let t334 = t23 * t332;
+        let t335 = t24 * t332;
+        let t336 = t328 + t329 + t23 * t333;
+        let t337 = t22.0 * t327;
+        let t338 = t22.0 * t327 - t22.1 * t336;
+        let t339 = t22.1 * t332;
+        let t340 = t22.0 * t28.0 * t316;
+        let t341 = t340 - t339;
+        let t342 = t18 * t341;
+        let t343 = t21 * t341;
+        let t344 = t18 * t333;
+        let t345 = t342 - t21 * t333;
+        let t346 = t343 + t344;
+        let t347 = t143;
+        let t348 = t160 * t36.1;
+        let t349 = t36.0 * t143;
+        let t350 = t348 + t349;
+        let t351 = t31.1 * t158;
+        let t352 = t31.0 * t158;
+        let t353 = t31.0 * t148;
+        let t354 = t31.1 * t350;
+        let t355 = t58 * t31.0 * t350;
+        (
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+        )
+    };
+    let (
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
+        t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+    ) = {
+        let t356 = t27 * t31.0 * t350;
+        let t357 = t26 * t31.0 * t350;
+        let t358 = t27 * t161;
+        let t359 = t58 * t31.1 * t350;
+        let t360 = t30 * t31.1 * t350;
+        let t361 = t351 - t353 + t355;
+        let t362 = t159 - t357;
+        let t363 = t28.1 * t361 - t28.0 * t362;
+        let t364 = t28.1 * t31.1 * t350;
+        let t365 = t28.0 * t161;
+        let t366 = t364 + t365;
+        let t367 = t28.1 * t161 - t28.0 * t31.1 * t350;
+        let t368 = t367;
+        let t369 = t26 * t367;
+        let t370 = t352 + t31.1 * t148 - (t358 + t360) + t369;
+        let t371 = t357 + (t28.0 * t361 + t28.1 * t362);
+        let t372 = t25.1 * t363;
+        let t373 = t25.0 * t370;
+        let t374 = t25.1 * t366;
+        let t375 = t25.0 * t31.0 * t350;
+        let t376 = t375 - t374;
+        let t377 = t25.0 * t366 + t25.1 * t31.0 * t350;
+        let t378 = t23 * t376;
+        let t379 = t24 * t376;
+        let t380 = t372 - t373 + t23 * t377;
+        let t381 = t22.0 * t371;
+        let t382 = t22.1 * t380 - t22.0 * t371;
+        let t383 = t22.1 * t376;
+        let t384 = t22.0 * t367;
+        let t385 = t383 - t384;
+        let t386 = t18 * t385;
+        let t387 = t21 * t385;
+        let t388 = t18 * t377;
+        let t389 = t386 + t21 * t377;
+        let t390 = t387 - t388;
+        let t391 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t392 = t130 * t40.1;
+        let t393 = t391 * t40.0;
+        let t394 = t392 + t393;
+        let t395 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t396 = t39 * t132;
+        let t397 = t111 + t396;
+        let t398 = t36.1 * t127;
+        let t399 = t36.0 * t127;
+        let t400 = t36.1 * t397;
+        let t401 = t36.0 * t397;
+        let t402 = t398 + t401;
+        let t403 = t31.1 * t402;
+        let t404 = t31.0 * t402;
+        let t405 = t31.1 * t128;
+        let t406 = t31.0 * t128;
+        let t407 = t406 - t403;
+        let t408 = t31.1 * t36.1 * t394;
+        let t409 = t31.0 * t36.1 * t394;
+        let t410 = t31.1 * t132;
+        let t411 = t31.0 * t132;
+        let t412 = t411 - t408;
+        let t413 = t409 + t410;
+        let t414 = t58 * t413;
+        let t415 = t27 * t413;
+        let t416 = t26 * t413;
+        let t417 = t27 * t36.0 * t394;
+        let t418 = t58 * t412;
+        let t419 = t30 * t412;
+        let t420 = t407 + t414;
+        let t421 = t400 - t399 - t416;
+        let t422 = t28.1 * t420 - t28.0 * t421;
+        let t423 = t28.1 * t412;
+        let t424 = t28.0 * t412;
+        let t425 = t28.1 * t36.0 * t394;
+        let t426 = t28.0 * t36.0 * t394;
+        let t427 = t423 + t426;
+        let t428 = t424 - t425;
+        let t429 = t26 * t428;
+        let t430 = t417 + t419 - (t404 + t405) + t429;
+        let t431 = t416 + (t28.0 * t420 + t28.1 * t421);
+        let t432 = t25.1 * t422;
+        let t433 = t25.0 * t430;
+        let t434 = t25.1 * t427;
+        let t435 = t25.0 * t427;
+        let t436 = t25.1 * t413;
+        let t437 = t25.0 * t413;
+        let t438 = t434 + t437;
+        let t439 = t435 - t436;
+        let t440 = t23 * t439;
+        let t441 = t23 * t438;
+        let t442 = t24 * t438;
+        let t443 = t432 - t433 - t440;
+        let t444 = t22.0 * t431;
+        (
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+        )
+    };
+    let (
+        t445,
+        t446,
+        t447,
+        t448,
+        t449,
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
+        t504,
+        t505,
+        t506,
+        t507,
+        t508,
+        t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+    ) = {
+        let t445 = t22.1 * t443 - t22.0 * t431;
+        let t446 = t22.1 * t438;
+        let t447 = t22.0 * t428;
+        let t448 = t446 - t447;
+        let t449 = t18 * t448;
+        let t450 = t21 * t448;
+        let t451 = t18 * t439;
+        let t452 = t21 * t439;
+        let t453 = t449 - t452;
+        let t454 = t450 + t451;
+        let t455 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t456 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t457 = t456 * t22.0 * t25.1 * t28.1 + t456 * t22.1 * t28.0;
+        let t458 = t456 * t22.1 * t28.1 - t455 * t22.0 * t25.1 * t28.0;
+        let t459 = t31.1 * t457 - t455 * t22.0 * t25.0 * t31.0;
+        let t460 = t455 * t22.0 * t25.0 * t31.1 + t31.0 * t457;
+        let t461 = t36.1 * t459 + t36.0 * t458;
+        let t462 = t36.1 * t458 - t36.0 * t459;
+        let t463 = nalgebra::convert::<f64, T>(0.1365_f64);
+        let t464 = nalgebra::convert::<f64, T>(0.0508752_f64);
+        let t465 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t466 = nalgebra::convert::<f64, T>(0.013930999999999999_f64);
+        let t467 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t468 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t469 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t470 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t471 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t472 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t473 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t474 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t475 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t476 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t477 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t478 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t479 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t480 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t481 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t482 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t483 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t484 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64);
+        let t485 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t486 = nalgebra::convert::<f64, T>(0.0022335679999999987_f64);
+        let t487 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t488 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t489 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t490 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t491 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t492 = nalgebra::convert::<f64, T>(13.73_f64);
+        let t493 = nalgebra::convert::<f64, T>(10.13_f64);
+        let t494 = nalgebra::convert::<f64, T>(7.73_f64);
+        let t495 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t496 = nalgebra::convert::<f64, T>(3.23_f64);
+        let t497 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t498 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t499 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t500 = t16 * nu[1] * t18;
+        let t501 = nu[1] + nu[2];
+        let t502 = nu[3] * t25.1;
+        let t503 = nu[3] * t25.0 - t22.0 * t25.1 * t501;
+        let t504 = t22.0 * t25.0 * t501;
+        let t505 = t502 + t504;
+        let t506 = nu[4] + t22.1 * t501;
+        let t507 = t26 * t506;
+        let t508 = t28.1 * t503 - t28.0 * t506;
+        let t509 = t28.1 * t506 + t28.0 * t503;
+        let t510 = nu[5] + t502 + t504;
+        let t511 = t31.1 * t510;
+        let t512 = t31.1 * t508 + t31.0 * t510;
+        let t513 = t31.0 * t508;
+        let t514 = t511 - t513;
+        let t515 = nu[6] + t509;
+        let t516 = t36.1 * t515;
+        let t517 = t36.1 * t512 - t36.0 * t515;
+        let t518 = t36.0 * t512;
+        let t519 = t516 + t518;
+        let t520 = nu[7] + t511 - t513;
+        let t521 = t40.1 * t517 - t40.0 * t520;
+        let t522 = t40.1 * t520 + t40.0 * t517;
+        let t523 = nu[8] - t516 - t518;
+        let t524 = t68 * nu[1];
+        let t525 = t463 * t501;
+        let t526 = t464 * t22.0 * t501;
+        let t527 = t465 * t22.1 * t501;
+        let t528 = t3 * nu[3];
+        let t529 = t70 * t22.1 * t501;
+        let t530 = (t529 - t69 * nu[3]);
+        let t531 = t70 * t22.0 * t501;
+        let t532 = t76 * t503;
+        let t533 = t79 * t505;
+        (
+            t445,
+            t446,
+            t447,
+            t448,
+            t449,
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
+            t462,
+            t463,
+            t464,
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
+            t504,
+            t505,
+            t506,
+            t507,
+            t508,
+            t509,
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+            t527,
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+        )
+    };
+    let (
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+        t558,
+        t559,
+        t560,
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
+        t589,
+        t590,
+        t591,
+        t592,
+        t593,
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
+        t600,
+        t601,
+        t602,
+        t603,
+        t604,
+        t605,
+        t606,
+        t607,
+        t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
+        t620,
+        t621,
+        t622,
+    ) = {
+        let t534 = t80 * t506;
+        let t535 = t470 * t505;
+        let t536 = (t74 * t506 + t535);
+        let t537 = t85 * t508;
+        let t538 = t88 * t509;
+        let t539 = t89 * t510;
+        let t540 = t473 * t509;
+        let t541 = (t83 * t510 + t540);
+        let t542 = (t82 * t509 + t475 * t508);
+        let t543 = t93 * t512;
+        let t544 = t8 * t514;
+        let t545 = t9 * t515;
+        let t546 = t477 * t514;
+        let t547 = (t91 * t515 + t546);
+        let t548 = t100 * t517;
+        let t549 = t103 * t519;
+        let t550 = t104 * t520;
+        let t551 = t479 * t519;
+        let t552 = (t98 * t520 + t551);
+        let t553 = t112 * t522;
+        let t554 = t113 * t523;
+        let t555 = t114 * t522;
+        let t556 = t482 * t522;
+        let t557 = t391 * t523;
+        let t558 = t106 * t522;
+        let t559 = (t107 * t523 + t556);
+        let t560 = (t558 + t130 * t521);
+        let t561 = nalgebra::convert::<f64, T>(3.5_f64);
+        let t562 = nalgebra::convert::<f64, T>(7.5_f64);
+        let t563 = nu[1] * t263;
+        let t564 = t19 * nu[2] * t17.0 + t14 * nu[2] * t17.1;
+        let t565 = t13 * nu[2] * t17.1 - t14 * nu[2] * t17.0;
+        let t566 = t484 * nu[8] * t40.1 * t40.0;
+        let t567 = t119 * nu[8] * t66;
+        let t568 = t120 * nu[8] * t65;
+        let t569 = t487 * nu[8] * t40.0 - t125 * nu[8] * t40.1;
+        let t570 = t113 * nu[8] * t40.1 + t125 * nu[8] * t40.0;
+        let t571 = t391 * nu[8] * t40.0;
+        let t572 = t106 * nu[8] * t40.1;
+        let t573 = t130 * nu[8] * t40.0;
+        let t574 = t130 * nu[8] * t40.1;
+        let t575 = t571 + t574;
+        let t576 = t572 - t573;
+        let t577 = (t568 - t566 - t567);
+        let t578 = (t117 * nu[8] * t65 - t485 * nu[8] * t66
+            + t486 * nu[8] * t40.1 * t40.0);
+        let t579 = t570;
+        let t580 = t138 * t575;
+        let t581 = t577 + t580;
+        let t582 = t39 * t576;
+        let t583 = t582 - t578;
+        let t584 = t568 - t566 - t567 + t488 * t575;
+        let t585 = t115 * (t568 - t566 - t567 - t580);
+        let t586 = t154 * nu[7] * t36.1 * t36.0 * t152;
+        let t587 = t115 * t64 * t584;
+        let t588 = t48 * nu[7] * t63 * t149;
+        let t589 = t154 * nu[7] * t62 * t149;
+        let t590 = t154 * t36.1 * t36.0 * t569;
+        let t591 = t36.1 * t583 - nu[7] * t36.0 * t150 + nu[7] * t36.1 * t151
+            - t36.0 * t570;
+        let t592 = nu[7] * t36.1 * t150 + t36.0 * t583 + nu[7] * t36.0 * t151
+            + t36.1 * t570;
+        let t593 = nu[7] * t36.0 * t143;
+        let t594 = t36.1 * t575;
+        let t595 = t160 * nu[7] * t36.1;
+        let t596 = t593 + t594 + t595;
+        let t597 = nu[7] * t36.1 * t143 - t36.0 * t575 - t160 * nu[7] * t36.0;
+        let t598 = (t587 - t586 + t588 - t589 - t590);
+        let t599 = t585 - t598;
+        let t600 = nu[7] * t62 * t152 - nu[7] * t63 * t152 + t36.1 * t36.0 * t584
+            - t483 * nu[7] * t36.1 * t36.0 * t149 + t64 * t569;
+        let t601 = t600;
+        let t602 = t592;
+        let t603 = t597;
+        let t604 = t585 - t586 + t587 + t588 - t589 - t590 + t581;
+        let t605 = t115 * (t585 - t577 - t580 - t586 + t587 + t588 - t589 - t590);
+        let t606 = t154 * nu[6] * t31.1 * t31.0 * t173;
+        let t607 = t115 * t61 * t604;
+        let t608 = t48 * nu[6] * t60 * t170;
+        let t609 = t154 * nu[6] * t59 * t170;
+        let t610 = t154 * t31.1 * t31.0 * t591;
+        let t611 = nu[6] * t60 * t173;
+        let t612 = nu[6] * t59 * t173;
+        let t613 = t31.1 * t31.0 * t604;
+        let t614 = t483 * nu[6] * t31.1 * t31.0 * t170;
+        let t615 = t61 * t591;
+        let t616 = nu[6] * t31.0 * t161;
+        let t617 = t31.1 * t596;
+        let t618 = nu[6] * t31.1 * t165;
+        let t619 = t31.0 * t576;
+        let t620 = t619 - t616 - t617 - t618;
+        let t621 = nu[6] * t31.0 * t165;
+        let t622 = t31.1 * t576;
+        (
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+            t558,
+            t559,
+            t560,
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
+            t600,
+            t601,
+            t602,
+            t603,
+            t604,
+            t605,
+            t606,
+            t607,
+            t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
+            t620,
+            t621,
+            t622,
+        )
+    };
+    let (
+        t623,
+        t624,
+        t625,
+        t626,
+        t627,
+        t628,
+        t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
+        t651,
+        t652,
+        t653,
+        t654,
+        t655,
+        t656,
+        t657,
+        t658,
+        t659,
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+    ) = {
+        let t623 = nu[6] * t31.1 * t161 - t31.0 * t596 - nu[6] * t31.0 * t165
+            - t31.1 * t576;
+        let t624 = (t607 - t606 + t608 - t609 - t610);
+        let t625 = (nu[6] * t31.0 * t171 - t31.1 * t600 - nu[6] * t31.1 * t172
+            + t31.0 * t592);
+        let t626 = (nu[6] * t31.1 * t171 + t31.0 * t600 + nu[6] * t31.0 * t172
+            + t31.1 * t592);
+        let t627 = t489 * t597;
+        let t628 = t189 * t620;
+        let t629 = t30 * t620;
+        let t630 = t629 - t625 + t26 * t597;
+        let t631 = t26 * t623;
+        let t632 = t612 - t611 + t613 - t614 + t615 + t631;
+        let t633 = t30 * t623;
+        let t634 = t626 + t633;
+        let t635 = t605 - t606 + t607 + t608 - t609 - t610 - t627
+            - ((t585 - t598 - t628));
+        let t636 = t115
+            * (t585 - t598 + t605 - t606 + t607 + t608 - t609 - t610 - t627 - t628);
+        let t637 = t154 * nu[5] * t28.1 * t28.0 * t203;
+        let t638 = t115 * t57 * t635;
+        let t639 = t48 * nu[5] * t56 * t200;
+        let t640 = t154 * nu[5] * t55 * t200;
+        let t641 = t154 * t28.1 * t28.0 * t630;
+        let t642 = nu[5] * t28.0 * t201;
+        let t643 = t28.1 * t632;
+        let t644 = nu[5] * t28.1 * t202;
+        let t645 = t28.0 * t634;
+        let t646 = t643 - t642 - t644 - t645;
+        let t647 = nu[5] * t28.1 * t201 + t28.0 * t632 - nu[5] * t28.0 * t202
+            + t28.1 * t634;
+        let t648 = nu[5] * t28.0 * t194;
+        let t649 = t28.1 * t620;
+        let t650 = nu[5] * t28.1 * t195;
+        let t651 = t28.0 * t597;
+        let t652 = t649 - t648 - t650 - t651;
+        let t653 = nu[5] * t28.0 * t195;
+        let t654 = nu[5] * t28.1 * t194 + t28.0 * t620 - nu[5] * t28.0 * t195
+            + t28.1 * t597;
+        let t655 = (t638 - t637 + t639 - t640 - t641);
+        let t656 = (nu[5] * t55 * t203 - nu[5] * t56 * t203 + t28.1 * t28.0 * t635
+            - t483 * nu[5] * t28.1 * t28.0 * t200 + t57 * t630);
+        let t657 = t647;
+        let t658 = t654;
+        let t659 = t214 * t652;
+        let t660 = t636 - t655 + t659;
+        let t661 = t643 - t642 - t644 - t645 - t27 * t623;
+        let t662 = t26 * t654;
+        let t663 = t662 - t656;
+        let t664 = t636 - t637 + t638 + t639 - t640 - t641
+            - ((t605 - t624 - t627 - t628 + t659));
+        let t665 = t115
+            * (t605 - t624 - t627 - t628 + t636 - t637 + t638 + t639 - t640 - t641
+                + t659);
+        let t666 = t154 * nu[4] * t25.1 * t25.0 * t228;
+        let t667 = t115 * t54 * t664;
+        let t668 = t48 * nu[4] * t53 * t225;
+        let t669 = t154 * nu[4] * t52 * t225;
+        let t670 = t154 * t25.1 * t25.0 * t661;
+        let t671 = nu[4] * t53 * t228;
+        let t672 = nu[4] * t52 * t228;
+        let t673 = t25.1 * t25.0 * t664;
+        let t674 = t483 * nu[4] * t25.1 * t25.0 * t225;
+        let t675 = t54 * t661;
+        let t676 = nu[4] * t25.0 * t219;
+        let t677 = t25.1 * t652;
+        let t678 = nu[4] * t25.1 * t220;
+        let t679 = t25.0 * t623;
+        let t680 = t677 - t676 - t678 - t679;
+        let t681 = nu[4] * t25.0 * t220;
+        let t682 = nu[4] * t25.1 * t219 + t25.0 * t652 - nu[4] * t25.0 * t220
+            + t25.1 * t623;
+        let t683 = (t25.1 * t663 - nu[4] * t25.0 * t226 - nu[4] * t25.1 * t227
+            + t25.0 * t647);
+        let t684 = (nu[4] * t25.1 * t226 + t25.0 * t663 - nu[4] * t25.0 * t227
+            - t25.1 * t647);
+        let t685 = t490 * t654;
+        let t686 = t24 * t680;
+        let t687 = t686 - t683;
+        let t688 = t24 * t682;
+        let t689 = t665 - t666 + t667 + t668 - t669 - t670 - t685 - t660;
+        let t690 = t115
+            * (t636 - t655 + t659 + t665 - t666 + t667 + t668 - t669 - t670 - t685);
+        let t691 = nu[3] * t22.0 * t238;
+        let t692 = t22.1 * t680;
+        let t693 = nu[3] * t22.1 * t246;
+        let t694 = t22.0 * t654;
+        let t695 = t692 - t691 - t693 - t694;
+        let t696 = (t115 * t51 * t689 - t154 * nu[3] * t22.1 * t22.0 * t254
+            + t48 * nu[3] * t50 * t251 - t154 * nu[3] * t49 * t251
+            - t154 * t22.1 * t22.0 * t687);
+        let t697 = t256 * t564;
+        let t698 = t18 * t695;
+        let t699 = (t256 * t565 + t21 * t695 - t258 * t564 + t18 * t682);
+        let t700 = t256 * t501;
+        let t701 = t258 * t501;
+        let t702 = t682;
+        let t703 = t115 * (t690 - t696);
+        let t704 = nalgebra::convert::<f64, T>(13.729999999999999_f64);
+        let t705 = t22.1 * t248 * t501;
+        let t706 = t22.0 * t251 * t501;
+        let t707 = t22.1 * t251 * t501;
+        let t708 = t22.0 * t249 * t501;
+        let t709 = t22.1 * t251 * t501;
+        let t710 = t22.0 * t247 * t501;
+        let t711 = t22.1 * t247 * t501;
+        (
+            t623,
+            t624,
+            t625,
+            t626,
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
+            t651,
+            t652,
+            t653,
+            t654,
+            t655,
+            t656,
+            t657,
+            t658,
+            t659,
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+        )
+    };
+    let (
+        t712,
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
+        t736,
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+        t742,
+        t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
+        t766,
+        t767,
+        t768,
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+    ) = {
+        let t712 = t22.0 * t238 * t501;
+        let t713 = t22.1 * t250 * t501;
+        let t714 = nu[3] * t253;
+        let t715 = t22.1 * t250 * t501;
+        let t716 = nu[3] * t252;
+        let t717 = t22.0 * t250 * t501;
+        let t718 = nu[3] * t238;
+        let t719 = nu[3] * t246;
+        let t720 = t22.1 * t246 * t501 + (t712 + t22.1 * t246 * t501)
+            + t22.0 * t238 * t501;
+        let t721 = t222 * t505;
+        let t722 = t225 * t503;
+        let t723 = t225 * t505;
+        let t724 = t223 * t503;
+        let t725 = t221 * t503;
+        let t726 = t221 * t505;
+        let t727 = t224 * t505;
+        let t728 = t227 * t506;
+        let t729 = t226 * t506;
+        let t730 = t224 * t503;
+        let t731 = t219 * t506;
+        let t732 = t220 * t506;
+        let t733 = t623;
+        let t734 = t220 * t505 + t219 * t503 + (t219 * t503 + t220 * t505);
+        let t735 = t197 * t509;
+        let t736 = t200 * t508;
+        let t737 = t200 * t509;
+        let t738 = t198 * t508;
+        let t739 = t196 * t508;
+        let t740 = t196 * t509;
+        let t741 = t199 * t509;
+        let t742 = t202 * t510;
+        let t743 = t201 * t510;
+        let t744 = t199 * t508;
+        let t745 = t194 * t510;
+        let t746 = t195 * t510;
+        let t747 = t115 * (t605 - t624 - t627 - t628);
+        let t748 = nalgebra::convert::<f64, T>(5.130000000000001_f64);
+        let t749 = t194 * t508 - t195 * t509 - ((t195 * t509 - t194 * t508));
+        let t750 = t495 * t749;
+        let t751 = t491 * t25.0 * t749;
+        let t752 = t167 * t514;
+        let t753 = t170 * t512;
+        let t754 = t170 * t514;
+        let t755 = t168 * t512;
+        let t756 = t166 * t512;
+        let t757 = t161 * t512;
+        let t758 = t166 * t514;
+        let t759 = t169 * t514;
+        let t760 = t172 * t515;
+        let t761 = t171 * t515;
+        let t762 = t169 * t512;
+        let t763 = t161 * t515;
+        let t764 = t165 * t515;
+        let t765 = t165 * t514 + t757 + (t161 * t512 + t165 * t514);
+        let t766 = t495 * t765;
+        let t767 = t115 * t28.0 * t765;
+        let t768 = t146 * t519;
+        let t769 = t149 * t517;
+        let t770 = t149 * t519;
+        let t771 = t147 * t517;
+        let t772 = t145 * t517;
+        let t773 = t145 * t519;
+        let t774 = t148 * t519;
+        let t775 = t151 * t520;
+        let t776 = t150 * t520;
+        let t777 = t148 * t517;
+        let t778 = t143 * t520;
+        let t779 = t160 * t520;
+        let t780 = t143 * t517 - t144 * t519 - ((t160 * t519 - t143 * t517));
+        let t781 = t115 * t31.1 * t581;
+        let t782 = t491 * t31.0 * t581;
+        let t783 = t491 * t31.0 * t780;
+        let t784 = t109 * t522;
+        let t785 = t497 * t521;
+        let t786 = t113 * t522;
+        let t787 = t482 * t521;
+        let t788 = t130 * t522;
+        let t789 = t125 * t523;
+        let t790 = t130 * t523;
+        let t791 = nalgebra::convert::<f64, T>(0.041059595_f64);
+        let t792 = t119 * t522;
+        let t793 = nalgebra::convert::<f64, T>(0.004667775999999995_f64);
+        let t794 = nalgebra::convert::<f64, T>(0.004933590996745865_f64);
+        let t795 = t792 - t793 * t521 - t794 * t523;
+        let t796 = t556 - t559 - t790;
+        let t797 = t790 + (t556 - t559);
+        let t798 = t106 * t521 - t107 * t522 - ((t788 - t391 * t521));
+        let t799 = t491 * t40.0 * t795;
+        let t800 = t491 * t40.0 * t796;
+        (
+            t712,
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+            t726,
+            t727,
+            t728,
+            t729,
+            t730,
+            t731,
+            t732,
+            t733,
+            t734,
+            t735,
+            t736,
+            t737,
+            t738,
+            t739,
+            t740,
+            t741,
+            t742,
+            t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
+            t766,
+            t767,
+            t768,
+            t769,
+            t770,
+            t771,
+            t772,
+            t773,
+            t774,
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
+        )
+    };
+    let (
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+        t868,
+        t869,
+        t870,
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
+        t876,
+        t877,
+        t878,
+        t879,
+        t880,
+        t881,
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+    ) = {
+        let t801 = t5 * t798;
+        let t802 = t491 * t40.0 * t797;
+        let t803 = t491 * t36.0 * t798;
+        let t804 = nalgebra::convert::<f64, T>(1.2411906061213647_f64);
+        let t805 = t16 * nu[1] * t21 + nu[0] * t18;
+        let t806 = nu[0] * t21;
+        let t807 = t500 - t806;
+        let t808 = t22.1 * t805;
+        let t809 = t24 * nu[3] + t808;
+        let t810 = t500 + t24 * t22.0 * t501 - t806;
+        let t811 = t25.1 * t810;
+        let t812 = t25.1 * t809 + t25.0 * t810;
+        let t813 = t25.0 * t809;
+        let t814 = t811 - t813;
+        let t815 = t507 + t811 - t813;
+        let t816 = t22.0 * t805 - t27 * t505;
+        let t817 = t28.1 * t812;
+        let t818 = t28.0 * t816;
+        let t819 = t28.1 * t816;
+        let t820 = t817 - t818;
+        let t821 = t28.0 * t812;
+        let t822 = t819 + t821;
+        let t823 = t30 * t510 + t817 - t818;
+        let t824 = t27 * t510 + t819 + t821;
+        let t825 = t507 - t58 * t508 - t26 * t509 + t811 - t813;
+        let t826 = t31.1 * t825;
+        let t827 = t31.1 * t823 + t31.0 * t825;
+        let t828 = t31.0 * t823;
+        let t829 = t826 - t828;
+        let t830 = t36.1 * t824;
+        let t831 = t36.1 * t827 - t36.0 * t824;
+        let t832 = t36.0 * t827;
+        let t833 = t830 + t832;
+        let t834 = t39 * t520 - t830 - t832;
+        let t835 = t395 * t519 + t826 - t828;
+        let t836 = t40.1 * t831 - t40.0 * t835;
+        let t837 = t40.1 * t835 + t40.0 * t831;
+        let t838 = t69 * t807;
+        let t839 = t70 * t22.0 * t805;
+        let t840 = t70 * t22.1 * t805;
+        let t841 = t469 * t22.0 * t805;
+        let t842 = t74 * t22.0 * t805;
+        let t843 = t470 * t814;
+        let t844 = t4 * t814;
+        let t845 = t83 * t815;
+        let t846 = t473 * t822;
+        let t847 = t6 * t822;
+        let t848 = t6 * t815;
+        let t849 = t476 * t824;
+        let t850 = t477 * t829;
+        let t851 = t98 * t829;
+        let t852 = t479 * t833;
+        let t853 = t10 * t833;
+        let t854 = t107 * t834;
+        let t855 = t108 * t836;
+        let t856 = t391 * t834;
+        let t857 = t106 * t837;
+        let t858 = t109 * t521 + t553 - t554 + t854 + t482 * t837;
+        let t859 = t114 * t523 - t112 * t521 - t110 * t522 + t855 - t856;
+        let t860 = t11 * t836 - t559;
+        let t861 = t11 * t837;
+        let t862 = (t108 * t521 - t557) + t861;
+        let t863 = t11 * t834;
+        let t864 = t40.1 * t858;
+        let t865 = t40.0 * t859;
+        let t866 = t40.1 * t860;
+        let t867 = t40.0 * t862;
+        let t868 = t40.0 * t860 - t40.1 * t862;
+        let t869 = t548 - t549 + t550 - t851 - t852 + t864 - t865;
+        let t870 = t103 * t517 - t101 * t519 - t105 * t520 - t113 * t521 - t555
+            + t111 * t523 - t99 * t831 - t480 * t829 - t857 - t130 * t836 + t39 * t868;
+        let t871 = t552 + t10 * t831 + t866 + t867;
+        let t872 = (t99 * t517 + t480 * t520) + t560 - t853 + t863;
+        let t873 = t36.1 * t869;
+        let t874 = t36.0 * t870;
+        let t875 = t36.1 * t871;
+        let t876 = t36.0 * t872;
+        let t877 = t543 + t544 - t545 + t849 + t850 + t873 - t874;
+        let t878 = t8 * t512 + t94 * t514 + t96 * t515 + t104 * t517 + t105 * t519
+            + t102 * t520 - t92 * t827 - t97 * t833 + t481 * t831
+            - ((t40.0 * t858 + t40.1 * t859)) + t39 * (t560 + t863);
+        let t879 = t7 * t827 - t547 + t875 - t876;
+        let t880 = t477 * t512 - ((t481 * t517 - t97 * t519)) - t868 + t561 * t829;
+        let t881 = t91 * t512 + t478 * t824 - ((t36.0 * t871 + t36.1 * t872));
+        let t882 = t31.1 * t877;
+        let t883 = t31.0 * t878;
+        let t884 = t31.1 * t879;
+        let t885 = t31.0 * t879;
+        let t886 = t31.1 * t880;
+        let t887 = t31.0 * t880;
+        let t888 = t885 + t886;
+        let t889 = t58 * t888;
+        (
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+            t837,
+            t838,
+            t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
+            t868,
+            t869,
+            t870,
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
+            t876,
+            t877,
+            t878,
+            t879,
+            t880,
+            t881,
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+        )
+    };
+    let (
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+        t897,
+        t898,
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
+        t906,
+        t907,
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+        t920,
+        t921,
+        t922,
+        t923,
+        t924,
+        t925,
+        t926,
+        t927,
+        t928,
+        t929,
+        t930,
+        t931,
+        t932,
+        t933,
+        t934,
+        t935,
+        t936,
+        t937,
+        t938,
+        t939,
+        t940,
+        t941,
+        t942,
+        t943,
+        t944,
+        t945,
+        t946,
+        t947,
+        t948,
+        t949,
+        t950,
+        t951,
+        t952,
+        t953,
+        t954,
+        t955,
+        t956,
+        t957,
+        t958,
+        t959,
+        t960,
+        t961,
+        t962,
+        t963,
+        t964,
+        t965,
+        t966,
+        t967,
+        t968,
+        t969,
+        t970,
+        t971,
+        t972,
+        t973,
+        t974,
+        t975,
+        t976,
+        t977,
+        t978,
+    ) = {
+        let t890 = t537 + t538 - t539 - t845 - t846 + t882 - t883 - t889;
+        let t891 = t474 * t815 - t88 * t508 - t86 * t509 - t90 * t510 - t84 * t820
+            - ((t96 * t514 - t9 * t512 + t95 * t515 - t476 * t827
+                - ((t36.0 * t869 + t36.1 * t870)))) + t26 * t888;
+        let t892 = t541 + t6 * t820 + t884 - t887;
+        let t893 = (t474 * t510 - t84 * t508) + t847 + t881;
+        let t894 = t28.1 * t890;
+        let t895 = t28.0 * t891;
+        let t896 = t28.1 * t892;
+        let t897 = t28.0 * t893;
+        let t898 = t28.0 * t892 - t28.1 * t893;
+        let t899 = t532 - t533 + t534 + t842 + t843 + t894 - t895;
+        let t900 = t77 * t505 - t79 * t503 + t81 * t506 - t89 * t508 + t90 * t509
+            + t87 * t510 - t75 * t812 - t471 * t22.0 * t805 + t82 * t822 + t475 * t820
+            + t31.0 * t877 + t31.1 * t878 + t26 * t881 + t30 * (t884 - t887)
+            + t26 * t898;
+        let t901 = t4 * t812 - t536 + t896 + t897;
+        let t902 = (t75 * t503 + t471 * t506) - t542 + t844 + t848 + t885 + t886;
+        let t903 = t25.1 * t899;
+        let t904 = t25.0 * t900;
+        let t905 = t25.1 * t901;
+        let t906 = t25.0 * t901;
+        let t907 = t25.1 * t902;
+        let t908 = t25.0 * t902;
+        let t909 = t23 * (t906 + t907);
+        let t910 = t1 * t22.1 * t805 - t530 + t905 - t908;
+        let t911 = t531 - t841
+            - ((t4 * t22.0 * t805 - ((t73 * t505 - t472 * t503)) - t898));
+        let t912 = t22.1 * t910;
+        let t913 = t22.0 * t911;
+        let t914 = t525 + t0 * t805 + t912 - t913;
+        let t915 = t468 * t22.0 * t501 + t906 + t907 + t562 * t807;
+        let t916 = t18 * t914;
+        let t917 = t21 * t914;
+        let t918 = t18 * t915;
+        let t919 = t257 * t807;
+        let t920 = t915;
+        let t921 = t919 - t700 - t702 - t920;
+        let t922 = t700 + t702 + (t919 - t920);
+        let t923 = t704 * t805;
+        let t924 = t525 - t691 + t692 - t693 - t694 - t701 + t912 - t913 - t923;
+        let t925 = t692 - t691 - t693 - t694 - t701 - ((t525 + t912 - t913 - t923));
+        let t926 = t115 * t18 * t921;
+        let t927 = t115 * t18 * t922;
+        let t928 = t22.1 * t247 * t805;
+        let t929 = t22.0 * t247 * t805;
+        let t930 = t492 * t22.0 * t805;
+        let t931 = t238 * t807;
+        let t932 = t246 * t807;
+        let t933 = (t72 * nu[3] - t465 * t22.0 * t501 - t466 * t22.1 * t501 + t840
+            - ((t80 * t503 + t81 * t505 + t78 * t506 + t73 * t814 - t472 * t812
+                - ((t28.0 * t890 + t28.1 * t891)) + t26 * (t848 - t542 + t885 + t886))));
+        let t934 = t911;
+        let t935 = t672 - t671 + t673 - t674 + t675 - t705 + t706 - t713 - t714 + t928
+            - t931 - t933;
+        let t936 = t672 - t671 + t673 - t674 + t675 - t713 - t714 - t931
+            - ((t706 - t705 + t928 - t933));
+        let t937 = t528 - t526 - t527 - t684 + t688 - t707 + t708 + t716 + t717 - t838
+            + t839 + t903 - t904 - t909 - t929 - t932;
+        let t938 = t688 - t684 + t716 + t717 - t932
+            - ((t528 - t526 - t527 - t707 + t708 - t838 + t839 + t903 - t904 - t909
+                - t929));
+        let t939 = t710 - t658 - t718 - t930 - t934;
+        let t940 = t658 + t718 + (t710 - t930 - t934);
+        let t941 = t493 * t22.1 * t805;
+        let t942 = t677 - t530 - t676 - t678 - t679 + t711 - t719 + t905 - t908 - t941;
+        let t943 = t677 - t676 - t678 - t679 - t719
+            - ((t711 - t530 + t905 - t908 - t941));
+        let t944 = t115 * t22.1 * t939 - t491 * t22.0 * t942;
+        let t945 = (t115 * t22.0 * t935 + t115 * t22.1 * t937);
+        let t946 = t115 * t22.1 * t940 + t491 * t22.0 * t943;
+        let t947 = (t115 * t22.0 * t936 + t115 * t22.1 * t938);
+        let t948 = t18 * t944;
+        let t949 = t221 * t812;
+        let t950 = t221 * t814;
+        let t951 = t218 * t814;
+        let t952 = t22.0 * t219 * t805;
+        let t953 = t22.0 * t220 * t805;
+        let t954 = t900;
+        let t955 = t902;
+        let t956 = t662 - t656 + t721 - t722 + t727 - t728 - t949 - t952 - t954;
+        let t957 = t662 - t656 + t727 - t728 - t952 - ((t721 - t722 - t949 - t954));
+        let t958 = t532 - t533 + t534 - t657 + t723 - t724 + t729 - t730 + t842 + t843
+            + t894 - t895 - t950 - t953;
+        let t959 = t729 - t657 - t730 - t953
+            - ((t532 - t533 + t534 + t723 - t724 + t842 + t843 + t894 - t895 - t950));
+        let t960 = t636 - t655 + t659 + t227 * t503 - t226 * t505 + t220 * t814
+            + t219 * t812 - ((t226 * t505 - t227 * t503 - t219 * t812 - t220 * t814));
+        let t961 = t725 - t731 - t733 + t951 - t955;
+        let t962 = t731 + t733 + (t725 + t951 - t955);
+        let t963 = t494 * t812;
+        let t964 = t649 - t536 - t648 - t650 - t651 + t726 - t732 + t896 + t897 - t963;
+        let t965 = t649 - t648 - t650 - t651 - t732
+            - ((t726 - t536 + t896 + t897 - t963));
+        let t966 = t115 * t25.1 * t956;
+        let t967 = t491 * t25.0 * t958;
+        let t968 = t115 * t25.1 * t961;
+        let t969 = t491 * t25.0 * t964;
+        let t970 = t968 - t969;
+        let t971 = t115 * t25.0 * t961 + t115 * t25.1 * t964;
+        let t972 = t966 - t967 - t23 * t971;
+        let t973 = t115 * t25.1 * t957;
+        let t974 = t491 * t25.0 * t959;
+        let t975 = t115 * t25.1 * t962;
+        let t976 = t491 * t25.0 * t965;
+        let t977 = t975 + t976;
+        let t978 = t115 * t25.1 * t965 - t115 * t25.0 * t962;
+        (
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+            t897,
+            t898,
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
+            t906,
+            t907,
+            t908,
+            t909,
+            t910,
+            t911,
+            t912,
+            t913,
+            t914,
+            t915,
+            t916,
+            t917,
+            t918,
+            t919,
+            t920,
+            t921,
+            t922,
+            t923,
+            t924,
+            t925,
+            t926,
+            t927,
+            t928,
+            t929,
+            t930,
+            t931,
+            t932,
+            t933,
+            t934,
+            t935,
+            t936,
+            t937,
+            t938,
+            t939,
+            t940,
+            t941,
+            t942,
+            t943,
+            t944,
+            t945,
+            t946,
+            t947,
+            t948,
+            t949,
+            t950,
+            t951,
+            t952,
+            t953,
+            t954,
+            t955,
+            t956,
+            t957,
+            t958,
+            t959,
+            t960,
+            t961,
+            t962,
+            t963,
+            t964,
+            t965,
+            t966,
+            t967,
+            t968,
+            t969,
+            t970,
+            t971,
+            t972,
+            t973,
+            t974,
+            t975,
+            t976,
+            t977,
+            t978,
+        )
+    };
+    let (
+        t979,
+        t980,
+        t981,
+        t982,
+        t983,
+        t984,
+        t985,
+        t986,
+        t987,
+        t988,
+        t989,
+        t990,
+        t991,
+        t992,
+        t993,
+        t994,
+        t995,
+        t996,
+        t997,
+        t998,
+        t999,
+        t1000,
+        t1001,
+        t1002,
+        t1003,
+        t1004,
+        t1005,
+        t1006,
+        t1007,
+        t1008,
+        t1009,
+        t1010,
+        t1011,
+        t1012,
+        t1013,
+        t1014,
+        t1015,
+        t1016,
+        t1017,
+        t1018,
+        t1019,
+        t1020,
+        t1021,
+        t1022,
+        t1023,
+        t1024,
+        t1025,
+        t1026,
+        t1027,
+        t1028,
+        t1029,
+        t1030,
+        t1031,
+        t1032,
+        t1033,
+        t1034,
+        t1035,
+        t1036,
+        t1037,
+        t1038,
+        t1039,
+        t1040,
+        t1041,
+        t1042,
+        t1043,
+        t1044,
+        t1045,
+        t1046,
+        t1047,
+        t1048,
+        t1049,
+        t1050,
+        t1051,
+        t1052,
+        t1053,
+        t1054,
+        t1055,
+        t1056,
+        t1057,
+        t1058,
+        t1059,
+        t1060,
+        t1061,
+        t1062,
+        t1063,
+        t1064,
+        t1065,
+        t1066,
+        t1067,
+    ) = {
+        let t979 = t973 - t974 - t23 * t978;
+        let t980 = t115 * t22.0 * t734 + t22.1 * t970;
+        let t981 = (t22.0 * t972 - t491 * t22.1 * t660);
+        let t982 = (t22.0 * t979 - t491 * t22.1 * t960);
+        let t983 = t18 * t980;
+        let t984 = t18 * t22.1 * t977;
+        let t985 = t196 * t820;
+        let t986 = t196 * t822;
+        let t987 = t193 * t822;
+        let t988 = t194 * t815;
+        let t989 = t195 * t815;
+        let t990 = t891;
+        let t991 = t893;
+        let t992 = t612 - t611 + t613 - t614 + t615 + t631 - t735 - t736 - t741 - t742
+            + t985 - t988 - t990;
+        let t993 = t612 - t611 + t613 - t614 + t615 + t631 - t741 - t742 - t988
+            - ((t985 - t735 - t736 - t990));
+        let t994 = t537 + t538 - t539 + t626 + t633 - t737 - t738 + t743 - t744 - t845
+            - t846 + t882 - t883 - t889 - t986 - t989;
+        let t995 = t626 + t633 + t743 - t744 - t989
+            - ((t537 + t538 - t539 - t737 - t738 - t845 - t846 + t882 - t883 - t889
+                - t986));
+        let t996 = t991 - t603 - t739 - t745 - t987;
+        let t997 = t603 + t745 + (t991 - t739 - t987);
+        let t998 = t748 * t820;
+        let t999 = t541 - t616 - t617 - t618 + t619 + t740 - t746 + t884 - t887 - t998;
+        let t1000 = t619 - t616 - t617 - t618 - t746
+            - ((t541 + t740 + t884 - t887 - t998));
+        let t1001 = t115 * t28.1 * t992;
+        let t1002 = t491 * t28.0 * t994;
+        let t1003 = t1001 - t1002;
+        let t1004 = t115 * t28.1 * t996;
+        let t1005 = t491 * t28.0 * t999;
+        let t1006 = t1004 - t1005;
+        let t1007 = t115 * t28.0 * t996 + t115 * t28.1 * t999;
+        let t1008 = (t115 * t28.0 * t992 + t115 * t28.1 * t994);
+        let t1009 = t747 + t26 * t1007;
+        let t1010 = t750 - t1008;
+        let t1011 = t115 * t28.1 * t993;
+        let t1012 = t491 * t28.0 * t995;
+        let t1013 = t1011 - t1012;
+        let t1014 = t115 * t28.0 * t993 + t115 * t28.1 * t995;
+        let t1015 = t115 * t28.1 * t997;
+        let t1016 = t491 * t28.0 * t1000;
+        let t1017 = t1015 + t1016;
+        let t1018 = t115 * t28.1 * t1000 - t115 * t28.0 * t997;
+        let t1019 = t115
+            * (t605 - t624 - t627 - t628 + t202 * t508 + t201 * t509 - t195 * t822
+                + t194 * t820
+                - ((t195 * t822 - t201 * t509 - t202 * t508 - t194 * t820)))
+            + t26 * t1018;
+        let t1020 = t25.1 * t1003;
+        let t1021 = t25.0 * t1009;
+        let t1022 = t25.1 * t1006;
+        let t1023 = t1022 - t751;
+        let t1024 = t115 * t25.1 * t749 + t25.0 * t1006;
+        let t1025 = t1020 - t1021 - t23 * t1024;
+        let t1026 = t25.1 * t1013;
+        let t1027 = t25.0 * t1019;
+        let t1028 = t23 * t25.0 * t1017;
+        let t1029 = t1026 - t1027 + t1028;
+        let t1030 = t22.1 * t1023 - t22.0 * t1007;
+        let t1031 = (t22.0 * t1025 - t22.1 * t1010);
+        let t1032 = t22.1 * t25.1 * t1017 + t22.0 * t1018;
+        let t1033 = (t22.0 * t1029 + t22.1 * t1014);
+        let t1034 = t18 * t1030;
+        let t1035 = t18 * t1032;
+        let t1036 = t166 * t827;
+        let t1037 = t166 * t829;
+        let t1038 = t161 * t827;
+        let t1039 = t164 * t829;
+        let t1040 = t161 * t824;
+        let t1041 = t165 * t824;
+        let t1042 = t878;
+        let t1043 = t880;
+        let t1044 = t752 - t601 - t753 + t759 - t760 - t1036 - t1040 - t1042;
+        let t1045 = t759 - t601 - t760 - t1040 - ((t752 - t753 - t1036 - t1042));
+        let t1046 = t543 + t544 - t545 - t602 + t754 - t755 - t761 - t762 + t849 + t850
+            + t873 - t874 - t1037 - t1041;
+        let t1047 = t602 + t761 + t762 + t1041
+            + (t543 + t544 - t545 + t754 - t755 + t849 + t850 + t873 - t874 - t1037);
+        let t1048 = t572 - t573 + t756 - t763 + t1039 - t1043;
+        let t1049 = t572 - t573 - t763 - ((t756 + t1039 - t1043));
+        let t1050 = t496 * t827;
+        let t1051 = t758 - t547 - t593 - t594 - t595 - t764 + t875 - t876 - t1050;
+        let t1052 = t593 + t594 + t595 + t764 + (t758 - t547 + t875 - t876 - t1050);
+        let t1053 = t115 * t31.1 * t1044;
+        let t1054 = t115 * t31.0 * t1044;
+        let t1055 = t115 * t31.1 * t1046;
+        let t1056 = t491 * t31.0 * t1046;
+        let t1057 = t115 * t31.1 * t1048;
+        let t1058 = t491 * t31.0 * t1051;
+        let t1059 = t1057 - t1058;
+        let t1060 = t115 * t31.0 * t1048 + t115 * t31.1 * t1051;
+        let t1061 = t26 * t1060;
+        let t1062 = t30 * t1059;
+        let t1063 = t1053 - t1056 - t58 * t1060;
+        let t1064 = t1061 - t491 * t599;
+        let t1065 = t115 * t31.1 * t1045;
+        let t1066 = t115 * t31.0 * t1045;
+        let t1067 = t115 * t31.1 * t1047;
+        (
+            t979,
+            t980,
+            t981,
+            t982,
+            t983,
+            t984,
+            t985,
+            t986,
+            t987,
+            t988,
+            t989,
+            t990,
+            t991,
+            t992,
+            t993,
+            t994,
+            t995,
+            t996,
+            t997,
+            t998,
+            t999,
+            t1000,
+            t1001,
+            t1002,
+            t1003,
+            t1004,
+            t1005,
+            t1006,
+            t1007,
+            t1008,
+            t1009,
+            t1010,
+            t1011,
+            t1012,
+            t1013,
+            t1014,
+            t1015,
+            t1016,
+            t1017,
+            t1018,
+            t1019,
+            t1020,
+            t1021,
+            t1022,
+            t1023,
+            t1024,
+            t1025,
+            t1026,
+            t1027,
+            t1028,
+            t1029,
+            t1030,
+            t1031,
+            t1032,
+            t1033,
+            t1034,
+            t1035,
+            t1036,
+            t1037,
+            t1038,
+            t1039,
+            t1040,
+            t1041,
+            t1042,
+            t1043,
+            t1044,
+            t1045,
+            t1046,
+            t1047,
+            t1048,
+            t1049,
+            t1050,
+            t1051,
+            t1052,
+            t1053,
+            t1054,
+            t1055,
+            t1056,
+            t1057,
+            t1058,
+            t1059,
+            t1060,
+            t1061,
+            t1062,
+            t1063,
+            t1064,
+            t1065,
+            t1066,
+            t1067,
+        )
+    };
+    let (
+        t1068,
+        t1069,
+        t1070,
+        t1071,
+        t1072,
+        t1073,
+        t1074,
+        t1075,
+        t1076,
+        t1077,
+        t1078,
+        t1079,
+        t1080,
+        t1081,
+        t1082,
+        t1083,
+        t1084,
+        t1085,
+        t1086,
+        t1087,
+        t1088,
+        t1089,
+        t1090,
+        t1091,
+        t1092,
+        t1093,
+        t1094,
+        t1095,
+        t1096,
+        t1097,
+        t1098,
+        t1099,
+        t1100,
+        t1101,
+        t1102,
+        t1103,
+        t1104,
+        t1105,
+        t1106,
+        t1107,
+        t1108,
+        t1109,
+        t1110,
+        t1111,
+        t1112,
+        t1113,
+        t1114,
+        t1115,
+        t1116,
+        t1117,
+        t1118,
+        t1119,
+        t1120,
+        t1121,
+        t1122,
+        t1123,
+        t1124,
+        t1125,
+        t1126,
+        t1127,
+        t1128,
+        t1129,
+        t1130,
+        t1131,
+        t1132,
+        t1133,
+        t1134,
+        t1135,
+        t1136,
+        t1137,
+        t1138,
+        t1139,
+        t1140,
+        t1141,
+        t1142,
+        t1143,
+        t1144,
+        t1145,
+        t1146,
+        t1147,
+        t1148,
+        t1149,
+        t1150,
+        t1151,
+        t1152,
+        t1153,
+        t1154,
+        t1155,
+        t1156,
+    ) = {
+        let t1068 = t491 * t31.0 * t1047;
+        let t1069 = t115 * t31.1 * t1049;
+        let t1070 = t491 * t31.0 * t1052;
+        let t1071 = t1069 + t1070;
+        let t1072 = t115 * t31.0 * t1049 - t115 * t31.1 * t1052;
+        let t1073 = t26 * t1072;
+        let t1074 = t30 * t1071;
+        let t1075 = t1065 + t1068 - t58 * t1072;
+        let t1076 = t1073
+            - t491
+                * (t585 - t598 + t172 * t512 + t171 * t514 + t165 * t829 + t161 * t827
+                    + (t171 * t514 + t172 * t512 + t1038 + t165 * t829));
+        let t1077 = t28.1 * t1063;
+        let t1078 = t28.0 * t1064;
+        let t1079 = t1077 - t1078;
+        let t1080 = t28.1 * t1059;
+        let t1081 = t767 + t1080;
+        let t1082 = t28.0 * t1059 - t491 * t28.1 * t765;
+        let t1083 = (t28.0 * t1063 + t28.1 * t1064);
+        let t1084 = t766 + t1054 + t1055 + t1062 + t26 * t1082;
+        let t1085 = t1061 - t1083;
+        let t1086 = t28.1 * t1075;
+        let t1087 = t28.0 * t1076;
+        let t1088 = t1086 - t1087;
+        let t1089 = (t28.0 * t1075 + t28.1 * t1076);
+        let t1090 = t1066 - t1067 + t1074 + t26 * t28.0 * t1071;
+        let t1091 = t1073 - t1089;
+        let t1092 = t25.1 * t1079;
+        let t1093 = t25.0 * t1084;
+        let t1094 = t25.1 * t1081;
+        let t1095 = t25.0 * t1060;
+        let t1096 = t1094 - t1095;
+        let t1097 = t25.0 * t1081 + t25.1 * t1060;
+        let t1098 = t1092 - t1093 - t23 * t1097;
+        let t1099 = t25.1 * t1088;
+        let t1100 = t25.0 * t1090;
+        let t1101 = t25.1 * t28.1 * t1071;
+        let t1102 = t25.0 * t1072;
+        let t1103 = t1101 - t1102;
+        let t1104 = t25.0 * t28.1 * t1071 + t25.1 * t1072;
+        let t1105 = t1099 - t1100 - t23 * t1104;
+        let t1106 = t22.1 * t1096 - t22.0 * t1082;
+        let t1107 = (t22.0 * t1098 - t22.1 * t1085);
+        let t1108 = t22.1 * t1103 - t22.0 * t28.0 * t1071;
+        let t1109 = (t22.0 * t1105 - t22.1 * t1091);
+        let t1110 = t18 * t1106;
+        let t1111 = t18 * t1108;
+        let t1112 = t145 * t831;
+        let t1113 = t145 * t833;
+        let t1114 = t142 * t833;
+        let t1115 = t143 * t829;
+        let t1116 = t870;
+        let t1117 = t872;
+        let t1118 = t582 - t578 - t768 - t769 - t774 + t775 - t1112 - t1115 - t1116;
+        let t1119 = t582 - t578 - t774 + t775 - t1115 + (t768 + t769 + t1112 + t1116);
+        let t1120 = t548 - t549 + t550 + t579 - t770 - t771 + t776 - t777 - t852 + t864
+            - t865 + t1113 - t482 * t829;
+        let t1121 = t579 + t776 - t777 - t160 * t829
+            - ((t548 - t549 + t550 - t770 - t771 - t851 - t852 + t864 - t865 + t1113));
+        let t1122 = t150 * t519 - t577 - t580 - t151 * t517 - t144 * t833 + t143 * t831
+            - ((t151 * t517 - t150 * t519 - t143 * t831 + t160 * t833));
+        let t1123 = t772 - t778 - t1114 - t1117;
+        let t1124 = t778 + (t772 - t1114 - t1117);
+        let t1125 = t498 * t831;
+        let t1126 = t552 - t571 - t574 - t773 - t779 + t866 + t867 - t1125;
+        let t1127 = t571 + t574 + t779 + (t552 - t773 + t866 + t867 - t1125);
+        let t1128 = t115 * t36.1 * t1118;
+        let t1129 = t115 * t36.0 * t1118;
+        let t1130 = t115 * t36.1 * t1120;
+        let t1131 = t491 * t36.0 * t1120;
+        let t1132 = t1128 - t1131;
+        let t1133 = t115 * t36.1 * t1123;
+        let t1134 = t491 * t36.0 * t1126;
+        let t1135 = t1133 - t1134;
+        let t1136 = t115 * t36.0 * t1123 + t115 * t36.1 * t1126;
+        let t1137 = t115 * t36.1 * t1119;
+        let t1138 = t115 * t36.0 * t1119;
+        let t1139 = t115 * t36.1 * t1121;
+        let t1140 = t491 * t36.0 * t1121;
+        let t1141 = t1137 - t1140;
+        let t1142 = t115 * t36.1 * t1124;
+        let t1143 = t491 * t36.0 * t1127;
+        let t1144 = t1143 - t1142;
+        let t1145 = t115 * t36.0 * t1124 + t115 * t36.1 * t1127;
+        let t1146 = t31.1 * t1132;
+        let t1147 = t31.0 * t1132;
+        let t1148 = t31.1 * t1135;
+        let t1149 = t1148 - t783;
+        let t1150 = t115 * t31.1 * t780 + t31.0 * t1135;
+        let t1151 = t26 * t1150;
+        let t1152 = t27 * t1136;
+        let t1153 = t30 * t1149;
+        let t1154 = t782 + t1146 - t58 * t1150;
+        let t1155 = t1129 + t1130 + t1151;
+        let t1156 = t31.1 * t1141;
+        (
+            t1068,
+            t1069,
+            t1070,
+            t1071,
+            t1072,
+            t1073,
+            t1074,
+            t1075,
+            t1076,
+            t1077,
+            t1078,
+            t1079,
+            t1080,
+            t1081,
+            t1082,
+            t1083,
+            t1084,
+            t1085,
+            t1086,
+            t1087,
+            t1088,
+            t1089,
+            t1090,
+            t1091,
+            t1092,
+            t1093,
+            t1094,
+            t1095,
+            t1096,
+            t1097,
+            t1098,
+            t1099,
+            t1100,
+            t1101,
+            t1102,
+            t1103,
+            t1104,
+            t1105,
+            t1106,
+            t1107,
+            t1108,
+            t1109,
+            t1110,
+            t1111,
+            t1112,
+            t1113,
+            t1114,
+            t1115,
+            t1116,
+            t1117,
+            t1118,
+            t1119,
+            t1120,
+            t1121,
+            t1122,
+            t1123,
+            t1124,
+            t1125,
+            t1126,
+            t1127,
+            t1128,
+            t1129,
+            t1130,
+            t1131,
+            t1132,
+            t1133,
+            t1134,
+            t1135,
+            t1136,
+            t1137,
+            t1138,
+            t1139,
+            t1140,
+            t1141,
+            t1142,
+            t1143,
+            t1144,
+            t1145,
+            t1146,
+            t1147,
+            t1148,
+            t1149,
+            t1150,
+            t1151,
+            t1152,
+            t1153,
+            t1154,
+            t1155,
+            t1156,
+        )
+    };
+    let (
+        t1157,
+        t1158,
+        t1159,
+        t1160,
+        t1161,
+        t1162,
+        t1163,
+        t1164,
+        t1165,
+        t1166,
+        t1167,
+        t1168,
+        t1169,
+        t1170,
+        t1171,
+        t1172,
+        t1173,
+        t1174,
+        t1175,
+        t1176,
+        t1177,
+        t1178,
+        t1179,
+        t1180,
+        t1181,
+        t1182,
+        t1183,
+        t1184,
+        t1185,
+        t1186,
+        t1187,
+        t1188,
+        t1189,
+        t1190,
+        t1191,
+        t1192,
+        t1193,
+        t1194,
+        t1195,
+        t1196,
+        t1197,
+        t1198,
+        t1199,
+        t1200,
+        t1201,
+        t1202,
+        t1203,
+        t1204,
+        t1205,
+        t1206,
+        t1207,
+        t1208,
+        t1209,
+        t1210,
+        t1211,
+        t1212,
+        t1213,
+        t1214,
+        t1215,
+        t1216,
+        t1217,
+        t1218,
+        t1219,
+        t1220,
+        t1221,
+        t1222,
+        t1223,
+        t1224,
+        t1225,
+        t1226,
+        t1227,
+        t1228,
+        t1229,
+        t1230,
+        t1231,
+        t1232,
+        t1233,
+        t1234,
+        t1235,
+        t1236,
+        t1237,
+        t1238,
+        t1239,
+        t1240,
+        t1241,
+        t1242,
+        t1243,
+        t1244,
+        t1245,
+    ) = {
+        let t1157 = t31.0 * t1141;
+        let t1158 = t115 * t31.1 * t1122;
+        let t1159 = t491 * t31.0 * t1122;
+        let t1160 = t58 * t31.0 * t1144;
+        let t1161 = t26 * t31.0 * t1144;
+        let t1162 = t27 * t1145;
+        let t1163 = t30 * t31.1 * t1144;
+        let t1164 = t1156 - t1159 - t1160;
+        let t1165 = t1138 + t1139 + t1161;
+        let t1166 = t28.1 * t1154;
+        let t1167 = t28.0 * t1155;
+        let t1168 = t1166 - t1167;
+        let t1169 = t28.1 * t1149;
+        let t1170 = t28.0 * t1136;
+        let t1171 = t1169 - t1170;
+        let t1172 = t28.0 * t1149 + t28.1 * t1136;
+        let t1173 = (t28.0 * t1154 + t28.1 * t1155);
+        let t1174 = t1147 - t781 - t1152 + t1153 + t26 * t1172;
+        let t1175 = t1151 - t1173;
+        let t1176 = t28.1 * t1164;
+        let t1177 = t28.0 * t1165;
+        let t1178 = t1176 - t1177;
+        let t1179 = t28.1 * t31.1 * t1144;
+        let t1180 = t28.0 * t1145;
+        let t1181 = t1179 + t1180;
+        let t1182 = t28.0 * t31.1 * t1144 - t28.1 * t1145;
+        let t1183 = (t28.0 * t1164 + t28.1 * t1165);
+        let t1184 = t1157 + t1158 + t1162 + t1163 + t26 * t1182;
+        let t1185 = t1161 - t1183;
+        let t1186 = t25.1 * t1168;
+        let t1187 = t25.0 * t1174;
+        let t1188 = t25.1 * t1171;
+        let t1189 = t25.0 * t1150;
+        let t1190 = t1188 - t1189;
+        let t1191 = t25.0 * t1171 + t25.1 * t1150;
+        let t1192 = t1186 - t1187 - t23 * t1191;
+        let t1193 = t25.1 * t1178;
+        let t1194 = t25.0 * t1184;
+        let t1195 = t25.1 * t1181;
+        let t1196 = t25.0 * t31.0 * t1144;
+        let t1197 = t1195 - t1196;
+        let t1198 = t25.0 * t1181 + t25.1 * t31.0 * t1144;
+        let t1199 = t1193 - t1194 - t23 * t1198;
+        let t1200 = t22.1 * t1190 - t22.0 * t1172;
+        let t1201 = (t22.0 * t1192 - t22.1 * t1175);
+        let t1202 = t22.1 * t1197 - t22.0 * t1182;
+        let t1203 = (t22.0 * t1199 - t22.1 * t1185);
+        let t1204 = t18 * t1200;
+        let t1205 = t18 * t1202;
+        let t1206 = t130 * t837;
+        let t1207 = t859;
+        let t1208 = t862;
+        let t1209 = t785 - t789 - t791 * t522 + t855 - t856 - t1207;
+        let t1210 = t111 * t522 + t789 + t856 + (t785 - t784 + t855 - t1207);
+        let t1211 = t554 + t499 * t521 + t130 * t834
+            + (t117 * t521 - t554 + t792 + t854);
+        let t1212 = t1208 - t557 - t787 - t861;
+        let t1213 = t557 + (t1208 - t787 - t861);
+        let t1214 = t115 * t40.1 * t1209;
+        let t1215 = t1214 - t799;
+        let t1216 = t115 * t40.1 * t1212;
+        let t1217 = t1216 - t800;
+        let t1218 = t115 * t40.1 * t796 + t115 * t40.0 * t1212;
+        let t1219 = (t115 * t40.1 * t795 + t115 * t40.0 * t1209);
+        let t1220 = t801 - t1219;
+        let t1221 = t115 * t40.1 * t1210;
+        let t1222 = t491 * t40.0 * t1211;
+        let t1223 = t1222 - t1221;
+        let t1224 = t115 * t40.0 * t1210 + t115 * t40.1 * t1211;
+        let t1225 = t115 * t40.1 * t1213;
+        let t1226 = t802 - t1225;
+        let t1227 = t115 * t40.1 * t797 + t115 * t40.0 * t1213;
+        let t1228 = t115
+            * (t114 * t521 - t487 * t522 - t107 * t837 + t106 * t836
+                - ((t786 - t125 * t521 - t391 * t836 + t1206))) - t39 * t1227;
+        let t1229 = t36.1 * t1215;
+        let t1230 = t36.0 * t1215;
+        let t1231 = t39 * t36.1 * t1218;
+        let t1232 = t395 * t36.0 * t1218;
+        let t1233 = t1229 - t1232;
+        let t1234 = t36.1 * t1217;
+        let t1235 = t1234 - t803;
+        let t1236 = t115 * t36.1 * t798 + t36.0 * t1217;
+        let t1237 = t36.1 * t1223;
+        let t1238 = t36.0 * t1223;
+        let t1239 = t36.1 * t1228;
+        let t1240 = t36.0 * t1228;
+        let t1241 = t1237 - t1240;
+        let t1242 = t31.1 * t1233;
+        let t1243 = t31.0 * t1233;
+        let t1244 = t31.1 * t1220;
+        let t1245 = t31.0 * t1220;
+        (
+            t1157,
+            t1158,
+            t1159,
+            t1160,
+            t1161,
+            t1162,
+            t1163,
+            t1164,
+            t1165,
+            t1166,
+            t1167,
+            t1168,
+            t1169,
+            t1170,
+            t1171,
+            t1172,
+            t1173,
+            t1174,
+            t1175,
+            t1176,
+            t1177,
+            t1178,
+            t1179,
+            t1180,
+            t1181,
+            t1182,
+            t1183,
+            t1184,
+            t1185,
+            t1186,
+            t1187,
+            t1188,
+            t1189,
+            t1190,
+            t1191,
+            t1192,
+            t1193,
+            t1194,
+            t1195,
+            t1196,
+            t1197,
+            t1198,
+            t1199,
+            t1200,
+            t1201,
+            t1202,
+            t1203,
+            t1204,
+            t1205,
+            t1206,
+            t1207,
+            t1208,
+            t1209,
+            t1210,
+            t1211,
+            t1212,
+            t1213,
+            t1214,
+            t1215,
+            t1216,
+            t1217,
+            t1218,
+            t1219,
+            t1220,
+            t1221,
+            t1222,
+            t1223,
+            t1224,
+            t1225,
+            t1226,
+            t1227,
+            t1228,
+            t1229,
+            t1230,
+            t1231,
+            t1232,
+            t1233,
+            t1234,
+            t1235,
+            t1236,
+            t1237,
+            t1238,
+            t1239,
+            t1240,
+            t1241,
+            t1242,
+            t1243,
+            t1244,
+            t1245,
+        )
+    };
+    let (
+        t1246,
+        t1247,
+        t1248,
+        t1249,
+        t1250,
+        t1251,
+        t1252,
+        t1253,
+        t1254,
+        t1255,
+        t1256,
+        t1257,
+        t1258,
+        t1259,
+        t1260,
+        t1261,
+        t1262,
+        t1263,
+        t1264,
+        t1265,
+        t1266,
+        t1267,
+        t1268,
+        t1269,
+        t1270,
+        t1271,
+        t1272,
+        t1273,
+        t1274,
+        t1275,
+        t1276,
+        t1277,
+        t1278,
+        t1279,
+        t1280,
+        t1281,
+        t1282,
+        t1283,
+        t1284,
+        t1285,
+        t1286,
+        t1287,
+        t1288,
+        t1289,
+        t1290,
+        t1291,
+        t1292,
+        t1293,
+        t1294,
+        t1295,
+        t1296,
+        t1297,
+        t1298,
+        t1299,
+        t1300,
+        t1301,
+        t1302,
+        t1303,
+        t1304,
+        t1305,
+        t1306,
+        t1307,
+        t1308,
+        t1309,
+        t1310,
+        t1311,
+        t1312,
+        t1313,
+        t1314,
+        t1315,
+        t1316,
+        t1317,
+        t1318,
+        t1319,
+        t1320,
+        t1321,
+        t1322,
+        t1323,
+        t1324,
+        t1325,
+        t1326,
+        t1327,
+        t1328,
+        t1329,
+        t1330,
+        t1331,
+        t1332,
+        t1333,
+        t1334,
+    ) = {
+        let t1246 = t31.1 * t1235;
+        let t1247 = t31.0 * t1218;
+        let t1248 = t1246 + t1247;
+        let t1249 = t31.0 * t1235 - t31.1 * t1218;
+        let t1250 = t26 * t1249;
+        let t1251 = t27 * t1236;
+        let t1252 = t30 * t1248;
+        let t1253 = t1242 - t1245 - t58 * t1249;
+        let t1254 = t1230 + t1231 + t1250;
+        let t1255 = t31.1 * t1241;
+        let t1256 = t31.0 * t1241;
+        let t1257 = t31.1 * t1224;
+        let t1258 = t31.0 * t1224;
+        let t1259 = t31.1 * t36.1 * t1226;
+        let t1260 = t31.0 * t1227;
+        let t1261 = t1259 - t1260;
+        let t1262 = t31.0 * t36.1 * t1226 + t31.1 * t1227;
+        let t1263 = t26 * t1262;
+        let t1264 = t27 * t36.0 * t1226;
+        let t1265 = t30 * t1261;
+        let t1266 = t1255 - t1258 - t58 * t1262;
+        let t1267 = t1238 + t1239 + t1263;
+        let t1268 = t28.1 * t1253;
+        let t1269 = t28.0 * t1254;
+        let t1270 = t1268 - t1269;
+        let t1271 = t28.1 * t1248;
+        let t1272 = t28.0 * t1236;
+        let t1273 = t1271 - t1272;
+        let t1274 = t28.0 * t1248 + t28.1 * t1236;
+        let t1275 = (t28.0 * t1253 + t28.1 * t1254);
+        let t1276 = t1243 + t1244 - t1251 + t1252 + t26 * t1274;
+        let t1277 = t1250 - t1275;
+        let t1278 = t28.1 * t1266;
+        let t1279 = t28.0 * t1267;
+        let t1280 = t1278 - t1279;
+        let t1281 = t28.1 * t1261;
+        let t1282 = t28.0 * t36.0 * t1226;
+        let t1283 = t1281 - t1282;
+        let t1284 = t28.0 * t1261 + t28.1 * t36.0 * t1226;
+        let t1285 = (t28.0 * t1266 + t28.1 * t1267);
+        let t1286 = t1256 + t1257 - t1264 + t1265 + t26 * t1284;
+        let t1287 = t1263 - t1285;
+        let t1288 = t25.1 * t1270;
+        let t1289 = t25.0 * t1276;
+        let t1290 = t25.1 * t1273;
+        let t1291 = t25.0 * t1249;
+        let t1292 = t1290 - t1291;
+        let t1293 = t25.0 * t1273 + t25.1 * t1249;
+        let t1294 = t1288 - t1289 - t23 * t1293;
+        let t1295 = t25.1 * t1280;
+        let t1296 = t25.0 * t1286;
+        let t1297 = t25.1 * t1283;
+        let t1298 = t25.0 * t1262;
+        let t1299 = t1297 - t1298;
+        let t1300 = t25.0 * t1283 + t25.1 * t1262;
+        let t1301 = t1295 - t1296 - t23 * t1300;
+        let t1302 = t22.1 * t1292 - t22.0 * t1274;
+        let t1303 = (t22.0 * t1294 - t22.1 * t1277);
+        let t1304 = t22.1 * t1299 - t22.0 * t1284;
+        let t1305 = (t22.0 * t1301 - t22.1 * t1287);
+        let t1306 = t18 * t1302;
+        let t1307 = t18 * t1304;
+        let t1308 = nu[3] * t22.0 * t246;
+        let t1309 = t22.1 * t654;
+        let t1310 = nu[3] * t22.1 * t238;
+        let t1311 = t22.0 * t680;
+        let t1312 = t1308 - t1309 - t1310 - t1311;
+        let t1313 = t25.1 * t623;
+        let t1314 = nu[4] * t25.1 * t219;
+        let t1315 = t25.0 * t652;
+        let t1316 = t681 - t1313 - t1314 - t1315;
+        let t1317 = t28.1 * t597;
+        let t1318 = nu[5] * t28.1 * t194;
+        let t1319 = t28.0 * t620;
+        let t1320 = t653 - t1317 - t1318 - t1319;
+        let t1321 = t26 * t652;
+        let t1322 = t25.1 * t1320;
+        let t1323 = nu[3] * t22.0 * t25.1 * t292;
+        let t1324 = nu[3] * t22.1 * t210;
+        let t1325 = t22.0 * t652;
+        let t1326 = nu[6] * t31.1 * t161;
+        let t1327 = t31.0 * t596;
+        let t1328 = t621 + t622 - t1326 + t1327;
+        let t1329 = t26 * t620;
+        let t1330 = nu[4] * t25.0 * t28.1 * t316;
+        let t1331 = nu[4] * t25.1 * t184;
+        let t1332 = t25.0 * t620;
+        let t1333 = nu[3] * t22.0 * t332;
+        let t1334 = nu[3] * t22.1 * t28.0 * t316;
+        (
+            t1246,
+            t1247,
+            t1248,
+            t1249,
+            t1250,
+            t1251,
+            t1252,
+            t1253,
+            t1254,
+            t1255,
+            t1256,
+            t1257,
+            t1258,
+            t1259,
+            t1260,
+            t1261,
+            t1262,
+            t1263,
+            t1264,
+            t1265,
+            t1266,
+            t1267,
+            t1268,
+            t1269,
+            t1270,
+            t1271,
+            t1272,
+            t1273,
+            t1274,
+            t1275,
+            t1276,
+            t1277,
+            t1278,
+            t1279,
+            t1280,
+            t1281,
+            t1282,
+            t1283,
+            t1284,
+            t1285,
+            t1286,
+            t1287,
+            t1288,
+            t1289,
+            t1290,
+            t1291,
+            t1292,
+            t1293,
+            t1294,
+            t1295,
+            t1296,
+            t1297,
+            t1298,
+            t1299,
+            t1300,
+            t1301,
+            t1302,
+            t1303,
+            t1304,
+            t1305,
+            t1306,
+            t1307,
+            t1308,
+            t1309,
+            t1310,
+            t1311,
+            t1312,
+            t1313,
+            t1314,
+            t1315,
+            t1316,
+            t1317,
+            t1318,
+            t1319,
+            t1320,
+            t1321,
+            t1322,
+            t1323,
+            t1324,
+            t1325,
+            t1326,
+            t1327,
+            t1328,
+            t1329,
+            t1330,
+            t1331,
+            t1332,
+            t1333,
+            t1334,
+        )
+    };
+    let (
+        t1335,
+        t1336,
+        t1337,
+        t1338,
+        t1339,
+        t1340,
+        t1341,
+        t1342,
+        t1343,
+        t1344,
+        t1345,
+        t1346,
+        t1347,
+        t1348,
+        t1349,
+        t1350,
+        t1351,
+        t1352,
+        t1353,
+        t1354,
+        t1355,
+        t1356,
+        t1357,
+        t1358,
+        t1359,
+        t1360,
+        t1361,
+        t1362,
+        t1363,
+        t1364,
+        t1365,
+        t1366,
+        t1367,
+        t1368,
+        t1369,
+        t1370,
+        t1371,
+        t1372,
+        t1373,
+        t1374,
+        t1375,
+        t1376,
+        t1377,
+        t1378,
+        t1379,
+        t1380,
+        t1381,
+        t1382,
+        t1383,
+        t1384,
+        t1385,
+        t1386,
+        t1387,
+        t1388,
+        t1389,
+        t1390,
+        t1391,
+        t1392,
+        t1393,
+        t1394,
+        t1395,
+        t1396,
+        t1397,
+        t1398,
+        t1399,
+        t1400,
+        t1401,
+        t1402,
+        t1403,
+        t1404,
+        t1405,
+        t1406,
+        t1407,
+        t1408,
+        t1409,
+        t1410,
+        t1411,
+        t1412,
+        t1413,
+        t1414,
+        t1415,
+        t1416,
+        t1417,
+        t1418,
+        t1419,
+        t1420,
+        t1421,
+        t1422,
+        t1423,
+    ) = {
+        let t1335 = t144 * nu[7] * t36.0;
+        let t1336 = nu[7] * t36.1 * t143;
+        let t1337 = t36.0 * t575;
+        let t1338 = t1335 - t1336 + t1337;
+        let t1339 = t31.1 * t1338;
+        let t1340 = nu[5] * t28.0 * t31.1 * t350;
+        let t1341 = nu[5] * t28.1 * t161;
+        let t1342 = t28.0 * t596;
+        let t1343 = nu[4] * t25.0 * t366;
+        let t1344 = nu[4] * t25.1 * t31.0 * t350;
+        let t1345 = nu[3] * t22.0 * t376;
+        let t1346 = nu[3] * t22.1 * t367;
+        let t1347 = t107 * nu[8] * t40.0;
+        let t1348 = t391 * nu[8] * t40.1;
+        let t1349 = t1347 - t1348;
+        let t1350 = t39 * t575;
+        let t1351 = nu[6] * t31.0 * t36.1 * t394;
+        let t1352 = nu[6] * t31.1 * t132;
+        let t1353 = t31.0 * t575;
+        let t1354 = nu[5] * t28.0 * t412;
+        let t1355 = nu[5] * t28.1 * t36.0 * t394;
+        let t1356 = nu[4] * t25.0 * t427;
+        let t1357 = nu[4] * t25.1 * t413;
+        let t1358 = nu[3] * t22.0 * t438;
+        let t1359 = nu[3] * t22.1 * t428;
+        let t1360 = t18 * t258 + t20 * t256;
+        let t1361 = t259 - t20 * t258;
+        let t1362 = t18 * t256;
+        let t1363 = t20 * t258 - t1362;
+        let t1364 = t16 * t18 * t272;
+        let t1365 = t18 * t238;
+        let t1366 = t20 * t22.1 * t277 - t1365;
+        let t1367 = t282 + t20 * t238;
+        let t1368 = t18 * t25.0 * t292;
+        let t1369 = t20 * t306 + t1368;
+        let t1370 = t20 * t25.0 * t292 - t307;
+        let t1371 = t18 * t333;
+        let t1372 = t20 * t341 + t1371;
+        let t1373 = t342 - t20 * t333;
+        let t1374 = t18 * t377;
+        let t1375 = t1374 - t20 * t385;
+        let t1376 = t386 + t20 * t377;
+        let t1377 = t18 * t439;
+        let t1378 = t20 * t448 + t1377;
+        let t1379 = t449 - t20 * t439;
+        let t1380 = nu[1] * t1360;
+        let t1381 = nu[1] * t1360;
+        let t1382 = t15 * nu[2] * t17.0 - t19 * nu[2] * t17.1;
+        let t1383 = (t698 - t697 + t258 * t1382 - t20 * t682);
+        let t1384 = t500 - nu[0] * t20;
+        let t1385 = t16 * nu[1] * t20 + nu[0] * t18;
+        let t1386 = t22.1 * t25.1 * t1384 - t25.0 * t1385;
+        let t1387 = t25.1 * t1385 + t22.1 * t25.0 * t1384;
+        let t1388 = t28.1 * t1386 - t22.0 * t28.0 * t1384;
+        let t1389 = t22.0 * t28.1 * t1384 + t28.0 * t1386;
+        let t1390 = t31.1 * t1388 - t31.0 * t1387;
+        let t1391 = t31.1 * t1387 + t31.0 * t1388;
+        let t1392 = t36.1 * t1390 - t36.0 * t1389;
+        let t1393 = t36.1 * t1389 + t36.0 * t1390;
+        let t1394 = t40.1 * t1392 + t40.0 * t1391;
+        let t1395 = t40.1 * t1391 - t40.0 * t1392;
+        let t1396 = t69 * t1385;
+        let t1397 = t70 * t22.0 * t1384;
+        let t1398 = t74 * t22.0 * t1384;
+        let t1399 = t470 * t1387;
+        let t1400 = t83 * t1387;
+        let t1401 = t473 * t1389;
+        let t1402 = t476 * t1389;
+        let t1403 = t477 * t1391;
+        let t1404 = t98 * t1391;
+        let t1405 = t479 * t1393;
+        let t1406 = t108 * t1394;
+        let t1407 = t391 * t1393;
+        let t1408 = t107 * t1393 + t482 * t1395;
+        let t1409 = t1406 + t1407;
+        let t1410 = t40.1 * t1408;
+        let t1411 = t40.0 * t1409;
+        let t1412 = t11 * t40.1 * t1394;
+        let t1413 = t498 * t40.0 * t1395;
+        let t1414 = t11 * t40.0 * t1394 + t11 * t40.1 * t1395;
+        let t1415 = t1404 - t1405 - t1410 - t1411;
+        let t1416 = t480 * t1391 - t99 * t1392 + t106 * t1395 - t130 * t1394
+            + t39 * t1414;
+        let t1417 = t10 * t1392 + t1412 - t1413;
+        let t1418 = t36.1 * t1415;
+        let t1419 = t36.0 * t1416;
+        let t1420 = t36.1 * t1417;
+        let t1421 = t496 * t36.0 * t1393;
+        let t1422 = t1402 - t1403 + t1418 - t1419;
+        let t1423 = nalgebra::convert::<f64, T>(0.22504_f64);
+        (
+            t1335,
+            t1336,
+            t1337,
+            t1338,
+            t1339,
+            t1340,
+            t1341,
+            t1342,
+            t1343,
+            t1344,
+            t1345,
+            t1346,
+            t1347,
+            t1348,
+            t1349,
+            t1350,
+            t1351,
+            t1352,
+            t1353,
+            t1354,
+            t1355,
+            t1356,
+            t1357,
+            t1358,
+            t1359,
+            t1360,
+            t1361,
+            t1362,
+            t1363,
+            t1364,
+            t1365,
+            t1366,
+            t1367,
+            t1368,
+            t1369,
+            t1370,
+            t1371,
+            t1372,
+            t1373,
+            t1374,
+            t1375,
+            t1376,
+            t1377,
+            t1378,
+            t1379,
+            t1380,
+            t1381,
+            t1382,
+            t1383,
+            t1384,
+            t1385,
+            t1386,
+            t1387,
+            t1388,
+            t1389,
+            t1390,
+            t1391,
+            t1392,
+            t1393,
+            t1394,
+            t1395,
+            t1396,
+            t1397,
+            t1398,
+            t1399,
+            t1400,
+            t1401,
+            t1402,
+            t1403,
+            t1404,
+            t1405,
+            t1406,
+            t1407,
+            t1408,
+            t1409,
+            t1410,
+            t1411,
+            t1412,
+            t1413,
+            t1414,
+            t1415,
+            t1416,
+            t1417,
+            t1418,
+            t1419,
+            t1420,
+            t1421,
+            t1422,
+            t1423,
+        )
+    };
+    let (
+        t1424,
+        t1425,
+        t1426,
+        t1427,
+        t1428,
+        t1429,
+        t1430,
+        t1431,
+        t1432,
+        t1433,
+        t1434,
+        t1435,
+        t1436,
+        t1437,
+        t1438,
+        t1439,
+        t1440,
+        t1441,
+        t1442,
+        t1443,
+        t1444,
+        t1445,
+        t1446,
+        t1447,
+        t1448,
+        t1449,
+        t1450,
+        t1451,
+        t1452,
+        t1453,
+        t1454,
+        t1455,
+        t1456,
+        t1457,
+        t1458,
+        t1459,
+        t1460,
+        t1461,
+        t1462,
+        t1463,
+        t1464,
+        t1465,
+        t1466,
+        t1467,
+        t1468,
+        t1469,
+        t1470,
+        t1471,
+        t1472,
+        t1473,
+        t1474,
+        t1475,
+        t1476,
+        t1477,
+        t1478,
+        t1479,
+        t1480,
+        t1481,
+        t1482,
+        t1483,
+        t1484,
+        t1485,
+        t1486,
+        t1487,
+        t1488,
+        t1489,
+        t1490,
+        t1491,
+        t1492,
+        t1493,
+        t1494,
+        t1495,
+        t1496,
+        t1497,
+        t1498,
+        t1499,
+        t1500,
+        t1501,
+        t1502,
+        t1503,
+        t1504,
+        t1505,
+        t1506,
+        t1507,
+        t1508,
+        t1509,
+        t1510,
+        t1511,
+        t1512,
+    ) = {
+        let t1424 = t481 * t1392 - t92 * t1390 - ((t40.1 * t1409 - t40.0 * t1408))
+            - t1423 * t1393;
+        let t1425 = t7 * t1390 + t1420 + t1421;
+        let t1426 = t1414 + t561 * t1391;
+        let t1427 = t478 * t1389 - ((t36.0 * t1417 - t142 * t36.1 * t1393));
+        let t1428 = t31.1 * t1422;
+        let t1429 = t31.0 * t1424;
+        let t1430 = t31.1 * t1425;
+        let t1431 = t31.0 * t1425;
+        let t1432 = t31.1 * t1426;
+        let t1433 = t31.0 * t1426;
+        let t1434 = t1431 - t1432;
+        let t1435 = t58 * t1434;
+        let t1436 = t1400 - t1401 + t1428 - t1429 - t1435;
+        let t1437 = (t476 * t1390 + (t36.0 * t1415 + t36.1 * t1416)) - t84 * t1388
+            - t474 * t1387 + t26 * t1434;
+        let t1438 = t6 * t1388 + t1430 + t1433;
+        let t1439 = t6 * t1389 + t1427;
+        let t1440 = t28.1 * t1436;
+        let t1441 = t28.0 * t1437;
+        let t1442 = t28.1 * t1438;
+        let t1443 = t28.0 * t1439;
+        let t1444 = t28.0 * t1438 - t28.1 * t1439;
+        let t1445 = t82 * t1389 - t75 * t1386 - t471 * t22.0 * t1384 + t475 * t1388
+            + t31.0 * t1422 + t31.1 * t1424 + t26 * t1427 + t30 * (t1430 + t1433)
+            + t26 * t1444;
+        let t1446 = t4 * t1386 + t1442 + t1443;
+        let t1447 = nalgebra::convert::<f64, T>(5.0_f64);
+        let t1448 = t1431 - t1432 - t1447 * t1387;
+        let t1449 = t25.1 * (t1398 - t1399 + t1440 - t1441);
+        let t1450 = t25.0 * t1445;
+        let t1451 = t25.1 * t1446;
+        let t1452 = t25.0 * t1446;
+        let t1453 = t25.1 * t1448;
+        let t1454 = t25.0 * t1448;
+        let t1455 = t23 * (t1452 + t1453);
+        let t1456 = t469 * t22.0 * t1384 + (t4 * t22.0 * t1384 - t1444);
+        let t1457 = t22.1 * (t1 * t22.1 * t1384 + t1451 - t1454);
+        let t1458 = t22.0 * t1456;
+        let t1459 = t1452 + t1453 - t562 * t1385;
+        let t1460 = t21 * (t0 * t1384 + t1457 + t1458);
+        let t1461 = t20 * t915;
+        let t1462 = t18 * t1459;
+        let t1463 = t257 * t1385 + t1459;
+        let t1464 = t1457 + t1458 - t704 * t1384;
+        let t1465 = t22.1 * t247 * t1384;
+        let t1466 = t22.0 * t247 * t1384;
+        let t1467 = t238 * t1385;
+        let t1468 = t246 * t1385;
+        let t1469 = (t70 * t22.1 * t1384
+            - ((t26 * (t1431 - t6 * t1387 - t1432) - t73 * t1387 - t472 * t1386
+                - ((t28.0 * t1436 + t28.1 * t1437)))));
+        let t1470 = t1456 - t492 * t22.0 * t1384;
+        let t1471 = t1451 - t1454 - t493 * t22.1 * t1384;
+        let t1472 = t115 * t22.0 * (t1465 + t1467 - t1469)
+            + t115 * t22.1 * (t1396 + t1397 + t1449 - t1450 - t1455 - t1466 + t1468);
+        let t1473 = t115 * t22.1 * t1470 - t491 * t22.0 * t1471;
+        let t1474 = t115 * t22.0 * t1471 - t491 * t22.1 * t1470;
+        let t1475 = (t115 * t22.0 * (t1467 - ((t1465 - t1469)))
+            + t115 * t22.1
+                * (t1468 - ((t1396 + t1397 + t1449 - t1450 - t1455 - t1466))));
+        let t1476 = nu[0] * t18 * t272;
+        let t1477 = t221 * t1386;
+        let t1478 = t221 * t1387;
+        let t1479 = t22.0 * t219 * t1384;
+        let t1480 = t22.0 * t220 * t1384;
+        let t1481 = t1445;
+        let t1482 = t1477 + t1479 + t1481;
+        let t1483 = (t1477 + t1481) - t1479;
+        let t1484 = t1398 - t1399 + t1440 - t1441 + t1478 - t1480;
+        let t1485 = t1480 + (t1398 - t1399 + t1440 - t1441 + t1478);
+        let t1486 = t218 * t1387 + t1448;
+        let t1487 = t1442 + t1443 - t494 * t1386;
+        let t1488 = t115 * t25.1 * t1486 + t491 * t25.0 * t1487;
+        let t1489 = t115 * t25.1 * t1487 - t115 * t25.0 * t1486;
+        let t1490 = t115 * t25.1 * t1482 + t491 * t25.0 * t1484 + t23 * t1489;
+        let t1491 = t491 * t25.1 * t1486 + t115 * t25.0 * t1487;
+        let t1492 = t491 * t25.0 * t1486 - t491 * t25.1 * t1487;
+        let t1493 = (t22.0 * (t115 * t25.1 * t1483 + t491 * t25.0 * t1485 - t23 * t1492)
+            - t491 * t22.1
+                * (t219 * t1386 - t220 * t1387 - ((t220 * t1387 - t219 * t1386))));
+        let t1494 = t196 * t1388;
+        let t1495 = t196 * t1389;
+        let t1496 = t194 * t1387;
+        let t1497 = t195 * t1387;
+        let t1498 = t1437;
+        let t1499 = t1494 + t1496 - t1498;
+        let t1500 = t1496 - ((t1494 - t1498));
+        let t1501 = t1400 - t1401 + t1428 - t1429 - t1435 - t1495 + t1497;
+        let t1502 = t1497 - ((t1400 - t1401 + t1428 - t1429 - t1435 - t1495));
+        let t1503 = t1439 - t193 * t1389;
+        let t1504 = t1430 + t1433 - t748 * t1388;
+        let t1505 = t115 * t28.1 * t1499 - t491 * t28.0 * t1501;
+        let t1506 = t115 * t28.0 * t1499 + t115 * t28.1 * t1501;
+        let t1507 = t115 * t28.1 * t1503 - t491 * t28.0 * t1504;
+        let t1508 = t115 * t28.0 * t1503 + t115 * t28.1 * t1504;
+        let t1509 = t115 * t28.1 * t1500 - t491 * t28.0 * t1502;
+        let t1510 = t115 * t28.0 * t1500 + t115 * t28.1 * t1502;
+        let t1511 = t115 * t28.0 * t1504 - t491 * t28.1 * t1503;
+        let t1512 = t491 * t28.0 * t1503 + t491 * t28.1 * t1504;
+        (
+            t1424,
+            t1425,
+            t1426,
+            t1427,
+            t1428,
+            t1429,
+            t1430,
+            t1431,
+            t1432,
+            t1433,
+            t1434,
+            t1435,
+            t1436,
+            t1437,
+            t1438,
+            t1439,
+            t1440,
+            t1441,
+            t1442,
+            t1443,
+            t1444,
+            t1445,
+            t1446,
+            t1447,
+            t1448,
+            t1449,
+            t1450,
+            t1451,
+            t1452,
+            t1453,
+            t1454,
+            t1455,
+            t1456,
+            t1457,
+            t1458,
+            t1459,
+            t1460,
+            t1461,
+            t1462,
+            t1463,
+            t1464,
+            t1465,
+            t1466,
+            t1467,
+            t1468,
+            t1469,
+            t1470,
+            t1471,
+            t1472,
+            t1473,
+            t1474,
+            t1475,
+            t1476,
+            t1477,
+            t1478,
+            t1479,
+            t1480,
+            t1481,
+            t1482,
+            t1483,
+            t1484,
+            t1485,
+            t1486,
+            t1487,
+            t1488,
+            t1489,
+            t1490,
+            t1491,
+            t1492,
+            t1493,
+            t1494,
+            t1495,
+            t1496,
+            t1497,
+            t1498,
+            t1499,
+            t1500,
+            t1501,
+            t1502,
+            t1503,
+            t1504,
+            t1505,
+            t1506,
+            t1507,
+            t1508,
+            t1509,
+            t1510,
+            t1511,
+            t1512,
+        )
+    };
+    let (
+        t1513,
+        t1514,
+        t1515,
+        t1516,
+        t1517,
+        t1518,
+        t1519,
+        t1520,
+        t1521,
+        t1522,
+        t1523,
+        t1524,
+        t1525,
+        t1526,
+        t1527,
+        t1528,
+        t1529,
+        t1530,
+        t1531,
+        t1532,
+        t1533,
+        t1534,
+        t1535,
+        t1536,
+        t1537,
+        t1538,
+        t1539,
+        t1540,
+        t1541,
+        t1542,
+        t1543,
+        t1544,
+        t1545,
+        t1546,
+        t1547,
+        t1548,
+        t1549,
+        t1550,
+        t1551,
+        t1552,
+        t1553,
+        t1554,
+        t1555,
+        t1556,
+        t1557,
+        t1558,
+        t1559,
+        t1560,
+        t1561,
+        t1562,
+        t1563,
+        t1564,
+        t1565,
+        t1566,
+        t1567,
+        t1568,
+        t1569,
+        t1570,
+        t1571,
+        t1572,
+        t1573,
+        t1574,
+        t1575,
+        t1576,
+        t1577,
+        t1578,
+        t1579,
+        t1580,
+        t1581,
+        t1582,
+        t1583,
+        t1584,
+        t1585,
+        t1586,
+        t1587,
+        t1588,
+        t1589,
+        t1590,
+        t1591,
+        t1592,
+        t1593,
+        t1594,
+        t1595,
+        t1596,
+        t1597,
+        t1598,
+        t1599,
+        t1600,
+        t1601,
+    ) = {
+        let t1513 = t115
+            * (t194 * t1388 - t195 * t1389 - ((t195 * t1389 - t194 * t1388)))
+            - t26 * t1512;
+        let t1514 = t22.0 * (t25.1 * t1505 - t27 * t25.0 * t1508 - t23 * t25.0 * t1507)
+            + t22.1 * t1506;
+        let t1515 = t22.1 * t25.1 * t1507 - t22.0 * t1508;
+        let t1516 = t22.1 * t25.1 * t1511 + t22.0 * t1512;
+        let t1517 = (t22.0 * (t25.1 * t1509 - t25.0 * t1513 - t23 * t25.0 * t1511)
+            + t22.1 * t1510);
+        let t1518 = t166 * t1390;
+        let t1519 = t166 * t1391;
+        let t1520 = t161 * t1389;
+        let t1521 = t165 * t1389;
+        let t1522 = t1424;
+        let t1523 = t1518 + t1520 + t1522;
+        let t1524 = (t1518 + t1522) - t1520;
+        let t1525 = t1402 - t1403 + t1418 - t1419 + t1519 - t1521;
+        let t1526 = t1521 + (t1402 - t1403 + t1418 - t1419 + t1519);
+        let t1527 = t1426 - t164 * t1391;
+        let t1528 = t1420 + t1421 - t496 * t1390;
+        let t1529 = t115 * t31.0 * t1523;
+        let t1530 = t115 * t31.1 * t1525;
+        let t1531 = t115 * t31.1 * t1527 - t491 * t31.0 * t1528;
+        let t1532 = t115 * t31.0 * t1527 + t115 * t31.1 * t1528;
+        let t1533 = t30 * t1531;
+        let t1534 = t115 * t31.1 * t1523 + t491 * t31.0 * t1525 + t58 * t1532;
+        let t1535 = t115 * t31.0 * t1524;
+        let t1536 = t115 * t31.1 * t1526;
+        let t1537 = t115 * t31.0 * t1528 - t491 * t31.1 * t1527;
+        let t1538 = t491 * t31.0 * t1527 + t491 * t31.1 * t1528;
+        let t1539 = t26 * t1538;
+        let t1540 = t30 * t1537;
+        let t1541 = t115 * t31.1 * t1524 + t491 * t31.0 * t1526 + t58 * t1538;
+        let t1542 = t491
+            * (t161 * t1390 - t165 * t1391 - ((t165 * t1391 - t161 * t1390))) + t1539;
+        let t1543 = t28.1 * t1534 + t27 * t28.0 * t1532;
+        let t1544 = t1530 - t1529 + t1533 + t26 * t28.0 * t1531;
+        let t1545 = t26 * t1532 - ((t26 * t28.1 * t1532 - t28.0 * t1534));
+        let t1546 = t28.1 * t1541 + t28.0 * t1542;
+        let t1547 = (t28.0 * t1541 - t28.1 * t1542);
+        let t1548 = t1535 - t1536 + t1540 + t26 * t28.0 * t1537;
+        let t1549 = t25.1 * t28.1 * t1531 - t25.0 * t1532;
+        let t1550 = t25.0 * t28.1 * t1531 + t25.1 * t1532;
+        let t1551 = t25.1 * t28.1 * t1537 + t25.0 * t1538;
+        let t1552 = t25.0 * t28.1 * t1537 - t25.1 * t1538;
+        let t1553 = t22.0 * (t25.1 * t1543 + t25.0 * t1544 + t23 * t1550)
+            + t22.1 * t1545;
+        let t1554 = t22.1 * t1549 - t22.0 * t28.0 * t1531;
+        let t1555 = t22.1 * t1551 - t22.0 * t28.0 * t1537;
+        let t1556 = (t22.0 * (t25.1 * t1546 - t25.0 * t1548 - t23 * t1552)
+            + t22.1 * (t1539 + t1547));
+        let t1557 = t145 * t1392;
+        let t1558 = t145 * t1393;
+        let t1559 = t143 * t1391;
+        let t1560 = t1416;
+        let t1561 = t1559 - t1557 - t1560;
+        let t1562 = t1559 + (t1557 + t1560);
+        let t1563 = t1558 - t1405 - t1410 - t1411 + t482 * t1391;
+        let t1564 = t160 * t1391 - ((t1404 - t1405 - t1410 - t1411 + t1558));
+        let t1565 = t143 * t1392 - t144 * t1393 - ((t160 * t1393 - t143 * t1392));
+        let t1566 = t1412 - t1413 - t498 * t1392;
+        let t1567 = t115 * t36.0 * t1561;
+        let t1568 = t115 * t36.1 * t1563;
+        let t1569 = t115 * t36.1 * t1561 - t491 * t36.0 * t1563;
+        let t1570 = t115 * t36.0 * t1562;
+        let t1571 = t115 * t36.1 * t1564;
+        let t1572 = t115 * t36.1 * t1562 - t491 * t36.0 * t1564;
+        let t1573 = t31.0 * t1569;
+        let t1574 = nalgebra::convert::<f64, T>(0.192_f64);
+        let t1575 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t1576 = t1575 * t31.0 * t36.0 * t1566;
+        let t1577 = t1575 * t36.1 * t1566;
+        let t1578 = nalgebra::convert::<f64, T>(0.192_f64);
+        let t1579 = t1578 * t31.1 * t36.0 * t1566;
+        let t1580 = t31.1 * t1569 + t1574 * t31.0 * t36.0 * t1566;
+        let t1581 = t1567 + t1568 - t1576;
+        let t1582 = t31.0 * t1572;
+        let t1583 = t115 * t31.1 * t1565;
+        let t1584 = t495 * t31.0 * t36.0 * t1566;
+        let t1585 = t495 * t36.1 * t1566;
+        let t1586 = t1574 * t31.1 * t36.0 * t1566;
+        let t1587 = t31.1 * t1572 - t491 * t31.0 * t1565 - t1578 * t31.0 * t36.0 * t1566;
+        let t1588 = t1570 + t1571 + t1584;
+        let t1589 = t28.1 * t1580 - t28.0 * t1581;
+        let t1590 = t491 * t28.1 * t31.1 * t36.0 * t1566 + t491 * t28.0 * t36.1 * t1566;
+        let t1591 = t115 * t28.1 * t36.1 * t1566 - t491 * t28.0 * t31.1 * t36.0 * t1566;
+        let t1592 = t1573 - t1577 - t1579 + t26 * t1591;
+        let t1593 = t1576 + (t28.0 * t1580 + t28.1 * t1581);
+        let t1594 = t28.1 * t1587 - t28.0 * t1588;
+        let t1595 = t115 * t28.1 * t31.1 * t36.0 * t1566 + t115 * t28.0 * t36.1 * t1566;
+        let t1596 = t115 * t28.0 * t31.1 * t36.0 * t1566 - t491 * t28.1 * t36.1 * t1566;
+        let t1597 = (t28.0 * t1587 + t28.1 * t1588);
+        let t1598 = t1582 + t1583 + t1585 + t1586 + t26 * t1596;
+        let t1599 = t115 * t25.0 * t31.0 * t36.0 * t1566 - t25.1 * t1590;
+        let t1600 = t25.0 * t1590 + t491 * t25.1 * t31.0 * t36.0 * t1566;
+        let t1601 = t25.1 * t1595 - t491 * t25.0 * t31.0 * t36.0 * t1566;
+        (
+            t1513,
+            t1514,
+            t1515,
+            t1516,
+            t1517,
+            t1518,
+            t1519,
+            t1520,
+            t1521,
+            t1522,
+            t1523,
+            t1524,
+            t1525,
+            t1526,
+            t1527,
+            t1528,
+            t1529,
+            t1530,
+            t1531,
+            t1532,
+            t1533,
+            t1534,
+            t1535,
+            t1536,
+            t1537,
+            t1538,
+            t1539,
+            t1540,
+            t1541,
+            t1542,
+            t1543,
+            t1544,
+            t1545,
+            t1546,
+            t1547,
+            t1548,
+            t1549,
+            t1550,
+            t1551,
+            t1552,
+            t1553,
+            t1554,
+            t1555,
+            t1556,
+            t1557,
+            t1558,
+            t1559,
+            t1560,
+            t1561,
+            t1562,
+            t1563,
+            t1564,
+            t1565,
+            t1566,
+            t1567,
+            t1568,
+            t1569,
+            t1570,
+            t1571,
+            t1572,
+            t1573,
+            t1574,
+            t1575,
+            t1576,
+            t1577,
+            t1578,
+            t1579,
+            t1580,
+            t1581,
+            t1582,
+            t1583,
+            t1584,
+            t1585,
+            t1586,
+            t1587,
+            t1588,
+            t1589,
+            t1590,
+            t1591,
+            t1592,
+            t1593,
+            t1594,
+            t1595,
+            t1596,
+            t1597,
+            t1598,
+            t1599,
+            t1600,
+            t1601,
+        )
+    };
+    let (
+        t1602,
+        t1603,
+        t1604,
+        t1605,
+        t1606,
+        t1607,
+        t1608,
+        t1609,
+        t1610,
+        t1611,
+        t1612,
+        t1613,
+        t1614,
+        t1615,
+        t1616,
+        t1617,
+        t1618,
+        t1619,
+        t1620,
+        t1621,
+        t1622,
+        t1623,
+        t1624,
+        t1625,
+        t1626,
+        t1627,
+        t1628,
+        t1629,
+        t1630,
+        t1631,
+        t1632,
+        t1633,
+        t1634,
+        t1635,
+        t1636,
+        t1637,
+        t1638,
+        t1639,
+        t1640,
+        t1641,
+        t1642,
+        t1643,
+        t1644,
+        t1645,
+        t1646,
+        t1647,
+        t1648,
+        t1649,
+        t1650,
+        t1651,
+        t1652,
+        t1653,
+        t1654,
+        t1655,
+        t1656,
+        t1657,
+        t1658,
+        t1659,
+        t1660,
+        t1661,
+        t1662,
+        t1663,
+        t1664,
+        t1665,
+        t1666,
+        t1667,
+        t1668,
+        t1669,
+        t1670,
+        t1671,
+        t1672,
+        t1673,
+        t1674,
+        t1675,
+        t1676,
+        t1677,
+        t1678,
+        t1679,
+        t1680,
+        t1681,
+        t1682,
+        t1683,
+        t1684,
+        t1685,
+        t1686,
+        t1687,
+        t1688,
+        t1689,
+        t1690,
+    ) = {
+        let t1602 = t25.0 * t1595 + t115 * t25.1 * t31.0 * t36.0 * t1566;
+        let t1603 = t22.0 * (t25.1 * t1589 - t25.0 * t1592 + t23 * t1600)
+            + t22.1 * t1593;
+        let t1604 = t22.1 * t1599 - t22.0 * t1591;
+        let t1605 = t22.1 * t1601 - t22.0 * t1596;
+        let t1606 = (t22.0 * (t25.1 * t1594 - t25.0 * t1598 - t23 * t1602)
+            - t22.1 * (t1584 - t1597));
+        let t1607 = t1409;
+        let t1608 = t1406 + t1407 - t1607;
+        let t1609 = t1407 - ((t1406 - t1607));
+        let t1610 = nalgebra::convert::<f64, T>(0.00808475180106472_f64);
+        let t1611 = t107 * t1395 + t106 * t1394 + (t391 * t1394 + t130 * t1395);
+        let t1612 = t115 * t40.1 * t1609 - t107 * t40.0 * t1393;
+        let t1613 = t115 * t40.0 * t1609 + t130 * t40.1 * t1393;
+        let t1614 = t36.1 * t1612 - t491 * t36.0 * t1611;
+        let t1615 = t36.0 * t1612 + t115 * t36.1 * t1611;
+        let t1616 = t115 * t31.1 * t36.1 * t40.1 * t1608 + t115 * t31.0 * t40.0 * t1608;
+        let t1617 = t115 * t31.0 * t36.1 * t40.1 * t1608 - t491 * t31.1 * t40.0 * t1608;
+        let t1618 = t31.0 * t1614;
+        let t1619 = t31.1 * t1613;
+        let t1620 = t31.1 * t1614 + t31.0 * t1613;
+        let t1621 = t28.1 * t1616 - t491 * t28.0 * t36.0 * t40.1 * t1608;
+        let t1622 = t28.0 * t1616 + t115 * t28.1 * t36.0 * t40.1 * t1608;
+        let t1623 = t28.1 * t1620 - t28.0 * t1615;
+        let t1624 = t28.0 * t1620 + t28.1 * t1615;
+        let t1625 = t1618 - t1619;
+        let t1626 = t22.0 * (t25.1 * t1621 - t25.0 * t1617) + t22.1 * t1622;
+        let t1627 = (t22.0 * (t25.1 * t1623 - t25.0 * t1625) + t22.1 * t1624);
+        let t1628 = nu[1] * t18 * t272;
+        let t1629 = t48 * t50 * t251 - t154 * t22.1 * t22.0 * t254 - t154 * t49 * t251;
+        let t1630 = t1629;
+        let t1631 = t21 * t272;
+        let t1632 = t22.0 * t246 - t22.1 * t238;
+        let t1633 = t16 * t21 * t1632 - t255;
+        let t1634 = t47 * t21 * t22.0 * t277;
+        let t1635 = t1634 - t280;
+        let t1636 = t22.0 * t25.1 * t292 - t22.1 * t210;
+        let t1637 = t16 * t21 * t1636;
+        let t1638 = t1637 - t303;
+        let t1639 = t22.0 * t332 + t22.1 * t28.0 * t316;
+        let t1640 = t16 * t21 * t1639;
+        let t1641 = t1640 - t338;
+        let t1642 = t22.0 * t376 + t22.1 * t367;
+        let t1643 = t16 * t21 * t1642;
+        let t1644 = t382 + t1643;
+        let t1645 = t22.1 * t428;
+        let t1646 = t22.0 * t438 + t1645;
+        let t1647 = t16 * t21 * t1646;
+        let t1648 = t445 + t1647;
+        let t1649 = t456 * t22.1 * t25.1 * t28.1 - t455 * t22.0 * t28.0;
+        let t1650 = t455 * t22.0 * t28.1 + t455 * t22.1 * t25.1 * t28.0;
+        let t1651 = t31.1 * t1649 - t455 * t22.1 * t25.0 * t31.0;
+        let t1652 = t455 * t22.1 * t25.0 * t31.1 + t31.0 * t1649;
+        let t1653 = t36.1 * t1651 - t36.0 * t1650;
+        let t1654 = t1364 + t1630;
+        let t1655 = t1630 + t12 * t18 * t272;
+        let t1656 = t27 * t22.0 * t501;
+        let t1657 = t27 * t22.1 * t25.0 * t501;
+        let t1658 = t22.0 * t28.0 * t501 - t22.1 * t25.1 * t28.1 * t501;
+        let t1659 = t22.0 * t28.1 * t501 + t22.1 * t25.1 * t28.0 * t501;
+        let t1660 = t31.1 * t1658 + t22.1 * t25.0 * t31.0 * t501;
+        let t1661 = t22.1 * t25.0 * t31.1 * t501 - t31.0 * t1658;
+        let t1662 = t36.1 * t1660 + t36.0 * t1659;
+        let t1663 = t36.1 * t1659 - t36.0 * t1660;
+        let t1664 = t40.1 * t1662 - t40.0 * t1661;
+        let t1665 = t40.1 * t1661 + t40.0 * t1662;
+        let t1666 = t464 * t22.1 * t501;
+        let t1667 = t2 * t22.0 * t501;
+        let t1668 = t468 * t22.1 * t501;
+        let t1669 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t1670 = t1669 * t22.1 * t25.1 * t501;
+        let t1671 = t79 * t22.1 * t25.0 * t501;
+        let t1672 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t1673 = t1672 * t22.0 * t501;
+        let t1674 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t1675 = (t470 * t22.1 * t25.0 * t501 - t472 * t22.0 * t501);
+        let t1676 = t85 * t1658;
+        let t1677 = t88 * t1659;
+        let t1678 = t89 * t22.1 * t25.0 * t501;
+        let t1679 = (t473 * t1659 - t83 * t22.1 * t25.0 * t501);
+        let t1680 = (t475 * t1658 - t82 * t1659);
+        let t1681 = t93 * t1660;
+        let t1682 = t8 * t1661;
+        let t1683 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t1684 = t1683 * t1659;
+        let t1685 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t1686 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t1687 = (t477 * t1661 - t476 * t1659);
+        let t1688 = t100 * t1662;
+        let t1689 = t103 * t1663;
+        let t1690 = t104 * t1661;
+        (
+            t1602,
+            t1603,
+            t1604,
+            t1605,
+            t1606,
+            t1607,
+            t1608,
+            t1609,
+            t1610,
+            t1611,
+            t1612,
+            t1613,
+            t1614,
+            t1615,
+            t1616,
+            t1617,
+            t1618,
+            t1619,
+            t1620,
+            t1621,
+            t1622,
+            t1623,
+            t1624,
+            t1625,
+            t1626,
+            t1627,
+            t1628,
+            t1629,
+            t1630,
+            t1631,
+            t1632,
+            t1633,
+            t1634,
+            t1635,
+            t1636,
+            t1637,
+            t1638,
+            t1639,
+            t1640,
+            t1641,
+            t1642,
+            t1643,
+            t1644,
+            t1645,
+            t1646,
+            t1647,
+            t1648,
+            t1649,
+            t1650,
+            t1651,
+            t1652,
+            t1653,
+            t1654,
+            t1655,
+            t1656,
+            t1657,
+            t1658,
+            t1659,
+            t1660,
+            t1661,
+            t1662,
+            t1663,
+            t1664,
+            t1665,
+            t1666,
+            t1667,
+            t1668,
+            t1669,
+            t1670,
+            t1671,
+            t1672,
+            t1673,
+            t1674,
+            t1675,
+            t1676,
+            t1677,
+            t1678,
+            t1679,
+            t1680,
+            t1681,
+            t1682,
+            t1683,
+            t1684,
+            t1685,
+            t1686,
+            t1687,
+            t1688,
+            t1689,
+            t1690,
+        )
+    };
+    let (
+        t1691,
+        t1692,
+        t1693,
+        t1694,
+        t1695,
+        t1696,
+        t1697,
+        t1698,
+        t1699,
+        t1700,
+        t1701,
+        t1702,
+        t1703,
+        t1704,
+        t1705,
+        t1706,
+        t1707,
+        t1708,
+        t1709,
+        t1710,
+        t1711,
+        t1712,
+        t1713,
+        t1714,
+        t1715,
+        t1716,
+        t1717,
+        t1718,
+        t1719,
+        t1720,
+        t1721,
+        t1722,
+        t1723,
+        t1724,
+        t1725,
+        t1726,
+        t1727,
+        t1728,
+        t1729,
+        t1730,
+        t1731,
+        t1732,
+        t1733,
+        t1734,
+        t1735,
+        t1736,
+        t1737,
+        t1738,
+        t1739,
+        t1740,
+        t1741,
+        t1742,
+        t1743,
+        t1744,
+        t1745,
+        t1746,
+        t1747,
+        t1748,
+        t1749,
+        t1750,
+        t1751,
+        t1752,
+        t1753,
+        t1754,
+        t1755,
+        t1756,
+        t1757,
+        t1758,
+        t1759,
+        t1760,
+        t1761,
+        t1762,
+        t1763,
+        t1764,
+        t1765,
+        t1766,
+        t1767,
+        t1768,
+        t1769,
+        t1770,
+        t1771,
+        t1772,
+        t1773,
+        t1774,
+        t1775,
+        t1776,
+        t1777,
+        t1778,
+        t1779,
+    ) = {
+        let t1691 = (t479 * t1663 - t98 * t1661);
+        let t1692 = t113 * t1663;
+        let t1693 = t482 * t1665;
+        let t1694 = t391 * t1663;
+        let t1695 = (t107 * t1663 + t1693);
+        let t1696 = (t106 * t1665 + t130 * t1664);
+        let t1697 = nu[1] * t18 * t272;
+        let t1698 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t1699 = nalgebra::convert::<f64, T>(8.0_f64);
+        let t1700 = t48 * nu[3] * t50 * t254 - t154 * nu[3] * t49 * t254
+            - t154 * t22.1 * t22.0 * t689 + t48 * t50 * t687 - t154 * t49 * t687
+            + t1699 * nu[3] * t22.1 * t22.0 * t251;
+        let t1701 = t1700;
+        let t1702 = (t21 * t1312 - t272 * t565);
+        let t1703 = t272 * t501;
+        let t1704 = t22.0 * t248 * t501;
+        let t1705 = t22.1 * t249 * t501;
+        let t1706 = t22.1 * t238 * t501;
+        let t1707 = t22.0 * t246 * t501 - ((t1706 - t22.0 * t246 * t501))
+            - t22.1 * t238 * t501;
+        let t1708 = t22.1 * t25.0 * t222 * t501;
+        let t1709 = t22.1 * t25.1 * t225 * t501;
+        let t1710 = t22.1 * t25.0 * t225 * t501;
+        let t1711 = t22.1 * t25.1 * t223 * t501;
+        let t1712 = t22.1 * t25.1 * t221 * t501;
+        let t1713 = t22.1 * t25.0 * t221 * t501;
+        let t1714 = t22.1 * t25.0 * t224 * t501;
+        let t1715 = t22.0 * t227 * t501;
+        let t1716 = t22.0 * t226 * t501;
+        let t1717 = t22.1 * t25.1 * t224 * t501;
+        let t1718 = t22.0 * t219 * t501;
+        let t1719 = t22.0 * t220 * t501;
+        let t1720 = t197 * t1659;
+        let t1721 = t200 * t1658;
+        let t1722 = t200 * t1659;
+        let t1723 = t198 * t1658;
+        let t1724 = t196 * t1658;
+        let t1725 = t196 * t1659;
+        let t1726 = t199 * t1659;
+        let t1727 = t22.1 * t25.0 * t202 * t501;
+        let t1728 = t22.1 * t25.0 * t201 * t501;
+        let t1729 = t199 * t1658;
+        let t1730 = t22.1 * t25.0 * t194 * t501;
+        let t1731 = t22.1 * t25.0 * t195 * t501;
+        let t1732 = t194 * t1658 + t195 * t1659 + (t194 * t1658 + t195 * t1659);
+        let t1733 = t167 * t1661;
+        let t1734 = t170 * t1660;
+        let t1735 = t170 * t1661;
+        let t1736 = t168 * t1660;
+        let t1737 = t166 * t1660;
+        let t1738 = t166 * t1661;
+        let t1739 = t169 * t1661;
+        let t1740 = t172 * t1659;
+        let t1741 = t171 * t1659;
+        let t1742 = t169 * t1660;
+        let t1743 = t161 * t1659;
+        let t1744 = t165 * t1659;
+        let t1745 = t161 * t1660 + t165 * t1661 + (t161 * t1660 + t165 * t1661);
+        let t1746 = t495 * t1745;
+        let t1747 = t146 * t1663;
+        let t1748 = t149 * t1662;
+        let t1749 = t149 * t1663;
+        let t1750 = t147 * t1662;
+        let t1751 = t145 * t1662;
+        let t1752 = t145 * t1663;
+        let t1753 = t148 * t1663;
+        let t1754 = t151 * t1661;
+        let t1755 = t150 * t1661;
+        let t1756 = t148 * t1662;
+        let t1757 = t143 * t1661;
+        let t1758 = t160 * t1661;
+        let t1759 = t143 * t1662 + t144 * t1663 + (t143 * t1662 + t160 * t1663);
+        let t1760 = t497 * t1664;
+        let t1761 = t482 * t1664;
+        let t1762 = t125 * t1663;
+        let t1763 = t130 * t1663;
+        let t1764 = t119 * t1665;
+        let t1765 = t1764 - t793 * t1664 - t794 * t1663;
+        let t1766 = t1693 - t1695 - t1763;
+        let t1767 = t1763 + (t1693 - t1695);
+        let t1768 = t106 * t1664 - t107 * t1665 - ((t130 * t1665 - t391 * t1664));
+        let t1769 = t24 * t22.1 * t25.1 * t501;
+        let t1770 = t24 * t22.1 * t25.0 * t501 - t22.0 * t25.1 * t805;
+        let t1771 = t22.0 * t25.0 * t805;
+        let t1772 = t1769 + t1771;
+        let t1773 = t1769 - t1656 + t1771;
+        let t1774 = t808 - t1657;
+        let t1775 = t28.1 * t1770;
+        let t1776 = t28.0 * t1774;
+        let t1777 = t28.1 * t1774;
+        let t1778 = t1775 - t1776;
+        let t1779 = t28.0 * t1770;
+        (
+            t1691,
+            t1692,
+            t1693,
+            t1694,
+            t1695,
+            t1696,
+            t1697,
+            t1698,
+            t1699,
+            t1700,
+            t1701,
+            t1702,
+            t1703,
+            t1704,
+            t1705,
+            t1706,
+            t1707,
+            t1708,
+            t1709,
+            t1710,
+            t1711,
+            t1712,
+            t1713,
+            t1714,
+            t1715,
+            t1716,
+            t1717,
+            t1718,
+            t1719,
+            t1720,
+            t1721,
+            t1722,
+            t1723,
+            t1724,
+            t1725,
+            t1726,
+            t1727,
+            t1728,
+            t1729,
+            t1730,
+            t1731,
+            t1732,
+            t1733,
+            t1734,
+            t1735,
+            t1736,
+            t1737,
+            t1738,
+            t1739,
+            t1740,
+            t1741,
+            t1742,
+            t1743,
+            t1744,
+            t1745,
+            t1746,
+            t1747,
+            t1748,
+            t1749,
+            t1750,
+            t1751,
+            t1752,
+            t1753,
+            t1754,
+            t1755,
+            t1756,
+            t1757,
+            t1758,
+            t1759,
+            t1760,
+            t1761,
+            t1762,
+            t1763,
+            t1764,
+            t1765,
+            t1766,
+            t1767,
+            t1768,
+            t1769,
+            t1770,
+            t1771,
+            t1772,
+            t1773,
+            t1774,
+            t1775,
+            t1776,
+            t1777,
+            t1778,
+            t1779,
+        )
+    };
+    let (
+        t1780,
+        t1781,
+        t1782,
+        t1783,
+        t1784,
+        t1785,
+        t1786,
+        t1787,
+        t1788,
+        t1789,
+        t1790,
+        t1791,
+        t1792,
+        t1793,
+        t1794,
+        t1795,
+        t1796,
+        t1797,
+        t1798,
+        t1799,
+        t1800,
+        t1801,
+        t1802,
+        t1803,
+        t1804,
+        t1805,
+        t1806,
+        t1807,
+        t1808,
+        t1809,
+        t1810,
+        t1811,
+        t1812,
+        t1813,
+        t1814,
+        t1815,
+        t1816,
+        t1817,
+        t1818,
+        t1819,
+        t1820,
+        t1821,
+        t1822,
+        t1823,
+        t1824,
+        t1825,
+        t1826,
+        t1827,
+        t1828,
+        t1829,
+        t1830,
+        t1831,
+        t1832,
+        t1833,
+        t1834,
+        t1835,
+        t1836,
+        t1837,
+        t1838,
+        t1839,
+        t1840,
+        t1841,
+        t1842,
+        t1843,
+        t1844,
+        t1845,
+        t1846,
+        t1847,
+        t1848,
+        t1849,
+        t1850,
+        t1851,
+        t1852,
+        t1853,
+        t1854,
+        t1855,
+        t1856,
+        t1857,
+        t1858,
+        t1859,
+        t1860,
+        t1861,
+        t1862,
+        t1863,
+        t1864,
+        t1865,
+        t1866,
+        t1867,
+        t1868,
+    ) = {
+        let t1780 = t1777 + t1779;
+        let t1781 = t30 * t22.1 * t25.0 * t501 + t1775 - t1776;
+        let t1782 = t1657 + t1777 + t1779;
+        let t1783 = t26 * t1659 - t1656 - t58 * t1658 + t1769 + t1771;
+        let t1784 = t31.1 * t1783;
+        let t1785 = t31.1 * t1781 + t31.0 * t1783;
+        let t1786 = t31.0 * t1781;
+        let t1787 = t1784 - t1786;
+        let t1788 = t36.1 * t1782;
+        let t1789 = t36.1 * t1785 - t36.0 * t1782;
+        let t1790 = t36.0 * t1785;
+        let t1791 = t1788 + t1790;
+        let t1792 = t39 * t1661 - t1788 - t1790;
+        let t1793 = t1784 - t395 * t1663 - t1786;
+        let t1794 = t40.1 * t1789 - t40.0 * t1793;
+        let t1795 = t40.1 * t1793 + t40.0 * t1789;
+        let t1796 = t74 * t22.1 * t805;
+        let t1797 = t470 * t1772;
+        let t1798 = t83 * t1773;
+        let t1799 = t473 * t1780;
+        let t1800 = t6 * t1773;
+        let t1801 = t476 * t1782;
+        let t1802 = t477 * t1787;
+        let t1803 = t98 * t1787;
+        let t1804 = t479 * t1791;
+        let t1805 = t107 * t1792;
+        let t1806 = t108 * t1794;
+        let t1807 = t391 * t1792;
+        let t1808 = t109 * t1664 + t112 * t1665 - t1692 + t1805 + t482 * t1795;
+        let t1809 = t114 * t1663 - t112 * t1664 - t110 * t1665 + t1806 - t1807;
+        let t1810 = t11 * t1794 - t1695;
+        let t1811 = t11 * t1795;
+        let t1812 = (t108 * t1664 - t1694) + t1811;
+        let t1813 = t11 * t1792;
+        let t1814 = t40.1 * t1808;
+        let t1815 = t40.0 * t1809;
+        let t1816 = t40.1 * t1810;
+        let t1817 = t40.0 * t1812;
+        let t1818 = t40.0 * t1810 - t40.1 * t1812;
+        let t1819 = t1688 + t1689 + t1690 - t1803 - t1804 + t1814 - t1815;
+        let t1820 = nalgebra::convert::<f64, T>(0.016345242_f64);
+        let t1821 = t103 * t1662 - t105 * t1661 - t113 * t1664 - t114 * t1665
+            - t99 * t1789 - t480 * t1787 - t106 * t1795 - t130 * t1794 + t39 * t1818
+            + t1820 * t1663;
+        let t1822 = t10 * t1789 - t1691 + t1816 + t1817;
+        let t1823 = (t99 * t1662 + t480 * t1661) + t1696 - t10 * t1791 + t1813;
+        let t1824 = t36.1 * t1819;
+        let t1825 = t36.0 * t1821;
+        let t1826 = t36.1 * t1822;
+        let t1827 = t36.0 * t1823;
+        let t1828 = t1681 + t1682 + t1684 + t1801 + t1802 + t1824 - t1825;
+        let t1829 = nalgebra::convert::<f64, T>(0.061453970000000004_f64);
+        let t1830 = t8 * t1660 - t1685 * t1659 + t104 * t1662 - t105 * t1663
+            - t92 * t1785 - t97 * t1791 + t481 * t1789
+            - ((t40.0 * t1808 + t40.1 * t1809)) + t39 * (t1696 + t1813) + t1829 * t1661;
+        let t1831 = t7 * t1785 - t1687 + t1826 - t1827;
+        let t1832 = t477 * t1660 - ((t97 * t1663 + t481 * t1662)) - t1818 + t561 * t1787;
+        let t1833 = t91 * t1660 + t478 * t1782 - ((t36.0 * t1822 + t36.1 * t1823));
+        let t1834 = t31.1 * t1828;
+        let t1835 = t31.0 * t1830;
+        let t1836 = t31.1 * t1831;
+        let t1837 = t31.0 * t1831;
+        let t1838 = t31.1 * t1832;
+        let t1839 = t31.0 * t1832;
+        let t1840 = t1837 + t1838;
+        let t1841 = t58 * t1840;
+        let t1842 = t1676 - t1677 - t1678 - t1798 - t1799 + t1834 - t1835 - t1841;
+        let t1843 = t86 * t1659 - t88 * t1658 - t90 * t22.1 * t25.0 * t501 - t84 * t1778
+            + t474 * t1773
+            - ((t96 * t1661 - t9 * t1660 - t1686 * t1659 - t476 * t1785
+                - ((t36.0 * t1819 + t36.1 * t1821)))) + t26 * t1840;
+        let t1844 = t6 * t1778 - t1679 + t1836 - t1839;
+        let t1845 = (t474 * t22.1 * t25.0 * t501 - t84 * t1658) + t6 * t1780 + t1833;
+        let t1846 = t28.1 * t1842;
+        let t1847 = t28.0 * t1843;
+        let t1848 = t28.1 * t1844;
+        let t1849 = t28.0 * t1845;
+        let t1850 = t28.0 * t1844 - t28.1 * t1845;
+        let t1851 = nalgebra::convert::<f64, T>(0.04070256_f64);
+        let t1852 = t1674 * t22.1 * t25.1 * t501
+            - nalgebra::convert::<f64, T>(0.002074249_f64) * t22.0 * t501 - t89 * t1658
+            - t90 * t1659 - t75 * t1770 - t471 * t22.1 * t805 + t82 * t1780
+            + t475 * t1778 + t31.0 * t1828 + t31.1 * t1830 + t26 * t1833
+            + t30 * (t1836 - t1839) + t26 * t1850 + t1851 * t22.1 * t25.0 * t501;
+        let t1853 = t4 * t1770 - t1675 + t1848 + t1849;
+        let t1854 = t4 * t1772 - ((t470 * t22.1 * t25.1 * t501 + t73 * t22.0 * t501))
+            - t1680 + t1800 + t1837 + t1838;
+        let t1855 = t25.1 * (t1796 - t1670 - t1671 - t1673 + t1797 + t1846 - t1847);
+        let t1856 = t25.0 * t1852;
+        let t1857 = t25.1 * t1853;
+        let t1858 = t25.0 * t1853;
+        let t1859 = t25.1 * t1854;
+        let t1860 = t25.0 * t1854;
+        let t1861 = t23 * (t1858 + t1859);
+        let t1862 = t529 - t469 * t22.1 * t805
+            - ((t4 * t22.1 * t805
+                - ((t73 * t22.1 * t25.0 * t501 + t74 * t22.1 * t25.1 * t501)) - t1850));
+        let t1863 = t22.0 * t910;
+        let t1864 = t22.1 * (t531 - t841 + t1857 - t1860);
+        let t1865 = t22.1 * t911;
+        let t1866 = t22.0 * t1862;
+        let t1867 = t1864 - t1863 - t1865 - t1866;
+        let t1868 = t1668 + t1858 + t1859;
+        (
+            t1780,
+            t1781,
+            t1782,
+            t1783,
+            t1784,
+            t1785,
+            t1786,
+            t1787,
+            t1788,
+            t1789,
+            t1790,
+            t1791,
+            t1792,
+            t1793,
+            t1794,
+            t1795,
+            t1796,
+            t1797,
+            t1798,
+            t1799,
+            t1800,
+            t1801,
+            t1802,
+            t1803,
+            t1804,
+            t1805,
+            t1806,
+            t1807,
+            t1808,
+            t1809,
+            t1810,
+            t1811,
+            t1812,
+            t1813,
+            t1814,
+            t1815,
+            t1816,
+            t1817,
+            t1818,
+            t1819,
+            t1820,
+            t1821,
+            t1822,
+            t1823,
+            t1824,
+            t1825,
+            t1826,
+            t1827,
+            t1828,
+            t1829,
+            t1830,
+            t1831,
+            t1832,
+            t1833,
+            t1834,
+            t1835,
+            t1836,
+            t1837,
+            t1838,
+            t1839,
+            t1840,
+            t1841,
+            t1842,
+            t1843,
+            t1844,
+            t1845,
+            t1846,
+            t1847,
+            t1848,
+            t1849,
+            t1850,
+            t1851,
+            t1852,
+            t1853,
+            t1854,
+            t1855,
+            t1856,
+            t1857,
+            t1858,
+            t1859,
+            t1860,
+            t1861,
+            t1862,
+            t1863,
+            t1864,
+            t1865,
+            t1866,
+            t1867,
+            t1868,
+        )
+    };
+    let (
+        t1869,
+        t1870,
+        t1871,
+        t1872,
+        t1873,
+        t1874,
+        t1875,
+        t1876,
+        t1877,
+        t1878,
+        t1879,
+        t1880,
+        t1881,
+        t1882,
+        t1883,
+        t1884,
+        t1885,
+        t1886,
+        t1887,
+        t1888,
+        t1889,
+        t1890,
+        t1891,
+        t1892,
+        t1893,
+        t1894,
+        t1895,
+        t1896,
+        t1897,
+        t1898,
+        t1899,
+        t1900,
+        t1901,
+        t1902,
+        t1903,
+        t1904,
+        t1905,
+        t1906,
+        t1907,
+        t1908,
+        t1909,
+        t1910,
+        t1911,
+        t1912,
+        t1913,
+        t1914,
+        t1915,
+        t1916,
+        t1917,
+        t1918,
+        t1919,
+        t1920,
+        t1921,
+        t1922,
+        t1923,
+        t1924,
+        t1925,
+        t1926,
+        t1927,
+        t1928,
+        t1929,
+        t1930,
+        t1931,
+        t1932,
+        t1933,
+        t1934,
+        t1935,
+        t1936,
+        t1937,
+        t1938,
+        t1939,
+        t1940,
+        t1941,
+        t1942,
+        t1943,
+        t1944,
+        t1945,
+        t1946,
+        t1947,
+        t1948,
+        t1949,
+        t1950,
+        t1951,
+        t1952,
+        t1953,
+        t1954,
+        t1955,
+        t1956,
+        t1957,
+    ) = {
+        let t1869 = t21 * t1867;
+        let t1870 = t18 * t1868;
+        let t1871 = t1703 - t1868;
+        let t1872 = t1668 + t1703 + t1858 + t1859;
+        let t1873 = t1308 - t1309 - t1310 - t1311 - t1863 + t1864 - t1865 - t1866;
+        let t1874 = t1308 - t1309 - t1310 - t1311 - t1867;
+        let t1875 = t22.1 * t247 * t805;
+        let t1876 = (t71 * t22.0 * t501 - t527 - t467 * t22.0 * t805
+            - ((t81 * t22.1 * t25.0 * t501 - t1672 * t22.1 * t25.1 * t501
+                - nalgebra::convert::<f64, T>(0.014483929999999997_f64) * t22.0 * t501
+                + t73 * t1772 - t472 * t1770 - ((t28.0 * t1842 + t28.1 * t1843))
+                + t26 * (t1800 - t1680 + t1837 + t1838))));
+        let t1877 = t711 - t492 * t22.1 * t805 - t1862;
+        let t1878 = t531 - t22.0 * t247 * t501 + t1857 - t1860 + t218 * t22.0 * t805;
+        let t1879 = t115 * t22.1 * t935
+            + t115 * t22.0 * (t709 + t717 - t929 + t1704 - t1876) - t491 * t22.0 * t937
+            + t115 * t22.1
+                * (t706 + t715 + t840 - t1666 + t1667 + t1705 + t1855 - t1856 - t1861
+                    - t1875);
+        let t1880 = t115 * t22.1 * t1877 - t491 * t22.0 * t939 - t491 * t22.1 * t942
+            - t491 * t22.0 * t1878;
+        let t1881 = t491 * t22.0 * t940 - t491 * t22.1 * t1877 - t491 * t22.1 * t943
+            + t115 * t22.0 * t1878;
+        let t1882 = (t115 * t22.1 * t936
+            + t115 * t22.0 * (t717 - ((t709 - t929 + t1704 - t1876)))
+            - t491 * t22.0 * t938
+            + t115 * t22.1
+                * (t715
+                    - ((t706 + t840 - t1666 + t1667 + t1705 + t1855 - t1856 - t1861
+                        - t1875))));
+        let t1883 = t221 * t1770;
+        let t1884 = t221 * t1772;
+        let t1885 = t218 * t1772;
+        let t1886 = t22.1 * t219 * t805;
+        let t1887 = t22.1 * t220 * t805;
+        let t1888 = t1852;
+        let t1889 = t1854;
+        let t1890 = t1708 + t1709 + t1714 + t1715 - t1883 - t1886 - t1888;
+        let t1891 = t1714 + t1715 - t1886 - ((t1708 + t1709 - t1883 - t1888));
+        let t1892 = t1710 - t1670 - t1671 - t1673 + t1711 - t1716 + t1717 + t1796 + t1797
+            + t1846 - t1847 - t1884 - t1887;
+        let t1893 = t1717 - t1716 - t1887
+            - ((t1710 - t1670 - t1671 - t1673 + t1711 + t1796 + t1797 + t1846 - t1847
+                - t1884));
+        let t1894 = t1718 - t1712 + t1885 - t1889;
+        let t1895 = t1718 - ((t1885 - t1712 - t1889));
+        let t1896 = t494 * t1770;
+        let t1897 = t1713 - t1675 + t1719 + t1848 + t1849 - t1896;
+        let t1898 = t1719 - ((t1713 - t1675 + t1848 + t1849 - t1896));
+        let t1899 = t115 * t25.1 * t1894 - t491 * t25.0 * t1897;
+        let t1900 = t115 * t25.0 * t1894 + t115 * t25.1 * t1897;
+        let t1901 = t115 * t25.1 * t1895 - t491 * t25.0 * t1898;
+        let t1902 = t115 * t25.0 * t1895 + t115 * t25.1 * t1898;
+        let t1903 = t22.1 * t277 * t805;
+        let t1904 = t115 * t22.0 * t660 + t22.1 * t972
+            + t22.0 * (t115 * t25.1 * t1890 - t491 * t25.0 * t1892 - t23 * t1900);
+        let t1905 = t115 * t22.1 * t734
+            + t115 * t22.0
+                * (t22.1 * t25.0 * t220 * t501 - t22.1 * t25.1 * t219 * t501
+                    - ((t22.1 * t25.1 * t219 * t501 - t22.1 * t25.0 * t220 * t501)))
+            - t22.0 * t970 + t22.1 * t1899;
+        let t1906 = (t22.1 * t979
+            + t22.0 * (t115 * t25.1 * t1891 - t491 * t25.0 * t1893 - t23 * t1902)
+            + t115 * t22.0 * t960
+            - t491 * t22.1
+                * (t219 * t1770 - t22.1 * t25.1 * t227 * t501
+                    - t22.1 * t25.0 * t226 * t501 + t220 * t1772
+                    - ((t22.1 * t25.0 * t226 * t501 + t22.1 * t25.1 * t227 * t501
+                        - t219 * t1770 - t220 * t1772))));
+        let t1907 = t22.0 * t277 * t807;
+        let t1908 = nu[0] * t21 * t22.0 * t277;
+        let t1909 = t196 * t1778;
+        let t1910 = t196 * t1780;
+        let t1911 = t193 * t1780;
+        let t1912 = t194 * t1773;
+        let t1913 = t195 * t1773;
+        let t1914 = t1843;
+        let t1915 = t1845;
+        let t1916 = t1720 - t1721 + t1726 - t1727 + t1909 - t1912 - t1914;
+        let t1917 = t1726 - t1727 - t1912 - ((t1720 - t1721 + t1909 - t1914));
+        let t1918 = t1676 - t1677 - t1678 + t1722 - t1723 + t1728 - t1729 - t1798 - t1799
+            + t1834 - t1835 - t1841 - t1910 - t1913;
+        let t1919 = t1728 - t1729 - t1913
+            - ((t1676 - t1677 - t1678 + t1722 - t1723 - t1798 - t1799 + t1834 - t1835
+                - t1841 - t1910));
+        let t1920 = t1915 - t1724 - t1730 - t1911;
+        let t1921 = t1730 + (t1915 - t1724 - t1911);
+        let t1922 = t748 * t1778;
+        let t1923 = t1836 - t1679 - t1725 - t1731 - t1839 - t1922;
+        let t1924 = t1731 + (t1836 - t1679 - t1725 - t1839 - t1922);
+        let t1925 = t115 * t28.1 * t1916 - t491 * t28.0 * t1918;
+        let t1926 = t115 * t28.1 * t1920 - t491 * t28.0 * t1923;
+        let t1927 = t115 * t28.0 * t1920 + t115 * t28.1 * t1923;
+        let t1928 = t495 * t1732 - ((t115 * t28.0 * t1916 + t115 * t28.1 * t1918));
+        let t1929 = t115 * t28.1 * t1917 - t491 * t28.0 * t1919;
+        let t1930 = t115 * t28.0 * t1917 + t115 * t28.1 * t1919;
+        let t1931 = t491 * t28.0 * t1924 - t115 * t28.1 * t1921;
+        let t1932 = t115 * t28.0 * t1921 + t115 * t28.1 * t1924;
+        let t1933 = t115
+            * (t202 * t1658 - t201 * t1659 + t194 * t1778 - t195 * t1780
+                - ((t201 * t1659 - t202 * t1658 - t194 * t1778 + t195 * t1780)))
+            - t26 * t1932;
+        let t1934 = t25.1 * t1926 - t491 * t25.0 * t1732;
+        let t1935 = t115 * t25.1 * t1732 + t25.0 * t1926;
+        let t1936 = t22.1 * t1025
+            + t22.0 * (t25.1 * t1925 - t27 * t25.0 * t1927 - t23 * t1935) + t22.0 * t1010
+            - t22.1 * t1928;
+        let t1937 = t22.1 * t1934 - t22.0 * t1023 - t22.1 * t1007 - t22.0 * t1927;
+        let t1938 = t22.0 * t25.1 * t1017 + t22.1 * t25.1 * t1931 - t22.1 * t1018
+            + t22.0 * t1932;
+        let t1939 = (t22.1 * t1029
+            + t22.0 * (t25.1 * t1929 - t25.0 * t1933 - t23 * t25.0 * t1931)
+            - t22.0 * t1014 + t22.1 * t1930);
+        let t1940 = t807 * t1636;
+        let t1941 = nu[0] * t21 * t1636;
+        let t1942 = t166 * t1785;
+        let t1943 = t166 * t1787;
+        let t1944 = t164 * t1787;
+        let t1945 = t161 * t1782;
+        let t1946 = t165 * t1782;
+        let t1947 = t1830;
+        let t1948 = t1832;
+        let t1949 = t1733 - t1734 + t1739 + t1740 - t1942 - t1945 - t1947;
+        let t1950 = t1739 + t1740 - t1945 - ((t1733 - t1734 - t1942 - t1947));
+        let t1951 = t1681 + t1682 + t1684 + t1735 - t1736 + t1741 - t1742 + t1801 + t1802
+            + t1824 - t1825 - t1943 - t1946;
+        let t1952 = t1741 - t1742 - t1946
+            - ((t1681 + t1682 + t1684 + t1735 - t1736 + t1801 + t1802 + t1824 - t1825
+                - t1943));
+        let t1953 = t1737 + t1743 + t1944 - t1948;
+        let t1954 = t1743 - ((t1737 + t1944 - t1948));
+        let t1955 = t496 * t1785;
+        let t1956 = t1738 - t1687 + t1744 + t1826 - t1827 - t1955;
+        let t1957 = t1744 - ((t1738 - t1687 + t1826 - t1827 - t1955));
+        (
+            t1869,
+            t1870,
+            t1871,
+            t1872,
+            t1873,
+            t1874,
+            t1875,
+            t1876,
+            t1877,
+            t1878,
+            t1879,
+            t1880,
+            t1881,
+            t1882,
+            t1883,
+            t1884,
+            t1885,
+            t1886,
+            t1887,
+            t1888,
+            t1889,
+            t1890,
+            t1891,
+            t1892,
+            t1893,
+            t1894,
+            t1895,
+            t1896,
+            t1897,
+            t1898,
+            t1899,
+            t1900,
+            t1901,
+            t1902,
+            t1903,
+            t1904,
+            t1905,
+            t1906,
+            t1907,
+            t1908,
+            t1909,
+            t1910,
+            t1911,
+            t1912,
+            t1913,
+            t1914,
+            t1915,
+            t1916,
+            t1917,
+            t1918,
+            t1919,
+            t1920,
+            t1921,
+            t1922,
+            t1923,
+            t1924,
+            t1925,
+            t1926,
+            t1927,
+            t1928,
+            t1929,
+            t1930,
+            t1931,
+            t1932,
+            t1933,
+            t1934,
+            t1935,
+            t1936,
+            t1937,
+            t1938,
+            t1939,
+            t1940,
+            t1941,
+            t1942,
+            t1943,
+            t1944,
+            t1945,
+            t1946,
+            t1947,
+            t1948,
+            t1949,
+            t1950,
+            t1951,
+            t1952,
+            t1953,
+            t1954,
+            t1955,
+            t1956,
+            t1957,
+        )
+    };
+    let (
+        t1958,
+        t1959,
+        t1960,
+        t1961,
+        t1962,
+        t1963,
+        t1964,
+        t1965,
+        t1966,
+        t1967,
+        t1968,
+        t1969,
+        t1970,
+        t1971,
+        t1972,
+        t1973,
+        t1974,
+        t1975,
+        t1976,
+        t1977,
+        t1978,
+        t1979,
+        t1980,
+        t1981,
+        t1982,
+        t1983,
+        t1984,
+        t1985,
+        t1986,
+        t1987,
+        t1988,
+        t1989,
+        t1990,
+        t1991,
+        t1992,
+        t1993,
+        t1994,
+        t1995,
+        t1996,
+        t1997,
+        t1998,
+        t1999,
+        t2000,
+        t2001,
+        t2002,
+        t2003,
+        t2004,
+        t2005,
+        t2006,
+        t2007,
+        t2008,
+        t2009,
+        t2010,
+        t2011,
+        t2012,
+        t2013,
+        t2014,
+        t2015,
+        t2016,
+        t2017,
+        t2018,
+        t2019,
+        t2020,
+        t2021,
+        t2022,
+        t2023,
+        t2024,
+        t2025,
+        t2026,
+        t2027,
+        t2028,
+        t2029,
+        t2030,
+        t2031,
+        t2032,
+        t2033,
+        t2034,
+        t2035,
+        t2036,
+        t2037,
+        t2038,
+        t2039,
+        t2040,
+        t2041,
+        t2042,
+        t2043,
+        t2044,
+        t2045,
+        t2046,
+    ) = {
+        let t1958 = t115 * t31.0 * t1949;
+        let t1959 = t115 * t31.1 * t1951;
+        let t1960 = t115 * t31.1 * t1953 - t491 * t31.0 * t1956;
+        let t1961 = t115 * t31.0 * t1953 + t115 * t31.1 * t1956;
+        let t1962 = t30 * t1960;
+        let t1963 = t115 * t31.1 * t1949 - t491 * t31.0 * t1951 - t58 * t1961;
+        let t1964 = t115 * t31.0 * t1950;
+        let t1965 = t115 * t31.1 * t1952;
+        let t1966 = t115 * t31.1 * t1954 - t491 * t31.0 * t1957;
+        let t1967 = t115 * t31.0 * t1954 + t115 * t31.1 * t1957;
+        let t1968 = t26 * t1967;
+        let t1969 = t30 * t1966;
+        let t1970 = t115 * t31.1 * t1950 - t491 * t31.0 * t1952 - t58 * t1967;
+        let t1971 = t1968
+            - t491
+                * (t172 * t1660 + t171 * t1661 + t161 * t1785 + t165 * t1787
+                    + (t171 * t1661 + t172 * t1660 + t161 * t1785 + t165 * t1787));
+        let t1972 = t28.1 * t1963 - t27 * t28.0 * t1961;
+        let t1973 = t115 * t28.0 * t1745 + t28.1 * t1960;
+        let t1974 = t28.0 * t1960 - t491 * t28.1 * t1745;
+        let t1975 = t1746 + t1958 + t1959 + t1962 + t26 * t1974;
+        let t1976 = t26 * t1961 - ((t28.0 * t1963 + t26 * t28.1 * t1961));
+        let t1977 = t28.1 * t1970 - t28.0 * t1971;
+        let t1978 = (t28.0 * t1970 + t28.1 * t1971);
+        let t1979 = t1964 + t1965 + t1969 + t26 * t28.0 * t1966;
+        let t1980 = t25.1 * t1973 - t25.0 * t1961;
+        let t1981 = t25.0 * t1973 + t25.1 * t1961;
+        let t1982 = t25.1 * t28.1 * t1966 - t25.0 * t1967;
+        let t1983 = t25.0 * t28.1 * t1966 + t25.1 * t1967;
+        let t1984 = t22.1 * t1098 + t22.0 * (t25.1 * t1972 - t25.0 * t1975 - t23 * t1981)
+            + t22.0 * t1085 - t22.1 * t1976;
+        let t1985 = t22.1 * t1980 - t22.0 * t1096 - t22.1 * t1082 - t22.0 * t1974;
+        let t1986 = t22.1 * t1982 - t22.0 * t1103 - t22.1 * t28.0 * t1071
+            - t22.0 * t28.0 * t1966;
+        let t1987 = (t22.1 * t1105
+            + t22.0 * (t25.1 * t1977 - t25.0 * t1979 - t23 * t1983) + t22.0 * t1091
+            - t22.1 * (t1968 - t1978));
+        let t1988 = t807 * t1639;
+        let t1989 = nu[0] * t21 * t1639;
+        let t1990 = t145 * t1789;
+        let t1991 = t145 * t1791;
+        let t1992 = t142 * t1791;
+        let t1993 = t143 * t1787;
+        let t1994 = t1821;
+        let t1995 = t1823;
+        let t1996 = t1747 - t1748 + t1753 + t1754 - t1990 - t1993 - t1994;
+        let t1997 = t1753 + t1754 - t1993 - ((t1747 - t1748 - t1990 - t1994));
+        let t1998 = t1688 + t1689 + t1690 + t1749 - t1750 + t1755 - t1756 - t1804 + t1814
+            - t1815 + t1991 - t482 * t1787;
+        let t1999 = t1755 - t1756 - t160 * t1787
+            - ((t1688 + t1689 + t1690 + t1749 - t1750 - t1803 - t1804 + t1814 - t1815
+                + t1991));
+        let t2000 = t143 * t1789 - t151 * t1662 - t150 * t1663 - t144 * t1791
+            - ((t150 * t1663 + t151 * t1662 - t143 * t1789 + t160 * t1791));
+        let t2001 = t1751 - t1757 - t1992 - t1995;
+        let t2002 = t1757 + (t1751 - t1992 - t1995);
+        let t2003 = t498 * t1789;
+        let t2004 = t1752 - t1691 - t1758 + t1816 + t1817 - t2003;
+        let t2005 = t1758 + (t1752 - t1691 + t1816 + t1817 - t2003);
+        let t2006 = t115 * t36.0 * t1996;
+        let t2007 = t115 * t36.1 * t1998;
+        let t2008 = t115 * t36.1 * t1996 - t491 * t36.0 * t1998;
+        let t2009 = t115 * t36.1 * t2001 - t491 * t36.0 * t2004;
+        let t2010 = t115 * t36.0 * t2001 + t115 * t36.1 * t2004;
+        let t2011 = t115 * t36.0 * t1997;
+        let t2012 = t115 * t36.1 * t1999;
+        let t2013 = t115 * t36.1 * t1997 - t491 * t36.0 * t1999;
+        let t2014 = t491 * t36.0 * t2005 - t115 * t36.1 * t2002;
+        let t2015 = t115 * t36.0 * t2002 + t115 * t36.1 * t2005;
+        let t2016 = t31.0 * t2008;
+        let t2017 = t31.1 * t2009 - t491 * t31.0 * t1759;
+        let t2018 = t115 * t31.1 * t1759 + t31.0 * t2009;
+        let t2019 = t26 * t2018;
+        let t2020 = t27 * t2010;
+        let t2021 = t30 * t2017;
+        let t2022 = t31.1 * t2008 - t58 * t2018;
+        let t2023 = t2006 + t2007 + t2019;
+        let t2024 = t31.0 * t2013;
+        let t2025 = t115 * t31.1 * t2000;
+        let t2026 = t26 * t31.0 * t2014;
+        let t2027 = t27 * t2015;
+        let t2028 = t30 * t31.1 * t2014;
+        let t2029 = t31.1 * t2013 - t491 * t31.0 * t2000 - t58 * t31.0 * t2014;
+        let t2030 = t2011 + t2012 + t2026;
+        let t2031 = t28.1 * t2022 - t28.0 * t2023;
+        let t2032 = t28.1 * t2017 - t28.0 * t2010;
+        let t2033 = t28.0 * t2017 + t28.1 * t2010;
+        let t2034 = t2016 - t2020 + t2021 + t26 * t2033;
+        let t2035 = t2019 - ((t28.0 * t2022 + t28.1 * t2023));
+        let t2036 = t28.1 * t2029 - t28.0 * t2030;
+        let t2037 = t28.1 * t31.1 * t2014 + t28.0 * t2015;
+        let t2038 = t28.0 * t31.1 * t2014 - t28.1 * t2015;
+        let t2039 = (t28.0 * t2029 + t28.1 * t2030);
+        let t2040 = t2024 + t2025 + t2027 + t2028 + t26 * t2038;
+        let t2041 = t25.1 * t2032 - t25.0 * t2018;
+        let t2042 = t25.0 * t2032 + t25.1 * t2018;
+        let t2043 = t25.1 * t2037 - t25.0 * t31.0 * t2014;
+        let t2044 = t25.0 * t2037 + t25.1 * t31.0 * t2014;
+        let t2045 = t22.1 * t1192 + t22.0 * (t25.1 * t2031 - t25.0 * t2034 - t23 * t2042)
+            + t22.0 * t1175 - t22.1 * t2035;
+        let t2046 = t22.1 * t2041 - t22.0 * t1190 - t22.1 * t1172 - t22.0 * t2033;
+        (
+            t1958,
+            t1959,
+            t1960,
+            t1961,
+            t1962,
+            t1963,
+            t1964,
+            t1965,
+            t1966,
+            t1967,
+            t1968,
+            t1969,
+            t1970,
+            t1971,
+            t1972,
+            t1973,
+            t1974,
+            t1975,
+            t1976,
+            t1977,
+            t1978,
+            t1979,
+            t1980,
+            t1981,
+            t1982,
+            t1983,
+            t1984,
+            t1985,
+            t1986,
+            t1987,
+            t1988,
+            t1989,
+            t1990,
+            t1991,
+            t1992,
+            t1993,
+            t1994,
+            t1995,
+            t1996,
+            t1997,
+            t1998,
+            t1999,
+            t2000,
+            t2001,
+            t2002,
+            t2003,
+            t2004,
+            t2005,
+            t2006,
+            t2007,
+            t2008,
+            t2009,
+            t2010,
+            t2011,
+            t2012,
+            t2013,
+            t2014,
+            t2015,
+            t2016,
+            t2017,
+            t2018,
+            t2019,
+            t2020,
+            t2021,
+            t2022,
+            t2023,
+            t2024,
+            t2025,
+            t2026,
+            t2027,
+            t2028,
+            t2029,
+            t2030,
+            t2031,
+            t2032,
+            t2033,
+            t2034,
+            t2035,
+            t2036,
+            t2037,
+            t2038,
+            t2039,
+            t2040,
+            t2041,
+            t2042,
+            t2043,
+            t2044,
+            t2045,
+            t2046,
+        )
+    };
+    let (
+        t2047,
+        t2048,
+        t2049,
+        t2050,
+        t2051,
+        t2052,
+        t2053,
+        t2054,
+        t2055,
+        t2056,
+        t2057,
+        t2058,
+        t2059,
+        t2060,
+        t2061,
+        t2062,
+        t2063,
+        t2064,
+        t2065,
+        t2066,
+        t2067,
+        t2068,
+        t2069,
+        t2070,
+        t2071,
+        t2072,
+        t2073,
+        t2074,
+        t2075,
+        t2076,
+        t2077,
+        t2078,
+        t2079,
+        t2080,
+        t2081,
+        t2082,
+        t2083,
+        t2084,
+        t2085,
+        t2086,
+        t2087,
+        t2088,
+        t2089,
+        t2090,
+        t2091,
+        t2092,
+        t2093,
+        t2094,
+        t2095,
+        t2096,
+        t2097,
+        t2098,
+        t2099,
+        t2100,
+        t2101,
+        t2102,
+        t2103,
+        t2104,
+        t2105,
+        t2106,
+        t2107,
+        t2108,
+        t2109,
+        t2110,
+        t2111,
+        t2112,
+        t2113,
+        t2114,
+        t2115,
+        t2116,
+        t2117,
+        t2118,
+        t2119,
+        t2120,
+        t2121,
+        t2122,
+        t2123,
+        t2124,
+        t2125,
+        t2126,
+        t2127,
+        t2128,
+        t2129,
+        t2130,
+        t2131,
+        t2132,
+        t2133,
+        t2134,
+        t2135,
+    ) = {
+        let t2047 = t22.1 * t2043 - t22.0 * t1197 - t22.1 * t1182 - t22.0 * t2038;
+        let t2048 = (t22.1 * t1199
+            + t22.0 * (t25.1 * t2036 - t25.0 * t2040 - t23 * t2044) + t22.0 * t1185
+            - t22.1 * (t2026 - t2039));
+        let t2049 = t807 * t1642;
+        let t2050 = nu[0] * t21 * t1642;
+        let t2051 = t1809;
+        let t2052 = t1812;
+        let t2053 = t1760 - t1762 - t791 * t1665 + t1806 - t1807 - t2051;
+        let t2054 = t111 * t1665 + t1762 + t1807
+            + (t1760 - t109 * t1665 + t1806 - t2051);
+        let t2055 = t1692 + t499 * t1664 + t130 * t1792
+            + (t117 * t1664 - t1692 + t1764 + t1805);
+        let t2056 = t2052 - t1694 - t1761 - t1811;
+        let t2057 = t1694 + (t2052 - t1761 - t1811);
+        let t2058 = t115 * t40.1 * t2053 - t491 * t40.0 * t1765;
+        let t2059 = t115 * t40.1 * t2056 - t491 * t40.0 * t1766;
+        let t2060 = t115 * t40.1 * t1766 + t115 * t40.0 * t2056;
+        let t2061 = t5 * t1768 - ((t115 * t40.1 * t1765 + t115 * t40.0 * t2053));
+        let t2062 = t491 * t40.0 * t2055 - t115 * t40.1 * t2054;
+        let t2063 = t115 * t40.0 * t2054 + t115 * t40.1 * t2055;
+        let t2064 = t491 * t40.0 * t1767 - t115 * t40.1 * t2057;
+        let t2065 = t115 * t40.1 * t1767 + t115 * t40.0 * t2057;
+        let t2066 = t115
+            * (t114 * t1664 - t487 * t1665 - t107 * t1795 + t106 * t1794
+                - ((t113 * t1665 - t125 * t1664 - t391 * t1794 + t130 * t1795)))
+            - t39 * t2065;
+        let t2067 = t36.0 * t2058;
+        let t2068 = t39 * t36.1 * t2060;
+        let t2069 = t36.1 * t2058 - t395 * t36.0 * t2060;
+        let t2070 = t36.1 * t2059 - t491 * t36.0 * t1768;
+        let t2071 = t115 * t36.1 * t1768 + t36.0 * t2059;
+        let t2072 = t36.0 * t2062;
+        let t2073 = t36.1 * t2066;
+        let t2074 = t36.1 * t2062 - t36.0 * t2066;
+        let t2075 = t31.0 * t2069;
+        let t2076 = t31.1 * t2061;
+        let t2077 = t31.1 * t2070 + t31.0 * t2060;
+        let t2078 = t31.0 * t2070 - t31.1 * t2060;
+        let t2079 = t26 * t2078;
+        let t2080 = t27 * t2071;
+        let t2081 = t30 * t2077;
+        let t2082 = t31.1 * t2069 - t31.0 * t2061 - t58 * t2078;
+        let t2083 = t2067 + t2068 + t2079;
+        let t2084 = t31.0 * t2074;
+        let t2085 = t31.1 * t2063;
+        let t2086 = t31.1 * t36.1 * t2064 - t31.0 * t2065;
+        let t2087 = t31.0 * t36.1 * t2064 + t31.1 * t2065;
+        let t2088 = t26 * t2087;
+        let t2089 = t27 * t36.0 * t2064;
+        let t2090 = t30 * t2086;
+        let t2091 = t31.1 * t2074 - t31.0 * t2063 - t58 * t2087;
+        let t2092 = t2072 + t2073 + t2088;
+        let t2093 = t28.1 * t2082 - t28.0 * t2083;
+        let t2094 = t28.1 * t2077 - t28.0 * t2071;
+        let t2095 = t28.0 * t2077 + t28.1 * t2071;
+        let t2096 = t2075 + t2076 - t2080 + t2081 + t26 * t2095;
+        let t2097 = t2079 - ((t28.0 * t2082 + t28.1 * t2083));
+        let t2098 = t28.1 * t2091 - t28.0 * t2092;
+        let t2099 = t28.1 * t2086 - t28.0 * t36.0 * t2064;
+        let t2100 = t28.0 * t2086 + t28.1 * t36.0 * t2064;
+        let t2101 = (t28.0 * t2091 + t28.1 * t2092);
+        let t2102 = t2084 + t2085 - t2089 + t2090 + t26 * t2100;
+        let t2103 = t25.1 * t2094 - t25.0 * t2078;
+        let t2104 = t25.0 * t2094 + t25.1 * t2078;
+        let t2105 = t25.1 * t2099 - t25.0 * t2087;
+        let t2106 = t25.0 * t2099 + t25.1 * t2087;
+        let t2107 = t22.1 * t1294 + t22.0 * (t25.1 * t2093 - t25.0 * t2096 - t23 * t2104)
+            + t22.0 * t1277 - t22.1 * t2097;
+        let t2108 = t22.1 * t2103 - t22.0 * t1292 - t22.1 * t1274 - t22.0 * t2095;
+        let t2109 = t22.1 * t2105 - t22.0 * t1299 - t22.1 * t1284 - t22.0 * t2100;
+        let t2110 = (t22.1 * t1301
+            + t22.0 * (t25.1 * t2098 - t25.0 * t2102 - t23 * t2106) + t22.0 * t1287
+            - t22.1 * (t2088 - t2101));
+        let t2111 = t807 * t1646;
+        let t2112 = nu[0] * t21 * t1646;
+        let t2113 = nu[1] * t21 * t22.0 * t277;
+        let t2114 = nu[1] * t21 * t1636;
+        let t2115 = nu[1] * t21 * t1639;
+        let t2116 = nu[1] * t21 * t1642;
+        let t2117 = nu[1] * t21 * t1646;
+        let t2118 = t21 * t272 * a[0];
+        let t2119 = t18 * t22.0 * t277 * a[0];
+        let t2120 = t18 * a[0] * t1636;
+        let t2121 = t18 * a[0] * t1639;
+        let t2122 = t18 * a[0] * t1642;
+        let t2123 = t18 * a[0] * t1646;
+        let t2124 = t48 * t53 * t225 - t154 * t25.1 * t25.0 * t228 - t154 * t52 * t225;
+        let t2125 = t53 * t228;
+        let t2126 = t52 * t228;
+        let t2127 = t483 * t25.1 * t25.0 * t225;
+        let t2128 = t25.0 * t226 + t25.1 * t227;
+        let t2129 = t2126 - t2125 - t2127;
+        let t2130 = t2128 - t24 * t277;
+        let t2131 = t115 * t2124;
+        let t2132 = t22.0 * t2129 + t22.1 * t245;
+        let t2133 = (t115 * t51 * t2124 - t154 * t22.1 * t22.0 * t2130);
+        let t2134 = t21 * t22.1 * t277;
+        let t2135 = t2134 - t1365;
+        (
+            t2047,
+            t2048,
+            t2049,
+            t2050,
+            t2051,
+            t2052,
+            t2053,
+            t2054,
+            t2055,
+            t2056,
+            t2057,
+            t2058,
+            t2059,
+            t2060,
+            t2061,
+            t2062,
+            t2063,
+            t2064,
+            t2065,
+            t2066,
+            t2067,
+            t2068,
+            t2069,
+            t2070,
+            t2071,
+            t2072,
+            t2073,
+            t2074,
+            t2075,
+            t2076,
+            t2077,
+            t2078,
+            t2079,
+            t2080,
+            t2081,
+            t2082,
+            t2083,
+            t2084,
+            t2085,
+            t2086,
+            t2087,
+            t2088,
+            t2089,
+            t2090,
+            t2091,
+            t2092,
+            t2093,
+            t2094,
+            t2095,
+            t2096,
+            t2097,
+            t2098,
+            t2099,
+            t2100,
+            t2101,
+            t2102,
+            t2103,
+            t2104,
+            t2105,
+            t2106,
+            t2107,
+            t2108,
+            t2109,
+            t2110,
+            t2111,
+            t2112,
+            t2113,
+            t2114,
+            t2115,
+            t2116,
+            t2117,
+            t2118,
+            t2119,
+            t2120,
+            t2121,
+            t2122,
+            t2123,
+            t2124,
+            t2125,
+            t2126,
+            t2127,
+            t2128,
+            t2129,
+            t2130,
+            t2131,
+            t2132,
+            t2133,
+            t2134,
+            t2135,
+        )
+    };
+    let (
+        t2136,
+        t2137,
+        t2138,
+        t2139,
+        t2140,
+        t2141,
+        t2142,
+        t2143,
+        t2144,
+        t2145,
+        t2146,
+        t2147,
+        t2148,
+        t2149,
+        t2150,
+        t2151,
+        t2152,
+        t2153,
+        t2154,
+        t2155,
+        t2156,
+        t2157,
+        t2158,
+        t2159,
+        t2160,
+        t2161,
+        t2162,
+        t2163,
+        t2164,
+        t2165,
+        t2166,
+        t2167,
+        t2168,
+        t2169,
+        t2170,
+        t2171,
+        t2172,
+        t2173,
+        t2174,
+        t2175,
+        t2176,
+        t2177,
+        t2178,
+        t2179,
+        t2180,
+        t2181,
+        t2182,
+        t2183,
+        t2184,
+        t2185,
+        t2186,
+        t2187,
+        t2188,
+        t2189,
+        t2190,
+        t2191,
+        t2192,
+        t2193,
+        t2194,
+        t2195,
+        t2196,
+        t2197,
+        t2198,
+        t2199,
+        t2200,
+        t2201,
+        t2202,
+        t2203,
+        t2204,
+        t2205,
+        t2206,
+        t2207,
+        t2208,
+        t2209,
+        t2210,
+        t2211,
+        t2212,
+        t2213,
+        t2214,
+        t2215,
+        t2216,
+        t2217,
+        t2218,
+        t2219,
+        t2220,
+        t2221,
+        t2222,
+        t2223,
+        t2224,
+    ) = {
+        let t2136 = t1634 - t2132;
+        let t2137 = t25.0 * t220 - t25.1 * t219;
+        let t2138 = t23 * t277 - t2128;
+        let t2139 = t18 * t22.1 * t2137 + t21 * t277;
+        let t2140 = t21 * t22.1 * t2137 - t18 * t277;
+        let t2141 = t16 * t2140 - t22.0 * t2138;
+        let t2142 = t300 - (t25.0 * t208 + t25.1 * t295);
+        let t2143 = t18 * t22.1 * t25.0 * t292 + t21 * t25.1 * t292;
+        let t2144 = t21 * t22.1 * t25.0 * t292 - t18 * t25.1 * t292;
+        let t2145 = t16 * t2144;
+        let t2146 = t2145 - t22.0 * t2142;
+        let t2147 = t25.0 * t28.1 * t316 - t25.1 * t184;
+        let t2148 = t24 * t2147;
+        let t2149 = t334 + t25.0 * t322 - t25.1 * t326;
+        let t2150 = t18 * t22.1 * t2147 + t21 * t332;
+        let t2151 = t21 * t22.1 * t2147 - t18 * t332;
+        let t2152 = t16 * t2151;
+        let t2153 = t2152 - t22.0 * t2149;
+        let t2154 = t25.0 * t366 + t25.1 * t31.0 * t350;
+        let t2155 = t24 * t2154;
+        let t2156 = t378 + t25.0 * t363 + t25.1 * t370;
+        let t2157 = t18 * t22.1 * t2154 - t21 * t376;
+        let t2158 = t21 * t22.1 * t2154 + t18 * t376;
+        let t2159 = t16 * t2158;
+        let t2160 = t22.0 * t2156 + t2159;
+        let t2161 = t25.1 * t413;
+        let t2162 = t2161 - t25.0 * t427;
+        let t2163 = t24 * t2162;
+        let t2164 = t441 + t25.0 * t422 + t25.1 * t430;
+        let t2165 = t18 * t22.1 * t2162 - t21 * t438;
+        let t2166 = t21 * t22.1 * t2162 + t18 * t438;
+        let t2167 = t16 * t2166;
+        let t2168 = t22.0 * t2164 + t2167;
+        let t2169 = t455 * t22.0 * t25.0 * t28.1 * t31.1 + t455 * t22.0 * t25.1 * t31.0;
+        let t2170 = t456 * t22.0 * t25.0 * t28.1 * t31.0 - t455 * t22.0 * t25.1 * t31.1;
+        let t2171 = t456 * t22.0 * t25.0 * t28.0 * t36.0 - t36.1 * t2169;
+        let t2172 = t2131 - t2133 - t16 * t286;
+        let t2173 = t2131 - t2133;
+        let t2174 = t233 - t234 + t24 * t2137;
+        let t2175 = t296 - t297 + t299;
+        let t2176 = t2148 - t328 - t329;
+        let t2177 = t372 - t373 + t2155;
+        let t2178 = t432 - t433 + t2163;
+        let t2179 = t2131 - t2133 - t12 * t286;
+        let t2180 = t22.0 * t25.1 * t501 - nu[3] * t25.0;
+        let t2181 = t28.1 * t31.1 * t505 + t31.0 * t2180;
+        let t2182 = t31.1 * t2180 - t28.1 * t31.0 * t505;
+        let t2183 = t36.1 * t2181 - t28.0 * t36.0 * t505;
+        let t2184 = t28.0 * t36.1 * t505 + t36.0 * t2181;
+        let t2185 = t40.1 * t2183 - t40.0 * t2182;
+        let t2186 = t40.1 * t2182 + t40.0 * t2183;
+        let t2187 = t76 * t505;
+        let t2188 = t79 * t2180;
+        let t2189 = t80 * t505;
+        let t2190 = t81 * t2180;
+        let t2191 = t75 * t2180;
+        let t2192 = (t73 * t2180 - t472 * t505);
+        let t2193 = t85 * t28.1 * t505;
+        let t2194 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t2195 = t2194 * t28.0 * t505;
+        let t2196 = t89 * t2180;
+        let t2197 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t2198 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t2199 = (t83 * t2180 + t84 * t28.0 * t505);
+        let t2200 = (t474 * t28.0 * t505 + t475 * t28.1 * t505);
+        let t2201 = t93 * t2181;
+        let t2202 = t8 * t2182;
+        let t2203 = t9 * t28.0 * t505;
+        let t2204 = (t91 * t28.0 * t505 + t477 * t2182);
+        let t2205 = t100 * t2183;
+        let t2206 = t103 * t2184;
+        let t2207 = t104 * t2182;
+        let t2208 = (t98 * t2182 + t479 * t2184);
+        let t2209 = t113 * t2184;
+        let t2210 = t482 * t2186;
+        let t2211 = t391 * t2184;
+        let t2212 = (t2210 - t107 * t2184);
+        let t2213 = (t106 * t2186 + t130 * t2185);
+        let t2214 = nu[1] * t286;
+        let t2215 = nu[1] * t286;
+        let t2216 = t48 * nu[4] * t53 * t228 - t154 * nu[4] * t52 * t228
+            - t154 * t25.1 * t25.0 * t664 + t48 * t53 * t661 - t154 * t52 * t661
+            + t1699 * nu[4] * t25.1 * t25.0 * t225;
+        let t2217 = t53 * t664;
+        let t2218 = t52 * t664;
+        let t2219 = t1698 * nu[4] * t53 * t225;
+        let t2220 = t483 * nu[4] * t52 * t225;
+        let t2221 = t483 * t25.1 * t25.0 * t661;
+        let t2222 = t115 * t2216;
+        let t2223 = nu[3] * t22.0 * t277;
+        let t2224 = t22.1 * t1316;
+        (
+            t2136,
+            t2137,
+            t2138,
+            t2139,
+            t2140,
+            t2141,
+            t2142,
+            t2143,
+            t2144,
+            t2145,
+            t2146,
+            t2147,
+            t2148,
+            t2149,
+            t2150,
+            t2151,
+            t2152,
+            t2153,
+            t2154,
+            t2155,
+            t2156,
+            t2157,
+            t2158,
+            t2159,
+            t2160,
+            t2161,
+            t2162,
+            t2163,
+            t2164,
+            t2165,
+            t2166,
+            t2167,
+            t2168,
+            t2169,
+            t2170,
+            t2171,
+            t2172,
+            t2173,
+            t2174,
+            t2175,
+            t2176,
+            t2177,
+            t2178,
+            t2179,
+            t2180,
+            t2181,
+            t2182,
+            t2183,
+            t2184,
+            t2185,
+            t2186,
+            t2187,
+            t2188,
+            t2189,
+            t2190,
+            t2191,
+            t2192,
+            t2193,
+            t2194,
+            t2195,
+            t2196,
+            t2197,
+            t2198,
+            t2199,
+            t2200,
+            t2201,
+            t2202,
+            t2203,
+            t2204,
+            t2205,
+            t2206,
+            t2207,
+            t2208,
+            t2209,
+            t2210,
+            t2211,
+            t2212,
+            t2213,
+            t2214,
+            t2215,
+            t2216,
+            t2217,
+            t2218,
+            t2219,
+            t2220,
+            t2221,
+            t2222,
+            t2223,
+            t2224,
+        )
+    };
+    let (
+        t2225,
+        t2226,
+        t2227,
+        t2228,
+        t2229,
+        t2230,
+        t2231,
+        t2232,
+        t2233,
+        t2234,
+        t2235,
+        t2236,
+        t2237,
+        t2238,
+        t2239,
+        t2240,
+        t2241,
+        t2242,
+        t2243,
+        t2244,
+        t2245,
+        t2246,
+        t2247,
+        t2248,
+        t2249,
+        t2250,
+        t2251,
+        t2252,
+        t2253,
+        t2254,
+        t2255,
+        t2256,
+        t2257,
+        t2258,
+        t2259,
+        t2260,
+        t2261,
+        t2262,
+        t2263,
+        t2264,
+        t2265,
+        t2266,
+        t2267,
+        t2268,
+        t2269,
+        t2270,
+        t2271,
+        t2272,
+        t2273,
+        t2274,
+        t2275,
+        t2276,
+        t2277,
+        t2278,
+        t2279,
+        t2280,
+        t2281,
+        t2282,
+        t2283,
+        t2284,
+        t2285,
+        t2286,
+        t2287,
+        t2288,
+        t2289,
+        t2290,
+        t2291,
+        t2292,
+        t2293,
+        t2294,
+        t2295,
+        t2296,
+        t2297,
+        t2298,
+        t2299,
+        t2300,
+        t2301,
+        t2302,
+        t2303,
+        t2304,
+        t2305,
+        t2306,
+        t2307,
+        t2308,
+        t2309,
+        t2310,
+        t2311,
+        t2312,
+        t2313,
+    ) = {
+        let t2225 = t2223 + t2224;
+        let t2226 = (t115 * t51 * t2216 - t154 * nu[3] * t22.1 * t22.0 * t2124
+            + t48 * nu[3] * t50 * t2130 - t154 * nu[3] * t49 * t2130
+            - t154 * t22.1 * t22.0
+                * (t24 * t1316
+                    - ((nu[4] * t25.0 * t227 + t25.1 * t647 - nu[4] * t25.1 * t226
+                        - t25.0 * t663))));
+        let t2227 = t2222 - t2226;
+        let t2228 = (t18 * t680 - t22.1 * t277 * t565 - t238 * t564 + t21 * t2225);
+        let t2229 = t22.1 * t277 * t501;
+        let t2230 = t238 * t501;
+        let t2231 = t680;
+        let t2232 = t22.0 * t501 * t2130;
+        let t2233 = t22.1 * t501 * t2130;
+        let t2234 = nu[3] * t245;
+        let t2235 = nu[3] * t2129;
+        let t2236 = t22.0 * t501 * t2124;
+        let t2237 = nu[3] * t277;
+        let t2238 = t222 * t2180;
+        let t2239 = t225 * t505;
+        let t2240 = t225 * t2180;
+        let t2241 = t223 * t505;
+        let t2242 = t224 * t2180;
+        let t2243 = t224 * t505;
+        let t2244 = t28.0 * t197 * t505;
+        let t2245 = t28.1 * t200 * t505;
+        let t2246 = t28.0 * t200 * t505;
+        let t2247 = t28.1 * t198 * t505;
+        let t2248 = t28.1 * t196 * t505;
+        let t2249 = t28.0 * t196 * t505;
+        let t2250 = t28.0 * t199 * t505;
+        let t2251 = t202 * t2180;
+        let t2252 = t201 * t2180;
+        let t2253 = t28.1 * t199 * t505;
+        let t2254 = t194 * t2180;
+        let t2255 = t195 * t2180;
+        let t2256 = t28.1 * t194 * t505 - t28.0 * t195 * t505
+            - ((t28.0 * t195 * t505 - t28.1 * t194 * t505));
+        let t2257 = t167 * t2182;
+        let t2258 = t170 * t2181;
+        let t2259 = t170 * t2182;
+        let t2260 = t168 * t2181;
+        let t2261 = t166 * t2181;
+        let t2262 = t166 * t2182;
+        let t2263 = t169 * t2182;
+        let t2264 = t28.0 * t172 * t505;
+        let t2265 = t28.0 * t171 * t505;
+        let t2266 = t169 * t2181;
+        let t2267 = t28.0 * t161 * t505;
+        let t2268 = t28.0 * t165 * t505;
+        let t2269 = t161 * t2181 + t165 * t2182 + (t161 * t2181 + t165 * t2182);
+        let t2270 = t495 * t2269;
+        let t2271 = t146 * t2184;
+        let t2272 = t149 * t2183;
+        let t2273 = t149 * t2184;
+        let t2274 = t147 * t2183;
+        let t2275 = t145 * t2183;
+        let t2276 = t145 * t2184;
+        let t2277 = t148 * t2184;
+        let t2278 = t151 * t2182;
+        let t2279 = t150 * t2182;
+        let t2280 = t148 * t2183;
+        let t2281 = t143 * t2182;
+        let t2282 = t160 * t2182;
+        let t2283 = t143 * t2183 - t144 * t2184 - ((t160 * t2184 - t143 * t2183));
+        let t2284 = t497 * t2185;
+        let t2285 = t482 * t2185;
+        let t2286 = t125 * t2184;
+        let t2287 = t130 * t2184;
+        let t2288 = t119 * t2186;
+        let t2289 = t2288 - t793 * t2185 + t794 * t2184;
+        let t2290 = t2210 - t2212 + t2287;
+        let t2291 = t2287 - ((t2210 - t2212));
+        let t2292 = t106 * t2185 - t107 * t2186 - ((t130 * t2186 - t391 * t2185));
+        let t2293 = t25.0 * t810;
+        let t2294 = t25.1 * t809;
+        let t2295 = t2293 + t2294;
+        let t2296 = t28.1 * t814;
+        let t2297 = t26 * t28.0 * t2180;
+        let t2298 = t26 * t28.1 * t2180;
+        let t2299 = t2296 + t2297;
+        let t2300 = t28.0 * t814;
+        let t2301 = t2298 - t2300;
+        let t2302 = t30 * t2180 + t2296 + t2297;
+        let t2303 = t2298 - t27 * t2180 - t2300;
+        let t2304 = t58 * t28.1 * t505 + t27 * t28.0 * t505 + t2293 + t2294;
+        let t2305 = t31.1 * t2304;
+        let t2306 = t31.1 * t2302 - t31.0 * t2304;
+        let t2307 = t31.0 * t2302;
+        let t2308 = t2305 + t2307;
+        let t2309 = t36.1 * t2303;
+        let t2310 = t36.1 * t2306 + t36.0 * t2303;
+        let t2311 = t36.0 * t2306;
+        let t2312 = t2309 - t2311;
+        let t2313 = t39 * t2182 + t2309 - t2311;
+        (
+            t2225,
+            t2226,
+            t2227,
+            t2228,
+            t2229,
+            t2230,
+            t2231,
+            t2232,
+            t2233,
+            t2234,
+            t2235,
+            t2236,
+            t2237,
+            t2238,
+            t2239,
+            t2240,
+            t2241,
+            t2242,
+            t2243,
+            t2244,
+            t2245,
+            t2246,
+            t2247,
+            t2248,
+            t2249,
+            t2250,
+            t2251,
+            t2252,
+            t2253,
+            t2254,
+            t2255,
+            t2256,
+            t2257,
+            t2258,
+            t2259,
+            t2260,
+            t2261,
+            t2262,
+            t2263,
+            t2264,
+            t2265,
+            t2266,
+            t2267,
+            t2268,
+            t2269,
+            t2270,
+            t2271,
+            t2272,
+            t2273,
+            t2274,
+            t2275,
+            t2276,
+            t2277,
+            t2278,
+            t2279,
+            t2280,
+            t2281,
+            t2282,
+            t2283,
+            t2284,
+            t2285,
+            t2286,
+            t2287,
+            t2288,
+            t2289,
+            t2290,
+            t2291,
+            t2292,
+            t2293,
+            t2294,
+            t2295,
+            t2296,
+            t2297,
+            t2298,
+            t2299,
+            t2300,
+            t2301,
+            t2302,
+            t2303,
+            t2304,
+            t2305,
+            t2306,
+            t2307,
+            t2308,
+            t2309,
+            t2310,
+            t2311,
+            t2312,
+            t2313,
+        )
+    };
+    let (
+        t2314,
+        t2315,
+        t2316,
+        t2317,
+        t2318,
+        t2319,
+        t2320,
+        t2321,
+        t2322,
+        t2323,
+        t2324,
+        t2325,
+        t2326,
+        t2327,
+        t2328,
+        t2329,
+        t2330,
+        t2331,
+        t2332,
+        t2333,
+        t2334,
+        t2335,
+        t2336,
+        t2337,
+        t2338,
+        t2339,
+        t2340,
+        t2341,
+        t2342,
+        t2343,
+        t2344,
+        t2345,
+        t2346,
+        t2347,
+        t2348,
+        t2349,
+        t2350,
+        t2351,
+        t2352,
+        t2353,
+        t2354,
+        t2355,
+        t2356,
+        t2357,
+        t2358,
+        t2359,
+        t2360,
+        t2361,
+        t2362,
+        t2363,
+        t2364,
+        t2365,
+        t2366,
+        t2367,
+        t2368,
+        t2369,
+        t2370,
+        t2371,
+        t2372,
+        t2373,
+        t2374,
+        t2375,
+        t2376,
+        t2377,
+        t2378,
+        t2379,
+        t2380,
+        t2381,
+        t2382,
+        t2383,
+        t2384,
+        t2385,
+        t2386,
+        t2387,
+        t2388,
+        t2389,
+        t2390,
+        t2391,
+        t2392,
+        t2393,
+        t2394,
+        t2395,
+        t2396,
+        t2397,
+        t2398,
+        t2399,
+        t2400,
+        t2401,
+        t2402,
+    ) = {
+        let t2314 = t395 * t2184 - t2305 - t2307;
+        let t2315 = t40.1 * t2310 - t40.0 * t2314;
+        let t2316 = t40.1 * t2314 + t40.0 * t2310;
+        let t2317 = t470 * t2295;
+        let t2318 = t73 * t2295;
+        let t2319 = t472 * t814;
+        let t2320 = t83 * t2295;
+        let t2321 = t473 * t2301;
+        let t2322 = t476 * t2303;
+        let t2323 = t477 * t2308;
+        let t2324 = t98 * t2308;
+        let t2325 = t479 * t2312;
+        let t2326 = t107 * t2313;
+        let t2327 = t108 * t2315;
+        let t2328 = t391 * t2313;
+        let t2329 = t109 * t2185 + t112 * t2186 + t2209 + t2326 + t482 * t2316;
+        let t2330 = t2327 - t112 * t2185 - t110 * t2186 - t114 * t2184 - t2328;
+        let t2331 = t11 * t2315 - t2212;
+        let t2332 = t11 * t2316;
+        let t2333 = (t108 * t2185 + t2211) + t2332;
+        let t2334 = t11 * t2313;
+        let t2335 = t40.1 * t2329;
+        let t2336 = t40.0 * t2330;
+        let t2337 = t40.1 * t2331;
+        let t2338 = t40.0 * t2333;
+        let t2339 = t40.0 * t2331 - t40.1 * t2333;
+        let t2340 = t2205 - t2206 + t2207 + t2324 + t2325 + t2335 - t2336;
+        let t2341 = t103 * t2183 - t105 * t2182 - t113 * t2185 - t114 * t2186
+            - t99 * t2310 + t480 * t2308 - t106 * t2316 - t130 * t2315 + t39 * t2339
+            - t1820 * t2184;
+        let t2342 = t2208 + t10 * t2310 + t2337 + t2338;
+        let t2343 = (t99 * t2183 + t480 * t2182) + t2213 + t10 * t2312 + t2334;
+        let t2344 = t36.1 * t2340;
+        let t2345 = t36.0 * t2341;
+        let t2346 = t36.1 * t2342;
+        let t2347 = t36.0 * t2343;
+        let t2348 = t2201 + t2202 - t2203 - t2322 - t2323 + t2344 - t2345;
+        let t2349 = t8 * t2181 + t96 * t28.0 * t505 + t104 * t2183 + t105 * t2184
+            - t92 * t2306 + t97 * t2312 + t481 * t2310
+            - ((t40.0 * t2329 + t40.1 * t2330)) + t39 * (t2213 + t2334) + t1829 * t2182;
+        let t2350 = t7 * t2306 - t2204 + t2346 - t2347;
+        let t2351 = t477 * t2181 - ((t481 * t2183 - t97 * t2184)) - t2339 - t561 * t2308;
+        let t2352 = t91 * t2181 - t478 * t2303 - ((t36.0 * t2342 + t36.1 * t2343));
+        let t2353 = t31.1 * t2348;
+        let t2354 = t31.0 * t2349;
+        let t2355 = t31.1 * t2350;
+        let t2356 = t31.0 * t2350;
+        let t2357 = t31.1 * t2351;
+        let t2358 = t31.0 * t2351;
+        let t2359 = t2356 + t2357;
+        let t2360 = t58 * t2359;
+        let t2361 = t2193 + t2195 - t2196 + t2320 + t2321 + t2353 - t2354 - t2360;
+        let t2362 = t26 * t2359 - t88 * t28.1 * t505 - t2197 * t28.0 * t505 - t90 * t2180
+            - t84 * t2299 - t474 * t2295
+            - ((t96 * t2182 - t9 * t2181 + t95 * t28.0 * t505 - t476 * t2306
+                - ((t36.0 * t2340 + t36.1 * t2341))));
+        let t2363 = t2199 + t6 * t2299 + t2355 - t2358;
+        let t2364 = t6 * t2301 - ((t474 * t2180 - t84 * t28.1 * t505)) - t2352;
+        let t2365 = t28.1 * t2361;
+        let t2366 = t28.0 * t2362;
+        let t2367 = t28.1 * t2363;
+        let t2368 = t28.0 * t2364;
+        let t2369 = t28.0 * t2363 + t28.1 * t2364;
+        let t2370 = t2369;
+        let t2371 = (t28.0 * t2361 + t28.1 * t2362);
+        let t2372 = t26 * (t2356 - t2200 - t6 * t2295 + t2357);
+        let t2373 = t2198 * t28.0 * t505 - t533 - t89 * t28.1 * t505 - t75 * t814
+            - t82 * t2301 + t475 * t2299 + t31.0 * t2348 + t31.1 * t2349 + t26 * t2352
+            + t30 * (t2355 - t2358) + t26 * t2369 + t1851 * t2180;
+        let t2374 = t844 - t2191 + t2367 - t2368;
+        let t2375 = t535 - t2200 + t2356 + t2357 - t1447 * t2295;
+        let t2376 = t25.0 * t899;
+        let t2377 = t25.1 * (t2187 - t2188 - t2317 + t2365 - t2366);
+        let t2378 = t25.1 * t900;
+        let t2379 = t25.0 * t2373;
+        let t2380 = t25.0 * t901;
+        let t2381 = t25.1 * t2374;
+        let t2382 = t25.0 * t2374;
+        let t2383 = t25.1 * t2375;
+        let t2384 = t25.1 * t902;
+        let t2385 = t25.0 * t2375;
+        let t2386 = t905 - t908 + t2382 + t2383;
+        let t2387 = t23 * t2386;
+        let t2388 = t22.1 * (t2381 - t2380 - t2384 - t2385);
+        let t2389 = t22.0 * (t2192 + t2370);
+        let t2390 = t2388 - t2389;
+        let t2391 = t21 * t2390;
+        let t2392 = t18 * t2386;
+        let t2393 = t2229 - t2231 - t2386;
+        let t2394 = t905 - t908 + t2229 - t2231 + t2382 + t2383;
+        let t2395 = t2223 + t2224 - t2230 + t2388 - t2389;
+        let t2396 = t2223 + t2224 - t2230 - t2390;
+        let t2397 = t22.1 * t238 * t805;
+        let t2398 = t22.0 * t238 * t805;
+        let t2399 = t277 * t807;
+        let t2400 = t483 * nu[4] * t25.1 * t25.0 * t228;
+        let t2401 = t115 * t22.0
+            * (t2189 + t2190 - t2217 + t2218 + t2219 - t2220 - t2221 + t2232 - t2234
+                - t2318 - t2319 - t2371 + t2372 + t2397 + t2399 - t2400)
+            + t115 * t22.1
+                * (t686 - t683 - t2233 + t2235 - t2236 - t2376 + t2377 - t2378 - t2379
+                    - t2387 - t2398);
+        let t2402 = t115 * t22.1 * (t712 - t2192 + t2237 - t2370)
+            - t491 * t22.0
+                * (t681 - t1313 - t1314 - t1315 + t1706 - t2380 + t2381 - t2384 - t2385);
+        (
+            t2314,
+            t2315,
+            t2316,
+            t2317,
+            t2318,
+            t2319,
+            t2320,
+            t2321,
+            t2322,
+            t2323,
+            t2324,
+            t2325,
+            t2326,
+            t2327,
+            t2328,
+            t2329,
+            t2330,
+            t2331,
+            t2332,
+            t2333,
+            t2334,
+            t2335,
+            t2336,
+            t2337,
+            t2338,
+            t2339,
+            t2340,
+            t2341,
+            t2342,
+            t2343,
+            t2344,
+            t2345,
+            t2346,
+            t2347,
+            t2348,
+            t2349,
+            t2350,
+            t2351,
+            t2352,
+            t2353,
+            t2354,
+            t2355,
+            t2356,
+            t2357,
+            t2358,
+            t2359,
+            t2360,
+            t2361,
+            t2362,
+            t2363,
+            t2364,
+            t2365,
+            t2366,
+            t2367,
+            t2368,
+            t2369,
+            t2370,
+            t2371,
+            t2372,
+            t2373,
+            t2374,
+            t2375,
+            t2376,
+            t2377,
+            t2378,
+            t2379,
+            t2380,
+            t2381,
+            t2382,
+            t2383,
+            t2384,
+            t2385,
+            t2386,
+            t2387,
+            t2388,
+            t2389,
+            t2390,
+            t2391,
+            t2392,
+            t2393,
+            t2394,
+            t2395,
+            t2396,
+            t2397,
+            t2398,
+            t2399,
+            t2400,
+            t2401,
+            t2402,
+        )
+    };
+    let (
+        t2403,
+        t2404,
+        t2405,
+        t2406,
+        t2407,
+        t2408,
+        t2409,
+        t2410,
+        t2411,
+        t2412,
+        t2413,
+        t2414,
+        t2415,
+        t2416,
+        t2417,
+        t2418,
+        t2419,
+        t2420,
+        t2421,
+        t2422,
+        t2423,
+        t2424,
+        t2425,
+        t2426,
+        t2427,
+        t2428,
+        t2429,
+        t2430,
+        t2431,
+        t2432,
+        t2433,
+        t2434,
+        t2435,
+        t2436,
+        t2437,
+        t2438,
+        t2439,
+        t2440,
+        t2441,
+        t2442,
+        t2443,
+        t2444,
+        t2445,
+        t2446,
+        t2447,
+        t2448,
+        t2449,
+        t2450,
+        t2451,
+        t2452,
+        t2453,
+        t2454,
+        t2455,
+        t2456,
+        t2457,
+        t2458,
+        t2459,
+        t2460,
+        t2461,
+        t2462,
+        t2463,
+        t2464,
+        t2465,
+        t2466,
+        t2467,
+        t2468,
+        t2469,
+        t2470,
+        t2471,
+        t2472,
+        t2473,
+        t2474,
+        t2475,
+        t2476,
+        t2477,
+        t2478,
+        t2479,
+        t2480,
+        t2481,
+        t2482,
+        t2483,
+        t2484,
+        t2485,
+        t2486,
+        t2487,
+        t2488,
+        t2489,
+        t2490,
+        t2491,
+    ) = {
+        let t2403 = t115 * t22.1 * (t2237 - ((t712 - t2192 - t2370)))
+            - t491 * t22.0
+                * (t681 - t1313 - t1314 - t1315
+                    - ((t1706 - t2380 + t2381 - t2384 - t2385)));
+        let t2404 = (t115 * t22.0
+            * (t2218 - t2217 + t2219 - t2220 - t2221 + t22.1 * t501 * t2124 - t2234
+                + t2399 - t2400
+                - ((t2189 + t2190 - t22.1 * t501 * t2124 + t2232 - t2318 - t2319 - t2371
+                    + t2372 + t2397)))
+            + t115 * t22.1
+                * (t686 - t683 + t2235 - t2236
+                    - ((t2377 - t2233 - t2376 - t2378 - t2379 - t2387 - t2398))));
+        let t2405 = t221 * t2295;
+        let t2406 = t2373;
+        let t2407 = t2238 - t950 - t2239 + t2242 - t2406;
+        let t2408 = t2242 - ((t2238 - t950 - t2239 - t2406));
+        let t2409 = t2187 - t2188 + t2240 - t2241 - t2243 - t2317 + t2365 - t2366
+            + t2405;
+        let t2410 = t2243
+            + (t2187 - t2188 + t2240 - t2241 - t2317 + t2365 - t2366 + t2405);
+        let t2411 = t726 - t218 * t2295 - t2375;
+        let t2412 = t221 * t2180 - t2191 + t2367 - t2368 - t494 * t814;
+        let t2413 = t115 * t25.1 * t2411 - t491 * t25.0 * t961 - t491 * t25.1 * t964
+            - t491 * t25.0 * t2412;
+        let t2414 = t968 - t969 + t115 * t25.0 * t2411 + t115 * t25.1 * t2412;
+        let t2415 = t115 * t25.1 * t2407 - t491 * t25.0 * t956 - t491 * t25.1 * t958
+            - t491 * t25.0 * t2409 - t23 * t2414;
+        let t2416 = t491 * t25.0 * t962 - t491 * t25.1 * t2411 - t491 * t25.1 * t965
+            + t115 * t25.0 * t2412;
+        let t2417 = t975 + t976 + t491 * t25.0 * t2411 + t491 * t25.1 * t2412;
+        let t2418 = t115 * t22.0
+            * (t219 * t505 + t220 * t2180 + (t219 * t505 + t220 * t2180))
+            + t22.1 * t2413;
+        let t2419 = (t22.0
+            * (t115 * t25.1 * t2408 - t491 * t25.0 * t957 - t491 * t25.1 * t959
+                + t491 * t25.0 * t2410 + t23 * t2417)
+            - t491 * t22.1
+                * (t227 * t505 - t226 * t2180 + t219 * t814 - t220 * t2295
+                    - ((t226 * t2180 - t227 * t505 - t219 * t814 + t220 * t2295))));
+        let t2420 = t196 * t2299;
+        let t2421 = t196 * t2301;
+        let t2422 = t193 * t2301;
+        let t2423 = t194 * t2295;
+        let t2424 = t195 * t2295;
+        let t2425 = t2362;
+        let t2426 = t2364;
+        let t2427 = t2420 - t2244 - t2245 - t2250 - t2251 + t2423 - t2425;
+        let t2428 = t2423 - t2250 - t2251 - ((t2420 - t2244 - t2245 - t2425));
+        let t2429 = t2193 + t2195 - t2196 - t2246 - t2247 + t2252 - t2253 + t2320 + t2321
+            + t2353 - t2354 - t2360 + t2421 + t2424;
+        let t2430 = t2252 - t2253 + t2424
+            - ((t2193 + t2195 - t2196 - t2246 - t2247 + t2320 + t2321 + t2353 - t2354
+                - t2360 + t2421));
+        let t2431 = t2422 - t2248 - t2254 - t2426;
+        let t2432 = t2254 + (t2422 - t2248 - t2426);
+        let t2433 = t748 * t2299;
+        let t2434 = t2199 + t2249 - t2255 + t2355 - t2358 - t2433;
+        let t2435 = t2255 + (t2199 + t2249 + t2355 - t2358 - t2433);
+        let t2436 = t115 * t28.1 * t2427 - t491 * t28.0 * t2429;
+        let t2437 = t115 * t28.1 * t2431 - t491 * t28.0 * t2434;
+        let t2438 = t115 * t28.0 * t2431 + t115 * t28.1 * t2434;
+        let t2439 = t495 * t2256 - ((t115 * t28.0 * t2427 + t115 * t28.1 * t2429));
+        let t2440 = t115 * t28.1 * t2428 - t491 * t28.0 * t2430;
+        let t2441 = t115 * t28.0 * t2428 + t115 * t28.1 * t2430;
+        let t2442 = t491 * t28.0 * t2435 - t115 * t28.1 * t2432;
+        let t2443 = t115 * t28.0 * t2432 + t115 * t28.1 * t2435;
+        let t2444 = t115
+            * (t28.0 * t201 * t505 + t28.1 * t202 * t505 + t194 * t2299 + t195 * t2301
+                + (t28.0 * t201 * t505 + t28.1 * t202 * t505 + t194 * t2299
+                    + t195 * t2301)) - t26 * t2443;
+        let t2445 = t25.1 * t2437 - t491 * t25.1 * t749 - t491 * t25.0 * t2256
+            - t25.0 * t1006;
+        let t2446 = t1022 - t751 + t115 * t25.1 * t2256 + t25.0 * t2437;
+        let t2447 = t22.0 * t25.0 * t292 * t805;
+        let t2448 = t22.0
+            * (t25.1 * t2436 - t25.0 * t1003 - t25.1 * t1009 - t27 * t25.0 * t2438
+                - t23 * t2446) - t22.1 * t2439;
+        let t2449 = t22.1 * t2445 - t22.0 * t2438;
+        let t2450 = t22.1 * t25.0 * t1017 + t22.1 * t25.1 * t2442 + t22.0 * t2443;
+        let t2451 = (t22.0
+            * (t25.1 * t2440 - t25.0 * t1013 - t25.1 * t1019 - t25.0 * t2444
+                + t23 * t25.1 * t1017 - t23 * t25.0 * t2442) + t22.1 * t2441);
+        let t2452 = t22.1 * t25.0 * t292 * t807;
+        let t2453 = t25.1 * t292 * t805;
+        let t2454 = nu[0] * t2144;
+        let t2455 = t166 * t2306;
+        let t2456 = t166 * t2308;
+        let t2457 = t164 * t2308;
+        let t2458 = t161 * t2303;
+        let t2459 = t165 * t2303;
+        let t2460 = t2349;
+        let t2461 = t2351;
+        let t2462 = t2257 - t2258 + t2263 - t2264 - t2455 + t2458 - t2460;
+        let t2463 = t2263 - t2264 + t2458 - ((t2257 - t2258 - t2455 - t2460));
+        let t2464 = t2201 + t2202 - t2203 + t2259 - t2260 - t2265 - t2266 - t2322 - t2323
+            + t2344 - t2345 + t2456 + t2459;
+        let t2465 = t2459 - t2265 - t2266
+            - ((t2201 + t2202 - t2203 + t2259 - t2260 - t2322 - t2323 + t2344 - t2345
+                + t2456));
+        let t2466 = t2261 - t2267 - t2457 - t2461;
+        let t2467 = t2267 + (t2261 - t2457 - t2461);
+        let t2468 = t496 * t2306;
+        let t2469 = t2262 - t2204 - t2268 + t2346 - t2347 - t2468;
+        let t2470 = t2268 + (t2262 - t2204 + t2346 - t2347 - t2468);
+        let t2471 = t115 * t31.0 * t2462;
+        let t2472 = t115 * t31.1 * t2464;
+        let t2473 = t115 * t31.1 * t2466 - t491 * t31.0 * t2469;
+        let t2474 = t115 * t31.0 * t2466 + t115 * t31.1 * t2469;
+        let t2475 = t30 * t2473;
+        let t2476 = t115 * t31.1 * t2462 - t491 * t31.0 * t2464 - t58 * t2474;
+        let t2477 = t115 * t31.0 * t2463;
+        let t2478 = t115 * t31.1 * t2465;
+        let t2479 = t491 * t31.0 * t2470 - t115 * t31.1 * t2467;
+        let t2480 = t115 * t31.0 * t2467 + t115 * t31.1 * t2470;
+        let t2481 = t26 * t2480;
+        let t2482 = t30 * t2479;
+        let t2483 = t115 * t31.1 * t2463 - t491 * t31.0 * t2465 + t58 * t2480;
+        let t2484 = t491
+            * (t172 * t2181 + t171 * t2182 + t161 * t2306 - t165 * t2308
+                - ((t165 * t2308 - t171 * t2182 - t172 * t2181 - t161 * t2306))) + t2481;
+        let t2485 = t28.1 * t2476 - t27 * t28.0 * t2474;
+        let t2486 = t115 * t28.0 * t2269 + t28.1 * t2473;
+        let t2487 = t28.0 * t2473 - t491 * t28.1 * t2269;
+        let t2488 = t2270 + t2471 + t2472 + t2475 + t26 * t2487;
+        let t2489 = t26 * t2474 - ((t28.0 * t2476 + t26 * t28.1 * t2474));
+        let t2490 = t28.1 * t2483 + t28.0 * t2484;
+        let t2491 = (t28.0 * t2483 - t28.1 * t2484);
+        (
+            t2403,
+            t2404,
+            t2405,
+            t2406,
+            t2407,
+            t2408,
+            t2409,
+            t2410,
+            t2411,
+            t2412,
+            t2413,
+            t2414,
+            t2415,
+            t2416,
+            t2417,
+            t2418,
+            t2419,
+            t2420,
+            t2421,
+            t2422,
+            t2423,
+            t2424,
+            t2425,
+            t2426,
+            t2427,
+            t2428,
+            t2429,
+            t2430,
+            t2431,
+            t2432,
+            t2433,
+            t2434,
+            t2435,
+            t2436,
+            t2437,
+            t2438,
+            t2439,
+            t2440,
+            t2441,
+            t2442,
+            t2443,
+            t2444,
+            t2445,
+            t2446,
+            t2447,
+            t2448,
+            t2449,
+            t2450,
+            t2451,
+            t2452,
+            t2453,
+            t2454,
+            t2455,
+            t2456,
+            t2457,
+            t2458,
+            t2459,
+            t2460,
+            t2461,
+            t2462,
+            t2463,
+            t2464,
+            t2465,
+            t2466,
+            t2467,
+            t2468,
+            t2469,
+            t2470,
+            t2471,
+            t2472,
+            t2473,
+            t2474,
+            t2475,
+            t2476,
+            t2477,
+            t2478,
+            t2479,
+            t2480,
+            t2481,
+            t2482,
+            t2483,
+            t2484,
+            t2485,
+            t2486,
+            t2487,
+            t2488,
+            t2489,
+            t2490,
+            t2491,
+        )
+    };
+    let (
+        t2492,
+        t2493,
+        t2494,
+        t2495,
+        t2496,
+        t2497,
+        t2498,
+        t2499,
+        t2500,
+        t2501,
+        t2502,
+        t2503,
+        t2504,
+        t2505,
+        t2506,
+        t2507,
+        t2508,
+        t2509,
+        t2510,
+        t2511,
+        t2512,
+        t2513,
+        t2514,
+        t2515,
+        t2516,
+        t2517,
+        t2518,
+        t2519,
+        t2520,
+        t2521,
+        t2522,
+        t2523,
+        t2524,
+        t2525,
+        t2526,
+        t2527,
+        t2528,
+        t2529,
+        t2530,
+        t2531,
+        t2532,
+        t2533,
+        t2534,
+        t2535,
+        t2536,
+        t2537,
+        t2538,
+        t2539,
+        t2540,
+        t2541,
+        t2542,
+        t2543,
+        t2544,
+        t2545,
+        t2546,
+        t2547,
+        t2548,
+        t2549,
+        t2550,
+        t2551,
+        t2552,
+        t2553,
+        t2554,
+        t2555,
+        t2556,
+        t2557,
+        t2558,
+        t2559,
+        t2560,
+        t2561,
+        t2562,
+        t2563,
+        t2564,
+        t2565,
+        t2566,
+        t2567,
+        t2568,
+        t2569,
+        t2570,
+        t2571,
+        t2572,
+        t2573,
+        t2574,
+        t2575,
+        t2576,
+        t2577,
+        t2578,
+        t2579,
+        t2580,
+    ) = {
+        let t2492 = t2477 + t2478 + t2482 + t26 * t28.0 * t2479;
+        let t2493 = t184 * t814;
+        let t2494 = t25.1 * t2486 - t25.0 * t1081 - t25.1 * t1060 - t25.0 * t2474;
+        let t2495 = t1094 - t1095 + t25.0 * t2486 + t25.1 * t2474;
+        let t2496 = t25.1 * t28.1 * t2479 - t25.0 * t28.1 * t1071 - t25.1 * t1072
+            + t25.0 * t2480;
+        let t2497 = t1101 - t1102 + t25.0 * t28.1 * t2479 - t25.1 * t2480;
+        let t2498 = t22.0 * t805 * t2147;
+        let t2499 = t22.0
+            * (t25.1 * t2485 - t25.0 * t1079 - t25.1 * t1084 - t25.0 * t2488
+                - t23 * t2495) - t22.1 * t2489;
+        let t2500 = t22.1 * t2494 - t22.0 * t2487;
+        let t2501 = t22.1 * t2496 - t22.0 * t28.0 * t2479;
+        let t2502 = (t22.0
+            * (t25.1 * t2490 - t25.0 * t1088 - t25.1 * t1090 - t25.0 * t2492
+                - t23 * t2497) + t22.1 * (t2481 + t2491));
+        let t2503 = t22.1 * t807 * t2147;
+        let t2504 = t332 * t805;
+        let t2505 = nu[0] * t2151;
+        let t2506 = t145 * t2310;
+        let t2507 = t145 * t2312;
+        let t2508 = t142 * t2312;
+        let t2509 = t143 * t2308;
+        let t2510 = t2341;
+        let t2511 = t2343;
+        let t2512 = t2278 - t2271 - t2272 - t2277 - t2506 + t2509 - t2510;
+        let t2513 = t2278 - t2277 + t2509 + (t2271 + t2272 + t2506 + t2510);
+        let t2514 = t2205 - t2206 + t2207 - t2273 - t2274 + t2279 - t2280 + t2325 + t2335
+            - t2336 - t2507 + t482 * t2308;
+        let t2515 = t2279 - t2280 + t160 * t2308
+            - ((t2205 - t2206 + t2207 - t2273 - t2274 + t2324 + t2325 + t2335 - t2336
+                - t2507));
+        let t2516 = t150 * t2184 - t151 * t2183 + t143 * t2310 + t144 * t2312
+            - ((t151 * t2183 - t150 * t2184 - t143 * t2310 - t160 * t2312));
+        let t2517 = t2275 - t2281 + t2508 - t2511;
+        let t2518 = t2281 + (t2275 + t2508 - t2511);
+        let t2519 = t498 * t2310;
+        let t2520 = t2208 - t2276 - t2282 + t2337 + t2338 - t2519;
+        let t2521 = t2282 + (t2208 - t2276 + t2337 + t2338 - t2519);
+        let t2522 = t115 * t36.0 * t2512;
+        let t2523 = t115 * t36.1 * t2514;
+        let t2524 = t115 * t36.1 * t2512 - t491 * t36.0 * t2514;
+        let t2525 = t115 * t36.1 * t2517 - t491 * t36.0 * t2520;
+        let t2526 = t115 * t36.0 * t2517 + t115 * t36.1 * t2520;
+        let t2527 = t115 * t36.0 * t2513;
+        let t2528 = t115 * t36.1 * t2515;
+        let t2529 = t115 * t36.1 * t2513 - t491 * t36.0 * t2515;
+        let t2530 = t491 * t36.0 * t2521 - t115 * t36.1 * t2518;
+        let t2531 = t115 * t36.0 * t2518 + t115 * t36.1 * t2521;
+        let t2532 = t31.0 * t2524;
+        let t2533 = t31.1 * t2525 - t491 * t31.0 * t2283;
+        let t2534 = t115 * t31.1 * t2283 + t31.0 * t2525;
+        let t2535 = t26 * t2534;
+        let t2536 = t27 * t2526;
+        let t2537 = t30 * t2533;
+        let t2538 = t31.1 * t2524 - t58 * t2534;
+        let t2539 = t2522 + t2523 + t2535;
+        let t2540 = t31.0 * t2529;
+        let t2541 = t115 * t31.1 * t2516;
+        let t2542 = t26 * t31.0 * t2530;
+        let t2543 = t27 * t2531;
+        let t2544 = t30 * t31.1 * t2530;
+        let t2545 = t31.1 * t2529 - t491 * t31.0 * t2516 - t58 * t31.0 * t2530;
+        let t2546 = t2527 + t2528 + t2542;
+        let t2547 = t28.1 * t2538 - t28.0 * t2539;
+        let t2548 = t28.1 * t2533 - t28.0 * t2526;
+        let t2549 = t28.0 * t2533 + t28.1 * t2526;
+        let t2550 = t2532 - t2536 + t2537 + t26 * t2549;
+        let t2551 = t2535 - ((t28.0 * t2538 + t28.1 * t2539));
+        let t2552 = t28.1 * t2545 - t28.0 * t2546;
+        let t2553 = t28.1 * t31.1 * t2530 + t28.0 * t2531;
+        let t2554 = t28.0 * t31.1 * t2530 - t28.1 * t2531;
+        let t2555 = (t28.0 * t2545 + t28.1 * t2546);
+        let t2556 = t2540 + t2541 + t2543 + t2544 + t26 * t2554;
+        let t2557 = t31.0 * t350 * t814;
+        let t2558 = t25.1 * t2548 - t25.0 * t1171 - t25.1 * t1150 - t25.0 * t2534;
+        let t2559 = t1188 - t1189 + t25.0 * t2548 + t25.1 * t2534;
+        let t2560 = t25.1 * t2553 - t25.0 * t1181 - t25.1 * t31.0 * t1144
+            - t25.0 * t31.0 * t2530;
+        let t2561 = t1195 - t1196 + t25.0 * t2553 + t25.1 * t31.0 * t2530;
+        let t2562 = t22.0 * t805 * t2154;
+        let t2563 = t22.0
+            * (t25.1 * t2547 - t25.0 * t1168 - t25.1 * t1174 - t25.0 * t2550
+                - t23 * t2559) - t22.1 * t2551;
+        let t2564 = t22.1 * t2558 - t22.0 * t2549;
+        let t2565 = t22.1 * t2560 - t22.0 * t2554;
+        let t2566 = (t22.0
+            * (t25.1 * t2552 - t25.0 * t1178 - t25.1 * t1184 - t25.0 * t2556
+                - t23 * t2561) - t22.1 * (t2542 - t2555));
+        let t2567 = t22.1 * t807 * t2154;
+        let t2568 = t376 * t805;
+        let t2569 = nu[0] * t2158;
+        let t2570 = t2330;
+        let t2571 = t2333;
+        let t2572 = t2284 + t2286 - t791 * t2186 + t2327 - t2328 - t2570;
+        let t2573 = t2286 - t111 * t2186 - t2328
+            - ((t2284 - t109 * t2186 + t2327 - t2570));
+        let t2574 = t2209 - t499 * t2185 - t130 * t2313
+            - ((t2209 + t117 * t2185 + t2288 + t2326));
+        let t2575 = t2211 - t2285 - t2332 + t2571;
+        let t2576 = t2211 - ((t2571 - t2285 - t2332));
+        let t2577 = t115 * t40.1 * t2572 - t491 * t40.0 * t2289;
+        let t2578 = t115 * t40.1 * t2575 - t491 * t40.0 * t2290;
+        let t2579 = t115 * t40.1 * t2290 + t115 * t40.0 * t2575;
+        let t2580 = t5 * t2292 - ((t115 * t40.1 * t2289 + t115 * t40.0 * t2572));
+        (
+            t2492,
+            t2493,
+            t2494,
+            t2495,
+            t2496,
+            t2497,
+            t2498,
+            t2499,
+            t2500,
+            t2501,
+            t2502,
+            t2503,
+            t2504,
+            t2505,
+            t2506,
+            t2507,
+            t2508,
+            t2509,
+            t2510,
+            t2511,
+            t2512,
+            t2513,
+            t2514,
+            t2515,
+            t2516,
+            t2517,
+            t2518,
+            t2519,
+            t2520,
+            t2521,
+            t2522,
+            t2523,
+            t2524,
+            t2525,
+            t2526,
+            t2527,
+            t2528,
+            t2529,
+            t2530,
+            t2531,
+            t2532,
+            t2533,
+            t2534,
+            t2535,
+            t2536,
+            t2537,
+            t2538,
+            t2539,
+            t2540,
+            t2541,
+            t2542,
+            t2543,
+            t2544,
+            t2545,
+            t2546,
+            t2547,
+            t2548,
+            t2549,
+            t2550,
+            t2551,
+            t2552,
+            t2553,
+            t2554,
+            t2555,
+            t2556,
+            t2557,
+            t2558,
+            t2559,
+            t2560,
+            t2561,
+            t2562,
+            t2563,
+            t2564,
+            t2565,
+            t2566,
+            t2567,
+            t2568,
+            t2569,
+            t2570,
+            t2571,
+            t2572,
+            t2573,
+            t2574,
+            t2575,
+            t2576,
+            t2577,
+            t2578,
+            t2579,
+            t2580,
+        )
+    };
+    let (
+        t2581,
+        t2582,
+        t2583,
+        t2584,
+        t2585,
+        t2586,
+        t2587,
+        t2588,
+        t2589,
+        t2590,
+        t2591,
+        t2592,
+        t2593,
+        t2594,
+        t2595,
+        t2596,
+        t2597,
+        t2598,
+        t2599,
+        t2600,
+        t2601,
+        t2602,
+        t2603,
+        t2604,
+        t2605,
+        t2606,
+        t2607,
+        t2608,
+        t2609,
+        t2610,
+        t2611,
+        t2612,
+        t2613,
+        t2614,
+        t2615,
+        t2616,
+        t2617,
+        t2618,
+        t2619,
+        t2620,
+        t2621,
+        t2622,
+        t2623,
+        t2624,
+        t2625,
+        t2626,
+        t2627,
+        t2628,
+        t2629,
+        t2630,
+        t2631,
+        t2632,
+        t2633,
+        t2634,
+        t2635,
+        t2636,
+        t2637,
+        t2638,
+        t2639,
+        t2640,
+        t2641,
+        t2642,
+        t2643,
+        t2644,
+        t2645,
+        t2646,
+        t2647,
+        t2648,
+        t2649,
+        t2650,
+        t2651,
+        t2652,
+        t2653,
+        t2654,
+        t2655,
+        t2656,
+        t2657,
+        t2658,
+        t2659,
+        t2660,
+        t2661,
+        t2662,
+        t2663,
+        t2664,
+        t2665,
+        t2666,
+        t2667,
+        t2668,
+        t2669,
+    ) = {
+        let t2581 = t115 * t40.1 * t2573 - t491 * t40.0 * t2574;
+        let t2582 = t115 * t40.0 * t2573 + t115 * t40.1 * t2574;
+        let t2583 = t115 * t40.1 * t2576 - t491 * t40.0 * t2291;
+        let t2584 = t115 * t40.1 * t2291 + t115 * t40.0 * t2576;
+        let t2585 = t115
+            * (t114 * t2185 - t487 * t2186 - t107 * t2316 + t106 * t2315
+                - ((t113 * t2186 - t125 * t2185 - t391 * t2315 + t130 * t2316)))
+            + t39 * t2584;
+        let t2586 = t36.0 * t2577;
+        let t2587 = t39 * t36.1 * t2579;
+        let t2588 = t36.1 * t2577 - t395 * t36.0 * t2579;
+        let t2589 = t36.1 * t2578 - t491 * t36.0 * t2292;
+        let t2590 = t115 * t36.1 * t2292 + t36.0 * t2578;
+        let t2591 = t36.0 * t2581;
+        let t2592 = t36.1 * t2585;
+        let t2593 = t36.1 * t2581 - t36.0 * t2585;
+        let t2594 = t31.0 * t2588;
+        let t2595 = t31.1 * t2580;
+        let t2596 = t31.1 * t2589 + t31.0 * t2579;
+        let t2597 = t31.0 * t2589 - t31.1 * t2579;
+        let t2598 = t26 * t2597;
+        let t2599 = t27 * t2590;
+        let t2600 = t30 * t2596;
+        let t2601 = t31.1 * t2588 - t31.0 * t2580 - t58 * t2597;
+        let t2602 = t2586 + t2587 + t2598;
+        let t2603 = t31.0 * t2593;
+        let t2604 = t31.1 * t2582;
+        let t2605 = t31.1 * t36.1 * t2583 + t31.0 * t2584;
+        let t2606 = t31.0 * t36.1 * t2583 - t31.1 * t2584;
+        let t2607 = t26 * t2606;
+        let t2608 = t27 * t36.0 * t2583;
+        let t2609 = t30 * t2605;
+        let t2610 = t31.1 * t2593 + t31.0 * t2582 - t58 * t2606;
+        let t2611 = t2591 + t2592 + t2607;
+        let t2612 = t28.1 * t2601 - t28.0 * t2602;
+        let t2613 = t28.1 * t2596 - t28.0 * t2590;
+        let t2614 = t28.0 * t2596 + t28.1 * t2590;
+        let t2615 = t2594 + t2595 - t2599 + t2600 + t26 * t2614;
+        let t2616 = t2598 - ((t28.0 * t2601 + t28.1 * t2602));
+        let t2617 = t28.1 * t2610 - t28.0 * t2611;
+        let t2618 = t28.1 * t2605 - t28.0 * t36.0 * t2583;
+        let t2619 = t28.0 * t2605 + t28.1 * t36.0 * t2583;
+        let t2620 = (t28.0 * t2610 + t28.1 * t2611);
+        let t2621 = t2603 - t2604 - t2608 + t2609 + t26 * t2619;
+        let t2622 = t413 * t814;
+        let t2623 = t25.1 * t2613 - t25.0 * t1273 - t25.1 * t1249 - t25.0 * t2597;
+        let t2624 = t1290 - t1291 + t25.0 * t2613 + t25.1 * t2597;
+        let t2625 = t25.1 * t2618 - t25.0 * t1283 - t25.1 * t1262 - t25.0 * t2606;
+        let t2626 = t1297 - t1298 + t25.0 * t2618 + t25.1 * t2606;
+        let t2627 = t22.0 * t805 * t2162;
+        let t2628 = t22.0
+            * (t25.1 * t2612 - t25.0 * t1270 - t25.1 * t1276 - t25.0 * t2615
+                - t23 * t2624) - t22.1 * t2616;
+        let t2629 = t22.1 * t2623 - t22.0 * t2614;
+        let t2630 = t22.1 * t2625 - t22.0 * t2619;
+        let t2631 = (t22.0
+            * (t25.1 * t2617 - t25.0 * t1280 - t25.1 * t1286 - t25.0 * t2621
+                - t23 * t2626) - t22.1 * (t2607 - t2620));
+        let t2632 = t22.1 * t807 * t2162;
+        let t2633 = t438 * t805;
+        let t2634 = nu[0] * t2166;
+        let t2635 = nu[1] * t2144;
+        let t2636 = nu[1] * t2151;
+        let t2637 = nu[1] * t2158;
+        let t2638 = nu[1] * t2166;
+        let t2639 = a[0] * t2143;
+        let t2640 = a[0] * t2150;
+        let t2641 = a[0] * t2157;
+        let t2642 = a[0] * t2165;
+        let t2643 = t154 * t28.1 * t28.0 * t203;
+        let t2644 = t48 * t56 * t200;
+        let t2645 = t154 * t55 * t200;
+        let t2646 = t2644 - t2643 - t2645;
+        let t2647 = t28.0 * t201 + t28.1 * t202;
+        let t2648 = t2646;
+        let t2649 = (t55 * t203 - t56 * t203 - t483 * t28.1 * t28.0 * t200);
+        let t2650 = t208;
+        let t2651 = t214 * t292;
+        let t2652 = t2648 + t2651;
+        let t2653 = t294 - t2649;
+        let t2654 = t189 * t292;
+        let t2655 = t2646 + t2654;
+        let t2656 = t115 * (t2646 - t2651);
+        let t2657 = t154 * t25.1 * t25.0 * t2647;
+        let t2658 = t115 * t54 * t2655 + t2657;
+        let t2659 = t54 * t2647;
+        let t2660 = t25.0 * t2653;
+        let t2661 = t25.1 * t208;
+        let t2662 = t25.0 * t208 + t25.1 * t2653;
+        let t2663 = t2658;
+        let t2664 = t25.1 * t25.0 * t2655 - t2659;
+        let t2665 = (t2660 - t2661);
+        let t2666 = t490 * t210;
+        let t2667 = t2656 + t2658 - t2666;
+        let t2668 = t2656 - t2663 - t2666;
+        let t2669 = t24 * t25.1 * t292 + t2662;
+        (
+            t2581,
+            t2582,
+            t2583,
+            t2584,
+            t2585,
+            t2586,
+            t2587,
+            t2588,
+            t2589,
+            t2590,
+            t2591,
+            t2592,
+            t2593,
+            t2594,
+            t2595,
+            t2596,
+            t2597,
+            t2598,
+            t2599,
+            t2600,
+            t2601,
+            t2602,
+            t2603,
+            t2604,
+            t2605,
+            t2606,
+            t2607,
+            t2608,
+            t2609,
+            t2610,
+            t2611,
+            t2612,
+            t2613,
+            t2614,
+            t2615,
+            t2616,
+            t2617,
+            t2618,
+            t2619,
+            t2620,
+            t2621,
+            t2622,
+            t2623,
+            t2624,
+            t2625,
+            t2626,
+            t2627,
+            t2628,
+            t2629,
+            t2630,
+            t2631,
+            t2632,
+            t2633,
+            t2634,
+            t2635,
+            t2636,
+            t2637,
+            t2638,
+            t2639,
+            t2640,
+            t2641,
+            t2642,
+            t2643,
+            t2644,
+            t2645,
+            t2646,
+            t2647,
+            t2648,
+            t2649,
+            t2650,
+            t2651,
+            t2652,
+            t2653,
+            t2654,
+            t2655,
+            t2656,
+            t2657,
+            t2658,
+            t2659,
+            t2660,
+            t2661,
+            t2662,
+            t2663,
+            t2664,
+            t2665,
+            t2666,
+            t2667,
+            t2668,
+            t2669,
+        )
+    };
+    let (
+        t2670,
+        t2671,
+        t2672,
+        t2673,
+        t2674,
+        t2675,
+        t2676,
+        t2677,
+        t2678,
+        t2679,
+        t2680,
+        t2681,
+        t2682,
+        t2683,
+        t2684,
+        t2685,
+        t2686,
+        t2687,
+        t2688,
+        t2689,
+        t2690,
+        t2691,
+        t2692,
+        t2693,
+        t2694,
+        t2695,
+        t2696,
+        t2697,
+        t2698,
+        t2699,
+        t2700,
+        t2701,
+        t2702,
+        t2703,
+        t2704,
+        t2705,
+        t2706,
+        t2707,
+        t2708,
+        t2709,
+        t2710,
+        t2711,
+        t2712,
+        t2713,
+        t2714,
+        t2715,
+        t2716,
+        t2717,
+        t2718,
+        t2719,
+        t2720,
+        t2721,
+        t2722,
+        t2723,
+        t2724,
+        t2725,
+        t2726,
+        t2727,
+        t2728,
+        t2729,
+        t2730,
+        t2731,
+        t2732,
+        t2733,
+        t2734,
+        t2735,
+        t2736,
+        t2737,
+        t2738,
+        t2739,
+        t2740,
+        t2741,
+        t2742,
+        t2743,
+        t2744,
+        t2745,
+        t2746,
+        t2747,
+        t2748,
+        t2749,
+        t2750,
+        t2751,
+        t2752,
+        t2753,
+        t2754,
+        t2755,
+        t2756,
+        t2757,
+        t2758,
+    ) = {
+        let t2670 = t24 * t25.0 * t292;
+        let t2671 = t2665 + t2670;
+        let t2672 = t2652;
+        let t2673 = t2667 + t2672;
+        let t2674 = t115 * (t2667 - t2652);
+        let t2675 = t154 * t22.1 * t22.0 * t2669;
+        let t2676 = t22.0 * t2664 - t22.1 * t2671;
+        let t2677 = (t115 * t51 * t2673 + t2675);
+        let t2678 = t12 * t310;
+        let t2679 = t21 * t306;
+        let t2680 = t1368 + t2679;
+        let t2681 = t1637 - t2676;
+        let t2682 = t25.0 * t292;
+        let t2683 = t300 + t2662;
+        let t2684 = t22.0 * t2683 + t22.1 * t2652;
+        let t2685 = t2145 - t2684;
+        let t2686 = t28.0 * t195 - t28.1 * t194;
+        let t2687 = t27 * t25.0 * t292 - t25.1 * t2647 - t23 * t25.0 * t2686;
+        let t2688 = t22.0 * t2687 + t22.1 * t208;
+        let t2689 = t22.1 * t25.1 * t2686 + t22.0 * t292;
+        let t2690 = t18 * t2689 - t21 * t25.0 * t2686;
+        let t2691 = t21 * t2689 + t18 * t25.0 * t2686;
+        let t2692 = t16 * t2691 - t2688;
+        let t2693 = t28.0 * t320 - t28.1 * t321;
+        let t2694 = t26 * t28.1 * t316;
+        let t2695 = t24 * t25.0 * t28.0 * t316;
+        let t2696 = t23 * t25.1 * t28.0 * t316;
+        let t2697 = t25.1 * t2693 + t27 * t25.0 * t28.1 * t316 - t2695;
+        let t2698 = t22.0 * t2697 - t22.1 * t322;
+        let t2699 = t22.1 * t25.1 * t28.0 * t316 + t22.0 * t28.1 * t316;
+        let t2700 = t18 * t2699 - t21 * t25.0 * t28.0 * t316;
+        let t2701 = t21 * t2699 + t18 * t25.0 * t28.0 * t316;
+        let t2702 = t16 * t2701;
+        let t2703 = t2702 - t2698;
+        let t2704 = t28.0 * t361 + t28.1 * t362;
+        let t2705 = t28.1 * t161;
+        let t2706 = t28.0 * t31.1 * t350 - t2705;
+        let t2707 = t23 * t25.0 * t2706;
+        let t2708 = t24 * t25.1 * t2706;
+        let t2709 = t27 * t25.0 * t366 - t25.1 * t2704 - t2707;
+        let t2710 = t22.0 * t2709 + t22.1 * t363;
+        let t2711 = t22.1 * t25.1 * t2706 + t22.0 * t366;
+        let t2712 = t18 * t2711 - t21 * t25.0 * t2706;
+        let t2713 = t21 * t2711 + t18 * t25.0 * t2706;
+        let t2714 = t16 * t2713;
+        let t2715 = t2714 - t2710;
+        let t2716 = t28.0 * t420 + t28.1 * t421;
+        let t2717 = t28.1 * t36.0 * t394;
+        let t2718 = t2717 - t28.0 * t412;
+        let t2719 = t23 * t25.0 * t2718;
+        let t2720 = t24 * t25.1 * t2718;
+        let t2721 = t25.1 * t2716 + t27 * t25.0 * t427 + t2719;
+        let t2722 = t22.1 * t422 - t22.0 * t2721;
+        let t2723 = t22.1 * t25.1 * t2718 - t22.0 * t427;
+        let t2724 = t18 * t2723 - t21 * t25.0 * t2718;
+        let t2725 = t21 * t2723 + t18 * t25.0 * t2718;
+        let t2726 = t16 * t2725;
+        let t2727 = t2726 - t2722;
+        let t2728 = t455 * t22.1 * t28.0 + t455 * t22.0 * t25.1 * t28.1;
+        let t2729 = t31.1 * t36.1 * t458 - t36.0 * t2728;
+        let t2730 = t2674 - t2677 + t16 * t310;
+        let t2731 = t299 + t2660 - t2661;
+        let t2732 = t24 * t25.1 * t2686 - t25.0 * t2647 - t26 * t25.1 * t292;
+        let t2733 = t25.0 * t2693 - t26 * t25.1 * t28.1 * t316 + t2696;
+        let t2734 = t2708 - t25.0 * t2704 - t26 * t25.1 * t366;
+        let t2735 = t26 * t25.1 * t427 - t25.0 * t2716 + t2720;
+        let t2736 = t28.0 * t506 - t28.1 * t503;
+        let t2737 = t36.0 * t2736 - t31.1 * t36.1 * t509;
+        let t2738 = t36.1 * t2736 + t31.1 * t36.0 * t509;
+        let t2739 = t40.1 * t2737 - t31.0 * t40.0 * t509;
+        let t2740 = t31.0 * t40.1 * t509 + t40.0 * t2737;
+        let t2741 = t85 * t509;
+        let t2742 = t88 * t2736;
+        let t2743 = t84 * t2736;
+        let t2744 = t93 * t31.1 * t509;
+        let t2745 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t2746 = t2745 * t31.0 * t509;
+        let t2747 = t1683 * t2736;
+        let t2748 = (t92 * t31.0 * t509 - t476 * t2736);
+        let t2749 = t100 * t2737;
+        let t2750 = t103 * t2738;
+        let t2751 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t2752 = t2751 * t31.0 * t509;
+        let t2753 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t2754 = (t479 * t2738 - t481 * t31.0 * t509);
+        let t2755 = t113 * t2738;
+        let t2756 = t482 * t2740;
+        let t2757 = t391 * t2738;
+        let t2758 = (t107 * t2738 + t2756);
+        (
+            t2670,
+            t2671,
+            t2672,
+            t2673,
+            t2674,
+            t2675,
+            t2676,
+            t2677,
+            t2678,
+            t2679,
+            t2680,
+            t2681,
+            t2682,
+            t2683,
+            t2684,
+            t2685,
+            t2686,
+            t2687,
+            t2688,
+            t2689,
+            t2690,
+            t2691,
+            t2692,
+            t2693,
+            t2694,
+            t2695,
+            t2696,
+            t2697,
+            t2698,
+            t2699,
+            t2700,
+            t2701,
+            t2702,
+            t2703,
+            t2704,
+            t2705,
+            t2706,
+            t2707,
+            t2708,
+            t2709,
+            t2710,
+            t2711,
+            t2712,
+            t2713,
+            t2714,
+            t2715,
+            t2716,
+            t2717,
+            t2718,
+            t2719,
+            t2720,
+            t2721,
+            t2722,
+            t2723,
+            t2724,
+            t2725,
+            t2726,
+            t2727,
+            t2728,
+            t2729,
+            t2730,
+            t2731,
+            t2732,
+            t2733,
+            t2734,
+            t2735,
+            t2736,
+            t2737,
+            t2738,
+            t2739,
+            t2740,
+            t2741,
+            t2742,
+            t2743,
+            t2744,
+            t2745,
+            t2746,
+            t2747,
+            t2748,
+            t2749,
+            t2750,
+            t2751,
+            t2752,
+            t2753,
+            t2754,
+            t2755,
+            t2756,
+            t2757,
+            t2758,
+        )
+    };
+    let (
+        t2759,
+        t2760,
+        t2761,
+        t2762,
+        t2763,
+        t2764,
+        t2765,
+        t2766,
+        t2767,
+        t2768,
+        t2769,
+        t2770,
+        t2771,
+        t2772,
+        t2773,
+        t2774,
+        t2775,
+        t2776,
+        t2777,
+        t2778,
+        t2779,
+        t2780,
+        t2781,
+        t2782,
+        t2783,
+        t2784,
+        t2785,
+        t2786,
+        t2787,
+        t2788,
+        t2789,
+        t2790,
+        t2791,
+        t2792,
+        t2793,
+        t2794,
+        t2795,
+        t2796,
+        t2797,
+        t2798,
+        t2799,
+        t2800,
+        t2801,
+        t2802,
+        t2803,
+        t2804,
+        t2805,
+        t2806,
+        t2807,
+        t2808,
+        t2809,
+        t2810,
+        t2811,
+        t2812,
+        t2813,
+        t2814,
+        t2815,
+        t2816,
+        t2817,
+        t2818,
+        t2819,
+        t2820,
+        t2821,
+        t2822,
+        t2823,
+        t2824,
+        t2825,
+        t2826,
+        t2827,
+        t2828,
+        t2829,
+        t2830,
+        t2831,
+        t2832,
+        t2833,
+        t2834,
+        t2835,
+        t2836,
+        t2837,
+        t2838,
+        t2839,
+        t2840,
+        t2841,
+        t2842,
+        t2843,
+        t2844,
+        t2845,
+        t2846,
+        t2847,
+    ) = {
+        let t2759 = (t106 * t2740 + t130 * t2739);
+        let t2760 = nu[1] * t310;
+        let t2761 = nu[1] * t310;
+        let t2762 = t48 * nu[5] * t56 * t203;
+        let t2763 = t154 * nu[5] * t55 * t203;
+        let t2764 = t154 * t28.1 * t28.0 * t635;
+        let t2765 = t48 * t56 * t630;
+        let t2766 = t154 * t55 * t630;
+        let t2767 = t1699 * nu[5] * t28.1 * t28.0 * t200;
+        let t2768 = (t2762 - t2763 - t2764 + t2765 - t2766 + t2767);
+        let t2769 = (t55 * t635 - t56 * t635 + t1698 * nu[5] * t56 * t200
+            - t483 * nu[5] * t55 * t200 - t483 * t28.1 * t28.0 * t630
+            - t483 * nu[5] * t28.1 * t28.0 * t203);
+        let t2770 = t646;
+        let t2771 = t652;
+        let t2772 = t214 * t1320;
+        let t2773 = t2772 - t2768;
+        let t2774 = nu[5] * t28.0 * t202 - nu[5] * t28.1 * t201 - t28.0 * t632
+            - t28.1 * t634;
+        let t2775 = t1321 - t2769;
+        let t2776 = t2762 - t2763 - t2764 + t2765 - t2766 + t2767 - t189 * t1320;
+        let t2777 = t115 * (t2762 - t2763 - t2764 + t2765 - t2766 + t2767 + t2772);
+        let t2778 = t154 * nu[4] * t25.1 * t25.0 * t2655;
+        let t2779 = t115 * t54 * t2776;
+        let t2780 = t48 * nu[4] * t53 * t2647;
+        let t2781 = t154 * nu[4] * t52 * t2647;
+        let t2782 = t154 * t25.1 * t25.0 * t2774;
+        let t2783 = nu[4] * t53 * t2655;
+        let t2784 = nu[4] * t52 * t2655;
+        let t2785 = t25.1 * t25.0 * t2776;
+        let t2786 = t483 * nu[4] * t25.1 * t25.0 * t2647;
+        let t2787 = t54 * t2774;
+        let t2788 = nu[4] * t25.0 * t292;
+        let t2789 = t1322 + t2788;
+        let t2790 = t25.0 * t1320 - nu[4] * t25.1 * t292;
+        let t2791 = (nu[4] * t25.0 * t208 + nu[4] * t25.1 * t2653 + t25.0 * t2775
+            - t25.1 * t646);
+        let t2792 = t490 * t652;
+        let t2793 = t24 * t2790;
+        let t2794 = t115
+            * (t2772 - t2768 + t2777 - t2778 + t2779 - t2780 + t2781 - t2782 - t2792);
+        let t2795 = t22.1 * t2789;
+        let t2796 = t1323 - t1324 - t1325 + t2795;
+        let t2797 = (t115 * t51
+            * (t2777 - t2778 + t2779 - t2780 + t2781 - t2782 - t2792 - t2773)
+            - t154 * nu[3] * t22.1 * t22.0 * t2673 - t48 * nu[3] * t50 * t2669
+            + t154 * nu[3] * t49 * t2669
+            - t154 * t22.1 * t22.0
+                * (t24 * t2789
+                    - ((nu[4] * t25.1 * t208 - nu[4] * t25.0 * t2653 + t25.1 * t2775
+                        + t25.0 * t646))));
+        let t2798 = t2794 - t2797;
+        let t2799 = (t25.0 * t292 * t564 - t306 * t565 + t21 * t2796 + t18 * t2790);
+        let t2800 = t306 * t501;
+        let t2801 = t25.0 * t292 * t501;
+        let t2802 = t2790;
+        let t2803 = t22.1 * t501 * t2667;
+        let t2804 = t22.0 * t501 * t2669;
+        let t2805 = t22.1 * t501 * t2669;
+        let t2806 = t22.0 * t501 * t2652;
+        let t2807 = t22.0 * t25.0 * t292 * t501;
+        let t2808 = t22.1 * t25.0 * t292 * t501;
+        let t2809 = t22.1 * t501 * t2668;
+        let t2810 = nu[3] * t2671;
+        let t2811 = nu[3] * t2664;
+        let t2812 = t22.0 * t501 * t2668;
+        let t2813 = nu[3] * t25.1 * t292;
+        let t2814 = nu[3] * t210;
+        let t2815 = t22.0 * t25.1 * t292 * t501 - t22.1 * t210 * t501
+            - ((t22.1 * t210 * t501 - t22.0 * t25.1 * t292 * t501));
+        let t2816 = t505 * t2646;
+        let t2817 = t503 * t2647;
+        let t2818 = t505 * t2647;
+        let t2819 = t189 * t292 * t503;
+        let t2820 = t210 * t503;
+        let t2821 = t210 * t505;
+        let t2822 = t505 * t2652;
+        let t2823 = t208 * t506;
+        let t2824 = t506 * t2653;
+        let t2825 = t503 * t2652;
+        let t2826 = t292 * t506;
+        let t2827 = t197 * t2736;
+        let t2828 = t200 * t509;
+        let t2829 = t200 * t2736;
+        let t2830 = t198 * t509;
+        let t2831 = t199 * t2736;
+        let t2832 = t199 * t509;
+        let t2833 = t195 * t2736 - t194 * t509 - ((t194 * t509 - t195 * t2736));
+        let t2834 = t31.0 * t167 * t509;
+        let t2835 = t31.1 * t170 * t509;
+        let t2836 = t31.0 * t170 * t509;
+        let t2837 = t31.1 * t168 * t509;
+        let t2838 = t31.1 * t166 * t509;
+        let t2839 = t31.0 * t166 * t509;
+        let t2840 = t31.0 * t169 * t509;
+        let t2841 = t172 * t2736;
+        let t2842 = t171 * t2736;
+        let t2843 = t31.1 * t169 * t509;
+        let t2844 = t161 * t2736;
+        let t2845 = t165 * t2736;
+        let t2846 = t31.0 * t165 * t509 - t31.1 * t161 * t509
+            - ((t31.1 * t161 * t509 - t31.0 * t165 * t509));
+        let t2847 = t495 * t2846;
+        (
+            t2759,
+            t2760,
+            t2761,
+            t2762,
+            t2763,
+            t2764,
+            t2765,
+            t2766,
+            t2767,
+            t2768,
+            t2769,
+            t2770,
+            t2771,
+            t2772,
+            t2773,
+            t2774,
+            t2775,
+            t2776,
+            t2777,
+            t2778,
+            t2779,
+            t2780,
+            t2781,
+            t2782,
+            t2783,
+            t2784,
+            t2785,
+            t2786,
+            t2787,
+            t2788,
+            t2789,
+            t2790,
+            t2791,
+            t2792,
+            t2793,
+            t2794,
+            t2795,
+            t2796,
+            t2797,
+            t2798,
+            t2799,
+            t2800,
+            t2801,
+            t2802,
+            t2803,
+            t2804,
+            t2805,
+            t2806,
+            t2807,
+            t2808,
+            t2809,
+            t2810,
+            t2811,
+            t2812,
+            t2813,
+            t2814,
+            t2815,
+            t2816,
+            t2817,
+            t2818,
+            t2819,
+            t2820,
+            t2821,
+            t2822,
+            t2823,
+            t2824,
+            t2825,
+            t2826,
+            t2827,
+            t2828,
+            t2829,
+            t2830,
+            t2831,
+            t2832,
+            t2833,
+            t2834,
+            t2835,
+            t2836,
+            t2837,
+            t2838,
+            t2839,
+            t2840,
+            t2841,
+            t2842,
+            t2843,
+            t2844,
+            t2845,
+            t2846,
+            t2847,
+        )
+    };
+    let (
+        t2848,
+        t2849,
+        t2850,
+        t2851,
+        t2852,
+        t2853,
+        t2854,
+        t2855,
+        t2856,
+        t2857,
+        t2858,
+        t2859,
+        t2860,
+        t2861,
+        t2862,
+        t2863,
+        t2864,
+        t2865,
+        t2866,
+        t2867,
+        t2868,
+        t2869,
+        t2870,
+        t2871,
+        t2872,
+        t2873,
+        t2874,
+        t2875,
+        t2876,
+        t2877,
+        t2878,
+        t2879,
+        t2880,
+        t2881,
+        t2882,
+        t2883,
+        t2884,
+        t2885,
+        t2886,
+        t2887,
+        t2888,
+        t2889,
+        t2890,
+        t2891,
+        t2892,
+        t2893,
+        t2894,
+        t2895,
+        t2896,
+        t2897,
+        t2898,
+        t2899,
+        t2900,
+        t2901,
+        t2902,
+        t2903,
+        t2904,
+        t2905,
+        t2906,
+        t2907,
+        t2908,
+        t2909,
+        t2910,
+        t2911,
+        t2912,
+        t2913,
+        t2914,
+        t2915,
+        t2916,
+        t2917,
+        t2918,
+        t2919,
+        t2920,
+        t2921,
+        t2922,
+        t2923,
+        t2924,
+        t2925,
+        t2926,
+        t2927,
+        t2928,
+        t2929,
+        t2930,
+        t2931,
+        t2932,
+        t2933,
+        t2934,
+        t2935,
+        t2936,
+    ) = {
+        let t2848 = t146 * t2738;
+        let t2849 = t149 * t2737;
+        let t2850 = t149 * t2738;
+        let t2851 = t147 * t2737;
+        let t2852 = t145 * t2737;
+        let t2853 = t145 * t2738;
+        let t2854 = t148 * t2738;
+        let t2855 = t31.0 * t151 * t509;
+        let t2856 = t31.0 * t150 * t509;
+        let t2857 = t148 * t2737;
+        let t2858 = t31.0 * t143 * t509;
+        let t2859 = t144 * t31.0 * t509;
+        let t2860 = t143 * t2737 + t144 * t2738 + (t143 * t2737 + t160 * t2738);
+        let t2861 = t497 * t2739;
+        let t2862 = t482 * t2739;
+        let t2863 = t125 * t2738;
+        let t2864 = t130 * t2738;
+        let t2865 = t119 * t2740;
+        let t2866 = t2865 - t793 * t2739 - t794 * t2738;
+        let t2867 = t2756 - t2758 - t2864;
+        let t2868 = t2864 + (t2756 - t2758);
+        let t2869 = t106 * t2739 - t107 * t2740 - ((t130 * t2740 - t391 * t2739));
+        let t2870 = t28.0 * t816 - t28.1 * t812;
+        let t2871 = t58 * t509 + t26 * t2736;
+        let t2872 = t31.1 * t2871;
+        let t2873 = t31.0 * t2871 - t31.1 * t822;
+        let t2874 = t31.0 * t822;
+        let t2875 = t2872 + t2874;
+        let t2876 = t36.1 * t2870;
+        let t2877 = t36.1 * t2873 + t36.0 * t2870;
+        let t2878 = t36.0 * t2873;
+        let t2879 = t2876 - t2878;
+        let t2880 = t395 * t31.0 * t509 + t2876 - t2878;
+        let t2881 = t2872 - t395 * t2738 + t2874;
+        let t2882 = t40.1 * t2877 - t40.0 * t2881;
+        let t2883 = t40.1 * t2881 + t40.0 * t2877;
+        let t2884 = t473 * t2870;
+        let t2885 = t476 * t2870;
+        let t2886 = t477 * t2875;
+        let t2887 = t98 * t2875;
+        let t2888 = t479 * t2879;
+        let t2889 = t107 * t2880;
+        let t2890 = t108 * t2882;
+        let t2891 = t391 * t2880;
+        let t2892 = t109 * t2739 + t112 * t2740 - t2755 + t2889 + t482 * t2883;
+        let t2893 = t114 * t2738 - t112 * t2739 - t110 * t2740 + t2890 - t2891;
+        let t2894 = t11 * t2882 - t2758;
+        let t2895 = t11 * t2883;
+        let t2896 = (t108 * t2739 - t2757) + t2895;
+        let t2897 = t11 * t2880;
+        let t2898 = t40.1 * t2892;
+        let t2899 = t40.0 * t2893;
+        let t2900 = t40.1 * t2894;
+        let t2901 = t40.0 * t2896;
+        let t2902 = t40.0 * t2894 - t40.1 * t2896;
+        let t2903 = t2749 + t2750 + t2752 - t2887 + t2888 + t2898 - t2899;
+        let t2904 = t103 * t2737 - t2753 * t31.0 * t509 - t113 * t2739 - t114 * t2740
+            - t99 * t2877 - t480 * t2875 - t106 * t2883 - t130 * t2882 + t39 * t2902
+            + t1820 * t2738;
+        let t2905 = t10 * t2877 - t2754 + t2900 + t2901;
+        let t2906 = (t99 * t2737 + t97 * t31.0 * t509) + t2759 + t10 * t2879 + t2897;
+        let t2907 = t36.1 * t2903;
+        let t2908 = t36.0 * t2904;
+        let t2909 = t36.1 * t2905;
+        let t2910 = t36.0 * t2906;
+        let t2911 = t2746 - t2744 + t2747 - t2885 + t2886 + t2907 - t2908;
+        let t2912 = t104 * t2737 - t8 * t31.1 * t509 - t1685 * t2736 - t105 * t2738
+            - t92 * t2873 + t97 * t2879 + t481 * t2877
+            - ((t40.0 * t2892 + t40.1 * t2893)) + t39 * (t2759 + t2897)
+            + nalgebra::convert::<f64, T>(0.061453970000000004_f64) * t31.0 * t509;
+        let t2913 = t7 * t2873 - t2748 + t2909 - t2910;
+        let t2914 = t561 * t2875 - t477 * t31.1 * t509 - ((t97 * t2738 + t481 * t2737))
+            - t2902;
+        let t2915 = t91 * t31.1 * t509 + t478 * t2870 + (t36.0 * t2905 + t36.1 * t2906);
+        let t2916 = t31.1 * t2911;
+        let t2917 = t31.0 * t2912;
+        let t2918 = t31.1 * t2913;
+        let t2919 = t31.0 * t2913;
+        let t2920 = t31.1 * t2914;
+        let t2921 = t31.0 * t2914;
+        let t2922 = t2919 + t2920;
+        let t2923 = t58 * t2922;
+        let t2924 = t2884 - t2741 - t2742 + t2916 - t2917 - t2923;
+        let t2925 = t538 + t86 * t2736 + t84 * t822
+            - ((t9 * t31.1 * t509 + t1685 * t31.0 * t509 - t1686 * t2736 - t476 * t2873
+                - ((t36.0 * t2903 + t36.1 * t2904)))) + t26 * t2922;
+        let t2926 = t2918 - t847 - t2743 - t2921;
+        let t2927 = t6 * t2870 - t540 + t2915;
+        let t2928 = (t82 * t2736 + t475 * t509) + t2919 + t2920;
+        let t2929 = t28.0 * t890;
+        let t2930 = t28.1 * t2924;
+        let t2931 = t28.1 * t891;
+        let t2932 = t28.0 * t2925;
+        let t2933 = t28.0 * t892;
+        let t2934 = t28.1 * t2926;
+        let t2935 = t28.1 * t893;
+        let t2936 = t28.0 * t2927;
+        (
+            t2848,
+            t2849,
+            t2850,
+            t2851,
+            t2852,
+            t2853,
+            t2854,
+            t2855,
+            t2856,
+            t2857,
+            t2858,
+            t2859,
+            t2860,
+            t2861,
+            t2862,
+            t2863,
+            t2864,
+            t2865,
+            t2866,
+            t2867,
+            t2868,
+            t2869,
+            t2870,
+            t2871,
+            t2872,
+            t2873,
+            t2874,
+            t2875,
+            t2876,
+            t2877,
+            t2878,
+            t2879,
+            t2880,
+            t2881,
+            t2882,
+            t2883,
+            t2884,
+            t2885,
+            t2886,
+            t2887,
+            t2888,
+            t2889,
+            t2890,
+            t2891,
+            t2892,
+            t2893,
+            t2894,
+            t2895,
+            t2896,
+            t2897,
+            t2898,
+            t2899,
+            t2900,
+            t2901,
+            t2902,
+            t2903,
+            t2904,
+            t2905,
+            t2906,
+            t2907,
+            t2908,
+            t2909,
+            t2910,
+            t2911,
+            t2912,
+            t2913,
+            t2914,
+            t2915,
+            t2916,
+            t2917,
+            t2918,
+            t2919,
+            t2920,
+            t2921,
+            t2922,
+            t2923,
+            t2924,
+            t2925,
+            t2926,
+            t2927,
+            t2928,
+            t2929,
+            t2930,
+            t2931,
+            t2932,
+            t2933,
+            t2934,
+            t2935,
+            t2936,
+        )
+    };
+    let (
+        t2937,
+        t2938,
+        t2939,
+        t2940,
+        t2941,
+        t2942,
+        t2943,
+        t2944,
+        t2945,
+        t2946,
+        t2947,
+        t2948,
+        t2949,
+        t2950,
+        t2951,
+        t2952,
+        t2953,
+        t2954,
+        t2955,
+        t2956,
+        t2957,
+        t2958,
+        t2959,
+        t2960,
+        t2961,
+        t2962,
+        t2963,
+        t2964,
+        t2965,
+        t2966,
+        t2967,
+        t2968,
+        t2969,
+        t2970,
+        t2971,
+        t2972,
+        t2973,
+        t2974,
+        t2975,
+        t2976,
+        t2977,
+        t2978,
+        t2979,
+        t2980,
+        t2981,
+        t2982,
+        t2983,
+        t2984,
+        t2985,
+        t2986,
+        t2987,
+        t2988,
+        t2989,
+        t2990,
+        t2991,
+        t2992,
+        t2993,
+        t2994,
+        t2995,
+        t2996,
+        t2997,
+        t2998,
+        t2999,
+        t3000,
+        t3001,
+        t3002,
+        t3003,
+        t3004,
+        t3005,
+        t3006,
+        t3007,
+        t3008,
+        t3009,
+        t3010,
+        t3011,
+        t3012,
+        t3013,
+        t3014,
+        t3015,
+        t3016,
+        t3017,
+        t3018,
+        t3019,
+        t3020,
+        t3021,
+        t3022,
+        t3023,
+        t3024,
+        t3025,
+    ) = {
+        let t2937 = t896 + t897 + t28.0 * t2926 + t28.1 * t2927;
+        let t2938 = t2937;
+        let t2939 = (t894 - t895 + t28.0 * t2924 + t28.1 * t2925);
+        let t2940 = t26 * t2928;
+        let t2941 = t89 * t509 - t90 * t2736 - t82 * t2870 - t475 * t822 + t31.0 * t2911
+            + t31.1 * t2912 - t26 * t2915 + t30 * (t2918 - t2921) + t26 * t2937;
+        let t2942 = t2934 - t2933 + t2935 - t2936;
+        let t2943 = t25.1 * (t2930 - t2929 - t2931 - t2932);
+        let t2944 = t25.0 * t2941;
+        let t2945 = t25.1 * t2942;
+        let t2946 = t25.0 * t2942;
+        let t2947 = t25.1 * t2928;
+        let t2948 = t25.0 * t2928;
+        let t2949 = t2946 + t2947;
+        let t2950 = t23 * t2949;
+        let t2951 = t22.1 * (t2945 - t2948);
+        let t2952 = t22.0 * t2937;
+        let t2953 = t2951 - t2952;
+        let t2954 = t21 * t2953;
+        let t2955 = t18 * t2949;
+        let t2956 = t2800 - t2802 - t2949;
+        let t2957 = t2800 - t2802 + t2946 + t2947;
+        let t2958 = t1323 - t1324 - t1325 + t2795 + t2801 + t2951 - t2952;
+        let t2959 = t1323 - t1324 - t1325 + t2795 + t2801 - t2953;
+        let t2960 = t22.1 * t25.0 * t292 * t805;
+        let t2961 = t22.0 * t25.0 * t292 * t805;
+        let t2962 = t25.1 * t292 * t807;
+        let t2963 = t210 * t807;
+        let t2964 = t115 * t22.0
+            * (t2784 - t2783 + t2785 + t2786 + t2787 - t2803 - t2804 - t2809 + t2810
+                - t2939 + t2940 - t2960 + t2962)
+            + t115 * t22.1
+                * (t2793 - t2791 + t2805 - t2806 + t2811 + t2812 + t2943 - t2944 - t2950
+                    + t2961 - t2963);
+        let t2965 = t115 * t22.1 * (t2813 - t2771 - t2807 - t2938)
+            - t491 * t22.0 * (t1322 + t2788 - t2808 - t2814 + t2945 - t2948);
+        let t2966 = t115 * t22.1 * (t2813 - t2771 + (t2807 + t2938))
+            - t491 * t22.0 * (t1322 + t2788 - t2814 - ((t2945 - t2808 - t2948)));
+        let t2967 = (t115 * t22.0
+            * (t2784 - t2783 + t2785 + t2786 + t2787 - t2809 + t2810 + t2962
+                - ((t2940 - t2803 - t2804 - t2939 - t2960)))
+            + t115 * t22.1
+                * (t2793 - t2791 + t2811 + t2812 - t2963
+                    - ((t2805 - t2806 + t2943 - t2944 - t2950 + t2961))));
+        let t2968 = t210 * t812;
+        let t2969 = t210 * t814;
+        let t2970 = t22.0 * t292 * t805;
+        let t2971 = t2941;
+        let t2972 = t2928;
+        let t2973 = t1321 - t2769 + t2816 + t2817 - t2822 + t2823 - t2968 + t2970
+            - t2971;
+        let t2974 = t1321 - t2769 - t2822 + t2823 + t2970
+            - ((t2816 + t2817 - t2968 - t2971));
+        let t2975 = t2819 - t2770 - t2818 + t2824 + t2825 - t2929 + t2930 - t2931 - t2932
+            - t2969;
+        let t2976 = t2824 - t2770 + t2825
+            - ((t2819 - t2818 - t2929 + t2930 - t2931 - t2932 - t2969));
+        let t2977 = t2820 + t2826 - t2972;
+        let t2978 = t2826 - ((t2820 - t2972));
+        let t2979 = t653 - t1317 - t1318 - t1319 + t2821 - t2933 + t2934 + t2935 - t2936;
+        let t2980 = t653 - t1317 - t1318 - t1319
+            - ((t2821 - t2933 + t2934 + t2935 - t2936));
+        let t2981 = t115 * t25.1 * t2977 - t491 * t25.0 * t2979;
+        let t2982 = t115 * t25.0 * t2977 + t115 * t25.1 * t2979;
+        let t2983 = t115 * t25.1 * t2978 - t491 * t25.0 * t2980;
+        let t2984 = t115 * t25.0 * t2978 + t115 * t25.1 * t2980;
+        let t2985 = t22.0 * (t115 * t25.1 * t2973 - t491 * t25.0 * t2975 - t23 * t2982)
+            - t491 * t22.1 * t2773;
+        let t2986 = t22.1 * t2981 - t22.0 * t292 * t503;
+        let t2987 = (t22.0 * (t115 * t25.1 * t2974 - t491 * t25.0 * t2976 - t23 * t2984)
+            - t491 * t22.1
+                * (t2772 - t2768 - t208 * t503 - t505 * t2653 - t292 * t812
+                    - ((t505 * t2653 + t208 * t503 + t292 * t812))));
+        let t2988 = t196 * t2870;
+        let t2989 = t2925;
+        let t2990 = t2827 - t986 + t2828 + t2831 - t2989;
+        let t2991 = t2831 - ((t2827 - t986 + t2828 - t2989));
+        let t2992 = t2829 - t2741 - t2742 + t2830 + t2832 + t2884 + t2916 - t2917 - t2923
+            + t2988;
+        let t2993 = t2832
+            - ((t2829 - t2741 - t2742 + t2830 + t2884 + t2916 - t2917 - t2923 + t2988));
+        let t2994 = t740 + t193 * t2870 - t2927;
+        let t2995 = t2918 - t2743 - t196 * t2736 - t2921 + t748 * t822;
+        let t2996 = t115 * t28.1 * t2990 - t491 * t28.0 * t992 - t491 * t28.1 * t994
+            - t491 * t28.0 * t2992;
+        let t2997 = t115 * t28.1 * t2994 - t491 * t28.0 * t996 - t491 * t28.1 * t999
+            - t491 * t28.0 * t2995;
+        let t2998 = t1004 - t1005 + t115 * t28.0 * t2994 + t115 * t28.1 * t2995;
+        let t2999 = t495 * t2833
+            - ((t1001 - t1002 + t115 * t28.0 * t2990 + t115 * t28.1 * t2992));
+        let t3000 = t115 * t28.1 * t2991 - t491 * t28.0 * t993 - t491 * t28.1 * t995
+            - t491 * t28.0 * t2993;
+        let t3001 = t1011 - t1012 + t115 * t28.0 * t2991 + t115 * t28.1 * t2993;
+        let t3002 = t491 * t28.0 * t997 - t491 * t28.1 * t2994 - t491 * t28.1 * t1000
+            + t115 * t28.0 * t2995;
+        let t3003 = t1015 + t1016 + t491 * t28.0 * t2994 + t491 * t28.1 * t2995;
+        let t3004 = t115
+            * (t195 * t2870 - t202 * t509 - t201 * t2736 - t194 * t822
+                - ((t201 * t2736 + t202 * t509 + t194 * t822 - t195 * t2870)))
+            - t26 * t3003;
+        let t3005 = t25.1 * t2997 - t491 * t25.0 * t2833;
+        let t3006 = t115 * t25.1 * t2833 + t25.0 * t2997;
+        let t3007 = t22.0 * (t25.1 * t2996 - t27 * t25.0 * t2998 - t23 * t3006)
+            - t22.1 * t2999;
+        let t3008 = t22.1 * t3005 - t22.0 * t2998;
+        let t3009 = t22.1 * t25.1 * t3002 + t22.0 * t3003;
+        let t3010 = (t22.0 * (t25.1 * t3000 - t25.0 * t3004 - t23 * t25.0 * t3002)
+            + t22.1 * t3001);
+        let t3011 = t166 * t2873;
+        let t3012 = t166 * t2875;
+        let t3013 = t164 * t2875;
+        let t3014 = t161 * t2870;
+        let t3015 = t165 * t2870;
+        let t3016 = t2912;
+        let t3017 = t2914;
+        let t3018 = t2834 + t2835 + t2840 + t2841 - t3011 + t3014 - t3016;
+        let t3019 = t2840 + t2841 + t3014 - ((t2834 + t2835 - t3011 - t3016));
+        let t3020 = t2746 - t2744 + t2747 + t2836 + t2837 + t2842 + t2843 - t2885 + t2886
+            + t2907 - t2908 - t3012 + t3015;
+        let t3021 = t2842 + t2843 + t3015
+            - ((t2746 - t2744 + t2747 + t2836 + t2837 - t2885 + t2886 + t2907 - t2908
+                - t3012));
+        let t3022 = t2844 - t2838 + t3013 - t3017;
+        let t3023 = t2844 - ((t3013 - t2838 - t3017));
+        let t3024 = t496 * t2873;
+        let t3025 = t2839 - t2748 + t2845 + t2909 - t2910 - t3024;
+        (
+            t2937,
+            t2938,
+            t2939,
+            t2940,
+            t2941,
+            t2942,
+            t2943,
+            t2944,
+            t2945,
+            t2946,
+            t2947,
+            t2948,
+            t2949,
+            t2950,
+            t2951,
+            t2952,
+            t2953,
+            t2954,
+            t2955,
+            t2956,
+            t2957,
+            t2958,
+            t2959,
+            t2960,
+            t2961,
+            t2962,
+            t2963,
+            t2964,
+            t2965,
+            t2966,
+            t2967,
+            t2968,
+            t2969,
+            t2970,
+            t2971,
+            t2972,
+            t2973,
+            t2974,
+            t2975,
+            t2976,
+            t2977,
+            t2978,
+            t2979,
+            t2980,
+            t2981,
+            t2982,
+            t2983,
+            t2984,
+            t2985,
+            t2986,
+            t2987,
+            t2988,
+            t2989,
+            t2990,
+            t2991,
+            t2992,
+            t2993,
+            t2994,
+            t2995,
+            t2996,
+            t2997,
+            t2998,
+            t2999,
+            t3000,
+            t3001,
+            t3002,
+            t3003,
+            t3004,
+            t3005,
+            t3006,
+            t3007,
+            t3008,
+            t3009,
+            t3010,
+            t3011,
+            t3012,
+            t3013,
+            t3014,
+            t3015,
+            t3016,
+            t3017,
+            t3018,
+            t3019,
+            t3020,
+            t3021,
+            t3022,
+            t3023,
+            t3024,
+            t3025,
+        )
+    };
+    let (
+        t3026,
+        t3027,
+        t3028,
+        t3029,
+        t3030,
+        t3031,
+        t3032,
+        t3033,
+        t3034,
+        t3035,
+        t3036,
+        t3037,
+        t3038,
+        t3039,
+        t3040,
+        t3041,
+        t3042,
+        t3043,
+        t3044,
+        t3045,
+        t3046,
+        t3047,
+        t3048,
+        t3049,
+        t3050,
+        t3051,
+        t3052,
+        t3053,
+        t3054,
+        t3055,
+        t3056,
+        t3057,
+        t3058,
+        t3059,
+        t3060,
+        t3061,
+        t3062,
+        t3063,
+        t3064,
+        t3065,
+        t3066,
+        t3067,
+        t3068,
+        t3069,
+        t3070,
+        t3071,
+        t3072,
+        t3073,
+        t3074,
+        t3075,
+        t3076,
+        t3077,
+        t3078,
+        t3079,
+        t3080,
+        t3081,
+        t3082,
+        t3083,
+        t3084,
+        t3085,
+        t3086,
+        t3087,
+        t3088,
+        t3089,
+        t3090,
+        t3091,
+        t3092,
+        t3093,
+        t3094,
+        t3095,
+        t3096,
+        t3097,
+        t3098,
+        t3099,
+        t3100,
+        t3101,
+        t3102,
+        t3103,
+        t3104,
+        t3105,
+        t3106,
+        t3107,
+        t3108,
+        t3109,
+        t3110,
+        t3111,
+        t3112,
+        t3113,
+        t3114,
+    ) = {
+        let t3026 = t2845 - ((t2839 - t2748 + t2909 - t2910 - t3024));
+        let t3027 = t115 * t31.0 * t3018;
+        let t3028 = t115 * t31.1 * t3020;
+        let t3029 = t115 * t31.1 * t3022 - t491 * t31.0 * t3025;
+        let t3030 = t115 * t31.0 * t3022 + t115 * t31.1 * t3025;
+        let t3031 = t30 * t3029;
+        let t3032 = t115 * t31.1 * t3018 - t491 * t31.0 * t3020 - t58 * t3030;
+        let t3033 = t115 * t31.0 * t3019;
+        let t3034 = t115 * t31.1 * t3021;
+        let t3035 = t115 * t31.1 * t3023 - t491 * t31.0 * t3026;
+        let t3036 = t115 * t31.0 * t3023 + t115 * t31.1 * t3026;
+        let t3037 = t26 * t3036;
+        let t3038 = t30 * t3035;
+        let t3039 = t115 * t31.1 * t3019 - t491 * t31.0 * t3021 - t58 * t3036;
+        let t3040 = t3037
+            - t491
+                * (t31.0 * t171 * t509 - t31.1 * t172 * t509 + t161 * t2873
+                    + t165 * t2875
+                    - ((t31.1 * t172 * t509 - t31.0 * t171 * t509 - t161 * t2873
+                        - t165 * t2875)));
+        let t3041 = t28.1 * t3032 - t28.0 * t1063 - t28.1 * t1064 - t27 * t28.0 * t3030;
+        let t3042 = t115 * t28.1 * t765 + t115 * t28.0 * t2846 - t28.0 * t1059
+            + t28.1 * t3029;
+        let t3043 = t767 + t1080 - t491 * t28.1 * t2846 + t28.0 * t3029;
+        let t3044 = t2847 + t3027 + t3028 + t3031 + t26 * t3043;
+        let t3045 = t26 * t3030
+            - ((t1077 - t1078 + t28.0 * t3032 + t26 * t28.1 * t3030));
+        let t3046 = t28.1 * t3039 - t28.0 * t1075 - t28.1 * t1076 - t28.0 * t3040;
+        let t3047 = (t1086 - t1087 + t28.0 * t3039 + t28.1 * t3040);
+        let t3048 = t3033 + t3034 + t3038 + t26 * t28.1 * t1071 + t26 * t28.0 * t3035;
+        let t3049 = t28.0 * t316 * t814;
+        let t3050 = t25.1 * t3042 - t25.0 * t3030;
+        let t3051 = t25.0 * t3042 + t25.1 * t3030;
+        let t3052 = t25.1 * t28.1 * t3035 - t25.1 * t28.0 * t1071 - t25.0 * t3036;
+        let t3053 = t25.0 * t28.1 * t3035 - t25.0 * t28.0 * t1071 + t25.1 * t3036;
+        let t3054 = t22.0 * t25.1 * t28.0 * t316 * t805;
+        let t3055 = t22.1 * t28.1 * t316 * t805;
+        let t3056 = t22.0 * (t25.1 * t3041 - t25.0 * t3044 - t23 * t3051)
+            - t22.1 * t3045;
+        let t3057 = t22.1 * t3050 - t22.0 * t3043;
+        let t3058 = t22.1 * t3052 - t22.0 * t28.1 * t1071 - t22.0 * t28.0 * t3035;
+        let t3059 = (t22.0 * (t25.1 * t3046 - t25.0 * t3048 - t23 * t3053)
+            - t22.1 * (t3037 - t3047));
+        let t3060 = t807 * t2699;
+        let t3061 = t25.0 * t28.0 * t316 * t805;
+        let t3062 = nu[0] * t2701;
+        let t3063 = t145 * t2877;
+        let t3064 = t145 * t2879;
+        let t3065 = t142 * t2879;
+        let t3066 = t143 * t2875;
+        let t3067 = t2904;
+        let t3068 = t2906;
+        let t3069 = t2848 - t2849 + t2854 + t2855 - t3063 - t3066 - t3067;
+        let t3070 = t2854 + t2855 - t3066 - ((t2848 - t2849 - t3063 - t3067));
+        let t3071 = t2749 + t2750 + t2752 + t2850 - t2851 + t2856 - t2857 + t2888 + t2898
+            - t2899 - t3064 - t482 * t2875;
+        let t3072 = t2856 - t2857 - t160 * t2875
+            - ((t2749 + t2750 + t2752 + t2850 - t2851 - t2887 + t2888 + t2898 - t2899
+                - t3064));
+        let t3073 = t143 * t2877 - t151 * t2737 - t150 * t2738 + t144 * t2879
+            - ((t150 * t2738 + t151 * t2737 - t143 * t2877 - t160 * t2879));
+        let t3074 = t2852 - t2858 + t3065 - t3068;
+        let t3075 = t2858 + (t2852 + t3065 - t3068);
+        let t3076 = t498 * t2877;
+        let t3077 = t2853 - t2754 - t2859 + t2900 + t2901 - t3076;
+        let t3078 = t2859 + (t2853 - t2754 + t2900 + t2901 - t3076);
+        let t3079 = t115 * t36.0 * t3069;
+        let t3080 = t115 * t36.1 * t3071;
+        let t3081 = t115 * t36.1 * t3069 - t491 * t36.0 * t3071;
+        let t3082 = t115 * t36.1 * t3074 - t491 * t36.0 * t3077;
+        let t3083 = t115 * t36.0 * t3074 + t115 * t36.1 * t3077;
+        let t3084 = t115 * t36.0 * t3070;
+        let t3085 = t115 * t36.1 * t3072;
+        let t3086 = t115 * t36.1 * t3070 - t491 * t36.0 * t3072;
+        let t3087 = t491 * t36.0 * t3078 - t115 * t36.1 * t3075;
+        let t3088 = t115 * t36.0 * t3075 + t115 * t36.1 * t3078;
+        let t3089 = t31.0 * t3081;
+        let t3090 = t31.1 * t3082 - t491 * t31.0 * t2860;
+        let t3091 = t115 * t31.1 * t2860 + t31.0 * t3082;
+        let t3092 = t26 * t3091;
+        let t3093 = t27 * t3083;
+        let t3094 = t30 * t3090;
+        let t3095 = t31.1 * t3081 - t58 * t3091;
+        let t3096 = t3079 + t3080 + t3092;
+        let t3097 = t31.0 * t3086;
+        let t3098 = t115 * t31.1 * t3073;
+        let t3099 = t26 * t31.0 * t3087;
+        let t3100 = t27 * t3088;
+        let t3101 = t30 * t31.1 * t3087;
+        let t3102 = t31.1 * t3086 - t491 * t31.0 * t3073 - t58 * t31.0 * t3087;
+        let t3103 = t3084 + t3085 + t3099;
+        let t3104 = t161 * t822;
+        let t3105 = t28.1 * t3095 - t28.0 * t1154 - t28.1 * t1155 - t28.0 * t3096;
+        let t3106 = t28.1 * t3090 - t28.0 * t1149 - t28.1 * t1136 - t28.0 * t3083;
+        let t3107 = t1169 - t1170 + t28.0 * t3090 + t28.1 * t3083;
+        let t3108 = t3089 - t3093 + t3094 + t26 * t3107;
+        let t3109 = t3092 - ((t1166 - t1167 + t28.0 * t3095 + t28.1 * t3096));
+        let t3110 = t28.1 * t3102 - t28.0 * t1164 - t28.1 * t1165 - t28.0 * t3103;
+        let t3111 = t28.1 * t31.1 * t3087 - t28.0 * t31.1 * t1144 + t28.1 * t1145
+            + t28.0 * t3088;
+        let t3112 = t1179 + t1180 + t28.0 * t31.1 * t3087 - t28.1 * t3088;
+        let t3113 = (t1176 - t1177 + t28.0 * t3102 + t28.1 * t3103);
+        let t3114 = t3097 + t3098 + t3100 + t3101 + t26 * t3112;
+        (
+            t3026,
+            t3027,
+            t3028,
+            t3029,
+            t3030,
+            t3031,
+            t3032,
+            t3033,
+            t3034,
+            t3035,
+            t3036,
+            t3037,
+            t3038,
+            t3039,
+            t3040,
+            t3041,
+            t3042,
+            t3043,
+            t3044,
+            t3045,
+            t3046,
+            t3047,
+            t3048,
+            t3049,
+            t3050,
+            t3051,
+            t3052,
+            t3053,
+            t3054,
+            t3055,
+            t3056,
+            t3057,
+            t3058,
+            t3059,
+            t3060,
+            t3061,
+            t3062,
+            t3063,
+            t3064,
+            t3065,
+            t3066,
+            t3067,
+            t3068,
+            t3069,
+            t3070,
+            t3071,
+            t3072,
+            t3073,
+            t3074,
+            t3075,
+            t3076,
+            t3077,
+            t3078,
+            t3079,
+            t3080,
+            t3081,
+            t3082,
+            t3083,
+            t3084,
+            t3085,
+            t3086,
+            t3087,
+            t3088,
+            t3089,
+            t3090,
+            t3091,
+            t3092,
+            t3093,
+            t3094,
+            t3095,
+            t3096,
+            t3097,
+            t3098,
+            t3099,
+            t3100,
+            t3101,
+            t3102,
+            t3103,
+            t3104,
+            t3105,
+            t3106,
+            t3107,
+            t3108,
+            t3109,
+            t3110,
+            t3111,
+            t3112,
+            t3113,
+            t3114,
+        )
+    };
+    let (
+        t3115,
+        t3116,
+        t3117,
+        t3118,
+        t3119,
+        t3120,
+        t3121,
+        t3122,
+        t3123,
+        t3124,
+        t3125,
+        t3126,
+        t3127,
+        t3128,
+        t3129,
+        t3130,
+        t3131,
+        t3132,
+        t3133,
+        t3134,
+        t3135,
+        t3136,
+        t3137,
+        t3138,
+        t3139,
+        t3140,
+        t3141,
+        t3142,
+        t3143,
+        t3144,
+        t3145,
+        t3146,
+        t3147,
+        t3148,
+        t3149,
+        t3150,
+        t3151,
+        t3152,
+        t3153,
+        t3154,
+        t3155,
+        t3156,
+        t3157,
+        t3158,
+        t3159,
+        t3160,
+        t3161,
+        t3162,
+        t3163,
+        t3164,
+        t3165,
+        t3166,
+        t3167,
+        t3168,
+        t3169,
+        t3170,
+        t3171,
+        t3172,
+        t3173,
+        t3174,
+        t3175,
+        t3176,
+        t3177,
+        t3178,
+        t3179,
+        t3180,
+        t3181,
+        t3182,
+        t3183,
+        t3184,
+        t3185,
+        t3186,
+        t3187,
+        t3188,
+        t3189,
+        t3190,
+        t3191,
+        t3192,
+        t3193,
+        t3194,
+        t3195,
+        t3196,
+        t3197,
+        t3198,
+        t3199,
+        t3200,
+        t3201,
+        t3202,
+        t3203,
+    ) = {
+        let t3115 = t814 * t2706;
+        let t3116 = t25.1 * t3106 - t25.0 * t3091;
+        let t3117 = t25.0 * t3106 + t25.1 * t3091;
+        let t3118 = t25.1 * t3111 - t25.0 * t31.0 * t3087;
+        let t3119 = t25.0 * t3111 + t25.1 * t31.0 * t3087;
+        let t3120 = t22.0 * t25.1 * t805 * t2706;
+        let t3121 = t22.1 * t366 * t805;
+        let t3122 = t22.0 * (t25.1 * t3105 - t25.0 * t3108 - t23 * t3117)
+            - t22.1 * t3109;
+        let t3123 = t22.1 * t3116 - t22.0 * t3107;
+        let t3124 = t22.1 * t3118 - t22.0 * t3112;
+        let t3125 = (t22.0 * (t25.1 * t3110 - t25.0 * t3114 - t23 * t3119)
+            - t22.1 * (t3099 - t3113));
+        let t3126 = t807 * t2711;
+        let t3127 = t25.0 * t805 * t2706;
+        let t3128 = nu[0] * t2713;
+        let t3129 = t2893;
+        let t3130 = t2896;
+        let t3131 = t2861 - t2863 - t791 * t2740 + t2890 - t2891 - t3129;
+        let t3132 = t111 * t2740 + t2863 + t2891
+            + (t2861 - t109 * t2740 + t2890 - t3129);
+        let t3133 = t2755 + t499 * t2739 + t130 * t2880
+            + (t117 * t2739 - t2755 + t2865 + t2889);
+        let t3134 = t3130 - t2757 - t2862 - t2895;
+        let t3135 = t2757 + (t3130 - t2862 - t2895);
+        let t3136 = t115 * t40.1 * t3131 - t491 * t40.0 * t2866;
+        let t3137 = t115 * t40.1 * t3134 - t491 * t40.0 * t2867;
+        let t3138 = t115 * t40.1 * t2867 + t115 * t40.0 * t3134;
+        let t3139 = t5 * t2869 - ((t115 * t40.1 * t2866 + t115 * t40.0 * t3131));
+        let t3140 = t491 * t40.0 * t3133 - t115 * t40.1 * t3132;
+        let t3141 = t115 * t40.0 * t3132 + t115 * t40.1 * t3133;
+        let t3142 = t491 * t40.0 * t2868 - t115 * t40.1 * t3135;
+        let t3143 = t115 * t40.1 * t2868 + t115 * t40.0 * t3135;
+        let t3144 = t115
+            * (t114 * t2739 - t487 * t2740 - t107 * t2883 + t106 * t2882
+                - ((t113 * t2740 - t125 * t2739 - t391 * t2882 + t130 * t2883)))
+            - t39 * t3143;
+        let t3145 = t36.0 * t3136;
+        let t3146 = t39 * t36.1 * t3138;
+        let t3147 = t36.1 * t3136 - t395 * t36.0 * t3138;
+        let t3148 = t36.1 * t3137 - t491 * t36.0 * t2869;
+        let t3149 = t115 * t36.1 * t2869 + t36.0 * t3137;
+        let t3150 = t36.0 * t3140;
+        let t3151 = t36.1 * t3144;
+        let t3152 = t36.1 * t3140 - t36.0 * t3144;
+        let t3153 = t31.0 * t3147;
+        let t3154 = t31.1 * t3139;
+        let t3155 = t31.1 * t3148 + t31.0 * t3138;
+        let t3156 = t31.0 * t3148 - t31.1 * t3138;
+        let t3157 = t26 * t3156;
+        let t3158 = t27 * t3149;
+        let t3159 = t30 * t3155;
+        let t3160 = t31.1 * t3147 - t31.0 * t3139 - t58 * t3156;
+        let t3161 = t3145 + t3146 + t3157;
+        let t3162 = t31.0 * t3152;
+        let t3163 = t31.1 * t3141;
+        let t3164 = t31.1 * t36.1 * t3142 - t31.0 * t3143;
+        let t3165 = t31.0 * t36.1 * t3142 + t31.1 * t3143;
+        let t3166 = t26 * t3165;
+        let t3167 = t27 * t36.0 * t3142;
+        let t3168 = t30 * t3164;
+        let t3169 = t31.1 * t3152 - t31.0 * t3141 - t58 * t3165;
+        let t3170 = t3150 + t3151 + t3166;
+        let t3171 = t36.0 * t394 * t822;
+        let t3172 = t28.1 * t3160 - t28.0 * t1253 - t28.1 * t1254 - t28.0 * t3161;
+        let t3173 = t28.1 * t3155 - t28.0 * t1248 - t28.1 * t1236 - t28.0 * t3149;
+        let t3174 = t1271 - t1272 + t28.0 * t3155 + t28.1 * t3149;
+        let t3175 = t3153 + t3154 - t3158 + t3159 + t26 * t3174;
+        let t3176 = t3157 - ((t1268 - t1269 + t28.0 * t3160 + t28.1 * t3161));
+        let t3177 = t28.1 * t3169 - t28.0 * t1266 - t28.1 * t1267 - t28.0 * t3170;
+        let t3178 = t28.1 * t3164 - t28.0 * t1261 - t28.1 * t36.0 * t1226
+            - t28.0 * t36.0 * t3142;
+        let t3179 = t1281 - t1282 + t28.0 * t3164 + t28.1 * t36.0 * t3142;
+        let t3180 = (t1278 - t1279 + t28.0 * t3169 + t28.1 * t3170);
+        let t3181 = t3162 + t3163 - t3167 + t3168 + t26 * t3179;
+        let t3182 = t814 * t2718;
+        let t3183 = t25.1 * t3173 - t25.0 * t3156;
+        let t3184 = t25.0 * t3173 + t25.1 * t3156;
+        let t3185 = t25.1 * t3178 - t25.0 * t3165;
+        let t3186 = t25.0 * t3178 + t25.1 * t3165;
+        let t3187 = t22.0 * t25.1 * t805 * t2718;
+        let t3188 = t22.1 * t427 * t805;
+        let t3189 = t22.0 * (t25.1 * t3172 - t25.0 * t3175 - t23 * t3184)
+            - t22.1 * t3176;
+        let t3190 = t22.1 * t3183 - t22.0 * t3174;
+        let t3191 = t22.1 * t3185 - t22.0 * t3179;
+        let t3192 = (t22.0 * (t25.1 * t3177 - t25.0 * t3181 - t23 * t3186)
+            - t22.1 * (t3166 - t3180));
+        let t3193 = t807 * t2723;
+        let t3194 = t25.0 * t805 * t2718;
+        let t3195 = nu[0] * t2725;
+        let t3196 = nu[1] * t2701;
+        let t3197 = nu[1] * t2713;
+        let t3198 = nu[1] * t2725;
+        let t3199 = a[0] * t2700;
+        let t3200 = a[0] * t2712;
+        let t3201 = a[0] * t2724;
+        let t3202 = t154 * t31.1 * t31.0 * t173;
+        let t3203 = t48 * t60 * t170;
+        (
+            t3115,
+            t3116,
+            t3117,
+            t3118,
+            t3119,
+            t3120,
+            t3121,
+            t3122,
+            t3123,
+            t3124,
+            t3125,
+            t3126,
+            t3127,
+            t3128,
+            t3129,
+            t3130,
+            t3131,
+            t3132,
+            t3133,
+            t3134,
+            t3135,
+            t3136,
+            t3137,
+            t3138,
+            t3139,
+            t3140,
+            t3141,
+            t3142,
+            t3143,
+            t3144,
+            t3145,
+            t3146,
+            t3147,
+            t3148,
+            t3149,
+            t3150,
+            t3151,
+            t3152,
+            t3153,
+            t3154,
+            t3155,
+            t3156,
+            t3157,
+            t3158,
+            t3159,
+            t3160,
+            t3161,
+            t3162,
+            t3163,
+            t3164,
+            t3165,
+            t3166,
+            t3167,
+            t3168,
+            t3169,
+            t3170,
+            t3171,
+            t3172,
+            t3173,
+            t3174,
+            t3175,
+            t3176,
+            t3177,
+            t3178,
+            t3179,
+            t3180,
+            t3181,
+            t3182,
+            t3183,
+            t3184,
+            t3185,
+            t3186,
+            t3187,
+            t3188,
+            t3189,
+            t3190,
+            t3191,
+            t3192,
+            t3193,
+            t3194,
+            t3195,
+            t3196,
+            t3197,
+            t3198,
+            t3199,
+            t3200,
+            t3201,
+            t3202,
+            t3203,
+        )
+    };
+    let (
+        t3204,
+        t3205,
+        t3206,
+        t3207,
+        t3208,
+        t3209,
+        t3210,
+        t3211,
+        t3212,
+        t3213,
+        t3214,
+        t3215,
+        t3216,
+        t3217,
+        t3218,
+        t3219,
+        t3220,
+        t3221,
+        t3222,
+        t3223,
+        t3224,
+        t3225,
+        t3226,
+        t3227,
+        t3228,
+        t3229,
+        t3230,
+        t3231,
+        t3232,
+        t3233,
+        t3234,
+        t3235,
+        t3236,
+        t3237,
+        t3238,
+        t3239,
+        t3240,
+        t3241,
+        t3242,
+        t3243,
+        t3244,
+        t3245,
+        t3246,
+        t3247,
+        t3248,
+        t3249,
+        t3250,
+        t3251,
+        t3252,
+        t3253,
+        t3254,
+        t3255,
+        t3256,
+        t3257,
+        t3258,
+        t3259,
+        t3260,
+        t3261,
+        t3262,
+        t3263,
+        t3264,
+        t3265,
+        t3266,
+        t3267,
+        t3268,
+        t3269,
+        t3270,
+        t3271,
+        t3272,
+        t3273,
+        t3274,
+        t3275,
+        t3276,
+        t3277,
+        t3278,
+        t3279,
+        t3280,
+        t3281,
+        t3282,
+        t3283,
+        t3284,
+        t3285,
+        t3286,
+        t3287,
+        t3288,
+        t3289,
+        t3290,
+        t3291,
+        t3292,
+    ) = {
+        let t3204 = t154 * t59 * t170;
+        let t3205 = t3203 - t3202 - t3204;
+        let t3206 = t60 * t173;
+        let t3207 = t59 * t173;
+        let t3208 = t483 * t31.1 * t31.0 * t170;
+        let t3209 = t31.0 * t171 - t31.1 * t172;
+        let t3210 = t3205;
+        let t3211 = t189 * t316;
+        let t3212 = t3211 - t3210;
+        let t3213 = t319 + t3209;
+        let t3214 = t318 + t3207 - t3206 - t3208;
+        let t3215 = t186 + t191;
+        let t3216 = t214 * t316;
+        let t3217 = t3205 - t3216;
+        let t3218 = t115 * (t3205 + t3211);
+        let t3219 = t154 * t28.1 * t28.0 * t3213;
+        let t3220 = t115 * t57 * t3217 + t3219;
+        let t3221 = t57 * t3213;
+        let t3222 = t28.1 * t3215;
+        let t3223 = t28.0 * t3215;
+        let t3224 = t28.1 * t3214 - t3223;
+        let t3225 = t28.0 * t3214 + t3222;
+        let t3226 = t3218 + t3220;
+        let t3227 = t3220;
+        let t3228 = t214 * t28.1 * t316;
+        let t3229 = t3212 - t3228;
+        let t3230 = t3218 - t3227 - t3228;
+        let t3231 = t3224 - t317;
+        let t3232 = t325 + (t28.1 * t28.0 * t3217 - t3221);
+        let t3233 = t3226 - t3229;
+        let t3234 = t115 * (t3226 + t3229);
+        let t3235 = t115 * t54 * t3233 - t154 * t25.1 * t25.0 * t3231;
+        let t3236 = t25.0 * t3232;
+        let t3237 = t25.1 * t3225;
+        let t3238 = t25.0 * t3225 - t25.1 * t3232;
+        let t3239 = t3235;
+        let t3240 = t25.1 * t25.0 * t3233 + t54 * t3231;
+        let t3241 = t490 * t28.0 * t316;
+        let t3242 = t3234 + t3235 + t3241;
+        let t3243 = t3234 - t3239 + t3241;
+        let t3244 = t335 + t3238;
+        let t3245 = t24 * t333;
+        let t3246 = (t3236 + t3237) + t3245;
+        let t3247 = t3242 - t3230;
+        let t3248 = t115 * (t3230 + t3242);
+        let t3249 = t22.0 * t3240 + t22.1 * t3246;
+        let t3250 = (t115 * t51 * t3247 + t154 * t22.1 * t22.0 * t3244);
+        let t3251 = t12 * t345;
+        let t3252 = t21 * t341;
+        let t3253 = t1371 + t3252;
+        let t3254 = t1640 - t3249;
+        let t3255 = t334 + t3238;
+        let t3256 = t22.0 * t3255 - t22.1 * t3230;
+        let t3257 = t2152 - t3256;
+        let t3258 = t3212 - t2694;
+        let t3259 = t25.1 * t3224 - t25.0 * t3258 - t2695;
+        let t3260 = t22.0 * t3259 + t22.1 * t3225;
+        let t3261 = t2702 - t3260;
+        let t3262 = t31.0 * t165 - t31.1 * t161;
+        let t3263 = t30 * t3262;
+        let t3264 = t58 * t316 + t3209;
+        let t3265 = t27 * t28.0 * t316 + t28.1 * t3264;
+        let t3266 = t3263 - t180 + t26 * t28.0 * t3262;
+        let t3267 = t26 * t316 + (t28.0 * t3264 - t2694);
+        let t3268 = t25.1 * t28.1 * t3262 + t25.0 * t316;
+        let t3269 = t25.0 * t28.1 * t3262 - t25.1 * t316;
+        let t3270 = t25.1 * t3265 - t25.0 * t3266 - t23 * t3269;
+        let t3271 = t22.0 * t3270 + t22.1 * t3267;
+        let t3272 = t22.1 * t3268 - t22.0 * t28.0 * t3262;
+        let t3273 = t18 * t3272 - t21 * t3269;
+        let t3274 = t21 * t3272 + t18 * t3269;
+        let t3275 = t16 * t3274 - t3271;
+        let t3276 = t26 * t31.1 * t350;
+        let t3277 = t359 - (t31.0 * t158 + t31.1 * t148);
+        let t3278 = t28.1 * t3277 + t27 * t28.0 * t31.1 * t350;
+        let t3279 = t27 * t28.0 * t31.0 * t350;
+        let t3280 = t361 + t3279;
+        let t3281 = t3276 + (t28.0 * t3277 - t26 * t28.1 * t31.1 * t350);
+        let t3282 = t25.1 * t28.1 * t31.0 * t350 + t25.0 * t31.1 * t350;
+        let t3283 = t25.0 * t28.1 * t31.0 * t350 - t25.1 * t31.1 * t350;
+        let t3284 = t23 * t3283;
+        let t3285 = t24 * t3282;
+        let t3286 = t25.1 * t3278 - t25.0 * t3280 - t3284;
+        let t3287 = t22.0 * t3286 + t22.1 * t3281;
+        let t3288 = t22.1 * t3282 - t22.0 * t28.0 * t31.0 * t350;
+        let t3289 = t18 * t3288 - t21 * t3283;
+        let t3290 = t21 * t3288 + t18 * t3283;
+        let t3291 = t16 * t3290;
+        let t3292 = t3291 - t3287;
+        (
+            t3204,
+            t3205,
+            t3206,
+            t3207,
+            t3208,
+            t3209,
+            t3210,
+            t3211,
+            t3212,
+            t3213,
+            t3214,
+            t3215,
+            t3216,
+            t3217,
+            t3218,
+            t3219,
+            t3220,
+            t3221,
+            t3222,
+            t3223,
+            t3224,
+            t3225,
+            t3226,
+            t3227,
+            t3228,
+            t3229,
+            t3230,
+            t3231,
+            t3232,
+            t3233,
+            t3234,
+            t3235,
+            t3236,
+            t3237,
+            t3238,
+            t3239,
+            t3240,
+            t3241,
+            t3242,
+            t3243,
+            t3244,
+            t3245,
+            t3246,
+            t3247,
+            t3248,
+            t3249,
+            t3250,
+            t3251,
+            t3252,
+            t3253,
+            t3254,
+            t3255,
+            t3256,
+            t3257,
+            t3258,
+            t3259,
+            t3260,
+            t3261,
+            t3262,
+            t3263,
+            t3264,
+            t3265,
+            t3266,
+            t3267,
+            t3268,
+            t3269,
+            t3270,
+            t3271,
+            t3272,
+            t3273,
+            t3274,
+            t3275,
+            t3276,
+            t3277,
+            t3278,
+            t3279,
+            t3280,
+            t3281,
+            t3282,
+            t3283,
+            t3284,
+            t3285,
+            t3286,
+            t3287,
+            t3288,
+            t3289,
+            t3290,
+            t3291,
+            t3292,
+        )
+    };
+    let (
+        t3293,
+        t3294,
+        t3295,
+        t3296,
+        t3297,
+        t3298,
+        t3299,
+        t3300,
+        t3301,
+        t3302,
+        t3303,
+        t3304,
+        t3305,
+        t3306,
+        t3307,
+        t3308,
+        t3309,
+        t3310,
+        t3311,
+        t3312,
+        t3313,
+        t3314,
+        t3315,
+        t3316,
+        t3317,
+        t3318,
+        t3319,
+        t3320,
+        t3321,
+        t3322,
+        t3323,
+        t3324,
+        t3325,
+        t3326,
+        t3327,
+        t3328,
+        t3329,
+        t3330,
+        t3331,
+        t3332,
+        t3333,
+        t3334,
+        t3335,
+        t3336,
+        t3337,
+        t3338,
+        t3339,
+        t3340,
+        t3341,
+        t3342,
+        t3343,
+        t3344,
+        t3345,
+        t3346,
+        t3347,
+        t3348,
+        t3349,
+        t3350,
+        t3351,
+        t3352,
+        t3353,
+        t3354,
+        t3355,
+        t3356,
+        t3357,
+        t3358,
+        t3359,
+        t3360,
+        t3361,
+        t3362,
+        t3363,
+        t3364,
+        t3365,
+        t3366,
+        t3367,
+        t3368,
+        t3369,
+        t3370,
+        t3371,
+        t3372,
+        t3373,
+        t3374,
+        t3375,
+        t3376,
+        t3377,
+        t3378,
+        t3379,
+        t3380,
+        t3381,
+    ) = {
+        let t3293 = t31.0 * t36.1 * t394;
+        let t3294 = t31.1 * t132 + t3293;
+        let t3295 = t26 * t412;
+        let t3296 = t30 * t3294;
+        let t3297 = t31.1 * t128 + t31.0 * t402 - t418;
+        let t3298 = t28.1 * t3297 - t27 * t28.0 * t412;
+        let t3299 = t26 * t28.0 * t3294;
+        let t3300 = t407 + t3296 + t3299;
+        let t3301 = t3295 - ((t28.0 * t3297 + t26 * t28.1 * t412));
+        let t3302 = t25.1 * t28.1 * t3294 - t25.0 * t412;
+        let t3303 = t25.0 * t28.1 * t3294 + t25.1 * t412;
+        let t3304 = t23 * t3303;
+        let t3305 = t24 * t3302;
+        let t3306 = t25.1 * t3298 - t25.0 * t3300 - t3304;
+        let t3307 = t22.0 * t3306 - t22.1 * t3301;
+        let t3308 = t22.1 * t3302 - t22.0 * t28.0 * t3294;
+        let t3309 = t18 * t3308 - t21 * t3303;
+        let t3310 = t21 * t3308 + t18 * t3303;
+        let t3311 = t16 * t3310;
+        let t3312 = t3311 - t3307;
+        let t3313 = t456 * t22.0 * t25.0 * t31.0 - t31.1 * t457;
+        let t3314 = t3248 - t3250 + t16 * t345;
+        let t3315 = t2148 - t3236 - t3237;
+        let t3316 = t2696 + t25.0 * t3224 + t25.1 * t3258;
+        let t3317 = t25.0 * t3265 + t25.1 * t3266 + t24 * t3268;
+        let t3318 = t25.0 * t3278 + t25.1 * t3280 + t3285;
+        let t3319 = t25.0 * t3298 + t25.1 * t3300 + t3305;
+        let t3320 = t3263 - t178 - t179;
+        let t3321 = t351 - t353 + t355;
+        let t3322 = t406 - t403 + t3296;
+        let t3323 = t31.0 * t510 + t31.1 * t508;
+        let t3324 = t36.1 * t40.1 * t514 + t40.0 * t3323;
+        let t3325 = t40.1 * t3323 - t36.1 * t40.0 * t514;
+        let t3326 = t93 * t514;
+        let t3327 = t8 * t3323;
+        let t3328 = t91 * t514;
+        let t3329 = t92 * t3323;
+        let t3330 = t100 * t36.1 * t514;
+        let t3331 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t3332 = t3331 * t36.0 * t514;
+        let t3333 = t104 * t3323;
+        let t3334 = (t98 * t3323 - t99 * t36.0 * t514);
+        let t3335 = t487 * t36.0 * t514;
+        let t3336 = t482 * t3325;
+        let t3337 = t106 * t36.0 * t514;
+        let t3338 = (t130 * t36.0 * t514 + t3336);
+        let t3339 = (t106 * t3325 - t130 * t3324);
+        let t3340 = nu[1] * t345;
+        let t3341 = nu[1] * t345;
+        let t3342 = t48 * nu[6] * t60 * t173;
+        let t3343 = t154 * nu[6] * t59 * t173;
+        let t3344 = t154 * t31.1 * t31.0 * t604;
+        let t3345 = t48 * t60 * t591;
+        let t3346 = t154 * t59 * t591;
+        let t3347 = t1699 * nu[6] * t31.1 * t31.0 * t170;
+        let t3348 = t60 * t604;
+        let t3349 = t59 * t604;
+        let t3350 = t1698 * nu[6] * t60 * t170;
+        let t3351 = t483 * nu[6] * t59 * t170;
+        let t3352 = t483 * t31.1 * t31.0 * t591;
+        let t3353 = (t3342 - t3343 - t3344 + t3345 - t3346 + t3347);
+        let t3354 = t189 * t1328;
+        let t3355 = t3353 + t3354;
+        let t3356 = t30 * t1328
+            - ((t31.0 * t600 + nu[6] * t31.0 * t172 + t31.1 * t592
+                + nu[6] * t31.1 * t171));
+        let t3357 = t483 * nu[6] * t31.1 * t31.0 * t173;
+        let t3358 = t1329 - t3348 + t3349 + t3350 - t3351 - t3352 - t3357;
+        let t3359 = t629 - t625;
+        let t3360 = t3342 - t3343 - t3344 + t3345 - t3346 + t3347 + t214 * t1328;
+        let t3361 = t115 * (t3342 - t3343 - t3344 + t3345 - t3346 + t3347 - t3354);
+        let t3362 = t154 * nu[5] * t28.1 * t28.0 * t3217;
+        let t3363 = t115 * t57 * t3360;
+        let t3364 = t48 * nu[5] * t56 * t3213;
+        let t3365 = t154 * nu[5] * t55 * t3213;
+        let t3366 = t154 * t28.1 * t28.0 * t3356;
+        let t3367 = nu[5] * t28.1 * t3214 + t28.0 * t3358 - nu[5] * t28.0 * t3215
+            + t28.1 * t3359;
+        let t3368 = nu[5] * t28.0 * t316;
+        let t3369 = t28.1 * t1328;
+        let t3370 = t3368 + t3369;
+        let t3371 = t28.0 * t1328 - nu[5] * t28.1 * t316;
+        let t3372 = (t3363 - t3362 - t3364 + t3365 - t3366);
+        let t3373 = (nu[5] * t55 * t3217 - nu[5] * t56 * t3217 + t28.1 * t28.0 * t3360
+            + t483 * nu[5] * t28.1 * t28.0 * t3213 + t57 * t3356);
+        let t3374 = t3367;
+        let t3375 = t3371;
+        let t3376 = t214 * t3370;
+        let t3377 = t3361 - t3372 + t3376;
+        let t3378 = t28.1 * t3358 - nu[5] * t28.0 * t3214 - nu[5] * t28.1 * t3215
+            - t28.0 * t3359 - t27 * t620;
+        let t3379 = t26 * t3371;
+        let t3380 = t3379 - t3373;
+        let t3381 = t3361 - t3362 + t3363 - t3364 + t3365 - t3366
+            - ((t3376 - t3353 - t3354));
+        (
+            t3293,
+            t3294,
+            t3295,
+            t3296,
+            t3297,
+            t3298,
+            t3299,
+            t3300,
+            t3301,
+            t3302,
+            t3303,
+            t3304,
+            t3305,
+            t3306,
+            t3307,
+            t3308,
+            t3309,
+            t3310,
+            t3311,
+            t3312,
+            t3313,
+            t3314,
+            t3315,
+            t3316,
+            t3317,
+            t3318,
+            t3319,
+            t3320,
+            t3321,
+            t3322,
+            t3323,
+            t3324,
+            t3325,
+            t3326,
+            t3327,
+            t3328,
+            t3329,
+            t3330,
+            t3331,
+            t3332,
+            t3333,
+            t3334,
+            t3335,
+            t3336,
+            t3337,
+            t3338,
+            t3339,
+            t3340,
+            t3341,
+            t3342,
+            t3343,
+            t3344,
+            t3345,
+            t3346,
+            t3347,
+            t3348,
+            t3349,
+            t3350,
+            t3351,
+            t3352,
+            t3353,
+            t3354,
+            t3355,
+            t3356,
+            t3357,
+            t3358,
+            t3359,
+            t3360,
+            t3361,
+            t3362,
+            t3363,
+            t3364,
+            t3365,
+            t3366,
+            t3367,
+            t3368,
+            t3369,
+            t3370,
+            t3371,
+            t3372,
+            t3373,
+            t3374,
+            t3375,
+            t3376,
+            t3377,
+            t3378,
+            t3379,
+            t3380,
+            t3381,
+        )
+    };
+    let (
+        t3382,
+        t3383,
+        t3384,
+        t3385,
+        t3386,
+        t3387,
+        t3388,
+        t3389,
+        t3390,
+        t3391,
+        t3392,
+        t3393,
+        t3394,
+        t3395,
+        t3396,
+        t3397,
+        t3398,
+        t3399,
+        t3400,
+        t3401,
+        t3402,
+        t3403,
+        t3404,
+        t3405,
+        t3406,
+        t3407,
+        t3408,
+        t3409,
+        t3410,
+        t3411,
+        t3412,
+        t3413,
+        t3414,
+        t3415,
+        t3416,
+        t3417,
+        t3418,
+        t3419,
+        t3420,
+        t3421,
+        t3422,
+        t3423,
+        t3424,
+        t3425,
+        t3426,
+        t3427,
+        t3428,
+        t3429,
+        t3430,
+        t3431,
+        t3432,
+        t3433,
+        t3434,
+        t3435,
+        t3436,
+        t3437,
+        t3438,
+        t3439,
+        t3440,
+        t3441,
+        t3442,
+        t3443,
+        t3444,
+        t3445,
+        t3446,
+        t3447,
+        t3448,
+        t3449,
+        t3450,
+        t3451,
+        t3452,
+        t3453,
+        t3454,
+        t3455,
+        t3456,
+        t3457,
+        t3458,
+        t3459,
+        t3460,
+        t3461,
+        t3462,
+        t3463,
+        t3464,
+        t3465,
+        t3466,
+        t3467,
+        t3468,
+        t3469,
+        t3470,
+    ) = {
+        let t3382 = t115
+            * (t3361 - t3353 - t3354 - t3362 + t3363 - t3364 + t3365 - t3366 + t3376);
+        let t3383 = t154 * nu[4] * t25.1 * t25.0 * t3233;
+        let t3384 = t115 * t54 * t3381;
+        let t3385 = t48 * nu[4] * t53 * t3231;
+        let t3386 = t154 * nu[4] * t52 * t3231;
+        let t3387 = t154 * t25.1 * t25.0 * t3378;
+        let t3388 = nu[4] * t53 * t3233;
+        let t3389 = nu[4] * t52 * t3233;
+        let t3390 = t25.1 * t25.0 * t3381;
+        let t3391 = t483 * nu[4] * t25.1 * t25.0 * t3231;
+        let t3392 = t54 * t3378;
+        let t3393 = t25.1 * t3370;
+        let t3394 = t1330 - t1331 - t1332 + t3393;
+        let t3395 = t25.1 * t620 - nu[4] * t25.1 * t28.1 * t316 - nu[4] * t25.0 * t184
+            + t25.0 * t3370;
+        let t3396 = (t25.0 * t3380 - nu[4] * t25.1 * t3232 + nu[4] * t25.0 * t3225
+            - t25.1 * t3367);
+        let t3397 = t490 * t3371;
+        let t3398 = t24 * t3395;
+        let t3399 = t115
+            * (t3361 - t3372 + t3376 + t3382 - t3383 + t3384 + t3385 - t3386 - t3387
+                - t3397);
+        let t3400 = t22.1 * t3394;
+        let t3401 = t22.0 * t3371;
+        let t3402 = t1333 + t1334 + t3400 - t3401;
+        let t3403 = (t115 * t51
+            * (t3382 - t3383 + t3384 + t3385 - t3386 - t3387 - t3397 - t3377)
+            - t154 * nu[3] * t22.1 * t22.0 * t3247 - t48 * nu[3] * t50 * t3244
+            + t154 * nu[3] * t49 * t3244
+            - t154 * t22.1 * t22.0
+                * (t24 * t3394
+                    - ((nu[4] * t25.0 * t3232 + t25.1 * t3380 + nu[4] * t25.1 * t3225
+                        + t25.0 * t3367))));
+        let t3404 = t3399 - t3403;
+        let t3405 = (t341 * t565 - t333 * t564 + t21 * t3402 + t18 * t3395);
+        let t3406 = t341 * t501;
+        let t3407 = t333 * t501;
+        let t3408 = t3395;
+        let t3409 = t22.1 * t501 * t3242;
+        let t3410 = t22.0 * t501 * t3244;
+        let t3411 = t22.1 * t501 * t3244;
+        let t3412 = t22.0 * t501 * t3230;
+        let t3413 = t22.0 * t333 * t501;
+        let t3414 = t22.1 * t333 * t501;
+        let t3415 = t22.1 * t501 * t3243;
+        let t3416 = nu[3] * t3246;
+        let t3417 = nu[3] * t3240;
+        let t3418 = t22.0 * t501 * t3243;
+        let t3419 = nu[3] * t332;
+        let t3420 = nu[3] * t28.0 * t316;
+        let t3421 = t22.1 * t28.0 * t316 * t501
+            + (t22.0 * t332 * t501 + t22.1 * t28.0 * t316 * t501) + t22.0 * t332 * t501;
+        let t3422 = t505 * t3226;
+        let t3423 = t503 * t3231;
+        let t3424 = t505 * t3231;
+        let t3425 = t503 * t3229;
+        let t3426 = t28.0 * t316 * t503;
+        let t3427 = t28.0 * t316 * t505;
+        let t3428 = t505 * t3230;
+        let t3429 = t506 * t3225;
+        let t3430 = t506 * t3232;
+        let t3431 = t503 * t3230;
+        let t3432 = t28.1 * t316 * t506;
+        let t3433 = t184 * t506;
+        let t3434 = t620;
+        let t3435 = t509 * t3205;
+        let t3436 = t508 * t3213;
+        let t3437 = t509 * t3213;
+        let t3438 = t214 * t316 * t508;
+        let t3439 = t184 * t508;
+        let t3440 = t184 * t509;
+        let t3441 = t509 * t3212;
+        let t3442 = t510 * t3215;
+        let t3443 = t510 * t3214;
+        let t3444 = t508 * t3212;
+        let t3445 = t316 * t510;
+        let t3446 = t167 * t3323;
+        let t3447 = t170 * t514;
+        let t3448 = t170 * t3323;
+        let t3449 = t168 * t514;
+        let t3450 = t161 * t514;
+        let t3451 = t169 * t3323;
+        let t3452 = t169 * t514;
+        let t3453 = t3450 - t165 * t3323 - ((t165 * t3323 - t161 * t514));
+        let t3454 = t495 * t3453;
+        let t3455 = t36.0 * t146 * t514;
+        let t3456 = t36.1 * t149 * t514;
+        let t3457 = t36.0 * t149 * t514;
+        let t3458 = t36.1 * t147 * t514;
+        let t3459 = t36.1 * t145 * t514;
+        let t3460 = t36.0 * t145 * t514;
+        let t3461 = t36.0 * t148 * t514;
+        let t3462 = t151 * t3323;
+        let t3463 = t150 * t3323;
+        let t3464 = t36.1 * t148 * t514;
+        let t3465 = t143 * t3323;
+        let t3466 = t160 * t3323;
+        let t3467 = t36.1 * t143 * t514 - t160 * t36.0 * t514
+            - ((t144 * t36.0 * t514 - t36.1 * t143 * t514));
+        let t3468 = t497 * t3324;
+        let t3469 = t482 * t3324;
+        let t3470 = t114 * t36.0 * t514;
+        (
+            t3382,
+            t3383,
+            t3384,
+            t3385,
+            t3386,
+            t3387,
+            t3388,
+            t3389,
+            t3390,
+            t3391,
+            t3392,
+            t3393,
+            t3394,
+            t3395,
+            t3396,
+            t3397,
+            t3398,
+            t3399,
+            t3400,
+            t3401,
+            t3402,
+            t3403,
+            t3404,
+            t3405,
+            t3406,
+            t3407,
+            t3408,
+            t3409,
+            t3410,
+            t3411,
+            t3412,
+            t3413,
+            t3414,
+            t3415,
+            t3416,
+            t3417,
+            t3418,
+            t3419,
+            t3420,
+            t3421,
+            t3422,
+            t3423,
+            t3424,
+            t3425,
+            t3426,
+            t3427,
+            t3428,
+            t3429,
+            t3430,
+            t3431,
+            t3432,
+            t3433,
+            t3434,
+            t3435,
+            t3436,
+            t3437,
+            t3438,
+            t3439,
+            t3440,
+            t3441,
+            t3442,
+            t3443,
+            t3444,
+            t3445,
+            t3446,
+            t3447,
+            t3448,
+            t3449,
+            t3450,
+            t3451,
+            t3452,
+            t3453,
+            t3454,
+            t3455,
+            t3456,
+            t3457,
+            t3458,
+            t3459,
+            t3460,
+            t3461,
+            t3462,
+            t3463,
+            t3464,
+            t3465,
+            t3466,
+            t3467,
+            t3468,
+            t3469,
+            t3470,
+        )
+    };
+    let (
+        t3471,
+        t3472,
+        t3473,
+        t3474,
+        t3475,
+        t3476,
+        t3477,
+        t3478,
+        t3479,
+        t3480,
+        t3481,
+        t3482,
+        t3483,
+        t3484,
+        t3485,
+        t3486,
+        t3487,
+        t3488,
+        t3489,
+        t3490,
+        t3491,
+        t3492,
+        t3493,
+        t3494,
+        t3495,
+        t3496,
+        t3497,
+        t3498,
+        t3499,
+        t3500,
+        t3501,
+        t3502,
+        t3503,
+        t3504,
+        t3505,
+        t3506,
+        t3507,
+        t3508,
+        t3509,
+        t3510,
+        t3511,
+        t3512,
+        t3513,
+        t3514,
+        t3515,
+        t3516,
+        t3517,
+        t3518,
+        t3519,
+        t3520,
+        t3521,
+        t3522,
+        t3523,
+        t3524,
+        t3525,
+        t3526,
+        t3527,
+        t3528,
+        t3529,
+        t3530,
+        t3531,
+        t3532,
+        t3533,
+        t3534,
+        t3535,
+        t3536,
+        t3537,
+        t3538,
+        t3539,
+        t3540,
+        t3541,
+        t3542,
+        t3543,
+        t3544,
+        t3545,
+        t3546,
+        t3547,
+        t3548,
+        t3549,
+        t3550,
+        t3551,
+        t3552,
+        t3553,
+        t3554,
+        t3555,
+        t3556,
+        t3557,
+        t3558,
+        t3559,
+    ) = {
+        let t3471 = t107 * t36.0 * t514;
+        let t3472 = t119 * t3325;
+        let t3473 = nalgebra::convert::<f64, T>(0.004933590996745865_f64);
+        let t3474 = t3473 * t36.0 * t514 - t3472 - t793 * t3324;
+        let t3475 = t3338 - t3336 + t3471;
+        let t3476 = t3471 - ((t3338 - t3336));
+        let t3477 = t107 * t3325 + (t391 * t3324 + t130 * t3325) + t106 * t3324;
+        let t3478 = t31.0 * t825;
+        let t3479 = t31.1 * t823;
+        let t3480 = t3478 + t3479;
+        let t3481 = t39 * t3323 + t36.0 * t829;
+        let t3482 = t39 * t36.0 * t514 - t3478 - t3479;
+        let t3483 = t36.1 * t40.1 * t829 - t40.0 * t3482;
+        let t3484 = t40.1 * t3482 + t36.1 * t40.0 * t829;
+        let t3485 = t477 * t3480;
+        let t3486 = t98 * t3480;
+        let t3487 = t99 * t36.0 * t829;
+        let t3488 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t3489 = t107 * t3481;
+        let t3490 = t108 * t3483;
+        let t3491 = t391 * t3481;
+        let t3492 = t109 * t3324 - t112 * t3325 + t3335 - t3489 + t482 * t3484;
+        let t3493 = t110 * t3325 - t112 * t3324 - t125 * t36.0 * t514 + t3490 + t3491;
+        let t3494 = t3338 + t11 * t3483;
+        let t3495 = t11 * t3484;
+        let t3496 = (t108 * t3324 + t3337) + t3495;
+        let t3497 = t11 * t3481;
+        let t3498 = t40.1 * t3492;
+        let t3499 = t40.0 * t3493;
+        let t3500 = t40.1 * t3494;
+        let t3501 = t40.0 * t3496;
+        let t3502 = t40.0 * t3494 - t40.1 * t3496;
+        let t3503 = t3330 - t3332 - t3333 + t3486 - t3487 + t3498 - t3499;
+        let t3504 = nalgebra::convert::<f64, T>(0.016345242_f64);
+        let t3505 = t103 * t36.1 * t514 + t105 * t3323 - t113 * t3324 + t114 * t3325
+            - t99 * t36.1 * t829 + t480 * t3480 - t106 * t3484 - t130 * t3483
+            + t39 * t3502 - t3504 * t36.0 * t514;
+        let t3506 = t10 * t36.1 * t829 - t3334 + t3500 + t3501;
+        let t3507 = (t480 * t3323 - t99 * t36.1 * t514) + t3339 + t3488 * t36.0 * t829
+            + t3497;
+        let t3508 = t36.1 * t3503;
+        let t3509 = t36.0 * t3505;
+        let t3510 = t36.1 * t3506;
+        let t3511 = t36.0 * t3507;
+        let t3512 = (t36.0 * t3506 - t36.1 * t3507);
+        let t3513 = t3326 - t3327 - t3485 + t3508 - t3509;
+        let t3514 = t544 + t104 * t36.1 * t514 + t2753 * t36.0 * t514 - t92 * t829
+            - t480 * t36.0 * t829 + t481 * t36.1 * t829
+            - ((t40.0 * t3492 + t40.1 * t3493)) - t39 * (t3339 + t3497) - t1829 * t3323;
+        let t3515 = t3329 + t7 * t829 + t3510 + t3511;
+        let t3516 = t546 - ((t481 * t36.1 * t514 - t480 * t36.0 * t514)) - t3502
+            - t561 * t3480;
+        let t3517 = t3328 - t3512;
+        let t3518 = t31.0 * t877;
+        let t3519 = t31.1 * t3513;
+        let t3520 = t31.1 * t878;
+        let t3521 = t31.0 * t3514;
+        let t3522 = t31.0 * t879;
+        let t3523 = t31.1 * t3515;
+        let t3524 = t31.1 * t880;
+        let t3525 = t31.0 * t3516;
+        let t3526 = t3523 - t3522 - t3524 - t3525;
+        let t3527 = t884 - t887 + t31.0 * t3515 + t31.1 * t3516;
+        let t3528 = t58 * t3527;
+        let t3529 = t26 * t3527;
+        let t3530 = t3519 - t3518 - t3520 - t3521 - t3528;
+        let t3531 = (t9 * t514 + t96 * t3323 + t476 * t829
+            + (t36.0 * t3503 + t36.1 * t3505)) + t3529;
+        let t3532 = t28.1 * t3530;
+        let t3533 = t28.0 * t3531;
+        let t3534 = t28.1 * t3526;
+        let t3535 = t28.0 * t3517;
+        let t3536 = t28.0 * t3526 - t28.1 * t3517;
+        let t3537 = t3536;
+        let t3538 = (t28.0 * t3530 + t28.1 * t3531);
+        let t3539 = t882 - t883 + t31.0 * t3513 + t31.1 * t3514 + t26 * t3517
+            + t30 * t3526 + t26 * t3536;
+        let t3540 = t3534 + t3535;
+        let t3541 = t25.1 * (t3532 - t3533);
+        let t3542 = t25.0 * t3539;
+        let t3543 = t25.1 * t3540;
+        let t3544 = t25.0 * t3540;
+        let t3545 = t25.1 * t3527;
+        let t3546 = t25.0 * t3527;
+        let t3547 = t3544 + t3545;
+        let t3548 = t23 * t3547;
+        let t3549 = t22.1 * (t3543 - t3546);
+        let t3550 = t22.0 * t3536;
+        let t3551 = t3549 - t3550;
+        let t3552 = t21 * t3551;
+        let t3553 = t18 * t3547;
+        let t3554 = t3406 + t3408 + t3547;
+        let t3555 = t3544 - t3406 - t3408 + t3545;
+        let t3556 = t1333 + t1334 + t3400 - t3401 - t3407 + t3549 - t3550;
+        let t3557 = t1333 + t1334 + t3400 - t3401 - t3407 - t3551;
+        let t3558 = t22.1 * t333 * t805;
+        let t3559 = t22.0 * t333 * t805;
+        (
+            t3471,
+            t3472,
+            t3473,
+            t3474,
+            t3475,
+            t3476,
+            t3477,
+            t3478,
+            t3479,
+            t3480,
+            t3481,
+            t3482,
+            t3483,
+            t3484,
+            t3485,
+            t3486,
+            t3487,
+            t3488,
+            t3489,
+            t3490,
+            t3491,
+            t3492,
+            t3493,
+            t3494,
+            t3495,
+            t3496,
+            t3497,
+            t3498,
+            t3499,
+            t3500,
+            t3501,
+            t3502,
+            t3503,
+            t3504,
+            t3505,
+            t3506,
+            t3507,
+            t3508,
+            t3509,
+            t3510,
+            t3511,
+            t3512,
+            t3513,
+            t3514,
+            t3515,
+            t3516,
+            t3517,
+            t3518,
+            t3519,
+            t3520,
+            t3521,
+            t3522,
+            t3523,
+            t3524,
+            t3525,
+            t3526,
+            t3527,
+            t3528,
+            t3529,
+            t3530,
+            t3531,
+            t3532,
+            t3533,
+            t3534,
+            t3535,
+            t3536,
+            t3537,
+            t3538,
+            t3539,
+            t3540,
+            t3541,
+            t3542,
+            t3543,
+            t3544,
+            t3545,
+            t3546,
+            t3547,
+            t3548,
+            t3549,
+            t3550,
+            t3551,
+            t3552,
+            t3553,
+            t3554,
+            t3555,
+            t3556,
+            t3557,
+            t3558,
+            t3559,
+        )
+    };
+    let (
+        t3560,
+        t3561,
+        t3562,
+        t3563,
+        t3564,
+        t3565,
+        t3566,
+        t3567,
+        t3568,
+        t3569,
+        t3570,
+        t3571,
+        t3572,
+        t3573,
+        t3574,
+        t3575,
+        t3576,
+        t3577,
+        t3578,
+        t3579,
+        t3580,
+        t3581,
+        t3582,
+        t3583,
+        t3584,
+        t3585,
+        t3586,
+        t3587,
+        t3588,
+        t3589,
+        t3590,
+        t3591,
+        t3592,
+        t3593,
+        t3594,
+        t3595,
+        t3596,
+        t3597,
+        t3598,
+        t3599,
+        t3600,
+        t3601,
+        t3602,
+        t3603,
+        t3604,
+        t3605,
+        t3606,
+        t3607,
+        t3608,
+        t3609,
+        t3610,
+        t3611,
+        t3612,
+        t3613,
+        t3614,
+        t3615,
+        t3616,
+        t3617,
+        t3618,
+        t3619,
+        t3620,
+        t3621,
+        t3622,
+        t3623,
+        t3624,
+        t3625,
+        t3626,
+        t3627,
+        t3628,
+        t3629,
+        t3630,
+        t3631,
+        t3632,
+        t3633,
+        t3634,
+        t3635,
+        t3636,
+        t3637,
+        t3638,
+        t3639,
+        t3640,
+        t3641,
+        t3642,
+        t3643,
+        t3644,
+        t3645,
+        t3646,
+        t3647,
+        t3648,
+    ) = {
+        let t3560 = t332 * t807;
+        let t3561 = t28.0 * t316 * t807;
+        let t3562 = t115 * t22.0
+            * (t3389 - t3388 + t3390 - t3391 + t3392 - t3409 - t3410 - t3415 - t3416
+                + t3529 - t3538 + t3558 + t3560)
+            + t115 * t22.1
+                * (t3398 - t3396 + t3411 + t3412 + t3417 + t3418 + t3541 - t3542 - t3548
+                    - t3559 + t3561);
+        let t3563 = t115 * t22.1 * (t3413 - t3375 + t3419 - t3537)
+            - t491 * t22.0
+                * (t1330 - t1331 - t1332 + t3393 + t3414 + t3420 + t3543 - t3546);
+        let t3564 = t115 * t22.1 * (t3419 - t3375 - ((t3413 - t3537)))
+            - t491 * t22.0
+                * (t1330 - t1331 - t1332 + t3393 + t3420 - ((t3414 + t3543 - t3546)));
+        let t3565 = (t115 * t22.0
+            * (t3389 - t3388 + t3390 - t3391 + t3392 - t3415 - t3416 + t3560
+                - ((t3529 - t3409 - t3410 - t3538 + t3558)))
+            + t115 * t22.1
+                * (t3398 - t3396 + t3417 + t3418 + t3561
+                    - ((t3411 + t3412 + t3541 - t3542 - t3548 - t3559))));
+        let t3566 = t28.0 * t316 * t812;
+        let t3567 = t22.0 * t28.1 * t316 * t805;
+        let t3568 = t22.0 * t184 * t805;
+        let t3569 = t3539;
+        let t3570 = t3527;
+        let t3571 = t3379 - t3373 + t3422 - t3423 + t3428 + t3429 + t3566 + t3567
+            - t3569;
+        let t3572 = t3379 - t3373 + t3428 + t3429 + t3567
+            - ((t3422 - t3423 + t3566 - t3569));
+        let t3573 = t3049 - t3374 + t3424 - t3425 - t3430 - t3431 + t3532 - t3533
+            - t3568;
+        let t3574 = t3374 + t3430 + t3431 + t3568
+            + (t3049 + t3424 - t3425 + t3532 - t3533);
+        let t3575 = t3432 - t3426 - t3434 - t3570;
+        let t3576 = t3432 - t3434 + (t3426 + t3570);
+        let t3577 = t3368 + t3369 - t3427 - t3433 + t3534 + t3535;
+        let t3578 = t3368 + t3369 - t3433 - ((t3534 - t3427 + t3535));
+        let t3579 = t115 * t25.1 * t3575 - t491 * t25.0 * t3577;
+        let t3580 = t115 * t25.0 * t3575 + t115 * t25.1 * t3577;
+        let t3581 = t115 * t25.1 * t3576 - t491 * t25.0 * t3578;
+        let t3582 = t115 * t25.0 * t3576 + t115 * t25.1 * t3578;
+        let t3583 = t22.0 * (t115 * t25.1 * t3571 - t491 * t25.0 * t3573 - t23 * t3580)
+            - t491 * t22.1 * t3377;
+        let t3584 = t115 * t22.0
+            * (t184 * t505 - t28.1 * t316 * t503 - ((t28.1 * t316 * t503 - t184 * t505)))
+            + t22.1 * t3579;
+        let t3585 = (t22.0 * (t115 * t25.1 * t3572 + t491 * t25.0 * t3574 - t23 * t3582)
+            - t491 * t22.1
+                * (t184 * t814 + t3361 - t3372 + t3376 - t503 * t3225 + t505 * t3232
+                    - t28.1 * t316 * t812
+                    - ((t503 * t3225 - t2493 - t505 * t3232 + t28.1 * t316 * t812))));
+        let t3586 = t184 * t820;
+        let t3587 = t184 * t822;
+        let t3588 = t316 * t815;
+        let t3589 = t3531;
+        let t3590 = t1329 - t3348 + t3349 + t3350 - t3351 - t3352 - t3357 - t3435 + t3436
+            - t3441 - t3442 + t3586 + t3588 - t3589;
+        let t3591 = t1329 - t3348 + t3349 + t3350 - t3351 - t3352 - t3357 - t3441 - t3442
+            + t3588 - ((t3436 - t3435 + t3586 - t3589));
+        let t3592 = t629 - t625 + t3437 - t3438 + t3443 - t3444 - t3518 + t3519 - t3520
+            - t3521 - t3528 - t3587;
+        let t3593 = t629 - t625 + t3443 - t3444
+            - ((t3437 - t3438 - t3518 + t3519 - t3520 - t3521 - t3528 - t3587));
+        let t3594 = t3328 - t3439 + t3445 - t3512;
+        let t3595 = t3445 - ((t3328 - t3439 - t3512));
+        let t3596 = t621 + t622 - t1326 + t1327 + t3440 - t3522 + t3523 - t3524 - t3525;
+        let t3597 = t621 + t622 - t1326 + t1327
+            - ((t3440 - t3522 + t3523 - t3524 - t3525));
+        let t3598 = t115 * t28.1 * t3590 - t491 * t28.0 * t3592;
+        let t3599 = t115 * t28.1 * t3594 - t491 * t28.0 * t3596;
+        let t3600 = t115 * t28.0 * t3594 + t115 * t28.1 * t3596;
+        let t3601 = t26 * t3600 - t115 * t3355;
+        let t3602 = t26 * t316 * t508 + (t115 * t28.0 * t3590 + t115 * t28.1 * t3592);
+        let t3603 = t115 * t28.1 * t3591 - t491 * t28.0 * t3593;
+        let t3604 = t115 * t28.0 * t3591 + t115 * t28.1 * t3593;
+        let t3605 = t115 * t28.1 * t3595 - t491 * t28.0 * t3597;
+        let t3606 = t115 * t28.0 * t3595 + t115 * t28.1 * t3597;
+        let t3607 = t115
+            * (t508 * t3215 - t3353 - t3354 + t509 * t3214 - t316 * t820
+                - ((t316 * t820 - t509 * t3214 - t508 * t3215))) + t26 * t3606;
+        let t3608 = t25.0 * t316 * t508 + t25.1 * t3599;
+        let t3609 = t25.0 * t3599 - t25.1 * t316 * t508;
+        let t3610 = t22.0 * (t25.1 * t3598 - t25.0 * t3601 - t23 * t3609)
+            + t22.1 * t3602;
+        let t3611 = t22.1 * t3608 - t22.0 * t3600;
+        let t3612 = t22.1 * t25.1 * t3605 - t22.0 * t3606;
+        let t3613 = (t22.0 * (t25.1 * t3603 - t25.0 * t3607 - t23 * t25.0 * t3605)
+            + t22.1 * t3604);
+        let t3614 = t166 * t3480;
+        let t3615 = t161 * t829;
+        let t3616 = t3514;
+        let t3617 = t1037 + t3446 + t3447 + t3451 + t3616;
+        let t3618 = (t1037 + t3446 + t3447 + t3616) - t3451;
+        let t3619 = t3326 - t3327 - t3448 - t3449 - t3452 - t3485 + t3508 - t3509
+            + t3614;
+        let t3620 = t3452
+            + (t3326 - t3327 - t3448 - t3449 - t3485 + t3508 - t3509 + t3614);
+        let t3621 = t758 - t164 * t3480 - t3516;
+        let t3622 = t3329 - t166 * t3323 + t3510 + t3511 - t496 * t829;
+        let t3623 = t115 * t31.0 * t3617;
+        let t3624 = t115 * t31.1 * t3619;
+        let t3625 = t115 * t31.1 * t3621 - t491 * t31.0 * t1048 - t491 * t31.1 * t1051
+            - t491 * t31.0 * t3622;
+        let t3626 = t1057 - t1058 + t115 * t31.0 * t3621 + t115 * t31.1 * t3622;
+        let t3627 = t30 * t3625;
+        let t3628 = t491 * t31.0 * t1044 + t115 * t31.1 * t3617 + t491 * t31.1 * t1046
+            + t491 * t31.0 * t3619 + t58 * t3626;
+        let t3629 = t115 * t31.0 * t3618;
+        let t3630 = t115 * t31.1 * t3620;
+        let t3631 = t491 * t31.1 * t1052 - t491 * t31.0 * t1049 - t491 * t31.1 * t3621
+            + t115 * t31.0 * t3622;
+        let t3632 = t1069 + t1070 - t491 * t31.0 * t3621 - t491 * t31.1 * t3622;
+        let t3633 = t26 * t3632;
+        let t3634 = t30 * t3631;
+        let t3635 = t115 * t31.1 * t3618 - t491 * t31.0 * t1045 + t491 * t31.1 * t1047
+            + t491 * t31.0 * t3620 - t58 * t3632;
+        let t3636 = t3633
+            - t491
+                * (t172 * t514 - t171 * t3323 + t161 * t829 - t165 * t3480
+                    - ((t171 * t3323 - t172 * t514 - t3615 + t165 * t3480)));
+        let t3637 = t28.1 * t3628 + t27 * t28.0 * t3626;
+        let t3638 = t115 * t28.0 * t3453 + t28.1 * t3625;
+        let t3639 = t28.0 * t3625 - t491 * t28.1 * t3453;
+        let t3640 = t1053 - t1056 + t3454 - t3623 + t3624 + t3627 + t26 * t3639;
+        let t3641 = t26 * t3626 - ((t26 * t28.1 * t3626 - t28.0 * t3628));
+        let t3642 = t28.1 * t3635 - t28.0 * t3636;
+        let t3643 = (t28.0 * t3635 + t28.1 * t3636);
+        let t3644 = t1065 + t1068 + t3629 - t3630 + t3634 + t26 * t28.0 * t3631;
+        let t3645 = t25.1 * t3638 - t25.0 * t3626;
+        let t3646 = t25.0 * t3638 + t25.1 * t3626;
+        let t3647 = t25.1 * t28.1 * t3631 - t25.0 * t3632;
+        let t3648 = t25.0 * t28.1 * t3631 + t25.1 * t3632;
+        (
+            t3560,
+            t3561,
+            t3562,
+            t3563,
+            t3564,
+            t3565,
+            t3566,
+            t3567,
+            t3568,
+            t3569,
+            t3570,
+            t3571,
+            t3572,
+            t3573,
+            t3574,
+            t3575,
+            t3576,
+            t3577,
+            t3578,
+            t3579,
+            t3580,
+            t3581,
+            t3582,
+            t3583,
+            t3584,
+            t3585,
+            t3586,
+            t3587,
+            t3588,
+            t3589,
+            t3590,
+            t3591,
+            t3592,
+            t3593,
+            t3594,
+            t3595,
+            t3596,
+            t3597,
+            t3598,
+            t3599,
+            t3600,
+            t3601,
+            t3602,
+            t3603,
+            t3604,
+            t3605,
+            t3606,
+            t3607,
+            t3608,
+            t3609,
+            t3610,
+            t3611,
+            t3612,
+            t3613,
+            t3614,
+            t3615,
+            t3616,
+            t3617,
+            t3618,
+            t3619,
+            t3620,
+            t3621,
+            t3622,
+            t3623,
+            t3624,
+            t3625,
+            t3626,
+            t3627,
+            t3628,
+            t3629,
+            t3630,
+            t3631,
+            t3632,
+            t3633,
+            t3634,
+            t3635,
+            t3636,
+            t3637,
+            t3638,
+            t3639,
+            t3640,
+            t3641,
+            t3642,
+            t3643,
+            t3644,
+            t3645,
+            t3646,
+            t3647,
+            t3648,
+        )
+    };
+    let (
+        t3649,
+        t3650,
+        t3651,
+        t3652,
+        t3653,
+        t3654,
+        t3655,
+        t3656,
+        t3657,
+        t3658,
+        t3659,
+        t3660,
+        t3661,
+        t3662,
+        t3663,
+        t3664,
+        t3665,
+        t3666,
+        t3667,
+        t3668,
+        t3669,
+        t3670,
+        t3671,
+        t3672,
+        t3673,
+        t3674,
+        t3675,
+        t3676,
+        t3677,
+        t3678,
+        t3679,
+        t3680,
+        t3681,
+        t3682,
+        t3683,
+        t3684,
+        t3685,
+        t3686,
+        t3687,
+        t3688,
+        t3689,
+        t3690,
+        t3691,
+        t3692,
+        t3693,
+        t3694,
+        t3695,
+        t3696,
+        t3697,
+        t3698,
+        t3699,
+        t3700,
+        t3701,
+        t3702,
+        t3703,
+        t3704,
+        t3705,
+        t3706,
+        t3707,
+        t3708,
+        t3709,
+        t3710,
+        t3711,
+        t3712,
+        t3713,
+        t3714,
+        t3715,
+        t3716,
+        t3717,
+        t3718,
+        t3719,
+        t3720,
+        t3721,
+        t3722,
+        t3723,
+        t3724,
+        t3725,
+        t3726,
+        t3727,
+        t3728,
+        t3729,
+        t3730,
+        t3731,
+        t3732,
+        t3733,
+        t3734,
+        t3735,
+        t3736,
+        t3737,
+    ) = {
+        let t3649 = t22.0 * (t25.1 * t3637 + t25.0 * t3640 + t23 * t3646)
+            + t22.1 * t3641;
+        let t3650 = t22.1 * t3645 - t22.0 * t3639;
+        let t3651 = t22.1 * t3647 - t22.0 * t28.0 * t3631;
+        let t3652 = (t22.0 * (t25.1 * t3642 - t25.0 * t3644 - t23 * t3648)
+            - t22.1 * (t3633 - t3643));
+        let t3653 = t36.1 * t145 * t829;
+        let t3654 = t36.0 * t145 * t829;
+        let t3655 = t496 * t36.0 * t829;
+        let t3656 = t143 * t3480;
+        let t3657 = t3505;
+        let t3658 = t3507;
+        let t3659 = t3656 - t3455 - t3456 - t3461 - t3462 - t3653 - t3657;
+        let t3660 = t3656 - t3461 - t3462 + (t3455 + t3456 + t3653 + t3657);
+        let t3661 = t3330 - t3332 - t3333 - t3457 - t3458 - t3463 - t3464 - t3487 + t3498
+            - t3499 + t3654 + t482 * t3480;
+        let t3662 = t160 * t3480 - t3463 - t3464
+            - ((t3330 - t3332 - t3333 - t3457 - t3458 + t3486 - t3487 + t3498 - t3499
+                + t3654));
+        let t3663 = t36.0 * t150 * t514 - t36.1 * t151 * t514 + t36.1 * t143 * t829
+            - t160 * t36.0 * t829
+            - ((t36.1 * t151 * t514 - t36.0 * t150 * t514 - t36.1 * t143 * t829
+                + t144 * t36.0 * t829));
+        let t3664 = t3459 + t3465 - t3655 + t3658;
+        let t3665 = t3465 - ((t3459 - t3655 + t3658));
+        let t3666 = t498 * t36.1 * t829;
+        let t3667 = t3466 - t3334 - t3460 + t3500 + t3501 - t3666;
+        let t3668 = t3466 - ((t3500 - t3334 - t3460 + t3501 - t3666));
+        let t3669 = t115 * t36.0 * t3659;
+        let t3670 = t115 * t36.1 * t3661;
+        let t3671 = t115 * t36.1 * t3659 - t491 * t36.0 * t3661;
+        let t3672 = t115 * t36.1 * t3664 - t491 * t36.0 * t3667;
+        let t3673 = t115 * t36.0 * t3664 + t115 * t36.1 * t3667;
+        let t3674 = t115 * t36.0 * t3660;
+        let t3675 = t115 * t36.1 * t3662;
+        let t3676 = t115 * t36.1 * t3660 - t491 * t36.0 * t3662;
+        let t3677 = t115 * t36.1 * t3665 - t491 * t36.0 * t3668;
+        let t3678 = t115 * t36.0 * t3665 + t115 * t36.1 * t3668;
+        let t3679 = t31.0 * t3671;
+        let t3680 = t31.1 * t3672 - t491 * t31.1 * t780 - t491 * t31.0 * t3467
+            - t31.0 * t1135;
+        let t3681 = t1148 - t783 + t115 * t31.1 * t3467 + t31.0 * t3672;
+        let t3682 = t26 * t3681;
+        let t3683 = t27 * t3673;
+        let t3684 = t30 * t3680;
+        let t3685 = t491 * t31.1 * t581 - t31.0 * t1132 + t31.1 * t3671 - t58 * t3681;
+        let t3686 = t3669 + t3670 + t3682;
+        let t3687 = t31.0 * t3676;
+        let t3688 = t115 * t31.1 * t3663;
+        let t3689 = t26 * t31.1 * t1144;
+        let t3690 = t26 * t31.0 * t3677;
+        let t3691 = t27 * t3678;
+        let t3692 = t30 * t31.1 * t3677;
+        let t3693 = t31.1 * t3676 - t31.0 * t1141 - t491 * t31.1 * t1122
+            - t491 * t31.0 * t3663 - t58 * t31.1 * t1144 - t58 * t31.0 * t3677;
+        let t3694 = t3674 + t3675 + t3689 + t3690;
+        let t3695 = t31.0 * t350 * t822;
+        let t3696 = t31.0 * t350 * t822;
+        let t3697 = t28.1 * t3685 - t28.0 * t3686;
+        let t3698 = t28.1 * t3680 - t28.0 * t3673;
+        let t3699 = t28.0 * t3680 + t28.1 * t3673;
+        let t3700 = t782 + t1146 + t3679 - t3683 + t3684 + t26 * t3699;
+        let t3701 = t3682 - ((t28.0 * t3685 + t28.1 * t3686));
+        let t3702 = t28.1 * t3693 - t28.0 * t3694;
+        let t3703 = t28.1 * t31.1 * t3677 - t28.1 * t31.0 * t1144 - t28.0 * t3678;
+        let t3704 = t28.0 * t31.1 * t3677 - t28.0 * t31.0 * t1144 + t28.1 * t3678;
+        let t3705 = (t28.0 * t3693 + t28.1 * t3694);
+        let t3706 = t1156 - t1159 - t1160 + t3687 + t3688 - t3691 + t3692 + t26 * t3704;
+        let t3707 = t28.1 * t31.0 * t350 * t814;
+        let t3708 = t31.1 * t350 * t812;
+        let t3709 = t25.1 * t3698 - t25.0 * t3681;
+        let t3710 = t25.0 * t3698 + t25.1 * t3681;
+        let t3711 = t25.1 * t3703 - t25.0 * t31.1 * t1144 - t25.0 * t31.0 * t3677;
+        let t3712 = t25.0 * t3703 + t25.1 * t31.1 * t1144 + t25.1 * t31.0 * t3677;
+        let t3713 = t22.0 * t805 * t3282;
+        let t3714 = t22.1 * t28.0 * t31.0 * t350 * t805;
+        let t3715 = t22.0 * (t25.1 * t3697 - t25.0 * t3700 - t23 * t3710)
+            - t22.1 * t3701;
+        let t3716 = t22.1 * t3709 - t22.0 * t3699;
+        let t3717 = t22.1 * t3711 - t22.0 * t3704;
+        let t3718 = (t22.0 * (t25.1 * t3702 - t25.0 * t3706 - t23 * t3712)
+            - t22.1 * (t3689 + t3690 - t3705));
+        let t3719 = t807 * t3288;
+        let t3720 = t805 * t3283;
+        let t3721 = nu[0] * t3290;
+        let t3722 = t3493;
+        let t3723 = t3496;
+        let t3724 = t3468 + t3470 + t791 * t3325 + t3490 + t3491 - t3722;
+        let t3725 = t111 * t3325 + t3470 + t3491
+            - ((t109 * t3325 + t3468 + t3490 - t3722));
+        let t3726 = t3335 - t499 * t3324 + t130 * t3481
+            - ((t3335 + t117 * t3324 - t3472 - t3489));
+        let t3727 = t3337 - t3469 - t3495 + t3723;
+        let t3728 = t3337 - ((t3723 - t3469 - t3495));
+        let t3729 = t115 * t40.1 * t3724 - t491 * t40.0 * t3474;
+        let t3730 = t115 * t40.1 * t3727 - t491 * t40.0 * t3475;
+        let t3731 = t115 * t40.1 * t3475 + t115 * t40.0 * t3727;
+        let t3732 = t5 * t3477 - ((t115 * t40.1 * t3474 + t115 * t40.0 * t3724));
+        let t3733 = t115 * t40.1 * t3725 - t491 * t40.0 * t3726;
+        let t3734 = t115 * t40.0 * t3725 + t115 * t40.1 * t3726;
+        let t3735 = t115 * t40.1 * t3728 - t491 * t40.0 * t3476;
+        let t3736 = t115 * t40.1 * t3476 + t115 * t40.0 * t3728;
+        let t3737 = t115
+            * (t114 * t3324 + t487 * t3325 - t107 * t3484 + t106 * t3483
+                - ((t130 * t3484 - t113 * t3325 - t125 * t3324 - t391 * t3483)))
+            + t39 * t3736;
+        (
+            t3649,
+            t3650,
+            t3651,
+            t3652,
+            t3653,
+            t3654,
+            t3655,
+            t3656,
+            t3657,
+            t3658,
+            t3659,
+            t3660,
+            t3661,
+            t3662,
+            t3663,
+            t3664,
+            t3665,
+            t3666,
+            t3667,
+            t3668,
+            t3669,
+            t3670,
+            t3671,
+            t3672,
+            t3673,
+            t3674,
+            t3675,
+            t3676,
+            t3677,
+            t3678,
+            t3679,
+            t3680,
+            t3681,
+            t3682,
+            t3683,
+            t3684,
+            t3685,
+            t3686,
+            t3687,
+            t3688,
+            t3689,
+            t3690,
+            t3691,
+            t3692,
+            t3693,
+            t3694,
+            t3695,
+            t3696,
+            t3697,
+            t3698,
+            t3699,
+            t3700,
+            t3701,
+            t3702,
+            t3703,
+            t3704,
+            t3705,
+            t3706,
+            t3707,
+            t3708,
+            t3709,
+            t3710,
+            t3711,
+            t3712,
+            t3713,
+            t3714,
+            t3715,
+            t3716,
+            t3717,
+            t3718,
+            t3719,
+            t3720,
+            t3721,
+            t3722,
+            t3723,
+            t3724,
+            t3725,
+            t3726,
+            t3727,
+            t3728,
+            t3729,
+            t3730,
+            t3731,
+            t3732,
+            t3733,
+            t3734,
+            t3735,
+            t3736,
+            t3737,
+        )
+    };
+    let (
+        t3738,
+        t3739,
+        t3740,
+        t3741,
+        t3742,
+        t3743,
+        t3744,
+        t3745,
+        t3746,
+        t3747,
+        t3748,
+        t3749,
+        t3750,
+        t3751,
+        t3752,
+        t3753,
+        t3754,
+        t3755,
+        t3756,
+        t3757,
+        t3758,
+        t3759,
+        t3760,
+        t3761,
+        t3762,
+        t3763,
+        t3764,
+        t3765,
+        t3766,
+        t3767,
+        t3768,
+        t3769,
+        t3770,
+        t3771,
+        t3772,
+        t3773,
+        t3774,
+        t3775,
+        t3776,
+        t3777,
+        t3778,
+        t3779,
+        t3780,
+        t3781,
+        t3782,
+        t3783,
+        t3784,
+        t3785,
+        t3786,
+        t3787,
+        t3788,
+        t3789,
+        t3790,
+        t3791,
+        t3792,
+        t3793,
+        t3794,
+        t3795,
+        t3796,
+        t3797,
+        t3798,
+        t3799,
+        t3800,
+        t3801,
+        t3802,
+        t3803,
+        t3804,
+        t3805,
+        t3806,
+        t3807,
+        t3808,
+        t3809,
+        t3810,
+        t3811,
+        t3812,
+        t3813,
+        t3814,
+        t3815,
+        t3816,
+        t3817,
+        t3818,
+        t3819,
+        t3820,
+        t3821,
+        t3822,
+        t3823,
+        t3824,
+        t3825,
+        t3826,
+    ) = {
+        let t3738 = t36.0 * t394 * t829;
+        let t3739 = t36.0 * t3729;
+        let t3740 = t39 * t36.1 * t3731;
+        let t3741 = t36.1 * t3729 - t395 * t36.0 * t3731;
+        let t3742 = t36.1 * t3730 - t491 * t36.0 * t3477;
+        let t3743 = t115 * t36.1 * t3477 + t36.0 * t3730;
+        let t3744 = t36.0 * t3733;
+        let t3745 = t36.1 * t3737;
+        let t3746 = t36.1 * t3733 - t36.0 * t3737;
+        let t3747 = t132 * t829;
+        let t3748 = t31.0 * t3741;
+        let t3749 = t31.1 * t3732;
+        let t3750 = t31.1 * t1218 - t31.0 * t1235 + t31.1 * t3742 + t31.0 * t3731;
+        let t3751 = t1246 + t1247 + t31.0 * t3742 - t31.1 * t3731;
+        let t3752 = t26 * t3751;
+        let t3753 = t27 * t3743;
+        let t3754 = t30 * t3750;
+        let t3755 = t31.1 * t3741 - t31.0 * t1233 - t31.1 * t1220 - t31.0 * t3732
+            - t58 * t3751;
+        let t3756 = t3739 + t3740 + t3752;
+        let t3757 = t31.0 * t3746;
+        let t3758 = t31.1 * t3734;
+        let t3759 = t31.1 * t36.1 * t3735 - t31.1 * t1227 - t31.0 * t36.1 * t1226
+            + t31.0 * t3736;
+        let t3760 = t1259 - t1260 + t31.0 * t36.1 * t3735 - t31.1 * t3736;
+        let t3761 = t26 * t3760;
+        let t3762 = t27 * t36.0 * t3735;
+        let t3763 = t30 * t3759;
+        let t3764 = t31.1 * t3746 - t31.1 * t1224 - t31.0 * t1241 + t31.0 * t3734
+            - t58 * t3760;
+        let t3765 = t3744 + t3745 + t3761;
+        let t3766 = t822 * t3294;
+        let t3767 = t28.1 * t3755 - t28.0 * t3756;
+        let t3768 = t28.1 * t3750 - t28.0 * t3743;
+        let t3769 = t28.0 * t3750 + t28.1 * t3743;
+        let t3770 = t1242 - t1245 + t3748 + t3749 - t3753 + t3754 + t26 * t3769;
+        let t3771 = t3752 - ((t28.0 * t3755 + t28.1 * t3756));
+        let t3772 = t28.1 * t3764 - t28.0 * t3765;
+        let t3773 = t28.1 * t3759 - t28.0 * t36.0 * t3735;
+        let t3774 = t28.0 * t3759 + t28.1 * t36.0 * t3735;
+        let t3775 = (t28.0 * t3764 + t28.1 * t3765);
+        let t3776 = t1255 - t1258 + t3757 - t3758 - t3762 + t3763 + t26 * t3774;
+        let t3777 = t28.1 * t814 * t3294;
+        let t3778 = t412 * t812;
+        let t3779 = t25.1 * t3768 - t25.0 * t3751;
+        let t3780 = t25.0 * t3768 + t25.1 * t3751;
+        let t3781 = t25.1 * t3773 - t25.0 * t3760;
+        let t3782 = t25.0 * t3773 + t25.1 * t3760;
+        let t3783 = t22.0 * t805 * t3302;
+        let t3784 = t22.1 * t28.0 * t805 * t3294;
+        let t3785 = t22.0 * (t25.1 * t3767 - t25.0 * t3770 - t23 * t3780)
+            - t22.1 * t3771;
+        let t3786 = t22.1 * t3779 - t22.0 * t3769;
+        let t3787 = t22.1 * t3781 - t22.0 * t3774;
+        let t3788 = (t22.0 * (t25.1 * t3772 - t25.0 * t3776 - t23 * t3782)
+            - t22.1 * (t3761 - t3775));
+        let t3789 = t807 * t3308;
+        let t3790 = t805 * t3303;
+        let t3791 = nu[0] * t3310;
+        let t3792 = nu[1] * t3290;
+        let t3793 = nu[1] * t3310;
+        let t3794 = a[0] * t3289;
+        let t3795 = a[0] * t3309;
+        let t3796 = t154 * t36.1 * t36.0 * t152;
+        let t3797 = t48 * t63 * t149;
+        let t3798 = t154 * t62 * t149;
+        let t3799 = t3797 - t3796 - t3798;
+        let t3800 = t36.1 * t151 - t36.0 * t150;
+        let t3801 = t62 * t152 - t63 * t152 - t483 * t36.1 * t36.0 * t149;
+        let t3802 = t3801;
+        let t3803 = t158;
+        let t3804 = t115 * t3799;
+        let t3805 = t115 * t61 * t3799;
+        let t3806 = t154 * t31.1 * t31.0 * t3800;
+        let t3807 = t3805 - t3806;
+        let t3808 = t31.1 * t31.0 * t3799;
+        let t3809 = t61 * t3800;
+        let t3810 = t31.0 * t3801;
+        let t3811 = t31.1 * t158;
+        let t3812 = t352 - t31.1 * t3801;
+        let t3813 = t3810 + t3811;
+        let t3814 = t3807;
+        let t3815 = t3813;
+        let t3816 = t489 * t161;
+        let t3817 = t3804 + t3807 - t3816;
+        let t3818 = t189 * t31.1 * t350;
+        let t3819 = t3818 - t3799;
+        let t3820 = t3804 - t3814 - t3816 + t3818;
+        let t3821 = t26 * t161 - t360 - t3812;
+        let t3822 = t3808 + t3809 - t357;
+        let t3823 = t30 * t31.0 * t350;
+        let t3824 = t3815 - t3823;
+        let t3825 = t3819;
+        let t3826 = t3817 - t3825;
+        (
+            t3738,
+            t3739,
+            t3740,
+            t3741,
+            t3742,
+            t3743,
+            t3744,
+            t3745,
+            t3746,
+            t3747,
+            t3748,
+            t3749,
+            t3750,
+            t3751,
+            t3752,
+            t3753,
+            t3754,
+            t3755,
+            t3756,
+            t3757,
+            t3758,
+            t3759,
+            t3760,
+            t3761,
+            t3762,
+            t3763,
+            t3764,
+            t3765,
+            t3766,
+            t3767,
+            t3768,
+            t3769,
+            t3770,
+            t3771,
+            t3772,
+            t3773,
+            t3774,
+            t3775,
+            t3776,
+            t3777,
+            t3778,
+            t3779,
+            t3780,
+            t3781,
+            t3782,
+            t3783,
+            t3784,
+            t3785,
+            t3786,
+            t3787,
+            t3788,
+            t3789,
+            t3790,
+            t3791,
+            t3792,
+            t3793,
+            t3794,
+            t3795,
+            t3796,
+            t3797,
+            t3798,
+            t3799,
+            t3800,
+            t3801,
+            t3802,
+            t3803,
+            t3804,
+            t3805,
+            t3806,
+            t3807,
+            t3808,
+            t3809,
+            t3810,
+            t3811,
+            t3812,
+            t3813,
+            t3814,
+            t3815,
+            t3816,
+            t3817,
+            t3818,
+            t3819,
+            t3820,
+            t3821,
+            t3822,
+            t3823,
+            t3824,
+            t3825,
+            t3826,
+        )
+    };
+    let (
+        t3827,
+        t3828,
+        t3829,
+        t3830,
+        t3831,
+        t3832,
+        t3833,
+        t3834,
+        t3835,
+        t3836,
+        t3837,
+        t3838,
+        t3839,
+        t3840,
+        t3841,
+        t3842,
+        t3843,
+        t3844,
+        t3845,
+        t3846,
+        t3847,
+        t3848,
+        t3849,
+        t3850,
+        t3851,
+        t3852,
+        t3853,
+        t3854,
+        t3855,
+        t3856,
+        t3857,
+        t3858,
+        t3859,
+        t3860,
+        t3861,
+        t3862,
+        t3863,
+        t3864,
+        t3865,
+        t3866,
+        t3867,
+        t3868,
+        t3869,
+        t3870,
+        t3871,
+        t3872,
+        t3873,
+        t3874,
+        t3875,
+        t3876,
+        t3877,
+        t3878,
+        t3879,
+        t3880,
+        t3881,
+        t3882,
+        t3883,
+        t3884,
+        t3885,
+        t3886,
+        t3887,
+        t3888,
+        t3889,
+        t3890,
+        t3891,
+        t3892,
+        t3893,
+        t3894,
+        t3895,
+        t3896,
+        t3897,
+        t3898,
+        t3899,
+        t3900,
+        t3901,
+        t3902,
+        t3903,
+        t3904,
+        t3905,
+        t3906,
+        t3907,
+        t3908,
+        t3909,
+        t3910,
+        t3911,
+        t3912,
+        t3913,
+        t3914,
+        t3915,
+    ) = {
+        let t3827 = t115 * (t3817 + t3819);
+        let t3828 = t154 * t28.1 * t28.0 * t3821;
+        let t3829 = t115 * t57 * t3826 - t3828;
+        let t3830 = t57 * t3821;
+        let t3831 = t28.1 * t3824;
+        let t3832 = t28.0 * t3824;
+        let t3833 = t28.1 * t3822 - t3832;
+        let t3834 = t28.0 * t3822 + t3831;
+        let t3835 = t3827 + t3829;
+        let t3836 = t3829;
+        let t3837 = t214 * t366;
+        let t3838 = t3820 - t3837;
+        let t3839 = t3827 - t3836 - t3837;
+        let t3840 = t356 + t3833;
+        let t3841 = t369 - ((t28.1 * t28.0 * t3826 + t3830));
+        let t3842 = t3835 - t3838;
+        let t3843 = t115 * (t3835 + t3838);
+        let t3844 = t115 * t54 * t3842 - t154 * t25.1 * t25.0 * t3840;
+        let t3845 = t25.0 * t3841;
+        let t3846 = t25.1 * t3834;
+        let t3847 = t25.1 * t3841 + t25.0 * t3834;
+        let t3848 = t3844;
+        let t3849 = t25.1 * t25.0 * t3842 + t54 * t3840;
+        let t3850 = t490 * t367;
+        let t3851 = t3843 + t3844 - t3850;
+        let t3852 = t3843 - t3848 - t3850;
+        let t3853 = t379 - t3847;
+        let t3854 = t24 * t377;
+        let t3855 = (t3845 - t3846) + t3854;
+        let t3856 = t3851 - t3839;
+        let t3857 = t115 * (t3839 + t3851);
+        let t3858 = t22.0 * t3849 - t22.1 * t3855;
+        let t3859 = (t115 * t51 * t3856 - t154 * t22.1 * t22.0 * t3853);
+        let t3860 = t12 * t389;
+        let t3861 = t21 * t385;
+        let t3862 = t1374 - t3861;
+        let t3863 = t1643 + t3858;
+        let t3864 = t3847 - t378;
+        let t3865 = t22.0 * t3864 - t22.1 * t3839;
+        let t3866 = t2159 - t3865;
+        let t3867 = t3820 - t26 * t366;
+        let t3868 = t25.1 * t3833 - t25.0 * t3867 - t2707;
+        let t3869 = t22.0 * t3868 + t22.1 * t3834;
+        let t3870 = t2714 - t3869;
+        let t3871 = t31.0 * t350;
+        let t3872 = t359 + t3812;
+        let t3873 = t3797 - t3276 - t3796 - t3798;
+        let t3874 = t28.1 * t3872 - t28.0 * t3873;
+        let t3875 = t3279 + t355 - t3813;
+        let t3876 = t3276 + (t28.0 * t3872 + t28.1 * t3873);
+        let t3877 = t25.1 * t3874 - t25.0 * t3875 - t3284;
+        let t3878 = t22.0 * t3877 + t22.1 * t3876;
+        let t3879 = t3291 - t3878;
+        let t3880 = t144 * t36.0 - t36.1 * t143;
+        let t3881 = t31.0 * t3800;
+        let t3882 = t26 * t31.0 * t3880;
+        let t3883 = t27 * t350;
+        let t3884 = t30 * t31.1 * t3880;
+        let t3885 = t31.1 * t3800 - t58 * t31.0 * t3880;
+        let t3886 = t158 + t3882;
+        let t3887 = t28.1 * t3885 - t28.0 * t3886;
+        let t3888 = t28.1 * t31.1 * t3880 + t28.0 * t350;
+        let t3889 = t28.0 * t31.1 * t3880 - t28.1 * t350;
+        let t3890 = t3881 + t3883 + t3884 + t26 * t3889;
+        let t3891 = t3882 - ((t28.0 * t3885 + t28.1 * t3886));
+        let t3892 = t25.1 * t3888 - t25.0 * t31.0 * t3880;
+        let t3893 = t25.0 * t3888 + t25.1 * t31.0 * t3880;
+        let t3894 = t25.1 * t3887 - t25.0 * t3890 - t23 * t3893;
+        let t3895 = t22.0 * t3894 - t22.1 * t3891;
+        let t3896 = t22.1 * t3892 - t22.0 * t3889;
+        let t3897 = t18 * t3896 - t21 * t3893;
+        let t3898 = t21 * t3896 + t18 * t3893;
+        let t3899 = t16 * t3898 - t3895;
+        let t3900 = t36.0 * t127 - t36.1 * t397;
+        let t3901 = t31.0 * t3900;
+        let t3902 = t30 * t31.0 * t36.0 * t394;
+        let t3903 = t27 * t31.0 * t36.0 * t394;
+        let t3904 = t27 * t36.1 * t394;
+        let t3905 = t58 * t31.1 * t36.0 * t394;
+        let t3906 = t3904 + t3905;
+        let t3907 = t31.1 * t3900 - t3902;
+        let t3908 = t3903 - t402;
+        let t3909 = t28.1 * t3907 - t28.0 * t3908;
+        let t3910 = t28.1 * t31.1 * t36.0 * t394 + t28.0 * t36.1 * t394;
+        let t3911 = t28.0 * t31.1 * t36.0 * t394 - t28.1 * t36.1 * t394;
+        let t3912 = t26 * t3911;
+        let t3913 = t3901 + t3906 + t3912;
+        let t3914 = t3903 - ((t28.0 * t3907 + t28.1 * t3908));
+        let t3915 = t25.1 * t3910 - t25.0 * t31.0 * t36.0 * t394;
+        (
+            t3827,
+            t3828,
+            t3829,
+            t3830,
+            t3831,
+            t3832,
+            t3833,
+            t3834,
+            t3835,
+            t3836,
+            t3837,
+            t3838,
+            t3839,
+            t3840,
+            t3841,
+            t3842,
+            t3843,
+            t3844,
+            t3845,
+            t3846,
+            t3847,
+            t3848,
+            t3849,
+            t3850,
+            t3851,
+            t3852,
+            t3853,
+            t3854,
+            t3855,
+            t3856,
+            t3857,
+            t3858,
+            t3859,
+            t3860,
+            t3861,
+            t3862,
+            t3863,
+            t3864,
+            t3865,
+            t3866,
+            t3867,
+            t3868,
+            t3869,
+            t3870,
+            t3871,
+            t3872,
+            t3873,
+            t3874,
+            t3875,
+            t3876,
+            t3877,
+            t3878,
+            t3879,
+            t3880,
+            t3881,
+            t3882,
+            t3883,
+            t3884,
+            t3885,
+            t3886,
+            t3887,
+            t3888,
+            t3889,
+            t3890,
+            t3891,
+            t3892,
+            t3893,
+            t3894,
+            t3895,
+            t3896,
+            t3897,
+            t3898,
+            t3899,
+            t3900,
+            t3901,
+            t3902,
+            t3903,
+            t3904,
+            t3905,
+            t3906,
+            t3907,
+            t3908,
+            t3909,
+            t3910,
+            t3911,
+            t3912,
+            t3913,
+            t3914,
+            t3915,
+        )
+    };
+    let (
+        t3916,
+        t3917,
+        t3918,
+        t3919,
+        t3920,
+        t3921,
+        t3922,
+        t3923,
+        t3924,
+        t3925,
+        t3926,
+        t3927,
+        t3928,
+        t3929,
+        t3930,
+        t3931,
+        t3932,
+        t3933,
+        t3934,
+        t3935,
+        t3936,
+        t3937,
+        t3938,
+        t3939,
+        t3940,
+        t3941,
+        t3942,
+        t3943,
+        t3944,
+        t3945,
+        t3946,
+        t3947,
+        t3948,
+        t3949,
+        t3950,
+        t3951,
+        t3952,
+        t3953,
+        t3954,
+        t3955,
+        t3956,
+        t3957,
+        t3958,
+        t3959,
+        t3960,
+        t3961,
+        t3962,
+        t3963,
+        t3964,
+        t3965,
+        t3966,
+        t3967,
+        t3968,
+        t3969,
+        t3970,
+        t3971,
+        t3972,
+        t3973,
+        t3974,
+        t3975,
+        t3976,
+        t3977,
+        t3978,
+        t3979,
+        t3980,
+        t3981,
+        t3982,
+        t3983,
+        t3984,
+        t3985,
+        t3986,
+        t3987,
+        t3988,
+        t3989,
+        t3990,
+        t3991,
+        t3992,
+        t3993,
+        t3994,
+        t3995,
+        t3996,
+        t3997,
+        t3998,
+        t3999,
+        t4000,
+        t4001,
+        t4002,
+        t4003,
+        t4004,
+    ) = {
+        let t3916 = t25.0 * t3910 + t25.1 * t31.0 * t36.0 * t394;
+        let t3917 = t23 * t3916;
+        let t3918 = t24 * t3915;
+        let t3919 = t25.1 * t3909 - t25.0 * t3913 - t3917;
+        let t3920 = t22.0 * t3919 - t22.1 * t3914;
+        let t3921 = t22.1 * t3915 - t22.0 * t3911;
+        let t3922 = t18 * t3921 - t21 * t3916;
+        let t3923 = t21 * t3921 + t18 * t3916;
+        let t3924 = t16 * t3923;
+        let t3925 = t3924 - t3920;
+        let t3926 = t3857 - t3859 + t16 * t389;
+        let t3927 = t2155 + t3845 - t3846;
+        let t3928 = t2708 + t25.0 * t3833 + t25.1 * t3867;
+        let t3929 = t3285 + t25.0 * t3874 + t25.1 * t3875;
+        let t3930 = t25.0 * t3887 + t25.1 * t3890 + t24 * t3892;
+        let t3931 = t25.0 * t3909 + t25.1 * t3913 + t3918;
+        let t3932 = t3804 - t3814 - t3816 + t3818;
+        let t3933 = t355 - t3810 - t3811;
+        let t3934 = t3881 + t3883 + t3884;
+        let t3935 = t3901 + t3904 + t3905;
+        let t3936 = t36.0 * t515 - t36.1 * t512;
+        let t3937 = t100 * t519;
+        let t3938 = t103 * t3936;
+        let t3939 = t99 * t3936;
+        let t3940 = t113 * t3936;
+        let t3941 = t108 * t40.0 * t519;
+        let t3942 = t391 * t3936;
+        let t3943 = (t107 * t3936 - t3941);
+        let t3944 = (t391 * t40.0 * t519 + t130 * t40.1 * t519);
+        let t3945 = nu[1] * t389;
+        let t3946 = nu[1] * t389;
+        let t3947 = t48 * nu[7] * t63 * t152 - t154 * nu[7] * t62 * t152
+            - t154 * t36.1 * t36.0 * t584 + t48 * t63 * t569 - t154 * t62 * t569
+            + t1699 * nu[7] * t36.1 * t36.0 * t149;
+        let t3948 = nu[7] * t36.0 * t151 + t36.1 * t570 + nu[7] * t36.1 * t150
+            + t36.0 * t583;
+        let t3949 = t3947;
+        let t3950 = t62 * t584 - t63 * t584 + t1698 * nu[7] * t63 * t149
+            - t483 * nu[7] * t62 * t149 - t483 * t36.1 * t36.0 * t569
+            - t483 * nu[7] * t36.1 * t36.0 * t152;
+        let t3951 = t3950;
+        let t3952 = t591;
+        let t3953 = t596;
+        let t3954 = t115 * t3947;
+        let t3955 = t154 * nu[6] * t31.1 * t31.0 * t3799;
+        let t3956 = t115 * t61 * t3947;
+        let t3957 = t48 * nu[6] * t60 * t3800;
+        let t3958 = t154 * nu[6] * t59 * t3800;
+        let t3959 = t154 * t31.1 * t31.0 * t3948;
+        let t3960 = nu[6] * t60 * t3799;
+        let t3961 = nu[6] * t59 * t3799;
+        let t3962 = t31.1 * t31.0 * t3947;
+        let t3963 = t483 * nu[6] * t31.1 * t31.0 * t3800;
+        let t3964 = t61 * t3948;
+        let t3965 = nu[6] * t31.0 * t350;
+        let t3966 = t1339 + t3965;
+        let t3967 = t31.0 * t1338 - nu[6] * t31.1 * t350;
+        let t3968 = (t3956 - t3955 + t3957 - t3958 + t3959);
+        let t3969 = (nu[6] * t31.0 * t158 - nu[6] * t31.1 * t3801 - t31.0 * t3950
+            - t31.1 * t591);
+        let t3970 = t489 * t596;
+        let t3971 = t189 * t3966;
+        let t3972 = t3954 - t3968 + t3970 - t3971;
+        let t3973 = t30 * t3966
+            - ((nu[6] * t31.1 * t158 + t31.0 * t591 + nu[6] * t31.0 * t3801
+                - t31.1 * t3950)) - t26 * t596;
+        let t3974 = t26 * t3967;
+        let t3975 = t3961 - t3960 + t3962 - t3963 - t3964 + t3974;
+        let t3976 = t30 * t3967;
+        let t3977 = t3976 - t3969;
+        let t3978 = t3954 - t3955 + t3956 + t3957 - t3958 + t3959 + t3970
+            + (t3949 + t3971);
+        let t3979 = t115
+            * (t3956 - t3955 + t3957 - t3958 + t3959 + t3970 - t3971 - t491 * t3947);
+        let t3980 = t154 * nu[5] * t28.1 * t28.0 * t3826;
+        let t3981 = t115 * t57 * t3978;
+        let t3982 = t48 * nu[5] * t56 * t3821;
+        let t3983 = t154 * nu[5] * t55 * t3821;
+        let t3984 = t154 * t28.1 * t28.0 * t3973;
+        let t3985 = nu[5] * t28.1 * t3822 + t28.0 * t3975 - nu[5] * t28.0 * t3824
+            + t28.1 * t3977;
+        let t3986 = t28.1 * t3966;
+        let t3987 = t1340 - t1341 + t1342 + t3986;
+        let t3988 = t28.0 * t3966 - nu[5] * t28.1 * t31.1 * t350 - nu[5] * t28.0 * t161
+            - t28.1 * t596;
+        let t3989 = (t3981 - t3980 + t3982 - t3983 - t3984);
+        let t3990 = (nu[5] * t55 * t3826 - nu[5] * t56 * t3826 + t28.1 * t28.0 * t3978
+            - t483 * nu[5] * t28.1 * t28.0 * t3821 + t57 * t3973);
+        let t3991 = t3985;
+        let t3992 = t3988;
+        let t3993 = t214 * t3987;
+        let t3994 = t3979 - t3989 + t3993;
+        let t3995 = t28.1 * t3975 - nu[5] * t28.0 * t3822 - nu[5] * t28.1 * t3824
+            - t28.0 * t3977 - t27 * t3967;
+        let t3996 = t26 * t3988;
+        let t3997 = t3996 - t3990;
+        let t3998 = t3979 - t3980 + t3981 + t3982 - t3983 - t3984
+            - ((t3954 - t3968 + t3970 - t3971 + t3993));
+        let t3999 = t115
+            * (t3954 - t3968 + t3970 - t3971 + t3979 - t3980 + t3981 + t3982 - t3983
+                - t3984 + t3993);
+        let t4000 = t154 * nu[4] * t25.1 * t25.0 * t3842;
+        let t4001 = t115 * t54 * t3998;
+        let t4002 = t48 * nu[4] * t53 * t3840;
+        let t4003 = t154 * nu[4] * t52 * t3840;
+        let t4004 = t154 * t25.1 * t25.0 * t3995;
+        (
+            t3916,
+            t3917,
+            t3918,
+            t3919,
+            t3920,
+            t3921,
+            t3922,
+            t3923,
+            t3924,
+            t3925,
+            t3926,
+            t3927,
+            t3928,
+            t3929,
+            t3930,
+            t3931,
+            t3932,
+            t3933,
+            t3934,
+            t3935,
+            t3936,
+            t3937,
+            t3938,
+            t3939,
+            t3940,
+            t3941,
+            t3942,
+            t3943,
+            t3944,
+            t3945,
+            t3946,
+            t3947,
+            t3948,
+            t3949,
+            t3950,
+            t3951,
+            t3952,
+            t3953,
+            t3954,
+            t3955,
+            t3956,
+            t3957,
+            t3958,
+            t3959,
+            t3960,
+            t3961,
+            t3962,
+            t3963,
+            t3964,
+            t3965,
+            t3966,
+            t3967,
+            t3968,
+            t3969,
+            t3970,
+            t3971,
+            t3972,
+            t3973,
+            t3974,
+            t3975,
+            t3976,
+            t3977,
+            t3978,
+            t3979,
+            t3980,
+            t3981,
+            t3982,
+            t3983,
+            t3984,
+            t3985,
+            t3986,
+            t3987,
+            t3988,
+            t3989,
+            t3990,
+            t3991,
+            t3992,
+            t3993,
+            t3994,
+            t3995,
+            t3996,
+            t3997,
+            t3998,
+            t3999,
+            t4000,
+            t4001,
+            t4002,
+            t4003,
+            t4004,
+        )
+    };
+    let (
+        t4005,
+        t4006,
+        t4007,
+        t4008,
+        t4009,
+        t4010,
+        t4011,
+        t4012,
+        t4013,
+        t4014,
+        t4015,
+        t4016,
+        t4017,
+        t4018,
+        t4019,
+        t4020,
+        t4021,
+        t4022,
+        t4023,
+        t4024,
+        t4025,
+        t4026,
+        t4027,
+        t4028,
+        t4029,
+        t4030,
+        t4031,
+        t4032,
+        t4033,
+        t4034,
+        t4035,
+        t4036,
+        t4037,
+        t4038,
+        t4039,
+        t4040,
+        t4041,
+        t4042,
+        t4043,
+        t4044,
+        t4045,
+        t4046,
+        t4047,
+        t4048,
+        t4049,
+        t4050,
+        t4051,
+        t4052,
+        t4053,
+        t4054,
+        t4055,
+        t4056,
+        t4057,
+        t4058,
+        t4059,
+        t4060,
+        t4061,
+        t4062,
+        t4063,
+        t4064,
+        t4065,
+        t4066,
+        t4067,
+        t4068,
+        t4069,
+        t4070,
+        t4071,
+        t4072,
+        t4073,
+        t4074,
+        t4075,
+        t4076,
+        t4077,
+        t4078,
+        t4079,
+        t4080,
+        t4081,
+        t4082,
+        t4083,
+        t4084,
+        t4085,
+        t4086,
+        t4087,
+        t4088,
+        t4089,
+        t4090,
+        t4091,
+        t4092,
+        t4093,
+    ) = {
+        let t4005 = nu[4] * t53 * t3842;
+        let t4006 = nu[4] * t52 * t3842;
+        let t4007 = t25.1 * t25.0 * t3998;
+        let t4008 = t483 * nu[4] * t25.1 * t25.0 * t3840;
+        let t4009 = t54 * t3995;
+        let t4010 = t25.1 * t3987;
+        let t4011 = t25.0 * t3967;
+        let t4012 = t1343 + t1344 + t4010 - t4011;
+        let t4013 = nu[4] * t25.0 * t31.0 * t350 - nu[4] * t25.1 * t366 + t25.0 * t3987
+            + t25.1 * t3967;
+        let t4014 = (nu[4] * t25.1 * t3841 + t25.0 * t3997 + nu[4] * t25.0 * t3834
+            - t25.1 * t3985);
+        let t4015 = t490 * t3988;
+        let t4016 = t24 * t4013;
+        let t4017 = t115
+            * (t3979 - t3989 + t3993 + t3999 - t4000 + t4001 + t4002 - t4003 - t4004
+                - t4015);
+        let t4018 = t22.1 * t4012;
+        let t4019 = t22.0 * t3988;
+        let t4020 = t4018 - t1345 - t1346 - t4019;
+        let t4021 = (t115 * t51
+            * (t3999 - t4000 + t4001 + t4002 - t4003 - t4004 - t4015 - t3994)
+            - t154 * nu[3] * t22.1 * t22.0 * t3856 + t48 * nu[3] * t50 * t3853
+            - t154 * nu[3] * t49 * t3853
+            - t154 * t22.1 * t22.0
+                * (t24 * t4012
+                    - ((t25.1 * t3997 - nu[4] * t25.0 * t3841 + nu[4] * t25.1 * t3834
+                        + t25.0 * t3985))));
+        let t4022 = t4017 - t4021;
+        let t4023 = (t385 * t565 + t377 * t564 + t21 * t4020 + t18 * t4013);
+        let t4024 = t385 * t501;
+        let t4025 = t377 * t501;
+        let t4026 = t4013;
+        let t4027 = t22.1 * t501 * t3851;
+        let t4028 = t22.0 * t501 * t3853;
+        let t4029 = t22.1 * t501 * t3853;
+        let t4030 = t22.0 * t501 * t3839;
+        let t4031 = t22.0 * t377 * t501;
+        let t4032 = t22.1 * t377 * t501;
+        let t4033 = t22.1 * t501 * t3852;
+        let t4034 = nu[3] * t3855;
+        let t4035 = nu[3] * t3849;
+        let t4036 = t22.0 * t501 * t3852;
+        let t4037 = nu[3] * t376;
+        let t4038 = nu[3] * t367;
+        let t4039 = t22.1 * t367 * t501 + (t22.0 * t376 * t501 + t22.1 * t367 * t501)
+            + t22.0 * t376 * t501;
+        let t4040 = t505 * t3835;
+        let t4041 = t503 * t3840;
+        let t4042 = t505 * t3840;
+        let t4043 = t503 * t3838;
+        let t4044 = t367 * t503;
+        let t4045 = t367 * t505;
+        let t4046 = t505 * t3839;
+        let t4047 = t506 * t3834;
+        let t4048 = t506 * t3841;
+        let t4049 = t503 * t3839;
+        let t4050 = t366 * t506;
+        let t4051 = t31.0 * t350 * t506;
+        let t4052 = t3967;
+        let t4053 = t509 * t3817;
+        let t4054 = t508 * t3821;
+        let t4055 = t509 * t3821;
+        let t4056 = t508 * t3819;
+        let t4057 = t31.0 * t350 * t508;
+        let t4058 = t31.0 * t350 * t509;
+        let t4059 = t509 * t3820;
+        let t4060 = t510 * t3824;
+        let t4061 = t510 * t3822;
+        let t4062 = t508 * t3820;
+        let t4063 = t31.1 * t350 * t510;
+        let t4064 = t161 * t510;
+        let t4065 = t31.1 * t350 * t508 + t161 * t509
+            + (t31.1 * t350 * t508 + t161 * t509);
+        let t4066 = t512 * t3800;
+        let t4067 = t514 * t3800;
+        let t4068 = t158 * t515;
+        let t4069 = t515 * t3801;
+        let t4070 = t512 * t3799;
+        let t4071 = t350 * t515;
+        let t4072 = t26 * t350 * t512;
+        let t4073 = t146 * t3936;
+        let t4074 = t149 * t519;
+        let t4075 = t149 * t3936;
+        let t4076 = t147 * t519;
+        let t4077 = t148 * t3936;
+        let t4078 = t148 * t519;
+        let t4079 = t144 * t3936 - t143 * t519 - ((t143 * t519 - t160 * t3936));
+        let t4080 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t4081 = t497 * t40.1 * t519;
+        let t4082 = t482 * t40.1 * t519;
+        let t4083 = t125 * t3936;
+        let t4084 = t130 * t3936;
+        let t4085 = nalgebra::convert::<f64, T>(0.041059595_f64);
+        let t4086 = t120 * t40.0 * t519;
+        let t4087 = t793 * t40.1 * t519 - t4086 - t794 * t3936;
+        let t4088 = t3941 + t3943 + t4084;
+        let t4089 = (t3941 + t3943) - t4084;
+        let t4090 = t130 * t40.0 * t519 - ((t391 * t40.1 * t519 - t107 * t40.0 * t519))
+            - t106 * t40.1 * t519;
+        let t4091 = t36.0 * t824 - t36.1 * t827;
+        let t4092 = t39 * t40.0 * t3936 - t40.1 * t833;
+        let t4093 = t39 * t40.1 * t3936 + t40.0 * t833;
+        (
+            t4005,
+            t4006,
+            t4007,
+            t4008,
+            t4009,
+            t4010,
+            t4011,
+            t4012,
+            t4013,
+            t4014,
+            t4015,
+            t4016,
+            t4017,
+            t4018,
+            t4019,
+            t4020,
+            t4021,
+            t4022,
+            t4023,
+            t4024,
+            t4025,
+            t4026,
+            t4027,
+            t4028,
+            t4029,
+            t4030,
+            t4031,
+            t4032,
+            t4033,
+            t4034,
+            t4035,
+            t4036,
+            t4037,
+            t4038,
+            t4039,
+            t4040,
+            t4041,
+            t4042,
+            t4043,
+            t4044,
+            t4045,
+            t4046,
+            t4047,
+            t4048,
+            t4049,
+            t4050,
+            t4051,
+            t4052,
+            t4053,
+            t4054,
+            t4055,
+            t4056,
+            t4057,
+            t4058,
+            t4059,
+            t4060,
+            t4061,
+            t4062,
+            t4063,
+            t4064,
+            t4065,
+            t4066,
+            t4067,
+            t4068,
+            t4069,
+            t4070,
+            t4071,
+            t4072,
+            t4073,
+            t4074,
+            t4075,
+            t4076,
+            t4077,
+            t4078,
+            t4079,
+            t4080,
+            t4081,
+            t4082,
+            t4083,
+            t4084,
+            t4085,
+            t4086,
+            t4087,
+            t4088,
+            t4089,
+            t4090,
+            t4091,
+            t4092,
+            t4093,
+        )
+    };
+    let (
+        t4094,
+        t4095,
+        t4096,
+        t4097,
+        t4098,
+        t4099,
+        t4100,
+        t4101,
+        t4102,
+        t4103,
+        t4104,
+        t4105,
+        t4106,
+        t4107,
+        t4108,
+        t4109,
+        t4110,
+        t4111,
+        t4112,
+        t4113,
+        t4114,
+        t4115,
+        t4116,
+        t4117,
+        t4118,
+        t4119,
+        t4120,
+        t4121,
+        t4122,
+        t4123,
+        t4124,
+        t4125,
+        t4126,
+        t4127,
+        t4128,
+        t4129,
+        t4130,
+        t4131,
+        t4132,
+        t4133,
+        t4134,
+        t4135,
+        t4136,
+        t4137,
+        t4138,
+        t4139,
+        t4140,
+        t4141,
+        t4142,
+        t4143,
+        t4144,
+        t4145,
+        t4146,
+        t4147,
+        t4148,
+        t4149,
+        t4150,
+        t4151,
+        t4152,
+        t4153,
+        t4154,
+        t4155,
+        t4156,
+        t4157,
+        t4158,
+        t4159,
+        t4160,
+        t4161,
+        t4162,
+        t4163,
+        t4164,
+        t4165,
+        t4166,
+        t4167,
+        t4168,
+        t4169,
+        t4170,
+        t4171,
+        t4172,
+        t4173,
+        t4174,
+        t4175,
+        t4176,
+        t4177,
+        t4178,
+        t4179,
+        t4180,
+        t4181,
+        t4182,
+    ) = {
+        let t4094 = t479 * t4091;
+        let t4095 = t107 * t4091;
+        let t4096 = t108 * t4092;
+        let t4097 = t391 * t4091;
+        let t4098 = t4095 - t109 * t40.1 * t519 - t497 * t40.0 * t519 - t3940
+            - t482 * t4093;
+        let t4099 = t112 * t40.1 * t519 + t116 * t40.0 * t519 + t114 * t3936 + t4096
+            - t4097;
+        let t4100 = t11 * t4092 - t3943;
+        let t4101 = t11 * t4093;
+        let t4102 = (t108 * t40.1 * t519 + t3942) + t4101;
+        let t4103 = t40.1 * t4098;
+        let t4104 = t40.0 * t4099;
+        let t4105 = t40.1 * t4100;
+        let t4106 = t40.0 * t4102;
+        let t4107 = t40.0 * t4100 + t40.1 * t4102;
+        let t4108 = t3938 - t3937 + t4094 + t4103 - t4104;
+        let t4109 = t113 * t40.1 * t519 - t549 + t125 * t40.0 * t519 + t99 * t833
+            + t106 * t4093 - t130 * t4092 + t39 * t4107 + t1820 * t3936;
+        let t4110 = t4105 - t853 - t3939 - t4106;
+        let t4111 = t142 * t4091;
+        let t4112 = t4111 - t551 - t3944;
+        let t4113 = t36.0 * t869;
+        let t4114 = t36.1 * t4108;
+        let t4115 = t36.1 * t870;
+        let t4116 = t36.0 * t4109;
+        let t4117 = t36.0 * t871;
+        let t4118 = t36.1 * t4110;
+        let t4119 = t36.1 * t872;
+        let t4120 = t36.0 * t4112;
+        let t4121 = t875 - t876 + t36.0 * t4110 + t36.1 * t4112;
+        let t4122 = t4121;
+        let t4123 = t4114 - t4113 - t4115 - t4116;
+        let t4124 = t97 * t4091 - t104 * t519 - t105 * t3936 - t481 * t833
+            - ((t40.0 * t4098 + t40.1 * t4099)) + t39 * (t11 * t4091 - t3944);
+        let t4125 = t4118 - t4117 - t4119 - t4120;
+        let t4126 = (t97 * t3936 - t481 * t519) + t4107;
+        let t4127 = t31.1 * t4123;
+        let t4128 = t31.0 * t4124;
+        let t4129 = t31.1 * t4125;
+        let t4130 = t31.0 * t4126;
+        let t4131 = t4129 + t4130;
+        let t4132 = t31.0 * t4125 - t31.1 * t4126;
+        let t4133 = t58 * t4132;
+        let t4134 = t26 * t4132;
+        let t4135 = t4127 - t4128 - t4133;
+        let t4136 = t873 - t874 + t36.0 * t4108 + t36.1 * t4109 + t4134;
+        let t4137 = t28.1 * t4135;
+        let t4138 = t28.0 * t4136;
+        let t4139 = t28.1 * t4131;
+        let t4140 = t28.0 * t4121;
+        let t4141 = t28.0 * t4131 + t28.1 * t4121;
+        let t4142 = t4141;
+        let t4143 = (t28.0 * t4135 + t28.1 * t4136);
+        let t4144 = t31.0 * t4123 + t31.1 * t4124 - t27 * t4121 + t30 * t4131
+            + t26 * t4141;
+        let t4145 = t4139 - t4140;
+        let t4146 = t25.1 * (t4137 - t4138);
+        let t4147 = t25.0 * t4144;
+        let t4148 = t25.1 * t4145;
+        let t4149 = t25.0 * t4145;
+        let t4150 = t25.1 * t4132;
+        let t4151 = t25.0 * t4132;
+        let t4152 = t4149 + t4150;
+        let t4153 = t23 * t4152;
+        let t4154 = t22.1 * (t4148 - t4151);
+        let t4155 = t22.0 * t4141;
+        let t4156 = t4154 - t4155;
+        let t4157 = t21 * t4156;
+        let t4158 = t18 * t4152;
+        let t4159 = t4024 + t4026 + t4152;
+        let t4160 = t4149 - t4024 - t4026 + t4150;
+        let t4161 = t4018 - t1345 - t1346 - t4019 + t4025 + t4154 - t4155;
+        let t4162 = t4018 - t1345 - t1346 - t4019 + t4025 - t4156;
+        let t4163 = t22.1 * t377 * t805;
+        let t4164 = t22.0 * t377 * t805;
+        let t4165 = t376 * t807;
+        let t4166 = t367 * t807;
+        let t4167 = t115 * t22.0
+            * (t4006 - t4005 + t4007 - t4008 + t4009 - t4027 + t4028 - t4033 + t4034
+                + t4134 - t4143 - t4163 - t4165)
+            + t115 * t22.1
+                * (t4016 - t4014 - t4029 + t4030 + t4035 + t4036 + t4146 - t4147 - t4153
+                    + t4164 - t4166);
+        let t4168 = t115 * t22.1 * (t3992 + t4031 + t4037 + t4142)
+            + t491 * t22.0
+                * (t1343 + t1344 + t4010 - t4011 - t4032 - t4038 + t4148 - t4151);
+        let t4169 = t115 * t22.1 * ((t4031 + t4142) - t3992 - t4037)
+            - t491 * t22.0
+                * (t1343 + t1344 + t4010 - t4011 - t4038 - ((t4148 - t4032 - t4151)));
+        let t4170 = (t115 * t22.0
+            * (t4006 - t4005 + t4007 - t4008 + t4009 - t4033 + t4034 - t4165
+                - ((t4028 - t4027 + t4134 - t4143 - t4163)))
+            + t115 * t22.1
+                * (t4016 - t4014 + t4035 + t4036 - t4166
+                    - ((t4030 - t4029 + t4146 - t4147 - t4153 + t4164))));
+        let t4171 = t367 * t812;
+        let t4172 = t367 * t814;
+        let t4173 = t22.0 * t366 * t805;
+        let t4174 = t22.0 * t31.0 * t350 * t805;
+        let t4175 = t4144;
+        let t4176 = t4132;
+        let t4177 = t3996 - t3990 + t4040 - t4041 + t4046 + t4047 - t4171 + t4173
+            - t4175;
+        let t4178 = t3996 - t3990 + t4046 + t4047 + t4173
+            - ((t4040 - t4041 - t4171 - t4175));
+        let t4179 = t4042 - t3991 - t4043 + t4048 - t4049 + t4137 - t4138 - t4172
+            + t4174;
+        let t4180 = t4048 - t3991 - t4049 + t4174
+            - ((t4042 - t4043 + t4137 - t4138 - t4172));
+        let t4181 = t4044 + t4050 - t4052 - t4176;
+        let t4182 = t4050 - t4052 - ((t4044 - t4176));
+        (
+            t4094,
+            t4095,
+            t4096,
+            t4097,
+            t4098,
+            t4099,
+            t4100,
+            t4101,
+            t4102,
+            t4103,
+            t4104,
+            t4105,
+            t4106,
+            t4107,
+            t4108,
+            t4109,
+            t4110,
+            t4111,
+            t4112,
+            t4113,
+            t4114,
+            t4115,
+            t4116,
+            t4117,
+            t4118,
+            t4119,
+            t4120,
+            t4121,
+            t4122,
+            t4123,
+            t4124,
+            t4125,
+            t4126,
+            t4127,
+            t4128,
+            t4129,
+            t4130,
+            t4131,
+            t4132,
+            t4133,
+            t4134,
+            t4135,
+            t4136,
+            t4137,
+            t4138,
+            t4139,
+            t4140,
+            t4141,
+            t4142,
+            t4143,
+            t4144,
+            t4145,
+            t4146,
+            t4147,
+            t4148,
+            t4149,
+            t4150,
+            t4151,
+            t4152,
+            t4153,
+            t4154,
+            t4155,
+            t4156,
+            t4157,
+            t4158,
+            t4159,
+            t4160,
+            t4161,
+            t4162,
+            t4163,
+            t4164,
+            t4165,
+            t4166,
+            t4167,
+            t4168,
+            t4169,
+            t4170,
+            t4171,
+            t4172,
+            t4173,
+            t4174,
+            t4175,
+            t4176,
+            t4177,
+            t4178,
+            t4179,
+            t4180,
+            t4181,
+            t4182,
+        )
+    };
+    let (
+        t4183,
+        t4184,
+        t4185,
+        t4186,
+        t4187,
+        t4188,
+        t4189,
+        t4190,
+        t4191,
+        t4192,
+        t4193,
+        t4194,
+        t4195,
+        t4196,
+        t4197,
+        t4198,
+        t4199,
+        t4200,
+        t4201,
+        t4202,
+        t4203,
+        t4204,
+        t4205,
+        t4206,
+        t4207,
+        t4208,
+        t4209,
+        t4210,
+        t4211,
+        t4212,
+        t4213,
+        t4214,
+        t4215,
+        t4216,
+        t4217,
+        t4218,
+        t4219,
+        t4220,
+        t4221,
+        t4222,
+        t4223,
+        t4224,
+        t4225,
+        t4226,
+        t4227,
+        t4228,
+        t4229,
+        t4230,
+        t4231,
+        t4232,
+        t4233,
+        t4234,
+        t4235,
+        t4236,
+        t4237,
+        t4238,
+        t4239,
+        t4240,
+        t4241,
+        t4242,
+        t4243,
+        t4244,
+        t4245,
+        t4246,
+        t4247,
+        t4248,
+        t4249,
+        t4250,
+        t4251,
+        t4252,
+        t4253,
+        t4254,
+        t4255,
+        t4256,
+        t4257,
+        t4258,
+        t4259,
+        t4260,
+        t4261,
+        t4262,
+        t4263,
+        t4264,
+        t4265,
+        t4266,
+        t4267,
+        t4268,
+        t4269,
+        t4270,
+        t4271,
+    ) = {
+        let t4183 = t1340 - t1341 + t1342 + t3986 + t4045 + t4051 + t4139 - t4140;
+        let t4184 = t1340 - t1341 + t1342 + t3986 + t4051 - ((t4045 + t4139 - t4140));
+        let t4185 = t115 * t25.1 * t4181 - t491 * t25.0 * t4183;
+        let t4186 = t115 * t25.0 * t4181 + t115 * t25.1 * t4183;
+        let t4187 = t115 * t25.1 * t4182 - t491 * t25.0 * t4184;
+        let t4188 = t115 * t25.0 * t4182 + t115 * t25.1 * t4184;
+        let t4189 = t22.0 * (t115 * t25.1 * t4177 - t491 * t25.0 * t4179 - t23 * t4186)
+            - t491 * t22.1 * t3994;
+        let t4190 = t22.1 * t4185
+            - t115 * t22.0
+                * (t366 * t503 + t31.0 * t350 * t505
+                    + (t366 * t503 + t31.0 * t350 * t505));
+        let t4191 = (t22.0 * (t115 * t25.1 * t4178 - t491 * t25.0 * t4180 - t23 * t4188)
+            - t491 * t22.1
+                * (t3979 - t31.0 * t350 * t814 - t3989 + t3993 - t503 * t3834
+                    - t505 * t3841 - t366 * t812
+                    - ((t2557 + t505 * t3841 + t503 * t3834 + t366 * t812))));
+        let t4192 = t31.0 * t350 * t820;
+        let t4193 = t31.1 * t350 * t815;
+        let t4194 = t161 * t815;
+        let t4195 = t4136;
+        let t4196 = t3961 - t3960 + t3962 - t3963 - t3964 + t3974 - t4053 - t4054 - t4059
+            - t4060 - t4192 + t4193 - t4195;
+        let t4197 = t3961 - t3960 + t3962 - t3963 - t3964 + t3974 - t4059 - t4060 + t4193
+            + (t4053 + t4054 + t4192 + t4195);
+        let t4198 = t3696 - t3969 + t3976 - t4055 - t4056 + t4061 - t4062 + t4127 - t4128
+            - t4133 - t4194;
+        let t4199 = t3976 - t3969 + t4061 - t4062 - t4194
+            - ((t3696 - t4055 - t4056 + t4127 - t4128 - t4133));
+        let t4200 = t3953 + t4057 + t4063 - t4122;
+        let t4201 = t3953 + t4063 - ((t4057 - t4122));
+        let t4202 = t1339 + t3965 - t4058 - t4064 + t4129 + t4130;
+        let t4203 = t1339 + t3965 - t4064 - ((t4129 - t4058 + t4130));
+        let t4204 = t115 * t28.1 * t4196 - t491 * t28.0 * t4198;
+        let t4205 = t115 * t28.1 * t4200 - t491 * t28.0 * t4202;
+        let t4206 = t115 * t28.0 * t4200 + t115 * t28.1 * t4202;
+        let t4207 = t115 * t3972 + t26 * t4206;
+        let t4208 = t495 * t4065 + (t115 * t28.0 * t4196 + t115 * t28.1 * t4198);
+        let t4209 = t115 * t28.1 * t4197 - t491 * t28.0 * t4199;
+        let t4210 = t115 * t28.0 * t4197 + t115 * t28.1 * t4199;
+        let t4211 = t115 * t28.1 * t4201 - t491 * t28.0 * t4203;
+        let t4212 = t115 * t28.0 * t4201 + t115 * t28.1 * t4203;
+        let t4213 = t115
+            * (t3954 - t161 * t822 - t3968 + t3970 - t3971 + t508 * t3824 + t509 * t3822
+                - t31.1 * t350 * t820
+                - ((t3104 - t509 * t3822 - t508 * t3824 + t31.1 * t350 * t820)))
+            + t26 * t4212;
+        let t4214 = t491 * t25.0 * t4065 + t25.1 * t4205;
+        let t4215 = t25.0 * t4205 - t115 * t25.1 * t4065;
+        let t4216 = t22.0 * (t25.1 * t4204 - t25.0 * t4207 - t23 * t4215)
+            + t22.1 * t4208;
+        let t4217 = t22.1 * t4214 - t22.0 * t4206;
+        let t4218 = t22.1 * t25.1 * t4211 - t22.0 * t4212;
+        let t4219 = (t22.0 * (t25.1 * t4209 - t25.0 * t4213 - t23 * t25.0 * t4211)
+            + t22.1 * t4210);
+        let t4220 = t350 * t824;
+        let t4221 = t4124;
+        let t4222 = t4126;
+        let t4223 = t4068 - t1038 - t3951 - t4066 + t4220 - t4221;
+        let t4224 = t4068 - t3951 - t514 * t3799 + t4220
+            - ((t514 * t3799 - t1038 - t4066 - t4221));
+        let t4225 = t4067 - t3615 - t3952 - t4069 + t4070 - t4113 + t4114 - t4115
+            - t4116;
+        let t4226 = t4070 - t3952 - t4069
+            - ((t4067 - t3615 - t4113 + t4114 - t4115 - t4116));
+        let t4227 = t757 + t4071 + t4222;
+        let t4228 = t4071 - ((t757 + t4222));
+        let t4229 = t1335 - t1336 + t1337 + t3450 - t4117 + t4118 - t4119 - t4120;
+        let t4230 = t1335 - t1336 + t1337 - ((t3450 - t4117 + t4118 - t4119 - t4120));
+        let t4231 = t115 * t31.0 * t4223;
+        let t4232 = t115 * t31.1 * t4225;
+        let t4233 = t115 * t31.1 * t4227 - t491 * t31.0 * t4229;
+        let t4234 = t115 * t31.0 * t4227 + t115 * t31.1 * t4229;
+        let t4235 = t26 * t4234;
+        let t4236 = t30 * t4233;
+        let t4237 = t115 * t31.1 * t4223 - t491 * t31.0 * t4225 - t58 * t4234;
+        let t4238 = t3954 + t4235;
+        let t4239 = t115 * t31.0 * t4224;
+        let t4240 = t115 * t31.1 * t4226;
+        let t4241 = t115 * t31.1 * t4228 - t491 * t31.0 * t4230;
+        let t4242 = t115 * t31.0 * t4228 + t115 * t31.1 * t4230;
+        let t4243 = t26 * t4242;
+        let t4244 = t30 * t4241;
+        let t4245 = t115 * t31.1 * t4224 - t491 * t31.0 * t4226 - t58 * t4242;
+        let t4246 = t4243
+            - t491
+                * (t514 * t3801 - t3949 - t158 * t512 - t350 * t827
+                    - ((t158 * t512 - t514 * t3801 + t350 * t827)));
+        let t4247 = t28.1 * t4237 - t28.0 * t4238;
+        let t4248 = t28.1 * t4233 - t28.0 * t350 * t512;
+        let t4249 = t28.1 * t350 * t512 + t28.0 * t4233;
+        let t4250 = t4231 - t4072 + t4232 + t4236 + t26 * t4249;
+        let t4251 = t4235 - ((t28.0 * t4237 + t28.1 * t4238));
+        let t4252 = t28.1 * t4245 - t28.0 * t4246;
+        let t4253 = (t28.0 * t4245 + t28.1 * t4246);
+        let t4254 = t4239 + t4240 + t4244 + t26 * t28.0 * t4241;
+        let t4255 = t25.1 * t4248 - t25.0 * t4234;
+        let t4256 = t25.0 * t4248 + t25.1 * t4234;
+        let t4257 = t25.1 * t28.1 * t4241 - t25.0 * t4242;
+        let t4258 = t25.0 * t28.1 * t4241 + t25.1 * t4242;
+        let t4259 = t22.0 * (t25.1 * t4247 - t25.0 * t4250 - t23 * t4256)
+            - t22.1 * t4251;
+        let t4260 = t22.1 * t4255 - t22.0 * t4249;
+        let t4261 = t22.1 * t4257 - t22.0 * t28.0 * t4241;
+        let t4262 = (t22.0 * (t25.1 * t4252 - t25.0 * t4254 - t23 * t4258)
+            - t22.1 * (t4243 - t4253));
+        let t4263 = t145 * t4091;
+        let t4264 = t4109;
+        let t4265 = t1113 + t4073 + t4074 + t4077 - t4264;
+        let t4266 = t4077 - ((t1113 + t4073 + t4074 - t4264));
+        let t4267 = t3938 - t3937 + t4075 + t4076 + t4078 + t4094 + t4103 - t4104
+            - t4263;
+        let t4268 = t4078
+            - ((t3938 - t3937 + t4075 + t4076 + t4094 + t4103 - t4104 - t4263));
+        let t4269 = t151 * t519 - t150 * t3936 - t143 * t833 + t144 * t4091
+            - ((t150 * t3936 - t151 * t519 + t143 * t833 - t160 * t4091));
+        let t4270 = t4111 - t773 - t4112;
+        let t4271 = t145 * t3936 - t3939 + t4105 - t4106 + t498 * t833;
+        (
+            t4183,
+            t4184,
+            t4185,
+            t4186,
+            t4187,
+            t4188,
+            t4189,
+            t4190,
+            t4191,
+            t4192,
+            t4193,
+            t4194,
+            t4195,
+            t4196,
+            t4197,
+            t4198,
+            t4199,
+            t4200,
+            t4201,
+            t4202,
+            t4203,
+            t4204,
+            t4205,
+            t4206,
+            t4207,
+            t4208,
+            t4209,
+            t4210,
+            t4211,
+            t4212,
+            t4213,
+            t4214,
+            t4215,
+            t4216,
+            t4217,
+            t4218,
+            t4219,
+            t4220,
+            t4221,
+            t4222,
+            t4223,
+            t4224,
+            t4225,
+            t4226,
+            t4227,
+            t4228,
+            t4229,
+            t4230,
+            t4231,
+            t4232,
+            t4233,
+            t4234,
+            t4235,
+            t4236,
+            t4237,
+            t4238,
+            t4239,
+            t4240,
+            t4241,
+            t4242,
+            t4243,
+            t4244,
+            t4245,
+            t4246,
+            t4247,
+            t4248,
+            t4249,
+            t4250,
+            t4251,
+            t4252,
+            t4253,
+            t4254,
+            t4255,
+            t4256,
+            t4257,
+            t4258,
+            t4259,
+            t4260,
+            t4261,
+            t4262,
+            t4263,
+            t4264,
+            t4265,
+            t4266,
+            t4267,
+            t4268,
+            t4269,
+            t4270,
+            t4271,
+        )
+    };
+    let (
+        t4272,
+        t4273,
+        t4274,
+        t4275,
+        t4276,
+        t4277,
+        t4278,
+        t4279,
+        t4280,
+        t4281,
+        t4282,
+        t4283,
+        t4284,
+        t4285,
+        t4286,
+        t4287,
+        t4288,
+        t4289,
+        t4290,
+        t4291,
+        t4292,
+        t4293,
+        t4294,
+        t4295,
+        t4296,
+        t4297,
+        t4298,
+        t4299,
+        t4300,
+        t4301,
+        t4302,
+        t4303,
+        t4304,
+        t4305,
+        t4306,
+        t4307,
+        t4308,
+        t4309,
+        t4310,
+        t4311,
+        t4312,
+        t4313,
+        t4314,
+        t4315,
+        t4316,
+        t4317,
+        t4318,
+        t4319,
+        t4320,
+        t4321,
+        t4322,
+        t4323,
+        t4324,
+        t4325,
+        t4326,
+        t4327,
+        t4328,
+        t4329,
+        t4330,
+        t4331,
+        t4332,
+        t4333,
+        t4334,
+        t4335,
+        t4336,
+        t4337,
+        t4338,
+        t4339,
+        t4340,
+        t4341,
+        t4342,
+        t4343,
+        t4344,
+        t4345,
+        t4346,
+        t4347,
+        t4348,
+        t4349,
+        t4350,
+        t4351,
+        t4352,
+        t4353,
+        t4354,
+        t4355,
+        t4356,
+        t4357,
+        t4358,
+        t4359,
+        t4360,
+    ) = {
+        let t4272 = t115 * t36.0 * t4265;
+        let t4273 = t115 * t36.1 * t4267;
+        let t4274 = t115 * t36.1 * t4265 - t491 * t36.0 * t1118 - t491 * t36.1 * t1120
+            - t491 * t36.0 * t4267;
+        let t4275 = t115 * t36.1 * t4270 - t491 * t36.0 * t1123 - t491 * t36.1 * t1126
+            - t491 * t36.0 * t4271;
+        let t4276 = t1133 - t1134 + t115 * t36.0 * t4270 + t115 * t36.1 * t4271;
+        let t4277 = t115 * t36.0 * t4266;
+        let t4278 = t115 * t36.1 * t4268;
+        let t4279 = t115 * t36.1 * t4266 - t491 * t36.0 * t1119 - t491 * t36.1 * t1121
+            - t491 * t36.0 * t4268;
+        let t4280 = t491 * t36.0 * t1124 - t491 * t36.1 * t4270 + t491 * t36.1 * t1127
+            + t115 * t36.0 * t4271;
+        let t4281 = t1143 - t1142 - t491 * t36.0 * t4270 - t491 * t36.1 * t4271;
+        let t4282 = t31.0 * t4274;
+        let t4283 = t31.1 * t4275 - t491 * t31.0 * t4079;
+        let t4284 = t115 * t31.1 * t4079 + t31.0 * t4275;
+        let t4285 = t26 * t4284;
+        let t4286 = t27 * t4276;
+        let t4287 = t30 * t4283;
+        let t4288 = t31.1 * t4274 - t58 * t4284;
+        let t4289 = t1128 - t1131 + t4272 + t4273 + t4285;
+        let t4290 = t31.0 * t4279;
+        let t4291 = t115 * t31.1 * t4269;
+        let t4292 = t26 * t31.0 * t4280;
+        let t4293 = t27 * t4281;
+        let t4294 = t30 * t31.1 * t4280;
+        let t4295 = t31.1 * t4279 - t491 * t31.0 * t4269 - t58 * t31.0 * t4280;
+        let t4296 = t1137 - t1140 + t4277 + t4278 + t4292;
+        let t4297 = t28.1 * t4288 - t28.0 * t4289;
+        let t4298 = t28.1 * t4283 - t28.0 * t4276;
+        let t4299 = t28.0 * t4283 + t28.1 * t4276;
+        let t4300 = t4282 - t4286 + t4287 + t26 * t4299;
+        let t4301 = t4285 - ((t28.0 * t4288 + t28.1 * t4289));
+        let t4302 = t28.1 * t4295 - t28.0 * t4296;
+        let t4303 = t28.1 * t31.1 * t4280 - t28.0 * t4281;
+        let t4304 = t28.0 * t31.1 * t4280 + t28.1 * t4281;
+        let t4305 = (t28.0 * t4295 + t28.1 * t4296);
+        let t4306 = t4290 + t4291 - t4293 + t4294 + t26 * t4304;
+        let t4307 = t25.1 * t4298 - t25.0 * t4284;
+        let t4308 = t25.0 * t4298 + t25.1 * t4284;
+        let t4309 = t25.1 * t4303 - t25.0 * t31.0 * t4280;
+        let t4310 = t25.0 * t4303 + t25.1 * t31.0 * t4280;
+        let t4311 = t22.0 * (t25.1 * t4297 - t25.0 * t4300 - t23 * t4308)
+            - t22.1 * t4301;
+        let t4312 = t22.1 * t4307 - t22.0 * t4299;
+        let t4313 = t22.1 * t4309 - t22.0 * t4304;
+        let t4314 = (t22.0 * (t25.1 * t4302 - t25.0 * t4306 - t23 * t4310)
+            - t22.1 * (t4292 - t4305));
+        let t4315 = t4099;
+        let t4316 = t4102;
+        let t4317 = t4085 * t40.0 * t519 - t4081 - t4083 + t4096 - t4097 - t4315;
+        let t4318 = t499 * t40.0 * t519 - t4083 - t4097
+            - ((t4080 * t40.0 * t519 - t4081 + t4096 - t4315));
+        let t4319 = t499 * t40.1 * t519 - t3940 - t130 * t4091
+            - ((t4095 - t3940 - t117 * t40.1 * t519 - t4086));
+        let t4320 = t4082 - t3942 + t4101 - t4316;
+        let t4321 = t3942 + (t4082 + t4101 - t4316);
+        let t4322 = t115 * t40.1 * t4317 - t491 * t40.0 * t4087;
+        let t4323 = t491 * t40.0 * t4088 + t115 * t40.1 * t4320;
+        let t4324 = t115 * t40.0 * t4320 - t115 * t40.1 * t4088;
+        let t4325 = t5 * t4090 - ((t115 * t40.1 * t4087 + t115 * t40.0 * t4317));
+        let t4326 = t115 * t40.1 * t4318 - t491 * t40.0 * t4319;
+        let t4327 = t115 * t40.0 * t4318 + t115 * t40.1 * t4319;
+        let t4328 = t491 * t40.0 * t4089 + t115 * t40.1 * t4321;
+        let t4329 = t115 * t40.1 * t4089 - t115 * t40.0 * t4321;
+        let t4330 = t115
+            * (t113 * t40.0 * t519 - t114 * t40.1 * t519 + t107 * t4093 + t106 * t4092
+                - ((t125 * t40.1 * t519 - t487 * t40.0 * t519 - t391 * t4092
+                    - t130 * t4093))) + t39 * t4329;
+        let t4331 = t36.0 * t4322;
+        let t4332 = t39 * t36.1 * t4324;
+        let t4333 = t36.1 * t4322 - t36.0 * t1215 - t395 * t36.1 * t1218
+            - t395 * t36.0 * t4324;
+        let t4334 = t36.1 * t4323 - t491 * t36.1 * t798 - t491 * t36.0 * t4090
+            - t36.0 * t1217;
+        let t4335 = t1234 - t803 + t115 * t36.1 * t4090 + t36.0 * t4323;
+        let t4336 = t36.0 * t4326;
+        let t4337 = t36.1 * t4330;
+        let t4338 = t36.1 * t4326 - t36.0 * t1223 - t36.1 * t1228 - t36.0 * t4330;
+        let t4339 = t31.0 * t4333;
+        let t4340 = t31.1 * t4325;
+        let t4341 = t31.1 * t4334 + t31.0 * t4324;
+        let t4342 = t31.0 * t4334 - t31.1 * t4324;
+        let t4343 = t26 * t4342;
+        let t4344 = t27 * t4335;
+        let t4345 = t30 * t4341;
+        let t4346 = t31.1 * t4333 - t31.0 * t4325 - t58 * t4342;
+        let t4347 = t1229 - t1232 + t4331 + t4332 + t4343;
+        let t4348 = t31.0 * t4338;
+        let t4349 = t31.1 * t4327;
+        let t4350 = t31.0 * t4329 - t31.1 * t36.0 * t1226 - t31.1 * t36.1 * t4328;
+        let t4351 = t31.0 * t36.0 * t1226 + t31.0 * t36.1 * t4328 + t31.1 * t4329;
+        let t4352 = t26 * t4351;
+        let t4353 = t27 * t36.1 * t1226;
+        let t4354 = t27 * t36.0 * t4328;
+        let t4355 = t30 * t4350;
+        let t4356 = t31.1 * t4338 + t31.0 * t4327 + t58 * t4351;
+        let t4357 = t1237 - t1240 + t4336 + t4337 - t4352;
+        let t4358 = t31.1 * t36.0 * t394 * t822;
+        let t4359 = t36.1 * t394 * t820;
+        let t4360 = t28.1 * t4346 - t28.0 * t4347;
+        (
+            t4272,
+            t4273,
+            t4274,
+            t4275,
+            t4276,
+            t4277,
+            t4278,
+            t4279,
+            t4280,
+            t4281,
+            t4282,
+            t4283,
+            t4284,
+            t4285,
+            t4286,
+            t4287,
+            t4288,
+            t4289,
+            t4290,
+            t4291,
+            t4292,
+            t4293,
+            t4294,
+            t4295,
+            t4296,
+            t4297,
+            t4298,
+            t4299,
+            t4300,
+            t4301,
+            t4302,
+            t4303,
+            t4304,
+            t4305,
+            t4306,
+            t4307,
+            t4308,
+            t4309,
+            t4310,
+            t4311,
+            t4312,
+            t4313,
+            t4314,
+            t4315,
+            t4316,
+            t4317,
+            t4318,
+            t4319,
+            t4320,
+            t4321,
+            t4322,
+            t4323,
+            t4324,
+            t4325,
+            t4326,
+            t4327,
+            t4328,
+            t4329,
+            t4330,
+            t4331,
+            t4332,
+            t4333,
+            t4334,
+            t4335,
+            t4336,
+            t4337,
+            t4338,
+            t4339,
+            t4340,
+            t4341,
+            t4342,
+            t4343,
+            t4344,
+            t4345,
+            t4346,
+            t4347,
+            t4348,
+            t4349,
+            t4350,
+            t4351,
+            t4352,
+            t4353,
+            t4354,
+            t4355,
+            t4356,
+            t4357,
+            t4358,
+            t4359,
+            t4360,
+        )
+    };
+    let (
+        t4361,
+        t4362,
+        t4363,
+        t4364,
+        t4365,
+        t4366,
+        t4367,
+        t4368,
+        t4369,
+        t4370,
+        t4371,
+        t4372,
+        t4373,
+        t4374,
+        t4375,
+        t4376,
+        t4377,
+        t4378,
+        t4379,
+        t4380,
+        t4381,
+        t4382,
+        t4383,
+        t4384,
+        t4385,
+        t4386,
+        t4387,
+        t4388,
+        t4389,
+        t4390,
+        t4391,
+        t4392,
+        t4393,
+        t4394,
+        t4395,
+        t4396,
+        t4397,
+        t4398,
+        t4399,
+        t4400,
+        t4401,
+        t4402,
+        t4403,
+        t4404,
+        t4405,
+        t4406,
+        t4407,
+        t4408,
+        t4409,
+        t4410,
+        t4411,
+        t4412,
+        t4413,
+        t4414,
+        t4415,
+        t4416,
+        t4417,
+        t4418,
+        t4419,
+        t4420,
+        t4421,
+        t4422,
+        t4423,
+        t4424,
+        t4425,
+        t4426,
+        t4427,
+        t4428,
+        t4429,
+        t4430,
+        t4431,
+        t4432,
+        t4433,
+        t4434,
+        t4435,
+        t4436,
+        t4437,
+        t4438,
+        t4439,
+        t4440,
+        t4441,
+        t4442,
+        t4443,
+        t4444,
+        t4445,
+        t4446,
+        t4447,
+        t4448,
+        t4449,
+    ) = {
+        let t4361 = t28.1 * t4341 - t28.0 * t4335;
+        let t4362 = t28.0 * t4341 + t28.1 * t4335;
+        let t4363 = t4339 + t4340 - t4344 + t4345 + t26 * t4362;
+        let t4364 = t4343 - ((t28.0 * t4346 + t28.1 * t4347));
+        let t4365 = t28.1 * t4356 - t28.0 * t4357;
+        let t4366 = t28.1 * t4350 - t28.0 * t36.1 * t1226 + t28.0 * t36.0 * t4328;
+        let t4367 = t28.0 * t4350 + t28.1 * t36.1 * t1226 - t28.1 * t36.0 * t4328;
+        let t4368 = (t28.0 * t4356 + t28.1 * t4357);
+        let t4369 = t4348 - t4349 - t4353 + t4354 + t4355 + t26 * t4367;
+        let t4370 = t814 * t3910;
+        let t4371 = t31.0 * t36.0 * t394 * t812;
+        let t4372 = t25.1 * t4361 - t25.0 * t4342;
+        let t4373 = t25.0 * t4361 + t25.1 * t4342;
+        let t4374 = t25.1 * t4366 + t25.0 * t4351;
+        let t4375 = t25.0 * t4366 - t25.1 * t4351;
+        let t4376 = t22.0 * t805 * t3915;
+        let t4377 = t22.1 * t805 * t3911;
+        let t4378 = t22.0 * (t25.1 * t4360 - t25.0 * t4363 - t23 * t4373)
+            - t22.1 * t4364;
+        let t4379 = t22.1 * t4372 - t22.0 * t4362;
+        let t4380 = t22.1 * t4374 - t22.0 * t4367;
+        let t4381 = (t22.0 * (t25.1 * t4365 - t25.0 * t4369 - t23 * t4375)
+            + t22.1 * (t4352 + t4368));
+        let t4382 = t807 * t3921;
+        let t4383 = t805 * t3916;
+        let t4384 = nu[0] * t3923;
+        let t4385 = nu[1] * t3923;
+        let t4386 = a[0] * t3922;
+        let t4387 = t484 * t40.1 * t40.0;
+        let t4388 = t119 * t66;
+        let t4389 = t120 * t65;
+        let t4390 = t4389 - t4387 - t4388;
+        let t4391 = t487 * t40.0;
+        let t4392 = t125 * t40.1;
+        let t4393 = t4391 - t4392;
+        let t4394 = t4390;
+        let t4395 = (t117 * t65 - t485 * t66 + t486 * t40.1 * t40.0);
+        let t4396 = t138 * t394;
+        let t4397 = t4394 + t4396;
+        let t4398 = t396 - t4395;
+        let t4399 = t488 * t394;
+        let t4400 = t4390 + t4399;
+        let t4401 = t115 * (t4390 - t4396);
+        let t4402 = t154 * t36.1 * t36.0 * t4393;
+        let t4403 = t115 * t64 * t4400 - t4402;
+        let t4404 = t64 * t4393;
+        let t4405 = t36.1 * t127;
+        let t4406 = t36.1 * t4398 - t399;
+        let t4407 = t36.0 * t4398 + t4405;
+        let t4408 = t4401 + t4403;
+        let t4409 = t4401 - t4403;
+        let t4410 = t36.1 * t36.0 * t4400 + t4404;
+        let t4411 = t4407;
+        let t4412 = t4397;
+        let t4413 = t4408 + t4412;
+        let t4414 = t115 * (t4408 - t4397);
+        let t4415 = t154 * t31.1 * t31.0 * t4406;
+        let t4416 = t115 * t61 * t4413 - t4415;
+        let t4417 = t61 * t4406;
+        let t4418 = t31.0 * t4410;
+        let t4419 = t31.1 * t4407;
+        let t4420 = t31.0 * t4407;
+        let t4421 = t4420 - t31.1 * t4410;
+        let t4422 = t4418 + t4419;
+        let t4423 = t4416;
+        let t4424 = t489 * t36.0 * t394;
+        let t4425 = t4414 + t4416 + t4424;
+        let t4426 = t189 * t412;
+        let t4427 = t4409 - t4426;
+        let t4428 = t4414 - t4423 + t4424 - t4426;
+        let t4429 = t26 * t36.0 * t394;
+        let t4430 = t419 - t4421 - t4429;
+        let t4431 = t31.1 * t31.0 * t4413 + t4417 - t416;
+        let t4432 = t30 * t413;
+        let t4433 = t4422 - t4432;
+        let t4434 = t4425 - t4427;
+        let t4435 = t115 * (t4425 + t4427);
+        let t4436 = t115 * t57 * t4434 - t154 * t28.1 * t28.0 * t4430;
+        let t4437 = t28.1 * t4431 - t28.0 * t4433;
+        let t4438 = t28.0 * t4431 + t28.1 * t4433;
+        let t4439 = t4435 + t4436;
+        let t4440 = t4436;
+        let t4441 = t214 * t427;
+        let t4442 = t4428 + t4441;
+        let t4443 = t4435 - t4440 + t4441;
+        let t4444 = t415 + t4437;
+        let t4445 = t429 - ((t28.1 * t28.0 * t4434 + t57 * t4430));
+        let t4446 = t4439 - t4442;
+        let t4447 = t115 * (t4439 + t4442);
+        let t4448 = t115 * t54 * t4446 - t154 * t25.1 * t25.0 * t4444;
+        let t4449 = t25.0 * t4445;
+        (
+            t4361,
+            t4362,
+            t4363,
+            t4364,
+            t4365,
+            t4366,
+            t4367,
+            t4368,
+            t4369,
+            t4370,
+            t4371,
+            t4372,
+            t4373,
+            t4374,
+            t4375,
+            t4376,
+            t4377,
+            t4378,
+            t4379,
+            t4380,
+            t4381,
+            t4382,
+            t4383,
+            t4384,
+            t4385,
+            t4386,
+            t4387,
+            t4388,
+            t4389,
+            t4390,
+            t4391,
+            t4392,
+            t4393,
+            t4394,
+            t4395,
+            t4396,
+            t4397,
+            t4398,
+            t4399,
+            t4400,
+            t4401,
+            t4402,
+            t4403,
+            t4404,
+            t4405,
+            t4406,
+            t4407,
+            t4408,
+            t4409,
+            t4410,
+            t4411,
+            t4412,
+            t4413,
+            t4414,
+            t4415,
+            t4416,
+            t4417,
+            t4418,
+            t4419,
+            t4420,
+            t4421,
+            t4422,
+            t4423,
+            t4424,
+            t4425,
+            t4426,
+            t4427,
+            t4428,
+            t4429,
+            t4430,
+            t4431,
+            t4432,
+            t4433,
+            t4434,
+            t4435,
+            t4436,
+            t4437,
+            t4438,
+            t4439,
+            t4440,
+            t4441,
+            t4442,
+            t4443,
+            t4444,
+            t4445,
+            t4446,
+            t4447,
+            t4448,
+            t4449,
+        )
+    };
+    let (
+        t4450,
+        t4451,
+        t4452,
+        t4453,
+        t4454,
+        t4455,
+        t4456,
+        t4457,
+        t4458,
+        t4459,
+        t4460,
+        t4461,
+        t4462,
+        t4463,
+        t4464,
+        t4465,
+        t4466,
+        t4467,
+        t4468,
+        t4469,
+        t4470,
+        t4471,
+        t4472,
+        t4473,
+        t4474,
+        t4475,
+        t4476,
+        t4477,
+        t4478,
+        t4479,
+        t4480,
+        t4481,
+        t4482,
+        t4483,
+        t4484,
+        t4485,
+        t4486,
+        t4487,
+        t4488,
+        t4489,
+        t4490,
+        t4491,
+        t4492,
+        t4493,
+        t4494,
+        t4495,
+        t4496,
+        t4497,
+        t4498,
+        t4499,
+        t4500,
+        t4501,
+        t4502,
+        t4503,
+        t4504,
+        t4505,
+        t4506,
+        t4507,
+        t4508,
+        t4509,
+        t4510,
+        t4511,
+        t4512,
+        t4513,
+        t4514,
+        t4515,
+        t4516,
+        t4517,
+        t4518,
+        t4519,
+        t4520,
+        t4521,
+        t4522,
+        t4523,
+        t4524,
+        t4525,
+        t4526,
+        t4527,
+        t4528,
+        t4529,
+        t4530,
+        t4531,
+        t4532,
+        t4533,
+        t4534,
+        t4535,
+        t4536,
+        t4537,
+        t4538,
+    ) = {
+        let t4450 = t25.1 * t4438;
+        let t4451 = t25.1 * t4445 + t25.0 * t4438;
+        let t4452 = t4448;
+        let t4453 = t25.1 * t25.0 * t4446 + t54 * t4444;
+        let t4454 = t490 * t428;
+        let t4455 = t4447 + t4448 - t4454;
+        let t4456 = t4447 - t4452 - t4454;
+        let t4457 = t442 - t4451;
+        let t4458 = t24 * t439;
+        let t4459 = t4458 - ((t4449 - t4450));
+        let t4460 = t4455 - t4443;
+        let t4461 = t115 * (t4443 + t4455);
+        let t4462 = t22.0 * t4453 + t22.1 * t4459;
+        let t4463 = (t115 * t51 * t4460 - t154 * t22.1 * t22.0 * t4457);
+        let t4464 = t12 * t453;
+        let t4465 = t21 * t448;
+        let t4466 = t1377 + t4465;
+        let t4467 = t1647 + t4462;
+        let t4468 = t4451 - t441;
+        let t4469 = t22.0 * t4468 - t22.1 * t4443;
+        let t4470 = t2167 - t4469;
+        let t4471 = t26 * t427 + t4428;
+        let t4472 = t25.1 * t4437 - t25.0 * t4471 - t2719;
+        let t4473 = t22.0 * t4472 + t22.1 * t4438;
+        let t4474 = t2726 - t4473;
+        let t4475 = t4421 - t418;
+        let t4476 = t3295 - t4409;
+        let t4477 = t28.1 * t4475 - t28.0 * t4476;
+        let t4478 = t3299 + t3296 - t4422;
+        let t4479 = t3295 - ((t28.0 * t4475 + t28.1 * t4476));
+        let t4480 = t25.1 * t4477 - t25.0 * t4478 - t3304;
+        let t4481 = t22.0 * t4480 - t22.1 * t4479;
+        let t4482 = t3311 - t4481;
+        let t4483 = t31.0 * t4406;
+        let t4484 = t31.1 * t4397;
+        let t4485 = t31.1 * t4406 + t31.0 * t4397 - t3902;
+        let t4486 = t3903 + t4407;
+        let t4487 = t28.1 * t4485 - t28.0 * t4486;
+        let t4488 = t3912 + t3906 + t4483 - t4484;
+        let t4489 = t3903 - ((t28.0 * t4485 + t28.1 * t4486));
+        let t4490 = t25.1 * t4487 - t25.0 * t4488 - t3917;
+        let t4491 = t22.0 * t4490 - t22.1 * t4489;
+        let t4492 = t3924 - t4491;
+        let t4493 = t107 * t40.0 - t391 * t40.1;
+        let t4494 = t36.0 * t4393;
+        let t4495 = t39 * t36.1 * t394;
+        let t4496 = t36.1 * t4393 + t395 * t36.0 * t394;
+        let t4497 = t4494 - t4495;
+        let t4498 = t31.1 * t4496;
+        let t4499 = t31.0 * t4496;
+        let t4500 = t31.1 * t127;
+        let t4501 = t31.0 * t127;
+        let t4502 = t31.1 * t36.1 * t4493 - t31.0 * t394;
+        let t4503 = t31.0 * t36.1 * t4493 + t31.1 * t394;
+        let t4504 = t58 * t4503;
+        let t4505 = t26 * t4503;
+        let t4506 = t27 * t36.0 * t4493;
+        let t4507 = t30 * t4502;
+        let t4508 = t4498 - t4501 - t4504;
+        let t4509 = t4497 + t4505;
+        let t4510 = t28.1 * t4508 - t28.0 * t4509;
+        let t4511 = t28.1 * t4502 - t28.0 * t36.0 * t4493;
+        let t4512 = t28.0 * t4502 + t28.1 * t36.0 * t4493;
+        let t4513 = t26 * t4512;
+        let t4514 = t4499 + t4500 + t4507 - t4506 + t4513;
+        let t4515 = t4505 - ((t28.0 * t4508 + t28.1 * t4509));
+        let t4516 = t25.1 * t4511 - t25.0 * t4503;
+        let t4517 = t25.0 * t4511 + t25.1 * t4503;
+        let t4518 = t23 * t4517;
+        let t4519 = t24 * t4516;
+        let t4520 = t25.1 * t4510 - t25.0 * t4514 - t4518;
+        let t4521 = t22.0 * t4520 - t22.1 * t4515;
+        let t4522 = t22.1 * t4516 - t22.0 * t4512;
+        let t4523 = t18 * t4522 - t21 * t4517;
+        let t4524 = t21 * t4522 + t18 * t4517;
+        let t4525 = t16 * t4524;
+        let t4526 = t4525 - t4521;
+        let t4527 = t4461 - t4463 + t16 * t453;
+        let t4528 = t2163 + t4449 - t4450;
+        let t4529 = t2720 + t25.0 * t4437 + t25.1 * t4471;
+        let t4530 = t3305 + t25.0 * t4477 + t25.1 * t4478;
+        let t4531 = t3918 + t25.0 * t4487 + t25.1 * t4488;
+        let t4532 = t25.0 * t4510 + t25.1 * t4514 + t4519;
+        let t4533 = t3296 - t4418 - t4419;
+        let t4534 = t3904 + t3905 + t4483 - t4484;
+        let t4535 = t4499 + t4500 - t4506 + t4507;
+        let t4536 = t40.0 * t520 - t40.1 * t517;
+        let t4537 = t106 * t4536;
+        let t4538 = t788 + t4537;
+        (
+            t4450,
+            t4451,
+            t4452,
+            t4453,
+            t4454,
+            t4455,
+            t4456,
+            t4457,
+            t4458,
+            t4459,
+            t4460,
+            t4461,
+            t4462,
+            t4463,
+            t4464,
+            t4465,
+            t4466,
+            t4467,
+            t4468,
+            t4469,
+            t4470,
+            t4471,
+            t4472,
+            t4473,
+            t4474,
+            t4475,
+            t4476,
+            t4477,
+            t4478,
+            t4479,
+            t4480,
+            t4481,
+            t4482,
+            t4483,
+            t4484,
+            t4485,
+            t4486,
+            t4487,
+            t4488,
+            t4489,
+            t4490,
+            t4491,
+            t4492,
+            t4493,
+            t4494,
+            t4495,
+            t4496,
+            t4497,
+            t4498,
+            t4499,
+            t4500,
+            t4501,
+            t4502,
+            t4503,
+            t4504,
+            t4505,
+            t4506,
+            t4507,
+            t4508,
+            t4509,
+            t4510,
+            t4511,
+            t4512,
+            t4513,
+            t4514,
+            t4515,
+            t4516,
+            t4517,
+            t4518,
+            t4519,
+            t4520,
+            t4521,
+            t4522,
+            t4523,
+            t4524,
+            t4525,
+            t4526,
+            t4527,
+            t4528,
+            t4529,
+            t4530,
+            t4531,
+            t4532,
+            t4533,
+            t4534,
+            t4535,
+            t4536,
+            t4537,
+            t4538,
+        )
+    };
+    let (
+        t4539,
+        t4540,
+        t4541,
+        t4542,
+        t4543,
+        t4544,
+        t4545,
+        t4546,
+        t4547,
+        t4548,
+        t4549,
+        t4550,
+        t4551,
+        t4552,
+        t4553,
+        t4554,
+        t4555,
+        t4556,
+        t4557,
+        t4558,
+        t4559,
+        t4560,
+        t4561,
+        t4562,
+        t4563,
+        t4564,
+        t4565,
+        t4566,
+        t4567,
+        t4568,
+        t4569,
+        t4570,
+        t4571,
+        t4572,
+        t4573,
+        t4574,
+        t4575,
+        t4576,
+        t4577,
+        t4578,
+        t4579,
+        t4580,
+        t4581,
+        t4582,
+        t4583,
+        t4584,
+        t4585,
+        t4586,
+        t4587,
+        t4588,
+        t4589,
+        t4590,
+        t4591,
+        t4592,
+        t4593,
+        t4594,
+        t4595,
+        t4596,
+        t4597,
+        t4598,
+        t4599,
+        t4600,
+        t4601,
+        t4602,
+        t4603,
+        t4604,
+        t4605,
+        t4606,
+        t4607,
+        t4608,
+        t4609,
+        t4610,
+        t4611,
+        t4612,
+        t4613,
+        t4614,
+        t4615,
+        t4616,
+        t4617,
+        t4618,
+        t4619,
+        t4620,
+        t4621,
+        t4622,
+        t4623,
+        t4624,
+        t4625,
+        t4626,
+        t4627,
+    ) = {
+        let t4539 = nu[1] * t453;
+        let t4540 = nu[1] * t453;
+        let t4541 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t66;
+        let t4542 = t484 * nu[8] * t65;
+        let t4543 = nalgebra::convert::<f64, T>(0.004467135999999997_f64) * nu[8] * t40.1
+            * t40.0;
+        let t4544 = t487 * nu[8] * t40.1 + t114 * nu[8] * t40.0;
+        let t4545 = (t4541 - t4542 - t4543);
+        let t4546 = (t486 * nu[8] * t65
+            - nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t66
+            - nalgebra::convert::<f64, T>(0.012655208000000015_f64) * nu[8] * t40.1
+                * t40.0);
+        let t4547 = t569;
+        let t4548 = t138 * t1349;
+        let t4549 = t4548 - t4545;
+        let t4550 = t1350 + t4546;
+        let t4551 = t4541 - t4542 - t4543 - t488 * t1349;
+        let t4552 = t115 * (t4541 - t4542 - t4543 + t4548);
+        let t4553 = t154 * nu[7] * t36.1 * t36.0 * t4400;
+        let t4554 = t115 * t64 * t4551;
+        let t4555 = t48 * nu[7] * t63 * t4393;
+        let t4556 = t154 * nu[7] * t62 * t4393;
+        let t4557 = t154 * t36.1 * t36.0 * t4544;
+        let t4558 = t36.0 * t569 - nu[7] * t36.1 * t127 - nu[7] * t36.0 * t4398
+            - t36.1 * t4550;
+        let t4559 = nu[7] * t36.1 * t4398 - nu[7] * t36.0 * t127 - t36.0 * t4550
+            - t36.1 * t569;
+        let t4560 = nu[7] * t36.0 * t394;
+        let t4561 = t36.1 * t1349;
+        let t4562 = t4560 + t4561;
+        let t4563 = t36.0 * t1349 - nu[7] * t36.1 * t394;
+        let t4564 = (t4554 - t4553 + t4555 - t4556 - t4557);
+        let t4565 = t4552 - t4564;
+        let t4566 = nu[7] * t62 * t4400 - nu[7] * t63 * t4400 + t36.1 * t36.0 * t4551
+            - t483 * nu[7] * t36.1 * t36.0 * t4393 + t64 * t4544;
+        let t4567 = t4566;
+        let t4568 = t4559;
+        let t4569 = t4563;
+        let t4570 = t4552 - t4553 + t4554 + t4555 - t4556 - t4557 - t4549;
+        let t4571 = t115
+            * (t4548 - t4545 + t4552 - t4553 + t4554 + t4555 - t4556 - t4557);
+        let t4572 = t154 * nu[6] * t31.1 * t31.0 * t4413;
+        let t4573 = t115 * t61 * t4570;
+        let t4574 = t48 * nu[6] * t60 * t4406;
+        let t4575 = t154 * nu[6] * t59 * t4406;
+        let t4576 = t154 * t31.1 * t31.0 * t4558;
+        let t4577 = nu[6] * t60 * t4413;
+        let t4578 = nu[6] * t59 * t4413;
+        let t4579 = t31.1 * t31.0 * t4570;
+        let t4580 = t483 * nu[6] * t31.1 * t31.0 * t4406;
+        let t4581 = t61 * t4558;
+        let t4582 = t31.1 * t4562;
+        let t4583 = t1351 + t1352 - t1353 + t4582;
+        let t4584 = nu[6] * t31.0 * t132 - nu[6] * t31.1 * t36.1 * t394 + t31.1 * t575
+            + t31.0 * t4562;
+        let t4585 = (t4573 - t4572 + t4574 - t4575 - t4576);
+        let t4586 = (nu[6] * t31.0 * t4407 - nu[6] * t31.1 * t4410 - t31.0 * t4566
+            - t31.1 * t4559);
+        let t4587 = t489 * t4563;
+        let t4588 = t189 * t4583;
+        let t4589 = t4571 - t4585 - t4587 - t4588;
+        let t4590 = t30 * t4583
+            - ((nu[6] * t31.0 * t4410 - t31.1 * t4566 + nu[6] * t31.1 * t4407
+                + t31.0 * t4559)) + t26 * t4563;
+        let t4591 = t26 * t4584;
+        let t4592 = t4578 - t4577 + t4579 - t4580 + t4581 + t4591;
+        let t4593 = t30 * t4584;
+        let t4594 = t4593 - t4586;
+        let t4595 = t4571 - t4572 + t4573 + t4574 - t4575 - t4576 - t4587
+            - ((t4552 - t4564 - t4588));
+        let t4596 = t115
+            * (t4552 - t4564 + t4571 - t4572 + t4573 + t4574 - t4575 - t4576 - t4587
+                - t4588);
+        let t4597 = t154 * nu[5] * t28.1 * t28.0 * t4434;
+        let t4598 = t115 * t57 * t4595;
+        let t4599 = t48 * nu[5] * t56 * t4430;
+        let t4600 = t154 * nu[5] * t55 * t4430;
+        let t4601 = t154 * t28.1 * t28.0 * t4590;
+        let t4602 = nu[5] * t28.1 * t4431 + t28.0 * t4592 - nu[5] * t28.0 * t4433
+            + t28.1 * t4594;
+        let t4603 = t28.1 * t4583;
+        let t4604 = t28.0 * t4563;
+        let t4605 = t1355 - t1354 + t4603 - t4604;
+        let t4606 = nu[5] * t28.1 * t412 + nu[5] * t28.0 * t36.0 * t394 + t28.0 * t4583
+            + t28.1 * t4563;
+        let t4607 = (t4598 - t4597 + t4599 - t4600 - t4601);
+        let t4608 = (nu[5] * t55 * t4434 - nu[5] * t56 * t4434 + t28.1 * t28.0 * t4595
+            - t483 * nu[5] * t28.1 * t28.0 * t4430 + t57 * t4590);
+        let t4609 = t4602;
+        let t4610 = t4606;
+        let t4611 = t214 * t4605;
+        let t4612 = t4596 - t4607 + t4611;
+        let t4613 = t28.1 * t4592 - nu[5] * t28.0 * t4431 - nu[5] * t28.1 * t4433
+            - t28.0 * t4594 - t27 * t4584;
+        let t4614 = t26 * t4606;
+        let t4615 = t4614 - t4608;
+        let t4616 = t4596 - t4597 + t4598 + t4599 - t4600 - t4601
+            - ((t4571 - t4585 - t4587 - t4588 + t4611));
+        let t4617 = t115
+            * (t4571 - t4585 - t4587 - t4588 + t4596 - t4597 + t4598 + t4599 - t4600
+                - t4601 + t4611);
+        let t4618 = t154 * nu[4] * t25.1 * t25.0 * t4446;
+        let t4619 = t115 * t54 * t4616;
+        let t4620 = t48 * nu[4] * t53 * t4444;
+        let t4621 = t154 * nu[4] * t52 * t4444;
+        let t4622 = t154 * t25.1 * t25.0 * t4613;
+        let t4623 = nu[4] * t53 * t4446;
+        let t4624 = nu[4] * t52 * t4446;
+        let t4625 = t25.1 * t25.0 * t4616;
+        let t4626 = t483 * nu[4] * t25.1 * t25.0 * t4444;
+        let t4627 = t54 * t4613;
+        (
+            t4539,
+            t4540,
+            t4541,
+            t4542,
+            t4543,
+            t4544,
+            t4545,
+            t4546,
+            t4547,
+            t4548,
+            t4549,
+            t4550,
+            t4551,
+            t4552,
+            t4553,
+            t4554,
+            t4555,
+            t4556,
+            t4557,
+            t4558,
+            t4559,
+            t4560,
+            t4561,
+            t4562,
+            t4563,
+            t4564,
+            t4565,
+            t4566,
+            t4567,
+            t4568,
+            t4569,
+            t4570,
+            t4571,
+            t4572,
+            t4573,
+            t4574,
+            t4575,
+            t4576,
+            t4577,
+            t4578,
+            t4579,
+            t4580,
+            t4581,
+            t4582,
+            t4583,
+            t4584,
+            t4585,
+            t4586,
+            t4587,
+            t4588,
+            t4589,
+            t4590,
+            t4591,
+            t4592,
+            t4593,
+            t4594,
+            t4595,
+            t4596,
+            t4597,
+            t4598,
+            t4599,
+            t4600,
+            t4601,
+            t4602,
+            t4603,
+            t4604,
+            t4605,
+            t4606,
+            t4607,
+            t4608,
+            t4609,
+            t4610,
+            t4611,
+            t4612,
+            t4613,
+            t4614,
+            t4615,
+            t4616,
+            t4617,
+            t4618,
+            t4619,
+            t4620,
+            t4621,
+            t4622,
+            t4623,
+            t4624,
+            t4625,
+            t4626,
+            t4627,
+        )
+    };
+    let (
+        t4628,
+        t4629,
+        t4630,
+        t4631,
+        t4632,
+        t4633,
+        t4634,
+        t4635,
+        t4636,
+        t4637,
+        t4638,
+        t4639,
+        t4640,
+        t4641,
+        t4642,
+        t4643,
+        t4644,
+        t4645,
+        t4646,
+        t4647,
+        t4648,
+        t4649,
+        t4650,
+        t4651,
+        t4652,
+        t4653,
+        t4654,
+        t4655,
+        t4656,
+        t4657,
+        t4658,
+        t4659,
+        t4660,
+        t4661,
+        t4662,
+        t4663,
+        t4664,
+        t4665,
+        t4666,
+        t4667,
+        t4668,
+        t4669,
+        t4670,
+        t4671,
+        t4672,
+        t4673,
+        t4674,
+        t4675,
+        t4676,
+        t4677,
+        t4678,
+        t4679,
+        t4680,
+        t4681,
+        t4682,
+        t4683,
+        t4684,
+        t4685,
+        t4686,
+        t4687,
+        t4688,
+        t4689,
+        t4690,
+        t4691,
+        t4692,
+        t4693,
+        t4694,
+        t4695,
+        t4696,
+        t4697,
+        t4698,
+        t4699,
+        t4700,
+        t4701,
+        t4702,
+        t4703,
+        t4704,
+        t4705,
+        t4706,
+        t4707,
+        t4708,
+        t4709,
+        t4710,
+        t4711,
+        t4712,
+        t4713,
+        t4714,
+        t4715,
+        t4716,
+    ) = {
+        let t4628 = t25.1 * t4605;
+        let t4629 = t25.0 * t4584;
+        let t4630 = t1357 - t1356 + t4628 - t4629;
+        let t4631 = nu[4] * t25.1 * t427 + nu[4] * t25.0 * t413 + t25.0 * t4605
+            + t25.1 * t4584;
+        let t4632 = (nu[4] * t25.1 * t4445 + t25.0 * t4615 + nu[4] * t25.0 * t4438
+            - t25.1 * t4602);
+        let t4633 = t490 * t4606;
+        let t4634 = t24 * t4631;
+        let t4635 = t115
+            * (t4596 - t4607 + t4611 + t4617 - t4618 + t4619 + t4620 - t4621 - t4622
+                - t4633);
+        let t4636 = t22.1 * t4630;
+        let t4637 = t22.0 * t4606;
+        let t4638 = t4636 - t1358 - t1359 - t4637;
+        let t4639 = (t115 * t51
+            * (t4617 - t4618 + t4619 + t4620 - t4621 - t4622 - t4633 - t4612)
+            - t154 * nu[3] * t22.1 * t22.0 * t4460 + t48 * nu[3] * t50 * t4457
+            - t154 * nu[3] * t49 * t4457
+            - t154 * t22.1 * t22.0
+                * (t24 * t4630
+                    - ((t25.1 * t4615 - nu[4] * t25.0 * t4445 + nu[4] * t25.1 * t4438
+                        + t25.0 * t4602))));
+        let t4640 = t4635 - t4639;
+        let t4641 = (t448 * t565 - t439 * t564 + t21 * t4638 + t18 * t4631);
+        let t4642 = t448 * t501;
+        let t4643 = t439 * t501;
+        let t4644 = t4631;
+        let t4645 = t22.1 * t501 * t4455;
+        let t4646 = t22.0 * t501 * t4457;
+        let t4647 = t22.1 * t501 * t4457;
+        let t4648 = t22.0 * t501 * t4443;
+        let t4649 = t22.0 * t439 * t501;
+        let t4650 = t22.1 * t439 * t501;
+        let t4651 = t22.1 * t501 * t4456;
+        let t4652 = nu[3] * t4459;
+        let t4653 = nu[3] * t4453;
+        let t4654 = t22.0 * t501 * t4456;
+        let t4655 = nu[3] * t438;
+        let t4656 = nu[3] * t428;
+        let t4657 = t22.1 * t428 * t501 + (t22.0 * t438 * t501 + t22.1 * t428 * t501)
+            + t22.0 * t438 * t501;
+        let t4658 = t505 * t4439;
+        let t4659 = t503 * t4444;
+        let t4660 = t505 * t4444;
+        let t4661 = t503 * t4442;
+        let t4662 = t428 * t503;
+        let t4663 = t428 * t505;
+        let t4664 = t505 * t4443;
+        let t4665 = t506 * t4438;
+        let t4666 = t506 * t4445;
+        let t4667 = t503 * t4443;
+        let t4668 = t427 * t506;
+        let t4669 = t413 * t506;
+        let t4670 = t4584;
+        let t4671 = t509 * t4425;
+        let t4672 = t508 * t4430;
+        let t4673 = t509 * t4430;
+        let t4674 = t508 * t4427;
+        let t4675 = t413 * t508;
+        let t4676 = t413 * t509;
+        let t4677 = t509 * t4428;
+        let t4678 = t510 * t4433;
+        let t4679 = t510 * t4431;
+        let t4680 = t508 * t4428;
+        let t4681 = t412 * t510;
+        let t4682 = t36.0 * t394 * t510;
+        let t4683 = t412 * t508 + t36.0 * t394 * t509
+            + (t412 * t508 + t36.0 * t394 * t509);
+        let t4684 = t514 * t4408;
+        let t4685 = t512 * t4406;
+        let t4686 = t514 * t4406;
+        let t4687 = t512 * t4397;
+        let t4688 = t36.0 * t394 * t512;
+        let t4689 = t36.0 * t394 * t514;
+        let t4690 = t514 * t4409;
+        let t4691 = t515 * t4407;
+        let t4692 = t515 * t4410;
+        let t4693 = t512 * t4409;
+        let t4694 = t36.1 * t394 * t515;
+        let t4695 = t132 * t515;
+        let t4696 = t36.1 * t394 * t512 + t132 * t514
+            + (t36.1 * t394 * t512 + t132 * t514);
+        let t4697 = t495 * t4696;
+        let t4698 = t519 * t4390;
+        let t4699 = t517 * t4393;
+        let t4700 = t519 * t4393;
+        let t4701 = t488 * t394 * t517;
+        let t4702 = t132 * t517;
+        let t4703 = t132 * t519;
+        let t4704 = t519 * t4397;
+        let t4705 = t127 * t520;
+        let t4706 = t520 * t4398;
+        let t4707 = t517 * t4397;
+        let t4708 = t394 * t520;
+        let t4709 = t115 * t31.1 * t4549;
+        let t4710 = t497 * t522;
+        let t4711 = t119 * t4536;
+        let t4712 = t793 * t522 - t4711;
+        let t4713 = t107 * t4536 - t558 - ((t391 * t522 - t130 * t4536));
+        let t4714 = t40.0 * t835 - t40.1 * t831;
+        let t4715 = t108 * t837;
+        let t4716 = t784 + t112 * t4536 + t482 * t4714;
+        (
+            t4628,
+            t4629,
+            t4630,
+            t4631,
+            t4632,
+            t4633,
+            t4634,
+            t4635,
+            t4636,
+            t4637,
+            t4638,
+            t4639,
+            t4640,
+            t4641,
+            t4642,
+            t4643,
+            t4644,
+            t4645,
+            t4646,
+            t4647,
+            t4648,
+            t4649,
+            t4650,
+            t4651,
+            t4652,
+            t4653,
+            t4654,
+            t4655,
+            t4656,
+            t4657,
+            t4658,
+            t4659,
+            t4660,
+            t4661,
+            t4662,
+            t4663,
+            t4664,
+            t4665,
+            t4666,
+            t4667,
+            t4668,
+            t4669,
+            t4670,
+            t4671,
+            t4672,
+            t4673,
+            t4674,
+            t4675,
+            t4676,
+            t4677,
+            t4678,
+            t4679,
+            t4680,
+            t4681,
+            t4682,
+            t4683,
+            t4684,
+            t4685,
+            t4686,
+            t4687,
+            t4688,
+            t4689,
+            t4690,
+            t4691,
+            t4692,
+            t4693,
+            t4694,
+            t4695,
+            t4696,
+            t4697,
+            t4698,
+            t4699,
+            t4700,
+            t4701,
+            t4702,
+            t4703,
+            t4704,
+            t4705,
+            t4706,
+            t4707,
+            t4708,
+            t4709,
+            t4710,
+            t4711,
+            t4712,
+            t4713,
+            t4714,
+            t4715,
+            t4716,
+        )
+    };
+    let (
+        t4717,
+        t4718,
+        t4719,
+        t4720,
+        t4721,
+        t4722,
+        t4723,
+        t4724,
+        t4725,
+        t4726,
+        t4727,
+        t4728,
+        t4729,
+        t4730,
+        t4731,
+        t4732,
+        t4733,
+        t4734,
+        t4735,
+        t4736,
+        t4737,
+        t4738,
+        t4739,
+        t4740,
+        t4741,
+        t4742,
+        t4743,
+        t4744,
+        t4745,
+        t4746,
+        t4747,
+        t4748,
+        t4749,
+        t4750,
+        t4751,
+        t4752,
+        t4753,
+        t4754,
+        t4755,
+        t4756,
+        t4757,
+        t4758,
+        t4759,
+        t4760,
+        t4761,
+        t4762,
+        t4763,
+        t4764,
+        t4765,
+        t4766,
+        t4767,
+        t4768,
+        t4769,
+        t4770,
+        t4771,
+        t4772,
+        t4773,
+        t4774,
+        t4775,
+        t4776,
+        t4777,
+        t4778,
+        t4779,
+        t4780,
+        t4781,
+        t4782,
+        t4783,
+        t4784,
+        t4785,
+        t4786,
+        t4787,
+        t4788,
+        t4789,
+        t4790,
+        t4791,
+        t4792,
+        t4793,
+        t4794,
+        t4795,
+        t4796,
+        t4797,
+        t4798,
+        t4799,
+        t4800,
+        t4801,
+        t4802,
+        t4803,
+        t4804,
+        t4805,
+    ) = {
+        let t4717 = t553 + t110 * t4536 - t4715;
+        let t4718 = t108 * t4536 - t861;
+        let t4719 = t11 * t4714;
+        let t4720 = t556 + t4719;
+        let t4721 = t40.0 * t858;
+        let t4722 = t40.1 * t4716;
+        let t4723 = t40.1 * t859;
+        let t4724 = t40.0 * t4717;
+        let t4725 = t40.0 * t860;
+        let t4726 = t40.1 * t4718;
+        let t4727 = t40.0 * t4718;
+        let t4728 = t40.1 * t4720;
+        let t4729 = t40.1 * t862;
+        let t4730 = t40.0 * t4720;
+        let t4731 = t866 + t867 + t4727 + t4728;
+        let t4732 = t4721 + t4722 + t4723 + t4724;
+        let t4733 = t786 + t1206 + t114 * t4536 + t106 * t4714 + t39 * t4731;
+        let t4734 = t4726 - t4725 + t4729 - t4730;
+        let t4735 = t36.1 * t4732;
+        let t4736 = t36.0 * t4733;
+        let t4737 = t36.1 * t4734;
+        let t4738 = t36.0 * t4538;
+        let t4739 = t36.0 * t4734 - t36.1 * t4538;
+        let t4740 = t4739;
+        let t4741 = t4735 + t4736;
+        let t4742 = (t864 - t865 - t40.0 * t4716 + t40.1 * t4717) + t395 * t4538;
+        let t4743 = t4737 + t4738;
+        let t4744 = t31.1 * t4741;
+        let t4745 = t31.0 * t4742;
+        let t4746 = t31.1 * t4743;
+        let t4747 = t31.0 * t4731;
+        let t4748 = t4746 + t4747;
+        let t4749 = t31.0 * t4743 - t31.1 * t4731;
+        let t4750 = t58 * t4749;
+        let t4751 = t26 * t4749;
+        let t4752 = t4745 - t4744 - t4750;
+        let t4753 = t36.1 * t4733 - t36.0 * t4732 + t4751;
+        let t4754 = t28.1 * t4752;
+        let t4755 = t28.0 * t4753;
+        let t4756 = t28.1 * t4748;
+        let t4757 = t28.0 * t4739;
+        let t4758 = t28.0 * t4748 + t28.1 * t4739;
+        let t4759 = t4758;
+        let t4760 = (t28.0 * t4752 + t28.1 * t4753);
+        let t4761 = t30 * t4748 - t31.0 * t4741 - t31.1 * t4742 - t27 * t4739
+            + t26 * t4758;
+        let t4762 = t4756 - t4757;
+        let t4763 = t25.1 * (t4754 - t4755);
+        let t4764 = t25.0 * t4761;
+        let t4765 = t25.1 * t4762;
+        let t4766 = t25.0 * t4762;
+        let t4767 = t25.1 * t4749;
+        let t4768 = t25.0 * t4749;
+        let t4769 = t4766 + t4767;
+        let t4770 = t23 * t4769;
+        let t4771 = t22.1 * (t4765 - t4768);
+        let t4772 = t22.0 * t4758;
+        let t4773 = t4771 - t4772;
+        let t4774 = t21 * t4773;
+        let t4775 = t18 * t4769;
+        let t4776 = t4642 + t4644 + t4769;
+        let t4777 = t4766 - t4642 - t4644 + t4767;
+        let t4778 = t4636 - t1358 - t1359 - t4637 - t4643 + t4771 - t4772;
+        let t4779 = t4636 - t1358 - t1359 - t4637 - t4643 - t4773;
+        let t4780 = t22.1 * t439 * t805;
+        let t4781 = t22.0 * t439 * t805;
+        let t4782 = t438 * t807;
+        let t4783 = t428 * t807;
+        let t4784 = t115 * t22.0
+            * (t4624 - t4623 + t4625 - t4626 + t4627 - t4645 + t4646 - t4651 - t4652
+                + t4751 - t4760 + t4780 - t4782)
+            + t115 * t22.1
+                * (t4634 - t4632 - t4647 + t4648 + t4653 + t4654 + t4763 - t4764 - t4770
+                    - t4781 - t4783);
+        let t4785 = t115 * t22.1 * (t4649 - t4610 - t4655 - t4759)
+            - t491 * t22.0
+                * (t1357 - t1356 + t4628 - t4629 + t4650 - t4656 + t4765 - t4768);
+        let t4786 = t115 * t22.1 * (t4610 + t4655 + (t4649 - t4759))
+            + t491 * t22.0
+                * (t1357 - t1356 + t4628 - t4629 - t4656 - ((t4650 + t4765 - t4768)));
+        let t4787 = (t115 * t22.0
+            * (t4624 - t4623 + t4625 - t4626 + t4627 - t4651 - t4652 - t4782
+                - ((t4646 - t4645 + t4751 - t4760 + t4780)))
+            + t115 * t22.1
+                * (t4634 - t4632 + t4653 + t4654 - t4783
+                    - ((t4648 - t4647 + t4763 - t4764 - t4770 - t4781))));
+        let t4788 = t428 * t812;
+        let t4789 = t428 * t814;
+        let t4790 = t22.0 * t427 * t805;
+        let t4791 = t22.0 * t413 * t805;
+        let t4792 = t4761;
+        let t4793 = t4749;
+        let t4794 = t4614 - t4608 + t4658 - t4659 + t4664 + t4665 - t4788 - t4790
+            - t4792;
+        let t4795 = t4614 - t4608 + t4664 + t4665 - t4790
+            - ((t4658 - t4659 - t4788 - t4792));
+        let t4796 = t4660 - t4609 - t4661 + t4666 - t4667 + t4754 - t4755 - t4789
+            + t4791;
+        let t4797 = t4666 - t4609 - t4667 + t4791
+            - ((t4660 - t4661 + t4754 - t4755 - t4789));
+        let t4798 = t4662 - t4668 - t4670 - t4793;
+        let t4799 = t4668 + t4670 + (t4662 - t4793);
+        let t4800 = t1355 - t1354 + t4603 - t4604 + t4663 + t4669 + t4756 - t4757;
+        let t4801 = t1355 - t1354 + t4603 - t4604 + t4669 - ((t4663 + t4756 - t4757));
+        let t4802 = t115 * t25.1 * t4798 - t491 * t25.0 * t4800;
+        let t4803 = t115 * t25.0 * t4798 + t115 * t25.1 * t4800;
+        let t4804 = t115 * t25.1 * t4799 + t491 * t25.0 * t4801;
+        let t4805 = t115 * t25.1 * t4801 - t115 * t25.0 * t4799;
+        (
+            t4717,
+            t4718,
+            t4719,
+            t4720,
+            t4721,
+            t4722,
+            t4723,
+            t4724,
+            t4725,
+            t4726,
+            t4727,
+            t4728,
+            t4729,
+            t4730,
+            t4731,
+            t4732,
+            t4733,
+            t4734,
+            t4735,
+            t4736,
+            t4737,
+            t4738,
+            t4739,
+            t4740,
+            t4741,
+            t4742,
+            t4743,
+            t4744,
+            t4745,
+            t4746,
+            t4747,
+            t4748,
+            t4749,
+            t4750,
+            t4751,
+            t4752,
+            t4753,
+            t4754,
+            t4755,
+            t4756,
+            t4757,
+            t4758,
+            t4759,
+            t4760,
+            t4761,
+            t4762,
+            t4763,
+            t4764,
+            t4765,
+            t4766,
+            t4767,
+            t4768,
+            t4769,
+            t4770,
+            t4771,
+            t4772,
+            t4773,
+            t4774,
+            t4775,
+            t4776,
+            t4777,
+            t4778,
+            t4779,
+            t4780,
+            t4781,
+            t4782,
+            t4783,
+            t4784,
+            t4785,
+            t4786,
+            t4787,
+            t4788,
+            t4789,
+            t4790,
+            t4791,
+            t4792,
+            t4793,
+            t4794,
+            t4795,
+            t4796,
+            t4797,
+            t4798,
+            t4799,
+            t4800,
+            t4801,
+            t4802,
+            t4803,
+            t4804,
+            t4805,
+        )
+    };
+    let (
+        t4806,
+        t4807,
+        t4808,
+        t4809,
+        t4810,
+        t4811,
+        t4812,
+        t4813,
+        t4814,
+        t4815,
+        t4816,
+        t4817,
+        t4818,
+        t4819,
+        t4820,
+        t4821,
+        t4822,
+        t4823,
+        t4824,
+        t4825,
+        t4826,
+        t4827,
+        t4828,
+        t4829,
+        t4830,
+        t4831,
+        t4832,
+        t4833,
+        t4834,
+        t4835,
+        t4836,
+        t4837,
+        t4838,
+        t4839,
+        t4840,
+        t4841,
+        t4842,
+        t4843,
+        t4844,
+        t4845,
+        t4846,
+        t4847,
+        t4848,
+        t4849,
+        t4850,
+        t4851,
+        t4852,
+        t4853,
+        t4854,
+        t4855,
+        t4856,
+        t4857,
+        t4858,
+        t4859,
+        t4860,
+        t4861,
+        t4862,
+        t4863,
+        t4864,
+        t4865,
+        t4866,
+        t4867,
+        t4868,
+        t4869,
+        t4870,
+        t4871,
+        t4872,
+        t4873,
+        t4874,
+        t4875,
+        t4876,
+        t4877,
+        t4878,
+        t4879,
+        t4880,
+        t4881,
+        t4882,
+        t4883,
+        t4884,
+        t4885,
+        t4886,
+        t4887,
+        t4888,
+        t4889,
+        t4890,
+        t4891,
+        t4892,
+        t4893,
+        t4894,
+    ) = {
+        let t4806 = t22.0 * (t115 * t25.1 * t4794 - t491 * t25.0 * t4796 - t23 * t4803)
+            - t491 * t22.1 * t4612;
+        let t4807 = t115 * t22.0
+            * (t427 * t503 - t413 * t505 - ((t413 * t505 - t427 * t503)))
+            + t22.1 * t4802;
+        let t4808 = (t22.0 * (t115 * t25.1 * t4795 - t491 * t25.0 * t4797 - t23 * t4805)
+            - t491 * t22.1
+                * (t4596 - t413 * t814 - t4607 + t4611 - t503 * t4438 - t505 * t4445
+                    + t427 * t812
+                    - ((t2622 + t505 * t4445 + t503 * t4438 - t427 * t812))));
+        let t4809 = t413 * t820;
+        let t4810 = t413 * t822;
+        let t4811 = t412 * t815;
+        let t4812 = t36.0 * t394 * t815;
+        let t4813 = t4753;
+        let t4814 = t4578 - t4577 + t4579 - t4580 + t4581 + t4591 - t4671 - t4672 - t4677
+            - t4678 - t4809 - t4811 - t4813;
+        let t4815 = t4578 - t4577 + t4579 - t4580 + t4581 + t4591 - t4677 - t4678 - t4811
+            + (t4671 + t4672 + t4809 + t4813);
+        let t4816 = t4593 - t4586 - t4673 - t4674 + t4679 - t4680 - t4744 + t4745 - t4750
+            + t4810 + t4812;
+        let t4817 = t4593 - t4586 + t4679 - t4680 + t4812
+            - ((t4745 - t4673 - t4674 - t4744 - t4750 + t4810));
+        let t4818 = t4675 - t4569 - t4681 - t4740;
+        let t4819 = t4569 + t4681 + (t4675 - t4740);
+        let t4820 = t1351 + t1352 - t1353 + t4582 - t4676 + t4682 + t4746 + t4747;
+        let t4821 = t1351 + t1352 - t1353 + t4582 + t4682 - ((t4746 - t4676 + t4747));
+        let t4822 = t115 * t28.1 * t4814 - t491 * t28.0 * t4816;
+        let t4823 = t115 * t28.1 * t4818 - t491 * t28.0 * t4820;
+        let t4824 = t115 * t28.0 * t4818 + t115 * t28.1 * t4820;
+        let t4825 = t115 * t4589 + t26 * t4824;
+        let t4826 = t495 * t4683 - ((t115 * t28.0 * t4814 + t115 * t28.1 * t4816));
+        let t4827 = t115 * t28.1 * t4815 - t491 * t28.0 * t4817;
+        let t4828 = t115 * t28.0 * t4815 + t115 * t28.1 * t4817;
+        let t4829 = t115 * t28.1 * t4819 + t491 * t28.0 * t4821;
+        let t4830 = t115 * t28.1 * t4821 - t115 * t28.0 * t4819;
+        let t4831 = t115
+            * (t36.0 * t394 * t822 + t4571 - t4585 - t4587 - t4588 + t508 * t4433
+                + t509 * t4431 + t412 * t820
+                + (t3171 + t509 * t4431 + t508 * t4433 + t412 * t820)) + t26 * t4830;
+        let t4832 = t25.1 * t4823 - t491 * t25.0 * t4683;
+        let t4833 = t115 * t25.1 * t4683 + t25.0 * t4823;
+        let t4834 = t22.0 * (t25.1 * t4822 - t25.0 * t4825 - t23 * t4833)
+            - t22.1 * t4826;
+        let t4835 = t22.1 * t4832 - t22.0 * t4824;
+        let t4836 = t22.1 * t25.1 * t4829 + t22.0 * t4830;
+        let t4837 = (t22.0 * (t25.1 * t4827 - t25.0 * t4831 + t23 * t25.0 * t4829)
+            + t22.1 * t4828);
+        let t4838 = t36.0 * t394 * t827;
+        let t4839 = t36.1 * t394 * t824;
+        let t4840 = t132 * t824;
+        let t4841 = t4742;
+        let t4842 = t4684 - t4567 - t4685 + t4690 + t4691 + t4838 + t4839 + t4841;
+        let t4843 = t4690 - t4567 + t4691 + t4839 - ((t4684 - t4685 + t4838 + t4841));
+        let t4844 = t3738 - t4568 + t4686 + t4687 - t4692 - t4693 - t4735 - t4736
+            + t4840;
+        let t4845 = t4840 - t4568 - t4692 - t4693
+            - ((t3738 + t4686 + t4687 - t4735 - t4736));
+        let t4846 = t866 - t571 - t574 + t867 - t4688 + t4694 + t4727 + t4728;
+        let t4847 = t4694 - t571 - t574 - ((t866 + t867 - t4688 + t4727 + t4728));
+        let t4848 = t4560 + t4561 - t4689 + t4695 + t4737 + t4738;
+        let t4849 = t4560 + t4561 + t4695 - ((t4737 - t4689 + t4738));
+        let t4850 = t115 * t31.0 * t4842;
+        let t4851 = t115 * t31.1 * t4844;
+        let t4852 = t115 * t31.1 * t4846 - t491 * t31.0 * t4848;
+        let t4853 = t115 * t31.0 * t4846 + t115 * t31.1 * t4848;
+        let t4854 = t26 * t4853;
+        let t4855 = t30 * t4852;
+        let t4856 = t115 * t31.1 * t4842 - t491 * t31.0 * t4844 - t58 * t4853;
+        let t4857 = t4854 - t491 * t4565;
+        let t4858 = t115 * t31.0 * t4843;
+        let t4859 = t115 * t31.1 * t4845;
+        let t4860 = t115 * t31.1 * t4847 - t491 * t31.0 * t4849;
+        let t4861 = t115 * t31.0 * t4847 + t115 * t31.1 * t4849;
+        let t4862 = t26 * t4861;
+        let t4863 = t30 * t4860;
+        let t4864 = t115 * t31.1 * t4843 - t491 * t31.0 * t4845 - t58 * t4861;
+        let t4865 = t4862
+            - t491
+                * (t4552 - t4564 + t514 * t4410 - t512 * t4407 - t36.1 * t394 * t827
+                    - t132 * t829
+                    - ((t3747 - t514 * t4410 + t512 * t4407 + t36.1 * t394 * t827)));
+        let t4866 = t28.1 * t4856 - t28.0 * t4857;
+        let t4867 = t28.1 * t4852 - t115 * t28.0 * t4696;
+        let t4868 = t491 * t28.1 * t4696 + t28.0 * t4852;
+        let t4869 = t4850 - t4697 + t4851 + t4855 + t26 * t4868;
+        let t4870 = t4854 - ((t28.0 * t4856 + t28.1 * t4857));
+        let t4871 = t28.1 * t4864 - t28.0 * t4865;
+        let t4872 = (t28.0 * t4864 + t28.1 * t4865);
+        let t4873 = t4858 + t4859 + t4863 + t26 * t28.0 * t4860;
+        let t4874 = t25.1 * t4867 - t25.0 * t4853;
+        let t4875 = t25.0 * t4867 + t25.1 * t4853;
+        let t4876 = t25.1 * t28.1 * t4860 - t25.0 * t4861;
+        let t4877 = t25.0 * t28.1 * t4860 + t25.1 * t4861;
+        let t4878 = t22.0 * (t25.1 * t4866 - t25.0 * t4869 - t23 * t4875)
+            - t22.1 * t4870;
+        let t4879 = t22.1 * t4874 - t22.0 * t4868;
+        let t4880 = t22.1 * t4876 - t22.0 * t28.0 * t4860;
+        let t4881 = (t22.0 * (t25.1 * t4871 - t25.0 * t4873 - t23 * t4877)
+            - t22.1 * (t4862 - t4872));
+        let t4882 = t132 * t831;
+        let t4883 = t132 * t833;
+        let t4884 = t394 * t829;
+        let t4885 = t4733;
+        let t4886 = t4704 - t1350 - t4546 - t4698 - t4699 - t4705 - t4882 + t4884
+            - t4885;
+        let t4887 = t4704 - t1350 - t4546 - t4705 + t4884
+            + (t4698 + t4699 + t4882 + t4885);
+        let t4888 = t4701 - t4547 - t4700 + t4706 + t4707 - t4721 - t4722 - t4723 - t4724
+            + t4883;
+        let t4889 = t4706 - t4547 + t4707
+            - ((t4701 - t4700 - t4721 - t4722 - t4723 - t4724 + t4883));
+        let t4890 = t4548 - t4545 + t127 * t517 + t519 * t4398 - t394 * t831
+            - ((t394 * t831 - t519 * t4398 - t127 * t517));
+        let t4891 = t788 + t4537 + t4702 + t4708;
+        let t4892 = t4708 - ((t788 + t4537 + t4702));
+        let t4893 = t1347 - t1348 - t4703 - t4725 + t4726 + t4729 - t4730;
+        let t4894 = t1347 - t1348 - ((t4726 - t4703 - t4725 + t4729 - t4730));
+        (
+            t4806,
+            t4807,
+            t4808,
+            t4809,
+            t4810,
+            t4811,
+            t4812,
+            t4813,
+            t4814,
+            t4815,
+            t4816,
+            t4817,
+            t4818,
+            t4819,
+            t4820,
+            t4821,
+            t4822,
+            t4823,
+            t4824,
+            t4825,
+            t4826,
+            t4827,
+            t4828,
+            t4829,
+            t4830,
+            t4831,
+            t4832,
+            t4833,
+            t4834,
+            t4835,
+            t4836,
+            t4837,
+            t4838,
+            t4839,
+            t4840,
+            t4841,
+            t4842,
+            t4843,
+            t4844,
+            t4845,
+            t4846,
+            t4847,
+            t4848,
+            t4849,
+            t4850,
+            t4851,
+            t4852,
+            t4853,
+            t4854,
+            t4855,
+            t4856,
+            t4857,
+            t4858,
+            t4859,
+            t4860,
+            t4861,
+            t4862,
+            t4863,
+            t4864,
+            t4865,
+            t4866,
+            t4867,
+            t4868,
+            t4869,
+            t4870,
+            t4871,
+            t4872,
+            t4873,
+            t4874,
+            t4875,
+            t4876,
+            t4877,
+            t4878,
+            t4879,
+            t4880,
+            t4881,
+            t4882,
+            t4883,
+            t4884,
+            t4885,
+            t4886,
+            t4887,
+            t4888,
+            t4889,
+            t4890,
+            t4891,
+            t4892,
+            t4893,
+            t4894,
+        )
+    };
+    let (
+        t4895,
+        t4896,
+        t4897,
+        t4898,
+        t4899,
+        t4900,
+        t4901,
+        t4902,
+        t4903,
+        t4904,
+        t4905,
+        t4906,
+        t4907,
+        t4908,
+        t4909,
+        t4910,
+        t4911,
+        t4912,
+        t4913,
+        t4914,
+        t4915,
+        t4916,
+        t4917,
+        t4918,
+        t4919,
+        t4920,
+        t4921,
+        t4922,
+        t4923,
+        t4924,
+        t4925,
+        t4926,
+        t4927,
+        t4928,
+        t4929,
+        t4930,
+        t4931,
+        t4932,
+        t4933,
+        t4934,
+        t4935,
+        t4936,
+        t4937,
+        t4938,
+        t4939,
+        t4940,
+        t4941,
+        t4942,
+        t4943,
+        t4944,
+        t4945,
+        t4946,
+        t4947,
+        t4948,
+        t4949,
+        t4950,
+        t4951,
+        t4952,
+        t4953,
+        t4954,
+        t4955,
+        t4956,
+        t4957,
+        t4958,
+        t4959,
+        t4960,
+        t4961,
+        t4962,
+        t4963,
+        t4964,
+        t4965,
+        t4966,
+        t4967,
+        t4968,
+        t4969,
+        t4970,
+        t4971,
+        t4972,
+        t4973,
+        t4974,
+        t4975,
+        t4976,
+        t4977,
+        t4978,
+        t4979,
+        t4980,
+        t4981,
+        t4982,
+        t4983,
+    ) = {
+        let t4895 = t115 * t36.0 * t4886;
+        let t4896 = t115 * t36.1 * t4888;
+        let t4897 = t115 * t36.1 * t4886 - t491 * t36.0 * t4888;
+        let t4898 = t115 * t36.1 * t4891 - t491 * t36.0 * t4893;
+        let t4899 = t115 * t36.0 * t4891 + t115 * t36.1 * t4893;
+        let t4900 = t115 * t36.0 * t4887;
+        let t4901 = t115 * t36.1 * t4889;
+        let t4902 = t115 * t36.1 * t4887 - t491 * t36.0 * t4889;
+        let t4903 = t115 * t36.1 * t4892 - t491 * t36.0 * t4894;
+        let t4904 = t115 * t36.0 * t4892 + t115 * t36.1 * t4894;
+        let t4905 = t31.0 * t4897;
+        let t4906 = t31.0 * t394 * t517 + t31.1 * t4898;
+        let t4907 = t31.0 * t4898 - t31.1 * t394 * t517;
+        let t4908 = t26 * t4907;
+        let t4909 = t27 * t4899;
+        let t4910 = t30 * t4906;
+        let t4911 = t31.1 * t4897 - t491 * t31.0 * t4549 - t58 * t4907;
+        let t4912 = t4895 + t4896 + t4908;
+        let t4913 = t31.0 * t4902;
+        let t4914 = t115 * t31.1 * t4890;
+        let t4915 = t26 * t31.0 * t4903;
+        let t4916 = t27 * t4904;
+        let t4917 = t30 * t31.1 * t4903;
+        let t4918 = t31.1 * t4902 - t491 * t31.0 * t4890 - t58 * t31.0 * t4903;
+        let t4919 = t4900 + t4901 + t4915;
+        let t4920 = t28.1 * t4911 - t28.0 * t4912;
+        let t4921 = t28.1 * t4906 - t28.0 * t4899;
+        let t4922 = t28.0 * t4906 + t28.1 * t4899;
+        let t4923 = t4709 + t4905 - t4909 + t4910 + t26 * t4922;
+        let t4924 = t4908 - ((t28.0 * t4911 + t28.1 * t4912));
+        let t4925 = t28.1 * t4918 - t28.0 * t4919;
+        let t4926 = t28.1 * t31.1 * t4903 - t28.0 * t4904;
+        let t4927 = t28.0 * t31.1 * t4903 + t28.1 * t4904;
+        let t4928 = (t28.0 * t4918 + t28.1 * t4919);
+        let t4929 = t4913 + t4914 - t4916 + t4917 + t26 * t4927;
+        let t4930 = t25.1 * t4921 - t25.0 * t4907;
+        let t4931 = t25.0 * t4921 + t25.1 * t4907;
+        let t4932 = t25.1 * t4926 - t25.0 * t31.0 * t4903;
+        let t4933 = t25.0 * t4926 + t25.1 * t31.0 * t4903;
+        let t4934 = t22.0 * (t25.1 * t4920 - t25.0 * t4923 - t23 * t4931)
+            - t22.1 * t4924;
+        let t4935 = t22.1 * t4930 - t22.0 * t4922;
+        let t4936 = t22.1 * t4932 - t22.0 * t4927;
+        let t4937 = (t22.0 * (t25.1 * t4925 - t25.0 * t4929 - t23 * t4933)
+            - t22.1 * (t4915 - t4928));
+        let t4938 = t4717;
+        let t4939 = t791 * t4536 - t4710 - t4715 - t4938;
+        let t4940 = t111 * t4536 - ((t109 * t4536 - t4710 - t4715 - t4938));
+        let t4941 = t499 * t522 + (t117 * t522 + t4711);
+        let t4942 = t556 + t4719 - t4720;
+        let t4943 = t115 * t40.1 * t4939 - t491 * t40.1 * t795 - t491 * t40.0 * t4712
+            - t491 * t40.0 * t1209;
+        let t4944 = t115 * t40.1 * t4942 - t491 * t40.1 * t796 - t491 * t40.0 * t1212;
+        let t4945 = t1216 - t800 + t115 * t40.0 * t4942;
+        let t4946 = t5 * t4713
+            - ((t1214 - t799 + t115 * t40.1 * t4712 + t115 * t40.0 * t4939));
+        let t4947 = t491 * t40.0 * t1210 + t115 * t40.1 * t4940 + t491 * t40.1 * t1211
+            - t491 * t40.0 * t4941;
+        let t4948 = t1222 - t1221 + t115 * t40.0 * t4940 + t115 * t40.1 * t4941;
+        let t4949 = t491 * t40.1 * t797 + t491 * t40.0 * t1213 - t491 * t40.1 * t4942;
+        let t4950 = t802 - t1225 - t491 * t40.0 * t4942;
+        let t4951 = t115
+            * (t487 * t4536 - t555 - t857 + t107 * t4714
+                - ((t125 * t522 - t113 * t4536 + t391 * t837 - t130 * t4714)))
+            + t39 * t4950;
+        let t4952 = t36.0 * t4943;
+        let t4953 = t39 * t36.1 * t4945;
+        let t4954 = t36.1 * t4943 - t395 * t36.0 * t4945;
+        let t4955 = t36.1 * t4944 - t491 * t36.0 * t4713;
+        let t4956 = t115 * t36.1 * t4713 + t36.0 * t4944;
+        let t4957 = t36.0 * t4947;
+        let t4958 = t36.1 * t4951;
+        let t4959 = t36.1 * t4947 - t36.0 * t4951;
+        let t4960 = t31.0 * t4954;
+        let t4961 = t31.1 * t4946;
+        let t4962 = t31.1 * t4955 + t31.0 * t4945;
+        let t4963 = t31.0 * t4955 - t31.1 * t4945;
+        let t4964 = t26 * t4963;
+        let t4965 = t27 * t4956;
+        let t4966 = t30 * t4962;
+        let t4967 = t31.1 * t4954 - t31.0 * t4946 - t58 * t4963;
+        let t4968 = t4952 + t4953 + t4964;
+        let t4969 = t31.0 * t4959;
+        let t4970 = t31.1 * t4948;
+        let t4971 = t31.1 * t36.1 * t4949 + t31.0 * t4950;
+        let t4972 = t31.0 * t36.1 * t4949 - t31.1 * t4950;
+        let t4973 = t26 * t4972;
+        let t4974 = t27 * t36.0 * t4949;
+        let t4975 = t30 * t4971;
+        let t4976 = t31.1 * t4959 + t31.0 * t4948 - t58 * t4972;
+        let t4977 = t4957 + t4958 + t4973;
+        let t4978 = t28.1 * t4967 - t28.0 * t4968;
+        let t4979 = t28.1 * t4962 - t28.0 * t4956;
+        let t4980 = t28.0 * t4962 + t28.1 * t4956;
+        let t4981 = t4960 + t4961 - t4965 + t4966 + t26 * t4980;
+        let t4982 = t4964 - ((t28.0 * t4967 + t28.1 * t4968));
+        let t4983 = t28.1 * t4976 - t28.0 * t4977;
+        (
+            t4895,
+            t4896,
+            t4897,
+            t4898,
+            t4899,
+            t4900,
+            t4901,
+            t4902,
+            t4903,
+            t4904,
+            t4905,
+            t4906,
+            t4907,
+            t4908,
+            t4909,
+            t4910,
+            t4911,
+            t4912,
+            t4913,
+            t4914,
+            t4915,
+            t4916,
+            t4917,
+            t4918,
+            t4919,
+            t4920,
+            t4921,
+            t4922,
+            t4923,
+            t4924,
+            t4925,
+            t4926,
+            t4927,
+            t4928,
+            t4929,
+            t4930,
+            t4931,
+            t4932,
+            t4933,
+            t4934,
+            t4935,
+            t4936,
+            t4937,
+            t4938,
+            t4939,
+            t4940,
+            t4941,
+            t4942,
+            t4943,
+            t4944,
+            t4945,
+            t4946,
+            t4947,
+            t4948,
+            t4949,
+            t4950,
+            t4951,
+            t4952,
+            t4953,
+            t4954,
+            t4955,
+            t4956,
+            t4957,
+            t4958,
+            t4959,
+            t4960,
+            t4961,
+            t4962,
+            t4963,
+            t4964,
+            t4965,
+            t4966,
+            t4967,
+            t4968,
+            t4969,
+            t4970,
+            t4971,
+            t4972,
+            t4973,
+            t4974,
+            t4975,
+            t4976,
+            t4977,
+            t4978,
+            t4979,
+            t4980,
+            t4981,
+            t4982,
+            t4983,
+        )
+    };
+    let (
+        t4984,
+        t4985,
+        t4986,
+        t4987,
+        t4988,
+        t4989,
+        t4990,
+        t4991,
+        t4992,
+        t4993,
+        t4994,
+        t4995,
+        t4996,
+        t4997,
+        t4998,
+        t4999,
+        t5000,
+        t5001,
+        t5002,
+        t5003,
+        t5004,
+        t5005,
+        t5006,
+        t5007,
+        t5008,
+        t5009,
+        t5010,
+        t5011,
+        t5012,
+        t5013,
+        t5014,
+        t5015,
+        t5016,
+        t5017,
+        t5018,
+        t5019,
+        t5020,
+        t5021,
+        t5022,
+        t5023,
+        t5024,
+        t5025,
+        t5026,
+        t5027,
+        t5028,
+        t5029,
+        t5030,
+        t5031,
+        t5032,
+        t5033,
+        t5034,
+        t5035,
+        t5036,
+        t5037,
+        t5038,
+        t5039,
+        t5040,
+        t5041,
+        t5042,
+        t5043,
+        t5044,
+        t5045,
+        t5046,
+        t5047,
+        t5048,
+        t5049,
+        t5050,
+        t5051,
+        t5052,
+        t5053,
+        t5054,
+        t5055,
+        t5056,
+        t5057,
+        t5058,
+        t5059,
+        t5060,
+        t5061,
+        t5062,
+        t5063,
+        t5064,
+        t5065,
+        t5066,
+        t5067,
+        t5068,
+        t5069,
+        t5070,
+        t5071,
+        t5072,
+    ) = {
+        let t4984 = t28.1 * t4971 - t28.0 * t36.0 * t4949;
+        let t4985 = t28.0 * t4971 + t28.1 * t36.0 * t4949;
+        let t4986 = (t28.0 * t4976 + t28.1 * t4977);
+        let t4987 = t4969 - t4970 - t4974 + t4975 + t26 * t4985;
+        let t4988 = t25.1 * t4979 - t25.0 * t4963;
+        let t4989 = t25.0 * t4979 + t25.1 * t4963;
+        let t4990 = t25.1 * t4984 - t25.0 * t4972;
+        let t4991 = t25.0 * t4984 + t25.1 * t4972;
+        let t4992 = t22.0 * (t25.1 * t4978 - t25.0 * t4981 - t23 * t4989)
+            - t22.1 * t4982;
+        let t4993 = t22.1 * t4988 - t22.0 * t4980;
+        let t4994 = t22.1 * t4990 - t22.0 * t4985;
+        let t4995 = (t22.0 * (t25.1 * t4983 - t25.0 * t4987 - t23 * t4991)
+            - t22.1 * (t4973 - t4986));
+        let t4996 = t18 * t22.1 * t25.1 - t21 * t25.0;
+        let t4997 = t18 * t22.1 * t25.0 + t21 * t25.1;
+        let t4998 = t28.1 * t4996 - t18 * t22.0 * t28.0;
+        let t4999 = t18 * t22.0 * t28.1 + t28.0 * t4996;
+        let t5000 = t31.1 * t4998 - t31.0 * t4997;
+        let t5001 = t31.1 * t4997 + t31.0 * t4998;
+        let t5002 = t36.1 * t5000 - t36.0 * t4999;
+        let t5003 = t36.1 * t4999 + t36.0 * t5000;
+        let t5004 = t40.1 * t5002 + t40.0 * t5001;
+        let t5005 = t40.1 * t5001 - t40.0 * t5002;
+        let t5006 = t468 * t21;
+        let t5007 = t70 * t18 * t22.0;
+        let t5008 = t74 * t18 * t22.0;
+        let t5009 = t470 * t4997;
+        let t5010 = t83 * t4997;
+        let t5011 = t473 * t4999;
+        let t5012 = t476 * t4999;
+        let t5013 = t477 * t5001;
+        let t5014 = t98 * t5001;
+        let t5015 = t479 * t5003;
+        let t5016 = t108 * t5004;
+        let t5017 = t391 * t5003;
+        let t5018 = t107 * t5003 + t482 * t5005;
+        let t5019 = t5016 + t5017;
+        let t5020 = t40.1 * t5018;
+        let t5021 = t40.0 * t5019;
+        let t5022 = t11 * t40.1 * t5004;
+        let t5023 = t498 * t40.0 * t5005;
+        let t5024 = t11 * t40.0 * t5004 + t11 * t40.1 * t5005;
+        let t5025 = t5014 - t5015 - t5020 - t5021;
+        let t5026 = t480 * t5001 - t99 * t5002 + t106 * t5005 - t130 * t5004
+            + t39 * t5024;
+        let t5027 = t10 * t5002 + t5022 - t5023;
+        let t5028 = t36.1 * t5025;
+        let t5029 = t36.0 * t5026;
+        let t5030 = t36.1 * t5027;
+        let t5031 = t496 * t36.0 * t5003;
+        let t5032 = t5012 - t5013 + t5028 - t5029;
+        let t5033 = t481 * t5002 - t92 * t5000 - ((t40.1 * t5019 - t40.0 * t5018))
+            - t1423 * t5003;
+        let t5034 = t7 * t5000 + t5030 + t5031;
+        let t5035 = t5024 + t561 * t5001;
+        let t5036 = t478 * t4999 - ((t36.0 * t5027 - t142 * t36.1 * t5003));
+        let t5037 = t31.1 * t5032;
+        let t5038 = t31.0 * t5033;
+        let t5039 = t31.1 * t5034;
+        let t5040 = t31.0 * t5034;
+        let t5041 = t31.1 * t5035;
+        let t5042 = t31.0 * t5035;
+        let t5043 = t5040 - t5041;
+        let t5044 = t58 * t5043;
+        let t5045 = t5010 - t5011 + t5037 - t5038 - t5044;
+        let t5046 = (t476 * t5000 + (t36.0 * t5025 + t36.1 * t5026)) - t84 * t4998
+            - t474 * t4997 + t26 * t5043;
+        let t5047 = t6 * t4998 + t5039 + t5042;
+        let t5048 = t6 * t4999 + t5036;
+        let t5049 = t28.1 * t5045;
+        let t5050 = t28.0 * t5046;
+        let t5051 = t28.1 * t5047;
+        let t5052 = t28.0 * t5048;
+        let t5053 = t28.0 * t5047 - t28.1 * t5048;
+        let t5054 = t82 * t4999 - t75 * t4996 - t471 * t18 * t22.0 + t475 * t4998
+            + t31.0 * t5032 + t31.1 * t5033 + t26 * t5036 + t30 * (t5039 + t5042)
+            + t26 * t5053;
+        let t5055 = t4 * t4996 + t5051 + t5052;
+        let t5056 = t5040 - t5041 - t1447 * t4997;
+        let t5057 = t25.1 * (t5008 - t5009 + t5049 - t5050);
+        let t5058 = t25.0 * t5054;
+        let t5059 = t25.1 * t5055;
+        let t5060 = t25.0 * t5055;
+        let t5061 = t25.1 * t5056;
+        let t5062 = t25.0 * t5056;
+        let t5063 = t23 * (t5060 + t5061);
+        let t5064 = t469 * t18 * t22.0 + (t4 * t18 * t22.0 - t5053);
+        let t5065 = t22.1 * (t1 * t18 * t22.1 + t5059 - t5062);
+        let t5066 = t22.0 * t5064;
+        let t5067 = t5060 + t5061 - nalgebra::convert::<f64, T>(7.5_f64) * t21;
+        let t5068 = t21 * (t0 * t18 + t5065 + t5066) + t18 * t5067;
+        let t5069 = nalgebra::convert::<f64, T>(17.63_f64) * t21 + t5067;
+        let t5070 = t5065 + t5066 - t704 * t18;
+        let t5071 = t18 * t22.1 * t247;
+        let t5072 = t18 * t22.0 * t247;
+        (
+            t4984,
+            t4985,
+            t4986,
+            t4987,
+            t4988,
+            t4989,
+            t4990,
+            t4991,
+            t4992,
+            t4993,
+            t4994,
+            t4995,
+            t4996,
+            t4997,
+            t4998,
+            t4999,
+            t5000,
+            t5001,
+            t5002,
+            t5003,
+            t5004,
+            t5005,
+            t5006,
+            t5007,
+            t5008,
+            t5009,
+            t5010,
+            t5011,
+            t5012,
+            t5013,
+            t5014,
+            t5015,
+            t5016,
+            t5017,
+            t5018,
+            t5019,
+            t5020,
+            t5021,
+            t5022,
+            t5023,
+            t5024,
+            t5025,
+            t5026,
+            t5027,
+            t5028,
+            t5029,
+            t5030,
+            t5031,
+            t5032,
+            t5033,
+            t5034,
+            t5035,
+            t5036,
+            t5037,
+            t5038,
+            t5039,
+            t5040,
+            t5041,
+            t5042,
+            t5043,
+            t5044,
+            t5045,
+            t5046,
+            t5047,
+            t5048,
+            t5049,
+            t5050,
+            t5051,
+            t5052,
+            t5053,
+            t5054,
+            t5055,
+            t5056,
+            t5057,
+            t5058,
+            t5059,
+            t5060,
+            t5061,
+            t5062,
+            t5063,
+            t5064,
+            t5065,
+            t5066,
+            t5067,
+            t5068,
+            t5069,
+            t5070,
+            t5071,
+            t5072,
+        )
+    };
+    let (
+        t5073,
+        t5074,
+        t5075,
+        t5076,
+        t5077,
+        t5078,
+        t5079,
+        t5080,
+        t5081,
+        t5082,
+        t5083,
+        t5084,
+        t5085,
+        t5086,
+        t5087,
+        t5088,
+        t5089,
+        t5090,
+        t5091,
+        t5092,
+        t5093,
+        t5094,
+        t5095,
+        t5096,
+        t5097,
+        t5098,
+        t5099,
+        t5100,
+        t5101,
+        t5102,
+        t5103,
+        t5104,
+        t5105,
+        t5106,
+        t5107,
+        t5108,
+        t5109,
+        t5110,
+        t5111,
+        t5112,
+        t5113,
+        t5114,
+        t5115,
+        t5116,
+        t5117,
+        t5118,
+        t5119,
+        t5120,
+        t5121,
+        t5122,
+        t5123,
+        t5124,
+        t5125,
+        t5126,
+        t5127,
+        t5128,
+        t5129,
+        t5130,
+        t5131,
+        t5132,
+        t5133,
+        t5134,
+        t5135,
+        t5136,
+        t5137,
+        t5138,
+        t5139,
+        t5140,
+        t5141,
+        t5142,
+        t5143,
+        t5144,
+        t5145,
+        t5146,
+        t5147,
+        t5148,
+        t5149,
+        t5150,
+        t5151,
+        t5152,
+        t5153,
+        t5154,
+        t5155,
+        t5156,
+        t5157,
+        t5158,
+        t5159,
+        t5160,
+        t5161,
+    ) = {
+        let t5073 = t21 * t246;
+        let t5074 = (t70 * t18 * t22.1
+            - ((t26 * (t5040 - t6 * t4997 - t5041) - t73 * t4997 - t472 * t4996
+                - ((t28.0 * t5045 + t28.1 * t5046)))));
+        let t5075 = t5064 - t492 * t18 * t22.0;
+        let t5076 = t5059 - t5062 - t493 * t18 * t22.1;
+        let t5077 = t115 * t22.0 * (t283 + t5071 - t5074)
+            + t115 * t22.1 * (t5006 + t5007 + t5057 - t5058 - t5063 - t5072 + t5073);
+        let t5078 = t115 * t22.1 * t5075 - t491 * t22.0 * t5076;
+        let t5079 = t115 * t22.0 * t5076 - t491 * t22.1 * t5075;
+        let t5080 = (t115 * t22.0 * (t283 - ((t5071 - t5074)))
+            + t115 * t22.1
+                * (t5073 - ((t5006 + t5007 + t5057 - t5058 - t5063 - t5072))));
+        let t5081 = t221 * t4996;
+        let t5082 = t221 * t4997;
+        let t5083 = t18 * t22.0 * t219;
+        let t5084 = t18 * t22.0 * t220;
+        let t5085 = t5054;
+        let t5086 = t5081 + t5083 + t5085;
+        let t5087 = (t5081 + t5085) - t5083;
+        let t5088 = t5008 - t5009 + t5049 - t5050 + t5082 - t5084;
+        let t5089 = t5084 + (t5008 - t5009 + t5049 - t5050 + t5082);
+        let t5090 = t218 * t4997 + t5056;
+        let t5091 = t5051 + t5052 - t494 * t4996;
+        let t5092 = t115 * t25.1 * t5090 + t491 * t25.0 * t5091;
+        let t5093 = t115 * t25.1 * t5091 - t115 * t25.0 * t5090;
+        let t5094 = t115 * t25.1 * t5086 + t491 * t25.0 * t5088 + t23 * t5093;
+        let t5095 = t491 * t25.1 * t5090 + t115 * t25.0 * t5091;
+        let t5096 = t491 * t25.0 * t5090 - t491 * t25.1 * t5091;
+        let t5097 = (t22.0 * (t115 * t25.1 * t5087 + t491 * t25.0 * t5089 - t23 * t5096)
+            - t491 * t22.1
+                * (t219 * t4996 - t220 * t4997 - ((t220 * t4997 - t219 * t4996))));
+        let t5098 = t287;
+        let t5099 = t196 * t4998;
+        let t5100 = t196 * t4999;
+        let t5101 = t194 * t4997;
+        let t5102 = t195 * t4997;
+        let t5103 = t5046;
+        let t5104 = t5099 + t5101 - t5103;
+        let t5105 = t5101 - ((t5099 - t5103));
+        let t5106 = t5010 - t5011 + t5037 - t5038 - t5044 - t5100 + t5102;
+        let t5107 = t5102 - ((t5010 - t5011 + t5037 - t5038 - t5044 - t5100));
+        let t5108 = t5048 - t193 * t4999;
+        let t5109 = t5039 + t5042 - t748 * t4998;
+        let t5110 = t115 * t28.1 * t5104 - t491 * t28.0 * t5106;
+        let t5111 = t115 * t28.0 * t5104 + t115 * t28.1 * t5106;
+        let t5112 = t115 * t28.1 * t5108 - t491 * t28.0 * t5109;
+        let t5113 = t115 * t28.0 * t5108 + t115 * t28.1 * t5109;
+        let t5114 = t115 * t28.1 * t5105 - t491 * t28.0 * t5107;
+        let t5115 = t115 * t28.0 * t5105 + t115 * t28.1 * t5107;
+        let t5116 = t115 * t28.0 * t5109 - t491 * t28.1 * t5108;
+        let t5117 = t491 * t28.0 * t5108 + t491 * t28.1 * t5109;
+        let t5118 = t115
+            * (t194 * t4998 - t195 * t4999 - ((t195 * t4999 - t194 * t4998)))
+            - t26 * t5117;
+        let t5119 = t22.0 * (t25.1 * t5110 - t27 * t25.0 * t5113 - t23 * t25.0 * t5112)
+            + t22.1 * t5111;
+        let t5120 = t22.1 * t25.1 * t5112 - t22.0 * t5113;
+        let t5121 = t22.1 * t25.1 * t5116 + t22.0 * t5117;
+        let t5122 = (t22.0 * (t25.1 * t5114 - t25.0 * t5118 - t23 * t25.0 * t5116)
+            + t22.1 * t5115);
+        let t5123 = t311;
+        let t5124 = t166 * t5000;
+        let t5125 = t166 * t5001;
+        let t5126 = t161 * t4999;
+        let t5127 = t165 * t4999;
+        let t5128 = t5033;
+        let t5129 = t5124 + t5126 + t5128;
+        let t5130 = (t5124 + t5128) - t5126;
+        let t5131 = t5012 - t5013 + t5028 - t5029 + t5125 - t5127;
+        let t5132 = t5127 + (t5012 - t5013 + t5028 - t5029 + t5125);
+        let t5133 = t5035 - t164 * t5001;
+        let t5134 = t5030 + t5031 - t496 * t5000;
+        let t5135 = t115 * t31.0 * t5129;
+        let t5136 = t115 * t31.1 * t5131;
+        let t5137 = t115 * t31.1 * t5133 - t491 * t31.0 * t5134;
+        let t5138 = t115 * t31.0 * t5133 + t115 * t31.1 * t5134;
+        let t5139 = t30 * t5137;
+        let t5140 = t115 * t31.1 * t5129 + t491 * t31.0 * t5131 + t58 * t5138;
+        let t5141 = t115 * t31.0 * t5130;
+        let t5142 = t115 * t31.1 * t5132;
+        let t5143 = t115 * t31.0 * t5134 - t491 * t31.1 * t5133;
+        let t5144 = t491 * t31.0 * t5133 + t491 * t31.1 * t5134;
+        let t5145 = t26 * t5144;
+        let t5146 = t30 * t5143;
+        let t5147 = t115 * t31.1 * t5130 + t491 * t31.0 * t5132 + t58 * t5144;
+        let t5148 = t491
+            * (t161 * t5000 - t165 * t5001 - ((t165 * t5001 - t161 * t5000))) + t5145;
+        let t5149 = t28.1 * t5140 + t27 * t28.0 * t5138;
+        let t5150 = t5136 - t5135 + t5139 + t26 * t28.0 * t5137;
+        let t5151 = t26 * t5138 - ((t26 * t28.1 * t5138 - t28.0 * t5140));
+        let t5152 = t28.1 * t5147 + t28.0 * t5148;
+        let t5153 = (t28.0 * t5147 - t28.1 * t5148);
+        let t5154 = t5141 - t5142 + t5146 + t26 * t28.0 * t5143;
+        let t5155 = t25.1 * t28.1 * t5137 - t25.0 * t5138;
+        let t5156 = t25.0 * t28.1 * t5137 + t25.1 * t5138;
+        let t5157 = t25.1 * t28.1 * t5143 + t25.0 * t5144;
+        let t5158 = t25.0 * t28.1 * t5143 - t25.1 * t5144;
+        let t5159 = t22.0 * (t25.1 * t5149 + t25.0 * t5150 + t23 * t5156)
+            + t22.1 * t5151;
+        let t5160 = t22.1 * t5155 - t22.0 * t28.0 * t5137;
+        let t5161 = t22.1 * t5157 - t22.0 * t28.0 * t5143;
+        (
+            t5073,
+            t5074,
+            t5075,
+            t5076,
+            t5077,
+            t5078,
+            t5079,
+            t5080,
+            t5081,
+            t5082,
+            t5083,
+            t5084,
+            t5085,
+            t5086,
+            t5087,
+            t5088,
+            t5089,
+            t5090,
+            t5091,
+            t5092,
+            t5093,
+            t5094,
+            t5095,
+            t5096,
+            t5097,
+            t5098,
+            t5099,
+            t5100,
+            t5101,
+            t5102,
+            t5103,
+            t5104,
+            t5105,
+            t5106,
+            t5107,
+            t5108,
+            t5109,
+            t5110,
+            t5111,
+            t5112,
+            t5113,
+            t5114,
+            t5115,
+            t5116,
+            t5117,
+            t5118,
+            t5119,
+            t5120,
+            t5121,
+            t5122,
+            t5123,
+            t5124,
+            t5125,
+            t5126,
+            t5127,
+            t5128,
+            t5129,
+            t5130,
+            t5131,
+            t5132,
+            t5133,
+            t5134,
+            t5135,
+            t5136,
+            t5137,
+            t5138,
+            t5139,
+            t5140,
+            t5141,
+            t5142,
+            t5143,
+            t5144,
+            t5145,
+            t5146,
+            t5147,
+            t5148,
+            t5149,
+            t5150,
+            t5151,
+            t5152,
+            t5153,
+            t5154,
+            t5155,
+            t5156,
+            t5157,
+            t5158,
+            t5159,
+            t5160,
+            t5161,
+        )
+    };
+    let (
+        t5162,
+        t5163,
+        t5164,
+        t5165,
+        t5166,
+        t5167,
+        t5168,
+        t5169,
+        t5170,
+        t5171,
+        t5172,
+        t5173,
+        t5174,
+        t5175,
+        t5176,
+        t5177,
+        t5178,
+        t5179,
+        t5180,
+        t5181,
+        t5182,
+        t5183,
+        t5184,
+        t5185,
+        t5186,
+        t5187,
+        t5188,
+        t5189,
+        t5190,
+        t5191,
+        t5192,
+        t5193,
+        t5194,
+        t5195,
+        t5196,
+        t5197,
+        t5198,
+        t5199,
+        t5200,
+        t5201,
+        t5202,
+        t5203,
+        t5204,
+        t5205,
+        t5206,
+        t5207,
+        t5208,
+        t5209,
+        t5210,
+        t5211,
+        t5212,
+        t5213,
+        t5214,
+        t5215,
+        t5216,
+        t5217,
+        t5218,
+        t5219,
+        t5220,
+        t5221,
+        t5222,
+        t5223,
+        t5224,
+        t5225,
+        t5226,
+        t5227,
+        t5228,
+        t5229,
+        t5230,
+        t5231,
+        t5232,
+        t5233,
+        t5234,
+        t5235,
+        t5236,
+        t5237,
+        t5238,
+        t5239,
+        t5240,
+        t5241,
+        t5242,
+        t5243,
+        t5244,
+        t5245,
+        t5246,
+        t5247,
+        t5248,
+        t5249,
+        t5250,
+    ) = {
+        let t5162 = (t22.0 * (t25.1 * t5152 - t25.0 * t5154 - t23 * t5158)
+            + t22.1 * (t5145 + t5153));
+        let t5163 = t346;
+        let t5164 = t145 * t5002;
+        let t5165 = t145 * t5003;
+        let t5166 = t143 * t5001;
+        let t5167 = t5026;
+        let t5168 = t5166 - t5164 - t5167;
+        let t5169 = t5166 + (t5164 + t5167);
+        let t5170 = t5165 - t5015 - t5020 - t5021 + t482 * t5001;
+        let t5171 = t160 * t5001 - ((t5014 - t5015 - t5020 - t5021 + t5165));
+        let t5172 = t143 * t5002 - t144 * t5003 - ((t160 * t5003 - t143 * t5002));
+        let t5173 = t5022 - t5023 - t498 * t5002;
+        let t5174 = t115 * t36.0 * t5168;
+        let t5175 = t115 * t36.1 * t5170;
+        let t5176 = t115 * t36.1 * t5168 - t491 * t36.0 * t5170;
+        let t5177 = t115 * t36.0 * t5169;
+        let t5178 = t115 * t36.1 * t5171;
+        let t5179 = t115 * t36.1 * t5169 - t491 * t36.0 * t5171;
+        let t5180 = t31.0 * t5176;
+        let t5181 = t1575 * t31.0 * t36.0 * t5173;
+        let t5182 = t1575 * t36.1 * t5173;
+        let t5183 = t1578 * t31.1 * t36.0 * t5173;
+        let t5184 = t31.1 * t5176 + t1574 * t31.0 * t36.0 * t5173;
+        let t5185 = t5174 + t5175 - t5181;
+        let t5186 = t31.0 * t5179;
+        let t5187 = t115 * t31.1 * t5172;
+        let t5188 = t495 * t31.0 * t36.0 * t5173;
+        let t5189 = t495 * t36.1 * t5173;
+        let t5190 = t1574 * t31.1 * t36.0 * t5173;
+        let t5191 = t31.1 * t5179 - t491 * t31.0 * t5172 - t1578 * t31.0 * t36.0 * t5173;
+        let t5192 = t5177 + t5178 + t5188;
+        let t5193 = t28.1 * t5184 - t28.0 * t5185;
+        let t5194 = t491 * t28.1 * t31.1 * t36.0 * t5173 + t491 * t28.0 * t36.1 * t5173;
+        let t5195 = t115 * t28.1 * t36.1 * t5173 - t491 * t28.0 * t31.1 * t36.0 * t5173;
+        let t5196 = t5180 - t5182 - t5183 + t26 * t5195;
+        let t5197 = t5181 + (t28.0 * t5184 + t28.1 * t5185);
+        let t5198 = t28.1 * t5191 - t28.0 * t5192;
+        let t5199 = t115 * t28.1 * t31.1 * t36.0 * t5173 + t115 * t28.0 * t36.1 * t5173;
+        let t5200 = t115 * t28.0 * t31.1 * t36.0 * t5173 - t491 * t28.1 * t36.1 * t5173;
+        let t5201 = (t28.0 * t5191 + t28.1 * t5192);
+        let t5202 = t5186 + t5187 + t5189 + t5190 + t26 * t5200;
+        let t5203 = t115 * t25.0 * t31.0 * t36.0 * t5173 - t25.1 * t5194;
+        let t5204 = t25.0 * t5194 + t491 * t25.1 * t31.0 * t36.0 * t5173;
+        let t5205 = t25.1 * t5199 - t491 * t25.0 * t31.0 * t36.0 * t5173;
+        let t5206 = t25.0 * t5199 + t115 * t25.1 * t31.0 * t36.0 * t5173;
+        let t5207 = t22.0 * (t25.1 * t5193 - t25.0 * t5196 + t23 * t5204)
+            + t22.1 * t5197;
+        let t5208 = t22.1 * t5203 - t22.0 * t5195;
+        let t5209 = t22.1 * t5205 - t22.0 * t5200;
+        let t5210 = (t22.0 * (t25.1 * t5198 - t25.0 * t5202 - t23 * t5206)
+            - t22.1 * (t5188 - t5201));
+        let t5211 = t390;
+        let t5212 = t5019;
+        let t5213 = t5016 + t5017 - t5212;
+        let t5214 = t5017 - ((t5016 - t5212));
+        let t5215 = t107 * t5005 + t106 * t5004 + (t391 * t5004 + t130 * t5005);
+        let t5216 = t115 * t40.1 * t5214 - t107 * t40.0 * t5003;
+        let t5217 = t115 * t40.0 * t5214 + t130 * t40.1 * t5003;
+        let t5218 = t36.1 * t5216 - t491 * t36.0 * t5215;
+        let t5219 = t36.0 * t5216 + t115 * t36.1 * t5215;
+        let t5220 = t115 * t31.1 * t36.1 * t40.1 * t5213 + t115 * t31.0 * t40.0 * t5213;
+        let t5221 = t115 * t31.0 * t36.1 * t40.1 * t5213 - t491 * t31.1 * t40.0 * t5213;
+        let t5222 = t31.0 * t5218;
+        let t5223 = t31.1 * t5217;
+        let t5224 = t31.1 * t5218 + t31.0 * t5217;
+        let t5225 = t28.1 * t5220 - t491 * t28.0 * t36.0 * t40.1 * t5213;
+        let t5226 = t28.0 * t5220 + t115 * t28.1 * t36.0 * t40.1 * t5213;
+        let t5227 = t28.1 * t5224 - t28.0 * t5219;
+        let t5228 = t28.0 * t5224 + t28.1 * t5219;
+        let t5229 = t5222 - t5223;
+        let t5230 = (t22.0 * (t25.1 * t5227 - t25.0 * t5229) + t22.1 * t5228);
+        let t5231 = t454;
+        let t5232 = nu[8] * (t22.0 * (t25.1 * t5225 - t25.0 * t5221) + t22.1 * t5226);
+        let t5233 = t26 * t22.1;
+        let t5234 = t27 * t22.0 * t25.0;
+        let t5235 = t22.0 * t25.1 * t28.0 - t22.1 * t28.1;
+        let t5236 = t30 * t22.0 * t25.0;
+        let t5237 = t58 * t29;
+        let t5238 = t26 * t5235;
+        let t5239 = t32 * t36.1 + t36.0 * t5235;
+        let t5240 = t36.1 * t5235 - t32 * t36.0;
+        let t5241 = t39 * t33;
+        let t5242 = t395 * t5240;
+        let t5243 = t40.1 * t5239 - t33 * t40.0;
+        let t5244 = t33 * t40.1 + t40.0 * t5239;
+        let t5245 = t464 * t22.0;
+        let t5246 = t465 * t22.1;
+        let t5247 = t465 * t22.0;
+        let t5248 = t466 * t22.1;
+        let t5249 = t468 * t22.0;
+        let t5250 = t467 * t22.1;
+        (
+            t5162,
+            t5163,
+            t5164,
+            t5165,
+            t5166,
+            t5167,
+            t5168,
+            t5169,
+            t5170,
+            t5171,
+            t5172,
+            t5173,
+            t5174,
+            t5175,
+            t5176,
+            t5177,
+            t5178,
+            t5179,
+            t5180,
+            t5181,
+            t5182,
+            t5183,
+            t5184,
+            t5185,
+            t5186,
+            t5187,
+            t5188,
+            t5189,
+            t5190,
+            t5191,
+            t5192,
+            t5193,
+            t5194,
+            t5195,
+            t5196,
+            t5197,
+            t5198,
+            t5199,
+            t5200,
+            t5201,
+            t5202,
+            t5203,
+            t5204,
+            t5205,
+            t5206,
+            t5207,
+            t5208,
+            t5209,
+            t5210,
+            t5211,
+            t5212,
+            t5213,
+            t5214,
+            t5215,
+            t5216,
+            t5217,
+            t5218,
+            t5219,
+            t5220,
+            t5221,
+            t5222,
+            t5223,
+            t5224,
+            t5225,
+            t5226,
+            t5227,
+            t5228,
+            t5229,
+            t5230,
+            t5231,
+            t5232,
+            t5233,
+            t5234,
+            t5235,
+            t5236,
+            t5237,
+            t5238,
+            t5239,
+            t5240,
+            t5241,
+            t5242,
+            t5243,
+            t5244,
+            t5245,
+            t5246,
+            t5247,
+            t5248,
+            t5249,
+            t5250,
+        )
+    };
+    let (
+        t5251,
+        t5252,
+        t5253,
+        t5254,
+        t5255,
+        t5256,
+        t5257,
+        t5258,
+        t5259,
+        t5260,
+        t5261,
+        t5262,
+        t5263,
+        t5264,
+        t5265,
+        t5266,
+        t5267,
+        t5268,
+        t5269,
+        t5270,
+        t5271,
+        t5272,
+        t5273,
+        t5274,
+        t5275,
+        t5276,
+        t5277,
+        t5278,
+        t5279,
+        t5280,
+        t5281,
+        t5282,
+        t5283,
+        t5284,
+        t5285,
+        t5286,
+        t5287,
+        t5288,
+        t5289,
+        t5290,
+        t5291,
+        t5292,
+        t5293,
+        t5294,
+        t5295,
+        t5296,
+        t5297,
+        t5298,
+        t5299,
+        t5300,
+        t5301,
+        t5302,
+        t5303,
+        t5304,
+        t5305,
+        t5306,
+        t5307,
+        t5308,
+        t5309,
+        t5310,
+        t5311,
+        t5312,
+        t5313,
+        t5314,
+        t5315,
+        t5316,
+        t5317,
+        t5318,
+        t5319,
+        t5320,
+        t5321,
+        t5322,
+        t5323,
+        t5324,
+        t5325,
+        t5326,
+        t5327,
+        t5328,
+        t5329,
+        t5330,
+        t5331,
+        t5332,
+        t5333,
+        t5334,
+        t5335,
+        t5336,
+        t5337,
+        t5338,
+        t5339,
+    ) = {
+        let t5251 = t70 * t22.0;
+        let t5252 = t1669 * t22.0 * t25.1;
+        let t5253 = t79 * t22.0 * t25.0;
+        let t5254 = t80 * t22.1;
+        let t5255 = t1674 * t22.0 * t25.1;
+        let t5256 = t81 * t22.1;
+        let t5257 = t78 * t22.1;
+        let t5258 = (t74 * t22.1 + t470 * t22.0 * t25.0);
+        let t5259 = (t470 * t22.0 * t25.1 - t471 * t22.1);
+        let t5260 = (t73 * t22.0 * t25.0 + t74 * t22.0 * t25.1);
+        let t5261 = t85 * t29;
+        let t5262 = t88 * t5235;
+        let t5263 = t89 * t22.0 * t25.0;
+        let t5264 = t88 * t29;
+        let t5265 = t86 * t5235;
+        let t5266 = t90 * t22.0 * t25.0;
+        let t5267 = t89 * t29;
+        let t5268 = t90 * t5235;
+        let t5269 = (t473 * t5235 - t83 * t22.0 * t25.0);
+        let t5270 = (t84 * t29 + t474 * t22.0 * t25.0);
+        let t5271 = (t82 * t5235 + t475 * t29);
+        let t5272 = t93 * t32;
+        let t5273 = t8 * t33;
+        let t5274 = t1683 * t5235;
+        let t5275 = t8 * t32;
+        let t5276 = t1685 * t5235;
+        let t5277 = t9 * t32;
+        let t5278 = t96 * t33;
+        let t5279 = t1686 * t5235;
+        let t5280 = t91 * t32;
+        let t5281 = (t477 * t33 - t476 * t5235);
+        let t5282 = t477 * t32;
+        let t5283 = t100 * t5239;
+        let t5284 = t103 * t5240;
+        let t5285 = t104 * t33;
+        let t5286 = t103 * t5239;
+        let t5287 = t105 * t33;
+        let t5288 = t104 * t5239;
+        let t5289 = t105 * t5240;
+        let t5290 = (t479 * t5240 - t98 * t33);
+        let t5291 = (t99 * t5239 + t480 * t33);
+        let t5292 = (t97 * t5240 + t481 * t5239);
+        let t5293 = t109 * t5243;
+        let t5294 = t112 * t5244;
+        let t5295 = t113 * t5240;
+        let t5296 = t112 * t5243;
+        let t5297 = t110 * t5244;
+        let t5298 = t114 * t5240;
+        let t5299 = t113 * t5243;
+        let t5300 = t114 * t5244;
+        let t5301 = t482 * t5244;
+        let t5302 = t391 * t5240;
+        let t5303 = (t107 * t5240 + t5301);
+        let t5304 = (t108 * t5243 - t5302);
+        let t5305 = (t106 * t5244 + t130 * t5243);
+        let t5306 = t22.1 * t248;
+        let t5307 = t22.0 * t251;
+        let t5308 = t22.1 * t251;
+        let t5309 = t22.0 * t249;
+        let t5310 = t22.0 * t247;
+        let t5311 = t22.1 * t247;
+        let t5312 = t22.1 * t250;
+        let t5313 = t22.0 * t250;
+        let t5314 = (t22.0 * t238 + t22.1 * t246) + t270 + t271;
+        let t5315 = t115 * t18 * t5314;
+        let t5316 = t491 * t21 * t5314;
+        let t5317 = t22.0 * t25.0 * t222;
+        let t5318 = t22.0 * t25.1 * t225;
+        let t5319 = t22.0 * t25.0 * t225;
+        let t5320 = t22.0 * t25.1 * t223;
+        let t5321 = t22.0 * t25.0 * t226;
+        let t5322 = t22.0 * t25.1 * t227;
+        let t5323 = t22.0 * t25.1 * t227;
+        let t5324 = t22.0 * t25.1 * t221;
+        let t5325 = t22.0 * t25.0 * t221;
+        let t5326 = t22.0 * t25.0 * t224;
+        let t5327 = t22.1 * t227;
+        let t5328 = t22.1 * t226;
+        let t5329 = t22.0 * t25.1 * t224;
+        let t5330 = t22.0 * t25.0 * t226;
+        let t5331 = t22.1 * t219;
+        let t5332 = t22.1 * t220;
+        let t5333 = t22.1 * t278;
+        let t5334 = t115 * t22.0
+            * (t22.0 * t25.0 * t220 - t22.0 * t25.1 * t219
+                - ((t22.0 * t25.1 * t219 - t22.0 * t25.0 * t220)));
+        let t5335 = t197 * t5235;
+        let t5336 = t29 * t200;
+        let t5337 = t200 * t5235;
+        let t5338 = t29 * t198;
+        let t5339 = t201 * t5235;
+        (
+            t5251,
+            t5252,
+            t5253,
+            t5254,
+            t5255,
+            t5256,
+            t5257,
+            t5258,
+            t5259,
+            t5260,
+            t5261,
+            t5262,
+            t5263,
+            t5264,
+            t5265,
+            t5266,
+            t5267,
+            t5268,
+            t5269,
+            t5270,
+            t5271,
+            t5272,
+            t5273,
+            t5274,
+            t5275,
+            t5276,
+            t5277,
+            t5278,
+            t5279,
+            t5280,
+            t5281,
+            t5282,
+            t5283,
+            t5284,
+            t5285,
+            t5286,
+            t5287,
+            t5288,
+            t5289,
+            t5290,
+            t5291,
+            t5292,
+            t5293,
+            t5294,
+            t5295,
+            t5296,
+            t5297,
+            t5298,
+            t5299,
+            t5300,
+            t5301,
+            t5302,
+            t5303,
+            t5304,
+            t5305,
+            t5306,
+            t5307,
+            t5308,
+            t5309,
+            t5310,
+            t5311,
+            t5312,
+            t5313,
+            t5314,
+            t5315,
+            t5316,
+            t5317,
+            t5318,
+            t5319,
+            t5320,
+            t5321,
+            t5322,
+            t5323,
+            t5324,
+            t5325,
+            t5326,
+            t5327,
+            t5328,
+            t5329,
+            t5330,
+            t5331,
+            t5332,
+            t5333,
+            t5334,
+            t5335,
+            t5336,
+            t5337,
+            t5338,
+            t5339,
+        )
+    };
+    let (
+        t5340,
+        t5341,
+        t5342,
+        t5343,
+        t5344,
+        t5345,
+        t5346,
+        t5347,
+        t5348,
+        t5349,
+        t5350,
+        t5351,
+        t5352,
+        t5353,
+        t5354,
+        t5355,
+        t5356,
+        t5357,
+        t5358,
+        t5359,
+        t5360,
+        t5361,
+        t5362,
+        t5363,
+        t5364,
+        t5365,
+        t5366,
+        t5367,
+        t5368,
+        t5369,
+        t5370,
+        t5371,
+        t5372,
+        t5373,
+        t5374,
+        t5375,
+        t5376,
+        t5377,
+        t5378,
+        t5379,
+        t5380,
+        t5381,
+        t5382,
+        t5383,
+        t5384,
+        t5385,
+        t5386,
+        t5387,
+        t5388,
+        t5389,
+        t5390,
+        t5391,
+        t5392,
+        t5393,
+        t5394,
+        t5395,
+        t5396,
+        t5397,
+        t5398,
+        t5399,
+        t5400,
+        t5401,
+        t5402,
+        t5403,
+        t5404,
+        t5405,
+        t5406,
+        t5407,
+        t5408,
+        t5409,
+        t5410,
+        t5411,
+        t5412,
+        t5413,
+        t5414,
+        t5415,
+        t5416,
+        t5417,
+        t5418,
+        t5419,
+        t5420,
+        t5421,
+        t5422,
+        t5423,
+        t5424,
+        t5425,
+        t5426,
+        t5427,
+        t5428,
+    ) = {
+        let t5340 = t29 * t202;
+        let t5341 = t29 * t202;
+        let t5342 = t29 * t196;
+        let t5343 = t196 * t5235;
+        let t5344 = t199 * t5235;
+        let t5345 = t22.0 * t25.0 * t202;
+        let t5346 = t22.0 * t25.0 * t201;
+        let t5347 = t29 * t199;
+        let t5348 = t201 * t5235;
+        let t5349 = t22.0 * t25.0 * t194;
+        let t5350 = t22.0 * t25.0 * t195;
+        let t5351 = t195 * t5235 - t29 * t194 - ((t29 * t194 - t195 * t5235));
+        let t5352 = t495 * t5351;
+        let t5353 = t22.0 * t25.0 * t208;
+        let t5354 = t22.0 * t25.1 * t295;
+        let t5355 = t115 * t25.1 * t5351;
+        let t5356 = t491 * t25.0 * t5351;
+        let t5357 = t22.1 * t301;
+        let t5358 = t33 * t167;
+        let t5359 = t32 * t170;
+        let t5360 = t33 * t170;
+        let t5361 = t32 * t168;
+        let t5362 = t33 * t171;
+        let t5363 = t32 * t172;
+        let t5364 = t32 * t172;
+        let t5365 = t32 * t166;
+        let t5366 = t33 * t166;
+        let t5367 = t33 * t169;
+        let t5368 = t172 * t5235;
+        let t5369 = t171 * t5235;
+        let t5370 = t32 * t169;
+        let t5371 = t33 * t171;
+        let t5372 = t161 * t5235;
+        let t5373 = t165 * t5235;
+        let t5374 = t32 * t161 + t33 * t165 + (t32 * t161 + t33 * t165);
+        let t5375 = t495 * t5374;
+        let t5376 = t320 * t5235;
+        let t5377 = t29 * t321;
+        let t5378 = t491 * t28.1 * t5374;
+        let t5379 = t115 * t28.0 * t5374;
+        let t5380 = t22.0 * t25.0 * t322;
+        let t5381 = t22.0 * t25.1 * t326;
+        let t5382 = t22.1 * t336;
+        let t5383 = t146 * t5240;
+        let t5384 = t149 * t5239;
+        let t5385 = t149 * t5240;
+        let t5386 = t147 * t5239;
+        let t5387 = t150 * t5240;
+        let t5388 = t151 * t5239;
+        let t5389 = t151 * t5239;
+        let t5390 = t145 * t5239;
+        let t5391 = t145 * t5240;
+        let t5392 = t148 * t5240;
+        let t5393 = t33 * t151;
+        let t5394 = t33 * t150;
+        let t5395 = t148 * t5239;
+        let t5396 = t150 * t5240;
+        let t5397 = t33 * t143;
+        let t5398 = t160 * t33;
+        let t5399 = t143 * t5239 + t144 * t5240 + (t143 * t5239 + t160 * t5240);
+        let t5400 = t33 * t158;
+        let t5401 = t32 * t148;
+        let t5402 = t115 * t31.1 * t5399;
+        let t5403 = t491 * t31.0 * t5399;
+        let t5404 = t361 * t5235;
+        let t5405 = t29 * t362;
+        let t5406 = t22.0 * t25.0 * t363;
+        let t5407 = t22.0 * t25.1 * t370;
+        let t5408 = t22.1 * t380;
+        let t5409 = t109 * t5244;
+        let t5410 = t497 * t5243;
+        let t5411 = t113 * t5244;
+        let t5412 = t125 * t5243;
+        let t5413 = t482 * t5243;
+        let t5414 = t111 * t5244;
+        let t5415 = t125 * t5240;
+        let t5416 = t499 * t5243;
+        let t5417 = t114 * t5243;
+        let t5418 = t487 * t5244;
+        let t5419 = t130 * t5240;
+        let t5420 = t791 * t5244;
+        let t5421 = t117 * t5243;
+        let t5422 = t119 * t5244;
+        let t5423 = t5422 - t793 * t5243 - t794 * t5240;
+        let t5424 = t5301 - t5303 - t5419;
+        let t5425 = t5419 + (t5301 - t5303);
+        let t5426 = t106 * t5243 - t107 * t5244 - ((t130 * t5244 - t391 * t5243));
+        let t5427 = t115 * t40.1 * t5423;
+        let t5428 = t491 * t40.0 * t5423;
+        (
+            t5340,
+            t5341,
+            t5342,
+            t5343,
+            t5344,
+            t5345,
+            t5346,
+            t5347,
+            t5348,
+            t5349,
+            t5350,
+            t5351,
+            t5352,
+            t5353,
+            t5354,
+            t5355,
+            t5356,
+            t5357,
+            t5358,
+            t5359,
+            t5360,
+            t5361,
+            t5362,
+            t5363,
+            t5364,
+            t5365,
+            t5366,
+            t5367,
+            t5368,
+            t5369,
+            t5370,
+            t5371,
+            t5372,
+            t5373,
+            t5374,
+            t5375,
+            t5376,
+            t5377,
+            t5378,
+            t5379,
+            t5380,
+            t5381,
+            t5382,
+            t5383,
+            t5384,
+            t5385,
+            t5386,
+            t5387,
+            t5388,
+            t5389,
+            t5390,
+            t5391,
+            t5392,
+            t5393,
+            t5394,
+            t5395,
+            t5396,
+            t5397,
+            t5398,
+            t5399,
+            t5400,
+            t5401,
+            t5402,
+            t5403,
+            t5404,
+            t5405,
+            t5406,
+            t5407,
+            t5408,
+            t5409,
+            t5410,
+            t5411,
+            t5412,
+            t5413,
+            t5414,
+            t5415,
+            t5416,
+            t5417,
+            t5418,
+            t5419,
+            t5420,
+            t5421,
+            t5422,
+            t5423,
+            t5424,
+            t5425,
+            t5426,
+            t5427,
+            t5428,
+        )
+    };
+    let (
+        t5429,
+        t5430,
+        t5431,
+        t5432,
+        t5433,
+        t5434,
+        t5435,
+        t5436,
+        t5437,
+        t5438,
+        t5439,
+        t5440,
+        t5441,
+        t5442,
+        t5443,
+        t5444,
+        t5445,
+        t5446,
+        t5447,
+        t5448,
+        t5449,
+        t5450,
+        t5451,
+        t5452,
+        t5453,
+        t5454,
+        t5455,
+        t5456,
+        t5457,
+        t5458,
+        t5459,
+        t5460,
+        t5461,
+        t5462,
+        t5463,
+        t5464,
+        t5465,
+        t5466,
+        t5467,
+        t5468,
+        t5469,
+        t5470,
+        t5471,
+        t5472,
+        t5473,
+        t5474,
+        t5475,
+        t5476,
+        t5477,
+        t5478,
+        t5479,
+        t5480,
+        t5481,
+        t5482,
+        t5483,
+        t5484,
+        t5485,
+        t5486,
+        t5487,
+        t5488,
+        t5489,
+        t5490,
+        t5491,
+        t5492,
+        t5493,
+        t5494,
+        t5495,
+        t5496,
+        t5497,
+        t5498,
+        t5499,
+        t5500,
+        t5501,
+        t5502,
+        t5503,
+        t5504,
+        t5505,
+        t5506,
+        t5507,
+        t5508,
+        t5509,
+        t5510,
+        t5511,
+        t5512,
+        t5513,
+        t5514,
+        t5515,
+        t5516,
+        t5517,
+    ) = {
+        let t5429 = t115 * t40.1 * t5424;
+        let t5430 = t491 * t40.0 * t5424;
+        let t5431 = t5 * t5426;
+        let t5432 = t115 * t40.1 * t5425;
+        let t5433 = t491 * t40.0 * t5425;
+        let t5434 = t127 * t5240;
+        let t5435 = t397 * t5239;
+        let t5436 = t115 * t36.1 * t5426;
+        let t5437 = t491 * t36.0 * t5426;
+        let t5438 = t33 * t402;
+        let t5439 = t32 * t128;
+        let t5440 = t420 * t5235;
+        let t5441 = t29 * t421;
+        let t5442 = t22.0 * t25.0 * t422;
+        let t5443 = t22.0 * t25.1 * t430;
+        let t5444 = t22.1 * t443;
+        let t5445 = t16 * t18 + t24 * t22.0;
+        let t5446 = t25.1 * t5445;
+        let t5447 = t16 * t21 * t22.1 * t25.1 + t25.0 * t5445;
+        let t5448 = t47 * t21 * t22.1 * t25.0;
+        let t5449 = t5446 - t5448;
+        let t5450 = t5233 + t5446 - t5448;
+        let t5451 = t16 * t21 * t22.0 - t5234;
+        let t5452 = t28.1 * t5447;
+        let t5453 = t28.0 * t5451;
+        let t5454 = t28.1 * t5451;
+        let t5455 = t5452 - t5453;
+        let t5456 = t28.0 * t5447;
+        let t5457 = t5454 + t5456;
+        let t5458 = t5236 + t5452 - t5453;
+        let t5459 = t5234 + t5454 + t5456;
+        let t5460 = t5233 + t5237 + t5238 + t5446 - t5448;
+        let t5461 = t31.1 * t5460;
+        let t5462 = t31.1 * t5458 + t31.0 * t5460;
+        let t5463 = t31.0 * t5458;
+        let t5464 = t5461 - t5463;
+        let t5465 = t36.1 * t5459;
+        let t5466 = t36.1 * t5462 - t36.0 * t5459;
+        let t5467 = t36.0 * t5462;
+        let t5468 = t5465 + t5467;
+        let t5469 = t5241 - t5465 - t5467;
+        let t5470 = t5461 - t5242 - t5463;
+        let t5471 = t40.1 * t5466 - t40.0 * t5470;
+        let t5472 = t40.1 * t5470 + t40.0 * t5466;
+        let t5473 = nalgebra::convert::<f64, T>(0.030240000000000006_f64) * t18;
+        let t5474 = nalgebra::convert::<f64, T>(0.013824000000000001_f64);
+        let t5475 = t5474 * t21 * t22.0;
+        let t5476 = nalgebra::convert::<f64, T>(0.0072_f64) * t21 * t22.0;
+        let t5477 = t470 * t5449;
+        let t5478 = t83 * t5450;
+        let t5479 = t473 * t5457;
+        let t5480 = t6 * t5450;
+        let t5481 = t476 * t5459;
+        let t5482 = t477 * t5464;
+        let t5483 = t98 * t5464;
+        let t5484 = t479 * t5468;
+        let t5485 = t107 * t5469;
+        let t5486 = t108 * t5471;
+        let t5487 = t391 * t5469;
+        let t5488 = t5293 + t5294 - t5295 + t5485 + t482 * t5472;
+        let t5489 = t5298 - t5296 - t5297 + t5486 - t5487;
+        let t5490 = t11 * t5471 - t5303;
+        let t5491 = t11 * t5472;
+        let t5492 = t5304 + t5491;
+        let t5493 = t11 * t5469;
+        let t5494 = t40.1 * t5488;
+        let t5495 = t40.0 * t5489;
+        let t5496 = t40.1 * t5490;
+        let t5497 = t40.0 * t5492;
+        let t5498 = t40.0 * t5490 - t40.1 * t5492;
+        let t5499 = t5283 + t5284 + t5285 - t5483 - t5484 + t5494 - t5495;
+        let t5500 = t1820 * t5240;
+        let t5501 = t5286 - t5287 - t5299 - t5300 - t99 * t5466 - t480 * t5464
+            - t106 * t5472 - t130 * t5471 + t39 * t5498 + t5500;
+        let t5502 = t10 * t5466 - t5290 + t5496 + t5497;
+        let t5503 = t5291 + t5305 - t10 * t5468 + t5493;
+        let t5504 = t36.1 * t5499;
+        let t5505 = t36.0 * t5501;
+        let t5506 = t36.1 * t5502;
+        let t5507 = t36.0 * t5503;
+        let t5508 = t5272 + t5273 + t5274 + t5481 + t5482 + t5504 - t5505;
+        let t5509 = t1829 * t33;
+        let t5510 = t5275 - t5276 + t5288 - t5289 - t92 * t5462 - t97 * t5468
+            + t481 * t5466 - ((t40.0 * t5488 + t40.1 * t5489)) + t39 * (t5305 + t5493)
+            + t5509;
+        let t5511 = t7 * t5462 - t5281 + t5506 - t5507;
+        let t5512 = t5282 - t5292 - t5498 + t561 * t5464;
+        let t5513 = t5280 + t478 * t5459 - ((t36.0 * t5502 + t36.1 * t5503));
+        let t5514 = t31.1 * t5508;
+        let t5515 = t31.0 * t5510;
+        let t5516 = t31.1 * t5511;
+        let t5517 = t31.0 * t5511;
+        (
+            t5429,
+            t5430,
+            t5431,
+            t5432,
+            t5433,
+            t5434,
+            t5435,
+            t5436,
+            t5437,
+            t5438,
+            t5439,
+            t5440,
+            t5441,
+            t5442,
+            t5443,
+            t5444,
+            t5445,
+            t5446,
+            t5447,
+            t5448,
+            t5449,
+            t5450,
+            t5451,
+            t5452,
+            t5453,
+            t5454,
+            t5455,
+            t5456,
+            t5457,
+            t5458,
+            t5459,
+            t5460,
+            t5461,
+            t5462,
+            t5463,
+            t5464,
+            t5465,
+            t5466,
+            t5467,
+            t5468,
+            t5469,
+            t5470,
+            t5471,
+            t5472,
+            t5473,
+            t5474,
+            t5475,
+            t5476,
+            t5477,
+            t5478,
+            t5479,
+            t5480,
+            t5481,
+            t5482,
+            t5483,
+            t5484,
+            t5485,
+            t5486,
+            t5487,
+            t5488,
+            t5489,
+            t5490,
+            t5491,
+            t5492,
+            t5493,
+            t5494,
+            t5495,
+            t5496,
+            t5497,
+            t5498,
+            t5499,
+            t5500,
+            t5501,
+            t5502,
+            t5503,
+            t5504,
+            t5505,
+            t5506,
+            t5507,
+            t5508,
+            t5509,
+            t5510,
+            t5511,
+            t5512,
+            t5513,
+            t5514,
+            t5515,
+            t5516,
+            t5517,
+        )
+    };
+    let (
+        t5518,
+        t5519,
+        t5520,
+        t5521,
+        t5522,
+        t5523,
+        t5524,
+        t5525,
+        t5526,
+        t5527,
+        t5528,
+        t5529,
+        t5530,
+        t5531,
+        t5532,
+        t5533,
+        t5534,
+        t5535,
+        t5536,
+        t5537,
+        t5538,
+        t5539,
+        t5540,
+        t5541,
+        t5542,
+        t5543,
+        t5544,
+        t5545,
+        t5546,
+        t5547,
+        t5548,
+        t5549,
+        t5550,
+        t5551,
+        t5552,
+        t5553,
+        t5554,
+        t5555,
+        t5556,
+        t5557,
+        t5558,
+        t5559,
+        t5560,
+        t5561,
+        t5562,
+        t5563,
+        t5564,
+        t5565,
+        t5566,
+        t5567,
+        t5568,
+        t5569,
+        t5570,
+        t5571,
+        t5572,
+        t5573,
+        t5574,
+        t5575,
+        t5576,
+        t5577,
+        t5578,
+        t5579,
+        t5580,
+        t5581,
+        t5582,
+        t5583,
+        t5584,
+        t5585,
+        t5586,
+        t5587,
+        t5588,
+        t5589,
+        t5590,
+        t5591,
+        t5592,
+        t5593,
+        t5594,
+        t5595,
+        t5596,
+        t5597,
+        t5598,
+        t5599,
+        t5600,
+        t5601,
+        t5602,
+        t5603,
+        t5604,
+        t5605,
+        t5606,
+    ) = {
+        let t5518 = t31.1 * t5512;
+        let t5519 = t31.0 * t5512;
+        let t5520 = t5517 + t5518;
+        let t5521 = t58 * t5520;
+        let t5522 = t5514 - t5261 - t5262 - t5263 - t5478 - t5479 - t5515 - t5521;
+        let t5523 = t5264 + t5265 - t5266 - t84 * t5455 + t474 * t5450
+            - ((t5278 - t5277 - t5279 - t476 * t5462
+                - ((t36.0 * t5499 + t36.1 * t5501)))) + t26 * t5520;
+        let t5524 = t6 * t5455 - t5269 + t5516 - t5519;
+        let t5525 = t5270 + t6 * t5457 + t5513;
+        let t5526 = t28.1 * t5522;
+        let t5527 = t28.0 * t5523;
+        let t5528 = t28.1 * t5524;
+        let t5529 = t28.0 * t5525;
+        let t5530 = t28.0 * t5524 - t28.1 * t5525;
+        let t5531 = t5255 + t5256 + t5267 - t5268 - t75 * t5447
+            - nalgebra::convert::<f64, T>(0.012671999999999998_f64) * t21 * t22.0
+            + t82 * t5457 + t475 * t5455 + t31.0 * t5508 + t31.1 * t5510 + t26 * t5513
+            + t30 * (t5516 - t5519) + t26 * t5530 + t1851 * t22.0 * t25.0;
+        let t5532 = t4 * t5447 - t5258 + t5528 + t5529;
+        let t5533 = t5271 - t5259 + t4 * t5449 + t5480 + t5517 + t5518;
+        let t5534 = t25.1 * (t5254 - t5252 - t5253 + t5476 + t5477 + t5526 - t5527);
+        let t5535 = t25.0 * t5531;
+        let t5536 = t25.1 * t5532;
+        let t5537 = t25.0 * t5532;
+        let t5538 = t25.1 * t5533;
+        let t5539 = t25.0 * t5533;
+        let t5540 = t23 * (t5537 + t5538);
+        let t5541 = t5251 - nalgebra::convert::<f64, T>(0.432_f64) * t21 * t22.0
+            - ((nalgebra::convert::<f64, T>(0.288_f64) * t21 * t22.0 - t5260 - t5530));
+        let t5542 = t22.1
+            * (nalgebra::convert::<f64, T>(0.432_f64) * t21 * t22.1 - t5250 + t5536
+                - t5539);
+        let t5543 = t22.0 * t5541;
+        let t5544 = t5249 + t5537 + t5538
+            + nalgebra::convert::<f64, T>(0.8999999999999999_f64) * t18;
+        let t5545 = t21
+            * (t463 + nalgebra::convert::<f64, T>(0.46799999999999997_f64) * t21 + t5542
+                - t5543);
+        let t5546 = t18 * t5544;
+        let t5547 = t262 * t18;
+        let t5548 = t5544;
+        let t5549 = t5547 - t266 - t5548;
+        let t5550 = t266 + (t5547 - t5548);
+        let t5551 = nalgebra::convert::<f64, T>(1.6475999999999997_f64) * t21;
+        let t5552 = t463 - t267 + t5542 - t5543 - t5551;
+        let t5553 = t267 + (t463 + t5542 - t5543 - t5551);
+        let t5554 = t16 * t21 * t22.1 * t247;
+        let t5555 = t47 * t21 * t22.0 * t247;
+        let t5556 = t47 * t18 * t238;
+        let t5557 = t47 * t18 * t246;
+        let t5558 = (t5474 * t21 * t22.1 - t5247 - t5248
+            - ((t81 * t22.0 * t25.0 - t1672 * t22.0 * t25.1 + t5257 + t73 * t5449
+                - t472 * t5447 - ((t28.0 * t5522 + t28.1 * t5523))
+                + t26 * (t5271 + t5480 + t5517 + t5518))));
+        let t5559 = t5310 - nalgebra::convert::<f64, T>(1.6476_f64) * t21 * t22.0
+            - t5541;
+        let t5560 = t5311 - t5250 + t5536 - t5539
+            - nalgebra::convert::<f64, T>(1.2156_f64) * t21 * t22.1;
+        let t5561 = t115 * t22.0 * (t5307 - t5306 - t5312 + t5554 - t5556 - t5558)
+            + t115 * t22.1
+                * (t5309 - t5245 - t5246 - t5308 + t5313 - t5473 + t5475 + t5534 - t5535
+                    - t5540 - t5555 - t5557);
+        let t5562 = t115 * t22.1 * t5559 - t491 * t22.0 * t5560;
+        let t5563 = t115 * t22.0 * t5560 - t491 * t22.1 * t5559;
+        let t5564 = (t115 * t22.1
+            * (t5313 - t5557
+                - ((t5309 - t5245 - t5246 - t5308 - t5473 + t5475 + t5534 - t5535 - t5540
+                    - t5555)))
+            - t115 * t22.0 * (t5312 + t5556 + (t5307 - t5306 + t5554 - t5558)));
+        let t5565 = t221 * t5447;
+        let t5566 = t221 * t5449;
+        let t5567 = t218 * t5449;
+        let t5568 = t47 * t21 * t22.0 * t219;
+        let t5569 = t47 * t21 * t22.0 * t220;
+        let t5570 = t5531;
+        let t5571 = t5533;
+        let t5572 = t5317 + t5318 + t5326 - t5327 - t5565 - t5568 - t5570;
+        let t5573 = t5326 - t5327 - t5568 - ((t5317 + t5318 - t5565 - t5570));
+        let t5574 = t5254 - t5252 - t5253 + t5319 + t5320 + t5328 + t5329 + t5476 + t5477
+            + t5526 - t5527 - t5566 - t5569;
+        let t5575 = t5328 + t5329 - t5569
+            - ((t5254 - t5252 - t5253 + t5319 + t5320 + t5476 + t5477 + t5526 - t5527
+                - t5566));
+        let t5576 = t5567 - t5324 - t5331 - t5571;
+        let t5577 = t5331 + (t5567 - t5324 - t5571);
+        let t5578 = t494 * t5447;
+        let t5579 = t5325 - t5258 - t5332 + t5528 + t5529 - t5578;
+        let t5580 = t5332 + (t5325 - t5258 + t5528 + t5529 - t5578);
+        let t5581 = t115 * t25.1 * t5576 - t491 * t25.0 * t5579;
+        let t5582 = t115 * t25.0 * t5576 + t115 * t25.1 * t5579;
+        let t5583 = t115 * t25.1 * t5572 - t491 * t25.0 * t5574 - t23 * t5582;
+        let t5584 = t491 * t25.0 * t5580 - t115 * t25.1 * t5577;
+        let t5585 = t115 * t25.0 * t5577 + t115 * t25.1 * t5580;
+        let t5586 = t5334 + t22.1 * t5581;
+        let t5587 = (t22.0 * (t115 * t25.1 * t5573 - t491 * t25.0 * t5575 + t23 * t5585)
+            - t491 * t22.1
+                * (t219 * t5447 - t5323 - t5330 + t220 * t5449
+                    - ((t5321 + t5322 - t219 * t5447 - t220 * t5449))));
+        let t5588 = t196 * t5455;
+        let t5589 = t196 * t5457;
+        let t5590 = t193 * t5457;
+        let t5591 = t194 * t5450;
+        let t5592 = t195 * t5450;
+        let t5593 = t5523;
+        let t5594 = t5525;
+        let t5595 = t5335 + t5336 + t5344 - t5345 + t5588 - t5591 - t5593;
+        let t5596 = t5344 - t5345 - t5591 - ((t5335 + t5336 + t5588 - t5593));
+        let t5597 = t5337 - t5261 - t5262 - t5263 + t5338 + t5346 + t5347 - t5478 - t5479
+            + t5514 - t5515 - t5521 - t5589 - t5592;
+        let t5598 = t5346 + t5347 - t5592
+            - ((t5337 - t5261 - t5262 - t5263 + t5338 - t5478 - t5479 + t5514 - t5515
+                - t5521 - t5589));
+        let t5599 = t5342 - t5349 - t5590 + t5594;
+        let t5600 = t5349 + (t5342 - t5590 + t5594);
+        let t5601 = t748 * t5455;
+        let t5602 = t5516 - t5269 - t5343 - t5350 - t5519 - t5601;
+        let t5603 = t5350 + (t5516 - t5269 - t5343 - t5519 - t5601);
+        let t5604 = t115 * t28.1 * t5595 - t491 * t28.0 * t5597;
+        let t5605 = t115 * t28.1 * t5599 - t491 * t28.0 * t5602;
+        let t5606 = t115 * t28.0 * t5599 + t115 * t28.1 * t5602;
+        (
+            t5518,
+            t5519,
+            t5520,
+            t5521,
+            t5522,
+            t5523,
+            t5524,
+            t5525,
+            t5526,
+            t5527,
+            t5528,
+            t5529,
+            t5530,
+            t5531,
+            t5532,
+            t5533,
+            t5534,
+            t5535,
+            t5536,
+            t5537,
+            t5538,
+            t5539,
+            t5540,
+            t5541,
+            t5542,
+            t5543,
+            t5544,
+            t5545,
+            t5546,
+            t5547,
+            t5548,
+            t5549,
+            t5550,
+            t5551,
+            t5552,
+            t5553,
+            t5554,
+            t5555,
+            t5556,
+            t5557,
+            t5558,
+            t5559,
+            t5560,
+            t5561,
+            t5562,
+            t5563,
+            t5564,
+            t5565,
+            t5566,
+            t5567,
+            t5568,
+            t5569,
+            t5570,
+            t5571,
+            t5572,
+            t5573,
+            t5574,
+            t5575,
+            t5576,
+            t5577,
+            t5578,
+            t5579,
+            t5580,
+            t5581,
+            t5582,
+            t5583,
+            t5584,
+            t5585,
+            t5586,
+            t5587,
+            t5588,
+            t5589,
+            t5590,
+            t5591,
+            t5592,
+            t5593,
+            t5594,
+            t5595,
+            t5596,
+            t5597,
+            t5598,
+            t5599,
+            t5600,
+            t5601,
+            t5602,
+            t5603,
+            t5604,
+            t5605,
+            t5606,
+        )
+    };
+    let (
+        t5607,
+        t5608,
+        t5609,
+        t5610,
+        t5611,
+        t5612,
+        t5613,
+        t5614,
+        t5615,
+        t5616,
+        t5617,
+        t5618,
+        t5619,
+        t5620,
+        t5621,
+        t5622,
+        t5623,
+        t5624,
+        t5625,
+        t5626,
+        t5627,
+        t5628,
+        t5629,
+        t5630,
+        t5631,
+        t5632,
+        t5633,
+        t5634,
+        t5635,
+        t5636,
+        t5637,
+        t5638,
+        t5639,
+        t5640,
+        t5641,
+        t5642,
+        t5643,
+        t5644,
+        t5645,
+        t5646,
+        t5647,
+        t5648,
+        t5649,
+        t5650,
+        t5651,
+        t5652,
+        t5653,
+        t5654,
+        t5655,
+        t5656,
+        t5657,
+        t5658,
+        t5659,
+        t5660,
+        t5661,
+        t5662,
+        t5663,
+        t5664,
+        t5665,
+        t5666,
+        t5667,
+        t5668,
+        t5669,
+        t5670,
+        t5671,
+        t5672,
+        t5673,
+        t5674,
+        t5675,
+        t5676,
+        t5677,
+        t5678,
+        t5679,
+        t5680,
+        t5681,
+        t5682,
+        t5683,
+        t5684,
+        t5685,
+        t5686,
+        t5687,
+        t5688,
+        t5689,
+        t5690,
+        t5691,
+        t5692,
+        t5693,
+        t5694,
+        t5695,
+    ) = {
+        let t5607 = t5352 - ((t115 * t28.0 * t5595 + t115 * t28.1 * t5597));
+        let t5608 = t115 * t28.1 * t5596 - t491 * t28.0 * t5598;
+        let t5609 = t115 * t28.0 * t5596 + t115 * t28.1 * t5598;
+        let t5610 = t491 * t28.0 * t5603 - t115 * t28.1 * t5600;
+        let t5611 = t115 * t28.0 * t5600 + t115 * t28.1 * t5603;
+        let t5612 = t115
+            * (t194 * t5455 - t5341 - t5348 - t195 * t5457
+                - ((t5339 + t5340 - t194 * t5455 + t195 * t5457))) - t26 * t5611;
+        let t5613 = t25.1 * t5605 - t5356;
+        let t5614 = t5355 + t25.0 * t5605;
+        let t5615 = t22.0 * (t25.1 * t5604 - t27 * t25.0 * t5606 - t23 * t5614)
+            - t22.1 * t5607;
+        let t5616 = t22.1 * t5613 - t22.0 * t5606;
+        let t5617 = t22.1 * t25.1 * t5610 + t22.0 * t5611;
+        let t5618 = (t22.0 * (t25.1 * t5608 - t25.0 * t5612 - t23 * t25.0 * t5610)
+            + t22.1 * t5609);
+        let t5619 = t166 * t5462;
+        let t5620 = t166 * t5464;
+        let t5621 = t164 * t5464;
+        let t5622 = t161 * t5459;
+        let t5623 = t165 * t5459;
+        let t5624 = t5510;
+        let t5625 = t5512;
+        let t5626 = t5358 - t5359 + t5367 + t5368 - t5619 - t5622 - t5624;
+        let t5627 = t5367 + t5368 - t5622 - ((t5358 - t5359 - t5619 - t5624));
+        let t5628 = t5272 + t5273 + t5274 + t5360 - t5361 + t5369 - t5370 + t5481 + t5482
+            + t5504 - t5505 - t5620 - t5623;
+        let t5629 = t5369 - t5370 - t5623
+            - ((t5272 + t5273 + t5274 + t5360 - t5361 + t5481 + t5482 + t5504 - t5505
+                - t5620));
+        let t5630 = t5365 + t5372 + t5621 - t5625;
+        let t5631 = t5372 - ((t5365 + t5621 - t5625));
+        let t5632 = t496 * t5462;
+        let t5633 = t5366 - t5281 + t5373 + t5506 - t5507 - t5632;
+        let t5634 = t5373 - ((t5366 - t5281 + t5506 - t5507 - t5632));
+        let t5635 = t115 * t31.0 * t5626;
+        let t5636 = t115 * t31.1 * t5628;
+        let t5637 = t115 * t31.1 * t5630 - t491 * t31.0 * t5633;
+        let t5638 = t115 * t31.0 * t5630 + t115 * t31.1 * t5633;
+        let t5639 = t30 * t5637;
+        let t5640 = t115 * t31.1 * t5626 - t491 * t31.0 * t5628 - t58 * t5638;
+        let t5641 = t115 * t31.0 * t5627;
+        let t5642 = t115 * t31.1 * t5629;
+        let t5643 = t115 * t31.1 * t5631 - t491 * t31.0 * t5634;
+        let t5644 = t115 * t31.0 * t5631 + t115 * t31.1 * t5634;
+        let t5645 = t26 * t5644;
+        let t5646 = t30 * t5643;
+        let t5647 = t115 * t31.1 * t5627 - t491 * t31.0 * t5629 - t58 * t5644;
+        let t5648 = t5645
+            - t491
+                * (t5364 + t5371 + t161 * t5462 + t165 * t5464
+                    + (t5362 + t5363 + t161 * t5462 + t165 * t5464));
+        let t5649 = t28.1 * t5640 - t27 * t28.0 * t5638;
+        let t5650 = t5379 + t28.1 * t5637;
+        let t5651 = t28.0 * t5637 - t5378;
+        let t5652 = t5375 + t5635 + t5636 + t5639 + t26 * t5651;
+        let t5653 = t26 * t5638 - ((t28.0 * t5640 + t26 * t28.1 * t5638));
+        let t5654 = t28.1 * t5647 - t28.0 * t5648;
+        let t5655 = (t28.0 * t5647 + t28.1 * t5648);
+        let t5656 = t5641 + t5642 + t5646 + t26 * t28.0 * t5643;
+        let t5657 = t25.1 * t5650 - t25.0 * t5638;
+        let t5658 = t25.0 * t5650 + t25.1 * t5638;
+        let t5659 = t25.1 * t28.1 * t5643 - t25.0 * t5644;
+        let t5660 = t25.0 * t28.1 * t5643 + t25.1 * t5644;
+        let t5661 = t22.0 * (t25.1 * t5649 - t25.0 * t5652 - t23 * t5658)
+            - t22.1 * t5653;
+        let t5662 = t22.1 * t5657 - t22.0 * t5651;
+        let t5663 = t22.1 * t5659 - t22.0 * t28.0 * t5643;
+        let t5664 = (t22.0 * (t25.1 * t5654 - t25.0 * t5656 - t23 * t5660)
+            - t22.1 * (t5645 - t5655));
+        let t5665 = t145 * t5466;
+        let t5666 = t145 * t5468;
+        let t5667 = t142 * t5468;
+        let t5668 = t143 * t5464;
+        let t5669 = t5501;
+        let t5670 = t5503;
+        let t5671 = t5383 - t5384 + t5392 + t5393 - t5665 - t5668 - t5669;
+        let t5672 = t5392 + t5393 - t5668 - ((t5383 - t5384 - t5665 - t5669));
+        let t5673 = t5283 + t5284 + t5285 + t5385 - t5386 + t5394 - t5395 - t5484 + t5494
+            - t5495 + t5666 - t482 * t5464;
+        let t5674 = t5394 - t5395 - t160 * t5464
+            - ((t5283 + t5284 + t5285 + t5385 - t5386 - t5483 - t5484 + t5494 - t5495
+                + t5666));
+        let t5675 = t143 * t5466 - t5389 - t5396 - t144 * t5468
+            - ((t5387 + t5388 - t143 * t5466 + t160 * t5468));
+        let t5676 = t5390 - t5397 - t5667 - t5670;
+        let t5677 = t5397 + (t5390 - t5667 - t5670);
+        let t5678 = t498 * t5466;
+        let t5679 = t5391 - t5290 - t5398 + t5496 + t5497 - t5678;
+        let t5680 = t5398 + (t5391 - t5290 + t5496 + t5497 - t5678);
+        let t5681 = t115 * t36.0 * t5671;
+        let t5682 = t115 * t36.1 * t5673;
+        let t5683 = t115 * t36.1 * t5671 - t491 * t36.0 * t5673;
+        let t5684 = t115 * t36.1 * t5676 - t491 * t36.0 * t5679;
+        let t5685 = t115 * t36.0 * t5676 + t115 * t36.1 * t5679;
+        let t5686 = t115 * t36.0 * t5672;
+        let t5687 = t115 * t36.1 * t5674;
+        let t5688 = t115 * t36.1 * t5672 - t491 * t36.0 * t5674;
+        let t5689 = t491 * t36.0 * t5680 - t115 * t36.1 * t5677;
+        let t5690 = t115 * t36.0 * t5677 + t115 * t36.1 * t5680;
+        let t5691 = t31.0 * t5683;
+        let t5692 = t31.1 * t5684 - t5403;
+        let t5693 = t5402 + t31.0 * t5684;
+        let t5694 = t26 * t5693;
+        let t5695 = t27 * t5685;
+        (
+            t5607,
+            t5608,
+            t5609,
+            t5610,
+            t5611,
+            t5612,
+            t5613,
+            t5614,
+            t5615,
+            t5616,
+            t5617,
+            t5618,
+            t5619,
+            t5620,
+            t5621,
+            t5622,
+            t5623,
+            t5624,
+            t5625,
+            t5626,
+            t5627,
+            t5628,
+            t5629,
+            t5630,
+            t5631,
+            t5632,
+            t5633,
+            t5634,
+            t5635,
+            t5636,
+            t5637,
+            t5638,
+            t5639,
+            t5640,
+            t5641,
+            t5642,
+            t5643,
+            t5644,
+            t5645,
+            t5646,
+            t5647,
+            t5648,
+            t5649,
+            t5650,
+            t5651,
+            t5652,
+            t5653,
+            t5654,
+            t5655,
+            t5656,
+            t5657,
+            t5658,
+            t5659,
+            t5660,
+            t5661,
+            t5662,
+            t5663,
+            t5664,
+            t5665,
+            t5666,
+            t5667,
+            t5668,
+            t5669,
+            t5670,
+            t5671,
+            t5672,
+            t5673,
+            t5674,
+            t5675,
+            t5676,
+            t5677,
+            t5678,
+            t5679,
+            t5680,
+            t5681,
+            t5682,
+            t5683,
+            t5684,
+            t5685,
+            t5686,
+            t5687,
+            t5688,
+            t5689,
+            t5690,
+            t5691,
+            t5692,
+            t5693,
+            t5694,
+            t5695,
+        )
+    };
+    let (
+        t5696,
+        t5697,
+        t5698,
+        t5699,
+        t5700,
+        t5701,
+        t5702,
+        t5703,
+        t5704,
+        t5705,
+        t5706,
+        t5707,
+        t5708,
+        t5709,
+        t5710,
+        t5711,
+        t5712,
+        t5713,
+        t5714,
+        t5715,
+        t5716,
+        t5717,
+        t5718,
+        t5719,
+        t5720,
+        t5721,
+        t5722,
+        t5723,
+        t5724,
+        t5725,
+        t5726,
+        t5727,
+        t5728,
+        t5729,
+        t5730,
+        t5731,
+        t5732,
+        t5733,
+        t5734,
+        t5735,
+        t5736,
+        t5737,
+        t5738,
+        t5739,
+        t5740,
+        t5741,
+        t5742,
+        t5743,
+        t5744,
+        t5745,
+        t5746,
+        t5747,
+        t5748,
+        t5749,
+        t5750,
+        t5751,
+        t5752,
+        t5753,
+        t5754,
+        t5755,
+        t5756,
+        t5757,
+        t5758,
+        t5759,
+        t5760,
+        t5761,
+        t5762,
+        t5763,
+        t5764,
+        t5765,
+        t5766,
+        t5767,
+        t5768,
+        t5769,
+        t5770,
+        t5771,
+        t5772,
+        t5773,
+        t5774,
+        t5775,
+        t5776,
+        t5777,
+        t5778,
+        t5779,
+        t5780,
+        t5781,
+        t5782,
+        t5783,
+        t5784,
+    ) = {
+        let t5696 = t30 * t5692;
+        let t5697 = t31.1 * t5683 - t58 * t5693;
+        let t5698 = t5681 + t5682 + t5694;
+        let t5699 = t31.0 * t5688;
+        let t5700 = t115 * t31.1 * t5675;
+        let t5701 = t26 * t31.0 * t5689;
+        let t5702 = t27 * t5690;
+        let t5703 = t30 * t31.1 * t5689;
+        let t5704 = t31.1 * t5688 - t491 * t31.0 * t5675 - t58 * t31.0 * t5689;
+        let t5705 = t5686 + t5687 + t5701;
+        let t5706 = t28.1 * t5697 - t28.0 * t5698;
+        let t5707 = t28.1 * t5692 - t28.0 * t5685;
+        let t5708 = t28.0 * t5692 + t28.1 * t5685;
+        let t5709 = t5691 - t5695 + t5696 + t26 * t5708;
+        let t5710 = t5694 - ((t28.0 * t5697 + t28.1 * t5698));
+        let t5711 = t28.1 * t5704 - t28.0 * t5705;
+        let t5712 = t28.1 * t31.1 * t5689 + t28.0 * t5690;
+        let t5713 = t28.0 * t31.1 * t5689 - t28.1 * t5690;
+        let t5714 = (t28.0 * t5704 + t28.1 * t5705);
+        let t5715 = t5699 + t5700 + t5702 + t5703 + t26 * t5713;
+        let t5716 = t25.1 * t5707 - t25.0 * t5693;
+        let t5717 = t25.0 * t5707 + t25.1 * t5693;
+        let t5718 = t25.1 * t5712 - t25.0 * t31.0 * t5689;
+        let t5719 = t25.0 * t5712 + t25.1 * t31.0 * t5689;
+        let t5720 = t22.0 * (t25.1 * t5706 - t25.0 * t5709 - t23 * t5717)
+            - t22.1 * t5710;
+        let t5721 = t22.1 * t5716 - t22.0 * t5708;
+        let t5722 = t22.1 * t5718 - t22.0 * t5713;
+        let t5723 = (t22.0 * (t25.1 * t5711 - t25.0 * t5715 - t23 * t5719)
+            - t22.1 * (t5701 - t5714));
+        let t5724 = t5489;
+        let t5725 = t5492;
+        let t5726 = t5410 - t5415 - t5420 + t5486 - t5487 - t5724;
+        let t5727 = t5414 + t5415 + t5487 + (t5410 - t5409 + t5486 - t5724);
+        let t5728 = t5295 + t5416 + t130 * t5469 + (t5421 - t5295 + t5422 + t5485);
+        let t5729 = t5725 - t5302 - t5413 - t5491;
+        let t5730 = t5302 + (t5725 - t5413 - t5491);
+        let t5731 = t115 * t40.1 * t5726 - t5428;
+        let t5732 = t115 * t40.1 * t5729 - t5430;
+        let t5733 = t5429 + t115 * t40.0 * t5729;
+        let t5734 = t5431 - ((t5427 + t115 * t40.0 * t5726));
+        let t5735 = t491 * t40.0 * t5728 - t115 * t40.1 * t5727;
+        let t5736 = t115 * t40.0 * t5727 + t115 * t40.1 * t5728;
+        let t5737 = t5433 - t115 * t40.1 * t5730;
+        let t5738 = t5432 + t115 * t40.0 * t5730;
+        let t5739 = t115
+            * (t5417 - t5418 - t107 * t5472 + t106 * t5471
+                - ((t5411 - t5412 - t391 * t5471 + t130 * t5472))) - t39 * t5738;
+        let t5740 = t36.0 * t5731;
+        let t5741 = t39 * t36.1 * t5733;
+        let t5742 = t36.1 * t5731 - t395 * t36.0 * t5733;
+        let t5743 = t36.1 * t5732 - t5437;
+        let t5744 = t5436 + t36.0 * t5732;
+        let t5745 = t36.0 * t5735;
+        let t5746 = t36.1 * t5739;
+        let t5747 = t36.1 * t5735 - t36.0 * t5739;
+        let t5748 = t31.0 * t5742;
+        let t5749 = t31.1 * t5734;
+        let t5750 = t31.1 * t5743 + t31.0 * t5733;
+        let t5751 = t31.0 * t5743 - t31.1 * t5733;
+        let t5752 = t26 * t5751;
+        let t5753 = t27 * t5744;
+        let t5754 = t30 * t5750;
+        let t5755 = t31.1 * t5742 - t31.0 * t5734 - t58 * t5751;
+        let t5756 = t5740 + t5741 + t5752;
+        let t5757 = t31.0 * t5747;
+        let t5758 = t31.1 * t5736;
+        let t5759 = t31.1 * t36.1 * t5737 - t31.0 * t5738;
+        let t5760 = t31.0 * t36.1 * t5737 + t31.1 * t5738;
+        let t5761 = t26 * t5760;
+        let t5762 = t27 * t36.0 * t5737;
+        let t5763 = t30 * t5759;
+        let t5764 = t31.1 * t5747 - t31.0 * t5736 - t58 * t5760;
+        let t5765 = t5745 + t5746 + t5761;
+        let t5766 = t28.1 * t5755 - t28.0 * t5756;
+        let t5767 = t28.1 * t5750 - t28.0 * t5744;
+        let t5768 = t28.0 * t5750 + t28.1 * t5744;
+        let t5769 = t5748 + t5749 - t5753 + t5754 + t26 * t5768;
+        let t5770 = t5752 - ((t28.0 * t5755 + t28.1 * t5756));
+        let t5771 = t28.1 * t5764 - t28.0 * t5765;
+        let t5772 = t28.1 * t5759 - t28.0 * t36.0 * t5737;
+        let t5773 = t28.0 * t5759 + t28.1 * t36.0 * t5737;
+        let t5774 = (t28.0 * t5764 + t28.1 * t5765);
+        let t5775 = t5757 + t5758 - t5762 + t5763 + t26 * t5773;
+        let t5776 = t25.1 * t5767 - t25.0 * t5751;
+        let t5777 = t25.0 * t5767 + t25.1 * t5751;
+        let t5778 = t25.1 * t5772 - t25.0 * t5760;
+        let t5779 = t25.0 * t5772 + t25.1 * t5760;
+        let t5780 = t22.0 * (t25.1 * t5766 - t25.0 * t5769 - t23 * t5777)
+            - t22.1 * t5770;
+        let t5781 = t22.1 * t5776 - t22.0 * t5768;
+        let t5782 = t22.1 * t5778 - t22.0 * t5773;
+        let t5783 = (t22.0 * (t25.1 * t5771 - t25.0 * t5775 - t23 * t5779)
+            - t22.1 * (t5761 - t5774));
+        let t5784 = t1361;
+        (
+            t5696,
+            t5697,
+            t5698,
+            t5699,
+            t5700,
+            t5701,
+            t5702,
+            t5703,
+            t5704,
+            t5705,
+            t5706,
+            t5707,
+            t5708,
+            t5709,
+            t5710,
+            t5711,
+            t5712,
+            t5713,
+            t5714,
+            t5715,
+            t5716,
+            t5717,
+            t5718,
+            t5719,
+            t5720,
+            t5721,
+            t5722,
+            t5723,
+            t5724,
+            t5725,
+            t5726,
+            t5727,
+            t5728,
+            t5729,
+            t5730,
+            t5731,
+            t5732,
+            t5733,
+            t5734,
+            t5735,
+            t5736,
+            t5737,
+            t5738,
+            t5739,
+            t5740,
+            t5741,
+            t5742,
+            t5743,
+            t5744,
+            t5745,
+            t5746,
+            t5747,
+            t5748,
+            t5749,
+            t5750,
+            t5751,
+            t5752,
+            t5753,
+            t5754,
+            t5755,
+            t5756,
+            t5757,
+            t5758,
+            t5759,
+            t5760,
+            t5761,
+            t5762,
+            t5763,
+            t5764,
+            t5765,
+            t5766,
+            t5767,
+            t5768,
+            t5769,
+            t5770,
+            t5771,
+            t5772,
+            t5773,
+            t5774,
+            t5775,
+            t5776,
+            t5777,
+            t5778,
+            t5779,
+            t5780,
+            t5781,
+            t5782,
+            t5783,
+            t5784,
+        )
+    };
+    let (
+        t5785,
+        t5786,
+        t5787,
+        t5788,
+        t5789,
+        t5790,
+        t5791,
+        t5792,
+        t5793,
+        t5794,
+        t5795,
+        t5796,
+        t5797,
+        t5798,
+        t5799,
+        t5800,
+        t5801,
+        t5802,
+        t5803,
+        t5804,
+        t5805,
+        t5806,
+        t5807,
+        t5808,
+        t5809,
+        t5810,
+        t5811,
+        t5812,
+        t5813,
+        t5814,
+        t5815,
+        t5816,
+        t5817,
+        t5818,
+        t5819,
+        t5820,
+        t5821,
+        t5822,
+        t5823,
+        t5824,
+        t5825,
+        t5826,
+        t5827,
+        t5828,
+        t5829,
+        t5830,
+        t5831,
+        t5832,
+        t5833,
+        t5834,
+        t5835,
+        t5836,
+        t5837,
+        t5838,
+        t5839,
+        t5840,
+        t5841,
+        t5842,
+        t5843,
+        t5844,
+        t5845,
+        t5846,
+        t5847,
+        t5848,
+        t5849,
+        t5850,
+        t5851,
+        t5852,
+        t5853,
+        t5854,
+        t5855,
+        t5856,
+        t5857,
+        t5858,
+        t5859,
+        t5860,
+        t5861,
+        t5862,
+        t5863,
+        t5864,
+        t5865,
+        t5866,
+        t5867,
+        t5868,
+        t5869,
+        t5870,
+        t5871,
+        t5872,
+        t5873,
+    ) = {
+        let t5785 = t24 * t22.0 * t25.1;
+        let t5786 = t5233 + t5785;
+        let t5787 = t24 * t22.0 * t25.0 * t28.1;
+        let t5788 = t26 * t22.0 * t25.0 * t28.0;
+        let t5789 = t26 * t22.0 * t25.0 * t28.1;
+        let t5790 = t5787 + t5788;
+        let t5791 = t23 * t22.0 * t25.0 * t28.0;
+        let t5792 = t5789 - t5791;
+        let t5793 = t5236 + t5787 + t5788;
+        let t5794 = t5789 - t5234 - t5791;
+        let t5795 = t5233 + t5237 + t5238 + t5785;
+        let t5796 = t31.1 * t5795;
+        let t5797 = t31.1 * t5793 + t31.0 * t5795;
+        let t5798 = t31.0 * t5793;
+        let t5799 = t5796 - t5798;
+        let t5800 = t36.1 * t5794;
+        let t5801 = t36.1 * t5797 + t36.0 * t5794;
+        let t5802 = t36.0 * t5797;
+        let t5803 = t5800 - t5802;
+        let t5804 = t5241 + t5800 - t5802;
+        let t5805 = t5796 - t5242 - t5798;
+        let t5806 = t40.1 * t5801 - t40.0 * t5805;
+        let t5807 = t40.1 * t5805 + t40.0 * t5801;
+        let t5808 = nalgebra::convert::<f64, T>(0.7584_f64);
+        let t5809 = t83 * t5786;
+        let t5810 = t473 * t5792;
+        let t5811 = t6 * t5786;
+        let t5812 = t476 * t5794;
+        let t5813 = t477 * t5799;
+        let t5814 = t98 * t5799;
+        let t5815 = t479 * t5803;
+        let t5816 = t107 * t5804;
+        let t5817 = t108 * t5806;
+        let t5818 = t391 * t5804;
+        let t5819 = t5293 + t5294 - t5295 + t5816 + t482 * t5807;
+        let t5820 = t5298 - t5296 - t5297 + t5817 - t5818;
+        let t5821 = t11 * t5806 - t5303;
+        let t5822 = t11 * t5807;
+        let t5823 = t5304 + t5822;
+        let t5824 = t11 * t5804;
+        let t5825 = t40.1 * t5819;
+        let t5826 = t40.0 * t5820;
+        let t5827 = t40.1 * t5821;
+        let t5828 = t40.0 * t5823;
+        let t5829 = t40.0 * t5821 - t40.1 * t5823;
+        let t5830 = t5283 + t5284 + t5285 - t5814 + t5815 + t5825 - t5826;
+        let t5831 = t5286 - t5287 - t5299 - t5300 + t5500 - t99 * t5801 - t480 * t5799
+            - t106 * t5807 - t130 * t5806 + t39 * t5829;
+        let t5832 = t10 * t5801 - t5290 + t5827 + t5828;
+        let t5833 = t5291 + t5305 + t10 * t5803 + t5824;
+        let t5834 = t36.1 * t5830;
+        let t5835 = t36.0 * t5831;
+        let t5836 = t36.1 * t5832;
+        let t5837 = t36.0 * t5833;
+        let t5838 = t5272 + t5273 + t5274 - t5812 + t5813 + t5834 - t5835;
+        let t5839 = t5275 - t5276 + t5288 - t5289 + t5509 - t92 * t5797 + t97 * t5803
+            + t481 * t5801 - ((t40.0 * t5819 + t40.1 * t5820)) + t39 * (t5305 + t5824);
+        let t5840 = t7 * t5797 - t5281 + t5836 - t5837;
+        let t5841 = t5282 - t5292 - t5829 + t561 * t5799;
+        let t5842 = t5280 - t478 * t5794 - ((t36.0 * t5832 + t36.1 * t5833));
+        let t5843 = t31.1 * t5838;
+        let t5844 = t31.0 * t5839;
+        let t5845 = t31.1 * t5840;
+        let t5846 = t31.0 * t5840;
+        let t5847 = t31.1 * t5841;
+        let t5848 = t31.0 * t5841;
+        let t5849 = t5846 + t5847;
+        let t5850 = t58 * t5849;
+        let t5851 = t5810 - t5261 - t5262 - t5263 - t5809 + t5843 - t5844 - t5850;
+        let t5852 = t5264 + t5265 - t5266 - t84 * t5790 + t474 * t5786
+            - ((t5278 - t5277 - t5279 - t476 * t5797
+                - ((t36.0 * t5830 + t36.1 * t5831)))) + t26 * t5849;
+        let t5853 = t6 * t5790 - t5269 + t5845 - t5848;
+        let t5854 = t6 * t5792 - t5270 - t5842;
+        let t5855 = t28.1 * t5851;
+        let t5856 = t28.0 * t5852;
+        let t5857 = t28.1 * t5853;
+        let t5858 = t28.0 * t5854;
+        let t5859 = t28.0 * t5853 + t28.1 * t5854;
+        let t5860 = nalgebra::convert::<f64, T>(0.009474799999999995_f64) * t22.0
+            * t25.1;
+        let t5861 = nalgebra::convert::<f64, T>(0.011883360000000003_f64);
+        let t5862 = t5255 + t5256 + t5267 - t5268 - t82 * t5792 + t475 * t5790
+            + t31.0 * t5838 + t31.1 * t5839 + t26 * t5842 + t30 * (t5845 - t5848)
+            + t26 * t5859 + t5861 * t22.0 * t25.0;
+        let t5863 = nalgebra::convert::<f64, T>(0.016885751_f64);
+        let t5864 = t5808 * t22.0 * t25.0 - t5258 + t5857 - t5858;
+        let t5865 = t5271 - t5259 + t5808 * t22.0 * t25.1 + t5811 + t5846 + t5847;
+        let t5866 = t25.1 * (t5254 - t5253 + t5855 - t5856 + t5860);
+        let t5867 = t25.0 * t5862;
+        let t5868 = t25.1 * t5864;
+        let t5869 = t25.0 * t5864;
+        let t5870 = t25.1 * t5865;
+        let t5871 = t25.0 * t5865;
+        let t5872 = t23 * (t5869 + t5870);
+        let t5873 = t5251 + (t5260 + t5859);
+        (
+            t5785,
+            t5786,
+            t5787,
+            t5788,
+            t5789,
+            t5790,
+            t5791,
+            t5792,
+            t5793,
+            t5794,
+            t5795,
+            t5796,
+            t5797,
+            t5798,
+            t5799,
+            t5800,
+            t5801,
+            t5802,
+            t5803,
+            t5804,
+            t5805,
+            t5806,
+            t5807,
+            t5808,
+            t5809,
+            t5810,
+            t5811,
+            t5812,
+            t5813,
+            t5814,
+            t5815,
+            t5816,
+            t5817,
+            t5818,
+            t5819,
+            t5820,
+            t5821,
+            t5822,
+            t5823,
+            t5824,
+            t5825,
+            t5826,
+            t5827,
+            t5828,
+            t5829,
+            t5830,
+            t5831,
+            t5832,
+            t5833,
+            t5834,
+            t5835,
+            t5836,
+            t5837,
+            t5838,
+            t5839,
+            t5840,
+            t5841,
+            t5842,
+            t5843,
+            t5844,
+            t5845,
+            t5846,
+            t5847,
+            t5848,
+            t5849,
+            t5850,
+            t5851,
+            t5852,
+            t5853,
+            t5854,
+            t5855,
+            t5856,
+            t5857,
+            t5858,
+            t5859,
+            t5860,
+            t5861,
+            t5862,
+            t5863,
+            t5864,
+            t5865,
+            t5866,
+            t5867,
+            t5868,
+            t5869,
+            t5870,
+            t5871,
+            t5872,
+            t5873,
+        )
+    };
+    let (
+        t5874,
+        t5875,
+        t5876,
+        t5877,
+        t5878,
+        t5879,
+        t5880,
+        t5881,
+        t5882,
+        t5883,
+        t5884,
+        t5885,
+        t5886,
+        t5887,
+        t5888,
+        t5889,
+        t5890,
+        t5891,
+        t5892,
+        t5893,
+        t5894,
+        t5895,
+        t5896,
+        t5897,
+        t5898,
+        t5899,
+        t5900,
+        t5901,
+        t5902,
+        t5903,
+        t5904,
+        t5905,
+        t5906,
+        t5907,
+        t5908,
+        t5909,
+        t5910,
+        t5911,
+        t5912,
+        t5913,
+        t5914,
+        t5915,
+        t5916,
+        t5917,
+        t5918,
+        t5919,
+        t5920,
+        t5921,
+        t5922,
+        t5923,
+        t5924,
+        t5925,
+        t5926,
+        t5927,
+        t5928,
+        t5929,
+        t5930,
+        t5931,
+        t5932,
+        t5933,
+        t5934,
+        t5935,
+        t5936,
+        t5937,
+        t5938,
+        t5939,
+        t5940,
+        t5941,
+        t5942,
+        t5943,
+        t5944,
+        t5945,
+        t5946,
+        t5947,
+        t5948,
+        t5949,
+        t5950,
+        t5951,
+        t5952,
+        t5953,
+        t5954,
+        t5955,
+        t5956,
+        t5957,
+        t5958,
+        t5959,
+        t5960,
+        t5961,
+        t5962,
+    ) = {
+        let t5874 = t22.1 * (t5868 - t5250 - t5871);
+        let t5875 = t22.0 * t5873;
+        let t5876 = t463 + t5874 - t5875;
+        let t5877 = t5249 + t5869 + t5870;
+        let t5878 = t21 * t5876;
+        let t5879 = t18 * t5877;
+        let t5880 = t266 + t5877;
+        let t5881 = t5249 - t266 + t5869 + t5870;
+        let t5882 = t463 - t267 + t5874 - t5875;
+        let t5883 = t267 + t5876;
+        let t5884 = (t5247 + t5248
+            + (t5257 - ((t28.0 * t5851 + t28.1 * t5852))
+                + t26 * (t5271 + t5811 + t5846 + t5847)
+                + nalgebra::convert::<f64, T>(0.03140744999999999_f64) * t22.0 * t25.1
+                - t5863 * t22.0 * t25.0));
+        let t5885 = t5310 - t5873;
+        let t5886 = t5311 - t5250 + t5868 - t5871;
+        let t5887 = t115 * t22.0 * (t5307 - t5306 - t5312 + t5884)
+            + t115 * t22.1
+                * (t5309 - t5245 - t5246 - t5308 + t5313 + t5866 - t5867 - t5872);
+        let t5888 = t115 * t22.1 * t5885 - t491 * t22.0 * t5886;
+        let t5889 = t115 * t22.1
+            * (t5313 - ((t5309 - t5245 - t5246 - t5308 + t5866 - t5867 - t5872)))
+            - t115 * t22.0 * (t5312 + (t5307 - t5306 + t5884));
+        let t5890 = t115 * t22.0 * t5886 - t491 * t22.1 * t5885;
+        let t5891 = t24 * t22.0 * t25.0 * t221;
+        let t5892 = t24 * t22.0 * t25.1 * t221;
+        let t5893 = nalgebra::convert::<f64, T>(3.20108_f64) * t22.0 * t25.1;
+        let t5894 = t5862;
+        let t5895 = t5865;
+        let t5896 = t5317 + t5318 + t5326 - t5327 - t5891 - t5894;
+        let t5897 = t5326 - t5327 - ((t5317 + t5318 - t5891 - t5894));
+        let t5898 = t5254 - t5253 + t5319 + t5320 + t5328 + t5329 + t5855 - t5856 + t5860
+            - t5892;
+        let t5899 = t5328 + t5329
+            - ((t5254 - t5253 + t5319 + t5320 + t5855 - t5856 + t5860 - t5892));
+        let t5900 = t5893 - t5324 - t5331 - t5895;
+        let t5901 = t5331 + (t5893 - t5324 - t5895);
+        let t5902 = nalgebra::convert::<f64, T>(2.44268_f64) * t22.0 * t25.0;
+        let t5903 = t5325 - t5258 - t5332 + t5857 - t5858 - t5902;
+        let t5904 = t5332 + (t5325 - t5258 + t5857 - t5858 - t5902);
+        let t5905 = t115 * t25.1 * t5900 - t491 * t25.0 * t5903;
+        let t5906 = t115 * t25.0 * t5900 + t115 * t25.1 * t5903;
+        let t5907 = t115 * t25.1 * t5896 - t491 * t25.0 * t5898 - t23 * t5906;
+        let t5908 = t491 * t25.0 * t5904 - t115 * t25.1 * t5901;
+        let t5909 = t115 * t25.0 * t5901 + t115 * t25.1 * t5904;
+        let t5910 = t5334 + t22.1 * t5905;
+        let t5911 = t22.0 * (t115 * t25.1 * t5897 - t491 * t25.0 * t5899 + t23 * t5909)
+            - t491 * t22.1
+                * (t24 * t22.0 * t25.1 * t220 - t5323 - t5330
+                    + t24 * t22.0 * t25.0 * t219
+                    - ((t5321 + t5322 - t23 * t22.0 * t25.0 * t219
+                        - t23 * t22.0 * t25.1 * t220)));
+        let t5912 = t196 * t5790;
+        let t5913 = t196 * t5792;
+        let t5914 = t193 * t5792;
+        let t5915 = t194 * t5786;
+        let t5916 = t195 * t5786;
+        let t5917 = t5852;
+        let t5918 = t5854;
+        let t5919 = t5335 + t5336 + t5344 - t5345 + t5912 - t5915 - t5917;
+        let t5920 = t5344 - t5345 - t5915 - ((t5335 + t5336 + t5912 - t5917));
+        let t5921 = t5337 - t5261 - t5262 - t5263 + t5338 + t5346 + t5347 - t5809 + t5810
+            + t5843 - t5844 - t5850 + t5913 - t5916;
+        let t5922 = t5346 + t5347 - t5916
+            - ((t5337 - t5261 - t5262 - t5263 + t5338 - t5809 + t5810 + t5843 - t5844
+                - t5850 + t5913));
+        let t5923 = t5342 - t5349 + t5914 - t5918;
+        let t5924 = t5349 + (t5342 + t5914 - t5918);
+        let t5925 = t748 * t5790;
+        let t5926 = t5845 - t5269 - t5343 - t5350 - t5848 - t5925;
+        let t5927 = t5350 + (t5845 - t5269 - t5343 - t5848 - t5925);
+        let t5928 = t115 * t28.1 * t5919 - t491 * t28.0 * t5921;
+        let t5929 = t115 * t28.1 * t5923 - t491 * t28.0 * t5926;
+        let t5930 = t115 * t28.0 * t5923 + t115 * t28.1 * t5926;
+        let t5931 = t5352 - ((t115 * t28.0 * t5919 + t115 * t28.1 * t5921));
+        let t5932 = t115 * t28.1 * t5920 - t491 * t28.0 * t5922;
+        let t5933 = t115 * t28.0 * t5920 + t115 * t28.1 * t5922;
+        let t5934 = t491 * t28.0 * t5927 - t115 * t28.1 * t5924;
+        let t5935 = t115 * t28.0 * t5924 + t115 * t28.1 * t5927;
+        let t5936 = t115
+            * (t194 * t5790 - t5341 - t5348 + t195 * t5792
+                - ((t5339 + t5340 - t194 * t5790 - t195 * t5792))) - t26 * t5935;
+        let t5937 = t25.1 * t5929 - t5356;
+        let t5938 = t5355 + t25.0 * t5929;
+        let t5939 = t22.0 * (t25.1 * t5928 - t27 * t25.0 * t5930 - t23 * t5938)
+            - t22.1 * t5931;
+        let t5940 = t22.1 * t5937 - t22.0 * t5930;
+        let t5941 = t22.0 * (t25.1 * t5932 - t25.0 * t5936 - t23 * t25.0 * t5934)
+            + t22.1 * t5933;
+        let t5942 = t22.1 * t25.1 * t5934 + t22.0 * t5935;
+        let t5943 = t166 * t5797;
+        let t5944 = t166 * t5799;
+        let t5945 = t164 * t5799;
+        let t5946 = t161 * t5794;
+        let t5947 = t165 * t5794;
+        let t5948 = t5839;
+        let t5949 = t5841;
+        let t5950 = t5358 - t5359 + t5367 + t5368 - t5943 + t5946 - t5948;
+        let t5951 = t5367 + t5368 + t5946 - ((t5358 - t5359 - t5943 - t5948));
+        let t5952 = t5272 + t5273 + t5274 + t5360 - t5361 + t5369 - t5370 - t5812 + t5813
+            + t5834 - t5835 - t5944 + t5947;
+        let t5953 = t5369 - t5370 + t5947
+            - ((t5272 + t5273 + t5274 + t5360 - t5361 - t5812 + t5813 + t5834 - t5835
+                - t5944));
+        let t5954 = t5365 + t5372 + t5945 - t5949;
+        let t5955 = t5372 - ((t5365 + t5945 - t5949));
+        let t5956 = t496 * t5797;
+        let t5957 = t5366 - t5281 + t5373 + t5836 - t5837 - t5956;
+        let t5958 = t5373 - ((t5366 - t5281 + t5836 - t5837 - t5956));
+        let t5959 = t115 * t31.0 * t5950;
+        let t5960 = t115 * t31.1 * t5952;
+        let t5961 = t115 * t31.1 * t5954 - t491 * t31.0 * t5957;
+        let t5962 = t115 * t31.0 * t5954 + t115 * t31.1 * t5957;
+        (
+            t5874,
+            t5875,
+            t5876,
+            t5877,
+            t5878,
+            t5879,
+            t5880,
+            t5881,
+            t5882,
+            t5883,
+            t5884,
+            t5885,
+            t5886,
+            t5887,
+            t5888,
+            t5889,
+            t5890,
+            t5891,
+            t5892,
+            t5893,
+            t5894,
+            t5895,
+            t5896,
+            t5897,
+            t5898,
+            t5899,
+            t5900,
+            t5901,
+            t5902,
+            t5903,
+            t5904,
+            t5905,
+            t5906,
+            t5907,
+            t5908,
+            t5909,
+            t5910,
+            t5911,
+            t5912,
+            t5913,
+            t5914,
+            t5915,
+            t5916,
+            t5917,
+            t5918,
+            t5919,
+            t5920,
+            t5921,
+            t5922,
+            t5923,
+            t5924,
+            t5925,
+            t5926,
+            t5927,
+            t5928,
+            t5929,
+            t5930,
+            t5931,
+            t5932,
+            t5933,
+            t5934,
+            t5935,
+            t5936,
+            t5937,
+            t5938,
+            t5939,
+            t5940,
+            t5941,
+            t5942,
+            t5943,
+            t5944,
+            t5945,
+            t5946,
+            t5947,
+            t5948,
+            t5949,
+            t5950,
+            t5951,
+            t5952,
+            t5953,
+            t5954,
+            t5955,
+            t5956,
+            t5957,
+            t5958,
+            t5959,
+            t5960,
+            t5961,
+            t5962,
+        )
+    };
+    let (
+        t5963,
+        t5964,
+        t5965,
+        t5966,
+        t5967,
+        t5968,
+        t5969,
+        t5970,
+        t5971,
+        t5972,
+        t5973,
+        t5974,
+        t5975,
+        t5976,
+        t5977,
+        t5978,
+        t5979,
+        t5980,
+        t5981,
+        t5982,
+        t5983,
+        t5984,
+        t5985,
+        t5986,
+        t5987,
+        t5988,
+        t5989,
+        t5990,
+        t5991,
+        t5992,
+        t5993,
+        t5994,
+        t5995,
+        t5996,
+        t5997,
+        t5998,
+        t5999,
+        t6000,
+        t6001,
+        t6002,
+        t6003,
+        t6004,
+        t6005,
+        t6006,
+        t6007,
+        t6008,
+        t6009,
+        t6010,
+        t6011,
+        t6012,
+        t6013,
+        t6014,
+        t6015,
+        t6016,
+        t6017,
+        t6018,
+        t6019,
+        t6020,
+        t6021,
+        t6022,
+        t6023,
+        t6024,
+        t6025,
+        t6026,
+        t6027,
+        t6028,
+        t6029,
+        t6030,
+        t6031,
+        t6032,
+        t6033,
+        t6034,
+        t6035,
+        t6036,
+        t6037,
+        t6038,
+        t6039,
+        t6040,
+        t6041,
+        t6042,
+        t6043,
+        t6044,
+        t6045,
+        t6046,
+        t6047,
+        t6048,
+        t6049,
+        t6050,
+        t6051,
+    ) = {
+        let t5963 = t30 * t5961;
+        let t5964 = t115 * t31.1 * t5950 - t491 * t31.0 * t5952 - t58 * t5962;
+        let t5965 = t115 * t31.0 * t5951;
+        let t5966 = t115 * t31.1 * t5953;
+        let t5967 = t115 * t31.1 * t5955 - t491 * t31.0 * t5958;
+        let t5968 = t115 * t31.0 * t5955 + t115 * t31.1 * t5958;
+        let t5969 = t26 * t5968;
+        let t5970 = t30 * t5967;
+        let t5971 = t115 * t31.1 * t5951 - t491 * t31.0 * t5953 - t58 * t5968;
+        let t5972 = t5969
+            - t491
+                * (t5364 + t5371 + t161 * t5797 + t165 * t5799
+                    + (t5362 + t5363 + t161 * t5797 + t165 * t5799));
+        let t5973 = t28.1 * t5964 - t27 * t28.0 * t5962;
+        let t5974 = t5379 + t28.1 * t5961;
+        let t5975 = t28.0 * t5961 - t5378;
+        let t5976 = t5375 + t5959 + t5960 + t5963 + t26 * t5975;
+        let t5977 = t26 * t5962 - ((t28.0 * t5964 + t26 * t28.1 * t5962));
+        let t5978 = t28.1 * t5971 - t28.0 * t5972;
+        let t5979 = (t28.0 * t5971 + t28.1 * t5972);
+        let t5980 = t5965 + t5966 + t5970 + t26 * t28.0 * t5967;
+        let t5981 = t25.1 * t5974 - t25.0 * t5962;
+        let t5982 = t25.0 * t5974 + t25.1 * t5962;
+        let t5983 = t25.1 * t28.1 * t5967 - t25.0 * t5968;
+        let t5984 = t25.0 * t28.1 * t5967 + t25.1 * t5968;
+        let t5985 = t22.0 * (t25.1 * t5973 - t25.0 * t5976 - t23 * t5982)
+            - t22.1 * t5977;
+        let t5986 = t22.1 * t5981 - t22.0 * t5975;
+        let t5987 = t22.0 * (t25.1 * t5978 - t25.0 * t5980 - t23 * t5984)
+            - t22.1 * (t5969 - t5979);
+        let t5988 = t22.1 * t5983 - t22.0 * t28.0 * t5967;
+        let t5989 = t145 * t5801;
+        let t5990 = t145 * t5803;
+        let t5991 = t142 * t5803;
+        let t5992 = t143 * t5799;
+        let t5993 = t5831;
+        let t5994 = t5833;
+        let t5995 = t5383 - t5384 + t5392 + t5393 - t5989 - t5992 - t5993;
+        let t5996 = t5392 + t5393 - t5992 - ((t5383 - t5384 - t5989 - t5993));
+        let t5997 = t5283 + t5284 + t5285 + t5385 - t5386 + t5394 - t5395 + t5815 + t5825
+            - t5826 - t5990 - t482 * t5799;
+        let t5998 = t5394 - t5395 - t160 * t5799
+            - ((t5283 + t5284 + t5285 + t5385 - t5386 - t5814 + t5815 + t5825 - t5826
+                - t5990));
+        let t5999 = t143 * t5801 - t5389 - t5396 + t144 * t5803
+            - ((t5387 + t5388 - t143 * t5801 - t160 * t5803));
+        let t6000 = t5390 - t5397 + t5991 - t5994;
+        let t6001 = t5397 + (t5390 + t5991 - t5994);
+        let t6002 = t498 * t5801;
+        let t6003 = t5391 - t5290 - t5398 + t5827 + t5828 - t6002;
+        let t6004 = t5398 + (t5391 - t5290 + t5827 + t5828 - t6002);
+        let t6005 = t115 * t36.0 * t5995;
+        let t6006 = t115 * t36.1 * t5997;
+        let t6007 = t115 * t36.1 * t5995 - t491 * t36.0 * t5997;
+        let t6008 = t115 * t36.1 * t6000 - t491 * t36.0 * t6003;
+        let t6009 = t115 * t36.0 * t6000 + t115 * t36.1 * t6003;
+        let t6010 = t115 * t36.0 * t5996;
+        let t6011 = t115 * t36.1 * t5998;
+        let t6012 = t115 * t36.1 * t5996 - t491 * t36.0 * t5998;
+        let t6013 = t491 * t36.0 * t6004 - t115 * t36.1 * t6001;
+        let t6014 = t115 * t36.0 * t6001 + t115 * t36.1 * t6004;
+        let t6015 = t31.0 * t6007;
+        let t6016 = t31.1 * t6008 - t5403;
+        let t6017 = t5402 + t31.0 * t6008;
+        let t6018 = t26 * t6017;
+        let t6019 = t27 * t6009;
+        let t6020 = t30 * t6016;
+        let t6021 = t31.1 * t6007 - t58 * t6017;
+        let t6022 = t6005 + t6006 + t6018;
+        let t6023 = t31.0 * t6012;
+        let t6024 = t115 * t31.1 * t5999;
+        let t6025 = t26 * t31.0 * t6013;
+        let t6026 = t27 * t6014;
+        let t6027 = t30 * t31.1 * t6013;
+        let t6028 = t31.1 * t6012 - t491 * t31.0 * t5999 - t58 * t31.0 * t6013;
+        let t6029 = t6010 + t6011 + t6025;
+        let t6030 = t28.1 * t6021 - t28.0 * t6022;
+        let t6031 = t28.1 * t6016 - t28.0 * t6009;
+        let t6032 = t28.0 * t6016 + t28.1 * t6009;
+        let t6033 = t6015 - t6019 + t6020 + t26 * t6032;
+        let t6034 = t6018 - ((t28.0 * t6021 + t28.1 * t6022));
+        let t6035 = t28.1 * t6028 - t28.0 * t6029;
+        let t6036 = t28.1 * t31.1 * t6013 + t28.0 * t6014;
+        let t6037 = t28.0 * t31.1 * t6013 - t28.1 * t6014;
+        let t6038 = (t28.0 * t6028 + t28.1 * t6029);
+        let t6039 = t6023 + t6024 + t6026 + t6027 + t26 * t6037;
+        let t6040 = t25.1 * t6031 - t25.0 * t6017;
+        let t6041 = t25.0 * t6031 + t25.1 * t6017;
+        let t6042 = t25.1 * t6036 - t25.0 * t31.0 * t6013;
+        let t6043 = t25.0 * t6036 + t25.1 * t31.0 * t6013;
+        let t6044 = t22.0 * (t25.1 * t6030 - t25.0 * t6033 - t23 * t6041)
+            - t22.1 * t6034;
+        let t6045 = t22.1 * t6040 - t22.0 * t6032;
+        let t6046 = t22.0 * (t25.1 * t6035 - t25.0 * t6039 - t23 * t6043)
+            - t22.1 * (t6025 - t6038);
+        let t6047 = t22.1 * t6042 - t22.0 * t6037;
+        let t6048 = t5820;
+        let t6049 = t5823;
+        let t6050 = t5410 - t5415 - t5420 + t5817 - t5818 - t6048;
+        let t6051 = t5414 + t5415 + t5818 + (t5410 - t5409 + t5817 - t6048);
+        (
+            t5963,
+            t5964,
+            t5965,
+            t5966,
+            t5967,
+            t5968,
+            t5969,
+            t5970,
+            t5971,
+            t5972,
+            t5973,
+            t5974,
+            t5975,
+            t5976,
+            t5977,
+            t5978,
+            t5979,
+            t5980,
+            t5981,
+            t5982,
+            t5983,
+            t5984,
+            t5985,
+            t5986,
+            t5987,
+            t5988,
+            t5989,
+            t5990,
+            t5991,
+            t5992,
+            t5993,
+            t5994,
+            t5995,
+            t5996,
+            t5997,
+            t5998,
+            t5999,
+            t6000,
+            t6001,
+            t6002,
+            t6003,
+            t6004,
+            t6005,
+            t6006,
+            t6007,
+            t6008,
+            t6009,
+            t6010,
+            t6011,
+            t6012,
+            t6013,
+            t6014,
+            t6015,
+            t6016,
+            t6017,
+            t6018,
+            t6019,
+            t6020,
+            t6021,
+            t6022,
+            t6023,
+            t6024,
+            t6025,
+            t6026,
+            t6027,
+            t6028,
+            t6029,
+            t6030,
+            t6031,
+            t6032,
+            t6033,
+            t6034,
+            t6035,
+            t6036,
+            t6037,
+            t6038,
+            t6039,
+            t6040,
+            t6041,
+            t6042,
+            t6043,
+            t6044,
+            t6045,
+            t6046,
+            t6047,
+            t6048,
+            t6049,
+            t6050,
+            t6051,
+        )
+    };
+    let (
+        t6052,
+        t6053,
+        t6054,
+        t6055,
+        t6056,
+        t6057,
+        t6058,
+        t6059,
+        t6060,
+        t6061,
+        t6062,
+        t6063,
+        t6064,
+        t6065,
+        t6066,
+        t6067,
+        t6068,
+        t6069,
+        t6070,
+        t6071,
+        t6072,
+        t6073,
+        t6074,
+        t6075,
+        t6076,
+        t6077,
+        t6078,
+        t6079,
+        t6080,
+        t6081,
+        t6082,
+        t6083,
+        t6084,
+        t6085,
+        t6086,
+        t6087,
+        t6088,
+        t6089,
+        t6090,
+        t6091,
+        t6092,
+        t6093,
+        t6094,
+        t6095,
+        t6096,
+        t6097,
+        t6098,
+        t6099,
+        t6100,
+        t6101,
+        t6102,
+        t6103,
+        t6104,
+        t6105,
+        t6106,
+        t6107,
+        t6108,
+        t6109,
+        t6110,
+        t6111,
+        t6112,
+        t6113,
+        t6114,
+        t6115,
+        t6116,
+        t6117,
+        t6118,
+        t6119,
+        t6120,
+        t6121,
+        t6122,
+        t6123,
+        t6124,
+        t6125,
+        t6126,
+        t6127,
+        t6128,
+        t6129,
+        t6130,
+        t6131,
+        t6132,
+        t6133,
+        t6134,
+        t6135,
+        t6136,
+        t6137,
+        t6138,
+        t6139,
+        t6140,
+    ) = {
+        let t6052 = t5295 + t5416 + t130 * t5804 + (t5421 - t5295 + t5422 + t5816);
+        let t6053 = t6049 - t5302 - t5413 - t5822;
+        let t6054 = t5302 + (t6049 - t5413 - t5822);
+        let t6055 = t115 * t40.1 * t6050 - t5428;
+        let t6056 = t115 * t40.1 * t6053 - t5430;
+        let t6057 = t5429 + t115 * t40.0 * t6053;
+        let t6058 = t5431 - ((t5427 + t115 * t40.0 * t6050));
+        let t6059 = t491 * t40.0 * t6052 - t115 * t40.1 * t6051;
+        let t6060 = t115 * t40.0 * t6051 + t115 * t40.1 * t6052;
+        let t6061 = t5433 - t115 * t40.1 * t6054;
+        let t6062 = t5432 + t115 * t40.0 * t6054;
+        let t6063 = t115
+            * (t5417 - t5418 - t107 * t5807 + t106 * t5806
+                - ((t5411 - t5412 - t391 * t5806 + t130 * t5807))) - t39 * t6062;
+        let t6064 = t36.0 * t6055;
+        let t6065 = t39 * t36.1 * t6057;
+        let t6066 = t36.1 * t6055 - t395 * t36.0 * t6057;
+        let t6067 = t36.1 * t6056 - t5437;
+        let t6068 = t5436 + t36.0 * t6056;
+        let t6069 = t36.0 * t6059;
+        let t6070 = t36.1 * t6063;
+        let t6071 = t36.1 * t6059 - t36.0 * t6063;
+        let t6072 = t31.0 * t6066;
+        let t6073 = t31.1 * t6058;
+        let t6074 = t31.1 * t6067 + t31.0 * t6057;
+        let t6075 = t31.0 * t6067 - t31.1 * t6057;
+        let t6076 = t26 * t6075;
+        let t6077 = t27 * t6068;
+        let t6078 = t30 * t6074;
+        let t6079 = t31.1 * t6066 - t31.0 * t6058 - t58 * t6075;
+        let t6080 = t6064 + t6065 + t6076;
+        let t6081 = t31.0 * t6071;
+        let t6082 = t31.1 * t6060;
+        let t6083 = t31.1 * t36.1 * t6061 - t31.0 * t6062;
+        let t6084 = t31.0 * t36.1 * t6061 + t31.1 * t6062;
+        let t6085 = t26 * t6084;
+        let t6086 = t27 * t36.0 * t6061;
+        let t6087 = t30 * t6083;
+        let t6088 = t31.1 * t6071 - t31.0 * t6060 - t58 * t6084;
+        let t6089 = t6069 + t6070 + t6085;
+        let t6090 = t28.1 * t6079 - t28.0 * t6080;
+        let t6091 = t28.1 * t6074 - t28.0 * t6068;
+        let t6092 = t28.0 * t6074 + t28.1 * t6068;
+        let t6093 = t6072 + t6073 - t6077 + t6078 + t26 * t6092;
+        let t6094 = t6076 - ((t28.0 * t6079 + t28.1 * t6080));
+        let t6095 = t28.1 * t6088 - t28.0 * t6089;
+        let t6096 = t28.1 * t6083 - t28.0 * t36.0 * t6061;
+        let t6097 = t28.0 * t6083 + t28.1 * t36.0 * t6061;
+        let t6098 = (t28.0 * t6088 + t28.1 * t6089);
+        let t6099 = t6081 + t6082 - t6086 + t6087 + t26 * t6097;
+        let t6100 = t25.1 * t6091 - t25.0 * t6075;
+        let t6101 = t25.0 * t6091 + t25.1 * t6075;
+        let t6102 = t25.1 * t6096 - t25.0 * t6084;
+        let t6103 = t25.0 * t6096 + t25.1 * t6084;
+        let t6104 = t22.0 * (t25.1 * t6090 - t25.0 * t6093 - t23 * t6101)
+            - t22.1 * t6094;
+        let t6105 = t22.1 * t6100 - t22.0 * t6092;
+        let t6106 = t22.0 * (t25.1 * t6095 - t25.0 * t6099 - t23 * t6103)
+            - t22.1 * (t6085 - t6098);
+        let t6107 = t22.1 * t6102 - t22.0 * t6097;
+        let t6108 = t25.0 * t28.0 * t36.1 + t34 * t36.0;
+        let t6109 = t79 * t25.1;
+        let t6110 = (t73 * t25.1 - t472 * t25.0);
+        let t6111 = t85 * t25.0 * t28.1;
+        let t6112 = t2194 * t25.0 * t28.0;
+        let t6113 = t89 * t25.1;
+        let t6114 = (t83 * t25.1 + t84 * t25.0 * t28.0);
+        let t6115 = (t474 * t25.0 * t28.0 + t475 * t25.0 * t28.1);
+        let t6116 = t93 * t34;
+        let t6117 = t8 * t35;
+        let t6118 = t9 * t25.0 * t28.0;
+        let t6119 = (t91 * t25.0 * t28.0 + t477 * t35);
+        let t6120 = t100 * t37;
+        let t6121 = t103 * t6108;
+        let t6122 = t104 * t35;
+        let t6123 = (t98 * t35 + t479 * t6108);
+        let t6124 = t113 * t6108;
+        let t6125 = t482 * t42;
+        let t6126 = t391 * t6108;
+        let t6127 = (t6125 - t107 * t6108);
+        let t6128 = (t106 * t42 + t130 * t41);
+        let t6129 = t491 * t1629;
+        let t6130 = t253;
+        let t6131 = t25.1 * t222;
+        let t6132 = t25.0 * t225;
+        let t6133 = t25.1 * t225;
+        let t6134 = t25.0 * t223;
+        let t6135 = t25.1 * t224;
+        let t6136 = t25.0 * t224;
+        let t6137 = t25.0 * t28.0 * t197;
+        let t6138 = t25.0 * t28.1 * t200;
+        let t6139 = t25.0 * t28.0 * t200;
+        let t6140 = t25.0 * t28.1 * t198;
+        (
+            t6052,
+            t6053,
+            t6054,
+            t6055,
+            t6056,
+            t6057,
+            t6058,
+            t6059,
+            t6060,
+            t6061,
+            t6062,
+            t6063,
+            t6064,
+            t6065,
+            t6066,
+            t6067,
+            t6068,
+            t6069,
+            t6070,
+            t6071,
+            t6072,
+            t6073,
+            t6074,
+            t6075,
+            t6076,
+            t6077,
+            t6078,
+            t6079,
+            t6080,
+            t6081,
+            t6082,
+            t6083,
+            t6084,
+            t6085,
+            t6086,
+            t6087,
+            t6088,
+            t6089,
+            t6090,
+            t6091,
+            t6092,
+            t6093,
+            t6094,
+            t6095,
+            t6096,
+            t6097,
+            t6098,
+            t6099,
+            t6100,
+            t6101,
+            t6102,
+            t6103,
+            t6104,
+            t6105,
+            t6106,
+            t6107,
+            t6108,
+            t6109,
+            t6110,
+            t6111,
+            t6112,
+            t6113,
+            t6114,
+            t6115,
+            t6116,
+            t6117,
+            t6118,
+            t6119,
+            t6120,
+            t6121,
+            t6122,
+            t6123,
+            t6124,
+            t6125,
+            t6126,
+            t6127,
+            t6128,
+            t6129,
+            t6130,
+            t6131,
+            t6132,
+            t6133,
+            t6134,
+            t6135,
+            t6136,
+            t6137,
+            t6138,
+            t6139,
+            t6140,
+        )
+    };
+    let (
+        t6141,
+        t6142,
+        t6143,
+        t6144,
+        t6145,
+        t6146,
+        t6147,
+        t6148,
+        t6149,
+        t6150,
+        t6151,
+        t6152,
+        t6153,
+        t6154,
+        t6155,
+        t6156,
+        t6157,
+        t6158,
+        t6159,
+        t6160,
+        t6161,
+        t6162,
+        t6163,
+        t6164,
+        t6165,
+        t6166,
+        t6167,
+        t6168,
+        t6169,
+        t6170,
+        t6171,
+        t6172,
+        t6173,
+        t6174,
+        t6175,
+        t6176,
+        t6177,
+        t6178,
+        t6179,
+        t6180,
+        t6181,
+        t6182,
+        t6183,
+        t6184,
+        t6185,
+        t6186,
+        t6187,
+        t6188,
+        t6189,
+        t6190,
+        t6191,
+        t6192,
+        t6193,
+        t6194,
+        t6195,
+        t6196,
+        t6197,
+        t6198,
+        t6199,
+        t6200,
+        t6201,
+        t6202,
+        t6203,
+        t6204,
+        t6205,
+        t6206,
+        t6207,
+        t6208,
+        t6209,
+        t6210,
+        t6211,
+        t6212,
+        t6213,
+        t6214,
+        t6215,
+        t6216,
+        t6217,
+        t6218,
+        t6219,
+        t6220,
+        t6221,
+        t6222,
+        t6223,
+        t6224,
+        t6225,
+        t6226,
+        t6227,
+        t6228,
+        t6229,
+    ) = {
+        let t6141 = t25.0 * t28.1 * t196;
+        let t6142 = t25.0 * t28.0 * t196;
+        let t6143 = t25.0 * t28.0 * t199;
+        let t6144 = t25.1 * t202;
+        let t6145 = t25.1 * t201;
+        let t6146 = t25.0 * t28.1 * t199;
+        let t6147 = t25.1 * t194;
+        let t6148 = t25.1 * t195;
+        let t6149 = t25.0 * t28.1 * t194 - t25.0 * t28.0 * t195
+            - ((t25.0 * t28.0 * t195 - t25.0 * t28.1 * t194));
+        let t6150 = t35 * t167;
+        let t6151 = t34 * t170;
+        let t6152 = t35 * t170;
+        let t6153 = t34 * t168;
+        let t6154 = t34 * t166;
+        let t6155 = t35 * t166;
+        let t6156 = t35 * t169;
+        let t6157 = t25.0 * t28.0 * t172;
+        let t6158 = t25.0 * t28.0 * t171;
+        let t6159 = t34 * t169;
+        let t6160 = t25.0 * t28.0 * t161;
+        let t6161 = t25.0 * t28.0 * t165;
+        let t6162 = t34 * t161 + t35 * t165 + (t34 * t161 + t35 * t165);
+        let t6163 = t495 * t6162;
+        let t6164 = t146 * t6108;
+        let t6165 = t37 * t149;
+        let t6166 = t149 * t6108;
+        let t6167 = t37 * t147;
+        let t6168 = t37 * t145;
+        let t6169 = t145 * t6108;
+        let t6170 = t148 * t6108;
+        let t6171 = t35 * t151;
+        let t6172 = t35 * t150;
+        let t6173 = t37 * t148;
+        let t6174 = t35 * t143;
+        let t6175 = t160 * t35;
+        let t6176 = t37 * t143 - t144 * t6108 - ((t160 * t6108 - t37 * t143));
+        let t6177 = t497 * t41;
+        let t6178 = t482 * t41;
+        let t6179 = t125 * t6108;
+        let t6180 = t130 * t6108;
+        let t6181 = t119 * t42;
+        let t6182 = t6181 - t793 * t41 + t794 * t6108;
+        let t6183 = t6125 - t6127 + t6180;
+        let t6184 = t6180 - ((t6125 - t6127));
+        let t6185 = t106 * t41 - t107 * t42 - ((t130 * t42 - t391 * t41));
+        let t6186 = t24 * t25.1 * t28.1;
+        let t6187 = t26 * t25.1 * t28.0;
+        let t6188 = t26 * t25.1 * t28.1;
+        let t6189 = t6186 + t6187;
+        let t6190 = t23 * t25.1 * t28.0;
+        let t6191 = t6188 - t6190;
+        let t6192 = t30 * t25.1 + t6186 + t6187;
+        let t6193 = t6188 - t27 * t25.1 - t6190;
+        let t6194 = t58 * t25.0 * t28.1 + t27 * t25.0 * t28.0 + t23 * t25.0;
+        let t6195 = t31.1 * t6194;
+        let t6196 = t31.1 * t6192 - t31.0 * t6194;
+        let t6197 = t31.0 * t6192;
+        let t6198 = t6195 + t6197;
+        let t6199 = t36.1 * t6193;
+        let t6200 = t36.1 * t6196 + t36.0 * t6193;
+        let t6201 = t36.0 * t6196;
+        let t6202 = t6199 - t6201;
+        let t6203 = t39 * t35 + t6199 - t6201;
+        let t6204 = t395 * t6108 - t6195 - t6197;
+        let t6205 = t40.1 * t6200 - t40.0 * t6204;
+        let t6206 = t40.1 * t6204 + t40.0 * t6200;
+        let t6207 = nalgebra::convert::<f64, T>(0.0320424_f64) * t25.0;
+        let t6208 = t473 * t6191;
+        let t6209 = t476 * t6193;
+        let t6210 = t477 * t6198;
+        let t6211 = t98 * t6198;
+        let t6212 = t479 * t6202;
+        let t6213 = t107 * t6203;
+        let t6214 = t108 * t6205;
+        let t6215 = t391 * t6203;
+        let t6216 = t109 * t41 + t112 * t42 + t6124 + t6213 + t482 * t6206;
+        let t6217 = t6214 - t112 * t41 - t110 * t42 - t114 * t6108 - t6215;
+        let t6218 = t11 * t6205 - t6127;
+        let t6219 = t11 * t6206;
+        let t6220 = (t108 * t41 + t6126) + t6219;
+        let t6221 = t11 * t6203;
+        let t6222 = t40.1 * t6216;
+        let t6223 = t40.0 * t6217;
+        let t6224 = t40.1 * t6218;
+        let t6225 = t40.0 * t6220;
+        let t6226 = t40.0 * t6218 - t40.1 * t6220;
+        let t6227 = t6120 - t6121 + t6122 + t6211 + t6212 + t6222 - t6223;
+        let t6228 = t103 * t37 - t105 * t35 - t113 * t41 - t114 * t42 - t99 * t6200
+            + t480 * t6198 - t106 * t6206 - t130 * t6205 + t39 * t6226 - t1820 * t6108;
+        let t6229 = t6123 + t10 * t6200 + t6224 + t6225;
+        (
+            t6141,
+            t6142,
+            t6143,
+            t6144,
+            t6145,
+            t6146,
+            t6147,
+            t6148,
+            t6149,
+            t6150,
+            t6151,
+            t6152,
+            t6153,
+            t6154,
+            t6155,
+            t6156,
+            t6157,
+            t6158,
+            t6159,
+            t6160,
+            t6161,
+            t6162,
+            t6163,
+            t6164,
+            t6165,
+            t6166,
+            t6167,
+            t6168,
+            t6169,
+            t6170,
+            t6171,
+            t6172,
+            t6173,
+            t6174,
+            t6175,
+            t6176,
+            t6177,
+            t6178,
+            t6179,
+            t6180,
+            t6181,
+            t6182,
+            t6183,
+            t6184,
+            t6185,
+            t6186,
+            t6187,
+            t6188,
+            t6189,
+            t6190,
+            t6191,
+            t6192,
+            t6193,
+            t6194,
+            t6195,
+            t6196,
+            t6197,
+            t6198,
+            t6199,
+            t6200,
+            t6201,
+            t6202,
+            t6203,
+            t6204,
+            t6205,
+            t6206,
+            t6207,
+            t6208,
+            t6209,
+            t6210,
+            t6211,
+            t6212,
+            t6213,
+            t6214,
+            t6215,
+            t6216,
+            t6217,
+            t6218,
+            t6219,
+            t6220,
+            t6221,
+            t6222,
+            t6223,
+            t6224,
+            t6225,
+            t6226,
+            t6227,
+            t6228,
+            t6229,
+        )
+    };
+    let (
+        t6230,
+        t6231,
+        t6232,
+        t6233,
+        t6234,
+        t6235,
+        t6236,
+        t6237,
+        t6238,
+        t6239,
+        t6240,
+        t6241,
+        t6242,
+        t6243,
+        t6244,
+        t6245,
+        t6246,
+        t6247,
+        t6248,
+        t6249,
+        t6250,
+        t6251,
+        t6252,
+        t6253,
+        t6254,
+        t6255,
+        t6256,
+        t6257,
+        t6258,
+        t6259,
+        t6260,
+        t6261,
+        t6262,
+        t6263,
+        t6264,
+        t6265,
+        t6266,
+        t6267,
+        t6268,
+        t6269,
+        t6270,
+        t6271,
+        t6272,
+        t6273,
+        t6274,
+        t6275,
+        t6276,
+        t6277,
+        t6278,
+        t6279,
+        t6280,
+        t6281,
+        t6282,
+        t6283,
+        t6284,
+        t6285,
+        t6286,
+        t6287,
+        t6288,
+        t6289,
+        t6290,
+        t6291,
+        t6292,
+        t6293,
+        t6294,
+        t6295,
+        t6296,
+        t6297,
+        t6298,
+        t6299,
+        t6300,
+        t6301,
+        t6302,
+        t6303,
+        t6304,
+        t6305,
+        t6306,
+        t6307,
+        t6308,
+        t6309,
+        t6310,
+        t6311,
+        t6312,
+        t6313,
+        t6314,
+        t6315,
+        t6316,
+        t6317,
+        t6318,
+    ) = {
+        let t6230 = (t99 * t37 + t480 * t35) + t6128 + t10 * t6202 + t6221;
+        let t6231 = t36.1 * t6227;
+        let t6232 = t36.0 * t6228;
+        let t6233 = t36.1 * t6229;
+        let t6234 = t36.0 * t6230;
+        let t6235 = t6116 + t6117 - t6118 - t6209 - t6210 + t6231 - t6232;
+        let t6236 = t8 * t34 + t96 * t25.0 * t28.0 + t104 * t37 + t105 * t6108
+            - t92 * t6196 + t97 * t6202 + t481 * t6200
+            - ((t40.0 * t6216 + t40.1 * t6217)) + t39 * (t6128 + t6221) + t1829 * t35;
+        let t6237 = t7 * t6196 - t6119 + t6233 - t6234;
+        let t6238 = t477 * t34 - ((t481 * t37 - t97 * t6108)) - t6226 - t561 * t6198;
+        let t6239 = t91 * t34 - t478 * t6193 - ((t36.0 * t6229 + t36.1 * t6230));
+        let t6240 = t31.1 * t6235;
+        let t6241 = t31.0 * t6236;
+        let t6242 = t31.1 * t6237;
+        let t6243 = t31.0 * t6237;
+        let t6244 = t31.1 * t6238;
+        let t6245 = t31.0 * t6238;
+        let t6246 = t6243 + t6244;
+        let t6247 = t58 * t6246;
+        let t6248 = t6111 + t6112 - t6113 + t6207 + t6208 + t6240 - t6241 - t6247;
+        let t6249 = t26 * t6246 - t88 * t25.0 * t28.1 - t2197 * t25.0 * t28.0
+            - t90 * t25.1 - t84 * t6189
+            - nalgebra::convert::<f64, T>(0.0312208_f64) * t25.0
+            - ((t96 * t35 - t9 * t34 + t95 * t25.0 * t28.0 - t476 * t6196
+                - ((t36.0 * t6227 + t36.1 * t6228))));
+        let t6250 = t6114 + t6 * t6189 + t6242 - t6245;
+        let t6251 = t6 * t6191 - ((t474 * t25.1 - t84 * t25.0 * t28.1)) - t6239;
+        let t6252 = t28.1 * t6248;
+        let t6253 = t28.0 * t6249;
+        let t6254 = t28.1 * t6250;
+        let t6255 = t28.0 * t6251;
+        let t6256 = t28.0 * t6250 + t28.1 * t6251;
+        let t6257 = t6256;
+        let t6258 = nalgebra::convert::<f64, T>(0.009474799999999995_f64) * t25.0;
+        let t6259 = t2198 * t25.0 * t28.0 - t79 * t25.0 - t89 * t25.0 * t28.1
+            - t82 * t6191 + t475 * t6189 + t31.0 * t6235 + t31.1 * t6236 + t26 * t6239
+            + t30 * (t6242 - t6245) + t26 * t6256 + t5861 * t25.1;
+        let t6260 = t6254 - t6255 + nalgebra::convert::<f64, T>(0.6672_f64) * t25.1;
+        let t6261 = t6243 - t6115 + t6244
+            - nalgebra::convert::<f64, T>(1.4888_f64) * t25.0;
+        let t6262 = t6110 + t6257;
+        let t6263 = t25.1 * (t6252 - t6109 - t6253 - t6258);
+        let t6264 = t25.0 * t6259;
+        let t6265 = t25.1 * t6260;
+        let t6266 = t25.0 * t6261;
+        let t6267 = t25.0 * t6260 + t25.1 * t6261;
+        let t6268 = (t26
+            * (t6243 - t6115 - nalgebra::convert::<f64, T>(0.8216_f64) * t25.0 + t6244)
+            - ((t28.0 * t6248 + t28.1 * t6249)) - t5863 * t25.1
+            - nalgebra::convert::<f64, T>(0.03140744999999999_f64) * t25.0);
+        let t6269 = t23 * t6267;
+        let t6270 = t468 + t6265 - t6266;
+        let t6271 = t22.1 * t6270;
+        let t6272 = t22.0 * t6262;
+        let t6273 = t6271 - t6272;
+        let t6274 = t21 * t6273;
+        let t6275 = t18 * t6267;
+        let t6276 = t6271 - t270 - t271 - t6272;
+        let t6277 = t270 + t271 + t6273;
+        let t6278 = t115 * t22.1
+            * (nalgebra::convert::<f64, T>(0.000575962_f64) + t231 + t232 + t6263 - t6264
+                - t6269) - t115 * t22.0 * (t6130 + (t72 - t6268));
+        let t6279 = t115 * t22.1 * (t268 + t6110 + t6257)
+            + t491 * t22.0 * (t468 - t269 + t6265 - t6266);
+        let t6280 = t115 * t22.0 * (t72 - t6130 - t6268)
+            + t115 * t22.1 * (t3 + t231 + t232 - ((t3 + t6263 - t6264 - t6269)));
+        let t6281 = t115 * t22.1 * (t6262 - t268) + t491 * t22.0 * (t269 + t6270);
+        let t6282 = t24 * t25.1 * t221;
+        let t6283 = t23 * t25.0 * t221;
+        let t6284 = t6259;
+        let t6285 = t6131 - t6132 + t6135 - t6282 - t6284;
+        let t6286 = t6135 - ((t6131 - t6132 - t6282 - t6284));
+        let t6287 = t6133 - t6109 - t6134 - t6136 + t6252 - t6253 - t6258 + t6283;
+        let t6288 = t6136 + (t6133 - t6109 - t6134 + t6252 - t6253 - t6258 + t6283);
+        let t6289 = t25.0 * t221 - t241 * t25.0 - t6261;
+        let t6290 = t25.1 * t221 + t6254 - t6255
+            - nalgebra::convert::<f64, T>(2.5338800000000004_f64) * t25.1;
+        let t6291 = t115 * t25.1 * t6289 - t491 * t25.0 * t6290;
+        let t6292 = t115 * t25.0 * t6289 + t115 * t25.1 * t6290;
+        let t6293 = t115 * t25.1 * t6285 - t491 * t25.0 * t6287 - t23 * t6292;
+        let t6294 = t115 * t25.0 * t6290 - t491 * t25.1 * t6289;
+        let t6295 = t491 * t25.0 * t6289 + t491 * t25.1 * t6290;
+        let t6296 = t115 * t22.0 * (t236 + t237 + t277) + t22.1 * t6291;
+        let t6297 = t22.0 * (t115 * t25.1 * t6286 + t491 * t25.0 * t6288 + t23 * t6295)
+            - t491 * t22.1
+                * (t25.0 * t227 - t25.1 * t226 - t23 * t25.0 * t220 + t24 * t25.1 * t219
+                    - ((t233 - t234 - t23 * t25.1 * t219 + t24 * t25.0 * t220)));
+        let t6298 = t196 * t6189;
+        let t6299 = t196 * t6191;
+        let t6300 = t193 * t6191;
+        let t6301 = t24 * t25.0 * t194;
+        let t6302 = t24 * t25.0 * t195;
+        let t6303 = t6249;
+        let t6304 = t6251;
+        let t6305 = t6298 - t6137 - t6138 - t6143 - t6144 + t6301 - t6303;
+        let t6306 = t6301 - t6143 - t6144 - ((t6298 - t6137 - t6138 - t6303));
+        let t6307 = t6111 + t6112 - t6113 - t6139 - t6140 + t6145 - t6146 + t6207 + t6208
+            + t6240 - t6241 - t6247 + t6299 + t6302;
+        let t6308 = t6145 - t6146 + t6302
+            - ((t6111 + t6112 - t6113 - t6139 - t6140 + t6207 + t6208 + t6240 - t6241
+                - t6247 + t6299));
+        let t6309 = t6300 - t6141 - t6147 - t6304;
+        let t6310 = t6147 + (t6300 - t6141 - t6304);
+        let t6311 = t748 * t6189;
+        let t6312 = t6114 + t6142 - t6148 + t6242 - t6245 - t6311;
+        let t6313 = t6148 + (t6114 + t6142 + t6242 - t6245 - t6311);
+        let t6314 = t115 * t28.1 * t6305 - t491 * t28.0 * t6307;
+        let t6315 = t115 * t28.1 * t6309 - t491 * t28.0 * t6312;
+        let t6316 = t115 * t28.0 * t6309 + t115 * t28.1 * t6312;
+        let t6317 = t495 * t6149 - ((t115 * t28.0 * t6305 + t115 * t28.1 * t6307));
+        let t6318 = t115 * t28.1 * t6306 - t491 * t28.0 * t6308;
+        (
+            t6230,
+            t6231,
+            t6232,
+            t6233,
+            t6234,
+            t6235,
+            t6236,
+            t6237,
+            t6238,
+            t6239,
+            t6240,
+            t6241,
+            t6242,
+            t6243,
+            t6244,
+            t6245,
+            t6246,
+            t6247,
+            t6248,
+            t6249,
+            t6250,
+            t6251,
+            t6252,
+            t6253,
+            t6254,
+            t6255,
+            t6256,
+            t6257,
+            t6258,
+            t6259,
+            t6260,
+            t6261,
+            t6262,
+            t6263,
+            t6264,
+            t6265,
+            t6266,
+            t6267,
+            t6268,
+            t6269,
+            t6270,
+            t6271,
+            t6272,
+            t6273,
+            t6274,
+            t6275,
+            t6276,
+            t6277,
+            t6278,
+            t6279,
+            t6280,
+            t6281,
+            t6282,
+            t6283,
+            t6284,
+            t6285,
+            t6286,
+            t6287,
+            t6288,
+            t6289,
+            t6290,
+            t6291,
+            t6292,
+            t6293,
+            t6294,
+            t6295,
+            t6296,
+            t6297,
+            t6298,
+            t6299,
+            t6300,
+            t6301,
+            t6302,
+            t6303,
+            t6304,
+            t6305,
+            t6306,
+            t6307,
+            t6308,
+            t6309,
+            t6310,
+            t6311,
+            t6312,
+            t6313,
+            t6314,
+            t6315,
+            t6316,
+            t6317,
+            t6318,
+        )
+    };
+    let (
+        t6319,
+        t6320,
+        t6321,
+        t6322,
+        t6323,
+        t6324,
+        t6325,
+        t6326,
+        t6327,
+        t6328,
+        t6329,
+        t6330,
+        t6331,
+        t6332,
+        t6333,
+        t6334,
+        t6335,
+        t6336,
+        t6337,
+        t6338,
+        t6339,
+        t6340,
+        t6341,
+        t6342,
+        t6343,
+        t6344,
+        t6345,
+        t6346,
+        t6347,
+        t6348,
+        t6349,
+        t6350,
+        t6351,
+        t6352,
+        t6353,
+        t6354,
+        t6355,
+        t6356,
+        t6357,
+        t6358,
+        t6359,
+        t6360,
+        t6361,
+        t6362,
+        t6363,
+        t6364,
+        t6365,
+        t6366,
+        t6367,
+        t6368,
+        t6369,
+        t6370,
+        t6371,
+        t6372,
+        t6373,
+        t6374,
+        t6375,
+        t6376,
+        t6377,
+        t6378,
+        t6379,
+        t6380,
+        t6381,
+        t6382,
+        t6383,
+        t6384,
+        t6385,
+        t6386,
+        t6387,
+        t6388,
+        t6389,
+        t6390,
+        t6391,
+        t6392,
+        t6393,
+        t6394,
+        t6395,
+        t6396,
+        t6397,
+        t6398,
+        t6399,
+        t6400,
+        t6401,
+        t6402,
+        t6403,
+        t6404,
+        t6405,
+        t6406,
+        t6407,
+    ) = {
+        let t6319 = t115 * t28.0 * t6306 + t115 * t28.1 * t6308;
+        let t6320 = t491 * t28.0 * t6313 - t115 * t28.1 * t6310;
+        let t6321 = t115 * t28.0 * t6310 + t115 * t28.1 * t6313;
+        let t6322 = t115
+            * (t25.0 * t28.0 * t201 + t25.0 * t28.1 * t202 + t194 * t6189 + t195 * t6191
+                + (t25.0 * t28.0 * t201 + t25.0 * t28.1 * t202 + t194 * t6189
+                    + t195 * t6191)) - t26 * t6321;
+        let t6323 = t25.1 * t6315 - t491 * t25.0 * t6149;
+        let t6324 = t115 * t25.1 * t6149 + t25.0 * t6315;
+        let t6325 = t22.0 * (t25.1 * t6314 - t27 * t25.0 * t6316 - t23 * t6324)
+            - t22.1 * t6317;
+        let t6326 = t22.1 * t6323 - t22.0 * t6316;
+        let t6327 = t22.0 * (t25.1 * t6318 - t25.0 * t6322 - t23 * t25.0 * t6320)
+            + t22.1 * t6319;
+        let t6328 = t22.1 * t25.1 * t6320 + t22.0 * t6321;
+        let t6329 = t166 * t6196;
+        let t6330 = t166 * t6198;
+        let t6331 = t164 * t6198;
+        let t6332 = t161 * t6193;
+        let t6333 = t165 * t6193;
+        let t6334 = t6236;
+        let t6335 = t6238;
+        let t6336 = t6150 - t6151 + t6156 - t6157 - t6329 + t6332 - t6334;
+        let t6337 = t6156 - t6157 + t6332 - ((t6150 - t6151 - t6329 - t6334));
+        let t6338 = t6116 + t6117 - t6118 + t6152 - t6153 - t6158 - t6159 - t6209 - t6210
+            + t6231 - t6232 + t6330 + t6333;
+        let t6339 = t6333 - t6158 - t6159
+            - ((t6116 + t6117 - t6118 + t6152 - t6153 - t6209 - t6210 + t6231 - t6232
+                + t6330));
+        let t6340 = t6154 - t6160 - t6331 - t6335;
+        let t6341 = t6160 + (t6154 - t6331 - t6335);
+        let t6342 = t496 * t6196;
+        let t6343 = t6155 - t6119 - t6161 + t6233 - t6234 - t6342;
+        let t6344 = t6161 + (t6155 - t6119 + t6233 - t6234 - t6342);
+        let t6345 = t115 * t31.0 * t6336;
+        let t6346 = t115 * t31.1 * t6338;
+        let t6347 = t115 * t31.1 * t6340 - t491 * t31.0 * t6343;
+        let t6348 = t115 * t31.0 * t6340 + t115 * t31.1 * t6343;
+        let t6349 = t30 * t6347;
+        let t6350 = t115 * t31.1 * t6336 - t491 * t31.0 * t6338 - t58 * t6348;
+        let t6351 = t115 * t31.0 * t6337;
+        let t6352 = t115 * t31.1 * t6339;
+        let t6353 = t491 * t31.0 * t6344 - t115 * t31.1 * t6341;
+        let t6354 = t115 * t31.0 * t6341 + t115 * t31.1 * t6344;
+        let t6355 = t26 * t6354;
+        let t6356 = t30 * t6353;
+        let t6357 = t115 * t31.1 * t6337 - t491 * t31.0 * t6339 + t58 * t6354;
+        let t6358 = t491
+            * (t34 * t172 + t35 * t171 + t161 * t6196 - t165 * t6198
+                - ((t165 * t6198 - t35 * t171 - t34 * t172 - t161 * t6196))) + t6355;
+        let t6359 = t28.1 * t6350 - t27 * t28.0 * t6348;
+        let t6360 = t115 * t28.0 * t6162 + t28.1 * t6347;
+        let t6361 = t28.0 * t6347 - t491 * t28.1 * t6162;
+        let t6362 = t6163 + t6345 + t6346 + t6349 + t26 * t6361;
+        let t6363 = t26 * t6348 - ((t28.0 * t6350 + t26 * t28.1 * t6348));
+        let t6364 = t28.1 * t6357 + t28.0 * t6358;
+        let t6365 = (t28.0 * t6357 - t28.1 * t6358);
+        let t6366 = t6351 + t6352 + t6356 + t26 * t28.0 * t6353;
+        let t6367 = t25.1 * t6360 - t25.0 * t6348;
+        let t6368 = t25.0 * t6360 + t25.1 * t6348;
+        let t6369 = t25.1 * t28.1 * t6353 + t25.0 * t6354;
+        let t6370 = t25.0 * t28.1 * t6353 - t25.1 * t6354;
+        let t6371 = t22.0 * (t25.1 * t6359 - t25.0 * t6362 - t23 * t6368)
+            - t22.1 * t6363;
+        let t6372 = t22.1 * t6367 - t22.0 * t6361;
+        let t6373 = t22.0 * (t25.1 * t6364 - t25.0 * t6366 - t23 * t6370)
+            + t22.1 * (t6355 + t6365);
+        let t6374 = t22.1 * t6369 - t22.0 * t28.0 * t6353;
+        let t6375 = t145 * t6200;
+        let t6376 = t145 * t6202;
+        let t6377 = t142 * t6202;
+        let t6378 = t143 * t6198;
+        let t6379 = t6228;
+        let t6380 = t6230;
+        let t6381 = t6171 - t6164 - t6165 - t6170 - t6375 + t6378 - t6379;
+        let t6382 = t6171 - t6170 + t6378 + (t6164 + t6165 + t6375 + t6379);
+        let t6383 = t6120 - t6121 + t6122 - t6166 - t6167 + t6172 - t6173 + t6212 + t6222
+            - t6223 - t6376 + t482 * t6198;
+        let t6384 = t6172 - t6173 + t160 * t6198
+            - ((t6120 - t6121 + t6122 - t6166 - t6167 + t6211 + t6212 + t6222 - t6223
+                - t6376));
+        let t6385 = t150 * t6108 - t37 * t151 + t143 * t6200 + t144 * t6202
+            - ((t37 * t151 - t150 * t6108 - t143 * t6200 - t160 * t6202));
+        let t6386 = t6168 - t6174 + t6377 - t6380;
+        let t6387 = t6174 + (t6168 + t6377 - t6380);
+        let t6388 = t498 * t6200;
+        let t6389 = t6123 - t6169 - t6175 + t6224 + t6225 - t6388;
+        let t6390 = t6175 + (t6123 - t6169 + t6224 + t6225 - t6388);
+        let t6391 = t115 * t36.0 * t6381;
+        let t6392 = t115 * t36.1 * t6383;
+        let t6393 = t115 * t36.1 * t6381 - t491 * t36.0 * t6383;
+        let t6394 = t115 * t36.1 * t6386 - t491 * t36.0 * t6389;
+        let t6395 = t115 * t36.0 * t6386 + t115 * t36.1 * t6389;
+        let t6396 = t115 * t36.0 * t6382;
+        let t6397 = t115 * t36.1 * t6384;
+        let t6398 = t115 * t36.1 * t6382 - t491 * t36.0 * t6384;
+        let t6399 = t491 * t36.0 * t6390 - t115 * t36.1 * t6387;
+        let t6400 = t115 * t36.0 * t6387 + t115 * t36.1 * t6390;
+        let t6401 = t31.0 * t6393;
+        let t6402 = t31.1 * t6394 - t491 * t31.0 * t6176;
+        let t6403 = t115 * t31.1 * t6176 + t31.0 * t6394;
+        let t6404 = t26 * t6403;
+        let t6405 = t27 * t6395;
+        let t6406 = t30 * t6402;
+        let t6407 = t31.1 * t6393 - t58 * t6403;
+        (
+            t6319,
+            t6320,
+            t6321,
+            t6322,
+            t6323,
+            t6324,
+            t6325,
+            t6326,
+            t6327,
+            t6328,
+            t6329,
+            t6330,
+            t6331,
+            t6332,
+            t6333,
+            t6334,
+            t6335,
+            t6336,
+            t6337,
+            t6338,
+            t6339,
+            t6340,
+            t6341,
+            t6342,
+            t6343,
+            t6344,
+            t6345,
+            t6346,
+            t6347,
+            t6348,
+            t6349,
+            t6350,
+            t6351,
+            t6352,
+            t6353,
+            t6354,
+            t6355,
+            t6356,
+            t6357,
+            t6358,
+            t6359,
+            t6360,
+            t6361,
+            t6362,
+            t6363,
+            t6364,
+            t6365,
+            t6366,
+            t6367,
+            t6368,
+            t6369,
+            t6370,
+            t6371,
+            t6372,
+            t6373,
+            t6374,
+            t6375,
+            t6376,
+            t6377,
+            t6378,
+            t6379,
+            t6380,
+            t6381,
+            t6382,
+            t6383,
+            t6384,
+            t6385,
+            t6386,
+            t6387,
+            t6388,
+            t6389,
+            t6390,
+            t6391,
+            t6392,
+            t6393,
+            t6394,
+            t6395,
+            t6396,
+            t6397,
+            t6398,
+            t6399,
+            t6400,
+            t6401,
+            t6402,
+            t6403,
+            t6404,
+            t6405,
+            t6406,
+            t6407,
+        )
+    };
+    let (
+        t6408,
+        t6409,
+        t6410,
+        t6411,
+        t6412,
+        t6413,
+        t6414,
+        t6415,
+        t6416,
+        t6417,
+        t6418,
+        t6419,
+        t6420,
+        t6421,
+        t6422,
+        t6423,
+        t6424,
+        t6425,
+        t6426,
+        t6427,
+        t6428,
+        t6429,
+        t6430,
+        t6431,
+        t6432,
+        t6433,
+        t6434,
+        t6435,
+        t6436,
+        t6437,
+        t6438,
+        t6439,
+        t6440,
+        t6441,
+        t6442,
+        t6443,
+        t6444,
+        t6445,
+        t6446,
+        t6447,
+        t6448,
+        t6449,
+        t6450,
+        t6451,
+        t6452,
+        t6453,
+        t6454,
+        t6455,
+        t6456,
+        t6457,
+        t6458,
+        t6459,
+        t6460,
+        t6461,
+        t6462,
+        t6463,
+        t6464,
+        t6465,
+        t6466,
+        t6467,
+        t6468,
+        t6469,
+        t6470,
+        t6471,
+        t6472,
+        t6473,
+        t6474,
+        t6475,
+        t6476,
+        t6477,
+        t6478,
+        t6479,
+        t6480,
+        t6481,
+        t6482,
+        t6483,
+        t6484,
+        t6485,
+        t6486,
+        t6487,
+        t6488,
+        t6489,
+        t6490,
+        t6491,
+        t6492,
+        t6493,
+        t6494,
+        t6495,
+        t6496,
+    ) = {
+        let t6408 = t6391 + t6392 + t6404;
+        let t6409 = t31.0 * t6398;
+        let t6410 = t115 * t31.1 * t6385;
+        let t6411 = t26 * t31.0 * t6399;
+        let t6412 = t27 * t6400;
+        let t6413 = t30 * t31.1 * t6399;
+        let t6414 = t31.1 * t6398 - t491 * t31.0 * t6385 - t58 * t31.0 * t6399;
+        let t6415 = t6396 + t6397 + t6411;
+        let t6416 = t28.1 * t6407 - t28.0 * t6408;
+        let t6417 = t28.1 * t6402 - t28.0 * t6395;
+        let t6418 = t28.0 * t6402 + t28.1 * t6395;
+        let t6419 = t6401 - t6405 + t6406 + t26 * t6418;
+        let t6420 = t6404 - ((t28.0 * t6407 + t28.1 * t6408));
+        let t6421 = t28.1 * t6414 - t28.0 * t6415;
+        let t6422 = t28.1 * t31.1 * t6399 + t28.0 * t6400;
+        let t6423 = t28.0 * t31.1 * t6399 - t28.1 * t6400;
+        let t6424 = (t28.0 * t6414 + t28.1 * t6415);
+        let t6425 = t6409 + t6410 + t6412 + t6413 + t26 * t6423;
+        let t6426 = t25.1 * t6417 - t25.0 * t6403;
+        let t6427 = t25.0 * t6417 + t25.1 * t6403;
+        let t6428 = t25.1 * t6422 - t25.0 * t31.0 * t6399;
+        let t6429 = t25.0 * t6422 + t25.1 * t31.0 * t6399;
+        let t6430 = t22.0 * (t25.1 * t6416 - t25.0 * t6419 - t23 * t6427)
+            - t22.1 * t6420;
+        let t6431 = t22.1 * t6426 - t22.0 * t6418;
+        let t6432 = t22.0 * (t25.1 * t6421 - t25.0 * t6425 - t23 * t6429)
+            - t22.1 * (t6411 - t6424);
+        let t6433 = t22.1 * t6428 - t22.0 * t6423;
+        let t6434 = t6217;
+        let t6435 = t6220;
+        let t6436 = t6177 + t6179 - t791 * t42 + t6214 - t6215 - t6434;
+        let t6437 = t6179 - t111 * t42 - t6215 - ((t6177 - t109 * t42 + t6214 - t6434));
+        let t6438 = t6124 - t499 * t41 - t130 * t6203
+            - ((t6124 + t117 * t41 + t6181 + t6213));
+        let t6439 = t6126 - t6178 - t6219 + t6435;
+        let t6440 = t6126 - ((t6435 - t6178 - t6219));
+        let t6441 = t115 * t40.1 * t6436 - t491 * t40.0 * t6182;
+        let t6442 = t115 * t40.1 * t6439 - t491 * t40.0 * t6183;
+        let t6443 = t115 * t40.1 * t6183 + t115 * t40.0 * t6439;
+        let t6444 = t5 * t6185 - ((t115 * t40.1 * t6182 + t115 * t40.0 * t6436));
+        let t6445 = t115 * t40.1 * t6437 - t491 * t40.0 * t6438;
+        let t6446 = t115 * t40.0 * t6437 + t115 * t40.1 * t6438;
+        let t6447 = t115 * t40.1 * t6440 - t491 * t40.0 * t6184;
+        let t6448 = t115 * t40.1 * t6184 + t115 * t40.0 * t6440;
+        let t6449 = t115
+            * (t114 * t41 - t487 * t42 - t107 * t6206 + t106 * t6205
+                - ((t113 * t42 - t125 * t41 - t391 * t6205 + t130 * t6206)))
+            + t39 * t6448;
+        let t6450 = t36.0 * t6441;
+        let t6451 = t39 * t36.1 * t6443;
+        let t6452 = t36.1 * t6441 - t395 * t36.0 * t6443;
+        let t6453 = t36.1 * t6442 - t491 * t36.0 * t6185;
+        let t6454 = t115 * t36.1 * t6185 + t36.0 * t6442;
+        let t6455 = t36.0 * t6445;
+        let t6456 = t36.1 * t6449;
+        let t6457 = t36.1 * t6445 - t36.0 * t6449;
+        let t6458 = t31.0 * t6452;
+        let t6459 = t31.1 * t6444;
+        let t6460 = t31.1 * t6453 + t31.0 * t6443;
+        let t6461 = t31.0 * t6453 - t31.1 * t6443;
+        let t6462 = t26 * t6461;
+        let t6463 = t27 * t6454;
+        let t6464 = t30 * t6460;
+        let t6465 = t31.1 * t6452 - t31.0 * t6444 - t58 * t6461;
+        let t6466 = t6450 + t6451 + t6462;
+        let t6467 = t31.0 * t6457;
+        let t6468 = t31.1 * t6446;
+        let t6469 = t31.1 * t36.1 * t6447 + t31.0 * t6448;
+        let t6470 = t31.0 * t36.1 * t6447 - t31.1 * t6448;
+        let t6471 = t26 * t6470;
+        let t6472 = t27 * t36.0 * t6447;
+        let t6473 = t30 * t6469;
+        let t6474 = t31.1 * t6457 + t31.0 * t6446 - t58 * t6470;
+        let t6475 = t6455 + t6456 + t6471;
+        let t6476 = t28.1 * t6465 - t28.0 * t6466;
+        let t6477 = t28.1 * t6460 - t28.0 * t6454;
+        let t6478 = t28.0 * t6460 + t28.1 * t6454;
+        let t6479 = t6458 + t6459 - t6463 + t6464 + t26 * t6478;
+        let t6480 = t6462 - ((t28.0 * t6465 + t28.1 * t6466));
+        let t6481 = t28.1 * t6474 - t28.0 * t6475;
+        let t6482 = t28.1 * t6469 - t28.0 * t36.0 * t6447;
+        let t6483 = t28.0 * t6469 + t28.1 * t36.0 * t6447;
+        let t6484 = (t28.0 * t6474 + t28.1 * t6475);
+        let t6485 = t6467 - t6468 - t6472 + t6473 + t26 * t6483;
+        let t6486 = t25.1 * t6477 - t25.0 * t6461;
+        let t6487 = t25.0 * t6477 + t25.1 * t6461;
+        let t6488 = t25.1 * t6482 - t25.0 * t6470;
+        let t6489 = t25.0 * t6482 + t25.1 * t6470;
+        let t6490 = t22.0 * (t25.1 * t6476 - t25.0 * t6479 - t23 * t6487)
+            - t22.1 * t6480;
+        let t6491 = t22.1 * t6486 - t22.0 * t6478;
+        let t6492 = t22.0 * (t25.1 * t6481 - t25.0 * t6485 - t23 * t6489)
+            - t22.1 * (t6471 - t6484);
+        let t6493 = t22.1 * t6488 - t22.0 * t6483;
+        let t6494 = t28.0 * t31.1 * t36.0 - t28.1 * t36.1;
+        let t6495 = nalgebra::convert::<f64, T>(0.0196034_f64) * t28.0;
+        let t6496 = t2194 * t28.1;
+        (
+            t6408,
+            t6409,
+            t6410,
+            t6411,
+            t6412,
+            t6413,
+            t6414,
+            t6415,
+            t6416,
+            t6417,
+            t6418,
+            t6419,
+            t6420,
+            t6421,
+            t6422,
+            t6423,
+            t6424,
+            t6425,
+            t6426,
+            t6427,
+            t6428,
+            t6429,
+            t6430,
+            t6431,
+            t6432,
+            t6433,
+            t6434,
+            t6435,
+            t6436,
+            t6437,
+            t6438,
+            t6439,
+            t6440,
+            t6441,
+            t6442,
+            t6443,
+            t6444,
+            t6445,
+            t6446,
+            t6447,
+            t6448,
+            t6449,
+            t6450,
+            t6451,
+            t6452,
+            t6453,
+            t6454,
+            t6455,
+            t6456,
+            t6457,
+            t6458,
+            t6459,
+            t6460,
+            t6461,
+            t6462,
+            t6463,
+            t6464,
+            t6465,
+            t6466,
+            t6467,
+            t6468,
+            t6469,
+            t6470,
+            t6471,
+            t6472,
+            t6473,
+            t6474,
+            t6475,
+            t6476,
+            t6477,
+            t6478,
+            t6479,
+            t6480,
+            t6481,
+            t6482,
+            t6483,
+            t6484,
+            t6485,
+            t6486,
+            t6487,
+            t6488,
+            t6489,
+            t6490,
+            t6491,
+            t6492,
+            t6493,
+            t6494,
+            t6495,
+            t6496,
+        )
+    };
+    let (
+        t6497,
+        t6498,
+        t6499,
+        t6500,
+        t6501,
+        t6502,
+        t6503,
+        t6504,
+        t6505,
+        t6506,
+        t6507,
+        t6508,
+        t6509,
+        t6510,
+        t6511,
+        t6512,
+        t6513,
+        t6514,
+        t6515,
+        t6516,
+        t6517,
+        t6518,
+        t6519,
+        t6520,
+        t6521,
+        t6522,
+        t6523,
+        t6524,
+        t6525,
+        t6526,
+        t6527,
+        t6528,
+        t6529,
+        t6530,
+        t6531,
+        t6532,
+        t6533,
+        t6534,
+        t6535,
+        t6536,
+        t6537,
+        t6538,
+        t6539,
+        t6540,
+        t6541,
+        t6542,
+        t6543,
+        t6544,
+        t6545,
+        t6546,
+        t6547,
+        t6548,
+        t6549,
+        t6550,
+        t6551,
+        t6552,
+        t6553,
+        t6554,
+        t6555,
+        t6556,
+        t6557,
+        t6558,
+        t6559,
+        t6560,
+        t6561,
+        t6562,
+        t6563,
+        t6564,
+        t6565,
+        t6566,
+        t6567,
+        t6568,
+        t6569,
+        t6570,
+        t6571,
+        t6572,
+        t6573,
+        t6574,
+        t6575,
+        t6576,
+        t6577,
+        t6578,
+        t6579,
+        t6580,
+        t6581,
+        t6582,
+        t6583,
+        t6584,
+        t6585,
+    ) = {
+        let t6497 = nalgebra::convert::<f64, T>(0.002160447_f64) * t28.0;
+        let t6498 = t2198 * t28.1;
+        let t6499 = t473 * t28.1;
+        let t6500 = (t474 * t28.1 - t83 * t28.0);
+        let t6501 = nalgebra::convert::<f64, T>(0.0599069_f64) * t28.0 * t31.1;
+        let t6502 = t8 * t28.0 * t31.0;
+        let t6503 = t9 * t28.1;
+        let t6504 = (t91 * t28.1 + t477 * t28.0 * t31.0);
+        let t6505 = t100 * t38;
+        let t6506 = t103 * t6494;
+        let t6507 = t104 * t28.0 * t31.0;
+        let t6508 = (t479 * t6494 - t98 * t28.0 * t31.0);
+        let t6509 = t113 * t6494;
+        let t6510 = t482 * t44;
+        let t6511 = t391 * t6494;
+        let t6512 = (t107 * t6494 - t6510);
+        let t6513 = (t106 * t44 + t130 * t43);
+        let t6514 = t115 * t2173;
+        let t6515 = t227;
+        let t6516 = t28.1 * t197;
+        let t6517 = t28.0 * t200;
+        let t6518 = t28.1 * t200;
+        let t6519 = t28.0 * t198;
+        let t6520 = t28.1 * t199;
+        let t6521 = t28.0 * t199;
+        let t6522 = t213 + t290 + t291;
+        let t6523 = t28.0 * t31.0 * t167;
+        let t6524 = t28.0 * t31.1 * t170;
+        let t6525 = t28.0 * t31.0 * t170;
+        let t6526 = t28.0 * t31.1 * t168;
+        let t6527 = t28.0 * t31.1 * t166;
+        let t6528 = t28.0 * t31.0 * t166;
+        let t6529 = t28.0 * t31.0 * t169;
+        let t6530 = t28.1 * t172;
+        let t6531 = t28.1 * t171;
+        let t6532 = t28.0 * t31.1 * t169;
+        let t6533 = t28.1 * t165;
+        let t6534 = t28.0 * t31.0 * t165 - t28.0 * t31.1 * t161
+            - ((t28.0 * t31.1 * t161 - t28.0 * t31.0 * t165));
+        let t6535 = t495 * t6534;
+        let t6536 = t146 * t6494;
+        let t6537 = t38 * t149;
+        let t6538 = t149 * t6494;
+        let t6539 = t38 * t147;
+        let t6540 = t38 * t145;
+        let t6541 = t145 * t6494;
+        let t6542 = t148 * t6494;
+        let t6543 = t28.0 * t31.0 * t151;
+        let t6544 = t28.0 * t31.0 * t150;
+        let t6545 = t38 * t148;
+        let t6546 = t28.0 * t31.0 * t143;
+        let t6547 = t160 * t28.0 * t31.0;
+        let t6548 = t144 * t6494 - t38 * t143 - ((t38 * t143 - t160 * t6494));
+        let t6549 = t497 * t43;
+        let t6550 = t482 * t43;
+        let t6551 = t125 * t6494;
+        let t6552 = t130 * t6494;
+        let t6553 = t119 * t44;
+        let t6554 = t793 * t43 - t6553 - t794 * t6494;
+        let t6555 = t6510 + t6512 + t6552;
+        let t6556 = (t6510 + t6512) - t6552;
+        let t6557 = t107 * t44 - ((t391 * t43 - t130 * t44)) - t106 * t43;
+        let t6558 = t26 + t30 * t28.0 - t27 * t28.1;
+        let t6559 = t39 * t28.0 * t31.0 - t31.0 * t36.0 * t6558;
+        let t6560 = t31.1 * t6558 - t395 * t6494;
+        let t6561 = t31.0 * t36.1 * t40.1 * t6558 - t40.0 * t6560;
+        let t6562 = t40.1 * t6560 + t31.0 * t36.1 * t40.0 * t6558;
+        let t6563 = nalgebra::convert::<f64, T>(0.008365500000000001_f64);
+        let t6564 = t477 * t31.1 * t6558;
+        let t6565 = t98 * t31.1 * t6558;
+        let t6566 = t99 * t31.0 * t36.0 * t6558;
+        let t6567 = t107 * t6559;
+        let t6568 = t108 * t6561;
+        let t6569 = t391 * t6559;
+        let t6570 = t6567 - t109 * t43 - t112 * t44 - t6509 + t482 * t6562;
+        let t6571 = t112 * t43 + t110 * t44 + t114 * t6494 + t6568 - t6569;
+        let t6572 = t11 * t6561 - t6512;
+        let t6573 = t11 * t6562;
+        let t6574 = (t108 * t43 + t6511) - t6573;
+        let t6575 = t11 * t6559;
+        let t6576 = t40.1 * t6570;
+        let t6577 = t40.0 * t6571;
+        let t6578 = t40.1 * t6572;
+        let t6579 = t40.0 * t6574;
+        let t6580 = t40.0 * t6572 + t40.1 * t6574;
+        let t6581 = t6506 - t6505 + t6507 - t6565 - t6566 + t6576 - t6577;
+        let t6582 = t113 * t43 - t103 * t38 - t105 * t28.0 * t31.0 + t114 * t44
+            - t99 * t31.0 * t36.1 * t6558 - t480 * t31.1 * t6558 - t106 * t6562
+            - t130 * t6561 + t39 * t6580 + t1820 * t6494;
+        let t6583 = t10 * t31.0 * t36.1 * t6558 - t6508 + t6578 - t6579;
+        let t6584 = t6575 - ((t99 * t38 - t480 * t28.0 * t31.0)) - t6513
+            - t3488 * t31.0 * t36.0 * t6558;
+        let t6585 = t36.1 * t6581;
+        (
+            t6497,
+            t6498,
+            t6499,
+            t6500,
+            t6501,
+            t6502,
+            t6503,
+            t6504,
+            t6505,
+            t6506,
+            t6507,
+            t6508,
+            t6509,
+            t6510,
+            t6511,
+            t6512,
+            t6513,
+            t6514,
+            t6515,
+            t6516,
+            t6517,
+            t6518,
+            t6519,
+            t6520,
+            t6521,
+            t6522,
+            t6523,
+            t6524,
+            t6525,
+            t6526,
+            t6527,
+            t6528,
+            t6529,
+            t6530,
+            t6531,
+            t6532,
+            t6533,
+            t6534,
+            t6535,
+            t6536,
+            t6537,
+            t6538,
+            t6539,
+            t6540,
+            t6541,
+            t6542,
+            t6543,
+            t6544,
+            t6545,
+            t6546,
+            t6547,
+            t6548,
+            t6549,
+            t6550,
+            t6551,
+            t6552,
+            t6553,
+            t6554,
+            t6555,
+            t6556,
+            t6557,
+            t6558,
+            t6559,
+            t6560,
+            t6561,
+            t6562,
+            t6563,
+            t6564,
+            t6565,
+            t6566,
+            t6567,
+            t6568,
+            t6569,
+            t6570,
+            t6571,
+            t6572,
+            t6573,
+            t6574,
+            t6575,
+            t6576,
+            t6577,
+            t6578,
+            t6579,
+            t6580,
+            t6581,
+            t6582,
+            t6583,
+            t6584,
+            t6585,
+        )
+    };
+    let (
+        t6586,
+        t6587,
+        t6588,
+        t6589,
+        t6590,
+        t6591,
+        t6592,
+        t6593,
+        t6594,
+        t6595,
+        t6596,
+        t6597,
+        t6598,
+        t6599,
+        t6600,
+        t6601,
+        t6602,
+        t6603,
+        t6604,
+        t6605,
+        t6606,
+        t6607,
+        t6608,
+        t6609,
+        t6610,
+        t6611,
+        t6612,
+        t6613,
+        t6614,
+        t6615,
+        t6616,
+        t6617,
+        t6618,
+        t6619,
+        t6620,
+        t6621,
+        t6622,
+        t6623,
+        t6624,
+        t6625,
+        t6626,
+        t6627,
+        t6628,
+        t6629,
+        t6630,
+        t6631,
+        t6632,
+        t6633,
+        t6634,
+        t6635,
+        t6636,
+        t6637,
+        t6638,
+        t6639,
+        t6640,
+        t6641,
+        t6642,
+        t6643,
+        t6644,
+        t6645,
+        t6646,
+        t6647,
+        t6648,
+        t6649,
+        t6650,
+        t6651,
+        t6652,
+        t6653,
+        t6654,
+        t6655,
+        t6656,
+        t6657,
+        t6658,
+        t6659,
+        t6660,
+        t6661,
+        t6662,
+        t6663,
+        t6664,
+        t6665,
+        t6666,
+        t6667,
+        t6668,
+        t6669,
+        t6670,
+        t6671,
+        t6672,
+        t6673,
+        t6674,
+    ) = {
+        let t6586 = t36.0 * t6582;
+        let t6587 = t36.1 * t6583;
+        let t6588 = t36.0 * t6584;
+        let t6589 = t6502 - t6501 - t6503 + t6564 + t6585 - t6586;
+        let t6590 = t96 * t28.1 - t2745 * t28.0 * t31.1 - t104 * t38 - t105 * t6494
+            - t92 * t31.0 * t6558 - t480 * t31.0 * t36.0 * t6558
+            + t481 * t31.0 * t36.1 * t6558 - ((t40.0 * t6570 + t40.1 * t6571))
+            + t39 * (t6575 - t6513) + t1829 * t28.0 * t31.0;
+        let t6591 = t7 * t31.0 * t6558 - t6504 + t6587 - t6588;
+        let t6592 = t561 * t31.1 * t6558 - t92 * t28.0 * t31.1
+            - ((t97 * t6494 - t481 * t38)) - t6580;
+        let t6593 = t476 * t28.0 * t31.1 + (t36.0 * t6583 + t36.1 * t6584);
+        let t6594 = t31.1 * t6589;
+        let t6595 = t31.0 * t6589;
+        let t6596 = t31.1 * t6590;
+        let t6597 = t31.0 * t6590;
+        let t6598 = t31.1 * t6591;
+        let t6599 = t31.0 * t6591;
+        let t6600 = t31.1 * t6592;
+        let t6601 = t31.0 * t6592;
+        let t6602 = t6599 + t6600;
+        let t6603 = t58 * t6602;
+        let t6604 = t26 * t6593;
+        let t6605 = t30 * (t6598 - t6601);
+        let t6606 = t6496 - t6563 - t6495 + t6594 - t6597 - t6603;
+        let t6607 = nalgebra::convert::<f64, T>(0.008151_f64) + t2194 * t28.0
+            - t2197 * t28.1
+            - ((t1683 * t28.0 * t31.1 + t96 * t28.0 * t31.0 + t95 * t28.1
+                - t476 * t31.0 * t6558 - ((t36.0 * t6581 + t36.1 * t6582))))
+            + t26 * t6602;
+        let t6608 = t6499 + t6598 - t6601;
+        let t6609 = t6593 - t84 * t28.0;
+        let t6610 = t28.1 * t6606;
+        let t6611 = t28.0 * t6607;
+        let t6612 = t28.1 * t6608;
+        let t6613 = t28.0 * t6609;
+        let t6614 = t28.0 * t6608 + t28.1 * t6609;
+        let t6615 = (t28.0 * t6606 + t28.1 * t6607);
+        let t6616 = t26 * t6614;
+        let t6617 = t26
+            * (nalgebra::convert::<f64, T>(0.21450000000000002_f64) - t6500 + t6599
+                + t6600);
+        let t6618 = t80 + t6610 - t6611;
+        let t6619 = t81 + t6497 + t6498 + t6595 + t6596 - t6604 + t6605 + t6616;
+        let t6620 = t6612 - t472 - t6613;
+        let t6621 = nalgebra::convert::<f64, T>(0.3201_f64);
+        let t6622 = t6621 - t6500 + t6599 + t6600;
+        let t6623 = t25.1 * t6618;
+        let t6624 = t25.0 * t6619;
+        let t6625 = t25.1 * t6620;
+        let t6626 = t25.0 * t6620;
+        let t6627 = t25.1 * t6622;
+        let t6628 = t25.0 * t6622;
+        let t6629 = t6626 + t6627;
+        let t6630 = t23 * t6629;
+        let t6631 = t6625 - t6628;
+        let t6632 = t22.1 * t6631;
+        let t6633 = t22.0 * t6614;
+        let t6634 = t6632 - t6633;
+        let t6635 = t21 * t6634;
+        let t6636 = t18 * t6629;
+        let t6637 = t268 + t6629;
+        let t6638 = t6626 - t268 + t6627;
+        let t6639 = t6632 - t281 - t6633;
+        let t6640 = t281 + t6634;
+        let t6641 = t115 * t22.0 * (t78 - t2125 + t2126 - t2127 - t6615 + t6617)
+            + t115 * t22.1 * (t244 - t240 + t6623 - t6624 - t6630);
+        let t6642 = t491 * t22.1 * t6614 + t491 * t22.0 * (t6625 - t275 - t276 - t6628);
+        let t6643 = t115 * t22.0 * (t2126 - t2125 - t2127 - ((t78 - t6615 + t6617)))
+            + t115 * t22.1 * (t244 - t240 - ((t6623 - t6624 - t6630)));
+        let t6644 = t115 * t22.1 * t6614 + t491 * t22.0 * (t275 + t276 + t6631);
+        let t6645 = t6515 + t6619;
+        let t6646 = t81 + t6497 + t6498 - t6515 + t6595 + t6596 - t6604 + t6605 + t6616;
+        let t6647 = nalgebra::convert::<f64, T>(0.003924299999999999_f64) - t212 + t217
+            + t6610 - t6611;
+        let t6648 = t80 - t212 + t217 - t6618;
+        let t6649 = t273 + t6622;
+        let t6650 = t6621 - t273 - t6500 + t6599 + t6600;
+        let t6651 = t6612 - t472 - t274 - t6613;
+        let t6652 = t274 + t6620;
+        let t6653 = t115 * t25.1 * t6649 + t491 * t25.0 * t6651;
+        let t6654 = t115 * t25.1 * t6651 - t115 * t25.0 * t6649;
+        let t6655 = t115 * t25.1 * t6645 + t491 * t25.0 * t6647 + t23 * t6654;
+        let t6656 = t115 * t25.1 * t6650 + t491 * t25.0 * t6652;
+        let t6657 = t115 * t25.0 * t6650 - t115 * t25.1 * t6652;
+        let t6658 = t115 * t25.1 * t6646 - t491 * t25.0 * t6648 - t23 * t6657;
+        let t6659 = t27 * t194;
+        let t6660 = t27 * t195;
+        let t6661 = t6607;
+        let t6662 = t6517 - t6516 - t6520 - t6659 - t6661;
+        let t6663 = t6520 + t6659 + (t6517 - t6516 - t6661);
+        let t6664 = t6496 - t6563 - t6495 - t6518 + t6519 + t6521 + t6594 - t6597 - t6603
+            - t6660;
+        let t6665 = t6521 - t6660
+            - ((t6496 - t6563 - t6495 - t6518 + t6519 + t6594 - t6597 - t6603));
+        let t6666 = t28.0 * t196 - t6609;
+        let t6667 = t6499 + t28.1 * t196 + t6598 - t6601;
+        let t6668 = t115 * t28.1 * t6662 - t491 * t28.0 * t6664;
+        let t6669 = t115 * t28.1 * t6666 - t491 * t28.0 * t6667;
+        let t6670 = t115 * t28.0 * t6666 + t115 * t28.1 * t6667;
+        let t6671 = t495 * t6522 + (t115 * t28.0 * t6662 + t115 * t28.1 * t6664);
+        let t6672 = t115 * t28.1 * t6663 + t491 * t28.0 * t6665;
+        let t6673 = t115 * t28.1 * t6665 - t115 * t28.0 * t6663;
+        let t6674 = t115 * t28.0 * t6667 - t491 * t28.1 * t6666;
+        (
+            t6586,
+            t6587,
+            t6588,
+            t6589,
+            t6590,
+            t6591,
+            t6592,
+            t6593,
+            t6594,
+            t6595,
+            t6596,
+            t6597,
+            t6598,
+            t6599,
+            t6600,
+            t6601,
+            t6602,
+            t6603,
+            t6604,
+            t6605,
+            t6606,
+            t6607,
+            t6608,
+            t6609,
+            t6610,
+            t6611,
+            t6612,
+            t6613,
+            t6614,
+            t6615,
+            t6616,
+            t6617,
+            t6618,
+            t6619,
+            t6620,
+            t6621,
+            t6622,
+            t6623,
+            t6624,
+            t6625,
+            t6626,
+            t6627,
+            t6628,
+            t6629,
+            t6630,
+            t6631,
+            t6632,
+            t6633,
+            t6634,
+            t6635,
+            t6636,
+            t6637,
+            t6638,
+            t6639,
+            t6640,
+            t6641,
+            t6642,
+            t6643,
+            t6644,
+            t6645,
+            t6646,
+            t6647,
+            t6648,
+            t6649,
+            t6650,
+            t6651,
+            t6652,
+            t6653,
+            t6654,
+            t6655,
+            t6656,
+            t6657,
+            t6658,
+            t6659,
+            t6660,
+            t6661,
+            t6662,
+            t6663,
+            t6664,
+            t6665,
+            t6666,
+            t6667,
+            t6668,
+            t6669,
+            t6670,
+            t6671,
+            t6672,
+            t6673,
+            t6674,
+        )
+    };
+    let (
+        t6675,
+        t6676,
+        t6677,
+        t6678,
+        t6679,
+        t6680,
+        t6681,
+        t6682,
+        t6683,
+        t6684,
+        t6685,
+        t6686,
+        t6687,
+        t6688,
+        t6689,
+        t6690,
+        t6691,
+        t6692,
+        t6693,
+        t6694,
+        t6695,
+        t6696,
+        t6697,
+        t6698,
+        t6699,
+        t6700,
+        t6701,
+        t6702,
+        t6703,
+        t6704,
+        t6705,
+        t6706,
+        t6707,
+        t6708,
+        t6709,
+        t6710,
+        t6711,
+        t6712,
+        t6713,
+        t6714,
+        t6715,
+        t6716,
+        t6717,
+        t6718,
+        t6719,
+        t6720,
+        t6721,
+        t6722,
+        t6723,
+        t6724,
+        t6725,
+        t6726,
+        t6727,
+        t6728,
+        t6729,
+        t6730,
+        t6731,
+        t6732,
+        t6733,
+        t6734,
+        t6735,
+        t6736,
+        t6737,
+        t6738,
+        t6739,
+        t6740,
+        t6741,
+        t6742,
+        t6743,
+        t6744,
+        t6745,
+        t6746,
+        t6747,
+        t6748,
+        t6749,
+        t6750,
+        t6751,
+        t6752,
+        t6753,
+        t6754,
+        t6755,
+        t6756,
+        t6757,
+        t6758,
+        t6759,
+        t6760,
+        t6761,
+        t6762,
+        t6763,
+    ) = {
+        let t6675 = t491 * t28.0 * t6666 + t491 * t28.1 * t6667;
+        let t6676 = t115 * (t206 - t207 - ((t28.0 * t202 - t28.1 * t201))) - t26 * t6675;
+        let t6677 = t491 * t25.0 * t6522 + t25.1 * t6669;
+        let t6678 = t25.0 * t6669 - t115 * t25.1 * t6522;
+        let t6679 = t22.0 * (t25.1 * t6668 - t27 * t25.0 * t6670 - t23 * t6678)
+            + t22.1 * t6671;
+        let t6680 = t22.1 * t6677 - t22.0 * t6670;
+        let t6681 = t22.1 * t6673
+            - t22.0 * (t25.1 * t6672 + t25.0 * t6676 + t23 * t25.0 * t6674);
+        let t6682 = t22.1 * t25.1 * t6674 + t22.0 * t6675;
+        let t6683 = t31.0 * t166 * t6558;
+        let t6684 = t31.1 * t166 * t6558;
+        let t6685 = t164 * t31.1 * t6558;
+        let t6686 = t6590;
+        let t6687 = t6592;
+        let t6688 = t6523 + t6524 + t6529 - t6530 - t6683 - t6686;
+        let t6689 = t6529 - t6530 - ((t6523 + t6524 - t6683 - t6686));
+        let t6690 = t6502 - t6501 - t6503 + t6525 + t6526 - t6531 + t6532 + t6564 + t6585
+            - t6586 - t6684;
+        let t6691 = t6532 - t6531
+            - ((t6502 - t6501 - t6503 + t6525 + t6526 + t6564 + t6585 - t6586 - t6684));
+        let t6692 = t6685 - t2705 - t6527 - t6687;
+        let t6693 = t2705 + (t6685 - t6527 - t6687);
+        let t6694 = t496 * t31.0 * t6558;
+        let t6695 = t6528 - t6504 - t6533 + t6587 - t6588 - t6694;
+        let t6696 = t6533 + (t6528 - t6504 + t6587 - t6588 - t6694);
+        let t6697 = t115 * t31.0 * t6688;
+        let t6698 = t115 * t31.1 * t6690;
+        let t6699 = t115 * t31.1 * t6692 - t491 * t31.0 * t6695;
+        let t6700 = t115 * t31.0 * t6692 + t115 * t31.1 * t6695;
+        let t6701 = t30 * t6699;
+        let t6702 = t115 * t31.1 * t6688 - t491 * t31.0 * t6690 - t58 * t6700;
+        let t6703 = t115 * t31.0 * t6689;
+        let t6704 = t115 * t31.1 * t6691;
+        let t6705 = t491 * t31.0 * t6696 - t115 * t31.1 * t6693;
+        let t6706 = t115 * t31.0 * t6693 + t115 * t31.1 * t6696;
+        let t6707 = t26 * t6706;
+        let t6708 = t30 * t6705;
+        let t6709 = t115 * t31.1 * t6689 - t491 * t31.0 * t6691 + t58 * t6706;
+        let t6710 = t491
+            * (t28.0 * t31.0 * t171 - t28.0 * t31.1 * t172 + t31.0 * t161 * t6558
+                + t31.1 * t165 * t6558
+                - ((t28.0 * t31.1 * t172 - t28.0 * t31.0 * t171 - t31.0 * t161 * t6558
+                    - t31.1 * t165 * t6558))) + t6707;
+        let t6711 = t28.1 * t6702 - t27 * t28.0 * t6700;
+        let t6712 = t115 * t28.0 * t6534 + t28.1 * t6699;
+        let t6713 = t28.0 * t6699 - t491 * t28.1 * t6534;
+        let t6714 = t6535 + t6697 + t6698 + t6701 + t26 * t6713;
+        let t6715 = t26 * t6700 - ((t28.0 * t6702 + t26 * t28.1 * t6700));
+        let t6716 = t28.1 * t6709 + t28.0 * t6710;
+        let t6717 = t6703 + t6704 + t6708 + t26 * t28.0 * t6705;
+        let t6718 = t6707 + (t28.0 * t6709 - t28.1 * t6710);
+        let t6719 = t25.1 * t6712 - t25.0 * t6700;
+        let t6720 = t25.0 * t6712 + t25.1 * t6700;
+        let t6721 = t25.1 * t28.1 * t6705 + t25.0 * t6706;
+        let t6722 = t25.0 * t28.1 * t6705 - t25.1 * t6706;
+        let t6723 = t22.0 * (t25.1 * t6711 - t25.0 * t6714 - t23 * t6720)
+            - t22.1 * t6715;
+        let t6724 = t22.1 * t6719 - t22.0 * t6713;
+        let t6725 = t22.0 * (t25.1 * t6716 - t25.0 * t6717 - t23 * t6722)
+            + t22.1 * t6718;
+        let t6726 = t22.1 * t6721 - t22.0 * t28.0 * t6705;
+        let t6727 = t31.0 * t36.1 * t145 * t6558;
+        let t6728 = t31.0 * t36.0 * t145 * t6558;
+        let t6729 = t496 * t31.0 * t36.0 * t6558;
+        let t6730 = t31.1 * t143 * t6558;
+        let t6731 = t6582;
+        let t6732 = t6584;
+        let t6733 = t6536 + t6537 + t6542 + t6543 - t6727 - t6730 - t6731;
+        let t6734 = t6542 + t6543 - t6730 - ((t6536 + t6537 - t6727 - t6731));
+        let t6735 = t6506 - t6505 + t6507 + t6538 + t6539 + t6544 + t6545 - t6566 + t6576
+            - t6577 + t6728 - t482 * t31.1 * t6558;
+        let t6736 = t6544 + t6545 - t160 * t31.1 * t6558
+            - ((t6506 - t6505 + t6507 + t6538 + t6539 - t6565 - t6566 + t6576 - t6577
+                + t6728));
+        let t6737 = t38 * t151 - t150 * t6494 + t31.0 * t36.1 * t143 * t6558
+            - t160 * t31.0 * t36.0 * t6558
+            - ((t150 * t6494 - t38 * t151 - t31.0 * t36.1 * t143 * t6558
+                + t144 * t31.0 * t36.0 * t6558));
+        let t6738 = t6540 + t6546 + t6729 + t6732;
+        let t6739 = (t6540 + t6729 + t6732) - t6546;
+        let t6740 = t498 * t31.0 * t36.1 * t6558;
+        let t6741 = t6541 - t6508 - t6547 + t6578 - t6579 - t6740;
+        let t6742 = t6547 + (t6541 - t6508 + t6578 - t6579 - t6740);
+        let t6743 = t115 * t36.0 * t6733;
+        let t6744 = t115 * t36.1 * t6735;
+        let t6745 = t115 * t36.1 * t6733 - t491 * t36.0 * t6735;
+        let t6746 = t115 * t36.1 * t6738 + t491 * t36.0 * t6741;
+        let t6747 = t115 * t36.1 * t6741 - t115 * t36.0 * t6738;
+        let t6748 = t115 * t36.0 * t6734;
+        let t6749 = t115 * t36.1 * t6736;
+        let t6750 = t115 * t36.1 * t6734 - t491 * t36.0 * t6736;
+        let t6751 = t115 * t36.1 * t6739 + t491 * t36.0 * t6742;
+        let t6752 = t115 * t36.0 * t6739 - t115 * t36.1 * t6742;
+        let t6753 = t31.0 * t6745;
+        let t6754 = t491 * t31.0 * t6548 + t31.1 * t6746;
+        let t6755 = t115 * t31.1 * t6548 - t31.0 * t6746;
+        let t6756 = t26 * t6755;
+        let t6757 = t27 * t6747;
+        let t6758 = t30 * t6754;
+        let t6759 = t31.1 * t6745 - t58 * t6755;
+        let t6760 = t6743 + t6744 + t6756;
+        let t6761 = t31.0 * t6750;
+        let t6762 = t115 * t31.1 * t6737;
+        let t6763 = t26 * t31.0 * t6751;
+        (
+            t6675,
+            t6676,
+            t6677,
+            t6678,
+            t6679,
+            t6680,
+            t6681,
+            t6682,
+            t6683,
+            t6684,
+            t6685,
+            t6686,
+            t6687,
+            t6688,
+            t6689,
+            t6690,
+            t6691,
+            t6692,
+            t6693,
+            t6694,
+            t6695,
+            t6696,
+            t6697,
+            t6698,
+            t6699,
+            t6700,
+            t6701,
+            t6702,
+            t6703,
+            t6704,
+            t6705,
+            t6706,
+            t6707,
+            t6708,
+            t6709,
+            t6710,
+            t6711,
+            t6712,
+            t6713,
+            t6714,
+            t6715,
+            t6716,
+            t6717,
+            t6718,
+            t6719,
+            t6720,
+            t6721,
+            t6722,
+            t6723,
+            t6724,
+            t6725,
+            t6726,
+            t6727,
+            t6728,
+            t6729,
+            t6730,
+            t6731,
+            t6732,
+            t6733,
+            t6734,
+            t6735,
+            t6736,
+            t6737,
+            t6738,
+            t6739,
+            t6740,
+            t6741,
+            t6742,
+            t6743,
+            t6744,
+            t6745,
+            t6746,
+            t6747,
+            t6748,
+            t6749,
+            t6750,
+            t6751,
+            t6752,
+            t6753,
+            t6754,
+            t6755,
+            t6756,
+            t6757,
+            t6758,
+            t6759,
+            t6760,
+            t6761,
+            t6762,
+            t6763,
+        )
+    };
+    let (
+        t6764,
+        t6765,
+        t6766,
+        t6767,
+        t6768,
+        t6769,
+        t6770,
+        t6771,
+        t6772,
+        t6773,
+        t6774,
+        t6775,
+        t6776,
+        t6777,
+        t6778,
+        t6779,
+        t6780,
+        t6781,
+        t6782,
+        t6783,
+        t6784,
+        t6785,
+        t6786,
+        t6787,
+        t6788,
+        t6789,
+        t6790,
+        t6791,
+        t6792,
+        t6793,
+        t6794,
+        t6795,
+        t6796,
+        t6797,
+        t6798,
+        t6799,
+        t6800,
+        t6801,
+        t6802,
+        t6803,
+        t6804,
+        t6805,
+        t6806,
+        t6807,
+        t6808,
+        t6809,
+        t6810,
+        t6811,
+        t6812,
+        t6813,
+        t6814,
+        t6815,
+        t6816,
+        t6817,
+        t6818,
+        t6819,
+        t6820,
+        t6821,
+        t6822,
+        t6823,
+        t6824,
+        t6825,
+        t6826,
+        t6827,
+        t6828,
+        t6829,
+        t6830,
+        t6831,
+        t6832,
+        t6833,
+        t6834,
+        t6835,
+        t6836,
+        t6837,
+        t6838,
+        t6839,
+        t6840,
+        t6841,
+        t6842,
+        t6843,
+        t6844,
+        t6845,
+        t6846,
+        t6847,
+        t6848,
+        t6849,
+        t6850,
+        t6851,
+        t6852,
+    ) = {
+        let t6764 = t27 * t6752;
+        let t6765 = t30 * t31.1 * t6751;
+        let t6766 = t31.1 * t6750 - t491 * t31.0 * t6737 - t58 * t31.0 * t6751;
+        let t6767 = t6748 + t6749 + t6763;
+        let t6768 = t28.1 * t6759 - t28.0 * t6760;
+        let t6769 = t28.1 * t6754 + t28.0 * t6747;
+        let t6770 = t28.1 * t6747 - t28.0 * t6754;
+        let t6771 = t6753 - t6757 - t6758 + t26 * t6770;
+        let t6772 = t6756 - ((t28.0 * t6759 + t28.1 * t6760));
+        let t6773 = t28.1 * t6766 - t28.0 * t6767;
+        let t6774 = t28.1 * t31.1 * t6751 - t28.0 * t6752;
+        let t6775 = t28.0 * t31.1 * t6751 + t28.1 * t6752;
+        let t6776 = t6761 + t6762 - t6764 + t6765 + t26 * t6775;
+        let t6777 = t6763 - ((t28.0 * t6766 + t28.1 * t6767));
+        let t6778 = t25.1 * t6769 + t25.0 * t6755;
+        let t6779 = t25.1 * t6755 - t25.0 * t6769;
+        let t6780 = t25.1 * t6774 - t25.0 * t31.0 * t6751;
+        let t6781 = t25.0 * t6774 + t25.1 * t31.0 * t6751;
+        let t6782 = t22.0 * (t25.1 * t6768 - t25.0 * t6771 - t23 * t6779)
+            - t22.1 * t6772;
+        let t6783 = t22.1 * t6778 + t22.0 * t6770;
+        let t6784 = t22.0 * (t25.1 * t6773 - t25.0 * t6776 - t23 * t6781)
+            - t22.1 * t6777;
+        let t6785 = t22.1 * t6780 - t22.0 * t6775;
+        let t6786 = t6571;
+        let t6787 = t6574;
+        let t6788 = t791 * t44 - t6549 - t6551 + t6568 - t6569 - t6786;
+        let t6789 = t111 * t44 - t6551 - t6569 - ((t109 * t44 - t6549 + t6568 - t6786));
+        let t6790 = t499 * t43 - t6509 - t130 * t6559
+            - ((t6567 - t6509 - t117 * t43 - t6553));
+        let t6791 = t6550 - t6511 - t6573 - t6787;
+        let t6792 = t6511 + (t6550 - t6573 - t6787);
+        let t6793 = t115 * t40.1 * t6788 - t491 * t40.0 * t6554;
+        let t6794 = t491 * t40.0 * t6555 + t115 * t40.1 * t6791;
+        let t6795 = t115 * t40.0 * t6791 - t115 * t40.1 * t6555;
+        let t6796 = t5 * t6557 - ((t115 * t40.1 * t6554 + t115 * t40.0 * t6788));
+        let t6797 = t115 * t40.1 * t6789 - t491 * t40.0 * t6790;
+        let t6798 = t115 * t40.0 * t6789 + t115 * t40.1 * t6790;
+        let t6799 = t491 * t40.0 * t6556 + t115 * t40.1 * t6792;
+        let t6800 = t115 * t40.1 * t6556 - t115 * t40.0 * t6792;
+        let t6801 = t115
+            * (t487 * t44 - t114 * t43 - t107 * t6562 + t106 * t6561
+                - ((t125 * t43 - t113 * t44 - t391 * t6561 + t130 * t6562)))
+            + t39 * t6800;
+        let t6802 = t36.0 * t6793;
+        let t6803 = t39 * t36.1 * t6795;
+        let t6804 = t36.1 * t6793 - t395 * t36.0 * t6795;
+        let t6805 = t36.1 * t6794 - t491 * t36.0 * t6557;
+        let t6806 = t115 * t36.1 * t6557 + t36.0 * t6794;
+        let t6807 = t36.0 * t6797;
+        let t6808 = t36.1 * t6801;
+        let t6809 = t36.1 * t6797 - t36.0 * t6801;
+        let t6810 = t31.0 * t6804;
+        let t6811 = t31.1 * t6796;
+        let t6812 = t31.1 * t6805 + t31.0 * t6795;
+        let t6813 = t31.0 * t6805 - t31.1 * t6795;
+        let t6814 = t26 * t6813;
+        let t6815 = t27 * t6806;
+        let t6816 = t30 * t6812;
+        let t6817 = t31.1 * t6804 - t31.0 * t6796 - t58 * t6813;
+        let t6818 = t6802 + t6803 + t6814;
+        let t6819 = t31.0 * t6809;
+        let t6820 = t31.1 * t6798;
+        let t6821 = t31.0 * t6800 - t31.1 * t36.1 * t6799;
+        let t6822 = t31.0 * t36.1 * t6799 + t31.1 * t6800;
+        let t6823 = t26 * t6822;
+        let t6824 = t27 * t36.0 * t6799;
+        let t6825 = t30 * t6821;
+        let t6826 = t31.1 * t6809 + t31.0 * t6798 + t58 * t6822;
+        let t6827 = t6807 + t6808 - t6823;
+        let t6828 = t28.1 * t6817 - t28.0 * t6818;
+        let t6829 = t28.1 * t6812 - t28.0 * t6806;
+        let t6830 = t28.0 * t6812 + t28.1 * t6806;
+        let t6831 = t6810 + t6811 - t6815 + t6816 + t26 * t6830;
+        let t6832 = t6814 - ((t28.0 * t6817 + t28.1 * t6818));
+        let t6833 = t28.1 * t6826 - t28.0 * t6827;
+        let t6834 = t28.1 * t6821 + t28.0 * t36.0 * t6799;
+        let t6835 = t28.0 * t6821 - t28.1 * t36.0 * t6799;
+        let t6836 = t6819 - t6820 + t6824 + t6825 + t26 * t6835;
+        let t6837 = t6823 + (t28.0 * t6826 + t28.1 * t6827);
+        let t6838 = t25.1 * t6829 - t25.0 * t6813;
+        let t6839 = t25.0 * t6829 + t25.1 * t6813;
+        let t6840 = t25.1 * t6834 + t25.0 * t6822;
+        let t6841 = t25.0 * t6834 - t25.1 * t6822;
+        let t6842 = t22.0 * (t25.1 * t6828 - t25.0 * t6831 - t23 * t6839)
+            - t22.1 * t6832;
+        let t6843 = t22.1 * t6838 - t22.0 * t6830;
+        let t6844 = t22.0 * (t25.1 * t6833 - t25.0 * t6836 - t23 * t6841)
+            + t22.1 * t6837;
+        let t6845 = t22.1 * t6840 - t22.0 * t6835;
+        let t6846 = t8 * t31.1;
+        let t6847 = t100 * t31.0 * t36.1;
+        let t6848 = t3331 * t31.0 * t36.0;
+        let t6849 = t104 * t31.1;
+        let t6850 = (t98 * t31.1 + t99 * t31.0 * t36.0);
+        let t6851 = t487 * t31.0 * t36.0;
+        let t6852 = t482 * t46;
+        (
+            t6764,
+            t6765,
+            t6766,
+            t6767,
+            t6768,
+            t6769,
+            t6770,
+            t6771,
+            t6772,
+            t6773,
+            t6774,
+            t6775,
+            t6776,
+            t6777,
+            t6778,
+            t6779,
+            t6780,
+            t6781,
+            t6782,
+            t6783,
+            t6784,
+            t6785,
+            t6786,
+            t6787,
+            t6788,
+            t6789,
+            t6790,
+            t6791,
+            t6792,
+            t6793,
+            t6794,
+            t6795,
+            t6796,
+            t6797,
+            t6798,
+            t6799,
+            t6800,
+            t6801,
+            t6802,
+            t6803,
+            t6804,
+            t6805,
+            t6806,
+            t6807,
+            t6808,
+            t6809,
+            t6810,
+            t6811,
+            t6812,
+            t6813,
+            t6814,
+            t6815,
+            t6816,
+            t6817,
+            t6818,
+            t6819,
+            t6820,
+            t6821,
+            t6822,
+            t6823,
+            t6824,
+            t6825,
+            t6826,
+            t6827,
+            t6828,
+            t6829,
+            t6830,
+            t6831,
+            t6832,
+            t6833,
+            t6834,
+            t6835,
+            t6836,
+            t6837,
+            t6838,
+            t6839,
+            t6840,
+            t6841,
+            t6842,
+            t6843,
+            t6844,
+            t6845,
+            t6846,
+            t6847,
+            t6848,
+            t6849,
+            t6850,
+            t6851,
+            t6852,
+        )
+    };
+    let (
+        t6853,
+        t6854,
+        t6855,
+        t6856,
+        t6857,
+        t6858,
+        t6859,
+        t6860,
+        t6861,
+        t6862,
+        t6863,
+        t6864,
+        t6865,
+        t6866,
+        t6867,
+        t6868,
+        t6869,
+        t6870,
+        t6871,
+        t6872,
+        t6873,
+        t6874,
+        t6875,
+        t6876,
+        t6877,
+        t6878,
+        t6879,
+        t6880,
+        t6881,
+        t6882,
+        t6883,
+        t6884,
+        t6885,
+        t6886,
+        t6887,
+        t6888,
+        t6889,
+        t6890,
+        t6891,
+        t6892,
+        t6893,
+        t6894,
+        t6895,
+        t6896,
+        t6897,
+        t6898,
+        t6899,
+        t6900,
+        t6901,
+        t6902,
+        t6903,
+        t6904,
+        t6905,
+        t6906,
+        t6907,
+        t6908,
+        t6909,
+        t6910,
+        t6911,
+        t6912,
+        t6913,
+        t6914,
+        t6915,
+        t6916,
+        t6917,
+        t6918,
+        t6919,
+        t6920,
+        t6921,
+        t6922,
+        t6923,
+        t6924,
+        t6925,
+        t6926,
+        t6927,
+        t6928,
+        t6929,
+        t6930,
+        t6931,
+        t6932,
+        t6933,
+        t6934,
+        t6935,
+        t6936,
+        t6937,
+        t6938,
+        t6939,
+        t6940,
+        t6941,
+    ) = {
+        let t6853 = t106 * t31.0 * t36.0;
+        let t6854 = (t6852 - t130 * t31.0 * t36.0);
+        let t6855 = (t106 * t46 + t130 * t45);
+        let t6856 = t2644 - t2643 - t2645 + t2654;
+        let t6857 = t115 * (t2644 - t2643 - t2645 - t2651);
+        let t6858 = t115 * t54 * t6856;
+        let t6859 = t25.1 * t25.0 * t6856;
+        let t6860 = t115 * (t2657 - t2648 - t2651 - t2666 + t6857 + t6858);
+        let t6861 = (t2675 + t115 * t51 * (t2657 - t2666 + t2672 + t6857 + t6858));
+        let t6862 = t6860 - t6861;
+        let t6863 = t115 * t6862;
+        let t6864 = t491 * t22.1 * t2652;
+        let t6865 = t202;
+        let t6866 = t31.1 * t167;
+        let t6867 = t31.0 * t170;
+        let t6868 = t31.1 * t170;
+        let t6869 = t31.0 * t168;
+        let t6870 = t31.1 * t169;
+        let t6871 = t31.0 * t169;
+        let t6872 = t182 + t183 + t316;
+        let t6873 = t495 * t6872;
+        let t6874 = t31.0 * t36.0 * t146;
+        let t6875 = t31.0 * t36.1 * t149;
+        let t6876 = t31.0 * t36.0 * t149;
+        let t6877 = t31.0 * t36.1 * t147;
+        let t6878 = t31.0 * t36.1 * t145;
+        let t6879 = t31.0 * t36.0 * t145;
+        let t6880 = t31.0 * t36.0 * t148;
+        let t6881 = t31.1 * t151;
+        let t6882 = t31.1 * t150;
+        let t6883 = t31.0 * t36.1 * t148;
+        let t6884 = t31.1 * t143;
+        let t6885 = t160 * t31.1;
+        let t6886 = t31.0 * t36.1 * t143 - t160 * t31.0 * t36.0
+            - ((t144 * t31.0 * t36.0 - t31.0 * t36.1 * t143));
+        let t6887 = t497 * t45;
+        let t6888 = t482 * t45;
+        let t6889 = t114 * t31.0 * t36.0;
+        let t6890 = t107 * t31.0 * t36.0;
+        let t6891 = t119 * t46;
+        let t6892 = t6891 - t793 * t45 + t3473 * t31.0 * t36.0;
+        let t6893 = t6852 - t6854 + t6890;
+        let t6894 = t6890 - ((t6852 - t6854));
+        let t6895 = t106 * t45 - t107 * t46 - ((t130 * t46 - t391 * t45));
+        let t6896 = t27 * t36.1;
+        let t6897 = t30 * t31.1 * t36.1 - t27 * t36.0;
+        let t6898 = t58 * t31.1 * t36.0;
+        let t6899 = t6896 + t6898;
+        let t6900 = t39 * t31.1 - t6896 - t6898;
+        let t6901 = t39 * t31.0 * t36.0 - t58 * t31.0;
+        let t6902 = t40.1 * t6897 - t40.0 * t6901;
+        let t6903 = t40.1 * t6901 + t40.0 * t6897;
+        let t6904 = nalgebra::convert::<f64, T>(0.0059565_f64);
+        let t6905 = nalgebra::convert::<f64, T>(0.0039936_f64) * t31.0;
+        let t6906 = t479 * t6899;
+        let t6907 = t107 * t6900;
+        let t6908 = t108 * t6902;
+        let t6909 = t391 * t6900;
+        let t6910 = t109 * t45 + t112 * t46 + t6851 + t6907 + t482 * t6903;
+        let t6911 = t6908 - t112 * t45 - t110 * t46 - t125 * t31.0 * t36.0 - t6909;
+        let t6912 = t11 * t6902 - t6854;
+        let t6913 = t11 * t6903;
+        let t6914 = (t108 * t45 + t6853) + t6913;
+        let t6915 = t11 * t6900;
+        let t6916 = t40.1 * t6910;
+        let t6917 = t40.0 * t6911;
+        let t6918 = t40.1 * t6912;
+        let t6919 = t40.0 * t6914;
+        let t6920 = t40.0 * t6912 - t40.1 * t6914;
+        let t6921 = t6847 - t6848 + t6849 + t6905 - t6906 + t6916 - t6917;
+        let t6922 = t103 * t31.0 * t36.1 - t105 * t31.1 - t113 * t45 - t114 * t46
+            - t99 * t6897 + nalgebra::convert::<f64, T>(0.031334400000000005_f64) * t31.0
+            - t106 * t6903 - t130 * t6902 + t39 * t6920 - t3504 * t31.0 * t36.0;
+        let t6923 = t6850 + t10 * t6897 + t6918 + t6919;
+        let t6924 = (t99 * t31.0 * t36.1 + t480 * t31.1) + t6855 - t10 * t6899 + t6915;
+        let t6925 = t36.1 * t6921;
+        let t6926 = t36.0 * t6922;
+        let t6927 = t36.1 * t6923;
+        let t6928 = t36.0 * t6924;
+        let t6929 = nalgebra::convert::<f64, T>(0.020349099999999995_f64) * t31.0;
+        let t6930 = t6904 + t6846 + t6925 - t6926 - t6929;
+        let t6931 = t8 * t31.0 + t104 * t31.0 * t36.1 + t2753 * t31.0 * t36.0
+            - t97 * t6899 + t481 * t6897 - ((t40.0 * t6910 + t40.1 * t6911))
+            + t39 * (t6855 + t6915)
+            - nalgebra::convert::<f64, T>(0.01880202999999999_f64) * t31.1;
+        let t6932 = t6927 - t6928
+            + nalgebra::convert::<f64, T>(0.5206000000000001_f64) * t31.1;
+        let t6933 = (t481 * t31.0 * t36.1 - t480 * t31.0 * t36.0) + t6920
+            + nalgebra::convert::<f64, T>(1.135_f64) * t31.0;
+        let t6934 = nalgebra::convert::<f64, T>(0.15675_f64) + t91 * t31.0
+            - ((t36.0 * t6923 + t36.1 * t6924));
+        let t6935 = t31.1 * t6930;
+        let t6936 = t31.0 * t6930;
+        let t6937 = t31.1 * t6931;
+        let t6938 = t31.0 * t6931;
+        let t6939 = t31.1 * t6932;
+        let t6940 = t31.0 * t6933;
+        let t6941 = t31.0 * t6932 - t31.1 * t6933;
+        (
+            t6853,
+            t6854,
+            t6855,
+            t6856,
+            t6857,
+            t6858,
+            t6859,
+            t6860,
+            t6861,
+            t6862,
+            t6863,
+            t6864,
+            t6865,
+            t6866,
+            t6867,
+            t6868,
+            t6869,
+            t6870,
+            t6871,
+            t6872,
+            t6873,
+            t6874,
+            t6875,
+            t6876,
+            t6877,
+            t6878,
+            t6879,
+            t6880,
+            t6881,
+            t6882,
+            t6883,
+            t6884,
+            t6885,
+            t6886,
+            t6887,
+            t6888,
+            t6889,
+            t6890,
+            t6891,
+            t6892,
+            t6893,
+            t6894,
+            t6895,
+            t6896,
+            t6897,
+            t6898,
+            t6899,
+            t6900,
+            t6901,
+            t6902,
+            t6903,
+            t6904,
+            t6905,
+            t6906,
+            t6907,
+            t6908,
+            t6909,
+            t6910,
+            t6911,
+            t6912,
+            t6913,
+            t6914,
+            t6915,
+            t6916,
+            t6917,
+            t6918,
+            t6919,
+            t6920,
+            t6921,
+            t6922,
+            t6923,
+            t6924,
+            t6925,
+            t6926,
+            t6927,
+            t6928,
+            t6929,
+            t6930,
+            t6931,
+            t6932,
+            t6933,
+            t6934,
+            t6935,
+            t6936,
+            t6937,
+            t6938,
+            t6939,
+            t6940,
+            t6941,
+        )
+    };
+    let (
+        t6942,
+        t6943,
+        t6944,
+        t6945,
+        t6946,
+        t6947,
+        t6948,
+        t6949,
+        t6950,
+        t6951,
+        t6952,
+        t6953,
+        t6954,
+        t6955,
+        t6956,
+        t6957,
+        t6958,
+        t6959,
+        t6960,
+        t6961,
+        t6962,
+        t6963,
+        t6964,
+        t6965,
+        t6966,
+        t6967,
+        t6968,
+        t6969,
+        t6970,
+        t6971,
+        t6972,
+        t6973,
+        t6974,
+        t6975,
+        t6976,
+        t6977,
+        t6978,
+        t6979,
+        t6980,
+        t6981,
+        t6982,
+        t6983,
+        t6984,
+        t6985,
+        t6986,
+        t6987,
+        t6988,
+        t6989,
+        t6990,
+        t6991,
+        t6992,
+        t6993,
+        t6994,
+        t6995,
+        t6996,
+        t6997,
+        t6998,
+        t6999,
+        t7000,
+        t7001,
+        t7002,
+        t7003,
+        t7004,
+        t7005,
+        t7006,
+        t7007,
+        t7008,
+        t7009,
+        t7010,
+        t7011,
+        t7012,
+        t7013,
+        t7014,
+        t7015,
+        t7016,
+        t7017,
+        t7018,
+        t7019,
+        t7020,
+        t7021,
+        t7022,
+        t7023,
+        t7024,
+        t7025,
+        t7026,
+        t7027,
+        t7028,
+        t7029,
+        t7030,
+    ) = {
+        let t6942 = t6934;
+        let t6943 = (t9 * t31.0 + (t36.0 * t6921 + t36.1 * t6922)
+            + nalgebra::convert::<f64, T>(0.01958651_f64) * t31.1);
+        let t6944 = t58 * t6941;
+        let t6945 = t26 * t6941;
+        let t6946 = t26 * t6934;
+        let t6947 = t30 * (t6939 + t6940);
+        let t6948 = t6935 - t89 - t6938 - t6944;
+        let t6949 = t6943 - t90 + t6945;
+        let t6950 = t475 + t6939 + t6940;
+        let t6951 = t82 + t6942;
+        let t6952 = t28.1 * t6948;
+        let t6953 = t28.0 * t6949;
+        let t6954 = t28.1 * t6950;
+        let t6955 = t28.0 * t6950;
+        let t6956 = t28.1 * t6951;
+        let t6957 = t28.0 * t6951;
+        let t6958 = t6955 - t6956;
+        let t6959 = (t28.0 * t6948 + t28.1 * t6949);
+        let t6960 = t26 * t6958;
+        let t6961 = t6952 - t6953;
+        let t6962 = t87 + t6936 + t6937 + t6946 + t6947 + t6960;
+        let t6963 = t6954 + t6957;
+        let t6964 = t25.1 * t6961;
+        let t6965 = t25.0 * t6962;
+        let t6966 = t25.1 * t6963;
+        let t6967 = t25.0 * t6963;
+        let t6968 = t25.1 * t6941;
+        let t6969 = t25.0 * t6941;
+        let t6970 = t6967 + t6968;
+        let t6971 = t23 * t6970;
+        let t6972 = t6966 - t6969;
+        let t6973 = t22.1 * t6972;
+        let t6974 = t22.0 * t6958;
+        let t6975 = t6973 - t6974;
+        let t6976 = t21 * t6975;
+        let t6977 = t18 * t6970;
+        let t6978 = t2682 - t6970;
+        let t6979 = t2682 + t6967 + t6968;
+        let t6980 = t6973 - t304 - t305 - t6974;
+        let t6981 = t304 + t305 + t6975;
+        let t6982 = t115 * t22.0 * (t6859 - t2659 + t6945 - t6959)
+            + t115 * t22.1 * (t6964 - t2665 - t2670 - t6965 - t6971);
+        let t6983 = t115 * t22.1 * (t293 + t6958)
+            + t491 * t22.0 * (t6966 - t298 - t6969);
+        let t6984 = t115 * t22.0 * (t6859 - t2659 - ((t6945 - t6959)))
+            - t115 * t22.1 * (t2665 + t2670 + (t6964 - t6965 - t6971));
+        let t6985 = t115 * t22.1 * (t6955 - t293 - t6956)
+            + t491 * t22.0 * (t298 + t6972);
+        let t6986 = t294 - t2649 - t6962;
+        let t6987 = t87 + t294 - t2649 + t6936 + t6937 + t6946 + t6947 + t6960;
+        let t6988 = t6952 - t2650 - t6953;
+        let t6989 = t2650 + t6961;
+        let t6990 = t6954 - t290 - t291 + t6957;
+        let t6991 = t290 + t291 + t6963;
+        let t6992 = t491 * t25.1 * t6941 + t491 * t25.0 * t6990;
+        let t6993 = t115 * t25.1 * t6990 - t491 * t25.0 * t6941;
+        let t6994 = t115 * t25.1 * t6941 + t491 * t25.0 * t6991;
+        let t6995 = t115 * t25.0 * t6941 - t115 * t25.1 * t6991;
+        let t6996 = t6864
+            + t22.0 * (t115 * t25.1 * t6986 - t491 * t25.0 * t6988 - t23 * t6993);
+        let t6997 = t6864
+            + t22.0 * (t115 * t25.1 * t6987 + t491 * t25.0 * t6989 - t23 * t6995);
+        let t6998 = t6865 + t6949;
+        let t6999 = t6943 - t90 - t6865 + t6945;
+        let t7000 = t176 - nalgebra::convert::<f64, T>(0.004320894_f64) + t177 + t192
+            + t6935 - t6938 - t6944;
+        let t7001 = t176 - t89 + t177 + t192 - t6948;
+        let t7002 = t6951 - t288;
+        let t7003 = t82 + t288 + t6942;
+        let t7004 = t475 - t289 + t6939 + t6940;
+        let t7005 = t289 + t6950;
+        let t7006 = t115 * t28.1 * t6998 + t491 * t28.0 * t7000;
+        let t7007 = t115 * t28.1 * t7000 - t115 * t28.0 * t6998;
+        let t7008 = t115 * t28.1 * t7002 - t491 * t28.0 * t7004;
+        let t7009 = t115 * t28.0 * t7002 + t115 * t28.1 * t7004;
+        let t7010 = t115 * t28.1 * t6999 - t491 * t28.0 * t7001;
+        let t7011 = t115 * t28.0 * t6999 + t115 * t28.1 * t7001;
+        let t7012 = t491 * t28.0 * t7005 - t115 * t28.1 * t7003;
+        let t7013 = t115 * t28.0 * t7003 + t115 * t28.1 * t7005;
+        let t7014 = t22.1 * t7007
+            - t22.0 * (t25.1 * t7006 + t27 * t25.0 * t7009 + t23 * t25.0 * t7008);
+        let t7015 = t22.1 * t25.1 * t7008 - t22.0 * t7009;
+        let t7016 = t22.0 * (t25.1 * t7010 + t27 * t25.0 * t7013 - t23 * t25.0 * t7012)
+            + t22.1 * t7011;
+        let t7017 = t22.1 * t25.1 * t7012 + t22.0 * t7013;
+        let t7018 = t30 * t31.1 * t166;
+        let t7019 = t58 * t31.0 * t166;
+        let t7020 = t27 * t165;
+        let t7021 = t6931;
+        let t7022 = t6866 - t358 - t6867 + t6870 - t7018 - t7021;
+        let t7023 = t6870 - t358 - ((t6866 - t6867 - t7018 - t7021));
+        let t7024 = t6904 + t6846 + t6868 - t6869 - t6871 + t6925 - t6926 - t6929 + t7019
+            - t7020;
+        let t7025 = t6871 + t7020
+            + (t6904 + t6846 + t6868 - t6869 + t6925 - t6926 - t6929 + t7019);
+        let t7026 = t31.0 * t166 - t187 * t31.0 + t6933;
+        let t7027 = t31.1 * t166 + t6927 - t6928
+            - nalgebra::convert::<f64, T>(1.4493200000000002_f64) * t31.1;
+        let t7028 = t115 * t31.0 * t7022;
+        let t7029 = t115 * t31.1 * t7024;
+        let t7030 = t115 * t31.1 * t7026 - t491 * t31.0 * t7027;
+        (
+            t6942,
+            t6943,
+            t6944,
+            t6945,
+            t6946,
+            t6947,
+            t6948,
+            t6949,
+            t6950,
+            t6951,
+            t6952,
+            t6953,
+            t6954,
+            t6955,
+            t6956,
+            t6957,
+            t6958,
+            t6959,
+            t6960,
+            t6961,
+            t6962,
+            t6963,
+            t6964,
+            t6965,
+            t6966,
+            t6967,
+            t6968,
+            t6969,
+            t6970,
+            t6971,
+            t6972,
+            t6973,
+            t6974,
+            t6975,
+            t6976,
+            t6977,
+            t6978,
+            t6979,
+            t6980,
+            t6981,
+            t6982,
+            t6983,
+            t6984,
+            t6985,
+            t6986,
+            t6987,
+            t6988,
+            t6989,
+            t6990,
+            t6991,
+            t6992,
+            t6993,
+            t6994,
+            t6995,
+            t6996,
+            t6997,
+            t6998,
+            t6999,
+            t7000,
+            t7001,
+            t7002,
+            t7003,
+            t7004,
+            t7005,
+            t7006,
+            t7007,
+            t7008,
+            t7009,
+            t7010,
+            t7011,
+            t7012,
+            t7013,
+            t7014,
+            t7015,
+            t7016,
+            t7017,
+            t7018,
+            t7019,
+            t7020,
+            t7021,
+            t7022,
+            t7023,
+            t7024,
+            t7025,
+            t7026,
+            t7027,
+            t7028,
+            t7029,
+            t7030,
+        )
+    };
+    let (
+        t7031,
+        t7032,
+        t7033,
+        t7034,
+        t7035,
+        t7036,
+        t7037,
+        t7038,
+        t7039,
+        t7040,
+        t7041,
+        t7042,
+        t7043,
+        t7044,
+        t7045,
+        t7046,
+        t7047,
+        t7048,
+        t7049,
+        t7050,
+        t7051,
+        t7052,
+        t7053,
+        t7054,
+        t7055,
+        t7056,
+        t7057,
+        t7058,
+        t7059,
+        t7060,
+        t7061,
+        t7062,
+        t7063,
+        t7064,
+        t7065,
+        t7066,
+        t7067,
+        t7068,
+        t7069,
+        t7070,
+        t7071,
+        t7072,
+        t7073,
+        t7074,
+        t7075,
+        t7076,
+        t7077,
+        t7078,
+        t7079,
+        t7080,
+        t7081,
+        t7082,
+        t7083,
+        t7084,
+        t7085,
+        t7086,
+        t7087,
+        t7088,
+        t7089,
+        t7090,
+        t7091,
+        t7092,
+        t7093,
+        t7094,
+        t7095,
+        t7096,
+        t7097,
+        t7098,
+        t7099,
+        t7100,
+        t7101,
+        t7102,
+        t7103,
+        t7104,
+        t7105,
+        t7106,
+        t7107,
+        t7108,
+        t7109,
+        t7110,
+        t7111,
+        t7112,
+        t7113,
+        t7114,
+        t7115,
+        t7116,
+        t7117,
+        t7118,
+        t7119,
+    ) = {
+        let t7031 = t115 * t31.0 * t7026 + t115 * t31.1 * t7027;
+        let t7032 = t30 * t7030;
+        let t7033 = t115 * t31.1 * t7022 - t491 * t31.0 * t7024 - t58 * t7031;
+        let t7034 = t115 * t31.0 * t7023;
+        let t7035 = t115 * t31.1 * t7025;
+        let t7036 = t115 * t31.0 * t7027 - t491 * t31.1 * t7026;
+        let t7037 = t491 * t31.0 * t7026 + t491 * t31.1 * t7027;
+        let t7038 = t26 * t7037;
+        let t7039 = t30 * t7036;
+        let t7040 = t115 * t31.1 * t7023 + t491 * t31.0 * t7025 + t58 * t7037;
+        let t7041 = t491
+            * (t31.0 * t172 + t31.1 * t171 - t58 * t31.0 * t165 + t30 * t31.1 * t161
+                - ((t30 * t31.0 * t165 - t178 - t179 - t58 * t31.1 * t161))) + t7038;
+        let t7042 = t28.1 * t7033 - t27 * t28.0 * t7031;
+        let t7043 = t115 * t28.0 * t6872 + t28.1 * t7030;
+        let t7044 = t28.0 * t7030 - t491 * t28.1 * t6872;
+        let t7045 = t6873 + t7028 + t7029 + t7032 + t26 * t7044;
+        let t7046 = t26 * t7031 - ((t28.0 * t7033 + t26 * t28.1 * t7031));
+        let t7047 = t28.1 * t7040 + t28.0 * t7041;
+        let t7048 = t7034 - t7035 + t7039 + t26 * t28.0 * t7036;
+        let t7049 = t7038 + (t28.0 * t7040 - t28.1 * t7041);
+        let t7050 = t25.1 * t7043 - t25.0 * t7031;
+        let t7051 = t25.0 * t7043 + t25.1 * t7031;
+        let t7052 = t25.1 * t28.1 * t7036 + t25.0 * t7037;
+        let t7053 = t25.0 * t28.1 * t7036 - t25.1 * t7037;
+        let t7054 = t22.0 * (t25.1 * t7042 - t25.0 * t7045 - t23 * t7051)
+            - t22.1 * t7046;
+        let t7055 = t22.1 * t7050 - t22.0 * t7044;
+        let t7056 = t22.0 * (t25.1 * t7047 - t25.0 * t7048 - t23 * t7053)
+            + t22.1 * t7049;
+        let t7057 = t22.1 * t7052 - t22.0 * t28.0 * t7036;
+        let t7058 = t145 * t6897;
+        let t7059 = t145 * t6899;
+        let t7060 = t142 * t6899;
+        let t7061 = t30 * t31.0 * t143;
+        let t7062 = t6922;
+        let t7063 = t6924;
+        let t7064 = t6881 - t6874 - t6875 - t6880 - t7058 + t7061 - t7062;
+        let t7065 = t6881 - t6880 + t7061 + (t6874 + t6875 + t7058 + t7062);
+        let t7066 = t6847 - t6848 + t6849 - t6876 - t6877 + t6882 - t6883 - t6906 + t6916
+            - t6917 + t7059 + nalgebra::convert::<f64, T>(0.06378624_f64) * t31.0;
+        let t7067 = t6882 - t6883
+            + nalgebra::convert::<f64, T>(0.059792639999999994_f64) * t31.0
+            - ((t6847 - t6848 + t6849 - t6876 - t6877 + t6905 - t6906 + t6916 - t6917
+                + t7059));
+        let t7068 = t31.0 * t36.0 * t150 - t31.0 * t36.1 * t151 + t143 * t6897
+            - t144 * t6899
+            - ((t31.0 * t36.1 * t151 - t31.0 * t36.0 * t150 - t143 * t6897
+                + t160 * t6899));
+        let t7069 = t6878 - t6884 - t7060 - t7063;
+        let t7070 = t6884 + (t6878 - t7060 - t7063);
+        let t7071 = t498 * t6897;
+        let t7072 = t6850 - t6879 - t6885 + t6918 + t6919 - t7071;
+        let t7073 = t6885 + (t6850 - t6879 + t6918 + t6919 - t7071);
+        let t7074 = t115 * t36.0 * t7064;
+        let t7075 = t115 * t36.1 * t7066;
+        let t7076 = t115 * t36.1 * t7064 - t491 * t36.0 * t7066;
+        let t7077 = t115 * t36.1 * t7069 - t491 * t36.0 * t7072;
+        let t7078 = t115 * t36.0 * t7069 + t115 * t36.1 * t7072;
+        let t7079 = t115 * t36.0 * t7065;
+        let t7080 = t115 * t36.1 * t7067;
+        let t7081 = t115 * t36.1 * t7065 - t491 * t36.0 * t7067;
+        let t7082 = t491 * t36.0 * t7073 - t115 * t36.1 * t7070;
+        let t7083 = t115 * t36.0 * t7070 + t115 * t36.1 * t7073;
+        let t7084 = t31.0 * t7076;
+        let t7085 = t31.1 * t7077 - t491 * t31.0 * t6886;
+        let t7086 = t115 * t31.1 * t6886 + t31.0 * t7077;
+        let t7087 = t26 * t7086;
+        let t7088 = t27 * t7078;
+        let t7089 = t30 * t7085;
+        let t7090 = t31.1 * t7076 - t58 * t7086;
+        let t7091 = t7074 + t7075 + t7087;
+        let t7092 = t31.0 * t7081;
+        let t7093 = t115 * t31.1 * t7068;
+        let t7094 = t26 * t31.0 * t7082;
+        let t7095 = t27 * t7083;
+        let t7096 = t30 * t31.1 * t7082;
+        let t7097 = t31.1 * t7081 - t491 * t31.0 * t7068 - t58 * t31.0 * t7082;
+        let t7098 = t7079 + t7080 + t7094;
+        let t7099 = t28.1 * t7090 - t28.0 * t7091;
+        let t7100 = t28.1 * t7085 - t28.0 * t7078;
+        let t7101 = t28.0 * t7085 + t28.1 * t7078;
+        let t7102 = t7084 - t7088 + t7089 + t26 * t7101;
+        let t7103 = t7087 - ((t28.0 * t7090 + t28.1 * t7091));
+        let t7104 = t28.1 * t7097 - t28.0 * t7098;
+        let t7105 = t28.1 * t31.1 * t7082 + t28.0 * t7083;
+        let t7106 = t28.0 * t31.1 * t7082 - t28.1 * t7083;
+        let t7107 = t7092 + t7093 + t7095 + t7096 + t26 * t7106;
+        let t7108 = t7094 - ((t28.0 * t7097 + t28.1 * t7098));
+        let t7109 = t25.1 * t7100 - t25.0 * t7086;
+        let t7110 = t25.0 * t7100 + t25.1 * t7086;
+        let t7111 = t25.1 * t7105 - t25.0 * t31.0 * t7082;
+        let t7112 = t25.0 * t7105 + t25.1 * t31.0 * t7082;
+        let t7113 = t22.0 * (t25.1 * t7099 - t25.0 * t7102 - t23 * t7110)
+            - t22.1 * t7103;
+        let t7114 = t22.1 * t7109 - t22.0 * t7101;
+        let t7115 = t22.0 * (t25.1 * t7104 - t25.0 * t7107 - t23 * t7112)
+            - t22.1 * t7108;
+        let t7116 = t22.1 * t7111 - t22.0 * t7106;
+        let t7117 = t6911;
+        let t7118 = t6914;
+        let t7119 = t6887 + t6889 - t791 * t46 + t6908 - t6909 - t7117;
+        (
+            t7031,
+            t7032,
+            t7033,
+            t7034,
+            t7035,
+            t7036,
+            t7037,
+            t7038,
+            t7039,
+            t7040,
+            t7041,
+            t7042,
+            t7043,
+            t7044,
+            t7045,
+            t7046,
+            t7047,
+            t7048,
+            t7049,
+            t7050,
+            t7051,
+            t7052,
+            t7053,
+            t7054,
+            t7055,
+            t7056,
+            t7057,
+            t7058,
+            t7059,
+            t7060,
+            t7061,
+            t7062,
+            t7063,
+            t7064,
+            t7065,
+            t7066,
+            t7067,
+            t7068,
+            t7069,
+            t7070,
+            t7071,
+            t7072,
+            t7073,
+            t7074,
+            t7075,
+            t7076,
+            t7077,
+            t7078,
+            t7079,
+            t7080,
+            t7081,
+            t7082,
+            t7083,
+            t7084,
+            t7085,
+            t7086,
+            t7087,
+            t7088,
+            t7089,
+            t7090,
+            t7091,
+            t7092,
+            t7093,
+            t7094,
+            t7095,
+            t7096,
+            t7097,
+            t7098,
+            t7099,
+            t7100,
+            t7101,
+            t7102,
+            t7103,
+            t7104,
+            t7105,
+            t7106,
+            t7107,
+            t7108,
+            t7109,
+            t7110,
+            t7111,
+            t7112,
+            t7113,
+            t7114,
+            t7115,
+            t7116,
+            t7117,
+            t7118,
+            t7119,
+        )
+    };
+    let (
+        t7120,
+        t7121,
+        t7122,
+        t7123,
+        t7124,
+        t7125,
+        t7126,
+        t7127,
+        t7128,
+        t7129,
+        t7130,
+        t7131,
+        t7132,
+        t7133,
+        t7134,
+        t7135,
+        t7136,
+        t7137,
+        t7138,
+        t7139,
+        t7140,
+        t7141,
+        t7142,
+        t7143,
+        t7144,
+        t7145,
+        t7146,
+        t7147,
+        t7148,
+        t7149,
+        t7150,
+        t7151,
+        t7152,
+        t7153,
+        t7154,
+        t7155,
+        t7156,
+        t7157,
+        t7158,
+        t7159,
+        t7160,
+        t7161,
+        t7162,
+        t7163,
+        t7164,
+        t7165,
+        t7166,
+        t7167,
+        t7168,
+        t7169,
+        t7170,
+        t7171,
+        t7172,
+        t7173,
+        t7174,
+        t7175,
+        t7176,
+        t7177,
+        t7178,
+        t7179,
+        t7180,
+        t7181,
+        t7182,
+        t7183,
+        t7184,
+        t7185,
+        t7186,
+        t7187,
+        t7188,
+        t7189,
+        t7190,
+        t7191,
+        t7192,
+        t7193,
+        t7194,
+        t7195,
+        t7196,
+        t7197,
+        t7198,
+        t7199,
+        t7200,
+        t7201,
+        t7202,
+        t7203,
+        t7204,
+        t7205,
+        t7206,
+        t7207,
+        t7208,
+    ) = {
+        let t7120 = t6889 - t111 * t46 - t6909 - ((t6887 - t109 * t46 + t6908 - t7117));
+        let t7121 = t6851 - t499 * t45 - t130 * t6900
+            - ((t6851 + t117 * t45 + t6891 + t6907));
+        let t7122 = t6853 - t6888 - t6913 + t7118;
+        let t7123 = t6853 - ((t7118 - t6888 - t6913));
+        let t7124 = t115 * t40.1 * t7119 - t491 * t40.0 * t6892;
+        let t7125 = t115 * t40.1 * t7122 - t491 * t40.0 * t6893;
+        let t7126 = t115 * t40.1 * t6893 + t115 * t40.0 * t7122;
+        let t7127 = t5 * t6895 - ((t115 * t40.1 * t6892 + t115 * t40.0 * t7119));
+        let t7128 = t115 * t40.1 * t7120 - t491 * t40.0 * t7121;
+        let t7129 = t115 * t40.0 * t7120 + t115 * t40.1 * t7121;
+        let t7130 = t115 * t40.1 * t7123 - t491 * t40.0 * t6894;
+        let t7131 = t115 * t40.1 * t6894 + t115 * t40.0 * t7123;
+        let t7132 = t115
+            * (t114 * t45 - t487 * t46 - t107 * t6903 + t106 * t6902
+                - ((t113 * t46 - t125 * t45 - t391 * t6902 + t130 * t6903)))
+            + t39 * t7131;
+        let t7133 = t36.0 * t7124;
+        let t7134 = t39 * t36.1 * t7126;
+        let t7135 = t36.1 * t7124 - t395 * t36.0 * t7126;
+        let t7136 = t36.1 * t7125 - t491 * t36.0 * t6895;
+        let t7137 = t115 * t36.1 * t6895 + t36.0 * t7125;
+        let t7138 = t36.0 * t7128;
+        let t7139 = t36.1 * t7132;
+        let t7140 = t36.1 * t7128 - t36.0 * t7132;
+        let t7141 = t31.0 * t7135;
+        let t7142 = t31.1 * t7127;
+        let t7143 = t31.1 * t7136 + t31.0 * t7126;
+        let t7144 = t31.0 * t7136 - t31.1 * t7126;
+        let t7145 = t26 * t7144;
+        let t7146 = t27 * t7137;
+        let t7147 = t30 * t7143;
+        let t7148 = t31.1 * t7135 - t31.0 * t7127 - t58 * t7144;
+        let t7149 = t7133 + t7134 + t7145;
+        let t7150 = t31.0 * t7140;
+        let t7151 = t31.1 * t7129;
+        let t7152 = t31.1 * t36.1 * t7130 + t31.0 * t7131;
+        let t7153 = t31.0 * t36.1 * t7130 - t31.1 * t7131;
+        let t7154 = t26 * t7153;
+        let t7155 = t27 * t36.0 * t7130;
+        let t7156 = t30 * t7152;
+        let t7157 = t31.1 * t7140 + t31.0 * t7129 - t58 * t7153;
+        let t7158 = t7138 + t7139 + t7154;
+        let t7159 = t28.1 * t7148 - t28.0 * t7149;
+        let t7160 = t28.1 * t7143 - t28.0 * t7137;
+        let t7161 = t28.0 * t7143 + t28.1 * t7137;
+        let t7162 = t7141 + t7142 - t7146 + t7147 + t26 * t7161;
+        let t7163 = t7145 - ((t28.0 * t7148 + t28.1 * t7149));
+        let t7164 = t28.1 * t7157 - t28.0 * t7158;
+        let t7165 = t28.1 * t7152 - t28.0 * t36.0 * t7130;
+        let t7166 = t28.0 * t7152 + t28.1 * t36.0 * t7130;
+        let t7167 = t7150 - t7151 - t7155 + t7156 + t26 * t7166;
+        let t7168 = t7154 - ((t28.0 * t7157 + t28.1 * t7158));
+        let t7169 = t25.1 * t7160 - t25.0 * t7144;
+        let t7170 = t25.0 * t7160 + t25.1 * t7144;
+        let t7171 = t25.1 * t7165 - t25.0 * t7153;
+        let t7172 = t25.0 * t7165 + t25.1 * t7153;
+        let t7173 = t22.0 * (t25.1 * t7159 - t25.0 * t7162 - t23 * t7170)
+            - t22.1 * t7163;
+        let t7174 = t22.1 * t7169 - t22.0 * t7161;
+        let t7175 = t22.0 * (t25.1 * t7164 - t25.0 * t7167 - t23 * t7172)
+            - t22.1 * t7168;
+        let t7176 = t22.1 * t7171 - t22.0 * t7166;
+        let t7177 = nalgebra::convert::<f64, T>(0.002234874_f64) * t36.0;
+        let t7178 = t3331 * t36.1;
+        let t7179 = t2751 * t36.0;
+        let t7180 = t2753 * t36.1;
+        let t7181 = t479 * t36.1;
+        let t7182 = (t480 * t36.1 + t98 * t36.0);
+        let t7183 = t487 * t36.1;
+        let t7184 = t482 * t36.0 * t40.0;
+        let t7185 = t106 * t36.1;
+        let t7186 = t106 * t36.0 * t40.0 + t107 * t36.0 * t40.1;
+        let t7187 = (t130 * t36.1 + t7184);
+        let t7188 = t318 - t3206 + t3207 - t3208;
+        let t7189 = t3203 - t3202 - t3204 - t3216;
+        let t7190 = t115 * (t3203 - t3202 - t3204 + t3211);
+        let t7191 = t115 * t57 * t7189;
+        let t7192 = t3222 + t28.0 * t7188;
+        let t7193 = (t3219 + t7191);
+        let t7194 = (t28.1 * t28.0 * t7189 - t3221);
+        let t7195 = t7192;
+        let t7196 = t7190 - t3228 - t7193;
+        let t7197 = t28.1 * t7188 - t317 - t3223;
+        let t7198 = t325 + t7194;
+        let t7199 = t3219 + t7190 + t7191 - ((t3211 - t3210 - t3228));
+        let t7200 = t115 * (t3211 - t3210 + t3219 - t3228 + t7190 + t7191);
+        let t7201 = t115 * t54 * t7199;
+        let t7202 = t154 * t25.1 * t25.0 * t7197;
+        let t7203 = t25.1 * t25.0 * t7199;
+        let t7204 = t54 * t7197;
+        let t7205 = (t25.0 * t7198 + t25.1 * t7192);
+        let t7206 = t115 * (t3241 - t3228 + t7190 - t7193 + t7200 + t7201 - t7202);
+        let t7207 = (t115 * t51 * (t3241 + t7200 + t7201 - t7202 - t7196)
+            + t154 * t22.1 * t22.0 * (t335 + (t25.0 * t7192 - t25.1 * t7198)));
+        let t7208 = t7206 - t7207;
+        (
+            t7120,
+            t7121,
+            t7122,
+            t7123,
+            t7124,
+            t7125,
+            t7126,
+            t7127,
+            t7128,
+            t7129,
+            t7130,
+            t7131,
+            t7132,
+            t7133,
+            t7134,
+            t7135,
+            t7136,
+            t7137,
+            t7138,
+            t7139,
+            t7140,
+            t7141,
+            t7142,
+            t7143,
+            t7144,
+            t7145,
+            t7146,
+            t7147,
+            t7148,
+            t7149,
+            t7150,
+            t7151,
+            t7152,
+            t7153,
+            t7154,
+            t7155,
+            t7156,
+            t7157,
+            t7158,
+            t7159,
+            t7160,
+            t7161,
+            t7162,
+            t7163,
+            t7164,
+            t7165,
+            t7166,
+            t7167,
+            t7168,
+            t7169,
+            t7170,
+            t7171,
+            t7172,
+            t7173,
+            t7174,
+            t7175,
+            t7176,
+            t7177,
+            t7178,
+            t7179,
+            t7180,
+            t7181,
+            t7182,
+            t7183,
+            t7184,
+            t7185,
+            t7186,
+            t7187,
+            t7188,
+            t7189,
+            t7190,
+            t7191,
+            t7192,
+            t7193,
+            t7194,
+            t7195,
+            t7196,
+            t7197,
+            t7198,
+            t7199,
+            t7200,
+            t7201,
+            t7202,
+            t7203,
+            t7204,
+            t7205,
+            t7206,
+            t7207,
+            t7208,
+        )
+    };
+    let (
+        t7209,
+        t7210,
+        t7211,
+        t7212,
+        t7213,
+        t7214,
+        t7215,
+        t7216,
+        t7217,
+        t7218,
+        t7219,
+        t7220,
+        t7221,
+        t7222,
+        t7223,
+        t7224,
+        t7225,
+        t7226,
+        t7227,
+        t7228,
+        t7229,
+        t7230,
+        t7231,
+        t7232,
+        t7233,
+        t7234,
+        t7235,
+        t7236,
+        t7237,
+        t7238,
+        t7239,
+        t7240,
+        t7241,
+        t7242,
+        t7243,
+        t7244,
+        t7245,
+        t7246,
+        t7247,
+        t7248,
+        t7249,
+        t7250,
+        t7251,
+        t7252,
+        t7253,
+        t7254,
+        t7255,
+        t7256,
+        t7257,
+        t7258,
+        t7259,
+        t7260,
+        t7261,
+        t7262,
+        t7263,
+        t7264,
+        t7265,
+        t7266,
+        t7267,
+        t7268,
+        t7269,
+        t7270,
+        t7271,
+        t7272,
+        t7273,
+        t7274,
+        t7275,
+        t7276,
+        t7277,
+        t7278,
+        t7279,
+        t7280,
+        t7281,
+        t7282,
+        t7283,
+        t7284,
+        t7285,
+        t7286,
+        t7287,
+        t7288,
+        t7289,
+        t7290,
+        t7291,
+        t7292,
+        t7293,
+        t7294,
+        t7295,
+        t7296,
+        t7297,
+    ) = {
+        let t7209 = t333;
+        let t7210 = t115 * t7208;
+        let t7211 = t184;
+        let t7212 = t491 * t22.1 * t7196;
+        let t7213 = t115 * t3212;
+        let t7214 = t172;
+        let t7215 = t36.1 * t146;
+        let t7216 = t36.0 * t149;
+        let t7217 = t36.1 * t149;
+        let t7218 = t36.0 * t147;
+        let t7219 = t36.1 * t148;
+        let t7220 = t36.0 * t148;
+        let t7221 = t163 + t348 + t349;
+        let t7222 = t112 * t36.0 * t40.1;
+        let t7223 = t108 * t36.0 * t40.1;
+        let t7224 = t114 * t36.1;
+        let t7225 = t107 * t36.1;
+        let t7226 = t119 * t36.0 * t40.0;
+        let t7227 = nalgebra::convert::<f64, T>(0.004667775999999995_f64);
+        let t7228 = t7227 * t36.0 * t40.1 - t7226 + t3473 * t36.1;
+        let t7229 = t7187 - t7184 + t7225;
+        let t7230 = t7225 - ((t7187 - t7184));
+        let t7231 = t107 * t36.0 * t40.0
+            - ((t106 * t36.0 * t40.1 - t130 * t36.0 * t40.0)) - t391 * t36.0 * t40.1;
+        let t7232 = t140 * t36.1 * t40.0;
+        let t7233 = nalgebra::convert::<f64, T>(0.0007376490792468476_f64);
+        let t7234 = nalgebra::convert::<f64, T>(0.00035572907924684763_f64);
+        let t7235 = t7183 - t4080 * t36.0 * t40.1 - t112 * t36.0 * t40.0
+            + nalgebra::convert::<f64, T>(0.014617679999999997_f64) * t36.1 * t40.1;
+        let t7236 = t497 * t36.0 * t40.1 + t110 * t36.0 * t40.0 - t125 * t36.1 - t7232;
+        let t7237 = nalgebra::convert::<f64, T>(0.14343999999999998_f64);
+        let t7238 = t7187 - t7237 * t36.1 * t40.0;
+        let t7239 = t7237 * t36.1 * t40.1;
+        let t7240 = (t7185 - t482 * t36.0 * t40.1) + t7239;
+        let t7241 = t40.1 * t7235;
+        let t7242 = t40.0 * t7236;
+        let t7243 = t40.1 * t7238;
+        let t7244 = t40.0 * t7240;
+        let t7245 = t40.0 * t7238 - t40.1 * t7240;
+        let t7246 = t7245;
+        let t7247 = (t40.0 * t7235 + t40.1 * t7236);
+        let t7248 = t395 * t7186;
+        let t7249 = t7241 - t7177 - t7178 - t7242;
+        let t7250 = t487 * t36.0 * t40.1 - t3331 * t36.0 + t114 * t36.0 * t40.0
+            - t7233 * t36.1 * t40.1 + t7234 * t36.1 * t40.0 + t39 * t7245
+            - t3504 * t36.1;
+        let t7251 = t7181 + t7243 + t7244;
+        let t7252 = t99 * t36.0 + t7186;
+        let t7253 = t36.1 * t7249;
+        let t7254 = t36.0 * t7250;
+        let t7255 = t36.1 * t7251;
+        let t7256 = t36.0 * t7252;
+        let t7257 = t36.0 * t7251 - t36.1 * t7252;
+        let t7258 = t7253 - t9 - t7254;
+        let t7259 = t96 - t7179 + t7180 - t7247 - t7248;
+        let t7260 = t7255 - t476 + t7256;
+        let t7261 = t7182 - t7246;
+        let t7262 = t31.1 * t7258;
+        let t7263 = t31.0 * t7258;
+        let t7264 = t31.1 * t7259;
+        let t7265 = t31.0 * t7259;
+        let t7266 = t31.1 * t7260;
+        let t7267 = t31.0 * t7260;
+        let t7268 = t31.1 * t7261;
+        let t7269 = t31.0 * t7261;
+        let t7270 = t7266 - t7269;
+        let t7271 = t7267 + t7268;
+        let t7272 = (t95 - ((t36.0 * t7249 + t36.1 * t7250)));
+        let t7273 = t58 * t7271;
+        let t7274 = t26 * t7271;
+        let t7275 = t27 * t7257;
+        let t7276 = t30 * t7270;
+        let t7277 = t7262 - t7265 - t7273;
+        let t7278 = t7274 - t7272;
+        let t7279 = t28.1 * t7277;
+        let t7280 = t28.0 * t7278;
+        let t7281 = t28.1 * t7270;
+        let t7282 = t28.0 * t7270;
+        let t7283 = t28.1 * t7257;
+        let t7284 = t28.0 * t7257;
+        let t7285 = t7282 + t7283;
+        let t7286 = (t28.0 * t7277 + t28.1 * t7278);
+        let t7287 = t26 * t7285;
+        let t7288 = t7279 - t7280;
+        let t7289 = t7263 + t7264 - t7275 + t7276 + t7287;
+        let t7290 = t7281 - t7284;
+        let t7291 = t25.1 * t7288;
+        let t7292 = t25.0 * t7289;
+        let t7293 = t25.1 * t7290;
+        let t7294 = t25.0 * t7290;
+        let t7295 = t25.1 * t7271;
+        let t7296 = t25.0 * t7271;
+        let t7297 = t7294 + t7295;
+        (
+            t7209,
+            t7210,
+            t7211,
+            t7212,
+            t7213,
+            t7214,
+            t7215,
+            t7216,
+            t7217,
+            t7218,
+            t7219,
+            t7220,
+            t7221,
+            t7222,
+            t7223,
+            t7224,
+            t7225,
+            t7226,
+            t7227,
+            t7228,
+            t7229,
+            t7230,
+            t7231,
+            t7232,
+            t7233,
+            t7234,
+            t7235,
+            t7236,
+            t7237,
+            t7238,
+            t7239,
+            t7240,
+            t7241,
+            t7242,
+            t7243,
+            t7244,
+            t7245,
+            t7246,
+            t7247,
+            t7248,
+            t7249,
+            t7250,
+            t7251,
+            t7252,
+            t7253,
+            t7254,
+            t7255,
+            t7256,
+            t7257,
+            t7258,
+            t7259,
+            t7260,
+            t7261,
+            t7262,
+            t7263,
+            t7264,
+            t7265,
+            t7266,
+            t7267,
+            t7268,
+            t7269,
+            t7270,
+            t7271,
+            t7272,
+            t7273,
+            t7274,
+            t7275,
+            t7276,
+            t7277,
+            t7278,
+            t7279,
+            t7280,
+            t7281,
+            t7282,
+            t7283,
+            t7284,
+            t7285,
+            t7286,
+            t7287,
+            t7288,
+            t7289,
+            t7290,
+            t7291,
+            t7292,
+            t7293,
+            t7294,
+            t7295,
+            t7296,
+            t7297,
+        )
+    };
+    let (
+        t7298,
+        t7299,
+        t7300,
+        t7301,
+        t7302,
+        t7303,
+        t7304,
+        t7305,
+        t7306,
+        t7307,
+        t7308,
+        t7309,
+        t7310,
+        t7311,
+        t7312,
+        t7313,
+        t7314,
+        t7315,
+        t7316,
+        t7317,
+        t7318,
+        t7319,
+        t7320,
+        t7321,
+        t7322,
+        t7323,
+        t7324,
+        t7325,
+        t7326,
+        t7327,
+        t7328,
+        t7329,
+        t7330,
+        t7331,
+        t7332,
+        t7333,
+        t7334,
+        t7335,
+        t7336,
+        t7337,
+        t7338,
+        t7339,
+        t7340,
+        t7341,
+        t7342,
+        t7343,
+        t7344,
+        t7345,
+        t7346,
+        t7347,
+        t7348,
+        t7349,
+        t7350,
+        t7351,
+        t7352,
+        t7353,
+        t7354,
+        t7355,
+        t7356,
+        t7357,
+        t7358,
+        t7359,
+        t7360,
+        t7361,
+        t7362,
+        t7363,
+        t7364,
+        t7365,
+        t7366,
+        t7367,
+        t7368,
+        t7369,
+        t7370,
+        t7371,
+        t7372,
+        t7373,
+        t7374,
+        t7375,
+        t7376,
+        t7377,
+        t7378,
+        t7379,
+        t7380,
+        t7381,
+        t7382,
+        t7383,
+        t7384,
+        t7385,
+        t7386,
+    ) = {
+        let t7298 = t23 * t7297;
+        let t7299 = t7293 - t7296;
+        let t7300 = t22.1 * t7299;
+        let t7301 = t22.0 * t7285;
+        let t7302 = t7300 - t7301;
+        let t7303 = t21 * t7302;
+        let t7304 = t18 * t7297;
+        let t7305 = t7209 + t7297;
+        let t7306 = t7294 - t7209 + t7295;
+        let t7307 = t340 - t339 + t7300 - t7301;
+        let t7308 = t340 - t339 - t7302;
+        let t7309 = t115 * t22.0 * (t7203 + t7204 + t7274 - t7286)
+            + t115 * t22.1 * (t3245 + t7205 + t7291 - t7292 - t7298);
+        let t7310 = t115 * t22.1 * (t324 - t7285)
+            - t491 * t22.0 * (t7293 - t330 - t331 - t7296);
+        let t7311 = t115 * t22.0 * (t7203 + t7204 - ((t7274 - t7286)))
+            + t115 * t22.1 * (t3245 + t7205 - ((t7291 - t7292 - t7298)));
+        let t7312 = t115 * t22.1 * (t324 + t7282 + t7283)
+            + t491 * t22.0 * (t330 + t331 + t7299);
+        let t7313 = t325 + t7194 + t7289;
+        let t7314 = t7263 - t325 - t7194 + t7264 - t7275 + t7276 + t7287;
+        let t7315 = t7279 - t7195 - t7280;
+        let t7316 = t7195 + t7288;
+        let t7317 = t7211 + t7271;
+        let t7318 = t7267 - t7211 + t7268;
+        let t7319 = t7281 - t323 - t7284;
+        let t7320 = t323 + t7290;
+        let t7321 = t115 * t25.1 * t7317 + t491 * t25.0 * t7319;
+        let t7322 = t115 * t25.1 * t7319 - t115 * t25.0 * t7317;
+        let t7323 = t115 * t25.1 * t7318 + t491 * t25.0 * t7320;
+        let t7324 = t115 * t25.0 * t7318 - t115 * t25.1 * t7320;
+        let t7325 = t7212
+            + t22.0 * (t115 * t25.1 * t7313 + t491 * t25.0 * t7315 + t23 * t7322);
+        let t7326 = t22.0 * (t115 * t25.1 * t7314 + t491 * t25.0 * t7316 - t23 * t7324)
+            - t7212;
+        let t7327 = t318 - t3206 + t3207 - t3208 - t7278;
+        let t7328 = t318 - t3206 + t3207 - t3208 - t7272 + t7274;
+        let t7329 = t186 + t191 + t7262 - t7265 - t7273;
+        let t7330 = t186 + t191 - t7277;
+        let t7331 = t7266 - t314 - t315 - t7269;
+        let t7332 = t314 + t315 + t7270;
+        let t7333 = t115 * t28.1 * t7327 - t491 * t28.0 * t7329;
+        let t7334 = t115 * t28.0 * t7327 + t115 * t28.1 * t7329;
+        let t7335 = t491 * t28.1 * t7257 + t491 * t28.0 * t7331;
+        let t7336 = t115 * t28.1 * t7331 - t491 * t28.0 * t7257;
+        let t7337 = t7213 + t26 * t7336;
+        let t7338 = t115 * t28.1 * t7328 - t491 * t28.0 * t7330;
+        let t7339 = t115 * t28.0 * t7328 + t115 * t28.1 * t7330;
+        let t7340 = t115 * t28.1 * t7257 + t491 * t28.0 * t7332;
+        let t7341 = t115 * t28.0 * t7257 - t115 * t28.1 * t7332;
+        let t7342 = t7213 + t26 * t7341;
+        let t7343 = t22.0 * (t25.1 * t7333 - t25.0 * t7337 + t23 * t25.0 * t7335)
+            + t22.1 * t7334;
+        let t7344 = t22.1 * t25.1 * t7335 + t22.0 * t7336;
+        let t7345 = t22.0 * (t25.1 * t7338 - t25.0 * t7342 - t23 * t25.0 * t7340)
+            + t22.1 * t7339;
+        let t7346 = t22.1 * t25.1 * t7340 - t22.0 * t7341;
+        let t7347 = t7214 + t7259;
+        let t7348 = t96 - t7179 + t7180 - t7214 - t7247 - t7248;
+        let t7349 = t7253 - nalgebra::convert::<f64, T>(0.00562166_f64) - t162 - t7254;
+        let t7350 = t9 + t162 + t7258;
+        let t7351 = t312 + t7261;
+        let t7352 = t7182 - t312 - t7246;
+        let t7353 = t7255 - t476 - t313 + t7256;
+        let t7354 = t313 + t7260;
+        let t7355 = t115 * t31.0 * t7347;
+        let t7356 = t115 * t31.1 * t7349;
+        let t7357 = t115 * t31.1 * t7351 + t491 * t31.0 * t7353;
+        let t7358 = t115 * t31.1 * t7353 - t115 * t31.0 * t7351;
+        let t7359 = t30 * t7357;
+        let t7360 = t115 * t31.1 * t7347 + t491 * t31.0 * t7349 + t58 * t7358;
+        let t7361 = t115 * t31.0 * t7348;
+        let t7362 = t115 * t31.1 * t7350;
+        let t7363 = t115 * t31.1 * t7352 + t491 * t31.0 * t7354;
+        let t7364 = t115 * t31.0 * t7352 - t115 * t31.1 * t7354;
+        let t7365 = t30 * t7363;
+        let t7366 = t115 * t31.1 * t7348 + t491 * t31.0 * t7350 - t58 * t7364;
+        let t7367 = t28.1 * t7360 + t27 * t28.0 * t7358;
+        let t7368 = t7356 - t7355 - t7359 - t26 * t28.0 * t7357;
+        let t7369 = t26 * t7358 - ((t26 * t28.1 * t7358 - t28.0 * t7360));
+        let t7370 = t28.1 * t7366 - t27 * t28.0 * t7364;
+        let t7371 = t7361 - t7362 + t7365 + t26 * t28.0 * t7363;
+        let t7372 = t26 * t7364 - ((t28.0 * t7366 + t26 * t28.1 * t7364));
+        let t7373 = t25.1 * t28.1 * t7357 + t25.0 * t7358;
+        let t7374 = t25.1 * t7358 - t25.0 * t28.1 * t7357;
+        let t7375 = t25.1 * t28.1 * t7363 - t25.0 * t7364;
+        let t7376 = t25.0 * t28.1 * t7363 + t25.1 * t7364;
+        let t7377 = t22.0 * (t25.1 * t7367 + t25.0 * t7368 + t23 * t7374)
+            + t22.1 * t7369;
+        let t7378 = t22.0 * t28.0 * t7357 - t22.1 * t7373;
+        let t7379 = t22.0 * (t25.1 * t7370 - t25.0 * t7371 - t23 * t7376)
+            - t22.1 * t7372;
+        let t7380 = t22.1 * t7375 - t22.0 * t28.0 * t7363;
+        let t7381 = t7250;
+        let t7382 = t7216 - t7215 - t7219 - t7381;
+        let t7383 = t7219 + (t7216 - t7215 - t7381);
+        let t7384 = t7218 - t7177 - t7178 - t7217 + t7220 + t7241 - t7242;
+        let t7385 = t7220 - ((t7218 - t7177 - t7178 - t7217 + t7241 - t7242));
+        let t7386 = t156 + t157 + (t36.0 * t151 + t36.1 * t150);
+        (
+            t7298,
+            t7299,
+            t7300,
+            t7301,
+            t7302,
+            t7303,
+            t7304,
+            t7305,
+            t7306,
+            t7307,
+            t7308,
+            t7309,
+            t7310,
+            t7311,
+            t7312,
+            t7313,
+            t7314,
+            t7315,
+            t7316,
+            t7317,
+            t7318,
+            t7319,
+            t7320,
+            t7321,
+            t7322,
+            t7323,
+            t7324,
+            t7325,
+            t7326,
+            t7327,
+            t7328,
+            t7329,
+            t7330,
+            t7331,
+            t7332,
+            t7333,
+            t7334,
+            t7335,
+            t7336,
+            t7337,
+            t7338,
+            t7339,
+            t7340,
+            t7341,
+            t7342,
+            t7343,
+            t7344,
+            t7345,
+            t7346,
+            t7347,
+            t7348,
+            t7349,
+            t7350,
+            t7351,
+            t7352,
+            t7353,
+            t7354,
+            t7355,
+            t7356,
+            t7357,
+            t7358,
+            t7359,
+            t7360,
+            t7361,
+            t7362,
+            t7363,
+            t7364,
+            t7365,
+            t7366,
+            t7367,
+            t7368,
+            t7369,
+            t7370,
+            t7371,
+            t7372,
+            t7373,
+            t7374,
+            t7375,
+            t7376,
+            t7377,
+            t7378,
+            t7379,
+            t7380,
+            t7381,
+            t7382,
+            t7383,
+            t7384,
+            t7385,
+            t7386,
+        )
+    };
+    let (
+        t7387,
+        t7388,
+        t7389,
+        t7390,
+        t7391,
+        t7392,
+        t7393,
+        t7394,
+        t7395,
+        t7396,
+        t7397,
+        t7398,
+        t7399,
+        t7400,
+        t7401,
+        t7402,
+        t7403,
+        t7404,
+        t7405,
+        t7406,
+        t7407,
+        t7408,
+        t7409,
+        t7410,
+        t7411,
+        t7412,
+        t7413,
+        t7414,
+        t7415,
+        t7416,
+        t7417,
+        t7418,
+        t7419,
+        t7420,
+        t7421,
+        t7422,
+        t7423,
+        t7424,
+        t7425,
+        t7426,
+        t7427,
+        t7428,
+        t7429,
+        t7430,
+        t7431,
+        t7432,
+        t7433,
+        t7434,
+        t7435,
+        t7436,
+        t7437,
+        t7438,
+        t7439,
+        t7440,
+        t7441,
+        t7442,
+        t7443,
+        t7444,
+        t7445,
+        t7446,
+        t7447,
+        t7448,
+        t7449,
+        t7450,
+        t7451,
+        t7452,
+        t7453,
+        t7454,
+        t7455,
+        t7456,
+        t7457,
+        t7458,
+        t7459,
+        t7460,
+        t7461,
+        t7462,
+        t7463,
+        t7464,
+        t7465,
+        t7466,
+        t7467,
+        t7468,
+        t7469,
+        t7470,
+        t7471,
+        t7472,
+        t7473,
+        t7474,
+        t7475,
+    ) = {
+        let t7387 = t7252 - t36.0 * t145;
+        let t7388 = t7181 - t36.1 * t145 + t7243 + t7244;
+        let t7389 = t115 * t36.0 * t7382;
+        let t7390 = t115 * t36.1 * t7384;
+        let t7391 = t115 * t36.1 * t7382 - t491 * t36.0 * t7384;
+        let t7392 = t115 * t36.1 * t7387 - t491 * t36.0 * t7388;
+        let t7393 = t115 * t36.0 * t7387 + t115 * t36.1 * t7388;
+        let t7394 = t115 * t36.0 * t7383;
+        let t7395 = t115 * t36.1 * t7385;
+        let t7396 = t115 * t36.1 * t7383 + t491 * t36.0 * t7385;
+        let t7397 = t115 * t36.0 * t7388 - t491 * t36.1 * t7387;
+        let t7398 = t491 * t36.0 * t7387 + t491 * t36.1 * t7388;
+        let t7399 = t31.0 * t7391;
+        let t7400 = t491 * t31.0 * t7221 + t31.1 * t7392;
+        let t7401 = t31.0 * t7392 - t115 * t31.1 * t7221;
+        let t7402 = t26 * t7401;
+        let t7403 = t27 * t7393;
+        let t7404 = t30 * t7400;
+        let t7405 = t31.1 * t7391 - t58 * t7401;
+        let t7406 = t7389 + t7390 + t7402;
+        let t7407 = t31.0 * t7396;
+        let t7408 = t115 * t31.1 * t7386;
+        let t7409 = t26 * t31.0 * t7397;
+        let t7410 = t27 * t7398;
+        let t7411 = t30 * t31.1 * t7397;
+        let t7412 = t31.1 * t7396 + t491 * t31.0 * t7386 + t58 * t31.0 * t7397;
+        let t7413 = t7395 - t7394 + t7409;
+        let t7414 = t28.1 * t7405 - t28.0 * t7406;
+        let t7415 = t28.1 * t7400 - t28.0 * t7393;
+        let t7416 = t28.0 * t7400 + t28.1 * t7393;
+        let t7417 = t7399 - t7403 + t7404 + t26 * t7416;
+        let t7418 = t7402 - ((t28.0 * t7405 + t28.1 * t7406));
+        let t7419 = t28.1 * t7412 + t28.0 * t7413;
+        let t7420 = t28.1 * t31.1 * t7397 + t28.0 * t7398;
+        let t7421 = t28.0 * t31.1 * t7397 - t28.1 * t7398;
+        let t7422 = t7408 - t7407 + t7410 + t7411 + t26 * t7421;
+        let t7423 = t7409 - ((t28.1 * t7413 - t28.0 * t7412));
+        let t7424 = t25.1 * t7415 - t25.0 * t7401;
+        let t7425 = t25.0 * t7415 + t25.1 * t7401;
+        let t7426 = t25.1 * t7420 - t25.0 * t31.0 * t7397;
+        let t7427 = t25.0 * t7420 + t25.1 * t31.0 * t7397;
+        let t7428 = t22.0 * (t25.1 * t7414 - t25.0 * t7417 - t23 * t7425)
+            - t22.1 * t7418;
+        let t7429 = t22.1 * t7424 - t22.0 * t7416;
+        let t7430 = t22.0 * (t25.1 * t7419 + t25.0 * t7422 + t23 * t7427)
+            + t22.1 * t7423;
+        let t7431 = t22.1 * t7426 - t22.0 * t7421;
+        let t7432 = nalgebra::convert::<f64, T>(0.00035572907924684763_f64);
+        let t7433 = t7236;
+        let t7434 = t7240;
+        let t7435 = t7224 - t7222 + t791 * t36.0 * t40.0 - t7232 - t7433;
+        let t7436 = t111 * t36.0 * t40.0 + t7224
+            - ((t109 * t36.0 * t40.0 - t7222 - t7232 - t7433));
+        let t7437 = t7183 + t111 * t36.0 * t40.1
+            - ((t7183 - t485 * t36.0 * t40.1 - t7226));
+        let t7438 = t7185 + t7223 - t7239 + t7434;
+        let t7439 = t7185 - ((t7223 - t7239 + t7434));
+        let t7440 = t115 * t40.1 * t7435 - t491 * t40.0 * t7228;
+        let t7441 = t115 * t40.1 * t7438 - t491 * t40.0 * t7229;
+        let t7442 = t115 * t40.1 * t7229 + t115 * t40.0 * t7438;
+        let t7443 = t5 * t7231 - ((t115 * t40.1 * t7228 + t115 * t40.0 * t7435));
+        let t7444 = t115 * t40.1 * t7436 - t491 * t40.0 * t7437;
+        let t7445 = t115 * t40.0 * t7436 + t115 * t40.1 * t7437;
+        let t7446 = t115 * t40.1 * t7439 - t491 * t40.0 * t7230;
+        let t7447 = t115 * t40.1 * t7230 + t115 * t40.0 * t7439;
+        let t7448 = t115
+            * (t487 * t36.0 * t40.0 - t125 * t36.0 * t40.1 - t7432 * t36.1 * t40.1
+                - t7233 * t36.1 * t40.0
+                - ((t114 * t36.0 * t40.1 - t113 * t36.0 * t40.0
+                    + nalgebra::convert::<f64, T>(0.0007376490792468476_f64) * t36.1
+                        * t40.0 + t7234 * t36.1 * t40.1))) + t39 * t7447;
+        let t7449 = t36.0 * t7440;
+        let t7450 = t39 * t36.1 * t7442;
+        let t7451 = t36.1 * t7440 - t395 * t36.0 * t7442;
+        let t7452 = t36.1 * t7441 - t491 * t36.0 * t7231;
+        let t7453 = t115 * t36.1 * t7231 + t36.0 * t7441;
+        let t7454 = t36.0 * t7444;
+        let t7455 = t36.1 * t7448;
+        let t7456 = t36.1 * t7444 - t36.0 * t7448;
+        let t7457 = t31.0 * t7451;
+        let t7458 = t31.1 * t7443;
+        let t7459 = t31.1 * t7452 + t31.0 * t7442;
+        let t7460 = t31.0 * t7452 - t31.1 * t7442;
+        let t7461 = t26 * t7460;
+        let t7462 = t27 * t7453;
+        let t7463 = t30 * t7459;
+        let t7464 = t31.1 * t7451 - t31.0 * t7443 - t58 * t7460;
+        let t7465 = t7449 + t7450 + t7461;
+        let t7466 = t31.0 * t7456;
+        let t7467 = t31.1 * t7445;
+        let t7468 = t31.1 * t36.1 * t7446 + t31.0 * t7447;
+        let t7469 = t31.0 * t36.1 * t7446 - t31.1 * t7447;
+        let t7470 = t26 * t7469;
+        let t7471 = t27 * t36.0 * t7446;
+        let t7472 = t30 * t7468;
+        let t7473 = t31.1 * t7456 + t31.0 * t7445 - t58 * t7469;
+        let t7474 = t7454 + t7455 + t7470;
+        let t7475 = t28.1 * t7464 - t28.0 * t7465;
+        (
+            t7387,
+            t7388,
+            t7389,
+            t7390,
+            t7391,
+            t7392,
+            t7393,
+            t7394,
+            t7395,
+            t7396,
+            t7397,
+            t7398,
+            t7399,
+            t7400,
+            t7401,
+            t7402,
+            t7403,
+            t7404,
+            t7405,
+            t7406,
+            t7407,
+            t7408,
+            t7409,
+            t7410,
+            t7411,
+            t7412,
+            t7413,
+            t7414,
+            t7415,
+            t7416,
+            t7417,
+            t7418,
+            t7419,
+            t7420,
+            t7421,
+            t7422,
+            t7423,
+            t7424,
+            t7425,
+            t7426,
+            t7427,
+            t7428,
+            t7429,
+            t7430,
+            t7431,
+            t7432,
+            t7433,
+            t7434,
+            t7435,
+            t7436,
+            t7437,
+            t7438,
+            t7439,
+            t7440,
+            t7441,
+            t7442,
+            t7443,
+            t7444,
+            t7445,
+            t7446,
+            t7447,
+            t7448,
+            t7449,
+            t7450,
+            t7451,
+            t7452,
+            t7453,
+            t7454,
+            t7455,
+            t7456,
+            t7457,
+            t7458,
+            t7459,
+            t7460,
+            t7461,
+            t7462,
+            t7463,
+            t7464,
+            t7465,
+            t7466,
+            t7467,
+            t7468,
+            t7469,
+            t7470,
+            t7471,
+            t7472,
+            t7473,
+            t7474,
+            t7475,
+        )
+    };
+    let (
+        t7476,
+        t7477,
+        t7478,
+        t7479,
+        t7480,
+        t7481,
+        t7482,
+        t7483,
+        t7484,
+        t7485,
+        t7486,
+        t7487,
+        t7488,
+        t7489,
+        t7490,
+        t7491,
+        t7492,
+        t7493,
+        t7494,
+        t7495,
+        t7496,
+        t7497,
+        t7498,
+        t7499,
+        t7500,
+        t7501,
+        t7502,
+        t7503,
+        t7504,
+        t7505,
+        t7506,
+        t7507,
+        t7508,
+        t7509,
+        t7510,
+        t7511,
+        t7512,
+        t7513,
+        t7514,
+        t7515,
+        t7516,
+        t7517,
+        t7518,
+        t7519,
+        t7520,
+        t7521,
+        t7522,
+        t7523,
+        t7524,
+        t7525,
+        t7526,
+        t7527,
+        t7528,
+        t7529,
+        t7530,
+        t7531,
+        t7532,
+        t7533,
+        t7534,
+        t7535,
+        t7536,
+        t7537,
+        t7538,
+        t7539,
+        t7540,
+        t7541,
+        t7542,
+        t7543,
+        t7544,
+        t7545,
+        t7546,
+        t7547,
+        t7548,
+        t7549,
+        t7550,
+        t7551,
+        t7552,
+        t7553,
+        t7554,
+        t7555,
+        t7556,
+        t7557,
+        t7558,
+        t7559,
+        t7560,
+        t7561,
+        t7562,
+        t7563,
+        t7564,
+    ) = {
+        let t7476 = t28.1 * t7459 - t28.0 * t7453;
+        let t7477 = t28.0 * t7459 + t28.1 * t7453;
+        let t7478 = t7457 + t7458 - t7462 + t7463 + t26 * t7477;
+        let t7479 = t7461 - ((t28.0 * t7464 + t28.1 * t7465));
+        let t7480 = t28.1 * t7473 - t28.0 * t7474;
+        let t7481 = t28.1 * t7468 - t28.0 * t36.0 * t7446;
+        let t7482 = t28.0 * t7468 + t28.1 * t36.0 * t7446;
+        let t7483 = t7466 - t7467 - t7471 + t7472 + t26 * t7482;
+        let t7484 = t7470 - ((t28.0 * t7473 + t28.1 * t7474));
+        let t7485 = t25.1 * t7476 - t25.0 * t7460;
+        let t7486 = t25.0 * t7476 + t25.1 * t7460;
+        let t7487 = t25.1 * t7481 - t25.0 * t7469;
+        let t7488 = t25.0 * t7481 + t25.1 * t7469;
+        let t7489 = t22.0 * (t25.1 * t7475 - t25.0 * t7478 - t23 * t7486)
+            - t22.1 * t7479;
+        let t7490 = t22.1 * t7485 - t22.0 * t7477;
+        let t7491 = t22.0 * (t25.1 * t7480 - t25.0 * t7483 - t23 * t7488)
+            - t22.1 * t7484;
+        let t7492 = t22.1 * t7487 - t22.0 * t7482;
+        let t7493 = t4493;
+        let t7494 = t3808 - t357 + t3809;
+        let t7495 = t3804 + t3805 - t3806 - t3816 - t3825;
+        let t7496 = t115 * (t3805 - t3806 - t3816 + t3818 - t491 * t3799);
+        let t7497 = t115 * t57 * t7495;
+        let t7498 = t3831 + t28.0 * t7494;
+        let t7499 = (t7497 - t3828);
+        let t7500 = (t3830 + t28.1 * t28.0 * t7495);
+        let t7501 = t7498;
+        let t7502 = t7496 - t3837 - t7499;
+        let t7503 = t356 - t3832 + t28.1 * t7494;
+        let t7504 = t369 - t7500;
+        let t7505 = t7496 - t3828 + t7497 - ((t3804 - t3814 - t3816 + t3818 - t3837));
+        let t7506 = t115
+            * (t3804 - t3814 - t3816 + t3818 - t3828 - t3837 + t7496 + t7497);
+        let t7507 = t115 * t54 * t7505;
+        let t7508 = t154 * t25.1 * t25.0 * t7503;
+        let t7509 = t25.1 * t25.0 * t7505;
+        let t7510 = t54 * t7503;
+        let t7511 = (t25.0 * t7504 - t25.1 * t7498);
+        let t7512 = t115 * (t7496 - t3837 - t3850 - t7499 + t7506 + t7507 - t7508);
+        let t7513 = (t115 * t51 * (t7506 - t3850 + t7507 - t7508 - t7502)
+            - t154 * t22.1 * t22.0 * (t379 - ((t25.1 * t7504 + t25.0 * t7498))));
+        let t7514 = t7512 - t7513;
+        let t7515 = t377;
+        let t7516 = t115 * t7514;
+        let t7517 = t491 * t22.1 * t7502;
+        let t7518 = t115 * t3932;
+        let t7519 = t151;
+        let t7520 = t112 * t40.0;
+        let t7521 = t120 * t40.1;
+        let t7522 = t7521 + t7227 * t40.0;
+        let t7523 = t136 + t392 + t393;
+        let t7524 = t7234 - t4080 * t40.0 + t497 * t40.1;
+        let t7525 = t497 * t40.0 - t7233 - t116 * t40.1;
+        let t7526 = t40.1 * t7524;
+        let t7527 = t40.0 * t7525;
+        let t7528 = t482 * t65;
+        let t7529 = t482 * t66;
+        let t7530 = (t40.0 * t7524 + t40.1 * t7525);
+        let t7531 = t39 * (t137 - t7493);
+        let t7532 = t104 + t7526 - t7527;
+        let t7533 = t4391 - t105 - t4392;
+        let t7534 = t481 - t7528 - t7529;
+        let t7535 = t1423 - t7493;
+        let t7536 = t36.1 * t7532;
+        let t7537 = t36.0 * t7532;
+        let t7538 = t36.1 * t7533;
+        let t7539 = t36.0 * t7533;
+        let t7540 = t36.1 * t7534;
+        let t7541 = t36.0 * t7534;
+        let t7542 = t36.1 * t7535;
+        let t7543 = t36.0 * t7535;
+        let t7544 = t7541 + t7542;
+        let t7545 = t7536 - t7539;
+        let t7546 = t102 - t7530 + t7531;
+        let t7547 = t7540 - t7543;
+        let t7548 = t31.1 * t7545;
+        let t7549 = t31.0 * t7545;
+        let t7550 = t31.1 * t7546;
+        let t7551 = t31.0 * t7546;
+        let t7552 = t58 * t31.0 * t7547;
+        let t7553 = t26 * t31.0 * t7547;
+        let t7554 = t27 * t7544;
+        let t7555 = t30 * t31.1 * t7547;
+        let t7556 = t7548 - t7551 - t7552;
+        let t7557 = t7537 + t7538 + t7553;
+        let t7558 = t28.1 * t7556;
+        let t7559 = t28.0 * t7557;
+        let t7560 = t28.1 * t31.1 * t7547;
+        let t7561 = t28.0 * t31.1 * t7547;
+        let t7562 = t28.1 * t7544;
+        let t7563 = t28.0 * t7544;
+        let t7564 = t7561 + t7562;
+        (
+            t7476,
+            t7477,
+            t7478,
+            t7479,
+            t7480,
+            t7481,
+            t7482,
+            t7483,
+            t7484,
+            t7485,
+            t7486,
+            t7487,
+            t7488,
+            t7489,
+            t7490,
+            t7491,
+            t7492,
+            t7493,
+            t7494,
+            t7495,
+            t7496,
+            t7497,
+            t7498,
+            t7499,
+            t7500,
+            t7501,
+            t7502,
+            t7503,
+            t7504,
+            t7505,
+            t7506,
+            t7507,
+            t7508,
+            t7509,
+            t7510,
+            t7511,
+            t7512,
+            t7513,
+            t7514,
+            t7515,
+            t7516,
+            t7517,
+            t7518,
+            t7519,
+            t7520,
+            t7521,
+            t7522,
+            t7523,
+            t7524,
+            t7525,
+            t7526,
+            t7527,
+            t7528,
+            t7529,
+            t7530,
+            t7531,
+            t7532,
+            t7533,
+            t7534,
+            t7535,
+            t7536,
+            t7537,
+            t7538,
+            t7539,
+            t7540,
+            t7541,
+            t7542,
+            t7543,
+            t7544,
+            t7545,
+            t7546,
+            t7547,
+            t7548,
+            t7549,
+            t7550,
+            t7551,
+            t7552,
+            t7553,
+            t7554,
+            t7555,
+            t7556,
+            t7557,
+            t7558,
+            t7559,
+            t7560,
+            t7561,
+            t7562,
+            t7563,
+            t7564,
+        )
+    };
+    let (
+        t7565,
+        t7566,
+        t7567,
+        t7568,
+        t7569,
+        t7570,
+        t7571,
+        t7572,
+        t7573,
+        t7574,
+        t7575,
+        t7576,
+        t7577,
+        t7578,
+        t7579,
+        t7580,
+        t7581,
+        t7582,
+        t7583,
+        t7584,
+        t7585,
+        t7586,
+        t7587,
+        t7588,
+        t7589,
+        t7590,
+        t7591,
+        t7592,
+        t7593,
+        t7594,
+        t7595,
+        t7596,
+        t7597,
+        t7598,
+        t7599,
+        t7600,
+        t7601,
+        t7602,
+        t7603,
+        t7604,
+        t7605,
+        t7606,
+        t7607,
+        t7608,
+        t7609,
+        t7610,
+        t7611,
+        t7612,
+        t7613,
+        t7614,
+        t7615,
+        t7616,
+        t7617,
+        t7618,
+        t7619,
+        t7620,
+        t7621,
+        t7622,
+        t7623,
+        t7624,
+        t7625,
+        t7626,
+        t7627,
+        t7628,
+        t7629,
+        t7630,
+        t7631,
+        t7632,
+        t7633,
+        t7634,
+        t7635,
+        t7636,
+        t7637,
+        t7638,
+        t7639,
+        t7640,
+        t7641,
+        t7642,
+        t7643,
+        t7644,
+        t7645,
+        t7646,
+        t7647,
+        t7648,
+        t7649,
+        t7650,
+        t7651,
+        t7652,
+        t7653,
+    ) = {
+        let t7565 = (t28.0 * t7556 + t28.1 * t7557);
+        let t7566 = t26 * t7564;
+        let t7567 = t7558 - t7559;
+        let t7568 = t7549 + t7550 - t7554 + t7555 + t7566;
+        let t7569 = t7560 - t7563;
+        let t7570 = t25.1 * t7567;
+        let t7571 = t25.0 * t7568;
+        let t7572 = t25.1 * t7569;
+        let t7573 = t25.0 * t7569;
+        let t7574 = t25.1 * t31.0 * t7547;
+        let t7575 = t25.0 * t31.0 * t7547;
+        let t7576 = t7573 + t7574;
+        let t7577 = t23 * t7576;
+        let t7578 = t7572 - t7575;
+        let t7579 = t22.1 * t7578;
+        let t7580 = t22.0 * t7564;
+        let t7581 = t7579 - t7580;
+        let t7582 = t21 * t7581;
+        let t7583 = t18 * t7576;
+        let t7584 = t7515 - t7576;
+        let t7585 = t7515 + t7573 + t7574;
+        let t7586 = t383 - t384 + t7579 - t7580;
+        let t7587 = t383 - t384 - t7581;
+        let t7588 = t115 * t22.0 * (t7509 + t7510 + t7553 - t7565)
+            + t115 * t22.1 * (t7570 - t3854 - t7511 - t7571 - t7577);
+        let t7589 = t115 * t22.1 * (t368 + t7564)
+            + t491 * t22.0 * (t375 - t374 + t7572 - t7575);
+        let t7590 = t115 * t22.0 * (t7509 + t7510 - ((t7553 - t7565)))
+            - t115 * t22.1 * (t3854 + t7511 + (t7570 - t7571 - t7577));
+        let t7591 = t115 * t22.1 * (t7561 - t368 + t7562)
+            - t491 * t22.0 * (t375 - t374 - t7578);
+        let t7592 = t369 - t7500 - t7568;
+        let t7593 = t369 - t7500 + t7549 + t7550 - t7554 + t7555 + t7566;
+        let t7594 = t7558 - t7501 - t7559;
+        let t7595 = t7501 + t7567;
+        let t7596 = t3871 - t31.0 * t7547;
+        let t7597 = t3871 + t31.0 * t7547;
+        let t7598 = t7560 - t364 - t365 - t7563;
+        let t7599 = t364 + t365 + t7569;
+        let t7600 = t115 * t25.1 * t7596 - t491 * t25.0 * t7598;
+        let t7601 = t115 * t25.0 * t7596 + t115 * t25.1 * t7598;
+        let t7602 = t115 * t25.1 * t7597 + t491 * t25.0 * t7599;
+        let t7603 = t115 * t25.0 * t7597 - t115 * t25.1 * t7599;
+        let t7604 = t22.0 * (t115 * t25.1 * t7592 - t491 * t25.0 * t7594 - t23 * t7601)
+            - t7517;
+        let t7605 = t22.0 * (t115 * t25.1 * t7593 + t491 * t25.0 * t7595 - t23 * t7603)
+            - t7517;
+        let t7606 = t3808 - t357 + t3809 - t7557;
+        let t7607 = t3808 - t357 + t3809 + t7537 + t7538 + t7553;
+        let t7608 = t3815 - t3823 + t7548 - t7551 - t7552;
+        let t7609 = t3815 - t3823 - t7556;
+        let t7610 = t312 + t7544;
+        let t7611 = t7541 - t312 + t7542;
+        let t7612 = t31.1 * t7547 - t354;
+        let t7613 = t354 + t31.1 * t7547;
+        let t7614 = t115 * t28.1 * t7606 - t491 * t28.0 * t7608;
+        let t7615 = t115 * t28.0 * t7606 + t115 * t28.1 * t7608;
+        let t7616 = t115 * t28.1 * t7610 + t491 * t28.0 * t7612;
+        let t7617 = t115 * t28.1 * t7612 - t115 * t28.0 * t7610;
+        let t7618 = t7518 + t26 * t7617;
+        let t7619 = t115 * t28.1 * t7607 - t491 * t28.0 * t7609;
+        let t7620 = t115 * t28.0 * t7607 + t115 * t28.1 * t7609;
+        let t7621 = t115 * t28.1 * t7611 + t491 * t28.0 * t7613;
+        let t7622 = t115 * t28.0 * t7611 - t115 * t28.1 * t7613;
+        let t7623 = t7518 + t26 * t7622;
+        let t7624 = t22.0 * (t25.1 * t7614 - t25.0 * t7618 + t23 * t25.0 * t7616)
+            + t22.1 * t7615;
+        let t7625 = t22.1 * t25.1 * t7616 + t22.0 * t7617;
+        let t7626 = t22.0 * (t25.1 * t7619 - t25.0 * t7623 - t23 * t25.0 * t7621)
+            + t22.1 * t7620;
+        let t7627 = t22.1 * t25.1 * t7621 - t22.0 * t7622;
+        let t7628 = t3802 + t7546;
+        let t7629 = t102 - t3802 - t7530 + t7531;
+        let t7630 = t7536 - t3803 - t7539;
+        let t7631 = t3803 + t7545;
+        let t7632 = t7540 - t348 - t349 - t7543;
+        let t7633 = t348 + t349 + t7547;
+        let t7634 = t115 * t31.0 * t7628;
+        let t7635 = t115 * t31.1 * t7630;
+        let t7636 = t495 * t31.1 * t7632;
+        let t7637 = t1578 * t31.0 * t7632;
+        let t7638 = t115 * t31.1 * t7628 + t491 * t31.0 * t7630 + t1578 * t31.1 * t7632;
+        let t7639 = t3804 + t7636;
+        let t7640 = t115 * t31.0 * t7629;
+        let t7641 = t115 * t31.1 * t7631;
+        let t7642 = t495 * t31.1 * t7633;
+        let t7643 = t1578 * t31.0 * t7633;
+        let t7644 = t115 * t31.1 * t7629 + t491 * t31.0 * t7631 + t1578 * t31.1 * t7633;
+        let t7645 = t3804 - t7642;
+        let t7646 = t28.1 * t7638 + t28.0 * t7639;
+        let t7647 = t7635 - t7634 - t7637 - t1575 * t28.0 * t31.0 * t7632;
+        let t7648 = t7636 - ((t28.1 * t7639 - t28.0 * t7638));
+        let t7649 = t28.1 * t7644 - t28.0 * t7645;
+        let t7650 = t7640 - t7641 + t7643 + t1575 * t28.0 * t31.0 * t7633;
+        let t7651 = t7642 + (t28.0 * t7644 + t28.1 * t7645);
+        let t7652 = t491 * t25.1 * t28.1 * t31.0 * t7632 + t491 * t25.0 * t31.1 * t7632;
+        let t7653 = t115 * t25.1 * t31.1 * t7632 - t491 * t25.0 * t28.1 * t31.0 * t7632;
+        (
+            t7565,
+            t7566,
+            t7567,
+            t7568,
+            t7569,
+            t7570,
+            t7571,
+            t7572,
+            t7573,
+            t7574,
+            t7575,
+            t7576,
+            t7577,
+            t7578,
+            t7579,
+            t7580,
+            t7581,
+            t7582,
+            t7583,
+            t7584,
+            t7585,
+            t7586,
+            t7587,
+            t7588,
+            t7589,
+            t7590,
+            t7591,
+            t7592,
+            t7593,
+            t7594,
+            t7595,
+            t7596,
+            t7597,
+            t7598,
+            t7599,
+            t7600,
+            t7601,
+            t7602,
+            t7603,
+            t7604,
+            t7605,
+            t7606,
+            t7607,
+            t7608,
+            t7609,
+            t7610,
+            t7611,
+            t7612,
+            t7613,
+            t7614,
+            t7615,
+            t7616,
+            t7617,
+            t7618,
+            t7619,
+            t7620,
+            t7621,
+            t7622,
+            t7623,
+            t7624,
+            t7625,
+            t7626,
+            t7627,
+            t7628,
+            t7629,
+            t7630,
+            t7631,
+            t7632,
+            t7633,
+            t7634,
+            t7635,
+            t7636,
+            t7637,
+            t7638,
+            t7639,
+            t7640,
+            t7641,
+            t7642,
+            t7643,
+            t7644,
+            t7645,
+            t7646,
+            t7647,
+            t7648,
+            t7649,
+            t7650,
+            t7651,
+            t7652,
+            t7653,
+        )
+    };
+    let (
+        t7654,
+        t7655,
+        t7656,
+        t7657,
+        t7658,
+        t7659,
+        t7660,
+        t7661,
+        t7662,
+        t7663,
+        t7664,
+        t7665,
+        t7666,
+        t7667,
+        t7668,
+        t7669,
+        t7670,
+        t7671,
+        t7672,
+        t7673,
+        t7674,
+        t7675,
+        t7676,
+        t7677,
+        t7678,
+        t7679,
+        t7680,
+        t7681,
+        t7682,
+        t7683,
+        t7684,
+        t7685,
+        t7686,
+        t7687,
+        t7688,
+        t7689,
+        t7690,
+        t7691,
+        t7692,
+        t7693,
+        t7694,
+        t7695,
+        t7696,
+        t7697,
+        t7698,
+        t7699,
+        t7700,
+        t7701,
+        t7702,
+        t7703,
+        t7704,
+        t7705,
+        t7706,
+        t7707,
+        t7708,
+        t7709,
+        t7710,
+        t7711,
+        t7712,
+        t7713,
+        t7714,
+        t7715,
+        t7716,
+        t7717,
+        t7718,
+        t7719,
+        t7720,
+        t7721,
+        t7722,
+        t7723,
+        t7724,
+        t7725,
+        t7726,
+        t7727,
+        t7728,
+        t7729,
+        t7730,
+        t7731,
+        t7732,
+        t7733,
+        t7734,
+        t7735,
+        t7736,
+        t7737,
+        t7738,
+        t7739,
+        t7740,
+        t7741,
+        t7742,
+    ) = {
+        let t7654 = t491 * t25.1 * t28.1 * t31.0 * t7633 + t491 * t25.0 * t31.1 * t7633;
+        let t7655 = t491 * t25.0 * t28.1 * t31.0 * t7633 - t115 * t25.1 * t31.1 * t7633;
+        let t7656 = t22.0 * (t25.1 * t7646 + t25.0 * t7647 + t23 * t7653)
+            + t22.1 * t7648;
+        let t7657 = t115 * t22.0 * t28.0 * t31.0 * t7632 - t22.1 * t7652;
+        let t7658 = t22.0 * (t25.1 * t7649 - t25.0 * t7650 - t23 * t7655)
+            + t22.1 * t7651;
+        let t7659 = t22.1 * t7654 - t115 * t22.0 * t28.0 * t31.0 * t7633;
+        let t7660 = t7519 - t7533;
+        let t7661 = t4391 - t105 - t4392 + t7519;
+        let t7662 = nalgebra::convert::<f64, T>(0.00024243599999999995_f64) - t134 + t141
+            + t7526 - t7527;
+        let t7663 = t104 - t134 + t141 - t7532;
+        let t7664 = t347 + t7535;
+        let t7665 = t1423 - t347 - t7493;
+        let t7666 = nalgebra::convert::<f64, T>(0.14531_f64) + t7528 + t7529;
+        let t7667 = t160 + t7534;
+        let t7668 = t115 * t36.0 * t7660;
+        let t7669 = t115 * t36.1 * t7662;
+        let t7670 = t115 * t36.1 * t7660 - t491 * t36.0 * t7662;
+        let t7671 = t491 * t36.0 * t7666 - t115 * t36.1 * t7664;
+        let t7672 = t115 * t36.0 * t7664 + t115 * t36.1 * t7666;
+        let t7673 = t115 * t36.0 * t7661;
+        let t7674 = t115 * t36.1 * t7663;
+        let t7675 = t115 * t36.1 * t7661 - t491 * t36.0 * t7663;
+        let t7676 = t115 * t36.1 * t7665 + t491 * t36.0 * t7667;
+        let t7677 = t115 * t36.0 * t7665 - t115 * t36.1 * t7667;
+        let t7678 = t31.0 * t7670;
+        let t7679 = t26 * t31.0 * t7671;
+        let t7680 = t27 * t7672;
+        let t7681 = t30 * t31.1 * t7671;
+        let t7682 = t31.1 * t7670 - t58 * t31.0 * t7671;
+        let t7683 = t7668 + t7669 + t7679;
+        let t7684 = t31.0 * t7675;
+        let t7685 = t26 * t31.0 * t7676;
+        let t7686 = t27 * t7677;
+        let t7687 = t30 * t31.1 * t7676;
+        let t7688 = t31.1 * t7675 - t58 * t31.0 * t7676;
+        let t7689 = t7673 + t7674 + t7685;
+        let t7690 = t28.1 * t7682 - t28.0 * t7683;
+        let t7691 = t28.1 * t31.1 * t7671 + t28.0 * t7672;
+        let t7692 = t28.0 * t31.1 * t7671 - t28.1 * t7672;
+        let t7693 = t7678 + t7680 + t7681 + t26 * t7692;
+        let t7694 = t7679 - ((t28.0 * t7682 + t28.1 * t7683));
+        let t7695 = t28.1 * t7688 - t28.0 * t7689;
+        let t7696 = t28.1 * t31.1 * t7676 - t28.0 * t7677;
+        let t7697 = t28.0 * t31.1 * t7676 + t28.1 * t7677;
+        let t7698 = t7684 - t7686 + t7687 + t26 * t7697;
+        let t7699 = t7685 - ((t28.0 * t7688 + t28.1 * t7689));
+        let t7700 = t25.1 * t7691 - t25.0 * t31.0 * t7671;
+        let t7701 = t25.0 * t7691 + t25.1 * t31.0 * t7671;
+        let t7702 = t25.1 * t7696 - t25.0 * t31.0 * t7676;
+        let t7703 = t25.0 * t7696 + t25.1 * t31.0 * t7676;
+        let t7704 = t22.0 * (t25.1 * t7690 - t25.0 * t7693 - t23 * t7701)
+            - t22.1 * t7694;
+        let t7705 = t22.1 * t7700 - t22.0 * t7692;
+        let t7706 = t22.0 * (t25.1 * t7695 - t25.0 * t7698 - t23 * t7703)
+            - t22.1 * t7699;
+        let t7707 = t22.1 * t7702 - t22.0 * t7697;
+        let t7708 = t7525;
+        let t7709 = t7233 + t7520 + t4085 * t40.1 + t7708;
+        let t7710 = (t4080 * t40.1 + t7520 + t7708) - t7233 - t499 * t40.1;
+        let t7711 = t111 * t40.0 - t7432 - ((t7234 - t485 * t40.0 + t7521));
+        let t7712 = t122 + t126 + (t114 * t40.0 + t487 * t40.1);
+        let t7713 = t491 * t40.0 * t7522 + t115 * t40.1 * t7709;
+        let t7714 = t5 * t7523 + (t115 * t40.1 * t7522 - t115 * t40.0 * t7709);
+        let t7715 = t115 * t40.1 * t7710 - t491 * t40.0 * t7711;
+        let t7716 = t115 * t40.0 * t7710 + t115 * t40.1 * t7711;
+        let t7717 = t36.1 * t7715 + t491 * t36.0 * t7712;
+        let t7718 = t36.0 * t7715 - t115 * t36.1 * t7712;
+        let t7719 = t31.0 * t36.1 * t7713;
+        let t7720 = t31.1 * t7714;
+        let t7721 = t1575 * t31.0 * t36.0 * t7523;
+        let t7722 = t1575 * t36.1 * t7523;
+        let t7723 = t1578 * t31.1 * t36.0 * t7523;
+        let t7724 = t31.0 * t7714 - t31.1 * t36.1 * t7713
+            - t1574 * t31.0 * t36.0 * t7523;
+        let t7725 = t7721 - t36.0 * t7713;
+        let t7726 = t31.1 * t7717 + t31.0 * t7716;
+        let t7727 = t28.1 * t7724 - t28.0 * t7725;
+        let t7728 = t491 * t28.1 * t31.1 * t36.0 * t7523 + t491 * t28.0 * t36.1 * t7523;
+        let t7729 = t491 * t28.0 * t31.1 * t36.0 * t7523 - t115 * t28.1 * t36.1 * t7523;
+        let t7730 = t7722 - t7719 - t7720 + t7723 + t26 * t7729;
+        let t7731 = t7721 - ((t28.0 * t7724 + t28.1 * t7725));
+        let t7732 = t28.1 * t7726 - t28.0 * t7718;
+        let t7733 = t28.0 * t7726 + t28.1 * t7718;
+        let t7734 = t31.0 * t7717 - t31.1 * t7716;
+        let t7735 = t25.1 * t7728 - t115 * t25.0 * t31.0 * t36.0 * t7523;
+        let t7736 = t25.0 * t7728 + t491 * t25.1 * t31.0 * t36.0 * t7523;
+        let t7737 = t22.0 * (t25.1 * t7727 - t25.0 * t7730 - t23 * t7736)
+            - t22.1 * t7731;
+        let t7738 = t22.1 * t7735 - t22.0 * t7729;
+        let t7739 = t22.0 * (t25.1 * t7732 - t25.0 * t7734) + t22.1 * t7733;
+        let t7740 = t4389 - t4387 - t4388 + t4399;
+        let t7741 = t115 * (t4389 - t4387 - t4388 - t4396);
+        let t7742 = t115 * t64 * t7740;
+        (
+            t7654,
+            t7655,
+            t7656,
+            t7657,
+            t7658,
+            t7659,
+            t7660,
+            t7661,
+            t7662,
+            t7663,
+            t7664,
+            t7665,
+            t7666,
+            t7667,
+            t7668,
+            t7669,
+            t7670,
+            t7671,
+            t7672,
+            t7673,
+            t7674,
+            t7675,
+            t7676,
+            t7677,
+            t7678,
+            t7679,
+            t7680,
+            t7681,
+            t7682,
+            t7683,
+            t7684,
+            t7685,
+            t7686,
+            t7687,
+            t7688,
+            t7689,
+            t7690,
+            t7691,
+            t7692,
+            t7693,
+            t7694,
+            t7695,
+            t7696,
+            t7697,
+            t7698,
+            t7699,
+            t7700,
+            t7701,
+            t7702,
+            t7703,
+            t7704,
+            t7705,
+            t7706,
+            t7707,
+            t7708,
+            t7709,
+            t7710,
+            t7711,
+            t7712,
+            t7713,
+            t7714,
+            t7715,
+            t7716,
+            t7717,
+            t7718,
+            t7719,
+            t7720,
+            t7721,
+            t7722,
+            t7723,
+            t7724,
+            t7725,
+            t7726,
+            t7727,
+            t7728,
+            t7729,
+            t7730,
+            t7731,
+            t7732,
+            t7733,
+            t7734,
+            t7735,
+            t7736,
+            t7737,
+            t7738,
+            t7739,
+            t7740,
+            t7741,
+            t7742,
+        )
+    };
+    let (
+        t7743,
+        t7744,
+        t7745,
+        t7746,
+        t7747,
+        t7748,
+        t7749,
+        t7750,
+        t7751,
+        t7752,
+        t7753,
+        t7754,
+        t7755,
+        t7756,
+        t7757,
+        t7758,
+        t7759,
+        t7760,
+        t7761,
+        t7762,
+        t7763,
+        t7764,
+        t7765,
+        t7766,
+        t7767,
+        t7768,
+        t7769,
+        t7770,
+        t7771,
+        t7772,
+        t7773,
+        t7774,
+        t7775,
+        t7776,
+        t7777,
+        t7778,
+        t7779,
+        t7780,
+        t7781,
+        t7782,
+        t7783,
+        t7784,
+        t7785,
+        t7786,
+        t7787,
+        t7788,
+        t7789,
+        t7790,
+        t7791,
+        t7792,
+        t7793,
+        t7794,
+        t7795,
+        t7796,
+        t7797,
+        t7798,
+        t7799,
+        t7800,
+        t7801,
+        t7802,
+        t7803,
+        t7804,
+        t7805,
+        t7806,
+        t7807,
+        t7808,
+        t7809,
+        t7810,
+        t7811,
+        t7812,
+        t7813,
+        t7814,
+        t7815,
+        t7816,
+        t7817,
+        t7818,
+        t7819,
+        t7820,
+        t7821,
+        t7822,
+        t7823,
+        t7824,
+        t7825,
+        t7826,
+        t7827,
+        t7828,
+        t7829,
+        t7830,
+        t7831,
+    ) = {
+        let t7743 = (t7742 - t4402);
+        let t7744 = t7741 - t7743;
+        let t7745 = t4404 + t36.1 * t36.0 * t7740;
+        let t7746 = t7745;
+        let t7747 = t4412 - t4402 + t7741 + t7742;
+        let t7748 = t115 * (t7741 - t4394 - t4396 - t4402 + t7742);
+        let t7749 = t115 * t61 * t7747;
+        let t7750 = t31.1 * t31.0 * t7747;
+        let t7751 = (t7749 - t4415);
+        let t7752 = (t4419 + t31.0 * t7745);
+        let t7753 = t4424 - t4426 + t7748 - t7751;
+        let t7754 = t419 - t4429 - ((t4420 - t31.1 * t7745));
+        let t7755 = t4417 - t416 + t7750;
+        let t7756 = t7752 - t4432;
+        let t7757 = t4424 - t4415 + t7748 + t7749 - ((t7741 - t4426 - t7743));
+        let t7758 = t115 * (t4424 - t4415 - t4426 + t7741 - t7743 + t7748 + t7749);
+        let t7759 = t115 * t57 * t7757;
+        let t7760 = t154 * t28.1 * t28.0 * t7754;
+        let t7761 = t28.0 * t7755 + t28.1 * t7756;
+        let t7762 = (t7759 - t7760);
+        let t7763 = (t28.1 * t28.0 * t7757 + t57 * t7754);
+        let t7764 = t7761;
+        let t7765 = t4441 + t7758 - t7762;
+        let t7766 = t415 + t28.1 * t7755 - t28.0 * t7756;
+        let t7767 = t429 - t7763;
+        let t7768 = t7758 + t7759 - t7760 - ((t4424 - t4426 + t4441 + t7748 - t7751));
+        let t7769 = t115
+            * (t4424 - t4426 + t4441 + t7748 - t7751 + t7758 + t7759 - t7760);
+        let t7770 = t115 * t54 * t7768;
+        let t7771 = t154 * t25.1 * t25.0 * t7766;
+        let t7772 = t25.1 * t25.0 * t7768;
+        let t7773 = t54 * t7766;
+        let t7774 = (t25.0 * t7767 - t25.1 * t7761);
+        let t7775 = t115 * (t4441 - t4454 + t7758 - t7762 + t7769 + t7770 - t7771);
+        let t7776 = (t115 * t51 * (t7769 - t4454 + t7770 - t7771 - t7765)
+            - t154 * t22.1 * t22.0 * (t442 - ((t25.1 * t7767 + t25.0 * t7761))));
+        let t7777 = t7775 - t7776;
+        let t7778 = t115 * t7777;
+        let t7779 = t491 * t22.1 * t7765;
+        let t7780 = t115 * t7753;
+        let t7781 = t491 * t7744;
+        let t7782 = t115 * t31.1 * t4397;
+        let t7783 = t491 * t31.0 * t4397;
+        let t7784 = t406 - t403 + t414;
+        let t7785 = t400 - t399 - t416;
+        let t7786 = t28.1 * t7784;
+        let t7787 = t28.0 * t7785;
+        let t7788 = (t28.0 * t7784 + t28.1 * t7785);
+        let t7789 = t7786 - t7787;
+        let t7790 = t417 - t404 - t405 + t419 + t429;
+        let t7791 = t25.1 * t7789;
+        let t7792 = t25.0 * t7790;
+        let t7793 = t435 - t436 - t439;
+        let t7794 = t48 * t22.1 * t438 - t154 * t22.0 * t428;
+        let t7795 = t446 - t447 - t448;
+        let t7796 = t115 * t22.0 * (t7772 - t416 + t7773 - t7788)
+            + t115 * t22.1 * (t7791 - t7774 - t7792);
+        let t7797 = t1645 + t491 * t22.0 * (t48 * t25.1 * t427 + t154 * t25.0 * t413);
+        let t7798 = t115 * t22.0 * (t7772 + t7773 + (t416 + t7788))
+            + t115 * t22.1 * (t4458 - t7774 - ((t7791 - t440 - t7792)));
+        let t7799 = t115 * t22.1 * (t424 - t425 - t428)
+            - t491 * t22.0 * (t434 + t437 - t438);
+        let t7800 = t429 - t7763 - t7790;
+        let t7801 = t417 - t404 - t405 + t419 - t7763 + t214 * t428;
+        let t7802 = t7786 - t7764 - t7787;
+        let t7803 = t7764 + t7789;
+        let t7804 = t413 - t409 - t410;
+        let t7805 = t48 * t28.1 * t412 + t154 * t28.0 * t36.0 * t394;
+        let t7806 = t423 + t426 - t427;
+        let t7807 = t2161 - t491 * t25.0 * t7805;
+        let t7808 = t437 + t115 * t25.1 * t7805;
+        let t7809 = t115 * t25.1 * t7804 - t491 * t25.0 * t7806;
+        let t7810 = t115 * t25.0 * t7804 + t115 * t25.1 * t7806;
+        let t7811 = t22.0 * (t115 * t25.1 * t7800 - t491 * t25.0 * t7802 - t23 * t7808)
+            - t7779;
+        let t7812 = t22.0 * (t115 * t25.1 * t7801 + t491 * t25.0 * t7803 - t23 * t7810)
+            - t7779;
+        let t7813 = t4417 - t416 + t7750 - t7785;
+        let t7814 = t400 - t399 + t4417 + t7750 - t214 * t413;
+        let t7815 = t406 - t403 + t7752;
+        let t7816 = t7752 - t4432 - t7784;
+        let t7817 = t48 * t31.0 * t132 - t48 * t31.1 * t36.1 * t394;
+        let t7818 = t411 - t408 - t412;
+        let t7819 = t115 * t28.1 * t7813 - t491 * t28.0 * t7815;
+        let t7820 = t115 * t28.0 * t7813 + t115 * t28.1 * t7815;
+        let t7821 = t2717 - t491 * t28.0 * t7817;
+        let t7822 = t426 + t115 * t28.1 * t7817;
+        let t7823 = t7780 + t26 * t7822;
+        let t7824 = t115 * t28.1 * t7814 - t491 * t28.0 * t7816;
+        let t7825 = t115 * t28.0 * t7814 + t115 * t28.1 * t7816;
+        let t7826 = t7780 + t495 * t28.1 * t7818;
+        let t7827 = t22.0 * (t25.1 * t7819 - t25.0 * t7823 - t23 * t25.0 * t7821)
+            + t22.1 * t7820;
+        let t7828 = t22.1 * t25.1 * t7821 - t22.0 * t7822;
+        let t7829 = t22.0
+            * (t25.1 * t7824 - t25.0 * t7826
+                + nalgebra::convert::<f64, T>(0.158_f64) * t25.0 * t28.0 * t7818)
+            + t22.1 * t7825;
+        let t7830 = t491 * t22.1 * t25.1 * t28.0 * t7818 + t491 * t22.0 * t28.1 * t7818;
+        let t7831 = t124 - t123 - t7746;
+        (
+            t7743,
+            t7744,
+            t7745,
+            t7746,
+            t7747,
+            t7748,
+            t7749,
+            t7750,
+            t7751,
+            t7752,
+            t7753,
+            t7754,
+            t7755,
+            t7756,
+            t7757,
+            t7758,
+            t7759,
+            t7760,
+            t7761,
+            t7762,
+            t7763,
+            t7764,
+            t7765,
+            t7766,
+            t7767,
+            t7768,
+            t7769,
+            t7770,
+            t7771,
+            t7772,
+            t7773,
+            t7774,
+            t7775,
+            t7776,
+            t7777,
+            t7778,
+            t7779,
+            t7780,
+            t7781,
+            t7782,
+            t7783,
+            t7784,
+            t7785,
+            t7786,
+            t7787,
+            t7788,
+            t7789,
+            t7790,
+            t7791,
+            t7792,
+            t7793,
+            t7794,
+            t7795,
+            t7796,
+            t7797,
+            t7798,
+            t7799,
+            t7800,
+            t7801,
+            t7802,
+            t7803,
+            t7804,
+            t7805,
+            t7806,
+            t7807,
+            t7808,
+            t7809,
+            t7810,
+            t7811,
+            t7812,
+            t7813,
+            t7814,
+            t7815,
+            t7816,
+            t7817,
+            t7818,
+            t7819,
+            t7820,
+            t7821,
+            t7822,
+            t7823,
+            t7824,
+            t7825,
+            t7826,
+            t7827,
+            t7828,
+            t7829,
+            t7830,
+            t7831,
+        )
+    };
+    let (
+        t7832,
+        t7833,
+        t7834,
+        t7835,
+        t7836,
+        t7837,
+        t7838,
+        t7839,
+        t7840,
+        t7841,
+        t7842,
+        t7843,
+        t7844,
+        t7845,
+        t7846,
+        t7847,
+        t7848,
+        t7849,
+        t7850,
+        t7851,
+        t7852,
+        t7853,
+        t7854,
+        t7855,
+        t7856,
+        t7857,
+        t7858,
+        t7859,
+        t7860,
+        t7861,
+        t7862,
+        t7863,
+        t7864,
+        t7865,
+        t7866,
+        t7867,
+        t7868,
+        t7869,
+        t7870,
+        t7871,
+        t7872,
+        t7873,
+        t7874,
+        t7875,
+        t7876,
+        t7877,
+        t7878,
+        t7879,
+        t7880,
+        t7881,
+        t7882,
+        t7883,
+        t7884,
+        t7885,
+        t7886,
+        t7887,
+        t7888,
+        t7889,
+        t7890,
+        t7891,
+        t7892,
+        t7893,
+        t7894,
+        t7895,
+        t7896,
+        t7897,
+        t7898,
+        t7899,
+        t7900,
+        t7901,
+        t7902,
+        t7903,
+        t7904,
+        t7905,
+        t7906,
+        t7907,
+        t7908,
+        t7909,
+        t7910,
+    ) = {
+        let t7832 = t135 + t7746;
+        let t7833 = t398 + t401 + t4411;
+        let t7834 = t402 - t4411;
+        let t7835 = nalgebra::convert::<f64, T>(0.01676475180106472_f64) * t40.1
+            - t1610 * t40.0;
+        let t7836 = t129 - t131 - t132;
+        let t7837 = t115 * t31.0 * t7831;
+        let t7838 = t115 * t31.1 * t7833;
+        let t7839 = t3293 + t115 * t31.1 * t7835;
+        let t7840 = t115 * t31.0 * t7835 - t408;
+        let t7841 = t26 * t7840;
+        let t7842 = t30 * t7839;
+        let t7843 = t115 * t31.1 * t7831 + t491 * t31.0 * t7833 - t58 * t7840;
+        let t7844 = t7841 - t7781;
+        let t7845 = t115 * t31.0 * t7832;
+        let t7846 = t115 * t31.1 * t7834;
+        let t7847 = t495 * t31.0 * t7836;
+        let t7848 = t1574 * t31.1 * t7836;
+        let t7849 = t115 * t31.1 * t7832 + t491 * t31.0 * t7834 + t1578 * t31.0 * t7836;
+        let t7850 = t7847 - t7781;
+        let t7851 = t28.1 * t7843 - t28.0 * t7844;
+        let t7852 = t7837 - t7838 + t7842 + t26 * t28.0 * t7839;
+        let t7853 = t7841 - ((t28.0 * t7843 + t28.1 * t7844));
+        let t7854 = t28.1 * t7849 + t28.0 * t7850;
+        let t7855 = t7846 - t7845 + t7848 + t495 * t28.0 * t31.1 * t7836;
+        let t7856 = t7847 - ((t28.1 * t7850 - t28.0 * t7849));
+        let t7857 = t25.1 * t28.1 * t7839 - t25.0 * t7840;
+        let t7858 = t25.0 * t28.1 * t7839 + t25.1 * t7840;
+        let t7859 = t115 * t25.1 * t28.1 * t31.1 * t7836 - t491 * t25.0 * t31.0 * t7836;
+        let t7860 = t115 * t25.0 * t28.1 * t31.1 * t7836 + t115 * t25.1 * t31.0 * t7836;
+        let t7861 = t22.0 * (t25.1 * t7851 - t25.0 * t7852 - t23 * t7858)
+            - t22.1 * t7853;
+        let t7862 = t22.1 * t7857 - t22.0 * t28.0 * t7839;
+        let t7863 = t22.0 * (t25.1 * t7854 + t25.0 * t7855 + t23 * t7860)
+            + t22.1 * t7856;
+        let t7864 = t22.1 * t7859 - t491 * t22.0 * t28.0 * t31.1 * t7836;
+        let t7865 = t396 - t4395 - t397;
+        let t7866 = t111 + t139 - t4395;
+        let t7867 = t127 - t122 - t126;
+        let t7868 = t1610 * t40.1
+            + nalgebra::convert::<f64, T>(0.01676475180106472_f64) * t40.0;
+        let t7869 = t394 - t392 - t393;
+        let t7870 = t115 * t36.0 * t7865;
+        let t7871 = t115 * t36.1 * t7867;
+        let t7872 = t115 * t36.1 * t7865 - t491 * t36.0 * t7867;
+        let t7873 = t115 * t36.0 * t7866;
+        let t7874 = t115 * t36.1 * t7866 - t399;
+        let t7875 = t31.0 * t7872;
+        let t7876 = t1575 * t31.0 * t36.0 * t7868;
+        let t7877 = t1575 * t36.1 * t7868;
+        let t7878 = t1578 * t31.1 * t36.0 * t7868;
+        let t7879 = t7783 + t31.1 * t7872 - t1574 * t31.0 * t36.0 * t7868;
+        let t7880 = t7870 + t7871 + t7876;
+        let t7881 = t31.0 * t7874;
+        let t7882 = t1575 * t31.0 * t36.0 * t7869;
+        let t7883 = t1575 * t36.1 * t7869;
+        let t7884 = t1578 * t31.1 * t36.0 * t7869;
+        let t7885 = t7783 + t31.1 * t7874 + t1574 * t31.0 * t36.0 * t7869;
+        let t7886 = t4405 + t7873 - t7882;
+        let t7887 = t28.1 * t7879 - t28.0 * t7880;
+        let t7888 = t491 * t28.1 * t31.1 * t36.0 * t7868 + t491 * t28.0 * t36.1 * t7868;
+        let t7889 = t491 * t28.0 * t31.1 * t36.0 * t7868 - t115 * t28.1 * t36.1 * t7868;
+        let t7890 = t7875 - t7782 + t7877 + t7878 + t26 * t7889;
+        let t7891 = t7876 - ((t28.0 * t7879 + t28.1 * t7880));
+        let t7892 = t28.1 * t7885 - t28.0 * t7886;
+        let t7893 = t491 * t28.1 * t31.1 * t36.0 * t7869 + t491 * t28.0 * t36.1 * t7869;
+        let t7894 = t115 * t28.1 * t36.1 * t7869 - t491 * t28.0 * t31.1 * t36.0 * t7869;
+        let t7895 = t7881 - t7782 - t7883 - t7884 + t26 * t7894;
+        let t7896 = t7882 + (t28.0 * t7885 + t28.1 * t7886);
+        let t7897 = t25.1 * t7888 - t115 * t25.0 * t31.0 * t36.0 * t7868;
+        let t7898 = t25.0 * t7888 + t491 * t25.1 * t31.0 * t36.0 * t7868;
+        let t7899 = t115 * t25.0 * t31.0 * t36.0 * t7869 - t25.1 * t7893;
+        let t7900 = t25.0 * t7893 + t491 * t25.1 * t31.0 * t36.0 * t7869;
+        let t7901 = t22.0 * (t25.1 * t7887 - t25.0 * t7890 - t23 * t7898)
+            - t22.1 * t7891;
+        let t7902 = t22.1 * t7897 - t22.0 * t7889;
+        let t7903 = t22.0 * (t25.1 * t7892 - t25.0 * t7895 + t23 * t7900)
+            + t22.1 * t7896;
+        let t7904 = t22.1 * t7899 - t22.0 * t7894;
+        let t7905 = t4498 - t4501 - t4504;
+        let t7906 = t4494 - t4495 + t4505;
+        let t7907 = t28.1 * t7905 - t28.0 * t7906;
+        let t7908 = t4499 + t4500 - t4506 + t4507 + t4513;
+        let t7909 = t4505 - ((t28.0 * t7905 + t28.1 * t7906));
+        let t7910 = t22.0 * (t25.1 * t7907 - t4518 - t25.0 * t7908) - t22.1 * t7909;
+        (
+            t7832,
+            t7833,
+            t7834,
+            t7835,
+            t7836,
+            t7837,
+            t7838,
+            t7839,
+            t7840,
+            t7841,
+            t7842,
+            t7843,
+            t7844,
+            t7845,
+            t7846,
+            t7847,
+            t7848,
+            t7849,
+            t7850,
+            t7851,
+            t7852,
+            t7853,
+            t7854,
+            t7855,
+            t7856,
+            t7857,
+            t7858,
+            t7859,
+            t7860,
+            t7861,
+            t7862,
+            t7863,
+            t7864,
+            t7865,
+            t7866,
+            t7867,
+            t7868,
+            t7869,
+            t7870,
+            t7871,
+            t7872,
+            t7873,
+            t7874,
+            t7875,
+            t7876,
+            t7877,
+            t7878,
+            t7879,
+            t7880,
+            t7881,
+            t7882,
+            t7883,
+            t7884,
+            t7885,
+            t7886,
+            t7887,
+            t7888,
+            t7889,
+            t7890,
+            t7891,
+            t7892,
+            t7893,
+            t7894,
+            t7895,
+            t7896,
+            t7897,
+            t7898,
+            t7899,
+            t7900,
+            t7901,
+            t7902,
+            t7903,
+            t7904,
+            t7905,
+            t7906,
+            t7907,
+            t7908,
+            t7909,
+            t7910,
+        )
+    };
+    let mut out0 = nalgebra::SMatrix::<T, 9, 10>::zeros();
+    out0[(0, 3)] = t115 * nu[1] * (t1380 - t1383 - ((t916 + t1460 - t1461 + t1462)))
+        - nu[2]
+            * (t115 * t20 * t921 + t115 * t18 * t1463 + t491 * t18 * t924
+                + t491 * t21 * t1464)
+        + nu[3] * (t491 * t18 * t720 - t20 * t944 + t18 * t1473)
+        - nu[4] * (t20 * t980 + t18 * t22.1 * t1488 + t18 * t971 + t21 * t1489)
+        + nu[5] * (t18 * t1515 - t20 * t1030 - t18 * t1024 - t21 * t25.0 * t1507)
+        + nu[6] * (t18 * t1554 - t20 * t1106 - t18 * t1097 - t21 * t1550)
+        + nu[7] * (t18 * t1604 - t20 * t1200 - t18 * t1191 + t21 * t1600)
+        - nu[8] * (t20 * t1302 + t18 * t1293) - a[1] * t1361 + a[2] * t1363
+        + t20 * t272 * a[3] + a[4] * t1366 + a[5] * t1369 - a[6] * t1372 + a[7] * t1375
+        - a[8] * t1378;
+    out0[(0, 4)] = t115 * nu[1] * (t1697 - t1702 - ((t1869 + t1870)))
+        + nu[2] * (t115 * t18 * t1871 - t491 * t21 * t1873)
+        + nu[3] * (t18 * t1880 - t491 * t21 * t1707)
+        + nu[4] * (t18 * t1905 - t21 * t1900) + nu[5] * (t18 * t1937 - t21 * t1935)
+        + nu[6] * (t18 * t1985 - t21 * t1981) + nu[7] * (t18 * t2046 - t21 * t2042)
+        + nu[8] * (t18 * t2108 - t21 * t2104) + t21 * t272 * a[1] + t21 * t272 * a[2]
+        + t18 * a[3] * t1632 + t18 * t22.0 * t277 * a[4] + t18 * a[5] * t1636
+        + t18 * a[6] * t1639 - t18 * a[7] * t1642 - t18 * a[8] * t1646;
+    out0[(0, 5)] = t115 * nu[1] * (t2214 - t2228 - ((t2391 + t2392)))
+        + nu[2] * (t115 * t18 * t2393 - t491 * t21 * t2395)
+        + nu[3] * (t18 * t2402 - t21 * t22.0 * t277 * t501)
+        + nu[4] * (t18 * t2418 - t21 * t2414) + nu[5] * (t18 * t2449 - t21 * t2446)
+        + nu[6] * (t18 * t2500 - t21 * t2495) + nu[7] * (t18 * t2564 - t21 * t2559)
+        + nu[8] * (t18 * t2629 - t21 * t2624) - t287 * a[1] + a[2] * t2135
+        + t18 * t22.0 * t277 * a[3] + a[4] * t2139 + a[5] * t2143 + a[6] * t2150
+        + a[7] * t2157 + a[8] * t2165;
+    out0[(0, 6)] = nu[2] * (t115 * t18 * t2956 - t491 * t21 * t2958)
+        - t115 * nu[1] * (t2760 + t2799 + (t2954 + t2955))
+        + nu[3] * (t18 * t2965 - t491 * t21 * t2815)
+        + nu[4] * (t18 * t2986 - t21 * t2982) + nu[5] * (t18 * t3008 - t21 * t3006)
+        + nu[6] * (t18 * t3057 - t21 * t3051) + nu[7] * (t18 * t3123 - t21 * t3117)
+        + nu[8] * (t18 * t3190 - t21 * t3184) + t311 * a[1] + a[2] * t2680
+        + t18 * a[3] * t1636 + a[4] * t2143 + a[5] * t2690 + a[6] * t2700 + a[7] * t2712
+        + a[8] * t2724;
+    out0[(0, 7)] = nu[3] * (t18 * t3563 - t491 * t21 * t3421)
+        - t115 * nu[1] * (t3340 + t3405 + (t3552 + t3553))
+        - nu[2] * (t115 * t18 * t3554 + t491 * t21 * t3556)
+        + nu[4] * (t18 * t3584 - t21 * t3580) + nu[5] * (t18 * t3611 - t21 * t3609)
+        + nu[6] * (t18 * t3650 - t21 * t3646) + nu[7] * (t18 * t3716 - t21 * t3710)
+        + nu[8] * (t18 * t3786 - t21 * t3780) - t346 * a[1] - a[2] * t3253
+        + t18 * a[3] * t1639 + a[4] * t2150 + a[5] * t2700 + a[6] * t3273 + a[7] * t3289
+        + a[8] * t3309;
+    out0[(0, 8)] = nu[3] * (t491 * t21 * t4039 - t18 * t4168)
+        - t115 * nu[1] * (t3945 + t4023 + (t4157 + t4158))
+        - nu[2] * (t115 * t18 * t4159 + t491 * t21 * t4161)
+        + nu[4] * (t18 * t4190 - t21 * t4186) + nu[5] * (t18 * t4217 - t21 * t4215)
+        + nu[6] * (t18 * t4260 - t21 * t4256) + nu[7] * (t18 * t4312 - t21 * t4308)
+        + nu[8] * (t18 * t4379 - t21 * t4373) - t390 * a[1] + a[2] * t3862
+        - t18 * a[3] * t1642 + a[4] * t2157 + a[5] * t2712 + a[6] * t3289 + a[7] * t3897
+        + a[8] * t3922;
+    out0[(0, 9)] = nu[3] * (t491 * t21 * t4657 + t18 * t4785)
+        - t115 * nu[1] * (t4539 + t4641 + (t4774 + t4775))
+        - nu[2] * (t115 * t18 * t4776 + t491 * t21 * t4778)
+        + nu[4] * (t18 * t4807 - t21 * t4803) + nu[5] * (t18 * t4835 - t21 * t4833)
+        + nu[6] * (t18 * t4879 - t21 * t4875) + nu[7] * (t18 * t4935 - t21 * t4931)
+        + nu[8] * (t18 * t4993 - t21 * t4989) - t454 * a[1] - a[2] * t4466
+        - t18 * a[3] * t1646 + a[4] * t2165 + a[5] * t2724 + a[6] * t3309 + a[7] * t3922
+        + a[8] * t4523;
+    out0[(1, 3)] = nu[0]
+        * (t115 * (t916 + t1380 - t1383 + t1460 - t1461 + t1462) - t1381)
+        + t16 * nu[1] * (t258 * t564 - t18 * t682 + t256 * t1382 - t20 * t695)
+        + t16 * nu[2]
+            * (t926 - t115 * t21 * t1463 - t115 * t20 * t924 + t115 * t18 * t1464)
+        + nu[3] * (t16 * (t948 + t115 * t20 * t720 + t21 * t1473) - t1472)
+        + nu[4]
+            * (t22.0 * t1490
+                + t16 * (t983 - t21 * t22.1 * t1488 - t20 * t971 + t18 * t1489))
+        + nu[5]
+            * (t16 * (t1034 + t21 * t1515 - t20 * t1024 + t18 * t25.0 * t1507) - t1514)
+        + nu[6] * (t1553 + t16 * (t1110 + t21 * t1554 - t20 * t1097 + t18 * t1550))
+        + nu[7] * (t16 * (t1204 + t21 * t1604 - t20 * t1191 - t18 * t1600) - t1603)
+        + nu[8] * (t16 * (t1306 - t20 * t1293) - t1626) - a[0] * t1361
+        - t12 * a[1] * t1360 - t16 * a[2] * t1360 - t16 * t18 * t272 * a[3]
+        - t16 * a[4] * t1367 + t16 * a[5] * t1370 + t16 * a[6] * t1373
+        + t16 * a[7] * t1376 + t16 * a[8] * t1379;
+    out0[(1, 4)] = nu[0] * (t115 * (t1697 - t1702 + t1869 + t1870) - t1628)
+        + t115 * nu[1] * (t12 * (t272 * t564 + t18 * t1312) - t1701)
+        + nu[2] * (t16 * (t115 * t21 * t1871 + t115 * t18 * t1873) - t491 * t1700)
+        + nu[3] * (t16 * (t115 * t18 * t1707 + t21 * t1880) - t1879)
+        + nu[4] * (t16 * (t21 * t1905 + t18 * t1900) - t1904)
+        + nu[5] * (t16 * (t21 * t1937 + t18 * t1935) - t1936)
+        + nu[6] * (t16 * (t21 * t1985 + t18 * t1981) - t1984)
+        + nu[7] * (t16 * (t21 * t2046 + t18 * t2042) - t2045)
+        + nu[8] * (t16 * (t21 * t2108 + t18 * t2104) - t2107) + t2118 - a[1] * t1655
+        - a[2] * t1654 + a[3] * t1633 + a[4] * t1635 + a[5] * t1638 + a[6] * t1641
+        - a[7] * t1644 - a[8] * t1648;
+    out0[(1, 5)] = nu[0] * (t115 * (t2214 - t2228 + t2391 + t2392) - t2215)
+        + t115 * nu[1]
+            * (t2222 - t2226
+                + t12 * (t22.1 * t277 * t564 - t238 * t565 - t21 * t680 + t18 * t2225))
+        + nu[2] * (t115 * t2227 + t16 * (t115 * t21 * t2393 + t115 * t18 * t2395))
+        + nu[3] * (t16 * (t18 * t22.0 * t277 * t501 + t21 * t2402) - t2401)
+        + nu[4] * (t16 * (t21 * t2418 + t18 * t2414) - t22.0 * t2415)
+        + nu[5] * (t16 * (t21 * t2449 + t18 * t2446) - t2448)
+        + nu[6] * (t16 * (t21 * t2500 + t18 * t2495) - t2499)
+        + nu[7] * (t16 * (t21 * t2564 + t18 * t2559) - t2563)
+        + nu[8] * (t16 * (t21 * t2629 + t18 * t2624) - t2628) - t287 * a[0]
+        + a[1] * t2179 + a[2] * t2172 + a[3] * t2136 + a[4] * t2141 + a[5] * t2146
+        + a[6] * t2153 + a[7] * t2160 + a[8] * t2168;
+    out0[(1, 6)] = nu[0] * (t2761 + t115 * (t2954 - t2760 - t2799 + t2955))
+        + t115 * nu[1]
+            * (t2794 - t2797
+                + t12 * (t306 * t564 + t25.0 * t292 * t565 + t18 * t2796 - t21 * t2790))
+        + nu[2] * (t115 * t2798 + t16 * (t115 * t21 * t2956 + t115 * t18 * t2958))
+        + nu[3] * (t16 * (t115 * t18 * t2815 + t21 * t2965) - t2964)
+        + nu[4] * (t16 * (t21 * t2986 + t18 * t2982) - t2985)
+        + nu[5] * (t16 * (t21 * t3008 + t18 * t3006) - t3007)
+        + nu[6] * (t16 * (t21 * t3057 + t18 * t3051) - t3056)
+        + nu[7] * (t16 * (t21 * t3123 + t18 * t3117) - t3122)
+        + nu[8] * (t16 * (t21 * t3190 + t18 * t3184) - t3189) + t311 * a[0]
+        + a[1] * (t2674 - t2677 + t2678) + a[2] * t2730 + a[3] * t2681 + a[4] * t2685
+        + a[5] * t2692 + a[6] * t2703 + a[7] * t2715 + a[8] * t2727;
+    out0[(1, 7)] = nu[0] * (t3341 + t115 * (t3552 - t3340 - t3405 + t3553))
+        + t115 * nu[1]
+            * (t3399 - t3403
+                + t12 * (t18 * t3402 - t341 * t564 - t333 * t565 - t21 * t3395))
+        + nu[2] * (t115 * t3404 + t16 * (t115 * t18 * t3556 - t115 * t21 * t3554))
+        + nu[3] * (t16 * (t115 * t18 * t3421 + t21 * t3563) - t3562)
+        + nu[4] * (t16 * (t21 * t3584 + t18 * t3580) - t3583)
+        + nu[5] * (t16 * (t21 * t3611 + t18 * t3609) - t3610)
+        + nu[6] * (t3649 + t16 * (t21 * t3650 + t18 * t3646))
+        + nu[7] * (t16 * (t21 * t3716 + t18 * t3710) - t3715)
+        + nu[8] * (t16 * (t21 * t3786 + t18 * t3780) - t3785) - t346 * a[0]
+        + a[1] * (t3248 - t3250 + t3251) + a[2] * t3314 + a[3] * t3254 + a[4] * t3257
+        + a[5] * t3261 + a[6] * t3275 + a[7] * t3292 + a[8] * t3312;
+    out0[(1, 8)] = nu[0] * (t3946 + t115 * (t4157 - t3945 - t4023 + t4158))
+        + t115 * nu[1]
+            * (t4017 - t4021
+                + t12 * (t377 * t565 - t385 * t564 + t18 * t4020 - t21 * t4013))
+        + nu[2] * (t115 * t4022 + t16 * (t115 * t18 * t4161 - t115 * t21 * t4159))
+        - nu[3] * (t4167 + t16 * (t115 * t18 * t4039 + t21 * t4168))
+        + nu[4] * (t16 * (t21 * t4190 + t18 * t4186) - t4189)
+        + nu[5] * (t16 * (t21 * t4217 + t18 * t4215) - t4216)
+        + nu[6] * (t16 * (t21 * t4260 + t18 * t4256) - t4259)
+        + nu[7] * (t16 * (t21 * t4312 + t18 * t4308) - t4311)
+        + nu[8] * (t16 * (t21 * t4379 + t18 * t4373) - t4378) - t390 * a[0]
+        + a[1] * (t3857 - t3859 + t3860) + a[2] * t3926 - a[3] * t3863 + a[4] * t3866
+        + a[5] * t3870 + a[6] * t3879 + a[7] * t3899 + a[8] * t3925;
+    out0[(1, 9)] = nu[0] * (t4540 + t115 * (t4774 - t4539 - t4641 + t4775))
+        + t115 * nu[1]
+            * (t4635 - t4639
+                + t12 * (t18 * t4638 - t448 * t564 - t439 * t565 - t21 * t4631))
+        + nu[2] * (t115 * t4640 + t16 * (t115 * t18 * t4778 - t115 * t21 * t4776))
+        + nu[3] * (t16 * (t21 * t4785 - t115 * t18 * t4657) - t4784)
+        + nu[4] * (t16 * (t21 * t4807 + t18 * t4803) - t4806)
+        + nu[5] * (t16 * (t21 * t4835 + t18 * t4833) - t4834)
+        + nu[6] * (t16 * (t21 * t4879 + t18 * t4875) - t4878)
+        + nu[7] * (t16 * (t21 * t4935 + t18 * t4931) - t4934)
+        + nu[8] * (t16 * (t21 * t4993 + t18 * t4989) - t4992) - t454 * a[0]
+        + a[1] * (t4461 - t4463 + t4464) + a[2] * t4527 - a[3] * t4467 + a[4] * t4470
+        + a[5] * t4474 + a[6] * t4482 + a[7] * t4492 + a[8] * t4526;
+    out0[(2, 3)] = nu[0]
+        * (t115 * t20 * t922 - t1381 + t491 * t18 * t1463 - t491 * t18 * t925
+            + t115 * t21 * t1464)
+        + nu[1]
+            * (t115 * (t256 * t1384 - t258 * t1385 - ((t258 * t1385 - t256 * t1384)))
+                + t16
+                    * (t491 * t21 * t1463 - t927 - t115 * t20 * t925
+                        - t491 * t18 * t1464) + nu[0] * t1360) - nu[3] * t1472
+        + nu[4] * t22.0 * t1490 - nu[5] * t1514 + nu[6] * t1553 - nu[7] * t1603
+        - nu[8] * t1626 + a[0] * t1363 - t16 * a[1] * t1360;
+    out0[(2, 4)] = nu[0] * (t115 * t18 * t1872 - t1628 - t491 * t21 * t1874)
+        + nu[1]
+            * (t1476 - t115 * (t1701 + t48 * t272 * t805)
+                + t16 * (t115 * t21 * t1872 + t115 * t18 * t1874)) - t491 * nu[2] * t1700
+        - nu[3] * t1879 - nu[4] * t1904 - nu[5] * t1936 - nu[6] * t1984 - nu[7] * t2045
+        - nu[8] * t2107 + t2118 - a[1] * t1654 - a[2] * t1629 - t255 * a[3] - t280 * a[4]
+        - t303 * a[5] - t338 * a[6] - t382 * a[7] - t445 * a[8];
+    out0[(2, 5)] = nu[0] * (t115 * t18 * t2394 - t2215 - t491 * t21 * t2396)
+        + nu[1]
+            * (t115
+                * (t238 * t807 - t22.1 * t277 * t805 + t2222 - t2226 - ((t1903 - t931)))
+                + t16 * (t115 * t21 * t2394 + t115 * t18 * t2396) + nu[0] * t286)
+        + t115 * nu[2] * t2227 - nu[3] * t2401 - nu[4] * t22.0 * t2415 - nu[5] * t2448
+        - nu[6] * t2499 - nu[7] * t2563 - nu[8] * t2628 + a[0] * t2135 + a[1] * t2172
+        + a[2] * t2173 - a[3] * t2132 - t22.0 * a[4] * t2138 - t22.0 * a[5] * t2142
+        - t22.0 * a[6] * t2149 + t22.0 * a[7] * t2156 + t22.0 * a[8] * t2164;
+    out0[(2, 6)] = nu[0] * (t2761 + t115 * t18 * t2957 - t491 * t21 * t2959)
+        + nu[1]
+            * (t115
+                * (t2794 - t2797 - t306 * t805 - t25.0 * t292 * t807
+                    - ((t306 * t805 + t25.0 * t292 * t807)))
+                + t16 * (t115 * t21 * t2957 + t115 * t18 * t2959) - nu[0] * t310)
+        + t115 * nu[2] * t2798 - nu[3] * t2964 - nu[4] * t2985 - nu[5] * t3007
+        - nu[6] * t3056 - nu[7] * t3122 - nu[8] * t3189 + a[0] * t2680 + a[1] * t2730
+        + a[2] * (t2674 - t2677) - a[3] * t2676 - a[4] * t2684 - a[5] * t2688
+        - a[6] * t2698 - a[7] * t2710 - a[8] * t2722;
+    out0[(2, 7)] = nu[0] * (t3341 + t115 * t18 * t3555 - t491 * t21 * t3557)
+        + nu[1]
+            * (t115
+                * (t3399 - t3403 + t341 * t805 + t333 * t807
+                    + (t341 * t805 + t333 * t807))
+                + t16 * (t115 * t21 * t3555 + t115 * t18 * t3557) - nu[0] * t345)
+        + t115 * nu[2] * t3404 - nu[3] * t3562 - nu[4] * t3583 - nu[5] * t3610
+        + nu[6] * t3649 - nu[7] * t3715 - nu[8] * t3785 - a[0] * t3253 + a[1] * t3314
+        + a[2] * (t3248 - t3250) - a[3] * t3249 - a[4] * t3256 - a[5] * t3260
+        - a[6] * t3271 - a[7] * t3287 - a[8] * t3307;
+    out0[(2, 8)] = nu[0] * (t3946 + t115 * t18 * t4160 - t491 * t21 * t4162)
+        + nu[1]
+            * (t115
+                * (t4017 - t4021 + t385 * t805 - t377 * t807
+                    - ((t377 * t807 - t385 * t805)))
+                + t16 * (t115 * t21 * t4160 + t115 * t18 * t4162) - nu[0] * t389)
+        + t115 * nu[2] * t4022 - nu[3] * t4167 - nu[4] * t4189 - nu[5] * t4216
+        - nu[6] * t4259 - nu[7] * t4311 - nu[8] * t4378 + a[0] * t3862 + a[1] * t3926
+        + a[2] * (t3857 - t3859) - a[3] * t3858 - a[4] * t3865 - a[5] * t3869
+        - a[6] * t3878 - a[7] * t3895 - a[8] * t3920;
+    out0[(2, 9)] = nu[0] * (t4540 + t115 * t18 * t4777 - t491 * t21 * t4779)
+        + nu[1]
+            * (t115
+                * (t4635 - t4639 + t448 * t805 + t439 * t807
+                    + (t448 * t805 + t439 * t807))
+                + t16 * (t115 * t21 * t4777 + t115 * t18 * t4779) - nu[0] * t453)
+        + t115 * nu[2] * t4640 - nu[3] * t4784 - nu[4] * t4806 - nu[5] * t4834
+        - nu[6] * t4878 - nu[7] * t4934 - nu[8] * t4992 - a[0] * t4466 + a[1] * t4527
+        + a[2] * (t4461 - t4463) - a[3] * t4462 - a[4] * t4469 - a[5] * t4473
+        - a[6] * t4481 - a[7] * t4491 - a[8] * t4521;
+    out0[(3, 3)] = nu[0] * (t20 * t946 + t18 * t1474 - t1628)
+        + nu[1] * (t16 * t21 * t1474 - t1475 - t16 * t18 * t946 + t1476)
+        + nu[2] * (t272 * t1385 - t1475)
+        + nu[4] * (t115 * t25.1 * t1484 - t115 * t25.0 * t1482 - t24 * t1488)
+        + nu[5] * (t25.0 * t1505 + t26 * t25.1 * t1508 + t24 * t25.1 * t1507)
+        + nu[6] * (t25.1 * t1544 - t25.0 * t1543 + t24 * t1549)
+        + nu[7] * (t25.0 * t1589 + t25.1 * t1592 + t24 * t1599)
+        + nu[8] * (t25.0 * t1621 + t25.1 * t1617) + t20 * t272 * a[0]
+        - t16 * t18 * t272 * a[1];
+    out0[(3, 4)] = t456 * t22.1 * t246 + t456 * t22.0 * t238
+        + nu[0] * (t18 * t1881 + nu[1] * t21 * t1632)
+        + nu[1] * (t16 * t21 * t1881 - t1882 - nu[0] * t21 * t1632)
+        + nu[2] * (t807 * t1632 - t1882)
+        + nu[4] * (t115 * t25.0 * t1890 + t115 * t25.1 * t1892 + t24 * t1899)
+        + nu[5] * (t25.0 * t1925 + t26 * t25.1 * t1927 + t24 * t1934)
+        + nu[6] * (t25.0 * t1972 + t25.1 * t1975 + t24 * t1980)
+        + nu[7] * (t25.0 * t2031 + t25.1 * t2034 + t24 * t2041)
+        + nu[8] * (t25.0 * t2093 + t25.1 * t2096 + t24 * t2103) + t18 * a[0] * t1632
+        + a[1] * t1633 - t255 * a[2];
+    out0[(3, 5)] = t2119 + t455 * t22.1 * t277 + nu[0] * (t2113 + t18 * t2403)
+        + nu[1] * (t16 * t21 * t2403 - t1908 - t2404) + nu[2] * (t1907 - t2404)
+        - t491 * nu[3] * t2216
+        + nu[4]
+            * (t966 - t967 + t115 * t25.0 * t2407 + t115 * t25.1 * t2409 + t24 * t2413)
+        + nu[5] * (t1020 - t1021 + t25.0 * t2436 + t26 * t25.1 * t2438 + t24 * t2445)
+        + nu[6] * (t1092 - t1093 + t25.0 * t2485 + t25.1 * t2488 + t24 * t2494)
+        + nu[7] * (t1186 - t1187 + t25.0 * t2547 + t25.1 * t2550 + t24 * t2558)
+        + nu[8] * (t1288 - t1289 + t25.0 * t2612 + t25.1 * t2615 + t24 * t2623)
+        + a[1] * t2136 - a[2] * t2132 - a[3] * t2124 + a[4] * t2174 + a[5] * t2175
+        + a[6] * t2176 + a[7] * t2177 + a[8] * t2178;
+    out0[(3, 6)] = t2120 + t456 * t22.0 * t210 + t455 * t22.1 * t25.1 * t292
+        + nu[0] * (t2114 + t18 * t2966) + nu[1] * (t16 * t21 * t2966 - t1941 - t2967)
+        + nu[2] * (t1940 - t2967)
+        + t115 * nu[3] * (t2777 - t2792 - ((t2779 - t2778 - t2780 + t2781 - t2782)))
+        + nu[4] * (t115 * t25.0 * t2973 + t115 * t25.1 * t2975 + t24 * t2981)
+        + nu[5] * (t25.0 * t2996 + t26 * t25.1 * t2998 + t24 * t3005)
+        + nu[6] * (t25.0 * t3041 + t25.1 * t3044 + t24 * t3050)
+        + nu[7] * (t25.0 * t3105 + t25.1 * t3108 + t24 * t3116)
+        + nu[8] * (t25.0 * t3172 + t25.1 * t3175 + t24 * t3183) + a[1] * t2681
+        - a[2] * t2676 + a[3] * (t2656 - t2663 - t2666) + a[4] * t2731 + a[5] * t2732
+        + a[6] * t2733 + a[7] * t2734 + a[8] * t2735;
+    out0[(3, 7)] = t2121 - t456 * t22.0 * t28.0 * t316 + t455 * t22.1 * t332
+        + nu[0] * (t2115 + t18 * t3564) + nu[1] * (t16 * t21 * t3564 - t1989 - t3565)
+        + nu[2] * (t1988 - t3565)
+        + t115 * nu[3] * (t3382 - t3397 - ((t3384 - t3383 + t3385 - t3386 - t3387)))
+        + nu[4] * (t115 * t25.0 * t3571 + t115 * t25.1 * t3573 + t24 * t3579)
+        + nu[5] * (t25.0 * t3598 + t25.1 * t3601 + t24 * t3608)
+        + nu[6] * (t25.1 * t3640 - t25.0 * t3637 + t24 * t3645)
+        + nu[7] * (t25.0 * t3697 + t25.1 * t3700 + t24 * t3709)
+        + nu[8] * (t25.0 * t3767 + t25.1 * t3770 + t24 * t3779) + a[1] * t3254
+        - a[2] * t3249 + a[3] * (t3234 - t3239 + t3241) + a[4] * t3315 + a[5] * t3316
+        + a[6] * t3317 + a[7] * t3318 + a[8] * t3319;
+    out0[(3, 8)] = t456 * t22.0 * t367 - t2122 - t455 * t22.1 * t376
+        + nu[0] * (t18 * t4169 - t2116) + nu[1] * (t2050 - t4170 + t16 * t21 * t4169)
+        - nu[2] * (t2049 + t4170)
+        + t115 * nu[3] * (t3999 - t4015 - ((t4001 - t4000 + t4002 - t4003 - t4004)))
+        + nu[4] * (t115 * t25.0 * t4177 + t115 * t25.1 * t4179 + t24 * t4185)
+        + nu[5] * (t25.0 * t4204 + t25.1 * t4207 + t24 * t4214)
+        + nu[6] * (t25.0 * t4247 + t25.1 * t4250 + t24 * t4255)
+        + nu[7] * (t25.0 * t4297 + t25.1 * t4300 + t24 * t4307)
+        + nu[8] * (t25.0 * t4360 + t25.1 * t4363 + t24 * t4372) - a[1] * t3863
+        - a[2] * t3858 + a[3] * (t3843 - t3848 - t3850) + a[4] * t3927 + a[5] * t3928
+        + a[6] * t3929 + a[7] * t3930 + a[8] * t3931;
+    out0[(3, 9)] = t456 * t22.0 * t428 - t2123 - t455 * t22.1 * t438
+        - nu[0] * (t2117 + t18 * t4786) + nu[1] * (t2112 - t4787 - t16 * t21 * t4786)
+        - nu[2] * (t2111 + t4787)
+        + t115 * nu[3] * (t4617 - t4633 - ((t4619 - t4618 + t4620 - t4621 - t4622)))
+        + nu[4] * (t115 * t25.0 * t4794 + t115 * t25.1 * t4796 + t24 * t4802)
+        + nu[5] * (t25.0 * t4822 + t25.1 * t4825 + t24 * t4832)
+        + nu[6] * (t25.0 * t4866 + t25.1 * t4869 + t24 * t4874)
+        + nu[7] * (t25.0 * t4920 + t25.1 * t4923 + t24 * t4930)
+        + nu[8] * (t25.0 * t4978 + t25.1 * t4981 + t24 * t4988) - a[1] * t4467
+        - a[2] * t4462 + a[3] * (t4447 - t4452 - t4454) + a[4] * t4528 + a[5] * t4529
+        + a[6] * t4530 + a[7] * t4531 + a[8] * t4532;
+    out0[(4, 3)] = nu[0]
+        * (t20 * t22.1 * t977 + t18 * t22.1 * t1491 - t18 * t978 - t21 * t1492
+            - nu[1] * t1367)
+        + nu[1]
+            * (t16 * (t21 * t22.1 * t1491 - t984 - t20 * t978 + t18 * t1492) - t1493
+                + nu[0] * t1367) + nu[2] * (t22.1 * t277 * t1385 - t1493 - t238 * t1384)
+        + nu[3]
+            * (t115 * t25.0 * t1483 - t115 * t25.1 * t1485 + t24 * t1491
+                + t22.0 * t277 * t1384) - nu[5] * t1506 + nu[6] * t1545 - nu[7] * t1593
+        - nu[8] * t1622 + a[0] * t1366 - t16 * a[1] * t1367;
+    out0[(4, 4)] = t456 * t22.1 * t25.1 * t220 + t456 * t22.1 * t25.0 * t219
+        + nu[0] * (t18 * t22.0 * t977 + t18 * t22.1 * t1901 - t21 * t1902 + t2113)
+        + nu[1]
+            * (t16 * (t21 * t22.0 * t977 + t21 * t22.1 * t1901 + t18 * t1902) - t1906
+                - t1908) + nu[2] * (t1907 - t1906)
+        + nu[3]
+            * (t22.0 * t278 * t501 - t22.1 * t224 * t501 + t115 * t25.0 * t1891
+                + t115 * t25.1 * t1893 + t24 * t1901 + t1903) + nu[5] * t1928
+        + nu[6] * t1976 + nu[7] * t2035 + nu[8] * t2097 + t2119 + a[1] * t1635
+        - t280 * a[2];
+    out0[(4, 5)] = t456 * t22.0 * t25.1 * t219 - t455 * t22.0 * t25.0 * t220
+        + nu[0] * (t18 * t22.1 * t2416 + t21 * t2417 + nu[1] * t2140)
+        + nu[1] * (t16 * (t21 * t22.1 * t2416 - t18 * t2417) - t2419 - nu[0] * t2140)
+        + nu[2] * (t22.1 * t807 * t2137 - t2419 + t277 * t805)
+        + nu[3]
+            * (t973 - t974 - t22.1 * t501 * t2138 + t115 * t25.0 * t2408
+                - t115 * t25.1 * t2410 + t24 * t2416 - t22.0 * t805 * t2137)
+        + nu[5] * t2439 + nu[6] * t2489 + nu[7] * t2551 + nu[8] * t2616 + a[0] * t2139
+        + a[1] * t2141 - t22.0 * a[2] * t2138 + a[3] * t2174;
+    out0[(4, 6)] = t2639 - t456 * t22.0 * t25.0 * t292
+        + nu[0] * (t2635 + t18 * t22.1 * t2983 - t21 * t2984)
+        + nu[1] * (t16 * (t21 * t22.1 * t2983 + t18 * t2984) - t2454 - t2987)
+        + nu[2] * (t2452 + t2453 - t2987)
+        + nu[3]
+            * (t22.0 * t501 * t2652 - t2447 - t22.1 * t501 * t2683 + t115 * t25.0 * t2974
+                + t115 * t25.1 * t2976 + t24 * t2983) + t115 * nu[4] * t2773
+        + nu[5] * t2999 + nu[6] * t3045 + nu[7] * t3109 + nu[8] * t3176 + a[1] * t2685
+        - a[2] * t2684 + a[3] * t2731 - a[4] * t2652 - t208 * a[5] + t322 * a[6]
+        - t363 * a[7] - t422 * a[8];
+    out0[(4, 7)] = t2640 + t456 * t22.0 * t25.1 * t184
+        - t456 * t22.0 * t25.0 * t28.1 * t316
+        + nu[0] * (t2636 + t18 * t22.1 * t3581 - t21 * t3582)
+        + nu[1] * (t16 * (t21 * t22.1 * t3581 + t18 * t3582) - t2505 - t3585)
+        + nu[2] * (t2503 + t2504 - t3585)
+        + nu[3]
+            * (t115 * t25.0 * t3572 - t2498 - t22.1 * t501 * t3255 - t22.0 * t501 * t3230
+                - t115 * t25.1 * t3574 + t24 * t3581) + t115 * nu[4] * t3377
+        - nu[5] * t3602 + nu[6] * t3641 + nu[7] * t3701 + nu[8] * t3771 + a[1] * t3257
+        - a[2] * t3256 + a[3] * t3315 + a[4] * (t3218 - t3227 - t3228) - a[5] * t3225
+        - a[6] * t3267 - a[7] * t3281 + a[8] * t3301;
+    out0[(4, 8)] = t2641 - t456 * t22.0 * t25.1 * t31.0 * t350
+        - t456 * t22.0 * t25.0 * t366
+        + nu[0] * (t2637 + t18 * t22.1 * t4187 - t21 * t4188)
+        + nu[1] * (t16 * (t21 * t22.1 * t4187 + t18 * t4188) - t2569 - t4191)
+        + nu[2] * (t2567 - t2568 - t4191)
+        + nu[3]
+            * (t115 * t25.0 * t4178 - t2562 - t22.1 * t501 * t3864 - t22.0 * t501 * t3839
+                + t115 * t25.1 * t4180 + t24 * t4187) + t115 * nu[4] * t3994
+        - nu[5] * t4208 + nu[6] * t4251 + nu[7] * t4301 + nu[8] * t4364 + a[1] * t3866
+        - a[2] * t3865 + a[3] * t3927 + a[4] * (t3827 - t3836 - t3837) - a[5] * t3834
+        - a[6] * t3876 + a[7] * t3891 + a[8] * t3914;
+    out0[(4, 9)] = t2642 - t456 * t22.0 * t25.1 * t413 + t456 * t22.0 * t25.0 * t427
+        + nu[0] * (t2638 - t18 * t22.1 * t4804 - t21 * t4805)
+        + nu[1] * (t16 * (t18 * t4805 - t21 * t22.1 * t4804) - t2634 - t4808)
+        + nu[2] * (t2632 - t2633 - t4808)
+        + nu[3]
+            * (t115 * t25.0 * t4795 - t2627 - t22.1 * t501 * t4468 - t22.0 * t501 * t4443
+                + t115 * t25.1 * t4797 - t24 * t4804) + t115 * nu[4] * t4612
+        + nu[5] * t4826 + nu[6] * t4870 + nu[7] * t4924 + nu[8] * t4982 + a[1] * t4470
+        - a[2] * t4469 + a[3] * t4528 + a[4] * (t4435 - t4440 + t4441) - a[5] * t4438
+        + a[6] * t4479 + a[7] * t4489 + a[8] * t4515;
+    out0[(5, 3)] = nu[0]
+        * (t20 * t1032 + t18 * t1516 + t18 * t25.0 * t1017 - t21 * t25.0 * t1511
+            + nu[1] * t1370)
+        + nu[1]
+            * (t16 * (t21 * t1516 - t1035 + t20 * t25.0 * t1017 + t18 * t25.0 * t1511)
+                - t1517 - nu[0] * t1370)
+        + nu[2] * (t306 * t1385 - t1517 + t25.0 * t292 * t1384)
+        + nu[3]
+            * (t25.0 * t1509 + t25.1 * t1513 + t24 * t25.1 * t1511
+                + t22.0 * t25.1 * t292 * t1384 - t22.1 * t210 * t1384)
+        + nu[4] * (t292 * t1387 - t1510) + nu[6] * (t1530 - t1529 + t1533)
+        + nu[7] * (t1573 - t1577 - t1579) + nu[8] * t1617 + a[0] * t1369
+        + t16 * a[1] * t1370;
+    out0[(5, 4)] = t195 * t1649 + t194 * t1650
+        + nu[0] * (t18 * t1938 - t21 * t25.0 * t1931 + t2114)
+        + nu[1] * (t16 * (t21 * t1938 + t18 * t25.0 * t1931) - t1939 - t1941)
+        + nu[2] * (t1940 - t1939)
+        + nu[3]
+            * (t22.0 * t301 * t501 + t22.1 * t209 * t501 + t25.0 * t1929 + t25.1 * t1933
+                + t24 * t25.1 * t1931 + t22.1 * t25.1 * t292 * t805
+                + t22.0 * t210 * t805)
+        + nu[4]
+            * (t22.1 * t25.0 * t208 * t501 + t22.1 * t25.1 * t295 * t501 - t1930
+                - t292 * t1772) + nu[6] * (t1746 + t1958 + t1959 + t1962)
+        + nu[7] * (t2016 - t2020 + t2021) + nu[8] * (t2075 + t2076 - t2080 + t2081)
+        + t2120 + a[1] * t1638 - t303 * a[2];
+    out0[(5, 5)] = nu[0]
+        * (t18 * t2450 + t21 * t25.1 * t1017 - t21 * t25.0 * t2442 + t2635)
+        - t455 * t22.0 * t25.0 * t28.1 * t195 - t455 * t22.0 * t25.0 * t28.0 * t194
+        + nu[1]
+            * (t16 * (t21 * t2450 - t18 * t25.1 * t1017 + t18 * t25.0 * t2442) - t2451
+                - t2454) + nu[2] * (t2452 - t2451 + t2453)
+        + nu[3]
+            * (t1026 - t1027 + t1028 - t22.1 * t501 * t2142 + t25.0 * t2440
+                + t25.1 * t2444 + t24 * t25.1 * t2442 - t2447)
+        + nu[4] * (t208 * t2180 - t295 * t505 - t2441 + t292 * t2295)
+        + nu[6] * (t2270 + t2471 + t2472 + t2475) + nu[7] * (t2532 - t2536 + t2537)
+        + nu[8] * (t2594 + t2595 - t2599 + t2600) + t2639 + a[1] * t2146
+        - t22.0 * a[2] * t2142 + a[3] * t2175;
+    out0[(5, 6)] = t195 * t458 + t194 * t2728
+        + nu[0] * (t18 * t3009 - t21 * t25.0 * t3002 + nu[1] * t2691)
+        + nu[1] * (t16 * (t21 * t3009 + t18 * t25.0 * t3002) - t3010 - nu[0] * t2691)
+        + nu[2] * (t807 * t2689 - t3010 - t25.0 * t805 * t2686)
+        + nu[3]
+            * (t22.0 * t208 * t501 - t22.1 * t501 * t2687 + t25.0 * t3000 + t25.1 * t3004
+                + t24 * t25.1 * t3002 - t22.0 * t25.1 * t805 * t2686
+                + t22.1 * t292 * t805)
+        + nu[4] * (t27 * t292 * t503 - t2818 - t3001 + t814 * t2686)
+        + nu[6] * (t2847 + t3027 + t3028 + t3031) + nu[7] * (t3089 - t3093 + t3094)
+        + nu[8] * (t3153 + t3154 - t3158 + t3159) + a[0] * t2690 + a[1] * t2692
+        - a[2] * t2688 + a[3] * t2732 - t208 * a[4];
+    out0[(5, 7)] = t3199 + t316 * t458
+        + nu[0] * (t3196 + t18 * t3612 - t21 * t25.0 * t3605)
+        + nu[1] * (t16 * (t21 * t3612 + t18 * t25.0 * t3605) - t3062 - t3613)
+        + nu[2] * (t3060 - t3061 - t3613)
+        + nu[3]
+            * (t3055 - t3054 - t22.1 * t501 * t3259 + t22.0 * t501 * t3225
+                + t25.0 * t3603 + t25.1 * t3607 + t24 * t25.1 * t3605)
+        + nu[4] * (t3049 + t505 * t3224 - t503 * t3258 - t3604) - t115 * nu[5] * t3355
+        + nu[6] * (t1053 - t1056 + t3454 - t3623 + t3624 + t3627)
+        + nu[7] * (t782 + t1146 + t3679 - t3683 + t3684)
+        + nu[8] * (t1242 - t1245 + t3748 + t3749 - t3753 + t3754) + a[1] * t3261
+        - a[2] * t3260 + a[3] * t3316 - a[4] * t3225 + a[5] * t3212 + a[6] * t3320
+        + a[7] * t3321 + a[8] * t3322;
+    out0[(5, 8)] = t3200 + t161 * t457 + t31.1 * t350 * t458
+        + nu[0] * (t3197 + t18 * t4218 - t21 * t25.0 * t4211)
+        + nu[1] * (t16 * (t21 * t4218 + t18 * t25.0 * t4211) - t3128 - t4219)
+        + nu[2] * (t3126 - t3127 - t4219)
+        + nu[3]
+            * (t3121 - t3120 - t22.1 * t501 * t3868 + t22.0 * t501 * t3834
+                + t25.0 * t4209 + t25.1 * t4213 + t24 * t25.1 * t4211)
+        + nu[4] * (t3115 + t505 * t3833 - t503 * t3867 - t4210) + t115 * nu[5] * t3972
+        + nu[6] * (t4231 - t4072 + t4232 + t4236) + nu[7] * (t4282 - t4286 + t4287)
+        + nu[8] * (t4339 + t4340 - t4344 + t4345) + a[1] * t3870 - a[2] * t3869
+        + a[3] * t3928 - a[4] * t3834 + a[5] * t3932 + a[6] * t3933 + a[7] * t3934
+        + a[8] * t3935;
+    out0[(5, 9)] = t3201 - t36.0 * t394 * t457 - t412 * t458
+        + nu[0] * (t3198 - t18 * t4836 + t21 * t25.0 * t4829)
+        - nu[1] * (t3195 + t4837 + t16 * (t21 * t4836 + t18 * t25.0 * t4829))
+        + nu[2] * (t3193 - t3194 - t4837)
+        + nu[3]
+            * (t22.0 * t501 * t4438 - t3187 - t3188 - t22.1 * t501 * t4472
+                + t25.0 * t4827 + t25.1 * t4831 - t24 * t25.1 * t4829)
+        + nu[4] * (t3182 + t505 * t4437 - t503 * t4471 - t4828) + t115 * nu[5] * t4589
+        + nu[6] * (t4850 - t4697 + t4851 + t4855)
+        + nu[7] * (t4709 + t4905 - t4909 + t4910)
+        + nu[8] * (t4960 + t4961 - t4965 + t4966) + a[1] * t4474 - a[2] * t4473
+        + a[3] * t4529 - a[4] * t4438 + a[5] * (t4414 - t4423 + t4424 - t4426)
+        + a[6] * t4533 + a[7] * t4534 + a[8] * t4535;
+    out0[(6, 3)] = nu[0]
+        * (t18 * t1555 - t20 * t1108 - t18 * t1104 - t21 * t1552 + nu[1] * t1373)
+        + nu[1]
+            * (t16 * (t1111 + t21 * t1555 - t20 * t1104 + t18 * t1552) - t1556
+                - nu[0] * t1373) - nu[2] * (t1556 + t341 * t1385 + t333 * t1384)
+        + nu[3]
+            * (t25.0 * t1546 + t25.1 * t1548 + t24 * t1551 + t22.0 * t332 * t1384
+                + t22.1 * t28.0 * t316 * t1384)
+        + nu[4] * (t28.1 * t316 * t1387 - t1539 - t1547 - t184 * t1386)
+        + nu[5] * (t1535 - t1536 + t1540 + t316 * t1389) - nu[7] * (t1567 + t1568)
+        - t491 * nu[8] * t36.0 * t40.1 * t1608 - a[0] * t1372 + t16 * a[1] * t1373;
+    out0[(6, 4)] = t165 * t1651 + t161 * t1652
+        + nu[0] * (t18 * t1986 - t21 * t1983 + t2115)
+        + nu[1] * (t16 * (t21 * t1986 + t18 * t1983) - t1987 - t1989)
+        + nu[2] * (t1988 - t1987)
+        + nu[3]
+            * (t25.0 * t1977 - t22.0 * t336 * t501 - t22.1 * t327 * t501 + t25.1 * t1979
+                + t24 * t1982 + t22.1 * t332 * t805 - t22.0 * t28.0 * t316 * t805)
+        + nu[4]
+            * (t22.1 * t25.1 * t326 * t501 - t22.1 * t25.0 * t322 * t501 + t1968 - t1978
+                - t28.1 * t316 * t1772 - t184 * t1770)
+        + nu[5] * (t1964 - t320 * t1659 - t321 * t1658 + t1965 + t1969 + t316 * t1780)
+        - nu[7] * (t2006 + t2007) - nu[8] * (t2067 + t2068) + t2121 + a[1] * t1641
+        - t338 * a[2];
+    out0[(6, 5)] = nu[0] * (t18 * t2501 - t21 * t2497 + t2636) - t165 * t2169
+        - t161 * t2170 + nu[1] * (t16 * (t21 * t2501 + t18 * t2497) - t2502 - t2505)
+        + nu[2] * (t2503 - t2502 + t2504)
+        + nu[3]
+            * (t1099 - t1100 - t22.1 * t501 * t2149 + t25.0 * t2490 + t25.1 * t2492
+                + t24 * t2496 - t2498)
+        + nu[4]
+            * (t28.1 * t316 * t2295 - t322 * t2180 - t326 * t505 - t2481 - t2491 - t2493)
+        + nu[5]
+            * (t28.0 * t320 * t505 - t28.1 * t321 * t505 + t2477 + t2478 + t2482
+                - t316 * t2301) - nu[7] * (t2522 + t2523) - nu[8] * (t2586 + t2587)
+        + t2640 + a[1] * t2153 - t22.0 * a[2] * t2149 + a[3] * t2176;
+    out0[(6, 6)] = t31.1 * t165 * t458 + t31.0 * t161 * t458
+        + nu[0] * (t18 * t3058 - t21 * t3053 + t3196)
+        + nu[1] * (t16 * (t21 * t3058 + t18 * t3053) - t3059 - t3062)
+        + nu[2] * (t3060 - t3059 - t3061)
+        + nu[3]
+            * (t25.0 * t3046 - t22.1 * t501 * t2697 - t22.0 * t322 * t501 + t25.1 * t3048
+                + t24 * t3052 - t3054 + t3055)
+        + nu[4] * (t505 * t2693 + t27 * t28.1 * t316 * t503 + t3037 - t3047 + t3049)
+        + nu[5] * (t321 * t509 - t320 * t2736 + t3033 + t3034 + t3038 - t316 * t2870)
+        - nu[7] * (t3079 + t3080) - nu[8] * (t3145 + t3146) + t3199 + a[1] * t2703
+        - a[2] * t2698 + a[3] * t2733 + t322 * a[4];
+    out0[(6, 7)] = nu[0] * (t18 * t3651 - t21 * t3648 + nu[1] * t3274) - t165 * t460
+        - t161 * t3313
+        + nu[1] * (t16 * (t21 * t3651 + t18 * t3648) - t3652 - nu[0] * t3274)
+        + nu[2] * (t807 * t3272 - t3652 - t805 * t3269)
+        + nu[3]
+            * (t22.0 * t501 * t3267 - t22.1 * t501 * t3270 + t25.0 * t3642
+                + t25.1 * t3644 + t24 * t3647 - t22.0 * t805 * t3268
+                - t22.1 * t28.0 * t805 * t3262)
+        + nu[4]
+            * (t505 * t3265 - t503 * t3266 + t3633 - t3643 + t28.1 * t814 * t3262
+                + t316 * t812)
+        + nu[5]
+            * (t1065 + t1068 - t509 * t3264 + t27 * t316 * t508 + t3629 - t3630 + t3634
+                - t822 * t3262) - nu[7] * (t3669 + t3670) - nu[8] * (t3739 + t3740)
+        + a[0] * t3273 + a[1] * t3275 - a[2] * t3271 + a[3] * t3317 - a[4] * t3267
+        + a[5] * t3320;
+    out0[(6, 8)] = t3794 - t350 * t460 + nu[0] * (t3792 + t18 * t4261 - t21 * t4258)
+        + nu[1] * (t16 * (t21 * t4261 + t18 * t4258) - t3721 - t4262)
+        + nu[2] * (t3719 - t3720 - t4262)
+        + nu[3]
+            * (t22.0 * t501 * t3876 - t3713 - t3714 - t22.1 * t501 * t3877
+                + t25.0 * t4252 + t25.1 * t4254 + t24 * t4257)
+        + nu[4] * (t3707 + t3708 + t505 * t3874 - t503 * t3875 + t4243 - t4253)
+        + nu[5] * (t4239 - t3695 - t509 * t3872 - t508 * t3873 + t4240 + t4244)
+        - t491 * nu[6] * t3947 - nu[7] * (t1128 - t1131 + t4272 + t4273)
+        - nu[8] * (t1229 - t1232 + t4331 + t4332) + a[1] * t3879 - a[2] * t3878
+        + a[3] * t3929 - a[4] * t3876 + a[5] * t3933 - a[6] * t3799 - t158 * a[7]
+        + t402 * a[8];
+    out0[(6, 9)] = t3795 - t132 * t459 - t36.1 * t394 * t460
+        + nu[0] * (t3793 + t18 * t4880 - t21 * t4877)
+        + nu[1] * (t16 * (t21 * t4880 + t18 * t4877) - t3791 - t4881)
+        + nu[2] * (t3789 - t3790 - t4881)
+        + nu[3]
+            * (t25.0 * t4871 - t3783 - t3784 - t22.1 * t501 * t4480
+                - t22.0 * t501 * t4479 + t25.1 * t4873 + t24 * t4876)
+        + nu[4] * (t3777 - t3778 + t505 * t4477 - t503 * t4478 + t4862 - t4872)
+        + nu[5] * (t4858 - t3766 - t509 * t4475 - t508 * t4476 + t4859 + t4863)
+        + t115 * nu[6] * t4565 - nu[7] * (t4895 + t4896) - nu[8] * (t4952 + t4953)
+        + a[1] * t4482 - a[2] * t4481 + a[3] * t4530 + a[4] * t4479 + a[5] * t4533
+        + a[6] * t4409 - a[7] * t4407 - a[8] * t4497;
+    out0[(7, 3)] = nu[0]
+        * (t18 * t1605 - t20 * t1202 - t18 * t1198 - t21 * t1602 + nu[1] * t1376)
+        + nu[1]
+            * (t16 * (t1205 + t21 * t1605 - t20 * t1198 + t18 * t1602) - t1606
+                - nu[0] * t1376) + nu[2] * (t377 * t1384 - t1606 - t385 * t1385)
+        + nu[3]
+            * (t25.0 * t1594 + t25.1 * t1598 + t24 * t1601 - t22.0 * t376 * t1384
+                - t22.1 * t367 * t1384)
+        + nu[4] * (t1584 - t1597 + t366 * t1387 + t31.0 * t350 * t1386)
+        + nu[5] * (t1582 + t1583 + t1585 + t1586 + t31.1 * t350 * t1389 - t161 * t1388)
+        + nu[6] * (t350 * t1391 - ((t1570 + t1571))) - t491 * nu[8] * t40.0 * t1608
+        + a[0] * t1375 + t16 * a[1] * t1376;
+    out0[(7, 4)] = t144 * t1653 + t143 * (t36.1 * t1650 + t36.0 * t1651)
+        + nu[0] * (t18 * t2047 - t21 * t2044 - t2116)
+        + nu[1] * (t16 * (t21 * t2047 + t18 * t2044) - t2048 + t2050)
+        - nu[2] * (t2048 + t2049)
+        + nu[3]
+            * (t22.0 * t380 * t501 + t22.1 * t371 * t501 + t25.0 * t2036 + t25.1 * t2040
+                + t24 * t2043 - t22.1 * t376 * t805 + t22.0 * t367 * t805)
+        + nu[4]
+            * (t22.1 * t25.0 * t363 * t501 + t22.1 * t25.1 * t370 * t501 + t2026 - t2039
+                - t366 * t1772 + t31.0 * t350 * t1770)
+        + nu[5]
+            * (t361 * t1659 - t362 * t1658 + t2024 + t2025 + t2027 + t2028
+                + t31.1 * t350 * t1780 - t161 * t1778)
+        + nu[6] * (t158 * t1661 - t148 * t1660 - ((t2011 + t2012)) - t350 * t1787)
+        + nu[8] * t2061 - t2122 - a[1] * t1644 - t382 * a[2];
+    out0[(7, 5)] = t144 * t2171
+        - t143 * (t456 * t22.0 * t25.0 * t28.0 * t36.1 + t36.0 * t2169)
+        + nu[0] * (t18 * t2565 - t21 * t2561 + t2637)
+        + nu[1] * (t16 * (t21 * t2565 + t18 * t2561) - t2566 - t2569)
+        + nu[2] * (t2567 - t2566 - t2568)
+        + nu[3]
+            * (t1193 - t1194 + t22.1 * t501 * t2156 + t25.0 * t2552 + t25.1 * t2556
+                + t24 * t2560 - t2562)
+        + nu[4] * (t363 * t2180 - t370 * t505 + t2542 - t2555 + t366 * t2295 + t2557)
+        + nu[5]
+            * (t2540 - t28.0 * t361 * t505 - t28.1 * t362 * t505 + t2541 + t2543 + t2544
+                - t31.1 * t350 * t2301 - t161 * t2299)
+        + nu[6] * (t158 * t2182 - t148 * t2181 - ((t2527 + t2528)) + t350 * t2308)
+        + nu[8] * t2580 + t2641 + a[1] * t2160 + t22.0 * a[2] * t2156 + a[3] * t2177;
+    out0[(7, 6)] = t144 * t2729 + t143 * (t36.1 * t2728 + t31.1 * t36.0 * t458)
+        + nu[0] * (t18 * t3124 - t21 * t3119 + t3197)
+        + nu[1] * (t16 * (t21 * t3124 + t18 * t3119) - t3125 - t3128)
+        + nu[2] * (t3126 - t3125 - t3127)
+        + nu[3]
+            * (t22.0 * t363 * t501 - t22.1 * t501 * t2709 + t25.0 * t3110 + t25.1 * t3114
+                + t24 * t3118 - t3120 + t3121)
+        + nu[4] * (t27 * t366 * t503 - t505 * t2704 + t3099 - t3113 + t3115)
+        + nu[5]
+            * (t361 * t2736 + t362 * t509 + t3097 + t3098 + t3100 + t3101
+                - t31.1 * t350 * t2870 + t3104)
+        + nu[6]
+            * (t31.0 * t158 * t509 + t31.1 * t148 * t509 - ((t3084 + t3085))
+                - t350 * t2875) + nu[8] * t3139 + t3200 + a[1] * t2715 - a[2] * t2710
+        + a[3] * t2734 - t363 * a[4];
+    out0[(7, 7)] = nu[0] * (t18 * t3717 - t21 * t3712 + t3792) - t144 * t36.1 * t460
+        - t36.0 * t143 * t460
+        + nu[1] * (t16 * (t21 * t3717 + t18 * t3712) - t3718 - t3721)
+        + nu[2] * (t3719 - t3718 - t3720)
+        + nu[3]
+            * (t22.0 * t501 * t3281 - t22.1 * t501 * t3286 + t25.0 * t3702
+                + t25.1 * t3706 + t24 * t3711 - t3713 - t3714)
+        + nu[4] * (t505 * t3278 - t503 * t3280 + t3689 + t3690 - t3705 + t3707 + t3708)
+        + nu[5]
+            * (t1156 - t1159 - t1160 - t509 * t3277 + t27 * t31.1 * t350 * t508 + t3687
+                + t3688 - t3691 + t3692 - t3695)
+        + nu[6] * (t350 * t3480 - t158 * t3323 - t148 * t514 - ((t3674 + t3675)))
+        + nu[8] * t3732 + t3794 + a[1] * t3292 - a[2] * t3287 + a[3] * t3318
+        - a[4] * t3281 + a[5] * t3321;
+    out0[(7, 8)] = t144 * t462 + t143 * (t36.0 * t458 + t36.1 * t459)
+        + nu[0] * (t18 * t4313 - t21 * t4310 + nu[1] * t3898)
+        + nu[1] * (t16 * (t21 * t4313 + t18 * t4310) - t4314 - nu[0] * t3898)
+        + nu[2] * (t807 * t3896 - t4314 - t805 * t3893)
+        + nu[3]
+            * (t25.0 * t4302 - t22.1 * t501 * t3894 - t22.0 * t501 * t3891
+                + t25.1 * t4306 + t24 * t4309 - t22.0 * t805 * t3892
+                - t22.1 * t805 * t3889)
+        + nu[4]
+            * (t505 * t3887 - t503 * t3890 + t4292 - t4305 + t814 * t3888
+                - t31.0 * t812 * t3880)
+        + nu[5]
+            * (t4290 - t509 * t3885 - t508 * t3886 + t4291 - t4293 + t4294
+                - t31.1 * t822 * t3880 + t350 * t820)
+        + nu[6] * (t4067 - ((t1137 - t1140 + t4277 + t4278)) + t829 * t3880)
+        + nu[8] * t4325 + a[0] * t3897 + a[1] * t3899 - a[2] * t3895 + a[3] * t3930
+        + a[4] * t3891 + a[5] * t3934 - t158 * a[6];
+    out0[(7, 9)] = t4386 + t394 * t462 + nu[0] * (t4385 + t18 * t4936 - t21 * t4933)
+        + nu[1] * (t16 * (t21 * t4936 + t18 * t4933) - t4384 - t4937)
+        + nu[2] * (t4382 - t4383 - t4937)
+        + nu[3]
+            * (t25.0 * t4925 - t4376 - t4377 - t22.1 * t501 * t4490
+                - t22.0 * t501 * t4489 + t25.1 * t4929 + t24 * t4932)
+        + nu[4] * (t4370 - t4371 + t505 * t4487 - t503 * t4488 + t4915 - t4928)
+        + nu[5]
+            * (t4359 - t4358 - t509 * t4485 - t508 * t4486 + t4913 + t4914 - t4916
+                + t4917) + nu[6] * (t3738 + t4686 + t4687 - ((t4900 + t4901)))
+        + t115 * nu[7] * t4549 + nu[8] * t4946 + a[1] * t4492 - a[2] * t4491
+        + a[3] * t4531 + a[4] * t4489 + a[5] * t4534 - a[6] * t4407 - a[7] * t4397
+        + t127 * a[8];
+    out0[(8, 3)] = nu[0] * (nu[1] * t1379 - t20 * t1304 - t18 * t1300)
+        + nu[1] * (t16 * (t1307 - t20 * t1300) - t1627 - nu[0] * t1379)
+        - nu[2] * (t1627 + t448 * t1385 + t439 * t1384)
+        + nu[3]
+            * (t25.0 * t1623 + t25.1 * t1625 - t22.0 * t438 * t1384
+                - t22.1 * t428 * t1384) + nu[4] * (t413 * t1386 - t1624 - t427 * t1387)
+        + nu[5] * (t1618 - t1619 - t412 * t1389 + t36.0 * t394 * t1388)
+        + nu[6] * (t36.1 * t394 * t1391 - t1615 + t132 * t1390)
+        + nu[7] * (t394 * t1393 - t1613) - a[0] * t1378 + t16 * a[1] * t1379;
+    out0[(8, 4)] = t107 * (t40.1 * t1653 + t40.0 * t1652)
+        - t391 * (t40.1 * t1652 - t40.0 * t1653)
+        + nu[0] * (t18 * t2109 - t21 * t2106 - t2117)
+        + nu[1] * (t16 * (t21 * t2109 + t18 * t2106) - t2110 + t2112)
+        - nu[2] * (t2110 + t2111)
+        + nu[3]
+            * (t22.0 * t443 * t501 + t22.1 * t431 * t501 + t25.0 * t2098 + t25.1 * t2102
+                + t24 * t2105 - t22.1 * t438 * t805 + t22.0 * t428 * t805)
+        + nu[4]
+            * (t22.1 * t25.0 * t422 * t501 + t22.1 * t25.1 * t430 * t501 + t2088 - t2101
+                + t427 * t1772 + t413 * t1770)
+        + nu[5]
+            * (t420 * t1659 - t421 * t1658 + t2084 + t2085 - t2089 + t2090 - t412 * t1780
+                + t36.0 * t394 * t1778)
+        + nu[6]
+            * (t128 * t1660 - t402 * t1661 - ((t2072 + t2073)) - t36.1 * t394 * t1787
+                + t132 * t1785)
+        + nu[7] * (t2063 - t127 * t1663 - t397 * t1662 + t394 * t1791) - t2123
+        - a[1] * t1648 - t445 * a[2];
+    out0[(8, 5)] = t107 * (t40.1 * t2171 - t40.0 * t2170)
+        + t391 * (t40.1 * t2170 + t40.0 * t2171)
+        + nu[0] * (t18 * t2630 - t21 * t2626 + t2638)
+        + nu[1] * (t16 * (t21 * t2630 + t18 * t2626) - t2631 - t2634)
+        + nu[2] * (t2632 - t2631 - t2633)
+        + nu[3]
+            * (t1295 - t1296 + t22.1 * t501 * t2164 + t25.0 * t2617 + t25.1 * t2621
+                + t24 * t2625 - t2627)
+        + nu[4] * (t422 * t2180 - t430 * t505 + t2607 - t2620 - t427 * t2295 + t2622)
+        + nu[5]
+            * (t2603 - t28.0 * t420 * t505 - t28.1 * t421 * t505 - t2604 - t2608 + t2609
+                + t412 * t2301 + t36.0 * t394 * t2299)
+        + nu[6]
+            * (t128 * t2181 - t402 * t2182 - ((t2591 + t2592)) + t36.1 * t394 * t2308
+                + t132 * t2306)
+        + nu[7] * (t127 * t2184 - t397 * t2183 - t2582 - t394 * t2312) + t2642
+        + a[1] * t2168 + t22.0 * a[2] * t2164 + a[3] * t2178;
+    out0[(8, 6)] = t107 * (t40.1 * t2729 + t31.0 * t40.0 * t458)
+        - t391 * (t31.0 * t40.1 * t458 - t40.0 * t2729)
+        + nu[0] * (t18 * t3191 - t21 * t3186 + t3198)
+        + nu[1] * (t16 * (t21 * t3191 + t18 * t3186) - t3192 - t3195)
+        + nu[2] * (t3193 - t3192 - t3194)
+        + nu[3]
+            * (t22.1 * t501 * t2721 + t22.0 * t422 * t501 + t25.0 * t3177 + t25.1 * t3181
+                + t24 * t3185 - t3187 - t3188)
+        + nu[4] * (t3166 - t505 * t2716 - t27 * t427 * t503 - t3180 + t3182)
+        + nu[5]
+            * (t420 * t2736 + t421 * t509 + t3162 + t3163 - t3167 + t3168 + t412 * t2870
+                - t3171)
+        + nu[6]
+            * (t132 * t2873 - t31.0 * t402 * t509 - t31.1 * t128 * t509
+                - ((t3150 + t3151)) - t36.1 * t394 * t2875)
+        + nu[7] * (t3141 - t127 * t2738 - t397 * t2737 - t394 * t2879) + t3201
+        + a[1] * t2727 - a[2] * t2722 + a[3] * t2735 - t422 * a[4];
+    out0[(8, 7)] = nu[0] * (t18 * t3787 - t21 * t3782 + t3793)
+        - t107 * (t36.1 * t40.1 * t460 + t40.0 * t3313)
+        - t391 * (t36.1 * t40.0 * t460 - t40.1 * t3313)
+        + nu[1] * (t16 * (t21 * t3787 + t18 * t3782) - t3788 - t3791)
+        + nu[2] * (t3789 - t3788 - t3790)
+        + nu[3]
+            * (t25.0 * t3772 - t22.1 * t501 * t3306 - t22.0 * t501 * t3301
+                + t25.1 * t3776 + t24 * t3781 - t3783 - t3784)
+        + nu[4] * (t505 * t3298 - t503 * t3300 + t3761 - t3775 + t3777 - t3778)
+        + nu[5]
+            * (t1255 - t1258 - t509 * t3297 - t27 * t412 * t508 + t3757 - t3758 - t3762
+                + t3763 - t3766)
+        + nu[6]
+            * (t402 * t3323 + t128 * t514 - ((t3744 + t3745)) + t36.1 * t394 * t3480
+                + t3747)
+        + nu[7] * (t36.0 * t127 * t514 - t36.1 * t397 * t514 - t3734 + t3738) + t3795
+        + a[1] * t3312 - a[2] * t3307 + a[3] * t3319 + a[4] * t3301 + a[5] * t3322;
+    out0[(8, 8)] = t107 * t40.1 * t462 + t106 * t40.0 * t462
+        + nu[0] * (t18 * t4380 - t21 * t4375 + t4385)
+        + nu[1] * (t16 * (t21 * t4380 + t18 * t4375) - t4381 - t4384)
+        + nu[2] * (t4382 - t4381 - t4383)
+        + nu[3]
+            * (t25.0 * t4365 - t22.1 * t501 * t3919 - t22.0 * t501 * t3914
+                + t25.1 * t4369 + t24 * t4374 - t4376 - t4377)
+        + nu[4] * (t505 * t3909 - t503 * t3913 - t4352 - t4368 + t4370 - t4371)
+        + nu[5]
+            * (t4348 - t509 * t3907 - t508 * t3908 - t4349 - t4353 + t4354 + t4355
+                - t4358 + t4359)
+        + nu[6] * (t3738 + t514 * t3900 - ((t1237 - t1240 + t4336 + t4337)))
+        + nu[7] * (t397 * t519 - t127 * t3936 - t4327 - t394 * t4091) + t4386
+        + a[1] * t3925 - a[2] * t3920 + a[3] * t3931 + a[4] * t3914 + a[5] * t3935
+        + t402 * a[6];
+    out0[(8, 9)] = t107 * (t40.1 * t460 - t40.0 * t461)
+        + t391 * (t40.0 * t460 + t40.1 * t461)
+        + nu[0] * (t18 * t4994 - t21 * t4991 + nu[1] * t4524)
+        + nu[1] * (t16 * (t21 * t4994 + t18 * t4991) - t4995 - nu[0] * t4524)
+        + nu[2] * (t807 * t4522 - t4995 - t805 * t4517)
+        + nu[3]
+            * (t25.0 * t4983 - t22.1 * t501 * t4520 - t22.0 * t501 * t4515
+                + t25.1 * t4987 + t24 * t4990 - t22.0 * t805 * t4516
+                - t22.1 * t805 * t4512)
+        + nu[4]
+            * (t505 * t4510 - t503 * t4514 + t4973 - t4986 + t814 * t4511 - t812 * t4503)
+        + nu[5]
+            * (t4969 - t509 * t4508 - t508 * t4509 - t4970 - t4974 + t4975 - t822 * t4502
+                - t36.0 * t820 * t4493)
+        + nu[6]
+            * (t514 * t4496 - t127 * t512 - ((t4957 + t4958)) + t36.1 * t829 * t4493
+                - t394 * t827)
+        + nu[7] * (t395 * t394 * t517 - t4700 - t4948 - t833 * t4493) + a[0] * t4523
+        + a[1] * t4526 - a[2] * t4521 + a[3] * t4532 + a[4] * t4515 + a[5] * t4535
+        - a[6] * t4497 + t127 * a[7];
+    let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    out1[(0, 0)] = nu[3] * t18 * t5078 - t491 * nu[1] * t5068
+        - nu[2] * (t115 * t18 * t5069 + t491 * t21 * t5070)
+        - nu[4] * (t18 * t22.1 * t5092 + t21 * t5093)
+        + nu[5] * (t18 * t5120 - t21 * t25.0 * t5112)
+        + nu[6] * (t18 * t5160 - t21 * t5156) + nu[7] * (t18 * t5208 + t21 * t5204);
+    out1[(0, 1)] = nu[2] * (t115 * t18 * t5549 - t491 * t21 * t5552)
+        - t115 * (t563 + t699 + (t917 - t524 + t918))
+        - t115 * nu[1] * (t265 + (t5545 - t68 + t5546)) + nu[3] * (t5316 + t18 * t5562)
+        + nu[4] * (t18 * t5586 - t21 * t5582) + nu[5] * (t18 * t5616 - t21 * t5614)
+        + nu[6] * (t18 * t5662 - t21 * t5658) + nu[7] * (t18 * t5721 - t21 * t5717)
+        + nu[8] * (t18 * t5781 - t21 * t5777);
+    out1[(0, 2)] = t926 - t491 * t21 * t924 - t115 * nu[1] * (t5784 + (t5878 + t5879))
+        - nu[2] * (t115 * t18 * t5880 + t491 * t21 * t5882)
+        + nu[3] * (t5316 + t18 * t5888) + nu[4] * (t18 * t5910 - t21 * t5906)
+        + nu[5] * (t18 * t5940 - t21 * t5938) + nu[6] * (t18 * t5986 - t21 * t5982)
+        + nu[7] * (t18 * t6045 - t21 * t6041) + nu[8] * (t18 * t6105 - t21 * t6101);
+    out1[(0, 3)] = t491 * t21 * t720 + t948 + t115 * nu[1] * (t1631 - ((t6274 + t6275)))
+        - nu[2] * (t491 * t18 * t6267 + t491 * t21 * t6276) - nu[3] * t18 * t6279
+        + nu[4] * (t18 * t6296 - t21 * t6292) + nu[5] * (t18 * t6326 - t21 * t6324)
+        + nu[6] * (t18 * t6372 - t21 * t6368) + nu[7] * (t18 * t6431 - t21 * t6427)
+        + nu[8] * (t18 * t6491 - t21 * t6487);
+    out1[(0, 4)] = t983 - t21 * t971 - t115 * nu[1] * (t5098 + (t6635 + t6636))
+        - nu[2] * (t115 * t18 * t6637 + t491 * t21 * t6639) - nu[3] * t18 * t6642
+        - nu[4] * (t18 * t22.1 * t6653 + t21 * t6654)
+        + nu[5] * (t18 * t6680 - t21 * t6678) + nu[6] * (t18 * t6724 - t21 * t6720)
+        - nu[7] * (t18 * t6783 + t21 * t6779) + nu[8] * (t18 * t6843 - t21 * t6839);
+    out1[(0, 5)] = t1034 - t21 * t1024 + t115 * nu[1] * (t5123 - ((t6976 + t6977)))
+        + nu[2] * (t115 * t18 * t6978 - t491 * t21 * t6980) - nu[3] * t18 * t6983
+        - nu[4] * (t18 * t22.1 * t6992 + t21 * t6993)
+        + nu[5] * (t18 * t7015 - t21 * t25.0 * t7008)
+        + nu[6] * (t18 * t7055 - t21 * t7051) + nu[7] * (t18 * t7114 - t21 * t7110)
+        + nu[8] * (t18 * t7174 - t21 * t7170);
+    out1[(0, 6)] = t1110 - t21 * t1097 - t115 * nu[1] * (t5163 + (t7303 + t7304))
+        - nu[2] * (t115 * t18 * t7305 + t491 * t21 * t7307) + nu[3] * t18 * t7310
+        - nu[4] * (t18 * t22.1 * t7321 + t21 * t7322)
+        + nu[5] * (t21 * t25.0 * t7335 - t18 * t7344)
+        + nu[6] * (t18 * t7378 - t21 * t7374) + nu[7] * (t18 * t7429 - t21 * t7425)
+        + nu[8] * (t18 * t7490 - t21 * t7486);
+    out1[(0, 7)] = t1204 - t21 * t1191 - t115 * nu[1] * (t5211 + (t7582 + t7583))
+        + nu[2] * (t115 * t18 * t7584 - t491 * t21 * t7586) - nu[3] * t18 * t7589
+        + nu[4] * (t18 * t22.1 * t7600 - t21 * t7601)
+        + nu[5] * (t21 * t25.0 * t7616 - t18 * t7625)
+        + nu[6] * (t18 * t7657 - t21 * t7653) + nu[7] * (t18 * t7705 - t21 * t7701)
+        + nu[8] * (t18 * t7738 - t21 * t7736);
+    out1[(0, 8)] = t1306 - t21 * t1293 - nu[1] * t454
+        - nu[2] * (t1377 + t491 * t21 * t7794) - nu[3] * t18 * t7797
+        + nu[4] * (t18 * t22.1 * t7807 - t21 * t7808)
+        + nu[5] * (t18 * t7828 - t21 * t25.0 * t7821)
+        + nu[6] * (t18 * t7862 - t21 * t7858) + nu[7] * (t18 * t7902 - t21 * t7898)
+        + nu[8] * t4523;
+    out1[(1, 0)] = t115 * (t917 - t524 - t563 - t699 + t918)
+        + nu[1] * (t804 + t259 - t260) + t115 * nu[0] * t5068
+        + t16 * nu[2] * (t115 * t18 * t5070 - t115 * t21 * t5069)
+        + nu[3] * (t16 * t21 * t5078 - t5077)
+        + nu[4] * (t22.0 * t5094 + t16 * (t18 * t5093 - t21 * t22.1 * t5092))
+        + nu[5] * (t16 * (t21 * t5120 + t18 * t25.0 * t5112) - t5119)
+        + nu[6] * (t5159 + t16 * (t21 * t5160 + t18 * t5156))
+        + nu[7] * (t16 * (t21 * t5208 - t18 * t5204) - t5207) - t5232;
+    out1[(1, 1)] = t115 * (t690 - t696 + t12 * (t698 - t697 - t258 * t565 - t21 * t682))
+        + nu[0] * (t804 + t259 - t260 + t115 * (t5545 - t68 - t265 + t5546))
+        + t16 * nu[2] * (t115 * t21 * t5549 + t115 * t18 * t5552)
+        + nu[3] * (t16 * (t21 * t5562 - t5315) - t5561)
+        + nu[4] * (t16 * (t21 * t5586 + t18 * t5582) - t22.0 * t5583)
+        + nu[5] * (t16 * (t21 * t5616 + t18 * t5614) - t5615)
+        + nu[6] * (t16 * (t21 * t5662 + t18 * t5658) - t5661)
+        + nu[7] * (t16 * (t21 * t5721 + t18 * t5717) - t5720)
+        + nu[8] * (t16 * (t21 * t5781 + t18 * t5777) - t5780);
+    out1[(1, 2)] = t703 + t16 * (t115 * t21 * t921 + t115 * t18 * t924)
+        + t115 * nu[0] * (t5878 - t5784 + t5879) - t16 * nu[1] * t1360
+        + t16 * nu[2] * (t115 * t18 * t5882 - t115 * t21 * t5880)
+        + nu[3] * (t16 * (t21 * t5888 - t5315) - t5887)
+        + nu[4] * (t16 * (t21 * t5910 + t18 * t5906) - t22.0 * t5907)
+        + nu[5] * (t16 * (t21 * t5940 + t18 * t5938) - t5939)
+        + nu[6] * (t16 * (t21 * t5986 + t18 * t5982) - t5985)
+        + nu[7] * (t16 * (t21 * t6045 + t18 * t6041) - t6044)
+        + nu[8] * (t16 * (t21 * t6105 + t18 * t6101) - t6104);
+    out1[(1, 3)] = t16 * (t21 * t944 - t115 * t18 * t720) - t945
+        + t115 * nu[0] * (t1631 + t6274 + t6275) - t115 * nu[1] * t1655
+        + nu[2] * (t16 * (t115 * t18 * t6276 - t491 * t21 * t6267) - t6129)
+        - nu[3] * (t6278 + t16 * t21 * t6279)
+        + nu[4] * (t16 * (t21 * t6296 + t18 * t6292) - t22.0 * t6293)
+        + nu[5] * (t16 * (t21 * t6326 + t18 * t6324) - t6325)
+        + nu[6] * (t16 * (t21 * t6372 + t18 * t6368) - t6371)
+        + nu[7] * (t16 * (t21 * t6431 + t18 * t6427) - t6430)
+        + nu[8] * (t16 * (t21 * t6491 + t18 * t6487) - t6490);
+    out1[(1, 4)] = t16 * (t21 * t980 + t18 * t971) - t981
+        + t115 * nu[0] * (t6635 - t5098 + t6636) + t115 * nu[1] * t2179
+        + nu[2] * (t6514 + t16 * (t115 * t18 * t6639 - t115 * t21 * t6637))
+        - nu[3] * (t6641 + t16 * t21 * t6642)
+        + nu[4] * (t22.0 * t6655 + t16 * (t18 * t6654 - t21 * t22.1 * t6653))
+        + nu[5] * (t16 * (t21 * t6680 + t18 * t6678) - t6679)
+        + nu[6] * (t16 * (t21 * t6724 + t18 * t6720) - t6723)
+        + nu[7] * (t16 * (t18 * t6779 - t21 * t6783) - t6782)
+        + nu[8] * (t16 * (t21 * t6843 + t18 * t6839) - t6842);
+    out1[(1, 5)] = t16 * (t21 * t1030 + t18 * t1024) - t1031
+        + t115 * nu[0] * (t5123 + t6976 + t6977) + t115 * nu[1] * (t2678 + t6860 - t6861)
+        + nu[2] * (t6863 + t16 * (t115 * t21 * t6978 + t115 * t18 * t6980))
+        - nu[3] * (t6982 + t16 * t21 * t6983)
+        + nu[4] * (t16 * (t18 * t6993 - t21 * t22.1 * t6992) - t6996)
+        + nu[5] * (t16 * (t21 * t7015 + t18 * t25.0 * t7008) - t7014)
+        + nu[6] * (t16 * (t21 * t7055 + t18 * t7051) - t7054)
+        + nu[7] * (t16 * (t21 * t7114 + t18 * t7110) - t7113)
+        + nu[8] * (t16 * (t21 * t7174 + t18 * t7170) - t7173);
+    out1[(1, 6)] = t16 * (t21 * t1106 + t18 * t1097) - t1107
+        + t115 * nu[0] * (t7303 - t5163 + t7304) + t115 * nu[1] * (t3251 + t7206 - t7207)
+        + nu[2] * (t7210 + t16 * (t115 * t18 * t7307 - t115 * t21 * t7305))
+        + nu[3] * (t16 * t21 * t7310 - t7309)
+        + nu[4] * (t7325 + t16 * (t18 * t7322 - t21 * t22.1 * t7321))
+        - nu[5] * (t7343 + t16 * (t21 * t7344 + t18 * t25.0 * t7335))
+        + nu[6] * (t7377 + t16 * (t21 * t7378 + t18 * t7374))
+        + nu[7] * (t16 * (t21 * t7429 + t18 * t7425) - t7428)
+        + nu[8] * (t16 * (t21 * t7490 + t18 * t7486) - t7489);
+    out1[(1, 7)] = t16 * (t21 * t1200 + t18 * t1191) - t1201
+        + t115 * nu[0] * (t7582 - t5211 + t7583) + t115 * nu[1] * (t3860 + t7512 - t7513)
+        + nu[2] * (t7516 + t16 * (t115 * t21 * t7584 + t115 * t18 * t7586))
+        - nu[3] * (t7588 + t16 * t21 * t7589)
+        + nu[4] * (t16 * (t21 * t22.1 * t7600 + t18 * t7601) - t7604)
+        - nu[5] * (t7624 + t16 * (t21 * t7625 + t18 * t25.0 * t7616))
+        + nu[6] * (t7656 + t16 * (t21 * t7657 + t18 * t7653))
+        + nu[7] * (t16 * (t21 * t7705 + t18 * t7701) - t7704)
+        + nu[8] * (t16 * (t21 * t7738 + t18 * t7736) - t7737);
+    out1[(1, 8)] = t16 * (t21 * t1302 + t18 * t1293) - t1303
+        + t115 * nu[0] * (t450 + t451 - t5231) + t115 * nu[1] * (t4464 + t7775 - t7776)
+        + nu[2] * (t7778 + t16 * (t115 * t18 * t7794 - t452))
+        - nu[3] * (t7796 + t16 * t21 * t7797)
+        + nu[4] * (t16 * (t21 * t22.1 * t7807 + t18 * t7808) - t7811)
+        + nu[5] * (t16 * (t21 * t7828 + t18 * t25.0 * t7821) - t7827)
+        + nu[6] * (t16 * (t21 * t7862 + t18 * t7858) - t7861)
+        + nu[7] * (t16 * (t21 * t7902 + t18 * t7898) - t7901) + nu[8] * (t4525 - t7910);
+    out1[(2, 0)] = nu[1] * t261 - t927 - t491 * t21 * t925 - t5232
+        + nu[0] * (t491 * t18 * t5069 + t115 * t21 * t5070)
+        + nu[1]
+            * (t115 * (t259 - t260 - ((t21 * t258 - t1362)))
+                + t16 * (t491 * t21 * t5069 - t491 * t18 * t5070) - t261) - nu[3] * t5077
+        + nu[4] * t22.0 * t5094 - nu[5] * t5119 + nu[6] * t5159 - nu[7] * t5207;
+    out1[(2, 1)] = t115
+        * (t690 - t696 + t258 * t807 + t256 * t805 + (t256 * t805 + t258 * t807))
+        + t16 * (t115 * t18 * t925 - t115 * t21 * t922) - nu[0] * t261
+        + nu[0] * (t259 - t260 - t115 * t18 * t5550 + t491 * t21 * t5553)
+        + nu[1]
+            * (t115
+                * (t16 * t18 * t258 + t16 * t21 * t256
+                    + (t47 * t21 * t256 + t47 * t18 * t258))
+                - t16 * (t115 * t21 * t5550 + t115 * t18 * t5553)) - nu[3] * t5561
+        - nu[4] * t22.0 * t5583 - nu[5] * t5615 - nu[6] * t5661 - nu[7] * t5720
+        - nu[8] * t5780;
+    out1[(2, 2)] = t703 + nu[0] * (t115 * t18 * t5881 + t491 * t21 * t5883)
+        + t16 * nu[1] * (t115 * t21 * t5881 - t115 * t18 * t5883) - nu[3] * t5887
+        - nu[4] * t22.0 * t5907 - nu[5] * t5939 - nu[6] * t5985 - nu[7] * t6044
+        - nu[8] * t6104;
+    out1[(2, 3)] = nu[0] * (t115 * t18 * t6267 + t491 * t21 * t6277) - t945
+        + nu[1] * (t16 * (t115 * t21 * t6267 - t115 * t18 * t6277) - t6129)
+        - t491 * nu[2] * t1629 - nu[3] * t6278 - nu[4] * t22.0 * t6293 - nu[5] * t6325
+        - nu[6] * t6371 - nu[7] * t6430 - nu[8] * t6490;
+    out1[(2, 4)] = nu[0] * (t115 * t18 * t6638 + t491 * t21 * t6640) - t981
+        + nu[1] * (t6514 + t16 * (t115 * t21 * t6638 - t115 * t18 * t6640))
+        + t115 * nu[2] * t2173 - nu[3] * t6641 + nu[4] * t22.0 * t6655 - nu[5] * t6679
+        - nu[6] * t6723 - nu[7] * t6782 - nu[8] * t6842;
+    out1[(2, 5)] = nu[0] * (t115 * t18 * t6979 + t491 * t21 * t6981) - t1031
+        + nu[1] * (t6863 + t16 * (t115 * t21 * t6979 - t115 * t18 * t6981))
+        + t115 * nu[2] * t6862 - nu[3] * t6982 - nu[4] * t6996 - nu[5] * t7014
+        - nu[6] * t7054 - nu[7] * t7113 - nu[8] * t7173;
+    out1[(2, 6)] = nu[0] * (t115 * t18 * t7306 - t491 * t21 * t7308) - t1107
+        + nu[1] * (t7210 + t16 * (t115 * t21 * t7306 + t115 * t18 * t7308))
+        + t115 * nu[2] * t7208 - nu[3] * t7309 + nu[4] * t7325 - nu[5] * t7343
+        + nu[6] * t7377 - nu[7] * t7428 - nu[8] * t7489;
+    out1[(2, 7)] = nu[0] * (t115 * t18 * t7585 - t491 * t21 * t7587) - t1201
+        + nu[1] * (t7516 + t16 * (t115 * t21 * t7585 + t115 * t18 * t7587))
+        + t115 * nu[2] * t7514 - nu[3] * t7588 - nu[4] * t7604 - nu[5] * t7624
+        + nu[6] * t7656 - nu[7] * t7704 - nu[8] * t7737;
+    out1[(2, 8)] = nu[0] * (t115 * t18 * t7793 - t491 * t21 * t7795) - t1303
+        + nu[1] * (t7778 + t16 * (t115 * t21 * t7793 + t115 * t18 * t7795))
+        + t115 * nu[2] * t7777 - nu[3] * t7796 - nu[4] * t7811 - nu[5] * t7827
+        - nu[6] * t7861 - nu[7] * t7901 - nu[8] * t7910;
+    out1[(3, 0)] = nu[0] * t18 * t5079 - t18 * t946 - nu[1] * t21 * t272
+        + nu[1] * (t1631 - t5080 + t16 * t21 * t5079) + nu[2] * (t1631 - t5080)
+        + nu[4] * (t115 * t25.1 * t5088 - t115 * t25.0 * t5086 - t24 * t5092)
+        + nu[5] * (t25.0 * t5110 + t26 * t25.1 * t5113 + t24 * t25.1 * t5112)
+        + nu[6] * (t25.1 * t5150 - t25.0 * t5149 + t24 * t5155)
+        + nu[7] * (t25.0 * t5193 + t25.1 * t5196 + t24 * t5203)
+        + nu[8] * (t25.0 * t5225 + t25.1 * t5221);
+    out1[(3, 1)] = nu[0] * t21 * t272 - t947 - t16 * t21 * t946
+        + nu[0] * (t18 * t5563 - t21 * t272) + nu[1] * (t16 * t21 * t5563 - t5564)
+        - nu[2] * (t1364 + t5564)
+        + nu[4] * (t115 * t25.0 * t5572 + t115 * t25.1 * t5574 + t24 * t5581)
+        + nu[5] * (t25.0 * t5604 + t26 * t25.1 * t5606 + t24 * t5613)
+        + nu[6] * (t25.0 * t5649 + t25.1 * t5652 + t24 * t5657)
+        + nu[7] * (t25.0 * t5706 + t25.1 * t5709 + t24 * t5716)
+        + nu[8] * (t25.0 * t5766 + t25.1 * t5769 + t24 * t5776);
+    out1[(3, 2)] = nu[0] * t18 * t5890 - t947 - t272 * t807
+        + nu[1] * (t16 * t21 * t5890 - t5889) - nu[2] * t5889
+        + nu[4] * (t115 * t25.0 * t5896 + t115 * t25.1 * t5898 + t24 * t5905)
+        + nu[5] * (t25.0 * t5928 + t26 * t25.1 * t5930 + t24 * t5937)
+        + nu[6] * (t25.0 * t5973 + t25.1 * t5976 + t24 * t5981)
+        + nu[7] * (t25.0 * t6030 + t25.1 * t6033 + t24 * t6040)
+        + nu[8] * (t25.0 * t6090 + t25.1 * t6093 + t24 * t6100);
+    out1[(3, 3)] = t115 * (t665 - t685 - ((t667 - t666 + t668 - t669 - t670)))
+        + nu[0] * t18 * t6281 + nu[1] * (t16 * t21 * t6281 - t6280) - nu[2] * t6280
+        + nu[4] * (t115 * t25.0 * t6285 + t115 * t25.1 * t6287 + t24 * t6291)
+        + nu[5] * (t25.0 * t6314 + t26 * t25.1 * t6316 + t24 * t6323)
+        + nu[6] * (t25.0 * t6359 + t25.1 * t6362 + t24 * t6367)
+        + nu[7] * (t25.0 * t6416 + t25.1 * t6419 + t24 * t6426)
+        + nu[8] * (t25.0 * t6476 + t25.1 * t6479 + t24 * t6486);
+    out1[(3, 4)] = t115 * t25.0 * t956 + t115 * t25.1 * t958 + t24 * t970
+        + nu[0] * t18 * t6644 + nu[1] * (t16 * t21 * t6644 - t6643) - nu[2] * t6643
+        - t491 * nu[3] * t2124
+        + nu[4] * (t115 * t25.1 * t6647 - t115 * t25.0 * t6645 - t24 * t6653)
+        + nu[5] * (t25.0 * t6668 + t26 * t25.1 * t6670 + t24 * t6677)
+        + nu[6] * (t25.0 * t6711 + t25.1 * t6714 + t24 * t6719)
+        + nu[7] * (t25.0 * t6768 + t25.1 * t6771 - t24 * t6778)
+        + nu[8] * (t25.0 * t6828 + t25.1 * t6831 + t24 * t6838);
+    out1[(3, 5)] = t25.0 * t1003 + t25.1 * t1009 + t24 * t1023 + nu[0] * t18 * t6985
+        + nu[1] * (t16 * t21 * t6985 - t6984) - nu[2] * t6984
+        + t115 * nu[3] * (t6857 - t2666 - ((t2657 + t6858)))
+        + nu[4] * (t115 * t25.0 * t6986 + t115 * t25.1 * t6988 - t24 * t6992)
+        + nu[5] * (t26 * t25.1 * t7009 - t25.0 * t7006 + t24 * t25.1 * t7008)
+        + nu[6] * (t25.0 * t7042 + t25.1 * t7045 + t24 * t7050)
+        + nu[7] * (t25.0 * t7099 + t25.1 * t7102 + t24 * t7109)
+        + nu[8] * (t25.0 * t7159 + t25.1 * t7162 + t24 * t7169);
+    out1[(3, 6)] = t25.0 * t1079 + t25.1 * t1084 + t24 * t1096 + nu[0] * t18 * t7312
+        + nu[1] * (t16 * t21 * t7312 - t7311) - nu[2] * t7311
+        + t115 * nu[3] * (t3241 + t7200 - ((t7201 - t7202)))
+        + nu[4] * (t115 * t25.1 * t7315 - t115 * t25.0 * t7313 - t24 * t7321)
+        + nu[5] * (t25.0 * t7333 + t25.1 * t7337 - t24 * t25.1 * t7335)
+        + nu[6] * (t25.1 * t7368 - t25.0 * t7367 - t24 * t7373)
+        + nu[7] * (t25.0 * t7414 + t25.1 * t7417 + t24 * t7424)
+        + nu[8] * (t25.0 * t7475 + t25.1 * t7478 + t24 * t7485);
+    out1[(3, 7)] = t25.0 * t1168 + t25.1 * t1174 + t24 * t1190 + nu[0] * t18 * t7591
+        + nu[1] * (t16 * t21 * t7591 - t7590) - nu[2] * t7590
+        + t115 * nu[3] * (t7506 - t3850 - ((t7507 - t7508)))
+        + nu[4] * (t115 * t25.0 * t7592 + t115 * t25.1 * t7594 + t24 * t7600)
+        + nu[5] * (t25.0 * t7614 + t25.1 * t7618 - t24 * t25.1 * t7616)
+        + nu[6] * (t25.1 * t7647 - t25.0 * t7646 - t24 * t7652)
+        + nu[7] * (t25.0 * t7690 + t25.1 * t7693 + t24 * t7700)
+        + nu[8] * (t25.0 * t7727 + t25.1 * t7730 + t24 * t7735);
+    out1[(3, 8)] = t25.0 * t1270 + t25.1 * t1276 + t24 * t1292 + nu[0] * t18 * t7799
+        + nu[1] * (t16 * t21 * t7799 - t7798) - nu[2] * t7798
+        + t115 * nu[3] * (t7769 - t4454 - ((t7770 - t7771)))
+        + nu[4] * (t115 * t25.0 * t7800 + t115 * t25.1 * t7802 + t24 * t7807)
+        + nu[5] * (t25.0 * t7819 + t25.1 * t7823 + t24 * t25.1 * t7821)
+        + nu[6] * (t25.0 * t7851 + t25.1 * t7852 + t24 * t7857)
+        + nu[7] * (t25.0 * t7887 + t25.1 * t7890 + t24 * t7897)
+        + nu[8] * (t4519 + t25.0 * t7907 + t25.1 * t7908);
+    out1[(4, 0)] = nu[1] * t287 - t984 - t21 * t978
+        + nu[0] * (t18 * t22.1 * t5095 - t21 * t5096)
+        + nu[1] * (t16 * (t21 * t22.1 * t5095 + t18 * t5096) - t5097 - t5098)
+        + nu[2] * (t2134 - t1365 - t5097)
+        + nu[3]
+            * (t18 * t22.0 * t277 + t115 * t25.0 * t5087 - t115 * t25.1 * t5089
+                + t24 * t5095) - nu[5] * t5111 + nu[6] * t5151 - nu[7] * t5197
+        - nu[8] * t5226;
+    out1[(4, 1)] = t16 * (t18 * t978 - t21 * t22.1 * t977) - t982 - nu[0] * t287
+        + nu[0] * (t285 - t284 + t18 * t22.1 * t5584 + t21 * t5585)
+        + nu[1] * (t16 * (t21 * t22.1 * t5584 - t18 * t5585) - t5587)
+        - nu[2] * (t5587 + t16 * t18 * t22.1 * t277 + t47 * t21 * t238)
+        + nu[3]
+            * (t1634 - t279 - t5333 + t115 * t25.0 * t5573 + t115 * t25.1 * t5575
+                + t24 * t5584) + nu[5] * t5607 + nu[6] * t5653 + nu[7] * t5710
+        + nu[8] * t5770;
+    out1[(4, 2)] = nu[0] * (t18 * t22.1 * t5908 + t21 * t5909) - t982
+        - t22.1 * t277 * t807 - t238 * t805
+        + nu[1] * (t16 * (t21 * t22.1 * t5908 - t18 * t5909) - t5911) - nu[2] * t5911
+        + nu[3]
+            * (t115 * t25.0 * t5897 - t279 - t5333 + t115 * t25.1 * t5899 + t24 * t5908)
+        + nu[5] * t5931 + nu[6] * t5977 + nu[7] * t6034 + nu[8] * t6094;
+    out1[(4, 3)] = t115 * t25.0 * t957 - t22.1 * t278 * t501 - t22.0 * t224 * t501
+        + t115 * t25.1 * t959 - t24 * t977 + t22.0 * t277 * t805
+        + nu[0] * (t18 * t22.1 * t6294 + t21 * t6295)
+        + nu[1] * (t16 * (t21 * t22.1 * t6294 - t18 * t6295) - t6297) - nu[2] * t6297
+        + nu[3] * (t115 * t25.0 * t6286 - t115 * t25.1 * t6288 + t24 * t6294)
+        + nu[5] * t6317 + nu[6] * t6363 + nu[7] * t6420 + nu[8] * t6480;
+    out1[(4, 4)] = t115 * t660 + nu[0] * (t18 * t22.1 * t6656 - t21 * t6657)
+        + nu[1] * (t16 * (t21 * t22.1 * t6656 + t18 * t6657) - t22.0 * t6658)
+        - nu[2] * t22.0 * t6658
+        + nu[3] * (t115 * t25.0 * t6646 + t115 * t25.1 * t6648 + t24 * t6656)
+        - nu[5] * t6671 + nu[6] * t6715 + nu[7] * t6772 + nu[8] * t6832;
+    out1[(4, 5)] = t750 - t1008 + nu[0] * (t18 * t22.1 * t6994 - t21 * t6995)
+        + nu[1] * (t16 * (t21 * t22.1 * t6994 + t18 * t6995) - t6997) - nu[2] * t6997
+        + nu[3] * (t115 * t25.0 * t6987 - t115 * t25.1 * t6989 + t24 * t6994)
+        - t115 * nu[4] * t2652 - nu[5] * t7007 + nu[6] * t7046 + nu[7] * t7103
+        + nu[8] * t7163;
+    out1[(4, 6)] = t1061 - t1083 + nu[0] * (t18 * t22.1 * t7323 - t21 * t7324)
+        + nu[1] * (t16 * (t21 * t22.1 * t7323 + t18 * t7324) - t7326) - nu[2] * t7326
+        + nu[3] * (t115 * t25.0 * t7314 - t115 * t25.1 * t7316 + t24 * t7323)
+        + t115 * nu[4] * t7196 - nu[5] * t7334 + nu[6] * t7369 + nu[7] * t7418
+        + nu[8] * t7479;
+    out1[(4, 7)] = t1151 - t1173 + nu[0] * (t18 * t22.1 * t7602 - t21 * t7603)
+        + nu[1] * (t16 * (t21 * t22.1 * t7602 + t18 * t7603) - t7605) - nu[2] * t7605
+        + nu[3] * (t115 * t25.0 * t7593 - t115 * t25.1 * t7595 + t24 * t7602)
+        + t115 * nu[4] * t7502 - nu[5] * t7615 + nu[6] * t7648 + nu[7] * t7694
+        + nu[8] * t7731;
+    out1[(4, 8)] = t1250 - t1275 + nu[0] * (t18 * t22.1 * t7809 - t21 * t7810)
+        + nu[1] * (t16 * (t21 * t22.1 * t7809 + t18 * t7810) - t7812) - nu[2] * t7812
+        + nu[3] * (t115 * t25.0 * t7801 - t115 * t25.1 * t7803 + t24 * t7809)
+        + t115 * nu[4] * t7765 - nu[5] * t7820 + nu[6] * t7853 + nu[7] * t7891
+        + nu[8] * t7909;
+    out1[(5, 0)] = t21 * t25.0 * t1017 - t1035 - nu[1] * t311
+        + nu[0] * (t18 * t5121 - t21 * t25.0 * t5116)
+        + nu[1] * (t16 * (t21 * t5121 + t18 * t25.0 * t5116) - t5122 + t5123)
+        + nu[2] * (t1368 + t2679 - t5122)
+        + nu[3]
+            * (t25.0 * t5114 + t25.1 * t5118 + t24 * t25.1 * t5116
+                + t18 * t22.0 * t25.1 * t292 - t18 * t22.1 * t210)
+        + nu[4] * (t292 * t4997 - t5115) + nu[6] * (t5136 - t5135 + t5139)
+        + nu[7] * (t5180 - t5182 - t5183) + nu[8] * t5221;
+    out1[(5, 1)] = nu[0] * t311 - t1033 - t16 * (t21 * t1032 + t18 * t25.0 * t1017)
+        + nu[0] * (t18 * t5617 - t308 - t309 - t21 * t25.0 * t5610)
+        + nu[1] * (t16 * (t21 * t5617 + t18 * t25.0 * t5610) - t5618)
+        + nu[2] * (t47 * t21 * t25.0 * t292 - t5618 - t16 * t18 * t306)
+        + nu[3]
+            * (t302 - t5357 + t25.0 * t5608 + t25.1 * t5612 + t24 * t25.1 * t5610
+                + t47 * t21 * t22.0 * t25.1 * t292 - t47 * t21 * t22.1 * t210)
+        + nu[4] * (t5353 + t5354 - t5609 - t292 * t5449)
+        + nu[6] * (t5375 + t5635 + t5636 + t5639) + nu[7] * (t5691 - t5695 + t5696)
+        + nu[8] * (t5748 + t5749 - t5753 + t5754);
+    out1[(5, 2)] = t25.0 * t292 * t805 - t1033 - t306 * t807
+        + nu[0] * (t18 * t5942 - t21 * t25.0 * t5934)
+        + nu[1] * (t16 * (t21 * t5942 + t18 * t25.0 * t5934) - t5941) - nu[2] * t5941
+        + nu[3] * (t302 - t5357 + t25.0 * t5932 + t25.1 * t5936 + t24 * t25.1 * t5934)
+        + nu[4] * (t5353 + t5354 - t5933 - t24 * t22.0 * t25.1 * t292)
+        + nu[6] * (t5375 + t5959 + t5960 + t5963) + nu[7] * (t6015 - t6019 + t6020)
+        + nu[8] * (t6072 + t6073 - t6077 + t6078);
+    out1[(5, 3)] = t22.0 * t209 * t501 - t22.1 * t301 * t501 + t25.0 * t1013
+        + t25.1 * t1019 - t24 * t25.1 * t1017 + t22.0 * t25.1 * t292 * t805
+        - t22.1 * t210 * t805 + nu[0] * (t18 * t6328 - t21 * t25.0 * t6320)
+        + nu[1] * (t16 * (t21 * t6328 + t18 * t25.0 * t6320) - t6327) - nu[2] * t6327
+        + nu[3] * (t25.0 * t6318 + t25.1 * t6322 + t24 * t25.1 * t6320)
+        + nu[4] * (t296 - t297 + t299 - t6319) + nu[6] * (t6163 + t6345 + t6346 + t6349)
+        + nu[7] * (t6401 - t6405 + t6406) + nu[8] * (t6458 + t6459 - t6463 + t6464);
+    out1[(5, 4)] = t208 * t505 - t295 * t503 - t1014 - t292 * t814
+        + nu[0] * (t18 * t6682 - t21 * t25.0 * t6674)
+        + nu[1] * (t16 * (t21 * t6682 + t18 * t25.0 * t6674) - t6681) - nu[2] * t6681
+        + nu[3] * (t25.1 * t6676 - t25.0 * t6672 + t24 * t25.1 * t6674) - nu[4] * t6673
+        + nu[6] * (t6535 + t6697 + t6698 + t6701) + nu[7] * (t6753 - t6757 - t6758)
+        + nu[8] * (t6810 + t6811 - t6815 + t6816);
+    out1[(5, 5)] = t747 + nu[0] * (t18 * t7017 - t21 * t25.0 * t7012)
+        + nu[1] * (t16 * (t21 * t7017 + t18 * t25.0 * t7012) - t7016) - nu[2] * t7016
+        + nu[3] * (t25.0 * t7010 - t26 * t25.1 * t7013 + t24 * t25.1 * t7012)
+        - nu[4] * t7011 + nu[6] * (t6873 + t7028 + t7029 + t7032)
+        + nu[7] * (t7084 - t7088 + t7089) + nu[8] * (t7141 + t7142 - t7146 + t7147);
+    out1[(5, 6)] = t766 + t1054 + t1055 + t1062
+        + nu[0] * (t18 * t7346 - t21 * t25.0 * t7340)
+        + nu[1] * (t16 * (t21 * t7346 + t18 * t25.0 * t7340) - t7345) - nu[2] * t7345
+        + nu[3] * (t25.0 * t7338 + t25.1 * t7342 + t24 * t25.1 * t7340) - nu[4] * t7339
+        + t115 * nu[5] * t3212 + nu[6] * (t7356 - t7355 - t7359)
+        + nu[7] * (t7399 - t7403 + t7404) + nu[8] * (t7457 + t7458 - t7462 + t7463);
+    out1[(5, 7)] = t1147 - t781 - t1152 + t1153
+        + nu[0] * (t18 * t7627 - t21 * t25.0 * t7621)
+        + nu[1] * (t16 * (t21 * t7627 + t18 * t25.0 * t7621) - t7626) - nu[2] * t7626
+        + nu[3] * (t25.0 * t7619 + t25.1 * t7623 + t24 * t25.1 * t7621) - nu[4] * t7620
+        + t115 * nu[5] * t3932 + nu[6] * (t7635 - t7634 - t7637)
+        + nu[7] * (t7678 + t7680 + t7681) + nu[8] * (t7722 - t7719 - t7720 + t7723);
+    out1[(5, 8)] = t1243 + t1244 - t1251 + t1252
+        + nu[0] * (t115 * t21 * t25.0 * t28.0 * t7818 - t18 * t7830)
+        - nu[1] * (t7829 + t16 * (t21 * t7830 + t491 * t18 * t25.0 * t28.0 * t7818))
+        - nu[2] * t7829
+        + nu[3]
+            * (t25.0 * t7824 + t25.1 * t7826
+                - nalgebra::convert::<f64, T>(0.158_f64) * t25.1 * t28.0 * t7818)
+        - nu[4] * t7825 + t115 * nu[5] * t7753 + nu[6] * (t7837 - t7838 + t7842)
+        + nu[7] * (t7875 - t7782 + t7877 + t7878) + nu[8] * t4535;
+    out1[(6, 0)] = t1111 - t21 * t1104 + nu[1] * t346
+        + nu[0] * (t18 * t5161 - t21 * t5158)
+        + nu[1] * (t16 * (t21 * t5161 + t18 * t5158) - t5162 - t5163)
+        - nu[2] * (t1371 + t3252 + t5162)
+        + nu[3]
+            * (t25.0 * t5152 + t25.1 * t5154 + t24 * t5157 + t18 * t22.0 * t332
+                + t18 * t22.1 * t28.0 * t316)
+        + nu[4] * (t28.1 * t316 * t4997 - t5145 - t5153 - t184 * t4996)
+        + nu[5] * (t5141 - t5142 + t5146 + t316 * t4999) - nu[7] * (t5174 + t5175)
+        - t491 * nu[8] * t36.0 * t40.1 * t5213;
+    out1[(6, 1)] = t16 * (t21 * t1108 + t18 * t1104) - t1109 - nu[0] * t346
+        + nu[0] * (t343 + t344 + t18 * t5663 - t21 * t5660)
+        + nu[1] * (t16 * (t21 * t5663 + t18 * t5660) - t5664)
+        + nu[2] * (t16 * t18 * t341 - t5664 - t47 * t21 * t333)
+        + nu[3]
+            * (t5382 - t337 + t25.0 * t5654 + t25.1 * t5656 + t24 * t5659
+                + t47 * t21 * t22.0 * t332 + t47 * t21 * t22.1 * t28.0 * t316)
+        + nu[4] * (t5381 - t5380 + t5645 - t5655 - t28.1 * t316 * t5449 - t184 * t5447)
+        + nu[5] * (t5377 - t5376 + t5641 + t5642 + t5646 + t316 * t5457)
+        - nu[7] * (t5681 + t5682) - nu[8] * (t5740 + t5741);
+    out1[(6, 2)] = t341 * t807 - t1109 - t333 * t805
+        + nu[0] * (t18 * t5988 - t21 * t5984)
+        + nu[1] * (t16 * (t21 * t5988 + t18 * t5984) - t5987) - nu[2] * t5987
+        + nu[3] * (t5382 - t337 + t25.0 * t5978 + t25.1 * t5980 + t24 * t5983)
+        + nu[4]
+            * (t5381 - t5380 + t5969 - t5979 - t24 * t22.0 * t25.1 * t28.1 * t316
+                - t23 * t22.0 * t25.0 * t184)
+        + nu[5] * (t5377 - t5376 + t5965 + t5966 + t5970 - t316 * t5792)
+        - nu[7] * (t6005 + t6006) - nu[8] * (t6064 + t6065);
+    out1[(6, 3)] = t22.1 * t336 * t501 - t22.0 * t327 * t501 + t25.0 * t1088
+        + t25.1 * t1090 + t24 * t1103 + t22.0 * t332 * t805 + t22.1 * t28.0 * t316 * t805
+        + nu[0] * (t18 * t6374 - t21 * t6370)
+        + nu[1] * (t16 * (t21 * t6374 + t18 * t6370) - t6373) - nu[2] * t6373
+        + nu[3] * (t25.0 * t6364 + t25.1 * t6366 + t24 * t6369)
+        + nu[4]
+            * (t23 * t25.0 * t28.1 * t316 - t328 - t329 - t6355 - t6365
+                - t23 * t25.1 * t184)
+        + nu[5]
+            * (t25.0 * t28.0 * t320 - t25.0 * t28.1 * t321 + t6351 + t6352 + t6356
+                - t316 * t6191) - nu[7] * (t6391 + t6392) - nu[8] * (t6450 + t6451);
+    out1[(6, 4)] = t1073 - t322 * t505 - t326 * t503 - t1089 - t28.1 * t316 * t814
+        - t184 * t812 + nu[0] * (t18 * t6726 - t21 * t6722)
+        + nu[1] * (t16 * (t21 * t6726 + t18 * t6722) - t6725) - nu[2] * t6725
+        + nu[3] * (t25.0 * t6716 + t25.1 * t6717 + t24 * t6721) - nu[4] * t6718
+        + nu[5] * (t28.0 * t321 + t28.1 * t320 + t6703 + t6704 + t6708)
+        - nu[7] * (t6743 + t6744) - nu[8] * (t6802 + t6803);
+    out1[(6, 5)] = t320 * t509 - t321 * t508 + t1066 - t1067 + t1074 + t316 * t822
+        + nu[0] * (t18 * t7057 - t21 * t7053)
+        + nu[1] * (t16 * (t21 * t7057 + t18 * t7053) - t7056) - nu[2] * t7056
+        + nu[3] * (t25.0 * t7047 + t25.1 * t7048 + t24 * t7052) - nu[4] * t7049
+        + nu[5] * (t7034 - t7035 + t7039) - nu[7] * (t7074 + t7075)
+        - nu[8] * (t7133 + t7134);
+    out1[(6, 6)] = t115 * t599 + nu[0] * (t18 * t7380 - t21 * t7376)
+        + nu[1] * (t16 * (t21 * t7380 + t18 * t7376) - t7379) - nu[2] * t7379
+        + nu[3] * (t25.0 * t7370 + t25.1 * t7371 + t24 * t7375) + nu[4] * t7372
+        + nu[5] * (t7361 - t7362 + t7365) - nu[7] * (t7389 + t7390)
+        - nu[8] * (t7449 + t7450);
+    out1[(6, 7)] = nu[0] * (t18 * t7659 - t21 * t7655) - ((t1129 + t1130))
+        + nu[1] * (t16 * (t21 * t7659 + t18 * t7655) - t7658) - nu[2] * t7658
+        + nu[3] * (t25.0 * t7649 + t25.1 * t7650 + t24 * t7654) - nu[4] * t7651
+        + nu[5] * (t7640 - t7641 + t7643) - t491 * nu[6] * t3799
+        - nu[7] * (t7668 + t7669) + nu[8] * t36.0 * t7713;
+    out1[(6, 8)] = nu[0] * (t18 * t7864 - t21 * t7860) - ((t1230 + t1231))
+        + nu[1] * (t7863 + t16 * (t21 * t7864 + t18 * t7860)) + nu[2] * t7863
+        + nu[3] * (t25.1 * t7855 - t25.0 * t7854 + t24 * t7859) + nu[4] * t7856
+        + nu[5] * (t7846 - t7845 + t7848) + t115 * nu[6] * t7744
+        - nu[7] * (t7870 + t7871) - nu[8] * t4497;
+    out1[(7, 0)] = t1205 - t21 * t1198 + nu[1] * t390
+        + nu[0] * (t18 * t5209 - t21 * t5206)
+        + nu[1] * (t16 * (t21 * t5209 + t18 * t5206) - t5210 - t5211)
+        + nu[2] * (t1374 - t3861 - t5210)
+        + nu[3]
+            * (t25.0 * t5198 + t25.1 * t5202 + t24 * t5205 - t18 * t22.0 * t376
+                - t18 * t22.1 * t367)
+        + nu[4] * (t5188 - t5201 + t366 * t4997 + t31.0 * t350 * t4996)
+        + nu[5] * (t5186 + t5187 + t5189 + t5190 + t31.1 * t350 * t4999 - t161 * t4998)
+        + nu[6] * (t350 * t5001 - ((t5177 + t5178))) - t491 * nu[8] * t40.0 * t5213;
+    out1[(7, 1)] = t16 * (t21 * t1202 + t18 * t1198) - t1203 - nu[0] * t390
+        + nu[0] * (t387 - t388 + t18 * t5722 - t21 * t5719)
+        + nu[1] * (t16 * (t21 * t5722 + t18 * t5719) - t5723)
+        + nu[2] * (t16 * t18 * t385 - t5723 + t47 * t21 * t377)
+        + nu[3]
+            * (t381 - t5408 + t25.0 * t5711 + t25.1 * t5715 + t24 * t5718
+                - t47 * t21 * t22.0 * t376 - t47 * t21 * t22.1 * t367)
+        + nu[4] * (t5406 + t5407 + t5701 - t5714 - t366 * t5449 + t31.0 * t350 * t5447)
+        + nu[5]
+            * (t5404 + t5405 + t5699 + t5700 + t5702 + t5703 + t31.1 * t350 * t5457
+                - t161 * t5455)
+        + nu[6] * (t5400 - t5401 - ((t5686 + t5687)) - t350 * t5464) + nu[8] * t5734;
+    out1[(7, 2)] = t385 * t807 - t1203 + t377 * t805
+        + nu[0] * (t18 * t6047 - t21 * t6043)
+        + nu[1] * (t16 * (t21 * t6047 + t18 * t6043) - t6046) - nu[2] * t6046
+        + nu[3] * (t381 - t5408 + t25.0 * t6035 + t25.1 * t6039 + t24 * t6042)
+        + nu[4]
+            * (t5406 + t5407 + t6025 - t6038 - t24 * t22.0 * t25.1 * t366
+                + t23 * t22.0 * t25.0 * t31.0 * t350)
+        + nu[5]
+            * (t5404 + t5405 + t6023 + t6024 + t6026 + t6027 - t31.1 * t350 * t5792
+                - t161 * t5790)
+        + nu[6] * (t5400 - t5401 - ((t6010 + t6011)) - t350 * t5799) + nu[8] * t6058;
+    out1[(7, 3)] = t22.0 * t371 * t501 - t22.1 * t380 * t501 + t25.0 * t1178
+        + t25.1 * t1184 + t24 * t1197 - t22.0 * t376 * t805 - t22.1 * t367 * t805
+        + nu[0] * (t18 * t6433 - t21 * t6429)
+        + nu[1] * (t16 * (t21 * t6433 + t18 * t6429) - t6432) - nu[2] * t6432
+        + nu[3] * (t25.0 * t6421 + t25.1 * t6425 + t24 * t6428)
+        + nu[4]
+            * (t372 - t373 + t6411 - t6424 + t23 * t25.0 * t366
+                + t23 * t25.1 * t31.0 * t350)
+        + nu[5]
+            * (t6409 - t25.0 * t28.0 * t361 - t25.0 * t28.1 * t362 + t6410 + t6412
+                + t6413 - t31.1 * t350 * t6191 - t161 * t6189)
+        + nu[6] * (t35 * t158 - t34 * t148 - ((t6396 + t6397)) + t350 * t6198)
+        + nu[8] * t6444;
+    out1[(7, 4)] = t363 * t505 - t370 * t503 + t1161 - t1183 - t366 * t814
+        + t31.0 * t350 * t812 + nu[0] * (t18 * t6785 - t21 * t6781)
+        + nu[1] * (t16 * (t21 * t6785 + t18 * t6781) - t6784) - nu[2] * t6784
+        + nu[3] * (t25.0 * t6773 + t25.1 * t6776 + t24 * t6780) + nu[4] * t6777
+        + nu[5] * (t28.0 * t362 - t28.1 * t361 + t6761 + t6762 - t6764 + t6765)
+        + nu[6]
+            * (t28.0 * t31.0 * t158 + t28.0 * t31.1 * t148 - ((t6748 + t6749))
+                - t31.1 * t350 * t6558) + nu[8] * t6796;
+    out1[(7, 5)] = t1157 - t361 * t509 - t362 * t508 + t1158 + t1162 + t1163
+        + t31.1 * t350 * t822 - t161 * t820 + nu[0] * (t18 * t7116 - t21 * t7112)
+        + nu[1] * (t16 * (t21 * t7116 + t18 * t7112) - t7115) - nu[2] * t7115
+        + nu[3] * (t25.0 * t7104 + t25.1 * t7107 + t24 * t7111) + nu[4] * t7108
+        + nu[5] * (t7092 + t7093 + t7095 + t7096)
+        + nu[6] * (t351 - t353 + t355 - ((t7079 + t7080))) + nu[8] * t7127;
+    out1[(7, 6)] = t158 * t514 - t148 * t512 - ((t1138 + t1139)) - t350 * t829
+        + nu[0] * (t18 * t7431 - t21 * t7427)
+        + nu[1] * (t7430 + t16 * (t21 * t7431 + t18 * t7427)) + nu[2] * t7430
+        + nu[3] * (t25.1 * t7422 - t25.0 * t7419 + t24 * t7426) + nu[4] * t7423
+        + nu[5] * (t7408 - t7407 + t7410 + t7411) - nu[6] * (t7395 - t7394)
+        + nu[8] * t7443;
+    out1[(7, 7)] = nu[0] * (t18 * t7707 - t21 * t7703) - t115 * t581
+        + nu[1] * (t16 * (t21 * t7707 + t18 * t7703) - t7706) - nu[2] * t7706
+        + nu[3] * (t25.0 * t7695 + t25.1 * t7698 + t24 * t7702) + nu[4] * t7699
+        + nu[5] * (t7684 - t7686 + t7687) - nu[6] * (t7673 + t7674) - nu[8] * t7714;
+    out1[(7, 8)] = t801 - t1219 + nu[0] * (t18 * t7904 + t21 * t7900)
+        + nu[1] * (t16 * (t21 * t7904 - t18 * t7900) - t7903) - nu[2] * t7903
+        + nu[3] * (t25.0 * t7892 + t25.1 * t7895 + t24 * t7899) - nu[4] * t7896
+        + nu[5] * (t7881 - t7782 - t7883 - t7884) - nu[6] * (t4405 + t7873)
+        - t115 * nu[7] * t4397 + nu[8] * t127;
+    out1[(8, 0)] = t1307 - t21 * t1300 + nu[1] * t454 - nu[1] * (t5230 + t5231)
+        - nu[2] * (t1377 + t4465 + t5230)
+        + nu[3]
+            * (t25.0 * t5227 + t25.1 * t5229 - t18 * t22.0 * t438 - t18 * t22.1 * t428)
+        + nu[4] * (t413 * t4996 - t5228 - t427 * t4997)
+        + nu[5] * (t5222 - t5223 - t412 * t4999 + t36.0 * t394 * t4998)
+        + nu[6] * (t36.1 * t394 * t5001 - t5219 + t132 * t5000)
+        + nu[7] * (t394 * t5003 - t5217);
+    out1[(8, 1)] = t16 * (t21 * t1304 + t18 * t1300) - t1305 - nu[0] * t454
+        + nu[0] * (t450 + t451 + t18 * t5782 - t21 * t5779)
+        + nu[1] * (t16 * (t21 * t5782 + t18 * t5779) - t5783)
+        + nu[2] * (t16 * t18 * t448 - t5783 - t47 * t21 * t439)
+        + nu[3]
+            * (t444 - t5444 + t25.0 * t5771 + t25.1 * t5775 + t24 * t5778
+                - t47 * t21 * t22.0 * t438 - t47 * t21 * t22.1 * t428)
+        + nu[4] * (t5442 + t5443 + t5761 - t5774 + t427 * t5449 + t413 * t5447)
+        + nu[5]
+            * (t5440 + t5441 + t5757 + t5758 - t5762 + t5763 - t412 * t5457
+                + t36.0 * t394 * t5455)
+        + nu[6]
+            * (t5439 - t5438 - ((t5745 + t5746)) - t36.1 * t394 * t5464 + t132 * t5462)
+        + nu[7] * (t5736 - t5434 - t5435 + t394 * t5468);
+    out1[(8, 2)] = t448 * t807 - t1305 - t439 * t805
+        + nu[0] * (t18 * t6107 - t21 * t6103)
+        + nu[1] * (t16 * (t21 * t6107 + t18 * t6103) - t6106) - nu[2] * t6106
+        + nu[3] * (t444 - t5444 + t25.0 * t6095 + t25.1 * t6099 + t24 * t6102)
+        + nu[4]
+            * (t5442 + t5443 + t6085 - t6098 + t24 * t22.0 * t25.1 * t427
+                + t23 * t22.0 * t25.0 * t413)
+        + nu[5]
+            * (t5440 + t5441 + t6081 + t6082 - t6086 + t6087 + t412 * t5792
+                + t36.0 * t394 * t5790)
+        + nu[6]
+            * (t5439 - t5438 - ((t6069 + t6070)) - t36.1 * t394 * t5799 + t132 * t5797)
+        + nu[7] * (t6060 - t5434 - t5435 - t394 * t5803);
+    out1[(8, 3)] = t22.0 * t431 * t501 - t22.1 * t443 * t501 + t25.0 * t1280
+        + t25.1 * t1286 + t24 * t1299 - t22.0 * t438 * t805 - t22.1 * t428 * t805
+        + nu[0] * (t18 * t6493 - t21 * t6489)
+        + nu[1] * (t16 * (t21 * t6493 + t18 * t6489) - t6492) - nu[2] * t6492
+        + nu[3] * (t25.0 * t6481 + t25.1 * t6485 + t24 * t6488)
+        + nu[4] * (t432 - t433 + t6471 - t6484 - t23 * t25.0 * t427 + t23 * t25.1 * t413)
+        + nu[5]
+            * (t6467 - t25.0 * t28.0 * t420 - t25.0 * t28.1 * t421 - t6468 - t6472
+                + t6473 + t412 * t6191 + t36.0 * t394 * t6189)
+        + nu[6]
+            * (t34 * t128 - t35 * t402 - ((t6455 + t6456)) + t36.1 * t394 * t6198
+                + t132 * t6196)
+        + nu[7] * (t127 * t6108 - t37 * t397 - t6446 - t394 * t6202);
+    out1[(8, 4)] = t422 * t505 - t430 * t503 + t1263 - t1285 + t427 * t814 + t413 * t812
+        + nu[0] * (t18 * t6845 - t21 * t6841)
+        + nu[1] * (t16 * (t21 * t6845 + t18 * t6841) - t6844) - nu[2] * t6844
+        + nu[3] * (t25.0 * t6833 + t25.1 * t6836 + t24 * t6840) - nu[4] * t6837
+        + nu[5] * (t28.0 * t421 - t28.1 * t420 + t6819 - t6820 + t6824 + t6825)
+        + nu[6]
+            * (t31.0 * t132 * t6558 - t28.0 * t31.0 * t402 - t28.0 * t31.1 * t128
+                - ((t6807 + t6808)) - t31.1 * t36.1 * t394 * t6558)
+        + nu[7] * (t38 * t397 - t127 * t6494 - t6798 + t31.0 * t36.0 * t394 * t6558);
+    out1[(8, 5)] = t1256 - t420 * t509 - t421 * t508 + t1257 - t1264 + t1265
+        - t412 * t822 + t36.0 * t394 * t820 + nu[0] * (t18 * t7176 - t21 * t7172)
+        + nu[1] * (t16 * (t21 * t7176 + t18 * t7172) - t7175) - nu[2] * t7175
+        + nu[3] * (t25.0 * t7164 + t25.1 * t7167 + t24 * t7171) + nu[4] * t7168
+        + nu[5] * (t7150 - t7151 - t7155 + t7156)
+        + nu[6]
+            * (t406 - t403 - ((t7138 + t7139)) + t58 * t31.0 * t36.1 * t394
+                + t30 * t31.1 * t132)
+        + nu[7] * (t31.0 * t36.0 * t127 - t31.0 * t36.1 * t397 - t7129 + t394 * t6899);
+    out1[(8, 6)] = t128 * t512 - t402 * t514 - ((t1238 + t1239)) - t36.1 * t394 * t829
+        + t132 * t827 + nu[0] * (t18 * t7492 - t21 * t7488)
+        + nu[1] * (t16 * (t21 * t7492 + t18 * t7488) - t7491) - nu[2] * t7491
+        + nu[3] * (t25.0 * t7480 + t25.1 * t7483 + t24 * t7487) + nu[4] * t7484
+        + nu[5] * (t7466 - t7467 - t7471 + t7472) - nu[6] * (t7454 + t7455)
+        + nu[7] * (t36.0 * t397 + t4405 - t7445);
+    out1[(8, 7)] = t127 * t519 - t397 * t517 + t1224 + t394 * t833 - nu[1] * t7739
+        - nu[2] * t7739 + nu[3] * (t25.0 * t7732 + t25.1 * t7734) - nu[4] * t7733
+        + nu[5] * t7734 - nu[6] * t7718 - nu[7] * t7716;
+    let mut out2 = nalgebra::SMatrix::<T, 10, 10>::zeros();
+    out2[(0, 2)] = -(nu[0] * t264.0);
+    out2[(1, 2)] = nu[0] * t264.1;
+    (out0, out1, out2)
 }
 /// The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 /// monomial read (`Model::new` computes them once); empty for a model without parameters.

@@ -360,6 +360,27 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             qd,
         }
     }
+    fn reduced_dynamics_partials(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        a: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> crate::ResidualPartials<T, NQ, NV> {
+        let (dr_dq, dr_dnu, dqd_dq) = reduced_dynamics_partials(
+            &self.params,
+            &self.k,
+            q,
+            nu,
+            a,
+            tau,
+        );
+        crate::ResidualPartials {
+            dr_dq,
+            dr_dnu,
+            dqd_dq,
+        }
+    }
 }
 ///  M(q), the 13 x 13 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
 #[allow(
@@ -19112,6 +19133,28463 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     out3[11] = nu[10];
     out3[12] = nu[11];
     (out0, out1, out2, out3)
+}
+///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 12 x 13, 12 x 12 and 13 x 13, with the
+///  residual r = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau contracted with a and tau before
+///  differentiation; at a = nudot of the forward dynamics, dnudot/dq = -Mbar^-1 dr/dq and
+///  dnudot/dnu = -Mbar^-1 dr/dnu. Columns of coordinates the terms do not read are zero.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    _k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+    a: &nalgebra::SVector<T, NV>,
+    _tau: &nalgebra::SVector<T, NU>,
+) -> (
+    nalgebra::SMatrix<T, 12, 13>,
+    nalgebra::SMatrix<T, 12, 12>,
+    nalgebra::SMatrix<T, 13, 13>,
+) {
+    let (
+        t0,
+        t1,
+        t2,
+        t3,
+        t4,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+        t38,
+        t39,
+        t40,
+        t41,
+        t42,
+        t43,
+        t44,
+        t45,
+        t46,
+        t47,
+        t48,
+        t49,
+        t50,
+        t51,
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+    ) = {
+        let t0 = nalgebra::convert::<f64, T>(4.97_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t2 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t3 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t4 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t5 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t6 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t9 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t11 = crate::trig::sin_cos(q[4]);
+        let t12 = crate::trig::sin_cos(q[5]);
+        let t13 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t15 = crate::trig::sin_cos(q[6]);
+        let t16 = t11.1 * t12.1 * t15.1 - t11.0 * t15.0;
+        let t17 = t11.1 * t12.1 * t15.0 + t11.0 * t15.1;
+        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t20 = crate::trig::sin_cos(q[7]);
+        let t21 = t16 * t20.1 + t11.1 * t12.0 * t20.0;
+        let t22 = t11.1 * t12.0 * t20.1 - t16 * t20.0;
+        let t23 = t12.1 * t20.0 - t12.0 * t15.1 * t20.1;
+        let t24 = t12.0 * t15.1 * t20.0 + t12.1 * t20.1;
+        let t25 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t26 = crate::trig::sin_cos(q[8]);
+        let t27 = t21 * t26.1 - t17 * t26.0;
+        let t28 = t21 * t26.0 + t17 * t26.1;
+        let t29 = t23 * t26.1 + t12.0 * t15.0 * t26.0;
+        let t30 = t12.0 * t15.0 * t26.1 - t23 * t26.0;
+        let t31 = t15.0 * t20.1 * t26.1 + t15.1 * t26.0;
+        let t32 = t15.1 * t26.1 - t15.0 * t20.1 * t26.0;
+        let t33 = crate::trig::sin_cos(q[9]);
+        let t34 = t27 * t33.1 + t22 * t33.0;
+        let t35 = t22 * t33.1 - t27 * t33.0;
+        let t36 = t29 * t33.1 + t24 * t33.0;
+        let t37 = t24 * t33.1 - t29 * t33.0;
+        let t38 = t31 * t33.1 - t15.0 * t20.0 * t33.0;
+        let t39 = t31 * t33.0 + t15.0 * t20.0 * t33.1;
+        let t40 = t20.0 * t26.1 * t33.1 + t20.1 * t33.0;
+        let t41 = t20.1 * t33.1 - t20.0 * t26.1 * t33.0;
+        let t42 = crate::trig::sin_cos(q[10]);
+        let t43 = t34 * t42.1 + t28 * t42.0;
+        let t44 = t28 * t42.1 - t34 * t42.0;
+        let t45 = t36 * t42.1 - t30 * t42.0;
+        let t46 = t36 * t42.0 + t30 * t42.1;
+        let t47 = t38 * t42.1 - t32 * t42.0;
+        let t48 = t38 * t42.0 + t32 * t42.1;
+        let t49 = t40 * t42.1 + t20.0 * t26.0 * t42.0;
+        let t50 = t20.0 * t26.0 * t42.1 - t40 * t42.0;
+        let t51 = t26.1 * t42.0 - t26.0 * t33.1 * t42.1;
+        let t52 = t26.0 * t33.1 * t42.0 + t26.1 * t42.1;
+        let t53 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t54 = crate::trig::sin_cos(q[11]);
+        let t55 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t56 = crate::trig::sin_cos(q[12]);
+        let t57 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t59 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t60 = t12.1 * t12.1;
+        let t61 = t12.0 * t12.0;
+        let t62 = t60 - t61;
+        let t63 = t15.1 * t15.1;
+        let t64 = t15.0 * t15.0;
+        let t65 = t63 - t64;
+        let t66 = t20.1 * t20.1;
+        let t67 = t20.0 * t20.0;
+        let t68 = t66 - t67;
+        let t69 = t26.1 * t26.1;
+        let t70 = t26.0 * t26.0;
+        let t71 = t69 - t70;
+        let t72 = t33.1 * t33.1;
+        let t73 = t33.0 * t33.0;
+        let t74 = t72 - t73;
+        let t75 = t42.1 * t42.1;
+        let t76 = t42.0 * t42.0;
+        let t77 = t75 - t76;
+        let t78 = t56.1 * t56.1;
+        let t79 = t56.0 * t56.0;
+        let t80 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.028110917399999998_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t89 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t90 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        (
+            t0,
+            t1,
+            t2,
+            t3,
+            t4,
+            t5,
+            t6,
+            t7,
+            t8,
+            t9,
+            t10,
+            t11,
+            t12,
+            t13,
+            t14,
+            t15,
+            t16,
+            t17,
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+            t38,
+            t39,
+            t40,
+            t41,
+            t42,
+            t43,
+            t44,
+            t45,
+            t46,
+            t47,
+            t48,
+            t49,
+            t50,
+            t51,
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+        )
+    };
+    let (
+        t92,
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
+        t125,
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
+    ) = {
+        let t92 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t97 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t98 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t109 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t111 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t112 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t114 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t115 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t116 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t118 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t119 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t120 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t121 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t122 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t123 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t124 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t125 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t126 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t127 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t128 = nalgebra::convert::<f64, T>(0.02805339439632_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t130 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t131 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t132 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t133 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t134 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t135 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t136 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t137 = nalgebra::convert::<f64, T>(0.0041600489_f64);
+        let t138 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t139 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t140 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t141 = nalgebra::convert::<f64, T>(0.004265056566666666_f64);
+        let t142 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
+        let t143 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
+        let t144 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t145 = t139 * t56.1 + t144 * t56.0;
+        let t146 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t147 = nalgebra::convert::<f64, T>(0.16_f64);
+        let t148 = nalgebra::convert::<f64, T>(1.670001_f64);
+        let t149 = t133 + nalgebra::convert::<f64, T>(0.08400008_f64) + t134 * t56.1
+            + t146 * t56.0;
+        let t150 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t151 = t54.1 * t149;
+        let t152 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t153 = t152 * t54.0;
+        let t154 = t151 - t153;
+        let t155 = nalgebra::convert::<f64, T>(0.02805339439632_f64);
+        let t156 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t157 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t158 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t159 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t160 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t77
+            + t159 * t42.1 * t42.0;
+        let t161 = t156 * t42.1 * t42.0;
+        let t162 = t130 * t77;
+        let t163 = t131 * t42.1;
+        let t164 = t131 * t42.0;
+        let t165 = t132 * t42.1;
+        let t166 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t167 = t166 * t42.0;
+        let t168 = t167 - t163;
+        let t169 = t164 + t165;
+        let t170 = t124 * t42.1;
+        let t171 = t124 * t42.0;
+        let t172 = t125 * t42.1;
+        let t173 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t174 = t173 * t42.0;
+        let t175 = t170 + t174;
+        let t176 = t171 - t172;
+        let t177 = t168;
+        let t178 = t169;
+        let t179 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t180 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t181 = t180 * t175;
+        let t182 = nalgebra::convert::<f64, T>(0.0127722646304_f64);
+        let t183 = t57 * t176;
+        (
+            t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+        )
+    };
+    let (
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+    ) = {
+        let t184 = nalgebra::convert::<f64, T>(3.1310019999999996_f64);
+        let t185 = t115 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t175;
+        let t186 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t187 = t176 - t117;
+        let t188 = t118 + t157 + t160;
+        let t189 = t119 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t181;
+        let t190 = t120 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t157
+            - t160 + t181;
+        let t191 = t121 + t182 - t177;
+        let t192 = t161 - t162 - t183 - t122;
+        let t193 = t178 - t123;
+        let t194 = t188 - t189;
+        let t195 = t140 * (t188 + t189);
+        let t196 = t140 * t74 * t194 - t150 * t33.1 * t33.0 * t191;
+        let t197 = t33.1 * t33.0 * t194;
+        let t198 = t74 * t191;
+        let t199 = t33.1 * t193;
+        let t200 = t33.0 * t193;
+        let t201 = t33.1 * t192 - t200;
+        let t202 = t33.0 * t192 + t199;
+        let t203 = t33.0 * t185;
+        let t204 = t186 * t33.1;
+        let t205 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t206 = t33.1 * t185 + t205 * t33.0;
+        let t207 = t201;
+        let t208 = nalgebra::convert::<f64, T>(4.356002_f64);
+        let t209 = t206 - t106;
+        let t210 = t107 - t187;
+        let t211 = t203 - t204 - t108;
+        let t212 = t109 + t195 + t196;
+        let t213 = t110 + t190;
+        let t214 = t111 + t195 - t196;
+        let t215 = t112 + t207;
+        let t216 = t197 + t198 - t113;
+        let t217 = t114 - t202;
+        let t218 = t212 - t213;
+        let t219 = t140 * (t212 + t213);
+        let t220 = t140 * t71 * t218 + t150 * t26.1 * t26.0 * t215;
+        let t221 = t26.1 * t216;
+        let t222 = t26.0 * t217;
+        let t223 = t221 - t222;
+        let t224 = t26.1 * t209 - t26.0 * t210;
+        let t225 = t26.0 * t209 + t26.1 * t210;
+        let t226 = (t26.1 * t26.0 * t218 - t71 * t215);
+        let t227 = (t26.0 * t216 + t26.1 * t217);
+        let t228 = t225;
+        let t229 = nalgebra::convert::<f64, T>(1.672704768_f64);
+        let t230 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t231 = t230 * t211;
+        let t232 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t233 = t232 * t224;
+        let t234 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t235 = t234 * t224;
+        let t236 = t19 * t225;
+        let t237 = nalgebra::convert::<f64, T>(7.943002_f64);
+        let t238 = t224 - nalgebra::convert::<f64, T>(0.359370165_f64) - t97;
+        let t239 = t98 + t229 + t211;
+        let t240 = t99 - t228;
+        let t241 = t100 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t219 + t220
+            + t231;
+        let t242 = t101 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t214
+            - t233;
+        let t243 = t102 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t219 - t220
+            + t231 - t233;
+        let t244 = t103 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t223
+            - t235 + t18 * t211;
+        let t245 = t104 - (t226 + t236);
+        let t246 = t25 * t225 - t227 - t105;
+        let t247 = t241 - t242;
+        let t248 = t140 * (t241 + t242);
+        let t249 = t140 * t68 * t247 - t150 * t20.1 * t20.0 * t244;
+        let t250 = t20.1 * t20.0 * t247;
+        let t251 = t68 * t244;
+        let t252 = t20.1 * t245 - t20.0 * t246;
+        let t253 = t20.0 * t245 + t20.1 * t246;
+        let t254 = t20.1 * t238;
+        let t255 = t20.0 * t238;
+        let t256 = t20.1 * t239;
+        let t257 = t20.0 * t239;
+        let t258 = t254 - t257;
+        let t259 = t255 + t256;
+        let t260 = t252;
+        let t261 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t262 = t261 * t258;
+        let t263 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t264 = t19 * t259;
+        let t265 = nalgebra::convert::<f64, T>(11.171002_f64);
+        let t266 = t88 + nalgebra::convert::<f64, T>(0.655297665_f64) + t258;
+        let t267 = t89 - t240;
+        let t268 = t259 - t90;
+        let t269 = t91 + t248 + t249;
+        let t270 = t92 + t263 + t243 + t262;
+        let t271 = t93 + t263 + t248 - t249 + t262;
+        let t272 = t18 * t240 - t260 - t94;
+        let t273 = t250 + t251 - t264 - t95;
+        let t274 = t96 + t253;
+        let t275 = t269 - t270;
+        (
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+        )
+    };
+    let (
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
+        t306,
+        t307,
+        t308,
+        t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
+    ) = {
+        let t276 = t140 * (t269 + t270);
+        let t277 = t140 * t65 * t275 - t150 * t15.1 * t15.0 * t272;
+        let t278 = t15.1 * t15.0 * t275;
+        let t279 = t65 * t272;
+        let t280 = t15.1 * t273;
+        let t281 = t15.0 * t274;
+        let t282 = t280 + t281;
+        let t283 = t15.0 * t266;
+        let t284 = t15.1 * t267;
+        let t285 = t15.1 * t266 - t15.0 * t267;
+        let t286 = t283 + t284;
+        let t287 = t282;
+        let t288 = nalgebra::convert::<f64, T>(3.530036632_f64);
+        let t289 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t290 = t289 * t268;
+        let t291 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t292 = t14 * t285;
+        let t293 = t292 - t287;
+        let t294 = nalgebra::convert::<f64, T>(11.817002_f64);
+        let t295 = t285 - t81;
+        let t296 = t82 + t288 + t268;
+        let t297 = t83 + t286;
+        let t298 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t291 + t276
+            + t277 + t290;
+        let t299 = t84 + t271;
+        let t300 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t291 + t276 - t277
+            + t290;
+        let t301 = t293 - t85;
+        let t302 = t86 + t278 + t279;
+        let t303 = t87 + t14 * t286 - ((t15.0 * t273 - t15.1 * t274));
+        let t304 = t298 - t299;
+        let t305 = t12.1 * t302 - t12.0 * t303;
+        let t306 = nalgebra::convert::<f64, T>(16.787002_f64);
+        let t307 = t80 + t12.1 * t295 + t12.0 * t296;
+        let t308 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t297;
+        let t309 = t11.1 * t307;
+        let t310 = t11.0 * t308;
+        let t311 = t309 - t310;
+        let t312 = nalgebra::convert::<f64, T>(0.03340002_f64) + t154
+            - nalgebra::convert::<f64, T>(0.01625_f64)
+            + nalgebra::convert::<f64, T>(2.5180503_f64) + t311
+            - nalgebra::convert::<f64, T>(1.772394186_f64)
+            - nalgebra::convert::<f64, T>(1.4860000199999999_f64);
+        let t313 = crate::trig::sin_cos(q[2]);
+        let t314 = t312;
+        let t315 = t307;
+        let t316 = t308;
+        let t317 = t11.1 * t308 + t11.0 * t307;
+        let t318 = t295;
+        let t319 = t296;
+        let t320 = t12.1 * t296;
+        let t321 = t12.0 * t295;
+        let t322 = t320 - t321;
+        let t323 = t266;
+        let t324 = t267;
+        let t325 = t15.1 * t267;
+        let t326 = t15.0 * t266;
+        let t327 = t325 + t326;
+        let t328 = t282 - t13 * t285;
+        let t329 = t12.0 * t271;
+        let t330 = t12.1 * t328 + t12.0 * t271;
+        let t331 = t12.1 * t327;
+        let t332 = t11.0 * t12.1 * t327;
+        let t333 = t11.1 * t285;
+        let t334 = t11.1 * t12.1 * t327 + t11.0 * t285;
+        let t335 = t333 - t332;
+        let t336 = t238;
+        let t337 = t239;
+        let t338 = t20.1 * t239;
+        let t339 = t20.0 * t238;
+        let t340 = t338 + t339;
+        let t341 = t19 * t258;
+        let t342 = t243 + t341;
+        let t343 = t15.1 * t252;
+        let t344 = t15.0 * t252;
+        let t345 = t15.0 * t342;
+        let t346 = t15.1 * t340;
+        let t347 = t13 * t15.0 * t340;
+        let t348 = t13 * t15.1 * t340;
+        let t349 = t14 * t15.1 * t340;
+        let t350 = t343 + t345 + t347;
+        let t351 = t12.0 * t253;
+        let t352 = t12.1 * t350 + t12.0 * t253;
+        let t353 = t12.1 * t15.1 * t340;
+        let t354 = t12.0 * t258;
+        let t355 = t354 - t353;
+        let t356 = t11.0 * t355;
+        let t357 = t11.1 * t15.0 * t340;
+        let t358 = t11.1 * t355 + t11.0 * t15.0 * t340;
+        let t359 = t356 - t357;
+        let t360 = t209;
+        let t361 = t210;
+        let t362 = t26.1 * t210;
+        let t363 = t26.0 * t209;
+        let t364 = t362 + t363;
+        let t365 = t224;
+        let t366 = t19 * t224;
+        let t367 = t234 * t364;
+        (
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+        )
+    };
+    let (
+        t368,
+        t369,
+        t370,
+        t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
+        t447,
+        t448,
+        t449,
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+    ) = {
+        let t368 = t223 - t235;
+        let t369 = t214 - t366;
+        let t370 = t20.1 * t368;
+        let t371 = t20.0 * t369;
+        let t372 = t370 - t371;
+        let t373 = t20.1 * t364;
+        let t374 = t20.0 * t364;
+        let t375 = t19 * t20.0 * t364;
+        let t376 = t375 - ((t367 - t227));
+        let t377 = t18 * t224 + t20.0 * t368 + t20.1 * t369;
+        let t378 = t15.1 * t372;
+        let t379 = t15.0 * t376;
+        let t380 = t15.1 * t20.1 * t364;
+        let t381 = t15.0 * t224;
+        let t382 = t380 + t381;
+        let t383 = t15.1 * t224 - t15.0 * t20.1 * t364;
+        let t384 = t13 * t382;
+        let t385 = t14 * t382;
+        let t386 = t378 - t379 - t13 * t383;
+        let t387 = t12.0 * t377;
+        let t388 = t12.1 * t386 + t12.0 * t377;
+        let t389 = t12.1 * t382;
+        let t390 = t12.0 * t20.0 * t364;
+        let t391 = t389 + t390;
+        let t392 = t11.0 * t391;
+        let t393 = t11.1 * t383;
+        let t394 = t11.1 * t391 + t11.0 * t383;
+        let t395 = t393 - t392;
+        let t396 = t185;
+        let t397 = t205 * t33.1;
+        let t398 = t33.0 * t185;
+        let t399 = t397 - t398;
+        let t400 = t26.0 * t201;
+        let t401 = t26.1 * t201 + t26.0 * t190;
+        let t402 = t26.1 * t399;
+        let t403 = t26.0 * t399;
+        let t404 = t19 * t26.0 * t399;
+        let t405 = t234 * t26.1 * t399;
+        let t406 = t401 - t234 * t26.0 * t399;
+        let t407 = t202 - t404;
+        let t408 = t20.1 * t406;
+        let t409 = t20.0 * t407;
+        let t410 = t408 - t409;
+        let t411 = t20.1 * t26.1 * t399;
+        let t412 = t20.0 * t26.1 * t399;
+        let t413 = t20.1 * t206;
+        let t414 = t20.0 * t206;
+        let t415 = t411 - t414;
+        let t416 = t412 + t413;
+        let t417 = t19 * t416;
+        let t418 = ((t400 - t26.1 * t190) + t19 * t206 + t405) - t417;
+        let t419 = t18 * t26.0 * t399 + t20.0 * t406 + t20.1 * t407;
+        let t420 = t15.1 * t410;
+        let t421 = t15.0 * t418;
+        let t422 = t15.1 * t415;
+        let t423 = t15.0 * t26.0 * t399;
+        let t424 = t422 - t423;
+        let t425 = t15.0 * t415 + t15.1 * t26.0 * t399;
+        let t426 = t13 * t424;
+        let t427 = t14 * t424;
+        let t428 = t420 - t421 - t13 * t425;
+        let t429 = t12.0 * t419;
+        let t430 = t12.1 * t428 + t12.0 * t419;
+        let t431 = t12.1 * t424;
+        let t432 = t12.0 * t416;
+        let t433 = t431 + t432;
+        let t434 = t11.0 * t433;
+        let t435 = t11.1 * t425;
+        let t436 = t11.1 * t433 - t11.0 * t425;
+        let t437 = t434 + t435;
+        let t438 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t439 = t173 * t42.1;
+        let t440 = t438 * t42.0;
+        let t441 = t439 - t440;
+        let t442 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t443 = t57 * t175;
+        let t444 = t442 + t443;
+        let t445 = t33.1 * t168;
+        let t446 = t33.0 * t168;
+        let t447 = t33.1 * t444;
+        let t448 = t33.0 * t444;
+        let t449 = t445 + t448;
+        let t450 = t175;
+        let t451 = t26.1 * t449;
+        let t452 = t26.0 * t169;
+        let t453 = t451 - t452;
+        let t454 = t26.1 * t33.1 * t441;
+        let t455 = t26.0 * t33.1 * t441;
+        let t456 = t26.1 * t175;
+        let t457 = t26.0 * t175;
+        let t458 = t454 + t457;
+        let t459 = t455 - t456;
+        (
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
+            t447,
+            t448,
+            t449,
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+        )
+    };
+    let (
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
+        t504,
+        t505,
+        t506,
+        t507,
+        t508,
+        t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
+        t538,
+        t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+    ) = {
+        let t460 = (t26.0 * t449 + t26.1 * t169);
+        let t461 = t234 * t459;
+        let t462 = t18 * t459;
+        let t463 = t19 * t459;
+        let t464 = t19 * t33.0 * t441;
+        let t465 = t234 * t458;
+        let t466 = t453 - t461;
+        let t467 = t446 - t447 - t463;
+        let t468 = t20.1 * t466;
+        let t469 = t20.0 * t467;
+        let t470 = t468 - t469;
+        let t471 = t20.1 * t458;
+        let t472 = t20.0 * t458;
+        let t473 = t20.1 * t33.0 * t441;
+        let t474 = t20.0 * t33.0 * t441;
+        let t475 = t471 - t474;
+        let t476 = t472 + t473;
+        let t477 = t19 * t476;
+        let t478 = (t460 + t464 + t465) - t477;
+        let t479 = t462 + t20.0 * t466 + t20.1 * t467;
+        let t480 = t15.1 * t470;
+        let t481 = t15.0 * t478;
+        let t482 = t15.1 * t475;
+        let t483 = t15.0 * t475;
+        let t484 = t15.1 * t459;
+        let t485 = t15.0 * t459;
+        let t486 = t482 - t485;
+        let t487 = t483 + t484;
+        let t488 = t13 * t487;
+        let t489 = t13 * t486;
+        let t490 = t14 * t486;
+        let t491 = t480 - t481 - t488;
+        let t492 = t12.0 * t479;
+        let t493 = t12.1 * t491 + t12.0 * t479;
+        let t494 = t12.1 * t486;
+        let t495 = t12.0 * t476;
+        let t496 = t494 + t495;
+        let t497 = t11.0 * t496;
+        let t498 = t11.1 * t487;
+        let t499 = t11.0 * t487;
+        let t500 = t11.1 * t496 - t499;
+        let t501 = t497 + t498;
+        let t502 = t149;
+        let t503 = t152 * t54.1 + t54.0 * t149;
+        let t504 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t505 = t146 * t56.1;
+        let t506 = t504 * t56.0;
+        let t507 = t505 - t506;
+        let t508 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t509 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t510 = t509 * t12.0 * t15.1 * t20.1 - t508 * t12.1 * t20.0;
+        let t511 = t508 * t12.1 * t20.1 + t508 * t12.0 * t15.1 * t20.0;
+        let t512 = t26.1 * t510 - t508 * t12.0 * t15.0 * t26.0;
+        let t513 = t508 * t12.0 * t15.0 * t26.1 + t26.0 * t510;
+        let t514 = t33.1 * t512 - t33.0 * t511;
+        let t515 = t33.1 * t511 + t33.0 * t512;
+        let t516 = nalgebra::convert::<f64, T>(0.010436999999999998_f64);
+        let t517 = nalgebra::convert::<f64, T>(0.008436813080000001_f64);
+        let t518 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t519 = nalgebra::convert::<f64, T>(0.028110917399999998_f64);
+        let t520 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t521 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t522 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t523 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t524 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t525 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t526 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t527 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t528 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t529 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t530 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t531 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t532 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t533 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t534 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t535 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t536 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t537 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t538 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t539 = nalgebra::convert::<f64, T>(0.0026450467999999997_f64);
+        let t540 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t541 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t542 = nalgebra::convert::<f64, T>(0.0032400195333333335_f64);
+        let t543 = nalgebra::convert::<f64, T>(0.0016200097666666667_f64);
+        let t544 = nalgebra::convert::<f64, T>(0.004865112800000002_f64);
+        let t545 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t546 = nalgebra::convert::<f64, T>(0.005467262600000001_f64);
+        let t547 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t548 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t549 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t550 = nalgebra::convert::<f64, T>(11.817002_f64);
+        let t551 = nalgebra::convert::<f64, T>(11.171002_f64);
+        (
+            t460,
+            t461,
+            t462,
+            t463,
+            t464,
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
+            t504,
+            t505,
+            t506,
+            t507,
+            t508,
+            t509,
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+            t527,
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
+            t538,
+            t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+        )
+    };
+    let (
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
+        t558,
+        t559,
+        t560,
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
+        t589,
+        t590,
+        t591,
+        t592,
+        t593,
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
+        t600,
+        t601,
+        t602,
+        t603,
+        t604,
+        t605,
+        t606,
+        t607,
+        t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
+        t620,
+        t621,
+        t622,
+        t623,
+        t624,
+        t625,
+        t626,
+        t627,
+        t628,
+        t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
+        t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+    ) = {
+        let t552 = nalgebra::convert::<f64, T>(7.943002_f64);
+        let t553 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t554 = nalgebra::convert::<f64, T>(4.356002_f64);
+        let t555 = nalgebra::convert::<f64, T>(3.1310019999999996_f64);
+        let t556 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t557 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t558 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t559 = nalgebra::convert::<f64, T>(0.0041600489_f64);
+        let t560 = t10 * nu[1] * t11.1;
+        let t561 = nu[1] + nu[3];
+        let t562 = nu[2] * t12.0;
+        let t563 = nu[4] * t15.0 - t12.0 * t15.1 * t561;
+        let t564 = nu[4] * t15.1 + t12.0 * t15.0 * t561;
+        let t565 = nu[5] + t12.1 * t561;
+        let t566 = t20.1 * t565;
+        let t567 = t20.1 * t563 + t20.0 * t565;
+        let t568 = t20.0 * t563;
+        let t569 = t566 - t568;
+        let t570 = nu[6] - t564;
+        let t571 = t26.1 * t567 - t26.0 * t570;
+        let t572 = t26.1 * t570 + t26.0 * t567;
+        let t573 = nu[7] + t566 - t568;
+        let t574 = t33.1 * t571 + t33.0 * t573;
+        let t575 = t33.1 * t573 - t33.0 * t571;
+        let t576 = nu[8] + t572;
+        let t577 = t42.1 * t574 + t42.0 * t576;
+        let t578 = t42.1 * t576 - t42.0 * t574;
+        let t579 = nu[9] - t575;
+        let t580 = t53 * nu[1] * t54.1;
+        let t581 = nu[1] + nu[10];
+        let t582 = t516 * t561;
+        let t583 = t517 * t12.0 * t561;
+        let t584 = t518 * t12.1 * t561;
+        let t585 = t86 * nu[4];
+        let t586 = t83 * t12.1 * t561;
+        let t587 = (t586 - t82 * nu[4]);
+        let t588 = t91 * t563;
+        let t589 = t94 * t564;
+        let t590 = t95 * t565;
+        let t591 = t524 * t564;
+        let t592 = (t89 * t565 + t591);
+        let t593 = t100 * t567;
+        let t594 = t103 * t569;
+        let t595 = t104 * t570;
+        let t596 = t528 * t569;
+        let t597 = (t98 * t570 - t596);
+        let t598 = t109 * t571;
+        let t599 = t112 * t572;
+        let t600 = t113 * t573;
+        let t601 = t531 * t572;
+        let t602 = (t107 * t573 - t601);
+        let t603 = (t106 * t572 - t533 * t571);
+        let t604 = t118 * t574;
+        let t605 = t121 * t575;
+        let t606 = t122 * t576;
+        let t607 = t535 * t575;
+        let t608 = (t607 - t116 * t576);
+        let t609 = t130 * t578;
+        let t610 = t131 * t579;
+        let t611 = t132 * t578;
+        let t612 = t179 * t578;
+        let t613 = t438 * t579;
+        let t614 = t124 * t578;
+        let t615 = (t125 * t579 + t612);
+        let t616 = t139 * nu[11];
+        let t617 = t136 * t56.1 * t581;
+        let t618 = t504 * nu[11];
+        let t619 = t504 * t56.1 * t581;
+        let t620 = t135 * t56.0 * t581;
+        let t621 = (t617 - t135 * nu[11]);
+        let t622 = nalgebra::convert::<f64, T>(5.616_f64);
+        let t623 = nalgebra::convert::<f64, T>(2.13031002_f64);
+        let t624 = t623 * nu[1];
+        let t625 = nu[1] * t312;
+        let t626 = t504 * nu[11] * t56.0;
+        let t627 = t146 * nu[11] * t56.1;
+        let t628 = t627 - t626;
+        let t629 = (t542 * nu[11] * t56.1 * t56.0 + t142 * nu[11] * t79
+            - t143 * nu[11] * t78);
+        let t630 = t147 * t628;
+        let t631 = nu[10] * t54.0 * t149;
+        let t632 = t54.1 * t628;
+        let t633 = t152 * nu[10] * t54.1;
+        let t634 = t632 - t631 - t633;
+        let t635 = t544 * nu[9] * t42.1 * t42.0;
+        let t636 = t158 * nu[9] * t76;
+        let t637 = t159 * nu[9] * t75;
+        let t638 = t545 * nu[9] * t76;
+        let t639 = t156 * nu[9] * t75;
+        let t640 = t546 * nu[9] * t42.1 * t42.0;
+        let t641 = t547 * nu[9] * t42.0 + t166 * nu[9] * t42.1;
+        let t642 = t166 * nu[9] * t42.0 - t131 * nu[9] * t42.1;
+        let t643 = t438 * nu[9] * t42.0;
+        (
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
+            t558,
+            t559,
+            t560,
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
+            t576,
+            t577,
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
+            t589,
+            t590,
+            t591,
+            t592,
+            t593,
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
+            t600,
+            t601,
+            t602,
+            t603,
+            t604,
+            t605,
+            t606,
+            t607,
+            t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
+            t620,
+            t621,
+            t622,
+            t623,
+            t624,
+            t625,
+            t626,
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
+            t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+        )
+    };
+    let (
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
+        t651,
+        t652,
+        t653,
+        t654,
+        t655,
+        t656,
+        t657,
+        t658,
+        t659,
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
+        t673,
+        t674,
+        t675,
+        t676,
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
+        t708,
+        t709,
+        t710,
+        t711,
+        t712,
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
+        t721,
+        t722,
+        t723,
+        t724,
+        t725,
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
+    ) = {
+        let t644 = t124 * nu[9] * t42.1;
+        let t645 = t173 * nu[9] * t42.0;
+        let t646 = t173 * nu[9] * t42.1;
+        let t647 = t646 - t643;
+        let t648 = t644 + t645;
+        let t649 = (t637 - t635 - t636);
+        let t650 = t642;
+        let t651 = t180 * t647;
+        let t652 = t651 - t649;
+        let t653 = t57 * t648;
+        let t654 = t639 - t638 + t640 - t653;
+        let t655 = t637 - t635 - t636 - t548 * t647;
+        let t656 = t140 * (t637 - t635 - t636 + t651);
+        let t657 = t150 * nu[8] * t33.1 * t33.0 * t194;
+        let t658 = t140 * t74 * t655;
+        let t659 = t59 * nu[8] * t73 * t191;
+        let t660 = t150 * nu[8] * t72 * t191;
+        let t661 = t59 * t33.1 * t33.0 * t641;
+        let t662 = nu[8] * t73 * t194;
+        let t663 = nu[8] * t72 * t194;
+        let t664 = t33.1 * t33.0 * t655;
+        let t665 = t541 * nu[8] * t33.1 * t33.0 * t191;
+        let t666 = t74 * t641;
+        let t667 = t33.1 * t654 - nu[8] * t33.0 * t192 - nu[8] * t33.1 * t193
+            + t33.0 * t642;
+        let t668 = nu[8] * t33.1 * t192 + t33.0 * t654 - nu[8] * t33.0 * t193
+            - t33.1 * t642;
+        let t669 = nu[8] * t33.0 * t185;
+        let t670 = t33.1 * t647;
+        let t671 = t205 * nu[8] * t33.1;
+        let t672 = t670 - t669 + t671;
+        let t673 = nu[8] * t33.1 * t185 + t33.0 * t647 + t205 * nu[8] * t33.0;
+        let t674 = (t658 - t657 + t659 - t660 + t661);
+        let t675 = t663 - t662 + t664 - t665 - t666;
+        let t676 = t668;
+        let t677 = t656 - t657 + t658 + t659 - t660 + t661 - t652;
+        let t678 = t140 * (t651 - t649 + t656 - t657 + t658 + t659 - t660 + t661);
+        let t679 = t150 * nu[7] * t26.1 * t26.0 * t218;
+        let t680 = t140 * t71 * t677;
+        let t681 = t59 * nu[7] * t70 * t215;
+        let t682 = t150 * nu[7] * t69 * t215;
+        let t683 = t59 * t26.1 * t26.0 * t667;
+        let t684 = nu[7] * t26.0 * t216;
+        let t685 = t26.1 * t675;
+        let t686 = nu[7] * t26.1 * t217;
+        let t687 = t26.0 * t668;
+        let t688 = nu[7] * t26.0 * t209;
+        let t689 = t26.1 * t672;
+        let t690 = nu[7] * t26.1 * t210;
+        let t691 = t26.0 * t648;
+        let t692 = t689 - t688 - t690 + t691;
+        let t693 = nu[7] * t26.0 * t210;
+        let t694 = t26.1 * t648;
+        let t695 = nu[7] * t26.1 * t209 + t26.0 * t672 - nu[7] * t26.0 * t210
+            - t26.1 * t648;
+        let t696 = (t680 - t679 - t681 + t682 + t683);
+        let t697 = (nu[7] * t69 * t218 - nu[7] * t70 * t218 + t26.1 * t26.0 * t677
+            + t541 * nu[7] * t26.1 * t26.0 * t215 - t71 * t667);
+        let t698 = (nu[7] * t26.1 * t216 + t26.0 * t675 - nu[7] * t26.0 * t217
+            - t26.1 * t668);
+        let t699 = t695;
+        let t700 = t230 * t673;
+        let t701 = t232 * t692;
+        let t702 = t678 - t696 + t700 - t701;
+        let t703 = t685 - t684 - t686 + t687 - t234 * t692 + t18 * t673;
+        let t704 = t19 * t695;
+        let t705 = t697 + t704;
+        let t706 = t25 * t695;
+        let t707 = t706 - t698;
+        let t708 = t678 - t679 + t680 - t681 + t682 + t683 + t700
+            - ((t656 - t674 - t701));
+        let t709 = t140
+            * (t656 - t674 + t678 - t679 + t680 - t681 + t682 + t683 + t700 - t701);
+        let t710 = t150 * nu[6] * t20.1 * t20.0 * t247;
+        let t711 = t140 * t68 * t708;
+        let t712 = t59 * nu[6] * t67 * t244;
+        let t713 = t150 * nu[6] * t66 * t244;
+        let t714 = t150 * t20.1 * t20.0 * t703;
+        let t715 = nu[6] * t67 * t247;
+        let t716 = nu[6] * t66 * t247;
+        let t717 = t20.1 * t20.0 * t708;
+        let t718 = t541 * nu[6] * t20.1 * t20.0 * t244;
+        let t719 = t68 * t703;
+        let t720 = nu[6] * t20.0 * t245 + t20.1 * t705 + nu[6] * t20.1 * t246
+            + t20.0 * t707;
+        let t721 = nu[6] * t20.1 * t245 - t20.0 * t705 - nu[6] * t20.0 * t246
+            + t20.1 * t707;
+        let t722 = nu[6] * t20.0 * t238;
+        let t723 = t20.1 * t692;
+        let t724 = nu[6] * t20.1 * t238;
+        let t725 = t20.0 * t692;
+        let t726 = nu[6] * t20.0 * t239;
+        let t727 = t20.1 * t673;
+        let t728 = nu[6] * t20.1 * t239;
+        let t729 = t20.0 * t673;
+        let t730 = t723 - t722 - t728 - t729;
+        let t731 = nu[6] * t20.0 * t239;
+        let t732 = t724 + t725 - t726 + t727;
+        let t733 = (t711 - t710 + t712 - t713 - t714);
+        let t734 = t720;
+        let t735 = t721;
+        (
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
+            t651,
+            t652,
+            t653,
+            t654,
+            t655,
+            t656,
+            t657,
+            t658,
+            t659,
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
+            t672,
+            t673,
+            t674,
+            t675,
+            t676,
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
+            t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
+            t708,
+            t709,
+            t710,
+            t711,
+            t712,
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
+            t721,
+            t722,
+            t723,
+            t724,
+            t725,
+            t726,
+            t727,
+            t728,
+            t729,
+            t730,
+            t731,
+            t732,
+            t733,
+            t734,
+            t735,
+        )
+    };
+    let (
+        t736,
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+        t742,
+        t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
+        t766,
+        t767,
+        t768,
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
+        t825,
+        t826,
+        t827,
+    ) = {
+        let t736 = t261 * t730;
+        let t737 = t709 - t733 + t736;
+        let t738 = t734 - t704;
+        let t739 = t19 * t732;
+        let t740 = t716 - t715 + t717 - t718 + t719 - t739;
+        let t741 = t709 - t710 + t711 + t712 - t713 - t714
+            - ((t678 - t696 + t700 - t701 + t736));
+        let t742 = t140
+            * (t678 - t696 + t700 - t701 + t709 - t710 + t711 + t712 - t713 - t714
+                + t736);
+        let t743 = t150 * nu[5] * t15.1 * t15.0 * t275;
+        let t744 = t140 * t65 * t741;
+        let t745 = t59 * nu[5] * t64 * t272;
+        let t746 = t150 * nu[5] * t63 * t272;
+        let t747 = t150 * t15.1 * t15.0 * t738;
+        let t748 = nu[5] * t64 * t275;
+        let t749 = nu[5] * t63 * t275;
+        let t750 = t15.1 * t15.0 * t741;
+        let t751 = t541 * nu[5] * t15.1 * t15.0 * t272;
+        let t752 = t65 * t738;
+        let t753 = nu[5] * t15.0 * t266;
+        let t754 = t15.1 * t730;
+        let t755 = nu[5] * t15.1 * t267;
+        let t756 = t15.0 * t695;
+        let t757 = t754 - t753 - t755 - t756;
+        let t758 = nu[5] * t15.0 * t267;
+        let t759 = nu[5] * t15.1 * t266 + t15.0 * t730 - nu[5] * t15.0 * t267
+            + t15.1 * t695;
+        let t760 = (t15.1 * t740 - nu[5] * t15.0 * t273 + nu[5] * t15.1 * t274
+            + t15.0 * t721);
+        let t761 = (nu[5] * t15.1 * t273 + t15.0 * t740 + nu[5] * t15.0 * t274
+            - t15.1 * t721);
+        let t762 = t289 * t732;
+        let t763 = t14 * t757;
+        let t764 = t763 - t760;
+        let t765 = t14 * t759;
+        let t766 = t742 - t743 + t744 + t745 - t746 - t747 + t762 - t737;
+        let t767 = t140
+            * (t709 - t733 + t736 + t742 - t743 + t744 + t745 - t746 - t747 + t762);
+        let t768 = nu[4] * t12.0 * t295;
+        let t769 = t12.1 * t757;
+        let t770 = nu[4] * t12.1 * t296;
+        let t771 = t12.0 * t732;
+        let t772 = t769 - t768 + t770 + t771;
+        let t773 = (t140 * t62 * t766 - t150 * nu[4] * t12.1 * t12.0 * t304
+            + t59 * nu[4] * t61 * t301 - t150 * nu[4] * t60 * t301
+            - t150 * t12.1 * t12.0 * t764);
+        let t774 = nu[3] * t11.0 * t307;
+        let t775 = t11.1 * t772;
+        let t776 = nu[3] * t11.1 * t308;
+        let t777 = t11.0 * t759;
+        let t778 = t775 - t774 - t776 - t777;
+        let t779 = (nu[10] * t54.1 * t149 + t54.0 * t628 - t152 * nu[10] * t54.0
+            + nu[3] * t11.1 * t307 + t11.0 * t772 - nu[3] * t11.0 * t308 + t11.1 * t759);
+        let t780 = t307 * t561;
+        let t781 = t308 * t561;
+        let t782 = t759;
+        let t783 = t140 * (t767 - t773);
+        let t784 = nalgebra::convert::<f64, T>(11.817002000000002_f64);
+        let t785 = t12.1 * t298 * t561;
+        let t786 = t12.0 * t301 * t561;
+        let t787 = t12.1 * t301 * t561;
+        let t788 = t12.0 * t299 * t561;
+        let t789 = t12.1 * t301 * t561;
+        let t790 = t12.0 * t297 * t561;
+        let t791 = t12.1 * t297 * t561;
+        let t792 = t12.1 * t300 * t561;
+        let t793 = nu[4] * t303;
+        let t794 = t12.1 * t300 * t561;
+        let t795 = nu[4] * t302;
+        let t796 = t12.0 * t300 * t561;
+        let t797 = nu[4] * t295;
+        let t798 = nu[4] * t296;
+        let t799 = t12.1 * t296 * t561 - ((t12.0 * t295 * t561 - t12.1 * t296 * t561))
+            - t12.0 * t295 * t561;
+        let t800 = t549 * t11.0 * t799;
+        let t801 = t269 * t564;
+        let t802 = t272 * t563;
+        let t803 = t272 * t564;
+        let t804 = t270 * t563;
+        let t805 = t268 * t563;
+        let t806 = t268 * t564;
+        let t807 = t271 * t564;
+        let t808 = t274 * t565;
+        let t809 = t273 * t565;
+        let t810 = t271 * t563;
+        let t811 = t266 * t565;
+        let t812 = t267 * t565;
+        let t813 = t267 * t564 + t266 * t563 + (t266 * t563 + t267 * t564);
+        let t814 = t140 * t12.0 * t813;
+        let t815 = t241 * t569;
+        let t816 = t244 * t567;
+        let t817 = t244 * t569;
+        let t818 = t242 * t567;
+        let t819 = t240 * t567;
+        let t820 = t240 * t569;
+        let t821 = t243 * t569;
+        let t822 = t246 * t570;
+        let t823 = t245 * t570;
+        let t824 = t243 * t567;
+        let t825 = t238 * t570;
+        let t826 = t239 * t570;
+        let t827 = t673;
+        (
+            t736,
+            t737,
+            t738,
+            t739,
+            t740,
+            t741,
+            t742,
+            t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
+            t766,
+            t767,
+            t768,
+            t769,
+            t770,
+            t771,
+            t772,
+            t773,
+            t774,
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
+            t825,
+            t826,
+            t827,
+        )
+    };
+    let (
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+        t868,
+        t869,
+        t870,
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
+        t876,
+        t877,
+        t878,
+        t879,
+        t880,
+        t881,
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+        t897,
+        t898,
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
+        t906,
+        t907,
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+    ) = {
+        let t828 = t239 * t569 + t238 * t567 + (t238 * t567 + t239 * t569);
+        let t829 = t553 * t828;
+        let t830 = t140 * t15.0 * t828;
+        let t831 = t212 * t572;
+        let t832 = t215 * t571;
+        let t833 = t215 * t572;
+        let t834 = t213 * t571;
+        let t835 = t211 * t571;
+        let t836 = t211 * t572;
+        let t837 = t214 * t572;
+        let t838 = t217 * t573;
+        let t839 = t216 * t573;
+        let t840 = t214 * t571;
+        let t841 = t209 * t573;
+        let t842 = t210 * t573;
+        let t843 = t140 * (t656 - t674);
+        let t844 = nalgebra::convert::<f64, T>(3.131002_f64);
+        let t845 = t209 * t571 - t210 * t572 - ((t210 * t572 - t209 * t571));
+        let t846 = t553 * t845;
+        let t847 = t549 * t20.0 * t845;
+        let t848 = t188 * t575;
+        let t849 = t191 * t574;
+        let t850 = t191 * t575;
+        let t851 = t189 * t574;
+        let t852 = t187 * t574;
+        let t853 = t187 * t575;
+        let t854 = t190 * t575;
+        let t855 = t193 * t576;
+        let t856 = t192 * t576;
+        let t857 = t190 * t574;
+        let t858 = t185 * t576;
+        let t859 = t205 * t576;
+        let t860 = t185 * t574 - t186 * t575 - ((t205 * t575 - t185 * t574));
+        let t861 = t140 * t26.0 * t652;
+        let t862 = t140 * t26.0 * t860;
+        let t863 = t127 * t578;
+        let t864 = t556 * t577;
+        let t865 = t131 * t578;
+        let t866 = t179 * t577;
+        let t867 = t173 * t578;
+        let t868 = t166 * t579;
+        let t869 = t173 * t579;
+        let t870 = nalgebra::convert::<f64, T>(0.03768057669632_f64);
+        let t871 = t158 * t578;
+        let t872 = nalgebra::convert::<f64, T>(0.004762069499999999_f64);
+        let t873 = nalgebra::convert::<f64, T>(0.0031477090000000007_f64);
+        let t874 = t871 + t872 * t577 + t873 * t579;
+        let t875 = t615 - t612 + t869;
+        let t876 = t869 - ((t615 - t612));
+        let t877 = t124 * t577 - t125 * t578 - ((t867 - t438 * t577));
+        let t878 = t140 * t42.1 * t874;
+        let t879 = t549 * t42.0 * t874;
+        let t880 = t549 * t42.0 * t875;
+        let t881 = t557 * t877;
+        let t882 = t549 * t42.0 * t876;
+        let t883 = t140 * t33.0 * t877;
+        let t884 = t149 * t581;
+        let t885 = t152 * t581;
+        let t886 = t140 * (t630 - t629);
+        let t887 = t138 * t56.0 * t581;
+        let t888 = t136 * t56.0 * t581;
+        let t889 = t134 * t56.0 * t581;
+        let t890 = t135 * t56.1 * t581;
+        let t891 = t889 - t890;
+        let t892 = t891;
+        let t893 = t144 * nu[11];
+        let t894 = t137 * t56.0 * t581;
+        let t895 = t146 * nu[11];
+        let t896 = nalgebra::convert::<f64, T>(0.0068050956999999995_f64);
+        let t897 = t143 * t56.1 * t581;
+        let t898 = nalgebra::convert::<f64, T>(0.005780058666666667_f64);
+        let t899 = nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11]
+            - t897 + t898 * t56.0 * t581;
+        let t900 = t617 - t621 + t895;
+        let t901 = t895 - ((t617 - t621));
+        let t902 = t146 * t56.1 * t581 - t892 - t504 * t56.0 * t581;
+        let t903 = t549 * t56.0 * t900;
+        let t904 = t8 * t902;
+        let t905 = t549 * t56.0 * t901;
+        let t906 = t549 * t54.0 * t902;
+        let t907 = nalgebra::convert::<f64, T>(0.7231938859999998_f64);
+        let t908 = t10 * nu[1] * t11.0 + nu[0] * t11.1;
+        let t909 = nu[0] * t11.0;
+        let t910 = t560 - t909;
+        let t911 = t12.1 * t908;
+        let t912 = t911 - t562;
+        let t913 = nu[2] * t12.1 + t12.0 * t908;
+        let t914 = t14 * nu[4] - t562 + t911;
+        let t915 = t560 + t14 * t12.0 * t561 - t909;
+        let t916 = t15.1 * t915;
+        let t917 = t15.1 * t914 + t15.0 * t915;
+        let t918 = t15.0 * t914;
+        let t919 = t916 - t918;
+        (
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+            t837,
+            t838,
+            t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
+            t868,
+            t869,
+            t870,
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
+            t876,
+            t877,
+            t878,
+            t879,
+            t880,
+            t881,
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+            t897,
+            t898,
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
+            t906,
+            t907,
+            t908,
+            t909,
+            t910,
+            t911,
+            t912,
+            t913,
+            t914,
+            t915,
+            t916,
+            t917,
+            t918,
+            t919,
+        )
+    };
+    let (
+        t920,
+        t921,
+        t922,
+        t923,
+        t924,
+        t925,
+        t926,
+        t927,
+        t928,
+        t929,
+        t930,
+        t931,
+        t932,
+        t933,
+        t934,
+        t935,
+        t936,
+        t937,
+        t938,
+        t939,
+        t940,
+        t941,
+        t942,
+        t943,
+        t944,
+        t945,
+        t946,
+        t947,
+        t948,
+        t949,
+        t950,
+        t951,
+        t952,
+        t953,
+        t954,
+        t955,
+        t956,
+        t957,
+        t958,
+        t959,
+        t960,
+        t961,
+        t962,
+        t963,
+        t964,
+        t965,
+        t966,
+        t967,
+        t968,
+        t969,
+        t970,
+        t971,
+        t972,
+        t973,
+        t974,
+        t975,
+        t976,
+        t977,
+        t978,
+        t979,
+        t980,
+        t981,
+        t982,
+        t983,
+        t984,
+        t985,
+        t986,
+        t987,
+        t988,
+        t989,
+        t990,
+        t991,
+        t992,
+        t993,
+        t994,
+        t995,
+        t996,
+        t997,
+        t998,
+        t999,
+        t1000,
+        t1001,
+        t1002,
+        t1003,
+        t1004,
+        t1005,
+        t1006,
+        t1007,
+        t1008,
+        t1009,
+        t1010,
+        t1011,
+    ) = {
+        let t920 = t18 * t565 + t916 - t918;
+        let t921 = t913 - t19 * t564;
+        let t922 = t20.1 * t917;
+        let t923 = t20.0 * t921;
+        let t924 = t20.1 * t921;
+        let t925 = t922 + t923;
+        let t926 = t20.0 * t917;
+        let t927 = t924 - t926;
+        let t928 = t922 - t234 * t570 + t923;
+        let t929 = t924 - t19 * t570 - t926;
+        let t930 = t25 * t567 + t18 * t569 - t920;
+        let t931 = t26.1 * t928 - t26.0 * t930;
+        let t932 = t26.1 * t930 + t26.0 * t928;
+        let t933 = t33.1 * t929;
+        let t934 = t33.1 * t931 + t33.0 * t929;
+        let t935 = t33.0 * t931;
+        let t936 = t933 - t935;
+        let t937 = t10 * t576 + t933 - t935;
+        let t938 = t932 - t57 * t575;
+        let t939 = t42.1 * t934 + t42.0 * t938;
+        let t940 = t42.1 * t938 - t42.0 * t934;
+        let t941 = nu[0] * t54.1 - t53 * nu[1] * t54.0;
+        let t942 = nu[0] * t54.0;
+        let t943 = t580 + t942;
+        let t944 = t55 * t581 - t580 - t942;
+        let t945 = t56.1 * t941 - nu[2] * t56.0;
+        let t946 = nu[2] * t56.1 + t56.0 * t941;
+        let t947 = t82 * t910;
+        let t948 = t520 * t913;
+        let t949 = t1 * t913;
+        let t950 = t523 * t913;
+        let t951 = t524 * t919;
+        let t952 = t2 * t919;
+        let t953 = t527 * t920;
+        let t954 = t528 * t927;
+        let t955 = t3 * t927;
+        let t956 = t107 * t929;
+        let t957 = t531 * t932;
+        let t958 = t4 * t932;
+        let t959 = t4 * t929;
+        let t960 = t534 * t932;
+        let t961 = t535 * t936;
+        let t962 = t5 * t936;
+        let t963 = t173 * t937;
+        let t964 = t126 * t939;
+        let t965 = t124 * t937;
+        let t966 = t124 * t940;
+        let t967 = t127 * t577 - t609 - t610 + t963 - t179 * t940;
+        let t968 = t128 * t578 - t130 * t577 - t132 * t579 + t964 + t965;
+        let t969 = t615 + t6 * t939;
+        let t970 = t6 * t940;
+        let t971 = t970 - ((t126 * t577 - t613));
+        let t972 = (t614 + t173 * t577) + t538 * t937;
+        let t973 = t7 * t943;
+        let t974 = t136 * t945;
+        let t975 = t504 * t944;
+        let t976 = t9 * t945 - t621;
+        let t977 = t9 * t946;
+        let t978 = (t152 * t56.0 * t581 + t618) - t977;
+        let t979 = t56.1 * t976;
+        let t980 = t56.0 * t978;
+        let t981 = t7 * t941 + t979 - t980;
+        let t982 = t133 * t581 + (t619 + t620) - t973 + t9 * t944;
+        let t983 = t54.1 * t981;
+        let t984 = t54.0 * t981;
+        let t985 = t54.1 * t982;
+        let t986 = t54.0 * t982;
+        let t987 = t42.1 * t967;
+        let t988 = t42.0 * t968;
+        let t989 = t42.1 * t969;
+        let t990 = t42.0 * t969;
+        let t991 = t42.1 * t971;
+        let t992 = t42.0 * t971;
+        let t993 = t604 + t605 - t606 - t960 + t961 + t987 - t988;
+        let t994 = t121 * t574 + t119 * t575 - t123 * t576 - t117 * t934 - t115 * t932
+            - ((t129 * t579 - t131 * t577 - t611 + t966 + t173 * t939))
+            - t57 * (t990 + t991);
+        let t995 = t5 * t934 - t608 + t989 - t992;
+        let t996 = (t117 * t574 + t536 * t576) + t962 + t972;
+        let t997 = t33.1 * t993;
+        let t998 = t33.0 * t994;
+        let t999 = t33.1 * t995;
+        let t1000 = t33.0 * t995;
+        let t1001 = t33.1 * t996;
+        let t1002 = t33.0 * t996;
+        let t1003 = t598 + t599 - t600 + t956 - t957 + t997 - t998;
+        let t1004 = t114 * t573 - t112 * t571 - t110 * t572 - t108 * t931 + t532 * t929
+            - ((t120 * t576 - t122 * t574 - t123 * t575 + t115 * t936 + t534 * t934
+                + t42.0 * t967 + t42.1 * t968 + t57 * t972));
+        let t1005 = t4 * t931 - t602 + t999 - t1002;
+        let t1006 = (t532 * t573 - t108 * t571) + t958
+            + (t537 * t932 - ((t115 * t575 + t534 * t574)) + t990 + t991);
+        let t1007 = t26.1 * t1003;
+        let t1008 = t26.0 * t1004;
+        let t1009 = t26.1 * t1005;
+        let t1010 = t26.0 * t1006;
+        let t1011 = t26.0 * t1005 - t26.1 * t1006;
+        (
+            t920,
+            t921,
+            t922,
+            t923,
+            t924,
+            t925,
+            t926,
+            t927,
+            t928,
+            t929,
+            t930,
+            t931,
+            t932,
+            t933,
+            t934,
+            t935,
+            t936,
+            t937,
+            t938,
+            t939,
+            t940,
+            t941,
+            t942,
+            t943,
+            t944,
+            t945,
+            t946,
+            t947,
+            t948,
+            t949,
+            t950,
+            t951,
+            t952,
+            t953,
+            t954,
+            t955,
+            t956,
+            t957,
+            t958,
+            t959,
+            t960,
+            t961,
+            t962,
+            t963,
+            t964,
+            t965,
+            t966,
+            t967,
+            t968,
+            t969,
+            t970,
+            t971,
+            t972,
+            t973,
+            t974,
+            t975,
+            t976,
+            t977,
+            t978,
+            t979,
+            t980,
+            t981,
+            t982,
+            t983,
+            t984,
+            t985,
+            t986,
+            t987,
+            t988,
+            t989,
+            t990,
+            t991,
+            t992,
+            t993,
+            t994,
+            t995,
+            t996,
+            t997,
+            t998,
+            t999,
+            t1000,
+            t1001,
+            t1002,
+            t1003,
+            t1004,
+            t1005,
+            t1006,
+            t1007,
+            t1008,
+            t1009,
+            t1010,
+            t1011,
+        )
+    };
+    let (
+        t1012,
+        t1013,
+        t1014,
+        t1015,
+        t1016,
+        t1017,
+        t1018,
+        t1019,
+        t1020,
+        t1021,
+        t1022,
+        t1023,
+        t1024,
+        t1025,
+        t1026,
+        t1027,
+        t1028,
+        t1029,
+        t1030,
+        t1031,
+        t1032,
+        t1033,
+        t1034,
+        t1035,
+        t1036,
+        t1037,
+        t1038,
+        t1039,
+        t1040,
+        t1041,
+        t1042,
+        t1043,
+        t1044,
+        t1045,
+        t1046,
+        t1047,
+        t1048,
+        t1049,
+        t1050,
+        t1051,
+        t1052,
+        t1053,
+        t1054,
+        t1055,
+        t1056,
+        t1057,
+        t1058,
+        t1059,
+        t1060,
+        t1061,
+        t1062,
+        t1063,
+        t1064,
+        t1065,
+        t1066,
+        t1067,
+        t1068,
+        t1069,
+        t1070,
+        t1071,
+        t1072,
+        t1073,
+        t1074,
+        t1075,
+        t1076,
+        t1077,
+        t1078,
+        t1079,
+        t1080,
+        t1081,
+        t1082,
+        t1083,
+        t1084,
+        t1085,
+        t1086,
+        t1087,
+        t1088,
+        t1089,
+        t1090,
+        t1091,
+        t1092,
+        t1093,
+        t1094,
+        t1095,
+        t1096,
+        t1097,
+        t1098,
+        t1099,
+        t1100,
+        t1101,
+        t1102,
+        t1103,
+    ) = {
+        let t1012 = t234 * t1011;
+        let t1013 = t593 + t594 + t595 - t953 - t954 + t1007 - t1008 - t1012;
+        let t1014 = t103 * t567 + t101 * t569 - t105 * t570 - t113 * t571 - t114 * t572
+            + t111 * t573 + t99 * t925 - t97 * t920 + t106 * t932 - t533 * t931
+            + t33.0 * t993 + t33.1 * t994 - t19 * t1011;
+        let t1015 = t3 * t925 - t597 + t1009 + t1010;
+        let t1016 = t955 - ((t99 * t567 + t529 * t570)) - t603 + t959 + t1000 + t1001;
+        let t1017 = (t97 * t569 + t527 * t567) - t530 * t920 - t1011;
+        let t1018 = t20.1 * t1013;
+        let t1019 = t20.0 * t1014;
+        let t1020 = t20.1 * t1015;
+        let t1021 = t20.0 * t1015;
+        let t1022 = t20.1 * t1016;
+        let t1023 = t20.0 * t1016;
+        let t1024 = t588 - t589 - t590 + t950 + t951 + t1018 - t1019;
+        let t1025 = t92 * t564 - t94 * t563 - t96 * t565 - t90 * t917 - t88 * t913
+            - ((t104 * t567 - t105 * t569 + t102 * t570 - t97 * t927 - t527 * t925
+                - ((t26.0 * t1003 + t26.1 * t1004)) - t19 * (t959 - t603 + t1000 + t1001)
+                - t234 * (t1009 + t1010))) - t19 * (t1021 + t1022);
+        let t1026 = t2 * t917 - t592 + t1020 - t1023;
+        let t1027 = (t90 * t563 + t525 * t565) + t952 - t1017;
+        let t1028 = t15.1 * t1024;
+        let t1029 = t15.0 * t1025;
+        let t1030 = t15.1 * t1026;
+        let t1031 = t15.0 * t1026;
+        let t1032 = t15.1 * t1027;
+        let t1033 = t15.0 * t1027;
+        let t1034 = t13 * (t1031 + t1032);
+        let t1035 = t1 * t912 - t587 + t1030 - t1033;
+        let t1036 = (t521 * nu[4] - t520 * t12.0 * t561) + t949
+            + (t526 * t913 - ((t88 * t564 - t523 * t563)) + t1021 + t1022);
+        let t1037 = t12.1 * t1035;
+        let t1038 = t12.0 * t1036;
+        let t1039 = t0 * t908 - t582 + t1037 + t1038;
+        let t1040 = t80 * t561 - ((t521 * t12.1 * t561 - t82 * t12.0 * t561)) + t1031
+            + t1032 + t622 * t910;
+        let t1041 = t11.1 * t1039;
+        let t1042 = t11.0 * t1039;
+        let t1043 = t11.1 * t1040;
+        let t1044 = t11.0 * t1040;
+        let t1045 = t306 * t910;
+        let t1046 = t1040;
+        let t1047 = t1045 - t780 - t782 - t1046;
+        let t1048 = t780 + t782 + (t1045 - t1046);
+        let t1049 = t784 * t908;
+        let t1050 = t769 - t582 - t768 + t770 + t771 - t781 + t1037 + t1038 - t1049;
+        let t1051 = t769 - t768 + t770 + t771 - t781 - ((t1037 - t582 + t1038 - t1049));
+        let t1052 = t140 * t11.1 * t1047;
+        let t1053 = t549 * t11.0 * t1050;
+        let t1054 = t140 * t11.1 * t1048;
+        let t1055 = t549 * t11.0 * t1051;
+        let t1056 = t297 * t912;
+        let t1057 = t297 * t913;
+        let t1058 = t294 * t913;
+        let t1059 = t295 * t910;
+        let t1060 = t296 * t910;
+        let t1061 = (t518 * t12.0 * t561 - t519 * t12.1 * t561 + t87 * nu[4] + t83 * t912
+            + t521 * t910
+            - ((t93 * t565 - t95 * t563 - t96 * t564 + t88 * t919 - t523 * t917
+                + t20.0 * t1013 + t20.1 * t1014 - t19 * t1017)));
+        let t1062 = t1036;
+        let t1063 = t749 - t748 + t750 - t751 + t752 - t785 + t786 - t792 - t793 + t1056
+            - t1059 - t1061;
+        let t1064 = t749 - t748 + t750 - t751 + t752 - t792 - t793 - t1059
+            - ((t786 - t785 + t1056 - t1061));
+        let t1065 = t584 - t583 + t585 - t761 + t765 - t787 + t788 + t795 + t796 - t947
+            + t948 + t1028 - t1029 - t1034 - t1057 + t1060;
+        let t1066 = t765 - t761 + t795 + t796 + t1060
+            - ((t584 - t583 + t585 - t787 + t788 - t947 + t948 + t1028 - t1029 - t1034
+                - t1057));
+        let t1067 = t724 + t725 - t726 + t727 + t790 - t797 - t1058 + t1062;
+        let t1068 = t724 + t725 - t726 + t727 - t797 - ((t790 - t1058 + t1062));
+        let t1069 = t551 * t912;
+        let t1070 = t754 - t587 - t753 - t755 - t756 + t791 + t798 + t1030 - t1033
+            - t1069;
+        let t1071 = t754 - t753 - t755 - t756 + t798
+            - ((t791 - t587 + t1030 - t1033 - t1069));
+        let t1072 = t140 * t12.1 * t1067;
+        let t1073 = t549 * t12.0 * t1070;
+        let t1074 = t1072 - t1073;
+        let t1075 = (t140 * t12.0 * t1063 + t140 * t12.1 * t1065);
+        let t1076 = t140 * t12.1 * t1068;
+        let t1077 = t549 * t12.0 * t1071;
+        let t1078 = t1076 - t1077;
+        let t1079 = (t140 * t12.0 * t1064 + t140 * t12.1 * t1066);
+        let t1080 = t11.1 * t1074;
+        let t1081 = t268 * t917;
+        let t1082 = t268 * t919;
+        let t1083 = t265 * t919;
+        let t1084 = t266 * t913;
+        let t1085 = t267 * t913;
+        let t1086 = t1025;
+        let t1087 = t1027;
+        let t1088 = t716 - t715 + t717 - t718 + t719 - t739 + t801 - t802 + t807 + t808
+            + t1081 - t1084 - t1086;
+        let t1089 = t716 - t715 + t717 - t718 + t719 - t739 + t807 + t808 - t1084
+            - ((t801 - t802 + t1081 - t1086));
+        let t1090 = t588 - t589 - t590 - t735 + t803 - t804 + t809 - t810 + t950 + t951
+            + t1018 - t1019 + t1082 - t1085;
+        let t1091 = t809 - t735 - t810 - t1085
+            - ((t588 - t589 - t590 + t803 - t804 + t950 + t951 + t1018 - t1019 + t1082));
+        let t1092 = t709 - t733 + t736 - t274 * t563 - t273 * t564 + t267 * t919
+            + t266 * t917 - ((t273 * t564 + t274 * t563 - t266 * t917 - t267 * t919));
+        let t1093 = t1083 - t699 - t805 - t811 - t1087;
+        let t1094 = t699 + t811 + (t1083 - t805 - t1087);
+        let t1095 = t552 * t917;
+        let t1096 = t723 - t592 - t722 - t728 - t729 - t806 - t812 + t1020 - t1023
+            - t1095;
+        let t1097 = t723 - t722 - t728 - t729 - t812
+            - ((t1020 - t592 - t806 - t1023 - t1095));
+        let t1098 = t140 * t15.1 * t1088;
+        let t1099 = t549 * t15.0 * t1090;
+        let t1100 = t140 * t15.1 * t1093;
+        let t1101 = t549 * t15.0 * t1096;
+        let t1102 = t1100 - t1101;
+        let t1103 = t140 * t15.0 * t1093 + t140 * t15.1 * t1096;
+        (
+            t1012,
+            t1013,
+            t1014,
+            t1015,
+            t1016,
+            t1017,
+            t1018,
+            t1019,
+            t1020,
+            t1021,
+            t1022,
+            t1023,
+            t1024,
+            t1025,
+            t1026,
+            t1027,
+            t1028,
+            t1029,
+            t1030,
+            t1031,
+            t1032,
+            t1033,
+            t1034,
+            t1035,
+            t1036,
+            t1037,
+            t1038,
+            t1039,
+            t1040,
+            t1041,
+            t1042,
+            t1043,
+            t1044,
+            t1045,
+            t1046,
+            t1047,
+            t1048,
+            t1049,
+            t1050,
+            t1051,
+            t1052,
+            t1053,
+            t1054,
+            t1055,
+            t1056,
+            t1057,
+            t1058,
+            t1059,
+            t1060,
+            t1061,
+            t1062,
+            t1063,
+            t1064,
+            t1065,
+            t1066,
+            t1067,
+            t1068,
+            t1069,
+            t1070,
+            t1071,
+            t1072,
+            t1073,
+            t1074,
+            t1075,
+            t1076,
+            t1077,
+            t1078,
+            t1079,
+            t1080,
+            t1081,
+            t1082,
+            t1083,
+            t1084,
+            t1085,
+            t1086,
+            t1087,
+            t1088,
+            t1089,
+            t1090,
+            t1091,
+            t1092,
+            t1093,
+            t1094,
+            t1095,
+            t1096,
+            t1097,
+            t1098,
+            t1099,
+            t1100,
+            t1101,
+            t1102,
+            t1103,
+        )
+    };
+    let (
+        t1104,
+        t1105,
+        t1106,
+        t1107,
+        t1108,
+        t1109,
+        t1110,
+        t1111,
+        t1112,
+        t1113,
+        t1114,
+        t1115,
+        t1116,
+        t1117,
+        t1118,
+        t1119,
+        t1120,
+        t1121,
+        t1122,
+        t1123,
+        t1124,
+        t1125,
+        t1126,
+        t1127,
+        t1128,
+        t1129,
+        t1130,
+        t1131,
+        t1132,
+        t1133,
+        t1134,
+        t1135,
+        t1136,
+        t1137,
+        t1138,
+        t1139,
+        t1140,
+        t1141,
+        t1142,
+        t1143,
+        t1144,
+        t1145,
+        t1146,
+        t1147,
+        t1148,
+        t1149,
+        t1150,
+        t1151,
+        t1152,
+        t1153,
+        t1154,
+        t1155,
+        t1156,
+        t1157,
+        t1158,
+        t1159,
+        t1160,
+        t1161,
+        t1162,
+        t1163,
+        t1164,
+        t1165,
+        t1166,
+        t1167,
+        t1168,
+        t1169,
+        t1170,
+        t1171,
+        t1172,
+        t1173,
+        t1174,
+        t1175,
+        t1176,
+        t1177,
+        t1178,
+        t1179,
+        t1180,
+        t1181,
+        t1182,
+        t1183,
+        t1184,
+        t1185,
+        t1186,
+        t1187,
+        t1188,
+        t1189,
+        t1190,
+        t1191,
+        t1192,
+        t1193,
+        t1194,
+        t1195,
+    ) = {
+        let t1104 = t1098 - t1099 - t13 * t1103;
+        let t1105 = t140 * t15.1 * t1089;
+        let t1106 = t549 * t15.0 * t1091;
+        let t1107 = t140 * t15.1 * t1094;
+        let t1108 = t549 * t15.0 * t1097;
+        let t1109 = t1107 + t1108;
+        let t1110 = t140 * t15.1 * t1097 - t140 * t15.0 * t1094;
+        let t1111 = t1105 - t1106 - t13 * t1110;
+        let t1112 = t12.1 * t1102;
+        let t1113 = t814 + t1112;
+        let t1114 = (t12.0 * t1104 - t549 * t12.1 * t737);
+        let t1115 = (t12.0 * t1111 - t549 * t12.1 * t1092);
+        let t1116 = t11.1 * t1113;
+        let t1117 = t11.0 * t1103;
+        let t1118 = t11.1 * t12.1 * t1109;
+        let t1119 = t11.0 * t1110;
+        let t1120 = t240 * t925;
+        let t1121 = t240 * t927;
+        let t1122 = t237 * t927;
+        let t1123 = t238 * t920;
+        let t1124 = t239 * t920;
+        let t1125 = t1014;
+        let t1126 = t1016;
+        let t1127 = t815 - t697 - t704 - t816 + t821 - t822 + t1120 + t1123 - t1125;
+        let t1128 = t821 - t697 - t704 - t822 + t1123 - ((t815 - t816 + t1120 - t1125));
+        let t1129 = t593 + t594 + t595 - t698 + t706 + t817 - t818 + t823 - t824 - t953
+            - t954 + t1007 - t1008 - t1012 + t1121 + t1124;
+        let t1130 = t706 - t698 + t823 - t824 + t1124
+            - ((t593 + t594 + t595 + t817 - t818 - t953 - t954 + t1007 - t1008 - t1012
+                + t1121));
+        let t1131 = t1122 - t819 - t825 - t827 - t1126;
+        let t1132 = t825 + t827 + (t1122 - t819 - t1126);
+        let t1133 = t554 * t925;
+        let t1134 = t689 - t597 - t688 - t690 + t691 - t820 - t826 + t1009 + t1010
+            - t1133;
+        let t1135 = t689 - t688 - t690 + t691 - t826
+            - ((t1009 - t597 - t820 + t1010 - t1133));
+        let t1136 = t140 * t20.1 * t1127;
+        let t1137 = t140 * t20.0 * t1127;
+        let t1138 = t140 * t20.1 * t1129;
+        let t1139 = t549 * t20.0 * t1129;
+        let t1140 = t1136 - t1139;
+        let t1141 = t140 * t20.1 * t1131;
+        let t1142 = t549 * t20.0 * t1134;
+        let t1143 = t1141 - t1142;
+        let t1144 = t140 * t20.0 * t1131 + t140 * t20.1 * t1134;
+        let t1145 = t549 * t702 + t19 * t1144;
+        let t1146 = t1137 - t829 + t1138;
+        let t1147 = t140 * t20.1 * t1128;
+        let t1148 = t140 * t20.0 * t1128;
+        let t1149 = t140 * t20.1 * t1130;
+        let t1150 = t549 * t20.0 * t1130;
+        let t1151 = t1147 - t1150;
+        let t1152 = t1148 + t1149;
+        let t1153 = t140 * t20.1 * t1132;
+        let t1154 = t549 * t20.0 * t1135;
+        let t1155 = t1153 + t1154;
+        let t1156 = t140 * t20.1 * t1135 - t140 * t20.0 * t1132;
+        let t1157 = t549
+            * (t678 - t696 + t700 - t701 + t246 * t567 - t245 * t569 + t239 * t927
+                + t238 * t925
+                - ((t245 * t569 - t246 * t567 - t238 * t925 - t239 * t927)))
+            + t19 * t1156;
+        let t1158 = t15.1 * t1140;
+        let t1159 = t15.0 * t1145;
+        let t1160 = t15.1 * t1143;
+        let t1161 = t830 + t1160;
+        let t1162 = t15.0 * t1143 - t549 * t15.1 * t828;
+        let t1163 = t1158 + t1159 - t13 * t1162;
+        let t1164 = t15.1 * t1151;
+        let t1165 = t15.0 * t1157;
+        let t1166 = t13 * t15.0 * t1155;
+        let t1167 = t1164 + t1165 + t1166;
+        let t1168 = t12.1 * t1161;
+        let t1169 = t12.0 * t1144;
+        let t1170 = t1168 + t1169;
+        let t1171 = (t12.0 * t1163 - t12.1 * t1146);
+        let t1172 = t12.1 * t15.1 * t1155;
+        let t1173 = t12.0 * t1156;
+        let t1174 = t1173 - t1172;
+        let t1175 = (t12.0 * t1167 - t12.1 * t1152);
+        let t1176 = t11.1 * t1170;
+        let t1177 = t11.0 * t1162;
+        let t1178 = t11.1 * t1174;
+        let t1179 = t11.0 * t15.0 * t1155;
+        let t1180 = t211 * t931;
+        let t1181 = t211 * t932;
+        let t1182 = t208 * t932;
+        let t1183 = t209 * t929;
+        let t1184 = t210 * t929;
+        let t1185 = t1004;
+        let t1186 = t1006;
+        let t1187 = t663 - t662 + t664 - t665 - t666 - t831 + t832 - t837 - t838 + t1180
+            - t1183 - t1185;
+        let t1188 = t663 - t662 + t664 - t665 - t666 - t837 - t838 - t1183
+            - ((t832 - t831 + t1180 - t1185));
+        let t1189 = t598 + t599 - t600 - t676 + t833 - t834 + t839 - t840 + t956 - t957
+            + t997 - t998 - t1181 - t1184;
+        let t1190 = t839 - t676 - t840 - t1184
+            - ((t598 + t599 - t600 + t833 - t834 + t956 - t957 + t997 - t998 - t1181));
+        let t1191 = t644 + t645 - t835 - t841 - t1182 + t1186;
+        let t1192 = t644 + t645 - t841 - ((t1186 - t835 - t1182));
+        let t1193 = t844 * t931;
+        let t1194 = t670 - t602 - t669 + t671 + t836 - t842 + t999 - t1002 - t1193;
+        let t1195 = t670 - t669 + t671 - t842 - ((t836 - t602 + t999 - t1002 - t1193));
+        (
+            t1104,
+            t1105,
+            t1106,
+            t1107,
+            t1108,
+            t1109,
+            t1110,
+            t1111,
+            t1112,
+            t1113,
+            t1114,
+            t1115,
+            t1116,
+            t1117,
+            t1118,
+            t1119,
+            t1120,
+            t1121,
+            t1122,
+            t1123,
+            t1124,
+            t1125,
+            t1126,
+            t1127,
+            t1128,
+            t1129,
+            t1130,
+            t1131,
+            t1132,
+            t1133,
+            t1134,
+            t1135,
+            t1136,
+            t1137,
+            t1138,
+            t1139,
+            t1140,
+            t1141,
+            t1142,
+            t1143,
+            t1144,
+            t1145,
+            t1146,
+            t1147,
+            t1148,
+            t1149,
+            t1150,
+            t1151,
+            t1152,
+            t1153,
+            t1154,
+            t1155,
+            t1156,
+            t1157,
+            t1158,
+            t1159,
+            t1160,
+            t1161,
+            t1162,
+            t1163,
+            t1164,
+            t1165,
+            t1166,
+            t1167,
+            t1168,
+            t1169,
+            t1170,
+            t1171,
+            t1172,
+            t1173,
+            t1174,
+            t1175,
+            t1176,
+            t1177,
+            t1178,
+            t1179,
+            t1180,
+            t1181,
+            t1182,
+            t1183,
+            t1184,
+            t1185,
+            t1186,
+            t1187,
+            t1188,
+            t1189,
+            t1190,
+            t1191,
+            t1192,
+            t1193,
+            t1194,
+            t1195,
+        )
+    };
+    let (
+        t1196,
+        t1197,
+        t1198,
+        t1199,
+        t1200,
+        t1201,
+        t1202,
+        t1203,
+        t1204,
+        t1205,
+        t1206,
+        t1207,
+        t1208,
+        t1209,
+        t1210,
+        t1211,
+        t1212,
+        t1213,
+        t1214,
+        t1215,
+        t1216,
+        t1217,
+        t1218,
+        t1219,
+        t1220,
+        t1221,
+        t1222,
+        t1223,
+        t1224,
+        t1225,
+        t1226,
+        t1227,
+        t1228,
+        t1229,
+        t1230,
+        t1231,
+        t1232,
+        t1233,
+        t1234,
+        t1235,
+        t1236,
+        t1237,
+        t1238,
+        t1239,
+        t1240,
+        t1241,
+        t1242,
+        t1243,
+        t1244,
+        t1245,
+        t1246,
+        t1247,
+        t1248,
+        t1249,
+        t1250,
+        t1251,
+        t1252,
+        t1253,
+        t1254,
+        t1255,
+        t1256,
+        t1257,
+        t1258,
+        t1259,
+        t1260,
+        t1261,
+        t1262,
+        t1263,
+        t1264,
+        t1265,
+        t1266,
+        t1267,
+        t1268,
+        t1269,
+        t1270,
+        t1271,
+        t1272,
+        t1273,
+        t1274,
+        t1275,
+        t1276,
+        t1277,
+        t1278,
+        t1279,
+        t1280,
+        t1281,
+        t1282,
+        t1283,
+        t1284,
+        t1285,
+        t1286,
+        t1287,
+    ) = {
+        let t1196 = t140 * t26.1 * t1187;
+        let t1197 = t549 * t26.0 * t1189;
+        let t1198 = t140 * t26.1 * t1191;
+        let t1199 = t549 * t26.0 * t1194;
+        let t1200 = t1198 - t1199;
+        let t1201 = t140 * t26.0 * t1191 + t140 * t26.1 * t1194;
+        let t1202 = (t140 * t26.0 * t1187 + t140 * t26.1 * t1189);
+        let t1203 = t18 * t1201;
+        let t1204 = t234 * t1200;
+        let t1205 = t1196 - t1197 - t234 * t1201;
+        let t1206 = t843 - t19 * t1201;
+        let t1207 = t140 * t26.1 * t1188;
+        let t1208 = t549 * t26.0 * t1190;
+        let t1209 = t140 * t26.1 * t1192;
+        let t1210 = t549 * t26.0 * t1195;
+        let t1211 = t1209 - t1210;
+        let t1212 = t140 * t26.0 * t1192 + t140 * t26.1 * t1195;
+        let t1213 = (t140 * t26.0 * t1188 + t140 * t26.1 * t1190);
+        let t1214 = t18 * t1212;
+        let t1215 = t234 * t1211;
+        let t1216 = t1207 - t1208 - t234 * t1212;
+        let t1217 = t140
+            * (t656 - t674 + t217 * t571 + t216 * t572 - t210 * t932 + t209 * t931
+                - ((t210 * t932 - t216 * t572 - t217 * t571 - t209 * t931)))
+            - t19 * t1212;
+        let t1218 = t20.1 * t1205;
+        let t1219 = t20.0 * t1205;
+        let t1220 = t20.1 * t1206;
+        let t1221 = t20.0 * t1206;
+        let t1222 = t1218 - t1221;
+        let t1223 = t20.1 * t1200;
+        let t1224 = t1223 - t847;
+        let t1225 = t140 * t20.1 * t845 + t20.0 * t1200;
+        let t1226 = (t846 + t1202 + t1204) - t19 * t1225;
+        let t1227 = t1203 + t1219 + t1220;
+        let t1228 = t20.1 * t1216;
+        let t1229 = t20.0 * t1216;
+        let t1230 = t20.1 * t1217;
+        let t1231 = t20.0 * t1217;
+        let t1232 = t1228 - t1231;
+        let t1233 = (t1213 + t1215) - t19 * t20.0 * t1211;
+        let t1234 = t1214 + t1229 + t1230;
+        let t1235 = t15.1 * t1222;
+        let t1236 = t15.0 * t1226;
+        let t1237 = t15.1 * t1224;
+        let t1238 = t15.0 * t1201;
+        let t1239 = t1237 - t1238;
+        let t1240 = t15.0 * t1224 + t15.1 * t1201;
+        let t1241 = t1235 - t1236 - t13 * t1240;
+        let t1242 = t15.1 * t1232;
+        let t1243 = t15.0 * t1233;
+        let t1244 = t15.1 * t20.1 * t1211;
+        let t1245 = t15.0 * t1212;
+        let t1246 = t1244 - t1245;
+        let t1247 = t15.0 * t20.1 * t1211 + t15.1 * t1212;
+        let t1248 = t1242 - t1243 - t13 * t1247;
+        let t1249 = t12.1 * t1239;
+        let t1250 = t12.0 * t1225;
+        let t1251 = t1249 + t1250;
+        let t1252 = (t12.0 * t1241 - t12.1 * t1227);
+        let t1253 = t12.1 * t1246;
+        let t1254 = t12.0 * t20.0 * t1211;
+        let t1255 = t1253 + t1254;
+        let t1256 = (t12.0 * t1248 - t12.1 * t1234);
+        let t1257 = t11.1 * t1251;
+        let t1258 = t11.0 * t1240;
+        let t1259 = t11.1 * t1255;
+        let t1260 = t11.0 * t1247;
+        let t1261 = t187 * t934;
+        let t1262 = t187 * t936;
+        let t1263 = t184 * t936;
+        let t1264 = t185 * t932;
+        let t1265 = t994;
+        let t1266 = t996;
+        let t1267 = t639 - t638 + t640 - t653 + t848 - t849 + t854 - t855 + t1261 - t1264
+            - t1265;
+        let t1268 = t639 - t638 + t640 - t653 + t854 - t855 - t1264
+            - ((t848 - t849 + t1261 - t1265));
+        let t1269 = t604 + t605 - t606 - t650 + t850 - t851 + t856 - t857 + t961 + t987
+            - t988 + t1262 + t179 * t932;
+        let t1270 = t856 - t650 - t857 + t186 * t932
+            - ((t604 + t605 - t606 + t850 - t851 - t960 + t961 + t987 - t988 + t1262));
+        let t1271 = t651 - t649 + t193 * t574 - t192 * t575 - t186 * t936 + t185 * t934
+            - ((t192 * t575 - t193 * t574 - t185 * t934 + t205 * t936));
+        let t1272 = t1263 - t852 - t858 - t1266;
+        let t1273 = t858 + (t1263 - t852 - t1266);
+        let t1274 = t538 * t934;
+        let t1275 = t646 - t608 - t643 - t853 + t859 + t989 - t992 - t1274;
+        let t1276 = t646 - t643 + t859 - ((t989 - t608 - t853 - t992 - t1274));
+        let t1277 = t140 * t33.1 * t1267;
+        let t1278 = t140 * t33.0 * t1267;
+        let t1279 = t140 * t33.1 * t1269;
+        let t1280 = t549 * t33.0 * t1269;
+        let t1281 = t1277 - t1280;
+        let t1282 = t140 * t33.1 * t1272;
+        let t1283 = t549 * t33.0 * t1275;
+        let t1284 = t1282 - t1283;
+        let t1285 = t140 * t33.0 * t1272 + t140 * t33.1 * t1275;
+        let t1286 = t140 * t33.1 * t1268;
+        let t1287 = t140 * t33.0 * t1268;
+        (
+            t1196,
+            t1197,
+            t1198,
+            t1199,
+            t1200,
+            t1201,
+            t1202,
+            t1203,
+            t1204,
+            t1205,
+            t1206,
+            t1207,
+            t1208,
+            t1209,
+            t1210,
+            t1211,
+            t1212,
+            t1213,
+            t1214,
+            t1215,
+            t1216,
+            t1217,
+            t1218,
+            t1219,
+            t1220,
+            t1221,
+            t1222,
+            t1223,
+            t1224,
+            t1225,
+            t1226,
+            t1227,
+            t1228,
+            t1229,
+            t1230,
+            t1231,
+            t1232,
+            t1233,
+            t1234,
+            t1235,
+            t1236,
+            t1237,
+            t1238,
+            t1239,
+            t1240,
+            t1241,
+            t1242,
+            t1243,
+            t1244,
+            t1245,
+            t1246,
+            t1247,
+            t1248,
+            t1249,
+            t1250,
+            t1251,
+            t1252,
+            t1253,
+            t1254,
+            t1255,
+            t1256,
+            t1257,
+            t1258,
+            t1259,
+            t1260,
+            t1261,
+            t1262,
+            t1263,
+            t1264,
+            t1265,
+            t1266,
+            t1267,
+            t1268,
+            t1269,
+            t1270,
+            t1271,
+            t1272,
+            t1273,
+            t1274,
+            t1275,
+            t1276,
+            t1277,
+            t1278,
+            t1279,
+            t1280,
+            t1281,
+            t1282,
+            t1283,
+            t1284,
+            t1285,
+            t1286,
+            t1287,
+        )
+    };
+    let (
+        t1288,
+        t1289,
+        t1290,
+        t1291,
+        t1292,
+        t1293,
+        t1294,
+        t1295,
+        t1296,
+        t1297,
+        t1298,
+        t1299,
+        t1300,
+        t1301,
+        t1302,
+        t1303,
+        t1304,
+        t1305,
+        t1306,
+        t1307,
+        t1308,
+        t1309,
+        t1310,
+        t1311,
+        t1312,
+        t1313,
+        t1314,
+        t1315,
+        t1316,
+        t1317,
+        t1318,
+        t1319,
+        t1320,
+        t1321,
+        t1322,
+        t1323,
+        t1324,
+        t1325,
+        t1326,
+        t1327,
+        t1328,
+        t1329,
+        t1330,
+        t1331,
+        t1332,
+        t1333,
+        t1334,
+        t1335,
+        t1336,
+        t1337,
+        t1338,
+        t1339,
+        t1340,
+        t1341,
+        t1342,
+        t1343,
+        t1344,
+        t1345,
+        t1346,
+        t1347,
+        t1348,
+        t1349,
+        t1350,
+        t1351,
+        t1352,
+        t1353,
+        t1354,
+        t1355,
+        t1356,
+        t1357,
+        t1358,
+        t1359,
+        t1360,
+        t1361,
+        t1362,
+        t1363,
+        t1364,
+        t1365,
+        t1366,
+        t1367,
+        t1368,
+        t1369,
+        t1370,
+        t1371,
+        t1372,
+        t1373,
+        t1374,
+        t1375,
+        t1376,
+        t1377,
+        t1378,
+        t1379,
+    ) = {
+        let t1288 = t140 * t33.1 * t1270;
+        let t1289 = t549 * t33.0 * t1270;
+        let t1290 = t1286 - t1289;
+        let t1291 = t140 * t33.1 * t1273;
+        let t1292 = t549 * t33.0 * t1276;
+        let t1293 = t1291 + t1292;
+        let t1294 = t140 * t33.1 * t1276 - t140 * t33.0 * t1273;
+        let t1295 = t26.1 * t1281;
+        let t1296 = t26.1 * t1284;
+        let t1297 = t862 + t1296;
+        let t1298 = t26.0 * t1284 - t549 * t26.1 * t860;
+        let t1299 = (t26.0 * t1281 - t549 * t26.1 * t652);
+        let t1300 = t18 * t1298;
+        let t1301 = t19 * t1285;
+        let t1302 = t234 * t1297;
+        let t1303 = t861 + t1295 - t234 * t1298;
+        let t1304 = t1278 + t1279 - t19 * t1298;
+        let t1305 = t26.1 * t1290;
+        let t1306 = t140 * t26.0 * t1271;
+        let t1307 = (t26.0 * t1290 - t549 * t26.1 * t1271);
+        let t1308 = t18 * t26.0 * t1293;
+        let t1309 = t19 * t1294;
+        let t1310 = t234 * t26.1 * t1293;
+        let t1311 = t1305 + t1306 + t234 * t26.0 * t1293;
+        let t1312 = t1287 + t1288 + t19 * t26.0 * t1293;
+        let t1313 = t20.1 * t1303;
+        let t1314 = t20.0 * t1303;
+        let t1315 = t20.1 * t1304;
+        let t1316 = t20.0 * t1304;
+        let t1317 = t1313 - t1316;
+        let t1318 = t20.1 * t1297;
+        let t1319 = t20.0 * t1285;
+        let t1320 = t1318 - t1319;
+        let t1321 = t20.0 * t1297 + t20.1 * t1285;
+        let t1322 = (t1299 + t1301 + t1302) - t19 * t1321;
+        let t1323 = t1300 + t1314 + t1315;
+        let t1324 = t20.1 * t1311;
+        let t1325 = t20.0 * t1311;
+        let t1326 = t20.1 * t1312;
+        let t1327 = t20.0 * t1312;
+        let t1328 = t1324 - t1327;
+        let t1329 = t20.1 * t26.1 * t1293;
+        let t1330 = t20.0 * t1294;
+        let t1331 = t1329 + t1330;
+        let t1332 = t20.1 * t1294 - t20.0 * t26.1 * t1293;
+        let t1333 = (t1310 - t1307 - t1309) + t19 * t1332;
+        let t1334 = t1325 - t1308 + t1326;
+        let t1335 = t15.1 * t1317;
+        let t1336 = t15.0 * t1322;
+        let t1337 = t15.1 * t1320;
+        let t1338 = t15.0 * t1298;
+        let t1339 = t1337 - t1338;
+        let t1340 = t15.0 * t1320 + t15.1 * t1298;
+        let t1341 = t1335 - t1336 - t13 * t1340;
+        let t1342 = t15.1 * t1328;
+        let t1343 = t15.0 * t1333;
+        let t1344 = t15.1 * t1331;
+        let t1345 = t15.0 * t26.0 * t1293;
+        let t1346 = t1345 - t1344;
+        let t1347 = t15.0 * t1331 + t15.1 * t26.0 * t1293;
+        let t1348 = t1342 + t1343 + t13 * t1347;
+        let t1349 = t12.1 * t1339;
+        let t1350 = t12.0 * t1321;
+        let t1351 = t1349 + t1350;
+        let t1352 = (t12.0 * t1341 - t12.1 * t1323);
+        let t1353 = t12.1 * t1346;
+        let t1354 = t12.0 * t1332;
+        let t1355 = t1353 + t1354;
+        let t1356 = (t12.0 * t1348 - t12.1 * t1334);
+        let t1357 = t11.1 * t1351;
+        let t1358 = t11.0 * t1340;
+        let t1359 = t11.1 * t1355;
+        let t1360 = t11.0 * t1347;
+        let t1361 = t173 * t940;
+        let t1362 = t968;
+        let t1363 = t971;
+        let t1364 = t864 + t868 + t870 * t578 + t964 + t965 - t1362;
+        let t1365 = t129 * t578 + t868 + t965 - ((t863 + t864 + t964 - t1362));
+        let t1366 = t610 + t442 * t577 + t125 * t937
+            + (t156 * t577 - t610 - t871 + t963);
+        let t1367 = t970 - t613 - t866 - t1363;
+        let t1368 = t613 + (t970 - t866 - t1363);
+        let t1369 = t140 * t42.1 * t1364;
+        let t1370 = t140 * t42.0 * t1364;
+        let t1371 = t879 + t1369;
+        let t1372 = t140 * t42.1 * t1367;
+        let t1373 = t1372 - t880;
+        let t1374 = t140 * t42.1 * t875 + t140 * t42.0 * t1367;
+        let t1375 = t1370 - t878 - t881;
+        let t1376 = t140 * t42.1 * t1365;
+        let t1377 = t140 * t42.0 * t1365;
+        let t1378 = t140 * t42.1 * t1366;
+        let t1379 = t549 * t42.0 * t1366;
+        (
+            t1288,
+            t1289,
+            t1290,
+            t1291,
+            t1292,
+            t1293,
+            t1294,
+            t1295,
+            t1296,
+            t1297,
+            t1298,
+            t1299,
+            t1300,
+            t1301,
+            t1302,
+            t1303,
+            t1304,
+            t1305,
+            t1306,
+            t1307,
+            t1308,
+            t1309,
+            t1310,
+            t1311,
+            t1312,
+            t1313,
+            t1314,
+            t1315,
+            t1316,
+            t1317,
+            t1318,
+            t1319,
+            t1320,
+            t1321,
+            t1322,
+            t1323,
+            t1324,
+            t1325,
+            t1326,
+            t1327,
+            t1328,
+            t1329,
+            t1330,
+            t1331,
+            t1332,
+            t1333,
+            t1334,
+            t1335,
+            t1336,
+            t1337,
+            t1338,
+            t1339,
+            t1340,
+            t1341,
+            t1342,
+            t1343,
+            t1344,
+            t1345,
+            t1346,
+            t1347,
+            t1348,
+            t1349,
+            t1350,
+            t1351,
+            t1352,
+            t1353,
+            t1354,
+            t1355,
+            t1356,
+            t1357,
+            t1358,
+            t1359,
+            t1360,
+            t1361,
+            t1362,
+            t1363,
+            t1364,
+            t1365,
+            t1366,
+            t1367,
+            t1368,
+            t1369,
+            t1370,
+            t1371,
+            t1372,
+            t1373,
+            t1374,
+            t1375,
+            t1376,
+            t1377,
+            t1378,
+            t1379,
+        )
+    };
+    let (
+        t1380,
+        t1381,
+        t1382,
+        t1383,
+        t1384,
+        t1385,
+        t1386,
+        t1387,
+        t1388,
+        t1389,
+        t1390,
+        t1391,
+        t1392,
+        t1393,
+        t1394,
+        t1395,
+        t1396,
+        t1397,
+        t1398,
+        t1399,
+        t1400,
+        t1401,
+        t1402,
+        t1403,
+        t1404,
+        t1405,
+        t1406,
+        t1407,
+        t1408,
+        t1409,
+        t1410,
+        t1411,
+        t1412,
+        t1413,
+        t1414,
+        t1415,
+        t1416,
+        t1417,
+        t1418,
+        t1419,
+        t1420,
+        t1421,
+        t1422,
+        t1423,
+        t1424,
+        t1425,
+        t1426,
+        t1427,
+        t1428,
+        t1429,
+        t1430,
+        t1431,
+        t1432,
+        t1433,
+        t1434,
+        t1435,
+        t1436,
+        t1437,
+        t1438,
+        t1439,
+        t1440,
+        t1441,
+        t1442,
+        t1443,
+        t1444,
+        t1445,
+        t1446,
+        t1447,
+        t1448,
+        t1449,
+        t1450,
+        t1451,
+        t1452,
+        t1453,
+        t1454,
+        t1455,
+        t1456,
+        t1457,
+        t1458,
+        t1459,
+        t1460,
+        t1461,
+        t1462,
+        t1463,
+        t1464,
+        t1465,
+        t1466,
+        t1467,
+        t1468,
+        t1469,
+        t1470,
+        t1471,
+    ) = {
+        let t1380 = t1376 + t1379;
+        let t1381 = t1377 - t1378;
+        let t1382 = t140 * t42.1 * t1368;
+        let t1383 = t882 + t1382;
+        let t1384 = t140 * t42.1 * t876 - t140 * t42.0 * t1368;
+        let t1385 = t549
+            * (t547 * t578 - t132 * t577 - t125 * t940 + t124 * t939
+                - ((t166 * t577 - t865 - t438 * t939 + t1361))) + t57 * t1384;
+        let t1386 = t33.1 * t1371;
+        let t1387 = t33.0 * t1371;
+        let t1388 = t57 * t33.1 * t1374;
+        let t1389 = t10 * t33.0 * t1374;
+        let t1390 = t1386 + t1389;
+        let t1391 = t33.1 * t1373;
+        let t1392 = t883 + t1391;
+        let t1393 = t33.0 * t1373 - t549 * t33.1 * t877;
+        let t1394 = t33.1 * t1380;
+        let t1395 = t33.0 * t1380;
+        let t1396 = t33.1 * t1385;
+        let t1397 = t33.0 * t1385;
+        let t1398 = t1394 + t1397;
+        let t1399 = t26.1 * t1390;
+        let t1400 = t26.0 * t1375;
+        let t1401 = t26.1 * t1392;
+        let t1402 = t26.0 * t1374;
+        let t1403 = t1401 + t1402;
+        let t1404 = t26.0 * t1392 - t26.1 * t1374;
+        let t1405 = (t26.0 * t1390 - t26.1 * t1375);
+        let t1406 = t18 * t1404;
+        let t1407 = t19 * t1393;
+        let t1408 = t234 * t1403;
+        let t1409 = t1399 + t1400 - t234 * t1404;
+        let t1410 = t1387 - t1388 - t19 * t1404;
+        let t1411 = t26.1 * t1398;
+        let t1412 = t26.0 * t1381;
+        let t1413 = t26.1 * t33.1 * t1383;
+        let t1414 = t26.0 * t1384;
+        let t1415 = t1414 - t1413;
+        let t1416 = t26.0 * t33.1 * t1383 + t26.1 * t1384;
+        let t1417 = (t26.0 * t1398 - t26.1 * t1381);
+        let t1418 = t18 * t1416;
+        let t1419 = t19 * t33.0 * t1383;
+        let t1420 = t234 * t1415;
+        let t1421 = t1411 + t1412 + t234 * t1416;
+        let t1422 = t1395 - t1396 + t19 * t1416;
+        let t1423 = t20.1 * t1409;
+        let t1424 = t20.0 * t1409;
+        let t1425 = t20.1 * t1410;
+        let t1426 = t20.0 * t1410;
+        let t1427 = t1423 - t1426;
+        let t1428 = t20.1 * t1403;
+        let t1429 = t20.0 * t1393;
+        let t1430 = t1428 - t1429;
+        let t1431 = t20.0 * t1403 + t20.1 * t1393;
+        let t1432 = (t1405 + t1407 + t1408) - t19 * t1431;
+        let t1433 = t1406 + t1424 + t1425;
+        let t1434 = t20.1 * t1421;
+        let t1435 = t20.0 * t1421;
+        let t1436 = t20.1 * t1422;
+        let t1437 = t20.0 * t1422;
+        let t1438 = t1434 - t1437;
+        let t1439 = t20.1 * t1415;
+        let t1440 = t20.0 * t33.0 * t1383;
+        let t1441 = t1439 + t1440;
+        let t1442 = t20.0 * t1415 - t20.1 * t33.0 * t1383;
+        let t1443 = (t1419 - t1417 - t1420) + t19 * t1442;
+        let t1444 = t1435 - t1418 + t1436;
+        let t1445 = t15.1 * t1427;
+        let t1446 = t15.0 * t1432;
+        let t1447 = t15.1 * t1430;
+        let t1448 = t15.0 * t1404;
+        let t1449 = t1447 - t1448;
+        let t1450 = t15.0 * t1430 + t15.1 * t1404;
+        let t1451 = t1445 - t1446 - t13 * t1450;
+        let t1452 = t15.1 * t1438;
+        let t1453 = t15.0 * t1443;
+        let t1454 = t15.1 * t1441;
+        let t1455 = t15.0 * t1416;
+        let t1456 = t1454 + t1455;
+        let t1457 = t15.0 * t1441 - t15.1 * t1416;
+        let t1458 = t1452 + t1453 - t13 * t1457;
+        let t1459 = t12.1 * t1449;
+        let t1460 = t12.0 * t1431;
+        let t1461 = t1459 + t1460;
+        let t1462 = (t12.0 * t1451 - t12.1 * t1433);
+        let t1463 = t12.1 * t1456;
+        let t1464 = t12.0 * t1442;
+        let t1465 = t1463 + t1464;
+        let t1466 = (t12.0 * t1458 - t12.1 * t1444);
+        let t1467 = t11.1 * t1461;
+        let t1468 = t11.0 * t1450;
+        let t1469 = t11.1 * t1465;
+        let t1470 = t11.0 * t1457;
+        let t1471 = t148 * t943;
+        (
+            t1380,
+            t1381,
+            t1382,
+            t1383,
+            t1384,
+            t1385,
+            t1386,
+            t1387,
+            t1388,
+            t1389,
+            t1390,
+            t1391,
+            t1392,
+            t1393,
+            t1394,
+            t1395,
+            t1396,
+            t1397,
+            t1398,
+            t1399,
+            t1400,
+            t1401,
+            t1402,
+            t1403,
+            t1404,
+            t1405,
+            t1406,
+            t1407,
+            t1408,
+            t1409,
+            t1410,
+            t1411,
+            t1412,
+            t1413,
+            t1414,
+            t1415,
+            t1416,
+            t1417,
+            t1418,
+            t1419,
+            t1420,
+            t1421,
+            t1422,
+            t1423,
+            t1424,
+            t1425,
+            t1426,
+            t1427,
+            t1428,
+            t1429,
+            t1430,
+            t1431,
+            t1432,
+            t1433,
+            t1434,
+            t1435,
+            t1436,
+            t1437,
+            t1438,
+            t1439,
+            t1440,
+            t1441,
+            t1442,
+            t1443,
+            t1444,
+            t1445,
+            t1446,
+            t1447,
+            t1448,
+            t1449,
+            t1450,
+            t1451,
+            t1452,
+            t1453,
+            t1454,
+            t1455,
+            t1456,
+            t1457,
+            t1458,
+            t1459,
+            t1460,
+            t1461,
+            t1462,
+            t1463,
+            t1464,
+            t1465,
+            t1466,
+            t1467,
+            t1468,
+            t1469,
+            t1470,
+            t1471,
+        )
+    };
+    let (
+        t1472,
+        t1473,
+        t1474,
+        t1475,
+        t1476,
+        t1477,
+        t1478,
+        t1479,
+        t1480,
+        t1481,
+        t1482,
+        t1483,
+        t1484,
+        t1485,
+        t1486,
+        t1487,
+        t1488,
+        t1489,
+        t1490,
+        t1491,
+        t1492,
+        t1493,
+        t1494,
+        t1495,
+        t1496,
+        t1497,
+        t1498,
+        t1499,
+        t1500,
+        t1501,
+        t1502,
+        t1503,
+        t1504,
+        t1505,
+        t1506,
+        t1507,
+        t1508,
+        t1509,
+        t1510,
+        t1511,
+        t1512,
+        t1513,
+        t1514,
+        t1515,
+        t1516,
+        t1517,
+        t1518,
+        t1519,
+        t1520,
+        t1521,
+        t1522,
+        t1523,
+        t1524,
+        t1525,
+        t1526,
+        t1527,
+        t1528,
+        t1529,
+        t1530,
+        t1531,
+        t1532,
+        t1533,
+        t1534,
+        t1535,
+        t1536,
+        t1537,
+        t1538,
+        t1539,
+        t1540,
+        t1541,
+        t1542,
+        t1543,
+        t1544,
+        t1545,
+        t1546,
+        t1547,
+        t1548,
+        t1549,
+        t1550,
+        t1551,
+        t1552,
+        t1553,
+        t1554,
+        t1555,
+        t1556,
+        t1557,
+        t1558,
+        t1559,
+        t1560,
+        t1561,
+        t1562,
+        t1563,
+    ) = {
+        let t1472 = t982;
+        let t1473 = t884 + t1471 + t1472;
+        let t1474 = (t1471 + t1472) - t884;
+        let t1475 = t558 * t941;
+        let t1476 = t627 - t626 - t885 + t979 - t980 - t1475;
+        let t1477 = t627 - t626 - t885 - ((t979 - t980 - t1475));
+        let t1478 = t140 * t54.1 * t1473;
+        let t1479 = t549 * t54.0 * t1476;
+        let t1480 = t140 * t54.1 * t1474;
+        let t1481 = t549 * t54.0 * t1477;
+        let t1482 = (t974 - t540 * t56.0 * t581 - t141 * t56.1 * t581
+            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11] - t975);
+        let t1483 = t978;
+        let t1484 = t887 + t893 - t896 * t56.1 * t581 + t974 - t975 - t1482;
+        let t1485 = t893 - t559 * t56.1 * t581 - t975
+            - ((t887 - t539 * t56.1 * t581 + t974 - t1482));
+        let t1486 = t616 + t894 + t146 * t944
+            - ((t616 + t543 * t56.0 * t581 - t897 - t135 * t944));
+        let t1487 = t888 - t618 - t977 - t1483;
+        let t1488 = t618 + (t888 - t977 - t1483);
+        let t1489 = t140 * t56.1 * t1487;
+        let t1490 = t1489 - t903;
+        let t1491 = (t140 * t56.1 * t899 + t140 * t56.0 * t1484);
+        let t1492 = t140 * t56.1 * t1488;
+        let t1493 = t905 + t1492;
+        let t1494 = (t140 * t56.0 * t1485 + t140 * t56.1 * t1486);
+        let t1495 = t54.1 * t1490;
+        let t1496 = t641;
+        let t1497 = nu[4] * t12.0 * t296;
+        let t1498 = t12.1 * t732;
+        let t1499 = nu[4] * t12.1 * t295;
+        let t1500 = t12.0 * t757;
+        let t1501 = t1498 - t1497 - t1499 - t1500;
+        let t1502 = t15.1 * t695;
+        let t1503 = nu[5] * t15.1 * t266;
+        let t1504 = t15.0 * t730;
+        let t1505 = t758 - t1502 - t1503 - t1504;
+        let t1506 = t20.1 * t673;
+        let t1507 = nu[6] * t20.1 * t238;
+        let t1508 = t20.0 * t692;
+        let t1509 = t731 - t1506 - t1507 - t1508;
+        let t1510 = t19 * t730;
+        let t1511 = t15.1 * t1509;
+        let t1512 = nu[4] * t12.0 * t15.1 * t340;
+        let t1513 = nu[4] * t12.1 * t258;
+        let t1514 = t12.0 * t730;
+        let t1515 = nu[7] * t26.1 * t209;
+        let t1516 = t26.0 * t672;
+        let t1517 = t693 + t694 - t1515 - t1516;
+        let t1518 = t19 * t692;
+        let t1519 = nu[6] * t20.1 * t364;
+        let t1520 = t20.0 * t1517;
+        let t1521 = nu[5] * t15.0 * t20.1 * t364;
+        let t1522 = nu[5] * t15.1 * t224;
+        let t1523 = t15.0 * t692;
+        let t1524 = nu[4] * t12.0 * t382;
+        let t1525 = nu[4] * t12.1 * t20.0 * t364;
+        let t1526 = t186 * nu[8] * t33.0;
+        let t1527 = nu[8] * t33.1 * t185;
+        let t1528 = t33.0 * t647;
+        let t1529 = t1526 + t1527 + t1528;
+        let t1530 = t26.1 * t1529;
+        let t1531 = nu[6] * t20.0 * t26.1 * t399;
+        let t1532 = nu[6] * t20.1 * t26.1 * t399;
+        let t1533 = nu[6] * t20.0 * t206;
+        let t1534 = t20.1 * t672;
+        let t1535 = nu[6] * t20.1 * t206;
+        let t1536 = t20.0 * t672;
+        let t1537 = nu[5] * t15.0 * t415;
+        let t1538 = nu[5] * t15.1 * t26.0 * t399;
+        let t1539 = nu[4] * t12.0 * t424;
+        let t1540 = nu[4] * t12.1 * t416;
+        let t1541 = t125 * nu[9] * t42.0;
+        let t1542 = t438 * nu[9] * t42.1;
+        let t1543 = t1541 + t1542;
+        let t1544 = t57 * t647;
+        let t1545 = nu[7] * t26.0 * t33.1 * t441;
+        let t1546 = nu[7] * t26.1 * t175;
+        let t1547 = t26.0 * t647;
+        let t1548 = nu[6] * t20.0 * t458;
+        let t1549 = nu[6] * t20.1 * t458;
+        let t1550 = nu[6] * t20.0 * t33.0 * t441;
+        let t1551 = nu[6] * t20.1 * t33.0 * t441;
+        let t1552 = nu[5] * t15.0 * t475;
+        let t1553 = nu[5] * t15.1 * t459;
+        let t1554 = nu[4] * t12.0 * t486;
+        let t1555 = nu[4] * t12.1 * t476;
+        let t1556 = t135 * nu[11] * t56.0;
+        let t1557 = t504 * nu[11] * t56.1;
+        let t1558 = t1556 + t1557;
+        let t1559 = (t460 + t464 + t465);
+        let t1560 = nalgebra::convert::<f64, T>(0.08399999999999999_f64);
+        let t1561 = t11.0 * t308 - t11.1 * t307;
+        let t1562 = t11.0 * t12.1 * t327;
+        let t1563 = t11.1 * t285;
+        (
+            t1472,
+            t1473,
+            t1474,
+            t1475,
+            t1476,
+            t1477,
+            t1478,
+            t1479,
+            t1480,
+            t1481,
+            t1482,
+            t1483,
+            t1484,
+            t1485,
+            t1486,
+            t1487,
+            t1488,
+            t1489,
+            t1490,
+            t1491,
+            t1492,
+            t1493,
+            t1494,
+            t1495,
+            t1496,
+            t1497,
+            t1498,
+            t1499,
+            t1500,
+            t1501,
+            t1502,
+            t1503,
+            t1504,
+            t1505,
+            t1506,
+            t1507,
+            t1508,
+            t1509,
+            t1510,
+            t1511,
+            t1512,
+            t1513,
+            t1514,
+            t1515,
+            t1516,
+            t1517,
+            t1518,
+            t1519,
+            t1520,
+            t1521,
+            t1522,
+            t1523,
+            t1524,
+            t1525,
+            t1526,
+            t1527,
+            t1528,
+            t1529,
+            t1530,
+            t1531,
+            t1532,
+            t1533,
+            t1534,
+            t1535,
+            t1536,
+            t1537,
+            t1538,
+            t1539,
+            t1540,
+            t1541,
+            t1542,
+            t1543,
+            t1544,
+            t1545,
+            t1546,
+            t1547,
+            t1548,
+            t1549,
+            t1550,
+            t1551,
+            t1552,
+            t1553,
+            t1554,
+            t1555,
+            t1556,
+            t1557,
+            t1558,
+            t1559,
+            t1560,
+            t1561,
+            t1562,
+            t1563,
+        )
+    };
+    let (
+        t1564,
+        t1565,
+        t1566,
+        t1567,
+        t1568,
+        t1569,
+        t1570,
+        t1571,
+        t1572,
+        t1573,
+        t1574,
+        t1575,
+        t1576,
+        t1577,
+        t1578,
+        t1579,
+        t1580,
+        t1581,
+        t1582,
+        t1583,
+        t1584,
+        t1585,
+        t1586,
+        t1587,
+        t1588,
+        t1589,
+        t1590,
+        t1591,
+        t1592,
+        t1593,
+        t1594,
+        t1595,
+        t1596,
+        t1597,
+        t1598,
+        t1599,
+        t1600,
+        t1601,
+        t1602,
+        t1603,
+        t1604,
+        t1605,
+        t1606,
+        t1607,
+        t1608,
+        t1609,
+        t1610,
+        t1611,
+        t1612,
+        t1613,
+        t1614,
+        t1615,
+        t1616,
+        t1617,
+        t1618,
+        t1619,
+        t1620,
+        t1621,
+        t1622,
+        t1623,
+        t1624,
+        t1625,
+        t1626,
+        t1627,
+        t1628,
+        t1629,
+        t1630,
+        t1631,
+        t1632,
+        t1633,
+        t1634,
+        t1635,
+        t1636,
+        t1637,
+        t1638,
+        t1639,
+        t1640,
+        t1641,
+        t1642,
+        t1643,
+        t1644,
+        t1645,
+        t1646,
+        t1647,
+        t1648,
+        t1649,
+        t1650,
+        t1651,
+        t1652,
+        t1653,
+        t1654,
+        t1655,
+    ) = {
+        let t1564 = t1562 - t1563;
+        let t1565 = t11.0 * t355;
+        let t1566 = t11.1 * t15.0 * t340;
+        let t1567 = t1566 - t1565;
+        let t1568 = t11.0 * t391;
+        let t1569 = t11.1 * t383;
+        let t1570 = t1568 - t1569;
+        let t1571 = t11.0 * t433;
+        let t1572 = t11.1 * t425;
+        let t1573 = t1571 + t1572;
+        let t1574 = t11.0 * t496;
+        let t1575 = t11.1 * t487;
+        let t1576 = t1574 + t1575;
+        let t1577 = t10 * t11.1 * t322;
+        let t1578 = nu[1] * t317;
+        let t1579 = nu[1] * t317;
+        let t1580 = t778;
+        let t1581 = t57 * nu[1] * t11.0 + nu[0] * t11.1;
+        let t1582 = t12.1 * t15.1 * t910 - t15.0 * t1581;
+        let t1583 = t15.1 * t1581 + t12.1 * t15.0 * t910;
+        let t1584 = t20.1 * t1582 + t12.0 * t20.0 * t910;
+        let t1585 = t12.0 * t20.1 * t910 - t20.0 * t1582;
+        let t1586 = t26.1 * t1584 - t26.0 * t1583;
+        let t1587 = t26.1 * t1583 + t26.0 * t1584;
+        let t1588 = t33.1 * t1586 + t33.0 * t1585;
+        let t1589 = t33.1 * t1585 - t33.0 * t1586;
+        let t1590 = t42.1 * t1588 + t42.0 * t1587;
+        let t1591 = t42.1 * t1587 - t42.0 * t1588;
+        let t1592 = t82 * t1581;
+        let t1593 = t83 * t12.0 * t910;
+        let t1594 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t1595 = t89 * t12.0 * t910;
+        let t1596 = t524 * t1583;
+        let t1597 = t527 * t1583;
+        let t1598 = t528 * t1585;
+        let t1599 = t107 * t1585;
+        let t1600 = t531 * t1587;
+        let t1601 = t534 * t1587;
+        let t1602 = t535 * t1589;
+        let t1603 = t126 * t1590;
+        let t1604 = t124 * t1589;
+        let t1605 = t173 * t1589 - t179 * t1591;
+        let t1606 = t1603 + t1604;
+        let t1607 = t42.1 * t1605;
+        let t1608 = t42.0 * t1606;
+        let t1609 = t6 * t42.1 * t1590;
+        let t1610 = t6 * t42.0 * t1590;
+        let t1611 = t6 * t42.1 * t1591;
+        let t1612 = t538 * t42.0 * t1591;
+        let t1613 = t1602 - t1601 + t1607 - t1608;
+        let t1614 = t117 * t1588 + t115 * t1587 + (t124 * t1591 + t173 * t1590)
+            + t57 * (t1610 + t1611);
+        let t1615 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t1616 = t5 * t1588 + t1609 - t1612;
+        let t1617 = t33.1 * t1613;
+        let t1618 = t33.0 * t1614;
+        let t1619 = t33.1 * t1616;
+        let t1620 = t33.0 * t1616;
+        let t1621 = t184 * t33.1 * t1589;
+        let t1622 = t555 * t33.0 * t1589;
+        let t1623 = t1599 - t1600 + t1617 + t1618;
+        let t1624 = t532 * t1585 - t108 * t1586
+            - ((t534 * t1588 + t42.0 * t1605 + t42.1 * t1606 + t1615 * t1589));
+        let t1625 = t4 * t1586 + t1619 - t1622;
+        let t1626 = t4 * t1587 + (t537 * t1587 + t1610 + t1611);
+        let t1627 = t26.1 * t1623;
+        let t1628 = t26.0 * t1624;
+        let t1629 = t26.1 * t1625;
+        let t1630 = t26.0 * t1626;
+        let t1631 = t26.0 * t1625 - t26.1 * t1626;
+        let t1632 = t234 * t1631;
+        let t1633 = t1597 - t1598 + t1627 - t1628 - t1632;
+        let t1634 = t99 * t1584 + t97 * t1583 + t106 * t1587 - t533 * t1586
+            + t33.0 * t1613 - t33.1 * t1614 - t19 * t1631;
+        let t1635 = t3 * t1584 + t1629 + t1630;
+        let t1636 = nalgebra::convert::<f64, T>(4.812_f64);
+        let t1637 = t1620 + t1621 + t1636 * t1585;
+        let t1638 = t530 * t1583 - t1631;
+        let t1639 = t20.1 * t1633;
+        let t1640 = t20.0 * t1634;
+        let t1641 = t20.1 * t1635;
+        let t1642 = t20.0 * t1635;
+        let t1643 = t20.1 * t1637;
+        let t1644 = t20.0 * t1637;
+        let t1645 = (t97 * t1585 + t527 * t1584 + (t26.0 * t1623 + t26.1 * t1624)
+            + t19 * (t4 * t1585 + t1620 + t1621) + t234 * (t1629 + t1630)) - t90 * t1582
+            - t525 * t12.0 * t910 - t19 * (t1642 + t1643);
+        let t1646 = t2 * t1582 + t1641 - t1644;
+        let t1647 = t2 * t1583 + t1638;
+        let t1648 = t15.1 * (t1595 - t1596 + t1639 - t1640);
+        let t1649 = t15.0 * t1645;
+        let t1650 = t15.1 * t1646;
+        let t1651 = t15.0 * t1646;
+        let t1652 = t15.1 * t1647;
+        let t1653 = t15.0 * t1647;
+        let t1654 = t13 * (t1651 - t1652);
+        let t1655 = t1594 * t12.0 * t910 + (t2 * t12.0 * t910 + t1642 + t1643);
+        (
+            t1564,
+            t1565,
+            t1566,
+            t1567,
+            t1568,
+            t1569,
+            t1570,
+            t1571,
+            t1572,
+            t1573,
+            t1574,
+            t1575,
+            t1576,
+            t1577,
+            t1578,
+            t1579,
+            t1580,
+            t1581,
+            t1582,
+            t1583,
+            t1584,
+            t1585,
+            t1586,
+            t1587,
+            t1588,
+            t1589,
+            t1590,
+            t1591,
+            t1592,
+            t1593,
+            t1594,
+            t1595,
+            t1596,
+            t1597,
+            t1598,
+            t1599,
+            t1600,
+            t1601,
+            t1602,
+            t1603,
+            t1604,
+            t1605,
+            t1606,
+            t1607,
+            t1608,
+            t1609,
+            t1610,
+            t1611,
+            t1612,
+            t1613,
+            t1614,
+            t1615,
+            t1616,
+            t1617,
+            t1618,
+            t1619,
+            t1620,
+            t1621,
+            t1622,
+            t1623,
+            t1624,
+            t1625,
+            t1626,
+            t1627,
+            t1628,
+            t1629,
+            t1630,
+            t1631,
+            t1632,
+            t1633,
+            t1634,
+            t1635,
+            t1636,
+            t1637,
+            t1638,
+            t1639,
+            t1640,
+            t1641,
+            t1642,
+            t1643,
+            t1644,
+            t1645,
+            t1646,
+            t1647,
+            t1648,
+            t1649,
+            t1650,
+            t1651,
+            t1652,
+            t1653,
+            t1654,
+            t1655,
+        )
+    };
+    let (
+        t1656,
+        t1657,
+        t1658,
+        t1659,
+        t1660,
+        t1661,
+        t1662,
+        t1663,
+        t1664,
+        t1665,
+        t1666,
+        t1667,
+        t1668,
+        t1669,
+        t1670,
+        t1671,
+        t1672,
+        t1673,
+        t1674,
+        t1675,
+        t1676,
+        t1677,
+        t1678,
+        t1679,
+        t1680,
+        t1681,
+        t1682,
+        t1683,
+        t1684,
+        t1685,
+        t1686,
+        t1687,
+        t1688,
+        t1689,
+        t1690,
+        t1691,
+        t1692,
+        t1693,
+        t1694,
+        t1695,
+        t1696,
+        t1697,
+        t1698,
+        t1699,
+        t1700,
+        t1701,
+        t1702,
+        t1703,
+        t1704,
+        t1705,
+        t1706,
+        t1707,
+        t1708,
+        t1709,
+        t1710,
+        t1711,
+        t1712,
+        t1713,
+        t1714,
+        t1715,
+        t1716,
+        t1717,
+        t1718,
+        t1719,
+        t1720,
+        t1721,
+        t1722,
+        t1723,
+        t1724,
+        t1725,
+        t1726,
+        t1727,
+        t1728,
+        t1729,
+        t1730,
+        t1731,
+        t1732,
+        t1733,
+        t1734,
+        t1735,
+        t1736,
+        t1737,
+        t1738,
+        t1739,
+        t1740,
+        t1741,
+        t1742,
+        t1743,
+        t1744,
+        t1745,
+        t1746,
+        t1747,
+    ) = {
+        let t1656 = t12.1 * (t1 * t12.1 * t910 + t1650 + t1653);
+        let t1657 = t12.0 * t1655;
+        let t1658 = t1651 - t1652 - t622 * t1581;
+        let t1659 = t11.0 * (t0 * t910 + t1656 + t1657);
+        let t1660 = t11.1 * t1658;
+        let t1661 = t306 * t1581 + t1658;
+        let t1662 = t1656 + t1657 - t784 * t910;
+        let t1663 = t12.1 * t297 * t910;
+        let t1664 = t12.0 * t297 * t910;
+        let t1665 = t295 * t1581;
+        let t1666 = t296 * t1581;
+        let t1667 = (t83 * t12.1 * t910 - t521 * t1581
+            - ((t20.0 * t1633 - t88 * t1583 - t523 * t1582 + t20.1 * t1634
+                - t19 * t1638)));
+        let t1668 = t1655 - t550 * t12.0 * t910;
+        let t1669 = t1650 + t1653 - t551 * t12.1 * t910;
+        let t1670 = t140 * t12.0 * (t1663 + t1665 - t1667)
+            + t140 * t12.1 * (t1592 + t1593 + t1648 - t1649 - t1654 - t1664 - t1666);
+        let t1671 = t140 * t12.1 * t1668 - t549 * t12.0 * t1669;
+        let t1672 = t140 * t12.0 * t1669 - t549 * t12.1 * t1668;
+        let t1673 = (t140 * t12.0 * (t1665 - ((t1663 - t1667)))
+            - t140 * t12.1 * (t1666 + (t1592 + t1593 + t1648 - t1649 - t1654 - t1664)));
+        let t1674 = nu[0] * t11.1 * t322;
+        let t1675 = t268 * t1582;
+        let t1676 = t268 * t1583;
+        let t1677 = t12.0 * t266 * t910;
+        let t1678 = t12.0 * t267 * t910;
+        let t1679 = t1645;
+        let t1680 = t1675 - t1677 - t1679;
+        let t1681 = t1677 + (t1675 - t1679);
+        let t1682 = t1595 - t1596 + t1639 - t1640 - t1676 - t1678;
+        let t1683 = t1678 + (t1595 - t1596 + t1639 - t1640 - t1676);
+        let t1684 = t1647 - t265 * t1583;
+        let t1685 = t1641 - t1644 - t552 * t1582;
+        let t1686 = t140 * t15.1 * t1684 - t549 * t15.0 * t1685;
+        let t1687 = t140 * t15.0 * t1684 + t140 * t15.1 * t1685;
+        let t1688 = t140 * t15.1 * t1680 - t549 * t15.0 * t1682 - t13 * t1687;
+        let t1689 = t140 * t15.0 * t1685 - t549 * t15.1 * t1684;
+        let t1690 = t549 * t15.0 * t1684 + t549 * t15.1 * t1685;
+        let t1691 = t12.0 * t327 * t910;
+        let t1692 = (t12.0 * (t549 * t15.0 * t1683 - t140 * t15.1 * t1681 + t13 * t1690)
+            - t549 * t12.1
+                * (t266 * t1582 - t267 * t1583 - ((t267 * t1583 - t266 * t1582))));
+        let t1693 = t285 * t910;
+        let t1694 = nu[0] * t334;
+        let t1695 = t240 * t1584;
+        let t1696 = t240 * t1585;
+        let t1697 = t238 * t1583;
+        let t1698 = t239 * t1583;
+        let t1699 = t1634;
+        let t1700 = t1695 - t1697 - t1699;
+        let t1701 = t1697 + (t1695 - t1699);
+        let t1702 = t1597 - t1598 + t1627 - t1628 - t1632 + t1696 - t1698;
+        let t1703 = t1698 + (t1597 - t1598 + t1627 - t1628 - t1632 + t1696);
+        let t1704 = t237 * t1585 - t1637;
+        let t1705 = t1629 + t1630 - t554 * t1584;
+        let t1706 = t140 * t20.1 * t1700 - t549 * t20.0 * t1702;
+        let t1707 = t140 * t20.1 * t1704 - t549 * t20.0 * t1705;
+        let t1708 = t140 * t20.0 * t1704 + t140 * t20.1 * t1705;
+        let t1709 = t140 * t20.0 * t1700 + t140 * t20.1 * t1702;
+        let t1710 = t140 * t20.0 * t1701;
+        let t1711 = t140 * t20.1 * t1703;
+        let t1712 = t549 * t20.0 * t1703 - t140 * t20.1 * t1701;
+        let t1713 = t140 * t20.0 * t1705 - t549 * t20.1 * t1704;
+        let t1714 = t549 * t20.0 * t1704 + t549 * t20.1 * t1705;
+        let t1715 = t19 * t1714
+            - t549 * (t238 * t1584 + t239 * t1585 + (t238 * t1584 + t239 * t1585));
+        let t1716 = t12.0 * (t15.1 * t1706 + t18 * t15.0 * t1708 - t13 * t15.0 * t1707)
+            - t12.1 * t1709;
+        let t1717 = t12.1 * t15.1 * t1707 + t12.0 * t1708;
+        let t1718 = t12.1 * t15.1 * t1713 - t12.0 * t1714;
+        let t1719 = (t12.0 * (t15.1 * t1712 - t15.0 * t1715 - t13 * t15.0 * t1713)
+            + t12.1 * (t1710 + t1711));
+        let t1720 = t15.0 * t340 * t910;
+        let t1721 = nu[0] * t358;
+        let t1722 = t211 * t1586;
+        let t1723 = t211 * t1587;
+        let t1724 = t209 * t1585;
+        let t1725 = t210 * t1585;
+        let t1726 = t1624;
+        let t1727 = t1722 - t1724 - t1726;
+        let t1728 = t1724 + (t1722 - t1726);
+        let t1729 = t1599 - t1600 + t1617 + t1618 - t1723 - t1725;
+        let t1730 = t1725 + (t1599 - t1600 + t1617 + t1618 - t1723);
+        let t1731 = t1626 - t208 * t1587;
+        let t1732 = t1619 - t1622 - t844 * t1586;
+        let t1733 = t140 * t26.1 * t1731 - t549 * t26.0 * t1732;
+        let t1734 = t140 * t26.0 * t1731 + t140 * t26.1 * t1732;
+        let t1735 = t140 * t26.1 * t1727 - t549 * t26.0 * t1729 - t234 * t1734;
+        let t1736 = (t140 * t26.0 * t1727 + t140 * t26.1 * t1729) + t234 * t1733;
+        let t1737 = t140 * t26.0 * t1732 - t549 * t26.1 * t1731;
+        let t1738 = t549 * t26.0 * t1731 + t549 * t26.1 * t1732;
+        let t1739 = (t140 * t26.0 * t1728 + t140 * t26.1 * t1730);
+        let t1740 = t18 * t1738;
+        let t1741 = t234 * t1737;
+        let t1742 = t549 * t26.0 * t1730 - t140 * t26.1 * t1728 + t234 * t1738;
+        let t1743 = t140
+            * (t209 * t1586 - t210 * t1587 - ((t210 * t1587 - t209 * t1586)))
+            + t19 * t1738;
+        let t1744 = t20.1 * t1735 + t18 * t20.0 * t1734;
+        let t1745 = t1736 - t19 * t20.0 * t1733;
+        let t1746 = t18 * t1734 + t20.0 * t1735 - t19 * t20.1 * t1734;
+        let t1747 = t20.0 * t1742;
+        (
+            t1656,
+            t1657,
+            t1658,
+            t1659,
+            t1660,
+            t1661,
+            t1662,
+            t1663,
+            t1664,
+            t1665,
+            t1666,
+            t1667,
+            t1668,
+            t1669,
+            t1670,
+            t1671,
+            t1672,
+            t1673,
+            t1674,
+            t1675,
+            t1676,
+            t1677,
+            t1678,
+            t1679,
+            t1680,
+            t1681,
+            t1682,
+            t1683,
+            t1684,
+            t1685,
+            t1686,
+            t1687,
+            t1688,
+            t1689,
+            t1690,
+            t1691,
+            t1692,
+            t1693,
+            t1694,
+            t1695,
+            t1696,
+            t1697,
+            t1698,
+            t1699,
+            t1700,
+            t1701,
+            t1702,
+            t1703,
+            t1704,
+            t1705,
+            t1706,
+            t1707,
+            t1708,
+            t1709,
+            t1710,
+            t1711,
+            t1712,
+            t1713,
+            t1714,
+            t1715,
+            t1716,
+            t1717,
+            t1718,
+            t1719,
+            t1720,
+            t1721,
+            t1722,
+            t1723,
+            t1724,
+            t1725,
+            t1726,
+            t1727,
+            t1728,
+            t1729,
+            t1730,
+            t1731,
+            t1732,
+            t1733,
+            t1734,
+            t1735,
+            t1736,
+            t1737,
+            t1738,
+            t1739,
+            t1740,
+            t1741,
+            t1742,
+            t1743,
+            t1744,
+            t1745,
+            t1746,
+            t1747,
+        )
+    };
+    let (
+        t1748,
+        t1749,
+        t1750,
+        t1751,
+        t1752,
+        t1753,
+        t1754,
+        t1755,
+        t1756,
+        t1757,
+        t1758,
+        t1759,
+        t1760,
+        t1761,
+        t1762,
+        t1763,
+        t1764,
+        t1765,
+        t1766,
+        t1767,
+        t1768,
+        t1769,
+        t1770,
+        t1771,
+        t1772,
+        t1773,
+        t1774,
+        t1775,
+        t1776,
+        t1777,
+        t1778,
+        t1779,
+        t1780,
+        t1781,
+        t1782,
+        t1783,
+        t1784,
+        t1785,
+        t1786,
+        t1787,
+        t1788,
+        t1789,
+        t1790,
+        t1791,
+        t1792,
+        t1793,
+        t1794,
+        t1795,
+        t1796,
+        t1797,
+        t1798,
+        t1799,
+        t1800,
+        t1801,
+        t1802,
+        t1803,
+        t1804,
+        t1805,
+        t1806,
+        t1807,
+        t1808,
+        t1809,
+        t1810,
+        t1811,
+        t1812,
+        t1813,
+        t1814,
+        t1815,
+        t1816,
+        t1817,
+        t1818,
+        t1819,
+        t1820,
+        t1821,
+        t1822,
+        t1823,
+        t1824,
+        t1825,
+        t1826,
+        t1827,
+        t1828,
+        t1829,
+        t1830,
+        t1831,
+        t1832,
+        t1833,
+        t1834,
+        t1835,
+        t1836,
+        t1837,
+        t1838,
+        t1839,
+    ) = {
+        let t1748 = t20.1 * t1743;
+        let t1749 = t20.1 * t1742 - t20.0 * t1743;
+        let t1750 = (t1739 - t1741) + t19 * t20.0 * t1737;
+        let t1751 = t15.1 * t20.1 * t1733 - t15.0 * t1734;
+        let t1752 = t15.0 * t20.1 * t1733 + t15.1 * t1734;
+        let t1753 = t15.1 * t20.1 * t1737 + t15.0 * t1738;
+        let t1754 = t15.0 * t20.1 * t1737 - t15.1 * t1738;
+        let t1755 = t12.0 * (t15.1 * t1744 - t15.0 * t1745 - t13 * t1752)
+            - t12.1 * t1746;
+        let t1756 = t12.1 * t1751 + t12.0 * t20.0 * t1733;
+        let t1757 = t12.1 * t1753 + t12.0 * t20.0 * t1737;
+        let t1758 = (t12.0 * (t15.1 * t1749 + t15.0 * t1750 - t13 * t1754)
+            - t12.1 * (t1747 - t1740 + t1748));
+        let t1759 = t383 * t910;
+        let t1760 = nu[0] * t394;
+        let t1761 = t187 * t1588;
+        let t1762 = t187 * t1589;
+        let t1763 = t185 * t1587;
+        let t1764 = t1614;
+        let t1765 = t1761 - t1763 + t1764;
+        let t1766 = t1763 + (t1761 + t1764);
+        let t1767 = t1602 + t1607 - t1608 + t1762 + t179 * t1587;
+        let t1768 = t186 * t1587 - ((t1602 - t1601 + t1607 - t1608 + t1762));
+        let t1769 = t185 * t1588 - t186 * t1589 - ((t205 * t1589 - t185 * t1588));
+        let t1770 = t1609 - t1612 - t538 * t1588;
+        let t1771 = t140 * t33.0 * t1765;
+        let t1772 = t140 * t33.1 * t1767;
+        let t1773 = t140 * t33.1 * t1765 - t549 * t33.0 * t1767;
+        let t1774 = t140 * t33.0 * t1766;
+        let t1775 = t140 * t33.1 * t1768;
+        let t1776 = t140 * t33.1 * t1766 + t549 * t33.0 * t1768;
+        let t1777 = nalgebra::convert::<f64, T>(0.192_f64);
+        let t1778 = t553 * t26.0 * t33.0 * t1770;
+        let t1779 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t1780 = t1779 * t26.0 * t33.0 * t1770;
+        let t1781 = t26.1 * t1773 + t1777 * t26.0 * t33.0 * t1770;
+        let t1782 = t1771 + t1772 + t1780;
+        let t1783 = t1777 * t26.1 * t33.0 * t1770 - t26.0 * t1773 - t553 * t33.1 * t1770;
+        let t1784 = (t26.0 * t1776 + t549 * t26.1 * t1769);
+        let t1785 = nalgebra::convert::<f64, T>(0.192_f64);
+        let t1786 = t1779 * t33.1 * t1770;
+        let t1787 = t1785 * t26.1 * t33.0 * t1770;
+        let t1788 = t140 * t26.0 * t1769 - t26.1 * t1776 - t1785 * t26.0 * t33.0 * t1770;
+        let t1789 = t1775 - t1774 - t1778;
+        let t1790 = t20.1 * t1781 - t20.0 * t1782;
+        let t1791 = t549 * t20.1 * t26.1 * t33.0 * t1770 + t549 * t20.0 * t33.1 * t1770;
+        let t1792 = t140 * t20.1 * t33.1 * t1770 - t549 * t20.0 * t26.1 * t33.0 * t1770;
+        let t1793 = t1783 + t19 * t1792;
+        let t1794 = t20.0 * t1781 - t1778 + t20.1 * t1782;
+        let t1795 = t20.0 * t1788;
+        let t1796 = t20.1 * t1789;
+        let t1797 = t20.1 * t1788 - t20.0 * t1789;
+        let t1798 = t140 * t20.1 * t26.1 * t33.0 * t1770 + t140 * t20.0 * t33.1 * t1770;
+        let t1799 = t140 * t20.0 * t26.1 * t33.0 * t1770 - t549 * t20.1 * t33.1 * t1770;
+        let t1800 = (t1784 + t1786 - t1787) + t19 * t1799;
+        let t1801 = t140 * t15.0 * t26.0 * t33.0 * t1770 - t15.1 * t1791;
+        let t1802 = t15.0 * t1791 + t549 * t15.1 * t26.0 * t33.0 * t1770;
+        let t1803 = t15.1 * t1798 - t549 * t15.0 * t26.0 * t33.0 * t1770;
+        let t1804 = t15.0 * t1798 + t140 * t15.1 * t26.0 * t33.0 * t1770;
+        let t1805 = t12.0 * (t15.1 * t1790 + t15.0 * t1793 + t13 * t1802)
+            - t12.1 * t1794;
+        let t1806 = t12.1 * t1801 + t12.0 * t1792;
+        let t1807 = t12.1 * t1803 + t12.0 * t1799;
+        let t1808 = (t12.0 * (t15.1 * t1797 + t15.0 * t1800 - t13 * t1804)
+            - t12.1 * (t1780 + t1795 + t1796));
+        let t1809 = t425 * t910;
+        let t1810 = nu[0] * t436;
+        let t1811 = t1606;
+        let t1812 = t1603 + t1604 - t1811;
+        let t1813 = t1604 - ((t1603 - t1811));
+        let t1814 = t124 * t1590 - t125 * t1591 - ((t173 * t1591 - t438 * t1590));
+        let t1815 = t140 * t42.0 * t1813;
+        let t1816 = t125 * t42.1 * t1589;
+        let t1817 = t140 * t42.1 * t1813 + t173 * t42.0 * t1589;
+        let t1818 = t1815 - t1816;
+        let t1819 = t33.0 * t1817;
+        let t1820 = t549 * t33.1 * t1814;
+        let t1821 = t33.1 * t1817 + t140 * t33.0 * t1814;
+        let t1822 = t140 * t26.0 * t33.1 * t42.1 * t1812 - t549 * t26.1 * t42.0 * t1812;
+        let t1823 = t140 * t26.1 * t33.1 * t42.1 * t1812 + t140 * t26.0 * t42.0 * t1812;
+        let t1824 = t26.0 * t1821 - t26.1 * t1818;
+        let t1825 = t26.1 * t1821 + t26.0 * t1818;
+        let t1826 = t1819 - t1820;
+        let t1827 = t20.1 * t1823 - t549 * t20.0 * t33.0 * t42.1 * t1812;
+        let t1828 = t20.0 * t1823 + t140 * t20.1 * t33.0 * t42.1 * t1812;
+        let t1829 = t20.0 * t1825;
+        let t1830 = t20.1 * t1826;
+        let t1831 = t20.1 * t1825 - t20.0 * t1826;
+        let t1832 = t12.0 * (t15.1 * t1827 - t15.0 * t1822) - t12.1 * t1828;
+        let t1833 = (t12.0 * (t15.1 * t1831 - t15.0 * t1824) - t12.1 * (t1829 + t1830));
+        let t1834 = t487 * t910;
+        let t1835 = nu[0] * t500;
+        let t1836 = nu[1] * t11.1 * t322;
+        let t1837 = nu[1] * t334;
+        let t1838 = nu[1] * t358;
+        let t1839 = nu[1] * t394;
+        (
+            t1748,
+            t1749,
+            t1750,
+            t1751,
+            t1752,
+            t1753,
+            t1754,
+            t1755,
+            t1756,
+            t1757,
+            t1758,
+            t1759,
+            t1760,
+            t1761,
+            t1762,
+            t1763,
+            t1764,
+            t1765,
+            t1766,
+            t1767,
+            t1768,
+            t1769,
+            t1770,
+            t1771,
+            t1772,
+            t1773,
+            t1774,
+            t1775,
+            t1776,
+            t1777,
+            t1778,
+            t1779,
+            t1780,
+            t1781,
+            t1782,
+            t1783,
+            t1784,
+            t1785,
+            t1786,
+            t1787,
+            t1788,
+            t1789,
+            t1790,
+            t1791,
+            t1792,
+            t1793,
+            t1794,
+            t1795,
+            t1796,
+            t1797,
+            t1798,
+            t1799,
+            t1800,
+            t1801,
+            t1802,
+            t1803,
+            t1804,
+            t1805,
+            t1806,
+            t1807,
+            t1808,
+            t1809,
+            t1810,
+            t1811,
+            t1812,
+            t1813,
+            t1814,
+            t1815,
+            t1816,
+            t1817,
+            t1818,
+            t1819,
+            t1820,
+            t1821,
+            t1822,
+            t1823,
+            t1824,
+            t1825,
+            t1826,
+            t1827,
+            t1828,
+            t1829,
+            t1830,
+            t1831,
+            t1832,
+            t1833,
+            t1834,
+            t1835,
+            t1836,
+            t1837,
+            t1838,
+            t1839,
+        )
+    };
+    let (
+        t1840,
+        t1841,
+        t1842,
+        t1843,
+        t1844,
+        t1845,
+        t1846,
+        t1847,
+        t1848,
+        t1849,
+        t1850,
+        t1851,
+        t1852,
+        t1853,
+        t1854,
+        t1855,
+        t1856,
+        t1857,
+        t1858,
+        t1859,
+        t1860,
+        t1861,
+        t1862,
+        t1863,
+        t1864,
+        t1865,
+        t1866,
+        t1867,
+        t1868,
+        t1869,
+        t1870,
+        t1871,
+        t1872,
+        t1873,
+        t1874,
+        t1875,
+        t1876,
+        t1877,
+        t1878,
+        t1879,
+        t1880,
+        t1881,
+        t1882,
+        t1883,
+        t1884,
+        t1885,
+        t1886,
+        t1887,
+        t1888,
+        t1889,
+        t1890,
+        t1891,
+        t1892,
+        t1893,
+        t1894,
+        t1895,
+        t1896,
+        t1897,
+        t1898,
+        t1899,
+        t1900,
+        t1901,
+        t1902,
+        t1903,
+        t1904,
+        t1905,
+        t1906,
+        t1907,
+        t1908,
+        t1909,
+        t1910,
+        t1911,
+        t1912,
+        t1913,
+        t1914,
+        t1915,
+        t1916,
+        t1917,
+        t1918,
+        t1919,
+        t1920,
+        t1921,
+        t1922,
+        t1923,
+        t1924,
+        t1925,
+        t1926,
+        t1927,
+        t1928,
+        t1929,
+        t1930,
+        t1931,
+    ) = {
+        let t1840 = nu[1] * t436;
+        let t1841 = nu[1] * t500;
+        let t1842 = t11.0 * t322 * a[0];
+        let t1843 = a[0] * t1564;
+        let t1844 = a[0] * t1567;
+        let t1845 = a[0] * t1570;
+        let t1846 = a[0] * t1573;
+        let t1847 = a[0] * t1576;
+        let t1848 = t59 * t61 * t301 - t150 * t12.1 * t12.0 * t304 - t150 * t60 * t301;
+        let t1849 = t1848;
+        let t1850 = t11.0 * t322;
+        let t1851 = t12.0 * t296 + t12.1 * t295;
+        let t1852 = t12.1 * t258 + t12.0 * t15.1 * t340;
+        let t1853 = t12.0 * t382 - t12.1 * t20.0 * t364;
+        let t1854 = t12.1 * t416 - t12.0 * t424;
+        let t1855 = t12.1 * t476 - t12.0 * t486;
+        let t1856 = t509 * t12.1 * t15.1 * t20.1 + t509 * t12.0 * t20.0;
+        let t1857 = t509 * t12.0 * t20.1 - t508 * t12.1 * t15.1 * t20.0;
+        let t1858 = t26.1 * t1856 - t508 * t12.1 * t15.0 * t26.0;
+        let t1859 = t508 * t12.1 * t15.0 * t26.1 + t26.0 * t1856;
+        let t1860 = t33.1 * t1858 + t33.0 * t1857;
+        let t1861 = t1577 - t1849;
+        let t1862 = t305 + t10 * t11.0 * t1851;
+        let t1863 = t57 * t11.0 * t12.0 * t327;
+        let t1864 = t1863 - t330;
+        let t1865 = t10 * t11.0 * t1852;
+        let t1866 = t1865 - t352;
+        let t1867 = t10 * t11.0 * t1853;
+        let t1868 = t1867 - t388;
+        let t1869 = t10 * t11.0 * t1854;
+        let t1870 = t1869 - t430;
+        let t1871 = t10 * t11.0 * t1855;
+        let t1872 = t1871 - t493;
+        let t1873 = t180 * t11.1 * t322 - t1849;
+        let t1874 = t12.1 * t15.1 * t20.1 * t561 + t12.0 * t20.0 * t561;
+        let t1875 = t12.1 * t15.1 * t20.0 * t561 - t12.0 * t20.1 * t561;
+        let t1876 = t12.1 * t15.0 * t26.0 * t561 - t26.1 * t1874;
+        let t1877 = t12.1 * t15.0 * t26.1 * t561 + t26.0 * t1874;
+        let t1878 = t33.1 * t1876 + t33.0 * t1875;
+        let t1879 = t33.1 * t1875 - t33.0 * t1876;
+        let t1880 = t42.1 * t1878 - t42.0 * t1877;
+        let t1881 = t42.1 * t1877 + t42.0 * t1878;
+        let t1882 = t517 * t12.1 * t561;
+        let t1883 = t85 * t12.0 * t561;
+        let t1884 = t83 * t12.0 * t561;
+        let t1885 = (t81 * t12.0 * t561 + t82 * t12.1 * t561);
+        let t1886 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t1887 = t1886 * t12.1 * t15.1 * t561;
+        let t1888 = t94 * t12.1 * t15.0 * t561;
+        let t1889 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t1890 = t1889 * t12.0 * t561;
+        let t1891 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t1892 = (t524 * t12.1 * t15.0 * t561 - t523 * t12.0 * t561);
+        let t1893 = t100 * t1874;
+        let t1894 = t103 * t1875;
+        let t1895 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t1896 = t1895 * t12.1 * t15.0 * t561;
+        let t1897 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t1898 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t1899 = (t527 * t12.1 * t15.0 * t561 + t528 * t1875);
+        let t1900 = t109 * t1876;
+        let t1901 = t112 * t1877;
+        let t1902 = t113 * t1875;
+        let t1903 = (t107 * t1875 + t531 * t1877);
+        let t1904 = (t106 * t1877 + t533 * t1876);
+        let t1905 = t118 * t1878;
+        let t1906 = t121 * t1879;
+        let t1907 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t1908 = t1907 * t1877;
+        let t1909 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t1910 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t1911 = (t534 * t1877 + t535 * t1879);
+        let t1912 = t547 * t1879;
+        let t1913 = t179 * t1881;
+        let t1914 = t124 * t1879;
+        let t1915 = (t173 * t1879 + t1913);
+        let t1916 = nu[1] * t11.1 * t322;
+        let t1917 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t1918 = nalgebra::convert::<f64, T>(8.0_f64);
+        let t1919 = t59 * nu[4] * t61 * t304 - t150 * nu[4] * t60 * t304
+            - t150 * t12.1 * t12.0 * t766 + t59 * t61 * t764 - t150 * t60 * t764
+            + t1918 * nu[4] * t12.1 * t12.0 * t301;
+        let t1920 = t1919;
+        let t1921 = (nu[3] * t11.1 * t322 + t11.0 * t1501);
+        let t1922 = t322 * t561;
+        let t1923 = t12.0 * t298 * t561;
+        let t1924 = t12.1 * t299 * t561;
+        let t1925 = t12.0 * t296 * t561 + (t12.1 * t295 * t561 + t12.0 * t296 * t561)
+            + t12.1 * t295 * t561;
+        let t1926 = t12.1 * t15.0 * t269 * t561;
+        let t1927 = t12.1 * t15.1 * t272 * t561;
+        let t1928 = t12.1 * t15.0 * t272 * t561;
+        let t1929 = t12.1 * t15.1 * t270 * t561;
+        let t1930 = t12.1 * t15.1 * t268 * t561;
+        let t1931 = t12.1 * t15.0 * t268 * t561;
+        (
+            t1840,
+            t1841,
+            t1842,
+            t1843,
+            t1844,
+            t1845,
+            t1846,
+            t1847,
+            t1848,
+            t1849,
+            t1850,
+            t1851,
+            t1852,
+            t1853,
+            t1854,
+            t1855,
+            t1856,
+            t1857,
+            t1858,
+            t1859,
+            t1860,
+            t1861,
+            t1862,
+            t1863,
+            t1864,
+            t1865,
+            t1866,
+            t1867,
+            t1868,
+            t1869,
+            t1870,
+            t1871,
+            t1872,
+            t1873,
+            t1874,
+            t1875,
+            t1876,
+            t1877,
+            t1878,
+            t1879,
+            t1880,
+            t1881,
+            t1882,
+            t1883,
+            t1884,
+            t1885,
+            t1886,
+            t1887,
+            t1888,
+            t1889,
+            t1890,
+            t1891,
+            t1892,
+            t1893,
+            t1894,
+            t1895,
+            t1896,
+            t1897,
+            t1898,
+            t1899,
+            t1900,
+            t1901,
+            t1902,
+            t1903,
+            t1904,
+            t1905,
+            t1906,
+            t1907,
+            t1908,
+            t1909,
+            t1910,
+            t1911,
+            t1912,
+            t1913,
+            t1914,
+            t1915,
+            t1916,
+            t1917,
+            t1918,
+            t1919,
+            t1920,
+            t1921,
+            t1922,
+            t1923,
+            t1924,
+            t1925,
+            t1926,
+            t1927,
+            t1928,
+            t1929,
+            t1930,
+            t1931,
+        )
+    };
+    let (
+        t1932,
+        t1933,
+        t1934,
+        t1935,
+        t1936,
+        t1937,
+        t1938,
+        t1939,
+        t1940,
+        t1941,
+        t1942,
+        t1943,
+        t1944,
+        t1945,
+        t1946,
+        t1947,
+        t1948,
+        t1949,
+        t1950,
+        t1951,
+        t1952,
+        t1953,
+        t1954,
+        t1955,
+        t1956,
+        t1957,
+        t1958,
+        t1959,
+        t1960,
+        t1961,
+        t1962,
+        t1963,
+        t1964,
+        t1965,
+        t1966,
+        t1967,
+        t1968,
+        t1969,
+        t1970,
+        t1971,
+        t1972,
+        t1973,
+        t1974,
+        t1975,
+        t1976,
+        t1977,
+        t1978,
+        t1979,
+        t1980,
+        t1981,
+        t1982,
+        t1983,
+        t1984,
+        t1985,
+        t1986,
+        t1987,
+        t1988,
+        t1989,
+        t1990,
+        t1991,
+        t1992,
+        t1993,
+        t1994,
+        t1995,
+        t1996,
+        t1997,
+        t1998,
+        t1999,
+        t2000,
+        t2001,
+        t2002,
+        t2003,
+        t2004,
+        t2005,
+        t2006,
+        t2007,
+        t2008,
+        t2009,
+        t2010,
+        t2011,
+        t2012,
+        t2013,
+        t2014,
+        t2015,
+        t2016,
+        t2017,
+        t2018,
+        t2019,
+        t2020,
+        t2021,
+        t2022,
+        t2023,
+    ) = {
+        let t1932 = t12.1 * t15.0 * t271 * t561;
+        let t1933 = t12.0 * t274 * t561;
+        let t1934 = t12.0 * t273 * t561;
+        let t1935 = t12.1 * t15.1 * t271 * t561;
+        let t1936 = t12.0 * t266 * t561;
+        let t1937 = t12.0 * t267 * t561;
+        let t1938 = t12.1 * t15.0 * t267 * t561 - t12.1 * t15.1 * t266 * t561
+            - ((t12.1 * t15.1 * t266 * t561 - t12.1 * t15.0 * t267 * t561));
+        let t1939 = t241 * t1875;
+        let t1940 = t244 * t1874;
+        let t1941 = t244 * t1875;
+        let t1942 = t242 * t1874;
+        let t1943 = t240 * t1874;
+        let t1944 = t240 * t1875;
+        let t1945 = t243 * t1875;
+        let t1946 = t12.1 * t15.0 * t246 * t561;
+        let t1947 = t12.1 * t15.0 * t245 * t561;
+        let t1948 = t243 * t1874;
+        let t1949 = t12.1 * t15.0 * t238 * t561;
+        let t1950 = t12.1 * t15.0 * t239 * t561;
+        let t1951 = t239 * t1875 - t238 * t1874 - ((t238 * t1874 - t239 * t1875));
+        let t1952 = t212 * t1877;
+        let t1953 = t215 * t1876;
+        let t1954 = t215 * t1877;
+        let t1955 = t213 * t1876;
+        let t1956 = t211 * t1876;
+        let t1957 = t211 * t1877;
+        let t1958 = t214 * t1877;
+        let t1959 = t217 * t1875;
+        let t1960 = t216 * t1875;
+        let t1961 = t214 * t1876;
+        let t1962 = t209 * t1875;
+        let t1963 = t210 * t1875;
+        let t1964 = t209 * t1876 + t210 * t1877 + (t209 * t1876 + t210 * t1877);
+        let t1965 = t188 * t1879;
+        let t1966 = t191 * t1878;
+        let t1967 = t191 * t1879;
+        let t1968 = t189 * t1878;
+        let t1969 = t187 * t1878;
+        let t1970 = t187 * t1879;
+        let t1971 = t190 * t1879;
+        let t1972 = t193 * t1877;
+        let t1973 = t192 * t1877;
+        let t1974 = t190 * t1878;
+        let t1975 = t185 * t1877;
+        let t1976 = t186 * t1877;
+        let t1977 = t185 * t1878 - t186 * t1879 - ((t205 * t1879 - t185 * t1878));
+        let t1978 = t556 * t1880;
+        let t1979 = t179 * t1880;
+        let t1980 = t132 * t1879;
+        let t1981 = t125 * t1879;
+        let t1982 = t158 * t1881;
+        let t1983 = nalgebra::convert::<f64, T>(0.0031477090000000007_f64);
+        let t1984 = t1982 - t872 * t1880 + t1983 * t1879;
+        let t1985 = t1913 - t1915 - t1981;
+        let t1986 = t1981 + (t1913 - t1915);
+        let t1987 = t125 * t1881 + (t438 * t1880 + t173 * t1881) + t124 * t1880;
+        let t1988 = nu[2] * t12.0 - t12.1 * t908;
+        let t1989 = t14 * t12.1 * t15.1 * t561;
+        let t1990 = t14 * t12.1 * t15.0 * t561 - t15.1 * t913;
+        let t1991 = t15.0 * t913;
+        let t1992 = t1989 + t1991;
+        let t1993 = t1989 - t19 * t12.0 * t561 + t1991;
+        let t1994 = t19 * t12.1 * t15.0 * t561 + t1988;
+        let t1995 = t20.1 * t1990;
+        let t1996 = t20.0 * t1994;
+        let t1997 = t20.1 * t1994;
+        let t1998 = t1995 - t1996;
+        let t1999 = t20.0 * t1990;
+        let t2000 = t1997 + t1999;
+        let t2001 = t25 * t12.1 * t15.0 * t561 + t1995 - t1996;
+        let t2002 = t18 * t12.1 * t15.0 * t561 - t1997 - t1999;
+        let t2003 = t18 * t1875 - t25 * t1874 - t1993;
+        let t2004 = t26.1 * t2001 - t26.0 * t2003;
+        let t2005 = t26.1 * t2003 + t26.0 * t2001;
+        let t2006 = t33.1 * t2002;
+        let t2007 = t33.1 * t2004 + t33.0 * t2002;
+        let t2008 = t33.0 * t2004;
+        let t2009 = t2006 - t2008;
+        let t2010 = t2006 - t57 * t1877 - t2008;
+        let t2011 = t2005 - t57 * t1879;
+        let t2012 = t42.1 * t2007 + t42.0 * t2011;
+        let t2013 = t42.1 * t2011 - t42.0 * t2007;
+        let t2014 = t520 * t1988;
+        let t2015 = t523 * t1988;
+        let t2016 = t524 * t1992;
+        let t2017 = t527 * t1993;
+        let t2018 = t528 * t2000;
+        let t2019 = t107 * t2002;
+        let t2020 = t531 * t2005;
+        let t2021 = t4 * t2002;
+        let t2022 = t534 * t2005;
+        let t2023 = t535 * t2009;
+        (
+            t1932,
+            t1933,
+            t1934,
+            t1935,
+            t1936,
+            t1937,
+            t1938,
+            t1939,
+            t1940,
+            t1941,
+            t1942,
+            t1943,
+            t1944,
+            t1945,
+            t1946,
+            t1947,
+            t1948,
+            t1949,
+            t1950,
+            t1951,
+            t1952,
+            t1953,
+            t1954,
+            t1955,
+            t1956,
+            t1957,
+            t1958,
+            t1959,
+            t1960,
+            t1961,
+            t1962,
+            t1963,
+            t1964,
+            t1965,
+            t1966,
+            t1967,
+            t1968,
+            t1969,
+            t1970,
+            t1971,
+            t1972,
+            t1973,
+            t1974,
+            t1975,
+            t1976,
+            t1977,
+            t1978,
+            t1979,
+            t1980,
+            t1981,
+            t1982,
+            t1983,
+            t1984,
+            t1985,
+            t1986,
+            t1987,
+            t1988,
+            t1989,
+            t1990,
+            t1991,
+            t1992,
+            t1993,
+            t1994,
+            t1995,
+            t1996,
+            t1997,
+            t1998,
+            t1999,
+            t2000,
+            t2001,
+            t2002,
+            t2003,
+            t2004,
+            t2005,
+            t2006,
+            t2007,
+            t2008,
+            t2009,
+            t2010,
+            t2011,
+            t2012,
+            t2013,
+            t2014,
+            t2015,
+            t2016,
+            t2017,
+            t2018,
+            t2019,
+            t2020,
+            t2021,
+            t2022,
+            t2023,
+        )
+    };
+    let (
+        t2024,
+        t2025,
+        t2026,
+        t2027,
+        t2028,
+        t2029,
+        t2030,
+        t2031,
+        t2032,
+        t2033,
+        t2034,
+        t2035,
+        t2036,
+        t2037,
+        t2038,
+        t2039,
+        t2040,
+        t2041,
+        t2042,
+        t2043,
+        t2044,
+        t2045,
+        t2046,
+        t2047,
+        t2048,
+        t2049,
+        t2050,
+        t2051,
+        t2052,
+        t2053,
+        t2054,
+        t2055,
+        t2056,
+        t2057,
+        t2058,
+        t2059,
+        t2060,
+        t2061,
+        t2062,
+        t2063,
+        t2064,
+        t2065,
+        t2066,
+        t2067,
+        t2068,
+        t2069,
+        t2070,
+        t2071,
+        t2072,
+        t2073,
+        t2074,
+        t2075,
+        t2076,
+        t2077,
+        t2078,
+        t2079,
+        t2080,
+        t2081,
+        t2082,
+        t2083,
+        t2084,
+        t2085,
+        t2086,
+        t2087,
+        t2088,
+        t2089,
+        t2090,
+        t2091,
+        t2092,
+        t2093,
+        t2094,
+        t2095,
+        t2096,
+        t2097,
+        t2098,
+        t2099,
+        t2100,
+        t2101,
+        t2102,
+        t2103,
+        t2104,
+        t2105,
+        t2106,
+        t2107,
+        t2108,
+        t2109,
+        t2110,
+        t2111,
+        t2112,
+        t2113,
+        t2114,
+        t2115,
+    ) = {
+        let t2024 = t173 * t2010;
+        let t2025 = t126 * t2012;
+        let t2026 = t124 * t2010;
+        let t2027 = t127 * t1880 + t130 * t1881 + t1912 + t2024 - t179 * t2013;
+        let t2028 = t166 * t1879 - t130 * t1880 - t128 * t1881 + t2025 + t2026;
+        let t2029 = t6 * t2012 - t1915;
+        let t2030 = t6 * t2013;
+        let t2031 = t2030 - ((t126 * t1880 + t1914));
+        let t2032 = (t173 * t1880 - t124 * t1881) + t538 * t2010;
+        let t2033 = t42.1 * t2027;
+        let t2034 = t42.0 * t2028;
+        let t2035 = t42.1 * t2029;
+        let t2036 = t42.0 * t2029;
+        let t2037 = t42.1 * t2031;
+        let t2038 = t42.0 * t2031;
+        let t2039 = t1905 + t1906 + t1908 - t2022 + t2023 + t2033 - t2034;
+        let t2040 = t121 * t1878 + t119 * t1879 + t1909 * t1877 - t117 * t2007
+            - t115 * t2005
+            - ((t132 * t1881 - t131 * t1880 - t442 * t1879 + t124 * t2013
+                + t173 * t2012)) - t57 * (t2036 + t2037);
+        let t2041 = t5 * t2007 - t1911 + t2035 - t2038;
+        let t2042 = t5 * t2009 - ((t115 * t1877 - t117 * t1878)) + t2032;
+        let t2043 = t33.1 * t2039;
+        let t2044 = t33.0 * t2040;
+        let t2045 = t33.1 * t2041;
+        let t2046 = t33.0 * t2041;
+        let t2047 = t33.1 * t2042;
+        let t2048 = t33.0 * t2042;
+        let t2049 = t1900 - t1901 - t1902 + t2019 - t2020 + t2043 - t2044;
+        let t2050 = t110 * t1877 - t112 * t1876 + t114 * t1875 - t108 * t2004
+            + t532 * t2002
+            - ((t115 * t2009 - t122 * t1878 - t123 * t1879 - t1910 * t1877 + t534 * t2007
+                + t42.0 * t2027 + t42.1 * t2028 + t57 * t2032));
+        let t2051 = t4 * t2004 - t1903 + t2045 - t2048;
+        let t2052 = (t532 * t1875 - t108 * t1876) + t4 * t2005
+            + (t537 * t2005 - ((t115 * t1879 + t534 * t1878)) + t2036 + t2037);
+        let t2053 = t26.1 * t2049;
+        let t2054 = t26.0 * t2050;
+        let t2055 = t26.1 * t2051;
+        let t2056 = t26.0 * t2052;
+        let t2057 = t26.0 * t2051 - t26.1 * t2052;
+        let t2058 = t234 * t2057;
+        let t2059 = t1894 - t1893 - t1896 - t2017 + t2018 + t2053 - t2054 - t2058;
+        let t2060 = nalgebra::convert::<f64, T>(0.04348643025_f64);
+        let t2061 = t1897 * t12.1 * t15.0 * t561 - t103 * t1874 - t113 * t1876
+            + t114 * t1877 + t99 * t1998 - t97 * t1993 + t106 * t2005 - t533 * t2004
+            + t33.0 * t2039 + t33.1 * t2040 - t19 * t2057 + t2060 * t1875;
+        let t2062 = t1899 + t3 * t1998 + t2055 + t2056;
+        let t2063 = (t99 * t1874 + t97 * t12.1 * t15.0 * t561) + t1904 - t3 * t2000
+            + t2021 + t2046 + t2047;
+        let t2064 = (t527 * t1874 - t97 * t1875) + t530 * t1993 + t2057;
+        let t2065 = t20.1 * t2059;
+        let t2066 = t20.0 * t2061;
+        let t2067 = t20.1 * t2062;
+        let t2068 = t20.0 * t2062;
+        let t2069 = t20.1 * t2063;
+        let t2070 = t20.0 * t2063;
+        let t2071 = t1891 * t12.1 * t15.1 * t561 + t92 * t12.1 * t15.0 * t561
+            + nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * t12.0 * t561
+            - t90 * t1990 + t88 * t1988
+            - ((t97 * t2000 - t104 * t1874 - t105 * t1875 - t1898 * t12.1 * t15.0 * t561
+                - t527 * t1998 - ((t26.0 * t2049 + t26.1 * t2050))
+                - t19 * (t1904 + t2021 + t2046 + t2047) - t234 * (t2055 + t2056)))
+            - t19 * (t2068 + t2069);
+        let t2072 = t2 * t1990 - t1892 + t2067 - t2070;
+        let t2073 = t2 * t1992 - ((t524 * t12.1 * t15.1 * t561 + t88 * t12.0 * t561))
+            + t2064;
+        let t2074 = t15.1 * (t1890 - t1887 - t1888 - t2015 + t2016 + t2065 - t2066);
+        let t2075 = t15.0 * t2071;
+        let t2076 = t15.1 * t2072;
+        let t2077 = t15.0 * t2072;
+        let t2078 = t15.1 * t2073;
+        let t2079 = t15.0 * t2073;
+        let t2080 = t13 * (t2077 + t2078);
+        let t2081 = t586 + t1 * t1988
+            - ((t2068 - ((t88 * t12.1 * t15.0 * t561 + t89 * t12.1 * t15.1 * t561))
+                - t526 * t1988 + t2069));
+        let t2082 = t12.0 * t1035;
+        let t2083 = t12.1 * (t1884 - t949 + t2076 - t2079);
+        let t2084 = t12.1 * t1036;
+        let t2085 = t12.0 * t2081;
+        let t2086 = t2083 - t2082 + t2084 - t2085;
+        let t2087 = t1885 + t2077 + t2078;
+        let t2088 = t11.0 * t2086;
+        let t2089 = t11.1 * t2087;
+        let t2090 = t1922 + t2087;
+        let t2091 = t1885 - t1922 + t2077 + t2078;
+        let t2092 = t1498 - t1497 - t1499 - t1500 - t2082 + t2083 + t2084 - t2085;
+        let t2093 = t1498 - t1497 - t1499 - t1500 - t2086;
+        let t2094 = t297 * t1988;
+        let t2095 = (t584 + t84 * t12.0 * t561 - t83 * t913
+            - ((t1889 * t12.1 * t15.1 * t561 - t96 * t12.1 * t15.0 * t561
+                - nalgebra::convert::<f64, T>(0.01822678872_f64) * t12.0 * t561
+                + t88 * t1992 - t523 * t1990 + t20.0 * t2059 + t20.1 * t2061
+                + t19 * t2064)));
+        let t2096 = t791 + t294 * t1988 - t2081;
+        let t2097 = t1884 - t12.0 * t297 * t561 + t2076 - t2079 + t551 * t913;
+        let t2098 = t140 * t12.1 * t1063
+            + t140 * t12.0 * (t789 + t796 - t1057 + t1923 - t2095) - t549 * t12.0 * t1065
+            + t140 * t12.1
+                * (t786 + t794 - t1882 - t1883 + t1924 - t2014 + t2074 - t2075 - t2080
+                    + t2094);
+        let t2099 = t140 * t12.1 * t2096 - t549 * t12.0 * t1067 - t549 * t12.1 * t1070
+            - t549 * t12.0 * t2097;
+        let t2100 = t140 * t12.0 * t2097 - t549 * t12.0 * t1068 - t549 * t12.1 * t2096
+            - t549 * t12.1 * t1071;
+        let t2101 = (t140 * t12.1 * t1064
+            + t140 * t12.0 * (t796 - ((t789 - t1057 + t1923 - t2095)))
+            - t549 * t12.0 * t1066
+            + t140 * t12.1
+                * (t794
+                    - ((t786 - t1882 - t1883 + t1924 - t2014 + t2074 - t2075 - t2080
+                        + t2094))));
+        let t2102 = t268 * t1990;
+        let t2103 = t268 * t1992;
+        let t2104 = t265 * t1992;
+        let t2105 = t266 * t1988;
+        let t2106 = t267 * t1988;
+        let t2107 = t2071;
+        let t2108 = t2073;
+        let t2109 = t1926 + t1927 + t1932 - t1933 + t2102 + t2105 - t2107;
+        let t2110 = t1932 - t1933 + t2105 - ((t1926 + t1927 + t2102 - t2107));
+        let t2111 = t1890 - t1887 - t1888 + t1928 + t1929 - t1934 + t1935 - t2015 + t2016
+            + t2065 - t2066 + t2103 + t2106;
+        let t2112 = t1935 - t1934 + t2106
+            - ((t1890 - t1887 - t1888 + t1928 + t1929 - t2015 + t2016 + t2065 - t2066
+                + t2103));
+        let t2113 = t1930 + t1936 + t2104 - t2108;
+        let t2114 = t1936 - ((t1930 + t2104 - t2108));
+        let t2115 = t552 * t1990;
+        (
+            t2024,
+            t2025,
+            t2026,
+            t2027,
+            t2028,
+            t2029,
+            t2030,
+            t2031,
+            t2032,
+            t2033,
+            t2034,
+            t2035,
+            t2036,
+            t2037,
+            t2038,
+            t2039,
+            t2040,
+            t2041,
+            t2042,
+            t2043,
+            t2044,
+            t2045,
+            t2046,
+            t2047,
+            t2048,
+            t2049,
+            t2050,
+            t2051,
+            t2052,
+            t2053,
+            t2054,
+            t2055,
+            t2056,
+            t2057,
+            t2058,
+            t2059,
+            t2060,
+            t2061,
+            t2062,
+            t2063,
+            t2064,
+            t2065,
+            t2066,
+            t2067,
+            t2068,
+            t2069,
+            t2070,
+            t2071,
+            t2072,
+            t2073,
+            t2074,
+            t2075,
+            t2076,
+            t2077,
+            t2078,
+            t2079,
+            t2080,
+            t2081,
+            t2082,
+            t2083,
+            t2084,
+            t2085,
+            t2086,
+            t2087,
+            t2088,
+            t2089,
+            t2090,
+            t2091,
+            t2092,
+            t2093,
+            t2094,
+            t2095,
+            t2096,
+            t2097,
+            t2098,
+            t2099,
+            t2100,
+            t2101,
+            t2102,
+            t2103,
+            t2104,
+            t2105,
+            t2106,
+            t2107,
+            t2108,
+            t2109,
+            t2110,
+            t2111,
+            t2112,
+            t2113,
+            t2114,
+            t2115,
+        )
+    };
+    let (
+        t2116,
+        t2117,
+        t2118,
+        t2119,
+        t2120,
+        t2121,
+        t2122,
+        t2123,
+        t2124,
+        t2125,
+        t2126,
+        t2127,
+        t2128,
+        t2129,
+        t2130,
+        t2131,
+        t2132,
+        t2133,
+        t2134,
+        t2135,
+        t2136,
+        t2137,
+        t2138,
+        t2139,
+        t2140,
+        t2141,
+        t2142,
+        t2143,
+        t2144,
+        t2145,
+        t2146,
+        t2147,
+        t2148,
+        t2149,
+        t2150,
+        t2151,
+        t2152,
+        t2153,
+        t2154,
+        t2155,
+        t2156,
+        t2157,
+        t2158,
+        t2159,
+        t2160,
+        t2161,
+        t2162,
+        t2163,
+        t2164,
+        t2165,
+        t2166,
+        t2167,
+        t2168,
+        t2169,
+        t2170,
+        t2171,
+        t2172,
+        t2173,
+        t2174,
+        t2175,
+        t2176,
+        t2177,
+        t2178,
+        t2179,
+        t2180,
+        t2181,
+        t2182,
+        t2183,
+        t2184,
+        t2185,
+        t2186,
+        t2187,
+        t2188,
+        t2189,
+        t2190,
+        t2191,
+        t2192,
+        t2193,
+        t2194,
+        t2195,
+        t2196,
+        t2197,
+        t2198,
+        t2199,
+        t2200,
+        t2201,
+        t2202,
+        t2203,
+        t2204,
+        t2205,
+        t2206,
+        t2207,
+    ) = {
+        let t2116 = t1937 - t1892 - t1931 + t2067 - t2070 - t2115;
+        let t2117 = t1937 - ((t2067 - t1892 - t1931 - t2070 - t2115));
+        let t2118 = t140 * t15.1 * t2113 - t549 * t15.0 * t2116;
+        let t2119 = t140 * t15.0 * t2113 + t140 * t15.1 * t2116;
+        let t2120 = t140 * t15.1 * t2114 - t549 * t15.0 * t2117;
+        let t2121 = t140 * t15.0 * t2114 + t140 * t15.1 * t2117;
+        let t2122 = t140 * t12.0 * t737 + t12.1 * t1104
+            + t12.0 * (t140 * t15.1 * t2109 - t549 * t15.0 * t2111 - t13 * t2119);
+        let t2123 = t140 * t12.1 * t813 + t140 * t12.0 * t1938 - t12.0 * t1102
+            + t12.1 * t2118;
+        let t2124 = (t12.1 * t1111
+            + t12.0 * (t140 * t15.1 * t2110 - t549 * t15.0 * t2112 - t13 * t2121)
+            + t140 * t12.0 * t1092
+            - t549 * t12.1
+                * (t12.1 * t15.1 * t274 * t561 - t12.1 * t15.0 * t273 * t561
+                    + t266 * t1990 + t267 * t1992
+                    - ((t12.1 * t15.0 * t273 * t561 - t12.1 * t15.1 * t274 * t561
+                        - t266 * t1990 - t267 * t1992))));
+        let t2125 = nu[0] * t11.0 * t12.0 * t327;
+        let t2126 = t240 * t1998;
+        let t2127 = t240 * t2000;
+        let t2128 = t237 * t2000;
+        let t2129 = t238 * t1993;
+        let t2130 = t239 * t1993;
+        let t2131 = t2061;
+        let t2132 = t2063;
+        let t2133 = t1939 + t1940 + t1945 + t1946 + t2126 + t2129 - t2131;
+        let t2134 = t1945 + t1946 + t2129 - ((t1939 + t1940 + t2126 - t2131));
+        let t2135 = t1894 - t1893 - t1896 + t1941 + t1942 - t1947 + t1948 - t2017 + t2018
+            + t2053 - t2054 - t2058 - t2127 + t2130;
+        let t2136 = t1948 - t1947 + t2130
+            - ((t1894 - t1893 - t1896 + t1941 + t1942 - t2017 + t2018 + t2053 - t2054
+                - t2058 - t2127));
+        let t2137 = t1943 + t1949 - t2128 - t2132;
+        let t2138 = t1949 - ((t1943 - t2128 - t2132));
+        let t2139 = t554 * t1998;
+        let t2140 = t1899 - t1944 + t1950 + t2055 + t2056 - t2139;
+        let t2141 = t1950 - ((t1899 - t1944 + t2055 + t2056 - t2139));
+        let t2142 = t140 * t20.1 * t2133 - t549 * t20.0 * t2135;
+        let t2143 = t140 * t20.1 * t2137 - t549 * t20.0 * t2140;
+        let t2144 = t140 * t20.0 * t2137 + t140 * t20.1 * t2140;
+        let t2145 = t140 * t20.0 * t2133 - t553 * t1951 + t140 * t20.1 * t2135;
+        let t2146 = t140 * t20.0 * t2134;
+        let t2147 = t140 * t20.1 * t2136;
+        let t2148 = t140 * t20.1 * t2134 - t549 * t20.0 * t2136;
+        let t2149 = t140 * t20.1 * t2138 - t549 * t20.0 * t2141;
+        let t2150 = t140 * t20.0 * t2138 + t140 * t20.1 * t2141;
+        let t2151 = t549
+            * (t238 * t1998 - t246 * t1874 - t245 * t1875 - t239 * t2000
+                - ((t245 * t1875 + t246 * t1874 - t238 * t1998 + t239 * t2000)))
+            + t19 * t2150;
+        let t2152 = t140 * t15.0 * t1951 + t15.1 * t2143;
+        let t2153 = t15.0 * t2143 - t549 * t15.1 * t1951;
+        let t2154 = t12.1 * t1163
+            + t12.0 * (t15.1 * t2142 + t18 * t15.0 * t2144 - t13 * t2153) + t12.0 * t1146
+            - t12.1 * t2145;
+        let t2155 = t12.1 * t1144 - t12.0 * t1161 + t12.1 * t2152 + t12.0 * t2144;
+        let t2156 = t12.1 * t1156 + t12.0 * t15.1 * t1155 + t12.1 * t15.1 * t2149
+            + t12.0 * t2150;
+        let t2157 = (t12.1 * t1167
+            + t12.0 * (t15.1 * t2148 + t15.0 * t2151 - t13 * t15.0 * t2149)
+            + t12.0 * t1152 - t12.1 * (t2146 + t2147));
+        let t2158 = t910 * t1852;
+        let t2159 = nu[0] * t11.0 * t1852;
+        let t2160 = t211 * t2004;
+        let t2161 = t211 * t2005;
+        let t2162 = t208 * t2005;
+        let t2163 = t209 * t2002;
+        let t2164 = t210 * t2002;
+        let t2165 = t2050;
+        let t2166 = t2052;
+        let t2167 = t1952 + t1953 + t1958 - t1959 + t2160 - t2163 - t2165;
+        let t2168 = t1958 - t1959 - t2163 - ((t1952 + t1953 + t2160 - t2165));
+        let t2169 = t1900 - t1901 - t1902 - t1954 - t1955 + t1960 - t1961 + t2019 - t2020
+            + t2043 - t2044 - t2161 - t2164;
+        let t2170 = t1960 - t1961 - t2164
+            - ((t1900 - t1901 - t1902 - t1954 - t1955 + t2019 - t2020 + t2043 - t2044
+                - t2161));
+        let t2171 = t2166 - t1956 - t1962 - t2162;
+        let t2172 = t1962 + (t2166 - t1956 - t2162);
+        let t2173 = t844 * t2004;
+        let t2174 = t2045 - t1903 - t1957 - t1963 - t2048 - t2173;
+        let t2175 = t1963 + (t2045 - t1903 - t1957 - t2048 - t2173);
+        let t2176 = t140 * t26.1 * t2171 - t549 * t26.0 * t2174;
+        let t2177 = t140 * t26.0 * t2171 + t140 * t26.1 * t2174;
+        let t2178 = t140 * t26.1 * t2167 - t549 * t26.0 * t2169 - t234 * t2177;
+        let t2179 = t553 * t1964 + (t140 * t26.0 * t2167 + t140 * t26.1 * t2169)
+            + t234 * t2176;
+        let t2180 = t549 * t26.0 * t2175 - t140 * t26.1 * t2172;
+        let t2181 = t140 * t26.0 * t2172 + t140 * t26.1 * t2175;
+        let t2182 = (t140 * t26.0 * t2168 + t140 * t26.1 * t2170);
+        let t2183 = t18 * t2181;
+        let t2184 = t234 * t2180;
+        let t2185 = t140 * t26.1 * t2168 - t549 * t26.0 * t2170 + t234 * t2181;
+        let t2186 = t140
+            * (t217 * t1876 - t216 * t1877 + t209 * t2004 - t210 * t2005
+                - ((t216 * t1877 - t217 * t1876 - t209 * t2004 + t210 * t2005)))
+            + t19 * t2181;
+        let t2187 = t20.1 * t2178 + t18 * t20.0 * t2177;
+        let t2188 = t20.1 * t2176 - t549 * t20.0 * t1964;
+        let t2189 = t140 * t20.1 * t1964 + t20.0 * t2176;
+        let t2190 = t2179 - t19 * t2189;
+        let t2191 = t18 * t2177 + t20.0 * t2178 - t19 * t20.1 * t2177;
+        let t2192 = t20.0 * t2185;
+        let t2193 = t20.1 * t2186;
+        let t2194 = t20.1 * t2185 - t20.0 * t2186;
+        let t2195 = (t2182 + t2184) - t19 * t20.0 * t2180;
+        let t2196 = t15.1 * t2188 - t15.0 * t2177;
+        let t2197 = t15.0 * t2188 + t15.1 * t2177;
+        let t2198 = t15.1 * t20.1 * t2180 + t15.0 * t2181;
+        let t2199 = t15.0 * t20.1 * t2180 - t15.1 * t2181;
+        let t2200 = t12.1 * t1241 + t12.0 * (t15.1 * t2187 - t15.0 * t2190 - t13 * t2197)
+            + t12.0 * t1227 - t12.1 * t2191;
+        let t2201 = t12.1 * t1225 - t12.0 * t1239 + t12.1 * t2196 + t12.0 * t2189;
+        let t2202 = t12.1 * t20.0 * t1211 - t12.0 * t1246 + t12.1 * t2198
+            + t12.0 * t20.0 * t2180;
+        let t2203 = (t12.1 * t1248
+            + t12.0 * (t15.1 * t2194 - t15.0 * t2195 - t13 * t2199) + t12.0 * t1234
+            - t12.1 * (t2192 - t2183 + t2193));
+        let t2204 = t910 * t1853;
+        let t2205 = nu[0] * t11.0 * t1853;
+        let t2206 = t187 * t2007;
+        let t2207 = t187 * t2009;
+        (
+            t2116,
+            t2117,
+            t2118,
+            t2119,
+            t2120,
+            t2121,
+            t2122,
+            t2123,
+            t2124,
+            t2125,
+            t2126,
+            t2127,
+            t2128,
+            t2129,
+            t2130,
+            t2131,
+            t2132,
+            t2133,
+            t2134,
+            t2135,
+            t2136,
+            t2137,
+            t2138,
+            t2139,
+            t2140,
+            t2141,
+            t2142,
+            t2143,
+            t2144,
+            t2145,
+            t2146,
+            t2147,
+            t2148,
+            t2149,
+            t2150,
+            t2151,
+            t2152,
+            t2153,
+            t2154,
+            t2155,
+            t2156,
+            t2157,
+            t2158,
+            t2159,
+            t2160,
+            t2161,
+            t2162,
+            t2163,
+            t2164,
+            t2165,
+            t2166,
+            t2167,
+            t2168,
+            t2169,
+            t2170,
+            t2171,
+            t2172,
+            t2173,
+            t2174,
+            t2175,
+            t2176,
+            t2177,
+            t2178,
+            t2179,
+            t2180,
+            t2181,
+            t2182,
+            t2183,
+            t2184,
+            t2185,
+            t2186,
+            t2187,
+            t2188,
+            t2189,
+            t2190,
+            t2191,
+            t2192,
+            t2193,
+            t2194,
+            t2195,
+            t2196,
+            t2197,
+            t2198,
+            t2199,
+            t2200,
+            t2201,
+            t2202,
+            t2203,
+            t2204,
+            t2205,
+            t2206,
+            t2207,
+        )
+    };
+    let (
+        t2208,
+        t2209,
+        t2210,
+        t2211,
+        t2212,
+        t2213,
+        t2214,
+        t2215,
+        t2216,
+        t2217,
+        t2218,
+        t2219,
+        t2220,
+        t2221,
+        t2222,
+        t2223,
+        t2224,
+        t2225,
+        t2226,
+        t2227,
+        t2228,
+        t2229,
+        t2230,
+        t2231,
+        t2232,
+        t2233,
+        t2234,
+        t2235,
+        t2236,
+        t2237,
+        t2238,
+        t2239,
+        t2240,
+        t2241,
+        t2242,
+        t2243,
+        t2244,
+        t2245,
+        t2246,
+        t2247,
+        t2248,
+        t2249,
+        t2250,
+        t2251,
+        t2252,
+        t2253,
+        t2254,
+        t2255,
+        t2256,
+        t2257,
+        t2258,
+        t2259,
+        t2260,
+        t2261,
+        t2262,
+        t2263,
+        t2264,
+        t2265,
+        t2266,
+        t2267,
+        t2268,
+        t2269,
+        t2270,
+        t2271,
+        t2272,
+        t2273,
+        t2274,
+        t2275,
+        t2276,
+        t2277,
+        t2278,
+        t2279,
+        t2280,
+        t2281,
+        t2282,
+        t2283,
+        t2284,
+        t2285,
+        t2286,
+        t2287,
+        t2288,
+        t2289,
+        t2290,
+        t2291,
+        t2292,
+        t2293,
+        t2294,
+        t2295,
+        t2296,
+        t2297,
+        t2298,
+        t2299,
+    ) = {
+        let t2208 = t184 * t2009;
+        let t2209 = t185 * t2005;
+        let t2210 = t2040;
+        let t2211 = t2042;
+        let t2212 = t1965 - t1966 + t1971 + t1972 + t2206 - t2209 - t2210;
+        let t2213 = t1971 + t1972 - t2209 - ((t1965 - t1966 + t2206 - t2210));
+        let t2214 = t1905 + t1906 + t1908 + t1967 - t1968 - t1973 - t1974 + t2023 + t2033
+            - t2034 + t2207 + t179 * t2005;
+        let t2215 = t186 * t2005 - t1973 - t1974
+            - ((t1905 + t1906 + t1908 + t1967 - t1968 - t2022 + t2023 + t2033 - t2034
+                + t2207));
+        let t2216 = t193 * t1878 - t192 * t1879 + t185 * t2007 - t186 * t2009
+            - ((t192 * t1879 - t193 * t1878 - t185 * t2007 + t205 * t2009));
+        let t2217 = t1975 - t1969 + t2208 - t2211;
+        let t2218 = t1975 - ((t2208 - t1969 - t2211));
+        let t2219 = t538 * t2007;
+        let t2220 = t2035 - t1911 - t1970 - t1976 - t2038 - t2219;
+        let t2221 = t1976 + (t2035 - t1911 - t1970 - t2038 - t2219);
+        let t2222 = t140 * t33.0 * t2212;
+        let t2223 = t140 * t33.1 * t2214;
+        let t2224 = t140 * t33.1 * t2212 - t549 * t33.0 * t2214;
+        let t2225 = t140 * t33.1 * t2217 - t549 * t33.0 * t2220;
+        let t2226 = t140 * t33.0 * t2217 + t140 * t33.1 * t2220;
+        let t2227 = t140 * t33.0 * t2213;
+        let t2228 = t140 * t33.1 * t2215;
+        let t2229 = t140 * t33.1 * t2213 - t549 * t33.0 * t2215;
+        let t2230 = t140 * t33.1 * t2218 + t549 * t33.0 * t2221;
+        let t2231 = t140 * t33.0 * t2218 - t140 * t33.1 * t2221;
+        let t2232 = t140 * t26.0 * t1977 + t26.1 * t2225;
+        let t2233 = t26.0 * t2225 - t549 * t26.1 * t1977;
+        let t2234 = t26.1 * t2224 - t234 * t2233;
+        let t2235 = t2222 + t2223 - t19 * t2233;
+        let t2236 = t26.0 * t2224 + t19 * t2226 + t234 * t2232;
+        let t2237 = (t26.0 * t2229 - t549 * t26.1 * t2216);
+        let t2238 = t18 * t26.0 * t2230;
+        let t2239 = t19 * t2231;
+        let t2240 = t234 * t26.1 * t2230;
+        let t2241 = t26.1 * t2229 + t140 * t26.0 * t2216 - t234 * t26.0 * t2230;
+        let t2242 = t2227 + t2228 - t19 * t26.0 * t2230;
+        let t2243 = t20.1 * t2234 - t20.0 * t2235;
+        let t2244 = t20.1 * t2232 - t20.0 * t2226;
+        let t2245 = t20.0 * t2232 + t20.1 * t2226;
+        let t2246 = t2236 - t19 * t2245;
+        let t2247 = t18 * t2233 + t20.0 * t2234 + t20.1 * t2235;
+        let t2248 = t20.0 * t2241;
+        let t2249 = t20.1 * t2242;
+        let t2250 = t20.1 * t2241 - t20.0 * t2242;
+        let t2251 = t20.1 * t26.1 * t2230 - t20.0 * t2231;
+        let t2252 = t20.0 * t26.1 * t2230 + t20.1 * t2231;
+        let t2253 = (t2237 + t2239 + t2240) - t19 * t2252;
+        let t2254 = t15.1 * t2244 - t15.0 * t2233;
+        let t2255 = t15.0 * t2244 + t15.1 * t2233;
+        let t2256 = t15.1 * t2251 - t15.0 * t26.0 * t2230;
+        let t2257 = t15.0 * t2251 + t15.1 * t26.0 * t2230;
+        let t2258 = t12.1 * t1341 + t12.0 * (t15.1 * t2243 - t15.0 * t2246 - t13 * t2255)
+            + t12.0 * t1323 - t12.1 * t2247;
+        let t2259 = t12.1 * t1321 - t12.0 * t1339 + t12.1 * t2254 + t12.0 * t2245;
+        let t2260 = t12.1 * t1332 - t12.0 * t1346 + t12.1 * t2256 + t12.0 * t2252;
+        let t2261 = (t12.1 * t1348
+            + t12.0 * (t15.1 * t2250 - t15.0 * t2253 - t13 * t2257) + t12.0 * t1334
+            - t12.1 * (t2238 + t2248 + t2249));
+        let t2262 = t910 * t1854;
+        let t2263 = nu[0] * t11.0 * t1854;
+        let t2264 = t2028;
+        let t2265 = t2031;
+        let t2266 = t1978 - t1980 - t870 * t1881 + t2025 + t2026 - t2264;
+        let t2267 = t2026 - t129 * t1881 - t1980
+            - ((t1978 - t127 * t1881 + t2025 - t2264));
+        let t2268 = t1912 - t442 * t1880 - t125 * t2010
+            - ((t1912 + t156 * t1880 + t1982 + t2024));
+        let t2269 = t1914 - t1979 + t2030 - t2265;
+        let t2270 = t1914 - ((t2030 - t1979 - t2265));
+        let t2271 = t140 * t42.1 * t2266 - t549 * t42.0 * t1984;
+        let t2272 = t140 * t42.1 * t2269 - t549 * t42.0 * t1985;
+        let t2273 = t140 * t42.1 * t1985 + t140 * t42.0 * t2269;
+        let t2274 = t140 * t42.1 * t1984 - t557 * t1987 + t140 * t42.0 * t2266;
+        let t2275 = t140 * t42.0 * t2267;
+        let t2276 = t140 * t42.1 * t2268;
+        let t2277 = t140 * t42.1 * t2267 - t549 * t42.0 * t2268;
+        let t2278 = t2275 + t2276;
+        let t2279 = t549 * t42.0 * t1986 + t140 * t42.1 * t2270;
+        let t2280 = t140 * t42.0 * t2270 - t140 * t42.1 * t1986;
+        let t2281 = t549
+            * (t124 * t2012 - t132 * t1880 - t547 * t1881 - t125 * t2013
+                - ((t131 * t1881 + t166 * t1880 - t438 * t2012 + t173 * t2013)))
+            + t57 * t2280;
+        let t2282 = t33.0 * t2271;
+        let t2283 = t57 * t33.1 * t2273;
+        let t2284 = t33.1 * t2271 + t10 * t33.0 * t2273;
+        let t2285 = t140 * t33.0 * t1987 + t33.1 * t2272;
+        let t2286 = t33.0 * t2272 - t549 * t33.1 * t1987;
+        let t2287 = t33.0 * t2277;
+        let t2288 = t33.1 * t2281;
+        let t2289 = t33.1 * t2277 + t33.0 * t2281;
+        let t2290 = t26.1 * t2285 + t26.0 * t2273;
+        let t2291 = t26.0 * t2285 - t26.1 * t2273;
+        let t2292 = t26.1 * t2284 + t26.0 * t2274 - t234 * t2291;
+        let t2293 = t2282 - t2283 - t19 * t2291;
+        let t2294 = (t26.0 * t2284 - t26.1 * t2274) + t19 * t2286 + t234 * t2290;
+        let t2295 = t26.1 * t33.1 * t2279 + t26.0 * t2280;
+        let t2296 = t26.0 * t33.1 * t2279 - t26.1 * t2280;
+        let t2297 = (t26.0 * t2289 - t26.1 * t2278);
+        let t2298 = t18 * t2296;
+        let t2299 = t19 * t33.0 * t2279;
+        (
+            t2208,
+            t2209,
+            t2210,
+            t2211,
+            t2212,
+            t2213,
+            t2214,
+            t2215,
+            t2216,
+            t2217,
+            t2218,
+            t2219,
+            t2220,
+            t2221,
+            t2222,
+            t2223,
+            t2224,
+            t2225,
+            t2226,
+            t2227,
+            t2228,
+            t2229,
+            t2230,
+            t2231,
+            t2232,
+            t2233,
+            t2234,
+            t2235,
+            t2236,
+            t2237,
+            t2238,
+            t2239,
+            t2240,
+            t2241,
+            t2242,
+            t2243,
+            t2244,
+            t2245,
+            t2246,
+            t2247,
+            t2248,
+            t2249,
+            t2250,
+            t2251,
+            t2252,
+            t2253,
+            t2254,
+            t2255,
+            t2256,
+            t2257,
+            t2258,
+            t2259,
+            t2260,
+            t2261,
+            t2262,
+            t2263,
+            t2264,
+            t2265,
+            t2266,
+            t2267,
+            t2268,
+            t2269,
+            t2270,
+            t2271,
+            t2272,
+            t2273,
+            t2274,
+            t2275,
+            t2276,
+            t2277,
+            t2278,
+            t2279,
+            t2280,
+            t2281,
+            t2282,
+            t2283,
+            t2284,
+            t2285,
+            t2286,
+            t2287,
+            t2288,
+            t2289,
+            t2290,
+            t2291,
+            t2292,
+            t2293,
+            t2294,
+            t2295,
+            t2296,
+            t2297,
+            t2298,
+            t2299,
+        )
+    };
+    let (
+        t2300,
+        t2301,
+        t2302,
+        t2303,
+        t2304,
+        t2305,
+        t2306,
+        t2307,
+        t2308,
+        t2309,
+        t2310,
+        t2311,
+        t2312,
+        t2313,
+        t2314,
+        t2315,
+        t2316,
+        t2317,
+        t2318,
+        t2319,
+        t2320,
+        t2321,
+        t2322,
+        t2323,
+        t2324,
+        t2325,
+        t2326,
+        t2327,
+        t2328,
+        t2329,
+        t2330,
+        t2331,
+        t2332,
+        t2333,
+        t2334,
+        t2335,
+        t2336,
+        t2337,
+        t2338,
+        t2339,
+        t2340,
+        t2341,
+        t2342,
+        t2343,
+        t2344,
+        t2345,
+        t2346,
+        t2347,
+        t2348,
+        t2349,
+        t2350,
+        t2351,
+        t2352,
+        t2353,
+        t2354,
+        t2355,
+        t2356,
+        t2357,
+        t2358,
+        t2359,
+        t2360,
+        t2361,
+        t2362,
+        t2363,
+        t2364,
+        t2365,
+        t2366,
+        t2367,
+        t2368,
+        t2369,
+        t2370,
+        t2371,
+        t2372,
+        t2373,
+        t2374,
+        t2375,
+        t2376,
+        t2377,
+        t2378,
+        t2379,
+        t2380,
+        t2381,
+        t2382,
+        t2383,
+        t2384,
+        t2385,
+        t2386,
+        t2387,
+        t2388,
+        t2389,
+        t2390,
+        t2391,
+    ) = {
+        let t2300 = t234 * t2295;
+        let t2301 = t26.1 * t2289 + t26.0 * t2278 - t234 * t2296;
+        let t2302 = t2287 - t2288 - t19 * t2296;
+        let t2303 = t20.1 * t2292 - t20.0 * t2293;
+        let t2304 = t20.1 * t2290 - t20.0 * t2286;
+        let t2305 = t20.0 * t2290 + t20.1 * t2286;
+        let t2306 = t2294 - t19 * t2305;
+        let t2307 = t18 * t2291 + t20.0 * t2292 + t20.1 * t2293;
+        let t2308 = t20.0 * t2301;
+        let t2309 = t20.1 * t2302;
+        let t2310 = t20.1 * t2301 - t20.0 * t2302;
+        let t2311 = t20.1 * t2295 - t20.0 * t33.0 * t2279;
+        let t2312 = t20.0 * t2295 + t20.1 * t33.0 * t2279;
+        let t2313 = (t2297 + t2299 + t2300) - t19 * t2312;
+        let t2314 = t15.1 * t2304 - t15.0 * t2291;
+        let t2315 = t15.0 * t2304 + t15.1 * t2291;
+        let t2316 = t15.1 * t2311 - t15.0 * t2296;
+        let t2317 = t15.0 * t2311 + t15.1 * t2296;
+        let t2318 = t12.1 * t1451 + t12.0 * (t15.1 * t2303 - t15.0 * t2306 - t13 * t2315)
+            + t12.0 * t1433 - t12.1 * t2307;
+        let t2319 = t12.1 * t1431 - t12.0 * t1449 + t12.1 * t2314 + t12.0 * t2305;
+        let t2320 = t12.1 * t1442 - t12.0 * t1456 + t12.1 * t2316 + t12.0 * t2312;
+        let t2321 = (t12.1 * t1458
+            + t12.0 * (t15.1 * t2310 - t15.0 * t2313 - t13 * t2317) + t12.0 * t1444
+            - t12.1 * (t2298 + t2308 + t2309));
+        let t2322 = t910 * t1855;
+        let t2323 = nu[0] * t11.0 * t1855;
+        let t2324 = nu[1] * t11.0 * t12.0 * t327;
+        let t2325 = nu[1] * t11.0 * t1852;
+        let t2326 = nu[1] * t11.0 * t1853;
+        let t2327 = nu[1] * t11.0 * t1854;
+        let t2328 = nu[1] * t11.0 * t1855;
+        let t2329 = t11.1 * t12.0 * t327 * a[0];
+        let t2330 = t12.1 * t327 * a[2];
+        let t2331 = t11.1 * a[0] * t1852;
+        let t2332 = t355 * a[2];
+        let t2333 = t11.1 * a[0] * t1853;
+        let t2334 = t391 * a[2];
+        let t2335 = t11.1 * a[0] * t1854;
+        let t2336 = t433 * a[2];
+        let t2337 = t11.1 * a[0] * t1855;
+        let t2338 = t496 * a[2];
+        let t2339 = t59 * t64 * t272 - t150 * t15.1 * t15.0 * t275 - t150 * t63 * t272;
+        let t2340 = t64 * t275;
+        let t2341 = t63 * t275;
+        let t2342 = t541 * t15.1 * t15.0 * t272;
+        let t2343 = t15.1 * t274 - t15.0 * t273;
+        let t2344 = t2341 - t2340 - t2342;
+        let t2345 = t14 * t327 + t2343;
+        let t2346 = t140 * t2339;
+        let t2347 = t12.0 * t2344 + t12.1 * t293;
+        let t2348 = (t140 * t62 * t2339 + t150 * t12.1 * t12.0 * t2345);
+        let t2349 = t15.0 * t267 - t15.1 * t266;
+        let t2350 = t13 * t327 + t2343;
+        let t2351 = t11.1 * t12.1 * t2349 + t11.0 * t327;
+        let t2352 = t11.0 * t12.1 * t2349 - t11.1 * t327;
+        let t2353 = t348 + t15.1 * t342 - t15.0 * t252;
+        let t2354 = t11.1 * t12.1 * t15.0 * t340 + t11.0 * t15.1 * t340;
+        let t2355 = t11.0 * t12.1 * t15.0 * t340 - t11.1 * t15.1 * t340;
+        let t2356 = t15.0 * t20.1 * t364 - t15.1 * t224;
+        let t2357 = t14 * t2356;
+        let t2358 = t384 - (t15.0 * t372 + t15.1 * t376);
+        let t2359 = t11.1 * t12.1 * t2356 + t11.0 * t382;
+        let t2360 = t11.0 * t12.1 * t2356 - t11.1 * t382;
+        let t2361 = t15.0 * t415 + t15.1 * t26.0 * t399;
+        let t2362 = t14 * t2361;
+        let t2363 = t426 + t15.0 * t410 + t15.1 * t418;
+        let t2364 = t11.1 * t12.1 * t2361 + t11.0 * t424;
+        let t2365 = t11.1 * t424 - t11.0 * t12.1 * t2361;
+        let t2366 = t15.1 * t459;
+        let t2367 = t15.0 * t475 + t2366;
+        let t2368 = t14 * t2367;
+        let t2369 = t489 + t15.0 * t470 + t15.1 * t478;
+        let t2370 = t11.1 * t12.1 * t2367 + t11.0 * t486;
+        let t2371 = t11.1 * t486 - t11.0 * t12.1 * t2367;
+        let t2372 = t508 * t12.0 * t15.0 * t20.1 * t26.1 + t508 * t12.0 * t15.1 * t26.0;
+        let t2373 = t509 * t12.0 * t15.0 * t20.1 * t26.0 - t508 * t12.0 * t15.1 * t26.1;
+        let t2374 = t509 * t12.0 * t15.0 * t20.0 * t33.0 - t33.1 * t2372;
+        let t2375 = t2346 - t10 * t334 - t2348;
+        let t2376 = t1863 - t2347;
+        let t2377 = t10 * t2352 - t12.0 * t2350;
+        let t2378 = t10 * t2355;
+        let t2379 = t2378 - t12.0 * t2353;
+        let t2380 = t10 * t2360;
+        let t2381 = t2380 - t12.0 * t2358;
+        let t2382 = t10 * t2365;
+        let t2383 = t12.0 * t2363 + t2382;
+        let t2384 = t10 * t2371;
+        let t2385 = t12.0 * t2369 + t2384;
+        let t2386 = t2346 - t2348;
+        let t2387 = t280 + t281 + t14 * t2349;
+        let t2388 = t343 + t345 + t347;
+        let t2389 = t378 - t379 + t2357;
+        let t2390 = t420 - t421 - t2362;
+        let t2391 = t480 - t481 - t2368;
+        (
+            t2300,
+            t2301,
+            t2302,
+            t2303,
+            t2304,
+            t2305,
+            t2306,
+            t2307,
+            t2308,
+            t2309,
+            t2310,
+            t2311,
+            t2312,
+            t2313,
+            t2314,
+            t2315,
+            t2316,
+            t2317,
+            t2318,
+            t2319,
+            t2320,
+            t2321,
+            t2322,
+            t2323,
+            t2324,
+            t2325,
+            t2326,
+            t2327,
+            t2328,
+            t2329,
+            t2330,
+            t2331,
+            t2332,
+            t2333,
+            t2334,
+            t2335,
+            t2336,
+            t2337,
+            t2338,
+            t2339,
+            t2340,
+            t2341,
+            t2342,
+            t2343,
+            t2344,
+            t2345,
+            t2346,
+            t2347,
+            t2348,
+            t2349,
+            t2350,
+            t2351,
+            t2352,
+            t2353,
+            t2354,
+            t2355,
+            t2356,
+            t2357,
+            t2358,
+            t2359,
+            t2360,
+            t2361,
+            t2362,
+            t2363,
+            t2364,
+            t2365,
+            t2366,
+            t2367,
+            t2368,
+            t2369,
+            t2370,
+            t2371,
+            t2372,
+            t2373,
+            t2374,
+            t2375,
+            t2376,
+            t2377,
+            t2378,
+            t2379,
+            t2380,
+            t2381,
+            t2382,
+            t2383,
+            t2384,
+            t2385,
+            t2386,
+            t2387,
+            t2388,
+            t2389,
+            t2390,
+            t2391,
+        )
+    };
+    let (
+        t2392,
+        t2393,
+        t2394,
+        t2395,
+        t2396,
+        t2397,
+        t2398,
+        t2399,
+        t2400,
+        t2401,
+        t2402,
+        t2403,
+        t2404,
+        t2405,
+        t2406,
+        t2407,
+        t2408,
+        t2409,
+        t2410,
+        t2411,
+        t2412,
+        t2413,
+        t2414,
+        t2415,
+        t2416,
+        t2417,
+        t2418,
+        t2419,
+        t2420,
+        t2421,
+        t2422,
+        t2423,
+        t2424,
+        t2425,
+        t2426,
+        t2427,
+        t2428,
+        t2429,
+        t2430,
+        t2431,
+        t2432,
+        t2433,
+        t2434,
+        t2435,
+        t2436,
+        t2437,
+        t2438,
+        t2439,
+        t2440,
+        t2441,
+        t2442,
+        t2443,
+        t2444,
+        t2445,
+        t2446,
+        t2447,
+        t2448,
+        t2449,
+        t2450,
+        t2451,
+        t2452,
+        t2453,
+        t2454,
+        t2455,
+        t2456,
+        t2457,
+        t2458,
+        t2459,
+        t2460,
+        t2461,
+        t2462,
+        t2463,
+        t2464,
+        t2465,
+        t2466,
+        t2467,
+        t2468,
+        t2469,
+        t2470,
+        t2471,
+        t2472,
+        t2473,
+        t2474,
+        t2475,
+        t2476,
+        t2477,
+        t2478,
+        t2479,
+        t2480,
+        t2481,
+        t2482,
+        t2483,
+    ) = {
+        let t2392 = t2346 - t2348 - t180 * t334;
+        let t2393 = t12.0 * t15.1 * t561 - nu[4] * t15.0;
+        let t2394 = t20.1 * t26.1 * t564 + t26.0 * t2393;
+        let t2395 = t26.1 * t2393 - t20.1 * t26.0 * t564;
+        let t2396 = t33.1 * t2394 - t20.0 * t33.0 * t564;
+        let t2397 = t20.0 * t33.1 * t564 + t33.0 * t2394;
+        let t2398 = t42.1 * t2396 - t42.0 * t2395;
+        let t2399 = t42.1 * t2395 + t42.0 * t2396;
+        let t2400 = t91 * t564;
+        let t2401 = t94 * t2393;
+        let t2402 = t95 * t564;
+        let t2403 = t96 * t2393;
+        let t2404 = t90 * t2393;
+        let t2405 = (t88 * t2393 - t523 * t564);
+        let t2406 = t100 * t20.1 * t564;
+        let t2407 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t2408 = t2407 * t20.0 * t564;
+        let t2409 = t1895 * t2393;
+        let t2410 = (t99 * t20.0 * t564 - t527 * t2393);
+        let t2411 = t109 * t2394;
+        let t2412 = t112 * t2395;
+        let t2413 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t2414 = t2413 * t20.0 * t564;
+        let t2415 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t2416 = (t531 * t2395 - t533 * t20.0 * t564);
+        let t2417 = (t106 * t2395 + t533 * t2394);
+        let t2418 = t118 * t2396;
+        let t2419 = t121 * t2397;
+        let t2420 = t1907 * t2395;
+        let t2421 = (t534 * t2395 - t535 * t2397);
+        let t2422 = t547 * t2397;
+        let t2423 = t179 * t2399;
+        let t2424 = t124 * t2397;
+        let t2425 = (t2423 - t173 * t2397);
+        let t2426 = nu[1] * t334;
+        let t2427 = t59 * nu[5] * t64 * t275 - t150 * nu[5] * t63 * t275
+            - t150 * t15.1 * t15.0 * t741 + t59 * t64 * t738 - t150 * t63 * t738
+            + t1918 * nu[5] * t15.1 * t15.0 * t272;
+        let t2428 = t64 * t741;
+        let t2429 = t63 * t741;
+        let t2430 = t1917 * nu[5] * t64 * t272;
+        let t2431 = t541 * nu[5] * t63 * t272;
+        let t2432 = t541 * t15.1 * t15.0 * t738;
+        let t2433 = t140 * t2427;
+        let t2434 = nu[4] * t12.0 * t327;
+        let t2435 = t12.1 * t1505;
+        let t2436 = t2434 + t2435;
+        let t2437 = (t140 * t62 * t2427 - t150 * nu[4] * t12.1 * t12.0 * t2339
+            - t59 * nu[4] * t61 * t2345 + t150 * nu[4] * t60 * t2345
+            - t150 * t12.1 * t12.0
+                * (t14 * t1505
+                    - ((t15.1 * t721 - nu[5] * t15.0 * t274 - nu[5] * t15.1 * t273
+                        - t15.0 * t740))));
+        let t2438 = t2433 - t2437;
+        let t2439 = (t11.1 * t757 - nu[3] * t11.1 * t12.1 * t327 - nu[3] * t11.0 * t285
+            + t11.0 * t2436);
+        let t2440 = t12.1 * t327 * t561;
+        let t2441 = t285 * t561;
+        let t2442 = t757;
+        let t2443 = t12.0 * t561 * t2345;
+        let t2444 = t12.1 * t561 * t2345;
+        let t2445 = t12.0 * t285 * t561;
+        let t2446 = t12.1 * t285 * t561;
+        let t2447 = nu[4] * t293;
+        let t2448 = nu[4] * t2344;
+        let t2449 = t12.0 * t561 * t2339;
+        let t2450 = nu[4] * t327;
+        let t2451 = t269 * t2393;
+        let t2452 = t272 * t564;
+        let t2453 = t272 * t2393;
+        let t2454 = t270 * t564;
+        let t2455 = t271 * t2393;
+        let t2456 = t271 * t564;
+        let t2457 = t266 * t564 + t267 * t2393 + (t266 * t564 + t267 * t2393);
+        let t2458 = t20.0 * t241 * t564;
+        let t2459 = t20.1 * t244 * t564;
+        let t2460 = t20.0 * t244 * t564;
+        let t2461 = t20.1 * t242 * t564;
+        let t2462 = t20.1 * t240 * t564;
+        let t2463 = t20.0 * t240 * t564;
+        let t2464 = t20.0 * t243 * t564;
+        let t2465 = t246 * t2393;
+        let t2466 = t245 * t2393;
+        let t2467 = t20.1 * t243 * t564;
+        let t2468 = t238 * t2393;
+        let t2469 = t239 * t2393;
+        let t2470 = t20.1 * t238 * t564 - t20.0 * t239 * t564
+            - ((t20.0 * t239 * t564 - t20.1 * t238 * t564));
+        let t2471 = t212 * t2395;
+        let t2472 = t215 * t2394;
+        let t2473 = t215 * t2395;
+        let t2474 = t213 * t2394;
+        let t2475 = t211 * t2394;
+        let t2476 = t211 * t2395;
+        let t2477 = t214 * t2395;
+        let t2478 = t20.0 * t217 * t564;
+        let t2479 = t20.0 * t216 * t564;
+        let t2480 = t214 * t2394;
+        let t2481 = t20.0 * t209 * t564;
+        let t2482 = t20.0 * t210 * t564;
+        let t2483 = t209 * t2394 + t210 * t2395 + (t209 * t2394 + t210 * t2395);
+        (
+            t2392,
+            t2393,
+            t2394,
+            t2395,
+            t2396,
+            t2397,
+            t2398,
+            t2399,
+            t2400,
+            t2401,
+            t2402,
+            t2403,
+            t2404,
+            t2405,
+            t2406,
+            t2407,
+            t2408,
+            t2409,
+            t2410,
+            t2411,
+            t2412,
+            t2413,
+            t2414,
+            t2415,
+            t2416,
+            t2417,
+            t2418,
+            t2419,
+            t2420,
+            t2421,
+            t2422,
+            t2423,
+            t2424,
+            t2425,
+            t2426,
+            t2427,
+            t2428,
+            t2429,
+            t2430,
+            t2431,
+            t2432,
+            t2433,
+            t2434,
+            t2435,
+            t2436,
+            t2437,
+            t2438,
+            t2439,
+            t2440,
+            t2441,
+            t2442,
+            t2443,
+            t2444,
+            t2445,
+            t2446,
+            t2447,
+            t2448,
+            t2449,
+            t2450,
+            t2451,
+            t2452,
+            t2453,
+            t2454,
+            t2455,
+            t2456,
+            t2457,
+            t2458,
+            t2459,
+            t2460,
+            t2461,
+            t2462,
+            t2463,
+            t2464,
+            t2465,
+            t2466,
+            t2467,
+            t2468,
+            t2469,
+            t2470,
+            t2471,
+            t2472,
+            t2473,
+            t2474,
+            t2475,
+            t2476,
+            t2477,
+            t2478,
+            t2479,
+            t2480,
+            t2481,
+            t2482,
+            t2483,
+        )
+    };
+    let (
+        t2484,
+        t2485,
+        t2486,
+        t2487,
+        t2488,
+        t2489,
+        t2490,
+        t2491,
+        t2492,
+        t2493,
+        t2494,
+        t2495,
+        t2496,
+        t2497,
+        t2498,
+        t2499,
+        t2500,
+        t2501,
+        t2502,
+        t2503,
+        t2504,
+        t2505,
+        t2506,
+        t2507,
+        t2508,
+        t2509,
+        t2510,
+        t2511,
+        t2512,
+        t2513,
+        t2514,
+        t2515,
+        t2516,
+        t2517,
+        t2518,
+        t2519,
+        t2520,
+        t2521,
+        t2522,
+        t2523,
+        t2524,
+        t2525,
+        t2526,
+        t2527,
+        t2528,
+        t2529,
+        t2530,
+        t2531,
+        t2532,
+        t2533,
+        t2534,
+        t2535,
+        t2536,
+        t2537,
+        t2538,
+        t2539,
+        t2540,
+        t2541,
+        t2542,
+        t2543,
+        t2544,
+        t2545,
+        t2546,
+        t2547,
+        t2548,
+        t2549,
+        t2550,
+        t2551,
+        t2552,
+        t2553,
+        t2554,
+        t2555,
+        t2556,
+        t2557,
+        t2558,
+        t2559,
+        t2560,
+        t2561,
+        t2562,
+        t2563,
+        t2564,
+        t2565,
+        t2566,
+        t2567,
+        t2568,
+        t2569,
+        t2570,
+        t2571,
+        t2572,
+        t2573,
+        t2574,
+        t2575,
+    ) = {
+        let t2484 = t188 * t2397;
+        let t2485 = t191 * t2396;
+        let t2486 = t191 * t2397;
+        let t2487 = t189 * t2396;
+        let t2488 = t187 * t2396;
+        let t2489 = t187 * t2397;
+        let t2490 = t190 * t2397;
+        let t2491 = t193 * t2395;
+        let t2492 = t192 * t2395;
+        let t2493 = t190 * t2396;
+        let t2494 = t185 * t2395;
+        let t2495 = t186 * t2395;
+        let t2496 = t185 * t2396 + t186 * t2397 + (t185 * t2396 + t205 * t2397);
+        let t2497 = t556 * t2398;
+        let t2498 = t179 * t2398;
+        let t2499 = t132 * t2397;
+        let t2500 = t125 * t2397;
+        let t2501 = t158 * t2399;
+        let t2502 = t2501 - t872 * t2398 - t1983 * t2397;
+        let t2503 = t2423 - t2425 + t2500;
+        let t2504 = t2500 - ((t2423 - t2425));
+        let t2505 = t125 * t2399 + (t438 * t2398 + t173 * t2399) + t124 * t2398;
+        let t2506 = t15.0 * t915 + t15.1 * t914;
+        let t2507 = t20.1 * t919;
+        let t2508 = t19 * t20.0 * t2393;
+        let t2509 = t19 * t20.1 * t2393;
+        let t2510 = t2507 - t2508;
+        let t2511 = t20.0 * t919;
+        let t2512 = t2509 + t2511;
+        let t2513 = t25 * t2393 + t2507 - t2508;
+        let t2514 = t18 * t2393 - t2509 - t2511;
+        let t2515 = t25 * t20.1 * t564 - t19 * t20.0 * t564 + t2506;
+        let t2516 = t26.1 * t2513 - t26.0 * t2515;
+        let t2517 = t26.1 * t2515 + t26.0 * t2513;
+        let t2518 = t33.1 * t2514;
+        let t2519 = t33.1 * t2516 + t33.0 * t2514;
+        let t2520 = t33.0 * t2516;
+        let t2521 = t2518 - t2520;
+        let t2522 = t2518 - t57 * t2395 - t2520;
+        let t2523 = t57 * t2397 + t2517;
+        let t2524 = t42.1 * t2519 + t42.0 * t2523;
+        let t2525 = t42.1 * t2523 - t42.0 * t2519;
+        let t2526 = t524 * t2506;
+        let t2527 = t88 * t2506;
+        let t2528 = t523 * t919;
+        let t2529 = t527 * t2506;
+        let t2530 = t528 * t2512;
+        let t2531 = t107 * t2514;
+        let t2532 = t531 * t2517;
+        let t2533 = t4 * t2514;
+        let t2534 = t534 * t2517;
+        let t2535 = t535 * t2521;
+        let t2536 = t173 * t2522;
+        let t2537 = t126 * t2524;
+        let t2538 = t124 * t2522;
+        let t2539 = t127 * t2398 + t130 * t2399 - t2422 + t2536 - t179 * t2525;
+        let t2540 = t2537 - t130 * t2398 - t128 * t2399 - t166 * t2397 + t2538;
+        let t2541 = t6 * t2524 - t2425;
+        let t2542 = t6 * t2525;
+        let t2543 = t2542 - ((t126 * t2398 - t2424));
+        let t2544 = (t173 * t2398 - t124 * t2399) + t538 * t2522;
+        let t2545 = t42.1 * t2539;
+        let t2546 = t42.0 * t2540;
+        let t2547 = t42.1 * t2541;
+        let t2548 = t42.0 * t2541;
+        let t2549 = t42.1 * t2543;
+        let t2550 = t42.0 * t2543;
+        let t2551 = t2418 - t2419 + t2420 - t2534 + t2535 + t2545 - t2546;
+        let t2552 = t121 * t2396 - t119 * t2397 + t1909 * t2395 - t117 * t2519
+            - t115 * t2517
+            - ((t132 * t2399 - t131 * t2398 + t442 * t2397 + t124 * t2525
+                + t173 * t2524)) - t57 * (t2548 + t2549);
+        let t2553 = t5 * t2519 - t2421 + t2547 - t2550;
+        let t2554 = t5 * t2521 - ((t115 * t2395 - t117 * t2396)) + t2544;
+        let t2555 = t33.1 * t2551;
+        let t2556 = t33.0 * t2552;
+        let t2557 = t33.1 * t2553;
+        let t2558 = t33.0 * t2553;
+        let t2559 = t33.1 * t2554;
+        let t2560 = t33.0 * t2554;
+        let t2561 = t2411 - t2412 + t2414 + t2531 - t2532 + t2555 - t2556;
+        let t2562 = t110 * t2395 - t112 * t2394 - t2415 * t20.0 * t564 - t108 * t2516
+            + t532 * t2514
+            - ((t123 * t2397 - t122 * t2396 - t1910 * t2395 + t115 * t2521 + t534 * t2519
+                + t42.0 * t2539 + t42.1 * t2540 + t57 * t2544));
+        let t2563 = t4 * t2516 - t2416 + t2557 - t2560;
+        let t2564 = (t108 * t2394 + t106 * t20.0 * t564) - t4 * t2517
+            - ((t537 * t2517 - ((t534 * t2396 - t115 * t2397)) + t2548 + t2549));
+        let t2565 = t26.1 * t2561;
+        let t2566 = t26.0 * t2562;
+        let t2567 = t26.1 * t2563;
+        let t2568 = t26.0 * t2564;
+        let t2569 = t26.0 * t2563 + t26.1 * t2564;
+        let t2570 = t234 * t2569;
+        let t2571 = t2406 - t2408 - t2409 + t2529 + t2530 + t2565 - t2566 - t2570;
+        let t2572 = nalgebra::convert::<f64, T>(0.04348643025_f64);
+        let t2573 = t103 * t20.1 * t564 + t1897 * t2393 - t113 * t2394 + t114 * t2395
+            + t99 * t2510 + t97 * t2506 + t106 * t2517 - t533 * t2516 + t33.0 * t2551
+            + t33.1 * t2552 - t19 * t2569 - t2572 * t20.0 * t564;
+        let t2574 = t3 * t2510 - t2410 + t2567 - t2568;
+        let t2575 = t2417 - ((t99 * t20.1 * t564 - t97 * t2393)) - t3 * t2512 + t2533
+            + t2558 + t2559;
+        (
+            t2484,
+            t2485,
+            t2486,
+            t2487,
+            t2488,
+            t2489,
+            t2490,
+            t2491,
+            t2492,
+            t2493,
+            t2494,
+            t2495,
+            t2496,
+            t2497,
+            t2498,
+            t2499,
+            t2500,
+            t2501,
+            t2502,
+            t2503,
+            t2504,
+            t2505,
+            t2506,
+            t2507,
+            t2508,
+            t2509,
+            t2510,
+            t2511,
+            t2512,
+            t2513,
+            t2514,
+            t2515,
+            t2516,
+            t2517,
+            t2518,
+            t2519,
+            t2520,
+            t2521,
+            t2522,
+            t2523,
+            t2524,
+            t2525,
+            t2526,
+            t2527,
+            t2528,
+            t2529,
+            t2530,
+            t2531,
+            t2532,
+            t2533,
+            t2534,
+            t2535,
+            t2536,
+            t2537,
+            t2538,
+            t2539,
+            t2540,
+            t2541,
+            t2542,
+            t2543,
+            t2544,
+            t2545,
+            t2546,
+            t2547,
+            t2548,
+            t2549,
+            t2550,
+            t2551,
+            t2552,
+            t2553,
+            t2554,
+            t2555,
+            t2556,
+            t2557,
+            t2558,
+            t2559,
+            t2560,
+            t2561,
+            t2562,
+            t2563,
+            t2564,
+            t2565,
+            t2566,
+            t2567,
+            t2568,
+            t2569,
+            t2570,
+            t2571,
+            t2572,
+            t2573,
+            t2574,
+            t2575,
+        )
+    };
+    let (
+        t2576,
+        t2577,
+        t2578,
+        t2579,
+        t2580,
+        t2581,
+        t2582,
+        t2583,
+        t2584,
+        t2585,
+        t2586,
+        t2587,
+        t2588,
+        t2589,
+        t2590,
+        t2591,
+        t2592,
+        t2593,
+        t2594,
+        t2595,
+        t2596,
+        t2597,
+        t2598,
+        t2599,
+        t2600,
+        t2601,
+        t2602,
+        t2603,
+        t2604,
+        t2605,
+        t2606,
+        t2607,
+        t2608,
+        t2609,
+        t2610,
+        t2611,
+        t2612,
+        t2613,
+        t2614,
+        t2615,
+        t2616,
+        t2617,
+        t2618,
+        t2619,
+        t2620,
+        t2621,
+        t2622,
+        t2623,
+        t2624,
+        t2625,
+        t2626,
+        t2627,
+        t2628,
+        t2629,
+        t2630,
+        t2631,
+        t2632,
+        t2633,
+        t2634,
+        t2635,
+        t2636,
+        t2637,
+        t2638,
+        t2639,
+        t2640,
+        t2641,
+        t2642,
+        t2643,
+        t2644,
+        t2645,
+        t2646,
+        t2647,
+        t2648,
+        t2649,
+        t2650,
+        t2651,
+        t2652,
+        t2653,
+        t2654,
+        t2655,
+        t2656,
+        t2657,
+        t2658,
+        t2659,
+        t2660,
+        t2661,
+        t2662,
+        t2663,
+        t2664,
+        t2665,
+        t2666,
+        t2667,
+    ) = {
+        let t2576 = t530 * t2506 - ((t529 * t20.0 * t564 - t527 * t20.1 * t564)) - t2569;
+        let t2577 = t20.1 * t2571;
+        let t2578 = t20.0 * t2571;
+        let t2579 = t20.1 * t2573;
+        let t2580 = t20.0 * t2573;
+        let t2581 = t20.1 * t2574;
+        let t2582 = t20.0 * t2574;
+        let t2583 = t20.1 * t2575;
+        let t2584 = t20.0 * t2575;
+        let t2585 = t19 * t2576;
+        let t2586 = t92 * t2393 - t589 - t90 * t919
+            - ((t104 * t20.1 * t564 + t1897 * t20.0 * t564 - t1898 * t2393 + t97 * t2512
+                - t527 * t2510 - ((t26.0 * t2561 + t26.1 * t2562))
+                - t19 * (t2417 + t2533 + t2558 + t2559) - t234 * (t2567 - t2568)))
+            - t19 * (t2582 + t2583);
+        let t2587 = t952 - t2404 + t2581 - t2584;
+        let t2588 = t591 - t2 * t2506 - t2576;
+        let t2589 = t15.0 * t1024;
+        let t2590 = t15.1 * (t2400 - t2401 - t2526 + t2577 - t2580);
+        let t2591 = t15.1 * t1025;
+        let t2592 = t15.0 * t2586;
+        let t2593 = t15.0 * t1026;
+        let t2594 = t15.1 * t2587;
+        let t2595 = t15.0 * t2587;
+        let t2596 = t15.1 * t2588;
+        let t2597 = t15.1 * t1027;
+        let t2598 = t15.0 * t2588;
+        let t2599 = t1030 - t1033 + t2595 + t2596;
+        let t2600 = t13 * t2599;
+        let t2601 = t12.1 * (t2594 - t2593 - t2597 - t2598);
+        let t2602 = t12.0 * (t2582 - t2405 + t2583);
+        let t2603 = t2601 + t2602;
+        let t2604 = t11.0 * t2603;
+        let t2605 = t11.1 * t2599;
+        let t2606 = t2440 - t2442 - t2599;
+        let t2607 = t1030 - t1033 + t2440 - t2442 + t2595 + t2596;
+        let t2608 = t2434 + t2435 - t2441 + t2601 + t2602;
+        let t2609 = t2434 + t2435 - t2441 - t2603;
+        let t2610 = t285 * t912;
+        let t2611 = t285 * t913;
+        let t2612 = t327 * t910;
+        let t2613 = t541 * nu[5] * t15.1 * t15.0 * t275;
+        let t2614 = t2445 - t2405 + t2450 + t2582 + t2583;
+        let t2615 = t2450 - ((t2445 - t2405 + t2582 + t2583));
+        let t2616 = t758 - t1502 - t1503 - t1504 + t2446 - t2593 + t2594 - t2597 - t2598;
+        let t2617 = t758 - t1502 - t1503 - t1504
+            - ((t2446 - t2593 + t2594 - t2597 - t2598));
+        let t2618 = t140 * t12.0
+            * (t2429 - t2402 - t2403 - t2428 + t2430 - t2431 - t2432 - t2443 - t2447
+                - t2527 - t2528 + t2578 + t2579 - t2585 + t2610 + t2612 - t2613)
+            + t140 * t12.1
+                * (t763 - t760 + t2444 + t2448 - t2449 - t2589 + t2590 - t2591 - t2592
+                    - t2600 - t2611);
+        let t2619 = t140 * t12.1 * t2614 - t549 * t12.0 * t2616;
+        let t2620 = t140 * t12.1 * t2615 - t549 * t12.0 * t2617;
+        let t2621 = (t140 * t12.0
+            * (t2429 - t2428 + t2430 - t2431 - t2432 + t12.1 * t561 * t2339 - t2447
+                + t2612 - t2613
+                - ((t2578 - t2402 - t2403 - t12.1 * t561 * t2339 - t2443 - t2527 - t2528
+                    + t2579 - t2585 + t2610)))
+            + t140 * t12.1
+                * (t763 - t760 + t2448 - t2449
+                    - ((t2444 - t2589 + t2590 - t2591 - t2592 - t2600 - t2611))));
+        let t2622 = t268 * t2506;
+        let t2623 = t2586;
+        let t2624 = t1082 + t2451 - t2452 + t2455 - t2623;
+        let t2625 = t2455 - ((t1082 + t2451 - t2452 - t2623));
+        let t2626 = t2400 - t2401 + t2453 - t2454 - t2456 - t2526 + t2577 - t2580
+            - t2622;
+        let t2627 = t2456
+            + (t2400 - t2401 + t2453 - t2454 - t2526 + t2577 - t2580 - t2622);
+        let t2628 = t806 + t265 * t2506 + t2588;
+        let t2629 = t2581 - t2404 - t268 * t2393 - t2584 - t552 * t919;
+        let t2630 = t549 * t15.0 * t1093 + t140 * t15.1 * t2628 + t549 * t15.1 * t1096
+            + t549 * t15.0 * t2629;
+        let t2631 = t1100 - t1101 - t140 * t15.0 * t2628 + t140 * t15.1 * t2629;
+        let t2632 = t140 * t15.1 * t2624 - t549 * t15.0 * t1088 - t549 * t15.1 * t1090
+            - t549 * t15.0 * t2626 - t13 * t2631;
+        let t2633 = t549 * t15.0 * t1094 + t549 * t15.1 * t2628 - t549 * t15.1 * t1097
+            + t140 * t15.0 * t2629;
+        let t2634 = t549 * t15.0 * t2628 - t1107 - t1108 - t549 * t15.1 * t2629;
+        let t2635 = t140 * t12.0 * t2457 - t12.1 * t2630;
+        let t2636 = (t12.0
+            * (t140 * t15.1 * t2625 - t549 * t15.0 * t1089 - t549 * t15.1 * t1091
+                + t549 * t15.0 * t2627 - t13 * t2634)
+            - t549 * t12.1
+                * (t266 * t919 - t274 * t564 - t273 * t2393 - t267 * t2506
+                    - ((t273 * t2393 + t274 * t564 - t266 * t919 + t267 * t2506))));
+        let t2637 = t240 * t2510;
+        let t2638 = t240 * t2512;
+        let t2639 = t237 * t2512;
+        let t2640 = t238 * t2506;
+        let t2641 = t239 * t2506;
+        let t2642 = t2573;
+        let t2643 = t2575;
+        let t2644 = t2465 - t2458 - t2459 - t2464 + t2637 - t2640 - t2642;
+        let t2645 = t2465 - t2464 - t2640 - ((t2637 - t2458 - t2459 - t2642));
+        let t2646 = t2406 - t2408 - t2409 - t2460 - t2461 - t2466 - t2467 + t2529 + t2530
+            + t2565 - t2566 - t2570 - t2638 - t2641;
+        let t2647 = t2466 + t2467 + t2641
+            + (t2406 - t2408 - t2409 - t2460 - t2461 + t2529 + t2530 + t2565 - t2566
+                - t2570 - t2638);
+        let t2648 = t2468 - t2462 - t2639 - t2643;
+        let t2649 = t2468 + (t2462 + t2639 + t2643);
+        let t2650 = t554 * t2510;
+        let t2651 = t2463 - t2410 + t2469 + t2567 - t2568 - t2650;
+        let t2652 = t2469 - ((t2463 - t2410 + t2567 - t2568 - t2650));
+        let t2653 = t140 * t20.1 * t2644 - t549 * t20.0 * t2646;
+        let t2654 = t140 * t20.1 * t2648 - t549 * t20.0 * t2651;
+        let t2655 = t140 * t20.0 * t2648 + t140 * t20.1 * t2651;
+        let t2656 = t140 * t20.0 * t2644 - t553 * t2470 + t140 * t20.1 * t2646;
+        let t2657 = t140 * t20.0 * t2645;
+        let t2658 = t140 * t20.1 * t2647;
+        let t2659 = t140 * t20.1 * t2645 + t549 * t20.0 * t2647;
+        let t2660 = t140 * t20.1 * t2649 - t549 * t20.0 * t2652;
+        let t2661 = t140 * t20.0 * t2649 + t140 * t20.1 * t2652;
+        let t2662 = t549
+            * (t20.0 * t245 * t564 + t20.1 * t246 * t564 + t238 * t2510 - t239 * t2512
+                - ((t239 * t2512 - t20.0 * t245 * t564 - t20.1 * t246 * t564
+                    - t238 * t2510))) + t19 * t2661;
+        let t2663 = t140 * t15.1 * t828 + t140 * t15.0 * t2470 - t15.0 * t1143
+            + t15.1 * t2654;
+        let t2664 = t830 + t1160 - t549 * t15.1 * t2470 + t15.0 * t2654;
+        let t2665 = t15.0 * t340 * t913;
+        let t2666 = t15.0 * t340 * t913;
+        let t2667 = t12.0
+            * (t15.1 * t2653 - t15.0 * t1140 + t15.1 * t1145 + t18 * t15.0 * t2655
+                - t13 * t2664) - t12.1 * t2656;
+        (
+            t2576,
+            t2577,
+            t2578,
+            t2579,
+            t2580,
+            t2581,
+            t2582,
+            t2583,
+            t2584,
+            t2585,
+            t2586,
+            t2587,
+            t2588,
+            t2589,
+            t2590,
+            t2591,
+            t2592,
+            t2593,
+            t2594,
+            t2595,
+            t2596,
+            t2597,
+            t2598,
+            t2599,
+            t2600,
+            t2601,
+            t2602,
+            t2603,
+            t2604,
+            t2605,
+            t2606,
+            t2607,
+            t2608,
+            t2609,
+            t2610,
+            t2611,
+            t2612,
+            t2613,
+            t2614,
+            t2615,
+            t2616,
+            t2617,
+            t2618,
+            t2619,
+            t2620,
+            t2621,
+            t2622,
+            t2623,
+            t2624,
+            t2625,
+            t2626,
+            t2627,
+            t2628,
+            t2629,
+            t2630,
+            t2631,
+            t2632,
+            t2633,
+            t2634,
+            t2635,
+            t2636,
+            t2637,
+            t2638,
+            t2639,
+            t2640,
+            t2641,
+            t2642,
+            t2643,
+            t2644,
+            t2645,
+            t2646,
+            t2647,
+            t2648,
+            t2649,
+            t2650,
+            t2651,
+            t2652,
+            t2653,
+            t2654,
+            t2655,
+            t2656,
+            t2657,
+            t2658,
+            t2659,
+            t2660,
+            t2661,
+            t2662,
+            t2663,
+            t2664,
+            t2665,
+            t2666,
+            t2667,
+        )
+    };
+    let (
+        t2668,
+        t2669,
+        t2670,
+        t2671,
+        t2672,
+        t2673,
+        t2674,
+        t2675,
+        t2676,
+        t2677,
+        t2678,
+        t2679,
+        t2680,
+        t2681,
+        t2682,
+        t2683,
+        t2684,
+        t2685,
+        t2686,
+        t2687,
+        t2688,
+        t2689,
+        t2690,
+        t2691,
+        t2692,
+        t2693,
+        t2694,
+        t2695,
+        t2696,
+        t2697,
+        t2698,
+        t2699,
+        t2700,
+        t2701,
+        t2702,
+        t2703,
+        t2704,
+        t2705,
+        t2706,
+        t2707,
+        t2708,
+        t2709,
+        t2710,
+        t2711,
+        t2712,
+        t2713,
+        t2714,
+        t2715,
+        t2716,
+        t2717,
+        t2718,
+        t2719,
+        t2720,
+        t2721,
+        t2722,
+        t2723,
+        t2724,
+        t2725,
+        t2726,
+        t2727,
+        t2728,
+        t2729,
+        t2730,
+        t2731,
+        t2732,
+        t2733,
+        t2734,
+        t2735,
+        t2736,
+        t2737,
+        t2738,
+        t2739,
+        t2740,
+        t2741,
+        t2742,
+        t2743,
+        t2744,
+        t2745,
+        t2746,
+        t2747,
+        t2748,
+        t2749,
+        t2750,
+        t2751,
+        t2752,
+        t2753,
+        t2754,
+        t2755,
+        t2756,
+        t2757,
+        t2758,
+        t2759,
+    ) = {
+        let t2668 = t12.1 * t2663 + t12.0 * t2655;
+        let t2669 = t12.1 * t15.0 * t1155 + t12.1 * t15.1 * t2660 + t12.0 * t2661;
+        let t2670 = (t12.0
+            * (t15.1 * t2659 - t15.0 * t1151 + t15.1 * t1157 + t15.0 * t2662
+                + t13 * t15.1 * t1155 - t13 * t15.0 * t2660) - t12.1 * (t2657 - t2658));
+        let t2671 = t12.1 * t15.0 * t340 * t910;
+        let t2672 = t15.1 * t340 * t908;
+        let t2673 = nu[0] * t2355;
+        let t2674 = t211 * t2516;
+        let t2675 = t211 * t2517;
+        let t2676 = t208 * t2517;
+        let t2677 = t209 * t2514;
+        let t2678 = t210 * t2514;
+        let t2679 = t2562;
+        let t2680 = t2564;
+        let t2681 = t2471 + t2472 + t2477 + t2478 + t2674 - t2677 - t2679;
+        let t2682 = t2477 + t2478 - t2677 - ((t2471 + t2472 + t2674 - t2679));
+        let t2683 = t2411 - t2412 + t2414 - t2473 - t2474 - t2479 - t2480 + t2531 - t2532
+            + t2555 - t2556 - t2675 - t2678;
+        let t2684 = t2479 + t2480 + t2678
+            + (t2411 - t2412 + t2414 - t2473 - t2474 + t2531 - t2532 + t2555 - t2556
+                - t2675);
+        let t2685 = t2481 - t2475 - t2676 - t2680;
+        let t2686 = t2481 + (t2475 + t2676 + t2680);
+        let t2687 = t844 * t2516;
+        let t2688 = t2482 - t2416 - t2476 + t2557 - t2560 - t2687;
+        let t2689 = t2482 - ((t2557 - t2416 - t2476 - t2560 - t2687));
+        let t2690 = t140 * t26.1 * t2685 - t549 * t26.0 * t2688;
+        let t2691 = t140 * t26.0 * t2685 + t140 * t26.1 * t2688;
+        let t2692 = t140 * t26.1 * t2681 - t549 * t26.0 * t2683 - t234 * t2691;
+        let t2693 = t553 * t2483 + (t140 * t26.0 * t2681 + t140 * t26.1 * t2683)
+            + t234 * t2690;
+        let t2694 = t140 * t26.1 * t2686 - t549 * t26.0 * t2689;
+        let t2695 = t140 * t26.0 * t2686 + t140 * t26.1 * t2689;
+        let t2696 = (t140 * t26.0 * t2682 - t140 * t26.1 * t2684);
+        let t2697 = t18 * t2695;
+        let t2698 = t234 * t2694;
+        let t2699 = t140 * t26.1 * t2682 + t549 * t26.0 * t2684 - t234 * t2695;
+        let t2700 = t140
+            * (t217 * t2394 - t216 * t2395 + t209 * t2516 - t210 * t2517
+                - ((t216 * t2395 - t217 * t2394 - t209 * t2516 + t210 * t2517)))
+            - t19 * t2695;
+        let t2701 = t20.1 * t2692 + t18 * t20.0 * t2691;
+        let t2702 = t20.1 * t2690 - t549 * t20.0 * t2483;
+        let t2703 = t140 * t20.1 * t2483 + t20.0 * t2690;
+        let t2704 = t2693 - t19 * t2703;
+        let t2705 = t18 * t2691 + t20.0 * t2692 - t19 * t20.1 * t2691;
+        let t2706 = t20.0 * t2699;
+        let t2707 = t20.1 * t2700;
+        let t2708 = t20.1 * t2699 - t20.0 * t2700;
+        let t2709 = (t2696 + t2698) - t19 * t20.0 * t2694;
+        let t2710 = t224 * t919;
+        let t2711 = t15.1 * t2702 - t15.0 * t1224 - t15.1 * t1201 - t15.0 * t2691;
+        let t2712 = t1237 - t1238 + t15.0 * t2702 + t15.1 * t2691;
+        let t2713 = t15.1 * t20.1 * t2694 - t15.0 * t20.1 * t1211 - t15.1 * t1212
+            - t15.0 * t2695;
+        let t2714 = t1244 - t1245 + t15.0 * t20.1 * t2694 + t15.1 * t2695;
+        let t2715 = t913 * t2356;
+        let t2716 = t12.0
+            * (t15.1 * t2701 - t15.0 * t1222 - t15.1 * t1226 - t15.0 * t2704
+                - t13 * t2712) - t12.1 * t2705;
+        let t2717 = t12.1 * t2711 + t12.0 * t2703;
+        let t2718 = t12.1 * t2713 + t12.0 * t20.0 * t2694;
+        let t2719 = (t12.0
+            * (t15.1 * t2708 - t15.0 * t1232 - t15.1 * t1233 - t15.0 * t2709
+                - t13 * t2714) - t12.1 * (t2697 + t2706 + t2707));
+        let t2720 = t12.1 * t910 * t2356;
+        let t2721 = t382 * t908;
+        let t2722 = nu[0] * t2360;
+        let t2723 = t187 * t2519;
+        let t2724 = t187 * t2521;
+        let t2725 = t184 * t2521;
+        let t2726 = t185 * t2517;
+        let t2727 = t2552;
+        let t2728 = t2554;
+        let t2729 = t2491 - t2484 - t2485 - t2490 + t2723 - t2726 - t2727;
+        let t2730 = t2491 - t2490 - t2726 - ((t2723 - t2484 - t2485 - t2727));
+        let t2731 = t2418 - t2419 + t2420 - t2486 - t2487 - t2492 - t2493 + t2535 + t2545
+            - t2546 + t2724 + t179 * t2517;
+        let t2732 = t186 * t2517 - t2492 - t2493
+            - ((t2418 - t2419 + t2420 - t2486 - t2487 - t2534 + t2535 + t2545 - t2546
+                + t2724));
+        let t2733 = t193 * t2396 + t192 * t2397 + t185 * t2519 - t186 * t2521
+            - ((t205 * t2521 - t192 * t2397 - t193 * t2396 - t185 * t2519));
+        let t2734 = t2494 - t2488 + t2725 - t2728;
+        let t2735 = t2494 - ((t2725 - t2488 - t2728));
+        let t2736 = t538 * t2519;
+        let t2737 = t2489 - t2421 - t2495 + t2547 - t2550 - t2736;
+        let t2738 = t2495 + (t2489 - t2421 + t2547 - t2550 - t2736);
+        let t2739 = t140 * t33.0 * t2729;
+        let t2740 = t140 * t33.1 * t2731;
+        let t2741 = t140 * t33.1 * t2729 - t549 * t33.0 * t2731;
+        let t2742 = t140 * t33.1 * t2734 - t549 * t33.0 * t2737;
+        let t2743 = t140 * t33.0 * t2734 + t140 * t33.1 * t2737;
+        let t2744 = t140 * t33.0 * t2730;
+        let t2745 = t140 * t33.1 * t2732;
+        let t2746 = t140 * t33.1 * t2730 - t549 * t33.0 * t2732;
+        let t2747 = t140 * t33.1 * t2735 + t549 * t33.0 * t2738;
+        let t2748 = t140 * t33.0 * t2735 - t140 * t33.1 * t2738;
+        let t2749 = t140 * t26.0 * t2496 + t26.1 * t2742;
+        let t2750 = t26.0 * t2742 - t549 * t26.1 * t2496;
+        let t2751 = t26.1 * t2741 - t234 * t2750;
+        let t2752 = t2739 + t2740 - t19 * t2750;
+        let t2753 = t26.0 * t2741 + t19 * t2743 + t234 * t2749;
+        let t2754 = (t26.0 * t2746 - t549 * t26.1 * t2733);
+        let t2755 = t18 * t26.0 * t2747;
+        let t2756 = t19 * t2748;
+        let t2757 = t234 * t26.1 * t2747;
+        let t2758 = t26.1 * t2746 + t140 * t26.0 * t2733 - t234 * t26.0 * t2747;
+        let t2759 = t2744 + t2745 - t19 * t26.0 * t2747;
+        (
+            t2668,
+            t2669,
+            t2670,
+            t2671,
+            t2672,
+            t2673,
+            t2674,
+            t2675,
+            t2676,
+            t2677,
+            t2678,
+            t2679,
+            t2680,
+            t2681,
+            t2682,
+            t2683,
+            t2684,
+            t2685,
+            t2686,
+            t2687,
+            t2688,
+            t2689,
+            t2690,
+            t2691,
+            t2692,
+            t2693,
+            t2694,
+            t2695,
+            t2696,
+            t2697,
+            t2698,
+            t2699,
+            t2700,
+            t2701,
+            t2702,
+            t2703,
+            t2704,
+            t2705,
+            t2706,
+            t2707,
+            t2708,
+            t2709,
+            t2710,
+            t2711,
+            t2712,
+            t2713,
+            t2714,
+            t2715,
+            t2716,
+            t2717,
+            t2718,
+            t2719,
+            t2720,
+            t2721,
+            t2722,
+            t2723,
+            t2724,
+            t2725,
+            t2726,
+            t2727,
+            t2728,
+            t2729,
+            t2730,
+            t2731,
+            t2732,
+            t2733,
+            t2734,
+            t2735,
+            t2736,
+            t2737,
+            t2738,
+            t2739,
+            t2740,
+            t2741,
+            t2742,
+            t2743,
+            t2744,
+            t2745,
+            t2746,
+            t2747,
+            t2748,
+            t2749,
+            t2750,
+            t2751,
+            t2752,
+            t2753,
+            t2754,
+            t2755,
+            t2756,
+            t2757,
+            t2758,
+            t2759,
+        )
+    };
+    let (
+        t2760,
+        t2761,
+        t2762,
+        t2763,
+        t2764,
+        t2765,
+        t2766,
+        t2767,
+        t2768,
+        t2769,
+        t2770,
+        t2771,
+        t2772,
+        t2773,
+        t2774,
+        t2775,
+        t2776,
+        t2777,
+        t2778,
+        t2779,
+        t2780,
+        t2781,
+        t2782,
+        t2783,
+        t2784,
+        t2785,
+        t2786,
+        t2787,
+        t2788,
+        t2789,
+        t2790,
+        t2791,
+        t2792,
+        t2793,
+        t2794,
+        t2795,
+        t2796,
+        t2797,
+        t2798,
+        t2799,
+        t2800,
+        t2801,
+        t2802,
+        t2803,
+        t2804,
+        t2805,
+        t2806,
+        t2807,
+        t2808,
+        t2809,
+        t2810,
+        t2811,
+        t2812,
+        t2813,
+        t2814,
+        t2815,
+        t2816,
+        t2817,
+        t2818,
+        t2819,
+        t2820,
+        t2821,
+        t2822,
+        t2823,
+        t2824,
+        t2825,
+        t2826,
+        t2827,
+        t2828,
+        t2829,
+        t2830,
+        t2831,
+        t2832,
+        t2833,
+        t2834,
+        t2835,
+        t2836,
+        t2837,
+        t2838,
+        t2839,
+        t2840,
+        t2841,
+        t2842,
+        t2843,
+        t2844,
+        t2845,
+        t2846,
+        t2847,
+        t2848,
+        t2849,
+        t2850,
+        t2851,
+    ) = {
+        let t2760 = t20.1 * t2751 - t20.0 * t2752;
+        let t2761 = t20.1 * t2749 - t20.0 * t2743;
+        let t2762 = t20.0 * t2749 + t20.1 * t2743;
+        let t2763 = t2753 - t19 * t2762;
+        let t2764 = t18 * t2750 + t20.0 * t2751 + t20.1 * t2752;
+        let t2765 = t20.0 * t2758;
+        let t2766 = t20.1 * t2759;
+        let t2767 = t20.1 * t2758 - t20.0 * t2759;
+        let t2768 = t20.1 * t26.1 * t2747 - t20.0 * t2748;
+        let t2769 = t20.0 * t26.1 * t2747 + t20.1 * t2748;
+        let t2770 = (t2754 + t2756 + t2757) - t19 * t2769;
+        let t2771 = t26.0 * t399 * t919;
+        let t2772 = t15.1 * t2761 - t15.0 * t1320 - t15.1 * t1298 - t15.0 * t2750;
+        let t2773 = t1337 - t1338 + t15.0 * t2761 + t15.1 * t2750;
+        let t2774 = t15.0 * t1331 + t15.1 * t2768 + t15.1 * t26.0 * t1293
+            - t15.0 * t26.0 * t2747;
+        let t2775 = t1345 - t1344 + t15.0 * t2768 + t15.1 * t26.0 * t2747;
+        let t2776 = t913 * t2361;
+        let t2777 = t12.0
+            * (t15.1 * t2760 - t15.0 * t1317 - t15.1 * t1322 - t15.0 * t2763
+                - t13 * t2773) - t12.1 * t2764;
+        let t2778 = t12.1 * t2772 + t12.0 * t2762;
+        let t2779 = t12.1 * t2774 + t12.0 * t2769;
+        let t2780 = (t12.0
+            * (t15.1 * t2767 - t15.0 * t1328 + t15.1 * t1333 - t15.0 * t2770
+                - t13 * t2775) - t12.1 * (t2755 + t2765 + t2766));
+        let t2781 = t12.1 * t910 * t2361;
+        let t2782 = t424 * t908;
+        let t2783 = nu[0] * t2365;
+        let t2784 = t2540;
+        let t2785 = t2543;
+        let t2786 = t2497 + t2499 - t870 * t2399 + t2537 + t2538 - t2784;
+        let t2787 = t2499 - t129 * t2399 + t2538
+            - ((t2497 - t127 * t2399 + t2537 - t2784));
+        let t2788 = t2422 + t442 * t2398 + t125 * t2522
+            + (t156 * t2398 - t2422 + t2501 + t2536);
+        let t2789 = t2542 - t2424 - t2498 - t2785;
+        let t2790 = t2424 + (t2542 - t2498 - t2785);
+        let t2791 = t140 * t42.1 * t2786 - t549 * t42.0 * t2502;
+        let t2792 = t140 * t42.1 * t2789 - t549 * t42.0 * t2503;
+        let t2793 = t140 * t42.1 * t2503 + t140 * t42.0 * t2789;
+        let t2794 = t140 * t42.1 * t2502 - t557 * t2505 + t140 * t42.0 * t2786;
+        let t2795 = t140 * t42.0 * t2787;
+        let t2796 = t140 * t42.1 * t2788;
+        let t2797 = t140 * t42.1 * t2787 + t549 * t42.0 * t2788;
+        let t2798 = t2795 - t2796;
+        let t2799 = t549 * t42.0 * t2504 + t140 * t42.1 * t2790;
+        let t2800 = t140 * t42.1 * t2504 - t140 * t42.0 * t2790;
+        let t2801 = t549
+            * (t124 * t2524 - t132 * t2398 - t547 * t2399 - t125 * t2525
+                - ((t131 * t2399 + t166 * t2398 - t438 * t2524 + t173 * t2525)))
+            + t57 * t2800;
+        let t2802 = t33.0 * t2791;
+        let t2803 = t57 * t33.1 * t2793;
+        let t2804 = t33.1 * t2791 + t10 * t33.0 * t2793;
+        let t2805 = t140 * t33.0 * t2505 + t33.1 * t2792;
+        let t2806 = t33.0 * t2792 - t549 * t33.1 * t2505;
+        let t2807 = t33.0 * t2797;
+        let t2808 = t33.1 * t2801;
+        let t2809 = t33.1 * t2797 + t33.0 * t2801;
+        let t2810 = t26.1 * t2805 + t26.0 * t2793;
+        let t2811 = t26.0 * t2805 - t26.1 * t2793;
+        let t2812 = t26.1 * t2804 + t26.0 * t2794 - t234 * t2811;
+        let t2813 = t2802 - t2803 - t19 * t2811;
+        let t2814 = (t26.0 * t2804 - t26.1 * t2794) + t19 * t2806 + t234 * t2810;
+        let t2815 = t26.0 * t2800 - t26.1 * t33.1 * t2799;
+        let t2816 = t26.0 * t33.1 * t2799 + t26.1 * t2800;
+        let t2817 = (t26.0 * t2809 - t26.1 * t2798);
+        let t2818 = t18 * t2816;
+        let t2819 = t19 * t33.0 * t2799;
+        let t2820 = t234 * t2815;
+        let t2821 = t26.1 * t2809 + t26.0 * t2798 + t234 * t2816;
+        let t2822 = t2807 - t2808 + t19 * t2816;
+        let t2823 = t20.1 * t2812 - t20.0 * t2813;
+        let t2824 = t20.1 * t2810 - t20.0 * t2806;
+        let t2825 = t20.0 * t2810 + t20.1 * t2806;
+        let t2826 = t2814 - t19 * t2825;
+        let t2827 = t18 * t2811 + t20.0 * t2812 + t20.1 * t2813;
+        let t2828 = t20.0 * t2821;
+        let t2829 = t20.1 * t2822;
+        let t2830 = t20.1 * t2821 - t20.0 * t2822;
+        let t2831 = t20.1 * t2815 + t20.0 * t33.0 * t2799;
+        let t2832 = t20.0 * t2815 - t20.1 * t33.0 * t2799;
+        let t2833 = (t2819 - t2817 - t2820) + t19 * t2832;
+        let t2834 = t459 * t919;
+        let t2835 = t15.1 * t2824 - t15.0 * t1430 - t15.1 * t1404 - t15.0 * t2811;
+        let t2836 = t1447 - t1448 + t15.0 * t2824 + t15.1 * t2811;
+        let t2837 = t15.1 * t2831 - t15.0 * t1441 + t15.1 * t1416 + t15.0 * t2816;
+        let t2838 = t1454 + t1455 + t15.0 * t2831 - t15.1 * t2816;
+        let t2839 = t913 * t2367;
+        let t2840 = t12.0
+            * (t15.1 * t2823 - t15.0 * t1427 - t15.1 * t1432 - t15.0 * t2826
+                - t13 * t2836) - t12.1 * t2827;
+        let t2841 = t12.1 * t2835 + t12.0 * t2825;
+        let t2842 = t12.1 * t2837 + t12.0 * t2832;
+        let t2843 = (t12.0
+            * (t15.1 * t2830 - t15.0 * t1438 + t15.1 * t1443 + t15.0 * t2833
+                - t13 * t2838) - t12.1 * (t2828 - t2818 + t2829));
+        let t2844 = t12.1 * t910 * t2367;
+        let t2845 = t486 * t908;
+        let t2846 = nu[0] * t2371;
+        let t2847 = nu[1] * t2355;
+        let t2848 = nu[1] * t2360;
+        let t2849 = nu[1] * t2365;
+        let t2850 = nu[1] * t2371;
+        let t2851 = a[0] * t2354;
+        (
+            t2760,
+            t2761,
+            t2762,
+            t2763,
+            t2764,
+            t2765,
+            t2766,
+            t2767,
+            t2768,
+            t2769,
+            t2770,
+            t2771,
+            t2772,
+            t2773,
+            t2774,
+            t2775,
+            t2776,
+            t2777,
+            t2778,
+            t2779,
+            t2780,
+            t2781,
+            t2782,
+            t2783,
+            t2784,
+            t2785,
+            t2786,
+            t2787,
+            t2788,
+            t2789,
+            t2790,
+            t2791,
+            t2792,
+            t2793,
+            t2794,
+            t2795,
+            t2796,
+            t2797,
+            t2798,
+            t2799,
+            t2800,
+            t2801,
+            t2802,
+            t2803,
+            t2804,
+            t2805,
+            t2806,
+            t2807,
+            t2808,
+            t2809,
+            t2810,
+            t2811,
+            t2812,
+            t2813,
+            t2814,
+            t2815,
+            t2816,
+            t2817,
+            t2818,
+            t2819,
+            t2820,
+            t2821,
+            t2822,
+            t2823,
+            t2824,
+            t2825,
+            t2826,
+            t2827,
+            t2828,
+            t2829,
+            t2830,
+            t2831,
+            t2832,
+            t2833,
+            t2834,
+            t2835,
+            t2836,
+            t2837,
+            t2838,
+            t2839,
+            t2840,
+            t2841,
+            t2842,
+            t2843,
+            t2844,
+            t2845,
+            t2846,
+            t2847,
+            t2848,
+            t2849,
+            t2850,
+            t2851,
+        )
+    };
+    let (
+        t2852,
+        t2853,
+        t2854,
+        t2855,
+        t2856,
+        t2857,
+        t2858,
+        t2859,
+        t2860,
+        t2861,
+        t2862,
+        t2863,
+        t2864,
+        t2865,
+        t2866,
+        t2867,
+        t2868,
+        t2869,
+        t2870,
+        t2871,
+        t2872,
+        t2873,
+        t2874,
+        t2875,
+        t2876,
+        t2877,
+        t2878,
+        t2879,
+        t2880,
+        t2881,
+        t2882,
+        t2883,
+        t2884,
+        t2885,
+        t2886,
+        t2887,
+        t2888,
+        t2889,
+        t2890,
+        t2891,
+        t2892,
+        t2893,
+        t2894,
+        t2895,
+        t2896,
+        t2897,
+        t2898,
+        t2899,
+        t2900,
+        t2901,
+        t2902,
+        t2903,
+        t2904,
+        t2905,
+        t2906,
+        t2907,
+        t2908,
+        t2909,
+        t2910,
+        t2911,
+        t2912,
+        t2913,
+        t2914,
+        t2915,
+        t2916,
+        t2917,
+        t2918,
+        t2919,
+        t2920,
+        t2921,
+        t2922,
+        t2923,
+        t2924,
+        t2925,
+        t2926,
+        t2927,
+        t2928,
+        t2929,
+        t2930,
+        t2931,
+        t2932,
+        t2933,
+        t2934,
+        t2935,
+        t2936,
+        t2937,
+        t2938,
+        t2939,
+        t2940,
+        t2941,
+        t2942,
+        t2943,
+    ) = {
+        let t2852 = t12.0 * t15.0 * t340 * a[2];
+        let t2853 = a[0] * t2359;
+        let t2854 = t12.0 * a[2] * t2356;
+        let t2855 = a[0] * t2364;
+        let t2856 = t12.0 * a[2] * t2361;
+        let t2857 = a[0] * t2370;
+        let t2858 = t12.0 * a[2] * t2367;
+        let t2859 = t150 * t20.1 * t20.0 * t247;
+        let t2860 = t59 * t67 * t244;
+        let t2861 = t150 * t66 * t244;
+        let t2862 = t2860 - t2859 - t2861;
+        let t2863 = t67 * t247;
+        let t2864 = t66 * t247;
+        let t2865 = t541 * t20.1 * t20.0 * t244;
+        let t2866 = t20.0 * t245 + t20.1 * t246;
+        let t2867 = t2862;
+        let t2868 = t261 * t340;
+        let t2869 = t2867 + t2868;
+        let t2870 = t2864 - t2863 - t2865 - t341;
+        let t2871 = t232 * t340;
+        let t2872 = t2862 + t2871;
+        let t2873 = t140 * (t2862 - t2868);
+        let t2874 = t59 * t15.1 * t15.0 * t2866;
+        let t2875 = t140 * t65 * t2872 - t2874;
+        let t2876 = t65 * t2866;
+        let t2877 = t15.0 * t2870;
+        let t2878 = t15.1 * t252;
+        let t2879 = t344 + t15.1 * t2870;
+        let t2880 = t2875;
+        let t2881 = t15.1 * t15.0 * t2872 + t2876;
+        let t2882 = t289 * t258;
+        let t2883 = t2873 + t2875 + t2882;
+        let t2884 = t2873 - t2880 + t2882;
+        let t2885 = t349 + t2879;
+        let t2886 = t14 * t15.0 * t340;
+        let t2887 = (t2877 - t2878) + t2886;
+        let t2888 = t2869;
+        let t2889 = t2883 + t2888;
+        let t2890 = t140 * (t2883 - t2869);
+        let t2891 = t12.0 * t2881 - t12.1 * t2887;
+        let t2892 = (t140 * t62 * t2889 + t150 * t12.1 * t12.0 * t2885);
+        let t2893 = t15.0 * t340;
+        let t2894 = t348 + t2879;
+        let t2895 = t12.0 * t2894 + t12.1 * t2869;
+        let t2896 = t20.0 * t239 - t20.1 * t238;
+        let t2897 = t15.1 * t2866 + t18 * t15.0 * t340 + t13 * t15.0 * t2896;
+        let t2898 = t12.0 * t2897 + t12.1 * t252;
+        let t2899 = t12.1 * t15.1 * t2896 - t12.0 * t340;
+        let t2900 = t12.0 * t15.1 * t2896 + t12.1 * t340;
+        let t2901 = t11.1 * t2899 - t11.0 * t15.0 * t2896;
+        let t2902 = t11.0 * t2899 + t11.1 * t15.0 * t2896;
+        let t2903 = t20.0 * t368 + t20.1 * t369;
+        let t2904 = t19 * t20.1 * t364;
+        let t2905 = t14 * t15.0 * t20.0 * t364;
+        let t2906 = t13 * t15.1 * t20.0 * t364;
+        let t2907 = t15.1 * t2903 + t18 * t15.0 * t20.1 * t364 + t2905;
+        let t2908 = t12.0 * t2907 + t12.1 * t372;
+        let t2909 = t12.1 * t15.1 * t20.0 * t364 - t12.0 * t20.1 * t364;
+        let t2910 = t12.0 * t15.1 * t20.0 * t364 + t12.1 * t20.1 * t364;
+        let t2911 = t11.1 * t2909 - t11.0 * t15.0 * t20.0 * t364;
+        let t2912 = t11.0 * t2909 + t11.1 * t15.0 * t20.0 * t364;
+        let t2913 = t20.0 * t406 + t20.1 * t407;
+        let t2914 = t20.0 * t26.1 * t399 + t20.1 * t206;
+        let t2915 = t13 * t15.0 * t2914;
+        let t2916 = t14 * t15.1 * t2914;
+        let t2917 = t18 * t15.0 * t415 - t15.1 * t2913 + t2915;
+        let t2918 = t12.0 * t2917 - t12.1 * t410;
+        let t2919 = t12.0 * t415 - t12.1 * t15.1 * t2914;
+        let t2920 = t12.0 * t15.1 * t2914 + t12.1 * t415;
+        let t2921 = t11.1 * t2919 + t11.0 * t15.0 * t2914;
+        let t2922 = t11.0 * t2919 - t11.1 * t15.0 * t2914;
+        let t2923 = t20.0 * t466 + t20.1 * t467;
+        let t2924 = t20.1 * t33.0 * t441;
+        let t2925 = t20.0 * t458 + t2924;
+        let t2926 = t13 * t15.0 * t2925;
+        let t2927 = t14 * t15.1 * t2925;
+        let t2928 = t18 * t15.0 * t475 - t15.1 * t2923 + t2926;
+        let t2929 = t12.0 * t2928 - t12.1 * t470;
+        let t2930 = t12.0 * t475 - t12.1 * t15.1 * t2925;
+        let t2931 = t12.0 * t15.1 * t2925 + t12.1 * t475;
+        let t2932 = t11.1 * t2930 + t11.0 * t15.0 * t2925;
+        let t2933 = t11.0 * t2930 - t11.1 * t15.0 * t2925;
+        let t2934 = t509 * t12.1 * t20.0 - t508 * t12.0 * t15.1 * t20.1;
+        let t2935 = t33.0 * t2934 - t26.1 * t33.1 * t511;
+        let t2936 = t10 * t358 + t2890 - t2892;
+        let t2937 = t1865 - t2891;
+        let t2938 = t2378 - t2895;
+        let t2939 = t2898 + t10 * t2902;
+        let t2940 = t10 * t2912;
+        let t2941 = t2908 + t2940;
+        let t2942 = t10 * t2922;
+        let t2943 = t2942 - t2918;
+        (
+            t2852,
+            t2853,
+            t2854,
+            t2855,
+            t2856,
+            t2857,
+            t2858,
+            t2859,
+            t2860,
+            t2861,
+            t2862,
+            t2863,
+            t2864,
+            t2865,
+            t2866,
+            t2867,
+            t2868,
+            t2869,
+            t2870,
+            t2871,
+            t2872,
+            t2873,
+            t2874,
+            t2875,
+            t2876,
+            t2877,
+            t2878,
+            t2879,
+            t2880,
+            t2881,
+            t2882,
+            t2883,
+            t2884,
+            t2885,
+            t2886,
+            t2887,
+            t2888,
+            t2889,
+            t2890,
+            t2891,
+            t2892,
+            t2893,
+            t2894,
+            t2895,
+            t2896,
+            t2897,
+            t2898,
+            t2899,
+            t2900,
+            t2901,
+            t2902,
+            t2903,
+            t2904,
+            t2905,
+            t2906,
+            t2907,
+            t2908,
+            t2909,
+            t2910,
+            t2911,
+            t2912,
+            t2913,
+            t2914,
+            t2915,
+            t2916,
+            t2917,
+            t2918,
+            t2919,
+            t2920,
+            t2921,
+            t2922,
+            t2923,
+            t2924,
+            t2925,
+            t2926,
+            t2927,
+            t2928,
+            t2929,
+            t2930,
+            t2931,
+            t2932,
+            t2933,
+            t2934,
+            t2935,
+            t2936,
+            t2937,
+            t2938,
+            t2939,
+            t2940,
+            t2941,
+            t2942,
+            t2943,
+        )
+    };
+    let (
+        t2944,
+        t2945,
+        t2946,
+        t2947,
+        t2948,
+        t2949,
+        t2950,
+        t2951,
+        t2952,
+        t2953,
+        t2954,
+        t2955,
+        t2956,
+        t2957,
+        t2958,
+        t2959,
+        t2960,
+        t2961,
+        t2962,
+        t2963,
+        t2964,
+        t2965,
+        t2966,
+        t2967,
+        t2968,
+        t2969,
+        t2970,
+        t2971,
+        t2972,
+        t2973,
+        t2974,
+        t2975,
+        t2976,
+        t2977,
+        t2978,
+        t2979,
+        t2980,
+        t2981,
+        t2982,
+        t2983,
+        t2984,
+        t2985,
+        t2986,
+        t2987,
+        t2988,
+        t2989,
+        t2990,
+        t2991,
+        t2992,
+        t2993,
+        t2994,
+        t2995,
+        t2996,
+        t2997,
+        t2998,
+        t2999,
+        t3000,
+        t3001,
+        t3002,
+        t3003,
+        t3004,
+        t3005,
+        t3006,
+        t3007,
+        t3008,
+        t3009,
+        t3010,
+        t3011,
+        t3012,
+        t3013,
+        t3014,
+        t3015,
+        t3016,
+        t3017,
+        t3018,
+        t3019,
+        t3020,
+        t3021,
+        t3022,
+        t3023,
+        t3024,
+        t3025,
+        t3026,
+        t3027,
+        t3028,
+        t3029,
+        t3030,
+        t3031,
+        t3032,
+        t3033,
+        t3034,
+        t3035,
+    ) = {
+        let t2944 = t10 * t2933;
+        let t2945 = t2944 - t2929;
+        let t2946 = t347 + t2877 - t2878;
+        let t2947 = t19 * t15.1 * t340 - t15.0 * t2866 + t14 * t15.1 * t2896;
+        let t2948 = t19 * t15.1 * t20.1 * t364 - t15.0 * t2903 + t2906;
+        let t2949 = t15.0 * t2913 + t19 * t15.1 * t415 + t2916;
+        let t2950 = t15.0 * t2923 + t19 * t15.1 * t475 + t2927;
+        let t2951 = t180 * t358;
+        let t2952 = t20.0 * t565 + t20.1 * t563;
+        let t2953 = t26.1 * t33.1 * t569 - t33.0 * t2952;
+        let t2954 = t33.1 * t2952 + t26.1 * t33.0 * t569;
+        let t2955 = t42.1 * t2953 + t26.0 * t42.0 * t569;
+        let t2956 = t26.0 * t42.1 * t569 - t42.0 * t2953;
+        let t2957 = t100 * t569;
+        let t2958 = t103 * t2952;
+        let t2959 = t99 * t2952;
+        let t2960 = (t97 * t2952 - t527 * t569);
+        let t2961 = t109 * t26.1 * t569;
+        let t2962 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t2963 = t2962 * t26.0 * t569;
+        let t2964 = t113 * t2952;
+        let t2965 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t2966 = (t107 * t2952 + t108 * t26.0 * t569);
+        let t2967 = (t532 * t26.0 * t569 - t533 * t26.1 * t569);
+        let t2968 = t118 * t2953;
+        let t2969 = t121 * t2954;
+        let t2970 = t122 * t26.0 * t569;
+        let t2971 = (t116 * t26.0 * t569 + t535 * t2954);
+        let t2972 = t547 * t2954;
+        let t2973 = t179 * t2956;
+        let t2974 = t124 * t2954;
+        let t2975 = (t173 * t2954 + t2973);
+        let t2976 = nu[1] * t358;
+        let t2977 = t59 * nu[6] * t67 * t247;
+        let t2978 = t150 * nu[6] * t66 * t247;
+        let t2979 = t150 * t20.1 * t20.0 * t708;
+        let t2980 = t59 * t67 * t703;
+        let t2981 = t150 * t66 * t703;
+        let t2982 = t1918 * nu[6] * t20.1 * t20.0 * t244;
+        let t2983 = t67 * t708;
+        let t2984 = t66 * t708;
+        let t2985 = t1917 * nu[6] * t67 * t244;
+        let t2986 = t541 * nu[6] * t66 * t244;
+        let t2987 = t541 * t20.1 * t20.0 * t703;
+        let t2988 = nu[6] * t20.0 * t246 - nu[6] * t20.1 * t245 + t20.0 * t705
+            - t20.1 * t707;
+        let t2989 = (t2977 - t2978 - t2979 + t2980 - t2981 + t2982);
+        let t2990 = t261 * t1509;
+        let t2991 = t2990 - t2989;
+        let t2992 = t541 * nu[6] * t20.1 * t20.0 * t247;
+        let t2993 = t2984 - t1510 - t2983 + t2985 - t2986 - t2987 - t2992;
+        let t2994 = t2977 - t2978 - t2979 + t2980 - t2981 + t2982 - t232 * t1509;
+        let t2995 = t140 * (t2977 - t2978 - t2979 + t2980 - t2981 + t2982 + t2990);
+        let t2996 = t150 * nu[5] * t15.1 * t15.0 * t2872;
+        let t2997 = t140 * t65 * t2994;
+        let t2998 = t150 * nu[5] * t64 * t2866;
+        let t2999 = t59 * nu[5] * t63 * t2866;
+        let t3000 = t59 * t15.1 * t15.0 * t2988;
+        let t3001 = nu[5] * t64 * t2872;
+        let t3002 = nu[5] * t63 * t2872;
+        let t3003 = t15.1 * t15.0 * t2994;
+        let t3004 = t1917 * nu[5] * t15.1 * t15.0 * t2866;
+        let t3005 = t65 * t2988;
+        let t3006 = nu[5] * t15.0 * t340;
+        let t3007 = t1511 + t3006;
+        let t3008 = t15.0 * t1509 - nu[5] * t15.1 * t340;
+        let t3009 = (nu[5] * t15.0 * t252 + nu[5] * t15.1 * t2870 + t15.0 * t2993
+            + t15.1 * t720);
+        let t3010 = t289 * t730;
+        let t3011 = t14 * t3008;
+        let t3012 = t140
+            * (t2990 - t2989 + t2995 - t2996 + t2997 + t2998 - t2999 + t3000 + t3010);
+        let t3013 = t12.1 * t3007;
+        let t3014 = t1512 + t1513 + t1514 + t3013;
+        let t3015 = (t140 * t62
+            * (t2995 - t2996 + t2997 + t2998 - t2999 + t3000 + t3010 - t2991)
+            - t150 * nu[4] * t12.1 * t12.0 * t2889 - t59 * nu[4] * t61 * t2885
+            + t150 * nu[4] * t60 * t2885
+            - t150 * t12.1 * t12.0
+                * (t14 * t3007
+                    - ((nu[5] * t15.1 * t252 - nu[5] * t15.0 * t2870 + t15.1 * t2993
+                        - t15.0 * t720))));
+        let t3016 = t3012 - t3015;
+        let t3017 = (nu[3] * t11.1 * t355 + nu[3] * t11.0 * t15.0 * t340 + t11.0 * t3014
+            + t11.1 * t3008);
+        let t3018 = t355 * t561;
+        let t3019 = t15.0 * t340 * t561;
+        let t3020 = t3008;
+        let t3021 = t12.1 * t561 * t2883;
+        let t3022 = t12.0 * t561 * t2885;
+        let t3023 = t12.1 * t561 * t2885;
+        let t3024 = t12.0 * t561 * t2869;
+        let t3025 = t12.0 * t15.0 * t340 * t561;
+        let t3026 = t12.1 * t15.0 * t340 * t561;
+        let t3027 = t12.1 * t561 * t2884;
+        let t3028 = nu[4] * t2887;
+        let t3029 = nu[4] * t2881;
+        let t3030 = t12.0 * t561 * t2884;
+        let t3031 = nu[4] * t15.1 * t340;
+        let t3032 = nu[4] * t258;
+        let t3033 = t12.1 * t258 * t561
+            + (t12.0 * t15.1 * t340 * t561 + t12.1 * t258 * t561)
+            + t12.0 * t15.1 * t340 * t561;
+        let t3034 = t564 * t2862;
+        let t3035 = t563 * t2866;
+        (
+            t2944,
+            t2945,
+            t2946,
+            t2947,
+            t2948,
+            t2949,
+            t2950,
+            t2951,
+            t2952,
+            t2953,
+            t2954,
+            t2955,
+            t2956,
+            t2957,
+            t2958,
+            t2959,
+            t2960,
+            t2961,
+            t2962,
+            t2963,
+            t2964,
+            t2965,
+            t2966,
+            t2967,
+            t2968,
+            t2969,
+            t2970,
+            t2971,
+            t2972,
+            t2973,
+            t2974,
+            t2975,
+            t2976,
+            t2977,
+            t2978,
+            t2979,
+            t2980,
+            t2981,
+            t2982,
+            t2983,
+            t2984,
+            t2985,
+            t2986,
+            t2987,
+            t2988,
+            t2989,
+            t2990,
+            t2991,
+            t2992,
+            t2993,
+            t2994,
+            t2995,
+            t2996,
+            t2997,
+            t2998,
+            t2999,
+            t3000,
+            t3001,
+            t3002,
+            t3003,
+            t3004,
+            t3005,
+            t3006,
+            t3007,
+            t3008,
+            t3009,
+            t3010,
+            t3011,
+            t3012,
+            t3013,
+            t3014,
+            t3015,
+            t3016,
+            t3017,
+            t3018,
+            t3019,
+            t3020,
+            t3021,
+            t3022,
+            t3023,
+            t3024,
+            t3025,
+            t3026,
+            t3027,
+            t3028,
+            t3029,
+            t3030,
+            t3031,
+            t3032,
+            t3033,
+            t3034,
+            t3035,
+        )
+    };
+    let (
+        t3036,
+        t3037,
+        t3038,
+        t3039,
+        t3040,
+        t3041,
+        t3042,
+        t3043,
+        t3044,
+        t3045,
+        t3046,
+        t3047,
+        t3048,
+        t3049,
+        t3050,
+        t3051,
+        t3052,
+        t3053,
+        t3054,
+        t3055,
+        t3056,
+        t3057,
+        t3058,
+        t3059,
+        t3060,
+        t3061,
+        t3062,
+        t3063,
+        t3064,
+        t3065,
+        t3066,
+        t3067,
+        t3068,
+        t3069,
+        t3070,
+        t3071,
+        t3072,
+        t3073,
+        t3074,
+        t3075,
+        t3076,
+        t3077,
+        t3078,
+        t3079,
+        t3080,
+        t3081,
+        t3082,
+        t3083,
+        t3084,
+        t3085,
+        t3086,
+        t3087,
+        t3088,
+        t3089,
+        t3090,
+        t3091,
+        t3092,
+        t3093,
+        t3094,
+        t3095,
+        t3096,
+        t3097,
+        t3098,
+        t3099,
+        t3100,
+        t3101,
+        t3102,
+        t3103,
+        t3104,
+        t3105,
+        t3106,
+        t3107,
+        t3108,
+        t3109,
+        t3110,
+        t3111,
+        t3112,
+        t3113,
+        t3114,
+        t3115,
+        t3116,
+        t3117,
+        t3118,
+        t3119,
+        t3120,
+        t3121,
+        t3122,
+        t3123,
+        t3124,
+        t3125,
+        t3126,
+        t3127,
+    ) = {
+        let t3036 = t564 * t2866;
+        let t3037 = t232 * t340 * t563;
+        let t3038 = t258 * t563;
+        let t3039 = t258 * t564;
+        let t3040 = t564 * t2869;
+        let t3041 = t252 * t565;
+        let t3042 = t565 * t2870;
+        let t3043 = t563 * t2869;
+        let t3044 = t340 * t565;
+        let t3045 = t241 * t2952;
+        let t3046 = t244 * t569;
+        let t3047 = t244 * t2952;
+        let t3048 = t242 * t569;
+        let t3049 = t243 * t2952;
+        let t3050 = t243 * t569;
+        let t3051 = t238 * t569 - t239 * t2952 - ((t239 * t2952 - t238 * t569));
+        let t3052 = t26.0 * t212 * t569;
+        let t3053 = t26.1 * t215 * t569;
+        let t3054 = t26.0 * t215 * t569;
+        let t3055 = t26.1 * t213 * t569;
+        let t3056 = t26.1 * t211 * t569;
+        let t3057 = t26.0 * t211 * t569;
+        let t3058 = t26.0 * t214 * t569;
+        let t3059 = t217 * t2952;
+        let t3060 = t216 * t2952;
+        let t3061 = t26.1 * t214 * t569;
+        let t3062 = t209 * t2952;
+        let t3063 = t210 * t2952;
+        let t3064 = t26.1 * t209 * t569 - t26.0 * t210 * t569
+            - ((t26.0 * t210 * t569 - t26.1 * t209 * t569));
+        let t3065 = t188 * t2954;
+        let t3066 = t191 * t2953;
+        let t3067 = t191 * t2954;
+        let t3068 = t189 * t2953;
+        let t3069 = t187 * t2953;
+        let t3070 = t187 * t2954;
+        let t3071 = t190 * t2954;
+        let t3072 = t26.0 * t193 * t569;
+        let t3073 = t26.0 * t192 * t569;
+        let t3074 = t190 * t2953;
+        let t3075 = t26.0 * t185 * t569;
+        let t3076 = t205 * t26.0 * t569;
+        let t3077 = t185 * t2953 + t186 * t2954 + (t185 * t2953 + t205 * t2954);
+        let t3078 = t556 * t2955;
+        let t3079 = t179 * t2955;
+        let t3080 = t132 * t2954;
+        let t3081 = t125 * t2954;
+        let t3082 = t158 * t2956;
+        let t3083 = t3082 + t872 * t2955 + t1983 * t2954;
+        let t3084 = t2975 - t2973 + t3081;
+        let t3085 = t3081 - ((t2975 - t2973));
+        let t3086 = t124 * t2955 - t125 * t2956 - ((t173 * t2956 - t438 * t2955));
+        let t3087 = t20.0 * t921 + t20.1 * t917;
+        let t3088 = t25 * t569 - t18 * t2952;
+        let t3089 = t26.1 * t927 - t26.0 * t3088;
+        let t3090 = t26.1 * t3088 + t26.0 * t927;
+        let t3091 = t33.1 * t3087;
+        let t3092 = t33.1 * t3089 - t33.0 * t3087;
+        let t3093 = t33.0 * t3089;
+        let t3094 = t3091 + t3093;
+        let t3095 = t10 * t26.0 * t569 - t3091 - t3093;
+        let t3096 = t57 * t2954 + t3090;
+        let t3097 = t42.1 * t3092 + t42.0 * t3096;
+        let t3098 = t42.1 * t3096 - t42.0 * t3092;
+        let t3099 = t528 * t3087;
+        let t3100 = t107 * t3087;
+        let t3101 = t531 * t3090;
+        let t3102 = t534 * t3090;
+        let t3103 = t535 * t3094;
+        let t3104 = t173 * t3095;
+        let t3105 = t126 * t3097;
+        let t3106 = t124 * t3095;
+        let t3107 = t127 * t2955 - t130 * t2956 - t2972 + t3104 - t179 * t3098;
+        let t3108 = t128 * t2956 - t130 * t2955 - t166 * t2954 + t3105 + t3106;
+        let t3109 = t2975 + t6 * t3097;
+        let t3110 = t6 * t3098;
+        let t3111 = t3110 - ((t126 * t2955 - t2974));
+        let t3112 = (t124 * t2956 + t173 * t2955) + t538 * t3095;
+        let t3113 = t42.1 * t3107;
+        let t3114 = t42.0 * t3108;
+        let t3115 = t42.1 * t3109;
+        let t3116 = t42.0 * t3109;
+        let t3117 = t42.1 * t3111;
+        let t3118 = t42.0 * t3111;
+        let t3119 = t2968 - t2969 - t2970 - t3102 - t3103 + t3113 - t3114;
+        let t3120 = t121 * t2953 - t119 * t2954 - t123 * t26.0 * t569 - t117 * t3092
+            - t115 * t3090
+            - ((t442 * t2954 - t131 * t2955 - t132 * t2956 + t124 * t3098
+                + t173 * t3097)) - t57 * (t3116 + t3117);
+        let t3121 = t2971 + t5 * t3092 + t3115 - t3118;
+        let t3122 = (t117 * t2953 + t536 * t26.0 * t569) - t5 * t3094 + t3112;
+        let t3123 = t33.1 * t3119;
+        let t3124 = t33.0 * t3120;
+        let t3125 = t33.1 * t3121;
+        let t3126 = t33.0 * t3121;
+        let t3127 = t33.1 * t3122;
+        (
+            t3036,
+            t3037,
+            t3038,
+            t3039,
+            t3040,
+            t3041,
+            t3042,
+            t3043,
+            t3044,
+            t3045,
+            t3046,
+            t3047,
+            t3048,
+            t3049,
+            t3050,
+            t3051,
+            t3052,
+            t3053,
+            t3054,
+            t3055,
+            t3056,
+            t3057,
+            t3058,
+            t3059,
+            t3060,
+            t3061,
+            t3062,
+            t3063,
+            t3064,
+            t3065,
+            t3066,
+            t3067,
+            t3068,
+            t3069,
+            t3070,
+            t3071,
+            t3072,
+            t3073,
+            t3074,
+            t3075,
+            t3076,
+            t3077,
+            t3078,
+            t3079,
+            t3080,
+            t3081,
+            t3082,
+            t3083,
+            t3084,
+            t3085,
+            t3086,
+            t3087,
+            t3088,
+            t3089,
+            t3090,
+            t3091,
+            t3092,
+            t3093,
+            t3094,
+            t3095,
+            t3096,
+            t3097,
+            t3098,
+            t3099,
+            t3100,
+            t3101,
+            t3102,
+            t3103,
+            t3104,
+            t3105,
+            t3106,
+            t3107,
+            t3108,
+            t3109,
+            t3110,
+            t3111,
+            t3112,
+            t3113,
+            t3114,
+            t3115,
+            t3116,
+            t3117,
+            t3118,
+            t3119,
+            t3120,
+            t3121,
+            t3122,
+            t3123,
+            t3124,
+            t3125,
+            t3126,
+            t3127,
+        )
+    };
+    let (
+        t3128,
+        t3129,
+        t3130,
+        t3131,
+        t3132,
+        t3133,
+        t3134,
+        t3135,
+        t3136,
+        t3137,
+        t3138,
+        t3139,
+        t3140,
+        t3141,
+        t3142,
+        t3143,
+        t3144,
+        t3145,
+        t3146,
+        t3147,
+        t3148,
+        t3149,
+        t3150,
+        t3151,
+        t3152,
+        t3153,
+        t3154,
+        t3155,
+        t3156,
+        t3157,
+        t3158,
+        t3159,
+        t3160,
+        t3161,
+        t3162,
+        t3163,
+        t3164,
+        t3165,
+        t3166,
+        t3167,
+        t3168,
+        t3169,
+        t3170,
+        t3171,
+        t3172,
+        t3173,
+        t3174,
+        t3175,
+        t3176,
+        t3177,
+        t3178,
+        t3179,
+        t3180,
+        t3181,
+        t3182,
+        t3183,
+        t3184,
+        t3185,
+        t3186,
+        t3187,
+        t3188,
+        t3189,
+        t3190,
+        t3191,
+        t3192,
+        t3193,
+        t3194,
+        t3195,
+        t3196,
+        t3197,
+        t3198,
+        t3199,
+        t3200,
+        t3201,
+        t3202,
+        t3203,
+        t3204,
+        t3205,
+        t3206,
+        t3207,
+        t3208,
+        t3209,
+        t3210,
+        t3211,
+        t3212,
+        t3213,
+        t3214,
+        t3215,
+        t3216,
+        t3217,
+        t3218,
+        t3219,
+    ) = {
+        let t3128 = t33.0 * t3122;
+        let t3129 = t2961 + t2963 + t2964 - t3100 - t3101 + t3123 - t3124;
+        let t3130 = t112 * t26.1 * t569 + t2965 * t26.0 * t569 + t114 * t2952
+            + t108 * t3089 + t532 * t3087
+            + (t123 * t2954 - t122 * t2953 + t120 * t26.0 * t569 - t115 * t3094
+                + t534 * t3092 + t42.0 * t3107 + t42.1 * t3108 + t57 * t3112);
+        let t3131 = t2966 + t4 * t3089 + t3125 - t3128;
+        let t3132 = (t108 * t26.1 * t569 + t532 * t2952) - t4 * t3090
+            - ((t537 * t3090 - ((t534 * t2953 - t115 * t2954)) + t3116 + t3117));
+        let t3133 = t26.1 * t3129;
+        let t3134 = t26.0 * t3130;
+        let t3135 = t26.1 * t3131;
+        let t3136 = t26.0 * t3132;
+        let t3137 = t26.0 * t3131 + t26.1 * t3132;
+        let t3138 = t3137;
+        let t3139 = t234 * t3137;
+        let t3140 = t2957 - t2958 + t3099 + t3133 + t3134 - t3139;
+        let t3141 = t594 - t113 * t26.1 * t569 - t2415 * t26.0 * t569 + t99 * t927
+            + t106 * t3090 - t533 * t3089 + t33.0 * t3119 + t33.1 * t3120 - t19 * t3137
+            - t2060 * t2952;
+        let t3142 = t955 - t2959 + t3135 - t3136;
+        let t3143 = t3126 - t596 - t2967 + t3127 - t1636 * t3087;
+        let t3144 = t2960 + t3138;
+        let t3145 = t20.0 * t1013;
+        let t3146 = t20.1 * t3140;
+        let t3147 = t20.0 * t3140;
+        let t3148 = t20.1 * t3141;
+        let t3149 = t20.1 * t1014;
+        let t3150 = t20.0 * t3141;
+        let t3151 = t20.0 * t1015;
+        let t3152 = t20.1 * t3142;
+        let t3153 = t20.0 * t3142;
+        let t3154 = t20.1 * t3143;
+        let t3155 = t20.1 * t1016;
+        let t3156 = t20.0 * t3143;
+        let t3157 = t1020 - t1023 + t3153 + t3154;
+        let t3158 = t19 * t3144;
+        let t3159 = (t104 * t569 + t105 * t2952 + t97 * t3087 - t527 * t927
+            - ((t26.0 * t3129 - t26.1 * t3130))
+            - t19 * (t3126 - t2967 - t4 * t3087 + t3127) - t234 * (t3135 - t3136))
+            + t19 * t3157;
+        let t3160 = t3152 - t3151 - t3155 - t3156;
+        let t3161 = t15.1 * (t3146 - t3145 - t3149 - t3150);
+        let t3162 = t15.0 * t3159;
+        let t3163 = t15.1 * t3160;
+        let t3164 = t15.0 * t3160;
+        let t3165 = t15.1 * t3144;
+        let t3166 = t15.0 * t3144;
+        let t3167 = t3164 + t3165;
+        let t3168 = t13 * t3167;
+        let t3169 = t12.1 * (t3163 - t3166);
+        let t3170 = t12.0 * t3157;
+        let t3171 = t3169 + t3170;
+        let t3172 = t11.0 * t3171;
+        let t3173 = t11.1 * t3167;
+        let t3174 = t3018 + t3020 + t3167;
+        let t3175 = t3164 - t3018 - t3020 + t3165;
+        let t3176 = t1512 + t1513 + t1514 + t3013 + t3019 + t3169 + t3170;
+        let t3177 = t1512 + t1513 + t1514 + t3013 + t3019 - t3171;
+        let t3178 = t15.0 * t340 * t912;
+        let t3179 = t15.1 * t340 * t910;
+        let t3180 = t258 * t910;
+        let t3181 = t723 - t722 - t728 - t729 + t1020 - t1023 - t3025 + t3031 + t3153
+            + t3154;
+        let t3182 = t723 - t722 - t728 - t729 + t3031
+            - ((t1020 - t1023 - t3025 + t3153 + t3154));
+        let t3183 = t1511 + t3006 - t3026 + t3032 + t3163 - t3166;
+        let t3184 = t1511 + t3006 + t3032 - ((t3163 - t3026 - t3166));
+        let t3185 = t140 * t12.0
+            * (t1018 - t1019 - t3001 + t3002 + t3003 - t3004 - t3005 - t3021 - t3022
+                - t3027 + t3028 + t3147 + t3148 + t3158 - t3178 + t3179)
+            + t140 * t12.1
+                * (t2666 - t3009 + t3011 + t3023 - t3024 + t3029 + t3030 + t3161 + t3162
+                    - t3168 + t3180);
+        let t3186 = t140 * t12.1 * t3181 - t549 * t12.0 * t3183;
+        let t3187 = t140 * t12.1 * t3182 - t549 * t12.0 * t3184;
+        let t3188 = (t140 * t12.0
+            * (t3002 - t3001 + t3003 - t3004 - t3005 - t3027 + t3028 + t3179
+                - ((t1018 - t1019 - t3021 - t3022 + t3147 + t3148 + t3158 - t3178)))
+            + t140 * t12.1
+                * (t3011 - t3009 + t3029 + t3030 + t3180
+                    - ((t2666 + t3023 - t3024 + t3161 + t3162 - t3168))));
+        let t3189 = t258 * t917;
+        let t3190 = t258 * t919;
+        let t3191 = t340 * t913;
+        let t3192 = t3159;
+        let t3193 = t2984 - t1510 - t2983 + t2985 - t2986 - t2987 - t2992 + t3034 - t3035
+            - t3040 + t3041 + t3189 + t3191 + t3192;
+        let t3194 = t2984 - t1510 - t2983 + t2985 - t2986 - t2987 - t2992 - t3040 + t3041
+            + t3191 - ((t3034 - t3035 + t3189 + t3192));
+        let t3195 = t734 + t3036 + t3037 + t3042 + t3043 - t3145 + t3146 - t3149 - t3150
+            + t3190;
+        let t3196 = t734 + t3042 + t3043
+            - ((t3036 + t3037 - t3145 + t3146 - t3149 - t3150 + t3190));
+        let t3197 = t3044 - t2960 - t3038 - t3138;
+        let t3198 = t3044 + (t2960 + t3038 + t3138);
+        let t3199 = t731 - t1506 - t1507 - t1508 - t3039 - t3151 + t3152 - t3155 - t3156;
+        let t3200 = t731 - t1506 - t1507 - t1508
+            - ((t3152 - t3039 - t3151 - t3155 - t3156));
+        let t3201 = t140 * t15.1 * t3197 - t549 * t15.0 * t3199;
+        let t3202 = t140 * t15.0 * t3197 + t140 * t15.1 * t3199;
+        let t3203 = t140 * t15.1 * t3198 - t549 * t15.0 * t3200;
+        let t3204 = t140 * t15.0 * t3198 + t140 * t15.1 * t3200;
+        let t3205 = t12.0 * (t140 * t15.1 * t3193 - t549 * t15.0 * t3195 - t13 * t3202)
+            - t549 * t12.1 * t2991;
+        let t3206 = t12.1 * t3201 - t12.0 * t340 * t563;
+        let t3207 = (t12.0 * (t140 * t15.1 * t3194 - t549 * t15.0 * t3196 - t13 * t3204)
+            - t549 * t12.1
+                * (t2990 - t2989 - t252 * t563 - t564 * t2870 - t340 * t917
+                    - ((t564 * t2870 + t252 * t563 + t340 * t917))));
+        let t3208 = t240 * t3087;
+        let t3209 = t3141;
+        let t3210 = t1121 - t3045 - t3046 - t3049 - t3209;
+        let t3211 = t3049 + (t1121 - t3045 - t3046 - t3209);
+        let t3212 = t2957 - t2958 - t3047 - t3048 - t3050 + t3099 + t3133 + t3134 - t3139
+            - t3208;
+        let t3213 = t3050
+            + (t2957 - t2958 - t3047 - t3048 + t3099 + t3133 + t3134 - t3139 - t3208);
+        let t3214 = t820 + t237 * t3087 + t3143;
+        let t3215 = t240 * t2952 - t2959 + t3135 - t3136 - t554 * t927;
+        let t3216 = t140 * t20.1 * t3210 - t549 * t20.0 * t1127 - t549 * t20.1 * t1129
+            - t549 * t20.0 * t3212;
+        let t3217 = t549 * t20.0 * t1131 + t140 * t20.1 * t3214 + t549 * t20.1 * t1134
+            + t549 * t20.0 * t3215;
+        let t3218 = t1141 - t1142 - t140 * t20.0 * t3214 + t140 * t20.1 * t3215;
+        let t3219 = t1136 - t1139 - t553 * t3051 + t140 * t20.0 * t3210
+            + t140 * t20.1 * t3212;
+        (
+            t3128,
+            t3129,
+            t3130,
+            t3131,
+            t3132,
+            t3133,
+            t3134,
+            t3135,
+            t3136,
+            t3137,
+            t3138,
+            t3139,
+            t3140,
+            t3141,
+            t3142,
+            t3143,
+            t3144,
+            t3145,
+            t3146,
+            t3147,
+            t3148,
+            t3149,
+            t3150,
+            t3151,
+            t3152,
+            t3153,
+            t3154,
+            t3155,
+            t3156,
+            t3157,
+            t3158,
+            t3159,
+            t3160,
+            t3161,
+            t3162,
+            t3163,
+            t3164,
+            t3165,
+            t3166,
+            t3167,
+            t3168,
+            t3169,
+            t3170,
+            t3171,
+            t3172,
+            t3173,
+            t3174,
+            t3175,
+            t3176,
+            t3177,
+            t3178,
+            t3179,
+            t3180,
+            t3181,
+            t3182,
+            t3183,
+            t3184,
+            t3185,
+            t3186,
+            t3187,
+            t3188,
+            t3189,
+            t3190,
+            t3191,
+            t3192,
+            t3193,
+            t3194,
+            t3195,
+            t3196,
+            t3197,
+            t3198,
+            t3199,
+            t3200,
+            t3201,
+            t3202,
+            t3203,
+            t3204,
+            t3205,
+            t3206,
+            t3207,
+            t3208,
+            t3209,
+            t3210,
+            t3211,
+            t3212,
+            t3213,
+            t3214,
+            t3215,
+            t3216,
+            t3217,
+            t3218,
+            t3219,
+        )
+    };
+    let (
+        t3220,
+        t3221,
+        t3222,
+        t3223,
+        t3224,
+        t3225,
+        t3226,
+        t3227,
+        t3228,
+        t3229,
+        t3230,
+        t3231,
+        t3232,
+        t3233,
+        t3234,
+        t3235,
+        t3236,
+        t3237,
+        t3238,
+        t3239,
+        t3240,
+        t3241,
+        t3242,
+        t3243,
+        t3244,
+        t3245,
+        t3246,
+        t3247,
+        t3248,
+        t3249,
+        t3250,
+        t3251,
+        t3252,
+        t3253,
+        t3254,
+        t3255,
+        t3256,
+        t3257,
+        t3258,
+        t3259,
+        t3260,
+        t3261,
+        t3262,
+        t3263,
+        t3264,
+        t3265,
+        t3266,
+        t3267,
+        t3268,
+        t3269,
+        t3270,
+        t3271,
+        t3272,
+        t3273,
+        t3274,
+        t3275,
+        t3276,
+        t3277,
+        t3278,
+        t3279,
+        t3280,
+        t3281,
+        t3282,
+        t3283,
+        t3284,
+        t3285,
+        t3286,
+        t3287,
+        t3288,
+        t3289,
+        t3290,
+        t3291,
+        t3292,
+        t3293,
+        t3294,
+        t3295,
+        t3296,
+        t3297,
+        t3298,
+        t3299,
+        t3300,
+        t3301,
+        t3302,
+        t3303,
+        t3304,
+        t3305,
+        t3306,
+        t3307,
+        t3308,
+        t3309,
+        t3310,
+        t3311,
+    ) = {
+        let t3220 = t140 * t20.0 * t3211;
+        let t3221 = t140 * t20.1 * t3213;
+        let t3222 = t549 * t20.0 * t3213 - t549 * t20.0 * t1128 - t140 * t20.1 * t3211
+            - t549 * t20.1 * t1130;
+        let t3223 = t549 * t20.0 * t1132 + t549 * t20.1 * t3214 - t549 * t20.1 * t1135
+            + t140 * t20.0 * t3215;
+        let t3224 = t549 * t20.0 * t3214 - t1153 - t1154 - t549 * t20.1 * t3215;
+        let t3225 = t549
+            * (t246 * t569 + t245 * t2952 + t238 * t927 - t239 * t3087
+                - ((t239 * t3087 - t245 * t2952 - t246 * t569 - t238 * t927)))
+            + t19 * t3224;
+        let t3226 = t140 * t15.0 * t3051 - t15.1 * t3217;
+        let t3227 = t549 * t15.1 * t3051 + t15.0 * t3217;
+        let t3228 = t12.0 * (t15.1 * t3216 + t18 * t15.0 * t3218 + t13 * t3227)
+            - t12.1 * t3219;
+        let t3229 = t12.1 * t3226 + t12.0 * t3218;
+        let t3230 = t12.1 * t15.1 * t3223 + t12.0 * t3224;
+        let t3231 = (t12.0 * (t15.1 * t3222 + t15.0 * t3225 - t13 * t15.0 * t3223)
+            - t12.1 * (t1147 - t1150 - t3220 - t3221));
+        let t3232 = t211 * t3089;
+        let t3233 = t211 * t3090;
+        let t3234 = t208 * t3090;
+        let t3235 = t209 * t3087;
+        let t3236 = t210 * t3087;
+        let t3237 = t3130;
+        let t3238 = t3132;
+        let t3239 = t3053 - t3052 - t3058 + t3059 + t3232 + t3235 + t3237;
+        let t3240 = t3059 - t3058 + t3235 - ((t3053 - t3052 + t3232 + t3237));
+        let t3241 = t2961 + t2963 + t2964 + t3054 - t3055 - t3060 - t3061 - t3100 - t3101
+            + t3123 - t3124 - t3233 + t3236;
+        let t3242 = t3236 - t3060 - t3061
+            - ((t2961 + t2963 + t2964 + t3054 - t3055 - t3100 - t3101 + t3123 - t3124
+                - t3233));
+        let t3243 = t3062 - t3056 - t3234 - t3238;
+        let t3244 = t3062 + (t3056 + t3234 + t3238);
+        let t3245 = t844 * t3089;
+        let t3246 = t2966 + t3057 + t3063 + t3125 - t3128 - t3245;
+        let t3247 = t3063 - ((t2966 + t3057 + t3125 - t3128 - t3245));
+        let t3248 = t140 * t26.1 * t3243 - t549 * t26.0 * t3246;
+        let t3249 = t140 * t26.0 * t3243 + t140 * t26.1 * t3246;
+        let t3250 = t140 * t26.1 * t3239 - t549 * t26.0 * t3241 - t234 * t3249;
+        let t3251 = t553 * t3064 + (t140 * t26.0 * t3239 + t140 * t26.1 * t3241)
+            + t234 * t3248;
+        let t3252 = t140 * t26.1 * t3244 - t549 * t26.0 * t3247;
+        let t3253 = t140 * t26.0 * t3244 + t140 * t26.1 * t3247;
+        let t3254 = (t140 * t26.0 * t3240 + t140 * t26.1 * t3242);
+        let t3255 = t18 * t3253;
+        let t3256 = t234 * t3252;
+        let t3257 = t140 * t26.1 * t3240 - t549 * t26.0 * t3242 - t234 * t3253;
+        let t3258 = t140
+            * (t26.0 * t216 * t569 + t26.1 * t217 * t569 + t209 * t3089 - t210 * t3090
+                - ((t210 * t3090 - t26.0 * t216 * t569 - t26.1 * t217 * t569
+                    - t209 * t3089))) - t19 * t3253;
+        let t3259 = t20.1 * t3250 - t20.0 * t1205 - t20.1 * t1206 + t18 * t20.0 * t3249;
+        let t3260 = t20.1 * t3248 - t549 * t20.1 * t845 - t549 * t20.0 * t3064
+            - t20.0 * t1200;
+        let t3261 = t1223 - t847 + t140 * t20.1 * t3064 + t20.0 * t3248;
+        let t3262 = t3251 - t19 * t3261;
+        let t3263 = t1218 - t1221 + t18 * t3249 + t20.0 * t3250 - t19 * t20.1 * t3249;
+        let t3264 = t20.0 * t3257;
+        let t3265 = t20.1 * t3258;
+        let t3266 = t20.1 * t3257 - t20.0 * t1216 - t20.1 * t1217 - t20.0 * t3258;
+        let t3267 = (t3254 + t3256) - t19 * t20.1 * t1211 - t19 * t20.0 * t3252;
+        let t3268 = t20.0 * t364 * t919;
+        let t3269 = t20.0 * t364 * t919;
+        let t3270 = t15.1 * t3260 - t15.0 * t3249;
+        let t3271 = t15.0 * t3260 + t15.1 * t3249;
+        let t3272 = t15.1 * t20.1 * t3252 - t15.1 * t20.0 * t1211 - t15.0 * t3253;
+        let t3273 = t15.0 * t20.1 * t3252 - t15.0 * t20.0 * t1211 + t15.1 * t3253;
+        let t3274 = t15.1 * t20.0 * t364 * t913;
+        let t3275 = t20.1 * t364 * t912;
+        let t3276 = t12.0 * (t15.1 * t3259 - t15.0 * t3262 - t13 * t3271)
+            - t12.1 * t3263;
+        let t3277 = t12.1 * t3270 + t12.0 * t3261;
+        let t3278 = t12.1 * t3272 + t12.0 * t20.1 * t1211 + t12.0 * t20.0 * t3252;
+        let t3279 = (t12.0 * (t15.1 * t3266 - t15.0 * t3267 - t13 * t3273)
+            - t12.1 * (t1228 - t1231 + t3255 + t3264 + t3265));
+        let t3280 = t910 * t2909;
+        let t3281 = t15.0 * t20.0 * t364 * t908;
+        let t3282 = nu[0] * t2912;
+        let t3283 = t187 * t3092;
+        let t3284 = t187 * t3094;
+        let t3285 = t184 * t3094;
+        let t3286 = t185 * t3090;
+        let t3287 = t3120;
+        let t3288 = t3122;
+        let t3289 = t3283 - t3065 - t3066 - t3071 - t3072 - t3286 - t3287;
+        let t3290 = t3071 + t3072 + t3286 + (t3283 - t3065 - t3066 - t3287);
+        let t3291 = t2968 - t2969 - t2970 - t3067 - t3068 + t3073 - t3074 - t3103 + t3113
+            - t3114 - t3284 + t179 * t3090;
+        let t3292 = t3073 - t3074 + t186 * t3090
+            - ((t2968 - t2969 - t2970 - t3067 - t3068 - t3102 - t3103 + t3113 - t3114
+                - t3284));
+        let t3293 = t193 * t2953 + t192 * t2954 + t185 * t3092 + t186 * t3094
+            + (t192 * t2954 + t193 * t2953 + t185 * t3092 + t205 * t3094);
+        let t3294 = t3069 + t3075 + t3285 + t3288;
+        let t3295 = (t3069 + t3285 + t3288) - t3075;
+        let t3296 = t538 * t3092;
+        let t3297 = t2971 + t3070 + t3076 + t3115 - t3118 - t3296;
+        let t3298 = t3076 - ((t2971 + t3070 + t3115 - t3118 - t3296));
+        let t3299 = t140 * t33.0 * t3289;
+        let t3300 = t140 * t33.1 * t3291;
+        let t3301 = t140 * t33.1 * t3289 - t549 * t33.0 * t3291;
+        let t3302 = t140 * t33.1 * t3294 + t549 * t33.0 * t3297;
+        let t3303 = t140 * t33.1 * t3297 - t140 * t33.0 * t3294;
+        let t3304 = t140 * t33.0 * t3290;
+        let t3305 = t140 * t33.1 * t3292;
+        let t3306 = t140 * t33.1 * t3290 + t549 * t33.0 * t3292;
+        let t3307 = t140 * t33.1 * t3295 - t549 * t33.0 * t3298;
+        let t3308 = t140 * t33.0 * t3295 + t140 * t33.1 * t3298;
+        let t3309 = t140 * t26.0 * t3077 - t26.1 * t3302;
+        let t3310 = t549 * t26.1 * t3077 + t26.0 * t3302;
+        let t3311 = t26.1 * t3301 + t234 * t3310;
+        (
+            t3220,
+            t3221,
+            t3222,
+            t3223,
+            t3224,
+            t3225,
+            t3226,
+            t3227,
+            t3228,
+            t3229,
+            t3230,
+            t3231,
+            t3232,
+            t3233,
+            t3234,
+            t3235,
+            t3236,
+            t3237,
+            t3238,
+            t3239,
+            t3240,
+            t3241,
+            t3242,
+            t3243,
+            t3244,
+            t3245,
+            t3246,
+            t3247,
+            t3248,
+            t3249,
+            t3250,
+            t3251,
+            t3252,
+            t3253,
+            t3254,
+            t3255,
+            t3256,
+            t3257,
+            t3258,
+            t3259,
+            t3260,
+            t3261,
+            t3262,
+            t3263,
+            t3264,
+            t3265,
+            t3266,
+            t3267,
+            t3268,
+            t3269,
+            t3270,
+            t3271,
+            t3272,
+            t3273,
+            t3274,
+            t3275,
+            t3276,
+            t3277,
+            t3278,
+            t3279,
+            t3280,
+            t3281,
+            t3282,
+            t3283,
+            t3284,
+            t3285,
+            t3286,
+            t3287,
+            t3288,
+            t3289,
+            t3290,
+            t3291,
+            t3292,
+            t3293,
+            t3294,
+            t3295,
+            t3296,
+            t3297,
+            t3298,
+            t3299,
+            t3300,
+            t3301,
+            t3302,
+            t3303,
+            t3304,
+            t3305,
+            t3306,
+            t3307,
+            t3308,
+            t3309,
+            t3310,
+            t3311,
+        )
+    };
+    let (
+        t3312,
+        t3313,
+        t3314,
+        t3315,
+        t3316,
+        t3317,
+        t3318,
+        t3319,
+        t3320,
+        t3321,
+        t3322,
+        t3323,
+        t3324,
+        t3325,
+        t3326,
+        t3327,
+        t3328,
+        t3329,
+        t3330,
+        t3331,
+        t3332,
+        t3333,
+        t3334,
+        t3335,
+        t3336,
+        t3337,
+        t3338,
+        t3339,
+        t3340,
+        t3341,
+        t3342,
+        t3343,
+        t3344,
+        t3345,
+        t3346,
+        t3347,
+        t3348,
+        t3349,
+        t3350,
+        t3351,
+        t3352,
+        t3353,
+        t3354,
+        t3355,
+        t3356,
+        t3357,
+        t3358,
+        t3359,
+        t3360,
+        t3361,
+        t3362,
+        t3363,
+        t3364,
+        t3365,
+        t3366,
+        t3367,
+        t3368,
+        t3369,
+        t3370,
+        t3371,
+        t3372,
+        t3373,
+        t3374,
+        t3375,
+        t3376,
+        t3377,
+        t3378,
+        t3379,
+        t3380,
+        t3381,
+        t3382,
+        t3383,
+        t3384,
+        t3385,
+        t3386,
+        t3387,
+        t3388,
+        t3389,
+        t3390,
+        t3391,
+        t3392,
+        t3393,
+        t3394,
+        t3395,
+        t3396,
+        t3397,
+        t3398,
+        t3399,
+        t3400,
+        t3401,
+        t3402,
+        t3403,
+    ) = {
+        let t3312 = t3299 + t3300 + t19 * t3310;
+        let t3313 = t26.0 * t3301 + t19 * t3303 + t234 * t3309;
+        let t3314 = (t26.0 * t3306 + t549 * t26.1 * t3293);
+        let t3315 = t18 * t26.0 * t3307;
+        let t3316 = t19 * t3308;
+        let t3317 = t234 * t26.1 * t3307;
+        let t3318 = t140 * t26.0 * t3293 - t26.1 * t3306 - t234 * t26.0 * t3307;
+        let t3319 = t3305 - t3304 - t19 * t26.0 * t3307;
+        let t3320 = t206 * t927;
+        let t3321 = t20.1 * t3311 - t20.0 * t1303 - t20.1 * t1304 - t20.0 * t3312;
+        let t3322 = t20.1 * t3309 - t20.0 * t1297 - t20.1 * t1285 - t20.0 * t3303;
+        let t3323 = t1318 - t1319 + t20.0 * t3309 + t20.1 * t3303;
+        let t3324 = t3313 - t19 * t3323;
+        let t3325 = t1313 - t1316 - t18 * t3310 + t20.0 * t3311 + t20.1 * t3312;
+        let t3326 = t20.0 * t3318;
+        let t3327 = t20.1 * t3319;
+        let t3328 = t20.1 * t3318 - t20.0 * t1311 - t20.1 * t1312 - t20.0 * t3319;
+        let t3329 = t20.0 * t26.1 * t1293 + t20.1 * t26.1 * t3307 - t20.1 * t1294
+            - t20.0 * t3308;
+        let t3330 = t20.0 * t26.1 * t3307 - t1329 - t1330 + t20.1 * t3308;
+        let t3331 = (t3314 - t3316 - t3317) + t19 * t3330;
+        let t3332 = t919 * t2914;
+        let t3333 = t15.1 * t3322 + t15.0 * t3310;
+        let t3334 = t15.0 * t3322 - t15.1 * t3310;
+        let t3335 = t15.1 * t3329 - t15.0 * t26.0 * t3307;
+        let t3336 = t15.0 * t3329 + t15.1 * t26.0 * t3307;
+        let t3337 = t15.1 * t913 * t2914;
+        let t3338 = t415 * t912;
+        let t3339 = t12.0 * (t15.1 * t3321 - t15.0 * t3324 - t13 * t3334)
+            - t12.1 * t3325;
+        let t3340 = t12.1 * t3333 + t12.0 * t3323;
+        let t3341 = t12.1 * t3335 + t12.0 * t3330;
+        let t3342 = (t12.0 * (t15.1 * t3328 + t15.0 * t3331 - t13 * t3336)
+            - t12.1 * (t1324 - t1327 + t3315 + t3326 + t3327));
+        let t3343 = t910 * t2919;
+        let t3344 = t15.0 * t908 * t2914;
+        let t3345 = nu[0] * t2922;
+        let t3346 = t3108;
+        let t3347 = t3111;
+        let t3348 = t3078 + t3080 + t870 * t2956 + t3105 + t3106 - t3346;
+        let t3349 = t129 * t2956 + t3080 + t3106
+            - ((t127 * t2956 + t3078 + t3105 - t3346));
+        let t3350 = t2972 + t442 * t2955 + t125 * t3095
+            + (t156 * t2955 - t2972 - t3082 + t3104);
+        let t3351 = t3110 - t2974 - t3079 - t3347;
+        let t3352 = t2974 + (t3110 - t3079 - t3347);
+        let t3353 = t549 * t42.0 * t3083 + t140 * t42.1 * t3348;
+        let t3354 = t140 * t42.1 * t3351 - t549 * t42.0 * t3084;
+        let t3355 = t140 * t42.1 * t3084 + t140 * t42.0 * t3351;
+        let t3356 = t140 * t42.0 * t3348 - t140 * t42.1 * t3083 - t557 * t3086;
+        let t3357 = t140 * t42.0 * t3349;
+        let t3358 = t140 * t42.1 * t3350;
+        let t3359 = t140 * t42.1 * t3349 + t549 * t42.0 * t3350;
+        let t3360 = t3357 - t3358;
+        let t3361 = t549 * t42.0 * t3085 + t140 * t42.1 * t3352;
+        let t3362 = t140 * t42.1 * t3085 - t140 * t42.0 * t3352;
+        let t3363 = t549
+            * (t547 * t2956 - t132 * t2955 - t125 * t3098 + t124 * t3097
+                - ((t166 * t2955 - t131 * t2956 - t438 * t3097 + t173 * t3098)))
+            + t57 * t3362;
+        let t3364 = t33.0 * t3353;
+        let t3365 = t57 * t33.1 * t3355;
+        let t3366 = t33.1 * t3353 + t10 * t33.0 * t3355;
+        let t3367 = t140 * t33.0 * t3086 + t33.1 * t3354;
+        let t3368 = t33.0 * t3354 - t549 * t33.1 * t3086;
+        let t3369 = t33.0 * t3359;
+        let t3370 = t33.1 * t3363;
+        let t3371 = t33.1 * t3359 + t33.0 * t3363;
+        let t3372 = t26.1 * t3367 + t26.0 * t3355;
+        let t3373 = t26.0 * t3367 - t26.1 * t3355;
+        let t3374 = t26.1 * t3366 + t26.0 * t3356 - t234 * t3373;
+        let t3375 = t3364 - t3365 - t19 * t3373;
+        let t3376 = (t26.0 * t3366 - t26.1 * t3356) + t19 * t3368 + t234 * t3372;
+        let t3377 = t26.0 * t3362 - t26.1 * t33.1 * t3361;
+        let t3378 = t26.0 * t33.1 * t3361 + t26.1 * t3362;
+        let t3379 = (t26.0 * t3371 - t26.1 * t3360);
+        let t3380 = t18 * t3378;
+        let t3381 = t19 * t33.0 * t3361;
+        let t3382 = t234 * t3377;
+        let t3383 = t26.1 * t3371 + t26.0 * t3360 + t234 * t3378;
+        let t3384 = t3369 - t3370 + t19 * t3378;
+        let t3385 = t33.0 * t441 * t927;
+        let t3386 = t20.1 * t3374 - t20.0 * t1409 - t20.1 * t1410 - t20.0 * t3375;
+        let t3387 = t20.1 * t3372 - t20.0 * t1403 - t20.1 * t1393 - t20.0 * t3368;
+        let t3388 = t1428 - t1429 + t20.0 * t3372 + t20.1 * t3368;
+        let t3389 = t3376 - t19 * t3388;
+        let t3390 = t1423 - t1426 + t18 * t3373 + t20.0 * t3374 + t20.1 * t3375;
+        let t3391 = t20.0 * t3383;
+        let t3392 = t20.1 * t3384;
+        let t3393 = t20.1 * t3383 - t20.0 * t1421 - t20.1 * t1422 - t20.0 * t3384;
+        let t3394 = t20.1 * t3377 - t20.0 * t1415 + t20.1 * t33.0 * t1383
+            + t20.0 * t33.0 * t3361;
+        let t3395 = t1439 + t1440 + t20.0 * t3377 - t20.1 * t33.0 * t3361;
+        let t3396 = (t3381 - t3379 - t3382) + t19 * t3395;
+        let t3397 = t919 * t2925;
+        let t3398 = t15.1 * t3387 - t15.0 * t3373;
+        let t3399 = t15.0 * t3387 + t15.1 * t3373;
+        let t3400 = t15.1 * t3394 + t15.0 * t3378;
+        let t3401 = t15.0 * t3394 - t15.1 * t3378;
+        let t3402 = t15.1 * t913 * t2925;
+        let t3403 = t475 * t912;
+        (
+            t3312,
+            t3313,
+            t3314,
+            t3315,
+            t3316,
+            t3317,
+            t3318,
+            t3319,
+            t3320,
+            t3321,
+            t3322,
+            t3323,
+            t3324,
+            t3325,
+            t3326,
+            t3327,
+            t3328,
+            t3329,
+            t3330,
+            t3331,
+            t3332,
+            t3333,
+            t3334,
+            t3335,
+            t3336,
+            t3337,
+            t3338,
+            t3339,
+            t3340,
+            t3341,
+            t3342,
+            t3343,
+            t3344,
+            t3345,
+            t3346,
+            t3347,
+            t3348,
+            t3349,
+            t3350,
+            t3351,
+            t3352,
+            t3353,
+            t3354,
+            t3355,
+            t3356,
+            t3357,
+            t3358,
+            t3359,
+            t3360,
+            t3361,
+            t3362,
+            t3363,
+            t3364,
+            t3365,
+            t3366,
+            t3367,
+            t3368,
+            t3369,
+            t3370,
+            t3371,
+            t3372,
+            t3373,
+            t3374,
+            t3375,
+            t3376,
+            t3377,
+            t3378,
+            t3379,
+            t3380,
+            t3381,
+            t3382,
+            t3383,
+            t3384,
+            t3385,
+            t3386,
+            t3387,
+            t3388,
+            t3389,
+            t3390,
+            t3391,
+            t3392,
+            t3393,
+            t3394,
+            t3395,
+            t3396,
+            t3397,
+            t3398,
+            t3399,
+            t3400,
+            t3401,
+            t3402,
+            t3403,
+        )
+    };
+    let (
+        t3404,
+        t3405,
+        t3406,
+        t3407,
+        t3408,
+        t3409,
+        t3410,
+        t3411,
+        t3412,
+        t3413,
+        t3414,
+        t3415,
+        t3416,
+        t3417,
+        t3418,
+        t3419,
+        t3420,
+        t3421,
+        t3422,
+        t3423,
+        t3424,
+        t3425,
+        t3426,
+        t3427,
+        t3428,
+        t3429,
+        t3430,
+        t3431,
+        t3432,
+        t3433,
+        t3434,
+        t3435,
+        t3436,
+        t3437,
+        t3438,
+        t3439,
+        t3440,
+        t3441,
+        t3442,
+        t3443,
+        t3444,
+        t3445,
+        t3446,
+        t3447,
+        t3448,
+        t3449,
+        t3450,
+        t3451,
+        t3452,
+        t3453,
+        t3454,
+        t3455,
+        t3456,
+        t3457,
+        t3458,
+        t3459,
+        t3460,
+        t3461,
+        t3462,
+        t3463,
+        t3464,
+        t3465,
+        t3466,
+        t3467,
+        t3468,
+        t3469,
+        t3470,
+        t3471,
+        t3472,
+        t3473,
+        t3474,
+        t3475,
+        t3476,
+        t3477,
+        t3478,
+        t3479,
+        t3480,
+        t3481,
+        t3482,
+        t3483,
+        t3484,
+        t3485,
+        t3486,
+        t3487,
+        t3488,
+        t3489,
+        t3490,
+        t3491,
+        t3492,
+        t3493,
+        t3494,
+        t3495,
+    ) = {
+        let t3404 = t12.0 * (t15.1 * t3386 - t15.0 * t3389 - t13 * t3399)
+            - t12.1 * t3390;
+        let t3405 = t12.1 * t3398 + t12.0 * t3388;
+        let t3406 = t12.1 * t3400 + t12.0 * t3395;
+        let t3407 = (t12.0 * (t15.1 * t3393 + t15.0 * t3396 - t13 * t3401)
+            - t12.1 * (t1434 - t1437 - t3380 + t3391 + t3392));
+        let t3408 = t910 * t2930;
+        let t3409 = t15.0 * t908 * t2925;
+        let t3410 = nu[0] * t2933;
+        let t3411 = nu[1] * t2912;
+        let t3412 = nu[1] * t2922;
+        let t3413 = nu[1] * t2933;
+        let t3414 = a[0] * t2911;
+        let t3415 = a[2] * t2910;
+        let t3416 = a[0] * t2921;
+        let t3417 = a[2] * t2920;
+        let t3418 = a[0] * t2932;
+        let t3419 = a[2] * t2931;
+        let t3420 = t150 * t26.1 * t26.0 * t218;
+        let t3421 = t59 * t70 * t215;
+        let t3422 = t150 * t69 * t215;
+        let t3423 = t3422 - t3420 - t3421;
+        let t3424 = t26.0 * t216;
+        let t3425 = t26.1 * t217;
+        let t3426 = t3423;
+        let t3427 = (t69 * t218 - t70 * t218 + t541 * t26.1 * t26.0 * t215);
+        let t3428 = t223;
+        let t3429 = t232 * t364;
+        let t3430 = t3429 - t3426;
+        let t3431 = t367 - (t3424 + t3425);
+        let t3432 = t366 + t3427;
+        let t3433 = t25 * t224;
+        let t3434 = t3433 - t3428;
+        let t3435 = t261 * t364;
+        let t3436 = t3423 - t3435;
+        let t3437 = t140 * (t3423 + t3429);
+        let t3438 = t140 * t68 * t3436 - t150 * t20.1 * t20.0 * t3431;
+        let t3439 = t20.1 * t3432 + t20.0 * t3434;
+        let t3440 = t20.1 * t3434 - t20.0 * t3432;
+        let t3441 = t3437 + t3438;
+        let t3442 = t3438;
+        let t3443 = t3440;
+        let t3444 = t261 * t20.1 * t364;
+        let t3445 = t3430 - t3444;
+        let t3446 = t3437 - t3442 - t3444;
+        let t3447 = t3439 - t366;
+        let t3448 = t375 + t20.1 * t20.0 * t3436 + t68 * t3431;
+        let t3449 = t3441 - t3445;
+        let t3450 = t140 * (t3441 + t3445);
+        let t3451 = t150 * t15.1 * t15.0 * t3447;
+        let t3452 = t140 * t65 * t3449 - t3451;
+        let t3453 = t65 * t3447;
+        let t3454 = t15.0 * t3448;
+        let t3455 = t15.1 * t3440;
+        let t3456 = t15.0 * t3440;
+        let t3457 = t15.1 * t3448 + t3456;
+        let t3458 = t3452;
+        let t3459 = t15.1 * t15.0 * t3449 + t3453;
+        let t3460 = t289 * t20.0 * t364;
+        let t3461 = t3450 + t3452 - t3460;
+        let t3462 = t3450 - t3458 - t3460;
+        let t3463 = t385 + t3457;
+        let t3464 = t14 * t383;
+        let t3465 = t3464 - ((t3454 - t3455));
+        let t3466 = t3461 - t3446;
+        let t3467 = t140 * (t3446 + t3461);
+        let t3468 = t12.0 * t3459 + t12.1 * t3465;
+        let t3469 = (t140 * t62 * t3466 + t150 * t12.1 * t12.0 * t3463);
+        let t3470 = t384 + t3457;
+        let t3471 = t12.0 * t3470 - t12.1 * t3446;
+        let t3472 = t2904 - t3430;
+        let t3473 = t2905 + t15.1 * t3439 + t15.0 * t3472;
+        let t3474 = t12.0 * t3473 + t12.1 * t3440;
+        let t3475 = t26.0 * t210 - t26.1 * t209;
+        let t3476 = t18 * t364;
+        let t3477 = t3428 + t234 * t3475;
+        let t3478 = t20.0 * t3431;
+        let t3479 = t20.1 * t3431 - t18 * t20.0 * t364;
+        let t3480 = t3477 - t19 * t20.0 * t3475;
+        let t3481 = t2904 + t3478 - t3476;
+        let t3482 = t15.1 * t20.1 * t3475 + t15.0 * t364;
+        let t3483 = t15.0 * t20.1 * t3475 - t15.1 * t364;
+        let t3484 = t15.1 * t3479 - t15.0 * t3480 - t13 * t3483;
+        let t3485 = t12.0 * t3484 - t12.1 * t3481;
+        let t3486 = t12.1 * t3482 + t12.0 * t20.0 * t3475;
+        let t3487 = t12.0 * t3482 - t12.1 * t20.0 * t3475;
+        let t3488 = t11.1 * t3486 - t11.0 * t3483;
+        let t3489 = t11.0 * t3486 + t11.1 * t3483;
+        let t3490 = t18 * t26.1 * t399;
+        let t3491 = t25 * t26.0 * t399;
+        let t3492 = t26.1 * t190 - t26.0 * t201 - t405;
+        let t3493 = t3491 - t401;
+        let t3494 = t20.0 * t3492;
+        let t3495 = t19 * t20.1 * t26.1 * t399;
+        (
+            t3404,
+            t3405,
+            t3406,
+            t3407,
+            t3408,
+            t3409,
+            t3410,
+            t3411,
+            t3412,
+            t3413,
+            t3414,
+            t3415,
+            t3416,
+            t3417,
+            t3418,
+            t3419,
+            t3420,
+            t3421,
+            t3422,
+            t3423,
+            t3424,
+            t3425,
+            t3426,
+            t3427,
+            t3428,
+            t3429,
+            t3430,
+            t3431,
+            t3432,
+            t3433,
+            t3434,
+            t3435,
+            t3436,
+            t3437,
+            t3438,
+            t3439,
+            t3440,
+            t3441,
+            t3442,
+            t3443,
+            t3444,
+            t3445,
+            t3446,
+            t3447,
+            t3448,
+            t3449,
+            t3450,
+            t3451,
+            t3452,
+            t3453,
+            t3454,
+            t3455,
+            t3456,
+            t3457,
+            t3458,
+            t3459,
+            t3460,
+            t3461,
+            t3462,
+            t3463,
+            t3464,
+            t3465,
+            t3466,
+            t3467,
+            t3468,
+            t3469,
+            t3470,
+            t3471,
+            t3472,
+            t3473,
+            t3474,
+            t3475,
+            t3476,
+            t3477,
+            t3478,
+            t3479,
+            t3480,
+            t3481,
+            t3482,
+            t3483,
+            t3484,
+            t3485,
+            t3486,
+            t3487,
+            t3488,
+            t3489,
+            t3490,
+            t3491,
+            t3492,
+            t3493,
+            t3494,
+            t3495,
+        )
+    };
+    let (
+        t3496,
+        t3497,
+        t3498,
+        t3499,
+        t3500,
+        t3501,
+        t3502,
+        t3503,
+        t3504,
+        t3505,
+        t3506,
+        t3507,
+        t3508,
+        t3509,
+        t3510,
+        t3511,
+        t3512,
+        t3513,
+        t3514,
+        t3515,
+        t3516,
+        t3517,
+        t3518,
+        t3519,
+        t3520,
+        t3521,
+        t3522,
+        t3523,
+        t3524,
+        t3525,
+        t3526,
+        t3527,
+        t3528,
+        t3529,
+        t3530,
+        t3531,
+        t3532,
+        t3533,
+        t3534,
+        t3535,
+        t3536,
+        t3537,
+        t3538,
+        t3539,
+        t3540,
+        t3541,
+        t3542,
+        t3543,
+        t3544,
+        t3545,
+        t3546,
+        t3547,
+        t3548,
+        t3549,
+        t3550,
+        t3551,
+        t3552,
+        t3553,
+        t3554,
+        t3555,
+        t3556,
+        t3557,
+        t3558,
+        t3559,
+        t3560,
+        t3561,
+        t3562,
+        t3563,
+        t3564,
+        t3565,
+        t3566,
+        t3567,
+        t3568,
+        t3569,
+        t3570,
+        t3571,
+        t3572,
+        t3573,
+        t3574,
+        t3575,
+        t3576,
+        t3577,
+        t3578,
+        t3579,
+        t3580,
+        t3581,
+        t3582,
+        t3583,
+        t3584,
+        t3585,
+        t3586,
+        t3587,
+    ) = {
+        let t3496 = t20.1 * t3492 + t18 * t20.0 * t26.1 * t399;
+        let t3497 = t18 * t20.0 * t26.0 * t399;
+        let t3498 = t3497 - t3493;
+        let t3499 = t3490 + t3494 - t3495;
+        let t3500 = t15.1 * t20.1 * t26.0 * t399 + t15.0 * t26.1 * t399;
+        let t3501 = t15.1 * t26.1 * t399 - t15.0 * t20.1 * t26.0 * t399;
+        let t3502 = t13 * t3501;
+        let t3503 = t14 * t3500;
+        let t3504 = t15.1 * t3496 - t15.0 * t3498 - t3502;
+        let t3505 = t12.0 * t3504 - t12.1 * t3499;
+        let t3506 = t12.1 * t3500 + t12.0 * t20.0 * t26.0 * t399;
+        let t3507 = t12.1 * t20.0 * t26.0 * t399 - t12.0 * t3500;
+        let t3508 = t11.1 * t3506 + t11.0 * t3501;
+        let t3509 = t11.1 * t3501 - t11.0 * t3506;
+        let t3510 = t26.0 * t33.1 * t441;
+        let t3511 = t26.1 * t175 - t3510;
+        let t3512 = t18 * t458;
+        let t3513 = t234 * t3511;
+        let t3514 = t465 + t26.1 * t169 + t26.0 * t449;
+        let t3515 = t453 + t3513;
+        let t3516 = t20.0 * t3514;
+        let t3517 = t19 * t20.1 * t458;
+        let t3518 = t18 * t20.0 * t458 - t20.1 * t3514;
+        let t3519 = t19 * t20.0 * t3511;
+        let t3520 = t3515 - t3519;
+        let t3521 = t3512 - (t3516 + t3517);
+        let t3522 = t15.1 * t20.1 * t3511 - t15.0 * t458;
+        let t3523 = t15.0 * t20.1 * t3511 + t15.1 * t458;
+        let t3524 = t13 * t3523;
+        let t3525 = t14 * t3522;
+        let t3526 = t15.1 * t3518 - t15.0 * t3520 - t3524;
+        let t3527 = t12.0 * t3526 - t12.1 * t3521;
+        let t3528 = t12.1 * t3522 + t12.0 * t20.0 * t3511;
+        let t3529 = t12.0 * t3522 - t12.1 * t20.0 * t3511;
+        let t3530 = t11.1 * t3528 - t11.0 * t3523;
+        let t3531 = t11.0 * t3528 + t11.1 * t3523;
+        let t3532 = t509 * t12.0 * t15.0 * t26.0 - t26.1 * t510;
+        let t3533 = t3467 - t10 * t394 - t3469;
+        let t3534 = t1867 - t3468;
+        let t3535 = t2380 - t3471;
+        let t3536 = t2940 + t3474;
+        let t3537 = t10 * t3489 - t3485;
+        let t3538 = t10 * t3509;
+        let t3539 = t3538 - t3505;
+        let t3540 = t10 * t3531;
+        let t3541 = t3540 - t3527;
+        let t3542 = t2357 + t3454 - t3455;
+        let t3543 = t2906 - t15.0 * t3439 + t15.1 * t3472;
+        let t3544 = t15.0 * t3479 + t15.1 * t3480 + t14 * t3482;
+        let t3545 = t15.0 * t3496 + t15.1 * t3498 - t3503;
+        let t3546 = t15.0 * t3518 + t15.1 * t3520 + t3525;
+        let t3547 = t2904 - t3476 + t3478;
+        let t3548 = t3490 + t3494 - t3495;
+        let t3549 = t3512 - t3516 - t3517;
+        let t3550 = t180 * t394;
+        let t3551 = t26.0 * t570 - t26.1 * t567;
+        let t3552 = t33.1 * t42.1 * t572 + t42.0 * t3551;
+        let t3553 = t33.1 * t42.0 * t572 - t42.1 * t3551;
+        let t3554 = t109 * t572;
+        let t3555 = t112 * t3551;
+        let t3556 = t108 * t3551;
+        let t3557 = t118 * t33.1 * t572;
+        let t3558 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t3559 = t3558 * t33.0 * t572;
+        let t3560 = t1907 * t3551;
+        let t3561 = (t534 * t3551 + t117 * t33.0 * t572);
+        let t3562 = t131 * t33.0 * t572;
+        let t3563 = t179 * t3553;
+        let t3564 = t438 * t33.0 * t572;
+        let t3565 = (t125 * t33.0 * t572 - t3563);
+        let t3566 = nu[1] * t394;
+        let t3567 = t59 * nu[7] * t70 * t218;
+        let t3568 = t150 * nu[7] * t69 * t218;
+        let t3569 = t150 * t26.1 * t26.0 * t677;
+        let t3570 = t150 * t70 * t667;
+        let t3571 = t59 * t69 * t667;
+        let t3572 = t1918 * nu[7] * t26.1 * t26.0 * t215;
+        let t3573 = (t3567 - t3568 - t3569 - t3570 + t3571 - t3572);
+        let t3574 = (t69 * t677 - t70 * t677 - t1917 * nu[7] * t70 * t215
+            + t541 * nu[7] * t69 * t215 + t1917 * t26.1 * t26.0 * t667
+            - t541 * nu[7] * t26.1 * t26.0 * t218);
+        let t3575 = (t685 - t684 - t686 + t687);
+        let t3576 = t692;
+        let t3577 = t232 * t1517;
+        let t3578 = t3573 + t3577;
+        let t3579 = nu[7] * t26.0 * t217 + t26.1 * t668 - t234 * t1517
+            - nu[7] * t26.1 * t216 - t26.0 * t675;
+        let t3580 = t1518 + t3574;
+        let t3581 = t25 * t692;
+        let t3582 = t3581 - t3575;
+        let t3583 = t3567 - t3568 - t3569 - t3570 + t3571 - t3572 + t261 * t1517;
+        let t3584 = t140 * (t3567 - t3568 - t3569 - t3570 + t3571 - t3572 - t3577);
+        let t3585 = t150 * nu[6] * t20.1 * t20.0 * t3436;
+        let t3586 = t140 * t68 * t3583;
+        let t3587 = t59 * nu[6] * t67 * t3431;
+        (
+            t3496,
+            t3497,
+            t3498,
+            t3499,
+            t3500,
+            t3501,
+            t3502,
+            t3503,
+            t3504,
+            t3505,
+            t3506,
+            t3507,
+            t3508,
+            t3509,
+            t3510,
+            t3511,
+            t3512,
+            t3513,
+            t3514,
+            t3515,
+            t3516,
+            t3517,
+            t3518,
+            t3519,
+            t3520,
+            t3521,
+            t3522,
+            t3523,
+            t3524,
+            t3525,
+            t3526,
+            t3527,
+            t3528,
+            t3529,
+            t3530,
+            t3531,
+            t3532,
+            t3533,
+            t3534,
+            t3535,
+            t3536,
+            t3537,
+            t3538,
+            t3539,
+            t3540,
+            t3541,
+            t3542,
+            t3543,
+            t3544,
+            t3545,
+            t3546,
+            t3547,
+            t3548,
+            t3549,
+            t3550,
+            t3551,
+            t3552,
+            t3553,
+            t3554,
+            t3555,
+            t3556,
+            t3557,
+            t3558,
+            t3559,
+            t3560,
+            t3561,
+            t3562,
+            t3563,
+            t3564,
+            t3565,
+            t3566,
+            t3567,
+            t3568,
+            t3569,
+            t3570,
+            t3571,
+            t3572,
+            t3573,
+            t3574,
+            t3575,
+            t3576,
+            t3577,
+            t3578,
+            t3579,
+            t3580,
+            t3581,
+            t3582,
+            t3583,
+            t3584,
+            t3585,
+            t3586,
+            t3587,
+        )
+    };
+    let (
+        t3588,
+        t3589,
+        t3590,
+        t3591,
+        t3592,
+        t3593,
+        t3594,
+        t3595,
+        t3596,
+        t3597,
+        t3598,
+        t3599,
+        t3600,
+        t3601,
+        t3602,
+        t3603,
+        t3604,
+        t3605,
+        t3606,
+        t3607,
+        t3608,
+        t3609,
+        t3610,
+        t3611,
+        t3612,
+        t3613,
+        t3614,
+        t3615,
+        t3616,
+        t3617,
+        t3618,
+        t3619,
+        t3620,
+        t3621,
+        t3622,
+        t3623,
+        t3624,
+        t3625,
+        t3626,
+        t3627,
+        t3628,
+        t3629,
+        t3630,
+        t3631,
+        t3632,
+        t3633,
+        t3634,
+        t3635,
+        t3636,
+        t3637,
+        t3638,
+        t3639,
+        t3640,
+        t3641,
+        t3642,
+        t3643,
+        t3644,
+        t3645,
+        t3646,
+        t3647,
+        t3648,
+        t3649,
+        t3650,
+        t3651,
+        t3652,
+        t3653,
+        t3654,
+        t3655,
+        t3656,
+        t3657,
+        t3658,
+        t3659,
+        t3660,
+        t3661,
+        t3662,
+        t3663,
+        t3664,
+        t3665,
+        t3666,
+        t3667,
+        t3668,
+        t3669,
+        t3670,
+        t3671,
+        t3672,
+        t3673,
+        t3674,
+        t3675,
+        t3676,
+        t3677,
+        t3678,
+        t3679,
+    ) = {
+        let t3588 = t150 * nu[6] * t66 * t3431;
+        let t3589 = t150 * t20.1 * t20.0 * t3579;
+        let t3590 = nu[6] * t67 * t3436;
+        let t3591 = nu[6] * t66 * t3436;
+        let t3592 = t20.1 * t20.0 * t3583;
+        let t3593 = t541 * nu[6] * t20.1 * t20.0 * t3431;
+        let t3594 = t68 * t3579;
+        let t3595 = t20.1 * t3582 - nu[6] * t20.1 * t3432 - t20.0 * t3580
+            - nu[6] * t20.0 * t3434;
+        let t3596 = nu[6] * t20.0 * t364;
+        let t3597 = t20.1 * t1517;
+        let t3598 = t3596 + t3597;
+        let t3599 = t1520 - t1519;
+        let t3600 = (t3586 - t3585 + t3587 - t3588 - t3589);
+        let t3601 = t3595;
+        let t3602 = t261 * t3598;
+        let t3603 = t3584 - t3600 + t3602;
+        let t3604 = t1518
+            + (nu[6] * t20.0 * t3432 - t20.1 * t3580 - nu[6] * t20.1 * t3434
+                - t20.0 * t3582);
+        let t3605 = t19 * t3599;
+        let t3606 = t3591 - t3590 + t3592 - t3593 + t3594 - t3605;
+        let t3607 = t3584 - t3585 + t3586 + t3587 - t3588 - t3589
+            - ((t3602 - t3573 - t3577));
+        let t3608 = t140
+            * (t3584 - t3573 - t3577 - t3585 + t3586 + t3587 - t3588 - t3589 + t3602);
+        let t3609 = t150 * nu[5] * t15.1 * t15.0 * t3449;
+        let t3610 = t140 * t65 * t3607;
+        let t3611 = t59 * nu[5] * t64 * t3447;
+        let t3612 = t150 * nu[5] * t63 * t3447;
+        let t3613 = t150 * t15.1 * t15.0 * t3604;
+        let t3614 = nu[5] * t64 * t3449;
+        let t3615 = nu[5] * t63 * t3449;
+        let t3616 = t15.1 * t15.0 * t3607;
+        let t3617 = t541 * nu[5] * t15.1 * t15.0 * t3447;
+        let t3618 = t65 * t3604;
+        let t3619 = t15.1 * t3598;
+        let t3620 = t1521 - t1522 - t1523 + t3619;
+        let t3621 = t15.1 * t692 - nu[5] * t15.1 * t20.1 * t364 - nu[5] * t15.0 * t224
+            + t15.0 * t3598;
+        let t3622 = (nu[5] * t15.1 * t3448 + t15.0 * t3606 + nu[5] * t15.0 * t3440
+            - t15.1 * t3595);
+        let t3623 = t289 * t3599;
+        let t3624 = t14 * t3621;
+        let t3625 = t140
+            * (t3584 - t3600 + t3602 + t3608 - t3609 + t3610 + t3611 - t3612 + t3613
+                + t3623);
+        let t3626 = t12.1 * t3620;
+        let t3627 = t12.0 * t3599;
+        let t3628 = t1524 - t1525 + t3626 + t3627;
+        let t3629 = (t140 * t62
+            * (t3608 - t3609 + t3610 + t3611 - t3612 + t3613 + t3623 - t3603)
+            - t150 * nu[4] * t12.1 * t12.0 * t3466 - t59 * nu[4] * t61 * t3463
+            + t150 * nu[4] * t60 * t3463
+            - t150 * t12.1 * t12.0
+                * (t14 * t3620
+                    - ((t15.1 * t3606 - nu[5] * t15.0 * t3448 + nu[5] * t15.1 * t3440
+                        + t15.0 * t3595))));
+        let t3630 = t3625 - t3629;
+        let t3631 = (t11.0 * t3628 - nu[3] * t11.1 * t391 - nu[3] * t11.0 * t383
+            + t11.1 * t3621);
+        let t3632 = t391 * t561;
+        let t3633 = t383 * t561;
+        let t3634 = t3621;
+        let t3635 = t12.1 * t561 * t3461;
+        let t3636 = t12.0 * t561 * t3463;
+        let t3637 = t12.1 * t561 * t3463;
+        let t3638 = t12.0 * t561 * t3446;
+        let t3639 = t12.0 * t383 * t561;
+        let t3640 = t12.1 * t383 * t561;
+        let t3641 = t12.1 * t561 * t3462;
+        let t3642 = nu[4] * t3465;
+        let t3643 = nu[4] * t3459;
+        let t3644 = t12.0 * t561 * t3462;
+        let t3645 = nu[4] * t382;
+        let t3646 = nu[4] * t20.0 * t364;
+        let t3647 = t12.0 * t382 * t561 - t12.1 * t20.0 * t364 * t561
+            - ((t12.1 * t20.0 * t364 * t561 - t12.0 * t382 * t561));
+        let t3648 = t564 * t3441;
+        let t3649 = t563 * t3447;
+        let t3650 = t564 * t3447;
+        let t3651 = t563 * t3445;
+        let t3652 = t20.0 * t364 * t563;
+        let t3653 = t20.0 * t364 * t564;
+        let t3654 = t564 * t3446;
+        let t3655 = t565 * t3440;
+        let t3656 = t565 * t3448;
+        let t3657 = t563 * t3446;
+        let t3658 = t20.1 * t364 * t565;
+        let t3659 = t224 * t565;
+        let t3660 = t224 * t564 - t20.1 * t364 * t563
+            - ((t20.1 * t364 * t563 - t224 * t564));
+        let t3661 = t569 * t3423;
+        let t3662 = t567 * t3431;
+        let t3663 = t569 * t3431;
+        let t3664 = t261 * t364 * t567;
+        let t3665 = t224 * t567;
+        let t3666 = t224 * t569;
+        let t3667 = t569 * t3430;
+        let t3668 = t570 * t3434;
+        let t3669 = t570 * t3432;
+        let t3670 = t567 * t3430;
+        let t3671 = t364 * t570;
+        let t3672 = t212 * t3551;
+        let t3673 = t215 * t572;
+        let t3674 = t215 * t3551;
+        let t3675 = t213 * t572;
+        let t3676 = t214 * t3551;
+        let t3677 = t214 * t572;
+        let t3678 = t210 * t3551 - t209 * t572 - ((t209 * t572 - t210 * t3551));
+        let t3679 = t33.0 * t188 * t572;
+        (
+            t3588,
+            t3589,
+            t3590,
+            t3591,
+            t3592,
+            t3593,
+            t3594,
+            t3595,
+            t3596,
+            t3597,
+            t3598,
+            t3599,
+            t3600,
+            t3601,
+            t3602,
+            t3603,
+            t3604,
+            t3605,
+            t3606,
+            t3607,
+            t3608,
+            t3609,
+            t3610,
+            t3611,
+            t3612,
+            t3613,
+            t3614,
+            t3615,
+            t3616,
+            t3617,
+            t3618,
+            t3619,
+            t3620,
+            t3621,
+            t3622,
+            t3623,
+            t3624,
+            t3625,
+            t3626,
+            t3627,
+            t3628,
+            t3629,
+            t3630,
+            t3631,
+            t3632,
+            t3633,
+            t3634,
+            t3635,
+            t3636,
+            t3637,
+            t3638,
+            t3639,
+            t3640,
+            t3641,
+            t3642,
+            t3643,
+            t3644,
+            t3645,
+            t3646,
+            t3647,
+            t3648,
+            t3649,
+            t3650,
+            t3651,
+            t3652,
+            t3653,
+            t3654,
+            t3655,
+            t3656,
+            t3657,
+            t3658,
+            t3659,
+            t3660,
+            t3661,
+            t3662,
+            t3663,
+            t3664,
+            t3665,
+            t3666,
+            t3667,
+            t3668,
+            t3669,
+            t3670,
+            t3671,
+            t3672,
+            t3673,
+            t3674,
+            t3675,
+            t3676,
+            t3677,
+            t3678,
+            t3679,
+        )
+    };
+    let (
+        t3680,
+        t3681,
+        t3682,
+        t3683,
+        t3684,
+        t3685,
+        t3686,
+        t3687,
+        t3688,
+        t3689,
+        t3690,
+        t3691,
+        t3692,
+        t3693,
+        t3694,
+        t3695,
+        t3696,
+        t3697,
+        t3698,
+        t3699,
+        t3700,
+        t3701,
+        t3702,
+        t3703,
+        t3704,
+        t3705,
+        t3706,
+        t3707,
+        t3708,
+        t3709,
+        t3710,
+        t3711,
+        t3712,
+        t3713,
+        t3714,
+        t3715,
+        t3716,
+        t3717,
+        t3718,
+        t3719,
+        t3720,
+        t3721,
+        t3722,
+        t3723,
+        t3724,
+        t3725,
+        t3726,
+        t3727,
+        t3728,
+        t3729,
+        t3730,
+        t3731,
+        t3732,
+        t3733,
+        t3734,
+        t3735,
+        t3736,
+        t3737,
+        t3738,
+        t3739,
+        t3740,
+        t3741,
+        t3742,
+        t3743,
+        t3744,
+        t3745,
+        t3746,
+        t3747,
+        t3748,
+        t3749,
+        t3750,
+        t3751,
+        t3752,
+        t3753,
+        t3754,
+        t3755,
+        t3756,
+        t3757,
+        t3758,
+        t3759,
+        t3760,
+        t3761,
+        t3762,
+        t3763,
+        t3764,
+        t3765,
+        t3766,
+        t3767,
+        t3768,
+        t3769,
+        t3770,
+        t3771,
+    ) = {
+        let t3680 = t33.1 * t191 * t572;
+        let t3681 = t33.0 * t191 * t572;
+        let t3682 = t33.1 * t189 * t572;
+        let t3683 = t33.1 * t187 * t572;
+        let t3684 = t33.0 * t187 * t572;
+        let t3685 = t33.0 * t190 * t572;
+        let t3686 = t193 * t3551;
+        let t3687 = t192 * t3551;
+        let t3688 = t33.1 * t190 * t572;
+        let t3689 = t185 * t3551;
+        let t3690 = t186 * t3551;
+        let t3691 = t33.1 * t185 * t572 + t205 * t33.0 * t572
+            + (t33.1 * t185 * t572 + t186 * t33.0 * t572);
+        let t3692 = t556 * t3552;
+        let t3693 = t179 * t3552;
+        let t3694 = t166 * t33.0 * t572;
+        let t3695 = t173 * t33.0 * t572;
+        let t3696 = t158 * t3553;
+        let t3697 = t872 * t3552 - t3696 + t873 * t33.0 * t572;
+        let t3698 = t3563 + t3565 + t3695;
+        let t3699 = (t3563 + t3565) - t3695;
+        let t3700 = t125 * t3553 + (t438 * t3552 + t173 * t3553) + t124 * t3552;
+        let t3701 = t26.0 * t930 - t26.1 * t928;
+        let t3702 = t33.0 * t932 - t57 * t3551;
+        let t3703 = t10 * t33.0 * t572 + t3701;
+        let t3704 = t33.1 * t42.1 * t932 + t42.0 * t3703;
+        let t3705 = t33.1 * t42.0 * t932 - t42.1 * t3703;
+        let t3706 = t531 * t3701;
+        let t3707 = t534 * t3701;
+        let t3708 = t117 * t33.0 * t932;
+        let t3709 = t173 * t3702;
+        let t3710 = t126 * t3704;
+        let t3711 = t124 * t3702;
+        let t3712 = t3562 - t127 * t3552 - t130 * t3553 + t3709 - t179 * t3705;
+        let t3713 = t130 * t3552 + t128 * t3553 + t132 * t33.0 * t572 - t3710 + t3711;
+        let t3714 = t3565 + t6 * t3704;
+        let t3715 = t6 * t3705;
+        let t3716 = t3715 - ((t3564 - t126 * t3552));
+        let t3717 = (t124 * t3553 - t173 * t3552) + t538 * t3702;
+        let t3718 = t42.1 * t3712;
+        let t3719 = t42.0 * t3713;
+        let t3720 = t42.1 * t3714;
+        let t3721 = t42.0 * t3714;
+        let t3722 = t42.1 * t3716;
+        let t3723 = t42.0 * t3716;
+        let t3724 = t3559 - t3557 + t3560 + t3707 + t3708 + t3718 - t3719;
+        let t3725 = nalgebra::convert::<f64, T>(0.010177794559999998_f64) * t33.0 * t572
+            - t121 * t33.1 * t572 + t1909 * t3551 + t117 * t33.1 * t932 + t115 * t3701
+            - ((t131 * t3552 - t132 * t3553 - t129 * t33.0 * t572 + t124 * t3705
+                - t173 * t3704)) - t57 * (t3722 - t3721);
+        let t3726 = t3561 + t5 * t33.1 * t932 + t3720 + t3723;
+        let t3727 = t537 * t33.0 * t932 - ((t117 * t33.1 * t572 + t115 * t3551)) + t3717;
+        let t3728 = t33.1 * t3724;
+        let t3729 = t33.0 * t3725;
+        let t3730 = t33.1 * t3726;
+        let t3731 = t33.0 * t3727;
+        let t3732 = t3706 - t3554 - t3555 + t3728 - t3729;
+        let t3733 = t599 + t110 * t3551 + t108 * t932
+            - ((t122 * t33.1 * t572 - t1909 * t33.0 * t572 - t1910 * t3551
+                + t536 * t33.0 * t932 - t534 * t33.1 * t932 + t42.0 * t3712
+                + t42.1 * t3713 + t57 * t3717));
+        let t3734 = t958 + t3556 + t3730 + t3731;
+        let t3735 = t4 * t3701 - t601
+            - ((t3722 - ((t536 * t33.0 * t572 - t534 * t33.1 * t572)) - t537 * t3701
+                - t3721));
+        let t3736 = t33.1 * t3727 - ((t533 * t572 - t106 * t3551)) - t33.0 * t3726;
+        let t3737 = t26.0 * t1003;
+        let t3738 = t26.1 * t3732;
+        let t3739 = t26.1 * t1004;
+        let t3740 = t26.0 * t3733;
+        let t3741 = t26.0 * t1005;
+        let t3742 = t26.1 * t3734;
+        let t3743 = t26.1 * t1006;
+        let t3744 = t26.0 * t3735;
+        let t3745 = t3743 - t3741 - t3742 - t3744;
+        let t3746 = t1009 + t1010 - t26.0 * t3734 + t26.1 * t3735;
+        let t3747 = t3746;
+        let t3748 = t234 * t3746;
+        let t3749 = t3738 - t3737 - t3739 - t3740 - t3748;
+        let t3750 = t113 * t572 + t114 * t3551 - t106 * t3701 + t533 * t932
+            + t33.0 * t3724 + t33.1 * t3725 - t19 * t3746;
+        let t3751 = t20.1 * t3749;
+        let t3752 = t20.0 * t3749;
+        let t3753 = t20.1 * t3750;
+        let t3754 = t20.0 * t3750;
+        let t3755 = t20.1 * t3745;
+        let t3756 = t20.0 * t3745;
+        let t3757 = t20.1 * t3736;
+        let t3758 = t20.0 * t3736;
+        let t3759 = t3756 + t3757;
+        let t3760 = t18 * t3746;
+        let t3761 = ((t1007 - t1008 + t26.0 * t3732 + t26.1 * t3733) + t19 * t3736
+            + t234 * t3745) - t19 * t3759;
+        let t3762 = t3755 - t3758;
+        let t3763 = t15.1 * (t3751 - t3754);
+        let t3764 = t15.0 * t3761;
+        let t3765 = t15.1 * t3762;
+        let t3766 = t15.0 * t3762;
+        let t3767 = t15.1 * t3746;
+        let t3768 = t15.0 * t3746;
+        let t3769 = t3766 + t3767;
+        let t3770 = t13 * t3769;
+        let t3771 = t12.1 * (t3765 - t3768);
+        (
+            t3680,
+            t3681,
+            t3682,
+            t3683,
+            t3684,
+            t3685,
+            t3686,
+            t3687,
+            t3688,
+            t3689,
+            t3690,
+            t3691,
+            t3692,
+            t3693,
+            t3694,
+            t3695,
+            t3696,
+            t3697,
+            t3698,
+            t3699,
+            t3700,
+            t3701,
+            t3702,
+            t3703,
+            t3704,
+            t3705,
+            t3706,
+            t3707,
+            t3708,
+            t3709,
+            t3710,
+            t3711,
+            t3712,
+            t3713,
+            t3714,
+            t3715,
+            t3716,
+            t3717,
+            t3718,
+            t3719,
+            t3720,
+            t3721,
+            t3722,
+            t3723,
+            t3724,
+            t3725,
+            t3726,
+            t3727,
+            t3728,
+            t3729,
+            t3730,
+            t3731,
+            t3732,
+            t3733,
+            t3734,
+            t3735,
+            t3736,
+            t3737,
+            t3738,
+            t3739,
+            t3740,
+            t3741,
+            t3742,
+            t3743,
+            t3744,
+            t3745,
+            t3746,
+            t3747,
+            t3748,
+            t3749,
+            t3750,
+            t3751,
+            t3752,
+            t3753,
+            t3754,
+            t3755,
+            t3756,
+            t3757,
+            t3758,
+            t3759,
+            t3760,
+            t3761,
+            t3762,
+            t3763,
+            t3764,
+            t3765,
+            t3766,
+            t3767,
+            t3768,
+            t3769,
+            t3770,
+            t3771,
+        )
+    };
+    let (
+        t3772,
+        t3773,
+        t3774,
+        t3775,
+        t3776,
+        t3777,
+        t3778,
+        t3779,
+        t3780,
+        t3781,
+        t3782,
+        t3783,
+        t3784,
+        t3785,
+        t3786,
+        t3787,
+        t3788,
+        t3789,
+        t3790,
+        t3791,
+        t3792,
+        t3793,
+        t3794,
+        t3795,
+        t3796,
+        t3797,
+        t3798,
+        t3799,
+        t3800,
+        t3801,
+        t3802,
+        t3803,
+        t3804,
+        t3805,
+        t3806,
+        t3807,
+        t3808,
+        t3809,
+        t3810,
+        t3811,
+        t3812,
+        t3813,
+        t3814,
+        t3815,
+        t3816,
+        t3817,
+        t3818,
+        t3819,
+        t3820,
+        t3821,
+        t3822,
+        t3823,
+        t3824,
+        t3825,
+        t3826,
+        t3827,
+        t3828,
+        t3829,
+        t3830,
+        t3831,
+        t3832,
+        t3833,
+        t3834,
+        t3835,
+        t3836,
+        t3837,
+        t3838,
+        t3839,
+        t3840,
+        t3841,
+        t3842,
+        t3843,
+        t3844,
+        t3845,
+        t3846,
+        t3847,
+        t3848,
+        t3849,
+        t3850,
+        t3851,
+        t3852,
+        t3853,
+        t3854,
+        t3855,
+        t3856,
+        t3857,
+        t3858,
+        t3859,
+        t3860,
+        t3861,
+        t3862,
+        t3863,
+    ) = {
+        let t3772 = t12.0 * t3759;
+        let t3773 = t3771 + t3772;
+        let t3774 = t11.0 * t3773;
+        let t3775 = t11.1 * t3769;
+        let t3776 = t3632 - t3634 - t3769;
+        let t3777 = t3632 - t3634 + t3766 + t3767;
+        let t3778 = t1524 - t1525 + t3626 + t3627 - t3633 + t3771 + t3772;
+        let t3779 = t1524 - t1525 + t3626 + t3627 - t3633 - t3773;
+        let t3780 = t383 * t912;
+        let t3781 = t383 * t913;
+        let t3782 = t382 * t910;
+        let t3783 = t20.0 * t364 * t910;
+        let t3784 = t1520 - t1519 + t3639 + t3645 + t3756 + t3757;
+        let t3785 = t1520 - t1519 + t3645 - ((t3639 + t3756 + t3757));
+        let t3786 = t1521 - t1522 - t1523 + t3619 + t3640 - t3646 + t3765 - t3768;
+        let t3787 = t1521 - t1522 - t1523 + t3619 - t3646 - ((t3640 + t3765 - t3768));
+        let t3788 = t140 * t12.0
+            * (t3615 - t3614 + t3616 - t3617 - t3618 - t3635 - t3636 - t3641 - t3642
+                + t3752 + t3753 + t3760 + t3780 + t3782)
+            + t140 * t12.1
+                * (t3624 - t3622 + t3637 + t3638 + t3643 + t3644 + t3763 - t3764 - t3770
+                    - t3781 - t3783);
+        let t3789 = t140 * t12.1 * t3784 - t549 * t12.0 * t3786;
+        let t3790 = t140 * t12.1 * t3785 - t549 * t12.0 * t3787;
+        let t3791 = (t140 * t12.0
+            * (t3615 - t3614 + t3616 - t3617 - t3618 - t3641 - t3642 + t3782
+                - ((t3752 - t3635 - t3636 + t3753 + t3760 + t3780)))
+            + t140 * t12.1
+                * (t3624 - t3622 + t3643 + t3644 - t3783
+                    - ((t3637 + t3638 + t3763 - t3764 - t3770 - t3781))));
+        let t3792 = t20.0 * t364 * t917;
+        let t3793 = t20.1 * t364 * t913;
+        let t3794 = t224 * t913;
+        let t3795 = t3761;
+        let t3796 = t3591 - t3590 + t3592 - t3593 + t3594 - t3605 + t3648 - t3649 + t3654
+            + t3655 - t3792 + t3793 - t3795;
+        let t3797 = t3591 - t3590 + t3592 - t3593 + t3594 - t3605 + t3654 + t3655 + t3793
+            - ((t3648 - t3649 - t3792 - t3795));
+        let t3798 = t3650 - t3269 - t3601 - t3651 + t3656 - t3657 + t3751 - t3754
+            - t3794;
+        let t3799 = t3656 - t3601 - t3657 - t3794
+            - ((t3650 - t3269 - t3651 + t3751 - t3754));
+        let t3800 = t3652 - t3576 + t3658 - t3747;
+        let t3801 = t3658 - t3576 - ((t3652 - t3747));
+        let t3802 = t3596 + t3597 + t3653 - t3659 + t3755 - t3758;
+        let t3803 = t3596 + t3597 - t3659 - ((t3653 + t3755 - t3758));
+        let t3804 = t140 * t15.1 * t3800 - t549 * t15.0 * t3802;
+        let t3805 = t140 * t15.0 * t3800 + t140 * t15.1 * t3802;
+        let t3806 = t140 * t15.1 * t3801 - t549 * t15.0 * t3803;
+        let t3807 = t140 * t15.0 * t3801 + t140 * t15.1 * t3803;
+        let t3808 = t12.0 * (t140 * t15.1 * t3796 - t549 * t15.0 * t3798 - t13 * t3805)
+            - t549 * t12.1 * t3603;
+        let t3809 = t140 * t12.0 * t3660 + t12.1 * t3804;
+        let t3810 = (t12.0 * (t140 * t15.1 * t3797 - t549 * t15.0 * t3799 - t13 * t3807)
+            - t549 * t12.1
+                * (t224 * t919 + t3584 - t3600 + t3602 - t563 * t3440 - t564 * t3448
+                    - t20.1 * t364 * t917
+                    - ((t564 * t3448 - t2710 + t563 * t3440 + t20.1 * t364 * t917))));
+        let t3811 = t224 * t925;
+        let t3812 = t224 * t927;
+        let t3813 = t364 * t920;
+        let t3814 = t3750;
+        let t3815 = t3736;
+        let t3816 = t3661 - t1518 - t3574 - t3662 + t3667 - t3668 - t3811 - t3813
+            - t3814;
+        let t3817 = t3667 - t1518 - t3574 - t3668 - t3813
+            - ((t3661 - t3662 - t3811 - t3814));
+        let t3818 = t3581 - t3575 + t3663 - t3664 - t3669 - t3670 - t3737 + t3738 - t3739
+            - t3740 - t3748 - t3812;
+        let t3819 = t3581 - t3575 - t3669 - t3670
+            - ((t3663 - t3664 - t3737 + t3738 - t3739 - t3740 - t3748 - t3812));
+        let t3820 = t3665 + t3671 - t3815;
+        let t3821 = t3671 - ((t3665 - t3815));
+        let t3822 = t693 + t694 - t1515 - t1516 + t3666 - t3741 - t3742 + t3743 - t3744;
+        let t3823 = t693 + t694 - t1515 - t1516
+            - ((t3666 - t3741 - t3742 + t3743 - t3744));
+        let t3824 = t140 * t20.1 * t3816 - t549 * t20.0 * t3818;
+        let t3825 = t140 * t20.1 * t3820 - t549 * t20.0 * t3822;
+        let t3826 = t140 * t20.0 * t3820 + t140 * t20.1 * t3822;
+        let t3827 = t549 * t3578 - t19 * t3826;
+        let t3828 = t19 * t364 * t567 + t140 * t20.0 * t3816 + t140 * t20.1 * t3818;
+        let t3829 = t140 * t20.0 * t3817;
+        let t3830 = t140 * t20.1 * t3819;
+        let t3831 = t140 * t20.1 * t3817 - t549 * t20.0 * t3819;
+        let t3832 = t140 * t20.1 * t3821 - t549 * t20.0 * t3823;
+        let t3833 = t140 * t20.0 * t3821 + t140 * t20.1 * t3823;
+        let t3834 = t549
+            * (t567 * t3434 - t3573 - t3577 + t569 * t3432 - t364 * t925
+                - ((t364 * t925 - t569 * t3432 - t567 * t3434))) + t19 * t3833;
+        let t3835 = t15.1 * t3825 - t15.0 * t364 * t567;
+        let t3836 = t15.1 * t364 * t567 + t15.0 * t3825;
+        let t3837 = t12.0 * (t15.1 * t3824 - t15.0 * t3827 - t13 * t3836)
+            - t12.1 * t3828;
+        let t3838 = t12.1 * t3835 + t12.0 * t3826;
+        let t3839 = t12.1 * t15.1 * t3832 + t12.0 * t3833;
+        let t3840 = (t12.0 * (t15.1 * t3831 + t15.0 * t3834 - t13 * t15.0 * t3832)
+            - t12.1 * (t3829 + t3830));
+        let t3841 = t211 * t3701;
+        let t3842 = t3733;
+        let t3843 = t3672 - t1181 - t3673 + t3676 - t3842;
+        let t3844 = t3676 - ((t3672 - t1181 - t3673 - t3842));
+        let t3845 = t3675 - t3554 - t3555 - t3674 + t3677 + t3706 + t3728 - t3729
+            + t3841;
+        let t3846 = t3677
+            - ((t3675 - t3554 - t3555 - t3674 + t3706 + t3728 - t3729 + t3841));
+        let t3847 = t836 + t208 * t3701 - t3735;
+        let t3848 = t844 * t932 - t3556 - t211 * t3551 - t3730 - t3731;
+        let t3849 = t140 * t26.1 * t3847 - t549 * t26.0 * t1191 - t549 * t26.1 * t1194
+            - t549 * t26.0 * t3848;
+        let t3850 = t1198 - t1199 + t140 * t26.0 * t3847 + t140 * t26.1 * t3848;
+        let t3851 = t140 * t26.1 * t3843 - t549 * t26.0 * t1187 - t549 * t26.1 * t1189
+            - t549 * t26.0 * t3845 - t234 * t3850;
+        let t3852 = t553 * t3678
+            + (t1196 - t1197 + t140 * t26.0 * t3843 + t140 * t26.1 * t3845)
+            + t234 * t3849;
+        let t3853 = t140 * t26.0 * t3848 - t549 * t26.0 * t1192 - t549 * t26.1 * t3847
+            - t549 * t26.1 * t1195;
+        let t3854 = t1209 - t1210 - t549 * t26.0 * t3847 - t549 * t26.1 * t3848;
+        let t3855 = (t1207 - t1208 + t140 * t26.0 * t3844 + t140 * t26.1 * t3846);
+        let t3856 = t18 * t3854;
+        let t3857 = t234 * t3853;
+        let t3858 = t140 * t26.1 * t3844 - t549 * t26.0 * t1188 - t549 * t26.1 * t1190
+            - t549 * t26.0 * t3846 - t234 * t3854;
+        let t3859 = t140
+            * (t210 * t3701 - t217 * t572 - t216 * t3551 - t209 * t932
+                - ((t216 * t3551 + t217 * t572 + t209 * t932 - t210 * t3701)))
+            - t19 * t3854;
+        let t3860 = t20.1 * t3851 + t18 * t20.0 * t3850;
+        let t3861 = t20.1 * t3849 - t549 * t20.0 * t3678;
+        let t3862 = t140 * t20.1 * t3678 + t20.0 * t3849;
+        let t3863 = t3852 - t19 * t3862;
+        (
+            t3772,
+            t3773,
+            t3774,
+            t3775,
+            t3776,
+            t3777,
+            t3778,
+            t3779,
+            t3780,
+            t3781,
+            t3782,
+            t3783,
+            t3784,
+            t3785,
+            t3786,
+            t3787,
+            t3788,
+            t3789,
+            t3790,
+            t3791,
+            t3792,
+            t3793,
+            t3794,
+            t3795,
+            t3796,
+            t3797,
+            t3798,
+            t3799,
+            t3800,
+            t3801,
+            t3802,
+            t3803,
+            t3804,
+            t3805,
+            t3806,
+            t3807,
+            t3808,
+            t3809,
+            t3810,
+            t3811,
+            t3812,
+            t3813,
+            t3814,
+            t3815,
+            t3816,
+            t3817,
+            t3818,
+            t3819,
+            t3820,
+            t3821,
+            t3822,
+            t3823,
+            t3824,
+            t3825,
+            t3826,
+            t3827,
+            t3828,
+            t3829,
+            t3830,
+            t3831,
+            t3832,
+            t3833,
+            t3834,
+            t3835,
+            t3836,
+            t3837,
+            t3838,
+            t3839,
+            t3840,
+            t3841,
+            t3842,
+            t3843,
+            t3844,
+            t3845,
+            t3846,
+            t3847,
+            t3848,
+            t3849,
+            t3850,
+            t3851,
+            t3852,
+            t3853,
+            t3854,
+            t3855,
+            t3856,
+            t3857,
+            t3858,
+            t3859,
+            t3860,
+            t3861,
+            t3862,
+            t3863,
+        )
+    };
+    let (
+        t3864,
+        t3865,
+        t3866,
+        t3867,
+        t3868,
+        t3869,
+        t3870,
+        t3871,
+        t3872,
+        t3873,
+        t3874,
+        t3875,
+        t3876,
+        t3877,
+        t3878,
+        t3879,
+        t3880,
+        t3881,
+        t3882,
+        t3883,
+        t3884,
+        t3885,
+        t3886,
+        t3887,
+        t3888,
+        t3889,
+        t3890,
+        t3891,
+        t3892,
+        t3893,
+        t3894,
+        t3895,
+        t3896,
+        t3897,
+        t3898,
+        t3899,
+        t3900,
+        t3901,
+        t3902,
+        t3903,
+        t3904,
+        t3905,
+        t3906,
+        t3907,
+        t3908,
+        t3909,
+        t3910,
+        t3911,
+        t3912,
+        t3913,
+        t3914,
+        t3915,
+        t3916,
+        t3917,
+        t3918,
+        t3919,
+        t3920,
+        t3921,
+        t3922,
+        t3923,
+        t3924,
+        t3925,
+        t3926,
+        t3927,
+        t3928,
+        t3929,
+        t3930,
+        t3931,
+        t3932,
+        t3933,
+        t3934,
+        t3935,
+        t3936,
+        t3937,
+        t3938,
+        t3939,
+        t3940,
+        t3941,
+        t3942,
+        t3943,
+        t3944,
+        t3945,
+        t3946,
+        t3947,
+        t3948,
+        t3949,
+        t3950,
+        t3951,
+        t3952,
+        t3953,
+        t3954,
+        t3955,
+    ) = {
+        let t3864 = t18 * t3850 + t20.0 * t3851 - t19 * t20.1 * t3850;
+        let t3865 = t20.0 * t3858;
+        let t3866 = t20.1 * t3859;
+        let t3867 = t20.1 * t3858 - t20.0 * t3859;
+        let t3868 = (t3855 + t3857) - t19 * t20.0 * t3853;
+        let t3869 = t15.1 * t3861 - t15.0 * t3850;
+        let t3870 = t15.0 * t3861 + t15.1 * t3850;
+        let t3871 = t15.1 * t20.1 * t3853 - t15.0 * t3854;
+        let t3872 = t15.0 * t20.1 * t3853 + t15.1 * t3854;
+        let t3873 = t12.0 * (t15.1 * t3860 - t15.0 * t3863 - t13 * t3870)
+            - t12.1 * t3864;
+        let t3874 = t12.1 * t3869 + t12.0 * t3862;
+        let t3875 = t12.1 * t3871 + t12.0 * t20.0 * t3853;
+        let t3876 = (t12.0 * (t15.1 * t3867 - t15.0 * t3868 - t13 * t3872)
+            - t12.1 * (t3856 + t3865 + t3866));
+        let t3877 = t33.1 * t187 * t932;
+        let t3878 = t33.0 * t187 * t932;
+        let t3879 = t555 * t33.0 * t932;
+        let t3880 = t185 * t3701;
+        let t3881 = t3725;
+        let t3882 = t3727;
+        let t3883 = t3679 + t3680 + t3685 + t3686 - t3877 + t3880 - t3881;
+        let t3884 = t3685 + t3686 + t3880 - ((t3679 + t3680 - t3877 - t3881));
+        let t3885 = t3559 - t3557 + t3560 + t3681 + t3682 - t3687 + t3688 + t3708 + t3718
+            - t3719 + t3878 - t179 * t3701;
+        let t3886 = t3688 - t3687 - t186 * t3701
+            - ((t3559 - t3557 + t3560 + t3681 + t3682 + t3707 + t3708 + t3718 - t3719
+                + t3878));
+        let t3887 = t33.0 * t192 * t572 + t33.1 * t193 * t572 + t33.1 * t185 * t932
+            + t205 * t33.0 * t932
+            + (t33.0 * t192 * t572 + t33.1 * t193 * t572 + t33.1 * t185 * t932
+                + t186 * t33.0 * t932);
+        let t3888 = t3683 + t3689 + t3879 - t3882;
+        let t3889 = t3689 - ((t3683 + t3879 - t3882));
+        let t3890 = t538 * t33.1 * t932;
+        let t3891 = t3890 - t3561 - t3684 - t3690 - t3720 - t3723;
+        let t3892 = t3690 + (t3890 - t3561 - t3684 - t3720 - t3723);
+        let t3893 = t140 * t33.0 * t3883;
+        let t3894 = t140 * t33.1 * t3885;
+        let t3895 = t140 * t33.1 * t3883 - t549 * t33.0 * t3885;
+        let t3896 = t140 * t33.1 * t3888 - t549 * t33.0 * t3891;
+        let t3897 = t140 * t33.0 * t3888 + t140 * t33.1 * t3891;
+        let t3898 = t140 * t33.0 * t3884;
+        let t3899 = t140 * t33.1 * t3886;
+        let t3900 = t140 * t33.1 * t3884 - t549 * t33.0 * t3886;
+        let t3901 = t140 * t33.1 * t3889 + t549 * t33.0 * t3892;
+        let t3902 = t140 * t33.0 * t3889 - t140 * t33.1 * t3892;
+        let t3903 = t140 * t26.1 * t860 - t140 * t26.0 * t3691 - t26.0 * t1284
+            + t26.1 * t3896;
+        let t3904 = t862 + t1296 + t549 * t26.1 * t3691 + t26.0 * t3896;
+        let t3905 = t140 * t26.1 * t652 - t26.0 * t1281 + t26.1 * t3895 - t234 * t3904;
+        let t3906 = t3893 + t3894 - t19 * t3904;
+        let t3907 = (t861 + t1295 + t26.0 * t3895) + t19 * t3897 + t234 * t3903;
+        let t3908 = (t1305 + t1306 + t26.0 * t3900 + t549 * t26.1 * t3887);
+        let t3909 = t18 * t26.1 * t1293;
+        let t3910 = t18 * t26.0 * t3901;
+        let t3911 = t19 * t3902;
+        let t3912 = t25 * t26.0 * t1293;
+        let t3913 = t234 * t26.1 * t3901;
+        let t3914 = t1310 - t26.0 * t1290 + t26.1 * t3900 + t140 * t26.1 * t1271
+            - t140 * t26.0 * t3887 - t234 * t26.0 * t3901;
+        let t3915 = t3898 + t3899 + t19 * t26.1 * t1293 - t19 * t26.0 * t3901;
+        let t3916 = t26.0 * t399 * t927;
+        let t3917 = t20.1 * t3905 - t20.0 * t3906;
+        let t3918 = t20.1 * t3903 - t20.0 * t3897;
+        let t3919 = t20.0 * t3903 + t20.1 * t3897;
+        let t3920 = t3907 - t19 * t3919;
+        let t3921 = t18 * t3904 + t20.0 * t3905 + t20.1 * t3906;
+        let t3922 = t20.0 * t3914;
+        let t3923 = t20.1 * t3915;
+        let t3924 = t20.1 * t3914 - t20.0 * t3915;
+        let t3925 = t20.1 * t26.0 * t1293 + t20.1 * t26.1 * t3901 - t20.0 * t3902;
+        let t3926 = t20.0 * t26.0 * t1293 + t20.0 * t26.1 * t3901 + t20.1 * t3902;
+        let t3927 = (t3908 + t3911 + t3912 + t3913) - t19 * t3926;
+        let t3928 = t20.1 * t26.0 * t399 * t919;
+        let t3929 = t26.1 * t399 * t917;
+        let t3930 = t15.1 * t3918 - t15.0 * t3904;
+        let t3931 = t15.0 * t3918 + t15.1 * t3904;
+        let t3932 = t15.1 * t3925 + t15.0 * t26.1 * t1293 - t15.0 * t26.0 * t3901;
+        let t3933 = t15.0 * t3925 - t15.1 * t26.1 * t1293 + t15.1 * t26.0 * t3901;
+        let t3934 = t913 * t3500;
+        let t3935 = t20.0 * t26.0 * t399 * t912;
+        let t3936 = t12.0 * (t15.1 * t3917 - t15.0 * t3920 - t13 * t3931)
+            - t12.1 * t3921;
+        let t3937 = t12.1 * t3930 + t12.0 * t3919;
+        let t3938 = t12.1 * t3932 + t12.0 * t3926;
+        let t3939 = (t12.0 * (t15.1 * t3924 - t15.0 * t3927 - t13 * t3933)
+            - t12.1 * (t3910 - t3909 + t3922 + t3923));
+        let t3940 = t910 * t3506;
+        let t3941 = t908 * t3501;
+        let t3942 = nu[0] * t3509;
+        let t3943 = t3713;
+        let t3944 = t3716;
+        let t3945 = t870 * t3553 - t3692 - t3694 - t3710 + t3711 - t3943;
+        let t3946 = t129 * t3553 - t3694 + t3711
+            - ((t127 * t3553 - t3692 - t3710 - t3943));
+        let t3947 = t3562 + t442 * t3552 - t125 * t3702
+            - ((t3562 - t156 * t3552 - t3696 + t3709));
+        let t3948 = t3564 + t3693 + t3715 - t3944;
+        let t3949 = t3564 - ((t3693 + t3715 - t3944));
+        let t3950 = t140 * t42.1 * t3945 - t549 * t42.0 * t3697;
+        let t3951 = t549 * t42.0 * t3698 + t140 * t42.1 * t3948;
+        let t3952 = t140 * t42.0 * t3948 - t140 * t42.1 * t3698;
+        let t3953 = t140 * t42.1 * t3697 + t557 * t3700 + t140 * t42.0 * t3945;
+        let t3954 = t140 * t42.0 * t3946;
+        let t3955 = t140 * t42.1 * t3947;
+        (
+            t3864,
+            t3865,
+            t3866,
+            t3867,
+            t3868,
+            t3869,
+            t3870,
+            t3871,
+            t3872,
+            t3873,
+            t3874,
+            t3875,
+            t3876,
+            t3877,
+            t3878,
+            t3879,
+            t3880,
+            t3881,
+            t3882,
+            t3883,
+            t3884,
+            t3885,
+            t3886,
+            t3887,
+            t3888,
+            t3889,
+            t3890,
+            t3891,
+            t3892,
+            t3893,
+            t3894,
+            t3895,
+            t3896,
+            t3897,
+            t3898,
+            t3899,
+            t3900,
+            t3901,
+            t3902,
+            t3903,
+            t3904,
+            t3905,
+            t3906,
+            t3907,
+            t3908,
+            t3909,
+            t3910,
+            t3911,
+            t3912,
+            t3913,
+            t3914,
+            t3915,
+            t3916,
+            t3917,
+            t3918,
+            t3919,
+            t3920,
+            t3921,
+            t3922,
+            t3923,
+            t3924,
+            t3925,
+            t3926,
+            t3927,
+            t3928,
+            t3929,
+            t3930,
+            t3931,
+            t3932,
+            t3933,
+            t3934,
+            t3935,
+            t3936,
+            t3937,
+            t3938,
+            t3939,
+            t3940,
+            t3941,
+            t3942,
+            t3943,
+            t3944,
+            t3945,
+            t3946,
+            t3947,
+            t3948,
+            t3949,
+            t3950,
+            t3951,
+            t3952,
+            t3953,
+            t3954,
+            t3955,
+        )
+    };
+    let (
+        t3956,
+        t3957,
+        t3958,
+        t3959,
+        t3960,
+        t3961,
+        t3962,
+        t3963,
+        t3964,
+        t3965,
+        t3966,
+        t3967,
+        t3968,
+        t3969,
+        t3970,
+        t3971,
+        t3972,
+        t3973,
+        t3974,
+        t3975,
+        t3976,
+        t3977,
+        t3978,
+        t3979,
+        t3980,
+        t3981,
+        t3982,
+        t3983,
+        t3984,
+        t3985,
+        t3986,
+        t3987,
+        t3988,
+        t3989,
+        t3990,
+        t3991,
+        t3992,
+        t3993,
+        t3994,
+        t3995,
+        t3996,
+        t3997,
+        t3998,
+        t3999,
+        t4000,
+        t4001,
+        t4002,
+        t4003,
+        t4004,
+        t4005,
+        t4006,
+        t4007,
+        t4008,
+        t4009,
+        t4010,
+        t4011,
+        t4012,
+        t4013,
+        t4014,
+        t4015,
+        t4016,
+        t4017,
+        t4018,
+        t4019,
+        t4020,
+        t4021,
+        t4022,
+        t4023,
+        t4024,
+        t4025,
+        t4026,
+        t4027,
+        t4028,
+        t4029,
+        t4030,
+        t4031,
+        t4032,
+        t4033,
+        t4034,
+        t4035,
+        t4036,
+        t4037,
+        t4038,
+        t4039,
+        t4040,
+        t4041,
+        t4042,
+        t4043,
+        t4044,
+        t4045,
+        t4046,
+        t4047,
+    ) = {
+        let t3956 = t140 * t42.1 * t3946 - t549 * t42.0 * t3947;
+        let t3957 = t3954 + t3955;
+        let t3958 = t140 * t42.1 * t3949 - t549 * t42.0 * t3699;
+        let t3959 = t140 * t42.1 * t3699 + t140 * t42.0 * t3949;
+        let t3960 = t549
+            * (t132 * t3552 + t547 * t3553 - t125 * t3705 - t124 * t3704
+                - ((t438 * t3704 - t131 * t3553 - t166 * t3552 + t173 * t3705)))
+            + t57 * t3959;
+        let t3961 = t33.0 * t441 * t932;
+        let t3962 = t33.0 * t441 * t932;
+        let t3963 = t33.0 * t3950;
+        let t3964 = t57 * t33.1 * t3952;
+        let t3965 = t33.1 * t3950 + t10 * t33.0 * t3952;
+        let t3966 = t33.1 * t3951 - t140 * t33.0 * t3700;
+        let t3967 = t549 * t33.1 * t3700 + t33.0 * t3951;
+        let t3968 = t33.0 * t3956;
+        let t3969 = t33.1 * t3960;
+        let t3970 = t33.1 * t3956 + t33.0 * t3960;
+        let t3971 = t175 * t932;
+        let t3972 = t26.1 * t1374 - t26.0 * t1392 + t26.1 * t3966 + t26.0 * t3952;
+        let t3973 = t1401 + t1402 + t26.0 * t3966 - t26.1 * t3952;
+        let t3974 = t26.1 * t1375 - t26.0 * t1390 + t26.1 * t3965 + t26.0 * t3953
+            - t234 * t3973;
+        let t3975 = t3963 - t3964 - t19 * t3973;
+        let t3976 = (t1399 + t1400 + t26.0 * t3965 - t26.1 * t3953) + t19 * t3967
+            + t234 * t3972;
+        let t3977 = t26.1 * t1384 + t26.0 * t33.1 * t1383 + t26.1 * t33.1 * t3958
+            + t26.0 * t3959;
+        let t3978 = t1414 - t1413 + t26.0 * t33.1 * t3958 - t26.1 * t3959;
+        let t3979 = (t1411 + t1412 + t26.0 * t3970 - t26.1 * t3957);
+        let t3980 = t18 * t3978;
+        let t3981 = t19 * t33.0 * t3958;
+        let t3982 = t234 * t3977;
+        let t3983 = t26.1 * t1381 - t26.0 * t1398 + t26.1 * t3970 + t26.0 * t3957
+            - t234 * t3978;
+        let t3984 = t3968 - t3969 - t19 * t3978;
+        let t3985 = t927 * t3511;
+        let t3986 = t20.1 * t3974 - t20.0 * t3975;
+        let t3987 = t20.1 * t3972 - t20.0 * t3967;
+        let t3988 = t20.0 * t3972 + t20.1 * t3967;
+        let t3989 = t3976 - t19 * t3988;
+        let t3990 = t18 * t3973 + t20.0 * t3974 + t20.1 * t3975;
+        let t3991 = t20.0 * t3983;
+        let t3992 = t20.1 * t3984;
+        let t3993 = t20.1 * t3983 - t20.0 * t3984;
+        let t3994 = t20.1 * t3977 - t20.0 * t33.0 * t3958;
+        let t3995 = t20.0 * t3977 + t20.1 * t33.0 * t3958;
+        let t3996 = (t3979 + t3981 + t3982) - t19 * t3995;
+        let t3997 = t20.1 * t919 * t3511;
+        let t3998 = t458 * t917;
+        let t3999 = t15.1 * t3987 - t15.0 * t3973;
+        let t4000 = t15.0 * t3987 + t15.1 * t3973;
+        let t4001 = t15.1 * t3994 - t15.0 * t3978;
+        let t4002 = t15.0 * t3994 + t15.1 * t3978;
+        let t4003 = t913 * t3522;
+        let t4004 = t20.0 * t912 * t3511;
+        let t4005 = t12.0 * (t15.1 * t3986 - t15.0 * t3989 - t13 * t4000)
+            - t12.1 * t3990;
+        let t4006 = t12.1 * t3999 + t12.0 * t3988;
+        let t4007 = t12.1 * t4001 + t12.0 * t3995;
+        let t4008 = (t12.0 * (t15.1 * t3993 - t15.0 * t3996 - t13 * t4002)
+            - t12.1 * (t3980 + t3991 + t3992));
+        let t4009 = t910 * t3528;
+        let t4010 = t908 * t3523;
+        let t4011 = nu[0] * t3531;
+        let t4012 = nu[1] * t3509;
+        let t4013 = nu[1] * t3531;
+        let t4014 = a[0] * t3508;
+        let t4015 = a[2] * t3507;
+        let t4016 = a[0] * t3530;
+        let t4017 = a[2] * t3529;
+        let t4018 = t59 * t73 * t191 - t150 * t33.1 * t33.0 * t194 - t150 * t72 * t191;
+        let t4019 = t73 * t194;
+        let t4020 = t72 * t194;
+        let t4021 = t541 * t33.1 * t33.0 * t191;
+        let t4022 = t33.1 * t193;
+        let t4023 = t33.0 * t192 + t4022;
+        let t4024 = t4018;
+        let t4025 = t4020 - t4019 - t4021;
+        let t4026 = t140 * t4018;
+        let t4027 = t140 * t71 * t4018;
+        let t4028 = t59 * t26.1 * t26.0 * t4023;
+        let t4029 = t4027 - t4028;
+        let t4030 = t26.1 * t4025;
+        let t4031 = t26.1 * t201;
+        let t4032 = t400 + t4030;
+        let t4033 = t4029;
+        let t4034 = (t26.1 * t26.0 * t4018 + t71 * t4023);
+        let t4035 = (t26.0 * t4025 - t4031);
+        let t4036 = t230 * t206;
+        let t4037 = t4026 + t4029 + t4036;
+        let t4038 = t232 * t26.1 * t399;
+        let t4039 = t4024 + t4038;
+        let t4040 = t4026 - t4033 + t4036 - t4038;
+        let t4041 = t18 * t206;
+        let t4042 = t4032 - t405 + t4041;
+        let t4043 = t404 + t4034;
+        let t4044 = t3491 - t4035;
+        let t4045 = t4039;
+        let t4046 = t4037 + t4045;
+        let t4047 = t140 * (t4037 - t4039);
+        (
+            t3956,
+            t3957,
+            t3958,
+            t3959,
+            t3960,
+            t3961,
+            t3962,
+            t3963,
+            t3964,
+            t3965,
+            t3966,
+            t3967,
+            t3968,
+            t3969,
+            t3970,
+            t3971,
+            t3972,
+            t3973,
+            t3974,
+            t3975,
+            t3976,
+            t3977,
+            t3978,
+            t3979,
+            t3980,
+            t3981,
+            t3982,
+            t3983,
+            t3984,
+            t3985,
+            t3986,
+            t3987,
+            t3988,
+            t3989,
+            t3990,
+            t3991,
+            t3992,
+            t3993,
+            t3994,
+            t3995,
+            t3996,
+            t3997,
+            t3998,
+            t3999,
+            t4000,
+            t4001,
+            t4002,
+            t4003,
+            t4004,
+            t4005,
+            t4006,
+            t4007,
+            t4008,
+            t4009,
+            t4010,
+            t4011,
+            t4012,
+            t4013,
+            t4014,
+            t4015,
+            t4016,
+            t4017,
+            t4018,
+            t4019,
+            t4020,
+            t4021,
+            t4022,
+            t4023,
+            t4024,
+            t4025,
+            t4026,
+            t4027,
+            t4028,
+            t4029,
+            t4030,
+            t4031,
+            t4032,
+            t4033,
+            t4034,
+            t4035,
+            t4036,
+            t4037,
+            t4038,
+            t4039,
+            t4040,
+            t4041,
+            t4042,
+            t4043,
+            t4044,
+            t4045,
+            t4046,
+            t4047,
+        )
+    };
+    let (
+        t4048,
+        t4049,
+        t4050,
+        t4051,
+        t4052,
+        t4053,
+        t4054,
+        t4055,
+        t4056,
+        t4057,
+        t4058,
+        t4059,
+        t4060,
+        t4061,
+        t4062,
+        t4063,
+        t4064,
+        t4065,
+        t4066,
+        t4067,
+        t4068,
+        t4069,
+        t4070,
+        t4071,
+        t4072,
+        t4073,
+        t4074,
+        t4075,
+        t4076,
+        t4077,
+        t4078,
+        t4079,
+        t4080,
+        t4081,
+        t4082,
+        t4083,
+        t4084,
+        t4085,
+        t4086,
+        t4087,
+        t4088,
+        t4089,
+        t4090,
+        t4091,
+        t4092,
+        t4093,
+        t4094,
+        t4095,
+        t4096,
+        t4097,
+        t4098,
+        t4099,
+        t4100,
+        t4101,
+        t4102,
+        t4103,
+        t4104,
+        t4105,
+        t4106,
+        t4107,
+        t4108,
+        t4109,
+        t4110,
+        t4111,
+        t4112,
+        t4113,
+        t4114,
+        t4115,
+        t4116,
+        t4117,
+        t4118,
+        t4119,
+        t4120,
+        t4121,
+        t4122,
+        t4123,
+        t4124,
+        t4125,
+        t4126,
+        t4127,
+        t4128,
+        t4129,
+        t4130,
+        t4131,
+        t4132,
+        t4133,
+        t4134,
+        t4135,
+        t4136,
+        t4137,
+        t4138,
+        t4139,
+    ) = {
+        let t4048 = t140 * t68 * t4046 - t150 * t20.1 * t20.0 * t4042;
+        let t4049 = t20.1 * t4043 + t20.0 * t4044;
+        let t4050 = t20.1 * t4044 - t20.0 * t4043;
+        let t4051 = t4047 + t4048;
+        let t4052 = t4048;
+        let t4053 = t4050;
+        let t4054 = t261 * t415;
+        let t4055 = t4040 + t4054;
+        let t4056 = t4047 - t4052 + t4054;
+        let t4057 = t4049 - t404;
+        let t4058 = t20.1 * t20.0 * t4046 + t68 * t4042 - t417;
+        let t4059 = t4051 - t4055;
+        let t4060 = t140 * (t4051 + t4055);
+        let t4061 = t150 * t15.1 * t15.0 * t4057;
+        let t4062 = t140 * t65 * t4059 - t4061;
+        let t4063 = t65 * t4057;
+        let t4064 = t15.0 * t4058;
+        let t4065 = t15.1 * t4050;
+        let t4066 = t15.0 * t4050;
+        let t4067 = t15.1 * t4058 + t4066;
+        let t4068 = t4062;
+        let t4069 = t15.1 * t15.0 * t4059 + t4063;
+        let t4070 = t289 * t416;
+        let t4071 = t4060 + t4062 + t4070;
+        let t4072 = t4060 - t4068 + t4070;
+        let t4073 = t427 - t4067;
+        let t4074 = t14 * t425;
+        let t4075 = t4074 - ((t4064 - t4065));
+        let t4076 = t4071 - t4056;
+        let t4077 = t140 * (t4056 + t4071);
+        let t4078 = t12.0 * t4069 + t12.1 * t4075;
+        let t4079 = (t140 * t62 * t4076 - t150 * t12.1 * t12.0 * t4073);
+        let t4080 = t4067 - t426;
+        let t4081 = t12.0 * t4080 - t12.1 * t4056;
+        let t4082 = t19 * t415 + t4040;
+        let t4083 = t2915 + t15.0 * t4082 - t15.1 * t4049;
+        let t4084 = t12.0 * t4083 - t12.1 * t4050;
+        let t4085 = t4032 - t405;
+        let t4086 = t19 * t26.1 * t399 + t4024;
+        let t4087 = t20.0 * t4085;
+        let t4088 = t20.1 * t4086;
+        let t4089 = t20.1 * t4085 + t20.0 * t4086;
+        let t4090 = t3497 - t4044;
+        let t4091 = t3490 + t4087 - t4088;
+        let t4092 = t15.1 * t4089 - t15.0 * t4090 - t3502;
+        let t4093 = t12.0 * t4092 - t12.1 * t4091;
+        let t4094 = t186 * t33.0 + t33.1 * t185;
+        let t4095 = t26.0 * t4023;
+        let t4096 = t18 * t26.0 * t4094;
+        let t4097 = t19 * t399;
+        let t4098 = t234 * t26.1 * t4094;
+        let t4099 = t234 * t26.0 * t4094 - t26.1 * t4023;
+        let t4100 = t201 + t19 * t26.0 * t4094;
+        let t4101 = t20.0 * t4099;
+        let t4102 = t20.1 * t4100;
+        let t4103 = t20.1 * t4099 - t20.0 * t4100;
+        let t4104 = t20.1 * t26.1 * t4094 + t20.0 * t399;
+        let t4105 = t20.1 * t399 - t20.0 * t26.1 * t4094;
+        let t4106 = (t4095 + t4098 - t4097) + t19 * t4105;
+        let t4107 = t4101 + t4102 - t4096;
+        let t4108 = t15.0 * t26.0 * t4094 - t15.1 * t4104;
+        let t4109 = t15.0 * t4104 + t15.1 * t26.0 * t4094;
+        let t4110 = t15.1 * t4103 + t15.0 * t4106 + t13 * t4109;
+        let t4111 = t12.0 * t4110 - t12.1 * t4107;
+        let t4112 = t12.1 * t4108 + t12.0 * t4105;
+        let t4113 = t12.0 * t4108 - t12.1 * t4105;
+        let t4114 = t11.1 * t4112 + t11.0 * t4109;
+        let t4115 = t11.0 * t4112 - t11.1 * t4109;
+        let t4116 = t33.1 * t444 - t33.0 * t168;
+        let t4117 = t26.0 * t4116;
+        let t4118 = t25 * t26.0 * t33.0 * t441;
+        let t4119 = t19 * t26.0 * t33.0 * t441;
+        let t4120 = t18 * t26.0 * t33.0 * t441;
+        let t4121 = t19 * t33.1 * t441;
+        let t4122 = t25 * t26.1 * t33.0 * t441;
+        let t4123 = t4122 - t4121;
+        let t4124 = t26.1 * t4116 + t4118;
+        let t4125 = t449 + t4120;
+        let t4126 = t20.0 * t4124;
+        let t4127 = t20.1 * t4125;
+        let t4128 = t20.1 * t4124 - t20.0 * t4125;
+        let t4129 = t20.1 * t26.1 * t33.0 * t441 + t20.0 * t33.1 * t441;
+        let t4130 = t20.1 * t33.1 * t441 - t20.0 * t26.1 * t33.0 * t441;
+        let t4131 = t19 * t4130;
+        let t4132 = (t4123 - t4117) + t4131;
+        let t4133 = t4126 + t4127 - t4119;
+        let t4134 = t15.0 * t26.0 * t33.0 * t441 - t15.1 * t4129;
+        let t4135 = t15.0 * t4129 + t15.1 * t26.0 * t33.0 * t441;
+        let t4136 = t13 * t4135;
+        let t4137 = t14 * t4134;
+        let t4138 = t15.1 * t4128 + t15.0 * t4132 + t4136;
+        let t4139 = t12.0 * t4138 - t12.1 * t4133;
+        (
+            t4048,
+            t4049,
+            t4050,
+            t4051,
+            t4052,
+            t4053,
+            t4054,
+            t4055,
+            t4056,
+            t4057,
+            t4058,
+            t4059,
+            t4060,
+            t4061,
+            t4062,
+            t4063,
+            t4064,
+            t4065,
+            t4066,
+            t4067,
+            t4068,
+            t4069,
+            t4070,
+            t4071,
+            t4072,
+            t4073,
+            t4074,
+            t4075,
+            t4076,
+            t4077,
+            t4078,
+            t4079,
+            t4080,
+            t4081,
+            t4082,
+            t4083,
+            t4084,
+            t4085,
+            t4086,
+            t4087,
+            t4088,
+            t4089,
+            t4090,
+            t4091,
+            t4092,
+            t4093,
+            t4094,
+            t4095,
+            t4096,
+            t4097,
+            t4098,
+            t4099,
+            t4100,
+            t4101,
+            t4102,
+            t4103,
+            t4104,
+            t4105,
+            t4106,
+            t4107,
+            t4108,
+            t4109,
+            t4110,
+            t4111,
+            t4112,
+            t4113,
+            t4114,
+            t4115,
+            t4116,
+            t4117,
+            t4118,
+            t4119,
+            t4120,
+            t4121,
+            t4122,
+            t4123,
+            t4124,
+            t4125,
+            t4126,
+            t4127,
+            t4128,
+            t4129,
+            t4130,
+            t4131,
+            t4132,
+            t4133,
+            t4134,
+            t4135,
+            t4136,
+            t4137,
+            t4138,
+            t4139,
+        )
+    };
+    let (
+        t4140,
+        t4141,
+        t4142,
+        t4143,
+        t4144,
+        t4145,
+        t4146,
+        t4147,
+        t4148,
+        t4149,
+        t4150,
+        t4151,
+        t4152,
+        t4153,
+        t4154,
+        t4155,
+        t4156,
+        t4157,
+        t4158,
+        t4159,
+        t4160,
+        t4161,
+        t4162,
+        t4163,
+        t4164,
+        t4165,
+        t4166,
+        t4167,
+        t4168,
+        t4169,
+        t4170,
+        t4171,
+        t4172,
+        t4173,
+        t4174,
+        t4175,
+        t4176,
+        t4177,
+        t4178,
+        t4179,
+        t4180,
+        t4181,
+        t4182,
+        t4183,
+        t4184,
+        t4185,
+        t4186,
+        t4187,
+        t4188,
+        t4189,
+        t4190,
+        t4191,
+        t4192,
+        t4193,
+        t4194,
+        t4195,
+        t4196,
+        t4197,
+        t4198,
+        t4199,
+        t4200,
+        t4201,
+        t4202,
+        t4203,
+        t4204,
+        t4205,
+        t4206,
+        t4207,
+        t4208,
+        t4209,
+        t4210,
+        t4211,
+        t4212,
+        t4213,
+        t4214,
+        t4215,
+        t4216,
+        t4217,
+        t4218,
+        t4219,
+        t4220,
+        t4221,
+        t4222,
+        t4223,
+        t4224,
+        t4225,
+        t4226,
+        t4227,
+        t4228,
+        t4229,
+        t4230,
+        t4231,
+    ) = {
+        let t4140 = t12.1 * t4134 + t12.0 * t4130;
+        let t4141 = t12.0 * t4134 - t12.1 * t4130;
+        let t4142 = t11.1 * t4140 + t11.0 * t4135;
+        let t4143 = t11.0 * t4140 - t11.1 * t4135;
+        let t4144 = t10 * t436 + t4077 - t4079;
+        let t4145 = t1869 - t4078;
+        let t4146 = t2382 - t4081;
+        let t4147 = t2942 - t4084;
+        let t4148 = t3538 - t4093;
+        let t4149 = t10 * t4115 - t4111;
+        let t4150 = t10 * t4143;
+        let t4151 = t4150 - t4139;
+        let t4152 = t4064 - t2362 - t4065;
+        let t4153 = t2916 + t15.0 * t4049 + t15.1 * t4082;
+        let t4154 = t15.0 * t4089 - t3503 + t15.1 * t4090;
+        let t4155 = t15.0 * t4103 - t15.1 * t4106 + t14 * t4108;
+        let t4156 = t15.0 * t4128 - t15.1 * t4132 + t4137;
+        let t4157 = t3490 + t4087 - t4088;
+        let t4158 = t4101 - t4096 + t4102;
+        let t4159 = t4126 - t4119 + t4127;
+        let t4160 = t4026 - t4033 + t4036 - t4038;
+        let t4161 = t4095 - t4097 + t4098;
+        let t4162 = t4122 - t4117 - t4121;
+        let t4163 = t180 * t436;
+        let t4164 = t33.0 * t573 + t33.1 * t571;
+        let t4165 = t118 * t575;
+        let t4166 = t121 * t4164;
+        let t4167 = t122 * t575;
+        let t4168 = t123 * t4164;
+        let t4169 = t117 * t4164;
+        let t4170 = (t534 * t575 - t115 * t4164);
+        let t4171 = t547 * t4164;
+        let t4172 = t126 * t42.0 * t575;
+        let t4173 = t124 * t4164;
+        let t4174 = (t4172 - t173 * t4164);
+        let t4175 = nu[1] * t436;
+        let t4176 = t59 * nu[8] * t73 * t194 - t150 * nu[8] * t72 * t194
+            - t150 * t33.1 * t33.0 * t655 - t150 * t73 * t641 + t59 * t72 * t641
+            + t1918 * nu[8] * t33.1 * t33.0 * t191;
+        let t4177 = t73 * t655;
+        let t4178 = t72 * t655;
+        let t4179 = t1917 * nu[8] * t73 * t191;
+        let t4180 = t541 * nu[8] * t72 * t191;
+        let t4181 = t1917 * t33.1 * t33.0 * t641;
+        let t4182 = nu[8] * t33.0 * t193 + t33.1 * t642 - nu[8] * t33.1 * t192
+            - t33.0 * t654;
+        let t4183 = t4176;
+        let t4184 = t541 * nu[8] * t33.1 * t33.0 * t194;
+        let t4185 = t4178 - t4177 + t4179 - t4180 + t4181 - t4184;
+        let t4186 = t667;
+        let t4187 = t140 * t4176;
+        let t4188 = t150 * nu[7] * t26.1 * t26.0 * t4018;
+        let t4189 = t140 * t71 * t4176;
+        let t4190 = t150 * nu[7] * t70 * t4023;
+        let t4191 = t59 * nu[7] * t69 * t4023;
+        let t4192 = t59 * t26.1 * t26.0 * t4182;
+        let t4193 = nu[7] * t26.0 * t399;
+        let t4194 = t1530 + t4193;
+        let t4195 = nu[7] * t26.1 * t399 - t26.0 * t1529;
+        let t4196 = (t4189 - t4188 + t4190 - t4191 + t4192);
+        let t4197 = (nu[7] * t69 * t4018 - nu[7] * t70 * t4018 + t26.1 * t26.0 * t4176
+            - t1917 * nu[7] * t26.1 * t26.0 * t4023 - t71 * t4182);
+        let t4198 = (nu[7] * t26.0 * t201 + nu[7] * t26.1 * t4025 + t26.0 * t4185
+            - t26.1 * t667);
+        let t4199 = t4195;
+        let t4200 = t230 * t672;
+        let t4201 = t232 * t4194;
+        let t4202 = t4187 - t4196 + t4200 + t4201;
+        let t4203 = nu[7] * t26.1 * t201 - nu[7] * t26.0 * t4025 + t26.1 * t4185
+            + t26.0 * t667 + t234 * t4194 + t18 * t672;
+        let t4204 = t19 * t4195;
+        let t4205 = t4197 + t4204;
+        let t4206 = t25 * t4195;
+        let t4207 = t4206 - t4198;
+        let t4208 = t549 * t4176;
+        let t4209 = t4187 - t4188 + t4189 + t4190 - t4191 + t4192 + t4200
+            - ((t4201 - t4183));
+        let t4210 = t140
+            * (t4189 - t4188 + t4190 - t4191 + t4192 + t4200 + t4201 - t4208);
+        let t4211 = t150 * nu[6] * t20.1 * t20.0 * t4046;
+        let t4212 = t140 * t68 * t4209;
+        let t4213 = t59 * nu[6] * t67 * t4042;
+        let t4214 = t150 * nu[6] * t66 * t4042;
+        let t4215 = t150 * t20.1 * t20.0 * t4203;
+        let t4216 = nu[6] * t67 * t4046;
+        let t4217 = nu[6] * t66 * t4046;
+        let t4218 = t20.1 * t20.0 * t4209;
+        let t4219 = t541 * nu[6] * t20.1 * t20.0 * t4042;
+        let t4220 = t68 * t4203;
+        let t4221 = t20.1 * t4207 - nu[6] * t20.1 * t4043 - t20.0 * t4205
+            - nu[6] * t20.0 * t4044;
+        let t4222 = t20.1 * t4194;
+        let t4223 = t20.0 * t4194;
+        let t4224 = t1531 + t1535 + t1536 + t4222;
+        let t4225 = t1532 - t1533 + t1534 - t4223;
+        let t4226 = (t4212 - t4211 + t4213 - t4214 - t4215);
+        let t4227 = t4221;
+        let t4228 = t261 * t4224;
+        let t4229 = t4210 - t4226 - t4228;
+        let t4230 = t4204
+            + (nu[6] * t20.0 * t4043 - t20.1 * t4205 - nu[6] * t20.1 * t4044
+                - t20.0 * t4207);
+        let t4231 = t19 * t4225;
+        (
+            t4140,
+            t4141,
+            t4142,
+            t4143,
+            t4144,
+            t4145,
+            t4146,
+            t4147,
+            t4148,
+            t4149,
+            t4150,
+            t4151,
+            t4152,
+            t4153,
+            t4154,
+            t4155,
+            t4156,
+            t4157,
+            t4158,
+            t4159,
+            t4160,
+            t4161,
+            t4162,
+            t4163,
+            t4164,
+            t4165,
+            t4166,
+            t4167,
+            t4168,
+            t4169,
+            t4170,
+            t4171,
+            t4172,
+            t4173,
+            t4174,
+            t4175,
+            t4176,
+            t4177,
+            t4178,
+            t4179,
+            t4180,
+            t4181,
+            t4182,
+            t4183,
+            t4184,
+            t4185,
+            t4186,
+            t4187,
+            t4188,
+            t4189,
+            t4190,
+            t4191,
+            t4192,
+            t4193,
+            t4194,
+            t4195,
+            t4196,
+            t4197,
+            t4198,
+            t4199,
+            t4200,
+            t4201,
+            t4202,
+            t4203,
+            t4204,
+            t4205,
+            t4206,
+            t4207,
+            t4208,
+            t4209,
+            t4210,
+            t4211,
+            t4212,
+            t4213,
+            t4214,
+            t4215,
+            t4216,
+            t4217,
+            t4218,
+            t4219,
+            t4220,
+            t4221,
+            t4222,
+            t4223,
+            t4224,
+            t4225,
+            t4226,
+            t4227,
+            t4228,
+            t4229,
+            t4230,
+            t4231,
+        )
+    };
+    let (
+        t4232,
+        t4233,
+        t4234,
+        t4235,
+        t4236,
+        t4237,
+        t4238,
+        t4239,
+        t4240,
+        t4241,
+        t4242,
+        t4243,
+        t4244,
+        t4245,
+        t4246,
+        t4247,
+        t4248,
+        t4249,
+        t4250,
+        t4251,
+        t4252,
+        t4253,
+        t4254,
+        t4255,
+        t4256,
+        t4257,
+        t4258,
+        t4259,
+        t4260,
+        t4261,
+        t4262,
+        t4263,
+        t4264,
+        t4265,
+        t4266,
+        t4267,
+        t4268,
+        t4269,
+        t4270,
+        t4271,
+        t4272,
+        t4273,
+        t4274,
+        t4275,
+        t4276,
+        t4277,
+        t4278,
+        t4279,
+        t4280,
+        t4281,
+        t4282,
+        t4283,
+        t4284,
+        t4285,
+        t4286,
+        t4287,
+        t4288,
+        t4289,
+        t4290,
+        t4291,
+        t4292,
+        t4293,
+        t4294,
+        t4295,
+        t4296,
+        t4297,
+        t4298,
+        t4299,
+        t4300,
+        t4301,
+        t4302,
+        t4303,
+        t4304,
+        t4305,
+        t4306,
+        t4307,
+        t4308,
+        t4309,
+        t4310,
+        t4311,
+        t4312,
+        t4313,
+        t4314,
+        t4315,
+        t4316,
+        t4317,
+        t4318,
+        t4319,
+        t4320,
+        t4321,
+        t4322,
+        t4323,
+    ) = {
+        let t4232 = t4217 - t4216 + t4218 - t4219 + t4220 - t4231;
+        let t4233 = t4210 - t4211 + t4212 + t4213 - t4214 - t4215
+            - ((t4187 - t4196 + t4200 + t4201 - t4228));
+        let t4234 = t140
+            * (t4187 - t4196 + t4200 + t4201 + t4210 - t4211 + t4212 + t4213 - t4214
+                - t4215 - t4228);
+        let t4235 = t150 * nu[5] * t15.1 * t15.0 * t4059;
+        let t4236 = t140 * t65 * t4233;
+        let t4237 = t59 * nu[5] * t64 * t4057;
+        let t4238 = t150 * nu[5] * t63 * t4057;
+        let t4239 = t150 * t15.1 * t15.0 * t4230;
+        let t4240 = nu[5] * t64 * t4059;
+        let t4241 = nu[5] * t63 * t4059;
+        let t4242 = t15.1 * t15.0 * t4233;
+        let t4243 = t541 * nu[5] * t15.1 * t15.0 * t4057;
+        let t4244 = t65 * t4230;
+        let t4245 = t15.1 * t4224;
+        let t4246 = t15.0 * t4195;
+        let t4247 = t1537 + t1538 + t4245 + t4246;
+        let t4248 = nu[5] * t15.1 * t415 - nu[5] * t15.0 * t26.0 * t399 - t15.0 * t4224
+            + t15.1 * t4195;
+        let t4249 = (nu[5] * t15.1 * t4058 + t15.0 * t4232 + nu[5] * t15.0 * t4050
+            - t15.1 * t4221);
+        let t4250 = t289 * t4225;
+        let t4251 = t14 * t4248;
+        let t4252 = t140
+            * (t4210 - t4226 - t4228 + t4234 - t4235 + t4236 + t4237 - t4238 + t4239
+                + t4250);
+        let t4253 = t12.1 * t4247;
+        let t4254 = t12.0 * t4225;
+        let t4255 = t1540 - t1539 - t4253 + t4254;
+        let t4256 = (t140 * t62
+            * (t4234 - t4235 + t4236 + t4237 - t4238 + t4239 + t4250 - t4229)
+            - t150 * nu[4] * t12.1 * t12.0 * t4076 + t59 * nu[4] * t61 * t4073
+            - t150 * nu[4] * t60 * t4073
+            + t150 * t12.1 * t12.0
+                * ((t15.1 * t4232 - nu[5] * t15.0 * t4058 + nu[5] * t15.1 * t4050
+                    + t15.0 * t4221) + t14 * t4247));
+        let t4257 = t4252 - t4256;
+        let t4258 = (nu[3] * t11.1 * t433 - nu[3] * t11.0 * t425 + t11.0 * t4255
+            + t11.1 * t4248);
+        let t4259 = t433 * t561;
+        let t4260 = t425 * t561;
+        let t4261 = t4248;
+        let t4262 = t12.1 * t561 * t4071;
+        let t4263 = t12.0 * t561 * t4073;
+        let t4264 = t12.1 * t561 * t4073;
+        let t4265 = t12.0 * t561 * t4056;
+        let t4266 = t12.0 * t425 * t561;
+        let t4267 = t12.1 * t425 * t561;
+        let t4268 = t12.1 * t561 * t4072;
+        let t4269 = nu[4] * t4075;
+        let t4270 = nu[4] * t4069;
+        let t4271 = t12.0 * t561 * t4072;
+        let t4272 = nu[4] * t424;
+        let t4273 = nu[4] * t416;
+        let t4274 = t12.1 * t416 * t561 - ((t12.0 * t424 * t561 - t12.1 * t416 * t561))
+            - t12.0 * t424 * t561;
+        let t4275 = t564 * t4051;
+        let t4276 = t563 * t4057;
+        let t4277 = t564 * t4057;
+        let t4278 = t563 * t4055;
+        let t4279 = t416 * t563;
+        let t4280 = t416 * t564;
+        let t4281 = t564 * t4056;
+        let t4282 = t565 * t4050;
+        let t4283 = t565 * t4058;
+        let t4284 = t563 * t4056;
+        let t4285 = t415 * t565;
+        let t4286 = t26.0 * t399 * t565;
+        let t4287 = t415 * t563 + t26.0 * t399 * t564
+            + (t415 * t563 + t26.0 * t399 * t564);
+        let t4288 = t569 * t4037;
+        let t4289 = t567 * t4042;
+        let t4290 = t569 * t4042;
+        let t4291 = t567 * t4039;
+        let t4292 = t26.0 * t399 * t567;
+        let t4293 = t26.0 * t399 * t569;
+        let t4294 = t569 * t4040;
+        let t4295 = t570 * t4044;
+        let t4296 = t570 * t4043;
+        let t4297 = t567 * t4040;
+        let t4298 = t26.1 * t399 * t570;
+        let t4299 = t206 * t570;
+        let t4300 = t672;
+        let t4301 = t26.1 * t399 * t567 + t206 * t569
+            + (t26.1 * t399 * t567 + t206 * t569);
+        let t4302 = t571 * t4023;
+        let t4303 = t572 * t4023;
+        let t4304 = t206 * t571;
+        let t4305 = t206 * t572;
+        let t4306 = t201 * t573;
+        let t4307 = t573 * t4025;
+        let t4308 = t571 * t4018;
+        let t4309 = t399 * t573;
+        let t4310 = t188 * t4164;
+        let t4311 = t191 * t575;
+        let t4312 = t191 * t4164;
+        let t4313 = t189 * t575;
+        let t4314 = t190 * t4164;
+        let t4315 = t190 * t575;
+        let t4316 = t185 * t575 + t186 * t4164 + (t185 * t575 + t205 * t4164);
+        let t4317 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t4318 = t556 * t42.1 * t575;
+        let t4319 = t179 * t42.1 * t575;
+        let t4320 = t132 * t4164;
+        let t4321 = t125 * t4164;
+        let t4322 = nalgebra::convert::<f64, T>(0.03768057669632_f64);
+        let t4323 = t159 * t42.0 * t575;
+        (
+            t4232,
+            t4233,
+            t4234,
+            t4235,
+            t4236,
+            t4237,
+            t4238,
+            t4239,
+            t4240,
+            t4241,
+            t4242,
+            t4243,
+            t4244,
+            t4245,
+            t4246,
+            t4247,
+            t4248,
+            t4249,
+            t4250,
+            t4251,
+            t4252,
+            t4253,
+            t4254,
+            t4255,
+            t4256,
+            t4257,
+            t4258,
+            t4259,
+            t4260,
+            t4261,
+            t4262,
+            t4263,
+            t4264,
+            t4265,
+            t4266,
+            t4267,
+            t4268,
+            t4269,
+            t4270,
+            t4271,
+            t4272,
+            t4273,
+            t4274,
+            t4275,
+            t4276,
+            t4277,
+            t4278,
+            t4279,
+            t4280,
+            t4281,
+            t4282,
+            t4283,
+            t4284,
+            t4285,
+            t4286,
+            t4287,
+            t4288,
+            t4289,
+            t4290,
+            t4291,
+            t4292,
+            t4293,
+            t4294,
+            t4295,
+            t4296,
+            t4297,
+            t4298,
+            t4299,
+            t4300,
+            t4301,
+            t4302,
+            t4303,
+            t4304,
+            t4305,
+            t4306,
+            t4307,
+            t4308,
+            t4309,
+            t4310,
+            t4311,
+            t4312,
+            t4313,
+            t4314,
+            t4315,
+            t4316,
+            t4317,
+            t4318,
+            t4319,
+            t4320,
+            t4321,
+            t4322,
+            t4323,
+        )
+    };
+    let (
+        t4324,
+        t4325,
+        t4326,
+        t4327,
+        t4328,
+        t4329,
+        t4330,
+        t4331,
+        t4332,
+        t4333,
+        t4334,
+        t4335,
+        t4336,
+        t4337,
+        t4338,
+        t4339,
+        t4340,
+        t4341,
+        t4342,
+        t4343,
+        t4344,
+        t4345,
+        t4346,
+        t4347,
+        t4348,
+        t4349,
+        t4350,
+        t4351,
+        t4352,
+        t4353,
+        t4354,
+        t4355,
+        t4356,
+        t4357,
+        t4358,
+        t4359,
+        t4360,
+        t4361,
+        t4362,
+        t4363,
+        t4364,
+        t4365,
+        t4366,
+        t4367,
+        t4368,
+        t4369,
+        t4370,
+        t4371,
+        t4372,
+        t4373,
+        t4374,
+        t4375,
+        t4376,
+        t4377,
+        t4378,
+        t4379,
+        t4380,
+        t4381,
+        t4382,
+        t4383,
+        t4384,
+        t4385,
+        t4386,
+        t4387,
+        t4388,
+        t4389,
+        t4390,
+        t4391,
+        t4392,
+        t4393,
+        t4394,
+        t4395,
+        t4396,
+        t4397,
+        t4398,
+        t4399,
+        t4400,
+        t4401,
+        t4402,
+        t4403,
+        t4404,
+        t4405,
+        t4406,
+        t4407,
+        t4408,
+        t4409,
+        t4410,
+        t4411,
+        t4412,
+        t4413,
+        t4414,
+        t4415,
+    ) = {
+        let t4324 = t4323 - t872 * t42.1 * t575 - t1983 * t4164;
+        let t4325 = t4172 - t4174 + t4321;
+        let t4326 = t4321 - ((t4172 - t4174));
+        let t4327 = t173 * t42.0 * t575 + (t438 * t42.1 * t575 + t125 * t42.0 * t575)
+            + t124 * t42.1 * t575;
+        let t4328 = t33.0 * t929 + t33.1 * t931;
+        let t4329 = t42.1 * t936 + t57 * t42.0 * t4164;
+        let t4330 = t57 * t42.1 * t4164 - t42.0 * t936;
+        let t4331 = t535 * t4328;
+        let t4332 = t115 * t4328;
+        let t4333 = t534 * t936;
+        let t4334 = t173 * t4328;
+        let t4335 = t126 * t4329;
+        let t4336 = t124 * t4328;
+        let t4337 = t127 * t42.1 * t575 + t556 * t42.0 * t575 - t4171 - t4334
+            - t179 * t4330;
+        let t4338 = t4335 - t130 * t42.1 * t575 - t155 * t42.0 * t575 - t166 * t4164
+            - t4336;
+        let t4339 = t6 * t4329 - t4174;
+        let t4340 = t6 * t4330;
+        let t4341 = t4340 - ((t126 * t42.1 * t575 - t4173));
+        let t4342 = t538 * t4328 - ((t173 * t42.1 * t575 - t438 * t42.0 * t575));
+        let t4343 = t42.1 * t4337;
+        let t4344 = t42.0 * t4337;
+        let t4345 = t42.1 * t4338;
+        let t4346 = t42.0 * t4338;
+        let t4347 = t42.1 * t4339;
+        let t4348 = t42.0 * t4339;
+        let t4349 = t42.1 * t4341;
+        let t4350 = t42.0 * t4341;
+        let t4351 = t57 * t4342;
+        let t4352 = t4165 - t4166 - t4331 + t4343 - t4346;
+        let t4353 = t605 - t119 * t4164 - t117 * t936
+            - ((t166 * t42.0 * t575 - t131 * t42.1 * t575 + t442 * t4164 + t124 * t4330
+                + t173 * t4329)) - t57 * (t4348 + t4349);
+        let t4354 = t4168 - t4167 - t4332 + t4333 + t4344 + t4345 - t4351;
+        let t4355 = t962 + t4169 + t4347 - t4350;
+        let t4356 = t607 - t5 * t4328 - t4342;
+        let t4357 = t4348 - t4170 + t4349;
+        let t4358 = t33.0 * t993;
+        let t4359 = t33.1 * t4352;
+        let t4360 = t33.1 * t994;
+        let t4361 = t33.0 * t4353;
+        let t4362 = t33.0 * t995;
+        let t4363 = t33.1 * t4355;
+        let t4364 = t33.1 * t996;
+        let t4365 = t33.0 * t4356;
+        let t4366 = t4359 - t4358 - t4360 - t4361;
+        let t4367 = t4363 - t4362 - t4364 - t4365;
+        let t4368 = t999 - t1002 + t33.0 * t4355 + t33.1 * t4356;
+        let t4369 = t26.1 * t4366;
+        let t4370 = t26.0 * t4354;
+        let t4371 = t26.1 * t4367;
+        let t4372 = t26.0 * t4357;
+        let t4373 = t4371 + t4372;
+        let t4374 = t26.0 * t4367 - t26.1 * t4357;
+        let t4375 = t4374;
+        let t4376 = t234 * t4374;
+        let t4377 = t4369 + t4370 - t4376;
+        let t4378 = t997 - t998 + t33.0 * t4352 + t33.1 * t4353 - t19 * t4374;
+        let t4379 = t20.1 * t4377;
+        let t4380 = t20.0 * t4377;
+        let t4381 = t20.1 * t4378;
+        let t4382 = t20.0 * t4378;
+        let t4383 = t20.1 * t4373;
+        let t4384 = t20.0 * t4373;
+        let t4385 = t20.1 * t4368;
+        let t4386 = t20.0 * t4368;
+        let t4387 = t4384 + t4385;
+        let t4388 = t18 * t4374;
+        let t4389 = ((t26.0 * t4366 - t26.1 * t4354) + t19 * t4368 + t234 * t4373)
+            - t19 * t4387;
+        let t4390 = t4383 - t4386;
+        let t4391 = t15.1 * (t4379 - t4382);
+        let t4392 = t15.0 * t4389;
+        let t4393 = t15.1 * t4390;
+        let t4394 = t15.0 * t4390;
+        let t4395 = t15.1 * t4374;
+        let t4396 = t15.0 * t4374;
+        let t4397 = t4394 + t4395;
+        let t4398 = t13 * t4397;
+        let t4399 = t12.1 * (t4393 - t4396);
+        let t4400 = t12.0 * t4387;
+        let t4401 = t4399 + t4400;
+        let t4402 = t11.0 * t4401;
+        let t4403 = t11.1 * t4397;
+        let t4404 = t4259 + t4261 + t4397;
+        let t4405 = t4394 - t4259 - t4261 + t4395;
+        let t4406 = t1540 - t1539 - t4253 + t4254 - t4260 + t4399 + t4400;
+        let t4407 = t1540 - t1539 - t4253 + t4254 - t4260 - t4401;
+        let t4408 = t425 * t912;
+        let t4409 = t425 * t913;
+        let t4410 = t424 * t910;
+        let t4411 = t416 * t910;
+        let t4412 = t1532 - t1533 + t1534 - t4223 + t4266 - t4272 + t4384 + t4385;
+        let t4413 = t1532 - t1533 + t1534 - t4223 - t4272 - ((t4266 + t4384 + t4385));
+        let t4414 = t4267 - t1537 - t1538 - t4245 - t4246 + t4273 + t4393 - t4396;
+        let t4415 = t4273 - t1537 - t1538 - t4245 - t4246 - ((t4267 + t4393 - t4396));
+        (
+            t4324,
+            t4325,
+            t4326,
+            t4327,
+            t4328,
+            t4329,
+            t4330,
+            t4331,
+            t4332,
+            t4333,
+            t4334,
+            t4335,
+            t4336,
+            t4337,
+            t4338,
+            t4339,
+            t4340,
+            t4341,
+            t4342,
+            t4343,
+            t4344,
+            t4345,
+            t4346,
+            t4347,
+            t4348,
+            t4349,
+            t4350,
+            t4351,
+            t4352,
+            t4353,
+            t4354,
+            t4355,
+            t4356,
+            t4357,
+            t4358,
+            t4359,
+            t4360,
+            t4361,
+            t4362,
+            t4363,
+            t4364,
+            t4365,
+            t4366,
+            t4367,
+            t4368,
+            t4369,
+            t4370,
+            t4371,
+            t4372,
+            t4373,
+            t4374,
+            t4375,
+            t4376,
+            t4377,
+            t4378,
+            t4379,
+            t4380,
+            t4381,
+            t4382,
+            t4383,
+            t4384,
+            t4385,
+            t4386,
+            t4387,
+            t4388,
+            t4389,
+            t4390,
+            t4391,
+            t4392,
+            t4393,
+            t4394,
+            t4395,
+            t4396,
+            t4397,
+            t4398,
+            t4399,
+            t4400,
+            t4401,
+            t4402,
+            t4403,
+            t4404,
+            t4405,
+            t4406,
+            t4407,
+            t4408,
+            t4409,
+            t4410,
+            t4411,
+            t4412,
+            t4413,
+            t4414,
+            t4415,
+        )
+    };
+    let (
+        t4416,
+        t4417,
+        t4418,
+        t4419,
+        t4420,
+        t4421,
+        t4422,
+        t4423,
+        t4424,
+        t4425,
+        t4426,
+        t4427,
+        t4428,
+        t4429,
+        t4430,
+        t4431,
+        t4432,
+        t4433,
+        t4434,
+        t4435,
+        t4436,
+        t4437,
+        t4438,
+        t4439,
+        t4440,
+        t4441,
+        t4442,
+        t4443,
+        t4444,
+        t4445,
+        t4446,
+        t4447,
+        t4448,
+        t4449,
+        t4450,
+        t4451,
+        t4452,
+        t4453,
+        t4454,
+        t4455,
+        t4456,
+        t4457,
+        t4458,
+        t4459,
+        t4460,
+        t4461,
+        t4462,
+        t4463,
+        t4464,
+        t4465,
+        t4466,
+        t4467,
+        t4468,
+        t4469,
+        t4470,
+        t4471,
+        t4472,
+        t4473,
+        t4474,
+        t4475,
+        t4476,
+        t4477,
+        t4478,
+        t4479,
+        t4480,
+        t4481,
+        t4482,
+        t4483,
+        t4484,
+        t4485,
+        t4486,
+        t4487,
+        t4488,
+        t4489,
+        t4490,
+        t4491,
+        t4492,
+        t4493,
+        t4494,
+        t4495,
+        t4496,
+        t4497,
+        t4498,
+        t4499,
+        t4500,
+        t4501,
+        t4502,
+        t4503,
+        t4504,
+        t4505,
+        t4506,
+        t4507,
+    ) = {
+        let t4416 = t140 * t12.0
+            * (t4241 - t4240 + t4242 - t4243 - t4244 - t4262 + t4263 - t4268 - t4269
+                + t4380 + t4381 + t4388 + t4408 - t4410)
+            + t140 * t12.1
+                * (t4251 - t4249 - t4264 + t4265 + t4270 + t4271 + t4391 - t4392 - t4398
+                    - t4409 + t4411);
+        let t4417 = t140 * t12.1 * t4412 - t549 * t12.0 * t4414;
+        let t4418 = t140 * t12.1 * t4413 - t549 * t12.0 * t4415;
+        let t4419 = (t140 * t12.0
+            * (t4241 - t4240 + t4242 - t4243 - t4244 - t4268 - t4269 - t4410
+                - ((t4263 - t4262 + t4380 + t4381 + t4388 + t4408)))
+            + t140 * t12.1
+                * (t4251 - t4249 + t4270 + t4271 + t4411
+                    - ((t4265 - t4264 + t4391 - t4392 - t4398 - t4409))));
+        let t4420 = t416 * t917;
+        let t4421 = t416 * t919;
+        let t4422 = t415 * t913;
+        let t4423 = t26.0 * t399 * t913;
+        let t4424 = t4389;
+        let t4425 = t4217 - t4216 + t4218 - t4219 + t4220 - t4231 + t4275 - t4276 + t4281
+            + t4282 + t4420 - t4422 - t4424;
+        let t4426 = t4217 - t4216 + t4218 - t4219 + t4220 - t4231 + t4281 + t4282 - t4422
+            - ((t4275 - t4276 + t4420 - t4424));
+        let t4427 = t4277 - t4227 - t4278 + t4283 - t4284 + t4379 - t4382 + t4421
+            - t4423;
+        let t4428 = t4283 - t4227 - t4284 - t4423
+            - ((t4277 - t4278 + t4379 - t4382 + t4421));
+        let t4429 = t4199 + t4279 + t4285 + t4375;
+        let t4430 = (t4279 + t4375) - t4199 - t4285;
+        let t4431 = t4383 - t1531 - t1535 - t1536 - t4222 - t4280 - t4286 - t4386;
+        let t4432 = t1531 + t1535 + t1536 + t4222 + t4286 + (t4383 - t4280 - t4386);
+        let t4433 = t140 * t15.1 * t4429 + t549 * t15.0 * t4431;
+        let t4434 = t140 * t15.1 * t4431 - t140 * t15.0 * t4429;
+        let t4435 = t140 * t15.1 * t4430 + t549 * t15.0 * t4432;
+        let t4436 = t140 * t15.0 * t4430 - t140 * t15.1 * t4432;
+        let t4437 = t12.0 * (t140 * t15.1 * t4425 - t549 * t15.0 * t4427 - t13 * t4434)
+            - t549 * t12.1 * t4229;
+        let t4438 = t140 * t12.0 * t4287 - t12.1 * t4433;
+        let t4439 = (t12.0 * (t140 * t15.1 * t4426 - t549 * t15.0 * t4428 - t13 * t4436)
+            - t549 * t12.1
+                * (t26.0 * t399 * t919 + t4210 - t4226 - t4228 - t563 * t4050
+                    - t564 * t4058 + t415 * t917
+                    - ((t564 * t4058 - t2771 + t563 * t4050 - t415 * t917))));
+        let t4440 = t26.0 * t399 * t925;
+        let t4441 = t26.1 * t399 * t920;
+        let t4442 = t206 * t920;
+        let t4443 = t4378;
+        let t4444 = t4368;
+        let t4445 = t4288 - t4197 - t4204 - t4289 + t4294 - t4295 - t4440 + t4441
+            - t4443;
+        let t4446 = t4294 - t4197 - t4204 - t4295 + t4441
+            - ((t4288 - t4289 - t4440 - t4443));
+        let t4447 = t4206 - t3916 - t4198 + t4290 + t4291 - t4296 - t4297 + t4369 + t4370
+            - t4376 + t4442;
+        let t4448 = t4206 - t4198 - t4296 - t4297 + t4442
+            - ((t4290 - t3916 + t4291 + t4369 + t4370 - t4376));
+        let t4449 = t4292 - t4298 - t4300 - t4444;
+        let t4450 = t4298 + t4300 + (t4292 - t4444);
+        let t4451 = t4293 - t1530 - t4193 - t4299 + t4371 + t4372;
+        let t4452 = t1530 + t4193 + t4299 + (t4293 + t4371 + t4372);
+        let t4453 = t140 * t20.1 * t4445 - t549 * t20.0 * t4447;
+        let t4454 = t140 * t20.1 * t4449 - t549 * t20.0 * t4451;
+        let t4455 = t140 * t20.0 * t4449 + t140 * t20.1 * t4451;
+        let t4456 = t549 * t4202 + t19 * t4455;
+        let t4457 = t140 * t20.0 * t4445 - t553 * t4301 + t140 * t20.1 * t4447;
+        let t4458 = t140 * t20.0 * t4446;
+        let t4459 = t140 * t20.1 * t4448;
+        let t4460 = t140 * t20.1 * t4446 - t549 * t20.0 * t4448;
+        let t4461 = t549 * t20.0 * t4452 - t140 * t20.1 * t4450;
+        let t4462 = t140 * t20.0 * t4450 + t140 * t20.1 * t4452;
+        let t4463 = t19 * t4462
+            - t549
+                * (t206 * t927 + t4187 - t4196 + t4200 + t4201 + t567 * t4044
+                    + t569 * t4043 + t26.1 * t399 * t925
+                    + (t3320 + t569 * t4043 + t567 * t4044 + t26.1 * t399 * t925));
+        let t4464 = t140 * t15.0 * t4301 + t15.1 * t4454;
+        let t4465 = t15.0 * t4454 - t549 * t15.1 * t4301;
+        let t4466 = t12.0 * (t15.1 * t4453 + t15.0 * t4456 - t13 * t4465)
+            - t12.1 * t4457;
+        let t4467 = t12.1 * t4464 + t12.0 * t4455;
+        let t4468 = t12.1 * t15.1 * t4461 - t12.0 * t4462;
+        let t4469 = (t12.0 * (t15.1 * t4460 - t15.0 * t4463 - t13 * t15.0 * t4461)
+            - t12.1 * (t4458 + t4459));
+        let t4470 = t206 * t931;
+        let t4471 = t206 * t932;
+        let t4472 = t399 * t929;
+        let t4473 = t4168 - t4167 - t4177 + t4178 + t4179 - t4180 + t4181 - t4184 - t4302
+            + t4306 - t4332 + t4333 + t4344 + t4345 - t4351 + t4470 - t4472;
+        let t4474 = t4178 - t4177 + t4179 - t4180 + t4181 - t4184 + t572 * t4018 + t4306
+            - t4472
+            - ((t4168 - t4167 - t572 * t4018 - t4302 - t4332 + t4333 + t4344 + t4345
+                - t4351 + t4470));
+        let t4475 = t4307 - t4186 - t4303 + t4308 - t4358 + t4359 - t4360 - t4361
+            - t4471;
+        let t4476 = t4307 - t4186 + t4308
+            - ((t4359 - t4303 - t4358 - t4360 - t4361 - t4471));
+        let t4477 = t4348 - t4170 - t4304 - t4309 + t4349;
+        let t4478 = t4309 + (t4348 - t4170 - t4304 + t4349);
+        let t4479 = t4305 - t1526 - t1527 - t1528 - t4362 + t4363 - t4364 - t4365;
+        let t4480 = t1526 + t1527 + t1528 + (t4305 - t4362 + t4363 - t4364 - t4365);
+        let t4481 = t140 * t26.1 * t4477 - t549 * t26.0 * t4479;
+        let t4482 = t140 * t26.0 * t4477 + t140 * t26.1 * t4479;
+        let t4483 = t140 * t26.1 * t4473 - t549 * t26.0 * t4475 - t234 * t4482;
+        let t4484 = t4208 + t19 * t4482;
+        let t4485 = t19 * t399 * t571 + (t140 * t26.0 * t4473 + t140 * t26.1 * t4475)
+            + t234 * t4481;
+        let t4486 = t549 * t26.0 * t4480 - t140 * t26.1 * t4478;
+        let t4487 = t140 * t26.0 * t4478 + t140 * t26.1 * t4480;
+        let t4488 = (t140 * t26.0 * t4474 + t140 * t26.1 * t4476);
+        let t4489 = t18 * t4487;
+        let t4490 = t234 * t4486;
+        let t4491 = t140 * t26.1 * t4474 - t549 * t26.0 * t4476 + t234 * t4487;
+        let t4492 = t140
+            * (t572 * t4025 - t4183 - t201 * t571 + t399 * t931
+                - ((t201 * t571 - t572 * t4025 - t399 * t931))) + t19 * t4487;
+        let t4493 = t20.1 * t4483 + t20.0 * t4484;
+        let t4494 = t20.1 * t4481 - t20.0 * t399 * t571;
+        let t4495 = t20.1 * t399 * t571 + t20.0 * t4481;
+        let t4496 = t4485 - t19 * t4495;
+        let t4497 = t18 * t4482 + t20.0 * t4483 - t20.1 * t4484;
+        let t4498 = t20.0 * t4491;
+        let t4499 = t20.1 * t4492;
+        let t4500 = t20.1 * t4491 - t20.0 * t4492;
+        let t4501 = (t4488 + t4490) - t19 * t20.0 * t4486;
+        let t4502 = t15.1 * t4494 - t15.0 * t4482;
+        let t4503 = t15.0 * t4494 + t15.1 * t4482;
+        let t4504 = t15.1 * t20.1 * t4486 + t15.0 * t4487;
+        let t4505 = t15.0 * t20.1 * t4486 - t15.1 * t4487;
+        let t4506 = t12.0 * (t15.1 * t4493 - t15.0 * t4496 - t13 * t4503)
+            - t12.1 * t4497;
+        let t4507 = t12.1 * t4502 + t12.0 * t4495;
+        (
+            t4416,
+            t4417,
+            t4418,
+            t4419,
+            t4420,
+            t4421,
+            t4422,
+            t4423,
+            t4424,
+            t4425,
+            t4426,
+            t4427,
+            t4428,
+            t4429,
+            t4430,
+            t4431,
+            t4432,
+            t4433,
+            t4434,
+            t4435,
+            t4436,
+            t4437,
+            t4438,
+            t4439,
+            t4440,
+            t4441,
+            t4442,
+            t4443,
+            t4444,
+            t4445,
+            t4446,
+            t4447,
+            t4448,
+            t4449,
+            t4450,
+            t4451,
+            t4452,
+            t4453,
+            t4454,
+            t4455,
+            t4456,
+            t4457,
+            t4458,
+            t4459,
+            t4460,
+            t4461,
+            t4462,
+            t4463,
+            t4464,
+            t4465,
+            t4466,
+            t4467,
+            t4468,
+            t4469,
+            t4470,
+            t4471,
+            t4472,
+            t4473,
+            t4474,
+            t4475,
+            t4476,
+            t4477,
+            t4478,
+            t4479,
+            t4480,
+            t4481,
+            t4482,
+            t4483,
+            t4484,
+            t4485,
+            t4486,
+            t4487,
+            t4488,
+            t4489,
+            t4490,
+            t4491,
+            t4492,
+            t4493,
+            t4494,
+            t4495,
+            t4496,
+            t4497,
+            t4498,
+            t4499,
+            t4500,
+            t4501,
+            t4502,
+            t4503,
+            t4504,
+            t4505,
+            t4506,
+            t4507,
+        )
+    };
+    let (
+        t4508,
+        t4509,
+        t4510,
+        t4511,
+        t4512,
+        t4513,
+        t4514,
+        t4515,
+        t4516,
+        t4517,
+        t4518,
+        t4519,
+        t4520,
+        t4521,
+        t4522,
+        t4523,
+        t4524,
+        t4525,
+        t4526,
+        t4527,
+        t4528,
+        t4529,
+        t4530,
+        t4531,
+        t4532,
+        t4533,
+        t4534,
+        t4535,
+        t4536,
+        t4537,
+        t4538,
+        t4539,
+        t4540,
+        t4541,
+        t4542,
+        t4543,
+        t4544,
+        t4545,
+        t4546,
+        t4547,
+        t4548,
+        t4549,
+        t4550,
+        t4551,
+        t4552,
+        t4553,
+        t4554,
+        t4555,
+        t4556,
+        t4557,
+        t4558,
+        t4559,
+        t4560,
+        t4561,
+        t4562,
+        t4563,
+        t4564,
+        t4565,
+        t4566,
+        t4567,
+        t4568,
+        t4569,
+        t4570,
+        t4571,
+        t4572,
+        t4573,
+        t4574,
+        t4575,
+        t4576,
+        t4577,
+        t4578,
+        t4579,
+        t4580,
+        t4581,
+        t4582,
+        t4583,
+        t4584,
+        t4585,
+        t4586,
+        t4587,
+        t4588,
+        t4589,
+        t4590,
+        t4591,
+        t4592,
+        t4593,
+        t4594,
+        t4595,
+        t4596,
+        t4597,
+        t4598,
+        t4599,
+    ) = {
+        let t4508 = t12.1 * t4504 + t12.0 * t20.0 * t4486;
+        let t4509 = (t12.0 * (t15.1 * t4500 - t15.0 * t4501 - t13 * t4505)
+            - t12.1 * (t4498 - t4489 + t4499));
+        let t4510 = t187 * t4328;
+        let t4511 = t4353;
+        let t4512 = t1262 - t4310 - t4311 - t4314 - t4511;
+        let t4513 = t4314 + (t1262 - t4310 - t4311 - t4511);
+        let t4514 = t4165 - t4166 - t4312 - t4313 - t4315 - t4331 + t4343 - t4346
+            - t4510;
+        let t4515 = t4315
+            + (t4165 - t4166 - t4312 - t4313 - t4331 + t4343 - t4346 - t4510);
+        let t4516 = t193 * t575 + t192 * t4164 + t185 * t936 + t186 * t4328
+            + (t192 * t4164 + t193 * t575 + t185 * t936 + t205 * t4328);
+        let t4517 = t853 + t184 * t4328 + t4356;
+        let t4518 = t4169 + t187 * t4164 + t4347 - t4350 - t538 * t936;
+        let t4519 = t140 * t33.0 * t4512;
+        let t4520 = t140 * t33.1 * t4514;
+        let t4521 = t140 * t33.1 * t4512 - t549 * t33.0 * t1267 - t549 * t33.1 * t1269
+            - t549 * t33.0 * t4514;
+        let t4522 = t549 * t33.0 * t1272 + t140 * t33.1 * t4517 + t549 * t33.1 * t1275
+            + t549 * t33.0 * t4518;
+        let t4523 = t1282 - t1283 - t140 * t33.0 * t4517 + t140 * t33.1 * t4518;
+        let t4524 = t140 * t33.0 * t4513;
+        let t4525 = t140 * t33.1 * t4515;
+        let t4526 = t549 * t33.0 * t4515 - t549 * t33.0 * t1268 - t140 * t33.1 * t4513
+            - t549 * t33.1 * t1270;
+        let t4527 = t549 * t33.0 * t1273 + t549 * t33.1 * t4517 - t549 * t33.1 * t1276
+            + t140 * t33.0 * t4518;
+        let t4528 = t549 * t33.0 * t4517 - t1291 - t1292 - t549 * t33.1 * t4518;
+        let t4529 = t140 * t26.0 * t4316 - t26.1 * t4522;
+        let t4530 = t549 * t26.1 * t4316 + t26.0 * t4522;
+        let t4531 = t26.1 * t4521 + t234 * t4530;
+        let t4532 = t1277 - t1280 + t4519 + t4520 + t19 * t4530;
+        let t4533 = t26.0 * t4521 + t19 * t4523 + t234 * t4529;
+        let t4534 = (t26.0 * t4526 - t549 * t26.1 * t4516);
+        let t4535 = t18 * t26.0 * t4527;
+        let t4536 = t19 * t4528;
+        let t4537 = t234 * t26.1 * t4527;
+        let t4538 = t26.1 * t4526 + t140 * t26.0 * t4516 - t234 * t26.0 * t4527;
+        let t4539 = t1286 - t1289 - t4524 - t4525 - t19 * t26.0 * t4527;
+        let t4540 = t20.1 * t4531 - t20.0 * t4532;
+        let t4541 = t20.1 * t4529 - t20.0 * t4523;
+        let t4542 = t20.0 * t4529 + t20.1 * t4523;
+        let t4543 = t4533 - t19 * t4542;
+        let t4544 = t20.0 * t4531 - t18 * t4530 + t20.1 * t4532;
+        let t4545 = t20.0 * t4538;
+        let t4546 = t20.1 * t4539;
+        let t4547 = t20.1 * t4538 - t20.0 * t4539;
+        let t4548 = t20.1 * t26.1 * t4527 - t20.0 * t4528;
+        let t4549 = t20.0 * t26.1 * t4527 + t20.1 * t4528;
+        let t4550 = (t4534 + t4536 + t4537) - t19 * t4549;
+        let t4551 = t15.1 * t4541 + t15.0 * t4530;
+        let t4552 = t15.0 * t4541 - t15.1 * t4530;
+        let t4553 = t15.1 * t4548 - t15.0 * t26.0 * t4527;
+        let t4554 = t15.0 * t4548 + t15.1 * t26.0 * t4527;
+        let t4555 = t12.0 * (t15.1 * t4540 - t15.0 * t4543 - t13 * t4552)
+            - t12.1 * t4544;
+        let t4556 = t12.1 * t4551 + t12.0 * t4542;
+        let t4557 = t12.1 * t4553 + t12.0 * t4549;
+        let t4558 = (t12.0 * (t15.1 * t4547 - t15.0 * t4550 - t13 * t4554)
+            - t12.1 * (t4535 + t4545 + t4546));
+        let t4559 = t4338;
+        let t4560 = t4341;
+        let t4561 = t4318 + t4320 - t4322 * t42.0 * t575 + t4335 - t4336 - t4559;
+        let t4562 = t4320 - t442 * t42.0 * t575 - t4336
+            - ((t4318 - t4317 * t42.0 * t575 + t4335 - t4559));
+        let t4563 = t125 * t4328 - t4171 - t442 * t42.1 * t575
+            - ((t156 * t42.1 * t575 - t4171 + t4323 - t4334));
+        let t4564 = t4340 - t4173 - t4319 - t4560;
+        let t4565 = t4173 + (t4340 - t4319 - t4560);
+        let t4566 = t140 * t42.1 * t4561 - t549 * t42.0 * t4324;
+        let t4567 = t140 * t42.1 * t4564 - t549 * t42.0 * t4325;
+        let t4568 = t140 * t42.1 * t4325 + t140 * t42.0 * t4564;
+        let t4569 = t140 * t42.1 * t4324 - t557 * t4327 + t140 * t42.0 * t4561;
+        let t4570 = t140 * t42.0 * t4562;
+        let t4571 = t140 * t42.1 * t4563;
+        let t4572 = t140 * t42.1 * t4562 - t549 * t42.0 * t4563;
+        let t4573 = t4570 + t4571;
+        let t4574 = t549 * t42.0 * t4326 + t140 * t42.1 * t4565;
+        let t4575 = t140 * t42.1 * t4326 - t140 * t42.0 * t4565;
+        let t4576 = t549
+            * (t124 * t4329 - t132 * t42.1 * t575 - t131 * t42.0 * t575 - t125 * t4330
+                - ((t547 * t42.0 * t575 + t166 * t42.1 * t575 - t438 * t4329
+                    + t173 * t4330))) + t57 * t4575;
+        let t4577 = t33.0 * t4566;
+        let t4578 = t57 * t33.1 * t4568;
+        let t4579 = t33.1 * t4566 - t33.0 * t1371 + t10 * t33.1 * t1374
+            + t10 * t33.0 * t4568;
+        let t4580 = t140 * t33.1 * t877 + t140 * t33.0 * t4327 - t33.0 * t1373
+            + t33.1 * t4567;
+        let t4581 = t883 + t1391 - t549 * t33.1 * t4327 + t33.0 * t4567;
+        let t4582 = t33.0 * t4572;
+        let t4583 = t33.1 * t4576;
+        let t4584 = t33.1 * t4572 - t33.0 * t1380 + t33.1 * t1385 + t33.0 * t4576;
+        let t4585 = t26.1 * t4580 + t26.0 * t4568;
+        let t4586 = t26.0 * t4580 - t26.1 * t4568;
+        let t4587 = t26.1 * t4579 + t26.0 * t4569 - t234 * t4586;
+        let t4588 = t1386 + t1389 + t4577 - t4578 - t19 * t4586;
+        let t4589 = (t26.0 * t4579 - t26.1 * t4569) + t19 * t4581 + t234 * t4585;
+        let t4590 = t26.1 * t33.0 * t1383 - t26.1 * t33.1 * t4574 + t26.0 * t4575;
+        let t4591 = t26.0 * t33.0 * t1383 - t26.0 * t33.1 * t4574 - t26.1 * t4575;
+        let t4592 = (t26.0 * t4584 - t26.1 * t4573);
+        let t4593 = t18 * t4591;
+        let t4594 = t19 * t33.1 * t1383;
+        let t4595 = t19 * t33.0 * t4574;
+        let t4596 = t234 * t4590;
+        let t4597 = t26.1 * t4584 + t26.0 * t4573 - t234 * t4591;
+        let t4598 = t1394 + t1397 + t4582 - t4583 - t19 * t4591;
+        let t4599 = t26.1 * t33.0 * t441 * t927;
+        (
+            t4508,
+            t4509,
+            t4510,
+            t4511,
+            t4512,
+            t4513,
+            t4514,
+            t4515,
+            t4516,
+            t4517,
+            t4518,
+            t4519,
+            t4520,
+            t4521,
+            t4522,
+            t4523,
+            t4524,
+            t4525,
+            t4526,
+            t4527,
+            t4528,
+            t4529,
+            t4530,
+            t4531,
+            t4532,
+            t4533,
+            t4534,
+            t4535,
+            t4536,
+            t4537,
+            t4538,
+            t4539,
+            t4540,
+            t4541,
+            t4542,
+            t4543,
+            t4544,
+            t4545,
+            t4546,
+            t4547,
+            t4548,
+            t4549,
+            t4550,
+            t4551,
+            t4552,
+            t4553,
+            t4554,
+            t4555,
+            t4556,
+            t4557,
+            t4558,
+            t4559,
+            t4560,
+            t4561,
+            t4562,
+            t4563,
+            t4564,
+            t4565,
+            t4566,
+            t4567,
+            t4568,
+            t4569,
+            t4570,
+            t4571,
+            t4572,
+            t4573,
+            t4574,
+            t4575,
+            t4576,
+            t4577,
+            t4578,
+            t4579,
+            t4580,
+            t4581,
+            t4582,
+            t4583,
+            t4584,
+            t4585,
+            t4586,
+            t4587,
+            t4588,
+            t4589,
+            t4590,
+            t4591,
+            t4592,
+            t4593,
+            t4594,
+            t4595,
+            t4596,
+            t4597,
+            t4598,
+            t4599,
+        )
+    };
+    let (
+        t4600,
+        t4601,
+        t4602,
+        t4603,
+        t4604,
+        t4605,
+        t4606,
+        t4607,
+        t4608,
+        t4609,
+        t4610,
+        t4611,
+        t4612,
+        t4613,
+        t4614,
+        t4615,
+        t4616,
+        t4617,
+        t4618,
+        t4619,
+        t4620,
+        t4621,
+        t4622,
+        t4623,
+        t4624,
+        t4625,
+        t4626,
+        t4627,
+        t4628,
+        t4629,
+        t4630,
+        t4631,
+        t4632,
+        t4633,
+        t4634,
+        t4635,
+        t4636,
+        t4637,
+        t4638,
+        t4639,
+        t4640,
+        t4641,
+        t4642,
+        t4643,
+        t4644,
+        t4645,
+        t4646,
+        t4647,
+        t4648,
+        t4649,
+        t4650,
+        t4651,
+        t4652,
+        t4653,
+        t4654,
+        t4655,
+        t4656,
+        t4657,
+        t4658,
+        t4659,
+        t4660,
+        t4661,
+        t4662,
+        t4663,
+        t4664,
+        t4665,
+        t4666,
+        t4667,
+        t4668,
+        t4669,
+        t4670,
+        t4671,
+        t4672,
+        t4673,
+        t4674,
+        t4675,
+        t4676,
+        t4677,
+        t4678,
+        t4679,
+        t4680,
+        t4681,
+        t4682,
+        t4683,
+        t4684,
+        t4685,
+        t4686,
+        t4687,
+        t4688,
+        t4689,
+        t4690,
+        t4691,
+    ) = {
+        let t4600 = t33.1 * t441 * t925;
+        let t4601 = t20.1 * t4587 - t20.0 * t4588;
+        let t4602 = t20.1 * t4585 - t20.0 * t4581;
+        let t4603 = t20.0 * t4585 + t20.1 * t4581;
+        let t4604 = t4589 - t19 * t4603;
+        let t4605 = t18 * t4586 + t20.0 * t4587 + t20.1 * t4588;
+        let t4606 = t20.0 * t4597;
+        let t4607 = t20.1 * t4598;
+        let t4608 = t20.1 * t4597 - t20.0 * t4598;
+        let t4609 = t20.1 * t4590 + t20.0 * t33.1 * t1383 + t20.0 * t33.0 * t4574;
+        let t4610 = t20.0 * t4590 - t20.1 * t33.1 * t1383 - t20.1 * t33.0 * t4574;
+        let t4611 = (t4594 - t4592 + t4595 - t4596) + t19 * t4610;
+        let t4612 = t919 * t4129;
+        let t4613 = t26.0 * t33.0 * t441 * t917;
+        let t4614 = t15.1 * t4602 - t15.0 * t4586;
+        let t4615 = t15.0 * t4602 + t15.1 * t4586;
+        let t4616 = t15.1 * t4609 - t15.0 * t4591;
+        let t4617 = t15.0 * t4609 + t15.1 * t4591;
+        let t4618 = t913 * t4134;
+        let t4619 = t912 * t4130;
+        let t4620 = t12.0 * (t15.1 * t4601 - t15.0 * t4604 - t13 * t4615)
+            - t12.1 * t4605;
+        let t4621 = t12.1 * t4614 + t12.0 * t4603;
+        let t4622 = t12.1 * t4616 + t12.0 * t4610;
+        let t4623 = (t12.0 * (t15.1 * t4608 + t15.0 * t4611 - t13 * t4617)
+            - t12.1 * (t4593 + t4606 + t4607));
+        let t4624 = t910 * t4140;
+        let t4625 = t908 * t4135;
+        let t4626 = nu[0] * t4143;
+        let t4627 = nu[1] * t4143;
+        let t4628 = a[0] * t4142;
+        let t4629 = a[2] * t4141;
+        let t4630 = t544 * t42.1 * t42.0;
+        let t4631 = t158 * t76;
+        let t4632 = t159 * t75;
+        let t4633 = t4632 - t4630 - t4631;
+        let t4634 = t545 * t76;
+        let t4635 = t156 * t75;
+        let t4636 = t546 * t42.1 * t42.0;
+        let t4637 = t547 * t42.0 + t166 * t42.1;
+        let t4638 = t4633;
+        let t4639 = t180 * t441;
+        let t4640 = t4639 - t4638;
+        let t4641 = t4635 - t4634 + t4636 - t443;
+        let t4642 = t548 * t441;
+        let t4643 = t4633 - t4642;
+        let t4644 = t140 * (t4633 + t4639);
+        let t4645 = t59 * t33.1 * t33.0 * t4637;
+        let t4646 = t140 * t74 * t4643 + t4645;
+        let t4647 = t74 * t4637;
+        let t4648 = t33.1 * t168;
+        let t4649 = t446 + t33.1 * t4641;
+        let t4650 = t33.0 * t4641 - t4648;
+        let t4651 = t4644 + t4646;
+        let t4652 = t4644 - t4646;
+        let t4653 = t33.1 * t33.0 * t4643 - t4647;
+        let t4654 = t4640;
+        let t4655 = t4651 - t4654;
+        let t4656 = t140 * (t4640 + t4651);
+        let t4657 = t140 * t71 * t4655 + t59 * t26.1 * t26.0 * t4649;
+        let t4658 = t26.1 * t4653 + t26.0 * t4650;
+        let t4659 = t4657;
+        let t4660 = (t26.0 * t4653 - t26.1 * t4650);
+        let t4661 = t230 * t33.0 * t441;
+        let t4662 = t4656 + t4657 + t4661;
+        let t4663 = t232 * t458;
+        let t4664 = t4652 - t4663;
+        let t4665 = t4656 - t4659 + t4661 - t4663;
+        let t4666 = t18 * t33.0 * t441;
+        let t4667 = t4658 - t465 + t4666;
+        let t4668 = t463 + (t26.1 * t26.0 * t4655 - t71 * t4649);
+        let t4669 = t25 * t459;
+        let t4670 = t4669 - t4660;
+        let t4671 = t4662 - t4664;
+        let t4672 = t140 * (t4662 + t4664);
+        let t4673 = t140 * t68 * t4671 - t150 * t20.1 * t20.0 * t4667;
+        let t4674 = t20.1 * t4668 + t20.0 * t4670;
+        let t4675 = t20.1 * t4670 - t20.0 * t4668;
+        let t4676 = t4672 + t4673;
+        let t4677 = t4673;
+        let t4678 = t261 * t475;
+        let t4679 = t4665 + t4678;
+        let t4680 = t4672 - t4677 + t4678;
+        let t4681 = t4674 - t463;
+        let t4682 = t20.1 * t20.0 * t4671 + t68 * t4667 - t477;
+        let t4683 = t4676 - t4679;
+        let t4684 = t140 * (t4676 + t4679);
+        let t4685 = t140 * t65 * t4683 - t150 * t15.1 * t15.0 * t4681;
+        let t4686 = t15.0 * t4682;
+        let t4687 = t15.1 * t4675;
+        let t4688 = t15.1 * t4682 + t15.0 * t4675;
+        let t4689 = t4685;
+        let t4690 = t15.1 * t15.0 * t4683 + t65 * t4681;
+        let t4691 = t289 * t476;
+        (
+            t4600,
+            t4601,
+            t4602,
+            t4603,
+            t4604,
+            t4605,
+            t4606,
+            t4607,
+            t4608,
+            t4609,
+            t4610,
+            t4611,
+            t4612,
+            t4613,
+            t4614,
+            t4615,
+            t4616,
+            t4617,
+            t4618,
+            t4619,
+            t4620,
+            t4621,
+            t4622,
+            t4623,
+            t4624,
+            t4625,
+            t4626,
+            t4627,
+            t4628,
+            t4629,
+            t4630,
+            t4631,
+            t4632,
+            t4633,
+            t4634,
+            t4635,
+            t4636,
+            t4637,
+            t4638,
+            t4639,
+            t4640,
+            t4641,
+            t4642,
+            t4643,
+            t4644,
+            t4645,
+            t4646,
+            t4647,
+            t4648,
+            t4649,
+            t4650,
+            t4651,
+            t4652,
+            t4653,
+            t4654,
+            t4655,
+            t4656,
+            t4657,
+            t4658,
+            t4659,
+            t4660,
+            t4661,
+            t4662,
+            t4663,
+            t4664,
+            t4665,
+            t4666,
+            t4667,
+            t4668,
+            t4669,
+            t4670,
+            t4671,
+            t4672,
+            t4673,
+            t4674,
+            t4675,
+            t4676,
+            t4677,
+            t4678,
+            t4679,
+            t4680,
+            t4681,
+            t4682,
+            t4683,
+            t4684,
+            t4685,
+            t4686,
+            t4687,
+            t4688,
+            t4689,
+            t4690,
+            t4691,
+        )
+    };
+    let (
+        t4692,
+        t4693,
+        t4694,
+        t4695,
+        t4696,
+        t4697,
+        t4698,
+        t4699,
+        t4700,
+        t4701,
+        t4702,
+        t4703,
+        t4704,
+        t4705,
+        t4706,
+        t4707,
+        t4708,
+        t4709,
+        t4710,
+        t4711,
+        t4712,
+        t4713,
+        t4714,
+        t4715,
+        t4716,
+        t4717,
+        t4718,
+        t4719,
+        t4720,
+        t4721,
+        t4722,
+        t4723,
+        t4724,
+        t4725,
+        t4726,
+        t4727,
+        t4728,
+        t4729,
+        t4730,
+        t4731,
+        t4732,
+        t4733,
+        t4734,
+        t4735,
+        t4736,
+        t4737,
+        t4738,
+        t4739,
+        t4740,
+        t4741,
+        t4742,
+        t4743,
+        t4744,
+        t4745,
+        t4746,
+        t4747,
+        t4748,
+        t4749,
+        t4750,
+        t4751,
+        t4752,
+        t4753,
+        t4754,
+        t4755,
+        t4756,
+        t4757,
+        t4758,
+        t4759,
+        t4760,
+        t4761,
+        t4762,
+        t4763,
+        t4764,
+        t4765,
+        t4766,
+        t4767,
+        t4768,
+        t4769,
+        t4770,
+        t4771,
+        t4772,
+        t4773,
+        t4774,
+        t4775,
+        t4776,
+        t4777,
+        t4778,
+        t4779,
+        t4780,
+        t4781,
+        t4782,
+        t4783,
+    ) = {
+        let t4692 = t4684 + t4685 + t4691;
+        let t4693 = t4684 - t4689 + t4691;
+        let t4694 = t490 - t4688;
+        let t4695 = t14 * t487;
+        let t4696 = t4695 - ((t4686 - t4687));
+        let t4697 = t4692 - t4680;
+        let t4698 = t140 * (t4680 + t4692);
+        let t4699 = t12.0 * t4690 + t12.1 * t4696;
+        let t4700 = (t140 * t62 * t4697 - t150 * t12.1 * t12.0 * t4694);
+        let t4701 = t4688 - t489;
+        let t4702 = t12.0 * t4701 - t12.1 * t4680;
+        let t4703 = t19 * t475 + t4665;
+        let t4704 = t2926 + t15.0 * t4703 - t15.1 * t4674;
+        let t4705 = t12.0 * t4704 - t12.1 * t4675;
+        let t4706 = t4658 - t465;
+        let t4707 = t4652 - t19 * t458;
+        let t4708 = t3513 + t4660;
+        let t4709 = t20.0 * t4706;
+        let t4710 = t20.1 * t4707;
+        let t4711 = t20.1 * t4706 - t20.0 * t4707;
+        let t4712 = t4708 - t3519;
+        let t4713 = t3512 + t4709 + t4710;
+        let t4714 = t15.1 * t4711 - t15.0 * t4712 - t3524;
+        let t4715 = t12.0 * t4714 - t12.1 * t4713;
+        let t4716 = (t26.0 * t4649 - t26.1 * t4640);
+        let t4717 = t4118 + t26.1 * t4649 + t26.0 * t4640;
+        let t4718 = t4120 + t4650;
+        let t4719 = t20.0 * t4717;
+        let t4720 = t20.1 * t4718;
+        let t4721 = t20.1 * t4717 - t20.0 * t4718;
+        let t4722 = t4131 + (t4123 - t4716);
+        let t4723 = t4719 + t4720 - t4119;
+        let t4724 = t4136 + t15.1 * t4721 + t15.0 * t4722;
+        let t4725 = t12.0 * t4724 - t12.1 * t4723;
+        let t4726 = t125 * t42.0 + t438 * t42.1;
+        let t4727 = t33.0 * t4637;
+        let t4728 = t57 * t33.1 * t441;
+        let t4729 = t33.1 * t4637 + t10 * t33.0 * t441;
+        let t4730 = t4727 - t4728;
+        let t4731 = t26.1 * t4729;
+        let t4732 = t26.0 * t168;
+        let t4733 = t26.0 * t441 - t26.1 * t33.1 * t4726;
+        let t4734 = t26.0 * t33.1 * t4726 + t26.1 * t441;
+        let t4735 = (t26.0 * t4729 - t26.1 * t168);
+        let t4736 = t234 * t4734;
+        let t4737 = t18 * t4734;
+        let t4738 = t19 * t4734;
+        let t4739 = t19 * t33.0 * t4726;
+        let t4740 = t234 * t4733;
+        let t4741 = t4731 + t4732 + t4736;
+        let t4742 = t4730 + t4738;
+        let t4743 = t20.0 * t4741;
+        let t4744 = t20.1 * t4742;
+        let t4745 = t20.1 * t4741 - t20.0 * t4742;
+        let t4746 = t20.1 * t4733 + t20.0 * t33.0 * t4726;
+        let t4747 = t20.0 * t4733 - t20.1 * t33.0 * t4726;
+        let t4748 = t19 * t4747;
+        let t4749 = (t4739 - t4740 - t4735) + t4748;
+        let t4750 = t4743 + t4744 - t4737;
+        let t4751 = t15.1 * t4746 + t15.0 * t4734;
+        let t4752 = t15.0 * t4746 - t15.1 * t4734;
+        let t4753 = t13 * t4752;
+        let t4754 = t14 * t4751;
+        let t4755 = t15.1 * t4745 + t15.0 * t4749 - t4753;
+        let t4756 = t12.0 * t4755 - t12.1 * t4750;
+        let t4757 = t12.1 * t4751 + t12.0 * t4747;
+        let t4758 = t12.0 * t4751 - t12.1 * t4747;
+        let t4759 = t11.1 * t4757 - t11.0 * t4752;
+        let t4760 = t11.0 * t4757 + t11.1 * t4752;
+        let t4761 = t10 * t500 + t4698 - t4700;
+        let t4762 = t1871 - t4699;
+        let t4763 = t2384 - t4702;
+        let t4764 = t2944 - t4705;
+        let t4765 = t3540 - t4715;
+        let t4766 = t4150 - t4725;
+        let t4767 = t10 * t4760;
+        let t4768 = t4767 - t4756;
+        let t4769 = t4686 - t2368 - t4687;
+        let t4770 = t2927 + t15.0 * t4674 + t15.1 * t4703;
+        let t4771 = t3525 + t15.0 * t4711 + t15.1 * t4712;
+        let t4772 = t4137 + t15.0 * t4721 - t15.1 * t4722;
+        let t4773 = t15.0 * t4745 - t15.1 * t4749 + t4754;
+        let t4774 = t3512 + t4709 + t4710;
+        let t4775 = t4719 - t4119 + t4720;
+        let t4776 = t4743 - t4737 + t4744;
+        let t4777 = t4122 - t4121 - t4716;
+        let t4778 = t4739 - t4735 - t4740;
+        let t4779 = t180 * t500;
+        let t4780 = t42.0 * t576 + t42.1 * t574;
+        let t4781 = t867 - t124 * t4780;
+        let t4782 = t4781;
+        let t4783 = nu[1] * t500;
+        (
+            t4692,
+            t4693,
+            t4694,
+            t4695,
+            t4696,
+            t4697,
+            t4698,
+            t4699,
+            t4700,
+            t4701,
+            t4702,
+            t4703,
+            t4704,
+            t4705,
+            t4706,
+            t4707,
+            t4708,
+            t4709,
+            t4710,
+            t4711,
+            t4712,
+            t4713,
+            t4714,
+            t4715,
+            t4716,
+            t4717,
+            t4718,
+            t4719,
+            t4720,
+            t4721,
+            t4722,
+            t4723,
+            t4724,
+            t4725,
+            t4726,
+            t4727,
+            t4728,
+            t4729,
+            t4730,
+            t4731,
+            t4732,
+            t4733,
+            t4734,
+            t4735,
+            t4736,
+            t4737,
+            t4738,
+            t4739,
+            t4740,
+            t4741,
+            t4742,
+            t4743,
+            t4744,
+            t4745,
+            t4746,
+            t4747,
+            t4748,
+            t4749,
+            t4750,
+            t4751,
+            t4752,
+            t4753,
+            t4754,
+            t4755,
+            t4756,
+            t4757,
+            t4758,
+            t4759,
+            t4760,
+            t4761,
+            t4762,
+            t4763,
+            t4764,
+            t4765,
+            t4766,
+            t4767,
+            t4768,
+            t4769,
+            t4770,
+            t4771,
+            t4772,
+            t4773,
+            t4774,
+            t4775,
+            t4776,
+            t4777,
+            t4778,
+            t4779,
+            t4780,
+            t4781,
+            t4782,
+            t4783,
+        )
+    };
+    let (
+        t4784,
+        t4785,
+        t4786,
+        t4787,
+        t4788,
+        t4789,
+        t4790,
+        t4791,
+        t4792,
+        t4793,
+        t4794,
+        t4795,
+        t4796,
+        t4797,
+        t4798,
+        t4799,
+        t4800,
+        t4801,
+        t4802,
+        t4803,
+        t4804,
+        t4805,
+        t4806,
+        t4807,
+        t4808,
+        t4809,
+        t4810,
+        t4811,
+        t4812,
+        t4813,
+        t4814,
+        t4815,
+        t4816,
+        t4817,
+        t4818,
+        t4819,
+        t4820,
+        t4821,
+        t4822,
+        t4823,
+        t4824,
+        t4825,
+        t4826,
+        t4827,
+        t4828,
+        t4829,
+        t4830,
+        t4831,
+        t4832,
+        t4833,
+        t4834,
+        t4835,
+        t4836,
+        t4837,
+        t4838,
+        t4839,
+        t4840,
+        t4841,
+        t4842,
+        t4843,
+        t4844,
+        t4845,
+        t4846,
+        t4847,
+        t4848,
+        t4849,
+        t4850,
+        t4851,
+        t4852,
+        t4853,
+        t4854,
+        t4855,
+        t4856,
+        t4857,
+        t4858,
+        t4859,
+        t4860,
+        t4861,
+        t4862,
+        t4863,
+        t4864,
+        t4865,
+        t4866,
+        t4867,
+        t4868,
+        t4869,
+        t4870,
+        t4871,
+        t4872,
+        t4873,
+        t4874,
+        t4875,
+    ) = {
+        let t4784 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t76;
+        let t4785 = t544 * nu[9] * t75;
+        let t4786 = nalgebra::convert::<f64, T>(0.010934525200000001_f64) * nu[9] * t42.1
+            * t42.0;
+        let t4787 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t76;
+        let t4788 = t546 * nu[9] * t75;
+        let t4789 = t547 * nu[9] * t42.1 - t132 * nu[9] * t42.0;
+        let t4790 = (t4784 - t4785 - t4786);
+        let t4791 = t180 * t1543;
+        let t4792 = t4790 + t4791;
+        let t4793 = nalgebra::convert::<f64, T>(0.009730225600000003_f64) * nu[9] * t42.1
+            * t42.0;
+        let t4794 = t4788 - t1544 - t4787 - t4793;
+        let t4795 = t4784 - t4785 - t4786 + t548 * t1543;
+        let t4796 = t140 * (t4784 - t4785 - t4786 - t4791);
+        let t4797 = t150 * nu[8] * t33.1 * t33.0 * t4643;
+        let t4798 = t140 * t74 * t4795;
+        let t4799 = t150 * nu[8] * t73 * t4637;
+        let t4800 = t59 * nu[8] * t72 * t4637;
+        let t4801 = t59 * t33.1 * t33.0 * t4789;
+        let t4802 = nu[8] * t73 * t4643;
+        let t4803 = nu[8] * t72 * t4643;
+        let t4804 = t33.1 * t33.0 * t4795;
+        let t4805 = t1917 * nu[8] * t33.1 * t33.0 * t4637;
+        let t4806 = t74 * t4789;
+        let t4807 = nu[8] * t33.1 * t168 + t33.0 * t641 - nu[8] * t33.0 * t4641
+            + t33.1 * t4794;
+        let t4808 = nu[8] * t33.0 * t168 + nu[8] * t33.1 * t4641 + t33.0 * t4794
+            - t33.1 * t641;
+        let t4809 = nu[8] * t33.0 * t441;
+        let t4810 = t33.1 * t1543;
+        let t4811 = t4809 + t4810;
+        let t4812 = nu[8] * t33.1 * t441 - t33.0 * t1543;
+        let t4813 = (t4798 - t4797 - t4799 + t4800 + t4801);
+        let t4814 = t4796 - t4813;
+        let t4815 = t4803 - t4802 + t4804 + t4805 - t4806;
+        let t4816 = t4808;
+        let t4817 = t4796 - t4797 + t4798 - t4799 + t4800 + t4801 + t4792;
+        let t4818 = t140
+            * (t4796 - t4790 - t4791 - t4797 + t4798 - t4799 + t4800 + t4801);
+        let t4819 = t150 * nu[7] * t26.1 * t26.0 * t4655;
+        let t4820 = t140 * t71 * t4817;
+        let t4821 = t150 * nu[7] * t70 * t4649;
+        let t4822 = t59 * nu[7] * t69 * t4649;
+        let t4823 = t59 * t26.1 * t26.0 * t4807;
+        let t4824 = t26.1 * t4811;
+        let t4825 = t1546 - t1545 + t1547 - t4824;
+        let t4826 = nu[7] * t26.1 * t33.1 * t441 + nu[7] * t26.0 * t175 - t26.1 * t647
+            - t26.0 * t4811;
+        let t4827 = (t4820 - t4819 - t4821 + t4822 + t4823);
+        let t4828 = (nu[7] * t69 * t4655 - nu[7] * t70 * t4655 + t26.1 * t26.0 * t4817
+            + t1917 * nu[7] * t26.1 * t26.0 * t4649 - t71 * t4807);
+        let t4829 = (nu[7] * t26.1 * t4653 + t26.0 * t4815 + nu[7] * t26.0 * t4650
+            - t26.1 * t4808);
+        let t4830 = t4826;
+        let t4831 = t230 * t4812;
+        let t4832 = t232 * t4825;
+        let t4833 = t4818 - t4827 + t4831 - t4832;
+        let t4834 = t26.1 * t4815 - nu[7] * t26.0 * t4653 + nu[7] * t26.1 * t4650
+            + t26.0 * t4808 - t234 * t4825 + t18 * t4812;
+        let t4835 = t19 * t4826;
+        let t4836 = t4828 + t4835;
+        let t4837 = t25 * t4826;
+        let t4838 = t4837 - t4829;
+        let t4839 = t4818 - t4819 + t4820 - t4821 + t4822 + t4823 + t4831
+            - ((t4796 - t4813 - t4832));
+        let t4840 = t140
+            * (t4796 - t4813 + t4818 - t4819 + t4820 - t4821 + t4822 + t4823 + t4831
+                - t4832);
+        let t4841 = t150 * nu[6] * t20.1 * t20.0 * t4671;
+        let t4842 = t140 * t68 * t4839;
+        let t4843 = t59 * nu[6] * t67 * t4667;
+        let t4844 = t150 * nu[6] * t66 * t4667;
+        let t4845 = t150 * t20.1 * t20.0 * t4834;
+        let t4846 = nu[6] * t67 * t4671;
+        let t4847 = nu[6] * t66 * t4671;
+        let t4848 = t20.1 * t20.0 * t4839;
+        let t4849 = t541 * nu[6] * t20.1 * t20.0 * t4667;
+        let t4850 = t68 * t4834;
+        let t4851 = t20.1 * t4838 - nu[6] * t20.1 * t4668 - t20.0 * t4836
+            - nu[6] * t20.0 * t4670;
+        let t4852 = t20.1 * t4825;
+        let t4853 = t20.0 * t4825;
+        let t4854 = t20.1 * t4812;
+        let t4855 = t20.0 * t4812;
+        let t4856 = t4852 - t1548 - t1551 - t4855;
+        let t4857 = t1549 - t1550 + t4853 + t4854;
+        let t4858 = (t4842 - t4841 + t4843 - t4844 - t4845);
+        let t4859 = t4851;
+        let t4860 = t261 * t4856;
+        let t4861 = t4840 - t4858 + t4860;
+        let t4862 = t4835
+            + (nu[6] * t20.0 * t4668 - t20.1 * t4836 - nu[6] * t20.1 * t4670
+                - t20.0 * t4838);
+        let t4863 = t19 * t4857;
+        let t4864 = t4847 - t4846 + t4848 - t4849 + t4850 - t4863;
+        let t4865 = t4840 - t4841 + t4842 + t4843 - t4844 - t4845
+            - ((t4818 - t4827 + t4831 - t4832 + t4860));
+        let t4866 = t140
+            * (t4818 - t4827 + t4831 - t4832 + t4840 - t4841 + t4842 + t4843 - t4844
+                - t4845 + t4860);
+        let t4867 = t150 * nu[5] * t15.1 * t15.0 * t4683;
+        let t4868 = t140 * t65 * t4865;
+        let t4869 = t59 * nu[5] * t64 * t4681;
+        let t4870 = t150 * nu[5] * t63 * t4681;
+        let t4871 = t150 * t15.1 * t15.0 * t4862;
+        let t4872 = nu[5] * t64 * t4683;
+        let t4873 = nu[5] * t63 * t4683;
+        let t4874 = t15.1 * t15.0 * t4865;
+        let t4875 = t541 * nu[5] * t15.1 * t15.0 * t4681;
+        (
+            t4784,
+            t4785,
+            t4786,
+            t4787,
+            t4788,
+            t4789,
+            t4790,
+            t4791,
+            t4792,
+            t4793,
+            t4794,
+            t4795,
+            t4796,
+            t4797,
+            t4798,
+            t4799,
+            t4800,
+            t4801,
+            t4802,
+            t4803,
+            t4804,
+            t4805,
+            t4806,
+            t4807,
+            t4808,
+            t4809,
+            t4810,
+            t4811,
+            t4812,
+            t4813,
+            t4814,
+            t4815,
+            t4816,
+            t4817,
+            t4818,
+            t4819,
+            t4820,
+            t4821,
+            t4822,
+            t4823,
+            t4824,
+            t4825,
+            t4826,
+            t4827,
+            t4828,
+            t4829,
+            t4830,
+            t4831,
+            t4832,
+            t4833,
+            t4834,
+            t4835,
+            t4836,
+            t4837,
+            t4838,
+            t4839,
+            t4840,
+            t4841,
+            t4842,
+            t4843,
+            t4844,
+            t4845,
+            t4846,
+            t4847,
+            t4848,
+            t4849,
+            t4850,
+            t4851,
+            t4852,
+            t4853,
+            t4854,
+            t4855,
+            t4856,
+            t4857,
+            t4858,
+            t4859,
+            t4860,
+            t4861,
+            t4862,
+            t4863,
+            t4864,
+            t4865,
+            t4866,
+            t4867,
+            t4868,
+            t4869,
+            t4870,
+            t4871,
+            t4872,
+            t4873,
+            t4874,
+            t4875,
+        )
+    };
+    let (
+        t4876,
+        t4877,
+        t4878,
+        t4879,
+        t4880,
+        t4881,
+        t4882,
+        t4883,
+        t4884,
+        t4885,
+        t4886,
+        t4887,
+        t4888,
+        t4889,
+        t4890,
+        t4891,
+        t4892,
+        t4893,
+        t4894,
+        t4895,
+        t4896,
+        t4897,
+        t4898,
+        t4899,
+        t4900,
+        t4901,
+        t4902,
+        t4903,
+        t4904,
+        t4905,
+        t4906,
+        t4907,
+        t4908,
+        t4909,
+        t4910,
+        t4911,
+        t4912,
+        t4913,
+        t4914,
+        t4915,
+        t4916,
+        t4917,
+        t4918,
+        t4919,
+        t4920,
+        t4921,
+        t4922,
+        t4923,
+        t4924,
+        t4925,
+        t4926,
+        t4927,
+        t4928,
+        t4929,
+        t4930,
+        t4931,
+        t4932,
+        t4933,
+        t4934,
+        t4935,
+        t4936,
+        t4937,
+        t4938,
+        t4939,
+        t4940,
+        t4941,
+        t4942,
+        t4943,
+        t4944,
+        t4945,
+        t4946,
+        t4947,
+        t4948,
+        t4949,
+        t4950,
+        t4951,
+        t4952,
+        t4953,
+        t4954,
+        t4955,
+        t4956,
+        t4957,
+        t4958,
+        t4959,
+        t4960,
+        t4961,
+        t4962,
+        t4963,
+        t4964,
+        t4965,
+        t4966,
+        t4967,
+    ) = {
+        let t4876 = t65 * t4862;
+        let t4877 = t15.1 * t4856;
+        let t4878 = t15.0 * t4826;
+        let t4879 = t4877 - t1552 - t1553 - t4878;
+        let t4880 = nu[5] * t15.1 * t475 - nu[5] * t15.0 * t459 + t15.0 * t4856
+            + t15.1 * t4826;
+        let t4881 = (nu[5] * t15.1 * t4682 + t15.0 * t4864 + nu[5] * t15.0 * t4675
+            - t15.1 * t4851);
+        let t4882 = t289 * t4857;
+        let t4883 = t14 * t4880;
+        let t4884 = t140
+            * (t4840 - t4858 + t4860 + t4866 - t4867 + t4868 + t4869 - t4870 + t4871
+                + t4882);
+        let t4885 = t12.1 * t4879;
+        let t4886 = t12.0 * t4857;
+        let t4887 = t1555 - t1554 + t4885 + t4886;
+        let t4888 = (t140 * t62
+            * (t4866 - t4867 + t4868 + t4869 - t4870 + t4871 + t4882 - t4861)
+            - t150 * nu[4] * t12.1 * t12.0 * t4697 + t59 * nu[4] * t61 * t4694
+            - t150 * nu[4] * t60 * t4694
+            - t150 * t12.1 * t12.0
+                * (t14 * t4879
+                    - ((t15.1 * t4864 - nu[5] * t15.0 * t4682 + nu[5] * t15.1 * t4675
+                        + t15.0 * t4851))));
+        let t4889 = t4884 - t4888;
+        let t4890 = (nu[3] * t11.1 * t496 - nu[3] * t11.0 * t487 + t11.0 * t4887
+            + t11.1 * t4880);
+        let t4891 = t496 * t561;
+        let t4892 = t487 * t561;
+        let t4893 = t4880;
+        let t4894 = t12.1 * t561 * t4692;
+        let t4895 = t12.0 * t561 * t4694;
+        let t4896 = t12.1 * t561 * t4694;
+        let t4897 = t12.0 * t561 * t4680;
+        let t4898 = t12.0 * t487 * t561;
+        let t4899 = t12.1 * t487 * t561;
+        let t4900 = t12.1 * t561 * t4693;
+        let t4901 = nu[4] * t4696;
+        let t4902 = nu[4] * t4690;
+        let t4903 = t12.0 * t561 * t4693;
+        let t4904 = nu[4] * t486;
+        let t4905 = nu[4] * t476;
+        let t4906 = t12.1 * t476 * t561 - ((t12.0 * t486 * t561 - t12.1 * t476 * t561))
+            - t12.0 * t486 * t561;
+        let t4907 = t564 * t4676;
+        let t4908 = t563 * t4681;
+        let t4909 = t564 * t4681;
+        let t4910 = t563 * t4679;
+        let t4911 = t476 * t563;
+        let t4912 = t476 * t564;
+        let t4913 = t564 * t4680;
+        let t4914 = t565 * t4675;
+        let t4915 = t565 * t4682;
+        let t4916 = t563 * t4680;
+        let t4917 = t475 * t565;
+        let t4918 = t459 * t565;
+        let t4919 = t475 * t563 + t459 * t564 + (t475 * t563 + t459 * t564);
+        let t4920 = t569 * t4662;
+        let t4921 = t567 * t4667;
+        let t4922 = t569 * t4667;
+        let t4923 = t567 * t4664;
+        let t4924 = t459 * t567;
+        let t4925 = t459 * t569;
+        let t4926 = t569 * t4665;
+        let t4927 = t570 * t4670;
+        let t4928 = t570 * t4668;
+        let t4929 = t567 * t4665;
+        let t4930 = t458 * t570;
+        let t4931 = t33.0 * t441 * t570;
+        let t4932 = t4812;
+        let t4933 = t458 * t567 + t33.0 * t441 * t569
+            + (t458 * t567 + t33.0 * t441 * t569);
+        let t4934 = t572 * t4651;
+        let t4935 = t571 * t4649;
+        let t4936 = t572 * t4649;
+        let t4937 = t571 * t4640;
+        let t4938 = t33.0 * t441 * t571;
+        let t4939 = t33.0 * t441 * t572;
+        let t4940 = t572 * t4652;
+        let t4941 = t573 * t4650;
+        let t4942 = t573 * t4653;
+        let t4943 = t571 * t4652;
+        let t4944 = t33.1 * t441 * t573;
+        let t4945 = t175 * t573;
+        let t4946 = t33.1 * t441 * t571 + t175 * t572
+            + (t33.1 * t441 * t571 + t175 * t572);
+        let t4947 = t575 * t4633;
+        let t4948 = t574 * t4637;
+        let t4949 = t575 * t4637;
+        let t4950 = t548 * t441 * t574;
+        let t4951 = t175 * t574;
+        let t4952 = t175 * t575;
+        let t4953 = t575 * t4640;
+        let t4954 = t168 * t576;
+        let t4955 = t576 * t4641;
+        let t4956 = t574 * t4640;
+        let t4957 = t441 * t576;
+        let t4958 = t556 * t578;
+        let t4959 = t158 * t4780;
+        let t4960 = t4959 - t872 * t578;
+        let t4961 = t614 + t125 * t4780 + (t438 * t578 + t173 * t4780);
+        let t4962 = t42.0 * t938 + t42.1 * t934;
+        let t4963 = t126 * t940;
+        let t4964 = t863 + t130 * t4780 + t179 * t4962;
+        let t4965 = t4963 - t609 - t128 * t4780;
+        let t4966 = t970 - t126 * t4780;
+        let t4967 = t6 * t4962;
+        (
+            t4876,
+            t4877,
+            t4878,
+            t4879,
+            t4880,
+            t4881,
+            t4882,
+            t4883,
+            t4884,
+            t4885,
+            t4886,
+            t4887,
+            t4888,
+            t4889,
+            t4890,
+            t4891,
+            t4892,
+            t4893,
+            t4894,
+            t4895,
+            t4896,
+            t4897,
+            t4898,
+            t4899,
+            t4900,
+            t4901,
+            t4902,
+            t4903,
+            t4904,
+            t4905,
+            t4906,
+            t4907,
+            t4908,
+            t4909,
+            t4910,
+            t4911,
+            t4912,
+            t4913,
+            t4914,
+            t4915,
+            t4916,
+            t4917,
+            t4918,
+            t4919,
+            t4920,
+            t4921,
+            t4922,
+            t4923,
+            t4924,
+            t4925,
+            t4926,
+            t4927,
+            t4928,
+            t4929,
+            t4930,
+            t4931,
+            t4932,
+            t4933,
+            t4934,
+            t4935,
+            t4936,
+            t4937,
+            t4938,
+            t4939,
+            t4940,
+            t4941,
+            t4942,
+            t4943,
+            t4944,
+            t4945,
+            t4946,
+            t4947,
+            t4948,
+            t4949,
+            t4950,
+            t4951,
+            t4952,
+            t4953,
+            t4954,
+            t4955,
+            t4956,
+            t4957,
+            t4958,
+            t4959,
+            t4960,
+            t4961,
+            t4962,
+            t4963,
+            t4964,
+            t4965,
+            t4966,
+            t4967,
+        )
+    };
+    let (
+        t4968,
+        t4969,
+        t4970,
+        t4971,
+        t4972,
+        t4973,
+        t4974,
+        t4975,
+        t4976,
+        t4977,
+        t4978,
+        t4979,
+        t4980,
+        t4981,
+        t4982,
+        t4983,
+        t4984,
+        t4985,
+        t4986,
+        t4987,
+        t4988,
+        t4989,
+        t4990,
+        t4991,
+        t4992,
+        t4993,
+        t4994,
+        t4995,
+        t4996,
+        t4997,
+        t4998,
+        t4999,
+        t5000,
+        t5001,
+        t5002,
+        t5003,
+        t5004,
+        t5005,
+        t5006,
+        t5007,
+        t5008,
+        t5009,
+        t5010,
+        t5011,
+        t5012,
+        t5013,
+        t5014,
+        t5015,
+        t5016,
+        t5017,
+        t5018,
+        t5019,
+        t5020,
+        t5021,
+        t5022,
+        t5023,
+        t5024,
+        t5025,
+        t5026,
+        t5027,
+        t5028,
+        t5029,
+        t5030,
+        t5031,
+        t5032,
+        t5033,
+        t5034,
+        t5035,
+        t5036,
+        t5037,
+        t5038,
+        t5039,
+        t5040,
+        t5041,
+        t5042,
+        t5043,
+        t5044,
+        t5045,
+        t5046,
+        t5047,
+        t5048,
+        t5049,
+        t5050,
+        t5051,
+        t5052,
+        t5053,
+        t5054,
+        t5055,
+        t5056,
+        t5057,
+        t5058,
+        t5059,
+    ) = {
+        let t4968 = t612 + t4967;
+        let t4969 = t42.0 * t967;
+        let t4970 = t42.1 * t4964;
+        let t4971 = t42.0 * t4964;
+        let t4972 = t42.1 * t4965;
+        let t4973 = t42.1 * t968;
+        let t4974 = t42.0 * t4965;
+        let t4975 = t42.0 * t969;
+        let t4976 = t42.1 * t4966;
+        let t4977 = t42.0 * t4966;
+        let t4978 = t42.1 * t4968;
+        let t4979 = t42.1 * t971;
+        let t4980 = t42.0 * t4968;
+        let t4981 = t989 - t992 + t4977 - t4978;
+        let t4982 = t10 * t4781;
+        let t4983 = t4970 - t4969 - t4973 - t4974;
+        let t4984 = (t1361 - t865 + t132 * t4780 - t124 * t4962) + t57 * t4981;
+        let t4985 = t987 - t988 + t4971 + t4972 + t4982;
+        let t4986 = t4976 - t4975 - t4979 + t4980;
+        let t4987 = t33.1 * t4983;
+        let t4988 = t33.0 * t4984;
+        let t4989 = t33.1 * t4986;
+        let t4990 = t33.0 * t4781;
+        let t4991 = t4987 + t4988;
+        let t4992 = t4989 - t4990;
+        let t4993 = t33.0 * t4986 + t33.1 * t4781;
+        let t4994 = t26.1 * t4991;
+        let t4995 = t26.0 * t4985;
+        let t4996 = t26.1 * t4992;
+        let t4997 = t26.0 * t4981;
+        let t4998 = t4996 + t4997;
+        let t4999 = t26.0 * t4992 - t26.1 * t4981;
+        let t5000 = t4999;
+        let t5001 = t234 * t4999;
+        let t5002 = t4994 + t4995 - t5001;
+        let t5003 = t33.0 * t4983 - t33.1 * t4984 - t19 * t4999;
+        let t5004 = t20.1 * t5002;
+        let t5005 = t20.0 * t5002;
+        let t5006 = t20.1 * t5003;
+        let t5007 = t20.0 * t5003;
+        let t5008 = t20.1 * t4998;
+        let t5009 = t20.0 * t4998;
+        let t5010 = t20.1 * t4993;
+        let t5011 = t20.0 * t4993;
+        let t5012 = t5009 + t5010;
+        let t5013 = t18 * t4999;
+        let t5014 = ((t26.0 * t4991 - t26.1 * t4985) + t19 * t4993 + t234 * t4998)
+            - t19 * t5012;
+        let t5015 = t5008 - t5011;
+        let t5016 = t15.1 * (t5004 - t5007);
+        let t5017 = t15.0 * t5014;
+        let t5018 = t15.1 * t5015;
+        let t5019 = t15.0 * t5015;
+        let t5020 = t15.1 * t4999;
+        let t5021 = t15.0 * t4999;
+        let t5022 = t5019 + t5020;
+        let t5023 = t13 * t5022;
+        let t5024 = t12.1 * (t5018 - t5021);
+        let t5025 = t12.0 * t5012;
+        let t5026 = t5024 + t5025;
+        let t5027 = t11.0 * t5026;
+        let t5028 = t11.1 * t5022;
+        let t5029 = t4891 + t4893 + t5022;
+        let t5030 = t5019 - t4891 - t4893 + t5020;
+        let t5031 = t1555 - t1554 + t4885 + t4886 - t4892 + t5024 + t5025;
+        let t5032 = t1555 - t1554 + t4885 + t4886 - t4892 - t5026;
+        let t5033 = t487 * t912;
+        let t5034 = t487 * t913;
+        let t5035 = t486 * t910;
+        let t5036 = t476 * t910;
+        let t5037 = t1549 - t1550 + t4853 + t4854 + t4898 - t4904 + t5009 + t5010;
+        let t5038 = t1549 - t1550 + t4853 + t4854 - t4904 - ((t4898 + t5009 + t5010));
+        let t5039 = t4877 - t1552 - t1553 - t4878 + t4899 + t4905 + t5018 - t5021;
+        let t5040 = t4877 - t1552 - t1553 - t4878 + t4905 - ((t4899 + t5018 - t5021));
+        let t5041 = t140 * t12.0
+            * (t4873 - t4872 + t4874 - t4875 - t4876 - t4894 + t4895 - t4900 - t4901
+                + t5005 + t5006 + t5013 + t5033 - t5035)
+            + t140 * t12.1
+                * (t4883 - t4881 - t4896 + t4897 + t4902 + t4903 + t5016 - t5017 - t5023
+                    - t5034 + t5036);
+        let t5042 = t140 * t12.1 * t5037 - t549 * t12.0 * t5039;
+        let t5043 = t140 * t12.1 * t5038 - t549 * t12.0 * t5040;
+        let t5044 = (t140 * t12.0
+            * (t4873 - t4872 + t4874 - t4875 - t4876 - t4900 - t4901 - t5035
+                - ((t4895 - t4894 + t5005 + t5006 + t5013 + t5033)))
+            + t140 * t12.1
+                * (t4883 - t4881 + t4902 + t4903 + t5036
+                    - ((t4897 - t4896 + t5016 - t5017 - t5023 - t5034))));
+        let t5045 = t476 * t917;
+        let t5046 = t476 * t919;
+        let t5047 = t475 * t913;
+        let t5048 = t459 * t913;
+        let t5049 = t5014;
+        let t5050 = t4847 - t4846 + t4848 - t4849 + t4850 - t4863 + t4907 - t4908 + t4913
+            + t4914 + t5045 - t5047 - t5049;
+        let t5051 = t4847 - t4846 + t4848 - t4849 + t4850 - t4863 + t4913 + t4914 - t5047
+            - ((t4907 - t4908 + t5045 - t5049));
+        let t5052 = t4909 - t4859 - t4910 + t4915 - t4916 + t5004 - t5007 + t5046
+            - t5048;
+        let t5053 = t4915 - t4859 - t4916 - t5048
+            - ((t4909 - t4910 + t5004 - t5007 + t5046));
+        let t5054 = t4830 + t4911 + t4917 + t5000;
+        let t5055 = (t4911 + t5000) - t4830 - t4917;
+        let t5056 = t4852 - t1548 - t1551 - t4855 - t4912 - t4918 + t5008 - t5011;
+        let t5057 = t4852 - t1548 - t1551 - t4855 - t4918 - ((t5008 - t4912 - t5011));
+        let t5058 = t140 * t15.1 * t5054 + t549 * t15.0 * t5056;
+        let t5059 = t140 * t15.1 * t5056 - t140 * t15.0 * t5054;
+        (
+            t4968,
+            t4969,
+            t4970,
+            t4971,
+            t4972,
+            t4973,
+            t4974,
+            t4975,
+            t4976,
+            t4977,
+            t4978,
+            t4979,
+            t4980,
+            t4981,
+            t4982,
+            t4983,
+            t4984,
+            t4985,
+            t4986,
+            t4987,
+            t4988,
+            t4989,
+            t4990,
+            t4991,
+            t4992,
+            t4993,
+            t4994,
+            t4995,
+            t4996,
+            t4997,
+            t4998,
+            t4999,
+            t5000,
+            t5001,
+            t5002,
+            t5003,
+            t5004,
+            t5005,
+            t5006,
+            t5007,
+            t5008,
+            t5009,
+            t5010,
+            t5011,
+            t5012,
+            t5013,
+            t5014,
+            t5015,
+            t5016,
+            t5017,
+            t5018,
+            t5019,
+            t5020,
+            t5021,
+            t5022,
+            t5023,
+            t5024,
+            t5025,
+            t5026,
+            t5027,
+            t5028,
+            t5029,
+            t5030,
+            t5031,
+            t5032,
+            t5033,
+            t5034,
+            t5035,
+            t5036,
+            t5037,
+            t5038,
+            t5039,
+            t5040,
+            t5041,
+            t5042,
+            t5043,
+            t5044,
+            t5045,
+            t5046,
+            t5047,
+            t5048,
+            t5049,
+            t5050,
+            t5051,
+            t5052,
+            t5053,
+            t5054,
+            t5055,
+            t5056,
+            t5057,
+            t5058,
+            t5059,
+        )
+    };
+    let (
+        t5060,
+        t5061,
+        t5062,
+        t5063,
+        t5064,
+        t5065,
+        t5066,
+        t5067,
+        t5068,
+        t5069,
+        t5070,
+        t5071,
+        t5072,
+        t5073,
+        t5074,
+        t5075,
+        t5076,
+        t5077,
+        t5078,
+        t5079,
+        t5080,
+        t5081,
+        t5082,
+        t5083,
+        t5084,
+        t5085,
+        t5086,
+        t5087,
+        t5088,
+        t5089,
+        t5090,
+        t5091,
+        t5092,
+        t5093,
+        t5094,
+        t5095,
+        t5096,
+        t5097,
+        t5098,
+        t5099,
+        t5100,
+        t5101,
+        t5102,
+        t5103,
+        t5104,
+        t5105,
+        t5106,
+        t5107,
+        t5108,
+        t5109,
+        t5110,
+        t5111,
+        t5112,
+        t5113,
+        t5114,
+        t5115,
+        t5116,
+        t5117,
+        t5118,
+        t5119,
+        t5120,
+        t5121,
+        t5122,
+        t5123,
+        t5124,
+        t5125,
+        t5126,
+        t5127,
+        t5128,
+        t5129,
+        t5130,
+        t5131,
+        t5132,
+        t5133,
+        t5134,
+        t5135,
+        t5136,
+        t5137,
+        t5138,
+        t5139,
+        t5140,
+        t5141,
+        t5142,
+        t5143,
+        t5144,
+        t5145,
+        t5146,
+        t5147,
+        t5148,
+        t5149,
+        t5150,
+        t5151,
+    ) = {
+        let t5060 = t140 * t15.1 * t5055 - t549 * t15.0 * t5057;
+        let t5061 = t140 * t15.0 * t5055 + t140 * t15.1 * t5057;
+        let t5062 = t12.0 * (t140 * t15.1 * t5050 - t549 * t15.0 * t5052 - t13 * t5059)
+            - t549 * t12.1 * t4861;
+        let t5063 = t140 * t12.0 * t4919 - t12.1 * t5058;
+        let t5064 = (t12.0 * (t140 * t15.1 * t5051 - t549 * t15.0 * t5053 - t13 * t5061)
+            - t549 * t12.1
+                * (t459 * t919 + t4840 - t4858 + t4860 - t563 * t4675 - t564 * t4682
+                    + t475 * t917
+                    - ((t564 * t4682 - t2834 + t563 * t4675 - t475 * t917))));
+        let t5065 = t459 * t925;
+        let t5066 = t459 * t927;
+        let t5067 = t458 * t920;
+        let t5068 = t33.0 * t441 * t920;
+        let t5069 = t5003;
+        let t5070 = t4993;
+        let t5071 = t4920 - t4828 - t4835 - t4921 + t4926 - t4927 - t5065 + t5067
+            - t5069;
+        let t5072 = t4926 - t4828 - t4835 - t4927 + t5067
+            - ((t4920 - t4921 - t5065 - t5069));
+        let t5073 = t4837 - t4829 + t4922 - t4923 - t4928 - t4929 + t4994 + t4995 - t5001
+            - t5066 + t5068;
+        let t5074 = t4837 - t4829 - t4928 - t4929 + t5068
+            - ((t4922 - t4923 + t4994 + t4995 - t5001 - t5066));
+        let t5075 = t4924 - t4930 - t4932 - t5070;
+        let t5076 = t4930 + t4932 + (t4924 - t5070);
+        let t5077 = t1546 - t1545 + t1547 - t4824 + t4925 - t4931 + t4996 + t4997;
+        let t5078 = t1546 - t1545 + t1547 - t4824 - t4931 - ((t4925 + t4996 + t4997));
+        let t5079 = t140 * t20.1 * t5071 - t549 * t20.0 * t5073;
+        let t5080 = t140 * t20.1 * t5075 - t549 * t20.0 * t5077;
+        let t5081 = t140 * t20.0 * t5075 + t140 * t20.1 * t5077;
+        let t5082 = t549 * t4833 + t19 * t5081;
+        let t5083 = t140 * t20.0 * t5071 - t553 * t4933 + t140 * t20.1 * t5073;
+        let t5084 = t140 * t20.0 * t5072;
+        let t5085 = t140 * t20.1 * t5074;
+        let t5086 = t140 * t20.1 * t5072 - t549 * t20.0 * t5074;
+        let t5087 = t140 * t20.1 * t5076 + t549 * t20.0 * t5078;
+        let t5088 = t140 * t20.1 * t5078 - t140 * t20.0 * t5076;
+        let t5089 = t549
+            * (t33.0 * t441 * t927 + t4818 - t4827 + t4831 - t4832 + t567 * t4670
+                + t569 * t4668 + t458 * t925
+                + (t3385 + t569 * t4668 + t567 * t4670 + t458 * t925)) + t19 * t5088;
+        let t5090 = t140 * t15.0 * t4933 + t15.1 * t5080;
+        let t5091 = t15.0 * t5080 - t549 * t15.1 * t4933;
+        let t5092 = t12.0 * (t15.1 * t5079 + t15.0 * t5082 - t13 * t5091)
+            - t12.1 * t5083;
+        let t5093 = t12.1 * t5090 + t12.0 * t5081;
+        let t5094 = t12.0 * t5088 - t12.1 * t15.1 * t5087;
+        let t5095 = (t12.0 * (t15.1 * t5086 + t15.0 * t5089 + t13 * t15.0 * t5087)
+            - t12.1 * (t5084 + t5085));
+        let t5096 = t33.0 * t441 * t931;
+        let t5097 = t33.1 * t441 * t929;
+        let t5098 = t175 * t929;
+        let t5099 = t987 - t988 - t4802 + t4803 + t4804 + t4805 - t4806 - t4934 + t4935
+            - t4940 + t4941 + t4971 + t4972 + t4982 + t5096 - t5097;
+        let t5100 = t4803 - t4802 + t4804 + t4805 - t4806 - t4940 + t4941 - t5097
+            - ((t987 - t988 - t4934 + t4935 + t4971 + t4972 + t4982 + t5096));
+        let t5101 = t4936 - t3962 - t4816 - t4937 + t4942 - t4943 + t4987 + t4988
+            + t5098;
+        let t5102 = t4942 - t4816 - t4943 + t5098
+            - ((t4936 - t3962 - t4937 + t4987 + t4988));
+        let t5103 = t646 - t643 + t989 - t992 - t4938 - t4944 + t4977 - t4978;
+        let t5104 = t646 - t643 - t4944 - ((t989 - t992 - t4938 + t4977 - t4978));
+        let t5105 = t4939 - t4809 - t4810 + t4945 + t4989 - t4990;
+        let t5106 = t4945 - t4809 - t4810 - ((t4939 + t4989 - t4990));
+        let t5107 = t140 * t26.1 * t5103 - t549 * t26.0 * t5105;
+        let t5108 = t140 * t26.0 * t5103 + t140 * t26.1 * t5105;
+        let t5109 = t140 * t26.1 * t5099 - t549 * t26.0 * t5101 - t234 * t5108;
+        let t5110 = t140 * t4814 - t19 * t5108;
+        let t5111 = t553 * t4946 + (t140 * t26.0 * t5099 + t140 * t26.1 * t5101)
+            + t234 * t5107;
+        let t5112 = t140 * t26.1 * t5104 - t549 * t26.0 * t5106;
+        let t5113 = t140 * t26.0 * t5104 + t140 * t26.1 * t5106;
+        let t5114 = (t140 * t26.0 * t5100 + t140 * t26.1 * t5102);
+        let t5115 = t18 * t5113;
+        let t5116 = t234 * t5112;
+        let t5117 = t140 * t26.1 * t5100 - t549 * t26.0 * t5102 - t234 * t5113;
+        let t5118 = t140
+            * (t4796 - t4813 - t571 * t4650 + t572 * t4653 + t33.1 * t441 * t931
+                + t175 * t932
+                - ((t571 * t4650 - t3971 - t572 * t4653 - t33.1 * t441 * t931)))
+            - t19 * t5113;
+        let t5119 = t20.1 * t5109 - t20.0 * t5110;
+        let t5120 = t20.1 * t5107 - t549 * t20.0 * t4946;
+        let t5121 = t140 * t20.1 * t4946 + t20.0 * t5107;
+        let t5122 = t5111 - t19 * t5121;
+        let t5123 = t18 * t5108 + t20.0 * t5109 + t20.1 * t5110;
+        let t5124 = t20.0 * t5117;
+        let t5125 = t20.1 * t5118;
+        let t5126 = t20.1 * t5117 - t20.0 * t5118;
+        let t5127 = (t5114 + t5116) - t19 * t20.0 * t5112;
+        let t5128 = t15.1 * t5120 - t15.0 * t5108;
+        let t5129 = t15.0 * t5120 + t15.1 * t5108;
+        let t5130 = t15.1 * t20.1 * t5112 - t15.0 * t5113;
+        let t5131 = t15.0 * t20.1 * t5112 + t15.1 * t5113;
+        let t5132 = t12.0 * (t15.1 * t5119 - t15.0 * t5122 - t13 * t5129)
+            - t12.1 * t5123;
+        let t5133 = t12.1 * t5128 + t12.0 * t5121;
+        let t5134 = t12.1 * t5130 + t12.0 * t20.0 * t5112;
+        let t5135 = (t12.0 * (t15.1 * t5126 - t15.0 * t5127 - t13 * t5131)
+            - t12.1 * (t5115 + t5124 + t5125));
+        let t5136 = t175 * t934;
+        let t5137 = t175 * t936;
+        let t5138 = t441 * t932;
+        let t5139 = t4984;
+        let t5140 = t4788 - t1544 - t4787 - t4793 + t4947 + t4948 + t4953 + t4954 + t5136
+            - t5138 + t5139;
+        let t5141 = t4788 - t1544 - t4787 - t4793 + t4953 + t4954 - t5138
+            - ((t4947 + t4948 + t5136 + t5139));
+        let t5142 = t4955 - t1496 - t4949 - t4950 - t4956 - t4969 + t4970 - t4973 - t4974
+            + t5137;
+        let t5143 = t4955 - t1496 - t4956
+            - ((t4970 - t4949 - t4950 - t4969 - t4973 - t4974 + t5137));
+        let t5144 = t441 * t934 - t4790 - t4791 - t168 * t574 - t575 * t4641
+            - ((t575 * t4641 + t168 * t574 - t441 * t934));
+        let t5145 = t4782 + t4951 + t4957;
+        let t5146 = (t4782 + t4951) - t4957;
+        let t5147 = t4976 - t1541 - t1542 - t4952 - t4975 - t4979 + t4980;
+        let t5148 = t1541 + t1542 + (t4976 - t4952 - t4975 - t4979 + t4980);
+        let t5149 = t140 * t33.0 * t5140;
+        let t5150 = t140 * t33.1 * t5142;
+        let t5151 = t140 * t33.1 * t5140 - t549 * t33.0 * t5142;
+        (
+            t5060,
+            t5061,
+            t5062,
+            t5063,
+            t5064,
+            t5065,
+            t5066,
+            t5067,
+            t5068,
+            t5069,
+            t5070,
+            t5071,
+            t5072,
+            t5073,
+            t5074,
+            t5075,
+            t5076,
+            t5077,
+            t5078,
+            t5079,
+            t5080,
+            t5081,
+            t5082,
+            t5083,
+            t5084,
+            t5085,
+            t5086,
+            t5087,
+            t5088,
+            t5089,
+            t5090,
+            t5091,
+            t5092,
+            t5093,
+            t5094,
+            t5095,
+            t5096,
+            t5097,
+            t5098,
+            t5099,
+            t5100,
+            t5101,
+            t5102,
+            t5103,
+            t5104,
+            t5105,
+            t5106,
+            t5107,
+            t5108,
+            t5109,
+            t5110,
+            t5111,
+            t5112,
+            t5113,
+            t5114,
+            t5115,
+            t5116,
+            t5117,
+            t5118,
+            t5119,
+            t5120,
+            t5121,
+            t5122,
+            t5123,
+            t5124,
+            t5125,
+            t5126,
+            t5127,
+            t5128,
+            t5129,
+            t5130,
+            t5131,
+            t5132,
+            t5133,
+            t5134,
+            t5135,
+            t5136,
+            t5137,
+            t5138,
+            t5139,
+            t5140,
+            t5141,
+            t5142,
+            t5143,
+            t5144,
+            t5145,
+            t5146,
+            t5147,
+            t5148,
+            t5149,
+            t5150,
+            t5151,
+        )
+    };
+    let (
+        t5152,
+        t5153,
+        t5154,
+        t5155,
+        t5156,
+        t5157,
+        t5158,
+        t5159,
+        t5160,
+        t5161,
+        t5162,
+        t5163,
+        t5164,
+        t5165,
+        t5166,
+        t5167,
+        t5168,
+        t5169,
+        t5170,
+        t5171,
+        t5172,
+        t5173,
+        t5174,
+        t5175,
+        t5176,
+        t5177,
+        t5178,
+        t5179,
+        t5180,
+        t5181,
+        t5182,
+        t5183,
+        t5184,
+        t5185,
+        t5186,
+        t5187,
+        t5188,
+        t5189,
+        t5190,
+        t5191,
+        t5192,
+        t5193,
+        t5194,
+        t5195,
+        t5196,
+        t5197,
+        t5198,
+        t5199,
+        t5200,
+        t5201,
+        t5202,
+        t5203,
+        t5204,
+        t5205,
+        t5206,
+        t5207,
+        t5208,
+        t5209,
+        t5210,
+        t5211,
+        t5212,
+        t5213,
+        t5214,
+        t5215,
+        t5216,
+        t5217,
+        t5218,
+        t5219,
+        t5220,
+        t5221,
+        t5222,
+        t5223,
+        t5224,
+        t5225,
+        t5226,
+        t5227,
+        t5228,
+        t5229,
+        t5230,
+        t5231,
+        t5232,
+        t5233,
+        t5234,
+        t5235,
+        t5236,
+        t5237,
+        t5238,
+        t5239,
+        t5240,
+        t5241,
+        t5242,
+        t5243,
+    ) = {
+        let t5152 = t140 * t33.1 * t5145 + t549 * t33.0 * t5147;
+        let t5153 = t140 * t33.1 * t5147 - t140 * t33.0 * t5145;
+        let t5154 = t140 * t33.0 * t5141;
+        let t5155 = t140 * t33.1 * t5143;
+        let t5156 = t140 * t33.1 * t5141 - t549 * t33.0 * t5143;
+        let t5157 = t140 * t33.1 * t5146 + t549 * t33.0 * t5148;
+        let t5158 = t140 * t33.0 * t5146 - t140 * t33.1 * t5148;
+        let t5159 = t26.0 * t441 * t574 - t26.1 * t5152;
+        let t5160 = t26.1 * t441 * t574 + t26.0 * t5152;
+        let t5161 = t26.1 * t5151 - t140 * t26.0 * t4792 + t234 * t5160;
+        let t5162 = t5149 + t5150 + t19 * t5160;
+        let t5163 = (t549 * t26.1 * t4792 + t26.0 * t5151) + t19 * t5153 + t234 * t5159;
+        let t5164 = (t26.0 * t5156 - t549 * t26.1 * t5144);
+        let t5165 = t18 * t26.0 * t5157;
+        let t5166 = t19 * t5158;
+        let t5167 = t234 * t26.1 * t5157;
+        let t5168 = t26.1 * t5156 + t140 * t26.0 * t5144 - t234 * t26.0 * t5157;
+        let t5169 = t5154 + t5155 - t19 * t26.0 * t5157;
+        let t5170 = t20.1 * t5161 - t20.0 * t5162;
+        let t5171 = t20.1 * t5159 - t20.0 * t5153;
+        let t5172 = t20.0 * t5159 + t20.1 * t5153;
+        let t5173 = t5163 - t19 * t5172;
+        let t5174 = t20.0 * t5161 - t18 * t5160 + t20.1 * t5162;
+        let t5175 = t20.0 * t5168;
+        let t5176 = t20.1 * t5169;
+        let t5177 = t20.1 * t5168 - t20.0 * t5169;
+        let t5178 = t20.1 * t26.1 * t5157 - t20.0 * t5158;
+        let t5179 = t20.0 * t26.1 * t5157 + t20.1 * t5158;
+        let t5180 = (t5164 + t5166 + t5167) - t19 * t5179;
+        let t5181 = t15.1 * t5171 + t15.0 * t5160;
+        let t5182 = t15.0 * t5171 - t15.1 * t5160;
+        let t5183 = t15.1 * t5178 - t15.0 * t26.0 * t5157;
+        let t5184 = t15.0 * t5178 + t15.1 * t26.0 * t5157;
+        let t5185 = t12.0 * (t15.1 * t5170 - t15.0 * t5173 - t13 * t5182)
+            - t12.1 * t5174;
+        let t5186 = t12.1 * t5181 + t12.0 * t5172;
+        let t5187 = t12.1 * t5183 + t12.0 * t5179;
+        let t5188 = (t12.0 * (t15.1 * t5177 - t15.0 * t5180 - t13 * t5184)
+            - t12.1 * (t5165 + t5175 + t5176));
+        let t5189 = t4965;
+        let t5190 = t4958 - t870 * t4780 + t4963 - t5189;
+        let t5191 = t129 * t4780 + (t4958 - t127 * t4780 + t4963 - t5189);
+        let t5192 = t442 * t578 + (t156 * t578 + t4959);
+        let t5193 = t4968 - t612 - t4967;
+        let t5194 = t549 * t42.1 * t874 - t549 * t42.0 * t4960 - t549 * t42.0 * t1364
+            + t140 * t42.1 * t5190;
+        let t5195 = t140 * t42.1 * t5193 - t549 * t42.1 * t875 - t549 * t42.0 * t1367;
+        let t5196 = t1372 - t880 + t140 * t42.0 * t5193;
+        let t5197 = t879 + t1369 + t140 * t42.1 * t4960 - t557 * t4961
+            + t140 * t42.0 * t5190;
+        let t5198 = t140 * t42.0 * t5191;
+        let t5199 = t140 * t42.1 * t5192;
+        let t5200 = t549 * t42.1 * t1366 - t549 * t42.0 * t1365 - t140 * t42.1 * t5191
+            + t549 * t42.0 * t5192;
+        let t5201 = t1376 + t1379 - t5198 - t5199;
+        let t5202 = t549 * t42.0 * t1368 - t549 * t42.1 * t876 - t549 * t42.1 * t5193;
+        let t5203 = t882 + t1382 + t549 * t42.0 * t5193;
+        let t5204 = t57 * t5203
+            - t549
+                * (t966 - t611 - t547 * t4780 + t125 * t4962
+                    - ((t131 * t4780 + t166 * t578 - t438 * t940 - t173 * t4962)));
+        let t5205 = t33.0 * t5194;
+        let t5206 = t57 * t33.1 * t5196;
+        let t5207 = t33.1 * t5194 + t10 * t33.0 * t5196;
+        let t5208 = t140 * t33.0 * t4961 + t33.1 * t5195;
+        let t5209 = t33.0 * t5195 - t549 * t33.1 * t4961;
+        let t5210 = t33.0 * t5200;
+        let t5211 = t33.1 * t5204;
+        let t5212 = t33.1 * t5200 - t33.0 * t5204;
+        let t5213 = t26.1 * t5208 + t26.0 * t5196;
+        let t5214 = t26.0 * t5208 - t26.1 * t5196;
+        let t5215 = t26.1 * t5207 + t26.0 * t5197 - t234 * t5214;
+        let t5216 = t5205 - t5206 - t19 * t5214;
+        let t5217 = (t26.0 * t5207 - t26.1 * t5197) + t19 * t5209 + t234 * t5213;
+        let t5218 = t26.1 * t33.1 * t5202 - t26.0 * t5203;
+        let t5219 = t26.0 * t33.1 * t5202 + t26.1 * t5203;
+        let t5220 = (t26.0 * t5212 - t26.1 * t5201);
+        let t5221 = t18 * t5219;
+        let t5222 = t19 * t33.0 * t5202;
+        let t5223 = t234 * t5218;
+        let t5224 = t26.1 * t5212 + t26.0 * t5201 - t234 * t5219;
+        let t5225 = t5210 + t5211 - t19 * t5219;
+        let t5226 = t20.1 * t5215 - t20.0 * t5216;
+        let t5227 = t20.1 * t5213 - t20.0 * t5209;
+        let t5228 = t20.0 * t5213 + t20.1 * t5209;
+        let t5229 = t5217 - t19 * t5228;
+        let t5230 = t18 * t5214 + t20.0 * t5215 + t20.1 * t5216;
+        let t5231 = t20.0 * t5224;
+        let t5232 = t20.1 * t5225;
+        let t5233 = t20.1 * t5224 - t20.0 * t5225;
+        let t5234 = t20.1 * t5218 - t20.0 * t33.0 * t5202;
+        let t5235 = t20.0 * t5218 + t20.1 * t33.0 * t5202;
+        let t5236 = (t5220 + t5222 + t5223) - t19 * t5235;
+        let t5237 = t15.1 * t5227 - t15.0 * t5214;
+        let t5238 = t15.0 * t5227 + t15.1 * t5214;
+        let t5239 = t15.1 * t5234 - t15.0 * t5219;
+        let t5240 = t15.0 * t5234 + t15.1 * t5219;
+        let t5241 = t12.0 * (t15.1 * t5226 - t15.0 * t5229 - t13 * t5238)
+            - t12.1 * t5230;
+        let t5242 = t12.1 * t5237 + t12.0 * t5228;
+        let t5243 = t12.1 * t5239 + t12.0 * t5235;
+        (
+            t5152,
+            t5153,
+            t5154,
+            t5155,
+            t5156,
+            t5157,
+            t5158,
+            t5159,
+            t5160,
+            t5161,
+            t5162,
+            t5163,
+            t5164,
+            t5165,
+            t5166,
+            t5167,
+            t5168,
+            t5169,
+            t5170,
+            t5171,
+            t5172,
+            t5173,
+            t5174,
+            t5175,
+            t5176,
+            t5177,
+            t5178,
+            t5179,
+            t5180,
+            t5181,
+            t5182,
+            t5183,
+            t5184,
+            t5185,
+            t5186,
+            t5187,
+            t5188,
+            t5189,
+            t5190,
+            t5191,
+            t5192,
+            t5193,
+            t5194,
+            t5195,
+            t5196,
+            t5197,
+            t5198,
+            t5199,
+            t5200,
+            t5201,
+            t5202,
+            t5203,
+            t5204,
+            t5205,
+            t5206,
+            t5207,
+            t5208,
+            t5209,
+            t5210,
+            t5211,
+            t5212,
+            t5213,
+            t5214,
+            t5215,
+            t5216,
+            t5217,
+            t5218,
+            t5219,
+            t5220,
+            t5221,
+            t5222,
+            t5223,
+            t5224,
+            t5225,
+            t5226,
+            t5227,
+            t5228,
+            t5229,
+            t5230,
+            t5231,
+            t5232,
+            t5233,
+            t5234,
+            t5235,
+            t5236,
+            t5237,
+            t5238,
+            t5239,
+            t5240,
+            t5241,
+            t5242,
+            t5243,
+        )
+    };
+    let (
+        t5244,
+        t5245,
+        t5246,
+        t5247,
+        t5248,
+        t5249,
+        t5250,
+        t5251,
+        t5252,
+        t5253,
+        t5254,
+        t5255,
+        t5256,
+        t5257,
+        t5258,
+        t5259,
+        t5260,
+        t5261,
+        t5262,
+        t5263,
+        t5264,
+        t5265,
+        t5266,
+        t5267,
+        t5268,
+        t5269,
+        t5270,
+        t5271,
+        t5272,
+        t5273,
+        t5274,
+        t5275,
+        t5276,
+        t5277,
+        t5278,
+        t5279,
+        t5280,
+        t5281,
+        t5282,
+        t5283,
+        t5284,
+        t5285,
+        t5286,
+        t5287,
+        t5288,
+        t5289,
+        t5290,
+        t5291,
+        t5292,
+        t5293,
+        t5294,
+        t5295,
+        t5296,
+        t5297,
+        t5298,
+        t5299,
+        t5300,
+        t5301,
+        t5302,
+        t5303,
+        t5304,
+        t5305,
+        t5306,
+        t5307,
+        t5308,
+        t5309,
+        t5310,
+        t5311,
+        t5312,
+        t5313,
+        t5314,
+        t5315,
+        t5316,
+        t5317,
+        t5318,
+        t5319,
+        t5320,
+        t5321,
+        t5322,
+        t5323,
+        t5324,
+        t5325,
+        t5326,
+        t5327,
+        t5328,
+        t5329,
+        t5330,
+        t5331,
+        t5332,
+        t5333,
+        t5334,
+        t5335,
+    ) = {
+        let t5244 = (t12.0 * (t15.1 * t5233 - t15.0 * t5236 - t13 * t5240)
+            - t12.1 * (t5221 + t5231 + t5232));
+        let t5245 = t136 * t54.0 - t54.1 * t149;
+        let t5246 = t53 * t54.1 * t507;
+        let t5247 = nu[1] * t503;
+        let t5248 = nu[1] * t503;
+        let t5249 = t634;
+        let t5250 = t58 * nu[1] * t54.0 - nu[0] * t54.1;
+        let t5251 = t136 * t56.1 * t943;
+        let t5252 = t504 * t5250;
+        let t5253 = t9 * t78 * t943;
+        let t5254 = t9 * t79 * t943;
+        let t5255 = t54.0 * (t973 + t5253 + t5254);
+        let t5256 = t148 * t54.1 * t5250;
+        let t5257 = t558 * t943 - t5253 - t5254;
+        let t5258 = (t5251 + t5252);
+        let t5259 = t5258 - t5251 - t5252;
+        let t5260 = (t146 * t56.1 * t5250 - t140 * t56.0 * (t5252 + (t5258 - t5251)));
+        let t5261 = nu[0] * t54.1 * t507;
+        let t5262 = nu[1] * t54.1 * t507;
+        let t5263 = t54.0 * t507 * a[0];
+        let t5264 = (t542 * t56.1 * t56.0 + t142 * t79 - t143 * t78);
+        let t5265 = t147 * t507;
+        let t5266 = t135 * t56.0 + t504 * t56.1;
+        let t5267 = t5265 - t5246 - t5264;
+        let t5268 = t53 * t54.0 * t5266 - t145;
+        let t5269 = t5265 - t5264;
+        let t5270 = t5265 - t5264 - t1560 * t54.1 * t507;
+        let t5271 = nu[1] * t54.1 * t507;
+        let t5272 = (t542 * nu[11] * t78
+            - nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11] * t79
+            + nalgebra::convert::<f64, T>(0.009160012000000002_f64) * nu[11] * t56.1
+                * t56.0);
+        let t5273 = t147 * t1558;
+        let t5274 = t5272 + t5273;
+        let t5275 = (nu[10] * t54.1 * t507 - t54.0 * t1558);
+        let t5276 = t507 * t581;
+        let t5277 = t138 * t56.1 * t581;
+        let t5278 = t142 * t56.0 * t581;
+        let t5279 = t619 + t620 + (t134 * t56.1 * t581 + t146 * t56.0 * t581);
+        let t5280 = t8 * t5279;
+        let t5281 = t136 * t946;
+        let t5282 = t9 * (nu[2] * t56.0 - t56.1 * t941);
+        let t5283 = t617 + t5282;
+        let t5284 = t56.0 * t976;
+        let t5285 = t56.1 * (t888 - t977);
+        let t5286 = t56.1 * t978;
+        let t5287 = t56.0 * t5283;
+        let t5288 = t5285 - t5284 - t5286 - t5287;
+        let t5289 = t54.0 * t5288;
+        let t5290 = t54.1 * t891;
+        let t5291 = t889 - t890 - t5276;
+        let t5292 = t892 + t5276;
+        let t5293 = t5285 - t1556 - t1557 - t5284 - t5286 - t5287;
+        let t5294 = t1556 + t1557 + t5288;
+        let t5295 = (nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t56.0 * t581
+            - t540 * t56.1 * t581 - t5281);
+        let t5296 = t617 + t5282 - t5283;
+        let t5297 = t140 * t56.1 * t5296 - t549 * t56.1 * t900 - t549 * t56.0 * t1487;
+        let t5298 = (t140 * t56.1 * (t5278 + t898 * t56.1 * t581) - t549 * t56.0 * t899
+            + t140 * t56.1 * t1484
+            + t140 * t56.0
+                * (t5277
+                    + nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t56.0
+                        * t581 - t5281 - t5295));
+        let t5299 = t549 * t56.0 * t1488 - t549 * t56.1 * t901 - t549 * t56.1 * t5296;
+        let t5300 = (t140 * t56.1 * t1485
+            + t140 * t56.0
+                * (t894
+                    - ((nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t56.0
+                        * t581 + t5277 - t5281 - t5295))) - t549 * t56.0 * t1486
+            + t140 * t56.1 * (t137 * t56.1 * t581 - ((t543 * t56.1 * t581 + t5278))));
+        let t5301 = t522 * t11.0;
+        let t5302 = t83 * t11.1 * t12.0;
+        let t5303 = t89 * t11.1 * t12.0;
+        let t5304 = t524 * t17;
+        let t5305 = t527 * t17;
+        let t5306 = t528 * t22;
+        let t5307 = t107 * t22;
+        let t5308 = t531 * t28;
+        let t5309 = t534 * t28;
+        let t5310 = t535 * t35;
+        let t5311 = t126 * t43;
+        let t5312 = t124 * t35;
+        let t5313 = t173 * t35 - t179 * t44;
+        let t5314 = t5311 + t5312;
+        let t5315 = t136 * t54.1 * t56.1;
+        let t5316 = t134 * t54.0;
+        let t5317 = t9 * t54.1 * t78;
+        let t5318 = t9 * t54.1 * t79;
+        let t5319 = t42.1 * t5313;
+        let t5320 = t42.0 * t5314;
+        let t5321 = t6 * t42.1 * t43;
+        let t5322 = t6 * t42.0 * t43;
+        let t5323 = t6 * t42.1 * t44;
+        let t5324 = t538 * t42.0 * t44;
+        let t5325 = t5310 - t5309 + t5319 - t5320;
+        let t5326 = t117 * t34 + t115 * t28 + (t124 * t44 + t173 * t43)
+            + t57 * (t5322 + t5323);
+        let t5327 = t5 * t34 + t5321 - t5324;
+        let t5328 = t33.1 * t5325;
+        let t5329 = t33.0 * t5326;
+        let t5330 = t33.1 * t5327;
+        let t5331 = t33.0 * t5327;
+        let t5332 = t184 * t33.1 * t35;
+        let t5333 = t555 * t33.0 * t35;
+        let t5334 = t5307 - t5308 + t5328 + t5329;
+        let t5335 = t532 * t22 - t108 * t27
+            - ((t534 * t34 + t42.0 * t5313 + t42.1 * t5314 + t1615 * t35));
+        (
+            t5244,
+            t5245,
+            t5246,
+            t5247,
+            t5248,
+            t5249,
+            t5250,
+            t5251,
+            t5252,
+            t5253,
+            t5254,
+            t5255,
+            t5256,
+            t5257,
+            t5258,
+            t5259,
+            t5260,
+            t5261,
+            t5262,
+            t5263,
+            t5264,
+            t5265,
+            t5266,
+            t5267,
+            t5268,
+            t5269,
+            t5270,
+            t5271,
+            t5272,
+            t5273,
+            t5274,
+            t5275,
+            t5276,
+            t5277,
+            t5278,
+            t5279,
+            t5280,
+            t5281,
+            t5282,
+            t5283,
+            t5284,
+            t5285,
+            t5286,
+            t5287,
+            t5288,
+            t5289,
+            t5290,
+            t5291,
+            t5292,
+            t5293,
+            t5294,
+            t5295,
+            t5296,
+            t5297,
+            t5298,
+            t5299,
+            t5300,
+            t5301,
+            t5302,
+            t5303,
+            t5304,
+            t5305,
+            t5306,
+            t5307,
+            t5308,
+            t5309,
+            t5310,
+            t5311,
+            t5312,
+            t5313,
+            t5314,
+            t5315,
+            t5316,
+            t5317,
+            t5318,
+            t5319,
+            t5320,
+            t5321,
+            t5322,
+            t5323,
+            t5324,
+            t5325,
+            t5326,
+            t5327,
+            t5328,
+            t5329,
+            t5330,
+            t5331,
+            t5332,
+            t5333,
+            t5334,
+            t5335,
+        )
+    };
+    let (
+        t5336,
+        t5337,
+        t5338,
+        t5339,
+        t5340,
+        t5341,
+        t5342,
+        t5343,
+        t5344,
+        t5345,
+        t5346,
+        t5347,
+        t5348,
+        t5349,
+        t5350,
+        t5351,
+        t5352,
+        t5353,
+        t5354,
+        t5355,
+        t5356,
+        t5357,
+        t5358,
+        t5359,
+        t5360,
+        t5361,
+        t5362,
+        t5363,
+        t5364,
+        t5365,
+        t5366,
+        t5367,
+        t5368,
+        t5369,
+        t5370,
+        t5371,
+        t5372,
+        t5373,
+        t5374,
+        t5375,
+        t5376,
+        t5377,
+        t5378,
+        t5379,
+        t5380,
+        t5381,
+        t5382,
+        t5383,
+        t5384,
+        t5385,
+        t5386,
+        t5387,
+        t5388,
+        t5389,
+        t5390,
+        t5391,
+        t5392,
+        t5393,
+        t5394,
+        t5395,
+        t5396,
+        t5397,
+        t5398,
+        t5399,
+        t5400,
+        t5401,
+        t5402,
+        t5403,
+        t5404,
+        t5405,
+        t5406,
+        t5407,
+        t5408,
+        t5409,
+        t5410,
+        t5411,
+        t5412,
+        t5413,
+        t5414,
+        t5415,
+        t5416,
+        t5417,
+        t5418,
+        t5419,
+        t5420,
+        t5421,
+        t5422,
+        t5423,
+        t5424,
+        t5425,
+        t5426,
+        t5427,
+    ) = {
+        let t5336 = t4 * t27 + t5330 - t5333;
+        let t5337 = t4 * t28 + (t537 * t28 + t5322 + t5323);
+        let t5338 = t26.1 * t5334;
+        let t5339 = t26.0 * t5335;
+        let t5340 = t26.1 * t5336;
+        let t5341 = t26.0 * t5337;
+        let t5342 = t26.0 * t5336 - t26.1 * t5337;
+        let t5343 = t234 * t5342;
+        let t5344 = t5305 - t5306 + t5338 - t5339 - t5343;
+        let t5345 = t99 * t21 + t97 * t17 + t106 * t28 - t533 * t27 + t33.0 * t5325
+            - t33.1 * t5326 - t19 * t5342;
+        let t5346 = t3 * t21 + t5340 + t5341;
+        let t5347 = t5331 + t5332 + t1636 * t22;
+        let t5348 = t530 * t17 - t5342;
+        let t5349 = t20.1 * t5344;
+        let t5350 = t20.0 * t5345;
+        let t5351 = t20.1 * t5346;
+        let t5352 = t20.0 * t5346;
+        let t5353 = t20.1 * t5347;
+        let t5354 = t20.0 * t5347;
+        let t5355 = (t97 * t22 + t527 * t21 + (t26.0 * t5334 + t26.1 * t5335)
+            + t19 * (t4 * t22 + t5331 + t5332) + t234 * (t5340 + t5341)) - t90 * t16
+            - t525 * t11.1 * t12.0 - t19 * (t5352 + t5353);
+        let t5356 = t2 * t16 + t5351 - t5354;
+        let t5357 = t2 * t17 + t5348;
+        let t5358 = t15.1 * (t5303 - t5304 + t5349 - t5350);
+        let t5359 = t15.0 * t5355;
+        let t5360 = t15.1 * t5356;
+        let t5361 = t15.0 * t5356;
+        let t5362 = t15.1 * t5357;
+        let t5363 = t15.0 * t5357;
+        let t5364 = t13 * (t5361 - t5362);
+        let t5365 = t1594 * t11.1 * t12.0 + (t2 * t11.1 * t12.0 + t5352 + t5353);
+        let t5366 = t12.1 * (t1 * t11.1 * t12.1 + t5360 + t5363);
+        let t5367 = t12.0 * t5365;
+        let t5368 = t5361 - t5362 - nalgebra::convert::<f64, T>(5.616_f64) * t11.0;
+        let t5369 = t54.0 * (t7 * t54.1 + t5317 + t5318)
+            - nalgebra::convert::<f64, T>(1.670001_f64) * t54.1 * t54.0
+            + t11.0 * (t0 * t11.1 + t5366 + t5367) + t11.1 * t5368;
+        let t5370 = nalgebra::convert::<f64, T>(16.787002_f64) * t11.0 + t5368;
+        let t5371 = t5366 + t5367 - t784 * t11.1;
+        let t5372 = t311;
+        let t5373 = t11.1 * t12.1 * t297;
+        let t5374 = t11.1 * t12.0 * t297;
+        let t5375 = t11.0 * t295;
+        let t5376 = t11.0 * t296;
+        let t5377 = (t83 * t11.1 * t12.1 - t81 * t11.0
+            - ((t20.0 * t5344 - t88 * t17 - t523 * t16 + t20.1 * t5345 - t19 * t5348)));
+        let t5378 = t5365 - t550 * t11.1 * t12.0;
+        let t5379 = t5360 + t5363 - t551 * t11.1 * t12.1;
+        let t5380 = t140 * t12.0 * (t5373 + t5375 - t5377)
+            + t140 * t12.1 * (t5301 + t5302 + t5358 - t5359 - t5364 - t5374 - t5376);
+        let t5381 = t140 * t12.1 * t5378 - t549 * t12.0 * t5379;
+        let t5382 = t140 * t12.0 * t5379 - t549 * t12.1 * t5378;
+        let t5383 = (t140 * t12.0 * (t5375 - ((t5373 - t5377)))
+            - t140 * t12.1 * (t5376 + (t5301 + t5302 + t5358 - t5359 - t5364 - t5374)));
+        let t5384 = t16 * t268;
+        let t5385 = t17 * t268;
+        let t5386 = t11.1 * t12.0 * t266;
+        let t5387 = t11.1 * t12.0 * t267;
+        let t5388 = t5355;
+        let t5389 = t5384 - t5386 - t5388;
+        let t5390 = t5386 + (t5384 - t5388);
+        let t5391 = t5303 - t5304 + t5349 - t5350 - t5385 - t5387;
+        let t5392 = t5387 + (t5303 - t5304 + t5349 - t5350 - t5385);
+        let t5393 = t5357 - t265 * t17;
+        let t5394 = t5351 - t5354 - t552 * t16;
+        let t5395 = t140 * t15.1 * t5393 - t549 * t15.0 * t5394;
+        let t5396 = t140 * t15.0 * t5393 + t140 * t15.1 * t5394;
+        let t5397 = t140 * t15.1 * t5389 - t549 * t15.0 * t5391 - t13 * t5396;
+        let t5398 = t140 * t15.0 * t5394 - t549 * t15.1 * t5393;
+        let t5399 = t549 * t15.0 * t5393 + t549 * t15.1 * t5394;
+        let t5400 = (t12.0 * (t549 * t15.0 * t5392 - t140 * t15.1 * t5390 + t13 * t5399)
+            - t549 * t12.1 * (t16 * t266 - t17 * t267 - ((t17 * t267 - t16 * t266))));
+        let t5401 = t335;
+        let t5402 = t21 * t240;
+        let t5403 = t22 * t240;
+        let t5404 = t17 * t238;
+        let t5405 = t17 * t239;
+        let t5406 = t5345;
+        let t5407 = t5402 - t5404 - t5406;
+        let t5408 = t5404 + (t5402 - t5406);
+        let t5409 = t5305 - t5306 + t5338 - t5339 - t5343 + t5403 - t5405;
+        let t5410 = t5405 + (t5305 - t5306 + t5338 - t5339 - t5343 + t5403);
+        let t5411 = t237 * t22 - t5347;
+        let t5412 = t5340 + t5341 - t554 * t21;
+        let t5413 = t140 * t20.1 * t5407 - t549 * t20.0 * t5409;
+        let t5414 = t140 * t20.1 * t5411 - t549 * t20.0 * t5412;
+        let t5415 = t140 * t20.0 * t5411 + t140 * t20.1 * t5412;
+        let t5416 = t140 * t20.0 * t5407 + t140 * t20.1 * t5409;
+        let t5417 = t140 * t20.0 * t5408;
+        let t5418 = t140 * t20.1 * t5410;
+        let t5419 = t549 * t20.0 * t5410 - t140 * t20.1 * t5408;
+        let t5420 = t140 * t20.0 * t5412 - t549 * t20.1 * t5411;
+        let t5421 = t549 * t20.0 * t5411 + t549 * t20.1 * t5412;
+        let t5422 = t19 * t5421
+            - t549 * (t21 * t238 + t22 * t239 + (t21 * t238 + t22 * t239));
+        let t5423 = t12.0 * (t15.1 * t5413 + t18 * t15.0 * t5415 - t13 * t15.0 * t5414)
+            - t12.1 * t5416;
+        let t5424 = t12.1 * t15.1 * t5414 + t12.0 * t5415;
+        let t5425 = t12.1 * t15.1 * t5420 - t12.0 * t5421;
+        let t5426 = (t12.0 * (t15.1 * t5419 - t15.0 * t5422 - t13 * t15.0 * t5420)
+            + t12.1 * (t5417 + t5418));
+        let t5427 = t359;
+        (
+            t5336,
+            t5337,
+            t5338,
+            t5339,
+            t5340,
+            t5341,
+            t5342,
+            t5343,
+            t5344,
+            t5345,
+            t5346,
+            t5347,
+            t5348,
+            t5349,
+            t5350,
+            t5351,
+            t5352,
+            t5353,
+            t5354,
+            t5355,
+            t5356,
+            t5357,
+            t5358,
+            t5359,
+            t5360,
+            t5361,
+            t5362,
+            t5363,
+            t5364,
+            t5365,
+            t5366,
+            t5367,
+            t5368,
+            t5369,
+            t5370,
+            t5371,
+            t5372,
+            t5373,
+            t5374,
+            t5375,
+            t5376,
+            t5377,
+            t5378,
+            t5379,
+            t5380,
+            t5381,
+            t5382,
+            t5383,
+            t5384,
+            t5385,
+            t5386,
+            t5387,
+            t5388,
+            t5389,
+            t5390,
+            t5391,
+            t5392,
+            t5393,
+            t5394,
+            t5395,
+            t5396,
+            t5397,
+            t5398,
+            t5399,
+            t5400,
+            t5401,
+            t5402,
+            t5403,
+            t5404,
+            t5405,
+            t5406,
+            t5407,
+            t5408,
+            t5409,
+            t5410,
+            t5411,
+            t5412,
+            t5413,
+            t5414,
+            t5415,
+            t5416,
+            t5417,
+            t5418,
+            t5419,
+            t5420,
+            t5421,
+            t5422,
+            t5423,
+            t5424,
+            t5425,
+            t5426,
+            t5427,
+        )
+    };
+    let (
+        t5428,
+        t5429,
+        t5430,
+        t5431,
+        t5432,
+        t5433,
+        t5434,
+        t5435,
+        t5436,
+        t5437,
+        t5438,
+        t5439,
+        t5440,
+        t5441,
+        t5442,
+        t5443,
+        t5444,
+        t5445,
+        t5446,
+        t5447,
+        t5448,
+        t5449,
+        t5450,
+        t5451,
+        t5452,
+        t5453,
+        t5454,
+        t5455,
+        t5456,
+        t5457,
+        t5458,
+        t5459,
+        t5460,
+        t5461,
+        t5462,
+        t5463,
+        t5464,
+        t5465,
+        t5466,
+        t5467,
+        t5468,
+        t5469,
+        t5470,
+        t5471,
+        t5472,
+        t5473,
+        t5474,
+        t5475,
+        t5476,
+        t5477,
+        t5478,
+        t5479,
+        t5480,
+        t5481,
+        t5482,
+        t5483,
+        t5484,
+        t5485,
+        t5486,
+        t5487,
+        t5488,
+        t5489,
+        t5490,
+        t5491,
+        t5492,
+        t5493,
+        t5494,
+        t5495,
+        t5496,
+        t5497,
+        t5498,
+        t5499,
+        t5500,
+        t5501,
+        t5502,
+        t5503,
+        t5504,
+        t5505,
+        t5506,
+        t5507,
+        t5508,
+        t5509,
+        t5510,
+        t5511,
+        t5512,
+        t5513,
+        t5514,
+        t5515,
+        t5516,
+        t5517,
+        t5518,
+        t5519,
+    ) = {
+        let t5428 = t27 * t211;
+        let t5429 = t28 * t211;
+        let t5430 = t22 * t209;
+        let t5431 = t22 * t210;
+        let t5432 = t5335;
+        let t5433 = t5428 - t5430 - t5432;
+        let t5434 = t5430 + (t5428 - t5432);
+        let t5435 = t5307 - t5308 + t5328 + t5329 - t5429 - t5431;
+        let t5436 = t5431 + (t5307 - t5308 + t5328 + t5329 - t5429);
+        let t5437 = t5337 - t208 * t28;
+        let t5438 = t5330 - t5333 - t844 * t27;
+        let t5439 = t140 * t26.1 * t5437 - t549 * t26.0 * t5438;
+        let t5440 = t140 * t26.0 * t5437 + t140 * t26.1 * t5438;
+        let t5441 = t140 * t26.1 * t5433 - t549 * t26.0 * t5435 - t234 * t5440;
+        let t5442 = (t140 * t26.0 * t5433 + t140 * t26.1 * t5435) + t234 * t5439;
+        let t5443 = t140 * t26.0 * t5438 - t549 * t26.1 * t5437;
+        let t5444 = t549 * t26.0 * t5437 + t549 * t26.1 * t5438;
+        let t5445 = (t140 * t26.0 * t5434 + t140 * t26.1 * t5436);
+        let t5446 = t18 * t5444;
+        let t5447 = t234 * t5443;
+        let t5448 = t549 * t26.0 * t5436 - t140 * t26.1 * t5434 + t234 * t5444;
+        let t5449 = t140 * (t27 * t209 - t28 * t210 - ((t28 * t210 - t27 * t209)))
+            + t19 * t5444;
+        let t5450 = t20.1 * t5441 + t18 * t20.0 * t5440;
+        let t5451 = t5442 - t19 * t20.0 * t5439;
+        let t5452 = t18 * t5440 + t20.0 * t5441 - t19 * t20.1 * t5440;
+        let t5453 = t20.0 * t5448;
+        let t5454 = t20.1 * t5449;
+        let t5455 = t20.1 * t5448 - t20.0 * t5449;
+        let t5456 = (t5445 - t5447) + t19 * t20.0 * t5443;
+        let t5457 = t15.1 * t20.1 * t5439 - t15.0 * t5440;
+        let t5458 = t15.0 * t20.1 * t5439 + t15.1 * t5440;
+        let t5459 = t15.1 * t20.1 * t5443 + t15.0 * t5444;
+        let t5460 = t15.0 * t20.1 * t5443 - t15.1 * t5444;
+        let t5461 = t12.0 * (t15.1 * t5450 - t15.0 * t5451 - t13 * t5458)
+            - t12.1 * t5452;
+        let t5462 = t12.1 * t5457 + t12.0 * t20.0 * t5439;
+        let t5463 = t12.1 * t5459 + t12.0 * t20.0 * t5443;
+        let t5464 = (t12.0 * (t15.1 * t5455 + t15.0 * t5456 - t13 * t5460)
+            - t12.1 * (t5453 - t5446 + t5454));
+        let t5465 = t395;
+        let t5466 = t34 * t187;
+        let t5467 = t35 * t187;
+        let t5468 = t28 * t185;
+        let t5469 = t5326;
+        let t5470 = t5466 - t5468 + t5469;
+        let t5471 = t5468 + (t5466 + t5469);
+        let t5472 = t5310 + t5319 - t5320 + t5467 + t179 * t28;
+        let t5473 = t186 * t28 - ((t5310 - t5309 + t5319 - t5320 + t5467));
+        let t5474 = t34 * t185 - t186 * t35 - ((t205 * t35 - t34 * t185));
+        let t5475 = t5321 - t5324 - t538 * t34;
+        let t5476 = t140 * t33.0 * t5470;
+        let t5477 = t140 * t33.1 * t5472;
+        let t5478 = t140 * t33.1 * t5470 - t549 * t33.0 * t5472;
+        let t5479 = t140 * t33.0 * t5471;
+        let t5480 = t140 * t33.1 * t5473;
+        let t5481 = t140 * t33.1 * t5471 + t549 * t33.0 * t5473;
+        let t5482 = t553 * t26.0 * t33.0 * t5475;
+        let t5483 = t1779 * t26.0 * t33.0 * t5475;
+        let t5484 = t26.1 * t5478 + t1777 * t26.0 * t33.0 * t5475;
+        let t5485 = t5476 + t5477 + t5483;
+        let t5486 = t1777 * t26.1 * t33.0 * t5475 - t26.0 * t5478 - t553 * t33.1 * t5475;
+        let t5487 = (t26.0 * t5481 + t549 * t26.1 * t5474);
+        let t5488 = t1779 * t33.1 * t5475;
+        let t5489 = t1785 * t26.1 * t33.0 * t5475;
+        let t5490 = t140 * t26.0 * t5474 - t26.1 * t5481 - t1785 * t26.0 * t33.0 * t5475;
+        let t5491 = t5480 - t5479 - t5482;
+        let t5492 = t20.1 * t5484 - t20.0 * t5485;
+        let t5493 = t549 * t20.1 * t26.1 * t33.0 * t5475 + t549 * t20.0 * t33.1 * t5475;
+        let t5494 = t140 * t20.1 * t33.1 * t5475 - t549 * t20.0 * t26.1 * t33.0 * t5475;
+        let t5495 = t5486 + t19 * t5494;
+        let t5496 = t20.0 * t5484 - t5482 + t20.1 * t5485;
+        let t5497 = t20.0 * t5490;
+        let t5498 = t20.1 * t5491;
+        let t5499 = t20.1 * t5490 - t20.0 * t5491;
+        let t5500 = t140 * t20.1 * t26.1 * t33.0 * t5475 + t140 * t20.0 * t33.1 * t5475;
+        let t5501 = t140 * t20.0 * t26.1 * t33.0 * t5475 - t549 * t20.1 * t33.1 * t5475;
+        let t5502 = (t5487 + t5488 - t5489) + t19 * t5501;
+        let t5503 = t140 * t15.0 * t26.0 * t33.0 * t5475 - t15.1 * t5493;
+        let t5504 = t15.0 * t5493 + t549 * t15.1 * t26.0 * t33.0 * t5475;
+        let t5505 = t15.1 * t5500 - t549 * t15.0 * t26.0 * t33.0 * t5475;
+        let t5506 = t15.0 * t5500 + t140 * t15.1 * t26.0 * t33.0 * t5475;
+        let t5507 = t12.0 * (t15.1 * t5492 + t15.0 * t5495 + t13 * t5504)
+            - t12.1 * t5496;
+        let t5508 = t12.1 * t5503 + t12.0 * t5494;
+        let t5509 = t12.1 * t5505 + t12.0 * t5501;
+        let t5510 = (t12.0 * (t15.1 * t5499 + t15.0 * t5502 - t13 * t5506)
+            - t12.1 * (t5483 + t5497 + t5498));
+        let t5511 = t437;
+        let t5512 = t5314;
+        let t5513 = t5311 + t5312 - t5512;
+        let t5514 = t5312 - ((t5311 - t5512));
+        let t5515 = t124 * t43 - t125 * t44 - ((t173 * t44 - t438 * t43));
+        let t5516 = t140 * t42.0 * t5514;
+        let t5517 = t125 * t35 * t42.1;
+        let t5518 = t140 * t42.1 * t5514 + t173 * t35 * t42.0;
+        let t5519 = t5516 - t5517;
+        (
+            t5428,
+            t5429,
+            t5430,
+            t5431,
+            t5432,
+            t5433,
+            t5434,
+            t5435,
+            t5436,
+            t5437,
+            t5438,
+            t5439,
+            t5440,
+            t5441,
+            t5442,
+            t5443,
+            t5444,
+            t5445,
+            t5446,
+            t5447,
+            t5448,
+            t5449,
+            t5450,
+            t5451,
+            t5452,
+            t5453,
+            t5454,
+            t5455,
+            t5456,
+            t5457,
+            t5458,
+            t5459,
+            t5460,
+            t5461,
+            t5462,
+            t5463,
+            t5464,
+            t5465,
+            t5466,
+            t5467,
+            t5468,
+            t5469,
+            t5470,
+            t5471,
+            t5472,
+            t5473,
+            t5474,
+            t5475,
+            t5476,
+            t5477,
+            t5478,
+            t5479,
+            t5480,
+            t5481,
+            t5482,
+            t5483,
+            t5484,
+            t5485,
+            t5486,
+            t5487,
+            t5488,
+            t5489,
+            t5490,
+            t5491,
+            t5492,
+            t5493,
+            t5494,
+            t5495,
+            t5496,
+            t5497,
+            t5498,
+            t5499,
+            t5500,
+            t5501,
+            t5502,
+            t5503,
+            t5504,
+            t5505,
+            t5506,
+            t5507,
+            t5508,
+            t5509,
+            t5510,
+            t5511,
+            t5512,
+            t5513,
+            t5514,
+            t5515,
+            t5516,
+            t5517,
+            t5518,
+            t5519,
+        )
+    };
+    let (
+        t5520,
+        t5521,
+        t5522,
+        t5523,
+        t5524,
+        t5525,
+        t5526,
+        t5527,
+        t5528,
+        t5529,
+        t5530,
+        t5531,
+        t5532,
+        t5533,
+        t5534,
+        t5535,
+        t5536,
+        t5537,
+        t5538,
+        t5539,
+        t5540,
+        t5541,
+        t5542,
+        t5543,
+        t5544,
+        t5545,
+        t5546,
+        t5547,
+        t5548,
+        t5549,
+        t5550,
+        t5551,
+        t5552,
+        t5553,
+        t5554,
+        t5555,
+        t5556,
+        t5557,
+        t5558,
+        t5559,
+        t5560,
+        t5561,
+        t5562,
+        t5563,
+        t5564,
+        t5565,
+        t5566,
+        t5567,
+        t5568,
+        t5569,
+        t5570,
+        t5571,
+        t5572,
+        t5573,
+        t5574,
+        t5575,
+        t5576,
+        t5577,
+        t5578,
+        t5579,
+        t5580,
+        t5581,
+        t5582,
+        t5583,
+        t5584,
+        t5585,
+        t5586,
+        t5587,
+        t5588,
+        t5589,
+        t5590,
+        t5591,
+        t5592,
+        t5593,
+        t5594,
+        t5595,
+        t5596,
+        t5597,
+        t5598,
+        t5599,
+        t5600,
+        t5601,
+        t5602,
+        t5603,
+        t5604,
+        t5605,
+        t5606,
+        t5607,
+        t5608,
+        t5609,
+        t5610,
+        t5611,
+    ) = {
+        let t5520 = t33.0 * t5518;
+        let t5521 = t549 * t33.1 * t5515;
+        let t5522 = t33.1 * t5518 + t140 * t33.0 * t5515;
+        let t5523 = t140 * t26.0 * t33.1 * t42.1 * t5513 - t549 * t26.1 * t42.0 * t5513;
+        let t5524 = t140 * t26.1 * t33.1 * t42.1 * t5513 + t140 * t26.0 * t42.0 * t5513;
+        let t5525 = t26.0 * t5522 - t26.1 * t5519;
+        let t5526 = t26.1 * t5522 + t26.0 * t5519;
+        let t5527 = t5520 - t5521;
+        let t5528 = t20.1 * t5524 - t549 * t20.0 * t33.0 * t42.1 * t5513;
+        let t5529 = t20.0 * t5524 + t140 * t20.1 * t33.0 * t42.1 * t5513;
+        let t5530 = t20.0 * t5526;
+        let t5531 = t20.1 * t5527;
+        let t5532 = t20.1 * t5526 - t20.0 * t5527;
+        let t5533 = (t12.0 * (t15.1 * t5532 - t15.0 * t5525) - t12.1 * (t5530 + t5531));
+        let t5534 = t501;
+        let t5535 = t5317 + t5318 - t558 * t54.1;
+        let t5536 = t154;
+        let t5537 = (t5315 + t5316);
+        let t5538 = nalgebra::convert::<f64, T>(0.020999999999999998_f64);
+        let t5539 = nalgebra::convert::<f64, T>(0.020999999999999998_f64);
+        let t5540 = t54.0 * t507
+            + (t140 * t56.0 * (t5316 - ((t5315 - t5537))) - t135 * t54.0 * t56.1);
+        let t5541 = nu[9] * (t12.0 * (t15.1 * t5528 - t15.0 * t5523) - t12.1 * t5529);
+        let t5542 = t549 * nu[11] * t56.0 * (t5315 + t5316 - t5537);
+        let t5543 = t18 * t12.1;
+        let t5544 = t25 * t12.0 * t15.0;
+        let t5545 = t18 * t12.0 * t15.0;
+        let t5546 = t25 * t23;
+        let t5547 = t18 * t24;
+        let t5548 = t57 * t30;
+        let t5549 = t57 * t37;
+        let t5550 = t517 * t12.0;
+        let t5551 = t518 * t12.1;
+        let t5552 = t518 * t12.0;
+        let t5553 = t519 * t12.1;
+        let t5554 = t520 * t12.1;
+        let t5555 = t83 * t12.0;
+        let t5556 = (t521 * t12.1 - t82 * t12.0);
+        let t5557 = t1886 * t12.0 * t15.1;
+        let t5558 = t94 * t12.0 * t15.0;
+        let t5559 = t95 * t12.1;
+        let t5560 = t1891 * t12.0 * t15.1;
+        let t5561 = t96 * t12.1;
+        let t5562 = t93 * t12.1;
+        let t5563 = t89 * t12.1;
+        let t5564 = t524 * t12.0 * t15.0;
+        let t5565 = t524 * t12.0 * t15.1;
+        let t5566 = t525 * t12.1;
+        let t5567 = t88 * t12.0 * t15.0;
+        let t5568 = t89 * t12.0 * t15.1;
+        let t5569 = (t5563 + t5564);
+        let t5570 = (t5565 - t5566);
+        let t5571 = (t5567 + t5568);
+        let t5572 = t100 * t23;
+        let t5573 = t103 * t24;
+        let t5574 = t1895 * t12.0 * t15.0;
+        let t5575 = t103 * t23;
+        let t5576 = t1897 * t12.0 * t15.0;
+        let t5577 = t104 * t23;
+        let t5578 = t105 * t24;
+        let t5579 = t1898 * t12.0 * t15.0;
+        let t5580 = t527 * t12.0 * t15.0;
+        let t5581 = t528 * t24;
+        let t5582 = t99 * t23;
+        let t5583 = t97 * t12.0 * t15.0;
+        let t5584 = t97 * t24;
+        let t5585 = t527 * t23;
+        let t5586 = (t5580 + t5581);
+        let t5587 = (t5582 - t5583);
+        let t5588 = (t5584 + t5585);
+        let t5589 = t109 * t29;
+        let t5590 = t112 * t30;
+        let t5591 = t113 * t24;
+        let t5592 = t112 * t29;
+        let t5593 = t110 * t30;
+        let t5594 = t114 * t24;
+        let t5595 = t113 * t29;
+        let t5596 = t114 * t30;
+        let t5597 = t107 * t24;
+        let t5598 = t531 * t30;
+        let t5599 = t108 * t29;
+        let t5600 = t532 * t24;
+        let t5601 = t106 * t30;
+        let t5602 = t533 * t29;
+        let t5603 = (t5597 + t5598);
+        let t5604 = (t5600 - t5599);
+        let t5605 = (t5601 + t5602);
+        let t5606 = t118 * t36;
+        let t5607 = t121 * t37;
+        let t5608 = t1907 * t30;
+        let t5609 = t121 * t36;
+        let t5610 = t119 * t37;
+        let t5611 = t1909 * t30;
+        (
+            t5520,
+            t5521,
+            t5522,
+            t5523,
+            t5524,
+            t5525,
+            t5526,
+            t5527,
+            t5528,
+            t5529,
+            t5530,
+            t5531,
+            t5532,
+            t5533,
+            t5534,
+            t5535,
+            t5536,
+            t5537,
+            t5538,
+            t5539,
+            t5540,
+            t5541,
+            t5542,
+            t5543,
+            t5544,
+            t5545,
+            t5546,
+            t5547,
+            t5548,
+            t5549,
+            t5550,
+            t5551,
+            t5552,
+            t5553,
+            t5554,
+            t5555,
+            t5556,
+            t5557,
+            t5558,
+            t5559,
+            t5560,
+            t5561,
+            t5562,
+            t5563,
+            t5564,
+            t5565,
+            t5566,
+            t5567,
+            t5568,
+            t5569,
+            t5570,
+            t5571,
+            t5572,
+            t5573,
+            t5574,
+            t5575,
+            t5576,
+            t5577,
+            t5578,
+            t5579,
+            t5580,
+            t5581,
+            t5582,
+            t5583,
+            t5584,
+            t5585,
+            t5586,
+            t5587,
+            t5588,
+            t5589,
+            t5590,
+            t5591,
+            t5592,
+            t5593,
+            t5594,
+            t5595,
+            t5596,
+            t5597,
+            t5598,
+            t5599,
+            t5600,
+            t5601,
+            t5602,
+            t5603,
+            t5604,
+            t5605,
+            t5606,
+            t5607,
+            t5608,
+            t5609,
+            t5610,
+            t5611,
+        )
+    };
+    let (
+        t5612,
+        t5613,
+        t5614,
+        t5615,
+        t5616,
+        t5617,
+        t5618,
+        t5619,
+        t5620,
+        t5621,
+        t5622,
+        t5623,
+        t5624,
+        t5625,
+        t5626,
+        t5627,
+        t5628,
+        t5629,
+        t5630,
+        t5631,
+        t5632,
+        t5633,
+        t5634,
+        t5635,
+        t5636,
+        t5637,
+        t5638,
+        t5639,
+        t5640,
+        t5641,
+        t5642,
+        t5643,
+        t5644,
+        t5645,
+        t5646,
+        t5647,
+        t5648,
+        t5649,
+        t5650,
+        t5651,
+        t5652,
+        t5653,
+        t5654,
+        t5655,
+        t5656,
+        t5657,
+        t5658,
+        t5659,
+        t5660,
+        t5661,
+        t5662,
+        t5663,
+        t5664,
+        t5665,
+        t5666,
+        t5667,
+        t5668,
+        t5669,
+        t5670,
+        t5671,
+        t5672,
+        t5673,
+        t5674,
+        t5675,
+        t5676,
+        t5677,
+        t5678,
+        t5679,
+        t5680,
+        t5681,
+        t5682,
+        t5683,
+        t5684,
+        t5685,
+        t5686,
+        t5687,
+        t5688,
+        t5689,
+        t5690,
+        t5691,
+        t5692,
+        t5693,
+        t5694,
+        t5695,
+        t5696,
+        t5697,
+        t5698,
+        t5699,
+        t5700,
+        t5701,
+        t5702,
+        t5703,
+    ) = {
+        let t5612 = t122 * t36;
+        let t5613 = t123 * t37;
+        let t5614 = t1910 * t30;
+        let t5615 = t534 * t30;
+        let t5616 = t535 * t37;
+        let t5617 = t117 * t36;
+        let t5618 = t115 * t30;
+        let t5619 = t534 * t36;
+        let t5620 = (t5615 + t5616);
+        let t5621 = (t5618 - t5617);
+        let t5622 = (t115 * t37 + t5619);
+        let t5623 = t127 * t45;
+        let t5624 = t130 * t46;
+        let t5625 = t547 * t37;
+        let t5626 = t130 * t45;
+        let t5627 = t128 * t46;
+        let t5628 = t166 * t37;
+        let t5629 = t131 * t45;
+        let t5630 = t132 * t46;
+        let t5631 = t442 * t37;
+        let t5632 = t179 * t46;
+        let t5633 = t173 * t37 + t5632;
+        let t5634 = t126 * t45;
+        let t5635 = t124 * t37;
+        let t5636 = t5634 + t5635;
+        let t5637 = t5633;
+        let t5638 = t5636;
+        let t5639 = (t173 * t45 - t124 * t46);
+        let t5640 = t540 * t56.0;
+        let t5641 = t141 * t56.1;
+        let t5642 = t136 * t56.0;
+        let t5643 = t5266;
+        let t5644 = t12.1 * t298;
+        let t5645 = t12.0 * t301;
+        let t5646 = t12.1 * t301;
+        let t5647 = t12.0 * t299;
+        let t5648 = t12.0 * t297;
+        let t5649 = t12.1 * t297;
+        let t5650 = t12.1 * t300;
+        let t5651 = t12.0 * t300;
+        let t5652 = t320 - ((t12.0 * t295 - t12.1 * t296)) - t321;
+        let t5653 = t140 * t11.1 * t5652;
+        let t5654 = t549 * t11.0 * t5652;
+        let t5655 = t12.0 * t15.0 * t269;
+        let t5656 = t12.0 * t15.1 * t272;
+        let t5657 = t12.0 * t15.0 * t272;
+        let t5658 = t12.0 * t15.1 * t270;
+        let t5659 = t12.0 * t15.0 * t273;
+        let t5660 = t12.0 * t15.1 * t274;
+        let t5661 = t12.0 * t15.1 * t274;
+        let t5662 = t12.0 * t15.1 * t268;
+        let t5663 = t12.0 * t15.0 * t268;
+        let t5664 = t12.0 * t15.0 * t268;
+        let t5665 = t12.0 * t15.0 * t271;
+        let t5666 = t12.1 * t274;
+        let t5667 = t12.1 * t273;
+        let t5668 = t12.0 * t15.1 * t271;
+        let t5669 = t12.0 * t15.0 * t273;
+        let t5670 = t12.1 * t266;
+        let t5671 = t12.1 * t267;
+        let t5672 = t12.0 * t15.0 * t267 - t12.0 * t15.1 * t266
+            - ((t12.0 * t15.1 * t266 - t12.0 * t15.0 * t267));
+        let t5673 = t12.1 * t328;
+        let t5674 = t549 * t12.1 * t5672;
+        let t5675 = t140 * t12.0 * t5672;
+        let t5676 = t24 * t241;
+        let t5677 = t23 * t244;
+        let t5678 = t24 * t244;
+        let t5679 = t23 * t242;
+        let t5680 = t24 * t245;
+        let t5681 = t23 * t246;
+        let t5682 = t23 * t246;
+        let t5683 = t23 * t240;
+        let t5684 = t23 * t240;
+        let t5685 = t24 * t240;
+        let t5686 = t24 * t240;
+        let t5687 = t24 * t243;
+        let t5688 = t12.0 * t15.0 * t246;
+        let t5689 = t12.0 * t15.0 * t245;
+        let t5690 = t23 * t243;
+        let t5691 = t24 * t245;
+        let t5692 = t12.0 * t15.0 * t238;
+        let t5693 = t12.0 * t15.0 * t239;
+        let t5694 = t23 * t238 + t24 * t239 + (t23 * t238 + t24 * t239);
+        let t5695 = t553 * t5694;
+        let t5696 = t12.0 * t15.0 * t252;
+        let t5697 = t12.0 * t15.1 * t342;
+        let t5698 = t549 * t15.1 * t5694;
+        let t5699 = t140 * t15.0 * t5694;
+        let t5700 = t12.1 * t350;
+        let t5701 = t30 * t212;
+        let t5702 = t29 * t215;
+        let t5703 = t30 * t215;
+        (
+            t5612,
+            t5613,
+            t5614,
+            t5615,
+            t5616,
+            t5617,
+            t5618,
+            t5619,
+            t5620,
+            t5621,
+            t5622,
+            t5623,
+            t5624,
+            t5625,
+            t5626,
+            t5627,
+            t5628,
+            t5629,
+            t5630,
+            t5631,
+            t5632,
+            t5633,
+            t5634,
+            t5635,
+            t5636,
+            t5637,
+            t5638,
+            t5639,
+            t5640,
+            t5641,
+            t5642,
+            t5643,
+            t5644,
+            t5645,
+            t5646,
+            t5647,
+            t5648,
+            t5649,
+            t5650,
+            t5651,
+            t5652,
+            t5653,
+            t5654,
+            t5655,
+            t5656,
+            t5657,
+            t5658,
+            t5659,
+            t5660,
+            t5661,
+            t5662,
+            t5663,
+            t5664,
+            t5665,
+            t5666,
+            t5667,
+            t5668,
+            t5669,
+            t5670,
+            t5671,
+            t5672,
+            t5673,
+            t5674,
+            t5675,
+            t5676,
+            t5677,
+            t5678,
+            t5679,
+            t5680,
+            t5681,
+            t5682,
+            t5683,
+            t5684,
+            t5685,
+            t5686,
+            t5687,
+            t5688,
+            t5689,
+            t5690,
+            t5691,
+            t5692,
+            t5693,
+            t5694,
+            t5695,
+            t5696,
+            t5697,
+            t5698,
+            t5699,
+            t5700,
+            t5701,
+            t5702,
+            t5703,
+        )
+    };
+    let (
+        t5704,
+        t5705,
+        t5706,
+        t5707,
+        t5708,
+        t5709,
+        t5710,
+        t5711,
+        t5712,
+        t5713,
+        t5714,
+        t5715,
+        t5716,
+        t5717,
+        t5718,
+        t5719,
+        t5720,
+        t5721,
+        t5722,
+        t5723,
+        t5724,
+        t5725,
+        t5726,
+        t5727,
+        t5728,
+        t5729,
+        t5730,
+        t5731,
+        t5732,
+        t5733,
+        t5734,
+        t5735,
+        t5736,
+        t5737,
+        t5738,
+        t5739,
+        t5740,
+        t5741,
+        t5742,
+        t5743,
+        t5744,
+        t5745,
+        t5746,
+        t5747,
+        t5748,
+        t5749,
+        t5750,
+        t5751,
+        t5752,
+        t5753,
+        t5754,
+        t5755,
+        t5756,
+        t5757,
+        t5758,
+        t5759,
+        t5760,
+        t5761,
+        t5762,
+        t5763,
+        t5764,
+        t5765,
+        t5766,
+        t5767,
+        t5768,
+        t5769,
+        t5770,
+        t5771,
+        t5772,
+        t5773,
+        t5774,
+        t5775,
+        t5776,
+        t5777,
+        t5778,
+        t5779,
+        t5780,
+        t5781,
+        t5782,
+        t5783,
+        t5784,
+        t5785,
+        t5786,
+        t5787,
+        t5788,
+        t5789,
+        t5790,
+        t5791,
+        t5792,
+        t5793,
+        t5794,
+        t5795,
+    ) = {
+        let t5704 = t29 * t213;
+        let t5705 = t30 * t216;
+        let t5706 = t29 * t217;
+        let t5707 = t29 * t217;
+        let t5708 = t29 * t211;
+        let t5709 = t29 * t211;
+        let t5710 = t30 * t211;
+        let t5711 = t30 * t211;
+        let t5712 = t30 * t214;
+        let t5713 = t24 * t217;
+        let t5714 = t24 * t216;
+        let t5715 = t29 * t214;
+        let t5716 = t30 * t216;
+        let t5717 = t24 * t209;
+        let t5718 = t24 * t210;
+        let t5719 = t29 * t209 + t30 * t210 + (t29 * t209 + t30 * t210);
+        let t5720 = t553 * t5719;
+        let t5721 = t24 * t368;
+        let t5722 = t23 * t369;
+        let t5723 = t140 * t20.1 * t5719;
+        let t5724 = t549 * t20.0 * t5719;
+        let t5725 = t12.0 * t15.0 * t372;
+        let t5726 = t12.0 * t15.1 * t376;
+        let t5727 = t12.1 * t386;
+        let t5728 = t37 * t188;
+        let t5729 = t36 * t191;
+        let t5730 = t37 * t191;
+        let t5731 = t36 * t189;
+        let t5732 = t37 * t192;
+        let t5733 = t36 * t193;
+        let t5734 = t36 * t193;
+        let t5735 = t36 * t187;
+        let t5736 = t36 * t187;
+        let t5737 = t37 * t187;
+        let t5738 = t37 * t187;
+        let t5739 = t37 * t190;
+        let t5740 = t30 * t193;
+        let t5741 = t30 * t192;
+        let t5742 = t36 * t190;
+        let t5743 = t37 * t192;
+        let t5744 = t30 * t185;
+        let t5745 = t186 * t30;
+        let t5746 = t36 * t185 - t186 * t37 - ((t205 * t37 - t36 * t185));
+        let t5747 = t30 * t201;
+        let t5748 = t29 * t190;
+        let t5749 = t549 * t26.1 * t5746;
+        let t5750 = t140 * t26.0 * t5746;
+        let t5751 = t24 * t406;
+        let t5752 = t23 * t407;
+        let t5753 = t12.0 * t15.0 * t410;
+        let t5754 = t12.0 * t15.1 * t418;
+        let t5755 = t12.1 * t428;
+        let t5756 = t127 * t46;
+        let t5757 = t556 * t45;
+        let t5758 = t131 * t46;
+        let t5759 = t166 * t45;
+        let t5760 = t179 * t45;
+        let t5761 = t129 * t46;
+        let t5762 = t132 * t37;
+        let t5763 = t442 * t45;
+        let t5764 = t132 * t45;
+        let t5765 = t547 * t46;
+        let t5766 = t125 * t37;
+        let t5767 = t870 * t46;
+        let t5768 = t156 * t45;
+        let t5769 = t158 * t46;
+        let t5770 = t5769 - t872 * t45 + t1983 * t37;
+        let t5771 = t5632 - t5637 - t5766;
+        let t5772 = t5766 + (t5632 - t5637);
+        let t5773 = t125 * t46 + (t438 * t45 + t173 * t46) + t124 * t45;
+        let t5774 = t140 * t42.1 * t5770;
+        let t5775 = t549 * t42.0 * t5770;
+        let t5776 = t140 * t42.1 * t5771;
+        let t5777 = t549 * t42.0 * t5771;
+        let t5778 = t557 * t5773;
+        let t5779 = t140 * t42.1 * t5772;
+        let t5780 = t549 * t42.0 * t5772;
+        let t5781 = t37 * t168;
+        let t5782 = t36 * t444;
+        let t5783 = t549 * t33.1 * t5773;
+        let t5784 = t140 * t33.0 * t5773;
+        let t5785 = t30 * t449;
+        let t5786 = t29 * t169;
+        let t5787 = t24 * t466;
+        let t5788 = t23 * t467;
+        let t5789 = t12.0 * t15.0 * t470;
+        let t5790 = t12.0 * t15.1 * t478;
+        let t5791 = t12.1 * t491;
+        let t5792 = t539 * t56.1;
+        let t5793 = t138 * t56.0;
+        let t5794 = t559 * t56.1;
+        let t5795 = t137 * t56.0;
+        (
+            t5704,
+            t5705,
+            t5706,
+            t5707,
+            t5708,
+            t5709,
+            t5710,
+            t5711,
+            t5712,
+            t5713,
+            t5714,
+            t5715,
+            t5716,
+            t5717,
+            t5718,
+            t5719,
+            t5720,
+            t5721,
+            t5722,
+            t5723,
+            t5724,
+            t5725,
+            t5726,
+            t5727,
+            t5728,
+            t5729,
+            t5730,
+            t5731,
+            t5732,
+            t5733,
+            t5734,
+            t5735,
+            t5736,
+            t5737,
+            t5738,
+            t5739,
+            t5740,
+            t5741,
+            t5742,
+            t5743,
+            t5744,
+            t5745,
+            t5746,
+            t5747,
+            t5748,
+            t5749,
+            t5750,
+            t5751,
+            t5752,
+            t5753,
+            t5754,
+            t5755,
+            t5756,
+            t5757,
+            t5758,
+            t5759,
+            t5760,
+            t5761,
+            t5762,
+            t5763,
+            t5764,
+            t5765,
+            t5766,
+            t5767,
+            t5768,
+            t5769,
+            t5770,
+            t5771,
+            t5772,
+            t5773,
+            t5774,
+            t5775,
+            t5776,
+            t5777,
+            t5778,
+            t5779,
+            t5780,
+            t5781,
+            t5782,
+            t5783,
+            t5784,
+            t5785,
+            t5786,
+            t5787,
+            t5788,
+            t5789,
+            t5790,
+            t5791,
+            t5792,
+            t5793,
+            t5794,
+            t5795,
+        )
+    };
+    let (
+        t5796,
+        t5797,
+        t5798,
+        t5799,
+        t5800,
+        t5801,
+        t5802,
+        t5803,
+        t5804,
+        t5805,
+        t5806,
+        t5807,
+        t5808,
+        t5809,
+        t5810,
+        t5811,
+        t5812,
+        t5813,
+        t5814,
+        t5815,
+        t5816,
+        t5817,
+        t5818,
+        t5819,
+        t5820,
+        t5821,
+        t5822,
+        t5823,
+        t5824,
+        t5825,
+        t5826,
+        t5827,
+        t5828,
+        t5829,
+        t5830,
+        t5831,
+        t5832,
+        t5833,
+        t5834,
+        t5835,
+        t5836,
+        t5837,
+        t5838,
+        t5839,
+        t5840,
+        t5841,
+        t5842,
+        t5843,
+        t5844,
+        t5845,
+        t5846,
+        t5847,
+        t5848,
+        t5849,
+        t5850,
+        t5851,
+        t5852,
+        t5853,
+        t5854,
+        t5855,
+        t5856,
+        t5857,
+        t5858,
+        t5859,
+        t5860,
+        t5861,
+        t5862,
+        t5863,
+        t5864,
+        t5865,
+        t5866,
+        t5867,
+        t5868,
+        t5869,
+        t5870,
+        t5871,
+        t5872,
+        t5873,
+        t5874,
+        t5875,
+        t5876,
+        t5877,
+        t5878,
+        t5879,
+        t5880,
+        t5881,
+        t5882,
+        t5883,
+        t5884,
+        t5885,
+        t5886,
+        t5887,
+    ) = {
+        let t5796 = t896 * t56.1;
+        let t5797 = t543 * t56.0;
+        let t5798 = t143 * t56.1;
+        let t5799 = t505 - ((t134 * t56.0 - t135 * t56.1)) - t506;
+        let t5800 = t140 * t56.1 * (t898 * t56.0 - t5798);
+        let t5801 = t8 * t5799;
+        let t5802 = t10 * t11.1 + t14 * t12.0;
+        let t5803 = t15.1 * t5802;
+        let t5804 = t10 * t11.0 * t12.1 * t15.1 + t15.0 * t5802;
+        let t5805 = t57 * t11.0 * t12.1 * t15.0;
+        let t5806 = t5803 - t5805;
+        let t5807 = t5543 + t5803 - t5805;
+        let t5808 = t10 * t11.0 * t12.0 - t19 * t12.0 * t15.0;
+        let t5809 = t20.1 * t5804;
+        let t5810 = t20.0 * t5808;
+        let t5811 = t20.1 * t5808;
+        let t5812 = t5809 + t5810;
+        let t5813 = t20.0 * t5804;
+        let t5814 = t5811 - t5813;
+        let t5815 = t5544 + t5809 + t5810;
+        let t5816 = t5545 + t5811 - t5813;
+        let t5817 = t5546 + t5547 - t5807;
+        let t5818 = t26.1 * t5815 - t26.0 * t5817;
+        let t5819 = t26.1 * t5817 + t26.0 * t5815;
+        let t5820 = t33.1 * t5816;
+        let t5821 = t33.1 * t5818 + t33.0 * t5816;
+        let t5822 = t33.0 * t5818;
+        let t5823 = t5820 - t5822;
+        let t5824 = t5820 - t5548 - t5822;
+        let t5825 = t5819 - t5549;
+        let t5826 = t42.1 * t5821 + t42.0 * t5825;
+        let t5827 = t42.1 * t5825 - t42.0 * t5821;
+        let t5828 = t55 - t53 * t54.1;
+        let t5829 = nalgebra::convert::<f64, T>(0.0016315376_f64) * t11.1;
+        let t5830 = nalgebra::convert::<f64, T>(0.00015348960000000002_f64);
+        let t5831 = t5830 * t11.0 * t12.0;
+        let t5832 = nalgebra::convert::<f64, T>(0.0111637152_f64) * t11.0 * t12.0;
+        let t5833 = t524 * t5806;
+        let t5834 = t527 * t5807;
+        let t5835 = t528 * t5814;
+        let t5836 = t107 * t5816;
+        let t5837 = t531 * t5819;
+        let t5838 = t4 * t5816;
+        let t5839 = t534 * t5819;
+        let t5840 = t535 * t5823;
+        let t5841 = t173 * t5824;
+        let t5842 = t126 * t5826;
+        let t5843 = t124 * t5824;
+        let t5844 = t5623 + t5624 + t5625 + t5841 - t179 * t5827;
+        let t5845 = t5628 - t5626 - t5627 + t5842 + t5843;
+        let t5846 = t6 * t5826 - t5637;
+        let t5847 = t6 * t5827;
+        let t5848 = t5847 - t5638;
+        let t5849 = t5639 + t538 * t5824;
+        let t5850 = nalgebra::convert::<f64, T>(0.026039999999999997_f64);
+        let t5851 = nalgebra::convert::<f64, T>(8.399999999999998e-10_f64);
+        let t5852 = t5851 * t54.0 * t56.1;
+        let t5853 = t504 * t5828;
+        let t5854 = nalgebra::convert::<f64, T>(0.04410004199999999_f64);
+        let t5855 = t5854 * t54.0 * t56.0;
+        let t5856 = t5642 + t5855;
+        let t5857 = t56.1
+            * (t152 * t56.1
+                + nalgebra::convert::<f64, T>(0.04410004199999999_f64) * t54.0 * t56.1);
+        let t5858 = t56.0 * t5856;
+        let t5859 = t133 + t5643 - t5850 * t54.1 + t9 * t5828;
+        let t5860 = t54.0 * (t5850 * t54.0 + t5857 + t5858);
+        let t5861 = t54.1 * t5859;
+        let t5862 = t42.1 * t5844;
+        let t5863 = t42.0 * t5845;
+        let t5864 = t42.1 * t5846;
+        let t5865 = t42.0 * t5846;
+        let t5866 = t42.1 * t5848;
+        let t5867 = t42.0 * t5848;
+        let t5868 = t5606 + t5607 + t5608 - t5839 + t5840 + t5862 - t5863;
+        let t5869 = t5609 + t5610 + t5611 - t117 * t5821 - t115 * t5819
+            - ((t5630 - t5629 - t5631 + t124 * t5827 + t173 * t5826))
+            - t57 * (t5865 + t5866);
+        let t5870 = t5 * t5821 - t5620 + t5864 - t5867;
+        let t5871 = t5 * t5823 - t5621 + t5849;
+        let t5872 = t33.1 * t5868;
+        let t5873 = t33.0 * t5869;
+        let t5874 = t33.1 * t5870;
+        let t5875 = t33.0 * t5870;
+        let t5876 = t33.1 * t5871;
+        let t5877 = t33.0 * t5871;
+        let t5878 = t5589 - t5590 - t5591 + t5836 - t5837 + t5872 - t5873;
+        let t5879 = t5593 - t5592 + t5594 - t108 * t5818 + t532 * t5816
+            - ((t115 * t5823 - t5612 - t5613 - t5614 + t534 * t5821 + t42.0 * t5844
+                + t42.1 * t5845 + t57 * t5849));
+        let t5880 = t4 * t5818 - t5603 + t5874 - t5877;
+        let t5881 = t5604 + t4 * t5819 + (t537 * t5819 - t5622 + t5865 + t5866);
+        let t5882 = t26.1 * t5878;
+        let t5883 = t26.0 * t5879;
+        let t5884 = t26.1 * t5880;
+        let t5885 = t26.0 * t5881;
+        let t5886 = t26.0 * t5880 - t26.1 * t5881;
+        let t5887 = t234 * t5886;
+        (
+            t5796,
+            t5797,
+            t5798,
+            t5799,
+            t5800,
+            t5801,
+            t5802,
+            t5803,
+            t5804,
+            t5805,
+            t5806,
+            t5807,
+            t5808,
+            t5809,
+            t5810,
+            t5811,
+            t5812,
+            t5813,
+            t5814,
+            t5815,
+            t5816,
+            t5817,
+            t5818,
+            t5819,
+            t5820,
+            t5821,
+            t5822,
+            t5823,
+            t5824,
+            t5825,
+            t5826,
+            t5827,
+            t5828,
+            t5829,
+            t5830,
+            t5831,
+            t5832,
+            t5833,
+            t5834,
+            t5835,
+            t5836,
+            t5837,
+            t5838,
+            t5839,
+            t5840,
+            t5841,
+            t5842,
+            t5843,
+            t5844,
+            t5845,
+            t5846,
+            t5847,
+            t5848,
+            t5849,
+            t5850,
+            t5851,
+            t5852,
+            t5853,
+            t5854,
+            t5855,
+            t5856,
+            t5857,
+            t5858,
+            t5859,
+            t5860,
+            t5861,
+            t5862,
+            t5863,
+            t5864,
+            t5865,
+            t5866,
+            t5867,
+            t5868,
+            t5869,
+            t5870,
+            t5871,
+            t5872,
+            t5873,
+            t5874,
+            t5875,
+            t5876,
+            t5877,
+            t5878,
+            t5879,
+            t5880,
+            t5881,
+            t5882,
+            t5883,
+            t5884,
+            t5885,
+            t5886,
+            t5887,
+        )
+    };
+    let (
+        t5888,
+        t5889,
+        t5890,
+        t5891,
+        t5892,
+        t5893,
+        t5894,
+        t5895,
+        t5896,
+        t5897,
+        t5898,
+        t5899,
+        t5900,
+        t5901,
+        t5902,
+        t5903,
+        t5904,
+        t5905,
+        t5906,
+        t5907,
+        t5908,
+        t5909,
+        t5910,
+        t5911,
+        t5912,
+        t5913,
+        t5914,
+        t5915,
+        t5916,
+        t5917,
+        t5918,
+        t5919,
+        t5920,
+        t5921,
+        t5922,
+        t5923,
+        t5924,
+        t5925,
+        t5926,
+        t5927,
+        t5928,
+        t5929,
+        t5930,
+        t5931,
+        t5932,
+        t5933,
+        t5934,
+        t5935,
+        t5936,
+        t5937,
+        t5938,
+        t5939,
+        t5940,
+        t5941,
+        t5942,
+        t5943,
+        t5944,
+        t5945,
+        t5946,
+        t5947,
+        t5948,
+        t5949,
+        t5950,
+        t5951,
+        t5952,
+        t5953,
+        t5954,
+        t5955,
+        t5956,
+        t5957,
+        t5958,
+        t5959,
+        t5960,
+        t5961,
+        t5962,
+        t5963,
+        t5964,
+        t5965,
+        t5966,
+        t5967,
+        t5968,
+        t5969,
+        t5970,
+        t5971,
+        t5972,
+        t5973,
+        t5974,
+        t5975,
+        t5976,
+        t5977,
+        t5978,
+        t5979,
+    ) = {
+        let t5888 = t5572 + t5573 - t5574 - t5834 - t5835 + t5882 - t5883 - t5887;
+        let t5889 = t2060 * t24;
+        let t5890 = t5575 + t5576 - t5595 + t5596 + t99 * t5812 - t97 * t5807
+            + t106 * t5819 - t533 * t5818 + t33.0 * t5868 + t33.1 * t5869 - t19 * t5886
+            + t5889;
+        let t5891 = t5586 + t3 * t5812 + t5884 + t5885;
+        let t5892 = t5605 - t5587 + t3 * t5814 + t5838 + t5875 + t5876;
+        let t5893 = t5588 - t530 * t5807 - t5886;
+        let t5894 = t20.1 * t5888;
+        let t5895 = t20.0 * t5890;
+        let t5896 = t20.1 * t5891;
+        let t5897 = t20.0 * t5891;
+        let t5898 = t20.1 * t5892;
+        let t5899 = t20.0 * t5892;
+        let t5900 = t5560 + t92 * t12.0 * t15.0 - t5561 - t90 * t5804
+            - nalgebra::convert::<f64, T>(0.00781176_f64) * t11.0 * t12.0
+            - ((t5577 - t5578 - t5579 - t97 * t5814 - t527 * t5812
+                - ((t26.0 * t5878 + t26.1 * t5879))
+                - t19 * (t5605 + t5838 + t5875 + t5876) - t234 * (t5884 + t5885)))
+            - t19 * (t5897 + t5898);
+        let t5901 = t2 * t5804 - t5569 + t5896 - t5899;
+        let t5902 = t2 * t5806 - t5570 - t5893;
+        let t5903 = t15.1 * (t5832 - t5557 - t5558 - t5559 + t5833 + t5894 - t5895);
+        let t5904 = t15.0 * t5900;
+        let t5905 = t15.1 * t5901;
+        let t5906 = t15.0 * t5901;
+        let t5907 = t15.1 * t5902;
+        let t5908 = t15.0 * t5902;
+        let t5909 = t13 * (t5906 + t5907);
+        let t5910 = t5555
+            - nalgebra::convert::<f64, T>(0.056847999999999996_f64) * t11.0 * t12.0
+            - ((nalgebra::convert::<f64, T>(0.284064_f64) * t11.0 * t12.0 - t5571 + t5897
+                + t5898));
+        let t5911 = t12.1
+            * (nalgebra::convert::<f64, T>(0.056847999999999996_f64) * t11.0 * t12.1
+                - t5554 + t5905 - t5908);
+        let t5912 = t12.0 * t5910;
+        let t5913 = t80 - t5556 + t5906 + t5907
+            + nalgebra::convert::<f64, T>(0.4942079999999999_f64) * t11.1;
+        let t5914 = t11.0
+            * (nalgebra::convert::<f64, T>(0.43735999999999997_f64) * t11.0 - t516
+                + t5911 - t5912);
+        let t5915 = t11.1 * t5913;
+        let t5916 = nalgebra::convert::<f64, T>(1.477256176_f64) * t11.1;
+        let t5917 = t5913;
+        let t5918 = t5916 - t315 - t5917;
+        let t5919 = t315 + (t5916 - t5917);
+        let t5920 = nalgebra::convert::<f64, T>(1.039896176_f64);
+        let t5921 = t5920 * t11.0;
+        let t5922 = t5911 - t516 - t316 - t5912 - t5921;
+        let t5923 = t316 + (t5911 - t516 - t5912 - t5921);
+        let t5924 = t10 * t11.0 * t12.1 * t297;
+        let t5925 = t57 * t11.0 * t12.0 * t297;
+        let t5926 = t57 * t11.1 * t295;
+        let t5927 = t57 * t11.1 * t296;
+        let t5928 = (t5552 - t5553 + t5830 * t11.0 * t12.1
+            + nalgebra::convert::<f64, T>(0.00017622879999999998_f64) * t11.1
+            - ((t1889 * t12.0 * t15.1 - t96 * t12.0 * t15.0 + t5562 + t88 * t5806
+                - t523 * t5804 + t20.0 * t5888 + t20.1 * t5890 - t19 * t5893)));
+        let t5929 = t5648 - t5920 * t11.0 * t12.0 - t5910;
+        let t5930 = t5649 - t5554 + t5905 - t5908
+            - nalgebra::convert::<f64, T>(0.9830481759999999_f64) * t11.0 * t12.1;
+        let t5931 = t140 * t12.0 * (t5645 - t5644 - t5650 + t5924 - t5926 - t5928)
+            + t140 * t12.1
+                * (t5551 - t5550 - t5646 + t5647 + t5651 - t5829 + t5831 + t5903 - t5904
+                    - t5909 - t5925 + t5927);
+        let t5932 = t140 * t12.1 * t5929 - t549 * t12.0 * t5930;
+        let t5933 = t140 * t12.0 * t5930 - t549 * t12.1 * t5929;
+        let t5934 = (t140 * t12.1
+            * (t5651 + t5927
+                - ((t5551 - t5550 - t5646 + t5647 - t5829 + t5831 + t5903 - t5904 - t5909
+                    - t5925)))
+            - t140 * t12.0 * (t5650 + t5926 + (t5645 - t5644 + t5924 - t5928)));
+        let t5935 = t268 * t5804;
+        let t5936 = t268 * t5806;
+        let t5937 = t265 * t5806;
+        let t5938 = t57 * t11.0 * t12.0 * t266;
+        let t5939 = t57 * t11.0 * t12.0 * t267;
+        let t5940 = t5900;
+        let t5941 = t5902;
+        let t5942 = t5655 + t5656 + t5665 + t5666 + t5935 - t5938 - t5940;
+        let t5943 = t5665 + t5666 - t5938 - ((t5655 + t5656 + t5935 - t5940));
+        let t5944 = t5657 - t5557 - t5558 - t5559 + t5658 + t5667 + t5668 + t5832 + t5833
+            + t5894 - t5895 + t5936 - t5939;
+        let t5945 = t5667 + t5668 - t5939
+            - ((t5657 - t5557 - t5558 - t5559 + t5658 + t5832 + t5833 + t5894 - t5895
+                + t5936));
+        let t5946 = t5662 - t5670 + t5937 - t5941;
+        let t5947 = t5670 + (t5662 + t5937 - t5941);
+        let t5948 = t552 * t5804;
+        let t5949 = t5896 - t5569 - t5663 - t5671 - t5899 - t5948;
+        let t5950 = t5671 + (t5896 - t5569 - t5663 - t5899 - t5948);
+        let t5951 = t140 * t15.1 * t5946 - t549 * t15.0 * t5949;
+        let t5952 = t140 * t15.0 * t5946 + t140 * t15.1 * t5949;
+        let t5953 = t140 * t15.1 * t5942 - t549 * t15.0 * t5944 - t13 * t5952;
+        let t5954 = t549 * t15.0 * t5950 - t140 * t15.1 * t5947;
+        let t5955 = t140 * t15.0 * t5947 + t140 * t15.1 * t5950;
+        let t5956 = t5675 + t12.1 * t5951;
+        let t5957 = (t12.0 * (t140 * t15.1 * t5943 - t549 * t15.0 * t5945 + t13 * t5955)
+            - t549 * t12.1
+                * (t5661 - t5669 + t266 * t5804 + t267 * t5806
+                    - ((t5659 - t5660 - t266 * t5804 - t267 * t5806))));
+        let t5958 = t240 * t5812;
+        let t5959 = t240 * t5814;
+        let t5960 = t237 * t5814;
+        let t5961 = t238 * t5807;
+        let t5962 = t239 * t5807;
+        let t5963 = t5890;
+        let t5964 = t5892;
+        let t5965 = t5676 - t5677 + t5687 + t5688 + t5958 + t5961 - t5963;
+        let t5966 = t5687 + t5688 + t5961 - ((t5676 - t5677 + t5958 - t5963));
+        let t5967 = t5572 + t5573 - t5574 + t5678 - t5679 - t5689 - t5690 - t5834 - t5835
+            + t5882 - t5883 - t5887 + t5959 + t5962;
+        let t5968 = t5962 - t5689 - t5690
+            - ((t5572 + t5573 - t5574 + t5678 - t5679 - t5834 - t5835 + t5882 - t5883
+                - t5887 + t5959));
+        let t5969 = t5692 - t5683 + t5960 - t5964;
+        let t5970 = t5692 - ((t5960 - t5683 - t5964));
+        let t5971 = t554 * t5812;
+        let t5972 = t5586 - t5685 + t5693 + t5884 + t5885 - t5971;
+        let t5973 = t5693 - ((t5586 - t5685 + t5884 + t5885 - t5971));
+        let t5974 = t140 * t20.1 * t5965 - t549 * t20.0 * t5967;
+        let t5975 = t140 * t20.1 * t5969 - t549 * t20.0 * t5972;
+        let t5976 = t140 * t20.0 * t5969 + t140 * t20.1 * t5972;
+        let t5977 = t140 * t20.0 * t5965 - t5695 + t140 * t20.1 * t5967;
+        let t5978 = t140 * t20.0 * t5966;
+        let t5979 = t140 * t20.1 * t5968;
+        (
+            t5888,
+            t5889,
+            t5890,
+            t5891,
+            t5892,
+            t5893,
+            t5894,
+            t5895,
+            t5896,
+            t5897,
+            t5898,
+            t5899,
+            t5900,
+            t5901,
+            t5902,
+            t5903,
+            t5904,
+            t5905,
+            t5906,
+            t5907,
+            t5908,
+            t5909,
+            t5910,
+            t5911,
+            t5912,
+            t5913,
+            t5914,
+            t5915,
+            t5916,
+            t5917,
+            t5918,
+            t5919,
+            t5920,
+            t5921,
+            t5922,
+            t5923,
+            t5924,
+            t5925,
+            t5926,
+            t5927,
+            t5928,
+            t5929,
+            t5930,
+            t5931,
+            t5932,
+            t5933,
+            t5934,
+            t5935,
+            t5936,
+            t5937,
+            t5938,
+            t5939,
+            t5940,
+            t5941,
+            t5942,
+            t5943,
+            t5944,
+            t5945,
+            t5946,
+            t5947,
+            t5948,
+            t5949,
+            t5950,
+            t5951,
+            t5952,
+            t5953,
+            t5954,
+            t5955,
+            t5956,
+            t5957,
+            t5958,
+            t5959,
+            t5960,
+            t5961,
+            t5962,
+            t5963,
+            t5964,
+            t5965,
+            t5966,
+            t5967,
+            t5968,
+            t5969,
+            t5970,
+            t5971,
+            t5972,
+            t5973,
+            t5974,
+            t5975,
+            t5976,
+            t5977,
+            t5978,
+            t5979,
+        )
+    };
+    let (
+        t5980,
+        t5981,
+        t5982,
+        t5983,
+        t5984,
+        t5985,
+        t5986,
+        t5987,
+        t5988,
+        t5989,
+        t5990,
+        t5991,
+        t5992,
+        t5993,
+        t5994,
+        t5995,
+        t5996,
+        t5997,
+        t5998,
+        t5999,
+        t6000,
+        t6001,
+        t6002,
+        t6003,
+        t6004,
+        t6005,
+        t6006,
+        t6007,
+        t6008,
+        t6009,
+        t6010,
+        t6011,
+        t6012,
+        t6013,
+        t6014,
+        t6015,
+        t6016,
+        t6017,
+        t6018,
+        t6019,
+        t6020,
+        t6021,
+        t6022,
+        t6023,
+        t6024,
+        t6025,
+        t6026,
+        t6027,
+        t6028,
+        t6029,
+        t6030,
+        t6031,
+        t6032,
+        t6033,
+        t6034,
+        t6035,
+        t6036,
+        t6037,
+        t6038,
+        t6039,
+        t6040,
+        t6041,
+        t6042,
+        t6043,
+        t6044,
+        t6045,
+        t6046,
+        t6047,
+        t6048,
+        t6049,
+        t6050,
+        t6051,
+        t6052,
+        t6053,
+        t6054,
+        t6055,
+        t6056,
+        t6057,
+        t6058,
+        t6059,
+        t6060,
+        t6061,
+        t6062,
+        t6063,
+        t6064,
+        t6065,
+        t6066,
+        t6067,
+        t6068,
+        t6069,
+        t6070,
+        t6071,
+    ) = {
+        let t5980 = t140 * t20.1 * t5966 - t549 * t20.0 * t5968;
+        let t5981 = t140 * t20.1 * t5970 - t549 * t20.0 * t5973;
+        let t5982 = t140 * t20.0 * t5970 + t140 * t20.1 * t5973;
+        let t5983 = t549
+            * (t5682 - t5691 + t238 * t5812 + t239 * t5814
+                - ((t5680 - t5681 - t238 * t5812 - t239 * t5814))) + t19 * t5982;
+        let t5984 = t5699 + t15.1 * t5975;
+        let t5985 = t15.0 * t5975 - t5698;
+        let t5986 = t12.0 * (t15.1 * t5974 + t18 * t15.0 * t5976 - t13 * t5985)
+            - t12.1 * t5977;
+        let t5987 = t12.1 * t5984 + t12.0 * t5976;
+        let t5988 = t12.1 * t15.1 * t5981 + t12.0 * t5982;
+        let t5989 = (t12.0 * (t15.1 * t5980 + t15.0 * t5983 - t13 * t15.0 * t5981)
+            - t12.1 * (t5978 + t5979));
+        let t5990 = t211 * t5818;
+        let t5991 = t211 * t5819;
+        let t5992 = t208 * t5819;
+        let t5993 = t209 * t5816;
+        let t5994 = t210 * t5816;
+        let t5995 = t5879;
+        let t5996 = t5881;
+        let t5997 = t5701 + t5702 + t5712 - t5713 + t5990 - t5993 - t5995;
+        let t5998 = t5712 - t5713 - t5993 - ((t5701 + t5702 + t5990 - t5995));
+        let t5999 = t5589 - t5590 - t5591 - t5703 - t5704 + t5714 - t5715 + t5836 - t5837
+            + t5872 - t5873 - t5991 - t5994;
+        let t6000 = t5714 - t5715 - t5994
+            - ((t5589 - t5590 - t5591 - t5703 - t5704 + t5836 - t5837 + t5872 - t5873
+                - t5991));
+        let t6001 = t5996 - t5708 - t5717 - t5992;
+        let t6002 = t5717 + (t5996 - t5708 - t5992);
+        let t6003 = t844 * t5818;
+        let t6004 = t5874 - t5603 - t5710 - t5718 - t5877 - t6003;
+        let t6005 = t5718 + (t5874 - t5603 - t5710 - t5877 - t6003);
+        let t6006 = t140 * t26.1 * t6001 - t549 * t26.0 * t6004;
+        let t6007 = t140 * t26.0 * t6001 + t140 * t26.1 * t6004;
+        let t6008 = t140 * t26.1 * t5997 - t549 * t26.0 * t5999 - t234 * t6007;
+        let t6009 = t5720 + (t140 * t26.0 * t5997 + t140 * t26.1 * t5999) + t234 * t6006;
+        let t6010 = t549 * t26.0 * t6005 - t140 * t26.1 * t6002;
+        let t6011 = t140 * t26.0 * t6002 + t140 * t26.1 * t6005;
+        let t6012 = (t140 * t26.0 * t5998 + t140 * t26.1 * t6000);
+        let t6013 = t18 * t6011;
+        let t6014 = t234 * t6010;
+        let t6015 = t140 * t26.1 * t5998 - t549 * t26.0 * t6000 + t234 * t6011;
+        let t6016 = t140
+            * (t5707 - t5716 + t209 * t5818 - t210 * t5819
+                - ((t5705 - t5706 - t209 * t5818 + t210 * t5819))) + t19 * t6011;
+        let t6017 = t20.1 * t6008 + t18 * t20.0 * t6007;
+        let t6018 = t20.1 * t6006 - t5724;
+        let t6019 = t5723 + t20.0 * t6006;
+        let t6020 = t6009 - t19 * t6019;
+        let t6021 = t18 * t6007 + t20.0 * t6008 - t19 * t20.1 * t6007;
+        let t6022 = t20.0 * t6015;
+        let t6023 = t20.1 * t6016;
+        let t6024 = t20.1 * t6015 - t20.0 * t6016;
+        let t6025 = (t6012 + t6014) - t19 * t20.0 * t6010;
+        let t6026 = t15.1 * t6018 - t15.0 * t6007;
+        let t6027 = t15.0 * t6018 + t15.1 * t6007;
+        let t6028 = t15.1 * t20.1 * t6010 + t15.0 * t6011;
+        let t6029 = t15.0 * t20.1 * t6010 - t15.1 * t6011;
+        let t6030 = t12.0 * (t15.1 * t6017 - t15.0 * t6020 - t13 * t6027)
+            - t12.1 * t6021;
+        let t6031 = t12.1 * t6026 + t12.0 * t6019;
+        let t6032 = t12.1 * t6028 + t12.0 * t20.0 * t6010;
+        let t6033 = (t12.0 * (t15.1 * t6024 - t15.0 * t6025 - t13 * t6029)
+            - t12.1 * (t6022 - t6013 + t6023));
+        let t6034 = t187 * t5821;
+        let t6035 = t187 * t5823;
+        let t6036 = t184 * t5823;
+        let t6037 = t185 * t5819;
+        let t6038 = t5869;
+        let t6039 = t5871;
+        let t6040 = t5728 - t5729 + t5739 + t5740 + t6034 - t6037 - t6038;
+        let t6041 = t5739 + t5740 - t6037 - ((t5728 - t5729 + t6034 - t6038));
+        let t6042 = t5606 + t5607 + t5608 + t5730 - t5731 - t5741 - t5742 + t5840 + t5862
+            - t5863 + t6035 + t179 * t5819;
+        let t6043 = t186 * t5819 - t5741 - t5742
+            - ((t5606 + t5607 + t5608 + t5730 - t5731 - t5839 + t5840 + t5862 - t5863
+                + t6035));
+        let t6044 = t5734 - t5743 + t185 * t5821 - t186 * t5823
+            - ((t5732 - t5733 - t185 * t5821 + t205 * t5823));
+        let t6045 = t5744 - t5735 + t6036 - t6039;
+        let t6046 = t5744 - ((t6036 - t5735 - t6039));
+        let t6047 = t538 * t5821;
+        let t6048 = t5864 - t5620 - t5737 - t5745 - t5867 - t6047;
+        let t6049 = t5745 + (t5864 - t5620 - t5737 - t5867 - t6047);
+        let t6050 = t140 * t33.0 * t6040;
+        let t6051 = t140 * t33.1 * t6042;
+        let t6052 = t140 * t33.1 * t6040 - t549 * t33.0 * t6042;
+        let t6053 = t140 * t33.1 * t6045 - t549 * t33.0 * t6048;
+        let t6054 = t140 * t33.0 * t6045 + t140 * t33.1 * t6048;
+        let t6055 = t140 * t33.0 * t6041;
+        let t6056 = t140 * t33.1 * t6043;
+        let t6057 = t140 * t33.1 * t6041 - t549 * t33.0 * t6043;
+        let t6058 = t140 * t33.1 * t6046 + t549 * t33.0 * t6049;
+        let t6059 = t140 * t33.0 * t6046 - t140 * t33.1 * t6049;
+        let t6060 = t5750 + t26.1 * t6053;
+        let t6061 = t26.0 * t6053 - t5749;
+        let t6062 = t26.1 * t6052 - t234 * t6061;
+        let t6063 = t6050 + t6051 - t19 * t6061;
+        let t6064 = t26.0 * t6052 + t19 * t6054 + t234 * t6060;
+        let t6065 = (t26.0 * t6057 - t549 * t26.1 * t6044);
+        let t6066 = t18 * t26.0 * t6058;
+        let t6067 = t19 * t6059;
+        let t6068 = t234 * t26.1 * t6058;
+        let t6069 = t26.1 * t6057 + t140 * t26.0 * t6044 - t234 * t26.0 * t6058;
+        let t6070 = t6055 + t6056 - t19 * t26.0 * t6058;
+        let t6071 = t20.1 * t6062 - t20.0 * t6063;
+        (
+            t5980,
+            t5981,
+            t5982,
+            t5983,
+            t5984,
+            t5985,
+            t5986,
+            t5987,
+            t5988,
+            t5989,
+            t5990,
+            t5991,
+            t5992,
+            t5993,
+            t5994,
+            t5995,
+            t5996,
+            t5997,
+            t5998,
+            t5999,
+            t6000,
+            t6001,
+            t6002,
+            t6003,
+            t6004,
+            t6005,
+            t6006,
+            t6007,
+            t6008,
+            t6009,
+            t6010,
+            t6011,
+            t6012,
+            t6013,
+            t6014,
+            t6015,
+            t6016,
+            t6017,
+            t6018,
+            t6019,
+            t6020,
+            t6021,
+            t6022,
+            t6023,
+            t6024,
+            t6025,
+            t6026,
+            t6027,
+            t6028,
+            t6029,
+            t6030,
+            t6031,
+            t6032,
+            t6033,
+            t6034,
+            t6035,
+            t6036,
+            t6037,
+            t6038,
+            t6039,
+            t6040,
+            t6041,
+            t6042,
+            t6043,
+            t6044,
+            t6045,
+            t6046,
+            t6047,
+            t6048,
+            t6049,
+            t6050,
+            t6051,
+            t6052,
+            t6053,
+            t6054,
+            t6055,
+            t6056,
+            t6057,
+            t6058,
+            t6059,
+            t6060,
+            t6061,
+            t6062,
+            t6063,
+            t6064,
+            t6065,
+            t6066,
+            t6067,
+            t6068,
+            t6069,
+            t6070,
+            t6071,
+        )
+    };
+    let (
+        t6072,
+        t6073,
+        t6074,
+        t6075,
+        t6076,
+        t6077,
+        t6078,
+        t6079,
+        t6080,
+        t6081,
+        t6082,
+        t6083,
+        t6084,
+        t6085,
+        t6086,
+        t6087,
+        t6088,
+        t6089,
+        t6090,
+        t6091,
+        t6092,
+        t6093,
+        t6094,
+        t6095,
+        t6096,
+        t6097,
+        t6098,
+        t6099,
+        t6100,
+        t6101,
+        t6102,
+        t6103,
+        t6104,
+        t6105,
+        t6106,
+        t6107,
+        t6108,
+        t6109,
+        t6110,
+        t6111,
+        t6112,
+        t6113,
+        t6114,
+        t6115,
+        t6116,
+        t6117,
+        t6118,
+        t6119,
+        t6120,
+        t6121,
+        t6122,
+        t6123,
+        t6124,
+        t6125,
+        t6126,
+        t6127,
+        t6128,
+        t6129,
+        t6130,
+        t6131,
+        t6132,
+        t6133,
+        t6134,
+        t6135,
+        t6136,
+        t6137,
+        t6138,
+        t6139,
+        t6140,
+        t6141,
+        t6142,
+        t6143,
+        t6144,
+        t6145,
+        t6146,
+        t6147,
+        t6148,
+        t6149,
+        t6150,
+        t6151,
+        t6152,
+        t6153,
+        t6154,
+        t6155,
+        t6156,
+        t6157,
+        t6158,
+        t6159,
+        t6160,
+        t6161,
+        t6162,
+        t6163,
+    ) = {
+        let t6072 = t20.1 * t6060 - t20.0 * t6054;
+        let t6073 = t20.0 * t6060 + t20.1 * t6054;
+        let t6074 = t6064 - t19 * t6073;
+        let t6075 = t18 * t6061 + t20.0 * t6062 + t20.1 * t6063;
+        let t6076 = t20.0 * t6069;
+        let t6077 = t20.1 * t6070;
+        let t6078 = t20.1 * t6069 - t20.0 * t6070;
+        let t6079 = t20.1 * t26.1 * t6058 - t20.0 * t6059;
+        let t6080 = t20.0 * t26.1 * t6058 + t20.1 * t6059;
+        let t6081 = (t6065 + t6067 + t6068) - t19 * t6080;
+        let t6082 = t15.1 * t6072 - t15.0 * t6061;
+        let t6083 = t15.0 * t6072 + t15.1 * t6061;
+        let t6084 = t15.1 * t6079 - t15.0 * t26.0 * t6058;
+        let t6085 = t15.0 * t6079 + t15.1 * t26.0 * t6058;
+        let t6086 = t12.0 * (t15.1 * t6071 - t15.0 * t6074 - t13 * t6083)
+            - t12.1 * t6075;
+        let t6087 = t12.1 * t6082 + t12.0 * t6073;
+        let t6088 = t12.1 * t6084 + t12.0 * t6080;
+        let t6089 = (t12.0 * (t15.1 * t6078 - t15.0 * t6081 - t13 * t6085)
+            - t12.1 * (t6066 + t6076 + t6077));
+        let t6090 = t5845;
+        let t6091 = t5848;
+        let t6092 = t5757 - t5762 - t5767 + t5842 + t5843 - t6090;
+        let t6093 = t5843 - t5761 - t5762 - ((t5757 - t5756 + t5842 - t6090));
+        let t6094 = t5625 - t5763 - t125 * t5824 - ((t5625 + t5768 + t5769 + t5841));
+        let t6095 = t5635 - t5760 + t5847 - t6091;
+        let t6096 = t5635 - ((t5847 - t5760 - t6091));
+        let t6097 = t140 * t42.1 * t6092 - t5775;
+        let t6098 = t140 * t42.1 * t6095 - t5777;
+        let t6099 = t5776 + t140 * t42.0 * t6095;
+        let t6100 = t5774 - t5778 + t140 * t42.0 * t6092;
+        let t6101 = t140 * t42.0 * t6093;
+        let t6102 = t140 * t42.1 * t6094;
+        let t6103 = t140 * t42.1 * t6093 - t549 * t42.0 * t6094;
+        let t6104 = t6101 + t6102;
+        let t6105 = t5780 + t140 * t42.1 * t6096;
+        let t6106 = t140 * t42.0 * t6096 - t5779;
+        let t6107 = t549
+            * (t124 * t5826 - t5764 - t5765 - t125 * t5827
+                - ((t5758 + t5759 - t438 * t5826 + t173 * t5827))) + t57 * t6106;
+        let t6108 = t33.0 * t6097;
+        let t6109 = t57 * t33.1 * t6099;
+        let t6110 = t33.1 * t6097 + t10 * t33.0 * t6099;
+        let t6111 = t5784 + t33.1 * t6098;
+        let t6112 = t33.0 * t6098 - t5783;
+        let t6113 = t33.0 * t6103;
+        let t6114 = t33.1 * t6107;
+        let t6115 = t33.1 * t6103 + t33.0 * t6107;
+        let t6116 = t26.1 * t6111 + t26.0 * t6099;
+        let t6117 = t26.0 * t6111 - t26.1 * t6099;
+        let t6118 = t26.1 * t6110 + t26.0 * t6100 - t234 * t6117;
+        let t6119 = t6108 - t6109 - t19 * t6117;
+        let t6120 = (t26.0 * t6110 - t26.1 * t6100) + t19 * t6112 + t234 * t6116;
+        let t6121 = t26.1 * t33.1 * t6105 + t26.0 * t6106;
+        let t6122 = t26.0 * t33.1 * t6105 - t26.1 * t6106;
+        let t6123 = (t26.0 * t6115 - t26.1 * t6104);
+        let t6124 = t18 * t6122;
+        let t6125 = t19 * t33.0 * t6105;
+        let t6126 = t234 * t6121;
+        let t6127 = t26.1 * t6115 + t26.0 * t6104 - t234 * t6122;
+        let t6128 = t6113 - t6114 - t19 * t6122;
+        let t6129 = t20.1 * t6118 - t20.0 * t6119;
+        let t6130 = t20.1 * t6116 - t20.0 * t6112;
+        let t6131 = t20.0 * t6116 + t20.1 * t6112;
+        let t6132 = t6120 - t19 * t6131;
+        let t6133 = t18 * t6117 + t20.0 * t6118 + t20.1 * t6119;
+        let t6134 = t20.0 * t6127;
+        let t6135 = t20.1 * t6128;
+        let t6136 = t20.1 * t6127 - t20.0 * t6128;
+        let t6137 = t20.1 * t6121 - t20.0 * t33.0 * t6105;
+        let t6138 = t20.0 * t6121 + t20.1 * t33.0 * t6105;
+        let t6139 = (t6123 + t6125 + t6126) - t19 * t6138;
+        let t6140 = t15.1 * t6130 - t15.0 * t6117;
+        let t6141 = t15.0 * t6130 + t15.1 * t6117;
+        let t6142 = t15.1 * t6137 - t15.0 * t6122;
+        let t6143 = t15.0 * t6137 + t15.1 * t6122;
+        let t6144 = t12.0 * (t15.1 * t6129 - t15.0 * t6132 - t13 * t6141)
+            - t12.1 * t6133;
+        let t6145 = t12.1 * t6140 + t12.0 * t6131;
+        let t6146 = t12.1 * t6142 + t12.0 * t6138;
+        let t6147 = (t12.0 * (t15.1 * t6136 - t15.0 * t6139 - t13 * t6143)
+            - t12.1 * (t6124 + t6134 + t6135));
+        let t6148 = nalgebra::convert::<f64, T>(0.070140042_f64) * t54.1;
+        let t6149 = t5859;
+        let t6150 = t502 + t6148 + t6149;
+        let t6151 = (t6148 + t6149) - t502;
+        let t6152 = t5854 * t54.0;
+        let t6153 = t6152 - t152 - t5857 - t5858;
+        let t6154 = t152 + (t6152 - t5857 - t5858);
+        let t6155 = (t5640 + t5641 + t5852 + t5853);
+        let t6156 = t5642 + t5855 - t5856;
+        let t6157 = (t5800 + t140 * t56.0 * (t5793 - t5796 - t5852 - t5853 + t6155));
+        let t6158 = (t140 * t56.1
+            * (t5795 + t146 * t5828 - ((t5797 - t5798 - t135 * t5828)))
+            - t140 * t56.0 * (t5794 + t5853 + (t5793 - t5792 - t5852 + t6155)));
+        let t6159 = t42.1 * t5633;
+        let t6160 = t42.0 * t5636;
+        let t6161 = t6 * t42.1 * t45;
+        let t6162 = t6 * t42.0 * t45;
+        let t6163 = t6 * t42.1 * t46;
+        (
+            t6072,
+            t6073,
+            t6074,
+            t6075,
+            t6076,
+            t6077,
+            t6078,
+            t6079,
+            t6080,
+            t6081,
+            t6082,
+            t6083,
+            t6084,
+            t6085,
+            t6086,
+            t6087,
+            t6088,
+            t6089,
+            t6090,
+            t6091,
+            t6092,
+            t6093,
+            t6094,
+            t6095,
+            t6096,
+            t6097,
+            t6098,
+            t6099,
+            t6100,
+            t6101,
+            t6102,
+            t6103,
+            t6104,
+            t6105,
+            t6106,
+            t6107,
+            t6108,
+            t6109,
+            t6110,
+            t6111,
+            t6112,
+            t6113,
+            t6114,
+            t6115,
+            t6116,
+            t6117,
+            t6118,
+            t6119,
+            t6120,
+            t6121,
+            t6122,
+            t6123,
+            t6124,
+            t6125,
+            t6126,
+            t6127,
+            t6128,
+            t6129,
+            t6130,
+            t6131,
+            t6132,
+            t6133,
+            t6134,
+            t6135,
+            t6136,
+            t6137,
+            t6138,
+            t6139,
+            t6140,
+            t6141,
+            t6142,
+            t6143,
+            t6144,
+            t6145,
+            t6146,
+            t6147,
+            t6148,
+            t6149,
+            t6150,
+            t6151,
+            t6152,
+            t6153,
+            t6154,
+            t6155,
+            t6156,
+            t6157,
+            t6158,
+            t6159,
+            t6160,
+            t6161,
+            t6162,
+            t6163,
+        )
+    };
+    let (
+        t6164,
+        t6165,
+        t6166,
+        t6167,
+        t6168,
+        t6169,
+        t6170,
+        t6171,
+        t6172,
+        t6173,
+        t6174,
+        t6175,
+        t6176,
+        t6177,
+        t6178,
+        t6179,
+        t6180,
+        t6181,
+        t6182,
+        t6183,
+        t6184,
+        t6185,
+        t6186,
+        t6187,
+        t6188,
+        t6189,
+        t6190,
+        t6191,
+        t6192,
+        t6193,
+        t6194,
+        t6195,
+        t6196,
+        t6197,
+        t6198,
+        t6199,
+        t6200,
+        t6201,
+        t6202,
+        t6203,
+        t6204,
+        t6205,
+        t6206,
+        t6207,
+        t6208,
+        t6209,
+        t6210,
+        t6211,
+        t6212,
+        t6213,
+        t6214,
+        t6215,
+        t6216,
+        t6217,
+        t6218,
+        t6219,
+        t6220,
+        t6221,
+        t6222,
+        t6223,
+        t6224,
+        t6225,
+        t6226,
+        t6227,
+        t6228,
+        t6229,
+        t6230,
+        t6231,
+        t6232,
+        t6233,
+        t6234,
+        t6235,
+        t6236,
+        t6237,
+        t6238,
+        t6239,
+        t6240,
+        t6241,
+        t6242,
+        t6243,
+        t6244,
+        t6245,
+        t6246,
+        t6247,
+        t6248,
+        t6249,
+        t6250,
+        t6251,
+        t6252,
+        t6253,
+        t6254,
+        t6255,
+    ) = {
+        let t6164 = t538 * t42.0 * t46;
+        let t6165 = t5615 + t5616 + t6159 - t6160;
+        let t6166 = t5618 - t5617 - t5639 - t57 * (t6162 - t6163);
+        let t6167 = t5 * t36 + t6161 + t6164;
+        let t6168 = t33.1 * t6165;
+        let t6169 = t33.0 * t6166;
+        let t6170 = t33.1 * t6167;
+        let t6171 = t33.0 * t6167;
+        let t6172 = t184 * t33.1 * t37;
+        let t6173 = t555 * t33.0 * t37;
+        let t6174 = t5597 + t5598 + t6168 - t6169;
+        let t6175 = t5600 - t5599
+            - ((t5619 + t42.0 * t5633 + t42.1 * t5636 + t1615 * t37));
+        let t6176 = t4 * t29 + t6170 - t6173;
+        let t6177 = t4 * t30 - ((t6162 - t537 * t30 - t6163));
+        let t6178 = t26.1 * t6174;
+        let t6179 = t26.0 * t6175;
+        let t6180 = t26.1 * t6176;
+        let t6181 = t26.0 * t6177;
+        let t6182 = t26.0 * t6176 + t26.1 * t6177;
+        let t6183 = t234 * t6182;
+        let t6184 = t6178 - t5580 - t5581 - t6179 - t6183;
+        let t6185 = t5582 - t5583 - t5601 - t5602 + t33.0 * t6165 + t33.1 * t6166
+            - t19 * t6182;
+        let t6186 = t3 * t23 + t6180 - t6181;
+        let t6187 = t6171 + t6172 + t1636 * t24;
+        let t6188 = t530 * t12.0 * t15.0 + t6182;
+        let t6189 = t20.1 * t6184;
+        let t6190 = t20.0 * t6185;
+        let t6191 = t20.1 * t6186;
+        let t6192 = t20.0 * t6186;
+        let t6193 = t20.1 * t6187;
+        let t6194 = t20.0 * t6187;
+        let t6195 = t5565 - t5566
+            + (t5584 + t5585 + (t26.0 * t6174 + t26.1 * t6175)
+                + t19 * (t4 * t24 + t6171 + t6172) + t234 * (t6180 - t6181))
+            - t19 * (t6192 + t6193);
+        let t6196 = t6191 - t526 * t12.0 * t15.1 - t6194;
+        let t6197 = t2 * t12.0 * t15.0 + t6188;
+        let t6198 = t15.1 * t6196;
+        let t6199 = t15.0 * t6197;
+        let t6200 = t15.0 * t6196 + t15.1 * t6197;
+        let t6201 = t1594 * t12.1 + (t2 * t12.1 + t6192 + t6193);
+        let t6202 = t12.1 * (t6198 - t1594 * t12.0 - t6199) + t12.0 * t6201;
+        let t6203 = t11.0 * t6202 + t11.1 * t6200;
+        let t6204 = (t520 * t12.0
+            + (t5567 + t5568 + t20.0 * t6184 + t20.1 * t6185 + t19 * t6188))
+            - t12.0 * t297;
+        let t6205 = t83 * t12.1 + t15.1 * (t5563 + t5564 + t6189 - t6190) - t15.0 * t6195
+            - t13 * t6200 - t12.1 * t297;
+        let t6206 = t6201 - t550 * t12.1;
+        let t6207 = t6198 - t6199 + t265 * t12.0;
+        let t6208 = t140 * t12.0 * t6204 + t140 * t12.1 * t6205;
+        let t6209 = t140 * t12.1 * t6206 - t549 * t12.0 * t6207;
+        let t6210 = t549 * t12.0 * t6204 + t549 * t12.1 * t6205;
+        let t6211 = t140 * t12.0 * t6207 - t549 * t12.1 * t6206;
+        let t6212 = t12.0 * t15.1 * t268;
+        let t6213 = t6195;
+        let t6214 = t5670 + t6212 + t6213;
+        let t6215 = (t6212 + t6213) - t5670;
+        let t6216 = t5563 + t5564 + t5664 - t5671 + t6189 - t6190;
+        let t6217 = t5671 + (t5563 + t5564 + t5664 + t6189 - t6190);
+        let t6218 = t265 * t12.0 * t15.0 - t6197;
+        let t6219 = t6191 - t6194 + t237 * t12.0 * t15.1;
+        let t6220 = t140 * t15.1 * t6218 - t549 * t15.0 * t6219;
+        let t6221 = t140 * t15.0 * t6218 + t140 * t15.1 * t6219;
+        let t6222 = t140 * t15.1 * t6214 + t549 * t15.0 * t6216 + t13 * t6221;
+        let t6223 = t140 * t15.0 * t6219 - t549 * t15.1 * t6218;
+        let t6224 = t549 * t15.0 * t6218 + t549 * t15.1 * t6219;
+        let t6225 = t12.0 * (t140 * t15.1 * t6215 + t549 * t15.0 * t6217 + t13 * t6224)
+            - t5674;
+        let t6226 = t6185;
+        let t6227 = t5684 + t5692 - t6226;
+        let t6228 = t5692 - ((t5684 - t6226));
+        let t6229 = t5686 - t5580 - t5581 + t5693 + t6178 - t6179 - t6183;
+        let t6230 = t5693 - ((t5686 - t5580 - t5581 + t6178 - t6179 - t6183));
+        let t6231 = t237 * t24 - t6187;
+        let t6232 = t6180 - t6181 - t554 * t23;
+        let t6233 = t140 * t20.1 * t6227 - t549 * t20.0 * t6229;
+        let t6234 = t140 * t20.1 * t6231 - t549 * t20.0 * t6232;
+        let t6235 = t140 * t20.0 * t6231 + t140 * t20.1 * t6232;
+        let t6236 = t140 * t20.0 * t6227 + t140 * t20.1 * t6229;
+        let t6237 = t140 * t20.0 * t6228;
+        let t6238 = t140 * t20.1 * t6230;
+        let t6239 = t140 * t20.1 * t6228 - t549 * t20.0 * t6230;
+        let t6240 = t140 * t20.0 * t6232 - t549 * t20.1 * t6231;
+        let t6241 = t549 * t20.0 * t6231 + t549 * t20.1 * t6232;
+        let t6242 = t19 * t6241 - t549 * t5694;
+        let t6243 = t12.0 * (t15.1 * t6233 + t18 * t15.0 * t6235 - t13 * t15.0 * t6234)
+            - t12.1 * t6236;
+        let t6244 = t12.1 * t15.1 * t6234 + t12.0 * t6235;
+        let t6245 = t12.0 * (t15.1 * t6239 - t15.0 * t6242 - t13 * t15.0 * t6240)
+            - t12.1 * (t6237 + t6238);
+        let t6246 = t12.1 * t15.1 * t6240 - t12.0 * t6241;
+        let t6247 = t6175;
+        let t6248 = t5709 - t5717 - t6247;
+        let t6249 = t5717 + (t5709 - t6247);
+        let t6250 = t5597 + t5598 + t5711 - t5718 + t6168 - t6169;
+        let t6251 = t5718 + (t5597 + t5598 + t5711 + t6168 - t6169);
+        let t6252 = t208 * t30 - t6177;
+        let t6253 = t6170 - t6173 - t844 * t29;
+        let t6254 = t140 * t26.1 * t6252 - t549 * t26.0 * t6253;
+        let t6255 = t140 * t26.0 * t6252 + t140 * t26.1 * t6253;
+        (
+            t6164,
+            t6165,
+            t6166,
+            t6167,
+            t6168,
+            t6169,
+            t6170,
+            t6171,
+            t6172,
+            t6173,
+            t6174,
+            t6175,
+            t6176,
+            t6177,
+            t6178,
+            t6179,
+            t6180,
+            t6181,
+            t6182,
+            t6183,
+            t6184,
+            t6185,
+            t6186,
+            t6187,
+            t6188,
+            t6189,
+            t6190,
+            t6191,
+            t6192,
+            t6193,
+            t6194,
+            t6195,
+            t6196,
+            t6197,
+            t6198,
+            t6199,
+            t6200,
+            t6201,
+            t6202,
+            t6203,
+            t6204,
+            t6205,
+            t6206,
+            t6207,
+            t6208,
+            t6209,
+            t6210,
+            t6211,
+            t6212,
+            t6213,
+            t6214,
+            t6215,
+            t6216,
+            t6217,
+            t6218,
+            t6219,
+            t6220,
+            t6221,
+            t6222,
+            t6223,
+            t6224,
+            t6225,
+            t6226,
+            t6227,
+            t6228,
+            t6229,
+            t6230,
+            t6231,
+            t6232,
+            t6233,
+            t6234,
+            t6235,
+            t6236,
+            t6237,
+            t6238,
+            t6239,
+            t6240,
+            t6241,
+            t6242,
+            t6243,
+            t6244,
+            t6245,
+            t6246,
+            t6247,
+            t6248,
+            t6249,
+            t6250,
+            t6251,
+            t6252,
+            t6253,
+            t6254,
+            t6255,
+        )
+    };
+    let (
+        t6256,
+        t6257,
+        t6258,
+        t6259,
+        t6260,
+        t6261,
+        t6262,
+        t6263,
+        t6264,
+        t6265,
+        t6266,
+        t6267,
+        t6268,
+        t6269,
+        t6270,
+        t6271,
+        t6272,
+        t6273,
+        t6274,
+        t6275,
+        t6276,
+        t6277,
+        t6278,
+        t6279,
+        t6280,
+        t6281,
+        t6282,
+        t6283,
+        t6284,
+        t6285,
+        t6286,
+        t6287,
+        t6288,
+        t6289,
+        t6290,
+        t6291,
+        t6292,
+        t6293,
+        t6294,
+        t6295,
+        t6296,
+        t6297,
+        t6298,
+        t6299,
+        t6300,
+        t6301,
+        t6302,
+        t6303,
+        t6304,
+        t6305,
+        t6306,
+        t6307,
+        t6308,
+        t6309,
+        t6310,
+        t6311,
+        t6312,
+        t6313,
+        t6314,
+        t6315,
+        t6316,
+        t6317,
+        t6318,
+        t6319,
+        t6320,
+        t6321,
+        t6322,
+        t6323,
+        t6324,
+        t6325,
+        t6326,
+        t6327,
+        t6328,
+        t6329,
+        t6330,
+        t6331,
+        t6332,
+        t6333,
+        t6334,
+        t6335,
+        t6336,
+        t6337,
+        t6338,
+        t6339,
+        t6340,
+        t6341,
+        t6342,
+        t6343,
+        t6344,
+        t6345,
+        t6346,
+        t6347,
+    ) = {
+        let t6256 = t140 * t26.1 * t6248 - t549 * t26.0 * t6250 - t234 * t6255;
+        let t6257 = (t140 * t26.0 * t6248 + t140 * t26.1 * t6250) + t234 * t6254;
+        let t6258 = t140 * t26.0 * t6253 - t549 * t26.1 * t6252;
+        let t6259 = t549 * t26.0 * t6252 + t549 * t26.1 * t6253;
+        let t6260 = (t140 * t26.0 * t6249 + t140 * t26.1 * t6251);
+        let t6261 = t18 * t6259;
+        let t6262 = t234 * t6258;
+        let t6263 = t549 * t26.0 * t6251 - t140 * t26.1 * t6249 + t234 * t6259;
+        let t6264 = t140 * t5719 + t19 * t6259;
+        let t6265 = t20.1 * t6256 + t18 * t20.0 * t6255;
+        let t6266 = t6257 - t19 * t20.0 * t6254;
+        let t6267 = t18 * t6255 + t20.0 * t6256 - t19 * t20.1 * t6255;
+        let t6268 = t20.0 * t6263;
+        let t6269 = t20.1 * t6264;
+        let t6270 = t20.1 * t6263 - t20.0 * t6264;
+        let t6271 = (t6260 - t6262) + t19 * t20.0 * t6258;
+        let t6272 = t15.1 * t20.1 * t6254 - t15.0 * t6255;
+        let t6273 = t15.0 * t20.1 * t6254 + t15.1 * t6255;
+        let t6274 = t15.1 * t20.1 * t6258 + t15.0 * t6259;
+        let t6275 = t15.0 * t20.1 * t6258 - t15.1 * t6259;
+        let t6276 = t12.0 * (t15.1 * t6265 - t15.0 * t6266 - t13 * t6273)
+            - t12.1 * t6267;
+        let t6277 = t12.1 * t6272 + t12.0 * t20.0 * t6254;
+        let t6278 = t12.0 * (t15.1 * t6270 + t15.0 * t6271 - t13 * t6275)
+            - t12.1 * (t6268 - t6261 + t6269);
+        let t6279 = t12.1 * t6274 + t12.0 * t20.0 * t6258;
+        let t6280 = t6166;
+        let t6281 = t5736 + t5744 - t6280;
+        let t6282 = t5744 - ((t5736 - t6280));
+        let t6283 = t5616 + t5738 + t6159 - t6160 - t179 * t30;
+        let t6284 = t5745 + (t5615 + t5616 + t5738 + t6159 - t6160);
+        let t6285 = t6161 + t6164 - t538 * t36;
+        let t6286 = t140 * t33.0 * t6281;
+        let t6287 = t140 * t33.1 * t6283;
+        let t6288 = t140 * t33.1 * t6281 - t549 * t33.0 * t6283;
+        let t6289 = t140 * t33.0 * t6282;
+        let t6290 = t140 * t33.1 * t6284;
+        let t6291 = t140 * t33.1 * t6282 + t549 * t33.0 * t6284;
+        let t6292 = t553 * t26.0 * t33.0 * t6285;
+        let t6293 = t1779 * t26.0 * t33.0 * t6285;
+        let t6294 = t26.1 * t6288 + t1777 * t26.0 * t33.0 * t6285;
+        let t6295 = t6286 + t6287 + t6293;
+        let t6296 = t1777 * t26.1 * t33.0 * t6285 - t26.0 * t6288 - t553 * t33.1 * t6285;
+        let t6297 = (t26.0 * t6291 - t5749);
+        let t6298 = t1779 * t33.1 * t6285;
+        let t6299 = t1785 * t26.1 * t33.0 * t6285;
+        let t6300 = t5750 + t26.1 * t6291 - t1785 * t26.0 * t33.0 * t6285;
+        let t6301 = t6289 - t6290 - t6292;
+        let t6302 = t20.1 * t6294 - t20.0 * t6295;
+        let t6303 = t549 * t20.1 * t26.1 * t33.0 * t6285 + t549 * t20.0 * t33.1 * t6285;
+        let t6304 = t140 * t20.1 * t33.1 * t6285 - t549 * t20.0 * t26.1 * t33.0 * t6285;
+        let t6305 = t6296 + t19 * t6304;
+        let t6306 = t20.0 * t6294 - t6292 + t20.1 * t6295;
+        let t6307 = t20.0 * t6300;
+        let t6308 = t20.1 * t6301;
+        let t6309 = t20.1 * t6300 - t20.0 * t6301;
+        let t6310 = t140 * t20.1 * t26.1 * t33.0 * t6285 + t140 * t20.0 * t33.1 * t6285;
+        let t6311 = t140 * t20.0 * t26.1 * t33.0 * t6285 - t549 * t20.1 * t33.1 * t6285;
+        let t6312 = (t6298 - t6297 - t6299) + t19 * t6311;
+        let t6313 = t140 * t15.0 * t26.0 * t33.0 * t6285 - t15.1 * t6303;
+        let t6314 = t15.0 * t6303 + t549 * t15.1 * t26.0 * t33.0 * t6285;
+        let t6315 = t15.1 * t6310 - t549 * t15.0 * t26.0 * t33.0 * t6285;
+        let t6316 = t15.0 * t6310 + t140 * t15.1 * t26.0 * t33.0 * t6285;
+        let t6317 = t12.0 * (t15.1 * t6302 + t15.0 * t6305 + t13 * t6314)
+            - t12.1 * t6306;
+        let t6318 = t12.1 * t6313 + t12.0 * t6304;
+        let t6319 = t12.0 * (t15.1 * t6309 + t15.0 * t6312 - t13 * t6316)
+            - t12.1 * (t6293 + t6307 + t6308);
+        let t6320 = t12.1 * t6315 + t12.0 * t6311;
+        let t6321 = t5634 + t5635 - t5638;
+        let t6322 = t5635 - ((t5634 - t5638));
+        let t6323 = t140 * t42.0 * t6322;
+        let t6324 = t125 * t37 * t42.1;
+        let t6325 = t140 * t42.1 * t6322 + t173 * t37 * t42.0;
+        let t6326 = t6323 - t6324;
+        let t6327 = t33.0 * t6325;
+        let t6328 = t5784 + t33.1 * t6325;
+        let t6329 = t140 * t26.0 * t33.1 * t42.1 * t6321 - t549 * t26.1 * t42.0 * t6321;
+        let t6330 = t140 * t26.1 * t33.1 * t42.1 * t6321 + t140 * t26.0 * t42.0 * t6321;
+        let t6331 = t26.0 * t6328 - t26.1 * t6326;
+        let t6332 = t26.1 * t6328 + t26.0 * t6326;
+        let t6333 = t6327 - t5783;
+        let t6334 = t20.1 * t6330 - t549 * t20.0 * t33.0 * t42.1 * t6321;
+        let t6335 = t20.0 * t6330 + t140 * t20.1 * t33.0 * t42.1 * t6321;
+        let t6336 = t20.0 * t6332;
+        let t6337 = t20.1 * t6333;
+        let t6338 = t20.1 * t6332 - t20.0 * t6333;
+        let t6339 = t12.0 * (t15.1 * t6338 - t15.0 * t6331) - t12.1 * (t6336 + t6337);
+        let t6340 = nu[9] * (t12.0 * (t15.1 * t6334 - t15.0 * t6329) - t12.1 * t6335);
+        let t6341 = t5543 + t14 * t12.0 * t15.1;
+        let t6342 = t14 * t12.0 * t15.0 * t20.1;
+        let t6343 = t19 * t12.0 * t15.0 * t20.0;
+        let t6344 = t19 * t12.0 * t15.0 * t20.1;
+        let t6345 = t6342 - t6343;
+        let t6346 = t13 * t12.0 * t15.0 * t20.0;
+        let t6347 = t6344 + t6346;
+        (
+            t6256,
+            t6257,
+            t6258,
+            t6259,
+            t6260,
+            t6261,
+            t6262,
+            t6263,
+            t6264,
+            t6265,
+            t6266,
+            t6267,
+            t6268,
+            t6269,
+            t6270,
+            t6271,
+            t6272,
+            t6273,
+            t6274,
+            t6275,
+            t6276,
+            t6277,
+            t6278,
+            t6279,
+            t6280,
+            t6281,
+            t6282,
+            t6283,
+            t6284,
+            t6285,
+            t6286,
+            t6287,
+            t6288,
+            t6289,
+            t6290,
+            t6291,
+            t6292,
+            t6293,
+            t6294,
+            t6295,
+            t6296,
+            t6297,
+            t6298,
+            t6299,
+            t6300,
+            t6301,
+            t6302,
+            t6303,
+            t6304,
+            t6305,
+            t6306,
+            t6307,
+            t6308,
+            t6309,
+            t6310,
+            t6311,
+            t6312,
+            t6313,
+            t6314,
+            t6315,
+            t6316,
+            t6317,
+            t6318,
+            t6319,
+            t6320,
+            t6321,
+            t6322,
+            t6323,
+            t6324,
+            t6325,
+            t6326,
+            t6327,
+            t6328,
+            t6329,
+            t6330,
+            t6331,
+            t6332,
+            t6333,
+            t6334,
+            t6335,
+            t6336,
+            t6337,
+            t6338,
+            t6339,
+            t6340,
+            t6341,
+            t6342,
+            t6343,
+            t6344,
+            t6345,
+            t6346,
+            t6347,
+        )
+    };
+    let (
+        t6348,
+        t6349,
+        t6350,
+        t6351,
+        t6352,
+        t6353,
+        t6354,
+        t6355,
+        t6356,
+        t6357,
+        t6358,
+        t6359,
+        t6360,
+        t6361,
+        t6362,
+        t6363,
+        t6364,
+        t6365,
+        t6366,
+        t6367,
+        t6368,
+        t6369,
+        t6370,
+        t6371,
+        t6372,
+        t6373,
+        t6374,
+        t6375,
+        t6376,
+        t6377,
+        t6378,
+        t6379,
+        t6380,
+        t6381,
+        t6382,
+        t6383,
+        t6384,
+        t6385,
+        t6386,
+        t6387,
+        t6388,
+        t6389,
+        t6390,
+        t6391,
+        t6392,
+        t6393,
+        t6394,
+        t6395,
+        t6396,
+        t6397,
+        t6398,
+        t6399,
+        t6400,
+        t6401,
+        t6402,
+        t6403,
+        t6404,
+        t6405,
+        t6406,
+        t6407,
+        t6408,
+        t6409,
+        t6410,
+        t6411,
+        t6412,
+        t6413,
+        t6414,
+        t6415,
+        t6416,
+        t6417,
+        t6418,
+        t6419,
+        t6420,
+        t6421,
+        t6422,
+        t6423,
+        t6424,
+        t6425,
+        t6426,
+        t6427,
+        t6428,
+        t6429,
+        t6430,
+        t6431,
+        t6432,
+        t6433,
+        t6434,
+        t6435,
+        t6436,
+        t6437,
+        t6438,
+        t6439,
+    ) = {
+        let t6348 = t5544 + t6342 - t6343;
+        let t6349 = t5545 - t6344 - t6346;
+        let t6350 = t5546 + t5547 - t6341;
+        let t6351 = t26.1 * t6348 - t26.0 * t6350;
+        let t6352 = t26.1 * t6350 + t26.0 * t6348;
+        let t6353 = t33.1 * t6349;
+        let t6354 = t33.1 * t6351 + t33.0 * t6349;
+        let t6355 = t33.0 * t6351;
+        let t6356 = t6353 - t6355;
+        let t6357 = t6353 - t5548 - t6355;
+        let t6358 = t6352 - t5549;
+        let t6359 = t42.1 * t6354 + t42.0 * t6358;
+        let t6360 = t42.1 * t6358 - t42.0 * t6354;
+        let t6361 = nalgebra::convert::<f64, T>(1.020048_f64);
+        let t6362 = t527 * t6341;
+        let t6363 = t528 * t6347;
+        let t6364 = t107 * t6349;
+        let t6365 = t531 * t6352;
+        let t6366 = t4 * t6349;
+        let t6367 = t534 * t6352;
+        let t6368 = t535 * t6356;
+        let t6369 = t173 * t6357;
+        let t6370 = t126 * t6359;
+        let t6371 = t124 * t6357;
+        let t6372 = t5623 + t5624 + t5625 + t6369 - t179 * t6360;
+        let t6373 = t5628 - t5626 - t5627 + t6370 + t6371;
+        let t6374 = t6 * t6359 - t5637;
+        let t6375 = t6 * t6360;
+        let t6376 = t6375 - t5638;
+        let t6377 = t5639 + t538 * t6357;
+        let t6378 = t42.1 * t6372;
+        let t6379 = t42.0 * t6373;
+        let t6380 = t42.1 * t6374;
+        let t6381 = t42.0 * t6374;
+        let t6382 = t42.1 * t6376;
+        let t6383 = t42.0 * t6376;
+        let t6384 = t5606 + t5607 + t5608 - t6367 + t6368 + t6378 - t6379;
+        let t6385 = t5609 + t5610 + t5611 - t117 * t6354 - t115 * t6352
+            - ((t5630 - t5629 - t5631 + t124 * t6360 + t173 * t6359))
+            - t57 * (t6381 + t6382);
+        let t6386 = t5 * t6354 - t5620 + t6380 - t6383;
+        let t6387 = t5 * t6356 - t5621 + t6377;
+        let t6388 = t33.1 * t6384;
+        let t6389 = t33.0 * t6385;
+        let t6390 = t33.1 * t6386;
+        let t6391 = t33.0 * t6386;
+        let t6392 = t33.1 * t6387;
+        let t6393 = t33.0 * t6387;
+        let t6394 = t5589 - t5590 - t5591 + t6364 - t6365 + t6388 - t6389;
+        let t6395 = t5593 - t5592 + t5594 - t108 * t6351 + t532 * t6349
+            - ((t115 * t6356 - t5612 - t5613 - t5614 + t534 * t6354 + t42.0 * t6372
+                + t42.1 * t6373 + t57 * t6377));
+        let t6396 = t4 * t6351 - t5603 + t6390 - t6393;
+        let t6397 = t5604 + t4 * t6352 + (t537 * t6352 - t5622 + t6381 + t6382);
+        let t6398 = t26.1 * t6394;
+        let t6399 = t26.0 * t6395;
+        let t6400 = t26.1 * t6396;
+        let t6401 = t26.0 * t6397;
+        let t6402 = t26.0 * t6396 - t26.1 * t6397;
+        let t6403 = t234 * t6402;
+        let t6404 = t5572 + t5573 - t5574 - t6362 + t6363 + t6398 - t6399 - t6403;
+        let t6405 = t5575 + t5576 - t5595 + t5596 + t5889 + t99 * t6345 - t97 * t6341
+            + t106 * t6352 - t533 * t6351 + t33.0 * t6384 + t33.1 * t6385 - t19 * t6402;
+        let t6406 = t5586 + t3 * t6345 + t6400 + t6401;
+        let t6407 = t5605 - t5587 - t3 * t6347 + t6366 + t6391 + t6392;
+        let t6408 = t5588 - t530 * t6341 - t6402;
+        let t6409 = t20.1 * t6404;
+        let t6410 = t20.0 * t6405;
+        let t6411 = t20.1 * t6406;
+        let t6412 = t20.0 * t6406;
+        let t6413 = t20.1 * t6407;
+        let t6414 = t20.0 * t6407;
+        let t6415 = nalgebra::convert::<f64, T>(0.011431595400000008_f64) * t12.0
+            * t15.1;
+        let t6416 = nalgebra::convert::<f64, T>(0.015076034120000012_f64);
+        let t6417 = t5560 - t5561
+            - ((t5577 - t5578 - t5579 + t97 * t6347 - t527 * t6345
+                - ((t26.0 * t6394 + t26.1 * t6395))
+                - t19 * (t5605 + t6366 + t6391 + t6392) - t234 * (t6400 + t6401)))
+            - t19 * (t6412 + t6413) - t6416 * t12.0 * t15.0;
+        let t6418 = nalgebra::convert::<f64, T>(0.04443898376_f64);
+        let t6419 = t6361 * t12.0 * t15.0 - t5569 + t6411 - t6414;
+        let t6420 = t6361 * t12.0 * t15.1 - t5570 - t6408;
+        let t6421 = t15.1 * (t6409 - t5558 - t5559 - t6410 + t6415);
+        let t6422 = t15.0 * t6417;
+        let t6423 = t15.1 * t6419;
+        let t6424 = t15.0 * t6419;
+        let t6425 = t15.1 * t6420;
+        let t6426 = t15.0 * t6420;
+        let t6427 = t13 * (t6424 + t6425);
+        let t6428 = t5555 - ((t6412 - t5571 + t6413));
+        let t6429 = t12.1 * (t6423 - t5554 - t6426);
+        let t6430 = t12.0 * t6428;
+        let t6431 = t6429 - t516 - t6430;
+        let t6432 = t80 - t5556 + t6424 + t6425;
+        let t6433 = t11.0 * t6431;
+        let t6434 = t11.1 * t6432;
+        let t6435 = t315 + t6432;
+        let t6436 = t80 - t315 - t5556 + t6424 + t6425;
+        let t6437 = t6429 - t516 - t316 - t6430;
+        let t6438 = t316 + t6431;
+        let t6439 = (t5552 - t5553
+            - ((t5562 + t20.0 * t6404 + t20.1 * t6405 - t19 * t6408
+                + nalgebra::convert::<f64, T>(0.033539238_f64) * t12.0 * t15.1
+                - t6418 * t12.0 * t15.0)));
+        (
+            t6348,
+            t6349,
+            t6350,
+            t6351,
+            t6352,
+            t6353,
+            t6354,
+            t6355,
+            t6356,
+            t6357,
+            t6358,
+            t6359,
+            t6360,
+            t6361,
+            t6362,
+            t6363,
+            t6364,
+            t6365,
+            t6366,
+            t6367,
+            t6368,
+            t6369,
+            t6370,
+            t6371,
+            t6372,
+            t6373,
+            t6374,
+            t6375,
+            t6376,
+            t6377,
+            t6378,
+            t6379,
+            t6380,
+            t6381,
+            t6382,
+            t6383,
+            t6384,
+            t6385,
+            t6386,
+            t6387,
+            t6388,
+            t6389,
+            t6390,
+            t6391,
+            t6392,
+            t6393,
+            t6394,
+            t6395,
+            t6396,
+            t6397,
+            t6398,
+            t6399,
+            t6400,
+            t6401,
+            t6402,
+            t6403,
+            t6404,
+            t6405,
+            t6406,
+            t6407,
+            t6408,
+            t6409,
+            t6410,
+            t6411,
+            t6412,
+            t6413,
+            t6414,
+            t6415,
+            t6416,
+            t6417,
+            t6418,
+            t6419,
+            t6420,
+            t6421,
+            t6422,
+            t6423,
+            t6424,
+            t6425,
+            t6426,
+            t6427,
+            t6428,
+            t6429,
+            t6430,
+            t6431,
+            t6432,
+            t6433,
+            t6434,
+            t6435,
+            t6436,
+            t6437,
+            t6438,
+            t6439,
+        )
+    };
+    let (
+        t6440,
+        t6441,
+        t6442,
+        t6443,
+        t6444,
+        t6445,
+        t6446,
+        t6447,
+        t6448,
+        t6449,
+        t6450,
+        t6451,
+        t6452,
+        t6453,
+        t6454,
+        t6455,
+        t6456,
+        t6457,
+        t6458,
+        t6459,
+        t6460,
+        t6461,
+        t6462,
+        t6463,
+        t6464,
+        t6465,
+        t6466,
+        t6467,
+        t6468,
+        t6469,
+        t6470,
+        t6471,
+        t6472,
+        t6473,
+        t6474,
+        t6475,
+        t6476,
+        t6477,
+        t6478,
+        t6479,
+        t6480,
+        t6481,
+        t6482,
+        t6483,
+        t6484,
+        t6485,
+        t6486,
+        t6487,
+        t6488,
+        t6489,
+        t6490,
+        t6491,
+        t6492,
+        t6493,
+        t6494,
+        t6495,
+        t6496,
+        t6497,
+        t6498,
+        t6499,
+        t6500,
+        t6501,
+        t6502,
+        t6503,
+        t6504,
+        t6505,
+        t6506,
+        t6507,
+        t6508,
+        t6509,
+        t6510,
+        t6511,
+        t6512,
+        t6513,
+        t6514,
+        t6515,
+        t6516,
+        t6517,
+        t6518,
+        t6519,
+        t6520,
+        t6521,
+        t6522,
+        t6523,
+        t6524,
+        t6525,
+        t6526,
+        t6527,
+        t6528,
+        t6529,
+        t6530,
+        t6531,
+    ) = {
+        let t6440 = t5648 - t6428;
+        let t6441 = t5649 - t5554 + t6423 - t6426;
+        let t6442 = t140 * t12.0 * (t5645 - t5644 - t5650 - t6439)
+            + t140 * t12.1
+                * (t5551 - t5550 - t5646 + t5647 + t5651 + t6421 - t6422 - t6427);
+        let t6443 = t140 * t12.1 * t6440 - t549 * t12.0 * t6441;
+        let t6444 = t140 * t12.1
+            * (t5651 - ((t5551 - t5550 - t5646 + t5647 + t6421 - t6422 - t6427)))
+            - t140 * t12.0 * (t5650 + (t5645 - t5644 - t6439));
+        let t6445 = t140 * t12.0 * t6441 - t549 * t12.1 * t6440;
+        let t6446 = t14 * t12.0 * t15.0 * t268;
+        let t6447 = t14 * t12.0 * t15.1 * t268;
+        let t6448 = nalgebra::convert::<f64, T>(3.530036632_f64) * t12.0 * t15.1;
+        let t6449 = t6417;
+        let t6450 = t6420;
+        let t6451 = t5655 + t5656 + t5665 + t5666 + t6446 - t6449;
+        let t6452 = t5665 + t5666 - ((t5655 + t5656 + t6446 - t6449));
+        let t6453 = t5657 - t5558 - t5559 + t5658 + t5667 + t5668 + t6409 - t6410 + t6415
+            + t6447;
+        let t6454 = t5667 + t5668
+            - ((t5657 - t5558 - t5559 + t5658 + t6409 - t6410 + t6415 + t6447));
+        let t6455 = t5662 - t5670 + t6448 - t6450;
+        let t6456 = t5670 + (t5662 + t6448 - t6450);
+        let t6457 = nalgebra::convert::<f64, T>(2.5099886319999998_f64) * t12.0 * t15.0;
+        let t6458 = t6411 - t5569 - t5663 - t5671 - t6414 - t6457;
+        let t6459 = t5671 + (t6411 - t5569 - t5663 - t6414 - t6457);
+        let t6460 = t140 * t15.1 * t6455 - t549 * t15.0 * t6458;
+        let t6461 = t140 * t15.0 * t6455 + t140 * t15.1 * t6458;
+        let t6462 = t140 * t15.1 * t6451 - t549 * t15.0 * t6453 - t13 * t6461;
+        let t6463 = t549 * t15.0 * t6459 - t140 * t15.1 * t6456;
+        let t6464 = t140 * t15.0 * t6456 + t140 * t15.1 * t6459;
+        let t6465 = t5675 + t12.1 * t6460;
+        let t6466 = t12.0 * (t140 * t15.1 * t6452 - t549 * t15.0 * t6454 + t13 * t6464)
+            - t549 * t12.1
+                * (t5661 - t5669 + t14 * t12.0 * t15.1 * t267
+                    + t14 * t12.0 * t15.0 * t266
+                    - ((t5659 - t5660 - t13 * t12.0 * t15.0 * t266
+                        - t13 * t12.0 * t15.1 * t267)));
+        let t6467 = t240 * t6345;
+        let t6468 = t240 * t6347;
+        let t6469 = t237 * t6347;
+        let t6470 = t238 * t6341;
+        let t6471 = t239 * t6341;
+        let t6472 = t6405;
+        let t6473 = t6407;
+        let t6474 = t5676 - t5677 + t5687 + t5688 + t6467 + t6470 - t6472;
+        let t6475 = t5687 + t5688 + t6470 - ((t5676 - t5677 + t6467 - t6472));
+        let t6476 = t5572 + t5573 - t5574 + t5678 - t5679 - t5689 - t5690 - t6362 + t6363
+            + t6398 - t6399 - t6403 - t6468 + t6471;
+        let t6477 = t6471 - t5689 - t5690
+            - ((t5572 + t5573 - t5574 + t5678 - t5679 - t6362 + t6363 + t6398 - t6399
+                - t6403 - t6468));
+        let t6478 = t5692 - t5683 - t6469 - t6473;
+        let t6479 = t5692 + (t5683 + t6469 + t6473);
+        let t6480 = t554 * t6345;
+        let t6481 = t5586 - t5685 + t5693 + t6400 + t6401 - t6480;
+        let t6482 = t5693 - ((t5586 - t5685 + t6400 + t6401 - t6480));
+        let t6483 = t140 * t20.1 * t6474 - t549 * t20.0 * t6476;
+        let t6484 = t140 * t20.1 * t6478 - t549 * t20.0 * t6481;
+        let t6485 = t140 * t20.0 * t6478 + t140 * t20.1 * t6481;
+        let t6486 = t140 * t20.0 * t6474 - t5695 + t140 * t20.1 * t6476;
+        let t6487 = t140 * t20.0 * t6475;
+        let t6488 = t140 * t20.1 * t6477;
+        let t6489 = t140 * t20.1 * t6475 - t549 * t20.0 * t6477;
+        let t6490 = t140 * t20.1 * t6479 - t549 * t20.0 * t6482;
+        let t6491 = t140 * t20.0 * t6479 + t140 * t20.1 * t6482;
+        let t6492 = t549
+            * (t5682 - t5691 + t238 * t6345 - t239 * t6347
+                - ((t5680 - t5681 - t238 * t6345 + t239 * t6347))) + t19 * t6491;
+        let t6493 = t5699 + t15.1 * t6484;
+        let t6494 = t15.0 * t6484 - t5698;
+        let t6495 = t12.0 * (t15.1 * t6483 + t18 * t15.0 * t6485 - t13 * t6494)
+            - t12.1 * t6486;
+        let t6496 = t12.1 * t6493 + t12.0 * t6485;
+        let t6497 = t12.0 * (t15.1 * t6489 + t15.0 * t6492 - t13 * t15.0 * t6490)
+            - t12.1 * (t6487 + t6488);
+        let t6498 = t12.1 * t15.1 * t6490 + t12.0 * t6491;
+        let t6499 = t211 * t6351;
+        let t6500 = t211 * t6352;
+        let t6501 = t208 * t6352;
+        let t6502 = t209 * t6349;
+        let t6503 = t210 * t6349;
+        let t6504 = t6395;
+        let t6505 = t6397;
+        let t6506 = t5701 + t5702 + t5712 - t5713 + t6499 - t6502 - t6504;
+        let t6507 = t5712 - t5713 - t6502 - ((t5701 + t5702 + t6499 - t6504));
+        let t6508 = t5589 - t5590 - t5591 - t5703 - t5704 + t5714 - t5715 + t6364 - t6365
+            + t6388 - t6389 - t6500 - t6503;
+        let t6509 = t5714 - t5715 - t6503
+            - ((t5589 - t5590 - t5591 - t5703 - t5704 + t6364 - t6365 + t6388 - t6389
+                - t6500));
+        let t6510 = t6505 - t5708 - t5717 - t6501;
+        let t6511 = t5717 + (t6505 - t5708 - t6501);
+        let t6512 = t844 * t6351;
+        let t6513 = t6390 - t5603 - t5710 - t5718 - t6393 - t6512;
+        let t6514 = t5718 + (t6390 - t5603 - t5710 - t6393 - t6512);
+        let t6515 = t140 * t26.1 * t6510 - t549 * t26.0 * t6513;
+        let t6516 = t140 * t26.0 * t6510 + t140 * t26.1 * t6513;
+        let t6517 = t140 * t26.1 * t6506 - t549 * t26.0 * t6508 - t234 * t6516;
+        let t6518 = t5720 + (t140 * t26.0 * t6506 + t140 * t26.1 * t6508) + t234 * t6515;
+        let t6519 = t549 * t26.0 * t6514 - t140 * t26.1 * t6511;
+        let t6520 = t140 * t26.0 * t6511 + t140 * t26.1 * t6514;
+        let t6521 = (t140 * t26.0 * t6507 + t140 * t26.1 * t6509);
+        let t6522 = t18 * t6520;
+        let t6523 = t234 * t6519;
+        let t6524 = t140 * t26.1 * t6507 - t549 * t26.0 * t6509 + t234 * t6520;
+        let t6525 = t140
+            * (t5707 - t5716 + t209 * t6351 - t210 * t6352
+                - ((t5705 - t5706 - t209 * t6351 + t210 * t6352))) + t19 * t6520;
+        let t6526 = t20.1 * t6517 + t18 * t20.0 * t6516;
+        let t6527 = t20.1 * t6515 - t5724;
+        let t6528 = t5723 + t20.0 * t6515;
+        let t6529 = t6518 - t19 * t6528;
+        let t6530 = t18 * t6516 + t20.0 * t6517 - t19 * t20.1 * t6516;
+        let t6531 = t20.0 * t6524;
+        (
+            t6440,
+            t6441,
+            t6442,
+            t6443,
+            t6444,
+            t6445,
+            t6446,
+            t6447,
+            t6448,
+            t6449,
+            t6450,
+            t6451,
+            t6452,
+            t6453,
+            t6454,
+            t6455,
+            t6456,
+            t6457,
+            t6458,
+            t6459,
+            t6460,
+            t6461,
+            t6462,
+            t6463,
+            t6464,
+            t6465,
+            t6466,
+            t6467,
+            t6468,
+            t6469,
+            t6470,
+            t6471,
+            t6472,
+            t6473,
+            t6474,
+            t6475,
+            t6476,
+            t6477,
+            t6478,
+            t6479,
+            t6480,
+            t6481,
+            t6482,
+            t6483,
+            t6484,
+            t6485,
+            t6486,
+            t6487,
+            t6488,
+            t6489,
+            t6490,
+            t6491,
+            t6492,
+            t6493,
+            t6494,
+            t6495,
+            t6496,
+            t6497,
+            t6498,
+            t6499,
+            t6500,
+            t6501,
+            t6502,
+            t6503,
+            t6504,
+            t6505,
+            t6506,
+            t6507,
+            t6508,
+            t6509,
+            t6510,
+            t6511,
+            t6512,
+            t6513,
+            t6514,
+            t6515,
+            t6516,
+            t6517,
+            t6518,
+            t6519,
+            t6520,
+            t6521,
+            t6522,
+            t6523,
+            t6524,
+            t6525,
+            t6526,
+            t6527,
+            t6528,
+            t6529,
+            t6530,
+            t6531,
+        )
+    };
+    let (
+        t6532,
+        t6533,
+        t6534,
+        t6535,
+        t6536,
+        t6537,
+        t6538,
+        t6539,
+        t6540,
+        t6541,
+        t6542,
+        t6543,
+        t6544,
+        t6545,
+        t6546,
+        t6547,
+        t6548,
+        t6549,
+        t6550,
+        t6551,
+        t6552,
+        t6553,
+        t6554,
+        t6555,
+        t6556,
+        t6557,
+        t6558,
+        t6559,
+        t6560,
+        t6561,
+        t6562,
+        t6563,
+        t6564,
+        t6565,
+        t6566,
+        t6567,
+        t6568,
+        t6569,
+        t6570,
+        t6571,
+        t6572,
+        t6573,
+        t6574,
+        t6575,
+        t6576,
+        t6577,
+        t6578,
+        t6579,
+        t6580,
+        t6581,
+        t6582,
+        t6583,
+        t6584,
+        t6585,
+        t6586,
+        t6587,
+        t6588,
+        t6589,
+        t6590,
+        t6591,
+        t6592,
+        t6593,
+        t6594,
+        t6595,
+        t6596,
+        t6597,
+        t6598,
+        t6599,
+        t6600,
+        t6601,
+        t6602,
+        t6603,
+        t6604,
+        t6605,
+        t6606,
+        t6607,
+        t6608,
+        t6609,
+        t6610,
+        t6611,
+        t6612,
+        t6613,
+        t6614,
+        t6615,
+        t6616,
+        t6617,
+        t6618,
+        t6619,
+        t6620,
+        t6621,
+        t6622,
+        t6623,
+    ) = {
+        let t6532 = t20.1 * t6525;
+        let t6533 = t20.1 * t6524 - t20.0 * t6525;
+        let t6534 = (t6521 + t6523) - t19 * t20.0 * t6519;
+        let t6535 = t15.1 * t6527 - t15.0 * t6516;
+        let t6536 = t15.0 * t6527 + t15.1 * t6516;
+        let t6537 = t15.1 * t20.1 * t6519 + t15.0 * t6520;
+        let t6538 = t15.0 * t20.1 * t6519 - t15.1 * t6520;
+        let t6539 = t12.0 * (t15.1 * t6526 - t15.0 * t6529 - t13 * t6536)
+            - t12.1 * t6530;
+        let t6540 = t12.1 * t6535 + t12.0 * t6528;
+        let t6541 = t12.0 * (t15.1 * t6533 - t15.0 * t6534 - t13 * t6538)
+            - t12.1 * (t6531 - t6522 + t6532);
+        let t6542 = t12.1 * t6537 + t12.0 * t20.0 * t6519;
+        let t6543 = t187 * t6354;
+        let t6544 = t187 * t6356;
+        let t6545 = t184 * t6356;
+        let t6546 = t185 * t6352;
+        let t6547 = t6385;
+        let t6548 = t6387;
+        let t6549 = t5728 - t5729 + t5739 + t5740 + t6543 - t6546 - t6547;
+        let t6550 = t5739 + t5740 - t6546 - ((t5728 - t5729 + t6543 - t6547));
+        let t6551 = t5606 + t5607 + t5608 + t5730 - t5731 - t5741 - t5742 + t6368 + t6378
+            - t6379 + t6544 + t179 * t6352;
+        let t6552 = t186 * t6352 - t5741 - t5742
+            - ((t5606 + t5607 + t5608 + t5730 - t5731 - t6367 + t6368 + t6378 - t6379
+                + t6544));
+        let t6553 = t5734 - t5743 + t185 * t6354 - t186 * t6356
+            - ((t5732 - t5733 - t185 * t6354 + t205 * t6356));
+        let t6554 = t5744 - t5735 + t6545 - t6548;
+        let t6555 = t5744 - ((t6545 - t5735 - t6548));
+        let t6556 = t538 * t6354;
+        let t6557 = t6380 - t5620 - t5737 - t5745 - t6383 - t6556;
+        let t6558 = t5745 + (t6380 - t5620 - t5737 - t6383 - t6556);
+        let t6559 = t140 * t33.0 * t6549;
+        let t6560 = t140 * t33.1 * t6551;
+        let t6561 = t140 * t33.1 * t6549 - t549 * t33.0 * t6551;
+        let t6562 = t140 * t33.1 * t6554 - t549 * t33.0 * t6557;
+        let t6563 = t140 * t33.0 * t6554 + t140 * t33.1 * t6557;
+        let t6564 = t140 * t33.0 * t6550;
+        let t6565 = t140 * t33.1 * t6552;
+        let t6566 = t140 * t33.1 * t6550 - t549 * t33.0 * t6552;
+        let t6567 = t140 * t33.1 * t6555 + t549 * t33.0 * t6558;
+        let t6568 = t140 * t33.0 * t6555 - t140 * t33.1 * t6558;
+        let t6569 = t5750 + t26.1 * t6562;
+        let t6570 = t26.0 * t6562 - t5749;
+        let t6571 = t26.1 * t6561 - t234 * t6570;
+        let t6572 = t6559 + t6560 - t19 * t6570;
+        let t6573 = t26.0 * t6561 + t19 * t6563 + t234 * t6569;
+        let t6574 = (t26.0 * t6566 - t549 * t26.1 * t6553);
+        let t6575 = t18 * t26.0 * t6567;
+        let t6576 = t19 * t6568;
+        let t6577 = t234 * t26.1 * t6567;
+        let t6578 = t26.1 * t6566 + t140 * t26.0 * t6553 - t234 * t26.0 * t6567;
+        let t6579 = t6564 + t6565 - t19 * t26.0 * t6567;
+        let t6580 = t20.1 * t6571 - t20.0 * t6572;
+        let t6581 = t20.1 * t6569 - t20.0 * t6563;
+        let t6582 = t20.0 * t6569 + t20.1 * t6563;
+        let t6583 = t6573 - t19 * t6582;
+        let t6584 = t18 * t6570 + t20.0 * t6571 + t20.1 * t6572;
+        let t6585 = t20.0 * t6578;
+        let t6586 = t20.1 * t6579;
+        let t6587 = t20.1 * t6578 - t20.0 * t6579;
+        let t6588 = t20.1 * t26.1 * t6567 - t20.0 * t6568;
+        let t6589 = t20.0 * t26.1 * t6567 + t20.1 * t6568;
+        let t6590 = (t6574 + t6576 + t6577) - t19 * t6589;
+        let t6591 = t15.1 * t6581 - t15.0 * t6570;
+        let t6592 = t15.0 * t6581 + t15.1 * t6570;
+        let t6593 = t15.1 * t6588 - t15.0 * t26.0 * t6567;
+        let t6594 = t15.0 * t6588 + t15.1 * t26.0 * t6567;
+        let t6595 = t12.0 * (t15.1 * t6580 - t15.0 * t6583 - t13 * t6592)
+            - t12.1 * t6584;
+        let t6596 = t12.1 * t6591 + t12.0 * t6582;
+        let t6597 = t12.0 * (t15.1 * t6587 - t15.0 * t6590 - t13 * t6594)
+            - t12.1 * (t6575 + t6585 + t6586);
+        let t6598 = t12.1 * t6593 + t12.0 * t6589;
+        let t6599 = t6373;
+        let t6600 = t6376;
+        let t6601 = t5757 - t5762 - t5767 + t6370 + t6371 - t6599;
+        let t6602 = t6371 - t5761 - t5762 - ((t5757 - t5756 + t6370 - t6599));
+        let t6603 = t5625 - t5763 - t125 * t6357 - ((t5625 + t5768 + t5769 + t6369));
+        let t6604 = t5635 - t5760 + t6375 - t6600;
+        let t6605 = t5635 - ((t6375 - t5760 - t6600));
+        let t6606 = t140 * t42.1 * t6601 - t5775;
+        let t6607 = t140 * t42.1 * t6604 - t5777;
+        let t6608 = t5776 + t140 * t42.0 * t6604;
+        let t6609 = t5774 - t5778 + t140 * t42.0 * t6601;
+        let t6610 = t140 * t42.0 * t6602;
+        let t6611 = t140 * t42.1 * t6603;
+        let t6612 = t140 * t42.1 * t6602 - t549 * t42.0 * t6603;
+        let t6613 = t6610 + t6611;
+        let t6614 = t5780 + t140 * t42.1 * t6605;
+        let t6615 = t140 * t42.0 * t6605 - t5779;
+        let t6616 = t549
+            * (t124 * t6359 - t5764 - t5765 - t125 * t6360
+                - ((t5758 + t5759 - t438 * t6359 + t173 * t6360))) + t57 * t6615;
+        let t6617 = t33.0 * t6606;
+        let t6618 = t57 * t33.1 * t6608;
+        let t6619 = t33.1 * t6606 + t10 * t33.0 * t6608;
+        let t6620 = t5784 + t33.1 * t6607;
+        let t6621 = t33.0 * t6607 - t5783;
+        let t6622 = t33.0 * t6612;
+        let t6623 = t33.1 * t6616;
+        (
+            t6532,
+            t6533,
+            t6534,
+            t6535,
+            t6536,
+            t6537,
+            t6538,
+            t6539,
+            t6540,
+            t6541,
+            t6542,
+            t6543,
+            t6544,
+            t6545,
+            t6546,
+            t6547,
+            t6548,
+            t6549,
+            t6550,
+            t6551,
+            t6552,
+            t6553,
+            t6554,
+            t6555,
+            t6556,
+            t6557,
+            t6558,
+            t6559,
+            t6560,
+            t6561,
+            t6562,
+            t6563,
+            t6564,
+            t6565,
+            t6566,
+            t6567,
+            t6568,
+            t6569,
+            t6570,
+            t6571,
+            t6572,
+            t6573,
+            t6574,
+            t6575,
+            t6576,
+            t6577,
+            t6578,
+            t6579,
+            t6580,
+            t6581,
+            t6582,
+            t6583,
+            t6584,
+            t6585,
+            t6586,
+            t6587,
+            t6588,
+            t6589,
+            t6590,
+            t6591,
+            t6592,
+            t6593,
+            t6594,
+            t6595,
+            t6596,
+            t6597,
+            t6598,
+            t6599,
+            t6600,
+            t6601,
+            t6602,
+            t6603,
+            t6604,
+            t6605,
+            t6606,
+            t6607,
+            t6608,
+            t6609,
+            t6610,
+            t6611,
+            t6612,
+            t6613,
+            t6614,
+            t6615,
+            t6616,
+            t6617,
+            t6618,
+            t6619,
+            t6620,
+            t6621,
+            t6622,
+            t6623,
+        )
+    };
+    let (
+        t6624,
+        t6625,
+        t6626,
+        t6627,
+        t6628,
+        t6629,
+        t6630,
+        t6631,
+        t6632,
+        t6633,
+        t6634,
+        t6635,
+        t6636,
+        t6637,
+        t6638,
+        t6639,
+        t6640,
+        t6641,
+        t6642,
+        t6643,
+        t6644,
+        t6645,
+        t6646,
+        t6647,
+        t6648,
+        t6649,
+        t6650,
+        t6651,
+        t6652,
+        t6653,
+        t6654,
+        t6655,
+        t6656,
+        t6657,
+        t6658,
+        t6659,
+        t6660,
+        t6661,
+        t6662,
+        t6663,
+        t6664,
+        t6665,
+        t6666,
+        t6667,
+        t6668,
+        t6669,
+        t6670,
+        t6671,
+        t6672,
+        t6673,
+        t6674,
+        t6675,
+        t6676,
+        t6677,
+        t6678,
+        t6679,
+        t6680,
+        t6681,
+        t6682,
+        t6683,
+        t6684,
+        t6685,
+        t6686,
+        t6687,
+        t6688,
+        t6689,
+        t6690,
+        t6691,
+        t6692,
+        t6693,
+        t6694,
+        t6695,
+        t6696,
+        t6697,
+        t6698,
+        t6699,
+        t6700,
+        t6701,
+        t6702,
+        t6703,
+        t6704,
+        t6705,
+        t6706,
+        t6707,
+        t6708,
+        t6709,
+        t6710,
+        t6711,
+        t6712,
+        t6713,
+        t6714,
+        t6715,
+    ) = {
+        let t6624 = t33.1 * t6612 + t33.0 * t6616;
+        let t6625 = t26.1 * t6620 + t26.0 * t6608;
+        let t6626 = t26.0 * t6620 - t26.1 * t6608;
+        let t6627 = t26.1 * t6619 + t26.0 * t6609 - t234 * t6626;
+        let t6628 = t6617 - t6618 - t19 * t6626;
+        let t6629 = (t26.0 * t6619 - t26.1 * t6609) + t19 * t6621 + t234 * t6625;
+        let t6630 = t26.1 * t33.1 * t6614 + t26.0 * t6615;
+        let t6631 = t26.0 * t33.1 * t6614 - t26.1 * t6615;
+        let t6632 = (t26.0 * t6624 - t26.1 * t6613);
+        let t6633 = t18 * t6631;
+        let t6634 = t19 * t33.0 * t6614;
+        let t6635 = t234 * t6630;
+        let t6636 = t26.1 * t6624 + t26.0 * t6613 - t234 * t6631;
+        let t6637 = t6622 - t6623 - t19 * t6631;
+        let t6638 = t20.1 * t6627 - t20.0 * t6628;
+        let t6639 = t20.1 * t6625 - t20.0 * t6621;
+        let t6640 = t20.0 * t6625 + t20.1 * t6621;
+        let t6641 = t6629 - t19 * t6640;
+        let t6642 = t18 * t6626 + t20.0 * t6627 + t20.1 * t6628;
+        let t6643 = t20.0 * t6636;
+        let t6644 = t20.1 * t6637;
+        let t6645 = t20.1 * t6636 - t20.0 * t6637;
+        let t6646 = t20.1 * t6630 - t20.0 * t33.0 * t6614;
+        let t6647 = t20.0 * t6630 + t20.1 * t33.0 * t6614;
+        let t6648 = (t6632 + t6634 + t6635) - t19 * t6647;
+        let t6649 = t15.1 * t6639 - t15.0 * t6626;
+        let t6650 = t15.0 * t6639 + t15.1 * t6626;
+        let t6651 = t15.1 * t6646 - t15.0 * t6631;
+        let t6652 = t15.0 * t6646 + t15.1 * t6631;
+        let t6653 = t12.0 * (t15.1 * t6638 - t15.0 * t6641 - t13 * t6650)
+            - t12.1 * t6642;
+        let t6654 = t12.1 * t6649 + t12.0 * t6640;
+        let t6655 = t12.0 * (t15.1 * t6645 - t15.0 * t6648 - t13 * t6652)
+            - t12.1 * (t6633 + t6643 + t6644);
+        let t6656 = t12.1 * t6651 + t12.0 * t6647;
+        let t6657 = t94 * t15.1;
+        let t6658 = t100 * t15.0 * t20.1;
+        let t6659 = t2407 * t15.0 * t20.0;
+        let t6660 = t1895 * t15.1;
+        let t6661 = (t99 * t15.0 * t20.0 - t527 * t15.1);
+        let t6662 = t109 * t31;
+        let t6663 = t112 * t32;
+        let t6664 = t2413 * t15.0 * t20.0;
+        let t6665 = (t531 * t32 - t533 * t15.0 * t20.0);
+        let t6666 = (t106 * t32 + t533 * t31);
+        let t6667 = t118 * t38;
+        let t6668 = t121 * t39;
+        let t6669 = t1907 * t32;
+        let t6670 = (t534 * t32 - t535 * t39);
+        let t6671 = t547 * t39;
+        let t6672 = t179 * t48;
+        let t6673 = t124 * t39;
+        let t6674 = (t6672 - t173 * t39);
+        let t6675 = t549 * t1848;
+        let t6676 = t303;
+        let t6677 = t15.1 * t269;
+        let t6678 = t15.0 * t272;
+        let t6679 = t15.1 * t272;
+        let t6680 = t15.0 * t270;
+        let t6681 = t15.1 * t271;
+        let t6682 = t15.0 * t271;
+        let t6683 = t283 + t284 + t327;
+        let t6684 = t15.0 * t20.0 * t241;
+        let t6685 = t15.0 * t20.1 * t244;
+        let t6686 = t15.0 * t20.0 * t244;
+        let t6687 = t15.0 * t20.1 * t242;
+        let t6688 = t15.0 * t20.1 * t240;
+        let t6689 = t15.0 * t20.0 * t240;
+        let t6690 = t15.0 * t20.0 * t243;
+        let t6691 = t15.1 * t246;
+        let t6692 = t15.1 * t245;
+        let t6693 = t15.0 * t20.1 * t243;
+        let t6694 = t15.1 * t238;
+        let t6695 = t15.1 * t239;
+        let t6696 = t15.0 * t20.1 * t238 - t15.0 * t20.0 * t239
+            - ((t15.0 * t20.0 * t239 - t15.0 * t20.1 * t238));
+        let t6697 = t32 * t212;
+        let t6698 = t31 * t215;
+        let t6699 = t32 * t215;
+        let t6700 = t31 * t213;
+        let t6701 = t31 * t211;
+        let t6702 = t32 * t211;
+        let t6703 = t32 * t214;
+        let t6704 = t15.0 * t20.0 * t217;
+        let t6705 = t15.0 * t20.0 * t216;
+        let t6706 = t31 * t214;
+        let t6707 = t15.0 * t20.0 * t209;
+        let t6708 = t15.0 * t20.0 * t210;
+        let t6709 = t31 * t209 + t32 * t210 + (t31 * t209 + t32 * t210);
+        let t6710 = t39 * t188;
+        let t6711 = t38 * t191;
+        let t6712 = t39 * t191;
+        let t6713 = t38 * t189;
+        let t6714 = t38 * t187;
+        let t6715 = t39 * t187;
+        (
+            t6624,
+            t6625,
+            t6626,
+            t6627,
+            t6628,
+            t6629,
+            t6630,
+            t6631,
+            t6632,
+            t6633,
+            t6634,
+            t6635,
+            t6636,
+            t6637,
+            t6638,
+            t6639,
+            t6640,
+            t6641,
+            t6642,
+            t6643,
+            t6644,
+            t6645,
+            t6646,
+            t6647,
+            t6648,
+            t6649,
+            t6650,
+            t6651,
+            t6652,
+            t6653,
+            t6654,
+            t6655,
+            t6656,
+            t6657,
+            t6658,
+            t6659,
+            t6660,
+            t6661,
+            t6662,
+            t6663,
+            t6664,
+            t6665,
+            t6666,
+            t6667,
+            t6668,
+            t6669,
+            t6670,
+            t6671,
+            t6672,
+            t6673,
+            t6674,
+            t6675,
+            t6676,
+            t6677,
+            t6678,
+            t6679,
+            t6680,
+            t6681,
+            t6682,
+            t6683,
+            t6684,
+            t6685,
+            t6686,
+            t6687,
+            t6688,
+            t6689,
+            t6690,
+            t6691,
+            t6692,
+            t6693,
+            t6694,
+            t6695,
+            t6696,
+            t6697,
+            t6698,
+            t6699,
+            t6700,
+            t6701,
+            t6702,
+            t6703,
+            t6704,
+            t6705,
+            t6706,
+            t6707,
+            t6708,
+            t6709,
+            t6710,
+            t6711,
+            t6712,
+            t6713,
+            t6714,
+            t6715,
+        )
+    };
+    let (
+        t6716,
+        t6717,
+        t6718,
+        t6719,
+        t6720,
+        t6721,
+        t6722,
+        t6723,
+        t6724,
+        t6725,
+        t6726,
+        t6727,
+        t6728,
+        t6729,
+        t6730,
+        t6731,
+        t6732,
+        t6733,
+        t6734,
+        t6735,
+        t6736,
+        t6737,
+        t6738,
+        t6739,
+        t6740,
+        t6741,
+        t6742,
+        t6743,
+        t6744,
+        t6745,
+        t6746,
+        t6747,
+        t6748,
+        t6749,
+        t6750,
+        t6751,
+        t6752,
+        t6753,
+        t6754,
+        t6755,
+        t6756,
+        t6757,
+        t6758,
+        t6759,
+        t6760,
+        t6761,
+        t6762,
+        t6763,
+        t6764,
+        t6765,
+        t6766,
+        t6767,
+        t6768,
+        t6769,
+        t6770,
+        t6771,
+        t6772,
+        t6773,
+        t6774,
+        t6775,
+        t6776,
+        t6777,
+        t6778,
+        t6779,
+        t6780,
+        t6781,
+        t6782,
+        t6783,
+        t6784,
+        t6785,
+        t6786,
+        t6787,
+        t6788,
+        t6789,
+        t6790,
+        t6791,
+        t6792,
+        t6793,
+        t6794,
+        t6795,
+        t6796,
+        t6797,
+        t6798,
+        t6799,
+        t6800,
+        t6801,
+        t6802,
+        t6803,
+        t6804,
+        t6805,
+        t6806,
+        t6807,
+    ) = {
+        let t6716 = t39 * t190;
+        let t6717 = t32 * t193;
+        let t6718 = t32 * t192;
+        let t6719 = t38 * t190;
+        let t6720 = t32 * t185;
+        let t6721 = t186 * t32;
+        let t6722 = t38 * t185 + t186 * t39 + (t38 * t185 + t205 * t39);
+        let t6723 = t556 * t47;
+        let t6724 = t179 * t47;
+        let t6725 = t132 * t39;
+        let t6726 = t125 * t39;
+        let t6727 = t158 * t48;
+        let t6728 = t6727 - t872 * t47 - t1983 * t39;
+        let t6729 = t6672 - t6674 + t6726;
+        let t6730 = t6726 - ((t6672 - t6674));
+        let t6731 = t125 * t48 + (t438 * t47 + t173 * t48) + t124 * t47;
+        let t6732 = t14 * t15.1 * t20.1;
+        let t6733 = t19 * t15.1 * t20.0;
+        let t6734 = t19 * t15.1 * t20.1;
+        let t6735 = t6732 - t6733;
+        let t6736 = t13 * t15.1 * t20.0;
+        let t6737 = t6734 + t6736;
+        let t6738 = t25 * t15.1 + t6732 - t6733;
+        let t6739 = t18 * t15.1 - t6734 - t6736;
+        let t6740 = t25 * t15.0 * t20.1 - t19 * t15.0 * t20.0 + t14 * t15.0;
+        let t6741 = t26.1 * t6738 - t26.0 * t6740;
+        let t6742 = t26.1 * t6740 + t26.0 * t6738;
+        let t6743 = t33.1 * t6739;
+        let t6744 = t33.1 * t6741 + t33.0 * t6739;
+        let t6745 = t33.0 * t6741;
+        let t6746 = t6743 - t6745;
+        let t6747 = t6743 - t57 * t32 - t6745;
+        let t6748 = t57 * t39 + t6742;
+        let t6749 = t42.1 * t6744 + t42.0 * t6748;
+        let t6750 = t42.1 * t6748 - t42.0 * t6744;
+        let t6751 = nalgebra::convert::<f64, T>(0.118449914_f64) * t15.0;
+        let t6752 = t528 * t6737;
+        let t6753 = t107 * t6739;
+        let t6754 = t531 * t6742;
+        let t6755 = t4 * t6739;
+        let t6756 = t534 * t6742;
+        let t6757 = t535 * t6746;
+        let t6758 = t173 * t6747;
+        let t6759 = t126 * t6749;
+        let t6760 = t124 * t6747;
+        let t6761 = t127 * t47 + t130 * t48 - t6671 + t6758 - t179 * t6750;
+        let t6762 = t6759 - t130 * t47 - t128 * t48 - t166 * t39 + t6760;
+        let t6763 = t6 * t6749 - t6674;
+        let t6764 = t6 * t6750;
+        let t6765 = t6764 - ((t126 * t47 - t6673));
+        let t6766 = (t173 * t47 - t124 * t48) + t538 * t6747;
+        let t6767 = t42.1 * t6761;
+        let t6768 = t42.0 * t6762;
+        let t6769 = t42.1 * t6763;
+        let t6770 = t42.0 * t6763;
+        let t6771 = t42.1 * t6765;
+        let t6772 = t42.0 * t6765;
+        let t6773 = t6667 - t6668 + t6669 - t6756 + t6757 + t6767 - t6768;
+        let t6774 = t121 * t38 - t119 * t39 + t1909 * t32 - t117 * t6744 - t115 * t6742
+            - ((t132 * t48 - t131 * t47 + t442 * t39 + t124 * t6750 + t173 * t6749))
+            - t57 * (t6770 + t6771);
+        let t6775 = t5 * t6744 - t6670 + t6769 - t6772;
+        let t6776 = t5 * t6746 - ((t115 * t32 - t117 * t38)) + t6766;
+        let t6777 = t33.1 * t6773;
+        let t6778 = t33.0 * t6774;
+        let t6779 = t33.1 * t6775;
+        let t6780 = t33.0 * t6775;
+        let t6781 = t33.1 * t6776;
+        let t6782 = t33.0 * t6776;
+        let t6783 = t6662 - t6663 + t6664 + t6753 - t6754 + t6777 - t6778;
+        let t6784 = t110 * t32 - t112 * t31 - t2415 * t15.0 * t20.0 - t108 * t6741
+            + t532 * t6739
+            - ((t123 * t39 - t122 * t38 - t1910 * t32 + t115 * t6746 + t534 * t6744
+                + t42.0 * t6761 + t42.1 * t6762 + t57 * t6766));
+        let t6785 = t4 * t6741 - t6665 + t6779 - t6782;
+        let t6786 = (t108 * t31 + t106 * t15.0 * t20.0) - t4 * t6742
+            - ((t537 * t6742 - ((t534 * t38 - t115 * t39)) + t6770 + t6771));
+        let t6787 = t26.1 * t6783;
+        let t6788 = t26.0 * t6784;
+        let t6789 = t26.1 * t6785;
+        let t6790 = t26.0 * t6786;
+        let t6791 = t26.0 * t6785 + t26.1 * t6786;
+        let t6792 = t234 * t6791;
+        let t6793 = t6658 - t6659 - t6660 + t6751 + t6752 + t6787 - t6788 - t6792;
+        let t6794 = t103 * t15.0 * t20.1 + t1897 * t15.1 - t113 * t31 + t114 * t32
+            + t99 * t6735 + nalgebra::convert::<f64, T>(0.0603017744_f64) * t15.0
+            + t106 * t6742 - t533 * t6741 + t33.0 * t6773 + t33.1 * t6774 - t19 * t6791
+            - t2572 * t15.0 * t20.0;
+        let t6795 = t3 * t6735 - t6661 + t6789 - t6790;
+        let t6796 = t6666 - ((t99 * t15.0 * t20.1 - t97 * t15.1)) - t3 * t6737 + t6755
+            + t6780 + t6781;
+        let t6797 = nalgebra::convert::<f64, T>(1.1334920000000002_f64) * t15.0
+            - ((t529 * t15.0 * t20.0 - t527 * t15.0 * t20.1)) - t6791;
+        let t6798 = t20.1 * t6793;
+        let t6799 = t20.0 * t6794;
+        let t6800 = t20.1 * t6795;
+        let t6801 = t20.0 * t6795;
+        let t6802 = t20.1 * t6796;
+        let t6803 = t20.0 * t6796;
+        let t6804 = nalgebra::convert::<f64, T>(0.011431595400000008_f64) * t15.0;
+        let t6805 = t94 * t15.0
+            + (t104 * t15.0 * t20.1 + t1897 * t15.0 * t20.0 - t1898 * t15.1 + t97 * t6737
+                - t527 * t6735 - ((t26.0 * t6783 + t26.1 * t6784))
+                - t19 * (t6666 + t6755 + t6780 + t6781) - t234 * (t6789 - t6790))
+            + t19 * (t6801 + t6802) + t6416 * t15.1;
+        let t6806 = t6800 - t6803 + nalgebra::convert::<f64, T>(0.8050632_f64) * t15.1;
+        let t6807 = t6797 + nalgebra::convert::<f64, T>(0.8050632_f64) * t15.0;
+        (
+            t6716,
+            t6717,
+            t6718,
+            t6719,
+            t6720,
+            t6721,
+            t6722,
+            t6723,
+            t6724,
+            t6725,
+            t6726,
+            t6727,
+            t6728,
+            t6729,
+            t6730,
+            t6731,
+            t6732,
+            t6733,
+            t6734,
+            t6735,
+            t6736,
+            t6737,
+            t6738,
+            t6739,
+            t6740,
+            t6741,
+            t6742,
+            t6743,
+            t6744,
+            t6745,
+            t6746,
+            t6747,
+            t6748,
+            t6749,
+            t6750,
+            t6751,
+            t6752,
+            t6753,
+            t6754,
+            t6755,
+            t6756,
+            t6757,
+            t6758,
+            t6759,
+            t6760,
+            t6761,
+            t6762,
+            t6763,
+            t6764,
+            t6765,
+            t6766,
+            t6767,
+            t6768,
+            t6769,
+            t6770,
+            t6771,
+            t6772,
+            t6773,
+            t6774,
+            t6775,
+            t6776,
+            t6777,
+            t6778,
+            t6779,
+            t6780,
+            t6781,
+            t6782,
+            t6783,
+            t6784,
+            t6785,
+            t6786,
+            t6787,
+            t6788,
+            t6789,
+            t6790,
+            t6791,
+            t6792,
+            t6793,
+            t6794,
+            t6795,
+            t6796,
+            t6797,
+            t6798,
+            t6799,
+            t6800,
+            t6801,
+            t6802,
+            t6803,
+            t6804,
+            t6805,
+            t6806,
+            t6807,
+        )
+    };
+    let (
+        t6808,
+        t6809,
+        t6810,
+        t6811,
+        t6812,
+        t6813,
+        t6814,
+        t6815,
+        t6816,
+        t6817,
+        t6818,
+        t6819,
+        t6820,
+        t6821,
+        t6822,
+        t6823,
+        t6824,
+        t6825,
+        t6826,
+        t6827,
+        t6828,
+        t6829,
+        t6830,
+        t6831,
+        t6832,
+        t6833,
+        t6834,
+        t6835,
+        t6836,
+        t6837,
+        t6838,
+        t6839,
+        t6840,
+        t6841,
+        t6842,
+        t6843,
+        t6844,
+        t6845,
+        t6846,
+        t6847,
+        t6848,
+        t6849,
+        t6850,
+        t6851,
+        t6852,
+        t6853,
+        t6854,
+        t6855,
+        t6856,
+        t6857,
+        t6858,
+        t6859,
+        t6860,
+        t6861,
+        t6862,
+        t6863,
+        t6864,
+        t6865,
+        t6866,
+        t6867,
+        t6868,
+        t6869,
+        t6870,
+        t6871,
+        t6872,
+        t6873,
+        t6874,
+        t6875,
+        t6876,
+        t6877,
+        t6878,
+        t6879,
+        t6880,
+        t6881,
+        t6882,
+        t6883,
+        t6884,
+        t6885,
+        t6886,
+        t6887,
+        t6888,
+        t6889,
+        t6890,
+        t6891,
+        t6892,
+        t6893,
+        t6894,
+        t6895,
+        t6896,
+        t6897,
+        t6898,
+        t6899,
+    ) = {
+        let t6808 = t15.1 * (t6798 - t6657 - t6799 - t6804);
+        let t6809 = t15.0 * t6805;
+        let t6810 = t15.1 * t6806;
+        let t6811 = t15.0 * t6807;
+        let t6812 = t15.0 * t6806 - t15.1 * t6807;
+        let t6813 = (t6801 - ((t88 * t15.1 - t523 * t15.0)) + t6802);
+        let t6814 = (t20.0 * t6793 + t20.1 * t6794 - t19 * t6797 - t6418 * t15.1
+            - nalgebra::convert::<f64, T>(0.033539238_f64) * t15.0);
+        let t6815 = t13 * t6812;
+        let t6816 = t522 + t6810 + t6811;
+        let t6817 = t81 + t6813;
+        let t6818 = t12.1 * t6816;
+        let t6819 = t12.0 * t6817;
+        let t6820 = t6818 + t6819;
+        let t6821 = t11.0 * t6820;
+        let t6822 = t11.1 * t6812;
+        let t6823 = t320 - t321 + t6818 + t6819;
+        let t6824 = t320 - t321 - t6820;
+        let t6825 = t6817 - t318;
+        let t6826 = t81 + t318 + t6813;
+        let t6827 = t522 + t319 + t6810 + t6811;
+        let t6828 = t319 - t6816;
+        let t6829 = t140 * t12.1
+            * (nalgebra::convert::<f64, T>(0.00021081404_f64) + t278 + t279 + t6808
+                + t6809 - t6815) - t140 * t12.0 * (t6676 + (t87 - t6814));
+        let t6830 = t140 * t12.1 * t6825 - t549 * t12.0 * t6827;
+        let t6831 = t140 * t12.0 * (t87 - t6676 - t6814)
+            + t140 * t12.1 * (t86 + t278 + t279 - ((t86 + t6808 + t6809 - t6815)));
+        let t6832 = t140 * t12.1 * t6826 + t549 * t12.0 * t6828;
+        let t6833 = t14 * t15.1 * t268;
+        let t6834 = t13 * t15.0 * t268;
+        let t6835 = t6805;
+        let t6836 = t6677 - t6678 + t6681 + t6833 + t6835;
+        let t6837 = t6681 - ((t6677 - t6678 + t6833 + t6835));
+        let t6838 = t6679 - t6657 - t6680 - t6682 + t6798 - t6799 - t6804 - t6834;
+        let t6839 = t6682 + (t6679 - t6657 - t6680 + t6798 - t6799 - t6804 - t6834);
+        let t6840 = t6807 - t15.0 * t268 - t288 * t15.0;
+        let t6841 = t6800 - t15.1 * t268 - t6803
+            - nalgebra::convert::<f64, T>(2.7249734319999996_f64) * t15.1;
+        let t6842 = t140 * t15.1 * t6840 - t549 * t15.0 * t6841;
+        let t6843 = t140 * t15.0 * t6840 + t140 * t15.1 * t6841;
+        let t6844 = t140 * t15.1 * t6836 - t549 * t15.0 * t6838 - t13 * t6843;
+        let t6845 = t140 * t15.0 * t6841 - t549 * t15.1 * t6840;
+        let t6846 = t549 * t15.0 * t6840 + t549 * t15.1 * t6841;
+        let t6847 = t140 * t12.0 * t6683 + t12.1 * t6842;
+        let t6848 = t12.0 * (t140 * t15.1 * t6837 + t549 * t15.0 * t6839 + t13 * t6846)
+            - t549 * t12.1
+                * (t14 * t15.1 * t266 - t15.0 * t274 - t15.1 * t273 - t13 * t15.0 * t267
+                    - ((t280 + t281 - t13 * t15.1 * t266 + t14 * t15.0 * t267)));
+        let t6849 = t240 * t6735;
+        let t6850 = t240 * t6737;
+        let t6851 = t237 * t6737;
+        let t6852 = t13 * t15.0 * t238;
+        let t6853 = t13 * t15.0 * t239;
+        let t6854 = t6794;
+        let t6855 = t6796;
+        let t6856 = t6691 - t6684 - t6685 - t6690 + t6849 - t6852 - t6854;
+        let t6857 = t6691 - t6690 - t6852 - ((t6849 - t6684 - t6685 - t6854));
+        let t6858 = t6658 - t6659 - t6660 - t6686 - t6687 - t6692 - t6693 + t6751 + t6752
+            + t6787 - t6788 - t6792 - t6850 - t6853;
+        let t6859 = t6692 + t6693 + t6853
+            + (t6658 - t6659 - t6660 - t6686 - t6687 + t6751 + t6752 + t6787 - t6788
+                - t6792 - t6850);
+        let t6860 = t6694 - t6688 - t6851 - t6855;
+        let t6861 = t6694 + (t6688 + t6851 + t6855);
+        let t6862 = t554 * t6735;
+        let t6863 = t6689 - t6661 + t6695 + t6789 - t6790 - t6862;
+        let t6864 = t6695 - ((t6689 - t6661 + t6789 - t6790 - t6862));
+        let t6865 = t140 * t20.1 * t6856 - t549 * t20.0 * t6858;
+        let t6866 = t140 * t20.1 * t6860 - t549 * t20.0 * t6863;
+        let t6867 = t140 * t20.0 * t6860 + t140 * t20.1 * t6863;
+        let t6868 = t140 * t20.0 * t6856 - t553 * t6696 + t140 * t20.1 * t6858;
+        let t6869 = t140 * t20.0 * t6857;
+        let t6870 = t140 * t20.1 * t6859;
+        let t6871 = t140 * t20.1 * t6857 + t549 * t20.0 * t6859;
+        let t6872 = t140 * t20.1 * t6861 - t549 * t20.0 * t6864;
+        let t6873 = t140 * t20.0 * t6861 + t140 * t20.1 * t6864;
+        let t6874 = t549
+            * (t15.0 * t20.0 * t245 + t15.0 * t20.1 * t246 + t238 * t6735 - t239 * t6737
+                - ((t239 * t6737 - t15.0 * t20.0 * t245 - t15.0 * t20.1 * t246
+                    - t238 * t6735))) + t19 * t6873;
+        let t6875 = t140 * t15.0 * t6696 + t15.1 * t6866;
+        let t6876 = t15.0 * t6866 - t549 * t15.1 * t6696;
+        let t6877 = t12.0 * (t15.1 * t6865 + t18 * t15.0 * t6867 - t13 * t6876)
+            - t12.1 * t6868;
+        let t6878 = t12.1 * t6875 + t12.0 * t6867;
+        let t6879 = t12.0 * (t15.1 * t6871 + t15.0 * t6874 - t13 * t15.0 * t6872)
+            - t12.1 * (t6869 - t6870);
+        let t6880 = t12.1 * t15.1 * t6872 + t12.0 * t6873;
+        let t6881 = t211 * t6741;
+        let t6882 = t211 * t6742;
+        let t6883 = t208 * t6742;
+        let t6884 = t209 * t6739;
+        let t6885 = t210 * t6739;
+        let t6886 = t6784;
+        let t6887 = t6786;
+        let t6888 = t6697 + t6698 + t6703 + t6704 + t6881 - t6884 - t6886;
+        let t6889 = t6703 + t6704 - t6884 - ((t6697 + t6698 + t6881 - t6886));
+        let t6890 = t6662 - t6663 + t6664 - t6699 - t6700 - t6705 - t6706 + t6753 - t6754
+            + t6777 - t6778 - t6882 - t6885;
+        let t6891 = t6705 + t6706 + t6885
+            + (t6662 - t6663 + t6664 - t6699 - t6700 + t6753 - t6754 + t6777 - t6778
+                - t6882);
+        let t6892 = t6707 - t6701 - t6883 - t6887;
+        let t6893 = t6707 + (t6701 + t6883 + t6887);
+        let t6894 = t844 * t6741;
+        let t6895 = t6708 - t6665 - t6702 + t6779 - t6782 - t6894;
+        let t6896 = t6708 - ((t6779 - t6665 - t6702 - t6782 - t6894));
+        let t6897 = t140 * t26.1 * t6892 - t549 * t26.0 * t6895;
+        let t6898 = t140 * t26.0 * t6892 + t140 * t26.1 * t6895;
+        let t6899 = t140 * t26.1 * t6888 - t549 * t26.0 * t6890 - t234 * t6898;
+        (
+            t6808,
+            t6809,
+            t6810,
+            t6811,
+            t6812,
+            t6813,
+            t6814,
+            t6815,
+            t6816,
+            t6817,
+            t6818,
+            t6819,
+            t6820,
+            t6821,
+            t6822,
+            t6823,
+            t6824,
+            t6825,
+            t6826,
+            t6827,
+            t6828,
+            t6829,
+            t6830,
+            t6831,
+            t6832,
+            t6833,
+            t6834,
+            t6835,
+            t6836,
+            t6837,
+            t6838,
+            t6839,
+            t6840,
+            t6841,
+            t6842,
+            t6843,
+            t6844,
+            t6845,
+            t6846,
+            t6847,
+            t6848,
+            t6849,
+            t6850,
+            t6851,
+            t6852,
+            t6853,
+            t6854,
+            t6855,
+            t6856,
+            t6857,
+            t6858,
+            t6859,
+            t6860,
+            t6861,
+            t6862,
+            t6863,
+            t6864,
+            t6865,
+            t6866,
+            t6867,
+            t6868,
+            t6869,
+            t6870,
+            t6871,
+            t6872,
+            t6873,
+            t6874,
+            t6875,
+            t6876,
+            t6877,
+            t6878,
+            t6879,
+            t6880,
+            t6881,
+            t6882,
+            t6883,
+            t6884,
+            t6885,
+            t6886,
+            t6887,
+            t6888,
+            t6889,
+            t6890,
+            t6891,
+            t6892,
+            t6893,
+            t6894,
+            t6895,
+            t6896,
+            t6897,
+            t6898,
+            t6899,
+        )
+    };
+    let (
+        t6900,
+        t6901,
+        t6902,
+        t6903,
+        t6904,
+        t6905,
+        t6906,
+        t6907,
+        t6908,
+        t6909,
+        t6910,
+        t6911,
+        t6912,
+        t6913,
+        t6914,
+        t6915,
+        t6916,
+        t6917,
+        t6918,
+        t6919,
+        t6920,
+        t6921,
+        t6922,
+        t6923,
+        t6924,
+        t6925,
+        t6926,
+        t6927,
+        t6928,
+        t6929,
+        t6930,
+        t6931,
+        t6932,
+        t6933,
+        t6934,
+        t6935,
+        t6936,
+        t6937,
+        t6938,
+        t6939,
+        t6940,
+        t6941,
+        t6942,
+        t6943,
+        t6944,
+        t6945,
+        t6946,
+        t6947,
+        t6948,
+        t6949,
+        t6950,
+        t6951,
+        t6952,
+        t6953,
+        t6954,
+        t6955,
+        t6956,
+        t6957,
+        t6958,
+        t6959,
+        t6960,
+        t6961,
+        t6962,
+        t6963,
+        t6964,
+        t6965,
+        t6966,
+        t6967,
+        t6968,
+        t6969,
+        t6970,
+        t6971,
+        t6972,
+        t6973,
+        t6974,
+        t6975,
+        t6976,
+        t6977,
+        t6978,
+        t6979,
+        t6980,
+        t6981,
+        t6982,
+        t6983,
+        t6984,
+        t6985,
+        t6986,
+        t6987,
+        t6988,
+        t6989,
+        t6990,
+        t6991,
+    ) = {
+        let t6900 = t553 * t6709 + (t140 * t26.0 * t6888 + t140 * t26.1 * t6890)
+            + t234 * t6897;
+        let t6901 = t140 * t26.1 * t6893 - t549 * t26.0 * t6896;
+        let t6902 = t140 * t26.0 * t6893 + t140 * t26.1 * t6896;
+        let t6903 = (t140 * t26.0 * t6889 - t140 * t26.1 * t6891);
+        let t6904 = t18 * t6902;
+        let t6905 = t234 * t6901;
+        let t6906 = t140 * t26.1 * t6889 + t549 * t26.0 * t6891 - t234 * t6902;
+        let t6907 = t140
+            * (t31 * t217 - t32 * t216 + t209 * t6741 - t210 * t6742
+                - ((t32 * t216 - t31 * t217 - t209 * t6741 + t210 * t6742)))
+            - t19 * t6902;
+        let t6908 = t20.1 * t6899 + t18 * t20.0 * t6898;
+        let t6909 = t20.1 * t6897 - t549 * t20.0 * t6709;
+        let t6910 = t140 * t20.1 * t6709 + t20.0 * t6897;
+        let t6911 = t6900 - t19 * t6910;
+        let t6912 = t18 * t6898 + t20.0 * t6899 - t19 * t20.1 * t6898;
+        let t6913 = t20.0 * t6906;
+        let t6914 = t20.1 * t6907;
+        let t6915 = t20.1 * t6906 - t20.0 * t6907;
+        let t6916 = (t6903 + t6905) - t19 * t20.0 * t6901;
+        let t6917 = t15.1 * t6909 - t15.0 * t6898;
+        let t6918 = t15.0 * t6909 + t15.1 * t6898;
+        let t6919 = t15.1 * t20.1 * t6901 - t15.0 * t6902;
+        let t6920 = t15.0 * t20.1 * t6901 + t15.1 * t6902;
+        let t6921 = t12.0 * (t15.1 * t6908 - t15.0 * t6911 - t13 * t6918)
+            - t12.1 * t6912;
+        let t6922 = t12.1 * t6917 + t12.0 * t6910;
+        let t6923 = t12.0 * (t15.1 * t6915 - t15.0 * t6916 - t13 * t6920)
+            - t12.1 * (t6904 + t6913 + t6914);
+        let t6924 = t12.1 * t6919 + t12.0 * t20.0 * t6901;
+        let t6925 = t187 * t6744;
+        let t6926 = t187 * t6746;
+        let t6927 = t184 * t6746;
+        let t6928 = t185 * t6742;
+        let t6929 = t6774;
+        let t6930 = t6776;
+        let t6931 = t6717 - t6710 - t6711 - t6716 + t6925 - t6928 - t6929;
+        let t6932 = t6717 - t6716 - t6928 - ((t6925 - t6710 - t6711 - t6929));
+        let t6933 = t6667 - t6668 + t6669 - t6712 - t6713 - t6718 - t6719 + t6757 + t6767
+            - t6768 + t6926 + t179 * t6742;
+        let t6934 = t186 * t6742 - t6718 - t6719
+            - ((t6667 - t6668 + t6669 - t6712 - t6713 - t6756 + t6757 + t6767 - t6768
+                + t6926));
+        let t6935 = t38 * t193 + t39 * t192 + t185 * t6744 - t186 * t6746
+            - ((t205 * t6746 - t39 * t192 - t38 * t193 - t185 * t6744));
+        let t6936 = t6720 - t6714 + t6927 - t6930;
+        let t6937 = t6720 - ((t6927 - t6714 - t6930));
+        let t6938 = t538 * t6744;
+        let t6939 = t6715 - t6670 - t6721 + t6769 - t6772 - t6938;
+        let t6940 = t6721 + (t6715 - t6670 + t6769 - t6772 - t6938);
+        let t6941 = t140 * t33.0 * t6931;
+        let t6942 = t140 * t33.1 * t6933;
+        let t6943 = t140 * t33.1 * t6931 - t549 * t33.0 * t6933;
+        let t6944 = t140 * t33.1 * t6936 - t549 * t33.0 * t6939;
+        let t6945 = t140 * t33.0 * t6936 + t140 * t33.1 * t6939;
+        let t6946 = t140 * t33.0 * t6932;
+        let t6947 = t140 * t33.1 * t6934;
+        let t6948 = t140 * t33.1 * t6932 - t549 * t33.0 * t6934;
+        let t6949 = t140 * t33.1 * t6937 + t549 * t33.0 * t6940;
+        let t6950 = t140 * t33.0 * t6937 - t140 * t33.1 * t6940;
+        let t6951 = t140 * t26.0 * t6722 + t26.1 * t6944;
+        let t6952 = t26.0 * t6944 - t549 * t26.1 * t6722;
+        let t6953 = t26.1 * t6943 - t234 * t6952;
+        let t6954 = t6941 + t6942 - t19 * t6952;
+        let t6955 = t26.0 * t6943 + t19 * t6945 + t234 * t6951;
+        let t6956 = (t26.0 * t6948 - t549 * t26.1 * t6935);
+        let t6957 = t18 * t26.0 * t6949;
+        let t6958 = t19 * t6950;
+        let t6959 = t234 * t26.1 * t6949;
+        let t6960 = t26.1 * t6948 + t140 * t26.0 * t6935 - t234 * t26.0 * t6949;
+        let t6961 = t6946 + t6947 - t19 * t26.0 * t6949;
+        let t6962 = t20.1 * t6953 - t20.0 * t6954;
+        let t6963 = t20.1 * t6951 - t20.0 * t6945;
+        let t6964 = t20.0 * t6951 + t20.1 * t6945;
+        let t6965 = t6955 - t19 * t6964;
+        let t6966 = t18 * t6952 + t20.0 * t6953 + t20.1 * t6954;
+        let t6967 = t20.0 * t6960;
+        let t6968 = t20.1 * t6961;
+        let t6969 = t20.1 * t6960 - t20.0 * t6961;
+        let t6970 = t20.1 * t26.1 * t6949 - t20.0 * t6950;
+        let t6971 = t20.0 * t26.1 * t6949 + t20.1 * t6950;
+        let t6972 = (t6956 + t6958 + t6959) - t19 * t6971;
+        let t6973 = t15.1 * t6963 - t15.0 * t6952;
+        let t6974 = t15.0 * t6963 + t15.1 * t6952;
+        let t6975 = t15.1 * t6970 - t15.0 * t26.0 * t6949;
+        let t6976 = t15.0 * t6970 + t15.1 * t26.0 * t6949;
+        let t6977 = t12.0 * (t15.1 * t6962 - t15.0 * t6965 - t13 * t6974)
+            - t12.1 * t6966;
+        let t6978 = t12.1 * t6973 + t12.0 * t6964;
+        let t6979 = t12.0 * (t15.1 * t6969 - t15.0 * t6972 - t13 * t6976)
+            - t12.1 * (t6957 + t6967 + t6968);
+        let t6980 = t12.1 * t6975 + t12.0 * t6971;
+        let t6981 = t6762;
+        let t6982 = t6765;
+        let t6983 = t6723 + t6725 - t870 * t48 + t6759 + t6760 - t6981;
+        let t6984 = t6725 - t129 * t48 + t6760 - ((t6723 - t127 * t48 + t6759 - t6981));
+        let t6985 = t6671 + t442 * t47 + t125 * t6747
+            + (t156 * t47 - t6671 + t6727 + t6758);
+        let t6986 = t6764 - t6673 - t6724 - t6982;
+        let t6987 = t6673 + (t6764 - t6724 - t6982);
+        let t6988 = t140 * t42.1 * t6983 - t549 * t42.0 * t6728;
+        let t6989 = t140 * t42.1 * t6986 - t549 * t42.0 * t6729;
+        let t6990 = t140 * t42.1 * t6729 + t140 * t42.0 * t6986;
+        let t6991 = t140 * t42.1 * t6728 - t557 * t6731 + t140 * t42.0 * t6983;
+        (
+            t6900,
+            t6901,
+            t6902,
+            t6903,
+            t6904,
+            t6905,
+            t6906,
+            t6907,
+            t6908,
+            t6909,
+            t6910,
+            t6911,
+            t6912,
+            t6913,
+            t6914,
+            t6915,
+            t6916,
+            t6917,
+            t6918,
+            t6919,
+            t6920,
+            t6921,
+            t6922,
+            t6923,
+            t6924,
+            t6925,
+            t6926,
+            t6927,
+            t6928,
+            t6929,
+            t6930,
+            t6931,
+            t6932,
+            t6933,
+            t6934,
+            t6935,
+            t6936,
+            t6937,
+            t6938,
+            t6939,
+            t6940,
+            t6941,
+            t6942,
+            t6943,
+            t6944,
+            t6945,
+            t6946,
+            t6947,
+            t6948,
+            t6949,
+            t6950,
+            t6951,
+            t6952,
+            t6953,
+            t6954,
+            t6955,
+            t6956,
+            t6957,
+            t6958,
+            t6959,
+            t6960,
+            t6961,
+            t6962,
+            t6963,
+            t6964,
+            t6965,
+            t6966,
+            t6967,
+            t6968,
+            t6969,
+            t6970,
+            t6971,
+            t6972,
+            t6973,
+            t6974,
+            t6975,
+            t6976,
+            t6977,
+            t6978,
+            t6979,
+            t6980,
+            t6981,
+            t6982,
+            t6983,
+            t6984,
+            t6985,
+            t6986,
+            t6987,
+            t6988,
+            t6989,
+            t6990,
+            t6991,
+        )
+    };
+    let (
+        t6992,
+        t6993,
+        t6994,
+        t6995,
+        t6996,
+        t6997,
+        t6998,
+        t6999,
+        t7000,
+        t7001,
+        t7002,
+        t7003,
+        t7004,
+        t7005,
+        t7006,
+        t7007,
+        t7008,
+        t7009,
+        t7010,
+        t7011,
+        t7012,
+        t7013,
+        t7014,
+        t7015,
+        t7016,
+        t7017,
+        t7018,
+        t7019,
+        t7020,
+        t7021,
+        t7022,
+        t7023,
+        t7024,
+        t7025,
+        t7026,
+        t7027,
+        t7028,
+        t7029,
+        t7030,
+        t7031,
+        t7032,
+        t7033,
+        t7034,
+        t7035,
+        t7036,
+        t7037,
+        t7038,
+        t7039,
+        t7040,
+        t7041,
+        t7042,
+        t7043,
+        t7044,
+        t7045,
+        t7046,
+        t7047,
+        t7048,
+        t7049,
+        t7050,
+        t7051,
+        t7052,
+        t7053,
+        t7054,
+        t7055,
+        t7056,
+        t7057,
+        t7058,
+        t7059,
+        t7060,
+        t7061,
+        t7062,
+        t7063,
+        t7064,
+        t7065,
+        t7066,
+        t7067,
+        t7068,
+        t7069,
+        t7070,
+        t7071,
+        t7072,
+        t7073,
+        t7074,
+        t7075,
+        t7076,
+        t7077,
+        t7078,
+        t7079,
+        t7080,
+        t7081,
+        t7082,
+        t7083,
+    ) = {
+        let t6992 = t140 * t42.0 * t6984;
+        let t6993 = t140 * t42.1 * t6985;
+        let t6994 = t140 * t42.1 * t6984 + t549 * t42.0 * t6985;
+        let t6995 = t6992 - t6993;
+        let t6996 = t549 * t42.0 * t6730 + t140 * t42.1 * t6987;
+        let t6997 = t140 * t42.1 * t6730 - t140 * t42.0 * t6987;
+        let t6998 = t549
+            * (t124 * t6749 - t132 * t47 - t547 * t48 - t125 * t6750
+                - ((t131 * t48 + t166 * t47 - t438 * t6749 + t173 * t6750)))
+            + t57 * t6997;
+        let t6999 = t33.0 * t6988;
+        let t7000 = t57 * t33.1 * t6990;
+        let t7001 = t33.1 * t6988 + t10 * t33.0 * t6990;
+        let t7002 = t140 * t33.0 * t6731 + t33.1 * t6989;
+        let t7003 = t33.0 * t6989 - t549 * t33.1 * t6731;
+        let t7004 = t33.0 * t6994;
+        let t7005 = t33.1 * t6998;
+        let t7006 = t33.1 * t6994 + t33.0 * t6998;
+        let t7007 = t26.1 * t7002 + t26.0 * t6990;
+        let t7008 = t26.0 * t7002 - t26.1 * t6990;
+        let t7009 = t26.1 * t7001 + t26.0 * t6991 - t234 * t7008;
+        let t7010 = t6999 - t7000 - t19 * t7008;
+        let t7011 = (t26.0 * t7001 - t26.1 * t6991) + t19 * t7003 + t234 * t7007;
+        let t7012 = t26.0 * t6997 - t26.1 * t33.1 * t6996;
+        let t7013 = t26.0 * t33.1 * t6996 + t26.1 * t6997;
+        let t7014 = (t26.0 * t7006 - t26.1 * t6995);
+        let t7015 = t18 * t7013;
+        let t7016 = t19 * t33.0 * t6996;
+        let t7017 = t234 * t7012;
+        let t7018 = t26.1 * t7006 + t26.0 * t6995 + t234 * t7013;
+        let t7019 = t7004 - t7005 + t19 * t7013;
+        let t7020 = t20.1 * t7009 - t20.0 * t7010;
+        let t7021 = t20.1 * t7007 - t20.0 * t7003;
+        let t7022 = t20.0 * t7007 + t20.1 * t7003;
+        let t7023 = t7011 - t19 * t7022;
+        let t7024 = t18 * t7008 + t20.0 * t7009 + t20.1 * t7010;
+        let t7025 = t20.0 * t7018;
+        let t7026 = t20.1 * t7019;
+        let t7027 = t20.1 * t7018 - t20.0 * t7019;
+        let t7028 = t20.1 * t7012 + t20.0 * t33.0 * t6996;
+        let t7029 = t20.0 * t7012 - t20.1 * t33.0 * t6996;
+        let t7030 = (t7016 - t7014 - t7017) + t19 * t7029;
+        let t7031 = t15.1 * t7021 - t15.0 * t7008;
+        let t7032 = t15.0 * t7021 + t15.1 * t7008;
+        let t7033 = t15.1 * t7028 + t15.0 * t7013;
+        let t7034 = t15.0 * t7028 - t15.1 * t7013;
+        let t7035 = t12.0 * (t15.1 * t7020 - t15.0 * t7023 - t13 * t7032)
+            - t12.1 * t7024;
+        let t7036 = t12.1 * t7031 + t12.0 * t7022;
+        let t7037 = t12.0 * (t15.1 * t7027 + t15.0 * t7030 - t13 * t7034)
+            - t12.1 * (t7025 - t7015 + t7026);
+        let t7038 = t12.1 * t7033 + t12.0 * t7029;
+        let t7039 = t100 * t20.0;
+        let t7040 = t103 * t20.1;
+        let t7041 = t99 * t20.1;
+        let t7042 = t109 * t20.0 * t26.1;
+        let t7043 = t2962 * t20.0 * t26.0;
+        let t7044 = t113 * t20.1;
+        let t7045 = (t107 * t20.1 - t108 * t20.0 * t26.0);
+        let t7046 = (t532 * t20.0 * t26.0 - t533 * t20.0 * t26.1);
+        let t7047 = t118 * t40;
+        let t7048 = t121 * t41;
+        let t7049 = t122 * t20.0 * t26.0;
+        let t7050 = (t535 * t41 - t116 * t20.0 * t26.0);
+        let t7051 = t547 * t41;
+        let t7052 = t179 * t50;
+        let t7053 = t124 * t41;
+        let t7054 = (t173 * t41 - t7052);
+        let t7055 = t285;
+        let t7056 = t140 * t2386;
+        let t7057 = t274;
+        let t7058 = t20.1 * t241;
+        let t7059 = t20.0 * t244;
+        let t7060 = t20.1 * t244;
+        let t7061 = t20.0 * t242;
+        let t7062 = t20.1 * t243;
+        let t7063 = t20.0 * t243;
+        let t7064 = t255 + t256 + t340;
+        let t7065 = t20.0 * t26.0 * t212;
+        let t7066 = t20.0 * t26.1 * t215;
+        let t7067 = t20.0 * t26.0 * t215;
+        let t7068 = t20.0 * t26.1 * t213;
+        let t7069 = t20.0 * t26.1 * t211;
+        let t7070 = t20.0 * t26.0 * t211;
+        let t7071 = t20.0 * t26.0 * t214;
+        let t7072 = t20.1 * t217;
+        let t7073 = t20.1 * t216;
+        let t7074 = t20.0 * t26.1 * t214;
+        let t7075 = t20.1 * t209;
+        let t7076 = t20.1 * t210;
+        let t7077 = t20.0 * t26.1 * t209 - t20.0 * t26.0 * t210
+            - ((t20.0 * t26.0 * t210 - t20.0 * t26.1 * t209));
+        let t7078 = t41 * t188;
+        let t7079 = t40 * t191;
+        let t7080 = t41 * t191;
+        let t7081 = t40 * t189;
+        let t7082 = t40 * t187;
+        let t7083 = t41 * t187;
+        (
+            t6992,
+            t6993,
+            t6994,
+            t6995,
+            t6996,
+            t6997,
+            t6998,
+            t6999,
+            t7000,
+            t7001,
+            t7002,
+            t7003,
+            t7004,
+            t7005,
+            t7006,
+            t7007,
+            t7008,
+            t7009,
+            t7010,
+            t7011,
+            t7012,
+            t7013,
+            t7014,
+            t7015,
+            t7016,
+            t7017,
+            t7018,
+            t7019,
+            t7020,
+            t7021,
+            t7022,
+            t7023,
+            t7024,
+            t7025,
+            t7026,
+            t7027,
+            t7028,
+            t7029,
+            t7030,
+            t7031,
+            t7032,
+            t7033,
+            t7034,
+            t7035,
+            t7036,
+            t7037,
+            t7038,
+            t7039,
+            t7040,
+            t7041,
+            t7042,
+            t7043,
+            t7044,
+            t7045,
+            t7046,
+            t7047,
+            t7048,
+            t7049,
+            t7050,
+            t7051,
+            t7052,
+            t7053,
+            t7054,
+            t7055,
+            t7056,
+            t7057,
+            t7058,
+            t7059,
+            t7060,
+            t7061,
+            t7062,
+            t7063,
+            t7064,
+            t7065,
+            t7066,
+            t7067,
+            t7068,
+            t7069,
+            t7070,
+            t7071,
+            t7072,
+            t7073,
+            t7074,
+            t7075,
+            t7076,
+            t7077,
+            t7078,
+            t7079,
+            t7080,
+            t7081,
+            t7082,
+            t7083,
+        )
+    };
+    let (
+        t7084,
+        t7085,
+        t7086,
+        t7087,
+        t7088,
+        t7089,
+        t7090,
+        t7091,
+        t7092,
+        t7093,
+        t7094,
+        t7095,
+        t7096,
+        t7097,
+        t7098,
+        t7099,
+        t7100,
+        t7101,
+        t7102,
+        t7103,
+        t7104,
+        t7105,
+        t7106,
+        t7107,
+        t7108,
+        t7109,
+        t7110,
+        t7111,
+        t7112,
+        t7113,
+        t7114,
+        t7115,
+        t7116,
+        t7117,
+        t7118,
+        t7119,
+        t7120,
+        t7121,
+        t7122,
+        t7123,
+        t7124,
+        t7125,
+        t7126,
+        t7127,
+        t7128,
+        t7129,
+        t7130,
+        t7131,
+        t7132,
+        t7133,
+        t7134,
+        t7135,
+        t7136,
+        t7137,
+        t7138,
+        t7139,
+        t7140,
+        t7141,
+        t7142,
+        t7143,
+        t7144,
+        t7145,
+        t7146,
+        t7147,
+        t7148,
+        t7149,
+        t7150,
+        t7151,
+        t7152,
+        t7153,
+        t7154,
+        t7155,
+        t7156,
+        t7157,
+        t7158,
+        t7159,
+        t7160,
+        t7161,
+        t7162,
+        t7163,
+        t7164,
+        t7165,
+        t7166,
+        t7167,
+        t7168,
+        t7169,
+        t7170,
+        t7171,
+        t7172,
+        t7173,
+        t7174,
+        t7175,
+    ) = {
+        let t7084 = t41 * t190;
+        let t7085 = t20.0 * t26.0 * t193;
+        let t7086 = t20.0 * t26.0 * t192;
+        let t7087 = t40 * t190;
+        let t7088 = t20.0 * t26.0 * t185;
+        let t7089 = t205 * t20.0 * t26.0;
+        let t7090 = t40 * t185 - t186 * t41 - ((t205 * t41 - t40 * t185));
+        let t7091 = t556 * t49;
+        let t7092 = t179 * t49;
+        let t7093 = t132 * t41;
+        let t7094 = t125 * t41;
+        let t7095 = t158 * t50;
+        let t7096 = t1983 * t41 - t7095 - t872 * t49;
+        let t7097 = t7052 + t7054 + t7094;
+        let t7098 = (t7052 + t7054) - t7094;
+        let t7099 = t124 * t49 - t125 * t50 - ((t173 * t50 - t438 * t49));
+        let t7100 = t25 * t20.0 - t19 + t18 * t20.1;
+        let t7101 = t10 * t20.0 * t26.0 + t26.0 * t33.0 * t7100;
+        let t7102 = t26.1 * t7100 - t57 * t41;
+        let t7103 = t42.0 * t7102 - t26.0 * t33.1 * t42.1 * t7100;
+        let t7104 = t42.1 * t7102 + t26.0 * t33.1 * t42.0 * t7100;
+        let t7105 = nalgebra::convert::<f64, T>(0.030924423750000003_f64);
+        let t7106 = t108 * t26.1 * t7100;
+        let t7107 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t7108 = t116 * t26.1 * t7100;
+        let t7109 = t535 * t26.0 * t33.0 * t7100;
+        let t7110 = t173 * t7101;
+        let t7111 = t126 * t7103;
+        let t7112 = t124 * t7101;
+        let t7113 = t127 * t49 - t130 * t50 + t7051 + t7110 - t179 * t7104;
+        let t7114 = t128 * t50 - t130 * t49 + t166 * t41 + t7111 + t7112;
+        let t7115 = t6 * t7103 - t7054;
+        let t7116 = t6 * t7104;
+        let t7117 = t7116 - ((t126 * t49 + t7053));
+        let t7118 = (t124 * t50 + t173 * t49) + t538 * t7101;
+        let t7119 = t42.1 * t7113;
+        let t7120 = t42.0 * t7114;
+        let t7121 = t42.1 * t7115;
+        let t7122 = t42.0 * t7115;
+        let t7123 = t42.1 * t7117;
+        let t7124 = t42.0 * t7117;
+        let t7125 = t7047 + t7048 - t7049 - t7108 + t7109 + t7119 - t7120;
+        let t7126 = t121 * t40 + t119 * t41 - t123 * t20.0 * t26.0
+            + t535 * t26.0 * t33.1 * t7100 - t536 * t26.1 * t7100
+            - ((t124 * t7104 - t131 * t49 - t132 * t50 - t442 * t41 + t173 * t7103))
+            - t57 * (t7122 + t7123);
+        let t7127 = t7121 - t7050 - t537 * t26.0 * t33.1 * t7100 - t7124;
+        let t7128 = (t117 * t40 + t536 * t20.0 * t26.0) + t5 * t26.0 * t33.0 * t7100
+            + t7118;
+        let t7129 = t33.1 * t7125;
+        let t7130 = t33.0 * t7126;
+        let t7131 = t33.1 * t7127;
+        let t7132 = t33.0 * t7127;
+        let t7133 = t33.1 * t7128;
+        let t7134 = t33.0 * t7128;
+        let t7135 = t7042 + t7043 - t7044 - t7106 + t7129 - t7130;
+        let t7136 = t114 * t20.1 - t112 * t20.0 * t26.1 - t2965 * t20.0 * t26.0
+            + t531 * t26.0 * t7100
+            - ((t120 * t20.0 * t26.0 - t122 * t40 - t123 * t41
+                + t115 * t26.0 * t33.0 * t7100 - t116 * t26.0 * t33.1 * t7100
+                + t42.0 * t7113 + t42.1 * t7114 + t57 * t7118));
+        let t7137 = t7131 - t7045 - t7107 * t26.0 * t7100 - t7134;
+        let t7138 = (t532 * t20.1 - t108 * t20.0 * t26.1) + t7107 * t26.1 * t7100
+            + (t5 * t26.1 * t7100 - ((t115 * t41 + t534 * t40)) + t7122 + t7123);
+        let t7139 = t26.1 * t7135;
+        let t7140 = t26.0 * t7136;
+        let t7141 = t26.1 * t7137;
+        let t7142 = t26.0 * t7138;
+        let t7143 = t26.0 * t7137 - t26.1 * t7138;
+        let t7144 = t234 * t7143;
+        let t7145 = t7039 - t7105 + t7040 + t7139 - t7140 - t7144;
+        let t7146 = t103 * t20.0 - nalgebra::convert::<f64, T>(0.015743343_f64)
+            - t113 * t20.0 * t26.1 - t2415 * t20.0 * t26.0 + t532 * t26.1 * t7100
+            + t107 * t26.0 * t7100 + t33.0 * t7125 + t33.1 * t7126 - t19 * t7143
+            + t2060 * t20.1;
+        let t7147 = t7041 + t7141 + t7142;
+        let t7148 = t7132 - t528 * t20.0 - t7046 + t7133;
+        let t7149 = (t97 * t20.1 + t527 * t20.0)
+            - nalgebra::convert::<f64, T>(0.2959275_f64) - t7143;
+        let t7150 = t20.1 * t7145;
+        let t7151 = t20.0 * t7145;
+        let t7152 = t20.1 * t7146;
+        let t7153 = t20.0 * t7146;
+        let t7154 = t20.1 * t7147;
+        let t7155 = t20.0 * t7148;
+        let t7156 = t20.0 * t7147 + t20.1 * t7148;
+        let t7157 = t7149;
+        let t7158 = (t104 * t20.0 - t105 * t20.1 - ((t26.0 * t7135 + t26.1 * t7136))
+            - t19 * (t7132 - t7046 + t7133) - t234 * (t7141 + t7142));
+        let t7159 = t19 * t7156;
+        let t7160 = t19 * t7149;
+        let t7161 = t7150 - t95 - t7153;
+        let t7162 = t96 + t7158 + t7159;
+        let t7163 = t7154 - t523 - t7155;
+        let t7164 = t88 - t7157;
+        let t7165 = t15.1 * t7161;
+        let t7166 = t15.0 * t7162;
+        let t7167 = t15.1 * t7163;
+        let t7168 = t15.0 * t7163;
+        let t7169 = t15.1 * t7164;
+        let t7170 = t15.0 * t7164;
+        let t7171 = t7168 + t7169;
+        let t7172 = t13 * t7171;
+        let t7173 = t7167 - t7170;
+        let t7174 = t12.1 * t7173;
+        let t7175 = t12.0 * t7156;
+        (
+            t7084,
+            t7085,
+            t7086,
+            t7087,
+            t7088,
+            t7089,
+            t7090,
+            t7091,
+            t7092,
+            t7093,
+            t7094,
+            t7095,
+            t7096,
+            t7097,
+            t7098,
+            t7099,
+            t7100,
+            t7101,
+            t7102,
+            t7103,
+            t7104,
+            t7105,
+            t7106,
+            t7107,
+            t7108,
+            t7109,
+            t7110,
+            t7111,
+            t7112,
+            t7113,
+            t7114,
+            t7115,
+            t7116,
+            t7117,
+            t7118,
+            t7119,
+            t7120,
+            t7121,
+            t7122,
+            t7123,
+            t7124,
+            t7125,
+            t7126,
+            t7127,
+            t7128,
+            t7129,
+            t7130,
+            t7131,
+            t7132,
+            t7133,
+            t7134,
+            t7135,
+            t7136,
+            t7137,
+            t7138,
+            t7139,
+            t7140,
+            t7141,
+            t7142,
+            t7143,
+            t7144,
+            t7145,
+            t7146,
+            t7147,
+            t7148,
+            t7149,
+            t7150,
+            t7151,
+            t7152,
+            t7153,
+            t7154,
+            t7155,
+            t7156,
+            t7157,
+            t7158,
+            t7159,
+            t7160,
+            t7161,
+            t7162,
+            t7163,
+            t7164,
+            t7165,
+            t7166,
+            t7167,
+            t7168,
+            t7169,
+            t7170,
+            t7171,
+            t7172,
+            t7173,
+            t7174,
+            t7175,
+        )
+    };
+    let (
+        t7176,
+        t7177,
+        t7178,
+        t7179,
+        t7180,
+        t7181,
+        t7182,
+        t7183,
+        t7184,
+        t7185,
+        t7186,
+        t7187,
+        t7188,
+        t7189,
+        t7190,
+        t7191,
+        t7192,
+        t7193,
+        t7194,
+        t7195,
+        t7196,
+        t7197,
+        t7198,
+        t7199,
+        t7200,
+        t7201,
+        t7202,
+        t7203,
+        t7204,
+        t7205,
+        t7206,
+        t7207,
+        t7208,
+        t7209,
+        t7210,
+        t7211,
+        t7212,
+        t7213,
+        t7214,
+        t7215,
+        t7216,
+        t7217,
+        t7218,
+        t7219,
+        t7220,
+        t7221,
+        t7222,
+        t7223,
+        t7224,
+        t7225,
+        t7226,
+        t7227,
+        t7228,
+        t7229,
+        t7230,
+        t7231,
+        t7232,
+        t7233,
+        t7234,
+        t7235,
+        t7236,
+        t7237,
+        t7238,
+        t7239,
+        t7240,
+        t7241,
+        t7242,
+        t7243,
+        t7244,
+        t7245,
+        t7246,
+        t7247,
+        t7248,
+        t7249,
+        t7250,
+        t7251,
+        t7252,
+        t7253,
+        t7254,
+        t7255,
+        t7256,
+        t7257,
+        t7258,
+        t7259,
+        t7260,
+        t7261,
+        t7262,
+        t7263,
+        t7264,
+        t7265,
+        t7266,
+        t7267,
+    ) = {
+        let t7176 = t7174 + t7175;
+        let t7177 = t11.0 * t7176;
+        let t7178 = t11.1 * t7171;
+        let t7179 = t7055 + t7171;
+        let t7180 = t7168 - t7055 + t7169;
+        let t7181 = t7174 - t331 + t7175;
+        let t7182 = t331 + t7176;
+        let t7183 = t7167 - t325 - t326 - t7170;
+        let t7184 = t325 + t326 + t7173;
+        let t7185 = t140 * t12.0 * (t93 - t2340 + t2341 - t2342 + t7151 + t7152 - t7160)
+            + t140 * t12.1 * (t292 - t287 + t7165 + t7166 - t7172);
+        let t7186 = t140 * t12.1 * t7156 - t549 * t12.0 * t7183;
+        let t7187 = t140 * t12.0
+            * (t2341 - t2340 - t2342 - ((t93 + t7151 + t7152 - t7160)))
+            + t140 * t12.1 * (t292 - t287 - ((t7165 + t7166 - t7172)));
+        let t7188 = t549 * t12.0 * t7184 - t549 * t12.1 * t7156;
+        let t7189 = t7057 + t7162;
+        let t7190 = t7057 - t96 - t7158 - t7159;
+        let t7191 = t250 - nalgebra::convert::<f64, T>(0.010975836_f64) + t251 - t264
+            + t7150 - t7153;
+        let t7192 = t250 - t95 + t251 - t264 - t7161;
+        let t7193 = t323 + t7164;
+        let t7194 = t88 - t323 - t7157;
+        let t7195 = t7154 - t523 - t324 - t7155;
+        let t7196 = t324 + t7163;
+        let t7197 = t140 * t15.1 * t7193 + t549 * t15.0 * t7195;
+        let t7198 = t140 * t15.1 * t7195 - t140 * t15.0 * t7193;
+        let t7199 = t140 * t15.1 * t7189 - t549 * t15.0 * t7191 - t13 * t7198;
+        let t7200 = t140 * t15.1 * t7194 + t549 * t15.0 * t7196;
+        let t7201 = t140 * t15.0 * t7194 - t140 * t15.1 * t7196;
+        let t7202 = t140 * t15.1 * t7190 - t549 * t15.0 * t7192 - t13 * t7201;
+        let t7203 = t18 * t238;
+        let t7204 = t18 * t239;
+        let t7205 = t7146;
+        let t7206 = t7058 - t7059 + t7062 + t7203 - t7205;
+        let t7207 = t7062 + t7203 - ((t7058 - t7059 - t7205));
+        let t7208 = t7039 - t7105 + t7040 + t7060 - t7061 - t7063 + t7139 - t7140 - t7144
+            + t7204;
+        let t7209 = t7204 - t7063
+            - ((t7039 - t7105 + t7040 + t7060 - t7061 + t7139 - t7140 - t7144));
+        let t7210 = t20.0 * t240 + t7148;
+        let t7211 = t7041 - t20.1 * t240 + t7141 + t7142;
+        let t7212 = t140 * t20.1 * t7206 - t549 * t20.0 * t7208;
+        let t7213 = t140 * t20.1 * t7210 + t549 * t20.0 * t7211;
+        let t7214 = t140 * t20.1 * t7211 - t140 * t20.0 * t7210;
+        let t7215 = t140 * t20.0 * t7206 - t553 * t7064 + t140 * t20.1 * t7208;
+        let t7216 = t140 * t20.1 * t7207 - t549 * t20.0 * t7209;
+        let t7217 = t140 * t20.0 * t7207 + t140 * t20.1 * t7209;
+        let t7218 = t549 * t20.1 * t7210 + t140 * t20.0 * t7211;
+        let t7219 = t549 * t20.0 * t7210 - t549 * t20.1 * t7211;
+        let t7220 = t549 * (t20.0 * t246 - t260 - t20.1 * t245) + t19 * t7219;
+        let t7221 = t140 * t15.0 * t7064 - t15.1 * t7213;
+        let t7222 = t549 * t15.1 * t7064 + t15.0 * t7213;
+        let t7223 = t12.0 * (t15.1 * t7212 + t18 * t15.0 * t7214 + t13 * t7222)
+            - t12.1 * t7215;
+        let t7224 = t12.1 * t7221 + t12.0 * t7214;
+        let t7225 = t12.0 * (t15.1 * t7216 + t15.0 * t7220 - t13 * t15.0 * t7218)
+            - t12.1 * t7217;
+        let t7226 = t12.1 * t15.1 * t7218 + t12.0 * t7219;
+        let t7227 = t26.0 * t211 * t7100;
+        let t7228 = t26.1 * t211 * t7100;
+        let t7229 = t554 * t26.1 * t7100;
+        let t7230 = t7136;
+        let t7231 = t7138;
+        let t7232 = t7066 - t7065 - t7071 - t7072 - t7227 - t7230;
+        let t7233 = t7071 + t7072 + (t7066 - t7065 - t7227 - t7230);
+        let t7234 = t7042 + t7043 - t7044 + t7067 - t7068 + t7073 - t7074 - t7106 + t7129
+            - t7130 - t7228;
+        let t7235 = t7073 - t7074
+            - ((t7042 + t7043 - t7044 + t7067 - t7068 - t7106 + t7129 - t7130 - t7228));
+        let t7236 = t7231 - t7069 - t7075 - t7229;
+        let t7237 = t7075 + (t7231 - t7069 - t7229);
+        let t7238 = nalgebra::convert::<f64, T>(3.131002_f64) * t26.0 * t7100;
+        let t7239 = t7070 - t7045 - t7076 + t7131 - t7134 + t7238;
+        let t7240 = t7076 + (t7070 - t7045 + t7131 - t7134 + t7238);
+        let t7241 = t140 * t26.1 * t7236 - t549 * t26.0 * t7239;
+        let t7242 = t140 * t26.0 * t7236 + t140 * t26.1 * t7239;
+        let t7243 = t140 * t26.1 * t7232 - t549 * t26.0 * t7234 - t234 * t7242;
+        let t7244 = t553 * t7077 + (t140 * t26.0 * t7232 + t140 * t26.1 * t7234)
+            + t234 * t7241;
+        let t7245 = t549 * t26.0 * t7240 - t140 * t26.1 * t7237;
+        let t7246 = t140 * t26.0 * t7237 + t140 * t26.1 * t7240;
+        let t7247 = (t140 * t26.1 * t7235 - t140 * t26.0 * t7233);
+        let t7248 = t234 * t7245;
+        let t7249 = t234 * t7246 - t140 * t26.1 * t7233 - t549 * t26.0 * t7235;
+        let t7250 = t140
+            * (t20.0 * t26.0 * t216 + t20.0 * t26.1 * t217 - t26.1 * t210 * t7100
+                - t26.0 * t209 * t7100
+                - ((t26.0 * t209 * t7100 - t20.0 * t26.0 * t216 - t20.0 * t26.1 * t217
+                    + t26.1 * t210 * t7100))) + t19 * t7246;
+        let t7251 = t20.1 * t7243 + t18 * t20.0 * t7242;
+        let t7252 = t20.1 * t7241 - t549 * t20.0 * t7077;
+        let t7253 = t140 * t20.1 * t7077 + t20.0 * t7241;
+        let t7254 = t7244 - t19 * t7253;
+        let t7255 = t18 * t7242 + t20.0 * t7243 - t19 * t20.1 * t7242;
+        let t7256 = t20.1 * t7249 - t20.0 * t7250;
+        let t7257 = (t7247 + t7248) - t19 * t20.0 * t7245;
+        let t7258 = t20.0 * t7249 - t18 * t7246 + t20.1 * t7250;
+        let t7259 = t15.1 * t7252 - t15.0 * t7242;
+        let t7260 = t15.0 * t7252 + t15.1 * t7242;
+        let t7261 = t15.1 * t20.1 * t7245 + t15.0 * t7246;
+        let t7262 = t15.0 * t20.1 * t7245 - t15.1 * t7246;
+        let t7263 = t12.0 * (t15.1 * t7251 - t15.0 * t7254 - t13 * t7260)
+            - t12.1 * t7255;
+        let t7264 = t12.1 * t7259 + t12.0 * t7253;
+        let t7265 = t12.0 * (t15.1 * t7256 - t15.0 * t7257 - t13 * t7262)
+            - t12.1 * t7258;
+        let t7266 = t12.1 * t7261 + t12.0 * t20.0 * t7245;
+        let t7267 = t26.0 * t33.1 * t187 * t7100;
+        (
+            t7176,
+            t7177,
+            t7178,
+            t7179,
+            t7180,
+            t7181,
+            t7182,
+            t7183,
+            t7184,
+            t7185,
+            t7186,
+            t7187,
+            t7188,
+            t7189,
+            t7190,
+            t7191,
+            t7192,
+            t7193,
+            t7194,
+            t7195,
+            t7196,
+            t7197,
+            t7198,
+            t7199,
+            t7200,
+            t7201,
+            t7202,
+            t7203,
+            t7204,
+            t7205,
+            t7206,
+            t7207,
+            t7208,
+            t7209,
+            t7210,
+            t7211,
+            t7212,
+            t7213,
+            t7214,
+            t7215,
+            t7216,
+            t7217,
+            t7218,
+            t7219,
+            t7220,
+            t7221,
+            t7222,
+            t7223,
+            t7224,
+            t7225,
+            t7226,
+            t7227,
+            t7228,
+            t7229,
+            t7230,
+            t7231,
+            t7232,
+            t7233,
+            t7234,
+            t7235,
+            t7236,
+            t7237,
+            t7238,
+            t7239,
+            t7240,
+            t7241,
+            t7242,
+            t7243,
+            t7244,
+            t7245,
+            t7246,
+            t7247,
+            t7248,
+            t7249,
+            t7250,
+            t7251,
+            t7252,
+            t7253,
+            t7254,
+            t7255,
+            t7256,
+            t7257,
+            t7258,
+            t7259,
+            t7260,
+            t7261,
+            t7262,
+            t7263,
+            t7264,
+            t7265,
+            t7266,
+            t7267,
+        )
+    };
+    let (
+        t7268,
+        t7269,
+        t7270,
+        t7271,
+        t7272,
+        t7273,
+        t7274,
+        t7275,
+        t7276,
+        t7277,
+        t7278,
+        t7279,
+        t7280,
+        t7281,
+        t7282,
+        t7283,
+        t7284,
+        t7285,
+        t7286,
+        t7287,
+        t7288,
+        t7289,
+        t7290,
+        t7291,
+        t7292,
+        t7293,
+        t7294,
+        t7295,
+        t7296,
+        t7297,
+        t7298,
+        t7299,
+        t7300,
+        t7301,
+        t7302,
+        t7303,
+        t7304,
+        t7305,
+        t7306,
+        t7307,
+        t7308,
+        t7309,
+        t7310,
+        t7311,
+        t7312,
+        t7313,
+        t7314,
+        t7315,
+        t7316,
+        t7317,
+        t7318,
+        t7319,
+        t7320,
+        t7321,
+        t7322,
+        t7323,
+        t7324,
+        t7325,
+        t7326,
+        t7327,
+        t7328,
+        t7329,
+        t7330,
+        t7331,
+        t7332,
+        t7333,
+        t7334,
+        t7335,
+        t7336,
+        t7337,
+        t7338,
+        t7339,
+        t7340,
+        t7341,
+        t7342,
+        t7343,
+        t7344,
+        t7345,
+        t7346,
+        t7347,
+        t7348,
+        t7349,
+        t7350,
+        t7351,
+        t7352,
+        t7353,
+        t7354,
+        t7355,
+        t7356,
+        t7357,
+        t7358,
+        t7359,
+    ) = {
+        let t7268 = t26.0 * t33.0 * t187 * t7100;
+        let t7269 = t184 * t26.0 * t33.0 * t7100;
+        let t7270 = t26.1 * t185 * t7100;
+        let t7271 = t7126;
+        let t7272 = t7128;
+        let t7273 = t7078 - t7079 + t7084 - t7085 - t7267 - t7270 - t7271;
+        let t7274 = t7084 - t7085 - t7270 - ((t7078 - t7079 - t7267 - t7271));
+        let t7275 = t7047 + t7048 - t7049 + t7080 - t7081 + t7086 - t7087 + t7109 + t7119
+            - t7120 + t7268 + t126 * t26.1 * t7100;
+        let t7276 = t7086 - t7087 + t205 * t26.1 * t7100
+            - ((t7047 + t7048 - t7049 + t7080 - t7081 - t7108 + t7109 + t7119 - t7120
+                + t7268));
+        let t7277 = t40 * t193 - t41 * t192 - t186 * t26.0 * t33.0 * t7100
+            - t26.0 * t33.1 * t185 * t7100
+            - ((t41 * t192 - t40 * t193 + t26.0 * t33.1 * t185 * t7100
+                + t205 * t26.0 * t33.0 * t7100));
+        let t7278 = t7269 - t7082 - t7088 - t7272;
+        let t7279 = t7088 + (t7269 - t7082 - t7272);
+        let t7280 = t6 * t26.0 * t33.1 * t7100;
+        let t7281 = t7089 - t7050 - t7083 + t7121 - t7124 + t7280;
+        let t7282 = t7089 - ((t7121 - t7050 - t7083 - t7124 + t7280));
+        let t7283 = t140 * t33.0 * t7273;
+        let t7284 = t140 * t33.1 * t7275;
+        let t7285 = t140 * t33.1 * t7273 - t549 * t33.0 * t7275;
+        let t7286 = t140 * t33.1 * t7278 - t549 * t33.0 * t7281;
+        let t7287 = t140 * t33.0 * t7278 + t140 * t33.1 * t7281;
+        let t7288 = t140 * t33.0 * t7274;
+        let t7289 = t140 * t33.1 * t7276;
+        let t7290 = t140 * t33.1 * t7274 - t549 * t33.0 * t7276;
+        let t7291 = t140 * t33.1 * t7279 + t549 * t33.0 * t7282;
+        let t7292 = t140 * t33.1 * t7282 - t140 * t33.0 * t7279;
+        let t7293 = t140 * t26.0 * t7090 + t26.1 * t7286;
+        let t7294 = t26.0 * t7286 - t549 * t26.1 * t7090;
+        let t7295 = t26.1 * t7285 - t234 * t7294;
+        let t7296 = t7283 + t7284 - t19 * t7294;
+        let t7297 = t26.0 * t7285 + t19 * t7287 + t234 * t7293;
+        let t7298 = (t26.0 * t7290 - t549 * t26.1 * t7277);
+        let t7299 = t19 * t7292;
+        let t7300 = t234 * t26.1 * t7291;
+        let t7301 = t26.1 * t7290 + t140 * t26.0 * t7277 + t234 * t26.0 * t7291;
+        let t7302 = t7288 + t7289 + t19 * t26.0 * t7291;
+        let t7303 = t20.1 * t7295 - t20.0 * t7296;
+        let t7304 = t20.1 * t7293 - t20.0 * t7287;
+        let t7305 = t20.0 * t7293 + t20.1 * t7287;
+        let t7306 = t7297 - t19 * t7305;
+        let t7307 = t18 * t7294 + t20.0 * t7295 + t20.1 * t7296;
+        let t7308 = t20.1 * t7301 - t20.0 * t7302;
+        let t7309 = t20.1 * t26.1 * t7291 + t20.0 * t7292;
+        let t7310 = t20.1 * t7292 - t20.0 * t26.1 * t7291;
+        let t7311 = (t7300 - t7298 - t7299) + t19 * t7310;
+        let t7312 = t20.0 * t7301 - t18 * t26.0 * t7291 + t20.1 * t7302;
+        let t7313 = t15.1 * t7304 - t15.0 * t7294;
+        let t7314 = t15.0 * t7304 + t15.1 * t7294;
+        let t7315 = t15.0 * t26.0 * t7291 - t15.1 * t7309;
+        let t7316 = t15.0 * t7309 + t15.1 * t26.0 * t7291;
+        let t7317 = t12.0 * (t15.1 * t7303 - t15.0 * t7306 - t13 * t7314)
+            - t12.1 * t7307;
+        let t7318 = t12.1 * t7313 + t12.0 * t7305;
+        let t7319 = t12.0 * (t15.1 * t7308 + t15.0 * t7311 + t13 * t7316)
+            - t12.1 * t7312;
+        let t7320 = t12.1 * t7315 + t12.0 * t7310;
+        let t7321 = t7114;
+        let t7322 = t7117;
+        let t7323 = t7091 - t7093 + t870 * t50 + t7111 + t7112 - t7321;
+        let t7324 = t129 * t50 - t7093 + t7112 - ((t127 * t50 + t7091 + t7111 - t7321));
+        let t7325 = t7051 - t442 * t49 - t125 * t7101
+            - ((t7051 + t156 * t49 - t7095 + t7110));
+        let t7326 = t7053 - t7092 + t7116 - t7322;
+        let t7327 = t7053 - ((t7116 - t7092 - t7322));
+        let t7328 = t140 * t42.1 * t7323 - t549 * t42.0 * t7096;
+        let t7329 = t549 * t42.0 * t7097 + t140 * t42.1 * t7326;
+        let t7330 = t140 * t42.0 * t7326 - t140 * t42.1 * t7097;
+        let t7331 = t140 * t42.1 * t7096 - t557 * t7099 + t140 * t42.0 * t7323;
+        let t7332 = t140 * t42.0 * t7324;
+        let t7333 = t140 * t42.1 * t7325;
+        let t7334 = t140 * t42.1 * t7324 - t549 * t42.0 * t7325;
+        let t7335 = t7332 + t7333;
+        let t7336 = t140 * t42.1 * t7327 - t549 * t42.0 * t7098;
+        let t7337 = t140 * t42.1 * t7098 + t140 * t42.0 * t7327;
+        let t7338 = t549
+            * (t547 * t50 - t132 * t49 - t125 * t7104 + t124 * t7103
+                - ((t166 * t49 - t131 * t50 - t438 * t7103 + t173 * t7104)))
+            + t57 * t7337;
+        let t7339 = t33.0 * t7328;
+        let t7340 = t57 * t33.1 * t7330;
+        let t7341 = t33.1 * t7328 + t10 * t33.0 * t7330;
+        let t7342 = t140 * t33.0 * t7099 + t33.1 * t7329;
+        let t7343 = t33.0 * t7329 - t549 * t33.1 * t7099;
+        let t7344 = t33.0 * t7334;
+        let t7345 = t33.1 * t7338;
+        let t7346 = t33.1 * t7334 + t33.0 * t7338;
+        let t7347 = t26.1 * t7342 + t26.0 * t7330;
+        let t7348 = t26.0 * t7342 - t26.1 * t7330;
+        let t7349 = t26.1 * t7341 + t26.0 * t7331 - t234 * t7348;
+        let t7350 = t7339 - t7340 - t19 * t7348;
+        let t7351 = (t26.0 * t7341 - t26.1 * t7331) + t19 * t7343 + t234 * t7347;
+        let t7352 = t26.1 * t33.1 * t7336 + t26.0 * t7337;
+        let t7353 = t26.0 * t33.1 * t7336 - t26.1 * t7337;
+        let t7354 = (t26.0 * t7346 - t26.1 * t7335);
+        let t7355 = t19 * t33.0 * t7336;
+        let t7356 = t234 * t7352;
+        let t7357 = t26.1 * t7346 + t26.0 * t7335 - t234 * t7353;
+        let t7358 = t7344 - t7345 - t19 * t7353;
+        let t7359 = t20.1 * t7349 - t20.0 * t7350;
+        (
+            t7268,
+            t7269,
+            t7270,
+            t7271,
+            t7272,
+            t7273,
+            t7274,
+            t7275,
+            t7276,
+            t7277,
+            t7278,
+            t7279,
+            t7280,
+            t7281,
+            t7282,
+            t7283,
+            t7284,
+            t7285,
+            t7286,
+            t7287,
+            t7288,
+            t7289,
+            t7290,
+            t7291,
+            t7292,
+            t7293,
+            t7294,
+            t7295,
+            t7296,
+            t7297,
+            t7298,
+            t7299,
+            t7300,
+            t7301,
+            t7302,
+            t7303,
+            t7304,
+            t7305,
+            t7306,
+            t7307,
+            t7308,
+            t7309,
+            t7310,
+            t7311,
+            t7312,
+            t7313,
+            t7314,
+            t7315,
+            t7316,
+            t7317,
+            t7318,
+            t7319,
+            t7320,
+            t7321,
+            t7322,
+            t7323,
+            t7324,
+            t7325,
+            t7326,
+            t7327,
+            t7328,
+            t7329,
+            t7330,
+            t7331,
+            t7332,
+            t7333,
+            t7334,
+            t7335,
+            t7336,
+            t7337,
+            t7338,
+            t7339,
+            t7340,
+            t7341,
+            t7342,
+            t7343,
+            t7344,
+            t7345,
+            t7346,
+            t7347,
+            t7348,
+            t7349,
+            t7350,
+            t7351,
+            t7352,
+            t7353,
+            t7354,
+            t7355,
+            t7356,
+            t7357,
+            t7358,
+            t7359,
+        )
+    };
+    let (
+        t7360,
+        t7361,
+        t7362,
+        t7363,
+        t7364,
+        t7365,
+        t7366,
+        t7367,
+        t7368,
+        t7369,
+        t7370,
+        t7371,
+        t7372,
+        t7373,
+        t7374,
+        t7375,
+        t7376,
+        t7377,
+        t7378,
+        t7379,
+        t7380,
+        t7381,
+        t7382,
+        t7383,
+        t7384,
+        t7385,
+        t7386,
+        t7387,
+        t7388,
+        t7389,
+        t7390,
+        t7391,
+        t7392,
+        t7393,
+        t7394,
+        t7395,
+        t7396,
+        t7397,
+        t7398,
+        t7399,
+        t7400,
+        t7401,
+        t7402,
+        t7403,
+        t7404,
+        t7405,
+        t7406,
+        t7407,
+        t7408,
+        t7409,
+        t7410,
+        t7411,
+        t7412,
+        t7413,
+        t7414,
+        t7415,
+        t7416,
+        t7417,
+        t7418,
+        t7419,
+        t7420,
+        t7421,
+        t7422,
+        t7423,
+        t7424,
+        t7425,
+        t7426,
+        t7427,
+        t7428,
+        t7429,
+        t7430,
+        t7431,
+        t7432,
+        t7433,
+        t7434,
+        t7435,
+        t7436,
+        t7437,
+        t7438,
+        t7439,
+        t7440,
+        t7441,
+        t7442,
+        t7443,
+        t7444,
+        t7445,
+        t7446,
+        t7447,
+        t7448,
+        t7449,
+        t7450,
+        t7451,
+    ) = {
+        let t7360 = t20.1 * t7347 - t20.0 * t7343;
+        let t7361 = t20.0 * t7347 + t20.1 * t7343;
+        let t7362 = t7351 - t19 * t7361;
+        let t7363 = t18 * t7348 + t20.0 * t7349 + t20.1 * t7350;
+        let t7364 = t20.1 * t7357 - t20.0 * t7358;
+        let t7365 = t20.1 * t7352 - t20.0 * t33.0 * t7336;
+        let t7366 = t20.0 * t7352 + t20.1 * t33.0 * t7336;
+        let t7367 = (t7354 + t7355 + t7356) - t19 * t7366;
+        let t7368 = t18 * t7353 + t20.0 * t7357 + t20.1 * t7358;
+        let t7369 = t15.1 * t7360 - t15.0 * t7348;
+        let t7370 = t15.0 * t7360 + t15.1 * t7348;
+        let t7371 = t15.1 * t7365 - t15.0 * t7353;
+        let t7372 = t15.0 * t7365 + t15.1 * t7353;
+        let t7373 = t12.0 * (t15.1 * t7359 - t15.0 * t7362 - t13 * t7370)
+            - t12.1 * t7363;
+        let t7374 = t12.1 * t7369 + t12.0 * t7361;
+        let t7375 = t12.0 * (t15.1 * t7364 - t15.0 * t7367 - t13 * t7372)
+            - t12.1 * t7368;
+        let t7376 = t12.1 * t7371 + t12.0 * t7366;
+        let t7377 = t2962 * t26.1;
+        let t7378 = (t532 * t26.1 + t107 * t26.0);
+        let t7379 = nalgebra::convert::<f64, T>(0.00251141202_f64) * t26.0 * t33.1;
+        let t7380 = t121 * t26.0 * t33.0;
+        let t7381 = t122 * t26.1;
+        let t7382 = (t535 * t26.0 * t33.0 - t116 * t26.1);
+        let t7383 = t547 * t26.0 * t33.0;
+        let t7384 = t179 * t52;
+        let t7385 = t124 * t26.0 * t33.0;
+        let t7386 = (t173 * t26.0 * t33.0 - t7384);
+        let t7387 = t2864 - t341 - t2863 - t2865;
+        let t7388 = t2860 - t2859 - t2861 + t2871;
+        let t7389 = t140 * (t2860 - t2859 - t2861 - t2868);
+        let t7390 = t140 * t65 * t7388;
+        let t7391 = t15.1 * t15.0 * t7388;
+        let t7392 = (t15.0 * t7387 - t2878);
+        let t7393 = t140 * (t2882 - t2867 - t2868 - t2874 + t7389 + t7390);
+        let t7394 = (t140 * t62 * (t2882 - t2874 + t2888 + t7389 + t7390)
+            + t150 * t12.1 * t12.0 * (t349 + (t344 + t15.1 * t7387)));
+        let t7395 = t7393 - t7394;
+        let t7396 = t140 * t7395;
+        let t7397 = t549 * t12.1 * t2869;
+        let t7398 = t246;
+        let t7399 = t26.1 * t212;
+        let t7400 = t26.0 * t215;
+        let t7401 = t26.1 * t215;
+        let t7402 = t26.0 * t213;
+        let t7403 = t26.1 * t214;
+        let t7404 = t26.0 * t214;
+        let t7405 = t228 + t362 + t363;
+        let t7406 = t26.0 * t33.0 * t188;
+        let t7407 = t26.0 * t33.1 * t191;
+        let t7408 = t26.0 * t33.0 * t191;
+        let t7409 = t26.0 * t33.1 * t189;
+        let t7410 = t26.0 * t33.1 * t187;
+        let t7411 = t26.0 * t33.0 * t187;
+        let t7412 = t26.0 * t33.0 * t190;
+        let t7413 = t26.1 * t193;
+        let t7414 = t26.1 * t192;
+        let t7415 = t26.0 * t33.1 * t190;
+        let t7416 = t26.1 * t185;
+        let t7417 = t205 * t26.1;
+        let t7418 = t186 * t26.0 * t33.0 + t26.0 * t33.1 * t185
+            + (t26.0 * t33.1 * t185 + t205 * t26.0 * t33.0);
+        let t7419 = t556 * t51;
+        let t7420 = t179 * t51;
+        let t7421 = t132 * t26.0 * t33.0;
+        let t7422 = t125 * t26.0 * t33.0;
+        let t7423 = t158 * t52;
+        let t7424 = t1983 * t26.0 * t33.0 - t7423 - t872 * t51;
+        let t7425 = t7384 + t7386 + t7422;
+        let t7426 = (t7384 + t7386) - t7422;
+        let t7427 = t124 * t51 - t125 * t52 - ((t173 * t52 - t438 * t51));
+        let t7428 = t19 * t33.1;
+        let t7429 = t234 * t26.1 * t33.1 + t19 * t33.0;
+        let t7430 = t25 * t26.1 * t33.0;
+        let t7431 = t7430 - t7428;
+        let t7432 = t10 * t26.1 - t7428 + t7430;
+        let t7433 = t57 * t26.0 * t33.0 + t234 * t26.0;
+        let t7434 = t42.1 * t7429 + t42.0 * t7433;
+        let t7435 = t42.0 * t7429 - t42.1 * t7433;
+        let t7436 = nalgebra::convert::<f64, T>(0.0042042_f64);
+        let t7437 = nalgebra::convert::<f64, T>(0.0090203904_f64) * t26.0;
+        let t7438 = t535 * t7431;
+        let t7439 = t173 * t7432;
+        let t7440 = t126 * t7434;
+        let t7441 = t124 * t7432;
+        let t7442 = t127 * t51 - t130 * t52 + t7383 + t7439 - t179 * t7435;
+        let t7443 = t128 * t52 - t130 * t51 + t166 * t26.0 * t33.0 - t7440 + t7441;
+        let t7444 = t7386 + t6 * t7434;
+        let t7445 = t6 * t7435;
+        let t7446 = t7445 - ((t126 * t51 + t7385));
+        let t7447 = (t124 * t52 + t173 * t51) + t538 * t7432;
+        let t7448 = t42.1 * t7442;
+        let t7449 = t42.0 * t7443;
+        let t7450 = t42.1 * t7444;
+        let t7451 = t42.0 * t7444;
+        (
+            t7360,
+            t7361,
+            t7362,
+            t7363,
+            t7364,
+            t7365,
+            t7366,
+            t7367,
+            t7368,
+            t7369,
+            t7370,
+            t7371,
+            t7372,
+            t7373,
+            t7374,
+            t7375,
+            t7376,
+            t7377,
+            t7378,
+            t7379,
+            t7380,
+            t7381,
+            t7382,
+            t7383,
+            t7384,
+            t7385,
+            t7386,
+            t7387,
+            t7388,
+            t7389,
+            t7390,
+            t7391,
+            t7392,
+            t7393,
+            t7394,
+            t7395,
+            t7396,
+            t7397,
+            t7398,
+            t7399,
+            t7400,
+            t7401,
+            t7402,
+            t7403,
+            t7404,
+            t7405,
+            t7406,
+            t7407,
+            t7408,
+            t7409,
+            t7410,
+            t7411,
+            t7412,
+            t7413,
+            t7414,
+            t7415,
+            t7416,
+            t7417,
+            t7418,
+            t7419,
+            t7420,
+            t7421,
+            t7422,
+            t7423,
+            t7424,
+            t7425,
+            t7426,
+            t7427,
+            t7428,
+            t7429,
+            t7430,
+            t7431,
+            t7432,
+            t7433,
+            t7434,
+            t7435,
+            t7436,
+            t7437,
+            t7438,
+            t7439,
+            t7440,
+            t7441,
+            t7442,
+            t7443,
+            t7444,
+            t7445,
+            t7446,
+            t7447,
+            t7448,
+            t7449,
+            t7450,
+            t7451,
+        )
+    };
+    let (
+        t7452,
+        t7453,
+        t7454,
+        t7455,
+        t7456,
+        t7457,
+        t7458,
+        t7459,
+        t7460,
+        t7461,
+        t7462,
+        t7463,
+        t7464,
+        t7465,
+        t7466,
+        t7467,
+        t7468,
+        t7469,
+        t7470,
+        t7471,
+        t7472,
+        t7473,
+        t7474,
+        t7475,
+        t7476,
+        t7477,
+        t7478,
+        t7479,
+        t7480,
+        t7481,
+        t7482,
+        t7483,
+        t7484,
+        t7485,
+        t7486,
+        t7487,
+        t7488,
+        t7489,
+        t7490,
+        t7491,
+        t7492,
+        t7493,
+        t7494,
+        t7495,
+        t7496,
+        t7497,
+        t7498,
+        t7499,
+        t7500,
+        t7501,
+        t7502,
+        t7503,
+        t7504,
+        t7505,
+        t7506,
+        t7507,
+        t7508,
+        t7509,
+        t7510,
+        t7511,
+        t7512,
+        t7513,
+        t7514,
+        t7515,
+        t7516,
+        t7517,
+        t7518,
+        t7519,
+        t7520,
+        t7521,
+        t7522,
+        t7523,
+        t7524,
+        t7525,
+        t7526,
+        t7527,
+        t7528,
+        t7529,
+        t7530,
+        t7531,
+        t7532,
+        t7533,
+        t7534,
+        t7535,
+        t7536,
+        t7537,
+        t7538,
+        t7539,
+        t7540,
+        t7541,
+        t7542,
+        t7543,
+    ) = {
+        let t7452 = t42.1 * t7446;
+        let t7453 = t42.0 * t7446;
+        let t7454 = t7380 - t7379 - t7381 + t7437 + t7438 + t7448 - t7449;
+        let t7455 = t119 * t26.0 * t33.0 - t3558 * t26.0 * t33.1 - t123 * t26.1
+            + t117 * t7429 + nalgebra::convert::<f64, T>(0.03838464_f64) * t26.0
+            - ((t124 * t7435 - t131 * t51 - t132 * t52 - t442 * t26.0 * t33.0
+                - t173 * t7434)) - t57 * (t7452 - t7451);
+        let t7456 = t7382 + t5 * t7429 + t7450 + t7453;
+        let t7457 = t5 * t7431 - ((t535 * t26.0 * t33.1 - t536 * t26.1)) + t7447;
+        let t7458 = t33.1 * t7454;
+        let t7459 = t33.0 * t7454;
+        let t7460 = t33.1 * t7455;
+        let t7461 = t33.0 * t7455;
+        let t7462 = t33.1 * t7456;
+        let t7463 = t33.0 * t7456;
+        let t7464 = t33.1 * t7457;
+        let t7465 = t33.0 * t7457;
+        let t7466 = nalgebra::convert::<f64, T>(0.002301835000000002_f64) * t26.0;
+        let t7467 = t7377 - t7436 + t7458 - t7461 - t7466;
+        let t7468 = t2962 * t26.0
+            - nalgebra::convert::<f64, T>(0.0012026437500000002_f64)
+            - ((t1907 * t26.0 * t33.1 - t123 * t26.0 * t33.0 + t120 * t26.1
+                + t115 * t7431 - t534 * t7429 + t42.0 * t7442 + t42.1 * t7443
+                + t57 * t7447))
+            + nalgebra::convert::<f64, T>(0.005665798749999999_f64) * t26.1;
+        let t7469 = t7462 + t7465
+            + nalgebra::convert::<f64, T>(0.34520500000000004_f64) * t26.1;
+        let t7470 = nalgebra::convert::<f64, T>(0.34520500000000004_f64) * t26.0
+            - ((t7452 - ((t115 * t26.0 * t33.0 - t116 * t26.0 * t33.1))
+                - nalgebra::convert::<f64, T>(0.639744_f64) * t26.0 - t7451));
+        let t7471 = t26.1 * t7467;
+        let t7472 = t26.0 * t7468;
+        let t7473 = t26.1 * t7469;
+        let t7474 = t26.0 * t7470;
+        let t7475 = t26.1 * t7470 - t26.0 * t7469;
+        let t7476 = t234 * t7475;
+        let t7477 = t19 * t7475;
+        let t7478 = t104 + t7471 - t7472 - t7476;
+        let t7479 = nalgebra::convert::<f64, T>(0.012065521_f64) * t26.1;
+        let t7480 = nalgebra::convert::<f64, T>(0.00012293550000000084_f64) * t26.0;
+        let t7481 = t7459 - t105 + t7460 - t7477 + t7479 - t7480;
+        let t7482 = t527 + t7473 + t7474;
+        let t7483 = nalgebra::convert::<f64, T>(0.2918909_f64);
+        let t7484 = t7464 - t7483 - t7378 - t7463;
+        let t7485 = t20.1 * t7478;
+        let t7486 = t20.0 * t7478;
+        let t7487 = t20.1 * t7481;
+        let t7488 = t20.0 * t7481;
+        let t7489 = t20.1 * t7482;
+        let t7490 = t20.0 * t7482;
+        let t7491 = t20.1 * t7484;
+        let t7492 = t20.0 * t7484;
+        let t7493 = t7491 - t7490;
+        let t7494 = (t102 - ((t26.0 * t7467 + t26.1 * t7468))
+            - t19
+                * (t7464 - nalgebra::convert::<f64, T>(0.10106250000000001_f64) - t7378
+                    - t7463) + t234 * (t7473 + t7474));
+        let t7495 = t19 * t7493;
+        let t7496 = t18 * t7475;
+        let t7497 = t7485 - t7488;
+        let t7498 = t7494 + t7495;
+        let t7499 = t7489 + t7492;
+        let t7500 = t15.1 * t7497;
+        let t7501 = t15.0 * t7498;
+        let t7502 = t15.1 * t7499;
+        let t7503 = t15.0 * t7499;
+        let t7504 = t15.1 * t7475;
+        let t7505 = t15.0 * t7475;
+        let t7506 = t7504 - t7503;
+        let t7507 = t13 * t7506;
+        let t7508 = t7502 + t7505;
+        let t7509 = t12.1 * t7508;
+        let t7510 = t12.0 * t7493;
+        let t7511 = t7510 - t7509;
+        let t7512 = t11.0 * t7511;
+        let t7513 = t11.1 * t7506;
+        let t7514 = t2893 - t7506;
+        let t7515 = t2893 - t7503 + t7504;
+        let t7516 = t354 - t353 - t7509 + t7510;
+        let t7517 = t354 - t353 - t7511;
+        let t7518 = t254 - t257 - t7490 + t7491;
+        let t7519 = t254 - t257 - t7493;
+        let t7520 = t346 + t7502 + t7505;
+        let t7521 = t7508 - t346;
+        let t7522 = t140 * t12.0 * (t2876 + t7391 + t7486 + t7487 + t7496)
+            + t140 * t12.1 * (t7500 - t2886 - t7392 + t7501 - t7507);
+        let t7523 = t140 * t12.1 * t7518 + t549 * t12.0 * t7520;
+        let t7524 = t140 * t12.0 * (t2876 + t7391 - ((t7486 + t7487 + t7496)))
+            - t140 * t12.1 * (t2886 + t7392 + (t7500 + t7501 - t7507));
+        let t7525 = t140 * t12.1 * t7519 - t549 * t12.0 * t7521;
+        let t7526 = t2864 - t341 - t2863 - t2865 + t7498;
+        let t7527 = t2864 - t341 - t2863 - t2865 - t7494 - t7495;
+        let t7528 = t7485 - t260 - t7488;
+        let t7529 = t260 + t7497;
+        let t7530 = t338 + t339 + t7489 + t7492;
+        let t7531 = t7499 - t338 - t339;
+        let t7532 = t549 * t15.0 * t7530 - t549 * t15.1 * t7475;
+        let t7533 = t549 * t15.0 * t7475 + t140 * t15.1 * t7530;
+        let t7534 = t140 * t15.1 * t7475 - t549 * t15.0 * t7531;
+        let t7535 = t140 * t15.0 * t7475 + t140 * t15.1 * t7531;
+        let t7536 = t7397
+            + t12.0 * (t140 * t15.1 * t7526 - t549 * t15.0 * t7528 + t13 * t7533);
+        let t7537 = t7397
+            + t12.0 * (t140 * t15.1 * t7527 + t549 * t15.0 * t7529 - t13 * t7535);
+        let t7538 = t7398 + t7481;
+        let t7539 = t7459 - t105 - t7398 + t7460 - t7477 + t7479 - t7480;
+        let t7540 = nalgebra::convert::<f64, T>(0.007857396320000001_f64) - t226 - t236
+            + t7471 - t7472 - t7476;
+        let t7541 = t104 - t226 - t236 - t7478;
+        let t7542 = t336 + t7484;
+        let t7543 = t7464 - t7483 - t336 - t7378 - t7463;
+        (
+            t7452,
+            t7453,
+            t7454,
+            t7455,
+            t7456,
+            t7457,
+            t7458,
+            t7459,
+            t7460,
+            t7461,
+            t7462,
+            t7463,
+            t7464,
+            t7465,
+            t7466,
+            t7467,
+            t7468,
+            t7469,
+            t7470,
+            t7471,
+            t7472,
+            t7473,
+            t7474,
+            t7475,
+            t7476,
+            t7477,
+            t7478,
+            t7479,
+            t7480,
+            t7481,
+            t7482,
+            t7483,
+            t7484,
+            t7485,
+            t7486,
+            t7487,
+            t7488,
+            t7489,
+            t7490,
+            t7491,
+            t7492,
+            t7493,
+            t7494,
+            t7495,
+            t7496,
+            t7497,
+            t7498,
+            t7499,
+            t7500,
+            t7501,
+            t7502,
+            t7503,
+            t7504,
+            t7505,
+            t7506,
+            t7507,
+            t7508,
+            t7509,
+            t7510,
+            t7511,
+            t7512,
+            t7513,
+            t7514,
+            t7515,
+            t7516,
+            t7517,
+            t7518,
+            t7519,
+            t7520,
+            t7521,
+            t7522,
+            t7523,
+            t7524,
+            t7525,
+            t7526,
+            t7527,
+            t7528,
+            t7529,
+            t7530,
+            t7531,
+            t7532,
+            t7533,
+            t7534,
+            t7535,
+            t7536,
+            t7537,
+            t7538,
+            t7539,
+            t7540,
+            t7541,
+            t7542,
+            t7543,
+        )
+    };
+    let (
+        t7544,
+        t7545,
+        t7546,
+        t7547,
+        t7548,
+        t7549,
+        t7550,
+        t7551,
+        t7552,
+        t7553,
+        t7554,
+        t7555,
+        t7556,
+        t7557,
+        t7558,
+        t7559,
+        t7560,
+        t7561,
+        t7562,
+        t7563,
+        t7564,
+        t7565,
+        t7566,
+        t7567,
+        t7568,
+        t7569,
+        t7570,
+        t7571,
+        t7572,
+        t7573,
+        t7574,
+        t7575,
+        t7576,
+        t7577,
+        t7578,
+        t7579,
+        t7580,
+        t7581,
+        t7582,
+        t7583,
+        t7584,
+        t7585,
+        t7586,
+        t7587,
+        t7588,
+        t7589,
+        t7590,
+        t7591,
+        t7592,
+        t7593,
+        t7594,
+        t7595,
+        t7596,
+        t7597,
+        t7598,
+        t7599,
+        t7600,
+        t7601,
+        t7602,
+        t7603,
+        t7604,
+        t7605,
+        t7606,
+        t7607,
+        t7608,
+        t7609,
+        t7610,
+        t7611,
+        t7612,
+        t7613,
+        t7614,
+        t7615,
+        t7616,
+        t7617,
+        t7618,
+        t7619,
+        t7620,
+        t7621,
+        t7622,
+        t7623,
+        t7624,
+        t7625,
+        t7626,
+        t7627,
+        t7628,
+        t7629,
+        t7630,
+        t7631,
+        t7632,
+        t7633,
+        t7634,
+        t7635,
+    ) = {
+        let t7544 = t527 + t337 + t7473 + t7474;
+        let t7545 = t7482 - t337;
+        let t7546 = t140 * t20.1 * t7538 + t549 * t20.0 * t7540;
+        let t7547 = t549 * t20.0 * t7544 - t140 * t20.1 * t7542;
+        let t7548 = t140 * t20.0 * t7542 + t140 * t20.1 * t7544;
+        let t7549 = t140 * t20.1 * t7540 - t140 * t20.0 * t7538;
+        let t7550 = t140 * t20.1 * t7539 - t549 * t20.0 * t7541;
+        let t7551 = t140 * t20.0 * t7539 + t140 * t20.1 * t7541;
+        let t7552 = t140 * t20.1 * t7543 - t549 * t20.0 * t7545;
+        let t7553 = t140 * t20.0 * t7543 + t140 * t20.1 * t7545;
+        let t7554 = t12.0 * (t15.1 * t7546 + t18 * t15.0 * t7548 + t13 * t15.0 * t7547)
+            + t12.1 * t7549;
+        let t7555 = t12.1 * t15.1 * t7547 - t12.0 * t7548;
+        let t7556 = t12.0 * (t15.1 * t7550 + t18 * t15.0 * t7553 - t13 * t15.0 * t7552)
+            - t12.1 * t7551;
+        let t7557 = t12.1 * t15.1 * t7552 + t12.0 * t7553;
+        let t7558 = t234 * t26.1 * t211;
+        let t7559 = t25 * t26.0 * t211;
+        let t7560 = t18 * t209;
+        let t7561 = t18 * t210;
+        let t7562 = t7468;
+        let t7563 = t7560 - t7399 - t7400 - t7403 - t7558 - t7562;
+        let t7564 = t7560 - t7403 + (t7399 + t7400 + t7558 + t7562);
+        let t7565 = t7377 - t7436 + t7401 + t7402 + t7404 + t7458 - t7461 - t7466 + t7559
+            + t7561;
+        let t7566 = t7404 + t7561
+            - ((t7377 - t7436 + t7401 + t7402 + t7458 - t7461 - t7466 + t7559));
+        let t7567 = t26.0 * t211 + t229 * t26.0 - t7470;
+        let t7568 = t26.1 * t211 - t7462 - t7465
+            + nalgebra::convert::<f64, T>(1.327499768_f64) * t26.1;
+        let t7569 = t140 * t26.1 * t7567 - t549 * t26.0 * t7568;
+        let t7570 = t140 * t26.0 * t7567 + t140 * t26.1 * t7568;
+        let t7571 = t140 * t26.1 * t7563 - t549 * t26.0 * t7565 - t234 * t7570;
+        let t7572 = t553 * t7405 - ((t140 * t26.0 * t7563 + t140 * t26.1 * t7565))
+            - t234 * t7569;
+        let t7573 = t140 * t26.0 * t7568 - t549 * t26.1 * t7567;
+        let t7574 = t549 * t26.0 * t7567 + t549 * t26.1 * t7568;
+        let t7575 = t140 * t26.1 * t7564 - t549 * t26.0 * t7566 + t234 * t7574;
+        let t7576 = t140
+            * (t221 - t222 + t25 * t26.0 * t210 - t234 * t26.1 * t209
+                - ((t26.0 * t217 - t26.1 * t216 + t25 * t26.1 * t209
+                    - t234 * t26.0 * t210))) + t19 * t7574;
+        let t7577 = (t140 * t26.0 * t7564 + t140 * t26.1 * t7566) + t234 * t7573;
+        let t7578 = t20.1 * t7571 + t18 * t20.0 * t7570;
+        let t7579 = t549 * t20.0 * t7405 + t20.1 * t7569;
+        let t7580 = t20.0 * t7569 - t140 * t20.1 * t7405;
+        let t7581 = t7572 + t19 * t7580;
+        let t7582 = t18 * t7570 + t20.0 * t7571 - t19 * t20.1 * t7570;
+        let t7583 = t20.1 * t7575 - t20.0 * t7576;
+        let t7584 = t7577 - t19 * t20.0 * t7573;
+        let t7585 = t20.0 * t7575 - t18 * t7574 + t20.1 * t7576;
+        let t7586 = t15.1 * t7579 - t15.0 * t7570;
+        let t7587 = t15.0 * t7579 + t15.1 * t7570;
+        let t7588 = t15.1 * t20.1 * t7573 + t15.0 * t7574;
+        let t7589 = t15.0 * t20.1 * t7573 - t15.1 * t7574;
+        let t7590 = t12.0 * (t15.1 * t7578 + t15.0 * t7581 - t13 * t7587)
+            - t12.1 * t7582;
+        let t7591 = t12.1 * t7586 + t12.0 * t7580;
+        let t7592 = t12.0 * (t15.1 * t7583 - t15.0 * t7584 - t13 * t7589)
+            - t12.1 * t7585;
+        let t7593 = t12.1 * t7588 + t12.0 * t20.0 * t7573;
+        let t7594 = t187 * t7429;
+        let t7595 = t187 * t7431;
+        let t7596 = t184 * t7431;
+        let t7597 = t25 * t26.0 * t185;
+        let t7598 = t7455;
+        let t7599 = t7457;
+        let t7600 = t7406 + t7407 + t7412 - t7413 - t7594 + t7597 - t7598;
+        let t7601 = t7412 - t7413 + t7597 - ((t7406 + t7407 - t7594 - t7598));
+        let t7602 = t7380 - t7379 - t7381 + t7408 + t7409 + t7414 + t7415 + t7438 + t7448
+            - t7449 + t7595
+            - nalgebra::convert::<f64, T>(0.055733518387200004_f64) * t26.0;
+        let t7603 = t7414 + t7415
+            - nalgebra::convert::<f64, T>(0.0647539087872_f64) * t26.0
+            - ((t7380 - t7379 - t7381 + t7408 + t7409 + t7437 + t7438 + t7448 - t7449
+                + t7595));
+        let t7604 = t26.0 * t33.1 * t193 + t26.0 * t33.0 * t192 + t185 * t7429
+            + t186 * t7431
+            + (t26.0 * t33.0 * t192 + t26.0 * t33.1 * t193 + t185 * t7429
+                + t205 * t7431);
+        let t7605 = t7410 - t7416 + t7596 - t7599;
+        let t7606 = t7416 + (t7410 + t7596 - t7599);
+        let t7607 = t538 * t7429;
+        let t7608 = t7417 - t7382 - t7411 - t7450 - t7453 + t7607;
+        let t7609 = t7417 - ((t7607 - t7382 - t7411 - t7450 - t7453));
+        let t7610 = t140 * t33.0 * t7600;
+        let t7611 = t140 * t33.1 * t7602;
+        let t7612 = t140 * t33.1 * t7600 - t549 * t33.0 * t7602;
+        let t7613 = t140 * t33.1 * t7605 - t549 * t33.0 * t7608;
+        let t7614 = t140 * t33.0 * t7605 + t140 * t33.1 * t7608;
+        let t7615 = t140 * t33.0 * t7601;
+        let t7616 = t140 * t33.1 * t7603;
+        let t7617 = t140 * t33.1 * t7601 - t549 * t33.0 * t7603;
+        let t7618 = t140 * t33.1 * t7606 + t549 * t33.0 * t7609;
+        let t7619 = t140 * t33.1 * t7609 - t140 * t33.0 * t7606;
+        let t7620 = t26.1 * t7613 - t140 * t26.0 * t7418;
+        let t7621 = t549 * t26.1 * t7418 + t26.0 * t7613;
+        let t7622 = t26.1 * t7612 - t234 * t7621;
+        let t7623 = t7610 + t7611 - t19 * t7621;
+        let t7624 = t26.0 * t7612 + t19 * t7614 + t234 * t7620;
+        let t7625 = t26.1 * t7617 - t140 * t26.0 * t7604 + t234 * t26.0 * t7618;
+        let t7626 = t7615 + t7616 + t19 * t26.0 * t7618;
+        let t7627 = t234 * t26.1 * t7618 - ((t26.0 * t7617 + t549 * t26.1 * t7604))
+            - t19 * t7619;
+        let t7628 = t20.1 * t7622 - t20.0 * t7623;
+        let t7629 = t20.1 * t7620 - t20.0 * t7614;
+        let t7630 = t20.0 * t7620 + t20.1 * t7614;
+        let t7631 = t7624 - t19 * t7630;
+        let t7632 = t18 * t7621 + t20.0 * t7622 + t20.1 * t7623;
+        let t7633 = t20.1 * t7625 - t20.0 * t7626;
+        let t7634 = t20.1 * t26.1 * t7618 + t20.0 * t7619;
+        let t7635 = t20.1 * t7619 - t20.0 * t26.1 * t7618;
+        (
+            t7544,
+            t7545,
+            t7546,
+            t7547,
+            t7548,
+            t7549,
+            t7550,
+            t7551,
+            t7552,
+            t7553,
+            t7554,
+            t7555,
+            t7556,
+            t7557,
+            t7558,
+            t7559,
+            t7560,
+            t7561,
+            t7562,
+            t7563,
+            t7564,
+            t7565,
+            t7566,
+            t7567,
+            t7568,
+            t7569,
+            t7570,
+            t7571,
+            t7572,
+            t7573,
+            t7574,
+            t7575,
+            t7576,
+            t7577,
+            t7578,
+            t7579,
+            t7580,
+            t7581,
+            t7582,
+            t7583,
+            t7584,
+            t7585,
+            t7586,
+            t7587,
+            t7588,
+            t7589,
+            t7590,
+            t7591,
+            t7592,
+            t7593,
+            t7594,
+            t7595,
+            t7596,
+            t7597,
+            t7598,
+            t7599,
+            t7600,
+            t7601,
+            t7602,
+            t7603,
+            t7604,
+            t7605,
+            t7606,
+            t7607,
+            t7608,
+            t7609,
+            t7610,
+            t7611,
+            t7612,
+            t7613,
+            t7614,
+            t7615,
+            t7616,
+            t7617,
+            t7618,
+            t7619,
+            t7620,
+            t7621,
+            t7622,
+            t7623,
+            t7624,
+            t7625,
+            t7626,
+            t7627,
+            t7628,
+            t7629,
+            t7630,
+            t7631,
+            t7632,
+            t7633,
+            t7634,
+            t7635,
+        )
+    };
+    let (
+        t7636,
+        t7637,
+        t7638,
+        t7639,
+        t7640,
+        t7641,
+        t7642,
+        t7643,
+        t7644,
+        t7645,
+        t7646,
+        t7647,
+        t7648,
+        t7649,
+        t7650,
+        t7651,
+        t7652,
+        t7653,
+        t7654,
+        t7655,
+        t7656,
+        t7657,
+        t7658,
+        t7659,
+        t7660,
+        t7661,
+        t7662,
+        t7663,
+        t7664,
+        t7665,
+        t7666,
+        t7667,
+        t7668,
+        t7669,
+        t7670,
+        t7671,
+        t7672,
+        t7673,
+        t7674,
+        t7675,
+        t7676,
+        t7677,
+        t7678,
+        t7679,
+        t7680,
+        t7681,
+        t7682,
+        t7683,
+        t7684,
+        t7685,
+        t7686,
+        t7687,
+        t7688,
+        t7689,
+        t7690,
+        t7691,
+        t7692,
+        t7693,
+        t7694,
+        t7695,
+        t7696,
+        t7697,
+        t7698,
+        t7699,
+        t7700,
+        t7701,
+        t7702,
+        t7703,
+        t7704,
+        t7705,
+        t7706,
+        t7707,
+        t7708,
+        t7709,
+        t7710,
+        t7711,
+        t7712,
+        t7713,
+        t7714,
+        t7715,
+        t7716,
+        t7717,
+        t7718,
+        t7719,
+        t7720,
+        t7721,
+        t7722,
+        t7723,
+        t7724,
+        t7725,
+        t7726,
+        t7727,
+    ) = {
+        let t7636 = t7627 + t19 * t7635;
+        let t7637 = t20.0 * t7625 - t18 * t26.0 * t7618 + t20.1 * t7626;
+        let t7638 = t15.1 * t7629 - t15.0 * t7621;
+        let t7639 = t15.0 * t7629 + t15.1 * t7621;
+        let t7640 = t15.0 * t26.0 * t7618 - t15.1 * t7634;
+        let t7641 = t15.0 * t7634 + t15.1 * t26.0 * t7618;
+        let t7642 = t12.0 * (t15.1 * t7628 - t15.0 * t7631 - t13 * t7639)
+            - t12.1 * t7632;
+        let t7643 = t12.1 * t7638 + t12.0 * t7630;
+        let t7644 = t12.0 * (t15.1 * t7633 + t15.0 * t7636 + t13 * t7641)
+            - t12.1 * t7637;
+        let t7645 = t12.1 * t7640 + t12.0 * t7635;
+        let t7646 = t7443;
+        let t7647 = t7446;
+        let t7648 = t7419 - t7421 + t870 * t52 - t7440 + t7441 - t7646;
+        let t7649 = t129 * t52 - t7421 + t7441 - ((t127 * t52 + t7419 - t7440 - t7646));
+        let t7650 = t7383 - t442 * t51 - t125 * t7432
+            - ((t7383 + t156 * t51 - t7423 + t7439));
+        let t7651 = t7385 - t7420 + t7445 - t7647;
+        let t7652 = t7385 - ((t7445 - t7420 - t7647));
+        let t7653 = t140 * t42.1 * t7648 - t549 * t42.0 * t7424;
+        let t7654 = t549 * t42.0 * t7425 + t140 * t42.1 * t7651;
+        let t7655 = t140 * t42.0 * t7651 - t140 * t42.1 * t7425;
+        let t7656 = t140 * t42.1 * t7424 - t557 * t7427 + t140 * t42.0 * t7648;
+        let t7657 = t140 * t42.0 * t7649;
+        let t7658 = t140 * t42.1 * t7650;
+        let t7659 = t140 * t42.1 * t7649 - t549 * t42.0 * t7650;
+        let t7660 = t7657 + t7658;
+        let t7661 = t140 * t42.1 * t7652 - t549 * t42.0 * t7426;
+        let t7662 = t140 * t42.1 * t7426 + t140 * t42.0 * t7652;
+        let t7663 = t549
+            * (t547 * t52 - t132 * t51 - t125 * t7435 - t124 * t7434
+                - ((t166 * t51 - t131 * t52 + t438 * t7434 + t173 * t7435)))
+            + t57 * t7662;
+        let t7664 = t33.0 * t7653;
+        let t7665 = t57 * t33.1 * t7655;
+        let t7666 = t33.1 * t7653 + t10 * t33.0 * t7655;
+        let t7667 = t140 * t33.0 * t7427 + t33.1 * t7654;
+        let t7668 = t33.0 * t7654 - t549 * t33.1 * t7427;
+        let t7669 = t33.0 * t7659;
+        let t7670 = t33.1 * t7663;
+        let t7671 = t33.1 * t7659 + t33.0 * t7663;
+        let t7672 = t26.1 * t7667 + t26.0 * t7655;
+        let t7673 = t26.0 * t7667 - t26.1 * t7655;
+        let t7674 = t26.1 * t7666 + t26.0 * t7656 - t234 * t7673;
+        let t7675 = t7664 - t7665 - t19 * t7673;
+        let t7676 = (t26.0 * t7666 - t26.1 * t7656) + t19 * t7668 + t234 * t7672;
+        let t7677 = t26.1 * t33.1 * t7661 + t26.0 * t7662;
+        let t7678 = t26.0 * t33.1 * t7661 - t26.1 * t7662;
+        let t7679 = t26.1 * t7671 + t26.0 * t7660 - t234 * t7678;
+        let t7680 = t7669 - t7670 - t19 * t7678;
+        let t7681 = (t26.0 * t7671 - t26.1 * t7660) + t19 * t33.0 * t7661 + t234 * t7677;
+        let t7682 = t20.1 * t7674 - t20.0 * t7675;
+        let t7683 = t20.1 * t7672 - t20.0 * t7668;
+        let t7684 = t20.0 * t7672 + t20.1 * t7668;
+        let t7685 = t7676 - t19 * t7684;
+        let t7686 = t18 * t7673 + t20.0 * t7674 + t20.1 * t7675;
+        let t7687 = t20.1 * t7679 - t20.0 * t7680;
+        let t7688 = t20.1 * t7677 - t20.0 * t33.0 * t7661;
+        let t7689 = t20.0 * t7677 + t20.1 * t33.0 * t7661;
+        let t7690 = t7681 - t19 * t7689;
+        let t7691 = t18 * t7678 + t20.0 * t7679 + t20.1 * t7680;
+        let t7692 = t15.1 * t7683 - t15.0 * t7673;
+        let t7693 = t15.0 * t7683 + t15.1 * t7673;
+        let t7694 = t15.1 * t7688 - t15.0 * t7678;
+        let t7695 = t15.0 * t7688 + t15.1 * t7678;
+        let t7696 = t12.0 * (t15.1 * t7682 - t15.0 * t7685 - t13 * t7693)
+            - t12.1 * t7686;
+        let t7697 = t12.1 * t7692 + t12.0 * t7684;
+        let t7698 = t12.0 * (t15.1 * t7687 - t15.0 * t7690 - t13 * t7695)
+            - t12.1 * t7691;
+        let t7699 = t12.1 * t7694 + t12.0 * t7689;
+        let t7700 = t118 * t33.0;
+        let t7701 = t121 * t33.1;
+        let t7702 = t117 * t33.1;
+        let t7703 = t547 * t33.1;
+        let t7704 = t126 * t33.0 * t42.0;
+        let t7705 = t124 * t33.1;
+        let t7706 = t438 * t33.0 * t42.0;
+        let t7707 = t173 * t33.0 * t42.1;
+        let t7708 = (t173 * t33.1 + t7704);
+        let t7709 = t367 - t3424 - t3425;
+        let t7710 = t3422 - t3420 - t3421 - t3435;
+        let t7711 = t140 * (t3422 - t3420 - t3421 + t3429);
+        let t7712 = t140 * t68 * t7710;
+        let t7713 = t150 * t20.1 * t20.0 * t7709;
+        let t7714 = t20.1 * t20.0 * t7710;
+        let t7715 = t68 * t7709;
+        let t7716 = (t7712 - t7713);
+        let t7717 = t7711 - t3444 - t7716;
+        let t7718 = t375 + t7714 + t7715;
+        let t7719 = t7711 + t7712 - t7713 - ((t3429 - t3426 - t3444));
+        let t7720 = t140 * (t3429 - t3426 - t3444 + t7711 + t7712 - t7713);
+        let t7721 = t140 * t65 * t7719;
+        let t7722 = t15.1 * t15.0 * t7719;
+        let t7723 = (t15.0 * t7718 - t3455);
+        let t7724 = t140 * (t7711 - t3444 - t3451 - t3460 - t7716 + t7720 + t7721);
+        let t7725 = (t140 * t62 * (t7720 - t3451 - t3460 + t7721 - t7717)
+            + t150 * t12.1 * t12.0 * (t385 + (t3456 + t15.1 * t7718)));
+        let t7726 = t7724 - t7725;
+        let t7727 = t383;
+        (
+            t7636,
+            t7637,
+            t7638,
+            t7639,
+            t7640,
+            t7641,
+            t7642,
+            t7643,
+            t7644,
+            t7645,
+            t7646,
+            t7647,
+            t7648,
+            t7649,
+            t7650,
+            t7651,
+            t7652,
+            t7653,
+            t7654,
+            t7655,
+            t7656,
+            t7657,
+            t7658,
+            t7659,
+            t7660,
+            t7661,
+            t7662,
+            t7663,
+            t7664,
+            t7665,
+            t7666,
+            t7667,
+            t7668,
+            t7669,
+            t7670,
+            t7671,
+            t7672,
+            t7673,
+            t7674,
+            t7675,
+            t7676,
+            t7677,
+            t7678,
+            t7679,
+            t7680,
+            t7681,
+            t7682,
+            t7683,
+            t7684,
+            t7685,
+            t7686,
+            t7687,
+            t7688,
+            t7689,
+            t7690,
+            t7691,
+            t7692,
+            t7693,
+            t7694,
+            t7695,
+            t7696,
+            t7697,
+            t7698,
+            t7699,
+            t7700,
+            t7701,
+            t7702,
+            t7703,
+            t7704,
+            t7705,
+            t7706,
+            t7707,
+            t7708,
+            t7709,
+            t7710,
+            t7711,
+            t7712,
+            t7713,
+            t7714,
+            t7715,
+            t7716,
+            t7717,
+            t7718,
+            t7719,
+            t7720,
+            t7721,
+            t7722,
+            t7723,
+            t7724,
+            t7725,
+            t7726,
+            t7727,
+        )
+    };
+    let (
+        t7728,
+        t7729,
+        t7730,
+        t7731,
+        t7732,
+        t7733,
+        t7734,
+        t7735,
+        t7736,
+        t7737,
+        t7738,
+        t7739,
+        t7740,
+        t7741,
+        t7742,
+        t7743,
+        t7744,
+        t7745,
+        t7746,
+        t7747,
+        t7748,
+        t7749,
+        t7750,
+        t7751,
+        t7752,
+        t7753,
+        t7754,
+        t7755,
+        t7756,
+        t7757,
+        t7758,
+        t7759,
+        t7760,
+        t7761,
+        t7762,
+        t7763,
+        t7764,
+        t7765,
+        t7766,
+        t7767,
+        t7768,
+        t7769,
+        t7770,
+        t7771,
+        t7772,
+        t7773,
+        t7774,
+        t7775,
+        t7776,
+        t7777,
+        t7778,
+        t7779,
+        t7780,
+        t7781,
+        t7782,
+        t7783,
+        t7784,
+        t7785,
+        t7786,
+        t7787,
+        t7788,
+        t7789,
+        t7790,
+        t7791,
+        t7792,
+        t7793,
+        t7794,
+        t7795,
+        t7796,
+        t7797,
+        t7798,
+        t7799,
+        t7800,
+        t7801,
+        t7802,
+        t7803,
+        t7804,
+        t7805,
+        t7806,
+        t7807,
+        t7808,
+        t7809,
+        t7810,
+        t7811,
+        t7812,
+        t7813,
+        t7814,
+        t7815,
+        t7816,
+        t7817,
+        t7818,
+        t7819,
+    ) = {
+        let t7728 = t140 * t7726;
+        let t7729 = t549 * t12.1 * t7717;
+        let t7730 = t549 * t3430;
+        let t7731 = t217;
+        let t7732 = t33.1 * t188;
+        let t7733 = t33.0 * t191;
+        let t7734 = t33.1 * t191;
+        let t7735 = t33.0 * t189;
+        let t7736 = t33.1 * t190;
+        let t7737 = t33.0 * t190;
+        let t7738 = t203 - t204 - t399;
+        let t7739 = t556 * t33.0 * t42.1;
+        let t7740 = t179 * t33.0 * t42.1;
+        let t7741 = t132 * t33.1;
+        let t7742 = t125 * t33.1;
+        let t7743 = t159 * t33.0 * t42.0;
+        let t7744 = t7743 - t872 * t33.0 * t42.1 + t1983 * t33.1;
+        let t7745 = t7704 - t7708 - t7742;
+        let t7746 = t7742 + (t7704 - t7708);
+        let t7747 = t173 * t33.0 * t42.0 + (t438 * t33.0 * t42.1 + t125 * t33.0 * t42.0)
+            + t124 * t33.0 * t42.1;
+        let t7748 = nalgebra::convert::<f64, T>(0.0127722646304_f64) * t33.1 * t42.0;
+        let t7749 = nalgebra::convert::<f64, T>(0.00067914_f64);
+        let t7750 = nalgebra::convert::<f64, T>(0.000278124_f64);
+        let t7751 = t127 * t33.0 * t42.1 + t556 * t33.0 * t42.0 + t7703
+            + t182 * t33.1 * t42.1;
+        let t7752 = t166 * t33.1 - t130 * t33.0 * t42.1 - t155 * t33.0 * t42.0 - t7748;
+        let t7753 = nalgebra::convert::<f64, T>(0.12892017599999997_f64);
+        let t7754 = t7708 + t7753 * t33.1 * t42.0;
+        let t7755 = t7753 * t33.1 * t42.1;
+        let t7756 = (t126 * t33.0 * t42.1 + t7705) + t7755;
+        let t7757 = t42.1 * t7751;
+        let t7758 = t42.0 * t7752;
+        let t7759 = t42.1 * t7754;
+        let t7760 = t42.0 * t7754;
+        let t7761 = t42.1 * t7756;
+        let t7762 = t42.0 * t7756;
+        let t7763 = t7700 + t7701 + t7757 - t7758;
+        let t7764 = t121 * t33.0 + t119 * t33.1
+            - ((t166 * t33.0 * t42.0 - t131 * t33.0 * t42.1 - t442 * t33.1
+                - t7749 * t33.1 * t42.1 - t7750 * t33.1 * t42.0))
+            + t57 * (t7760 + t7761);
+        let t7765 = t7762 - t7702 - t7759;
+        let t7766 = t535 * t33.0 - t7706 + t7707;
+        let t7767 = t33.1 * t7763;
+        let t7768 = t33.0 * t7763;
+        let t7769 = t33.1 * t7764;
+        let t7770 = t33.0 * t7764;
+        let t7771 = t33.1 * t7765;
+        let t7772 = t33.0 * t7766;
+        let t7773 = ((t115 * t33.1 + t534 * t33.0) + t7760 + t7761);
+        let t7774 = (t42.0 * t7751 - t122 * t33.0 - t123 * t33.1 + t42.1 * t7752
+            + t10 * (t7707 - t7706));
+        let t7775 = t7767 - t113 - t7770;
+        let t7776 = t114 - t7774;
+        let t7777 = t7771 - t533 - t7772;
+        let t7778 = t7773 - t106;
+        let t7779 = t33.0 * t7765 + t33.1 * t7766;
+        let t7780 = t26.1 * t7775;
+        let t7781 = t26.0 * t7776;
+        let t7782 = t26.1 * t7777;
+        let t7783 = t26.0 * t7777;
+        let t7784 = t26.1 * t7778;
+        let t7785 = t26.0 * t7778;
+        let t7786 = t7782 - t7785;
+        let t7787 = t7783 + t7784;
+        let t7788 = t234 * t7787;
+        let t7789 = t19 * t7787;
+        let t7790 = t7780 - t7781 - t7788;
+        let t7791 = t111 + t7768 + t7769 - t7789;
+        let t7792 = t20.1 * t7790;
+        let t7793 = t20.0 * t7790;
+        let t7794 = t20.1 * t7791;
+        let t7795 = t20.0 * t7791;
+        let t7796 = t20.1 * t7786;
+        let t7797 = t20.0 * t7786;
+        let t7798 = t20.1 * t7779;
+        let t7799 = t20.0 * t7779;
+        let t7800 = t7797 + t7798;
+        let t7801 = ((t26.0 * t7775 + t26.1 * t7776) + t19 * t7779 + t234 * t7786);
+        let t7802 = t19 * t7800;
+        let t7803 = t18 * t7787;
+        let t7804 = t7792 - t7795;
+        let t7805 = t7801 - t7802;
+        let t7806 = t7796 - t7799;
+        let t7807 = t15.1 * t7804;
+        let t7808 = t15.0 * t7805;
+        let t7809 = t15.1 * t7806;
+        let t7810 = t15.0 * t7806;
+        let t7811 = t15.1 * t7787;
+        let t7812 = t15.0 * t7787;
+        let t7813 = t7810 + t7811;
+        let t7814 = t13 * t7813;
+        let t7815 = t7809 - t7812;
+        let t7816 = t12.1 * t7815;
+        let t7817 = t12.0 * t7800;
+        let t7818 = t7816 + t7817;
+        let t7819 = t11.0 * t7818;
+        (
+            t7728,
+            t7729,
+            t7730,
+            t7731,
+            t7732,
+            t7733,
+            t7734,
+            t7735,
+            t7736,
+            t7737,
+            t7738,
+            t7739,
+            t7740,
+            t7741,
+            t7742,
+            t7743,
+            t7744,
+            t7745,
+            t7746,
+            t7747,
+            t7748,
+            t7749,
+            t7750,
+            t7751,
+            t7752,
+            t7753,
+            t7754,
+            t7755,
+            t7756,
+            t7757,
+            t7758,
+            t7759,
+            t7760,
+            t7761,
+            t7762,
+            t7763,
+            t7764,
+            t7765,
+            t7766,
+            t7767,
+            t7768,
+            t7769,
+            t7770,
+            t7771,
+            t7772,
+            t7773,
+            t7774,
+            t7775,
+            t7776,
+            t7777,
+            t7778,
+            t7779,
+            t7780,
+            t7781,
+            t7782,
+            t7783,
+            t7784,
+            t7785,
+            t7786,
+            t7787,
+            t7788,
+            t7789,
+            t7790,
+            t7791,
+            t7792,
+            t7793,
+            t7794,
+            t7795,
+            t7796,
+            t7797,
+            t7798,
+            t7799,
+            t7800,
+            t7801,
+            t7802,
+            t7803,
+            t7804,
+            t7805,
+            t7806,
+            t7807,
+            t7808,
+            t7809,
+            t7810,
+            t7811,
+            t7812,
+            t7813,
+            t7814,
+            t7815,
+            t7816,
+            t7817,
+            t7818,
+            t7819,
+        )
+    };
+    let (
+        t7820,
+        t7821,
+        t7822,
+        t7823,
+        t7824,
+        t7825,
+        t7826,
+        t7827,
+        t7828,
+        t7829,
+        t7830,
+        t7831,
+        t7832,
+        t7833,
+        t7834,
+        t7835,
+        t7836,
+        t7837,
+        t7838,
+        t7839,
+        t7840,
+        t7841,
+        t7842,
+        t7843,
+        t7844,
+        t7845,
+        t7846,
+        t7847,
+        t7848,
+        t7849,
+        t7850,
+        t7851,
+        t7852,
+        t7853,
+        t7854,
+        t7855,
+        t7856,
+        t7857,
+        t7858,
+        t7859,
+        t7860,
+        t7861,
+        t7862,
+        t7863,
+        t7864,
+        t7865,
+        t7866,
+        t7867,
+        t7868,
+        t7869,
+        t7870,
+        t7871,
+        t7872,
+        t7873,
+        t7874,
+        t7875,
+        t7876,
+        t7877,
+        t7878,
+        t7879,
+        t7880,
+        t7881,
+        t7882,
+        t7883,
+        t7884,
+        t7885,
+        t7886,
+        t7887,
+        t7888,
+        t7889,
+        t7890,
+        t7891,
+        t7892,
+        t7893,
+        t7894,
+        t7895,
+        t7896,
+        t7897,
+        t7898,
+        t7899,
+        t7900,
+        t7901,
+        t7902,
+        t7903,
+        t7904,
+        t7905,
+        t7906,
+        t7907,
+        t7908,
+        t7909,
+        t7910,
+        t7911,
+    ) = {
+        let t7820 = t11.1 * t7813;
+        let t7821 = t7727 + t7813;
+        let t7822 = t7810 - t7727 + t7811;
+        let t7823 = t7816 - t389 - t390 + t7817;
+        let t7824 = t389 + t390 + t7818;
+        let t7825 = t7797 - t374 + t7798;
+        let t7826 = t374 + t7800;
+        let t7827 = t7809 - t380 - t381 - t7812;
+        let t7828 = t380 + t381 + t7815;
+        let t7829 = t140 * t12.0 * (t3453 + t7722 + t7793 + t7794 + t7803)
+            + t140 * t12.1 * (t3464 - t7723 + t7807 - t7808 - t7814);
+        let t7830 = t140 * t12.1 * t7825 - t549 * t12.0 * t7827;
+        let t7831 = t140 * t12.0 * (t3453 + t7722 - ((t7793 + t7794 + t7803)))
+            + t140 * t12.1 * (t3464 - t7723 - ((t7807 - t7808 - t7814)));
+        let t7832 = t549 * t12.0 * t7828 - t140 * t12.1 * t7826;
+        let t7833 = t375 + t7714 + t7715 - t7805;
+        let t7834 = t375 + t7714 + t7715 + t7801 - t7802;
+        let t7835 = t7792 - t3443 - t7795;
+        let t7836 = t3443 + t7804;
+        let t7837 = t365 + t7787;
+        let t7838 = t7783 - t365 + t7784;
+        let t7839 = t7796 - t373 - t7799;
+        let t7840 = t373 + t7806;
+        let t7841 = t140 * t15.1 * t7837 + t549 * t15.0 * t7839;
+        let t7842 = t140 * t15.1 * t7839 - t140 * t15.0 * t7837;
+        let t7843 = t140 * t15.1 * t7838 + t549 * t15.0 * t7840;
+        let t7844 = t140 * t15.0 * t7838 - t140 * t15.1 * t7840;
+        let t7845 = t12.0 * (t140 * t15.1 * t7833 - t549 * t15.0 * t7835 - t13 * t7842)
+            - t7729;
+        let t7846 = t12.0 * (t140 * t15.1 * t7834 + t549 * t15.0 * t7836 - t13 * t7844)
+            - t7729;
+        let t7847 = t366 + t3427 + t7791;
+        let t7848 = t111 - t366 - t3427 + t7768 + t7769 - t7789;
+        let t7849 = t3433 - t3428 + t7780 - t7781 - t7788;
+        let t7850 = t3433 - t3428 - t7790;
+        let t7851 = t7782 - t362 - t363 - t7785;
+        let t7852 = t362 + t363 + t7786;
+        let t7853 = t140 * t20.1 * t7847 + t549 * t20.0 * t7849;
+        let t7854 = t549 * t20.1 * t7779 + t549 * t20.0 * t7851;
+        let t7855 = t140 * t20.1 * t7851 - t549 * t20.0 * t7779;
+        let t7856 = t7730 + t19 * t7855;
+        let t7857 = t140 * t20.1 * t7849 - t140 * t20.0 * t7847;
+        let t7858 = t140 * t20.1 * t7848 - t549 * t20.0 * t7850;
+        let t7859 = t140 * t20.0 * t7848 + t140 * t20.1 * t7850;
+        let t7860 = t140 * t20.1 * t7779 + t549 * t20.0 * t7852;
+        let t7861 = t140 * t20.0 * t7779 - t140 * t20.1 * t7852;
+        let t7862 = t7730 + t19 * t7861;
+        let t7863 = t12.0 * (t15.0 * t7856 - t15.1 * t7853 + t13 * t15.0 * t7854)
+            - t12.1 * t7857;
+        let t7864 = t12.0 * t7855 - t12.1 * t15.1 * t7854;
+        let t7865 = t12.0 * (t15.1 * t7858 + t15.0 * t7862 - t13 * t15.0 * t7860)
+            - t12.1 * t7859;
+        let t7866 = t12.1 * t15.1 * t7860 + t12.0 * t7861;
+        let t7867 = t7731 + t7776;
+        let t7868 = t114 - t7731 - t7774;
+        let t7869 = t197 - nalgebra::convert::<f64, T>(0.010949649_f64) + t198 + t7767
+            - t7770;
+        let t7870 = t197 - t113 + t198 - t7775;
+        let t7871 = t360 + t7778;
+        let t7872 = t7773 - t106 - t360;
+        let t7873 = t7771 - t533 - t361 - t7772;
+        let t7874 = t361 + t7777;
+        let t7875 = t140 * t26.1 * t7871 + t549 * t26.0 * t7873;
+        let t7876 = t140 * t26.1 * t7873 - t140 * t26.0 * t7871;
+        let t7877 = t140 * t26.1 * t7867 + t549 * t26.0 * t7869 + t234 * t7876;
+        let t7878 = t234 * t7875 - ((t140 * t26.1 * t7869 - t140 * t26.0 * t7867));
+        let t7879 = t140 * t26.1 * t7872 + t549 * t26.0 * t7874;
+        let t7880 = t140 * t26.0 * t7872 - t140 * t26.1 * t7874;
+        let t7881 = t140 * t26.1 * t7868 - t549 * t26.0 * t7870 - t234 * t7880;
+        let t7882 = (t140 * t26.0 * t7868 + t140 * t26.1 * t7870) + t234 * t7879;
+        let t7883 = t18 * t20.0 * t7876 - t20.1 * t7877;
+        let t7884 = t19 * t20.0 * t7875 - t7878;
+        let t7885 = t18 * t7876 - t20.0 * t7877 - t19 * t20.1 * t7876;
+        let t7886 = t20.1 * t7881 + t18 * t20.0 * t7880;
+        let t7887 = t7882 - t19 * t20.0 * t7879;
+        let t7888 = t18 * t7880 + t20.0 * t7881 - t19 * t20.1 * t7880;
+        let t7889 = t15.1 * t20.1 * t7875 + t15.0 * t7876;
+        let t7890 = t15.1 * t7876 - t15.0 * t20.1 * t7875;
+        let t7891 = t15.1 * t20.1 * t7879 - t15.0 * t7880;
+        let t7892 = t15.0 * t20.1 * t7879 + t15.1 * t7880;
+        let t7893 = t12.0 * (t15.1 * t7883 - t15.0 * t7884 - t13 * t7890)
+            - t12.1 * t7885;
+        let t7894 = t12.1 * t7889 + t12.0 * t20.0 * t7875;
+        let t7895 = t12.0 * (t15.1 * t7886 - t15.0 * t7887 - t13 * t7892)
+            - t12.1 * t7888;
+        let t7896 = t12.1 * t7891 + t12.0 * t20.0 * t7879;
+        let t7897 = t7764;
+        let t7898 = t7732 - t7733 + t7736 - t7897;
+        let t7899 = t7736 - ((t7732 - t7733 - t7897));
+        let t7900 = t7700 + t7701 + t7734 - t7735 - t7737 + t7757 - t7758;
+        let t7901 = t7737 + (t7700 + t7701 + t7734 - t7735 + t7757 - t7758);
+        let t7902 = t33.0 * t193 - t207 - t33.1 * t192;
+        let t7903 = t33.0 * t187 + t7766;
+        let t7904 = t7762 - t7702 - t33.1 * t187 - t7759;
+        let t7905 = t140 * t33.0 * t7898;
+        let t7906 = t140 * t33.1 * t7900;
+        let t7907 = t140 * t33.1 * t7898 - t549 * t33.0 * t7900;
+        let t7908 = t140 * t33.1 * t7903 + t549 * t33.0 * t7904;
+        let t7909 = t140 * t33.1 * t7904 - t140 * t33.0 * t7903;
+        let t7910 = t140 * t33.0 * t7899;
+        let t7911 = t140 * t33.1 * t7901;
+        (
+            t7820,
+            t7821,
+            t7822,
+            t7823,
+            t7824,
+            t7825,
+            t7826,
+            t7827,
+            t7828,
+            t7829,
+            t7830,
+            t7831,
+            t7832,
+            t7833,
+            t7834,
+            t7835,
+            t7836,
+            t7837,
+            t7838,
+            t7839,
+            t7840,
+            t7841,
+            t7842,
+            t7843,
+            t7844,
+            t7845,
+            t7846,
+            t7847,
+            t7848,
+            t7849,
+            t7850,
+            t7851,
+            t7852,
+            t7853,
+            t7854,
+            t7855,
+            t7856,
+            t7857,
+            t7858,
+            t7859,
+            t7860,
+            t7861,
+            t7862,
+            t7863,
+            t7864,
+            t7865,
+            t7866,
+            t7867,
+            t7868,
+            t7869,
+            t7870,
+            t7871,
+            t7872,
+            t7873,
+            t7874,
+            t7875,
+            t7876,
+            t7877,
+            t7878,
+            t7879,
+            t7880,
+            t7881,
+            t7882,
+            t7883,
+            t7884,
+            t7885,
+            t7886,
+            t7887,
+            t7888,
+            t7889,
+            t7890,
+            t7891,
+            t7892,
+            t7893,
+            t7894,
+            t7895,
+            t7896,
+            t7897,
+            t7898,
+            t7899,
+            t7900,
+            t7901,
+            t7902,
+            t7903,
+            t7904,
+            t7905,
+            t7906,
+            t7907,
+            t7908,
+            t7909,
+            t7910,
+            t7911,
+        )
+    };
+    let (
+        t7912,
+        t7913,
+        t7914,
+        t7915,
+        t7916,
+        t7917,
+        t7918,
+        t7919,
+        t7920,
+        t7921,
+        t7922,
+        t7923,
+        t7924,
+        t7925,
+        t7926,
+        t7927,
+        t7928,
+        t7929,
+        t7930,
+        t7931,
+        t7932,
+        t7933,
+        t7934,
+        t7935,
+        t7936,
+        t7937,
+        t7938,
+        t7939,
+        t7940,
+        t7941,
+        t7942,
+        t7943,
+        t7944,
+        t7945,
+        t7946,
+        t7947,
+        t7948,
+        t7949,
+        t7950,
+        t7951,
+        t7952,
+        t7953,
+        t7954,
+        t7955,
+        t7956,
+        t7957,
+        t7958,
+        t7959,
+        t7960,
+        t7961,
+        t7962,
+        t7963,
+        t7964,
+        t7965,
+        t7966,
+        t7967,
+        t7968,
+        t7969,
+        t7970,
+        t7971,
+        t7972,
+        t7973,
+        t7974,
+        t7975,
+        t7976,
+        t7977,
+        t7978,
+        t7979,
+        t7980,
+        t7981,
+        t7982,
+        t7983,
+        t7984,
+        t7985,
+        t7986,
+        t7987,
+        t7988,
+        t7989,
+        t7990,
+        t7991,
+        t7992,
+        t7993,
+        t7994,
+        t7995,
+        t7996,
+        t7997,
+        t7998,
+        t7999,
+        t8000,
+        t8001,
+        t8002,
+        t8003,
+    ) = {
+        let t7912 = t140 * t33.1 * t7899 + t549 * t33.0 * t7901;
+        let t7913 = t549 * t33.1 * t7903 + t140 * t33.0 * t7904;
+        let t7914 = t549 * t33.0 * t7903 - t549 * t33.1 * t7904;
+        let t7915 = t140 * t26.0 * t7738 - t26.1 * t7908;
+        let t7916 = t549 * t26.1 * t7738 + t26.0 * t7908;
+        let t7917 = t26.1 * t7907 + t234 * t7916;
+        let t7918 = t7905 + t7906 + t19 * t7916;
+        let t7919 = t26.0 * t7907 + t19 * t7909 + t234 * t7915;
+        let t7920 = t26.1 * t7912 + t140 * t26.0 * t7902 - t234 * t26.0 * t7913;
+        let t7921 = t7910 - t7911 - t19 * t26.0 * t7913;
+        let t7922 = (t26.0 * t7912 - t549 * t26.1 * t7902) + t19 * t7914
+            + t234 * t26.1 * t7913;
+        let t7923 = t20.1 * t7917 - t20.0 * t7918;
+        let t7924 = t20.1 * t7915 - t20.0 * t7909;
+        let t7925 = t20.0 * t7915 + t20.1 * t7909;
+        let t7926 = t7919 - t19 * t7925;
+        let t7927 = t20.0 * t7917 - t18 * t7916 + t20.1 * t7918;
+        let t7928 = t20.1 * t7920 - t20.0 * t7921;
+        let t7929 = t20.1 * t26.1 * t7913 - t20.0 * t7914;
+        let t7930 = t20.0 * t26.1 * t7913 + t20.1 * t7914;
+        let t7931 = t7922 - t19 * t7930;
+        let t7932 = t18 * t26.0 * t7913 + t20.0 * t7920 + t20.1 * t7921;
+        let t7933 = t15.1 * t7924 + t15.0 * t7916;
+        let t7934 = t15.0 * t7924 - t15.1 * t7916;
+        let t7935 = t15.1 * t7929 - t15.0 * t26.0 * t7913;
+        let t7936 = t15.0 * t7929 + t15.1 * t26.0 * t7913;
+        let t7937 = t12.0 * (t15.1 * t7923 - t15.0 * t7926 - t13 * t7934)
+            - t12.1 * t7927;
+        let t7938 = t12.1 * t7933 + t12.0 * t7925;
+        let t7939 = t12.0 * (t15.1 * t7928 - t15.0 * t7931 - t13 * t7936)
+            - t12.1 * t7932;
+        let t7940 = t12.1 * t7935 + t12.0 * t7930;
+        let t7941 = nalgebra::convert::<f64, T>(0.00067914_f64);
+        let t7942 = nalgebra::convert::<f64, T>(0.000278124_f64);
+        let t7943 = t7752;
+        let t7944 = t7756;
+        let t7945 = t7739 - t7741 - t4322 * t33.0 * t42.0 - t7748 - t7943;
+        let t7946 = t442 * t33.0 * t42.0 + t7741
+            + (t7739 - t4317 * t33.0 * t42.0 - t7748 - t7943);
+        let t7947 = t7703 - t442 * t33.0 * t42.1
+            - ((t7703 + t156 * t33.0 * t42.1 + t7743));
+        let t7948 = t7705 - t7740 - t7755 + t7944;
+        let t7949 = t7705 - ((t7944 - t7740 - t7755));
+        let t7950 = t140 * t42.1 * t7945 - t549 * t42.0 * t7744;
+        let t7951 = t140 * t42.1 * t7948 - t549 * t42.0 * t7745;
+        let t7952 = t140 * t42.1 * t7745 + t140 * t42.0 * t7948;
+        let t7953 = t140 * t42.1 * t7744 - t557 * t7747 + t140 * t42.0 * t7945;
+        let t7954 = t140 * t42.0 * t7946;
+        let t7955 = t140 * t42.1 * t7947;
+        let t7956 = t140 * t42.1 * t7946 + t549 * t42.0 * t7947;
+        let t7957 = t7955 - t7954;
+        let t7958 = t549 * t42.0 * t7746 + t140 * t42.1 * t7949;
+        let t7959 = t140 * t42.0 * t7949 - t140 * t42.1 * t7746;
+        let t7960 = t549
+            * (t7942 * t33.1 * t42.1 - t132 * t33.0 * t42.1 - t131 * t33.0 * t42.0
+                - t7749 * t33.1 * t42.0
+                - ((t547 * t33.0 * t42.0 + t166 * t33.0 * t42.1 + t7941 * t33.1 * t42.0
+                    - t7750 * t33.1 * t42.1))) + t57 * t7959;
+        let t7961 = t33.0 * t7950;
+        let t7962 = t57 * t33.1 * t7952;
+        let t7963 = t33.1 * t7950 + t10 * t33.0 * t7952;
+        let t7964 = t140 * t33.0 * t7747 + t33.1 * t7951;
+        let t7965 = t33.0 * t7951 - t549 * t33.1 * t7747;
+        let t7966 = t33.0 * t7956;
+        let t7967 = t33.1 * t7960;
+        let t7968 = t33.0 * t7960 - t33.1 * t7956;
+        let t7969 = t26.1 * t7964 + t26.0 * t7952;
+        let t7970 = t26.0 * t7964 - t26.1 * t7952;
+        let t7971 = t26.1 * t7963 + t26.0 * t7953 - t234 * t7970;
+        let t7972 = t7961 - t7962 - t19 * t7970;
+        let t7973 = (t26.0 * t7963 - t26.1 * t7953) + t19 * t7965 + t234 * t7969;
+        let t7974 = t26.1 * t33.1 * t7958 + t26.0 * t7959;
+        let t7975 = t26.0 * t33.1 * t7958 - t26.1 * t7959;
+        let t7976 = t26.1 * t7968 + t26.0 * t7957 - t234 * t7975;
+        let t7977 = t7966 + t7967 + t19 * t7975;
+        let t7978 = (t26.0 * t7968 - t26.1 * t7957) + t19 * t33.0 * t7958 + t234 * t7974;
+        let t7979 = t20.1 * t7971 - t20.0 * t7972;
+        let t7980 = t20.1 * t7969 - t20.0 * t7965;
+        let t7981 = t20.0 * t7969 + t20.1 * t7965;
+        let t7982 = t7973 - t19 * t7981;
+        let t7983 = t18 * t7970 + t20.0 * t7971 + t20.1 * t7972;
+        let t7984 = t20.1 * t7976 + t20.0 * t7977;
+        let t7985 = t20.1 * t7974 - t20.0 * t33.0 * t7958;
+        let t7986 = t20.0 * t7974 + t20.1 * t33.0 * t7958;
+        let t7987 = t7978 - t19 * t7986;
+        let t7988 = t18 * t7975 + t20.0 * t7976 - t20.1 * t7977;
+        let t7989 = t15.1 * t7980 - t15.0 * t7970;
+        let t7990 = t15.0 * t7980 + t15.1 * t7970;
+        let t7991 = t15.1 * t7985 - t15.0 * t7975;
+        let t7992 = t15.0 * t7985 + t15.1 * t7975;
+        let t7993 = t12.0 * (t15.1 * t7979 - t15.0 * t7982 - t13 * t7990)
+            - t12.1 * t7983;
+        let t7994 = t12.1 * t7989 + t12.0 * t7981;
+        let t7995 = t12.0 * (t15.1 * t7984 - t15.0 * t7987 - t13 * t7992)
+            - t12.1 * t7988;
+        let t7996 = t12.1 * t7991 + t12.0 * t7986;
+        let t7997 = t400 - t405 + t4030 + t4041;
+        let t7998 = t549 * t4018;
+        let t7999 = t4026 + t4027 - t4028 + t4036 + t4045;
+        let t8000 = t140 * (t4027 - t4028 + t4036 - t4038 - t7998);
+        let t8001 = t140 * t68 * t7999;
+        let t8002 = t150 * t20.1 * t20.0 * t7997;
+        let t8003 = t20.1 * t20.0 * t7999;
+        (
+            t7912,
+            t7913,
+            t7914,
+            t7915,
+            t7916,
+            t7917,
+            t7918,
+            t7919,
+            t7920,
+            t7921,
+            t7922,
+            t7923,
+            t7924,
+            t7925,
+            t7926,
+            t7927,
+            t7928,
+            t7929,
+            t7930,
+            t7931,
+            t7932,
+            t7933,
+            t7934,
+            t7935,
+            t7936,
+            t7937,
+            t7938,
+            t7939,
+            t7940,
+            t7941,
+            t7942,
+            t7943,
+            t7944,
+            t7945,
+            t7946,
+            t7947,
+            t7948,
+            t7949,
+            t7950,
+            t7951,
+            t7952,
+            t7953,
+            t7954,
+            t7955,
+            t7956,
+            t7957,
+            t7958,
+            t7959,
+            t7960,
+            t7961,
+            t7962,
+            t7963,
+            t7964,
+            t7965,
+            t7966,
+            t7967,
+            t7968,
+            t7969,
+            t7970,
+            t7971,
+            t7972,
+            t7973,
+            t7974,
+            t7975,
+            t7976,
+            t7977,
+            t7978,
+            t7979,
+            t7980,
+            t7981,
+            t7982,
+            t7983,
+            t7984,
+            t7985,
+            t7986,
+            t7987,
+            t7988,
+            t7989,
+            t7990,
+            t7991,
+            t7992,
+            t7993,
+            t7994,
+            t7995,
+            t7996,
+            t7997,
+            t7998,
+            t7999,
+            t8000,
+            t8001,
+            t8002,
+            t8003,
+        )
+    };
+    let (
+        t8004,
+        t8005,
+        t8006,
+        t8007,
+        t8008,
+        t8009,
+        t8010,
+        t8011,
+        t8012,
+        t8013,
+        t8014,
+        t8015,
+        t8016,
+        t8017,
+        t8018,
+        t8019,
+        t8020,
+        t8021,
+        t8022,
+        t8023,
+        t8024,
+        t8025,
+        t8026,
+        t8027,
+        t8028,
+        t8029,
+        t8030,
+        t8031,
+        t8032,
+        t8033,
+        t8034,
+        t8035,
+        t8036,
+        t8037,
+        t8038,
+        t8039,
+        t8040,
+        t8041,
+        t8042,
+        t8043,
+        t8044,
+        t8045,
+        t8046,
+        t8047,
+        t8048,
+        t8049,
+        t8050,
+        t8051,
+        t8052,
+        t8053,
+        t8054,
+        t8055,
+        t8056,
+        t8057,
+        t8058,
+        t8059,
+        t8060,
+        t8061,
+        t8062,
+        t8063,
+        t8064,
+        t8065,
+        t8066,
+        t8067,
+        t8068,
+        t8069,
+        t8070,
+        t8071,
+        t8072,
+        t8073,
+        t8074,
+        t8075,
+        t8076,
+        t8077,
+        t8078,
+        t8079,
+        t8080,
+        t8081,
+        t8082,
+        t8083,
+        t8084,
+        t8085,
+        t8086,
+        t8087,
+        t8088,
+        t8089,
+        t8090,
+        t8091,
+        t8092,
+        t8093,
+        t8094,
+        t8095,
+    ) = {
+        let t8004 = t68 * t7997;
+        let t8005 = (t8001 - t8002);
+        let t8006 = t4054 + t8000 - t8005;
+        let t8007 = t8003 - t417 + t8004;
+        let t8008 = t8000 + t8001 - t8002 - ((t4026 - t4033 + t4036 - t4038 + t4054));
+        let t8009 = t140
+            * (t4026 - t4033 + t4036 - t4038 + t4054 + t8000 + t8001 - t8002);
+        let t8010 = t140 * t65 * t8008;
+        let t8011 = t15.1 * t15.0 * t8008;
+        let t8012 = (t15.0 * t8007 - t4065);
+        let t8013 = t140 * (t4054 - t4061 + t4070 + t8000 - t8005 + t8009 + t8010);
+        let t8014 = (t140 * t62 * (t4070 - t4061 + t8009 + t8010 - t8006)
+            - t150 * t12.1 * t12.0 * (t427 - ((t4066 + t15.1 * t8007))));
+        let t8015 = t8013 - t8014;
+        let t8016 = t425;
+        let t8017 = t140 * t8015;
+        let t8018 = t549 * t12.1 * t8006;
+        let t8019 = t206;
+        let t8020 = t549 * t4160;
+        let t8021 = t556 * t42.0;
+        let t8022 = t441;
+        let t8023 = t158 * t42.1;
+        let t8024 = t8023 + t872 * t42.0;
+        let t8025 = t171 - t172 - t8022;
+        let t8026 = t7942 + t127 * t42.0 - t130 * t42.1;
+        let t8027 = t7941 - t130 * t42.0 + t128 * t42.1;
+        let t8028 = t7753 + t450;
+        let t8029 = t42.1 * t8026;
+        let t8030 = t42.0 * t8026;
+        let t8031 = t42.1 * t8027;
+        let t8032 = t42.0 * t8027;
+        let t8033 = t126 * t75;
+        let t8034 = t126 * t76;
+        let t8035 = t8028;
+        let t8036 = t57 * t8028;
+        let t8037 = t8029 - t122 - t8032;
+        let t8038 = t120 + t8030 + t8031 + t8036;
+        let t8039 = t534 + t8033 + t8034;
+        let t8040 = t115 + t8035;
+        let t8041 = t33.1 * t8037;
+        let t8042 = t33.0 * t8037;
+        let t8043 = t33.1 * t8039;
+        let t8044 = t33.0 * t8039;
+        let t8045 = t33.1 * t8040;
+        let t8046 = t33.0 * t8040;
+        let t8047 = t8041 - t200;
+        let t8048 = t8043 - t8046;
+        let t8049 = t8044 + t8045;
+        let t8050 = t26.1 * t8047;
+        let t8051 = t26.0 * t8038;
+        let t8052 = t234 * t26.0 * t8048;
+        let t8053 = t19 * t26.0 * t8048;
+        let t8054 = t8050 + t8051 - t8052;
+        let t8055 = t199 + t8042 - t8053;
+        let t8056 = t20.1 * t8054;
+        let t8057 = t20.0 * t8054;
+        let t8058 = t20.1 * t8055;
+        let t8059 = t20.0 * t8055;
+        let t8060 = t20.1 * t26.1 * t8048;
+        let t8061 = t20.0 * t26.1 * t8048;
+        let t8062 = t20.1 * t8049;
+        let t8063 = t20.0 * t8049;
+        let t8064 = t8061 + t8062;
+        let t8065 = ((t26.0 * t8047 - t26.1 * t8038) + t19 * t8049
+            + t234 * t26.1 * t8048);
+        let t8066 = t19 * t8064;
+        let t8067 = t18 * t26.0 * t8048;
+        let t8068 = t8056 - t8059;
+        let t8069 = t8065 - t8066;
+        let t8070 = t8060 - t8063;
+        let t8071 = t15.1 * t8068;
+        let t8072 = t15.0 * t8069;
+        let t8073 = t15.1 * t8070;
+        let t8074 = t15.0 * t8070;
+        let t8075 = t15.1 * t26.0 * t8048;
+        let t8076 = t15.0 * t26.0 * t8048;
+        let t8077 = t8074 + t8075;
+        let t8078 = t13 * t8077;
+        let t8079 = t8073 - t8076;
+        let t8080 = t12.1 * t8079;
+        let t8081 = t12.0 * t8064;
+        let t8082 = t8080 + t8081;
+        let t8083 = t11.0 * t8082;
+        let t8084 = t11.1 * t8077;
+        let t8085 = t8016 + t8077;
+        let t8086 = t8074 - t8016 + t8075;
+        let t8087 = t431 + t432 + t8080 + t8081;
+        let t8088 = t431 + t432 - t8082;
+        let t8089 = t412 + t413 + t8061 + t8062;
+        let t8090 = t412 + t413 - t8064;
+        let t8091 = t422 - t423 + t8073 - t8076;
+        let t8092 = t422 - t423 - t8079;
+        let t8093 = t140 * t12.0 * (t4063 + t8011 + t8057 + t8058 + t8067)
+            + t140 * t12.1 * (t4074 - t8012 + t8071 - t8072 - t8078);
+        let t8094 = t140 * t12.1 * t8089 - t549 * t12.0 * t8091;
+        let t8095 = t140 * t12.0 * (t4063 + t8011 - ((t8057 + t8058 + t8067)))
+            + t140 * t12.1 * (t4074 - t8012 - ((t8071 - t8072 - t8078)));
+        (
+            t8004,
+            t8005,
+            t8006,
+            t8007,
+            t8008,
+            t8009,
+            t8010,
+            t8011,
+            t8012,
+            t8013,
+            t8014,
+            t8015,
+            t8016,
+            t8017,
+            t8018,
+            t8019,
+            t8020,
+            t8021,
+            t8022,
+            t8023,
+            t8024,
+            t8025,
+            t8026,
+            t8027,
+            t8028,
+            t8029,
+            t8030,
+            t8031,
+            t8032,
+            t8033,
+            t8034,
+            t8035,
+            t8036,
+            t8037,
+            t8038,
+            t8039,
+            t8040,
+            t8041,
+            t8042,
+            t8043,
+            t8044,
+            t8045,
+            t8046,
+            t8047,
+            t8048,
+            t8049,
+            t8050,
+            t8051,
+            t8052,
+            t8053,
+            t8054,
+            t8055,
+            t8056,
+            t8057,
+            t8058,
+            t8059,
+            t8060,
+            t8061,
+            t8062,
+            t8063,
+            t8064,
+            t8065,
+            t8066,
+            t8067,
+            t8068,
+            t8069,
+            t8070,
+            t8071,
+            t8072,
+            t8073,
+            t8074,
+            t8075,
+            t8076,
+            t8077,
+            t8078,
+            t8079,
+            t8080,
+            t8081,
+            t8082,
+            t8083,
+            t8084,
+            t8085,
+            t8086,
+            t8087,
+            t8088,
+            t8089,
+            t8090,
+            t8091,
+            t8092,
+            t8093,
+            t8094,
+            t8095,
+        )
+    };
+    let (
+        t8096,
+        t8097,
+        t8098,
+        t8099,
+        t8100,
+        t8101,
+        t8102,
+        t8103,
+        t8104,
+        t8105,
+        t8106,
+        t8107,
+        t8108,
+        t8109,
+        t8110,
+        t8111,
+        t8112,
+        t8113,
+        t8114,
+        t8115,
+        t8116,
+        t8117,
+        t8118,
+        t8119,
+        t8120,
+        t8121,
+        t8122,
+        t8123,
+        t8124,
+        t8125,
+        t8126,
+        t8127,
+        t8128,
+        t8129,
+        t8130,
+        t8131,
+        t8132,
+        t8133,
+        t8134,
+        t8135,
+        t8136,
+        t8137,
+        t8138,
+        t8139,
+        t8140,
+        t8141,
+        t8142,
+        t8143,
+        t8144,
+        t8145,
+        t8146,
+        t8147,
+        t8148,
+        t8149,
+        t8150,
+        t8151,
+        t8152,
+        t8153,
+        t8154,
+        t8155,
+        t8156,
+        t8157,
+        t8158,
+        t8159,
+        t8160,
+        t8161,
+        t8162,
+        t8163,
+        t8164,
+        t8165,
+        t8166,
+        t8167,
+        t8168,
+        t8169,
+        t8170,
+        t8171,
+        t8172,
+        t8173,
+        t8174,
+        t8175,
+        t8176,
+        t8177,
+        t8178,
+        t8179,
+        t8180,
+        t8181,
+        t8182,
+        t8183,
+        t8184,
+        t8185,
+        t8186,
+        t8187,
+    ) = {
+        let t8096 = t140 * t12.1 * t8090 - t549 * t12.0 * t8092;
+        let t8097 = t8003 - t417 + t8004 - t8069;
+        let t8098 = t8003 - t417 + t8004 + t8065 - t8066;
+        let t8099 = t8056 - t4053 - t8059;
+        let t8100 = t4053 + t8068;
+        let t8101 = t403 + t26.0 * t8048;
+        let t8102 = t26.0 * t8048 - t403;
+        let t8103 = t411 - t414 + t8060 - t8063;
+        let t8104 = t411 - t414 - t8070;
+        let t8105 = t140 * t15.1 * t8101 + t549 * t15.0 * t8103;
+        let t8106 = t140 * t15.1 * t8103 - t140 * t15.0 * t8101;
+        let t8107 = t140 * t15.1 * t8102 - t549 * t15.0 * t8104;
+        let t8108 = t140 * t15.0 * t8102 + t140 * t15.1 * t8104;
+        let t8109 = t12.0 * (t140 * t15.1 * t8097 - t549 * t15.0 * t8099 - t13 * t8106)
+            - t8018;
+        let t8110 = t12.0 * (t140 * t15.1 * t8098 + t549 * t15.0 * t8100 - t13 * t8108)
+            - t8018;
+        let t8111 = t404 + t4034 + t8055;
+        let t8112 = t199 - t404 - t4034 + t8042 - t8053;
+        let t8113 = t3491 - t4035 + t8050 + t8051 - t8052;
+        let t8114 = t3491 - t4035 - t8054;
+        let t8115 = t8019 + t8049;
+        let t8116 = t8044 - t8019 + t8045;
+        let t8117 = t402 + t26.1 * t8048;
+        let t8118 = t402 - t26.1 * t8048;
+        let t8119 = t140 * t20.1 * t8111 + t549 * t20.0 * t8113;
+        let t8120 = t140 * t20.1 * t8115 + t549 * t20.0 * t8117;
+        let t8121 = t140 * t20.1 * t8117 - t140 * t20.0 * t8115;
+        let t8122 = t8020 + t19 * t8121;
+        let t8123 = t140 * t20.1 * t8113 - t140 * t20.0 * t8111;
+        let t8124 = t140 * t20.1 * t8112 - t549 * t20.0 * t8114;
+        let t8125 = t140 * t20.0 * t8112 + t140 * t20.1 * t8114;
+        let t8126 = t140 * t20.1 * t8116 - t549 * t20.0 * t8118;
+        let t8127 = t140 * t20.0 * t8116 + t140 * t20.1 * t8118;
+        let t8128 = t8020 + t19 * t8127;
+        let t8129 = t12.0 * (t15.0 * t8122 - t15.1 * t8119 + t13 * t15.0 * t8120)
+            - t12.1 * t8123;
+        let t8130 = t12.0 * t8121 - t12.1 * t15.1 * t8120;
+        let t8131 = t12.0 * (t15.1 * t8124 + t15.0 * t8128 - t13 * t15.0 * t8126)
+            - t12.1 * t8125;
+        let t8132 = t12.1 * t15.1 * t8126 + t12.0 * t8127;
+        let t8133 = t120 - t4019 + t4020 - t4021 + t8030 + t8031 + t8036;
+        let t8134 = t4020 - t4019 - t4021 - t8038;
+        let t8135 = t8041 - t200 - t207;
+        let t8136 = t207 + t8047;
+        let t8137 = t397 - t398 + t8043 - t8046;
+        let t8138 = t397 - t398 - t8048;
+        let t8139 = t140 * t26.1 * t8133 - t549 * t26.0 * t8135 - t1785 * t26.1 * t8137;
+        let t8140 = t7998 + t553 * t26.1 * t8137;
+        let t8141 = t1777 * t26.0 * t8137
+            - ((t140 * t26.0 * t8133 + t140 * t26.1 * t8135));
+        let t8142 = t140 * t26.1 * t8134 + t549 * t26.0 * t8136 - t1785 * t26.1 * t8138;
+        let t8143 = t7998 + t553 * t26.1 * t8138;
+        let t8144 = t1777 * t26.0 * t8138
+            - ((t140 * t26.0 * t8134 - t140 * t26.1 * t8136));
+        let t8145 = t20.1 * t8139 + t20.0 * t8140;
+        let t8146 = t1779 * t20.0 * t26.0 * t8137 - t8141;
+        let t8147 = t1779 * t26.1 * t8137 + t20.0 * t8139 - t20.1 * t8140;
+        let t8148 = t20.1 * t8142 + t20.0 * t8143;
+        let t8149 = t1779 * t20.0 * t26.0 * t8138 - t8144;
+        let t8150 = t1779 * t26.1 * t8138 + t20.0 * t8142 - t20.1 * t8143;
+        let t8151 = t549 * t15.1 * t20.1 * t26.0 * t8137 + t549 * t15.0 * t26.1 * t8137;
+        let t8152 = t140 * t15.1 * t26.1 * t8137 - t549 * t15.0 * t20.1 * t26.0 * t8137;
+        let t8153 = t549 * t15.1 * t20.1 * t26.0 * t8138 + t549 * t15.0 * t26.1 * t8138;
+        let t8154 = t140 * t15.1 * t26.1 * t8138 - t549 * t15.0 * t20.1 * t26.0 * t8138;
+        let t8155 = t12.0 * (t15.1 * t8145 - t15.0 * t8146 - t13 * t8152)
+            - t12.1 * t8147;
+        let t8156 = t12.1 * t8151 + t549 * t12.0 * t20.0 * t26.0 * t8137;
+        let t8157 = t12.0 * (t15.1 * t8148 - t15.0 * t8149 - t13 * t8154)
+            - t12.1 * t8150;
+        let t8158 = t12.1 * t8153 + t549 * t12.0 * t20.0 * t26.0 * t8138;
+        let t8159 = t178 - t123 - t193;
+        let t8160 = t161 - nalgebra::convert::<f64, T>(0.00032083200000000006_f64) - t162
+            - t183 + t8029 - t8032;
+        let t8161 = t161 - t122 - t162 - t183 - t8037;
+        let t8162 = t396 + t8040;
+        let t8163 = t115 - t396 + t8035;
+        let t8164 = nalgebra::convert::<f64, T>(0.1921205708_f64) + t8033 + t8034;
+        let t8165 = t205 - t8039;
+        let t8166 = t140 * t33.1 * t8160;
+        let t8167 = t4022 + t549 * t33.0 * t8160;
+        let t8168 = t140 * t33.1 * t8162 + t549 * t33.0 * t8164;
+        let t8169 = t140 * t33.1 * t8164 - t140 * t33.0 * t8162;
+        let t8170 = t140 * t33.0 * t8159;
+        let t8171 = t140 * t33.1 * t8161;
+        let t8172 = t140 * t33.1 * t8159 - t549 * t33.0 * t8161;
+        let t8173 = t140 * t33.1 * t8163 - t549 * t33.0 * t8165;
+        let t8174 = t140 * t33.0 * t8163 + t140 * t33.1 * t8165;
+        let t8175 = t234 * t26.0 * t8168 - t26.1 * t8167;
+        let t8176 = t8166 - t200 + t19 * t26.0 * t8168;
+        let t8177 = t26.0 * t8167 - t19 * t8169 + t234 * t26.1 * t8168;
+        let t8178 = t26.1 * t8172 - t234 * t26.0 * t8173;
+        let t8179 = t8170 + t8171 - t19 * t26.0 * t8173;
+        let t8180 = t26.0 * t8172 + t19 * t8174 + t234 * t26.1 * t8173;
+        let t8181 = t20.1 * t8175 - t20.0 * t8176;
+        let t8182 = t20.1 * t26.1 * t8168 + t20.0 * t8169;
+        let t8183 = t20.1 * t8169 - t20.0 * t26.1 * t8168;
+        let t8184 = t8177 + t19 * t8183;
+        let t8185 = t20.0 * t8175 - t18 * t26.0 * t8168 + t20.1 * t8176;
+        let t8186 = t20.1 * t8178 - t20.0 * t8179;
+        let t8187 = t20.1 * t26.1 * t8173 - t20.0 * t8174;
+        (
+            t8096,
+            t8097,
+            t8098,
+            t8099,
+            t8100,
+            t8101,
+            t8102,
+            t8103,
+            t8104,
+            t8105,
+            t8106,
+            t8107,
+            t8108,
+            t8109,
+            t8110,
+            t8111,
+            t8112,
+            t8113,
+            t8114,
+            t8115,
+            t8116,
+            t8117,
+            t8118,
+            t8119,
+            t8120,
+            t8121,
+            t8122,
+            t8123,
+            t8124,
+            t8125,
+            t8126,
+            t8127,
+            t8128,
+            t8129,
+            t8130,
+            t8131,
+            t8132,
+            t8133,
+            t8134,
+            t8135,
+            t8136,
+            t8137,
+            t8138,
+            t8139,
+            t8140,
+            t8141,
+            t8142,
+            t8143,
+            t8144,
+            t8145,
+            t8146,
+            t8147,
+            t8148,
+            t8149,
+            t8150,
+            t8151,
+            t8152,
+            t8153,
+            t8154,
+            t8155,
+            t8156,
+            t8157,
+            t8158,
+            t8159,
+            t8160,
+            t8161,
+            t8162,
+            t8163,
+            t8164,
+            t8165,
+            t8166,
+            t8167,
+            t8168,
+            t8169,
+            t8170,
+            t8171,
+            t8172,
+            t8173,
+            t8174,
+            t8175,
+            t8176,
+            t8177,
+            t8178,
+            t8179,
+            t8180,
+            t8181,
+            t8182,
+            t8183,
+            t8184,
+            t8185,
+            t8186,
+            t8187,
+        )
+    };
+    let (
+        t8188,
+        t8189,
+        t8190,
+        t8191,
+        t8192,
+        t8193,
+        t8194,
+        t8195,
+        t8196,
+        t8197,
+        t8198,
+        t8199,
+        t8200,
+        t8201,
+        t8202,
+        t8203,
+        t8204,
+        t8205,
+        t8206,
+        t8207,
+        t8208,
+        t8209,
+        t8210,
+        t8211,
+        t8212,
+        t8213,
+        t8214,
+        t8215,
+        t8216,
+        t8217,
+        t8218,
+        t8219,
+        t8220,
+        t8221,
+        t8222,
+        t8223,
+        t8224,
+        t8225,
+        t8226,
+        t8227,
+        t8228,
+        t8229,
+        t8230,
+        t8231,
+        t8232,
+        t8233,
+        t8234,
+        t8235,
+        t8236,
+        t8237,
+        t8238,
+        t8239,
+        t8240,
+        t8241,
+        t8242,
+        t8243,
+        t8244,
+        t8245,
+        t8246,
+        t8247,
+        t8248,
+        t8249,
+        t8250,
+        t8251,
+        t8252,
+        t8253,
+        t8254,
+        t8255,
+        t8256,
+        t8257,
+        t8258,
+        t8259,
+        t8260,
+        t8261,
+        t8262,
+        t8263,
+        t8264,
+        t8265,
+        t8266,
+        t8267,
+        t8268,
+        t8269,
+        t8270,
+        t8271,
+        t8272,
+        t8273,
+        t8274,
+        t8275,
+        t8276,
+        t8277,
+        t8278,
+        t8279,
+    ) = {
+        let t8188 = t20.0 * t26.1 * t8173 + t20.1 * t8174;
+        let t8189 = t8180 - t19 * t8188;
+        let t8190 = t18 * t26.0 * t8173 + t20.0 * t8178 + t20.1 * t8179;
+        let t8191 = t15.0 * t26.0 * t8168 - t15.1 * t8182;
+        let t8192 = t15.0 * t8182 + t15.1 * t26.0 * t8168;
+        let t8193 = t15.1 * t8187 - t15.0 * t26.0 * t8173;
+        let t8194 = t15.0 * t8187 + t15.1 * t26.0 * t8173;
+        let t8195 = t12.0 * (t15.1 * t8181 + t15.0 * t8184 + t13 * t8192)
+            - t12.1 * t8185;
+        let t8196 = t12.1 * t8191 + t12.0 * t8183;
+        let t8197 = t12.0 * (t15.1 * t8186 - t15.0 * t8189 - t13 * t8194)
+            - t12.1 * t8190;
+        let t8198 = t12.1 * t8193 + t12.0 * t8188;
+        let t8199 = t8027;
+        let t8200 = t7941 + t8021 + t870 * t42.1 - t8199;
+        let t8201 = t7941 + t129 * t42.1 - ((t127 * t42.1 + t8021 - t8199));
+        let t8202 = t7750 + t442 * t42.0 + (t7942 + t156 * t42.0 - t8023);
+        let t8203 = t547 * t42.1 - t132 * t42.0 - t177;
+        let t8204 = t549 * t42.0 * t8024 + t140 * t42.1 * t8200;
+        let t8205 = t140 * t42.0 * t8200 - t140 * t42.1 * t8024 - t557 * t8025;
+        let t8206 = t140 * t42.1 * t8201 + t549 * t42.0 * t8202;
+        let t8207 = t140 * t42.0 * t8201 - t140 * t42.1 * t8202;
+        let t8208 = t33.1 * t8206 + t140 * t33.0 * t8203;
+        let t8209 = t26.1 * t33.1 * t8204 + t26.0 * t8205
+            - t1785 * t26.0 * t33.0 * t8025;
+        let t8210 = t33.0 * t8204 - t553 * t26.0 * t33.0 * t8025;
+        let t8211 = t1779 * t33.1 * t8025 - ((t26.0 * t33.1 * t8204 - t26.1 * t8205))
+            - t1785 * t26.1 * t33.0 * t8025;
+        let t8212 = t26.0 * t8208 - t26.1 * t8207;
+        let t8213 = t26.1 * t8208 + t26.0 * t8207;
+        let t8214 = t33.0 * t8206 - t549 * t33.1 * t8203;
+        let t8215 = t20.1 * t8209 - t20.0 * t8210;
+        let t8216 = t140 * t20.1 * t26.1 * t33.0 * t8025 + t140 * t20.0 * t33.1 * t8025;
+        let t8217 = t140 * t20.0 * t26.1 * t33.0 * t8025 - t549 * t20.1 * t33.1 * t8025;
+        let t8218 = t8211 + t19 * t8217;
+        let t8219 = t1779 * t26.0 * t33.0 * t8025 + t20.0 * t8209 + t20.1 * t8210;
+        let t8220 = t20.1 * t8213 - t20.0 * t8214;
+        let t8221 = t20.0 * t8213 + t20.1 * t8214;
+        let t8222 = t15.1 * t8216 - t549 * t15.0 * t26.0 * t33.0 * t8025;
+        let t8223 = t15.0 * t8216 + t140 * t15.1 * t26.0 * t33.0 * t8025;
+        let t8224 = t12.0 * (t15.1 * t8215 + t15.0 * t8218 - t13 * t8223)
+            - t12.1 * t8219;
+        let t8225 = t12.1 * t8222 + t12.0 * t8217;
+        let t8226 = t12.0 * (t15.1 * t8220 - t15.0 * t8212) - t12.1 * t8221;
+        let t8227 = t4635 - t443 - t4634 + t4636;
+        let t8228 = t4632 - t4630 - t4631 - t4642;
+        let t8229 = t140 * (t4632 - t4630 - t4631 + t4639);
+        let t8230 = t140 * t74 * t8228;
+        let t8231 = t33.1 * t33.0 * t8228;
+        let t8232 = t446 + t33.1 * t8227;
+        let t8233 = t33.0 * t8227 - t4648;
+        let t8234 = (t4645 + t8230);
+        let t8235 = t8229 - t8234;
+        let t8236 = t8231 - t4647;
+        let t8237 = t8233;
+        let t8238 = t4645 - t4654 + t8229 + t8230;
+        let t8239 = t140 * (t4639 - t4638 + t4645 + t8229 + t8230);
+        let t8240 = t140 * t71 * t8238;
+        let t8241 = t59 * t26.1 * t26.0 * t8232;
+        let t8242 = (t8240 + t8241);
+        let t8243 = (t26.1 * t26.0 * t8238 - t71 * t8232);
+        let t8244 = (t26.0 * t8236 - t26.1 * t8233);
+        let t8245 = t4661 - t4663 + t8239 - t8242;
+        let t8246 = t4666 - t465 + t26.1 * t8236 + t26.0 * t8233;
+        let t8247 = t463 + t8243;
+        let t8248 = t4669 - t8244;
+        let t8249 = t4661 + t8239 + t8240 + t8241 - ((t8229 - t4663 - t8234));
+        let t8250 = t140 * (t4661 - t4663 + t8229 - t8234 + t8239 + t8240 + t8241);
+        let t8251 = t140 * t68 * t8249;
+        let t8252 = t150 * t20.1 * t20.0 * t8246;
+        let t8253 = t20.1 * t20.0 * t8249;
+        let t8254 = t68 * t8246;
+        let t8255 = t20.1 * t8248 - t20.0 * t8247;
+        let t8256 = (t8251 - t8252);
+        let t8257 = t8255;
+        let t8258 = t4678 + t8250 - t8256;
+        let t8259 = (t20.1 * t8247 + t20.0 * t8248) - t463;
+        let t8260 = t8253 - t477 + t8254;
+        let t8261 = t8250 + t8251 - t8252 - ((t4661 - t4663 + t4678 + t8239 - t8242));
+        let t8262 = t140
+            * (t4661 - t4663 + t4678 + t8239 - t8242 + t8250 + t8251 - t8252);
+        let t8263 = t140 * t65 * t8261;
+        let t8264 = t150 * t15.1 * t15.0 * t8259;
+        let t8265 = t15.1 * t15.0 * t8261;
+        let t8266 = t65 * t8259;
+        let t8267 = (t15.0 * t8260 - t15.1 * t8255);
+        let t8268 = t140 * (t4678 + t4691 + t8250 - t8256 + t8262 + t8263 - t8264);
+        let t8269 = (t140 * t62 * (t4691 + t8262 + t8263 - t8264 - t8258)
+            - t150 * t12.1 * t12.0 * (t490 - ((t15.1 * t8260 + t15.0 * t8255))));
+        let t8270 = t8268 - t8269;
+        let t8271 = t140 * t8270;
+        let t8272 = t549 * t12.1 * t8258;
+        let t8273 = t549 * t8245;
+        let t8274 = t140 * t8235;
+        let t8275 = t549 * t26.1 * t4640;
+        let t8276 = t140 * t26.0 * t4640;
+        let t8277 = nalgebra::convert::<f64, T>(0.006321_f64);
+        let t8278 = t451 - t452 - t461;
+        let t8279 = t446 - t447 - t463;
+        (
+            t8188,
+            t8189,
+            t8190,
+            t8191,
+            t8192,
+            t8193,
+            t8194,
+            t8195,
+            t8196,
+            t8197,
+            t8198,
+            t8199,
+            t8200,
+            t8201,
+            t8202,
+            t8203,
+            t8204,
+            t8205,
+            t8206,
+            t8207,
+            t8208,
+            t8209,
+            t8210,
+            t8211,
+            t8212,
+            t8213,
+            t8214,
+            t8215,
+            t8216,
+            t8217,
+            t8218,
+            t8219,
+            t8220,
+            t8221,
+            t8222,
+            t8223,
+            t8224,
+            t8225,
+            t8226,
+            t8227,
+            t8228,
+            t8229,
+            t8230,
+            t8231,
+            t8232,
+            t8233,
+            t8234,
+            t8235,
+            t8236,
+            t8237,
+            t8238,
+            t8239,
+            t8240,
+            t8241,
+            t8242,
+            t8243,
+            t8244,
+            t8245,
+            t8246,
+            t8247,
+            t8248,
+            t8249,
+            t8250,
+            t8251,
+            t8252,
+            t8253,
+            t8254,
+            t8255,
+            t8256,
+            t8257,
+            t8258,
+            t8259,
+            t8260,
+            t8261,
+            t8262,
+            t8263,
+            t8264,
+            t8265,
+            t8266,
+            t8267,
+            t8268,
+            t8269,
+            t8270,
+            t8271,
+            t8272,
+            t8273,
+            t8274,
+            t8275,
+            t8276,
+            t8277,
+            t8278,
+            t8279,
+        )
+    };
+    let (
+        t8280,
+        t8281,
+        t8282,
+        t8283,
+        t8284,
+        t8285,
+        t8286,
+        t8287,
+        t8288,
+        t8289,
+        t8290,
+        t8291,
+        t8292,
+        t8293,
+        t8294,
+        t8295,
+        t8296,
+        t8297,
+        t8298,
+        t8299,
+        t8300,
+        t8301,
+        t8302,
+        t8303,
+        t8304,
+        t8305,
+        t8306,
+        t8307,
+        t8308,
+        t8309,
+        t8310,
+        t8311,
+        t8312,
+        t8313,
+        t8314,
+        t8315,
+        t8316,
+        t8317,
+        t8318,
+        t8319,
+        t8320,
+        t8321,
+        t8322,
+        t8323,
+        t8324,
+        t8325,
+        t8326,
+        t8327,
+        t8328,
+        t8329,
+        t8330,
+        t8331,
+        t8332,
+        t8333,
+        t8334,
+        t8335,
+        t8336,
+        t8337,
+        t8338,
+        t8339,
+        t8340,
+        t8341,
+        t8342,
+        t8343,
+        t8344,
+        t8345,
+        t8346,
+        t8347,
+        t8348,
+        t8349,
+        t8350,
+        t8351,
+        t8352,
+        t8353,
+        t8354,
+        t8355,
+        t8356,
+        t8357,
+        t8358,
+        t8359,
+        t8360,
+        t8361,
+        t8362,
+        t8363,
+        t8364,
+        t8365,
+        t8366,
+        t8367,
+        t8368,
+        t8369,
+        t8370,
+        t8371,
+    ) = {
+        let t8280 = t20.1 * t8278;
+        let t8281 = t20.0 * t8278;
+        let t8282 = t20.1 * t8279;
+        let t8283 = t20.0 * t8279;
+        let t8284 = t8280 - t8283;
+        let t8285 = t1559 - t477;
+        let t8286 = t15.1 * t8284;
+        let t8287 = t15.0 * t8285;
+        let t8288 = t483 + t484 - t487;
+        let t8289 = t59 * t12.1 * t486 + t59 * t12.0 * t476;
+        let t8290 = t494 + t495 - t496;
+        let t8291 = t59 * t20.0 * t458 + t59 * t20.1 * t33.0 * t441;
+        let t8292 = t472 + t473 - t476;
+        let t8293 = t59 * t15.1 * t475 - t150 * t15.0 * t459;
+        let t8294 = t482 - t485 - t486;
+        let t8295 = t140 * t12.0 * (t462 + t8265 + t8266 + t8281 + t8282)
+            + t140 * t12.1 * (t8286 - t8267 - t8287);
+        let t8296 = t140 * t12.1 * t8291 - t549 * t12.0 * t8293;
+        let t8297 = t140 * t12.0 * (t8265 + t8266 - ((t462 + t8281 + t8282)))
+            + t140 * t12.1 * (t4695 - t8267 - ((t8286 - t488 - t8287)));
+        let t8298 = t140 * t12.1 * t8292 - t549 * t12.0 * t8294;
+        let t8299 = t8253 - t477 + t8254 - t8285;
+        let t8300 = t1559 + t8253 + t8254 - t232 * t476;
+        let t8301 = t8280 - t8257 - t8283;
+        let t8302 = t8257 + t8284;
+        let t8303 = t455 - t456 - t459;
+        let t8304 = t59 * t20.1 * t458 - t150 * t20.0 * t33.0 * t441;
+        let t8305 = t471 - t474 - t475;
+        let t8306 = t2366 + t549 * t15.0 * t8304;
+        let t8307 = t140 * t15.1 * t8304 - t485;
+        let t8308 = t140 * t15.1 * t8303 - t549 * t15.0 * t8305;
+        let t8309 = t140 * t15.0 * t8303 + t140 * t15.1 * t8305;
+        let t8310 = t12.0 * (t140 * t15.1 * t8299 - t549 * t15.0 * t8301 - t13 * t8307)
+            - t8272;
+        let t8311 = t12.0 * (t140 * t15.1 * t8300 + t549 * t15.0 * t8302 - t13 * t8309)
+            - t8272;
+        let t8312 = t463 + t8243 + t8279;
+        let t8313 = t446 - t447 - t8243 - t232 * t459;
+        let t8314 = t451 - t452 - t8244;
+        let t8315 = t4669 - t8244 - t8278;
+        let t8316 = t59 * t26.1 * t33.1 * t441 + t59 * t26.0 * t175;
+        let t8317 = t454 + t457 - t458;
+        let t8318 = t140 * t20.1 * t8312 + t549 * t20.0 * t8314;
+        let t8319 = t2924 + t549 * t20.0 * t8316;
+        let t8320 = t140 * t20.1 * t8316 - t474;
+        let t8321 = t8273 + t19 * t8320;
+        let t8322 = t140 * t20.1 * t8314 - t140 * t20.0 * t8312;
+        let t8323 = t140 * t20.1 * t8313 - t549 * t20.0 * t8315;
+        let t8324 = t140 * t20.0 * t8313 + t140 * t20.1 * t8315;
+        let t8325 = t8273 + t553 * t20.1 * t8317;
+        let t8326 = t12.0 * (t15.0 * t8321 - t15.1 * t8318 + t13 * t15.0 * t8319)
+            - t12.1 * t8322;
+        let t8327 = t12.0 * t8320 - t12.1 * t15.1 * t8319;
+        let t8328 = t12.0
+            * (t15.1 * t8323 + t15.0 * t8325
+                + nalgebra::convert::<f64, T>(0.158_f64) * t15.0 * t20.0 * t8317)
+            - t12.1 * t8324;
+        let t8329 = t140 * t12.0 * t20.1 * t8317 - t549 * t12.1 * t15.1 * t20.0 * t8317;
+        let t8330 = t8231 - t164 - t165 - t4647;
+        let t8331 = t178 - t4647 + t8231;
+        let t8332 = t445 + t448 - t8237;
+        let t8333 = t8237 + t449;
+        let t8334 = nalgebra::convert::<f64, T>(0.015435_f64) * t42.1 + t8277 * t42.0;
+        let t8335 = t170 + t174 - t450;
+        let t8336 = t140 * t26.1 * t8334 - t3510;
+        let t8337 = t454 + t140 * t26.0 * t8334;
+        let t8338 = t140 * t26.1 * t8330 - t549 * t26.0 * t8332 - t234 * t8337;
+        let t8339 = t8274 - t19 * t8337;
+        let t8340 = (t140 * t26.0 * t8330 + t140 * t26.1 * t8332) + t234 * t8336;
+        let t8341 = t140 * t26.1 * t8331 + t549 * t26.0 * t8333 - t1785 * t26.0 * t8335;
+        let t8342 = t8274 - t553 * t26.0 * t8335;
+        let t8343 = (t140 * t26.0 * t8331 - t140 * t26.1 * t8333)
+            + t1785 * t26.1 * t8335;
+        let t8344 = t20.1 * t8338 - t20.0 * t8339;
+        let t8345 = t8340 - t19 * t20.0 * t8336;
+        let t8346 = t18 * t8337 + t20.0 * t8338 + t20.1 * t8339;
+        let t8347 = t20.1 * t8341 - t20.0 * t8342;
+        let t8348 = t8343 - t553 * t20.0 * t26.1 * t8335;
+        let t8349 = t1779 * t26.0 * t8335 + t20.0 * t8341 + t20.1 * t8342;
+        let t8350 = t15.1 * t20.1 * t8336 - t15.0 * t8337;
+        let t8351 = t15.0 * t20.1 * t8336 + t15.1 * t8337;
+        let t8352 = t140 * t15.1 * t20.1 * t26.1 * t8335 - t549 * t15.0 * t26.0 * t8335;
+        let t8353 = t140 * t15.0 * t20.1 * t26.1 * t8335 + t140 * t15.1 * t26.0 * t8335;
+        let t8354 = t12.0 * (t15.1 * t8344 - t15.0 * t8345 - t13 * t8351)
+            - t12.1 * t8346;
+        let t8355 = t12.1 * t8350 + t12.0 * t20.0 * t8336;
+        let t8356 = t12.0 * (t15.1 * t8347 - t15.0 * t8348 - t13 * t8353)
+            - t12.1 * t8349;
+        let t8357 = t12.1 * t8352 + t140 * t12.0 * t20.0 * t26.1 * t8335;
+        let t8358 = t4635 - t443 - t4634 + t4636 + t444;
+        let t8359 = t4635 - t442 - t4634 + t4636 - t548 * t175;
+        let t8360 = t167 - t163 - t177;
+        let t8361 = t8277 * t42.1 - nalgebra::convert::<f64, T>(0.015435_f64) * t42.0;
+        let t8362 = t439 - t440 - t8022;
+        let t8363 = t140 * t33.0 * t8358;
+        let t8364 = t140 * t33.1 * t8360;
+        let t8365 = t140 * t33.1 * t8358 - t549 * t33.0 * t8360;
+        let t8366 = t140 * t33.0 * t8359;
+        let t8367 = t446 + t140 * t33.1 * t8359;
+        let t8368 = t8276 + t26.1 * t8365 + t1777 * t26.0 * t33.0 * t8361;
+        let t8369 = t8363 + t8364 + t1779 * t26.0 * t33.0 * t8361;
+        let t8370 = t1777 * t26.1 * t33.0 * t8361 - ((t26.0 * t8365 - t8275))
+            - t553 * t33.1 * t8361;
+        let t8371 = t8276 + t26.1 * t8367 + t1777 * t26.0 * t33.0 * t8362;
+        (
+            t8280,
+            t8281,
+            t8282,
+            t8283,
+            t8284,
+            t8285,
+            t8286,
+            t8287,
+            t8288,
+            t8289,
+            t8290,
+            t8291,
+            t8292,
+            t8293,
+            t8294,
+            t8295,
+            t8296,
+            t8297,
+            t8298,
+            t8299,
+            t8300,
+            t8301,
+            t8302,
+            t8303,
+            t8304,
+            t8305,
+            t8306,
+            t8307,
+            t8308,
+            t8309,
+            t8310,
+            t8311,
+            t8312,
+            t8313,
+            t8314,
+            t8315,
+            t8316,
+            t8317,
+            t8318,
+            t8319,
+            t8320,
+            t8321,
+            t8322,
+            t8323,
+            t8324,
+            t8325,
+            t8326,
+            t8327,
+            t8328,
+            t8329,
+            t8330,
+            t8331,
+            t8332,
+            t8333,
+            t8334,
+            t8335,
+            t8336,
+            t8337,
+            t8338,
+            t8339,
+            t8340,
+            t8341,
+            t8342,
+            t8343,
+            t8344,
+            t8345,
+            t8346,
+            t8347,
+            t8348,
+            t8349,
+            t8350,
+            t8351,
+            t8352,
+            t8353,
+            t8354,
+            t8355,
+            t8356,
+            t8357,
+            t8358,
+            t8359,
+            t8360,
+            t8361,
+            t8362,
+            t8363,
+            t8364,
+            t8365,
+            t8366,
+            t8367,
+            t8368,
+            t8369,
+            t8370,
+            t8371,
+        )
+    };
+    let (
+        t8372,
+        t8373,
+        t8374,
+        t8375,
+        t8376,
+        t8377,
+        t8378,
+        t8379,
+        t8380,
+        t8381,
+        t8382,
+        t8383,
+        t8384,
+        t8385,
+        t8386,
+        t8387,
+        t8388,
+        t8389,
+        t8390,
+        t8391,
+        t8392,
+        t8393,
+        t8394,
+        t8395,
+        t8396,
+        t8397,
+        t8398,
+        t8399,
+        t8400,
+        t8401,
+        t8402,
+        t8403,
+        t8404,
+        t8405,
+        t8406,
+        t8407,
+        t8408,
+        t8409,
+        t8410,
+        t8411,
+        t8412,
+        t8413,
+        t8414,
+        t8415,
+    ) = {
+        let t8372 = t8366 - t4648 + t1779 * t26.0 * t33.0 * t8362;
+        let t8373 = t1777 * t26.1 * t33.0 * t8362 - ((t26.0 * t8367 - t8275))
+            - t553 * t33.1 * t8362;
+        let t8374 = t20.1 * t8368 - t20.0 * t8369;
+        let t8375 = t549 * t20.1 * t26.1 * t33.0 * t8361 + t549 * t20.0 * t33.1 * t8361;
+        let t8376 = t140 * t20.1 * t33.1 * t8361 - t549 * t20.0 * t26.1 * t33.0 * t8361;
+        let t8377 = t8370 + t19 * t8376;
+        let t8378 = t20.0 * t8368 - t553 * t26.0 * t33.0 * t8361 + t20.1 * t8369;
+        let t8379 = t20.1 * t8371 - t20.0 * t8372;
+        let t8380 = t549 * t20.1 * t26.1 * t33.0 * t8362 + t549 * t20.0 * t33.1 * t8362;
+        let t8381 = t140 * t20.1 * t33.1 * t8362 - t549 * t20.0 * t26.1 * t33.0 * t8362;
+        let t8382 = t8373 + t19 * t8381;
+        let t8383 = t20.0 * t8371 - t553 * t26.0 * t33.0 * t8362 + t20.1 * t8372;
+        let t8384 = t140 * t15.0 * t26.0 * t33.0 * t8361 - t15.1 * t8375;
+        let t8385 = t15.0 * t8375 + t549 * t15.1 * t26.0 * t33.0 * t8361;
+        let t8386 = t140 * t15.0 * t26.0 * t33.0 * t8362 - t15.1 * t8380;
+        let t8387 = t15.0 * t8380 + t549 * t15.1 * t26.0 * t33.0 * t8362;
+        let t8388 = t12.0 * (t15.1 * t8374 + t15.0 * t8377 + t13 * t8385)
+            - t12.1 * t8378;
+        let t8389 = t12.1 * t8384 + t12.0 * t8376;
+        let t8390 = t12.0 * (t15.1 * t8379 + t15.0 * t8382 + t13 * t8387)
+            - t12.1 * t8383;
+        let t8391 = t12.1 * t8386 + t12.0 * t8381;
+        let t8392 = t4731 + t4732 + t4736;
+        let t8393 = t4727 - t4728 + t4738;
+        let t8394 = t20.1 * t8392 - t20.0 * t8393;
+        let t8395 = t4748 + t4778;
+        let t8396 = t20.0 * t8392 - t4737 + t20.1 * t8393;
+        let t8397 = t12.0 * (t15.1 * t8394 - t4753 + t15.0 * t8395) - t12.1 * t8396;
+        let t8398 = nalgebra::convert::<f64, T>(0.0034800040000000005_f64);
+        let t8399 = t152 * t78;
+        let t8400 = t152 * t79;
+        let t8401 = t8399 + t8400;
+        let t8402 = nalgebra::convert::<f64, T>(0.09020008_f64);
+        let t8403 = t8402 + t5643;
+        let t8404 = t54.0 * t8401;
+        let t8405 = t54.1 * t8403;
+        let t8406 = t502 + t8403;
+        let t8407 = t8402 - t502 + t5643;
+        let t8408 = t152 + t8399 + t8400;
+        let t8409 = t8401 - t152;
+        let t8410 = (t8398 + t5640 + t5641);
+        let t8411 = (t5800 + t140 * t56.0 * (t5793 - t8398 - t5796 + t8410));
+        let t8412 = t140 * t56.1
+            * (nalgebra::convert::<f64, T>(0.0018000024000000003_f64) + t5795
+                - ((t5797 - nalgebra::convert::<f64, T>(0.0018000024000000003_f64)
+                    - t5798)))
+            - t140 * t56.0 * (t8398 + t5794 + (t5793 - t5792 + t8410));
+        let t8413 = t140 * t5269;
+        let t8414 = nalgebra::convert::<f64, T>(0.04500006000000001_f64) * t56.1
+            - nalgebra::convert::<f64, T>(0.08700010000000001_f64) * t56.0;
+        let t8415 = t505 - t506 - t507;
+        (
+            t8372,
+            t8373,
+            t8374,
+            t8375,
+            t8376,
+            t8377,
+            t8378,
+            t8379,
+            t8380,
+            t8381,
+            t8382,
+            t8383,
+            t8384,
+            t8385,
+            t8386,
+            t8387,
+            t8388,
+            t8389,
+            t8390,
+            t8391,
+            t8392,
+            t8393,
+            t8394,
+            t8395,
+            t8396,
+            t8397,
+            t8398,
+            t8399,
+            t8400,
+            t8401,
+            t8402,
+            t8403,
+            t8404,
+            t8405,
+            t8406,
+            t8407,
+            t8408,
+            t8409,
+            t8410,
+            t8411,
+            t8412,
+            t8413,
+            t8414,
+            t8415,
+        )
+    };
+    let mut out0 = nalgebra::SMatrix::<T, 12, 13>::zeros();
+    out0[(0, 4)] = t140 * nu[1] * (t1578 - t1580 - ((t1041 - t1044 + t1659 + t1660)))
+        - nu[3]
+            * (t549 * t11.0 * t1047 + t140 * t11.1 * t1661 + t549 * t11.1 * t1050
+                + t549 * t11.0 * t1662)
+        + nu[4] * (t11.1 * t1671 - t549 * t11.1 * t799 - t11.0 * t1074)
+        + nu[5] * (t11.1 * t12.1 * t1686 - t11.0 * t1113 - t11.1 * t1103 - t11.0 * t1687)
+        + nu[6] * (t11.1 * t1717 - t11.0 * t1170 - t11.1 * t1162 - t11.0 * t15.0 * t1707)
+        + nu[7] * (t11.1 * t1756 - t11.0 * t1251 - t11.1 * t1240 - t11.0 * t1752)
+        + nu[8] * (t11.1 * t1806 - t11.0 * t1351 - t11.1 * t1340 + t11.0 * t1802)
+        - nu[9] * (t11.0 * t1461 + t11.1 * t1450) - t311 * a[1] + a[3] * t1561
+        - t11.0 * t322 * a[4] + a[5] * t1564 + a[6] * t1567 + a[7] * t1570 - a[8] * t1573
+        - a[9] * t1576;
+    out0[(0, 5)] = nu[4] * (t549 * t11.0 * t1925 + t11.1 * t2099)
+        - t140 * nu[1] * (t1916 + t1921 + (t2088 + t2089))
+        - nu[3] * (t140 * t11.1 * t2090 + t549 * t11.0 * t2092)
+        + nu[5] * (t11.1 * t2123 - t11.0 * t2119)
+        + nu[6] * (t11.1 * t2155 - t11.0 * t2153)
+        + nu[7] * (t11.1 * t2201 - t11.0 * t2197)
+        + nu[8] * (t11.1 * t2259 - t11.0 * t2255)
+        + nu[9] * (t11.1 * t2319 - t11.0 * t2315) - t11.0 * t322 * a[1]
+        - t11.0 * t322 * a[3] - t11.1 * a[4] * t1851 + t11.1 * t12.0 * t327 * a[5]
+        + t11.1 * a[6] * t1852 + t11.1 * a[7] * t1853 + t11.1 * a[8] * t1854
+        + t11.1 * a[9] * t1855;
+    out0[(0, 6)] = t140 * nu[1] * (t2426 - t2439 - ((t2604 + t2605)))
+        + nu[3] * (t140 * t11.1 * t2606 - t549 * t11.0 * t2608)
+        + nu[4] * (t11.1 * t2619 - t11.0 * t12.0 * t327 * t561)
+        + nu[5] * (t11.1 * t2635 - t11.0 * t2631)
+        + nu[6] * (t11.1 * t2668 - t11.0 * t2664)
+        + nu[7] * (t11.1 * t2717 - t11.0 * t2712)
+        + nu[8] * (t11.1 * t2778 - t11.0 * t2773)
+        + nu[9] * (t11.1 * t2841 - t11.0 * t2836) - t335 * a[1] + a[3] * t1564
+        + t11.1 * t12.0 * t327 * a[4] + a[5] * t2351 + a[6] * t2354 + a[7] * t2359
+        - a[8] * t2364 - a[9] * t2370;
+    out0[(0, 7)] = nu[4] * (t11.1 * t3186 - t549 * t11.0 * t3033)
+        - t140 * nu[1] * (t2976 + t3017 + (t3172 + t3173))
+        - nu[3] * (t140 * t11.1 * t3174 + t549 * t11.0 * t3176)
+        + nu[5] * (t11.1 * t3206 - t11.0 * t3202)
+        + nu[6] * (t11.1 * t3229 + t11.0 * t3227)
+        + nu[7] * (t11.1 * t3277 - t11.0 * t3271)
+        + nu[8] * (t11.1 * t3340 - t11.0 * t3334)
+        + nu[9] * (t11.1 * t3405 - t11.0 * t3399) - t359 * a[1] + a[3] * t1567
+        + t11.1 * a[4] * t1852 + a[5] * t2354 + a[6] * t2901 + a[7] * t2911
+        + a[8] * t2921 + a[9] * t2932;
+    out0[(0, 8)] = t140 * nu[1] * (t3566 - t3631 - ((t3774 + t3775)))
+        + nu[3] * (t140 * t11.1 * t3776 - t549 * t11.0 * t3778)
+        + nu[4] * (t11.1 * t3789 - t549 * t11.0 * t3647)
+        + nu[5] * (t11.1 * t3809 - t11.0 * t3805)
+        + nu[6] * (t11.1 * t3838 - t11.0 * t3836)
+        + nu[7] * (t11.1 * t3874 - t11.0 * t3870)
+        + nu[8] * (t11.1 * t3937 - t11.0 * t3931)
+        + nu[9] * (t11.1 * t4006 - t11.0 * t4000) - t395 * a[1] + a[3] * t1570
+        + t11.1 * a[4] * t1853 + a[5] * t2359 + a[6] * t2911 + a[7] * t3488
+        - a[8] * t3508 + a[9] * t3530;
+    out0[(0, 9)] = nu[4] * (t11.1 * t4417 - t549 * t11.0 * t4274)
+        - t140 * nu[1] * (t4175 + t4258 + (t4402 + t4403))
+        - nu[3] * (t140 * t11.1 * t4404 + t549 * t11.0 * t4406)
+        + nu[5] * (t11.1 * t4438 - t11.0 * t4434)
+        + nu[6] * (t11.1 * t4467 - t11.0 * t4465)
+        + nu[7] * (t11.1 * t4507 - t11.0 * t4503)
+        + nu[8] * (t11.1 * t4556 - t11.0 * t4552)
+        + nu[9] * (t11.1 * t4621 - t11.0 * t4615) - t437 * a[1] - a[3] * t1573
+        + t11.1 * a[4] * t1854 - a[5] * t2364 + a[6] * t2921 - a[7] * t3508
+        + a[8] * t4114 + a[9] * t4142;
+    out0[(0, 10)] = nu[4] * (t11.1 * t5042 - t549 * t11.0 * t4906)
+        - t140 * nu[1] * (t4783 + t4890 + (t5027 + t5028))
+        - nu[3] * (t140 * t11.1 * t5029 + t549 * t11.0 * t5031)
+        + nu[5] * (t11.1 * t5063 - t11.0 * t5059)
+        + nu[6] * (t11.1 * t5093 - t11.0 * t5091)
+        + nu[7] * (t11.1 * t5133 - t11.0 * t5129)
+        + nu[8] * (t11.1 * t5186 - t11.0 * t5182)
+        + nu[9] * (t11.1 * t5242 - t11.0 * t5238) - t501 * a[1] - a[3] * t1576
+        + t11.1 * a[4] * t1855 - a[5] * t2370 + a[6] * t2932 + a[7] * t3530
+        + a[8] * t4142 + a[9] * t4759;
+    out0[(0, 11)] = t140 * nu[1] * (t5247 - t5249 - ((t983 - t986 - t5255 + t5256)))
+        + nu[10] * (t549 * t54.0 * t1473 - t549 * t54.1 * t1476 - t549 * t54.0 * t5257)
+        - nu[11] * (t549 * t54.1 * t902 + t54.0 * t1490) - t154 * a[1] + a[10] * t5245
+        - t54.0 * t507 * a[11];
+    out0[(0, 12)] = nu[10] * (t140 * t54.1 * t5291 - t549 * t54.0 * t5293)
+        - t140 * nu[1] * (t5271 + t5275 + (t5289 - t5290))
+        + nu[11] * (t549 * t54.0 * t5279 + t54.1 * t5297) - t54.0 * t507 * a[1]
+        - t54.0 * t507 * a[10] - t54.1 * a[11] * t5266;
+    out0[(1, 4)] = nu[0]
+        * (t140 * (t1041 - t1044 + t1578 - t1580 + t1659 + t1660) - t1579)
+        + t10 * nu[1]
+            * (nu[3] * t11.0 * t308 - t11.1 * t759 - nu[3] * t11.1 * t307 - t11.0 * t772)
+        + t10 * nu[3] * (t1052 - t1053 - t140 * t11.0 * t1661 + t140 * t11.1 * t1662)
+        + nu[4] * (t10 * (t1080 - t800 + t11.0 * t1671) - t1670)
+        + nu[5]
+            * (t10 * (t1116 - t1117 + t11.0 * t12.1 * t1686 + t11.1 * t1687)
+                - t12.0 * t1688)
+        + nu[6] * (t10 * (t1176 - t1177 + t11.0 * t1717 + t11.1 * t15.0 * t1707) - t1716)
+        + nu[7] * (t10 * (t1257 - t1258 + t11.0 * t1756 + t11.1 * t1752) - t1755)
+        + nu[8] * (t10 * (t1357 - t1358 + t11.0 * t1806 - t11.1 * t1802) - t1805)
+        + nu[9] * (t10 * (t1467 - t1468) - t1832) - t311 * a[0] - t180 * t317 * a[1]
+        - t10 * t317 * a[3] + t10 * t11.1 * t322 * a[4] - t10 * t334 * a[5]
+        + t10 * t358 * a[6] - t10 * t394 * a[7] + t10 * t436 * a[8] + t10 * t500 * a[9];
+    out0[(1, 5)] = nu[0] * (t1836 + t140 * (t2088 - t1916 - t1921 + t2089)) - t1842
+        + t140 * nu[1] * (t180 * (t11.1 * t1501 - nu[3] * t11.0 * t322) - t1920)
+        + nu[3] * (t10 * (t140 * t11.1 * t2092 - t140 * t11.0 * t2090) - t549 * t1919)
+        + nu[4] * (t10 * (t11.0 * t2099 - t140 * t11.1 * t1925) - t2098)
+        + nu[5] * (t10 * (t11.0 * t2123 + t11.1 * t2119) - t2122)
+        + nu[6] * (t10 * (t11.0 * t2155 + t11.1 * t2153) - t2154)
+        + nu[7] * (t10 * (t11.0 * t2201 + t11.1 * t2197) - t2200)
+        + nu[8] * (t10 * (t11.0 * t2259 + t11.1 * t2255) - t2258)
+        + nu[9] * (t10 * (t11.0 * t2319 + t11.1 * t2315) - t2318) + a[1] * t1873
+        + a[3] * t1861 - a[4] * t1862 + a[5] * t1864 + a[6] * t1866 + a[7] * t1868
+        + a[8] * t1870 + a[9] * t1872;
+    out0[(1, 6)] = nu[0] * (t140 * (t2426 - t2439 + t2604 + t2605) - t1837)
+        + t140 * nu[1]
+            * (t2433 - t2437
+                + t180
+                    * (nu[3] * t11.0 * t12.1 * t327 - nu[3] * t11.1 * t285 - t11.0 * t757
+                        + t11.1 * t2436))
+        + nu[3] * (t140 * t2438 + t10 * (t140 * t11.0 * t2606 + t140 * t11.1 * t2608))
+        + nu[4] * (t10 * (t11.1 * t12.0 * t327 * t561 + t11.0 * t2619) - t2618)
+        + nu[5] * (t10 * (t11.0 * t2635 + t11.1 * t2631) - t12.0 * t2632)
+        + nu[6] * (t10 * (t11.0 * t2668 + t11.1 * t2664) - t2667)
+        + nu[7] * (t10 * (t11.0 * t2717 + t11.1 * t2712) - t2716)
+        + nu[8] * (t10 * (t11.0 * t2778 + t11.1 * t2773) - t2777)
+        + nu[9] * (t10 * (t11.0 * t2841 + t11.1 * t2836) - t2840) - t335 * a[0]
+        + a[1] * t2392 + a[3] * t2375 + a[4] * t2376 + a[5] * t2377 + a[6] * t2379
+        + a[7] * t2381 + a[8] * t2383 + a[9] * t2385;
+    out0[(1, 7)] = nu[0] * (t1838 + t140 * (t3172 - t2976 - t3017 + t3173))
+        + t140 * nu[1]
+            * (t3012 - t3015
+                + t180
+                    * (nu[3] * t11.1 * t15.0 * t340 - nu[3] * t11.0 * t355
+                        + t11.1 * t3014 - t11.0 * t3008))
+        + nu[3] * (t140 * t3016 + t10 * (t140 * t11.1 * t3176 - t140 * t11.0 * t3174))
+        + nu[4] * (t10 * (t140 * t11.1 * t3033 + t11.0 * t3186) - t3185)
+        + nu[5] * (t10 * (t11.0 * t3206 + t11.1 * t3202) - t3205)
+        + nu[6] * (t10 * (t11.0 * t3229 - t11.1 * t3227) - t3228)
+        + nu[7] * (t10 * (t11.0 * t3277 + t11.1 * t3271) - t3276)
+        + nu[8] * (t10 * (t11.0 * t3340 + t11.1 * t3334) - t3339)
+        + nu[9] * (t10 * (t11.0 * t3405 + t11.1 * t3399) - t3404) - t359 * a[0]
+        + a[1] * (t2890 - t2892 + t2951) + a[3] * t2936 + a[4] * t2937 + a[5] * t2938
+        + a[6] * t2939 + a[7] * t2941 + a[8] * t2943 + a[9] * t2945;
+    out0[(1, 8)] = nu[0] * (t140 * (t3566 - t3631 + t3774 + t3775) - t1839)
+        + t140 * nu[1]
+            * (t3625 - t3629
+                + t180
+                    * (nu[3] * t11.0 * t391 - nu[3] * t11.1 * t383 + t11.1 * t3628
+                        - t11.0 * t3621))
+        + nu[3] * (t140 * t3630 + t10 * (t140 * t11.0 * t3776 + t140 * t11.1 * t3778))
+        + nu[4] * (t10 * (t140 * t11.1 * t3647 + t11.0 * t3789) - t3788)
+        + nu[5] * (t10 * (t11.0 * t3809 + t11.1 * t3805) - t3808)
+        + nu[6] * (t10 * (t11.0 * t3838 + t11.1 * t3836) - t3837)
+        + nu[7] * (t10 * (t11.0 * t3874 + t11.1 * t3870) - t3873)
+        + nu[8] * (t10 * (t11.0 * t3937 + t11.1 * t3931) - t3936)
+        + nu[9] * (t10 * (t11.0 * t4006 + t11.1 * t4000) - t4005) - t395 * a[0]
+        + a[1] * (t3467 - t3469 - t3550) + a[3] * t3533 + a[4] * t3534 + a[5] * t3535
+        + a[6] * t3536 + a[7] * t3537 + a[8] * t3539 + a[9] * t3541;
+    out0[(1, 9)] = nu[0] * (t1840 + t140 * (t4402 - t4175 - t4258 + t4403))
+        + t140 * nu[1]
+            * (t4252 - t4256
+                + t180
+                    * (t11.1 * t4255 - nu[3] * t11.0 * t433 - nu[3] * t11.1 * t425
+                        - t11.0 * t4248))
+        + nu[3] * (t140 * t4257 + t10 * (t140 * t11.1 * t4406 - t140 * t11.0 * t4404))
+        + nu[4] * (t10 * (t140 * t11.1 * t4274 + t11.0 * t4417) - t4416)
+        + nu[5] * (t10 * (t11.0 * t4438 + t11.1 * t4434) - t4437)
+        + nu[6] * (t10 * (t11.0 * t4467 + t11.1 * t4465) - t4466)
+        + nu[7] * (t10 * (t11.0 * t4507 + t11.1 * t4503) - t4506)
+        + nu[8] * (t10 * (t11.0 * t4556 + t11.1 * t4552) - t4555)
+        + nu[9] * (t10 * (t11.0 * t4621 + t11.1 * t4615) - t4620) - t437 * a[0]
+        + a[1] * (t4077 - t4079 + t4163) + a[3] * t4144 + a[4] * t4145 + a[5] * t4146
+        + a[6] * t4147 + a[7] * t4148 + a[8] * t4149 + a[9] * t4151;
+    out0[(1, 10)] = nu[0] * (t1841 + t140 * (t5027 - t4783 - t4890 + t5028))
+        + t140 * nu[1]
+            * (t4884 - t4888
+                + t180
+                    * (t11.1 * t4887 - nu[3] * t11.0 * t496 - nu[3] * t11.1 * t487
+                        - t11.0 * t4880))
+        + nu[3] * (t140 * t4889 + t10 * (t140 * t11.1 * t5031 - t140 * t11.0 * t5029))
+        + nu[4] * (t10 * (t140 * t11.1 * t4906 + t11.0 * t5042) - t5041)
+        + nu[5] * (t10 * (t11.0 * t5063 + t11.1 * t5059) - t5062)
+        + nu[6] * (t10 * (t11.0 * t5093 + t11.1 * t5091) - t5092)
+        + nu[7] * (t10 * (t11.0 * t5133 + t11.1 * t5129) - t5132)
+        + nu[8] * (t10 * (t11.0 * t5186 + t11.1 * t5182) - t5185)
+        + nu[9] * (t10 * (t11.0 * t5242 + t11.1 * t5238) - t5241) - t501 * a[0]
+        + a[1] * (t4698 - t4700 + t4779) + a[3] * t4761 + a[4] * t4762 + a[5] * t4763
+        + a[6] * t4764 + a[7] * t4765 + a[8] * t4766 + a[9] * t4768;
+    out0[(1, 11)] = nu[0]
+        * (t140 * (t983 - t986 + t5247 - t5249 - t5255 + t5256) - t5248)
+        - t53 * nu[1] * (t136 * nu[10] * t54.0 - nu[10] * t54.1 * t149 - t54.0 * t628)
+        - t53 * nu[10] * (t140 * t54.1 * t5257 - t1478 - t1479)
+        - nu[11] * (t549 * t56.0 * t5259 + t53 * (t1495 - t906)) - t154 * a[0]
+        + t1560 * t503 * a[1] + t53 * t503 * a[10] - t53 * t54.1 * t507 * a[11];
+    out0[(1, 12)] = nu[0] * (t5262 + t140 * (t5289 - t5271 - t5275 - t5290)) - t5263
+        + t140 * nu[1]
+            * (t1560 * (nu[10] * t54.0 * t507 + t54.1 * t1558) - t5272 - t5273)
+        - nu[10] * (t140 * t5274 + t53 * (t140 * t54.0 * t5291 + t140 * t54.1 * t5293))
+        - nu[11] * (t5280 + t5298 + t53 * (t54.0 * t5297 - t140 * t54.1 * t5279))
+        + a[1] * t5270 + a[10] * t5267 + a[11] * t5268;
+    out0[(2, 4)] = -(nu[4] * (t140 * t12.0 * t1668 + t140 * t12.1 * t1669)
+        + nu[5] * t12.0 * t1686 + nu[6] * (t12.0 * t15.1 * t1707 - t12.1 * t1708)
+        + nu[7] * (t12.0 * t1751 - t12.1 * t20.0 * t1733)
+        + nu[8] * (t12.0 * t1801 - t12.1 * t1792));
+    out0[(2, 5)] = t12.1 * t327 * a[5]
+        - nu[4] * (t1072 - t1073 + t140 * t12.0 * t2096 + t140 * t12.1 * t2097)
+        - nu[5] * (t814 + t1112 - t549 * t12.1 * t1938 + t12.0 * t2118)
+        - nu[6] * (t1168 + t1169 + t12.0 * t2152 - t12.1 * t2144)
+        - nu[7] * (t1249 + t1250 + t12.0 * t2196 - t12.1 * t2189)
+        - nu[8] * (t1349 + t1350 + t12.0 * t2254 - t12.1 * t2245)
+        - nu[9] * (t1459 + t1460 + t12.0 * t2314 - t12.1 * t2305) - t322 * a[4]
+        - t355 * a[6] + t391 * a[7] - t433 * a[8] - t496 * a[9];
+    out0[(2, 6)] = nu[5] * (t549 * t12.1 * t2457 + t12.0 * t2630)
+        - nu[4] * (t140 * t12.0 * t2614 + t140 * t12.1 * t2616)
+        - nu[6] * (t12.0 * t2663 - t12.1 * t2655)
+        - nu[7] * (t12.0 * t2711 - t12.1 * t2703)
+        - nu[8] * (t12.0 * t2772 - t12.1 * t2762)
+        - nu[9] * (t12.0 * t2835 - t12.1 * t2825) + t12.1 * t327 * a[4]
+        - t12.0 * a[5] * t2349 - t12.0 * t15.0 * t340 * a[6] - t12.0 * a[7] * t2356
+        + t12.0 * a[8] * t2361 + t12.0 * a[9] * t2367;
+    out0[(2, 7)] = a[8] * t2920 - nu[4] * (t140 * t12.0 * t3181 + t140 * t12.1 * t3183)
+        - nu[5] * (t12.1 * t340 * t563 + t12.0 * t3201)
+        - nu[6] * (t12.0 * t3226 - t12.1 * t3218)
+        - nu[7] * (t12.0 * t3270 - t12.1 * t3261)
+        - nu[8] * (t12.0 * t3333 - t12.1 * t3323)
+        - nu[9] * (t12.0 * t3398 - t12.1 * t3388) - t355 * a[4]
+        - t12.0 * t15.0 * t340 * a[5] - a[6] * t2900 - a[7] * t2910 + a[9] * t2931;
+    out0[(2, 8)] = t391 * a[4] - nu[4] * (t140 * t12.0 * t3784 + t140 * t12.1 * t3786)
+        - nu[5] * (t12.0 * t3804 - t549 * t12.1 * t3660)
+        - nu[6] * (t12.0 * t3835 - t12.1 * t3826)
+        - nu[7] * (t12.0 * t3869 - t12.1 * t3862)
+        - nu[8] * (t12.0 * t3930 - t12.1 * t3919)
+        - nu[9] * (t12.0 * t3999 - t12.1 * t3988) - t12.0 * a[5] * t2356 - a[6] * t2910
+        - a[7] * t3487 - a[8] * t3507 - a[9] * t3529;
+    out0[(2, 9)] = nu[5] * (t549 * t12.1 * t4287 + t12.0 * t4433)
+        - nu[4] * (t140 * t12.0 * t4412 + t140 * t12.1 * t4414)
+        - nu[6] * (t12.0 * t4464 - t12.1 * t4455)
+        - nu[7] * (t12.0 * t4502 - t12.1 * t4495)
+        - nu[8] * (t12.0 * t4551 - t12.1 * t4542)
+        - nu[9] * (t12.0 * t4614 - t12.1 * t4603) - t433 * a[4] + t12.0 * a[5] * t2361
+        + a[6] * t2920 - a[7] * t3507 - a[8] * t4113 - a[9] * t4141;
+    out0[(2, 10)] = nu[5] * (t549 * t12.1 * t4919 + t12.0 * t5058)
+        - nu[4] * (t140 * t12.0 * t5037 + t140 * t12.1 * t5039)
+        - nu[6] * (t12.0 * t5090 - t12.1 * t5081)
+        - nu[7] * (t12.0 * t5128 - t12.1 * t5121)
+        - nu[8] * (t12.0 * t5181 - t12.1 * t5172)
+        - nu[9] * (t12.0 * t5237 - t12.1 * t5228) - t496 * a[4] + t12.0 * a[5] * t2367
+        + a[6] * t2931 - a[7] * t3529 - a[8] * t4141 - a[9] * t4758;
+    out0[(2, 12)] = -(nu[11] * (t1489 - t903 + t140 * t56.0 * t5296) + t507 * a[11]);
+    out0[(3, 4)] = nu[0]
+        * (t549 * t11.0 * t1048 - t1579 + t549 * t11.1 * t1661 - t549 * t11.1 * t1051
+            + t140 * t11.0 * t1662)
+        + nu[1]
+            * (t140 * (t307 * t910 - t308 * t1581 - ((t308 * t1581 - t307 * t910)))
+                + nu[0] * t317
+                + t10 * (t549 * t11.0 * t1661 - t1054 - t1055 - t549 * t11.1 * t1662))
+        - nu[4] * t1670 - nu[5] * t12.0 * t1688 - nu[6] * t1716 - nu[7] * t1755
+        - nu[8] * t1805 - nu[9] * t1832 + a[0] * t1561 - t10 * t317 * a[1];
+    out0[(3, 5)] = nu[0] * (t1836 + t140 * t11.1 * t2091 - t549 * t11.0 * t2093) - t1842
+        + nu[1]
+            * (t140 * (t59 * t322 * t908 - t1920) - t1674
+                + t10 * (t140 * t11.0 * t2091 + t140 * t11.1 * t2093))
+        - t549 * nu[3] * t1919 - nu[4] * t2098 - nu[5] * t2122 - nu[6] * t2154
+        - nu[7] * t2200 - nu[8] * t2258 - nu[9] * t2318 + a[1] * t1861 - a[3] * t1848
+        - t305 * a[4] - t330 * a[5] - t352 * a[6] - t388 * a[7] - t430 * a[8]
+        - t493 * a[9];
+    out0[(3, 6)] = t1843 + nu[0] * (t140 * t11.1 * t2607 - t1837 - t549 * t11.0 * t2609)
+        + nu[1]
+            * (t1694
+                + t140
+                    * (t285 * t910 + t2433 - t2437 - t12.1 * t327 * t908
+                        - ((t12.1 * t327 * t908 - t1693)))
+                + t10 * (t140 * t11.0 * t2607 + t140 * t11.1 * t2609))
+        + t140 * nu[3] * t2438 - nu[4] * t2618 - nu[5] * t12.0 * t2632 - nu[6] * t2667
+        - nu[7] * t2716 - nu[8] * t2777 - nu[9] * t2840 + a[1] * t2375 + a[3] * t2386
+        - a[4] * t2347 - t12.0 * a[5] * t2350 - t12.0 * a[6] * t2353
+        - t12.0 * a[7] * t2358 + t12.0 * a[8] * t2363 + t12.0 * a[9] * t2369;
+    out0[(3, 7)] = t1844 + nu[0] * (t1838 + t140 * t11.1 * t3175 - t549 * t11.0 * t3177)
+        + nu[1]
+            * (t140
+                * (t3012 - t15.0 * t340 * t910 - t3015 + t355 * t908
+                    - ((t1720 - t355 * t908))) - t1721
+                + t10 * (t140 * t11.0 * t3175 + t140 * t11.1 * t3177))
+        + t140 * nu[3] * t3016 - nu[4] * t3185 - nu[5] * t3205 - nu[6] * t3228
+        - nu[7] * t3276 - nu[8] * t3339 - nu[9] * t3404 + a[1] * t2936
+        + a[3] * (t2890 - t2892) - a[4] * t2891 - a[5] * t2895 + a[6] * t2898
+        + a[7] * t2908 - a[8] * t2918 - a[9] * t2929;
+    out0[(3, 8)] = t1845 + nu[0] * (t140 * t11.1 * t3777 - t1839 - t549 * t11.0 * t3779)
+        + nu[1]
+            * (t1760
+                + t140
+                    * (t383 * t910 + t3625 - t3629 - t391 * t908
+                        - ((t391 * t908 - t1759)))
+                + t10 * (t140 * t11.0 * t3777 + t140 * t11.1 * t3779))
+        + t140 * nu[3] * t3630 - nu[4] * t3788 - nu[5] * t3808 - nu[6] * t3837
+        - nu[7] * t3873 - nu[8] * t3936 - nu[9] * t4005 + a[1] * t3533
+        + a[3] * (t3467 - t3469) - a[4] * t3468 - a[5] * t3471 + a[6] * t3474
+        - a[7] * t3485 - a[8] * t3505 - a[9] * t3527;
+    out0[(3, 9)] = nu[0] * (t1840 + t140 * t11.1 * t4405 - t549 * t11.0 * t4407) - t1846
+        + nu[1]
+            * (t140 * (t425 * t910 + t4252 - t4256 + t433 * t908 + (t1809 + t433 * t908))
+                - t1810 + t10 * (t140 * t11.0 * t4405 + t140 * t11.1 * t4407))
+        + t140 * nu[3] * t4257 - nu[4] * t4416 - nu[5] * t4437 - nu[6] * t4466
+        - nu[7] * t4506 - nu[8] * t4555 - nu[9] * t4620 + a[1] * t4144
+        + a[3] * (t4077 - t4079) - a[4] * t4078 - a[5] * t4081 - a[6] * t4084
+        - a[7] * t4093 - a[8] * t4111 - a[9] * t4139;
+    out0[(3, 10)] = nu[0] * (t1841 + t140 * t11.1 * t5030 - t549 * t11.0 * t5032) - t1847
+        + nu[1]
+            * (t140 * (t487 * t910 + t4884 - t4888 + t496 * t908 + (t1834 + t496 * t908))
+                - t1835 + t10 * (t140 * t11.0 * t5030 + t140 * t11.1 * t5032))
+        + t140 * nu[3] * t4889 - nu[4] * t5041 - nu[5] * t5062 - nu[6] * t5092
+        - nu[7] * t5132 - nu[8] * t5185 - nu[9] * t5241 + a[1] * t4761
+        + a[3] * (t4698 - t4700) - a[4] * t4699 - a[5] * t4702 - a[6] * t4705
+        - a[7] * t4715 - a[8] * t4725 - a[9] * t4756;
+    out0[(4, 4)] = nu[0] * (t11.1 * t1672 - t11.0 * t1078 + t1836)
+        + nu[1] * (t10 * t11.1 * t1078 - t1673 - t1674 + t10 * t11.0 * t1672)
+        + nu[2] * (t549 * t12.0 * t1668 + t549 * t12.1 * t1669)
+        - nu[3] * (t1673 + t322 * t1581)
+        + nu[5] * (t140 * t15.0 * t1680 + t140 * t15.1 * t1682 + t14 * t1686)
+        + nu[6] * (t15.0 * t1706 - t19 * t15.1 * t1708 + t14 * t15.1 * t1707)
+        + nu[7] * (t15.0 * t1744 + t15.1 * t1745 + t14 * t1751)
+        + nu[8] * (t15.0 * t1790 - t15.1 * t1793 + t14 * t1801)
+        + nu[9] * (t15.0 * t1827 + t15.1 * t1822) - t1842 + t10 * t11.1 * t322 * a[1];
+    out0[(4, 5)] = t509 * t12.0 * t295 - t509 * t12.1 * t296
+        + nu[0] * (t11.1 * t2100 - nu[1] * t11.0 * t1851)
+        + nu[1] * (nu[0] * t11.0 * t1851 - t2101 + t10 * t11.0 * t2100)
+        - nu[2] * (t1076 - t1077 - t549 * t12.0 * t2096 - t549 * t12.1 * t2097)
+        - nu[3] * (t2101 + t910 * t1851)
+        + nu[5] * (t140 * t15.0 * t2109 + t140 * t15.1 * t2111 + t14 * t2118)
+        + nu[6] * (t15.0 * t2142 - t19 * t15.1 * t2144 + t14 * t2152)
+        + nu[7] * (t15.0 * t2187 + t15.1 * t2190 + t14 * t2196)
+        + nu[8] * (t15.0 * t2243 + t15.1 * t2246 + t14 * t2254)
+        + nu[9] * (t15.0 * t2303 + t15.1 * t2306 + t14 * t2314) - t11.1 * a[0] * t1851
+        - a[1] * t1862 - t322 * a[2] - t305 * a[3];
+    out0[(4, 6)] = t2329 + t2330 + t508 * t12.1 * t327 + nu[0] * (t2324 + t11.1 * t2620)
+        + nu[1] * (t10 * t11.0 * t2620 - t2125 - t2621)
+        - nu[2] * (t140 * t12.0 * t2615 + t140 * t12.1 * t2617) + nu[3] * (t1691 - t2621)
+        - t549 * nu[4] * t2427
+        + nu[5]
+            * (t1098 - t1099 + t140 * t15.0 * t2624 + t140 * t15.1 * t2626 - t14 * t2630)
+        + nu[6] * (t1158 + t1159 + t15.0 * t2653 - t19 * t15.1 * t2655 + t14 * t2663)
+        + nu[7] * (t1235 - t1236 + t15.0 * t2701 + t15.1 * t2704 + t14 * t2711)
+        + nu[8] * (t1335 - t1336 + t15.0 * t2760 + t15.1 * t2763 + t14 * t2772)
+        + nu[9] * (t1445 - t1446 + t15.0 * t2823 + t15.1 * t2826 + t14 * t2835)
+        + a[1] * t2376 - a[3] * t2347 - a[4] * t2339 + a[5] * t2387 + a[6] * t2388
+        + a[7] * t2389 + a[8] * t2390 + a[9] * t2391;
+    out0[(4, 7)] = t2331 - t2332 - t508 * t12.0 * t258 + t508 * t12.1 * t15.1 * t340
+        + nu[0] * (t2325 + t11.1 * t3187) + nu[1] * (t10 * t11.0 * t3187 - t2159 - t3188)
+        - nu[2] * (t140 * t12.0 * t3182 + t140 * t12.1 * t3184) + nu[3] * (t2158 - t3188)
+        + t140 * nu[4] * (t2995 + t3010 - ((t2997 - t2996 + t2998 - t2999 + t3000)))
+        + nu[5] * (t140 * t15.0 * t3193 + t140 * t15.1 * t3195 + t14 * t3201)
+        + nu[6] * (t15.0 * t3216 - t19 * t15.1 * t3218 + t14 * t3226)
+        + nu[7] * (t15.0 * t3259 + t15.1 * t3262 + t14 * t3270)
+        + nu[8] * (t15.0 * t3321 + t15.1 * t3324 + t14 * t3333)
+        + nu[9] * (t15.0 * t3386 + t15.1 * t3389 + t14 * t3398) + a[1] * t2937
+        - a[3] * t2891 + a[4] * (t2873 - t2880 + t2882) + a[5] * t2946 + a[6] * t2947
+        + a[7] * t2948 - a[8] * t2949 - a[9] * t2950;
+    out0[(4, 8)] = t2333 + t2334 + t508 * t12.0 * t20.0 * t364 + t508 * t12.1 * t382
+        + nu[0] * (t2326 + t11.1 * t3790) + nu[1] * (t10 * t11.0 * t3790 - t2205 - t3791)
+        - nu[2] * (t140 * t12.0 * t3785 + t140 * t12.1 * t3787) + nu[3] * (t2204 - t3791)
+        + t140 * nu[4] * (t3608 + t3623 - ((t3610 - t3609 + t3611 - t3612 + t3613)))
+        + nu[5] * (t140 * t15.0 * t3796 + t140 * t15.1 * t3798 + t14 * t3804)
+        + nu[6] * (t15.0 * t3824 + t15.1 * t3827 + t14 * t3835)
+        + nu[7] * (t15.0 * t3860 + t15.1 * t3863 + t14 * t3869)
+        + nu[8] * (t15.0 * t3917 + t15.1 * t3920 + t14 * t3930)
+        + nu[9] * (t15.0 * t3986 + t15.1 * t3989 + t14 * t3999) + a[1] * t3534
+        - a[3] * t3468 + a[4] * (t3450 - t3458 - t3460) + a[5] * t3542 + a[6] * t3543
+        + a[7] * t3544 + a[8] * t3545 + a[9] * t3546;
+    out0[(4, 9)] = t2335 - t2336 - t508 * t12.0 * t416 - t508 * t12.1 * t424
+        + nu[0] * (t2327 + t11.1 * t4418) + nu[1] * (t10 * t11.0 * t4418 - t2263 - t4419)
+        - nu[2] * (t140 * t12.0 * t4413 + t140 * t12.1 * t4415) + nu[3] * (t2262 - t4419)
+        + t140 * nu[4] * (t4234 + t4250 - ((t4236 - t4235 + t4237 - t4238 + t4239)))
+        + nu[5] * (t140 * t15.0 * t4425 + t140 * t15.1 * t4427 - t14 * t4433)
+        + nu[6] * (t15.0 * t4453 - t15.1 * t4456 + t14 * t4464)
+        + nu[7] * (t15.0 * t4493 + t15.1 * t4496 + t14 * t4502)
+        + nu[8] * (t15.0 * t4540 + t15.1 * t4543 + t14 * t4551)
+        + nu[9] * (t15.0 * t4601 + t15.1 * t4604 + t14 * t4614) + a[1] * t4145
+        - a[3] * t4078 + a[4] * (t4060 - t4068 + t4070) + a[5] * t4152 - a[6] * t4153
+        + a[7] * t4154 + a[8] * t4155 + a[9] * t4156;
+    out0[(4, 10)] = t2337 - t2338 - t508 * t12.0 * t476 - t508 * t12.1 * t486
+        + nu[0] * (t2328 + t11.1 * t5043) + nu[1] * (t10 * t11.0 * t5043 - t2323 - t5044)
+        - nu[2] * (t140 * t12.0 * t5038 + t140 * t12.1 * t5040) + nu[3] * (t2322 - t5044)
+        + t140 * nu[4] * (t4866 + t4882 - ((t4868 - t4867 + t4869 - t4870 + t4871)))
+        + nu[5] * (t140 * t15.0 * t5050 + t140 * t15.1 * t5052 - t14 * t5058)
+        + nu[6] * (t15.0 * t5079 - t15.1 * t5082 + t14 * t5090)
+        + nu[7] * (t15.0 * t5119 + t15.1 * t5122 + t14 * t5128)
+        + nu[8] * (t15.0 * t5170 + t15.1 * t5173 + t14 * t5181)
+        + nu[9] * (t15.0 * t5226 + t15.1 * t5229 + t14 * t5237) + a[1] * t4762
+        - a[3] * t4699 + a[4] * (t4684 - t4689 + t4691) + a[5] * t4769 - a[6] * t4770
+        + a[7] * t4771 + a[8] * t4772 + a[9] * t4773;
+    out0[(5, 4)] = nu[0]
+        * (t11.0 * t12.1 * t1109 + t11.1 * t12.1 * t1689 - t11.1 * t1110 + t11.0 * t1690
+            - t1837)
+        + nu[1]
+            * (t1694 - t1692
+                + t10 * (t11.0 * t12.1 * t1689 - t1118 - t1119 - t11.1 * t1690))
+        - nu[2] * t12.0 * t1689 + nu[3] * (t12.1 * t327 * t1581 - t1692 - t1693)
+        + nu[4] * (t14 * t1689 - t140 * t15.0 * t1681 - t140 * t15.1 * t1683 + t1691)
+        + nu[6] * t1709 + nu[7] * t1746 + nu[8] * t1794 + nu[9] * t1828 + t1843
+        - t10 * t334 * a[1];
+    out0[(5, 5)] = t509 * t12.1 * t15.1 * t267 + t509 * t12.1 * t15.0 * t266
+        + nu[0] * (t11.1 * t12.0 * t1109 + t11.1 * t12.1 * t2120 - t11.0 * t2121 + t2324)
+        + nu[1]
+            * (t10 * (t11.0 * t12.0 * t1109 + t11.0 * t12.1 * t2120 + t11.1 * t2121)
+                - t2124 - t2125) + nu[2] * t12.1 * t1109 - nu[2] * t12.0 * t2120
+        + nu[3] * (t1691 - t2124)
+        + nu[4]
+            * (t12.0 * t328 * t561 - t12.1 * t271 * t561 + t140 * t15.0 * t2110
+                + t140 * t15.1 * t2112 + t14 * t2120 - t327 * t1988) + nu[6] * t2145
+        + nu[7] * t2191 + nu[8] * t2247 + nu[9] * t2307 + t2329 + a[1] * t1864 + t2330
+        - t330 * a[3];
+    out0[(5, 6)] = t509 * t12.0 * t15.1 * t266 - t508 * t12.0 * t15.0 * t267
+        + nu[0] * (t11.1 * t12.1 * t2633 - t11.0 * t2634 + nu[1] * t2352)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t2633 + t11.1 * t2634) - t2636 - nu[0] * t2352)
+        - nu[2] * t12.0 * t2633 + nu[3] * (t12.1 * t910 * t2349 - t2636 + t327 * t908)
+        + nu[4]
+            * (t1105 - t1106 - t12.1 * t561 * t2350 + t140 * t15.0 * t2625
+                - t140 * t15.1 * t2627 + t14 * t2633 - t913 * t2349) + nu[6] * t2656
+        + nu[7] * t2705 + nu[8] * t2764 + nu[9] * t2827 + a[0] * t2351 + a[1] * t2377
+        - t12.0 * a[2] * t2349 - t12.0 * a[3] * t2350 + a[4] * t2387;
+    out0[(5, 7)] = t2851 - t2852 - t509 * t12.0 * t15.0 * t340
+        + nu[0] * (t2847 + t11.1 * t12.1 * t3203 - t11.0 * t3204)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t3203 + t11.1 * t3204) - t2673 - t3207)
+        - nu[2] * t12.0 * t3203 + nu[3] * (t2671 + t2672 - t3207)
+        + nu[4]
+            * (t12.0 * t561 * t2869 - t2665 - t12.1 * t561 * t2894 + t140 * t15.0 * t3194
+                + t140 * t15.1 * t3196 + t14 * t3203) + t140 * nu[5] * t2991
+        + nu[6] * t3219 + nu[7] * t3263 + nu[8] * t3325 + nu[9] * t3390 + a[1] * t2938
+        - a[3] * t2895 + a[4] * t2946 - a[5] * t2869 + t252 * a[6] + t372 * a[7]
+        + t410 * a[8] + t470 * a[9];
+    out0[(5, 8)] = t2853 - t2854 + t509 * t12.0 * t15.1 * t224
+        - t509 * t12.0 * t15.0 * t20.1 * t364
+        + nu[0] * (t2848 + t11.1 * t12.1 * t3806 - t11.0 * t3807)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t3806 + t11.1 * t3807) - t2722 - t3810)
+        - nu[2] * t12.0 * t3806 + nu[3] * (t2720 + t2721 - t3810)
+        + nu[4]
+            * (t140 * t15.0 * t3797 - t2715 - t12.1 * t561 * t3470 - t12.0 * t561 * t3446
+                + t140 * t15.1 * t3799 + t14 * t3806) + t140 * nu[5] * t3603
+        + nu[6] * t3828 + nu[7] * t3864 + nu[8] * t3921 + nu[9] * t3990 + a[1] * t3535
+        - a[3] * t3471 + a[4] * t3542 + a[5] * (t3437 - t3442 - t3444) + a[6] * t3440
+        + a[7] * t3547 + a[8] * t3548 + a[9] * t3549;
+    out0[(5, 9)] = t2856 - t2855 + t509 * t12.0 * t15.1 * t26.0 * t399
+        + t509 * t12.0 * t15.0 * t415
+        + nu[0] * (t2849 + t11.1 * t12.1 * t4435 - t11.0 * t4436)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t4435 + t11.1 * t4436) - t2783 - t4439)
+        - nu[2] * t12.0 * t4435 - nu[3] * (t2781 + t2782 + t4439)
+        + nu[4]
+            * (t2776 - t12.1 * t561 * t4080 - t12.0 * t561 * t4056 + t140 * t15.0 * t4426
+                + t140 * t15.1 * t4428 + t14 * t4435) + t140 * nu[5] * t4229
+        + nu[6] * t4457 + nu[7] * t4497 + nu[8] * t4544 + nu[9] * t4605 + a[1] * t4146
+        - a[3] * t4081 + a[4] * t4152 + a[5] * (t4047 - t4052 + t4054) + a[6] * t4050
+        + a[7] * t4157 + a[8] * t4158 + a[9] * t4159;
+    out0[(5, 10)] = t2858 - t2857 + t509 * t12.0 * t15.1 * t459
+        + t509 * t12.0 * t15.0 * t475
+        + nu[0] * (t2850 + t11.1 * t12.1 * t5060 - t11.0 * t5061)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t5060 + t11.1 * t5061) - t2846 - t5064)
+        - nu[2] * t12.0 * t5060 - nu[3] * (t2844 + t2845 + t5064)
+        + nu[4]
+            * (t2839 - t12.1 * t561 * t4701 - t12.0 * t561 * t4680 + t140 * t15.0 * t5051
+                + t140 * t15.1 * t5053 + t14 * t5060) + t140 * nu[5] * t4861
+        + nu[6] * t5083 + nu[7] * t5123 + nu[8] * t5174 + nu[9] * t5230 + a[1] * t4763
+        - a[3] * t4702 + a[4] * t4769 + a[5] * (t4672 - t4677 + t4678) + a[6] * t4675
+        + a[7] * t4774 + a[8] * t4775 + a[9] * t4776;
+    out0[(6, 4)] = nu[0]
+        * (t11.1 * t1718 - t11.0 * t1174 + t11.1 * t15.0 * t1155 - t11.0 * t15.0 * t1713
+            + t1838)
+        + nu[1]
+            * (t10 * (t1178 + t1179 + t11.0 * t1718 + t11.1 * t15.0 * t1713) - t1719
+                - t1721) - nu[2] * (t12.0 * t15.1 * t1713 + t12.1 * t1714)
+        + nu[3] * (t1720 - t1719 - t355 * t1581)
+        + nu[4]
+            * (t15.0 * t1712 + t15.1 * t1715 + t14 * t15.1 * t1713
+                + t12.0 * t15.1 * t340 * t910 + t12.1 * t258 * t910)
+        + nu[5] * (t340 * t1583 - t1710 - t1711) - nu[7] * t1736 + nu[8] * t1783
+        - nu[9] * t1822 + t1844 + t10 * t358 * a[1];
+    out0[(6, 5)] = t239 * t1856 - t238 * t1857
+        + nu[0] * (t11.1 * t2156 - t11.0 * t15.0 * t2149 + t2325)
+        + nu[1] * (t10 * (t11.0 * t2156 + t11.1 * t15.0 * t2149) - t2157 - t2159)
+        - nu[2] * (t1173 - t1172 + t12.0 * t15.1 * t2149 - t12.1 * t2150)
+        + nu[3] * (t2158 - t2157)
+        + nu[4]
+            * (t12.0 * t350 * t561 - t12.1 * t253 * t561 + t15.0 * t2148 - t15.1 * t2151
+                + t14 * t15.1 * t2149 - t15.1 * t340 * t1988 - t258 * t913)
+        + nu[5]
+            * (t12.1 * t15.0 * t252 * t561 - t12.1 * t15.1 * t342 * t561 + t2146 + t2147
+                - t340 * t1992) - nu[7] * t2179 - nu[8] * t2236 - nu[9] * t2294 + t2331
+        + a[1] * t1866 - t2332 - t352 * a[3];
+    out0[(6, 6)] = nu[0]
+        * (t11.1 * t2669 + t11.0 * t15.1 * t1155 - t11.0 * t15.0 * t2660 + t2847)
+        - t508 * t12.0 * t15.0 * t20.1 * t239 - t508 * t12.0 * t15.0 * t20.0 * t238
+        + nu[1]
+            * (t10 * (t11.0 * t2669 - t11.1 * t15.1 * t1155 + t11.1 * t15.0 * t2660)
+                - t2670 - t2673)
+        - nu[2] * (t12.0 * t15.0 * t1155 + t12.0 * t15.1 * t2660 - t12.1 * t2661)
+        + nu[3] * (t2671 - t2670 + t2672)
+        + nu[4]
+            * (t1164 + t1165 + t1166 - t12.1 * t561 * t2353 + t15.0 * t2659
+                - t15.1 * t2662 + t14 * t15.1 * t2660 - t2665)
+        + nu[5] * (t252 * t2393 + t342 * t564 + t2657 - t2658 + t340 * t2506)
+        - nu[7] * t2693 - nu[8] * t2753 - nu[9] * t2814 + t2851 + a[1] * t2379 - t2852
+        - t12.0 * a[3] * t2353 + a[4] * t2388;
+    out0[(6, 7)] = nu[0] * (t11.1 * t3230 - t11.0 * t15.0 * t3223 + nu[1] * t2902)
+        - t239 * t511 - t238 * t2934
+        + nu[1] * (t10 * (t11.0 * t3230 + t11.1 * t15.0 * t3223) - t3231 - nu[0] * t2902)
+        - nu[2] * (t12.0 * t15.1 * t3223 - t12.1 * t3224)
+        + nu[3] * (t910 * t2899 - t3231 - t15.0 * t908 * t2896)
+        + nu[4]
+            * (t12.1 * t561 * t2897 - t12.0 * t252 * t561 + t15.0 * t3222 - t15.1 * t3225
+                + t14 * t15.1 * t3223 - t15.1 * t913 * t2896 - t340 * t912)
+        + nu[5]
+            * (t1147 - t1150 - t564 * t2866 - t18 * t340 * t563 - t3220 - t3221
+                + t919 * t2896) - nu[7] * t3251 - nu[8] * t3313 - nu[9] * t3376
+        + a[0] * t2901 + a[1] * t2939 - a[2] * t2900 + a[3] * t2898 + a[4] * t2947
+        + t252 * a[5];
+    out0[(6, 8)] = t3414 - t3415 - t364 * t511
+        + nu[0] * (t3411 + t11.1 * t3839 - t11.0 * t15.0 * t3832)
+        + nu[1] * (t10 * (t11.0 * t3839 + t11.1 * t15.0 * t3832) - t3282 - t3840)
+        - nu[2] * (t12.0 * t15.1 * t3832 - t12.1 * t3833)
+        + nu[3] * (t3280 - t3281 - t3840)
+        + nu[4]
+            * (t12.1 * t561 * t3473 - t3274 - t3275 - t12.0 * t561 * t3440
+                + t15.0 * t3831 - t15.1 * t3834 + t14 * t15.1 * t3832)
+        + nu[5] * (t3268 - t564 * t3439 - t563 * t3472 + t3829 + t3830)
+        - t140 * nu[6] * t3578 - nu[7] * t3852 - nu[8] * t3907 - nu[9] * t3976
+        + a[1] * t3536 + a[3] * t3474 + a[4] * t3543 + a[5] * t3440 + a[6] * t3430
+        - a[7] * t3477 + a[8] * t3493 - a[9] * t3515;
+    out0[(6, 9)] = t3416 + t3417 + t206 * t510 + t26.1 * t399 * t511
+        + nu[0] * (t3412 + t11.1 * t4468 - t11.0 * t15.0 * t4461)
+        + nu[1] * (t10 * (t11.0 * t4468 + t11.1 * t15.0 * t4461) - t3345 - t4469)
+        - nu[2] * (t12.0 * t15.1 * t4461 + t12.1 * t4462)
+        + nu[3] * (t3343 + t3344 - t4469)
+        + nu[4]
+            * (t3337 + t3338 - t12.1 * t561 * t4083 - t12.0 * t561 * t4050
+                + t15.0 * t4460 + t15.1 * t4463 + t14 * t15.1 * t4461)
+        + nu[5] * (t563 * t4082 - t3332 - t564 * t4049 + t4458 + t4459)
+        + t140 * nu[6] * t4202 - nu[7] * t4485 - nu[8] * t4533 - nu[9] * t4589
+        + a[1] * t4147 - a[3] * t4084 - a[4] * t4153 + a[5] * t4050 + a[6] * t4160
+        + a[7] * t4044 + a[8] * t4161 + a[9] * t4162;
+    out0[(6, 10)] = t3418 + t3419 + t33.0 * t441 * t510 + t458 * t511
+        + nu[0] * (t3413 + t11.1 * t5094 + t11.0 * t15.0 * t5087)
+        + nu[1] * (t10 * (t11.0 * t5094 - t11.1 * t15.0 * t5087) - t3410 - t5095)
+        + nu[2] * (t12.0 * t15.1 * t5087 + t12.1 * t5088)
+        + nu[3] * (t3408 + t3409 - t5095)
+        + nu[4]
+            * (t3402 + t3403 - t12.1 * t561 * t4704 - t12.0 * t561 * t4675
+                + t15.0 * t5086 - t15.1 * t5089 - t14 * t15.1 * t5087)
+        + nu[5] * (t563 * t4703 - t3397 - t564 * t4674 + t5084 + t5085)
+        + t140 * nu[6] * t4833 - nu[7] * t5111 - nu[8] * t5163 - nu[9] * t5217
+        + a[1] * t4764 - a[3] * t4705 - a[4] * t4770 + a[5] * t4675
+        + a[6] * (t4656 - t4659 + t4661 - t4663) - a[7] * t4708 + a[8] * t4777
+        + a[9] * t4778;
+    out0[(7, 4)] = nu[0]
+        * (t11.1 * t1757 - t11.0 * t1255 - t11.1 * t1247 - t11.0 * t1754 - t1839)
+        + nu[1] * (t1760 - t1758 + t10 * (t1259 - t1260 + t11.0 * t1757 + t11.1 * t1754))
+        - nu[2] * (t12.0 * t1753 - t12.1 * t20.0 * t1737)
+        + nu[3] * (t391 * t1581 - t1758 - t1759)
+        + nu[4]
+            * (t15.0 * t1749 - t15.1 * t1750 + t14 * t1753 + t12.0 * t382 * t910
+                - t12.1 * t20.0 * t364 * t910)
+        + nu[5] * (t1747 - t1740 + t1748 + t20.1 * t364 * t1583 - t224 * t1582)
+        + nu[6] * (t1739 - t1741 - t364 * t1585) + nu[8] * (t1771 + t1772)
+        + t140 * nu[9] * t33.0 * t42.1 * t1812 + t1845 - t10 * t394 * a[1];
+    out0[(7, 5)] = t210 * t1858 + t209 * t1859
+        + nu[0] * (t11.1 * t2202 - t11.0 * t2199 + t2326)
+        + nu[1] * (t10 * (t11.0 * t2202 + t11.1 * t2199) - t2203 - t2205)
+        - nu[2] * (t1253 + t1254 + t12.0 * t2198 - t12.1 * t20.0 * t2180)
+        + nu[3] * (t2204 - t2203)
+        + nu[4]
+            * (t12.0 * t386 * t561 - t12.1 * t377 * t561 + t15.0 * t2194 + t15.1 * t2195
+                + t14 * t2198 - t382 * t1988 + t20.0 * t364 * t913)
+        + nu[5]
+            * (t12.1 * t15.0 * t372 * t561 + t12.1 * t15.1 * t376 * t561 - t2183 + t2192
+                + t2193 - t20.1 * t364 * t1992 - t224 * t1990)
+        + nu[6] * (t368 * t1875 + t369 * t1874 - t2182 - t2184 + t364 * t2000)
+        + nu[8] * (t2222 + t2223) + nu[9] * (t2282 - t2283) + t2333 + a[1] * t1868
+        + t2334 - t388 * a[3];
+    out0[(7, 6)] = nu[0] * (t11.1 * t2718 - t11.0 * t2714 + t2848) - t210 * t2372
+        - t209 * t2373 + nu[1] * (t10 * (t11.0 * t2718 + t11.1 * t2714) - t2719 - t2722)
+        - nu[2] * (t12.0 * t2713 - t12.1 * t20.0 * t2694)
+        + nu[3] * (t2720 - t2719 + t2721)
+        + nu[4]
+            * (t1242 - t1243 - t12.1 * t561 * t2358 + t15.0 * t2708 + t15.1 * t2709
+                + t14 * t2713 - t2715)
+        + nu[5]
+            * (t372 * t2393 - t376 * t564 + t2697 + t2706 + t2707 + t20.1 * t364 * t2506
+                - t2710)
+        + nu[6]
+            * (t364 * t2512 - t20.0 * t368 * t564 - t20.1 * t369 * t564 - t2696 - t2698)
+        + nu[8] * (t2739 + t2740) + nu[9] * (t2802 - t2803) + t2853 + a[1] * t2381
+        - t2854 - t12.0 * a[3] * t2358 + a[4] * t2389;
+    out0[(7, 7)] = nu[0] * (t11.1 * t3278 - t11.0 * t3273 + t3411) - t26.1 * t210 * t511
+        - t26.0 * t209 * t511
+        + nu[1] * (t10 * (t11.0 * t3278 + t11.1 * t3273) - t3279 - t3282)
+        - nu[2] * (t12.0 * t3272 - t12.1 * t20.1 * t1211 - t12.1 * t20.0 * t3252)
+        + nu[3] * (t3280 - t3279 - t3281)
+        + nu[4]
+            * (t12.1 * t561 * t2907 - t12.0 * t372 * t561 + t15.0 * t3266 + t15.1 * t3267
+                + t14 * t3272 - t3274 - t3275)
+        + nu[5]
+            * (t1228 - t1231 - t564 * t2903 - t18 * t20.1 * t364 * t563 + t3255 + t3264
+                + t3265 + t3268)
+        + nu[6] * (t364 * t3087 - t368 * t2952 - t369 * t569 - t3254 - t3256)
+        + nu[8] * (t3299 + t3300) + nu[9] * (t3364 - t3365) + t3414 + a[1] * t2941
+        - t3415 + a[3] * t2908 + a[4] * t2948 + t372 * a[5];
+    out0[(7, 8)] = nu[0] * (t11.1 * t3875 - t11.0 * t3872 + nu[1] * t3489) - t210 * t513
+        - t209 * t3532
+        + nu[1] * (t10 * (t11.0 * t3875 + t11.1 * t3872) - t3876 - nu[0] * t3489)
+        - nu[2] * (t12.0 * t3871 - t12.1 * t20.0 * t3853)
+        + nu[3] * (t910 * t3486 - t3876 - t908 * t3483)
+        + nu[4]
+            * (t15.0 * t3867 - t12.1 * t561 * t3484 - t12.0 * t561 * t3481
+                + t15.1 * t3868 + t14 * t3871 - t913 * t3482 + t20.0 * t912 * t3475)
+        + nu[5]
+            * (t564 * t3479 - t563 * t3480 + t3856 + t3865 + t3866 + t20.1 * t919 * t3475
+                + t364 * t917)
+        + nu[6] * (t3663 - t18 * t364 * t567 - t3855 - t3857 + t927 * t3475)
+        + nu[8] * (t3893 + t3894) + nu[9] * (t3963 - t3964) + a[0] * t3488 + a[1] * t3537
+        - a[2] * t3487 - a[3] * t3485 + a[4] * t3544 + a[5] * t3547 - a[6] * t3477;
+    out0[(7, 9)] = t399 * t513 - t4014 - t4015
+        + nu[0] * (t4012 + t11.1 * t4508 - t11.0 * t4505)
+        + nu[1] * (t10 * (t11.0 * t4508 + t11.1 * t4505) - t3942 - t4509)
+        - nu[2] * (t12.0 * t4504 - t12.1 * t20.0 * t4486)
+        - nu[3] * (t3940 + t3941 + t4509)
+        + nu[4]
+            * (t3934 - t3935 - t12.1 * t561 * t4092 - t12.0 * t561 * t4091
+                + t15.0 * t4500 + t15.1 * t4501 + t14 * t4504)
+        + nu[5] * (t564 * t4089 - t3928 - t3929 - t563 * t4090 - t4489 + t4498 + t4499)
+        + nu[6] * (t569 * t4085 - t3916 + t567 * t4086 - t4488 - t4490)
+        - t549 * nu[7] * t4176 + nu[8] * (t1277 - t1280 + t4519 + t4520)
+        + nu[9] * (t1386 + t1389 + t4577 - t4578) + a[1] * t4148 - a[3] * t4093
+        + a[4] * t4154 + a[5] * t4157 + a[6] * t4044 - a[7] * t4018 + t201 * a[8]
+        + t449 * a[9];
+    out0[(7, 10)] = t4016 - t4017 - t175 * t512 + t33.1 * t441 * t513
+        + nu[0] * (t4013 + t11.1 * t5134 - t11.0 * t5131)
+        + nu[1] * (t10 * (t11.0 * t5134 + t11.1 * t5131) - t4011 - t5135)
+        - nu[2] * (t12.0 * t5130 - t12.1 * t20.0 * t5112)
+        + nu[3] * (t4009 - t4010 - t5135)
+        + nu[4]
+            * (t4004 - t4003 - t12.1 * t561 * t4714 - t12.0 * t561 * t4713
+                + t15.0 * t5126 + t15.1 * t5127 + t14 * t5130)
+        + nu[5] * (t3997 - t3998 + t564 * t4711 - t563 * t4712 + t5115 + t5124 + t5125)
+        + nu[6] * (t3985 + t569 * t4706 - t567 * t4707 - t5114 - t5116)
+        + t140 * nu[7] * t4814 + nu[8] * (t5149 + t5150) + nu[9] * (t5205 - t5206)
+        + a[1] * t4765 - a[3] * t4715 + a[4] * t4771 + a[5] * t4774 - a[6] * t4708
+        + a[7] * t4652 + a[8] * t4650 + a[9] * t4730;
+    out0[(8, 4)] = nu[0]
+        * (t11.1 * t1807 - t11.0 * t1355 + t11.1 * t1347 - t11.0 * t1804 + t1840)
+        + nu[1] * (t10 * (t1359 + t1360 + t11.0 * t1807 + t11.1 * t1804) - t1808 - t1810)
+        - nu[2] * (t12.0 * t1803 - t12.1 * t1799)
+        - nu[3] * (t1808 + t433 * t1581 + t1809)
+        + nu[4]
+            * (t15.0 * t1797 - t15.1 * t1800 + t14 * t1803 - t12.0 * t424 * t910
+                + t12.1 * t416 * t910)
+        + nu[5] * (t1780 + t1795 + t1796 - t415 * t1583 - t26.0 * t399 * t1582)
+        + nu[6] * (t1784 + t1786 - t1787 + t26.1 * t399 * t1585 - t206 * t1584)
+        + nu[7] * (t1775 - t1774 - t399 * t1587) + t140 * nu[9] * t42.0 * t1812 - t1846
+        + t10 * t436 * a[1];
+    out0[(8, 5)] = nu[0] * (t11.1 * t2260 - t11.0 * t2257 + t2327) - t186 * t1860
+        - t185 * (t33.1 * t1857 - t33.0 * t1858)
+        + nu[1] * (t10 * (t11.0 * t2260 + t11.1 * t2257) - t2261 - t2263)
+        - nu[2] * (t1353 + t1354 + t12.0 * t2256 - t12.1 * t2252)
+        + nu[3] * (t2262 - t2261)
+        + nu[4]
+            * (t12.0 * t428 * t561 - t12.1 * t419 * t561 + t15.0 * t2250 + t15.1 * t2253
+                + t14 * t2256 + t424 * t1988 - t416 * t913)
+        + nu[5]
+            * (t12.1 * t15.0 * t410 * t561 + t12.1 * t15.1 * t418 * t561 + t2238 + t2248
+                + t2249 + t415 * t1992 - t26.0 * t399 * t1990)
+        + nu[6]
+            * (t406 * t1875 + t407 * t1874 - t2237 - t2239 - t2240 - t26.1 * t399 * t2000
+                - t206 * t1998)
+        + nu[7] * (t201 * t1877 + t190 * t1876 + t2227 + t2228 - t399 * t2005)
+        + nu[9] * t2274 + t2335 + a[1] * t1870 - t2336 - t430 * a[3];
+    out0[(8, 6)] = nu[0] * (t11.1 * t2779 - t11.0 * t2775 + t2849) - t186 * t2374
+        - t185 * (t509 * t12.0 * t15.0 * t20.0 * t33.1 + t33.0 * t2372)
+        + nu[1] * (t10 * (t11.0 * t2779 + t11.1 * t2775) - t2780 - t2783)
+        - nu[2] * (t12.0 * t2774 - t12.1 * t2769) - nu[3] * (t2780 + t2781 + t2782)
+        + nu[4]
+            * (t1342 + t1343 + t12.1 * t561 * t2363 + t15.0 * t2767 + t15.1 * t2770
+                + t14 * t2774 + t2776)
+        + nu[5]
+            * (t410 * t2393 - t418 * t564 + t2755 + t2765 + t2766 - t415 * t2506 - t2771)
+        - nu[6]
+            * (t20.0 * t406 * t564 + t20.1 * t407 * t564 + t2754 + t2756 + t2757
+                + t26.1 * t399 * t2512 + t206 * t2510)
+        + nu[7] * (t201 * t2395 + t190 * t2394 + t2744 + t2745 - t399 * t2517)
+        + nu[9] * t2794 - t2855 + a[1] * t2383 + t2856 + t12.0 * a[3] * t2363
+        + a[4] * t2390;
+    out0[(8, 7)] = nu[0] * (t11.1 * t3341 - t11.0 * t3336 + t3412) - t186 * t2935
+        - t185 * (t33.1 * t2934 + t26.1 * t33.0 * t511)
+        + nu[1] * (t10 * (t11.0 * t3341 + t11.1 * t3336) - t3342 - t3345)
+        - nu[2] * (t12.0 * t3335 - t12.1 * t3330) + nu[3] * (t3343 - t3342 + t3344)
+        + nu[4]
+            * (t15.0 * t3328 - t12.1 * t561 * t2917 - t12.0 * t410 * t561 - t15.1 * t3331
+                + t14 * t3335 + t3337 + t3338)
+        + nu[5]
+            * (t1324 - t1327 - t564 * t2913 + t18 * t415 * t563 + t3315 + t3326 + t3327
+                - t3332)
+        + nu[6]
+            * (t3314 - t406 * t2952 - t407 * t569 - t3316 - t3317 - t26.1 * t399 * t3087
+                - t3320)
+        + nu[7]
+            * (t26.1 * t190 * t569 - t26.0 * t201 * t569 - t3304 + t3305 - t399 * t3090)
+        + nu[9] * t3356 + t3416 + a[1] * t2943 + t3417 - a[3] * t2918 - a[4] * t2949
+        + t410 * a[5];
+    out0[(8, 8)] = t186 * t33.1 * t513 - t33.0 * t185 * t513
+        + nu[0] * (t11.1 * t3938 - t11.0 * t3933 + t4012)
+        + nu[1] * (t10 * (t11.0 * t3938 + t11.1 * t3933) - t3939 - t3942)
+        - nu[2] * (t12.0 * t3932 - t12.1 * t3926) - nu[3] * (t3939 + t3940 + t3941)
+        + nu[4]
+            * (t15.0 * t3924 - t12.1 * t561 * t3504 - t12.0 * t561 * t3499
+                + t15.1 * t3927 + t14 * t3932 + t3934 - t3935)
+        + nu[5]
+            * (t564 * t3496 - t563 * t3498 - t3909 + t3910 + t3922 + t3923 - t3928
+                - t3929)
+        + nu[6]
+            * (t569 * t3492 + t18 * t26.1 * t399 * t567 - t3908 - t3911 - t3912 - t3913
+                - t3916)
+        + nu[7] * (t201 * t3551 - t190 * t572 + t3898 + t3899 + t399 * t3701)
+        + nu[9] * t3953 - t4014 + a[1] * t3539 - t4015 - a[3] * t3505 + a[4] * t3545
+        + a[5] * t3548 + a[6] * t3493;
+    out0[(8, 9)] = t186 * t515 - t185 * (t33.0 * t511 - t33.1 * t512)
+        + nu[0] * (t11.1 * t4557 - t11.0 * t4554 + nu[1] * t4115)
+        + nu[1] * (t10 * (t11.0 * t4557 + t11.1 * t4554) - t4558 - nu[0] * t4115)
+        - nu[2] * (t12.0 * t4553 - t12.1 * t4549)
+        + nu[3] * (t910 * t4112 - t4558 + t908 * t4109)
+        + nu[4]
+            * (t15.0 * t4547 - t12.1 * t561 * t4110 - t12.0 * t561 * t4107
+                + t15.1 * t4550 + t14 * t4553 - t913 * t4108 + t912 * t4105)
+        + nu[5]
+            * (t564 * t4103 + t563 * t4106 + t4535 + t4545 + t4546 - t919 * t4104
+                + t26.0 * t917 * t4094)
+        + nu[6]
+            * (t569 * t4099 - t567 * t4100 - t4534 - t4536 - t4537 - t26.1 * t927 * t4094
+                - t399 * t925)
+        + nu[7] * (t1286 - t1289 + t572 * t4023 - t4524 - t4525 + t932 * t4094)
+        + nu[9] * t4569 + a[0] * t4114 + a[1] * t4149 - a[2] * t4113 - a[3] * t4111
+        + a[4] * t4155 + a[5] * t4158 + a[6] * t4161 + t201 * a[7];
+    out0[(8, 10)] = t4628 - t4629 + t441 * t515
+        + nu[0] * (t4627 + t11.1 * t5187 - t11.0 * t5184)
+        + nu[1] * (t10 * (t11.0 * t5187 + t11.1 * t5184) - t4626 - t5188)
+        - nu[2] * (t12.0 * t5183 - t12.1 * t5179) + nu[3] * (t4624 + t4625 - t5188)
+        + nu[4]
+            * (t4619 - t4618 - t12.1 * t561 * t4724 - t12.0 * t561 * t4723
+                + t15.0 * t5177 + t15.1 * t5180 + t14 * t5183)
+        + nu[5] * (t4613 - t4612 + t564 * t4721 + t563 * t4722 + t5165 + t5175 + t5176)
+        + nu[6] * (t569 * t4717 - t4599 - t4600 - t567 * t4718 - t5164 - t5166 - t5167)
+        + nu[7] * (t3961 - t572 * t4649 + t571 * t4640 + t5154 + t5155)
+        - t140 * nu[8] * t4792 + nu[9] * t5197 + a[1] * t4766 - a[3] * t4725
+        + a[4] * t4772 + a[5] * t4775 + a[6] * t4777 + a[7] * t4650 + a[8] * t4640
+        + t168 * a[9];
+    out0[(9, 4)] = nu[0] * (t1841 - t11.0 * t1465 - t11.1 * t1457)
+        + nu[1] * (t10 * (t1469 - t1470) - t1833 - t1835)
+        - nu[3] * (t1833 + t496 * t1581 + t1834)
+        + nu[4]
+            * (t15.0 * t1831 + t15.1 * t1824 - t12.0 * t486 * t910 + t12.1 * t476 * t910)
+        + nu[5] * (t1829 + t1830 - t475 * t1583 - t459 * t1582)
+        + nu[6] * (t458 * t1585 - t1824 - t33.0 * t441 * t1584)
+        + nu[7] * (t1819 - t1820 - t33.1 * t441 * t1587 + t175 * t1586)
+        + nu[8] * (t1815 - t1816 + t441 * t1589) - t1847 + t10 * t500 * a[1];
+    out0[(9, 5)] = nu[0] * (t11.1 * t2320 - t11.0 * t2317 + t2328)
+        - t125 * (t42.1 * t1860 + t42.0 * t1859) - t438 * (t42.1 * t1859 - t42.0 * t1860)
+        + nu[1] * (t10 * (t11.0 * t2320 + t11.1 * t2317) - t2321 - t2323)
+        - nu[2] * (t1463 + t1464 + t12.0 * t2316 - t12.1 * t2312)
+        + nu[3] * (t2322 - t2321)
+        + nu[4]
+            * (t12.0 * t491 * t561 - t12.1 * t479 * t561 + t15.0 * t2310 + t15.1 * t2313
+                + t14 * t2316 + t486 * t1988 - t476 * t913)
+        + nu[5]
+            * (t12.1 * t15.0 * t470 * t561 + t12.1 * t15.1 * t478 * t561 + t2298 + t2308
+                + t2309 + t475 * t1992 - t459 * t1990)
+        + nu[6]
+            * (t466 * t1875 + t467 * t1874 - t2297 - t2299 - t2300 - t458 * t2000
+                - t33.0 * t441 * t1998)
+        + nu[7]
+            * (t449 * t1877 - t169 * t1876 + t2287 - t2288 - t33.1 * t441 * t2005
+                + t175 * t2004)
+        + nu[8] * (t168 * t1879 + t444 * t1878 + t2275 + t2276 + t441 * t2009) + t2337
+        + a[1] * t1872 - t2338 - t493 * a[3];
+    out0[(9, 6)] = t438 * (t42.1 * t2373 + t42.0 * t2374)
+        - t125 * (t42.1 * t2374 - t42.0 * t2373)
+        + nu[0] * (t11.1 * t2842 - t11.0 * t2838 + t2850)
+        + nu[1] * (t10 * (t11.0 * t2842 + t11.1 * t2838) - t2843 - t2846)
+        - nu[2] * (t12.0 * t2837 - t12.1 * t2832) - nu[3] * (t2843 + t2844 + t2845)
+        + nu[4]
+            * (t1452 + t1453 + t12.1 * t561 * t2369 + t15.0 * t2830 - t15.1 * t2833
+                + t14 * t2837 + t2839)
+        + nu[5]
+            * (t470 * t2393 - t478 * t564 - t2818 + t2828 + t2829 - t475 * t2506 - t2834)
+        + nu[6]
+            * (t2819 - t20.0 * t466 * t564 - t20.1 * t467 * t564 - t2817 - t2820
+                - t458 * t2512 - t33.0 * t441 * t2510)
+        + nu[7]
+            * (t449 * t2395 - t169 * t2394 + t2807 - t2808 - t33.1 * t441 * t2517
+                + t175 * t2516)
+        + nu[8] * (t444 * t2396 - t168 * t2397 + t2795 - t2796 + t441 * t2521) - t2857
+        + a[1] * t2385 + t2858 + t12.0 * a[3] * t2369 + a[4] * t2391;
+    out0[(9, 7)] = t438 * (t26.0 * t42.1 * t511 + t42.0 * t2935)
+        - t125 * (t42.1 * t2935 - t26.0 * t42.0 * t511)
+        + nu[0] * (t11.1 * t3406 - t11.0 * t3401 + t3413)
+        + nu[1] * (t10 * (t11.0 * t3406 + t11.1 * t3401) - t3407 - t3410)
+        - nu[2] * (t12.0 * t3400 - t12.1 * t3395) + nu[3] * (t3408 - t3407 + t3409)
+        + nu[4]
+            * (t15.0 * t3393 - t12.1 * t561 * t2928 - t12.0 * t470 * t561 - t15.1 * t3396
+                + t14 * t3400 + t3402 + t3403)
+        + nu[5]
+            * (t1434 - t1437 - t564 * t2923 + t18 * t475 * t563 - t3380 + t3391 + t3392
+                - t3397)
+        + nu[6]
+            * (t3381 - t466 * t2952 - t467 * t569 - t3379 - t3382 - t458 * t3087 - t3385)
+        + nu[7]
+            * (t3369 - t26.0 * t449 * t569 - t26.1 * t169 * t569 - t3370
+                - t33.1 * t441 * t3090 + t175 * t3089)
+        + nu[8] * (t444 * t2953 - t168 * t2954 + t3357 - t3358 - t441 * t3094) + t3418
+        + a[1] * t2945 + t3419 - a[3] * t2929 - a[4] * t2950 + t470 * a[5];
+    out0[(9, 8)] = t125 * (t33.1 * t42.1 * t513 + t42.0 * t3532)
+        - t438 * (t33.1 * t42.0 * t513 - t42.1 * t3532)
+        + nu[0] * (t11.1 * t4007 - t11.0 * t4002 + t4013)
+        + nu[1] * (t10 * (t11.0 * t4007 + t11.1 * t4002) - t4008 - t4011)
+        - nu[2] * (t12.0 * t4001 - t12.1 * t3995) + nu[3] * (t4009 - t4008 - t4010)
+        + nu[4]
+            * (t15.0 * t3993 - t12.1 * t561 * t3526 - t12.0 * t561 * t3521
+                + t15.1 * t3996 + t14 * t4001 - t4003 + t4004)
+        + nu[5] * (t564 * t3518 - t563 * t3520 + t3980 + t3991 + t3992 + t3997 - t3998)
+        + nu[6] * (t18 * t458 * t567 - t569 * t3514 - t3979 - t3981 - t3982 + t3985)
+        + nu[7]
+            * (t449 * t3551 + t169 * t572 + t3968 - t3969 + t33.1 * t441 * t3701 - t3971)
+        + nu[8] * (t33.0 * t168 * t572 - t33.1 * t444 * t572 + t3954 + t3955 + t3961)
+        + t4016 + a[1] * t3541 - t4017 - a[3] * t3527 + a[4] * t3546 + a[5] * t3549
+        - a[6] * t3515;
+    out0[(9, 9)] = t125 * t42.1 * t515 - t124 * t42.0 * t515
+        + nu[0] * (t11.1 * t4622 - t11.0 * t4617 + t4627)
+        + nu[1] * (t10 * (t11.0 * t4622 + t11.1 * t4617) - t4623 - t4626)
+        - nu[2] * (t12.0 * t4616 - t12.1 * t4610) + nu[3] * (t4624 - t4623 + t4625)
+        + nu[4]
+            * (t15.0 * t4608 - t12.1 * t561 * t4138 - t12.0 * t561 * t4133
+                - t15.1 * t4611 + t14 * t4616 - t4618 + t4619)
+        + nu[5] * (t564 * t4128 + t563 * t4132 + t4593 + t4606 + t4607 - t4612 + t4613)
+        + nu[6]
+            * (t569 * t4124 - t567 * t4125 - t4592 + t4594 + t4595 - t4596 - t4599
+                - t4600) + nu[7] * (t1394 + t1397 + t3961 - t572 * t4116 + t4582 - t4583)
+        + nu[8] * (t444 * t575 - t168 * t4164 + t4570 + t4571 - t441 * t4328) + t4628
+        + a[1] * t4151 - t4629 - a[3] * t4139 + a[4] * t4156 + a[5] * t4159
+        + a[6] * t4162 + t449 * a[7];
+    out0[(9, 10)] = t438 * (t42.0 * t513 + t42.1 * t514)
+        - t125 * (t42.1 * t513 - t42.0 * t514)
+        + nu[0] * (t11.1 * t5243 - t11.0 * t5240 + nu[1] * t4760)
+        + nu[1] * (t10 * (t11.0 * t5243 + t11.1 * t5240) - t5244 - nu[0] * t4760)
+        - nu[2] * (t12.0 * t5239 - t12.1 * t5235)
+        + nu[3] * (t910 * t4757 - t5244 - t908 * t4752)
+        + nu[4]
+            * (t15.0 * t5233 - t12.1 * t561 * t4755 - t12.0 * t561 * t4750
+                + t15.1 * t5236 + t14 * t5239 - t913 * t4751 + t912 * t4747)
+        + nu[5]
+            * (t564 * t4745 + t563 * t4749 + t5221 + t5231 + t5232 + t919 * t4746
+                + t917 * t4734)
+        + nu[6]
+            * (t569 * t4741 - t567 * t4742 - t5220 - t5222 - t5223 + t927 * t4733
+                + t33.0 * t925 * t4726)
+        + nu[7]
+            * (t168 * t571 - t572 * t4729 + t5210 + t5211 + t33.1 * t932 * t4726
+                + t441 * t931)
+        + nu[8]
+            * (t1376 + t1379 + t575 * t4637 + t10 * t441 * t574 - t5198 - t5199
+                - t936 * t4726) + a[0] * t4759 + a[1] * t4768 - a[2] * t4758
+        - a[3] * t4756 + a[4] * t4773 + a[5] * t4776 + a[6] * t4778 + a[7] * t4730
+        + t168 * a[8];
+    out0[(10, 11)] = nu[0]
+        * (t140 * t54.0 * t5257 - t5248 - t549 * t54.0 * t1474 - t549 * t54.1 * t1477)
+        + nu[1]
+            * (t140 * (t136 * t5250 - t149 * t943 - ((t149 * t943 - t152 * t5250)))
+                + nu[0] * t503 - t53 * (t1480 - t1481 - t549 * t54.1 * t5257))
+        - t549 * nu[11] * t56.0 * t5259 + a[0] * t5245 + t53 * t503 * a[1];
+    out0[(10, 12)] = nu[0] * (t5262 - t140 * t54.1 * t5292 + t549 * t54.0 * t5294)
+        - t5263
+        + nu[1]
+            * (t140 * (t59 * t507 * t941 - t5272 - t5273) - t5261
+                + t53 * (t140 * t54.0 * t5292 + t140 * t54.1 * t5294))
+        - t140 * nu[10] * t5274 - nu[11] * (t5280 + t5298) + a[1] * t5267 + a[10] * t5269
+        - t145 * a[11];
+    out0[(11, 11)] = nu[0] * (t54.0 * t1493 + t5262)
+        + nu[1] * (t53 * t54.1 * t1493 - t5260 - t5261) + nu[10] * (t507 * t5250 - t5260)
+        - t5263 - t53 * t54.1 * t507 * a[1];
+    out0[(11, 12)] = nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t56.0
+        - nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t56.1
+        + nu[0] * (t54.1 * t5299 - nu[1] * t54.0 * t5266)
+        + nu[1] * (nu[0] * t54.0 * t5266 - t5300 - t53 * t54.0 * t5299)
+        + nu[2] * (t905 + t1492 + t549 * t56.0 * t5296) + nu[10] * (t943 * t5266 - t5300)
+        - t54.1 * a[0] * t5266 + a[1] * t5268 - t507 * a[2] - t145 * a[10];
+    let mut out1 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    out1[(0, 0)] = nu[4] * t11.1 * t5381 - t549 * nu[1] * t5369
+        - nu[3] * (t140 * t11.1 * t5370 + t549 * t11.0 * t5371)
+        + nu[5] * (t11.1 * t12.1 * t5395 - t11.0 * t5396)
+        + nu[6] * (t11.1 * t5424 - t11.0 * t15.0 * t5414)
+        + nu[7] * (t11.1 * t5462 - t11.0 * t5458)
+        + nu[8] * (t11.1 * t5508 + t11.0 * t5504) - t549 * nu[10] * t54.0 * t5535;
+    out1[(0, 1)] = nu[3] * (t140 * t11.1 * t5918 - t549 * t11.0 * t5922)
+        - t140 * (t625 + t779 + (t984 - t624 + t985 + t1042 + t1043))
+        - t140 * nu[1] * (t314 + (t5861 - t623 - t5860 + t5914 + t5915))
+        + nu[4] * (t11.1 * t5932 - t5654) + nu[5] * (t11.1 * t5956 - t11.0 * t5952)
+        + nu[6] * (t11.1 * t5987 - t11.0 * t5985)
+        + nu[7] * (t11.1 * t6031 - t11.0 * t6027)
+        + nu[8] * (t11.1 * t6087 - t11.0 * t6083)
+        + nu[9] * (t11.1 * t6145 - t11.0 * t6141)
+        - nu[10] * (t140 * t54.1 * t6150 + t549 * t54.0 * t6153)
+        + nu[11] * (t140 * t54.1 * t56.1 * t6156 - t549 * t54.0 * t5799);
+    out1[(0, 2)] = nu[4] * t11.1 * t6209 - t549 * nu[1] * t6203
+        - nu[3] * (t549 * t11.1 * t6200 + t549 * t11.0 * t6202)
+        + nu[5] * (t11.1 * t12.1 * t6220 - t11.0 * t6221)
+        + nu[6] * (t11.1 * t6244 - t11.0 * t15.0 * t6234)
+        + nu[7] * (t11.1 * t6277 - t11.0 * t6273)
+        + nu[8] * (t11.1 * t6318 + t11.0 * t6314);
+    out1[(0, 3)] = t1052 - t1053 - t140 * nu[1] * (t5372 + (t6433 + t6434))
+        - nu[3] * (t140 * t11.1 * t6435 + t549 * t11.0 * t6437)
+        + nu[4] * (t11.1 * t6443 - t5654) + nu[5] * (t11.1 * t6465 - t11.0 * t6461)
+        + nu[6] * (t11.1 * t6496 - t11.0 * t6494)
+        + nu[7] * (t11.1 * t6540 - t11.0 * t6536)
+        + nu[8] * (t11.1 * t6596 - t11.0 * t6592)
+        + nu[9] * (t11.1 * t6654 - t11.0 * t6650);
+    out1[(0, 4)] = t1080 - t800 - t140 * nu[1] * (t1850 + (t6821 + t6822))
+        - nu[3] * (t549 * t11.1 * t6812 + t549 * t11.0 * t6823) + nu[4] * t11.1 * t6830
+        + nu[5] * (t11.1 * t6847 - t11.0 * t6843)
+        + nu[6] * (t11.1 * t6878 - t11.0 * t6876)
+        + nu[7] * (t11.1 * t6922 - t11.0 * t6918)
+        + nu[8] * (t11.1 * t6978 - t11.0 * t6974)
+        + nu[9] * (t11.1 * t7036 - t11.0 * t7032);
+    out1[(0, 5)] = t1116 - t1117 - t140 * nu[1] * (t5401 + (t7177 + t7178))
+        - nu[3] * (t140 * t11.1 * t7179 + t549 * t11.0 * t7181) + nu[4] * t11.1 * t7186
+        - nu[5] * (t11.1 * t12.1 * t7197 + t11.0 * t7198)
+        + nu[6] * (t11.1 * t7224 + t11.0 * t7222)
+        + nu[7] * (t11.1 * t7264 - t11.0 * t7260)
+        + nu[8] * (t11.1 * t7318 - t11.0 * t7314)
+        + nu[9] * (t11.1 * t7374 - t11.0 * t7370);
+    out1[(0, 6)] = t1176 - t1177 - t140 * nu[1] * (t5427 + (t7512 + t7513))
+        + nu[3] * (t140 * t11.1 * t7514 - t549 * t11.0 * t7516) + nu[4] * t11.1 * t7523
+        + nu[5] * (t11.1 * t12.1 * t7532 + t11.0 * t7533)
+        + nu[6] * (t11.1 * t7555 - t11.0 * t15.0 * t7547)
+        + nu[7] * (t11.1 * t7591 - t11.0 * t7587)
+        + nu[8] * (t11.1 * t7643 - t11.0 * t7639)
+        + nu[9] * (t11.1 * t7697 - t11.0 * t7693);
+    out1[(0, 7)] = t1257 - t1258 - t140 * nu[1] * (t5465 + (t7819 + t7820))
+        - nu[3] * (t140 * t11.1 * t7821 + t549 * t11.0 * t7823) + nu[4] * t11.1 * t7830
+        - nu[5] * (t11.1 * t12.1 * t7841 + t11.0 * t7842)
+        + nu[6] * (t11.1 * t7864 + t11.0 * t15.0 * t7854)
+        - nu[7] * (t11.1 * t7894 + t11.0 * t7890)
+        + nu[8] * (t11.1 * t7938 - t11.0 * t7934)
+        + nu[9] * (t11.1 * t7994 - t11.0 * t7990);
+    out1[(0, 8)] = t1357 - t1358 - t140 * nu[1] * (t5511 + (t8083 + t8084))
+        - nu[3] * (t140 * t11.1 * t8085 + t549 * t11.0 * t8087) + nu[4] * t11.1 * t8094
+        - nu[5] * (t11.1 * t12.1 * t8105 + t11.0 * t8106)
+        + nu[6] * (t11.1 * t8130 + t11.0 * t15.0 * t8120)
+        - nu[7] * (t11.1 * t8156 + t11.0 * t8152)
+        + nu[8] * (t11.1 * t8196 + t11.0 * t8192)
+        + nu[9] * (t11.1 * t8225 - t11.0 * t8223);
+    out1[(0, 9)] = t1467 - t1468 - nu[1] * t501 - nu[3] * (t1575 + t549 * t11.0 * t8289)
+        + nu[4] * t11.1 * t8296 - nu[5] * (t11.1 * t12.1 * t8306 + t11.0 * t8307)
+        + nu[6] * (t11.1 * t8327 + t11.0 * t15.0 * t8319)
+        + nu[7] * (t11.1 * t8355 - t11.0 * t8351)
+        + nu[8] * (t11.1 * t8389 + t11.0 * t8385) + nu[9] * t4759;
+    out1[(0, 10)] = nu[10] * (t549 * t54.0 * t8408 - t140 * t54.1 * t8406) - t1478
+        - t1479 - t140 * nu[1] * (t5536 + (t8405 - t8404))
+        - t549 * nu[11] * t54.0 * t5799;
+    out1[(0, 11)] = t1495 - t906 - nu[1] * t54.0 * t507 - t549 * nu[10] * t54.0 * t8414
+        - nu[11] * t54.1 * t5266;
+    out1[(1, 0)] = t140 * (t984 - t624 - t625 - t779 + t985 + t1042 + t1043)
+        + nu[1] * (t151 - t907 - t153 + t309 - t310) + t140 * nu[0] * t5369
+        + t10 * nu[3] * (t140 * t11.1 * t5371 - t140 * t11.0 * t5370)
+        + nu[4] * (t10 * t11.0 * t5381 - t5380)
+        + nu[5] * (t10 * (t11.0 * t12.1 * t5395 + t11.1 * t5396) - t12.0 * t5397)
+        + nu[6] * (t10 * (t11.0 * t5424 + t11.1 * t15.0 * t5414) - t5423)
+        + nu[7] * (t10 * (t11.0 * t5462 + t11.1 * t5458) - t5461)
+        + nu[8] * (t10 * (t11.0 * t5508 - t11.1 * t5504) - t5507) - t5541
+        - t5538 * nu[10] * t54.1 * t5535 - t5542;
+    out1[(1, 1)] = t140
+        * (t630 - t629 + t8 * t634 + t767 - t773
+            + nalgebra::convert::<f64, T>(0.3_f64) * t778
+            - nalgebra::convert::<f64, T>(0.124_f64)
+                * (t632 - t631 - t633 - t774 + t775 - t776 - t777))
+        + nu[0]
+            * (t151 - t907 - t153 + t309 - t310
+                + t140 * (t5861 - t623 - t314 - t5860 + t5914 + t5915))
+        + t10 * nu[3] * (t140 * t11.0 * t5918 + t140 * t11.1 * t5922)
+        + nu[4] * (t10 * (t5653 + t11.0 * t5932) - t5931)
+        + nu[5] * (t10 * (t11.0 * t5956 + t11.1 * t5952) - t12.0 * t5953)
+        + nu[6] * (t10 * (t11.0 * t5987 + t11.1 * t5985) - t5986)
+        + nu[7] * (t10 * (t11.0 * t6031 + t11.1 * t6027) - t6030)
+        + nu[8] * (t10 * (t11.0 * t6087 + t11.1 * t6083) - t6086)
+        + nu[9] * (t10 * (t11.0 * t6145 + t11.1 * t6141) - t6144)
+        - t53 * nu[10] * (t140 * t54.1 * t6153 - t140 * t54.0 * t6150)
+        + nu[11]
+            * (t5801 - t6157
+                - t53 * (t140 * t54.1 * t5799 + t140 * t54.0 * t56.1 * t6156));
+    out1[(1, 2)] = t140 * nu[0] * t6203
+        + t10 * nu[3] * (t140 * t11.1 * t6202 - t549 * t11.0 * t6200)
+        + nu[4] * (t10 * t11.0 * t6209 - t6208)
+        + nu[5] * (t12.0 * t6222 + t10 * (t11.0 * t12.1 * t6220 + t11.1 * t6221))
+        + nu[6] * (t10 * (t11.0 * t6244 + t11.1 * t15.0 * t6234) - t6243)
+        + nu[7] * (t10 * (t11.0 * t6277 + t11.1 * t6273) - t6276)
+        + nu[8] * (t10 * (t11.0 * t6318 - t11.1 * t6314) - t6317) - t6340;
+    out1[(1, 3)] = t783 + t10 * (t140 * t11.0 * t1047 + t140 * t11.1 * t1050)
+        + t140 * nu[0] * (t6433 - t5372 + t6434) - t10 * nu[1] * t317
+        + t10 * nu[3] * (t140 * t11.1 * t6437 - t140 * t11.0 * t6435)
+        + nu[4] * (t10 * (t5653 + t11.0 * t6443) - t6442)
+        + nu[5] * (t10 * (t11.0 * t6465 + t11.1 * t6461) - t12.0 * t6462)
+        + nu[6] * (t10 * (t11.0 * t6496 + t11.1 * t6494) - t6495)
+        + nu[7] * (t10 * (t11.0 * t6540 + t11.1 * t6536) - t6539)
+        + nu[8] * (t10 * (t11.0 * t6596 + t11.1 * t6592) - t6595)
+        + nu[9] * (t10 * (t11.0 * t6654 + t11.1 * t6650) - t6653);
+    out1[(1, 4)] = t10 * (t140 * t11.1 * t799 + t11.0 * t1074) - t1075
+        + t140 * nu[0] * (t6821 - t1850 + t6822) + t140 * nu[1] * t1873
+        + nu[3] * (t10 * (t140 * t11.1 * t6823 - t549 * t11.0 * t6812) - t6675)
+        + nu[4] * (t10 * t11.0 * t6830 - t6829)
+        + nu[5] * (t10 * (t11.0 * t6847 + t11.1 * t6843) - t12.0 * t6844)
+        + nu[6] * (t10 * (t11.0 * t6878 + t11.1 * t6876) - t6877)
+        + nu[7] * (t10 * (t11.0 * t6922 + t11.1 * t6918) - t6921)
+        + nu[8] * (t10 * (t11.0 * t6978 + t11.1 * t6974) - t6977)
+        + nu[9] * (t10 * (t11.0 * t7036 + t11.1 * t7032) - t7035);
+    out1[(1, 5)] = t10 * (t11.0 * t1113 + t11.1 * t1103) - t1114
+        + t140 * nu[0] * (t7177 - t5401 + t7178) + t140 * nu[1] * t2392
+        + nu[3] * (t7056 + t10 * (t140 * t11.1 * t7181 - t140 * t11.0 * t7179))
+        + nu[4] * (t10 * t11.0 * t7186 - t7185)
+        + nu[5] * (t10 * (t11.1 * t7198 - t11.0 * t12.1 * t7197) - t12.0 * t7199)
+        + nu[6] * (t10 * (t11.0 * t7224 - t11.1 * t7222) - t7223)
+        + nu[7] * (t10 * (t11.0 * t7264 + t11.1 * t7260) - t7263)
+        + nu[8] * (t10 * (t11.0 * t7318 + t11.1 * t7314) - t7317)
+        + nu[9] * (t10 * (t11.0 * t7374 + t11.1 * t7370) - t7373);
+    out1[(1, 6)] = t10 * (t11.0 * t1170 + t11.1 * t1162) - t1171
+        + t140 * nu[0] * (t7512 - t5427 + t7513) + t140 * nu[1] * (t2951 + t7393 - t7394)
+        + nu[3] * (t7396 + t10 * (t140 * t11.0 * t7514 + t140 * t11.1 * t7516))
+        + nu[4] * (t10 * t11.0 * t7523 - t7522)
+        + nu[5] * (t10 * (t11.0 * t12.1 * t7532 - t11.1 * t7533) - t7536)
+        + nu[6] * (t7554 + t10 * (t11.0 * t7555 + t11.1 * t15.0 * t7547))
+        + nu[7] * (t10 * (t11.0 * t7591 + t11.1 * t7587) - t7590)
+        + nu[8] * (t10 * (t11.0 * t7643 + t11.1 * t7639) - t7642)
+        + nu[9] * (t10 * (t11.0 * t7697 + t11.1 * t7693) - t7696);
+    out1[(1, 7)] = t10 * (t11.0 * t1251 + t11.1 * t1240) - t1252
+        + t140 * nu[0] * (t7819 - t5465 + t7820) + t140 * nu[1] * (t7724 - t3550 - t7725)
+        + nu[3] * (t7728 + t10 * (t140 * t11.1 * t7823 - t140 * t11.0 * t7821))
+        + nu[4] * (t10 * t11.0 * t7830 - t7829)
+        + nu[5] * (t10 * (t11.1 * t7842 - t11.0 * t12.1 * t7841) - t7845)
+        + nu[6] * (t10 * (t11.0 * t7864 - t11.1 * t15.0 * t7854) - t7863)
+        + nu[7] * (t10 * (t11.1 * t7890 - t11.0 * t7894) - t7893)
+        + nu[8] * (t10 * (t11.0 * t7938 + t11.1 * t7934) - t7937)
+        + nu[9] * (t10 * (t11.0 * t7994 + t11.1 * t7990) - t7993);
+    out1[(1, 8)] = t10 * (t11.0 * t1351 + t11.1 * t1340) - t1352
+        + t140 * nu[0] * (t8083 - t5511 + t8084) + t140 * nu[1] * (t4163 + t8013 - t8014)
+        + nu[3] * (t8017 + t10 * (t140 * t11.1 * t8087 - t140 * t11.0 * t8085))
+        + nu[4] * (t10 * t11.0 * t8094 - t8093)
+        + nu[5] * (t10 * (t11.1 * t8106 - t11.0 * t12.1 * t8105) - t8109)
+        + nu[6] * (t10 * (t11.0 * t8130 - t11.1 * t15.0 * t8120) - t8129)
+        + nu[7] * (t10 * (t11.1 * t8152 - t11.0 * t8156) - t8155)
+        + nu[8] * (t10 * (t11.0 * t8196 - t11.1 * t8192) - t8195)
+        + nu[9] * (t10 * (t11.0 * t8225 + t11.1 * t8223) - t8224);
+    out1[(1, 9)] = t10 * (t11.0 * t1461 + t11.1 * t1450) - t1462
+        + t140 * nu[0] * (t497 + t498 - t5534) + t140 * nu[1] * (t4779 + t8268 - t8269)
+        + nu[3] * (t8271 + t10 * (t140 * t11.1 * t8289 - t499))
+        + nu[4] * (t10 * t11.0 * t8296 - t8295)
+        + nu[5] * (t10 * (t11.1 * t8307 - t11.0 * t12.1 * t8306) - t8310)
+        + nu[6] * (t10 * (t11.0 * t8327 - t11.1 * t15.0 * t8319) - t8326)
+        + nu[7] * (t10 * (t11.0 * t8355 + t11.1 * t8351) - t8354)
+        + nu[8] * (t10 * (t11.0 * t8389 - t11.1 * t8385) - t8388)
+        + nu[9] * (t4767 - t8397);
+    out1[(1, 10)] = t886 - t53 * (t140 * t54.1 * t1476 - t140 * t54.0 * t1473)
+        + t140 * nu[0] * (t8405 - t5536 - t8404) + t53 * nu[1] * t503
+        + t53 * nu[10] * (t140 * t54.0 * t8406 + t140 * t54.1 * t8408)
+        + nu[11] * (t5801 - t8411 - t5538 * t54.1 * t5799);
+    out1[(1, 11)] = t904 - t1491 - t53 * (t140 * t54.1 * t902 + t54.0 * t1490)
+        + t140 * nu[1] * t5270 + nu[10] * (t8413 - t5538 * t54.1 * t8414)
+        + nu[11] * t5268;
+    out1[(2, 0)] = -(nu[4] * (t140 * t12.0 * t5378 + t140 * t12.1 * t5379)
+        + nu[5] * t12.0 * t5395 + nu[6] * (t12.0 * t15.1 * t5414 - t12.1 * t5415)
+        + nu[7] * (t12.0 * t5457 - t12.1 * t20.0 * t5439)
+        + nu[8] * (t12.0 * t5503 - t12.1 * t5494));
+    out1[(2, 1)] = -(nu[4] * (t140 * t12.0 * t5929 + t140 * t12.1 * t5930)
+        + nu[5] * (t12.0 * t5951 - t5674) + nu[6] * (t12.0 * t5984 - t12.1 * t5976)
+        + nu[7] * (t12.0 * t6026 - t12.1 * t6019)
+        + nu[8] * (t12.0 * t6082 - t12.1 * t6073)
+        + nu[9] * (t12.0 * t6140 - t12.1 * t6131) + t549 * nu[11] * t56.0 * t6156);
+    out1[(2, 2)] = -(nu[4] * (t140 * t12.0 * t6206 + t140 * t12.1 * t6207)
+        + nu[5] * t12.0 * t6220 + nu[6] * (t12.0 * t15.1 * t6234 - t12.1 * t6235)
+        + nu[7] * (t12.0 * t6272 - t12.1 * t20.0 * t6254)
+        + nu[8] * (t12.0 * t6313 - t12.1 * t6304));
+    out1[(2, 3)] = -(nu[4] * (t140 * t12.0 * t6440 + t140 * t12.1 * t6441)
+        + nu[5] * (t12.0 * t6460 - t5674) + nu[6] * (t12.0 * t6493 - t12.1 * t6485)
+        + nu[7] * (t12.0 * t6535 - t12.1 * t6528)
+        + nu[8] * (t12.0 * t6591 - t12.1 * t6582)
+        + nu[9] * (t12.0 * t6649 - t12.1 * t6640));
+    out1[(2, 4)] = -((t140 * t12.0 * t1067 + t140 * t12.1 * t1070)
+        + nu[4] * (t140 * t12.0 * t6825 + t140 * t12.1 * t6827)
+        + nu[5] * (t12.0 * t6842 - t549 * t12.1 * t6683)
+        + nu[6] * (t12.0 * t6875 - t12.1 * t6867)
+        + nu[7] * (t12.0 * t6917 - t12.1 * t6910)
+        + nu[8] * (t12.0 * t6973 - t12.1 * t6964)
+        + nu[9] * (t12.0 * t7031 - t12.1 * t7022));
+    out1[(2, 5)] = nu[5] * t12.0 * t7197 - ((t12.0 * t1102 - t549 * t12.1 * t813))
+        - nu[4] * (t140 * t12.0 * t7156 + t140 * t12.1 * t7183)
+        - nu[6] * (t12.0 * t7221 - t12.1 * t7214)
+        - nu[7] * (t12.0 * t7259 - t12.1 * t7253)
+        - nu[8] * (t12.0 * t7313 - t12.1 * t7305)
+        - nu[9] * (t12.0 * t7369 - t12.1 * t7361);
+    out1[(2, 6)] = -((t12.0 * t1161 - t12.1 * t1144)
+        + nu[4] * (t140 * t12.0 * t7518 - t140 * t12.1 * t7520) + nu[5] * t12.0 * t7532
+        + nu[6] * (t12.0 * t15.1 * t7547 + t12.1 * t7548)
+        + nu[7] * (t12.0 * t7586 - t12.1 * t7580)
+        + nu[8] * (t12.0 * t7638 - t12.1 * t7630)
+        + nu[9] * (t12.0 * t7692 - t12.1 * t7684));
+    out1[(2, 7)] = nu[5] * t12.0 * t7841 - ((t12.0 * t1239 - t12.1 * t1225))
+        - nu[4] * (t140 * t12.0 * t7825 + t140 * t12.1 * t7827)
+        + nu[6] * (t12.0 * t15.1 * t7854 + t12.1 * t7855)
+        - nu[7] * (t12.1 * t20.0 * t7875 - t12.0 * t7889)
+        - nu[8] * (t12.0 * t7933 - t12.1 * t7925)
+        - nu[9] * (t12.0 * t7989 - t12.1 * t7981);
+    out1[(2, 8)] = nu[5] * t12.0 * t8105 - ((t12.0 * t1339 - t12.1 * t1321))
+        - nu[4] * (t140 * t12.0 * t8089 + t140 * t12.1 * t8091)
+        + nu[6] * (t12.0 * t15.1 * t8120 + t12.1 * t8121)
+        - nu[7] * (t140 * t12.1 * t20.0 * t26.0 * t8137 - t12.0 * t8151)
+        - nu[8] * (t12.0 * t8191 - t12.1 * t8183)
+        - nu[9] * (t12.0 * t8222 - t12.1 * t8217);
+    out1[(2, 9)] = nu[5] * t12.0 * t8306 - ((t12.0 * t1449 - t12.1 * t1431))
+        - nu[4] * (t140 * t12.0 * t8291 + t140 * t12.1 * t8293)
+        + nu[6] * (t12.0 * t15.1 * t8319 + t12.1 * t8320)
+        - nu[7] * (t12.0 * t8350 - t12.1 * t20.0 * t8336)
+        - nu[8] * (t12.0 * t8384 - t12.1 * t8376) - nu[9] * t4758;
+    out1[(2, 11)] = -((t140 * t56.1 * t900 + t140 * t56.0 * t1487) + nu[11] * t507);
+    out1[(3, 0)] = nu[1] * t311 - t1054 - t1055 - t5541
+        + nu[0] * (t549 * t11.1 * t5370 + t140 * t11.0 * t5371)
+        + nu[1]
+            * (t140 * (t309 - t310 - t1561) - t5372
+                + t10 * (t549 * t11.0 * t5370 - t549 * t11.1 * t5371)) - nu[4] * t5380
+        - nu[5] * t12.0 * t5397 - nu[6] * t5423 - nu[7] * t5461 - nu[8] * t5507;
+    out1[(3, 1)] = t140
+        * (t767 - t773 + t308 * t910 + t307 * t908 + (t307 * t908 + t308 * t910))
+        - nu[0] * t311 + t10 * (t140 * t11.1 * t1051 - t140 * t11.0 * t1048)
+        + nu[0] * (t309 - t310 - t140 * t11.1 * t5919 + t549 * t11.0 * t5923)
+        + nu[1]
+            * (t140
+                * (t10 * t11.1 * t308 + t10 * t11.0 * t307
+                    + (t57 * t11.0 * t307 + t57 * t11.1 * t308))
+                - t10 * (t140 * t11.0 * t5919 + t140 * t11.1 * t5923)) - nu[4] * t5931
+        - nu[5] * t12.0 * t5953 - nu[6] * t5986 - nu[7] * t6030 - nu[8] * t6086
+        - nu[9] * t6144;
+    out1[(3, 2)] = nu[0] * (t140 * t11.1 * t6200 + t140 * t11.0 * t6202) - t6340
+        + t10 * nu[1] * (t140 * t11.0 * t6200 - t549 * t11.1 * t6202) - nu[4] * t6208
+        + nu[5] * t12.0 * t6222 - nu[6] * t6243 - nu[7] * t6276 - nu[8] * t6317;
+    out1[(3, 3)] = t783 + nu[0] * (t140 * t11.1 * t6436 + t549 * t11.0 * t6438)
+        + t10 * nu[1] * (t140 * t11.0 * t6436 - t140 * t11.1 * t6438) - nu[4] * t6442
+        - nu[5] * t12.0 * t6462 - nu[6] * t6495 - nu[7] * t6539 - nu[8] * t6595
+        - nu[9] * t6653;
+    out1[(3, 4)] = nu[0] * (t140 * t11.1 * t6812 - t549 * t11.0 * t6824) - t1075
+        + nu[1] * (t10 * (t140 * t11.0 * t6812 + t140 * t11.1 * t6824) - t6675)
+        - t549 * nu[3] * t1848 - nu[4] * t6829 - nu[5] * t12.0 * t6844 - nu[6] * t6877
+        - nu[7] * t6921 - nu[8] * t6977 - nu[9] * t7035;
+    out1[(3, 5)] = nu[0] * (t140 * t11.1 * t7180 + t549 * t11.0 * t7182) - t1114
+        + nu[1] * (t7056 + t10 * (t140 * t11.0 * t7180 - t140 * t11.1 * t7182))
+        + t140 * nu[3] * t2386 - nu[4] * t7185 - nu[5] * t12.0 * t7199 - nu[6] * t7223
+        - nu[7] * t7263 - nu[8] * t7317 - nu[9] * t7373;
+    out1[(3, 6)] = nu[0] * (t140 * t11.1 * t7515 - t549 * t11.0 * t7517) - t1171
+        + nu[1] * (t7396 + t10 * (t140 * t11.0 * t7515 + t140 * t11.1 * t7517))
+        + t140 * nu[3] * t7395 - nu[4] * t7522 - nu[5] * t7536 + nu[6] * t7554
+        - nu[7] * t7590 - nu[8] * t7642 - nu[9] * t7696;
+    out1[(3, 7)] = nu[0] * (t140 * t11.1 * t7822 + t549 * t11.0 * t7824) - t1252
+        + nu[1] * (t7728 + t10 * (t140 * t11.0 * t7822 - t140 * t11.1 * t7824))
+        + t140 * nu[3] * t7726 - nu[4] * t7829 - nu[5] * t7845 - nu[6] * t7863
+        - nu[7] * t7893 - nu[8] * t7937 - nu[9] * t7993;
+    out1[(3, 8)] = nu[0] * (t140 * t11.1 * t8086 - t549 * t11.0 * t8088) - t1352
+        + nu[1] * (t8017 + t10 * (t140 * t11.0 * t8086 + t140 * t11.1 * t8088))
+        + t140 * nu[3] * t8015 - nu[4] * t8093 - nu[5] * t8109 - nu[6] * t8129
+        - nu[7] * t8155 - nu[8] * t8195 - nu[9] * t8224;
+    out1[(3, 9)] = nu[0] * (t140 * t11.1 * t8288 - t549 * t11.0 * t8290) - t1462
+        + nu[1] * (t8271 + t10 * (t140 * t11.0 * t8288 + t140 * t11.1 * t8290))
+        + t140 * nu[3] * t8270 - nu[4] * t8295 - nu[5] * t8310 - nu[6] * t8326
+        - nu[7] * t8354 - nu[8] * t8388 - nu[9] * t8397;
+    out1[(4, 0)] = t11.1 * t1078 + nu[1] * t11.0 * t322 + nu[0] * t11.1 * t5382
+        + nu[1] * (t10 * t11.0 * t5382 - t1850 - t5383)
+        + nu[2] * (t549 * t12.0 * t5378 + t549 * t12.1 * t5379) - nu[3] * (t1850 + t5383)
+        + nu[5] * (t140 * t15.0 * t5389 + t140 * t15.1 * t5391 + t14 * t5395)
+        + nu[6] * (t15.0 * t5413 - t19 * t15.1 * t5415 + t14 * t15.1 * t5414)
+        + nu[7] * (t15.0 * t5450 + t15.1 * t5451 + t14 * t5457)
+        + nu[8] * (t15.0 * t5492 - t15.1 * t5495 + t14 * t5503)
+        + nu[9] * (t15.0 * t5528 + t15.1 * t5523);
+    out1[(4, 1)] = t10 * t11.0 * t1078 - t1079 - nu[0] * t11.0 * t322
+        + nu[0] * (t11.0 * t322 + t11.1 * t5933) + nu[1] * (t10 * t11.0 * t5933 - t5934)
+        + nu[2] * (t549 * t12.0 * t5929 + t549 * t12.1 * t5930) + nu[3] * (t1577 - t5934)
+        + nu[5] * (t140 * t15.0 * t5942 + t140 * t15.1 * t5944 + t14 * t5951)
+        + nu[6] * (t15.0 * t5974 - t19 * t15.1 * t5976 + t14 * t5984)
+        + nu[7] * (t15.0 * t6017 + t15.1 * t6020 + t14 * t6026)
+        + nu[8] * (t15.0 * t6071 + t15.1 * t6074 + t14 * t6082)
+        + nu[9] * (t15.0 * t6129 + t15.1 * t6132 + t14 * t6140);
+    out1[(4, 2)] = nu[0] * t11.1 * t6211
+        - ((t140 * t12.0 * t1068 + t140 * t12.1 * t1071))
+        + nu[1] * (t6210 + t10 * t11.0 * t6211)
+        + nu[2] * (t549 * t12.0 * t6206 + t549 * t12.1 * t6207) + nu[3] * t6210
+        + nu[5] * (t140 * t15.1 * t6216 - t140 * t15.0 * t6214 + t14 * t6220)
+        + nu[6] * (t15.0 * t6233 - t19 * t15.1 * t6235 + t14 * t15.1 * t6234)
+        + nu[7] * (t15.0 * t6265 + t15.1 * t6266 + t14 * t6272)
+        + nu[8] * (t15.0 * t6302 - t15.1 * t6305 + t14 * t6313)
+        + nu[9] * (t15.0 * t6334 + t15.1 * t6329);
+    out1[(4, 3)] = t322 * t910 - t1079 + nu[0] * t11.1 * t6445
+        + nu[1] * (t10 * t11.0 * t6445 - t6444)
+        + nu[2] * (t549 * t12.0 * t6440 + t549 * t12.1 * t6441) - nu[3] * t6444
+        + nu[5] * (t140 * t15.0 * t6451 + t140 * t15.1 * t6453 + t14 * t6460)
+        + nu[6] * (t15.0 * t6483 - t19 * t15.1 * t6485 + t14 * t6493)
+        + nu[7] * (t15.0 * t6526 + t15.1 * t6529 + t14 * t6535)
+        + nu[8] * (t15.0 * t6580 + t15.1 * t6583 + t14 * t6591)
+        + nu[9] * (t15.0 * t6638 + t15.1 * t6641 + t14 * t6649);
+    out1[(4, 4)] = t140 * (t742 + t762 - ((t744 - t743 + t745 - t746 - t747)))
+        - nu[0] * t11.1 * t6832 - nu[1] * (t6831 + t10 * t11.0 * t6832)
+        - nu[2] * (t140 * t12.1 * t6828 - t140 * t12.0 * t6826) - nu[3] * t6831
+        + nu[5] * (t140 * t15.0 * t6836 + t140 * t15.1 * t6838 + t14 * t6842)
+        + nu[6] * (t15.0 * t6865 - t19 * t15.1 * t6867 + t14 * t6875)
+        + nu[7] * (t15.0 * t6908 + t15.1 * t6911 + t14 * t6917)
+        + nu[8] * (t15.0 * t6962 + t15.1 * t6965 + t14 * t6973)
+        + nu[9] * (t15.0 * t7020 + t15.1 * t7023 + t14 * t7031);
+    out1[(4, 5)] = t140 * t15.0 * t1088 + t140 * t15.1 * t1090 + t14 * t1102
+        + nu[0] * t11.1 * t7188 + nu[1] * (t10 * t11.0 * t7188 - t7187)
+        + nu[2] * (t549 * t12.0 * t7156 + t140 * t12.1 * t7184) - nu[3] * t7187
+        - t549 * nu[4] * t2339
+        + nu[5] * (t140 * t15.0 * t7189 + t140 * t15.1 * t7191 - t14 * t7197)
+        + nu[6] * (t15.0 * t7212 - t19 * t15.1 * t7214 + t14 * t7221)
+        + nu[7] * (t15.0 * t7251 + t15.1 * t7254 + t14 * t7259)
+        + nu[8] * (t15.0 * t7303 + t15.1 * t7306 + t14 * t7313)
+        + nu[9] * (t15.0 * t7359 + t15.1 * t7362 + t14 * t7369);
+    out1[(4, 6)] = t15.0 * t1140 - t15.1 * t1145 + t14 * t1161 + nu[0] * t11.1 * t7525
+        + nu[1] * (t10 * t11.0 * t7525 - t7524)
+        - nu[2] * (t140 * t12.0 * t7519 + t140 * t12.1 * t7521) - nu[3] * t7524
+        + t140 * nu[4] * (t2882 + t7389 - ((t7390 - t2874)))
+        + nu[5] * (t140 * t15.0 * t7526 + t140 * t15.1 * t7528 + t14 * t7532)
+        + nu[6] * (t19 * t15.1 * t7548 - t15.0 * t7546 + t14 * t15.1 * t7547)
+        + nu[7] * (t15.0 * t7578 - t15.1 * t7581 + t14 * t7586)
+        + nu[8] * (t15.0 * t7628 + t15.1 * t7631 + t14 * t7638)
+        + nu[9] * (t15.0 * t7682 + t15.1 * t7685 + t14 * t7692);
+    out1[(4, 7)] = t15.0 * t1222 + t15.1 * t1226 + t14 * t1239 + nu[0] * t11.1 * t7832
+        + nu[1] * (t10 * t11.0 * t7832 - t7831)
+        + nu[2] * (t140 * t12.0 * t7826 + t140 * t12.1 * t7828) - nu[3] * t7831
+        + t140 * nu[4] * (t7720 - t3460 - ((t7721 - t3451)))
+        + nu[5] * (t140 * t15.0 * t7833 + t140 * t15.1 * t7835 - t14 * t7841)
+        - nu[6] * (t15.0 * t7853 + t15.1 * t7856 + t14 * t15.1 * t7854)
+        + nu[7] * (t15.0 * t7883 + t15.1 * t7884 - t14 * t7889)
+        + nu[8] * (t15.0 * t7923 + t15.1 * t7926 + t14 * t7933)
+        + nu[9] * (t15.0 * t7979 + t15.1 * t7982 + t14 * t7989);
+    out1[(4, 8)] = t15.0 * t1317 + t15.1 * t1322 + t14 * t1339 + nu[0] * t11.1 * t8096
+        + nu[1] * (t10 * t11.0 * t8096 - t8095)
+        - nu[2] * (t140 * t12.0 * t8090 + t140 * t12.1 * t8092) - nu[3] * t8095
+        + t140 * nu[4] * (t4070 + t8009 - ((t8010 - t4061)))
+        + nu[5] * (t140 * t15.0 * t8097 + t140 * t15.1 * t8099 - t14 * t8105)
+        - nu[6] * (t15.0 * t8119 + t15.1 * t8122 + t14 * t15.1 * t8120)
+        + nu[7] * (t15.0 * t8145 + t15.1 * t8146 - t14 * t8151)
+        + nu[8] * (t15.0 * t8181 - t15.1 * t8184 + t14 * t8191)
+        + nu[9] * (t15.0 * t8215 - t15.1 * t8218 + t14 * t8222);
+    out1[(4, 9)] = t15.0 * t1427 + t15.1 * t1432 + t14 * t1449 + nu[0] * t11.1 * t8298
+        + nu[1] * (t10 * t11.0 * t8298 - t8297)
+        - nu[2] * (t140 * t12.0 * t8292 + t140 * t12.1 * t8294) - nu[3] * t8297
+        + t140 * nu[4] * (t4691 + t8262 - ((t8263 - t8264)))
+        + nu[5] * (t140 * t15.0 * t8299 + t140 * t15.1 * t8301 - t14 * t8306)
+        - nu[6] * (t15.0 * t8318 + t15.1 * t8321 + t14 * t15.1 * t8319)
+        + nu[7] * (t15.0 * t8344 + t15.1 * t8345 + t14 * t8350)
+        + nu[8] * (t15.0 * t8374 - t15.1 * t8377 + t14 * t8384)
+        + nu[9] * (t4754 + t15.0 * t8394 - t15.1 * t8395);
+    out1[(5, 0)] = nu[1] * t335 - t1118 - t1119
+        + nu[0] * (t11.1 * t12.1 * t5398 + t11.0 * t5399)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t5398 - t11.1 * t5399) - t5400 - t5401)
+        - nu[2] * t12.0 * t5398 + nu[3] * (t1562 - t1563 - t5400)
+        + nu[4]
+            * (t11.1 * t12.0 * t327 - t140 * t15.0 * t5390 - t140 * t15.1 * t5392
+                + t14 * t5398) + nu[6] * t5416 + nu[7] * t5452 + nu[8] * t5496
+        + nu[9] * t5529;
+    out1[(5, 1)] = t10 * (t11.1 * t1110 - t11.0 * t12.1 * t1109) - t1115 - nu[0] * t335
+        + nu[0] * (t333 - t332 + t11.1 * t12.1 * t5954 + t11.0 * t5955)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t5954 - t11.1 * t5955) - t5957)
+        - nu[2] * t12.0 * t5954
+        - nu[3] * (t5957 + t10 * t11.1 * t12.1 * t327 + t57 * t11.0 * t285)
+        + nu[4]
+            * (t1863 - t329 - t5673 + t140 * t15.0 * t5943 + t140 * t15.1 * t5945
+                + t14 * t5954) + nu[6] * t5977 + nu[7] * t6021 + nu[8] * t6075
+        + nu[9] * t6133;
+    out1[(5, 2)] = t12.0 * t1109 + nu[0] * (t11.1 * t12.1 * t6223 + t11.0 * t6224)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t6223 - t11.1 * t6224) - t6225)
+        - nu[2] * t12.0 * t6223 - nu[3] * t6225
+        + nu[4]
+            * (t140 * t15.0 * t6215 - t140 * t15.1 * t6217 + t14 * t6223 + t12.1 * t327)
+        + nu[6] * t6236 + nu[7] * t6267 + nu[8] * t6306 + nu[9] * t6335;
+    out1[(5, 3)] = nu[0] * (t11.1 * t12.1 * t6463 + t11.0 * t6464) - t1115
+        - t12.1 * t327 * t910 - t285 * t908
+        + nu[1] * (t10 * (t11.0 * t12.1 * t6463 - t11.1 * t6464) - t6466)
+        - nu[2] * t12.0 * t6463 - nu[3] * t6466
+        + nu[4]
+            * (t140 * t15.0 * t6452 - t329 - t5673 + t140 * t15.1 * t6454 + t14 * t6463)
+        + nu[6] * t6486 + nu[7] * t6530 + nu[8] * t6584 + nu[9] * t6642;
+    out1[(5, 4)] = t140 * t15.0 * t1089 - t12.1 * t328 * t561 - t12.0 * t271 * t561
+        + t140 * t15.1 * t1091 - t14 * t1109 + t327 * t913
+        + nu[0] * (t11.1 * t12.1 * t6845 + t11.0 * t6846)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t6845 - t11.1 * t6846) - t6848)
+        - nu[2] * t12.0 * t6845 - nu[3] * t6848
+        + nu[4] * (t140 * t15.0 * t6837 - t140 * t15.1 * t6839 + t14 * t6845)
+        + nu[6] * t6868 + nu[7] * t6912 + nu[8] * t6966 + nu[9] * t7024;
+    out1[(5, 5)] = t140 * t737 + nu[0] * (t11.1 * t12.1 * t7200 - t11.0 * t7201)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t7200 + t11.1 * t7201) - t12.0 * t7202)
+        - nu[2] * t12.0 * t7200 - nu[3] * t12.0 * t7202
+        + nu[4] * (t140 * t15.0 * t7190 + t140 * t15.1 * t7192 + t14 * t7200)
+        + nu[6] * t7215 + nu[7] * t7255 + nu[8] * t7307 + nu[9] * t7363;
+    out1[(5, 6)] = t1137 - t829 + t1138 + nu[0] * (t11.1 * t12.1 * t7534 - t11.0 * t7535)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t7534 + t11.1 * t7535) - t7537)
+        - nu[2] * t12.0 * t7534 - nu[3] * t7537
+        + nu[4] * (t140 * t15.0 * t7527 - t140 * t15.1 * t7529 + t14 * t7534)
+        - t140 * nu[5] * t2869 + nu[6] * t7549 + nu[7] * t7582 + nu[8] * t7632
+        + nu[9] * t7686;
+    out1[(5, 7)] = t1203 + t1219 + t1220
+        + nu[0] * (t11.1 * t12.1 * t7843 - t11.0 * t7844)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t7843 + t11.1 * t7844) - t7846)
+        - nu[2] * t12.0 * t7843 - nu[3] * t7846
+        + nu[4] * (t140 * t15.0 * t7834 - t140 * t15.1 * t7836 + t14 * t7843)
+        + t140 * nu[5] * t7717 + nu[6] * t7857 + nu[7] * t7885 + nu[8] * t7927
+        + nu[9] * t7983;
+    out1[(5, 8)] = t1300 + t1314 + t1315
+        + nu[0] * (t11.1 * t12.1 * t8107 - t11.0 * t8108)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t8107 + t11.1 * t8108) - t8110)
+        - nu[2] * t12.0 * t8107 - nu[3] * t8110
+        + nu[4] * (t140 * t15.0 * t8098 - t140 * t15.1 * t8100 + t14 * t8107)
+        + t140 * nu[5] * t8006 + nu[6] * t8123 + nu[7] * t8147 + nu[8] * t8185
+        + nu[9] * t8219;
+    out1[(5, 9)] = t1406 + t1424 + t1425
+        + nu[0] * (t11.1 * t12.1 * t8308 - t11.0 * t8309)
+        + nu[1] * (t10 * (t11.0 * t12.1 * t8308 + t11.1 * t8309) - t8311)
+        - nu[2] * t12.0 * t8308 - nu[3] * t8311
+        + nu[4] * (t140 * t15.0 * t8300 - t140 * t15.1 * t8302 + t14 * t8308)
+        + t140 * nu[5] * t8258 + nu[6] * t8322 + nu[7] * t8346 + nu[8] * t8378
+        + nu[9] * t8396;
+    out1[(6, 0)] = t1178 + t1179 + nu[1] * t359
+        + nu[0] * (t11.1 * t5425 - t11.0 * t15.0 * t5420)
+        + nu[1] * (t10 * (t11.0 * t5425 + t11.1 * t15.0 * t5420) - t5426 - t5427)
+        - nu[2] * (t12.0 * t15.1 * t5420 + t12.1 * t5421)
+        + nu[3] * (t1566 - t1565 - t5426)
+        + nu[4]
+            * (t15.0 * t5419 + t15.1 * t5422 + t14 * t15.1 * t5420
+                + t11.1 * t12.0 * t15.1 * t340 + t11.1 * t12.1 * t258)
+        + nu[5] * (t17 * t340 - t5417 - t5418) - nu[7] * t5442 + nu[8] * t5486
+        - nu[9] * t5523;
+    out1[(6, 1)] = t10 * (t11.0 * t1174 - t11.1 * t15.0 * t1155) - t1175 - nu[0] * t359
+        + nu[0] * (t356 - t357 + t11.1 * t5988 - t11.0 * t15.0 * t5981)
+        + nu[1] * (t10 * (t11.0 * t5988 + t11.1 * t15.0 * t5981) - t5989)
+        - nu[2] * (t12.0 * t15.1 * t5981 - t12.1 * t5982)
+        + nu[3] * (t10 * t11.1 * t355 - t5989 + t57 * t11.0 * t15.0 * t340)
+        + nu[4]
+            * (t15.0 * t5980 - t351 - t5700 - t15.1 * t5983 + t14 * t15.1 * t5981
+                + t57 * t11.0 * t12.0 * t15.1 * t340 + t10 * t11.0 * t12.1 * t258)
+        + nu[5] * (t5696 - t5697 + t5978 + t5979 - t340 * t5806) - nu[7] * t6009
+        - nu[8] * t6064 - nu[9] * t6120;
+    out1[(6, 2)] = (t12.0 * t15.1 * t1155 + t12.1 * t1156)
+        + nu[0] * (t11.1 * t6246 - t11.0 * t15.0 * t6240)
+        + nu[1] * (t10 * (t11.0 * t6246 + t11.1 * t15.0 * t6240) - t6245)
+        - nu[2] * (t12.0 * t15.1 * t6240 + t12.1 * t6241) - nu[3] * t6245
+        + nu[4]
+            * (t15.0 * t6239 - t12.0 * t258 + t15.1 * t6242 + t14 * t15.1 * t6240
+                + t12.1 * t15.1 * t340) + nu[5] * (t6237 - t12.0 * t15.0 * t340 + t6238)
+        - nu[7] * t6257 + nu[8] * t6296 - nu[9] * t6329;
+    out1[(6, 3)] = t355 * t910 - t1175 + t15.0 * t340 * t908
+        + nu[0] * (t11.1 * t6498 - t11.0 * t15.0 * t6490)
+        + nu[1] * (t10 * (t11.0 * t6498 + t11.1 * t15.0 * t6490) - t6497)
+        - nu[2] * (t12.0 * t15.1 * t6490 - t12.1 * t6491) - nu[3] * t6497
+        + nu[4] * (t15.0 * t6489 - t351 - t5700 - t15.1 * t6492 + t14 * t15.1 * t6490)
+        + nu[5] * (t5696 - t5697 + t6487 + t6488 - t14 * t12.0 * t15.1 * t340)
+        - nu[7] * t6518 - nu[8] * t6573 - nu[9] * t6629;
+    out1[(6, 4)] = t15.0 * t1151 - t12.1 * t350 * t561 - t12.0 * t253 * t561
+        - t15.1 * t1157 - t14 * t15.1 * t1155 + t15.1 * t340 * t913 + t258 * t912
+        + nu[0] * (t11.1 * t6880 - t11.0 * t15.0 * t6872)
+        + nu[1] * (t10 * (t11.0 * t6880 + t11.1 * t15.0 * t6872) - t6879)
+        - nu[2] * (t12.0 * t15.1 * t6872 - t12.1 * t6873) - nu[3] * t6879
+        + nu[4] * (t15.0 * t6871 - t15.1 * t6874 + t14 * t15.1 * t6872)
+        + nu[5] * (t343 + t345 + t347 + t6869 - t6870) - nu[7] * t6900 - nu[8] * t6955
+        - nu[9] * t7011;
+    out1[(6, 5)] = t252 * t564 + t342 * t563 + t1148 + t1149 - t340 * t919
+        + nu[0] * (t11.1 * t7226 - t11.0 * t15.0 * t7218)
+        + nu[1] * (t10 * (t11.0 * t7226 + t11.1 * t15.0 * t7218) - t7225)
+        - nu[2] * (t12.0 * t15.1 * t7218 - t12.1 * t7219) - nu[3] * t7225
+        + nu[4] * (t15.0 * t7216 - t15.1 * t7220 + t14 * t15.1 * t7218) + nu[5] * t7217
+        - nu[7] * t7244 - nu[8] * t7297 - nu[9] * t7351;
+    out1[(6, 6)] = t140 * t702 + nu[0] * (t11.1 * t7557 - t11.0 * t15.0 * t7552)
+        + nu[1] * (t10 * (t11.0 * t7557 + t11.1 * t15.0 * t7552) - t7556)
+        - nu[2] * (t12.0 * t15.1 * t7552 - t12.1 * t7553) - nu[3] * t7556
+        + nu[4] * (t15.0 * t7550 - t19 * t15.1 * t7553 + t14 * t15.1 * t7552)
+        + nu[5] * t7551 + nu[7] * t7572 - nu[8] * t7624 - nu[9] * t7676;
+    out1[(6, 7)] = nu[0] * (t11.1 * t7866 - t11.0 * t15.0 * t7860) - t846 - t1202 - t1204
+        + nu[1] * (t10 * (t11.0 * t7866 + t11.1 * t15.0 * t7860) - t7865)
+        - nu[2] * (t12.0 * t15.1 * t7860 - t12.1 * t7861) - nu[3] * t7865
+        + nu[4] * (t15.0 * t7858 - t15.1 * t7862 + t14 * t15.1 * t7860) + nu[5] * t7859
+        + t140 * nu[6] * t3430 + nu[7] * t7878 - nu[8] * t7919 - nu[9] * t7973;
+    out1[(6, 8)] = nu[0] * (t11.1 * t8132 - t11.0 * t15.0 * t8126) - t1299 - t1301
+        - t1302 + nu[1] * (t10 * (t11.0 * t8132 + t11.1 * t15.0 * t8126) - t8131)
+        - nu[2] * (t12.0 * t15.1 * t8126 - t12.1 * t8127) - nu[3] * t8131
+        + nu[4] * (t15.0 * t8124 - t15.1 * t8128 + t14 * t15.1 * t8126) + nu[5] * t8125
+        + t140 * nu[6] * t4160 + nu[7] * t8141 + nu[8] * t8177 + nu[9] * t8211;
+    out1[(6, 9)] = nu[0] * (t11.1 * t8329 + t140 * t11.0 * t15.0 * t20.0 * t8317) - t1405
+        - t1407 - t1408
+        + nu[1] * (t10 * (t11.0 * t8329 - t549 * t11.1 * t15.0 * t20.0 * t8317) - t8328)
+        + nu[2] * (t549 * t12.0 * t15.1 * t20.0 * t8317 + t549 * t12.1 * t20.1 * t8317)
+        - nu[3] * t8328
+        + nu[4]
+            * (t15.0 * t8323 - t15.1 * t8325
+                - nalgebra::convert::<f64, T>(0.158_f64) * t15.1 * t20.0 * t8317)
+        + nu[5] * t8324 + t140 * nu[6] * t8245 - nu[7] * t8340 + nu[8] * t8370
+        + nu[9] * t4778;
+    out1[(7, 0)] = t1259 - t1260 + nu[1] * t395 + nu[0] * (t11.1 * t5463 - t11.0 * t5460)
+        + nu[1] * (t10 * (t11.0 * t5463 + t11.1 * t5460) - t5464 - t5465)
+        - nu[2] * (t12.0 * t5459 - t12.1 * t20.0 * t5443)
+        + nu[3] * (t1568 - t1569 - t5464)
+        + nu[4]
+            * (t15.0 * t5455 - t15.1 * t5456 + t14 * t5459 + t11.1 * t12.0 * t382
+                - t11.1 * t12.1 * t20.0 * t364)
+        + nu[5] * (t5453 - t5446 + t5454 + t17 * t20.1 * t364 - t16 * t224)
+        + nu[6] * (t5445 - t5447 - t22 * t364) + nu[8] * (t5476 + t5477)
+        + t140 * nu[9] * t33.0 * t42.1 * t5513;
+    out1[(7, 1)] = t10 * (t11.0 * t1255 + t11.1 * t1247) - t1256 - nu[0] * t395
+        + nu[0] * (t393 - t392 + t11.1 * t6032 - t11.0 * t6029)
+        + nu[1] * (t10 * (t11.0 * t6032 + t11.1 * t6029) - t6033)
+        - nu[2] * (t12.0 * t6028 - t12.1 * t20.0 * t6010)
+        - nu[3] * (t6033 + t10 * t11.1 * t391 + t57 * t11.0 * t383)
+        + nu[4]
+            * (t15.0 * t6024 - t387 - t5727 + t15.1 * t6025 + t14 * t6028
+                + t57 * t11.0 * t12.0 * t382 - t10 * t11.0 * t12.1 * t20.0 * t364)
+        + nu[5]
+            * (t5725 + t5726 - t6013 + t6022 + t6023 - t20.1 * t364 * t5806
+                - t224 * t5804) + nu[6] * (t5721 - t5722 - t6012 - t6014 - t364 * t5814)
+        + nu[8] * (t6050 + t6051) + nu[9] * (t6108 - t6109);
+    out1[(7, 2)] = nu[0] * (t11.1 * t6279 - t11.0 * t6275)
+        - ((t12.0 * t1246 - t12.1 * t20.0 * t1211))
+        + nu[1] * (t10 * (t11.0 * t6279 + t11.1 * t6275) - t6278)
+        - nu[2] * (t12.0 * t6274 - t12.1 * t20.0 * t6258) - nu[3] * t6278
+        + nu[4]
+            * (t12.0 * t20.0 * t364 + t15.0 * t6270 - t15.1 * t6271 + t14 * t6274
+                + t12.1 * t382)
+        + nu[5]
+            * (t12.0 * t15.1 * t224 - t12.0 * t15.0 * t20.1 * t364 - t6261 + t6268
+                + t6269) + nu[6] * (t6260 - t6262 - t24 * t364) + nu[8] * (t6286 + t6287)
+        + t140 * nu[9] * t33.0 * t42.1 * t6321;
+    out1[(7, 3)] = nu[0] * (t11.1 * t6542 - t11.0 * t6538) - t1256 - t391 * t910
+        - t383 * t908 + nu[1] * (t10 * (t11.0 * t6542 + t11.1 * t6538) - t6541)
+        - nu[2] * (t12.0 * t6537 - t12.1 * t20.0 * t6519) - nu[3] * t6541
+        + nu[4] * (t15.0 * t6533 - t387 - t5727 + t15.1 * t6534 + t14 * t6537)
+        + nu[5]
+            * (t5725 + t5726 - t6522 + t6531 + t6532 - t14 * t12.0 * t15.1 * t20.1 * t364
+                - t13 * t12.0 * t15.0 * t224)
+        + nu[6] * (t5721 - t5722 - t6521 - t6523 + t364 * t6347)
+        + nu[8] * (t6559 + t6560) + nu[9] * (t6617 - t6618);
+    out1[(7, 4)] = t15.0 * t1232 - t12.1 * t386 * t561 - t12.0 * t377 * t561
+        + t15.1 * t1233 + t14 * t1246 + t382 * t913 - t20.0 * t364 * t912
+        + nu[0] * (t11.1 * t6924 - t11.0 * t6920)
+        + nu[1] * (t10 * (t11.0 * t6924 + t11.1 * t6920) - t6923)
+        - nu[2] * (t12.0 * t6919 - t12.1 * t20.0 * t6901) - nu[3] * t6923
+        + nu[4] * (t15.0 * t6915 + t15.1 * t6916 + t14 * t6919)
+        + nu[5]
+            * (t378 - t379 + t6904 + t6913 + t6914 + t13 * t15.0 * t20.1 * t364
+                - t13 * t15.1 * t224)
+        + nu[6]
+            * (t364 * t6737 - t15.0 * t20.0 * t368 - t15.0 * t20.1 * t369 - t6903
+                - t6905) + nu[8] * (t6941 + t6942) + nu[9] * (t6999 - t7000);
+    out1[(7, 5)] = t372 * t564 - t376 * t563 + t1214 + t1229 + t1230
+        - t20.1 * t364 * t919 - t224 * t917 + nu[0] * (t11.1 * t7266 - t11.0 * t7262)
+        + nu[1] * (t10 * (t11.0 * t7266 + t11.1 * t7262) - t7265)
+        - nu[2] * (t12.0 * t7261 - t12.1 * t20.0 * t7245) - nu[3] * t7265
+        + nu[4] * (t15.0 * t7256 + t15.1 * t7257 + t14 * t7261) + nu[5] * t7258
+        + nu[6] * (t370 - t371 - t7247 - t7248) + nu[8] * (t7283 + t7284)
+        + nu[9] * (t7339 - t7340);
+    out1[(7, 6)] = t368 * t569 - t369 * t567 - t1213 - t1215 - t364 * t927
+        + nu[0] * (t11.1 * t7593 - t11.0 * t7589)
+        + nu[1] * (t10 * (t11.0 * t7593 + t11.1 * t7589) - t7592)
+        - nu[2] * (t12.0 * t7588 - t12.1 * t20.0 * t7573) - nu[3] * t7592
+        + nu[4] * (t15.0 * t7583 + t15.1 * t7584 + t14 * t7588) + nu[5] * t7585
+        - nu[6] * t7577 + nu[8] * (t7610 + t7611) + nu[9] * (t7664 - t7665);
+    out1[(7, 7)] = t843 + nu[0] * (t11.1 * t7896 - t11.0 * t7892)
+        + nu[1] * (t10 * (t11.0 * t7896 + t11.1 * t7892) - t7895)
+        - nu[2] * (t12.0 * t7891 - t12.1 * t20.0 * t7879) - nu[3] * t7895
+        + nu[4] * (t15.0 * t7886 + t15.1 * t7887 + t14 * t7891) + nu[5] * t7888
+        - nu[6] * t7882 + nu[8] * (t7905 + t7906) + nu[9] * (t7961 - t7962);
+    out1[(7, 8)] = t1278 + t1279 - nu[0] * (t11.1 * t8158 + t11.0 * t8154)
+        + nu[1] * (t10 * (t11.1 * t8154 - t11.0 * t8158) - t8157)
+        - nu[2] * (t140 * t12.1 * t20.0 * t26.0 * t8138 - t12.0 * t8153) - nu[3] * t8157
+        + nu[4] * (t15.0 * t8148 + t15.1 * t8149 - t14 * t8153) + nu[5] * t8150
+        + nu[6] * t8144 - t549 * nu[7] * t4018 + nu[8] * (t8166 - t200)
+        + nu[9] * t33.0 * t8204;
+    out1[(7, 9)] = t1387 - t1388 + nu[0] * (t11.1 * t8357 - t11.0 * t8353)
+        + nu[1] * (t10 * (t11.0 * t8357 + t11.1 * t8353) - t8356)
+        - nu[2] * (t12.0 * t8352 - t549 * t12.1 * t20.0 * t26.1 * t8335) - nu[3] * t8356
+        + nu[4] * (t15.0 * t8347 + t15.1 * t8348 + t14 * t8352) + nu[5] * t8349
+        - nu[6] * t8343 + t140 * nu[7] * t8235 + nu[8] * (t8363 + t8364) + nu[9] * t4730;
+    out1[(8, 0)] = t1359 + t1360 + nu[1] * t437 + nu[0] * (t11.1 * t5509 - t11.0 * t5506)
+        + nu[1] * (t10 * (t11.0 * t5509 + t11.1 * t5506) - t5510 - t5511)
+        - nu[2] * (t12.0 * t5505 - t12.1 * t5501) - nu[3] * (t1571 + t1572 + t5510)
+        + nu[4]
+            * (t15.0 * t5499 - t15.1 * t5502 + t14 * t5505 - t11.1 * t12.0 * t424
+                + t11.1 * t12.1 * t416)
+        + nu[5] * (t5483 + t5497 + t5498 - t17 * t415 - t16 * t26.0 * t399)
+        + nu[6] * (t5487 + t5488 - t5489 + t22 * t26.1 * t399 - t21 * t206)
+        + nu[7] * (t5480 - t5479 - t28 * t399) + t140 * nu[9] * t42.0 * t5513;
+    out1[(8, 1)] = t10 * (t11.0 * t1355 - t11.1 * t1347) - t1356 - nu[0] * t437
+        + nu[0] * (t434 + t435 + t11.1 * t6088 - t11.0 * t6085)
+        + nu[1] * (t10 * (t11.0 * t6088 + t11.1 * t6085) - t6089)
+        - nu[2] * (t12.0 * t6084 - t12.1 * t6080)
+        + nu[3] * (t10 * t11.1 * t433 - t6089 - t57 * t11.0 * t425)
+        + nu[4]
+            * (t15.0 * t6078 - t429 - t5755 + t15.1 * t6081 + t14 * t6084
+                - t57 * t11.0 * t12.0 * t424 + t10 * t11.0 * t12.1 * t416)
+        + nu[5]
+            * (t5753 + t5754 + t6066 + t6076 + t6077 + t415 * t5806
+                - t26.0 * t399 * t5804)
+        + nu[6]
+            * (t5751 - t5752 - t6065 - t6067 - t6068 + t26.1 * t399 * t5814
+                - t206 * t5812) + nu[7] * (t5747 + t5748 + t6055 + t6056 - t399 * t5819)
+        + nu[9] * t6100;
+    out1[(8, 2)] = nu[0] * (t11.1 * t6320 - t11.0 * t6316)
+        - ((t12.0 * t1346 - t12.1 * t1332))
+        + nu[1] * (t10 * (t11.0 * t6320 + t11.1 * t6316) - t6319)
+        - nu[2] * (t12.0 * t6315 - t12.1 * t6311) - nu[3] * t6319
+        + nu[4]
+            * (t15.0 * t6309 - t12.0 * t416 - t15.1 * t6312 + t14 * t6315 - t12.1 * t424)
+        + nu[5]
+            * (t12.0 * t15.1 * t26.0 * t399 + t12.0 * t15.0 * t415 + t6293 + t6307
+                + t6308)
+        + nu[6] * (t6298 - t6297 - t6299 + t24 * t26.1 * t399 - t23 * t206)
+        + nu[7] * (t6289 - t6290 + t30 * t399) + t140 * nu[9] * t42.0 * t6321;
+    out1[(8, 3)] = t433 * t910 - t1356 - t425 * t908
+        + nu[0] * (t11.1 * t6598 - t11.0 * t6594)
+        + nu[1] * (t10 * (t11.0 * t6598 + t11.1 * t6594) - t6597)
+        - nu[2] * (t12.0 * t6593 - t12.1 * t6589) - nu[3] * t6597
+        + nu[4] * (t15.0 * t6587 - t429 - t5755 + t15.1 * t6590 + t14 * t6593)
+        + nu[5]
+            * (t5753 + t5754 + t6575 + t6585 + t6586 + t14 * t12.0 * t15.1 * t415
+                - t13 * t12.0 * t15.0 * t26.0 * t399)
+        + nu[6]
+            * (t5751 - t5752 - t6574 - t6576 - t6577 - t26.1 * t399 * t6347
+                - t206 * t6345) + nu[7] * (t5747 + t5748 + t6564 + t6565 - t399 * t6352)
+        + nu[9] * t6609;
+    out1[(8, 4)] = t15.0 * t1328 - t12.1 * t428 * t561 - t12.0 * t419 * t561
+        - t15.1 * t1333 + t14 * t1346 - t424 * t913 + t416 * t912
+        + nu[0] * (t11.1 * t6980 - t11.0 * t6976)
+        + nu[1] * (t10 * (t11.0 * t6980 + t11.1 * t6976) - t6979)
+        - nu[2] * (t12.0 * t6975 - t12.1 * t6971) - nu[3] * t6979
+        + nu[4] * (t15.0 * t6969 + t15.1 * t6972 + t14 * t6975)
+        + nu[5]
+            * (t420 - t421 + t6957 + t6967 + t6968 - t13 * t15.0 * t415
+                - t13 * t15.1 * t26.0 * t399)
+        - nu[6]
+            * (t15.0 * t20.0 * t406 + t15.0 * t20.1 * t407 + t6956 + t6958 + t6959
+                + t26.1 * t399 * t6737 + t206 * t6735)
+        + nu[7] * (t32 * t201 + t31 * t190 + t6946 + t6947 - t399 * t6742)
+        + nu[9] * t6991;
+    out1[(8, 5)] = t410 * t564 - t418 * t563 - t1308 + t1325 + t1326 + t415 * t919
+        - t26.0 * t399 * t917 + nu[0] * (t11.1 * t7320 + t11.0 * t7316)
+        + nu[1] * (t10 * (t11.0 * t7320 - t11.1 * t7316) - t7319)
+        - nu[2] * (t12.0 * t7315 - t12.1 * t7310) - nu[3] * t7319
+        + nu[4] * (t15.0 * t7308 - t15.1 * t7311 + t14 * t7315) + nu[5] * t7312
+        + nu[6] * (t408 - t409 - t7298 - t7299 + t7300)
+        + nu[7]
+            * (t20.0 * t26.1 * t190 - t20.0 * t26.0 * t201 + t7288 + t7289
+                - t26.1 * t399 * t7100) + nu[9] * t7331;
+    out1[(8, 6)] = t406 * t569 - t407 * t567 - t1307 - t1309 + t1310
+        + t26.1 * t399 * t927 - t206 * t925 + nu[0] * (t11.1 * t7645 + t11.0 * t7641)
+        + nu[1] * (t10 * (t11.0 * t7645 - t11.1 * t7641) - t7644)
+        - nu[2] * (t12.0 * t7640 - t12.1 * t7635) - nu[3] * t7644
+        + nu[4] * (t15.0 * t7633 - t15.1 * t7636 + t14 * t7640) + nu[5] * t7637
+        + nu[6] * t7627 + nu[7] * (t3491 - t26.0 * t190 - t4031 + t7615 + t7616)
+        + nu[9] * t7656;
+    out1[(8, 7)] = t190 * t571 - t201 * t572 + t1287 + t1288 - t399 * t932
+        + nu[0] * (t11.1 * t7940 - t11.0 * t7936)
+        + nu[1] * (t10 * (t11.0 * t7940 + t11.1 * t7936) - t7939)
+        - nu[2] * (t12.0 * t7935 - t12.1 * t7930) - nu[3] * t7939
+        + nu[4] * (t15.0 * t7928 + t15.1 * t7931 + t14 * t7935) + nu[5] * t7932
+        - nu[6] * t7922 + nu[7] * (t7910 - t7911) + nu[9] * t7953;
+    out1[(8, 8)] = t140 * t652 + nu[0] * (t11.1 * t8198 - t11.0 * t8194)
+        + nu[1] * (t10 * (t11.0 * t8198 + t11.1 * t8194) - t8197)
+        - nu[2] * (t12.0 * t8193 - t12.1 * t8188) - nu[3] * t8197
+        + nu[4] * (t15.0 * t8186 + t15.1 * t8189 + t14 * t8193) + nu[5] * t8190
+        - nu[6] * t8180 + nu[7] * (t8170 + t8171) + nu[9] * t8205;
+    out1[(8, 9)] = t1370 - t878 - t881 + nu[0] * (t11.1 * t8391 + t11.0 * t8387)
+        + nu[1] * (t10 * (t11.0 * t8391 - t11.1 * t8387) - t8390)
+        - nu[2] * (t12.0 * t8386 - t12.1 * t8381) - nu[3] * t8390
+        + nu[4] * (t15.0 * t8379 - t15.1 * t8382 + t14 * t8386) + nu[5] * t8383
+        + nu[6] * t8373 + nu[7] * (t8366 - t4648) + t140 * nu[8] * t4640 + nu[9] * t168;
+    out1[(9, 0)] = t1469 - t1470 + nu[1] * t501 - nu[1] * (t5533 + t5534)
+        - nu[3] * (t1574 + t1575 + t5533)
+        + nu[4]
+            * (t15.0 * t5532 + t15.1 * t5525 - t11.1 * t12.0 * t486
+                + t11.1 * t12.1 * t476)
+        + nu[5] * (t5530 + t5531 - t17 * t475 - t16 * t459)
+        + nu[6] * (t22 * t458 - t5525 - t21 * t33.0 * t441)
+        + nu[7] * (t5520 - t5521 - t28 * t33.1 * t441 + t27 * t175)
+        + nu[8] * (t5516 - t5517 + t35 * t441);
+    out1[(9, 1)] = t10 * (t11.0 * t1465 + t11.1 * t1457) - t1466 - nu[0] * t501
+        + nu[0] * (t497 + t498 + t11.1 * t6146 - t11.0 * t6143)
+        + nu[1] * (t10 * (t11.0 * t6146 + t11.1 * t6143) - t6147)
+        - nu[2] * (t12.0 * t6142 - t12.1 * t6138)
+        + nu[3] * (t10 * t11.1 * t496 - t6147 - t57 * t11.0 * t487)
+        + nu[4]
+            * (t15.0 * t6136 - t492 - t5791 + t15.1 * t6139 + t14 * t6142
+                - t57 * t11.0 * t12.0 * t486 + t10 * t11.0 * t12.1 * t476)
+        + nu[5] * (t5789 + t5790 + t6124 + t6134 + t6135 + t475 * t5806 - t459 * t5804)
+        + nu[6]
+            * (t5787 - t5788 - t6123 - t6125 - t6126 + t458 * t5814
+                - t33.0 * t441 * t5812)
+        + nu[7] * (t5785 - t5786 + t6113 - t6114 - t33.1 * t441 * t5819 + t175 * t5818)
+        + nu[8] * (t5781 + t5782 + t6101 + t6102 + t441 * t5823);
+    out1[(9, 2)] = nu[4] * (t15.0 * t6338 - t12.0 * t476 + t15.1 * t6331 - t12.1 * t486)
+        - ((t12.0 * t1456 - t12.1 * t1442)) - nu[1] * t6339 - nu[3] * t6339
+        + nu[5] * (t12.0 * t15.1 * t459 + t12.0 * t15.0 * t475 + t6336 + t6337)
+        + nu[6] * (t24 * t458 - t6331 - t23 * t33.0 * t441)
+        + nu[7] * (t6327 - t5783 + t30 * t33.1 * t441 + t29 * t175)
+        + nu[8] * (t6323 - t6324 + t37 * t441);
+    out1[(9, 3)] = t496 * t910 - t1466 - t487 * t908
+        + nu[0] * (t11.1 * t6656 - t11.0 * t6652)
+        + nu[1] * (t10 * (t11.0 * t6656 + t11.1 * t6652) - t6655)
+        - nu[2] * (t12.0 * t6651 - t12.1 * t6647) - nu[3] * t6655
+        + nu[4] * (t15.0 * t6645 - t492 - t5791 + t15.1 * t6648 + t14 * t6651)
+        + nu[5]
+            * (t5789 + t5790 + t6633 + t6643 + t6644 + t14 * t12.0 * t15.1 * t475
+                - t13 * t12.0 * t15.0 * t459)
+        + nu[6]
+            * (t5787 - t5788 - t6632 - t6634 - t6635 - t458 * t6347
+                - t33.0 * t441 * t6345)
+        + nu[7] * (t5785 - t5786 + t6622 - t6623 - t33.1 * t441 * t6352 + t175 * t6351)
+        + nu[8] * (t5781 + t5782 + t6610 + t6611 + t441 * t6356);
+    out1[(9, 4)] = t15.0 * t1438 - t12.1 * t491 * t561 - t12.0 * t479 * t561
+        - t15.1 * t1443 + t14 * t1456 - t486 * t913 + t476 * t912
+        + nu[0] * (t11.1 * t7038 - t11.0 * t7034)
+        + nu[1] * (t10 * (t11.0 * t7038 + t11.1 * t7034) - t7037)
+        - nu[2] * (t12.0 * t7033 - t12.1 * t7029) - nu[3] * t7037
+        + nu[4] * (t15.0 * t7027 - t15.1 * t7030 + t14 * t7033)
+        + nu[5]
+            * (t480 - t481 - t7015 + t7025 + t7026 - t13 * t15.0 * t475
+                - t13 * t15.1 * t459)
+        + nu[6]
+            * (t7016 - t15.0 * t20.0 * t466 - t15.0 * t20.1 * t467 - t7014 - t7017
+                - t458 * t6737 - t33.0 * t441 * t6735)
+        + nu[7]
+            * (t32 * t449 - t31 * t169 + t7004 - t7005 - t33.1 * t441 * t6742
+                + t175 * t6741)
+        + nu[8] * (t38 * t444 - t39 * t168 + t6992 - t6993 + t441 * t6746);
+    out1[(9, 5)] = t470 * t564 - t478 * t563 - t1418 + t1435 + t1436 + t475 * t919
+        - t459 * t917 + nu[0] * (t11.1 * t7376 - t11.0 * t7372)
+        + nu[1] * (t10 * (t11.0 * t7376 + t11.1 * t7372) - t7375)
+        - nu[2] * (t12.0 * t7371 - t12.1 * t7366) - nu[3] * t7375
+        + nu[4] * (t15.0 * t7364 + t15.1 * t7367 + t14 * t7371) + nu[5] * t7368
+        + nu[6] * (t468 - t469 - t7354 - t7355 - t7356)
+        + nu[7]
+            * (t7344 - t20.0 * t26.0 * t449 - t20.0 * t26.1 * t169 - t7345
+                - t26.1 * t33.1 * t441 * t7100 - t26.0 * t175 * t7100)
+        + nu[8]
+            * (t41 * t168 + t40 * t444 + t7332 + t7333 + t26.0 * t33.0 * t441 * t7100);
+    out1[(9, 6)] = t466 * t569 - t467 * t567 - t1417 + t1419 - t1420 + t458 * t927
+        - t33.0 * t441 * t925 + nu[0] * (t11.1 * t7699 - t11.0 * t7695)
+        + nu[1] * (t10 * (t11.0 * t7699 + t11.1 * t7695) - t7698)
+        - nu[2] * (t12.0 * t7694 - t12.1 * t7689) - nu[3] * t7698
+        + nu[4] * (t15.0 * t7687 + t15.1 * t7690 + t14 * t7694) + nu[5] * t7691
+        - nu[6] * t7681
+        + nu[7]
+            * (t26.0 * t169 - t26.1 * t449 + t7669 - t7670 + t25 * t26.0 * t33.1 * t441
+                - t234 * t26.1 * t175)
+        + nu[8]
+            * (t26.0 * t33.0 * t168 - t26.0 * t33.1 * t444 + t7657 + t7658
+                + t441 * t7431);
+    out1[(9, 7)] = t1395 - t449 * t572 - t169 * t571 - t1396 - t33.1 * t441 * t932
+        + t175 * t931 + nu[0] * (t11.1 * t7996 - t11.0 * t7992)
+        + nu[1] * (t10 * (t11.0 * t7996 + t11.1 * t7992) - t7995)
+        - nu[2] * (t12.0 * t7991 - t12.1 * t7986) - nu[3] * t7995
+        + nu[4] * (t15.0 * t7984 + t15.1 * t7987 + t14 * t7991) + nu[5] * t7988
+        - nu[6] * t7978 - nu[7] * (t7966 + t7967)
+        + nu[8] * (t445 + t448 - t7954 + t7955);
+    out1[(9, 8)] = t168 * t575 + t444 * t574 + t1377 - t1378 + t441 * t936
+        - nu[1] * t8226 - nu[3] * t8226 + nu[4] * (t15.0 * t8220 + t15.1 * t8212)
+        + nu[5] * t8221 - nu[6] * t8212 + nu[7] * t8214 + nu[8] * t8207;
+    out1[(10, 0)] = t1480 - t1481 + nu[1] * t154 - t5542 + t140 * nu[0] * t54.0 * t5535
+        + nu[1] * (t140 * (t151 - t153 - t5245) - t5536 + t5539 * t54.1 * t5535);
+    out1[(10, 1)] = t140
+        * (t630 - t629 - t136 * t943 + t149 * t941 - ((t152 * t943 - t149 * t941)))
+        - nu[0] * t154 - t53 * (t140 * t54.0 * t1474 + t140 * t54.1 * t1477)
+        + nu[0] * (t151 - t153 + t140 * t54.1 * t6151 + t549 * t54.0 * t6154)
+        - nu[1]
+            * (t140
+                * (t5851 * t54.1 + t53 * t54.0 * t149
+                    + (t58 * t54.0 * t149
+                        + nalgebra::convert::<f64, T>(8.399999999999998e-10_f64)
+                            * t54.1))
+                + t53 * (t140 * t54.0 * t6151 - t140 * t54.1 * t6154))
+        + nu[11] * (t5801 - t6157);
+    out1[(10, 10)] = t886 + nu[0] * (t140 * t54.1 * t8407 - t549 * t54.0 * t8409)
+        - t53 * nu[1] * (t140 * t54.0 * t8407 + t140 * t54.1 * t8409)
+        + nu[11] * (t5801 - t8411);
+    out1[(10, 11)] = t904 - t1491 - t549 * nu[0] * t54.0 * t8415
+        + nu[1] * (t8413 - t5538 * t54.1 * t8415) + t140 * nu[10] * t5269
+        - nu[11] * t145;
+    out1[(11, 0)] = nu[1] * t54.0 * t507 - t54.1 * t1493 - nu[1] * t5540
+        - nu[10] * t5540;
+    out1[(11, 1)] = t53 * t54.0 * t1493 - t1494 - nu[0] * t54.0 * t507
+        + nu[0] * (t54.0 * t507 - t549 * t54.1 * t56.1 * t6156)
+        + nu[1] * (t5539 * t54.0 * t56.1 * t6156 - t6158) + t140 * nu[2] * t56.0 * t6156
+        - nu[10] * (t5246 + t6158);
+    out1[(11, 2)] = -((t140 * t56.1 * t901 - t140 * t56.0 * t1488));
+    out1[(11, 10)] = -(t1494 + t507 * t943 + nu[1] * t8412 + nu[10] * t8412);
+    let mut out2 = nalgebra::SMatrix::<T, 13, 13>::zeros();
+    out2[(0, 2)] = -(nu[0] * t313.0);
+    out2[(1, 2)] = nu[0] * t313.1;
+    (out0, out1, out2)
 }
 /// The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 /// monomial read (`Model::new` computes them once); empty for a model without parameters.

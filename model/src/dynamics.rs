@@ -6,7 +6,7 @@
 //! velocities nu = (v, omega, qdot_r), NU = 2 + n inputs
 //! tau = (tau_R, tau_L, tau_r), NC nonholonomic constraints.
 
-use nalgebra::{RealField, SMatrix, SVector};
+use nalgebra::{Cholesky, RealField, SMatrix, SVector};
 
 /// The kind of an arm joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -80,6 +80,38 @@ pub struct ForwardTerms<T: RealField + Copy, const NQ: usize, const NV: usize, c
     pub bbar: SMatrix<T, NV, NU>,
     /// qd = S(q) nu, NQ.
     pub qd: SVector<T, NQ>,
+}
+
+/// The partials of the reduced inverse-dynamics residual r(q, nu, a, tau) = Mbar(q) a +
+/// Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau and of the kinematics qd = S(q) nu at one point, as
+/// [`Dynamics::reduced_dynamics_partials`] returns them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ResidualPartials<T: RealField + Copy, const NQ: usize, const NV: usize> {
+    /// dr/dq, NV x NQ: entry (i, j) is d r_i / d q_j.
+    pub dr_dq: SMatrix<T, NV, NQ>,
+    /// dr/dnu, NV x NV: entry (i, j) is d r_i / d nu_j.
+    pub dr_dnu: SMatrix<T, NV, NV>,
+    /// d(S(q) nu)/dq, NQ x NQ: entry (i, j) is d qd_i / d q_j at fixed nu.
+    pub dqd_dq: SMatrix<T, NQ, NQ>,
+}
+
+/// Forward dynamics nudot = f(q, nu, tau) and its partials, as
+/// [`Dynamics::reduced_forward_dynamics_derivatives`] returns them. With the state (q, nu) and
+/// qd = S(q) nu, the kinematics' partials are `dqd_dq` and d qd/d nu = S(q)
+/// ([`Dynamics::null_space`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForwardDerivatives<T: RealField + Copy, const NQ: usize, const NV: usize, const NU: usize>
+{
+    /// nudot = Mbar^-1 (Bbar tau - Cbar nu - Gbar), NV.
+    pub nudot: SVector<T, NV>,
+    /// d nudot / d q = -Mbar^-1 dr/dq at a = nudot, NV x NQ.
+    pub dnudot_dq: SMatrix<T, NV, NQ>,
+    /// d nudot / d nu = -Mbar^-1 dr/dnu, NV x NV.
+    pub dnudot_dnu: SMatrix<T, NV, NV>,
+    /// d nudot / d tau = Mbar^-1 Bbar, NV x NU.
+    pub dnudot_dtau: SMatrix<T, NV, NU>,
+    /// d(S(q) nu)/dq, NQ x NQ.
+    pub dqd_dq: SMatrix<T, NQ, NQ>,
 }
 
 /// Constrained Lagrangian dynamics M qdd + C qd + G = B tau + A^T lambda, A qd = 0,
@@ -181,4 +213,83 @@ pub trait Dynamics<
             qd: r.s * nu,
         }
     }
+
+    /// The partials of r(q, nu, a, tau) = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau with
+    /// respect to q (NV x NQ) and nu (NV x NV), and of qd = S(q) nu with respect to q (NQ x NQ).
+    /// Generated models override this with the symbolic partials of the contracted residual; this
+    /// default takes central differences of [`Dynamics::reduced_dynamics`] and
+    /// [`Dynamics::null_space`] with the step eps^(1/3) (1 + |x_j|) per coordinate (relative
+    /// error about eps^(2/3), 4e-11 in f64).
+    fn reduced_dynamics_partials(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        a: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> ResidualPartials<T, NQ, NV> {
+        let r = |q: &SVector<T, NQ>, nu: &SVector<T, NV>| {
+            let t = self.reduced_dynamics(q, nu);
+            t.mbar * a + t.cbar * nu + t.gbar - t.bbar * tau
+        };
+        let qd = |q: &SVector<T, NQ>| self.null_space(q) * nu;
+        ResidualPartials {
+            dr_dq: central_differences(q, |x| r(x, nu)),
+            dr_dnu: central_differences(nu, |x| r(q, x)),
+            dqd_dq: central_differences(q, qd),
+        }
+    }
+
+    /// Forward dynamics nudot = f(q, nu, tau), solving Mbar(q) nudot = Bbar(q) tau - Cbar nu - Gbar,
+    /// and its partials by the residual route: with r(q, nu, f, tau) = 0,
+    /// d f/d q = -Mbar^-1 dr/dq and d f/d nu = -Mbar^-1 dr/dnu at a = f (NV x NQ, NV x NV), and
+    /// d f/d tau = Mbar^-1 Bbar (NV x NU); plus d(S nu)/dq (NQ x NQ). Reads
+    /// [`Dynamics::reduced_forward_terms`] and [`Dynamics::reduced_dynamics_partials`] once each and
+    /// factors Mbar once. `None` when Mbar is not numerically positive definite or a result is
+    /// not finite (a non-finite state); never panics, never allocates.
+    fn reduced_forward_dynamics_derivatives(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> Option<ForwardDerivatives<T, NQ, NV, NU>> {
+        let terms = self.reduced_forward_terms(q, nu);
+        // The one factorisation of Mbar: every solve below goes through `chol`. A generated
+        // factor of Mbar can replace the Cholesky decomposition here.
+        let chol = Cholesky::new(terms.mbar)?;
+        let nudot = chol.solve(&(terms.bbar * tau - terms.bias));
+        let p = self.reduced_dynamics_partials(q, nu, &nudot, tau);
+        let out = ForwardDerivatives {
+            nudot,
+            dnudot_dq: -chol.solve(&p.dr_dq),
+            dnudot_dnu: -chol.solve(&p.dr_dnu),
+            dnudot_dtau: chol.solve(&terms.bbar),
+            dqd_dq: p.dqd_dq,
+        };
+        let finite = out.nudot.iter().all(|x| x.is_finite())
+            && out.dnudot_dq.iter().all(|x| x.is_finite())
+            && out.dnudot_dnu.iter().all(|x| x.is_finite())
+            && out.dnudot_dtau.iter().all(|x| x.is_finite())
+            && out.dqd_dq.iter().all(|x| x.is_finite());
+        finite.then_some(out)
+    }
+}
+
+/// The Jacobian d g / d x (R x N) by central differences, column j from x_j +- h_j with
+/// h_j = eps^(1/3) (1 + |x_j|), which balances truncation (h^2) against rounding (eps / h).
+fn central_differences<T: RealField + Copy, const N: usize, const R: usize>(
+    x: &SVector<T, N>,
+    g: impl Fn(&SVector<T, N>) -> SVector<T, R>,
+) -> SMatrix<T, R, N> {
+    let step = T::default_epsilon().cbrt();
+    let mut jac = SMatrix::<T, R, N>::zeros();
+    for j in 0..N {
+        let h = step * (T::one() + x[j].abs());
+        let (mut plus, mut minus) = (*x, *x);
+        plus[j] += h;
+        minus[j] -= h;
+        // The step actually taken (x_j + h rounded), so the quotient is consistent.
+        let taken = plus[j] - minus[j];
+        jac.set_column(j, &((g(&plus) - g(&minus)) / taken));
+    }
+    jac
 }

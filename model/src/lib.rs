@@ -7,7 +7,7 @@
 
 mod dynamics;
 pub mod trig;
-pub use dynamics::{ArmJoint, Dynamics, ForwardTerms, JointKind, ReducedTerms};
+pub use dynamics::{ArmJoint, Dynamics, ForwardDerivatives, ForwardTerms, JointKind, ReducedTerms, ResidualPartials};
 
 #[rustfmt::skip]
 pub mod arm7;

@@ -456,7 +456,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 37;
+pub const NK: usize = 41;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -576,6 +576,27 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             bias,
             bbar,
             qd,
+        }
+    }
+    fn reduced_dynamics_partials(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        a: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> crate::ResidualPartials<T, NQ, NV> {
+        let (dr_dq, dr_dnu, dqd_dq) = reduced_dynamics_partials(
+            &self.params,
+            &self.k,
+            q,
+            nu,
+            a,
+            tau,
+        );
+        crate::ResidualPartials {
+            dr_dq,
+            dr_dnu,
+            dqd_dq,
         }
     }
 }
@@ -1067,6 +1088,53 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     out3[3] = nu[2];
     (out0, out1, out2, out3)
 }
+///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 3 x 4, 3 x 3 and 4 x 4, with the
+///  residual r = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau contracted with a and tau before
+///  differentiation; at a = nudot of the forward dynamics, dnudot/dq = -Mbar^-1 dr/dq and
+///  dnudot/dnu = -Mbar^-1 dr/dnu. Columns of coordinates the terms do not read are zero.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+    _a: &nalgebra::SVector<T, NV>,
+    _tau: &nalgebra::SVector<T, NU>,
+) -> (
+    nalgebra::SMatrix<T, 3, 4>,
+    nalgebra::SMatrix<T, 3, 3>,
+    nalgebra::SMatrix<T, 4, 4>,
+) {
+    let sc0 = crate::trig::sin_cos(q[2]);
+    let w1 = nu[0] * sc0.1;
+    let w2 = nu[0] * sc0.0;
+    let w3 = nu[1] * sc0.1;
+    let w4 = nu[1] * sc0.0;
+    let t0 = nalgebra::convert::<f64, T>(0.2_f64);
+    let out0 = nalgebra::SMatrix::<T, 3, 4>::zeros();
+    let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    out1[(0, 0)] = -(nu[0] * k[37] + nu[1] * k[35]);
+    out1[(0, 1)] = -(nu[0] * k[35] + nu[1] * k[38]);
+    out1[(1, 0)] = nu[0] * k[39] + nu[1] * k[36];
+    out1[(1, 1)] = nu[0] * k[36] + nu[1] * k[40];
+    let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    out2[(0, 2)] = -(w2 + t0 * w3 + nalgebra::convert::<f64, T>(0.05_f64) * w4);
+    out2[(1, 2)] = w1 + nalgebra::convert::<f64, T>(0.05_f64) * w3 - t0 * w4;
+    (out0, out1, out2)
+}
 ///  The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 ///  monomial read (`Model::new` computes them once); empty for a model without parameters.
 #[allow(
@@ -1085,7 +1153,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 37> {
+) -> nalgebra::SVector<T, 41> {
     let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.2_f64);
         let t1 = nalgebra::convert::<f64, T>(0.15_f64);
@@ -1141,80 +1209,82 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
         let t40 = nalgebra::convert::<f64, T>(9.81_f64);
         let t41 = T::one() / p.r;
-        let t42 = p.m_right_wheel * p.cz_right_wheel * t41;
-        let t43 = p.m_left_wheel * p.cz_left_wheel * t41;
-        let t44 = T::one() / (p.r * p.r);
-        let t45 = p.m_right_wheel * t16 * t44;
-        let t46 = t9 * p.m_right_wheel * p.cz_right_wheel * t41;
-        let t47 = p.m_right_wheel * t14 * t44;
-        let t48 = p.iyy_right_wheel * t44;
-        let t49 = p.m_left_wheel * t22 * t44;
+        let t42 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t43 = p.m_right_wheel * p.cz_right_wheel * t41;
+        let t44 = p.m_left_wheel * p.cz_left_wheel * t41;
+        let t45 = T::one() / (p.r * p.r);
+        let t46 = t5 * p.m_base_link;
+        let t47 = t0 * p.m_right_wheel * p.cz_right_wheel * t41;
+        let t48 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
+        let t49 = nalgebra::convert::<f64, T>(0.4_f64);
         (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
     let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = t9 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t51 = p.m_left_wheel * t20 * t44;
-        let t52 = p.iyy_left_wheel * t44;
-        let t53 = t34 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t54 = p.iyz_right_wheel * t41;
-        let t55 = p.iyz_left_wheel * t41;
-        let t56 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41;
-        let t57 = t0 * p.m_right_wheel * p.cz_right_wheel * t41;
-        let t58 = p.ixz_right_wheel * t41;
-        let t59 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41;
+        let t50 = p.m_right_wheel * t16 * t45;
+        let t51 = t9 * p.m_right_wheel * p.cz_right_wheel * t41;
+        let t52 = p.m_right_wheel * t14 * t45;
+        let t53 = p.iyy_right_wheel * t45;
+        let t54 = p.m_left_wheel * t22 * t45;
+        let t55 = t9 * p.m_left_wheel * p.cz_left_wheel * t41;
+        let t56 = p.m_left_wheel * t20 * t45;
+        let t57 = p.iyy_left_wheel * t45;
+        let t58 = t34 * p.m_left_wheel * p.cz_left_wheel * t41;
+        let t59 = p.iyz_right_wheel * t41;
         (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
     let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = t0 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t61 = p.ixz_left_wheel * t41;
-        let t62 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44;
-        let t63 = p.ixy_right_wheel * t44;
-        let t64 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44;
-        let t65 = p.ixy_left_wheel * t44;
-        let t66 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44;
-        let t67 = nalgebra::convert::<f64, T>(0.0225_f64);
-        let t68 = t67 * p.m_right_wheel * p.cx_right_wheel * t44;
-        let t69 = t1 * p.ixy_right_wheel * t44;
+        let t60 = p.iyz_left_wheel * t41;
+        let t61 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41;
+        let t62 = p.ixz_right_wheel * t41;
+        let t63 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41;
+        let t64 = t0 * p.m_left_wheel * p.cz_left_wheel * t41;
+        let t65 = p.ixz_left_wheel * t41;
+        let t66 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45;
+        let t67 = p.ixy_right_wheel * t45;
+        let t68 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45;
+        let t69 = p.ixy_left_wheel * t45;
         (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
     let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = t6 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44;
-        let t71 = nalgebra::convert::<f64, T>(0.0625_f64);
-        let t72 = t71 * p.m_left_wheel * p.cx_left_wheel * t44;
-        let t73 = t2 * p.ixy_left_wheel * t44;
-        let t74 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41;
-        let t75 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41;
-        let t76 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t78 = t5 * p.m_base_link;
-        let t79 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
+        let t70 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45;
+        let t71 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t72 = t71 * p.m_right_wheel * p.cx_right_wheel * t45;
+        let t73 = t1 * p.ixy_right_wheel * t45;
+        let t74 = t6 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45;
+        let t75 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t76 = t75 * p.m_left_wheel * p.cx_left_wheel * t45;
+        let t77 = t2 * p.ixy_left_wheel * t45;
+        let t78 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41;
+        let t79 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41;
         (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t80 = t5 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44;
-        let t81 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t82 = t81 * p.m_right_wheel * p.cx_right_wheel * t44;
-        let t83 = t0 * p.ixy_right_wheel * t44;
-        let t84 = t0 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44;
-        let t85 = t81 * p.m_left_wheel * p.cx_left_wheel * t44;
-        let t86 = t5 * p.ixy_left_wheel * t44;
-        let t87 = nalgebra::convert::<f64, T>(0.08_f64);
-        (t80, t81, t82, t83, t84, t85, t86, t87)
+    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
+        let t80 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.7_f64);
+        let t82 = t5 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45;
+        let t83 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t84 = t83 * p.m_right_wheel * p.cx_right_wheel * t45;
+        let t85 = t0 * p.ixy_right_wheel * t45;
+        let t86 = t0 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45;
+        let t87 = t83 * p.m_left_wheel * p.cx_left_wheel * t45;
+        let t88 = t5 * p.ixy_left_wheel * t45;
+        let t89 = nalgebra::convert::<f64, T>(0.08_f64);
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
     };
-    let mut out0 = nalgebra::SVector::<T, 37>::zeros();
+    let mut out0 = nalgebra::SVector::<T, 41>::zeros();
     out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
-    out0[1] = t45 + t46 + t47 + t48 + t49 + t50 + t51 + t52;
-    out0[2] = t8 + t13 + t19 + t25 + t29 + t33 - t38 - t1 * p.m_right_wheel * t16 * t44
+    out0[1] = t50 + t51 + t52 + t53 + t54 + t55 + t56 + t57;
+    out0[2] = t8 + t13 + t19 + t25 + t29 + t33 - t38 - t1 * p.m_right_wheel * t16 * t45
         + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
         - t39 * p.m_right_wheel * p.cz_right_wheel * t41
-        - t1 * p.m_right_wheel * t14 * t44 - t1 * p.iyy_right_wheel * t44
-        - p.iyz_right_wheel * t41 + t2 * p.m_left_wheel * t22 * t44
-        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41 + t53
-        + t2 * p.m_left_wheel * t20 * t44 + t2 * p.iyy_left_wheel * t44
+        - t1 * p.m_right_wheel * t14 * t45 - t1 * p.iyy_right_wheel * t45
+        - p.iyz_right_wheel * t41 + t2 * p.m_left_wheel * t22 * t45
+        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41 + t58
+        + t2 * p.m_left_wheel * t20 * t45 + t2 * p.iyy_left_wheel * t45
         - p.iyz_left_wheel * t41;
     out0[3] = t7 + t12 + t18 + t24 + t28 - t32 - t37;
-    out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t45 + t46
-        + t47 + t48 + t49 + t50 + t51 + t52;
+    out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t50 + t51
+        + t52 + t53 + t54 + t55 + t56 + t57;
     out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
         + t10 + t11 + t15 + t17 + t21 + t23 + t26 + t27
         + t30 * p.m_carriage * p.cy_carriage + t4 * p.m_carriage * p.cx_carriage
@@ -1223,47 +1293,47 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
         - t39 * p.m_right_wheel * p.cy_right_wheel
         - t36 * p.m_right_wheel * p.cx_right_wheel + t35 * p.m_right_wheel
-        + t31 * p.m_right_wheel * t16 * t44
+        + t31 * p.m_right_wheel * t16 * t45
         - t39 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
         + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t41 + t31 * p.m_right_wheel * t14 * t44 + t31 * p.iyy_right_wheel * t44
-        + t4 * p.iyz_right_wheel * t41 + t35 * p.m_left_wheel * t22 * t44
+            * t41 + t31 * p.m_right_wheel * t14 * t45 + t31 * p.iyy_right_wheel * t45
+        + t4 * p.iyz_right_wheel * t41 + t35 * p.m_left_wheel * t22 * t45
         + t34 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
         + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t41
-        + t35 * p.m_left_wheel * t20 * t44 + t35 * p.iyy_left_wheel * t44
+        + t35 * p.m_left_wheel * t20 * t45 + t35 * p.iyy_left_wheel * t45
         - nalgebra::convert::<f64, T>(0.5_f64) * p.iyz_left_wheel * t41;
     out0[6] = p.m_carriage;
-    out0[7] = p.m_right_wheel * p.cx_right_wheel * t44
-        + p.m_left_wheel * p.cx_left_wheel * t44;
-    out0[8] = t3 * p.m_right_wheel * p.cx_right_wheel * t44
-        - t6 * p.m_left_wheel * p.cx_left_wheel * t44;
-    out0[9] = t42 + t43;
-    out0[10] = t53 + t34 * p.m_right_wheel * p.cz_right_wheel * t41;
-    out0[11] = t7 + t12 + t18 + t24 + t28 - t32 - t37 + t56
-        + t31 * p.m_right_wheel * p.cx_right_wheel * t44 - t57 - t58 + t59
-        + t35 * p.m_left_wheel * p.cx_left_wheel * t44 - t60 - t61;
+    out0[7] = p.m_right_wheel * p.cx_right_wheel * t45
+        + p.m_left_wheel * p.cx_left_wheel * t45;
+    out0[8] = t3 * p.m_right_wheel * p.cx_right_wheel * t45
+        - t6 * p.m_left_wheel * p.cx_left_wheel * t45;
+    out0[9] = t43 + t44;
+    out0[10] = t58 + t34 * p.m_right_wheel * p.cz_right_wheel * t41;
+    out0[11] = t7 + t12 + t18 + t24 + t28 - t32 - t37 - t47 + t61
+        + t31 * p.m_right_wheel * p.cx_right_wheel * t45 - t62 + t63
+        + t35 * p.m_left_wheel * p.cx_left_wheel * t45 - t64 - t65;
     out0[12] = t8 + t13 + t19 + t25 + t29 + t33 - t38
         - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
             * p.cz_right_wheel * t41
         + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
             * t41;
-    out0[13] = t42 + t43 + t45 + t47 + t48 + t49 + t51 + t52;
-    out0[14] = t62 - t1 * p.m_right_wheel * p.cx_right_wheel * t44 - t63 + t64
-        + t2 * p.m_left_wheel * p.cx_left_wheel * t44 - t65;
-    out0[15] = t56 - t57 - t58 + t59 - t60 - t61 + t66 - t68 - t69 - t70 - t72 + t73;
-    out0[16] = t54 + t55 + t3 * p.m_right_wheel * t16 * t44 - t74
+    out0[13] = t43 + t44 + t50 + t52 + t53 + t54 + t56 + t57;
+    out0[14] = t2 * p.m_left_wheel * p.cx_left_wheel * t45
+        - t1 * p.m_right_wheel * p.cx_right_wheel * t45 + t66 - t67 + t68 - t69;
+    out0[15] = t61 - t47 - t62 + t63 - t64 - t65 + t70 - t72 - t73 - t74 - t76 + t77;
+    out0[16] = t59 + t60 + t3 * p.m_right_wheel * t16 * t45 - t78
         + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t41 + t3 * p.m_right_wheel * t14 * t44 + t3 * p.iyy_right_wheel * t44
-        - t6 * p.m_left_wheel * t22 * t44 - t75
+            * t41 + t3 * p.m_right_wheel * t14 * t45 + t3 * p.iyy_right_wheel * t45
+        - t6 * p.m_left_wheel * t22 * t45 - t79
         - nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t41
-        - t6 * p.m_left_wheel * t20 * t44 - t6 * p.iyy_left_wheel * t44;
-    out0[17] = t66 - t68 - t69 - t70 - t72 + t73;
-    out0[18] = t31 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
+        - t6 * p.m_left_wheel * t20 * t45 - t6 * p.iyy_left_wheel * t45;
+    out0[17] = t70 - t72 - t73 - t74 - t76 + t77;
+    out0[18] = t31 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45
         - nalgebra::convert::<f64, T>(0.0033749999999999995_f64) * p.m_right_wheel
-            * p.cx_right_wheel * t44 - t67 * p.ixy_right_wheel * t44
-        + t35 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
+            * p.cx_right_wheel * t45 - t71 * p.ixy_right_wheel * t45
+        + t35 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45
         + nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t44 - t71 * p.ixy_left_wheel * t44;
+            * t45 - t75 * p.ixy_left_wheel * t45;
     out0[19] = t40 * p.m_right_wheel * p.cx_right_wheel * t41
         + t40 * p.m_left_wheel * p.cx_left_wheel * t41;
     out0[20] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
@@ -1274,62 +1344,82 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[22] = t41;
     out0[23] = t3 * t41;
     out0[24] = t2 * t41;
-    out0[25] = t54 - p.m_left_wheel * p.cy_left_wheel - t32 + t55 - t74 - t75
-        + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
-        - p.m_base_link * p.cy_base_link + t5 * p.m_right_wheel
-        + t5 * p.m_right_wheel * t16 * t44 - p.m_right_wheel * p.cy_right_wheel
-        + t76 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t5 * p.m_right_wheel * t14 * t44 + t5 * p.iyy_right_wheel * t44
-        - t0 * p.m_left_wheel * t22 * t44 - t36 * p.m_left_wheel * p.cz_left_wheel * t41
-        - t0 * p.m_left_wheel * t20 * t44 - t0 * p.iyy_left_wheel * t44
-        + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
-        - p.m_carriage * p.cy_carriage;
+    out0[25] = nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
+        - p.m_left_wheel * p.cy_left_wheel - t32 - p.m_base_link * p.cy_base_link
+        - p.m_carriage * p.cy_carriage + t5 * p.m_right_wheel
+        + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage + t59
+        + t60 - t78 - t79 + t5 * p.m_right_wheel * t16 * t45
+        - p.m_right_wheel * p.cy_right_wheel
+        + t49 * p.m_right_wheel * p.cz_right_wheel * t41
+        + t5 * p.m_right_wheel * t14 * t45 + t5 * p.iyy_right_wheel * t45
+        - t0 * p.m_left_wheel * t22 * t45 - t36 * p.m_left_wheel * p.cz_left_wheel * t41
+        - t0 * p.m_left_wheel * t20 * t45 - t0 * p.iyy_left_wheel * t45;
     out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
         + t10 + t11 + t15 + t17 + t21 + t23 + t26 + t27
         + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
-        + t76 * p.m_base_link * p.cx_base_link
+        + t49 * p.m_base_link * p.cx_base_link
         - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
         + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
-        + t30 * p.m_right_wheel * t16 * t44 - t36 * p.m_right_wheel * p.cy_right_wheel
+        + t30 * p.m_right_wheel * t16 * t45 - t36 * p.m_right_wheel * p.cy_right_wheel
         - t36 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
-        + t77 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t30 * p.m_right_wheel * t14 * t44 + t30 * p.iyy_right_wheel * t44
-        + t76 * p.iyz_right_wheel * t41 + t30 * p.m_left_wheel
-        + t30 * p.m_left_wheel * t22 * t44 + t76 * p.m_left_wheel * p.cy_left_wheel
-        + t76 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
-        + t77 * p.m_left_wheel * p.cz_left_wheel * t41 + t30 * p.m_left_wheel * t20 * t44
-        + t30 * p.iyy_left_wheel * t44 - t36 * p.iyz_left_wheel * t41
+        + t80 * p.m_right_wheel * p.cz_right_wheel * t41
+        + t30 * p.m_right_wheel * t14 * t45 + t30 * p.iyy_right_wheel * t45
+        + t49 * p.iyz_right_wheel * t41 + t30 * p.m_left_wheel
+        + t30 * p.m_left_wheel * t22 * t45 + t49 * p.m_left_wheel * p.cy_left_wheel
+        + t49 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
+        + t80 * p.m_left_wheel * p.cz_left_wheel * t41 + t30 * p.m_left_wheel * t20 * t45
+        + t30 * p.iyy_left_wheel * t45 - t36 * p.iyz_left_wheel * t41
         + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
-        + nalgebra::convert::<f64, T>(0.7_f64) * p.m_carriage * p.cx_carriage
+        + t81 * p.m_carriage * p.cx_carriage
         - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
             * p.cy_carriage;
-    out0[27] = t5 * p.m_right_wheel * p.cx_right_wheel * t44
-        - t0 * p.m_left_wheel * p.cx_left_wheel * t44;
-    out0[28] = t7 + t12 + t18 + t24 + t56 - t58 + t59 - t61 + t78
-        + t30 * p.m_right_wheel * p.cx_right_wheel * t44
-        + t30 * p.m_left_wheel * p.cx_left_wheel * t44 + t79;
-    out0[29] = t62 - t63 + t64 - t65 - t0 * p.m_right_wheel * p.cx_right_wheel * t44
-        + t5 * p.m_left_wheel * p.cx_left_wheel * t44;
-    out0[30] = t7 + t12 + t18 + t24 + t56 - t58 + t59 - t61 + t78 + t79 + t80 - t82 - t83
-        - t84 - t85 + t86;
-    out0[31] = t80 - t82 - t83 - t84 - t85 + t86;
-    out0[32] = t30 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
+    out0[27] = t5 * p.m_right_wheel * p.cx_right_wheel * t45
+        - t0 * p.m_left_wheel * p.cx_left_wheel * t45;
+    out0[28] = t7 + t12 + t18 + t24 + t46 + t48 + t61 - t62 + t63 - t65
+        + t30 * p.m_right_wheel * p.cx_right_wheel * t45
+        + t30 * p.m_left_wheel * p.cx_left_wheel * t45;
+    out0[29] = t5 * p.m_left_wheel * p.cx_left_wheel * t45
+        - t0 * p.m_right_wheel * p.cx_right_wheel * t45 + t66 - t67 + t68 - t69;
+    out0[30] = t7 + t12 + t18 + t24 + t46 + t48 + t61 - t62 + t63 - t65 + t82 - t84 - t85
+        - t86 - t87 + t88;
+    out0[31] = t82 - t84 - t85 - t86 - t87 + t88;
+    out0[32] = t30 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45
         - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t44 - t81 * p.ixy_right_wheel * t44
-        + t30 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
-        + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel * t44
-        - t81 * p.ixy_left_wheel * t44;
+            * t45 - t83 * p.ixy_right_wheel * t45
+        + t30 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45
+        + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel * t45
+        - t83 * p.ixy_left_wheel * t45;
     out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
         * p.cx_right_wheel * t41
         - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
             * t41;
     out0[34] = t5 * t41;
-    out0[35] = t76 * p.m_right_wheel * p.cx_right_wheel * t44
-        - t36 * p.m_left_wheel * p.cx_left_wheel * t44;
-    out0[36] = t7 + t12 + t18 + t24 + t56 - t58 + t59 - t61 + t78 + t79
-        + t76 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t44
-        - t87 * p.m_right_wheel * p.cx_right_wheel * t44 - t36 * p.ixy_right_wheel * t44
-        - t36 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t44
-        - t87 * p.m_left_wheel * p.cx_left_wheel * t44 + t76 * p.ixy_left_wheel * t44;
+    out0[35] = t49 * p.m_right_wheel * p.cx_right_wheel * t45
+        - t36 * p.m_left_wheel * p.cx_left_wheel * t45;
+    out0[36] = t7 + t12 + t18 + t24 + t46 + t48 + t61 - t62 + t63 - t65
+        + t49 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45
+        - t89 * p.m_right_wheel * p.cx_right_wheel * t45 - t36 * p.ixy_right_wheel * t45
+        - t36 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45
+        - t89 * p.m_left_wheel * p.cx_left_wheel * t45 + t49 * p.ixy_left_wheel * t45;
+    out0[37] = t9 * p.m_right_wheel * p.cx_right_wheel * t45
+        + t9 * p.m_left_wheel * p.cx_left_wheel * t45;
+    out0[38] = t49 * p.m_base_link + t9 * p.m_base_link * p.cx_base_link
+        + t9 * p.m_right_wheel * p.cx_right_wheel
+        + t9 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41
+        + t80 * p.m_right_wheel * p.cx_right_wheel * t45 - t42 * p.ixz_right_wheel * t41
+        + t9 * p.m_left_wheel * p.cx_left_wheel
+        + t9 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41
+        + t80 * p.m_left_wheel * p.cx_left_wheel * t45 - t42 * p.ixz_left_wheel * t41
+        + t81 * p.m_carriage + t9 * p.m_carriage * p.cx_carriage;
+    out0[39] = t9 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45
+        - t36 * p.m_right_wheel * p.cx_right_wheel * t45 - t42 * p.ixy_right_wheel * t45
+        + t9 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45
+        + t49 * p.m_left_wheel * p.cx_left_wheel * t45 - t42 * p.ixy_left_wheel * t45;
+    out0[40] = t80 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45
+        - nalgebra::convert::<f64, T>(0.016_f64) * p.m_right_wheel * p.cx_right_wheel
+            * t45 - t89 * p.ixy_right_wheel * t45
+        + t80 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45
+        + nalgebra::convert::<f64, T>(0.016_f64) * p.m_left_wheel * p.cx_left_wheel * t45
+        - t89 * p.ixy_left_wheel * t45;
     out0
 }

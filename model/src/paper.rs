@@ -544,7 +544,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 54;
+pub const NK: usize = 62;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -664,6 +664,27 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             bias,
             bbar,
             qd,
+        }
+    }
+    fn reduced_dynamics_partials(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        a: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> crate::ResidualPartials<T, NQ, NV> {
+        let (dr_dq, dr_dnu, dqd_dq) = reduced_dynamics_partials(
+            &self.params,
+            &self.k,
+            q,
+            nu,
+            a,
+            tau,
+        );
+        crate::ResidualPartials {
+            dr_dq,
+            dr_dnu,
+            dqd_dq,
         }
     }
 }
@@ -1931,6 +1952,548 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     out3[4] = nu[3];
     (out0, out1, out2, out3)
 }
+///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 4 x 5, 4 x 4 and 5 x 5, with the
+///  residual r = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau contracted with a and tau before
+///  differentiation; at a = nudot of the forward dynamics, dnudot/dq = -Mbar^-1 dr/dq and
+///  dnudot/dnu = -Mbar^-1 dr/dnu. Columns of coordinates the terms do not read are zero.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+    a: &nalgebra::SVector<T, NV>,
+    _tau: &nalgebra::SVector<T, NU>,
+) -> (
+    nalgebra::SMatrix<T, 4, 5>,
+    nalgebra::SMatrix<T, 4, 4>,
+    nalgebra::SMatrix<T, 5, 5>,
+) {
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14) = {
+        let sc0 = crate::trig::sin_cos(q[4]);
+        let sc1 = crate::trig::sin_cos(q[2]);
+        let sc2 = crate::trig::sin_cos(q[3]);
+        let w3 = nu[0] * sc1.1;
+        let w4 = nu[0] * sc2.1;
+        let w5 = nu[0] * sc1.0;
+        let w6 = nu[0] * sc2.0;
+        let w7 = nu[2] * nu[1];
+        let w8 = nu[3] * nu[1];
+        let w9 = nu[1] * sc1.1;
+        let w10 = nu[1] * sc2.1;
+        let w11 = nu[1] * sc1.0;
+        let w12 = nu[1] * sc2.0;
+        let w13 = nu[1] * nu[1];
+        let w14 = nu[3] * nu[2];
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14)
+    };
+    let (w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
+        let w15 = nu[2] * sc2.1;
+        let w16 = nu[2] * sc2.0;
+        let w17 = nu[2] * nu[2];
+        let w18 = sc0.1 * nu[3];
+        let w19 = sc0.0 * nu[3];
+        let w20 = a[0] * sc2.1;
+        let w21 = a[0] * sc2.0;
+        let w22 = a[1] * sc2.1;
+        let w23 = sc0.1 * a[1];
+        let w24 = a[1] * sc2.0;
+        let w25 = sc0.0 * a[1];
+        let w26 = a[2] * sc2.1;
+        let w27 = sc0.1 * a[2];
+        let w28 = a[2] * sc2.0;
+        let w29 = sc0.0 * a[2];
+        (w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
+    };
+    let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44) = {
+        let w30 = sc0.1 * a[3];
+        let w31 = sc0.0 * a[3];
+        let w32 = w10 * nu[0];
+        let w33 = w12 * nu[0];
+        let w34 = w4 * sc0.1;
+        let w35 = w4 * sc0.0;
+        let w36 = w6 * sc0.1;
+        let w37 = w6 * sc0.0;
+        let w38 = w15 * nu[1];
+        let w39 = w16 * nu[1];
+        let w40 = w10 * sc0.1;
+        let w41 = w10 * sc0.0;
+        let w42 = w12 * sc0.1;
+        let w43 = sc0.1 * nu[1];
+        let w44 = w43 * sc0.0;
+        (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44)
+    };
+    let (w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
+        let w45 = w43 * sc0.1;
+        let w46 = w12 * sc0.0;
+        let w47 = w10 * nu[1];
+        let w48 = w12 * nu[1];
+        let w49 = w15 * sc0.1;
+        let w50 = w15 * sc0.0;
+        let w51 = w16 * sc0.1;
+        let w52 = sc0.1 * nu[2];
+        let w53 = w52 * sc0.0;
+        let w54 = w52 * sc0.1;
+        let w55 = w16 * sc0.0;
+        let w56 = w15 * nu[2];
+        let w57 = w16 * nu[2];
+        let w58 = w18 * sc2.1;
+        let w59 = w19 * sc2.1;
+        (w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
+    };
+    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74) = {
+        let w60 = w18 * sc2.0;
+        let w61 = w19 * sc0.1;
+        let w62 = w18 * sc0.1;
+        let w63 = w19 * sc2.0;
+        let w64 = w18 * nu[3];
+        let w65 = w19 * nu[3];
+        let w66 = w20 * sc0.1;
+        let w67 = w20 * sc0.0;
+        let w68 = w21 * sc0.1;
+        let w69 = w21 * sc0.0;
+        let w70 = w23 * sc2.1;
+        let w71 = w25 * sc2.1;
+        let w72 = w24 * sc0.1;
+        let w73 = w25 * sc0.1;
+        let w74 = w23 * sc0.1;
+        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74)
+    };
+    let (w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89) = {
+        let w75 = w25 * sc2.0;
+        let w76 = w27 * sc2.1;
+        let w77 = w29 * sc2.1;
+        let w78 = w28 * sc0.1;
+        let w79 = w29 * sc0.1;
+        let w80 = w27 * sc0.1;
+        let w81 = w29 * sc2.0;
+        let w82 = w30 * sc2.1;
+        let w83 = w31 * sc2.1;
+        let w84 = w30 * sc2.0;
+        let w85 = w31 * sc2.0;
+        let w86 = w40 * nu[0];
+        let w87 = w41 * nu[0];
+        let w88 = w42 * nu[0];
+        let w89 = w46 * nu[0];
+        (w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89)
+    };
+    let (
+        w90,
+        w91,
+        w92,
+        w93,
+        w94,
+        w95,
+        w96,
+        w97,
+        w98,
+        w99,
+        w100,
+        w101,
+        w102,
+        w103,
+        w104,
+    ) = {
+        let w90 = w49 * nu[1];
+        let w91 = w50 * nu[1];
+        let w92 = w51 * nu[1];
+        let w93 = w53 * nu[1];
+        let w94 = w54 * nu[1];
+        let w95 = w55 * nu[1];
+        let w96 = w58 * nu[1];
+        let w97 = w59 * nu[1];
+        let w98 = w60 * nu[1];
+        let w99 = w61 * nu[1];
+        let w100 = w62 * nu[1];
+        let w101 = w63 * nu[1];
+        let w102 = w40 * nu[1];
+        let w103 = w41 * nu[1];
+        let w104 = w42 * nu[1];
+        (w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104)
+    };
+    let (
+        w105,
+        w106,
+        w107,
+        w108,
+        w109,
+        w110,
+        w111,
+        w112,
+        w113,
+        w114,
+        w115,
+        w116,
+        w117,
+        w118,
+        w119,
+    ) = {
+        let w105 = w44 * nu[1];
+        let w106 = w45 * nu[1];
+        let w107 = w46 * nu[1];
+        let w108 = w58 * nu[2];
+        let w109 = w59 * nu[2];
+        let w110 = w60 * nu[2];
+        let w111 = w61 * nu[2];
+        let w112 = w62 * nu[2];
+        let w113 = w63 * nu[2];
+        let w114 = w49 * nu[2];
+        let w115 = w50 * nu[2];
+        let w116 = w51 * nu[2];
+        let w117 = w53 * nu[2];
+        let w118 = w54 * nu[2];
+        let w119 = w55 * nu[2];
+        (
+            w105,
+            w106,
+            w107,
+            w108,
+            w109,
+            w110,
+            w111,
+            w112,
+            w113,
+            w114,
+            w115,
+            w116,
+            w117,
+            w118,
+            w119,
+        )
+    };
+    let (
+        w120,
+        w121,
+        w122,
+        w123,
+        w124,
+        w125,
+        w126,
+        w127,
+        w128,
+        w129,
+        w130,
+        w131,
+        w132,
+        w133,
+        w134,
+    ) = {
+        let w120 = w58 * nu[3];
+        let w121 = w59 * nu[3];
+        let w122 = w60 * nu[3];
+        let w123 = w63 * nu[3];
+        let w124 = k[3] * w32;
+        let w125 = k[3] * w6;
+        let w126 = k[3] * w12;
+        let w127 = k[3] * w21;
+        let w128 = k[4] * w87;
+        let w129 = k[4] * w88;
+        let w130 = k[4] * w34;
+        let w131 = k[4] * w40;
+        let w132 = k[4] * w66;
+        let w133 = k[4] * w69;
+        let w134 = k[5] * w33;
+        (
+            w120,
+            w121,
+            w122,
+            w123,
+            w124,
+            w125,
+            w126,
+            w127,
+            w128,
+            w129,
+            w130,
+            w131,
+            w132,
+            w133,
+            w134,
+        )
+    };
+    let (
+        w135,
+        w136,
+        w137,
+        w138,
+        w139,
+        w140,
+        w141,
+        w142,
+        w143,
+        w144,
+        w145,
+        w146,
+        w147,
+        w148,
+        w149,
+    ) = {
+        let w135 = k[5] * w4;
+        let w136 = k[5] * w10;
+        let w137 = k[5] * w20;
+        let w138 = k[6] * w86;
+        let w139 = k[6] * w89;
+        let w140 = k[6] * w35;
+        let w141 = k[6] * w41;
+        let w142 = k[6] * w67;
+        let w143 = k[6] * w68;
+        let w144 = k[10] * nu[1];
+        let w145 = k[10] * nu[2];
+        let w146 = k[10] * nu[3];
+        let w147 = k[10] * a[1];
+        let w148 = k[10] * a[2];
+        let w149 = k[13] * w64;
+        (
+            w135,
+            w136,
+            w137,
+            w138,
+            w139,
+            w140,
+            w141,
+            w142,
+            w143,
+            w144,
+            w145,
+            w146,
+            w147,
+            w148,
+            w149,
+        )
+    };
+    let (
+        w150,
+        w151,
+        w152,
+        w153,
+        w154,
+        w155,
+        w156,
+        w157,
+        w158,
+        w159,
+        w160,
+        w161,
+        w162,
+        w163,
+        w164,
+    ) = {
+        let w150 = k[13] * w31;
+        let w151 = k[14] * w65;
+        let w152 = k[14] * w30;
+        let w153 = k[36] * w12;
+        let w154 = k[36] * w16;
+        let w155 = k[37] * w41;
+        let w156 = k[37] * w42;
+        let w157 = k[37] * w51;
+        let w158 = k[37] * w59;
+        let w159 = k[38] * w40;
+        let w160 = k[38] * w46;
+        let w161 = k[38] * w55;
+        let w162 = k[38] * w58;
+        let w163 = k[39] * w10;
+        let w164 = k[39] * w15;
+        (
+            w150,
+            w151,
+            w152,
+            w153,
+            w154,
+            w155,
+            w156,
+            w157,
+            w158,
+            w159,
+            w160,
+            w161,
+            w162,
+            w163,
+            w164,
+        )
+    };
+    let (
+        w165,
+        w166,
+        w167,
+        w168,
+        w169,
+        w170,
+        w171,
+        w172,
+        w173,
+        w174,
+        w175,
+        w176,
+        w177,
+        w178,
+        w179,
+    ) = {
+        let w165 = k[41] * w102;
+        let w166 = k[41] * w107;
+        let w167 = k[41] * w71;
+        let w168 = k[41] * w72;
+        let w169 = k[42] * w103;
+        let w170 = k[42] * w104;
+        let w171 = k[42] * w70;
+        let w172 = k[42] * w75;
+        let w173 = k[47] * w10;
+        let w174 = k[47] * w15;
+        let w175 = k[48] * w40;
+        let w176 = k[48] * w49;
+        let w177 = k[48] * w63;
+        let w178 = k[49] * w41;
+        let w179 = k[49] * w50;
+        (
+            w165,
+            w166,
+            w167,
+            w168,
+            w169,
+            w170,
+            w171,
+            w172,
+            w173,
+            w174,
+            w175,
+            w176,
+            w177,
+            w178,
+            w179,
+        )
+    };
+    let (
+        w180,
+        w181,
+        w182,
+        w183,
+        w184,
+        w185,
+        w186,
+        w187,
+        w188,
+        w189,
+        w190,
+        w191,
+        w192,
+        w193,
+        w194,
+    ) = {
+        let w180 = k[49] * w60;
+        let w181 = k[50] * w12;
+        let w182 = k[50] * w16;
+        let w183 = k[52] * w8;
+        let w184 = k[52] * w44;
+        let w185 = k[52] * w14;
+        let w186 = k[52] * w53;
+        let w187 = k[52] * w61;
+        let w188 = k[52] * w73;
+        let w189 = k[52] * w79;
+        let w190 = k[53] * w45;
+        let w191 = k[53] * w54;
+        let w192 = k[53] * w62;
+        let w193 = k[53] * w74;
+        let w194 = k[53] * w80;
+        (
+            w180,
+            w181,
+            w182,
+            w183,
+            w184,
+            w185,
+            w186,
+            w187,
+            w188,
+            w189,
+            w190,
+            w191,
+            w192,
+            w193,
+            w194,
+        )
+    };
+    let (w195, w196, w197, w198, w199, w200, t0) = {
+        let w195 = k[54] * w99;
+        let w196 = k[54] * w111;
+        let w197 = k[55] * w100;
+        let w198 = k[55] * w112;
+        let w199 = k[60] * w18;
+        let w200 = k[61] * w19;
+        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+        (w195, w196, w197, w198, w199, w200, t0)
+    };
+    let mut out0 = nalgebra::SMatrix::<T, 4, 5>::zeros();
+    out0[(0, 3)] = w38 * k[50] + w92 * k[48] + w39 * k[47] + w95 * k[49] - w96 * k[49]
+        + w97 * k[48] + k[3] * w47 + k[4] * w104 + k[5] * w48 + k[6] * w107
+        - w108 * k[49] + w109 * k[48] + k[3] * w56 + k[4] * w116 + k[5] * w57
+        + k[6] * w119 + k[4] * w122 + k[6] * w123 - k[5] * w22 - k[4] * w70 - k[6] * w71
+        + k[3] * w24 - k[5] * w26 - k[4] * w76 - k[6] * w77 + k[3] * w28 - k[6] * w84
+        + k[4] * w85;
+    out0[(0, 4)] = w91 * k[48] - w90 * k[49] + w98 * k[48] + w101 * k[49] - k[6] * w102
+        + k[4] * w103 + w110 * k[48] + w113 * k[49] - k[6] * w114 + k[4] * w115
+        - k[6] * w120 + k[4] * w121 - k[6] * w72 + k[4] * w75 - k[6] * w78 + k[4] * w81
+        - k[4] * w82 - k[6] * w83;
+    out0[(1, 3)] = w127 - w134 - w142 - w129 - w137 - w124 - w139 - w132 - w91 * k[38]
+        - w38 * k[36] - w90 * k[37] + w39 * k[39] - w98 * k[38] + w101 * k[37]
+        - w110 * k[38] + w113 * k[37] - w56 * k[40] - w114 * k[41] - w115 * k[42]
+        + k[43] * w57 - k[41] * w120 - k[42] * w121 - k[39] * w22 - k[37] * w72
+        - k[36] * w24 - k[38] * w75 - k[43] * w26 - k[41] * w78 - k[40] * w28
+        - k[42] * w81 + k[42] * w82 - k[41] * w83;
+    out0[(1, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151 + w183
+        + w185 - w148 - w188 + w193 + w194 - w92 * k[38] + w95 * k[37] - w96 * k[37]
+        - w97 * k[38] - w195 - w197 - w108 * k[37] - w109 * k[38] - w196 - w198
+        - w116 * k[42] + k[41] * w119 - k[42] * w122 + k[41] * w123 + k[38] * w70
+        - k[37] * w71 + k[42] * w76 - k[41] * w77 - w189 - k[41] * w84 - k[42] * w85;
+    out0[(2, 3)] = w127 - w134 - w142 - w129 - w137 + w165 + w169 - w124 - w139 - w132
+        - w168 - w172 + w47 * k[40] - w48 * k[43] - k[43] * w22 - k[40] * w24;
+    out0[(2, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151 + w170
+        + w171 + w183 + w185 - w148 - w188 - w166 - w167 + w193 + w194 - w195 - w197
+        - w196 - w198 - w189;
+    out0[(3, 3)] = w133 + w138 - w128 - w143 + w170 + w171 - w166 - w167;
+    out0[(3, 4)] = w165 - w142 - w129 + w169 - w139 - w132 - w168 - w172 - w7 * k[52]
+        + w93 * k[54] + w94 * k[55] - k[11] * w13 + w105 * k[53] + w106 * k[52]
+        - k[11] * w17 + w117 * k[53] + k[52] * w118 + k[14] * w23 + k[13] * w25
+        + k[14] * w27 + k[13] * w29 - k[32] * sc0.1 + k[31] * sc0.0;
+    let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    out1[(0, 0)] = -(nu[0] * k[56] + nu[1] * k[46]);
+    out1[(0, 1)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
+        - nu[0] * k[46] - nu[1] * k[57] - w178;
+    out1[(0, 2)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173 - w178;
+    out1[(0, 3)] = w46 * k[48] - w42 * k[49] - w51 * k[49] + w55 * k[48] - k[48] * w58
+        - k[49] * w59;
+    out1[(1, 0)] = w131 + w136 + w141 - w126 + nu[0] * k[58] + nu[1] * k[51];
+    out1[(1, 1)] = w130 + w135 + w140 - w125 + w162 - w146 - w154 - w158 - w164 - w187
+        - w157 - w161 + w192 + nu[0] * k[51] + nu[1] * k[59];
+    out1[(1, 2)] = w162 - w153 - w156 - w146 - w154 - w158 - w163 - w164 - w160 - w187
+        - w157 - w161 + w192;
+    out1[(1, 3)] = w159 - w155 - w184 - w186 - w144 - w145 + w190 + w191 + w199 + w200
+        + w49 * k[38] - w50 * k[37] - k[37] * w60 - k[38] * w63;
+    out1[(2, 0)] = w131 + w136 + w141 - w126;
+    out1[(2, 1)] = w130 + w135 + w140 + w153 + w156 - w125 + w160 + w163 - w146 - w187
+        + w192;
+    out1[(2, 2)] = w192 - w146 - w187;
+    out1[(2, 3)] = w190 - w184 - w186 - w144 - w145 + w191 + w199 + w200;
+    out1[(3, 0)] = k[6] * w42 - k[4] * w46;
+    out1[(3, 1)] = w144 + w145 + w155 + w184 + w186 - w159 + w36 * k[6] - w37 * k[4]
+        - w190 - w191;
+    out1[(3, 2)] = w144 + w145 + w184 + w186 - w190 - w191;
+    let mut out2 = nalgebra::SMatrix::<T, 5, 5>::zeros();
+    out2[(0, 2)] = -(w5 + t0 * w9);
+    out2[(1, 2)] = w3 - t0 * w11;
+    (out0, out1, out2)
+}
 ///  The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 ///  monomial read (`Model::new` computes them once); empty for a model without parameters.
 #[allow(
@@ -1949,7 +2512,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 54> {
+) -> nalgebra::SVector<T, 62> {
     let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
@@ -2007,124 +2570,126 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t41 = t40 * p.m_wheel_r * p.cy_wheel_r;
         let t42 = nalgebra::convert::<f64, T>(9.81_f64);
         let t43 = T::one() / p.r;
-        let t44 = p.m_wheel_r * p.cz_wheel_r * t43;
-        let t45 = p.m_wheel_l * p.cz_wheel_l * t43;
-        let t46 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t47 = T::one() / (p.r * p.r);
-        let t48 = p.m_wheel_r * t13 * t47;
-        let t49 = t4 * p.m_wheel_r * p.cz_wheel_r * t43;
+        let t44 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t45 = p.m_wheel_r * p.cz_wheel_r * t43;
+        let t46 = p.m_wheel_l * p.cz_wheel_l * t43;
+        let t47 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t48 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t49 = T::one() / (p.r * p.r);
         (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
     let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = p.m_wheel_r * t11 * t47;
-        let t51 = p.iyy_wheel_r * t47;
-        let t52 = p.m_wheel_l * t19 * t47;
-        let t53 = t4 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t54 = p.m_wheel_l * t17 * t47;
-        let t55 = p.iyy_wheel_l * t47;
-        let t56 = t34 * p.m_wheel_r * t13 * t47;
-        let t57 = t40 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43;
-        let t58 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t59 = t58 * p.m_wheel_r * p.cz_wheel_r * t43;
+        let t50 = t3 * p.m_base_link;
+        let t51 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t52 = t51 * p.m_wheel_r * p.cx_wheel_r * t49;
+        let t53 = t51 * p.m_wheel_l * p.cx_wheel_l * t49;
+        let t54 = p.m_wheel_r * t13 * t49;
+        let t55 = t4 * p.m_wheel_r * p.cz_wheel_r * t43;
+        let t56 = p.m_wheel_r * t11 * t49;
+        let t57 = p.iyy_wheel_r * t49;
+        let t58 = p.m_wheel_l * t19 * t49;
+        let t59 = t4 * p.m_wheel_l * p.cz_wheel_l * t43;
         (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
     let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = t34 * p.m_wheel_r * t11 * t47;
-        let t61 = t34 * p.iyy_wheel_r * t47;
-        let t62 = t32 * p.iyz_wheel_r * t43;
-        let t63 = t34 * p.m_wheel_l * t19 * t47;
-        let t64 = t32 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43;
-        let t65 = t58 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t66 = t34 * p.m_wheel_l * t17 * t47;
-        let t67 = t34 * p.iyy_wheel_l * t47;
-        let t68 = t40 * p.iyz_wheel_l * t43;
-        let t69 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43;
+        let t60 = p.m_wheel_l * t17 * t49;
+        let t61 = p.iyy_wheel_l * t49;
+        let t62 = t34 * p.m_wheel_r * t13 * t49;
+        let t63 = t40 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43;
+        let t64 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t65 = t64 * p.m_wheel_r * p.cz_wheel_r * t43;
+        let t66 = t34 * p.m_wheel_r * t11 * t49;
+        let t67 = t34 * p.iyy_wheel_r * t49;
+        let t68 = t32 * p.iyz_wheel_r * t43;
+        let t69 = t34 * p.m_wheel_l * t19 * t49;
         (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
     let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = t34 * p.m_wheel_r * p.cx_wheel_r * t47;
-        let t71 = t0 * p.m_wheel_r * p.cz_wheel_r * t43;
-        let t72 = p.ixz_wheel_r * t43;
-        let t73 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43;
-        let t74 = t34 * p.m_wheel_l * p.cx_wheel_l * t47;
-        let t75 = t0 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t76 = p.ixz_wheel_l * t43;
-        let t77 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
-        let t78 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t79 = t78 * p.m_wheel_r * p.cx_wheel_r * t47;
+        let t70 = t32 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43;
+        let t71 = t64 * p.m_wheel_l * p.cz_wheel_l * t43;
+        let t72 = t34 * p.m_wheel_l * t17 * t49;
+        let t73 = t34 * p.iyy_wheel_l * t49;
+        let t74 = t40 * p.iyz_wheel_l * t43;
+        let t75 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43;
+        let t76 = t34 * p.m_wheel_r * p.cx_wheel_r * t49;
+        let t77 = t0 * p.m_wheel_r * p.cz_wheel_r * t43;
+        let t78 = p.ixz_wheel_r * t43;
+        let t79 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43;
         (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t80 = t1 * p.ixy_wheel_r * t47;
-        let t81 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
-        let t82 = t78 * p.m_wheel_l * p.cx_wheel_l * t47;
-        let t83 = t2 * p.ixy_wheel_l * t47;
-        let t84 = t3 * p.m_base_link;
-        let t85 = t3 * p.m_link1;
-        let t86 = t3 * p.m_link2;
-        let t87 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        (t80, t81, t82, t83, t84, t85, t86, t87)
+    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
+        let t80 = t34 * p.m_wheel_l * p.cx_wheel_l * t49;
+        let t81 = t0 * p.m_wheel_l * p.cz_wheel_l * t43;
+        let t82 = p.ixz_wheel_l * t43;
+        let t83 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49;
+        let t84 = t1 * p.ixy_wheel_r * t49;
+        let t85 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49;
+        let t86 = t2 * p.ixy_wheel_l * t49;
+        let t87 = t3 * p.m_link1;
+        let t88 = t3 * p.m_link2;
+        let t89 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
     };
-    let mut out0 = nalgebra::SVector::<T, 54>::zeros();
+    let mut out0 = nalgebra::SVector::<T, 62>::zeros();
     out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
-    out0[1] = t48 + t49 + t50 + t51 + t52 + t53 + t54 + t55;
-    out0[2] = t6 + t10 + t16 + t31 - t39 - t1 * p.m_wheel_r * t13 * t47
+    out0[1] = t54 + t55 + t56 + t57 + t58 + t59 + t60 + t61;
+    out0[2] = t6 + t10 + t16 + t31 - t39 - t1 * p.m_wheel_r * t13 * t49
         + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43
-        - t40 * p.m_wheel_r * p.cz_wheel_r * t43 - t1 * p.m_wheel_r * t11 * t47
-        - t1 * p.iyy_wheel_r * t47 - p.iyz_wheel_r * t43 + t2 * p.m_wheel_l * t19 * t47
+        - t40 * p.m_wheel_r * p.cz_wheel_r * t43 - t1 * p.m_wheel_r * t11 * t49
+        - t1 * p.iyy_wheel_r * t49 - p.iyz_wheel_r * t43 + t2 * p.m_wheel_l * t19 * t49
         + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
-        + t32 * p.m_wheel_l * p.cz_wheel_l * t43 + t2 * p.m_wheel_l * t17 * t47
-        + t2 * p.iyy_wheel_l * t47 - p.iyz_wheel_l * t43;
+        + t32 * p.m_wheel_l * p.cz_wheel_l * t43 + t2 * p.m_wheel_l * t17 * t49
+        + t2 * p.iyy_wheel_l * t49 - p.iyz_wheel_l * t43;
     out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
     out0[4] = p.m_link2 * p.cx_link2;
     out0[5] = p.m_link1 * p.cx_link1;
     out0[6] = p.m_link2 * p.cz_link2;
     out0[7] = t5 + t9 + t15 - t30 - t38;
-    out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t48
-        + t49 + t50 + t51 + t52 + t53 + t54 + t55;
+    out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t54
+        + t55 + t56 + t57 + t58 + t59 + t60 + t61;
     out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1 + p.ixx_link2
         + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t33
         - t35 * p.m_wheel_l * p.cx_wheel_l + t37 * p.m_wheel_l - t41
-        - t35 * p.m_wheel_r * p.cx_wheel_r + t37 * p.m_wheel_r + t56 - t57 + t59 + t60
-        + t61 + t62 + t63 + t64 + t65 + t66 + t67 - t68;
+        - t35 * p.m_wheel_r * p.cx_wheel_r + t37 * p.m_wheel_r + t62 - t63 + t65 + t66
+        + t67 + t68 + t69 + t70 + t71 + t72 + t73 - t74;
     out0[10] = t4 * p.m_link2 * p.cx_link2 * p.cz_link2 - t29 * p.ixz_link2;
     out0[11] = p.izz_link2 + t27 - p.m_link2 * t23 - p.ixx_link2;
     out0[12] = p.izz_link1 + p.ixx_link2 + t21 + t22 + t24 + t25;
     out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
     out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
     out0[15] = p.iyy_link2 + t24 + t27;
-    out0[16] = p.m_wheel_r * p.cx_wheel_r * t47 + p.m_wheel_l * p.cx_wheel_l * t47;
-    out0[17] = t2 * p.m_wheel_r * p.cx_wheel_r * t47
-        - t1 * p.m_wheel_l * p.cx_wheel_l * t47;
-    out0[18] = t44 + t45;
+    out0[16] = p.m_wheel_r * p.cx_wheel_r * t49 + p.m_wheel_l * p.cx_wheel_l * t49;
+    out0[17] = t2 * p.m_wheel_r * p.cx_wheel_r * t49
+        - t1 * p.m_wheel_l * p.cx_wheel_l * t49;
+    out0[18] = t45 + t46;
     out0[19] = t28 * p.m_wheel_r * p.cz_wheel_r * t43
         + t28 * p.m_wheel_l * p.cz_wheel_l * t43;
-    out0[20] = t5 + t9 + t15 - t30 - t38 + t69 + t70 - t71 - t72 + t73 + t74 - t75 - t76;
+    out0[20] = t5 + t9 + t15 - t30 - t38 + t75 + t76 - t77 - t78 + t79 + t80 - t81 - t82;
     out0[21] = t6 + t10 + t16 + t31 - t39
         - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
             * p.cz_wheel_r * t43
         + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
             * p.cz_wheel_l * t43;
-    out0[22] = t44 + t45 + t48 + t50 + t51 + t52 + t54 + t55;
-    out0[23] = p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
-        - t1 * p.m_wheel_r * p.cx_wheel_r * t47 - p.ixy_wheel_r * t47
-        + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
-        + t2 * p.m_wheel_l * p.cx_wheel_l * t47 - p.ixy_wheel_l * t47;
-    out0[24] = t69 - t71 - t72 + t73 - t75 - t76 + t77 - t79 - t80 - t81 - t82 + t83;
-    out0[25] = p.iyz_wheel_r * t43 + p.iyz_wheel_l * t43 + t2 * p.m_wheel_r * t13 * t47
+    out0[22] = t45 + t46 + t54 + t56 + t57 + t58 + t60 + t61;
+    out0[23] = t2 * p.m_wheel_l * p.cx_wheel_l * t49
+        - t1 * p.m_wheel_r * p.cx_wheel_r * t49
+        + p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49 - p.ixy_wheel_r * t49
+        + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49 - p.ixy_wheel_l * t49;
+    out0[24] = t75 - t52 - t53 - t77 - t78 + t79 - t81 - t82 + t83 - t84 - t85 + t86;
+    out0[25] = p.iyz_wheel_r * t43 + p.iyz_wheel_l * t43 + t2 * p.m_wheel_r * t13 * t49
         - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43
         + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t43
-        + t2 * p.m_wheel_r * t11 * t47 + t2 * p.iyy_wheel_r * t47
-        - t1 * p.m_wheel_l * t19 * t47 - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
+        + t2 * p.m_wheel_r * t11 * t49 + t2 * p.iyy_wheel_r * t49
+        - t1 * p.m_wheel_l * t19 * t49 - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
         - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t43
-        - t1 * p.m_wheel_l * t17 * t47 - t1 * p.iyy_wheel_l * t47;
-    out0[26] = t77 - t79 - t80 - t81 - t82 + t83;
-    out0[27] = t34 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
+        - t1 * p.m_wheel_l * t17 * t49 - t1 * p.iyy_wheel_l * t49;
+    out0[26] = t83 - t52 - t53 - t84 - t85 + t86;
+    out0[27] = t34 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49
         - nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
-            * p.cx_wheel_r * t47 - t78 * p.ixy_wheel_r * t47
-        + t34 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
+            * p.cx_wheel_r * t49 - t51 * p.ixy_wheel_r * t49
+        + t34 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49
         + nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
-            * p.cx_wheel_l * t47 - t78 * p.ixy_wheel_l * t47;
+            * p.cx_wheel_l * t49 - t51 * p.ixy_wheel_l * t49;
     out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
     out0[29] = t42 * p.m_wheel_r * p.cx_wheel_r * t43
         + t42 * p.m_wheel_l * p.cx_wheel_l * t43;
@@ -2137,34 +2702,59 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[34] = t2 * t43;
     out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.ixx_link2 + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t33
-        + t34 * p.m_wheel_l - t41 + t34 * p.m_wheel_r + t56 - t57 + t59 + t60 + t61 + t62
-        + t63 + t64 + t65 + t66 + t67 - t68 + t36 * p.m_base_link
-        + t46 * p.m_base_link * p.cx_base_link + t36 * p.m_link1 + t36 * p.m_link2;
-    out0[36] = t46 * p.m_link1 * p.cx_link1;
-    out0[37] = t46 * p.m_link2 * p.cx_link2;
-    out0[38] = t46 * p.m_link2 * p.cz_link2;
-    out0[39] = t46 * p.m_link1 * p.cy_link1 + t46 * p.m_link2 * p.cy_link2;
+        + t34 * p.m_wheel_l - t41 + t34 * p.m_wheel_r + t62 - t63 + t65 + t66 + t67 + t68
+        + t69 + t70 + t71 + t72 + t73 - t74 + t36 * p.m_base_link
+        + t47 * p.m_base_link * p.cx_base_link + t36 * p.m_link1 + t36 * p.m_link2;
+    out0[36] = t47 * p.m_link1 * p.cx_link1;
+    out0[37] = t47 * p.m_link2 * p.cx_link2;
+    out0[38] = t47 * p.m_link2 * p.cz_link2;
+    out0[39] = t47 * p.m_link1 * p.cy_link1 + t47 * p.m_link2 * p.cy_link2;
     out0[40] = t3 * p.m_link1 * p.cx_link1;
     out0[41] = t3 * p.m_link2 * p.cx_link2;
     out0[42] = t3 * p.m_link2 * p.cz_link2;
     out0[43] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
-    out0[44] = t5 + t9 + t15 + t69 + t70 - t72 + t73 + t74 - t76 + t84 + t85 + t86;
-    out0[45] = t5 + t9 + t15 + t69 - t72 + t73 - t76 + t77 - t79 - t80 - t81 - t82 + t83
-        + t84 + t85 + t86;
-    out0[46] = t32 * p.m_wheel_r * p.cx_wheel_r * t47
-        - t40 * p.m_wheel_l * p.cx_wheel_l * t47;
+    out0[44] = t5 + t9 + t15 + t50 + t75 + t76 - t78 + t79 + t80 - t82 + t87 + t88;
+    out0[45] = t5 + t9 + t15 + t50 - t52 - t53 + t75 - t78 + t79 - t82 + t83 - t84 - t85
+        + t86 + t87 + t88;
+    out0[46] = t32 * p.m_wheel_r * p.cx_wheel_r * t49
+        - t40 * p.m_wheel_l * p.cx_wheel_l * t49;
     out0[47] = t4 * p.m_link1 * p.cx_link1;
     out0[48] = t4 * p.m_link2 * p.cx_link2;
     out0[49] = t4 * p.m_link2 * p.cz_link2;
     out0[50] = t4 * p.m_link1 * p.cy_link1 + t4 * p.m_link2 * p.cy_link2;
-    out0[51] = t5 + t9 + t15 + t69 - t72 + t73 - t76 + t84 + t85 + t86
-        + t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
-        - t87 * p.m_wheel_r * p.cx_wheel_r * t47 - t40 * p.ixy_wheel_r * t47
-        - t40 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
-        - t87 * p.m_wheel_l * p.cx_wheel_l * t47 + t32 * p.ixy_wheel_l * t47;
+    out0[51] = t5 + t9 + t15 + t50 + t75 - t78 + t79 - t82 + t87 + t88
+        + t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49
+        - t89 * p.m_wheel_r * p.cx_wheel_r * t49 - t40 * p.ixy_wheel_r * t49
+        - t40 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49
+        - t89 * p.m_wheel_l * p.cx_wheel_l * t49 + t32 * p.ixy_wheel_l * t49;
     out0[52] = t4 * p.m_link2 * t26 - t29 * p.m_link2 * t23 - t29 * p.ixx_link2
         + t4 * p.izz_link2;
-    out0[53] = nalgebra::convert::<f64, T>(4.0_f64) * p.m_link2 * p.cx_link2 * p.cz_link2
-        - nalgebra::convert::<f64, T>(4.0_f64) * p.ixz_link2;
+    out0[53] = t48 * p.m_link2 * p.cx_link2 * p.cz_link2 - t44 * p.ixz_link2;
+    out0[54] = nalgebra::convert::<f64, T>(8.0_f64) * p.m_link2 * p.cx_link2 * p.cz_link2
+        - nalgebra::convert::<f64, T>(8.0_f64) * p.ixz_link2;
+    out0[55] = t48 * p.m_link2 * t26 - t44 * p.m_link2 * t23 - t44 * p.ixx_link2
+        + t48 * p.izz_link2;
+    out0[56] = t4 * p.m_wheel_r * p.cx_wheel_r * t49
+        + t4 * p.m_wheel_l * p.cx_wheel_l * t49;
+    out0[57] = t47 * p.m_base_link + t4 * p.m_base_link * p.cx_base_link
+        + t4 * p.m_wheel_r * p.cx_wheel_r
+        + t4 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43
+        + t64 * p.m_wheel_r * p.cx_wheel_r * t49 - t29 * p.ixz_wheel_r * t43
+        + t4 * p.m_wheel_l * p.cx_wheel_l
+        + t4 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43
+        + t64 * p.m_wheel_l * p.cx_wheel_l * t49 - t29 * p.ixz_wheel_l * t43
+        + t47 * p.m_link1 + t47 * p.m_link2;
+    out0[58] = t4 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49
+        - t40 * p.m_wheel_r * p.cx_wheel_r * t49 - t29 * p.ixy_wheel_r * t49
+        + t4 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49
+        + t32 * p.m_wheel_l * p.cx_wheel_l * t49 - t29 * p.ixy_wheel_l * t49;
+    out0[59] = t64 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49
+        - nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_r
+            * p.cx_wheel_r * t49 - t89 * p.ixy_wheel_r * t49
+        + t64 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49
+        + nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_l
+            * p.cx_wheel_l * t49 - t89 * p.ixy_wheel_l * t49;
+    out0[60] = t4 * p.m_link2 * p.cx_link2 * p.cy_link2 - t29 * p.ixy_link2;
+    out0[61] = t4 * p.m_link2 * p.cy_link2 * p.cz_link2 - t29 * p.iyz_link2;
     out0
 }

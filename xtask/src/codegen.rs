@@ -12,7 +12,7 @@
 //!   `model/src/<name>.rs` and the module list is recomputed from the robot
 //!   directories plus this name (it depends only on names, not on contents).
 //! - `--out DIR` writes `<DIR>/<name>.rs` only and never touches the module list:
-//!   an out-of-tree crate includes the module itself next to `pub use model::{ArmJoint, Dynamics, ForwardTerms, JointKind, ReducedTerms, trig};`.
+//!   an out-of-tree crate includes the module itself next to `pub use model::{ArmJoint, Dynamics, ForwardTerms, JointKind, ReducedTerms, ResidualPartials, trig};`.
 
 use anyhow::{Context, Result, bail};
 use codegen::generate::{Generated, HEADER, generate, modlist::module_list};
@@ -97,13 +97,14 @@ pub fn run(args: Args) -> Result<()> {
     for g in &generated {
         let s = &g.stats;
         println!(
-            "{:<16} derive {:>8.3} s  verify {:>8.3} s  emit {:>7.3} s  ops {:>9} -> {:>7} after CSE  {:>6} lines",
+            "{:<16} derive {:>8.3} s  verify {:>8.3} s  emit {:>7.3} s  ops {:>9} -> {:>7} after CSE  partials {:>7}  {:>6} lines",
             g.name,
             s.derive.as_secs_f64(),
             s.verify.as_secs_f64(),
             s.emit.as_secs_f64(),
             s.ops_before.total,
             s.ops_after.total,
+            s.ops_derivatives.total,
             s.lines
         );
         for w in &g.warnings {

@@ -203,6 +203,16 @@ pub(crate) fn items(
                 let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
                 crate::ForwardTerms { mbar, bias, bbar, qd }
             }
+            fn reduced_dynamics_partials(
+                &self,
+                q: &SVector<T, NQ>,
+                nu: &SVector<T, NV>,
+                a: &SVector<T, NV>,
+                tau: &SVector<T, NU>,
+            ) -> crate::ResidualPartials<T, NQ, NV> {
+                let (dr_dq, dr_dnu, dqd_dq) = reduced_dynamics_partials(&self.params, &self.k, q, nu, a, tau);
+                crate::ResidualPartials { dr_dq, dr_dnu, dqd_dq }
+            }
         }
     })
 }

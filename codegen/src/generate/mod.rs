@@ -14,6 +14,7 @@
 //!   them -> `print`, `shared`).
 
 mod bias;
+mod derivatives;
 pub mod doc;
 mod items;
 mod meta;
@@ -65,6 +66,8 @@ pub struct GenStats {
     pub ops_before: OpCount,
     /// Operations actually emitted after common-subexpression elimination.
     pub ops_after: OpCount,
+    /// Operations emitted for `reduced_dynamics_partials` (after CSE), not in `ops_after`.
+    pub ops_derivatives: OpCount,
     /// Lines of the generated module.
     pub lines: usize,
 }
@@ -112,6 +115,7 @@ pub fn generate_robot(robot: &Robot) -> Result<Generated, Error> {
             emit: emit_time,
             ops_before: emitted.ops_before,
             ops_after: emitted.ops_after,
+            ops_derivatives: emitted.ops_derivatives,
             lines,
         },
     })

@@ -7,7 +7,7 @@
 //! deterministic.
 
 use super::shared::{HEADER, gen_error, names};
-use super::{bias, doc, items};
+use super::{bias, derivatives, doc, items};
 use crate::Error;
 use crate::derive::Derived;
 use crate::derive::VerifyReport;
@@ -27,8 +27,13 @@ use std::collections::{BTreeMap, BTreeSet};
 /// of the arm's generation time (0.89 s in the bench, against 0.2 s before the rewrite).
 const POLY_MAX_TERMS: usize = 1000;
 
-/// The functions built by [`bias::contract`], left out of the module's operation totals.
-const CONTRACTED: [&str; 2] = ["reduced_bias", "reduced_forward_terms"];
+/// The functions built by [`bias::contract`] and [`derivatives::partials`], left out of the
+/// module's operation totals.
+const CONTRACTED: [&str; 3] = [
+    "reduced_bias",
+    "reduced_forward_terms",
+    "reduced_dynamics_partials",
+];
 
 /// One way of emitting a function: its entries, bindings and prelude.
 struct Candidate {
@@ -78,6 +83,12 @@ impl Candidate {
             Extra::Nu => {
                 let a = arg("nu", groups[2]);
                 quote!(#lead, #a: &nalgebra::SVector<T, NV>)
+            }
+            Extra::Partials { acc, tau } => {
+                let n = arg("nu", groups[2]);
+                let a = arg("a", acc);
+                let t = arg("tau", tau);
+                quote!(#lead, #n: &nalgebra::SVector<T, NV>, #a: &nalgebra::SVector<T, NV>, #t: &nalgebra::SVector<T, NU>)
             }
         };
         let mut bindings = self.bindings;
@@ -168,14 +179,21 @@ pub struct EmittedModule {
     pub ops_before: OpCount,
     /// Sum over the ten functions of the emitted operation counts (after CSE).
     pub ops_after: OpCount,
+    /// Emitted operations of `reduced_dynamics_partials` (after CSE).
+    pub ops_derivatives: OpCount,
 }
 
-/// Which velocity-like argument a function takes besides `p` and `q`.
+/// Which velocity-like arguments a function takes besides `p` and `q`.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
-enum Extra {
+enum Extra<'a> {
     None,
     Qd,
     Nu,
+    /// nu, then the acceleration a (NV) and the input tau (NU) of the residual's partials.
+    Partials {
+        acc: &'a BTreeSet<Id>,
+        tau: &'a BTreeSet<Id>,
+    },
 }
 
 /// One of the ten functions of the generated API.
@@ -184,7 +202,7 @@ struct FnDef<'a> {
     doc: String,
     /// The outputs, returned as a tuple when there are several.
     outputs: Vec<(&'static str, &'a Matrix)>,
-    extra: Extra,
+    extra: Extra<'a>,
 }
 
 /// Every symbol reachable from `outputs`.
@@ -206,6 +224,9 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
     // live in a copy of the arena.
     let mut arena = d.arena.clone();
     let contracted = bias::contract(&mut arena, d);
+    let partials = derivatives::partials(&mut arena, d, &vels, &inputs);
+    let acc_syms: BTreeSet<Id> = partials.acc.iter().copied().collect();
+    let tau_syms: BTreeSet<Id> = partials.tau.iter().copied().collect();
     let defs = [
         FnDef {
             name: "mass_matrix",
@@ -315,6 +336,21 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
             ],
             extra: Extra::Nu,
         },
+        FnDef {
+            name: "reduced_dynamics_partials",
+            doc: format!(
+                "(dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), {nv} x {nq}, {nv} x {nv} and {nq} x {nq}, with the\nresidual r = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau contracted with a and tau before\ndifferentiation; at a = nudot of the forward dynamics, dnudot/dq = -Mbar^-1 dr/dq and\ndnudot/dnu = -Mbar^-1 dr/dnu. Columns of coordinates the terms do not read are zero."
+            ),
+            outputs: vec![
+                ("dr_dq", &partials.dr_dq),
+                ("dr_dnu", &partials.dr_dnu),
+                ("dqd_dq", &partials.dqd_dq),
+            ],
+            extra: Extra::Partials {
+                acc: &acc_syms,
+                tau: &tau_syms,
+            },
+        },
     ];
 
     let param_syms: BTreeSet<Id> = d.params.iter().map(|p| p.symbol).collect();
@@ -332,6 +368,7 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
     let mut table = Coefficients::default();
     let mut fns = Vec::new();
     let (mut before, mut after) = (OpCount::default(), OpCount::default());
+    let mut ops_derivatives = OpCount::default();
     // The entry sets whose rewrite failed (normal form too large or not a polynomial): a later
     // function holding all the entries of one (the fused `reduced_dynamics`) fails too, since the
     // normal form is computed over all its entries at once, so it is not tried.
@@ -351,12 +388,19 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
         // The velocity argument, if any: its symbols and the name it is read by.
         let (extra_syms, extra_ident) = match def.extra {
             Extra::Qd => (d.qd.as_slice(), format_ident!("qd")),
-            Extra::Nu => (d.nu.as_slice(), format_ident!("nu")),
+            Extra::Nu | Extra::Partials { .. } => (d.nu.as_slice(), format_ident!("nu")),
             Extra::None => (&[][..], format_ident!("nu")),
         };
-        for (i, &s) in extra_syms.iter().enumerate() {
-            let i = Literal::usize_unsuffixed(i);
-            state.insert(s, quote!(#extra_ident[#i]));
+        let mut args: Vec<(&[Id], Ident)> = vec![(extra_syms, extra_ident)];
+        if let Extra::Partials { .. } = def.extra {
+            args.push((&partials.acc, format_ident!("a")));
+            args.push((&partials.tau, format_ident!("tau")));
+        }
+        for (syms, ident) in &args {
+            for (i, &s) in syms.iter().enumerate() {
+                let i = Literal::usize_unsuffixed(i);
+                state.insert(s, quote!(#ident[#i]));
+            }
         }
         let mut bindings: Vec<(Id, TokenStream)> =
             state.iter().map(|(s, ts)| (*s, ts.clone())).collect();
@@ -429,6 +473,9 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
         }
         // The totals keep describing the matrices of the API; the contracted terms are extra
         // fast paths over the same expressions.
+        if def.name == "reduced_dynamics_partials" {
+            ops_derivatives = stats.ops_after;
+        }
         if !CONTRACTED.contains(&def.name) {
             before = add_counts(before, stats.ops_before);
             after = add_counts(after, stats.ops_after);
@@ -471,6 +518,7 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
         source,
         ops_before: before,
         ops_after: after,
+        ops_derivatives,
     })
 }
 
