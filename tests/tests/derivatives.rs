@@ -16,7 +16,8 @@
 //!   the structural-zero shortcut, common-subexpression elimination, the normal-form rewrite or
 //!   the emitted code.
 //!
-//! Errors are relative to each matrix's own largest entry (the robot's scale for that partial).
+//! Errors are relative to each matrix's own largest entry, or to the differentiated quantity's own size
+//! when that is larger (the robot's scale for that partial).
 
 use codegen::derive::Derived;
 use codegen::description::JointKind;
@@ -38,11 +39,17 @@ const FD_TOL: f64 = 1e-6;
 /// Bound against the interpreted symbolic derivatives: the same mathematics, rounding only.
 const SYM_TOL: f64 = 1e-10;
 
-/// max |got - want| / max |want|, against 1 when `want` is zero.
-fn rel<const R: usize, const C: usize>(got: &SMatrix<f64, R, C>, want: &DMatrix<f64>) -> f64 {
+/// max |got - want| / max(max |want|, floor): `floor` is the scale of the differentiated quantity
+/// itself (|nudot| or |qd| per unit step), which keeps a partial that is zero for this robot (a
+/// model that does not depend on q at all) from being compared against the rounding noise of the
+/// differences.
+fn rel<const R: usize, const C: usize>(
+    got: &SMatrix<f64, R, C>,
+    want: &DMatrix<f64>,
+    floor: f64,
+) -> f64 {
     let want = SMatrix::<f64, R, C>::from_fn(|i, j| want[(i, j)]);
-    let scale = want.amax();
-    (got - want).amax() / if scale > 0.0 { scale } else { 1.0 }
+    (got - want).amax() / want.amax().max(floor).max(f64::MIN_POSITIVE)
 }
 
 /// The oracle's forward dynamics and kinematics of one robot.
@@ -241,12 +248,13 @@ where
             jacobian_fd(taus, &tau_steps, |x| reference.forward(qs, nus, x)),
             jacobian_fd(qs, &reference.q_steps, |x| reference.kinematics(x, nus)),
         ];
+        let (f_scale, qd_scale) = (want[0].amax(), reference.kinematics(qs, nus).amax());
         let errors = [
-            rel(&got.nudot, &want[0]),
-            rel(&got.dnudot_dq, &want[1]),
-            rel(&got.dnudot_dnu, &want[2]),
-            rel(&got.dnudot_dtau, &want[3]),
-            rel(&got.dqd_dq, &want[4]),
+            rel(&got.nudot, &want[0], 0.0),
+            rel(&got.dnudot_dq, &want[1], f_scale),
+            rel(&got.dnudot_dnu, &want[2], f_scale),
+            rel(&got.dnudot_dtau, &want[3], f_scale),
+            rel(&got.dqd_dq, &want[4], qd_scale),
         ];
         let labels = ["nudot", "dnudot/dq", "dnudot/dnu", "dnudot/dtau", "d(S nu)/dq"];
         for (k, e) in errors.iter().enumerate() {
@@ -260,10 +268,11 @@ where
         // The generated residual partials at a = nudot against the interpreted symbolic ones.
         let p = m.reduced_dynamics_partials(q, nu, &got.nudot, tau);
         let (dr_dq, dr_dnu, dqd_dq) = symbolic.partials(qs, nus, got.nudot.as_slice(), taus);
+        let r_scale = (m.reduced_mass_matrix(q) * got.nudot).amax();
         let sym = [
-            rel(&p.dr_dq, &dr_dq),
-            rel(&p.dr_dnu, &dr_dnu),
-            rel(&p.dqd_dq, &dqd_dq),
+            rel(&p.dr_dq, &dr_dq, r_scale),
+            rel(&p.dr_dnu, &dr_dnu, r_scale),
+            rel(&p.dqd_dq, &dqd_dq, qd_scale),
         ];
         for (k, e) in sym.iter().enumerate() {
             worst[5 + k] = worst[5 + k].max(*e);
