@@ -100,8 +100,12 @@ pub struct ResidualPartials<T: RealField + Copy, const NQ: usize, const NV: usiz
 /// qd = S(q) nu, the kinematics' partials are `dqd_dq` and d qd/d nu = S(q)
 /// ([`Dynamics::null_space`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ForwardDerivatives<T: RealField + Copy, const NQ: usize, const NV: usize, const NU: usize>
-{
+pub struct ForwardDerivatives<
+    T: RealField + Copy,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+> {
     /// nudot = Mbar^-1 (Bbar tau - Cbar nu - Gbar), NV.
     pub nudot: SVector<T, NV>,
     /// d nudot / d q = -Mbar^-1 dr/dq at a = nudot, NV x NQ.
@@ -218,8 +222,9 @@ pub trait Dynamics<
     /// respect to q (NV x NQ) and nu (NV x NV), and of qd = S(q) nu with respect to q (NQ x NQ).
     /// Generated models override this with the symbolic partials of the contracted residual; this
     /// default takes central differences of [`Dynamics::reduced_dynamics`] and
-    /// [`Dynamics::null_space`] with the step eps^(1/3) (1 + |x_j|) per coordinate (relative
-    /// error about eps^(2/3), 4e-11 in f64).
+    /// [`Dynamics::null_space`]: in q with the step eps^(1/3) (1 + |q_j|) (relative error about
+    /// eps^(2/3), 4e-11 in f64), in nu of the only term that depends on nu, Cbar(q, nu) nu, with
+    /// the step 1 + |nu_j| (a quadratic in nu, whose central difference is exact up to rounding).
     fn reduced_dynamics_partials(
         &self,
         q: &SVector<T, NQ>,
@@ -232,10 +237,11 @@ pub trait Dynamics<
             t.mbar * a + t.cbar * nu + t.gbar - t.bbar * tau
         };
         let qd = |q: &SVector<T, NQ>| self.null_space(q) * nu;
+        let small = T::default_epsilon().cbrt();
         ResidualPartials {
-            dr_dq: central_differences(q, |x| r(x, nu)),
-            dr_dnu: central_differences(nu, |x| r(q, x)),
-            dqd_dq: central_differences(q, qd),
+            dr_dq: central_differences(q, small, |x| r(x, nu)),
+            dr_dnu: central_differences(nu, T::one(), |x| self.reduced_coriolis_matrix(q, x) * x),
+            dqd_dq: central_differences(q, small, qd),
         }
     }
 
@@ -275,12 +281,12 @@ pub trait Dynamics<
 }
 
 /// The Jacobian d g / d x (R x N) by central differences, column j from x_j +- h_j with
-/// h_j = eps^(1/3) (1 + |x_j|), which balances truncation (h^2) against rounding (eps / h).
+/// h_j = step (1 + |x_j|); step = eps^(1/3) balances truncation (h^2) against rounding (eps / h).
 fn central_differences<T: RealField + Copy, const N: usize, const R: usize>(
     x: &SVector<T, N>,
+    step: T,
     g: impl Fn(&SVector<T, N>) -> SVector<T, R>,
 ) -> SMatrix<T, R, N> {
-    let step = T::default_epsilon().cbrt();
     let mut jac = SMatrix::<T, R, N>::zeros();
     for j in 0..N {
         let h = step * (T::one() + x[j].abs());

@@ -7,7 +7,9 @@
 
 mod dynamics;
 pub mod trig;
-pub use dynamics::{ArmJoint, Dynamics, ForwardDerivatives, ForwardTerms, JointKind, ReducedTerms, ResidualPartials};
+pub use dynamics::{
+    ArmJoint, Dynamics, ForwardDerivatives, ForwardTerms, JointKind, ReducedTerms, ResidualPartials,
+};
 
 #[rustfmt::skip]
 pub mod arm7;

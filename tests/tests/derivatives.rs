@@ -93,7 +93,9 @@ impl Reference {
         let mbar = sf.transpose() * &mf * &sf;
         let h = sf.transpose() * (&mf * &sf_dot * &nuv + bias);
         let rhs = sf.transpose() * ef * DVector::from_column_slice(tau) - h;
-        mbar.cholesky().expect("oracle Mbar positive definite").solve(&rhs)
+        mbar.cholesky()
+            .expect("oracle Mbar positive definite")
+            .solve(&rhs)
     }
 
     /// qd = S(q) nu.
@@ -256,7 +258,13 @@ where
             rel(&got.dnudot_dtau, &want[3], f_scale),
             rel(&got.dqd_dq, &want[4], qd_scale),
         ];
-        let labels = ["nudot", "dnudot/dq", "dnudot/dnu", "dnudot/dtau", "d(S nu)/dq"];
+        let labels = [
+            "nudot",
+            "dnudot/dq",
+            "dnudot/dnu",
+            "dnudot/dtau",
+            "d(S nu)/dq",
+        ];
         for (k, e) in errors.iter().enumerate() {
             worst[k] = worst[k].max(*e);
             assert!(
@@ -284,7 +292,10 @@ where
         }
         // df/dq's base-position columns are zero (the dynamics do not depend on x, y, theta).
         for j in 0..3 {
-            assert!(got.dnudot_dq.column(j).iter().all(|x| *x == 0.0), "{name}: column {j}");
+            assert!(
+                got.dnudot_dq.column(j).iter().all(|x| *x == 0.0),
+                "{name}: column {j}"
+            );
         }
     }
     eprintln!(
@@ -300,4 +311,180 @@ fn partials_match_the_oracle_and_the_interpreted_model_on_every_robot() {
     for (name, _) in tests::robots() {
         model::dispatch!(name.as_str(), r => check(&name, &r::Model::<f64>::default()), _ => panic!("{name}: robot directory without a generated module"));
     }
+}
+
+/// The paper model behind only the required methods of the trait, so every derivative method
+/// runs its default; `flip` negates Mbar (a model whose Mbar is not positive definite).
+struct Plain {
+    inner: model::paper::Model<f64>,
+    flip: bool,
+}
+
+mod plain {
+    use super::Plain;
+    use model::Dynamics;
+    use model::paper::{NC, NQ, NU, NV};
+    use nalgebra::{SMatrix, SVector};
+
+    impl Dynamics<f64, NQ, NV, NU, NC> for Plain {
+        const NAME: &'static str = "plain";
+        const COORDINATES: [&'static str; NQ] = model::paper::COORDINATES;
+        const VELOCITIES: [&'static str; NV] = model::paper::VELOCITIES;
+        const INPUTS: [&'static str; NU] = model::paper::INPUTS;
+        const ARM_JOINTS: &'static [model::ArmJoint] = &model::paper::ARM_JOINTS;
+        const PARAM_NAMES: &'static [&'static str] = &[];
+        fn wheel_radius(&self) -> f64 {
+            self.inner.wheel_radius()
+        }
+        fn axle_half_length(&self) -> f64 {
+            self.inner.axle_half_length()
+        }
+        fn axle_offset(&self) -> [f64; 2] {
+            self.inner.axle_offset()
+        }
+        fn wheel_signs(&self) -> [f64; 2] {
+            self.inner.wheel_signs()
+        }
+        fn mass_matrix(&self, q: &SVector<f64, NQ>) -> SMatrix<f64, NQ, NQ> {
+            self.inner.mass_matrix(q)
+        }
+        fn coriolis_matrix(
+            &self,
+            q: &SVector<f64, NQ>,
+            qd: &SVector<f64, NQ>,
+        ) -> SMatrix<f64, NQ, NQ> {
+            self.inner.coriolis_matrix(q, qd)
+        }
+        fn gravity_vector(&self, q: &SVector<f64, NQ>) -> SVector<f64, NQ> {
+            self.inner.gravity_vector(q)
+        }
+        fn constraint_matrix(&self, q: &SVector<f64, NQ>) -> SMatrix<f64, NC, NQ> {
+            self.inner.constraint_matrix(q)
+        }
+        fn null_space(&self, q: &SVector<f64, NQ>) -> SMatrix<f64, NQ, NV> {
+            self.inner.null_space(q)
+        }
+        fn input_matrix(&self, q: &SVector<f64, NQ>) -> SMatrix<f64, NQ, NU> {
+            self.inner.input_matrix(q)
+        }
+        fn reduced_mass_matrix(&self, q: &SVector<f64, NQ>) -> SMatrix<f64, NV, NV> {
+            let m = self.inner.reduced_mass_matrix(q);
+            if self.flip { -m } else { m }
+        }
+        fn reduced_coriolis_matrix(
+            &self,
+            q: &SVector<f64, NQ>,
+            nu: &SVector<f64, NV>,
+        ) -> SMatrix<f64, NV, NV> {
+            self.inner.reduced_coriolis_matrix(q, nu)
+        }
+        fn reduced_gravity_vector(&self, q: &SVector<f64, NQ>) -> SVector<f64, NV> {
+            self.inner.reduced_gravity_vector(q)
+        }
+        fn reduced_input_matrix(&self, q: &SVector<f64, NQ>) -> SMatrix<f64, NV, NU> {
+            self.inner.reduced_input_matrix(q)
+        }
+    }
+}
+
+#[test]
+fn the_default_derivatives_agree_with_the_generated_ones() {
+    // A hand-written model gets the residual partials by central differences of its own terms:
+    // they must agree with the generated symbolic ones to the differences' accuracy (about
+    // eps^(2/3) relative), and the forward-dynamics derivatives built on them likewise.
+    use model::paper::{NQ, NU, NV};
+    let generated = model::paper::Model::<f64>::default();
+    let plain = Plain {
+        inner: generated,
+        flip: false,
+    };
+    let inputs = tests::random_states::<NU, NU>(SEED ^ 0xABCD, 20);
+    for ((q, nu), (tau, a)) in tests::random_states::<NQ, NV>(SEED, 20).iter().zip(&inputs) {
+        let (g, p) = (
+            generated.reduced_dynamics_partials(q, nu, a, tau),
+            plain.reduced_dynamics_partials(q, nu, a, tau),
+        );
+        let to_d = |m: &[f64], r: usize, c: usize| DMatrix::from_column_slice(r, c, m);
+        for (e, what) in [
+            (
+                rel(&p.dr_dq, &to_d(g.dr_dq.as_slice(), NV, NQ), 0.0),
+                "dr/dq",
+            ),
+            (
+                rel(&p.dr_dnu, &to_d(g.dr_dnu.as_slice(), NV, NV), 0.0),
+                "dr/dnu",
+            ),
+            (
+                rel(&p.dqd_dq, &to_d(g.dqd_dq.as_slice(), NQ, NQ), 0.0),
+                "d(S nu)/dq",
+            ),
+        ] {
+            assert!(
+                e < 1e-7,
+                "default {what} differs from the generated one by {e:e}"
+            );
+        }
+        let (g, p) = (
+            generated
+                .reduced_forward_dynamics_derivatives(q, nu, tau)
+                .expect("generated"),
+            plain
+                .reduced_forward_dynamics_derivatives(q, nu, tau)
+                .expect("default"),
+        );
+        let e = rel(
+            &p.dnudot_dq,
+            &to_d(g.dnudot_dq.as_slice(), NV, NQ),
+            g.nudot.amax(),
+        );
+        assert!(
+            e < 1e-7,
+            "default dnudot/dq differs from the generated one by {e:e}"
+        );
+        let e = rel(
+            &p.dnudot_dnu,
+            &to_d(g.dnudot_dnu.as_slice(), NV, NV),
+            g.nudot.amax(),
+        );
+        assert!(
+            e < 1e-7,
+            "default dnudot/dnu differs from the generated one by {e:e}"
+        );
+    }
+}
+
+#[test]
+fn no_derivatives_without_a_positive_definite_mbar_or_at_a_non_finite_state() {
+    use model::paper::{NQ, NU, NV};
+    let generated = model::paper::Model::<f64>::default();
+    let flipped = Plain {
+        inner: generated,
+        flip: true,
+    };
+    let (q, nu) = tests::random_states::<NQ, NV>(SEED, 1)[0];
+    let tau = SVector::<f64, NU>::repeat(1.0);
+    assert!(
+        generated
+            .reduced_forward_dynamics_derivatives(&q, &nu, &tau)
+            .is_some()
+    );
+    assert!(
+        flipped
+            .reduced_forward_dynamics_derivatives(&q, &nu, &tau)
+            .is_none()
+    );
+    let mut bad = q;
+    bad[3] = f64::NAN;
+    assert!(
+        generated
+            .reduced_forward_dynamics_derivatives(&bad, &nu, &tau)
+            .is_none()
+    );
+    let mut bad_tau = tau;
+    bad_tau[0] = f64::INFINITY;
+    assert!(
+        generated
+            .reduced_forward_dynamics_derivatives(&q, &nu, &bad_tau)
+            .is_none()
+    );
 }
