@@ -47,9 +47,54 @@ pub enum FaultCode {
 }
 
 impl FaultCode {
+    /// Every code, in the order of their values.
+    pub const ALL: [FaultCode; 15] = [
+        FaultCode::None,
+        FaultCode::Starting,
+        FaultCode::Recovering,
+        FaultCode::NonFiniteTime,
+        FaultCode::NonFiniteArm,
+        FaultCode::ArmOutOfLimits,
+        FaultCode::ArmJump,
+        FaultCode::EncoderJump,
+        FaultCode::ClockStalled,
+        FaultCode::ClockBackwards,
+        FaultCode::ClockEarly,
+        FaultCode::ClockJump,
+        FaultCode::Overrun,
+        FaultCode::SingularInput,
+        FaultCode::NonFiniteState,
+    ];
+
     /// True for the codes on which the safe command is written (all but `None`).
     pub fn is_fault(self) -> bool {
         self != FaultCode::None
+    }
+
+    /// The code with value `v` (as `code as u8` gives it), if any.
+    pub fn from_u8(v: u8) -> Option<FaultCode> {
+        Self::ALL.iter().copied().find(|c| *c as u8 == v)
+    }
+
+    /// The code's name in snake case, as telemetry logs and metrics print it.
+    pub fn name(self) -> &'static str {
+        match self {
+            FaultCode::None => "none",
+            FaultCode::Starting => "starting",
+            FaultCode::Recovering => "recovering",
+            FaultCode::NonFiniteTime => "non_finite_time",
+            FaultCode::NonFiniteArm => "non_finite_arm",
+            FaultCode::ArmOutOfLimits => "arm_out_of_limits",
+            FaultCode::ArmJump => "arm_jump",
+            FaultCode::EncoderJump => "encoder_jump",
+            FaultCode::ClockStalled => "clock_stalled",
+            FaultCode::ClockBackwards => "clock_backwards",
+            FaultCode::ClockEarly => "clock_early",
+            FaultCode::ClockJump => "clock_jump",
+            FaultCode::Overrun => "overrun",
+            FaultCode::SingularInput => "singular_input",
+            FaultCode::NonFiniteState => "non_finite_state",
+        }
     }
 }
 

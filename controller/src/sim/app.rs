@@ -165,7 +165,7 @@ fn run_one(
         duration: scenario.duration,
         plant_rate: scenario.plant_rate,
         controller_rate: scenario.controller_rate,
-        runs: runs.iter().map(|r| &r.metrics).collect(),
+        runs: runs.iter().map(output::RunMetrics::from).collect(),
     };
     output::write(&dir.join("metrics.json"), &output::metrics_json(&file))?;
     if !args.no_plots {
@@ -242,14 +242,22 @@ pub fn run(args: &Args, robots: &[&str], runner: Runner<'_>) -> Result<bool, Err
 macro_rules! sim_run {
     ($m:ident, $s:expr, $path:expr, $variants:expr, $progress:expr) => {
         $crate::sim_models!($m, $s, $path).and_then(|(nominal, plant)| {
-            $crate::sim::run::run_scenario::<
+            // A payload fault adds its mass to the plant's parameter of that name.
+            let payload = |list: &[(&str, f64)]| {
+                let mut p = *plant.params();
+                for (name, mass) in list {
+                    *p.get_mut(name)? += *mass;
+                }
+                Some($m::Model::new(p))
+            };
+            $crate::sim::run::run_scenario_with::<
                 _,
                 { $m::NQ },
                 { $m::NV },
                 { $m::NU },
                 { $m::NC },
                 { $m::NA },
-            >($s, &nominal, &plant, $variants, $progress)
+            >($s, &nominal, &plant, &payload, $variants, $progress)
         })
     };
 }

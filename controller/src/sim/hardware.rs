@@ -27,6 +27,17 @@ pub struct SensorConfig {
     pub seed: u64,
 }
 
+/// Actuator faults active during the next [`SimHardware::advance`]; the default is none.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ActuatorFaults {
+    /// Per wheel (right, left): the motor gives no torque.
+    pub dead: [bool; 2],
+    /// Per wheel: the driver clips |duty| to this level.
+    pub duty_limit: [Option<f64>; 2],
+    /// Per wheel: the wheel slips, with (traction fraction, spin inertia kg m^2).
+    pub slip: [Option<(f64, f64)>; 2],
+}
+
 /// The simulated robot: plant, motors and sensors.
 #[derive(Debug)]
 pub struct SimHardware<
@@ -46,6 +57,12 @@ pub struct SimHardware<
     commands: Commands<f64, NA>,
     plant_dt: f64,
     torque: SVector<f64, NU>,
+    /// Injected actuator faults.
+    pub faults: ActuatorFaults,
+    /// Per wheel: spin rate in excess of rolling while it slips, rad/s.
+    slip_rate: [f64; 2],
+    /// Per wheel: accumulated angle in excess of rolling, rad (what the encoder sees on top of rolling).
+    slip_angle: [f64; 2],
 }
 
 /// Encoder counter for a wheel angle phi: floor(phi / 2 pi * counts_per_turn), wrapped into i32 like
@@ -103,6 +120,9 @@ where
             commands,
             plant_dt,
             torque: SVector::zeros(),
+            faults: ActuatorFaults::default(),
+            slip_rate: [0.0; 2],
+            slip_angle: [0.0; 2],
         })
     }
 
@@ -117,18 +137,46 @@ where
         self.torque
     }
 
+    /// The angle each wheel has turned in excess of rolling (slip), rad.
+    pub fn slip_angle(&self) -> [f64; 2] {
+        self.slip_angle
+    }
+
     /// Integrates the plant for `duration` seconds (rounded to whole plant steps, at least one) with the
-    /// held commands.
+    /// held commands and the active [`ActuatorFaults`].
+    ///
+    /// A slipping wheel with traction c and spin inertia J gets the motor torque tau_m at its spinning
+    /// rate w + s; the base receives c tau_m, and the excess rate s follows J sdot = (1 - c) tau_m
+    /// (explicit Euler at the plant step).
     pub fn advance(&mut self, duration: f64) -> Result<(), Error> {
         let steps = ((duration / self.plant_dt).round() as usize).max(1);
         for _ in 0..steps {
             // The plant keeps the model terms it evaluates here for the step below, at the same state.
             let w = self.plant.joint_rates_for_step()?;
             let mut tau = SVector::<f64, NU>::zeros();
+            let f = self.faults;
             for i in 0..2 {
-                tau[i] = self
-                    .motor
-                    .torque_for_duty(self.commands.wheel_duty[i], w[i]);
+                let mut duty = self.commands.wheel_duty[i];
+                if let Some(l) = f.duty_limit[i] {
+                    duty = duty.clamp(-l, l);
+                }
+                let slip = f.slip[i];
+                if slip.is_none() {
+                    self.slip_rate[i] = 0.0;
+                }
+                let t = if f.dead[i] {
+                    0.0
+                } else {
+                    self.motor.torque_for_duty(duty, w[i] + self.slip_rate[i])
+                };
+                tau[i] = match slip {
+                    Some((traction, inertia)) => {
+                        self.slip_rate[i] += self.plant_dt * (1.0 - traction) * t / inertia;
+                        self.slip_angle[i] += self.plant_dt * self.slip_rate[i];
+                        traction * t
+                    }
+                    None => t,
+                };
             }
             for (k, e) in self.commands.arm_effort.iter().enumerate() {
                 tau[k + 2] = *e;
@@ -149,8 +197,8 @@ where
         let s = self.plant.state();
         let cpt = self.sensors.counts_per_turn;
         let wheel_counts = [
-            encoder_count(s.wheel_angles[0], cpt),
-            encoder_count(s.wheel_angles[1], cpt),
+            encoder_count(s.wheel_angles[0] + self.slip_angle[0], cpt),
+            encoder_count(s.wheel_angles[1] + self.slip_angle[1], cpt),
         ];
         let (time, q) = (s.time, s.q);
         let mut arm_positions = [0.0; NA];

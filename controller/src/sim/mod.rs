@@ -12,14 +12,17 @@
 
 pub mod disturbance;
 pub mod error;
+pub mod fault_metrics;
+pub mod faults;
 pub mod friction;
 pub mod hardware;
+pub mod injector;
 pub mod plant;
 
 pub use disturbance::Disturbance;
 pub use error::Error;
 pub use friction::{Friction, FrictionParams, SlipMode};
-pub use hardware::{SensorConfig, SimHardware};
+pub use hardware::{ActuatorFaults, SensorConfig, SimHardware};
 pub use plant::{Plant, PlantState};
 pub mod app;
 pub mod metrics;

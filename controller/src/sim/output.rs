@@ -4,6 +4,7 @@
 //! formatting, columns and keys are in a fixed order, and nothing depends on the wall clock.
 
 use super::error::Error;
+use super::fault_metrics::FaultReport;
 use super::metrics::Metrics;
 use super::run::{Row, RunResult};
 use serde::Serialize;
@@ -87,7 +88,27 @@ pub struct MetricsFile<'a> {
     /// Controller rate, Hz.
     pub controller_rate: f64,
     /// Per controller run.
-    pub runs: Vec<&'a Metrics>,
+    pub runs: Vec<RunMetrics<'a>>,
+}
+
+/// One run's entry of `metrics.json`: the tracking metrics, then the fault metrics.
+#[derive(Debug, Serialize)]
+pub struct RunMetrics<'a> {
+    /// Tracking metrics.
+    #[serde(flatten)]
+    pub metrics: &'a Metrics,
+    /// Per-fault metrics and command checks.
+    #[serde(flatten)]
+    pub faults: &'a FaultReport,
+}
+
+impl<'a> From<&'a RunResult> for RunMetrics<'a> {
+    fn from(r: &'a RunResult) -> Self {
+        Self {
+            metrics: &r.metrics,
+            faults: &r.faults,
+        }
+    }
 }
 
 /// Writes `text` to `path`, creating parent directories.

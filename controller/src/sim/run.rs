@@ -3,16 +3,24 @@
 //! Timing: the controller runs at `controller_rate`; after each `Controller::run_once` (read sensors at
 //! t_k, compute, write commands) the plant integrates one control period at `plant_rate` with the commands
 //! held (zero-order hold). Metrics use every control step; the log keeps one row per `1 / log_rate`.
+//!
+//! Injected faults ([`super::faults`]) act through an [`Injector`]: at each control step it corrupts the
+//! sample before the controller reads it, makes the controller miss the period (overrun: the commands
+//! stay applied), sets the hardware's actuator faults and swaps the plant's model for one carrying the
+//! active payloads. Each run reports the per-fault metrics of [`super::fault_metrics`].
 
 use super::disturbance::Disturbance;
 use super::error::Error;
+use super::fault_metrics::{self, FaultReport, SKIPPED, StepRecord};
+use super::faults;
 use super::friction::{Friction, FrictionParams};
 use super::hardware::{SensorConfig, SimHardware};
+use super::injector::Injector;
 use super::metrics::{Accumulator, Metrics, wrap_angle};
 use super::plant::Plant;
 use super::scenario::{RunSpec, Scenario, SinusoidSpec, mode_name, parse_mode};
 use crate::config::Mode;
-use crate::hardware::MotorModel;
+use crate::hardware::{Commands, Hardware, MotorModel};
 use crate::{Config, Controller, FaultCode};
 use model::Dynamics;
 use nalgebra::SVector;
@@ -59,7 +67,13 @@ pub struct RunResult {
     pub metrics: Metrics,
     /// Logged rows.
     pub rows: Vec<Row>,
+    /// The injected faults' metrics and the command checks.
+    pub faults: FaultReport,
 }
+
+/// A plant model carrying the given payloads (parameter name, added mass), or None when the robot has
+/// no such parameter; see [`run_scenario_with`].
+pub type PayloadModel<'a, D> = &'a dyn Fn(&[(&str, f64)]) -> Option<D>;
 
 /// Wheel motor of a scenario: the paper's, or an ideal torque source.
 ///
@@ -219,6 +233,7 @@ where
 
 /// Runs every run of `s` (or the variants named in `variants` when given) with the nominal model in the
 /// controller and `plant_model` in the plant. `progress` gets the run label and its fraction done.
+/// A scenario with payload faults needs [`run_scenario_with`] (here no parameter can be changed).
 pub fn run_scenario<
     D,
     const NQ: usize,
@@ -230,6 +245,36 @@ pub fn run_scenario<
     s: &Scenario,
     nominal: &D,
     plant_model: &D,
+    variants: Option<&[String]>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Vec<RunResult>, Error>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
+{
+    run_scenario_with::<D, NQ, NV, NU, NC, NA>(
+        s,
+        nominal,
+        plant_model,
+        &|_| None,
+        variants,
+        progress,
+    )
+}
+
+/// [`run_scenario`] with `payload` building the plant model for a set of payload faults (the
+/// `sim_run!` macro passes the robot's parameters by name).
+pub fn run_scenario_with<
+    D,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+    const NC: usize,
+    const NA: usize,
+>(
+    s: &Scenario,
+    nominal: &D,
+    plant_model: &D,
+    payload: PayloadModel<'_, D>,
     variants: Option<&[String]>,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<Vec<RunResult>, Error>
@@ -264,6 +309,7 @@ where
             spec,
             nominal,
             plant_model,
+            payload,
             progress,
         )?);
     }
@@ -334,6 +380,7 @@ fn run_one<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize
     spec: &RunSpec,
     nominal: &D,
     plant_model: &D,
+    payload: PayloadModel<'_, D>,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<RunResult, Error>
 where
@@ -371,9 +418,44 @@ where
     let mut acc = Accumulator::new(name, s.duration);
     acc.m.variant = mode_name(mode).into();
     let mut rows = Vec::with_capacity((steps / log_every + 1) as usize);
+    let where_ = std::path::Path::new("scenario");
+    let schedule = s.fault_schedule(where_)?;
+    faults::check_joints(&schedule, NA, where_)?;
+    let mut inj = Injector::new(schedule, period);
+    let mut records = Vec::with_capacity(if inj.faults().is_empty() {
+        0
+    } else {
+        steps as usize
+    });
+    let mut report = FaultReport::default();
+    let mut last_commands: Option<Commands<f64, NA>> = None;
+    let mut last_reference = [0.0; 3];
+    let mut weights = 0.0;
+    let lim = cfg.limits;
     for k in 0..steps {
-        let out = ctrl.run_once(&mut hw);
-        let tel = &out.telemetry;
+        inj.begin_step(k);
+        if inj.payload_changed() {
+            let list: Vec<(&str, f64)> = inj.payloads().collect();
+            let model = if list.is_empty() {
+                plant_model.clone()
+            } else {
+                payload(&list).ok_or_else(|| Error::Scenario {
+                    path: where_.into(),
+                    element: "faults".into(),
+                    problem: format!(
+                        "robot '{}' has no parameter {} for a payload (a payload needs a robot \
+                         generated with symbolic parameters and a link name it has)",
+                        s.robot,
+                        list.iter().map(|(p, _)| *p).collect::<Vec<_>>().join(", ")
+                    ),
+                })?
+            };
+            hw.plant.model = model;
+            // Re-setting the state drops the model terms the plant kept for the old model.
+            let st = *hw.plant.state();
+            hw.plant.set_state(st);
+        }
+        hw.faults = inj.actuators();
         let st = *hw.plant.state();
         let (sn, cs) = st.q[2].sin_cos();
         let pose = [
@@ -381,6 +463,43 @@ where
             st.q[1] + sn * a[0] + cs * a[1],
             st.q[2],
         ];
+        if inj.skips() {
+            // A missed period: no sample is read, no command written; the last commands stay applied.
+            let ep = ((last_reference[0] - pose[0]).powi(2)
+                + (last_reference[1] - pose[1]).powi(2))
+            .sqrt();
+            records.push(StepRecord {
+                t: st.time,
+                position_error: ep,
+                code: SKIPPED,
+                jump: 0.0,
+                weights,
+            });
+            hw.advance(period)?;
+            continue;
+        }
+        let mut sample = hw.read();
+        inj.corrupt(&mut sample);
+        let out = ctrl.step(&sample);
+        hw.write(&out.commands);
+        let tel = &out.telemetry;
+        let c = &out.commands;
+        let values = || c.wheel_duty.iter().chain(c.arm_effort.iter());
+        if !values().all(|x| x.is_finite()) {
+            report.non_finite_commands += 1;
+        }
+        let over = c.wheel_duty.iter().any(|d| d.abs() > lim.duty)
+            || c.arm_effort
+                .iter()
+                .zip(lim.arm_effort.iter())
+                .any(|(e, l)| e.abs() > *l);
+        if over {
+            report.out_of_limit_commands += 1;
+        }
+        let jump = last_commands.map_or(0.0, |p| command_jump(&p, c, &cfg));
+        last_commands = Some(*c);
+        last_reference = tel.reference_pose;
+        weights = tel.weight_norms[0].hypot(tel.weight_norms[1]);
         // The controller's own q_rd at this instant (the same sinusoids at the same time).
         let arm_ref = tel.arm_reference;
         let arm_err = (0..NA)
@@ -391,13 +510,22 @@ where
             + (tel.reference_pose[1] - pose[1]).powi(2))
         .sqrt();
         let eh = wrap_angle(tel.reference_pose[2] - pose[2]);
+        if !inj.faults().is_empty() {
+            records.push(StepRecord {
+                t: st.time,
+                position_error: ep,
+                code: out.fault as u8,
+                jump,
+                weights,
+            });
+        }
         acc.m.steps += 1;
         // The start-up is the unbroken run of `Starting` and `Recovering` samples from the first
         // step; any other code, or one after the law first ran, is a fault.
         let starting = acc.m.steps == acc.m.startup_steps + 1
             && matches!(out.fault, FaultCode::Starting | FaultCode::Recovering);
         if out.fault == FaultCode::None {
-            acc.add_errors(tel.time, ep, eh, arm_err);
+            acc.add_errors(st.time, ep, eh, arm_err);
         } else if starting {
             acc.m.startup_steps += 1;
         } else {
@@ -418,7 +546,7 @@ where
             let q = st.q;
             let friction = hw.plant.model.reduced_input_matrix(&q) * hw.plant.friction_output();
             rows.push(Row {
-                t: tel.time,
+                t: st.time,
                 reference: tel.reference_pose,
                 pose,
                 estimate: tel.pose,
@@ -447,11 +575,52 @@ where
             progress(name, k as f64 / steps as f64);
         }
     }
+    report.faults = fault_metrics::compute(
+        inj.faults(),
+        inj.windows(),
+        &records,
+        period,
+        plant_model.wheel_radius(),
+        cfg.faults.recovery_samples,
+        &|c| {
+            FaultCode::from_u8(c)
+                .map_or("skipped", FaultCode::name)
+                .to_string()
+        },
+    );
     progress(name, 1.0);
     Ok(RunResult {
         metrics: acc.finish(),
         rows,
+        faults: report,
     })
+}
+
+/// The largest change of one command between two controller outputs, relative to its limit.
+fn command_jump<const NA: usize>(
+    before: &Commands<f64, NA>,
+    now: &Commands<f64, NA>,
+    cfg: &Config<f64, NA>,
+) -> f64 {
+    let rel = |a: f64, b: f64, l: f64| {
+        if l.is_finite() && l > 0.0 {
+            (a - b).abs() / l
+        } else {
+            0.0
+        }
+    };
+    let wheels = before
+        .wheel_duty
+        .iter()
+        .zip(now.wheel_duty.iter())
+        .map(|(a, b)| rel(*a, *b, cfg.limits.duty));
+    let arm = before
+        .arm_effort
+        .iter()
+        .zip(now.arm_effort.iter())
+        .zip(cfg.limits.arm_effort.iter())
+        .map(|((a, b), l)| rel(*a, *b, *l));
+    wheels.chain(arm).fold(0.0, f64::max)
 }
 
 fn m_peak<const NU: usize>(m: &mut Metrics, tau: &SVector<f64, NU>) {

@@ -5,6 +5,7 @@
 //! documented key by key in `docs/results.md` and in the scenarios under `scenarios/`.
 
 use super::error::Error;
+use super::faults::{self, Fault, FaultSpec};
 use crate::config::{Mode, Sinusoid};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -67,6 +68,9 @@ pub struct Scenario {
     /// Controller settings that differ from the paper's.
     #[serde(default)]
     pub controller: ControllerSpec,
+    /// Injected faults (`{ at, duration, kind, ... }`, [`super::faults`]); absent means none.
+    #[serde(default)]
+    pub faults: Vec<FaultSpec>,
 }
 
 /// One entry of `runs`: a bare variant name or a labelled, retuned variant.
@@ -629,6 +633,12 @@ impl Scenario {
         if !all_finite {
             return Err(bad("params", "values must be finite".into()));
         }
+        faults::schedule(&self.faults, self.duration, path)?;
         Ok(())
+    }
+
+    /// The fault schedule: every `faults:` entry, repeated ones expanded, sorted by start time.
+    pub fn fault_schedule(&self, path: &Path) -> Result<Vec<Fault>, Error> {
+        faults::schedule(&self.faults, self.duration, path)
     }
 }

@@ -1,0 +1,148 @@
+//! Per-fault metrics of a run (the `faults` list of metrics.json) and the run's command checks, computed
+//! from a compact record of every control step.
+//!
+//! For a fault covering control steps [s, e) and followed by the next fault at step n (or the end of
+//! the run), all measured on the plant's true state:
+//! - `detected_after_periods`: periods from s to the first step in [s, min(e + R + 2, n)) whose fault
+//!   code is not `None` (R = the controller's recovery samples), null if there is none;
+//! - `safe_steps`: steps in [s, n) on which the controller wrote its safe command;
+//! - pre-fault level: the largest position error over the law's steps in the second before s, at least
+//!   1e-3 wheel radii (so that a perfect simulation does not ask for an error of zero);
+//! - `recovery_s`: time from e to the first step in [e, n) on which the law ran with the position error
+//!   within twice the pre-fault level, null if none;
+//! - `peak_position_error`: the largest position error over [s, recovery step] (or [s, n));
+//! - `max_command_jump`: the largest change of one command between consecutive controller outputs over
+//!   [e, min(e + 2 s, n)), relative to its limit (duty limit, effort limit): 1 is a full-range jump;
+//! - `weight_norm_before` / `weight_norm_after`: sqrt(||W1||^2 + ||W2||^2) at step s - 1 and n - 1.
+
+use super::faults::Fault;
+use serde::Serialize;
+
+/// Fault code recorded for a period the controller missed (an overrun).
+pub const SKIPPED: u8 = u8::MAX;
+
+/// What the metrics need of one control step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepRecord {
+    /// Time, s (true).
+    pub t: f64,
+    /// True position error, m.
+    pub position_error: f64,
+    /// The controller's fault code, or [`SKIPPED`].
+    pub code: u8,
+    /// Largest relative change of a command since the previous controller output.
+    pub jump: f64,
+    /// sqrt(||W1||^2 + ||W2||^2).
+    pub weights: f64,
+}
+
+/// The metrics of one injected fault.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FaultMetrics {
+    /// Fault kind.
+    pub kind: String,
+    /// Start, s.
+    pub at: f64,
+    /// Length, s.
+    pub duration: f64,
+    /// Periods from the start to the first faulted step (null: not observed).
+    pub detected_after_periods: Option<u64>,
+    /// The fault code of that step (null: not observed).
+    pub detected_as: Option<String>,
+    /// Steps with the safe command.
+    pub safe_steps: u64,
+    /// Time from the end of the fault until the position error is back within 2x its pre-fault level, s.
+    pub recovery_s: Option<f64>,
+    /// The pre-fault level of the position error, m.
+    pub pre_fault_position_error: f64,
+    /// Largest position error from the start to the recovery, m.
+    pub peak_position_error: f64,
+    /// Largest relative command jump after the fault ends.
+    pub max_command_jump: f64,
+    /// Network weight norm before the fault.
+    pub weight_norm_before: f64,
+    /// Network weight norm at the end of the fault's window.
+    pub weight_norm_after: f64,
+}
+
+/// The fault part of a run's metrics.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct FaultReport {
+    /// One entry per injected fault, in time order.
+    pub faults: Vec<FaultMetrics>,
+    /// Controller outputs with a non-finite command (must be 0).
+    pub non_finite_commands: u64,
+    /// Controller outputs with a command beyond its limit (must be 0).
+    pub out_of_limit_commands: u64,
+}
+
+/// The per-fault metrics of `faults` with windows `windows` over the step record `steps` (one per control
+/// step), at control period `period`, for a robot of wheel radius `radius` and a controller that needs
+/// `recovery_samples` sane samples; `code_name` names a fault code.
+pub fn compute(
+    faults: &[Fault],
+    windows: &[(u64, u64)],
+    steps: &[StepRecord],
+    period: f64,
+    radius: f64,
+    recovery_samples: u32,
+    code_name: &dyn Fn(u8) -> String,
+) -> Vec<FaultMetrics> {
+    let n_steps = steps.len() as u64;
+    let get = |k: u64| steps.get(k as usize);
+    let floor = 1e-3 * radius;
+    let second = (1.0 / period).round() as u64;
+    faults
+        .iter()
+        .zip(windows)
+        .enumerate()
+        .map(|(i, (f, &(s, e)))| {
+            let next = windows
+                .iter()
+                .skip(i + 1)
+                .map(|w| w.0)
+                .find(|&w| w > s)
+                .unwrap_or(n_steps)
+                .min(n_steps);
+            let e = e.min(next);
+            let detect_end = (e + u64::from(recovery_samples) + 2).min(next);
+            let detected =
+                (s..detect_end).find(|&k| get(k).is_some_and(|r| r.code != 0 && r.code != SKIPPED));
+            let safe_steps = (s..next)
+                .filter(|&k| get(k).is_some_and(|r| r.code != 0 && r.code != SKIPPED))
+                .count() as u64;
+            let level = (s.saturating_sub(second)..s)
+                .filter_map(get)
+                .filter(|r| r.code == 0)
+                .map(|r| r.position_error)
+                .fold(floor, f64::max);
+            let t_end = get(e).map_or(f.at + f.duration, |r| r.t);
+            let recovered = (e..next)
+                .find(|&k| get(k).is_some_and(|r| r.code == 0 && r.position_error <= 2.0 * level));
+            let peak_end = recovered.map_or(next, |k| k + 1);
+            let peak = (s..peak_end)
+                .filter_map(get)
+                .map(|r| r.position_error)
+                .fold(0.0, f64::max);
+            let jump = (e..(e + 2 * second).min(next))
+                .filter_map(get)
+                .map(|r| r.jump)
+                .fold(0.0, f64::max);
+            let weights = |k: u64| get(k).map_or(0.0, |r| r.weights);
+            FaultMetrics {
+                kind: f.name.clone(),
+                at: f.at,
+                duration: f.duration,
+                detected_after_periods: detected.map(|k| k - s),
+                detected_as: detected.and_then(get).map(|r| code_name(r.code)),
+                safe_steps,
+                recovery_s: recovered.and_then(get).map(|r| r.t - t_end),
+                pre_fault_position_error: level,
+                peak_position_error: peak,
+                max_command_jump: jump,
+                weight_norm_before: weights(s.saturating_sub(1)),
+                weight_norm_after: weights(next.saturating_sub(1)),
+            }
+        })
+        .collect()
+}
