@@ -158,6 +158,19 @@ pub struct FaultConfig<T> {
     pub recovery_samples: u32,
     /// Arm command during a fault.
     pub safe_arm: SafeArm,
+    /// A wheel counter that does not move while the other wheel's count says its rim should move faster
+    /// than `stale_fraction * limits.v_command` is a frozen encoder (code `EncoderStale`).
+    pub stale_fraction: T,
+    /// After a fault (not the start-up), the command blends from the safe command to the law's over this
+    /// time, s, and the networks do not learn meanwhile (bumpless resumption); 0 resumes at once.
+    pub resume_time: T,
+    /// A sample fault (a bad sample, a clock fault, an overrun) that comes once the law has run keeps the
+    /// law's last command for up to this time, s, before the safe command: the robot keeps its motion
+    /// through a short fault, so the predicted odometry stays right and resumption is smooth.
+    pub hold_time: T,
+    /// An arm reading repeated to the bit while the joint's filtered rate exceeds this speed, rad/s or
+    /// m/s, is a stuck sensor (code `ArmStale`); it must exceed the sensor's resolution per period.
+    pub arm_stale_speed: T,
 }
 
 /// Bounds of the paper's stability proof, for the runtime ultimate bound (73).
@@ -291,6 +304,10 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 arm_margin: lit(0.1),
                 recovery_samples: 3,
                 safe_arm: SafeArm::Hold,
+                stale_fraction: lit(0.05),
+                resume_time: lit(0.2),
+                hold_time: lit(0.25),
+                arm_stale_speed: lit(0.2),
             },
             monitor: MonitorBounds {
                 w_ideal: lit(10.0),
@@ -505,6 +522,10 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
         }
         pos("faults.encoder_margin", f.encoder_margin)?;
         nonneg("faults.arm_margin", f.arm_margin)?;
+        pos("faults.stale_fraction", f.stale_fraction)?;
+        nonneg("faults.resume_time", f.resume_time)?;
+        nonneg("faults.hold_time", f.hold_time)?;
+        pos("faults.arm_stale_speed", f.arm_stale_speed)?;
         let m = &self.monitor;
         nonneg("monitor.w_ideal", m.w_ideal)?;
         nonneg("monitor.eps", m.eps)?;

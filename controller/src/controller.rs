@@ -56,6 +56,16 @@ pub struct Controller<
     fault: FaultState,
     /// Last configuration q at which the law ran (for the holding effort).
     hold_q: SVector<T, NQ>,
+    /// Whether the law has run (a fault before that is the start-up, resumed without a ramp).
+    law_ran: bool,
+    /// The last safe command written, the start of the resumption ramp.
+    safe_commands: Commands<T, NA>,
+    /// Ramp steps: the law's steps after a fault still to blend, and the ramp's length.
+    ramp: (u32, u32),
+    /// The law's last command, held through the start of a sample fault.
+    law_commands: Commands<T, NA>,
+    /// Faulted steps on which `law_commands` has been held since the law last ran.
+    held: u32,
 }
 
 impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
@@ -131,6 +141,17 @@ where
             nn_arm: Rvfl::new(&config.nn_arm, config.nn_arm.input_len(NA)),
             fault: FaultState::new(),
             hold_q: SVector::zeros(),
+            law_ran: false,
+            safe_commands: Commands {
+                wheel_duty: [T::zero(); 2],
+                arm_effort: [T::zero(); NA],
+            },
+            ramp: (0, 0),
+            law_commands: Commands {
+                wheel_duty: [T::zero(); 2],
+                arm_effort: [T::zero(); NA],
+            },
+            held: 0,
             model,
             cfg: config,
         })
@@ -167,8 +188,13 @@ where
 
     /// One control period: checks the sample, updates the estimator, and either runs the law or writes the
     /// safe command. Recovery rule: after a fault, `faults.recovery_samples` consecutive sane samples are
-    /// needed (the estimator runs on them, code `Recovering`) before the law runs again; the reference is
-    /// frozen while the law does not run, so the robot resumes from where it stopped.
+    /// needed (the estimator runs on them, code `Recovering`) before the law runs again; the reference
+    /// moves on by the nominal period while a command is held and is frozen while the safe command
+    /// stops the robot, so the robot resumes from where it stopped. After a fault that
+    /// came once the law had run, the command then blends linearly from the last safe command to the
+    /// law's over `faults.resume_time` (n = ceil(resume_time / period) steps: u_k = u_safe +
+    /// k / n (u_law - u_safe), k = 1..n) with the networks' learning frozen, so the command does not
+    /// jump and the networks do not learn from the transient.
     pub fn step(&mut self, sensors: &Sensors<T, NA>) -> StepOutput<T, NA> {
         let mut tel = Telemetry::zero();
         tel.time = if sensors.time.is_finite() {
@@ -186,7 +212,31 @@ where
         if !self.fault.admit(self.cfg.faults.recovery_samples) {
             return self.safe(tel, FaultCode::Recovering);
         }
-        self.law(tel, sensors, dt)
+        let mut out = self.law(tel, sensors, dt);
+        if out.fault == FaultCode::None {
+            self.law_ran = true;
+            self.blend(&mut out.commands);
+            self.law_commands = out.commands;
+            self.held = 0;
+        }
+        out
+    }
+
+    /// Applies the resumption ramp to the law's commands (see [`Self::step`]).
+    fn blend(&mut self, c: &mut Commands<T, NA>) {
+        let (left, n) = self.ramp;
+        if left == 0 || n == 0 {
+            return;
+        }
+        self.ramp.0 = left - 1;
+        let a = lit::<T>(f64::from(n - left + 1)) / lit::<T>(f64::from(n));
+        let from = &self.safe_commands;
+        for (u, s) in c.wheel_duty.iter_mut().zip(from.wheel_duty.iter()) {
+            *u = *s + a * (*u - *s);
+        }
+        for (u, s) in c.arm_effort.iter_mut().zip(from.arm_effort.iter()) {
+            *u = *s + a * (*u - *s);
+        }
     }
 
     /// Runs the law for a sane sample over the period dt.
@@ -384,8 +434,9 @@ where
         // Learning with the e-modification, frozen while saturated unless configured otherwise.
         let big_e = stack::<T, NV, NA>(e_c, &r);
         let e_norm = big_e.norm();
-        let learning =
-            cfg.mode.uses_nn() && (!saturated || cfg.saturation == SaturationPolicy::Learn);
+        let learning = cfg.mode.uses_nn()
+            && (!saturated || cfg.saturation == SaturationPolicy::Learn)
+            && self.ramp.0 == 0;
         if learning {
             self.nn_vehicle.update(&e_c, e_norm, g.k6, dt);
             self.nn_arm.update(&r, e_norm, g.k6, dt);
@@ -448,8 +499,21 @@ where
     }
 
     /// The safe command of a faulted period ([`safe_output`]), with the telemetry of what the
-    /// controller still knows: the estimate, the frozen reference and the network norms.
-    fn safe(&self, mut tel: Telemetry<T, NA>, fault: FaultCode) -> StepOutput<T, NA> {
+    /// controller still knows: the estimate, the frozen reference and the network norms. Once the law
+    /// has run, a sample fault ([`FaultCode::holds`]) first keeps the law's last command for
+    /// `faults.hold_time`; the resumption ramp is armed and the e_c derivative restarts (its last value
+    /// is stale).
+    fn safe(&mut self, mut tel: Telemetry<T, NA>, fault: FaultCode) -> StepOutput<T, NA> {
+        let steps = |time: T| -> u32 {
+            let n: f64 = nalgebra::try_convert((time / self.cfg.period).ceil()).unwrap_or(0.0);
+            n.clamp(0.0, 1e6) as u32
+        };
+        let hold = self.law_ran && fault.holds() && self.held < steps(self.cfg.faults.hold_time);
+        if self.law_ran {
+            let n = steps(self.cfg.faults.resume_time);
+            self.ramp = (n, n);
+            self.e_c_prev = None;
+        }
         let arm_effort = safe_output::arm_effort::<T, D, NQ, NV, NU, NC, NA>(
             &self.model,
             &self.hold_q,
@@ -464,6 +528,19 @@ where
         tel.arm_reference = rs.q;
         tel.weight_norms = [self.nn_vehicle.weight_norm(), self.nn_arm.weight_norm()];
         tel.e_bound = monitor::ultimate_bound(&self.cfg.gains, &self.cfg.monitor);
-        safe_output::output(arm_effort, tel, fault)
+        let mut out = safe_output::output(arm_effort, tel, fault);
+        if hold {
+            // The robot keeps moving under the held command, so the reference moves on with it, by the
+            // nominal period (the sample's own time stamp may be the fault).
+            self.reference.advance(self.cfg.period);
+            let rs = self.reference.sample();
+            out.telemetry.reference_time = rs.time;
+            out.telemetry.reference_pose = rs.pose;
+            out.telemetry.arm_reference = rs.q;
+            out.commands = self.law_commands;
+            self.held += 1;
+        }
+        self.safe_commands = out.commands;
+        out
     }
 }

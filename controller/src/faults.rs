@@ -3,8 +3,8 @@
 //! Each sample is checked in this order, the first failure wins: non-finite time, non-finite arm
 //! position, arm position outside its limits (plus margin), clock stalled (dt = 0), clock backwards
 //! (dt < 0), too early (dt < early * period), clock jump (dt > jump * period), overrun
-//! (dt > overrun * period), encoder increment beyond what the motors can turn in dt, arm position jump
-//! beyond `arm_speed * dt`. While any fault is active the controller writes the safe command: zero wheel
+//! (dt > overrun * period), encoder increment beyond what the motors can turn in dt, a wheel counter
+//! that stopped while the other wheel's says it turns (frozen), arm position jump beyond `arm_speed * dt`. While any fault is active the controller writes the safe command: zero wheel
 //! duty and zero or gravity-holding arm effort ([`crate::config::SafeArm`]).
 
 use crate::config::{FaultConfig, Limits};
@@ -44,11 +44,15 @@ pub enum FaultCode {
     SingularInput = 13,
     /// An internal value became non-finite (the networks are reset).
     NonFiniteState = 14,
+    /// A wheel counter stopped while the other wheel's count says it should be turning (frozen encoder).
+    EncoderStale = 15,
+    /// An arm position repeated to the bit while the joint moves (stuck sensor).
+    ArmStale = 16,
 }
 
 impl FaultCode {
     /// Every code, in the order of their values.
-    pub const ALL: [FaultCode; 15] = [
+    pub const ALL: [FaultCode; 17] = [
         FaultCode::None,
         FaultCode::Starting,
         FaultCode::Recovering,
@@ -64,11 +68,25 @@ impl FaultCode {
         FaultCode::Overrun,
         FaultCode::SingularInput,
         FaultCode::NonFiniteState,
+        FaultCode::EncoderStale,
+        FaultCode::ArmStale,
     ];
 
     /// True for the codes on which the safe command is written (all but `None`).
     pub fn is_fault(self) -> bool {
         self != FaultCode::None
+    }
+
+    /// Whether the code is a fault of one sample or of the timing, during which the last command may be
+    /// held for `faults.hold_time` (every fault but the start-up and the law's internal failures).
+    pub fn holds(self) -> bool {
+        !matches!(
+            self,
+            FaultCode::None
+                | FaultCode::Starting
+                | FaultCode::SingularInput
+                | FaultCode::NonFiniteState
+        )
     }
 
     /// The code with value `v` (as `code as u8` gives it), if any.
@@ -94,6 +112,8 @@ impl FaultCode {
             FaultCode::Overrun => "overrun",
             FaultCode::SingularInput => "singular_input",
             FaultCode::NonFiniteState => "non_finite_state",
+            FaultCode::EncoderStale => "encoder_stale",
+            FaultCode::ArmStale => "arm_stale",
         }
     }
 }

@@ -19,6 +19,9 @@ pub(super) struct Estimator<T, const NA: usize> {
     pub(super) wheel_speed: [T; 2],
     /// Filtered arm joint rates, rad/s or m/s.
     pub(super) arm_rate: [T; NA],
+    /// Wheel rates (right, left), rad/s, of the last sample whose increments were both plausible and
+    /// large enough to give their ratio: the curvature an untrusted increment is predicted with.
+    trusted_rates: Option<[T; 2]>,
 }
 
 /// First-order low-pass x += alpha (raw - x), alpha = dt / (tau + dt).
@@ -35,16 +38,21 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             velocity: [T::zero(); 2],
             wheel_speed: [T::zero(); 2],
             arm_rate: [T::zero(); NA],
+            trusted_rates: None,
         }
     }
 
     /// Checks a sample and updates the estimate; Ok(dt) when the law may run.
     ///
-    /// A non-finite time or a bad arm sample is dropped whole (the next sample is compared with the last
-    /// accepted one). A stalled or early clock also keeps the last sample, so the next period covers the
-    /// whole interval. A clock going backwards re-seeds the estimator without integrating. Otherwise the
-    /// sample is accepted; its encoder increments are integrated unless they are implausible (then they
-    /// are discarded: the pose estimate keeps its last value).
+    /// A non-finite time drops the sample whole (the next sample is compared with the last accepted
+    /// one). A bad arm sample (non-finite, outside its limits, or stuck: a reading repeated to the bit
+    /// while the joint's rate exceeds `faults.arm_stale_speed`) keeps the last accepted arm positions
+    /// and rates while the wheels' counters are still integrated. A stalled or early clock also keeps the last sample, so the next period covers the
+    /// whole interval. A clock going backwards integrates the counters over a nominal period and re-seeds the
+    /// estimator. Otherwise the
+    /// sample is accepted and its encoder increments are checked per wheel ([`Self::wheel_increments`]):
+    /// an implausible one (a jump, or a frozen counter) is replaced by its prediction from the other
+    /// wheel, so the pose keeps integrating through the fault, and the sample is a fault.
     pub(super) fn ingest(
         &mut self,
         s: &Sensors<T, NA>,
@@ -54,44 +62,50 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         if !s.time.is_finite() {
             return Err(FaultCode::NonFiniteTime);
         }
+        // A bad arm sample does not stop the odometry: the wheels' counters are still integrated, the
+        // arm keeps its last accepted positions, and the arm's code is the sample's.
         let arm = faults::check_arm(&s.arm_positions, &cfg.limits, &f);
-        if arm.is_fault() {
-            return Err(arm);
-        }
+        let Some(last) = self.last else {
+            if arm.is_fault() {
+                return Err(arm);
+            }
+            self.last = Some(LastSample {
+                time: s.time,
+                counts: s.wheel_counts,
+                arm: s.arm_positions,
+            });
+            return Err(FaultCode::Starting);
+        };
         let sample = LastSample {
             time: s.time,
             counts: s.wheel_counts,
-            arm: s.arm_positions,
+            arm: if arm.is_fault() {
+                last.arm
+            } else {
+                s.arm_positions
+            },
         };
-        let Some(last) = self.last else {
-            self.last = Some(sample);
-            return Err(FaultCode::Starting);
-        };
+        let first = |code: FaultCode| if arm.is_fault() { arm } else { code };
         let dt = s.time - last.time;
         let clock = faults::check_clock(dt, cfg.period, &f);
+        let raw = [
+            count_increment(last.counts[0], s.wheel_counts[0]),
+            count_increment(last.counts[1], s.wheel_counts[1]),
+        ];
         match clock {
-            FaultCode::ClockStalled | FaultCode::ClockEarly => return Err(clock),
-            FaultCode::ClockBackwards | FaultCode::NonFiniteTime => {
+            FaultCode::ClockStalled | FaultCode::ClockEarly => return Err(first(clock)),
+            FaultCode::ClockBackwards => {
+                // The counters are right even when the stamp is not: integrate them over a nominal
+                // period, then re-seed from this sample.
+                let (dn, _) = self.wheel_increments(raw, cfg.period, cfg);
+                self.odometry.update(dn);
                 self.last = Some(sample);
-                return Err(clock);
+                return Err(first(clock));
             }
             _ => {}
         }
         self.last = Some(sample);
-        let dn = [
-            count_increment(last.counts[0], s.wheel_counts[0]),
-            count_increment(last.counts[1], s.wheel_counts[1]),
-        ];
-        let max = faults::max_count_increment(
-            cfg.motor.max_wheel_speed(),
-            dt,
-            cfg.estimator.counts_per_turn,
-            f.encoder_margin,
-        );
-        let enc = faults::check_encoders(dn, max);
-        if enc.is_fault() {
-            return Err(enc);
-        }
+        let (dn, enc) = self.wheel_increments(raw, dt, cfg);
         let [ds, dth] = self.odometry.update(dn);
         // After a long gap the filtered rates are stale: restart them from the average over the gap.
         let tau = if clock == FaultCode::ClockJump {
@@ -110,6 +124,23 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                 tau,
             );
         }
+        if arm.is_fault() {
+            return Err(arm);
+        }
+        // A joint whose reading repeats to the bit while its rate says it moves is a stuck sensor: the
+        // sample keeps the last accepted arm and its rate.
+        let stuck = last
+            .arm
+            .iter()
+            .zip(s.arm_positions.iter())
+            .zip(self.arm_rate.iter())
+            .any(|((a, b), w)| a == b && w.abs() > f.arm_stale_speed);
+        if stuck {
+            if let Some(l) = self.last.as_mut() {
+                l.arm = last.arm;
+            }
+            return Err(FaultCode::ArmStale);
+        }
         for ((w, a), b) in self
             .arm_rate
             .iter_mut()
@@ -117,6 +148,9 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             .zip(s.arm_positions.iter())
         {
             low_pass(w, (*b - *a) / dt, dt, tau);
+        }
+        if enc.is_fault() {
+            return Err(enc);
         }
         if clock.is_fault() {
             return Err(clock);
@@ -132,5 +166,73 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             return Err(arm_rate);
         }
         Ok(dt)
+    }
+
+    /// The increments to integrate and the encoder fault code of a sample with raw increments `raw`
+    /// over dt.
+    ///
+    /// Wheel i's increment is implausible when |dn_i| exceeds [`faults::max_count_increment`]
+    /// (`EncoderJump`), or when dn_i = 0 while the other wheel's increment, scaled by the ratio of the
+    /// trusted wheel rates, predicts a rim speed above `faults.stale_fraction * limits.v_command`
+    /// (`EncoderStale`: a counter cannot stop within one period from such a speed). An implausible
+    /// increment is replaced by that prediction, dn_i = dn_j w_i / w_j (the robot keeps its curvature,
+    /// as it does while both motors brake under the safe command), or, when both are implausible, by
+    /// the trusted rates times dt. The trusted rates are updated from samples whose increments are both
+    /// plausible and at least 3 counts.
+    fn wheel_increments(
+        &mut self,
+        raw: [i32; 2],
+        dt: T,
+        cfg: &Config<T, NA>,
+    ) -> ([i32; 2], FaultCode) {
+        let f = cfg.faults;
+        let max = faults::max_count_increment(
+            cfg.motor.max_wheel_speed(),
+            dt,
+            cfg.estimator.counts_per_turn,
+            f.encoder_margin,
+        );
+        let k = T::two_pi() / cfg.estimator.counts_per_turn;
+        let real = |d: i32| nalgebra::convert::<f64, T>(f64::from(d));
+        let jump = raw.map(|d| faults::check_encoders([d, 0], max).is_fault());
+        // The other wheel's increment times the trusted ratio w_i / w_j, in counts.
+        let predict = |i: usize| -> Option<T> {
+            let j = 1 - i;
+            let w = self.trusted_rates?;
+            let (wi, wj) = (*w.get(i)?, *w.get(j)?);
+            let dj = *raw.get(j)?;
+            (!jump.get(j).copied().unwrap_or(true) && wj != T::zero()).then(|| real(dj) * wi / wj)
+        };
+        let limit =
+            f.stale_fraction * cfg.limits.v_command / self.odometry.geometry.radius * dt / k;
+        let stale: [bool; 2] = core::array::from_fn(|i| {
+            raw.get(i) == Some(&0) && predict(i).is_some_and(|p| p.abs() > limit)
+        });
+        let bad: [bool; 2] = core::array::from_fn(|i| jump[i] || stale[i]);
+        let code = if jump.iter().any(|b| *b) {
+            FaultCode::EncoderJump
+        } else if stale.iter().any(|b| *b) {
+            FaultCode::EncoderStale
+        } else {
+            if raw.iter().all(|d| d.abs() >= 3) {
+                self.trusted_rates = Some(raw.map(|d| k * real(d) / dt));
+            }
+            return (raw, FaultCode::None);
+        };
+        let round = |x: T| -> i32 {
+            let v: f64 = nalgebra::try_convert(x.round()).unwrap_or(0.0);
+            v.clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32
+        };
+        let constant = |i: usize| {
+            self.trusted_rates
+                .and_then(|w| w.get(i).copied())
+                .map_or(0, |w| round(w * dt / k))
+        };
+        let dn: [i32; 2] = core::array::from_fn(|i| match (bad[i], bad[1 - i]) {
+            (false, _) => raw[i],
+            (true, false) => predict(i).map_or_else(|| constant(i), round),
+            (true, true) => constant(i),
+        });
+        (dn, code)
     }
 }

@@ -1,0 +1,34 @@
+# Actuator and plant faults on the experiment-like configuration of fig9_experiment: one wheel motor
+# dead, one driver saturated at 30 % duty, a wheel slipping (no traction: it spins without moving the
+# base, which neither the plant's rolling constraint nor the controller's model knows), and a 2 kg payload
+# on the arm's last link (a step of the plant's m_link2; the controller's model keeps its nominal mass).
+description: "Actuator faults: dead and saturated wheel motor, wheel slip, 2 kg payload, on the fig. 9 configuration"
+robot: paper
+duration: 60.0
+plant_rate: 1000.0
+controller_rate: 100.0
+runs: [feedback, nn]
+start: { x: 0.0, y: 0.0, theta_deg: 0.0 }
+sensors: { encoder_ppr: 600, quadrature: 4, arm_noise_std: 0.001 }
+motor: { kind: paper, gear_ratio: 10.0 }
+reference:
+  v: { bias: 1.1 }
+  omega_deg: { bias: -5.7, amp: 28.0, freq: 0.5 }
+  arm:
+    - { amp: 1.0, freq: 0.698 }
+    - { amp: 1.0, freq: 0.698, phase: 1.5707963267948966 }
+params:
+  # The wheels of fig9_experiment: spin inertia 0.001 kg m^2.
+  iyy_wheel_r: 0.001
+  iyy_wheel_l: 0.001
+  ixx_wheel_r: 0.0005
+  ixx_wheel_l: 0.0005
+  izz_wheel_r: 0.0005
+  izz_wheel_l: 0.0005
+friction: { a0: 0.2, a1: 0.02, a2: 0.01 }
+controller: { k6: 0.1, learning_rate: 10.0 }
+faults:
+  - { at: 10.0, duration: 0.5, kind: motor_dead, wheel: right }
+  - { at: 18.0, duration: 1.0, kind: motor_saturated, wheel: left, duty: 0.3 }
+  - { at: 26.0, duration: 0.3, kind: wheel_slip, wheel: right, traction: 0.0 }
+  - { at: 34.0, duration: 12.0, kind: payload, link: link2, mass: 2.0 }
