@@ -168,7 +168,7 @@ pub struct FaultConfig<T> {
     /// law's last command for up to this time, s, before the safe command: the robot keeps its motion
     /// through a short fault, so the predicted odometry stays right and resumption is smooth.
     pub hold_time: T,
-    /// An arm reading repeated to the bit while the joint's filtered rate exceeds this speed, rad/s or
+    /// An arm reading repeated to the bit right after a period in which the joint moved faster than this speed, rad/s or
     /// m/s, is a stuck sensor (code `ArmStale`); it must exceed the sensor's resolution per period.
     pub arm_stale_speed: T,
 }

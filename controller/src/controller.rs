@@ -64,8 +64,10 @@ pub struct Controller<
     ramp: (u32, u32),
     /// The law's last command, held through the start of a sample fault.
     law_commands: Commands<T, NA>,
-    /// Faulted steps on which `law_commands` has been held since the law last ran.
+    /// Faulted steps on which `law_commands` has been held since the law last ran for `hold_time`.
     held: u32,
+    /// Consecutive steps the law has run.
+    streak: u32,
 }
 
 impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
@@ -152,6 +154,7 @@ where
                 arm_effort: [T::zero(); NA],
             },
             held: 0,
+            streak: 0,
             model,
             cfg: config,
         })
@@ -217,9 +220,20 @@ where
             self.law_ran = true;
             self.blend(&mut out.commands);
             self.law_commands = out.commands;
-            self.held = 0;
+            // The hold is granted again only once the law has run for a whole hold time: a fault that
+            // keeps coming back (a counter frozen for good) gets the safe command at once.
+            self.streak = self.streak.saturating_add(1);
+            if self.streak >= self.steps(self.cfg.faults.hold_time) {
+                self.held = 0;
+            }
         }
         out
+    }
+
+    /// The number of control periods in `time`, rounded up.
+    fn steps(&self, time: T) -> u32 {
+        let n: f64 = nalgebra::try_convert((time / self.cfg.period).ceil()).unwrap_or(0.0);
+        n.clamp(0.0, 1e6) as u32
     }
 
     /// Applies the resumption ramp to the law's commands (see [`Self::step`]).
@@ -231,11 +245,19 @@ where
         self.ramp.0 = left - 1;
         let a = lit::<T>(f64::from(n - left + 1)) / lit::<T>(f64::from(n));
         let from = &self.safe_commands;
+        let lim = &self.cfg.limits;
+        // Clamped again: the blend of two commands within a limit is within it, but its rounding may
+        // not be.
         for (u, s) in c.wheel_duty.iter_mut().zip(from.wheel_duty.iter()) {
-            *u = *s + a * (*u - *s);
+            *u = clamp_abs(*s + a * (*u - *s), lim.duty).0;
         }
-        for (u, s) in c.arm_effort.iter_mut().zip(from.arm_effort.iter()) {
-            *u = *s + a * (*u - *s);
+        for ((u, s), l) in c
+            .arm_effort
+            .iter_mut()
+            .zip(from.arm_effort.iter())
+            .zip(lim.arm_effort.iter())
+        {
+            *u = clamp_abs(*s + a * (*u - *s), *l).0;
         }
     }
 
@@ -504,13 +526,11 @@ where
     /// `faults.hold_time`; the resumption ramp is armed and the e_c derivative restarts (its last value
     /// is stale).
     fn safe(&mut self, mut tel: Telemetry<T, NA>, fault: FaultCode) -> StepOutput<T, NA> {
-        let steps = |time: T| -> u32 {
-            let n: f64 = nalgebra::try_convert((time / self.cfg.period).ceil()).unwrap_or(0.0);
-            n.clamp(0.0, 1e6) as u32
-        };
-        let hold = self.law_ran && fault.holds() && self.held < steps(self.cfg.faults.hold_time);
+        self.streak = 0;
+        let hold =
+            self.law_ran && fault.holds() && self.held < self.steps(self.cfg.faults.hold_time);
         if self.law_ran {
-            let n = steps(self.cfg.faults.resume_time);
+            let n = self.steps(self.cfg.faults.resume_time);
             self.ramp = (n, n);
             self.e_c_prev = None;
         }

@@ -179,6 +179,20 @@ pub fn max_count_increment<T: RealField + Copy>(
     margin * max_wheel_speed * dt * counts_per_turn / T::two_pi() + nalgebra::convert(2.0)
 }
 
+/// The largest plausible wheel speed, rad/s: the motor's no-load speed, or twice the wheel speed of the
+/// commanded limits (|v_c| + l |omega_c|) / r when that is lower, so that an ideal (unbounded) motor
+/// still gets a plausibility bound.
+pub fn wheel_speed_bound<T: RealField + Copy>(
+    motor_max: T,
+    v_command: T,
+    omega_command: T,
+    radius: T,
+    half_axle: T,
+) -> T {
+    let commanded = (v_command + half_axle * omega_command) / radius;
+    motor_max.min(commanded + commanded)
+}
+
 /// Checks the encoder increments dn against [`max_count_increment`].
 pub fn check_encoders<T: RealField + Copy>(dn: [i32; 2], max_increment: T) -> FaultCode {
     let ok = dn

@@ -22,6 +22,8 @@ pub(super) struct Estimator<T, const NA: usize> {
     /// Wheel rates (right, left), rad/s, of the last sample whose increments were both plausible and
     /// large enough to give their ratio: the curvature an untrusted increment is predicted with.
     trusted_rates: Option<[T; 2]>,
+    /// Unfiltered arm joint rates over the last accepted period (the stuck-sensor check).
+    arm_raw: [T; NA],
 }
 
 /// First-order low-pass x += alpha (raw - x), alpha = dt / (tau + dt).
@@ -39,6 +41,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             wheel_speed: [T::zero(); 2],
             arm_rate: [T::zero(); NA],
             trusted_rates: None,
+            arm_raw: [T::zero(); NA],
         }
     }
 
@@ -127,13 +130,14 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         if arm.is_fault() {
             return Err(arm);
         }
-        // A joint whose reading repeats to the bit while its rate says it moves is a stuck sensor: the
-        // sample keeps the last accepted arm and its rate.
+        // A joint whose reading repeats to the bit right after a period in which it moved faster than
+        // `arm_stale_speed` is a stuck sensor (unfiltered rates: a filtered one lags a joint that stops).
+        // The sample keeps the last accepted arm and its rates.
         let stuck = last
             .arm
             .iter()
             .zip(s.arm_positions.iter())
-            .zip(self.arm_rate.iter())
+            .zip(self.arm_raw.iter())
             .any(|((a, b), w)| a == b && w.abs() > f.arm_stale_speed);
         if stuck {
             if let Some(l) = self.last.as_mut() {
@@ -141,13 +145,15 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             }
             return Err(FaultCode::ArmStale);
         }
-        for ((w, a), b) in self
+        for (((w, raw), a), b) in self
             .arm_rate
             .iter_mut()
+            .zip(self.arm_raw.iter_mut())
             .zip(last.arm.iter())
             .zip(s.arm_positions.iter())
         {
-            low_pass(w, (*b - *a) / dt, dt, tau);
+            *raw = (*b - *a) / dt;
+            low_pass(w, *raw, dt, tau);
         }
         if enc.is_fault() {
             return Err(enc);
@@ -171,8 +177,8 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
     /// The increments to integrate and the encoder fault code of a sample with raw increments `raw`
     /// over dt.
     ///
-    /// Wheel i's increment is implausible when |dn_i| exceeds [`faults::max_count_increment`]
-    /// (`EncoderJump`), or when dn_i = 0 while the other wheel's increment, scaled by the ratio of the
+    /// Wheel i's increment is implausible when |dn_i| exceeds [`faults::max_count_increment`] at the
+    /// speed of [`faults::wheel_speed_bound`] (`EncoderJump`), or when dn_i = 0 while the other wheel's increment, scaled by the ratio of the
     /// trusted wheel rates, predicts a rim speed above `faults.stale_fraction * limits.v_command`
     /// (`EncoderStale`: a counter cannot stop within one period from such a speed). An implausible
     /// increment is replaced by that prediction, dn_i = dn_j w_i / w_j (the robot keeps its curvature,
@@ -186,8 +192,15 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         cfg: &Config<T, NA>,
     ) -> ([i32; 2], FaultCode) {
         let f = cfg.faults;
+        let g = &self.odometry.geometry;
         let max = faults::max_count_increment(
-            cfg.motor.max_wheel_speed(),
+            faults::wheel_speed_bound(
+                cfg.motor.max_wheel_speed(),
+                cfg.limits.v_command,
+                cfg.limits.omega_command,
+                g.radius,
+                g.half_axle,
+            ),
             dt,
             cfg.estimator.counts_per_turn,
             f.encoder_margin,

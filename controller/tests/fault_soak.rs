@@ -1,0 +1,136 @@
+//! Soak: many short closed loops of the paper's robot on the experiment-like configuration (100 Hz,
+//! quantised encoders, PWM, friction, arm noise), each with a random fault schedule and a random plant.
+//!
+//! Invariants of every loop: the run completes (no panic, no plant failure), every command is finite
+//! and within its limits (the run's `non_finite_commands` and `out_of_limit_commands` are 0), the
+//! network weights stay finite, and after the last fault has ended the controller is back in normal
+//! operation (fault code `None`) for the last 0.3 s of the run.
+//!
+//! `cargo test` runs 32 schedules; the ignored test runs 10 000 in release, as CI does:
+//! `cargo test --release -p controller --features sim --test fault_soak -- --ignored`.
+#![cfg(feature = "sim")]
+
+use controller::sim::faults::KINDS;
+use controller::sim::scenario::Scenario;
+use model::paper;
+use proptest::prelude::*;
+use std::path::Path;
+
+/// One random fault: kind index, start, length, wheel, joint, a magnitude in [0, 1].
+type FaultDraw = (usize, f64, f64, bool, usize, f64);
+
+/// The scenario text of one loop: 3 s of the fig9_experiment configuration.
+fn scenario(faults: &[FaultDraw], mass: f64, inertia: f64, a0: f64, seed: u64) -> String {
+    let mut list = String::new();
+    for &(k, at, duration, right, joint, x) in faults {
+        let (kind, _) = KINDS[k % KINDS.len()];
+        let wheel = if right { "right" } else { "left" };
+        let extra = match kind {
+            "encoder_glitch" => format!(", wheel: {wheel}, counts: {}", 1 + (x * 20000.0) as i64),
+            "encoder_frozen" | "motor_dead" => format!(", wheel: {wheel}"),
+            "motor_saturated" => format!(", wheel: {wheel}, duty: {x}"),
+            "wheel_slip" => format!(", wheel: {wheel}, traction: {}", 0.9 * x),
+            "arm_nan" | "arm_inf" | "arm_stuck" => format!(", joint: {joint}"),
+            "time_backwards" | "time_forward" => format!(", offset: {}", 0.001 + x),
+            "payload" => format!(", link: link2, mass: {}", 5.0 * x),
+            _ => String::new(),
+        };
+        list.push_str(&format!(
+            "  - {{ at: {at}, duration: {duration}, kind: {kind}{extra} }}\n"
+        ));
+    }
+    format!(
+        "robot: paper
+duration: 3.0
+plant_rate: 1000.0
+controller_rate: 100.0
+log_rate: 100.0
+seed: {seed}
+runs: [nn]
+start: {{ x: 0.0, y: 0.0, theta_deg: 0.0 }}
+sensors: {{ encoder_ppr: 600, quadrature: 4, arm_noise_std: 0.001 }}
+motor: {{ kind: paper, gear_ratio: 10.0 }}
+reference:
+  v: {{ bias: 1.1 }}
+  omega_deg: {{ bias: -5.7, amp: 28.0, freq: 0.5 }}
+params: {{ iyy_wheel_r: 0.001, iyy_wheel_l: 0.001, ixx_wheel_r: 0.0005, ixx_wheel_l: 0.0005, izz_wheel_r: 0.0005, izz_wheel_l: 0.0005 }}
+plant: {{ mass_scale: {mass}, inertia_scale: {inertia} }}
+friction: {{ a0: {a0}, a1: 0.02, a2: 0.01 }}
+controller: {{ k6: 0.1, learning_rate: 10.0 }}
+faults:
+{list}"
+    )
+}
+
+/// Runs one loop and checks its invariants.
+fn check(faults: &[FaultDraw], mass: f64, inertia: f64, a0: f64, seed: u64) -> Result<(), String> {
+    let text = scenario(faults, mass, inertia, a0, seed);
+    let path = Path::new("<soak>");
+    let s = Scenario::parse(&text, path).map_err(|e| format!("{e}\n{text}"))?;
+    let runs = controller::sim_run!(paper, &s, path, None, &mut |_, _| {})
+        .map_err(|e| format!("run failed: {e}\n{text}"))?;
+    for r in &runs {
+        let f = &r.faults;
+        if f.non_finite_commands != 0 || f.out_of_limit_commands != 0 {
+            return Err(format!(
+                "{} non-finite and {} out-of-limit commands\n{text}",
+                f.non_finite_commands, f.out_of_limit_commands
+            ));
+        }
+        let m = &r.metrics;
+        if !(m.max_weight_norm_vehicle.is_finite() && m.max_weight_norm_arm.is_finite()) {
+            return Err(format!("weights not finite\n{text}"));
+        }
+        let tail: Vec<_> = r.rows.iter().filter(|row| row.t >= 2.7).collect();
+        if tail.is_empty() || tail.iter().any(|row| row.fault != 0) {
+            let codes: Vec<u8> = tail.iter().map(|row| row.fault).collect();
+            return Err(format!("not recovered at the end: codes {codes:?}\n{text}"));
+        }
+    }
+    Ok(())
+}
+
+/// A random schedule: one to three faults starting in [0.5, 1.6] s, each at most 0.4 s long, so that the
+/// last one ends by 2.0 s and the run has 0.7 s to recover.
+fn schedule() -> impl Strategy<Value = Vec<FaultDraw>> {
+    prop::collection::vec(
+        (
+            0..KINDS.len(),
+            0.5..1.6f64,
+            0.0..0.4f64,
+            any::<bool>(),
+            0..2usize,
+            0.0..1.0f64,
+        ),
+        1..=3,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+    #[test]
+    fn random_fault_schedules_keep_the_invariants(
+        faults in schedule(),
+        mass in 0.8..1.25f64,
+        inertia in 0.8..1.25f64,
+        a0 in 0.0..0.4f64,
+        seed in 0..1000u64,
+    ) {
+        check(&faults, mass, inertia, a0, seed).map_err(TestCaseError::fail)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(10_000))]
+    #[test]
+    #[ignore = "10 000 closed loops: run in release (CI does)"]
+    fn ten_thousand_random_fault_schedules_keep_the_invariants(
+        faults in schedule(),
+        mass in 0.8..1.25f64,
+        inertia in 0.8..1.25f64,
+        a0 in 0.0..0.4f64,
+        seed in 0..1000u64,
+    ) {
+        check(&faults, mass, inertia, a0, seed).map_err(TestCaseError::fail)?;
+    }
+}
