@@ -134,3 +134,37 @@ proptest! {
         check(&faults, mass, inertia, a0, seed).map_err(TestCaseError::fail)?;
     }
 }
+
+/// Schedules the 10 000-case soak once failed on, kept as regressions: the resumption blend rounding a
+/// command past its limit, and a frozen counter's stale check firing long after the freeze ended.
+#[test]
+fn schedules_the_soak_found() {
+    let cases: [(&[FaultDraw], f64, f64, f64, u64); 2] = [
+        (
+            &[
+                (2, 0.5146555673769876, 0.32450720364415914, false, 0, 0.0),
+                (7, 0.5, 0.27371181860596216, false, 0, 0.0),
+                (4, 1.0001563284259312, 0.1253751850851449, false, 0, 0.0),
+            ],
+            0.9530492817231367,
+            0.9135000884336212,
+            0.2972404743949515,
+            440,
+        ),
+        (
+            &[
+                (2, 1.409880027963191, 0.24091875561483586, false, 0, 0.0),
+                (1, 0.9638283517121766, 0.2415501459573981, false, 0, 0.0),
+            ],
+            1.1198003655576592,
+            1.2196534096647096,
+            0.34626042709972005,
+            87,
+        ),
+    ];
+    for (faults, mass, inertia, a0, seed) in cases {
+        if let Err(e) = check(faults, mass, inertia, a0, seed) {
+            panic!("{e}");
+        }
+    }
+}

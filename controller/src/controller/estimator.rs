@@ -22,6 +22,8 @@ pub(super) struct Estimator<T, const NA: usize> {
     /// Wheel rates (right, left), rad/s, of the last sample whose increments were both plausible and
     /// large enough to give their ratio: the curvature an untrusted increment is predicted with.
     trusted_rates: Option<[T; 2]>,
+    /// The last increments that passed the encoder checks, counts.
+    accepted: [i32; 2],
     /// Unfiltered arm joint rates over the last accepted period (the stuck-sensor check).
     arm_raw: [T; NA],
 }
@@ -41,6 +43,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             wheel_speed: [T::zero(); 2],
             arm_rate: [T::zero(); NA],
             trusted_rates: None,
+            accepted: [0; 2],
             arm_raw: [T::zero(); NA],
         }
     }
@@ -178,13 +181,13 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
     /// over dt.
     ///
     /// Wheel i's increment is implausible when |dn_i| exceeds [`faults::max_count_increment`] at the
-    /// speed of [`faults::wheel_speed_bound`] (`EncoderJump`), or when dn_i = 0 while the other wheel's increment, scaled by the ratio of the
-    /// trusted wheel rates, predicts a rim speed above `faults.stale_fraction * limits.v_command`
-    /// (`EncoderStale`: a counter cannot stop within one period from such a speed). An implausible
-    /// increment is replaced by that prediction, dn_i = dn_j w_i / w_j (the robot keeps its curvature,
-    /// as it does while both motors brake under the safe command), or, when both are implausible, by
-    /// the trusted rates times dt. The trusted rates are updated from samples whose increments are both
-    /// plausible and at least 3 counts.
+    /// speed of [`faults::wheel_speed_bound`] (`EncoderJump`), or when dn_i = 0 while both its own last
+    /// accepted increment and the other wheel's increment scaled by the ratio of the trusted wheel rates
+    /// give a rim speed above `faults.stale_fraction * limits.v_command` (`EncoderStale`: a counter
+    /// cannot stop within one period from such a speed). An implausible increment is replaced by that
+    /// prediction, dn_i = dn_j w_i / w_j (the robot keeps its curvature, as it does under a held
+    /// command), or, when both are implausible, by the trusted rates times dt. The trusted rates are
+    /// updated from samples whose increments are both plausible and at least 3 counts.
     fn wheel_increments(
         &mut self,
         raw: [i32; 2],
@@ -218,8 +221,11 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         };
         let limit =
             f.stale_fraction * cfg.limits.v_command / self.odometry.geometry.radius * dt / k;
+        let accepted = self.accepted;
         let stale: [bool; 2] = core::array::from_fn(|i| {
-            raw.get(i) == Some(&0) && predict(i).is_some_and(|p| p.abs() > limit)
+            raw.get(i) == Some(&0)
+                && predict(i).is_some_and(|p| p.abs() > limit)
+                && accepted.get(i).is_some_and(|a| real(*a).abs() > limit)
         });
         let bad: [bool; 2] = core::array::from_fn(|i| jump[i] || stale[i]);
         let code = if jump.iter().any(|b| *b) {
@@ -230,6 +236,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             if raw.iter().all(|d| d.abs() >= 3) {
                 self.trusted_rates = Some(raw.map(|d| k * real(d) / dt));
             }
+            self.accepted = raw;
             return (raw, FaultCode::None);
         };
         let round = |x: T| -> i32 {

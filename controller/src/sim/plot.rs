@@ -4,6 +4,9 @@
 //! - `arm.png`: arm joint angles against their references (Fig. 5b-7b);
 //! - `errors.png`: position error and the velocity errors e_c (Fig. 7c);
 //! - `friction_nn.png`: the friction in reduced coordinates against the networks' outputs (Fig. 7d-e).
+//!
+//! The time plots shade the windows of the injected faults (light red, at least one control period wide
+//! on screen).
 
 use super::error::Error;
 use super::run::{Row, RunResult};
@@ -49,6 +52,7 @@ fn panel(
     x_desc: &str,
     y_desc: &str,
     series: &[Series],
+    windows: &[(f64, f64)],
 ) -> Result<(), String> {
     let (x0, x1) = range(series, |p| p.0);
     let (y0, y1) = range(series, |p| p.1);
@@ -65,6 +69,16 @@ fn panel(
         .y_desc(y_desc)
         .label_style((FONT, 12))
         .draw()
+        .map_err(|e| format!("{e:?}"))?;
+    // Fault windows under the curves; a zero-length fault still gets a visible band.
+    let min_width = (x1 - x0) * 2e-3;
+    chart
+        .draw_series(windows.iter().map(|(a, d)| {
+            Rectangle::new(
+                [(*a, y0), (*a + d.max(min_width), y1)],
+                RGBColor(255, 160, 160).mix(0.5).filled(),
+            )
+        }))
         .map_err(|e| format!("{e:?}"))?;
     for s in series {
         let color = s.color;
@@ -146,6 +160,13 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
     };
     let na = first.rows.first().map_or(0, |r| r.arm.len());
     let name = |r: &RunResult| r.metrics.controller.clone();
+    let windows: Vec<(f64, f64)> = first
+        .faults
+        .faults
+        .iter()
+        .map(|f| (f.at, f.duration))
+        .collect();
+    let w = windows.as_slice();
 
     figure(&dir.join("path.png"), (900, 800), 1, |_, a| {
         // The reference is drawn last so that it stays visible on top of paths that follow it closely.
@@ -163,6 +184,7 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
             "x (m)",
             "y (m)",
             &s,
+            &[],
         )
     })?;
 
@@ -181,6 +203,7 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
             "t (s)",
             "q (rad or m)",
             &s,
+            w,
         )
     })?;
 
@@ -199,7 +222,7 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
                 })
             })
             .collect();
-        panel(a, &format!("{scenario}: {title}"), "t (s)", unit, &s)
+        panel(a, &format!("{scenario}: {title}"), "t (s)", unit, &s, w)
     })?;
 
     let channels = 2 + na;
@@ -233,6 +256,7 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
                 "t (s)",
                 &label,
                 &s,
+                w,
             )
         },
     )?;
