@@ -4,7 +4,7 @@
 # on the arm's last link (a step of the plant's m_link2; the controller's model keeps its nominal mass).
 description: "Actuator faults: dead and saturated wheel motor, wheel slip, 2 kg payload, on the fig. 9 configuration"
 robot: paper
-duration: 60.0
+duration: 100.0
 plant_rate: 1000.0
 controller_rate: 100.0
 runs: [feedback, nn]
@@ -29,6 +29,6 @@ friction: { a0: 0.2, a1: 0.02, a2: 0.01 }
 controller: { k6: 0.1, learning_rate: 10.0 }
 faults:
   - { at: 10.0, duration: 0.5, kind: motor_dead, wheel: right }
-  - { at: 18.0, duration: 1.0, kind: motor_saturated, wheel: left, duty: 0.3 }
-  - { at: 26.0, duration: 0.3, kind: wheel_slip, wheel: right, traction: 0.0 }
-  - { at: 34.0, duration: 12.0, kind: payload, link: link2, mass: 2.0 }
+  - { at: 30.0, duration: 0.5, kind: motor_saturated, wheel: left, duty: 0.3 }
+  - { at: 55.0, duration: 10.0, kind: payload, link: link2, mass: 2.0 }
+  - { at: 80.0, duration: 0.3, kind: wheel_slip, wheel: right, traction: 0.0 }
