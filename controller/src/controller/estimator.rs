@@ -227,7 +227,9 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                 && predict(i).is_some_and(|p| p.abs() > limit)
                 && accepted.get(i).is_some_and(|a| real(*a).abs() > limit)
         });
-        let bad: [bool; 2] = core::array::from_fn(|i| jump[i] || stale[i]);
+        let [jump_r, jump_l] = jump;
+        let [stale_r, stale_l] = stale;
+        let bad = [jump_r || stale_r, jump_l || stale_l];
         let code = if jump.iter().any(|b| *b) {
             FaultCode::EncoderJump
         } else if stale.iter().any(|b| *b) {
@@ -248,11 +250,14 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                 .and_then(|w| w.get(i).copied())
                 .map_or(0, |w| round(w * dt / k))
         };
-        let dn: [i32; 2] = core::array::from_fn(|i| match (bad[i], bad[1 - i]) {
-            (false, _) => raw[i],
+        let pick = |i: usize, own: bool, other: bool, raw_i: i32| match (own, other) {
+            (false, _) => raw_i,
             (true, false) => predict(i).map_or_else(|| constant(i), round),
             (true, true) => constant(i),
-        });
+        };
+        let [raw_r, raw_l] = raw;
+        let [bad_r, bad_l] = bad;
+        let dn = [pick(0, bad_r, bad_l, raw_r), pick(1, bad_l, bad_r, raw_l)];
         (dn, code)
     }
 }
