@@ -287,7 +287,10 @@ fn v4_matches_the_closed_form_reduced_mass_matrix() {
 #[test]
 fn faults_write_the_safe_command_and_name_the_cause() {
     let f = Fixture::default();
-    let cfg = config(Mode::Neural);
+    let mut cfg = config(Mode::Neural);
+    // No hold of the last command: every faulted step writes the safe command itself
+    // (`held_command_then_safe_command` covers the hold).
+    cfg.faults.hold_time = 0.0;
     let mut ctl = Ctl::new(f, cfg).unwrap();
     let mut plant = Plant::new(
         f,
@@ -401,12 +404,13 @@ fn faults_write_the_safe_command_and_name_the_cause() {
         },
         FaultCode::NonFiniteArm,
     );
-    // Recovery: sane samples at the nominal period; the law runs on the third.
+    // Recovery: sane samples at the nominal period after the last one (a bad arm sample still moves
+    // the estimator's clock: its wheel counters are integrated); the law runs on the third.
     let arm = [good.arm_positions[0] + 1.0, good.arm_positions[1]];
     let codes: Vec<FaultCode> = (1..=4)
         .map(|k| {
             ctl.step(&controller::Sensors {
-                time: t + 0.54 + 0.01 * k as f64,
+                time: t + 0.55 + 0.01 * k as f64,
                 wheel_counts: c,
                 arm_positions: arm,
             })
@@ -422,4 +426,41 @@ fn faults_write_the_safe_command_and_name_the_cause() {
             FaultCode::None
         ]
     );
+}
+
+/// A sample fault once the law has run first holds the law's last command for `faults.hold_time`, then
+/// writes the safe command (zero duty); the law resumes with a blend from the safe command, not a jump.
+#[test]
+fn held_command_then_safe_command() {
+    let f = Fixture::default();
+    let cfg = config(Mode::Neural);
+    let mut ctl = Ctl::new(f, cfg).unwrap();
+    let mut plant = Plant::new(
+        f,
+        base_from_midpoint(&f, [0.0; 3], [0.3, -0.2]),
+        cfg.estimator.counts_per_turn,
+    );
+    plant.motor = cfg.motor;
+    let mut last = None;
+    for _ in 0..100 {
+        last = Some(ctl.run_once(&mut plant).commands);
+    }
+    let last = last.unwrap();
+    let hold = (cfg.faults.hold_time / cfg.period).ceil() as usize;
+    let good = plant.read();
+    let mut outs = Vec::new();
+    for k in 0..hold + 2 {
+        outs.push(ctl.step(&controller::Sensors {
+            time: good.time + 0.01 * k as f64,
+            arm_positions: [f64::NAN, 0.0],
+            ..good
+        }));
+    }
+    for o in &outs[..hold] {
+        assert_eq!(o.fault, FaultCode::NonFiniteArm);
+        assert_eq!(o.commands, last);
+    }
+    for o in &outs[hold..] {
+        assert_eq!(o.commands.wheel_duty, [0.0, 0.0]);
+    }
 }

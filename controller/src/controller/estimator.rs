@@ -146,23 +146,17 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             if let Some(l) = self.last.as_mut() {
                 l.arm = last.arm;
             }
-            return Err(FaultCode::ArmStale);
-        }
-        for (((w, raw), a), b) in self
-            .arm_rate
-            .iter_mut()
-            .zip(self.arm_raw.iter_mut())
-            .zip(last.arm.iter())
-            .zip(s.arm_positions.iter())
-        {
-            *raw = (*b - *a) / dt;
-            low_pass(w, *raw, dt, tau);
-        }
-        if enc.is_fault() {
-            return Err(enc);
-        }
-        if clock.is_fault() {
-            return Err(clock);
+        } else {
+            for (((w, raw), a), b) in self
+                .arm_rate
+                .iter_mut()
+                .zip(self.arm_raw.iter_mut())
+                .zip(last.arm.iter())
+                .zip(s.arm_positions.iter())
+            {
+                *raw = (*b - *a) / dt;
+                low_pass(w, *raw, dt, tau);
+            }
         }
         let arm_rate = faults::check_arm_rate(
             &last.arm,
@@ -171,6 +165,19 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             cfg.limits.arm_speed,
             f.encoder_margin,
         );
+        if arm_rate.is_fault() {
+            // The rate of an implausible step is unknown: the stuck-sensor check must not use it.
+            self.arm_raw = [T::zero(); NA];
+        }
+        if enc.is_fault() {
+            return Err(enc);
+        }
+        if clock.is_fault() {
+            return Err(clock);
+        }
+        if stuck {
+            return Err(FaultCode::ArmStale);
+        }
         if arm_rate.is_fault() {
             return Err(arm_rate);
         }

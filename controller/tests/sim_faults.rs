@@ -1,0 +1,176 @@
+//! Fault injection in the simulator: scenario `faults:` entries are checked with errors that name the
+//! file and the entry, each kind is detected as docs/faults.md says, and the per-fault metrics are
+//! filled in.
+#![cfg(feature = "sim")]
+
+use controller::sim::fault_metrics::FaultMetrics;
+use controller::sim::scenario::Scenario;
+use model::{arm7, paper};
+use std::path::Path;
+
+/// 4 s of the fig9_experiment configuration with the given `faults:` entries.
+fn text(faults: &str) -> String {
+    format!(
+        "robot: paper
+duration: 4.0
+controller_rate: 100.0
+runs: [nn]
+start: {{ x: 0.0, y: 0.0, theta_deg: 0.0 }}
+sensors: {{ encoder_ppr: 600, quadrature: 4, arm_noise_std: 0.001 }}
+motor: {{ kind: paper, gear_ratio: 10.0 }}
+reference:
+  v: {{ bias: 1.1 }}
+  omega_deg: {{ bias: -5.7, amp: 28.0, freq: 0.5 }}
+params: {{ iyy_wheel_r: 0.001, iyy_wheel_l: 0.001, ixx_wheel_r: 0.0005, ixx_wheel_l: 0.0005, izz_wheel_r: 0.0005, izz_wheel_l: 0.0005 }}
+friction: {{ a0: 0.2, a1: 0.02, a2: 0.01 }}
+controller: {{ k6: 0.1, learning_rate: 10.0 }}
+faults:
+{faults}"
+    )
+}
+
+fn parse_error(faults: &str) -> String {
+    match Scenario::parse(&text(faults), Path::new("scenarios/x.yaml")) {
+        Ok(_) => panic!("accepted: {faults}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// The fault metrics of the `nn` run of a scenario with one fault entry.
+fn one_fault(entry: &str) -> (FaultMetrics, u64, u64) {
+    let t = text(&format!("  - {entry}\n"));
+    let path = Path::new("<test>");
+    let s = Scenario::parse(&t, path).expect("scenario");
+    let runs = controller::sim_run!(paper, &s, path, None, &mut |_, _| {}).expect("run");
+    let r = &runs[0];
+    (
+        r.faults.faults[0].clone(),
+        r.faults.non_finite_commands,
+        r.faults.out_of_limit_commands,
+    )
+}
+
+#[test]
+fn bad_entries_are_errors_naming_the_file_and_the_entry() {
+    let e = parse_error(
+        "  - { at: 1.0, kind: overrun }\n  - { at: 2.0, kind: arm_nan, joint: 0, colour: red }\n",
+    );
+    assert!(
+        e.contains("scenarios/x.yaml") && e.contains("faults[1]") && e.contains("colour"),
+        "{e}"
+    );
+    let e = parse_error("  - { at: 1.0, kind: arm_nan, joint: 0, counts: 5 }\n");
+    assert!(
+        e.contains("scenarios/x.yaml") && e.contains("faults[0].counts") && e.contains("arm_nan"),
+        "{e}"
+    );
+    let e = parse_error("  - { at: 1.0, kind: brownout }\n");
+    assert!(
+        e.contains("faults[0].kind") && e.contains("brownout"),
+        "{e}"
+    );
+    let e = parse_error("  - { at: 1.0, kind: encoder_frozen }\n");
+    assert!(e.contains("faults[0].wheel"), "{e}");
+    let e = parse_error("  - { at: 1.0, duration: 2.0, every: 1.0, kind: overrun }\n");
+    assert!(e.contains("faults[0].every"), "{e}");
+}
+
+#[test]
+fn a_payload_on_a_numeric_robot_is_an_error() {
+    let t = "robot: arm7\nduration: 1.0\nfaults:\n  - { at: 0.5, kind: payload, link: link7, mass: 1.0 }\n";
+    let path = Path::new("<test>");
+    let s = Scenario::parse(t, path).expect("scenario");
+    let e = match controller::sim_run!(arm7, &s, path, None, &mut |_, _| {}) {
+        Ok(_) => panic!("payload on a numeric robot accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(e.contains("m_link7") && e.contains("symbolic"), "{e}");
+}
+
+#[test]
+fn sensor_and_timing_faults_are_detected_as_documented() {
+    let cases = [
+        (
+            "{ at: 2.0, kind: encoder_glitch, wheel: right, counts: 6000 }",
+            0,
+            "encoder_jump",
+        ),
+        (
+            "{ at: 2.0, duration: 0.2, kind: encoder_frozen, wheel: left }",
+            1,
+            "encoder_stale",
+        ),
+        (
+            "{ at: 2.0, duration: 0.2, kind: arm_inf, joint: 1 }",
+            0,
+            "non_finite_arm",
+        ),
+        (
+            "{ at: 2.0, duration: 0.2, kind: time_backwards, offset: 0.5 }",
+            0,
+            "clock_backwards",
+        ),
+        (
+            "{ at: 2.0, duration: 0.2, kind: time_forward, offset: 0.5 }",
+            0,
+            "clock_jump",
+        ),
+        ("{ at: 2.0, duration: 0.03, kind: overrun }", 3, "overrun"),
+    ];
+    for (entry, after, code) in cases {
+        let (f, non_finite, out_of_limit) = one_fault(entry);
+        assert_eq!(f.detected_after_periods, Some(after), "{entry}: {f:?}");
+        assert_eq!(f.detected_as.as_deref(), Some(code), "{entry}: {f:?}");
+        assert_eq!((non_finite, out_of_limit), (0, 0), "{entry}");
+        // Back within twice the pre-fault error within 0.5 s, and no full-range command jump.
+        assert!(f.recovery_s.is_some_and(|r| r < 0.5), "{entry}: {f:?}");
+        assert!(f.max_command_jump < 0.3, "{entry}: {f:?}");
+    }
+}
+
+#[test]
+fn actuator_faults_are_not_observed_and_the_loop_recovers() {
+    for entry in [
+        "{ at: 2.0, duration: 0.3, kind: motor_dead, wheel: right }",
+        "{ at: 2.0, duration: 0.5, kind: payload, link: link2, mass: 2.0 }",
+    ] {
+        let (f, non_finite, out_of_limit) = one_fault(entry);
+        assert_eq!(f.detected_after_periods, None, "{entry}: {f:?}");
+        assert_eq!(f.safe_steps, 0, "{entry}: {f:?}");
+        assert_eq!((non_finite, out_of_limit), (0, 0), "{entry}");
+        assert!(f.recovery_s.is_some(), "{entry}: {f:?}");
+    }
+}
+
+#[test]
+fn a_slipping_wheel_turns_its_encoder_without_moving_the_base() {
+    // Paper's motor at a held 0.5 duty on the right wheel: with no traction the base sees none of its
+    // torque and the wheel spins up towards the motor's free speed, which its counter shows.
+    use controller::sim::hardware::{SensorConfig, SimHardware};
+    use controller::{Commands, Hardware, MotorModel};
+    let plant = controller::sim::Plant::new(paper::Model::default(), nalgebra::SVector::zeros())
+        .expect("plant");
+    let sensors = SensorConfig {
+        counts_per_turn: 24000.0,
+        arm_noise_std: 0.0,
+        seed: 1,
+    };
+    let mut hw: SimHardware<_, 5, 4, 4, 1, 2> =
+        SimHardware::new(plant, MotorModel::paper(), sensors, 1e-3).expect("hardware");
+    hw.faults.slip[0] = Some((0.0, 0.001));
+    hw.write(&Commands {
+        wheel_duty: [0.5, 0.0],
+        arm_effort: [0.0; 2],
+    });
+    hw.advance(0.5).expect("advance");
+    let s = hw.read();
+    let base_speed = hw.plant.state().nu[0].abs();
+    let free = 0.5 * MotorModel::<f64>::paper().max_wheel_speed();
+    let slip_rate = hw.slip_angle()[0] / 0.5;
+    assert!(base_speed < 1e-9, "base moved: v = {base_speed}");
+    assert!(s.wheel_counts[0] > 1000, "counter {}", s.wheel_counts[0]);
+    assert!(
+        slip_rate > 0.5 * free && slip_rate < free,
+        "average spin {slip_rate} rad/s against free speed {free}"
+    );
+}
