@@ -21,6 +21,4 @@ faults:
   - { at: 80.0, duration: 0.3, kind: motor_dead, wheel: right }
   - { at: 85.0, duration: 0.2, kind: wheel_slip, wheel: left, traction: 0.0 }
   - { at: 90.0, duration: 0.5, kind: motor_saturated, wheel: left, duty: 0.3 }
-  # Last: the stuck joint coasts beyond its URDF limit under the safe command, and the controller then
-  # stays in its safe command (arm_out_of_limits; docs/faults.md, open points).
   - { at: 95.0, duration: 0.3, kind: arm_stuck, joint: 5 }
