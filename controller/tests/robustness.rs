@@ -92,6 +92,9 @@ proptest! {
         let mut cfg = Config::<f64, 2>::paper();
         cfg.mode = mode;
         cfg.faults.recovery_samples = 1;
+        // Without the hold every faulted step writes zero duty (the hold is checked in closed_loop.rs
+        // and, with its limits, by the fault soak).
+        cfg.faults.hold_time = 0.0;
         let mut ctl = Ctl::new(Fixture::default(), cfg).unwrap();
         let (mut t, mut counts, mut arm) = (0.0, [0i32; 2], [0.0f64; 2]);
         for (g, dr, dl, a1, a2, jitter) in steps {
