@@ -16,6 +16,8 @@
 //! - `weight_norm_before` / `weight_norm_after`: sqrt(||W1||^2 + ||W2||^2) at step s - 1 and n - 1.
 
 use super::faults::Fault;
+use crate::config::Limits;
+use crate::hardware::Commands;
 use serde::Serialize;
 
 /// Fault code recorded for a period the controller missed (an overrun).
@@ -74,6 +76,56 @@ pub struct FaultReport {
     pub non_finite_commands: u64,
     /// Controller outputs with a command beyond its limit (must be 0).
     pub out_of_limit_commands: u64,
+}
+
+impl FaultReport {
+    /// Counts a controller output that is not finite or beyond a limit (|duty| <= limits.duty,
+    /// |effort_j| <= limits.arm_effort_j, compared exactly: the controller clamps exactly).
+    pub fn count<const NA: usize>(&mut self, c: &Commands<f64, NA>, lim: &Limits<f64, NA>) {
+        if !c
+            .wheel_duty
+            .iter()
+            .chain(c.arm_effort.iter())
+            .all(|x| x.is_finite())
+        {
+            self.non_finite_commands += 1;
+        }
+        let over = c.wheel_duty.iter().any(|d| d.abs() > lim.duty)
+            || c.arm_effort
+                .iter()
+                .zip(lim.arm_effort.iter())
+                .any(|(e, l)| e.abs() > *l);
+        if over {
+            self.out_of_limit_commands += 1;
+        }
+    }
+}
+
+/// The largest change of one command between two controller outputs, relative to its limit.
+pub fn command_jump<const NA: usize>(
+    before: &Commands<f64, NA>,
+    now: &Commands<f64, NA>,
+    lim: &Limits<f64, NA>,
+) -> f64 {
+    let rel = |a: f64, b: f64, l: f64| {
+        if l.is_finite() && l > 0.0 {
+            (a - b).abs() / l
+        } else {
+            0.0
+        }
+    };
+    let wheels = before
+        .wheel_duty
+        .iter()
+        .zip(now.wheel_duty.iter())
+        .map(|(a, b)| rel(*a, *b, lim.duty));
+    let arm = before
+        .arm_effort
+        .iter()
+        .zip(now.arm_effort.iter())
+        .zip(lim.arm_effort.iter())
+        .map(|((a, b), l)| rel(*a, *b, *l));
+    wheels.chain(arm).fold(0.0, f64::max)
 }
 
 /// The per-fault metrics of `faults` with windows `windows` over the step record `steps` (one per control

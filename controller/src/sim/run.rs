@@ -484,19 +484,8 @@ where
         hw.write(&out.commands);
         let tel = &out.telemetry;
         let c = &out.commands;
-        let values = || c.wheel_duty.iter().chain(c.arm_effort.iter());
-        if !values().all(|x| x.is_finite()) {
-            report.non_finite_commands += 1;
-        }
-        let over = c.wheel_duty.iter().any(|d| d.abs() > lim.duty)
-            || c.arm_effort
-                .iter()
-                .zip(lim.arm_effort.iter())
-                .any(|(e, l)| e.abs() > *l);
-        if over {
-            report.out_of_limit_commands += 1;
-        }
-        let jump = last_commands.map_or(0.0, |p| command_jump(&p, c, &cfg));
+        report.count(c, &lim);
+        let jump = last_commands.map_or(0.0, |p| fault_metrics::command_jump(&p, c, &lim));
         last_commands = Some(*c);
         last_reference = tel.reference_pose;
         weights = tel.weight_norms[0].hypot(tel.weight_norms[1]);
@@ -594,33 +583,6 @@ where
         rows,
         faults: report,
     })
-}
-
-/// The largest change of one command between two controller outputs, relative to its limit.
-fn command_jump<const NA: usize>(
-    before: &Commands<f64, NA>,
-    now: &Commands<f64, NA>,
-    cfg: &Config<f64, NA>,
-) -> f64 {
-    let rel = |a: f64, b: f64, l: f64| {
-        if l.is_finite() && l > 0.0 {
-            (a - b).abs() / l
-        } else {
-            0.0
-        }
-    };
-    let wheels = before
-        .wheel_duty
-        .iter()
-        .zip(now.wheel_duty.iter())
-        .map(|(a, b)| rel(*a, *b, cfg.limits.duty));
-    let arm = before
-        .arm_effort
-        .iter()
-        .zip(now.arm_effort.iter())
-        .zip(cfg.limits.arm_effort.iter())
-        .map(|((a, b), l)| rel(*a, *b, *l));
-    wheels.chain(arm).fold(0.0, f64::max)
 }
 
 fn m_peak<const NU: usize>(m: &mut Metrics, tau: &SVector<f64, NU>) {
