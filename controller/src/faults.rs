@@ -3,8 +3,8 @@
 //! Each sample is checked in this order, the first failure wins: non-finite time, non-finite arm
 //! position, arm position outside its limits (plus margin), clock stalled (dt = 0), clock backwards
 //! (dt < 0), too early (dt < early * period), clock jump (dt > jump * period), overrun
-//! (dt > overrun * period), encoder increment beyond what the motors can turn in dt, arm position jump
-//! beyond `arm_speed * dt`. While any fault is active the controller writes the safe command: zero wheel
+//! (dt > overrun * period), encoder increment beyond what the motors can turn in dt, a wheel counter
+//! that stopped while the other wheel's says it turns (frozen), arm position jump beyond `arm_speed * dt`. While any fault is active the controller writes the safe command: zero wheel
 //! duty and zero or gravity-holding arm effort ([`crate::config::SafeArm`]).
 
 use crate::config::{FaultConfig, Limits};
@@ -44,12 +44,77 @@ pub enum FaultCode {
     SingularInput = 13,
     /// An internal value became non-finite (the networks are reset).
     NonFiniteState = 14,
+    /// A wheel counter stopped while the other wheel's count says it should be turning (frozen encoder).
+    EncoderStale = 15,
+    /// An arm position repeated to the bit while the joint moves (stuck sensor).
+    ArmStale = 16,
 }
 
 impl FaultCode {
+    /// Every code, in the order of their values.
+    pub const ALL: [FaultCode; 17] = [
+        FaultCode::None,
+        FaultCode::Starting,
+        FaultCode::Recovering,
+        FaultCode::NonFiniteTime,
+        FaultCode::NonFiniteArm,
+        FaultCode::ArmOutOfLimits,
+        FaultCode::ArmJump,
+        FaultCode::EncoderJump,
+        FaultCode::ClockStalled,
+        FaultCode::ClockBackwards,
+        FaultCode::ClockEarly,
+        FaultCode::ClockJump,
+        FaultCode::Overrun,
+        FaultCode::SingularInput,
+        FaultCode::NonFiniteState,
+        FaultCode::EncoderStale,
+        FaultCode::ArmStale,
+    ];
+
     /// True for the codes on which the safe command is written (all but `None`).
     pub fn is_fault(self) -> bool {
         self != FaultCode::None
+    }
+
+    /// Whether the code is a fault of one sample or of the timing, during which the last command may be
+    /// held for `faults.hold_time` (every fault but the start-up and the law's internal failures).
+    pub fn holds(self) -> bool {
+        !matches!(
+            self,
+            FaultCode::None
+                | FaultCode::Starting
+                | FaultCode::SingularInput
+                | FaultCode::NonFiniteState
+        )
+    }
+
+    /// The code with value `v` (as `code as u8` gives it), if any.
+    pub fn from_u8(v: u8) -> Option<FaultCode> {
+        Self::ALL.iter().copied().find(|c| *c as u8 == v)
+    }
+
+    /// The code's name in snake case, as telemetry logs and metrics print it.
+    pub fn name(self) -> &'static str {
+        match self {
+            FaultCode::None => "none",
+            FaultCode::Starting => "starting",
+            FaultCode::Recovering => "recovering",
+            FaultCode::NonFiniteTime => "non_finite_time",
+            FaultCode::NonFiniteArm => "non_finite_arm",
+            FaultCode::ArmOutOfLimits => "arm_out_of_limits",
+            FaultCode::ArmJump => "arm_jump",
+            FaultCode::EncoderJump => "encoder_jump",
+            FaultCode::ClockStalled => "clock_stalled",
+            FaultCode::ClockBackwards => "clock_backwards",
+            FaultCode::ClockEarly => "clock_early",
+            FaultCode::ClockJump => "clock_jump",
+            FaultCode::Overrun => "overrun",
+            FaultCode::SingularInput => "singular_input",
+            FaultCode::NonFiniteState => "non_finite_state",
+            FaultCode::EncoderStale => "encoder_stale",
+            FaultCode::ArmStale => "arm_stale",
+        }
     }
 }
 
@@ -112,6 +177,20 @@ pub fn max_count_increment<T: RealField + Copy>(
     margin: T,
 ) -> T {
     margin * max_wheel_speed * dt * counts_per_turn / T::two_pi() + nalgebra::convert(2.0)
+}
+
+/// The largest plausible wheel speed, rad/s: the motor's no-load speed, or twice the wheel speed of the
+/// commanded limits (|v_c| + l |omega_c|) / r when that is lower, so that an ideal (unbounded) motor
+/// still gets a plausibility bound.
+pub fn wheel_speed_bound<T: RealField + Copy>(
+    motor_max: T,
+    v_command: T,
+    omega_command: T,
+    radius: T,
+    half_axle: T,
+) -> T {
+    let commanded = (v_command + half_axle * omega_command) / radius;
+    motor_max.min(commanded + commanded)
 }
 
 /// Checks the encoder increments dn against [`max_count_increment`].
