@@ -544,7 +544,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 54;
+pub const NK: usize = 59;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -649,6 +649,9 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             bbar,
             s,
         }
+    }
+    fn bias(&self, q: &SVector<T, NQ>, qd: &SVector<T, NQ>) -> SVector<T, NQ> {
+        bias(&self.params, &self.k, q, qd)
     }
     fn reduced_bias(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SVector<T, NV> {
         reduced_bias(&self.params, &self.k, q, nu)
@@ -1566,6 +1569,260 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out4[(4, 3)] = T::one();
     (out0, out1, out2, out3, out4)
 }
+///  b(q, qd) = C(q, qd) qd + G(q), 5: the bias of M qdd + b = B tau + A^T lambda (what
+///  recursive Newton-Euler with qdd = 0 computes), contracted with qd before common
+///  subexpression elimination instead of forming C.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn bias<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    qd: &nalgebra::SVector<T, NQ>,
+) -> nalgebra::SVector<T, 5> {
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12) = {
+        let sc0 = crate::trig::sin_cos(q[2]);
+        let sc1 = crate::trig::sin_cos(q[4]);
+        let sc2 = crate::trig::sin_cos(q[3]);
+        let w3 = qd[0] * qd[1];
+        let w4 = qd[0] * qd[2];
+        let w5 = qd[1] * qd[2];
+        let w6 = qd[1] * qd[1];
+        let w7 = qd[2] * qd[3];
+        let w8 = qd[2] * qd[4];
+        let w9 = qd[2] * qd[2];
+        let w10 = qd[3] * qd[4];
+        let w11 = qd[3] * qd[3];
+        let w12 = w3 * sc0.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12)
+    };
+    let (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25) = {
+        let w13 = w4 * sc0.1;
+        let w14 = w4 * sc0.0;
+        let w15 = w5 * sc0.1;
+        let w16 = w5 * sc0.0;
+        let w17 = w6 * sc0.1;
+        let w18 = w6 * sc0.0;
+        let w19 = w9 * sc0.1;
+        let w20 = w9 * sc0.0;
+        let w21 = qd[4] * qd[4];
+        let w22 = w21 * sc1.1;
+        let w23 = w21 * sc1.0;
+        let w24 = w12 * sc0.0;
+        let w25 = w12 * sc0.1;
+        (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25)
+    };
+    let (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38) = {
+        let w26 = w14 * sc0.1;
+        let w27 = w13 * sc0.1;
+        let w28 = qd[0] * qd[0];
+        let w29 = w28 * sc0.1;
+        let w30 = w29 * sc0.0;
+        let w31 = w29 * sc0.1;
+        let w32 = w16 * sc0.1;
+        let w33 = w15 * sc0.1;
+        let w34 = w18 * sc0.1;
+        let w35 = w17 * sc0.1;
+        let w36 = w7 * sc0.1;
+        let w37 = w36 * sc2.1;
+        let w38 = w36 * sc2.0;
+        (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38)
+    };
+    let (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51) = {
+        let w39 = w7 * sc2.1;
+        let w40 = w39 * sc0.0;
+        let w41 = w7 * sc1.1;
+        let w42 = w41 * sc1.0;
+        let w43 = w41 * sc1.1;
+        let w44 = w7 * sc0.0;
+        let w45 = w44 * sc2.0;
+        let w46 = w8 * sc1.1;
+        let w47 = w46 * sc1.0;
+        let w48 = w46 * sc1.1;
+        let w49 = w19 * sc2.1;
+        let w50 = w19 * sc2.0;
+        let w51 = w20 * sc2.1;
+        (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51)
+    };
+    let (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64) = {
+        let w52 = w9 * sc1.1;
+        let w53 = w52 * sc1.0;
+        let w54 = w52 * sc1.1;
+        let w55 = w20 * sc2.0;
+        let w56 = w10 * sc1.1;
+        let w57 = w56 * sc1.0;
+        let w58 = w56 * sc1.1;
+        let w59 = w11 * sc0.1;
+        let w60 = w59 * sc2.1;
+        let w61 = w59 * sc2.0;
+        let w62 = w11 * sc2.1;
+        let w63 = w62 * sc0.0;
+        let w64 = w11 * sc1.1;
+        (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64)
+    };
+    let (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77) = {
+        let w65 = w64 * sc1.0;
+        let w66 = w64 * sc1.1;
+        let w67 = w11 * sc0.0;
+        let w68 = w67 * sc2.0;
+        let w69 = w24 * sc0.1;
+        let w70 = w25 * sc0.1;
+        let w71 = w30 * sc0.1;
+        let w72 = w31 * sc0.1;
+        let w73 = w34 * sc0.1;
+        let w74 = w35 * sc0.1;
+        let w75 = w37 * sc1.1;
+        let w76 = w37 * sc1.0;
+        let w77 = w38 * sc1.1;
+        (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77)
+    };
+    let (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90) = {
+        let w78 = w38 * sc1.0;
+        let w79 = w40 * sc1.1;
+        let w80 = w40 * sc1.0;
+        let w81 = w45 * sc1.1;
+        let w82 = w45 * sc1.0;
+        let w83 = w8 * sc0.1;
+        let w84 = w83 * sc2.1;
+        let w85 = w84 * sc1.1;
+        let w86 = w84 * sc1.0;
+        let w87 = w46 * sc0.1;
+        let w88 = w87 * sc2.0;
+        let w89 = w83 * sc2.0;
+        let w90 = w89 * sc1.0;
+        (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90)
+    };
+    let (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103) = {
+        let w91 = w46 * sc2.1;
+        let w92 = w91 * sc0.0;
+        let w93 = w8 * sc2.1;
+        let w94 = w93 * sc0.0;
+        let w95 = w94 * sc1.0;
+        let w96 = w46 * sc0.0;
+        let w97 = w96 * sc2.0;
+        let w98 = w8 * sc0.0;
+        let w99 = w98 * sc2.0;
+        let w100 = w99 * sc1.0;
+        let w101 = w49 * sc1.1;
+        let w102 = w49 * sc1.0;
+        let w103 = w50 * sc1.1;
+        (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103)
+    };
+    let (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116) = {
+        let w104 = w50 * sc1.0;
+        let w105 = w51 * sc1.1;
+        let w106 = w51 * sc1.0;
+        let w107 = w55 * sc1.1;
+        let w108 = w55 * sc1.0;
+        let w109 = w10 * sc0.1;
+        let w110 = w109 * sc2.1;
+        let w111 = w110 * sc1.1;
+        let w112 = w110 * sc1.0;
+        let w113 = w56 * sc0.1;
+        let w114 = w113 * sc2.0;
+        let w115 = w109 * sc2.0;
+        let w116 = w115 * sc1.0;
+        (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116)
+    };
+    let (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129) = {
+        let w117 = w56 * sc2.1;
+        let w118 = w117 * sc0.0;
+        let w119 = w10 * sc2.1;
+        let w120 = w119 * sc0.0;
+        let w121 = w120 * sc1.0;
+        let w122 = w56 * sc0.0;
+        let w123 = w122 * sc2.0;
+        let w124 = w10 * sc0.0;
+        let w125 = w124 * sc2.0;
+        let w126 = w125 * sc1.0;
+        let w127 = w60 * sc1.1;
+        let w128 = w60 * sc1.0;
+        let w129 = w61 * sc1.1;
+        (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129)
+    };
+    let (w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142) = {
+        let w130 = w61 * sc1.0;
+        let w131 = w63 * sc1.1;
+        let w132 = w63 * sc1.0;
+        let w133 = w68 * sc1.1;
+        let w134 = w68 * sc1.0;
+        let w135 = w21 * sc0.1;
+        let w136 = w135 * sc2.1;
+        let w137 = w136 * sc1.1;
+        let w138 = w136 * sc1.0;
+        let w139 = w22 * sc0.1;
+        let w140 = w139 * sc2.0;
+        let w141 = w135 * sc2.0;
+        let w142 = w141 * sc1.0;
+        (w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142)
+    };
+    let (w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155) = {
+        let w143 = w22 * sc2.1;
+        let w144 = w143 * sc0.0;
+        let w145 = w21 * sc2.1;
+        let w146 = w145 * sc0.0;
+        let w147 = w146 * sc1.0;
+        let w148 = w22 * sc0.0;
+        let w149 = w148 * sc2.0;
+        let w150 = w21 * sc0.0;
+        let w151 = w150 * sc2.0;
+        let w152 = w151 * sc1.0;
+        let w153 = k[10] * w8;
+        let w154 = k[10] * w10;
+        let w155 = k[13] * w23;
+        (w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155)
+    };
+    let (w156, w157, w158, w159, w160) = {
+        let w156 = k[14] * w22;
+        let w157 = k[56] * w47;
+        let w158 = k[56] * w57;
+        let w159 = k[57] * w48;
+        let w160 = k[57] * w58;
+        (w156, w157, w158, w159, w160)
+    };
+    let mut out0 = nalgebra::SVector::<T, 5>::zeros();
+    out0[0] = w33 * k[47] - w69 * k[46] - w26 * k[47] - w27 * k[48] - w72 * k[16]
+        - w5 * k[49] - w32 * k[48] - w17 * k[16] + w74 * k[16] - w37 * k[50]
+        - w75 * k[51] - w76 * k[52] + w38 * k[53] + w40 * k[53] + w81 * k[51]
+        + w45 * k[50] + w82 * k[52] - w88 * k[52] + w90 * k[51] - w92 * k[52]
+        + w95 * k[51] - w19 * k[20] - k[5] * w49 - k[4] * w101 - k[6] * w102 + k[3] * w50
+        + k[3] * w51 + k[4] * w107 + k[21] * w20 + k[5] * w55 + k[6] * w108
+        - w114 * k[52] + w116 * k[51] - w118 * k[52] + w121 * k[51] - k[5] * w60
+        - k[4] * w127 - k[6] * w128 + k[3] * w61 + k[3] * w63 + k[4] * w133 + k[5] * w68
+        + k[6] * w134 - k[4] * w137 - k[6] * w138 + k[4] * w149 + k[6] * w152
+        - k[29] * sc0.1;
+    out0[1] = w70 * k[46] - w12 * k[46] - w4 * k[22] - w26 * k[48] + w27 * k[47]
+        - w71 * k[16] - w5 * k[48] + w32 * k[47] + w33 * k[48] + w73 * k[16]
+        - w18 * k[16] - w37 * k[53] - w77 * k[51] - w38 * k[50] - w78 * k[52]
+        - w79 * k[51] - w40 * k[50] - w80 * k[52] + w45 * k[53] + w85 * k[52]
+        - w86 * k[51] - w97 * k[52] + w100 * k[51] - w19 * k[21] - k[3] * w49
+        - k[4] * w103 - k[5] * w50 - k[6] * w104 - k[4] * w105 - k[5] * w51 - k[6] * w106
+        - k[20] * w20 + k[3] * w55 + w111 * k[52] - w112 * k[51] - w123 * k[52]
+        + w126 * k[51] - k[3] * w60 - k[4] * w129 - k[5] * w61 - k[6] * w130
+        - k[4] * w131 - k[5] * w63 - k[6] * w132 + k[3] * w68 - k[4] * w140 - k[6] * w142
+        - k[4] * w144 - k[6] * w147 - k[29] * sc0.0;
+    out0[2] = w155 + w156 + w159 + w160 - w157 - w154 - w158 - w153 - k[30] + w3 * k[19]
+        + w24 * k[54] - w25 * k[18] + w13 * k[55] - w14 * k[25] + w30 * k[19]
+        + w31 * k[23] + w15 * k[25] + w16 * k[55] + w6 * k[23] - w34 * k[19]
+        - w35 * k[23] + w9 * k[27];
+    out0[3] = w155 + w156 + w159 + w160 - w157 - w154 - w158 - w153;
+    out0[4] = k[10] * w7 + w42 * k[56] - w43 * k[57] + w9 * k[28] + k[11] * w53
+        - k[10] * w54 + k[28] * w11 + k[11] * w65 - k[10] * w66 - k[31] * sc1.1
+        - k[32] * sc1.0;
+    out0
+}
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 4: the reduced bias, contracted with nu before
 ///  common subexpression elimination instead of forming Cbar.
 #[allow(
@@ -1688,25 +1945,25 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w72 = k[10] * w7;
         let w73 = k[13] * w19;
         let w74 = k[14] * w18;
-        let w75 = k[52] * w36;
-        let w76 = k[52] * w52;
-        let w77 = k[53] * w37;
-        let w78 = k[53] * w53;
+        let w75 = k[56] * w36;
+        let w76 = k[56] * w52;
+        let w77 = k[57] * w37;
+        let w78 = k[57] * w53;
         (w72, w73, w74, w75, w76, w77, w78)
     };
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = w12 * k[50] - k[4] * w63 - k[29] - w2 * k[46] - w3 * k[16] - w11 * k[47]
-        - w24 * k[48] - w25 * k[49] - w35 * k[49] + w39 * k[48] - w6 * k[44] - k[5] * w13
-        - k[4] * w40 - k[6] * w41 + k[3] * w14 - w51 * k[49] + w55 * k[48] - k[5] * w15
+    out0[0] = w12 * k[53] - k[4] * w63 - k[29] - w2 * k[48] - w3 * k[16] - w11 * k[50]
+        - w24 * k[51] - w25 * k[52] - w35 * k[52] + w39 * k[51] - w6 * k[44] - k[5] * w13
+        - k[4] * w40 - k[6] * w41 + k[3] * w14 - w51 * k[52] + w55 * k[51] - k[5] * w15
         - k[4] * w56 - k[6] * w57 + k[3] * w16 - k[6] * w64;
     out0[1] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67
-        + w3 * k[23] - k[30] - w75 + w2 * k[51] - w11 * k[39] - w26 * k[37] - w12 * k[36]
+        + w3 * k[23] - k[30] - w75 + w2 * k[58] - w11 * k[39] - w26 * k[37] - w12 * k[36]
         - w30 * k[38] + w32 * k[38] - w33 * k[37] + w6 * k[27] + w48 * k[38]
         - w49 * k[37] - w15 * k[43] - w58 * k[41] - w16 * k[40] - w62 * k[42]
         - w65 * k[41] - w66 * k[42];
     out0[2] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67 - w75
         + w13 * k[43] + w42 * k[41] + w14 * k[40] + w46 * k[42];
-    out0[3] = w22 * k[6] - w23 * k[4] + w4 * k[10] + w28 * k[52] - w29 * k[53]
+    out0[3] = w22 * k[6] - w23 * k[4] + w4 * k[10] + w28 * k[56] - w29 * k[57]
         + w6 * k[28] - w40 * k[42] + w41 * k[41] + k[11] * w44 - k[10] * w45 + w8 * k[28]
         + k[11] * w60 - k[10] * w61 - sc0.1 * k[31] - sc0.0 * k[32];
     out0
@@ -1868,10 +2125,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w99 = k[42] * w15;
         let w100 = k[42] * w16;
         let w101 = k[43] * sc0.0;
-        let w102 = k[52] * w47;
-        let w103 = k[52] * w63;
-        let w104 = k[53] * w48;
-        let w105 = k[53] * w64;
+        let w102 = k[56] * w47;
+        let w103 = k[56] * w63;
+        let w104 = k[57] * w48;
+        let w105 = k[57] * w64;
         let t0 = w82 + w87 + w79 + w84 + k[2];
         let t1 = w82 + w87 + w79 + w84;
         let t2 = w86 - w81;
@@ -1902,18 +2159,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     out0[(3, 2)] = t5;
     out0[(3, 3)] = k[15];
     let mut out1 = nalgebra::SVector::<T, 4>::zeros();
-    out1[0] = w23 * k[50] - k[29] - w3 * k[46] - w6 * k[16] - w22 * k[47] - w35 * k[48]
-        - w36 * k[49] - w46 * k[49] + w50 * k[48] - w11 * k[44] - k[5] * w24 - k[4] * w51
-        - k[6] * w52 + k[3] * w25 - w62 * k[49] + w66 * k[48] - k[5] * w26 - k[4] * w67
+    out1[0] = w23 * k[53] - k[29] - w3 * k[48] - w6 * k[16] - w22 * k[50] - w35 * k[51]
+        - w36 * k[52] - w46 * k[52] + w50 * k[51] - w11 * k[44] - k[5] * w24 - k[4] * w51
+        - k[6] * w52 + k[3] * w25 - w62 * k[52] + w66 * k[51] - k[5] * w26 - k[4] * w67
         - k[6] * w68 + k[3] * w27 - k[4] * w74 - k[6] * w75;
     out1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78 - w102
-        - k[30] + w3 * k[51] + w6 * k[23] - w22 * k[39] - w37 * k[37] - w23 * k[36]
+        - k[30] + w3 * k[58] + w6 * k[23] - w22 * k[39] - w37 * k[37] - w23 * k[36]
         - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[27] + w59 * k[38]
         - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40] - w73 * k[42]
         - w76 * k[41] - w77 * k[42];
     out1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78 - w102
         + w24 * k[43] + w53 * k[41] + w25 * k[40] + w57 * k[42];
-    out1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[52] - w40 * k[53]
+    out1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[56] - w40 * k[57]
         + w11 * k[28] - w51 * k[42] + w52 * k[41] + k[11] * w55 - k[10] * w56
         + w13 * k[28] + k[11] * w71 - k[10] * w72 - k[31] * sc1.1 - k[32] * sc1.0;
     let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
@@ -1949,7 +2206,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 54> {
+) -> nalgebra::SVector<T, 59> {
     let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
@@ -2054,7 +2311,7 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t79 = t78 * p.m_wheel_r * p.cx_wheel_r * t47;
         (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87) = {
+    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
         let t80 = t1 * p.ixy_wheel_r * t47;
         let t81 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
         let t82 = t78 * p.m_wheel_l * p.cx_wheel_l * t47;
@@ -2062,10 +2319,21 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t84 = t3 * p.m_base_link;
         let t85 = t3 * p.m_link1;
         let t86 = t3 * p.m_link2;
-        let t87 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        (t80, t81, t82, t83, t84, t85, t86, t87)
+        let t87 = nalgebra::convert::<f64, T>(2.5_f64);
+        let t88 = nalgebra::convert::<f64, T>(1.5_f64);
+        let t89 = t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
     };
-    let mut out0 = nalgebra::SVector::<T, 54>::zeros();
+    let (t90, t91, t92, t93, t94, t95) = {
+        let t90 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t91 = t90 * p.m_wheel_r * p.cx_wheel_r * t47;
+        let t92 = t40 * p.ixy_wheel_r * t47;
+        let t93 = t40 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
+        let t94 = t90 * p.m_wheel_l * p.cx_wheel_l * t47;
+        let t95 = t32 * p.ixy_wheel_l * t47;
+        (t90, t91, t92, t93, t94, t95)
+    };
+    let mut out0 = nalgebra::SVector::<T, 59>::zeros();
     out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
     out0[1] = t48 + t49 + t50 + t51 + t52 + t53 + t54 + t55;
     out0[2] = t6 + t10 + t16 + t31 - t39 - t1 * p.m_wheel_r * t13 * t47
@@ -2151,20 +2419,28 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[44] = t5 + t9 + t15 + t69 + t70 - t72 + t73 + t74 - t76 + t84 + t85 + t86;
     out0[45] = t5 + t9 + t15 + t69 - t72 + t73 - t76 + t77 - t79 - t80 - t81 - t82 + t83
         + t84 + t85 + t86;
-    out0[46] = t32 * p.m_wheel_r * p.cx_wheel_r * t47
+    out0[46] = t4 * p.m_wheel_r * p.cx_wheel_r * t47
+        + t4 * p.m_wheel_l * p.cx_wheel_l * t47;
+    out0[47] = t48 + t50 + t51 + t52 + t54 + t55 + t87 * p.m_wheel_r * p.cz_wheel_r * t43
+        + t87 * p.m_wheel_l * p.cz_wheel_l * t43;
+    out0[48] = t32 * p.m_wheel_r * p.cx_wheel_r * t47
         - t40 * p.m_wheel_l * p.cx_wheel_l * t47;
-    out0[47] = t4 * p.m_link1 * p.cx_link1;
-    out0[48] = t4 * p.m_link2 * p.cx_link2;
-    out0[49] = t4 * p.m_link2 * p.cz_link2;
-    out0[50] = t4 * p.m_link1 * p.cy_link1 + t4 * p.m_link2 * p.cy_link2;
-    out0[51] = t5 + t9 + t15 + t69 - t72 + t73 - t76 + t84 + t85 + t86
-        + t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
-        - t87 * p.m_wheel_r * p.cx_wheel_r * t47 - t40 * p.ixy_wheel_r * t47
-        - t40 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
-        - t87 * p.m_wheel_l * p.cx_wheel_l * t47 + t32 * p.ixy_wheel_l * t47;
-    out0[52] = t4 * p.m_link2 * t26 - t29 * p.m_link2 * t23 - t29 * p.ixx_link2
+    out0[49] = t88 * p.m_wheel_r * p.cz_wheel_r * t43
+        + t88 * p.m_wheel_l * p.cz_wheel_l * t43;
+    out0[50] = t4 * p.m_link1 * p.cx_link1;
+    out0[51] = t4 * p.m_link2 * p.cx_link2;
+    out0[52] = t4 * p.m_link2 * p.cz_link2;
+    out0[53] = t4 * p.m_link1 * p.cy_link1 + t4 * p.m_link2 * p.cy_link2;
+    out0[54] = t4 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
+        - t40 * p.m_wheel_r * p.cx_wheel_r * t47 - t29 * p.ixy_wheel_r * t47
+        + t4 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
+        + t32 * p.m_wheel_l * p.cx_wheel_l * t47 - t29 * p.ixy_wheel_l * t47;
+    out0[55] = t69 - t71 - t72 + t73 - t75 - t76 + t89 - t91 - t92 - t93 - t94 + t95;
+    out0[56] = t4 * p.m_link2 * t26 - t29 * p.m_link2 * t23 - t29 * p.ixx_link2
         + t4 * p.izz_link2;
-    out0[53] = nalgebra::convert::<f64, T>(4.0_f64) * p.m_link2 * p.cx_link2 * p.cz_link2
+    out0[57] = nalgebra::convert::<f64, T>(4.0_f64) * p.m_link2 * p.cx_link2 * p.cz_link2
         - nalgebra::convert::<f64, T>(4.0_f64) * p.ixz_link2;
+    out0[58] = t5 + t9 + t15 + t69 - t72 + t73 - t76 + t84 + t85 + t86 + t89 - t91 - t92
+        - t93 - t94 + t95;
     out0
 }

@@ -1,4 +1,5 @@
-//! The generated contracted terms equal the matrices they contract, at random states of every robot.
+//! The generated contracted terms equal the matrices they contract, at random states of every robot,
+//! and the full-coordinate bias C qd + G equals the independent oracle's recursive Newton-Euler.
 //!
 //! `reduced_bias` must equal Cbar(q, nu) nu + Gbar(q) and `reduced_forward_terms` must equal
 //! (Mbar, Cbar nu + Gbar, Bbar, S nu), each formed from the separately generated functions (which the
@@ -6,7 +7,7 @@
 //! the terms summed in each entry, sum_j |Cbar_ij nu_j| + |Gbar_i|, so it scales with the robot.
 
 use model::Dynamics;
-use nalgebra::SVector;
+use nalgebra::{DVector, SVector};
 
 /// Seed of this file's random states.
 const SEED: u64 = 0x2545_F491_4F6C_DD1D;
@@ -158,4 +159,69 @@ fn the_default_reduced_bias_equals_the_generated_one() {
             );
         }
     }
+}
+
+/// `bias(q, qd)` against the oracle: C qd + G = T^T (RNEA_f(q_f, T qd, 0) + M_f Tdot qd), where
+/// RNEA_f(q_f, qd_f, 0) = C_f qd_f + G_f is the full tree's recursive Newton-Euler pass (exact, no
+/// finite differences) and T, Tdot the numeric wheel folding. The velocities are arbitrary (not on the
+/// constraint), since C qd + G is defined for every qd. The tolerance is relative to the robot's own
+/// scale |M_f| |qd_f|^2 + |G|; the generated `bias` must also equal its own C qd + G to rounding.
+fn check_full_bias<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
+    m: &D,
+    robot: &str,
+) -> f64
+where
+    D: Dynamics<f64, NQ, NV, NU, NC>,
+{
+    let yaml = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../model/robots")
+        .join(robot)
+        .join("robot.yaml");
+    let desc = codegen::description::load(&yaml).expect("checked-in description loads");
+    let oracle = tests::oracle::Oracle::new(&desc);
+    let mut worst = 0.0_f64;
+    for (q, qd) in tests::random_states::<NQ, NQ>(SEED ^ 0x9E37_79B9, 30) {
+        let (q_s, qd_s) = (q.as_slice(), qd.as_slice());
+        let q_f = oracle.full_coords(q_s);
+        let t = oracle.fold(q_s);
+        let qd_v = DVector::from_column_slice(qd_s);
+        let qd_f = &t * &qd_v;
+        let m_f = oracle.mass_full(&q_f);
+        let rnea = oracle.bias_full(&q_f, qd_f.as_slice());
+        let expected = t.transpose() * (&rnea + &m_f * (oracle.fold_dot(q_s, qd_s) * &qd_v));
+        let g = oracle.g(q_s);
+        let scale = m_f.amax() * qd_f.amax().powi(2) + g.amax() + 1e-12;
+        let bias = m.bias(&q, &qd);
+        let formed = m.coriolis_matrix(&q, &qd) * qd + m.gravity_vector(&q);
+        for i in 0..NQ {
+            let err = (bias[i] - expected[i]).abs() / scale;
+            worst = worst.max(err);
+            assert!(
+                err <= 1e-10,
+                "{}: bias[{i}] = {} but the oracle's T^T (RNEA + M_f Tdot qd) = {} (relative {err:e}) at q = {q:?}, qd = {qd:?}",
+                D::NAME,
+                bias[i],
+                expected[i]
+            );
+            assert!(
+                (bias[i] - formed[i]).abs() <= REL * scale,
+                "{}: bias[{i}] = {} but its own C qd + G = {}",
+                D::NAME,
+                bias[i],
+                formed[i]
+            );
+        }
+    }
+    worst
+}
+
+#[test]
+fn full_bias_equals_the_oracle_rnea_on_every_robot() {
+    let worst = [
+        check_full_bias(&model::paper::Model::<f64>::default(), "paper"),
+        check_full_bias(&model::offset_base::Model::<f64>::default(), "offset_base"),
+        check_full_bias(&model::arm7::Model::<f64>::default(), "arm7"),
+        check_full_bias(&model::big13::Model::<f64>::default(), "big13"),
+    ];
+    eprintln!("largest relative difference from the oracle (paper, offset_base, arm7, big13): {worst:?}");
 }

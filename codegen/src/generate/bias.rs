@@ -1,16 +1,21 @@
-//! The contracted reduced terms a simulator's step needs: the bias Cbar nu + Gbar and qd = S nu.
+//! The contracted terms: the full-coordinate bias C qd + G, the reduced bias Cbar nu + Gbar and
+//! qd = S nu.
 //!
 //! Forming Cbar (NV x NV entries) and multiplying it by nu at run time costs NV^2 entries plus
 //! NV^2 multiply-adds; contracting the symbolic Cbar with the velocity symbols nu before common
 //! subexpression elimination lets the engine share the products and emit NV entries instead.
-//! Both expressions are built in the emission arena from the derived matrices, so they are the
-//! same mathematics as `reduced_coriolis_matrix`, `reduced_gravity_vector` and `null_space`.
+//! The same holds for C(q, qd) qd + G(q) in the full coordinates (NQ entries instead of NQ^2).
+//! Every expression is built in the emission arena from the derived matrices, so they are the
+//! same mathematics as `coriolis_matrix`, `gravity_vector`, `reduced_coriolis_matrix`,
+//! `reduced_gravity_vector` and `null_space`.
 
 use crate::derive::Derived;
 use crate::expr::{Arena, Matrix};
 
 /// The contracted terms, column vectors in `arena`.
 pub(super) struct Contracted {
+    /// b(q, qd) = C(q, qd) qd + G(q), NQ x 1.
+    pub full_bias: Matrix,
     /// h(q, nu) = Cbar(q, nu) nu + Gbar(q), NV x 1.
     pub bias: Matrix,
     /// qd = S(q) nu, NQ x 1.
@@ -23,5 +28,12 @@ pub(super) fn contract(arena: &mut Arena, d: &Derived) -> Contracted {
     let cbar_nu = d.cbar.mul(arena, &nu);
     let bias = cbar_nu.add(arena, &d.gbar);
     let qd = d.s.mul(arena, &nu);
-    Contracted { bias, qd }
+    let qd_sym = Matrix::column(d.qd.clone());
+    let c_qd = d.c.mul(arena, &qd_sym);
+    let full_bias = c_qd.add(arena, &d.g);
+    Contracted {
+        full_bias,
+        bias,
+        qd,
+    }
 }

@@ -192,6 +192,9 @@ pub(crate) fn items(
                 let (mbar, cbar, gbar, bbar, s) = reduced_dynamics(&self.params, &self.k, q, nu);
                 crate::ReducedTerms { mbar, cbar, gbar, bbar, s }
             }
+            fn bias(&self, q: &SVector<T, NQ>, qd: &SVector<T, NQ>) -> SVector<T, NQ> {
+                bias(&self.params, &self.k, q, qd)
+            }
             fn reduced_bias(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SVector<T, NV> {
                 reduced_bias(&self.params, &self.k, q, nu)
             }

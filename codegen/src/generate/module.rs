@@ -28,7 +28,7 @@ use std::collections::{BTreeMap, BTreeSet};
 const POLY_MAX_TERMS: usize = 1000;
 
 /// The functions built by [`bias::contract`], left out of the module's operation totals.
-const CONTRACTED: [&str; 2] = ["reduced_bias", "reduced_forward_terms"];
+const CONTRACTED: [&str; 3] = ["bias", "reduced_bias", "reduced_forward_terms"];
 
 /// One way of emitting a function: its entries, bindings and prelude.
 struct Candidate {
@@ -295,6 +295,14 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
                 ("s", &d.s),
             ],
             extra: Extra::Nu,
+        },
+        FnDef {
+            name: "bias",
+            doc: format!(
+                "b(q, qd) = C(q, qd) qd + G(q), {nq}: the bias of M qdd + b = B tau + A^T lambda (what\nrecursive Newton-Euler with qdd = 0 computes), contracted with qd before common\nsubexpression elimination instead of forming C."
+            ),
+            outputs: vec![("bias", &contracted.full_bias)],
+            extra: Extra::Qd,
         },
         FnDef {
             name: "reduced_bias",
