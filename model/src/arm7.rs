@@ -10749,8 +10749,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     (out0, out1, out2, out3, out4)
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 10: the bias of M qdd + b = B tau + A^T lambda (what
-///  recursive Newton-Euler with qdd = 0 computes), contracted with qd before common
-///  subexpression elimination instead of forming C.
+///  recursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler
+///  pass, never forming C.
 #[allow(
     unused_variables,
     clippy::too_many_lines,
@@ -10790,6 +10790,30 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t15,
         t16,
         t17,
+    ) = {
+        let t0 = nalgebra::convert::<f64, T>(28.299999999999997_f64);
+        let t1 = nalgebra::convert::<f64, T>(1.2_f64);
+        let t2 = nalgebra::convert::<f64, T>(3.9_f64);
+        let t3 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t4 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t5 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t6 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t9 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t10 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t13 = crate::trig::sin_cos(q[3]);
+        let t14 = t11 * t13.1
+            - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t13.0;
+        let t15 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t13.1
+            + t11 * t13.0;
+        let t16 = crate::trig::sin_cos(q[4]);
+        let t17 = nalgebra::convert::<f64, T>(0.316_f64);
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
+    };
+    let (
         t18,
         t19,
         t20,
@@ -10800,55 +10824,34 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t25,
         t26,
         t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(28.299999999999997_f64);
-        let t1 = nalgebra::convert::<f64, T>(1.2_f64);
-        let t2 = nalgebra::convert::<f64, T>(3.9_f64);
-        let t3 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t5 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t7 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t8 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t11 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t12 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.24_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t17 = crate::trig::sin_cos(q[3]);
-        let t18 = t14 * t17.1 - t15 * t17.0;
-        let t19 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t17.1
-            + t14 * t17.0;
-        let t20 = crate::trig::sin_cos(q[4]);
-        let t21 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t23 = crate::trig::sin_cos(q[5]);
-        let t24 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t26 = crate::trig::sin_cos(q[6]);
+        let t18 = crate::trig::sin_cos(q[5]);
+        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t21 = crate::trig::sin_cos(q[6]);
+        let t22 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t23 = crate::trig::sin_cos(q[7]);
+        let t24 = crate::trig::sin_cos(q[8]);
+        let t25 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t26 = crate::trig::sin_cos(q[9]);
         let t27 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
         (
-            t0,
-            t1,
-            t2,
-            t3,
-            t4,
-            t5,
-            t6,
-            t7,
-            t8,
-            t9,
-            t10,
-            t11,
-            t12,
-            t13,
-            t14,
-            t15,
-            t16,
-            t17,
             t18,
             t19,
             t20,
@@ -10859,17 +10862,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t25,
             t26,
             t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
         )
     };
     let (
-        t28,
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
-        t34,
-        t35,
         t36,
         t37,
         t38,
@@ -10888,46 +10891,26 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t51,
         t52,
         t53,
-        t54,
-        t55,
     ) = {
-        let t28 = crate::trig::sin_cos(q[7]);
-        let t29 = crate::trig::sin_cos(q[8]);
-        let t30 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t31 = crate::trig::sin_cos(q[9]);
-        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t33 = t20.1 * t20.1;
-        let t34 = t20.0 * t20.0;
-        let t35 = t23.1 * t23.1;
-        let t36 = t23.0 * t23.0;
-        let t37 = t35 - t36;
-        let t38 = t26.1 * t26.1;
-        let t39 = t26.0 * t26.0;
-        let t40 = t38 - t39;
-        let t41 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t42 = t28.1 * t28.1;
-        let t43 = t28.0 * t28.0;
-        let t44 = t42 - t43;
-        let t45 = t29.1 * t29.1;
-        let t46 = t29.0 * t29.0;
-        let t47 = t45 - t46;
-        let t48 = t31.1 * t31.1;
-        let t49 = t31.0 * t31.0;
-        let t50 = t48 - t49;
-        let t51 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t38 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t39 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t41 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t42 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t44 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.0816_f64);
         (
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
             t36,
             t37,
             t38,
@@ -10946,11 +10929,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t51,
             t52,
             t53,
-            t54,
-            t55,
         )
     };
     let (
+        t54,
+        t55,
         t56,
         t57,
         t58,
@@ -10967,48 +10950,28 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t69,
         t70,
         t71,
-        t72,
-        t73,
-        t74,
-        t75,
-        t76,
-        t77,
-        t78,
-        t79,
-        t80,
-        t81,
-        t82,
-        t83,
     ) = {
-        let t56 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.030064214999999995_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
         (
+            t54,
+            t55,
             t56,
             t57,
             t58,
@@ -11025,6 +10988,47 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t69,
             t70,
             t71,
+        )
+    };
+    let (
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+    ) = {
+        let t72 = crate::trig::sin_cos(q[2]);
+        let t73 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t75 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t76 = qd[0] * t72.1 + qd[1] * t72.0;
+        let t77 = qd[1] * t72.1 - qd[0] * t72.0;
+        let t78 = t77 + t12 * qd[2];
+        let t79 = t14 * t76 + t15 * t78;
+        let t80 = t14 * t78 - t15 * t76;
+        let t81 = qd[2] + qd[3];
+        let t82 = t16.1 * t79 + t17 * qd[4];
+        let t83 = t80 + t17 * t16.0 * t81;
+        let t84 = qd[4] * t18.0 - t16.0 * t18.1 * t81;
+        let t85 = qd[4] * t18.1 + t16.0 * t18.0 * t81;
+        let t86 = t18.1 * t82 + t18.0 * t83;
+        let t87 = t18.1 * t83 - t18.0 * t82;
+        let t88 = qd[5] + t16.1 * t81;
+        let t89 = t87 + t19 * t88;
+        (
             t72,
             t73,
             t74,
@@ -11037,15 +11041,15 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t81,
             t82,
             t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
         )
     };
     let (
-        t84,
-        t85,
-        t86,
-        t87,
-        t88,
-        t89,
         t90,
         t91,
         t92,
@@ -11064,47 +11068,26 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t105,
         t106,
         t107,
-        t108,
-        t109,
-        t110,
-        t111,
     ) = {
-        let t84 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t50
-            + t99 * t31.1 * t31.0;
-        let t101 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t102 = t94 * t31.1 + t101 * t31.0;
-        let t103 = t95 * t31.1 - t94 * t31.0;
-        let t104 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t105 = t88 * t31.1 - t104 * t31.0;
-        let t106 = t88 * t31.0 + t89 * t31.1;
-        let t107 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t108 = t107 * t105;
-        let t109 = t79 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t105;
-        let t110 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t111 = t81 + t106;
+        let t90 = t16.0 * t79 - t20 * t85;
+        let t91 = t21.1 * t84 - t21.0 * t88;
+        let t92 = t21.1 * t88 + t21.0 * t84;
+        let t93 = t21.1 * t86 - t21.0 * t90;
+        let t94 = t21.1 * t90 + t21.0 * t86;
+        let t95 = qd[6] + t85;
+        let t96 = t93 + t22 * t95;
+        let t97 = t94 + t20 * t95;
+        let t98 = t89 - (t27 * t91 + t19 * t92);
+        let t99 = t23.1 * t91 + t23.0 * t95;
+        let t100 = t23.1 * t95 - t23.0 * t91;
+        let t101 = t23.1 * t96 + t23.0 * t98;
+        let t102 = t23.1 * t98 - t23.0 * t96;
+        let t103 = qd[7] + t92;
+        let t104 = t24.1 * t99 - t24.0 * t103;
+        let t105 = t24.1 * t103 + t24.0 * t99;
+        let t106 = t24.1 * t101 - t24.0 * t97;
+        let t107 = t24.1 * t97 + t24.0 * t101;
         (
-            t84,
-            t85,
-            t86,
-            t87,
-            t88,
-            t89,
             t90,
             t91,
             t92,
@@ -11123,13 +11106,13 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t105,
             t106,
             t107,
-            t108,
-            t109,
-            t110,
-            t111,
         )
     };
     let (
+        t108,
+        t109,
+        t110,
+        t111,
         t112,
         t113,
         t114,
@@ -11144,51 +11127,31 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t123,
         t124,
         t125,
-        t126,
-        t127,
-        t128,
-        t129,
-        t130,
-        t131,
-        t132,
-        t133,
-        t134,
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
     ) = {
-        let t112 = t82 + t98 + t100;
-        let t113 = t83 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t108;
-        let t114 = t84 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t98
-            - t100 + t108;
-        let t115 = t85 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t102);
-        let t116 = t86 + t30 * t106 - ((t97 * t31.1 * t31.0 - t93 * t50));
-        let t117 = t87 + t103;
-        let t118 = t112 - t113;
-        let t119 = t96 * (t112 + t113);
-        let t120 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t121 = t96 * t47 * t118 - t120 * t29.1 * t29.0 * t115;
-        let t122 = t29.1 * t116 + t29.0 * t117;
-        let t123 = t29.0 * t116 - t29.1 * t117;
-        let t124 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t125 = t29.1 * t109 - t124 * t29.0;
-        let t126 = t73 - t111;
-        let t127 = t74 + (t29.0 * t109 + t110 * t29.1);
-        let t128 = t75 + t119 + t121;
-        let t129 = t76 + t114;
-        let t130 = t77 + t119 - t121;
-        let t131 = t9 + t122;
-        let t132 = t10 + (t29.1 * t29.0 * t118 + t47 * t115);
-        let t133 = t78 - t123;
-        let t134 = t128 - t129;
-        let t135 = t96 * (t128 + t129);
-        let t136 = t96 * t44 * t134 - t120 * t28.1 * t28.0 * t131;
-        let t137 = t28.1 * t132 + t28.0 * t133;
-        let t138 = t28.1 * t133 - t28.0 * t132;
-        let t139 = t28.1 * t125 - t28.0 * t126;
+        let t108 = qd[8] + t100;
+        let t109 = t25 * t108 - t107;
+        let t110 = t102 + t74 * t105;
+        let t111 = t26.1 * t104 - t26.0 * t108;
+        let t112 = t26.1 * t108 + t26.0 * t104;
+        let t113 = t26.1 * t106 - t26.0 * t110;
+        let t114 = t26.1 * t110 + t26.0 * t106;
+        let t115 = qd[9] - t105;
+        let t116 = nalgebra::convert::<f64, T>(0.0036234897721241794_f64);
+        let t117 = t0 * t76 + t116 * qd[2];
+        let t118 = t0 * t77 - nalgebra::convert::<f64, T>(0.874409393878635_f64) * qd[2];
+        let t119 = nalgebra::convert::<f64, T>(0.1365_f64);
+        let t120 = t2 * t79 + t119 * t81;
+        let t121 = nalgebra::convert::<f64, T>(0.0508752_f64);
+        let t122 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t123 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t124 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t125 = nalgebra::convert::<f64, T>(0.000287981_f64) * qd[4]
+            - t121 * t16.0 * t81 - t122 * t16.1 * t81 + t29 * t16.0 * t79 - t28 * t80;
         (
+            t108,
+            t109,
+            t110,
+            t111,
             t112,
             t113,
             t114,
@@ -11203,6 +11166,55 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t123,
             t124,
             t125,
+        )
+    };
+    let (
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+    ) = {
+        let t126 = t30 * qd[4] - t122 * t16.0 * t81
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t16.1 * t81
+            + t29 * t16.1 * t79;
+        let t127 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) * qd[4]
+            - t123 * t16.0 * t81
+            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t16.1 * t81
+            + t124 * t16.1 * t79;
+        let t128 = t3 * t16.1 * t79 - ((t29 * t16.1 * t81 - t28 * qd[4]));
+        let t129 = t29 * t16.0 * t81
+            - nalgebra::convert::<f64, T>(3.6_f64) * t16.0 * t79;
+        let t130 = t124 * t16.0 * t81 + t3 * t80;
+        let t131 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t132 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t133 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t134 = t34 * t84 - t36 * t85 + t37 * t88 + t32 * t16.0 * t79 + t131 * t87;
+        let t135 = t35 * t85 - t36 * t84 + t38 * t88 - (t33 * t86 + t132 * t16.0 * t79);
+        let t136 = t37 * t84 + t38 * t85
+            + nalgebra::convert::<f64, T>(0.014483929999999997_f64) * t88 + t31 * t87
+            - t133 * t86;
+        let t137 = t4 * t86 - ((t32 * t88 + t131 * t85));
+        let t138 = t4 * t87 + (t33 * t84 + t132 * t88);
+        let t139 = t4 * t16.0 * t79 - ((t31 * t85 - t133 * t84));
+        let t140 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t141 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t142 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t143 = t42 * t91 + t45 * t92 - t46 * t95 - (t40 * t89 + t140 * t94);
+        (
             t126,
             t127,
             t128,
@@ -11217,13 +11229,13 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t137,
             t138,
             t139,
+            t140,
+            t141,
+            t142,
+            t143,
         )
     };
     let (
-        t140,
-        t141,
-        t142,
-        t143,
         t144,
         t145,
         t146,
@@ -11242,50 +11254,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t159,
         t160,
         t161,
-        t162,
-        t163,
-        t164,
-        t165,
-        t166,
-        t167,
     ) = {
-        let t140 = t28.0 * t125 + t28.1 * t126;
-        let t141 = nalgebra::convert::<f64, T>(0.768_f64) * t127;
-        let t142 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t143 = t142 * t139;
-        let t144 = t139 - nalgebra::convert::<f64, T>(0.423225_f64) - t64;
-        let t145 = t127 - nalgebra::convert::<f64, T>(1.96992_f64) - t65;
-        let t146 = t140 - t66;
-        let t147 = t67 + nalgebra::convert::<f64, T>(0.75644928_f64) + t135 + t136
-            - t141;
-        let t148 = t68 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t130
-            - t143;
-        let t149 = t69 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t135 - t136
-            - t141 - t143;
-        let t150 = t137 - nalgebra::convert::<f64, T>(0.1625184_f64) + t27 * t139
-            + t25 * t127 - t70;
-        let t151 = t28.1 * t28.0 * t134 + t44 * t131 + t24 * t140 - t71;
-        let t152 = t27 * t140 - t138 - t72;
-        let t153 = t147 - t148;
-        let t154 = t96 * (t147 + t148);
-        let t155 = t96 * t40 * t153 - t120 * t26.1 * t26.0 * t150;
-        let t156 = t26.1 * t151 - t26.0 * t152;
-        let t157 = t26.0 * t151 + t26.1 * t152;
-        let t158 = t26.1 * t144 - t26.0 * t145;
-        let t159 = t26.0 * t144 + t26.1 * t145;
-        let t160 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t161 = t160 * t158;
-        let t162 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t163 = t55 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t158;
-        let t164 = t56 + t146;
-        let t165 = t57 + t159;
-        let t166 = t58 + t154 + t155;
-        let t167 = t59 + t162 + t149 + t161;
+        let t144 = t141 * t89 - t41 * t93 - (t45 * t91 + t43 * t92 + t47 * t95);
+        let t145 = t47 * t92 - t46 * t91 + t44 * t95 + t39 * t94 + t142 * t93;
+        let t146 = t5 * t93 + (t40 * t95 + t140 * t92);
+        let t147 = t5 * t94 + (t141 * t95 - t41 * t91);
+        let t148 = t5 * t89 - ((t39 * t92 + t142 * t91));
+        let t149 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t150 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t151 = t50 * t99 + t7 * t100 - t8 * t103 + t149 * t97 + t150 * t102;
+        let t152 = t7 * t99 + t51 * t100 + t52 * t103 - t49 * t101;
+        let t153 = t52 * t100 - t8 * t99
+            + nalgebra::convert::<f64, T>(0.01155841_f64) * t103 - t149 * t101;
+        let t154 = t6 * t101 - ((t48 * t103 + t150 * t100));
+        let t155 = t6 * t102 + t150 * t99;
+        let t156 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t157 = t48 * t99 + t156 * t97;
+        let t158 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t159 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t160 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t161 = t56 * t104 - t59 * t105 + t60 * t108 - (t54 * t102 + t158 * t107);
         (
-            t140,
-            t141,
-            t142,
-            t143,
             t144,
             t145,
             t146,
@@ -11304,15 +11293,15 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t159,
             t160,
             t161,
-            t162,
-            t163,
-            t164,
-            t165,
-            t166,
-            t167,
         )
     };
     let (
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
         t168,
         t169,
         t170,
@@ -11325,6 +11314,49 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t177,
         t178,
         t179,
+    ) = {
+        let t162 = t59 * t104 - t57 * t105 - t61 * t108 - (t55 * t106 + t159 * t102);
+        let t163 = t60 * t104 + t61 * t105 + t58 * t108 + t160 * t106 - t53 * t107;
+        let t164 = t9 * t106 + (t54 * t108 + t158 * t105);
+        let t165 = (t55 * t104 + t159 * t108) - t9 * t107;
+        let t166 = t9 * t102 - ((t160 * t104 - t53 * t105));
+        let t167 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t168 = t65 * t111 + t68 * t112 - t69 * t115 + t63 * t109 + t167 * t114;
+        let t169 = t70 * t115 - t68 * t111 - t66 * t112 + t64 * t113 - t73 * t109;
+        let t170 = t67 * t115 - t69 * t111 - t70 * t112 - (t62 * t114 + t71 * t113);
+        let t171 = t10 * t113 - ((t63 * t115 + t167 * t112));
+        let t172 = t10 * t114 + (t64 * t111 - t73 * t115);
+        let t173 = t10 * t109 + (t62 * t112 + t71 * t111);
+        let t174 = nalgebra::convert::<f64, T>(11.11111111111111_f64) * qd[1] * qd[2]
+            * t72.1
+            - nalgebra::convert::<f64, T>(11.11111111111111_f64) * qd[0] * qd[2] * t72.0;
+        let t175 = qd[2] * t14 * t77 - qd[2] * t15 * t76 + qd[3] * t80;
+        let t176 = qd[2] * t14 * t76 + qd[2] * t15 * t77 + qd[3] * t79;
+        let t177 = t16.1 * t175 - t75 * t16.0 - qd[4] * t16.0 * t79;
+        let t178 = t75 * t16.1 + t16.0 * t175 + qd[4] * t16.1 * t79;
+        let t179 = t17 * qd[4] * t16.1 * t81 - t176;
+        (
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+        )
+    };
+    let (
         t180,
         t181,
         t182,
@@ -11341,51 +11373,28 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t193,
         t194,
         t195,
+        t196,
+        t197,
     ) = {
-        let t168 = t60 + t162 + t154 - t155 + t161;
-        let t169 = t156 - t25 * t146 - t61;
-        let t170 = t62 + t24 * t159 - ((t26.1 * t26.0 * t153 + t40 * t150));
-        let t171 = t63 - t157;
-        let t172 = t166 - t167;
-        let t173 = t96 * (t166 + t167);
-        let t174 = t96 * t37 * t172 - t120 * t23.1 * t23.0 * t169;
-        let t175 = t23.1 * t170 - t23.0 * t171;
-        let t176 = t23.1 * t163 - t23.0 * t164;
-        let t177 = t23.0 * t163 + t23.1 * t164;
-        let t178 = nalgebra::convert::<f64, T>(0.632_f64) * t165;
-        let t179 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t180 = t165 - nalgebra::convert::<f64, T>(3.20108_f64) - t52;
-        let t181 = t53 + t177;
-        let t182 = nalgebra::convert::<f64, T>(0.0508752_f64) + t179 + t173 + t174
-            - t178;
-        let t183 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t168;
-        let t184 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t179 + t173
-            - t174 - t178;
-        let t185 = nalgebra::convert::<f64, T>(0.00298574_f64) + t22 * t176 - t175;
-        let t186 = t4 + t23.1 * t23.0 * t172 + t37 * t169;
-        let t187 = t54 + t22 * t177 - ((t23.0 * t170 + t23.1 * t171));
-        let t188 = t20.1 * t176 - t20.0 * t180;
-        let t189 = t181 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t190 = t18 * t188 - t19 * t189;
-        let t191 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t190 - t51;
-        let t192 = t19 * t188 + t18 * t189
-            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
-        let t193 = crate::trig::sin_cos(q[2]);
-        let t194 = t20.1 * t180 + t20.0 * t176;
-        let t195 = t23.1 * t164 + t23.0 * t163;
+        let t180 = qd[5] * t85 - qd[4] * t16.1 * t18.1 * t81;
+        let t181 = qd[4] * t16.1 * t18.0 * t81 - qd[5] * t84;
+        let t182 = t18.1 * t177 + t18.0 * t179 + qd[5] * t87;
+        let t183 = t18.1 * t179 - t18.0 * t177 - qd[5] * t86;
+        let t184 = t20 * t181;
+        let t185 = t183 - t20 * qd[4] * t16.0 * t81;
+        let t186 = t178 - t184;
+        let t187 = t21.1 * t180 + qd[4] * t16.0 * t21.0 * t81 - qd[6] * t92;
+        let t188 = qd[4] * t16.0 * t21.1 * t81 - t21.0 * t180 - qd[6] * t91;
+        let t189 = t21.1 * t182 - t21.0 * t186 - qd[6] * t94;
+        let t190 = t21.1 * t186 + t21.0 * t182 + qd[6] * t93;
+        let t191 = t189 + t22 * t181;
+        let t192 = t184 + t190;
+        let t193 = t185 + t19 * t188 - t27 * t187;
+        let t194 = t23.1 * t187 + t23.0 * t181 + qd[7] * t100;
+        let t195 = t23.1 * t181 - t23.0 * t187 - qd[7] * t99;
+        let t196 = t23.1 * t191 + t23.0 * t193 + qd[7] * t102;
+        let t197 = t23.1 * t193 - t23.0 * t191 - qd[7] * t101;
         (
-            t168,
-            t169,
-            t170,
-            t171,
-            t172,
-            t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
             t180,
             t181,
             t182,
@@ -11402,11 +11411,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t193,
             t194,
             t195,
+            t196,
+            t197,
         )
     };
     let (
-        t196,
-        t197,
         t198,
         t199,
         t200,
@@ -11425,47 +11434,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t213,
         t214,
         t215,
-        t216,
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
     ) = {
-        let t196 = t26.1 * t145 + t26.0 * t144;
-        let t197 = t149 + t24 * t158;
-        let t198 = t20.1 * t23.1 * t196 + t20.0 * t158;
-        let t199 = t28.1 * t126 + t28.0 * t125;
-        let t200 = t24 * t139;
-        let t201 = t137 + t41 * t139;
-        let t202 = t200 - t130;
-        let t203 = t26.1 * t201 + t26.0 * t202;
-        let t204 = t138 - t27 * t199 - t24 * t26.0 * t199;
-        let t205 = t23.1 * t26.1 * t199 + t23.0 * t139;
-        let t206 = t23.1 * t139 - t23.0 * t26.1 * t199;
-        let t207 = t20.0 * t26.0 * t199 - t20.1 * t205;
-        let t208 = t124 * t29.1 + t29.0 * t109;
-        let t209 = t24 * t28.0 * t208;
-        let t210 = t28.1 * t122 - t28.0 * t114 + t41 * t28.0 * t208;
-        let t211 = t123 - t209;
-        let t212 = t26.1 * t210 - t26.0 * t211;
-        let t213 = t26.1 * t28.1 * t208 + t26.0 * t125;
-        let t214 = t26.1 * t125 - t26.0 * t28.1 * t208;
-        let t215 = t28.0 * t122 + t28.1 * t114 - (t25 * t125 + t27 * t28.1 * t208)
-            + t24 * t214;
-        let t216 = t23.0 * t28.0 * t208 - t23.1 * t213;
-        let t217 = t23.0 * t213 + t23.1 * t28.0 * t208;
-        let t218 = t20.1 * t216 - t20.0 * t214;
-        let t219 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t220 = t104 * t31.1 + t219 * t31.0;
-        let t221 = t92 + t30 * t105;
-        let t222 = t29.1 * t102 + t29.0 * t221;
-        let t223 = t28.0 * t105 - t28.1 * t29.1 * t220;
+        let t198 = t24.1 * t194 + t24.0 * t188 - qd[8] * t105;
+        let t199 = t24.1 * t188 - t24.0 * t194 - qd[8] * t104;
+        let t200 = t24.1 * t196 - t24.0 * t192 - qd[8] * t107;
+        let t201 = t24.1 * t192 + t24.0 * t196 + qd[8] * t106;
+        let t202 = t25 * t195 - t201;
+        let t203 = t197 - t74 * t199;
+        let t204 = t26.1 * t198 - t26.0 * t195 - qd[9] * t112;
+        let t205 = t26.1 * t195 + t26.0 * t198 + qd[9] * t111;
+        let t206 = t26.1 * t200 - t26.0 * t203 - qd[9] * t114;
+        let t207 = t26.1 * t203 + t26.0 * t200 + qd[9] * t113;
+        let t208 = nalgebra::convert::<f64, T>(1.2_f64) * qd[2] * t76;
+        let t209 = t119 * t175;
+        let t210 = t2 * t79 * t80;
+        let t211 = t80 * t120;
+        let t212 = t37 * t180;
+        let t213 = t38 * t181;
+        let t214 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) * qd[4] * t16.0
+            * t81;
+        let t215 = t31 * t183;
         (
-            t196,
-            t197,
             t198,
             t199,
             t200,
@@ -11484,17 +11473,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t213,
             t214,
             t215,
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
         )
     };
     let (
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
         t224,
         t225,
         t226,
@@ -11505,6 +11494,47 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t231,
         t232,
         t233,
+    ) = {
+        let t216 = t133 * t182;
+        let t217 = t84 * t135;
+        let t218 = t85 * t134;
+        let t219 = t86 * t138;
+        let t220 = t87 * t137;
+        let t221 = t46 * t187;
+        let t222 = t47 * t188;
+        let t223 = t44 * t181;
+        let t224 = t39 * t190;
+        let t225 = t142 * t189;
+        let t226 = t91 * t144;
+        let t227 = t92 * t143;
+        let t228 = t93 * t147;
+        let t229 = t94 * t146;
+        let t230 = t8 * t194;
+        let t231 = t52 * t195;
+        let t232 = nalgebra::convert::<f64, T>(0.01155841_f64) * t188;
+        let t233 = t149 * t196;
+        (
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+        )
+    };
+    let (
         t234,
         t235,
         t236,
@@ -11524,46 +11554,25 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t250,
         t251,
     ) = {
-        let t224 = t28.0 * t29.1 * t220 + t28.1 * t105;
-        let t225 = t24 * t224;
-        let t226 = t28.0 * t103 - t28.1 * t222 + t41 * t224;
-        let t227 = t29.1 * t221 - t29.0 * t102 - t225;
-        let t228 = t26.1 * t226 - t26.0 * t227;
-        let t229 = t26.1 * t223 + t26.0 * t29.0 * t220;
-        let t230 = t26.0 * t223 - t26.1 * t29.0 * t220;
-        let t231 = t25 * t29.0 * t220 + t27 * t223 - (t28.0 * t222 + t28.1 * t103)
-            + t24 * t230;
-        let t232 = t23.1 * t229 + t23.0 * t224;
-        let t233 = t23.0 * t229 - t23.1 * t224;
-        let t234 = t20.1 * t232 - t20.0 * t230;
-        let t235 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t236 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t237 = t236 * t20.0 * t23.1 * t26.1 + t236 * t20.1 * t26.0;
-        let t238 = t236 * t20.1 * t26.1 - t235 * t20.0 * t23.1 * t26.0;
-        let t239 = t28.1 * t237 - t235 * t20.0 * t23.0 * t28.0;
-        let t240 = t235 * t20.0 * t23.0 * t28.1 + t28.0 * t237;
-        let t241 = t29.1 * t239 + t29.0 * t238;
-        let t242 = qd[0] * t193.1 + qd[1] * t193.0;
-        let t243 = qd[1] * t193.1 - qd[0] * t193.0;
-        let t244 = t243 + t16 * qd[2];
-        let t245 = t18 * t242 + t19 * t244;
-        let t246 = t18 * t244 - t19 * t242;
-        let t247 = qd[2] + qd[3];
-        let t248 = t20.1 * t245 + t22 * qd[4];
-        let t249 = t246 + t22 * t20.0 * t247;
-        let t250 = qd[4] * t23.0 - t20.0 * t23.1 * t247;
-        let t251 = qd[4] * t23.1 + t20.0 * t23.0 * t247;
+        let t234 = t99 * t152;
+        let t235 = t100 * t151;
+        let t236 = t101 * t155;
+        let t237 = t102 * t154;
+        let t238 = t60 * t198;
+        let t239 = t61 * t199;
+        let t240 = t58 * t195;
+        let t241 = t53 * t201;
+        let t242 = t160 * t200;
+        let t243 = t104 * t162;
+        let t244 = t105 * t161;
+        let t245 = t106 * t165;
+        let t246 = t107 * t164;
+        let t247 = t69 * t204;
+        let t248 = t70 * t205;
+        let t249 = t67 * t199;
+        let t250 = t62 * t207;
+        let t251 = t71 * t206;
         (
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
-            t232,
-            t233,
             t234,
             t235,
             t236,
@@ -11603,45 +11612,36 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t267,
         t268,
         t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
     ) = {
-        let t252 = t23.1 * t248 + t23.0 * t249;
-        let t253 = t23.1 * t249 - t23.0 * t248;
-        let t254 = qd[5] + t20.1 * t247;
-        let t255 = t253 + t24 * t254;
-        let t256 = t20.0 * t245 - t25 * t251;
-        let t257 = t26.1 * t250 - t26.0 * t254;
-        let t258 = t26.1 * t254 + t26.0 * t250;
-        let t259 = t26.1 * t252 - t26.0 * t256;
-        let t260 = t26.1 * t256 + t26.0 * t252;
-        let t261 = qd[6] + t251;
-        let t262 = t259 + t27 * t261;
-        let t263 = t260 + t25 * t261;
-        let t264 = t255 - (t41 * t257 + t24 * t258);
-        let t265 = t28.1 * t257 + t28.0 * t261;
-        let t266 = t28.1 * t261 - t28.0 * t257;
-        let t267 = t28.1 * t262 + t28.0 * t264;
-        let t268 = t28.1 * t264 - t28.0 * t262;
-        let t269 = qd[7] + t258;
-        let t270 = t29.1 * t265 - t29.0 * t269;
-        let t271 = t29.1 * t269 + t29.0 * t265;
-        let t272 = t29.1 * t267 - t29.0 * t263;
-        let t273 = t29.1 * t263 + t29.0 * t267;
-        let t274 = qd[8] + t266;
-        let t275 = t30 * t274 - t273;
-        let t276 = t268 + nalgebra::convert::<f64, T>(0.088_f64) * t271;
-        let t277 = t31.1 * t270 - t31.0 * t274;
-        let t278 = t31.1 * t274 + t31.0 * t270;
-        let t279 = t31.1 * t272 - t31.0 * t276;
+        let t252 = t111 * t169;
+        let t253 = t112 * t168;
+        let t254 = t113 * t172;
+        let t255 = t114 * t171;
+        let t256 = t65 * t204 + t68 * t205 - t69 * t199 + t63 * t202 + t167 * t207
+            + t109 * t172 - t114 * t173 - (t112 * t170 + t115 * t169);
+        let t257 = t70 * t199 - t68 * t204 - t66 * t205 + t64 * t206 - t73 * t202
+            + t115 * t168 - t111 * t170 + t109 * t171 - t113 * t173;
+        let t258 = t10 * t206 - ((t63 * t199 + t167 * t205)) + t115 * t172 - t112 * t173;
+        let t259 = t115 * t171 - t111 * t173 - (t10 * t207 + (t64 * t204 - t73 * t199));
+        let t260 = t10 * t202 + (t62 * t205 + t71 * t204) + t112 * t171 - t111 * t172;
+        let t261 = t26.0 * t258 + t26.1 * t259;
+        let t262 = (t26.0 * t256 + t26.1 * t257);
+        let t263 = t25 * t260;
+        let t264 = t56 * t198 + t59 * t199 + t60 * t195 - (t54 * t197 + t158 * t201)
+            - (t105 * t163 + t108 * t162 + t107 * t166 + t102 * t165) + t26.1 * t256
+            - t26.0 * t257;
+        let t265 = t59 * t198 + t57 * t199 - t61 * t195 - (t55 * t200 + t159 * t197)
+            + t108 * t161 - t104 * t163 + t102 * t164 - t106 * t166 + t249 - t247 - t248
+            - (t250 + t251) + t252 + t253 + t255 - t254 + t25 * t261;
+        let t266 = t9 * t200 - ((t158 * t199 - t54 * t195)) - (t105 * t166 + t108 * t165)
+            + t26.1 * t258 - t26.0 * t259;
+        let t267 = (t55 * t198 + t159 * t195) - t9 * t201 + t108 * t164 - t104 * t166
+            + t260;
+        let t268 = (t24.0 * t264 + t24.1 * t265);
+        let t269 = t50 * t194 + t7 * t195
+            + nalgebra::convert::<f64, T>(0.00281083_f64) * t188 + t149 * t192
+            + t150 * t197 + t100 * t153 - t103 * t152 + t102 * t157 - t97 * t155
+            + t24.1 * t264 - t24.0 * t265;
         (
             t252,
             t253,
@@ -11661,6 +11661,60 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t267,
             t268,
             t269,
+        )
+    };
+    let (
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+    ) = {
+        let t270 = t7 * t194 + t51 * t195
+            - nalgebra::convert::<f64, T>(0.00813829_f64) * t188 - t49 * t196
+            + t103 * t151 - t99 * t153 + t97 * t154 - t101 * t157 + t238 - t239 + t240
+            + t242 - t241 + t243 + t244 + t245 + t246 + t263 - t262;
+        let t271 = t6 * t196 - ((t150 * t195 - t149 * t188)) + t100 * t157 - t103 * t155
+            + t24.1 * t266 - t24.0 * t267;
+        let t272 = t6 * t197 + t150 * t194 + t103 * t154 - t99 * t157 + t9 * t197
+            - ((t53 * t199 + t160 * t198)) + t104 * t165 + t105 * t164 - t261;
+        let t273 = t48 * t194 + t156 * t192 + t99 * t155 - t100 * t154
+            - ((t24.0 * t266 + t24.1 * t267));
+        let t274 = t23.0 * t269;
+        let t275 = t23.1 * t270;
+        let t276 = t23.1 * t271 - t23.0 * t272;
+        let t277 = t23.0 * t271 + t23.1 * t272;
+        let t278 = t19 * t273;
+        let t279 = t22 * t276;
+        let t280 = t42 * t187 - t45 * t188 - t46 * t181 - (t40 * t185 + t140 * t190)
+            + t89 * t147 - t94 * t148 - (t92 * t145 + t95 * t144) + t23.1 * t269
+            - t23.0 * t270 - t27 * t277;
+        let t281 = t43 * t188 - t45 * t187 - t47 * t181 + t141 * t185 - t41 * t189
+            + t95 * t143 - t91 * t145 + t89 * t146 - t93 * t148 + t19 * t277
+            - ((t231 - t230 - t232 - t233 + t234 - t235 + t236 - t237 - t268));
+        let t282 = t5 * t189 - ((t140 * t188 - t40 * t181)) + t95 * t147 - t92 * t148
+            + t276;
+        let t283 = t95 * t146 - t91 * t148 - (t5 * t190 + (t141 * t181 - t41 * t187))
+            - t273;
+        let t284 = t5 * t185 - ((t142 * t187 - t39 * t188)) + t92 * t146 - t91 * t147
+            + t277;
+        let t285 = t21.0 * t282 + t21.1 * t283;
+        let t286 = (t21.0 * t280 + t21.1 * t281);
+        let t287 = t19 * t284;
+        (
             t270,
             t271,
             t272,
@@ -11671,68 +11725,6 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t277,
             t278,
             t279,
-        )
-    };
-    let (
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
-        t305,
-        t306,
-        t307,
-    ) = {
-        let t280 = t31.1 * t276 + t31.0 * t272;
-        let t281 = qd[9] - t271;
-        let t282 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t283 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t284 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t285 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t286 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t287 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t288 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t289 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t290 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t291 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t292 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t293 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t294 = t93 * t278;
-        let t295 = t94 * t281;
-        let t296 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t297 = t90 * t279;
-        let t298 = t219 * t275;
-        let t299 = t296 * t278;
-        let t300 = t219 * t281;
-        let t301 = t91 * t277 + t294 - t295 + t89 * t275 + t296 * t280;
-        let t302 = t95 * t281 - t93 * t277
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t278 + t297 - t298;
-        let t303 = t12 * t279 - ((t89 * t281 + t299));
-        let t304 = t12 * t280;
-        let t305 = t304 + (t90 * t277 - t300);
-        let t306 = t12 * t275 + (t88 * t278 + t104 * t277);
-        let t307 = t31.0 * t303 - t31.1 * t305;
-        (
             t280,
             t281,
             t282,
@@ -11741,1597 +11733,75 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t285,
             t286,
             t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
         )
     };
-    let (
-        t308,
-        t309,
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        t332,
-        t333,
-        t334,
-        t335,
-    ) = {
-        let t308 = t82 * t270 - t85 * t271 + t86 * t274 - (t80 * t268 + t291 * t273)
-            + t31.1 * t301 - t31.0 * t302;
-        let t309 = t85 * t270 - t83 * t271 - t87 * t274 - (t81 * t272 + t292 * t268)
-            + t92 * t281 - t94 * t277 - t95 * t278 - (t88 * t280 + t104 * t279)
-            + t30 * t307;
-        let t310 = t11 * t272 + (t80 * t274 + t291 * t271) + t31.1 * t303 + t31.0 * t305;
-        let t311 = (t81 * t270 + t292 * t274) - t11 * t273 + t306;
-        let t312 = t75 * t265 + t9 * t266 - t10 * t269 + t289 * t263 + t290 * t268
-            + t29.1 * t308 - t29.0 * t309;
-        let t313 = t9 * t265 + t76 * t266 + t78 * t269 - t74 * t267 + t86 * t270
-            + t87 * t271 + t84 * t274 + t293 * t272 - t79 * t273 + t30 * t306
-            - ((t31.0 * t301 + t31.1 * t302));
-        let t314 = t8 * t267 - ((t73 * t269 + t290 * t266)) + t29.1 * t310
-            - t29.0 * t311;
-        let t315 = t8 * t268 + t290 * t265 + t11 * t268 - ((t293 * t270 - t79 * t271))
-            - t307;
-        let t316 = t73 * t265 + nalgebra::convert::<f64, T>(1.9_f64) * t263
-            - ((t29.0 * t310 + t29.1 * t311));
-        let t317 = t28.1 * t314 - t28.0 * t315;
-        let t318 = t28.0 * t314 + t28.1 * t315;
-        let t319 = t67 * t257 + t70 * t258 - t71 * t261 - (t65 * t255 + t286 * t260)
-            + t28.1 * t312 - t28.0 * t313 - t41 * t318;
-        let t320 = t287 * t255 - t66 * t259 - (t70 * t257 + t68 * t258 + t72 * t261)
-            + t24 * t318
-            - ((t78 * t266 - t10 * t265 + t77 * t269 - t289 * t267
-                - ((t29.0 * t308 + t29.1 * t309))));
-        let t321 = t7 * t259 + (t65 * t261 + t286 * t258) + t317;
-        let t322 = t7 * t260 + (t287 * t261 - t66 * t257) + t316;
-        let t323 = t7 * t255 - ((t64 * t258 + t288 * t257)) + t318;
-        let t324 = t26.0 * t321 - t26.1 * t322;
-        let t325 = t58 * t250 - t61 * t251 + t62 * t254 + t56 * t20.0 * t245
-            + t283 * t253 + t26.1 * t319 - t26.0 * t320;
-        let t326 = t59 * t251 - t61 * t250 + t63 * t254
-            - (t57 * t252 + t284 * t20.0 * t245) + t72 * t258 - t71 * t257 + t69 * t261
-            + t64 * t260 + t288 * t259 + t28.0 * t312 + t28.1 * t313 + t24 * t316
-            + t27 * t317 + t24 * t324;
-        let t327 = t5 * t252 - ((t56 * t254 + t283 * t251)) + t26.1 * t321
-            + t26.0 * t322;
-        let t328 = t5 * t253 + (t57 * t250 + t284 * t254) + t323;
-        let t329 = t23.0 * t327 + t23.1 * t328;
-        let t330 = t3 * t20.1 * t245 - ((t53 * t20.1 * t247 - t52 * qd[4]))
-            + t23.1 * t327 - t23.0 * t328;
-        let t331 = t53 * t20.0 * t247
-            - nalgebra::convert::<f64, T>(3.6_f64) * t20.0 * t245
-            - ((t5 * t20.0 * t245 - ((t55 * t251 - t285 * t250)) - t324));
-        let t332 = t2 * t245 + nalgebra::convert::<f64, T>(0.1365_f64) * t247
-            + t20.1 * t330 - t20.0 * t331;
-        let t333 = t2 * t246
-            + nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t20.0 * t247
-            + t3 * t246 + t329;
-        let t334 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * qd[3] * t17.0
-            + t15 * qd[3] * t17.1;
-        let t335 = t14 * qd[3] * t17.1 - t15 * qd[3] * t17.0;
-        (
-            t308,
-            t309,
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
-            t330,
-            t331,
-            t332,
-            t333,
-            t334,
-            t335,
-        )
-    };
-    let (
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
-        t360,
-        t361,
-        t362,
-        t363,
-    ) = {
-        let t336 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t337 = t99 * qd[9] * t48
-            - nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * qd[9] * t31.1
-                * t31.0
-            - nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * qd[9] * t49;
-        let t338 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t339 = t338 * qd[9] * t31.0 - t101 * qd[9] * t31.1;
-        let t340 = t94 * qd[9] * t31.1 + t101 * qd[9] * t31.0;
-        let t341 = t219 * qd[9] * t31.0 + t104 * qd[9] * t31.1;
-        let t342 = t88 * qd[9] * t31.1 - t104 * qd[9] * t31.0;
-        let t343 = t107 * t341;
-        let t344 = t337 + t343;
-        let t345 = t30 * t342
-            - ((t97 * qd[9] * t48
-                - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * qd[9] * t49
-                + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * qd[9] * t31.1
-                    * t31.0));
-        let t346 = t337 + nalgebra::convert::<f64, T>(0.176_f64) * t341;
-        let t347 = t96 * (t337 - t343);
-        let t348 = t96 * t47 * t346 - t120 * qd[8] * t29.1 * t29.0 * t118
-            + t32 * qd[8] * t46 * t115 - t120 * qd[8] * t45 * t115
-            - t120 * t29.1 * t29.0 * t339;
-        let t349 = t29.1 * t345 - qd[8] * t29.0 * t116 + qd[8] * t29.1 * t117
-            - t29.0 * t340;
-        let t350 = qd[8] * t29.1 * t116 + t29.0 * t345 + qd[8] * t29.0 * t117
-            + t29.1 * t340;
-        let t351 = qd[8] * t29.0 * t109 + t29.1 * t341 + t124 * qd[8] * t29.1;
-        let t352 = qd[8] * t29.1 * t109 - t29.0 * t341 - t124 * qd[8] * t29.0;
-        let t353 = t347 + t348;
-        let t354 = t347 - t348;
-        let t355 = qd[8] * t45 * t118 - qd[8] * t46 * t118 + t29.1 * t29.0 * t346
-            - t336 * qd[8] * t29.1 * t29.0 * t115 + t47 * t339;
-        let t356 = t353 + t344;
-        let t357 = t96 * (t353 - t344);
-        let t358 = t96 * t44 * t356 - t120 * qd[7] * t28.1 * t28.0 * t134
-            + t32 * qd[7] * t43 * t131 - t120 * qd[7] * t42 * t131
-            - t120 * t28.1 * t28.0 * t349;
-        let t359 = t28.0 * t342 - qd[7] * t28.0 * t125 - t28.1 * t351
-            - qd[7] * t28.1 * t126;
-        let t360 = qd[7] * t28.1 * t125 - t28.0 * t351 - qd[7] * t28.0 * t126
-            - t28.1 * t342;
-        let t361 = nalgebra::convert::<f64, T>(0.768_f64) * t352;
-        let t362 = t357 + t358 - t361;
-        let t363 = t142 * t359;
-        (
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
-            t363,
-        )
-    };
-    let (
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
-        t369,
-        t370,
-        t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        t389,
-        t390,
-        t391,
-    ) = {
-        let t364 = t354 - t363;
-        let t365 = t357 - t358 - t361 - t363;
-        let t366 = t27 * t359
-            - ((qd[7] * t28.0 * t132 - t28.1 * t355 - qd[7] * t28.1 * t133
-                + t28.0 * t350)) + t24 * t352;
-        let t367 = qd[7] * t42 * t134 - qd[7] * t43 * t134 + t28.1 * t28.0 * t356
-            - t336 * qd[7] * t28.1 * t28.0 * t131 + t44 * t349 + t24 * t360;
-        let t368 = (qd[7] * t28.1 * t132 + t28.0 * t355 + qd[7] * t28.0 * t133
-            + t28.1 * t350) + t27 * t360;
-        let t369 = t362 - t364;
-        let t370 = t96 * (t362 + t364);
-        let t371 = t96 * t40 * t369 - t120 * qd[6] * t26.1 * t26.0 * t153
-            + t32 * qd[6] * t39 * t150 - t120 * qd[6] * t38 * t150
-            - t120 * t26.1 * t26.0 * t366;
-        let t372 = qd[6] * t26.1 * t151 + t26.0 * t367 - qd[6] * t26.0 * t152
-            + t26.1 * t368;
-        let t373 = t26.1 * t359 - qd[6] * t26.0 * t144 - qd[6] * t26.1 * t145
-            - t26.0 * t352;
-        let t374 = qd[6] * t26.1 * t144 + t26.0 * t359 - qd[6] * t26.0 * t145
-            + t26.1 * t352;
-        let t375 = t370 + t371;
-        let t376 = t160 * t373;
-        let t377 = t365 + t376;
-        let t378 = t370 - t371 + t376;
-        let t379 = t26.1 * t367 - qd[6] * t26.0 * t151 - qd[6] * t26.1 * t152
-            - t26.0 * t368 - t25 * t360;
-        let t380 = t24 * t374
-            - ((qd[6] * t38 * t153 - qd[6] * t39 * t153 + t26.1 * t26.0 * t369
-                - t336 * qd[6] * t26.1 * t26.0 * t150 + t40 * t366));
-        let t381 = t375 - t377;
-        let t382 = t96 * (t375 + t377);
-        let t383 = t96 * t37 * t381 - t120 * qd[5] * t23.1 * t23.0 * t172
-            + t32 * qd[5] * t36 * t169 - t120 * qd[5] * t35 * t169
-            - t120 * t23.1 * t23.0 * t379;
-        let t384 = t23.1 * t373 - qd[5] * t23.0 * t163 - qd[5] * t23.1 * t164
-            - t23.0 * t360;
-        let t385 = qd[5] * t23.1 * t163 + t23.0 * t373 - qd[5] * t23.0 * t164
-            + t23.1 * t360;
-        let t386 = nalgebra::convert::<f64, T>(0.632_f64) * t374;
-        let t387 = t382 + t383 - t386;
-        let t388 = t20.1 * t384 - qd[4] * t20.0 * t176 - qd[4] * t20.1 * t180
-            - t20.0 * t374;
-        let t389 = t96 * (t378 + t387)
-            - ((t96 * (t33 - t34) * (t387 - t378)
-                - t120 * qd[4] * t20.1 * t20.0 * (t182 - t183) + t32 * qd[4] * t34 * t185
-                - t120 * qd[4] * t33 * t185
-                - t120 * t20.1 * t20.0
-                    * (t22 * t384
-                        - ((t23.1 * t380 - qd[5] * t23.0 * t170 - qd[5] * t23.1 * t171
-                            + t23.0 * t372)))));
-        let t390 = t18 * t388 - t188 * t334 - t189 * t335 - t19 * t385;
-        let t391 = qd[2] * t191 + (t188 * t335 + t19 * t388 - t189 * t334 + t18 * t385);
-        (
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            t389,
-            t390,
-            t391,
-        )
-    };
-    let (
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        t419,
-    ) = {
-        let t392 = nalgebra::convert::<f64, T>(48.33_f64) * t243
-            - ((t0 * t243 - t51 * qd[2] + t19 * t332 + t18 * t333 + t5 * t243));
-        let t393 = t392 - t391;
-        let t394 = t391 + t392;
-        let t395 = t390 - qd[2] * t192;
-        let t396 = t0 * t242
-            + nalgebra::convert::<f64, T>(0.0036234897721241794_f64) * qd[2]
-            + t1 * (t242 + t13 * qd[2])
-            + t1 * (t242 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) + t18 * t332
-            - t19 * t333 - nalgebra::convert::<f64, T>(48.33_f64) * t242;
-        let t397 = t395 + t396;
-        let t398 = t395 - t396;
-        let t399 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t400 = t188 * t245 + t189 * t246;
-        let t401 = t389 + t189 * t246 + t188 * t245;
-        let t402 = t401 - t400;
-        let t403 = t188 * t247 + t385;
-        let t404 = nalgebra::convert::<f64, T>(17.63_f64) * t246 - t333;
-        let t405 = t404 - t403;
-        let t406 = t403 + t404;
-        let t407 = t388 - t189 * t247;
-        let t408 = t332 - nalgebra::convert::<f64, T>(17.63_f64) * t245;
-        let t409 = t407 + t408;
-        let t410 = t407 - t408;
-        let t411 = t96 * t18 * t405 - t399 * t19 * t409;
-        let t412 = t96 * t19 * t405 + t96 * t18 * t409;
-        let t413 = t96 * t18 * t406 + t399 * t19 * t410;
-        let t414 = t96 * t18 * t410 - t96 * t19 * t406;
-        let t415 = t20.0 * t176 * t247 + t20.1 * t180 * t247;
-        let t416 = nalgebra::convert::<f64, T>(13.73_f64);
-        let t417 = t20.1 * t180 * t247 + t20.0 * t176 * t247;
-        let t418 = qd[5] * t35 * t172 - qd[5] * t36 * t172 + t23.1 * t23.0 * t381
-            - t336 * qd[5] * t23.1 * t23.0 * t169 + t37 * t379
-            - (t20.1 * t184 * t247 + qd[4] * t187 + t176 * t246);
-        let t419 = t20.0 * t185 * t247 - t20.1 * t182 * t247 + t20.1 * t181 * t245
-            - ((t54 * qd[4] - t282 * t20.0 * t247
-                - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t20.1 * t247
-                + t53 * t20.1 * t245
-                - ((t62 * t250 + t63 * t251 + t60 * t254 + t55 * t253 - t285 * t252
-                    + t24 * t323 - ((t26.0 * t319 + t26.1 * t320))))));
-        (
-            t392,
-            t393,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
-        )
-    };
-    let (
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
-    ) = {
-        let t420 = t22 * t385
-            - ((qd[5] * t23.1 * t170 + t23.0 * t380 - qd[5] * t23.0 * t171
-                - t23.1 * t372)) + qd[4] * t186 + t20.0 * t184 * t247 - t180 * t246;
-        let t421 = t4 * qd[4] - nalgebra::convert::<f64, T>(0.0508752_f64) * t20.0 * t247
-            - t282 * t20.1 * t247 + t53 * t20.0 * t245 - t52 * t246 + t23.1 * t325
-            - t23.0 * t326 - t21 * t329 + t20.0 * t183 * t247 - t20.1 * t185 * t247
-            - t20.0 * t181 * t245;
-        let t422 = t374 + qd[4] * t176;
-        let t423 = t20.0 * t181 * t247 - t416 * t20.0 * t245 - t331;
-        let t424 = t384 - qd[4] * t180;
-        let t425 = t330 + t20.1 * t181 * t247 - t416 * t20.1 * t245;
-        let t426 = t415 + t417;
-        let t427 = t415 - t417;
-        let t428 = t96 * t20.0 * (t418 + t419) + t96 * t20.1 * (t420 + t421);
-        let t429 = t96 * t20.1 * (t423 - t422) - t399 * t20.0 * (t424 + t425);
-        let t430 = t96 * t20.1 * (t422 + t423) + t399 * t20.0 * (t424 - t425);
-        let t431 = (t96 * t20.0 * (t418 - t419) + t96 * t20.1 * (t420 - t421));
-        let t432 = t18 * t429 + t399 * t19 * t426;
-        let t433 = t19 * t429 - t96 * t18 * t426;
-        let t434 = t18 * t430 + t399 * t19 * t427;
-        let t435 = t96 * t18 * t427 - t19 * t430;
-        let t436 = t163 * t250 + t164 * t251;
-        let t437 = t170 * t251 - t171 * t250 - (t163 * t252 + t164 * t253);
-        let t438 = t164 * t251 + t163 * t250;
-        let t439 = t380 + t168 * t251 - t171 * t254 - t20.0 * t163 * t245;
-        let t440 = t166 * t251 - t169 * t250 - t165 * t252 - t326;
-        let t441 = t439 + t440;
-        let t442 = t439 - t440;
-        let t443 = t170 * t254 - t168 * t250 - t20.0 * t164 * t245 - t372;
-        let t444 = t325 + t169 * t251 - t167 * t250 - t165 * t253;
-        let t445 = t443 + t444;
-        let t446 = t443 - t444;
-        let t447 = t378 + t171 * t250 - t170 * t251 + t164 * t253 + t163 * t252;
-        (
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
-        )
-    };
-    let (
-        t448,
-        t449,
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-    ) = {
-        let t448 = t437 + t447;
-        let t449 = t163 * t254 + t360;
-        let t450 = t165 * t250 + nalgebra::convert::<f64, T>(10.13_f64) * t253 - t328;
-        let t451 = t450 - t449;
-        let t452 = t449 + t450;
-        let t453 = t373 - t164 * t254;
-        let t454 = t327 + t165 * t251 - nalgebra::convert::<f64, T>(10.13_f64) * t252;
-        let t455 = t453 + t454;
-        let t456 = t453 - t454;
-        let t457 = t96 * t23.1 * t451 - t399 * t23.0 * t455;
-        let t458 = t96 * t23.0 * t451 + t96 * t23.1 * t455;
-        let t459 = t96 * t23.1 * t452 + t399 * t23.0 * t456;
-        let t460 = t96 * t23.1 * t456 - t96 * t23.0 * t452;
-        let t461 = t20.0 * (t96 * t23.1 * t441 - t399 * t23.0 * t445 - t21 * t458)
-            - t399 * t20.1 * t448;
-        let t462 = t20.1 * t457 + t96 * t20.0 * (t436 + t438);
-        let t463 = t96 * t20.0 * (t438 - t436) - t20.1 * t459;
-        let t464 = (t20.0 * (t96 * t23.1 * t442 - t399 * t23.0 * t446 - t21 * t460)
-            - t399 * t20.1 * (t447 - t437));
-        let t465 = t18 * t462 - t19 * t458;
-        let t466 = t19 * t462 + t18 * t458;
-        let t467 = t18 * t463 - t19 * t460;
-        let t468 = t19 * t463 + t18 * t460;
-        let t469 = t145 * t258 - t144 * t257;
-        let t470 = t145 * t260 - t144 * t259 - (t151 * t258 + t152 * t257);
-        let t471 = t144 * t257 - t145 * t258;
-        let t472 = t367 - (t149 * t258 + t152 * t261 + t144 * t255);
-        let t473 = t146 * t259 - (t147 * t258 + t150 * t257) - t320;
-        let t474 = t472 + t473;
-        let t475 = t472 - t473;
-        (
-            t448,
-            t449,
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-        )
-    };
-    let (
-        t476,
-        t477,
-        t478,
-        t479,
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
-    ) = {
-        let t476 = t368 + t151 * t261 - t149 * t257 - t145 * t255;
-        let t477 = t319 - (t150 * t258 + t148 * t257 + t146 * t260);
-        let t478 = t476 + t477;
-        let t479 = t476 - t477;
-        let t480 = t365 + t152 * t257 + t151 * t258 + t144 * t259 - t145 * t260;
-        let t481 = t470 + t480;
-        let t482 = t352 + t144 * t261;
-        let t483 = t322 - (t146 * t257 + nalgebra::convert::<f64, T>(7.73_f64) * t260);
-        let t484 = t483 - t482;
-        let t485 = t482 + t483;
-        let t486 = t359 - t145 * t261;
-        let t487 = t321 + t146 * t258 - nalgebra::convert::<f64, T>(7.73_f64) * t259;
-        let t488 = t486 + t487;
-        let t489 = t486 - t487;
-        let t490 = t471 - t469;
-        let t491 = t469 + t471;
-        let t492 = t96 * t26.1 * t474 - t399 * t26.0 * t478;
-        let t493 = t96 * t26.1 * t484 - t399 * t26.0 * t488;
-        let t494 = t96 * t26.0 * t484 + t96 * t26.1 * t488;
-        let t495 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t496 = t96 * t481 + t24 * t494;
-        let t497 = t495 * t490 - ((t96 * t26.0 * t474 + t96 * t26.1 * t478));
-        let t498 = t96 * t26.1 * t475 - t399 * t26.0 * t479;
-        let t499 = t96 * t26.1 * t485 + t399 * t26.0 * t489;
-        let t500 = t96 * t26.1 * t489 - t96 * t26.0 * t485;
-        let t501 = (t96 * t26.0 * t475 + t96 * t26.1 * t479);
-        let t502 = t495 * t491;
-        let t503 = t96 * (t480 - t470) + t24 * t500;
-        (
-            t476,
-            t477,
-            t478,
-            t479,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
-        )
-    };
-    let (
-        t504,
-        t505,
-        t506,
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-    ) = {
-        let t504 = t23.1 * t493 - t399 * t23.0 * t490;
-        let t505 = t23.0 * t493 + t96 * t23.1 * t490;
-        let t506 = t23.1 * t499 + t399 * t23.0 * t491;
-        let t507 = t96 * t23.1 * t491 - t23.0 * t499;
-        let t508 = t20.0 * (t23.1 * t492 - t23.0 * t496 - t21 * t505) - t20.1 * t497;
-        let t509 = t20.1 * t504 - t20.0 * t494;
-        let t510 = t20.1 * t506 + t20.0 * t500;
-        let t511 = (t20.0 * (t23.1 * t498 - t23.0 * t503 - t21 * t507)
-            - t20.1 * (t502 - t501));
-        let t512 = t18 * t509 - t19 * t505;
-        let t513 = t19 * t509 + t18 * t505;
-        let t514 = t18 * t510 + t19 * t507;
-        let t515 = t18 * t507 - t19 * t510;
-        let t516 = t125 * t265 + t126 * t266;
-        let t517 = t132 * t266 + t133 * t265 + t125 * t267 + t126 * t268;
-        let t518 = t126 * t266 + t125 * t265;
-        let t519 = t130 * t266 - t133 * t269 - t125 * t263 - t355;
-        let t520 = t128 * t266 - t131 * t265 - t127 * t267 - t313;
-        let t521 = t519 + t520;
-        let t522 = t519 - t520;
-        let t523 = t350 + t132 * t269 + t130 * t265 + t126 * t263;
-        let t524 = t312 + t131 * t266 - t129 * t265 - t127 * t268;
-        let t525 = t524 - t523;
-        let t526 = t523 + t524;
-        let t527 = t354 + t133 * t265 + t132 * t266 + t126 * t268 + t125 * t267;
-        let t528 = t527 - t517;
-        let t529 = t342 - t125 * t269;
-        let t530 = t127 * t265 + nalgebra::convert::<f64, T>(5.13_f64) * t268 - t315;
-        let t531 = t529 + t530;
-        (
-            t504,
-            t505,
-            t506,
-            t507,
-            t508,
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
-            t528,
-            t529,
-            t530,
-            t531,
-        )
-    };
-    let (
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
-        t558,
-        t559,
-    ) = {
-        let t532 = t529 - t530;
-        let t533 = t351 + t126 * t269;
-        let t534 = t314 + t127 * t266 - nalgebra::convert::<f64, T>(5.13_f64) * t267;
-        let t535 = t534 - t533;
-        let t536 = t533 + t534;
-        let t537 = t516 + t518;
-        let t538 = t518 - t516;
-        let t539 = t96 * t28.0 * t521;
-        let t540 = t96 * t28.1 * t525;
-        let t541 = t96 * t28.1 * t531 - t399 * t28.0 * t535;
-        let t542 = t96 * t28.0 * t531 + t96 * t28.1 * t535;
-        let t543 = t24 * t542;
-        let t544 = t495 * t537;
-        let t545 = t27 * t541;
-        let t546 = t96 * t28.1 * t521 - t399 * t28.0 * t525 - t41 * t542;
-        let t547 = t543 - t399 * t528;
-        let t548 = t96 * t28.0 * t522;
-        let t549 = t96 * t28.1 * t526;
-        let t550 = t96 * t28.1 * t532 + t399 * t28.0 * t536;
-        let t551 = t96 * t28.0 * t532 - t96 * t28.1 * t536;
-        let t552 = t24 * t551;
-        let t553 = t495 * t538;
-        let t554 = t27 * t550;
-        let t555 = t96 * t28.1 * t522 + t399 * t28.0 * t526 - t41 * t551;
-        let t556 = t552 - t399 * (t527 + t517);
-        let t557 = t26.1 * t546 - t26.0 * t547;
-        let t558 = t26.1 * t541 + t96 * t26.0 * t537;
-        let t559 = t26.0 * t541 - t399 * t26.1 * t537;
-        (
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
-            t558,
-            t559,
-        )
-    };
-    let (
-        t560,
-        t561,
-        t562,
-        t563,
-        t564,
-        t565,
-        t566,
-        t567,
-        t568,
-        t569,
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-        t575,
-        t576,
-        t577,
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-    ) = {
-        let t560 = t539 + t540 + t544 + t545 + t24 * t559;
-        let t561 = t543 - ((t26.0 * t546 + t26.1 * t547));
-        let t562 = t26.1 * t555 - t26.0 * t556;
-        let t563 = t26.1 * t550 + t96 * t26.0 * t538;
-        let t564 = t26.0 * t550 - t399 * t26.1 * t538;
-        let t565 = (t26.0 * t555 + t26.1 * t556);
-        let t566 = t548 - t549 + t553 + t554 + t24 * t564;
-        let t567 = t23.1 * t558 - t23.0 * t542;
-        let t568 = t23.0 * t558 + t23.1 * t542;
-        let t569 = t23.1 * t563 - t23.0 * t551;
-        let t570 = t23.0 * t563 + t23.1 * t551;
-        let t571 = t20.0 * (t23.1 * t557 - t23.0 * t560 - t21 * t568) - t20.1 * t561;
-        let t572 = t20.1 * t567 - t20.0 * t559;
-        let t573 = t20.1 * t569 - t20.0 * t564;
-        let t574 = (t20.0 * (t23.1 * t562 - t23.0 * t566 - t21 * t570)
-            - t20.1 * (t552 - t565));
-        let t575 = t18 * t572 - t19 * t568;
-        let t576 = t19 * t572 + t18 * t568;
-        let t577 = t18 * t573 - t19 * t570;
-        let t578 = t19 * t573 + t18 * t570;
-        let t579 = t124 * t271 - t109 * t270;
-        let t580 = t117 * t270 - t116 * t271 + t124 * t273 - t109 * t272;
-        let t581 = t109 * t274;
-        let t582 = t109 * t270 - t110 * t271;
-        let t583 = t345 + t117 * t274 - t114 * t271 - t109 * t268;
-        let t584 = t112 * t271 + t115 * t270 + t111 * t272 + t309;
-        let t585 = t583 - t584;
-        let t586 = t583 + t584;
-        let t587 = t340 + t116 * t274 - t114 * t270 - t124 * t268;
-        (
-            t560,
-            t561,
-            t562,
-            t563,
-            t564,
-            t565,
-            t566,
-            t567,
-            t568,
-            t569,
-            t570,
-            t571,
-            t572,
-            t573,
-            t574,
-            t575,
-            t576,
-            t577,
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-        )
-    };
-    let (
-        t588,
-        t589,
-        t590,
-        t591,
-        t592,
-        t593,
-        t594,
-        t595,
-        t596,
-        t597,
-        t598,
-        t599,
-        t600,
-        t601,
-        t602,
-        t603,
-        t604,
-        t605,
-        t606,
-        t607,
-        t608,
-        t609,
-        t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-    ) = {
-        let t588 = t308 + t111 * t273 - (t115 * t271 + t113 * t270);
-        let t589 = t587 + t588;
-        let t590 = t587 - t588;
-        let t591 = t116 * t271 - t117 * t270 + t109 * t272 - t110 * t273 - t344;
-        let t592 = t580 + t591;
-        let t593 = t591 - t580;
-        let t594 = t111 * t270 - nalgebra::convert::<f64, T>(3.23_f64) * t273 - t311;
-        let t595 = t594 - t581;
-        let t596 = t581 + t594;
-        let t597 = t341 + t124 * t274;
-        let t598 = t310 - (nalgebra::convert::<f64, T>(3.23_f64) * t272 + t111 * t271);
-        let t599 = t598 - t597;
-        let t600 = t597 + t598;
-        let t601 = t582 - t579;
-        let t602 = t579 + t582;
-        let t603 = t96 * t29.1 * t585 - t399 * t29.0 * t589;
-        let t604 = t96 * t29.0 * t585 + t96 * t29.1 * t589;
-        let t605 = t96 * t29.1 * t595 - t399 * t29.0 * t599;
-        let t606 = t96 * t29.0 * t595 + t96 * t29.1 * t599;
-        let t607 = t96 * t29.1 * t586 - t399 * t29.0 * t590;
-        let t608 = t96 * t29.0 * t586 + t96 * t29.1 * t590;
-        let t609 = t399 * t29.0 * t600 - t96 * t29.1 * t596;
-        let t610 = t96 * t29.0 * t596 + t96 * t29.1 * t600;
-        let t611 = t28.0 * t603;
-        let t612 = t96 * t28.1 * t592;
-        let t613 = t28.1 * t605 - t399 * t28.0 * t601;
-        let t614 = t28.0 * t605 + t96 * t28.1 * t601;
-        let t615 = t24 * t614;
-        (
-            t588,
-            t589,
-            t590,
-            t591,
-            t592,
-            t593,
-            t594,
-            t595,
-            t596,
-            t597,
-            t598,
-            t599,
-            t600,
-            t601,
-            t602,
-            t603,
-            t604,
-            t605,
-            t606,
-            t607,
-            t608,
-            t609,
-            t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-        )
-    };
-    let (
-        t616,
-        t617,
-        t618,
-        t619,
-        t620,
-        t621,
-        t622,
-        t623,
-        t624,
-        t625,
-        t626,
-        t627,
-        t628,
-        t629,
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
-        t637,
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-    ) = {
-        let t616 = t25 * t606;
-        let t617 = t27 * t613;
-        let t618 = t28.1 * t603 - t399 * t28.0 * t592 - t41 * t614;
-        let t619 = t604 + t615;
-        let t620 = t28.0 * t607;
-        let t621 = t96 * t28.1 * t593;
-        let t622 = t28.1 * t609 - t399 * t28.0 * t602;
-        let t623 = t28.0 * t609 + t96 * t28.1 * t602;
-        let t624 = t24 * t623;
-        let t625 = t25 * t610;
-        let t626 = t27 * t622;
-        let t627 = t28.1 * t607 - t399 * t28.0 * t593 - t41 * t623;
-        let t628 = t608 + t624;
-        let t629 = t26.1 * t618 - t26.0 * t619;
-        let t630 = t26.1 * t613 - t26.0 * t606;
-        let t631 = t26.0 * t613 + t26.1 * t606;
-        let t632 = t611 + t612 + t617 - t616 + t24 * t631;
-        let t633 = t615 - ((t26.0 * t618 + t26.1 * t619));
-        let t634 = t26.1 * t627 - t26.0 * t628;
-        let t635 = t26.1 * t622 + t26.0 * t610;
-        let t636 = t26.0 * t622 - t26.1 * t610;
-        let t637 = (t26.0 * t627 + t26.1 * t628);
-        let t638 = t620 + t621 + t625 + t626 + t24 * t636;
-        let t639 = t23.1 * t630 - t23.0 * t614;
-        let t640 = t23.0 * t630 + t23.1 * t614;
-        let t641 = t23.1 * t635 - t23.0 * t623;
-        let t642 = t23.0 * t635 + t23.1 * t623;
-        let t643 = t20.0 * (t23.1 * t629 - t23.0 * t632 - t21 * t640) - t20.1 * t633;
-        (
-            t616,
-            t617,
-            t618,
-            t619,
-            t620,
-            t621,
-            t622,
-            t623,
-            t624,
-            t625,
-            t626,
-            t627,
-            t628,
-            t629,
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
-            t637,
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-        )
-    };
-    let (
-        t644,
-        t645,
-        t646,
-        t647,
-        t648,
-        t649,
-        t650,
-        t651,
-        t652,
-        t653,
-        t654,
-        t655,
-        t656,
-        t657,
-        t658,
-        t659,
-        t660,
-        t661,
-        t662,
-        t663,
-        t664,
-        t665,
-        t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-    ) = {
-        let t644 = t20.1 * t639 - t20.0 * t631;
-        let t645 = t20.1 * t641 - t20.0 * t636;
-        let t646 = (t20.0 * (t23.1 * t634 - t23.0 * t638 - t21 * t642)
-            - t20.1 * (t624 - t637));
-        let t647 = t18 * t644 - t19 * t640;
-        let t648 = t19 * t644 + t18 * t640;
-        let t649 = t18 * t645 - t19 * t642;
-        let t650 = t19 * t645 + t18 * t642;
-        let t651 = t104 * t278 - t219 * t277;
-        let t652 = t94 * t278 - t101 * t277 + t104 * t280 - t219 * t279;
-        let t653 = t104 * t281;
-        let t654 = t88 * t277 - t89 * t278;
-        let t655 = t298 + t92 * t278 + t101 * t281;
-        let t656 = t295 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t277
-            + t104 * t275;
-        let t657 = t95 * t277 - t338 * t278 + t88 * t279 - t89 * t280;
-        let t658 = t297 + nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t277
-            - t91 * t278 - t302;
-        let t659 = t658 - t655;
-        let t660 = t655 + t658;
-        let t661 = t301 + t294
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t277 - t90 * t280;
-        let t662 = t661 - t656;
-        let t663 = t656 + t661;
-        let t664 = t652 + t657;
-        let t665 = t305 - (t304 + t296 * t277);
-        let t666 = t665 - t300;
-        let t667 = t300 + t665;
-        let t668 = t303 + t299 - nalgebra::convert::<f64, T>(1.63_f64) * t279;
-        let t669 = t668 - t653;
-        let t670 = t653 + t668;
-        let t671 = t654 - t651;
-        (
-            t644,
-            t645,
-            t646,
-            t647,
-            t648,
-            t649,
-            t650,
-            t651,
-            t652,
-            t653,
-            t654,
-            t655,
-            t656,
-            t657,
-            t658,
-            t659,
-            t660,
-            t661,
-            t662,
-            t663,
-            t664,
-            t665,
-            t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
-        )
-    };
-    let (
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-        t696,
-        t697,
-        t698,
-        t699,
-    ) = {
-        let t672 = t651 + t654;
-        let t673 = t96 * t31.1 * t659 - t399 * t31.0 * t662;
-        let t674 = t96 * t31.1 * t666 - t399 * t31.0 * t669;
-        let t675 = t96 * t31.0 * t666 + t96 * t31.1 * t669;
-        let t676 = t96 * t664 + t30 * t675;
-        let t677 = t6 * t671 - ((t96 * t31.0 * t659 + t96 * t31.1 * t662));
-        let t678 = t399 * t31.0 * t663 - t96 * t31.1 * t660;
-        let t679 = t399 * t31.0 * t670 - t96 * t31.1 * t667;
-        let t680 = t96 * t31.0 * t667 + t96 * t31.1 * t670;
-        let t681 = (t96 * t31.0 * t660 + t96 * t31.1 * t663);
-        let t682 = t6 * t672;
-        let t683 = t96 * (t657 - t652) - t30 * t680;
-        let t684 = t681 + t682;
-        let t685 = t29.1 * t673 - t29.0 * t676;
-        let t686 = t29.0 * t673 + t29.1 * t676;
-        let t687 = t29.1 * t674 - t399 * t29.0 * t671;
-        let t688 = t29.0 * t674 + t96 * t29.1 * t671;
-        let t689 = t29.1 * t678 - t29.0 * t683;
-        let t690 = t29.0 * t678 + t29.1 * t683;
-        let t691 = t29.1 * t679 - t399 * t29.0 * t672;
-        let t692 = t29.0 * t679 + t96 * t29.1 * t672;
-        let t693 = t28.0 * t685;
-        let t694 = t28.1 * t677;
-        let t695 = t28.1 * t687 + t28.0 * t675;
-        let t696 = t28.0 * t687 - t28.1 * t675;
-        let t697 = t24 * t696;
-        let t698 = t25 * t688;
-        let t699 = t27 * t695;
-        (
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
-            t680,
-            t681,
-            t682,
-            t683,
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
-            t696,
-            t697,
-            t698,
-            t699,
-        )
-    };
-    let (
-        t700,
-        t701,
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-        t710,
-        t711,
-        t712,
-        t713,
-        t714,
-        t715,
-        t716,
-        t717,
-        t718,
-        t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
-        t725,
-        t726,
-        t727,
-    ) = {
-        let t700 = t28.1 * t685 - t28.0 * t677 - t41 * t696;
-        let t701 = t686 + t697;
-        let t702 = t28.0 * t689;
-        let t703 = t28.1 * t684;
-        let t704 = t28.1 * t691 - t28.0 * t680;
-        let t705 = t28.0 * t691 + t28.1 * t680;
-        let t706 = t24 * t705;
-        let t707 = t25 * t692;
-        let t708 = t27 * t704;
-        let t709 = t28.1 * t689 - t28.0 * t684 - t41 * t705;
-        let t710 = t690 + t706;
-        let t711 = t26.1 * t700 - t26.0 * t701;
-        let t712 = t26.1 * t695 - t26.0 * t688;
-        let t713 = t26.0 * t695 + t26.1 * t688;
-        let t714 = t693 + t694 + t699 - t698 + t24 * t713;
-        let t715 = t697 - ((t26.0 * t700 + t26.1 * t701));
-        let t716 = t26.1 * t709 - t26.0 * t710;
-        let t717 = t26.1 * t704 - t26.0 * t692;
-        let t718 = t26.0 * t704 + t26.1 * t692;
-        let t719 = (t26.0 * t709 + t26.1 * t710);
-        let t720 = t702 + t703 + t708 - t707 + t24 * t718;
-        let t721 = t23.1 * t712 - t23.0 * t696;
-        let t722 = t23.0 * t712 + t23.1 * t696;
-        let t723 = t23.1 * t717 - t23.0 * t705;
-        let t724 = t23.0 * t717 + t23.1 * t705;
-        let t725 = t20.0 * (t23.1 * t711 - t23.0 * t714 - t21 * t722) - t20.1 * t715;
-        let t726 = t20.1 * t721 - t20.0 * t713;
-        let t727 = t20.1 * t723 - t20.0 * t718;
-        (
-            t700,
-            t701,
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-            t710,
-            t711,
-            t712,
-            t713,
-            t714,
-            t715,
-            t716,
-            t717,
-            t718,
-            t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
-            t725,
-            t726,
-            t727,
-        )
-    };
-    let (t728, t729, t730, t731, t732, t733, t734) = {
-        let t728 = (t20.0 * (t23.1 * t716 - t23.0 * t720 - t21 * t724)
-            - t20.1 * (t706 - t719));
-        let t729 = t18 * t726 - t19 * t722;
-        let t730 = t19 * t726 + t18 * t722;
-        let t731 = t18 * t727 - t19 * t724;
-        let t732 = t19 * t727 + t18 * t724;
-        let t733 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
-        let t734 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
-        (t728, t729, t730, t731, t732, t733, t734)
+    let (t288, t289, t290, t291, t292, t293, t294, t295, t296, t297, t298, t299, t300) = {
+        let t288 = t34 * t180 - t36 * t181
+            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * qd[4] * t16.0
+                * t81 + t133 * t178 + t131 * t183 + t85 * t136 - t88 * t135 + t87 * t139
+            - t16.0 * t79 * t138 + t21.1 * t280 - t21.0 * t281;
+        let t289 = t35 * t181 - t36 * t180
+            - nalgebra::convert::<f64, T>(0.002074249_f64) * qd[4] * t16.0 * t81
+            - (t33 * t182 + t31 * t178) + t88 * t134 - t84 * t136 + t16.0 * t79 * t137
+            - t86 * t139 + t223 - t221 - t222 + t224 + t225 + t226 + t227 + t229 - t228
+            + t274 + t275 + t278 + t279 + t19 * t285;
+        let t290 = t4 * t182 - ((t131 * t181 - t133 * qd[4] * t16.0 * t81)) + t85 * t139
+            - t88 * t138 + t21.1 * t282 - t21.0 * t283;
+        let t291 = t4 * t183 - ((t31 * qd[4] * t16.0 * t81 - t33 * t180)) + t88 * t137
+            - t84 * t139 + t284;
+        let t292 = t18.1 * t290 - t18.0 * t291;
+        let t293 = t18.0 * t290 + t18.1 * t291;
+        let t294 = (t16.0
+            * (nalgebra::convert::<f64, T>(0.00298574_f64) * qd[4] * t16.0 * t81
+                - t121 * qd[4] * t16.1 * t81 + t28 * t176
+                + nalgebra::convert::<f64, T>(0.11520000000000001_f64) * t178
+                - (t16.1 * t81 * t127 + qd[4] * t126 + t16.0 * t79 * t130 + t80 * t129)
+                + t18.1 * t288 - t18.0 * t289
+                - nalgebra::convert::<f64, T>(0.316_f64) * t293)
+            + t16.1
+                * (nalgebra::convert::<f64, T>(0.013930999999999999_f64) * qd[4] * t16.0
+                    * t81 - t122 * qd[4] * t16.1 * t81 + t29 * t177 + qd[4] * t125
+                    + t16.0 * t81 * t127 + t80 * t128 - t16.1 * t79 * t130
+                    - ((t212 + t213 - t214 + t215 - t216 + t217 - t218 + t219 - t220
+                        + t287 - t286))));
+        let t295 = t2 * t175 - nalgebra::convert::<f64, T>(3.9_f64) * t80 * t81
+            + t16.1
+                * (t29 * qd[4] * t16.0 * t81 + t3 * t177
+                    - (t16.1 * t81 * t130 + qd[4] * t129) + t292)
+            - t16.0
+                * (t29 * qd[4] * t16.1 * t81 - t3 * t178 + qd[4] * t128
+                    + t16.0 * t81 * t130
+                    - ((nalgebra::convert::<f64, T>(2.4_f64) * t178
+                        - ((t31 * t181 - t133 * t180)) + t84 * t138 - t85 * t137
+                        - t285)));
+        let t296 = t81 * t120 - t2 * t176 + t124 * qd[4] * t16.1 * t81 - t3 * t176
+            + t16.1 * t81 * t128 - t16.0 * t81 * t129 + t293;
+        let t297 = t15 * t295 + t14 * t296;
+        let t298 = t0 * qd[2] * t77 - qd[2] * t118 + t14 * t295 - t15 * t296;
+        let t299 = qd[2] * t117
+            - nalgebra::convert::<f64, T>(28.299999999999997_f64) * qd[2] * t76
+            + t1 * qd[2] * (t76 + nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) - t208
+            + t1 * qd[2] * (t76 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) - t208
+            + t297;
+        let t300 = nalgebra::convert::<f64, T>(0.10888888888888888_f64);
+        (t288, t289, t290, t291, t292, t293, t294, t295, t296, t297, t298, t299, t300)
     };
     let mut out0 = nalgebra::SVector::<T, 10>::zeros();
-    out0[0] = t733 * qd[1] * qd[2] * t193.1 * t193.1
-        - t734 * qd[0] * qd[2] * t193.1 * t193.0
-        + qd[2] * (t96 * t193.1 * t393 - t399 * t193.0 * t397)
-        + qd[3] * (t193.1 * t411 - t193.0 * t412)
-        + qd[4] * (t193.1 * t432 - t193.0 * t433)
-        + qd[5] * (t193.1 * t465 - t193.0 * t466)
-        + qd[6] * (t193.1 * t512 - t193.0 * t513)
-        + qd[7] * (t193.1 * t575 - t193.0 * t576)
-        + qd[8] * (t193.1 * t647 - t193.0 * t648)
-        + qd[9] * (t193.1 * t729 - t193.0 * t730);
-    out0[1] = t733 * qd[1] * qd[2] * t193.1 * t193.0
-        - t734 * qd[0] * qd[2] * t193.0 * t193.0
-        + qd[2] * (t96 * t193.0 * t393 + t96 * t193.1 * t397)
-        + qd[3] * (t193.0 * t411 + t193.1 * t412)
-        + qd[4] * (t193.0 * t432 + t193.1 * t433)
-        + qd[5] * (t193.0 * t465 + t193.1 * t466)
-        + qd[6] * (t193.0 * t512 + t193.1 * t513)
-        + qd[7] * (t193.0 * t575 + t193.1 * t576)
-        + qd[8] * (t193.0 * t647 + t193.1 * t648)
-        + qd[9] * (t193.0 * t729 + t193.1 * t730);
-    out0[2] = qd[1] * (t96 * t193.1 * t398 - t96 * t193.0 * t394)
-        - qd[0] * (t96 * t193.1 * t394 + t399 * t193.0 * t398)
-        + t96 * qd[2]
-            * (t192 * t243 + t191 * t242 + t389 + t13 * t390
-                - (t191 * t242 + t192 * t243)) + qd[3] * (t96 * t402 + t16 * t412)
-        + qd[4] * (t16 * t433 - t428) + qd[5] * (t16 * t466 - t461)
-        + qd[6] * (t16 * t513 - t508) + qd[7] * (t16 * t576 - t571)
-        + qd[8] * (t16 * t648 - t643) + qd[9] * (t16 * t730 - t725);
-    out0[3] = qd[1] * (t193.1 * t414 - t193.0 * t413)
-        - qd[0] * (t193.1 * t413 + t193.0 * t414)
-        + qd[2]
-            * (t96 * (t401 + t400) + t16 * t414 - (t18 * t189 + t19 * t188) * t243
-                - t190 * t242) + t96 * qd[3] * t402 - qd[4] * t428 - qd[5] * t461
-        - qd[6] * t508 - qd[7] * t571 - qd[8] * t643 - qd[9] * t725;
-    out0[4] = t236 * t20.0 * t180 - t235 * t20.1 * t176
-        - qd[0] * (t193.1 * t434 + t193.0 * t435)
-        + qd[1] * (t193.1 * t435 - t193.0 * t434)
-        + qd[2] * (t16 * t435 - t431 - t18 * t194 * t243 + t19 * t194 * t242)
-        - qd[3] * (t431 + t194 * t246)
-        + t96 * qd[4]
-            * (t20.0 * t187 * t247 - t20.1 * t186 * t247 + t20.0 * t180 * t245
-                - t20.1 * t176 * t245 + t20.1 * t186 * t247 - t20.0 * t187 * t247
-                + t20.1 * t176 * t245 - t20.0 * t180 * t245 + t382 - t383 - t386)
-        + qd[5] * (t96 * t23.0 * t441 + t96 * t23.1 * t445 + t22 * t457)
-        + qd[6] * (t23.0 * t492 + t23.1 * t496 + t22 * t504)
-        + qd[7] * (t23.0 * t557 + t23.1 * t560 + t22 * t567)
-        + qd[8] * (t23.0 * t629 + t23.1 * t632 + t22 * t639)
-        + qd[9] * (t23.0 * t711 + t23.1 * t714 + t22 * t721);
-    out0[5] = t236 * t20.0 * t23.1 * t164 + t236 * t20.0 * t23.0 * t163
-        + qd[0] * (t193.1 * t467 - t193.0 * t468)
-        + qd[1] * (t193.0 * t467 + t193.1 * t468)
-        + qd[2]
-            * (t16 * t468 - t464 - (t18 * t20.1 * t195 + t19 * t176) * t243
-                - (t18 * t176 - t19 * t20.1 * t195) * t242)
-        - qd[3] * (t464 + t20.1 * t195 * t246 + t176 * t245)
-        + qd[4]
-            * (t96 * t23.0 * t442 + t96 * t23.1 * t446 - t22 * t459
-                - t20.1 * (t175 - t21 * t176) * t247 + t20.0 * t195 * t245
-                - t20.0 * t168 * t247) + t96 * qd[5] * t448 + qd[6] * t497 + qd[7] * t561
-        + qd[8] * t633 + qd[9] * t715;
-    out0[6] = t145 * t237 - t144 * t238 - qd[0] * (t193.1 * t514 + t193.0 * t515)
-        + qd[1] * (t193.1 * t515 - t193.0 * t514)
-        + qd[2]
-            * (t16 * t515 - t511 + (t19 * t23.0 * t196 - t18 * t198) * t243
-                + (t19 * t198 + t18 * t23.0 * t196) * t242)
-        + qd[3] * (t23.0 * t196 * t245 - t511 - t198 * t246)
-        + qd[4]
-            * (t23.0 * t498 + t23.1 * t503 - t22 * t506
-                - t20.1 * (t23.1 * t156 - t23.0 * t197 + t21 * t23.0 * t196) * t247
-                + t20.0 * t23.1 * t196 * t245 + t20.0 * t157 * t247
-                - t20.1 * t158 * t245)
-        + qd[5] * (t502 - t501 + t156 * t251 - t196 * t253 - t197 * t250)
-        + t96 * qd[6] * t481 + qd[7] * (t539 + t540 + t544 + t545)
-        + qd[8] * (t611 + t612 - t616 + t617) + qd[9] * (t693 + t694 - t698 + t699);
-    out0[7] = t126 * t239 + t125 * t240 + qd[0] * (t193.1 * t577 - t193.0 * t578)
-        + qd[1] * (t193.0 * t577 + t193.1 * t578)
-        + qd[2]
-            * (t16 * t578 - t574 + (t18 * t207 - t19 * t206) * t243
-                - (t19 * t207 + t18 * t206) * t242)
-        + qd[3] * (t207 * t246 - t574 - t206 * t245)
-        + qd[4]
-            * (t23.0 * t562 + t23.1 * t566 + t22 * t569
-                + t20.1 * (t23.1 * t203 + t23.0 * t204 + t21 * t206) * t247
-                + t20.0 * t205 * t245
-                - t20.0 * (t200 - ((t26.1 * t202 - t26.0 * t201))) * t247
-                + t20.1 * t26.0 * t199 * t245)
-        + qd[5]
-            * (t552 - t565 - t203 * t251 - t26.1 * t199 * t253 - t204 * t250
-                - t139 * t252)
-        + qd[6] * (t548 - t549 + t553 + t554 + t201 * t258 + t199 * t260 - t202 * t257)
-        + t96 * qd[7] * t528 - qd[8] * t604 - qd[9] * t686;
-    out0[8] = t110 * t241 - t109 * (t29.1 * t238 - t29.0 * t239)
-        + qd[0] * (t193.1 * t649 - t193.0 * t650)
-        + qd[1] * (t193.0 * t649 + t193.1 * t650)
-        + qd[2]
-            * (t16 * t650 - t646 + (t18 * t218 + t19 * t217) * t243
-                - (t19 * t218 - t18 * t217) * t242)
-        + qd[3] * (t218 * t246 - t646 + t217 * t245)
-        + qd[4]
-            * (t23.0 * t634 + t23.1 * t638 + t22 * t641
-                - t20.1 * (t23.1 * t212 - t23.0 * t215 + t21 * t217) * t247
-                - t20.0 * t216 * t245
-                + t20.0 * (t209 + (t26.0 * t210 + t26.1 * t211)) * t247
-                - t20.1 * t214 * t245)
-        + qd[5]
-            * (t624 - t637 + t212 * t251 - t213 * t253 - t215 * t250
-                + t28.0 * t208 * t252)
-        + qd[6]
-            * (t620 + t621 + t625 + t626 - t210 * t258 + t28.1 * t208 * t260
-                - t211 * t257 - t125 * t259)
-        + qd[7] * (t122 * t266 - t608 - t208 * t268 - t114 * t265) + t96 * qd[8] * t592
-        + qd[9] * t677;
-    out0[9] = t89 * (t31.1 * t241 + t31.0 * t240) - t219 * (t31.1 * t240 - t31.0 * t241)
-        + qd[0] * (t193.1 * t731 - t193.0 * t732)
-        + qd[1] * (t193.0 * t731 + t193.1 * t732)
-        + qd[2]
-            * (t16 * t732 - t728 + (t18 * t234 - t19 * t233) * t243
-                - (t19 * t234 + t18 * t233) * t242)
-        + qd[3] * (t234 * t246 - t728 - t233 * t245)
-        + qd[4]
-            * (t23.0 * t716 + t23.1 * t720 + t22 * t723
-                - t20.1 * (t23.1 * t228 - t23.0 * t231 - t21 * t233) * t247
-                - t20.0 * t232 * t245
-                + t20.0 * (t225 + (t26.0 * t226 + t26.1 * t227)) * t247
-                - t20.1 * t230 * t245)
-        + qd[5] * (t706 - t719 + t228 * t251 + t229 * t253 - t231 * t250 + t224 * t252)
-        + qd[6]
-            * (t702 + t703 - t707 + t708 - t226 * t258 - t223 * t260 - t227 * t257
-                + t29.0 * t220 * t259)
-        + qd[7] * (t103 * t265 - t690 - t222 * t266 - t29.1 * t220 * t268 + t105 * t267)
-        + qd[8] * (t681 + t682 + t102 * t271 + t220 * t273 - t221 * t270)
-        + t96 * qd[9] * t664;
+    out0[0] = t72.1 * t298 - t72.0 * t299 + t300 * t72.1 * t174;
+    out0[1] = t72.0 * t298 + t72.1 * t299 + t300 * t72.0 * t174;
+    out0[2] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * qd[2] * t76
+        + t116 * qd[2] * t77 + t76 * t118 - t77 * t117 + t209 + t210 - t211 - t294
+        + t12 * t297;
+    out0[3] = t209 + t210 - t211 - t294;
+    out0[4] = t30 * qd[4] * t16.0 * t81 - t123 * qd[4] * t16.1 * t81 + t124 * t177
+        - t16.0 * t81 * t126 + t16.1 * t81 * t125 + t16.1 * t79 * t129
+        + t16.0 * t79 * t128 + t18.0 * t288 + t18.1 * t289 + t17 * t292;
+    out0[5] = t212 + t213 - t214 + t215 - t216 + t217 - t218 + t219 - t220 - t286 + t287;
+    out0[6] = t223 - t221 - t222 + t224 + t225 + t226 + t227 - t228 + t229 + t274 + t275
+        + t278 + t279;
+    out0[7] = t231 - t230 - t232 - t233 + t234 - t235 + t236 - t237 - t268;
+    out0[8] = t238 - t239 + t240 - t241 + t242 + t243 + t244 + t245 + t246 - t262 + t263;
+    out0[9] = t249 - t247 - t248 - t250 - t251 + t252 + t253 - t254 + t255;
     out0
 }
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 9: the reduced bias, contracted with nu before

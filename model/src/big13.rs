@@ -12195,8 +12195,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     (out0, out1, out2, out3, out4)
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 13: the bias of M qdd + b = B tau + A^T lambda (what
-///  recursive Newton-Euler with qdd = 0 computes), contracted with qd before common
-///  subexpression elimination instead of forming C.
+///  recursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler
+///  pass, never forming C.
 #[allow(
     unused_variables,
     clippy::too_many_lines,
@@ -12237,16 +12237,6 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t16,
         t17,
         t18,
-        t19,
-        t20,
-        t21,
-        t22,
-        t23,
-        t24,
-        t25,
-        t26,
-        t27,
-        t28,
     ) = {
         let t0 = nalgebra::convert::<f64, T>(38.670001_f64);
         let t1 = nalgebra::convert::<f64, T>(1.6_f64);
@@ -12259,24 +12249,14 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         let t8 = nalgebra::convert::<f64, T>(1.666_f64);
         let t9 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
         let t10 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t12 = nalgebra::convert::<f64, T>(1.050001_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t11 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.062_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.15_f64);
         let t14 = crate::trig::sin_cos(q[4]);
         let t15 = crate::trig::sin_cos(q[5]);
         let t16 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t18 = crate::trig::sin_cos(q[6]);
-        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t21 = crate::trig::sin_cos(q[7]);
-        let t22 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t23 = crate::trig::sin_cos(q[8]);
-        let t24 = crate::trig::sin_cos(q[9]);
-        let t25 = crate::trig::sin_cos(q[10]);
-        let t26 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t27 = crate::trig::sin_cos(q[11]);
-        let t28 = crate::trig::sin_cos(q[12]);
+        let t17 = crate::trig::sin_cos(q[6]);
+        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
         (
             t0,
             t1,
@@ -12297,6 +12277,49 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t16,
             t17,
             t18,
+        )
+    };
+    let (
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+    ) = {
+        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t20 = crate::trig::sin_cos(q[7]);
+        let t21 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t22 = crate::trig::sin_cos(q[8]);
+        let t23 = crate::trig::sin_cos(q[9]);
+        let t24 = crate::trig::sin_cos(q[10]);
+        let t25 = nalgebra::convert::<f64, T>(0.02_f64);
+        let t26 = crate::trig::sin_cos(q[11]);
+        let t27 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t28 = crate::trig::sin_cos(q[12]);
+        let t29 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        (
             t19,
             t20,
             t21,
@@ -12307,18 +12330,18 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t26,
             t27,
             t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
         )
     };
     let (
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
-        t34,
-        t35,
-        t36,
-        t37,
         t38,
         t39,
         t40,
@@ -12338,47 +12361,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t54,
         t55,
         t56,
-        t57,
     ) = {
-        let t29 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t30 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t31 = t15.1 * t15.1;
-        let t32 = t15.0 * t15.0;
-        let t33 = t18.1 * t18.1;
-        let t34 = t18.0 * t18.0;
-        let t35 = t33 - t34;
-        let t36 = t21.1 * t21.1;
-        let t37 = t21.0 * t21.0;
-        let t38 = t36 - t37;
-        let t39 = t23.1 * t23.1;
-        let t40 = t23.0 * t23.0;
-        let t41 = t39 - t40;
-        let t42 = t24.1 * t24.1;
-        let t43 = t24.0 * t24.0;
-        let t44 = t42 - t43;
-        let t45 = t25.1 * t25.1;
-        let t46 = t25.0 * t25.0;
-        let t47 = t45 - t46;
-        let t48 = nalgebra::convert::<f64, T>(1.4860000199999999_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.01625_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t38 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t39 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t41 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t42 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t44 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t51 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.0054748245_f64);
         (
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
-            t36,
-            t37,
             t38,
             t39,
             t40,
@@ -12398,10 +12401,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t54,
             t55,
             t56,
-            t57,
         )
     };
     let (
+        t57,
         t58,
         t59,
         t60,
@@ -12420,48 +12423,28 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t73,
         t74,
         t75,
-        t76,
-        t77,
-        t78,
-        t79,
-        t80,
-        t81,
-        t82,
-        t83,
-        t84,
-        t85,
-        t86,
     ) = {
-        let t58 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.050376715_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.04240908125_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t57 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t61 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t64 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t66 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.02805339439632_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t70 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t75 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
         (
+            t57,
             t58,
             t59,
             t60,
@@ -12480,6 +12463,49 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t73,
             t74,
             t75,
+        )
+    };
+    let (
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+        t93,
+        t94,
+    ) = {
+        let t76 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t78 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t82 = crate::trig::sin_cos(q[2]);
+        let t83 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t84 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t85 = qd[0] * t82.1 + qd[1] * t82.0;
+        let t86 = qd[1] * t82.1 - qd[0] * t82.0;
+        let t87 = t86 - t12 * qd[2];
+        let t88 = t87 + t13 * qd[2];
+        let t89 = t14.1 * t85 + t14.0 * t88;
+        let t90 = t14.1 * t88 - t14.0 * t85;
+        let t91 = qd[2] + qd[4];
+        let t92 = t15.1 * t89 - qd[3] * t15.0;
+        let t93 = qd[3] * t15.1 + t15.0 * t89;
+        let t94 = t92 + t16 * qd[5];
+        (
             t76,
             t77,
             t78,
@@ -12491,17 +12517,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t84,
             t85,
             t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
+            t93,
+            t94,
         )
     };
     let (
-        t87,
-        t88,
-        t89,
-        t90,
-        t91,
-        t92,
-        t93,
-        t94,
         t95,
         t96,
         t97,
@@ -12521,49 +12547,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t111,
         t112,
         t113,
-        t114,
-        t115,
     ) = {
-        let t87 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t101 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
-        let t103 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t104 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t105 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t107 = t98 + nalgebra::convert::<f64, T>(0.08400008_f64) + t99 * t28.1
-            + t106 * t28.0;
-        let t108 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t109 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t110 = t27.1 * t107 - t109 * t27.0;
-        let t111 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t112 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
-        let t113 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t114 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t47
-            + t113 * t25.1 * t25.0;
-        let t115 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t95 = t90 + t16 * t15.0 * t91;
+        let t96 = qd[5] * t17.0 - t15.0 * t17.1 * t91;
+        let t97 = qd[5] * t17.1 + t15.0 * t17.0 * t91;
+        let t98 = t17.1 * t94 + t17.0 * t95;
+        let t99 = t17.1 * t95 - t17.0 * t94;
+        let t100 = qd[6] + t15.1 * t91;
+        let t101 = t99 + t18 * t100;
+        let t102 = t93 - t19 * t97;
+        let t103 = t20.1 * t96 + t20.0 * t100;
+        let t104 = t20.1 * t100 - t20.0 * t96;
+        let t105 = t20.1 * t98 + t20.0 * t102;
+        let t106 = t20.1 * t102 - t20.0 * t98;
+        let t107 = qd[7] - t97;
+        let t108 = t105 - t81 * t107;
+        let t109 = t106 - t19 * t107;
+        let t110 = t21 * t103 + t18 * t104 - t101;
+        let t111 = t22.1 * t103 - t22.0 * t107;
+        let t112 = t22.1 * t107 + t22.0 * t103;
+        let t113 = t22.1 * t108 - t22.0 * t110;
         (
-            t87,
-            t88,
-            t89,
-            t90,
-            t91,
-            t92,
-            t93,
-            t94,
             t95,
             t96,
             t97,
@@ -12583,11 +12587,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t111,
             t112,
             t113,
-            t114,
-            t115,
         )
     };
     let (
+        t114,
+        t115,
         t116,
         t117,
         t118,
@@ -12605,50 +12609,29 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t130,
         t131,
         t132,
-        t133,
-        t134,
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
-        t140,
-        t141,
-        t142,
-        t143,
-        t144,
     ) = {
-        let t116 = t115 * t25.0 - t96 * t25.1;
-        let t117 = t96 * t25.0 + t97 * t25.1;
-        let t118 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t119 = t90 * t25.1 + t118 * t25.0;
-        let t120 = t90 * t25.0 - t91 * t25.1;
-        let t121 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t122 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t123 = t122 * t119;
-        let t124 = t82 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t119;
-        let t125 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t126 = t120 - t83;
-        let t127 = t84 + t112 + t114;
-        let t128 = t85 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t123;
-        let t129 = t86 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t112
-            - t114 + t123;
-        let t130 = t87 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t116;
-        let t131 = t111 * t25.1 * t25.0 - t95 * t47 - t29 * t120 - t88;
-        let t132 = t117 - t89;
-        let t133 = t127 - t128;
-        let t134 = t104 * (t127 + t128);
-        let t135 = t104 * t44 * t133 - t108 * t24.1 * t24.0 * t130;
-        let t136 = t24.1 * t131 - t24.0 * t132;
-        let t137 = t24.0 * t131 + t24.1 * t132;
-        let t138 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t139 = t24.1 * t124 + t138 * t24.0;
-        let t140 = t139 - t73;
-        let t141 = t74 - t126;
-        let t142 = t24.0 * t124 - t125 * t24.1 - t75;
-        let t143 = t76 + t134 + t135;
-        let t144 = t77 + t129;
+        let t114 = t22.1 * t110 + t22.0 * t108;
+        let t115 = qd[8] + t104;
+        let t116 = t23.1 * t111 + t23.0 * t115;
+        let t117 = t23.1 * t115 - t23.0 * t111;
+        let t118 = t23.1 * t113 + t23.0 * t109;
+        let t119 = t23.1 * t109 - t23.0 * t113;
+        let t120 = qd[9] + t112;
+        let t121 = t119 + nalgebra::convert::<f64, T>(0.088_f64) * t120;
+        let t122 = t114 - t29 * t117;
+        let t123 = t24.1 * t116 + t24.0 * t120;
+        let t124 = t24.1 * t120 - t24.0 * t116;
+        let t125 = t24.1 * t118 + t24.0 * t122;
+        let t126 = t24.1 * t122 - t24.0 * t118;
+        let t127 = qd[10] - t117;
+        let t128 = t87 + t25 * qd[2];
+        let t129 = t26.1 * t85 + t26.0 * t128;
+        let t130 = t26.1 * t128 - t26.0 * t85;
+        let t131 = qd[2] + qd[11];
+        let t132 = t130 + t27 * t131;
         (
+            t114,
+            t115,
             t116,
             t117,
             t118,
@@ -12666,6 +12649,57 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t130,
             t131,
             t132,
+        )
+    };
+    let (
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
+        t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+    ) = {
+        let t133 = t28.1 * t129 - qd[3] * t28.0;
+        let t134 = qd[3] * t28.1 + t28.0 * t129;
+        let t135 = t0 * t85 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2];
+        let t136 = t0 * t86
+            - nalgebra::convert::<f64, T>(1.4860000199999999_f64) * qd[2];
+        let t137 = t2 * t85 - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2];
+        let t138 = t2 * t87 - nalgebra::convert::<f64, T>(0.01625_f64) * qd[2];
+        let t139 = nalgebra::convert::<f64, T>(0.010436999999999998_f64);
+        let t140 = t3 * t89 - t139 * t91;
+        let t141 = t30 * t91 + t3 * t90;
+        let t142 = nalgebra::convert::<f64, T>(0.008436813080000001_f64);
+        let t143 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t144 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t145 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t146 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t147 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t148 = t143 * t15.1 * t91 - t142 * t15.0 * t91
+            + nalgebra::convert::<f64, T>(0.00010540702_f64) * qd[5] + t145 * t93
+            - t32 * t90;
+        let t149 = t143 * t15.0 * t91
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t15.1 * t91
+            + t34 * qd[5] + t33 * t92 + t146 * t90;
+        let t150 = nalgebra::convert::<f64, T>(0.0264383118_f64) * qd[5]
+            - t144 * t15.0 * t91
+            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t15.1 * t91 + t31 * t93
+            + t147 * t92;
+        let t151 = t4 * t92 - ((t33 * t15.1 * t91 - t32 * qd[5]));
+        (
             t133,
             t134,
             t135,
@@ -12678,16 +12712,16 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t142,
             t143,
             t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
         )
     };
     let (
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
-        t150,
-        t151,
         t152,
         t153,
         t154,
@@ -12707,51 +12741,34 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t168,
         t169,
         t170,
-        t171,
-        t172,
-        t173,
     ) = {
-        let t145 = t78 + t134 - t135;
-        let t146 = t79 + t136;
-        let t147 = t24.1 * t24.0 * t133 + t44 * t130 - t80;
-        let t148 = t81 - t137;
-        let t149 = t143 - t144;
-        let t150 = t104 * (t143 + t144);
-        let t151 = t104 * t41 * t149 + t108 * t23.1 * t23.0 * t146;
-        let t152 = t23.1 * t147 - t23.0 * t148;
-        let t153 = t23.1 * t140 - t23.0 * t141;
-        let t154 = t23.0 * t140 + t23.1 * t141;
-        let t155 = (t23.0 * t147 + t23.1 * t148);
-        let t156 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t157 = t156 * t142;
-        let t158 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t159 = t158 * t153;
-        let t160 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t161 = t160 * t153;
-        let t162 = t153 - nalgebra::convert::<f64, T>(0.359370165_f64) - t64;
-        let t163 = t65 + nalgebra::convert::<f64, T>(1.672704768_f64) + t142;
-        let t164 = t66 - t154;
-        let t165 = t67 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t150 + t151
-            + t157;
-        let t166 = t68 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t145
-            - t159;
-        let t167 = t69 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t150 - t151
-            + t157 - t159;
-        let t168 = t70 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t152
-            - t161 + t19 * t142;
-        let t169 = t71 - ((t23.1 * t23.0 * t149 - t41 * t146) + t20 * t154);
-        let t170 = t22 * t154 - t155 - t72;
-        let t171 = t165 - t166;
-        let t172 = t104 * (t165 + t166);
-        let t173 = t104 * t38 * t171 - t108 * t21.1 * t21.0 * t168;
+        let t152 = t4 * t93 + (t146 * qd[5] - t145 * t15.0 * t91);
+        let t153 = t4 * t90 - ((t146 * t15.1 * t91 - t32 * t15.0 * t91));
+        let t154 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t155 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t156 = t37 * t96 - t39 * t97 - t40 * t100 + t154 * t93 + t155 * t99;
+        let t157 = t38 * t97 - t39 * t96 - t41 * t100 - (t36 * t98 + t35 * t93);
+        let t158 = nalgebra::convert::<f64, T>(0.01822678872_f64) * t100 - t40 * t96
+            - t41 * t97 + t35 * t99 - t154 * t98;
+        let t159 = t5 * t98
+            - ((nalgebra::convert::<f64, T>(0.1268604_f64) * t100 + t155 * t97));
+        let t160 = t5 * t99
+            + (t36 * t96 + nalgebra::convert::<f64, T>(0.08877_f64) * t100);
+        let t161 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t162 = t161 * t93 - ((t35 * t97 - t154 * t96));
+        let t163 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t164 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t165 = t44 * t103 + t46 * t104 + t47 * t107 - (t163 * t101 + t164 * t106);
+        let t166 = t46 * t103 + t45 * t104 - t48 * t107 + t43 * t105 - t42 * t101;
+        let t167 = t47 * t103 - t48 * t104
+            + nalgebra::convert::<f64, T>(0.07762300762999999_f64) * t107
+            - (t42 * t106 + t163 * t105);
+        let t168 = t6 * t105
+            - ((nalgebra::convert::<f64, T>(0.3748415_f64) * t107 - t164 * t104));
+        let t169 = t6 * t106
+            - ((t43 * t103 + nalgebra::convert::<f64, T>(0.1908284_f64) * t107));
+        let t170 = nalgebra::convert::<f64, T>(3.587_f64);
         (
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
-            t150,
-            t151,
             t152,
             t153,
             t154,
@@ -12771,12 +12788,12 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t168,
             t169,
             t170,
-            t171,
-            t172,
-            t173,
         )
     };
     let (
+        t171,
+        t172,
+        t173,
         t174,
         t175,
         t176,
@@ -12793,51 +12810,34 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t187,
         t188,
         t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
     ) = {
-        let t174 = t21.1 * t169 - t21.0 * t170;
-        let t175 = t21.0 * t169 + t21.1 * t170;
-        let t176 = t21.1 * t162 - t21.0 * t163;
-        let t177 = t21.0 * t162 + t21.1 * t163;
-        let t178 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t179 = t178 * t176;
-        let t180 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
-        let t181 = t55 + nalgebra::convert::<f64, T>(0.655297665_f64) + t176;
-        let t182 = t56 - t164;
-        let t183 = t177 - t57;
-        let t184 = t58 + t172 + t173;
-        let t185 = t59 + t180 + t167 + t179;
-        let t186 = t60 + t180 + t172 - t173 + t179;
-        let t187 = t19 * t164 - t174 - t61;
-        let t188 = t21.1 * t21.0 * t171 + t38 * t168 - t20 * t177 - t62;
-        let t189 = t63 + t175;
-        let t190 = t184 - t185;
-        let t191 = t104 * (t184 + t185);
-        let t192 = t104 * t35 * t190 - t108 * t18.1 * t18.0 * t187;
-        let t193 = t18.1 * t188 + t18.0 * t189;
-        let t194 = t18.1 * t181 - t18.0 * t182;
-        let t195 = t18.0 * t181 + t18.1 * t182;
-        let t196 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t197 = t196 * t183;
-        let t198 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
-        let t199 = t194 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t200 = t51 + nalgebra::convert::<f64, T>(3.530036632_f64) + t183;
-        let t201 = t52 + t195;
-        let t202 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t198 + t191
-            + t192 + t197;
+        let t171 = (t42 * t104 + t163 * t103) - t170 * t101;
+        let t172 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t173 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t174 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t175 = t52 * t111 + t55 * t112 - t56 * t115 + t50 * t109 - t172 * t114;
+        let t176 = t57 * t115 - t55 * t111 - t53 * t112 + t173 * t109 - t51 * t113;
+        let t177 = t54 * t115 - t56 * t111 - t57 * t112 + t49 * t114 - t174 * t113;
+        let t178 = t7 * t113 - ((t50 * t115 - t172 * t112));
+        let t179 = t7 * t114 + (t173 * t115 - t51 * t111);
+        let t180 = t7 * t109 - ((t49 * t112 - t174 * t111));
+        let t181 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t182 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t183 = t60 * t116 + t62 * t117 - t63 * t120 + t182 * t119 - t181 * t114;
+        let t184 = t62 * t116 + t61 * t117 - t64 * t120 - (t59 * t118 + t58 * t114);
+        let t185 = nalgebra::convert::<f64, T>(0.01122881746_f64) * t120 - t63 * t116
+            - t64 * t117 + t58 * t119 + t181 * t118;
+        let t186 = t8 * t118
+            - ((t182 * t117
+                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t120));
+        let t187 = t8 * t119
+            + (t59 * t116 + nalgebra::convert::<f64, T>(0.09996_f64) * t120);
+        let t188 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t189 = t188 * t114 - ((t58 * t117 + t181 * t116));
         (
+            t171,
+            t172,
+            t173,
             t174,
             t175,
             t176,
@@ -12854,6 +12854,62 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t187,
             t188,
             t189,
+        )
+    };
+    let (
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+    ) = {
+        let t190 = t67 * t123 - t69 * t124 - t70 * t127 + t79 * t121 - t80 * t126;
+        let t191 = t68 * t124 - t69 * t123 - t71 * t127 + t66 * t125 + t65 * t121;
+        let t192 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t127
+            - t70 * t123 - t71 * t124 + t65 * t126 + t79 * t125;
+        let t193 = t9 * t125
+            + (nalgebra::convert::<f64, T>(0.0031605_f64) * t127 + t80 * t124);
+        let t194 = t9 * t126
+            - ((t66 * t123 - nalgebra::convert::<f64, T>(0.0077175_f64) * t127));
+        let t195 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t196 = t195 * t121 + (t65 * t124 + t79 * t123);
+        let t197 = t72 * t131 + t10 * t130;
+        let t198 = nalgebra::convert::<f64, T>(0.0026450467999999997_f64);
+        let t199 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t200 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t201 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * qd[12]
+            - t198 * t28.0 * t131 - t199 * t28.1 * t131 + t78 * t134 - t74 * t132;
+        let t202 = t75 * t133 - t83 * t132
+            - (t199 * t28.0 * t131
+                + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t28.1 * t131
+                + t76 * qd[12]);
+        let t203 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t28.1 * t131
+            - t200 * t28.0 * t131
+            + nalgebra::convert::<f64, T>(0.0041600489_f64) * qd[12] + t77 * t133
+            - t73 * t134;
+        let t204 = t11 * t133 - ((t75 * t28.1 * t131 - t74 * qd[12]));
+        let t205 = (t78 * t28.0 * t131 + t83 * qd[12]) - t11 * t134;
+        let t206 = t11 * t132 + (t83 * t28.1 * t131 + t74 * t28.0 * t131);
+        let t207 = nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[1] * qd[2]
+            * t82.1
+            - nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[0] * qd[2]
+                * t82.0;
+        let t208 = qd[2] * t14.1 * t86 - qd[2] * t14.0 * t85 + qd[4] * t90;
+        (
             t190,
             t191,
             t192,
@@ -12867,15 +12923,15 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t200,
             t201,
             t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
         )
     };
     let (
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
         t209,
         t210,
         t211,
@@ -12895,52 +12951,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t225,
         t226,
         t227,
-        t228,
-        t229,
-        t230,
-        t231,
     ) = {
-        let t203 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t186;
-        let t204 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t198 + t191 - t192
-            + t197;
-        let t205 = t17 * t194 - t193 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t206 = t53 + t18.1 * t18.0 * t190 + t35 * t187;
-        let t207 = t54 + t17 * t195 - ((t18.0 * t188 - t18.1 * t189));
-        let t208 = t50 + t15.1 * t199 + t15.0 * t200;
-        let t209 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t201;
-        let t210 = t14.1 * t208 - t14.0 * t209;
-        let t211 = nalgebra::convert::<f64, T>(0.03340002_f64) + t110 - t49
-            + nalgebra::convert::<f64, T>(2.5180503_f64) + t210
-            - nalgebra::convert::<f64, T>(1.772394186_f64) - t48;
-        let t212 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t27.0 * t107 + t101 * t27.1
-            + t14.0 * t208 + t14.1 * t209;
-        let t213 = crate::trig::sin_cos(q[2]);
-        let t214 = t15.1 * t200 - t15.0 * t199;
-        let t215 = t18.1 * t182 + t18.0 * t181;
-        let t216 = t21.1 * t163 + t21.0 * t162;
-        let t217 = t167 + t20 * t176;
-        let t218 = t15.0 * t176 - t15.1 * t18.1 * t216;
-        let t219 = t23.1 * t141 + t23.0 * t140;
-        let t220 = t152 - t161;
-        let t221 = t145 - t20 * t153;
-        let t222 = t21.1 * t220 - t21.0 * t221;
-        let t223 = t20 * t21.0 * t219 - ((t160 * t219 - t155));
-        let t224 = t18.1 * t21.1 * t219 + t18.0 * t153;
-        let t225 = t18.1 * t153 - t18.0 * t21.1 * t219;
-        let t226 = t15.1 * t224 + t15.0 * t21.0 * t219;
-        let t227 = t138 * t24.1 - t24.0 * t124;
-        let t228 = t23.1 * t136 + t23.0 * t129 - t160 * t23.0 * t227;
-        let t229 = t137 - t20 * t23.0 * t227;
-        let t230 = t21.1 * t228 - t21.0 * t229;
-        let t231 = t21.1 * t23.1 * t227 - t21.0 * t139;
+        let t209 = qd[2] * t14.1 * t85 + qd[2] * t14.0 * t86 + qd[4] * t89;
+        let t210 = t15.1 * t208 - t84 * t15.0 - qd[5] * t93;
+        let t211 = t84 * t15.1 + t15.0 * t208 + qd[5] * t92;
+        let t212 = t16 * qd[5] * t15.1 * t91 - t209;
+        let t213 = qd[6] * t97 - qd[5] * t15.1 * t17.1 * t91;
+        let t214 = qd[5] * t15.1 * t17.0 * t91 - qd[6] * t96;
+        let t215 = t17.1 * t210 + t17.0 * t212 + qd[6] * t99;
+        let t216 = t17.1 * t212 - t17.0 * t210 - qd[6] * t98;
+        let t217 = t216 - t19 * qd[5] * t15.0 * t91;
+        let t218 = t211 - t19 * t214;
+        let t219 = t20.1 * t213 - qd[5] * t15.0 * t20.0 * t91 + qd[7] * t104;
+        let t220 = qd[5] * t15.0 * t20.1 * t91 + t20.0 * t213 + qd[7] * t103;
+        let t221 = t20.1 * t215 + t20.0 * t218 + qd[7] * t106;
+        let t222 = t20.1 * t218 - t20.0 * t215 - qd[7] * t105;
+        let t223 = t221 + t21 * t214;
+        let t224 = t18 * t214 + t222;
+        let t225 = t21 * t219 - t18 * t220 - t217;
+        let t226 = t22.1 * t219 + t22.0 * t214 - qd[8] * t112;
+        let t227 = t22.1 * t214 - t22.0 * t219 - qd[8] * t111;
         (
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
             t209,
             t210,
             t211,
@@ -12960,13 +12991,13 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t225,
             t226,
             t227,
-            t228,
-            t229,
-            t230,
-            t231,
         )
     };
     let (
+        t228,
+        t229,
+        t230,
+        t231,
         t232,
         t233,
         t234,
@@ -12982,53 +13013,31 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t244,
         t245,
         t246,
-        t247,
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
     ) = {
-        let t232 = t21.0 * t23.1 * t227 + t21.1 * t139;
-        let t233 = ((t23.0 * t136 - t23.1 * t129) + t20 * t139 + t160 * t23.1 * t227)
-            - t20 * t232;
-        let t234 = t18.1 * t231 - t18.0 * t23.0 * t227;
-        let t235 = t18.0 * t231 + t18.1 * t23.0 * t227;
-        let t236 = t15.1 * t234 + t15.0 * t232;
-        let t237 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t238 = t118 * t25.1 - t237 * t25.0;
-        let t239 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t240 = t239 + t29 * t119;
-        let t241 = t24.1 * t116 + t24.0 * t240;
-        let t242 = t23.1 * t24.1 * t238 + t23.0 * t119;
-        let t243 = t23.0 * t24.1 * t238 - t23.1 * t119;
-        let t244 = t23.1 * t241 - t23.0 * t117 - t160 * t243;
-        let t245 = t24.0 * t116 - t24.1 * t240 - t20 * t243;
-        let t246 = t21.1 * t244 - t21.0 * t245;
-        let t247 = t21.1 * t242 - t21.0 * t24.0 * t238;
-        let t248 = t21.0 * t242 + t21.1 * t24.0 * t238;
-        let t249 = ((t23.0 * t241 + t23.1 * t117) + t20 * t24.0 * t238 + t160 * t242)
-            - t20 * t248;
-        let t250 = t18.1 * t247 - t18.0 * t243;
-        let t251 = t18.0 * t247 + t18.1 * t243;
-        let t252 = t15.1 * t250 + t15.0 * t248;
-        let t253 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t254 = t106 * t28.1 - t253 * t28.0;
-        let t255 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t256 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t257 = t256 * t15.0 * t18.1 * t21.1 - t255 * t15.1 * t21.0;
-        let t258 = t255 * t15.1 * t21.1 + t255 * t15.0 * t18.1 * t21.0;
-        let t259 = t23.1 * t257 - t255 * t15.0 * t18.0 * t23.0;
-        let t260 = t255 * t15.0 * t18.0 * t23.1 + t23.0 * t257;
+        let t228 = t22.1 * t223 - t22.0 * t225 - qd[8] * t114;
+        let t229 = t22.1 * t225 + t22.0 * t223 + qd[8] * t113;
+        let t230 = t23.1 * t226 - t23.0 * t220 + qd[9] * t117;
+        let t231 = t23.1 * t220 + t23.0 * t226 + qd[9] * t116;
+        let t232 = t23.1 * t228 + t23.0 * t224 + qd[9] * t119;
+        let t233 = t23.1 * t224 - t23.0 * t228 - qd[9] * t118;
+        let t234 = t233 - t29 * t227;
+        let t235 = t229 + t29 * t231;
+        let t236 = t24.1 * t230 - t24.0 * t227 + qd[10] * t124;
+        let t237 = t24.1 * t227 + t24.0 * t230 + qd[10] * t123;
+        let t238 = t24.1 * t232 + t24.0 * t235 + qd[10] * t126;
+        let t239 = t24.1 * t235 - t24.0 * t232 - qd[10] * t125;
+        let t240 = qd[2] * t26.1 * t86 - qd[2] * t26.0 * t85 + qd[11] * t130;
+        let t241 = qd[2] * t26.1 * t85 + qd[2] * t26.0 * t86 + qd[11] * t129;
+        let t242 = t28.1 * t240 - t84 * t28.0 - qd[12] * t134;
+        let t243 = t84 * t28.1 + t28.0 * t240 + qd[12] * t133;
+        let t244 = nalgebra::convert::<f64, T>(1.6_f64) * qd[2] * t85;
+        let t245 = t30 * t209;
+        let t246 = t139 * t208;
         (
+            t228,
+            t229,
+            t230,
+            t231,
             t232,
             t233,
             t234,
@@ -13044,6 +13053,49 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t244,
             t245,
             t246,
+        )
+    };
+    let (
+        t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
+    ) = {
+        let t247 = t89 * t141;
+        let t248 = t90 * t140;
+        let t249 = t40 * t213;
+        let t250 = t41 * t214;
+        let t251 = nalgebra::convert::<f64, T>(0.01822678872_f64) * qd[5] * t15.0 * t91;
+        let t252 = t35 * t216;
+        let t253 = t154 * t215;
+        let t254 = t96 * t157;
+        let t255 = t97 * t156;
+        let t256 = t98 * t160;
+        let t257 = t99 * t159;
+        let t258 = t47 * t219;
+        let t259 = t48 * t220;
+        let t260 = nalgebra::convert::<f64, T>(0.07762300762999999_f64) * t214;
+        let t261 = t42 * t222;
+        let t262 = t163 * t221;
+        let t263 = t103 * t166;
+        let t264 = t104 * t165;
+        let t265 = t105 * t169;
+        (
             t247,
             t248,
             t249,
@@ -13058,14 +13110,14 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t258,
             t259,
             t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
         )
     };
     let (
-        t261,
-        t262,
-        t263,
-        t264,
-        t265,
         t266,
         t267,
         t268,
@@ -13085,47 +13137,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t282,
         t283,
         t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
     ) = {
-        let t261 = t24.1 * t259 - t24.0 * t258;
-        let t262 = qd[0] * t213.1 + qd[1] * t213.0;
-        let t263 = qd[1] * t213.1 - qd[0] * t213.0;
-        let t264 = t263 - nalgebra::convert::<f64, T>(0.062_f64) * qd[2];
-        let t265 = t264 + nalgebra::convert::<f64, T>(0.15_f64) * qd[2];
-        let t266 = t14.1 * t262 + t14.0 * t265;
-        let t267 = t14.1 * t265 - t14.0 * t262;
-        let t268 = qd[2] + qd[4];
-        let t269 = t15.1 * t266 - qd[3] * t15.0;
-        let t270 = qd[3] * t15.1 + t15.0 * t266;
-        let t271 = t269 + t17 * qd[5];
-        let t272 = t267 + t17 * t15.0 * t268;
-        let t273 = qd[5] * t18.0 - t15.0 * t18.1 * t268;
-        let t274 = qd[5] * t18.1 + t15.0 * t18.0 * t268;
-        let t275 = t18.1 * t271 + t18.0 * t272;
-        let t276 = t18.1 * t272 - t18.0 * t271;
-        let t277 = qd[6] + t15.1 * t268;
-        let t278 = t276 + t19 * t277;
-        let t279 = t270 - t20 * t274;
-        let t280 = t21.1 * t273 + t21.0 * t277;
-        let t281 = t21.1 * t277 - t21.0 * t273;
-        let t282 = t21.1 * t275 + t21.0 * t279;
-        let t283 = t21.1 * t279 - t21.0 * t275;
-        let t284 = qd[7] - t274;
-        let t285 = t282 - t160 * t284;
-        let t286 = t283 - t20 * t284;
-        let t287 = t22 * t280 + t19 * t281 - t278;
-        let t288 = t23.1 * t280 - t23.0 * t284;
-        let t289 = t23.1 * t284 + t23.0 * t280;
+        let t266 = t106 * t168;
+        let t267 = t56 * t226;
+        let t268 = t57 * t227;
+        let t269 = t54 * t220;
+        let t270 = t49 * t229;
+        let t271 = t174 * t228;
+        let t272 = t111 * t176;
+        let t273 = t112 * t175;
+        let t274 = t113 * t179;
+        let t275 = t114 * t178;
+        let t276 = t63 * t230;
+        let t277 = t64 * t231;
+        let t278 = nalgebra::convert::<f64, T>(0.01122881746_f64) * t227;
+        let t279 = t58 * t233;
+        let t280 = t181 * t232;
+        let t281 = t116 * t184;
+        let t282 = t117 * t183;
+        let t283 = t118 * t187;
+        let t284 = t119 * t186;
         (
-            t261,
-            t262,
-            t263,
-            t264,
-            t265,
             t266,
             t267,
             t268,
@@ -13145,14 +13177,14 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t282,
             t283,
             t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
         )
     };
     let (
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
         t290,
         t291,
         t292,
@@ -13167,6 +13199,56 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t301,
         t302,
         t303,
+    ) = {
+        let t285 = t70 * t236;
+        let t286 = t71 * t237;
+        let t287 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t231;
+        let t288 = t65 * t239;
+        let t289 = t79 * t238;
+        let t290 = t123 * t191;
+        let t291 = t124 * t190;
+        let t292 = t125 * t194;
+        let t293 = t126 * t193;
+        let t294 = t67 * t236 + t69 * t237
+            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t231 + t79 * t234
+            - t80 * t239 + t124 * t192 - t127 * t191 + t121 * t194 - t126 * t196;
+        let t295 = t66 * t238 + t65 * t234
+            - (t69 * t236 + t68 * t237
+                + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t231)
+            + t127 * t190 - t123 * t192 + t125 * t196 - t121 * t193;
+        let t296 = t9 * t238 - ((t80 * t237 - t79 * t231)) - (t124 * t196 + t127 * t194);
+        let t297 = t9 * t239 - ((t66 * t236 - t65 * t231)) + t127 * t193 + t123 * t196;
+        let t298 = t123 * t194 - t124 * t193 - (t195 * t234 + (t79 * t236 - t65 * t237));
+        let t299 = t72 * t241;
+        let t300 = t129 * t197;
+        let t301 = nalgebra::convert::<f64, T>(0.62_f64) * t129 * t130;
+        let t302 = t75 * qd[12] * t28.0 * t131 + t11 * t242
+            - (t28.1 * t131 * t206 + qd[12] * t205);
+        let t303 = t75 * qd[12] * t28.1 * t131 - t11 * t243 + qd[12] * t204
+            + t28.0 * t131 * t206;
+        (
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+        )
+    };
+    let (
         t304,
         t305,
         t306,
@@ -13182,51 +13264,55 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t316,
         t317,
         t318,
+        t319,
+        t320,
+        t321,
+        t322,
     ) = {
-        let t290 = t23.1 * t285 - t23.0 * t287;
-        let t291 = t23.1 * t287 + t23.0 * t285;
-        let t292 = qd[8] + t281;
-        let t293 = t24.1 * t288 + t24.0 * t292;
-        let t294 = t24.1 * t292 - t24.0 * t288;
-        let t295 = t24.1 * t290 + t24.0 * t286;
-        let t296 = t24.1 * t286 - t24.0 * t290;
-        let t297 = qd[9] + t289;
-        let t298 = t296 + t13 * t297;
-        let t299 = t291 - t29 * t294;
-        let t300 = t25.1 * t293 + t25.0 * t297;
-        let t301 = t25.1 * t297 - t25.0 * t293;
-        let t302 = t25.1 * t295 + t25.0 * t299;
-        let t303 = t25.1 * t299 - t25.0 * t295;
-        let t304 = qd[10] - t294;
-        let t305 = t264 + nalgebra::convert::<f64, T>(0.02_f64) * qd[2];
-        let t306 = t27.1 * t262 + t27.0 * t305;
-        let t307 = t27.1 * t305 - t27.0 * t262;
-        let t308 = qd[2] + qd[11];
-        let t309 = t307 + nalgebra::convert::<f64, T>(0.08_f64) * t308;
-        let t310 = t28.1 * t306 - qd[3] * t28.0;
-        let t311 = qd[3] * t28.1 + t28.0 * t306;
-        let t312 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t313 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t314 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t315 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t316 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t317 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t318 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t304 = t28.1 * t131 * t204 - t28.0 * t131 * t205
+            - (t11 * t241 + (t73 * qd[12] * t28.0 * t131 - t74 * qd[12] * t28.1 * t131));
+        let t305 = (t28.0
+            * (nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * qd[12] * t28.0
+                * t131 - t198 * qd[12] * t28.1 * t131 + t74 * t241 + t78 * t243
+                - (t28.1 * t131 * t203 + qd[12] * t202 + t134 * t206 + t132 * t205))
+            + t28.1
+                * (nalgebra::convert::<f64, T>(0.004265056566666666_f64) * qd[12] * t28.0
+                    * t131 - t199 * qd[12] * t28.1 * t131 + t75 * t242 + t83 * t241
+                    + qd[12] * t201 + t28.0 * t131 * t203 + t132 * t204 - t133 * t206));
+        let t306 = t27 * t304;
+        let t307 = t10 * t240 - t131 * t197 + t28.1 * t302 - t28.0 * t303;
+        let t308 = t10 * t129 * t131 - t10 * t241 + t304;
+        let t309 = t26.0 * t307 + t26.1 * t308;
+        let t310 = t24.0 * t294;
+        let t311 = t24.1 * t295;
+        let t312 = t24.0 * t296 + t24.1 * t297;
+        let t313 = t29 * t298;
+        let t314 = t60 * t230 - t62 * t231
+            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t227
+            + t182 * t233 - t181 * t229 + t117 * t185 - t120 * t184 + t119 * t189
+            - t114 * t187 + t24.1 * t294 - t24.0 * t295;
+        let t315 = t62 * t230 - t61 * t231
+            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t227
+            - (t59 * t232 + t58 * t229) + t120 * t183 - t116 * t185 + t114 * t186
+            - t118 * t189
+            - ((t286 - t285 + t287 + t288 + t289 + t290 - t291 + t292 - t293)
+                + t29 * t312);
+        let t316 = t8 * t232 - ((t181 * t227 - t182 * t231)) + t117 * t189 - t120 * t187
+            + t24.1 * t296 - t24.0 * t297;
+        let t317 = t8 * t233 - ((t58 * t227 - t59 * t230)) + t120 * t186 - t116 * t189
+            - t298;
+        let t318 = t23.0 * t314;
+        let t319 = t23.1 * t315;
+        let t320 = t52 * t226 - t55 * t227 + t56 * t220 + t50 * t224 - t172 * t229
+            + t109 * t179 - t114 * t180 - (t112 * t177 + t115 * t176) + t23.1 * t314
+            - t23.0 * t315;
+        let t321 = t53 * t227 - t55 * t226 - t57 * t220 + t173 * t224 - t51 * t228
+            + t115 * t175 - t111 * t177 + t109 * t178 - t113 * t180
+            - ((t277 - t276 - t278 + t279 + t280 + t281 - t282 + t283 - t284 + t310
+                + t311 - t313));
+        let t322 = t7 * t228 - ((t172 * t227 - t50 * t220)) + t115 * t179 - t112 * t180
+            + t23.1 * t316 - t23.0 * t317;
         (
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
             t304,
             t305,
             t306,
@@ -13242,13 +13328,13 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t316,
             t317,
             t318,
+            t319,
+            t320,
+            t321,
+            t322,
         )
     };
     let (
-        t319,
-        t320,
-        t321,
-        t322,
         t323,
         t324,
         t325,
@@ -13268,48 +13354,49 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t339,
         t340,
         t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
     ) = {
-        let t319 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t320 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t321 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t322 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t323 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t324 = t95 * t301;
-        let t325 = t96 * t304;
-        let t326 = t92 * t302;
-        let t327 = t90 * t298;
-        let t328 = t121 * t301;
-        let t329 = t237 * t304;
-        let t330 = t93 * t300 - t324 - t325 + t118 * t298 - t121 * t303;
-        let t331 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t301 - t95 * t300
-            - t97 * t304 + t326 + t327;
-        let t332 = t9 * t302 + (t91 * t304 + t328);
-        let t333 = t9 * t303;
-        let t334 = t333 - ((t92 * t300 - t329));
-        let t335 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t336 = t335 * t298 + (t90 * t301 + t118 * t300);
-        let t337 = nalgebra::convert::<f64, T>(0.0026450467999999997_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
-        let t339 = t338 * t28.1 * t308;
-        let t340 = t102 * qd[12];
-        let t341 = t101 * t310;
-        let t342 = t253 * t309;
-        let t343 = t101 * t28.1 * t308;
-        let t344 = t253 * qd[12];
-        let t345 = t12 * t310 - ((t343 - t100 * qd[12]));
-        let t346 = t12 * t311;
-        let t347 = (t109 * t28.0 * t308 + t344) - t346;
+        let t323 = (t51 * t226 + t173 * t220) - t7 * t229 + t115 * t178 - t111 * t180
+            - ((t188 * t229 - ((t181 * t230 - t58 * t231)) + t116 * t187 - t117 * t186
+                + t312));
+        let t324 = t7 * t224 + (t49 * t227 + t174 * t226) + t112 * t178 - t111 * t179
+            + t23.0 * t316 + t23.1 * t317;
+        let t325 = t22.1 * t322 - t22.0 * t323;
+        let t326 = t22.0 * t322 + t22.1 * t323;
+        let t327 = (t22.0 * t320 + t22.1 * t321);
+        let t328 = t19 * t324;
+        let t329 = t81 * t325;
+        let t330 = t44 * t219 - t46 * t220
+            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t214
+            - (t163 * t217 + t164 * t222) + t104 * t167 - t107 * t166 + t106 * t171
+            + t101 * t169 + t22.1 * t320 - t22.0 * t321 - t81 * t326;
+        let t331 = t46 * t219 - t45 * t220
+            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t214 + t43 * t221
+            - t42 * t217 + t107 * t165 - t103 * t167 - (t101 * t168 + t105 * t171) + t268
+            - t267 - t269 + t270 - t271 + t272 + t273 + t275 - t274 + t318 + t319
+            - t19 * t326;
+        let t332 = t6 * t221 - ((t164 * t220 - t163 * t214)) + t104 * t171 - t107 * t169
+            + t325;
+        let t333 = t6 * t222 - ((t43 * t219 - t42 * t214)) + t107 * t168 - t103 * t171
+            + t324;
+        let t334 = t103 * t169 - t104 * t168 - (t170 * t217 + (t42 * t220 - t163 * t219))
+            - t326;
+        let t335 = t20.0 * t330;
+        let t336 = t20.1 * t331;
+        let t337 = t20.0 * t332 + t20.1 * t333;
+        let t338 = t19 * t334;
+        let t339 = t37 * t213 - t39 * t214
+            + nalgebra::convert::<f64, T>(0.005487918_f64) * qd[5] * t15.0 * t91
+            + t154 * t211 + t155 * t216 + t97 * t158 - t100 * t157 + t99 * t162
+            - t93 * t160 + t20.1 * t330 - t20.0 * t331;
+        let t340 = t38 * t214 - t39 * t213
+            + nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * qd[5] * t15.0
+                * t91 - (t36 * t215 + t35 * t211) + t100 * t156 - t96 * t158 + t93 * t159
+            - t98 * t162
+            - ((t258 + t259 - t260 - (t261 + t262) + t263 - t264 + t265 - t266
+                - (t327 + t328 + t329)) + t19 * t337);
+        let t341 = t5 * t215 - ((t155 * t214 - t154 * qd[5] * t15.0 * t91)) + t97 * t162
+            - t100 * t160 + t20.1 * t332 - t20.0 * t333;
         (
-            t319,
-            t320,
-            t321,
-            t322,
             t323,
             t324,
             t325,
@@ -13329,1861 +13416,75 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t339,
             t340,
             t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
         )
     };
-    let (
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
-        t360,
-        t361,
-        t362,
-        t363,
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
-        t369,
-        t370,
-        t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-    ) = {
-        let t348 = t10 * t306 + t28.1 * t345 - t28.0 * t347;
-        let t349 = t98 * t308 + t10 * t307 + t12 * t309
-            + (t253 * t28.1 * t308 + t100 * t28.0 * t308);
-        let t350 = t25.0 * t332 + t25.1 * t334;
-        let t351 = t84 * t293 + t87 * t294 - t88 * t297 + t323 * t296 - t322 * t291
-            + t25.1 * t330 - t25.0 * t331;
-        let t352 = t87 * t293 + t85 * t294 - t89 * t297 - (t83 * t295 + t82 * t291)
-            - ((t94 * t304 - t96 * t300 - t97 * t301 + t90 * t303 + t118 * t302)
-                + t29 * t350);
-        let t353 = t8 * t295
-            - ((t323 * t294
-                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t297))
-            + t25.1 * t332 - t25.0 * t334;
-        let t354 = t8 * t296
-            + (t83 * t293 + nalgebra::convert::<f64, T>(0.09996_f64) * t297) + t336;
-        let t355 = t76 * t288 + t79 * t289 - t80 * t292 + t74 * t286 - t319 * t291
-            + t24.1 * t351 - t24.0 * t352;
-        let t356 = t81 * t292 - t79 * t288 - t77 * t289 + t320 * t286 - t75 * t290
-            - ((t86 * t297 - t88 * t293 - t89 * t294 + t82 * t296 + t322 * t295
-                + t25.0 * t330 + t25.1 * t331 + t29 * t336));
-        let t357 = t7 * t290 - ((t74 * t292 - t319 * t289)) + t24.1 * t353
-            - t24.0 * t354;
-        let t358 = t7 * t291 + (t320 * t292 - t75 * t288)
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t291
-                - ((t82 * t294 + t322 * t293)) + t350);
-        let t359 = t7 * t286 - ((t73 * t289 - t321 * t288)) + t24.0 * t353
-            + t24.1 * t354;
-        let t360 = t23.1 * t357 + t23.0 * t358;
-        let t361 = t23.0 * t357 - t23.1 * t358;
-        let t362 = t67 * t280 + t70 * t281 + t71 * t284 - (t317 * t278 + t318 * t283)
-            + t23.1 * t355 - t23.0 * t356 - t160 * t361;
-        let t363 = t70 * t280 + t68 * t281 - t72 * t284 + t66 * t282 - t64 * t278
-            + t78 * t292 - t80 * t288 - t81 * t289 + t73 * t291 - t321 * t290
-            + t24.0 * t351 + t24.1 * t352 - t20 * t361;
-        let t364 = t6 * t282 - ((t65 * t284 - t318 * t281)) + t360;
-        let t365 = t6 * t283
-            - ((t66 * t280 + nalgebra::convert::<f64, T>(0.1908284_f64) * t284)) + t359;
-        let t366 = (t64 * t281 + t317 * t280)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t278 - t361;
-        let t367 = t21.0 * t364 + t21.1 * t365;
-        let t368 = t58 * t273 - t61 * t274 - t62 * t277 + t315 * t270 + t316 * t276
-            + t21.1 * t362 - t21.0 * t363;
-        let t369 = t59 * t274 - t61 * t273 - t63 * t277 - (t57 * t275 + t55 * t270)
-            - ((t71 * t280 - t72 * t281 + t69 * t284 - (t64 * t283 + t317 * t282)
-                - ((t23.0 * t355 + t23.1 * t356) + t20 * t359 + t160 * t360))
-                + t20 * t367);
-        let t370 = t5 * t275 - ((t56 * t277 + t316 * t274)) + t21.1 * t364
-            - t21.0 * t365;
-        let t371 = t5 * t276
-            + (t57 * t273 + nalgebra::convert::<f64, T>(0.08877_f64) * t277) - t366;
-        let t372 = t18.0 * t370 + t18.1 * t371;
-        let t373 = t4 * t269 - ((t52 * t15.1 * t268 - t51 * qd[5])) + t18.1 * t370
-            - t18.0 * t371;
-        let t374 = t4 * t270 + (t314 * qd[5] - t313 * t15.0 * t268)
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t270
-                - ((t55 * t274 - t315 * t273)) + t367);
-        let t375 = t3 * t266
-            - nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t268 + t15.1 * t373
-            + t15.0 * t374;
-        let t376 = t50 * t268 + t3 * t267 + t4 * t267
-            - ((t314 * t15.1 * t268 - t51 * t15.0 * t268)) + t372;
-        (
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-        )
-    };
-    let (
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        t389,
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-    ) = {
-        let t377 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t378 = t106 * qd[12] * t28.1 - t253 * qd[12] * t28.0;
-        let t379 = nalgebra::convert::<f64, T>(0.16_f64) * t378
-            - ((nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * qd[12] * t28.1
-                * t28.0
-                + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * qd[12] * t28.0
-                    * t28.0
-                - nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * qd[12] * t28.1
-                    * t28.1));
-        let t380 = t27.1 * t378 - qd[11] * t27.0 * t107 - t109 * qd[11] * t27.1;
-        let t381 = t113 * qd[10] * t45
-            - nalgebra::convert::<f64, T>(0.004865112800000002_f64) * qd[10] * t25.1
-                * t25.0
-            - nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * qd[10] * t46;
-        let t382 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t383 = t382 * qd[10] * t25.0 + t115 * qd[10] * t25.1;
-        let t384 = t115 * qd[10] * t25.0 - t96 * qd[10] * t25.1;
-        let t385 = t118 * qd[10] * t25.1 - t237 * qd[10] * t25.0;
-        let t386 = t90 * qd[10] * t25.1 + t118 * qd[10] * t25.0;
-        let t387 = t122 * t385;
-        let t388 = t387 - t381;
-        let t389 = t111 * qd[10] * t45
-            - nalgebra::convert::<f64, T>(0.002432556400000001_f64) * qd[10] * t46
-            + nalgebra::convert::<f64, T>(0.005467262600000001_f64) * qd[10] * t25.1
-                * t25.0 - t29 * t386;
-        let t390 = t381 - nalgebra::convert::<f64, T>(0.176_f64) * t385;
-        let t391 = t104 * (t381 + t387);
-        let t392 = t104 * t44 * t390 - t108 * qd[9] * t24.1 * t24.0 * t133
-            + t30 * qd[9] * t43 * t130 - t108 * qd[9] * t42 * t130
-            + t30 * t24.1 * t24.0 * t383;
-        let t393 = t24.1 * t389 - qd[9] * t24.0 * t131 - qd[9] * t24.1 * t132
-            + t24.0 * t384;
-        let t394 = qd[9] * t24.1 * t131 + t24.0 * t389 - qd[9] * t24.0 * t132
-            - t24.1 * t384;
-        let t395 = t24.1 * t385 - qd[9] * t24.0 * t124 + t138 * qd[9] * t24.1;
-        let t396 = qd[9] * t24.1 * t124 + t24.0 * t385 + t138 * qd[9] * t24.0;
-        let t397 = t391 + t392;
-        let t398 = t391 - t392;
-        let t399 = qd[9] * t42 * t133 - qd[9] * t43 * t133 + t24.1 * t24.0 * t390
-            - t377 * qd[9] * t24.1 * t24.0 * t130 - t44 * t383;
-        let t400 = t397 - t388;
-        let t401 = t104 * (t388 + t397);
-        let t402 = t104 * t41 * t400 - t108 * qd[8] * t23.1 * t23.0 * t149
-            - t30 * qd[8] * t40 * t146 + t108 * qd[8] * t39 * t146
-            + t30 * t23.1 * t23.0 * t393;
-        let t403 = t23.1 * t395 - qd[8] * t23.0 * t140 - qd[8] * t23.1 * t141
-            + t23.0 * t386;
-        let t404 = qd[8] * t23.1 * t140 + t23.0 * t395 - qd[8] * t23.0 * t141
-            - t23.1 * t386;
-        let t405 = t156 * t396;
-        (
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
-        )
-    };
-    let (
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-    ) = {
-        let t406 = t401 + t402 + t405;
-        let t407 = t158 * t403;
-        let t408 = t398 - t407;
-        let t409 = t401 - t402 + t405 - t407;
-        let t410 = t23.1 * t399 - qd[8] * t23.0 * t147 - qd[8] * t23.1 * t148
-            + t23.0 * t394 - t160 * t403 + t19 * t396;
-        let t411 = t20 * t404;
-        let t412 = (qd[8] * t39 * t149 - qd[8] * t40 * t149 + t23.1 * t23.0 * t400
-            + t377 * qd[8] * t23.1 * t23.0 * t146 - t41 * t393) + t411;
-        let t413 = t22 * t404
-            - ((qd[8] * t23.1 * t147 + t23.0 * t399 - qd[8] * t23.0 * t148
-                - t23.1 * t394));
-        let t414 = t406 - t408;
-        let t415 = t104 * (t406 + t408);
-        let t416 = t104 * t38 * t414 - t108 * qd[7] * t21.1 * t21.0 * t171
-            + t30 * qd[7] * t37 * t168 - t108 * qd[7] * t36 * t168
-            - t108 * t21.1 * t21.0 * t410;
-        let t417 = qd[7] * t21.1 * t169 - t21.0 * t412 - qd[7] * t21.0 * t170
-            + t21.1 * t413;
-        let t418 = t21.1 * t403 - qd[7] * t21.0 * t162 - qd[7] * t21.1 * t163
-            - t21.0 * t396;
-        let t419 = qd[7] * t21.1 * t162 + t21.0 * t403 - qd[7] * t21.0 * t163
-            + t21.1 * t396;
-        let t420 = t415 + t416;
-        let t421 = t178 * t418;
-        let t422 = t409 + t421;
-        let t423 = t415 - t416 + t421;
-        let t424 = (qd[7] * t21.0 * t169 + t21.1 * t412 + qd[7] * t21.1 * t170
-            + t21.0 * t413) - t411;
-        let t425 = qd[7] * t36 * t171 - qd[7] * t37 * t171 + t21.1 * t21.0 * t414
-            - t377 * qd[7] * t21.1 * t21.0 * t168 + t38 * t410 - t20 * t419;
-        let t426 = t420 - t422;
-        let t427 = t104 * (t420 + t422);
-        let t428 = t104 * t35 * t426 - t108 * qd[6] * t18.1 * t18.0 * t190
-            + t30 * qd[6] * t34 * t187 - t108 * qd[6] * t33 * t187
-            - t108 * t18.1 * t18.0 * t424;
-        let t429 = t18.1 * t418 - qd[6] * t18.0 * t181 - qd[6] * t18.1 * t182
-            - t18.0 * t404;
-        let t430 = qd[6] * t18.1 * t181 + t18.0 * t418 - qd[6] * t18.0 * t182
-            + t18.1 * t404;
-        let t431 = t196 * t419;
-        let t432 = t427 + t428 + t431;
-        let t433 = t15.1 * t429 - qd[5] * t15.0 * t199 + qd[5] * t15.1 * t200
-            + t15.0 * t419;
-        let t434 = t104 * (t423 + t432)
-            - ((t104 * (t31 - t32) * (t432 - t423)
-                - t108 * qd[5] * t15.1 * t15.0 * (t202 - t203) + t30 * qd[5] * t32 * t205
-                - t108 * qd[5] * t31 * t205
-                - t108 * t15.1 * t15.0
-                    * (t17 * t429
-                        - ((t18.1 * t425 - qd[6] * t18.0 * t188 + qd[6] * t18.1 * t189
-                            + t18.0 * t417)))));
-        (
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-        )
-    };
-    let (
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
-        t448,
-        t449,
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-    ) = {
-        let t435 = t14.1 * t433 - qd[4] * t14.0 * t208 - qd[4] * t14.1 * t209
-            - t14.0 * t430;
-        let t436 = t380 + t435;
-        let t437 = qd[2] * t211
-            + (qd[11] * t27.1 * t107 + t27.0 * t378 - t109 * qd[11] * t27.0
-                + qd[4] * t14.1 * t208 + t14.0 * t433 - qd[4] * t14.0 * t209
-                + t14.1 * t430);
-        let t438 = nalgebra::convert::<f64, T>(70.45700399999998_f64) * t263
-            - ((t0 * t263 - t48 * qd[2] + t2 * t264 - t49 * qd[2] + t27.0 * t348
-                + t27.1 * t349 + t14.0 * t375 + t14.1 * t376
-                + nalgebra::convert::<f64, T>(3.2_f64) * t263));
-        let t439 = t438 - t437;
-        let t440 = t437 + t438;
-        let t441 = t436 - qd[2] * t212;
-        let t442 = t0 * t262 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2]
-            + t1 * (t262 + nalgebra::convert::<f64, T>(0.2022_f64) * qd[2])
-            + t1 * (t262 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) + t2 * t262
-            - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2] + t27.1 * t348
-            - t27.0 * t349 + t14.1 * t375 - t14.0 * t376
-            - nalgebra::convert::<f64, T>(70.45700399999998_f64) * t262;
-        let t443 = t441 + t442;
-        let t444 = t441 - t442;
-        let t445 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t446 = t208 * t266 + t209 * t267;
-        let t447 = t434 + t209 * t267 + t208 * t266;
-        let t448 = t447 - t446;
-        let t449 = t208 * t268 + t430;
-        let t450 = nalgebra::convert::<f64, T>(16.787002_f64) * t267 - t376;
-        let t451 = t450 - t449;
-        let t452 = t449 + t450;
-        let t453 = t433 - t209 * t268;
-        let t454 = t375 - nalgebra::convert::<f64, T>(16.787002_f64) * t266;
-        let t455 = t453 + t454;
-        let t456 = t453 - t454;
-        let t457 = t104 * t14.1 * t451 - t445 * t14.0 * t455;
-        let t458 = t104 * t14.0 * t451 + t104 * t14.1 * t455;
-        let t459 = t104 * t14.1 * t452 + t445 * t14.0 * t456;
-        let t460 = t104 * t14.1 * t456 - t104 * t14.0 * t452;
-        let t461 = t15.0 * t199 * t268 - t15.1 * t200 * t268;
-        let t462 = t15.1 * t200 * t268 - t15.0 * t199 * t268;
-        let t463 = qd[6] * t33 * t190 - qd[6] * t34 * t190 + t18.1 * t18.0 * t426
-            - t377 * qd[6] * t18.1 * t18.0 * t187 + t35 * t424
-            - (t15.1 * t204 * t268 + qd[5] * t207 + t199 * t267);
-        (
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
-            t448,
-            t449,
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-        )
-    };
-    let (
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-    ) = {
-        let t464 = t15.0 * t205 * t268 - t15.1 * t202 * t268 + t201 * t269
-            - ((t312 * t15.0 * t268
-                - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t15.1 * t268
-                + t54 * qd[5] + t52 * t269 + t314 * t267
-                - ((t60 * t277 - t62 * t273 - t63 * t274 + t55 * t276 - t315 * t275
-                    + t21.0 * t362 + t21.1 * t363 - t20 * t366))));
-        let t465 = t17 * t430
-            - ((qd[6] * t18.1 * t188 + t18.0 * t425 + qd[6] * t18.0 * t189
-                - t18.1 * t417)) + qd[5] * t206 + t15.0 * t204 * t268 + t200 * t267;
-        let t466 = t312 * t15.1 * t268
-            - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t15.0 * t268
-            + t53 * qd[5] + t313 * t270 - t51 * t267 + t18.1 * t368 - t18.0 * t369
-            - t16 * t372 + t15.0 * t203 * t268 - t15.1 * t205 * t268 - t201 * t270;
-        let t467 = t419 - qd[5] * t199;
-        let t468 = t15.0 * t201 * t268
-            - nalgebra::convert::<f64, T>(11.817002_f64) * t270 + t374;
-        let t469 = t467 + t468;
-        let t470 = t467 - t468;
-        let t471 = t429 + qd[5] * t200;
-        let t472 = t373 + t15.1 * t201 * t268
-            - nalgebra::convert::<f64, T>(11.817002_f64) * t269;
-        let t473 = t471 + t472;
-        let t474 = t471 - t472;
-        let t475 = t462 - t461;
-        let t476 = t461 + t462;
-        let t477 = t104 * t15.0 * (t463 + t464) + t104 * t15.1 * (t465 + t466);
-        let t478 = t104 * t15.1 * t469 - t445 * t15.0 * t473;
-        let t479 = t104 * t15.1 * t470 - t445 * t15.0 * t474;
-        let t480 = (t104 * t15.0 * (t463 - t464) + t104 * t15.1 * (t465 - t466));
-        let t481 = t14.1 * t478 - t445 * t14.0 * t475;
-        let t482 = t14.0 * t478 + t104 * t14.1 * t475;
-        let t483 = t14.1 * t479 - t445 * t14.0 * t476;
-        let t484 = t14.0 * t479 + t104 * t14.1 * t476;
-        let t485 = t181 * t273 + t182 * t274;
-        let t486 = t188 * t274 + t189 * t273 - (t181 * t275 + t182 * t276);
-        let t487 = t182 * t274 + t181 * t273;
-        let t488 = t425 + t186 * t274 + t189 * t277 - t181 * t270;
-        let t489 = t184 * t274 - t187 * t273 + t183 * t275 - t369;
-        let t490 = t488 + t489;
-        let t491 = t488 - t489;
-        let t492 = t188 * t277 - t186 * t273 - t182 * t270 - t417;
-        (
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-        )
-    };
-    let (
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
-        t504,
-        t505,
-        t506,
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-    ) = {
-        let t493 = t368 + t187 * t274 - t185 * t273 + t183 * t276;
-        let t494 = t492 + t493;
-        let t495 = t492 - t493;
-        let t496 = t423 + t182 * t276 + t181 * t275 - (t189 * t273 + t188 * t274);
-        let t497 = t486 + t496;
-        let t498 = t404 + t181 * t277;
-        let t499 = nalgebra::convert::<f64, T>(11.171002_f64) * t276 - t183 * t273
-            - t371;
-        let t500 = t499 - t498;
-        let t501 = t498 + t499;
-        let t502 = t418 - t182 * t277;
-        let t503 = t370
-            - (nalgebra::convert::<f64, T>(11.171002_f64) * t275 + t183 * t274);
-        let t504 = t502 + t503;
-        let t505 = t502 - t503;
-        let t506 = t485 + t487;
-        let t507 = t487 - t485;
-        let t508 = t104 * t18.1 * t500 - t445 * t18.0 * t504;
-        let t509 = t104 * t18.0 * t500 + t104 * t18.1 * t504;
-        let t510 = t104 * t18.1 * t501 + t445 * t18.0 * t505;
-        let t511 = t104 * t18.1 * t505 - t104 * t18.0 * t501;
-        let t512 = t15.0 * (t104 * t18.1 * t490 - t445 * t18.0 * t494 - t16 * t509)
-            - t445 * t15.1 * t497;
-        let t513 = t15.1 * t508 + t104 * t15.0 * t506;
-        let t514 = t104 * t15.0 * t507 - t15.1 * t510;
-        let t515 = (t15.0 * (t104 * t18.1 * t491 - t445 * t18.0 * t495 - t16 * t511)
-            - t445 * t15.1 * (t496 - t486));
-        let t516 = t14.1 * t513 - t14.0 * t509;
-        let t517 = t14.0 * t513 + t14.1 * t509;
-        let t518 = t14.1 * t514 - t14.0 * t511;
-        let t519 = t14.0 * t514 + t14.1 * t511;
-        let t520 = t162 * t280 + t163 * t281;
-        let t521 = t169 * t281 - t170 * t280 - (t162 * t282 + t163 * t283);
-        (
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
-            t504,
-            t505,
-            t506,
-            t507,
-            t508,
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-        )
-    };
-    let (
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-    ) = {
-        let t522 = t163 * t281 + t162 * t280;
-        let t523 = t167 * t281 - t170 * t284 + t162 * t278 - t412;
-        let t524 = t165 * t281 - t168 * t280 + t164 * t282 - t363;
-        let t525 = t523 + t524;
-        let t526 = t523 - t524;
-        let t527 = t413 + t169 * t284 - t167 * t280 + t163 * t278;
-        let t528 = t362 + t168 * t281 - t166 * t280 + t164 * t283;
-        let t529 = t527 + t528;
-        let t530 = t527 - t528;
-        let t531 = t409 + t170 * t280 - t169 * t281 + t163 * t283 + t162 * t282;
-        let t532 = t521 + t531;
-        let t533 = t162 * t284 + t396;
-        let t534 = nalgebra::convert::<f64, T>(7.943002_f64) * t283 - t164 * t280 - t365;
-        let t535 = t534 - t533;
-        let t536 = t533 + t534;
-        let t537 = t403 - t163 * t284;
-        let t538 = t364
-            - (nalgebra::convert::<f64, T>(7.943002_f64) * t282 + t164 * t281);
-        let t539 = t537 + t538;
-        let t540 = t537 - t538;
-        let t541 = t520 + t522;
-        let t542 = t522 - t520;
-        let t543 = t104 * t21.0 * t525;
-        let t544 = t104 * t21.1 * t529;
-        let t545 = t104 * t21.1 * t525 - t445 * t21.0 * t529;
-        let t546 = t104 * t21.1 * t535 - t445 * t21.0 * t539;
-        let t547 = t104 * t21.0 * t535 + t104 * t21.1 * t539;
-        let t548 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t549 = t548 * t541;
-        let t550 = t445 * t532 + t20 * t547;
-        (
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
-            t528,
-            t529,
-            t530,
-            t531,
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-        )
-    };
-    let (
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
-        t558,
-        t559,
-        t560,
-        t561,
-        t562,
-        t563,
-        t564,
-        t565,
-        t566,
-        t567,
-        t568,
-        t569,
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-        t575,
-        t576,
-        t577,
-        t578,
-        t579,
-    ) = {
-        let t551 = t104 * t21.0 * t526;
-        let t552 = t104 * t21.1 * t530;
-        let t553 = t104 * t21.1 * t526 - t445 * t21.0 * t530;
-        let t554 = t104 * t21.1 * t536 + t445 * t21.0 * t540;
-        let t555 = t104 * t21.1 * t540 - t104 * t21.0 * t536;
-        let t556 = t548 * t542;
-        let t557 = t445 * (t531 - t521) + t20 * t555;
-        let t558 = t18.1 * t546 + t104 * t18.0 * t541;
-        let t559 = t18.0 * t546 - t445 * t18.1 * t541;
-        let t560 = t104 * t18.0 * t542 - t18.1 * t554;
-        let t561 = t18.0 * t554 + t445 * t18.1 * t542;
-        let t562 = t15.0 * (t18.1 * t545 + t18.0 * t550 - t16 * t559)
-            - t15.1 * (t543 + t544 - t549);
-        let t563 = t15.1 * t558 + t15.0 * t547;
-        let t564 = t15.1 * t560 + t15.0 * t555;
-        let t565 = (t15.0 * (t18.1 * t553 + t18.0 * t557 + t16 * t561)
-            - t15.1 * (t551 + t552 - t556));
-        let t566 = t14.1 * t563 - t14.0 * t559;
-        let t567 = t14.0 * t563 + t14.1 * t559;
-        let t568 = t14.1 * t564 + t14.0 * t561;
-        let t569 = t14.0 * t564 - t14.1 * t561;
-        let t570 = t141 * t289 - t140 * t288;
-        let t571 = t141 * t291 - t140 * t290 - (t147 * t289 + t148 * t288);
-        let t572 = t140 * t288 - t141 * t289;
-        let t573 = t399 - (t145 * t289 + t148 * t292 + t140 * t286);
-        let t574 = t146 * t288 - t143 * t289 + t142 * t290 - t356;
-        let t575 = t573 + t574;
-        let t576 = t573 - t574;
-        let t577 = t147 * t292 - t145 * t288 - t141 * t286 - t394;
-        let t578 = t355 + t146 * t289 - t144 * t288 - t142 * t291;
-        let t579 = t577 + t578;
-        (
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
-            t558,
-            t559,
-            t560,
-            t561,
-            t562,
-            t563,
-            t564,
-            t565,
-            t566,
-            t567,
-            t568,
-            t569,
-            t570,
-            t571,
-            t572,
-            t573,
-            t574,
-            t575,
-            t576,
-            t577,
-            t578,
-            t579,
-        )
-    };
-    let (
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-        t588,
-        t589,
-        t590,
-        t591,
-        t592,
-        t593,
-        t594,
-        t595,
-        t596,
-        t597,
-        t598,
-        t599,
-        t600,
-        t601,
-        t602,
-        t603,
-        t604,
-        t605,
-        t606,
-        t607,
-        t608,
-    ) = {
-        let t580 = t577 - t578;
-        let t581 = t398 + t148 * t288 + t147 * t289 + t140 * t290 - t141 * t291;
-        let t582 = t571 + t581;
-        let t583 = t386 - t140 * t292;
-        let t584 = t358
-            - (t142 * t288 + nalgebra::convert::<f64, T>(4.356002_f64) * t291);
-        let t585 = t583 + t584;
-        let t586 = t583 - t584;
-        let t587 = t395 - t141 * t292;
-        let t588 = t357 + t142 * t289 - nalgebra::convert::<f64, T>(4.356002_f64) * t290;
-        let t589 = t587 + t588;
-        let t590 = t587 - t588;
-        let t591 = t572 - t570;
-        let t592 = t570 + t572;
-        let t593 = t104 * t23.1 * t585 - t445 * t23.0 * t589;
-        let t594 = t104 * t23.0 * t585 + t104 * t23.1 * t589;
-        let t595 = (t104 * t23.0 * t575 + t104 * t23.1 * t579);
-        let t596 = t19 * t594;
-        let t597 = t548 * t591;
-        let t598 = t160 * t593;
-        let t599 = t104 * t23.1 * t575 - t445 * t23.0 * t579 - t160 * t594;
-        let t600 = t104 * t582 - t20 * t594;
-        let t601 = t104 * t23.1 * t586 - t445 * t23.0 * t590;
-        let t602 = t104 * t23.0 * t586 + t104 * t23.1 * t590;
-        let t603 = (t104 * t23.0 * t576 + t104 * t23.1 * t580);
-        let t604 = t19 * t602;
-        let t605 = t548 * t592;
-        let t606 = t160 * t601;
-        let t607 = t104 * t23.1 * t576 - t445 * t23.0 * t580 - t160 * t602;
-        let t608 = t104 * (t581 - t571) - t20 * t602;
-        (
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
-            t589,
-            t590,
-            t591,
-            t592,
-            t593,
-            t594,
-            t595,
-            t596,
-            t597,
-            t598,
-            t599,
-            t600,
-            t601,
-            t602,
-            t603,
-            t604,
-            t605,
-            t606,
-            t607,
-            t608,
-        )
-    };
-    let (
-        t609,
-        t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
-        t620,
-        t621,
-        t622,
-        t623,
-        t624,
-        t625,
-        t626,
-        t627,
-        t628,
-        t629,
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
-        t637,
-    ) = {
-        let t609 = t21.0 * t599;
-        let t610 = t21.1 * t600;
-        let t611 = t21.1 * t599 - t21.0 * t600;
-        let t612 = t21.1 * t593 - t445 * t21.0 * t591;
-        let t613 = t21.0 * t593 + t104 * t21.1 * t591;
-        let t614 = (t595 + t597 + t598) - t20 * t613;
-        let t615 = t21.0 * t607;
-        let t616 = t21.1 * t608;
-        let t617 = t21.1 * t607 - t21.0 * t608;
-        let t618 = t21.1 * t601 - t445 * t21.0 * t592;
-        let t619 = t21.0 * t601 + t104 * t21.1 * t592;
-        let t620 = (t603 + t605 + t606) - t20 * t619;
-        let t621 = t18.1 * t612 - t18.0 * t594;
-        let t622 = t18.0 * t612 + t18.1 * t594;
-        let t623 = t18.1 * t618 - t18.0 * t602;
-        let t624 = t18.0 * t618 + t18.1 * t602;
-        let t625 = t15.0 * (t18.1 * t611 - t18.0 * t614 - t16 * t622)
-            - t15.1 * (t596 + t609 + t610);
-        let t626 = t15.1 * t621 + t15.0 * t613;
-        let t627 = t15.1 * t623 + t15.0 * t619;
-        let t628 = (t15.0 * (t18.1 * t617 - t18.0 * t620 - t16 * t624)
-            - t15.1 * (t604 + t615 + t616));
-        let t629 = t14.1 * t626 - t14.0 * t622;
-        let t630 = t14.0 * t626 + t14.1 * t622;
-        let t631 = t14.1 * t627 - t14.0 * t624;
-        let t632 = t14.0 * t627 + t14.1 * t624;
-        let t633 = t138 * t294 - t124 * t293;
-        let t634 = t131 * t294 - t132 * t293 + t138 * t296 - t124 * t295;
-        let t635 = t124 * t297;
-        let t636 = t124 * t293 - t125 * t294;
-        let t637 = t389 + t129 * t294 - t132 * t297 - t124 * t291;
-        (
-            t609,
-            t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
-            t620,
-            t621,
-            t622,
-            t623,
-            t624,
-            t625,
-            t626,
-            t627,
-            t628,
-            t629,
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
-            t637,
-        )
-    };
-    let (
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-        t644,
-        t645,
-        t646,
-        t647,
-        t648,
-        t649,
-        t650,
-        t651,
-        t652,
-        t653,
-        t654,
-        t655,
-        t656,
-        t657,
-        t658,
-        t659,
-        t660,
-        t661,
-        t662,
-        t663,
-        t664,
-        t665,
-        t666,
-    ) = {
-        let t638 = t127 * t294 - t130 * t293 + t126 * t295 - t352;
-        let t639 = t637 + t638;
-        let t640 = t637 - t638;
-        let t641 = t131 * t297 - t129 * t293 + t125 * t291 - t384;
-        let t642 = t351 + t130 * t294 - t128 * t293 + t126 * t296;
-        let t643 = t641 + t642;
-        let t644 = t641 - t642;
-        let t645 = t388 + t132 * t293 - t131 * t294 + t124 * t295 - t125 * t296;
-        let t646 = t634 + t645;
-        let t647 = t645 - t634;
-        let t648 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t296
-            - t126 * t293 - t354;
-        let t649 = t648 - t635;
-        let t650 = t635 + t648;
-        let t651 = t385 + t138 * t297;
-        let t652 = t353
-            - (nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t295 + t126 * t294);
-        let t653 = t651 + t652;
-        let t654 = t651 - t652;
-        let t655 = t636 - t633;
-        let t656 = t633 + t636;
-        let t657 = t104 * t24.1 * t639 - t445 * t24.0 * t643;
-        let t658 = t104 * t24.0 * t639 + t104 * t24.1 * t643;
-        let t659 = t104 * t24.1 * t649 - t445 * t24.0 * t653;
-        let t660 = t104 * t24.0 * t649 + t104 * t24.1 * t653;
-        let t661 = t104 * t24.0 * t640;
-        let t662 = t104 * t24.1 * t644;
-        let t663 = t104 * t24.1 * t640 - t445 * t24.0 * t644;
-        let t664 = t104 * t24.1 * t650 + t445 * t24.0 * t654;
-        let t665 = t104 * t24.1 * t654 - t104 * t24.0 * t650;
-        let t666 = t23.1 * t659 + t104 * t23.0 * t655;
-        (
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-            t644,
-            t645,
-            t646,
-            t647,
-            t648,
-            t649,
-            t650,
-            t651,
-            t652,
-            t653,
-            t654,
-            t655,
-            t656,
-            t657,
-            t658,
-            t659,
-            t660,
-            t661,
-            t662,
-            t663,
-            t664,
-            t665,
-            t666,
-        )
-    };
-    let (
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-    ) = {
-        let t667 = t23.0 * t659 - t445 * t23.1 * t655;
-        let t668 = (t23.0 * t657 - t445 * t23.1 * t646);
-        let t669 = t19 * t667;
-        let t670 = t20 * t660;
-        let t671 = t160 * t666;
-        let t672 = t23.1 * t657 + t104 * t23.0 * t646 - t160 * t667;
-        let t673 = t658 - t20 * t667;
-        let t674 = t104 * t23.0 * t656 - t23.1 * t664;
-        let t675 = t23.0 * t664 + t445 * t23.1 * t656;
-        let t676 = (t23.0 * t663 - t445 * t23.1 * t647);
-        let t677 = t19 * t675;
-        let t678 = t20 * t665;
-        let t679 = t160 * t674;
-        let t680 = t23.1 * t663 + t104 * t23.0 * t647 + t160 * t675;
-        let t681 = t661 + t662 + t20 * t675;
-        let t682 = t21.0 * t672;
-        let t683 = t21.1 * t673;
-        let t684 = t21.1 * t672 - t21.0 * t673;
-        let t685 = t21.1 * t666 - t21.0 * t660;
-        let t686 = t21.0 * t666 + t21.1 * t660;
-        let t687 = (t668 + t670 + t671) - t20 * t686;
-        let t688 = t21.0 * t680;
-        let t689 = t21.1 * t681;
-        let t690 = t21.1 * t680 - t21.0 * t681;
-        let t691 = t21.1 * t674 - t21.0 * t665;
-        let t692 = t21.0 * t674 + t21.1 * t665;
-        let t693 = (t676 + t678 + t679) - t20 * t692;
-        let t694 = t18.1 * t685 - t18.0 * t667;
-        let t695 = t18.0 * t685 + t18.1 * t667;
-        (
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
-            t680,
-            t681,
-            t682,
-            t683,
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
-        )
-    };
-    let (
-        t696,
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-        t710,
-        t711,
-        t712,
-        t713,
-        t714,
-        t715,
-        t716,
-        t717,
-        t718,
-        t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
-    ) = {
-        let t696 = t18.1 * t691 + t18.0 * t675;
-        let t697 = t18.0 * t691 - t18.1 * t675;
-        let t698 = t15.0 * (t18.1 * t684 - t18.0 * t687 - t16 * t695)
-            - t15.1 * (t669 + t682 + t683);
-        let t699 = t15.1 * t694 + t15.0 * t686;
-        let t700 = t15.1 * t696 + t15.0 * t692;
-        let t701 = (t15.0 * (t18.1 * t690 - t18.0 * t693 - t16 * t697)
-            - t15.1 * (t688 + t689 - t677));
-        let t702 = t14.1 * t699 - t14.0 * t695;
-        let t703 = t14.0 * t699 + t14.1 * t695;
-        let t704 = t14.1 * t700 - t14.0 * t697;
-        let t705 = t14.0 * t700 + t14.1 * t697;
-        let t706 = t118 * t301 - t237 * t300;
-        let t707 = t115 * t300 - t96 * t301 + t118 * t303 - t237 * t302;
-        let t708 = t118 * t304;
-        let t709 = t90 * t300 - t91 * t301;
-        let t710 = t327 + t94 * t301 + t115 * t304;
-        let t711 = t325 + t239 * t300 + t91 * t298;
-        let t712 = t382 * t301 - t97 * t300 + t90 * t302 - t91 * t303;
-        let t713 = t326 + t93 * t301
-            + nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t300 - t331;
-        let t714 = t710 + t713;
-        let t715 = t710 - t713;
-        let t716 = t330 + t92 * t303
-            - (t324 + nalgebra::convert::<f64, T>(0.02805339439632_f64) * t300);
-        let t717 = t716 - t711;
-        let t718 = t711 + t716;
-        let t719 = t707 + t712;
-        let t720 = t333 - t121 * t300 - t334;
-        let t721 = t720 - t329;
-        let t722 = t329 + t720;
-        let t723 = t332 - (t328 + t335 * t302);
-        let t724 = t708 + t723;
-        (
-            t696,
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-            t710,
-            t711,
-            t712,
-            t713,
-            t714,
-            t715,
-            t716,
-            t717,
-            t718,
-            t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
-        )
-    };
-    let (
-        t725,
-        t726,
-        t727,
-        t728,
-        t729,
-        t730,
-        t731,
-        t732,
-        t733,
-        t734,
-        t735,
-        t736,
-        t737,
-        t738,
-        t739,
-        t740,
-        t741,
-        t742,
-        t743,
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
-    ) = {
-        let t725 = t708 - t723;
-        let t726 = t709 - t706;
-        let t727 = t706 + t709;
-        let t728 = t104 * t25.0 * t714;
-        let t729 = t104 * t25.1 * t717;
-        let t730 = t104 * t25.1 * t714 - t445 * t25.0 * t717;
-        let t731 = t104 * t25.1 * t721 - t445 * t25.0 * t724;
-        let t732 = t104 * t25.0 * t721 + t104 * t25.1 * t724;
-        let t733 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t734 = t733 * t726;
-        let t735 = t445 * t719 + t29 * t732;
-        let t736 = t728 + t729 - t734;
-        let t737 = t104 * t25.0 * t715;
-        let t738 = t104 * t25.1 * t718;
-        let t739 = t104 * t25.1 * t715 + t445 * t25.0 * t718;
-        let t740 = t104 * t25.1 * t722 + t445 * t25.0 * t725;
-        let t741 = t104 * t25.1 * t725 - t104 * t25.0 * t722;
-        let t742 = t733 * t727;
-        let t743 = t445 * (t712 - t707) + t29 * t741;
-        let t744 = t737 - t738 - t742;
-        let t745 = t24.1 * t730 + t24.0 * t735;
-        let t746 = t24.0 * t730 - t24.1 * t735;
-        let t747 = t24.1 * t731 + t104 * t24.0 * t726;
-        let t748 = t24.0 * t731 - t445 * t24.1 * t726;
-        let t749 = t24.0 * t739;
-        let t750 = t24.1 * t743;
-        let t751 = t24.1 * t739 + t24.0 * t743;
-        let t752 = t104 * t24.0 * t727 - t24.1 * t740;
-        let t753 = t24.0 * t740 + t445 * t24.1 * t727;
-        (
-            t725,
-            t726,
-            t727,
-            t728,
-            t729,
-            t730,
-            t731,
-            t732,
-            t733,
-            t734,
-            t735,
-            t736,
-            t737,
-            t738,
-            t739,
-            t740,
-            t741,
-            t742,
-            t743,
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
-        )
-    };
-    let (
-        t754,
-        t755,
-        t756,
-        t757,
-        t758,
-        t759,
-        t760,
-        t761,
-        t762,
-        t763,
-        t764,
-        t765,
-        t766,
-        t767,
-        t768,
-        t769,
-        t770,
-        t771,
-        t772,
-        t773,
-        t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-        t782,
-    ) = {
-        let t754 = t23.1 * t747 + t23.0 * t732;
-        let t755 = t23.0 * t747 - t23.1 * t732;
-        let t756 = (t23.0 * t745 - t23.1 * t736);
-        let t757 = t19 * t755;
-        let t758 = t20 * t748;
-        let t759 = t160 * t754;
-        let t760 = t23.1 * t745 + t23.0 * t736 - t160 * t755;
-        let t761 = t746 - t20 * t755;
-        let t762 = t23.1 * t752 + t23.0 * t741;
-        let t763 = t23.0 * t752 - t23.1 * t741;
-        let t764 = (t23.0 * t751 - t23.1 * t744);
-        let t765 = t19 * t763;
-        let t766 = t20 * t753;
-        let t767 = t160 * t762;
-        let t768 = t23.1 * t751 + t23.0 * t744 - t160 * t763;
-        let t769 = t749 - t750 - t20 * t763;
-        let t770 = t21.0 * t760;
-        let t771 = t21.1 * t761;
-        let t772 = t21.1 * t760 - t21.0 * t761;
-        let t773 = t21.1 * t754 - t21.0 * t748;
-        let t774 = t21.0 * t754 + t21.1 * t748;
-        let t775 = (t756 + t758 + t759) - t20 * t774;
-        let t776 = t21.0 * t768;
-        let t777 = t21.1 * t769;
-        let t778 = t21.1 * t768 - t21.0 * t769;
-        let t779 = t21.1 * t762 + t21.0 * t753;
-        let t780 = t21.0 * t762 - t21.1 * t753;
-        let t781 = (t766 - t767 - t764) + t20 * t780;
-        let t782 = t18.1 * t773 - t18.0 * t755;
-        (
-            t754,
-            t755,
-            t756,
-            t757,
-            t758,
-            t759,
-            t760,
-            t761,
-            t762,
-            t763,
-            t764,
-            t765,
-            t766,
-            t767,
-            t768,
-            t769,
-            t770,
-            t771,
-            t772,
-            t773,
-            t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-            t782,
-        )
-    };
-    let (
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
-        t800,
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-    ) = {
-        let t783 = t18.0 * t773 + t18.1 * t755;
-        let t784 = t18.1 * t779 - t18.0 * t763;
-        let t785 = t18.0 * t779 + t18.1 * t763;
-        let t786 = t15.0 * (t18.1 * t772 - t18.0 * t775 - t16 * t783)
-            - t15.1 * (t757 + t770 + t771);
-        let t787 = t15.1 * t782 + t15.0 * t774;
-        let t788 = t15.1 * t784 + t15.0 * t780;
-        let t789 = (t15.0 * (t18.1 * t778 + t18.0 * t781 - t16 * t785)
-            - t15.1 * (t765 + t776 + t777));
-        let t790 = t14.1 * t787 - t14.0 * t783;
-        let t791 = t14.0 * t787 + t14.1 * t783;
-        let t792 = t14.1 * t788 - t14.0 * t785;
-        let t793 = t14.0 * t788 + t14.1 * t785;
-        let t794 = t107 * t306 + t109 * t307;
-        let t795 = t107 * t308;
-        let t796 = t379 + t101 * t307 + t107 * t306;
-        let t797 = t796 - t794;
-        let t798 = nalgebra::convert::<f64, T>(1.670001_f64) * t307 - t349;
-        let t799 = t798 - t795;
-        let t800 = t795 + t798;
-        let t801 = t378 - t109 * t308;
-        let t802 = t348 - nalgebra::convert::<f64, T>(1.670001_f64) * t306;
-        let t803 = t801 + t802;
-        let t804 = t801 - t802;
-        let t805 = t104 * t27.1 * t799 - t445 * t27.0 * t803;
-        let t806 = t104 * t27.0 * t799 + t104 * t27.1 * t803;
-        let t807 = t104 * t27.1 * t800 + t445 * t27.0 * t804;
-        let t808 = t104 * t27.1 * t804 - t104 * t27.0 * t800;
-        let t809 = t99 * t28.0 * t308 - t100 * t28.1 * t308;
-        let t810 = t106 * qd[12];
-        let t811 = t106 * t28.1 * t308 - t253 * t28.0 * t308;
-        (
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
-            t792,
-            t793,
-            t794,
-            t795,
-            t796,
-            t797,
-            t798,
-            t799,
-            t800,
-            t801,
-            t802,
-            t803,
-            t804,
-            t805,
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-        )
-    };
-    let (
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-    ) = {
-        let t812 = t105 * qd[12]
-            - nalgebra::convert::<f64, T>(0.0041600489_f64) * t28.1 * t308 - t342;
-        let t813 = t340 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t28.0 * t308
-            + t106 * t309;
-        let t814 = t341
-            + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t28.0 * t308
-            - t337 * t28.1 * t308
-            - ((t341 - t342
-                - (t338 * t28.0 * t308
-                    + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t28.1
-                        * t308 + t103 * qd[12])));
-        let t815 = t340 - t337 * t28.0 * t308 - t339 + t109 * t311 - t100 * t309
-            + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t28.0 * t308 - t339
-            - t101 * t311;
-        let t816 = t101 * t28.0 * t308 - t346 - t347;
-        let t817 = t816 - t344;
-        let t818 = t344 + t816;
-        let t819 = t345 + t343 - nalgebra::convert::<f64, T>(1.050001_f64) * t310;
-        let t820 = t810 + t819;
-        let t821 = t810 - t819;
-        let t822 = t811 - t809;
-        let t823 = t809 + t811;
-        let t824 = t104 * t28.1 * t817 - t445 * t28.0 * t820;
-        let t825 = (t104 * t28.0 * (t812 + t814) + t104 * t28.1 * (t813 + t815));
-        let t826 = t11 * t822;
-        let t827 = t104 * t28.1 * t818 + t445 * t28.0 * t821;
-        let t828 = (t104 * t28.0 * (t812 - t814) + t104 * t28.1 * (t813 - t815));
-        let t829 = t11 * t823;
-        let t830 = t27.1 * t824 - t445 * t27.0 * t822;
-        let t831 = t27.0 * t824 + t104 * t27.1 * t822;
-        let t832 = t27.1 * t827 + t445 * t27.0 * t823;
-        let t833 = t104 * t27.1 * t823 - t27.0 * t827;
-        let t834 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t835 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        (
-            t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-        )
+    let (t342, t343, t344, t345, t346, t347, t348, t349, t350, t351, t352, t353, t354) = {
+        let t342 = t5 * t216 - ((t35 * qd[5] * t15.0 * t91 - t36 * t213)) + t100 * t159
+            - t96 * t162 - t334;
+        let t343 = t17.1 * t341 - t17.0 * t342;
+        let t344 = t17.0 * t341 + t17.1 * t342;
+        let t345 = t33 * qd[5] * t15.0 * t91 + t4 * t210 + qd[5] * t152
+            - t15.1 * t91 * t153 + t343;
+        let t346 = t33 * qd[5] * t15.1 * t91 - t4 * t211 + qd[5] * t151
+            + t15.0 * t91 * t153
+            - ((t161 * t211 - ((t35 * t214 - t154 * t213)) + t96 * t160 - t97 * t159
+                + t337));
+        let t347 = (t15.0
+            * (t32 * t209 + t145 * t211
+                - (t142 * qd[5] * t15.1 * t91
+                    + nalgebra::convert::<f64, T>(0.00315747462_f64) * qd[5] * t15.0
+                        * t91) + t90 * t152 - t93 * t153
+                - (t15.1 * t91 * t150 + qd[5] * t149) + t17.1 * t339 - t17.0 * t340
+                - nalgebra::convert::<f64, T>(0.316_f64) * t344)
+            + t15.1
+                * (t143 * qd[5] * t15.1 * t91
+                    + nalgebra::convert::<f64, T>(0.028110917399999998_f64) * qd[5]
+                        * t15.0 * t91 + t33 * t210 - t146 * t209 + qd[5] * t148
+                    + t15.0 * t91 * t150 + t90 * t151 - t92 * t153
+                    - ((t252 - t253 - (t249 + t250 + t251) + t254 - t255 + t256 - t257
+                        + t335 + t336 - t338))));
+        let t348 = t3 * t208 - t91 * t141 + t15.1 * t345 - t15.0 * t346;
+        let t349 = t91 * t140 - t3 * t209
+            + (t31 * qd[5] * t15.0 * t91 + t32 * qd[5] * t15.1 * t91) - t4 * t209
+            + t15.0 * t91 * t152 + t15.1 * t91 * t151 + t344;
+        let t350 = t14.0 * t348 + t14.1 * t349;
+        let t351 = qd[2] * t137 - nalgebra::convert::<f64, T>(10.13_f64) * qd[2] * t85
+            + t309 + t350;
+        let t352 = t0 * qd[2] * t86 - qd[2] * t136 + t2 * qd[2] * t86 - qd[2] * t138
+            + t26.1 * t307 - t26.0 * t308 + t14.1 * t348 - t14.0 * t349;
+        let t353 = qd[2] * t135
+            - nalgebra::convert::<f64, T>(38.670001_f64) * qd[2] * t85
+            + t1 * qd[2] * (t85 + nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) - t244
+            + t1 * qd[2] * (t85 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) - t244
+            + t351;
+        let t354 = nalgebra::convert::<f64, T>(0.15837563451776648_f64);
+        (t342, t343, t344, t345, t346, t347, t348, t349, t350, t351, t352, t353, t354)
     };
     let mut out0 = nalgebra::SVector::<T, 13>::zeros();
-    out0[0] = t834 * qd[1] * qd[2] * t213.1 * t213.1
-        - t835 * qd[0] * qd[2] * t213.1 * t213.0
-        + qd[2] * (t104 * t213.1 * t439 - t445 * t213.0 * t443)
-        + qd[4] * (t213.1 * t457 - t213.0 * t458)
-        + qd[5] * (t213.1 * t481 - t213.0 * t482)
-        + qd[6] * (t213.1 * t516 - t213.0 * t517)
-        + qd[7] * (t213.1 * t566 - t213.0 * t567)
-        + qd[8] * (t213.1 * t629 - t213.0 * t630)
-        + qd[9] * (t213.1 * t702 - t213.0 * t703)
-        + qd[10] * (t213.1 * t790 - t213.0 * t791)
-        + qd[11] * (t213.1 * t805 - t213.0 * t806)
-        + qd[12] * (t213.1 * t830 - t213.0 * t831);
-    out0[1] = t834 * qd[1] * qd[2] * t213.1 * t213.0
-        - t835 * qd[0] * qd[2] * t213.0 * t213.0
-        + qd[2] * (t104 * t213.0 * t439 + t104 * t213.1 * t443)
-        + qd[4] * (t213.0 * t457 + t213.1 * t458)
-        + qd[5] * (t213.0 * t481 + t213.1 * t482)
-        + qd[6] * (t213.0 * t516 + t213.1 * t517)
-        + qd[7] * (t213.0 * t566 + t213.1 * t567)
-        + qd[8] * (t213.0 * t629 + t213.1 * t630)
-        + qd[9] * (t213.0 * t702 + t213.1 * t703)
-        + qd[10] * (t213.0 * t790 + t213.1 * t791)
-        + qd[11] * (t213.0 * t805 + t213.1 * t806)
-        + qd[12] * (t213.0 * t830 + t213.1 * t831);
-    out0[2] = qd[1] * (t104 * t213.1 * t444 - t104 * t213.0 * t440)
-        - qd[0] * (t104 * t213.1 * t440 + t445 * t213.0 * t444)
-        + t104 * qd[2]
-            * (t212 * t263 + t211 * t262 + t379 + t11 * t380 + t434
-                + nalgebra::convert::<f64, T>(0.3_f64) * t435
-                - nalgebra::convert::<f64, T>(0.124_f64) * t436
-                - (t211 * t262 + t212 * t263)) + qd[4] * (t104 * t448 + t13 * t458)
-        + qd[5] * (t13 * t482 - t477) + qd[6] * (t13 * t517 - t512)
-        + qd[7] * (t13 * t567 - t562) + qd[8] * (t13 * t630 - t625)
-        + qd[9] * (t13 * t703 - t698) + qd[10] * (t13 * t791 - t786)
-        + qd[11] * (t104 * t797 - t26 * t806) + qd[12] * (t826 - t825 - t26 * t831);
-    out0[3] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-        - qd[5] * (t104 * t15.0 * t469 + t104 * t15.1 * t473)
-        - qd[6] * (t15.0 * t508 - t445 * t15.1 * t506)
-        - qd[7] * (t15.0 * t558 - t15.1 * t547) - qd[8] * (t15.0 * t621 - t15.1 * t613)
-        - qd[9] * (t15.0 * t694 - t15.1 * t686) - qd[10] * (t15.0 * t782 - t15.1 * t774)
-        - qd[12] * (t104 * t28.0 * t817 + t104 * t28.1 * t820);
-    out0[4] = qd[1] * (t213.1 * t460 - t213.0 * t459)
-        - qd[0] * (t213.1 * t459 + t213.0 * t460)
-        + qd[2]
-            * (t104 * (t447 + t446) - (t14.1 * t209 + t14.0 * t208) * t263 - t210 * t262
-                + t13 * t460) + t104 * qd[4] * t448 - qd[5] * t477 - qd[6] * t512
-        - qd[7] * t562 - qd[8] * t625 - qd[9] * t698 - qd[10] * t786;
-    out0[5] = qd[0] * (t213.1 * t483 - t213.0 * t484) - t256 * t15.0 * t200
-        - t255 * t15.1 * t199 + qd[1] * (t213.0 * t483 + t213.1 * t484)
-        + qd[2] * (t14.1 * t214 * t263 - t480 - t14.0 * t214 * t262 + t13 * t484)
-        - qd[3] * (t104 * t15.0 * t470 + t104 * t15.1 * t474)
-        + qd[4] * (t214 * t267 - t480)
-        + t104 * qd[5]
-            * (t15.0 * t207 * t268 - t15.1 * t206 * t268 - (t199 * t269 + t200 * t270)
-                + t15.1 * t206 * t268 - t15.0 * t207 * t268 + t200 * t270 + t199 * t269
-                + t431 + t427 - t428)
-        + qd[6] * (t104 * t18.0 * t490 + t104 * t18.1 * t494 + t17 * t508)
-        + qd[7] * (t18.0 * t545 - t18.1 * t550 + t17 * t558)
-        + qd[8] * (t18.0 * t611 + t18.1 * t614 + t17 * t621)
-        + qd[9] * (t18.0 * t684 + t18.1 * t687 + t17 * t694)
-        + qd[10] * (t18.0 * t772 + t18.1 * t775 + t17 * t782);
-    out0[6] = t256 * t15.0 * t18.1 * t182 + t256 * t15.0 * t18.0 * t181
-        + qd[0] * (t213.1 * t518 - t213.0 * t519)
-        + qd[1] * (t213.0 * t518 + t213.1 * t519)
-        + qd[2]
-            * (t13 * t519 - t515 - (t14.1 * t15.1 * t215 + t14.0 * t194) * t263
-                - (t14.1 * t194 - t14.0 * t15.1 * t215) * t262)
-        + qd[3] * (t15.0 * t510 + t445 * t15.1 * t507)
-        - qd[4] * (t515 + t15.1 * t215 * t267 + t194 * t266)
-        + qd[5]
-            * (t104 * t18.0 * t491 + t104 * t18.1 * t495 - t17 * t510
-                - t15.1 * (t193 - t16 * t194) * t268 + t215 * t270 - t15.0 * t186 * t268)
-        + t104 * qd[6] * t497 + qd[7] * (t543 + t544 - t549)
-        + qd[8] * (t596 + t609 + t610) + qd[9] * (t669 + t682 + t683)
-        + qd[10] * (t757 + t770 + t771);
-    out0[7] = t163 * t257 + t162 * t258 + qd[0] * (t213.1 * t568 - t213.0 * t569)
-        + qd[1] * (t213.0 * t568 + t213.1 * t569)
-        + qd[2]
-            * ((t14.1 * t218 + t14.0 * t18.0 * t216) * t263 - t565
-                - (t14.0 * t218 - t14.1 * t18.0 * t216) * t262 + t13 * t569)
-        - qd[3] * (t15.0 * t560 - t15.1 * t555)
-        + qd[4] * (t218 * t267 - t565 + t18.0 * t216 * t266)
-        + qd[5]
-            * (t18.0 * t553 - t18.1 * t557 + t17 * t560
-                - t15.1 * (t18.1 * t174 + t18.0 * t217 + t16 * t18.0 * t216) * t268
-                + t18.1 * t216 * t270 - t15.0 * t175 * t268 + t176 * t269)
-        + qd[6] * (t551 + t552 - t556 + t174 * t274 - t216 * t276 + t217 * t273)
-        + t104 * qd[7] * t532 - qd[8] * (t595 + t597 + t598)
-        - qd[9] * (t668 + t670 + t671) - qd[10] * (t756 + t758 + t759);
-    out0[8] = t141 * t259 + t140 * t260 + qd[0] * (t213.1 * t631 - t213.0 * t632)
-        + qd[1] * (t213.0 * t631 + t213.1 * t632)
-        + qd[2]
-            * (t13 * t632 - t628 - (t14.1 * t226 + t14.0 * t225) * t263
-                - (t14.1 * t225 - t14.0 * t226) * t262)
-        - qd[3] * (t15.0 * t623 - t15.1 * t619)
-        - qd[4] * (t628 + t226 * t267 + t225 * t266)
-        + qd[5]
-            * (t18.0 * t617 + t18.1 * t620 + t17 * t623
-                - t15.1 * (t18.1 * t222 - t18.0 * t223 - t16 * t225) * t268 + t224 * t270
-                - t15.0 * (t19 * t153 + t21.0 * t220 + t21.1 * t221) * t268
-                - t21.0 * t219 * t269)
-        + qd[6]
-            * (t604 + t615 + t616 + t222 * t274 - t21.1 * t219 * t276 - t223 * t273
-                - t153 * t275)
-        + qd[7] * (t220 * t281 - t603 - t605 - t606 - t219 * t283 - t221 * t280)
-        + t104 * qd[8] * t582 + qd[9] * t658 + qd[10] * t746;
-    out0[9] = t124 * (t24.1 * t258 + t24.0 * t259) - t125 * t261
-        + qd[0] * (t213.1 * t704 - t213.0 * t705)
-        + qd[1] * (t213.0 * t704 + t213.1 * t705)
-        + qd[2]
-            * ((t14.1 * t236 - t14.0 * t235) * t263 - t701
-                - (t14.0 * t236 + t14.1 * t235) * t262 + t13 * t705)
-        - qd[3] * (t15.0 * t696 - t15.1 * t692)
-        + qd[4] * (t236 * t267 - t701 - t235 * t266)
-        + qd[5]
-            * (t18.0 * t690 + t18.1 * t693 + t17 * t696
-                - t15.1 * (t18.1 * t230 - t18.0 * t233 - t16 * t235) * t268 - t234 * t270
-                - t15.0 * (t19 * t23.0 * t227 + t21.0 * t228 + t21.1 * t229) * t268
-                + t232 * t269)
-        + qd[6]
-            * (t688 - t677 + t689 + t230 * t274 + t231 * t276 - t233 * t273
-                - t23.0 * t227 * t275)
-        + qd[7]
-            * (t228 * t281 - t676 - t678 - t679 + t23.1 * t227 * t283 - t229 * t280
-                - t139 * t282)
-        + qd[8] * (t661 + t662 - t136 * t289 - t227 * t291 + t129 * t288)
-        + t104 * qd[9] * t646 + qd[10] * (t728 + t729 - t734);
-    out0[10] = qd[0] * (t213.1 * t792 - t213.0 * t793)
-        - t91 * (t25.1 * t261 + t25.0 * t260) - t237 * (t25.1 * t260 - t25.0 * t261)
-        + qd[1] * (t213.0 * t792 + t213.1 * t793)
-        + qd[2]
-            * ((t14.1 * t252 - t14.0 * t251) * t263 - t789
-                - (t14.0 * t252 + t14.1 * t251) * t262 + t13 * t793)
-        - qd[3] * (t15.0 * t784 - t15.1 * t780)
-        + qd[4] * (t252 * t267 - t789 - t251 * t266)
-        + qd[5]
-            * (t18.0 * t778 - t18.1 * t781 + t17 * t784
-                - t15.1 * (t18.1 * t246 - t18.0 * t249 - t16 * t251) * t268 - t250 * t270
-                - t15.0 * (t19 * t243 + t21.0 * t244 + t21.1 * t245) * t268
-                + t248 * t269)
-        + qd[6]
-            * (t765 + t776 + t777 + t246 * t274 + t247 * t276 - t249 * t273
-                - t243 * t275)
-        + qd[7]
-            * (t766 - t764 - t767 + t244 * t281 + t242 * t283 - t245 * t280
-                - t24.0 * t238 * t282)
-        + qd[8]
-            * (t749 - t750 - t241 * t289 - t24.1 * t238 * t291 - t117 * t288
-                + t119 * t290)
-        + qd[9] * (t737 - t738 - t742 + t116 * t294 + t238 * t296 + t240 * t293)
-        + t104 * qd[10] * t719;
-    out0[11] = qd[1] * (t213.1 * t808 - t213.0 * t807)
-        - qd[0] * (t213.1 * t807 + t213.0 * t808)
-        + qd[2]
-            * (t104 * (t796 + t794) - (t109 * t27.1 + t27.0 * t107) * t263 - t110 * t262
-                - t26 * t808) + t104 * qd[11] * t797 + qd[12] * (t826 - t825);
-    out0[12] = qd[1] * (t213.1 * t833 - t213.0 * t832)
-        - nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t28.0
-        - nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t28.1
-        - qd[0] * (t213.1 * t832 + t213.0 * t833)
-        + qd[2] * (t829 - t828 + t27.1 * t254 * t263 - t27.0 * t254 * t262 - t26 * t833)
-        - qd[3] * (t104 * t28.1 * t821 - t104 * t28.0 * t818)
-        + qd[11] * (t829 - t828 + t254 * t307)
-        + t104 * qd[12]
-            * (t105 * t28.0 * t308 + t102 * t28.1 * t308 + t100 * t311 + t99 * t310
-                - (nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * t28.1 * t308
-                    + t103 * t28.0 * t308 + t253 * t310 + t106 * t311));
+    out0[0] = t82.1 * t352 - t82.0 * t353 + t354 * t82.1 * t207;
+    out0[1] = t82.0 * t352 + t82.1 * t353 + t354 * t82.0 * t207;
+    out0[2] = t85 * t136 - t86 * t135 + t85 * t138 - t87 * t137 - t245 - t246 + t247
+        - t248 - t299 + t300 - t301 - t305 + t306 + t25 * t309 - t347 + t13 * t350
+        - t12 * t351 - nalgebra::convert::<f64, T>(0.08549999999999999_f64) * qd[2] * t86
+        + nalgebra::convert::<f64, T>(1.50225002_f64) * qd[2] * t85;
+    out0[3] = nalgebra::convert::<f64, T>(154.2132_f64) - ((t28.0 * t302 + t28.1 * t303))
+        - ((t15.0 * t345 + t15.1 * t346));
+    out0[4] = t247 - t245 - t246 - t248 - t347;
+    out0[5] = t34 * qd[5] * t15.0 * t91 - t144 * qd[5] * t15.1 * t91 + t31 * t211
+        + t147 * t210 - t15.0 * t91 * t149 + t15.1 * t91 * t148 - t92 * t152 + t93 * t151
+        + t17.0 * t339 + t17.1 * t340 + t16 * t343;
+    out0[6] = t252 - t249 - t250 - t251 - t253 + t254 - t255 + t256 - t257 + t335 + t336
+        - t338;
+    out0[7] = t258 + t259 - t260 - t261 - t262 + t263 - t264 + t265 - t266 - t327 - t328
+        - t329;
+    out0[8] = t268 - t267 - t269 + t270 - t271 + t272 + t273 - t274 + t275 + t318 + t319;
+    out0[9] = t277 - t276 - t278 + t279 + t280 + t281 - t282 + t283 - t284 + t310 + t311
+        - t313;
+    out0[10] = t286 - t285 + t287 + t288 + t289 + t290 - t291 + t292 - t293;
+    out0[11] = t300 - t299 - t301 - t305 + t306;
+    out0[12] = t77 * t242 - t200 * qd[12] * t28.1 * t131 - t76 * qd[12] * t28.0 * t131
+        - t73 * t243 - t28.0 * t131 * t202 + t28.1 * t131 * t201 + t133 * t205
+        + t134 * t204;
     out0
 }
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 12: the reduced bias, contracted with nu before

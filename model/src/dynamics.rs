@@ -159,8 +159,8 @@ pub trait Dynamics<
     }
 
     /// The bias b(q, qd) = C(q, qd) qd + G(q), NQ, of M qdd + b = B tau + A^T lambda (recursive
-    /// Newton-Euler with qdd = 0). Generated models override this with C contracted with qd
-    /// symbolically, which never forms the NQ x NQ matrix; this default forms it and multiplies.
+    /// Newton-Euler with qdd = 0). Generated models override this with a symbolic recursive
+    /// Newton-Euler pass, which never forms the NQ x NQ matrix; this default forms it and multiplies.
     fn bias(&self, q: &SVector<T, NQ>, qd: &SVector<T, NQ>) -> SVector<T, NQ> {
         self.coriolis_matrix(q, qd) * qd + self.gravity_vector(q)
     }

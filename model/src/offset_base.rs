@@ -456,7 +456,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 43;
+pub const NK: usize = 46;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -981,8 +981,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     (out0, out1, out2, out3, out4)
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 4: the bias of M qdd + b = B tau + A^T lambda (what
-///  recursive Newton-Euler with qdd = 0 computes), contracted with qd before common
-///  subexpression elimination instead of forming C.
+///  recursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler
+///  pass, never forming C.
 #[allow(
     unused_variables,
     clippy::too_many_lines,
@@ -1004,48 +1004,45 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
     let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = qd[0] * qd[1];
-    let w2 = qd[0] * qd[2];
-    let w3 = qd[1] * qd[2];
-    let w4 = qd[1] * qd[1];
-    let w5 = qd[2] * qd[2];
-    let w6 = w1 * sc0.1;
-    let w7 = w2 * sc0.1;
-    let w8 = w2 * sc0.0;
-    let w9 = w3 * sc0.1;
-    let w10 = w3 * sc0.0;
-    let w11 = w4 * sc0.1;
-    let w12 = w4 * sc0.0;
-    let w13 = w5 * sc0.1;
-    let w14 = w5 * sc0.0;
+    let w1 = qd[0] * qd[2];
+    let w2 = qd[1] * qd[2];
+    let w3 = qd[1] * qd[1];
+    let w4 = qd[2] * qd[2];
+    let w5 = qd[1] * qd[0];
+    let w6 = w5 * sc0.1;
+    let w7 = w1 * sc0.1;
+    let w8 = w1 * sc0.0;
+    let w9 = w2 * sc0.1;
+    let w10 = w2 * sc0.0;
+    let w11 = w3 * sc0.1;
+    let w12 = w3 * sc0.0;
+    let w13 = w4 * sc0.1;
+    let w14 = w4 * sc0.0;
     let w15 = w6 * sc0.0;
-    let w16 = w6 * sc0.1;
-    let w17 = w8 * sc0.1;
-    let w18 = w7 * sc0.1;
-    let w19 = qd[0] * qd[0];
+    let w16 = w8 * sc0.1;
+    let w17 = w7 * sc0.1;
+    let w18 = qd[0] * qd[0];
+    let w19 = w18 * sc0.1;
     let w20 = w19 * sc0.1;
-    let w21 = w20 * sc0.0;
-    let w22 = w20 * sc0.1;
-    let w23 = w10 * sc0.1;
-    let w24 = w9 * sc0.1;
-    let w25 = w12 * sc0.1;
-    let w26 = w11 * sc0.1;
-    let w27 = w15 * sc0.1;
-    let w28 = w16 * sc0.1;
-    let w29 = w21 * sc0.1;
-    let w30 = w22 * sc0.1;
-    let w31 = w25 * sc0.1;
-    let w32 = w26 * sc0.1;
+    let w21 = w10 * sc0.1;
+    let w22 = w9 * sc0.1;
+    let w23 = w11 * sc0.1;
+    let w24 = w15 * sc0.1;
+    let w25 = w6 * sc0.1;
+    let w26 = w25 * sc0.1;
+    let w27 = w20 * sc0.0;
+    let w28 = w20 * sc0.1;
+    let w29 = w23 * sc0.0;
+    let w30 = w23 * sc0.1;
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = w24 * k[36] - w27 * k[35] - w17 * k[36] - w18 * k[37] - w30 * k[7]
-        - w3 * k[38] - w23 * k[37] - k[7] * w11 + k[7] * w32 - k[11] * w13 + k[12] * w14
+    out0[0] = w22 * k[36] - w24 * k[35] - w16 * k[36] - w17 * k[37] - w28 * k[7]
+        - w2 * k[38] - w21 * k[37] - k[7] * w11 + k[7] * w30 - k[11] * w13 + w14 * k[39]
         - k[19] * sc0.1;
-    out0[1] = w28 * k[35] - w6 * k[35] - w2 * k[13] - w17 * k[37] + w18 * k[36]
-        - w29 * k[7] - w3 * k[37] + w23 * k[36] + w24 * k[37] + k[7] * w31 - k[7] * w12
-        - k[12] * w13 - k[11] * w14 - k[19] * sc0.0;
-    out0[2] = w1 * k[10] - k[20] + w15 * k[39] - w16 * k[9] + w7 * k[40] - w8 * k[16]
-        + w21 * k[10] + w22 * k[14] + k[16] * w9 + w10 * k[40] + k[14] * w4 - k[10] * w25
-        - k[14] * w26 + k[18] * w5;
+    out0[1] = w26 * k[35] - w6 * k[35] - w1 * k[13] - w16 * k[37] + w17 * k[36]
+        - w27 * k[7] - w2 * k[37] + w21 * k[36] + w22 * k[37] + k[7] * w29 - k[7] * w12
+        - w13 * k[39] - k[11] * w14 - k[19] * sc0.0;
+    out0[2] = w15 * k[40] - k[20] + w7 * k[41] - w8 * k[42] + w20 * k[14] + w9 * k[42]
+        + w10 * k[41] + k[14] * w3 - k[14] * w23 + w4 * k[43];
     out0[3] = k[21];
     out0
 }
@@ -1075,8 +1072,8 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     let w1 = nu[0] * nu[0];
     let w2 = nu[1] * nu[1];
     let mut out0 = nalgebra::SVector::<T, 3>::zeros();
-    out0[0] = -(k[19] + w0 * k[41] + w1 * k[7] + w2 * k[28]);
-    out0[1] = w0 * k[42] - k[33] + w1 * k[29] + w2 * k[32];
+    out0[0] = -(k[19] + w0 * k[44] + w1 * k[7] + w2 * k[28]);
+    out0[1] = w0 * k[45] - k[33] + w1 * k[29] + w2 * k[32];
     out0[2] = k[21];
     out0
 }
@@ -1123,8 +1120,8 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     out0[(1, 1)] = k[26];
     out0[(2, 2)] = k[6];
     let mut out1 = nalgebra::SVector::<T, 3>::zeros();
-    out1[0] = -(k[19] + w1 * k[41] + w4 * k[7] + w7 * k[28]);
-    out1[1] = w1 * k[42] - k[33] + w4 * k[29] + w7 * k[32];
+    out1[0] = -(k[19] + w1 * k[44] + w4 * k[7] + w7 * k[28]);
+    out1[1] = w1 * k[45] - k[33] + w4 * k[29] + w7 * k[32];
     out1[2] = k[21];
     let mut out2 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out2[(0, 0)] = k[22];
@@ -1157,8 +1154,8 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 43> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
+) -> nalgebra::SVector<T, 46> {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
         let t0 = nalgebra::convert::<f64, T>(0.2_f64);
         let t1 = nalgebra::convert::<f64, T>(0.15_f64);
         let t2 = nalgebra::convert::<f64, T>(0.25_f64);
@@ -1169,10 +1166,10 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t7 = p.m_base_link * p.cx_base_link;
         let t8 = p.m_base_link * p.cy_base_link;
         let t9 = nalgebra::convert::<f64, T>(2.0_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
-    };
-    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
         let t10 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
+    };
+    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21) = {
         let t11 = p.m_base_link * p.cx_base_link * p.cx_base_link;
         let t12 = p.m_right_wheel * p.cx_right_wheel;
         let t13 = p.m_right_wheel * p.cy_right_wheel;
@@ -1182,11 +1179,11 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t17 = p.m_right_wheel * t16;
         let t18 = p.m_left_wheel * p.cx_left_wheel;
         let t19 = p.m_left_wheel * p.cy_left_wheel;
-        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
-    };
-    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
         let t20 = p.cz_left_wheel * p.cz_left_wheel;
         let t21 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
+        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
+    };
+    let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
         let t22 = p.cx_left_wheel * p.cx_left_wheel;
         let t23 = p.m_left_wheel * t22;
         let t24 = p.m_carriage * p.cx_carriage;
@@ -1195,240 +1192,259 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t27 = p.m_carriage * p.cx_carriage * p.cx_carriage;
         let t28 = t3 * p.m_carriage;
         let t29 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
-        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
-    };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
         let t30 = nalgebra::convert::<f64, T>(0.04_f64);
         let t31 = nalgebra::convert::<f64, T>(0.0225_f64);
         let t32 = t0 * p.m_left_wheel;
+        (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
+    };
+    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
         let t33 = t2 * p.m_left_wheel;
         let t34 = nalgebra::convert::<f64, T>(0.5_f64);
         let t35 = nalgebra::convert::<f64, T>(0.0625_f64);
         let t36 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t37 = t0 * p.m_right_wheel;
-        let t38 = t1 * p.m_right_wheel;
-        let t39 = nalgebra::convert::<f64, T>(0.3_f64);
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
+        let t37 = nalgebra::convert::<f64, T>(0.05_f64);
+        let t38 = t0 * p.m_right_wheel;
+        let t39 = t1 * p.m_right_wheel;
+        let t40 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t41 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t42 = T::one() / p.r;
+        let t43 = nalgebra::convert::<f64, T>(0.5_f64);
+        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
     };
-    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t41 = T::one() / p.r;
-        let t42 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t43 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t44 = p.m_right_wheel * p.cz_right_wheel * t41;
-        let t45 = p.m_left_wheel * p.cz_left_wheel * t41;
-        let t46 = T::one() / (p.r * p.r);
-        let t47 = p.m_right_wheel * t16 * t46;
-        let t48 = t9 * p.m_right_wheel * p.cz_right_wheel * t41;
-        let t49 = p.m_right_wheel * t14 * t46;
-        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
+    let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
+        let t44 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t45 = p.m_right_wheel * p.cz_right_wheel * t42;
+        let t46 = p.m_left_wheel * p.cz_left_wheel * t42;
+        let t47 = T::one() / (p.r * p.r);
+        let t48 = p.m_right_wheel * t16 * t47;
+        let t49 = t9 * p.m_right_wheel * p.cz_right_wheel * t42;
+        let t50 = p.m_right_wheel * t14 * t47;
+        let t51 = p.iyy_right_wheel * t47;
+        let t52 = p.m_left_wheel * t22 * t47;
+        let t53 = t9 * p.m_left_wheel * p.cz_left_wheel * t42;
+        let t54 = p.m_left_wheel * t20 * t47;
+        (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
     };
-    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = p.iyy_right_wheel * t46;
-        let t51 = p.m_left_wheel * t22 * t46;
-        let t52 = t9 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t53 = p.m_left_wheel * t20 * t46;
-        let t54 = p.iyy_left_wheel * t46;
-        let t55 = t34 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t56 = p.iyz_right_wheel * t41;
-        let t57 = p.iyz_left_wheel * t41;
-        let t58 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41;
-        let t59 = t0 * p.m_right_wheel * p.cz_right_wheel * t41;
-        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
+        let t55 = p.iyy_left_wheel * t47;
+        let t56 = t40 * p.m_right_wheel * p.cz_right_wheel * t42;
+        let t57 = t34 * p.m_left_wheel * p.cz_left_wheel * t42;
+        let t58 = p.iyz_right_wheel * t42;
+        let t59 = p.iyz_left_wheel * t42;
+        let t60 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t42;
+        let t61 = t0 * p.m_right_wheel * p.cz_right_wheel * t42;
+        let t62 = p.ixz_right_wheel * t42;
+        let t63 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t42;
+        let t64 = t0 * p.m_left_wheel * p.cz_left_wheel * t42;
+        let t65 = p.ixz_left_wheel * t42;
+        (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
     };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = p.ixz_right_wheel * t41;
-        let t61 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41;
-        let t62 = t0 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t63 = p.ixz_left_wheel * t41;
-        let t64 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t46;
-        let t65 = p.ixy_right_wheel * t46;
-        let t66 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t46;
-        let t67 = p.ixy_left_wheel * t46;
-        let t68 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t46;
-        let t69 = nalgebra::convert::<f64, T>(0.0225_f64);
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+    let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
+        let t66 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47;
+        let t67 = p.ixy_right_wheel * t47;
+        let t68 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47;
+        let t69 = p.ixy_left_wheel * t47;
+        let t70 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47;
+        let t71 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t72 = t71 * p.m_right_wheel * p.cx_right_wheel * t47;
+        let t73 = t1 * p.ixy_right_wheel * t47;
+        let t74 = t6 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47;
+        let t75 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t76 = t75 * p.m_left_wheel * p.cx_left_wheel * t47;
+        (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
     };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = t69 * p.m_right_wheel * p.cx_right_wheel * t46;
-        let t71 = t1 * p.ixy_right_wheel * t46;
-        let t72 = t6 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t46;
-        let t73 = nalgebra::convert::<f64, T>(0.0625_f64);
-        let t74 = t73 * p.m_left_wheel * p.cx_left_wheel * t46;
-        let t75 = t2 * p.ixy_left_wheel * t46;
-        let t76 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41;
-        let t77 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41;
-        let t78 = nalgebra::convert::<f64, T>(0.125_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.4_f64);
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
+        let t77 = t2 * p.ixy_left_wheel * t47;
+        let t78 = t3 * p.m_right_wheel * t16 * t47;
+        let t79 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t42;
+        let t80 = t3 * p.m_right_wheel * t14 * t47;
+        let t81 = t3 * p.iyy_right_wheel * t47;
+        let t82 = t6 * p.m_left_wheel * t22 * t47;
+        let t83 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t42;
+        let t84 = nalgebra::convert::<f64, T>(0.125_f64);
+        let t85 = t6 * p.m_left_wheel * t20 * t47;
+        let t86 = t6 * p.iyy_left_wheel * t47;
+        let t87 = t31 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47;
+        (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t80 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t81 = t5 * p.m_base_link;
-        let t82 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
-        let t83 = t5 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t46;
-        let t84 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t85 = t84 * p.m_right_wheel * p.cx_right_wheel * t46;
-        let t86 = t0 * p.ixy_right_wheel * t46;
-        let t87 = t0 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t46;
-        let t88 = t84 * p.m_left_wheel * p.cx_left_wheel * t46;
-        let t89 = t5 * p.ixy_left_wheel * t46;
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+    let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
+        let t88 = nalgebra::convert::<f64, T>(0.0033749999999999995_f64)
+            * p.m_right_wheel * p.cx_right_wheel * t47;
+        let t89 = t71 * p.ixy_right_wheel * t47;
+        let t90 = t35 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47;
+        let t91 = nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel
+            * p.cx_left_wheel * t47;
+        let t92 = t75 * p.ixy_left_wheel * t47;
+        let t93 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t94 = t36 * p.m_left_wheel * p.cz_left_wheel * t42;
+        let t95 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t96 = t5 * p.m_base_link;
+        let t97 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
+        let t98 = t5 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47;
+        (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
     };
-    let (t90, t91, t92) = {
-        let t90 = nalgebra::convert::<f64, T>(2.5_f64);
-        let t91 = nalgebra::convert::<f64, T>(1.5_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.08_f64);
-        (t90, t91, t92)
+    let (t99, t100, t101, t102, t103, t104, t105, t106) = {
+        let t99 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t100 = t99 * p.m_right_wheel * p.cx_right_wheel * t47;
+        let t101 = t0 * p.ixy_right_wheel * t47;
+        let t102 = t0 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47;
+        let t103 = t99 * p.m_left_wheel * p.cx_left_wheel * t47;
+        let t104 = t5 * p.ixy_left_wheel * t47;
+        let t105 = nalgebra::convert::<f64, T>(3.0_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.08_f64);
+        (t99, t100, t101, t102, t103, t104, t105, t106)
     };
-    let mut out0 = nalgebra::SVector::<T, 43>::zeros();
+    let mut out0 = nalgebra::SVector::<T, 46>::zeros();
     out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
-    out0[1] = t47 + t48 + t49 + t50 + t51 + t52 + t53 + t54;
-    out0[2] = t8 + t13 + t19 + t25 + t29 + t33 - t38 - t1 * p.m_right_wheel * t16 * t46
-        + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
-        - t39 * p.m_right_wheel * p.cz_right_wheel * t41
-        - t1 * p.m_right_wheel * t14 * t46 - t1 * p.iyy_right_wheel * t46
-        - p.iyz_right_wheel * t41 + t2 * p.m_left_wheel * t22 * t46
-        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41 + t55
-        + t2 * p.m_left_wheel * t20 * t46 + t2 * p.iyy_left_wheel * t46
-        - p.iyz_left_wheel * t41;
-    out0[3] = t7 + t12 + t18 + t24 + t28 - t32 - t37;
-    out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t47 + t48
-        + t49 + t50 + t51 + t52 + t53 + t54;
+    out0[1] = t48 + t49 + t50 + t51 + t52 + t53 + t54 + t55;
+    out0[2] = t8 + t13 + t19 + t25 + t29 + t33 - t39 - t1 * p.m_right_wheel * t16 * t47
+        + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t42 - t56
+        - t1 * p.m_right_wheel * t14 * t47 - t1 * p.iyy_right_wheel * t47
+        - p.iyz_right_wheel * t42 + t2 * p.m_left_wheel * t22 * t47
+        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t42 + t57
+        + t2 * p.m_left_wheel * t20 * t47 + t2 * p.iyy_left_wheel * t47
+        - p.iyz_left_wheel * t42;
+    out0[3] = t7 + t12 + t18 + t24 + t28 - t32 - t38;
+    out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t48 + t49
+        + t50 + t51 + t52 + t53 + t54 + t55;
     out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
         + t10 + t11 + t15 + t17 + t21 + t23 + t26 + t27
         + t30 * p.m_carriage * p.cy_carriage + t4 * p.m_carriage * p.cx_carriage
         + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
         + t34 * p.m_left_wheel * p.cy_left_wheel - t36 * p.m_left_wheel * p.cx_left_wheel
         + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
-        - t39 * p.m_right_wheel * p.cy_right_wheel
+        - t40 * p.m_right_wheel * p.cy_right_wheel
         - t36 * p.m_right_wheel * p.cx_right_wheel + t35 * p.m_right_wheel
-        + t31 * p.m_right_wheel * t16 * t46
-        - t39 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
+        + t31 * p.m_right_wheel * t16 * t47
+        - t40 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t42
         + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t41 + t31 * p.m_right_wheel * t14 * t46 + t31 * p.iyy_right_wheel * t46
-        + t4 * p.iyz_right_wheel * t41 + t35 * p.m_left_wheel * t22 * t46
-        + t34 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
-        + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t41
-        + t35 * p.m_left_wheel * t20 * t46 + t35 * p.iyy_left_wheel * t46
-        - t42 * p.iyz_left_wheel * t41;
+            * t42 + t31 * p.m_right_wheel * t14 * t47 + t31 * p.iyy_right_wheel * t47
+        + t4 * p.iyz_right_wheel * t42 + t35 * p.m_left_wheel * t22 * t47
+        + t34 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t42
+        + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t42
+        + t35 * p.m_left_wheel * t20 * t47 + t35 * p.iyy_left_wheel * t47
+        - t43 * p.iyz_left_wheel * t42;
     out0[6] = p.m_carriage;
-    out0[7] = p.m_right_wheel * p.cx_right_wheel * t46
-        + p.m_left_wheel * p.cx_left_wheel * t46;
-    out0[8] = t3 * p.m_right_wheel * p.cx_right_wheel * t46
-        - t6 * p.m_left_wheel * p.cx_left_wheel * t46;
-    out0[9] = t44 + t45;
-    out0[10] = t55 + t34 * p.m_right_wheel * p.cz_right_wheel * t41;
-    out0[11] = t7 + t12 + t18 + t24 + t28 - t32 - t37 + t58
-        + t31 * p.m_right_wheel * p.cx_right_wheel * t46 - t59 - t60 + t61
-        + t35 * p.m_left_wheel * p.cx_left_wheel * t46 - t62 - t63;
-    out0[12] = t8 + t13 + t19 + t25 + t29 + t33 - t38
+    out0[7] = p.m_right_wheel * p.cx_right_wheel * t47
+        + p.m_left_wheel * p.cx_left_wheel * t47;
+    out0[8] = t3 * p.m_right_wheel * p.cx_right_wheel * t47
+        - t6 * p.m_left_wheel * p.cx_left_wheel * t47;
+    out0[9] = t45 + t46;
+    out0[10] = t57 + t34 * p.m_right_wheel * p.cz_right_wheel * t42;
+    out0[11] = t7 + t12 + t18 + t24 + t28 - t32 - t38 + t60
+        + t31 * p.m_right_wheel * p.cx_right_wheel * t47 - t61 - t62 + t63
+        + t35 * p.m_left_wheel * p.cx_left_wheel * t47 - t64 - t65;
+    out0[12] = t8 + t13 + t19 + t25 + t29 + t33 - t39
         - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
-            * p.cz_right_wheel * t41
+            * p.cz_right_wheel * t42
         + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
-            * t41;
-    out0[13] = t44 + t45 + t47 + t49 + t50 + t51 + t53 + t54;
-    out0[14] = t64 - t1 * p.m_right_wheel * p.cx_right_wheel * t46 - t65 + t66
-        + t2 * p.m_left_wheel * p.cx_left_wheel * t46 - t67;
-    out0[15] = t58 - t59 - t60 + t61 - t62 - t63 + t68 - t70 - t71 - t72 - t74 + t75;
-    out0[16] = t56 + t57 + t3 * p.m_right_wheel * t16 * t46 - t76
+            * t42;
+    out0[13] = t45 + t46 + t48 + t50 + t51 + t52 + t54 + t55;
+    out0[14] = t66 - t1 * p.m_right_wheel * p.cx_right_wheel * t47 - t67 + t68
+        + t2 * p.m_left_wheel * p.cx_left_wheel * t47 - t69;
+    out0[15] = t60 - t61 - t62 + t63 - t64 - t65 + t70 - t72 - t73 - t74 - t76 + t77;
+    out0[16] = t58 + t59 + t78 - t79
         + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t41 + t3 * p.m_right_wheel * t14 * t46 + t3 * p.iyy_right_wheel * t46
-        - t6 * p.m_left_wheel * t22 * t46 - t77
-        - t78 * p.m_left_wheel * p.cz_left_wheel * t41 - t6 * p.m_left_wheel * t20 * t46
-        - t6 * p.iyy_left_wheel * t46;
-    out0[17] = t68 - t70 - t71 - t72 - t74 + t75;
-    out0[18] = t31 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t46
-        - nalgebra::convert::<f64, T>(0.0033749999999999995_f64) * p.m_right_wheel
-            * p.cx_right_wheel * t46 - t69 * p.ixy_right_wheel * t46
-        + t35 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t46
-        + nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t46 - t73 * p.ixy_left_wheel * t46;
-    out0[19] = t40 * p.m_right_wheel * p.cx_right_wheel * t41
-        + t40 * p.m_left_wheel * p.cx_left_wheel * t41;
+            * t42 + t80 + t81 - t82 - t83 - t84 * p.m_left_wheel * p.cz_left_wheel * t42
+        - t85 - t86;
+    out0[17] = t70 - t72 - t73 - t74 - t76 + t77;
+    out0[18] = t87 - t88 - t89 + t90 + t91 - t92;
+    out0[19] = t41 * p.m_right_wheel * p.cx_right_wheel * t42
+        + t41 * p.m_left_wheel * p.cx_left_wheel * t42;
     out0[20] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
-        * p.cx_right_wheel * t41
+        * p.cx_right_wheel * t42
         - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t41;
-    out0[21] = t40 * p.m_carriage;
-    out0[22] = t41;
-    out0[23] = t3 * t41;
-    out0[24] = t2 * t41;
-    out0[25] = t56 - p.m_left_wheel * p.cy_left_wheel - t32 + t57 - t76 - t77
-        + nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
-        - p.m_base_link * p.cy_base_link + t5 * p.m_right_wheel
-        + t5 * p.m_right_wheel * t16 * t46 - p.m_right_wheel * p.cy_right_wheel
-        + t79 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t5 * p.m_right_wheel * t14 * t46 + t5 * p.iyy_right_wheel * t46
-        - t0 * p.m_left_wheel * t22 * t46 - t36 * p.m_left_wheel * p.cz_left_wheel * t41
-        - t0 * p.m_left_wheel * t20 * t46 - t0 * p.iyy_left_wheel * t46
+            * t42;
+    out0[21] = t41 * p.m_carriage;
+    out0[22] = t42;
+    out0[23] = t3 * t42;
+    out0[24] = t2 * t42;
+    out0[25] = t58 - p.m_left_wheel * p.cy_left_wheel - t32 + t59 - t79 - t83
+        + t37 * p.m_base_link - p.m_base_link * p.cy_base_link + t5 * p.m_right_wheel
+        + t5 * p.m_right_wheel * t16 * t47 - p.m_right_wheel * p.cy_right_wheel
+        + t93 * p.m_right_wheel * p.cz_right_wheel * t42
+        + t5 * p.m_right_wheel * t14 * t47 + t5 * p.iyy_right_wheel * t47
+        - t0 * p.m_left_wheel * t22 * t47 - t94 - t0 * p.m_left_wheel * t20 * t47
+        - t0 * p.iyy_left_wheel * t47
         + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
         - p.m_carriage * p.cy_carriage;
     out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
         + t10 + t11 + t15 + t17 + t21 + t23 + t26 + t27
         + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
-        + t79 * p.m_base_link * p.cx_base_link
+        + t93 * p.m_base_link * p.cx_base_link
         - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
         + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
-        + t30 * p.m_right_wheel * t16 * t46 - t36 * p.m_right_wheel * p.cy_right_wheel
-        - t36 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
-        + t80 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t30 * p.m_right_wheel * t14 * t46 + t30 * p.iyy_right_wheel * t46
-        + t79 * p.iyz_right_wheel * t41 + t30 * p.m_left_wheel
-        + t30 * p.m_left_wheel * t22 * t46 + t79 * p.m_left_wheel * p.cy_left_wheel
-        + t79 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
-        + t80 * p.m_left_wheel * p.cz_left_wheel * t41 + t30 * p.m_left_wheel * t20 * t46
-        + t30 * p.iyy_left_wheel * t46 - t36 * p.iyz_left_wheel * t41
+        + t30 * p.m_right_wheel * t16 * t47 - t36 * p.m_right_wheel * p.cy_right_wheel
+        - t36 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t42
+        + t95 * p.m_right_wheel * p.cz_right_wheel * t42
+        + t30 * p.m_right_wheel * t14 * t47 + t30 * p.iyy_right_wheel * t47
+        + t93 * p.iyz_right_wheel * t42 + t30 * p.m_left_wheel
+        + t30 * p.m_left_wheel * t22 * t47 + t93 * p.m_left_wheel * p.cy_left_wheel
+        + t93 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t42
+        + t95 * p.m_left_wheel * p.cz_left_wheel * t42 + t30 * p.m_left_wheel * t20 * t47
+        + t30 * p.iyy_left_wheel * t47 - t36 * p.iyz_left_wheel * t42
         + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
         + nalgebra::convert::<f64, T>(0.7_f64) * p.m_carriage * p.cx_carriage
         - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
             * p.cy_carriage;
-    out0[27] = t5 * p.m_right_wheel * p.cx_right_wheel * t46
-        - t0 * p.m_left_wheel * p.cx_left_wheel * t46;
-    out0[28] = t7 + t12 + t18 + t24 + t58 - t60 + t61 - t63 + t81
-        + t30 * p.m_right_wheel * p.cx_right_wheel * t46
-        + t30 * p.m_left_wheel * p.cx_left_wheel * t46 + t82;
-    out0[29] = t64 - t65 + t66 - t67 - t0 * p.m_right_wheel * p.cx_right_wheel * t46
-        + t5 * p.m_left_wheel * p.cx_left_wheel * t46;
-    out0[30] = t7 + t12 + t18 + t24 + t58 - t60 + t61 - t63 + t81 + t82 + t83 - t85 - t86
-        - t87 - t88 + t89;
-    out0[31] = t83 - t85 - t86 - t87 - t88 + t89;
-    out0[32] = t30 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t46
+    out0[27] = t5 * p.m_right_wheel * p.cx_right_wheel * t47
+        - t0 * p.m_left_wheel * p.cx_left_wheel * t47;
+    out0[28] = t7 + t12 + t18 + t24 + t60 - t62 + t63 - t65 + t96
+        + t30 * p.m_right_wheel * p.cx_right_wheel * t47
+        + t30 * p.m_left_wheel * p.cx_left_wheel * t47 + t97;
+    out0[29] = t66 - t67 + t68 - t69 - t0 * p.m_right_wheel * p.cx_right_wheel * t47
+        + t5 * p.m_left_wheel * p.cx_left_wheel * t47;
+    out0[30] = t7 + t12 + t18 + t24 + t60 - t62 + t63 - t65 + t96 + t97 + t98 - t100
+        - t101 - t102 - t103 + t104;
+    out0[31] = t98 - t100 - t101 - t102 - t103 + t104;
+    out0[32] = t30 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47
         - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t46 - t84 * p.ixy_right_wheel * t46
-        + t30 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t46
-        + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel * t46
-        - t84 * p.ixy_left_wheel * t46;
+            * t47 - t99 * p.ixy_right_wheel * t47
+        + t30 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47
+        + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel * t47
+        - t99 * p.ixy_left_wheel * t47;
     out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
-        * p.cx_right_wheel * t41
+        * p.cx_right_wheel * t42
         - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t41;
-    out0[34] = t5 * t41;
-    out0[35] = t9 * p.m_right_wheel * p.cx_right_wheel * t46
-        + t9 * p.m_left_wheel * p.cx_left_wheel * t46;
-    out0[36] = t47 + t49 + t50 + t51 + t53 + t54
-        + t90 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t90 * p.m_left_wheel * p.cz_left_wheel * t41;
-    out0[37] = t4 * p.m_right_wheel * p.cx_right_wheel * t46
-        - t42 * p.m_left_wheel * p.cx_left_wheel * t46;
-    out0[38] = t91 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t91 * p.m_left_wheel * p.cz_left_wheel * t41;
-    out0[39] = t9 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t46
-        - t39 * p.m_right_wheel * p.cx_right_wheel * t46 - t43 * p.ixy_right_wheel * t46
-        + t9 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t46
-        + t34 * p.m_left_wheel * p.cx_left_wheel * t46 - t43 * p.ixy_left_wheel * t46;
-    out0[40] = t58 - t59 - t60 + t61 - t62 - t63
-        + t4 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t46
+            * t42;
+    out0[34] = t5 * t42;
+    out0[35] = t9 * p.m_right_wheel * p.cx_right_wheel * t47
+        + t9 * p.m_left_wheel * p.cx_left_wheel * t47;
+    out0[36] = t48 + t50 + t51 + t52 + t54 + t55
+        + t105 * p.m_right_wheel * p.cz_right_wheel * t42
+        + t105 * p.m_left_wheel * p.cz_left_wheel * t42;
+    out0[37] = t4 * p.m_right_wheel * p.cx_right_wheel * t47
+        - t43 * p.m_left_wheel * p.cx_left_wheel * t47;
+    out0[38] = t49 + t53;
+    out0[39] = t8 + t13 + t19 + t25 + t29 + t33 - t39 - t56 + t57;
+    out0[40] = t9 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47
+        - t40 * p.m_right_wheel * p.cx_right_wheel * t47 - t44 * p.ixy_right_wheel * t47
+        + t9 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47
+        + t34 * p.m_left_wheel * p.cx_left_wheel * t47 - t44 * p.ixy_left_wheel * t47;
+    out0[41] = t4 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47 - t94
+        + t9 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t42
         - nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t46 - t39 * p.ixy_right_wheel * t46
-        - t42 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t46
-        - t78 * p.m_left_wheel * p.cx_left_wheel * t46 + t34 * p.ixy_left_wheel * t46;
-    out0[41] = t79 * p.m_right_wheel * p.cx_right_wheel * t46
-        - t36 * p.m_left_wheel * p.cx_left_wheel * t46;
-    out0[42] = t7 + t12 + t18 + t24 + t58 - t60 + t61 - t63 + t81 + t82
-        + t79 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t46
-        - t92 * p.m_right_wheel * p.cx_right_wheel * t46 - t36 * p.ixy_right_wheel * t46
-        - t36 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t46
-        - t92 * p.m_left_wheel * p.cx_left_wheel * t46 + t79 * p.ixy_left_wheel * t46;
+            * t47 - t36 * p.m_right_wheel * p.cz_right_wheel * t42
+        - t40 * p.ixy_right_wheel * t47 - t44 * p.ixz_right_wheel * t42
+        - t43 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47
+        + t9 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t42
+        - t84 * p.m_left_wheel * p.cx_left_wheel * t47 + t34 * p.ixy_left_wheel * t47
+        - t44 * p.ixz_left_wheel * t42;
+    out0[42] = t3 * p.m_right_wheel * p.cz_right_wheel * t42
+        - t6 * p.m_left_wheel * p.cz_left_wheel * t42 + t58 + t59 + t78 - t79 + t80 + t81
+        - t82 - t83 - t85 - t86;
+    out0[43] = t87 - t88 - t89 + t90 + t91 - t92
+        + t3 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t42
+        - nalgebra::convert::<f64, T>(0.03_f64) * p.m_right_wheel * p.cz_right_wheel
+            * t42 - t1 * p.ixz_right_wheel * t42
+        - t6 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t42
+        + t37 * p.m_left_wheel * p.cz_left_wheel * t42 + t2 * p.ixz_left_wheel * t42;
+    out0[44] = t93 * p.m_right_wheel * p.cx_right_wheel * t47
+        - t36 * p.m_left_wheel * p.cx_left_wheel * t47;
+    out0[45] = t7 + t12 + t18 + t24 + t60 - t62 + t63 - t65 + t96 + t97
+        + t93 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47
+        - t106 * p.m_right_wheel * p.cx_right_wheel * t47 - t36 * p.ixy_right_wheel * t47
+        - t36 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47
+        - t106 * p.m_left_wheel * p.cx_left_wheel * t47 + t93 * p.ixy_left_wheel * t47;
     out0
 }

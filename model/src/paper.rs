@@ -544,7 +544,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 59;
+pub const NK: usize = 62;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -1570,8 +1570,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     (out0, out1, out2, out3, out4)
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 5: the bias of M qdd + b = B tau + A^T lambda (what
-///  recursive Newton-Euler with qdd = 0 computes), contracted with qd before common
-///  subexpression elimination instead of forming C.
+///  recursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler
+///  pass, never forming C.
 #[allow(
     unused_variables,
     clippy::too_many_lines,
@@ -1596,230 +1596,227 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         let sc0 = crate::trig::sin_cos(q[2]);
         let sc1 = crate::trig::sin_cos(q[4]);
         let sc2 = crate::trig::sin_cos(q[3]);
-        let w3 = qd[0] * qd[1];
-        let w4 = qd[0] * qd[2];
-        let w5 = qd[1] * qd[2];
-        let w6 = qd[1] * qd[1];
-        let w7 = qd[2] * qd[3];
-        let w8 = qd[2] * qd[4];
-        let w9 = qd[2] * qd[2];
-        let w10 = qd[3] * qd[4];
-        let w11 = qd[3] * qd[3];
-        let w12 = w3 * sc0.1;
+        let w3 = qd[0] * qd[2];
+        let w4 = qd[1] * qd[2];
+        let w5 = qd[1] * qd[1];
+        let w6 = qd[2] * qd[3];
+        let w7 = qd[2] * qd[4];
+        let w8 = qd[2] * qd[2];
+        let w9 = qd[3] * qd[4];
+        let w10 = qd[3] * qd[3];
+        let w11 = qd[1] * qd[0];
+        let w12 = w11 * sc0.1;
         (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12)
     };
     let (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25) = {
-        let w13 = w4 * sc0.1;
-        let w14 = w4 * sc0.0;
-        let w15 = w5 * sc0.1;
-        let w16 = w5 * sc0.0;
-        let w17 = w6 * sc0.1;
-        let w18 = w6 * sc0.0;
-        let w19 = w9 * sc0.1;
-        let w20 = w9 * sc0.0;
+        let w13 = w3 * sc0.1;
+        let w14 = w3 * sc0.0;
+        let w15 = w4 * sc0.1;
+        let w16 = w4 * sc0.0;
+        let w17 = w5 * sc0.1;
+        let w18 = w5 * sc0.0;
+        let w19 = w8 * sc0.1;
+        let w20 = w8 * sc0.0;
         let w21 = qd[4] * qd[4];
         let w22 = w21 * sc1.1;
         let w23 = w21 * sc1.0;
         let w24 = w12 * sc0.0;
-        let w25 = w12 * sc0.1;
+        let w25 = w14 * sc0.1;
         (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25)
     };
     let (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38) = {
-        let w26 = w14 * sc0.1;
-        let w27 = w13 * sc0.1;
-        let w28 = qd[0] * qd[0];
+        let w26 = w13 * sc0.1;
+        let w27 = qd[0] * qd[0];
+        let w28 = w27 * sc0.1;
         let w29 = w28 * sc0.1;
-        let w30 = w29 * sc0.0;
-        let w31 = w29 * sc0.1;
-        let w32 = w16 * sc0.1;
-        let w33 = w15 * sc0.1;
-        let w34 = w18 * sc0.1;
-        let w35 = w17 * sc0.1;
-        let w36 = w7 * sc0.1;
-        let w37 = w36 * sc2.1;
-        let w38 = w36 * sc2.0;
+        let w30 = w16 * sc0.1;
+        let w31 = w15 * sc0.1;
+        let w32 = w17 * sc0.1;
+        let w33 = w6 * sc0.1;
+        let w34 = w33 * sc2.1;
+        let w35 = w33 * sc2.0;
+        let w36 = w6 * sc2.1;
+        let w37 = w36 * sc0.0;
+        let w38 = w6 * sc1.1;
         (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38)
     };
     let (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51) = {
-        let w39 = w7 * sc2.1;
-        let w40 = w39 * sc0.0;
-        let w41 = w7 * sc1.1;
-        let w42 = w41 * sc1.0;
-        let w43 = w41 * sc1.1;
-        let w44 = w7 * sc0.0;
-        let w45 = w44 * sc2.0;
-        let w46 = w8 * sc1.1;
-        let w47 = w46 * sc1.0;
-        let w48 = w46 * sc1.1;
-        let w49 = w19 * sc2.1;
-        let w50 = w19 * sc2.0;
-        let w51 = w20 * sc2.1;
+        let w39 = w38 * sc1.0;
+        let w40 = w38 * sc1.1;
+        let w41 = w6 * sc0.0;
+        let w42 = w41 * sc2.0;
+        let w43 = w7 * sc1.1;
+        let w44 = w43 * sc1.0;
+        let w45 = w43 * sc1.1;
+        let w46 = w19 * sc2.1;
+        let w47 = w19 * sc2.0;
+        let w48 = w20 * sc2.1;
+        let w49 = w8 * sc1.1;
+        let w50 = w49 * sc1.0;
+        let w51 = w49 * sc1.1;
         (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51)
     };
     let (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64) = {
-        let w52 = w9 * sc1.1;
-        let w53 = w52 * sc1.0;
-        let w54 = w52 * sc1.1;
-        let w55 = w20 * sc2.0;
-        let w56 = w10 * sc1.1;
-        let w57 = w56 * sc1.0;
-        let w58 = w56 * sc1.1;
-        let w59 = w11 * sc0.1;
-        let w60 = w59 * sc2.1;
-        let w61 = w59 * sc2.0;
-        let w62 = w11 * sc2.1;
-        let w63 = w62 * sc0.0;
-        let w64 = w11 * sc1.1;
+        let w52 = w20 * sc2.0;
+        let w53 = w9 * sc1.1;
+        let w54 = w53 * sc1.0;
+        let w55 = w53 * sc1.1;
+        let w56 = w10 * sc0.1;
+        let w57 = w56 * sc2.1;
+        let w58 = w56 * sc2.0;
+        let w59 = w10 * sc2.1;
+        let w60 = w59 * sc0.0;
+        let w61 = w10 * sc1.1;
+        let w62 = w61 * sc1.0;
+        let w63 = w61 * sc1.1;
+        let w64 = w10 * sc0.0;
         (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64)
     };
     let (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77) = {
-        let w65 = w64 * sc1.0;
-        let w66 = w64 * sc1.1;
-        let w67 = w11 * sc0.0;
-        let w68 = w67 * sc2.0;
-        let w69 = w24 * sc0.1;
-        let w70 = w25 * sc0.1;
-        let w71 = w30 * sc0.1;
-        let w72 = w31 * sc0.1;
-        let w73 = w34 * sc0.1;
-        let w74 = w35 * sc0.1;
-        let w75 = w37 * sc1.1;
-        let w76 = w37 * sc1.0;
-        let w77 = w38 * sc1.1;
+        let w65 = w64 * sc2.0;
+        let w66 = w24 * sc0.1;
+        let w67 = w12 * sc0.1;
+        let w68 = w67 * sc0.1;
+        let w69 = w29 * sc0.0;
+        let w70 = w29 * sc0.1;
+        let w71 = w32 * sc0.0;
+        let w72 = w32 * sc0.1;
+        let w73 = w34 * sc1.1;
+        let w74 = w34 * sc1.0;
+        let w75 = w35 * sc1.1;
+        let w76 = w35 * sc1.0;
+        let w77 = w37 * sc1.1;
         (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77)
     };
     let (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90) = {
-        let w78 = w38 * sc1.0;
-        let w79 = w40 * sc1.1;
-        let w80 = w40 * sc1.0;
-        let w81 = w45 * sc1.1;
-        let w82 = w45 * sc1.0;
-        let w83 = w8 * sc0.1;
-        let w84 = w83 * sc2.1;
-        let w85 = w84 * sc1.1;
-        let w86 = w84 * sc1.0;
-        let w87 = w46 * sc0.1;
-        let w88 = w87 * sc2.0;
-        let w89 = w83 * sc2.0;
-        let w90 = w89 * sc1.0;
+        let w78 = w37 * sc1.0;
+        let w79 = w42 * sc1.1;
+        let w80 = w42 * sc1.0;
+        let w81 = w7 * sc0.1;
+        let w82 = w81 * sc2.1;
+        let w83 = w82 * sc1.1;
+        let w84 = w82 * sc1.0;
+        let w85 = w43 * sc0.1;
+        let w86 = w85 * sc2.0;
+        let w87 = w81 * sc2.0;
+        let w88 = w87 * sc1.0;
+        let w89 = w43 * sc2.1;
+        let w90 = w89 * sc0.0;
         (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90)
     };
     let (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103) = {
-        let w91 = w46 * sc2.1;
+        let w91 = w7 * sc2.1;
         let w92 = w91 * sc0.0;
-        let w93 = w8 * sc2.1;
-        let w94 = w93 * sc0.0;
-        let w95 = w94 * sc1.0;
-        let w96 = w46 * sc0.0;
+        let w93 = w92 * sc1.0;
+        let w94 = w43 * sc0.0;
+        let w95 = w94 * sc2.0;
+        let w96 = w7 * sc0.0;
         let w97 = w96 * sc2.0;
-        let w98 = w8 * sc0.0;
-        let w99 = w98 * sc2.0;
-        let w100 = w99 * sc1.0;
-        let w101 = w49 * sc1.1;
-        let w102 = w49 * sc1.0;
-        let w103 = w50 * sc1.1;
+        let w98 = w97 * sc1.0;
+        let w99 = w46 * sc1.1;
+        let w100 = w46 * sc1.0;
+        let w101 = w47 * sc1.1;
+        let w102 = w47 * sc1.0;
+        let w103 = w48 * sc1.1;
         (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103)
     };
     let (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116) = {
-        let w104 = w50 * sc1.0;
-        let w105 = w51 * sc1.1;
-        let w106 = w51 * sc1.0;
-        let w107 = w55 * sc1.1;
-        let w108 = w55 * sc1.0;
-        let w109 = w10 * sc0.1;
-        let w110 = w109 * sc2.1;
-        let w111 = w110 * sc1.1;
-        let w112 = w110 * sc1.0;
-        let w113 = w56 * sc0.1;
-        let w114 = w113 * sc2.0;
-        let w115 = w109 * sc2.0;
-        let w116 = w115 * sc1.0;
+        let w104 = w48 * sc1.0;
+        let w105 = w52 * sc1.1;
+        let w106 = w52 * sc1.0;
+        let w107 = w9 * sc0.1;
+        let w108 = w107 * sc2.1;
+        let w109 = w108 * sc1.1;
+        let w110 = w108 * sc1.0;
+        let w111 = w53 * sc0.1;
+        let w112 = w111 * sc2.0;
+        let w113 = w107 * sc2.0;
+        let w114 = w113 * sc1.0;
+        let w115 = w53 * sc2.1;
+        let w116 = w115 * sc0.0;
         (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116)
     };
     let (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129) = {
-        let w117 = w56 * sc2.1;
+        let w117 = w9 * sc2.1;
         let w118 = w117 * sc0.0;
-        let w119 = w10 * sc2.1;
-        let w120 = w119 * sc0.0;
-        let w121 = w120 * sc1.0;
-        let w122 = w56 * sc0.0;
+        let w119 = w118 * sc1.0;
+        let w120 = w53 * sc0.0;
+        let w121 = w120 * sc2.0;
+        let w122 = w9 * sc0.0;
         let w123 = w122 * sc2.0;
-        let w124 = w10 * sc0.0;
-        let w125 = w124 * sc2.0;
-        let w126 = w125 * sc1.0;
-        let w127 = w60 * sc1.1;
-        let w128 = w60 * sc1.0;
-        let w129 = w61 * sc1.1;
+        let w124 = w123 * sc1.0;
+        let w125 = w57 * sc1.1;
+        let w126 = w57 * sc1.0;
+        let w127 = w58 * sc1.1;
+        let w128 = w58 * sc1.0;
+        let w129 = w60 * sc1.1;
         (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129)
     };
     let (w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142) = {
-        let w130 = w61 * sc1.0;
-        let w131 = w63 * sc1.1;
-        let w132 = w63 * sc1.0;
-        let w133 = w68 * sc1.1;
-        let w134 = w68 * sc1.0;
-        let w135 = w21 * sc0.1;
-        let w136 = w135 * sc2.1;
-        let w137 = w136 * sc1.1;
-        let w138 = w136 * sc1.0;
-        let w139 = w22 * sc0.1;
-        let w140 = w139 * sc2.0;
-        let w141 = w135 * sc2.0;
-        let w142 = w141 * sc1.0;
+        let w130 = w60 * sc1.0;
+        let w131 = w65 * sc1.1;
+        let w132 = w65 * sc1.0;
+        let w133 = w21 * sc0.1;
+        let w134 = w133 * sc2.1;
+        let w135 = w134 * sc1.1;
+        let w136 = w134 * sc1.0;
+        let w137 = w22 * sc0.1;
+        let w138 = w137 * sc2.0;
+        let w139 = w133 * sc2.0;
+        let w140 = w139 * sc1.0;
+        let w141 = w22 * sc2.1;
+        let w142 = w141 * sc0.0;
         (w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142)
     };
     let (w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155) = {
-        let w143 = w22 * sc2.1;
+        let w143 = w21 * sc2.1;
         let w144 = w143 * sc0.0;
-        let w145 = w21 * sc2.1;
-        let w146 = w145 * sc0.0;
-        let w147 = w146 * sc1.0;
-        let w148 = w22 * sc0.0;
+        let w145 = w144 * sc1.0;
+        let w146 = w22 * sc0.0;
+        let w147 = w146 * sc2.0;
+        let w148 = w21 * sc0.0;
         let w149 = w148 * sc2.0;
-        let w150 = w21 * sc0.0;
-        let w151 = w150 * sc2.0;
-        let w152 = w151 * sc1.0;
-        let w153 = k[10] * w8;
-        let w154 = k[10] * w10;
-        let w155 = k[13] * w23;
+        let w150 = w149 * sc1.0;
+        let w151 = k[10] * w7;
+        let w152 = k[10] * w9;
+        let w153 = k[13] * w23;
+        let w154 = k[14] * w22;
+        let w155 = k[58] * w44;
         (w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155)
     };
-    let (w156, w157, w158, w159, w160) = {
-        let w156 = k[14] * w22;
-        let w157 = k[56] * w47;
-        let w158 = k[56] * w57;
-        let w159 = k[57] * w48;
-        let w160 = k[57] * w58;
-        (w156, w157, w158, w159, w160)
+    let (w156, w157, w158) = {
+        let w156 = k[58] * w54;
+        let w157 = k[59] * w45;
+        let w158 = k[59] * w55;
+        (w156, w157, w158)
     };
     let mut out0 = nalgebra::SVector::<T, 5>::zeros();
-    out0[0] = w33 * k[47] - w69 * k[46] - w26 * k[47] - w27 * k[48] - w72 * k[16]
-        - w5 * k[49] - w32 * k[48] - w17 * k[16] + w74 * k[16] - w37 * k[50]
-        - w75 * k[51] - w76 * k[52] + w38 * k[53] + w40 * k[53] + w81 * k[51]
-        + w45 * k[50] + w82 * k[52] - w88 * k[52] + w90 * k[51] - w92 * k[52]
-        + w95 * k[51] - w19 * k[20] - k[5] * w49 - k[4] * w101 - k[6] * w102 + k[3] * w50
-        + k[3] * w51 + k[4] * w107 + k[21] * w20 + k[5] * w55 + k[6] * w108
-        - w114 * k[52] + w116 * k[51] - w118 * k[52] + w121 * k[51] - k[5] * w60
-        - k[4] * w127 - k[6] * w128 + k[3] * w61 + k[3] * w63 + k[4] * w133 + k[5] * w68
-        + k[6] * w134 - k[4] * w137 - k[6] * w138 + k[4] * w149 + k[6] * w152
+    out0[0] = w31 * k[47] - w66 * k[46] - w25 * k[47] - w26 * k[48] - w70 * k[16]
+        - w4 * k[49] - w30 * k[48] - w17 * k[16] + w72 * k[16] - w34 * k[50]
+        - w73 * k[51] - w74 * k[52] + w35 * k[53] + w37 * k[53] + w79 * k[51]
+        + w42 * k[50] + w80 * k[52] - w86 * k[52] + w88 * k[51] - w90 * k[52]
+        + w93 * k[51] - w19 * k[20] - k[5] * w46 - k[4] * w99 - k[6] * w100 + k[3] * w47
+        + k[3] * w48 + k[4] * w105 + w20 * k[54] + k[5] * w52 + k[6] * w106
+        - w112 * k[52] + w114 * k[51] - w116 * k[52] + w119 * k[51] - k[5] * w57
+        - k[4] * w125 - k[6] * w126 + k[3] * w58 + k[3] * w60 + k[4] * w131 + k[5] * w65
+        + k[6] * w132 - k[4] * w135 - k[6] * w136 + k[4] * w147 + k[6] * w150
         - k[29] * sc0.1;
-    out0[1] = w70 * k[46] - w12 * k[46] - w4 * k[22] - w26 * k[48] + w27 * k[47]
-        - w71 * k[16] - w5 * k[48] + w32 * k[47] + w33 * k[48] + w73 * k[16]
-        - w18 * k[16] - w37 * k[53] - w77 * k[51] - w38 * k[50] - w78 * k[52]
-        - w79 * k[51] - w40 * k[50] - w80 * k[52] + w45 * k[53] + w85 * k[52]
-        - w86 * k[51] - w97 * k[52] + w100 * k[51] - w19 * k[21] - k[3] * w49
-        - k[4] * w103 - k[5] * w50 - k[6] * w104 - k[4] * w105 - k[5] * w51 - k[6] * w106
-        - k[20] * w20 + k[3] * w55 + w111 * k[52] - w112 * k[51] - w123 * k[52]
-        + w126 * k[51] - k[3] * w60 - k[4] * w129 - k[5] * w61 - k[6] * w130
-        - k[4] * w131 - k[5] * w63 - k[6] * w132 + k[3] * w68 - k[4] * w140 - k[6] * w142
-        - k[4] * w144 - k[6] * w147 - k[29] * sc0.0;
-    out0[2] = w155 + w156 + w159 + w160 - w157 - w154 - w158 - w153 - k[30] + w3 * k[19]
-        + w24 * k[54] - w25 * k[18] + w13 * k[55] - w14 * k[25] + w30 * k[19]
-        + w31 * k[23] + w15 * k[25] + w16 * k[55] + w6 * k[23] - w34 * k[19]
-        - w35 * k[23] + w9 * k[27];
-    out0[3] = w155 + w156 + w159 + w160 - w157 - w154 - w158 - w153;
-    out0[4] = k[10] * w7 + w42 * k[56] - w43 * k[57] + w9 * k[28] + k[11] * w53
-        - k[10] * w54 + k[28] * w11 + k[11] * w65 - k[10] * w66 - k[31] * sc1.1
+    out0[1] = w68 * k[46] - w12 * k[46] - w3 * k[22] - w25 * k[48] + w26 * k[47]
+        - w69 * k[16] - w4 * k[48] + w30 * k[47] + w31 * k[48] + w71 * k[16]
+        - w18 * k[16] - w34 * k[53] - w75 * k[51] - w35 * k[50] - w76 * k[52]
+        - w77 * k[51] - w37 * k[50] - w78 * k[52] + w42 * k[53] + w83 * k[52]
+        - w84 * k[51] - w95 * k[52] + w98 * k[51] - w19 * k[54] - k[3] * w46
+        - k[4] * w101 - k[5] * w47 - k[6] * w102 - k[4] * w103 - k[5] * w48 - k[6] * w104
+        - k[20] * w20 + k[3] * w52 + w109 * k[52] - w110 * k[51] - w121 * k[52]
+        + w124 * k[51] - k[3] * w57 - k[4] * w127 - k[5] * w58 - k[6] * w128
+        - k[4] * w129 - k[5] * w60 - k[6] * w130 + k[3] * w65 - k[4] * w138 - k[6] * w140
+        - k[4] * w142 - k[6] * w145 - k[29] * sc0.0;
+    out0[2] = w153 + w154 + w157 + w158 - w155 - w152 - w156 - w151 - k[30] + w24 * k[55]
+        + w13 * k[56] - w14 * k[57] + w29 * k[23] + w15 * k[57] + w16 * k[56]
+        + w5 * k[23] - w32 * k[23] + w8 * k[60];
+    out0[3] = w153 + w154 + w157 + w158 - w155 - w152 - w156 - w151;
+    out0[4] = k[10] * w6 + w39 * k[58] - w40 * k[59] + w8 * k[28] + k[11] * w50
+        - k[10] * w51 + k[28] * w10 + k[11] * w62 - k[10] * w63 - k[31] * sc1.1
         - k[32] * sc1.0;
     out0
 }
@@ -1945,10 +1942,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w72 = k[10] * w7;
         let w73 = k[13] * w19;
         let w74 = k[14] * w18;
-        let w75 = k[56] * w36;
-        let w76 = k[56] * w52;
-        let w77 = k[57] * w37;
-        let w78 = k[57] * w53;
+        let w75 = k[58] * w36;
+        let w76 = k[58] * w52;
+        let w77 = k[59] * w37;
+        let w78 = k[59] * w53;
         (w72, w73, w74, w75, w76, w77, w78)
     };
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
@@ -1957,13 +1954,13 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         - k[4] * w40 - k[6] * w41 + k[3] * w14 - w51 * k[52] + w55 * k[51] - k[5] * w15
         - k[4] * w56 - k[6] * w57 + k[3] * w16 - k[6] * w64;
     out0[1] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67
-        + w3 * k[23] - k[30] - w75 + w2 * k[58] - w11 * k[39] - w26 * k[37] - w12 * k[36]
+        + w3 * k[23] - k[30] - w75 + w2 * k[61] - w11 * k[39] - w26 * k[37] - w12 * k[36]
         - w30 * k[38] + w32 * k[38] - w33 * k[37] + w6 * k[27] + w48 * k[38]
         - w49 * k[37] - w15 * k[43] - w58 * k[41] - w16 * k[40] - w62 * k[42]
         - w65 * k[41] - w66 * k[42];
     out0[2] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67 - w75
         + w13 * k[43] + w42 * k[41] + w14 * k[40] + w46 * k[42];
-    out0[3] = w22 * k[6] - w23 * k[4] + w4 * k[10] + w28 * k[56] - w29 * k[57]
+    out0[3] = w22 * k[6] - w23 * k[4] + w4 * k[10] + w28 * k[58] - w29 * k[59]
         + w6 * k[28] - w40 * k[42] + w41 * k[41] + k[11] * w44 - k[10] * w45 + w8 * k[28]
         + k[11] * w60 - k[10] * w61 - sc0.1 * k[31] - sc0.0 * k[32];
     out0
@@ -2125,10 +2122,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w99 = k[42] * w15;
         let w100 = k[42] * w16;
         let w101 = k[43] * sc0.0;
-        let w102 = k[56] * w47;
-        let w103 = k[56] * w63;
-        let w104 = k[57] * w48;
-        let w105 = k[57] * w64;
+        let w102 = k[58] * w47;
+        let w103 = k[58] * w63;
+        let w104 = k[59] * w48;
+        let w105 = k[59] * w64;
         let t0 = w82 + w87 + w79 + w84 + k[2];
         let t1 = w82 + w87 + w79 + w84;
         let t2 = w86 - w81;
@@ -2164,13 +2161,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         - k[6] * w52 + k[3] * w25 - w62 * k[52] + w66 * k[51] - k[5] * w26 - k[4] * w67
         - k[6] * w68 + k[3] * w27 - k[4] * w74 - k[6] * w75;
     out1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78 - w102
-        - k[30] + w3 * k[58] + w6 * k[23] - w22 * k[39] - w37 * k[37] - w23 * k[36]
+        - k[30] + w3 * k[61] + w6 * k[23] - w22 * k[39] - w37 * k[37] - w23 * k[36]
         - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[27] + w59 * k[38]
         - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40] - w73 * k[42]
         - w76 * k[41] - w77 * k[42];
     out1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78 - w102
         + w24 * k[43] + w53 * k[41] + w25 * k[40] + w57 * k[42];
-    out1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[56] - w40 * k[57]
+    out1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[58] - w40 * k[59]
         + w11 * k[28] - w51 * k[42] + w52 * k[41] + k[11] * w55 - k[10] * w56
         + w13 * k[28] + k[11] * w71 - k[10] * w72 - k[31] * sc1.1 - k[32] * sc1.0;
     let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
@@ -2206,8 +2203,8 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 59> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
+) -> nalgebra::SVector<T, 62> {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
         let t1 = nalgebra::convert::<f64, T>(0.175_f64);
         let t2 = nalgebra::convert::<f64, T>(0.175_f64);
@@ -2218,10 +2215,10 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t7 = p.m_base_link * p.cy_base_link * p.cy_base_link;
         let t8 = p.m_base_link * p.cx_base_link * p.cx_base_link;
         let t9 = p.m_wheel_r * p.cx_wheel_r;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
-    };
-    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
         let t10 = p.m_wheel_r * p.cy_wheel_r;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
+    };
+    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21) = {
         let t11 = p.cz_wheel_r * p.cz_wheel_r;
         let t12 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
         let t13 = p.cx_wheel_r * p.cx_wheel_r;
@@ -2231,11 +2228,11 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t17 = p.cz_wheel_l * p.cz_wheel_l;
         let t18 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
         let t19 = p.cx_wheel_l * p.cx_wheel_l;
-        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
-    };
-    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
         let t20 = p.m_wheel_l * t19;
         let t21 = p.m_link1 * p.cy_link1 * p.cy_link1;
+        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
+    };
+    let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
         let t22 = p.m_link1 * p.cx_link1 * p.cx_link1;
         let t23 = p.cz_link2 * p.cz_link2;
         let t24 = p.m_link2 * t23;
@@ -2244,12 +2241,12 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t27 = p.m_link2 * t26;
         let t28 = nalgebra::convert::<f64, T>(0.5_f64);
         let t29 = nalgebra::convert::<f64, T>(2.0_f64);
-        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
-    };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
         let t30 = t0 * p.m_wheel_l;
         let t31 = t2 * p.m_wheel_l;
         let t32 = nalgebra::convert::<f64, T>(0.35_f64);
+        (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
+    };
+    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
         let t33 = t32 * p.m_wheel_l * p.cy_wheel_l;
         let t34 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
         let t35 = nalgebra::convert::<f64, T>(0.002_f64);
@@ -2257,92 +2254,113 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t37 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
         let t38 = t0 * p.m_wheel_r;
         let t39 = t1 * p.m_wheel_r;
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
-    };
-    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
         let t40 = nalgebra::convert::<f64, T>(0.35_f64);
         let t41 = t40 * p.m_wheel_r * p.cy_wheel_r;
         let t42 = nalgebra::convert::<f64, T>(9.81_f64);
         let t43 = T::one() / p.r;
+        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
+    };
+    let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
         let t44 = p.m_wheel_r * p.cz_wheel_r * t43;
         let t45 = p.m_wheel_l * p.cz_wheel_l * t43;
         let t46 = nalgebra::convert::<f64, T>(0.002_f64);
         let t47 = T::one() / (p.r * p.r);
         let t48 = p.m_wheel_r * t13 * t47;
         let t49 = t4 * p.m_wheel_r * p.cz_wheel_r * t43;
-        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
-    };
-    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
         let t50 = p.m_wheel_r * t11 * t47;
         let t51 = p.iyy_wheel_r * t47;
         let t52 = p.m_wheel_l * t19 * t47;
         let t53 = t4 * p.m_wheel_l * p.cz_wheel_l * t43;
         let t54 = p.m_wheel_l * t17 * t47;
+        (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
+    };
+    let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
         let t55 = p.iyy_wheel_l * t47;
-        let t56 = t34 * p.m_wheel_r * t13 * t47;
-        let t57 = t40 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43;
-        let t58 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t59 = t58 * p.m_wheel_r * p.cz_wheel_r * t43;
-        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+        let t56 = t40 * p.m_wheel_r * p.cz_wheel_r * t43;
+        let t57 = t32 * p.m_wheel_l * p.cz_wheel_l * t43;
+        let t58 = p.iyz_wheel_r * t43;
+        let t59 = p.iyz_wheel_l * t43;
+        let t60 = t34 * p.m_wheel_r * t13 * t47;
+        let t61 = t40 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43;
+        let t62 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t63 = t62 * p.m_wheel_r * p.cz_wheel_r * t43;
+        let t64 = t34 * p.m_wheel_r * t11 * t47;
+        let t65 = t34 * p.iyy_wheel_r * t47;
+        (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
     };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = t34 * p.m_wheel_r * t11 * t47;
-        let t61 = t34 * p.iyy_wheel_r * t47;
-        let t62 = t32 * p.iyz_wheel_r * t43;
-        let t63 = t34 * p.m_wheel_l * t19 * t47;
-        let t64 = t32 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43;
-        let t65 = t58 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t66 = t34 * p.m_wheel_l * t17 * t47;
-        let t67 = t34 * p.iyy_wheel_l * t47;
-        let t68 = t40 * p.iyz_wheel_l * t43;
-        let t69 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+    let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
+        let t66 = t32 * p.iyz_wheel_r * t43;
+        let t67 = t34 * p.m_wheel_l * t19 * t47;
+        let t68 = t32 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43;
+        let t69 = t62 * p.m_wheel_l * p.cz_wheel_l * t43;
+        let t70 = t34 * p.m_wheel_l * t17 * t47;
+        let t71 = t34 * p.iyy_wheel_l * t47;
+        let t72 = t40 * p.iyz_wheel_l * t43;
+        let t73 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43;
+        let t74 = t34 * p.m_wheel_r * p.cx_wheel_r * t47;
+        let t75 = t0 * p.m_wheel_r * p.cz_wheel_r * t43;
+        let t76 = p.ixz_wheel_r * t43;
+        (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
     };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = t34 * p.m_wheel_r * p.cx_wheel_r * t47;
-        let t71 = t0 * p.m_wheel_r * p.cz_wheel_r * t43;
-        let t72 = p.ixz_wheel_r * t43;
-        let t73 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43;
-        let t74 = t34 * p.m_wheel_l * p.cx_wheel_l * t47;
-        let t75 = t0 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t76 = p.ixz_wheel_l * t43;
-        let t77 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
-        let t78 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t79 = t78 * p.m_wheel_r * p.cx_wheel_r * t47;
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
+        let t77 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43;
+        let t78 = t34 * p.m_wheel_l * p.cx_wheel_l * t47;
+        let t79 = t0 * p.m_wheel_l * p.cz_wheel_l * t43;
+        let t80 = p.ixz_wheel_l * t43;
+        let t81 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
+        let t82 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t83 = t82 * p.m_wheel_r * p.cx_wheel_r * t47;
+        let t84 = t1 * p.ixy_wheel_r * t47;
+        let t85 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
+        let t86 = t82 * p.m_wheel_l * p.cx_wheel_l * t47;
+        let t87 = t2 * p.ixy_wheel_l * t47;
+        (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t80 = t1 * p.ixy_wheel_r * t47;
-        let t81 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
-        let t82 = t78 * p.m_wheel_l * p.cx_wheel_l * t47;
-        let t83 = t2 * p.ixy_wheel_l * t47;
-        let t84 = t3 * p.m_base_link;
-        let t85 = t3 * p.m_link1;
-        let t86 = t3 * p.m_link2;
-        let t87 = nalgebra::convert::<f64, T>(2.5_f64);
-        let t88 = nalgebra::convert::<f64, T>(1.5_f64);
-        let t89 = t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+    let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
+        let t88 = t2 * p.m_wheel_r * t13 * t47;
+        let t89 = p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43;
+        let t90 = t2 * p.m_wheel_r * t11 * t47;
+        let t91 = t2 * p.iyy_wheel_r * t47;
+        let t92 = t1 * p.m_wheel_l * t19 * t47;
+        let t93 = p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43;
+        let t94 = t1 * p.m_wheel_l * t17 * t47;
+        let t95 = t1 * p.iyy_wheel_l * t47;
+        let t96 = t34 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
+        let t97 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
+            * p.cx_wheel_r * t47;
+        let t98 = t82 * p.ixy_wheel_r * t47;
+        (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
     };
-    let (t90, t91, t92, t93, t94, t95) = {
-        let t90 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t91 = t90 * p.m_wheel_r * p.cx_wheel_r * t47;
-        let t92 = t40 * p.ixy_wheel_r * t47;
-        let t93 = t40 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
-        let t94 = t90 * p.m_wheel_l * p.cx_wheel_l * t47;
-        let t95 = t32 * p.ixy_wheel_l * t47;
-        (t90, t91, t92, t93, t94, t95)
+    let (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108, t109) = {
+        let t99 = t34 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
+        let t100 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
+            * p.cx_wheel_l * t47;
+        let t101 = t82 * p.ixy_wheel_l * t47;
+        let t102 = t3 * p.m_base_link;
+        let t103 = t3 * p.m_link1;
+        let t104 = t3 * p.m_link2;
+        let t105 = nalgebra::convert::<f64, T>(3.0_f64);
+        let t106 = t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
+        let t107 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t108 = t107 * p.m_wheel_r * p.cx_wheel_r * t47;
+        let t109 = t40 * p.ixy_wheel_r * t47;
+        (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108, t109)
     };
-    let mut out0 = nalgebra::SVector::<T, 59>::zeros();
+    let (t110, t111, t112) = {
+        let t110 = t40 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
+        let t111 = t107 * p.m_wheel_l * p.cx_wheel_l * t47;
+        let t112 = t32 * p.ixy_wheel_l * t47;
+        (t110, t111, t112)
+    };
+    let mut out0 = nalgebra::SVector::<T, 62>::zeros();
     out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
     out0[1] = t48 + t49 + t50 + t51 + t52 + t53 + t54 + t55;
     out0[2] = t6 + t10 + t16 + t31 - t39 - t1 * p.m_wheel_r * t13 * t47
-        + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43
-        - t40 * p.m_wheel_r * p.cz_wheel_r * t43 - t1 * p.m_wheel_r * t11 * t47
-        - t1 * p.iyy_wheel_r * t47 - p.iyz_wheel_r * t43 + t2 * p.m_wheel_l * t19 * t47
-        + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
-        + t32 * p.m_wheel_l * p.cz_wheel_l * t43 + t2 * p.m_wheel_l * t17 * t47
-        + t2 * p.iyy_wheel_l * t47 - p.iyz_wheel_l * t43;
+        + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43 - t56
+        - t1 * p.m_wheel_r * t11 * t47 - t1 * p.iyy_wheel_r * t47 - p.iyz_wheel_r * t43
+        + t2 * p.m_wheel_l * t19 * t47 + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
+        + t57 + t2 * p.m_wheel_l * t17 * t47 + t2 * p.iyy_wheel_l * t47
+        - p.iyz_wheel_l * t43;
     out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
     out0[4] = p.m_link2 * p.cx_link2;
     out0[5] = p.m_link1 * p.cx_link1;
@@ -2353,8 +2371,8 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1 + p.ixx_link2
         + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t33
         - t35 * p.m_wheel_l * p.cx_wheel_l + t37 * p.m_wheel_l - t41
-        - t35 * p.m_wheel_r * p.cx_wheel_r + t37 * p.m_wheel_r + t56 - t57 + t59 + t60
-        + t61 + t62 + t63 + t64 + t65 + t66 + t67 - t68;
+        - t35 * p.m_wheel_r * p.cx_wheel_r + t37 * p.m_wheel_r + t60 - t61 + t63 + t64
+        + t65 + t66 + t67 + t68 + t69 + t70 + t71 - t72;
     out0[10] = t4 * p.m_link2 * p.cx_link2 * p.cz_link2 - t29 * p.ixz_link2;
     out0[11] = p.izz_link2 + t27 - p.m_link2 * t23 - p.ixx_link2;
     out0[12] = p.izz_link1 + p.ixx_link2 + t21 + t22 + t24 + t25;
@@ -2367,7 +2385,7 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[18] = t44 + t45;
     out0[19] = t28 * p.m_wheel_r * p.cz_wheel_r * t43
         + t28 * p.m_wheel_l * p.cz_wheel_l * t43;
-    out0[20] = t5 + t9 + t15 - t30 - t38 + t69 + t70 - t71 - t72 + t73 + t74 - t75 - t76;
+    out0[20] = t5 + t9 + t15 - t30 - t38 + t73 + t74 - t75 - t76 + t77 + t78 - t79 - t80;
     out0[21] = t6 + t10 + t16 + t31 - t39
         - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
             * p.cz_wheel_r * t43
@@ -2378,21 +2396,14 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         - t1 * p.m_wheel_r * p.cx_wheel_r * t47 - p.ixy_wheel_r * t47
         + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
         + t2 * p.m_wheel_l * p.cx_wheel_l * t47 - p.ixy_wheel_l * t47;
-    out0[24] = t69 - t71 - t72 + t73 - t75 - t76 + t77 - t79 - t80 - t81 - t82 + t83;
-    out0[25] = p.iyz_wheel_r * t43 + p.iyz_wheel_l * t43 + t2 * p.m_wheel_r * t13 * t47
-        - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43
+    out0[24] = t73 - t75 - t76 + t77 - t79 - t80 + t81 - t83 - t84 - t85 - t86 + t87;
+    out0[25] = t58 + t59 + t88 - t89
         + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t43
-        + t2 * p.m_wheel_r * t11 * t47 + t2 * p.iyy_wheel_r * t47
-        - t1 * p.m_wheel_l * t19 * t47 - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
+        + t90 + t91 - t92 - t93
         - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t43
-        - t1 * p.m_wheel_l * t17 * t47 - t1 * p.iyy_wheel_l * t47;
-    out0[26] = t77 - t79 - t80 - t81 - t82 + t83;
-    out0[27] = t34 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
-        - nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
-            * p.cx_wheel_r * t47 - t78 * p.ixy_wheel_r * t47
-        + t34 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
-        + nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
-            * p.cx_wheel_l * t47 - t78 * p.ixy_wheel_l * t47;
+        - t94 - t95;
+    out0[26] = t81 - t83 - t84 - t85 - t86 + t87;
+    out0[27] = t96 - t97 - t98 + t99 + t100 - t101;
     out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
     out0[29] = t42 * p.m_wheel_r * p.cx_wheel_r * t43
         + t42 * p.m_wheel_l * p.cx_wheel_l * t43;
@@ -2405,8 +2416,8 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[34] = t2 * t43;
     out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
         + p.ixx_link2 + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t33
-        + t34 * p.m_wheel_l - t41 + t34 * p.m_wheel_r + t56 - t57 + t59 + t60 + t61 + t62
-        + t63 + t64 + t65 + t66 + t67 - t68 + t36 * p.m_base_link
+        + t34 * p.m_wheel_l - t41 + t34 * p.m_wheel_r + t60 - t61 + t63 + t64 + t65 + t66
+        + t67 + t68 + t69 + t70 + t71 - t72 + t36 * p.m_base_link
         + t46 * p.m_base_link * p.cx_base_link + t36 * p.m_link1 + t36 * p.m_link2;
     out0[36] = t46 * p.m_link1 * p.cx_link1;
     out0[37] = t46 * p.m_link2 * p.cx_link2;
@@ -2416,31 +2427,44 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     out0[41] = t3 * p.m_link2 * p.cx_link2;
     out0[42] = t3 * p.m_link2 * p.cz_link2;
     out0[43] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
-    out0[44] = t5 + t9 + t15 + t69 + t70 - t72 + t73 + t74 - t76 + t84 + t85 + t86;
-    out0[45] = t5 + t9 + t15 + t69 - t72 + t73 - t76 + t77 - t79 - t80 - t81 - t82 + t83
-        + t84 + t85 + t86;
+    out0[44] = t5 + t9 + t15 + t73 + t74 - t76 + t77 + t78 - t80 + t102 + t103 + t104;
+    out0[45] = t5 + t9 + t15 + t73 - t76 + t77 - t80 + t81 - t83 - t84 - t85 - t86 + t87
+        + t102 + t103 + t104;
     out0[46] = t4 * p.m_wheel_r * p.cx_wheel_r * t47
         + t4 * p.m_wheel_l * p.cx_wheel_l * t47;
-    out0[47] = t48 + t50 + t51 + t52 + t54 + t55 + t87 * p.m_wheel_r * p.cz_wheel_r * t43
-        + t87 * p.m_wheel_l * p.cz_wheel_l * t43;
+    out0[47] = t48 + t50 + t51 + t52 + t54 + t55
+        + t105 * p.m_wheel_r * p.cz_wheel_r * t43
+        + t105 * p.m_wheel_l * p.cz_wheel_l * t43;
     out0[48] = t32 * p.m_wheel_r * p.cx_wheel_r * t47
         - t40 * p.m_wheel_l * p.cx_wheel_l * t47;
-    out0[49] = t88 * p.m_wheel_r * p.cz_wheel_r * t43
-        + t88 * p.m_wheel_l * p.cz_wheel_l * t43;
+    out0[49] = t49 + t53;
     out0[50] = t4 * p.m_link1 * p.cx_link1;
     out0[51] = t4 * p.m_link2 * p.cx_link2;
     out0[52] = t4 * p.m_link2 * p.cz_link2;
     out0[53] = t4 * p.m_link1 * p.cy_link1 + t4 * p.m_link2 * p.cy_link2;
-    out0[54] = t4 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
+    out0[54] = t6 + t10 + t16 + t31 - t39 - t56 + t57;
+    out0[55] = t4 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
         - t40 * p.m_wheel_r * p.cx_wheel_r * t47 - t29 * p.ixy_wheel_r * t47
         + t4 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
         + t32 * p.m_wheel_l * p.cx_wheel_l * t47 - t29 * p.ixy_wheel_l * t47;
-    out0[55] = t69 - t71 - t72 + t73 - t75 - t76 + t89 - t91 - t92 - t93 - t94 + t95;
-    out0[56] = t4 * p.m_link2 * t26 - t29 * p.m_link2 * t23 - t29 * p.ixx_link2
+    out0[56] = t106 + t4 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43 - t108
+        - t35 * p.m_wheel_r * p.cz_wheel_r * t43 - t109 - t29 * p.ixz_wheel_r * t43
+        - t110 + t4 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43 - t111
+        - t35 * p.m_wheel_l * p.cz_wheel_l * t43 + t112 - t29 * p.ixz_wheel_l * t43;
+    out0[57] = t2 * p.m_wheel_r * p.cz_wheel_r * t43
+        - t1 * p.m_wheel_l * p.cz_wheel_l * t43 + t58 + t59 + t88 - t89 + t90 + t91 - t92
+        - t93 - t94 - t95;
+    out0[58] = t4 * p.m_link2 * t26 - t29 * p.m_link2 * t23 - t29 * p.ixx_link2
         + t4 * p.izz_link2;
-    out0[57] = nalgebra::convert::<f64, T>(4.0_f64) * p.m_link2 * p.cx_link2 * p.cz_link2
+    out0[59] = nalgebra::convert::<f64, T>(4.0_f64) * p.m_link2 * p.cx_link2 * p.cz_link2
         - nalgebra::convert::<f64, T>(4.0_f64) * p.ixz_link2;
-    out0[58] = t5 + t9 + t15 + t69 - t72 + t73 - t76 + t84 + t85 + t86 + t89 - t91 - t92
-        - t93 - t94 + t95;
+    out0[60] = t96 - t97 - t98 + t99 + t100 - t101
+        + t2 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43
+        - nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_r * p.cz_wheel_r * t43
+        - t1 * p.ixz_wheel_r * t43 - t1 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43
+        + nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_l * p.cz_wheel_l * t43
+        + t2 * p.ixz_wheel_l * t43;
+    out0[61] = t5 + t9 + t15 + t73 - t76 + t77 - t80 + t102 + t103 + t104 + t106 - t108
+        - t109 - t110 - t111 + t112;
     out0
 }

@@ -223,5 +223,7 @@ fn full_bias_equals_the_oracle_rnea_on_every_robot() {
         check_full_bias(&model::arm7::Model::<f64>::default(), "arm7"),
         check_full_bias(&model::big13::Model::<f64>::default(), "big13"),
     ];
-    eprintln!("largest relative difference from the oracle (paper, offset_base, arm7, big13): {worst:?}");
+    eprintln!(
+        "largest relative difference from the oracle (paper, offset_base, arm7, big13): {worst:?}"
+    );
 }

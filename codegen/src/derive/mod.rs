@@ -21,6 +21,7 @@ pub mod frames;
 pub mod kinematics;
 pub mod params;
 pub mod reduce;
+mod rnea;
 pub mod sample;
 pub mod verify;
 
@@ -78,6 +79,8 @@ pub struct Derived {
     pub c: Matrix,
     /// G (NQ x 1).
     pub g: Matrix,
+    /// b = C qd + G (NQ x 1), a function of (q, qd), by recursive Newton-Euler (never forming C).
+    pub bias: Matrix,
     /// A (NC x NQ).
     pub a: Matrix,
     /// S (NQ x NV).
@@ -186,6 +189,8 @@ struct FullTree {
     rates: BTreeMap<Id, Id>,
     /// C_f by the composite recursion (what `derive` uses).
     cf: Matrix,
+    /// b = C qd + G by recursive Newton-Euler, folded.
+    bias: Matrix,
 }
 
 fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
@@ -207,6 +212,7 @@ fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
     let qd_f = cons.t.mul(&mut a, &Matrix::column(qd.clone())).data;
     let rates: BTreeMap<Id, Id> = q.iter().copied().zip(qd.iter().copied()).collect();
     let cf = coriolis_recursive::coriolis(&mut a, &rec, q[2], &qd_f, &rates);
+    let bias = rnea::bias(&mut a, &rec, q[2], &cons.t, &qd_f, &rates, robot.gravity);
     Ok(FullTree {
         a,
         q,
@@ -220,6 +226,7 @@ fn full_tree(robot: &Robot) -> Result<FullTree, Error> {
         qd_f,
         rates,
         cf,
+        bias,
     })
 }
 
@@ -238,6 +245,7 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
         cons,
         rates,
         cf,
+        bias,
         ..
     } = full_tree(robot)?;
     let folded = fold::fold(&mut a, &mf, &cf, &gf, &cons.t, &rates);
@@ -274,6 +282,7 @@ pub fn derive(robot: &Robot) -> Result<Derived, Error> {
         m: folded.m,
         c: folded.c,
         g: folded.g,
+        bias,
         a: cons.a,
         s: cons.s,
         b: folded.b,

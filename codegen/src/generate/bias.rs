@@ -1,10 +1,10 @@
-//! The contracted terms: the full-coordinate bias C qd + G, the reduced bias Cbar nu + Gbar and
-//! qd = S nu.
+//! The bias terms: the full-coordinate C qd + G, the reduced Cbar nu + Gbar and qd = S nu.
 //!
 //! Forming Cbar (NV x NV entries) and multiplying it by nu at run time costs NV^2 entries plus
 //! NV^2 multiply-adds; contracting the symbolic Cbar with the velocity symbols nu before common
 //! subexpression elimination lets the engine share the products and emit NV entries instead.
-//! The same holds for C(q, qd) qd + G(q) in the full coordinates (NQ entries instead of NQ^2).
+//! In the full coordinates the derivation's recursive Newton-Euler pass gives C qd + G directly
+//! (`Derived::bias`; contracting the symbolic C instead emits more operations than C itself).
 //! Every expression is built in the emission arena from the derived matrices, so they are the
 //! same mathematics as `coriolis_matrix`, `gravity_vector`, `reduced_coriolis_matrix`,
 //! `reduced_gravity_vector` and `null_space`.
@@ -28,11 +28,8 @@ pub(super) fn contract(arena: &mut Arena, d: &Derived) -> Contracted {
     let cbar_nu = d.cbar.mul(arena, &nu);
     let bias = cbar_nu.add(arena, &d.gbar);
     let qd = d.s.mul(arena, &nu);
-    let qd_sym = Matrix::column(d.qd.clone());
-    let c_qd = d.c.mul(arena, &qd_sym);
-    let full_bias = c_qd.add(arena, &d.g);
     Contracted {
-        full_bias,
+        full_bias: d.bias.clone(),
         bias,
         qd,
     }

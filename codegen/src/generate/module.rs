@@ -299,7 +299,7 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
         FnDef {
             name: "bias",
             doc: format!(
-                "b(q, qd) = C(q, qd) qd + G(q), {nq}: the bias of M qdd + b = B tau + A^T lambda (what\nrecursive Newton-Euler with qdd = 0 computes), contracted with qd before common\nsubexpression elimination instead of forming C."
+                "b(q, qd) = C(q, qd) qd + G(q), {nq}: the bias of M qdd + b = B tau + A^T lambda (what\nrecursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler\npass, never forming C."
             ),
             outputs: vec![("bias", &contracted.full_bias)],
             extra: Extra::Qd,
