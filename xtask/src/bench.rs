@@ -6,11 +6,14 @@
 //! workspace under `target/bench/harness/`, compile each robot's crate in release (timed), run
 //! the timing loops; print one table and the power-law fits over the family, and write them to
 //! BENCHMARKS.md. `--robot <name> --json` does the same for one robot and prints one JSON object.
+//! `--against pinocchio` times arm7, big13 and paper, then the same robots in Pinocchio (`pinocchio`),
+//! and writes the section "Against Pinocchio" instead.
 
 mod child;
 mod family;
 mod fit;
 pub(crate) mod harness;
+mod pinocchio;
 mod report;
 
 use anyhow::{Context, bail};
@@ -43,6 +46,10 @@ pub struct Args {
     /// Do not rewrite the "Benchmarks and scaling" section of BENCHMARKS.md.
     #[arg(long)]
     no_write: bool,
+    /// Also time the same robots in another library (`pinocchio`: installed from PyPI into
+    /// target/pinocchio/, its generated and generic code) and write the section "Against Pinocchio".
+    #[arg(long, value_parser = ["pinocchio"], conflicts_with = "native")]
+    against: Option<String>,
     /// Internal: generate this description in this process and print its costs as JSON.
     #[arg(long, hide = true)]
     child_generate: Option<PathBuf>,
@@ -161,7 +168,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let bench_dir = root.join("target/bench");
     // Progress goes to stderr so that `--json` keeps stdout to the one object.
     let progress = |msg: &str| eprintln!("bench [{:>6.1} s] {msg}", start.elapsed().as_secs_f64());
-    let list = robots(&root, &bench_dir, args.robot.as_deref())?;
+    let mut list = robots(&root, &bench_dir, args.robot.as_deref())?;
+    let against = args.against.is_some();
+    if against && args.robot.is_none() {
+        list.retain(|(name, _, _)| pinocchio::ROBOTS.contains(&name.as_str()));
+    }
+    // Pinocchio is installed and its program compiled first: a failure there costs no timing run.
+    let pin_dir = target_dir()?.join("pinocchio");
+    let pin_exe = if against {
+        Some(pinocchio::prepare(&pin_dir, &progress)?)
+    } else {
+        None
+    };
     let exe = std::env::current_exe().context("cannot locate the running xtask binary")?;
     let src_dir = bench_dir.join("generated");
     std::fs::create_dir_all(&src_dir)
@@ -195,6 +213,30 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let build_times = h.build(&entries, &progress)?;
     progress("timing");
     let evals = h.run_rounds(args.rounds.max(1), args.samples, args.sample_us, &progress)?;
+    let section = match &pin_exe {
+        Some(exe) => {
+            let ours: Vec<pinocchio::Ours<'_>> = entries
+                .iter()
+                .zip(&list)
+                .zip(&evals)
+                .map(|((e, (_, yaml, _)), eval)| pinocchio::Ours {
+                    name: &e.name,
+                    yaml,
+                    source: &e.source,
+                    eval,
+                })
+                .collect();
+            Some(pinocchio::compare(
+                &pin_dir,
+                exe,
+                &ours,
+                args.samples,
+                args.sample_us,
+                &progress,
+            )?)
+        }
+        None => None,
+    };
     let rows = report::rows(&list, costs, build_times, evals)?;
     // Every number of the run, machine-readable, for later comparison.
     let all: Vec<serde_json::Value> = rows.iter().map(report::json).collect();
@@ -213,6 +255,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         args.native,
     );
     println!("{text}");
+    if let Some(section) = section {
+        println!("{section}");
+        if !args.no_write {
+            let path = root.join("BENCHMARKS.md");
+            report::write_section(&path, "## Against Pinocchio", &section)?;
+            progress(&format!(
+                "wrote the section Against Pinocchio of {}",
+                path.display()
+            ));
+        }
+        progress("done");
+        return Ok(());
+    }
     if args.robot.is_none() && !args.no_write {
         let path = root.join("BENCHMARKS.md");
         report::write_section(&path, report::heading(args.native), &text)?;
@@ -236,6 +291,9 @@ fn args_line(args: &Args) -> String {
     }
     if args.native {
         s.push_str(" --native");
+    }
+    if let Some(a) = &args.against {
+        s.push_str(&format!(" --against {a}"));
     }
     if args.rounds != 3 {
         s.push_str(&format!(" --rounds {}", args.rounds));

@@ -148,7 +148,7 @@ fn fmt_ns(v: f64) -> String {
 }
 
 /// Text of a command's first output line, or "unknown".
-fn command_line(cmd: &str, args: &[&str]) -> String {
+pub(crate) fn command_line(cmd: &str, args: &[&str]) -> String {
     std::process::Command::new(cmd)
         .args(args)
         .output()
@@ -159,7 +159,7 @@ fn command_line(cmd: &str, args: &[&str]) -> String {
 }
 
 /// Machine description: CPU model (`/proc/cpuinfo`), nproc and the rustc version.
-fn machine() -> String {
+pub(crate) fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|s| {
@@ -176,14 +176,14 @@ fn machine() -> String {
 }
 
 /// The load average (1, 5, 15 min): how much other work shared the cores while the run went on.
-fn load_average() -> String {
+pub(crate) fn load_average() -> String {
     std::fs::read_to_string("/proc/loadavg")
         .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
         .unwrap_or_else(|_| "unknown".to_owned())
 }
 
 /// The commit the measured code was built from, marked when tracked files had local changes.
-fn commit() -> String {
+pub(crate) fn commit() -> String {
     let head = command_line("git", &["rev-parse", "--short=12", "HEAD"]);
     let dirty = std::process::Command::new("git")
         .args(["status", "--porcelain", "--untracked-files=no"])

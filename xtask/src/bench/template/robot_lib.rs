@@ -90,6 +90,10 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
         median_ns(cfg, &states, |s| m::coriolis_matrix(&p, &k, &s.q, &s.qd) * s.qd),
     );
     put(
+        "bias_ns",
+        median_ns(cfg, &states, |s| m::bias(&p, &k, &s.q, &s.qd)),
+    );
+    put(
         "gravity_vector_ns",
         median_ns(cfg, &states, |s| m::gravity_vector(&p, &k, &s.q)),
     );
