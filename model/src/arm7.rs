@@ -351,27 +351,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 10> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15) = {
-        let t0 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t2 = crate::trig::sin_cos(q[3]);
-        let t3 = t0 * t2.1 - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t2.0;
-        let t4 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t2.1 + t0 * t2.0;
-        let t5 = crate::trig::sin_cos(q[4]);
-        let t6 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.316_f64);
+    let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16) = {
+        let t0 = nalgebra::convert::<f64, T>(48.33_f64);
+        let t1 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        let t2 = crate::trig::sin_cos(q[2]);
+        out0[(0, 0)] = t0 + t1 * t2.1 * t2.1;
+        let t3 = t1 * t2.1 * t2.0;
+        out0[(1, 0)] = t3;
+        let t4 = crate::trig::sin_cos(q[3]);
+        let t5 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t6 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t4.1 + t5 * t4.0;
+        let t7 = crate::trig::sin_cos(q[4]);
         let t8 = crate::trig::sin_cos(q[5]);
-        let t9 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t11 = crate::trig::sin_cos(q[6]);
-        let t12 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t13 = crate::trig::sin_cos(q[7]);
-        let t14 = crate::trig::sin_cos(q[8]);
-        let t15 = nalgebra::convert::<f64, T>(0.088_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15)
+        let t9 = crate::trig::sin_cos(q[6]);
+        let t10 = crate::trig::sin_cos(q[7]);
+        let t11 = crate::trig::sin_cos(q[8]);
+        let t12 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t13 = crate::trig::sin_cos(q[9]);
+        let t14 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t15 = t12 * t13.1 - t14 * t13.0;
+        let t16 = nalgebra::convert::<f64, T>(0.0816_f64)
+            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t15;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16)
     };
     let (
-        t16,
         t17,
         t18,
         t19,
@@ -387,75 +391,86 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t29,
         t30,
         t31,
-    ) = {
-        let t16 = crate::trig::sin_cos(q[9]);
-        let t17 = t8.1 * t8.1 - t8.0 * t8.0;
-        let t18 = t11.1 * t11.1 - t11.0 * t11.0;
-        let t19 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t20 = t13.1 * t13.1 - t13.0 * t13.0;
-        let t21 = t14.1 * t14.1 - t14.0 * t14.0;
-        let t22 = t16.1 * t16.1 - t16.0 * t16.0;
-        let t23 = nalgebra::convert::<f64, T>(0.0164298_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t22
-            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t16.1 * t16.0;
-        let t31 = t27 * t16.1
-            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.0;
-        (t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
-    };
-    let (
         t32,
         t33,
         t34,
         t35,
-        t36,
-        t37,
-        t38,
-        t39,
-        t40,
-        t41,
-        t42,
-        t43,
-        t44,
-        t45,
-        t46,
-        t47,
     ) = {
-        let t32 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.1
-            - t27 * t16.0;
-        let t33 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t34 = t25 * t16.1 - t33 * t16.0;
-        let t35 = t25 * t16.0
-            + nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t16.1;
-        let t36 = t30;
-        let t37 = t32;
-        let t38 = nalgebra::convert::<f64, T>(0.176_f64) * t34;
-        let t39 = nalgebra::convert::<f64, T>(0.0816_f64)
-            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t34;
-        let t40 = nalgebra::convert::<f64, T>(0.002234874_f64) + t29 + t30;
-        let t41 = nalgebra::convert::<f64, T>(0.008513664_f64)
-            + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t38;
-        let t42 = nalgebra::convert::<f64, T>(0.008952069999999998_f64)
-            + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t29 - t36 + t38;
-        let t43 = nalgebra::convert::<f64, T>(0.000791899_f64)
-            - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t31);
-        let t44 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64) + t15 * t35
-            - ((nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * t16.1 * t16.0
-                - nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t22));
-        let t45 = nalgebra::convert::<f64, T>(0.000226071_f64) + t37;
-        let t46 = t40 - t41;
-        let t47 = t28 * (t40 + t41);
-        (t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
+        let t17 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t18 = t11.1 * t16 - t17 * t11.0;
+        let t19 = t12 * t13.0
+            + nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t13.1;
+        let t20 = nalgebra::convert::<f64, T>(0.0722_f64)
+            - (nalgebra::convert::<f64, T>(0.01392_f64) + t19);
+        let t21 = t10.1 * t18 - t10.0 * t20;
+        let t22 = t21 - nalgebra::convert::<f64, T>(0.423225_f64)
+            - nalgebra::convert::<f64, T>(0.0988_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.209_f64)
+            + (t11.0 * t16 + nalgebra::convert::<f64, T>(0.15571_f64) * t11.1);
+        let t24 = t23 - nalgebra::convert::<f64, T>(1.96992_f64)
+            - nalgebra::convert::<f64, T>(0.1014_f64);
+        let t25 = t9.1 * t22 - t9.0 * t24;
+        let t26 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t25;
+        let t27 = t10.0 * t18 + t10.1 * t20;
+        let t28 = t27 - nalgebra::convert::<f64, T>(0.065_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.06_f64) + t28;
+        let t30 = t8.1 * t26 - t8.0 * t29;
+        let t31 = t9.0 * t22 + t9.1 * t24;
+        let t32 = nalgebra::convert::<f64, T>(0.09119999999999999_f64) + t31;
+        let t33 = t32 - nalgebra::convert::<f64, T>(3.20108_f64)
+            - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t34 = t7.1 * t30 - t7.0 * t33;
+        let t35 = t5 * t4.1
+            - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t4.0;
+        (
+            t17,
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+        )
+    };
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47, t48, t49, t50) = {
+        let t36 = t8.0 * t26 + t8.1 * t29;
+        let t37 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t36
+            - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t38 = t6 * t34 + t35 * t37
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
+        let t39 = t35 * t34 - t6 * t37;
+        let t40 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t39
+            - nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t41 = t38 * t2.1 + t40 * t2.0;
+        out0[(2, 0)] = -t41;
+        let t42 = t35 * t37 + t6 * t34;
+        let t43 = t2.1 * t42 + t39 * t2.0;
+        out0[(3, 0)] = -t43;
+        let t44 = t7.1 * t33 + t7.0 * t30;
+        let t45 = t6 * t2.0 * t44 - t35 * t2.1 * t44;
+        out0[(4, 0)] = t45;
+        let t46 = t8.1 * t29 + t8.0 * t26;
+        let t47 = t35 * t7.1 * t46 + t6 * t30;
+        let t48 = t35 * t30 - t6 * t7.1 * t46;
+        let t49 = t2.1 * t47 + t2.0 * t48;
+        out0[(5, 0)] = -t49;
+        let t50 = t9.1 * t24 + t9.0 * t22;
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47, t48, t49, t50)
     };
     let (
-        t48,
-        t49,
-        t50,
         t51,
         t52,
         t53,
@@ -469,109 +484,100 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t61,
         t62,
         t63,
-    ) = {
-        let t48 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t49 = t28 * t21 * t46 - t48 * t14.1 * t14.0 * t43;
-        let t50 = t14.1 * t44 + t14.0 * t45;
-        let t51 = t14.0 * t44 - t14.1 * t45;
-        let t52 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t53 = t14.1 * t39 - t52 * t14.0;
-        let t54 = t49;
-        let t55 = t51;
-        let t56 = nalgebra::convert::<f64, T>(0.0722_f64)
-            - (nalgebra::convert::<f64, T>(0.01392_f64) + t35);
-        let t57 = nalgebra::convert::<f64, T>(0.209_f64)
-            + (t14.0 * t39 + nalgebra::convert::<f64, T>(0.15571_f64) * t14.1);
-        let t58 = nalgebra::convert::<f64, T>(0.0599069_f64) + t47 + t49;
-        let t59 = nalgebra::convert::<f64, T>(0.052501900000000004_f64) + t42;
-        let t60 = t24 + t47 - t54;
-        let t61 = nalgebra::convert::<f64, T>(0.00171828_f64) + t50;
-        let t62 = nalgebra::convert::<f64, T>(0.00281083_f64)
-            + (t14.1 * t14.0 * t46 + t21 * t43);
-        let t63 = nalgebra::convert::<f64, T>(0.00813829_f64) - t55;
-        (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
-    };
-    let (
         t64,
         t65,
         t66,
         t67,
-        t68,
-        t69,
-        t70,
-        t71,
-        t72,
-        t73,
-        t74,
-        t75,
-        t76,
-        t77,
-        t78,
-        t79,
     ) = {
-        let t64 = t58 - t59;
-        let t65 = t28 * (t58 + t59);
-        let t66 = t28 * t20 * t64 - t48 * t13.1 * t13.0 * t61;
-        let t67 = t13.0 * t62;
-        let t68 = t13.1 * t63;
-        let t69 = t13.1 * t62 + t13.0 * t63;
-        let t70 = t68 - t67;
-        let t71 = t13.1 * t53 - t13.0 * t56;
-        let t72 = t13.0 * t53 + t13.1 * t56;
-        let t73 = t66;
-        let t74 = nalgebra::convert::<f64, T>(0.768_f64) * t57;
-        let t75 = nalgebra::convert::<f64, T>(0.165_f64) * t71;
-        let t76 = t71 - nalgebra::convert::<f64, T>(0.423225_f64)
-            - nalgebra::convert::<f64, T>(0.0988_f64);
-        let t77 = t57 - nalgebra::convert::<f64, T>(1.96992_f64)
-            - nalgebra::convert::<f64, T>(0.1014_f64);
-        let t78 = t72 - nalgebra::convert::<f64, T>(0.065_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0196034_f64)
-            + nalgebra::convert::<f64, T>(0.75644928_f64) + t65 + t66 - t74;
-        (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+        let t51 = t7.1 * t8.1 * t50 + t7.0 * t25;
+        let t52 = t6 * t8.0 * t50 - t35 * t51;
+        let t53 = t6 * t51 + t35 * t8.0 * t50;
+        let t54 = t2.1 * t52 + t2.0 * t53;
+        out0[(6, 0)] = t54;
+        let t55 = t10.1 * t20 + t10.0 * t18;
+        let t56 = t8.1 * t9.1 * t55 + t8.0 * t21;
+        let t57 = t7.0 * t9.0 * t55 - t7.1 * t56;
+        let t58 = t8.1 * t21 - t8.0 * t9.1 * t55;
+        let t59 = t35 * t57 - t6 * t58;
+        let t60 = t6 * t57 + t35 * t58;
+        let t61 = t2.1 * t59 - t2.0 * t60;
+        out0[(7, 0)] = t61;
+        let t62 = t17 * t11.1 + t11.0 * t16;
+        let t63 = t9.1 * t10.1 * t62 + t9.0 * t18;
+        let t64 = t8.0 * t10.0 * t62 - t8.1 * t63;
+        let t65 = t9.1 * t18 - t9.0 * t10.1 * t62;
+        let t66 = t7.1 * t64 - t7.0 * t65;
+        let t67 = t8.0 * t63 + t8.1 * t10.0 * t62;
+        (
+            t51,
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+        )
+    };
+    let (t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82) = {
+        let t68 = t35 * t66 + t6 * t67;
+        let t69 = t6 * t66 - t35 * t67;
+        let t70 = t2.1 * t68 - t2.0 * t69;
+        out0[(8, 0)] = t70;
+        let t71 = t14 * t13.1
+            + nalgebra::convert::<f64, T>(0.00838237590053236_f64) * t13.0;
+        let t72 = t10.0 * t15 - t10.1 * t11.1 * t71;
+        let t73 = t9.1 * t72 + t9.0 * t11.0 * t71;
+        let t74 = t10.0 * t11.1 * t71 + t10.1 * t15;
+        let t75 = t8.1 * t73 + t8.0 * t74;
+        let t76 = t9.0 * t72 - t9.1 * t11.0 * t71;
+        let t77 = t7.1 * t75 - t7.0 * t76;
+        let t78 = t8.0 * t73 - t8.1 * t74;
+        let t79 = t35 * t77 - t6 * t78;
+        let t80 = t6 * t77 + t35 * t78;
+        let t81 = t2.1 * t79 - t2.0 * t80;
+        out0[(9, 0)] = t81;
+        out0[(0, 1)] = t3;
+        out0[(1, 1)] = t0 + t1 * t2.0 * t2.0;
+        let t82 = t40 * t2.1 - t38 * t2.0;
+        (t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82)
+    };
+    let (t83, t84, t85, t86, t87, t88, t89, t90, t91) = {
+        out0[(2, 1)] = t82;
+        let t83 = t39 * t2.1 - t2.0 * t42;
+        out0[(3, 1)] = t83;
+        let t84 = t35 * t2.0 * t44 + t6 * t2.1 * t44;
+        out0[(4, 1)] = -t84;
+        let t85 = t2.1 * t48 - t2.0 * t47;
+        out0[(5, 1)] = t85;
+        let t86 = t2.0 * t52 - t2.1 * t53;
+        out0[(6, 1)] = t86;
+        let t87 = t2.0 * t59 + t2.1 * t60;
+        out0[(7, 1)] = t87;
+        let t88 = t2.0 * t68 + t2.1 * t69;
+        out0[(8, 1)] = t88;
+        let t89 = t2.0 * t79 + t2.1 * t80;
+        out0[(9, 1)] = t89;
+        out0[(0, 2)] = -t41;
+        out0[(1, 2)] = t82;
+        let t90 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        (t83, t84, t85, t86, t87, t88, t89, t90, t91)
     };
     let (
-        t80,
-        t81,
-        t82,
-        t83,
-        t84,
-        t85,
-        t86,
-        t87,
-        t88,
-        t89,
-        t90,
-        t91,
         t92,
         t93,
         t94,
         t95,
-    ) = {
-        let t80 = nalgebra::convert::<f64, T>(0.0199578_f64)
-            + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t60 - t75;
-        let t81 = nalgebra::convert::<f64, T>(0.01660686_f64)
-            + nalgebra::convert::<f64, T>(0.7913653425_f64) + t65 - t73 - t74 - t75;
-        let t82 = t69 - nalgebra::convert::<f64, T>(0.1625184_f64) + t12 * t71
-            + t10 * t57 - nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t83 = t13.1 * t13.0 * t64 + t20 * t61 + t9 * t72
-            - nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t84 = t12 * t72 - t70
-            - nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t85 = t79 - t80;
-        let t86 = t28 * (t79 + t80);
-        let t87 = t28 * t18 * t85 - t48 * t11.1 * t11.0 * t82;
-        let t88 = t11.1 * t83 - t11.0 * t84;
-        let t89 = t11.0 * t83 + t11.1 * t84;
-        let t90 = t11.1 * t76 - t11.0 * t77;
-        let t91 = t11.0 * t76 + t11.1 * t77;
-        let t92 = t87;
-        let t93 = t89;
-        let t94 = nalgebra::convert::<f64, T>(0.165_f64) * t90;
-        let t95 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
-    };
-    let (
         t96,
         t97,
         t98,
@@ -587,29 +593,36 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t108,
         t109,
         t110,
-        t111,
     ) = {
-        let t96 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
-            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t90;
-        let t97 = nalgebra::convert::<f64, T>(0.06_f64) + t78;
-        let t98 = nalgebra::convert::<f64, T>(0.09119999999999999_f64) + t91;
-        let t99 = nalgebra::convert::<f64, T>(0.0193444_f64) + t86 + t87;
-        let t100 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) + t95 + t81
-            + t94;
-        let t101 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) + t95 + t86
-            - t92 + t94;
-        let t102 = t88 - t10 * t78 - nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64) + t9 * t91
-            - ((t11.1 * t11.0 * t85 + t18 * t82));
-        let t104 = nalgebra::convert::<f64, T>(0.002074249_f64) - t93;
-        let t105 = t99 - t100;
-        let t106 = t28 * (t99 + t100);
-        let t107 = t28 * t17 * t105 - t48 * t8.1 * t8.0 * t102;
-        let t108 = t8.0 * t103;
-        let t109 = t8.1 * t104;
-        let t110 = t8.1 * t103 - t8.0 * t104;
-        let t111 = t8.1 * t96 - t8.0 * t97;
+        let t92 = t13.1 * t13.1 - t13.0 * t13.0;
+        let t93 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t92
+            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t13.1 * t13.0;
+        let t94 = nalgebra::convert::<f64, T>(0.002234874_f64) + t91 + t93;
+        let t95 = nalgebra::convert::<f64, T>(0.176_f64) * t15;
+        let t96 = nalgebra::convert::<f64, T>(0.008513664_f64)
+            + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t95;
+        let t97 = t90 * (t94 + t96);
+        let t98 = t11.1 * t11.1 - t11.0 * t11.0;
+        let t99 = t94 - t96;
+        let t100 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t102 = t101 * t13.1
+            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t13.0;
+        let t103 = nalgebra::convert::<f64, T>(0.000791899_f64)
+            - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t102);
+        let t104 = t90 * t98 * t99 - t100 * t11.1 * t11.0 * t103;
+        let t105 = nalgebra::convert::<f64, T>(0.0599069_f64) + t97 + t104;
+        let t106 = t93;
+        let t107 = nalgebra::convert::<f64, T>(0.008952069999999998_f64)
+            + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t91 - t106 + t95;
+        let t108 = nalgebra::convert::<f64, T>(0.052501900000000004_f64) + t107;
+        let t109 = t90 * (t105 + t108);
+        let t110 = t10.1 * t10.1 - t10.0 * t10.0;
         (
+            t92,
+            t93,
+            t94,
+            t95,
             t96,
             t97,
             t98,
@@ -625,10 +638,10 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t108,
             t109,
             t110,
-            t111,
         )
     };
     let (
+        t111,
         t112,
         t113,
         t114,
@@ -645,36 +658,35 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t125,
         t126,
         t127,
+        t128,
+        t129,
     ) = {
-        let t112 = t8.0 * t96 + t8.1 * t97;
-        let t113 = nalgebra::convert::<f64, T>(0.632_f64) * t98;
-        let t114 = t98 - nalgebra::convert::<f64, T>(3.20108_f64)
-            - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t115 = nalgebra::convert::<f64, T>(0.0508752_f64)
-            + nalgebra::convert::<f64, T>(1.01154128_f64) + t106 + t107 - t113;
-        let t116 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t101;
-        let t117 = t28 * (t115 + t116);
-        let t118 = t5.1 * t111 - t5.0 * t114;
-        let t119 = (t28 * (t5.1 * t5.1 - t5.0 * t5.0) * (t115 - t116)
-            - t48 * t5.1 * t5.0
-                * (nalgebra::convert::<f64, T>(0.00298574_f64) + t7 * t111 - t110));
-        let t120 = (t5.0
-            * (nalgebra::convert::<f64, T>(0.000287981_f64) + t8.1 * t8.0 * t105
-                + t17 * t102)
-            + t5.1
-                * (nalgebra::convert::<f64, T>(0.006158550000000002_f64) + t7 * t112
-                    - ((t108 + t109))));
-        let t121 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t112
-            - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t122 = t3 * t118 - t4 * t121;
-        let t123 = nalgebra::convert::<f64, T>(48.33_f64);
-        let t124 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t122
-            - nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t125 = t4 * t118 + t3 * t121
-            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
-        let t126 = crate::trig::sin_cos(q[2]);
-        let t127 = t125 * t126.1 + t124 * t126.0;
+        let t111 = t105 - t108;
+        let t112 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64) + t112 * t19
+            - ((nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * t13.1 * t13.0
+                - nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t92));
+        let t114 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t13.1
+            - t101 * t13.0;
+        let t115 = t114;
+        let t116 = nalgebra::convert::<f64, T>(0.000226071_f64) + t115;
+        let t117 = t11.1 * t113 + t11.0 * t116;
+        let t118 = nalgebra::convert::<f64, T>(0.00171828_f64) + t117;
+        let t119 = t90 * t110 * t111 - t100 * t10.1 * t10.0 * t118;
+        let t120 = nalgebra::convert::<f64, T>(0.768_f64) * t23;
+        let t121 = nalgebra::convert::<f64, T>(0.0196034_f64)
+            + nalgebra::convert::<f64, T>(0.75644928_f64) + t109 + t119 - t120;
+        let t122 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t123 = t104;
+        let t124 = t122 + t97 - t123;
+        let t125 = nalgebra::convert::<f64, T>(0.165_f64) * t21;
+        let t126 = nalgebra::convert::<f64, T>(0.0199578_f64)
+            + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t124 - t125;
+        let t127 = t90 * (t121 + t126);
+        let t128 = t9.1 * t9.1 - t9.0 * t9.0;
+        let t129 = t121 - t126;
         (
+            t111,
             t112,
             t113,
             t114,
@@ -691,11 +703,11 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t125,
             t126,
             t127,
+            t128,
+            t129,
         )
     };
     let (
-        t128,
-        t129,
         t130,
         t131,
         t132,
@@ -710,26 +722,36 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t141,
         t142,
         t143,
+        t144,
+        t145,
+        t146,
+        t147,
+        t148,
     ) = {
-        let t128 = t124 * t126.1 - t125 * t126.0;
-        let t129 = t3 * t121 + t4 * t118;
-        let t130 = t126.1 * t129 + t122 * t126.0;
-        let t131 = t122 * t126.1 - t126.0 * t129;
-        let t132 = t5.1 * t114 + t5.0 * t111;
-        let t133 = t120 + t1 * t4 * t132;
-        let t134 = t4 * t126.0 * t132 - t3 * t126.1 * t132;
-        let t135 = t3 * t126.0 * t132 + t4 * t126.1 * t132;
-        let t136 = t8.1 * t97 + t8.0 * t96;
-        let t137 = (t5.0 * (t110 - t6 * t111) - t5.1 * t101);
-        let t138 = t3 * t5.1 * t136 + t4 * t111;
-        let t139 = t3 * t111 - t4 * t5.1 * t136;
-        let t140 = t1 * t139 - t137;
-        let t141 = t126.1 * t138 + t126.0 * t139;
-        let t142 = t126.1 * t139 - t126.0 * t138;
-        let t143 = t11.1 * t77 + t11.0 * t76;
+        let t130 = nalgebra::convert::<f64, T>(0.00281083_f64)
+            + (t11.1 * t11.0 * t99 + t98 * t103);
+        let t131 = t11.0 * t113 - t11.1 * t116;
+        let t132 = t131;
+        let t133 = nalgebra::convert::<f64, T>(0.00813829_f64) - t132;
+        let t134 = t10.1 * t130 + t10.0 * t133;
+        let t135 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t136 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t137 = t134 - nalgebra::convert::<f64, T>(0.1625184_f64) + t135 * t21
+            + t136 * t23 - nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t138 = t90 * t128 * t129 - t100 * t9.1 * t9.0 * t137;
+        let t139 = nalgebra::convert::<f64, T>(0.0193444_f64) + t127 + t138;
+        let t140 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t141 = t119;
+        let t142 = nalgebra::convert::<f64, T>(0.01660686_f64)
+            + nalgebra::convert::<f64, T>(0.7913653425_f64) + t109 - t141 - t120 - t125;
+        let t143 = nalgebra::convert::<f64, T>(0.165_f64) * t25;
+        let t144 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) + t140 + t142
+            + t143;
+        let t145 = t90 * (t139 + t144);
+        let t146 = t8.1 * t8.1 - t8.0 * t8.0;
+        let t147 = t139 - t144;
+        let t148 = nalgebra::convert::<f64, T>(0.0825_f64);
         (
-            t128,
-            t129,
             t130,
             t131,
             t132,
@@ -744,14 +766,14 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t141,
             t142,
             t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
         )
     };
     let (
-        t144,
-        t145,
-        t146,
-        t147,
-        t148,
         t149,
         t150,
         t151,
@@ -763,29 +785,40 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t157,
         t158,
         t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
     ) = {
-        let t144 = t81 + t9 * t90;
-        let t145 = t5.1 * t8.1 * t143 + t5.0 * t90;
-        let t146 = (t5.0 * (t8.1 * t88 - t8.0 * t144 + t6 * t8.0 * t143) + t5.1 * t89);
-        let t147 = t4 * t8.0 * t143 - t3 * t145;
-        let t148 = t4 * t145 + t3 * t8.0 * t143;
-        let t149 = t146 + t1 * t148;
-        let t150 = t126.1 * t147 + t126.0 * t148;
-        let t151 = t126.0 * t147 - t126.1 * t148;
-        let t152 = t13.1 * t56 + t13.0 * t53;
-        let t153 = t9 * t71;
-        let t154 = t12 * t152;
-        let t155 = t69 + t19 * t71;
-        let t156 = t153 - t60;
-        let t157 = t11.1 * t155 + t11.0 * t156;
-        let t158 = t70 - t154 - t9 * t11.0 * t152;
-        let t159 = t153 - ((t11.1 * t156 - t11.0 * t155));
+        let t149 = t10.1 * t10.0 * t111 + t110 * t118 + t148 * t27
+            - nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t150 = t10.0 * t130;
+        let t151 = t10.1 * t133;
+        let t152 = t151 - t150;
+        let t153 = t135 * t27 - t152
+            - nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t154 = t9.1 * t149 - t9.0 * t153;
+        let t155 = t154 - t136 * t28 - nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t156 = t90 * t146 * t147 - t100 * t8.1 * t8.0 * t155;
+        let t157 = nalgebra::convert::<f64, T>(0.632_f64) * t32;
+        let t158 = nalgebra::convert::<f64, T>(0.0508752_f64)
+            + nalgebra::convert::<f64, T>(1.01154128_f64) + t145 + t156 - t157;
+        let t159 = t138;
+        let t160 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) + t140 + t127
+            - t159 + t143;
+        let t161 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t160;
+        let t162 = t90 * (t158 + t161);
+        let t163 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64) + t148 * t31
+            - ((t9.1 * t9.0 * t129 + t128 * t137));
+        let t164 = t9.0 * t149 + t9.1 * t153;
+        let t165 = t164;
+        let t166 = nalgebra::convert::<f64, T>(0.002074249_f64) - t165;
+        let t167 = t8.1 * t163 - t8.0 * t166;
         (
-            t144,
-            t145,
-            t146,
-            t147,
-            t148,
             t149,
             t150,
             t151,
@@ -797,43 +830,6 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t157,
             t158,
             t159,
-        )
-    };
-    let (
-        t160,
-        t161,
-        t162,
-        t163,
-        t164,
-        t165,
-        t166,
-        t167,
-        t168,
-        t169,
-        t170,
-        t171,
-        t172,
-        t173,
-        t174,
-        t175,
-    ) = {
-        let t160 = t8.1 * t11.1 * t152 + t8.0 * t71;
-        let t161 = t8.1 * t71 - t8.0 * t11.1 * t152;
-        let t162 = t5.0 * t11.0 * t152 - t5.1 * t160;
-        let t163 = (t5.0 * (t8.1 * t157 + t8.0 * t158 + t6 * t161) + t5.1 * t159);
-        let t164 = t3 * t162 - t4 * t161;
-        let t165 = t4 * t162 + t3 * t161;
-        let t166 = t163 + t1 * t165;
-        let t167 = t126.1 * t164 - t126.0 * t165;
-        let t168 = t126.0 * t164 + t126.1 * t165;
-        let t169 = t52 * t14.1 + t14.0 * t39;
-        let t170 = t13.0 * t50;
-        let t171 = t13.1 * t42;
-        let t172 = t9 * t13.0 * t169;
-        let t173 = t10 * t53;
-        let t174 = t12 * t13.1 * t169;
-        let t175 = t13.1 * t50 - t13.0 * t42 + t19 * t13.0 * t169;
-        (
             t160,
             t161,
             t162,
@@ -842,6 +838,54 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t165,
             t166,
             t167,
+        )
+    };
+    let (
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+    ) = {
+        let t168 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t169 = (t90 * (t7.1 * t7.1 - t7.0 * t7.0) * (t158 - t161)
+            - t100 * t7.1 * t7.0
+                * (nalgebra::convert::<f64, T>(0.00298574_f64) + t168 * t30 - t167));
+        out0[(2, 2)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t162 - t169
+            + nalgebra::convert::<f64, T>(0.24_f64) * t39;
+        let t170 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t171 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t172 = t170 + t162 - t169 + t171 * t39;
+        out0[(3, 2)] = t172;
+        let t173 = t8.0 * t163;
+        let t174 = t8.1 * t166;
+        let t175 = (t7.0
+            * (nalgebra::convert::<f64, T>(0.000287981_f64) + t8.1 * t8.0 * t147
+                + t146 * t155)
+            + t7.1
+                * (nalgebra::convert::<f64, T>(0.006158550000000002_f64) + t168 * t36
+                    - ((t173 + t174))));
+        let t176 = t175 + t171 * t6 * t44;
+        out0[(4, 2)] = -t176;
+        let t177 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t178 = (t7.0 * (t167 - t177 * t30) - t7.1 * t160);
+        let t179 = t171 * t48 - t178;
+        out0[(5, 2)] = t179;
+        let t180 = t142 + t148 * t25;
+        let t181 = (t7.0 * (t8.1 * t154 - t8.0 * t180 + t177 * t8.0 * t50)
+            + t7.1 * t164);
+        let t182 = t181 + t171 * t53;
+        (
             t168,
             t169,
             t170,
@@ -850,16 +894,16 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t173,
             t174,
             t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
         )
     };
     let (
-        t176,
-        t177,
-        t178,
-        t179,
-        t180,
-        t181,
-        t182,
         t183,
         t184,
         t185,
@@ -869,32 +913,35 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t189,
         t190,
         t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
     ) = {
-        let t176 = t51 - t172;
-        let t177 = t11.1 * t175 - t11.0 * t176;
-        let t178 = t11.1 * t13.1 * t169 + t11.0 * t53;
-        let t179 = t11.1 * t53 - t11.0 * t13.1 * t169;
-        let t180 = t170 + t171 - (t173 + t174) + t9 * t179;
-        let t181 = t172 + (t11.0 * t175 + t11.1 * t176);
-        let t182 = t8.0 * t13.0 * t169 - t8.1 * t178;
-        let t183 = t8.0 * t178 + t8.1 * t13.0 * t169;
-        let t184 = t5.1 * t182 - t5.0 * t179;
-        let t185 = (t5.0 * (t8.1 * t177 - t8.0 * t180 + t6 * t183) + t5.1 * t181);
-        let t186 = t3 * t184 + t4 * t183;
-        let t187 = t4 * t184 - t3 * t183;
-        let t188 = t1 * t187 - t185;
-        let t189 = t126.1 * t186 - t126.0 * t187;
-        let t190 = t126.0 * t186 + t126.1 * t187;
-        let t191 = t33 * t16.1
-            + nalgebra::convert::<f64, T>(0.00838237590053236_f64) * t16.0;
+        out0[(6, 2)] = -t182;
+        let t183 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t184 = t134 + t183 * t21;
+        let t185 = t148 * t21;
+        let t186 = t185 - t124;
+        let t187 = t9.1 * t184 + t9.0 * t186;
+        let t188 = t135 * t55;
+        let t189 = t152 - t188 - t148 * t9.0 * t55;
+        let t190 = t185 - ((t9.1 * t186 - t9.0 * t184));
+        let t191 = (t7.0 * (t8.1 * t187 + t8.0 * t189 + t177 * t58) + t7.1 * t190);
+        let t192 = t191 + t171 * t60;
+        out0[(7, 2)] = t192;
+        let t193 = t10.1 * t117 - t10.0 * t107 + t183 * t10.0 * t62;
+        let t194 = t148 * t10.0 * t62;
+        let t195 = t131 - t194;
+        let t196 = t9.1 * t193 - t9.0 * t195;
+        let t197 = t10.0 * t117;
+        let t198 = t10.1 * t107;
+        let t199 = t136 * t18;
         (
-            t176,
-            t177,
-            t178,
-            t179,
-            t180,
-            t181,
-            t182,
             t183,
             t184,
             t185,
@@ -904,43 +951,6 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t189,
             t190,
             t191,
-        )
-    };
-    let (
-        t192,
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-    ) = {
-        let t192 = t26 + t15 * t34;
-        let t193 = t14.1 * t31 + t14.0 * t192;
-        let t194 = t14.1 * t192 - t14.0 * t31;
-        let t195 = t194;
-        let t196 = t13.0 * t193;
-        let t197 = t13.1 * t32;
-        let t198 = t13.0 * t34 - t13.1 * t14.1 * t191;
-        let t199 = t13.0 * t14.1 * t191 + t13.1 * t34;
-        let t200 = t9 * t199;
-        let t201 = t10 * t14.0 * t191;
-        let t202 = t12 * t198;
-        let t203 = t13.0 * t32 - t13.1 * t193 + t19 * t199;
-        let t204 = t194 - t200;
-        let t205 = t11.1 * t203 - t11.0 * t204;
-        let t206 = t11.1 * t198 + t11.0 * t14.0 * t191;
-        let t207 = t11.0 * t198 - t11.1 * t14.0 * t191;
-        (
             t192,
             t193,
             t194,
@@ -949,17 +959,17 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t197,
             t198,
             t199,
-            t200,
-            t201,
-            t202,
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
         )
     };
     let (
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
         t208,
         t209,
         t210,
@@ -970,30 +980,35 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t215,
         t216,
         t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
     ) = {
-        let t208 = t201 + t202 - (t196 + t197) + t9 * t207;
-        let t209 = t200 + (t11.0 * t203 + t11.1 * t204);
-        let t210 = t8.1 * t206 + t8.0 * t199;
-        let t211 = t8.0 * t206 - t8.1 * t199;
-        let t212 = t5.1 * t210 - t5.0 * t207;
-        let t213 = (t5.0 * (t8.1 * t205 - t8.0 * t208 - t6 * t211) + t5.1 * t209);
-        let t214 = t3 * t212 - t4 * t211;
-        let t215 = t4 * t212 + t3 * t211;
-        let t216 = t1 * t215 - t213;
-        let t217 = t126.1 * t214 - t126.0 * t215;
-        let t218 = t126.0 * t214 + t126.1 * t215;
-        let t219 = t23 + t117 - t119 + t1 * t122;
-        let t220 = t108 + t109 - t7 * t136;
-        let t221 = t8.0 * t88 + t8.1 * t144 - t7 * t8.1 * t143;
-        let t222 = t8.1 * t158 - t8.0 * t157 - t7 * t160;
-        let t223 = t8.0 * t177 + t8.1 * t180 + t7 * t182;
+        let t200 = t135 * t10.1 * t62;
+        let t201 = t197 + t198 - (t199 + t200) + t148 * t65;
+        let t202 = t194 + (t9.0 * t193 + t9.1 * t195);
+        let t203 = (t7.0 * (t8.1 * t196 - t8.0 * t201 + t177 * t67) + t7.1 * t202);
+        let t204 = t171 * t69 - t203;
+        out0[(8, 2)] = t204;
+        let t205 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t206 = t205 + t112 * t15;
+        let t207 = t11.1 * t102 + t11.0 * t206;
+        let t208 = t10.0 * t114 - t10.1 * t207 + t183 * t74;
+        let t209 = t11.1 * t206 - t11.0 * t102;
+        let t210 = t148 * t74;
+        let t211 = t209 - t210;
+        let t212 = t9.1 * t208 - t9.0 * t211;
+        let t213 = t10.0 * t207;
+        let t214 = t10.1 * t114;
+        let t215 = t136 * t11.0 * t71;
+        let t216 = t135 * t72;
+        let t217 = t215 + t216 - (t213 + t214) + t148 * t76;
         (
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
             t208,
             t209,
             t210,
@@ -1004,126 +1019,108 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t215,
             t216,
             t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
         )
     };
-    let (t224, t225, t226, t227, t228, t229) = {
-        let t224 = t8.0 * t205 + t8.1 * t208 + t7 * t210;
-        let t225 = t68 - t67 - t154;
-        let t226 = t170 + t171 - t173 - t174;
-        let t227 = t201 - t196 - t197 + t202;
-        let t228 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
-        let t229 = t228 * t126.1 * t126.0;
-        (t224, t225, t226, t227, t228, t229)
+    let (t218, t219, t220) = {
+        let t218 = t210 + (t9.0 * t208 + t9.1 * t211);
+        let t219 = (t7.0 * (t8.1 * t212 - t8.0 * t217 - t177 * t78) + t7.1 * t218);
+        let t220 = t171 * t80 - t219;
+        out0[(9, 2)] = t220;
+        out0[(0, 3)] = -t43;
+        out0[(1, 3)] = t83;
+        out0[(2, 3)] = t172;
+        out0[(3, 3)] = t170 + t162 - t169;
+        out0[(4, 3)] = -t175;
+        out0[(5, 3)] = -t178;
+        out0[(6, 3)] = -t181;
+        out0[(7, 3)] = t191;
+        out0[(8, 3)] = -t203;
+        out0[(9, 3)] = -t219;
+        out0[(0, 4)] = t45;
+        out0[(1, 4)] = -t84;
+        out0[(2, 4)] = -t176;
+        out0[(3, 4)] = -t175;
+        out0[(4, 4)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t145 - t156
+            - t157;
+        (t218, t219, t220)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
-    out0[(0, 0)] = t123 + t228 * t126.1 * t126.1;
-    out0[(0, 1)] = t229;
-    out0[(0, 2)] = -t127;
-    out0[(0, 3)] = -t130;
-    out0[(0, 4)] = t134;
-    out0[(0, 5)] = -t141;
-    out0[(0, 6)] = t150;
-    out0[(0, 7)] = t167;
-    out0[(0, 8)] = t189;
-    out0[(0, 9)] = t217;
-    out0[(1, 0)] = t229;
-    out0[(1, 1)] = t123 + t228 * t126.0 * t126.0;
-    out0[(1, 2)] = t128;
-    out0[(1, 3)] = t131;
-    out0[(1, 4)] = -t135;
-    out0[(1, 5)] = t142;
-    out0[(1, 6)] = t151;
-    out0[(1, 7)] = t168;
-    out0[(1, 8)] = t190;
-    out0[(1, 9)] = t218;
-    out0[(2, 0)] = -t127;
-    out0[(2, 1)] = t128;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t117 - t119
-        + nalgebra::convert::<f64, T>(0.24_f64) * t122;
-    out0[(2, 3)] = t219;
-    out0[(2, 4)] = -t133;
-    out0[(2, 5)] = t140;
-    out0[(2, 6)] = -t149;
-    out0[(2, 7)] = t166;
-    out0[(2, 8)] = t188;
-    out0[(2, 9)] = t216;
-    out0[(3, 0)] = -t130;
-    out0[(3, 1)] = t131;
-    out0[(3, 2)] = t219;
-    out0[(3, 3)] = t23 + t117 - t119;
-    out0[(3, 4)] = -t120;
-    out0[(3, 5)] = -t137;
-    out0[(3, 6)] = -t146;
-    out0[(3, 7)] = t163;
-    out0[(3, 8)] = -t185;
-    out0[(3, 9)] = -t213;
-    out0[(4, 0)] = t134;
-    out0[(4, 1)] = -t135;
-    out0[(4, 2)] = -t133;
-    out0[(4, 3)] = -t120;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t106 - t107
-        - t113;
-    out0[(4, 5)] = t220;
-    out0[(4, 6)] = t221;
-    out0[(4, 7)] = t222;
-    out0[(4, 8)] = t223;
-    out0[(4, 9)] = t224;
-    out0[(5, 0)] = -t141;
-    out0[(5, 1)] = t142;
-    out0[(5, 2)] = t140;
-    out0[(5, 3)] = -t137;
-    out0[(5, 4)] = t220;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t86 - t92 + t94;
-    out0[(5, 6)] = -t93;
-    out0[(5, 7)] = t159;
-    out0[(5, 8)] = -t181;
-    out0[(5, 9)] = -t209;
-    out0[(6, 0)] = t150;
-    out0[(6, 1)] = t151;
-    out0[(6, 2)] = -t149;
-    out0[(6, 3)] = -t146;
-    out0[(6, 4)] = t221;
-    out0[(6, 5)] = -t93;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t65 - t73 - t74 - t75;
-    out0[(6, 7)] = t225;
-    out0[(6, 8)] = t226;
-    out0[(6, 9)] = t227;
-    out0[(7, 0)] = t167;
-    out0[(7, 1)] = t168;
-    out0[(7, 2)] = t166;
-    out0[(7, 3)] = t163;
-    out0[(7, 4)] = t222;
-    out0[(7, 5)] = t159;
-    out0[(7, 6)] = t225;
-    out0[(7, 7)] = t24 + t47 - t54;
-    out0[(7, 8)] = -t55;
-    out0[(7, 9)] = -t195;
-    out0[(8, 0)] = t189;
-    out0[(8, 1)] = t190;
-    out0[(8, 2)] = t188;
-    out0[(8, 3)] = -t185;
-    out0[(8, 4)] = t223;
-    out0[(8, 5)] = -t181;
-    out0[(8, 6)] = t226;
-    out0[(8, 7)] = -t55;
-    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t36 + t38;
-    out0[(8, 9)] = -t37;
-    out0[(9, 0)] = t217;
-    out0[(9, 1)] = t218;
-    out0[(9, 2)] = t216;
-    out0[(9, 3)] = -t213;
-    out0[(9, 4)] = t224;
-    out0[(9, 5)] = -t209;
-    out0[(9, 6)] = t227;
-    out0[(9, 7)] = -t195;
-    out0[(9, 8)] = -t37;
-    out0[(9, 9)] = t26;
+    let (t221, t222, t223, t224, t225) = {
+        let t221 = t173 + t174 - t168 * t46;
+        out0[(5, 4)] = t221;
+        let t222 = t8.0 * t154 + t8.1 * t180 - t168 * t8.1 * t50;
+        out0[(6, 4)] = t222;
+        let t223 = t8.1 * t189 - t8.0 * t187 - t168 * t56;
+        out0[(7, 4)] = t223;
+        let t224 = t8.0 * t196 + t8.1 * t201 + t168 * t64;
+        out0[(8, 4)] = t224;
+        let t225 = t8.0 * t212 + t8.1 * t217 + t168 * t75;
+        out0[(9, 4)] = t225;
+        out0[(0, 5)] = -t49;
+        out0[(1, 5)] = t85;
+        out0[(2, 5)] = t179;
+        out0[(3, 5)] = -t178;
+        out0[(4, 5)] = t221;
+        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t127 - t159
+            + t143;
+        out0[(6, 5)] = -t165;
+        out0[(7, 5)] = t190;
+        out0[(8, 5)] = -t202;
+        (t221, t222, t223, t224, t225)
+    };
+    let (t226, t227, t228) = {
+        out0[(9, 5)] = -t218;
+        out0[(0, 6)] = t54;
+        out0[(1, 6)] = t86;
+        out0[(2, 6)] = -t182;
+        out0[(3, 6)] = -t181;
+        out0[(4, 6)] = t222;
+        out0[(5, 6)] = -t165;
+        out0[(6, 6)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t109 - t141 - t120
+            - t125;
+        let t226 = t151 - t150 - t188;
+        out0[(7, 6)] = t226;
+        let t227 = t197 + t198 - t199 - t200;
+        out0[(8, 6)] = t227;
+        let t228 = t215 - t213 - t214 + t216;
+        out0[(9, 6)] = t228;
+        out0[(0, 7)] = t61;
+        out0[(1, 7)] = t87;
+        out0[(2, 7)] = t192;
+        out0[(3, 7)] = t191;
+        out0[(4, 7)] = t223;
+        (t226, t227, t228)
+    };
+    let (t229,) = {
+        out0[(5, 7)] = t190;
+        out0[(6, 7)] = t226;
+        out0[(7, 7)] = t122 + t97 - t123;
+        out0[(8, 7)] = -t132;
+        let t229 = t209;
+        out0[(9, 7)] = -t229;
+        out0[(0, 8)] = t70;
+        out0[(1, 8)] = t88;
+        out0[(2, 8)] = t204;
+        out0[(3, 8)] = -t203;
+        out0[(4, 8)] = t224;
+        out0[(5, 8)] = -t202;
+        out0[(6, 8)] = t227;
+        out0[(7, 8)] = -t132;
+        out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t106 + t95;
+        out0[(9, 8)] = -t115;
+        out0[(0, 9)] = t81;
+        out0[(1, 9)] = t89;
+        out0[(2, 9)] = t220;
+        (t229,)
+    };
+    {
+        out0[(3, 9)] = -t219;
+        out0[(4, 9)] = t225;
+        out0[(5, 9)] = -t218;
+        out0[(6, 9)] = t228;
+        out0[(7, 9)] = -t229;
+        out0[(8, 9)] = -t115;
+        out0[(9, 9)] = t205;
+    }
     out0
 }
 ///  C(q, qd), 10 x 10: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -1147,6 +1144,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 10> {
+    let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
     let (
         t0,
         t1,
@@ -1176,34 +1174,35 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t25,
         t26,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(28.299999999999997_f64);
-        let t1 = nalgebra::convert::<f64, T>(1.2_f64);
-        let t2 = nalgebra::convert::<f64, T>(3.9_f64);
-        let t3 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t5 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t7 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t8 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t11 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t12 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.24_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t17 = crate::trig::sin_cos(q[3]);
-        let t18 = t14 * t17.1 - t15 * t17.0;
-        let t19 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t17.1
-            + t14 * t17.0;
-        let t20 = crate::trig::sin_cos(q[4]);
-        let t21 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t23 = crate::trig::sin_cos(q[5]);
-        let t24 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t26 = crate::trig::sin_cos(q[6]);
+        let t0 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        let t1 = crate::trig::sin_cos(q[2]);
+        out0[(0, 0)] = -(t0 * qd[2] * t1.1 * t1.0);
+        out0[(1, 0)] = -(t0 * qd[2] * t1.0 * t1.0);
+        let t2 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t5 = crate::trig::sin_cos(q[3]);
+        let t6 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t7 = t4 * t5.1 - t6 * t5.0;
+        let t8 = crate::trig::sin_cos(q[4]);
+        let t9 = crate::trig::sin_cos(q[5]);
+        let t10 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t11 = crate::trig::sin_cos(q[6]);
+        let t12 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t13 = crate::trig::sin_cos(q[7]);
+        let t14 = crate::trig::sin_cos(q[8]);
+        let t15 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t16 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t17 = crate::trig::sin_cos(q[9]);
+        let t18 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t19 = t16 * t17.1 - t18 * t17.0;
+        let t20 = t15 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t19;
+        let t21 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t22 = t14.1 * t20 - t21 * t14.0;
+        let t23 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t26 = t16 * t17.0 + t25 * t17.1;
         (
             t0,
             t1,
@@ -1262,34 +1261,39 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t51,
         t52,
         t53,
+        t54,
+        t55,
     ) = {
-        let t27 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t28 = crate::trig::sin_cos(q[7]);
-        let t29 = crate::trig::sin_cos(q[8]);
-        let t30 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t31 = crate::trig::sin_cos(q[9]);
-        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t33 = t20.1 * t20.1;
-        let t34 = t20.0 * t20.0;
-        let t35 = t23.1 * t23.1;
-        let t36 = t23.0 * t23.0;
-        let t37 = t35 - t36;
-        let t38 = t26.1 * t26.1;
-        let t39 = t26.0 * t26.0;
-        let t40 = t38 - t39;
-        let t41 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t42 = t28.1 * t28.1;
-        let t43 = t28.0 * t28.0;
-        let t44 = t42 - t43;
-        let t45 = t29.1 * t29.1;
-        let t46 = t29.0 * t29.0;
-        let t47 = t45 - t46;
-        let t48 = t31.1 * t31.1;
-        let t49 = t31.0 * t31.0;
-        let t50 = t48 - t49;
-        let t51 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t27 = t24 + t26;
+        let t28 = t23 - t27;
+        let t29 = t13.1 * t22 - t13.0 * t28;
+        let t30 = t29 - nalgebra::convert::<f64, T>(0.423225_f64) - t12;
+        let t31 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t34 = t32 + (t14.0 * t20 + t33 * t14.1);
+        let t35 = t34 - nalgebra::convert::<f64, T>(1.96992_f64) - t31;
+        let t36 = t11.1 * t30 - t11.0 * t35;
+        let t37 = t10 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t36;
+        let t38 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t39 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t40 = t13.0 * t22 + t13.1 * t28;
+        let t41 = t40 - t39;
+        let t42 = t38 + t41;
+        let t43 = t9.1 * t37 - t9.0 * t42;
+        let t44 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t46 = t11.0 * t30 + t11.1 * t35;
+        let t47 = t45 + t46;
+        let t48 = t47 - nalgebra::convert::<f64, T>(3.20108_f64) - t44;
+        let t49 = t8.1 * t43 - t8.0 * t48;
+        let t50 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t5.1
+            + t4 * t5.0;
+        let t51 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t52 = t9.0 * t37 + t9.1 * t42;
+        let t53 = t51 + t52;
+        let t54 = t53 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t55 = t7 * t49 - t50 * t54;
         (
             t27,
             t28,
@@ -1318,11 +1322,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t51,
             t52,
             t53,
+            t54,
+            t55,
         )
     };
     let (
-        t54,
-        t55,
         t56,
         t57,
         t58,
@@ -1348,37 +1352,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t78,
         t79,
         t80,
+        t81,
+        t82,
+        t83,
+        t84,
     ) = {
-        let t54 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t56 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t55 - t3;
+        let t57 = t4 * qd[3] * t5.1 - t6 * qd[3] * t5.0;
+        let t58 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t59 = t58 * qd[9] * t17.0 + t18 * qd[9] * t17.1;
+        let t60 = qd[8] * t14.0 * t20 + t14.1 * t59 + t21 * qd[8] * t14.1;
+        let t61 = t16 * qd[9] * t17.1 - t18 * qd[9] * t17.0;
+        let t62 = t13.0 * t61 - qd[7] * t13.0 * t22 - t13.1 * t60 - qd[7] * t13.1 * t28;
+        let t63 = qd[8] * t14.1 * t20 - t14.0 * t59 - t21 * qd[8] * t14.0;
+        let t64 = t11.1 * t62 - qd[6] * t11.0 * t30 - qd[6] * t11.1 * t35 - t11.0 * t63;
+        let t65 = qd[7] * t13.1 * t22 - t13.0 * t60 - qd[7] * t13.0 * t28 - t13.1 * t61;
+        let t66 = t9.1 * t64 - qd[5] * t9.0 * t37 - qd[5] * t9.1 * t42 - t9.0 * t65;
+        let t67 = qd[6] * t11.1 * t30 + t11.0 * t62 - qd[6] * t11.0 * t35 + t11.1 * t63;
+        let t68 = t8.1 * t66 - qd[4] * t8.0 * t43 - qd[4] * t8.1 * t48 - t8.0 * t67;
+        let t69 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * qd[3] * t5.0
+            + t6 * qd[3] * t5.1;
+        let t70 = qd[5] * t9.1 * t37 + t9.0 * t64 - qd[5] * t9.0 * t42 + t9.1 * t65;
+        let t71 = qd[2] * t56 + (t49 * t57 + t50 * t68 - t54 * t69 + t7 * t70);
+        let t72 = qd[1] * t1.1 - qd[0] * t1.0;
+        let t73 = nalgebra::convert::<f64, T>(28.299999999999997_f64);
+        let t74 = nalgebra::convert::<f64, T>(3.9_f64);
+        let t75 = qd[0] * t1.1 + qd[1] * t1.0;
+        let t76 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t77 = t72 + t76 * qd[2];
+        let t78 = t7 * t75 + t50 * t77;
+        let t79 = qd[2] + qd[3];
+        let t80 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t81 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t83 = t8.1 * t78 + t82 * qd[4];
+        let t84 = t7 * t77 - t50 * t75;
         (
-            t54,
-            t55,
             t56,
             t57,
             t58,
@@ -1404,13 +1413,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t78,
             t79,
             t80,
+            t81,
+            t82,
+            t83,
+            t84,
         )
     };
     let (
-        t81,
-        t82,
-        t83,
-        t84,
         t85,
         t86,
         t87,
@@ -1434,40 +1443,43 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t105,
         t106,
         t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
     ) = {
-        let t81 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t50
-            + t99 * t31.1 * t31.0;
-        let t101 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t102 = t94 * t31.1 + t101 * t31.0;
-        let t103 = t95 * t31.1 - t94 * t31.0;
-        let t104 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t105 = t88 * t31.1 - t104 * t31.0;
-        let t106 = t88 * t31.0 + t89 * t31.1;
-        let t107 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t85 = t84 + t82 * t8.0 * t79;
+        let t86 = t9.1 * t83 + t9.0 * t85;
+        let t87 = qd[5] + t8.1 * t79;
+        let t88 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t89 = qd[4] * t9.1 + t8.0 * t9.0 * t79;
+        let t90 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t92 = t8.0 * t78 - t91 * t89;
+        let t93 = t11.1 * t86 - t11.0 * t92;
+        let t94 = qd[6] + t89;
+        let t95 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t96 = qd[4] * t9.0 - t8.0 * t9.1 * t79;
+        let t97 = t11.1 * t87 + t11.0 * t96;
+        let t98 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t100 = t93 + t99 * t94;
+        let t101 = t9.1 * t85 - t9.0 * t83;
+        let t102 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t103 = t101 + t102 * t87;
+        let t104 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t105 = t11.1 * t96 - t11.0 * t87;
+        let t106 = t103 - (t104 * t105 + t102 * t97);
+        let t107 = t13.1 * t100 + t13.0 * t106;
+        let t108 = qd[7] + t97;
+        let t109 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t110 = t13.1 * t94 - t13.0 * t105;
+        let t111 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t112 = t11.1 * t92 + t11.0 * t86;
+        let t113 = t112 + t91 * t94;
         (
-            t81,
-            t82,
-            t83,
-            t84,
             t85,
             t86,
             t87,
@@ -1491,15 +1503,15 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t105,
             t106,
             t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
         )
     };
     let (
-        t108,
-        t109,
-        t110,
-        t111,
-        t112,
-        t113,
         t114,
         t115,
         t116,
@@ -1521,42 +1533,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t132,
         t133,
         t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
     ) = {
-        let t108 = t107 * t105;
-        let t109 = t79 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t105;
-        let t110 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t111 = t81 + t106;
-        let t112 = t82 + t98 + t100;
-        let t113 = t83 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t108;
-        let t114 = t84 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t98
-            - t100 + t108;
-        let t115 = t85 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t102);
-        let t116 = t86 + t30 * t106 - ((t97 * t31.1 * t31.0 - t93 * t50));
-        let t117 = t87 + t103;
-        let t118 = t112 - t113;
-        let t119 = t96 * (t112 + t113);
-        let t120 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t121 = t96 * t47 * t118 - t120 * t29.1 * t29.0 * t115;
-        let t122 = t29.1 * t116 + t29.0 * t117;
-        let t123 = t29.0 * t116 - t29.1 * t117;
-        let t124 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t125 = t29.1 * t109 - t124 * t29.0;
-        let t126 = t73 - t111;
-        let t127 = t74 + (t29.0 * t109 + t110 * t29.1);
-        let t128 = t75 + t119 + t121;
-        let t129 = t76 + t114;
-        let t130 = t77 + t119 - t121;
-        let t131 = t9 + t122;
-        let t132 = t10 + (t29.1 * t29.0 * t118 + t47 * t115);
-        let t133 = t78 - t123;
-        let t134 = t128 - t129;
+        let t114 = t14.1 * t107 - t14.0 * t113;
+        let t115 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t116 = qd[8] + t110;
+        let t117 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t118 = t13.1 * t105 + t13.0 * t94;
+        let t119 = t14.1 * t108 + t14.0 * t118;
+        let t120 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t121 = t13.1 * t106 - t13.0 * t100;
+        let t122 = t121 + nalgebra::convert::<f64, T>(0.088_f64) * t119;
+        let t123 = t17.1 * t114 - t17.0 * t122;
+        let t124 = qd[9] - t119;
+        let t125 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t126 = t14.1 * t118 - t14.0 * t108;
+        let t127 = t17.1 * t116 + t17.0 * t126;
+        let t128 = t125 * t127;
+        let t129 = t120 * t123 - ((t25 * t124 + t128));
+        let t130 = t17.1 * t122 + t17.0 * t114;
+        let t131 = t120 * t130;
+        let t132 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t133 = t17.1 * t126 - t17.0 * t116;
+        let t134 = t58 * t124;
+        let t135 = t131 + (t132 * t133 - t134);
+        let t136 = t111 * t114 + (t115 * t116 + t117 * t119) + t17.1 * t129
+            + t17.0 * t135;
+        let t137 = t14.1 * t113 + t14.0 * t107;
+        let t138 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t139 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t140 = t139 * t116 - t137;
+        let t141 = t120 * t140 + (t16 * t127 + t18 * t133);
+        let t142 = (t24 * t126 + t138 * t116) - t111 * t137 + t141;
         (
-            t108,
-            t109,
-            t110,
-            t111,
-            t112,
-            t113,
             t114,
             t115,
             t116,
@@ -1578,17 +1594,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t132,
             t133,
             t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
         )
     };
     let (
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
-        t140,
-        t141,
-        t142,
         t143,
         t144,
         t145,
@@ -1608,47 +1624,57 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t159,
         t160,
         t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
     ) = {
-        let t135 = t96 * (t128 + t129);
-        let t136 = t96 * t44 * t134 - t120 * t28.1 * t28.0 * t131;
-        let t137 = t28.1 * t132 + t28.0 * t133;
-        let t138 = t28.1 * t133 - t28.0 * t132;
-        let t139 = t28.1 * t125 - t28.0 * t126;
-        let t140 = t28.0 * t125 + t28.1 * t126;
-        let t141 = nalgebra::convert::<f64, T>(0.768_f64) * t127;
-        let t142 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t143 = t142 * t139;
-        let t144 = t139 - nalgebra::convert::<f64, T>(0.423225_f64) - t64;
-        let t145 = t127 - nalgebra::convert::<f64, T>(1.96992_f64) - t65;
-        let t146 = t140 - t66;
-        let t147 = t67 + nalgebra::convert::<f64, T>(0.75644928_f64) + t135 + t136
-            - t141;
-        let t148 = t68 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t130
-            - t143;
-        let t149 = t69 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t135 - t136
-            - t141 - t143;
-        let t150 = t137 - nalgebra::convert::<f64, T>(0.1625184_f64) + t27 * t139
-            + t25 * t127 - t70;
-        let t151 = t28.1 * t28.0 * t134 + t44 * t131 + t24 * t140 - t71;
-        let t152 = t27 * t140 - t138 - t72;
-        let t153 = t147 - t148;
-        let t154 = t96 * (t147 + t148);
-        let t155 = t96 * t40 * t153 - t120 * t26.1 * t26.0 * t150;
-        let t156 = t26.1 * t151 - t26.0 * t152;
-        let t157 = t26.0 * t151 + t26.1 * t152;
-        let t158 = t26.1 * t144 - t26.0 * t145;
-        let t159 = t26.0 * t144 + t26.1 * t145;
-        let t160 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t161 = t160 * t158;
+        let t143 = t98 * t107 - ((t23 * t108 + t109 * t110)) + t14.1 * t136
+            - t14.0 * t142;
+        let t144 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t145 = t17.0 * t129 - t17.1 * t135;
+        let t146 = t98 * t121 + t109 * t118 + t111 * t121 - ((t144 * t126 - t15 * t119))
+            - t145;
+        let t147 = t13.1 * t143 - t13.0 * t146;
+        let t148 = t90 * t93 + (t31 * t94 + t95 * t97) + t147;
+        let t149 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t150 = t23 * t118 + nalgebra::convert::<f64, T>(1.9_f64) * t113
+            - ((t14.0 * t136 + t14.1 * t142));
+        let t151 = t90 * t112 + (t149 * t94 - t39 * t105) + t150;
+        let t152 = t81 * t86 - ((t38 * t87 + t88 * t89)) + t11.1 * t148 + t11.0 * t151;
+        let t153 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t154 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t155 = t13.0 * t143 + t13.1 * t146;
+        let t156 = t90 * t103 - ((t12 * t97 + t154 * t105)) + t155;
+        let t157 = t81 * t101 + (t45 * t96 + t153 * t87) + t156;
+        let t158 = t80 * t8.1 * t78 - ((t51 * t8.1 * t79 - t44 * qd[4])) + t9.1 * t152
+            - t9.0 * t157;
+        let t159 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t160 = t11.0 * t148 - t11.1 * t151;
+        let t161 = t51 * t8.0 * t79 - nalgebra::convert::<f64, T>(3.6_f64) * t8.0 * t78
+            - ((t81 * t8.0 * t78 - ((t10 * t89 - t159 * t96)) - t160));
+        let t162 = t74 * t78 + nalgebra::convert::<f64, T>(0.1365_f64) * t79
+            + t8.1 * t158 - t8.0 * t161;
+        let t163 = t9.0 * t152 + t9.1 * t157;
+        let t164 = t74 * t84
+            + nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t8.0 * t79
+            + t80 * t84 + t163;
+        let t165 = nalgebra::convert::<f64, T>(48.33_f64) * t72
+            - ((t73 * t72 - t3 * qd[2] + t50 * t162 + t7 * t164 + t81 * t72));
+        let t166 = t71 + t165;
+        let t167 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t168 = t50 * t49 + t7 * t54
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
+        let t169 = t7 * t68 - t49 * t69 - t54 * t57 - t50 * t70;
+        let t170 = t169 - qd[2] * t168;
+        let t171 = nalgebra::convert::<f64, T>(1.2_f64);
         (
-            t135,
-            t136,
-            t137,
-            t138,
-            t139,
-            t140,
-            t141,
-            t142,
             t143,
             t144,
             t145,
@@ -1668,19 +1694,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t159,
             t160,
             t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
         )
     };
     let (
-        t162,
-        t163,
-        t164,
-        t165,
-        t166,
-        t167,
-        t168,
-        t169,
-        t170,
-        t171,
         t172,
         t173,
         t174,
@@ -1698,47 +1724,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t186,
         t187,
         t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
     ) = {
-        let t162 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t163 = t55 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t158;
-        let t164 = t56 + t146;
-        let t165 = t57 + t159;
-        let t166 = t58 + t154 + t155;
-        let t167 = t59 + t162 + t149 + t161;
-        let t168 = t60 + t162 + t154 - t155 + t161;
-        let t169 = t156 - t25 * t146 - t61;
-        let t170 = t62 + t24 * t159 - ((t26.1 * t26.0 * t153 + t40 * t150));
-        let t171 = t63 - t157;
-        let t172 = t166 - t167;
-        let t173 = t96 * (t166 + t167);
-        let t174 = t96 * t37 * t172 - t120 * t23.1 * t23.0 * t169;
-        let t175 = t23.1 * t170 - t23.0 * t171;
-        let t176 = t23.1 * t163 - t23.0 * t164;
-        let t177 = t23.0 * t163 + t23.1 * t164;
-        let t178 = nalgebra::convert::<f64, T>(0.632_f64) * t165;
-        let t179 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t180 = t165 - nalgebra::convert::<f64, T>(3.20108_f64) - t52;
-        let t181 = t53 + t177;
-        let t182 = nalgebra::convert::<f64, T>(0.0508752_f64) + t179 + t173 + t174
-            - t178;
-        let t183 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t168;
-        let t184 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t179 + t173
-            - t174 - t178;
-        let t185 = nalgebra::convert::<f64, T>(0.00298574_f64) + t22 * t176 - t175;
-        let t186 = t4 + t23.1 * t23.0 * t172 + t37 * t169;
-        let t187 = t54 + t22 * t177 - ((t23.0 * t170 + t23.1 * t171));
-        let t188 = t20.1 * t176 - t20.0 * t180;
+        let t172 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t173 = t73 * t75
+            + nalgebra::convert::<f64, T>(0.0036234897721241794_f64) * qd[2]
+            + t171 * (t75 + t172 * qd[2])
+            + t171 * (t75 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) + t7 * t162
+            - t50 * t164 - nalgebra::convert::<f64, T>(48.33_f64) * t75;
+        let t174 = t170 - t173;
+        out0[(2, 0)] = -(t2 * t1.1 * t166 + t167 * t1.0 * t174);
+        let t175 = t49 * t79 + t70;
+        let t176 = nalgebra::convert::<f64, T>(17.63_f64) * t84 - t164;
+        let t177 = t175 + t176;
+        let t178 = t68 - t54 * t79;
+        let t179 = t162 - nalgebra::convert::<f64, T>(17.63_f64) * t78;
+        let t180 = t178 - t179;
+        let t181 = t2 * t7 * t177 + t167 * t50 * t180;
+        let t182 = t2 * t7 * t180 - t2 * t50 * t177;
+        out0[(3, 0)] = -(t1.1 * t181 + t1.0 * t182);
+        let t183 = t67 + qd[4] * t43;
+        let t184 = nalgebra::convert::<f64, T>(13.73_f64);
+        let t185 = t8.0 * t53 * t79 - t184 * t8.0 * t78 - t161;
+        let t186 = t66 - qd[4] * t48;
+        let t187 = t158 + t8.1 * t53 * t79 - t184 * t8.1 * t78;
+        let t188 = t2 * t8.1 * (t183 + t185) + t167 * t8.0 * (t186 - t187);
+        let t189 = t8.0 * t43 * t79 + t8.1 * t48 * t79;
+        let t190 = t8.1 * t48 * t79 + t8.0 * t43 * t79;
+        let t191 = t189 - t190;
+        let t192 = t7 * t188 + t167 * t50 * t191;
+        let t193 = t2 * t7 * t191 - t50 * t188;
+        out0[(4, 0)] = -(t1.1 * t192 + t1.0 * t193);
+        let t194 = t37 * t87 + t65;
+        let t195 = t47 * t96 + nalgebra::convert::<f64, T>(10.13_f64) * t101 - t157;
+        let t196 = t194 + t195;
+        let t197 = t64 - t42 * t87;
         (
-            t162,
-            t163,
-            t164,
-            t165,
-            t166,
-            t167,
-            t168,
-            t169,
-            t170,
-            t171,
             t172,
             t173,
             t174,
@@ -1756,18 +1785,18 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t186,
             t187,
             t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
         )
     };
     let (
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
         t198,
         t199,
         t200,
@@ -1786,46 +1815,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t213,
         t214,
         t215,
+        t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
     ) = {
-        let t189 = t181 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t190 = t18 * t188 - t19 * t189;
-        let t191 = nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t190 - t51;
-        let t192 = t19 * t188 + t18 * t189
-            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
-        let t193 = crate::trig::sin_cos(q[2]);
-        let t194 = t20.1 * t180 + t20.0 * t176;
-        let t195 = t23.1 * t164 + t23.0 * t163;
-        let t196 = t26.1 * t145 + t26.0 * t144;
-        let t197 = t149 + t24 * t158;
-        let t198 = t20.1 * t23.1 * t196 + t20.0 * t158;
-        let t199 = t28.1 * t126 + t28.0 * t125;
-        let t200 = t24 * t139;
-        let t201 = t137 + t41 * t139;
-        let t202 = t200 - t130;
-        let t203 = t26.1 * t201 + t26.0 * t202;
-        let t204 = t138 - t27 * t199 - t24 * t26.0 * t199;
-        let t205 = t23.1 * t26.1 * t199 + t23.0 * t139;
-        let t206 = t23.1 * t139 - t23.0 * t26.1 * t199;
-        let t207 = t20.0 * t26.0 * t199 - t20.1 * t205;
-        let t208 = t124 * t29.1 + t29.0 * t109;
-        let t209 = t24 * t28.0 * t208;
-        let t210 = t28.1 * t122 - t28.0 * t114 + t41 * t28.0 * t208;
-        let t211 = t123 - t209;
-        let t212 = t26.1 * t210 - t26.0 * t211;
-        let t213 = t26.1 * t28.1 * t208 + t26.0 * t125;
-        let t214 = t26.1 * t125 - t26.0 * t28.1 * t208;
-        let t215 = t28.0 * t122 + t28.1 * t114 - (t25 * t125 + t27 * t28.1 * t208)
-            + t24 * t214;
+        let t198 = t152 + t47 * t89 - nalgebra::convert::<f64, T>(10.13_f64) * t86;
+        let t199 = t197 - t198;
+        let t200 = t2 * t9.1 * t196 + t167 * t9.0 * t199;
+        let t201 = t37 * t96 + t42 * t89;
+        let t202 = t42 * t89 + t37 * t96;
+        let t203 = t2 * t8.0 * (t202 - t201) - t8.1 * t200;
+        let t204 = t2 * t9.1 * t199 - t2 * t9.0 * t196;
+        let t205 = t7 * t203 - t50 * t204;
+        let t206 = t50 * t203 + t7 * t204;
+        out0[(5, 0)] = t1.1 * t205 - t1.0 * t206;
+        let t207 = t63 + t30 * t94;
+        let t208 = t151 - (t41 * t105 + nalgebra::convert::<f64, T>(7.73_f64) * t112);
+        let t209 = t207 + t208;
+        let t210 = t62 - t35 * t94;
+        let t211 = t148 + t41 * t97 - nalgebra::convert::<f64, T>(7.73_f64) * t93;
+        let t212 = t210 - t211;
+        let t213 = t2 * t11.1 * t209 + t167 * t11.0 * t212;
+        let t214 = t35 * t97 - t30 * t105;
+        let t215 = t30 * t105 - t35 * t97;
+        let t216 = t214 + t215;
+        let t217 = t9.1 * t213 + t167 * t9.0 * t216;
+        let t218 = t2 * t11.1 * t212 - t2 * t11.0 * t209;
+        let t219 = t8.1 * t217 + t8.0 * t218;
+        let t220 = t2 * t9.1 * t216 - t9.0 * t213;
+        let t221 = t7 * t219 + t50 * t220;
+        let t222 = t7 * t220 - t50 * t219;
+        out0[(6, 0)] = -(t1.1 * t221 + t1.0 * t222);
+        let t223 = t61 - t22 * t108;
+        let t224 = t34 * t118 + nalgebra::convert::<f64, T>(5.13_f64) * t121 - t146;
         (
-            t189,
-            t190,
-            t191,
-            t192,
-            t193,
-            t194,
-            t195,
-            t196,
-            t197,
             t198,
             t199,
             t200,
@@ -1844,18 +1873,18 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t213,
             t214,
             t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
         )
     };
     let (
-        t216,
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
         t225,
         t226,
         t227,
@@ -1874,45 +1903,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t240,
         t241,
         t242,
+        t243,
+        t244,
+        t245,
+        t246,
+        t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
     ) = {
-        let t216 = t23.0 * t28.0 * t208 - t23.1 * t213;
-        let t217 = t23.0 * t213 + t23.1 * t28.0 * t208;
-        let t218 = t20.1 * t216 - t20.0 * t214;
-        let t219 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t220 = t104 * t31.1 + t219 * t31.0;
-        let t221 = t92 + t30 * t105;
-        let t222 = t29.1 * t102 + t29.0 * t221;
-        let t223 = t28.0 * t105 - t28.1 * t29.1 * t220;
-        let t224 = t28.0 * t29.1 * t220 + t28.1 * t105;
-        let t225 = t24 * t224;
-        let t226 = t28.0 * t103 - t28.1 * t222 + t41 * t224;
-        let t227 = t29.1 * t221 - t29.0 * t102 - t225;
-        let t228 = t26.1 * t226 - t26.0 * t227;
-        let t229 = t26.1 * t223 + t26.0 * t29.0 * t220;
-        let t230 = t26.0 * t223 - t26.1 * t29.0 * t220;
-        let t231 = t25 * t29.0 * t220 + t27 * t223 - (t28.0 * t222 + t28.1 * t103)
-            + t24 * t230;
-        let t232 = t23.1 * t229 + t23.0 * t224;
-        let t233 = t23.0 * t229 - t23.1 * t224;
-        let t234 = t20.1 * t232 - t20.0 * t230;
-        let t235 = qd[0] * t193.1 + qd[1] * t193.0;
-        let t236 = qd[1] * t193.1 - qd[0] * t193.0;
-        let t237 = t236 + t16 * qd[2];
-        let t238 = t18 * t235 + t19 * t237;
-        let t239 = t18 * t237 - t19 * t235;
-        let t240 = qd[2] + qd[3];
-        let t241 = t20.1 * t238 + t22 * qd[4];
-        let t242 = t239 + t22 * t20.0 * t240;
+        let t225 = t223 - t224;
+        let t226 = t60 + t28 * t108;
+        let t227 = t143 + t34 * t110 - nalgebra::convert::<f64, T>(5.13_f64) * t107;
+        let t228 = t226 + t227;
+        let t229 = t2 * t13.1 * t225 + t167 * t13.0 * t228;
+        let t230 = t22 * t118 + t28 * t110;
+        let t231 = t28 * t110 + t22 * t118;
+        let t232 = t231 - t230;
+        let t233 = t11.1 * t229 + t2 * t11.0 * t232;
+        let t234 = t2 * t13.0 * t225 - t2 * t13.1 * t228;
+        let t235 = t9.1 * t233 - t9.0 * t234;
+        let t236 = t11.0 * t229 - t167 * t11.1 * t232;
+        let t237 = t8.1 * t235 - t8.0 * t236;
+        let t238 = t9.0 * t233 + t9.1 * t234;
+        let t239 = t7 * t237 - t50 * t238;
+        let t240 = t50 * t237 + t7 * t238;
+        out0[(7, 0)] = t1.1 * t239 - t1.0 * t240;
+        let t241 = t20 * t116;
+        let t242 = t27 * t126 - nalgebra::convert::<f64, T>(3.23_f64) * t137 - t142;
+        let t243 = t241 + t242;
+        let t244 = t59 + t21 * t116;
+        let t245 = t136 - (nalgebra::convert::<f64, T>(3.23_f64) * t114 + t27 * t119);
+        let t246 = t244 + t245;
+        let t247 = t167 * t14.0 * t246 - t2 * t14.1 * t243;
+        let t248 = t21 * t119 - t20 * t126;
+        let t249 = t20 * t126 - t33 * t119;
+        let t250 = t248 + t249;
+        let t251 = t13.1 * t247 - t167 * t13.0 * t250;
+        let t252 = t2 * t14.0 * t243 + t2 * t14.1 * t246;
         (
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
             t225,
             t226,
             t227,
@@ -1931,19 +1962,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t240,
             t241,
             t242,
+            t243,
+            t244,
+            t245,
+            t246,
+            t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
         )
     };
     let (
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
         t253,
         t254,
         t255,
@@ -1961,45 +1992,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t267,
         t268,
         t269,
+        t270,
+        t271,
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
     ) = {
-        let t243 = qd[4] * t23.0 - t20.0 * t23.1 * t240;
-        let t244 = qd[4] * t23.1 + t20.0 * t23.0 * t240;
-        let t245 = t23.1 * t241 + t23.0 * t242;
-        let t246 = t23.1 * t242 - t23.0 * t241;
-        let t247 = qd[5] + t20.1 * t240;
-        let t248 = t246 + t24 * t247;
-        let t249 = t20.0 * t238 - t25 * t244;
-        let t250 = t26.1 * t243 - t26.0 * t247;
-        let t251 = t26.1 * t247 + t26.0 * t243;
-        let t252 = t26.1 * t245 - t26.0 * t249;
-        let t253 = t26.1 * t249 + t26.0 * t245;
-        let t254 = qd[6] + t244;
-        let t255 = t252 + t27 * t254;
-        let t256 = t253 + t25 * t254;
-        let t257 = t248 - (t41 * t250 + t24 * t251);
-        let t258 = t28.1 * t250 + t28.0 * t254;
-        let t259 = t28.1 * t254 - t28.0 * t250;
-        let t260 = t28.1 * t255 + t28.0 * t257;
-        let t261 = t28.1 * t257 - t28.0 * t255;
-        let t262 = qd[7] + t251;
-        let t263 = t29.1 * t258 - t29.0 * t262;
-        let t264 = t29.1 * t262 + t29.0 * t258;
-        let t265 = t29.1 * t260 - t29.0 * t256;
-        let t266 = t29.1 * t256 + t29.0 * t260;
-        let t267 = qd[8] + t259;
-        let t268 = t30 * t267 - t266;
-        let t269 = t261 + nalgebra::convert::<f64, T>(0.088_f64) * t264;
+        let t253 = t11.1 * t251 + t11.0 * t252;
+        let t254 = t13.0 * t247 + t2 * t13.1 * t250;
+        let t255 = t9.1 * t253 - t9.0 * t254;
+        let t256 = t11.0 * t251 - t11.1 * t252;
+        let t257 = t8.1 * t255 - t8.0 * t256;
+        let t258 = t9.0 * t253 + t9.1 * t254;
+        let t259 = t7 * t257 - t50 * t258;
+        let t260 = t50 * t257 + t7 * t258;
+        out0[(8, 0)] = t1.1 * t259 - t1.0 * t260;
+        let t261 = t135 - (t131 + t125 * t133);
+        let t262 = t134 + t261;
+        let t263 = t18 * t124;
+        let t264 = t129 + t128 - nalgebra::convert::<f64, T>(1.63_f64) * t123;
+        let t265 = t263 + t264;
+        let t266 = t167 * t17.0 * t265 - t2 * t17.1 * t262;
+        let t267 = t18 * t127 - t58 * t133;
+        let t268 = t16 * t133 - t25 * t127;
+        let t269 = t267 + t268;
+        let t270 = t14.1 * t266 - t167 * t14.0 * t269;
+        let t271 = t2 * t17.0 * t262 + t2 * t17.1 * t265;
+        let t272 = t13.1 * t270 - t13.0 * t271;
+        let t273 = t14.0 * t266 + t2 * t14.1 * t269;
+        let t274 = t11.1 * t272 - t11.0 * t273;
+        let t275 = t13.0 * t270 + t13.1 * t271;
+        let t276 = t9.1 * t274 - t9.0 * t275;
+        let t277 = t11.0 * t272 + t11.1 * t273;
+        let t278 = t8.1 * t276 - t8.0 * t277;
+        let t279 = t9.0 * t274 + t9.1 * t275;
+        let t280 = t7 * t278 - t50 * t279;
         (
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
             t253,
             t254,
             t255,
@@ -2017,20 +2051,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t267,
             t268,
             t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
         )
     };
     let (
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
         t281,
         t282,
         t283,
@@ -2048,46 +2082,39 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t295,
         t296,
     ) = {
-        let t270 = t31.1 * t263 - t31.0 * t267;
-        let t271 = t31.1 * t267 + t31.0 * t263;
-        let t272 = t31.1 * t265 - t31.0 * t269;
-        let t273 = t31.1 * t269 + t31.0 * t265;
-        let t274 = qd[9] - t264;
-        let t275 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t276 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t277 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t278 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t279 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t280 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t281 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t282 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t283 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t284 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t285 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t286 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t287 = t93 * t271;
-        let t288 = t94 * t274;
-        let t289 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t290 = t90 * t272;
-        let t291 = t219 * t268;
-        let t292 = t289 * t271;
-        let t293 = t219 * t274;
-        let t294 = t91 * t270 + t287 - t288 + t89 * t268 + t289 * t273;
-        let t295 = t95 * t274 - t93 * t270
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t271 + t290 - t291;
-        let t296 = t12 * t272 - ((t89 * t274 + t292));
+        let t281 = t50 * t278 + t7 * t279;
+        out0[(9, 0)] = t1.1 * t280 - t1.0 * t281;
+        let t282 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        out0[(0, 1)] = t282 * qd[2] * t1.1 * t1.1;
+        out0[(1, 1)] = t282 * qd[2] * t1.1 * t1.0;
+        out0[(2, 1)] = t2 * t1.1 * t174 - t2 * t1.0 * t166;
+        out0[(3, 1)] = t1.1 * t182 - t1.0 * t181;
+        out0[(4, 1)] = t1.1 * t193 - t1.0 * t192;
+        out0[(5, 1)] = t1.0 * t205 + t1.1 * t206;
+        out0[(6, 1)] = t1.1 * t222 - t1.0 * t221;
+        out0[(7, 1)] = t1.0 * t239 + t1.1 * t240;
+        out0[(8, 1)] = t1.0 * t259 + t1.1 * t260;
+        out0[(9, 1)] = t1.0 * t280 + t1.1 * t281;
+        let t283 = t165 - t71;
+        let t284 = t170 + t173;
+        out0[(0, 2)] = t2 * t1.1 * t283 - t167 * t1.0 * t284;
+        out0[(1, 2)] = t2 * t1.0 * t283 + t2 * t1.1 * t284;
+        let t285 = t17.0 * t17.0;
+        let t286 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t287 = t17.1 * t17.1;
+        let t288 = t286 * qd[9] * t287
+            - nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * qd[9] * t17.1
+                * t17.0
+            - nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * qd[9] * t285;
+        let t289 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t290 = t289 * t59;
+        let t291 = t288 + t290;
+        let t292 = t2 * (t288 - t290);
+        let t293 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t294 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t295 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t296 = t287 - t285;
         (
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
             t281,
             t282,
             t283,
@@ -2134,53 +2161,42 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t321,
         t322,
         t323,
+        t324,
+        t325,
     ) = {
-        let t297 = t12 * t273;
-        let t298 = t297 + (t90 * t270 - t293);
-        let t299 = t12 * t268 + (t88 * t271 + t104 * t270);
-        let t300 = t31.0 * t296 - t31.1 * t298;
-        let t301 = t82 * t263 - t85 * t264 + t86 * t267 - (t80 * t261 + t284 * t266)
-            + t31.1 * t294 - t31.0 * t295;
-        let t302 = t85 * t263 - t83 * t264 - t87 * t267 - (t81 * t265 + t285 * t261)
-            + t92 * t274 - t94 * t270 - t95 * t271 - (t88 * t273 + t104 * t272)
-            + t30 * t300;
-        let t303 = t11 * t265 + (t80 * t267 + t284 * t264) + t31.1 * t296 + t31.0 * t298;
-        let t304 = (t81 * t263 + t285 * t267) - t11 * t266 + t299;
-        let t305 = t75 * t258 + t9 * t259 - t10 * t262 + t282 * t256 + t283 * t261
-            + t29.1 * t301 - t29.0 * t302;
-        let t306 = t9 * t258 + t76 * t259 + t78 * t262 - t74 * t260 + t86 * t263
-            + t87 * t264 + t84 * t267 + t286 * t265 - t79 * t266 + t30 * t299
-            - ((t31.0 * t294 + t31.1 * t295));
-        let t307 = t8 * t260 - ((t73 * t262 + t283 * t259)) + t29.1 * t303
-            - t29.0 * t304;
-        let t308 = t8 * t261 + t283 * t258 + t11 * t261 - ((t286 * t263 - t79 * t264))
-            - t300;
-        let t309 = t73 * t258 + nalgebra::convert::<f64, T>(1.9_f64) * t256
-            - ((t29.0 * t303 + t29.1 * t304));
-        let t310 = t28.1 * t307 - t28.0 * t308;
-        let t311 = t28.0 * t307 + t28.1 * t308;
-        let t312 = t67 * t250 + t70 * t251 - t71 * t254 - (t65 * t248 + t279 * t253)
-            + t28.1 * t305 - t28.0 * t306 - t41 * t311;
-        let t313 = t280 * t248 - t66 * t252 - (t70 * t250 + t68 * t251 + t72 * t254)
-            + t24 * t311
-            - ((t78 * t259 - t10 * t258 + t77 * t262 - t282 * t260
-                - ((t29.0 * t301 + t29.1 * t302))));
-        let t314 = t7 * t252 + (t65 * t254 + t279 * t251) + t310;
-        let t315 = t7 * t253 + (t280 * t254 - t66 * t250) + t309;
-        let t316 = t7 * t248 - ((t64 * t251 + t281 * t250)) + t311;
-        let t317 = t26.0 * t314 - t26.1 * t315;
-        let t318 = t58 * t243 - t61 * t244 + t62 * t247 + t56 * t20.0 * t238
-            + t276 * t246 + t26.1 * t312 - t26.0 * t313;
-        let t319 = t59 * t244 - t61 * t243 + t63 * t247
-            - (t57 * t245 + t277 * t20.0 * t238) + t72 * t251 - t71 * t250 + t69 * t254
-            + t64 * t253 + t281 * t252 + t28.0 * t305 + t28.1 * t306 + t24 * t309
-            + t27 * t310 + t24 * t317;
-        let t320 = t5 * t245 - ((t56 * t247 + t276 * t244)) + t26.1 * t314
-            + t26.0 * t315;
-        let t321 = t5 * t246 + (t57 * t243 + t277 * t247) + t316;
-        let t322 = t23.0 * t320 + t23.1 * t321;
-        let t323 = t3 * t20.1 * t238 - ((t53 * t20.1 * t240 - t52 * qd[4]))
-            + t23.1 * t320 - t23.0 * t321;
+        let t297 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t296
+            + t286 * t17.1 * t17.0;
+        let t298 = t294 + t295 + t297;
+        let t299 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t300 = t289 * t19;
+        let t301 = t299 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t300;
+        let t302 = t298 - t301;
+        let t303 = t14.1 * t14.1;
+        let t304 = t14.0 * t14.0;
+        let t305 = t303 - t304;
+        let t306 = t288 + nalgebra::convert::<f64, T>(0.176_f64) * t59;
+        let t307 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t308 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t309 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t310 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t311 = t309 * t17.1 + t310 * t17.0;
+        let t312 = t308 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t311);
+        let t313 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t314 = t313 * qd[9] * t17.0 - t310 * qd[9] * t17.1;
+        let t315 = t2 * t305 * t306 - t293 * qd[8] * t14.1 * t14.0 * t302
+            + t307 * qd[8] * t304 * t312 - t293 * qd[8] * t303 * t312
+            - t293 * t14.1 * t14.0 * t314;
+        let t316 = t292 + t315;
+        let t317 = t2 * (t316 - t291);
+        let t318 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t319 = t2 * (t298 + t301);
+        let t320 = t2 * t305 * t302 - t293 * t14.1 * t14.0 * t312;
+        let t321 = t318 + t319 + t320;
+        let t322 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t323 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t324 = t323 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t295
+            - t297 + t300;
+        let t325 = t322 + t324;
         (
             t297,
             t298,
@@ -2209,11 +2225,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t321,
             t322,
             t323,
+            t324,
+            t325,
         )
     };
     let (
-        t324,
-        t325,
         t326,
         t327,
         t328,
@@ -2239,55 +2255,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t348,
         t349,
         t350,
+        t351,
+        t352,
+        t353,
+        t354,
     ) = {
-        let t324 = t53 * t20.0 * t240
-            - nalgebra::convert::<f64, T>(3.6_f64) * t20.0 * t238
-            - ((t5 * t20.0 * t238 - ((t55 * t244 - t278 * t243)) - t317));
-        let t325 = t2 * t238 + nalgebra::convert::<f64, T>(0.1365_f64) * t240
-            + t20.1 * t323 - t20.0 * t324;
-        let t326 = t2 * t239
-            + nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t20.0 * t240
-            + t3 * t239 + t322;
-        let t327 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * qd[3] * t17.0
-            + t15 * qd[3] * t17.1;
-        let t328 = t14 * qd[3] * t17.1 - t15 * qd[3] * t17.0;
-        let t329 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t330 = t99 * qd[9] * t48
-            - nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * qd[9] * t31.1
-                * t31.0
-            - nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * qd[9] * t49;
-        let t331 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t332 = t331 * qd[9] * t31.0 - t101 * qd[9] * t31.1;
-        let t333 = t94 * qd[9] * t31.1 + t101 * qd[9] * t31.0;
-        let t334 = t219 * qd[9] * t31.0 + t104 * qd[9] * t31.1;
-        let t335 = t88 * qd[9] * t31.1 - t104 * qd[9] * t31.0;
-        let t336 = t107 * t334;
-        let t337 = t330 + t336;
-        let t338 = t30 * t335
-            - ((t97 * qd[9] * t48
-                - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * qd[9] * t49
-                + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * qd[9] * t31.1
-                    * t31.0));
-        let t339 = t330 + nalgebra::convert::<f64, T>(0.176_f64) * t334;
-        let t340 = t96 * (t330 - t336);
-        let t341 = t96 * t47 * t339 - t120 * qd[8] * t29.1 * t29.0 * t118
-            + t32 * qd[8] * t46 * t115 - t120 * qd[8] * t45 * t115
-            - t120 * t29.1 * t29.0 * t332;
-        let t342 = t29.1 * t338 - qd[8] * t29.0 * t116 + qd[8] * t29.1 * t117
-            - t29.0 * t333;
-        let t343 = qd[8] * t29.1 * t116 + t29.0 * t338 + qd[8] * t29.0 * t117
-            + t29.1 * t333;
-        let t344 = qd[8] * t29.0 * t109 + t29.1 * t334 + t124 * qd[8] * t29.1;
-        let t345 = qd[8] * t29.1 * t109 - t29.0 * t334 - t124 * qd[8] * t29.0;
-        let t346 = t340 + t341;
-        let t347 = t340 - t341;
-        let t348 = qd[8] * t45 * t118 - qd[8] * t46 * t118 + t29.1 * t29.0 * t339
-            - t329 * qd[8] * t29.1 * t29.0 * t115 + t47 * t332;
-        let t349 = t346 + t337;
-        let t350 = t96 * (t346 - t337);
+        let t326 = t321 - t325;
+        let t327 = t13.1 * t13.1;
+        let t328 = t13.0 * t13.0;
+        let t329 = t327 - t328;
+        let t330 = t316 + t291;
+        let t331 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t332 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t333 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t334 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t335 = t332 + t139 * t26 - ((t333 * t17.1 * t17.0 - t334 * t296));
+        let t336 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t338 = t337 * t17.1 - t309 * t17.0;
+        let t339 = t336 + t338;
+        let t340 = t14.1 * t335 + t14.0 * t339;
+        let t341 = t331 + t340;
+        let t342 = t139 * t61
+            - ((t333 * qd[9] * t287
+                - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * qd[9] * t285
+                + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * qd[9] * t17.1
+                    * t17.0));
+        let t343 = t309 * qd[9] * t17.1 + t310 * qd[9] * t17.0;
+        let t344 = t14.1 * t342 - qd[8] * t14.0 * t335 + qd[8] * t14.1 * t339
+            - t14.0 * t343;
+        let t345 = t2 * t329 * t330 - t293 * qd[7] * t13.1 * t13.0 * t326
+            + t307 * qd[7] * t328 * t341 - t293 * qd[7] * t327 * t341
+            - t293 * t13.1 * t13.0 * t344;
+        let t346 = nalgebra::convert::<f64, T>(0.768_f64) * t63;
+        let t347 = t317 + t345 - t346;
+        let t348 = t292 - t315;
+        let t349 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t350 = t349 * t62;
+        let t351 = t348 - t350;
+        let t352 = t2 * (t347 + t351);
+        let t353 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t354 = t2 * (t321 + t325);
         (
-            t324,
-            t325,
             t326,
             t327,
             t328,
@@ -2313,13 +2322,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t348,
             t349,
             t350,
+            t351,
+            t352,
+            t353,
+            t354,
         )
     };
     let (
-        t351,
-        t352,
-        t353,
-        t354,
         t355,
         t356,
         t357,
@@ -2343,58 +2352,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t375,
         t376,
         t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
     ) = {
-        let t351 = t96 * t44 * t349 - t120 * qd[7] * t28.1 * t28.0 * t134
-            + t32 * qd[7] * t43 * t131 - t120 * qd[7] * t42 * t131
-            - t120 * t28.1 * t28.0 * t342;
-        let t352 = t28.0 * t335 - qd[7] * t28.0 * t125 - t28.1 * t344
-            - qd[7] * t28.1 * t126;
-        let t353 = qd[7] * t28.1 * t125 - t28.0 * t344 - qd[7] * t28.0 * t126
-            - t28.1 * t335;
-        let t354 = nalgebra::convert::<f64, T>(0.768_f64) * t345;
-        let t355 = t350 + t351 - t354;
-        let t356 = t142 * t352;
-        let t357 = t347 - t356;
-        let t358 = t350 - t351 - t354 - t356;
-        let t359 = t27 * t352
-            - ((qd[7] * t28.0 * t132 - t28.1 * t348 - qd[7] * t28.1 * t133
-                + t28.0 * t343)) + t24 * t345;
-        let t360 = qd[7] * t42 * t134 - qd[7] * t43 * t134 + t28.1 * t28.0 * t349
-            - t329 * qd[7] * t28.1 * t28.0 * t131 + t44 * t342 + t24 * t353;
-        let t361 = (qd[7] * t28.1 * t132 + t28.0 * t348 + qd[7] * t28.0 * t133
-            + t28.1 * t343) + t27 * t353;
-        let t362 = t355 - t357;
-        let t363 = t96 * (t355 + t357);
-        let t364 = t96 * t40 * t362 - t120 * qd[6] * t26.1 * t26.0 * t153
-            + t32 * qd[6] * t39 * t150 - t120 * qd[6] * t38 * t150
-            - t120 * t26.1 * t26.0 * t359;
-        let t365 = qd[6] * t26.1 * t151 + t26.0 * t360 - qd[6] * t26.0 * t152
-            + t26.1 * t361;
-        let t366 = t26.1 * t352 - qd[6] * t26.0 * t144 - qd[6] * t26.1 * t145
-            - t26.0 * t345;
-        let t367 = qd[6] * t26.1 * t144 + t26.0 * t352 - qd[6] * t26.0 * t145
-            + t26.1 * t345;
-        let t368 = t363 + t364;
-        let t369 = t160 * t366;
-        let t370 = t358 + t369;
-        let t371 = t363 - t364 + t369;
-        let t372 = t26.1 * t360 - qd[6] * t26.0 * t151 - qd[6] * t26.1 * t152
-            - t26.0 * t361 - t25 * t353;
-        let t373 = t24 * t367
-            - ((qd[6] * t38 * t153 - qd[6] * t39 * t153 + t26.1 * t26.0 * t362
-                - t329 * qd[6] * t26.1 * t26.0 * t150 + t40 * t359));
-        let t374 = t368 - t370;
-        let t375 = t96 * (t368 + t370);
-        let t376 = t96 * t37 * t374 - t120 * qd[5] * t23.1 * t23.0 * t172
-            + t32 * qd[5] * t36 * t169 - t120 * qd[5] * t35 * t169
-            - t120 * t23.1 * t23.0 * t372;
-        let t377 = t23.1 * t366 - qd[5] * t23.0 * t163 - qd[5] * t23.1 * t164
-            - t23.0 * t353;
+        let t355 = t2 * t329 * t326 - t293 * t13.1 * t13.0 * t341;
+        let t356 = nalgebra::convert::<f64, T>(0.768_f64) * t34;
+        let t357 = t353 + nalgebra::convert::<f64, T>(0.75644928_f64) + t354 + t355
+            - t356;
+        let t358 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t359 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t360 = t359 + t319 - t320;
+        let t361 = t349 * t29;
+        let t362 = t358 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t360
+            - t361;
+        let t363 = t357 - t362;
+        let t364 = t11.1 * t11.1;
+        let t365 = t11.0 * t11.0;
+        let t366 = t364 - t365;
+        let t367 = t347 - t351;
+        let t368 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t369 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t370 = t369 + (t14.1 * t14.0 * t302 + t305 * t312);
+        let t371 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t372 = t14.0 * t335 - t14.1 * t339;
+        let t373 = t371 - t372;
+        let t374 = t13.1 * t370 + t13.0 * t373;
+        let t375 = t374 - nalgebra::convert::<f64, T>(0.1625184_f64) + t99 * t29
+            + t91 * t34 - t368;
+        let t376 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t377 = qd[8] * t303 * t302 - qd[8] * t304 * t302 + t14.1 * t14.0 * t306
+            - t376 * qd[8] * t14.1 * t14.0 * t312 + t305 * t314;
+        let t378 = qd[8] * t14.1 * t335 + t14.0 * t342 + qd[8] * t14.0 * t339
+            + t14.1 * t343;
+        let t379 = t99 * t62
+            - ((qd[7] * t13.0 * t370 - t13.1 * t377 - qd[7] * t13.1 * t373
+                + t13.0 * t378)) + t102 * t63;
+        let t380 = t2 * t366 * t367 - t293 * qd[6] * t11.1 * t11.0 * t363
+            + t307 * qd[6] * t365 * t375 - t293 * qd[6] * t364 * t375
+            - t293 * t11.1 * t11.0 * t379;
+        let t381 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t382 = t381 * t64;
+        let t383 = t352 - t380 + t382;
         (
-            t351,
-            t352,
-            t353,
-            t354,
             t355,
             t356,
             t357,
@@ -2418,15 +2421,15 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t375,
             t376,
             t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
         )
     };
     let (
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
         t384,
         t385,
         t386,
@@ -2448,55 +2451,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t402,
         t403,
         t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
     ) = {
-        let t378 = qd[5] * t23.1 * t163 + t23.0 * t366 - qd[5] * t23.0 * t164
-            + t23.1 * t353;
-        let t379 = nalgebra::convert::<f64, T>(0.632_f64) * t367;
-        let t380 = t375 + t376 - t379;
-        let t381 = t20.1 * t377 - qd[4] * t20.0 * t176 - qd[4] * t20.1 * t180
-            - t20.0 * t367;
-        let t382 = t96 * (t371 + t380)
-            - ((t96 * (t33 - t34) * (t380 - t371)
-                - t120 * qd[4] * t20.1 * t20.0 * (t182 - t183) + t32 * qd[4] * t34 * t185
-                - t120 * qd[4] * t33 * t185
-                - t120 * t20.1 * t20.0
-                    * (t22 * t377
-                        - ((t23.1 * t373 - qd[5] * t23.0 * t170 - qd[5] * t23.1 * t171
-                            + t23.0 * t365)))));
-        let t383 = t18 * t381 - t188 * t327 - t189 * t328 - t19 * t378;
-        let t384 = qd[2] * t191 + (t188 * t328 + t19 * t381 - t189 * t327 + t18 * t378);
-        let t385 = nalgebra::convert::<f64, T>(48.33_f64) * t236
-            - ((t0 * t236 - t51 * qd[2] + t19 * t325 + t18 * t326 + t5 * t236));
-        let t386 = t385 - t384;
-        let t387 = t384 + t385;
-        let t388 = t383 - qd[2] * t192;
-        let t389 = t0 * t235
-            + nalgebra::convert::<f64, T>(0.0036234897721241794_f64) * qd[2]
-            + t1 * (t235 + t13 * qd[2])
-            + t1 * (t235 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) + t18 * t325
-            - t19 * t326 - nalgebra::convert::<f64, T>(48.33_f64) * t235;
-        let t390 = t388 + t389;
-        let t391 = t388 - t389;
-        let t392 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t393 = t188 * t238 + t189 * t239;
-        let t394 = t382 + t189 * t239 + t188 * t238;
-        let t395 = t96 * (t394 - t393);
-        let t396 = t188 * t240 + t378;
-        let t397 = nalgebra::convert::<f64, T>(17.63_f64) * t239 - t326;
-        let t398 = t397 - t396;
-        let t399 = t396 + t397;
-        let t400 = t381 - t189 * t240;
-        let t401 = t325 - nalgebra::convert::<f64, T>(17.63_f64) * t238;
-        let t402 = t400 + t401;
-        let t403 = t400 - t401;
-        let t404 = t96 * t18 * t398 - t392 * t19 * t402;
+        let t384 = t352 + t380;
+        let t385 = t317 - t345 - t346 - t350;
+        let t386 = t385 + t382;
+        let t387 = t2 * (t384 + t386);
+        let t388 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t389 = t2 * (t357 + t362);
+        let t390 = t2 * t366 * t363 - t293 * t11.1 * t11.0 * t375;
+        let t391 = t388 + t389 + t390;
+        let t392 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t393 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t394 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t395 = t394 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t354 - t355
+            - t356 - t361;
+        let t396 = t381 * t36;
+        let t397 = t392 + t393 + t395 + t396;
+        let t398 = t391 - t397;
+        let t399 = t9.1 * t9.1;
+        let t400 = t9.0 * t9.0;
+        let t401 = t399 - t400;
+        let t402 = t384 - t386;
+        let t403 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t404 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t405 = t13.1 * t13.0 * t326 + t329 * t341 + t102 * t40 - t404;
+        let t406 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t407 = t13.1 * t373 - t13.0 * t370;
+        let t408 = t99 * t40 - t407 - t406;
+        let t409 = t11.1 * t405 - t11.0 * t408;
+        let t410 = t409 - t91 * t41 - t403;
+        let t411 = qd[7] * t327 * t326 - qd[7] * t328 * t326 + t13.1 * t13.0 * t330
+            - t376 * qd[7] * t13.1 * t13.0 * t341 + t329 * t344 + t102 * t65;
+        let t412 = (qd[7] * t13.1 * t370 + t13.0 * t377 + qd[7] * t13.0 * t373
+            + t13.1 * t378) + t99 * t65;
         (
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
             t384,
             t385,
             t386,
@@ -2518,17 +2514,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t402,
             t403,
             t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
         )
     };
     let (
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
         t413,
         t414,
         t415,
@@ -2548,55 +2544,62 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t429,
         t430,
         t431,
+        t432,
+        t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
     ) = {
-        let t405 = t96 * t19 * t398 + t96 * t18 * t402;
-        let t406 = t96 * t18 * t399 + t392 * t19 * t403;
-        let t407 = t96 * t18 * t403 - t96 * t19 * t399;
-        let t408 = t20.0 * t176 * t240 + t20.1 * t180 * t240;
-        let t409 = nalgebra::convert::<f64, T>(13.73_f64);
-        let t410 = t20.1 * t180 * t240 + t20.0 * t176 * t240;
-        let t411 = qd[5] * t35 * t172 - qd[5] * t36 * t172 + t23.1 * t23.0 * t374
-            - t329 * qd[5] * t23.1 * t23.0 * t169 + t37 * t372
-            - (t20.1 * t184 * t240 + qd[4] * t187 + t176 * t239);
-        let t412 = t20.0 * t185 * t240 - t20.1 * t182 * t240 + t20.1 * t181 * t238
-            - ((t54 * qd[4] - t275 * t20.0 * t240
-                - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t20.1 * t240
-                + t53 * t20.1 * t238
-                - ((t62 * t243 + t63 * t244 + t60 * t247 + t55 * t246 - t278 * t245
-                    + t24 * t316 - ((t26.0 * t312 + t26.1 * t313))))));
-        let t413 = t22 * t378
-            - ((qd[5] * t23.1 * t170 + t23.0 * t373 - qd[5] * t23.0 * t171
-                - t23.1 * t365)) + qd[4] * t186 + t20.0 * t184 * t240 - t180 * t239;
-        let t414 = t4 * qd[4] - nalgebra::convert::<f64, T>(0.0508752_f64) * t20.0 * t240
-            - t275 * t20.1 * t240 + t53 * t20.0 * t238 - t52 * t239 + t23.1 * t318
-            - t23.0 * t319 - t21 * t322 + t20.0 * t183 * t240 - t20.1 * t185 * t240
-            - t20.0 * t181 * t238;
-        let t415 = t367 + qd[4] * t176;
-        let t416 = t20.0 * t181 * t240 - t409 * t20.0 * t238 - t324;
-        let t417 = t377 - qd[4] * t180;
-        let t418 = t323 + t20.1 * t181 * t240 - t409 * t20.1 * t238;
-        let t419 = t408 + t410;
-        let t420 = t408 - t410;
-        let t421 = t96 * t20.1 * (t416 - t415) - t392 * t20.0 * (t417 + t418);
-        let t422 = (t96 * t20.0 * (t411 + t412) + t96 * t20.1 * (t413 + t414));
-        let t423 = t96 * t20.1 * (t415 + t416) + t392 * t20.0 * (t417 - t418);
-        let t424 = (t96 * t20.0 * (t411 - t412) + t96 * t20.1 * (t413 - t414));
-        let t425 = t18 * t421 + t392 * t19 * t419;
-        let t426 = t19 * t421 - t96 * t18 * t419;
-        let t427 = t18 * t423 + t392 * t19 * t420;
-        let t428 = t96 * t18 * t420 - t19 * t423;
-        let t429 = t163 * t243 + t164 * t244;
-        let t430 = t170 * t244 - t171 * t243 - (t163 * t245 + t164 * t246);
-        let t431 = t164 * t244 + t163 * t243;
+        let t413 = t11.1 * t411 - qd[6] * t11.0 * t405 - qd[6] * t11.1 * t408
+            - t11.0 * t412 - t91 * t65;
+        let t414 = t2 * t401 * t402 - t293 * qd[5] * t9.1 * t9.0 * t398
+            + t307 * qd[5] * t400 * t410 - t293 * qd[5] * t399 * t410
+            - t293 * t9.1 * t9.0 * t413;
+        let t415 = nalgebra::convert::<f64, T>(0.632_f64) * t67;
+        let t416 = t387 + t414 - t415;
+        let t417 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t418 = t2 * (t391 + t397);
+        let t419 = t2 * t401 * t398 - t293 * t9.1 * t9.0 * t410;
+        let t420 = nalgebra::convert::<f64, T>(0.632_f64) * t47;
+        let t421 = nalgebra::convert::<f64, T>(0.0508752_f64) + t417 + t418 + t419
+            - t420;
+        let t422 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t423 = t422 + t393 + t389 - t390 + t396;
+        let t424 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t423;
+        let t425 = t8.1 * t8.1;
+        let t426 = t8.0 * t8.0;
+        let t427 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t428 = t427 + t102 * t46 - ((t11.1 * t11.0 * t363 + t366 * t375));
+        let t429 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t430 = t11.0 * t405 + t11.1 * t408;
+        let t431 = t429 - t430;
+        let t432 = t9.1 * t428 - t9.0 * t431;
+        let t433 = nalgebra::convert::<f64, T>(0.00298574_f64) + t82 * t43 - t432;
+        let t434 = t102 * t67
+            - ((qd[6] * t364 * t363 - qd[6] * t365 * t363 + t11.1 * t11.0 * t367
+                - t376 * qd[6] * t11.1 * t11.0 * t375 + t366 * t379));
+        let t435 = qd[6] * t11.1 * t405 + t11.0 * t411 - qd[6] * t11.0 * t408
+            + t11.1 * t412;
+        let t436 = t2 * (t383 + t416)
+            - ((t2 * (t425 - t426) * (t416 - t383)
+                - t293 * qd[4] * t8.1 * t8.0 * (t421 - t424) + t307 * qd[4] * t426 * t433
+                - t293 * qd[4] * t425 * t433
+                - t293 * t8.1 * t8.0
+                    * (t82 * t66
+                        - ((t9.1 * t434 - qd[5] * t9.0 * t428 - qd[5] * t9.1 * t431
+                            + t9.0 * t435)))));
+        out0[(2, 2)] = t2
+            * (t168 * t72 + t56 * t75 + t436 + t172 * t169 - (t56 * t75 + t168 * t72));
+        let t437 = t436 + t54 * t84 + t49 * t78;
+        let t438 = t49 * t78 + t54 * t84;
+        out0[(3, 2)] = t2 * (t437 + t438) + t76 * t182 - (t7 * t54 + t50 * t49) * t72
+            - t55 * t75;
+        let t439 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t417 + t418
+            - t419 - t420;
         (
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
             t413,
             t414,
             t415,
@@ -2616,17 +2619,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t429,
             t430,
             t431,
+            t432,
+            t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
         )
     };
     let (
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
         t440,
         t441,
         t442,
@@ -2646,45 +2649,73 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t456,
         t457,
         t458,
+        t459,
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
     ) = {
-        let t432 = t373 + t168 * t244 - t171 * t247 - t20.0 * t163 * t238;
-        let t433 = t166 * t244 - t169 * t243 - t165 * t245 - t319;
-        let t434 = t432 + t433;
-        let t435 = t432 - t433;
-        let t436 = t170 * t247 - t168 * t243 - t20.0 * t164 * t238 - t365;
-        let t437 = t318 + t169 * t244 - t167 * t243 - t165 * t246;
-        let t438 = t436 + t437;
-        let t439 = t436 - t437;
-        let t440 = t371 + t171 * t243 - t170 * t244 + t164 * t246 + t163 * t245;
-        let t441 = t430 + t440;
-        let t442 = t163 * t247 + t353;
-        let t443 = t165 * t243 + nalgebra::convert::<f64, T>(10.13_f64) * t246 - t321;
-        let t444 = t443 - t442;
-        let t445 = t442 + t443;
-        let t446 = t366 - t164 * t247;
-        let t447 = t320 + t165 * t244 - nalgebra::convert::<f64, T>(10.13_f64) * t245;
-        let t448 = t446 + t447;
-        let t449 = t446 - t447;
-        let t450 = t96 * t23.1 * t444 - t392 * t23.0 * t448;
-        let t451 = t96 * t23.0 * t444 + t96 * t23.1 * t448;
-        let t452 = t96 * t23.1 * t445 + t392 * t23.0 * t449;
-        let t453 = t96 * t23.1 * t449 - t96 * t23.0 * t445;
-        let t454 = t20.1 * t450 + t96 * t20.0 * (t429 + t431);
-        let t455 = (t20.0 * (t96 * t23.1 * t434 - t392 * t23.0 * t438 - t21 * t451)
-            - t392 * t20.1 * t441);
-        let t456 = t96 * t20.0 * (t431 - t429) - t20.1 * t452;
-        let t457 = (t20.0 * (t96 * t23.1 * t435 - t392 * t23.0 * t439 - t21 * t453)
-            - t392 * t20.1 * (t440 - t430));
-        let t458 = t18 * t454 - t19 * t451;
+        let t440 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t441 = t440 + t82 * t52 - ((t9.0 * t428 + t9.1 * t431));
+        let t442 = qd[5] * t399 * t398 - qd[5] * t400 * t398 + t9.1 * t9.0 * t402
+            - t376 * qd[5] * t9.1 * t9.0 * t410 + t401 * t413
+            - (t8.1 * t439 * t79 + qd[4] * t441 + t43 * t84);
+        let t443 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t444 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t445 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t446 = t334 * t127;
+        let t447 = t309 * t124;
+        let t448 = t445 * t133 + t446 - t447 + t25 * t140 + t125 * t130;
+        let t449 = t132 * t123;
+        let t450 = t58 * t140;
+        let t451 = t337 * t124 - t334 * t133
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t127 + t449 - t450;
+        let t452 = t294 * t126 - t308 * t119 + t332 * t116 - (t115 * t121 + t117 * t137)
+            + t17.1 * t448 - t17.0 * t451;
+        let t453 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t454 = t308 * t126 - t299 * t119 - t336 * t116 - (t24 * t114 + t138 * t121)
+            + t453 * t124 - t309 * t133 - t337 * t127 - (t16 * t130 + t18 * t123)
+            + t139 * t145;
+        let t455 = t318 * t118 + t331 * t110 - t369 * t108 + t444 * t113 + t109 * t121
+            + t14.1 * t452 - t14.0 * t454;
+        let t456 = t331 * t118 + t322 * t110 + t371 * t108 - t32 * t107 + t332 * t126
+            + t336 * t119 + t323 * t116 + t144 * t114 - t15 * t137 + t139 * t141
+            - ((t17.0 * t448 + t17.1 * t451));
+        let t457 = t353 * t105 + t368 * t97 - t404 * t94 - (t31 * t103 + t95 * t112)
+            + t13.1 * t455 - t13.0 * t456 - t104 * t155;
+        let t458 = t149 * t103 - t39 * t93 - (t368 * t105 + t358 * t97 + t406 * t94)
+            + t102 * t155
+            - ((t371 * t110 - t369 * t118 + t359 * t108 - t444 * t107
+                - ((t14.0 * t452 + t14.1 * t454))));
+        let t459 = t8.0 * t433 * t79 - t8.1 * t421 * t79 + t8.1 * t53 * t78
+            - ((t440 * qd[4] - t443 * t8.0 * t79
+                - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t8.1 * t79
+                + t51 * t8.1 * t78
+                - ((t427 * t96 + t429 * t89 + t422 * t87 + t10 * t101 - t159 * t86
+                    + t102 * t156 - ((t11.0 * t457 + t11.1 * t458))))));
+        let t460 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t461 = t460 + t9.1 * t9.0 * t398 + t401 * t410;
+        let t462 = t82 * t70
+            - ((qd[5] * t9.1 * t428 + t9.0 * t434 - qd[5] * t9.0 * t431 - t9.1 * t435))
+            + qd[4] * t461 + t8.0 * t439 * t79 - t48 * t84;
+        let t463 = t388 * t96 - t403 * t89 + t427 * t87 + t38 * t8.0 * t78 + t88 * t101
+            + t11.1 * t457 - t11.0 * t458;
+        let t464 = t392 * t89 - t403 * t96 + t429 * t87 - (t45 * t86 + t153 * t8.0 * t78)
+            + t406 * t97 - t404 * t105 + t394 * t94 + t12 * t112 + t154 * t93
+            + t13.0 * t455 + t13.1 * t456 + t102 * t150 + t99 * t147 + t102 * t160;
+        let t465 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t466 = t460 * qd[4] - nalgebra::convert::<f64, T>(0.0508752_f64) * t8.0 * t79
+            - t443 * t8.1 * t79 + t51 * t8.0 * t78 - t44 * t84 + t9.1 * t463
+            - t9.0 * t464 - t465 * t163 + t8.0 * t424 * t79 - t8.1 * t433 * t79
+            - t8.0 * t53 * t78;
+        let t467 = (t2 * t8.0 * (t442 - t459) + t2 * t8.1 * (t462 - t466));
+        let t468 = t8.1 * t48 + t8.0 * t43;
         (
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
             t440,
             t441,
             t442,
@@ -2704,19 +2735,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t456,
             t457,
             t458,
+            t459,
+            t460,
+            t461,
+            t462,
+            t463,
+            t464,
+            t465,
+            t466,
+            t467,
+            t468,
         )
     };
     let (
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
         t469,
         t470,
         t471,
@@ -2734,45 +2765,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t483,
         t484,
         t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
     ) = {
-        let t459 = t19 * t454 + t18 * t451;
-        let t460 = t18 * t456 - t19 * t453;
-        let t461 = t19 * t456 + t18 * t453;
-        let t462 = t145 * t251 - t144 * t250;
-        let t463 = t145 * t253 - t144 * t252 - (t151 * t251 + t152 * t250);
-        let t464 = t144 * t250 - t145 * t251;
-        let t465 = t360 - (t149 * t251 + t152 * t254 + t144 * t248);
-        let t466 = t146 * t252 - (t147 * t251 + t150 * t250) - t313;
-        let t467 = t465 + t466;
-        let t468 = t465 - t466;
-        let t469 = t361 + t151 * t254 - t149 * t250 - t145 * t248;
-        let t470 = t312 - (t150 * t251 + t148 * t250 + t146 * t253);
-        let t471 = t469 + t470;
-        let t472 = t469 - t470;
-        let t473 = t358 + t152 * t250 + t151 * t251 + t144 * t252 - t145 * t253;
-        let t474 = t96 * (t463 + t473);
-        let t475 = t345 + t144 * t254;
-        let t476 = t315 - (t146 * t250 + nalgebra::convert::<f64, T>(7.73_f64) * t253);
-        let t477 = t476 - t475;
-        let t478 = t475 + t476;
-        let t479 = t352 - t145 * t254;
-        let t480 = t314 + t146 * t251 - nalgebra::convert::<f64, T>(7.73_f64) * t252;
-        let t481 = t479 + t480;
-        let t482 = t479 - t480;
-        let t483 = t464 - t462;
-        let t484 = t462 + t464;
-        let t485 = t96 * t26.1 * t467 - t392 * t26.0 * t471;
+        out0[(4, 2)] = t76 * t193 - t467 - t7 * t468 * t72 + t50 * t468 * t75;
+        let t469 = t434 + t423 * t89 - t431 * t87 - t8.0 * t37 * t78;
+        let t470 = t391 * t89 - t410 * t96 - t47 * t86 - t464;
+        let t471 = t469 - t470;
+        let t472 = t428 * t87 - t423 * t96 - t8.0 * t42 * t78 - t435;
+        let t473 = t463 + t410 * t89 - t397 * t96 - t47 * t101;
+        let t474 = t472 - t473;
+        let t475 = t383 + t431 * t96 - t428 * t89 + t42 * t101 + t37 * t86;
+        let t476 = t428 * t89 - t431 * t96 - (t37 * t86 + t42 * t101);
+        let t477 = (t8.0 * (t2 * t9.1 * t471 - t167 * t9.0 * t474 - t465 * t204)
+            - t167 * t8.1 * (t475 - t476));
+        let t478 = t9.1 * t42 + t9.0 * t37;
+        out0[(5, 2)] = t76 * t206 - t477 - (t7 * t8.1 * t478 + t50 * t43) * t72
+            - (t7 * t43 - t50 * t8.1 * t478) * t75;
+        let t479 = t411 - (t395 * t97 + t408 * t94 + t30 * t103);
+        let t480 = t41 * t93 - (t357 * t97 + t375 * t105) - t458;
+        let t481 = t479 - t480;
+        let t482 = t412 + t405 * t94 - t395 * t105 - t35 * t103;
+        let t483 = t457 - (t375 * t97 + t362 * t105 + t41 * t112);
+        let t484 = t482 - t483;
+        let t485 = t2 * t11.1 * t481 - t167 * t11.0 * t484;
+        let t486 = t385 + t408 * t105 + t405 * t97 + t30 * t93 - t35 * t112;
+        let t487 = t35 * t112 - t30 * t93 - (t405 * t97 + t408 * t105);
+        let t488 = t2 * (t486 - t487) + t102 * t218;
+        let t489 = (t2 * t11.0 * t481 + t2 * t11.1 * t484);
+        let t490 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t491 = t490 * t216;
+        let t492 = (t8.0 * (t9.1 * t485 - t9.0 * t488 - t465 * t220)
+            - t8.1 * (t491 - t489));
+        let t493 = t11.1 * t35 + t11.0 * t30;
+        let t494 = t8.1 * t9.1 * t493 + t8.0 * t36;
+        out0[(6, 2)] = t76 * t222 - t492 + (t50 * t9.0 * t493 - t7 * t494) * t72
+            + (t50 * t494 + t7 * t9.0 * t493) * t75;
         (
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
             t469,
             t470,
             t471,
@@ -2790,18 +2826,18 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t483,
             t484,
             t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
         )
     };
     let (
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
         t495,
         t496,
         t497,
@@ -2820,45 +2856,49 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t510,
         t511,
         t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
     ) = {
-        let t486 = t96 * t26.1 * t477 - t392 * t26.0 * t481;
-        let t487 = t96 * t26.0 * t477 + t96 * t26.1 * t481;
-        let t488 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t489 = t474 + t24 * t487;
-        let t490 = t488 * t483 - ((t96 * t26.0 * t467 + t96 * t26.1 * t471));
-        let t491 = t96 * t26.1 * t468 - t392 * t26.0 * t472;
-        let t492 = t96 * t26.1 * t478 + t392 * t26.0 * t482;
-        let t493 = t96 * t26.1 * t482 - t96 * t26.0 * t478;
-        let t494 = (t96 * t26.0 * t468 + t96 * t26.1 * t472);
-        let t495 = t488 * t484;
-        let t496 = t96 * (t473 - t463) + t24 * t493;
-        let t497 = t23.1 * t486 - t392 * t23.0 * t483;
-        let t498 = t23.0 * t486 + t96 * t23.1 * t483;
-        let t499 = t23.1 * t492 + t392 * t23.0 * t484;
-        let t500 = t96 * t23.1 * t484 - t23.0 * t492;
-        let t501 = t20.1 * t497 - t20.0 * t487;
-        let t502 = (t20.0 * (t23.1 * t485 - t23.0 * t489 - t21 * t498) - t20.1 * t490);
-        let t503 = t20.1 * t499 + t20.0 * t493;
-        let t504 = (t20.0 * (t23.1 * t491 - t23.0 * t496 - t21 * t500)
-            - t20.1 * (t495 - t494));
-        let t505 = t18 * t501 - t19 * t498;
-        let t506 = t19 * t501 + t18 * t498;
-        let t507 = t18 * t503 + t19 * t500;
-        let t508 = t18 * t500 - t19 * t503;
-        let t509 = t125 * t258 + t126 * t259;
-        let t510 = t132 * t259 + t133 * t258 + t125 * t260 + t126 * t261;
-        let t511 = t126 * t259 + t125 * t258;
-        let t512 = t130 * t259 - t133 * t262 - t125 * t256 - t348;
+        let t495 = t360 * t110 - t373 * t108 - t22 * t113 - t377;
+        let t496 = t321 * t110 - t341 * t118 - t34 * t107 - t456;
+        let t497 = t495 - t496;
+        let t498 = t378 + t370 * t108 + t360 * t118 + t28 * t113;
+        let t499 = t455 + t341 * t110 - t325 * t118 - t34 * t121;
+        let t500 = t498 + t499;
+        let t501 = t2 * t13.1 * t497 + t167 * t13.0 * t500 - t104 * t234;
+        let t502 = t348 + t373 * t118 + t370 * t110 + t28 * t121 + t22 * t107;
+        let t503 = t370 * t110 + t373 * t118 + t22 * t107 + t28 * t121;
+        let t504 = t102 * t234;
+        let t505 = t504 - t167 * (t502 + t503);
+        let t506 = t11.1 * t501 - t11.0 * t505;
+        let t507 = t2 * t13.0 * t497;
+        let t508 = t2 * t13.1 * t500;
+        let t509 = t490 * t232;
+        let t510 = t99 * t229;
+        let t511 = t507 - t508 + t509 + t510 + t102 * t236;
+        let t512 = (t11.0 * t501 + t11.1 * t505);
+        let t513 = (t8.0 * (t9.1 * t506 - t9.0 * t511 - t465 * t238)
+            - t8.1 * (t504 - t512));
+        let t514 = t13.1 * t28 + t13.0 * t22;
+        let t515 = t9.1 * t11.1 * t514 + t9.0 * t29;
+        let t516 = t8.0 * t11.0 * t514 - t8.1 * t515;
+        let t517 = t9.1 * t29 - t9.0 * t11.1 * t514;
+        out0[(7, 2)] = t76 * t240 - t513 + (t7 * t516 - t50 * t517) * t72
+            - (t50 * t516 + t7 * t517) * t75;
+        let t518 = t342 + t339 * t116 - t324 * t119 - t20 * t121;
+        let t519 = t298 * t119 + t312 * t126 + t27 * t114 + t454;
+        let t520 = t518 + t519;
+        let t521 = t343 + t335 * t116 - t324 * t126 - t21 * t121;
+        let t522 = t452 + t27 * t137 - (t312 * t119 + t301 * t126);
         (
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
             t495,
             t496,
             t497,
@@ -2877,19 +2917,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t510,
             t511,
             t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
         )
     };
     let (
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
         t523,
         t524,
         t525,
@@ -2907,45 +2947,53 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t537,
         t538,
         t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
     ) = {
-        let t513 = t128 * t259 - t131 * t258 - t127 * t260 - t306;
-        let t514 = t512 + t513;
-        let t515 = t512 - t513;
-        let t516 = t343 + t132 * t262 + t130 * t258 + t126 * t256;
-        let t517 = t305 + t131 * t259 - t129 * t258 - t127 * t261;
-        let t518 = t517 - t516;
-        let t519 = t516 + t517;
-        let t520 = t347 + t133 * t258 + t132 * t259 + t126 * t261 + t125 * t260;
-        let t521 = t520 - t510;
-        let t522 = t335 - t125 * t262;
-        let t523 = t127 * t258 + nalgebra::convert::<f64, T>(5.13_f64) * t261 - t308;
-        let t524 = t522 + t523;
-        let t525 = t522 - t523;
-        let t526 = t344 + t126 * t262;
-        let t527 = t307 + t127 * t259 - nalgebra::convert::<f64, T>(5.13_f64) * t260;
-        let t528 = t527 - t526;
-        let t529 = t526 + t527;
-        let t530 = t509 + t511;
-        let t531 = t511 - t509;
-        let t532 = t96 * t28.0 * t514;
-        let t533 = t96 * t28.1 * t518;
-        let t534 = t96 * t28.1 * t524 - t392 * t28.0 * t528;
-        let t535 = t96 * t28.0 * t524 + t96 * t28.1 * t528;
-        let t536 = t24 * t535;
-        let t537 = t488 * t530;
-        let t538 = t27 * t534;
-        let t539 = t96 * t28.1 * t514 - t392 * t28.0 * t518 - t41 * t535;
+        let t523 = t521 - t522;
+        let t524 = t2 * t14.1 * t520 - t167 * t14.0 * t523;
+        let t525 = t335 * t119 - t339 * t126 + t20 * t114 - t33 * t137 - t291;
+        let t526 = t339 * t126 - t335 * t119 + t21 * t137 - t20 * t114;
+        let t527 = t525 - t526;
+        let t528 = t13.1 * t524 - t167 * t13.0 * t527 - t104 * t254;
+        let t529 = t2 * t14.0 * t520 + t2 * t14.1 * t523;
+        let t530 = t102 * t254;
+        let t531 = t529 + t530;
+        let t532 = t11.1 * t528 - t11.0 * t531;
+        let t533 = t13.0 * t524;
+        let t534 = t2 * t13.1 * t527;
+        let t535 = t91 * t252;
+        let t536 = t99 * t251;
+        let t537 = t533 + t534 + t535 + t536 + t102 * t256;
+        let t538 = (t11.0 * t528 + t11.1 * t531);
+        let t539 = (t8.0 * (t9.1 * t532 - t9.0 * t537 - t465 * t258)
+            - t8.1 * (t530 - t538));
+        let t540 = t21 * t14.1 + t14.0 * t20;
+        let t541 = t11.1 * t13.1 * t540 + t11.0 * t22;
+        let t542 = t9.0 * t13.0 * t540 - t9.1 * t541;
+        let t543 = t11.1 * t22 - t11.0 * t13.1 * t540;
+        let t544 = t8.1 * t542 - t8.0 * t543;
+        let t545 = t9.0 * t541 + t9.1 * t13.0 * t540;
+        out0[(8, 2)] = t76 * t260 - t539 + (t7 * t544 + t50 * t545) * t72
+            - (t50 * t544 - t7 * t545) * t75;
+        let t546 = t450 + t453 * t127 + t310 * t124;
+        let t547 = t449 + nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t133
+            - t445 * t127 - t451;
+        let t548 = t546 + t547;
+        let t549 = t447 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t133
+            + t18 * t140;
+        let t550 = t448 + t446
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t133 - t132 * t130;
         (
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
             t523,
             t524,
             t525,
@@ -2963,20 +3011,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t537,
             t538,
             t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
         )
     };
     let (
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
         t551,
         t552,
         t553,
@@ -2993,46 +3041,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t564,
         t565,
         t566,
+        t567,
+        t568,
+        t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
+        t578,
+        t579,
     ) = {
-        let t540 = t536 - t392 * t521;
-        let t541 = t96 * t28.0 * t515;
-        let t542 = t96 * t28.1 * t519;
-        let t543 = t96 * t28.1 * t525 + t392 * t28.0 * t529;
-        let t544 = t96 * t28.0 * t525 - t96 * t28.1 * t529;
-        let t545 = t24 * t544;
-        let t546 = t488 * t531;
-        let t547 = t27 * t543;
-        let t548 = t96 * t28.1 * t515 + t392 * t28.0 * t519 - t41 * t544;
-        let t549 = t545 - t392 * (t520 + t510);
-        let t550 = t26.1 * t539 - t26.0 * t540;
-        let t551 = t26.1 * t534 + t96 * t26.0 * t530;
-        let t552 = t26.0 * t534 - t392 * t26.1 * t530;
-        let t553 = t532 + t533 + t537 + t538 + t24 * t552;
-        let t554 = t536 - ((t26.0 * t539 + t26.1 * t540));
-        let t555 = t26.1 * t548 - t26.0 * t549;
-        let t556 = t26.1 * t543 + t96 * t26.0 * t531;
-        let t557 = t26.0 * t543 - t392 * t26.1 * t531;
-        let t558 = (t26.0 * t548 + t26.1 * t549);
-        let t559 = t541 - t542 + t546 + t547 + t24 * t557;
-        let t560 = t23.1 * t551 - t23.0 * t535;
-        let t561 = t23.0 * t551 + t23.1 * t535;
-        let t562 = t23.1 * t556 - t23.0 * t544;
-        let t563 = t23.0 * t556 + t23.1 * t544;
-        let t564 = t20.1 * t560 - t20.0 * t552;
-        let t565 = (t20.0 * (t23.1 * t550 - t23.0 * t553 - t21 * t561) - t20.1 * t554);
-        let t566 = t20.1 * t562 - t20.0 * t557;
+        let t551 = t549 + t550;
+        let t552 = t167 * t17.0 * t551 - t2 * t17.1 * t548;
+        let t553 = t337 * t133 - t313 * t127 + t16 * t123 - t25 * t130;
+        let t554 = t309 * t127 - t310 * t133 + t18 * t130 - t58 * t123;
+        let t555 = t2 * (t553 - t554) - t139 * t271;
+        let t556 = t14.1 * t552 - t14.0 * t555;
+        let t557 = (t2 * t17.0 * t548 + t2 * t17.1 * t551);
+        let t558 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t559 = t558 * t269;
+        let t560 = t557 + t559;
+        let t561 = t13.1 * t556 - t13.0 * t560 - t104 * t275;
+        let t562 = t14.0 * t552 + t14.1 * t555;
+        let t563 = t102 * t275;
+        let t564 = t562 + t563;
+        let t565 = t11.1 * t561 - t11.0 * t564;
+        let t566 = t13.0 * t556;
+        let t567 = t13.1 * t560;
+        let t568 = t91 * t273;
+        let t569 = t99 * t272;
+        let t570 = t566 + t567 + t569 - t568 + t102 * t277;
+        let t571 = (t11.0 * t561 + t11.1 * t564);
+        let t572 = (t8.0 * (t9.1 * t565 - t9.0 * t570 - t465 * t279)
+            - t8.1 * (t563 - t571));
+        let t573 = t18 * t17.1 + t58 * t17.0;
+        let t574 = t13.0 * t19 - t13.1 * t14.1 * t573;
+        let t575 = t11.1 * t574 + t11.0 * t14.0 * t573;
+        let t576 = t13.0 * t14.1 * t573 + t13.1 * t19;
+        let t577 = t9.1 * t575 + t9.0 * t576;
+        let t578 = t11.0 * t574 - t11.1 * t14.0 * t573;
+        let t579 = t8.1 * t577 - t8.0 * t578;
         (
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
             t551,
             t552,
             t553,
@@ -3049,66 +3102,6 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t564,
             t565,
             t566,
-        )
-    };
-    let (
-        t567,
-        t568,
-        t569,
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-        t575,
-        t576,
-        t577,
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-        t588,
-        t589,
-        t590,
-        t591,
-        t592,
-        t593,
-    ) = {
-        let t567 = (t20.0 * (t23.1 * t555 - t23.0 * t559 - t21 * t563)
-            - t20.1 * (t545 - t558));
-        let t568 = t18 * t564 - t19 * t561;
-        let t569 = t19 * t564 + t18 * t561;
-        let t570 = t18 * t566 - t19 * t563;
-        let t571 = t19 * t566 + t18 * t563;
-        let t572 = t124 * t264 - t109 * t263;
-        let t573 = t117 * t263 - t116 * t264 + t124 * t266 - t109 * t265;
-        let t574 = t109 * t267;
-        let t575 = t109 * t263 - t110 * t264;
-        let t576 = t338 + t117 * t267 - t114 * t264 - t109 * t261;
-        let t577 = t112 * t264 + t115 * t263 + t111 * t265 + t302;
-        let t578 = t576 - t577;
-        let t579 = t576 + t577;
-        let t580 = t333 + t116 * t267 - t114 * t263 - t124 * t261;
-        let t581 = t301 + t111 * t266 - (t115 * t264 + t113 * t263);
-        let t582 = t580 + t581;
-        let t583 = t580 - t581;
-        let t584 = t116 * t264 - t117 * t263 + t109 * t265 - t110 * t266 - t337;
-        let t585 = t573 + t584;
-        let t586 = t584 - t573;
-        let t587 = t111 * t263 - nalgebra::convert::<f64, T>(3.23_f64) * t266 - t304;
-        let t588 = t587 - t574;
-        let t589 = t574 + t587;
-        let t590 = t334 + t124 * t267;
-        let t591 = t303 - (nalgebra::convert::<f64, T>(3.23_f64) * t265 + t111 * t264);
-        let t592 = t591 - t590;
-        let t593 = t590 + t591;
-        (
             t567,
             t568,
             t569,
@@ -3122,23 +3115,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t577,
             t578,
             t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
-            t589,
-            t590,
-            t591,
-            t592,
-            t593,
         )
     };
+    let (t580, t581, t582, t583, t584, t585, t586, t587, t588, t589, t590, t591) = {
+        let t580 = t9.0 * t575 - t9.1 * t576;
+        out0[(9, 2)] = t76 * t281 - t572 + (t7 * t579 - t50 * t580) * t72
+            - (t50 * t579 + t7 * t580) * t75;
+        let t581 = t176 - t175;
+        let t582 = t178 + t179;
+        let t583 = t2 * t7 * t581 - t167 * t50 * t582;
+        let t584 = t2 * t50 * t581 + t2 * t7 * t582;
+        out0[(0, 3)] = t1.1 * t583 - t1.0 * t584;
+        out0[(1, 3)] = t1.0 * t583 + t1.1 * t584;
+        let t585 = t2 * (t437 - t438);
+        out0[(2, 3)] = t585 + t76 * t584;
+        out0[(3, 3)] = t585;
+        out0[(4, 3)] = -(t467 + t468 * t84);
+        out0[(5, 3)] = -(t477 + t8.1 * t478 * t84 + t43 * t78);
+        out0[(6, 3)] = t9.0 * t493 * t78 - t492 - t494 * t84;
+        out0[(7, 3)] = t516 * t84 - t513 - t517 * t78;
+        out0[(8, 3)] = t544 * t84 - t539 + t545 * t78;
+        out0[(9, 3)] = t579 * t84 - t572 - t580 * t78;
+        let t586 = t2 * t8.1 * (t185 - t183) - t167 * t8.0 * (t186 + t187);
+        let t587 = t189 + t190;
+        let t588 = t7 * t586 + t167 * t50 * t587;
+        let t589 = t50 * t586 - t2 * t7 * t587;
+        out0[(0, 4)] = t1.1 * t588 - t1.0 * t589;
+        out0[(1, 4)] = t1.0 * t588 + t1.1 * t589;
+        let t590 = (t2 * t8.0 * (t442 + t459) + t2 * t8.1 * (t462 + t466));
+        out0[(2, 4)] = t76 * t589 - t590;
+        out0[(3, 4)] = -t590;
+        out0[(4, 4)] = t2
+            * (t8.0 * t441 * t79 - t8.1 * t461 * t79 + t8.0 * t48 * t78
+                - t8.1 * t43 * t78 + t8.1 * t461 * t79 - t8.0 * t441 * t79
+                + t8.1 * t43 * t78 - t8.0 * t48 * t78 + t387 - t414 - t415);
+        out0[(5, 4)] = t2 * t9.0 * t471 + t2 * t9.1 * t474 - t82 * t200
+            - t8.1 * (t432 - t465 * t43) * t79 + t8.0 * t478 * t78 - t8.0 * t423 * t79;
+        let t591 = t395 + t102 * t36;
+        (t580, t581, t582, t583, t584, t585, t586, t587, t588, t589, t590, t591)
+    };
     let (
+        t592,
+        t593,
         t594,
         t595,
         t596,
@@ -3161,40 +3179,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t613,
         t614,
         t615,
-        t616,
-        t617,
-        t618,
-        t619,
-        t620,
     ) = {
-        let t594 = t575 - t572;
-        let t595 = t572 + t575;
-        let t596 = t96 * t29.1 * t578 - t392 * t29.0 * t582;
-        let t597 = t96 * t29.0 * t578 + t96 * t29.1 * t582;
-        let t598 = t96 * t29.1 * t588 - t392 * t29.0 * t592;
-        let t599 = t96 * t29.0 * t588 + t96 * t29.1 * t592;
-        let t600 = t96 * t29.1 * t579 - t392 * t29.0 * t583;
-        let t601 = t96 * t29.0 * t579 + t96 * t29.1 * t583;
-        let t602 = t392 * t29.0 * t593 - t96 * t29.1 * t589;
-        let t603 = t96 * t29.0 * t589 + t96 * t29.1 * t593;
-        let t604 = t28.0 * t596;
-        let t605 = t96 * t28.1 * t585;
-        let t606 = t28.1 * t598 - t392 * t28.0 * t594;
-        let t607 = t28.0 * t598 + t96 * t28.1 * t594;
-        let t608 = t24 * t607;
-        let t609 = t25 * t599;
-        let t610 = t27 * t606;
-        let t611 = t28.1 * t596 - t392 * t28.0 * t585 - t41 * t607;
-        let t612 = t597 + t608;
-        let t613 = t28.0 * t600;
-        let t614 = t96 * t28.1 * t586;
-        let t615 = t28.1 * t602 - t392 * t28.0 * t595;
-        let t616 = t28.0 * t602 + t96 * t28.1 * t595;
-        let t617 = t24 * t616;
-        let t618 = t25 * t603;
-        let t619 = t27 * t615;
-        let t620 = t28.1 * t600 - t392 * t28.0 * t586 - t41 * t616;
+        out0[(6, 4)] = t9.0 * t485 + t9.1 * t488 - t82 * t217
+            - t8.1 * (t9.1 * t409 - t9.0 * t591 + t465 * t9.0 * t493) * t79
+            + t8.0 * t9.1 * t493 * t78 + t8.0 * t430 * t79 - t8.1 * t36 * t78;
+        let t592 = t374 + t104 * t29;
+        let t593 = t102 * t29;
+        let t594 = t593 - t360;
+        let t595 = t11.1 * t592 + t11.0 * t594;
+        let t596 = t407 - t99 * t514 - t102 * t11.0 * t514;
+        out0[(7, 4)] = t9.0 * t506 + t9.1 * t511 + t82 * t235
+            + t8.1 * (t9.1 * t595 + t9.0 * t596 + t465 * t517) * t79 + t8.0 * t515 * t78
+            - t8.0 * (t593 - ((t11.1 * t594 - t11.0 * t592))) * t79
+            + t8.1 * t11.0 * t514 * t78;
+        let t597 = t13.1 * t340 - t13.0 * t324 + t104 * t13.0 * t540;
+        let t598 = t102 * t13.0 * t540;
+        let t599 = t372 - t598;
+        let t600 = t11.1 * t597 - t11.0 * t599;
+        let t601 = t13.0 * t340 + t13.1 * t324 - (t91 * t22 + t99 * t13.1 * t540)
+            + t102 * t543;
+        out0[(8, 4)] = t9.0 * t532 + t9.1 * t537 + t82 * t255
+            - t8.1 * (t9.1 * t600 - t9.0 * t601 + t465 * t545) * t79 - t8.0 * t542 * t78
+            + t8.0 * (t598 + (t11.0 * t597 + t11.1 * t599)) * t79 - t8.1 * t543 * t78;
+        let t602 = t453 + t139 * t19;
+        let t603 = t14.1 * t311 + t14.0 * t602;
+        let t604 = t13.0 * t338 - t13.1 * t603 + t104 * t576;
+        let t605 = t102 * t576;
+        let t606 = t14.1 * t602 - t14.0 * t311 - t605;
+        let t607 = t11.1 * t604 - t11.0 * t606;
+        let t608 = t91 * t14.0 * t573 + t99 * t574 - (t13.0 * t603 + t13.1 * t338)
+            + t102 * t578;
+        out0[(9, 4)] = t9.0 * t565 + t9.1 * t570 + t82 * t276
+            - t8.1 * (t9.1 * t607 - t9.0 * t608 - t465 * t580) * t79 - t8.0 * t577 * t78
+            + t8.0 * (t605 + (t11.0 * t604 + t11.1 * t606)) * t79 - t8.1 * t578 * t78;
+        let t609 = t195 - t194;
+        let t610 = t197 + t198;
+        let t611 = t2 * t9.1 * t609 - t167 * t9.0 * t610;
+        let t612 = t8.1 * t611 + t2 * t8.0 * (t201 + t202);
+        let t613 = t2 * t9.0 * t609 + t2 * t9.1 * t610;
+        let t614 = t7 * t612 - t50 * t613;
+        let t615 = t50 * t612 + t7 * t613;
+        out0[(0, 5)] = t1.1 * t614 - t1.0 * t615;
         (
+            t592,
+            t593,
             t594,
             t595,
             t596,
@@ -3217,14 +3245,14 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t613,
             t614,
             t615,
-            t616,
-            t617,
-            t618,
-            t619,
-            t620,
         )
     };
     let (
+        t616,
+        t617,
+        t618,
+        t619,
+        t620,
         t621,
         t622,
         t623,
@@ -3238,6 +3266,61 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t631,
         t632,
         t633,
+    ) = {
+        out0[(1, 5)] = t1.0 * t614 + t1.1 * t615;
+        let t616 = t469 + t470;
+        let t617 = t472 + t473;
+        let t618 = t476 + t475;
+        let t619 = (t8.0 * (t2 * t9.1 * t616 - t167 * t9.0 * t617 - t465 * t613)
+            - t167 * t8.1 * t618);
+        out0[(2, 5)] = t76 * t615 - t619;
+        out0[(3, 5)] = -t619;
+        out0[(4, 5)] = t2 * t9.0 * t616 + t2 * t9.1 * t617 + t82 * t611;
+        out0[(5, 5)] = t2 * t618;
+        out0[(6, 5)] = t491 - t489 + t409 * t89 - t493 * t101 - t591 * t96;
+        out0[(7, 5)] = t504 - t512 - t595 * t89 - t11.1 * t514 * t101 - t596 * t96
+            - t29 * t86;
+        out0[(8, 5)] = t530 - t538 + t600 * t89 - t541 * t101 - t601 * t96
+            + t13.0 * t540 * t86;
+        out0[(9, 5)] = t563 - t571 + t607 * t89 + t575 * t101 - t608 * t96 + t576 * t86;
+        let t620 = t208 - t207;
+        let t621 = t210 + t211;
+        let t622 = t2 * t11.1 * t620 - t167 * t11.0 * t621;
+        let t623 = t215 - t214;
+        let t624 = t9.1 * t622 - t167 * t9.0 * t623;
+        let t625 = t2 * t11.0 * t620 + t2 * t11.1 * t621;
+        let t626 = t8.1 * t624 - t8.0 * t625;
+        let t627 = t9.0 * t622 + t2 * t9.1 * t623;
+        let t628 = t7 * t626 - t50 * t627;
+        let t629 = t50 * t626 + t7 * t627;
+        out0[(0, 6)] = t1.1 * t628 - t1.0 * t629;
+        out0[(1, 6)] = t1.0 * t628 + t1.1 * t629;
+        let t630 = t479 + t480;
+        let t631 = t482 + t483;
+        let t632 = t2 * t11.1 * t630 - t167 * t11.0 * t631;
+        let t633 = t2 * (t487 + t486);
+        (
+            t616,
+            t617,
+            t618,
+            t619,
+            t620,
+            t621,
+            t622,
+            t623,
+            t624,
+            t625,
+            t626,
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+        )
+    };
+    let (
         t634,
         t635,
         t636,
@@ -3252,49 +3335,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t645,
         t646,
         t647,
+        t648,
+        t649,
+        t650,
+        t651,
+        t652,
     ) = {
-        let t621 = t601 + t617;
-        let t622 = t26.1 * t611 - t26.0 * t612;
-        let t623 = t26.1 * t606 - t26.0 * t599;
-        let t624 = t26.0 * t606 + t26.1 * t599;
-        let t625 = t604 + t605 + t610 - t609 + t24 * t624;
-        let t626 = t608 - ((t26.0 * t611 + t26.1 * t612));
-        let t627 = t26.1 * t620 - t26.0 * t621;
-        let t628 = t26.1 * t615 + t26.0 * t603;
-        let t629 = t26.0 * t615 - t26.1 * t603;
-        let t630 = (t26.0 * t620 + t26.1 * t621);
-        let t631 = t613 + t614 + t618 + t619 + t24 * t629;
-        let t632 = t23.1 * t623 - t23.0 * t607;
-        let t633 = t23.0 * t623 + t23.1 * t607;
-        let t634 = t23.1 * t628 - t23.0 * t616;
-        let t635 = t23.0 * t628 + t23.1 * t616;
-        let t636 = t20.1 * t632 - t20.0 * t624;
-        let t637 = (t20.0 * (t23.1 * t622 - t23.0 * t625 - t21 * t633) - t20.1 * t626);
-        let t638 = t20.1 * t634 - t20.0 * t629;
-        let t639 = (t20.0 * (t23.1 * t627 - t23.0 * t631 - t21 * t635)
-            - t20.1 * (t617 - t630));
-        let t640 = t18 * t636 - t19 * t633;
-        let t641 = t19 * t636 + t18 * t633;
-        let t642 = t18 * t638 - t19 * t635;
-        let t643 = t19 * t638 + t18 * t635;
-        let t644 = t104 * t271 - t219 * t270;
-        let t645 = t94 * t271 - t101 * t270 + t104 * t273 - t219 * t272;
-        let t646 = t104 * t274;
-        let t647 = t88 * t270 - t89 * t271;
+        let t634 = t633 + t102 * t625;
+        let t635 = t490 * t623 - ((t2 * t11.0 * t630 + t2 * t11.1 * t631));
+        let t636 = (t8.0 * (t9.1 * t632 - t9.0 * t634 - t465 * t627) - t8.1 * t635);
+        out0[(2, 6)] = t76 * t629 - t636;
+        out0[(3, 6)] = -t636;
+        out0[(4, 6)] = t9.0 * t632 + t9.1 * t634 + t82 * t624;
+        out0[(5, 6)] = t635;
+        out0[(6, 6)] = t633;
+        out0[(7, 6)] = t507 - t508 + t509 + t510 + t592 * t97 + t514 * t112
+            - t594 * t105;
+        out0[(8, 6)] = t533 + t534 + t535 + t536 - t597 * t97 + t13.1 * t540 * t112
+            - t599 * t105 - t22 * t93;
+        out0[(9, 6)] = t566 + t567 - t568 + t569 - t604 * t97 - t574 * t112 - t606 * t105
+            + t14.0 * t573 * t93;
+        let t637 = t223 + t224;
+        let t638 = t227 - t226;
+        let t639 = t2 * t13.1 * t637 - t167 * t13.0 * t638;
+        let t640 = t230 + t231;
+        let t641 = t11.1 * t639 + t2 * t11.0 * t640;
+        let t642 = t2 * t13.0 * t637 + t2 * t13.1 * t638;
+        let t643 = t9.1 * t641 - t9.0 * t642;
+        let t644 = t11.0 * t639 - t167 * t11.1 * t640;
+        let t645 = t8.1 * t643 - t8.0 * t644;
+        let t646 = t9.0 * t641 + t9.1 * t642;
+        let t647 = t7 * t645 - t50 * t646;
+        let t648 = t50 * t645 + t7 * t646;
+        out0[(0, 7)] = t1.1 * t647 - t1.0 * t648;
+        out0[(1, 7)] = t1.0 * t647 + t1.1 * t648;
+        let t649 = t495 + t496;
+        let t650 = t499 - t498;
+        let t651 = t2 * t13.1 * t649 - t167 * t13.0 * t650 - t104 * t642;
+        let t652 = t502 - t503;
         (
-            t621,
-            t622,
-            t623,
-            t624,
-            t625,
-            t626,
-            t627,
-            t628,
-            t629,
-            t630,
-            t631,
-            t632,
-            t633,
             t634,
             t635,
             t636,
@@ -3309,14 +3388,14 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t645,
             t646,
             t647,
+            t648,
+            t649,
+            t650,
+            t651,
+            t652,
         )
     };
     let (
-        t648,
-        t649,
-        t650,
-        t651,
-        t652,
         t653,
         t654,
         t655,
@@ -3338,44 +3417,38 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t671,
         t672,
         t673,
-        t674,
     ) = {
-        let t648 = t291 + t92 * t271 + t101 * t274;
-        let t649 = t288 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t270
-            + t104 * t268;
-        let t650 = t95 * t270 - t331 * t271 + t88 * t272 - t89 * t273;
-        let t651 = t290 + nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t270
-            - t91 * t271 - t295;
-        let t652 = t651 - t648;
-        let t653 = t648 + t651;
-        let t654 = t294 + t287
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t270 - t90 * t273;
-        let t655 = t654 - t649;
-        let t656 = t649 + t654;
-        let t657 = t96 * (t645 + t650);
-        let t658 = t298 - (t297 + t289 * t270);
-        let t659 = t658 - t293;
-        let t660 = t293 + t658;
-        let t661 = t296 + t292 - nalgebra::convert::<f64, T>(1.63_f64) * t272;
-        let t662 = t661 - t646;
-        let t663 = t646 + t661;
-        let t664 = t647 - t644;
-        let t665 = t644 + t647;
-        let t666 = t96 * t31.1 * t652 - t392 * t31.0 * t655;
-        let t667 = t96 * t31.1 * t659 - t392 * t31.0 * t662;
-        let t668 = t96 * t31.0 * t659 + t96 * t31.1 * t662;
-        let t669 = t657 + t30 * t668;
-        let t670 = t6 * t664 - ((t96 * t31.0 * t652 + t96 * t31.1 * t655));
-        let t671 = t392 * t31.0 * t656 - t96 * t31.1 * t653;
-        let t672 = t392 * t31.0 * t663 - t96 * t31.1 * t660;
-        let t673 = t96 * t31.0 * t660 + t96 * t31.1 * t663;
-        let t674 = (t96 * t31.0 * t653 + t96 * t31.1 * t656);
+        let t653 = t102 * t642;
+        let t654 = t653 - t167 * t652;
+        let t655 = t11.1 * t651 - t11.0 * t654;
+        let t656 = t2 * t13.0 * t649;
+        let t657 = t2 * t13.1 * t650;
+        let t658 = t490 * t640;
+        let t659 = t99 * t639;
+        let t660 = t656 + t657 + t658 + t659 + t102 * t644;
+        let t661 = t653 - ((t11.0 * t651 + t11.1 * t654));
+        let t662 = (t8.0 * (t9.1 * t655 - t9.0 * t660 - t465 * t646) - t8.1 * t661);
+        out0[(2, 7)] = t76 * t648 - t662;
+        out0[(3, 7)] = -t662;
+        out0[(4, 7)] = t9.0 * t655 + t9.1 * t660 + t82 * t643;
+        out0[(5, 7)] = t661;
+        out0[(6, 7)] = t656 + t657 + t658 + t659;
+        out0[(7, 7)] = t2 * t652;
+        out0[(8, 7)] = t340 * t110 - t529 - t540 * t121 - t324 * t118;
+        out0[(9, 7)] = t338 * t118 - t562 - t603 * t110 - t14.1 * t573 * t121
+            + t19 * t107;
+        let t663 = t242 - t241;
+        let t664 = t245 - t244;
+        let t665 = t2 * t14.1 * t663 - t167 * t14.0 * t664;
+        let t666 = t249 - t248;
+        let t667 = t13.1 * t665 - t167 * t13.0 * t666;
+        let t668 = t2 * t14.0 * t663 + t2 * t14.1 * t664;
+        let t669 = t11.1 * t667 - t11.0 * t668;
+        let t670 = t13.0 * t665 + t2 * t13.1 * t666;
+        let t671 = t9.1 * t669 - t9.0 * t670;
+        let t672 = t11.0 * t667 + t11.1 * t668;
+        let t673 = t8.1 * t671 - t8.0 * t672;
         (
-            t648,
-            t649,
-            t650,
-            t651,
-            t652,
             t653,
             t654,
             t655,
@@ -3397,10 +3470,10 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t671,
             t672,
             t673,
-            t674,
         )
     };
     let (
+        t674,
         t675,
         t676,
         t677,
@@ -3419,44 +3492,38 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t690,
         t691,
         t692,
-        t693,
-        t694,
-        t695,
-        t696,
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
     ) = {
-        let t675 = t6 * t665;
-        let t676 = t96 * (t650 - t645) - t30 * t673;
-        let t677 = t674 + t675;
-        let t678 = t29.1 * t666 - t29.0 * t669;
-        let t679 = t29.0 * t666 + t29.1 * t669;
-        let t680 = t29.1 * t667 - t392 * t29.0 * t664;
-        let t681 = t29.0 * t667 + t96 * t29.1 * t664;
-        let t682 = t29.1 * t671 - t29.0 * t676;
-        let t683 = t29.0 * t671 + t29.1 * t676;
-        let t684 = t29.1 * t672 - t392 * t29.0 * t665;
-        let t685 = t29.0 * t672 + t96 * t29.1 * t665;
-        let t686 = t28.0 * t678;
-        let t687 = t28.1 * t670;
-        let t688 = t28.1 * t680 + t28.0 * t668;
-        let t689 = t28.0 * t680 - t28.1 * t668;
-        let t690 = t24 * t689;
-        let t691 = t25 * t681;
-        let t692 = t27 * t688;
-        let t693 = t28.1 * t678 - t28.0 * t670 - t41 * t689;
-        let t694 = t679 + t690;
-        let t695 = t28.0 * t682;
-        let t696 = t28.1 * t677;
-        let t697 = t28.1 * t684 - t28.0 * t673;
-        let t698 = t28.0 * t684 + t28.1 * t673;
-        let t699 = t24 * t698;
-        let t700 = t25 * t685;
-        let t701 = t27 * t697;
+        let t674 = t9.0 * t669 + t9.1 * t670;
+        let t675 = t7 * t673 - t50 * t674;
+        let t676 = t50 * t673 + t7 * t674;
+        out0[(0, 8)] = t1.1 * t675 - t1.0 * t676;
+        out0[(1, 8)] = t1.0 * t675 + t1.1 * t676;
+        let t677 = t518 - t519;
+        let t678 = t521 + t522;
+        let t679 = t2 * t14.1 * t677 - t167 * t14.0 * t678;
+        let t680 = t526 + t525;
+        let t681 = t13.1 * t679 - t167 * t13.0 * t680 - t104 * t670;
+        let t682 = t2 * t14.0 * t677 + t2 * t14.1 * t678;
+        let t683 = t102 * t670;
+        let t684 = t682 + t683;
+        let t685 = t11.1 * t681 - t11.0 * t684;
+        let t686 = t13.0 * t679;
+        let t687 = t2 * t13.1 * t680;
+        let t688 = t91 * t668;
+        let t689 = t99 * t667;
+        let t690 = t686 + t687 + t689 - t688 + t102 * t672;
+        let t691 = t683 - ((t11.0 * t681 + t11.1 * t684));
+        let t692 = (t8.0 * (t9.1 * t685 - t9.0 * t690 - t465 * t674) - t8.1 * t691);
+        out0[(2, 8)] = t76 * t676 - t692;
+        out0[(3, 8)] = -t692;
+        out0[(4, 8)] = t9.0 * t685 + t9.1 * t690 + t82 * t671;
+        out0[(5, 8)] = t691;
+        out0[(6, 8)] = t686 + t687 - t688 + t689;
+        out0[(7, 8)] = -t682;
+        out0[(8, 8)] = t2 * t680;
+        out0[(9, 8)] = t557 + t559 + t311 * t119 + t573 * t137 - t602 * t126;
         (
+            t674,
             t675,
             t676,
             t677,
@@ -3475,18 +3542,18 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t690,
             t691,
             t692,
-            t693,
-            t694,
-            t695,
-            t696,
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
         )
     };
     let (
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
         t702,
         t703,
         t704,
@@ -3505,43 +3572,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t717,
         t718,
         t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
-        t725,
-        t726,
-        t727,
     ) = {
-        let t702 = t28.1 * t682 - t28.0 * t677 - t41 * t698;
-        let t703 = t683 + t699;
-        let t704 = t26.1 * t693 - t26.0 * t694;
-        let t705 = t26.1 * t688 - t26.0 * t681;
-        let t706 = t26.0 * t688 + t26.1 * t681;
-        let t707 = t686 + t687 + t692 - t691 + t24 * t706;
-        let t708 = t690 - ((t26.0 * t693 + t26.1 * t694));
-        let t709 = t26.1 * t702 - t26.0 * t703;
-        let t710 = t26.1 * t697 - t26.0 * t685;
-        let t711 = t26.0 * t697 + t26.1 * t685;
-        let t712 = (t26.0 * t702 + t26.1 * t703);
-        let t713 = t695 + t696 + t701 - t700 + t24 * t711;
-        let t714 = t23.1 * t705 - t23.0 * t689;
-        let t715 = t23.0 * t705 + t23.1 * t689;
-        let t716 = t23.1 * t710 - t23.0 * t698;
-        let t717 = t23.0 * t710 + t23.1 * t698;
-        let t718 = t20.1 * t714 - t20.0 * t706;
-        let t719 = (t20.0 * (t23.1 * t704 - t23.0 * t707 - t21 * t715) - t20.1 * t708);
-        let t720 = t20.1 * t716 - t20.0 * t711;
-        let t721 = (t20.0 * (t23.1 * t709 - t23.0 * t713 - t21 * t717)
-            - t20.1 * (t699 - t712));
-        let t722 = t18 * t718 - t19 * t715;
-        let t723 = t19 * t718 + t18 * t715;
-        let t724 = t18 * t720 - t19 * t717;
-        let t725 = t19 * t720 + t18 * t717;
-        let t726 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
-        let t727 = nalgebra::convert::<f64, T>(1.2098765432098764_f64);
+        let t693 = t261 - t134;
+        let t694 = t264 - t263;
+        let t695 = t2 * t17.1 * t693 - t167 * t17.0 * t694;
+        let t696 = t268 - t267;
+        let t697 = t14.1 * t695 - t167 * t14.0 * t696;
+        let t698 = t2 * t17.0 * t693 + t2 * t17.1 * t694;
+        let t699 = t13.1 * t697 + t13.0 * t698;
+        let t700 = t14.0 * t695 + t2 * t14.1 * t696;
+        let t701 = t11.1 * t699 - t11.0 * t700;
+        let t702 = t13.0 * t697 - t13.1 * t698;
+        let t703 = t9.1 * t701 - t9.0 * t702;
+        let t704 = t11.0 * t699 + t11.1 * t700;
+        let t705 = t8.1 * t703 - t8.0 * t704;
+        let t706 = t9.0 * t701 + t9.1 * t702;
+        let t707 = t7 * t705 - t50 * t706;
+        let t708 = t50 * t705 + t7 * t706;
+        out0[(0, 9)] = t1.1 * t707 - t1.0 * t708;
+        out0[(1, 9)] = t1.0 * t707 + t1.1 * t708;
+        let t709 = t547 - t546;
+        let t710 = t550 - t549;
+        let t711 = t2 * t17.1 * t709 - t167 * t17.0 * t710;
+        let t712 = t2 * (t554 + t553);
+        let t713 = t712 + t139 * t698;
+        let t714 = t14.1 * t711 - t14.0 * t713;
+        let t715 = t558 * t696 - ((t2 * t17.0 * t709 + t2 * t17.1 * t710));
+        let t716 = t13.1 * t714 - t13.0 * t715 - t104 * t702;
+        let t717 = t14.0 * t711 + t14.1 * t713;
+        let t718 = t102 * t702;
+        let t719 = t717 + t718;
         (
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
             t702,
             t703,
             t704,
@@ -3560,141 +3630,27 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t717,
             t718,
             t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
-            t725,
-            t726,
-            t727,
         )
     };
-    let mut out0 = nalgebra::SMatrix::<T, 10, 10>::zeros();
-    out0[(0, 0)] = -(t727 * qd[2] * t193.1 * t193.0);
-    out0[(0, 1)] = t726 * qd[2] * t193.1 * t193.1;
-    out0[(0, 2)] = t96 * t193.1 * t386 - t392 * t193.0 * t390;
-    out0[(0, 3)] = t193.1 * t404 - t193.0 * t405;
-    out0[(0, 4)] = t193.1 * t425 - t193.0 * t426;
-    out0[(0, 5)] = t193.1 * t458 - t193.0 * t459;
-    out0[(0, 6)] = t193.1 * t505 - t193.0 * t506;
-    out0[(0, 7)] = t193.1 * t568 - t193.0 * t569;
-    out0[(0, 8)] = t193.1 * t640 - t193.0 * t641;
-    out0[(0, 9)] = t193.1 * t722 - t193.0 * t723;
-    out0[(1, 0)] = -(t727 * qd[2] * t193.0 * t193.0);
-    out0[(1, 1)] = t726 * qd[2] * t193.1 * t193.0;
-    out0[(1, 2)] = t96 * t193.0 * t386 + t96 * t193.1 * t390;
-    out0[(1, 3)] = t193.0 * t404 + t193.1 * t405;
-    out0[(1, 4)] = t193.0 * t425 + t193.1 * t426;
-    out0[(1, 5)] = t193.0 * t458 + t193.1 * t459;
-    out0[(1, 6)] = t193.0 * t505 + t193.1 * t506;
-    out0[(1, 7)] = t193.0 * t568 + t193.1 * t569;
-    out0[(1, 8)] = t193.0 * t640 + t193.1 * t641;
-    out0[(1, 9)] = t193.0 * t722 + t193.1 * t723;
-    out0[(2, 0)] = -(t96 * t193.1 * t387 + t392 * t193.0 * t391);
-    out0[(2, 1)] = t96 * t193.1 * t391 - t96 * t193.0 * t387;
-    out0[(2, 2)] = t96
-        * (t192 * t236 + t191 * t235 + t382 + t13 * t383 - (t191 * t235 + t192 * t236));
-    out0[(2, 3)] = t395 + t16 * t405;
-    out0[(2, 4)] = t16 * t426 - t422;
-    out0[(2, 5)] = t16 * t459 - t455;
-    out0[(2, 6)] = t16 * t506 - t502;
-    out0[(2, 7)] = t16 * t569 - t565;
-    out0[(2, 8)] = t16 * t641 - t637;
-    out0[(2, 9)] = t16 * t723 - t719;
-    out0[(3, 0)] = -(t193.1 * t406 + t193.0 * t407);
-    out0[(3, 1)] = t193.1 * t407 - t193.0 * t406;
-    out0[(3, 2)] = t96 * (t394 + t393) + t16 * t407 - (t18 * t189 + t19 * t188) * t236
-        - t190 * t235;
-    out0[(3, 3)] = t395;
-    out0[(3, 4)] = -t422;
-    out0[(3, 5)] = -t455;
-    out0[(3, 6)] = -t502;
-    out0[(3, 7)] = -t565;
-    out0[(3, 8)] = -t637;
-    out0[(3, 9)] = -t719;
-    out0[(4, 0)] = -(t193.1 * t427 + t193.0 * t428);
-    out0[(4, 1)] = t193.1 * t428 - t193.0 * t427;
-    out0[(4, 2)] = t16 * t428 - t424 - t18 * t194 * t236 + t19 * t194 * t235;
-    out0[(4, 3)] = -(t424 + t194 * t239);
-    out0[(4, 4)] = t96
-        * (t20.0 * t187 * t240 - t20.1 * t186 * t240 + t20.0 * t180 * t238
-            - t20.1 * t176 * t238 + t20.1 * t186 * t240 - t20.0 * t187 * t240
-            + t20.1 * t176 * t238 - t20.0 * t180 * t238 + t375 - t376 - t379);
-    out0[(4, 5)] = t96 * t23.0 * t434 + t96 * t23.1 * t438 + t22 * t450;
-    out0[(4, 6)] = t23.0 * t485 + t23.1 * t489 + t22 * t497;
-    out0[(4, 7)] = t23.0 * t550 + t23.1 * t553 + t22 * t560;
-    out0[(4, 8)] = t23.0 * t622 + t23.1 * t625 + t22 * t632;
-    out0[(4, 9)] = t23.0 * t704 + t23.1 * t707 + t22 * t714;
-    out0[(5, 0)] = t193.1 * t460 - t193.0 * t461;
-    out0[(5, 1)] = t193.0 * t460 + t193.1 * t461;
-    out0[(5, 2)] = t16 * t461 - t457 - (t18 * t20.1 * t195 + t19 * t176) * t236
-        - (t18 * t176 - t19 * t20.1 * t195) * t235;
-    out0[(5, 3)] = -(t457 + t20.1 * t195 * t239 + t176 * t238);
-    out0[(5, 4)] = t96 * t23.0 * t435 + t96 * t23.1 * t439 - t22 * t452
-        - t20.1 * (t175 - t21 * t176) * t240 + t20.0 * t195 * t238 - t20.0 * t168 * t240;
-    out0[(5, 5)] = t96 * t441;
-    out0[(5, 6)] = t490;
-    out0[(5, 7)] = t554;
-    out0[(5, 8)] = t626;
-    out0[(5, 9)] = t708;
-    out0[(6, 0)] = -(t193.1 * t507 + t193.0 * t508);
-    out0[(6, 1)] = t193.1 * t508 - t193.0 * t507;
-    out0[(6, 2)] = t16 * t508 - t504 + (t19 * t23.0 * t196 - t18 * t198) * t236
-        + (t19 * t198 + t18 * t23.0 * t196) * t235;
-    out0[(6, 3)] = t23.0 * t196 * t238 - t504 - t198 * t239;
-    out0[(6, 4)] = t23.0 * t491 + t23.1 * t496 - t22 * t499
-        - t20.1 * (t23.1 * t156 - t23.0 * t197 + t21 * t23.0 * t196) * t240
-        + t20.0 * t23.1 * t196 * t238 + t20.0 * t157 * t240 - t20.1 * t158 * t238;
-    out0[(6, 5)] = t495 - t494 + t156 * t244 - t196 * t246 - t197 * t243;
-    out0[(6, 6)] = t474;
-    out0[(6, 7)] = t532 + t533 + t537 + t538;
-    out0[(6, 8)] = t604 + t605 - t609 + t610;
-    out0[(6, 9)] = t686 + t687 - t691 + t692;
-    out0[(7, 0)] = t193.1 * t570 - t193.0 * t571;
-    out0[(7, 1)] = t193.0 * t570 + t193.1 * t571;
-    out0[(7, 2)] = t16 * t571 - t567 + (t18 * t207 - t19 * t206) * t236
-        - (t19 * t207 + t18 * t206) * t235;
-    out0[(7, 3)] = t207 * t239 - t567 - t206 * t238;
-    out0[(7, 4)] = t23.0 * t555 + t23.1 * t559 + t22 * t562
-        + t20.1 * (t23.1 * t203 + t23.0 * t204 + t21 * t206) * t240 + t20.0 * t205 * t238
-        - t20.0 * (t200 - ((t26.1 * t202 - t26.0 * t201))) * t240
-        + t20.1 * t26.0 * t199 * t238;
-    out0[(7, 5)] = t545 - t558 - t203 * t244 - t26.1 * t199 * t246 - t204 * t243
-        - t139 * t245;
-    out0[(7, 6)] = t541 - t542 + t546 + t547 + t201 * t251 + t199 * t253 - t202 * t250;
-    out0[(7, 7)] = t96 * t521;
-    out0[(7, 8)] = -t597;
-    out0[(7, 9)] = -t679;
-    out0[(8, 0)] = t193.1 * t642 - t193.0 * t643;
-    out0[(8, 1)] = t193.0 * t642 + t193.1 * t643;
-    out0[(8, 2)] = t16 * t643 - t639 + (t18 * t218 + t19 * t217) * t236
-        - (t19 * t218 - t18 * t217) * t235;
-    out0[(8, 3)] = t218 * t239 - t639 + t217 * t238;
-    out0[(8, 4)] = t23.0 * t627 + t23.1 * t631 + t22 * t634
-        - t20.1 * (t23.1 * t212 - t23.0 * t215 + t21 * t217) * t240 - t20.0 * t216 * t238
-        + t20.0 * (t209 + (t26.0 * t210 + t26.1 * t211)) * t240 - t20.1 * t214 * t238;
-    out0[(8, 5)] = t617 - t630 + t212 * t244 - t213 * t246 - t215 * t243
-        + t28.0 * t208 * t245;
-    out0[(8, 6)] = t613 + t614 + t618 + t619 - t210 * t251 + t28.1 * t208 * t253
-        - t211 * t250 - t125 * t252;
-    out0[(8, 7)] = t122 * t259 - t601 - t208 * t261 - t114 * t258;
-    out0[(8, 8)] = t96 * t585;
-    out0[(8, 9)] = t670;
-    out0[(9, 0)] = t193.1 * t724 - t193.0 * t725;
-    out0[(9, 1)] = t193.0 * t724 + t193.1 * t725;
-    out0[(9, 2)] = t16 * t725 - t721 + (t18 * t234 - t19 * t233) * t236
-        - (t19 * t234 + t18 * t233) * t235;
-    out0[(9, 3)] = t234 * t239 - t721 - t233 * t238;
-    out0[(9, 4)] = t23.0 * t709 + t23.1 * t713 + t22 * t716
-        - t20.1 * (t23.1 * t228 - t23.0 * t231 - t21 * t233) * t240 - t20.0 * t232 * t238
-        + t20.0 * (t225 + (t26.0 * t226 + t26.1 * t227)) * t240 - t20.1 * t230 * t238;
-    out0[(9, 5)] = t699 - t712 + t228 * t244 + t229 * t246 - t231 * t243 + t224 * t245;
-    out0[(9, 6)] = t695 + t696 - t700 + t701 - t226 * t251 - t223 * t253 - t227 * t250
-        + t29.0 * t220 * t252;
-    out0[(9, 7)] = t103 * t258 - t683 - t222 * t259 - t29.1 * t220 * t261 + t105 * t260;
-    out0[(9, 8)] = t674 + t675 + t102 * t264 + t220 * t266 - t221 * t263;
-    out0[(9, 9)] = t657;
+    let (t720, t721, t722, t723, t724, t725, t726, t727) = {
+        let t720 = t11.1 * t716 - t11.0 * t719;
+        let t721 = t13.0 * t714;
+        let t722 = t13.1 * t715;
+        let t723 = t91 * t700;
+        let t724 = t99 * t699;
+        let t725 = t721 + t722 + t724 - t723 + t102 * t704;
+        let t726 = t718 - ((t11.0 * t716 + t11.1 * t719));
+        let t727 = (t8.0 * (t9.1 * t720 - t9.0 * t725 - t465 * t706) - t8.1 * t726);
+        out0[(2, 9)] = t76 * t708 - t727;
+        out0[(3, 9)] = -t727;
+        out0[(4, 9)] = t9.0 * t720 + t9.1 * t725 + t82 * t703;
+        out0[(5, 9)] = t726;
+        out0[(6, 9)] = t721 + t722 - t723 + t724;
+        out0[(7, 9)] = -t717;
+        out0[(8, 9)] = t715;
+        out0[(9, 9)] = t712;
+        (t720, t721, t722, t723, t724, t725, t726, t727)
+    };
     out0
 }
 ///  G(q), 10: G = T^T G_f, the gradient of the potential energy.
@@ -3717,50 +3673,50 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 10> {
-    let t0 = crate::trig::sin_cos(q[4]);
-    let t1 = crate::trig::sin_cos(q[5]);
+    let mut out0 = nalgebra::SVector::<T, 10>::zeros();
+    let t0 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t1 = crate::trig::sin_cos(q[4]);
     let t2 = crate::trig::sin_cos(q[6]);
     let t3 = crate::trig::sin_cos(q[7]);
     let t4 = crate::trig::sin_cos(q[8]);
-    let t5 = crate::trig::sin_cos(q[9]);
-    let t6 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-    let t7 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-    let t8 = nalgebra::convert::<f64, T>(0.0816_f64)
-        + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t6 * t5.1
-        - nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t5.0;
-    let t9 = nalgebra::convert::<f64, T>(0.15571_f64);
-    let t10 = t4.1 * t8 - nalgebra::convert::<f64, T>(0.15571_f64) * t4.0;
-    let t11 = nalgebra::convert::<f64, T>(0.0722_f64)
-        - (nalgebra::convert::<f64, T>(0.01392_f64) + (t6 * t5.0 + t7 * t5.1));
-    let t12 = t3.1 * t10 - t3.0 * t11 - nalgebra::convert::<f64, T>(0.423225_f64)
+    let t5 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+    let t6 = crate::trig::sin_cos(q[9]);
+    let t7 = nalgebra::convert::<f64, T>(0.0816_f64)
+        + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t5 * t6.1
+        - nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t6.0;
+    let t8 = t4.1 * t7 - nalgebra::convert::<f64, T>(0.15571_f64) * t4.0;
+    let t9 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+    let t10 = nalgebra::convert::<f64, T>(0.0722_f64)
+        - (nalgebra::convert::<f64, T>(0.01392_f64) + (t5 * t6.0 + t9 * t6.1));
+    let t11 = t3.1 * t8 - t3.0 * t10 - nalgebra::convert::<f64, T>(0.423225_f64)
         - nalgebra::convert::<f64, T>(0.0988_f64);
-    let t13 = (nalgebra::convert::<f64, T>(0.209_f64) + (t4.0 * t8 + t9 * t4.1))
+    let t12 = nalgebra::convert::<f64, T>(0.15571_f64);
+    let t13 = (nalgebra::convert::<f64, T>(0.209_f64) + (t4.0 * t7 + t12 * t4.1))
         - nalgebra::convert::<f64, T>(1.96992_f64)
         - nalgebra::convert::<f64, T>(0.1014_f64);
-    let t14 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
-        + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t2.1 * t12 - t2.0 * t13;
-    let t15 = nalgebra::convert::<f64, T>(0.06_f64) + t3.0 * t10 + t3.1 * t11
+    let t14 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t15 = crate::trig::sin_cos(q[5]);
+    let t16 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+        + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t2.1 * t11 - t2.0 * t13;
+    let t17 = nalgebra::convert::<f64, T>(0.06_f64) + t3.0 * t8 + t3.1 * t10
         - nalgebra::convert::<f64, T>(0.065_f64);
-    let t16 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t17 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t18 = t17 * t0.0 * t1.1 * t2.1 + t17 * t0.1 * t2.0;
-    let t19 = t17 * t0.1 * t2.1 - t16 * t0.0 * t1.1 * t2.0;
-    let t20 = t3.1 * t18 - t16 * t0.0 * t1.0 * t3.0;
-    let t21 = t16 * t0.0 * t1.0 * t3.1 + t3.0 * t18;
-    let t22 = t4.1 * t20 + t4.0 * t19;
-    let mut out0 = nalgebra::SVector::<T, 10>::zeros();
-    out0[4] = t17 * t0.0
+    out0[4] = t0 * t1.0
         * ((nalgebra::convert::<f64, T>(0.09119999999999999_f64)
-            + (t2.0 * t12 + t2.1 * t13)) - nalgebra::convert::<f64, T>(3.20108_f64)
+            + (t2.0 * t11 + t2.1 * t13)) - nalgebra::convert::<f64, T>(3.20108_f64)
             - nalgebra::convert::<f64, T>(0.25200000000000006_f64))
-        - t16 * t0.1 * (t1.1 * t14 - t1.0 * t15);
-    out0[5] = t17 * t0.0 * t1.1 * t15 + t17 * t0.0 * t1.0 * t14;
-    out0[6] = t13 * t18 - t12 * t19;
-    out0[7] = t11 * t20 + t10 * t21;
-    out0[8] = t9 * t22 - t8 * (t4.1 * t19 - t4.0 * t20);
-    out0[9] = t7 * (t5.1 * t22 + t5.0 * t21)
+        - t14 * t1.1 * (t15.1 * t16 - t15.0 * t17);
+    out0[5] = t0 * t1.0 * t15.1 * t17 + t0 * t1.0 * t15.0 * t16;
+    let t18 = t0 * t1.0 * t15.1 * t2.1 + t0 * t1.1 * t2.0;
+    let t19 = t0 * t1.1 * t2.1 - t14 * t1.0 * t15.1 * t2.0;
+    out0[6] = t13 * t18 - t11 * t19;
+    let t20 = t3.1 * t18 - t14 * t1.0 * t15.0 * t3.0;
+    let t21 = t14 * t1.0 * t15.0 * t3.1 + t3.0 * t18;
+    out0[7] = t10 * t20 + t8 * t21;
+    let t22 = t4.1 * t20 + t4.0 * t19;
+    out0[8] = t12 * t22 - t7 * (t4.1 * t19 - t4.0 * t20);
+    out0[9] = t9 * (t6.1 * t22 + t6.0 * t21)
         - nalgebra::convert::<f64, T>(0.00838237590053236_f64)
-            * (t5.1 * t21 - t5.0 * t22);
+            * (t6.1 * t21 - t6.0 * t22);
     out0
 }
 ///  A(q), 1 x 10: the lateral no-slip constraint A(q) qd = 0.
@@ -3783,8 +3739,8 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 10> {
-    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 1, 10>::zeros();
+    let t0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = -t0.0;
     out0[(0, 1)] = t0.1;
     out0
@@ -3809,8 +3765,8 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 9> {
-    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 10, 9>::zeros();
+    let t0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = t0.1;
     out0[(1, 0)] = t0.0;
     out0[(2, 1)] = T::one();
@@ -3843,16 +3799,16 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 10, 9> {
-    let t0 = crate::trig::sin_cos(q[2]);
-    let t1 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-    let t2 = t1 * t0.1;
-    let t3 = t1 * t0.0;
     let mut out0 = nalgebra::SMatrix::<T, 10, 9>::zeros();
+    let t0 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+    let t1 = crate::trig::sin_cos(q[2]);
+    let t2 = t0 * t1.1;
     out0[(0, 0)] = t2;
-    out0[(0, 1)] = t2;
+    let t3 = t0 * t1.0;
     out0[(1, 0)] = t3;
-    out0[(1, 1)] = t3;
     out0[(2, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+    out0[(0, 1)] = t2;
+    out0[(1, 1)] = t3;
     out0[(2, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
@@ -3883,138 +3839,220 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 9, 9> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14) = {
-        let t0 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t2 = crate::trig::sin_cos(q[3]);
-        let t3 = t0 * t2.1 - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t2.0;
-        let t4 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t2.1 + t0 * t2.0;
-        let t5 = crate::trig::sin_cos(q[4]);
-        let t6 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t8 = crate::trig::sin_cos(q[5]);
-        let t9 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t11 = crate::trig::sin_cos(q[6]);
-        let t12 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t13 = crate::trig::sin_cos(q[7]);
-        let t14 = crate::trig::sin_cos(q[8]);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14)
+    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15) = {
+        out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
+        let t0 = crate::trig::sin_cos(q[3]);
+        let t1 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0.1 + t1 * t0.0;
+        let t3 = crate::trig::sin_cos(q[4]);
+        let t4 = crate::trig::sin_cos(q[5]);
+        let t5 = crate::trig::sin_cos(q[6]);
+        let t6 = crate::trig::sin_cos(q[7]);
+        let t7 = crate::trig::sin_cos(q[8]);
+        let t8 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t9 = crate::trig::sin_cos(q[9]);
+        let t10 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t11 = t8 * t9.1 - t10 * t9.0;
+        let t12 = nalgebra::convert::<f64, T>(0.0816_f64)
+            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t11;
+        let t13 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t14 = t7.1 * t12 - t13 * t7.0;
+        let t15 = t8 * t9.0
+            + nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t9.1;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15)
     };
-    let (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t15 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t16 = crate::trig::sin_cos(q[9]);
-        let t17 = t8.1 * t8.1 - t8.0 * t8.0;
-        let t18 = t11.1 * t11.1 - t11.0 * t11.0;
-        let t19 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t20 = t13.1 * t13.1 - t13.0 * t13.0;
-        let t21 = t14.1 * t14.1 - t14.0 * t14.0;
-        let t22 = t16.1 * t16.1 - t16.0 * t16.0;
-        let t23 = nalgebra::convert::<f64, T>(0.0164298_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    let (
+        t16,
+        t17,
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+    ) = {
+        let t16 = nalgebra::convert::<f64, T>(0.0722_f64)
+            - (nalgebra::convert::<f64, T>(0.01392_f64) + t15);
+        let t17 = t6.1 * t14 - t6.0 * t16;
+        let t18 = t17 - nalgebra::convert::<f64, T>(0.423225_f64)
+            - nalgebra::convert::<f64, T>(0.0988_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.209_f64)
+            + (t7.0 * t12 + nalgebra::convert::<f64, T>(0.15571_f64) * t7.1);
+        let t20 = t19 - nalgebra::convert::<f64, T>(1.96992_f64)
+            - nalgebra::convert::<f64, T>(0.1014_f64);
+        let t21 = t5.1 * t18 - t5.0 * t20;
+        let t22 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t21;
+        let t23 = t6.0 * t14 + t6.1 * t16;
+        let t24 = t23 - nalgebra::convert::<f64, T>(0.065_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.06_f64) + t24;
+        let t26 = t4.1 * t22 - t4.0 * t25;
+        let t27 = t5.0 * t18 + t5.1 * t20;
+        let t28 = nalgebra::convert::<f64, T>(0.09119999999999999_f64) + t27;
+        let t29 = t28 - nalgebra::convert::<f64, T>(3.20108_f64)
+            - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t30 = t3.1 * t26 - t3.0 * t29;
+        let t31 = t1 * t0.1
+            - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0.0;
+        let t32 = t4.0 * t22 + t4.1 * t25;
+        (
+            t16,
+            t17,
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+        )
     };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t30 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t22
-            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t16.1 * t16.0;
-        let t31 = t27 * t16.1
-            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.0;
-        let t32 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t16.1
-            - t27 * t16.0;
-        let t33 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t34 = t25 * t16.1 - t33 * t16.0;
-        let t35 = t25 * t16.0
-            + nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t16.1;
-        let t36 = t30;
-        let t37 = t32;
-        let t38 = nalgebra::convert::<f64, T>(0.176_f64) * t34;
-        let t39 = nalgebra::convert::<f64, T>(0.0816_f64)
-            + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t34;
-        let t40 = nalgebra::convert::<f64, T>(0.002234874_f64) + t29 + t30;
-        let t41 = nalgebra::convert::<f64, T>(0.008513664_f64)
-            + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t38;
-        let t42 = nalgebra::convert::<f64, T>(0.008952069999999998_f64)
-            + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t29 - t36 + t38;
-        let t43 = nalgebra::convert::<f64, T>(0.000791899_f64)
-            - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t31);
-        let t44 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64) + t15 * t35
-            - ((nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * t16.1 * t16.0
-                - nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t22));
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44)
+    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
+        let t33 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t32
+            - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t34 = (t2 * t30 + t31 * t33
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
+        out0[(1, 0)] = -t34;
+        let t35 = t31 * t33 + t2 * t30;
+        out0[(2, 0)] = -t35;
+        let t36 = t3.1 * t29 + t3.0 * t26;
+        let t37 = t31 * t36;
+        out0[(3, 0)] = -t37;
+        let t38 = t4.1 * t25 + t4.0 * t22;
+        let t39 = t31 * t3.1 * t38 + t2 * t26;
+        out0[(4, 0)] = -t39;
+        let t40 = t5.1 * t20 + t5.0 * t18;
+        let t41 = t3.1 * t4.1 * t40 + t3.0 * t21;
+        let t42 = t2 * t4.0 * t40 - t31 * t41;
+        out0[(5, 0)] = t42;
+        let t43 = t6.1 * t16 + t6.0 * t14;
+        let t44 = t4.1 * t5.1 * t43 + t4.0 * t17;
+        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44)
     };
     let (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t45 = nalgebra::convert::<f64, T>(0.000226071_f64) + t37;
-        let t46 = t40 - t41;
-        let t47 = t28 * (t40 + t41);
-        let t48 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t49 = t28 * t21 * t46 - t48 * t14.1 * t14.0 * t43;
-        let t50 = t14.1 * t44 + t14.0 * t45;
-        let t51 = t14.0 * t44 - t14.1 * t45;
-        let t52 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t53 = t14.1 * t39 - t52 * t14.0;
-        let t54 = t49;
-        let t55 = t51;
-        let t56 = nalgebra::convert::<f64, T>(0.0722_f64)
-            - (nalgebra::convert::<f64, T>(0.01392_f64) + t35);
-        let t57 = nalgebra::convert::<f64, T>(0.209_f64)
-            + (t14.0 * t39 + nalgebra::convert::<f64, T>(0.15571_f64) * t14.1);
-        let t58 = nalgebra::convert::<f64, T>(0.0599069_f64) + t47 + t49;
-        let t59 = nalgebra::convert::<f64, T>(0.052501900000000004_f64) + t42;
+        let t45 = t3.0 * t5.0 * t43 - t3.1 * t44;
+        let t46 = t4.1 * t17 - t4.0 * t5.1 * t43;
+        let t47 = t31 * t45 - t2 * t46;
+        out0[(6, 0)] = t47;
+        let t48 = t13 * t7.1 + t7.0 * t12;
+        let t49 = t5.1 * t6.1 * t48 + t5.0 * t14;
+        let t50 = t4.0 * t6.0 * t48 - t4.1 * t49;
+        let t51 = t5.1 * t14 - t5.0 * t6.1 * t48;
+        let t52 = t3.1 * t50 - t3.0 * t51;
+        let t53 = t4.0 * t49 + t4.1 * t6.0 * t48;
+        let t54 = t31 * t52 + t2 * t53;
+        out0[(7, 0)] = t54;
+        let t55 = t10 * t9.1
+            + nalgebra::convert::<f64, T>(0.00838237590053236_f64) * t9.0;
+        let t56 = t6.0 * t11 - t6.1 * t7.1 * t55;
+        let t57 = t5.1 * t56 + t5.0 * t7.0 * t55;
+        let t58 = t6.0 * t7.1 * t55 + t6.1 * t11;
+        let t59 = t4.1 * t57 + t4.0 * t58;
         (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
     };
     let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
-        let t60 = t24 + t47 - t54;
-        let t61 = nalgebra::convert::<f64, T>(0.00171828_f64) + t50;
-        let t62 = nalgebra::convert::<f64, T>(0.00281083_f64)
-            + (t14.1 * t14.0 * t46 + t21 * t43);
-        let t63 = nalgebra::convert::<f64, T>(0.00813829_f64) - t55;
-        let t64 = t58 - t59;
-        let t65 = t28 * (t58 + t59);
-        let t66 = t28 * t20 * t64 - t48 * t13.1 * t13.0 * t61;
-        let t67 = t13.0 * t62;
-        let t68 = t13.1 * t63;
-        let t69 = t13.1 * t62 + t13.0 * t63;
-        let t70 = t68 - t67;
-        let t71 = t13.1 * t53 - t13.0 * t56;
-        let t72 = t13.0 * t53 + t13.1 * t56;
-        let t73 = t66;
-        let t74 = nalgebra::convert::<f64, T>(0.768_f64) * t57;
+        let t60 = t5.0 * t56 - t5.1 * t7.0 * t55;
+        let t61 = t3.1 * t59 - t3.0 * t60;
+        let t62 = t4.0 * t57 - t4.1 * t58;
+        let t63 = t31 * t61 - t2 * t62;
+        out0[(8, 0)] = t63;
+        out0[(0, 1)] = -t34;
+        let t64 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t66 = t9.1 * t9.1 - t9.0 * t9.0;
+        let t67 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t66
+            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t9.1 * t9.0;
+        let t68 = nalgebra::convert::<f64, T>(0.002234874_f64) + t65 + t67;
+        let t69 = nalgebra::convert::<f64, T>(0.176_f64) * t11;
+        let t70 = nalgebra::convert::<f64, T>(0.008513664_f64)
+            + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t69;
+        let t71 = t64 * (t68 + t70);
+        let t72 = t7.1 * t7.1 - t7.0 * t7.0;
+        let t73 = t68 - t70;
+        let t74 = nalgebra::convert::<f64, T>(2.0_f64);
         (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
     };
-    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t75 = nalgebra::convert::<f64, T>(0.165_f64) * t71;
-        let t76 = t71 - nalgebra::convert::<f64, T>(0.423225_f64)
-            - nalgebra::convert::<f64, T>(0.0988_f64);
-        let t77 = t57 - nalgebra::convert::<f64, T>(1.96992_f64)
-            - nalgebra::convert::<f64, T>(0.1014_f64);
-        let t78 = t72 - nalgebra::convert::<f64, T>(0.065_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0196034_f64)
-            + nalgebra::convert::<f64, T>(0.75644928_f64) + t65 + t66 - t74;
-        let t80 = nalgebra::convert::<f64, T>(0.0199578_f64)
-            + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t60 - t75;
-        let t81 = nalgebra::convert::<f64, T>(0.01660686_f64)
-            + nalgebra::convert::<f64, T>(0.7913653425_f64) + t65 - t73 - t74 - t75;
-        let t82 = t69 - nalgebra::convert::<f64, T>(0.1625184_f64) + t12 * t71
-            + t10 * t57 - nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t83 = t13.1 * t13.0 * t64 + t20 * t61 + t9 * t72
-            - nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t84 = t12 * t72 - t70
-            - nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t85 = t79 - t80;
-        let t86 = t28 * (t79 + t80);
-        let t87 = t28 * t18 * t85 - t48 * t11.1 * t11.0 * t82;
-        let t88 = t11.1 * t83 - t11.0 * t84;
-        let t89 = t11.0 * t83 + t11.1 * t84;
-        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
-    };
     let (
+        t75,
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
         t90,
         t91,
+    ) = {
+        let t75 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t76 = t75 * t9.1
+            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t9.0;
+        let t77 = nalgebra::convert::<f64, T>(0.000791899_f64)
+            - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t76);
+        let t78 = t64 * t72 * t73 - t74 * t7.1 * t7.0 * t77;
+        let t79 = nalgebra::convert::<f64, T>(0.0599069_f64) + t71 + t78;
+        let t80 = t67;
+        let t81 = nalgebra::convert::<f64, T>(0.008952069999999998_f64)
+            + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t65 - t80 + t69;
+        let t82 = nalgebra::convert::<f64, T>(0.052501900000000004_f64) + t81;
+        let t83 = t64 * (t79 + t82);
+        let t84 = t6.1 * t6.1 - t6.0 * t6.0;
+        let t85 = t79 - t82;
+        let t86 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64) + t86 * t15
+            - ((nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * t9.1 * t9.0
+                - nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t66));
+        let t88 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t9.1
+            - t75 * t9.0;
+        let t89 = t88;
+        let t90 = nalgebra::convert::<f64, T>(0.000226071_f64) + t89;
+        let t91 = t7.1 * t87 + t7.0 * t90;
+        (
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+        )
+    };
+    let (
         t92,
         t93,
         t94,
@@ -4028,33 +4066,52 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t102,
         t103,
         t104,
-    ) = {
-        let t90 = t11.1 * t76 - t11.0 * t77;
-        let t91 = t11.0 * t76 + t11.1 * t77;
-        let t92 = t87;
-        let t93 = t89;
-        let t94 = nalgebra::convert::<f64, T>(0.165_f64) * t90;
-        let t95 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
-            + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t90;
-        let t97 = nalgebra::convert::<f64, T>(0.06_f64) + t78;
-        let t98 = nalgebra::convert::<f64, T>(0.09119999999999999_f64) + t91;
-        let t99 = nalgebra::convert::<f64, T>(0.0193444_f64) + t86 + t87;
-        let t100 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) + t95 + t81
-            + t94;
-        let t101 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) + t95 + t86
-            - t92 + t94;
-        let t102 = t88 - t10 * t78 - nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64) + t9 * t91
-            - ((t11.1 * t11.0 * t85 + t18 * t82));
-        let t104 = nalgebra::convert::<f64, T>(0.002074249_f64) - t93;
-        (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103, t104)
-    };
-    let (
         t105,
         t106,
         t107,
         t108,
+    ) = {
+        let t92 = nalgebra::convert::<f64, T>(0.00171828_f64) + t91;
+        let t93 = t64 * t84 * t85 - t74 * t6.1 * t6.0 * t92;
+        let t94 = nalgebra::convert::<f64, T>(0.768_f64) * t19;
+        let t95 = nalgebra::convert::<f64, T>(0.0196034_f64)
+            + nalgebra::convert::<f64, T>(0.75644928_f64) + t83 + t93 - t94;
+        let t96 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t97 = t78;
+        let t98 = t96 + t71 - t97;
+        let t99 = nalgebra::convert::<f64, T>(0.165_f64) * t17;
+        let t100 = nalgebra::convert::<f64, T>(0.0199578_f64)
+            + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t98 - t99;
+        let t101 = t64 * (t95 + t100);
+        let t102 = t5.1 * t5.1 - t5.0 * t5.0;
+        let t103 = t95 - t100;
+        let t104 = nalgebra::convert::<f64, T>(0.00281083_f64)
+            + (t7.1 * t7.0 * t73 + t72 * t77);
+        let t105 = t7.0 * t87 - t7.1 * t90;
+        let t106 = t105;
+        let t107 = nalgebra::convert::<f64, T>(0.00813829_f64) - t106;
+        let t108 = t6.1 * t104 + t6.0 * t107;
+        (
+            t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+        )
+    };
+    let (
         t109,
         t110,
         t111,
@@ -4066,31 +4123,35 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t117,
         t118,
         t119,
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
+        t125,
     ) = {
-        let t105 = t99 - t100;
-        let t106 = t28 * (t99 + t100);
-        let t107 = t28 * t17 * t105 - t48 * t8.1 * t8.0 * t102;
-        let t108 = t8.0 * t103;
-        let t109 = t8.1 * t104;
-        let t110 = t8.1 * t103 - t8.0 * t104;
-        let t111 = t8.1 * t96 - t8.0 * t97;
-        let t112 = t8.0 * t96 + t8.1 * t97;
-        let t113 = nalgebra::convert::<f64, T>(0.632_f64) * t98;
-        let t114 = t98 - nalgebra::convert::<f64, T>(3.20108_f64)
-            - nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t115 = nalgebra::convert::<f64, T>(0.0508752_f64)
-            + nalgebra::convert::<f64, T>(1.01154128_f64) + t106 + t107 - t113;
-        let t116 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t101;
-        let t117 = t28 * (t115 + t116);
-        let t118 = t5.1 * t111 - t5.0 * t114;
-        let t119 = (t28 * (t5.1 * t5.1 - t5.0 * t5.0) * (t115 - t116)
-            - t48 * t5.1 * t5.0
-                * (nalgebra::convert::<f64, T>(0.00298574_f64) + t7 * t111 - t110));
+        let t109 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t111 = t108 - nalgebra::convert::<f64, T>(0.1625184_f64) + t109 * t17
+            + t110 * t19 - nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t112 = t64 * t102 * t103 - t74 * t5.1 * t5.0 * t111;
+        let t113 = nalgebra::convert::<f64, T>(0.0193444_f64) + t101 + t112;
+        let t114 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t115 = t93;
+        let t116 = nalgebra::convert::<f64, T>(0.01660686_f64)
+            + nalgebra::convert::<f64, T>(0.7913653425_f64) + t83 - t115 - t94 - t99;
+        let t117 = nalgebra::convert::<f64, T>(0.165_f64) * t21;
+        let t118 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) + t114 + t116
+            + t117;
+        let t119 = t64 * (t113 + t118);
+        let t120 = t4.1 * t4.1 - t4.0 * t4.0;
+        let t121 = t113 - t118;
+        let t122 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t123 = t6.1 * t6.0 * t85 + t84 * t92 + t122 * t23
+            - nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t124 = t6.0 * t104;
+        let t125 = t6.1 * t107;
         (
-            t105,
-            t106,
-            t107,
-            t108,
             t109,
             t110,
             t111,
@@ -4102,15 +4163,15 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t117,
             t118,
             t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
         )
     };
     let (
-        t120,
-        t121,
-        t122,
-        t123,
-        t124,
-        t125,
         t126,
         t127,
         t128,
@@ -4120,36 +4181,37 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t132,
         t133,
         t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
     ) = {
-        let t120 = (t5.0
-            * (nalgebra::convert::<f64, T>(0.000287981_f64) + t8.1 * t8.0 * t105
-                + t17 * t102)
-            + t5.1
-                * (nalgebra::convert::<f64, T>(0.006158550000000002_f64) + t7 * t112
-                    - ((t108 + t109))));
-        let t121 = nalgebra::convert::<f64, T>(0.11520000000000001_f64) + t112
-            - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t122 = t3 * t118 - t4 * t121;
-        let t123 = (t4 * t118 + t3 * t121
-            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        let t124 = t3 * t121 + t4 * t118;
-        let t125 = t5.1 * t114 + t5.0 * t111;
-        let t126 = t3 * t125;
-        let t127 = t120 + t1 * t4 * t125;
-        let t128 = t8.1 * t97 + t8.0 * t96;
-        let t129 = (t5.0 * (t110 - t6 * t111) - t5.1 * t101);
-        let t130 = t3 * t5.1 * t128 + t4 * t111;
-        let t131 = t1 * (t3 * t111 - t4 * t5.1 * t128) - t129;
-        let t132 = t11.1 * t77 + t11.0 * t76;
-        let t133 = t81 + t9 * t90;
-        let t134 = t5.1 * t8.1 * t132 + t5.0 * t90;
+        let t126 = t125 - t124;
+        let t127 = t109 * t23 - t126
+            - nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t128 = t5.1 * t123 - t5.0 * t127;
+        let t129 = t128 - t110 * t24 - nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t130 = t64 * t120 * t121 - t74 * t4.1 * t4.0 * t129;
+        let t131 = nalgebra::convert::<f64, T>(0.632_f64) * t28;
+        let t132 = nalgebra::convert::<f64, T>(0.0508752_f64)
+            + nalgebra::convert::<f64, T>(1.01154128_f64) + t119 + t130 - t131;
+        let t133 = t112;
+        let t134 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) + t114 + t101
+            - t133 + t117;
+        let t135 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t134;
+        let t136 = t64 * (t132 + t135);
+        let t137 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64) + t122 * t27
+            - ((t5.1 * t5.0 * t103 + t102 * t111));
+        let t138 = t5.0 * t123 + t5.1 * t127;
+        let t139 = t138;
+        let t140 = nalgebra::convert::<f64, T>(0.002074249_f64) - t139;
+        let t141 = t4.1 * t137 - t4.0 * t140;
+        let t142 = nalgebra::convert::<f64, T>(0.316_f64);
         (
-            t120,
-            t121,
-            t122,
-            t123,
-            t124,
-            t125,
             t126,
             t127,
             t128,
@@ -4159,41 +4221,6 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t132,
             t133,
             t134,
-        )
-    };
-    let (
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
-        t140,
-        t141,
-        t142,
-        t143,
-        t144,
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
-    ) = {
-        let t135 = (t5.0 * (t8.1 * t88 - t8.0 * t133 + t6 * t8.0 * t132) + t5.1 * t89);
-        let t136 = t4 * t8.0 * t132 - t3 * t134;
-        let t137 = t135 + t1 * (t4 * t134 + t3 * t8.0 * t132);
-        let t138 = t13.1 * t56 + t13.0 * t53;
-        let t139 = t9 * t71;
-        let t140 = t12 * t138;
-        let t141 = t69 + t19 * t71;
-        let t142 = t139 - t60;
-        let t143 = t11.1 * t141 + t11.0 * t142;
-        let t144 = t70 - t140 - t9 * t11.0 * t138;
-        let t145 = t139 - ((t11.1 * t142 - t11.0 * t141));
-        let t146 = t8.1 * t11.1 * t138 + t8.0 * t71;
-        let t147 = t8.1 * t71 - t8.0 * t11.1 * t138;
-        let t148 = t5.0 * t11.0 * t138 - t5.1 * t146;
-        let t149 = (t5.0 * (t8.1 * t143 + t8.0 * t144 + t6 * t147) + t5.1 * t145);
-        (
             t135,
             t136,
             t137,
@@ -4202,22 +4229,37 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t140,
             t141,
             t142,
-            t143,
-            t144,
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
         )
     };
+    let (t143, t144, t145, t146, t147, t148, t149, t150, t151, t152, t153, t154, t155) = {
+        let t143 = (t64 * (t3.1 * t3.1 - t3.0 * t3.0) * (t132 - t135)
+            - t74 * t3.1 * t3.0
+                * (nalgebra::convert::<f64, T>(0.00298574_f64) + t142 * t26 - t141));
+        let t144 = t31 * t30 - t2 * t33;
+        out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t136 - t143
+            + nalgebra::convert::<f64, T>(0.24_f64) * t144;
+        let t145 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t146 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t147 = t145 + t136 - t143 + t146 * t144;
+        out0[(2, 1)] = t147;
+        let t148 = t4.0 * t137;
+        let t149 = t4.1 * t140;
+        let t150 = (t3.0
+            * (nalgebra::convert::<f64, T>(0.000287981_f64) + t4.1 * t4.0 * t121
+                + t120 * t129)
+            + t3.1
+                * (nalgebra::convert::<f64, T>(0.006158550000000002_f64) + t142 * t32
+                    - ((t148 + t149))));
+        let t151 = t150 + t146 * t2 * t36;
+        out0[(3, 1)] = -t151;
+        let t152 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t153 = (t3.0 * (t141 - t152 * t26) - t3.1 * t134);
+        let t154 = t146 * (t31 * t26 - t2 * t3.1 * t38) - t153;
+        out0[(4, 1)] = t154;
+        let t155 = t116 + t122 * t21;
+        (t143, t144, t145, t146, t147, t148, t149, t150, t151, t152, t153, t154, t155)
+    };
     let (
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
-        t155,
         t156,
         t157,
         t158,
@@ -4227,29 +4269,32 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t162,
         t163,
         t164,
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
     ) = {
-        let t150 = t3 * t148 - t4 * t147;
-        let t151 = t149 + t1 * (t4 * t148 + t3 * t147);
-        let t152 = t52 * t14.1 + t14.0 * t39;
-        let t153 = t13.0 * t50;
-        let t154 = t13.1 * t42;
-        let t155 = t9 * t13.0 * t152;
-        let t156 = t10 * t53;
-        let t157 = t12 * t13.1 * t152;
-        let t158 = t13.1 * t50 - t13.0 * t42 + t19 * t13.0 * t152;
-        let t159 = t51 - t155;
-        let t160 = t11.1 * t158 - t11.0 * t159;
-        let t161 = t11.1 * t13.1 * t152 + t11.0 * t53;
-        let t162 = t11.1 * t53 - t11.0 * t13.1 * t152;
-        let t163 = t153 + t154 - (t156 + t157) + t9 * t162;
-        let t164 = t155 + (t11.0 * t158 + t11.1 * t159);
+        let t156 = (t3.0 * (t4.1 * t128 - t4.0 * t155 + t152 * t4.0 * t40)
+            + t3.1 * t138);
+        let t157 = t156 + t146 * (t2 * t41 + t31 * t4.0 * t40);
+        out0[(5, 1)] = -t157;
+        let t158 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t159 = t108 + t158 * t17;
+        let t160 = t122 * t17;
+        let t161 = t160 - t98;
+        let t162 = t5.1 * t159 + t5.0 * t161;
+        let t163 = t109 * t43;
+        let t164 = t126 - t163 - t122 * t5.0 * t43;
+        let t165 = t160 - ((t5.1 * t161 - t5.0 * t159));
+        let t166 = (t3.0 * (t4.1 * t162 + t4.0 * t164 + t152 * t46) + t3.1 * t165);
+        let t167 = t166 + t146 * (t2 * t45 + t31 * t46);
+        out0[(6, 1)] = t167;
+        let t168 = t6.1 * t91 - t6.0 * t81 + t158 * t6.0 * t48;
+        let t169 = t122 * t6.0 * t48;
+        let t170 = t105 - t169;
         (
-            t150,
-            t151,
-            t152,
-            t153,
-            t154,
-            t155,
             t156,
             t157,
             t158,
@@ -4259,15 +4304,15 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t162,
             t163,
             t164,
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
         )
     };
     let (
-        t165,
-        t166,
-        t167,
-        t168,
-        t169,
-        t170,
         t171,
         t172,
         t173,
@@ -4277,30 +4322,32 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t177,
         t178,
         t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+        t186,
     ) = {
-        let t165 = t8.0 * t13.0 * t152 - t8.1 * t161;
-        let t166 = t8.0 * t161 + t8.1 * t13.0 * t152;
-        let t167 = t5.1 * t165 - t5.0 * t162;
-        let t168 = (t5.0 * (t8.1 * t160 - t8.0 * t163 + t6 * t166) + t5.1 * t164);
-        let t169 = t3 * t167 + t4 * t166;
-        let t170 = t1 * (t4 * t167 - t3 * t166) - t168;
-        let t171 = t33 * t16.1
-            + nalgebra::convert::<f64, T>(0.00838237590053236_f64) * t16.0;
-        let t172 = t26 + t15 * t34;
-        let t173 = t14.1 * t31 + t14.0 * t172;
-        let t174 = t14.1 * t172 - t14.0 * t31;
-        let t175 = t174;
-        let t176 = t13.0 * t173;
-        let t177 = t13.1 * t32;
-        let t178 = t13.0 * t34 - t13.1 * t14.1 * t171;
-        let t179 = t13.0 * t14.1 * t171 + t13.1 * t34;
+        let t171 = t5.1 * t168 - t5.0 * t170;
+        let t172 = t6.0 * t91;
+        let t173 = t6.1 * t81;
+        let t174 = t110 * t14;
+        let t175 = t109 * t6.1 * t48;
+        let t176 = t172 + t173 - (t174 + t175) + t122 * t51;
+        let t177 = t169 + (t5.0 * t168 + t5.1 * t170);
+        let t178 = (t3.0 * (t4.1 * t171 - t4.0 * t176 + t152 * t53) + t3.1 * t177);
+        let t179 = t146 * (t2 * t52 - t31 * t53) - t178;
+        out0[(7, 1)] = t179;
+        let t180 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t181 = t180 + t86 * t11;
+        let t182 = t7.1 * t76 + t7.0 * t181;
+        let t183 = t6.0 * t88 - t6.1 * t182 + t158 * t58;
+        let t184 = t7.1 * t181 - t7.0 * t76;
+        let t185 = t122 * t58;
+        let t186 = t184 - t185;
         (
-            t165,
-            t166,
-            t167,
-            t168,
-            t169,
-            t170,
             t171,
             t172,
             t173,
@@ -4310,41 +4357,6 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t177,
             t178,
             t179,
-        )
-    };
-    let (
-        t180,
-        t181,
-        t182,
-        t183,
-        t184,
-        t185,
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
-    ) = {
-        let t180 = t9 * t179;
-        let t181 = t10 * t14.0 * t171;
-        let t182 = t12 * t178;
-        let t183 = t13.0 * t32 - t13.1 * t173 + t19 * t179;
-        let t184 = t174 - t180;
-        let t185 = t11.1 * t183 - t11.0 * t184;
-        let t186 = t11.1 * t178 + t11.0 * t14.0 * t171;
-        let t187 = t11.0 * t178 - t11.1 * t14.0 * t171;
-        let t188 = t181 + t182 - (t176 + t177) + t9 * t187;
-        let t189 = t180 + (t11.0 * t183 + t11.1 * t184);
-        let t190 = t8.1 * t186 + t8.0 * t179;
-        let t191 = t8.0 * t186 - t8.1 * t179;
-        let t192 = t5.1 * t190 - t5.0 * t187;
-        let t193 = (t5.0 * (t8.1 * t185 - t8.0 * t188 - t6 * t191) + t5.1 * t189);
-        let t194 = t3 * t192 - t4 * t191;
-        (
             t180,
             t181,
             t182,
@@ -4352,113 +4364,107 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t184,
             t185,
             t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
-            t192,
-            t193,
-            t194,
         )
     };
-    let (t195, t196, t197, t198, t199, t200, t201, t202, t203, t204) = {
-        let t195 = t1 * (t4 * t192 + t3 * t191) - t193;
-        let t196 = t23 + t117 - t119 + t1 * t122;
-        let t197 = t108 + t109 - t7 * t128;
-        let t198 = t8.0 * t88 + t8.1 * t133 - t7 * t8.1 * t132;
-        let t199 = t8.1 * t144 - t8.0 * t143 - t7 * t146;
-        let t200 = t8.0 * t160 + t8.1 * t163 + t7 * t165;
-        let t201 = t8.0 * t185 + t8.1 * t188 + t7 * t190;
-        let t202 = t68 - t67 - t140;
-        let t203 = t153 + t154 - t156 - t157;
-        let t204 = t181 - t176 - t177 + t182;
-        (t195, t196, t197, t198, t199, t200, t201, t202, t203, t204)
+    let (t187, t188, t189, t190, t191, t192, t193, t194, t195) = {
+        let t187 = t5.1 * t183 - t5.0 * t186;
+        let t188 = t6.0 * t182;
+        let t189 = t6.1 * t88;
+        let t190 = t110 * t7.0 * t55;
+        let t191 = t109 * t56;
+        let t192 = t190 + t191 - (t188 + t189) + t122 * t60;
+        let t193 = t185 + (t5.0 * t183 + t5.1 * t186);
+        let t194 = (t3.0 * (t4.1 * t187 - t4.0 * t192 - t152 * t62) + t3.1 * t193);
+        let t195 = t146 * (t2 * t61 + t31 * t62) - t194;
+        out0[(8, 1)] = t195;
+        out0[(0, 2)] = -t35;
+        out0[(1, 2)] = t147;
+        out0[(2, 2)] = t145 + t136 - t143;
+        out0[(3, 2)] = -t150;
+        out0[(4, 2)] = -t153;
+        out0[(5, 2)] = -t156;
+        out0[(6, 2)] = t166;
+        (t187, t188, t189, t190, t191, t192, t193, t194, t195)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
-    out0[(0, 1)] = -t123;
-    out0[(0, 2)] = -t124;
-    out0[(0, 3)] = -t126;
-    out0[(0, 4)] = -t130;
-    out0[(0, 5)] = t136;
-    out0[(0, 6)] = t150;
-    out0[(0, 7)] = t169;
-    out0[(0, 8)] = t194;
-    out0[(1, 0)] = -t123;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t117 - t119
-        + nalgebra::convert::<f64, T>(0.24_f64) * t122;
-    out0[(1, 2)] = t196;
-    out0[(1, 3)] = -t127;
-    out0[(1, 4)] = t131;
-    out0[(1, 5)] = -t137;
-    out0[(1, 6)] = t151;
-    out0[(1, 7)] = t170;
-    out0[(1, 8)] = t195;
-    out0[(2, 0)] = -t124;
-    out0[(2, 1)] = t196;
-    out0[(2, 2)] = t23 + t117 - t119;
-    out0[(2, 3)] = -t120;
-    out0[(2, 4)] = -t129;
-    out0[(2, 5)] = -t135;
-    out0[(2, 6)] = t149;
-    out0[(2, 7)] = -t168;
-    out0[(2, 8)] = -t193;
-    out0[(3, 0)] = -t126;
-    out0[(3, 1)] = -t127;
-    out0[(3, 2)] = -t120;
-    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t106 - t107
-        - t113;
-    out0[(3, 4)] = t197;
-    out0[(3, 5)] = t198;
-    out0[(3, 6)] = t199;
-    out0[(3, 7)] = t200;
-    out0[(3, 8)] = t201;
-    out0[(4, 0)] = -t130;
-    out0[(4, 1)] = t131;
-    out0[(4, 2)] = -t129;
-    out0[(4, 3)] = t197;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t86 - t92 + t94;
-    out0[(4, 5)] = -t93;
-    out0[(4, 6)] = t145;
-    out0[(4, 7)] = -t164;
-    out0[(4, 8)] = -t189;
-    out0[(5, 0)] = t136;
-    out0[(5, 1)] = -t137;
-    out0[(5, 2)] = -t135;
-    out0[(5, 3)] = t198;
-    out0[(5, 4)] = -t93;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t65 - t73 - t74 - t75;
-    out0[(5, 6)] = t202;
-    out0[(5, 7)] = t203;
-    out0[(5, 8)] = t204;
-    out0[(6, 0)] = t150;
-    out0[(6, 1)] = t151;
-    out0[(6, 2)] = t149;
-    out0[(6, 3)] = t199;
-    out0[(6, 4)] = t145;
-    out0[(6, 5)] = t202;
-    out0[(6, 6)] = t24 + t47 - t54;
-    out0[(6, 7)] = -t55;
-    out0[(6, 8)] = -t175;
-    out0[(7, 0)] = t169;
-    out0[(7, 1)] = t170;
-    out0[(7, 2)] = -t168;
-    out0[(7, 3)] = t200;
-    out0[(7, 4)] = -t164;
-    out0[(7, 5)] = t203;
-    out0[(7, 6)] = -t55;
-    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t36 + t38;
-    out0[(7, 8)] = -t37;
-    out0[(8, 0)] = t194;
-    out0[(8, 1)] = t195;
-    out0[(8, 2)] = -t193;
-    out0[(8, 3)] = t201;
-    out0[(8, 4)] = -t189;
-    out0[(8, 5)] = t204;
-    out0[(8, 6)] = -t175;
-    out0[(8, 7)] = -t37;
-    out0[(8, 8)] = t26;
+    let (t196, t197, t198, t199, t200) = {
+        out0[(7, 2)] = -t178;
+        out0[(8, 2)] = -t194;
+        out0[(0, 3)] = -t37;
+        out0[(1, 3)] = -t151;
+        out0[(2, 3)] = -t150;
+        out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t119 - t130
+            - t131;
+        let t196 = t148 + t149 - t142 * t38;
+        out0[(4, 3)] = t196;
+        let t197 = t4.0 * t128 + t4.1 * t155 - t142 * t4.1 * t40;
+        out0[(5, 3)] = t197;
+        let t198 = t4.1 * t164 - t4.0 * t162 - t142 * t44;
+        out0[(6, 3)] = t198;
+        let t199 = t4.0 * t171 + t4.1 * t176 + t142 * t50;
+        out0[(7, 3)] = t199;
+        let t200 = t4.0 * t187 + t4.1 * t192 + t142 * t59;
+        out0[(8, 3)] = t200;
+        out0[(0, 4)] = -t39;
+        (t196, t197, t198, t199, t200)
+    };
+    let (t201, t202) = {
+        out0[(1, 4)] = t154;
+        out0[(2, 4)] = -t153;
+        out0[(3, 4)] = t196;
+        out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t101 - t133
+            + t117;
+        out0[(5, 4)] = -t139;
+        out0[(6, 4)] = t165;
+        out0[(7, 4)] = -t177;
+        out0[(8, 4)] = -t193;
+        out0[(0, 5)] = t42;
+        out0[(1, 5)] = -t157;
+        out0[(2, 5)] = -t156;
+        out0[(3, 5)] = t197;
+        out0[(4, 5)] = -t139;
+        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t83 - t115 - t94
+            - t99;
+        let t201 = t125 - t124 - t163;
+        out0[(6, 5)] = t201;
+        let t202 = t172 + t173 - t174 - t175;
+        (t201, t202)
+    };
+    let (t203, t204) = {
+        out0[(7, 5)] = t202;
+        let t203 = t190 - t188 - t189 + t191;
+        out0[(8, 5)] = t203;
+        out0[(0, 6)] = t47;
+        out0[(1, 6)] = t167;
+        out0[(2, 6)] = t166;
+        out0[(3, 6)] = t198;
+        out0[(4, 6)] = t165;
+        out0[(5, 6)] = t201;
+        out0[(6, 6)] = t96 + t71 - t97;
+        out0[(7, 6)] = -t106;
+        let t204 = t184;
+        out0[(8, 6)] = -t204;
+        out0[(0, 7)] = t54;
+        out0[(1, 7)] = t179;
+        out0[(2, 7)] = -t178;
+        out0[(3, 7)] = t199;
+        (t203, t204)
+    };
+    {
+        out0[(4, 7)] = -t177;
+        out0[(5, 7)] = t202;
+        out0[(6, 7)] = -t106;
+        out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t80 + t69;
+        out0[(8, 7)] = -t89;
+        out0[(0, 8)] = t63;
+        out0[(1, 8)] = t195;
+        out0[(2, 8)] = -t194;
+        out0[(3, 8)] = t200;
+        out0[(4, 8)] = -t193;
+        out0[(5, 8)] = t203;
+        out0[(6, 8)] = -t204;
+        out0[(7, 8)] = -t89;
+        out0[(8, 8)] = t180;
+    }
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 9 x 9, with d/dt(Mbar) - 2 Cbar skew.
@@ -4482,6 +4488,7 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 9, 9> {
+    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
     let (
         t0,
         t1,
@@ -4513,38 +4520,39 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t27,
         t28,
         t29,
+        t30,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t1 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t2 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t6 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t10 = crate::trig::sin_cos(q[3]);
-        let t11 = t7 * t10.1 - t8 * t10.0;
-        let t12 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t10.1
-            + t7 * t10.0;
-        let t13 = crate::trig::sin_cos(q[4]);
-        let t14 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t16 = crate::trig::sin_cos(q[5]);
-        let t17 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t19 = crate::trig::sin_cos(q[6]);
-        let t20 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t21 = crate::trig::sin_cos(q[7]);
-        let t22 = crate::trig::sin_cos(q[8]);
-        let t23 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t24 = crate::trig::sin_cos(q[9]);
-        let t25 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t26 = t13.1 * t13.1;
-        let t27 = t13.0 * t13.0;
-        let t28 = t16.1 * t16.1;
-        let t29 = t16.0 * t16.0;
+        let t0 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t2 = t1 * nu[1];
+        let t3 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t4 = crate::trig::sin_cos(q[3]);
+        let t5 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t6 = t3 * t4.1 - t5 * t4.0;
+        let t7 = crate::trig::sin_cos(q[4]);
+        let t8 = crate::trig::sin_cos(q[5]);
+        let t9 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t10 = crate::trig::sin_cos(q[6]);
+        let t11 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t12 = crate::trig::sin_cos(q[7]);
+        let t13 = crate::trig::sin_cos(q[8]);
+        let t14 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t16 = crate::trig::sin_cos(q[9]);
+        let t17 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t18 = t15 * t16.1 - t17 * t16.0;
+        let t19 = t14 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t18;
+        let t20 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t21 = t13.1 * t19 - t20 * t13.0;
+        let t22 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t25 = t15 * t16.0 + t24 * t16.1;
+        let t26 = t23 + t25;
+        let t27 = t22 - t26;
+        let t28 = t12.1 * t21 - t12.0 * t27;
+        let t29 = t28 - nalgebra::convert::<f64, T>(0.423225_f64) - t11;
+        let t30 = nalgebra::convert::<f64, T>(0.1014_f64);
         (
             t0,
             t1,
@@ -4576,10 +4584,10 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t27,
             t28,
             t29,
+            t30,
         )
     };
     let (
-        t30,
         t31,
         t32,
         t33,
@@ -4609,39 +4617,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t57,
         t58,
         t59,
+        t60,
+        t61,
     ) = {
-        let t30 = t28 - t29;
-        let t31 = t19.1 * t19.1;
-        let t32 = t19.0 * t19.0;
-        let t33 = t31 - t32;
-        let t34 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t35 = t21.1 * t21.1;
-        let t36 = t21.0 * t21.0;
-        let t37 = t35 - t36;
-        let t38 = t22.1 * t22.1;
-        let t39 = t22.0 * t22.0;
-        let t40 = t38 - t39;
-        let t41 = t24.1 * t24.1;
-        let t42 = t24.0 * t24.0;
-        let t43 = t41 - t42;
-        let t44 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t33 = t31 + (t13.0 * t19 + t32 * t13.1);
+        let t34 = t33 - nalgebra::convert::<f64, T>(1.96992_f64) - t30;
+        let t35 = t10.1 * t29 - t10.0 * t34;
+        let t36 = t9 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t35;
+        let t37 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t38 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t39 = t12.0 * t21 + t12.1 * t27;
+        let t40 = t39 - t38;
+        let t41 = t37 + t40;
+        let t42 = t8.1 * t36 - t8.0 * t41;
+        let t43 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t44 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t45 = t10.0 * t29 + t10.1 * t34;
+        let t46 = t44 + t45;
+        let t47 = t46 - nalgebra::convert::<f64, T>(3.20108_f64) - t43;
+        let t48 = t7.1 * t42 - t7.0 * t47;
+        let t49 = t6 * t48;
+        let t50 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t4.1
+            + t3 * t4.0;
+        let t51 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t52 = t8.0 * t36 + t8.1 * t41;
+        let t53 = t51 + t52;
+        let t54 = t53 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t55 = t50 * t54;
+        let t56 = t49 - t55;
+        let t57 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t56 - t1);
+        let t58 = t3 * nu[2] * t4.1 - t5 * nu[2] * t4.0;
+        let t59 = nu[3] * t7.0 * t42;
+        let t60 = nu[4] * t8.0 * t36;
+        let t61 = nu[5] * t10.0 * t29;
         (
-            t30,
             t31,
             t32,
             t33,
@@ -4671,11 +4683,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t57,
             t58,
             t59,
+            t60,
+            t61,
         )
     };
     let (
-        t60,
-        t61,
         t62,
         t63,
         t64,
@@ -4704,40 +4716,42 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t87,
         t88,
         t89,
+        t90,
+        t91,
+        t92,
     ) = {
-        let t60 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t62 = nu[6] * t12.0 * t21;
+        let t63 = nu[7] * t13.0 * t19;
+        let t64 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t65 = t64 * nu[8] * t16.0;
+        let t66 = t17 * nu[8] * t16.1;
+        let t67 = t65 + t66;
+        let t68 = t13.1 * t67;
+        let t69 = t20 * nu[7] * t13.1;
+        let t70 = t63 + t68 + t69;
+        let t71 = t12.1 * t70;
+        let t72 = nu[6] * t12.1 * t27;
+        let t73 = t15 * nu[8] * t16.1;
+        let t74 = t17 * nu[8] * t16.0;
+        let t75 = t73 - t74;
+        let t76 = t12.0 * t75;
+        let t77 = t76 - t62 - t71 - t72;
+        let t78 = t10.1 * t77;
+        let t79 = nu[5] * t10.1 * t34;
+        let t80 = nu[7] * t13.1 * t19 - t13.0 * t67 - t20 * nu[7] * t13.0;
+        let t81 = t10.0 * t80;
+        let t82 = t78 - t61 - t79 - t81;
+        let t83 = t8.1 * t82;
+        let t84 = nu[4] * t8.1 * t41;
+        let t85 = nu[6] * t12.1 * t21 - t12.0 * t70 - nu[6] * t12.0 * t27 - t12.1 * t75;
+        let t86 = t8.0 * t85;
+        let t87 = t83 - t60 - t84 - t86;
+        let t88 = t7.1 * t87;
+        let t89 = nu[3] * t7.1 * t47;
+        let t90 = nu[5] * t10.1 * t29 + t10.0 * t77 - nu[5] * t10.0 * t34 + t10.1 * t80;
+        let t91 = t7.0 * t90;
+        let t92 = t88 - t59 - t89 - t91;
         (
-            t60,
-            t61,
             t62,
             t63,
             t64,
@@ -4766,12 +4780,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t87,
             t88,
             t89,
+            t90,
+            t91,
+            t92,
         )
     };
     let (
-        t90,
-        t91,
-        t92,
         t93,
         t94,
         t95,
@@ -4799,43 +4813,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t117,
         t118,
         t119,
+        t120,
+        t121,
+        t122,
+        t123,
     ) = {
-        let t90 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t43
-            + t93 * t24.1 * t24.0;
-        let t95 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t96 = t87 * t24.1 + t95 * t24.0;
-        let t97 = t88 * t24.1 - t87 * t24.0;
-        let t98 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t99 = t81 * t24.1 - t98 * t24.0;
-        let t100 = t81 * t24.0 + t82 * t24.1;
-        let t101 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t102 = t101 * t99;
-        let t103 = t72 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t99;
-        let t104 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t105 = t74 + t100;
-        let t106 = t75 + t91 + t94;
-        let t107 = t76 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t102;
-        let t108 = t77 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t91
-            - t94 + t102;
-        let t109 = t78 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t96);
-        let t110 = t79 + t23 * t100 - ((t90 * t24.1 * t24.0 - t86 * t43));
-        let t111 = t80 + t97;
-        let t112 = t106 - t107;
-        let t113 = t89 * (t106 + t107);
-        let t114 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t115 = t89 * t40 * t112 - t114 * t22.1 * t22.0 * t109;
-        let t116 = t22.1 * t110 + t22.0 * t111;
-        let t117 = t22.0 * t110 - t22.1 * t111;
-        let t118 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t119 = t22.1 * t103 - t118 * t22.0;
+        let t93 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t4.0
+            + t5 * nu[2] * t4.1;
+        let t94 = nu[4] * t8.1 * t36 + t8.0 * t82 - nu[4] * t8.0 * t41 + t8.1 * t85;
+        let t95 = (t48 * t58 + t50 * t92 - t54 * t93 + t6 * t94);
+        let t96 = nu[1] + nu[2];
+        let t97 = nalgebra::convert::<f64, T>(0.1365_f64) * t96;
+        let t98 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t99 = t98 * nu[1] * t50 + nu[0] * t6;
+        let t100 = (t51 * t7.1 * t96 - t43 * nu[3]);
+        let t101 = nu[4] + t7.1 * t96;
+        let t102 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t103 = nu[3] * t8.1;
+        let t104 = t7.0 * t8.0 * t96;
+        let t105 = t103 + t104;
+        let t106 = (t37 * t101 + t102 * t105);
+        let t107 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t109 = t108 * nu[3] + t7.1 * t99;
+        let t110 = t98 * nu[1] * t6;
+        let t111 = nu[0] * t50;
+        let t112 = t110 + t108 * t7.0 * t96 - t111;
+        let t113 = t8.1 * t109 + t8.0 * t112;
+        let t114 = nu[5] + t103 + t104;
+        let t115 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t116 = nu[3] * t8.0 - t7.0 * t8.1 * t96;
+        let t117 = t10.1 * t101 + t10.0 * t116;
+        let t118 = (t30 * t114 + t115 * t117);
+        let t119 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t120 = t10.1 * t113;
+        let t121 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t122 = t7.0 * t99 - t121 * t105;
+        let t123 = t10.0 * t122;
         (
-            t90,
-            t91,
-            t92,
             t93,
             t94,
             t95,
@@ -4863,13 +4878,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t117,
             t118,
             t119,
+            t120,
+            t121,
+            t122,
+            t123,
         )
     };
     let (
-        t120,
-        t121,
-        t122,
-        t123,
         t124,
         t125,
         t126,
@@ -4896,46 +4911,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t147,
         t148,
         t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
     ) = {
-        let t120 = t66 - t105;
-        let t121 = t67 + (t22.0 * t103 + t104 * t22.1);
-        let t122 = t68 + t113 + t115;
-        let t123 = t69 + t108;
-        let t124 = t70 + t113 - t115;
-        let t125 = t3 + t116;
-        let t126 = t4 + (t22.1 * t22.0 * t112 + t40 * t109);
-        let t127 = t71 - t117;
-        let t128 = t122 - t123;
-        let t129 = t89 * (t122 + t123);
-        let t130 = t89 * t37 * t128 - t114 * t21.1 * t21.0 * t125;
-        let t131 = t21.1 * t126 + t21.0 * t127;
-        let t132 = t21.1 * t127 - t21.0 * t126;
-        let t133 = t21.1 * t119 - t21.0 * t120;
-        let t134 = t21.0 * t119 + t21.1 * t120;
-        let t135 = nalgebra::convert::<f64, T>(0.768_f64) * t121;
-        let t136 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t137 = t136 * t133;
-        let t138 = t133 - nalgebra::convert::<f64, T>(0.423225_f64) - t57;
-        let t139 = t121 - nalgebra::convert::<f64, T>(1.96992_f64) - t58;
-        let t140 = t134 - t59;
-        let t141 = t60 + nalgebra::convert::<f64, T>(0.75644928_f64) + t129 + t130
-            - t135;
-        let t142 = t61 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t124
-            - t137;
-        let t143 = t62 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t129 - t130
-            - t135 - t137;
-        let t144 = t131 - nalgebra::convert::<f64, T>(0.1625184_f64) + t20 * t133
-            + t18 * t121 - t63;
-        let t145 = t21.1 * t21.0 * t128 + t37 * t125 + t17 * t134 - t64;
-        let t146 = t20 * t134 - t132 - t65;
-        let t147 = t141 - t142;
-        let t148 = t89 * (t141 + t142);
-        let t149 = t89 * t33 * t147 - t114 * t19.1 * t19.0 * t144;
+        let t124 = t120 - t123;
+        let t125 = nu[6] + t117;
+        let t126 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t127 = t12.1 * t114;
+        let t128 = t10.1 * t116 - t10.0 * t101;
+        let t129 = t12.0 * t128;
+        let t130 = t127 - t129;
+        let t131 = (t22 * t125 + t126 * t130);
+        let t132 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t133 = t132 * t114 + t120 - t123;
+        let t134 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t135 = t134 * t101;
+        let t136 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t137 = t8.1 * t112;
+        let t138 = t8.0 * t109;
+        let t139 = t135 - t136 * t128 - t134 * t117 + t137 - t138;
+        let t140 = t12.1 * t133 + t12.0 * t139;
+        let t141 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t142 = nu[7] + t127 - t129;
+        let t143 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t144 = t13.1 * t125;
+        let t145 = t12.1 * t128 + t12.0 * t114;
+        let t146 = t13.0 * t145;
+        let t147 = t144 + t146;
+        let t148 = (t141 * t142 + t143 * t147);
+        let t149 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t150 = t10.1 * t122;
+        let t151 = t10.0 * t113;
+        let t152 = t121 * t114 + t150 + t151;
+        let t153 = t13.1 * t140 - t13.0 * t152;
+        let t154 = nu[8] - t144 - t146;
         (
-            t120,
-            t121,
-            t122,
-            t123,
             t124,
             t125,
             t126,
@@ -4962,14 +4975,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t147,
             t148,
             t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
         )
     };
     let (
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
         t155,
         t156,
         t157,
@@ -4995,45 +5008,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t177,
         t178,
         t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
     ) = {
-        let t150 = t19.1 * t145 - t19.0 * t146;
-        let t151 = t19.0 * t145 + t19.1 * t146;
-        let t152 = t19.1 * t138 - t19.0 * t139;
-        let t153 = t19.0 * t138 + t19.1 * t139;
-        let t154 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t155 = t154 * t152;
-        let t156 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t157 = t48 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t152;
-        let t158 = t49 + t140;
-        let t159 = t50 + t153;
-        let t160 = t51 + t148 + t149;
-        let t161 = t52 + t156 + t143 + t155;
-        let t162 = t53 + t156 + t148 - t149 + t155;
-        let t163 = t150 - t18 * t140 - t54;
-        let t164 = t55 + t17 * t153 - ((t19.1 * t19.0 * t147 + t33 * t144));
-        let t165 = t56 - t151;
-        let t166 = t160 - t161;
-        let t167 = t89 * (t160 + t161);
-        let t168 = t89 * t30 * t166 - t114 * t16.1 * t16.0 * t163;
-        let t169 = t16.1 * t164 - t16.0 * t165;
-        let t170 = t16.1 * t157 - t16.0 * t158;
-        let t171 = t16.0 * t157 + t16.1 * t158;
-        let t172 = nalgebra::convert::<f64, T>(0.632_f64) * t159;
-        let t173 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t174 = t159 - nalgebra::convert::<f64, T>(3.20108_f64) - t45;
-        let t175 = t46 + t171;
-        let t176 = nalgebra::convert::<f64, T>(0.0508752_f64) + t173 + t167 + t168
-            - t172;
-        let t177 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t162;
-        let t178 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t173 + t167
-            - t168 - t172;
-        let t179 = nalgebra::convert::<f64, T>(0.00298574_f64) + t15 * t170 - t169;
+        let t155 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t156 = t13.1 * t145 - t13.0 * t125;
+        let t157 = t16.1 * t142 + t16.0 * t156;
+        let t158 = t155 * t157;
+        let t159 = (t24 * t154 + t158);
+        let t160 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t161 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t162 = t12.1 * t139;
+        let t163 = t12.0 * t133;
+        let t164 = t161 * t147 + t162 - t163;
+        let t165 = t16.1 * t153 - t16.0 * t164;
+        let t166 = t160 * t165 - t159;
+        let t167 = t16.1 * t166;
+        let t168 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t169 = t16.1 * t156 - t16.0 * t142;
+        let t170 = t64 * t154;
+        let t171 = t16.1 * t164 + t16.0 * t153;
+        let t172 = t160 * t171;
+        let t173 = (t168 * t169 - t170) + t172;
+        let t174 = t16.0 * t173;
+        let t175 = t148 + t149 * t153 + t167 + t174;
+        let t176 = t13.1 * t175;
+        let t177 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t178 = (t15 * t157 + t17 * t169);
+        let t179 = t13.1 * t152;
+        let t180 = t13.0 * t140;
+        let t181 = t179 + t180;
+        let t182 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t183 = t182 * t142 - t179 - t180;
+        let t184 = t160 * t183;
+        let t185 = (t23 * t156 + t177 * t142) + t178 - t149 * t181 + t184;
         (
-            t150,
-            t151,
-            t152,
-            t153,
-            t154,
             t155,
             t156,
             t157,
@@ -5059,15 +5072,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t177,
             t178,
             t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
         )
     };
     let (
-        t180,
-        t181,
-        t182,
-        t183,
-        t184,
-        t185,
         t186,
         t187,
         t188,
@@ -5092,45 +5105,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t207,
         t208,
         t209,
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
     ) = {
-        let t180 = t13.1 * t170 - t13.0 * t174;
-        let t181 = t175 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t182 = t11 * t180;
-        let t183 = t12 * t181;
-        let t184 = t182 - t183;
-        let t185 = t13.1 * t174 + t13.0 * t170;
-        let t186 = t16.1 * t158 + t16.0 * t157;
-        let t187 = t11 * t170 - t12 * t13.1 * t186;
-        let t188 = t19.1 * t139 + t19.0 * t138;
-        let t189 = t143 + t17 * t152;
-        let t190 = t13.1 * t16.1 * t188 + t13.0 * t152;
-        let t191 = t12 * t190 + t11 * t16.0 * t188;
-        let t192 = t21.1 * t120 + t21.0 * t119;
-        let t193 = t17 * t133;
-        let t194 = t131 + t34 * t133;
-        let t195 = t193 - t124;
-        let t196 = t19.1 * t194 + t19.0 * t195;
-        let t197 = t132 - t20 * t192 - t17 * t19.0 * t192;
-        let t198 = t16.1 * t19.1 * t192 + t16.0 * t133;
-        let t199 = t16.1 * t133 - t16.0 * t19.1 * t192;
-        let t200 = t13.0 * t19.0 * t192 - t13.1 * t198;
-        let t201 = t12 * t200 + t11 * t199;
-        let t202 = t118 * t22.1 + t22.0 * t103;
-        let t203 = t17 * t21.0 * t202;
-        let t204 = t21.1 * t116 - t21.0 * t108 + t34 * t21.0 * t202;
-        let t205 = t117 - t203;
-        let t206 = t19.1 * t204 - t19.0 * t205;
-        let t207 = t19.1 * t21.1 * t202 + t19.0 * t119;
-        let t208 = t19.1 * t119 - t19.0 * t21.1 * t202;
-        let t209 = t21.0 * t116 + t21.1 * t108 - (t18 * t119 + t20 * t21.1 * t202)
-            + t17 * t208;
+        let t186 = t13.0 * t185;
+        let t187 = nalgebra::convert::<f64, T>(1.9_f64) * t140 - t131 + t176 - t186;
+        let t188 = t12.1 * t187;
+        let t189 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t190 = t16.0 * t166 - t16.1 * t173;
+        let t191 = t162 - t163;
+        let t192 = t126 * t145 - ((t189 * t156 - t14 * t147)) - t190
+            + nalgebra::convert::<f64, T>(3.5_f64) * t191;
+        let t193 = t12.0 * t192;
+        let t194 = t118 + t119 * t124 + t188 - t193;
+        let t195 = t10.1 * t194;
+        let t196 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t197 = t150 + t151;
+        let t198 = t22 * t145 + nalgebra::convert::<f64, T>(1.9_f64) * t152
+            - ((t13.0 * t175 + t13.1 * t185));
+        let t199 = (t196 * t114 - t38 * t128) + t119 * t197 + t198;
+        let t200 = t10.0 * t199;
+        let t201 = t107 * t113 - t106 + t195 + t200;
+        let t202 = t8.1 * t201;
+        let t203 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t204 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t205 = (t11 * t117 + t204 * t128);
+        let t206 = t137 - t138;
+        let t207 = t135 + t137 - t138;
+        let t208 = t119 * t207;
+        let t209 = t12.0 * t187;
+        let t210 = t12.1 * t192;
+        let t211 = (t44 * t116 + t203 * t101) - t205 + t107 * t206 + t208 + t209 + t210;
+        let t212 = t8.0 * t211;
+        let t213 = t7.1
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t7.1 * t99 - t100 + t202 - t212);
+        let t214 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t215 = t10.0 * t194 - t10.1 * t199;
+        let t216 = t51 * t7.0 * t96 - nalgebra::convert::<f64, T>(3.6_f64) * t7.0 * t99
+            - ((t107 * t7.0 * t99 - ((t9 * t105 - t214 * t116)) - t215));
         (
-            t180,
-            t181,
-            t182,
-            t183,
-            t184,
-            t185,
             t186,
             t187,
             t188,
@@ -5155,16 +5173,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t207,
             t208,
             t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
         )
     };
     let (
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
-        t216,
         t217,
         t218,
         t219,
@@ -5188,46 +5206,49 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t237,
         t238,
         t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
     ) = {
-        let t210 = t16.0 * t21.0 * t202 - t16.1 * t207;
-        let t211 = t16.0 * t207 + t16.1 * t21.0 * t202;
-        let t212 = t13.1 * t210 - t13.0 * t208;
-        let t213 = t12 * t212 - t11 * t211;
-        let t214 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t215 = t98 * t24.1 + t214 * t24.0;
-        let t216 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t217 = t85 + t23 * t99;
-        let t218 = t22.1 * t96 + t22.0 * t217;
-        let t219 = t21.0 * t99 - t21.1 * t22.1 * t215;
-        let t220 = t21.0 * t22.1 * t215 + t21.1 * t99;
-        let t221 = t17 * t220;
-        let t222 = t21.0 * t97 - t21.1 * t218 + t34 * t220;
-        let t223 = t22.1 * t217 - t22.0 * t96 - t221;
-        let t224 = t19.1 * t222 - t19.0 * t223;
-        let t225 = t19.1 * t219 + t19.0 * t22.0 * t215;
-        let t226 = t19.0 * t219 - t19.1 * t22.0 * t215;
-        let t227 = t18 * t22.0 * t215 + t20 * t219 - (t21.0 * t218 + t21.1 * t97)
-            + t17 * t226;
-        let t228 = t16.1 * t225 + t16.0 * t220;
-        let t229 = t16.0 * t225 - t16.1 * t220;
-        let t230 = t13.1 * t228 - t13.0 * t226;
-        let t231 = t12 * t230 + t11 * t229;
-        let t232 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t233 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t234 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t235 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t236 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t237 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t238 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t239 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t217 = t7.0 * t216;
+        let t218 = t50
+            * (t97 + nalgebra::convert::<f64, T>(3.9_f64) * t99 + t213 - t217);
+        let t219 = t8.0 * t201;
+        let t220 = t8.1 * t211;
+        let t221 = t110 - t111;
+        let t222 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t7.0 * t96
+            + t219 + t220 + nalgebra::convert::<f64, T>(7.5_f64) * t221;
+        let t223 = t6 * t222;
+        out0[(1, 0)] = t0 * (t218 - t2 - t57 - t95 + t223)
+            + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t49 - t55);
+        let t224 = t48 * t96;
+        let t225 = t94;
+        let t226 = nalgebra::convert::<f64, T>(17.63_f64) * t221;
+        let t227 = t222;
+        let t228 = t224 + t225 + (t226 - t227);
+        let t229 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t230 = t54 * t96;
+        let t231 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t99;
+        let t232 = t88 - t59 - t89 - t91 - t230 - ((t97 + t213 - t217 - t231));
+        out0[(2, 0)] = nu[1] * t56 - t0 * t6 * t228 - t229 * t50 * t232;
+        let t233 = t90;
+        let t234 = nu[3] * t42;
+        let t235 = t7.0 * t53 * t96;
+        let t236 = nalgebra::convert::<f64, T>(13.73_f64) * t7.0 * t99;
+        let t237 = t216;
+        let t238 = nu[3] * t47;
+        let t239 = t7.1 * t53 * t96;
+        let t240 = nalgebra::convert::<f64, T>(10.13_f64) * t7.1 * t99;
+        let t241 = t0 * t7.1 * (t233 + t234 + (t235 - t236 - t237))
+            + t229 * t7.0
+                * (t83 - t60 - t84 - t86 - t238 - ((t239 - t100 + t202 - t212 - t240)));
+        let t242 = t7.1 * t47 + t7.0 * t42;
+        out0[(3, 0)] = -(t6 * t241 + nu[1] * t50 * t242);
+        let t243 = t36 * t101;
+        let t244 = t85;
         (
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
-            t216,
             t217,
             t218,
             t219,
@@ -5251,14 +5272,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t237,
             t238,
             t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
         )
     };
     let (
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
         t245,
         t246,
         t247,
@@ -5284,43 +5305,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t267,
         t268,
         t269,
+        t270,
+        t271,
+        t272,
+        t273,
     ) = {
-        let t240 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t241 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t242 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t243 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t244 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t245 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t246 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t247 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t248 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t249 = t9 * nu[1] * t11;
-        let t250 = nu[1] + nu[2];
-        let t251 = nu[3] * t16.1;
-        let t252 = nu[3] * t16.0 - t13.0 * t16.1 * t250;
-        let t253 = t13.0 * t16.0 * t250;
-        let t254 = t251 + t253;
-        let t255 = nu[4] + t13.1 * t250;
-        let t256 = t17 * t255;
-        let t257 = t19.1 * t252 - t19.0 * t255;
-        let t258 = t19.1 * t255 + t19.0 * t252;
-        let t259 = nu[5] + t251 + t253;
-        let t260 = t21.1 * t259;
-        let t261 = t21.1 * t257 + t21.0 * t259;
-        let t262 = t21.0 * t257;
-        let t263 = t260 - t262;
-        let t264 = nu[6] + t258;
-        let t265 = t22.1 * t264;
-        let t266 = t22.1 * t261 - t22.0 * t264;
-        let t267 = t22.0 * t261;
-        let t268 = t265 + t267;
-        let t269 = nu[7] + t260 - t262;
+        let t245 = t46 * t116;
+        let t246 = nalgebra::convert::<f64, T>(10.13_f64) * t206;
+        let t247 = t211;
+        let t248 = t243 + t244 + (t245 + t246 - t247);
+        let t249 = t41 * t101;
+        let t250 = t46 * t105;
+        let t251 = nalgebra::convert::<f64, T>(7.73_f64) * t113;
+        let t252 = t78 - t61 - t79 - t81 - t249 - ((t250 - t106 + t195 + t200 - t251));
+        let t253 = t0 * t8.1 * t248 + t229 * t8.0 * t252;
+        let t254 = t0 * t8.1 * t252 - t0 * t8.0 * t248;
+        let t255 = t8.1 * t41 + t8.0 * t36;
+        let t256 = t6 * t42 - t50 * t7.1 * t255;
+        out0[(4, 0)] = nu[1] * t256 - t6 * t7.1 * t253 - t50 * t254;
+        let t257 = t80;
+        let t258 = t29 * t114;
+        let t259 = t40 * t128;
+        let t260 = nalgebra::convert::<f64, T>(7.73_f64) * t197;
+        let t261 = t199;
+        let t262 = t257 + t258 + (t261 - t259 - t260);
+        let t263 = t34 * t114;
+        let t264 = t40 * t117;
+        let t265 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t124;
+        let t266 = t76 - t62 - t71 - t72 - t263 - ((t118 + t264 + t188 - t193 - t265));
+        let t267 = t0 * t10.1 * t262 + t229 * t10.0 * t266;
+        let t268 = t0 * t10.1 * t266 - t0 * t10.0 * t262;
+        let t269 = t7.1 * t8.1 * t267 + t7.0 * t268;
+        let t270 = t10.1 * t34 + t10.0 * t29;
+        let t271 = t7.1 * t8.1 * t270 + t7.0 * t35;
+        let t272 = t50 * t271 + t6 * t8.0 * t270;
+        out0[(5, 0)] = t50 * t8.0 * t267 - t6 * t269 - nu[1] * t272;
+        let t273 = t21 * t125;
         (
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
             t245,
             t246,
             t247,
@@ -5346,13 +5367,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t267,
             t268,
             t269,
+            t270,
+            t271,
+            t272,
+            t273,
         )
     };
     let (
-        t270,
-        t271,
-        t272,
-        t273,
         t274,
         t275,
         t276,
@@ -5379,42 +5400,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t297,
         t298,
         t299,
+        t300,
+        t301,
+        t302,
+        t303,
     ) = {
-        let t270 = t24.1 * t266 - t24.0 * t269;
-        let t271 = t24.1 * t269 + t24.0 * t266;
-        let t272 = nu[8] - t265 - t267;
-        let t273 = t44 * nu[1];
-        let t274 = nalgebra::convert::<f64, T>(0.1365_f64) * t250;
-        let t275 = nalgebra::convert::<f64, T>(0.0508752_f64) * t13.0 * t250;
-        let t276 = t232 * t13.1 * t250;
-        let t277 = t0 * nu[3];
-        let t278 = (t46 * t13.1 * t250 - t45 * nu[3]);
-        let t279 = t51 * t252;
-        let t280 = t54 * t254;
-        let t281 = t55 * t255;
-        let t282 = (t49 * t255 + t233 * t254);
-        let t283 = t60 * t257;
-        let t284 = t63 * t258;
-        let t285 = t64 * t259;
-        let t286 = (t58 * t259 + t236 * t258);
-        let t287 = (t57 * t258 + t238 * t257);
-        let t288 = t68 * t261;
-        let t289 = t3 * t263;
-        let t290 = t4 * t264;
-        let t291 = (t66 * t264 + t240 * t263);
-        let t292 = t75 * t266;
-        let t293 = t78 * t268;
-        let t294 = t79 * t269;
-        let t295 = (t73 * t269 + t241 * t268);
-        let t296 = t87 * t272;
-        let t297 = t244 * t271;
-        let t298 = t214 * t272;
-        let t299 = (t82 * t272 + t297);
+        let t274 = t33 * t145;
+        let t275 = nalgebra::convert::<f64, T>(5.13_f64) * t191;
+        let t276 = t192;
+        let t277 = t73 - t74 - t273 - ((t274 + t275 - t276));
+        let t278 = t27 * t125;
+        let t279 = t33 * t130;
+        let t280 = nalgebra::convert::<f64, T>(3.23_f64) * t140;
+        let t281 = t63 + t68 + t69 + t278 + (t279 - t131 + t176 - t186 - t280);
+        let t282 = t0 * t12.1 * t277 + t229 * t12.0 * t281;
+        let t283 = t0 * t12.0 * t277 - t0 * t12.1 * t281;
+        let t284 = t8.1 * t10.1 * t282 - t8.0 * t283;
+        let t285 = t7.1 * t284 - t7.0 * t10.0 * t282;
+        let t286 = t8.0 * t10.1 * t282 + t8.1 * t283;
+        let t287 = t12.1 * t27 + t12.0 * t21;
+        let t288 = t8.1 * t10.1 * t287 + t8.0 * t28;
+        let t289 = t7.0 * t10.0 * t287 - t7.1 * t288;
+        let t290 = t8.1 * t28 - t8.0 * t10.1 * t287;
+        let t291 = t50 * t289 + t6 * t290;
+        out0[(6, 0)] = t6 * t285 - t50 * t286 + nu[1] * t291;
+        let t292 = t19 * t142;
+        let t293 = t26 * t156;
+        let t294 = nalgebra::convert::<f64, T>(3.23_f64) * t181;
+        let t295 = t185;
+        let t296 = t292 + (t293 - t294 - t295);
+        let t297 = t20 * t142;
+        let t298 = t26 * t147;
+        let t299 = nalgebra::convert::<f64, T>(1.63_f64) * t153;
+        let t300 = t65 + t66 + t297 + (t148 - t298 + t167 + t174 - t299);
+        let t301 = t229 * t13.0 * t300 - t0 * t13.1 * t296;
+        let t302 = t0 * t13.0 * t296 + t0 * t13.1 * t300;
+        let t303 = t10.1 * t12.1 * t301 + t10.0 * t302;
         (
-            t270,
-            t271,
-            t272,
-            t273,
             t274,
             t275,
             t276,
@@ -5441,13 +5463,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t297,
             t298,
             t299,
+            t300,
+            t301,
+            t302,
+            t303,
         )
     };
     let (
-        t300,
-        t301,
-        t302,
-        t303,
         t304,
         t305,
         t306,
@@ -5474,49 +5496,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t327,
         t328,
         t329,
+        t330,
+        t331,
+        t332,
+        t333,
     ) = {
-        let t300 = (t81 * t271 + t98 * t270);
-        let t301 = nu[1]
-            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t184 - t44);
-        let t302 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t10.0
-            + t8 * nu[2] * t10.1;
-        let t303 = t7 * nu[2] * t10.1 - t8 * nu[2] * t10.0;
-        let t304 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t24.1
-            * t24.0;
-        let t305 = t92 * nu[8] * t42;
-        let t306 = t93 * nu[8] * t41;
-        let t307 = t246 * nu[8] * t24.0 - t95 * nu[8] * t24.1;
-        let t308 = t87 * nu[8] * t24.1 + t95 * nu[8] * t24.0;
-        let t309 = t214 * nu[8] * t24.0;
-        let t310 = t81 * nu[8] * t24.1;
-        let t311 = t98 * nu[8] * t24.0;
-        let t312 = t98 * nu[8] * t24.1;
-        let t313 = t309 + t312;
-        let t314 = t310 - t311;
-        let t315 = (t306 - t304 - t305);
-        let t316 = (t90 * nu[8] * t41
-            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t42
-            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t24.1
-                * t24.0);
-        let t317 = t308;
-        let t318 = t101 * t313;
-        let t319 = t315 + t318;
-        let t320 = t23 * t314;
-        let t321 = t320 - t316;
-        let t322 = t306 - t304 - t305 + nalgebra::convert::<f64, T>(0.176_f64) * t313;
-        let t323 = t89 * (t306 - t304 - t305 - t318);
-        let t324 = t114 * nu[7] * t22.1 * t22.0 * t112;
-        let t325 = t89 * t40 * t322;
-        let t326 = t25 * nu[7] * t39 * t109;
-        let t327 = t114 * nu[7] * t38 * t109;
-        let t328 = t114 * t22.1 * t22.0 * t307;
-        let t329 = t22.1 * t321 - nu[7] * t22.0 * t110 + nu[7] * t22.1 * t111
-            - t22.0 * t308;
+        let t304 = t8.1 * t303 - t8.0 * t12.0 * t301;
+        let t305 = t10.0 * t12.1 * t301 - t10.1 * t302;
+        let t306 = t7.1 * t304 - t7.0 * t305;
+        let t307 = t8.0 * t303 + t8.1 * t12.0 * t301;
+        let t308 = t20 * t13.1 + t13.0 * t19;
+        let t309 = t10.1 * t12.1 * t308 + t10.0 * t21;
+        let t310 = t8.0 * t12.0 * t308 - t8.1 * t309;
+        let t311 = t10.1 * t21 - t10.0 * t12.1 * t308;
+        let t312 = t7.1 * t310 - t7.0 * t311;
+        let t313 = t8.0 * t309 + t8.1 * t12.0 * t308;
+        let t314 = t50 * t312 - t6 * t313;
+        out0[(7, 0)] = t6 * t306 - t50 * t307 + nu[1] * t314;
+        let t315 = t17 * t154;
+        let t316 = t315 + (t158 - t159);
+        let t317 = t155 * t169;
+        let t318 = t173;
+        let t319 = t170 + (t318 - t317 - t172);
+        let t320 = t229 * t16.0 * t316 - t0 * t16.1 * t319;
+        let t321 = t0 * t16.1 * t316 + t0 * t16.0 * t319;
+        let t322 = t12.1 * t13.1 * t320 - t12.0 * t321;
+        let t323 = t10.1 * t322 - t10.0 * t13.0 * t320;
+        let t324 = t12.0 * t13.1 * t320 + t12.1 * t321;
+        let t325 = t8.1 * t323 - t8.0 * t324;
+        let t326 = t10.0 * t322 + t10.1 * t13.0 * t320;
+        let t327 = t7.1 * t325 - t7.0 * t326;
+        let t328 = t8.0 * t323 + t8.1 * t324;
+        let t329 = t17 * t16.1 + t64 * t16.0;
+        let t330 = t12.0 * t18 - t12.1 * t13.1 * t329;
+        let t331 = t10.1 * t330 + t10.0 * t13.0 * t329;
+        let t332 = t12.0 * t13.1 * t329 + t12.1 * t18;
+        let t333 = t8.1 * t331 + t8.0 * t332;
         (
-            t300,
-            t301,
-            t302,
-            t303,
             t304,
             t305,
             t306,
@@ -5543,13 +5559,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t327,
             t328,
             t329,
+            t330,
+            t331,
+            t332,
+            t333,
         )
     };
     let (
-        t330,
-        t331,
-        t332,
-        t333,
         t334,
         t335,
         t336,
@@ -5576,45 +5592,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t357,
         t358,
         t359,
+        t360,
+        t361,
+        t362,
     ) = {
-        let t330 = nu[7] * t22.1 * t110 + t22.0 * t321 + nu[7] * t22.0 * t111
-            + t22.1 * t308;
-        let t331 = nu[7] * t22.0 * t103;
-        let t332 = t22.1 * t313;
-        let t333 = t118 * nu[7] * t22.1;
-        let t334 = t331 + t332 + t333;
-        let t335 = nu[7] * t22.1 * t103 - t22.0 * t313 - t118 * nu[7] * t22.0;
-        let t336 = (t325 - t324 + t326 - t327 - t328);
-        let t337 = t323 - t336;
-        let t338 = nu[7] * t38 * t112 - nu[7] * t39 * t112 + t22.1 * t22.0 * t322
-            - t245 * nu[7] * t22.1 * t22.0 * t109 + t40 * t307;
-        let t339 = t338;
-        let t340 = t330;
-        let t341 = t335;
-        let t342 = t323 - t324 + t325 + t326 - t327 - t328 + t319;
-        let t343 = t89 * (t323 - t315 - t318 - t324 + t325 + t326 - t327 - t328);
-        let t344 = t114 * nu[6] * t21.1 * t21.0 * t128;
-        let t345 = t89 * t37 * t342;
-        let t346 = t25 * nu[6] * t36 * t125;
-        let t347 = t114 * nu[6] * t35 * t125;
-        let t348 = t114 * t21.1 * t21.0 * t329;
-        let t349 = nu[6] * t36 * t128;
-        let t350 = nu[6] * t35 * t128;
-        let t351 = t21.1 * t21.0 * t342;
-        let t352 = t245 * nu[6] * t21.1 * t21.0 * t125;
-        let t353 = t37 * t329;
-        let t354 = nu[6] * t21.0 * t119;
-        let t355 = t21.1 * t334;
-        let t356 = nu[6] * t21.1 * t120;
-        let t357 = t21.0 * t314;
-        let t358 = t357 - t354 - t355 - t356;
-        let t359 = nu[6] * t21.1 * t119 - t21.0 * t334 - nu[6] * t21.0 * t120
-            - t21.1 * t314;
+        let t334 = t10.0 * t330 - t10.1 * t13.0 * t329;
+        let t335 = t7.1 * t333 - t7.0 * t334;
+        let t336 = t8.0 * t331 - t8.1 * t332;
+        let t337 = t50 * t335 + t6 * t336;
+        out0[(8, 0)] = t6 * t327 - t50 * t328 + nu[1] * t337;
+        out0[(0, 1)] = -(t0 * (t57 + t95 + (t218 - t2 + t223)));
+        let t338 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t16.1
+            * t16.0;
+        let t339 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t340 = t16.0 * t16.0;
+        let t341 = t339 * nu[8] * t340;
+        let t342 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t343 = t16.1 * t16.1;
+        let t344 = t342 * nu[8] * t343;
+        let t345 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t346 = t345 * t67;
+        let t347 = t0 * (t344 - t338 - t341 - t346);
+        let t348 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t349 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t350 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t351 = t343 - t340;
+        let t352 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t351
+            + t342 * t16.1 * t16.0;
+        let t353 = t349 + t350 + t352;
+        let t354 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t355 = t345 * t18;
+        let t356 = t354 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t355;
+        let t357 = t353 - t356;
+        let t358 = t348 * nu[7] * t13.1 * t13.0 * t357;
+        let t359 = t13.1 * t13.1;
+        let t360 = t13.0 * t13.0;
+        let t361 = t359 - t360;
+        let t362 = t344 - t338 - t341 + nalgebra::convert::<f64, T>(0.176_f64) * t67;
         (
-            t330,
-            t331,
-            t332,
-            t333,
             t334,
             t335,
             t336,
@@ -5641,12 +5656,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t357,
             t358,
             t359,
+            t360,
+            t361,
+            t362,
         )
     };
     let (
-        t360,
-        t361,
-        t362,
         t363,
         t364,
         t365,
@@ -5674,50 +5689,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t387,
         t388,
         t389,
+        t390,
+        t391,
+        t392,
+        t393,
     ) = {
-        let t360 = (t345 - t344 + t346 - t347 - t348);
-        let t361 = (nu[6] * t21.1 * t126 + t21.0 * t338 + nu[6] * t21.0 * t127
-            + t21.1 * t330);
-        let t362 = nalgebra::convert::<f64, T>(0.768_f64) * t335;
-        let t363 = t136 * t358;
-        let t364 = t20 * t358
-            - ((nu[6] * t21.0 * t126 - t21.1 * t338 - nu[6] * t21.1 * t127
-                + t21.0 * t330)) + t17 * t335;
-        let t365 = t17 * t359;
-        let t366 = t350 - t349 + t351 - t352 + t353 + t365;
-        let t367 = t20 * t359;
-        let t368 = t361 + t367;
-        let t369 = t343 - t344 + t345 + t346 - t347 - t348 - t362
-            - ((t323 - t336 - t363));
-        let t370 = t89
-            * (t323 - t336 + t343 - t344 + t345 + t346 - t347 - t348 - t362 - t363);
-        let t371 = t114 * nu[5] * t19.1 * t19.0 * t147;
-        let t372 = t89 * t33 * t369;
-        let t373 = t25 * nu[5] * t32 * t144;
-        let t374 = t114 * nu[5] * t31 * t144;
-        let t375 = t114 * t19.1 * t19.0 * t364;
-        let t376 = nu[5] * t19.1 * t145 + t19.0 * t366 - nu[5] * t19.0 * t146
-            + t19.1 * t368;
-        let t377 = nu[5] * t19.0 * t138;
-        let t378 = t19.1 * t358;
-        let t379 = nu[5] * t19.1 * t139;
-        let t380 = t19.0 * t335;
-        let t381 = t378 - t377 - t379 - t380;
-        let t382 = nu[5] * t19.1 * t138 + t19.0 * t358 - nu[5] * t19.0 * t139
-            + t19.1 * t335;
-        let t383 = (t372 - t371 + t373 - t374 - t375);
-        let t384 = (nu[5] * t31 * t147 - nu[5] * t32 * t147 + t19.1 * t19.0 * t369
-            - t245 * nu[5] * t19.1 * t19.0 * t144 + t33 * t364);
-        let t385 = t376;
-        let t386 = t382;
-        let t387 = t154 * t381;
-        let t388 = t370 - t383 + t387;
-        let t389 = t19.1 * t366 - nu[5] * t19.0 * t145 - nu[5] * t19.1 * t146
-            - t19.0 * t368 - t18 * t359;
+        let t363 = t0 * t361 * t362;
+        let t364 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t365 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t366 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t367 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t368 = t366 * t16.1 + t367 * t16.0;
+        let t369 = t365 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t368);
+        let t370 = t364 * nu[7] * t360 * t369;
+        let t371 = t348 * nu[7] * t359 * t369;
+        let t372 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t373 = t372 * nu[8] * t16.0 - t367 * nu[8] * t16.1;
+        let t374 = t348 * t13.1 * t13.0 * t373;
+        let t375 = (t363 - t358 + t370 - t371 - t374);
+        let t376 = (t344 - t338 - t341);
+        let t377 = t0 * (t347 - t376 - t346 - t358 + t363 + t370 - t371 - t374);
+        let t378 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t379 = t0 * (t353 + t356);
+        let t380 = t0 * t361 * t357 - t348 * t13.1 * t13.0 * t369;
+        let t381 = t378 + t379 + t380;
+        let t382 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t383 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t384 = t383 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t350
+            - t352 + t355;
+        let t385 = t382 + t384;
+        let t386 = t381 - t385;
+        let t387 = t348 * nu[6] * t12.1 * t12.0 * t386;
+        let t388 = t12.1 * t12.1;
+        let t389 = t12.0 * t12.0;
+        let t390 = t388 - t389;
+        let t391 = t376 + t346;
+        let t392 = t347 - t358 + t363 + t370 - t371 - t374 + t391;
+        let t393 = t0 * t390 * t392;
         (
-            t360,
-            t361,
-            t362,
             t363,
             t364,
             t365,
@@ -5745,13 +5754,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t387,
             t388,
             t389,
+            t390,
+            t391,
+            t392,
+            t393,
         )
     };
     let (
-        t390,
-        t391,
-        t392,
-        t393,
         t394,
         t395,
         t396,
@@ -5778,55 +5787,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t417,
         t418,
         t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
     ) = {
-        let t390 = t17 * t382;
-        let t391 = t390 - t384;
-        let t392 = t370 - t371 + t372 + t373 - t374 - t375
-            - ((t343 - t360 - t362 - t363 + t387));
-        let t393 = t89
-            * (t343 - t360 - t362 - t363 + t370 - t371 + t372 + t373 - t374 - t375
-                + t387);
-        let t394 = t114 * nu[4] * t16.1 * t16.0 * t166;
-        let t395 = t89 * t30 * t392;
-        let t396 = t25 * nu[4] * t29 * t163;
-        let t397 = t114 * nu[4] * t28 * t163;
-        let t398 = t114 * t16.1 * t16.0 * t389;
-        let t399 = nu[4] * t29 * t166;
-        let t400 = nu[4] * t28 * t166;
-        let t401 = t16.1 * t16.0 * t392;
-        let t402 = t245 * nu[4] * t16.1 * t16.0 * t163;
-        let t403 = t30 * t389;
-        let t404 = nu[4] * t16.0 * t157;
-        let t405 = t16.1 * t381;
-        let t406 = nu[4] * t16.1 * t158;
-        let t407 = t16.0 * t359;
-        let t408 = t405 - t404 - t406 - t407;
-        let t409 = nu[4] * t16.1 * t157 + t16.0 * t381 - nu[4] * t16.0 * t158
-            + t16.1 * t359;
-        let t410 = (nu[4] * t16.1 * t164 + t16.0 * t391 - nu[4] * t16.0 * t165
-            - t16.1 * t376);
-        let t411 = nalgebra::convert::<f64, T>(0.632_f64) * t382;
-        let t412 = t15 * t409;
-        let t413 = t89
-            * (t370 - t383 + t387 + t393 - t394 + t395 + t396 - t397 - t398 - t411);
-        let t414 = nu[3] * t13.0 * t170;
-        let t415 = t13.1 * t408;
-        let t416 = nu[3] * t13.1 * t174;
-        let t417 = t13.0 * t382;
-        let t418 = t415 - t414 - t416 - t417;
-        let t419 = (t89 * (t26 - t27)
-            * (t393 - t394 + t395 + t396 - t397 - t398 - t411 - t388)
-            - t114 * nu[3] * t13.1 * t13.0 * (t176 - t177) + t25 * nu[3] * t27 * t179
-            - t114 * nu[3] * t26 * t179
-            - t114 * t13.1 * t13.0
-                * (t15 * t408
-                    - ((t16.1 * t391 - nu[4] * t16.0 * t164 - nu[4] * t16.1 * t165
-                        + t16.0 * t376))));
+        let t394 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t395 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t396 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t397 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t398 = t395 + t182 * t25 - ((t396 * t16.1 * t16.0 - t397 * t351));
+        let t399 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t400 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t401 = t400 * t16.1 - t366 * t16.0;
+        let t402 = t399 + t401;
+        let t403 = t13.1 * t398 + t13.0 * t402;
+        let t404 = t394 + t403;
+        let t405 = t364 * nu[6] * t389 * t404;
+        let t406 = t348 * nu[6] * t388 * t404;
+        let t407 = (t396 * nu[8] * t343
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t340
+            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t16.1
+                * t16.0);
+        let t408 = t182 * t75;
+        let t409 = t408 - t407;
+        let t410 = t366 * nu[8] * t16.1 + t367 * nu[8] * t16.0;
+        let t411 = t13.1 * t409 - nu[7] * t13.0 * t398 + nu[7] * t13.1 * t402
+            - t13.0 * t410;
+        let t412 = t348 * t12.1 * t12.0 * t411;
+        let t413 = nalgebra::convert::<f64, T>(0.768_f64) * t80;
+        let t414 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t415 = t414 * t77;
+        let t416 = t0
+            * (t347 - t375 + t377 - t387 + t393 + t405 - t406 - t412 - t413 - t415);
+        let t417 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t418 = t0 * (t381 + t385);
+        let t419 = t0 * t390 * t386 - t348 * t12.1 * t12.0 * t404;
+        let t420 = nalgebra::convert::<f64, T>(0.768_f64) * t33;
+        let t421 = t417 + nalgebra::convert::<f64, T>(0.75644928_f64) + t418 + t419
+            - t420;
+        let t422 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t423 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t424 = t423 + t379 - t380;
         (
-            t390,
-            t391,
-            t392,
-            t393,
             t394,
             t395,
             t396,
@@ -5853,14 +5857,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t417,
             t418,
             t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
         )
     };
     let (
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
         t425,
         t426,
         t427,
@@ -5886,44 +5890,54 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t447,
         t448,
         t449,
+        t450,
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
     ) = {
-        let t420 = (t180 * t303 + t12 * t418 - t181 * t302 + t11 * t409);
-        let t421 = t180 * t250;
-        let t422 = t181 * t250;
-        let t423 = t409;
-        let t424 = t89 * (t413 - t419);
-        let t425 = t13.1 * t176 * t250;
-        let t426 = t13.0 * t179 * t250;
-        let t427 = t13.1 * t179 * t250;
-        let t428 = t13.0 * t177 * t250;
-        let t429 = t13.0 * t175 * t250;
-        let t430 = t13.1 * t175 * t250;
-        let t431 = t13.1 * t178 * t250;
-        let t432 = nu[3] * (t47 + t15 * t171 - ((t16.0 * t164 + t16.1 * t165)));
-        let t433 = nu[3] * (t0 + t16.1 * t16.0 * t166 + t30 * t163);
-        let t434 = t13.0 * t178 * t250;
-        let t435 = nu[3] * t170;
-        let t436 = nu[3] * t174;
-        let t437 = t13.1 * t174 * t250 + (t13.0 * t170 * t250 + t13.1 * t174 * t250)
-            + t13.0 * t170 * t250;
-        let t438 = t160 * t254;
-        let t439 = t163 * t252;
-        let t440 = t163 * t254;
-        let t441 = t161 * t252;
-        let t442 = t159 * t252;
-        let t443 = t159 * t254;
-        let t444 = t162 * t254;
-        let t445 = t165 * t255;
-        let t446 = t164 * t255;
-        let t447 = t162 * t252;
-        let t448 = t157 * t255;
-        let t449 = t158 * t255;
+        let t425 = t414 * t28;
+        let t426 = t422 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t424
+            - t425;
+        let t427 = t421 - t426;
+        let t428 = t348 * nu[5] * t10.1 * t10.0 * t427;
+        let t429 = t10.1 * t10.1;
+        let t430 = t10.0 * t10.0;
+        let t431 = t429 - t430;
+        let t432 = t377 - t387 + t393 + t405 - t406 - t412 - t413
+            - ((t347 - t375 - t415));
+        let t433 = t0 * t431 * t432;
+        let t434 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t435 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t436 = t435 + (t13.1 * t13.0 * t357 + t361 * t369);
+        let t437 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t438 = t13.0 * t398 - t13.1 * t402;
+        let t439 = t437 - t438;
+        let t440 = t12.1 * t436 + t12.0 * t439;
+        let t441 = t440 - nalgebra::convert::<f64, T>(0.1625184_f64) + t132 * t28
+            + t121 * t33 - t434;
+        let t442 = t364 * nu[5] * t430 * t441;
+        let t443 = t348 * nu[5] * t429 * t441;
+        let t444 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t445 = nu[7] * t359 * t357 - nu[7] * t360 * t357 + t13.1 * t13.0 * t362
+            - t444 * nu[7] * t13.1 * t13.0 * t369 + t361 * t373;
+        let t446 = nu[7] * t13.1 * t398 + t13.0 * t409 + nu[7] * t13.0 * t402
+            + t13.1 * t410;
+        let t447 = t132 * t77
+            - ((nu[6] * t12.0 * t436 - t12.1 * t445 - nu[6] * t12.1 * t439
+                + t12.0 * t446)) + t134 * t80;
+        let t448 = t348 * t10.1 * t10.0 * t447;
+        let t449 = (t433 - t428 + t442 - t443 - t448);
+        let t450 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t451 = t450 * t82;
+        let t452 = (t393 - t387 + t405 - t406 - t412);
+        let t453 = t0
+            * (t377 - t452 - t413 - t415 + t416 - t428 + t433 + t442 - t443 - t448
+                + t451);
+        let t454 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t455 = t0 * (t421 + t426);
         (
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
             t425,
             t426,
             t427,
@@ -5949,15 +5963,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t447,
             t448,
             t449,
+            t450,
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
         )
     };
     let (
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
         t456,
         t457,
         t458,
@@ -5982,44 +5996,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t477,
         t478,
         t479,
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
     ) = {
-        let t450 = t359;
-        let t451 = t141 * t258;
-        let t452 = t144 * t257;
-        let t453 = t144 * t258;
-        let t454 = t142 * t257;
-        let t455 = t140 * t257;
-        let t456 = t140 * t258;
-        let t457 = t143 * t258;
-        let t458 = t146 * t259;
-        let t459 = t145 * t259;
-        let t460 = t143 * t257;
-        let t461 = t138 * t259;
-        let t462 = t139 * t259;
-        let t463 = t89 * (t343 - t360 - t362 - t363);
-        let t464 = t138 * t257 - t139 * t258 - ((t139 * t258 - t138 * t257));
-        let t465 = t122 * t263;
-        let t466 = t125 * t261;
-        let t467 = t125 * t263;
-        let t468 = t123 * t261;
-        let t469 = t121 * t261;
-        let t470 = t121 * t263;
-        let t471 = t124 * t263;
-        let t472 = t127 * t264;
-        let t473 = t126 * t264;
-        let t474 = t124 * t261;
-        let t475 = t119 * t264;
-        let t476 = t120 * t264;
-        let t477 = t120 * t263 + t119 * t261 + (t119 * t261 + t120 * t263);
-        let t478 = t248 * t477;
-        let t479 = t106 * t268;
+        let t456 = t0 * t431 * t427 - t348 * t10.1 * t10.0 * t441;
+        let t457 = t454 + t455 + t456;
+        let t458 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t459 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t460 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t461 = t460 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t418 - t419
+            - t420 - t425;
+        let t462 = t450 * t35;
+        let t463 = t458 + t459 + t461 + t462;
+        let t464 = t457 - t463;
+        let t465 = t348 * nu[4] * t8.1 * t8.0 * t464;
+        let t466 = t8.1 * t8.1;
+        let t467 = t8.0 * t8.0;
+        let t468 = t466 - t467;
+        let t469 = t416 - t428 + t433 + t442 - t443 - t448
+            - ((t377 - t452 - t413 - t415 + t451));
+        let t470 = t0 * t468 * t469;
+        let t471 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t472 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t473 = t12.1 * t12.0 * t386 + t390 * t404 + t134 * t39 - t472;
+        let t474 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t475 = t12.1 * t439 - t12.0 * t436;
+        let t476 = t132 * t39 - t475 - t474;
+        let t477 = t10.1 * t473 - t10.0 * t476;
+        let t478 = t477 - t121 * t40 - t471;
+        let t479 = t364 * nu[4] * t467 * t478;
+        let t480 = t348 * nu[4] * t466 * t478;
+        let t481 = nu[6] * t389 * t386;
+        let t482 = nu[6] * t388 * t386;
+        let t483 = t12.1 * t12.0 * t392;
+        let t484 = t444 * nu[6] * t12.1 * t12.0 * t404;
+        let t485 = t390 * t411;
+        let t486 = t134 * t85;
         (
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
             t456,
             t457,
             t458,
@@ -6044,16 +6062,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t477,
             t478,
             t479,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
         )
     };
     let (
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
         t487,
         t488,
         t489,
@@ -6077,46 +6095,60 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t507,
         t508,
         t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
     ) = {
-        let t480 = t109 * t266;
-        let t481 = t109 * t268;
-        let t482 = t107 * t266;
-        let t483 = t105 * t266;
-        let t484 = t105 * t268;
-        let t485 = t108 * t268;
-        let t486 = t111 * t269;
-        let t487 = t110 * t269;
-        let t488 = t108 * t266;
-        let t489 = t103 * t269;
-        let t490 = t118 * t269;
-        let t491 = t103 * t266 - t104 * t268 - ((t118 * t268 - t103 * t266));
-        let t492 = t89 * t21.1 * t319;
-        let t493 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t270;
-        let t494 = t244 * t270;
-        let t495 = t95 * t272;
-        let t496 = t98 * t272;
-        let t497 = t92 * t271;
-        let t498 = t497 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t270
-            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t272;
-        let t499 = t297 - t299 - t496;
-        let t500 = t496 + (t297 - t299);
-        let t501 = t81 * t270 - t82 * t271 - ((t98 * t271 - t214 * t270));
-        let t502 = t9 * nu[1] * t12 + nu[0] * t11;
-        let t503 = nu[0] * t12;
-        let t504 = t249 - t503;
-        let t505 = t15 * nu[3] + t13.1 * t502;
-        let t506 = t249 + t15 * t13.0 * t250 - t503;
-        let t507 = t16.1 * t506;
-        let t508 = t16.1 * t505 + t16.0 * t506;
-        let t509 = t16.0 * t505;
+        let t487 = t482 - t481 + t483 - t484 + t485 + t486;
+        let t488 = (nu[6] * t12.1 * t436 + t12.0 * t445 + nu[6] * t12.0 * t439
+            + t12.1 * t446);
+        let t489 = t132 * t85;
+        let t490 = t488 + t489;
+        let t491 = t10.1 * t487 - nu[5] * t10.0 * t473 - nu[5] * t10.1 * t476
+            - t10.0 * t490 - t121 * t85;
+        let t492 = t348 * t8.1 * t8.0 * t491;
+        let t493 = nalgebra::convert::<f64, T>(0.632_f64) * t90;
+        let t494 = t0
+            * (t416 - t449 + t451 + t453 - t465 + t470 + t479 - t480 - t492 - t493);
+        let t495 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t496 = t0 * (t457 + t463);
+        let t497 = t0 * t468 * t464 - t348 * t8.1 * t8.0 * t478;
+        let t498 = nalgebra::convert::<f64, T>(0.632_f64) * t46;
+        let t499 = nalgebra::convert::<f64, T>(0.0508752_f64) + t495 + t496 + t497
+            - t498;
+        let t500 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t501 = t500 + t459 + t455 - t456 + t462;
+        let t502 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t501;
+        let t503 = t7.1 * t7.1;
+        let t504 = t7.0 * t7.0;
+        let t505 = t416 - t449 + t451;
+        let t506 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t507 = t506 + t134 * t45 - ((t10.1 * t10.0 * t427 + t431 * t441));
+        let t508 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t509 = t10.0 * t473 + t10.1 * t476;
+        let t510 = t508 - t509;
+        let t511 = t8.1 * t507 - t8.0 * t510;
+        let t512 = nalgebra::convert::<f64, T>(0.00298574_f64) + t108 * t42 - t511;
+        let t513 = (nu[5] * t429 * t427 - nu[5] * t430 * t427 + t10.1 * t10.0 * t432
+            - t444 * nu[5] * t10.1 * t10.0 * t441 + t431 * t447);
+        let t514 = t134 * t90;
+        let t515 = t514 - t513;
+        let t516 = nu[5] * t10.1 * t473 + t10.0 * t487 - nu[5] * t10.0 * t476
+            + t10.1 * t490;
+        let t517 = (t0 * (t503 - t504)
+            * (t453 - t465 + t470 + t479 - t480 - t492 - t493 - t505)
+            - t348 * nu[3] * t7.1 * t7.0 * (t499 - t502) + t364 * nu[3] * t504 * t512
+            - t348 * nu[3] * t503 * t512
+            - t348 * t7.1 * t7.0
+                * (t108 * t87
+                    - ((t8.1 * t515 - nu[4] * t8.0 * t507 - nu[4] * t8.1 * t510
+                        + t8.0 * t516))));
         (
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
             t487,
             t488,
             t489,
@@ -6140,17 +6172,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t507,
             t508,
             t509,
+            t510,
+            t511,
+            t512,
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
         )
     };
     let (
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
         t518,
         t519,
         t520,
@@ -6173,46 +6205,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t537,
         t538,
         t539,
+        t540,
+        t541,
+        t542,
+        t543,
+        t544,
+        t545,
+        t546,
     ) = {
-        let t510 = t507 - t509;
-        let t511 = t256 + t507 - t509;
-        let t512 = t13.0 * t502 - t18 * t254;
-        let t513 = t19.1 * t508;
-        let t514 = t19.0 * t512;
-        let t515 = t19.1 * t512;
-        let t516 = t513 - t514;
-        let t517 = t19.0 * t508;
-        let t518 = t515 + t517;
-        let t519 = t20 * t259 + t513 - t514;
-        let t520 = t18 * t259 + t515 + t517;
-        let t521 = t256 - t34 * t257 - t17 * t258 + t507 - t509;
-        let t522 = t21.1 * t521;
-        let t523 = t21.1 * t519 + t21.0 * t521;
-        let t524 = t21.0 * t519;
-        let t525 = t522 - t524;
-        let t526 = t22.1 * t520;
-        let t527 = t22.1 * t523 - t22.0 * t520;
-        let t528 = t22.0 * t523;
-        let t529 = t526 + t528;
-        let t530 = t23 * t269 - t526 - t528;
-        let t531 = t216 * t268 + t522 - t524;
-        let t532 = t24.1 * t527 - t24.0 * t531;
-        let t533 = t24.1 * t531 + t24.0 * t527;
-        let t534 = t45 * t504;
-        let t535 = t46 * t13.0 * t502;
-        let t536 = t49 * t13.0 * t502;
-        let t537 = t233 * t510;
-        let t538 = t58 * t511;
-        let t539 = t236 * t518;
+        out0[(1, 1)] = t0
+            * (t494 - t517
+                + nalgebra::convert::<f64, T>(0.24_f64)
+                    * (t6 * t92 - t48 * t93 - t54 * t58 - t50 * t94));
+        out0[(2, 1)] = t0
+            * (t494 - t517 + t54 * t221 + t48 * t99 + (t48 * t99 + t54 * t221))
+            + t98 * (t0 * t6 * t232 - t0 * t50 * t228) - nu[0] * t56;
+        let t518 = nu[4] * t467 * t464;
+        let t519 = nu[4] * t466 * t464;
+        let t520 = t8.1 * t8.0 * t469;
+        let t521 = t444 * nu[4] * t8.1 * t8.0 * t478;
+        let t522 = t468 * t491;
+        let t523 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t495 + t496
+            - t497 - t498;
+        let t524 = t7.1 * t523 * t96;
+        let t525 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t526 = nu[3] * (t525 + t108 * t52 - ((t8.0 * t507 + t8.1 * t510)));
+        let t527 = t42 * t221;
+        let t528 = t7.1 * t499 * t96;
+        let t529 = t7.0 * t512 * t96;
+        let t530 = t7.1 * t53 * t99;
+        let t531 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t532 = t417 * t128;
+        let t533 = t434 * t117;
+        let t534 = t472 * t114;
+        let t535 = t30 * t207;
+        let t536 = t115 * t197;
+        let t537 = t378 * t145;
+        let t538 = t394 * t130;
+        let t539 = t435 * t125;
+        let t540 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t541 = t540 * t152;
+        let t542 = t126 * t191;
+        let t543 = t349 * t156;
+        let t544 = t365 * t147;
+        let t545 = t395 * t142;
+        let t546 = t141 * t191;
         (
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
             t518,
             t519,
             t520,
@@ -6235,16 +6273,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t537,
             t538,
             t539,
+            t540,
+            t541,
+            t542,
+            t543,
+            t544,
+            t545,
+            t546,
         )
     };
     let (
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
         t547,
         t548,
         t549,
@@ -6268,50 +6306,60 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t567,
         t568,
         t569,
+        t570,
+        t571,
+        t572,
+        t573,
+        t574,
+        t575,
+        t576,
+        t577,
     ) = {
-        let t540 = t2 * t511;
-        let t541 = t239 * t520;
-        let t542 = t240 * t525;
-        let t543 = t73 * t525;
-        let t544 = t241 * t529;
-        let t545 = t82 * t530;
-        let t546 = t83 * t532;
-        let t547 = t214 * t530;
-        let t548 = t84 * t270 + t86 * t271 - t296 + t545 + t244 * t533;
-        let t549 = t88 * t272 - t86 * t270
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t271 + t546 - t547;
-        let t550 = t6 * t532 - t299;
-        let t551 = t6 * t533;
-        let t552 = (t83 * t270 - t298) + t551;
-        let t553 = t6 * t530;
-        let t554 = t24.1 * t548;
-        let t555 = t24.0 * t549;
-        let t556 = t24.1 * t550;
-        let t557 = t24.0 * t552;
-        let t558 = t24.0 * t550 - t24.1 * t552;
-        let t559 = t292 - t293 + t294 - t543 - t544 + t554 - t555;
-        let t560 = t78 * t266 - t76 * t268 - t80 * t269 - t87 * t270 - t88 * t271
-            + t85 * t272 - t74 * t527 - t242 * t525 - t81 * t533 - t98 * t532
-            + t23 * t558;
-        let t561 = t295 + t5 * t527 + t556 + t557;
-        let t562 = (t74 * t266 + t242 * t269) + t300 - t5 * t529 + t553;
-        let t563 = t22.1 * t559;
-        let t564 = t22.0 * t560;
-        let t565 = t22.1 * t561;
-        let t566 = t22.0 * t562;
-        let t567 = t288 + t289 - t290 + t541 + t542 + t563 - t564;
-        let t568 = t3 * t261 + t69 * t263 + t71 * t264 + t79 * t266 + t80 * t268
-            + t77 * t269 - t67 * t523 - t72 * t529 + t243 * t527
-            - ((t24.0 * t548 + t24.1 * t549)) + t23 * (t300 + t553);
-        let t569 = nalgebra::convert::<f64, T>(1.9_f64) * t523 - t291 + t565 - t566;
+        let t547 = t143 * t181;
+        let t548 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t549 = t366 * t154;
+        let t550 = t24 * t183;
+        let t551 = t548 * t169 + t397 * t157 - t549 + t550 + t155 * t171;
+        let t552 = t16.1 * t551;
+        let t553 = t168 * t165;
+        let t554 = t64 * t183;
+        let t555 = t400 * t154 - t397 * t169
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t157 + t553 - t554;
+        let t556 = t16.0 * t555;
+        let t557 = t543 - t544 + t545 - t546 - t547 + t552 - t556;
+        let t558 = t13.1 * t557;
+        let t559 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t560 = t365 * t156 - t354 * t147 - t399 * t142 - t366 * t169 - t400 * t157
+            + t559 * t154 - t23 * t153 - t177 * t191 - t15 * t171 - t17 * t165
+            + t182 * t190;
+        let t561 = t13.0 * t560;
+        let t562 = t537 + t538 - t539 + t541 + t542 + t558 - t561;
+        let t563 = t12.1 * t562;
+        let t564 = t394 * t145 + t382 * t130 + t437 * t125 + t395 * t156 + t399 * t147
+            + t383 * t142 - t31 * t140 - t14 * t181 + t189 * t153
+            - ((t16.0 * t551 + t16.1 * t555)) + t182 * (t178 + t184);
+        let t565 = t12.0 * t564;
+        let t566 = t209 + t210;
+        let t567 = t136 * t566;
+        let t568 = t532 + t533 - t534 - t535 - t536 + t563 - t565 - t567;
+        let t569 = t196 * t207 - t434 * t128 - t422 * t117 - t474 * t114 - t38 * t124
+            - ((t437 * t130 - t435 * t145 + t423 * t125 - t540 * t140
+                - ((t13.0 * t557 + t13.1 * t560)))) + t134 * t566;
+        let t570 = (t525 * nu[3] - t531 * t7.0 * t96
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t7.1 * t96
+            + t51 * t7.1 * t99
+            - ((t506 * t116 + t508 * t105 + t500 * t101 + t9 * t206 - t214 * t113
+                - ((t10.0 * t568 + t10.1 * t569))
+                + t134 * (t208 - t205 + t209 + t210))));
+        let t571 = (nu[4] * t8.1 * t507 + t8.0 * t515 - nu[4] * t8.0 * t510
+            - t8.1 * t516);
+        let t572 = t108 * t94;
+        let t573 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t574 = nu[3] * (t573 + t8.1 * t8.0 * t464 + t468 * t478);
+        let t575 = t7.0 * t523 * t96;
+        let t576 = t47 * t221;
+        let t577 = nalgebra::convert::<f64, T>(0.0508752_f64) * t7.0 * t96;
         (
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
             t547,
             t548,
             t549,
@@ -6335,17 +6383,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t567,
             t568,
             t569,
+            t570,
+            t571,
+            t572,
+            t573,
+            t574,
+            t575,
+            t576,
+            t577,
         )
     };
     let (
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-        t575,
-        t576,
-        t577,
         t578,
         t579,
         t580,
@@ -6368,55 +6416,56 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t597,
         t598,
         t599,
+        t600,
+        t601,
+        t602,
+        t603,
+        t604,
+        t605,
+        t606,
+        t607,
     ) = {
-        let t570 = t240 * t261 - ((t243 * t266 - t72 * t268)) - t558
-            + nalgebra::convert::<f64, T>(3.5_f64) * t525;
-        let t571 = t66 * t261 + nalgebra::convert::<f64, T>(1.9_f64) * t520
-            - ((t22.0 * t561 + t22.1 * t562));
-        let t572 = t21.1 * t567;
-        let t573 = t21.0 * t568;
-        let t574 = t21.1 * t569;
-        let t575 = t21.0 * t569;
-        let t576 = t21.1 * t570;
-        let t577 = t21.0 * t570;
-        let t578 = t575 + t576;
-        let t579 = t34 * t578;
-        let t580 = t283 + t284 - t285 - t538 - t539 + t572 - t573 - t579;
-        let t581 = t237 * t511 - t63 * t257 - t61 * t258 - t65 * t259 - t59 * t516
-            - ((t71 * t263 - t4 * t261 + t70 * t264 - t239 * t523
-                - ((t22.0 * t559 + t22.1 * t560)))) + t17 * t578;
-        let t582 = t286 + t2 * t516 + t574 - t577;
-        let t583 = (t237 * t259 - t59 * t257) + t2 * t518 + t571;
-        let t584 = t19.1 * t580;
-        let t585 = t19.0 * t581;
-        let t586 = t19.1 * t582;
-        let t587 = t19.0 * t583;
-        let t588 = t19.0 * t582 - t19.1 * t583;
-        let t589 = t52 * t254 - t54 * t252 + t56 * t255 - t64 * t257 + t65 * t258
-            + t62 * t259 - t50 * t508 - t234 * t13.0 * t502 + t57 * t518 + t238 * t516
-            + t21.0 * t567 + t21.1 * t568 + t17 * t571 + t20 * (t574 - t577)
-            + t17 * t588;
-        let t590 = t1 * t508 - t282 + t586 + t587;
-        let t591 = (t50 * t252 + t234 * t255) - t287 + t1 * t510 + t540 + t575 + t576;
-        let t592 = t16.1 * (t279 - t280 + t281 + t536 + t537 + t584 - t585);
-        let t593 = t16.0 * t589;
-        let t594 = t16.1 * t590;
-        let t595 = t16.0 * t590;
-        let t596 = t16.1 * t591;
-        let t597 = t16.0 * t591;
-        let t598 = t14 * (t595 + t596);
-        let t599 = t46 * t13.0 * t250
-            - nalgebra::convert::<f64, T>(3.6_f64) * t13.0 * t502
-            - ((t1 * t13.0 * t502 - ((t48 * t254 - t235 * t252)) - t588));
+        let t578 = t531 * t7.1 * t96;
+        let t579 = t573 * nu[3];
+        let t580 = t7.1 * t512 * t96;
+        let t581 = t7.0 * t502 * t96;
+        let t582 = t43 * t221;
+        let t583 = t51 * t7.0 * t99;
+        let t584 = t454 * t116;
+        let t585 = t471 * t105;
+        let t586 = t506 * t101;
+        let t587 = t37 * t7.0 * t99;
+        let t588 = t102 * t206;
+        let t589 = t10.1 * t568;
+        let t590 = t10.0 * t569;
+        let t591 = t8.1 * (t584 - t585 + t586 + t587 + t588 + t589 - t590);
+        let t592 = t458 * t105 - t471 * t116 + t508 * t101 - t472 * t128 + t474 * t117
+            + t460 * t114 - t44 * t113 - t203 * t7.0 * t99 + t11 * t197 + t204 * t124
+            + t12.0 * t562 + t12.1 * t564 + t134 * t198 + t132 * (t188 - t193)
+            + t134 * t215;
+        let t593 = t8.0 * t592;
+        let t594 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t595 = t594 * (t219 + t220);
+        let t596 = t7.0 * t53 * t99;
+        let t597 = (t0 * t7.0
+            * (t519 - t518 + t520 - t521 + t522 - t524 - t526 - t527
+                - ((t529 - t528 + t530 - t570)))
+            + t0 * t7.1
+                * (t572 - t571 + t574 + t575 - t576
+                    - ((t579 - t577 - t578 - t580 + t581 - t582 + t583 + t591 - t593
+                        - t595 - t596))));
+        out0[(3, 1)] = nu[0] * t50 * t242 - t597 - t98 * t50 * t241;
+        let t598 = t501 * t105;
+        let t599 = t510 * t101;
+        let t600 = t7.0 * t36 * t99;
+        let t601 = t457 * t105;
+        let t602 = t478 * t116;
+        let t603 = t46 * t113;
+        let t604 = t592;
+        let t605 = t514 - t513 + t598 - t599 - t600 - ((t601 - t602 - t603 - t604));
+        let t606 = t516;
+        let t607 = t507 * t101;
         (
-            t570,
-            t571,
-            t572,
-            t573,
-            t574,
-            t575,
-            t576,
-            t577,
             t578,
             t579,
             t580,
@@ -6439,17 +6488,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t597,
             t598,
             t599,
+            t600,
+            t601,
+            t602,
+            t603,
+            t604,
+            t605,
+            t606,
+            t607,
         )
     };
     let (
-        t600,
-        t601,
-        t602,
-        t603,
-        t604,
-        t605,
-        t606,
-        t607,
         t608,
         t609,
         t610,
@@ -6472,69 +6521,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t627,
         t628,
         t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
     ) = {
-        let t600 = t13.1
-            * (nalgebra::convert::<f64, T>(3.6_f64) * t13.1 * t502 - t278 + t594 - t597);
-        let t601 = t13.0 * t599;
-        let t602 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t13.0 * t250
-            + t595 + t596 + nalgebra::convert::<f64, T>(7.5_f64) * t504;
-        let t603 = t12
-            * (t274 + nalgebra::convert::<f64, T>(3.9_f64) * t502 + t600 - t601);
-        let t604 = t11 * t602;
-        let t605 = nalgebra::convert::<f64, T>(17.63_f64) * t504;
-        let t606 = t602;
-        let t607 = t605 - t421 - t423 - t606;
-        let t608 = t421 + t423 + (t605 - t606);
-        let t609 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t502;
-        let t610 = t274 - t414 + t415 - t416 - t417 - t422 + t600 - t601 - t609;
-        let t611 = t415 - t414 - t416 - t417 - t422 - ((t274 + t600 - t601 - t609));
-        let t612 = t13.1 * t175 * t502;
-        let t613 = t13.0 * t175 * t502;
-        let t614 = nalgebra::convert::<f64, T>(13.73_f64) * t13.0 * t502;
-        let t615 = t170 * t504;
-        let t616 = t174 * t504;
-        let t617 = (t47 * nu[3] - t232 * t13.0 * t250
-            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t13.1 * t250
-            + t46 * t13.1 * t502
-            - ((t55 * t252 + t56 * t254 + t53 * t255 + t48 * t510 - t235 * t508
-                - ((t19.0 * t580 + t19.1 * t581)) + t17 * (t540 - t287 + t575 + t576))));
-        let t618 = t599;
-        let t619 = nalgebra::convert::<f64, T>(10.13_f64) * t13.1 * t502;
-        let t620 = t89 * t13.1 * (t429 - t386 - t435 - t614 - t618)
-            - t247 * t13.0
-                * (t405 - t278 - t404 - t406 - t407 + t430 - t436 + t594 - t597 - t619);
-        let t621 = (t89 * t13.0
-            * (t400 - t399 + t401 - t402 + t403 - t425 + t426 - t431 - t432 + t612 - t615
-                - t617)
-            + t89 * t13.1
-                * (t277 - t275 - t276 - t410 + t412 - t427 + t428 + t433 + t434 - t534
-                    + t535 + t592 - t593 - t598 - t613 - t616));
-        let t622 = t89 * t13.1 * (t386 + t435 + (t429 - t614 - t618))
-            + t247 * t13.0
-                * (t405 - t404 - t406 - t407 - t436
-                    - ((t430 - t278 + t594 - t597 - t619)));
-        let t623 = (t89 * t13.0
-            * (t400 - t399 + t401 - t402 + t403 - t431 - t432 - t615
-                - ((t426 - t425 + t612 - t617)))
-            + t89 * t13.1
-                * (t412 - t410 + t433 + t434 - t616
-                    - ((t277 - t275 - t276 - t427 + t428 - t534 + t535 + t592 - t593
-                        - t598 - t613))));
-        let t624 = t159 * t508;
-        let t625 = t159 * t510;
-        let t626 = nalgebra::convert::<f64, T>(10.13_f64) * t510;
-        let t627 = t13.0 * t157 * t502;
-        let t628 = t13.0 * t158 * t502;
-        let t629 = t589;
+        let t608 = t501 * t116;
+        let t609 = t7.0 * t41 * t99;
+        let t610 = t478 * t105;
+        let t611 = t463 * t116;
+        let t612 = t46 * t206;
+        let t613 = t607 - t606 - t608 - t609
+            - ((t584 - t585 + t586 + t610 - t611 + t587 + t588 + t589 - t590 - t612));
+        let t614 = (t7.0 * (t0 * t8.1 * t605 - t229 * t8.0 * t613 - t594 * t254)
+            - t229 * t7.1
+                * (t416 - t449 + t451 + t510 * t116 - t507 * t105 + t41 * t206
+                    + t36 * t113
+                    - ((t507 * t105 - t510 * t116 - t36 * t113 - t41 * t206))));
+        out0[(4, 1)] = t98 * (t6 * t254 - t50 * t7.1 * t253) - t614 - nu[0] * t256;
+        let t615 = t461 * t117;
+        let t616 = t476 * t114;
+        let t617 = t29 * t207;
+        let t618 = t421 * t117;
+        let t619 = t441 * t128;
+        let t620 = t40 * t124;
+        let t621 = t569;
+        let t622 = t482 - t481 + t483 - t484 + t485 + t486 - t615 - t616 - t617
+            - ((t620 - t618 - t619 - t621));
+        let t623 = t473 * t114;
+        let t624 = t461 * t128;
+        let t625 = t34 * t207;
+        let t626 = t441 * t117;
+        let t627 = t426 * t128;
+        let t628 = t40 * t197;
+        let t629 = t488 + t489 + t623 - t624 - t625
+            - ((t532 + t533 - t534 - t626 - t627 - t535 - t536 + t563 - t565 - t567
+                - t628));
+        let t630 = t0 * t10.1 * t622 - t229 * t10.0 * t629;
+        let t631 = t0
+            * (t377 - t452 - t413 - t415 + t476 * t128 + t473 * t117 - t34 * t197
+                + t29 * t124 - ((t34 * t197 - t473 * t117 - t476 * t128 - t29 * t124)))
+            + t134 * t268;
+        let t632 = t0 * t10.0 * t622 + t0 * t10.1 * t629;
+        let t633 = (t7.0 * (t8.1 * t630 - t8.0 * t631 + t594 * t8.0 * t267)
+            + t7.1 * t632);
+        out0[(5, 1)] = nu[0] * t272 - t633 - t98 * (t50 * t269 + t6 * t8.0 * t267);
+        let t634 = t445;
+        let t635 = t424 * t130;
+        let t636 = t439 * t125;
         (
-            t600,
-            t601,
-            t602,
-            t603,
-            t604,
-            t605,
-            t606,
-            t607,
             t608,
             t609,
             t610,
@@ -6557,16 +6595,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t627,
             t628,
             t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
         )
     };
     let (
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
         t637,
         t638,
         t639,
@@ -6590,59 +6628,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t657,
         t658,
         t659,
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
     ) = {
-        let t630 = t591;
-        let t631 = t390 - t384 + t438 - t439 + t444 - t445 - t624 - t627 - t629;
-        let t632 = t390 - t384 + t444 - t445 - t627 - ((t438 - t439 - t624 - t629));
-        let t633 = t279 - t280 + t281 - t385 + t440 - t441 + t446 - t447 + t536 + t537
-            + t584 - t585 - t625 - t628;
-        let t634 = t446 - t385 - t447 - t628
-            - ((t279 - t280 + t281 + t440 - t441 + t536 + t537 + t584 - t585 - t625));
-        let t635 = t442 - t448 - t450 + t626 - t630;
-        let t636 = t448 + t450 + (t442 + t626 - t630);
-        let t637 = nalgebra::convert::<f64, T>(7.73_f64) * t508;
-        let t638 = t378 - t282 - t377 - t379 - t380 + t443 - t449 + t586 + t587 - t637;
-        let t639 = t378 - t377 - t379 - t380 - t449
-            - ((t443 - t282 + t586 + t587 - t637));
-        let t640 = t89 * t16.1 * t635 - t247 * t16.0 * t638;
-        let t641 = t89 * t16.0 * t635 + t89 * t16.1 * t638;
-        let t642 = t89 * t16.1 * t636 + t247 * t16.0 * t639;
-        let t643 = t89 * t16.1 * t639 - t89 * t16.0 * t636;
-        let t644 = t89 * t13.0
-            * (t158 * t254 + t157 * t252 + (t157 * t252 + t158 * t254)) + t13.1 * t640;
-        let t645 = (t13.0 * (t89 * t16.1 * t631 - t247 * t16.0 * t633 - t14 * t641)
-            - t247 * t13.1 * t388);
-        let t646 = (t13.0 * (t89 * t16.1 * t632 - t247 * t16.0 * t634 - t14 * t643)
-            - t247 * t13.1
-                * (t370 - t383 + t387 + t165 * t252 - t164 * t254 + t158 * t510
-                    + t157 * t508
-                    - ((t164 * t254 - t165 * t252 - t157 * t508 - t158 * t510))));
-        let t647 = t140 * t516;
-        let t648 = t140 * t518;
-        let t649 = nalgebra::convert::<f64, T>(7.73_f64) * t518;
-        let t650 = t138 * t511;
-        let t651 = t139 * t511;
-        let t652 = t581;
-        let t653 = t583;
-        let t654 = t350 - t349 + t351 - t352 + t353 + t365 - t451 - t452 - t457 - t458
-            + t647 - t650 - t652;
-        let t655 = t350 - t349 + t351 - t352 + t353 + t365 - t457 - t458 - t650
-            - ((t647 - t451 - t452 - t652));
-        let t656 = t283 + t284 - t285 + t361 + t367 - t453 - t454 + t459 - t460 - t538
-            - t539 + t572 - t573 - t579 - t648 - t651;
-        let t657 = t361 + t367 + t459 - t460 - t651
-            - ((t283 + t284 - t285 - t453 - t454 - t538 - t539 + t572 - t573 - t579
-                - t648));
-        let t658 = t653 - t341 - t455 - t461 - t649;
-        let t659 = t341 + t461 + (t653 - t455 - t649);
+        let t637 = t21 * t152;
+        let t638 = t381 * t130;
+        let t639 = t404 * t145;
+        let t640 = t33 * t140;
+        let t641 = t564;
+        let t642 = t635 - t634 - t636 - t637 - ((t638 - t639 - t640 - t641));
+        let t643 = t446;
+        let t644 = t436 * t125;
+        let t645 = t424 * t145;
+        let t646 = t27 * t152;
+        let t647 = t404 * t130;
+        let t648 = t385 * t145;
+        let t649 = t33 * t191;
+        let t650 = t643 + t644 + t645 + t646
+            + (t537 + t538 - t539 + t647 - t648 + t541 + t542 + t558 - t561 - t649);
+        let t651 = t0 * t12.1 * t642 + t229 * t12.0 * t650 - t136 * t283;
+        let t652 = t134 * t283;
+        let t653 = t652
+            - t229
+                * (t347 - t375 + t439 * t145 + t436 * t130 + t27 * t191 + t21 * t140
+                    + (t436 * t130 + t439 * t145 + t21 * t140 + t27 * t191));
+        let t654 = t10.1 * t651 - t10.0 * t653;
+        let t655 = t0 * t12.0 * t642;
+        let t656 = t0 * t12.1 * t650;
+        let t657 = t132 * t282;
+        let t658 = t655 - t656 + t657 + t134 * t10.0 * t282;
+        let t659 = (t10.0 * t651 + t10.1 * t653);
+        let t660 = (t7.0 * (t8.1 * t654 - t8.0 * t658 - t594 * t286)
+            - t7.1 * (t652 - t659));
+        out0[(6, 1)] = t98 * (t50 * t285 + t6 * t286) - t660 - nu[0] * t291;
+        let t661 = t384 * t147;
+        let t662 = t402 * t142;
+        let t663 = t19 * t191;
+        let t664 = t353 * t147;
+        let t665 = t369 * t156;
+        let t666 = t26 * t153;
         (
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
             t637,
             t638,
             t639,
@@ -6666,16 +6696,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t657,
             t658,
             t659,
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
         )
     };
     let (
-        t660,
-        t661,
-        t662,
-        t663,
-        t664,
-        t665,
-        t666,
         t667,
         t668,
         t669,
@@ -6699,53 +6729,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t687,
         t688,
         t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
     ) = {
-        let t660 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t516;
-        let t661 = t286 - t354 - t355 - t356 + t357 + t456 - t462 + t574 - t577 - t660;
-        let t662 = t357 - t354 - t355 - t356 - t462
-            - ((t286 + t456 + t574 - t577 - t660));
-        let t663 = t89 * t19.1 * t654 - t247 * t19.0 * t656;
-        let t664 = t89 * t19.1 * t658 - t247 * t19.0 * t661;
-        let t665 = t89 * t19.0 * t658 + t89 * t19.1 * t661;
-        let t666 = t463 + t17 * t665;
-        let t667 = t248 * t464 - ((t89 * t19.0 * t654 + t89 * t19.1 * t656));
-        let t668 = t89 * t19.1 * t655 - t247 * t19.0 * t657;
-        let t669 = t89 * t19.0 * t655 + t89 * t19.1 * t657;
-        let t670 = t89 * t19.1 * t659 + t247 * t19.0 * t662;
-        let t671 = t89 * t19.1 * t662 - t89 * t19.0 * t659;
-        let t672 = t89
-            * (t343 - t360 - t362 - t363 + t146 * t257 + t145 * t258 - t139 * t518
-                + t138 * t516
-                - ((t139 * t518 - t145 * t258 - t146 * t257 - t138 * t516)))
-            + t17 * t671;
-        let t673 = t16.1 * t664 - t247 * t16.0 * t464;
-        let t674 = t89 * t16.1 * t464 + t16.0 * t664;
-        let t675 = t13.1 * t673 - t13.0 * t665;
-        let t676 = (t13.0 * (t16.1 * t663 - t16.0 * t666 - t14 * t674) - t13.1 * t667);
-        let t677 = t13.1 * t16.1 * t670 + t13.0 * t671;
-        let t678 = (t13.0 * (t16.1 * t668 - t16.0 * t672 + t14 * t16.0 * t670)
-            + t13.1 * t669);
-        let t679 = t121 * t523;
-        let t680 = t121 * t525;
-        let t681 = nalgebra::convert::<f64, T>(5.13_f64) * t525;
-        let t682 = t119 * t520;
-        let t683 = t120 * t520;
-        let t684 = t568;
-        let t685 = t570;
-        let t686 = t465 - t339 - t466 + t471 - t472 - t679 - t682 - t684;
-        let t687 = t471 - t339 - t472 - t682 - ((t465 - t466 - t679 - t684));
-        let t688 = t288 + t289 - t290 - t340 + t467 - t468 - t473 - t474 + t541 + t542
-            + t563 - t564 - t680 - t683;
-        let t689 = t340 + t473 + t474 + t683
-            + (t288 + t289 - t290 + t467 - t468 + t541 + t542 + t563 - t564 - t680);
+        let t667 = t560;
+        let t668 = t408 - t407 - t661 + t662 - t663 + (t664 + t665 + t666 + t667);
+        let t669 = t410;
+        let t670 = t398 * t142;
+        let t671 = t384 * t156;
+        let t672 = t369 * t147;
+        let t673 = t356 * t156;
+        let t674 = t26 * t181;
+        let t675 = t669 + t670 - t671 - t20 * t191
+            - ((t543 - t544 + t545 - t672 - t673 - t546 - t547 + t552 - t556 + t674));
+        let t676 = t0 * t13.1 * t668 - t229 * t13.0 * t675;
+        let t677 = t398 * t147 - t376 - t346 - t402 * t156 - t32 * t181 + t19 * t153
+            - ((t402 * t156 - t398 * t147 - t19 * t153 + t20 * t181));
+        let t678 = t12.1 * t676 - t229 * t12.0 * t677 - t136 * t12.0 * t301;
+        let t679 = t0 * t13.0 * t668;
+        let t680 = t0 * t13.1 * t675;
+        let t681 = t134 * t12.0 * t301;
+        let t682 = t679 + t680 + t681;
+        let t683 = t10.1 * t678 - t10.0 * t682;
+        let t684 = t12.0 * t676;
+        let t685 = t0 * t12.1 * t677;
+        let t686 = t121 * t302;
+        let t687 = t132 * t12.1 * t301;
+        let t688 = t684 + t685 + t686 + t687 + t134 * t305;
+        let t689 = (t10.0 * t678 + t10.1 * t682);
+        let t690 = (t7.0 * (t8.1 * t683 - t8.0 * t688 - t594 * t307)
+            - t7.1 * (t681 - t689));
+        out0[(7, 1)] = t98 * (t50 * t306 + t6 * t307) - t690 - nu[0] * t314;
+        let t691 = t367 * t154;
+        let t692 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t169;
+        let t693 = t555;
+        let t694 = t559 * t157 + t691 + t554 + (t692 - t548 * t157 + t553 - t693);
+        let t695 = t339 * t157;
+        let t696 = t549 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t169
+            + t17 * t183 + (t396 * t169 - t549 + t695 + t550);
         (
-            t660,
-            t661,
-            t662,
-            t663,
-            t664,
-            t665,
-            t666,
             t667,
             t668,
             t669,
@@ -6769,16 +6796,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t687,
             t688,
             t689,
+            t690,
+            t691,
+            t692,
+            t693,
+            t694,
+            t695,
+            t696,
         )
     };
     let (
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-        t696,
         t697,
         t698,
         t699,
@@ -6800,50 +6827,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t715,
         t716,
         t717,
-        t718,
-        t719,
     ) = {
-        let t690 = t310 - t311 + t469 - t475 + t681 - t685;
-        let t691 = t310 - t311 - t475 - ((t469 + t681 - t685));
-        let t692 = nalgebra::convert::<f64, T>(3.23_f64) * t523;
-        let t693 = t470 - t291 - t331 - t332 - t333 - t476 + t565 - t566 - t692;
-        let t694 = t331 + t332 + t333 + t476 + (t470 - t291 + t565 - t566 - t692);
-        let t695 = t89 * t21.0 * t686;
-        let t696 = t89 * t21.1 * t688;
-        let t697 = t89 * t21.1 * t690 - t247 * t21.0 * t693;
-        let t698 = t89 * t21.0 * t690 + t89 * t21.1 * t693;
-        let t699 = t17 * t698;
-        let t700 = t20 * t697;
-        let t701 = t89 * t21.1 * t686 - t247 * t21.0 * t688 - t34 * t698;
-        let t702 = t699 - t247 * t337;
-        let t703 = t89 * t21.0 * t687;
-        let t704 = t89 * t21.1 * t689;
-        let t705 = t89 * t21.1 * t691 + t247 * t21.0 * t694;
-        let t706 = t89 * t21.0 * t691 - t89 * t21.1 * t694;
-        let t707 = t17 * t706;
-        let t708 = t20 * t705;
-        let t709 = t89 * t21.1 * t687 + t247 * t21.0 * t689 - t34 * t706;
-        let t710 = t707
-            - t247
-                * (t323 - t336 + t127 * t261 + t126 * t263 + t120 * t525 + t119 * t523
-                    + (t126 * t263 + t127 * t261 + t119 * t523 + t120 * t525));
-        let t711 = t19.1 * t701 - t19.0 * t702;
-        let t712 = t89 * t19.0 * t477 + t19.1 * t697;
-        let t713 = t19.0 * t697 - t247 * t19.1 * t477;
-        let t714 = t478 + t695 + t696 + t700 + t17 * t713;
-        let t715 = t699 - ((t19.0 * t701 + t19.1 * t702));
-        let t716 = t19.1 * t709 - t19.0 * t710;
-        let t717 = (t19.0 * t709 + t19.1 * t710);
-        let t718 = t703 - t704 + t708 + t17 * t19.0 * t705;
-        let t719 = t16.1 * t712 - t16.0 * t698;
+        let t697 = t229 * t16.0 * t696 - t0 * t16.1 * t694;
+        let t698 = t0
+            * (t400 * t169 - t372 * t157 - t24 * t171 + t15 * t165
+                - ((t366 * t157 - t367 * t169 - t64 * t165 + t17 * t171))) - t182 * t321;
+        let t699 = t13.1 * t697 - t13.0 * t698;
+        let t700 = t0 * t16.0 * t694 + t0 * t16.1 * t696;
+        let t701 = t12.1 * t699 - t12.0 * t700 - t136 * t324;
+        let t702 = t13.0 * t697;
+        let t703 = t13.1 * t698;
+        let t704 = t134 * t324;
+        let t705 = t702 + t703 + t704;
+        let t706 = t10.1 * t701 - t10.0 * t705;
+        let t707 = t12.0 * t699;
+        let t708 = t12.1 * t700;
+        let t709 = t121 * t13.0 * t320;
+        let t710 = t132 * t322;
+        let t711 = t707 + t708 - t709 + t710 + t134 * t326;
+        let t712 = (t10.0 * t701 + t10.1 * t705);
+        let t713 = (t7.0 * (t8.1 * t706 - t8.0 * t711 - t594 * t328)
+            - t7.1 * (t704 - t712));
+        out0[(8, 1)] = t98 * (t50 * t327 + t6 * t328) - t713 - nu[0] * t337;
+        let t714 = t226 - t224 - t225 - t227;
+        let t715 = t97 - t59 + t88 - t89 - t91 - t230 + t213 - t217 - t231;
+        out0[(0, 2)] = t0 * t6 * t714 - t229 * t50 * t715;
+        let t716 = t0 * (t494 - t517);
+        out0[(1, 2)] = t716 + t98 * (t0 * t50 * t714 + t0 * t6 * t715);
+        out0[(2, 2)] = t716;
+        out0[(3, 2)] = -(t597 + t242 * t221);
+        out0[(4, 2)] = -(t614 + t7.1 * t255 * t221 + t42 * t99);
+        out0[(5, 2)] = t8.0 * t270 * t99 - t633 - t271 * t221;
+        out0[(6, 2)] = t289 * t221 - t660 - t290 * t99;
+        out0[(7, 2)] = t312 * t221 - t690 + t313 * t99;
+        out0[(8, 2)] = t335 * t221 - t713 - t336 * t99;
+        let t717 = t7.1 * t47 * t96 + (t7.0 * t42 * t96 + t7.1 * t47 * t96)
+            + t7.0 * t42 * t96;
         (
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
-            t696,
             t697,
             t698,
             t699,
@@ -6865,11 +6885,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t715,
             t716,
             t717,
-            t718,
-            t719,
         )
     };
     let (
+        t718,
+        t719,
         t720,
         t721,
         t722,
@@ -6890,52 +6910,60 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t737,
         t738,
         t739,
-        t740,
-        t741,
-        t742,
-        t743,
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
     ) = {
-        let t720 = t16.0 * t712 + t16.1 * t698;
-        let t721 = t16.1 * t19.1 * t705 - t16.0 * t706;
-        let t722 = t16.0 * t19.1 * t705 + t16.1 * t706;
-        let t723 = t13.1 * t719 - t13.0 * t713;
-        let t724 = (t13.0 * (t16.1 * t711 - t16.0 * t714 - t14 * t720) - t13.1 * t715);
-        let t725 = t13.1 * t721 - t13.0 * t19.0 * t705;
-        let t726 = (t13.0 * (t16.1 * t716 - t16.0 * t718 - t14 * t722)
-            - t13.1 * (t707 - t717));
-        let t727 = t105 * t527;
-        let t728 = t105 * t529;
-        let t729 = nalgebra::convert::<f64, T>(3.23_f64) * t529;
-        let t730 = t103 * t525;
-        let t731 = t560;
-        let t732 = t562;
-        let t733 = t320 - t316 - t479 - t480 - t485 + t486 - t727 - t730 - t731;
-        let t734 = t320 - t316 - t485 + t486 - t730 + (t479 + t480 + t727 + t731);
-        let t735 = t292 - t293 + t294 + t317 - t481 - t482 + t487 - t488 - t544 + t554
-            - t555 + t728 - t244 * t525;
-        let t736 = t317 + t487 - t488 - t118 * t525
-            - ((t292 - t293 + t294 - t481 - t482 - t543 - t544 + t554 - t555 + t728));
-        let t737 = t110 * t268 - t315 - t318 - t111 * t266 - t104 * t529 + t103 * t527
-            - ((t111 * t266 - t110 * t268 - t103 * t527 + t118 * t529));
-        let t738 = t483 - t489 - t729 - t732;
-        let t739 = t489 + (t483 - t729 - t732);
-        let t740 = nalgebra::convert::<f64, T>(1.63_f64) * t527;
-        let t741 = t295 - t309 - t312 - t484 - t490 + t556 + t557 - t740;
-        let t742 = t309 + t312 + t490 + (t295 - t484 + t556 + t557 - t740);
-        let t743 = t89 * t22.0 * t733;
-        let t744 = t89 * t22.1 * t735;
-        let t745 = t89 * t22.1 * t733 - t247 * t22.0 * t735;
-        let t746 = t89 * t22.1 * t738 - t247 * t22.0 * t741;
-        let t747 = t89 * t22.0 * t738 + t89 * t22.1 * t741;
-        let t748 = t89 * t22.0 * t734;
-        let t749 = t89 * t22.1 * t736;
+        let t718 = t0 * t7.1 * (t235 - t233 - t234 - t236 - t237)
+            - t229 * t7.0
+                * (t83 - t100 - t60 - t84 - t86 + t239 - t238 + t202 - t212 - t240);
+        out0[(0, 3)] = t229 * t50 * t717 + t6 * t718;
+        let t719 = (t0 * t7.0
+            * (t519 - t518 + t520 - t521 + t522 - t528 + t529 - t524 - t526 + t530 - t527
+                - t570)
+            + t0 * t7.1
+                * (t579 - t577 - t578 - t571 + t572 - t580 + t581 + t574 + t575 - t582
+                    + t583 + t591 - t593 - t595 - t596 - t576));
+        out0[(1, 3)] = t98 * (t50 * t718 - t0 * t6 * t717) - t719;
+        out0[(2, 3)] = -t719;
+        out0[(3, 3)] = t0 * (t453 - t493 - ((t470 - t465 + t479 - t480 - t492)));
+        out0[(4, 3)] = t0 * t8.0 * t605 - t7.1 * (t511 - t594 * t42) * t96
+            - t7.0 * t501 * t96 + t0 * t8.1 * t613 - t108 * t253 + t7.0 * t255 * t99;
+        let t720 = t461 + t134 * t35;
+        out0[(5, 3)] = t7.0 * t509 * t96
+            - t7.1 * (t8.1 * t477 - t8.0 * t720 + t594 * t8.0 * t270) * t96 + t8.0 * t630
+            + t8.1 * t631 - t108 * t8.1 * t267 + t7.0 * t8.1 * t270 * t99
+            - t7.1 * t35 * t99;
+        let t721 = t440 + t136 * t28;
+        let t722 = t134 * t28;
+        let t723 = t722 - t424;
+        let t724 = t10.1 * t721 + t10.0 * t723;
+        let t725 = t475 - t132 * t287 - t134 * t10.0 * t287;
+        out0[(6, 3)] = t7.1 * (t8.1 * t724 + t8.0 * t725 + t594 * t290) * t96
+            - t7.0 * (t722 - ((t10.1 * t723 - t10.0 * t721))) * t96 + t8.0 * t654
+            + t8.1 * t658 + t108 * t284 + t7.0 * t288 * t99 + t7.1 * t10.0 * t287 * t99;
+        let t726 = t12.1 * t403 - t12.0 * t384 + t136 * t12.0 * t308;
+        let t727 = t134 * t12.0 * t308;
+        let t728 = t438 - t727;
+        let t729 = t10.1 * t726 - t10.0 * t728;
+        let t730 = t12.0 * t403 + t12.1 * t384 - (t121 * t21 + t132 * t12.1 * t308)
+            + t134 * t311;
+        out0[(7, 3)] = t7.0 * (t727 + (t10.0 * t726 + t10.1 * t728)) * t96
+            - t7.1 * (t8.1 * t729 - t8.0 * t730 + t594 * t313) * t96 + t8.0 * t683
+            + t8.1 * t688 + t108 * t304 - t7.0 * t310 * t99 - t7.1 * t311 * t99;
+        let t731 = t559 + t182 * t18;
+        let t732 = t13.1 * t368 + t13.0 * t731;
+        let t733 = t12.0 * t401 - t12.1 * t732 + t136 * t332;
+        let t734 = t134 * t332;
+        let t735 = t13.1 * t731 - t13.0 * t368 - t734;
+        let t736 = t10.1 * t733 - t10.0 * t735;
+        let t737 = t121 * t13.0 * t329 + t132 * t330 - (t12.0 * t732 + t12.1 * t401)
+            + t134 * t334;
+        out0[(8, 3)] = t7.0 * (t734 + (t10.0 * t733 + t10.1 * t735)) * t96
+            - t7.1 * (t8.1 * t736 - t8.0 * t737 - t594 * t336) * t96 + t8.0 * t706
+            + t8.1 * t711 + t108 * t325 - t7.0 * t333 * t99 - t7.1 * t334 * t99;
+        let t738 = t245 - t243 - t244 + t246 - t247;
+        let t739 = t78 - t106 - t61 - t79 - t81 + t250 - t249 + t195 + t200 - t251;
         (
+            t718,
+            t719,
             t720,
             t721,
             t722,
@@ -6956,19 +6984,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t737,
             t738,
             t739,
-            t740,
-            t741,
-            t742,
-            t743,
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
         )
     };
     let (
+        t740,
+        t741,
+        t742,
+        t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
         t750,
         t751,
         t752,
@@ -6980,6 +7008,71 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t758,
         t759,
         t760,
+    ) = {
+        let t740 = t0 * t8.1 * t738 - t229 * t8.0 * t739;
+        let t741 = t0 * t7.0 * (t41 * t105 + t36 * t116 + (t36 * t116 + t41 * t105))
+            + t7.1 * t740;
+        let t742 = t0 * t8.0 * t738 + t0 * t8.1 * t739;
+        out0[(0, 4)] = t6 * t741 - t50 * t742;
+        let t743 = t514 - t513 + t601 - t602 + t598 - t599 - t603 - t600 - t604;
+        let t744 = t584 - t585 + t586 - t606 + t610 - t611 + t607 - t608 + t587 + t588
+            + t589 - t590 - t612 - t609;
+        let t745 = (t7.0 * (t0 * t8.1 * t743 - t229 * t8.0 * t744 - t594 * t742)
+            - t229 * t7.1 * t505);
+        out0[(1, 4)] = t98 * (t50 * t741 + t6 * t742) - t745;
+        out0[(2, 4)] = -t745;
+        out0[(3, 4)] = t0 * t8.0 * t743 + t0 * t8.1 * t744 + t108 * t740;
+        out0[(4, 4)] = t0 * t505;
+        out0[(5, 4)] = t477 * t105 - t720 * t116 - t632 - t270 * t206;
+        out0[(6, 4)] = t652 - t724 * t105 - t725 * t116 - t659 - t10.1 * t287 * t206
+            - t28 * t113;
+        out0[(7, 4)] = t729 * t105 - t730 * t116 + t681 - t689 - t309 * t206
+            + t12.0 * t308 * t113;
+        out0[(8, 4)] = t736 * t105 - t737 * t116 + t704 - t712 + t331 * t206
+            + t332 * t113;
+        let t746 = t29 * t128 - t34 * t117 - ((t34 * t117 - t29 * t128));
+        let t747 = t261 - t257 - t259 - t258 - t260;
+        let t748 = t118 - t62 - t71 - t72 + t76 + t264 - t263 + t188 - t193 - t265;
+        let t749 = t0 * t10.1 * t747 - t229 * t10.0 * t748;
+        let t750 = t8.1 * t749 - t229 * t8.0 * t746;
+        let t751 = t0 * t10.0 * t747 + t0 * t10.1 * t748;
+        let t752 = t7.1 * t750 - t7.0 * t751;
+        let t753 = t0 * t8.1 * t746 + t8.0 * t749;
+        out0[(0, 5)] = t6 * t752 - t50 * t753;
+        let t754 = t482 - t481 + t483 - t484 + t485 + t486 - t618 - t619 - t615 - t616
+            + t620 - t617 - t621;
+        let t755 = t532 + t533 - t534 + t488 + t489 - t626 - t627 + t623 - t624 - t535
+            - t536 + t563 - t565 - t567 - t628 - t625;
+        let t756 = t0 * t10.1 * t754 - t229 * t10.0 * t755;
+        let t757 = t0 * (t377 - t452 - t413 - t415);
+        let t758 = t757 + t134 * t751;
+        let t759 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t760 = t759 * t746 - ((t0 * t10.0 * t754 + t0 * t10.1 * t755));
+        (
+            t740,
+            t741,
+            t742,
+            t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
+            t759,
+            t760,
+        )
+    };
+    let (
         t761,
         t762,
         t763,
@@ -6999,49 +7092,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t777,
         t778,
         t779,
+        t780,
+        t781,
+        t782,
     ) = {
-        let t750 = t89 * t22.1 * t734 - t247 * t22.0 * t736;
-        let t751 = t247 * t22.0 * t742 - t89 * t22.1 * t739;
-        let t752 = t89 * t22.0 * t739 + t89 * t22.1 * t742;
-        let t753 = t21.0 * t745;
-        let t754 = t21.1 * t746 - t247 * t21.0 * t491;
-        let t755 = t89 * t21.1 * t491 + t21.0 * t746;
-        let t756 = t17 * t755;
-        let t757 = t18 * t747;
-        let t758 = t20 * t754;
-        let t759 = t247 * t21.0 * t319 + t21.1 * t745 - t34 * t755;
-        let t760 = t743 + t744 + t756;
-        let t761 = t21.0 * t750;
-        let t762 = t89 * t21.1 * t737;
-        let t763 = t17 * t21.0 * t751;
-        let t764 = t18 * t752;
-        let t765 = t20 * t21.1 * t751;
-        let t766 = t21.1 * t750 - t247 * t21.0 * t737 - t34 * t21.0 * t751;
-        let t767 = t748 + t749 + t763;
-        let t768 = t19.1 * t759 - t19.0 * t760;
-        let t769 = t19.1 * t754 - t19.0 * t747;
-        let t770 = t19.0 * t754 + t19.1 * t747;
-        let t771 = t753 - t492 - t757 + t758 + t17 * t770;
-        let t772 = t756 - ((t19.0 * t759 + t19.1 * t760));
-        let t773 = t19.1 * t766 - t19.0 * t767;
-        let t774 = t19.1 * t21.1 * t751 + t19.0 * t752;
-        let t775 = t19.0 * t21.1 * t751 - t19.1 * t752;
-        let t776 = (t19.0 * t766 + t19.1 * t767);
-        let t777 = t761 + t762 + t764 + t765 + t17 * t775;
-        let t778 = t16.1 * t769 - t16.0 * t755;
-        let t779 = t16.0 * t769 + t16.1 * t755;
+        let t761 = (t7.0 * (t8.1 * t756 - t8.0 * t758 - t594 * t753) - t7.1 * t760);
+        out0[(1, 5)] = t98 * (t50 * t752 + t6 * t753) - t761;
+        out0[(2, 5)] = -t761;
+        out0[(3, 5)] = t8.0 * t756 + t8.1 * t758 + t108 * t750;
+        out0[(4, 5)] = t760;
+        out0[(5, 5)] = t757;
+        out0[(6, 5)] = t721 * t117 - t723 * t128 + t655 - t656 + t657 + t287 * t197;
+        out0[(7, 5)] = t684 - t726 * t117 - t728 * t128 + t685 + t686 + t687
+            + t12.1 * t308 * t197 - t21 * t124;
+        out0[(8, 5)] = t707 - t733 * t117 - t735 * t128 + t708 - t709 + t710
+            - t330 * t197 + t13.0 * t329 * t124;
+        let t762 = t27 * t130 + t21 * t145 + (t21 * t145 + t27 * t130);
+        let t763 = t73 - t74 + t274 - t273 + t275 - t276;
+        let t764 = t279 - t131 - t63 - t68 - t69 - t278 + t176 - t186 - t280;
+        let t765 = t0 * t12.1 * t763 - t229 * t12.0 * t764;
+        let t766 = t0 * t10.0 * t762 + t10.1 * t765;
+        let t767 = t0 * t12.0 * t763 + t0 * t12.1 * t764;
+        let t768 = t8.1 * t766 - t8.0 * t767;
+        let t769 = t10.0 * t765 - t229 * t10.1 * t762;
+        let t770 = t7.1 * t768 - t7.0 * t769;
+        let t771 = t8.0 * t766 + t8.1 * t767;
+        out0[(0, 6)] = t6 * t770 - t50 * t771;
+        let t772 = t638 - t634 - t639 + t635 - t636 - t640 - t637 - t641;
+        let t773 = t537 + t538 - t539 - t643 + t647 - t648 - t644 - t645 + t541 + t542
+            + t558 - t561 - t649 - t646;
+        let t774 = t0 * t12.1 * t772 - t229 * t12.0 * t773 - t136 * t767;
+        let t775 = t347 - t375;
+        let t776 = t134 * t767;
+        let t777 = t776 - t229 * t775;
+        let t778 = t10.1 * t774 - t10.0 * t777;
+        let t779 = t759 * t762;
+        let t780 = t0 * t12.0 * t772;
+        let t781 = t0 * t12.1 * t773;
+        let t782 = t132 * t765;
         (
-            t750,
-            t751,
-            t752,
-            t753,
-            t754,
-            t755,
-            t756,
-            t757,
-            t758,
-            t759,
-            t760,
             t761,
             t762,
             t763,
@@ -7061,12 +7150,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t777,
             t778,
             t779,
+            t780,
+            t781,
+            t782,
         )
     };
     let (
-        t780,
-        t781,
-        t782,
         t783,
         t784,
         t785,
@@ -7089,52 +7178,41 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t802,
         t803,
         t804,
-        t805,
-        t806,
-        t807,
-        t808,
-        t809,
     ) = {
-        let t780 = t16.1 * t774 - t16.0 * t21.0 * t751;
-        let t781 = t16.0 * t774 + t16.1 * t21.0 * t751;
-        let t782 = t13.1 * t778 - t13.0 * t770;
-        let t783 = (t13.0 * (t16.1 * t768 - t16.0 * t771 - t14 * t779) - t13.1 * t772);
-        let t784 = t13.1 * t780 - t13.0 * t775;
-        let t785 = (t13.0 * (t16.1 * t773 - t16.0 * t777 - t14 * t781)
-            - t13.1 * (t763 - t776));
-        let t786 = t549;
-        let t787 = t552;
-        let t788 = t493 - t495 - nalgebra::convert::<f64, T>(0.041059595_f64) * t271
-            + t546 - t547 - t786;
-        let t789 = t85 * t271 + t495 + t547 + (t493 - t84 * t271 + t546 - t786);
-        let t790 = t296 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t270
-            + t98 * t530 + (t90 * t270 - t296 + t497 + t545);
-        let t791 = t787 - t298 - t494 - t551;
-        let t792 = t298 + (t787 - t494 - t551);
-        let t793 = t89 * t24.1 * t788 - t247 * t24.0 * t498;
-        let t794 = t89 * t24.1 * t791 - t247 * t24.0 * t499;
-        let t795 = t89 * t24.1 * t499 + t89 * t24.0 * t791;
-        let t796 = nalgebra::convert::<f64, T>(0.044_f64) * t501
-            - ((t89 * t24.1 * t498 + t89 * t24.0 * t788));
-        let t797 = t247 * t24.0 * t790 - t89 * t24.1 * t789;
-        let t798 = t89 * t24.0 * t789 + t89 * t24.1 * t790;
-        let t799 = t247 * t24.0 * t500 - t89 * t24.1 * t792;
-        let t800 = t89 * t24.1 * t500 + t89 * t24.0 * t792;
-        let t801 = t89
-            * (t88 * t270 - t246 * t271 - t82 * t533 + t81 * t532
-                - ((t87 * t271 - t95 * t270 - t214 * t532 + t98 * t533))) - t23 * t800;
-        let t802 = t22.0 * t793;
-        let t803 = t23 * t22.1 * t795;
-        let t804 = t22.1 * t793 - t216 * t22.0 * t795;
-        let t805 = t22.1 * t794 - t247 * t22.0 * t501;
-        let t806 = t89 * t22.1 * t501 + t22.0 * t794;
-        let t807 = t22.0 * t797;
-        let t808 = t22.1 * t801;
-        let t809 = t22.1 * t797 - t22.0 * t801;
+        let t783 = t779 + t780 + t781 + t782 + t134 * t769;
+        let t784 = t776 - ((t10.0 * t774 + t10.1 * t777));
+        let t785 = (t7.0 * (t8.1 * t778 - t8.0 * t783 - t594 * t771) - t7.1 * t784);
+        out0[(1, 6)] = t98 * (t50 * t770 + t6 * t771) - t785;
+        out0[(2, 6)] = -t785;
+        out0[(3, 6)] = t8.0 * t778 + t8.1 * t783 + t108 * t768;
+        out0[(4, 6)] = t784;
+        out0[(5, 6)] = t779 + t780 + t781 + t782;
+        out0[(6, 6)] = t0 * t775;
+        out0[(7, 6)] = t403 * t130 - t384 * t145 - ((t679 + t680)) - t308 * t191;
+        out0[(8, 6)] = t401 * t145 - t732 * t130 - ((t702 + t703)) - t13.1 * t329 * t191
+            + t18 * t140;
+        let t786 = t19 * t156 - t32 * t147 - ((t20 * t147 - t19 * t156));
+        let t787 = t293 - t292 - t294 - t295;
+        let t788 = t148 - t65 - t66 - t298 - t297 + t167 + t174 - t299;
+        let t789 = t0 * t13.1 * t787 - t229 * t13.0 * t788;
+        let t790 = t12.1 * t789 - t229 * t12.0 * t786;
+        let t791 = t0 * t13.0 * t787 + t0 * t13.1 * t788;
+        let t792 = t10.1 * t790 - t10.0 * t791;
+        let t793 = t0 * t12.1 * t786 + t12.0 * t789;
+        let t794 = t8.1 * t792 - t8.0 * t793;
+        let t795 = t10.0 * t790 + t10.1 * t791;
+        let t796 = t7.1 * t794 - t7.0 * t795;
+        let t797 = t8.0 * t792 + t8.1 * t793;
+        out0[(0, 7)] = t6 * t796 - t50 * t797;
+        let t798 = t408 - t407 - t664 - t665 - t661 + t662 - t666 - t663 - t667;
+        let t799 = t543 - t544 + t545 + t669 - t672 - t673 + t670 - t671 - t547 + t552
+            - t556 + t674 - t155 * t191;
+        let t800 = t0 * t13.1 * t798 - t229 * t13.0 * t799;
+        let t801 = t229 * t12.0 * t391 + t12.1 * t800 - t136 * t793;
+        let t802 = t0 * t13.0 * t798;
+        let t803 = t0 * t13.1 * t799;
+        let t804 = t134 * t793;
         (
-            t780,
-            t781,
-            t782,
             t783,
             t784,
             t785,
@@ -7157,14 +7235,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t802,
             t803,
             t804,
-            t805,
-            t806,
-            t807,
-            t808,
-            t809,
         )
     };
     let (
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
         t810,
         t811,
         t812,
@@ -7183,50 +7261,44 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t825,
         t826,
         t827,
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
-        t837,
-        t838,
-        t839,
     ) = {
-        let t810 = t21.0 * t804;
-        let t811 = t21.1 * t796;
-        let t812 = t21.1 * t805 + t21.0 * t795;
-        let t813 = t21.0 * t805 - t21.1 * t795;
-        let t814 = t17 * t813;
-        let t815 = t18 * t806;
-        let t816 = t20 * t812;
-        let t817 = t21.1 * t804 - t21.0 * t796 - t34 * t813;
-        let t818 = t802 + t803 + t814;
-        let t819 = t21.0 * t809;
-        let t820 = t21.1 * t798;
-        let t821 = t21.1 * t22.1 * t799 - t21.0 * t800;
-        let t822 = t21.0 * t22.1 * t799 + t21.1 * t800;
-        let t823 = t17 * t822;
-        let t824 = t18 * t22.0 * t799;
-        let t825 = t20 * t821;
-        let t826 = t21.1 * t809 - t21.0 * t798 - t34 * t822;
-        let t827 = t807 + t808 + t823;
-        let t828 = t19.1 * t817 - t19.0 * t818;
-        let t829 = t19.1 * t812 - t19.0 * t806;
-        let t830 = t19.0 * t812 + t19.1 * t806;
-        let t831 = t810 + t811 - t815 + t816 + t17 * t830;
-        let t832 = t814 - ((t19.0 * t817 + t19.1 * t818));
-        let t833 = t19.1 * t826 - t19.0 * t827;
-        let t834 = t19.1 * t821 - t19.0 * t22.0 * t799;
-        let t835 = t19.0 * t821 + t19.1 * t22.0 * t799;
-        let t836 = (t19.0 * t826 + t19.1 * t827);
-        let t837 = t819 + t820 - t824 + t825 + t17 * t835;
-        let t838 = t16.1 * t829 - t16.0 * t813;
-        let t839 = t16.0 * t829 + t16.1 * t813;
+        let t805 = t802 + t803 + t804;
+        let t806 = t10.1 * t801 - t10.0 * t805;
+        let t807 = t0 * t12.1 * t391;
+        let t808 = t12.0 * t800;
+        let t809 = t121 * t791;
+        let t810 = t132 * t790;
+        let t811 = t808 - t807 - t809 + t810 + t134 * t795;
+        let t812 = t804 - ((t10.0 * t801 + t10.1 * t805));
+        let t813 = (t7.0 * (t8.1 * t806 - t8.0 * t811 - t594 * t797) - t7.1 * t812);
+        out0[(1, 7)] = t98 * (t50 * t796 + t6 * t797) - t813;
+        out0[(2, 7)] = -t813;
+        out0[(3, 7)] = t8.0 * t806 + t8.1 * t811 + t108 * t794;
+        out0[(4, 7)] = t812;
+        out0[(5, 7)] = t808 - t807 - t809 + t810;
+        out0[(6, 7)] = -((t802 + t803));
+        out0[(7, 7)] = -(t0 * t391);
+        out0[(8, 7)] = t368 * t147 - t731 * t156 + t700 + t329 * t181;
+        let t814 = t15 * t169 - t24 * t157 - ((t17 * t157 - t64 * t169));
+        let t815 = t158 - t159 - t315;
+        let t816 = t318 - t170 - t317 - t172;
+        let t817 = t0 * t16.1 * t816 - t229 * t16.0 * t815;
+        let t818 = t13.1 * t817 - t229 * t13.0 * t814;
+        let t819 = t0 * t16.1 * t815 + t0 * t16.0 * t816;
+        let t820 = t12.1 * t818 + t12.0 * t819;
+        let t821 = t0 * t13.1 * t814 + t13.0 * t817;
+        let t822 = t10.1 * t820 - t10.0 * t821;
+        let t823 = t12.0 * t818 - t12.1 * t819;
+        let t824 = t8.1 * t822 - t8.0 * t823;
+        let t825 = t10.0 * t820 + t10.1 * t821;
+        let t826 = t7.1 * t824 - t7.0 * t825;
+        let t827 = t8.0 * t822 + t8.1 * t823;
         (
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
             t810,
             t811,
             t812,
@@ -7245,6 +7317,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t825,
             t826,
             t827,
+        )
+    };
+    let (
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+    ) = {
+        out0[(0, 8)] = t6 * t826 - t50 * t827;
+        let t828 = t695 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t169
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t154;
+        let t829 = t692 - t691 - nalgebra::convert::<f64, T>(0.041059595_f64) * t157
+            + t553 - t554 - t693;
+        let t830 = t0 * t16.1 * t829 - t229 * t16.0 * t828;
+        let t831 = t13.1 * t830 - t161 * t13.0 * t819;
+        let t832 = nalgebra::convert::<f64, T>(0.044_f64) * t814
+            - ((t0 * t16.1 * t828 + t0 * t16.0 * t829));
+        let t833 = t12.1 * t831 - t12.0 * t832 - t136 * t823;
+        let t834 = t13.0 * t830;
+        let t835 = t182 * t13.1 * t819;
+        let t836 = t134 * t823;
+        let t837 = t834 + t835 + t836;
+        let t838 = t10.1 * t833 - t10.0 * t837;
+        let t839 = t12.0 * t831;
+        let t840 = t12.1 * t832;
+        let t841 = t121 * t821;
+        let t842 = t132 * t820;
+        let t843 = t839 + t840 - t841 + t842 + t134 * t825;
+        let t844 = t836 - ((t10.0 * t833 + t10.1 * t837));
+        let t845 = (t7.0 * (t8.1 * t838 - t8.0 * t843 - t594 * t827) - t7.1 * t844);
+        out0[(1, 8)] = t98 * (t50 * t826 + t6 * t827) - t845;
+        out0[(2, 8)] = -t845;
+        out0[(3, 8)] = t8.0 * t838 + t8.1 * t843 + t108 * t824;
+        out0[(4, 8)] = t844;
+        out0[(5, 8)] = t839 + t840 - t841 + t842;
+        out0[(6, 8)] = -((t834 + t835));
+        out0[(7, 8)] = t832;
+        (
             t828,
             t829,
             t830,
@@ -7257,119 +7381,14 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t837,
             t838,
             t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
         )
     };
-    let (t840, t841, t842, t843, t844, t845) = {
-        let t840 = t16.1 * t834 - t16.0 * t822;
-        let t841 = t16.0 * t834 + t16.1 * t822;
-        let t842 = t13.1 * t838 - t13.0 * t830;
-        let t843 = (t13.0 * (t16.1 * t828 - t16.0 * t831 - t14 * t839) - t13.1 * t832);
-        let t844 = t13.1 * t840 - t13.0 * t835;
-        let t845 = (t13.0 * (t16.1 * t833 - t16.0 * t837 - t14 * t841)
-            - t13.1 * (t823 - t836));
-        (t840, t841, t842, t843, t844, t845)
-    };
-    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 1)] = -(t89 * (t301 + t420 + (t603 - t273 + t604)));
-    out0[(0, 2)] = t89 * t11 * t607 - t247 * t12 * t610;
-    out0[(0, 3)] = t247 * t12 * t437 + t11 * t620;
-    out0[(0, 4)] = t11 * t644 - t12 * t641;
-    out0[(0, 5)] = t11 * t675 - t12 * t674;
-    out0[(0, 6)] = t11 * t723 - t12 * t720;
-    out0[(0, 7)] = t11 * t782 - t12 * t779;
-    out0[(0, 8)] = t11 * t842 - t12 * t839;
-    out0[(1, 0)] = t89 * (t603 - t273 - t301 - t420 + t604)
-        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t182 - t183);
-    out0[(1, 1)] = t89
-        * (t413 - t419
-            + nalgebra::convert::<f64, T>(0.24_f64)
-                * (t11 * t418 - t180 * t302 - t181 * t303 - t12 * t409));
-    out0[(1, 2)] = t424 + t9 * (t89 * t12 * t607 + t89 * t11 * t610);
-    out0[(1, 3)] = t9 * (t12 * t620 - t89 * t11 * t437) - t621;
-    out0[(1, 4)] = t9 * (t12 * t644 + t11 * t641) - t645;
-    out0[(1, 5)] = t9 * (t12 * t675 + t11 * t674) - t676;
-    out0[(1, 6)] = t9 * (t12 * t723 + t11 * t720) - t724;
-    out0[(1, 7)] = t9 * (t12 * t782 + t11 * t779) - t783;
-    out0[(1, 8)] = t9 * (t12 * t842 + t11 * t839) - t843;
-    out0[(2, 0)] = nu[1] * t184 - t89 * t11 * t608 - t247 * t12 * t611;
-    out0[(2, 1)] = t89
-        * (t413 - t419 + t181 * t504 + t180 * t502 + (t180 * t502 + t181 * t504))
-        + t9 * (t89 * t11 * t611 - t89 * t12 * t608) - nu[0] * t184;
-    out0[(2, 2)] = t424;
-    out0[(2, 3)] = -t621;
-    out0[(2, 4)] = -t645;
-    out0[(2, 5)] = -t676;
-    out0[(2, 6)] = -t724;
-    out0[(2, 7)] = -t783;
-    out0[(2, 8)] = -t843;
-    out0[(3, 0)] = -(t11 * t622 + nu[1] * t12 * t185);
-    out0[(3, 1)] = nu[0] * t12 * t185 - t623 - t9 * t12 * t622;
-    out0[(3, 2)] = -(t623 + t185 * t504);
-    out0[(3, 3)] = t89 * (t393 - t411 - ((t395 - t394 + t396 - t397 - t398)));
-    out0[(3, 4)] = t89 * t16.0 * t631 + t89 * t16.1 * t633 + t15 * t640;
-    out0[(3, 5)] = t16.0 * t663 + t16.1 * t666 + t15 * t673;
-    out0[(3, 6)] = t16.0 * t711 + t16.1 * t714 + t15 * t719;
-    out0[(3, 7)] = t16.0 * t768 + t16.1 * t771 + t15 * t778;
-    out0[(3, 8)] = t16.0 * t828 + t16.1 * t831 + t15 * t838;
-    out0[(4, 0)] = nu[1] * t187 - t11 * t13.1 * t642 - t12 * t643;
-    out0[(4, 1)] = t9 * (t11 * t643 - t12 * t13.1 * t642) - t646 - nu[0] * t187;
-    out0[(4, 2)] = -(t646 + t13.1 * t186 * t504 + t170 * t502);
-    out0[(4, 3)] = t89 * t16.0 * t632 - t13.1 * (t169 - t14 * t170) * t250
-        - t13.0 * t162 * t250 + t89 * t16.1 * t634 - t15 * t642 + t13.0 * t186 * t502;
-    out0[(4, 4)] = t89 * t388;
-    out0[(4, 5)] = t667;
-    out0[(4, 6)] = t715;
-    out0[(4, 7)] = t772;
-    out0[(4, 8)] = t832;
-    out0[(5, 0)] = t12 * t16.0 * t670 - t11 * t677 - nu[1] * t191;
-    out0[(5, 1)] = nu[0] * t191 - t678 - t9 * (t12 * t677 + t11 * t16.0 * t670);
-    out0[(5, 2)] = t16.0 * t188 * t502 - t678 - t190 * t504;
-    out0[(5, 3)] = t13.0 * t151 * t250
-        - t13.1 * (t16.1 * t150 - t16.0 * t189 + t14 * t16.0 * t188) * t250
-        + t16.0 * t668 + t16.1 * t672 - t15 * t16.1 * t670 + t13.0 * t16.1 * t188 * t502
-        - t13.1 * t152 * t502;
-    out0[(5, 4)] = t150 * t254 - t189 * t252 - t669 - t188 * t510;
-    out0[(5, 5)] = t463;
-    out0[(5, 6)] = t478 + t695 + t696 + t700;
-    out0[(5, 7)] = t753 - t492 - t757 + t758;
-    out0[(5, 8)] = t810 + t811 - t815 + t816;
-    out0[(6, 0)] = t11 * t725 - t12 * t722 + nu[1] * t201;
-    out0[(6, 1)] = t9 * (t12 * t725 + t11 * t722) - t726 - nu[0] * t201;
-    out0[(6, 2)] = t200 * t504 - t726 - t199 * t502;
-    out0[(6, 3)] = t13.1 * (t16.1 * t196 + t16.0 * t197 + t14 * t199) * t250
-        - t13.0 * (t193 - ((t19.1 * t195 - t19.0 * t194))) * t250 + t16.0 * t716
-        + t16.1 * t718 + t15 * t721 + t13.0 * t198 * t502 + t13.1 * t19.0 * t192 * t502;
-    out0[(6, 4)] = t707 - t196 * t254 - t197 * t252 - t717 - t19.1 * t192 * t510
-        - t133 * t508;
-    out0[(6, 5)] = t194 * t258 - t195 * t257 + t703 - t704 + t708 + t192 * t518;
-    out0[(6, 6)] = t89 * t337;
-    out0[(6, 7)] = -((t743 + t744));
-    out0[(6, 8)] = -((t802 + t803));
-    out0[(7, 0)] = t11 * t784 - t12 * t781 + nu[1] * t213;
-    out0[(7, 1)] = t9 * (t12 * t784 + t11 * t781) - t785 - nu[0] * t213;
-    out0[(7, 2)] = t212 * t504 - t785 + t211 * t502;
-    out0[(7, 3)] = t13.0 * (t203 + (t19.0 * t204 + t19.1 * t205)) * t250
-        - t13.1 * (t16.1 * t206 - t16.0 * t209 + t14 * t211) * t250 + t16.0 * t773
-        + t16.1 * t777 + t15 * t780 - t13.0 * t210 * t502 - t13.1 * t208 * t502;
-    out0[(7, 4)] = t206 * t254 - t209 * t252 + t763 - t776 - t207 * t510
-        + t21.0 * t202 * t508;
-    out0[(7, 5)] = t761 - t204 * t258 - t205 * t257 + t762 + t764 + t765
-        + t21.1 * t202 * t518 - t119 * t516;
-    out0[(7, 6)] = t116 * t263 - t108 * t261 - ((t748 + t749)) - t202 * t525;
-    out0[(7, 7)] = -(t89 * t319);
-    out0[(7, 8)] = t796;
-    out0[(8, 0)] = t11 * t844 - t12 * t841 + nu[1] * t231;
-    out0[(8, 1)] = t9 * (t12 * t844 + t11 * t841) - t845 - nu[0] * t231;
-    out0[(8, 2)] = t230 * t504 - t845 - t229 * t502;
-    out0[(8, 3)] = t13.0 * (t221 + (t19.0 * t222 + t19.1 * t223)) * t250
-        - t13.1 * (t16.1 * t224 - t16.0 * t227 - t14 * t229) * t250 + t16.0 * t833
-        + t16.1 * t837 + t15 * t840 - t13.0 * t228 * t502 - t13.1 * t226 * t502;
-    out0[(8, 4)] = t224 * t254 - t227 * t252 + t823 - t836 + t225 * t510 + t220 * t508;
-    out0[(8, 5)] = t819 - t222 * t258 - t223 * t257 + t820 - t824 + t825 - t219 * t518
-        + t22.0 * t215 * t516;
-    out0[(8, 6)] = t97 * t261 - t218 * t263 - ((t807 + t808)) - t22.1 * t215 * t525
-        + t99 * t523;
-    out0[(8, 7)] = t96 * t268 - t217 * t266 + t798 + t215 * t529;
     out0
 }
 ///  Gbar(q) = S^T G, 9.
@@ -7392,50 +7411,50 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 9> {
-    let t0 = crate::trig::sin_cos(q[4]);
-    let t1 = crate::trig::sin_cos(q[5]);
+    let mut out0 = nalgebra::SVector::<T, 9>::zeros();
+    let t0 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t1 = crate::trig::sin_cos(q[4]);
     let t2 = crate::trig::sin_cos(q[6]);
     let t3 = crate::trig::sin_cos(q[7]);
     let t4 = crate::trig::sin_cos(q[8]);
-    let t5 = crate::trig::sin_cos(q[9]);
-    let t6 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-    let t7 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-    let t8 = nalgebra::convert::<f64, T>(0.0816_f64)
-        + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t6 * t5.1
-        - nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t5.0;
-    let t9 = nalgebra::convert::<f64, T>(0.15571_f64);
-    let t10 = t4.1 * t8 - nalgebra::convert::<f64, T>(0.15571_f64) * t4.0;
-    let t11 = nalgebra::convert::<f64, T>(0.0722_f64)
-        - (nalgebra::convert::<f64, T>(0.01392_f64) + (t6 * t5.0 + t7 * t5.1));
-    let t12 = t3.1 * t10 - t3.0 * t11 - nalgebra::convert::<f64, T>(0.423225_f64)
+    let t5 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+    let t6 = crate::trig::sin_cos(q[9]);
+    let t7 = nalgebra::convert::<f64, T>(0.0816_f64)
+        + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t5 * t6.1
+        - nalgebra::convert::<f64, T>(0.00404237590053236_f64) * t6.0;
+    let t8 = t4.1 * t7 - nalgebra::convert::<f64, T>(0.15571_f64) * t4.0;
+    let t9 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+    let t10 = nalgebra::convert::<f64, T>(0.0722_f64)
+        - (nalgebra::convert::<f64, T>(0.01392_f64) + (t5 * t6.0 + t9 * t6.1));
+    let t11 = t3.1 * t8 - t3.0 * t10 - nalgebra::convert::<f64, T>(0.423225_f64)
         - nalgebra::convert::<f64, T>(0.0988_f64);
-    let t13 = (nalgebra::convert::<f64, T>(0.209_f64) + (t4.0 * t8 + t9 * t4.1))
+    let t12 = nalgebra::convert::<f64, T>(0.15571_f64);
+    let t13 = (nalgebra::convert::<f64, T>(0.209_f64) + (t4.0 * t7 + t12 * t4.1))
         - nalgebra::convert::<f64, T>(1.96992_f64)
         - nalgebra::convert::<f64, T>(0.1014_f64);
-    let t14 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
-        + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t2.1 * t12 - t2.0 * t13;
-    let t15 = nalgebra::convert::<f64, T>(0.06_f64) + t3.0 * t10 + t3.1 * t11
+    let t14 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t15 = crate::trig::sin_cos(q[5]);
+    let t16 = nalgebra::convert::<f64, T>(0.10559999999999999_f64)
+        + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t2.1 * t11 - t2.0 * t13;
+    let t17 = nalgebra::convert::<f64, T>(0.06_f64) + t3.0 * t8 + t3.1 * t10
         - nalgebra::convert::<f64, T>(0.065_f64);
-    let t16 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t17 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t18 = t17 * t0.0 * t1.1 * t2.1 + t17 * t0.1 * t2.0;
-    let t19 = t17 * t0.1 * t2.1 - t16 * t0.0 * t1.1 * t2.0;
-    let t20 = t3.1 * t18 - t16 * t0.0 * t1.0 * t3.0;
-    let t21 = t16 * t0.0 * t1.0 * t3.1 + t3.0 * t18;
-    let t22 = t4.1 * t20 + t4.0 * t19;
-    let mut out0 = nalgebra::SVector::<T, 9>::zeros();
-    out0[3] = t17 * t0.0
+    out0[3] = t0 * t1.0
         * ((nalgebra::convert::<f64, T>(0.09119999999999999_f64)
-            + (t2.0 * t12 + t2.1 * t13)) - nalgebra::convert::<f64, T>(3.20108_f64)
+            + (t2.0 * t11 + t2.1 * t13)) - nalgebra::convert::<f64, T>(3.20108_f64)
             - nalgebra::convert::<f64, T>(0.25200000000000006_f64))
-        - t16 * t0.1 * (t1.1 * t14 - t1.0 * t15);
-    out0[4] = t17 * t0.0 * t1.1 * t15 + t17 * t0.0 * t1.0 * t14;
-    out0[5] = t13 * t18 - t12 * t19;
-    out0[6] = t11 * t20 + t10 * t21;
-    out0[7] = t9 * t22 - t8 * (t4.1 * t19 - t4.0 * t20);
-    out0[8] = t7 * (t5.1 * t22 + t5.0 * t21)
+        - t14 * t1.1 * (t15.1 * t16 - t15.0 * t17);
+    out0[4] = t0 * t1.0 * t15.1 * t17 + t0 * t1.0 * t15.0 * t16;
+    let t18 = t0 * t1.0 * t15.1 * t2.1 + t0 * t1.1 * t2.0;
+    let t19 = t0 * t1.1 * t2.1 - t14 * t1.0 * t15.1 * t2.0;
+    out0[5] = t13 * t18 - t11 * t19;
+    let t20 = t3.1 * t18 - t14 * t1.0 * t15.0 * t3.0;
+    let t21 = t14 * t1.0 * t15.0 * t3.1 + t3.0 * t18;
+    out0[6] = t10 * t20 + t8 * t21;
+    let t22 = t4.1 * t20 + t4.0 * t19;
+    out0[7] = t12 * t22 - t7 * (t4.1 * t19 - t4.0 * t20);
+    out0[8] = t9 * (t6.1 * t22 + t6.0 * t21)
         - nalgebra::convert::<f64, T>(0.00838237590053236_f64)
-            * (t5.1 * t21 - t5.0 * t22);
+            * (t6.1 * t21 - t6.0 * t22);
     out0
 }
 ///  Bbar(q) = S^T B, 9 x 9; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -7458,11 +7477,11 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 9, 9> {
-    let t0 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
     let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    let t0 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
     out0[(0, 0)] = t0;
-    out0[(0, 1)] = t0;
     out0[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+    out0[(0, 1)] = t0;
     out0[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
     out0[(2, 2)] = T::one();
     out0[(3, 3)] = T::one();
@@ -7501,6 +7520,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 9, 9>,
     nalgebra::SMatrix<T, 10, 9>,
 ) {
+    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    let mut out2 = nalgebra::SVector::<T, 9>::zeros();
+    let mut out3 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    let mut out4 = nalgebra::SMatrix::<T, 10, 9>::zeros();
     let (
         t0,
         t1,
@@ -7533,39 +7557,43 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t28,
         t29,
         t30,
+        t31,
+        t32,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t1 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t2 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t6 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.24_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t11 = crate::trig::sin_cos(q[3]);
-        let t12 = t8 * t11.1 - t9 * t11.0;
-        let t13 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t11.1
-            + t8 * t11.0;
-        let t14 = crate::trig::sin_cos(q[4]);
-        let t15 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t17 = crate::trig::sin_cos(q[5]);
-        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t20 = crate::trig::sin_cos(q[6]);
-        let t21 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t22 = crate::trig::sin_cos(q[7]);
-        let t23 = crate::trig::sin_cos(q[8]);
-        let t24 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t25 = crate::trig::sin_cos(q[9]);
-        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t27 = t14.1 * t14.1;
-        let t28 = t14.0 * t14.0;
-        let t29 = t27 - t28;
-        let t30 = t17.1 * t17.1;
+        out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
+        let t0 = crate::trig::sin_cos(q[3]);
+        let t1 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0.1 + t1 * t0.0;
+        let t3 = crate::trig::sin_cos(q[4]);
+        let t4 = crate::trig::sin_cos(q[5]);
+        let t5 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t6 = crate::trig::sin_cos(q[6]);
+        let t7 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t8 = crate::trig::sin_cos(q[7]);
+        let t9 = crate::trig::sin_cos(q[8]);
+        let t10 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t12 = crate::trig::sin_cos(q[9]);
+        let t13 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t14 = t11 * t12.1 - t13 * t12.0;
+        let t15 = t10 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t14;
+        let t16 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t17 = t9.1 * t15 - t16 * t9.0;
+        let t18 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t21 = t11 * t12.0 + t20 * t12.1;
+        let t22 = t19 + t21;
+        let t23 = t18 - t22;
+        let t24 = t8.1 * t17 - t8.0 * t23;
+        let t25 = t24 - nalgebra::convert::<f64, T>(0.423225_f64) - t7;
+        let t26 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t29 = t27 + (t9.0 * t15 + t28 * t9.1);
+        let t30 = t29 - nalgebra::convert::<f64, T>(1.96992_f64) - t26;
+        let t31 = t6.1 * t25 - t6.0 * t30;
+        let t32 = t5 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t31;
         (
             t0,
             t1,
@@ -7598,11 +7626,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t28,
             t29,
             t30,
+            t31,
+            t32,
         )
     };
     let (
-        t31,
-        t32,
         t33,
         t34,
         t35,
@@ -7633,40 +7661,42 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t60,
         t61,
     ) = {
-        let t31 = t17.0 * t17.0;
-        let t32 = t30 - t31;
-        let t33 = t20.1 * t20.1;
-        let t34 = t20.0 * t20.0;
-        let t35 = t33 - t34;
-        let t36 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t37 = t22.1 * t22.1;
-        let t38 = t22.0 * t22.0;
-        let t39 = t37 - t38;
-        let t40 = t23.1 * t23.1;
-        let t41 = t23.0 * t23.0;
-        let t42 = t40 - t41;
-        let t43 = t25.1 * t25.1;
-        let t44 = t25.0 * t25.0;
-        let t45 = t43 - t44;
-        let t46 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0164298_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t35 = t8.0 * t17 + t8.1 * t23;
+        let t36 = t35 - t34;
+        let t37 = t33 + t36;
+        let t38 = t4.1 * t32 - t4.0 * t37;
+        let t39 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t41 = t6.0 * t25 + t6.1 * t30;
+        let t42 = t40 + t41;
+        let t43 = t42 - nalgebra::convert::<f64, T>(3.20108_f64) - t39;
+        let t44 = t3.1 * t38 - t3.0 * t43;
+        let t45 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t46 = t1 * t0.1 - t45 * t0.0;
+        let t47 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t48 = t4.0 * t32 + t4.1 * t37;
+        let t49 = t47 + t48;
+        let t50 = t49 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t51 = (t2 * t44 + t46 * t50
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
+        out0[(1, 0)] = -t51;
+        let t52 = t46 * t50 + t2 * t44;
+        out0[(2, 0)] = -t52;
+        let t53 = t3.1 * t43 + t3.0 * t38;
+        let t54 = t46 * t53;
+        out0[(3, 0)] = -t54;
+        let t55 = t4.1 * t37 + t4.0 * t32;
+        let t56 = t46 * t3.1 * t55 + t2 * t38;
+        out0[(4, 0)] = -t56;
+        let t57 = t6.1 * t30 + t6.0 * t25;
+        let t58 = t3.1 * t4.1 * t57 + t3.0 * t31;
+        let t59 = t2 * t4.0 * t57 - t46 * t58;
+        out0[(5, 0)] = t59;
+        let t60 = t8.1 * t23 + t8.0 * t17;
+        let t61 = t4.1 * t6.1 * t60 + t4.0 * t24;
         (
-            t31,
-            t32,
             t33,
             t34,
             t35,
@@ -7729,39 +7759,41 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t89,
         t90,
         t91,
-        t92,
     ) = {
-        let t62 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t62 = t3.0 * t6.0 * t60 - t3.1 * t61;
+        let t63 = t4.1 * t24 - t4.0 * t6.1 * t60;
+        let t64 = t46 * t62 - t2 * t63;
+        out0[(6, 0)] = t64;
+        let t65 = t16 * t9.1 + t9.0 * t15;
+        let t66 = t6.1 * t8.1 * t65 + t6.0 * t17;
+        let t67 = t4.0 * t8.0 * t65 - t4.1 * t66;
+        let t68 = t6.1 * t17 - t6.0 * t8.1 * t65;
+        let t69 = t3.1 * t67 - t3.0 * t68;
+        let t70 = t4.0 * t66 + t4.1 * t8.0 * t65;
+        let t71 = t46 * t69 + t2 * t70;
+        out0[(7, 0)] = t71;
+        let t72 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t73 = t13 * t12.1 + t72 * t12.0;
+        let t74 = t8.0 * t14 - t8.1 * t9.1 * t73;
+        let t75 = t6.1 * t74 + t6.0 * t9.0 * t73;
+        let t76 = t8.0 * t9.1 * t73 + t8.1 * t14;
+        let t77 = t4.1 * t75 + t4.0 * t76;
+        let t78 = t6.0 * t74 - t6.1 * t9.0 * t73;
+        let t79 = t3.1 * t77 - t3.0 * t78;
+        let t80 = t4.0 * t75 - t4.1 * t76;
+        let t81 = t46 * t79 - t2 * t80;
+        out0[(8, 0)] = t81;
+        out0[(0, 1)] = -t51;
+        let t82 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t83 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t89 = t12.1 * t12.1;
+        let t90 = t12.0 * t12.0;
+        let t91 = t89 - t90;
         (
             t62,
             t63,
@@ -7793,10 +7825,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t89,
             t90,
             t91,
-            t92,
         )
     };
     let (
+        t92,
         t93,
         t94,
         t95,
@@ -7828,41 +7860,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t121,
         t122,
         t123,
+        t124,
+        t125,
     ) = {
-        let t93 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t45
-            + t96 * t25.1 * t25.0;
-        let t98 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t99 = t90 * t25.1 + t98 * t25.0;
-        let t100 = t91 * t25.1 - t90 * t25.0;
-        let t101 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t102 = t84 * t25.1 - t101 * t25.0;
-        let t103 = t84 * t25.0 + t85 * t25.1;
-        let t104 = t97;
-        let t105 = t100;
-        let t106 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t107 = t106 * t102;
-        let t108 = t75 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t102;
-        let t109 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t110 = t77 + t103;
-        let t111 = t78 + t94 + t97;
-        let t112 = t79 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t107;
-        let t113 = t80 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t94
-            - t104 + t107;
-        let t114 = t81 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t99);
-        let t115 = t82 + t24 * t103 - ((t93 * t25.1 * t25.0 - t89 * t45));
-        let t116 = t83 + t105;
-        let t117 = t111 - t112;
-        let t118 = t92 * (t111 + t112);
-        let t119 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t120 = t92 * t42 * t117 - t119 * t23.1 * t23.0 * t114;
-        let t121 = t23.1 * t115 + t23.0 * t116;
-        let t122 = t23.0 * t115 - t23.1 * t116;
-        let t123 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t92 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t91
+            + t92 * t12.1 * t12.0;
+        let t94 = t87 + t88 + t93;
+        let t95 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t97 = t96 * t14;
+        let t98 = t95 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t97;
+        let t99 = t82 * (t94 + t98);
+        let t100 = t9.1 * t9.1;
+        let t101 = t9.0 * t9.0;
+        let t102 = t100 - t101;
+        let t103 = t94 - t98;
+        let t104 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t108 = t106 * t12.1 + t107 * t12.0;
+        let t109 = t105 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t108);
+        let t110 = t82 * t102 * t103 - t104 * t9.1 * t9.0 * t109;
+        let t111 = t86 + t99 + t110;
+        let t112 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t114 = t93;
+        let t115 = t113 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t88
+            - t114 + t97;
+        let t116 = t112 + t115;
+        let t117 = t82 * (t111 + t116);
+        let t118 = t8.1 * t8.1;
+        let t119 = t8.0 * t8.0;
+        let t120 = t118 - t119;
+        let t121 = t111 - t116;
+        let t122 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t123 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t124 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t125 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
         (
+            t92,
             t93,
             t94,
             t95,
@@ -7894,11 +7932,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t121,
             t122,
             t123,
+            t124,
+            t125,
         )
     };
     let (
-        t124,
-        t125,
         t126,
         t127,
         t128,
@@ -7928,45 +7966,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t152,
         t153,
         t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
     ) = {
-        let t124 = t23.1 * t108 - t123 * t23.0;
-        let t125 = t120;
-        let t126 = t122;
-        let t127 = t69 - t110;
-        let t128 = t70 + (t23.0 * t108 + t109 * t23.1);
-        let t129 = t71 + t118 + t120;
-        let t130 = t72 + t113;
-        let t131 = t73 + t118 - t125;
-        let t132 = t3 + t121;
-        let t133 = t4 + (t23.1 * t23.0 * t117 + t42 * t114);
-        let t134 = t74 - t126;
-        let t135 = t129 - t130;
-        let t136 = t92 * (t129 + t130);
-        let t137 = t92 * t39 * t135 - t119 * t22.1 * t22.0 * t132;
-        let t138 = t22.0 * t133;
-        let t139 = t22.1 * t134;
-        let t140 = t22.1 * t133 + t22.0 * t134;
-        let t141 = t139 - t138;
-        let t142 = t22.1 * t124 - t22.0 * t127;
-        let t143 = t22.0 * t124 + t22.1 * t127;
-        let t144 = t137;
-        let t145 = nalgebra::convert::<f64, T>(0.768_f64) * t128;
-        let t146 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t147 = t146 * t142;
-        let t148 = t142 - nalgebra::convert::<f64, T>(0.423225_f64) - t60;
-        let t149 = t128 - nalgebra::convert::<f64, T>(1.96992_f64) - t61;
-        let t150 = t143 - t62;
-        let t151 = t63 + nalgebra::convert::<f64, T>(0.75644928_f64) + t136 + t137
-            - t145;
-        let t152 = t64 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t131
-            - t147;
-        let t153 = t65 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t136 - t144
-            - t145 - t147;
-        let t154 = t140 - nalgebra::convert::<f64, T>(0.1625184_f64) + t21 * t142
-            + t19 * t128 - t66;
+        let t126 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t127 = t123 + t126 * t21 - ((t124 * t12.1 * t12.0 - t125 * t91));
+        let t128 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t130 = t129 * t12.1 - t106 * t12.0;
+        let t131 = t130;
+        let t132 = t128 + t131;
+        let t133 = t9.1 * t127 + t9.0 * t132;
+        let t134 = t122 + t133;
+        let t135 = t82 * t120 * t121 - t104 * t8.1 * t8.0 * t134;
+        let t136 = nalgebra::convert::<f64, T>(0.768_f64) * t29;
+        let t137 = t85 + nalgebra::convert::<f64, T>(0.75644928_f64) + t117 + t135
+            - t136;
+        let t138 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t139 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t140 = t110;
+        let t141 = t139 + t99 - t140;
+        let t142 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t143 = t142 * t24;
+        let t144 = t138 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t141
+            - t143;
+        let t145 = t82 * (t137 + t144);
+        let t146 = t6.1 * t6.1;
+        let t147 = t6.0 * t6.0;
+        let t148 = t146 - t147;
+        let t149 = t137 - t144;
+        let t150 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t151 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t152 = t151 + (t9.1 * t9.0 * t103 + t102 * t109);
+        let t153 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t154 = t9.0 * t127 - t9.1 * t132;
+        let t155 = t154;
+        let t156 = t153 - t155;
+        let t157 = t8.1 * t152 + t8.0 * t156;
+        let t158 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t159 = nalgebra::convert::<f64, T>(0.0825_f64);
         (
-            t124,
-            t125,
             t126,
             t127,
             t128,
@@ -7996,14 +8038,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t152,
             t153,
             t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
         )
     };
     let (
-        t155,
-        t156,
-        t157,
-        t158,
-        t159,
         t160,
         t161,
         t162,
@@ -8030,44 +8072,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t183,
         t184,
         t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
     ) = {
-        let t155 = t22.1 * t22.0 * t135 + t39 * t132 + t18 * t143 - t67;
-        let t156 = t21 * t143 - t141 - t68;
-        let t157 = t151 - t152;
-        let t158 = t92 * (t151 + t152);
-        let t159 = t92 * t35 * t157 - t119 * t20.1 * t20.0 * t154;
-        let t160 = t20.1 * t155 - t20.0 * t156;
-        let t161 = t20.0 * t155 + t20.1 * t156;
-        let t162 = t20.1 * t148 - t20.0 * t149;
-        let t163 = t20.0 * t148 + t20.1 * t149;
-        let t164 = t159;
-        let t165 = t161;
-        let t166 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t167 = t166 * t162;
-        let t168 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t169 = t51 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t162;
-        let t170 = t52 + t150;
-        let t171 = t53 + t163;
-        let t172 = t54 + t158 + t159;
-        let t173 = t55 + t168 + t153 + t167;
-        let t174 = t56 + t168 + t158 - t164 + t167;
-        let t175 = t160 - t19 * t150 - t57;
-        let t176 = t58 + t18 * t163 - ((t20.1 * t20.0 * t157 + t35 * t154));
-        let t177 = t59 - t165;
-        let t178 = t172 - t173;
-        let t179 = t92 * (t172 + t173);
-        let t180 = t92 * t32 * t178 - t119 * t17.1 * t17.0 * t175;
-        let t181 = t17.0 * t176;
-        let t182 = t17.1 * t177;
-        let t183 = t17.1 * t176 - t17.0 * t177;
-        let t184 = t17.1 * t169 - t17.0 * t170;
-        let t185 = t17.0 * t169 + t17.1 * t170;
+        let t160 = t157 - nalgebra::convert::<f64, T>(0.1625184_f64) + t158 * t24
+            + t159 * t29 - t150;
+        let t161 = t82 * t148 * t149 - t104 * t6.1 * t6.0 * t160;
+        let t162 = t84 + t145 + t161;
+        let t163 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t164 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t165 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t166 = t135;
+        let t167 = t165 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t117 - t166
+            - t136 - t143;
+        let t168 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t169 = t168 * t31;
+        let t170 = t163 + t164 + t167 + t169;
+        let t171 = t82 * (t162 + t170);
+        let t172 = t4.1 * t4.1;
+        let t173 = t4.0 * t4.0;
+        let t174 = t172 - t173;
+        let t175 = t162 - t170;
+        let t176 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t177 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t178 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t179 = t8.1 * t8.0 * t121 + t120 * t134 + t178 * t35 - t177;
+        let t180 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t181 = t8.0 * t152;
+        let t182 = t8.1 * t156;
+        let t183 = t182 - t181;
+        let t184 = t158 * t35 - t183 - t180;
+        let t185 = t6.1 * t179 - t6.0 * t184;
+        let t186 = t185 - t159 * t36 - t176;
+        let t187 = t82 * t174 * t175 - t104 * t4.1 * t4.0 * t186;
+        let t188 = nalgebra::convert::<f64, T>(0.632_f64) * t42;
+        let t189 = nalgebra::convert::<f64, T>(0.0508752_f64) + t83 + t171 + t187 - t188;
+        let t190 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t191 = t161;
+        let t192 = t190 + t164 + t145 - t191 + t169;
+        let t193 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t192;
         (
-            t155,
-            t156,
-            t157,
-            t158,
-            t159,
             t160,
             t161,
             t162,
@@ -8094,17 +8144,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t183,
             t184,
             t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
         )
     };
     let (
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
         t194,
         t195,
         t196,
@@ -8128,50 +8178,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t214,
         t215,
         t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
     ) = {
-        let t186 = t180;
-        let t187 = nalgebra::convert::<f64, T>(0.632_f64) * t171;
-        let t188 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t189 = t171 - nalgebra::convert::<f64, T>(3.20108_f64) - t48;
-        let t190 = t49 + t185;
-        let t191 = nalgebra::convert::<f64, T>(0.0508752_f64) + t188 + t179 + t180
-            - t187;
-        let t192 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t174;
-        let t193 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t188 + t179
-            - t186 - t187;
-        let t194 = nalgebra::convert::<f64, T>(0.00298574_f64) + t16 * t184 - t183;
-        let t195 = t0 + t17.1 * t17.0 * t178 + t32 * t175;
-        let t196 = t50 + t16 * t185 - ((t181 + t182));
-        let t197 = t191 - t192;
-        let t198 = t92 * (t191 + t192);
-        let t199 = t14.1 * t184 - t14.0 * t189;
-        let t200 = (t92 * t29 * t197 - t119 * t14.1 * t14.0 * t194);
-        let t201 = (t14.0 * t195 + t14.1 * t196);
-        let t202 = t190 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t203 = t12 * t199;
-        let t204 = t13 * t202;
-        let t205 = t203 - t204;
-        let t206 = crate::trig::sin_cos(q[2]);
-        let t207 = (t13 * t199 + t12 * t202
-            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        let t208 = t12 * t202 + t13 * t199;
-        let t209 = t14.1 * t189 + t14.0 * t184;
-        let t210 = t12 * t209;
-        let t211 = t201 + t10 * t13 * t209;
-        let t212 = t17.1 * t170 + t17.0 * t169;
-        let t213 = t183 - t15 * t184;
-        let t214 = (t14.0 * t213 - t14.1 * t174);
-        let t215 = t12 * t14.1 * t212 + t13 * t184;
-        let t216 = t12 * t184 - t13 * t14.1 * t212;
+        let t194 = t82 * (t189 + t193);
+        let t195 = t3.1 * t3.1;
+        let t196 = t3.0 * t3.0;
+        let t197 = t195 - t196;
+        let t198 = t189 - t193;
+        let t199 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t200 = t199 + t178 * t41 - ((t6.1 * t6.0 * t149 + t148 * t160));
+        let t201 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t202 = t6.0 * t179 + t6.1 * t184;
+        let t203 = t202;
+        let t204 = t201 - t203;
+        let t205 = t4.1 * t200 - t4.0 * t204;
+        let t206 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t207 = nalgebra::convert::<f64, T>(0.00298574_f64) + t206 * t38 - t205;
+        let t208 = (t82 * t197 * t198 - t104 * t3.1 * t3.0 * t207);
+        let t209 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t210 = t46 * t44;
+        let t211 = t2 * t50;
+        let t212 = t210 - t211;
+        out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t194 - t208
+            + t209 * t212;
+        let t213 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t214 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t215 = t213 + t194 - t208 + t214 * t212;
+        out0[(2, 1)] = t215;
+        let t216 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t217 = t216 + t4.1 * t4.0 * t175 + t174 * t186;
+        let t218 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t219 = t4.0 * t200;
+        let t220 = t4.1 * t204;
+        let t221 = t218 + t206 * t48 - ((t219 + t220));
+        let t222 = (t3.0 * t217 + t3.1 * t221);
+        let t223 = t222 + t214 * t2 * t53;
+        out0[(3, 1)] = -t223;
+        let t224 = nalgebra::convert::<f64, T>(0.316_f64);
         (
-            t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
-            t192,
-            t193,
             t194,
             t195,
             t196,
@@ -8195,17 +8246,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t214,
             t215,
             t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
         )
     };
     let (
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
         t225,
         t226,
         t227,
@@ -8229,47 +8280,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t245,
         t246,
         t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
     ) = {
-        let t217 = t10 * t216 - t214;
-        let t218 = t20.1 * t149 + t20.0 * t148;
-        let t219 = t153 + t18 * t162;
-        let t220 = t17.1 * t160 - t17.0 * t219 + t15 * t17.0 * t218;
-        let t221 = t14.1 * t17.1 * t218 + t14.0 * t162;
-        let t222 = (t14.0 * t220 + t14.1 * t161);
-        let t223 = t13 * t17.0 * t218 - t12 * t221;
-        let t224 = t13 * t221 + t12 * t17.0 * t218;
-        let t225 = t222 + t10 * t224;
-        let t226 = t22.1 * t127 + t22.0 * t124;
-        let t227 = t18 * t142;
-        let t228 = t21 * t226;
-        let t229 = t140 + t36 * t142;
-        let t230 = t227 - t131;
-        let t231 = t20.1 * t229 + t20.0 * t230;
-        let t232 = t141 - t228 - t18 * t20.0 * t226;
-        let t233 = t227 - ((t20.1 * t230 - t20.0 * t229));
-        let t234 = t17.1 * t20.1 * t226 + t17.0 * t142;
-        let t235 = t17.1 * t142 - t17.0 * t20.1 * t226;
-        let t236 = t17.1 * t231 + t17.0 * t232 + t15 * t235;
-        let t237 = t14.0 * t20.0 * t226 - t14.1 * t234;
-        let t238 = (t14.0 * t236 + t14.1 * t233);
-        let t239 = t12 * t237 - t13 * t235;
-        let t240 = t13 * t237 + t12 * t235;
-        let t241 = t238 + t10 * t240;
-        let t242 = t123 * t23.1 + t23.0 * t108;
-        let t243 = t22.0 * t121;
-        let t244 = t22.1 * t113;
-        let t245 = t18 * t22.0 * t242;
-        let t246 = t19 * t124;
-        let t247 = t21 * t22.1 * t242;
+        let t225 = t205 - t224 * t38;
+        let t226 = (t3.0 * t225 - t3.1 * t192);
+        let t227 = t46 * t38 - t2 * t3.1 * t55;
+        let t228 = t214 * t227 - t226;
+        out0[(4, 1)] = t228;
+        let t229 = t167 + t178 * t31;
+        let t230 = t4.1 * t185 - t4.0 * t229 + t224 * t4.0 * t57;
+        let t231 = (t3.0 * t230 + t3.1 * t202);
+        let t232 = t2 * t58 + t46 * t4.0 * t57;
+        let t233 = t231 + t214 * t232;
+        out0[(5, 1)] = -t233;
+        let t234 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t235 = t157 + t234 * t24;
+        let t236 = t178 * t24;
+        let t237 = t236 - t141;
+        let t238 = t6.1 * t235 + t6.0 * t237;
+        let t239 = t158 * t60;
+        let t240 = t183 - t239 - t178 * t6.0 * t60;
+        let t241 = t4.1 * t238 + t4.0 * t240 + t224 * t63;
+        let t242 = t236 - ((t6.1 * t237 - t6.0 * t235));
+        let t243 = (t3.0 * t241 + t3.1 * t242);
+        let t244 = t2 * t62 + t46 * t63;
+        let t245 = t243 + t214 * t244;
+        out0[(6, 1)] = t245;
+        let t246 = t8.1 * t133 - t8.0 * t115 + t234 * t8.0 * t65;
+        let t247 = t178 * t8.0 * t65;
+        let t248 = t154 - t247;
+        let t249 = t6.1 * t246 - t6.0 * t248;
+        let t250 = t8.0 * t133;
+        let t251 = t8.1 * t115;
+        let t252 = t159 * t17;
+        let t253 = t158 * t8.1 * t65;
+        let t254 = t250 + t251 - (t252 + t253) + t178 * t68;
+        let t255 = t4.1 * t249 - t4.0 * t254 + t224 * t70;
         (
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
             t225,
             t226,
             t227,
@@ -8293,17 +8347,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t245,
             t246,
             t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
         )
     };
     let (
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
         t256,
         t257,
         t258,
@@ -8326,48 +8380,42 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t275,
         t276,
         t277,
-        t278,
     ) = {
-        let t248 = t22.1 * t121 - t22.0 * t113 + t36 * t22.0 * t242;
-        let t249 = t122 - t245;
-        let t250 = t20.1 * t248 - t20.0 * t249;
-        let t251 = t20.1 * t22.1 * t242 + t20.0 * t124;
-        let t252 = t20.1 * t124 - t20.0 * t22.1 * t242;
-        let t253 = t243 + t244 - (t246 + t247) + t18 * t252;
-        let t254 = t245 + (t20.0 * t248 + t20.1 * t249);
-        let t255 = t17.0 * t22.0 * t242 - t17.1 * t251;
-        let t256 = t17.0 * t251 + t17.1 * t22.0 * t242;
-        let t257 = t17.1 * t250 - t17.0 * t253 + t15 * t256;
-        let t258 = t14.1 * t255 - t14.0 * t252;
-        let t259 = (t14.0 * t257 + t14.1 * t254);
-        let t260 = t12 * t258 + t13 * t256;
-        let t261 = t13 * t258 - t12 * t256;
-        let t262 = t10 * t261 - t259;
-        let t263 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t264 = t101 * t25.1 + t263 * t25.0;
-        let t265 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t266 = t88 + t24 * t102;
-        let t267 = t23.1 * t99 + t23.0 * t266;
-        let t268 = t23.1 * t266 - t23.0 * t99;
-        let t269 = t268;
-        let t270 = t22.0 * t267;
-        let t271 = t22.1 * t100;
-        let t272 = t22.0 * t102 - t22.1 * t23.1 * t264;
-        let t273 = t22.0 * t23.1 * t264 + t22.1 * t102;
-        let t274 = t18 * t273;
-        let t275 = t19 * t23.0 * t264;
-        let t276 = t21 * t272;
-        let t277 = t22.0 * t100 - t22.1 * t267 + t36 * t273;
-        let t278 = t268 - t274;
+        let t256 = t247 + (t6.0 * t246 + t6.1 * t248);
+        let t257 = (t3.0 * t255 + t3.1 * t256);
+        let t258 = t2 * t69 - t46 * t70;
+        let t259 = t214 * t258 - t257;
+        out0[(7, 1)] = t259;
+        let t260 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t261 = t260 + t126 * t14;
+        let t262 = t9.1 * t108 + t9.0 * t261;
+        let t263 = t8.0 * t130 - t8.1 * t262 + t234 * t76;
+        let t264 = t9.1 * t261 - t9.0 * t108;
+        let t265 = t178 * t76;
+        let t266 = t264 - t265;
+        let t267 = t6.1 * t263 - t6.0 * t266;
+        let t268 = t8.0 * t262;
+        let t269 = t8.1 * t130;
+        let t270 = t159 * t9.0 * t73;
+        let t271 = t158 * t74;
+        let t272 = t270 + t271 - (t268 + t269) + t178 * t78;
+        let t273 = t4.1 * t267 - t4.0 * t272 - t224 * t80;
+        let t274 = t265 + (t6.0 * t263 + t6.1 * t266);
+        let t275 = (t3.0 * t273 + t3.1 * t274);
+        let t276 = t2 * t79 + t46 * t80;
+        let t277 = t214 * t276 - t275;
+        out0[(8, 1)] = t277;
+        out0[(0, 2)] = -t52;
+        out0[(1, 2)] = t215;
+        out0[(2, 2)] = t213 + t194 - t208;
+        out0[(3, 2)] = -t222;
+        out0[(4, 2)] = -t226;
+        out0[(5, 2)] = -t231;
+        out0[(6, 2)] = t243;
+        out0[(7, 2)] = -t257;
+        out0[(8, 2)] = -t275;
+        out0[(0, 3)] = -t54;
         (
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
             t256,
             t257,
             t258,
@@ -8390,24 +8438,87 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t275,
             t276,
             t277,
-            t278,
         )
     };
+    let (t278, t279, t280, t281, t282, t283, t284, t285, t286) = {
+        out0[(1, 3)] = -t223;
+        out0[(2, 3)] = -t222;
+        let t278 = t187;
+        out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t171 - t278
+            - t188;
+        let t279 = t219 + t220 - t206 * t55;
+        out0[(4, 3)] = t279;
+        let t280 = t4.0 * t185 + t4.1 * t229 - t206 * t4.1 * t57;
+        out0[(5, 3)] = t280;
+        let t281 = t4.1 * t240 - t4.0 * t238 - t206 * t61;
+        out0[(6, 3)] = t281;
+        let t282 = t4.0 * t249 + t4.1 * t254 + t206 * t67;
+        out0[(7, 3)] = t282;
+        let t283 = t4.0 * t267 + t4.1 * t272 + t206 * t77;
+        out0[(8, 3)] = t283;
+        out0[(0, 4)] = -t56;
+        out0[(1, 4)] = t228;
+        out0[(2, 4)] = -t226;
+        out0[(3, 4)] = t279;
+        out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t145 - t191
+            + t169;
+        out0[(5, 4)] = -t203;
+        out0[(6, 4)] = t242;
+        out0[(7, 4)] = -t256;
+        out0[(8, 4)] = -t274;
+        out0[(0, 5)] = t59;
+        out0[(1, 5)] = -t233;
+        out0[(2, 5)] = -t231;
+        out0[(3, 5)] = t280;
+        out0[(4, 5)] = -t203;
+        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t117 - t166 - t136
+            - t143;
+        let t284 = t182 - t181 - t239;
+        out0[(6, 5)] = t284;
+        let t285 = t250 + t251 - t252 - t253;
+        out0[(7, 5)] = t285;
+        let t286 = t270 - t268 - t269 + t271;
+        (t278, t279, t280, t281, t282, t283, t284, t285, t286)
+    };
+    let (t287, t288, t289, t290, t291, t292) = {
+        out0[(8, 5)] = t286;
+        out0[(0, 6)] = t64;
+        out0[(1, 6)] = t245;
+        out0[(2, 6)] = t243;
+        out0[(3, 6)] = t281;
+        out0[(4, 6)] = t242;
+        out0[(5, 6)] = t284;
+        out0[(6, 6)] = t139 + t99 - t140;
+        out0[(7, 6)] = -t155;
+        let t287 = t264;
+        out0[(8, 6)] = -t287;
+        out0[(0, 7)] = t71;
+        out0[(1, 7)] = t259;
+        out0[(2, 7)] = -t257;
+        out0[(3, 7)] = t282;
+        out0[(4, 7)] = -t256;
+        out0[(5, 7)] = t285;
+        out0[(6, 7)] = -t155;
+        out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t114 + t97;
+        out0[(8, 7)] = -t131;
+        out0[(0, 8)] = t81;
+        out0[(1, 8)] = t277;
+        out0[(2, 8)] = -t275;
+        out0[(3, 8)] = t283;
+        out0[(4, 8)] = -t274;
+        out0[(5, 8)] = t286;
+        out0[(6, 8)] = -t287;
+        out0[(7, 8)] = -t131;
+        out0[(8, 8)] = t260;
+        let t288 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t289 = t288 * nu[1];
+        let t290 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t212 - t288);
+        let t291 = t1 * nu[2] * t0.1 - t45 * nu[2] * t0.0;
+        let t292 = nu[3] * t3.0 * t38;
+        (t287, t288, t289, t290, t291, t292)
+    };
     let (
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
         t293,
         t294,
         t295,
@@ -8425,73 +8536,6 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t307,
         t308,
         t309,
-    ) = {
-        let t279 = t20.1 * t277 - t20.0 * t278;
-        let t280 = t20.1 * t272 + t20.0 * t23.0 * t264;
-        let t281 = t20.0 * t272 - t20.1 * t23.0 * t264;
-        let t282 = t275 + t276 - (t270 + t271) + t18 * t281;
-        let t283 = t274 + (t20.0 * t277 + t20.1 * t278);
-        let t284 = t17.1 * t280 + t17.0 * t273;
-        let t285 = t17.0 * t280 - t17.1 * t273;
-        let t286 = t17.1 * t279 - t17.0 * t282 - t15 * t285;
-        let t287 = t14.1 * t284 - t14.0 * t281;
-        let t288 = (t14.0 * t286 + t14.1 * t283);
-        let t289 = t12 * t287 - t13 * t285;
-        let t290 = t13 * t287 + t12 * t285;
-        let t291 = t10 * t290 - t288;
-        let t292 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t293 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t294 = t293 * t14.0 * t17.1 * t20.1 + t293 * t14.1 * t20.0;
-        let t295 = t293 * t14.1 * t20.1 - t292 * t14.0 * t17.1 * t20.0;
-        let t296 = t22.1 * t294 - t292 * t14.0 * t17.0 * t22.0;
-        let t297 = t292 * t14.0 * t17.0 * t22.1 + t22.0 * t294;
-        let t298 = t23.1 * t296 + t23.0 * t295;
-        let t299 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-        let t300 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t301 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t302 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t303 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t304 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t305 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t306 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t307 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t308 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.01392_f64);
-        (
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
-            t308,
-            t309,
-        )
-    };
-    let (
         t310,
         t311,
         t312,
@@ -8509,53 +8553,60 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t324,
         t325,
         t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        t332,
-        t333,
-        t334,
-        t335,
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
     ) = {
-        let t310 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t313 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t314 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t315 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t316 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t317 = t47 + t198 - t200 + t10 * t205;
-        let t318 = t181 + t182 - t16 * t212;
-        let t319 = t17.0 * t160 + t17.1 * t219 - t16 * t17.1 * t218;
-        let t320 = t17.1 * t232 - t17.0 * t231 - t16 * t234;
-        let t321 = t17.0 * t250 + t17.1 * t253 + t16 * t255;
-        let t322 = t17.0 * t279 + t17.1 * t282 + t16 * t284;
-        let t323 = t139 - t138 - t228;
-        let t324 = t243 + t244 - t246 - t247;
-        let t325 = t275 - t270 - t271 + t276;
-        let t326 = t10 * nu[1] * t12;
-        let t327 = nu[1] + nu[2];
-        let t328 = nu[3] * t17.1;
-        let t329 = nu[3] * t17.0 - t14.0 * t17.1 * t327;
-        let t330 = t14.0 * t17.0 * t327;
-        let t331 = t328 + t330;
-        let t332 = nu[4] + t14.1 * t327;
-        let t333 = t18 * t332;
-        let t334 = t20.1 * t329 - t20.0 * t332;
-        let t335 = t20.1 * t332 + t20.0 * t329;
-        let t336 = nu[5] + t328 + t330;
-        let t337 = t22.1 * t336;
-        let t338 = t22.1 * t334 + t22.0 * t336;
-        let t339 = t22.0 * t334;
-        let t340 = t337 - t339;
+        let t293 = nu[4] * t4.0 * t32;
+        let t294 = nu[5] * t6.0 * t25;
+        let t295 = nu[6] * t8.0 * t17;
+        let t296 = nu[7] * t9.0 * t15;
+        let t297 = t72 * nu[8] * t12.0;
+        let t298 = t13 * nu[8] * t12.1;
+        let t299 = t297 + t298;
+        let t300 = t9.1 * t299;
+        let t301 = t16 * nu[7] * t9.1;
+        let t302 = t296 + t300 + t301;
+        let t303 = t8.1 * t302;
+        let t304 = nu[6] * t8.1 * t23;
+        let t305 = t11 * nu[8] * t12.1;
+        let t306 = t13 * nu[8] * t12.0;
+        let t307 = t305 - t306;
+        let t308 = t8.0 * t307;
+        let t309 = t308 - t295 - t303 - t304;
+        let t310 = t6.1 * t309;
+        let t311 = nu[5] * t6.1 * t30;
+        let t312 = nu[7] * t9.1 * t15 - t9.0 * t299 - t16 * nu[7] * t9.0;
+        let t313 = t6.0 * t312;
+        let t314 = t310 - t294 - t311 - t313;
+        let t315 = t4.1 * t314;
+        let t316 = nu[4] * t4.1 * t37;
+        let t317 = nu[6] * t8.1 * t17 - t8.0 * t302 - nu[6] * t8.0 * t23 - t8.1 * t307;
+        let t318 = t4.0 * t317;
+        let t319 = t315 - t293 - t316 - t318;
+        let t320 = t3.1 * t319;
+        let t321 = nu[3] * t3.1 * t43;
+        let t322 = nu[5] * t6.1 * t25 + t6.0 * t309 - nu[5] * t6.0 * t30 + t6.1 * t312;
+        let t323 = t3.0 * t322;
+        let t324 = t320 - t292 - t321 - t323;
+        let t325 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t0.0
+            + t45 * nu[2] * t0.1;
+        let t326 = nu[4] * t4.1 * t32 + t4.0 * t314 - nu[4] * t4.0 * t37 + t4.1 * t317;
         (
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
+            t306,
+            t307,
+            t308,
+            t309,
             t310,
             t311,
             t312,
@@ -8573,23 +8624,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t324,
             t325,
             t326,
-            t327,
-            t328,
-            t329,
-            t330,
-            t331,
-            t332,
-            t333,
-            t334,
-            t335,
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
         )
     };
     let (
+        t327,
+        t328,
+        t329,
+        t330,
+        t331,
+        t332,
+        t333,
+        t334,
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
         t341,
         t342,
         t343,
@@ -8610,50 +8661,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t358,
         t359,
         t360,
-        t361,
-        t362,
-        t363,
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
-        t369,
-        t370,
-        t371,
     ) = {
-        let t341 = nu[6] + t335;
-        let t342 = t23.1 * t341;
-        let t343 = t23.1 * t338 - t23.0 * t341;
-        let t344 = t23.0 * t338;
-        let t345 = t342 + t344;
-        let t346 = nu[7] + t337 - t339;
-        let t347 = t25.1 * t343 - t25.0 * t346;
-        let t348 = t25.1 * t346 + t25.0 * t343;
-        let t349 = nu[8] - t342 - t344;
-        let t350 = t46 * nu[1];
-        let t351 = nalgebra::convert::<f64, T>(0.1365_f64) * t327;
-        let t352 = nalgebra::convert::<f64, T>(0.0508752_f64) * t14.0 * t327;
-        let t353 = t300 * t14.1 * t327;
-        let t354 = t0 * nu[3];
-        let t355 = (t49 * t14.1 * t327 - t48 * nu[3]);
-        let t356 = t54 * t329;
-        let t357 = t57 * t331;
-        let t358 = t58 * t332;
-        let t359 = (t52 * t332 + t301 * t331);
-        let t360 = t63 * t334;
-        let t361 = t66 * t335;
-        let t362 = t67 * t336;
-        let t363 = (t61 * t336 + t304 * t335);
-        let t364 = (t60 * t335 + t306 * t334);
-        let t365 = t71 * t338;
-        let t366 = t3 * t340;
-        let t367 = t4 * t341;
-        let t368 = (t69 * t341 + t308 * t340);
-        let t369 = t78 * t343;
-        let t370 = t81 * t345;
-        let t371 = t82 * t346;
+        let t327 = (t44 * t291 + t2 * t324 - t50 * t325 + t46 * t326);
+        let t328 = nu[1] + nu[2];
+        let t329 = nalgebra::convert::<f64, T>(0.1365_f64) * t328;
+        let t330 = t214 * nu[1] * t2 + nu[0] * t46;
+        let t331 = (t47 * t3.1 * t328 - t39 * nu[3]);
+        let t332 = nu[4] + t3.1 * t328;
+        let t333 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t334 = nu[3] * t4.1;
+        let t335 = t3.0 * t4.0 * t328;
+        let t336 = t334 + t335;
+        let t337 = (t33 * t332 + t333 * t336);
+        let t338 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t339 = t206 * nu[3] + t3.1 * t330;
+        let t340 = t214 * nu[1] * t46;
+        let t341 = nu[0] * t2;
+        let t342 = t340 + t206 * t3.0 * t328 - t341;
+        let t343 = t4.1 * t339 + t4.0 * t342;
+        let t344 = nu[5] + t334 + t335;
+        let t345 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t346 = nu[3] * t4.0 - t3.0 * t4.1 * t328;
+        let t347 = t6.1 * t332 + t6.0 * t346;
+        let t348 = (t26 * t344 + t345 * t347);
+        let t349 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t350 = t6.1 * t343;
+        let t351 = t3.0 * t330 - t159 * t336;
+        let t352 = t6.0 * t351;
+        let t353 = t350 - t352;
+        let t354 = nu[6] + t347;
+        let t355 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t356 = t8.1 * t344;
+        let t357 = t6.1 * t346 - t6.0 * t332;
+        let t358 = t8.0 * t357;
+        let t359 = t356 - t358;
+        let t360 = (t18 * t354 + t355 * t359);
         (
+            t327,
+            t328,
+            t329,
+            t330,
+            t331,
+            t332,
+            t333,
+            t334,
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
             t341,
             t342,
             t343,
@@ -8674,20 +8731,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t358,
             t359,
             t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            t371,
         )
     };
     let (
+        t361,
+        t362,
+        t363,
+        t364,
+        t365,
+        t366,
+        t367,
+        t368,
+        t369,
+        t370,
+        t371,
         t372,
         t373,
         t374,
@@ -8711,53 +8768,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t392,
         t393,
         t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
     ) = {
-        let t372 = (t76 * t346 + t309 * t345);
-        let t373 = t90 * t349;
-        let t374 = t312 * t348;
-        let t375 = t263 * t349;
-        let t376 = (t85 * t349 + t374);
-        let t377 = (t84 * t348 + t101 * t347);
-        let t378 = nu[1]
-            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t205 - t46);
-        let t379 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t11.0
-            + t9 * nu[2] * t11.1;
-        let t380 = t8 * nu[2] * t11.1 - t9 * nu[2] * t11.0;
-        let t381 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t25.1
-            * t25.0;
-        let t382 = t95 * nu[8] * t44;
-        let t383 = t96 * nu[8] * t43;
-        let t384 = t314 * nu[8] * t25.0 - t98 * nu[8] * t25.1;
-        let t385 = t90 * nu[8] * t25.1 + t98 * nu[8] * t25.0;
-        let t386 = t263 * nu[8] * t25.0;
-        let t387 = t84 * nu[8] * t25.1;
-        let t388 = t101 * nu[8] * t25.0;
-        let t389 = t101 * nu[8] * t25.1;
-        let t390 = t386 + t389;
-        let t391 = t387 - t388;
-        let t392 = (t383 - t381 - t382);
-        let t393 = (t93 * nu[8] * t43
-            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t44
-            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t25.1
-                * t25.0);
-        let t394 = t385;
-        let t395 = t106 * t390;
-        let t396 = t392 + t395;
-        let t397 = t24 * t391;
-        let t398 = t397 - t393;
-        let t399 = t383 - t381 - t382 + nalgebra::convert::<f64, T>(0.176_f64) * t390;
-        let t400 = t92 * (t383 - t381 - t382 - t395);
-        let t401 = t119 * nu[7] * t23.1 * t23.0 * t117;
-        let t402 = t92 * t42 * t399;
+        let t361 = t158 * t344 + t350 - t352;
+        let t362 = t178 * t332;
+        let t363 = t4.1 * t342;
+        let t364 = t4.0 * t339;
+        let t365 = t362 - t234 * t357 - t178 * t347 + t363 - t364;
+        let t366 = t8.1 * t361 + t8.0 * t365;
+        let t367 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t368 = nu[7] + t356 - t358;
+        let t369 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t370 = t9.1 * t354;
+        let t371 = t8.1 * t357 + t8.0 * t344;
+        let t372 = t9.0 * t371;
+        let t373 = t370 + t372;
+        let t374 = (t367 * t368 + t369 * t373);
+        let t375 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t376 = t6.1 * t351;
+        let t377 = t6.0 * t343;
+        let t378 = t159 * t344 + t376 + t377;
+        let t379 = t9.1 * t366 - t9.0 * t378;
+        let t380 = nu[8] - t370 - t372;
+        let t381 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t382 = t9.1 * t371 - t9.0 * t354;
+        let t383 = t12.1 * t368 + t12.0 * t382;
+        let t384 = t381 * t383;
+        let t385 = (t20 * t380 + t384);
+        let t386 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t387 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t388 = t8.1 * t365;
+        let t389 = t8.0 * t361;
+        let t390 = t387 * t373 + t388 - t389;
+        let t391 = t12.1 * t379 - t12.0 * t390;
+        let t392 = t386 * t391 - t385;
+        let t393 = t12.1 * t392;
+        let t394 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
         (
+            t361,
+            t362,
+            t363,
+            t364,
+            t365,
+            t366,
+            t367,
+            t368,
+            t369,
+            t370,
+            t371,
             t372,
             t373,
             t374,
@@ -8781,17 +8838,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t392,
             t393,
             t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
         )
     };
     let (
+        t395,
+        t396,
+        t397,
+        t398,
+        t399,
+        t400,
+        t401,
+        t402,
         t403,
         t404,
         t405,
@@ -8818,47 +8875,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t426,
         t427,
         t428,
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
     ) = {
-        let t403 = t26 * nu[7] * t41 * t114;
-        let t404 = t119 * nu[7] * t40 * t114;
-        let t405 = t119 * t23.1 * t23.0 * t384;
-        let t406 = t23.1 * t398 - nu[7] * t23.0 * t115 + nu[7] * t23.1 * t116
-            - t23.0 * t385;
-        let t407 = nu[7] * t23.1 * t115 + t23.0 * t398 + nu[7] * t23.0 * t116
-            + t23.1 * t385;
-        let t408 = nu[7] * t23.0 * t108;
-        let t409 = t23.1 * t390;
-        let t410 = t123 * nu[7] * t23.1;
-        let t411 = t408 + t409 + t410;
-        let t412 = nu[7] * t23.1 * t108 - t23.0 * t390 - t123 * nu[7] * t23.0;
-        let t413 = (t402 - t401 + t403 - t404 - t405);
-        let t414 = t400 - t413;
-        let t415 = nu[7] * t40 * t117 - nu[7] * t41 * t117 + t23.1 * t23.0 * t399
-            - t313 * nu[7] * t23.1 * t23.0 * t114 + t42 * t384;
-        let t416 = t415;
-        let t417 = t407;
-        let t418 = t412;
-        let t419 = t400 - t401 + t402 + t403 - t404 - t405 + t396;
-        let t420 = t92 * (t400 - t392 - t395 - t401 + t402 + t403 - t404 - t405);
-        let t421 = t119 * nu[6] * t22.1 * t22.0 * t135;
-        let t422 = t92 * t39 * t419;
-        let t423 = t26 * nu[6] * t38 * t132;
-        let t424 = t119 * nu[6] * t37 * t132;
-        let t425 = t119 * t22.1 * t22.0 * t406;
-        let t426 = nu[6] * t38 * t135;
-        let t427 = nu[6] * t37 * t135;
-        let t428 = t22.1 * t22.0 * t419;
-        let t429 = t313 * nu[6] * t22.1 * t22.0 * t132;
-        let t430 = t39 * t406;
-        let t431 = nu[6] * t22.0 * t124;
-        let t432 = t22.1 * t411;
-        let t433 = nu[6] * t22.1 * t127;
+        let t395 = t12.1 * t382 - t12.0 * t368;
+        let t396 = t72 * t380;
+        let t397 = t12.1 * t390 + t12.0 * t379;
+        let t398 = t386 * t397;
+        let t399 = (t394 * t395 - t396) + t398;
+        let t400 = t12.0 * t399;
+        let t401 = t374 + t375 * t379 + t393 + t400;
+        let t402 = t9.1 * t401;
+        let t403 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t404 = (t11 * t383 + t13 * t395);
+        let t405 = t9.1 * t378;
+        let t406 = t9.0 * t366;
+        let t407 = t405 + t406;
+        let t408 = t126 * t368 - t405 - t406;
+        let t409 = t386 * t408;
+        let t410 = (t19 * t382 + t403 * t368) + t404 - t375 * t407 + t409;
+        let t411 = t9.0 * t410;
+        let t412 = nalgebra::convert::<f64, T>(1.9_f64) * t366 - t360 + t402 - t411;
+        let t413 = t8.1 * t412;
+        let t414 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t415 = t12.0 * t392 - t12.1 * t399;
+        let t416 = t388 - t389;
+        let t417 = t355 * t371 - ((t414 * t382 - t10 * t373)) - t415
+            + nalgebra::convert::<f64, T>(3.5_f64) * t416;
+        let t418 = t8.0 * t417;
+        let t419 = t348 + t349 * t353 + t413 - t418;
+        let t420 = t6.1 * t419;
+        let t421 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t422 = t376 + t377;
+        let t423 = t18 * t371 + nalgebra::convert::<f64, T>(1.9_f64) * t378
+            - ((t9.0 * t401 + t9.1 * t410));
+        let t424 = (t421 * t344 - t34 * t357) + t349 * t422 + t423;
+        let t425 = t6.0 * t424;
+        let t426 = t338 * t343 - t337 + t420 + t425;
+        let t427 = t4.1 * t426;
+        let t428 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
         (
+            t395,
+            t396,
+            t397,
+            t398,
+            t399,
+            t400,
+            t401,
+            t402,
             t403,
             t404,
             t405,
@@ -8885,14 +8947,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t426,
             t427,
             t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
         )
     };
     let (
+        t429,
+        t430,
+        t431,
+        t432,
+        t433,
         t434,
         t435,
         t436,
@@ -8920,52 +8982,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t458,
         t459,
         t460,
-        t461,
-        t462,
-        t463,
-        t464,
     ) = {
-        let t434 = t22.0 * t391;
-        let t435 = t434 - t431 - t432 - t433;
-        let t436 = nu[6] * t22.1 * t124 - t22.0 * t411 - nu[6] * t22.0 * t127
-            - t22.1 * t391;
-        let t437 = (t422 - t421 + t423 - t424 - t425);
-        let t438 = (nu[6] * t22.1 * t133 + t22.0 * t415 + nu[6] * t22.0 * t134
-            + t22.1 * t407);
-        let t439 = nalgebra::convert::<f64, T>(0.768_f64) * t412;
-        let t440 = t146 * t435;
-        let t441 = t21 * t435
-            - ((nu[6] * t22.0 * t133 - t22.1 * t415 - nu[6] * t22.1 * t134
-                + t22.0 * t407)) + t18 * t412;
-        let t442 = t18 * t436;
-        let t443 = t427 - t426 + t428 - t429 + t430 + t442;
-        let t444 = t21 * t436;
-        let t445 = t438 + t444;
-        let t446 = t420 - t421 + t422 + t423 - t424 - t425 - t439
-            - ((t400 - t413 - t440));
-        let t447 = t92
-            * (t400 - t413 + t420 - t421 + t422 + t423 - t424 - t425 - t439 - t440);
-        let t448 = t119 * nu[5] * t20.1 * t20.0 * t157;
-        let t449 = t92 * t35 * t446;
-        let t450 = t26 * nu[5] * t34 * t154;
-        let t451 = t119 * nu[5] * t33 * t154;
-        let t452 = t119 * t20.1 * t20.0 * t441;
-        let t453 = nu[5] * t20.1 * t155 + t20.0 * t443 - nu[5] * t20.0 * t156
-            + t20.1 * t445;
-        let t454 = nu[5] * t20.0 * t148;
-        let t455 = t20.1 * t435;
-        let t456 = nu[5] * t20.1 * t149;
-        let t457 = t20.0 * t412;
-        let t458 = t455 - t454 - t456 - t457;
-        let t459 = nu[5] * t20.1 * t148 + t20.0 * t435 - nu[5] * t20.0 * t149
-            + t20.1 * t412;
-        let t460 = (t449 - t448 + t450 - t451 - t452);
-        let t461 = (nu[5] * t33 * t157 - nu[5] * t34 * t157 + t20.1 * t20.0 * t446
-            - t313 * nu[5] * t20.1 * t20.0 * t154 + t35 * t441);
-        let t462 = t453;
-        let t463 = t459;
-        let t464 = t166 * t458;
+        let t429 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t430 = (t7 * t347 + t429 * t357);
+        let t431 = t363 - t364;
+        let t432 = t362 + t363 - t364;
+        let t433 = t349 * t432;
+        let t434 = t8.0 * t412;
+        let t435 = t8.1 * t417;
+        let t436 = (t40 * t346 + t428 * t332) - t430 + t338 * t431 + t433 + t434 + t435;
+        let t437 = t4.0 * t436;
+        let t438 = t3.1
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t3.1 * t330 - t331 + t427 - t437);
+        let t439 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t440 = t6.0 * t419 - t6.1 * t424;
+        let t441 = t47 * t3.0 * t328 - nalgebra::convert::<f64, T>(3.6_f64) * t3.0 * t330
+            - ((t338 * t3.0 * t330 - ((t5 * t336 - t439 * t346)) - t440));
+        let t442 = t3.0 * t441;
+        let t443 = t2
+            * (t329 + nalgebra::convert::<f64, T>(3.9_f64) * t330 + t438 - t442);
+        let t444 = t4.0 * t426;
+        let t445 = t4.1 * t436;
+        let t446 = t340 - t341;
+        let t447 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t3.0 * t328
+            + t444 + t445 + nalgebra::convert::<f64, T>(7.5_f64) * t446;
+        let t448 = t46 * t447;
+        out1[(1, 0)] = t82 * (t443 - t289 - t290 - t327 + t448)
+            + nu[1]
+                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t210 - t211);
+        let t449 = t44 * t328;
+        let t450 = t326;
+        let t451 = nalgebra::convert::<f64, T>(17.63_f64) * t446;
+        let t452 = t447;
+        let t453 = t449 + t450 + (t451 - t452);
+        let t454 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t455 = t50 * t328;
+        let t456 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t330;
+        let t457 = t320 - t292 - t321 - t323 - t455 - ((t329 + t438 - t442 - t456));
+        out1[(2, 0)] = nu[1] * t212 - t82 * t46 * t453 - t454 * t2 * t457;
+        let t458 = t322;
+        let t459 = nu[3] * t38;
+        let t460 = t3.0 * t49 * t328;
         (
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
             t434,
             t435,
             t436,
@@ -8993,13 +9056,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t458,
             t459,
             t460,
-            t461,
-            t462,
-            t463,
-            t464,
         )
     };
     let (
+        t461,
+        t462,
+        t463,
+        t464,
         t465,
         t466,
         t467,
@@ -9027,50 +9090,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t489,
         t490,
         t491,
-        t492,
-        t493,
-        t494,
-        t495,
     ) = {
-        let t465 = t447 - t460 + t464;
-        let t466 = t20.1 * t443 - nu[5] * t20.0 * t155 - nu[5] * t20.1 * t156
-            - t20.0 * t445 - t19 * t436;
-        let t467 = t18 * t459;
-        let t468 = t467 - t461;
-        let t469 = t447 - t448 + t449 + t450 - t451 - t452
-            - ((t420 - t437 - t439 - t440 + t464));
-        let t470 = t92
-            * (t420 - t437 - t439 - t440 + t447 - t448 + t449 + t450 - t451 - t452
-                + t464);
-        let t471 = t119 * nu[4] * t17.1 * t17.0 * t178;
-        let t472 = t92 * t32 * t469;
-        let t473 = t26 * nu[4] * t31 * t175;
-        let t474 = t119 * nu[4] * t30 * t175;
-        let t475 = t119 * t17.1 * t17.0 * t466;
-        let t476 = nu[4] * t31 * t178;
-        let t477 = nu[4] * t30 * t178;
-        let t478 = t17.1 * t17.0 * t469;
-        let t479 = t313 * nu[4] * t17.1 * t17.0 * t175;
-        let t480 = t32 * t466;
-        let t481 = nu[4] * t17.0 * t169;
-        let t482 = t17.1 * t458;
-        let t483 = nu[4] * t17.1 * t170;
-        let t484 = t17.0 * t436;
-        let t485 = t482 - t481 - t483 - t484;
-        let t486 = nu[4] * t17.1 * t169 + t17.0 * t458 - nu[4] * t17.0 * t170
-            + t17.1 * t436;
-        let t487 = (nu[4] * t17.1 * t176 + t17.0 * t468 - nu[4] * t17.0 * t177
-            - t17.1 * t453);
-        let t488 = nalgebra::convert::<f64, T>(0.632_f64) * t459;
-        let t489 = t16 * t486;
-        let t490 = t92
-            * (t447 - t460 + t464 + t470 - t471 + t472 + t473 - t474 - t475 - t488);
-        let t491 = nu[3] * t14.0 * t184;
-        let t492 = t14.1 * t485;
-        let t493 = nu[3] * t14.1 * t189;
-        let t494 = t14.0 * t459;
-        let t495 = t492 - t491 - t493 - t494;
+        let t461 = nalgebra::convert::<f64, T>(13.73_f64) * t3.0 * t330;
+        let t462 = t441;
+        let t463 = nu[3] * t43;
+        let t464 = t3.1 * t49 * t328;
+        let t465 = nalgebra::convert::<f64, T>(10.13_f64) * t3.1 * t330;
+        let t466 = t82 * t3.1 * (t458 + t459 + (t460 - t461 - t462))
+            + t454 * t3.0
+                * (t315 - t293 - t316 - t318 - t463
+                    - ((t464 - t331 + t427 - t437 - t465)));
+        out1[(3, 0)] = -(t46 * t466 + nu[1] * t2 * t53);
+        let t467 = t32 * t332;
+        let t468 = t317;
+        let t469 = t42 * t346;
+        let t470 = nalgebra::convert::<f64, T>(10.13_f64) * t431;
+        let t471 = t436;
+        let t472 = t467 + t468 + (t469 + t470 - t471);
+        let t473 = t37 * t332;
+        let t474 = t42 * t336;
+        let t475 = nalgebra::convert::<f64, T>(7.73_f64) * t343;
+        let t476 = t310 - t294 - t311 - t313 - t473
+            - ((t474 - t337 + t420 + t425 - t475));
+        let t477 = t82 * t4.1 * t472 + t454 * t4.0 * t476;
+        let t478 = t82 * t4.1 * t476 - t82 * t4.0 * t472;
+        out1[(4, 0)] = nu[1] * t227 - t46 * t3.1 * t477 - t2 * t478;
+        let t479 = t312;
+        let t480 = t25 * t344;
+        let t481 = t36 * t357;
+        let t482 = nalgebra::convert::<f64, T>(7.73_f64) * t422;
+        let t483 = t424;
+        let t484 = t479 + t480 + (t483 - t481 - t482);
+        let t485 = t30 * t344;
+        let t486 = t36 * t347;
+        let t487 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t353;
+        let t488 = t308 - t295 - t303 - t304 - t485
+            - ((t348 + t486 + t413 - t418 - t487));
+        let t489 = t82 * t6.1 * t484 + t454 * t6.0 * t488;
+        let t490 = t82 * t6.1 * t488 - t82 * t6.0 * t484;
+        let t491 = t3.1 * t4.1 * t489 + t3.0 * t490;
+        out1[(5, 0)] = t2 * t4.0 * t489 - t46 * t491 - nu[1] * t232;
         (
+            t461,
+            t462,
+            t463,
+            t464,
             t465,
             t466,
             t467,
@@ -9098,13 +9162,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t489,
             t490,
             t491,
-            t492,
-            t493,
-            t494,
-            t495,
         )
     };
     let (
+        t492,
+        t493,
+        t494,
+        t495,
         t496,
         t497,
         t498,
@@ -9133,49 +9197,46 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t521,
         t522,
         t523,
-        t524,
-        t525,
-        t526,
     ) = {
-        let t496 = (t92 * t29 * (t470 - t471 + t472 + t473 - t474 - t475 - t488 - t465)
-            - t119 * nu[3] * t14.1 * t14.0 * t197 + t26 * nu[3] * t28 * t194
-            - t119 * nu[3] * t27 * t194
-            - t119 * t14.1 * t14.0
-                * (t16 * t485
-                    - ((t17.1 * t468 - nu[4] * t17.0 * t176 - nu[4] * t17.1 * t177
-                        + t17.0 * t453))));
-        let t497 = (t199 * t380 + t13 * t495 - t202 * t379 + t12 * t486);
-        let t498 = t199 * t327;
-        let t499 = t202 * t327;
-        let t500 = t486;
-        let t501 = t92 * (t490 - t496);
-        let t502 = t14.1 * t191 * t327;
-        let t503 = t14.0 * t194 * t327;
-        let t504 = t14.1 * t194 * t327;
-        let t505 = t14.0 * t192 * t327;
-        let t506 = t14.0 * t190 * t327;
-        let t507 = t14.1 * t190 * t327;
-        let t508 = t14.1 * t193 * t327;
-        let t509 = nu[3] * t196;
-        let t510 = nu[3] * t195;
-        let t511 = t14.0 * t193 * t327;
-        let t512 = nu[3] * t184;
-        let t513 = nu[3] * t189;
-        let t514 = t14.1 * t189 * t327 + (t14.0 * t184 * t327 + t14.1 * t189 * t327)
-            + t14.0 * t184 * t327;
-        let t515 = t172 * t331;
-        let t516 = t175 * t329;
-        let t517 = t175 * t331;
-        let t518 = t173 * t329;
-        let t519 = t171 * t329;
-        let t520 = t171 * t331;
-        let t521 = t174 * t331;
-        let t522 = t177 * t332;
-        let t523 = t176 * t332;
-        let t524 = t174 * t329;
-        let t525 = t169 * t332;
-        let t526 = t170 * t332;
+        let t492 = t17 * t354;
+        let t493 = t29 * t371;
+        let t494 = nalgebra::convert::<f64, T>(5.13_f64) * t416;
+        let t495 = t417;
+        let t496 = t305 - t306 - t492 - ((t493 + t494 - t495));
+        let t497 = t23 * t354;
+        let t498 = t29 * t359;
+        let t499 = nalgebra::convert::<f64, T>(3.23_f64) * t366;
+        let t500 = t296 + t300 + t301 + t497 + (t498 - t360 + t402 - t411 - t499);
+        let t501 = t82 * t8.1 * t496 + t454 * t8.0 * t500;
+        let t502 = t82 * t8.0 * t496 - t82 * t8.1 * t500;
+        let t503 = t4.1 * t6.1 * t501 - t4.0 * t502;
+        let t504 = t3.1 * t503 - t3.0 * t6.0 * t501;
+        let t505 = t4.0 * t6.1 * t501 + t4.1 * t502;
+        out1[(6, 0)] = t46 * t504 - t2 * t505 + nu[1] * t244;
+        let t506 = t15 * t368;
+        let t507 = t22 * t382;
+        let t508 = nalgebra::convert::<f64, T>(3.23_f64) * t407;
+        let t509 = t410;
+        let t510 = t506 + (t507 - t508 - t509);
+        let t511 = t16 * t368;
+        let t512 = t22 * t373;
+        let t513 = nalgebra::convert::<f64, T>(1.63_f64) * t379;
+        let t514 = t297 + t298 + t511 + (t374 - t512 + t393 + t400 - t513);
+        let t515 = t454 * t9.0 * t514 - t82 * t9.1 * t510;
+        let t516 = t82 * t9.0 * t510 + t82 * t9.1 * t514;
+        let t517 = t6.1 * t8.1 * t515 + t6.0 * t516;
+        let t518 = t4.1 * t517 - t4.0 * t8.0 * t515;
+        let t519 = t6.0 * t8.1 * t515 - t6.1 * t516;
+        let t520 = t3.1 * t518 - t3.0 * t519;
+        let t521 = t4.0 * t517 + t4.1 * t8.0 * t515;
+        out1[(7, 0)] = t46 * t520 - t2 * t521 + nu[1] * t258;
+        let t522 = t13 * t380;
+        let t523 = t522 + (t384 - t385);
         (
+            t492,
+            t493,
+            t494,
+            t495,
             t496,
             t497,
             t498,
@@ -9204,12 +9265,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t521,
             t522,
             t523,
-            t524,
-            t525,
-            t526,
         )
     };
     let (
+        t524,
+        t525,
+        t526,
         t527,
         t528,
         t529,
@@ -9239,41 +9300,46 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t553,
         t554,
         t555,
-        t556,
-        t557,
     ) = {
-        let t527 = t436;
-        let t528 = t151 * t335;
-        let t529 = t154 * t334;
-        let t530 = t154 * t335;
-        let t531 = t152 * t334;
-        let t532 = t150 * t334;
-        let t533 = t150 * t335;
-        let t534 = t153 * t335;
-        let t535 = t156 * t336;
-        let t536 = t155 * t336;
-        let t537 = t153 * t334;
-        let t538 = t148 * t336;
-        let t539 = t149 * t336;
-        let t540 = t92 * (t420 - t437 - t439 - t440);
-        let t541 = t148 * t334 - t149 * t335 - ((t149 * t335 - t148 * t334));
-        let t542 = t129 * t340;
-        let t543 = t132 * t338;
-        let t544 = t132 * t340;
-        let t545 = t130 * t338;
-        let t546 = t128 * t338;
-        let t547 = t128 * t340;
-        let t548 = t131 * t340;
-        let t549 = t134 * t341;
-        let t550 = t133 * t341;
-        let t551 = t131 * t338;
-        let t552 = t124 * t341;
-        let t553 = t127 * t341;
-        let t554 = t127 * t340 + t124 * t338 + (t124 * t338 + t127 * t340);
-        let t555 = t316 * t554;
-        let t556 = t111 * t345;
-        let t557 = t114 * t343;
+        let t524 = t381 * t395;
+        let t525 = t399;
+        let t526 = t396 + (t525 - t524 - t398);
+        let t527 = t454 * t12.0 * t523 - t82 * t12.1 * t526;
+        let t528 = t82 * t12.1 * t523 + t82 * t12.0 * t526;
+        let t529 = t8.1 * t9.1 * t527 - t8.0 * t528;
+        let t530 = t6.1 * t529 - t6.0 * t9.0 * t527;
+        let t531 = t8.0 * t9.1 * t527 + t8.1 * t528;
+        let t532 = t4.1 * t530 - t4.0 * t531;
+        let t533 = t6.0 * t529 + t6.1 * t9.0 * t527;
+        let t534 = t3.1 * t532 - t3.0 * t533;
+        let t535 = t4.0 * t530 + t4.1 * t531;
+        out1[(8, 0)] = t46 * t534 - t2 * t535 + nu[1] * t276;
+        out1[(0, 1)] = -(t82 * (t290 + t327 + (t443 - t289 + t448)));
+        let t536 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t12.1
+            * t12.0;
+        let t537 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t538 = t537 * nu[8] * t90;
+        let t539 = t92 * nu[8] * t89;
+        let t540 = t96 * t299;
+        let t541 = t82 * (t539 - t536 - t538 - t540);
+        let t542 = t104 * nu[7] * t9.1 * t9.0 * t103;
+        let t543 = t539 - t536 - t538 + nalgebra::convert::<f64, T>(0.176_f64) * t299;
+        let t544 = t82 * t102 * t543;
+        let t545 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t546 = t545 * nu[7] * t101 * t109;
+        let t547 = t104 * nu[7] * t100 * t109;
+        let t548 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t549 = t548 * nu[8] * t12.0 - t107 * nu[8] * t12.1;
+        let t550 = t104 * t9.1 * t9.0 * t549;
+        let t551 = (t544 - t542 + t546 - t547 - t550);
+        let t552 = (t539 - t536 - t538);
+        let t553 = t82 * (t541 - t552 - t540 - t542 + t544 + t546 - t547 - t550);
+        let t554 = t104 * nu[6] * t8.1 * t8.0 * t121;
+        let t555 = t552 + t540;
         (
+            t524,
+            t525,
+            t526,
             t527,
             t528,
             t529,
@@ -9303,11 +9369,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t553,
             t554,
             t555,
-            t556,
-            t557,
         )
     };
     let (
+        t556,
+        t557,
         t558,
         t559,
         t560,
@@ -9339,40 +9405,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t586,
         t587,
         t588,
+        t589,
     ) = {
-        let t558 = t114 * t345;
-        let t559 = t112 * t343;
-        let t560 = t110 * t343;
-        let t561 = t110 * t345;
-        let t562 = t113 * t345;
-        let t563 = t116 * t346;
-        let t564 = t115 * t346;
-        let t565 = t113 * t343;
-        let t566 = t108 * t346;
-        let t567 = t123 * t346;
-        let t568 = t108 * t343 - t109 * t345 - ((t123 * t345 - t108 * t343));
-        let t569 = t92 * t22.1 * t396;
-        let t570 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t347;
-        let t571 = t312 * t347;
-        let t572 = t98 * t349;
-        let t573 = t101 * t349;
-        let t574 = t95 * t348;
-        let t575 = t574 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t347
-            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t349;
-        let t576 = t374 - t376 - t573;
-        let t577 = t573 + (t374 - t376);
-        let t578 = t84 * t347 - t85 * t348 - ((t101 * t348 - t263 * t347));
-        let t579 = t10 * nu[1] * t13 + nu[0] * t12;
-        let t580 = nu[0] * t13;
-        let t581 = t326 - t580;
-        let t582 = t16 * nu[3] + t14.1 * t579;
-        let t583 = t326 + t16 * t14.0 * t327 - t580;
-        let t584 = t17.1 * t583;
-        let t585 = t17.1 * t582 + t17.0 * t583;
-        let t586 = t17.0 * t582;
-        let t587 = t584 - t586;
-        let t588 = t333 + t584 - t586;
+        let t556 = t541 - t542 + t544 + t546 - t547 - t550 + t555;
+        let t557 = t82 * t120 * t556;
+        let t558 = t545 * nu[6] * t119 * t134;
+        let t559 = t104 * nu[6] * t118 * t134;
+        let t560 = (t124 * nu[8] * t89
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t90
+            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t12.1
+                * t12.0);
+        let t561 = t126 * t307;
+        let t562 = t561 - t560;
+        let t563 = t106 * nu[8] * t12.1 + t107 * nu[8] * t12.0;
+        let t564 = t9.1 * t562 - nu[7] * t9.0 * t127 + nu[7] * t9.1 * t132 - t9.0 * t563;
+        let t565 = t104 * t8.1 * t8.0 * t564;
+        let t566 = nalgebra::convert::<f64, T>(0.768_f64) * t312;
+        let t567 = t142 * t309;
+        let t568 = t82
+            * (t541 - t551 + t553 - t554 + t557 + t558 - t559 - t565 - t566 - t567);
+        let t569 = t104 * nu[5] * t6.1 * t6.0 * t149;
+        let t570 = t553 - t554 + t557 + t558 - t559 - t565 - t566
+            - ((t541 - t551 - t567));
+        let t571 = t82 * t148 * t570;
+        let t572 = t545 * nu[5] * t147 * t160;
+        let t573 = t104 * nu[5] * t146 * t160;
+        let t574 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t575 = nu[7] * t100 * t103 - nu[7] * t101 * t103 + t9.1 * t9.0 * t543
+            - t574 * nu[7] * t9.1 * t9.0 * t109 + t102 * t549;
+        let t576 = nu[7] * t9.1 * t127 + t9.0 * t562 + nu[7] * t9.0 * t132 + t9.1 * t563;
+        let t577 = t158 * t309
+            - ((nu[6] * t8.0 * t152 - t8.1 * t575 - nu[6] * t8.1 * t156 + t8.0 * t576))
+            + t178 * t312;
+        let t578 = t104 * t6.1 * t6.0 * t577;
+        let t579 = (t571 - t569 + t572 - t573 - t578);
+        let t580 = t168 * t314;
+        let t581 = (t557 - t554 + t558 - t559 - t565);
+        let t582 = t82
+            * (t553 - t581 - t566 - t567 + t568 - t569 + t571 + t572 - t573 - t578
+                + t580);
+        let t583 = t104 * nu[4] * t4.1 * t4.0 * t175;
+        let t584 = t568 - t569 + t571 + t572 - t573 - t578
+            - ((t553 - t581 - t566 - t567 + t580));
+        let t585 = t82 * t174 * t584;
+        let t586 = t545 * nu[4] * t173 * t186;
+        let t587 = t104 * nu[4] * t172 * t186;
+        let t588 = nu[6] * t119 * t121;
+        let t589 = nu[6] * t118 * t121;
         (
+            t556,
+            t557,
             t558,
             t559,
             t560,
@@ -9404,10 +9486,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t586,
             t587,
             t588,
+            t589,
         )
     };
     let (
-        t589,
         t590,
         t591,
         t592,
@@ -9438,40 +9520,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t617,
         t618,
         t619,
+        t620,
+        t621,
     ) = {
-        let t589 = t14.0 * t579 - t19 * t331;
-        let t590 = t20.1 * t585;
-        let t591 = t20.0 * t589;
-        let t592 = t20.1 * t589;
-        let t593 = t590 - t591;
-        let t594 = t20.0 * t585;
-        let t595 = t592 + t594;
-        let t596 = t21 * t336 + t590 - t591;
-        let t597 = t19 * t336 + t592 + t594;
-        let t598 = t333 - t36 * t334 - t18 * t335 + t584 - t586;
-        let t599 = t22.1 * t598;
-        let t600 = t22.1 * t596 + t22.0 * t598;
-        let t601 = t22.0 * t596;
-        let t602 = t599 - t601;
-        let t603 = t23.1 * t597;
-        let t604 = t23.1 * t600 - t23.0 * t597;
-        let t605 = t23.0 * t600;
-        let t606 = t603 + t605;
-        let t607 = t24 * t346 - t603 - t605;
-        let t608 = t265 * t345 + t599 - t601;
-        let t609 = t25.1 * t604 - t25.0 * t608;
-        let t610 = t25.1 * t608 + t25.0 * t604;
-        let t611 = t48 * t581;
-        let t612 = t49 * t14.0 * t579;
-        let t613 = t52 * t14.0 * t579;
-        let t614 = t301 * t587;
-        let t615 = t61 * t588;
-        let t616 = t304 * t595;
-        let t617 = t2 * t588;
-        let t618 = t307 * t597;
-        let t619 = t308 * t602;
+        let t590 = t8.1 * t8.0 * t556;
+        let t591 = t574 * nu[6] * t8.1 * t8.0 * t134;
+        let t592 = t120 * t564;
+        let t593 = t178 * t317;
+        let t594 = t589 - t588 + t590 - t591 + t592 + t593;
+        let t595 = (nu[6] * t8.1 * t152 + t8.0 * t575 + nu[6] * t8.0 * t156
+            + t8.1 * t576);
+        let t596 = t158 * t317;
+        let t597 = t595 + t596;
+        let t598 = t6.1 * t594 - nu[5] * t6.0 * t179 - nu[5] * t6.1 * t184 - t6.0 * t597
+            - t159 * t317;
+        let t599 = t104 * t4.1 * t4.0 * t598;
+        let t600 = nalgebra::convert::<f64, T>(0.632_f64) * t322;
+        let t601 = t82
+            * (t568 - t579 + t580 + t582 - t583 + t585 + t586 - t587 - t599 - t600);
+        let t602 = t568 - t579 + t580;
+        let t603 = (nu[5] * t146 * t149 - nu[5] * t147 * t149 + t6.1 * t6.0 * t570
+            - t574 * nu[5] * t6.1 * t6.0 * t160 + t148 * t577);
+        let t604 = t178 * t322;
+        let t605 = t604 - t603;
+        let t606 = nu[5] * t6.1 * t179 + t6.0 * t594 - nu[5] * t6.0 * t184 + t6.1 * t597;
+        let t607 = (t82 * t197 * (t582 - t583 + t585 + t586 - t587 - t599 - t600 - t602)
+            - t104 * nu[3] * t3.1 * t3.0 * t198 + t545 * nu[3] * t196 * t207
+            - t104 * nu[3] * t195 * t207
+            - t104 * t3.1 * t3.0
+                * (t206 * t319
+                    - ((t4.1 * t605 - nu[4] * t4.0 * t200 - nu[4] * t4.1 * t204
+                        + t4.0 * t606))));
+        out1[(1, 1)] = t82
+            * (t601 - t607 + t209 * (t46 * t324 - t44 * t325 - t50 * t291 - t2 * t326));
+        out1[(2, 1)] = t82
+            * (t601 - t607 + t50 * t446 + t44 * t330 + (t44 * t330 + t50 * t446))
+            + t214 * (t82 * t46 * t457 - t82 * t2 * t453) - nu[0] * t212;
+        let t608 = nu[4] * t173 * t175;
+        let t609 = nu[4] * t172 * t175;
+        let t610 = t4.1 * t4.0 * t584;
+        let t611 = t574 * nu[4] * t4.1 * t4.0 * t186;
+        let t612 = t174 * t598;
+        let t613 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t83 + t171
+            - t278 - t188;
+        let t614 = t3.1 * t613 * t328;
+        let t615 = nu[3] * t221;
+        let t616 = t38 * t446;
+        let t617 = t3.1 * t189 * t328;
+        let t618 = t3.0 * t207 * t328;
+        let t619 = t3.1 * t49 * t330;
+        let t620 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t621 = t85 * t357;
         (
-            t589,
             t590,
             t591,
             t592,
@@ -9502,11 +9602,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t617,
             t618,
             t619,
+            t620,
+            t621,
         )
     };
     let (
-        t620,
-        t621,
         t622,
         t623,
         t624,
@@ -9536,48 +9636,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t648,
         t649,
         t650,
+        t651,
+        t652,
+        t653,
+        t654,
+        t655,
     ) = {
-        let t620 = t76 * t602;
-        let t621 = t309 * t606;
-        let t622 = t85 * t607;
-        let t623 = t86 * t609;
-        let t624 = t263 * t607;
-        let t625 = t87 * t347 + t89 * t348 - t373 + t622 + t312 * t610;
-        let t626 = t91 * t349 - t89 * t347
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t348 + t623 - t624;
-        let t627 = t6 * t609 - t376;
-        let t628 = t6 * t610;
-        let t629 = (t86 * t347 - t375) + t628;
-        let t630 = t6 * t607;
-        let t631 = t25.1 * t625;
-        let t632 = t25.0 * t626;
-        let t633 = t25.1 * t627;
-        let t634 = t25.0 * t629;
-        let t635 = t25.0 * t627 - t25.1 * t629;
-        let t636 = t369 - t370 + t371 - t620 - t621 + t631 - t632;
-        let t637 = t81 * t343 - t79 * t345 - t83 * t346 - t90 * t347 - t91 * t348
-            + t88 * t349 - t77 * t604 - t310 * t602 - t84 * t610 - t101 * t609
-            + t24 * t635;
-        let t638 = t372 + t5 * t604 + t633 + t634;
-        let t639 = (t77 * t343 + t310 * t346) + t377 - t5 * t606 + t630;
-        let t640 = t23.1 * t636;
-        let t641 = t23.0 * t637;
-        let t642 = t23.1 * t638;
-        let t643 = t23.0 * t639;
-        let t644 = t365 + t366 - t367 + t618 + t619 + t640 - t641;
-        let t645 = t3 * t338 + t72 * t340 + t74 * t341 + t82 * t343 + t83 * t345
-            + t80 * t346 - t70 * t600 - t75 * t606 + t311 * t604
-            - ((t25.0 * t625 + t25.1 * t626)) + t24 * (t377 + t630);
-        let t646 = nalgebra::convert::<f64, T>(1.9_f64) * t600 - t368 + t642 - t643;
-        let t647 = t308 * t338 - ((t311 * t343 - t75 * t345)) - t635
-            + nalgebra::convert::<f64, T>(3.5_f64) * t602;
-        let t648 = t69 * t338 + nalgebra::convert::<f64, T>(1.9_f64) * t597
-            - ((t23.0 * t638 + t23.1 * t639));
-        let t649 = t22.1 * t644;
-        let t650 = t22.0 * t645;
+        let t622 = t150 * t347;
+        let t623 = t177 * t344;
+        let t624 = t26 * t432;
+        let t625 = t345 * t422;
+        let t626 = t86 * t371;
+        let t627 = t122 * t359;
+        let t628 = t151 * t354;
+        let t629 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t630 = t629 * t378;
+        let t631 = t355 * t416;
+        let t632 = t87 * t382;
+        let t633 = t105 * t373;
+        let t634 = t123 * t368;
+        let t635 = t367 * t416;
+        let t636 = t369 * t407;
+        let t637 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t638 = t106 * t380;
+        let t639 = t20 * t408;
+        let t640 = t637 * t395 + t125 * t383 - t638 + t639 + t381 * t397;
+        let t641 = t12.1 * t640;
+        let t642 = t394 * t391;
+        let t643 = t72 * t408;
+        let t644 = t129 * t380 - t125 * t395
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t383 + t642 - t643;
+        let t645 = t12.0 * t644;
+        let t646 = t632 - t633 + t634 - t635 - t636 + t641 - t645;
+        let t647 = t9.1 * t646;
+        let t648 = t105 * t382 - t95 * t373 - t128 * t368 - t106 * t395 - t129 * t383
+            + t260 * t380 - t19 * t379 - t403 * t416 - t11 * t397 - t13 * t391
+            + t126 * t415;
+        let t649 = t9.0 * t648;
+        let t650 = t626 + t627 - t628 + t630 + t631 + t647 - t649;
+        let t651 = t8.1 * t650;
+        let t652 = t122 * t371 + t112 * t359 + t153 * t354 + t123 * t382 + t128 * t373
+            + t113 * t368 - t27 * t366 - t10 * t407 + t414 * t379
+            - ((t12.0 * t640 + t12.1 * t644)) + t126 * (t404 + t409);
+        let t653 = t8.0 * t652;
+        let t654 = t434 + t435;
+        let t655 = t234 * t654;
         (
-            t620,
-            t621,
             t622,
             t623,
             t624,
@@ -9607,14 +9711,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t648,
             t649,
             t650,
+            t651,
+            t652,
+            t653,
+            t654,
+            t655,
         )
     };
     let (
-        t651,
-        t652,
-        t653,
-        t654,
-        t655,
         t656,
         t657,
         t658,
@@ -9641,54 +9745,65 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t679,
         t680,
         t681,
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
     ) = {
-        let t651 = t22.1 * t646;
-        let t652 = t22.0 * t646;
-        let t653 = t22.1 * t647;
-        let t654 = t22.0 * t647;
-        let t655 = t652 + t653;
-        let t656 = t36 * t655;
-        let t657 = t360 + t361 - t362 - t615 - t616 + t649 - t650 - t656;
-        let t658 = t305 * t588 - t66 * t334 - t64 * t335 - t68 * t336 - t62 * t593
-            - ((t74 * t340 - t4 * t338 + t73 * t341 - t307 * t600
-                - ((t23.0 * t636 + t23.1 * t637)))) + t18 * t655;
-        let t659 = t363 + t2 * t593 + t651 - t654;
-        let t660 = (t305 * t336 - t62 * t334) + t2 * t595 + t648;
-        let t661 = t20.1 * t657;
-        let t662 = t20.0 * t658;
-        let t663 = t20.1 * t659;
-        let t664 = t20.0 * t660;
-        let t665 = t20.0 * t659 - t20.1 * t660;
-        let t666 = t55 * t331 - t57 * t329 + t59 * t332 - t67 * t334 + t68 * t335
-            + t65 * t336 - t53 * t585 - t302 * t14.0 * t579 + t60 * t595 + t306 * t593
-            + t22.0 * t644 + t22.1 * t645 + t18 * t648 + t21 * (t651 - t654)
-            + t18 * t665;
-        let t667 = t1 * t585 - t359 + t663 + t664;
-        let t668 = (t53 * t329 + t302 * t332) - t364 + t1 * t587 + t617 + t652 + t653;
-        let t669 = t17.1 * (t356 - t357 + t358 + t613 + t614 + t661 - t662);
-        let t670 = t17.0 * t666;
-        let t671 = t17.1 * t667;
-        let t672 = t17.0 * t667;
-        let t673 = t17.1 * t668;
-        let t674 = t17.0 * t668;
-        let t675 = t15 * (t672 + t673);
-        let t676 = t49 * t14.0 * t327
-            - nalgebra::convert::<f64, T>(3.6_f64) * t14.0 * t579
-            - ((t1 * t14.0 * t579 - ((t51 * t331 - t303 * t329)) - t665));
-        let t677 = t14.1
-            * (nalgebra::convert::<f64, T>(3.6_f64) * t14.1 * t579 - t355 + t671 - t674);
-        let t678 = t14.0 * t676;
-        let t679 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t14.0 * t327
-            + t672 + t673 + nalgebra::convert::<f64, T>(7.5_f64) * t581;
-        let t680 = t13
-            * (t351 + nalgebra::convert::<f64, T>(3.9_f64) * t579 + t677 - t678);
-        let t681 = t12 * t679;
+        let t656 = t621 + t622 - t623 - t624 - t625 + t651 - t653 - t655;
+        let t657 = t421 * t432 - t150 * t357 - t138 * t347 - t180 * t344 - t34 * t353
+            - ((t153 * t359 - t151 * t371 + t139 * t354 - t629 * t366
+                - ((t9.0 * t646 + t9.1 * t648)))) + t178 * t654;
+        let t658 = (t218 * nu[3] - t620 * t3.0 * t328
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t3.1 * t328
+            + t47 * t3.1 * t330
+            - ((t199 * t346 + t201 * t336 + t190 * t332 + t5 * t431 - t439 * t343
+                - ((t6.0 * t656 + t6.1 * t657)) + t178 * (t433 - t430 + t434 + t435))));
+        let t659 = (nu[4] * t4.1 * t200 + t4.0 * t605 - nu[4] * t4.0 * t204
+            - t4.1 * t606);
+        let t660 = t206 * t326;
+        let t661 = nu[3] * t217;
+        let t662 = t3.0 * t613 * t328;
+        let t663 = t43 * t446;
+        let t664 = nalgebra::convert::<f64, T>(0.0508752_f64) * t3.0 * t328;
+        let t665 = t620 * t3.1 * t328;
+        let t666 = t216 * nu[3];
+        let t667 = t3.1 * t207 * t328;
+        let t668 = t3.0 * t193 * t328;
+        let t669 = t39 * t446;
+        let t670 = t47 * t3.0 * t330;
+        let t671 = t84 * t346;
+        let t672 = t176 * t336;
+        let t673 = t199 * t332;
+        let t674 = t33 * t3.0 * t330;
+        let t675 = t333 * t431;
+        let t676 = t6.1 * t656;
+        let t677 = t6.0 * t657;
+        let t678 = t4.1 * (t671 - t672 + t673 + t674 + t675 + t676 - t677);
+        let t679 = t163 * t336 - t176 * t346 + t201 * t332 - t177 * t357 + t180 * t347
+            + t165 * t344 - t40 * t343 - t428 * t3.0 * t330 + t7 * t422 + t429 * t353
+            + t8.0 * t650 + t8.1 * t652 + t178 * t423 + t158 * (t413 - t418)
+            + t178 * t440;
+        let t680 = t4.0 * t679;
+        let t681 = t224 * (t444 + t445);
+        let t682 = t3.0 * t49 * t330;
+        let t683 = (t82 * t3.0
+            * (t609 - t608 + t610 - t611 + t612 - t614 - t615 - t616
+                - ((t618 - t617 + t619 - t658)))
+            + t82 * t3.1
+                * (t660 - t659 + t661 + t662 - t663
+                    - ((t666 - t664 - t665 - t667 + t668 - t669 + t670 + t678 - t680
+                        - t681 - t682))));
+        out1[(3, 1)] = nu[0] * t2 * t53 - t683 - t214 * t2 * t466;
+        let t684 = t192 * t336;
+        let t685 = t204 * t332;
+        let t686 = t3.0 * t32 * t330;
+        let t687 = t162 * t336;
+        let t688 = t186 * t346;
         (
-            t651,
-            t652,
-            t653,
-            t654,
-            t655,
             t656,
             t657,
             t658,
@@ -9715,16 +9830,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t679,
             t680,
             t681,
+            t682,
+            t683,
+            t684,
+            t685,
+            t686,
+            t687,
+            t688,
         )
     };
     let (
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
         t689,
         t690,
         t691,
@@ -9749,68 +9864,62 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t710,
         t711,
         t712,
+        t713,
+        t714,
+        t715,
+        t716,
+        t717,
+        t718,
+        t719,
+        t720,
     ) = {
-        let t682 = nalgebra::convert::<f64, T>(17.63_f64) * t581;
-        let t683 = t679;
-        let t684 = t682 - t498 - t500 - t683;
-        let t685 = t498 + t500 + (t682 - t683);
-        let t686 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t579;
-        let t687 = t351 - t491 + t492 - t493 - t494 - t499 + t677 - t678 - t686;
-        let t688 = t492 - t491 - t493 - t494 - t499 - ((t351 + t677 - t678 - t686));
-        let t689 = t14.1 * t190 * t579;
-        let t690 = t14.0 * t190 * t579;
-        let t691 = nalgebra::convert::<f64, T>(13.73_f64) * t14.0 * t579;
-        let t692 = t184 * t581;
-        let t693 = t189 * t581;
-        let t694 = (t50 * nu[3] - t300 * t14.0 * t327
-            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t14.1 * t327
-            + t49 * t14.1 * t579
-            - ((t58 * t329 + t59 * t331 + t56 * t332 + t51 * t587 - t303 * t585
-                - ((t20.0 * t657 + t20.1 * t658)) + t18 * (t617 - t364 + t652 + t653))));
-        let t695 = t676;
-        let t696 = nalgebra::convert::<f64, T>(10.13_f64) * t14.1 * t579;
-        let t697 = t92 * t14.1 * (t506 - t463 - t512 - t691 - t695)
-            - t315 * t14.0
-                * (t482 - t355 - t481 - t483 - t484 + t507 - t513 + t671 - t674 - t696);
-        let t698 = (t92 * t14.0
-            * (t477 - t476 + t478 - t479 + t480 - t502 + t503 - t508 - t509 + t689 - t692
-                - t694)
-            + t92 * t14.1
-                * (t354 - t352 - t353 - t487 + t489 - t504 + t505 + t510 + t511 - t611
-                    + t612 + t669 - t670 - t675 - t690 - t693));
-        let t699 = t92 * t14.1 * (t463 + t512 + (t506 - t691 - t695))
-            + t315 * t14.0
-                * (t482 - t481 - t483 - t484 - t513
-                    - ((t507 - t355 + t671 - t674 - t696)));
-        let t700 = (t92 * t14.0
-            * (t477 - t476 + t478 - t479 + t480 - t508 - t509 - t692
-                - ((t503 - t502 + t689 - t694)))
-            + t92 * t14.1
-                * (t489 - t487 + t510 + t511 - t693
-                    - ((t354 - t352 - t353 - t504 + t505 - t611 + t612 + t669 - t670
-                        - t675 - t690))));
-        let t701 = t171 * t585;
-        let t702 = t171 * t587;
-        let t703 = nalgebra::convert::<f64, T>(10.13_f64) * t587;
-        let t704 = t14.0 * t169 * t579;
-        let t705 = t14.0 * t170 * t579;
-        let t706 = t666;
-        let t707 = t668;
-        let t708 = t467 - t461 + t515 - t516 + t521 - t522 - t701 - t704 - t706;
-        let t709 = t467 - t461 + t521 - t522 - t704 - ((t515 - t516 - t701 - t706));
-        let t710 = t356 - t357 + t358 - t462 + t517 - t518 + t523 - t524 + t613 + t614
-            + t661 - t662 - t702 - t705;
-        let t711 = t523 - t462 - t524 - t705
-            - ((t356 - t357 + t358 + t517 - t518 + t613 + t614 + t661 - t662 - t702));
-        let t712 = t519 - t525 - t527 + t703 - t707;
+        let t689 = t42 * t343;
+        let t690 = t679;
+        let t691 = t604 - t603 + t684 - t685 - t686 - ((t687 - t688 - t689 - t690));
+        let t692 = t606;
+        let t693 = t200 * t332;
+        let t694 = t192 * t346;
+        let t695 = t3.0 * t37 * t330;
+        let t696 = t186 * t336;
+        let t697 = t170 * t346;
+        let t698 = t42 * t431;
+        let t699 = t693 - t692 - t694 - t695
+            - ((t671 - t672 + t673 + t696 - t697 + t674 + t675 + t676 - t677 - t698));
+        let t700 = (t3.0 * (t82 * t4.1 * t691 - t454 * t4.0 * t699 - t224 * t478)
+            - t454 * t3.1
+                * (t568 - t579 + t580 + t204 * t346 - t200 * t336 + t37 * t431
+                    + t32 * t343
+                    - ((t200 * t336 - t204 * t346 - t32 * t343 - t37 * t431))));
+        out1[(4, 1)] = t214 * (t46 * t478 - t2 * t3.1 * t477) - t700 - nu[0] * t227;
+        let t701 = t167 * t347;
+        let t702 = t184 * t344;
+        let t703 = t25 * t432;
+        let t704 = t137 * t347;
+        let t705 = t160 * t357;
+        let t706 = t36 * t353;
+        let t707 = t657;
+        let t708 = t589 - t588 + t590 - t591 + t592 + t593 - t701 - t702 - t703
+            - ((t706 - t704 - t705 - t707));
+        let t709 = t179 * t344;
+        let t710 = t167 * t357;
+        let t711 = t30 * t432;
+        let t712 = t160 * t347;
+        let t713 = t144 * t357;
+        let t714 = t36 * t422;
+        let t715 = t595 + t596 + t709 - t710 - t711
+            - ((t621 + t622 - t623 - t712 - t713 - t624 - t625 + t651 - t653 - t655
+                - t714));
+        let t716 = t82 * t6.1 * t708 - t454 * t6.0 * t715;
+        let t717 = t82
+            * (t553 - t581 - t566 - t567 + t184 * t357 + t179 * t347 - t30 * t422
+                + t25 * t353 - ((t30 * t422 - t179 * t347 - t184 * t357 - t25 * t353)))
+            + t178 * t490;
+        let t718 = t82 * t6.0 * t708 + t82 * t6.1 * t715;
+        let t719 = (t3.0 * (t4.1 * t716 - t4.0 * t717 + t224 * t4.0 * t489)
+            + t3.1 * t718);
+        out1[(5, 1)] = nu[0] * t232 - t719 - t214 * (t2 * t491 + t46 * t4.0 * t489);
+        let t720 = t575;
         (
-            t682,
-            t683,
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
             t689,
             t690,
             t691,
@@ -9835,17 +9944,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t710,
             t711,
             t712,
+            t713,
+            t714,
+            t715,
+            t716,
+            t717,
+            t718,
+            t719,
+            t720,
         )
     };
     let (
-        t713,
-        t714,
-        t715,
-        t716,
-        t717,
-        t718,
-        t719,
-        t720,
         t721,
         t722,
         t723,
@@ -9869,60 +9978,57 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t741,
         t742,
         t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
     ) = {
-        let t713 = t525 + t527 + (t519 + t703 - t707);
-        let t714 = nalgebra::convert::<f64, T>(7.73_f64) * t585;
-        let t715 = t455 - t359 - t454 - t456 - t457 + t520 - t526 + t663 + t664 - t714;
-        let t716 = t455 - t454 - t456 - t457 - t526
-            - ((t520 - t359 + t663 + t664 - t714));
-        let t717 = t92 * t17.1 * t712 - t315 * t17.0 * t715;
-        let t718 = t92 * t17.0 * t712 + t92 * t17.1 * t715;
-        let t719 = t92 * t17.1 * t713 + t315 * t17.0 * t716;
-        let t720 = t92 * t17.1 * t716 - t92 * t17.0 * t713;
-        let t721 = t92 * t14.0
-            * (t170 * t331 + t169 * t329 + (t169 * t329 + t170 * t331)) + t14.1 * t717;
-        let t722 = (t14.0 * (t92 * t17.1 * t708 - t315 * t17.0 * t710 - t15 * t718)
-            - t315 * t14.1 * t465);
-        let t723 = (t14.0 * (t92 * t17.1 * t709 - t315 * t17.0 * t711 - t15 * t720)
-            - t315 * t14.1
-                * (t447 - t460 + t464 + t177 * t329 - t176 * t331 + t170 * t587
-                    + t169 * t585
-                    - ((t176 * t331 - t177 * t329 - t169 * t585 - t170 * t587))));
-        let t724 = t150 * t593;
-        let t725 = t150 * t595;
-        let t726 = nalgebra::convert::<f64, T>(7.73_f64) * t595;
-        let t727 = t148 * t588;
-        let t728 = t149 * t588;
-        let t729 = t658;
-        let t730 = t660;
-        let t731 = t427 - t426 + t428 - t429 + t430 + t442 - t528 - t529 - t534 - t535
-            + t724 - t727 - t729;
-        let t732 = t427 - t426 + t428 - t429 + t430 + t442 - t534 - t535 - t727
-            - ((t724 - t528 - t529 - t729));
-        let t733 = t360 + t361 - t362 + t438 + t444 - t530 - t531 + t536 - t537 - t615
-            - t616 + t649 - t650 - t656 - t725 - t728;
-        let t734 = t438 + t444 + t536 - t537 - t728
-            - ((t360 + t361 - t362 - t530 - t531 - t615 - t616 + t649 - t650 - t656
-                - t725));
-        let t735 = t730 - t418 - t532 - t538 - t726;
-        let t736 = t418 + t538 + (t730 - t532 - t726);
-        let t737 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t593;
-        let t738 = t363 - t431 - t432 - t433 + t434 + t533 - t539 + t651 - t654 - t737;
-        let t739 = t434 - t431 - t432 - t433 - t539
-            - ((t363 + t533 + t651 - t654 - t737));
-        let t740 = t92 * t20.1 * t731 - t315 * t20.0 * t733;
-        let t741 = t92 * t20.1 * t735 - t315 * t20.0 * t738;
-        let t742 = t92 * t20.0 * t735 + t92 * t20.1 * t738;
-        let t743 = t540 + t18 * t742;
+        let t721 = t141 * t359;
+        let t722 = t156 * t354;
+        let t723 = t17 * t378;
+        let t724 = t111 * t359;
+        let t725 = t134 * t371;
+        let t726 = t29 * t366;
+        let t727 = t652;
+        let t728 = t721 - t720 - t722 - t723 - ((t724 - t725 - t726 - t727));
+        let t729 = t576;
+        let t730 = t152 * t354;
+        let t731 = t141 * t371;
+        let t732 = t23 * t378;
+        let t733 = t134 * t359;
+        let t734 = t116 * t371;
+        let t735 = t29 * t416;
+        let t736 = t729 + t730 + t731 + t732
+            + (t626 + t627 - t628 + t733 - t734 + t630 + t631 + t647 - t649 - t735);
+        let t737 = t82 * t8.1 * t728 + t454 * t8.0 * t736 - t234 * t502;
+        let t738 = t178 * t502;
+        let t739 = t738
+            - t454
+                * (t541 - t551 + t156 * t371 + t152 * t359 + t23 * t416 + t17 * t366
+                    + (t152 * t359 + t156 * t371 + t17 * t366 + t23 * t416));
+        let t740 = t6.1 * t737 - t6.0 * t739;
+        let t741 = t82 * t8.0 * t728;
+        let t742 = t82 * t8.1 * t736;
+        let t743 = t158 * t501;
+        let t744 = t741 - t742 + t743 + t178 * t6.0 * t501;
+        let t745 = (t6.0 * t737 + t6.1 * t739);
+        let t746 = (t3.0 * (t4.1 * t740 - t4.0 * t744 - t224 * t505)
+            - t3.1 * (t738 - t745));
+        out1[(6, 1)] = t214 * (t2 * t504 + t46 * t505) - t746 - nu[0] * t244;
+        let t747 = t115 * t373;
+        let t748 = t132 * t368;
+        let t749 = t15 * t416;
+        let t750 = t94 * t373;
+        let t751 = t109 * t382;
+        let t752 = t22 * t379;
+        let t753 = t648;
         (
-            t713,
-            t714,
-            t715,
-            t716,
-            t717,
-            t718,
-            t719,
-            t720,
             t721,
             t722,
             t723,
@@ -9946,19 +10052,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t741,
             t742,
             t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
         )
     };
     let (
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
         t754,
         t755,
         t756,
@@ -9980,56 +10086,60 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t772,
         t773,
         t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
     ) = {
-        let t744 = t316 * t541 - ((t92 * t20.0 * t731 + t92 * t20.1 * t733));
-        let t745 = t92 * t20.1 * t732 - t315 * t20.0 * t734;
-        let t746 = t92 * t20.0 * t732 + t92 * t20.1 * t734;
-        let t747 = t92 * t20.1 * t736 + t315 * t20.0 * t739;
-        let t748 = t92 * t20.1 * t739 - t92 * t20.0 * t736;
-        let t749 = t92
-            * (t420 - t437 - t439 - t440 + t156 * t334 + t155 * t335 - t149 * t595
-                + t148 * t593
-                - ((t149 * t595 - t155 * t335 - t156 * t334 - t148 * t593)))
-            + t18 * t748;
-        let t750 = t17.1 * t741 - t315 * t17.0 * t541;
-        let t751 = t92 * t17.1 * t541 + t17.0 * t741;
-        let t752 = t14.1 * t750 - t14.0 * t742;
-        let t753 = (t14.0 * (t17.1 * t740 - t17.0 * t743 - t15 * t751) - t14.1 * t744);
-        let t754 = t14.1 * t17.1 * t747 + t14.0 * t748;
-        let t755 = (t14.0 * (t17.1 * t745 - t17.0 * t749 + t15 * t17.0 * t747)
-            + t14.1 * t746);
-        let t756 = t128 * t600;
-        let t757 = t128 * t602;
-        let t758 = nalgebra::convert::<f64, T>(5.13_f64) * t602;
-        let t759 = t124 * t597;
-        let t760 = t127 * t597;
-        let t761 = t645;
-        let t762 = t647;
-        let t763 = t542 - t416 - t543 + t548 - t549 - t756 - t759 - t761;
-        let t764 = t548 - t416 - t549 - t759 - ((t542 - t543 - t756 - t761));
-        let t765 = t365 + t366 - t367 - t417 + t544 - t545 - t550 - t551 + t618 + t619
-            + t640 - t641 - t757 - t760;
-        let t766 = t417 + t550 + t551 + t760
-            + (t365 + t366 - t367 + t544 - t545 + t618 + t619 + t640 - t641 - t757);
-        let t767 = t387 - t388 + t546 - t552 + t758 - t762;
-        let t768 = t387 - t388 - t552 - ((t546 + t758 - t762));
-        let t769 = nalgebra::convert::<f64, T>(3.23_f64) * t600;
-        let t770 = t547 - t368 - t408 - t409 - t410 - t553 + t642 - t643 - t769;
-        let t771 = t408 + t409 + t410 + t553 + (t547 - t368 + t642 - t643 - t769);
-        let t772 = t92 * t22.0 * t763;
-        let t773 = t92 * t22.1 * t765;
-        let t774 = t92 * t22.1 * t767 - t315 * t22.0 * t770;
+        let t754 = t561 - t560 - t747 + t748 - t749 + (t750 + t751 + t752 + t753);
+        let t755 = t563;
+        let t756 = t127 * t368;
+        let t757 = t115 * t382;
+        let t758 = t109 * t373;
+        let t759 = t98 * t382;
+        let t760 = t22 * t407;
+        let t761 = t755 + t756 - t757 - t16 * t416
+            - ((t632 - t633 + t634 - t758 - t759 - t635 - t636 + t641 - t645 + t760));
+        let t762 = t82 * t9.1 * t754 - t454 * t9.0 * t761;
+        let t763 = t127 * t373 - t552 - t540 - t132 * t382 - t28 * t407 + t15 * t379
+            - ((t132 * t382 - t127 * t373 - t15 * t379 + t16 * t407));
+        let t764 = t8.1 * t762 - t454 * t8.0 * t763 - t234 * t8.0 * t515;
+        let t765 = t82 * t9.0 * t754;
+        let t766 = t82 * t9.1 * t761;
+        let t767 = t178 * t8.0 * t515;
+        let t768 = t765 + t766 + t767;
+        let t769 = t6.1 * t764 - t6.0 * t768;
+        let t770 = t8.0 * t762;
+        let t771 = t82 * t8.1 * t763;
+        let t772 = t159 * t516;
+        let t773 = t158 * t8.1 * t515;
+        let t774 = t770 + t771 + t772 + t773 + t178 * t519;
+        let t775 = (t6.0 * t764 + t6.1 * t768);
+        let t776 = (t3.0 * (t4.1 * t769 - t4.0 * t774 - t224 * t521)
+            - t3.1 * (t767 - t775));
+        out1[(7, 1)] = t214 * (t2 * t520 + t46 * t521) - t776 - nu[0] * t258;
+        let t777 = t107 * t380;
+        let t778 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t395;
+        let t779 = t644;
+        let t780 = t260 * t383 + t777 + t643 + (t778 - t637 * t383 + t642 - t779);
+        let t781 = t537 * t383;
+        let t782 = t638 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t395
+            + t13 * t408 + (t124 * t395 - t638 + t781 + t639);
+        let t783 = t454 * t12.0 * t782 - t82 * t12.1 * t780;
+        let t784 = t82
+            * (t129 * t395 - t548 * t383 - t20 * t397 + t11 * t391
+                - ((t106 * t383 - t107 * t395 - t72 * t391 + t13 * t397))) - t126 * t528;
+        let t785 = t9.1 * t783 - t9.0 * t784;
+        let t786 = t82 * t12.0 * t780 + t82 * t12.1 * t782;
         (
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
             t754,
             t755,
             t756,
@@ -10051,21 +10161,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t772,
             t773,
             t774,
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
         )
     };
     let (
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-        t782,
-        t783,
-        t784,
-        t785,
-        t786,
         t787,
         t788,
         t789,
@@ -10086,54 +10196,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t804,
         t805,
     ) = {
-        let t775 = t92 * t22.0 * t767 + t92 * t22.1 * t770;
-        let t776 = t18 * t775;
-        let t777 = t21 * t774;
-        let t778 = t92 * t22.1 * t763 - t315 * t22.0 * t765 - t36 * t775;
-        let t779 = t776 - t315 * t414;
-        let t780 = t92 * t22.0 * t764;
-        let t781 = t92 * t22.1 * t766;
-        let t782 = t92 * t22.1 * t768 + t315 * t22.0 * t771;
-        let t783 = t92 * t22.0 * t768 - t92 * t22.1 * t771;
-        let t784 = t18 * t783;
-        let t785 = t21 * t782;
-        let t786 = t92 * t22.1 * t764 + t315 * t22.0 * t766 - t36 * t783;
-        let t787 = t784
-            - t315
-                * (t400 - t413 + t134 * t338 + t133 * t340 + t127 * t602 + t124 * t600
-                    + (t133 * t340 + t134 * t338 + t124 * t600 + t127 * t602));
-        let t788 = t20.1 * t778 - t20.0 * t779;
-        let t789 = t92 * t20.0 * t554 + t20.1 * t774;
-        let t790 = t20.0 * t774 - t315 * t20.1 * t554;
-        let t791 = t555 + t772 + t773 + t777 + t18 * t790;
-        let t792 = t776 - ((t20.0 * t778 + t20.1 * t779));
-        let t793 = t20.1 * t786 - t20.0 * t787;
-        let t794 = (t20.0 * t786 + t20.1 * t787);
-        let t795 = t780 - t781 + t785 + t18 * t20.0 * t782;
-        let t796 = t17.1 * t789 - t17.0 * t775;
-        let t797 = t17.0 * t789 + t17.1 * t775;
-        let t798 = t17.1 * t20.1 * t782 - t17.0 * t783;
-        let t799 = t17.0 * t20.1 * t782 + t17.1 * t783;
-        let t800 = t14.1 * t796 - t14.0 * t790;
-        let t801 = (t14.0 * (t17.1 * t788 - t17.0 * t791 - t15 * t797) - t14.1 * t792);
-        let t802 = t14.1 * t798 - t14.0 * t20.0 * t782;
-        let t803 = (t14.0 * (t17.1 * t793 - t17.0 * t795 - t15 * t799)
-            - t14.1 * (t784 - t794));
-        let t804 = t110 * t604;
-        let t805 = t110 * t606;
+        let t787 = t8.1 * t785 - t8.0 * t786 - t234 * t531;
+        let t788 = t9.0 * t783;
+        let t789 = t9.1 * t784;
+        let t790 = t178 * t531;
+        let t791 = t788 + t789 + t790;
+        let t792 = t6.1 * t787 - t6.0 * t791;
+        let t793 = t8.0 * t785;
+        let t794 = t8.1 * t786;
+        let t795 = t159 * t9.0 * t527;
+        let t796 = t158 * t529;
+        let t797 = t793 + t794 - t795 + t796 + t178 * t533;
+        let t798 = (t6.0 * t787 + t6.1 * t791);
+        let t799 = (t3.0 * (t4.1 * t792 - t4.0 * t797 - t224 * t535)
+            - t3.1 * (t790 - t798));
+        out1[(8, 1)] = t214 * (t2 * t534 + t46 * t535) - t799 - nu[0] * t276;
+        let t800 = t451 - t449 - t450 - t452;
+        let t801 = t329 - t292 + t320 - t321 - t323 - t455 + t438 - t442 - t456;
+        out1[(0, 2)] = t82 * t46 * t800 - t454 * t2 * t801;
+        let t802 = t82 * (t601 - t607);
+        out1[(1, 2)] = t802 + t214 * (t82 * t2 * t800 + t82 * t46 * t801);
+        out1[(2, 2)] = t802;
+        out1[(3, 2)] = -(t683 + t53 * t446);
+        out1[(4, 2)] = -(t700 + t3.1 * t55 * t446 + t38 * t330);
+        out1[(5, 2)] = t4.0 * t57 * t330 - t719 - t58 * t446;
+        out1[(6, 2)] = t62 * t446 - t746 - t63 * t330;
+        out1[(7, 2)] = t69 * t446 - t776 + t70 * t330;
+        out1[(8, 2)] = t79 * t446 - t799 - t80 * t330;
+        let t803 = t3.1 * t43 * t328 + (t3.0 * t38 * t328 + t3.1 * t43 * t328)
+            + t3.0 * t38 * t328;
+        let t804 = t82 * t3.1 * (t460 - t458 - t459 - t461 - t462)
+            - t454 * t3.0
+                * (t315 - t331 - t293 - t316 - t318 + t464 - t463 + t427 - t437 - t465);
+        out1[(0, 3)] = t454 * t2 * t803 + t46 * t804;
+        let t805 = (t82 * t3.0
+            * (t609 - t608 + t610 - t611 + t612 - t617 + t618 - t614 - t615 + t619 - t616
+                - t658)
+            + t82 * t3.1
+                * (t666 - t664 - t665 - t659 + t660 - t667 + t668 + t661 + t662 - t669
+                    + t670 + t678 - t680 - t681 - t682 - t663));
+        out1[(1, 3)] = t214 * (t2 * t804 - t82 * t46 * t803) - t805;
+        out1[(2, 3)] = -t805;
+        out1[(3, 3)] = t82 * (t582 - t600 - ((t585 - t583 + t586 - t587 - t599)));
+        out1[(4, 3)] = t82 * t4.0 * t691 - t3.1 * t225 * t328 - t3.0 * t192 * t328
+            + t82 * t4.1 * t699 - t206 * t477 + t3.0 * t55 * t330;
         (
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-            t782,
-            t783,
-            t784,
-            t785,
-            t786,
             t787,
             t788,
             t789,
@@ -10176,52 +10283,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t823,
         t824,
         t825,
-        t826,
-        t827,
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
     ) = {
-        let t806 = nalgebra::convert::<f64, T>(3.23_f64) * t606;
-        let t807 = t108 * t602;
-        let t808 = t637;
-        let t809 = t639;
-        let t810 = t397 - t393 - t556 - t557 - t562 + t563 - t804 - t807 - t808;
-        let t811 = t397 - t393 - t562 + t563 - t807 + (t556 + t557 + t804 + t808);
-        let t812 = t369 - t370 + t371 + t394 - t558 - t559 + t564 - t565 - t621 + t631
-            - t632 + t805 - t312 * t602;
-        let t813 = t394 + t564 - t565 - t123 * t602
-            - ((t369 - t370 + t371 - t558 - t559 - t620 - t621 + t631 - t632 + t805));
-        let t814 = t115 * t345 - t392 - t395 - t116 * t343 - t109 * t606 + t108 * t604
-            - ((t116 * t343 - t115 * t345 - t108 * t604 + t123 * t606));
-        let t815 = t560 - t566 - t806 - t809;
-        let t816 = t566 + (t560 - t806 - t809);
-        let t817 = nalgebra::convert::<f64, T>(1.63_f64) * t604;
-        let t818 = t372 - t386 - t389 - t561 - t567 + t633 + t634 - t817;
-        let t819 = t386 + t389 + t567 + (t372 - t561 + t633 + t634 - t817);
-        let t820 = t92 * t23.0 * t810;
-        let t821 = t92 * t23.1 * t812;
-        let t822 = t92 * t23.1 * t810 - t315 * t23.0 * t812;
-        let t823 = t92 * t23.1 * t815 - t315 * t23.0 * t818;
-        let t824 = t92 * t23.0 * t815 + t92 * t23.1 * t818;
-        let t825 = t92 * t23.0 * t811;
-        let t826 = t92 * t23.1 * t813;
-        let t827 = t92 * t23.1 * t811 - t315 * t23.0 * t813;
-        let t828 = t315 * t23.0 * t819 - t92 * t23.1 * t816;
-        let t829 = t92 * t23.0 * t816 + t92 * t23.1 * t819;
-        let t830 = t22.0 * t822;
-        let t831 = t22.1 * t823 - t315 * t22.0 * t568;
-        let t832 = t92 * t22.1 * t568 + t22.0 * t823;
-        let t833 = t18 * t832;
-        let t834 = t19 * t824;
-        let t835 = t21 * t831;
-        let t836 = t315 * t22.0 * t396 + t22.1 * t822 - t36 * t832;
+        out1[(5, 3)] = t3.0 * t202 * t328 - t3.1 * t230 * t328 + t4.0 * t716
+            + t4.1 * t717 - t206 * t4.1 * t489 + t3.0 * t4.1 * t57 * t330
+            - t3.1 * t31 * t330;
+        out1[(6, 3)] = t3.1 * t241 * t328 - t3.0 * t242 * t328 + t4.0 * t740
+            + t4.1 * t744 + t206 * t503 + t3.0 * t61 * t330 + t3.1 * t6.0 * t60 * t330;
+        out1[(7, 3)] = t3.0 * t256 * t328 - t3.1 * t255 * t328 + t4.0 * t769
+            + t4.1 * t774 + t206 * t518 - t3.0 * t67 * t330 - t3.1 * t68 * t330;
+        out1[(8, 3)] = t3.0 * t274 * t328 - t3.1 * t273 * t328 + t4.0 * t792
+            + t4.1 * t797 + t206 * t532 - t3.0 * t77 * t330 - t3.1 * t78 * t330;
+        let t806 = t469 - t467 - t468 + t470 - t471;
+        let t807 = t310 - t337 - t294 - t311 - t313 + t474 - t473 + t420 + t425 - t475;
+        let t808 = t82 * t4.1 * t806 - t454 * t4.0 * t807;
+        let t809 = t82 * t3.0 * (t37 * t336 + t32 * t346 + (t32 * t346 + t37 * t336))
+            + t3.1 * t808;
+        let t810 = t82 * t4.0 * t806 + t82 * t4.1 * t807;
+        out1[(0, 4)] = t46 * t809 - t2 * t810;
+        let t811 = t604 - t603 + t687 - t688 + t684 - t685 - t689 - t686 - t690;
+        let t812 = t671 - t672 + t673 - t692 + t696 - t697 + t693 - t694 + t674 + t675
+            + t676 - t677 - t698 - t695;
+        let t813 = (t3.0 * (t82 * t4.1 * t811 - t454 * t4.0 * t812 - t224 * t810)
+            - t454 * t3.1 * t602);
+        out1[(1, 4)] = t214 * (t2 * t809 + t46 * t810) - t813;
+        out1[(2, 4)] = -t813;
+        out1[(3, 4)] = t82 * t4.0 * t811 + t82 * t4.1 * t812 + t206 * t808;
+        out1[(4, 4)] = t82 * t602;
+        out1[(5, 4)] = t185 * t336 - t229 * t346 - t718 - t57 * t431;
+        out1[(6, 4)] = t738 - t238 * t336 - t240 * t346 - t745 - t6.1 * t60 * t431
+            - t24 * t343;
+        out1[(7, 4)] = t249 * t336 - t254 * t346 + t767 - t775 - t66 * t431
+            + t8.0 * t65 * t343;
+        out1[(8, 4)] = t267 * t336 - t272 * t346 + t790 - t798 + t75 * t431 + t76 * t343;
+        let t814 = t25 * t357 - t30 * t347 - ((t30 * t347 - t25 * t357));
+        let t815 = t483 - t479 - t481 - t480 - t482;
+        let t816 = t348 - t295 - t303 - t304 + t308 + t486 - t485 + t413 - t418 - t487;
+        let t817 = t82 * t6.1 * t815 - t454 * t6.0 * t816;
+        let t818 = t4.1 * t817 - t454 * t4.0 * t814;
+        let t819 = t82 * t6.0 * t815 + t82 * t6.1 * t816;
+        let t820 = t3.1 * t818 - t3.0 * t819;
+        let t821 = t82 * t4.1 * t814 + t4.0 * t817;
+        out1[(0, 5)] = t46 * t820 - t2 * t821;
+        let t822 = t589 - t588 + t590 - t591 + t592 + t593 - t704 - t705 - t701 - t702
+            + t706 - t703 - t707;
+        let t823 = t621 + t622 - t623 + t595 + t596 - t712 - t713 + t709 - t710 - t624
+            - t625 + t651 - t653 - t655 - t714 - t711;
+        let t824 = t82 * t6.1 * t822 - t454 * t6.0 * t823;
+        let t825 = t82 * (t553 - t581 - t566 - t567);
         (
             t806,
             t807,
@@ -10243,20 +10351,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t823,
             t824,
             t825,
-            t826,
-            t827,
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
         )
     };
     let (
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
         t837,
         t838,
         t839,
@@ -10271,6 +10379,73 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t848,
         t849,
         t850,
+    ) = {
+        let t826 = t825 + t178 * t819;
+        let t827 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t828 = t827 * t814 - ((t82 * t6.0 * t822 + t82 * t6.1 * t823));
+        let t829 = (t3.0 * (t4.1 * t824 - t4.0 * t826 - t224 * t821) - t3.1 * t828);
+        out1[(1, 5)] = t214 * (t2 * t820 + t46 * t821) - t829;
+        out1[(2, 5)] = -t829;
+        out1[(3, 5)] = t4.0 * t824 + t4.1 * t826 + t206 * t818;
+        out1[(4, 5)] = t828;
+        out1[(5, 5)] = t825;
+        out1[(6, 5)] = t235 * t347 - t237 * t357 + t741 - t742 + t743 + t60 * t422;
+        out1[(7, 5)] = t770 - t246 * t347 - t248 * t357 + t771 + t772 + t773
+            + t8.1 * t65 * t422 - t17 * t353;
+        out1[(8, 5)] = t793 - t263 * t347 - t266 * t357 + t794 - t795 + t796 - t74 * t422
+            + t9.0 * t73 * t353;
+        let t830 = t23 * t359 + t17 * t371 + (t17 * t371 + t23 * t359);
+        let t831 = t305 - t306 + t493 - t492 + t494 - t495;
+        let t832 = t498 - t360 - t296 - t300 - t301 - t497 + t402 - t411 - t499;
+        let t833 = t82 * t8.1 * t831 - t454 * t8.0 * t832;
+        let t834 = t82 * t6.0 * t830 + t6.1 * t833;
+        let t835 = t82 * t8.0 * t831 + t82 * t8.1 * t832;
+        let t836 = t4.1 * t834 - t4.0 * t835;
+        let t837 = t6.0 * t833 - t454 * t6.1 * t830;
+        let t838 = t3.1 * t836 - t3.0 * t837;
+        let t839 = t4.0 * t834 + t4.1 * t835;
+        out1[(0, 6)] = t46 * t838 - t2 * t839;
+        let t840 = t724 - t720 - t725 + t721 - t722 - t726 - t723 - t727;
+        let t841 = t626 + t627 - t628 - t729 + t733 - t734 - t730 - t731 + t630 + t631
+            + t647 - t649 - t735 - t732;
+        let t842 = t82 * t8.1 * t840 - t454 * t8.0 * t841 - t234 * t835;
+        let t843 = t541 - t551;
+        let t844 = t178 * t835;
+        let t845 = t844 - t454 * t843;
+        let t846 = t6.1 * t842 - t6.0 * t845;
+        let t847 = t827 * t830;
+        let t848 = t82 * t8.0 * t840;
+        let t849 = t82 * t8.1 * t841;
+        let t850 = t158 * t833;
+        (
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
+            t837,
+            t838,
+            t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+        )
+    };
+    let (
         t851,
         t852,
         t853,
@@ -10288,56 +10463,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t865,
         t866,
         t867,
+        t868,
+        t869,
+        t870,
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
     ) = {
-        let t837 = t820 + t821 + t833;
-        let t838 = t22.0 * t827;
-        let t839 = t92 * t22.1 * t814;
-        let t840 = t18 * t22.0 * t828;
-        let t841 = t19 * t829;
-        let t842 = t21 * t22.1 * t828;
-        let t843 = t22.1 * t827 - t315 * t22.0 * t814 - t36 * t22.0 * t828;
-        let t844 = t825 + t826 + t840;
-        let t845 = t20.1 * t836 - t20.0 * t837;
-        let t846 = t20.1 * t831 - t20.0 * t824;
-        let t847 = t20.0 * t831 + t20.1 * t824;
-        let t848 = t830 - t569 - t834 + t835 + t18 * t847;
-        let t849 = t833 - ((t20.0 * t836 + t20.1 * t837));
-        let t850 = t20.1 * t843 - t20.0 * t844;
-        let t851 = t20.1 * t22.1 * t828 + t20.0 * t829;
-        let t852 = t20.0 * t22.1 * t828 - t20.1 * t829;
-        let t853 = (t20.0 * t843 + t20.1 * t844);
-        let t854 = t838 + t839 + t841 + t842 + t18 * t852;
-        let t855 = t17.1 * t846 - t17.0 * t832;
-        let t856 = t17.0 * t846 + t17.1 * t832;
-        let t857 = t17.1 * t851 - t17.0 * t22.0 * t828;
-        let t858 = t17.0 * t851 + t17.1 * t22.0 * t828;
-        let t859 = t14.1 * t855 - t14.0 * t847;
-        let t860 = (t14.0 * (t17.1 * t845 - t17.0 * t848 - t15 * t856) - t14.1 * t849);
-        let t861 = t14.1 * t857 - t14.0 * t852;
-        let t862 = (t14.0 * (t17.1 * t850 - t17.0 * t854 - t15 * t858)
-            - t14.1 * (t840 - t853));
-        let t863 = t626;
-        let t864 = t629;
-        let t865 = t570 - t572 - nalgebra::convert::<f64, T>(0.041059595_f64) * t348
-            + t623 - t624 - t863;
-        let t866 = t88 * t348 + t572 + t624 + (t570 - t87 * t348 + t623 - t863);
-        let t867 = t373 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t347
-            + t101 * t607 + (t93 * t347 - t373 + t574 + t622);
+        let t851 = t847 + t848 + t849 + t850 + t178 * t837;
+        let t852 = t844 - ((t6.0 * t842 + t6.1 * t845));
+        let t853 = (t3.0 * (t4.1 * t846 - t4.0 * t851 - t224 * t839) - t3.1 * t852);
+        out1[(1, 6)] = t214 * (t2 * t838 + t46 * t839) - t853;
+        out1[(2, 6)] = -t853;
+        out1[(3, 6)] = t4.0 * t846 + t4.1 * t851 + t206 * t836;
+        out1[(4, 6)] = t852;
+        out1[(5, 6)] = t847 + t848 + t849 + t850;
+        out1[(6, 6)] = t82 * t843;
+        out1[(7, 6)] = t133 * t359 - t115 * t371 - ((t765 + t766)) - t65 * t416;
+        out1[(8, 6)] = t130 * t371 - t262 * t359 - ((t788 + t789)) - t9.1 * t73 * t416
+            + t14 * t366;
+        let t854 = t15 * t382 - t28 * t373 - ((t16 * t373 - t15 * t382));
+        let t855 = t507 - t506 - t508 - t509;
+        let t856 = t374 - t297 - t298 - t512 - t511 + t393 + t400 - t513;
+        let t857 = t82 * t9.1 * t855 - t454 * t9.0 * t856;
+        let t858 = t8.1 * t857 - t454 * t8.0 * t854;
+        let t859 = t82 * t9.0 * t855 + t82 * t9.1 * t856;
+        let t860 = t6.1 * t858 - t6.0 * t859;
+        let t861 = t82 * t8.1 * t854 + t8.0 * t857;
+        let t862 = t4.1 * t860 - t4.0 * t861;
+        let t863 = t6.0 * t858 + t6.1 * t859;
+        let t864 = t3.1 * t862 - t3.0 * t863;
+        let t865 = t4.0 * t860 + t4.1 * t861;
+        out1[(0, 7)] = t46 * t864 - t2 * t865;
+        let t866 = t561 - t560 - t750 - t751 - t747 + t748 - t752 - t749 - t753;
+        let t867 = t632 - t633 + t634 + t755 - t758 - t759 + t756 - t757 - t636 + t641
+            - t645 + t760 - t381 * t416;
+        let t868 = t82 * t9.1 * t866 - t454 * t9.0 * t867;
+        let t869 = t454 * t8.0 * t555 + t8.1 * t868 - t234 * t861;
+        let t870 = t82 * t9.0 * t866;
+        let t871 = t82 * t9.1 * t867;
+        let t872 = t178 * t861;
+        let t873 = t870 + t871 + t872;
+        let t874 = t6.1 * t869 - t6.0 * t873;
+        let t875 = t82 * t8.1 * t555;
         (
-            t837,
-            t838,
-            t839,
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-            t850,
             t851,
             t852,
             t853,
@@ -10355,17 +10526,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t865,
             t866,
             t867,
+            t868,
+            t869,
+            t870,
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
         )
     };
     let (
-        t868,
-        t869,
-        t870,
-        t871,
-        t872,
-        t873,
-        t874,
-        t875,
         t876,
         t877,
         t878,
@@ -10389,50 +10560,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t896,
         t897,
         t898,
+        t899,
+        t900,
     ) = {
-        let t868 = t864 - t375 - t571 - t628;
-        let t869 = t375 + (t864 - t571 - t628);
-        let t870 = t92 * t25.1 * t865 - t315 * t25.0 * t575;
-        let t871 = t92 * t25.1 * t868 - t315 * t25.0 * t576;
-        let t872 = t92 * t25.1 * t576 + t92 * t25.0 * t868;
-        let t873 = nalgebra::convert::<f64, T>(0.044_f64) * t578
-            - ((t92 * t25.1 * t575 + t92 * t25.0 * t865));
-        let t874 = t315 * t25.0 * t867 - t92 * t25.1 * t866;
-        let t875 = t92 * t25.0 * t866 + t92 * t25.1 * t867;
-        let t876 = t315 * t25.0 * t577 - t92 * t25.1 * t869;
-        let t877 = t92 * t25.1 * t577 + t92 * t25.0 * t869;
-        let t878 = t92
-            * (t91 * t347 - t314 * t348 - t85 * t610 + t84 * t609
-                - ((t90 * t348 - t98 * t347 - t263 * t609 + t101 * t610))) - t24 * t877;
-        let t879 = t23.0 * t870;
-        let t880 = t24 * t23.1 * t872;
-        let t881 = t23.1 * t870 - t265 * t23.0 * t872;
-        let t882 = t23.1 * t871 - t315 * t23.0 * t578;
-        let t883 = t92 * t23.1 * t578 + t23.0 * t871;
-        let t884 = t23.0 * t874;
-        let t885 = t23.1 * t878;
-        let t886 = t23.1 * t874 - t23.0 * t878;
-        let t887 = t22.0 * t881;
-        let t888 = t22.1 * t873;
-        let t889 = t22.1 * t882 + t22.0 * t872;
-        let t890 = t22.0 * t882 - t22.1 * t872;
-        let t891 = t18 * t890;
-        let t892 = t19 * t883;
-        let t893 = t21 * t889;
-        let t894 = t22.1 * t881 - t22.0 * t873 - t36 * t890;
-        let t895 = t879 + t880 + t891;
-        let t896 = t22.0 * t886;
-        let t897 = t22.1 * t875;
-        let t898 = t22.1 * t23.1 * t876 - t22.0 * t877;
+        let t876 = t8.0 * t868;
+        let t877 = t159 * t859;
+        let t878 = t158 * t858;
+        let t879 = t876 - t875 - t877 + t878 + t178 * t863;
+        let t880 = t872 - ((t6.0 * t869 + t6.1 * t873));
+        let t881 = (t3.0 * (t4.1 * t874 - t4.0 * t879 - t224 * t865) - t3.1 * t880);
+        out1[(1, 7)] = t214 * (t2 * t864 + t46 * t865) - t881;
+        out1[(2, 7)] = -t881;
+        out1[(3, 7)] = t4.0 * t874 + t4.1 * t879 + t206 * t862;
+        out1[(4, 7)] = t880;
+        out1[(5, 7)] = t876 - t875 - t877 + t878;
+        out1[(6, 7)] = -((t870 + t871));
+        out1[(7, 7)] = -(t82 * t555);
+        out1[(8, 7)] = t108 * t373 - t261 * t382 + t786 + t73 * t407;
+        let t882 = t11 * t395 - t20 * t383 - ((t13 * t383 - t72 * t395));
+        let t883 = t384 - t385 - t522;
+        let t884 = t525 - t396 - t524 - t398;
+        let t885 = t82 * t12.1 * t884 - t454 * t12.0 * t883;
+        let t886 = t9.1 * t885 - t454 * t9.0 * t882;
+        let t887 = t82 * t12.1 * t883 + t82 * t12.0 * t884;
+        let t888 = t8.1 * t886 + t8.0 * t887;
+        let t889 = t82 * t9.1 * t882 + t9.0 * t885;
+        let t890 = t6.1 * t888 - t6.0 * t889;
+        let t891 = t8.0 * t886 - t8.1 * t887;
+        let t892 = t4.1 * t890 - t4.0 * t891;
+        let t893 = t6.0 * t888 + t6.1 * t889;
+        let t894 = t3.1 * t892 - t3.0 * t893;
+        let t895 = t4.0 * t890 + t4.1 * t891;
+        out1[(0, 8)] = t46 * t894 - t2 * t895;
+        let t896 = t781 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t395
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t380;
+        let t897 = t778 - t777 - nalgebra::convert::<f64, T>(0.041059595_f64) * t383
+            + t642 - t643 - t779;
+        let t898 = t82 * t12.1 * t897 - t454 * t12.0 * t896;
+        let t899 = t9.1 * t898 - t387 * t9.0 * t887;
+        let t900 = nalgebra::convert::<f64, T>(0.044_f64) * t882
+            - ((t82 * t12.1 * t896 + t82 * t12.0 * t897));
         (
-            t868,
-            t869,
-            t870,
-            t871,
-            t872,
-            t873,
-            t874,
-            t875,
             t876,
             t877,
             t878,
@@ -10456,11 +10624,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t896,
             t897,
             t898,
+            t899,
+            t900,
         )
     };
     let (
-        t899,
-        t900,
         t901,
         t902,
         t903,
@@ -10482,36 +10650,43 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t919,
         t920,
         t921,
-        t922,
     ) = {
-        let t899 = t22.0 * t23.1 * t876 + t22.1 * t877;
-        let t900 = t18 * t899;
-        let t901 = t19 * t23.0 * t876;
-        let t902 = t21 * t898;
-        let t903 = t22.1 * t886 - t22.0 * t875 - t36 * t899;
-        let t904 = t884 + t885 + t900;
-        let t905 = t20.1 * t894 - t20.0 * t895;
-        let t906 = t20.1 * t889 - t20.0 * t883;
-        let t907 = t20.0 * t889 + t20.1 * t883;
-        let t908 = t887 + t888 - t892 + t893 + t18 * t907;
-        let t909 = t891 - ((t20.0 * t894 + t20.1 * t895));
-        let t910 = t20.1 * t903 - t20.0 * t904;
-        let t911 = t20.1 * t898 - t20.0 * t23.0 * t876;
-        let t912 = t20.0 * t898 + t20.1 * t23.0 * t876;
-        let t913 = (t20.0 * t903 + t20.1 * t904);
-        let t914 = t896 + t897 - t901 + t902 + t18 * t912;
-        let t915 = t17.1 * t906 - t17.0 * t890;
-        let t916 = t17.0 * t906 + t17.1 * t890;
-        let t917 = t17.1 * t911 - t17.0 * t899;
-        let t918 = t17.0 * t911 + t17.1 * t899;
-        let t919 = t14.1 * t915 - t14.0 * t907;
-        let t920 = (t14.0 * (t17.1 * t905 - t17.0 * t908 - t15 * t916) - t14.1 * t909);
-        let t921 = t14.1 * t917 - t14.0 * t912;
-        let t922 = (t14.0 * (t17.1 * t910 - t17.0 * t914 - t15 * t918)
-            - t14.1 * (t900 - t913));
+        let t901 = t8.1 * t899 - t8.0 * t900 - t234 * t891;
+        let t902 = t9.0 * t898;
+        let t903 = t126 * t9.1 * t887;
+        let t904 = t178 * t891;
+        let t905 = t902 + t903 + t904;
+        let t906 = t6.1 * t901 - t6.0 * t905;
+        let t907 = t8.0 * t899;
+        let t908 = t8.1 * t900;
+        let t909 = t159 * t889;
+        let t910 = t158 * t888;
+        let t911 = t907 + t908 - t909 + t910 + t178 * t893;
+        let t912 = t904 - ((t6.0 * t901 + t6.1 * t905));
+        let t913 = (t3.0 * (t4.1 * t906 - t4.0 * t911 - t224 * t895) - t3.1 * t912);
+        out1[(1, 8)] = t214 * (t2 * t894 + t46 * t895) - t913;
+        out1[(2, 8)] = -t913;
+        out1[(3, 8)] = t4.0 * t906 + t4.1 * t911 + t206 * t892;
+        out1[(4, 8)] = t912;
+        out1[(5, 8)] = t907 + t908 - t909 + t910;
+        out1[(6, 8)] = -((t902 + t903));
+        out1[(7, 8)] = t900;
+        let t914 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t915 = nalgebra::convert::<f64, T>(9.81_f64);
+        out2[3] = t914 * t3.0 * t43 - t915 * t3.1 * t38;
+        out2[4] = t914 * t3.0 * t4.1 * t37 + t914 * t3.0 * t4.0 * t32;
+        let t916 = t914 * t3.0 * t4.1 * t6.1 + t914 * t3.1 * t6.0;
+        let t917 = t914 * t3.1 * t6.1 - t915 * t3.0 * t4.1 * t6.0;
+        out2[5] = t30 * t916 - t25 * t917;
+        let t918 = t8.1 * t916 - t915 * t3.0 * t4.0 * t8.0;
+        let t919 = t915 * t3.0 * t4.0 * t8.1 + t8.0 * t916;
+        out2[6] = t23 * t918 + t17 * t919;
+        let t920 = t9.1 * t918 + t9.0 * t917;
+        out2[7] = t28 * t920 - t15 * (t9.1 * t917 - t9.0 * t918);
+        out2[8] = t20 * (t12.1 * t920 + t12.0 * t919)
+            - t72 * (t12.1 * t919 - t12.0 * t920);
+        let t921 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
         (
-            t899,
-            t900,
             t901,
             t902,
             t903,
@@ -10533,219 +10708,33 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t919,
             t920,
             t921,
-            t922,
         )
     };
-    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
-    out0[(0, 1)] = -t207;
-    out0[(0, 2)] = -t208;
-    out0[(0, 3)] = -t210;
-    out0[(0, 4)] = -t215;
-    out0[(0, 5)] = t223;
-    out0[(0, 6)] = t239;
-    out0[(0, 7)] = t260;
-    out0[(0, 8)] = t289;
-    out0[(1, 0)] = -t207;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t198 - t200
-        + t7 * t205;
-    out0[(1, 2)] = t317;
-    out0[(1, 3)] = -t211;
-    out0[(1, 4)] = t217;
-    out0[(1, 5)] = -t225;
-    out0[(1, 6)] = t241;
-    out0[(1, 7)] = t262;
-    out0[(1, 8)] = t291;
-    out0[(2, 0)] = -t208;
-    out0[(2, 1)] = t317;
-    out0[(2, 2)] = t47 + t198 - t200;
-    out0[(2, 3)] = -t201;
-    out0[(2, 4)] = -t214;
-    out0[(2, 5)] = -t222;
-    out0[(2, 6)] = t238;
-    out0[(2, 7)] = -t259;
-    out0[(2, 8)] = -t288;
-    out0[(3, 0)] = -t210;
-    out0[(3, 1)] = -t211;
-    out0[(3, 2)] = -t201;
-    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t179 - t186
-        - t187;
-    out0[(3, 4)] = t318;
-    out0[(3, 5)] = t319;
-    out0[(3, 6)] = t320;
-    out0[(3, 7)] = t321;
-    out0[(3, 8)] = t322;
-    out0[(4, 0)] = -t215;
-    out0[(4, 1)] = t217;
-    out0[(4, 2)] = -t214;
-    out0[(4, 3)] = t318;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t158 - t164 + t167;
-    out0[(4, 5)] = -t165;
-    out0[(4, 6)] = t233;
-    out0[(4, 7)] = -t254;
-    out0[(4, 8)] = -t283;
-    out0[(5, 0)] = t223;
-    out0[(5, 1)] = -t225;
-    out0[(5, 2)] = -t222;
-    out0[(5, 3)] = t319;
-    out0[(5, 4)] = -t165;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t136 - t144 - t145
-        - t147;
-    out0[(5, 6)] = t323;
-    out0[(5, 7)] = t324;
-    out0[(5, 8)] = t325;
-    out0[(6, 0)] = t239;
-    out0[(6, 1)] = t241;
-    out0[(6, 2)] = t238;
-    out0[(6, 3)] = t320;
-    out0[(6, 4)] = t233;
-    out0[(6, 5)] = t323;
-    out0[(6, 6)] = t73 + t118 - t125;
-    out0[(6, 7)] = -t126;
-    out0[(6, 8)] = -t269;
-    out0[(7, 0)] = t260;
-    out0[(7, 1)] = t262;
-    out0[(7, 2)] = -t259;
-    out0[(7, 3)] = t321;
-    out0[(7, 4)] = -t254;
-    out0[(7, 5)] = t324;
-    out0[(7, 6)] = -t126;
-    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t104 + t107;
-    out0[(7, 8)] = -t105;
-    out0[(8, 0)] = t289;
-    out0[(8, 1)] = t291;
-    out0[(8, 2)] = -t288;
-    out0[(8, 3)] = t322;
-    out0[(8, 4)] = -t283;
-    out0[(8, 5)] = t325;
-    out0[(8, 6)] = -t269;
-    out0[(8, 7)] = -t105;
-    out0[(8, 8)] = t88;
-    let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out1[(0, 1)] = -(t92 * (t378 + t497 + (t680 - t350 + t681)));
-    out1[(0, 2)] = t92 * t12 * t684 - t315 * t13 * t687;
-    out1[(0, 3)] = t315 * t13 * t514 + t12 * t697;
-    out1[(0, 4)] = t12 * t721 - t13 * t718;
-    out1[(0, 5)] = t12 * t752 - t13 * t751;
-    out1[(0, 6)] = t12 * t800 - t13 * t797;
-    out1[(0, 7)] = t12 * t859 - t13 * t856;
-    out1[(0, 8)] = t12 * t919 - t13 * t916;
-    out1[(1, 0)] = t92 * (t680 - t350 - t378 - t497 + t681)
-        + nu[1] * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t203 - t204);
-    out1[(1, 1)] = t92
-        * (t490 - t496 + t7 * (t12 * t495 - t199 * t379 - t202 * t380 - t13 * t486));
-    out1[(1, 2)] = t501 + t10 * (t92 * t13 * t684 + t92 * t12 * t687);
-    out1[(1, 3)] = t10 * (t13 * t697 - t92 * t12 * t514) - t698;
-    out1[(1, 4)] = t10 * (t13 * t721 + t12 * t718) - t722;
-    out1[(1, 5)] = t10 * (t13 * t752 + t12 * t751) - t753;
-    out1[(1, 6)] = t10 * (t13 * t800 + t12 * t797) - t801;
-    out1[(1, 7)] = t10 * (t13 * t859 + t12 * t856) - t860;
-    out1[(1, 8)] = t10 * (t13 * t919 + t12 * t916) - t920;
-    out1[(2, 0)] = nu[1] * t205 - t92 * t12 * t685 - t315 * t13 * t688;
-    out1[(2, 1)] = t92
-        * (t490 - t496 + t202 * t581 + t199 * t579 + (t199 * t579 + t202 * t581))
-        + t10 * (t92 * t12 * t688 - t92 * t13 * t685) - nu[0] * t205;
-    out1[(2, 2)] = t501;
-    out1[(2, 3)] = -t698;
-    out1[(2, 4)] = -t722;
-    out1[(2, 5)] = -t753;
-    out1[(2, 6)] = -t801;
-    out1[(2, 7)] = -t860;
-    out1[(2, 8)] = -t920;
-    out1[(3, 0)] = -(t12 * t699 + nu[1] * t13 * t209);
-    out1[(3, 1)] = nu[0] * t13 * t209 - t700 - t10 * t13 * t699;
-    out1[(3, 2)] = -(t700 + t209 * t581);
-    out1[(3, 3)] = t92 * (t470 - t488 - ((t472 - t471 + t473 - t474 - t475)));
-    out1[(3, 4)] = t92 * t17.0 * t708 + t92 * t17.1 * t710 + t16 * t717;
-    out1[(3, 5)] = t17.0 * t740 + t17.1 * t743 + t16 * t750;
-    out1[(3, 6)] = t17.0 * t788 + t17.1 * t791 + t16 * t796;
-    out1[(3, 7)] = t17.0 * t845 + t17.1 * t848 + t16 * t855;
-    out1[(3, 8)] = t17.0 * t905 + t17.1 * t908 + t16 * t915;
-    out1[(4, 0)] = nu[1] * t216 - t12 * t14.1 * t719 - t13 * t720;
-    out1[(4, 1)] = t10 * (t12 * t720 - t13 * t14.1 * t719) - t723 - nu[0] * t216;
-    out1[(4, 2)] = -(t723 + t14.1 * t212 * t581 + t184 * t579);
-    out1[(4, 3)] = t92 * t17.0 * t709 - t14.1 * t213 * t327 - t14.0 * t174 * t327
-        + t92 * t17.1 * t711 - t16 * t719 + t14.0 * t212 * t579;
-    out1[(4, 4)] = t92 * t465;
-    out1[(4, 5)] = t744;
-    out1[(4, 6)] = t792;
-    out1[(4, 7)] = t849;
-    out1[(4, 8)] = t909;
-    out1[(5, 0)] = t13 * t17.0 * t747 - t12 * t754 - nu[1] * t224;
-    out1[(5, 1)] = nu[0] * t224 - t755 - t10 * (t13 * t754 + t12 * t17.0 * t747);
-    out1[(5, 2)] = t17.0 * t218 * t579 - t755 - t221 * t581;
-    out1[(5, 3)] = t14.0 * t161 * t327 - t14.1 * t220 * t327 + t17.0 * t745
-        + t17.1 * t749 - t16 * t17.1 * t747 + t14.0 * t17.1 * t218 * t579
-        - t14.1 * t162 * t579;
-    out1[(5, 4)] = t160 * t331 - t219 * t329 - t746 - t218 * t587;
-    out1[(5, 5)] = t540;
-    out1[(5, 6)] = t555 + t772 + t773 + t777;
-    out1[(5, 7)] = t830 - t569 - t834 + t835;
-    out1[(5, 8)] = t887 + t888 - t892 + t893;
-    out1[(6, 0)] = t12 * t802 - t13 * t799 + nu[1] * t240;
-    out1[(6, 1)] = t10 * (t13 * t802 + t12 * t799) - t803 - nu[0] * t240;
-    out1[(6, 2)] = t237 * t581 - t803 - t235 * t579;
-    out1[(6, 3)] = t14.1 * t236 * t327 - t14.0 * t233 * t327 + t17.0 * t793
-        + t17.1 * t795 + t16 * t798 + t14.0 * t234 * t579 + t14.1 * t20.0 * t226 * t579;
-    out1[(6, 4)] = t784 - t231 * t331 - t232 * t329 - t794 - t20.1 * t226 * t587
-        - t142 * t585;
-    out1[(6, 5)] = t229 * t335 - t230 * t334 + t780 - t781 + t785 + t226 * t595;
-    out1[(6, 6)] = t92 * t414;
-    out1[(6, 7)] = -((t820 + t821));
-    out1[(6, 8)] = -((t879 + t880));
-    out1[(7, 0)] = t12 * t861 - t13 * t858 + nu[1] * t261;
-    out1[(7, 1)] = t10 * (t13 * t861 + t12 * t858) - t862 - nu[0] * t261;
-    out1[(7, 2)] = t258 * t581 - t862 + t256 * t579;
-    out1[(7, 3)] = t14.0 * t254 * t327 - t14.1 * t257 * t327 + t17.0 * t850
-        + t17.1 * t854 + t16 * t857 - t14.0 * t255 * t579 - t14.1 * t252 * t579;
-    out1[(7, 4)] = t250 * t331 - t253 * t329 + t840 - t853 - t251 * t587
-        + t22.0 * t242 * t585;
-    out1[(7, 5)] = t838 - t248 * t335 - t249 * t334 + t839 + t841 + t842
-        + t22.1 * t242 * t595 - t124 * t593;
-    out1[(7, 6)] = t121 * t340 - t113 * t338 - ((t825 + t826)) - t242 * t602;
-    out1[(7, 7)] = -(t92 * t396);
-    out1[(7, 8)] = t873;
-    out1[(8, 0)] = t12 * t921 - t13 * t918 + nu[1] * t290;
-    out1[(8, 1)] = t10 * (t13 * t921 + t12 * t918) - t922 - nu[0] * t290;
-    out1[(8, 2)] = t287 * t581 - t922 - t285 * t579;
-    out1[(8, 3)] = t14.0 * t283 * t327 - t14.1 * t286 * t327 + t17.0 * t910
-        + t17.1 * t914 + t16 * t917 - t14.0 * t284 * t579 - t14.1 * t281 * t579;
-    out1[(8, 4)] = t279 * t331 - t282 * t329 + t900 - t913 + t280 * t587 + t273 * t585;
-    out1[(8, 5)] = t896 - t277 * t335 - t278 * t334 + t897 - t901 + t902 - t272 * t595
-        + t23.0 * t264 * t593;
-    out1[(8, 6)] = t100 * t338 - t267 * t340 - ((t884 + t885)) - t23.1 * t264 * t602
-        + t102 * t600;
-    out1[(8, 7)] = t99 * t345 - t266 * t343 + t875 + t264 * t606;
-    let mut out2 = nalgebra::SVector::<T, 9>::zeros();
-    out2[3] = t293 * t14.0 * t189 - t292 * t14.1 * t184;
-    out2[4] = t293 * t14.0 * t17.1 * t170 + t293 * t14.0 * t17.0 * t169;
-    out2[5] = t149 * t294 - t148 * t295;
-    out2[6] = t127 * t296 + t124 * t297;
-    out2[7] = t109 * t298 - t108 * (t23.1 * t295 - t23.0 * t296);
-    out2[8] = t85 * (t25.1 * t298 + t25.0 * t297) - t263 * (t25.1 * t297 - t25.0 * t298);
-    let mut out3 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out3[(0, 0)] = t299;
-    out3[(0, 1)] = t299;
-    out3[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-    out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-    out3[(2, 2)] = T::one();
-    out3[(3, 3)] = T::one();
-    out3[(4, 4)] = T::one();
-    out3[(5, 5)] = T::one();
-    out3[(6, 6)] = T::one();
-    out3[(7, 7)] = T::one();
-    out3[(8, 8)] = T::one();
-    let mut out4 = nalgebra::SMatrix::<T, 10, 9>::zeros();
-    out4[(0, 0)] = t206.1;
-    out4[(1, 0)] = t206.0;
-    out4[(2, 1)] = T::one();
-    out4[(3, 2)] = T::one();
-    out4[(4, 3)] = T::one();
-    out4[(5, 4)] = T::one();
-    out4[(6, 5)] = T::one();
-    out4[(7, 6)] = T::one();
-    out4[(8, 7)] = T::one();
-    out4[(9, 8)] = T::one();
+    let (t922,) = {
+        out3[(0, 0)] = t921;
+        out3[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+        out3[(0, 1)] = t921;
+        out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+        out3[(2, 2)] = T::one();
+        out3[(3, 3)] = T::one();
+        out3[(4, 4)] = T::one();
+        out3[(5, 5)] = T::one();
+        out3[(6, 6)] = T::one();
+        out3[(7, 7)] = T::one();
+        out3[(8, 8)] = T::one();
+        let t922 = crate::trig::sin_cos(q[2]);
+        out4[(0, 0)] = t922.1;
+        out4[(1, 0)] = t922.0;
+        out4[(2, 1)] = T::one();
+        out4[(3, 2)] = T::one();
+        out4[(4, 3)] = T::one();
+        out4[(5, 4)] = T::one();
+        out4[(6, 5)] = T::one();
+        out4[(7, 6)] = T::one();
+        out4[(8, 7)] = T::one();
+        out4[(9, 8)] = T::one();
+        (t922,)
+    };
     (out0, out1, out2, out3, out4)
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 10: the bias of M qdd + b = B tau + A^T lambda (what
@@ -10771,6 +10760,7 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 10> {
+    let mut out0 = nalgebra::SVector::<T, 10>::zeros();
     let (
         t0,
         t1,
@@ -10791,26 +10781,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t16,
         t17,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(28.299999999999997_f64);
-        let t1 = nalgebra::convert::<f64, T>(1.2_f64);
-        let t2 = nalgebra::convert::<f64, T>(3.9_f64);
-        let t3 = nalgebra::convert::<f64, T>(3.6_f64);
-        let t4 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t5 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t6 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t9 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t10 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t13 = crate::trig::sin_cos(q[3]);
-        let t14 = t11 * t13.1
-            - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t13.0;
-        let t15 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t13.1
-            + t11 * t13.0;
-        let t16 = crate::trig::sin_cos(q[4]);
-        let t17 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t0 = crate::trig::sin_cos(q[2]);
+        let t1 = nalgebra::convert::<f64, T>(28.299999999999997_f64);
+        let t2 = qd[1] * t0.1 - qd[0] * t0.0;
+        let t3 = t1 * t2 - nalgebra::convert::<f64, T>(0.874409393878635_f64) * qd[2];
+        let t4 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t5 = crate::trig::sin_cos(q[3]);
+        let t6 = t4 * t5.1 - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t5.0;
+        let t7 = nalgebra::convert::<f64, T>(3.9_f64);
+        let t8 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t5.1 + t4 * t5.0;
+        let t9 = qd[0] * t0.1 + qd[1] * t0.0;
+        let t10 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t11 = t2 + t10 * qd[2];
+        let t12 = t6 * t11 - t8 * t9;
+        let t13 = qd[2] * t6 * t2 - qd[2] * t8 * t9 + qd[3] * t12;
+        let t14 = qd[2] + qd[3];
+        let t15 = crate::trig::sin_cos(q[4]);
+        let t16 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t17 = nalgebra::convert::<f64, T>(3.6_f64);
         (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
     };
     let (
@@ -10833,24 +10821,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t34,
         t35,
     ) = {
-        let t18 = crate::trig::sin_cos(q[5]);
-        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t21 = crate::trig::sin_cos(q[6]);
-        let t22 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t23 = crate::trig::sin_cos(q[7]);
-        let t24 = crate::trig::sin_cos(q[8]);
-        let t25 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t26 = crate::trig::sin_cos(q[9]);
-        let t27 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t18 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t19 = t6 * t9 + t8 * t11;
+        let t20 = t15.1 * t13 - t18 * t15.0 - qd[4] * t15.0 * t19;
+        let t21 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t22 = t21 * t15.0 * t14 + t17 * t12;
+        let t23 = t16 * t15.0 * t14 - nalgebra::convert::<f64, T>(3.6_f64) * t15.0 * t19;
+        let t24 = crate::trig::sin_cos(q[5]);
+        let t25 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t26 = qd[2] * t6 * t9 + qd[2] * t8 * t2 + qd[3] * t19;
+        let t27 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t28 = t27 * qd[4] * t15.1 * t14 - t26;
+        let t29 = t12 + t27 * t15.0 * t14;
+        let t30 = t15.1 * t19 + t27 * qd[4];
+        let t31 = t24.1 * t29 - t24.0 * t30;
+        let t32 = t24.1 * t20 + t24.0 * t28 + qd[5] * t31;
+        let t33 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t35 = qd[4] * t24.0 - t15.0 * t24.1 * t14;
         (
             t18,
             t19,
@@ -10892,24 +10880,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t52,
         t53,
     ) = {
-        let t36 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t38 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t36 = qd[4] * t15.1 * t24.0 * t14 - qd[5] * t35;
+        let t37 = qd[4] * t24.1 + t15.0 * t24.0 * t14;
+        let t38 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t39 = t25 * t15.0 * t19 - ((t38 * t37 - t33 * t35));
+        let t40 = qd[5] + t15.1 * t14;
+        let t41 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t42 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t43 = t25 * t31 + (t41 * t35 + t42 * t40);
+        let t44 = crate::trig::sin_cos(q[6]);
+        let t45 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t46 = t18 * t15.1 + t15.0 * t13 + qd[4] * t15.1 * t19;
+        let t47 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t48 = t47 * t36;
+        let t49 = t46 - t48;
+        let t50 = t15.0 * t19 - t47 * t37;
+        let t51 = t24.1 * t30 + t24.0 * t29;
+        let t52 = t44.1 * t50 + t44.0 * t51;
+        let t53 = t44.1 * t32 - t44.0 * t49 - qd[6] * t52;
         (
             t36,
             t37,
@@ -10951,24 +10939,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t70,
         t71,
     ) = {
-        let t54 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.030064214999999995_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t56 = qd[5] * t37 - qd[4] * t15.1 * t24.1 * t14;
+        let t57 = t44.1 * t35 - t44.0 * t40;
+        let t58 = qd[4] * t15.0 * t44.1 * t14 - t44.0 * t56 - qd[6] * t57;
+        let t59 = t44.1 * t40 + t44.0 * t35;
+        let t60 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t61 = t31 + t60 * t40;
+        let t62 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t63 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t64 = t45 * t61 - ((t62 * t59 + t63 * t57));
+        let t65 = qd[6] + t37;
+        let t66 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t68 = t45 * t52 + (t67 * t65 - t66 * t57);
+        let t69 = crate::trig::sin_cos(q[7]);
+        let t70 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t71 = nalgebra::convert::<f64, T>(0.384_f64);
         (
             t54,
             t55,
@@ -11010,24 +10998,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t88,
         t89,
     ) = {
-        let t72 = crate::trig::sin_cos(q[2]);
-        let t73 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t75 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t76 = qd[0] * t72.1 + qd[1] * t72.0;
-        let t77 = qd[1] * t72.1 - qd[0] * t72.0;
-        let t78 = t77 + t12 * qd[2];
-        let t79 = t14 * t76 + t15 * t78;
-        let t80 = t14 * t78 - t15 * t76;
-        let t81 = qd[2] + qd[3];
-        let t82 = t16.1 * t79 + t17 * qd[4];
-        let t83 = t80 + t17 * t16.0 * t81;
-        let t84 = qd[4] * t18.0 - t16.0 * t18.1 * t81;
-        let t85 = qd[4] * t18.1 + t16.0 * t18.0 * t81;
-        let t86 = t18.1 * t82 + t18.0 * t83;
-        let t87 = t18.1 * t83 - t18.0 * t82;
-        let t88 = qd[5] + t16.1 * t81;
-        let t89 = t87 + t19 * t88;
+        let t72 = t53 + t71 * t36;
+        let t73 = t24.1 * t28 - t24.0 * t20 - qd[5] * t51;
+        let t74 = t73 - t47 * qd[4] * t15.0 * t14;
+        let t75 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t76 = t44.1 * t56 + qd[4] * t15.0 * t44.0 * t14 - qd[6] * t59;
+        let t77 = t74 + t60 * t58 - t75 * t76;
+        let t78 = t61 - (t75 * t57 + t60 * t59);
+        let t79 = t44.1 * t51 - t44.0 * t50;
+        let t80 = t79 + t71 * t65;
+        let t81 = t69.1 * t78 - t69.0 * t80;
+        let t82 = t69.1 * t72 + t69.0 * t77 + qd[7] * t81;
+        let t83 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t85 = t69.1 * t57 + t69.0 * t65;
+        let t86 = t69.1 * t36 - t69.0 * t76 - qd[7] * t85;
+        let t87 = t69.1 * t65 - t69.0 * t57;
+        let t88 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t89 = nalgebra::convert::<f64, T>(1.9_f64);
         (
             t72,
             t73,
@@ -11069,24 +11057,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t106,
         t107,
     ) = {
-        let t90 = t16.0 * t79 - t20 * t85;
-        let t91 = t21.1 * t84 - t21.0 * t88;
-        let t92 = t21.1 * t88 + t21.0 * t84;
-        let t93 = t21.1 * t86 - t21.0 * t90;
-        let t94 = t21.1 * t90 + t21.0 * t86;
-        let t95 = qd[6] + t85;
-        let t96 = t93 + t22 * t95;
-        let t97 = t94 + t20 * t95;
-        let t98 = t89 - (t27 * t91 + t19 * t92);
-        let t99 = t23.1 * t91 + t23.0 * t95;
-        let t100 = t23.1 * t95 - t23.0 * t91;
-        let t101 = t23.1 * t96 + t23.0 * t98;
-        let t102 = t23.1 * t98 - t23.0 * t96;
-        let t103 = qd[7] + t92;
-        let t104 = t24.1 * t99 - t24.0 * t103;
-        let t105 = t24.1 * t103 + t24.0 * t99;
-        let t106 = t24.1 * t101 - t24.0 * t97;
-        let t107 = t24.1 * t97 + t24.0 * t101;
+        let t90 = t52 + t47 * t65;
+        let t91 = t88 * t85 + t89 * t90;
+        let t92 = qd[7] + t59;
+        let t93 = t70 * t81 + t84 * t85;
+        let t94 = crate::trig::sin_cos(q[8]);
+        let t95 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t96 = t44.1 * t49 + t44.0 * t32 + qd[6] * t79;
+        let t97 = t48 + t96;
+        let t98 = t69.1 * t80 + t69.0 * t78;
+        let t99 = t94.1 * t90 + t94.0 * t98;
+        let t100 = t94.1 * t82 - t94.0 * t97 - qd[8] * t99;
+        let t101 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t103 = t69.1 * t76 + t69.0 * t36 + qd[7] * t87;
+        let t104 = t94.1 * t85 - t94.0 * t92;
+        let t105 = t94.1 * t58 - t94.0 * t103 - qd[8] * t104;
+        let t106 = t94.1 * t92 + t94.0 * t85;
+        let t107 = nalgebra::convert::<f64, T>(0.0816_f64);
         (
             t90,
             t91,
@@ -11128,25 +11116,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t124,
         t125,
     ) = {
-        let t108 = qd[8] + t100;
-        let t109 = t25 * t108 - t107;
-        let t110 = t102 + t74 * t105;
-        let t111 = t26.1 * t104 - t26.0 * t108;
-        let t112 = t26.1 * t108 + t26.0 * t104;
-        let t113 = t26.1 * t106 - t26.0 * t110;
-        let t114 = t26.1 * t110 + t26.0 * t106;
-        let t115 = qd[9] - t105;
-        let t116 = nalgebra::convert::<f64, T>(0.0036234897721241794_f64);
-        let t117 = t0 * t76 + t116 * qd[2];
-        let t118 = t0 * t77 - nalgebra::convert::<f64, T>(0.874409393878635_f64) * qd[2];
-        let t119 = nalgebra::convert::<f64, T>(0.1365_f64);
-        let t120 = t2 * t79 + t119 * t81;
-        let t121 = nalgebra::convert::<f64, T>(0.0508752_f64);
-        let t122 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t123 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t124 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t125 = nalgebra::convert::<f64, T>(0.000287981_f64) * qd[4]
-            - t121 * t16.0 * t81 - t122 * t16.1 * t81 + t29 * t16.0 * t79 - t28 * t80;
+        let t108 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t109 = t95 * t81 - ((t108 * t104 - t107 * t106));
+        let t110 = qd[8] + t87;
+        let t111 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t112 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t113 = (t111 * t104 + t112 * t110) - t95 * t99;
+        let t114 = crate::trig::sin_cos(q[9]);
+        let t115 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t116 = t69.1 * t77 - t69.0 * t72 - qd[7] * t98;
+        let t117 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t118 = t116 - t117 * t105;
+        let t119 = t81 + t117 * t106;
+        let t120 = t94.1 * t98 - t94.0 * t90;
+        let t121 = t114.1 * t119 + t114.0 * t120;
+        let t122 = t114.1 * t100 - t114.0 * t118 - qd[9] * t121;
+        let t123 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t124 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t125 = t94.1 * t103 + t94.0 * t58 - qd[8] * t106;
         (
             t108,
             t109,
@@ -11188,32 +11175,26 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t142,
         t143,
     ) = {
-        let t126 = t30 * qd[4] - t122 * t16.0 * t81
-            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t16.1 * t81
-            + t29 * t16.1 * t79;
-        let t127 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) * qd[4]
-            - t123 * t16.0 * t81
-            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t16.1 * t81
-            + t124 * t16.1 * t79;
-        let t128 = t3 * t16.1 * t79 - ((t29 * t16.1 * t81 - t28 * qd[4]));
-        let t129 = t29 * t16.0 * t81
-            - nalgebra::convert::<f64, T>(3.6_f64) * t16.0 * t79;
-        let t130 = t124 * t16.0 * t81 + t3 * t80;
-        let t131 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t132 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t133 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t134 = t34 * t84 - t36 * t85 + t37 * t88 + t32 * t16.0 * t79 + t131 * t87;
-        let t135 = t35 * t85 - t36 * t84 + t38 * t88 - (t33 * t86 + t132 * t16.0 * t79);
-        let t136 = t37 * t84 + t38 * t85
-            + nalgebra::convert::<f64, T>(0.014483929999999997_f64) * t88 + t31 * t87
-            - t133 * t86;
-        let t137 = t4 * t86 - ((t32 * t88 + t131 * t85));
-        let t138 = t4 * t87 + (t33 * t84 + t132 * t88);
-        let t139 = t4 * t16.0 * t79 - ((t31 * t85 - t133 * t84));
-        let t140 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t141 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t142 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t143 = t42 * t91 + t45 * t92 - t46 * t95 - (t40 * t89 + t140 * t94);
+        let t126 = t114.1 * t104 - t114.0 * t110;
+        let t127 = t114.1 * t86 + t114.0 * t125 + qd[9] * t126;
+        let t128 = t114.1 * t110 + t114.0 * t104;
+        let t129 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t130 = t129 * t110 - t99;
+        let t131 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t132 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t133 = t115 * t130 + (t131 * t128 + t132 * t126);
+        let t134 = qd[9] - t106;
+        let t135 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t136 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t137 = t115 * t121 + (t135 * t126 - t136 * t134);
+        let t138 = t115 * t122 - ((t123 * t105 + t124 * t127)) + t134 * t137
+            - t128 * t133;
+        let t139 = t114.1 * t120 - t114.0 * t119;
+        let t140 = t114.1 * t118 + t114.0 * t100 + qd[9] * t139;
+        let t141 = t114.1 * t125 - t114.0 * t86 - qd[9] * t128;
+        let t142 = t115 * t139 - ((t123 * t134 + t124 * t128));
+        let t143 = t134 * t142 - t126 * t133
+            - (t115 * t140 + (t135 * t141 - t136 * t105));
         (
             t126,
             t127,
@@ -11255,25 +11236,30 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t160,
         t161,
     ) = {
-        let t144 = t141 * t89 - t41 * t93 - (t45 * t91 + t43 * t92 + t47 * t95);
-        let t145 = t47 * t92 - t46 * t91 + t44 * t95 + t39 * t94 + t142 * t93;
-        let t146 = t5 * t93 + (t40 * t95 + t140 * t92);
-        let t147 = t5 * t94 + (t141 * t95 - t41 * t91);
-        let t148 = t5 * t89 - ((t39 * t92 + t142 * t91));
-        let t149 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t150 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t151 = t50 * t99 + t7 * t100 - t8 * t103 + t149 * t97 + t150 * t102;
-        let t152 = t7 * t99 + t51 * t100 + t52 * t103 - t49 * t101;
-        let t153 = t52 * t100 - t8 * t99
-            + nalgebra::convert::<f64, T>(0.01155841_f64) * t103 - t149 * t101;
-        let t154 = t6 * t101 - ((t48 * t103 + t150 * t100));
-        let t155 = t6 * t102 + t150 * t99;
-        let t156 = nalgebra::convert::<f64, T>(1.9_f64);
-        let t157 = t48 * t99 + t156 * t97;
-        let t158 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t159 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t160 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t161 = t56 * t104 - t59 * t105 + t60 * t108 - (t54 * t102 + t158 * t107);
+        let t144 = t95 * t100 - ((t102 * t105 - t101 * t86))
+            - (t106 * t109 + t110 * t113) + t114.1 * t138 - t114.0 * t143;
+        let t145 = t94.1 * t97 + t94.0 * t82 + qd[8] * t120;
+        let t146 = t95 * t120 + (t101 * t110 + t102 * t106);
+        let t147 = t129 * t86 - t145;
+        let t148 = t115 * t147 + (t131 * t127 + t132 * t141) + t128 * t142 - t126 * t137;
+        let t149 = (t111 * t125 + t112 * t86) - t95 * t145 + t110 * t146 - t104 * t109
+            + t148;
+        let t150 = t70 * t82 - ((t84 * t86 - t83 * t58)) + t87 * t91 - t92 * t93
+            + t94.1 * t144 - t94.0 * t149;
+        let t151 = t70 * t98 - ((t88 * t92 + t84 * t87));
+        let t152 = t114.0 * t138 + t114.1 * t143;
+        let t153 = t70 * t116 + t84 * t103 + t92 * t151 - t85 * t91 + t95 * t116
+            - ((t107 * t105 + t108 * t125)) + t104 * t113 + t106 * t146 - t152;
+        let t154 = t69.1 * t150 - t69.0 * t153;
+        let t155 = t45 * t53 - ((t55 * t58 - t54 * t36)) + t65 * t68 - t59 * t64 + t154;
+        let t156 = t45 * t79 + (t54 * t65 + t55 * t59);
+        let t157 = t88 * t103 + t89 * t97 + t85 * t93 - t87 * t151
+            - ((t94.0 * t144 + t94.1 * t149));
+        let t158 = t65 * t156 - t57 * t64 - (t45 * t96 + (t67 * t36 - t66 * t76)) - t157;
+        let t159 = t25 * t32 - ((t34 * t36 - t33 * qd[4] * t15.0 * t14)) + t37 * t39
+            - t40 * t43 + t44.1 * t155 - t44.0 * t158;
+        let t160 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t161 = t25 * t51 - ((t160 * t40 + t34 * t37));
         (
             t144,
             t145,
@@ -11315,26 +11301,34 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t178,
         t179,
     ) = {
-        let t162 = t59 * t104 - t57 * t105 - t61 * t108 - (t55 * t106 + t159 * t102);
-        let t163 = t60 * t104 + t61 * t105 + t58 * t108 + t160 * t106 - t53 * t107;
-        let t164 = t9 * t106 + (t54 * t108 + t158 * t105);
-        let t165 = (t55 * t104 + t159 * t108) - t9 * t107;
-        let t166 = t9 * t102 - ((t160 * t104 - t53 * t105));
-        let t167 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t168 = t65 * t111 + t68 * t112 - t69 * t115 + t63 * t109 + t167 * t114;
-        let t169 = t70 * t115 - t68 * t111 - t66 * t112 + t64 * t113 - t73 * t109;
-        let t170 = t67 * t115 - t69 * t111 - t70 * t112 - (t62 * t114 + t71 * t113);
-        let t171 = t10 * t113 - ((t63 * t115 + t167 * t112));
-        let t172 = t10 * t114 + (t64 * t111 - t73 * t115);
-        let t173 = t10 * t109 + (t62 * t112 + t71 * t111);
-        let t174 = nalgebra::convert::<f64, T>(11.11111111111111_f64) * qd[1] * qd[2]
-            * t72.1
-            - nalgebra::convert::<f64, T>(11.11111111111111_f64) * qd[0] * qd[2] * t72.0;
-        let t175 = qd[2] * t14 * t77 - qd[2] * t15 * t76 + qd[3] * t80;
-        let t176 = qd[2] * t14 * t76 + qd[2] * t15 * t77 + qd[3] * t79;
-        let t177 = t16.1 * t175 - t75 * t16.0 - qd[4] * t16.0 * t79;
-        let t178 = t75 * t16.1 + t16.0 * t175 + qd[4] * t16.1 * t79;
-        let t179 = t17 * qd[4] * t16.1 * t81 - t176;
+        let t162 = t69.0 * t150 + t69.1 * t153;
+        let t163 = t45 * t74 - ((t63 * t76 - t62 * t58)) + t59 * t156 - t57 * t68 + t162;
+        let t164 = t25 * t73 - ((t38 * qd[4] * t15.0 * t14 - t41 * t56)) + t40 * t161
+            - t35 * t39 + t163;
+        let t165 = t24.1 * t159 - t24.0 * t164;
+        let t166 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t167 = t17 * t15.1 * t19 - ((t16 * t15.1 * t14 - t166 * qd[4]));
+        let t168 = t44.0 * t155 + t44.1 * t158;
+        let t169 = t7 * t13 - nalgebra::convert::<f64, T>(3.9_f64) * t12 * t14
+            + t15.1
+                * (t16 * qd[4] * t15.0 * t14 + t17 * t20
+                    - (t15.1 * t14 * t22 + qd[4] * t23) + t165)
+            - t15.0
+                * (t16 * qd[4] * t15.1 * t14 - t17 * t46 + qd[4] * t167
+                    + t15.0 * t14 * t22
+                    - ((nalgebra::convert::<f64, T>(2.4_f64) * t46
+                        - ((t38 * t36 - t33 * t56)) + t35 * t43 - t37 * t161 - t168)));
+        let t170 = nalgebra::convert::<f64, T>(0.1365_f64);
+        let t171 = t7 * t19 + t170 * t14;
+        let t172 = t24.0 * t159 + t24.1 * t164;
+        let t173 = t14 * t171 - t7 * t26 + t21 * qd[4] * t15.1 * t14 - t17 * t26
+            + t15.1 * t14 * t167 - t15.0 * t14 * t23 + t172;
+        let t174 = t1 * qd[2] * t2 - qd[2] * t3 + t6 * t169 - t8 * t173;
+        let t175 = nalgebra::convert::<f64, T>(0.0036234897721241794_f64);
+        let t176 = t1 * t9 + t175 * qd[2];
+        let t177 = nalgebra::convert::<f64, T>(1.2_f64) * qd[2] * t9;
+        let t178 = nalgebra::convert::<f64, T>(1.2_f64);
+        let t179 = t8 * t169 + t6 * t173;
         (
             t162,
             t163,
@@ -11373,27 +11367,36 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t193,
         t194,
         t195,
-        t196,
-        t197,
     ) = {
-        let t180 = qd[5] * t85 - qd[4] * t16.1 * t18.1 * t81;
-        let t181 = qd[4] * t16.1 * t18.0 * t81 - qd[5] * t84;
-        let t182 = t18.1 * t177 + t18.0 * t179 + qd[5] * t87;
-        let t183 = t18.1 * t179 - t18.0 * t177 - qd[5] * t86;
-        let t184 = t20 * t181;
-        let t185 = t183 - t20 * qd[4] * t16.0 * t81;
-        let t186 = t178 - t184;
-        let t187 = t21.1 * t180 + qd[4] * t16.0 * t21.0 * t81 - qd[6] * t92;
-        let t188 = qd[4] * t16.0 * t21.1 * t81 - t21.0 * t180 - qd[6] * t91;
-        let t189 = t21.1 * t182 - t21.0 * t186 - qd[6] * t94;
-        let t190 = t21.1 * t186 + t21.0 * t182 + qd[6] * t93;
-        let t191 = t189 + t22 * t181;
-        let t192 = t184 + t190;
-        let t193 = t185 + t19 * t188 - t27 * t187;
-        let t194 = t23.1 * t187 + t23.0 * t181 + qd[7] * t100;
-        let t195 = t23.1 * t181 - t23.0 * t187 - qd[7] * t99;
-        let t196 = t23.1 * t191 + t23.0 * t193 + qd[7] * t102;
-        let t197 = t23.1 * t193 - t23.0 * t191 - qd[7] * t101;
+        let t180 = qd[2] * t176
+            - nalgebra::convert::<f64, T>(28.299999999999997_f64) * qd[2] * t9
+            + t178 * qd[2] * (t9 + nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) - t177
+            + t178 * qd[2] * (t9 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) - t177
+            + t179;
+        let t181 = nalgebra::convert::<f64, T>(0.10888888888888888_f64);
+        let t182 = nalgebra::convert::<f64, T>(11.11111111111111_f64) * qd[1] * qd[2]
+            * t0.1
+            - nalgebra::convert::<f64, T>(11.11111111111111_f64) * qd[0] * qd[2] * t0.0;
+        out0[0] = t0.1 * t174 - t0.0 * t180 + t181 * t0.1 * t182;
+        out0[1] = t0.0 * t174 + t0.1 * t180 + t181 * t0.0 * t182;
+        let t183 = t170 * t13;
+        let t184 = t7 * t19 * t12;
+        let t185 = t12 * t171;
+        let t186 = nalgebra::convert::<f64, T>(0.0508752_f64);
+        let t187 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t188 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) * qd[4]
+            - t187 * t15.0 * t14
+            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t15.1 * t14
+            + t21 * t15.1 * t19;
+        let t189 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t190 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t191 = t190 * qd[4] - t189 * t15.0 * t14
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t15.1 * t14
+            + t16 * t15.1 * t19;
+        let t192 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t193 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t194 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t195 = nalgebra::convert::<f64, T>(0.002074249_f64);
         (
             t180,
             t181,
@@ -11411,11 +11414,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t193,
             t194,
             t195,
-            t196,
-            t197,
         )
     };
     let (
+        t196,
+        t197,
         t198,
         t199,
         t200,
@@ -11432,29 +11435,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t211,
         t212,
         t213,
-        t214,
-        t215,
     ) = {
-        let t198 = t24.1 * t194 + t24.0 * t188 - qd[8] * t105;
-        let t199 = t24.1 * t188 - t24.0 * t194 - qd[8] * t104;
-        let t200 = t24.1 * t196 - t24.0 * t192 - qd[8] * t107;
-        let t201 = t24.1 * t192 + t24.0 * t196 + qd[8] * t106;
-        let t202 = t25 * t195 - t201;
-        let t203 = t197 - t74 * t199;
-        let t204 = t26.1 * t198 - t26.0 * t195 - qd[9] * t112;
-        let t205 = t26.1 * t195 + t26.0 * t198 + qd[9] * t111;
-        let t206 = t26.1 * t200 - t26.0 * t203 - qd[9] * t114;
-        let t207 = t26.1 * t203 + t26.0 * t200 + qd[9] * t113;
-        let t208 = nalgebra::convert::<f64, T>(1.2_f64) * qd[2] * t76;
-        let t209 = t119 * t175;
-        let t210 = t2 * t79 * t80;
-        let t211 = t80 * t120;
-        let t212 = t37 * t180;
-        let t213 = t38 * t181;
-        let t214 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) * qd[4] * t16.0
-            * t81;
-        let t215 = t31 * t183;
+        let t196 = t194 * t35 + t195 * t37
+            + nalgebra::convert::<f64, T>(0.014483929999999997_f64) * t40 + t38 * t31
+            - t33 * t51;
+        let t197 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t198 = t197 * t37 - t193 * t35 + t195 * t40
+            - (t41 * t51 + t42 * t15.0 * t19);
+        let t199 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t200 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t201 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t202 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t203 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t204 = t202 * t59 - t201 * t57 + t203 * t65 + t62 * t52 + t63 * t79;
+        let t205 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t206 = t67 * t61 - t66 * t79 - (t200 * t57 + t205 * t59 + t202 * t65);
+        let t207 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t208 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t209 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t210 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t211 = t210 * t87 - t209 * t85
+            + nalgebra::convert::<f64, T>(0.01155841_f64) * t92 - t83 * t98;
+        let t212 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t213 = nalgebra::convert::<f64, T>(0.209_f64);
         (
+            t196,
+            t197,
             t198,
             t199,
             t200,
@@ -11471,11 +11477,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t211,
             t212,
             t213,
-            t214,
-            t215,
         )
     };
     let (
+        t214,
+        t215,
         t216,
         t217,
         t218,
@@ -11492,28 +11498,29 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t229,
         t230,
         t231,
-        t232,
-        t233,
     ) = {
-        let t216 = t133 * t182;
-        let t217 = t84 * t135;
-        let t218 = t85 * t134;
-        let t219 = t86 * t138;
-        let t220 = t87 * t137;
-        let t221 = t46 * t187;
-        let t222 = t47 * t188;
-        let t223 = t44 * t181;
-        let t224 = t39 * t190;
-        let t225 = t142 * t189;
-        let t226 = t91 * t144;
-        let t227 = t92 * t143;
-        let t228 = t93 * t147;
-        let t229 = t94 * t146;
-        let t230 = t8 * t194;
-        let t231 = t52 * t195;
-        let t232 = nalgebra::convert::<f64, T>(0.01155841_f64) * t188;
-        let t233 = t149 * t196;
+        let t214 = t208 * t85 + t212 * t87 + t210 * t92 - t213 * t98;
+        let t215 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t216 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t217 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t218 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t219 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t220 = t217 * t104 + t218 * t106 + t219 * t110 + t108 * t120 - t107 * t99;
+        let t221 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t222 = t216 * t104 - t221 * t106 - t218 * t110 - (t111 * t120 + t112 * t81);
+        let t223 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t224 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t225 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t226 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t227 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t228 = t227 * t134 - t225 * t126 - t226 * t128 - (t131 * t121 + t132 * t139);
+        let t229 = nalgebra::convert::<f64, T>(0.030064214999999995_f64);
+        let t230 = t226 * t134 - t224 * t126 - t229 * t128 + t135 * t139 - t136 * t130;
+        let t231 = t223 * t141 + t224 * t127 - t225 * t105 + t123 * t147 + t124 * t140
+            + t130 * t137 - t121 * t133 - (t128 * t228 + t134 * t230);
         (
+            t214,
+            t215,
             t216,
             t217,
             t218,
@@ -11530,11 +11537,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t229,
             t230,
             t231,
-            t232,
-            t233,
         )
     };
     let (
+        t232,
+        t233,
         t234,
         t235,
         t236,
@@ -11551,28 +11558,36 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t247,
         t248,
         t249,
-        t250,
-        t251,
     ) = {
-        let t234 = t99 * t152;
-        let t235 = t100 * t151;
-        let t236 = t101 * t155;
-        let t237 = t102 * t154;
-        let t238 = t60 * t198;
-        let t239 = t61 * t199;
-        let t240 = t58 * t195;
-        let t241 = t53 * t201;
-        let t242 = t160 * t200;
-        let t243 = t104 * t162;
-        let t244 = t105 * t161;
-        let t245 = t106 * t165;
-        let t246 = t107 * t164;
-        let t247 = t69 * t204;
-        let t248 = t70 * t205;
-        let t249 = t67 * t199;
-        let t250 = t62 * t207;
-        let t251 = t71 * t206;
+        let t232 = t223 * t126 + t224 * t128 - t225 * t134 + t123 * t130 + t124 * t121;
+        let t233 = t226 * t105 - t224 * t141 - t229 * t127 + t135 * t122 - t136 * t147
+            + t134 * t232 - t126 * t228 + t130 * t142 - t139 * t133;
+        let t234 = t215 * t125 + t216 * t105 + t217 * t86 - (t101 * t116 + t102 * t145)
+            - (t106 * t220 + t110 * t222 + t99 * t109 + t81 * t113) + t114.1 * t231
+            - t114.0 * t233;
+        let t235 = t215 * t104 - t216 * t106 + t217 * t110 - (t101 * t81 + t102 * t99);
+        let t236 = t225 * t141;
+        let t237 = t226 * t127;
+        let t238 = t227 * t105;
+        let t239 = t131 * t140;
+        let t240 = t132 * t122;
+        let t241 = t126 * t230;
+        let t242 = t128 * t232;
+        let t243 = t139 * t137;
+        let t244 = t121 * t142;
+        let t245 = t216 * t125 + t221 * t105 - t218 * t86 - (t111 * t100 + t112 * t116)
+            + t110 * t235 - t104 * t220 + t81 * t146 - t120 * t109 + t238 - t236 - t237
+            - (t239 + t240) + t241 + t242 + t244 - t243 + t129 * t152;
+        let t246 = t207 * t103 + t208 * t86
+            + nalgebra::convert::<f64, T>(0.00281083_f64) * t58 + t83 * t97 + t84 * t116
+            + t87 * t211 - t92 * t214 + t81 * t91 - t90 * t93 + t94.1 * t234
+            - t94.0 * t245;
+        let t247 = t207 * t85 + t208 * t87 - t209 * t92 + t83 * t90 + t84 * t81;
+        let t248 = t217 * t125;
+        let t249 = t218 * t105;
         (
+            t232,
+            t233,
             t234,
             t235,
             t236,
@@ -11589,11 +11604,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t247,
             t248,
             t249,
-            t250,
-            t251,
         )
     };
     let (
+        t250,
+        t251,
         t252,
         t253,
         t254,
@@ -11610,39 +11625,33 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t265,
         t266,
         t267,
-        t268,
-        t269,
     ) = {
-        let t252 = t111 * t169;
-        let t253 = t112 * t168;
-        let t254 = t113 * t172;
-        let t255 = t114 * t171;
-        let t256 = t65 * t204 + t68 * t205 - t69 * t199 + t63 * t202 + t167 * t207
-            + t109 * t172 - t114 * t173 - (t112 * t170 + t115 * t169);
-        let t257 = t70 * t199 - t68 * t204 - t66 * t205 + t64 * t206 - t73 * t202
-            + t115 * t168 - t111 * t170 + t109 * t171 - t113 * t173;
-        let t258 = t10 * t206 - ((t63 * t199 + t167 * t205)) + t115 * t172 - t112 * t173;
-        let t259 = t115 * t171 - t111 * t173 - (t10 * t207 + (t64 * t204 - t73 * t199));
-        let t260 = t10 * t202 + (t62 * t205 + t71 * t204) + t112 * t171 - t111 * t172;
-        let t261 = t26.0 * t258 + t26.1 * t259;
-        let t262 = (t26.0 * t256 + t26.1 * t257);
-        let t263 = t25 * t260;
-        let t264 = t56 * t198 + t59 * t199 + t60 * t195 - (t54 * t197 + t158 * t201)
-            - (t105 * t163 + t108 * t162 + t107 * t166 + t102 * t165) + t26.1 * t256
-            - t26.0 * t257;
-        let t265 = t59 * t198 + t57 * t199 - t61 * t195 - (t55 * t200 + t159 * t197)
-            + t108 * t161 - t104 * t163 + t102 * t164 - t106 * t166 + t249 - t247 - t248
-            - (t250 + t251) + t252 + t253 + t255 - t254 + t25 * t261;
-        let t266 = t9 * t200 - ((t158 * t199 - t54 * t195)) - (t105 * t166 + t108 * t165)
-            + t26.1 * t258 - t26.0 * t259;
-        let t267 = (t55 * t198 + t159 * t195) - t9 * t201 + t108 * t164 - t104 * t166
-            + t260;
-        let t268 = (t24.0 * t264 + t24.1 * t265);
-        let t269 = t50 * t194 + t7 * t195
-            + nalgebra::convert::<f64, T>(0.00281083_f64) * t188 + t149 * t192
-            + t150 * t197 + t100 * t153 - t103 * t152 + t102 * t157 - t97 * t155
-            + t24.1 * t264 - t24.0 * t265;
+        let t250 = t219 * t86;
+        let t251 = t107 * t145;
+        let t252 = t108 * t100;
+        let t253 = t104 * t222;
+        let t254 = t106 * t235;
+        let t255 = t120 * t113;
+        let t256 = t99 * t146;
+        let t257 = (t114.0 * t231 + t114.1 * t233);
+        let t258 = t129 * t148;
+        let t259 = t208 * t103 + t212 * t86
+            - nalgebra::convert::<f64, T>(0.00813829_f64) * t58 - t213 * t82 + t92 * t247
+            - t85 * t211 + t90 * t151 - t98 * t91 + t248 - t249 + t250 + t252 - t251
+            + t253 + t254 + t255 + t256 + t258 - t257;
+        let t260 = t199 * t76 - t200 * t58 - t201 * t36 - (t54 * t74 + t55 * t96)
+            + t61 * t68 - t52 * t64 - (t59 * t204 + t65 * t206) + t69.1 * t246
+            - t69.0 * t259 - t75 * t162;
+        let t261 = t199 * t57 + t200 * t59 - t201 * t65 - (t54 * t61 + t55 * t52);
+        let t262 = t209 * t103;
+        let t263 = t210 * t86;
+        let t264 = nalgebra::convert::<f64, T>(0.01155841_f64) * t58;
+        let t265 = t83 * t82;
+        let t266 = t85 * t214;
+        let t267 = t87 * t247;
         (
+            t250,
+            t251,
             t252,
             t253,
             t254,
@@ -11659,11 +11668,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t265,
             t266,
             t267,
-            t268,
-            t269,
         )
     };
     let (
+        t268,
+        t269,
         t270,
         t271,
         t272,
@@ -11680,41 +11689,33 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t283,
         t284,
         t285,
-        t286,
-        t287,
     ) = {
-        let t270 = t7 * t194 + t51 * t195
-            - nalgebra::convert::<f64, T>(0.00813829_f64) * t188 - t49 * t196
-            + t103 * t151 - t99 * t153 + t97 * t154 - t101 * t157 + t238 - t239 + t240
-            + t242 - t241 + t243 + t244 + t245 + t246 + t263 - t262;
-        let t271 = t6 * t196 - ((t150 * t195 - t149 * t188)) + t100 * t157 - t103 * t155
-            + t24.1 * t266 - t24.0 * t267;
-        let t272 = t6 * t197 + t150 * t194 + t103 * t154 - t99 * t157 + t9 * t197
-            - ((t53 * t199 + t160 * t198)) + t104 * t165 + t105 * t164 - t261;
-        let t273 = t48 * t194 + t156 * t192 + t99 * t155 - t100 * t154
-            - ((t24.0 * t266 + t24.1 * t267));
-        let t274 = t23.0 * t269;
-        let t275 = t23.1 * t270;
-        let t276 = t23.1 * t271 - t23.0 * t272;
-        let t277 = t23.0 * t271 + t23.1 * t272;
-        let t278 = t19 * t273;
-        let t279 = t22 * t276;
-        let t280 = t42 * t187 - t45 * t188 - t46 * t181 - (t40 * t185 + t140 * t190)
-            + t89 * t147 - t94 * t148 - (t92 * t145 + t95 * t144) + t23.1 * t269
-            - t23.0 * t270 - t27 * t277;
-        let t281 = t43 * t188 - t45 * t187 - t47 * t181 + t141 * t185 - t41 * t189
-            + t95 * t143 - t91 * t145 + t89 * t146 - t93 * t148 + t19 * t277
-            - ((t231 - t230 - t232 - t233 + t234 - t235 + t236 - t237 - t268));
-        let t282 = t5 * t189 - ((t140 * t188 - t40 * t181)) + t95 * t147 - t92 * t148
-            + t276;
-        let t283 = t95 * t146 - t91 * t148 - (t5 * t190 + (t141 * t181 - t41 * t187))
-            - t273;
-        let t284 = t5 * t185 - ((t142 * t187 - t39 * t188)) + t92 * t146 - t91 * t147
-            + t277;
-        let t285 = t21.0 * t282 + t21.1 * t283;
-        let t286 = (t21.0 * t280 + t21.1 * t281);
-        let t287 = t19 * t284;
+        let t268 = t98 * t93;
+        let t269 = t81 * t151;
+        let t270 = (t94.0 * t234 + t94.1 * t245);
+        let t271 = t205 * t58 - t200 * t76 - t202 * t36 + t67 * t74 - t66 * t53
+            + t65 * t261 - t57 * t204 + t61 * t156 - t79 * t64 + t60 * t162
+            - ((t263 - t262 - t264 - t265 + t266 - t267 + t268 - t269 - t270));
+        let t272 = t192 * t56 - t193 * t36
+            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * qd[4] * t15.0
+                * t14 + t33 * t46 + t34 * t73 + t37 * t196 - t40 * t198 + t31 * t39
+            - t15.0 * t19 * t43 + t44.1 * t260 - t44.0 * t271;
+        let t273 = t192 * t35 - t193 * t37 + t194 * t40 + t160 * t15.0 * t19 + t34 * t31;
+        let t274 = t201 * t76;
+        let t275 = t202 * t58;
+        let t276 = t203 * t36;
+        let t277 = t62 * t96;
+        let t278 = t63 * t53;
+        let t279 = t57 * t206;
+        let t280 = t59 * t261;
+        let t281 = t79 * t68;
+        let t282 = t52 * t156;
+        let t283 = t69.0 * t246;
+        let t284 = t69.1 * t259;
+        let t285 = t60 * t157;
         (
+            t268,
+            t269,
             t270,
             t271,
             t272,
@@ -11731,77 +11732,93 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t283,
             t284,
             t285,
-            t286,
-            t287,
         )
     };
-    let (t288, t289, t290, t291, t292, t293, t294, t295, t296, t297, t298, t299, t300) = {
-        let t288 = t34 * t180 - t36 * t181
-            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * qd[4] * t16.0
-                * t81 + t133 * t178 + t131 * t183 + t85 * t136 - t88 * t135 + t87 * t139
-            - t16.0 * t79 * t138 + t21.1 * t280 - t21.0 * t281;
-        let t289 = t35 * t181 - t36 * t180
-            - nalgebra::convert::<f64, T>(0.002074249_f64) * qd[4] * t16.0 * t81
-            - (t33 * t182 + t31 * t178) + t88 * t134 - t84 * t136 + t16.0 * t79 * t137
-            - t86 * t139 + t223 - t221 - t222 + t224 + t225 + t226 + t227 + t229 - t228
-            + t274 + t275 + t278 + t279 + t19 * t285;
-        let t290 = t4 * t182 - ((t131 * t181 - t133 * qd[4] * t16.0 * t81)) + t85 * t139
-            - t88 * t138 + t21.1 * t282 - t21.0 * t283;
-        let t291 = t4 * t183 - ((t31 * qd[4] * t16.0 * t81 - t33 * t180)) + t88 * t137
-            - t84 * t139 + t284;
-        let t292 = t18.1 * t290 - t18.0 * t291;
-        let t293 = t18.0 * t290 + t18.1 * t291;
-        let t294 = (t16.0
-            * (nalgebra::convert::<f64, T>(0.00298574_f64) * qd[4] * t16.0 * t81
-                - t121 * qd[4] * t16.1 * t81 + t28 * t176
-                + nalgebra::convert::<f64, T>(0.11520000000000001_f64) * t178
-                - (t16.1 * t81 * t127 + qd[4] * t126 + t16.0 * t79 * t130 + t80 * t129)
-                + t18.1 * t288 - t18.0 * t289
-                - nalgebra::convert::<f64, T>(0.316_f64) * t293)
-            + t16.1
-                * (nalgebra::convert::<f64, T>(0.013930999999999999_f64) * qd[4] * t16.0
-                    * t81 - t122 * qd[4] * t16.1 * t81 + t29 * t177 + qd[4] * t125
-                    + t16.0 * t81 * t127 + t80 * t128 - t16.1 * t79 * t130
-                    - ((t212 + t213 - t214 + t215 - t216 + t217 - t218 + t219 - t220
-                        + t287 - t286))));
-        let t295 = t2 * t175 - nalgebra::convert::<f64, T>(3.9_f64) * t80 * t81
-            + t16.1
-                * (t29 * qd[4] * t16.0 * t81 + t3 * t177
-                    - (t16.1 * t81 * t130 + qd[4] * t129) + t292)
-            - t16.0
-                * (t29 * qd[4] * t16.1 * t81 - t3 * t178 + qd[4] * t128
-                    + t16.0 * t81 * t130
-                    - ((nalgebra::convert::<f64, T>(2.4_f64) * t178
-                        - ((t31 * t181 - t133 * t180)) + t84 * t138 - t85 * t137
-                        - t285)));
-        let t296 = t81 * t120 - t2 * t176 + t124 * qd[4] * t16.1 * t81 - t3 * t176
-            + t16.1 * t81 * t128 - t16.0 * t81 * t129 + t293;
-        let t297 = t15 * t295 + t14 * t296;
-        let t298 = t0 * qd[2] * t77 - qd[2] * t118 + t14 * t295 - t15 * t296;
-        let t299 = qd[2] * t117
-            - nalgebra::convert::<f64, T>(28.299999999999997_f64) * qd[2] * t76
-            + t1 * qd[2] * (t76 + nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) - t208
-            + t1 * qd[2] * (t76 - nalgebra::convert::<f64, T>(0.24_f64) * qd[2]) - t208
-            + t297;
-        let t300 = nalgebra::convert::<f64, T>(0.10888888888888888_f64);
-        (t288, t289, t290, t291, t292, t293, t294, t295, t296, t297, t298, t299, t300)
+    let (
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+        t299,
+        t300,
+    ) = {
+        let t286 = t71 * t154;
+        let t287 = t197 * t36 - t193 * t56
+            - nalgebra::convert::<f64, T>(0.002074249_f64) * qd[4] * t15.0 * t14
+            - (t41 * t32 + t38 * t46) + t40 * t273 - t35 * t196 + t15.0 * t19 * t161
+            - t51 * t39 + t276 - t274 - t275 + t277 + t278 + t279 + t280 + t282 - t281
+            + t283 + t284 + t285 + t286 + t60 * t168;
+        let t288 = nalgebra::convert::<f64, T>(0.000287981_f64) * qd[4]
+            - t186 * t15.0 * t14 - t189 * t15.1 * t14 + t16 * t15.0 * t19 - t166 * t12;
+        let t289 = t194 * t56;
+        let t290 = t195 * t36;
+        let t291 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) * qd[4] * t15.0
+            * t14;
+        let t292 = t38 * t73;
+        let t293 = t33 * t32;
+        let t294 = t35 * t198;
+        let t295 = t37 * t273;
+        let t296 = t51 * t43;
+        let t297 = t31 * t161;
+        let t298 = (t44.0 * t260 + t44.1 * t271);
+        let t299 = t60 * t163;
+        let t300 = (t15.0
+            * (nalgebra::convert::<f64, T>(0.00298574_f64) * qd[4] * t15.0 * t14
+                - t186 * qd[4] * t15.1 * t14 + t166 * t26
+                + nalgebra::convert::<f64, T>(0.11520000000000001_f64) * t46
+                - (t15.1 * t14 * t188 + qd[4] * t191 + t15.0 * t19 * t22 + t12 * t23)
+                + t24.1 * t272 - t24.0 * t287
+                - nalgebra::convert::<f64, T>(0.316_f64) * t172)
+            + t15.1
+                * (nalgebra::convert::<f64, T>(0.013930999999999999_f64) * qd[4] * t15.0
+                    * t14 - t189 * qd[4] * t15.1 * t14 + t16 * t20 + qd[4] * t288
+                    + t15.0 * t14 * t188 + t12 * t167 - t15.1 * t19 * t22
+                    - ((t289 + t290 - t291 + t292 - t293 + t294 - t295 + t296 - t297
+                        + t299 - t298))));
+        out0[2] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * qd[2] * t9
+            + t175 * qd[2] * t2 + t9 * t3 - t2 * t176 + t183 + t184 - t185 - t300
+            + t10 * t179;
+        out0[3] = t183 + t184 - t185 - t300;
+        out0[4] = t190 * qd[4] * t15.0 * t14 - t187 * qd[4] * t15.1 * t14 + t21 * t20
+            - t15.0 * t14 * t191 + t15.1 * t14 * t288 + t15.1 * t19 * t23
+            + t15.0 * t19 * t167 + t24.0 * t272 + t24.1 * t287 + t27 * t165;
+        (
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+        )
     };
-    let mut out0 = nalgebra::SVector::<T, 10>::zeros();
-    out0[0] = t72.1 * t298 - t72.0 * t299 + t300 * t72.1 * t174;
-    out0[1] = t72.0 * t298 + t72.1 * t299 + t300 * t72.0 * t174;
-    out0[2] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * qd[2] * t76
-        + t116 * qd[2] * t77 + t76 * t118 - t77 * t117 + t209 + t210 - t211 - t294
-        + t12 * t297;
-    out0[3] = t209 + t210 - t211 - t294;
-    out0[4] = t30 * qd[4] * t16.0 * t81 - t123 * qd[4] * t16.1 * t81 + t124 * t177
-        - t16.0 * t81 * t126 + t16.1 * t81 * t125 + t16.1 * t79 * t129
-        + t16.0 * t79 * t128 + t18.0 * t288 + t18.1 * t289 + t17 * t292;
-    out0[5] = t212 + t213 - t214 + t215 - t216 + t217 - t218 + t219 - t220 - t286 + t287;
-    out0[6] = t223 - t221 - t222 + t224 + t225 + t226 + t227 - t228 + t229 + t274 + t275
-        + t278 + t279;
-    out0[7] = t231 - t230 - t232 - t233 + t234 - t235 + t236 - t237 - t268;
-    out0[8] = t238 - t239 + t240 - t241 + t242 + t243 + t244 + t245 + t246 - t262 + t263;
-    out0[9] = t249 - t247 - t248 - t250 - t251 + t252 + t253 - t254 + t255;
+    {
+        out0[5] = t289 + t290 - t291 + t292 - t293 + t294 - t295 + t296 - t297 - t298
+            + t299;
+        out0[6] = t276 - t274 - t275 + t277 + t278 + t279 + t280 - t281 + t282 + t283
+            + t284 + t285 + t286;
+        out0[7] = t263 - t262 - t264 - t265 + t266 - t267 + t268 - t269 - t270;
+        out0[8] = t248 - t249 + t250 - t251 + t252 + t253 + t254 + t255 + t256 - t257
+            + t258;
+        out0[9] = t238 - t236 - t237 - t239 - t240 + t241 + t242 - t243 + t244;
+    }
     out0
 }
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 9: the reduced bias, contracted with nu before
@@ -11826,6 +11843,7 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SVector<T, 9> {
+    let mut out0 = nalgebra::SVector::<T, 9>::zeros();
     let (
         t0,
         t1,
@@ -11858,37 +11876,36 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t28,
         t29,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t1 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t2 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t6 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t10 = crate::trig::sin_cos(q[3]);
-        let t11 = t7 * t10.1 - t8 * t10.0;
-        let t12 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t10.1
-            + t7 * t10.0;
-        let t13 = crate::trig::sin_cos(q[4]);
-        let t14 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t15 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t16 = crate::trig::sin_cos(q[5]);
-        let t17 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t19 = crate::trig::sin_cos(q[6]);
-        let t20 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t21 = crate::trig::sin_cos(q[7]);
-        let t22 = crate::trig::sin_cos(q[8]);
-        let t23 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t24 = crate::trig::sin_cos(q[9]);
-        let t25 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t26 = t13.1 * t13.1;
-        let t27 = t13.0 * t13.0;
-        let t28 = t16.1 * t16.1;
-        let t29 = t16.0 * t16.0;
+        let t0 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t3 = crate::trig::sin_cos(q[3]);
+        let t4 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t5 = t2 * t3.1 - t4 * t3.0;
+        let t6 = crate::trig::sin_cos(q[4]);
+        let t7 = crate::trig::sin_cos(q[5]);
+        let t8 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t9 = crate::trig::sin_cos(q[6]);
+        let t10 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t11 = crate::trig::sin_cos(q[7]);
+        let t12 = crate::trig::sin_cos(q[8]);
+        let t13 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t15 = crate::trig::sin_cos(q[9]);
+        let t16 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t17 = t14 * t15.1 - t16 * t15.0;
+        let t18 = t13 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t17;
+        let t19 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t20 = t12.1 * t18 - t19 * t12.0;
+        let t21 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t24 = t14 * t15.0 + t23 * t15.1;
+        let t25 = t22 + t24;
+        let t26 = t21 - t25;
+        let t27 = t11.1 * t20 - t11.0 * t26;
+        let t28 = t27 - nalgebra::convert::<f64, T>(0.423225_f64) - t10;
+        let t29 = nalgebra::convert::<f64, T>(0.1014_f64);
         (
             t0,
             t1,
@@ -11954,36 +11971,38 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t58,
         t59,
     ) = {
-        let t30 = t28 - t29;
-        let t31 = t19.1 * t19.1;
-        let t32 = t19.0 * t19.0;
-        let t33 = t31 - t32;
-        let t34 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t35 = t21.1 * t21.1;
-        let t36 = t21.0 * t21.0;
-        let t37 = t35 - t36;
-        let t38 = t22.1 * t22.1;
-        let t39 = t22.0 * t22.0;
-        let t40 = t38 - t39;
-        let t41 = t24.1 * t24.1;
-        let t42 = t24.0 * t24.0;
-        let t43 = t41 - t42;
-        let t44 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t32 = t30 + (t12.0 * t18 + t31 * t12.1);
+        let t33 = t32 - nalgebra::convert::<f64, T>(1.96992_f64) - t29;
+        let t34 = t9.1 * t28 - t9.0 * t33;
+        let t35 = t8 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t34;
+        let t36 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t38 = t11.0 * t20 + t11.1 * t26;
+        let t39 = t38 - t37;
+        let t40 = t36 + t39;
+        let t41 = t7.1 * t35 - t7.0 * t40;
+        let t42 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t44 = t9.0 * t28 + t9.1 * t33;
+        let t45 = t43 + t44;
+        let t46 = t45 - nalgebra::convert::<f64, T>(3.20108_f64) - t42;
+        let t47 = t6.1 * t41 - t6.0 * t46;
+        let t48 = t5 * t47;
+        let t49 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t3.1
+            + t2 * t3.0;
+        let t50 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t51 = t7.0 * t35 + t7.1 * t40;
+        let t52 = t50 + t51;
+        let t53 = t52 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t54 = t49 * t53;
+        let t55 = t48 - t54;
+        let t56 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t55 - t1);
+        let t57 = t2 * nu[2] * t3.1 - t4 * nu[2] * t3.0;
+        let t58 = nu[3] * t6.0 * t41;
+        let t59 = nu[4] * t7.0 * t35;
         (
             t30,
             t31,
@@ -12049,36 +12068,36 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t88,
         t89,
     ) = {
-        let t60 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t60 = nu[5] * t9.0 * t28;
+        let t61 = nu[6] * t11.0 * t20;
+        let t62 = nu[7] * t12.0 * t18;
+        let t63 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t64 = t63 * nu[8] * t15.0;
+        let t65 = t16 * nu[8] * t15.1;
+        let t66 = t64 + t65;
+        let t67 = t12.1 * t66;
+        let t68 = t19 * nu[7] * t12.1;
+        let t69 = t62 + t67 + t68;
+        let t70 = t11.1 * t69;
+        let t71 = nu[6] * t11.1 * t26;
+        let t72 = t14 * nu[8] * t15.1;
+        let t73 = t16 * nu[8] * t15.0;
+        let t74 = t72 - t73;
+        let t75 = t11.0 * t74;
+        let t76 = t75 - t61 - t70 - t71;
+        let t77 = t9.1 * t76;
+        let t78 = nu[5] * t9.1 * t33;
+        let t79 = nu[7] * t12.1 * t18 - t12.0 * t66 - t19 * nu[7] * t12.0;
+        let t80 = t9.0 * t79;
+        let t81 = t77 - t60 - t78 - t80;
+        let t82 = t7.1 * t81;
+        let t83 = nu[4] * t7.1 * t40;
+        let t84 = nu[6] * t11.1 * t20 - t11.0 * t69 - nu[6] * t11.0 * t26 - t11.1 * t74;
+        let t85 = t7.0 * t84;
+        let t86 = t82 - t59 - t83 - t85;
+        let t87 = t6.1 * t86;
+        let t88 = nu[3] * t6.1 * t46;
+        let t89 = nu[5] * t9.1 * t28 + t9.0 * t76 - nu[5] * t9.0 * t33 + t9.1 * t79;
         (
             t60,
             t61,
@@ -12144,38 +12163,37 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t118,
         t119,
     ) = {
-        let t90 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t43
-            + t93 * t24.1 * t24.0;
-        let t95 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t96 = t87 * t24.1 + t95 * t24.0;
-        let t97 = t88 * t24.1 - t87 * t24.0;
-        let t98 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t99 = t81 * t24.1 - t98 * t24.0;
-        let t100 = t81 * t24.0 + t82 * t24.1;
-        let t101 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t102 = t101 * t99;
-        let t103 = t72 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t99;
-        let t104 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t105 = t74 + t100;
-        let t106 = t75 + t91 + t94;
-        let t107 = t76 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t102;
-        let t108 = t77 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t91
-            - t94 + t102;
-        let t109 = t78 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t96);
-        let t110 = t79 + t23 * t100 - ((t90 * t24.1 * t24.0 - t86 * t43));
-        let t111 = t80 + t97;
-        let t112 = t106 - t107;
-        let t113 = t89 * (t106 + t107);
-        let t114 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t115 = t89 * t40 * t112 - t114 * t22.1 * t22.0 * t109;
-        let t116 = t22.1 * t110 + t22.0 * t111;
-        let t117 = t22.0 * t110 - t22.1 * t111;
-        let t118 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t119 = t22.1 * t103 - t118 * t22.0;
+        let t90 = t6.0 * t89;
+        let t91 = t87 - t58 - t88 - t90;
+        let t92 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t3.0
+            + t4 * nu[2] * t3.1;
+        let t93 = nu[4] * t7.1 * t35 + t7.0 * t81 - nu[4] * t7.0 * t40 + t7.1 * t84;
+        let t94 = (t47 * t57 + t49 * t91 - t53 * t92 + t5 * t93);
+        let t95 = t1 * nu[1];
+        let t96 = nu[1] + nu[2];
+        let t97 = nalgebra::convert::<f64, T>(0.1365_f64) * t96;
+        let t98 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t99 = t98 * nu[1] * t49 + nu[0] * t5;
+        let t100 = (t50 * t6.1 * t96 - t42 * nu[3]);
+        let t101 = nu[4] + t6.1 * t96;
+        let t102 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t103 = nu[3] * t7.1;
+        let t104 = t6.0 * t7.0 * t96;
+        let t105 = t103 + t104;
+        let t106 = (t36 * t101 + t102 * t105);
+        let t107 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t109 = t108 * nu[3] + t6.1 * t99;
+        let t110 = t98 * nu[1] * t5;
+        let t111 = nu[0] * t49;
+        let t112 = t110 + t108 * t6.0 * t96 - t111;
+        let t113 = t7.1 * t109 + t7.0 * t112;
+        let t114 = nu[5] + t103 + t104;
+        let t115 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t116 = nu[3] * t7.0 - t6.0 * t7.1 * t96;
+        let t117 = t9.1 * t101 + t9.0 * t116;
+        let t118 = (t29 * t114 + t115 * t117);
+        let t119 = nalgebra::convert::<f64, T>(2.6_f64);
         (
             t90,
             t91,
@@ -12241,40 +12259,36 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t148,
         t149,
     ) = {
-        let t120 = t66 - t105;
-        let t121 = t67 + (t22.0 * t103 + t104 * t22.1);
-        let t122 = t68 + t113 + t115;
-        let t123 = t69 + t108;
-        let t124 = t70 + t113 - t115;
-        let t125 = t3 + t116;
-        let t126 = t4 + (t22.1 * t22.0 * t112 + t40 * t109);
-        let t127 = t71 - t117;
-        let t128 = t122 - t123;
-        let t129 = t89 * (t122 + t123);
-        let t130 = t89 * t37 * t128 - t114 * t21.1 * t21.0 * t125;
-        let t131 = t21.1 * t126 + t21.0 * t127;
-        let t132 = t21.1 * t127 - t21.0 * t126;
-        let t133 = t21.1 * t119 - t21.0 * t120;
-        let t134 = t21.0 * t119 + t21.1 * t120;
-        let t135 = nalgebra::convert::<f64, T>(0.768_f64) * t121;
-        let t136 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t137 = t136 * t133;
-        let t138 = t133 - nalgebra::convert::<f64, T>(0.423225_f64) - t57;
-        let t139 = t121 - nalgebra::convert::<f64, T>(1.96992_f64) - t58;
-        let t140 = t134 - t59;
-        let t141 = t60 + nalgebra::convert::<f64, T>(0.75644928_f64) + t129 + t130
-            - t135;
-        let t142 = t61 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t124
-            - t137;
-        let t143 = t62 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t129 - t130
-            - t135 - t137;
-        let t144 = t131 - nalgebra::convert::<f64, T>(0.1625184_f64) + t20 * t133
-            + t18 * t121 - t63;
-        let t145 = t21.1 * t21.0 * t128 + t37 * t125 + t17 * t134 - t64;
-        let t146 = t20 * t134 - t132 - t65;
-        let t147 = t141 - t142;
-        let t148 = t89 * (t141 + t142);
-        let t149 = t89 * t33 * t147 - t114 * t19.1 * t19.0 * t144;
+        let t120 = t9.1 * t113;
+        let t121 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t122 = t6.0 * t99 - t121 * t105;
+        let t123 = t9.0 * t122;
+        let t124 = t120 - t123;
+        let t125 = nu[6] + t117;
+        let t126 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t127 = t11.1 * t114;
+        let t128 = t9.1 * t116 - t9.0 * t101;
+        let t129 = t11.0 * t128;
+        let t130 = t127 - t129;
+        let t131 = (t21 * t125 + t126 * t130);
+        let t132 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t133 = t132 * t114 + t120 - t123;
+        let t134 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t135 = t134 * t101;
+        let t136 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t137 = t7.1 * t112;
+        let t138 = t7.0 * t109;
+        let t139 = t135 - t136 * t128 - t134 * t117 + t137 - t138;
+        let t140 = t11.1 * t133 + t11.0 * t139;
+        let t141 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t142 = nu[7] + t127 - t129;
+        let t143 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t144 = t12.1 * t125;
+        let t145 = t11.1 * t128 + t11.0 * t114;
+        let t146 = t12.0 * t145;
+        let t147 = t144 + t146;
+        let t148 = (t141 * t142 + t143 * t147);
+        let t149 = nalgebra::convert::<f64, T>(1.6_f64);
         (
             t120,
             t121,
@@ -12340,38 +12354,36 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t178,
         t179,
     ) = {
-        let t150 = t19.1 * t145 - t19.0 * t146;
-        let t151 = t19.0 * t145 + t19.1 * t146;
-        let t152 = t19.1 * t138 - t19.0 * t139;
-        let t153 = t19.0 * t138 + t19.1 * t139;
-        let t154 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t155 = t154 * t152;
-        let t156 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t157 = t48 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t152;
-        let t158 = t49 + t140;
-        let t159 = t50 + t153;
-        let t160 = t51 + t148 + t149;
-        let t161 = t52 + t156 + t143 + t155;
-        let t162 = t53 + t156 + t148 - t149 + t155;
-        let t163 = t150 - t18 * t140 - t54;
-        let t164 = t55 + t17 * t153 - ((t19.1 * t19.0 * t147 + t33 * t144));
-        let t165 = t56 - t151;
-        let t166 = t160 - t161;
-        let t167 = t89 * (t160 + t161);
-        let t168 = t89 * t30 * t166 - t114 * t16.1 * t16.0 * t163;
-        let t169 = t16.1 * t164 - t16.0 * t165;
-        let t170 = t16.1 * t157 - t16.0 * t158;
-        let t171 = t16.0 * t157 + t16.1 * t158;
-        let t172 = nalgebra::convert::<f64, T>(0.632_f64) * t159;
-        let t173 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t174 = t159 - nalgebra::convert::<f64, T>(3.20108_f64) - t45;
-        let t175 = t46 + t171;
-        let t176 = nalgebra::convert::<f64, T>(0.0508752_f64) + t173 + t167 + t168
-            - t172;
-        let t177 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t162;
-        let t178 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t173 + t167
-            - t168 - t172;
-        let t179 = nalgebra::convert::<f64, T>(0.00298574_f64) + t15 * t170 - t169;
+        let t150 = t9.1 * t122;
+        let t151 = t9.0 * t113;
+        let t152 = t121 * t114 + t150 + t151;
+        let t153 = t12.1 * t140 - t12.0 * t152;
+        let t154 = nu[8] - t144 - t146;
+        let t155 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t156 = t12.1 * t145 - t12.0 * t125;
+        let t157 = t15.1 * t142 + t15.0 * t156;
+        let t158 = t155 * t157;
+        let t159 = (t23 * t154 + t158);
+        let t160 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t161 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t162 = t11.1 * t139;
+        let t163 = t11.0 * t133;
+        let t164 = t161 * t147 + t162 - t163;
+        let t165 = t15.1 * t153 - t15.0 * t164;
+        let t166 = t160 * t165 - t159;
+        let t167 = t15.1 * t166;
+        let t168 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t169 = t15.1 * t156 - t15.0 * t142;
+        let t170 = t63 * t154;
+        let t171 = t15.1 * t164 + t15.0 * t153;
+        let t172 = t160 * t171;
+        let t173 = (t168 * t169 - t170) + t172;
+        let t174 = t15.0 * t173;
+        let t175 = t148 + t149 * t153 + t167 + t174;
+        let t176 = t12.1 * t175;
+        let t177 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t178 = (t14 * t157 + t16 * t169);
+        let t179 = t12.1 * t152;
         (
             t150,
             t151,
@@ -12437,37 +12449,38 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t208,
         t209,
     ) = {
-        let t180 = t13.1 * t170 - t13.0 * t174;
-        let t181 = t175 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t182 = t11 * t180;
-        let t183 = t12 * t181;
-        let t184 = t182 - t183;
-        let t185 = t13.1 * t174 + t13.0 * t170;
-        let t186 = t16.1 * t158 + t16.0 * t157;
-        let t187 = t11 * t170 - t12 * t13.1 * t186;
-        let t188 = t19.1 * t139 + t19.0 * t138;
-        let t189 = t143 + t17 * t152;
-        let t190 = t13.1 * t16.1 * t188 + t13.0 * t152;
-        let t191 = t12 * t190 + t11 * t16.0 * t188;
-        let t192 = t21.1 * t120 + t21.0 * t119;
-        let t193 = t17 * t133;
-        let t194 = t131 + t34 * t133;
-        let t195 = t193 - t124;
-        let t196 = t19.1 * t194 + t19.0 * t195;
-        let t197 = t132 - t20 * t192 - t17 * t19.0 * t192;
-        let t198 = t16.1 * t19.1 * t192 + t16.0 * t133;
-        let t199 = t16.1 * t133 - t16.0 * t19.1 * t192;
-        let t200 = t13.0 * t19.0 * t192 - t13.1 * t198;
-        let t201 = t12 * t200 + t11 * t199;
-        let t202 = t118 * t22.1 + t22.0 * t103;
-        let t203 = t17 * t21.0 * t202;
-        let t204 = t21.1 * t116 - t21.0 * t108 + t34 * t21.0 * t202;
-        let t205 = t117 - t203;
-        let t206 = t19.1 * t204 - t19.0 * t205;
-        let t207 = t19.1 * t21.1 * t202 + t19.0 * t119;
-        let t208 = t19.1 * t119 - t19.0 * t21.1 * t202;
-        let t209 = t21.0 * t116 + t21.1 * t108 - (t18 * t119 + t20 * t21.1 * t202)
-            + t17 * t208;
+        let t180 = t12.0 * t140;
+        let t181 = t179 + t180;
+        let t182 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t183 = t182 * t142 - t179 - t180;
+        let t184 = t160 * t183;
+        let t185 = (t22 * t156 + t177 * t142) + t178 - t149 * t181 + t184;
+        let t186 = t12.0 * t185;
+        let t187 = nalgebra::convert::<f64, T>(1.9_f64) * t140 - t131 + t176 - t186;
+        let t188 = t11.1 * t187;
+        let t189 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t190 = t15.0 * t166 - t15.1 * t173;
+        let t191 = t162 - t163;
+        let t192 = t126 * t145 - ((t189 * t156 - t13 * t147)) - t190
+            + nalgebra::convert::<f64, T>(3.5_f64) * t191;
+        let t193 = t11.0 * t192;
+        let t194 = t118 + t119 * t124 + t188 - t193;
+        let t195 = t9.1 * t194;
+        let t196 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t197 = t150 + t151;
+        let t198 = t21 * t145 + nalgebra::convert::<f64, T>(1.9_f64) * t152
+            - ((t12.0 * t175 + t12.1 * t185));
+        let t199 = (t196 * t114 - t37 * t128) + t119 * t197 + t198;
+        let t200 = t9.0 * t199;
+        let t201 = t107 * t113 - t106 + t195 + t200;
+        let t202 = t7.1 * t201;
+        let t203 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t204 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t205 = (t10 * t117 + t204 * t128);
+        let t206 = t137 - t138;
+        let t207 = t135 + t137 - t138;
+        let t208 = t119 * t207;
+        let t209 = t11.0 * t187;
         (
             t180,
             t181,
@@ -12533,37 +12546,41 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t238,
         t239,
     ) = {
-        let t210 = t16.0 * t21.0 * t202 - t16.1 * t207;
-        let t211 = t16.0 * t207 + t16.1 * t21.0 * t202;
-        let t212 = t13.1 * t210 - t13.0 * t208;
-        let t213 = t12 * t212 - t11 * t211;
-        let t214 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t215 = t98 * t24.1 + t214 * t24.0;
-        let t216 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t217 = t85 + t23 * t99;
-        let t218 = t22.1 * t96 + t22.0 * t217;
-        let t219 = t21.0 * t99 - t21.1 * t22.1 * t215;
-        let t220 = t21.0 * t22.1 * t215 + t21.1 * t99;
-        let t221 = t17 * t220;
-        let t222 = t21.0 * t97 - t21.1 * t218 + t34 * t220;
-        let t223 = t22.1 * t217 - t22.0 * t96 - t221;
-        let t224 = t19.1 * t222 - t19.0 * t223;
-        let t225 = t19.1 * t219 + t19.0 * t22.0 * t215;
-        let t226 = t19.0 * t219 - t19.1 * t22.0 * t215;
-        let t227 = t18 * t22.0 * t215 + t20 * t219 - (t21.0 * t218 + t21.1 * t97)
-            + t17 * t226;
-        let t228 = t16.1 * t225 + t16.0 * t220;
-        let t229 = t16.0 * t225 - t16.1 * t220;
-        let t230 = t13.1 * t228 - t13.0 * t226;
-        let t231 = t12 * t230 + t11 * t229;
-        let t232 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t233 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t234 = t233 * t13.0 * t16.1 * t19.1 + t233 * t13.1 * t19.0;
-        let t235 = t233 * t13.1 * t19.1 - t232 * t13.0 * t16.1 * t19.0;
-        let t236 = t21.1 * t234 - t232 * t13.0 * t16.0 * t21.0;
-        let t237 = t232 * t13.0 * t16.0 * t21.1 + t21.0 * t234;
-        let t238 = t22.1 * t236 + t22.0 * t235;
-        let t239 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t210 = t11.1 * t192;
+        let t211 = (t43 * t116 + t203 * t101) - t205 + t107 * t206 + t208 + t209 + t210;
+        let t212 = t7.0 * t211;
+        let t213 = t6.1
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t6.1 * t99 - t100 + t202 - t212);
+        let t214 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t215 = t9.0 * t194 - t9.1 * t199;
+        let t216 = t50 * t6.0 * t96 - nalgebra::convert::<f64, T>(3.6_f64) * t6.0 * t99
+            - ((t107 * t6.0 * t99 - ((t8 * t105 - t214 * t116)) - t215));
+        let t217 = t6.0 * t216;
+        let t218 = t49
+            * (t97 + nalgebra::convert::<f64, T>(3.9_f64) * t99 + t213 - t217);
+        let t219 = t7.0 * t201;
+        let t220 = t7.1 * t211;
+        let t221 = t110 - t111;
+        let t222 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t6.0 * t96
+            + t219 + t220 + nalgebra::convert::<f64, T>(7.5_f64) * t221;
+        let t223 = t5 * t222;
+        let t224 = t47 * t96;
+        let t225 = t93;
+        let t226 = nalgebra::convert::<f64, T>(17.63_f64) * t221;
+        let t227 = t222;
+        let t228 = t226 - t224 - t225 - t227;
+        let t229 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t230 = t53 * t96;
+        let t231 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t99;
+        let t232 = t97 - t58 + t87 - t88 - t90 - t230 + t213 - t217 - t231;
+        let t233 = t6.1 * t46 * t96 + (t6.0 * t41 * t96 + t6.1 * t46 * t96)
+            + t6.0 * t41 * t96;
+        let t234 = t89;
+        let t235 = t6.0 * t52 * t96;
+        let t236 = nu[3] * t41;
+        let t237 = nalgebra::convert::<f64, T>(13.73_f64) * t6.0 * t99;
+        let t238 = t216;
+        let t239 = t6.1 * t52 * t96;
         (
             t210,
             t211,
@@ -12629,36 +12646,39 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t268,
         t269,
     ) = {
-        let t240 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t241 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t242 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t243 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t244 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t245 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t246 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t247 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t248 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t249 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t250 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t251 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t252 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t253 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t254 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t255 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t256 = t9 * nu[1] * t11;
-        let t257 = nu[1] + nu[2];
-        let t258 = nu[3] * t16.1;
-        let t259 = nu[3] * t16.0 - t13.0 * t16.1 * t257;
-        let t260 = t13.0 * t16.0 * t257;
-        let t261 = t258 + t260;
-        let t262 = nu[4] + t13.1 * t257;
-        let t263 = t17 * t262;
-        let t264 = t19.1 * t259 - t19.0 * t262;
-        let t265 = t19.1 * t262 + t19.0 * t259;
-        let t266 = nu[5] + t258 + t260;
-        let t267 = t21.1 * t266;
-        let t268 = t21.1 * t264 + t21.0 * t266;
-        let t269 = t21.0 * t264;
+        let t240 = nu[3] * t46;
+        let t241 = nalgebra::convert::<f64, T>(10.13_f64) * t6.1 * t99;
+        let t242 = t0 * t6.1 * (t235 - t234 - t236 - t237 - t238)
+            - t229 * t6.0
+                * (t82 - t100 - t59 - t83 - t85 + t239 - t240 + t202 - t212 - t241);
+        let t243 = t45 * t116;
+        let t244 = t35 * t101;
+        let t245 = t84;
+        let t246 = nalgebra::convert::<f64, T>(10.13_f64) * t206;
+        let t247 = t211;
+        let t248 = t243 - t244 - t245 + t246 - t247;
+        let t249 = t45 * t105;
+        let t250 = t40 * t101;
+        let t251 = nalgebra::convert::<f64, T>(7.73_f64) * t113;
+        let t252 = t77 - t106 - t60 - t78 - t80 + t249 - t250 + t195 + t200 - t251;
+        let t253 = t0 * t7.1 * t248 - t229 * t7.0 * t252;
+        let t254 = t0 * t6.0 * (t40 * t105 + t35 * t116 + (t35 * t116 + t40 * t105))
+            + t6.1 * t253;
+        let t255 = t0 * t7.0 * t248 + t0 * t7.1 * t252;
+        let t256 = t28 * t128 - t33 * t117 - ((t33 * t117 - t28 * t128));
+        let t257 = t79;
+        let t258 = t39 * t128;
+        let t259 = t28 * t114;
+        let t260 = nalgebra::convert::<f64, T>(7.73_f64) * t197;
+        let t261 = t199;
+        let t262 = t261 - t257 - t258 - t259 - t260;
+        let t263 = t39 * t117;
+        let t264 = t33 * t114;
+        let t265 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t124;
+        let t266 = t118 - t61 - t70 - t71 + t75 + t263 - t264 + t188 - t193 - t265;
+        let t267 = t0 * t9.1 * t262 - t229 * t9.0 * t266;
+        let t268 = t7.1 * t267 - t229 * t7.0 * t256;
+        let t269 = t0 * t9.0 * t262 + t0 * t9.1 * t266;
         (
             t240,
             t241,
@@ -12724,36 +12744,36 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t298,
         t299,
     ) = {
-        let t270 = t267 - t269;
-        let t271 = nu[6] + t265;
-        let t272 = t22.1 * t271;
-        let t273 = t22.1 * t268 - t22.0 * t271;
-        let t274 = t22.0 * t268;
-        let t275 = t272 + t274;
-        let t276 = nu[7] + t267 - t269;
-        let t277 = t24.1 * t273 - t24.0 * t276;
-        let t278 = t24.1 * t276 + t24.0 * t273;
-        let t279 = nu[8] - t272 - t274;
-        let t280 = t44 * nu[1];
-        let t281 = nalgebra::convert::<f64, T>(0.1365_f64) * t257;
-        let t282 = nalgebra::convert::<f64, T>(0.0508752_f64) * t13.0 * t257;
-        let t283 = t239 * t13.1 * t257;
-        let t284 = t0 * nu[3];
-        let t285 = (t46 * t13.1 * t257 - t45 * nu[3]);
-        let t286 = t51 * t259;
-        let t287 = t54 * t261;
-        let t288 = t55 * t262;
-        let t289 = (t49 * t262 + t240 * t261);
-        let t290 = t60 * t264;
-        let t291 = t63 * t265;
-        let t292 = t64 * t266;
-        let t293 = (t58 * t266 + t243 * t265);
-        let t294 = (t57 * t265 + t245 * t264);
-        let t295 = t68 * t268;
-        let t296 = t3 * t270;
-        let t297 = t4 * t271;
-        let t298 = (t66 * t271 + t247 * t270);
-        let t299 = t75 * t273;
+        let t270 = t6.1 * t268 - t6.0 * t269;
+        let t271 = t0 * t7.1 * t256 + t7.0 * t267;
+        let t272 = t26 * t130 + t20 * t145 + (t20 * t145 + t26 * t130);
+        let t273 = t32 * t145;
+        let t274 = t20 * t125;
+        let t275 = nalgebra::convert::<f64, T>(5.13_f64) * t191;
+        let t276 = t192;
+        let t277 = t72 - t73 + t273 - t274 + t275 - t276;
+        let t278 = t32 * t130;
+        let t279 = t26 * t125;
+        let t280 = nalgebra::convert::<f64, T>(3.23_f64) * t140;
+        let t281 = t278 - t131 - t62 - t67 - t68 - t279 + t176 - t186 - t280;
+        let t282 = t0 * t11.1 * t277 - t229 * t11.0 * t281;
+        let t283 = t0 * t9.0 * t272 + t9.1 * t282;
+        let t284 = t0 * t11.0 * t277 + t0 * t11.1 * t281;
+        let t285 = t7.1 * t283 - t7.0 * t284;
+        let t286 = t9.0 * t282 - t229 * t9.1 * t272;
+        let t287 = t6.1 * t285 - t6.0 * t286;
+        let t288 = t7.0 * t283 + t7.1 * t284;
+        let t289 = t18 * t156 - t31 * t147 - ((t19 * t147 - t18 * t156));
+        let t290 = t25 * t156;
+        let t291 = t18 * t142;
+        let t292 = nalgebra::convert::<f64, T>(3.23_f64) * t181;
+        let t293 = t185;
+        let t294 = t290 - t291 - t292 - t293;
+        let t295 = t25 * t147;
+        let t296 = t19 * t142;
+        let t297 = nalgebra::convert::<f64, T>(1.63_f64) * t153;
+        let t298 = t148 - t64 - t65 - t295 - t296 + t167 + t174 - t297;
+        let t299 = t0 * t12.1 * t294 - t229 * t12.0 * t298;
         (
             t270,
             t271,
@@ -12817,44 +12837,42 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t326,
         t327,
         t328,
-        t329,
     ) = {
-        let t300 = t78 * t275;
-        let t301 = t79 * t276;
-        let t302 = (t73 * t276 + t248 * t275);
-        let t303 = t87 * t279;
-        let t304 = t251 * t278;
-        let t305 = t214 * t279;
-        let t306 = (t82 * t279 + t304);
-        let t307 = (t81 * t278 + t98 * t277);
-        let t308 = nu[1]
-            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t184 - t44);
-        let t309 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t10.0
-            + t8 * nu[2] * t10.1;
-        let t310 = t7 * nu[2] * t10.1 - t8 * nu[2] * t10.0;
-        let t311 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t24.1
-            * t24.0;
-        let t312 = t92 * nu[8] * t42;
-        let t313 = t93 * nu[8] * t41;
-        let t314 = t253 * nu[8] * t24.0 - t95 * nu[8] * t24.1;
-        let t315 = t87 * nu[8] * t24.1 + t95 * nu[8] * t24.0;
-        let t316 = t214 * nu[8] * t24.0;
-        let t317 = t81 * nu[8] * t24.1;
-        let t318 = t98 * nu[8] * t24.0;
-        let t319 = t98 * nu[8] * t24.1;
-        let t320 = t316 + t319;
-        let t321 = t317 - t318;
-        let t322 = (t313 - t311 - t312);
-        let t323 = (t90 * nu[8] * t41
-            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t42
-            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t24.1
-                * t24.0);
-        let t324 = t315;
-        let t325 = t101 * t320;
-        let t326 = t322 + t325;
-        let t327 = t23 * t321;
-        let t328 = t327 - t323;
-        let t329 = t313 - t311 - t312 + nalgebra::convert::<f64, T>(0.176_f64) * t320;
+        let t300 = t11.1 * t299 - t229 * t11.0 * t289;
+        let t301 = t0 * t12.0 * t294 + t0 * t12.1 * t298;
+        let t302 = t9.1 * t300 - t9.0 * t301;
+        let t303 = t0 * t11.1 * t289 + t11.0 * t299;
+        let t304 = t7.1 * t302 - t7.0 * t303;
+        let t305 = t9.0 * t300 + t9.1 * t301;
+        let t306 = t6.1 * t304 - t6.0 * t305;
+        let t307 = t7.0 * t302 + t7.1 * t303;
+        let t308 = t14 * t169 - t23 * t157 - ((t16 * t157 - t63 * t169));
+        let t309 = t16 * t154;
+        let t310 = t158 - t159 - t309;
+        let t311 = t155 * t169;
+        let t312 = t173;
+        let t313 = t312 - t170 - t311 - t172;
+        let t314 = t0 * t15.1 * t313 - t229 * t15.0 * t310;
+        let t315 = t12.1 * t314 - t229 * t12.0 * t308;
+        let t316 = t0 * t15.1 * t310 + t0 * t15.0 * t313;
+        let t317 = t11.1 * t315 + t11.0 * t316;
+        let t318 = t0 * t12.1 * t308 + t12.0 * t314;
+        let t319 = t9.1 * t317 - t9.0 * t318;
+        let t320 = t11.0 * t315 - t11.1 * t316;
+        let t321 = t7.1 * t319 - t7.0 * t320;
+        let t322 = t9.0 * t317 + t9.1 * t318;
+        let t323 = t6.1 * t321 - t6.0 * t322;
+        let t324 = t7.0 * t319 + t7.1 * t320;
+        out0[0] = nu[2] * (t0 * t5 * t228 - t229 * t49 * t232)
+            - t0 * nu[1] * (t56 + t94 + (t218 - t95 + t223))
+            + nu[3] * (t229 * t49 * t233 + t5 * t242) + nu[4] * (t5 * t254 - t49 * t255)
+            + nu[5] * (t5 * t270 - t49 * t271) + nu[6] * (t5 * t287 - t49 * t288)
+            + nu[7] * (t5 * t306 - t49 * t307) + nu[8] * (t5 * t323 - t49 * t324);
+        let t325 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t15.1
+            * t15.0;
+        let t326 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t327 = t15.0 * t15.0;
+        let t328 = t326 * nu[8] * t327;
         (
             t300,
             t301,
@@ -12885,10 +12903,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t326,
             t327,
             t328,
-            t329,
         )
     };
     let (
+        t329,
         t330,
         t331,
         t332,
@@ -12918,42 +12936,40 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t356,
         t357,
         t358,
-        t359,
     ) = {
-        let t330 = t89 * (t313 - t311 - t312 - t325);
-        let t331 = t114 * nu[7] * t22.1 * t22.0 * t112;
-        let t332 = t89 * t40 * t329;
-        let t333 = t25 * nu[7] * t39 * t109;
-        let t334 = t114 * nu[7] * t38 * t109;
-        let t335 = t114 * t22.1 * t22.0 * t314;
-        let t336 = t22.1 * t328 - nu[7] * t22.0 * t110 + nu[7] * t22.1 * t111
-            - t22.0 * t315;
-        let t337 = nu[7] * t22.1 * t110 + t22.0 * t328 + nu[7] * t22.0 * t111
-            + t22.1 * t315;
-        let t338 = nu[7] * t22.0 * t103;
-        let t339 = t22.1 * t320;
-        let t340 = t118 * nu[7] * t22.1;
-        let t341 = t338 + t339 + t340;
-        let t342 = nu[7] * t22.1 * t103 - t22.0 * t320 - t118 * nu[7] * t22.0;
-        let t343 = (t332 - t331 + t333 - t334 - t335);
-        let t344 = t330 - t343;
-        let t345 = nu[7] * t38 * t112 - nu[7] * t39 * t112 + t22.1 * t22.0 * t329
-            - t252 * nu[7] * t22.1 * t22.0 * t109 + t40 * t314;
-        let t346 = t345;
-        let t347 = t337;
-        let t348 = t342;
-        let t349 = t330 - t331 + t332 + t333 - t334 - t335 + t326;
-        let t350 = t89 * (t330 - t322 - t325 - t331 + t332 + t333 - t334 - t335);
-        let t351 = t114 * nu[6] * t21.1 * t21.0 * t128;
-        let t352 = t89 * t37 * t349;
-        let t353 = t25 * nu[6] * t36 * t125;
-        let t354 = t114 * nu[6] * t35 * t125;
-        let t355 = t114 * t21.1 * t21.0 * t336;
-        let t356 = nu[6] * t36 * t128;
-        let t357 = nu[6] * t35 * t128;
-        let t358 = t21.1 * t21.0 * t349;
-        let t359 = t252 * nu[6] * t21.1 * t21.0 * t125;
+        let t329 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t330 = t15.1 * t15.1;
+        let t331 = t329 * nu[8] * t330;
+        let t332 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t333 = t332 * t66;
+        let t334 = t0 * (t331 - t325 - t328 - t333);
+        let t335 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t336 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t337 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t338 = t330 - t327;
+        let t339 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t338
+            + t329 * t15.1 * t15.0;
+        let t340 = t336 + t337 + t339;
+        let t341 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t342 = t332 * t17;
+        let t343 = t341 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t342;
+        let t344 = t340 - t343;
+        let t345 = t335 * nu[7] * t12.1 * t12.0 * t344;
+        let t346 = t12.1 * t12.1;
+        let t347 = t12.0 * t12.0;
+        let t348 = t346 - t347;
+        let t349 = t331 - t325 - t328 + nalgebra::convert::<f64, T>(0.176_f64) * t66;
+        let t350 = t0 * t348 * t349;
+        let t351 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t352 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t353 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t354 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t355 = t353 * t15.1 + t354 * t15.0;
+        let t356 = t352 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t355);
+        let t357 = t351 * nu[7] * t347 * t356;
+        let t358 = t335 * nu[7] * t346 * t356;
         (
+            t329,
             t330,
             t331,
             t332,
@@ -12983,10 +12999,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t356,
             t357,
             t358,
-            t359,
         )
     };
     let (
+        t359,
         t360,
         t361,
         t362,
@@ -13016,46 +13032,40 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t386,
         t387,
         t388,
-        t389,
     ) = {
-        let t360 = t37 * t336;
-        let t361 = nu[6] * t21.0 * t119;
-        let t362 = t21.1 * t341;
-        let t363 = nu[6] * t21.1 * t120;
-        let t364 = t21.0 * t321;
-        let t365 = t364 - t361 - t362 - t363;
-        let t366 = nu[6] * t21.1 * t119 - t21.0 * t341 - nu[6] * t21.0 * t120
-            - t21.1 * t321;
-        let t367 = (t352 - t351 + t353 - t354 - t355);
-        let t368 = (nu[6] * t21.1 * t126 + t21.0 * t345 + nu[6] * t21.0 * t127
-            + t21.1 * t337);
-        let t369 = nalgebra::convert::<f64, T>(0.768_f64) * t342;
-        let t370 = t136 * t365;
-        let t371 = t350 - t367 - t369 - t370;
-        let t372 = t20 * t365
-            - ((nu[6] * t21.0 * t126 - t21.1 * t345 - nu[6] * t21.1 * t127
-                + t21.0 * t337)) + t17 * t342;
-        let t373 = t17 * t366;
-        let t374 = t357 - t356 + t358 - t359 + t360 + t373;
-        let t375 = t20 * t366;
-        let t376 = t368 + t375;
-        let t377 = t350 - t351 + t352 + t353 - t354 - t355 - t369
-            - ((t330 - t343 - t370));
-        let t378 = t89
-            * (t330 - t343 + t350 - t351 + t352 + t353 - t354 - t355 - t369 - t370);
-        let t379 = t114 * nu[5] * t19.1 * t19.0 * t147;
-        let t380 = t89 * t33 * t377;
-        let t381 = t25 * nu[5] * t32 * t144;
-        let t382 = t114 * nu[5] * t31 * t144;
-        let t383 = t114 * t19.1 * t19.0 * t372;
-        let t384 = nu[5] * t19.1 * t145 + t19.0 * t374 - nu[5] * t19.0 * t146
-            + t19.1 * t376;
-        let t385 = nu[5] * t19.0 * t138;
-        let t386 = t19.1 * t365;
-        let t387 = nu[5] * t19.1 * t139;
-        let t388 = t19.0 * t342;
-        let t389 = t386 - t385 - t387 - t388;
+        let t359 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t360 = t359 * nu[8] * t15.0 - t354 * nu[8] * t15.1;
+        let t361 = t335 * t12.1 * t12.0 * t360;
+        let t362 = (t350 - t345 + t357 - t358 - t361);
+        let t363 = (t331 - t325 - t328);
+        let t364 = t0 * (t334 - t363 - t333 - t345 + t350 + t357 - t358 - t361);
+        let t365 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t366 = t0 * (t340 + t343);
+        let t367 = t0 * t348 * t344 - t335 * t12.1 * t12.0 * t356;
+        let t368 = t365 + t366 + t367;
+        let t369 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t370 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t371 = t370 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t337
+            - t339 + t342;
+        let t372 = t369 + t371;
+        let t373 = t368 - t372;
+        let t374 = t335 * nu[6] * t11.1 * t11.0 * t373;
+        let t375 = t11.1 * t11.1;
+        let t376 = t11.0 * t11.0;
+        let t377 = t375 - t376;
+        let t378 = t363 + t333;
+        let t379 = t334 - t345 + t350 + t357 - t358 - t361 + t378;
+        let t380 = t0 * t377 * t379;
+        let t381 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t382 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t383 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t384 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t385 = t382 + t182 * t24 - ((t383 * t15.1 * t15.0 - t384 * t338));
+        let t386 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t387 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t388 = t387 * t15.1 - t353 * t15.0;
         (
+            t359,
             t360,
             t361,
             t362,
@@ -13085,10 +13095,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t386,
             t387,
             t388,
-            t389,
         )
     };
     let (
+        t389,
         t390,
         t391,
         t392,
@@ -13118,47 +13128,46 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t416,
         t417,
         t418,
-        t419,
     ) = {
-        let t390 = nu[5] * t19.1 * t138 + t19.0 * t365 - nu[5] * t19.0 * t139
-            + t19.1 * t342;
-        let t391 = (t380 - t379 + t381 - t382 - t383);
-        let t392 = (nu[5] * t31 * t147 - nu[5] * t32 * t147 + t19.1 * t19.0 * t377
-            - t252 * nu[5] * t19.1 * t19.0 * t144 + t33 * t372);
-        let t393 = t384;
-        let t394 = t390;
-        let t395 = t154 * t389;
-        let t396 = t378 - t391 + t395;
-        let t397 = t19.1 * t374 - nu[5] * t19.0 * t145 - nu[5] * t19.1 * t146
-            - t19.0 * t376 - t18 * t366;
-        let t398 = t17 * t390;
-        let t399 = t398 - t392;
-        let t400 = t378 - t379 + t380 + t381 - t382 - t383
-            - ((t350 - t367 - t369 - t370 + t395));
-        let t401 = t89
-            * (t350 - t367 - t369 - t370 + t378 - t379 + t380 + t381 - t382 - t383
-                + t395);
-        let t402 = t114 * nu[4] * t16.1 * t16.0 * t166;
-        let t403 = t89 * t30 * t400;
-        let t404 = t25 * nu[4] * t29 * t163;
-        let t405 = t114 * nu[4] * t28 * t163;
-        let t406 = t114 * t16.1 * t16.0 * t397;
-        let t407 = nu[4] * t29 * t166;
-        let t408 = nu[4] * t28 * t166;
-        let t409 = t16.1 * t16.0 * t400;
-        let t410 = t252 * nu[4] * t16.1 * t16.0 * t163;
-        let t411 = t30 * t397;
-        let t412 = nu[4] * t16.0 * t157;
-        let t413 = t16.1 * t389;
-        let t414 = nu[4] * t16.1 * t158;
-        let t415 = t16.0 * t366;
-        let t416 = t413 - t412 - t414 - t415;
-        let t417 = nu[4] * t16.1 * t157 + t16.0 * t389 - nu[4] * t16.0 * t158
-            + t16.1 * t366;
-        let t418 = (nu[4] * t16.1 * t164 + t16.0 * t399 - nu[4] * t16.0 * t165
-            - t16.1 * t384);
-        let t419 = nalgebra::convert::<f64, T>(0.632_f64) * t390;
+        let t389 = t386 + t388;
+        let t390 = t12.1 * t385 + t12.0 * t389;
+        let t391 = t381 + t390;
+        let t392 = t351 * nu[6] * t376 * t391;
+        let t393 = t335 * nu[6] * t375 * t391;
+        let t394 = (t383 * nu[8] * t330
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t327
+            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t15.1
+                * t15.0);
+        let t395 = t182 * t74;
+        let t396 = t395 - t394;
+        let t397 = t353 * nu[8] * t15.1 + t354 * nu[8] * t15.0;
+        let t398 = t12.1 * t396 - nu[7] * t12.0 * t385 + nu[7] * t12.1 * t389
+            - t12.0 * t397;
+        let t399 = t335 * t11.1 * t11.0 * t398;
+        let t400 = nalgebra::convert::<f64, T>(0.768_f64) * t79;
+        let t401 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t402 = t401 * t76;
+        let t403 = t0
+            * (t334 - t362 + t364 - t374 + t380 + t392 - t393 - t399 - t400 - t402);
+        let t404 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t405 = t0 * (t368 + t372);
+        let t406 = t0 * t377 * t373 - t335 * t11.1 * t11.0 * t391;
+        let t407 = nalgebra::convert::<f64, T>(0.768_f64) * t32;
+        let t408 = t404 + nalgebra::convert::<f64, T>(0.75644928_f64) + t405 + t406
+            - t407;
+        let t409 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t410 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t411 = t410 + t366 - t367;
+        let t412 = t401 * t27;
+        let t413 = t409 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t411
+            - t412;
+        let t414 = t408 - t413;
+        let t415 = t335 * nu[5] * t9.1 * t9.0 * t414;
+        let t416 = t9.1 * t9.1;
+        let t417 = t9.0 * t9.0;
+        let t418 = t416 - t417;
         (
+            t389,
             t390,
             t391,
             t392,
@@ -13188,10 +13197,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t416,
             t417,
             t418,
-            t419,
         )
     };
     let (
+        t419,
         t420,
         t421,
         t422,
@@ -13221,48 +13230,48 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t446,
         t447,
         t448,
-        t449,
     ) = {
-        let t420 = t15 * t417;
-        let t421 = t89
-            * (t378 - t391 + t395 + t401 - t402 + t403 + t404 - t405 - t406 - t419);
-        let t422 = nu[3] * t13.0 * t170;
-        let t423 = t13.1 * t416;
-        let t424 = nu[3] * t13.1 * t174;
-        let t425 = t13.0 * t390;
-        let t426 = t423 - t422 - t424 - t425;
-        let t427 = (t89 * (t26 - t27)
-            * (t401 - t402 + t403 + t404 - t405 - t406 - t419 - t396)
-            - t114 * nu[3] * t13.1 * t13.0 * (t176 - t177) + t25 * nu[3] * t27 * t179
-            - t114 * nu[3] * t26 * t179
-            - t114 * t13.1 * t13.0
-                * (t15 * t416
-                    - ((t16.1 * t399 - nu[4] * t16.0 * t164 - nu[4] * t16.1 * t165
-                        + t16.0 * t384))));
-        let t428 = t421 - t427;
-        let t429 = (t180 * t310 + t12 * t426 - t181 * t309 + t11 * t417);
-        let t430 = t180 * t257;
-        let t431 = t181 * t257;
-        let t432 = t417;
-        let t433 = t13.1 * t176 * t257;
-        let t434 = t13.0 * t179 * t257;
-        let t435 = t13.1 * t179 * t257;
-        let t436 = t13.0 * t177 * t257;
-        let t437 = t13.0 * t175 * t257;
-        let t438 = t13.1 * t175 * t257;
-        let t439 = t13.1 * t178 * t257;
-        let t440 = nu[3] * (t47 + t15 * t171 - ((t16.0 * t164 + t16.1 * t165)));
-        let t441 = nu[3] * (t0 + t16.1 * t16.0 * t166 + t30 * t163);
-        let t442 = t13.0 * t178 * t257;
-        let t443 = nu[3] * t170;
-        let t444 = nu[3] * t174;
-        let t445 = t13.1 * t174 * t257 + (t13.0 * t170 * t257 + t13.1 * t174 * t257)
-            + t13.0 * t170 * t257;
-        let t446 = t160 * t261;
-        let t447 = t163 * t259;
-        let t448 = t163 * t261;
-        let t449 = t161 * t259;
+        let t419 = t364 - t374 + t380 + t392 - t393 - t399 - t400
+            - ((t334 - t362 - t402));
+        let t420 = t0 * t418 * t419;
+        let t421 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t422 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t423 = t422 + (t12.1 * t12.0 * t344 + t348 * t356);
+        let t424 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t425 = t12.0 * t385 - t12.1 * t389;
+        let t426 = t424 - t425;
+        let t427 = t11.1 * t423 + t11.0 * t426;
+        let t428 = t427 - nalgebra::convert::<f64, T>(0.1625184_f64) + t132 * t27
+            + t121 * t32 - t421;
+        let t429 = t351 * nu[5] * t417 * t428;
+        let t430 = t335 * nu[5] * t416 * t428;
+        let t431 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t432 = nu[7] * t346 * t344 - nu[7] * t347 * t344 + t12.1 * t12.0 * t349
+            - t431 * nu[7] * t12.1 * t12.0 * t356 + t348 * t360;
+        let t433 = nu[7] * t12.1 * t385 + t12.0 * t396 + nu[7] * t12.0 * t389
+            + t12.1 * t397;
+        let t434 = t132 * t76
+            - ((nu[6] * t11.0 * t423 - t11.1 * t432 - nu[6] * t11.1 * t426
+                + t11.0 * t433)) + t134 * t79;
+        let t435 = t335 * t9.1 * t9.0 * t434;
+        let t436 = (t420 - t415 + t429 - t430 - t435);
+        let t437 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t438 = t437 * t81;
+        let t439 = (t380 - t374 + t392 - t393 - t399);
+        let t440 = t0
+            * (t364 - t439 - t400 - t402 + t403 - t415 + t420 + t429 - t430 - t435
+                + t438);
+        let t441 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t442 = t0 * (t408 + t413);
+        let t443 = t0 * t418 * t414 - t335 * t9.1 * t9.0 * t428;
+        let t444 = t441 + t442 + t443;
+        let t445 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t446 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t447 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t448 = t447 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t405 - t406
+            - t407 - t412;
         (
+            t419,
             t420,
             t421,
             t422,
@@ -13292,10 +13301,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t446,
             t447,
             t448,
-            t449,
         )
     };
     let (
+        t449,
         t450,
         t451,
         t452,
@@ -13325,39 +13334,42 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t476,
         t477,
         t478,
-        t479,
     ) = {
-        let t450 = t159 * t259;
-        let t451 = t159 * t261;
-        let t452 = t162 * t261;
-        let t453 = t165 * t262;
-        let t454 = t164 * t262;
-        let t455 = t162 * t259;
-        let t456 = t157 * t262;
-        let t457 = t158 * t262;
-        let t458 = t366;
-        let t459 = t141 * t265;
-        let t460 = t144 * t264;
-        let t461 = t144 * t265;
-        let t462 = t142 * t264;
-        let t463 = t140 * t264;
-        let t464 = t140 * t265;
-        let t465 = t143 * t265;
-        let t466 = t146 * t266;
-        let t467 = t145 * t266;
-        let t468 = t143 * t264;
-        let t469 = t138 * t266;
-        let t470 = t139 * t266;
-        let t471 = t138 * t264 - t139 * t265 - ((t139 * t265 - t138 * t264));
-        let t472 = t122 * t270;
-        let t473 = t125 * t268;
-        let t474 = t125 * t270;
-        let t475 = t123 * t268;
-        let t476 = t121 * t268;
-        let t477 = t121 * t270;
-        let t478 = t124 * t270;
-        let t479 = t127 * t271;
+        let t449 = t437 * t34;
+        let t450 = t445 + t446 + t448 + t449;
+        let t451 = t444 - t450;
+        let t452 = t335 * nu[4] * t7.1 * t7.0 * t451;
+        let t453 = t7.1 * t7.1;
+        let t454 = t7.0 * t7.0;
+        let t455 = t453 - t454;
+        let t456 = t403 - t415 + t420 + t429 - t430 - t435
+            - ((t364 - t439 - t400 - t402 + t438));
+        let t457 = t0 * t455 * t456;
+        let t458 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t459 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t460 = t11.1 * t11.0 * t373 + t377 * t391 + t134 * t38 - t459;
+        let t461 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t462 = t11.1 * t426 - t11.0 * t423;
+        let t463 = t132 * t38 - t462 - t461;
+        let t464 = t9.1 * t460 - t9.0 * t463;
+        let t465 = t464 - t121 * t39 - t458;
+        let t466 = t351 * nu[4] * t454 * t465;
+        let t467 = t335 * nu[4] * t453 * t465;
+        let t468 = nu[6] * t376 * t373;
+        let t469 = nu[6] * t375 * t373;
+        let t470 = t11.1 * t11.0 * t379;
+        let t471 = t431 * nu[6] * t11.1 * t11.0 * t391;
+        let t472 = t377 * t398;
+        let t473 = t134 * t84;
+        let t474 = t469 - t468 + t470 - t471 + t472 + t473;
+        let t475 = (nu[6] * t11.1 * t423 + t11.0 * t432 + nu[6] * t11.0 * t426
+            + t11.1 * t433);
+        let t476 = t132 * t84;
+        let t477 = t475 + t476;
+        let t478 = t9.1 * t474 - nu[5] * t9.0 * t460 - nu[5] * t9.1 * t463 - t9.0 * t477
+            - t121 * t84;
         (
+            t449,
             t450,
             t451,
             t452,
@@ -13387,10 +13399,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t476,
             t477,
             t478,
-            t479,
         )
     };
     let (
+        t479,
         t480,
         t481,
         t482,
@@ -13420,40 +13432,49 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t506,
         t507,
         t508,
-        t509,
     ) = {
-        let t480 = t126 * t271;
-        let t481 = t124 * t268;
-        let t482 = t119 * t271;
-        let t483 = t120 * t271;
-        let t484 = t120 * t270 + t119 * t268 + (t119 * t268 + t120 * t270);
-        let t485 = t255 * t484;
-        let t486 = t106 * t275;
-        let t487 = t109 * t273;
-        let t488 = t109 * t275;
-        let t489 = t107 * t273;
-        let t490 = t105 * t273;
-        let t491 = t105 * t275;
-        let t492 = t108 * t275;
-        let t493 = t111 * t276;
-        let t494 = t110 * t276;
-        let t495 = t108 * t273;
-        let t496 = t103 * t276;
-        let t497 = t118 * t276;
-        let t498 = t103 * t273 - t104 * t275 - ((t118 * t275 - t103 * t273));
-        let t499 = t89 * t21.1 * t326;
-        let t500 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t277;
-        let t501 = t251 * t277;
-        let t502 = t95 * t279;
-        let t503 = t98 * t279;
-        let t504 = t92 * t278;
-        let t505 = t504 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t277
-            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t279;
-        let t506 = t304 - t306 - t503;
-        let t507 = t503 + (t304 - t306);
-        let t508 = t81 * t277 - t82 * t278 - ((t98 * t278 - t214 * t277));
-        let t509 = t9 * nu[1] * t12 + nu[0] * t11;
+        let t479 = t335 * t7.1 * t7.0 * t478;
+        let t480 = nalgebra::convert::<f64, T>(0.632_f64) * t89;
+        let t481 = t0
+            * (t403 - t436 + t438 + t440 - t452 + t457 + t466 - t467 - t479 - t480);
+        let t482 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t483 = t0 * (t444 + t450);
+        let t484 = t0 * t455 * t451 - t335 * t7.1 * t7.0 * t465;
+        let t485 = nalgebra::convert::<f64, T>(0.632_f64) * t45;
+        let t486 = nalgebra::convert::<f64, T>(0.0508752_f64) + t482 + t483 + t484
+            - t485;
+        let t487 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t488 = t487 + t446 + t442 - t443 + t449;
+        let t489 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t488;
+        let t490 = t6.1 * t6.1;
+        let t491 = t6.0 * t6.0;
+        let t492 = t403 - t436 + t438;
+        let t493 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t494 = t493 + t134 * t44 - ((t9.1 * t9.0 * t414 + t418 * t428));
+        let t495 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t496 = t9.0 * t460 + t9.1 * t463;
+        let t497 = t495 - t496;
+        let t498 = t7.1 * t494 - t7.0 * t497;
+        let t499 = nalgebra::convert::<f64, T>(0.00298574_f64) + t108 * t41 - t498;
+        let t500 = (nu[5] * t416 * t414 - nu[5] * t417 * t414 + t9.1 * t9.0 * t419
+            - t431 * nu[5] * t9.1 * t9.0 * t428 + t418 * t434);
+        let t501 = t134 * t89;
+        let t502 = t501 - t500;
+        let t503 = nu[5] * t9.1 * t460 + t9.0 * t474 - nu[5] * t9.0 * t463 + t9.1 * t477;
+        let t504 = (t0 * (t490 - t491)
+            * (t440 - t452 + t457 + t466 - t467 - t479 - t480 - t492)
+            - t335 * nu[3] * t6.1 * t6.0 * (t486 - t489) + t351 * nu[3] * t491 * t499
+            - t335 * nu[3] * t490 * t499
+            - t335 * t6.1 * t6.0
+                * (t108 * t86
+                    - ((t7.1 * t502 - nu[4] * t7.0 * t494 - nu[4] * t7.1 * t497
+                        + t7.0 * t503))));
+        let t505 = t481 - t504;
+        let t506 = nu[4] * t454 * t451;
+        let t507 = nu[4] * t453 * t451;
+        let t508 = t7.1 * t7.0 * t456;
         (
+            t479,
             t480,
             t481,
             t482,
@@ -13483,10 +13504,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t506,
             t507,
             t508,
-            t509,
         )
     };
     let (
+        t509,
         t510,
         t511,
         t512,
@@ -13516,39 +13537,40 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t536,
         t537,
         t538,
-        t539,
     ) = {
-        let t510 = nu[0] * t12;
-        let t511 = t256 - t510;
-        let t512 = t15 * nu[3] + t13.1 * t509;
-        let t513 = t256 + t15 * t13.0 * t257 - t510;
-        let t514 = t16.1 * t513;
-        let t515 = t16.1 * t512 + t16.0 * t513;
-        let t516 = t16.0 * t512;
-        let t517 = t514 - t516;
-        let t518 = t263 + t514 - t516;
-        let t519 = t13.0 * t509 - t18 * t261;
-        let t520 = t19.1 * t515;
-        let t521 = t19.0 * t519;
-        let t522 = t19.1 * t519;
-        let t523 = t520 - t521;
-        let t524 = t19.0 * t515;
-        let t525 = t522 + t524;
-        let t526 = t20 * t266 + t520 - t521;
-        let t527 = t18 * t266 + t522 + t524;
-        let t528 = t263 - t34 * t264 - t17 * t265 + t514 - t516;
-        let t529 = t21.1 * t528;
-        let t530 = t21.1 * t526 + t21.0 * t528;
-        let t531 = t21.0 * t526;
-        let t532 = t529 - t531;
-        let t533 = t22.1 * t527;
-        let t534 = t22.1 * t530 - t22.0 * t527;
-        let t535 = t22.0 * t530;
-        let t536 = t533 + t535;
-        let t537 = t23 * t276 - t533 - t535;
-        let t538 = t216 * t275 + t529 - t531;
-        let t539 = t24.1 * t534 - t24.0 * t538;
+        let t509 = t431 * nu[4] * t7.1 * t7.0 * t465;
+        let t510 = t455 * t478;
+        let t511 = t6.1 * t486 * t96;
+        let t512 = t6.0 * t499 * t96;
+        let t513 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t482 + t483
+            - t484 - t485;
+        let t514 = t6.1 * t513 * t96;
+        let t515 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t516 = nu[3] * (t515 + t108 * t51 - ((t7.0 * t494 + t7.1 * t497)));
+        let t517 = t6.1 * t52 * t99;
+        let t518 = t41 * t221;
+        let t519 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t520 = t404 * t128;
+        let t521 = t421 * t117;
+        let t522 = t459 * t114;
+        let t523 = t29 * t207;
+        let t524 = t115 * t197;
+        let t525 = t365 * t145;
+        let t526 = t381 * t130;
+        let t527 = t422 * t125;
+        let t528 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t529 = t528 * t152;
+        let t530 = t126 * t191;
+        let t531 = t336 * t156;
+        let t532 = t352 * t147;
+        let t533 = t382 * t142;
+        let t534 = t141 * t191;
+        let t535 = t143 * t181;
+        let t536 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t537 = t353 * t154;
+        let t538 = t23 * t183;
         (
+            t509,
             t510,
             t511,
             t512,
@@ -13578,10 +13600,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t536,
             t537,
             t538,
-            t539,
         )
     };
     let (
+        t539,
         t540,
         t541,
         t542,
@@ -13611,42 +13633,51 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t566,
         t567,
         t568,
-        t569,
     ) = {
-        let t540 = t24.1 * t538 + t24.0 * t534;
-        let t541 = t45 * t511;
-        let t542 = t46 * t13.0 * t509;
-        let t543 = t49 * t13.0 * t509;
-        let t544 = t240 * t517;
-        let t545 = t58 * t518;
-        let t546 = t243 * t525;
-        let t547 = t2 * t518;
-        let t548 = t246 * t527;
-        let t549 = t247 * t532;
-        let t550 = t73 * t532;
-        let t551 = t248 * t536;
-        let t552 = t82 * t537;
-        let t553 = t83 * t539;
-        let t554 = t214 * t537;
-        let t555 = t84 * t277 + t86 * t278 - t303 + t552 + t251 * t540;
-        let t556 = t88 * t279 - t86 * t277
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t278 + t553 - t554;
-        let t557 = t6 * t539 - t306;
-        let t558 = t6 * t540;
-        let t559 = (t83 * t277 - t305) + t558;
-        let t560 = t6 * t537;
-        let t561 = t24.1 * t555;
-        let t562 = t24.0 * t556;
-        let t563 = t24.1 * t557;
-        let t564 = t24.0 * t559;
-        let t565 = t24.0 * t557 - t24.1 * t559;
-        let t566 = t299 - t300 + t301 - t550 - t551 + t561 - t562;
-        let t567 = t78 * t273 - t76 * t275 - t80 * t276 - t87 * t277 - t88 * t278
-            + t85 * t279 - t74 * t534 - t249 * t532 - t81 * t540 - t98 * t539
-            + t23 * t565;
-        let t568 = t302 + t5 * t534 + t563 + t564;
-        let t569 = (t74 * t273 + t249 * t276) + t307 - t5 * t536 + t560;
+        let t539 = t536 * t169 + t384 * t157 - t537 + t538 + t155 * t171;
+        let t540 = t15.1 * t539;
+        let t541 = t168 * t165;
+        let t542 = t63 * t183;
+        let t543 = t387 * t154 - t384 * t169
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t157 + t541 - t542;
+        let t544 = t15.0 * t543;
+        let t545 = t531 - t532 + t533 - t534 - t535 + t540 - t544;
+        let t546 = t12.1 * t545;
+        let t547 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t548 = t352 * t156 - t341 * t147 - t386 * t142 - t353 * t169 - t387 * t157
+            + t547 * t154 - t22 * t153 - t177 * t191 - t14 * t171 - t16 * t165
+            + t182 * t190;
+        let t549 = t12.0 * t548;
+        let t550 = t525 + t526 - t527 + t529 + t530 + t546 - t549;
+        let t551 = t11.1 * t550;
+        let t552 = t381 * t145 + t369 * t130 + t424 * t125 + t382 * t156 + t386 * t147
+            + t370 * t142 - t30 * t140 - t13 * t181 + t189 * t153
+            - ((t15.0 * t539 + t15.1 * t543)) + t182 * (t178 + t184);
+        let t553 = t11.0 * t552;
+        let t554 = t209 + t210;
+        let t555 = t136 * t554;
+        let t556 = t520 + t521 - t522 - t523 - t524 + t551 - t553 - t555;
+        let t557 = t196 * t207 - t421 * t128 - t409 * t117 - t461 * t114 - t37 * t124
+            - ((t424 * t130 - t422 * t145 + t410 * t125 - t528 * t140
+                - ((t12.0 * t545 + t12.1 * t548)))) + t134 * t554;
+        let t558 = (t515 * nu[3] - t519 * t6.0 * t96
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t6.1 * t96
+            + t50 * t6.1 * t99
+            - ((t493 * t116 + t495 * t105 + t487 * t101 + t8 * t206 - t214 * t113
+                - ((t9.0 * t556 + t9.1 * t557)) + t134 * (t208 - t205 + t209 + t210))));
+        let t559 = nalgebra::convert::<f64, T>(0.0508752_f64) * t6.0 * t96;
+        let t560 = t519 * t6.1 * t96;
+        let t561 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t562 = t561 * nu[3];
+        let t563 = (nu[4] * t7.1 * t494 + t7.0 * t502 - nu[4] * t7.0 * t497
+            - t7.1 * t503);
+        let t564 = t108 * t93;
+        let t565 = t6.1 * t499 * t96;
+        let t566 = t6.0 * t489 * t96;
+        let t567 = nu[3] * (t561 + t7.1 * t7.0 * t451 + t455 * t465);
+        let t568 = t6.0 * t513 * t96;
         (
+            t539,
             t540,
             t541,
             t542,
@@ -13676,10 +13707,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t566,
             t567,
             t568,
-            t569,
         )
     };
     let (
+        t569,
         t570,
         t571,
         t572,
@@ -13709,48 +13740,47 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t596,
         t597,
         t598,
-        t599,
     ) = {
-        let t570 = t22.1 * t566;
-        let t571 = t22.0 * t567;
-        let t572 = t22.1 * t568;
-        let t573 = t22.0 * t569;
-        let t574 = t295 + t296 - t297 + t548 + t549 + t570 - t571;
-        let t575 = t3 * t268 + t69 * t270 + t71 * t271 + t79 * t273 + t80 * t275
-            + t77 * t276 - t67 * t530 - t72 * t536 + t250 * t534
-            - ((t24.0 * t555 + t24.1 * t556)) + t23 * (t307 + t560);
-        let t576 = nalgebra::convert::<f64, T>(1.9_f64) * t530 - t298 + t572 - t573;
-        let t577 = t247 * t268 - ((t250 * t273 - t72 * t275)) - t565
-            + nalgebra::convert::<f64, T>(3.5_f64) * t532;
-        let t578 = t66 * t268 + nalgebra::convert::<f64, T>(1.9_f64) * t527
-            - ((t22.0 * t568 + t22.1 * t569));
-        let t579 = t21.1 * t574;
-        let t580 = t21.0 * t575;
-        let t581 = t21.1 * t576;
-        let t582 = t21.0 * t576;
-        let t583 = t21.1 * t577;
-        let t584 = t21.0 * t577;
-        let t585 = t582 + t583;
-        let t586 = t34 * t585;
-        let t587 = t290 + t291 - t292 - t545 - t546 + t579 - t580 - t586;
-        let t588 = t244 * t518 - t63 * t264 - t61 * t265 - t65 * t266 - t59 * t523
-            - ((t71 * t270 - t4 * t268 + t70 * t271 - t246 * t530
-                - ((t22.0 * t566 + t22.1 * t567)))) + t17 * t585;
-        let t589 = t293 + t2 * t523 + t581 - t584;
-        let t590 = (t244 * t266 - t59 * t264) + t2 * t525 + t578;
-        let t591 = t19.1 * t587;
-        let t592 = t19.0 * t588;
-        let t593 = t19.1 * t589;
-        let t594 = t19.0 * t590;
-        let t595 = t19.0 * t589 - t19.1 * t590;
-        let t596 = t52 * t261 - t54 * t259 + t56 * t262 - t64 * t264 + t65 * t265
-            + t62 * t266 - t50 * t515 - t241 * t13.0 * t509 + t57 * t525 + t245 * t523
-            + t21.0 * t574 + t21.1 * t575 + t17 * t578 + t20 * (t581 - t584)
-            + t17 * t595;
-        let t597 = t1 * t515 - t289 + t593 + t594;
-        let t598 = (t50 * t259 + t241 * t262) - t294 + t1 * t517 + t547 + t582 + t583;
-        let t599 = t16.1 * (t286 - t287 + t288 + t543 + t544 + t591 - t592);
+        let t569 = t42 * t221;
+        let t570 = t50 * t6.0 * t99;
+        let t571 = t441 * t116;
+        let t572 = t458 * t105;
+        let t573 = t493 * t101;
+        let t574 = t36 * t6.0 * t99;
+        let t575 = t102 * t206;
+        let t576 = t9.1 * t556;
+        let t577 = t9.0 * t557;
+        let t578 = t7.1 * (t571 - t572 + t573 + t574 + t575 + t576 - t577);
+        let t579 = t445 * t105 - t458 * t116 + t495 * t101 - t459 * t128 + t461 * t117
+            + t447 * t114 - t43 * t113 - t203 * t6.0 * t99 + t10 * t197 + t204 * t124
+            + t11.0 * t550 + t11.1 * t552 + t134 * t198 + t132 * (t188 - t193)
+            + t134 * t215;
+        let t580 = t7.0 * t579;
+        let t581 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t582 = t581 * (t219 + t220);
+        let t583 = t6.0 * t52 * t99;
+        let t584 = t46 * t221;
+        let t585 = t0 * t6.0
+            * (t507 - t506 + t508 - t509 + t510 - t511 + t512 - t514 - t516 + t517 - t518
+                - t558)
+            + t0 * t6.1
+                * (t562 - t559 - t560 - t563 + t564 - t565 + t566 + t567 + t568 - t569
+                    + t570 + t578 - t580 - t582 - t583 - t584);
+        let t586 = t444 * t105;
+        let t587 = t465 * t116;
+        let t588 = t488 * t105;
+        let t589 = t497 * t101;
+        let t590 = t45 * t113;
+        let t591 = t6.0 * t35 * t99;
+        let t592 = t579;
+        let t593 = t501 - t500 + t586 - t587 + t588 - t589 - t590 - t591 - t592;
+        let t594 = t503;
+        let t595 = t465 * t105;
+        let t596 = t450 * t116;
+        let t597 = t494 * t101;
+        let t598 = t488 * t116;
         (
+            t569,
             t570,
             t571,
             t572,
@@ -13780,10 +13810,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t596,
             t597,
             t598,
-            t599,
         )
     };
     let (
+        t599,
         t600,
         t601,
         t602,
@@ -13813,58 +13843,43 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t626,
         t627,
         t628,
-        t629,
     ) = {
-        let t600 = t16.0 * t596;
-        let t601 = t16.1 * t597;
-        let t602 = t16.0 * t597;
-        let t603 = t16.1 * t598;
-        let t604 = t16.0 * t598;
-        let t605 = t14 * (t602 + t603);
-        let t606 = t46 * t13.0 * t257
-            - nalgebra::convert::<f64, T>(3.6_f64) * t13.0 * t509
-            - ((t1 * t13.0 * t509 - ((t48 * t261 - t242 * t259)) - t595));
-        let t607 = t13.1
-            * (nalgebra::convert::<f64, T>(3.6_f64) * t13.1 * t509 - t285 + t601 - t604);
-        let t608 = t13.0 * t606;
-        let t609 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t13.0 * t257
-            + t602 + t603 + nalgebra::convert::<f64, T>(7.5_f64) * t511;
-        let t610 = t12
-            * (t281 + nalgebra::convert::<f64, T>(3.9_f64) * t509 + t607 - t608);
-        let t611 = t11 * t609;
-        let t612 = nalgebra::convert::<f64, T>(17.63_f64) * t511;
-        let t613 = t609;
-        let t614 = t612 - t430 - t432 - t613;
-        let t615 = t430 + t432 + (t612 - t613);
-        let t616 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t509;
-        let t617 = t281 - t422 + t423 - t424 - t425 - t431 + t607 - t608 - t616;
-        let t618 = t423 - t422 - t424 - t425 - t431 - ((t281 + t607 - t608 - t616));
-        let t619 = t13.1 * t175 * t509;
-        let t620 = t13.0 * t175 * t509;
-        let t621 = nalgebra::convert::<f64, T>(13.73_f64) * t13.0 * t509;
-        let t622 = t170 * t511;
-        let t623 = t174 * t511;
-        let t624 = (t47 * nu[3] - t239 * t13.0 * t257
-            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t13.1 * t257
-            + t46 * t13.1 * t509
-            - ((t55 * t259 + t56 * t261 + t53 * t262 + t48 * t517 - t242 * t515
-                - ((t19.0 * t587 + t19.1 * t588)) + t17 * (t547 - t294 + t582 + t583))));
-        let t625 = t606;
-        let t626 = nalgebra::convert::<f64, T>(10.13_f64) * t13.1 * t509;
-        let t627 = t89 * t13.0
-            * (t408 - t407 + t409 - t410 + t411 - t433 + t434 - t439 - t440 + t619 - t622
-                - t624)
-            + t89 * t13.1
-                * (t284 - t282 - t283 - t418 + t420 - t435 + t436 + t441 + t442 - t541
-                    + t542 + t599 - t600 - t605 - t620 - t623);
-        let t628 = t89 * t13.1 * (t437 - t394 - t443 - t621 - t625)
-            - t254 * t13.0
-                * (t413 - t285 - t412 - t414 - t415 + t438 - t444 + t601 - t604 - t626);
-        let t629 = t89 * t13.1 * (t394 + t443 + (t437 - t621 - t625))
-            + t254 * t13.0
-                * (t413 - t412 - t414 - t415 - t444
-                    - ((t438 - t285 + t601 - t604 - t626)));
+        let t599 = t45 * t206;
+        let t600 = t6.0 * t40 * t99;
+        let t601 = t571 - t572 + t573 - t594 + t595 - t596 + t597 - t598 + t574 + t575
+            + t576 - t577 - t599 - t600;
+        let t602 = t6.0 * (t0 * t7.1 * t593 - t229 * t7.0 * t601 - t581 * t255)
+            - t229 * t6.1 * t492;
+        let t603 = t408 * t117;
+        let t604 = t428 * t128;
+        let t605 = t448 * t117;
+        let t606 = t463 * t114;
+        let t607 = t39 * t124;
+        let t608 = t28 * t207;
+        let t609 = t557;
+        let t610 = t469 - t468 + t470 - t471 + t472 + t473 - t603 - t604 - t605 - t606
+            + t607 - t608 - t609;
+        let t611 = t428 * t117;
+        let t612 = t413 * t128;
+        let t613 = t460 * t114;
+        let t614 = t448 * t128;
+        let t615 = t39 * t197;
+        let t616 = t33 * t207;
+        let t617 = t520 + t521 - t522 + t475 + t476 - t611 - t612 + t613 - t614 - t523
+            - t524 + t551 - t553 - t555 - t615 - t616;
+        let t618 = t0 * t9.1 * t610 - t229 * t9.0 * t617;
+        let t619 = t364 - t439 - t400 - t402;
+        let t620 = t0 * t619 + t134 * t269;
+        let t621 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t622 = t621 * t256 - ((t0 * t9.0 * t610 + t0 * t9.1 * t617));
+        let t623 = t6.0 * (t7.1 * t618 - t7.0 * t620 - t581 * t271) - t6.1 * t622;
+        let t624 = t432;
+        let t625 = t368 * t130;
+        let t626 = t391 * t145;
+        let t627 = t411 * t130;
+        let t628 = t426 * t125;
         (
+            t599,
             t600,
             t601,
             t602,
@@ -13894,10 +13909,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t626,
             t627,
             t628,
-            t629,
         )
     };
     let (
+        t629,
         t630,
         t631,
         t632,
@@ -13927,54 +13942,40 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t656,
         t657,
         t658,
-        t659,
     ) = {
-        let t630 = (t89 * t13.0
-            * (t408 - t407 + t409 - t410 + t411 - t439 - t440 - t622
-                - ((t434 - t433 + t619 - t624)))
-            + t89 * t13.1
-                * (t420 - t418 + t441 + t442 - t623
-                    - ((t284 - t282 - t283 - t435 + t436 - t541 + t542 + t599 - t600
-                        - t605 - t620))));
-        let t631 = t159 * t515;
-        let t632 = t159 * t517;
-        let t633 = nalgebra::convert::<f64, T>(10.13_f64) * t517;
-        let t634 = t13.0 * t157 * t509;
-        let t635 = t13.0 * t158 * t509;
-        let t636 = t596;
-        let t637 = t598;
-        let t638 = t398 - t392 + t446 - t447 + t452 - t453 - t631 - t634 - t636;
-        let t639 = t398 - t392 + t452 - t453 - t634 - ((t446 - t447 - t631 - t636));
-        let t640 = t286 - t287 + t288 - t393 + t448 - t449 + t454 - t455 + t543 + t544
-            + t591 - t592 - t632 - t635;
-        let t641 = t454 - t393 - t455 - t635
-            - ((t286 - t287 + t288 + t448 - t449 + t543 + t544 + t591 - t592 - t632));
-        let t642 = t450 - t456 - t458 + t633 - t637;
-        let t643 = t456 + t458 + (t450 + t633 - t637);
-        let t644 = nalgebra::convert::<f64, T>(7.73_f64) * t515;
-        let t645 = t386 - t289 - t385 - t387 - t388 + t451 - t457 + t593 + t594 - t644;
-        let t646 = t386 - t385 - t387 - t388 - t457
-            - ((t451 - t289 + t593 + t594 - t644));
-        let t647 = t89 * t16.1 * t642 - t254 * t16.0 * t645;
-        let t648 = t89 * t16.0 * t642 + t89 * t16.1 * t645;
-        let t649 = t89 * t16.1 * t643 + t254 * t16.0 * t646;
-        let t650 = t89 * t16.1 * t646 - t89 * t16.0 * t643;
-        let t651 = t13.0 * (t89 * t16.1 * t638 - t254 * t16.0 * t640 - t14 * t648)
-            - t254 * t13.1 * t396;
-        let t652 = t89 * t13.0
-            * (t158 * t261 + t157 * t259 + (t157 * t259 + t158 * t261)) + t13.1 * t647;
-        let t653 = (t13.0 * (t89 * t16.1 * t639 - t254 * t16.0 * t641 - t14 * t650)
-            - t254 * t13.1
-                * (t378 - t391 + t395 + t165 * t259 - t164 * t261 + t158 * t517
-                    + t157 * t515
-                    - ((t164 * t261 - t165 * t259 - t157 * t515 - t158 * t517))));
-        let t654 = t140 * t523;
-        let t655 = t140 * t525;
-        let t656 = nalgebra::convert::<f64, T>(7.73_f64) * t525;
-        let t657 = t138 * t518;
-        let t658 = t139 * t518;
-        let t659 = t588;
+        let t629 = t32 * t140;
+        let t630 = t20 * t152;
+        let t631 = t552;
+        let t632 = t625 - t624 - t626 + t627 - t628 - t629 - t630 - t631;
+        let t633 = t433;
+        let t634 = t391 * t130;
+        let t635 = t372 * t145;
+        let t636 = t423 * t125;
+        let t637 = t411 * t145;
+        let t638 = t32 * t191;
+        let t639 = t26 * t152;
+        let t640 = t525 + t526 - t527 - t633 + t634 - t635 - t636 - t637 + t529 + t530
+            + t546 - t549 - t638 - t639;
+        let t641 = t0 * t11.1 * t632 - t229 * t11.0 * t640 - t136 * t284;
+        let t642 = t334 - t362;
+        let t643 = t134 * t284;
+        let t644 = t643 - t229 * t642;
+        let t645 = t9.1 * t641 - t9.0 * t644;
+        let t646 = t621 * t272;
+        let t647 = t0 * t11.0 * t632;
+        let t648 = t0 * t11.1 * t640;
+        let t649 = t132 * t282;
+        let t650 = t646 + t647 + t648 + t649 + t134 * t286;
+        let t651 = t643 - ((t9.0 * t641 + t9.1 * t644));
+        let t652 = t6.0 * (t7.1 * t645 - t7.0 * t650 - t581 * t288) - t6.1 * t651;
+        let t653 = t340 * t147;
+        let t654 = t356 * t156;
+        let t655 = t371 * t147;
+        let t656 = t389 * t142;
+        let t657 = t25 * t153;
+        let t658 = t18 * t191;
         (
+            t629,
             t630,
             t631,
             t632,
@@ -14004,10 +14005,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t656,
             t657,
             t658,
-            t659,
         )
     };
     let (
+        t659,
         t660,
         t661,
         t662,
@@ -14037,50 +14038,42 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t686,
         t687,
         t688,
-        t689,
     ) = {
-        let t660 = t590;
-        let t661 = t357 - t356 + t358 - t359 + t360 + t373 - t459 - t460 - t465 - t466
-            + t654 - t657 - t659;
-        let t662 = t357 - t356 + t358 - t359 + t360 + t373 - t465 - t466 - t657
-            - ((t654 - t459 - t460 - t659));
-        let t663 = t290 + t291 - t292 + t368 + t375 - t461 - t462 + t467 - t468 - t545
-            - t546 + t579 - t580 - t586 - t655 - t658;
-        let t664 = t368 + t375 + t467 - t468 - t658
-            - ((t290 + t291 - t292 - t461 - t462 - t545 - t546 + t579 - t580 - t586
-                - t655));
-        let t665 = t660 - t348 - t463 - t469 - t656;
-        let t666 = t348 + t469 + (t660 - t463 - t656);
-        let t667 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t523;
-        let t668 = t293 - t361 - t362 - t363 + t364 + t464 - t470 + t581 - t584 - t667;
-        let t669 = t364 - t361 - t362 - t363 - t470
-            - ((t293 + t464 + t581 - t584 - t667));
-        let t670 = t89 * t19.1 * t661 - t254 * t19.0 * t663;
-        let t671 = t89 * t19.1 * t665 - t254 * t19.0 * t668;
-        let t672 = t89 * t19.0 * t665 + t89 * t19.1 * t668;
-        let t673 = t89 * t371 + t17 * t672;
-        let t674 = t255 * t471 - ((t89 * t19.0 * t661 + t89 * t19.1 * t663));
-        let t675 = t89 * t19.1 * t662 - t254 * t19.0 * t664;
-        let t676 = t89 * t19.0 * t662 + t89 * t19.1 * t664;
-        let t677 = t89 * t19.1 * t666 + t254 * t19.0 * t669;
-        let t678 = t89 * t19.1 * t669 - t89 * t19.0 * t666;
-        let t679 = t89
-            * (t350 - t367 - t369 - t370 + t146 * t264 + t145 * t265 - t139 * t525
-                + t138 * t523
-                - ((t139 * t525 - t145 * t265 - t146 * t264 - t138 * t523)))
-            + t17 * t678;
-        let t680 = t16.1 * t671 - t254 * t16.0 * t471;
-        let t681 = t89 * t16.1 * t471 + t16.0 * t671;
-        let t682 = t13.0 * (t16.1 * t670 - t16.0 * t673 - t14 * t681) - t13.1 * t674;
-        let t683 = t13.1 * t680 - t13.0 * t672;
-        let t684 = t13.1 * t16.1 * t677 + t13.0 * t678;
-        let t685 = (t13.0 * (t16.1 * t675 - t16.0 * t679 + t14 * t16.0 * t677)
-            + t13.1 * t676);
-        let t686 = t121 * t530;
-        let t687 = t121 * t532;
-        let t688 = nalgebra::convert::<f64, T>(5.13_f64) * t532;
-        let t689 = t119 * t527;
+        let t659 = t548;
+        let t660 = t395 - t394 - t653 - t654 - t655 + t656 - t657 - t658 - t659;
+        let t661 = t397;
+        let t662 = t356 * t147;
+        let t663 = t343 * t156;
+        let t664 = t385 * t142;
+        let t665 = t371 * t156;
+        let t666 = t25 * t181;
+        let t667 = t531 - t532 + t533 + t661 - t662 - t663 + t664 - t665 - t535 + t540
+            - t544 + t666 - t155 * t191;
+        let t668 = t0 * t12.1 * t660 - t229 * t12.0 * t667;
+        let t669 = t229 * t11.0 * t378 + t11.1 * t668 - t136 * t303;
+        let t670 = t0 * t12.0 * t660;
+        let t671 = t0 * t12.1 * t667;
+        let t672 = t134 * t303;
+        let t673 = t670 + t671 + t672;
+        let t674 = t9.1 * t669 - t9.0 * t673;
+        let t675 = t0 * t11.1 * t378;
+        let t676 = t11.0 * t668;
+        let t677 = t121 * t301;
+        let t678 = t132 * t300;
+        let t679 = t676 - t675 - t677 + t678 + t134 * t305;
+        let t680 = t672 - ((t9.0 * t669 + t9.1 * t673));
+        let t681 = t6.0 * (t7.1 * t674 - t7.0 * t679 - t581 * t307) - t6.1 * t680;
+        let t682 = t326 * t157;
+        let t683 = t682 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t169
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t154;
+        let t684 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t169;
+        let t685 = t354 * t154;
+        let t686 = t543;
+        let t687 = t684 - t685 - nalgebra::convert::<f64, T>(0.041059595_f64) * t157
+            + t541 - t542 - t686;
+        let t688 = t0 * t15.1 * t687 - t229 * t15.0 * t683;
         (
+            t659,
             t660,
             t661,
             t662,
@@ -14110,10 +14103,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t686,
             t687,
             t688,
-            t689,
         )
     };
     let (
+        t689,
         t690,
         t691,
         t692,
@@ -14140,47 +14133,76 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t713,
         t714,
         t715,
-        t716,
-        t717,
-        t718,
-        t719,
     ) = {
-        let t690 = t120 * t527;
-        let t691 = t575;
-        let t692 = t577;
-        let t693 = t472 - t346 - t473 + t478 - t479 - t686 - t689 - t691;
-        let t694 = t478 - t346 - t479 - t689 - ((t472 - t473 - t686 - t691));
-        let t695 = t295 + t296 - t297 - t347 + t474 - t475 - t480 - t481 + t548 + t549
-            + t570 - t571 - t687 - t690;
-        let t696 = t347 + t480 + t481 + t690
-            + (t295 + t296 - t297 + t474 - t475 + t548 + t549 + t570 - t571 - t687);
-        let t697 = t317 - t318 + t476 - t482 + t688 - t692;
-        let t698 = t317 - t318 - t482 - ((t476 + t688 - t692));
-        let t699 = nalgebra::convert::<f64, T>(3.23_f64) * t530;
-        let t700 = t477 - t298 - t338 - t339 - t340 - t483 + t572 - t573 - t699;
-        let t701 = t338 + t339 + t340 + t483 + (t477 - t298 + t572 - t573 - t699);
-        let t702 = t89 * t21.0 * t693;
-        let t703 = t89 * t21.1 * t695;
-        let t704 = t89 * t21.1 * t697 - t254 * t21.0 * t700;
-        let t705 = t89 * t21.0 * t697 + t89 * t21.1 * t700;
-        let t706 = t17 * t705;
-        let t707 = t20 * t704;
-        let t708 = t89 * t21.1 * t693 - t254 * t21.0 * t695 - t34 * t705;
-        let t709 = t706 - t254 * t344;
-        let t710 = t89 * t21.0 * t694;
-        let t711 = t89 * t21.1 * t696;
-        let t712 = t89 * t21.1 * t698 + t254 * t21.0 * t701;
-        let t713 = t89 * t21.0 * t698 - t89 * t21.1 * t701;
-        let t714 = t17 * t713;
-        let t715 = t20 * t712;
-        let t716 = t89 * t21.1 * t694 + t254 * t21.0 * t696 - t34 * t713;
-        let t717 = t714
-            - t254
-                * (t330 - t343 + t127 * t268 + t126 * t270 + t120 * t532 + t119 * t530
-                    + (t126 * t270 + t127 * t268 + t119 * t530 + t120 * t532));
-        let t718 = t19.1 * t708 - t19.0 * t709;
-        let t719 = t89 * t19.0 * t484 + t19.1 * t704;
+        let t689 = t12.1 * t688 - t161 * t12.0 * t316;
+        let t690 = nalgebra::convert::<f64, T>(0.044_f64) * t308
+            - ((t0 * t15.1 * t683 + t0 * t15.0 * t687));
+        let t691 = t11.1 * t689 - t11.0 * t690 - t136 * t320;
+        let t692 = t12.0 * t688;
+        let t693 = t182 * t12.1 * t316;
+        let t694 = t134 * t320;
+        let t695 = t692 + t693 + t694;
+        let t696 = t9.1 * t691 - t9.0 * t695;
+        let t697 = t11.0 * t689;
+        let t698 = t11.1 * t690;
+        let t699 = t121 * t318;
+        let t700 = t132 * t317;
+        let t701 = t697 + t698 - t699 + t700 + t134 * t322;
+        let t702 = t694 - ((t9.0 * t691 + t9.1 * t695));
+        let t703 = t6.0 * (t7.1 * t696 - t7.0 * t701 - t581 * t324) - t6.1 * t702;
+        out0[1] = nu[0]
+            * (t0 * (t218 - t95 - t56 - t94 + t223)
+                + nu[1]
+                    * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t48 - t54))
+            + t0 * nu[1]
+                * (t481 - t504
+                    + nalgebra::convert::<f64, T>(0.24_f64)
+                        * (t5 * t91 - t47 * t92 - t53 * t57 - t49 * t93))
+            + nu[2] * (t0 * t505 + t98 * (t0 * t49 * t228 + t0 * t5 * t232))
+            + nu[3] * (t98 * (t49 * t242 - t0 * t5 * t233) - t585)
+            + nu[4] * (t98 * (t49 * t254 + t5 * t255) - t602)
+            + nu[5] * (t98 * (t49 * t270 + t5 * t271) - t623)
+            + nu[6] * (t98 * (t49 * t287 + t5 * t288) - t652)
+            + nu[7] * (t98 * (t49 * t306 + t5 * t307) - t681)
+            + nu[8] * (t98 * (t49 * t323 + t5 * t324) - t703);
+        let t704 = t224 + t225 + (t226 - t227);
+        let t705 = t87 - t58 - t88 - t90 - t230 - ((t97 + t213 - t217 - t231));
+        out0[2] = nu[0] * (nu[1] * t55 - t0 * t5 * t704 - t229 * t49 * t705)
+            + nu[1]
+                * (t0 * (t481 - t504 + t53 * t221 + t47 * t99 + (t47 * t99 + t53 * t221))
+                    + t98 * (t0 * t5 * t705 - t0 * t49 * t704) - nu[0] * t55)
+            + t0 * nu[2] * t505 - nu[3] * t585 - nu[4] * t602 - nu[5] * t623
+            - nu[6] * t652 - nu[7] * t681 - nu[8] * t703;
+        let t706 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t707 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t708 = t0 * t6.1 * (t234 + t236 + (t235 - t237 - t238))
+            + t229 * t6.0
+                * (t82 - t59 - t83 - t85 - t240 - ((t239 - t100 + t202 - t212 - t241)));
+        let t709 = t6.1 * t46 + t6.0 * t41;
+        let t710 = (t0 * t6.0
+            * (t507 - t506 + t508 - t509 + t510 - t514 - t516 - t518
+                - ((t512 - t511 + t517 - t558)))
+            + t0 * t6.1
+                * (t564 - t563 + t567 + t568 - t584
+                    - ((t562 - t559 - t560 - t565 + t566 - t569 + t570 + t578 - t580
+                        - t582 - t583))));
+        out0[3] = t706 * t6.0 * t46 - t707 * t6.1 * t41
+            - nu[0] * (t5 * t708 + nu[1] * t49 * t709)
+            + nu[1] * (nu[0] * t49 * t709 - t710 - t98 * t49 * t708)
+            - nu[2] * (t710 + t709 * t221)
+            + t0 * nu[3] * (t440 - t480 - ((t457 - t452 + t466 - t467 - t479)))
+            + nu[4] * (t0 * t7.0 * t593 + t0 * t7.1 * t601 + t108 * t253)
+            + nu[5] * (t7.0 * t618 + t7.1 * t620 + t108 * t268)
+            + nu[6] * (t7.0 * t645 + t7.1 * t650 + t108 * t285)
+            + nu[7] * (t7.0 * t674 + t7.1 * t679 + t108 * t304)
+            + nu[8] * (t7.0 * t696 + t7.1 * t701 + t108 * t321);
+        let t711 = t244 + t245 + (t243 + t246 - t247);
+        let t712 = t77 - t60 - t78 - t80 - t250 - ((t249 - t106 + t195 + t200 - t251));
+        let t713 = t0 * t7.1 * t711 + t229 * t7.0 * t712;
+        let t714 = t0 * t7.1 * t712 - t0 * t7.0 * t711;
+        let t715 = t7.1 * t40 + t7.0 * t35;
         (
+            t689,
             t690,
             t691,
             t692,
@@ -14207,13 +14229,13 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t713,
             t714,
             t715,
-            t716,
-            t717,
-            t718,
-            t719,
         )
     };
     let (
+        t716,
+        t717,
+        t718,
+        t719,
         t720,
         t721,
         t722,
@@ -14238,48 +14260,73 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t741,
         t742,
         t743,
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
     ) = {
-        let t720 = t19.0 * t704 - t254 * t19.1 * t484;
-        let t721 = t485 + t702 + t703 + t707 + t17 * t720;
-        let t722 = t706 - ((t19.0 * t708 + t19.1 * t709));
-        let t723 = t19.1 * t716 - t19.0 * t717;
-        let t724 = (t19.0 * t716 + t19.1 * t717);
-        let t725 = t710 - t711 + t715 + t17 * t19.0 * t712;
-        let t726 = t16.1 * t719 - t16.0 * t705;
-        let t727 = t16.0 * t719 + t16.1 * t705;
-        let t728 = t16.1 * t19.1 * t712 - t16.0 * t713;
-        let t729 = t16.0 * t19.1 * t712 + t16.1 * t713;
-        let t730 = t13.0 * (t16.1 * t718 - t16.0 * t721 - t14 * t727) - t13.1 * t722;
-        let t731 = t13.1 * t726 - t13.0 * t720;
-        let t732 = t13.1 * t728 - t13.0 * t19.0 * t712;
-        let t733 = (t13.0 * (t16.1 * t723 - t16.0 * t725 - t14 * t729)
-            - t13.1 * (t714 - t724));
-        let t734 = t105 * t534;
-        let t735 = t105 * t536;
-        let t736 = nalgebra::convert::<f64, T>(3.23_f64) * t536;
-        let t737 = t103 * t532;
-        let t738 = t567;
-        let t739 = t569;
-        let t740 = t327 - t323 - t486 - t487 - t492 + t493 - t734 - t737 - t738;
-        let t741 = t327 - t323 - t492 + t493 - t737 + (t486 + t487 + t734 + t738);
-        let t742 = t299 - t300 + t301 + t324 - t488 - t489 + t494 - t495 - t551 + t561
-            - t562 + t735 - t251 * t532;
-        let t743 = t324 + t494 - t495 - t118 * t532
-            - ((t299 - t300 + t301 - t488 - t489 - t550 - t551 + t561 - t562 + t735));
-        let t744 = t110 * t275 - t322 - t325 - t111 * t273 - t104 * t536 + t103 * t534
-            - ((t111 * t273 - t110 * t275 - t103 * t534 + t118 * t536));
-        let t745 = t490 - t496 - t736 - t739;
-        let t746 = t496 + (t490 - t736 - t739);
-        let t747 = nalgebra::convert::<f64, T>(1.63_f64) * t534;
-        let t748 = t302 - t316 - t319 - t491 - t497 + t563 + t564 - t747;
-        let t749 = t316 + t319 + t497 + (t302 - t491 + t563 + t564 - t747);
+        let t716 = t5 * t41 - t49 * t6.1 * t715;
+        let t717 = t501 - t500 + t588 - t589 - t591 - ((t586 - t587 - t590 - t592));
+        let t718 = t597 - t594 - t598 - t600
+            - ((t571 - t572 + t573 + t595 - t596 + t574 + t575 + t576 - t577 - t599));
+        let t719 = (t6.0 * (t0 * t7.1 * t717 - t229 * t7.0 * t718 - t581 * t714)
+            - t229 * t6.1
+                * (t403 - t436 + t438 + t497 * t116 - t494 * t105 + t40 * t206
+                    + t35 * t113
+                    - ((t494 * t105 - t497 * t116 - t35 * t113 - t40 * t206))));
+        out0[4] = t706 * t6.0 * t7.1 * t40 + t706 * t6.0 * t7.0 * t35
+            + nu[0] * (nu[1] * t716 - t5 * t6.1 * t713 - t49 * t714)
+            + nu[1] * (t98 * (t5 * t714 - t49 * t6.1 * t713) - t719 - nu[0] * t716)
+            - nu[2] * (t719 + t6.1 * t715 * t221 + t41 * t99)
+            + nu[3]
+                * (t0 * t7.0 * t717 - t6.1 * (t498 - t581 * t41) * t96
+                    - t6.0 * t488 * t96 + t0 * t7.1 * t718 - t108 * t713
+                    + t6.0 * t715 * t99) + t0 * nu[4] * t492 + nu[5] * t622
+            + nu[6] * t651 + nu[7] * t680 + nu[8] * t702;
+        let t720 = t706 * t6.0 * t7.1 * t9.1 + t706 * t6.1 * t9.0;
+        let t721 = t706 * t6.1 * t9.1 - t707 * t6.0 * t7.1 * t9.0;
+        let t722 = t257 + t259 + (t261 - t258 - t260);
+        let t723 = t75 - t61 - t70 - t71 - t264 - ((t118 + t263 + t188 - t193 - t265));
+        let t724 = t0 * t9.1 * t722 + t229 * t9.0 * t723;
+        let t725 = t0 * t9.1 * t723 - t0 * t9.0 * t722;
+        let t726 = t6.1 * t7.1 * t724 + t6.0 * t725;
+        let t727 = t9.1 * t33 + t9.0 * t28;
+        let t728 = t6.1 * t7.1 * t727 + t6.0 * t34;
+        let t729 = t49 * t728 + t5 * t7.0 * t727;
+        let t730 = t469 - t468 + t470 - t471 + t472 + t473 - t605 - t606 - t608
+            - ((t607 - t603 - t604 - t609));
+        let t731 = t475 + t476 + t613 - t614 - t616
+            - ((t520 + t521 - t522 - t611 - t612 - t523 - t524 + t551 - t553 - t555
+                - t615));
+        let t732 = t0 * t9.1 * t730 - t229 * t9.0 * t731;
+        let t733 = t0
+            * (t364 - t439 - t400 - t402 + t463 * t128 + t460 * t117 - t33 * t197
+                + t28 * t124 - ((t33 * t197 - t460 * t117 - t463 * t128 - t28 * t124)))
+            + t134 * t725;
+        let t734 = t0 * t9.0 * t730 + t0 * t9.1 * t731;
+        let t735 = (t6.0 * (t7.1 * t732 - t7.0 * t733 + t581 * t7.0 * t724)
+            + t6.1 * t734);
+        let t736 = t448 + t134 * t34;
+        out0[5] = t33 * t720 - t28 * t721
+            + nu[0] * (t49 * t7.0 * t724 - t5 * t726 - nu[1] * t729)
+            + nu[1] * (nu[0] * t729 - t735 - t98 * (t49 * t726 + t5 * t7.0 * t724))
+            + nu[2] * (t7.0 * t727 * t99 - t735 - t728 * t221)
+            + nu[3]
+                * (t6.0 * t496 * t96
+                    - t6.1 * (t7.1 * t464 - t7.0 * t736 + t581 * t7.0 * t727) * t96
+                    + t7.0 * t732 + t7.1 * t733 - t108 * t7.1 * t724
+                    + t6.0 * t7.1 * t727 * t99 - t6.1 * t34 * t99)
+            + nu[4] * (t464 * t105 - t736 * t116 - t734 - t727 * t206)
+            + t0 * nu[5] * t619 + nu[6] * (t646 + t647 + t648 + t649)
+            + nu[7] * (t676 - t675 - t677 + t678) + nu[8] * (t697 + t698 - t699 + t700);
+        let t737 = t11.1 * t720 - t707 * t6.0 * t7.0 * t11.0;
+        let t738 = t707 * t6.0 * t7.0 * t11.1 + t11.0 * t720;
+        let t739 = t72 - t73 - t274 - ((t273 + t275 - t276));
+        let t740 = t62 + t67 + t68 + t279 + (t278 - t131 + t176 - t186 - t280);
+        let t741 = t0 * t11.1 * t739 + t229 * t11.0 * t740;
+        let t742 = t0 * t11.0 * t739 - t0 * t11.1 * t740;
+        let t743 = t7.1 * t9.1 * t741 - t7.0 * t742;
         (
+            t716,
+            t717,
+            t718,
+            t719,
             t720,
             t721,
             t722,
@@ -14304,15 +14351,15 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t741,
             t742,
             t743,
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
         )
     };
     let (
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
         t750,
         t751,
         t752,
@@ -14336,45 +14383,62 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t770,
         t771,
         t772,
-        t773,
-        t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
     ) = {
-        let t750 = t89 * t22.0 * t740;
-        let t751 = t89 * t22.1 * t742;
-        let t752 = t89 * t22.1 * t740 - t254 * t22.0 * t742;
-        let t753 = t89 * t22.1 * t745 - t254 * t22.0 * t748;
-        let t754 = t89 * t22.0 * t745 + t89 * t22.1 * t748;
-        let t755 = t89 * t22.0 * t741;
-        let t756 = t89 * t22.1 * t743;
-        let t757 = t89 * t22.1 * t741 - t254 * t22.0 * t743;
-        let t758 = t254 * t22.0 * t749 - t89 * t22.1 * t746;
-        let t759 = t89 * t22.0 * t746 + t89 * t22.1 * t749;
-        let t760 = t21.0 * t752;
-        let t761 = t21.1 * t753 - t254 * t21.0 * t498;
-        let t762 = t89 * t21.1 * t498 + t21.0 * t753;
-        let t763 = t17 * t762;
-        let t764 = t18 * t754;
-        let t765 = t20 * t761;
-        let t766 = t254 * t21.0 * t326 + t21.1 * t752 - t34 * t762;
-        let t767 = t750 + t751 + t763;
-        let t768 = t21.0 * t757;
-        let t769 = t89 * t21.1 * t744;
-        let t770 = t17 * t21.0 * t758;
-        let t771 = t18 * t759;
-        let t772 = t20 * t21.1 * t758;
-        let t773 = t21.1 * t757 - t254 * t21.0 * t744 - t34 * t21.0 * t758;
-        let t774 = t755 + t756 + t770;
-        let t775 = t19.1 * t766 - t19.0 * t767;
-        let t776 = t19.1 * t761 - t19.0 * t754;
-        let t777 = t19.0 * t761 + t19.1 * t754;
-        let t778 = t760 - t499 - t764 + t765 + t17 * t777;
-        let t779 = t763 - ((t19.0 * t766 + t19.1 * t767));
+        let t744 = t6.1 * t743 - t6.0 * t9.0 * t741;
+        let t745 = t7.0 * t9.1 * t741 + t7.1 * t742;
+        let t746 = t11.1 * t26 + t11.0 * t20;
+        let t747 = t7.1 * t9.1 * t746 + t7.0 * t27;
+        let t748 = t6.0 * t9.0 * t746 - t6.1 * t747;
+        let t749 = t7.1 * t27 - t7.0 * t9.1 * t746;
+        let t750 = t49 * t748 + t5 * t749;
+        let t751 = t627 - t624 - t628 - t630 - ((t625 - t626 - t629 - t631));
+        let t752 = t633 + t636 + t637 + t639
+            + (t525 + t526 - t527 + t634 - t635 + t529 + t530 + t546 - t549 - t638);
+        let t753 = t0 * t11.1 * t751 + t229 * t11.0 * t752 - t136 * t742;
+        let t754 = t134 * t742;
+        let t755 = t754
+            - t229
+                * (t334 - t362 + t426 * t145 + t423 * t130 + t26 * t191 + t20 * t140
+                    + (t423 * t130 + t426 * t145 + t20 * t140 + t26 * t191));
+        let t756 = t9.1 * t753 - t9.0 * t755;
+        let t757 = t0 * t11.0 * t751;
+        let t758 = t0 * t11.1 * t752;
+        let t759 = t132 * t741;
+        let t760 = t757 - t758 + t759 + t134 * t9.0 * t741;
+        let t761 = (t9.0 * t753 + t9.1 * t755);
+        let t762 = (t6.0 * (t7.1 * t756 - t7.0 * t760 - t581 * t745)
+            - t6.1 * (t754 - t761));
+        let t763 = t427 + t136 * t27;
+        let t764 = t134 * t27;
+        let t765 = t764 - t411;
+        let t766 = t9.1 * t763 + t9.0 * t765;
+        let t767 = t462 - t132 * t746 - t134 * t9.0 * t746;
+        out0[6] = t26 * t737 + t20 * t738
+            + nu[0] * (t5 * t744 - t49 * t745 + nu[1] * t750)
+            + nu[1] * (t98 * (t49 * t744 + t5 * t745) - t762 - nu[0] * t750)
+            + nu[2] * (t748 * t221 - t762 - t749 * t99)
+            + nu[3]
+                * (t6.1 * (t7.1 * t766 + t7.0 * t767 + t581 * t749) * t96
+                    - t6.0 * (t764 - ((t9.1 * t765 - t9.0 * t763))) * t96 + t7.0 * t756
+                    + t7.1 * t760 + t108 * t743 + t6.0 * t747 * t99
+                    + t6.1 * t9.0 * t746 * t99)
+            + nu[4]
+                * (t754 - t766 * t105 - t767 * t116 - t761 - t9.1 * t746 * t206
+                    - t27 * t113)
+            + nu[5] * (t763 * t117 - t765 * t128 + t757 - t758 + t759 + t746 * t197)
+            + t0 * nu[6] * t642 - nu[7] * (t670 + t671) - nu[8] * (t692 + t693);
+        let t768 = t12.1 * t737 + t12.0 * t721;
+        let t769 = t291 + (t290 - t292 - t293);
+        let t770 = t64 + t65 + t296 + (t148 - t295 + t167 + t174 - t297);
+        let t771 = t229 * t12.0 * t770 - t0 * t12.1 * t769;
+        let t772 = t0 * t12.0 * t769 + t0 * t12.1 * t770;
         (
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
             t750,
             t751,
             t752,
@@ -14398,16 +14462,16 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t770,
             t771,
             t772,
-            t773,
-            t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
         )
     };
     let (
+        t773,
+        t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
         t780,
         t781,
         t782,
@@ -14431,51 +14495,48 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t800,
         t801,
         t802,
-        t803,
-        t804,
-        t805,
-        t806,
-        t807,
-        t808,
-        t809,
     ) = {
-        let t780 = t19.1 * t773 - t19.0 * t774;
-        let t781 = t19.1 * t21.1 * t758 + t19.0 * t759;
-        let t782 = t19.0 * t21.1 * t758 - t19.1 * t759;
-        let t783 = (t19.0 * t773 + t19.1 * t774);
-        let t784 = t768 + t769 + t771 + t772 + t17 * t782;
-        let t785 = t16.1 * t776 - t16.0 * t762;
-        let t786 = t16.0 * t776 + t16.1 * t762;
-        let t787 = t16.1 * t781 - t16.0 * t21.0 * t758;
-        let t788 = t16.0 * t781 + t16.1 * t21.0 * t758;
-        let t789 = t13.0 * (t16.1 * t775 - t16.0 * t778 - t14 * t786) - t13.1 * t779;
-        let t790 = t13.1 * t785 - t13.0 * t777;
-        let t791 = t13.1 * t787 - t13.0 * t782;
-        let t792 = (t13.0 * (t16.1 * t780 - t16.0 * t784 - t14 * t788)
-            - t13.1 * (t770 - t783));
-        let t793 = t556;
-        let t794 = t559;
-        let t795 = t500 - t502 - nalgebra::convert::<f64, T>(0.041059595_f64) * t278
-            + t553 - t554 - t793;
-        let t796 = t85 * t278 + t502 + t554 + (t500 - t84 * t278 + t553 - t793);
-        let t797 = t303 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t277
-            + t98 * t537 + (t90 * t277 - t303 + t504 + t552);
-        let t798 = t794 - t305 - t501 - t558;
-        let t799 = t305 + (t794 - t501 - t558);
-        let t800 = t89 * t24.1 * t795 - t254 * t24.0 * t505;
-        let t801 = t89 * t24.1 * t798 - t254 * t24.0 * t506;
-        let t802 = t89 * t24.1 * t506 + t89 * t24.0 * t798;
-        let t803 = nalgebra::convert::<f64, T>(0.044_f64) * t508
-            - ((t89 * t24.1 * t505 + t89 * t24.0 * t795));
-        let t804 = t254 * t24.0 * t797 - t89 * t24.1 * t796;
-        let t805 = t89 * t24.0 * t796 + t89 * t24.1 * t797;
-        let t806 = t254 * t24.0 * t507 - t89 * t24.1 * t799;
-        let t807 = t89 * t24.1 * t507 + t89 * t24.0 * t799;
-        let t808 = t89
-            * (t88 * t277 - t253 * t278 - t82 * t540 + t81 * t539
-                - ((t87 * t278 - t95 * t277 - t214 * t539 + t98 * t540))) - t23 * t807;
-        let t809 = t22.0 * t800;
+        let t773 = t9.1 * t11.1 * t771 + t9.0 * t772;
+        let t774 = t7.1 * t773 - t7.0 * t11.0 * t771;
+        let t775 = t9.0 * t11.1 * t771 - t9.1 * t772;
+        let t776 = t6.1 * t774 - t6.0 * t775;
+        let t777 = t7.0 * t773 + t7.1 * t11.0 * t771;
+        let t778 = t19 * t12.1 + t12.0 * t18;
+        let t779 = t9.1 * t11.1 * t778 + t9.0 * t20;
+        let t780 = t7.0 * t11.0 * t778 - t7.1 * t779;
+        let t781 = t9.1 * t20 - t9.0 * t11.1 * t778;
+        let t782 = t6.1 * t780 - t6.0 * t781;
+        let t783 = t7.0 * t779 + t7.1 * t11.0 * t778;
+        let t784 = t49 * t782 - t5 * t783;
+        let t785 = t395 - t394 - t655 + t656 - t658 + (t653 + t654 + t657 + t659);
+        let t786 = t661 + t664 - t665 - t19 * t191
+            - ((t531 - t532 + t533 - t662 - t663 - t534 - t535 + t540 - t544 + t666));
+        let t787 = t0 * t12.1 * t785 - t229 * t12.0 * t786;
+        let t788 = t385 * t147 - t363 - t333 - t389 * t156 - t31 * t181 + t18 * t153
+            - ((t389 * t156 - t385 * t147 - t18 * t153 + t19 * t181));
+        let t789 = t11.1 * t787 - t229 * t11.0 * t788 - t136 * t11.0 * t771;
+        let t790 = t0 * t12.0 * t785;
+        let t791 = t0 * t12.1 * t786;
+        let t792 = t134 * t11.0 * t771;
+        let t793 = t790 + t791 + t792;
+        let t794 = t9.1 * t789 - t9.0 * t793;
+        let t795 = t11.0 * t787;
+        let t796 = t0 * t11.1 * t788;
+        let t797 = t121 * t772;
+        let t798 = t132 * t11.1 * t771;
+        let t799 = t795 + t796 + t797 + t798 + t134 * t775;
+        let t800 = (t9.0 * t789 + t9.1 * t793);
+        let t801 = (t6.0 * (t7.1 * t794 - t7.0 * t799 - t581 * t777)
+            - t6.1 * (t792 - t800));
+        let t802 = t11.1 * t390 - t11.0 * t371 + t136 * t11.0 * t778;
         (
+            t773,
+            t774,
+            t775,
+            t776,
+            t777,
+            t778,
+            t779,
             t780,
             t781,
             t782,
@@ -14499,16 +14560,16 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t800,
             t801,
             t802,
-            t803,
-            t804,
-            t805,
-            t806,
-            t807,
-            t808,
-            t809,
         )
     };
     let (
+        t803,
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
         t810,
         t811,
         t812,
@@ -14531,46 +14592,65 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t829,
         t830,
         t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
-        t837,
-        t838,
-        t839,
     ) = {
-        let t810 = t23 * t22.1 * t802;
-        let t811 = t22.1 * t800 - t216 * t22.0 * t802;
-        let t812 = t22.1 * t801 - t254 * t22.0 * t508;
-        let t813 = t89 * t22.1 * t508 + t22.0 * t801;
-        let t814 = t22.0 * t804;
-        let t815 = t22.1 * t808;
-        let t816 = t22.1 * t804 - t22.0 * t808;
-        let t817 = t21.0 * t811;
-        let t818 = t21.1 * t803;
-        let t819 = t21.1 * t812 + t21.0 * t802;
-        let t820 = t21.0 * t812 - t21.1 * t802;
-        let t821 = t17 * t820;
-        let t822 = t18 * t813;
-        let t823 = t20 * t819;
-        let t824 = t21.1 * t811 - t21.0 * t803 - t34 * t820;
-        let t825 = t809 + t810 + t821;
-        let t826 = t21.0 * t816;
-        let t827 = t21.1 * t805;
-        let t828 = t21.1 * t22.1 * t806 - t21.0 * t807;
-        let t829 = t21.0 * t22.1 * t806 + t21.1 * t807;
-        let t830 = t17 * t829;
-        let t831 = t18 * t22.0 * t806;
-        let t832 = t20 * t828;
-        let t833 = t21.1 * t816 - t21.0 * t805 - t34 * t829;
-        let t834 = t814 + t815 + t830;
-        let t835 = t19.1 * t824 - t19.0 * t825;
-        let t836 = t19.1 * t819 - t19.0 * t813;
-        let t837 = t19.0 * t819 + t19.1 * t813;
-        let t838 = t817 + t818 - t822 + t823 + t17 * t837;
-        let t839 = t821 - ((t19.0 * t824 + t19.1 * t825));
+        let t803 = t134 * t11.0 * t778;
+        let t804 = t425 - t803;
+        let t805 = t9.1 * t802 - t9.0 * t804;
+        let t806 = t11.0 * t390 + t11.1 * t371 - (t121 * t20 + t132 * t11.1 * t778)
+            + t134 * t781;
+        out0[7] = t31 * t768 - t18 * (t12.1 * t721 - t12.0 * t737)
+            + nu[0] * (t5 * t776 - t49 * t777 + nu[1] * t784)
+            + nu[1] * (t98 * (t49 * t776 + t5 * t777) - t801 - nu[0] * t784)
+            + nu[2] * (t782 * t221 - t801 + t783 * t99)
+            + nu[3]
+                * (t6.0 * (t803 + (t9.0 * t802 + t9.1 * t804)) * t96
+                    - t6.1 * (t7.1 * t805 - t7.0 * t806 + t581 * t783) * t96
+                    + t7.0 * t794 + t7.1 * t799 + t108 * t774 - t6.0 * t780 * t99
+                    - t6.1 * t781 * t99)
+            + nu[4]
+                * (t805 * t105 - t806 * t116 + t792 - t800 - t779 * t206
+                    + t11.0 * t778 * t113)
+            + nu[5]
+                * (t795 - t802 * t117 - t804 * t128 + t796 + t797 + t798
+                    + t11.1 * t778 * t197 - t20 * t124)
+            + nu[6] * (t390 * t130 - t371 * t145 - ((t790 + t791)) - t778 * t191)
+            - t0 * nu[7] * t378 + nu[8] * t690;
+        let t807 = t309 + (t158 - t159);
+        let t808 = t170 + (t312 - t311 - t172);
+        let t809 = t229 * t15.0 * t807 - t0 * t15.1 * t808;
+        let t810 = t0 * t15.1 * t807 + t0 * t15.0 * t808;
+        let t811 = t11.1 * t12.1 * t809 - t11.0 * t810;
+        let t812 = t9.1 * t811 - t9.0 * t12.0 * t809;
+        let t813 = t11.0 * t12.1 * t809 + t11.1 * t810;
+        let t814 = t7.1 * t812 - t7.0 * t813;
+        let t815 = t9.0 * t811 + t9.1 * t12.0 * t809;
+        let t816 = t6.1 * t814 - t6.0 * t815;
+        let t817 = t7.0 * t812 + t7.1 * t813;
+        let t818 = t16 * t15.1 + t63 * t15.0;
+        let t819 = t11.0 * t17 - t11.1 * t12.1 * t818;
+        let t820 = t9.1 * t819 + t9.0 * t12.0 * t818;
+        let t821 = t11.0 * t12.1 * t818 + t11.1 * t17;
+        let t822 = t7.1 * t820 + t7.0 * t821;
+        let t823 = t9.0 * t819 - t9.1 * t12.0 * t818;
+        let t824 = t6.1 * t822 - t6.0 * t823;
+        let t825 = t7.0 * t820 - t7.1 * t821;
+        let t826 = t49 * t824 + t5 * t825;
+        let t827 = t547 * t157 + t685 + t542 + (t684 - t536 * t157 + t541 - t686);
+        let t828 = t537 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t169
+            + t16 * t183 + (t383 * t169 - t537 + t682 + t538);
+        let t829 = t229 * t15.0 * t828 - t0 * t15.1 * t827;
+        let t830 = t0
+            * (t387 * t169 - t359 * t157 - t23 * t171 + t14 * t165
+                - ((t353 * t157 - t354 * t169 - t63 * t165 + t16 * t171))) - t182 * t810;
+        let t831 = t12.1 * t829 - t12.0 * t830;
         (
+            t803,
+            t804,
+            t805,
+            t806,
+            t807,
+            t808,
+            t809,
             t810,
             t811,
             t812,
@@ -14593,6 +14673,74 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t829,
             t830,
             t831,
+        )
+    };
+    let (
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
+        t837,
+        t838,
+        t839,
+        t840,
+        t841,
+        t842,
+        t843,
+        t844,
+        t845,
+        t846,
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+    ) = {
+        let t832 = t0 * t15.0 * t827 + t0 * t15.1 * t828;
+        let t833 = t11.1 * t831 - t11.0 * t832 - t136 * t813;
+        let t834 = t12.0 * t829;
+        let t835 = t12.1 * t830;
+        let t836 = t134 * t813;
+        let t837 = t834 + t835 + t836;
+        let t838 = t9.1 * t833 - t9.0 * t837;
+        let t839 = t11.0 * t831;
+        let t840 = t11.1 * t832;
+        let t841 = t121 * t12.0 * t809;
+        let t842 = t132 * t811;
+        let t843 = t839 + t840 - t841 + t842 + t134 * t815;
+        let t844 = (t9.0 * t833 + t9.1 * t837);
+        let t845 = (t6.0 * (t7.1 * t838 - t7.0 * t843 - t581 * t817)
+            - t6.1 * (t836 - t844));
+        let t846 = t547 + t182 * t17;
+        let t847 = t12.1 * t355 + t12.0 * t846;
+        let t848 = t11.0 * t388 - t11.1 * t847 + t136 * t821;
+        let t849 = t134 * t821;
+        let t850 = t12.1 * t846 - t12.0 * t355 - t849;
+        let t851 = t9.1 * t848 - t9.0 * t850;
+        let t852 = t121 * t12.0 * t818 + t132 * t819 - (t11.0 * t847 + t11.1 * t388)
+            + t134 * t823;
+        out0[8] = t23 * (t15.1 * t768 + t15.0 * t738)
+            - t63 * (t15.1 * t738 - t15.0 * t768)
+            + nu[0] * (t5 * t816 - t49 * t817 + nu[1] * t826)
+            + nu[1] * (t98 * (t49 * t816 + t5 * t817) - t845 - nu[0] * t826)
+            + nu[2] * (t824 * t221 - t845 - t825 * t99)
+            + nu[3]
+                * (t6.0 * (t849 + (t9.0 * t848 + t9.1 * t850)) * t96
+                    - t6.1 * (t7.1 * t851 - t7.0 * t852 - t581 * t825) * t96
+                    + t7.0 * t838 + t7.1 * t843 + t108 * t814 - t6.0 * t822 * t99
+                    - t6.1 * t823 * t99)
+            + nu[4]
+                * (t851 * t105 - t852 * t116 + t836 - t844 + t820 * t206 + t821 * t113)
+            + nu[5]
+                * (t839 - t848 * t117 - t850 * t128 + t840 - t841 + t842 - t819 * t197
+                    + t12.0 * t818 * t124)
+            + nu[6]
+                * (t388 * t145 - t847 * t130 - ((t834 + t835)) - t12.1 * t818 * t191
+                    + t17 * t140)
+            + nu[7] * (t355 * t147 - t846 * t156 + t832 + t818 * t181);
+        (
             t832,
             t833,
             t834,
@@ -14601,131 +14749,21 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t837,
             t838,
             t839,
+            t840,
+            t841,
+            t842,
+            t843,
+            t844,
+            t845,
+            t846,
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
         )
     };
-    let (t840, t841, t842, t843, t844, t845, t846, t847, t848, t849, t850, t851, t852) = {
-        let t840 = t19.1 * t833 - t19.0 * t834;
-        let t841 = t19.1 * t828 - t19.0 * t22.0 * t806;
-        let t842 = t19.0 * t828 + t19.1 * t22.0 * t806;
-        let t843 = (t19.0 * t833 + t19.1 * t834);
-        let t844 = t826 + t827 - t831 + t832 + t17 * t842;
-        let t845 = t16.1 * t836 - t16.0 * t820;
-        let t846 = t16.0 * t836 + t16.1 * t820;
-        let t847 = t16.1 * t841 - t16.0 * t829;
-        let t848 = t16.0 * t841 + t16.1 * t829;
-        let t849 = t13.0 * (t16.1 * t835 - t16.0 * t838 - t14 * t846) - t13.1 * t839;
-        let t850 = t13.1 * t845 - t13.0 * t837;
-        let t851 = t13.1 * t847 - t13.0 * t842;
-        let t852 = (t13.0 * (t16.1 * t840 - t16.0 * t844 - t14 * t848)
-            - t13.1 * (t830 - t843));
-        (t840, t841, t842, t843, t844, t845, t846, t847, t848, t849, t850, t851, t852)
-    };
-    let mut out0 = nalgebra::SVector::<T, 9>::zeros();
-    out0[0] = nu[2] * (t89 * t11 * t614 - t254 * t12 * t617)
-        - t89 * nu[1] * (t308 + t429 + (t610 - t280 + t611))
-        + nu[3] * (t254 * t12 * t445 + t11 * t628) + nu[4] * (t11 * t652 - t12 * t648)
-        + nu[5] * (t11 * t683 - t12 * t681) + nu[6] * (t11 * t731 - t12 * t727)
-        + nu[7] * (t11 * t790 - t12 * t786) + nu[8] * (t11 * t850 - t12 * t846);
-    out0[1] = nu[0]
-        * (t89 * (t610 - t280 - t308 - t429 + t611)
-            + nu[1]
-                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t182 - t183))
-        + t89 * nu[1]
-            * (t421 - t427
-                + nalgebra::convert::<f64, T>(0.24_f64)
-                    * (t11 * t426 - t180 * t309 - t181 * t310 - t12 * t417))
-        + nu[2] * (t89 * t428 + t9 * (t89 * t12 * t614 + t89 * t11 * t617))
-        + nu[3] * (t9 * (t12 * t628 - t89 * t11 * t445) - t627)
-        + nu[4] * (t9 * (t12 * t652 + t11 * t648) - t651)
-        + nu[5] * (t9 * (t12 * t683 + t11 * t681) - t682)
-        + nu[6] * (t9 * (t12 * t731 + t11 * t727) - t730)
-        + nu[7] * (t9 * (t12 * t790 + t11 * t786) - t789)
-        + nu[8] * (t9 * (t12 * t850 + t11 * t846) - t849);
-    out0[2] = nu[0] * (nu[1] * t184 - t89 * t11 * t615 - t254 * t12 * t618)
-        + nu[1]
-            * (t89
-                * (t421 - t427 + t181 * t511 + t180 * t509 + (t180 * t509 + t181 * t511))
-                + t9 * (t89 * t11 * t618 - t89 * t12 * t615) - nu[0] * t184)
-        + t89 * nu[2] * t428 - nu[3] * t627 - nu[4] * t651 - nu[5] * t682 - nu[6] * t730
-        - nu[7] * t789 - nu[8] * t849;
-    out0[3] = t233 * t13.0 * t174 - t232 * t13.1 * t170
-        - nu[0] * (t11 * t629 + nu[1] * t12 * t185)
-        + nu[1] * (nu[0] * t12 * t185 - t630 - t9 * t12 * t629)
-        - nu[2] * (t630 + t185 * t511)
-        + t89 * nu[3] * (t401 - t419 - ((t403 - t402 + t404 - t405 - t406)))
-        + nu[4] * (t89 * t16.0 * t638 + t89 * t16.1 * t640 + t15 * t647)
-        + nu[5] * (t16.0 * t670 + t16.1 * t673 + t15 * t680)
-        + nu[6] * (t16.0 * t718 + t16.1 * t721 + t15 * t726)
-        + nu[7] * (t16.0 * t775 + t16.1 * t778 + t15 * t785)
-        + nu[8] * (t16.0 * t835 + t16.1 * t838 + t15 * t845);
-    out0[4] = t233 * t13.0 * t16.1 * t158 + t233 * t13.0 * t16.0 * t157
-        + nu[0] * (nu[1] * t187 - t11 * t13.1 * t649 - t12 * t650)
-        + nu[1] * (t9 * (t11 * t650 - t12 * t13.1 * t649) - t653 - nu[0] * t187)
-        - nu[2] * (t653 + t13.1 * t186 * t511 + t170 * t509)
-        + nu[3]
-            * (t89 * t16.0 * t639 - t13.1 * (t169 - t14 * t170) * t257
-                - t13.0 * t162 * t257 + t89 * t16.1 * t641 - t15 * t649
-                + t13.0 * t186 * t509) + t89 * nu[4] * t396 + nu[5] * t674 + nu[6] * t722
-        + nu[7] * t779 + nu[8] * t839;
-    out0[5] = t139 * t234 - t138 * t235
-        + nu[0] * (t12 * t16.0 * t677 - t11 * t684 - nu[1] * t191)
-        + nu[1] * (nu[0] * t191 - t685 - t9 * (t12 * t684 + t11 * t16.0 * t677))
-        + nu[2] * (t16.0 * t188 * t509 - t685 - t190 * t511)
-        + nu[3]
-            * (t13.0 * t151 * t257
-                - t13.1 * (t16.1 * t150 - t16.0 * t189 + t14 * t16.0 * t188) * t257
-                + t16.0 * t675 + t16.1 * t679 - t15 * t16.1 * t677
-                + t13.0 * t16.1 * t188 * t509 - t13.1 * t152 * t509)
-        + nu[4] * (t150 * t261 - t189 * t259 - t676 - t188 * t517) + t89 * nu[5] * t371
-        + nu[6] * (t485 + t702 + t703 + t707) + nu[7] * (t760 - t499 - t764 + t765)
-        + nu[8] * (t817 + t818 - t822 + t823);
-    out0[6] = t120 * t236 + t119 * t237
-        + nu[0] * (t11 * t732 - t12 * t729 + nu[1] * t201)
-        + nu[1] * (t9 * (t12 * t732 + t11 * t729) - t733 - nu[0] * t201)
-        + nu[2] * (t200 * t511 - t733 - t199 * t509)
-        + nu[3]
-            * (t13.1 * (t16.1 * t196 + t16.0 * t197 + t14 * t199) * t257
-                - t13.0 * (t193 - ((t19.1 * t195 - t19.0 * t194))) * t257 + t16.0 * t723
-                + t16.1 * t725 + t15 * t728 + t13.0 * t198 * t509
-                + t13.1 * t19.0 * t192 * t509)
-        + nu[4]
-            * (t714 - t196 * t261 - t197 * t259 - t724 - t19.1 * t192 * t517
-                - t133 * t515)
-        + nu[5] * (t194 * t265 - t195 * t264 + t710 - t711 + t715 + t192 * t525)
-        + t89 * nu[6] * t344 - nu[7] * (t750 + t751) - nu[8] * (t809 + t810);
-    out0[7] = t104 * t238 - t103 * (t22.1 * t235 - t22.0 * t236)
-        + nu[0] * (t11 * t791 - t12 * t788 + nu[1] * t213)
-        + nu[1] * (t9 * (t12 * t791 + t11 * t788) - t792 - nu[0] * t213)
-        + nu[2] * (t212 * t511 - t792 + t211 * t509)
-        + nu[3]
-            * (t13.0 * (t203 + (t19.0 * t204 + t19.1 * t205)) * t257
-                - t13.1 * (t16.1 * t206 - t16.0 * t209 + t14 * t211) * t257
-                + t16.0 * t780 + t16.1 * t784 + t15 * t787 - t13.0 * t210 * t509
-                - t13.1 * t208 * t509)
-        + nu[4]
-            * (t206 * t261 - t209 * t259 + t770 - t783 - t207 * t517
-                + t21.0 * t202 * t515)
-        + nu[5]
-            * (t768 - t204 * t265 - t205 * t264 + t769 + t771 + t772
-                + t21.1 * t202 * t525 - t119 * t523)
-        + nu[6] * (t116 * t270 - t108 * t268 - ((t755 + t756)) - t202 * t532)
-        - t89 * nu[7] * t326 + nu[8] * t803;
-    out0[8] = t82 * (t24.1 * t238 + t24.0 * t237) - t214 * (t24.1 * t237 - t24.0 * t238)
-        + nu[0] * (t11 * t851 - t12 * t848 + nu[1] * t231)
-        + nu[1] * (t9 * (t12 * t851 + t11 * t848) - t852 - nu[0] * t231)
-        + nu[2] * (t230 * t511 - t852 - t229 * t509)
-        + nu[3]
-            * (t13.0 * (t221 + (t19.0 * t222 + t19.1 * t223)) * t257
-                - t13.1 * (t16.1 * t224 - t16.0 * t227 - t14 * t229) * t257
-                + t16.0 * t840 + t16.1 * t844 + t15 * t847 - t13.0 * t228 * t509
-                - t13.1 * t226 * t509)
-        + nu[4] * (t224 * t261 - t227 * t259 + t830 - t843 + t225 * t517 + t220 * t515)
-        + nu[5]
-            * (t826 - t222 * t265 - t223 * t264 + t827 - t831 + t832 - t219 * t525
-                + t22.0 * t215 * t523)
-        + nu[6]
-            * (t97 * t268 - t218 * t270 - ((t814 + t815)) - t22.1 * t215 * t532
-                + t99 * t530) + nu[7] * (t96 * t275 - t217 * t273 + t805 + t215 * t536);
     out0
 }
 ///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
@@ -14755,6 +14793,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 9, 9>,
     nalgebra::SVector<T, 10>,
 ) {
+    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    let mut out1 = nalgebra::SVector::<T, 9>::zeros();
+    let mut out2 = nalgebra::SMatrix::<T, 9, 9>::zeros();
+    let mut out3 = nalgebra::SVector::<T, 10>::zeros();
     let (
         t0,
         t1,
@@ -14787,39 +14829,41 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t28,
         t29,
         t30,
+        t31,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t1 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t2 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t6 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.24_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t11 = crate::trig::sin_cos(q[3]);
-        let t12 = t8 * t11.1 - t9 * t11.0;
-        let t13 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t11.1
-            + t8 * t11.0;
-        let t14 = crate::trig::sin_cos(q[4]);
-        let t15 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t17 = crate::trig::sin_cos(q[5]);
-        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t20 = crate::trig::sin_cos(q[6]);
-        let t21 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t22 = crate::trig::sin_cos(q[7]);
-        let t23 = crate::trig::sin_cos(q[8]);
-        let t24 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t25 = crate::trig::sin_cos(q[9]);
-        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t27 = t14.1 * t14.1;
-        let t28 = t14.0 * t14.0;
-        let t29 = t27 - t28;
-        let t30 = t17.1 * t17.1;
+        out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
+        let t0 = crate::trig::sin_cos(q[3]);
+        let t1 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0.1 + t1 * t0.0;
+        let t3 = crate::trig::sin_cos(q[4]);
+        let t4 = crate::trig::sin_cos(q[5]);
+        let t5 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t6 = crate::trig::sin_cos(q[6]);
+        let t7 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t8 = crate::trig::sin_cos(q[7]);
+        let t9 = crate::trig::sin_cos(q[8]);
+        let t10 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t12 = crate::trig::sin_cos(q[9]);
+        let t13 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t14 = t11 * t12.1 - t13 * t12.0;
+        let t15 = t10 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t14;
+        let t16 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t17 = t9.1 * t15 - t16 * t9.0;
+        let t18 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t21 = t11 * t12.0 + t20 * t12.1;
+        let t22 = t19 + t21;
+        let t23 = t18 - t22;
+        let t24 = t8.1 * t17 - t8.0 * t23;
+        let t25 = t24 - nalgebra::convert::<f64, T>(0.423225_f64) - t7;
+        let t26 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t29 = t27 + (t9.0 * t15 + t28 * t9.1);
+        let t30 = t29 - nalgebra::convert::<f64, T>(1.96992_f64) - t26;
+        let t31 = t6.1 * t25 - t6.0 * t30;
         (
             t0,
             t1,
@@ -14852,10 +14896,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t28,
             t29,
             t30,
+            t31,
         )
     };
     let (
-        t31,
         t32,
         t33,
         t34,
@@ -14884,42 +14928,42 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t57,
         t58,
         t59,
-        t60,
-        t61,
     ) = {
-        let t31 = t17.0 * t17.0;
-        let t32 = t30 - t31;
-        let t33 = t20.1 * t20.1;
-        let t34 = t20.0 * t20.0;
-        let t35 = t33 - t34;
-        let t36 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t37 = t22.1 * t22.1;
-        let t38 = t22.0 * t22.0;
-        let t39 = t37 - t38;
-        let t40 = t23.1 * t23.1;
-        let t41 = t23.0 * t23.0;
-        let t42 = t40 - t41;
-        let t43 = t25.1 * t25.1;
-        let t44 = t25.0 * t25.0;
-        let t45 = t43 - t44;
-        let t46 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0164298_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t32 = t5 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t31;
+        let t33 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t35 = t8.0 * t17 + t8.1 * t23;
+        let t36 = t35 - t34;
+        let t37 = t33 + t36;
+        let t38 = t4.1 * t32 - t4.0 * t37;
+        let t39 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t41 = t6.0 * t25 + t6.1 * t30;
+        let t42 = t40 + t41;
+        let t43 = t42 - nalgebra::convert::<f64, T>(3.20108_f64) - t39;
+        let t44 = t3.1 * t38 - t3.0 * t43;
+        let t45 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
+        let t46 = t1 * t0.1 - t45 * t0.0;
+        let t47 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t48 = t4.0 * t32 + t4.1 * t37;
+        let t49 = t47 + t48;
+        let t50 = t49 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t51 = (t2 * t44 + t46 * t50
+            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
+        out0[(1, 0)] = -t51;
+        let t52 = t46 * t50 + t2 * t44;
+        out0[(2, 0)] = -t52;
+        let t53 = t3.1 * t43 + t3.0 * t38;
+        let t54 = t46 * t53;
+        out0[(3, 0)] = -t54;
+        let t55 = t4.1 * t37 + t4.0 * t32;
+        let t56 = t46 * t3.1 * t55 + t2 * t38;
+        out0[(4, 0)] = -t56;
+        let t57 = t6.1 * t30 + t6.0 * t25;
+        let t58 = t3.1 * t4.1 * t57 + t3.0 * t31;
+        let t59 = t2 * t4.0 * t57 - t46 * t58;
+        out0[(5, 0)] = t59;
         (
-            t31,
             t32,
             t33,
             t34,
@@ -14948,11 +14992,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t57,
             t58,
             t59,
-            t60,
-            t61,
         )
     };
     let (
+        t60,
+        t61,
         t62,
         t63,
         t64,
@@ -14980,43 +15024,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t86,
         t87,
         t88,
-        t89,
-        t90,
-        t91,
-        t92,
     ) = {
-        let t62 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t60 = t8.1 * t23 + t8.0 * t17;
+        let t61 = t4.1 * t6.1 * t60 + t4.0 * t24;
+        let t62 = t3.0 * t6.0 * t60 - t3.1 * t61;
+        let t63 = t4.1 * t24 - t4.0 * t6.1 * t60;
+        let t64 = t46 * t62 - t2 * t63;
+        out0[(6, 0)] = t64;
+        let t65 = t16 * t9.1 + t9.0 * t15;
+        let t66 = t6.1 * t8.1 * t65 + t6.0 * t17;
+        let t67 = t4.0 * t8.0 * t65 - t4.1 * t66;
+        let t68 = t6.1 * t17 - t6.0 * t8.1 * t65;
+        let t69 = t3.1 * t67 - t3.0 * t68;
+        let t70 = t4.0 * t66 + t4.1 * t8.0 * t65;
+        let t71 = t46 * t69 + t2 * t70;
+        out0[(7, 0)] = t71;
+        let t72 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t73 = t13 * t12.1 + t72 * t12.0;
+        let t74 = t8.0 * t14 - t8.1 * t9.1 * t73;
+        let t75 = t6.1 * t74 + t6.0 * t9.0 * t73;
+        let t76 = t8.0 * t9.1 * t73 + t8.1 * t14;
+        let t77 = t4.1 * t75 + t4.0 * t76;
+        let t78 = t6.0 * t74 - t6.1 * t9.0 * t73;
+        let t79 = t3.1 * t77 - t3.0 * t78;
+        let t80 = t4.0 * t75 - t4.1 * t76;
+        let t81 = t46 * t79 - t2 * t80;
+        out0[(8, 0)] = t81;
+        out0[(0, 1)] = -t51;
+        let t82 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t83 = nalgebra::convert::<f64, T>(1.01154128_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t85 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t86 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
         (
+            t60,
+            t61,
             t62,
             t63,
             t64,
@@ -15044,13 +15088,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t86,
             t87,
             t88,
-            t89,
-            t90,
-            t91,
-            t92,
         )
     };
     let (
+        t89,
+        t90,
+        t91,
+        t92,
         t93,
         t94,
         t95,
@@ -15080,43 +15124,47 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t119,
         t120,
         t121,
-        t122,
-        t123,
     ) = {
-        let t93 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t45
-            + t96 * t25.1 * t25.0;
-        let t98 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t99 = t90 * t25.1 + t98 * t25.0;
-        let t100 = t91 * t25.1 - t90 * t25.0;
-        let t101 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t102 = t84 * t25.1 - t101 * t25.0;
-        let t103 = t84 * t25.0 + t85 * t25.1;
-        let t104 = t97;
-        let t105 = t100;
-        let t106 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t107 = t106 * t102;
-        let t108 = t75 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t102;
-        let t109 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t110 = t77 + t103;
-        let t111 = t78 + t94 + t97;
-        let t112 = t79 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t107;
-        let t113 = t80 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t94
-            - t104 + t107;
-        let t114 = t81 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t99);
-        let t115 = t82 + t24 * t103 - ((t93 * t25.1 * t25.0 - t89 * t45));
-        let t116 = t83 + t105;
-        let t117 = t111 - t112;
-        let t118 = t92 * (t111 + t112);
-        let t119 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t120 = t92 * t42 * t117 - t119 * t23.1 * t23.0 * t114;
-        let t121 = t23.1 * t115 + t23.0 * t116;
-        let t122 = t23.0 * t115 - t23.1 * t116;
-        let t123 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t89 = t12.1 * t12.1;
+        let t90 = t12.0 * t12.0;
+        let t91 = t89 - t90;
+        let t92 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t91
+            + t92 * t12.1 * t12.0;
+        let t94 = t87 + t88 + t93;
+        let t95 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t96 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t97 = t96 * t14;
+        let t98 = t95 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t97;
+        let t99 = t82 * (t94 + t98);
+        let t100 = t9.1 * t9.1;
+        let t101 = t9.0 * t9.0;
+        let t102 = t100 - t101;
+        let t103 = t94 - t98;
+        let t104 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t105 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t108 = t106 * t12.1 + t107 * t12.0;
+        let t109 = t105 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t108);
+        let t110 = t82 * t102 * t103 - t104 * t9.1 * t9.0 * t109;
+        let t111 = t86 + t99 + t110;
+        let t112 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t114 = t93;
+        let t115 = t113 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t88
+            - t114 + t97;
+        let t116 = t112 + t115;
+        let t117 = t82 * (t111 + t116);
+        let t118 = t8.1 * t8.1;
+        let t119 = t8.0 * t8.0;
+        let t120 = t118 - t119;
+        let t121 = t111 - t116;
         (
+            t89,
+            t90,
+            t91,
+            t92,
             t93,
             t94,
             t95,
@@ -15146,11 +15194,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t119,
             t120,
             t121,
-            t122,
-            t123,
         )
     };
     let (
+        t122,
+        t123,
         t124,
         t125,
         t126,
@@ -15183,42 +15231,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t153,
         t154,
     ) = {
-        let t124 = t23.1 * t108 - t123 * t23.0;
-        let t125 = t120;
-        let t126 = t122;
-        let t127 = t69 - t110;
-        let t128 = t70 + (t23.0 * t108 + t109 * t23.1);
-        let t129 = t71 + t118 + t120;
-        let t130 = t72 + t113;
-        let t131 = t73 + t118 - t125;
-        let t132 = t3 + t121;
-        let t133 = t4 + (t23.1 * t23.0 * t117 + t42 * t114);
-        let t134 = t74 - t126;
-        let t135 = t129 - t130;
-        let t136 = t92 * (t129 + t130);
-        let t137 = t92 * t39 * t135 - t119 * t22.1 * t22.0 * t132;
-        let t138 = t22.0 * t133;
-        let t139 = t22.1 * t134;
-        let t140 = t22.1 * t133 + t22.0 * t134;
-        let t141 = t139 - t138;
-        let t142 = t22.1 * t124 - t22.0 * t127;
-        let t143 = t22.0 * t124 + t22.1 * t127;
-        let t144 = t137;
-        let t145 = nalgebra::convert::<f64, T>(0.768_f64) * t128;
-        let t146 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t147 = t146 * t142;
-        let t148 = t142 - nalgebra::convert::<f64, T>(0.423225_f64) - t60;
-        let t149 = t128 - nalgebra::convert::<f64, T>(1.96992_f64) - t61;
-        let t150 = t143 - t62;
-        let t151 = t63 + nalgebra::convert::<f64, T>(0.75644928_f64) + t136 + t137
-            - t145;
-        let t152 = t64 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t131
-            - t147;
-        let t153 = t65 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t136 - t144
-            - t145 - t147;
-        let t154 = t140 - nalgebra::convert::<f64, T>(0.1625184_f64) + t21 * t142
-            + t19 * t128 - t66;
+        let t122 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t123 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t124 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t125 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t126 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t127 = t123 + t126 * t21 - ((t124 * t12.1 * t12.0 - t125 * t91));
+        let t128 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t130 = t129 * t12.1 - t106 * t12.0;
+        let t131 = t130;
+        let t132 = t128 + t131;
+        let t133 = t9.1 * t127 + t9.0 * t132;
+        let t134 = t122 + t133;
+        let t135 = t82 * t120 * t121 - t104 * t8.1 * t8.0 * t134;
+        let t136 = nalgebra::convert::<f64, T>(0.768_f64) * t29;
+        let t137 = t85 + nalgebra::convert::<f64, T>(0.75644928_f64) + t117 + t135
+            - t136;
+        let t138 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t139 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t140 = t110;
+        let t141 = t139 + t99 - t140;
+        let t142 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t143 = t142 * t24;
+        let t144 = t138 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t141
+            - t143;
+        let t145 = t82 * (t137 + t144);
+        let t146 = t6.1 * t6.1;
+        let t147 = t6.0 * t6.0;
+        let t148 = t146 - t147;
+        let t149 = t137 - t144;
+        let t150 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t151 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t152 = t151 + (t9.1 * t9.0 * t103 + t102 * t109);
+        let t153 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t154 = t9.0 * t127 - t9.1 * t132;
         (
+            t122,
+            t123,
             t124,
             t125,
             t126,
@@ -15284,38 +15334,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t183,
         t184,
         t185,
+        t186,
+        t187,
     ) = {
-        let t155 = t22.1 * t22.0 * t135 + t39 * t132 + t18 * t143 - t67;
-        let t156 = t21 * t143 - t141 - t68;
-        let t157 = t151 - t152;
-        let t158 = t92 * (t151 + t152);
-        let t159 = t92 * t35 * t157 - t119 * t20.1 * t20.0 * t154;
-        let t160 = t20.1 * t155 - t20.0 * t156;
-        let t161 = t20.0 * t155 + t20.1 * t156;
-        let t162 = t20.1 * t148 - t20.0 * t149;
-        let t163 = t20.0 * t148 + t20.1 * t149;
-        let t164 = t159;
-        let t165 = t161;
-        let t166 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t167 = t166 * t162;
-        let t168 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t169 = t51 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t162;
-        let t170 = t52 + t150;
-        let t171 = t53 + t163;
-        let t172 = t54 + t158 + t159;
-        let t173 = t55 + t168 + t153 + t167;
-        let t174 = t56 + t168 + t158 - t164 + t167;
-        let t175 = t160 - t19 * t150 - t57;
-        let t176 = t58 + t18 * t163 - ((t20.1 * t20.0 * t157 + t35 * t154));
-        let t177 = t59 - t165;
-        let t178 = t172 - t173;
-        let t179 = t92 * (t172 + t173);
-        let t180 = t92 * t32 * t178 - t119 * t17.1 * t17.0 * t175;
-        let t181 = t17.0 * t176;
-        let t182 = t17.1 * t177;
-        let t183 = t17.1 * t176 - t17.0 * t177;
-        let t184 = t17.1 * t169 - t17.0 * t170;
-        let t185 = t17.0 * t169 + t17.1 * t170;
+        let t155 = t154;
+        let t156 = t153 - t155;
+        let t157 = t8.1 * t152 + t8.0 * t156;
+        let t158 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t159 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t160 = t157 - nalgebra::convert::<f64, T>(0.1625184_f64) + t158 * t24
+            + t159 * t29 - t150;
+        let t161 = t82 * t148 * t149 - t104 * t6.1 * t6.0 * t160;
+        let t162 = t84 + t145 + t161;
+        let t163 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
+        let t164 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t165 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t166 = t135;
+        let t167 = t165 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t117 - t166
+            - t136 - t143;
+        let t168 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t169 = t168 * t31;
+        let t170 = t163 + t164 + t167 + t169;
+        let t171 = t82 * (t162 + t170);
+        let t172 = t4.1 * t4.1;
+        let t173 = t4.0 * t4.0;
+        let t174 = t172 - t173;
+        let t175 = t162 - t170;
+        let t176 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t177 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t178 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t179 = t8.1 * t8.0 * t121 + t120 * t134 + t178 * t35 - t177;
+        let t180 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t181 = t8.0 * t152;
+        let t182 = t8.1 * t156;
+        let t183 = t182 - t181;
+        let t184 = t158 * t35 - t183 - t180;
+        let t185 = t6.1 * t179 - t6.0 * t184;
+        let t186 = t185 - t159 * t36 - t176;
+        let t187 = t82 * t174 * t175 - t104 * t4.1 * t4.0 * t186;
         (
             t155,
             t156,
@@ -15348,11 +15404,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t183,
             t184,
             t185,
+            t186,
+            t187,
         )
     };
     let (
-        t186,
-        t187,
         t188,
         t189,
         t190,
@@ -15382,44 +15438,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t214,
         t215,
         t216,
+        t217,
+        t218,
     ) = {
-        let t186 = t180;
-        let t187 = nalgebra::convert::<f64, T>(0.632_f64) * t171;
-        let t188 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t189 = t171 - nalgebra::convert::<f64, T>(3.20108_f64) - t48;
-        let t190 = t49 + t185;
-        let t191 = nalgebra::convert::<f64, T>(0.0508752_f64) + t188 + t179 + t180
-            - t187;
-        let t192 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t174;
-        let t193 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t188 + t179
-            - t186 - t187;
-        let t194 = nalgebra::convert::<f64, T>(0.00298574_f64) + t16 * t184 - t183;
-        let t195 = t0 + t17.1 * t17.0 * t178 + t32 * t175;
-        let t196 = t50 + t16 * t185 - ((t181 + t182));
-        let t197 = t191 - t192;
-        let t198 = t92 * (t191 + t192);
-        let t199 = t14.1 * t184 - t14.0 * t189;
-        let t200 = (t92 * t29 * t197 - t119 * t14.1 * t14.0 * t194);
-        let t201 = (t14.0 * t195 + t14.1 * t196);
-        let t202 = t190 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t203 = t12 * t199;
-        let t204 = t13 * t202;
-        let t205 = t203 - t204;
-        let t206 = crate::trig::sin_cos(q[2]);
-        let t207 = (t13 * t199 + t12 * t202
-            - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        let t208 = t12 * t202 + t13 * t199;
-        let t209 = t14.1 * t189 + t14.0 * t184;
-        let t210 = t12 * t209;
-        let t211 = t201 + t10 * t13 * t209;
-        let t212 = t17.1 * t170 + t17.0 * t169;
-        let t213 = t183 - t15 * t184;
-        let t214 = (t14.0 * t213 - t14.1 * t174);
-        let t215 = t12 * t14.1 * t212 + t13 * t184;
-        let t216 = t12 * t184 - t13 * t14.1 * t212;
+        let t188 = nalgebra::convert::<f64, T>(0.632_f64) * t42;
+        let t189 = nalgebra::convert::<f64, T>(0.0508752_f64) + t83 + t171 + t187 - t188;
+        let t190 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t191 = t161;
+        let t192 = t190 + t164 + t145 - t191 + t169;
+        let t193 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t192;
+        let t194 = t82 * (t189 + t193);
+        let t195 = t3.1 * t3.1;
+        let t196 = t3.0 * t3.0;
+        let t197 = t195 - t196;
+        let t198 = t189 - t193;
+        let t199 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t200 = t199 + t178 * t41 - ((t6.1 * t6.0 * t149 + t148 * t160));
+        let t201 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t202 = t6.0 * t179 + t6.1 * t184;
+        let t203 = t202;
+        let t204 = t201 - t203;
+        let t205 = t4.1 * t200 - t4.0 * t204;
+        let t206 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t207 = nalgebra::convert::<f64, T>(0.00298574_f64) + t206 * t38 - t205;
+        let t208 = (t82 * t197 * t198 - t104 * t3.1 * t3.0 * t207);
+        let t209 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t210 = t46 * t44;
+        let t211 = t2 * t50;
+        let t212 = t210 - t211;
+        out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t194 - t208
+            + t209 * t212;
+        let t213 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t214 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t215 = t213 + t194 - t208 + t214 * t212;
+        out0[(2, 1)] = t215;
+        let t216 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t217 = t216 + t4.1 * t4.0 * t175 + t174 * t186;
+        let t218 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
         (
-            t186,
-            t187,
             t188,
             t189,
             t190,
@@ -15449,11 +15505,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t214,
             t215,
             t216,
+            t217,
+            t218,
         )
     };
     let (
-        t217,
-        t218,
         t219,
         t220,
         t221,
@@ -15484,40 +15540,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t246,
         t247,
     ) = {
-        let t217 = t10 * t216 - t214;
-        let t218 = t20.1 * t149 + t20.0 * t148;
-        let t219 = t153 + t18 * t162;
-        let t220 = t17.1 * t160 - t17.0 * t219 + t15 * t17.0 * t218;
-        let t221 = t14.1 * t17.1 * t218 + t14.0 * t162;
-        let t222 = (t14.0 * t220 + t14.1 * t161);
-        let t223 = t13 * t17.0 * t218 - t12 * t221;
-        let t224 = t13 * t221 + t12 * t17.0 * t218;
-        let t225 = t222 + t10 * t224;
-        let t226 = t22.1 * t127 + t22.0 * t124;
-        let t227 = t18 * t142;
-        let t228 = t21 * t226;
-        let t229 = t140 + t36 * t142;
-        let t230 = t227 - t131;
-        let t231 = t20.1 * t229 + t20.0 * t230;
-        let t232 = t141 - t228 - t18 * t20.0 * t226;
-        let t233 = t227 - ((t20.1 * t230 - t20.0 * t229));
-        let t234 = t17.1 * t20.1 * t226 + t17.0 * t142;
-        let t235 = t17.1 * t142 - t17.0 * t20.1 * t226;
-        let t236 = t17.1 * t231 + t17.0 * t232 + t15 * t235;
-        let t237 = t14.0 * t20.0 * t226 - t14.1 * t234;
-        let t238 = (t14.0 * t236 + t14.1 * t233);
-        let t239 = t12 * t237 - t13 * t235;
-        let t240 = t13 * t237 + t12 * t235;
-        let t241 = t238 + t10 * t240;
-        let t242 = t123 * t23.1 + t23.0 * t108;
-        let t243 = t22.0 * t121;
-        let t244 = t22.1 * t113;
-        let t245 = t18 * t22.0 * t242;
-        let t246 = t19 * t124;
-        let t247 = t21 * t22.1 * t242;
+        let t219 = t4.0 * t200;
+        let t220 = t4.1 * t204;
+        let t221 = t218 + t206 * t48 - ((t219 + t220));
+        let t222 = (t3.0 * t217 + t3.1 * t221);
+        let t223 = t222 + t214 * t2 * t53;
+        out0[(3, 1)] = -t223;
+        let t224 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t225 = t205 - t224 * t38;
+        let t226 = (t3.0 * t225 - t3.1 * t192);
+        let t227 = t46 * t38 - t2 * t3.1 * t55;
+        let t228 = t214 * t227 - t226;
+        out0[(4, 1)] = t228;
+        let t229 = t167 + t178 * t31;
+        let t230 = t4.1 * t185 - t4.0 * t229 + t224 * t4.0 * t57;
+        let t231 = (t3.0 * t230 + t3.1 * t202);
+        let t232 = t2 * t58 + t46 * t4.0 * t57;
+        let t233 = t231 + t214 * t232;
+        out0[(5, 1)] = -t233;
+        let t234 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t235 = t157 + t234 * t24;
+        let t236 = t178 * t24;
+        let t237 = t236 - t141;
+        let t238 = t6.1 * t235 + t6.0 * t237;
+        let t239 = t158 * t60;
+        let t240 = t183 - t239 - t178 * t6.0 * t60;
+        let t241 = t4.1 * t238 + t4.0 * t240 + t224 * t63;
+        let t242 = t236 - ((t6.1 * t237 - t6.0 * t235));
+        let t243 = (t3.0 * t241 + t3.1 * t242);
+        let t244 = t2 * t62 + t46 * t63;
+        let t245 = t243 + t214 * t244;
+        out0[(6, 1)] = t245;
+        let t246 = t8.1 * t133 - t8.0 * t115 + t234 * t8.0 * t65;
+        let t247 = t178 * t8.0 * t65;
         (
-            t217,
-            t218,
             t219,
             t220,
             t221,
@@ -15580,39 +15636,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t275,
         t276,
         t277,
-        t278,
     ) = {
-        let t248 = t22.1 * t121 - t22.0 * t113 + t36 * t22.0 * t242;
-        let t249 = t122 - t245;
-        let t250 = t20.1 * t248 - t20.0 * t249;
-        let t251 = t20.1 * t22.1 * t242 + t20.0 * t124;
-        let t252 = t20.1 * t124 - t20.0 * t22.1 * t242;
-        let t253 = t243 + t244 - (t246 + t247) + t18 * t252;
-        let t254 = t245 + (t20.0 * t248 + t20.1 * t249);
-        let t255 = t17.0 * t22.0 * t242 - t17.1 * t251;
-        let t256 = t17.0 * t251 + t17.1 * t22.0 * t242;
-        let t257 = t17.1 * t250 - t17.0 * t253 + t15 * t256;
-        let t258 = t14.1 * t255 - t14.0 * t252;
-        let t259 = (t14.0 * t257 + t14.1 * t254);
-        let t260 = t12 * t258 + t13 * t256;
-        let t261 = t13 * t258 - t12 * t256;
-        let t262 = t10 * t261 - t259;
-        let t263 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t264 = t101 * t25.1 + t263 * t25.0;
-        let t265 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t266 = t88 + t24 * t102;
-        let t267 = t23.1 * t99 + t23.0 * t266;
-        let t268 = t23.1 * t266 - t23.0 * t99;
-        let t269 = t268;
-        let t270 = t22.0 * t267;
-        let t271 = t22.1 * t100;
-        let t272 = t22.0 * t102 - t22.1 * t23.1 * t264;
-        let t273 = t22.0 * t23.1 * t264 + t22.1 * t102;
-        let t274 = t18 * t273;
-        let t275 = t19 * t23.0 * t264;
-        let t276 = t21 * t272;
-        let t277 = t22.0 * t100 - t22.1 * t267 + t36 * t273;
-        let t278 = t268 - t274;
+        let t248 = t154 - t247;
+        let t249 = t6.1 * t246 - t6.0 * t248;
+        let t250 = t8.0 * t133;
+        let t251 = t8.1 * t115;
+        let t252 = t159 * t17;
+        let t253 = t158 * t8.1 * t65;
+        let t254 = t250 + t251 - (t252 + t253) + t178 * t68;
+        let t255 = t4.1 * t249 - t4.0 * t254 + t224 * t70;
+        let t256 = t247 + (t6.0 * t246 + t6.1 * t248);
+        let t257 = (t3.0 * t255 + t3.1 * t256);
+        let t258 = t2 * t69 - t46 * t70;
+        let t259 = t214 * t258 - t257;
+        out0[(7, 1)] = t259;
+        let t260 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t261 = t260 + t126 * t14;
+        let t262 = t9.1 * t108 + t9.0 * t261;
+        let t263 = t8.0 * t130 - t8.1 * t262 + t234 * t76;
+        let t264 = t9.1 * t261 - t9.0 * t108;
+        let t265 = t178 * t76;
+        let t266 = t264 - t265;
+        let t267 = t6.1 * t263 - t6.0 * t266;
+        let t268 = t8.0 * t262;
+        let t269 = t8.1 * t130;
+        let t270 = t159 * t9.0 * t73;
+        let t271 = t158 * t74;
+        let t272 = t270 + t271 - (t268 + t269) + t178 * t78;
+        let t273 = t4.1 * t267 - t4.0 * t272 - t224 * t80;
+        let t274 = t265 + (t6.0 * t263 + t6.1 * t266);
+        let t275 = (t3.0 * t273 + t3.1 * t274);
+        let t276 = t2 * t79 + t46 * t80;
+        let t277 = t214 * t276 - t275;
+        out0[(8, 1)] = t277;
+        out0[(0, 2)] = -t52;
         (
             t248,
             t249,
@@ -15644,19 +15701,84 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t275,
             t276,
             t277,
-            t278,
         )
     };
+    let (t278, t279, t280, t281, t282, t283) = {
+        out0[(1, 2)] = t215;
+        out0[(2, 2)] = t213 + t194 - t208;
+        out0[(3, 2)] = -t222;
+        out0[(4, 2)] = -t226;
+        out0[(5, 2)] = -t231;
+        out0[(6, 2)] = t243;
+        out0[(7, 2)] = -t257;
+        out0[(8, 2)] = -t275;
+        out0[(0, 3)] = -t54;
+        out0[(1, 3)] = -t223;
+        out0[(2, 3)] = -t222;
+        let t278 = t187;
+        out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t171 - t278
+            - t188;
+        let t279 = t219 + t220 - t206 * t55;
+        out0[(4, 3)] = t279;
+        let t280 = t4.0 * t185 + t4.1 * t229 - t206 * t4.1 * t57;
+        out0[(5, 3)] = t280;
+        let t281 = t4.1 * t240 - t4.0 * t238 - t206 * t61;
+        out0[(6, 3)] = t281;
+        let t282 = t4.0 * t249 + t4.1 * t254 + t206 * t67;
+        out0[(7, 3)] = t282;
+        let t283 = t4.0 * t267 + t4.1 * t272 + t206 * t77;
+        out0[(8, 3)] = t283;
+        out0[(0, 4)] = -t56;
+        out0[(1, 4)] = t228;
+        out0[(2, 4)] = -t226;
+        out0[(3, 4)] = t279;
+        out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t145 - t191
+            + t169;
+        out0[(5, 4)] = -t203;
+        out0[(6, 4)] = t242;
+        out0[(7, 4)] = -t256;
+        out0[(8, 4)] = -t274;
+        out0[(0, 5)] = t59;
+        (t278, t279, t280, t281, t282, t283)
+    };
+    let (t284, t285, t286, t287) = {
+        out0[(1, 5)] = -t233;
+        out0[(2, 5)] = -t231;
+        out0[(3, 5)] = t280;
+        out0[(4, 5)] = -t203;
+        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t117 - t166 - t136
+            - t143;
+        let t284 = t182 - t181 - t239;
+        out0[(6, 5)] = t284;
+        let t285 = t250 + t251 - t252 - t253;
+        out0[(7, 5)] = t285;
+        let t286 = t270 - t268 - t269 + t271;
+        out0[(8, 5)] = t286;
+        out0[(0, 6)] = t64;
+        out0[(1, 6)] = t245;
+        out0[(2, 6)] = t243;
+        out0[(3, 6)] = t281;
+        out0[(4, 6)] = t242;
+        out0[(5, 6)] = t284;
+        out0[(6, 6)] = t139 + t99 - t140;
+        out0[(7, 6)] = -t155;
+        let t287 = t264;
+        out0[(8, 6)] = -t287;
+        out0[(0, 7)] = t71;
+        out0[(1, 7)] = t259;
+        out0[(2, 7)] = -t257;
+        out0[(3, 7)] = t282;
+        out0[(4, 7)] = -t256;
+        out0[(5, 7)] = t285;
+        out0[(6, 7)] = -t155;
+        out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t114 + t97;
+        out0[(8, 7)] = -t131;
+        out0[(0, 8)] = t81;
+        out0[(1, 8)] = t277;
+        out0[(2, 8)] = -t275;
+        (t284, t285, t286, t287)
+    };
     let (
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
         t288,
         t289,
         t290,
@@ -15679,48 +15801,47 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t307,
         t308,
         t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
     ) = {
-        let t279 = t20.1 * t277 - t20.0 * t278;
-        let t280 = t20.1 * t272 + t20.0 * t23.0 * t264;
-        let t281 = t20.0 * t272 - t20.1 * t23.0 * t264;
-        let t282 = t275 + t276 - (t270 + t271) + t18 * t281;
-        let t283 = t274 + (t20.0 * t277 + t20.1 * t278);
-        let t284 = t17.1 * t280 + t17.0 * t273;
-        let t285 = t17.0 * t280 - t17.1 * t273;
-        let t286 = t17.1 * t279 - t17.0 * t282 - t15 * t285;
-        let t287 = t14.1 * t284 - t14.0 * t281;
-        let t288 = (t14.0 * t286 + t14.1 * t283);
-        let t289 = t12 * t287 - t13 * t285;
-        let t290 = t13 * t287 + t12 * t285;
-        let t291 = t10 * t290 - t288;
-        let t292 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t293 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t294 = t293 * t14.0 * t17.1 * t20.1 + t293 * t14.1 * t20.0;
-        let t295 = t293 * t14.1 * t20.1 - t292 * t14.0 * t17.1 * t20.0;
-        let t296 = t22.1 * t294 - t292 * t14.0 * t17.0 * t22.0;
-        let t297 = t292 * t14.0 * t17.0 * t22.1 + t22.0 * t294;
-        let t298 = t23.1 * t296 + t23.0 * t295;
-        let t299 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-        let t300 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t301 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t302 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t303 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t304 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t305 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t306 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t307 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t308 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.01392_f64);
+        out0[(3, 8)] = t283;
+        out0[(4, 8)] = -t274;
+        out0[(5, 8)] = t286;
+        out0[(6, 8)] = -t287;
+        out0[(7, 8)] = -t131;
+        out0[(8, 8)] = t260;
+        let t288 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
+        let t289 = nu[1]
+            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t212 - t288);
+        let t290 = t1 * nu[2] * t0.1 - t45 * nu[2] * t0.0;
+        let t291 = nu[3] * t3.0 * t38;
+        let t292 = nu[4] * t4.0 * t32;
+        let t293 = nu[5] * t6.0 * t25;
+        let t294 = nu[6] * t8.0 * t17;
+        let t295 = nu[7] * t9.0 * t15;
+        let t296 = t72 * nu[8] * t12.0;
+        let t297 = t13 * nu[8] * t12.1;
+        let t298 = t296 + t297;
+        let t299 = t9.1 * t298;
+        let t300 = t16 * nu[7] * t9.1;
+        let t301 = t295 + t299 + t300;
+        let t302 = t8.1 * t301;
+        let t303 = nu[6] * t8.1 * t23;
+        let t304 = t11 * nu[8] * t12.1;
+        let t305 = t13 * nu[8] * t12.0;
+        let t306 = t304 - t305;
+        let t307 = t8.0 * t306;
+        let t308 = t307 - t294 - t302 - t303;
+        let t309 = t6.1 * t308;
+        let t310 = nu[5] * t6.1 * t30;
+        let t311 = nu[7] * t9.1 * t15 - t9.0 * t298 - t16 * nu[7] * t9.0;
+        let t312 = t6.0 * t311;
+        let t313 = t309 - t293 - t310 - t312;
+        let t314 = t4.1 * t313;
         (
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
             t288,
             t289,
             t290,
@@ -15743,14 +15864,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t307,
             t308,
             t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
         )
     };
     let (
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
         t315,
         t316,
         t317,
@@ -15777,44 +15898,49 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t338,
         t339,
         t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
     ) = {
-        let t310 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t313 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t314 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t315 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t316 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t317 = t47 + t198 - t200 + t10 * t205;
-        let t318 = t181 + t182 - t16 * t212;
-        let t319 = t17.0 * t160 + t17.1 * t219 - t16 * t17.1 * t218;
-        let t320 = t17.1 * t232 - t17.0 * t231 - t16 * t234;
-        let t321 = t17.0 * t250 + t17.1 * t253 + t16 * t255;
-        let t322 = t17.0 * t279 + t17.1 * t282 + t16 * t284;
-        let t323 = t139 - t138 - t228;
-        let t324 = t243 + t244 - t246 - t247;
-        let t325 = t275 - t270 - t271 + t276;
-        let t326 = t10 * nu[1] * t12;
-        let t327 = nu[1] + nu[2];
-        let t328 = nu[3] * t17.1;
-        let t329 = nu[3] * t17.0 - t14.0 * t17.1 * t327;
-        let t330 = t14.0 * t17.0 * t327;
-        let t331 = t328 + t330;
-        let t332 = nu[4] + t14.1 * t327;
-        let t333 = t18 * t332;
-        let t334 = t20.1 * t329 - t20.0 * t332;
-        let t335 = t20.1 * t332 + t20.0 * t329;
-        let t336 = nu[5] + t328 + t330;
-        let t337 = t22.1 * t336;
-        let t338 = t22.1 * t334 + t22.0 * t336;
-        let t339 = t22.0 * t334;
-        let t340 = t337 - t339;
+        let t315 = nu[4] * t4.1 * t37;
+        let t316 = nu[6] * t8.1 * t17 - t8.0 * t301 - nu[6] * t8.0 * t23 - t8.1 * t306;
+        let t317 = t4.0 * t316;
+        let t318 = t314 - t292 - t315 - t317;
+        let t319 = t3.1 * t318;
+        let t320 = nu[3] * t3.1 * t43;
+        let t321 = nu[5] * t6.1 * t25 + t6.0 * t308 - nu[5] * t6.0 * t30 + t6.1 * t311;
+        let t322 = t3.0 * t321;
+        let t323 = t319 - t291 - t320 - t322;
+        let t324 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t0.0
+            + t45 * nu[2] * t0.1;
+        let t325 = nu[4] * t4.1 * t32 + t4.0 * t313 - nu[4] * t4.0 * t37 + t4.1 * t316;
+        let t326 = (t44 * t290 + t2 * t323 - t50 * t324 + t46 * t325);
+        let t327 = t288 * nu[1];
+        let t328 = nu[1] + nu[2];
+        let t329 = nalgebra::convert::<f64, T>(0.1365_f64) * t328;
+        let t330 = t214 * nu[1] * t2 + nu[0] * t46;
+        let t331 = (t47 * t3.1 * t328 - t39 * nu[3]);
+        let t332 = nu[4] + t3.1 * t328;
+        let t333 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t334 = nu[3] * t4.1;
+        let t335 = t3.0 * t4.0 * t328;
+        let t336 = t334 + t335;
+        let t337 = (t33 * t332 + t333 * t336);
+        let t338 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t339 = t206 * nu[3] + t3.1 * t330;
+        let t340 = t214 * nu[1] * t46;
+        let t341 = nu[0] * t2;
+        let t342 = t340 + t206 * t3.0 * t328 - t341;
+        let t343 = t4.1 * t339 + t4.0 * t342;
+        let t344 = nu[5] + t334 + t335;
+        let t345 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t346 = nu[3] * t4.0 - t3.0 * t4.1 * t328;
+        let t347 = t6.1 * t332 + t6.0 * t346;
         (
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
             t315,
             t316,
             t317,
@@ -15841,16 +15967,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t338,
             t339,
             t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
         )
     };
     let (
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
         t348,
         t349,
         t350,
@@ -15875,46 +16001,50 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t369,
         t370,
         t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
     ) = {
-        let t341 = nu[6] + t335;
-        let t342 = t23.1 * t341;
-        let t343 = t23.1 * t338 - t23.0 * t341;
-        let t344 = t23.0 * t338;
-        let t345 = t342 + t344;
-        let t346 = nu[7] + t337 - t339;
-        let t347 = t25.1 * t343 - t25.0 * t346;
-        let t348 = t25.1 * t346 + t25.0 * t343;
-        let t349 = nu[8] - t342 - t344;
-        let t350 = t46 * nu[1];
-        let t351 = nalgebra::convert::<f64, T>(0.1365_f64) * t327;
-        let t352 = nalgebra::convert::<f64, T>(0.0508752_f64) * t14.0 * t327;
-        let t353 = t300 * t14.1 * t327;
-        let t354 = t0 * nu[3];
-        let t355 = (t49 * t14.1 * t327 - t48 * nu[3]);
-        let t356 = t54 * t329;
-        let t357 = t57 * t331;
-        let t358 = t58 * t332;
-        let t359 = (t52 * t332 + t301 * t331);
-        let t360 = t63 * t334;
-        let t361 = t66 * t335;
-        let t362 = t67 * t336;
-        let t363 = (t61 * t336 + t304 * t335);
-        let t364 = (t60 * t335 + t306 * t334);
-        let t365 = t71 * t338;
-        let t366 = t3 * t340;
-        let t367 = t4 * t341;
-        let t368 = (t69 * t341 + t308 * t340);
-        let t369 = t78 * t343;
-        let t370 = t81 * t345;
-        let t371 = t82 * t346;
+        let t348 = (t26 * t344 + t345 * t347);
+        let t349 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t350 = t6.1 * t343;
+        let t351 = t3.0 * t330 - t159 * t336;
+        let t352 = t6.0 * t351;
+        let t353 = t350 - t352;
+        let t354 = nu[6] + t347;
+        let t355 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t356 = t8.1 * t344;
+        let t357 = t6.1 * t346 - t6.0 * t332;
+        let t358 = t8.0 * t357;
+        let t359 = t356 - t358;
+        let t360 = (t18 * t354 + t355 * t359);
+        let t361 = t158 * t344 + t350 - t352;
+        let t362 = t178 * t332;
+        let t363 = t4.1 * t342;
+        let t364 = t4.0 * t339;
+        let t365 = t362 - t234 * t357 - t178 * t347 + t363 - t364;
+        let t366 = t8.1 * t361 + t8.0 * t365;
+        let t367 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t368 = nu[7] + t356 - t358;
+        let t369 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t370 = t9.1 * t354;
+        let t371 = t8.1 * t357 + t8.0 * t344;
+        let t372 = t9.0 * t371;
+        let t373 = t370 + t372;
+        let t374 = (t367 * t368 + t369 * t373);
+        let t375 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t376 = t6.1 * t351;
+        let t377 = t6.0 * t343;
+        let t378 = t159 * t344 + t376 + t377;
+        let t379 = t9.1 * t366 - t9.0 * t378;
+        let t380 = nu[8] - t370 - t372;
         (
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
             t348,
             t349,
             t350,
@@ -15939,18 +16069,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t369,
             t370,
             t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
         )
     };
     let (
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
         t381,
         t382,
         t383,
@@ -15973,54 +16103,52 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t400,
         t401,
         t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
     ) = {
-        let t372 = (t76 * t346 + t309 * t345);
-        let t373 = t90 * t349;
-        let t374 = t312 * t348;
-        let t375 = t263 * t349;
-        let t376 = (t85 * t349 + t374);
-        let t377 = (t84 * t348 + t101 * t347);
-        let t378 = nu[1]
-            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t205 - t46);
-        let t379 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t11.0
-            + t9 * nu[2] * t11.1;
-        let t380 = t8 * nu[2] * t11.1 - t9 * nu[2] * t11.0;
-        let t381 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t25.1
-            * t25.0;
-        let t382 = t95 * nu[8] * t44;
-        let t383 = t96 * nu[8] * t43;
-        let t384 = t314 * nu[8] * t25.0 - t98 * nu[8] * t25.1;
-        let t385 = t90 * nu[8] * t25.1 + t98 * nu[8] * t25.0;
-        let t386 = t263 * nu[8] * t25.0;
-        let t387 = t84 * nu[8] * t25.1;
-        let t388 = t101 * nu[8] * t25.0;
-        let t389 = t101 * nu[8] * t25.1;
-        let t390 = t386 + t389;
-        let t391 = t387 - t388;
-        let t392 = (t383 - t381 - t382);
-        let t393 = (t93 * nu[8] * t43
-            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t44
-            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t25.1
-                * t25.0);
-        let t394 = t385;
-        let t395 = t106 * t390;
-        let t396 = t392 + t395;
-        let t397 = t24 * t391;
-        let t398 = t397 - t393;
-        let t399 = t383 - t381 - t382 + nalgebra::convert::<f64, T>(0.176_f64) * t390;
-        let t400 = t92 * (t383 - t381 - t382 - t395);
-        let t401 = t119 * nu[7] * t23.1 * t23.0 * t117;
-        let t402 = t92 * t42 * t399;
+        let t381 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t382 = t9.1 * t371 - t9.0 * t354;
+        let t383 = t12.1 * t368 + t12.0 * t382;
+        let t384 = t381 * t383;
+        let t385 = (t20 * t380 + t384);
+        let t386 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t387 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t388 = t8.1 * t365;
+        let t389 = t8.0 * t361;
+        let t390 = t387 * t373 + t388 - t389;
+        let t391 = t12.1 * t379 - t12.0 * t390;
+        let t392 = t386 * t391 - t385;
+        let t393 = t12.1 * t392;
+        let t394 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t395 = t12.1 * t382 - t12.0 * t368;
+        let t396 = t72 * t380;
+        let t397 = t12.1 * t390 + t12.0 * t379;
+        let t398 = t386 * t397;
+        let t399 = (t394 * t395 - t396) + t398;
+        let t400 = t12.0 * t399;
+        let t401 = t374 + t375 * t379 + t393 + t400;
+        let t402 = t9.1 * t401;
+        let t403 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t404 = (t11 * t383 + t13 * t395);
+        let t405 = t9.1 * t378;
+        let t406 = t9.0 * t366;
+        let t407 = t405 + t406;
+        let t408 = t126 * t368 - t405 - t406;
+        let t409 = t386 * t408;
+        let t410 = (t19 * t382 + t403 * t368) + t404 - t375 * t407 + t409;
+        let t411 = t9.0 * t410;
+        let t412 = nalgebra::convert::<f64, T>(1.9_f64) * t366 - t360 + t402 - t411;
+        let t413 = t8.1 * t412;
         (
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
             t381,
             t382,
             t383,
@@ -16043,20 +16171,20 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t400,
             t401,
             t402,
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
         )
     };
     let (
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
         t414,
         t415,
         t416,
@@ -16077,53 +16205,59 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t431,
         t432,
         t433,
+        t434,
+        t435,
+        t436,
+        t437,
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
     ) = {
-        let t403 = t26 * nu[7] * t41 * t114;
-        let t404 = t119 * nu[7] * t40 * t114;
-        let t405 = t119 * t23.1 * t23.0 * t384;
-        let t406 = t23.1 * t398 - nu[7] * t23.0 * t115 + nu[7] * t23.1 * t116
-            - t23.0 * t385;
-        let t407 = nu[7] * t23.1 * t115 + t23.0 * t398 + nu[7] * t23.0 * t116
-            + t23.1 * t385;
-        let t408 = nu[7] * t23.0 * t108;
-        let t409 = t23.1 * t390;
-        let t410 = t123 * nu[7] * t23.1;
-        let t411 = t408 + t409 + t410;
-        let t412 = nu[7] * t23.1 * t108 - t23.0 * t390 - t123 * nu[7] * t23.0;
-        let t413 = (t402 - t401 + t403 - t404 - t405);
-        let t414 = t400 - t413;
-        let t415 = nu[7] * t40 * t117 - nu[7] * t41 * t117 + t23.1 * t23.0 * t399
-            - t313 * nu[7] * t23.1 * t23.0 * t114 + t42 * t384;
-        let t416 = t415;
-        let t417 = t407;
-        let t418 = t412;
-        let t419 = t400 - t401 + t402 + t403 - t404 - t405 + t396;
-        let t420 = t92 * (t400 - t392 - t395 - t401 + t402 + t403 - t404 - t405);
-        let t421 = t119 * nu[6] * t22.1 * t22.0 * t135;
-        let t422 = t92 * t39 * t419;
-        let t423 = t26 * nu[6] * t38 * t132;
-        let t424 = t119 * nu[6] * t37 * t132;
-        let t425 = t119 * t22.1 * t22.0 * t406;
-        let t426 = nu[6] * t38 * t135;
-        let t427 = nu[6] * t37 * t135;
-        let t428 = t22.1 * t22.0 * t419;
-        let t429 = t313 * nu[6] * t22.1 * t22.0 * t132;
-        let t430 = t39 * t406;
-        let t431 = nu[6] * t22.0 * t124;
-        let t432 = t22.1 * t411;
-        let t433 = nu[6] * t22.1 * t127;
+        let t414 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t415 = t12.0 * t392 - t12.1 * t399;
+        let t416 = t388 - t389;
+        let t417 = t355 * t371 - ((t414 * t382 - t10 * t373)) - t415
+            + nalgebra::convert::<f64, T>(3.5_f64) * t416;
+        let t418 = t8.0 * t417;
+        let t419 = t348 + t349 * t353 + t413 - t418;
+        let t420 = t6.1 * t419;
+        let t421 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t422 = t376 + t377;
+        let t423 = t18 * t371 + nalgebra::convert::<f64, T>(1.9_f64) * t378
+            - ((t9.0 * t401 + t9.1 * t410));
+        let t424 = (t421 * t344 - t34 * t357) + t349 * t422 + t423;
+        let t425 = t6.0 * t424;
+        let t426 = t338 * t343 - t337 + t420 + t425;
+        let t427 = t4.1 * t426;
+        let t428 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t429 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t430 = (t7 * t347 + t429 * t357);
+        let t431 = t363 - t364;
+        let t432 = t362 + t363 - t364;
+        let t433 = t349 * t432;
+        let t434 = t8.0 * t412;
+        let t435 = t8.1 * t417;
+        let t436 = (t40 * t346 + t428 * t332) - t430 + t338 * t431 + t433 + t434 + t435;
+        let t437 = t4.0 * t436;
+        let t438 = t3.1
+            * (nalgebra::convert::<f64, T>(3.6_f64) * t3.1 * t330 - t331 + t427 - t437);
+        let t439 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t440 = t6.0 * t419 - t6.1 * t424;
+        let t441 = t47 * t3.0 * t328 - nalgebra::convert::<f64, T>(3.6_f64) * t3.0 * t330
+            - ((t338 * t3.0 * t330 - ((t5 * t336 - t439 * t346)) - t440));
+        let t442 = t3.0 * t441;
+        let t443 = t2
+            * (t329 + nalgebra::convert::<f64, T>(3.9_f64) * t330 + t438 - t442);
+        let t444 = t4.0 * t426;
+        let t445 = t4.1 * t436;
+        let t446 = t340 - t341;
         (
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
             t414,
             t415,
             t416,
@@ -16144,22 +16278,22 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t431,
             t432,
             t433,
+            t434,
+            t435,
+            t436,
+            t437,
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
         )
     };
     let (
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
         t447,
         t448,
         t449,
@@ -16178,61 +16312,61 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t462,
         t463,
         t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
     ) = {
-        let t434 = t22.0 * t391;
-        let t435 = t434 - t431 - t432 - t433;
-        let t436 = nu[6] * t22.1 * t124 - t22.0 * t411 - nu[6] * t22.0 * t127
-            - t22.1 * t391;
-        let t437 = (t422 - t421 + t423 - t424 - t425);
-        let t438 = (nu[6] * t22.1 * t133 + t22.0 * t415 + nu[6] * t22.0 * t134
-            + t22.1 * t407);
-        let t439 = nalgebra::convert::<f64, T>(0.768_f64) * t412;
-        let t440 = t146 * t435;
-        let t441 = t420 - t437 - t439 - t440;
-        let t442 = t21 * t435
-            - ((nu[6] * t22.0 * t133 - t22.1 * t415 - nu[6] * t22.1 * t134
-                + t22.0 * t407)) + t18 * t412;
-        let t443 = t18 * t436;
-        let t444 = t427 - t426 + t428 - t429 + t430 + t443;
-        let t445 = t21 * t436;
-        let t446 = t438 + t445;
-        let t447 = t420 - t421 + t422 + t423 - t424 - t425 - t439
-            - ((t400 - t413 - t440));
-        let t448 = t92
-            * (t400 - t413 + t420 - t421 + t422 + t423 - t424 - t425 - t439 - t440);
-        let t449 = t119 * nu[5] * t20.1 * t20.0 * t157;
-        let t450 = t92 * t35 * t447;
-        let t451 = t26 * nu[5] * t34 * t154;
-        let t452 = t119 * nu[5] * t33 * t154;
-        let t453 = t119 * t20.1 * t20.0 * t442;
-        let t454 = nu[5] * t20.1 * t155 + t20.0 * t444 - nu[5] * t20.0 * t156
-            + t20.1 * t446;
-        let t455 = nu[5] * t20.0 * t148;
-        let t456 = t20.1 * t435;
-        let t457 = nu[5] * t20.1 * t149;
-        let t458 = t20.0 * t412;
-        let t459 = t456 - t455 - t457 - t458;
-        let t460 = nu[5] * t20.1 * t148 + t20.0 * t435 - nu[5] * t20.0 * t149
-            + t20.1 * t412;
-        let t461 = (t450 - t449 + t451 - t452 - t453);
-        let t462 = (nu[5] * t33 * t157 - nu[5] * t34 * t157 + t20.1 * t20.0 * t447
-            - t313 * nu[5] * t20.1 * t20.0 * t154 + t35 * t442);
-        let t463 = t454;
-        let t464 = t460;
+        let t447 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t3.0 * t328
+            + t444 + t445 + nalgebra::convert::<f64, T>(7.5_f64) * t446;
+        let t448 = t46 * t447;
+        let t449 = t44 * t328;
+        let t450 = t325;
+        let t451 = nalgebra::convert::<f64, T>(17.63_f64) * t446;
+        let t452 = t447;
+        let t453 = t451 - t449 - t450 - t452;
+        let t454 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t455 = t50 * t328;
+        let t456 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t330;
+        let t457 = t329 - t291 + t319 - t320 - t322 - t455 + t438 - t442 - t456;
+        let t458 = t3.1 * t43 * t328 + (t3.0 * t38 * t328 + t3.1 * t43 * t328)
+            + t3.0 * t38 * t328;
+        let t459 = t321;
+        let t460 = t3.0 * t49 * t328;
+        let t461 = nu[3] * t38;
+        let t462 = nalgebra::convert::<f64, T>(13.73_f64) * t3.0 * t330;
+        let t463 = t441;
+        let t464 = t3.1 * t49 * t328;
+        let t465 = nu[3] * t43;
+        let t466 = nalgebra::convert::<f64, T>(10.13_f64) * t3.1 * t330;
+        let t467 = t82 * t3.1 * (t460 - t459 - t461 - t462 - t463)
+            - t454 * t3.0
+                * (t314 - t331 - t292 - t315 - t317 + t464 - t465 + t427 - t437 - t466);
+        let t468 = t42 * t346;
+        let t469 = t32 * t332;
+        let t470 = t316;
+        let t471 = nalgebra::convert::<f64, T>(10.13_f64) * t431;
+        let t472 = t436;
+        let t473 = t468 - t469 - t470 + t471 - t472;
+        let t474 = t42 * t336;
+        let t475 = t37 * t332;
+        let t476 = nalgebra::convert::<f64, T>(7.73_f64) * t343;
+        let t477 = t309 - t337 - t293 - t310 - t312 + t474 - t475 + t420 + t425 - t476;
+        let t478 = t82 * t4.1 * t473 - t454 * t4.0 * t477;
+        let t479 = t82 * t3.0 * (t37 * t336 + t32 * t346 + (t32 * t346 + t37 * t336))
+            + t3.1 * t478;
         (
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
             t447,
             t448,
             t449,
@@ -16251,24 +16385,24 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t462,
             t463,
             t464,
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
+            t470,
+            t471,
+            t472,
+            t473,
+            t474,
+            t475,
+            t476,
+            t477,
+            t478,
+            t479,
         )
     };
     let (
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
         t480,
         t481,
         t482,
@@ -16285,80 +16419,6 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t493,
         t494,
         t495,
-    ) = {
-        let t465 = t166 * t459;
-        let t466 = t448 - t461 + t465;
-        let t467 = t20.1 * t444 - nu[5] * t20.0 * t155 - nu[5] * t20.1 * t156
-            - t20.0 * t446 - t19 * t436;
-        let t468 = t18 * t460;
-        let t469 = t468 - t462;
-        let t470 = t448 - t449 + t450 + t451 - t452 - t453
-            - ((t420 - t437 - t439 - t440 + t465));
-        let t471 = t92
-            * (t420 - t437 - t439 - t440 + t448 - t449 + t450 + t451 - t452 - t453
-                + t465);
-        let t472 = t119 * nu[4] * t17.1 * t17.0 * t178;
-        let t473 = t92 * t32 * t470;
-        let t474 = t26 * nu[4] * t31 * t175;
-        let t475 = t119 * nu[4] * t30 * t175;
-        let t476 = t119 * t17.1 * t17.0 * t467;
-        let t477 = nu[4] * t31 * t178;
-        let t478 = nu[4] * t30 * t178;
-        let t479 = t17.1 * t17.0 * t470;
-        let t480 = t313 * nu[4] * t17.1 * t17.0 * t175;
-        let t481 = t32 * t467;
-        let t482 = nu[4] * t17.0 * t169;
-        let t483 = t17.1 * t459;
-        let t484 = nu[4] * t17.1 * t170;
-        let t485 = t17.0 * t436;
-        let t486 = t483 - t482 - t484 - t485;
-        let t487 = nu[4] * t17.1 * t169 + t17.0 * t459 - nu[4] * t17.0 * t170
-            + t17.1 * t436;
-        let t488 = (nu[4] * t17.1 * t176 + t17.0 * t469 - nu[4] * t17.0 * t177
-            - t17.1 * t454);
-        let t489 = nalgebra::convert::<f64, T>(0.632_f64) * t460;
-        let t490 = t16 * t487;
-        let t491 = t92
-            * (t448 - t461 + t465 + t471 - t472 + t473 + t474 - t475 - t476 - t489);
-        let t492 = nu[3] * t14.0 * t184;
-        let t493 = t14.1 * t486;
-        let t494 = nu[3] * t14.1 * t189;
-        let t495 = t14.0 * t460;
-        (
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-            t495,
-        )
-    };
-    let (
         t496,
         t497,
         t498,
@@ -16376,60 +16436,57 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t510,
         t511,
         t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
     ) = {
-        let t496 = t493 - t492 - t494 - t495;
-        let t497 = (t92 * t29 * (t471 - t472 + t473 + t474 - t475 - t476 - t489 - t466)
-            - t119 * nu[3] * t14.1 * t14.0 * t197 + t26 * nu[3] * t28 * t194
-            - t119 * nu[3] * t27 * t194
-            - t119 * t14.1 * t14.0
-                * (t16 * t486
-                    - ((t17.1 * t469 - nu[4] * t17.0 * t176 - nu[4] * t17.1 * t177
-                        + t17.0 * t454))));
-        let t498 = t491 - t497;
-        let t499 = (t199 * t380 + t13 * t496 - t202 * t379 + t12 * t487);
-        let t500 = t199 * t327;
-        let t501 = t202 * t327;
-        let t502 = t487;
-        let t503 = t14.1 * t191 * t327;
-        let t504 = t14.0 * t194 * t327;
-        let t505 = t14.1 * t194 * t327;
-        let t506 = t14.0 * t192 * t327;
-        let t507 = t14.0 * t190 * t327;
-        let t508 = t14.1 * t190 * t327;
-        let t509 = t14.1 * t193 * t327;
-        let t510 = nu[3] * t196;
-        let t511 = nu[3] * t195;
-        let t512 = t14.0 * t193 * t327;
-        let t513 = nu[3] * t184;
-        let t514 = nu[3] * t189;
-        let t515 = t14.1 * t189 * t327 + (t14.0 * t184 * t327 + t14.1 * t189 * t327)
-            + t14.0 * t184 * t327;
-        let t516 = t172 * t331;
-        let t517 = t175 * t329;
-        let t518 = t175 * t331;
-        let t519 = t173 * t329;
-        let t520 = t171 * t329;
-        let t521 = t171 * t331;
-        let t522 = t174 * t331;
-        let t523 = t177 * t332;
-        let t524 = t176 * t332;
-        let t525 = t174 * t329;
-        let t526 = t169 * t332;
+        let t480 = t82 * t4.0 * t473 + t82 * t4.1 * t477;
+        let t481 = t25 * t357 - t30 * t347 - ((t30 * t347 - t25 * t357));
+        let t482 = t311;
+        let t483 = t36 * t357;
+        let t484 = t25 * t344;
+        let t485 = nalgebra::convert::<f64, T>(7.73_f64) * t422;
+        let t486 = t424;
+        let t487 = t486 - t482 - t483 - t484 - t485;
+        let t488 = t36 * t347;
+        let t489 = t30 * t344;
+        let t490 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t353;
+        let t491 = t348 - t294 - t302 - t303 + t307 + t488 - t489 + t413 - t418 - t490;
+        let t492 = t82 * t6.1 * t487 - t454 * t6.0 * t491;
+        let t493 = t4.1 * t492 - t454 * t4.0 * t481;
+        let t494 = t82 * t6.0 * t487 + t82 * t6.1 * t491;
+        let t495 = t3.1 * t493 - t3.0 * t494;
+        let t496 = t82 * t4.1 * t481 + t4.0 * t492;
+        let t497 = t23 * t359 + t17 * t371 + (t17 * t371 + t23 * t359);
+        let t498 = t29 * t371;
+        let t499 = t17 * t354;
+        let t500 = nalgebra::convert::<f64, T>(5.13_f64) * t416;
+        let t501 = t417;
+        let t502 = t304 - t305 + t498 - t499 + t500 - t501;
+        let t503 = t29 * t359;
+        let t504 = t23 * t354;
+        let t505 = nalgebra::convert::<f64, T>(3.23_f64) * t366;
+        let t506 = t503 - t360 - t295 - t299 - t300 - t504 + t402 - t411 - t505;
+        let t507 = t82 * t8.1 * t502 - t454 * t8.0 * t506;
+        let t508 = t82 * t6.0 * t497 + t6.1 * t507;
+        let t509 = t82 * t8.0 * t502 + t82 * t8.1 * t506;
+        let t510 = t4.1 * t508 - t4.0 * t509;
+        let t511 = t6.0 * t507 - t454 * t6.1 * t497;
+        let t512 = t3.1 * t510 - t3.0 * t511;
         (
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+            t495,
             t496,
             t497,
             t498,
@@ -16447,23 +16504,23 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t510,
             t511,
             t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
         )
     };
     let (
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
         t527,
         t528,
         t529,
@@ -16483,51 +16540,55 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t543,
         t544,
         t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
     ) = {
-        let t527 = t170 * t332;
-        let t528 = t436;
-        let t529 = t151 * t335;
-        let t530 = t154 * t334;
-        let t531 = t154 * t335;
-        let t532 = t152 * t334;
-        let t533 = t150 * t334;
-        let t534 = t150 * t335;
-        let t535 = t153 * t335;
-        let t536 = t156 * t336;
-        let t537 = t155 * t336;
-        let t538 = t153 * t334;
-        let t539 = t148 * t336;
-        let t540 = t149 * t336;
-        let t541 = t148 * t334 - t149 * t335 - ((t149 * t335 - t148 * t334));
-        let t542 = t129 * t340;
-        let t543 = t132 * t338;
-        let t544 = t132 * t340;
-        let t545 = t130 * t338;
-        let t546 = t128 * t338;
-        let t547 = t128 * t340;
-        let t548 = t131 * t340;
-        let t549 = t134 * t341;
-        let t550 = t133 * t341;
-        let t551 = t131 * t338;
-        let t552 = t124 * t341;
-        let t553 = t127 * t341;
-        let t554 = t127 * t340 + t124 * t338 + (t124 * t338 + t127 * t340);
-        let t555 = t316 * t554;
-        let t556 = t111 * t345;
-        let t557 = t114 * t343;
+        let t513 = t4.0 * t508 + t4.1 * t509;
+        let t514 = t15 * t382 - t28 * t373 - ((t16 * t373 - t15 * t382));
+        let t515 = t22 * t382;
+        let t516 = t15 * t368;
+        let t517 = nalgebra::convert::<f64, T>(3.23_f64) * t407;
+        let t518 = t410;
+        let t519 = t515 - t516 - t517 - t518;
+        let t520 = t22 * t373;
+        let t521 = t16 * t368;
+        let t522 = nalgebra::convert::<f64, T>(1.63_f64) * t379;
+        let t523 = t374 - t296 - t297 - t520 - t521 + t393 + t400 - t522;
+        let t524 = t82 * t9.1 * t519 - t454 * t9.0 * t523;
+        let t525 = t8.1 * t524 - t454 * t8.0 * t514;
+        let t526 = t82 * t9.0 * t519 + t82 * t9.1 * t523;
+        let t527 = t6.1 * t525 - t6.0 * t526;
+        let t528 = t82 * t8.1 * t514 + t8.0 * t524;
+        let t529 = t4.1 * t527 - t4.0 * t528;
+        let t530 = t6.0 * t525 + t6.1 * t526;
+        let t531 = t3.1 * t529 - t3.0 * t530;
+        let t532 = t4.0 * t527 + t4.1 * t528;
+        let t533 = t11 * t395 - t20 * t383 - ((t13 * t383 - t72 * t395));
+        let t534 = t13 * t380;
+        let t535 = t384 - t385 - t534;
+        let t536 = t381 * t395;
+        let t537 = t399;
+        let t538 = t537 - t396 - t536 - t398;
+        let t539 = t82 * t12.1 * t538 - t454 * t12.0 * t535;
+        let t540 = t9.1 * t539 - t454 * t9.0 * t533;
+        let t541 = t82 * t12.1 * t535 + t82 * t12.0 * t538;
+        let t542 = t8.1 * t540 + t8.0 * t541;
+        let t543 = t82 * t9.1 * t533 + t9.0 * t539;
+        let t544 = t6.1 * t542 - t6.0 * t543;
+        let t545 = t8.0 * t540 - t8.1 * t541;
         (
+            t513,
+            t514,
+            t515,
+            t516,
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
             t527,
             t528,
             t529,
@@ -16547,21 +16608,21 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t543,
             t544,
             t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
         )
     };
     let (
+        t546,
+        t547,
+        t548,
+        t549,
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
         t558,
         t559,
         t560,
@@ -16582,51 +16643,61 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t575,
         t576,
         t577,
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-        t588,
     ) = {
-        let t558 = t114 * t345;
-        let t559 = t112 * t343;
-        let t560 = t110 * t343;
-        let t561 = t110 * t345;
-        let t562 = t113 * t345;
-        let t563 = t116 * t346;
-        let t564 = t115 * t346;
-        let t565 = t113 * t343;
-        let t566 = t108 * t346;
-        let t567 = t123 * t346;
-        let t568 = t108 * t343 - t109 * t345 - ((t123 * t345 - t108 * t343));
-        let t569 = t92 * t22.1 * t396;
-        let t570 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t347;
-        let t571 = t312 * t347;
-        let t572 = t98 * t349;
-        let t573 = t101 * t349;
-        let t574 = t95 * t348;
-        let t575 = t574 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t347
-            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t349;
-        let t576 = t374 - t376 - t573;
-        let t577 = t573 + (t374 - t376);
-        let t578 = t84 * t347 - t85 * t348 - ((t101 * t348 - t263 * t347));
-        let t579 = t10 * nu[1] * t13 + nu[0] * t12;
-        let t580 = nu[0] * t13;
-        let t581 = t326 - t580;
-        let t582 = t16 * nu[3] + t14.1 * t579;
-        let t583 = t326 + t16 * t14.0 * t327 - t580;
-        let t584 = t17.1 * t583;
-        let t585 = t17.1 * t582 + t17.0 * t583;
-        let t586 = t17.0 * t582;
-        let t587 = t584 - t586;
-        let t588 = t333 + t584 - t586;
+        let t546 = t4.1 * t544 - t4.0 * t545;
+        let t547 = t6.0 * t542 + t6.1 * t543;
+        let t548 = t3.1 * t546 - t3.0 * t547;
+        let t549 = t4.0 * t544 + t4.1 * t545;
+        out1[0] = nu[2] * (t82 * t46 * t453 - t454 * t2 * t457)
+            - t82 * nu[1] * (t289 + t326 + (t443 - t327 + t448))
+            + nu[3] * (t454 * t2 * t458 + t46 * t467) + nu[4] * (t46 * t479 - t2 * t480)
+            + nu[5] * (t46 * t495 - t2 * t496) + nu[6] * (t46 * t512 - t2 * t513)
+            + nu[7] * (t46 * t531 - t2 * t532) + nu[8] * (t46 * t548 - t2 * t549);
+        let t550 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t12.1
+            * t12.0;
+        let t551 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
+        let t552 = t551 * nu[8] * t90;
+        let t553 = t92 * nu[8] * t89;
+        let t554 = t96 * t298;
+        let t555 = t82 * (t553 - t550 - t552 - t554);
+        let t556 = t104 * nu[7] * t9.1 * t9.0 * t103;
+        let t557 = t553 - t550 - t552 + nalgebra::convert::<f64, T>(0.176_f64) * t298;
+        let t558 = t82 * t102 * t557;
+        let t559 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t560 = t559 * nu[7] * t101 * t109;
+        let t561 = t104 * nu[7] * t100 * t109;
+        let t562 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t563 = t562 * nu[8] * t12.0 - t107 * nu[8] * t12.1;
+        let t564 = t104 * t9.1 * t9.0 * t563;
+        let t565 = (t558 - t556 + t560 - t561 - t564);
+        let t566 = (t553 - t550 - t552);
+        let t567 = t82 * (t555 - t566 - t554 - t556 + t558 + t560 - t561 - t564);
+        let t568 = t104 * nu[6] * t8.1 * t8.0 * t121;
+        let t569 = t566 + t554;
+        let t570 = t555 - t556 + t558 + t560 - t561 - t564 + t569;
+        let t571 = t82 * t120 * t570;
+        let t572 = t559 * nu[6] * t119 * t134;
+        let t573 = t104 * nu[6] * t118 * t134;
+        let t574 = (t124 * nu[8] * t89
+            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t90
+            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t12.1
+                * t12.0);
+        let t575 = t126 * t306;
+        let t576 = t575 - t574;
+        let t577 = t106 * nu[8] * t12.1 + t107 * nu[8] * t12.0;
         (
+            t546,
+            t547,
+            t548,
+            t549,
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
             t558,
             t559,
             t560,
@@ -16647,20 +16718,20 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t575,
             t576,
             t577,
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
         )
     };
     let (
+        t578,
+        t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
         t589,
         t590,
         t591,
@@ -16683,48 +16754,61 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t608,
         t609,
         t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
     ) = {
-        let t589 = t14.0 * t579 - t19 * t331;
-        let t590 = t20.1 * t585;
-        let t591 = t20.0 * t589;
-        let t592 = t20.1 * t589;
-        let t593 = t590 - t591;
-        let t594 = t20.0 * t585;
-        let t595 = t592 + t594;
-        let t596 = t21 * t336 + t590 - t591;
-        let t597 = t19 * t336 + t592 + t594;
-        let t598 = t333 - t36 * t334 - t18 * t335 + t584 - t586;
-        let t599 = t22.1 * t598;
-        let t600 = t22.1 * t596 + t22.0 * t598;
-        let t601 = t22.0 * t596;
-        let t602 = t599 - t601;
-        let t603 = t23.1 * t597;
-        let t604 = t23.1 * t600 - t23.0 * t597;
-        let t605 = t23.0 * t600;
-        let t606 = t603 + t605;
-        let t607 = t24 * t346 - t603 - t605;
-        let t608 = t265 * t345 + t599 - t601;
-        let t609 = t25.1 * t604 - t25.0 * t608;
-        let t610 = t25.1 * t608 + t25.0 * t604;
-        let t611 = t48 * t581;
-        let t612 = t49 * t14.0 * t579;
-        let t613 = t52 * t14.0 * t579;
-        let t614 = t301 * t587;
-        let t615 = t61 * t588;
-        let t616 = t304 * t595;
-        let t617 = t2 * t588;
-        let t618 = t307 * t597;
-        let t619 = t308 * t602;
+        let t578 = t9.1 * t576 - nu[7] * t9.0 * t127 + nu[7] * t9.1 * t132 - t9.0 * t577;
+        let t579 = t104 * t8.1 * t8.0 * t578;
+        let t580 = nalgebra::convert::<f64, T>(0.768_f64) * t311;
+        let t581 = t142 * t308;
+        let t582 = t82
+            * (t555 - t565 + t567 - t568 + t571 + t572 - t573 - t579 - t580 - t581);
+        let t583 = t104 * nu[5] * t6.1 * t6.0 * t149;
+        let t584 = t567 - t568 + t571 + t572 - t573 - t579 - t580
+            - ((t555 - t565 - t581));
+        let t585 = t82 * t148 * t584;
+        let t586 = t559 * nu[5] * t147 * t160;
+        let t587 = t104 * nu[5] * t146 * t160;
+        let t588 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t589 = nu[7] * t100 * t103 - nu[7] * t101 * t103 + t9.1 * t9.0 * t557
+            - t588 * nu[7] * t9.1 * t9.0 * t109 + t102 * t563;
+        let t590 = nu[7] * t9.1 * t127 + t9.0 * t576 + nu[7] * t9.0 * t132 + t9.1 * t577;
+        let t591 = t158 * t308
+            - ((nu[6] * t8.0 * t152 - t8.1 * t589 - nu[6] * t8.1 * t156 + t8.0 * t590))
+            + t178 * t311;
+        let t592 = t104 * t6.1 * t6.0 * t591;
+        let t593 = (t585 - t583 + t586 - t587 - t592);
+        let t594 = t168 * t313;
+        let t595 = (t571 - t568 + t572 - t573 - t579);
+        let t596 = t82
+            * (t567 - t595 - t580 - t581 + t582 - t583 + t585 + t586 - t587 - t592
+                + t594);
+        let t597 = t104 * nu[4] * t4.1 * t4.0 * t175;
+        let t598 = t582 - t583 + t585 + t586 - t587 - t592
+            - ((t567 - t595 - t580 - t581 + t594));
+        let t599 = t82 * t174 * t598;
+        let t600 = t559 * nu[4] * t173 * t186;
+        let t601 = t104 * nu[4] * t172 * t186;
+        let t602 = nu[6] * t119 * t121;
+        let t603 = nu[6] * t118 * t121;
+        let t604 = t8.1 * t8.0 * t570;
+        let t605 = t588 * nu[6] * t8.1 * t8.0 * t134;
+        let t606 = t120 * t578;
+        let t607 = t178 * t316;
+        let t608 = t603 - t602 + t604 - t605 + t606 + t607;
+        let t609 = (nu[6] * t8.1 * t152 + t8.0 * t589 + nu[6] * t8.0 * t156
+            + t8.1 * t590);
+        let t610 = t158 * t316;
         (
+            t578,
+            t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
             t589,
             t590,
             t591,
@@ -16747,18 +16831,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t608,
             t609,
             t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
         )
     };
     let (
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
         t620,
         t621,
         t622,
@@ -16783,53 +16867,60 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t641,
         t642,
         t643,
-        t644,
-        t645,
-        t646,
-        t647,
-        t648,
-        t649,
-        t650,
     ) = {
-        let t620 = t76 * t602;
-        let t621 = t309 * t606;
-        let t622 = t85 * t607;
-        let t623 = t86 * t609;
-        let t624 = t263 * t607;
-        let t625 = t87 * t347 + t89 * t348 - t373 + t622 + t312 * t610;
-        let t626 = t91 * t349 - t89 * t347
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t348 + t623 - t624;
-        let t627 = t6 * t609 - t376;
-        let t628 = t6 * t610;
-        let t629 = (t86 * t347 - t375) + t628;
-        let t630 = t6 * t607;
-        let t631 = t25.1 * t625;
-        let t632 = t25.0 * t626;
-        let t633 = t25.1 * t627;
-        let t634 = t25.0 * t629;
-        let t635 = t25.0 * t627 - t25.1 * t629;
-        let t636 = t369 - t370 + t371 - t620 - t621 + t631 - t632;
-        let t637 = t81 * t343 - t79 * t345 - t83 * t346 - t90 * t347 - t91 * t348
-            + t88 * t349 - t77 * t604 - t310 * t602 - t84 * t610 - t101 * t609
-            + t24 * t635;
-        let t638 = t372 + t5 * t604 + t633 + t634;
-        let t639 = (t77 * t343 + t310 * t346) + t377 - t5 * t606 + t630;
-        let t640 = t23.1 * t636;
-        let t641 = t23.0 * t637;
-        let t642 = t23.1 * t638;
-        let t643 = t23.0 * t639;
-        let t644 = t365 + t366 - t367 + t618 + t619 + t640 - t641;
-        let t645 = t3 * t338 + t72 * t340 + t74 * t341 + t82 * t343 + t83 * t345
-            + t80 * t346 - t70 * t600 - t75 * t606 + t311 * t604
-            - ((t25.0 * t625 + t25.1 * t626)) + t24 * (t377 + t630);
-        let t646 = nalgebra::convert::<f64, T>(1.9_f64) * t600 - t368 + t642 - t643;
-        let t647 = t308 * t338 - ((t311 * t343 - t75 * t345)) - t635
-            + nalgebra::convert::<f64, T>(3.5_f64) * t602;
-        let t648 = t69 * t338 + nalgebra::convert::<f64, T>(1.9_f64) * t597
-            - ((t23.0 * t638 + t23.1 * t639));
-        let t649 = t22.1 * t644;
-        let t650 = t22.0 * t645;
+        let t611 = t609 + t610;
+        let t612 = t6.1 * t608 - nu[5] * t6.0 * t179 - nu[5] * t6.1 * t184 - t6.0 * t611
+            - t159 * t316;
+        let t613 = t104 * t4.1 * t4.0 * t612;
+        let t614 = nalgebra::convert::<f64, T>(0.632_f64) * t321;
+        let t615 = t82
+            * (t582 - t593 + t594 + t596 - t597 + t599 + t600 - t601 - t613 - t614);
+        let t616 = t582 - t593 + t594;
+        let t617 = (nu[5] * t146 * t149 - nu[5] * t147 * t149 + t6.1 * t6.0 * t584
+            - t588 * nu[5] * t6.1 * t6.0 * t160 + t148 * t591);
+        let t618 = t178 * t321;
+        let t619 = t618 - t617;
+        let t620 = nu[5] * t6.1 * t179 + t6.0 * t608 - nu[5] * t6.0 * t184 + t6.1 * t611;
+        let t621 = (t82 * t197 * (t596 - t597 + t599 + t600 - t601 - t613 - t614 - t616)
+            - t104 * nu[3] * t3.1 * t3.0 * t198 + t559 * nu[3] * t196 * t207
+            - t104 * nu[3] * t195 * t207
+            - t104 * t3.1 * t3.0
+                * (t206 * t318
+                    - ((t4.1 * t619 - nu[4] * t4.0 * t200 - nu[4] * t4.1 * t204
+                        + t4.0 * t620))));
+        let t622 = t615 - t621;
+        let t623 = nu[4] * t173 * t175;
+        let t624 = nu[4] * t172 * t175;
+        let t625 = t4.1 * t4.0 * t598;
+        let t626 = t588 * nu[4] * t4.1 * t4.0 * t186;
+        let t627 = t174 * t612;
+        let t628 = t3.1 * t189 * t328;
+        let t629 = t3.0 * t207 * t328;
+        let t630 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t83 + t171
+            - t278 - t188;
+        let t631 = t3.1 * t630 * t328;
+        let t632 = nu[3] * t221;
+        let t633 = t3.1 * t49 * t330;
+        let t634 = t38 * t446;
+        let t635 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t636 = t85 * t357;
+        let t637 = t150 * t347;
+        let t638 = t177 * t344;
+        let t639 = t26 * t432;
+        let t640 = t345 * t422;
+        let t641 = t86 * t371;
+        let t642 = t122 * t359;
+        let t643 = t151 * t354;
         (
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
             t620,
             t621,
             t622,
@@ -16854,16 +16945,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t641,
             t642,
             t643,
-            t644,
-            t645,
-            t646,
-            t647,
-            t648,
-            t649,
-            t650,
         )
     };
     let (
+        t644,
+        t645,
+        t646,
+        t647,
+        t648,
+        t649,
+        t650,
         t651,
         t652,
         t653,
@@ -16890,54 +16981,59 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t674,
         t675,
         t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
     ) = {
-        let t651 = t22.1 * t646;
-        let t652 = t22.0 * t646;
-        let t653 = t22.1 * t647;
-        let t654 = t22.0 * t647;
-        let t655 = t652 + t653;
-        let t656 = t36 * t655;
-        let t657 = t360 + t361 - t362 - t615 - t616 + t649 - t650 - t656;
-        let t658 = t305 * t588 - t66 * t334 - t64 * t335 - t68 * t336 - t62 * t593
-            - ((t74 * t340 - t4 * t338 + t73 * t341 - t307 * t600
-                - ((t23.0 * t636 + t23.1 * t637)))) + t18 * t655;
-        let t659 = t363 + t2 * t593 + t651 - t654;
-        let t660 = (t305 * t336 - t62 * t334) + t2 * t595 + t648;
-        let t661 = t20.1 * t657;
-        let t662 = t20.0 * t658;
-        let t663 = t20.1 * t659;
-        let t664 = t20.0 * t660;
-        let t665 = t20.0 * t659 - t20.1 * t660;
-        let t666 = t55 * t331 - t57 * t329 + t59 * t332 - t67 * t334 + t68 * t335
-            + t65 * t336 - t53 * t585 - t302 * t14.0 * t579 + t60 * t595 + t306 * t593
-            + t22.0 * t644 + t22.1 * t645 + t18 * t648 + t21 * (t651 - t654)
-            + t18 * t665;
-        let t667 = t1 * t585 - t359 + t663 + t664;
-        let t668 = (t53 * t329 + t302 * t332) - t364 + t1 * t587 + t617 + t652 + t653;
-        let t669 = t17.1 * (t356 - t357 + t358 + t613 + t614 + t661 - t662);
-        let t670 = t17.0 * t666;
-        let t671 = t17.1 * t667;
-        let t672 = t17.0 * t667;
-        let t673 = t17.1 * t668;
-        let t674 = t17.0 * t668;
-        let t675 = t15 * (t672 + t673);
-        let t676 = t49 * t14.0 * t327
-            - nalgebra::convert::<f64, T>(3.6_f64) * t14.0 * t579
-            - ((t1 * t14.0 * t579 - ((t51 * t331 - t303 * t329)) - t665));
-        let t677 = t14.1
-            * (nalgebra::convert::<f64, T>(3.6_f64) * t14.1 * t579 - t355 + t671 - t674);
-        let t678 = t14.0 * t676;
-        let t679 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t14.0 * t327
-            + t672 + t673 + nalgebra::convert::<f64, T>(7.5_f64) * t581;
-        let t680 = t13
-            * (t351 + nalgebra::convert::<f64, T>(3.9_f64) * t579 + t677 - t678);
-        let t681 = t12 * t679;
+        let t644 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t645 = t644 * t378;
+        let t646 = t355 * t416;
+        let t647 = t87 * t382;
+        let t648 = t105 * t373;
+        let t649 = t123 * t368;
+        let t650 = t367 * t416;
+        let t651 = t369 * t407;
+        let t652 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t653 = t106 * t380;
+        let t654 = t20 * t408;
+        let t655 = t652 * t395 + t125 * t383 - t653 + t654 + t381 * t397;
+        let t656 = t12.1 * t655;
+        let t657 = t394 * t391;
+        let t658 = t72 * t408;
+        let t659 = t129 * t380 - t125 * t395
+            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t383 + t657 - t658;
+        let t660 = t12.0 * t659;
+        let t661 = t647 - t648 + t649 - t650 - t651 + t656 - t660;
+        let t662 = t9.1 * t661;
+        let t663 = t105 * t382 - t95 * t373 - t128 * t368 - t106 * t395 - t129 * t383
+            + t260 * t380 - t19 * t379 - t403 * t416 - t11 * t397 - t13 * t391
+            + t126 * t415;
+        let t664 = t9.0 * t663;
+        let t665 = t641 + t642 - t643 + t645 + t646 + t662 - t664;
+        let t666 = t8.1 * t665;
+        let t667 = t122 * t371 + t112 * t359 + t153 * t354 + t123 * t382 + t128 * t373
+            + t113 * t368 - t27 * t366 - t10 * t407 + t414 * t379
+            - ((t12.0 * t655 + t12.1 * t659)) + t126 * (t404 + t409);
+        let t668 = t8.0 * t667;
+        let t669 = t434 + t435;
+        let t670 = t234 * t669;
+        let t671 = t636 + t637 - t638 - t639 - t640 + t666 - t668 - t670;
+        let t672 = t421 * t432 - t150 * t357 - t138 * t347 - t180 * t344 - t34 * t353
+            - ((t153 * t359 - t151 * t371 + t139 * t354 - t644 * t366
+                - ((t9.0 * t661 + t9.1 * t663)))) + t178 * t669;
+        let t673 = (t218 * nu[3] - t635 * t3.0 * t328
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t3.1 * t328
+            + t47 * t3.1 * t330
+            - ((t199 * t346 + t201 * t336 + t190 * t332 + t5 * t431 - t439 * t343
+                - ((t6.0 * t671 + t6.1 * t672)) + t178 * (t433 - t430 + t434 + t435))));
+        let t674 = nalgebra::convert::<f64, T>(0.0508752_f64) * t3.0 * t328;
+        let t675 = t635 * t3.1 * t328;
+        let t676 = t216 * nu[3];
         (
+            t644,
+            t645,
+            t646,
+            t647,
+            t648,
+            t649,
+            t650,
             t651,
             t652,
             t653,
@@ -16964,14 +17060,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t674,
             t675,
             t676,
-            t677,
-            t678,
-            t679,
-            t680,
-            t681,
         )
     };
     let (
+        t677,
+        t678,
+        t679,
+        t680,
+        t681,
         t682,
         t683,
         t684,
@@ -17000,64 +17096,55 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t707,
         t708,
         t709,
-        t710,
-        t711,
-        t712,
     ) = {
-        let t682 = nalgebra::convert::<f64, T>(17.63_f64) * t581;
-        let t683 = t679;
-        let t684 = t682 - t500 - t502 - t683;
-        let t685 = t500 + t502 + (t682 - t683);
-        let t686 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t579;
-        let t687 = t351 - t492 + t493 - t494 - t495 - t501 + t677 - t678 - t686;
-        let t688 = t493 - t492 - t494 - t495 - t501 - ((t351 + t677 - t678 - t686));
-        let t689 = t14.1 * t190 * t579;
-        let t690 = t14.0 * t190 * t579;
-        let t691 = nalgebra::convert::<f64, T>(13.73_f64) * t14.0 * t579;
-        let t692 = t184 * t581;
-        let t693 = t189 * t581;
-        let t694 = (t50 * nu[3] - t300 * t14.0 * t327
-            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t14.1 * t327
-            + t49 * t14.1 * t579
-            - ((t58 * t329 + t59 * t331 + t56 * t332 + t51 * t587 - t303 * t585
-                - ((t20.0 * t657 + t20.1 * t658)) + t18 * (t617 - t364 + t652 + t653))));
-        let t695 = t676;
-        let t696 = nalgebra::convert::<f64, T>(10.13_f64) * t14.1 * t579;
-        let t697 = t92 * t14.0
-            * (t478 - t477 + t479 - t480 + t481 - t503 + t504 - t509 - t510 + t689 - t692
-                - t694)
-            + t92 * t14.1
-                * (t354 - t352 - t353 - t488 + t490 - t505 + t506 + t511 + t512 - t611
-                    + t612 + t669 - t670 - t675 - t690 - t693);
-        let t698 = t92 * t14.1 * (t507 - t464 - t513 - t691 - t695)
-            - t315 * t14.0
-                * (t483 - t355 - t482 - t484 - t485 + t508 - t514 + t671 - t674 - t696);
-        let t699 = t92 * t14.1 * (t464 + t513 + (t507 - t691 - t695))
-            + t315 * t14.0
-                * (t483 - t482 - t484 - t485 - t514
-                    - ((t508 - t355 + t671 - t674 - t696)));
-        let t700 = (t92 * t14.0
-            * (t478 - t477 + t479 - t480 + t481 - t509 - t510 - t692
-                - ((t504 - t503 + t689 - t694)))
-            + t92 * t14.1
-                * (t490 - t488 + t511 + t512 - t693
-                    - ((t354 - t352 - t353 - t505 + t506 - t611 + t612 + t669 - t670
-                        - t675 - t690))));
-        let t701 = t171 * t585;
-        let t702 = t171 * t587;
-        let t703 = nalgebra::convert::<f64, T>(10.13_f64) * t587;
-        let t704 = t14.0 * t169 * t579;
-        let t705 = t14.0 * t170 * t579;
-        let t706 = t666;
-        let t707 = t668;
-        let t708 = t468 - t462 + t516 - t517 + t522 - t523 - t701 - t704 - t706;
-        let t709 = t468 - t462 + t522 - t523 - t704 - ((t516 - t517 - t701 - t706));
-        let t710 = t356 - t357 + t358 - t463 + t518 - t519 + t524 - t525 + t613 + t614
-            + t661 - t662 - t702 - t705;
-        let t711 = t524 - t463 - t525 - t705
-            - ((t356 - t357 + t358 + t518 - t519 + t613 + t614 + t661 - t662 - t702));
-        let t712 = t520 - t526 - t528 + t703 - t707;
+        let t677 = (nu[4] * t4.1 * t200 + t4.0 * t619 - nu[4] * t4.0 * t204
+            - t4.1 * t620);
+        let t678 = t206 * t325;
+        let t679 = t3.1 * t207 * t328;
+        let t680 = t3.0 * t193 * t328;
+        let t681 = nu[3] * t217;
+        let t682 = t3.0 * t630 * t328;
+        let t683 = t39 * t446;
+        let t684 = t47 * t3.0 * t330;
+        let t685 = t84 * t346;
+        let t686 = t176 * t336;
+        let t687 = t199 * t332;
+        let t688 = t33 * t3.0 * t330;
+        let t689 = t333 * t431;
+        let t690 = t6.1 * t671;
+        let t691 = t6.0 * t672;
+        let t692 = t4.1 * (t685 - t686 + t687 + t688 + t689 + t690 - t691);
+        let t693 = t163 * t336 - t176 * t346 + t201 * t332 - t177 * t357 + t180 * t347
+            + t165 * t344 - t40 * t343 - t428 * t3.0 * t330 + t7 * t422 + t429 * t353
+            + t8.0 * t665 + t8.1 * t667 + t178 * t423 + t158 * (t413 - t418)
+            + t178 * t440;
+        let t694 = t4.0 * t693;
+        let t695 = t224 * (t444 + t445);
+        let t696 = t3.0 * t49 * t330;
+        let t697 = t43 * t446;
+        let t698 = t82 * t3.0
+            * (t624 - t623 + t625 - t626 + t627 - t628 + t629 - t631 - t632 + t633 - t634
+                - t673)
+            + t82 * t3.1
+                * (t676 - t674 - t675 - t677 + t678 - t679 + t680 + t681 + t682 - t683
+                    + t684 + t692 - t694 - t695 - t696 - t697);
+        let t699 = t162 * t336;
+        let t700 = t186 * t346;
+        let t701 = t192 * t336;
+        let t702 = t204 * t332;
+        let t703 = t42 * t343;
+        let t704 = t3.0 * t32 * t330;
+        let t705 = t693;
+        let t706 = t618 - t617 + t699 - t700 + t701 - t702 - t703 - t704 - t705;
+        let t707 = t620;
+        let t708 = t186 * t336;
+        let t709 = t170 * t346;
         (
+            t677,
+            t678,
+            t679,
+            t680,
+            t681,
             t682,
             t683,
             t684,
@@ -17086,12 +17173,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t707,
             t708,
             t709,
-            t710,
-            t711,
-            t712,
         )
     };
     let (
+        t710,
+        t711,
+        t712,
         t713,
         t714,
         t715,
@@ -17122,53 +17209,48 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t740,
         t741,
         t742,
-        t743,
     ) = {
-        let t713 = t526 + t528 + (t520 + t703 - t707);
-        let t714 = nalgebra::convert::<f64, T>(7.73_f64) * t585;
-        let t715 = t456 - t359 - t455 - t457 - t458 + t521 - t527 + t663 + t664 - t714;
-        let t716 = t456 - t455 - t457 - t458 - t527
-            - ((t521 - t359 + t663 + t664 - t714));
-        let t717 = t92 * t17.1 * t712 - t315 * t17.0 * t715;
-        let t718 = t92 * t17.0 * t712 + t92 * t17.1 * t715;
-        let t719 = t92 * t17.1 * t713 + t315 * t17.0 * t716;
-        let t720 = t92 * t17.1 * t716 - t92 * t17.0 * t713;
-        let t721 = t14.0 * (t92 * t17.1 * t708 - t315 * t17.0 * t710 - t15 * t718)
-            - t315 * t14.1 * t466;
-        let t722 = t92 * t14.0
-            * (t170 * t331 + t169 * t329 + (t169 * t329 + t170 * t331)) + t14.1 * t717;
-        let t723 = (t14.0 * (t92 * t17.1 * t709 - t315 * t17.0 * t711 - t15 * t720)
-            - t315 * t14.1
-                * (t448 - t461 + t465 + t177 * t329 - t176 * t331 + t170 * t587
-                    + t169 * t585
-                    - ((t176 * t331 - t177 * t329 - t169 * t585 - t170 * t587))));
-        let t724 = t150 * t593;
-        let t725 = t150 * t595;
-        let t726 = nalgebra::convert::<f64, T>(7.73_f64) * t595;
-        let t727 = t148 * t588;
-        let t728 = t149 * t588;
-        let t729 = t658;
-        let t730 = t660;
-        let t731 = t427 - t426 + t428 - t429 + t430 + t443 - t529 - t530 - t535 - t536
-            + t724 - t727 - t729;
-        let t732 = t427 - t426 + t428 - t429 + t430 + t443 - t535 - t536 - t727
-            - ((t724 - t529 - t530 - t729));
-        let t733 = t360 + t361 - t362 + t438 + t445 - t531 - t532 + t537 - t538 - t615
-            - t616 + t649 - t650 - t656 - t725 - t728;
-        let t734 = t438 + t445 + t537 - t538 - t728
-            - ((t360 + t361 - t362 - t531 - t532 - t615 - t616 + t649 - t650 - t656
-                - t725));
-        let t735 = t730 - t418 - t533 - t539 - t726;
-        let t736 = t418 + t539 + (t730 - t533 - t726);
-        let t737 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t593;
-        let t738 = t363 - t431 - t432 - t433 + t434 + t534 - t540 + t651 - t654 - t737;
-        let t739 = t434 - t431 - t432 - t433 - t540
-            - ((t363 + t534 + t651 - t654 - t737));
-        let t740 = t92 * t20.1 * t731 - t315 * t20.0 * t733;
-        let t741 = t92 * t20.1 * t735 - t315 * t20.0 * t738;
-        let t742 = t92 * t20.0 * t735 + t92 * t20.1 * t738;
-        let t743 = t92 * t441 + t18 * t742;
+        let t710 = t200 * t332;
+        let t711 = t192 * t346;
+        let t712 = t42 * t431;
+        let t713 = t3.0 * t37 * t330;
+        let t714 = t685 - t686 + t687 - t707 + t708 - t709 + t710 - t711 + t688 + t689
+            + t690 - t691 - t712 - t713;
+        let t715 = t3.0 * (t82 * t4.1 * t706 - t454 * t4.0 * t714 - t224 * t480)
+            - t454 * t3.1 * t616;
+        let t716 = t137 * t347;
+        let t717 = t160 * t357;
+        let t718 = t167 * t347;
+        let t719 = t184 * t344;
+        let t720 = t36 * t353;
+        let t721 = t25 * t432;
+        let t722 = t672;
+        let t723 = t603 - t602 + t604 - t605 + t606 + t607 - t716 - t717 - t718 - t719
+            + t720 - t721 - t722;
+        let t724 = t160 * t347;
+        let t725 = t144 * t357;
+        let t726 = t179 * t344;
+        let t727 = t167 * t357;
+        let t728 = t36 * t422;
+        let t729 = t30 * t432;
+        let t730 = t636 + t637 - t638 + t609 + t610 - t724 - t725 + t726 - t727 - t639
+            - t640 + t666 - t668 - t670 - t728 - t729;
+        let t731 = t82 * t6.1 * t723 - t454 * t6.0 * t730;
+        let t732 = t567 - t595 - t580 - t581;
+        let t733 = t82 * t732 + t178 * t494;
+        let t734 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t735 = t734 * t481 - ((t82 * t6.0 * t723 + t82 * t6.1 * t730));
+        let t736 = t3.0 * (t4.1 * t731 - t4.0 * t733 - t224 * t496) - t3.1 * t735;
+        let t737 = t589;
+        let t738 = t111 * t359;
+        let t739 = t134 * t371;
+        let t740 = t141 * t359;
+        let t741 = t156 * t354;
+        let t742 = t29 * t366;
         (
+            t710,
+            t711,
+            t712,
             t713,
             t714,
             t715,
@@ -17199,10 +17281,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t740,
             t741,
             t742,
-            t743,
         )
     };
     let (
+        t743,
         t744,
         t745,
         t746,
@@ -17234,46 +17316,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t772,
         t773,
         t774,
+        t775,
     ) = {
-        let t744 = t316 * t541 - ((t92 * t20.0 * t731 + t92 * t20.1 * t733));
-        let t745 = t92 * t20.1 * t732 - t315 * t20.0 * t734;
-        let t746 = t92 * t20.0 * t732 + t92 * t20.1 * t734;
-        let t747 = t92 * t20.1 * t736 + t315 * t20.0 * t739;
-        let t748 = t92 * t20.1 * t739 - t92 * t20.0 * t736;
-        let t749 = t92
-            * (t420 - t437 - t439 - t440 + t156 * t334 + t155 * t335 - t149 * t595
-                + t148 * t593
-                - ((t149 * t595 - t155 * t335 - t156 * t334 - t148 * t593)))
-            + t18 * t748;
-        let t750 = t17.1 * t741 - t315 * t17.0 * t541;
-        let t751 = t92 * t17.1 * t541 + t17.0 * t741;
-        let t752 = t14.0 * (t17.1 * t740 - t17.0 * t743 - t15 * t751) - t14.1 * t744;
-        let t753 = t14.1 * t750 - t14.0 * t742;
-        let t754 = t14.1 * t17.1 * t747 + t14.0 * t748;
-        let t755 = (t14.0 * (t17.1 * t745 - t17.0 * t749 + t15 * t17.0 * t747)
-            + t14.1 * t746);
-        let t756 = t128 * t600;
-        let t757 = t128 * t602;
-        let t758 = nalgebra::convert::<f64, T>(5.13_f64) * t602;
-        let t759 = t124 * t597;
-        let t760 = t127 * t597;
-        let t761 = t645;
-        let t762 = t647;
-        let t763 = t542 - t416 - t543 + t548 - t549 - t756 - t759 - t761;
-        let t764 = t548 - t416 - t549 - t759 - ((t542 - t543 - t756 - t761));
-        let t765 = t365 + t366 - t367 - t417 + t544 - t545 - t550 - t551 + t618 + t619
-            + t640 - t641 - t757 - t760;
-        let t766 = t417 + t550 + t551 + t760
-            + (t365 + t366 - t367 + t544 - t545 + t618 + t619 + t640 - t641 - t757);
-        let t767 = t387 - t388 + t546 - t552 + t758 - t762;
-        let t768 = t387 - t388 - t552 - ((t546 + t758 - t762));
-        let t769 = nalgebra::convert::<f64, T>(3.23_f64) * t600;
-        let t770 = t547 - t368 - t408 - t409 - t410 - t553 + t642 - t643 - t769;
-        let t771 = t408 + t409 + t410 + t553 + (t547 - t368 + t642 - t643 - t769);
-        let t772 = t92 * t22.0 * t763;
-        let t773 = t92 * t22.1 * t765;
-        let t774 = t92 * t22.1 * t767 - t315 * t22.0 * t770;
+        let t743 = t17 * t378;
+        let t744 = t667;
+        let t745 = t738 - t737 - t739 + t740 - t741 - t742 - t743 - t744;
+        let t746 = t590;
+        let t747 = t134 * t359;
+        let t748 = t116 * t371;
+        let t749 = t152 * t354;
+        let t750 = t141 * t371;
+        let t751 = t29 * t416;
+        let t752 = t23 * t378;
+        let t753 = t641 + t642 - t643 - t746 + t747 - t748 - t749 - t750 + t645 + t646
+            + t662 - t664 - t751 - t752;
+        let t754 = t82 * t8.1 * t745 - t454 * t8.0 * t753 - t234 * t509;
+        let t755 = t555 - t565;
+        let t756 = t178 * t509;
+        let t757 = t756 - t454 * t755;
+        let t758 = t6.1 * t754 - t6.0 * t757;
+        let t759 = t734 * t497;
+        let t760 = t82 * t8.0 * t745;
+        let t761 = t82 * t8.1 * t753;
+        let t762 = t158 * t507;
+        let t763 = t759 + t760 + t761 + t762 + t178 * t511;
+        let t764 = t756 - ((t6.0 * t754 + t6.1 * t757));
+        let t765 = t3.0 * (t4.1 * t758 - t4.0 * t763 - t224 * t513) - t3.1 * t764;
+        let t766 = t94 * t373;
+        let t767 = t109 * t382;
+        let t768 = t115 * t373;
+        let t769 = t132 * t368;
+        let t770 = t22 * t379;
+        let t771 = t15 * t416;
+        let t772 = t663;
+        let t773 = t575 - t574 - t766 - t767 - t768 + t769 - t770 - t771 - t772;
+        let t774 = t577;
+        let t775 = t109 * t373;
         (
+            t743,
             t744,
             t745,
             t746,
@@ -17305,10 +17385,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t772,
             t773,
             t774,
+            t775,
         )
     };
     let (
-        t775,
         t776,
         t777,
         t778,
@@ -17339,44 +17419,48 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t803,
         t804,
         t805,
+        t806,
+        t807,
+        t808,
     ) = {
-        let t775 = t92 * t22.0 * t767 + t92 * t22.1 * t770;
-        let t776 = t18 * t775;
-        let t777 = t21 * t774;
-        let t778 = t92 * t22.1 * t763 - t315 * t22.0 * t765 - t36 * t775;
-        let t779 = t776 - t315 * t414;
-        let t780 = t92 * t22.0 * t764;
-        let t781 = t92 * t22.1 * t766;
-        let t782 = t92 * t22.1 * t768 + t315 * t22.0 * t771;
-        let t783 = t92 * t22.0 * t768 - t92 * t22.1 * t771;
-        let t784 = t18 * t783;
-        let t785 = t21 * t782;
-        let t786 = t92 * t22.1 * t764 + t315 * t22.0 * t766 - t36 * t783;
-        let t787 = t784
-            - t315
-                * (t400 - t413 + t134 * t338 + t133 * t340 + t127 * t602 + t124 * t600
-                    + (t133 * t340 + t134 * t338 + t124 * t600 + t127 * t602));
-        let t788 = t20.1 * t778 - t20.0 * t779;
-        let t789 = t92 * t20.0 * t554 + t20.1 * t774;
-        let t790 = t20.0 * t774 - t315 * t20.1 * t554;
-        let t791 = t555 + t772 + t773 + t777 + t18 * t790;
-        let t792 = t776 - ((t20.0 * t778 + t20.1 * t779));
-        let t793 = t20.1 * t786 - t20.0 * t787;
-        let t794 = (t20.0 * t786 + t20.1 * t787);
-        let t795 = t780 - t781 + t785 + t18 * t20.0 * t782;
-        let t796 = t17.1 * t789 - t17.0 * t775;
-        let t797 = t17.0 * t789 + t17.1 * t775;
-        let t798 = t17.1 * t20.1 * t782 - t17.0 * t783;
-        let t799 = t17.0 * t20.1 * t782 + t17.1 * t783;
-        let t800 = t14.0 * (t17.1 * t788 - t17.0 * t791 - t15 * t797) - t14.1 * t792;
-        let t801 = t14.1 * t796 - t14.0 * t790;
-        let t802 = t14.1 * t798 - t14.0 * t20.0 * t782;
-        let t803 = (t14.0 * (t17.1 * t793 - t17.0 * t795 - t15 * t799)
-            - t14.1 * (t784 - t794));
-        let t804 = t110 * t604;
-        let t805 = t110 * t606;
+        let t776 = t98 * t382;
+        let t777 = t127 * t368;
+        let t778 = t115 * t382;
+        let t779 = t22 * t407;
+        let t780 = t647 - t648 + t649 + t774 - t775 - t776 + t777 - t778 - t651 + t656
+            - t660 + t779 - t381 * t416;
+        let t781 = t82 * t9.1 * t773 - t454 * t9.0 * t780;
+        let t782 = t454 * t8.0 * t569 + t8.1 * t781 - t234 * t528;
+        let t783 = t82 * t9.0 * t773;
+        let t784 = t82 * t9.1 * t780;
+        let t785 = t178 * t528;
+        let t786 = t783 + t784 + t785;
+        let t787 = t6.1 * t782 - t6.0 * t786;
+        let t788 = t82 * t8.1 * t569;
+        let t789 = t8.0 * t781;
+        let t790 = t159 * t526;
+        let t791 = t158 * t525;
+        let t792 = t789 - t788 - t790 + t791 + t178 * t530;
+        let t793 = t785 - ((t6.0 * t782 + t6.1 * t786));
+        let t794 = t3.0 * (t4.1 * t787 - t4.0 * t792 - t224 * t532) - t3.1 * t793;
+        let t795 = t551 * t383;
+        let t796 = t795 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t395
+            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t380;
+        let t797 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t395;
+        let t798 = t107 * t380;
+        let t799 = t659;
+        let t800 = t797 - t798 - nalgebra::convert::<f64, T>(0.041059595_f64) * t383
+            + t657 - t658 - t799;
+        let t801 = t82 * t12.1 * t800 - t454 * t12.0 * t796;
+        let t802 = t9.1 * t801 - t387 * t9.0 * t541;
+        let t803 = nalgebra::convert::<f64, T>(0.044_f64) * t533
+            - ((t82 * t12.1 * t796 + t82 * t12.0 * t800));
+        let t804 = t8.1 * t802 - t8.0 * t803 - t234 * t545;
+        let t805 = t9.0 * t801;
+        let t806 = t126 * t9.1 * t541;
+        let t807 = t178 * t545;
+        let t808 = t805 + t806 + t807;
         (
-            t775,
             t776,
             t777,
             t778,
@@ -17407,12 +17491,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t803,
             t804,
             t805,
+            t806,
+            t807,
+            t808,
         )
     };
     let (
-        t806,
-        t807,
-        t808,
         t809,
         t810,
         t811,
@@ -17441,45 +17525,96 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t834,
         t835,
         t836,
+        t837,
     ) = {
-        let t806 = nalgebra::convert::<f64, T>(3.23_f64) * t606;
-        let t807 = t108 * t602;
-        let t808 = t637;
-        let t809 = t639;
-        let t810 = t397 - t393 - t556 - t557 - t562 + t563 - t804 - t807 - t808;
-        let t811 = t397 - t393 - t562 + t563 - t807 + (t556 + t557 + t804 + t808);
-        let t812 = t369 - t370 + t371 + t394 - t558 - t559 + t564 - t565 - t621 + t631
-            - t632 + t805 - t312 * t602;
-        let t813 = t394 + t564 - t565 - t123 * t602
-            - ((t369 - t370 + t371 - t558 - t559 - t620 - t621 + t631 - t632 + t805));
-        let t814 = t115 * t345 - t392 - t395 - t116 * t343 - t109 * t606 + t108 * t604
-            - ((t116 * t343 - t115 * t345 - t108 * t604 + t123 * t606));
-        let t815 = t560 - t566 - t806 - t809;
-        let t816 = t566 + (t560 - t806 - t809);
-        let t817 = nalgebra::convert::<f64, T>(1.63_f64) * t604;
-        let t818 = t372 - t386 - t389 - t561 - t567 + t633 + t634 - t817;
-        let t819 = t386 + t389 + t567 + (t372 - t561 + t633 + t634 - t817);
-        let t820 = t92 * t23.0 * t810;
-        let t821 = t92 * t23.1 * t812;
-        let t822 = t92 * t23.1 * t810 - t315 * t23.0 * t812;
-        let t823 = t92 * t23.1 * t815 - t315 * t23.0 * t818;
-        let t824 = t92 * t23.0 * t815 + t92 * t23.1 * t818;
-        let t825 = t92 * t23.0 * t811;
-        let t826 = t92 * t23.1 * t813;
-        let t827 = t92 * t23.1 * t811 - t315 * t23.0 * t813;
-        let t828 = t315 * t23.0 * t819 - t92 * t23.1 * t816;
-        let t829 = t92 * t23.0 * t816 + t92 * t23.1 * t819;
-        let t830 = t22.0 * t822;
-        let t831 = t22.1 * t823 - t315 * t22.0 * t568;
-        let t832 = t92 * t22.1 * t568 + t22.0 * t823;
-        let t833 = t18 * t832;
-        let t834 = t19 * t824;
-        let t835 = t21 * t831;
-        let t836 = t315 * t22.0 * t396 + t22.1 * t822 - t36 * t832;
+        let t809 = t6.1 * t804 - t6.0 * t808;
+        let t810 = t8.0 * t802;
+        let t811 = t8.1 * t803;
+        let t812 = t159 * t543;
+        let t813 = t158 * t542;
+        let t814 = t810 + t811 - t812 + t813 + t178 * t547;
+        let t815 = t807 - ((t6.0 * t804 + t6.1 * t808));
+        let t816 = t3.0 * (t4.1 * t809 - t4.0 * t814 - t224 * t549) - t3.1 * t815;
+        out1[1] = nu[0]
+            * (t82 * (t443 - t327 - t289 - t326 + t448)
+                + nu[1]
+                    * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t210
+                        - t211))
+            + t82 * nu[1]
+                * (t615 - t621
+                    + t209 * (t46 * t323 - t44 * t324 - t50 * t290 - t2 * t325))
+            + nu[2] * (t82 * t622 + t214 * (t82 * t2 * t453 + t82 * t46 * t457))
+            + nu[3] * (t214 * (t2 * t467 - t82 * t46 * t458) - t698)
+            + nu[4] * (t214 * (t2 * t479 + t46 * t480) - t715)
+            + nu[5] * (t214 * (t2 * t495 + t46 * t496) - t736)
+            + nu[6] * (t214 * (t2 * t512 + t46 * t513) - t765)
+            + nu[7] * (t214 * (t2 * t531 + t46 * t532) - t794)
+            + nu[8] * (t214 * (t2 * t548 + t46 * t549) - t816);
+        let t817 = t449 + t450 + (t451 - t452);
+        let t818 = t319 - t291 - t320 - t322 - t455 - ((t329 + t438 - t442 - t456));
+        out1[2] = nu[0] * (nu[1] * t212 - t82 * t46 * t817 - t454 * t2 * t818)
+            + nu[1]
+                * (t82
+                    * (t615 - t621 + t50 * t446 + t44 * t330 + (t44 * t330 + t50 * t446))
+                    + t214 * (t82 * t46 * t818 - t82 * t2 * t817) - nu[0] * t212)
+            + t82 * nu[2] * t622 - nu[3] * t698 - nu[4] * t715 - nu[5] * t736
+            - nu[6] * t765 - nu[7] * t794 - nu[8] * t816;
+        let t819 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t820 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t821 = t82 * t3.1 * (t459 + t461 + (t460 - t462 - t463))
+            + t454 * t3.0
+                * (t314 - t292 - t315 - t317 - t465
+                    - ((t464 - t331 + t427 - t437 - t466)));
+        let t822 = (t82 * t3.0
+            * (t624 - t623 + t625 - t626 + t627 - t631 - t632 - t634
+                - ((t629 - t628 + t633 - t673)))
+            + t82 * t3.1
+                * (t678 - t677 + t681 + t682 - t697
+                    - ((t676 - t674 - t675 - t679 + t680 - t683 + t684 + t692 - t694
+                        - t695 - t696))));
+        out1[3] = t819 * t3.0 * t43 - t820 * t3.1 * t38
+            - nu[0] * (t46 * t821 + nu[1] * t2 * t53)
+            + nu[1] * (nu[0] * t2 * t53 - t822 - t214 * t2 * t821)
+            - nu[2] * (t822 + t53 * t446)
+            + t82 * nu[3] * (t596 - t614 - ((t599 - t597 + t600 - t601 - t613)))
+            + nu[4] * (t82 * t4.0 * t706 + t82 * t4.1 * t714 + t206 * t478)
+            + nu[5] * (t4.0 * t731 + t4.1 * t733 + t206 * t493)
+            + nu[6] * (t4.0 * t758 + t4.1 * t763 + t206 * t510)
+            + nu[7] * (t4.0 * t787 + t4.1 * t792 + t206 * t529)
+            + nu[8] * (t4.0 * t809 + t4.1 * t814 + t206 * t546);
+        let t823 = t469 + t470 + (t468 + t471 - t472);
+        let t824 = t309 - t293 - t310 - t312 - t475
+            - ((t474 - t337 + t420 + t425 - t476));
+        let t825 = t82 * t4.1 * t823 + t454 * t4.0 * t824;
+        let t826 = t82 * t4.1 * t824 - t82 * t4.0 * t823;
+        let t827 = t618 - t617 + t701 - t702 - t704 - ((t699 - t700 - t703 - t705));
+        let t828 = t710 - t707 - t711 - t713
+            - ((t685 - t686 + t687 + t708 - t709 + t688 + t689 + t690 - t691 - t712));
+        let t829 = (t3.0 * (t82 * t4.1 * t827 - t454 * t4.0 * t828 - t224 * t826)
+            - t454 * t3.1
+                * (t582 - t593 + t594 + t204 * t346 - t200 * t336 + t37 * t431
+                    + t32 * t343
+                    - ((t200 * t336 - t204 * t346 - t32 * t343 - t37 * t431))));
+        out1[4] = t819 * t3.0 * t4.1 * t37 + t819 * t3.0 * t4.0 * t32
+            + nu[0] * (nu[1] * t227 - t46 * t3.1 * t825 - t2 * t826)
+            + nu[1] * (t214 * (t46 * t826 - t2 * t3.1 * t825) - t829 - nu[0] * t227)
+            - nu[2] * (t829 + t3.1 * t55 * t446 + t38 * t330)
+            + nu[3]
+                * (t82 * t4.0 * t827 - t3.1 * t225 * t328 - t3.0 * t192 * t328
+                    + t82 * t4.1 * t828 - t206 * t825 + t3.0 * t55 * t330)
+            + t82 * nu[4] * t616 + nu[5] * t735 + nu[6] * t764 + nu[7] * t793
+            + nu[8] * t815;
+        let t830 = t819 * t3.0 * t4.1 * t6.1 + t819 * t3.1 * t6.0;
+        let t831 = t819 * t3.1 * t6.1 - t820 * t3.0 * t4.1 * t6.0;
+        let t832 = t482 + t484 + (t486 - t483 - t485);
+        let t833 = t307 - t294 - t302 - t303 - t489
+            - ((t348 + t488 + t413 - t418 - t490));
+        let t834 = t82 * t6.1 * t832 + t454 * t6.0 * t833;
+        let t835 = t82 * t6.1 * t833 - t82 * t6.0 * t832;
+        let t836 = t3.1 * t4.1 * t834 + t3.0 * t835;
+        let t837 = t603 - t602 + t604 - t605 + t606 + t607 - t718 - t719 - t721
+            - ((t720 - t716 - t717 - t722));
         (
-            t806,
-            t807,
-            t808,
             t809,
             t810,
             t811,
@@ -17508,10 +17643,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t834,
             t835,
             t836,
+            t837,
         )
     };
     let (
-        t837,
         t838,
         t839,
         t840,
@@ -17542,43 +17677,73 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t865,
         t866,
         t867,
+        t868,
     ) = {
-        let t837 = t820 + t821 + t833;
-        let t838 = t22.0 * t827;
-        let t839 = t92 * t22.1 * t814;
-        let t840 = t18 * t22.0 * t828;
-        let t841 = t19 * t829;
-        let t842 = t21 * t22.1 * t828;
-        let t843 = t22.1 * t827 - t315 * t22.0 * t814 - t36 * t22.0 * t828;
-        let t844 = t825 + t826 + t840;
-        let t845 = t20.1 * t836 - t20.0 * t837;
-        let t846 = t20.1 * t831 - t20.0 * t824;
-        let t847 = t20.0 * t831 + t20.1 * t824;
-        let t848 = t830 - t569 - t834 + t835 + t18 * t847;
-        let t849 = t833 - ((t20.0 * t836 + t20.1 * t837));
-        let t850 = t20.1 * t843 - t20.0 * t844;
-        let t851 = t20.1 * t22.1 * t828 + t20.0 * t829;
-        let t852 = t20.0 * t22.1 * t828 - t20.1 * t829;
-        let t853 = (t20.0 * t843 + t20.1 * t844);
-        let t854 = t838 + t839 + t841 + t842 + t18 * t852;
-        let t855 = t17.1 * t846 - t17.0 * t832;
-        let t856 = t17.0 * t846 + t17.1 * t832;
-        let t857 = t17.1 * t851 - t17.0 * t22.0 * t828;
-        let t858 = t17.0 * t851 + t17.1 * t22.0 * t828;
-        let t859 = t14.0 * (t17.1 * t845 - t17.0 * t848 - t15 * t856) - t14.1 * t849;
-        let t860 = t14.1 * t855 - t14.0 * t847;
-        let t861 = t14.1 * t857 - t14.0 * t852;
-        let t862 = (t14.0 * (t17.1 * t850 - t17.0 * t854 - t15 * t858)
-            - t14.1 * (t840 - t853));
-        let t863 = t626;
-        let t864 = t629;
-        let t865 = t570 - t572 - nalgebra::convert::<f64, T>(0.041059595_f64) * t348
-            + t623 - t624 - t863;
-        let t866 = t88 * t348 + t572 + t624 + (t570 - t87 * t348 + t623 - t863);
-        let t867 = t373 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t347
-            + t101 * t607 + (t93 * t347 - t373 + t574 + t622);
+        let t838 = t609 + t610 + t726 - t727 - t729
+            - ((t636 + t637 - t638 - t724 - t725 - t639 - t640 + t666 - t668 - t670
+                - t728));
+        let t839 = t82 * t6.1 * t837 - t454 * t6.0 * t838;
+        let t840 = t82
+            * (t567 - t595 - t580 - t581 + t184 * t357 + t179 * t347 - t30 * t422
+                + t25 * t353 - ((t30 * t422 - t179 * t347 - t184 * t357 - t25 * t353)))
+            + t178 * t835;
+        let t841 = t82 * t6.0 * t837 + t82 * t6.1 * t838;
+        let t842 = (t3.0 * (t4.1 * t839 - t4.0 * t840 + t224 * t4.0 * t834)
+            + t3.1 * t841);
+        out1[5] = t30 * t830 - t25 * t831
+            + nu[0] * (t2 * t4.0 * t834 - t46 * t836 - nu[1] * t232)
+            + nu[1] * (nu[0] * t232 - t842 - t214 * (t2 * t836 + t46 * t4.0 * t834))
+            + nu[2] * (t4.0 * t57 * t330 - t842 - t58 * t446)
+            + nu[3]
+                * (t3.0 * t202 * t328 - t3.1 * t230 * t328 + t4.0 * t839 + t4.1 * t840
+                    - t206 * t4.1 * t834 + t3.0 * t4.1 * t57 * t330 - t3.1 * t31 * t330)
+            + nu[4] * (t185 * t336 - t229 * t346 - t841 - t57 * t431)
+            + t82 * nu[5] * t732 + nu[6] * (t759 + t760 + t761 + t762)
+            + nu[7] * (t789 - t788 - t790 + t791) + nu[8] * (t810 + t811 - t812 + t813);
+        let t843 = t8.1 * t830 - t820 * t3.0 * t4.0 * t8.0;
+        let t844 = t820 * t3.0 * t4.0 * t8.1 + t8.0 * t830;
+        let t845 = t304 - t305 - t499 - ((t498 + t500 - t501));
+        let t846 = t295 + t299 + t300 + t504 + (t503 - t360 + t402 - t411 - t505);
+        let t847 = t82 * t8.1 * t845 + t454 * t8.0 * t846;
+        let t848 = t82 * t8.0 * t845 - t82 * t8.1 * t846;
+        let t849 = t4.1 * t6.1 * t847 - t4.0 * t848;
+        let t850 = t3.1 * t849 - t3.0 * t6.0 * t847;
+        let t851 = t4.0 * t6.1 * t847 + t4.1 * t848;
+        let t852 = t740 - t737 - t741 - t743 - ((t738 - t739 - t742 - t744));
+        let t853 = t746 + t749 + t750 + t752
+            + (t641 + t642 - t643 + t747 - t748 + t645 + t646 + t662 - t664 - t751);
+        let t854 = t82 * t8.1 * t852 + t454 * t8.0 * t853 - t234 * t848;
+        let t855 = t178 * t848;
+        let t856 = t855
+            - t454
+                * (t555 - t565 + t156 * t371 + t152 * t359 + t23 * t416 + t17 * t366
+                    + (t152 * t359 + t156 * t371 + t17 * t366 + t23 * t416));
+        let t857 = t6.1 * t854 - t6.0 * t856;
+        let t858 = t82 * t8.0 * t852;
+        let t859 = t82 * t8.1 * t853;
+        let t860 = t158 * t847;
+        let t861 = t858 - t859 + t860 + t178 * t6.0 * t847;
+        let t862 = (t6.0 * t854 + t6.1 * t856);
+        let t863 = (t3.0 * (t4.1 * t857 - t4.0 * t861 - t224 * t851)
+            - t3.1 * (t855 - t862));
+        out1[6] = t23 * t843 + t17 * t844
+            + nu[0] * (t46 * t850 - t2 * t851 + nu[1] * t244)
+            + nu[1] * (t214 * (t2 * t850 + t46 * t851) - t863 - nu[0] * t244)
+            + nu[2] * (t62 * t446 - t863 - t63 * t330)
+            + nu[3]
+                * (t3.1 * t241 * t328 - t3.0 * t242 * t328 + t4.0 * t857 + t4.1 * t861
+                    + t206 * t849 + t3.0 * t61 * t330 + t3.1 * t6.0 * t60 * t330)
+            + nu[4]
+                * (t855 - t238 * t336 - t240 * t346 - t862 - t6.1 * t60 * t431
+                    - t24 * t343)
+            + nu[5] * (t235 * t347 - t237 * t357 + t858 - t859 + t860 + t60 * t422)
+            + t82 * nu[6] * t755 - nu[7] * (t783 + t784) - nu[8] * (t805 + t806);
+        let t864 = t9.1 * t843 + t9.0 * t831;
+        let t865 = t516 + (t515 - t517 - t518);
+        let t866 = t296 + t297 + t521 + (t374 - t520 + t393 + t400 - t522);
+        let t867 = t454 * t9.0 * t866 - t82 * t9.1 * t865;
+        let t868 = t82 * t9.0 * t865 + t82 * t9.1 * t866;
         (
-            t837,
             t838,
             t839,
             t840,
@@ -17609,10 +17774,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t865,
             t866,
             t867,
+            t868,
         )
     };
     let (
-        t868,
         t869,
         t870,
         t871,
@@ -17643,43 +17808,60 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t896,
         t897,
         t898,
+        t899,
+        t900,
     ) = {
-        let t868 = t864 - t375 - t571 - t628;
-        let t869 = t375 + (t864 - t571 - t628);
-        let t870 = t92 * t25.1 * t865 - t315 * t25.0 * t575;
-        let t871 = t92 * t25.1 * t868 - t315 * t25.0 * t576;
-        let t872 = t92 * t25.1 * t576 + t92 * t25.0 * t868;
-        let t873 = nalgebra::convert::<f64, T>(0.044_f64) * t578
-            - ((t92 * t25.1 * t575 + t92 * t25.0 * t865));
-        let t874 = t315 * t25.0 * t867 - t92 * t25.1 * t866;
-        let t875 = t92 * t25.0 * t866 + t92 * t25.1 * t867;
-        let t876 = t315 * t25.0 * t577 - t92 * t25.1 * t869;
-        let t877 = t92 * t25.1 * t577 + t92 * t25.0 * t869;
-        let t878 = t92
-            * (t91 * t347 - t314 * t348 - t85 * t610 + t84 * t609
-                - ((t90 * t348 - t98 * t347 - t263 * t609 + t101 * t610))) - t24 * t877;
-        let t879 = t23.0 * t870;
-        let t880 = t24 * t23.1 * t872;
-        let t881 = t23.1 * t870 - t265 * t23.0 * t872;
-        let t882 = t23.1 * t871 - t315 * t23.0 * t578;
-        let t883 = t92 * t23.1 * t578 + t23.0 * t871;
-        let t884 = t23.0 * t874;
-        let t885 = t23.1 * t878;
-        let t886 = t23.1 * t874 - t23.0 * t878;
-        let t887 = t22.0 * t881;
-        let t888 = t22.1 * t873;
-        let t889 = t22.1 * t882 + t22.0 * t872;
-        let t890 = t22.0 * t882 - t22.1 * t872;
-        let t891 = t18 * t890;
-        let t892 = t19 * t883;
-        let t893 = t21 * t889;
-        let t894 = t22.1 * t881 - t22.0 * t873 - t36 * t890;
-        let t895 = t879 + t880 + t891;
-        let t896 = t22.0 * t886;
-        let t897 = t22.1 * t875;
-        let t898 = t22.1 * t23.1 * t876 - t22.0 * t877;
+        let t869 = t6.1 * t8.1 * t867 + t6.0 * t868;
+        let t870 = t4.1 * t869 - t4.0 * t8.0 * t867;
+        let t871 = t6.0 * t8.1 * t867 - t6.1 * t868;
+        let t872 = t3.1 * t870 - t3.0 * t871;
+        let t873 = t4.0 * t869 + t4.1 * t8.0 * t867;
+        let t874 = t575 - t574 - t768 + t769 - t771 + (t766 + t767 + t770 + t772);
+        let t875 = t774 + t777 - t778 - t16 * t416
+            - ((t647 - t648 + t649 - t775 - t776 - t650 - t651 + t656 - t660 + t779));
+        let t876 = t82 * t9.1 * t874 - t454 * t9.0 * t875;
+        let t877 = t127 * t373 - t566 - t554 - t132 * t382 - t28 * t407 + t15 * t379
+            - ((t132 * t382 - t127 * t373 - t15 * t379 + t16 * t407));
+        let t878 = t8.1 * t876 - t454 * t8.0 * t877 - t234 * t8.0 * t867;
+        let t879 = t82 * t9.0 * t874;
+        let t880 = t82 * t9.1 * t875;
+        let t881 = t178 * t8.0 * t867;
+        let t882 = t879 + t880 + t881;
+        let t883 = t6.1 * t878 - t6.0 * t882;
+        let t884 = t8.0 * t876;
+        let t885 = t82 * t8.1 * t877;
+        let t886 = t159 * t868;
+        let t887 = t158 * t8.1 * t867;
+        let t888 = t884 + t885 + t886 + t887 + t178 * t871;
+        let t889 = (t6.0 * t878 + t6.1 * t882);
+        let t890 = (t3.0 * (t4.1 * t883 - t4.0 * t888 - t224 * t873)
+            - t3.1 * (t881 - t889));
+        out1[7] = t28 * t864 - t15 * (t9.1 * t831 - t9.0 * t843)
+            + nu[0] * (t46 * t872 - t2 * t873 + nu[1] * t258)
+            + nu[1] * (t214 * (t2 * t872 + t46 * t873) - t890 - nu[0] * t258)
+            + nu[2] * (t69 * t446 - t890 + t70 * t330)
+            + nu[3]
+                * (t3.0 * t256 * t328 - t3.1 * t255 * t328 + t4.0 * t883 + t4.1 * t888
+                    + t206 * t870 - t3.0 * t67 * t330 - t3.1 * t68 * t330)
+            + nu[4]
+                * (t249 * t336 - t254 * t346 + t881 - t889 - t66 * t431
+                    + t8.0 * t65 * t343)
+            + nu[5]
+                * (t884 - t246 * t347 - t248 * t357 + t885 + t886 + t887
+                    + t8.1 * t65 * t422 - t17 * t353)
+            + nu[6] * (t133 * t359 - t115 * t371 - ((t879 + t880)) - t65 * t416)
+            - t82 * nu[7] * t569 + nu[8] * t803;
+        let t891 = t534 + (t384 - t385);
+        let t892 = t396 + (t537 - t536 - t398);
+        let t893 = t454 * t12.0 * t891 - t82 * t12.1 * t892;
+        let t894 = t82 * t12.1 * t891 + t82 * t12.0 * t892;
+        let t895 = t8.1 * t9.1 * t893 - t8.0 * t894;
+        let t896 = t6.1 * t895 - t6.0 * t9.0 * t893;
+        let t897 = t8.0 * t9.1 * t893 + t8.1 * t894;
+        let t898 = t4.1 * t896 - t4.0 * t897;
+        let t899 = t6.0 * t895 + t6.1 * t9.0 * t893;
+        let t900 = t3.1 * t898 - t3.0 * t899;
         (
-            t868,
             t869,
             t870,
             t871,
@@ -17710,11 +17892,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t896,
             t897,
             t898,
+            t899,
+            t900,
         )
     };
     let (
-        t899,
-        t900,
         t901,
         t902,
         t903,
@@ -17736,36 +17918,60 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t919,
         t920,
         t921,
-        t922,
     ) = {
-        let t899 = t22.0 * t23.1 * t876 + t22.1 * t877;
-        let t900 = t18 * t899;
-        let t901 = t19 * t23.0 * t876;
-        let t902 = t21 * t898;
-        let t903 = t22.1 * t886 - t22.0 * t875 - t36 * t899;
-        let t904 = t884 + t885 + t900;
-        let t905 = t20.1 * t894 - t20.0 * t895;
-        let t906 = t20.1 * t889 - t20.0 * t883;
-        let t907 = t20.0 * t889 + t20.1 * t883;
-        let t908 = t887 + t888 - t892 + t893 + t18 * t907;
-        let t909 = t891 - ((t20.0 * t894 + t20.1 * t895));
-        let t910 = t20.1 * t903 - t20.0 * t904;
-        let t911 = t20.1 * t898 - t20.0 * t23.0 * t876;
-        let t912 = t20.0 * t898 + t20.1 * t23.0 * t876;
-        let t913 = (t20.0 * t903 + t20.1 * t904);
-        let t914 = t896 + t897 - t901 + t902 + t18 * t912;
-        let t915 = t17.1 * t906 - t17.0 * t890;
-        let t916 = t17.0 * t906 + t17.1 * t890;
-        let t917 = t17.1 * t911 - t17.0 * t899;
-        let t918 = t17.0 * t911 + t17.1 * t899;
-        let t919 = t14.0 * (t17.1 * t905 - t17.0 * t908 - t15 * t916) - t14.1 * t909;
-        let t920 = t14.1 * t915 - t14.0 * t907;
-        let t921 = t14.1 * t917 - t14.0 * t912;
-        let t922 = (t14.0 * (t17.1 * t910 - t17.0 * t914 - t15 * t918)
-            - t14.1 * (t900 - t913));
+        let t901 = t4.0 * t896 + t4.1 * t897;
+        let t902 = t260 * t383 + t798 + t658 + (t797 - t652 * t383 + t657 - t799);
+        let t903 = t653 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t395
+            + t13 * t408 + (t124 * t395 - t653 + t795 + t654);
+        let t904 = t454 * t12.0 * t903 - t82 * t12.1 * t902;
+        let t905 = t82
+            * (t129 * t395 - t562 * t383 - t20 * t397 + t11 * t391
+                - ((t106 * t383 - t107 * t395 - t72 * t391 + t13 * t397))) - t126 * t894;
+        let t906 = t9.1 * t904 - t9.0 * t905;
+        let t907 = t82 * t12.0 * t902 + t82 * t12.1 * t903;
+        let t908 = t8.1 * t906 - t8.0 * t907 - t234 * t897;
+        let t909 = t9.0 * t904;
+        let t910 = t9.1 * t905;
+        let t911 = t178 * t897;
+        let t912 = t909 + t910 + t911;
+        let t913 = t6.1 * t908 - t6.0 * t912;
+        let t914 = t8.0 * t906;
+        let t915 = t8.1 * t907;
+        let t916 = t159 * t9.0 * t893;
+        let t917 = t158 * t895;
+        let t918 = t914 + t915 - t916 + t917 + t178 * t899;
+        let t919 = (t6.0 * t908 + t6.1 * t912);
+        let t920 = (t3.0 * (t4.1 * t913 - t4.0 * t918 - t224 * t901)
+            - t3.1 * (t911 - t919));
+        out1[8] = t20 * (t12.1 * t864 + t12.0 * t844)
+            - t72 * (t12.1 * t844 - t12.0 * t864)
+            + nu[0] * (t46 * t900 - t2 * t901 + nu[1] * t276)
+            + nu[1] * (t214 * (t2 * t900 + t46 * t901) - t920 - nu[0] * t276)
+            + nu[2] * (t79 * t446 - t920 - t80 * t330)
+            + nu[3]
+                * (t3.0 * t274 * t328 - t3.1 * t273 * t328 + t4.0 * t913 + t4.1 * t918
+                    + t206 * t898 - t3.0 * t77 * t330 - t3.1 * t78 * t330)
+            + nu[4] * (t267 * t336 - t272 * t346 + t911 - t919 + t75 * t431 + t76 * t343)
+            + nu[5]
+                * (t914 - t263 * t347 - t266 * t357 + t915 - t916 + t917 - t74 * t422
+                    + t9.0 * t73 * t353)
+            + nu[6]
+                * (t130 * t371 - t262 * t359 - ((t909 + t910)) - t9.1 * t73 * t416
+                    + t14 * t366)
+            + nu[7] * (t108 * t373 - t261 * t382 + t907 + t73 * t407);
+        let t921 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        out2[(0, 0)] = t921;
+        out2[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+        out2[(0, 1)] = t921;
+        out2[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+        out2[(2, 2)] = T::one();
+        out2[(3, 3)] = T::one();
+        out2[(4, 4)] = T::one();
+        out2[(5, 5)] = T::one();
+        out2[(6, 6)] = T::one();
+        out2[(7, 7)] = T::one();
+        out2[(8, 8)] = T::one();
         (
-            t899,
-            t900,
             t901,
             t902,
             t903,
@@ -17787,212 +17993,22 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t919,
             t920,
             t921,
-            t922,
         )
     };
-    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
-    out0[(0, 1)] = -t207;
-    out0[(0, 2)] = -t208;
-    out0[(0, 3)] = -t210;
-    out0[(0, 4)] = -t215;
-    out0[(0, 5)] = t223;
-    out0[(0, 6)] = t239;
-    out0[(0, 7)] = t260;
-    out0[(0, 8)] = t289;
-    out0[(1, 0)] = -t207;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t198 - t200
-        + t7 * t205;
-    out0[(1, 2)] = t317;
-    out0[(1, 3)] = -t211;
-    out0[(1, 4)] = t217;
-    out0[(1, 5)] = -t225;
-    out0[(1, 6)] = t241;
-    out0[(1, 7)] = t262;
-    out0[(1, 8)] = t291;
-    out0[(2, 0)] = -t208;
-    out0[(2, 1)] = t317;
-    out0[(2, 2)] = t47 + t198 - t200;
-    out0[(2, 3)] = -t201;
-    out0[(2, 4)] = -t214;
-    out0[(2, 5)] = -t222;
-    out0[(2, 6)] = t238;
-    out0[(2, 7)] = -t259;
-    out0[(2, 8)] = -t288;
-    out0[(3, 0)] = -t210;
-    out0[(3, 1)] = -t211;
-    out0[(3, 2)] = -t201;
-    out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t179 - t186
-        - t187;
-    out0[(3, 4)] = t318;
-    out0[(3, 5)] = t319;
-    out0[(3, 6)] = t320;
-    out0[(3, 7)] = t321;
-    out0[(3, 8)] = t322;
-    out0[(4, 0)] = -t215;
-    out0[(4, 1)] = t217;
-    out0[(4, 2)] = -t214;
-    out0[(4, 3)] = t318;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t158 - t164 + t167;
-    out0[(4, 5)] = -t165;
-    out0[(4, 6)] = t233;
-    out0[(4, 7)] = -t254;
-    out0[(4, 8)] = -t283;
-    out0[(5, 0)] = t223;
-    out0[(5, 1)] = -t225;
-    out0[(5, 2)] = -t222;
-    out0[(5, 3)] = t319;
-    out0[(5, 4)] = -t165;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t136 - t144 - t145
-        - t147;
-    out0[(5, 6)] = t323;
-    out0[(5, 7)] = t324;
-    out0[(5, 8)] = t325;
-    out0[(6, 0)] = t239;
-    out0[(6, 1)] = t241;
-    out0[(6, 2)] = t238;
-    out0[(6, 3)] = t320;
-    out0[(6, 4)] = t233;
-    out0[(6, 5)] = t323;
-    out0[(6, 6)] = t73 + t118 - t125;
-    out0[(6, 7)] = -t126;
-    out0[(6, 8)] = -t269;
-    out0[(7, 0)] = t260;
-    out0[(7, 1)] = t262;
-    out0[(7, 2)] = -t259;
-    out0[(7, 3)] = t321;
-    out0[(7, 4)] = -t254;
-    out0[(7, 5)] = t324;
-    out0[(7, 6)] = -t126;
-    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t104 + t107;
-    out0[(7, 8)] = -t105;
-    out0[(8, 0)] = t289;
-    out0[(8, 1)] = t291;
-    out0[(8, 2)] = -t288;
-    out0[(8, 3)] = t322;
-    out0[(8, 4)] = -t283;
-    out0[(8, 5)] = t325;
-    out0[(8, 6)] = -t269;
-    out0[(8, 7)] = -t105;
-    out0[(8, 8)] = t88;
-    let mut out1 = nalgebra::SVector::<T, 9>::zeros();
-    out1[0] = nu[2] * (t92 * t12 * t684 - t315 * t13 * t687)
-        - t92 * nu[1] * (t378 + t499 + (t680 - t350 + t681))
-        + nu[3] * (t315 * t13 * t515 + t12 * t698) + nu[4] * (t12 * t722 - t13 * t718)
-        + nu[5] * (t12 * t753 - t13 * t751) + nu[6] * (t12 * t801 - t13 * t797)
-        + nu[7] * (t12 * t860 - t13 * t856) + nu[8] * (t12 * t920 - t13 * t916);
-    out1[1] = nu[0]
-        * (t92 * (t680 - t350 - t378 - t499 + t681)
-            + nu[1]
-                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t203 - t204))
-        + t92 * nu[1]
-            * (t491 - t497 + t7 * (t12 * t496 - t199 * t379 - t202 * t380 - t13 * t487))
-        + nu[2] * (t92 * t498 + t10 * (t92 * t13 * t684 + t92 * t12 * t687))
-        + nu[3] * (t10 * (t13 * t698 - t92 * t12 * t515) - t697)
-        + nu[4] * (t10 * (t13 * t722 + t12 * t718) - t721)
-        + nu[5] * (t10 * (t13 * t753 + t12 * t751) - t752)
-        + nu[6] * (t10 * (t13 * t801 + t12 * t797) - t800)
-        + nu[7] * (t10 * (t13 * t860 + t12 * t856) - t859)
-        + nu[8] * (t10 * (t13 * t920 + t12 * t916) - t919);
-    out1[2] = nu[0] * (nu[1] * t205 - t92 * t12 * t685 - t315 * t13 * t688)
-        + nu[1]
-            * (t92
-                * (t491 - t497 + t202 * t581 + t199 * t579 + (t199 * t579 + t202 * t581))
-                + t10 * (t92 * t12 * t688 - t92 * t13 * t685) - nu[0] * t205)
-        + t92 * nu[2] * t498 - nu[3] * t697 - nu[4] * t721 - nu[5] * t752 - nu[6] * t800
-        - nu[7] * t859 - nu[8] * t919;
-    out1[3] = t293 * t14.0 * t189 - t292 * t14.1 * t184
-        - nu[0] * (t12 * t699 + nu[1] * t13 * t209)
-        + nu[1] * (nu[0] * t13 * t209 - t700 - t10 * t13 * t699)
-        - nu[2] * (t700 + t209 * t581)
-        + t92 * nu[3] * (t471 - t489 - ((t473 - t472 + t474 - t475 - t476)))
-        + nu[4] * (t92 * t17.0 * t708 + t92 * t17.1 * t710 + t16 * t717)
-        + nu[5] * (t17.0 * t740 + t17.1 * t743 + t16 * t750)
-        + nu[6] * (t17.0 * t788 + t17.1 * t791 + t16 * t796)
-        + nu[7] * (t17.0 * t845 + t17.1 * t848 + t16 * t855)
-        + nu[8] * (t17.0 * t905 + t17.1 * t908 + t16 * t915);
-    out1[4] = t293 * t14.0 * t17.1 * t170 + t293 * t14.0 * t17.0 * t169
-        + nu[0] * (nu[1] * t216 - t12 * t14.1 * t719 - t13 * t720)
-        + nu[1] * (t10 * (t12 * t720 - t13 * t14.1 * t719) - t723 - nu[0] * t216)
-        - nu[2] * (t723 + t14.1 * t212 * t581 + t184 * t579)
-        + nu[3]
-            * (t92 * t17.0 * t709 - t14.1 * t213 * t327 - t14.0 * t174 * t327
-                + t92 * t17.1 * t711 - t16 * t719 + t14.0 * t212 * t579)
-        + t92 * nu[4] * t466 + nu[5] * t744 + nu[6] * t792 + nu[7] * t849 + nu[8] * t909;
-    out1[5] = t149 * t294 - t148 * t295
-        + nu[0] * (t13 * t17.0 * t747 - t12 * t754 - nu[1] * t224)
-        + nu[1] * (nu[0] * t224 - t755 - t10 * (t13 * t754 + t12 * t17.0 * t747))
-        + nu[2] * (t17.0 * t218 * t579 - t755 - t221 * t581)
-        + nu[3]
-            * (t14.0 * t161 * t327 - t14.1 * t220 * t327 + t17.0 * t745 + t17.1 * t749
-                - t16 * t17.1 * t747 + t14.0 * t17.1 * t218 * t579 - t14.1 * t162 * t579)
-        + nu[4] * (t160 * t331 - t219 * t329 - t746 - t218 * t587) + t92 * nu[5] * t441
-        + nu[6] * (t555 + t772 + t773 + t777) + nu[7] * (t830 - t569 - t834 + t835)
-        + nu[8] * (t887 + t888 - t892 + t893);
-    out1[6] = t127 * t296 + t124 * t297
-        + nu[0] * (t12 * t802 - t13 * t799 + nu[1] * t240)
-        + nu[1] * (t10 * (t13 * t802 + t12 * t799) - t803 - nu[0] * t240)
-        + nu[2] * (t237 * t581 - t803 - t235 * t579)
-        + nu[3]
-            * (t14.1 * t236 * t327 - t14.0 * t233 * t327 + t17.0 * t793 + t17.1 * t795
-                + t16 * t798 + t14.0 * t234 * t579 + t14.1 * t20.0 * t226 * t579)
-        + nu[4]
-            * (t784 - t231 * t331 - t232 * t329 - t794 - t20.1 * t226 * t587
-                - t142 * t585)
-        + nu[5] * (t229 * t335 - t230 * t334 + t780 - t781 + t785 + t226 * t595)
-        + t92 * nu[6] * t414 - nu[7] * (t820 + t821) - nu[8] * (t879 + t880);
-    out1[7] = t109 * t298 - t108 * (t23.1 * t295 - t23.0 * t296)
-        + nu[0] * (t12 * t861 - t13 * t858 + nu[1] * t261)
-        + nu[1] * (t10 * (t13 * t861 + t12 * t858) - t862 - nu[0] * t261)
-        + nu[2] * (t258 * t581 - t862 + t256 * t579)
-        + nu[3]
-            * (t14.0 * t254 * t327 - t14.1 * t257 * t327 + t17.0 * t850 + t17.1 * t854
-                + t16 * t857 - t14.0 * t255 * t579 - t14.1 * t252 * t579)
-        + nu[4]
-            * (t250 * t331 - t253 * t329 + t840 - t853 - t251 * t587
-                + t22.0 * t242 * t585)
-        + nu[5]
-            * (t838 - t248 * t335 - t249 * t334 + t839 + t841 + t842
-                + t22.1 * t242 * t595 - t124 * t593)
-        + nu[6] * (t121 * t340 - t113 * t338 - ((t825 + t826)) - t242 * t602)
-        - t92 * nu[7] * t396 + nu[8] * t873;
-    out1[8] = t85 * (t25.1 * t298 + t25.0 * t297) - t263 * (t25.1 * t297 - t25.0 * t298)
-        + nu[0] * (t12 * t921 - t13 * t918 + nu[1] * t290)
-        + nu[1] * (t10 * (t13 * t921 + t12 * t918) - t922 - nu[0] * t290)
-        + nu[2] * (t287 * t581 - t922 - t285 * t579)
-        + nu[3]
-            * (t14.0 * t283 * t327 - t14.1 * t286 * t327 + t17.0 * t910 + t17.1 * t914
-                + t16 * t917 - t14.0 * t284 * t579 - t14.1 * t281 * t579)
-        + nu[4] * (t279 * t331 - t282 * t329 + t900 - t913 + t280 * t587 + t273 * t585)
-        + nu[5]
-            * (t896 - t277 * t335 - t278 * t334 + t897 - t901 + t902 - t272 * t595
-                + t23.0 * t264 * t593)
-        + nu[6]
-            * (t100 * t338 - t267 * t340 - ((t884 + t885)) - t23.1 * t264 * t602
-                + t102 * t600) + nu[7] * (t99 * t345 - t266 * t343 + t875 + t264 * t606);
-    let mut out2 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    out2[(0, 0)] = t299;
-    out2[(0, 1)] = t299;
-    out2[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-    out2[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-    out2[(2, 2)] = T::one();
-    out2[(3, 3)] = T::one();
-    out2[(4, 4)] = T::one();
-    out2[(5, 5)] = T::one();
-    out2[(6, 6)] = T::one();
-    out2[(7, 7)] = T::one();
-    out2[(8, 8)] = T::one();
-    let mut out3 = nalgebra::SVector::<T, 10>::zeros();
-    out3[0] = nu[0] * t206.1;
-    out3[1] = nu[0] * t206.0;
-    out3[2] = nu[1];
-    out3[3] = nu[2];
-    out3[4] = nu[3];
-    out3[5] = nu[4];
-    out3[6] = nu[5];
-    out3[7] = nu[6];
-    out3[8] = nu[7];
-    out3[9] = nu[8];
+    let (t922,) = {
+        let t922 = crate::trig::sin_cos(q[2]);
+        out3[0] = nu[0] * t922.1;
+        out3[1] = nu[0] * t922.0;
+        out3[2] = nu[1];
+        out3[3] = nu[2];
+        out3[4] = nu[3];
+        out3[5] = nu[4];
+        out3[6] = nu[5];
+        out3[7] = nu[6];
+        out3[8] = nu[7];
+        out3[9] = nu[8];
+        (t922,)
+    };
     (out0, out1, out2, out3)
 }
 /// The parameter polynomials K_i(p) that functions written as sums of K_i times a state

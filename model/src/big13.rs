@@ -384,28 +384,52 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 13> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15) = {
-        let t0 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t1 = crate::trig::sin_cos(q[4]);
-        let t2 = crate::trig::sin_cos(q[5]);
-        let t3 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t5 = crate::trig::sin_cos(q[6]);
-        let t6 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t8 = crate::trig::sin_cos(q[7]);
-        let t9 = crate::trig::sin_cos(q[8]);
-        let t10 = crate::trig::sin_cos(q[9]);
-        let t11 = crate::trig::sin_cos(q[10]);
-        let t12 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t13 = crate::trig::sin_cos(q[11]);
-        let t14 = crate::trig::sin_cos(q[12]);
-        let t15 = nalgebra::convert::<f64, T>(0.088_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15)
-    };
+    let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
     let (
+        t0,
+        t1,
+        t2,
+        t3,
+        t4,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
         t16,
         t17,
+    ) = {
+        let t0 = nalgebra::convert::<f64, T>(70.45700399999998_f64);
+        let t1 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t2 = crate::trig::sin_cos(q[2]);
+        out0[(0, 0)] = t0 + t1 * t2.1 * t2.1;
+        let t3 = t1 * t2.1 * t2.0;
+        out0[(1, 0)] = t3;
+        let t4 = crate::trig::sin_cos(q[11]);
+        let t5 = crate::trig::sin_cos(q[12]);
+        let t6 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t5.1
+            + t6 * t5.0;
+        let t8 = nalgebra::convert::<f64, T>(0.0062_f64)
+            + nalgebra::convert::<f64, T>(0.08400008_f64) + t7;
+        let t9 = crate::trig::sin_cos(q[4]);
+        let t10 = crate::trig::sin_cos(q[5]);
+        let t11 = crate::trig::sin_cos(q[6]);
+        let t12 = crate::trig::sin_cos(q[7]);
+        let t13 = crate::trig::sin_cos(q[8]);
+        let t14 = crate::trig::sin_cos(q[9]);
+        let t15 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t16 = crate::trig::sin_cos(q[10]);
+        let t17 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
+    };
+    let (
         t18,
         t19,
         t20,
@@ -420,37 +444,63 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t29,
         t30,
         t31,
-    ) = {
-        let t16 = t5.1 * t5.1 - t5.0 * t5.0;
-        let t17 = t8.1 * t8.1 - t8.0 * t8.0;
-        let t18 = t9.1 * t9.1 - t9.0 * t9.0;
-        let t19 = t10.1 * t10.1 - t10.0 * t10.0;
-        let t20 = t11.1 * t11.1 - t11.0 * t11.0;
-        let t21 = nalgebra::convert::<f64, T>(0.0091975114_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t14.1
-            + t26 * t14.0;
-        let t28 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
-            * (t14.1 * t14.1 - t14.0 * t14.0)
-            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * t14.1 * t14.0);
-        let t29 = (nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * t14.0
-            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * t14.1);
-        let t30 = nalgebra::convert::<f64, T>(0.16_f64) * t27;
-        let t31 = nalgebra::convert::<f64, T>(0.0062_f64)
-            + nalgebra::convert::<f64, T>(0.08400008_f64) + t27;
-        (t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
-    };
-    let (
         t32,
         t33,
         t34,
         t35,
         t36,
         t37,
+    ) = {
+        let t18 = t15 * t16.1 + t17 * t16.0;
+        let t19 = nalgebra::convert::<f64, T>(0.09996_f64)
+            + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t18;
+        let t20 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t21 = t14.1 * t19 + t20 * t14.0;
+        let t22 = t21 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t23 = t15 * t16.0 - nalgebra::convert::<f64, T>(0.0031605_f64) * t16.1;
+        let t24 = nalgebra::convert::<f64, T>(0.05096_f64)
+            - ((t23 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+        let t25 = t13.1 * t22 - t13.0 * t24;
+        let t26 = t25 - nalgebra::convert::<f64, T>(0.359370165_f64)
+            - nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t27 = t14.0 * t19 - nalgebra::convert::<f64, T>(0.1686299708_f64) * t14.1
+            - nalgebra::convert::<f64, T>(0.125195_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.3748415_f64)
+            + nalgebra::convert::<f64, T>(1.672704768_f64) + t27;
+        let t29 = t12.1 * t26 - t12.0 * t28;
+        let t30 = nalgebra::convert::<f64, T>(0.08877_f64)
+            + nalgebra::convert::<f64, T>(0.655297665_f64) + t29;
+        let t31 = t13.0 * t22 + t13.1 * t24;
+        let t32 = nalgebra::convert::<f64, T>(0.0982838_f64) - t31;
+        let t33 = nalgebra::convert::<f64, T>(0.1268604_f64) - t32;
+        let t34 = t11.1 * t30 - t11.0 * t33;
+        let t35 = t34 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t36 = t12.0 * t26 + t12.1 * t28;
+        let t37 = t36 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        (
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+        )
+    };
+    let (
         t38,
         t39,
         t40,
@@ -461,32 +511,6 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t45,
         t46,
         t47,
-    ) = {
-        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t33 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t34 = t13.1 * t31 - t33 * t13.0;
-        let t35 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t20
-            + nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * t11.1 * t11.0;
-        let t37 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.0
-            - t24 * t11.1;
-        let t38 = t24 * t11.0
-            + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.1;
-        let t39 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t40 = t23 * t11.1 + t39 * t11.0;
-        let t41 = t23 * t11.0 - nalgebra::convert::<f64, T>(0.0031605_f64) * t11.1;
-        let t42 = t36;
-        let t43 = nalgebra::convert::<f64, T>(0.176_f64) * t40;
-        let t44 = nalgebra::convert::<f64, T>(0.09996_f64)
-            + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t40;
-        let t45 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t35 + t36;
-        let t46 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
-            + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t43;
-        let t47 = nalgebra::convert::<f64, T>(0.01122881746_f64)
-            + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t35 - t42 + t43;
-        (t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
-    };
-    let (
         t48,
         t49,
         t50,
@@ -494,6 +518,56 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t52,
         t53,
         t54,
+    ) = {
+        let t38 = nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036632_f64) + t37;
+        let t39 = t10.1 * t35 + t10.0 * t38;
+        let t40 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t39;
+        let t41 = t11.0 * t30 + t11.1 * t33;
+        let t42 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
+            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t41;
+        let t43 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t4.0 * t8
+            + nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t4.1 + t9.0 * t40
+            + t9.1 * t42;
+        let t44 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t45 = t4.1 * t8 - t44 * t4.0;
+        let t46 = t9.1 * t40 - t9.0 * t42;
+        let t47 = nalgebra::convert::<f64, T>(0.03340002_f64) + t45
+            - nalgebra::convert::<f64, T>(0.01625_f64)
+            + nalgebra::convert::<f64, T>(2.5180503_f64) + t46;
+        let t48 = t47 - nalgebra::convert::<f64, T>(1.772394186_f64)
+            - nalgebra::convert::<f64, T>(1.4860000199999999_f64);
+        let t49 = t43 * t2.1 + t48 * t2.0;
+        out0[(2, 0)] = -t49;
+        let t50 = t9.1 * t42 + t9.0 * t40;
+        let t51 = t2.1 * t50 + t46 * t2.0;
+        out0[(4, 0)] = -t51;
+        let t52 = t10.1 * t38 - t10.0 * t35;
+        let t53 = t9.1 * t2.1 * t52 - t9.0 * t2.0 * t52;
+        out0[(5, 0)] = t53;
+        let t54 = t11.1 * t33 + t11.0 * t30;
+        (
+            t38,
+            t39,
+            t40,
+            t41,
+            t42,
+            t43,
+            t44,
+            t45,
+            t46,
+            t47,
+            t48,
+            t49,
+            t50,
+            t51,
+            t52,
+            t53,
+            t54,
+        )
+    };
+    let (
         t55,
         t56,
         t57,
@@ -503,31 +577,6 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t61,
         t62,
         t63,
-    ) = {
-        let t48 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
-            + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t37;
-        let t49 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t11.1 * t11.0
-            - nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t20 - t15 * t41
-            - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t50 = t38 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t51 = t45 - t46;
-        let t52 = t25 * (t45 + t46);
-        let t53 = t25 * t19 * t51 - t32 * t10.1 * t10.0 * t48;
-        let t54 = t10.1 * t49 - t10.0 * t50;
-        let t55 = t10.0 * t49 + t10.1 * t50;
-        let t56 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t57 = t10.1 * t44 + t56 * t10.0;
-        let t58 = t53;
-        let t59 = t57 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.05096_f64)
-            - ((t41 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-        let t61 = t10.0 * t44 - nalgebra::convert::<f64, T>(0.1686299708_f64) * t10.1
-            - nalgebra::convert::<f64, T>(0.125195_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.050376715_f64) + t52 + t53;
-        let t63 = nalgebra::convert::<f64, T>(0.04240908125_f64) + t47;
-        (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
-    };
-    let (
         t64,
         t65,
         t66,
@@ -536,6 +585,48 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t69,
         t70,
         t71,
+    ) = {
+        let t55 = t9.1 * t10.1 * t54 + t9.0 * t34;
+        let t56 = t9.1 * t34 - t9.0 * t10.1 * t54;
+        let t57 = t2.1 * t55 + t2.0 * t56;
+        out0[(6, 0)] = -t57;
+        let t58 = t12.1 * t28 + t12.0 * t26;
+        let t59 = t10.0 * t29 - t10.1 * t11.1 * t58;
+        let t60 = t9.1 * t59 + t9.0 * t11.0 * t58;
+        let t61 = t9.0 * t59 - t9.1 * t11.0 * t58;
+        let t62 = t2.1 * t60 - t2.0 * t61;
+        out0[(7, 0)] = t62;
+        let t63 = t13.1 * t24 + t13.0 * t22;
+        let t64 = t11.1 * t12.1 * t63 + t11.0 * t25;
+        let t65 = t10.1 * t64 + t10.0 * t12.0 * t63;
+        let t66 = t11.1 * t25 - t11.0 * t12.1 * t63;
+        let t67 = t9.1 * t65 + t9.0 * t66;
+        let t68 = t9.1 * t66 - t9.0 * t65;
+        let t69 = t2.1 * t67 + t2.0 * t68;
+        out0[(8, 0)] = -t69;
+        let t70 = t20 * t14.1 - t14.0 * t19;
+        let t71 = t12.1 * t13.1 * t70 - t12.0 * t21;
+        (
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+        )
+    };
+    let (
         t72,
         t73,
         t74,
@@ -544,27 +635,6 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t77,
         t78,
         t79,
-    ) = {
-        let t64 = t22 + t52 - t58;
-        let t65 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64) + t54;
-        let t66 = t10.1 * t10.0 * t51 + t19 * t48
-            - nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.007503119_f64) - t55;
-        let t68 = t62 - t63;
-        let t69 = t25 * (t62 + t63);
-        let t70 = t25 * t18 * t68 + t32 * t9.1 * t9.0 * t65;
-        let t71 = t9.1 * t66 - t9.0 * t67;
-        let t72 = t9.1 * t59 - t9.0 * t60;
-        let t73 = t9.0 * t59 + t9.1 * t60;
-        let t74 = t70;
-        let t75 = (t9.0 * t66 + t9.1 * t67);
-        let t76 = nalgebra::convert::<f64, T>(0.768_f64) * t61;
-        let t77 = nalgebra::convert::<f64, T>(0.165_f64) * t72;
-        let t78 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t79 = t78 * t72;
-        (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
-    };
-    let (
         t80,
         t81,
         t82,
@@ -575,45 +645,73 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t87,
         t88,
         t89,
-        t90,
-        t91,
-        t92,
-        t93,
-        t94,
-        t95,
     ) = {
-        let t80 = t72 - nalgebra::convert::<f64, T>(0.359370165_f64)
-            - nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.3748415_f64)
-            + nalgebra::convert::<f64, T>(1.672704768_f64) + t61;
-        let t82 = nalgebra::convert::<f64, T>(0.0982838_f64) - t73;
-        let t83 = nalgebra::convert::<f64, T>(0.06776391287_f64)
-            + nalgebra::convert::<f64, T>(0.642318630912_f64) + t69 + t70 + t76;
-        let t84 = nalgebra::convert::<f64, T>(0.032445047_f64)
-            + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t64 - t77;
-        let t85 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
-            + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t69 - t74 + t76 - t77;
-        let t86 = nalgebra::convert::<f64, T>(0.0277415678_f64)
-            + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t71 - t79
-            + t6 * t61;
-        let t87 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
-            - ((t9.1 * t9.0 * t68 - t18 * t65) + t7 * t73);
-        let t88 = nalgebra::convert::<f64, T>(0.384_f64) * t73 - t75
-            - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t89 = t83 - t84;
-        let t90 = t25 * (t83 + t84);
-        let t91 = t25 * t17 * t89 - t32 * t8.1 * t8.0 * t86;
-        let t92 = t8.1 * t87 - t8.0 * t88;
-        let t93 = t8.0 * t87 + t8.1 * t88;
-        let t94 = t8.1 * t80 - t8.0 * t81;
-        let t95 = t8.0 * t80 + t8.1 * t81;
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
+        let t72 = t11.1 * t71 - t11.0 * t13.0 * t70;
+        let t73 = t12.0 * t13.1 * t70 + t12.1 * t21;
+        let t74 = t10.1 * t72 + t10.0 * t73;
+        let t75 = t11.0 * t71 + t11.1 * t13.0 * t70;
+        let t76 = t9.1 * t74 - t9.0 * t75;
+        let t77 = t9.0 * t74 + t9.1 * t75;
+        let t78 = t2.1 * t76 - t2.0 * t77;
+        out0[(9, 0)] = t78;
+        let t79 = t17 * t16.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t16.0;
+        let t80 = t13.1 * t14.1 * t79 + t13.0 * t18;
+        let t81 = t12.1 * t80 - t12.0 * t14.0 * t79;
+        let t82 = t13.0 * t14.1 * t79 - t13.1 * t18;
+        let t83 = t11.1 * t81 - t11.0 * t82;
+        let t84 = t12.0 * t80 + t12.1 * t14.0 * t79;
+        let t85 = t10.1 * t83 + t10.0 * t84;
+        let t86 = t11.0 * t81 + t11.1 * t82;
+        let t87 = t9.1 * t85 - t9.0 * t86;
+        let t88 = t9.0 * t85 + t9.1 * t86;
+        let t89 = t2.1 * t87 - t2.0 * t88;
+        out0[(10, 0)] = t89;
+        (
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
+            t78,
+            t79,
+            t80,
+            t81,
+            t82,
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+        )
+    };
+    let (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99) = {
+        let t90 = t44 * t4.1 + t4.0 * t8;
+        let t91 = t2.1 * t90 + t45 * t2.0;
+        out0[(11, 0)] = -t91;
+        let t92 = t6 * t5.1
+            - nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t5.0;
+        let t93 = t4.1 * t2.1 * t92 - t4.0 * t2.0 * t92;
+        out0[(12, 0)] = t93;
+        out0[(0, 1)] = t3;
+        out0[(1, 1)] = t0 + t1 * t2.0 * t2.0;
+        let t94 = t48 * t2.1 - t43 * t2.0;
+        out0[(2, 1)] = t94;
+        let t95 = t46 * t2.1 - t2.0 * t50;
+        out0[(4, 1)] = t95;
+        let t96 = t9.1 * t2.0 * t52 + t9.0 * t2.1 * t52;
+        out0[(5, 1)] = t96;
+        let t97 = t2.1 * t56 - t2.0 * t55;
+        out0[(6, 1)] = t97;
+        let t98 = t2.0 * t60 + t2.1 * t61;
+        out0[(7, 1)] = t98;
+        let t99 = t2.1 * t68 - t2.0 * t67;
+        out0[(8, 1)] = t99;
+        (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99)
     };
     let (
-        t96,
-        t97,
-        t98,
-        t99,
         t100,
         t101,
         t102,
@@ -626,31 +724,34 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t109,
         t110,
         t111,
+        t112,
+        t113,
     ) = {
-        let t96 = t91;
-        let t97 = nalgebra::convert::<f64, T>(0.165_f64) * t94;
-        let t98 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.08877_f64)
-            + nalgebra::convert::<f64, T>(0.655297665_f64) + t94;
-        let t100 = nalgebra::convert::<f64, T>(0.1268604_f64) - t82;
-        let t101 = t95 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t90 + t91;
-        let t103 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t98 + t85 + t97;
-        let t104 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t98 + t90 - t96
-            + t97;
-        let t105 = t6 * t82 - t92 - nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t106 = t8.1 * t8.0 * t89 + t17 * t86 - t7 * t95
-            - nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t107 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t93;
-        let t108 = t102 - t103;
-        let t109 = t25 * (t102 + t103);
-        let t110 = t25 * t16 * t108 - t32 * t5.1 * t5.0 * t105;
-        let t111 = t5.0 * t106;
+        let t100 = t2.0 * t76 + t2.1 * t77;
+        out0[(9, 1)] = t100;
+        let t101 = t2.0 * t87 + t2.1 * t88;
+        out0[(10, 1)] = t101;
+        let t102 = t45 * t2.1 - t2.0 * t90;
+        out0[(11, 1)] = t102;
+        let t103 = t4.1 * t2.0 * t92 + t4.0 * t2.1 * t92;
+        out0[(12, 1)] = t103;
+        out0[(0, 2)] = -t49;
+        out0[(1, 2)] = t94;
+        let t104 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
+            * (t5.1 * t5.1 - t5.0 * t5.0)
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * t5.1 * t5.0);
+        let t105 = nalgebra::convert::<f64, T>(0.16_f64) * t7;
+        let t106 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t108 = t16.1 * t16.1 - t16.0 * t16.0;
+        let t109 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t108
+            + nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * t16.1 * t16.0;
+        let t110 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t107 + t109;
+        let t111 = nalgebra::convert::<f64, T>(0.176_f64) * t18;
+        let t112 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
+            + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t111;
+        let t113 = t106 * (t110 + t112);
         (
-            t96,
-            t97,
-            t98,
-            t99,
             t100,
             t101,
             t102,
@@ -663,11 +764,11 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t109,
             t110,
             t111,
+            t112,
+            t113,
         )
     };
     let (
-        t112,
-        t113,
         t114,
         t115,
         t116,
@@ -682,36 +783,40 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t125,
         t126,
         t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
     ) = {
-        let t112 = t5.1 * t107;
-        let t113 = t5.1 * t106 + t5.0 * t107;
-        let t114 = t5.1 * t99 - t5.0 * t100;
-        let t115 = t5.0 * t99 + t5.1 * t100;
-        let t116 = nalgebra::convert::<f64, T>(0.632_f64) * t101;
-        let t117 = t114 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t118 = nalgebra::convert::<f64, T>(0.0185402_f64)
-            + nalgebra::convert::<f64, T>(3.530036632_f64) + t101;
-        let t119 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
-            + nalgebra::convert::<f64, T>(1.1154915757119999_f64) + t109 + t110 + t116;
-        let t120 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t104;
-        let t121 = t25 * (t119 + t120);
-        let t122 = t2.1 * t117 + t2.0 * t118;
-        let t123 = (t25 * (t2.1 * t2.1 - t2.0 * t2.0) * (t119 - t120)
-            - t32 * t2.1 * t2.0
-                * (t4 * t114 - t113 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
-        let t124 = (t2.0
-            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t5.1 * t5.0 * t108
-                + t16 * t105)
-            + t2.1
-                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t4 * t115
-                    - ((t111 - t112))));
-        let t125 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t122;
-        let t126 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
-            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t115;
-        let t127 = t1.1 * t125 - t1.0 * t126;
+        let t114 = t14.1 * t14.1 - t14.0 * t14.0;
+        let t115 = t110 - t112;
+        let t116 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t118 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t16.0
+            - t117 * t16.1;
+        let t119 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
+            + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t118;
+        let t120 = t106 * t114 * t115 - t116 * t14.1 * t14.0 * t119;
+        let t121 = nalgebra::convert::<f64, T>(0.050376715_f64) + t113 + t120;
+        let t122 = t109;
+        let t123 = nalgebra::convert::<f64, T>(0.01122881746_f64)
+            + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t107 - t122 + t111;
+        let t124 = nalgebra::convert::<f64, T>(0.04240908125_f64) + t123;
+        let t125 = t106 * (t121 + t124);
+        let t126 = t13.1 * t13.1 - t13.0 * t13.0;
+        let t127 = t121 - t124;
+        let t128 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t16.1 * t16.0
+            - nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t108 - t128 * t23
+            - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t130 = t117 * t16.0
+            + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t16.1;
+        let t131 = t130 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t132 = t14.1 * t129 - t14.0 * t131;
+        let t133 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64) + t132;
         (
-            t112,
-            t113,
             t114,
             t115,
             t116,
@@ -726,15 +831,15 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t125,
             t126,
             t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
         )
     };
     let (
-        t128,
-        t129,
-        t130,
-        t131,
-        t132,
-        t133,
         t134,
         t135,
         t136,
@@ -745,49 +850,6 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t141,
         t142,
         t143,
-    ) = {
-        let t128 = nalgebra::convert::<f64, T>(0.03340002_f64) + t34
-            - nalgebra::convert::<f64, T>(0.01625_f64)
-            + nalgebra::convert::<f64, T>(2.5180503_f64) + t127;
-        let t129 = nalgebra::convert::<f64, T>(70.45700399999998_f64);
-        let t130 = t128 - nalgebra::convert::<f64, T>(1.772394186_f64)
-            - nalgebra::convert::<f64, T>(1.4860000199999999_f64);
-        let t131 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t13.0 * t31
-            + nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t13.1
-            + t1.0 * t125 + t1.1 * t126;
-        let t132 = crate::trig::sin_cos(q[2]);
-        let t133 = t131 * t132.1 + t130 * t132.0;
-        let t134 = t130 * t132.1 - t131 * t132.0;
-        let t135 = t1.1 * t126 + t1.0 * t125;
-        let t136 = t132.1 * t135 + t127 * t132.0;
-        let t137 = t127 * t132.1 - t132.0 * t135;
-        let t138 = t2.1 * t118 - t2.0 * t117;
-        let t139 = t122;
-        let t140 = t1.1 * t132.1 * t138 - t1.0 * t132.0 * t138;
-        let t141 = t1.1 * t132.0 * t138 + t1.0 * t132.1 * t138;
-        let t142 = t5.1 * t100 + t5.0 * t99;
-        let t143 = t2.0 * t142;
-        (
-            t128,
-            t129,
-            t130,
-            t131,
-            t132,
-            t133,
-            t134,
-            t135,
-            t136,
-            t137,
-            t138,
-            t139,
-            t140,
-            t141,
-            t142,
-            t143,
-        )
-    };
-    let (
         t144,
         t145,
         t146,
@@ -798,30 +860,43 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t151,
         t152,
         t153,
-        t154,
-        t155,
-        t156,
-        t157,
-        t158,
-        t159,
     ) = {
-        let t144 = (t2.0 * (t113 - t3 * t114) - t2.1 * t104);
-        let t145 = t1.1 * t2.1 * t142 + t1.0 * t114;
-        let t146 = t1.1 * t114 - t1.0 * t2.1 * t142;
-        let t147 = t132.1 * t145 + t132.0 * t146;
-        let t148 = t132.1 * t146 - t132.0 * t145;
-        let t149 = t8.1 * t81 + t8.0 * t80;
-        let t150 = t85 + t7 * t94;
-        let t151 = t2.0 * t94 - t2.1 * t5.1 * t149;
-        let t152 = (t2.0 * t5.1 * t149 + t2.1 * t94);
-        let t153 = (t2.0 * (t5.1 * t92 + t5.0 * t150 + t3 * t5.0 * t149) - t2.1 * t93);
-        let t154 = t1.1 * t151 + t1.0 * t5.0 * t149;
-        let t155 = t1.0 * t151 - t1.1 * t5.0 * t149;
-        let t156 = t132.1 * t154 - t132.0 * t155;
-        let t157 = t132.0 * t154 + t132.1 * t155;
-        let t158 = t9.1 * t60 + t9.0 * t59;
-        let t159 = t6 * t72;
+        let t134 = t106 * t126 * t127 + t116 * t13.1 * t13.0 * t133;
+        let t135 = nalgebra::convert::<f64, T>(0.768_f64) * t27;
+        let t136 = nalgebra::convert::<f64, T>(0.06776391287_f64)
+            + nalgebra::convert::<f64, T>(0.642318630912_f64) + t125 + t134 + t135;
+        let t137 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t138 = t120;
+        let t139 = t137 + t113 - t138;
+        let t140 = nalgebra::convert::<f64, T>(0.165_f64) * t25;
+        let t141 = nalgebra::convert::<f64, T>(0.032445047_f64)
+            + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t139 - t140;
+        let t142 = t106 * (t136 + t141);
+        let t143 = t12.1 * t12.1 - t12.0 * t12.0;
+        let t144 = t136 - t141;
+        let t145 = t14.1 * t14.0 * t115 + t114 * t119
+            - nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t146 = t14.0 * t129 + t14.1 * t131;
+        let t147 = nalgebra::convert::<f64, T>(0.007503119_f64) - t146;
+        let t148 = t13.1 * t145 - t13.0 * t147;
+        let t149 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t150 = t149 * t25;
+        let t151 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t152 = nalgebra::convert::<f64, T>(0.0277415678_f64)
+            + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t148 - t150
+            + t151 * t27;
+        let t153 = t106 * t143 * t144 - t116 * t12.1 * t12.0 * t152;
         (
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
             t144,
             t145,
             t146,
@@ -832,15 +907,15 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t151,
             t152,
             t153,
-            t154,
-            t155,
-            t156,
-            t157,
-            t158,
-            t159,
         )
     };
     let (
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
         t160,
         t161,
         t162,
@@ -855,27 +930,40 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t171,
         t172,
         t173,
-        t174,
-        t175,
     ) = {
-        let t160 = t71 - t79;
-        let t161 = t64 - t7 * t72;
-        let t162 = t78 * t158 - t75;
-        let t163 = t8.0 * t160;
-        let t164 = t8.1 * t161;
-        let t165 = t8.1 * t160 - t8.0 * t161;
-        let t166 = t7 * t8.0 * t158 - t162;
-        let t167 = t5.1 * t8.1 * t158 + t5.0 * t72;
-        let t168 = t5.1 * t72 - t5.0 * t8.1 * t158;
-        let t169 = t2.1 * t167 + t2.0 * t8.0 * t158;
-        let t170 = (t2.1 * t8.0 * t158 - t2.0 * t167);
-        let t171 = (t2.0 * (t5.1 * t165 - t5.0 * t166 - t3 * t168)
-            - t2.1 * (t159 + t163 + t164));
-        let t172 = t1.1 * t169 + t1.0 * t168;
-        let t173 = t1.1 * t168 - t1.0 * t169;
-        let t174 = t132.1 * t172 + t132.0 * t173;
-        let t175 = t132.1 * t173 - t132.0 * t172;
+        let t154 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t142 + t153;
+        let t155 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t156 = t134;
+        let t157 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
+            + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t125 - t156 + t135
+            - t140;
+        let t158 = nalgebra::convert::<f64, T>(0.165_f64) * t29;
+        let t159 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t155 + t157 + t158;
+        let t160 = t106 * (t154 + t159);
+        let t161 = t11.1 * t11.1 - t11.0 * t11.0;
+        let t162 = t154 - t159;
+        let t163 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t164 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
+            - ((t13.1 * t13.0 * t127 - t126 * t133) + t163 * t31);
+        let t165 = (t13.0 * t145 + t13.1 * t147);
+        let t166 = nalgebra::convert::<f64, T>(0.384_f64) * t31 - t165
+            - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t167 = t12.1 * t164 - t12.0 * t166;
+        let t168 = t151 * t32 - t167 - nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t169 = t106 * t161 * t162 - t116 * t11.1 * t11.0 * t168;
+        let t170 = nalgebra::convert::<f64, T>(0.632_f64) * t37;
+        let t171 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
+            + nalgebra::convert::<f64, T>(1.1154915757119999_f64) + t160 + t169 + t170;
+        let t172 = t153;
+        let t173 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t155 + t142 - t172
+            + t158;
         (
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
             t160,
             t161,
             t162,
@@ -890,11 +978,11 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t171,
             t172,
             t173,
-            t174,
-            t175,
         )
     };
     let (
+        t174,
+        t175,
         t176,
         t177,
         t178,
@@ -910,25 +998,41 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t188,
         t189,
         t190,
-        t191,
     ) = {
-        let t176 = t56 * t10.1 - t10.0 * t44;
-        let t177 = (t9.0 * t54 - t9.1 * t47);
-        let t178 = t6 * t9.0 * t176;
-        let t179 = t7 * t57;
-        let t180 = t78 * t9.1 * t176;
-        let t181 = t9.1 * t54 + t9.0 * t47 - t78 * t9.0 * t176;
-        let t182 = t55 - t7 * t9.0 * t176;
-        let t183 = t8.0 * t181;
-        let t184 = t8.1 * t182;
-        let t185 = t8.1 * t181 - t8.0 * t182;
-        let t186 = t8.1 * t9.1 * t176 - t8.0 * t57;
-        let t187 = t8.0 * t9.1 * t176 + t8.1 * t57;
-        let t188 = (t177 + t179 + t180) - t7 * t187;
-        let t189 = t5.1 * t186 - t5.0 * t9.0 * t176;
-        let t190 = t5.0 * t186 + t5.1 * t9.0 * t176;
-        let t191 = t2.1 * t189 + t2.0 * t187;
+        let t174 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t173;
+        let t175 = t106 * (t171 + t174);
+        let t176 = t12.1 * t12.0 * t144 + t143 * t152 - t163 * t36
+            - nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t177 = t12.0 * t164 + t12.1 * t166;
+        let t178 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t177;
+        let t179 = t11.1 * t176 + t11.0 * t178;
+        let t180 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t181 = (t106 * (t10.1 * t10.1 - t10.0 * t10.0) * (t171 - t174)
+            - t116 * t10.1 * t10.0
+                * (t180 * t34 - t179 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
+        out0[(2, 2)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t104 + t105
+            + nalgebra::convert::<f64, T>(0.04_f64) * t45 + t175 - t181
+            + nalgebra::convert::<f64, T>(0.3_f64) * t46
+            - nalgebra::convert::<f64, T>(0.124_f64) * t47;
+        let t182 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t183 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t184 = t182 + t175 - t181 + t183 * t46;
+        out0[(4, 2)] = t184;
+        let t185 = t11.0 * t176;
+        let t186 = t11.1 * t178;
+        let t187 = (t10.0
+            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t11.1 * t11.0 * t162
+                + t161 * t168)
+            + t10.1
+                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t180 * t41
+                    - ((t185 - t186))));
+        let t188 = t183 * t9.0 * t52 - t187;
+        out0[(5, 2)] = t188;
+        let t189 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t190 = (t10.0 * (t179 - t189 * t34) - t10.1 * t173);
         (
+            t174,
+            t175,
             t176,
             t177,
             t178,
@@ -944,10 +1048,10 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t188,
             t189,
             t190,
-            t191,
         )
     };
     let (
+        t191,
         t192,
         t193,
         t194,
@@ -965,24 +1069,30 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t206,
         t207,
     ) = {
-        let t192 = (t2.0 * t189 - t2.1 * t187);
-        let t193 = (t2.0 * (t5.1 * t185 - t5.0 * t188 - t3 * t190)
-            - t2.1 * (t178 + t183 + t184));
-        let t194 = t1.1 * t191 - t1.0 * t190;
-        let t195 = t1.0 * t191 + t1.1 * t190;
-        let t196 = t132.1 * t194 - t132.0 * t195;
-        let t197 = t132.0 * t194 + t132.1 * t195;
-        let t198 = t39 * t11.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t11.0;
-        let t199 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) + t15 * t40;
-        let t200 = t10.1 * t37 + t10.0 * t199;
-        let t201 = t10.0 * t37 - t10.1 * t199;
-        let t202 = t9.1 * t10.1 * t198 + t9.0 * t40;
-        let t203 = t9.0 * t10.1 * t198 - t9.1 * t40;
-        let t204 = (t9.0 * t200 + t9.1 * t38);
-        let t205 = t6 * t203;
-        let t206 = t7 * t10.0 * t198;
-        let t207 = t78 * t202;
+        let t191 = t183 * t56 - t190;
+        out0[(6, 2)] = t191;
+        let t192 = t157 + t163 * t29;
+        let t193 = (t10.0 * (t11.1 * t167 + t11.0 * t192 + t189 * t11.0 * t58)
+            - t10.1 * t177);
+        let t194 = t183 * t61 - t193;
+        out0[(7, 2)] = t194;
+        let t195 = t148 - t150;
+        let t196 = t139 - t163 * t25;
+        let t197 = t12.1 * t195 - t12.0 * t196;
+        let t198 = t149 * t63 - t165;
+        let t199 = t163 * t12.0 * t63 - t198;
+        let t200 = t151 * t25;
+        let t201 = t12.0 * t195;
+        let t202 = t12.1 * t196;
+        let t203 = (t10.0 * (t11.1 * t197 - t11.0 * t199 - t189 * t66)
+            - t10.1 * (t200 + t201 + t202));
+        let t204 = t183 * t68 - t203;
+        out0[(8, 2)] = t204;
+        let t205 = t13.1 * t132 + t13.0 * t123 - t149 * t13.0 * t70;
+        let t206 = t146 - t163 * t13.0 * t70;
+        let t207 = t12.1 * t205 - t12.0 * t206;
         (
+            t191,
             t192,
             t193,
             t194,
@@ -1018,24 +1128,31 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         t221,
         t222,
         t223,
+        t224,
+        t225,
+        t226,
     ) = {
-        let t208 = t9.1 * t200 - t9.0 * t38 - t78 * t203;
-        let t209 = t201 - t7 * t203;
-        let t210 = t8.0 * t208;
-        let t211 = t8.1 * t209;
-        let t212 = t8.1 * t208 - t8.0 * t209;
-        let t213 = t8.1 * t202 - t8.0 * t10.0 * t198;
-        let t214 = t8.0 * t202 + t8.1 * t10.0 * t198;
-        let t215 = (t204 + t206 + t207) - t7 * t214;
-        let t216 = t5.1 * t213 - t5.0 * t203;
-        let t217 = t5.0 * t213 + t5.1 * t203;
-        let t218 = t2.1 * t216 + t2.0 * t214;
-        let t219 = (t2.0 * t216 - t2.1 * t214);
-        let t220 = (t2.0 * (t5.1 * t212 - t5.0 * t215 - t3 * t217)
-            - t2.1 * (t205 + t210 + t211));
-        let t221 = t1.1 * t218 - t1.0 * t217;
-        let t222 = t1.0 * t218 + t1.1 * t217;
-        let t223 = t132.1 * t221 - t132.0 * t222;
+        let t208 = (t13.0 * t132 - t13.1 * t123);
+        let t209 = t163 * t21;
+        let t210 = t149 * t13.1 * t70;
+        let t211 = (t208 + t209 + t210) - t163 * t73;
+        let t212 = t151 * t13.0 * t70;
+        let t213 = t12.0 * t205;
+        let t214 = t12.1 * t206;
+        let t215 = (t10.0 * (t11.1 * t207 - t11.0 * t211 - t189 * t75)
+            - t10.1 * (t212 + t213 + t214));
+        let t216 = t183 * t77 - t215;
+        out0[(9, 2)] = t216;
+        let t217 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) + t128 * t18;
+        let t218 = t14.1 * t118 + t14.0 * t217;
+        let t219 = t13.1 * t218 - t13.0 * t130 - t149 * t82;
+        let t220 = t14.0 * t118 - t14.1 * t217;
+        let t221 = t220 - t163 * t82;
+        let t222 = t12.1 * t219 - t12.0 * t221;
+        let t223 = (t13.0 * t218 + t13.1 * t130);
+        let t224 = t163 * t14.0 * t79;
+        let t225 = t149 * t80;
+        let t226 = (t223 + t224 + t225) - t163 * t84;
         (
             t208,
             t209,
@@ -1053,246 +1170,159 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
             t221,
             t222,
             t223,
-        )
-    };
-    let (
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
-        t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
-    ) = {
-        let t224 = t132.0 * t221 + t132.1 * t222;
-        let t225 = t33 * t13.1 + t13.0 * t31;
-        let t226 = t132.1 * t225 + t34 * t132.0;
-        let t227 = t34 * t132.1 - t132.0 * t225;
-        let t228 = t26 * t14.1
-            - nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t14.0;
-        let t229 = t27;
-        let t230 = t13.1 * t132.1 * t228 - t13.0 * t132.0 * t228;
-        let t231 = t13.1 * t132.0 * t228 + t13.0 * t132.1 * t228;
-        let t232 = t21 + t121 - t123 + t0 * t127;
-        let t233 = t0 * t1.0 * t138 - t124;
-        let t234 = t0 * t146 - t144;
-        let t235 = t0 * t155 - t153;
-        let t236 = t0 * t173 - t171;
-        let t237 = t0 * t195 - t193;
-        let t238 = t0 * t222 - t220;
-        let t239 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
-        (
             t224,
             t225,
             t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
-            t232,
-            t233,
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
-            t239,
         )
     };
-    let (
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-    ) = {
-        let t240 = t239 + t28 + t30 - t12 * t34;
-        let t241 = t29 + t12 * t13.0 * t228;
-        let t242 = t111 - t112 - t4 * t142;
-        let t243 = t5.0 * t92 - t5.1 * t150 - t4 * t5.1 * t149;
-        let t244 = t5.0 * t165 + t5.1 * t166 - t4 * t167;
-        let t245 = t5.0 * t185 + t5.1 * t188 + t4 * t189;
-        let t246 = t5.0 * t212 + t5.1 * t215 + t4 * t216;
-        let t247 = t159 + t163 + t164;
-        let t248 = t178 + t183 + t184;
-        let t249 = t205 + t210 + t211;
-        let t250 = t177 + t179 + t180;
-        let t251 = t204 + t206 + t207;
-        let t252 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t253 = t252 * t132.1 * t132.0;
-        (
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-        )
+    let (t227, t228, t229, t230, t231, t232, t233, t234, t235, t236, t237, t238, t239) = {
+        let t227 = t151 * t82;
+        let t228 = t12.0 * t219;
+        let t229 = t12.1 * t221;
+        let t230 = (t10.0 * (t11.1 * t222 - t11.0 * t226 - t189 * t86)
+            - t10.1 * (t227 + t228 + t229));
+        let t231 = t183 * t88 - t230;
+        out0[(10, 2)] = t231;
+        let t232 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
+        let t233 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t234 = t232 + t104 + t105 - t233 * t45;
+        out0[(11, 2)] = t234;
+        let t235 = (nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * t5.0
+            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * t5.1);
+        let t236 = t235 + t233 * t4.0 * t92;
+        out0[(12, 2)] = -t236;
+        out0[(3, 3)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+        let t237 = t39;
+        out0[(5, 3)] = -t237;
+        let t238 = t10.0 * t54;
+        out0[(6, 3)] = t238;
+        let t239 = (t10.0 * t11.1 * t58 + t10.1 * t29);
+        out0[(7, 3)] = t239;
+        (t227, t228, t229, t230, t231, t232, t233, t234, t235, t236, t237, t238, t239)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = t129 + t252 * t132.1 * t132.1;
-    out0[(0, 1)] = t253;
-    out0[(0, 2)] = -t133;
-    out0[(0, 4)] = -t136;
-    out0[(0, 5)] = t140;
-    out0[(0, 6)] = -t147;
-    out0[(0, 7)] = t156;
-    out0[(0, 8)] = -t174;
-    out0[(0, 9)] = t196;
-    out0[(0, 10)] = t223;
-    out0[(0, 11)] = -t226;
-    out0[(0, 12)] = t230;
-    out0[(1, 0)] = t253;
-    out0[(1, 1)] = t129 + t252 * t132.0 * t132.0;
-    out0[(1, 2)] = t134;
-    out0[(1, 4)] = t137;
-    out0[(1, 5)] = t141;
-    out0[(1, 6)] = t148;
-    out0[(1, 7)] = t157;
-    out0[(1, 8)] = t175;
-    out0[(1, 9)] = t197;
-    out0[(1, 10)] = t224;
-    out0[(1, 11)] = t227;
-    out0[(1, 12)] = t231;
-    out0[(2, 0)] = -t133;
-    out0[(2, 1)] = t134;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t28 + t30
-        + nalgebra::convert::<f64, T>(0.04_f64) * t34 + t121 - t123
-        + nalgebra::convert::<f64, T>(0.3_f64) * t127
-        - nalgebra::convert::<f64, T>(0.124_f64) * t128;
-    out0[(2, 4)] = t232;
-    out0[(2, 5)] = t233;
-    out0[(2, 6)] = t234;
-    out0[(2, 7)] = t235;
-    out0[(2, 8)] = t236;
-    out0[(2, 9)] = t237;
-    out0[(2, 10)] = t238;
-    out0[(2, 11)] = t240;
-    out0[(2, 12)] = -t241;
-    out0[(3, 3)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
-    out0[(3, 5)] = -t139;
-    out0[(3, 6)] = t143;
-    out0[(3, 7)] = t152;
-    out0[(3, 8)] = -t170;
-    out0[(3, 9)] = -t192;
-    out0[(3, 10)] = -t219;
-    out0[(3, 12)] = -t229;
-    out0[(4, 0)] = -t136;
-    out0[(4, 1)] = t137;
-    out0[(4, 2)] = t232;
-    out0[(4, 4)] = t21 + t121 - t123;
-    out0[(4, 5)] = -t124;
-    out0[(4, 6)] = -t144;
-    out0[(4, 7)] = -t153;
-    out0[(4, 8)] = -t171;
-    out0[(4, 9)] = -t193;
-    out0[(4, 10)] = -t220;
-    out0[(5, 0)] = t140;
-    out0[(5, 1)] = t141;
-    out0[(5, 2)] = t233;
-    out0[(5, 3)] = -t139;
-    out0[(5, 4)] = -t124;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t109 - t110
-        + t116;
-    out0[(5, 6)] = t242;
-    out0[(5, 7)] = t243;
-    out0[(5, 8)] = t244;
-    out0[(5, 9)] = t245;
-    out0[(5, 10)] = t246;
-    out0[(6, 0)] = -t147;
-    out0[(6, 1)] = t148;
-    out0[(6, 2)] = t234;
-    out0[(6, 3)] = t143;
-    out0[(6, 4)] = -t144;
-    out0[(6, 5)] = t242;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t90 - t96 + t97;
-    out0[(6, 7)] = t93;
-    out0[(6, 8)] = t247;
-    out0[(6, 9)] = t248;
-    out0[(6, 10)] = t249;
-    out0[(7, 0)] = t156;
-    out0[(7, 1)] = t157;
-    out0[(7, 2)] = t235;
-    out0[(7, 3)] = t152;
-    out0[(7, 4)] = -t153;
-    out0[(7, 5)] = t243;
-    out0[(7, 6)] = t93;
-    out0[(7, 7)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t69 - t74 + t76
-        - t77;
-    out0[(7, 8)] = t162;
-    out0[(7, 9)] = -t250;
-    out0[(7, 10)] = -t251;
-    out0[(8, 0)] = -t174;
-    out0[(8, 1)] = t175;
-    out0[(8, 2)] = t236;
-    out0[(8, 3)] = -t170;
-    out0[(8, 4)] = -t171;
-    out0[(8, 5)] = t244;
-    out0[(8, 6)] = t247;
-    out0[(8, 7)] = t162;
-    out0[(8, 8)] = t22 + t52 - t58;
-    out0[(8, 9)] = t55;
-    out0[(8, 10)] = t201;
-    out0[(9, 0)] = t196;
-    out0[(9, 1)] = t197;
-    out0[(9, 2)] = t237;
-    out0[(9, 3)] = -t192;
-    out0[(9, 4)] = -t193;
-    out0[(9, 5)] = t245;
-    out0[(9, 6)] = t248;
-    out0[(9, 7)] = -t250;
-    out0[(9, 8)] = t55;
-    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t42 + t43;
-    out0[(9, 10)] = -t38;
-    out0[(10, 0)] = t223;
-    out0[(10, 1)] = t224;
-    out0[(10, 2)] = t238;
-    out0[(10, 3)] = -t219;
-    out0[(10, 4)] = -t220;
-    out0[(10, 5)] = t246;
-    out0[(10, 6)] = t249;
-    out0[(10, 7)] = -t251;
-    out0[(10, 8)] = t201;
-    out0[(10, 9)] = -t38;
-    out0[(10, 10)] = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-    out0[(11, 0)] = -t226;
-    out0[(11, 1)] = t227;
-    out0[(11, 2)] = t240;
-    out0[(11, 11)] = t239 + t28 + t30;
-    out0[(11, 12)] = -t29;
-    out0[(12, 0)] = t230;
-    out0[(12, 1)] = t231;
-    out0[(12, 2)] = -t241;
-    out0[(12, 3)] = -t229;
-    out0[(12, 11)] = -t29;
-    out0[(12, 12)] = nalgebra::convert::<f64, T>(0.0041600489_f64);
+    let (t240, t241, t242, t243) = {
+        let t240 = (t10.1 * t12.0 * t63 - t10.0 * t64);
+        out0[(8, 3)] = -t240;
+        let t241 = (t10.0 * t72 - t10.1 * t73);
+        out0[(9, 3)] = -t241;
+        let t242 = (t10.0 * t83 - t10.1 * t84);
+        out0[(10, 3)] = -t242;
+        let t243 = t7;
+        out0[(12, 3)] = -t243;
+        out0[(0, 4)] = -t51;
+        out0[(1, 4)] = t95;
+        out0[(2, 4)] = t184;
+        out0[(4, 4)] = t182 + t175 - t181;
+        out0[(5, 4)] = -t187;
+        out0[(6, 4)] = -t190;
+        out0[(7, 4)] = -t193;
+        out0[(8, 4)] = -t203;
+        out0[(9, 4)] = -t215;
+        out0[(10, 4)] = -t230;
+        out0[(0, 5)] = t53;
+        out0[(1, 5)] = t96;
+        (t240, t241, t242, t243)
+    };
+    let (t244, t245, t246, t247, t248) = {
+        out0[(2, 5)] = t188;
+        out0[(3, 5)] = -t237;
+        out0[(4, 5)] = -t187;
+        out0[(5, 5)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t160 - t169
+            + t170;
+        let t244 = t185 - t186 - t180 * t54;
+        out0[(6, 5)] = t244;
+        let t245 = t11.0 * t167 - t11.1 * t192 - t180 * t11.1 * t58;
+        out0[(7, 5)] = t245;
+        let t246 = t11.0 * t197 + t11.1 * t199 - t180 * t64;
+        out0[(8, 5)] = t246;
+        let t247 = t11.0 * t207 + t11.1 * t211 + t180 * t72;
+        out0[(9, 5)] = t247;
+        let t248 = t11.0 * t222 + t11.1 * t226 + t180 * t83;
+        out0[(10, 5)] = t248;
+        out0[(0, 6)] = -t57;
+        out0[(1, 6)] = t97;
+        out0[(2, 6)] = t191;
+        out0[(3, 6)] = t238;
+        out0[(4, 6)] = -t190;
+        out0[(5, 6)] = t244;
+        (t244, t245, t246, t247, t248)
+    };
+    let (t249, t250, t251, t252, t253) = {
+        out0[(6, 6)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t142 - t172
+            + t158;
+        out0[(7, 6)] = t177;
+        let t249 = t200 + t201 + t202;
+        out0[(8, 6)] = t249;
+        let t250 = t212 + t213 + t214;
+        out0[(9, 6)] = t250;
+        let t251 = t227 + t228 + t229;
+        out0[(10, 6)] = t251;
+        out0[(0, 7)] = t62;
+        out0[(1, 7)] = t98;
+        out0[(2, 7)] = t194;
+        out0[(3, 7)] = t239;
+        out0[(4, 7)] = -t193;
+        out0[(5, 7)] = t245;
+        out0[(6, 7)] = t177;
+        out0[(7, 7)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t125 - t156
+            + t135 - t140;
+        out0[(8, 7)] = t198;
+        let t252 = t208 + t209 + t210;
+        out0[(9, 7)] = -t252;
+        let t253 = t223 + t224 + t225;
+        (t249, t250, t251, t252, t253)
+    };
+    {
+        out0[(10, 7)] = -t253;
+        out0[(0, 8)] = -t69;
+        out0[(1, 8)] = t99;
+        out0[(2, 8)] = t204;
+        out0[(3, 8)] = -t240;
+        out0[(4, 8)] = -t203;
+        out0[(5, 8)] = t246;
+        out0[(6, 8)] = t249;
+        out0[(7, 8)] = t198;
+        out0[(8, 8)] = t137 + t113 - t138;
+        out0[(9, 8)] = t146;
+        out0[(10, 8)] = t220;
+        out0[(0, 9)] = t78;
+        out0[(1, 9)] = t100;
+        out0[(2, 9)] = t216;
+        out0[(3, 9)] = -t241;
+        out0[(4, 9)] = -t215;
+        out0[(5, 9)] = t247;
+        out0[(6, 9)] = t250;
+        out0[(7, 9)] = -t252;
+    }
+    {
+        out0[(8, 9)] = t146;
+        out0[(9, 9)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t122 + t111;
+        out0[(10, 9)] = -t130;
+        out0[(0, 10)] = t89;
+        out0[(1, 10)] = t101;
+        out0[(2, 10)] = t231;
+        out0[(3, 10)] = -t242;
+        out0[(4, 10)] = -t230;
+        out0[(5, 10)] = t248;
+        out0[(6, 10)] = t251;
+        out0[(7, 10)] = -t253;
+        out0[(8, 10)] = t220;
+        out0[(9, 10)] = -t130;
+        out0[(10, 10)] = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        out0[(0, 11)] = -t91;
+        out0[(1, 11)] = t102;
+        out0[(2, 11)] = t234;
+        out0[(11, 11)] = t232 + t104 + t105;
+        out0[(12, 11)] = -t235;
+        out0[(0, 12)] = t93;
+    }
+    {
+        out0[(1, 12)] = t103;
+        out0[(2, 12)] = -t236;
+        out0[(3, 12)] = -t243;
+        out0[(11, 12)] = -t235;
+        out0[(12, 12)] = nalgebra::convert::<f64, T>(0.0041600489_f64);
+    }
     out0
 }
 ///  C(q, qd), 13 x 13: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -1316,6 +1346,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 13> {
+    let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
     let (
         t0,
         t1,
@@ -1347,35 +1378,38 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t27,
         t28,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(38.670001_f64);
-        let t1 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t2 = nalgebra::convert::<f64, T>(10.13_f64);
-        let t3 = nalgebra::convert::<f64, T>(4.97_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t5 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t6 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t7 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t8 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t9 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t12 = nalgebra::convert::<f64, T>(1.050001_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t14 = crate::trig::sin_cos(q[4]);
+        let t0 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        let t1 = crate::trig::sin_cos(q[2]);
+        out0[(0, 0)] = -(t0 * qd[2] * t1.1 * t1.0);
+        out0[(1, 0)] = -(t0 * qd[2] * t1.0 * t1.0);
+        let t2 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t3 = nalgebra::convert::<f64, T>(1.4860000199999999_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.01625_f64);
+        let t5 = crate::trig::sin_cos(q[11]);
+        let t6 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t7 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t8 = crate::trig::sin_cos(q[12]);
+        let t9 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t10 = t6 + nalgebra::convert::<f64, T>(0.08400008_f64) + t7 * t8.1
+            + t9 * t8.0;
+        let t11 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t12 = t5.1 * t10 - t11 * t5.0;
+        let t13 = crate::trig::sin_cos(q[4]);
+        let t14 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
         let t15 = crate::trig::sin_cos(q[5]);
-        let t16 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t18 = crate::trig::sin_cos(q[6]);
-        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t21 = crate::trig::sin_cos(q[7]);
-        let t22 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t23 = crate::trig::sin_cos(q[8]);
-        let t24 = crate::trig::sin_cos(q[9]);
+        let t16 = crate::trig::sin_cos(q[6]);
+        let t17 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t18 = crate::trig::sin_cos(q[7]);
+        let t19 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t20 = crate::trig::sin_cos(q[8]);
+        let t21 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t22 = crate::trig::sin_cos(q[9]);
+        let t23 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.0077175_f64);
         let t25 = crate::trig::sin_cos(q[10]);
-        let t26 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t27 = crate::trig::sin_cos(q[11]);
-        let t28 = crate::trig::sin_cos(q[12]);
+        let t26 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t27 = t24 * t25.1 + t26 * t25.0;
+        let t28 = t23 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t27;
         (
             t0,
             t1,
@@ -1438,36 +1472,40 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t55,
         t56,
         t57,
+        t58,
+        t59,
     ) = {
-        let t29 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t30 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t31 = t15.1 * t15.1;
-        let t32 = t15.0 * t15.0;
-        let t33 = t18.1 * t18.1;
-        let t34 = t18.0 * t18.0;
-        let t35 = t33 - t34;
-        let t36 = t21.1 * t21.1;
-        let t37 = t21.0 * t21.0;
-        let t38 = t36 - t37;
-        let t39 = t23.1 * t23.1;
-        let t40 = t23.0 * t23.0;
-        let t41 = t39 - t40;
-        let t42 = t24.1 * t24.1;
-        let t43 = t24.0 * t24.0;
-        let t44 = t42 - t43;
-        let t45 = t25.1 * t25.1;
-        let t46 = t25.0 * t25.0;
-        let t47 = t45 - t46;
-        let t48 = nalgebra::convert::<f64, T>(1.4860000199999999_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.01625_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t30 = t22.1 * t28 + t29 * t22.0;
+        let t31 = t30 - t21;
+        let t32 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t35 = t24 * t25.0 - t34 * t25.1;
+        let t36 = t35 - t33;
+        let t37 = t32 - t36;
+        let t38 = t20.1 * t31 - t20.0 * t37;
+        let t39 = t38 - nalgebra::convert::<f64, T>(0.359370165_f64) - t19;
+        let t40 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t41 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t42 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t43 = t22.0 * t28 - t42 * t22.1 - t41;
+        let t44 = t40 + nalgebra::convert::<f64, T>(1.672704768_f64) + t43;
+        let t45 = t18.1 * t39 - t18.0 * t44;
+        let t46 = t17 + nalgebra::convert::<f64, T>(0.655297665_f64) + t45;
+        let t47 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t49 = t20.0 * t31 + t20.1 * t37;
+        let t50 = t48 - t49;
+        let t51 = t47 - t50;
+        let t52 = t16.1 * t46 - t16.0 * t51;
+        let t53 = t52 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t56 = t18.0 * t39 + t18.1 * t44;
+        let t57 = t56 - t55;
+        let t58 = t54 + nalgebra::convert::<f64, T>(3.530036632_f64) + t57;
+        let t59 = t14 + t15.1 * t53 + t15.0 * t58;
         (
             t29,
             t30,
@@ -1498,11 +1536,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t55,
             t56,
             t57,
+            t58,
+            t59,
         )
     };
     let (
-        t58,
-        t59,
         t60,
         t61,
         t62,
@@ -1530,39 +1568,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t84,
         t85,
         t86,
+        t87,
+        t88,
+        t89,
+        t90,
     ) = {
-        let t58 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.050376715_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.04240908125_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t61 = t16.0 * t46 + t16.1 * t51;
+        let t62 = t60 + t61;
+        let t63 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t62;
+        let t64 = t13.1 * t59 - t13.0 * t63;
+        let t65 = nalgebra::convert::<f64, T>(0.03340002_f64) + t12 - t4
+            + nalgebra::convert::<f64, T>(2.5180503_f64) + t64
+            - nalgebra::convert::<f64, T>(1.772394186_f64) - t3;
+        let t66 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t67 = t9 * qd[12] * t8.1 - t66 * qd[12] * t8.0;
+        let t68 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t69 = t26 * qd[10] * t25.1 - t68 * qd[10] * t25.0;
+        let t70 = t22.1 * t69 - qd[9] * t22.0 * t28 + t29 * qd[9] * t22.1;
+        let t71 = t24 * qd[10] * t25.1 + t26 * qd[10] * t25.0;
+        let t72 = t20.1 * t70 - qd[8] * t20.0 * t31 - qd[8] * t20.1 * t37 + t20.0 * t71;
+        let t73 = qd[9] * t22.1 * t28 + t22.0 * t69 + t29 * qd[9] * t22.0;
+        let t74 = t18.1 * t72 - qd[7] * t18.0 * t39 - qd[7] * t18.1 * t44 - t18.0 * t73;
+        let t75 = qd[8] * t20.1 * t31 + t20.0 * t70 - qd[8] * t20.0 * t37 - t20.1 * t71;
+        let t76 = t16.1 * t74 - qd[6] * t16.0 * t46 - qd[6] * t16.1 * t51 - t16.0 * t75;
+        let t77 = qd[7] * t18.1 * t39 + t18.0 * t72 - qd[7] * t18.0 * t44 + t18.1 * t73;
+        let t78 = t15.1 * t76 - qd[5] * t15.0 * t53 + qd[5] * t15.1 * t58 + t15.0 * t77;
+        let t79 = qd[6] * t16.1 * t46 + t16.0 * t74 - qd[6] * t16.0 * t51 + t16.1 * t75;
+        let t80 = qd[2] * t65
+            + (qd[11] * t5.1 * t10 + t5.0 * t67 - t11 * qd[11] * t5.0
+                + qd[4] * t13.1 * t59 + t13.0 * t78 - qd[4] * t13.0 * t63 + t13.1 * t79);
+        let t81 = qd[1] * t1.1 - qd[0] * t1.0;
+        let t82 = nalgebra::convert::<f64, T>(38.670001_f64);
+        let t83 = nalgebra::convert::<f64, T>(10.13_f64);
+        let t84 = t81 - nalgebra::convert::<f64, T>(0.062_f64) * qd[2];
+        let t85 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t86 = qd[0] * t1.1 + qd[1] * t1.0;
+        let t87 = t84 + nalgebra::convert::<f64, T>(0.02_f64) * qd[2];
+        let t88 = t5.1 * t86 + t5.0 * t87;
+        let t89 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t90 = t8.1 * t88 - qd[3] * t8.0;
         (
-            t58,
-            t59,
             t60,
             t61,
             t62,
@@ -1590,13 +1636,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t84,
             t85,
             t86,
+            t87,
+            t88,
+            t89,
+            t90,
         )
     };
     let (
-        t87,
-        t88,
-        t89,
-        t90,
         t91,
         t92,
         t93,
@@ -1622,43 +1668,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t113,
         t114,
         t115,
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
     ) = {
-        let t87 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t101 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
-        let t103 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t104 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t105 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t107 = t98 + nalgebra::convert::<f64, T>(0.08400008_f64) + t99 * t28.1
-            + t106 * t28.0;
-        let t108 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t109 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t110 = t27.1 * t107 - t109 * t27.0;
-        let t111 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t112 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
-        let t113 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t114 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t47
-            + t113 * t25.1 * t25.0;
-        let t115 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t92 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t93 = qd[2] + qd[11];
+        let t94 = t92 * t8.1 * t93;
+        let t95 = t89 * t90 - ((t94 - t91 * qd[12]));
+        let t96 = qd[3] * t8.1 + t8.0 * t88;
+        let t97 = t89 * t96;
+        let t98 = t66 * qd[12];
+        let t99 = (t11 * t8.0 * t93 + t98) - t97;
+        let t100 = t85 * t88 + t8.1 * t95 - t8.0 * t99;
+        let t101 = t5.1 * t87 - t5.0 * t86;
+        let t102 = t101 + nalgebra::convert::<f64, T>(0.08_f64) * t93;
+        let t103 = t6 * t93 + t85 * t101 + t89 * t102
+            + (t66 * t8.1 * t93 + t91 * t8.0 * t93);
+        let t104 = nalgebra::convert::<f64, T>(4.97_f64);
+        let t105 = t84 + nalgebra::convert::<f64, T>(0.15_f64) * qd[2];
+        let t106 = t13.1 * t86 + t13.0 * t105;
+        let t107 = qd[2] + qd[4];
+        let t108 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t109 = t15.1 * t106 - qd[3] * t15.0;
+        let t110 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t111 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t112 = t109 + t111 * qd[5];
+        let t113 = t13.1 * t105 - t13.0 * t86;
+        let t114 = t113 + t111 * t15.0 * t107;
+        let t115 = t16.1 * t112 + t16.0 * t114;
+        let t116 = qd[6] + t15.1 * t107;
+        let t117 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t118 = qd[5] * t16.1 + t15.0 * t16.0 * t107;
+        let t119 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t120 = qd[3] * t15.1 + t15.0 * t106;
+        let t121 = nalgebra::convert::<f64, T>(0.0825_f64);
         (
-            t87,
-            t88,
-            t89,
-            t90,
             t91,
             t92,
             t93,
@@ -1684,15 +1733,15 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t113,
             t114,
             t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
         )
     };
     let (
-        t116,
-        t117,
-        t118,
-        t119,
-        t120,
-        t121,
         t122,
         t123,
         t124,
@@ -1716,44 +1765,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t142,
         t143,
         t144,
+        t145,
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
     ) = {
-        let t116 = t115 * t25.0 - t96 * t25.1;
-        let t117 = t96 * t25.0 + t97 * t25.1;
-        let t118 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t119 = t90 * t25.1 + t118 * t25.0;
-        let t120 = t90 * t25.0 - t91 * t25.1;
-        let t121 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t122 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t123 = t122 * t119;
-        let t124 = t82 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t119;
-        let t125 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t126 = t120 - t83;
-        let t127 = t84 + t112 + t114;
-        let t128 = t85 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t123;
-        let t129 = t86 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t112
-            - t114 + t123;
-        let t130 = t87 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t116;
-        let t131 = t111 * t25.1 * t25.0 - t95 * t47 - t29 * t120 - t88;
-        let t132 = t117 - t89;
-        let t133 = t127 - t128;
-        let t134 = t104 * (t127 + t128);
-        let t135 = t104 * t44 * t133 - t108 * t24.1 * t24.0 * t130;
-        let t136 = t24.1 * t131 - t24.0 * t132;
-        let t137 = t24.0 * t131 + t24.1 * t132;
-        let t138 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t139 = t24.1 * t124 + t138 * t24.0;
-        let t140 = t139 - t73;
-        let t141 = t74 - t126;
-        let t142 = t24.0 * t124 - t125 * t24.1 - t75;
-        let t143 = t76 + t134 + t135;
-        let t144 = t77 + t129;
+        let t122 = t120 - t121 * t118;
+        let t123 = t18.1 * t115 + t18.0 * t122;
+        let t124 = qd[7] - t118;
+        let t125 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t126 = qd[5] * t16.0 - t15.0 * t16.1 * t107;
+        let t127 = t18.1 * t116 - t18.0 * t126;
+        let t128 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t130 = t123 - t129 * t124;
+        let t131 = t16.1 * t114 - t16.0 * t112;
+        let t132 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t133 = t131 + t132 * t116;
+        let t134 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t135 = t18.1 * t126 + t18.0 * t116;
+        let t136 = t134 * t135 + t132 * t127 - t133;
+        let t137 = t20.1 * t130 - t20.0 * t136;
+        let t138 = qd[8] + t127;
+        let t139 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t140 = t20.1 * t124 + t20.0 * t135;
+        let t141 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t142 = t18.1 * t122 - t18.0 * t115;
+        let t143 = t142 - t121 * t124;
+        let t144 = t22.1 * t137 + t22.0 * t143;
+        let t145 = qd[9] + t140;
+        let t146 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t147 = t20.1 * t135 - t20.0 * t124;
+        let t148 = t22.1 * t138 - t22.0 * t147;
+        let t149 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t150 = t20.1 * t136 + t20.0 * t130;
+        let t151 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t152 = t150 - t151 * t148;
         (
-            t116,
-            t117,
-            t118,
-            t119,
-            t120,
-            t121,
             t122,
             t123,
             t124,
@@ -1777,17 +1829,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t142,
             t143,
             t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
         )
     };
     let (
-        t145,
-        t146,
-        t147,
-        t148,
-        t149,
-        t150,
-        t151,
-        t152,
         t153,
         t154,
         t155,
@@ -1809,49 +1861,59 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t171,
         t172,
         t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
     ) = {
-        let t145 = t78 + t134 - t135;
-        let t146 = t79 + t136;
-        let t147 = t24.1 * t24.0 * t133 + t44 * t130 - t80;
-        let t148 = t81 - t137;
-        let t149 = t143 - t144;
-        let t150 = t104 * (t143 + t144);
-        let t151 = t104 * t41 * t149 + t108 * t23.1 * t23.0 * t146;
-        let t152 = t23.1 * t147 - t23.0 * t148;
-        let t153 = t23.1 * t140 - t23.0 * t141;
-        let t154 = t23.0 * t140 + t23.1 * t141;
-        let t155 = (t23.0 * t147 + t23.1 * t148);
-        let t156 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t157 = t156 * t142;
-        let t158 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t159 = t158 * t153;
-        let t160 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t161 = t160 * t153;
-        let t162 = t153 - nalgebra::convert::<f64, T>(0.359370165_f64) - t64;
-        let t163 = t65 + nalgebra::convert::<f64, T>(1.672704768_f64) + t142;
-        let t164 = t66 - t154;
-        let t165 = t67 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t150 + t151
-            + t157;
-        let t166 = t68 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t145
-            - t159;
-        let t167 = t69 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t150 - t151
-            + t157 - t159;
-        let t168 = t70 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t152
-            - t161 + t19 * t142;
-        let t169 = t71 - ((t23.1 * t23.0 * t149 - t41 * t146) + t20 * t154);
-        let t170 = t22 * t154 - t155 - t72;
-        let t171 = t165 - t166;
-        let t172 = t104 * (t165 + t166);
-        let t173 = t104 * t38 * t171 - t108 * t21.1 * t21.0 * t168;
+        let t153 = t25.1 * t144 + t25.0 * t152;
+        let t154 = qd[10] - t148;
+        let t155 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t156 = t22.1 * t147 + t22.0 * t138;
+        let t157 = t25.1 * t145 - t25.0 * t156;
+        let t158 = t155 * t157;
+        let t159 = t149 * t153 + (t34 * t154 + t158);
+        let t160 = t25.1 * t152 - t25.0 * t144;
+        let t161 = t149 * t160;
+        let t162 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t163 = t25.1 * t156 + t25.0 * t145;
+        let t164 = t68 * t154;
+        let t165 = t161 - ((t162 * t163 - t164));
+        let t166 = t141 * t144
+            - ((t146 * t148
+                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t145))
+            + t25.1 * t159 - t25.0 * t165;
+        let t167 = t22.1 * t143 - t22.0 * t137;
+        let t168 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t169 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t170 = t167 + t169 * t145;
+        let t171 = t168 * t170 + (t24 * t157 + t26 * t163);
+        let t172 = t141 * t167
+            + (t33 * t156 + nalgebra::convert::<f64, T>(0.09996_f64) * t145) + t171;
+        let t173 = t128 * t137 - ((t32 * t138 - t139 * t140)) + t22.1 * t166
+            - t22.0 * t172;
+        let t174 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t175 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t176 = t25.0 * t159 + t25.1 * t165;
+        let t177 = t128 * t150 + (t174 * t138 - t41 * t147)
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t150
+                - ((t23 * t148 + t175 * t156)) + t176);
+        let t178 = t20.1 * t173 + t20.0 * t177;
+        let t179 = t119 * t123 - ((t40 * t124 - t125 * t127)) + t178;
+        let t180 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t181 = t128 * t143 - ((t21 * t140 - t180 * t147)) + t22.0 * t166
+            + t22.1 * t172;
+        let t182 = t119 * t142
+            - ((t48 * t135 + nalgebra::convert::<f64, T>(0.1908284_f64) * t124)) + t181;
+        let t183 = t110 * t115 - ((t47 * t116 + t117 * t118)) + t18.1 * t179
+            - t18.0 * t182;
         (
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
-            t150,
-            t151,
-            t152,
             t153,
             t154,
             t155,
@@ -1873,19 +1935,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t171,
             t172,
             t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
         )
     };
     let (
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
-        t180,
-        t181,
-        t182,
-        t183,
         t184,
         t185,
         t186,
@@ -1905,48 +1967,68 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t200,
         t201,
         t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
+        t213,
     ) = {
-        let t174 = t21.1 * t169 - t21.0 * t170;
-        let t175 = t21.0 * t169 + t21.1 * t170;
-        let t176 = t21.1 * t162 - t21.0 * t163;
-        let t177 = t21.0 * t162 + t21.1 * t163;
-        let t178 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t179 = t178 * t176;
-        let t180 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
-        let t181 = t55 + nalgebra::convert::<f64, T>(0.655297665_f64) + t176;
-        let t182 = t56 - t164;
-        let t183 = t177 - t57;
-        let t184 = t58 + t172 + t173;
-        let t185 = t59 + t180 + t167 + t179;
-        let t186 = t60 + t180 + t172 - t173 + t179;
-        let t187 = t19 * t164 - t174 - t61;
-        let t188 = t21.1 * t21.0 * t171 + t38 * t168 - t20 * t177 - t62;
-        let t189 = t63 + t175;
-        let t190 = t184 - t185;
-        let t191 = t104 * (t184 + t185);
-        let t192 = t104 * t35 * t190 - t108 * t18.1 * t18.0 * t187;
-        let t193 = t18.1 * t188 + t18.0 * t189;
-        let t194 = t18.1 * t181 - t18.0 * t182;
-        let t195 = t18.0 * t181 + t18.1 * t182;
-        let t196 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t197 = t196 * t183;
-        let t198 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
-        let t199 = t194 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t200 = t51 + nalgebra::convert::<f64, T>(3.530036632_f64) + t183;
-        let t201 = t52 + t195;
-        let t202 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t198 + t191
-            + t192 + t197;
+        let t184 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t185 = t20.0 * t173 - t20.1 * t177;
+        let t186 = (t19 * t127 + t184 * t135)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t133 - t185;
+        let t187 = t110 * t131
+            + (t55 * t126 + nalgebra::convert::<f64, T>(0.08877_f64) * t116) - t186;
+        let t188 = t108 * t109 - ((t60 * t15.1 * t107 - t54 * qd[5])) + t16.1 * t183
+            - t16.0 * t187;
+        let t189 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t190 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t191 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t192 = t18.0 * t179 + t18.1 * t182;
+        let t193 = t108 * t120 + (t190 * qd[5] - t189 * t15.0 * t107)
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t120
+                - ((t17 * t118 - t191 * t126)) + t192);
+        let t194 = t104 * t106
+            - nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t107 + t15.1 * t188
+            + t15.0 * t193;
+        let t195 = t16.0 * t183 + t16.1 * t187;
+        let t196 = t14 * t107 + t104 * t113 + t108 * t113
+            - ((t190 * t15.1 * t107 - t54 * t15.0 * t107)) + t195;
+        let t197 = nalgebra::convert::<f64, T>(70.45700399999998_f64) * t81
+            - ((t82 * t81 - t3 * qd[2] + t83 * t84 - t4 * qd[2] + t5.0 * t100
+                + t5.1 * t103 + t13.0 * t194 + t13.1 * t196
+                + nalgebra::convert::<f64, T>(3.2_f64) * t81));
+        let t198 = t80 + t197;
+        let t199 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t200 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t5.0 * t10 + t92 * t5.1
+            + t13.0 * t59 + t13.1 * t63;
+        let t201 = t5.1 * t67 - qd[11] * t5.0 * t10 - t11 * qd[11] * t5.1;
+        let t202 = t13.1 * t78 - qd[4] * t13.0 * t59 - qd[4] * t13.1 * t63 - t13.0 * t79;
+        let t203 = t201 + t202;
+        let t204 = t203 - qd[2] * t200;
+        let t205 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t206 = t82 * t86 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2]
+            + t205 * (t86 + nalgebra::convert::<f64, T>(0.2022_f64) * qd[2])
+            + t205 * (t86 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) + t83 * t86
+            - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2] + t5.1 * t100 - t5.0 * t103
+            + t13.1 * t194 - t13.0 * t196
+            - nalgebra::convert::<f64, T>(70.45700399999998_f64) * t86;
+        let t207 = t204 - t206;
+        out0[(2, 0)] = -(t2 * t1.1 * t198 + t199 * t1.0 * t207);
+        let t208 = t59 * t107 + t79;
+        let t209 = nalgebra::convert::<f64, T>(16.787002_f64) * t113 - t196;
+        let t210 = t208 + t209;
+        let t211 = t78 - t63 * t107;
+        let t212 = t194 - nalgebra::convert::<f64, T>(16.787002_f64) * t106;
+        let t213 = t211 - t212;
         (
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
-            t180,
-            t181,
-            t182,
-            t183,
             t184,
             t185,
             t186,
@@ -1966,20 +2048,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t200,
             t201,
             t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
         )
     };
     let (
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
-        t210,
-        t211,
-        t212,
-        t213,
         t214,
         t215,
         t216,
@@ -1998,53 +2080,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t229,
         t230,
         t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
     ) = {
-        let t203 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t186;
-        let t204 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t198 + t191 - t192
-            + t197;
-        let t205 = t17 * t194 - t193 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t206 = t53 + t18.1 * t18.0 * t190 + t35 * t187;
-        let t207 = t54 + t17 * t195 - ((t18.0 * t188 - t18.1 * t189));
-        let t208 = t50 + t15.1 * t199 + t15.0 * t200;
-        let t209 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t201;
-        let t210 = t14.1 * t208 - t14.0 * t209;
-        let t211 = nalgebra::convert::<f64, T>(0.03340002_f64) + t110 - t49
-            + nalgebra::convert::<f64, T>(2.5180503_f64) + t210
-            - nalgebra::convert::<f64, T>(1.772394186_f64) - t48;
-        let t212 = nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t27.0 * t107 + t101 * t27.1
-            + t14.0 * t208 + t14.1 * t209;
-        let t213 = crate::trig::sin_cos(q[2]);
-        let t214 = t15.1 * t200 - t15.0 * t199;
-        let t215 = t18.1 * t182 + t18.0 * t181;
-        let t216 = t21.1 * t163 + t21.0 * t162;
-        let t217 = t167 + t20 * t176;
-        let t218 = t15.0 * t176 - t15.1 * t18.1 * t216;
-        let t219 = t23.1 * t141 + t23.0 * t140;
-        let t220 = t152 - t161;
-        let t221 = t145 - t20 * t153;
-        let t222 = t21.1 * t220 - t21.0 * t221;
-        let t223 = t20 * t21.0 * t219 - ((t160 * t219 - t155));
-        let t224 = t18.1 * t21.1 * t219 + t18.0 * t153;
-        let t225 = t18.1 * t153 - t18.0 * t21.1 * t219;
-        let t226 = t15.1 * t224 + t15.0 * t21.0 * t219;
-        let t227 = t138 * t24.1 - t24.0 * t124;
-        let t228 = t23.1 * t136 + t23.0 * t129 - t160 * t23.0 * t227;
-        let t229 = t137 - t20 * t23.0 * t227;
-        let t230 = t21.1 * t228 - t21.0 * t229;
-        let t231 = t21.1 * t23.1 * t227 - t21.0 * t139;
+        let t214 = t2 * t13.1 * t210 + t199 * t13.0 * t213;
+        let t215 = t2 * t13.1 * t213 - t2 * t13.0 * t210;
+        out0[(4, 0)] = -(t1.1 * t214 + t1.0 * t215);
+        let t216 = t77 - qd[5] * t53;
+        let t217 = t15.0 * t62 * t107 - nalgebra::convert::<f64, T>(11.817002_f64) * t120
+            + t193;
+        let t218 = t216 - t217;
+        let t219 = t76 + qd[5] * t58;
+        let t220 = t188 + t15.1 * t62 * t107
+            - nalgebra::convert::<f64, T>(11.817002_f64) * t109;
+        let t221 = t219 - t220;
+        let t222 = t2 * t15.1 * t218 - t199 * t15.0 * t221;
+        let t223 = t15.0 * t53 * t107 - t15.1 * t58 * t107;
+        let t224 = t15.1 * t58 * t107 - t15.0 * t53 * t107;
+        let t225 = t223 + t224;
+        let t226 = t13.1 * t222 - t199 * t13.0 * t225;
+        let t227 = t13.0 * t222 + t2 * t13.1 * t225;
+        out0[(5, 0)] = t1.1 * t226 - t1.0 * t227;
+        let t228 = t75 + t46 * t116;
+        let t229 = nalgebra::convert::<f64, T>(11.171002_f64) * t131 - t57 * t126 - t187;
+        let t230 = t228 + t229;
+        let t231 = t74 - t51 * t116;
+        let t232 = t183
+            - (nalgebra::convert::<f64, T>(11.171002_f64) * t115 + t57 * t118);
+        let t233 = t231 - t232;
+        let t234 = t2 * t16.1 * t230 + t199 * t16.0 * t233;
+        let t235 = t46 * t126 + t51 * t118;
+        let t236 = t51 * t118 + t46 * t126;
+        let t237 = t236 - t235;
+        let t238 = t2 * t15.0 * t237 - t15.1 * t234;
+        let t239 = t2 * t16.1 * t233 - t2 * t16.0 * t230;
+        let t240 = t13.1 * t238 - t13.0 * t239;
+        let t241 = t13.0 * t238 + t13.1 * t239;
+        out0[(6, 0)] = t1.1 * t240 - t1.0 * t241;
         (
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
-            t209,
-            t210,
-            t211,
-            t212,
-            t213,
             t214,
             t215,
             t216,
@@ -2063,19 +2144,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t229,
             t230,
             t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
         )
     };
     let (
-        t232,
-        t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
-        t240,
-        t241,
         t242,
         t243,
         t244,
@@ -2095,49 +2176,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t258,
         t259,
         t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
+        t270,
+        t271,
     ) = {
-        let t232 = t21.0 * t23.1 * t227 + t21.1 * t139;
-        let t233 = ((t23.0 * t136 - t23.1 * t129) + t20 * t139 + t160 * t23.1 * t227)
-            - t20 * t232;
-        let t234 = t18.1 * t231 - t18.0 * t23.0 * t227;
-        let t235 = t18.0 * t231 + t18.1 * t23.0 * t227;
-        let t236 = t15.1 * t234 + t15.0 * t232;
-        let t237 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t238 = t118 * t25.1 - t237 * t25.0;
-        let t239 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t240 = t239 + t29 * t119;
-        let t241 = t24.1 * t116 + t24.0 * t240;
-        let t242 = t23.1 * t24.1 * t238 + t23.0 * t119;
-        let t243 = t23.0 * t24.1 * t238 - t23.1 * t119;
-        let t244 = t23.1 * t241 - t23.0 * t117 - t160 * t243;
-        let t245 = t24.0 * t116 - t24.1 * t240 - t20 * t243;
-        let t246 = t21.1 * t244 - t21.0 * t245;
-        let t247 = t21.1 * t242 - t21.0 * t24.0 * t238;
-        let t248 = t21.0 * t242 + t21.1 * t24.0 * t238;
-        let t249 = ((t23.0 * t241 + t23.1 * t117) + t20 * t24.0 * t238 + t160 * t242)
-            - t20 * t248;
-        let t250 = t18.1 * t247 - t18.0 * t243;
-        let t251 = t18.0 * t247 + t18.1 * t243;
-        let t252 = t15.1 * t250 + t15.0 * t248;
-        let t253 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t254 = t106 * t28.1 - t253 * t28.0;
-        let t255 = qd[0] * t213.1 + qd[1] * t213.0;
-        let t256 = qd[1] * t213.1 - qd[0] * t213.0;
-        let t257 = t256 - nalgebra::convert::<f64, T>(0.062_f64) * qd[2];
-        let t258 = t257 + nalgebra::convert::<f64, T>(0.15_f64) * qd[2];
-        let t259 = t14.1 * t255 + t14.0 * t258;
-        let t260 = t14.1 * t258 - t14.0 * t255;
+        let t242 = t39 * t124 + t73;
+        let t243 = nalgebra::convert::<f64, T>(7.943002_f64) * t142 - t50 * t135 - t182;
+        let t244 = t242 + t243;
+        let t245 = t72 - t44 * t124;
+        let t246 = t179
+            - (nalgebra::convert::<f64, T>(7.943002_f64) * t123 + t50 * t127);
+        let t247 = t245 - t246;
+        let t248 = t2 * t18.1 * t244 + t199 * t18.0 * t247;
+        let t249 = t39 * t135 + t44 * t127;
+        let t250 = t44 * t127 + t39 * t135;
+        let t251 = t250 - t249;
+        let t252 = t2 * t16.0 * t251 - t16.1 * t248;
+        let t253 = t2 * t18.1 * t247 - t2 * t18.0 * t244;
+        let t254 = t15.1 * t252 + t15.0 * t253;
+        let t255 = t16.0 * t248 + t199 * t16.1 * t251;
+        let t256 = t13.1 * t254 + t13.0 * t255;
+        let t257 = t13.0 * t254 - t13.1 * t255;
+        out0[(7, 0)] = t1.1 * t256 - t1.0 * t257;
+        let t258 = t71 - t31 * t138;
+        let t259 = t177
+            - (t43 * t147 + nalgebra::convert::<f64, T>(4.356002_f64) * t150);
+        let t260 = t258 - t259;
+        let t261 = t70 - t37 * t138;
+        let t262 = t173 + t43 * t140 - nalgebra::convert::<f64, T>(4.356002_f64) * t137;
+        let t263 = t261 - t262;
+        let t264 = t2 * t20.1 * t260 - t199 * t20.0 * t263;
+        let t265 = t37 * t140 - t31 * t147;
+        let t266 = t31 * t147 - t37 * t140;
+        let t267 = t265 + t266;
+        let t268 = t18.1 * t264 - t199 * t18.0 * t267;
+        let t269 = t2 * t20.0 * t260 + t2 * t20.1 * t263;
+        let t270 = t16.1 * t268 - t16.0 * t269;
+        let t271 = t18.0 * t264 + t2 * t18.1 * t267;
         (
-            t232,
-            t233,
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
-            t239,
-            t240,
-            t241,
             t242,
             t243,
             t244,
@@ -2157,20 +2241,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t258,
             t259,
             t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
         )
     };
     let (
-        t261,
-        t262,
-        t263,
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
         t272,
         t273,
         t274,
@@ -2189,48 +2273,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t287,
         t288,
         t289,
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
+        t296,
+        t297,
+        t298,
+        t299,
+        t300,
     ) = {
-        let t261 = qd[2] + qd[4];
-        let t262 = t15.1 * t259 - qd[3] * t15.0;
-        let t263 = qd[3] * t15.1 + t15.0 * t259;
-        let t264 = t262 + t17 * qd[5];
-        let t265 = t260 + t17 * t15.0 * t261;
-        let t266 = qd[5] * t18.0 - t15.0 * t18.1 * t261;
-        let t267 = qd[5] * t18.1 + t15.0 * t18.0 * t261;
-        let t268 = t18.1 * t264 + t18.0 * t265;
-        let t269 = t18.1 * t265 - t18.0 * t264;
-        let t270 = qd[6] + t15.1 * t261;
-        let t271 = t269 + t19 * t270;
-        let t272 = t263 - t20 * t267;
-        let t273 = t21.1 * t266 + t21.0 * t270;
-        let t274 = t21.1 * t270 - t21.0 * t266;
-        let t275 = t21.1 * t268 + t21.0 * t272;
-        let t276 = t21.1 * t272 - t21.0 * t268;
-        let t277 = qd[7] - t267;
-        let t278 = t275 - t160 * t277;
-        let t279 = t276 - t20 * t277;
-        let t280 = t22 * t273 + t19 * t274 - t271;
-        let t281 = t23.1 * t273 - t23.0 * t277;
-        let t282 = t23.1 * t277 + t23.0 * t273;
-        let t283 = t23.1 * t278 - t23.0 * t280;
-        let t284 = t23.1 * t280 + t23.0 * t278;
-        let t285 = qd[8] + t274;
-        let t286 = t24.1 * t281 + t24.0 * t285;
-        let t287 = t24.1 * t285 - t24.0 * t281;
-        let t288 = t24.1 * t283 + t24.0 * t279;
-        let t289 = t24.1 * t279 - t24.0 * t283;
+        let t272 = t15.1 * t270 + t15.0 * t271;
+        let t273 = t16.0 * t268 + t16.1 * t269;
+        let t274 = t13.1 * t272 - t13.0 * t273;
+        let t275 = t13.0 * t272 + t13.1 * t273;
+        out0[(8, 0)] = t1.1 * t274 - t1.0 * t275;
+        let t276 = t28 * t145;
+        let t277 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t167
+            - t36 * t156 - t172;
+        let t278 = t276 + t277;
+        let t279 = t69 + t29 * t145;
+        let t280 = t166
+            - (nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t144 + t36 * t148);
+        let t281 = t279 - t280;
+        let t282 = t2 * t22.1 * t278 + t199 * t22.0 * t281;
+        let t283 = t29 * t148 - t28 * t156;
+        let t284 = t28 * t156 - t42 * t148;
+        let t285 = t283 + t284;
+        let t286 = t2 * t20.0 * t285 - t20.1 * t282;
+        let t287 = t2 * t22.1 * t281 - t2 * t22.0 * t278;
+        let t288 = t18.1 * t286 - t18.0 * t287;
+        let t289 = t20.0 * t282 + t199 * t20.1 * t285;
+        let t290 = t16.1 * t288 + t16.0 * t289;
+        let t291 = t18.0 * t286 + t18.1 * t287;
+        let t292 = t15.1 * t290 + t15.0 * t291;
+        let t293 = t16.0 * t288 - t16.1 * t289;
+        let t294 = t13.1 * t292 - t13.0 * t293;
+        let t295 = t13.0 * t292 + t13.1 * t293;
+        out0[(9, 0)] = t1.1 * t294 - t1.0 * t295;
+        let t296 = t161 - t155 * t163 - t165;
+        let t297 = t164 + t296;
+        let t298 = t26 * t154;
+        let t299 = t159 - (t158 + t168 * t153);
+        let t300 = t298 - t299;
         (
-            t261,
-            t262,
-            t263,
-            t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
             t272,
             t273,
             t274,
@@ -2249,20 +2337,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t287,
             t288,
             t289,
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
         )
     };
     let (
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
-        t299,
-        t300,
         t301,
         t302,
         t303,
@@ -2281,48 +2369,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t316,
         t317,
         t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
     ) = {
-        let t290 = qd[9] + t282;
-        let t291 = t289 + t13 * t290;
-        let t292 = t284 - t29 * t287;
-        let t293 = t25.1 * t286 + t25.0 * t290;
-        let t294 = t25.1 * t290 - t25.0 * t286;
-        let t295 = t25.1 * t288 + t25.0 * t292;
-        let t296 = t25.1 * t292 - t25.0 * t288;
-        let t297 = qd[10] - t287;
-        let t298 = t257 + nalgebra::convert::<f64, T>(0.02_f64) * qd[2];
-        let t299 = t27.1 * t255 + t27.0 * t298;
-        let t300 = t27.1 * t298 - t27.0 * t255;
-        let t301 = qd[2] + qd[11];
-        let t302 = t300 + nalgebra::convert::<f64, T>(0.08_f64) * t301;
-        let t303 = t28.1 * t299 - qd[3] * t28.0;
-        let t304 = qd[3] * t28.1 + t28.0 * t299;
-        let t305 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t306 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t307 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t308 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t310 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t313 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t314 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t315 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t316 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t317 = t95 * t294;
-        let t318 = t96 * t297;
+        let t301 = t2 * t25.1 * t297 + t199 * t25.0 * t300;
+        let t302 = t26 * t157 - t68 * t163;
+        let t303 = t24 * t163 - t34 * t157;
+        let t304 = t302 + t303;
+        let t305 = t2 * t22.0 * t304 - t22.1 * t301;
+        let t306 = t2 * t25.1 * t300 - t2 * t25.0 * t297;
+        let t307 = t20.1 * t305 + t20.0 * t306;
+        let t308 = t22.0 * t301 + t199 * t22.1 * t304;
+        let t309 = t18.1 * t307 + t18.0 * t308;
+        let t310 = t20.0 * t305 - t20.1 * t306;
+        let t311 = t16.1 * t309 - t16.0 * t310;
+        let t312 = t18.0 * t307 - t18.1 * t308;
+        let t313 = t15.1 * t311 + t15.0 * t312;
+        let t314 = t16.0 * t309 + t16.1 * t310;
+        let t315 = t13.1 * t313 - t13.0 * t314;
+        let t316 = t13.0 * t313 + t13.1 * t314;
+        out0[(10, 0)] = t1.1 * t315 - t1.0 * t316;
+        let t317 = t10 * t93;
+        let t318 = nalgebra::convert::<f64, T>(1.670001_f64) * t101 - t103;
+        let t319 = t317 + t318;
+        let t320 = t67 - t11 * t93;
+        let t321 = t100 - nalgebra::convert::<f64, T>(1.670001_f64) * t88;
+        let t322 = t320 - t321;
+        let t323 = t2 * t5.1 * t319 + t199 * t5.0 * t322;
+        let t324 = t2 * t5.1 * t322 - t2 * t5.0 * t319;
+        out0[(11, 0)] = -(t1.1 * t323 + t1.0 * t324);
+        let t325 = t92 * t8.0 * t93 - t97 - t99;
+        let t326 = t98 + t325;
+        let t327 = t9 * qd[12];
+        let t328 = t95 + t94 - nalgebra::convert::<f64, T>(1.050001_f64) * t90;
+        let t329 = t327 - t328;
         (
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-            t299,
-            t300,
             t301,
             t302,
             t303,
@@ -2341,20 +2431,20 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t316,
             t317,
             t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
         )
     };
     let (
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
         t330,
         t331,
         t332,
@@ -2371,59 +2461,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t343,
         t344,
         t345,
-        t346,
-        t347,
     ) = {
-        let t319 = t92 * t295;
-        let t320 = t90 * t291;
-        let t321 = t121 * t294;
-        let t322 = t237 * t297;
-        let t323 = t93 * t293 - t317 - t318 + t118 * t291 - t121 * t296;
-        let t324 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t294 - t95 * t293
-            - t97 * t297 + t319 + t320;
-        let t325 = t9 * t295 + (t91 * t297 + t321);
-        let t326 = t9 * t296;
-        let t327 = t326 - ((t92 * t293 - t322));
-        let t328 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t329 = t328 * t291 + (t90 * t294 + t118 * t293);
-        let t330 = nalgebra::convert::<f64, T>(0.0026450467999999997_f64);
-        let t331 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
-        let t332 = t331 * t28.1 * t301;
-        let t333 = t102 * qd[12];
-        let t334 = t101 * t303;
-        let t335 = t253 * t302;
-        let t336 = t101 * t28.1 * t301;
-        let t337 = t253 * qd[12];
-        let t338 = t12 * t303 - ((t336 - t100 * qd[12]));
-        let t339 = t12 * t304;
-        let t340 = (t109 * t28.0 * t301 + t337) - t339;
-        let t341 = t10 * t299 + t28.1 * t338 - t28.0 * t340;
-        let t342 = t98 * t301 + t10 * t300 + t12 * t302
-            + (t253 * t28.1 * t301 + t100 * t28.0 * t301);
-        let t343 = t25.0 * t325 + t25.1 * t327;
-        let t344 = t84 * t286 + t87 * t287 - t88 * t290 + t316 * t289 - t315 * t284
-            + t25.1 * t323 - t25.0 * t324;
-        let t345 = t87 * t286 + t85 * t287 - t89 * t290 - (t83 * t288 + t82 * t284)
-            - ((t94 * t297 - t96 * t293 - t97 * t294 + t90 * t296 + t118 * t295)
-                + t29 * t343);
-        let t346 = t8 * t288
-            - ((t316 * t287
-                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t290))
-            + t25.1 * t325 - t25.0 * t327;
-        let t347 = t8 * t289
-            + (t83 * t286 + nalgebra::convert::<f64, T>(0.09996_f64) * t290) + t329;
+        let t330 = t2 * t8.1 * t326 + t199 * t8.0 * t329;
+        let t331 = t7 * t8.0 * t93 - t91 * t8.1 * t93;
+        let t332 = t9 * t8.1 * t93 - t66 * t8.0 * t93;
+        let t333 = t331 + t332;
+        let t334 = t5.1 * t330 + t199 * t5.0 * t333;
+        let t335 = t2 * t5.1 * t333 - t5.0 * t330;
+        out0[(12, 0)] = -(t1.1 * t334 + t1.0 * t335);
+        let t336 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
+        out0[(0, 1)] = t336 * qd[2] * t1.1 * t1.1;
+        out0[(1, 1)] = t336 * qd[2] * t1.1 * t1.0;
+        out0[(2, 1)] = t2 * t1.1 * t207 - t2 * t1.0 * t198;
+        out0[(4, 1)] = t1.1 * t215 - t1.0 * t214;
+        out0[(5, 1)] = t1.0 * t226 + t1.1 * t227;
+        out0[(6, 1)] = t1.0 * t240 + t1.1 * t241;
+        out0[(7, 1)] = t1.0 * t256 + t1.1 * t257;
+        out0[(8, 1)] = t1.0 * t274 + t1.1 * t275;
+        out0[(9, 1)] = t1.0 * t294 + t1.1 * t295;
+        out0[(10, 1)] = t1.0 * t315 + t1.1 * t316;
+        out0[(11, 1)] = t1.1 * t324 - t1.0 * t323;
+        out0[(12, 1)] = t1.1 * t335 - t1.0 * t334;
+        let t337 = t197 - t80;
+        let t338 = t204 + t206;
+        out0[(0, 2)] = t2 * t1.1 * t337 - t199 * t1.0 * t338;
+        out0[(1, 2)] = t2 * t1.0 * t337 + t2 * t1.1 * t338;
+        let t339 = nalgebra::convert::<f64, T>(0.16_f64) * t67
+            - ((nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * qd[12] * t8.1
+                * t8.0
+                + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * qd[12] * t8.0
+                    * t8.0
+                - nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * qd[12] * t8.1
+                    * t8.1));
+        let t340 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t341 = t25.0 * t25.0;
+        let t342 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t343 = t25.1 * t25.1;
+        let t344 = t342 * qd[10] * t343
+            - nalgebra::convert::<f64, T>(0.004865112800000002_f64) * qd[10] * t25.1
+                * t25.0
+            - nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * qd[10] * t341;
+        let t345 = nalgebra::convert::<f64, T>(0.176_f64);
         (
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
             t330,
             t331,
             t332,
@@ -2440,11 +2519,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t343,
             t344,
             t345,
-            t346,
-            t347,
         )
     };
     let (
+        t346,
+        t347,
         t348,
         t349,
         t350,
@@ -2475,69 +2554,43 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t375,
         t376,
     ) = {
-        let t348 = t76 * t281 + t79 * t282 - t80 * t285 + t74 * t279 - t312 * t284
-            + t24.1 * t344 - t24.0 * t345;
-        let t349 = t81 * t285 - t79 * t281 - t77 * t282 + t313 * t279 - t75 * t283
-            - ((t86 * t290 - t88 * t286 - t89 * t287 + t82 * t289 + t315 * t288
-                + t25.0 * t323 + t25.1 * t324 + t29 * t329));
-        let t350 = t7 * t283 - ((t74 * t285 - t312 * t282)) + t24.1 * t346
-            - t24.0 * t347;
-        let t351 = t7 * t284 + (t313 * t285 - t75 * t281)
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t284
-                - ((t82 * t287 + t315 * t286)) + t343);
-        let t352 = t7 * t279 - ((t73 * t282 - t314 * t281)) + t24.0 * t346
-            + t24.1 * t347;
-        let t353 = t23.1 * t350 + t23.0 * t351;
-        let t354 = t23.0 * t350 - t23.1 * t351;
-        let t355 = t67 * t273 + t70 * t274 + t71 * t277 - (t310 * t271 + t311 * t276)
-            + t23.1 * t348 - t23.0 * t349 - t160 * t354;
-        let t356 = t70 * t273 + t68 * t274 - t72 * t277 + t66 * t275 - t64 * t271
-            + t78 * t285 - t80 * t281 - t81 * t282 + t73 * t284 - t314 * t283
-            + t24.0 * t344 + t24.1 * t345 - t20 * t354;
-        let t357 = t6 * t275 - ((t65 * t277 - t311 * t274)) + t353;
-        let t358 = t6 * t276
-            - ((t66 * t273 + nalgebra::convert::<f64, T>(0.1908284_f64) * t277)) + t352;
-        let t359 = (t64 * t274 + t310 * t273)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t271 - t354;
-        let t360 = t21.0 * t357 + t21.1 * t358;
-        let t361 = t58 * t266 - t61 * t267 - t62 * t270 + t308 * t263 + t309 * t269
-            + t21.1 * t355 - t21.0 * t356;
-        let t362 = t59 * t267 - t61 * t266 - t63 * t270 - (t57 * t268 + t55 * t263)
-            - ((t71 * t273 - t72 * t274 + t69 * t277 - (t64 * t276 + t310 * t275)
-                - ((t23.0 * t348 + t23.1 * t349) + t20 * t352 + t160 * t353))
-                + t20 * t360);
-        let t363 = t5 * t268 - ((t56 * t270 + t309 * t267)) + t21.1 * t357
-            - t21.0 * t358;
-        let t364 = t5 * t269
-            + (t57 * t266 + nalgebra::convert::<f64, T>(0.08877_f64) * t270) - t359;
-        let t365 = t18.0 * t363 + t18.1 * t364;
-        let t366 = t4 * t262 - ((t52 * t15.1 * t261 - t51 * qd[5])) + t18.1 * t363
-            - t18.0 * t364;
-        let t367 = t4 * t263 + (t307 * qd[5] - t306 * t15.0 * t261)
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t263
-                - ((t55 * t267 - t308 * t266)) + t360);
-        let t368 = t3 * t259
-            - nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t261 + t15.1 * t366
-            + t15.0 * t367;
-        let t369 = t50 * t261 + t3 * t260 + t4 * t260
-            - ((t307 * t15.1 * t261 - t51 * t15.0 * t261)) + t365;
-        let t370 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t371 = t106 * qd[12] * t28.1 - t253 * qd[12] * t28.0;
-        let t372 = nalgebra::convert::<f64, T>(0.16_f64) * t371
-            - ((nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * qd[12] * t28.1
-                * t28.0
-                + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * qd[12] * t28.0
-                    * t28.0
-                - nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * qd[12] * t28.1
-                    * t28.1));
-        let t373 = t27.1 * t371 - qd[11] * t27.0 * t107 - t109 * qd[11] * t27.1;
-        let t374 = t113 * qd[10] * t45
-            - nalgebra::convert::<f64, T>(0.004865112800000002_f64) * qd[10] * t25.1
-                * t25.0
-            - nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * qd[10] * t46;
-        let t375 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t376 = t375 * qd[10] * t25.0 + t115 * qd[10] * t25.1;
+        let t346 = t345 * t69;
+        let t347 = t346 - t344;
+        let t348 = t2 * (t344 + t346);
+        let t349 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t350 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t351 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t352 = t343 - t341;
+        let t353 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t352
+            + t342 * t25.1 * t25.0;
+        let t354 = t350 + t351 + t353;
+        let t355 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t356 = t345 * t27;
+        let t357 = t355 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t356;
+        let t358 = t354 - t357;
+        let t359 = t22.1 * t22.1;
+        let t360 = t22.0 * t22.0;
+        let t361 = t359 - t360;
+        let t362 = t344 - nalgebra::convert::<f64, T>(0.176_f64) * t69;
+        let t363 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t364 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t365 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t366 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t367 = t366 * t25.0 - t365 * t25.1;
+        let t368 = t364 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t367;
+        let t369 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t370 = t369 * qd[10] * t25.0 + t366 * qd[10] * t25.1;
+        let t371 = t2 * t361 * t362 - t349 * qd[9] * t22.1 * t22.0 * t358
+            + t363 * qd[9] * t360 * t368 - t349 * qd[9] * t359 * t368
+            + t363 * t22.1 * t22.0 * t370;
+        let t372 = t348 + t371;
+        let t373 = t2 * (t347 + t372);
+        let t374 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t375 = t2 * (t354 + t357);
+        let t376 = t2 * t361 * t358 - t349 * t22.1 * t22.0 * t368;
         (
+            t346,
+            t347,
             t348,
             t349,
             t350,
@@ -2599,50 +2652,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t403,
         t404,
         t405,
+        t406,
+        t407,
     ) = {
-        let t377 = t115 * qd[10] * t25.0 - t96 * qd[10] * t25.1;
-        let t378 = t118 * qd[10] * t25.1 - t237 * qd[10] * t25.0;
-        let t379 = t90 * qd[10] * t25.1 + t118 * qd[10] * t25.0;
-        let t380 = t122 * t378;
-        let t381 = t380 - t374;
-        let t382 = t111 * qd[10] * t45
-            - nalgebra::convert::<f64, T>(0.002432556400000001_f64) * qd[10] * t46
+        let t377 = t374 + t375 + t376;
+        let t378 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t379 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t380 = t379 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t351
+            - t353 + t356;
+        let t381 = t378 + t380;
+        let t382 = t377 - t381;
+        let t383 = t20.1 * t20.1;
+        let t384 = t20.0 * t20.0;
+        let t385 = t383 - t384;
+        let t386 = t372 - t347;
+        let t387 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t388 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t389 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t390 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t391 = t389 * t25.1 * t25.0 - t390 * t352 - t151 * t35 - t388;
+        let t392 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t393 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t394 = t365 * t25.0 + t393 * t25.1;
+        let t395 = t394 - t392;
+        let t396 = t22.1 * t391 - t22.0 * t395;
+        let t397 = t387 + t396;
+        let t398 = t389 * qd[10] * t343
+            - nalgebra::convert::<f64, T>(0.002432556400000001_f64) * qd[10] * t341
             + nalgebra::convert::<f64, T>(0.005467262600000001_f64) * qd[10] * t25.1
-                * t25.0 - t29 * t379;
-        let t383 = t374 - nalgebra::convert::<f64, T>(0.176_f64) * t378;
-        let t384 = t104 * (t374 + t380);
-        let t385 = t104 * t44 * t383 - t108 * qd[9] * t24.1 * t24.0 * t133
-            + t30 * qd[9] * t43 * t130 - t108 * qd[9] * t42 * t130
-            + t30 * t24.1 * t24.0 * t376;
-        let t386 = t24.1 * t382 - qd[9] * t24.0 * t131 - qd[9] * t24.1 * t132
-            + t24.0 * t377;
-        let t387 = qd[9] * t24.1 * t131 + t24.0 * t382 - qd[9] * t24.0 * t132
-            - t24.1 * t377;
-        let t388 = t24.1 * t378 - qd[9] * t24.0 * t124 + t138 * qd[9] * t24.1;
-        let t389 = qd[9] * t24.1 * t124 + t24.0 * t378 + t138 * qd[9] * t24.0;
-        let t390 = t384 + t385;
-        let t391 = t384 - t385;
-        let t392 = qd[9] * t42 * t133 - qd[9] * t43 * t133 + t24.1 * t24.0 * t383
-            - t370 * qd[9] * t24.1 * t24.0 * t130 - t44 * t376;
-        let t393 = t390 - t381;
-        let t394 = t104 * (t381 + t390);
-        let t395 = t104 * t41 * t393 - t108 * qd[8] * t23.1 * t23.0 * t149
-            - t30 * qd[8] * t40 * t146 + t108 * qd[8] * t39 * t146
-            + t30 * t23.1 * t23.0 * t386;
-        let t396 = t23.1 * t388 - qd[8] * t23.0 * t140 - qd[8] * t23.1 * t141
-            + t23.0 * t379;
-        let t397 = qd[8] * t23.1 * t140 + t23.0 * t388 - qd[8] * t23.0 * t141
-            - t23.1 * t379;
-        let t398 = t156 * t389;
-        let t399 = t394 + t395 + t398;
-        let t400 = t158 * t396;
-        let t401 = t391 - t400;
-        let t402 = t394 - t395 + t398 - t400;
-        let t403 = t23.1 * t392 - qd[8] * t23.0 * t147 - qd[8] * t23.1 * t148
-            + t23.0 * t387 - t160 * t396 + t19 * t389;
-        let t404 = t20 * t397;
-        let t405 = (qd[8] * t39 * t149 - qd[8] * t40 * t149 + t23.1 * t23.0 * t393
-            + t370 * qd[8] * t23.1 * t23.0 * t146 - t41 * t386) + t404;
+                * t25.0 - t151 * t71;
+        let t399 = t366 * qd[10] * t25.0 - t365 * qd[10] * t25.1;
+        let t400 = t22.1 * t398 - qd[9] * t22.0 * t391 - qd[9] * t22.1 * t395
+            + t22.0 * t399;
+        let t401 = t2 * t385 * t386 - t349 * qd[8] * t20.1 * t20.0 * t382
+            - t363 * qd[8] * t384 * t397 + t349 * qd[8] * t383 * t397
+            + t363 * t20.1 * t20.0 * t400;
+        let t402 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t403 = t402 * t73;
+        let t404 = t373 + t401 + t403;
+        let t405 = t348 - t371;
+        let t406 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t407 = t406 * t72;
         (
             t377,
             t378,
@@ -2673,11 +2723,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t403,
             t404,
             t405,
+            t406,
+            t407,
         )
     };
     let (
-        t406,
-        t407,
         t408,
         t409,
         t410,
@@ -2705,67 +2755,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t432,
         t433,
         t434,
+        t435,
+        t436,
+        t437,
+        t438,
     ) = {
-        let t406 = t22 * t397
-            - ((qd[8] * t23.1 * t147 + t23.0 * t392 - qd[8] * t23.0 * t148
-                - t23.1 * t387));
-        let t407 = t399 - t401;
-        let t408 = t104 * (t399 + t401);
-        let t409 = t104 * t38 * t407 - t108 * qd[7] * t21.1 * t21.0 * t171
-            + t30 * qd[7] * t37 * t168 - t108 * qd[7] * t36 * t168
-            - t108 * t21.1 * t21.0 * t403;
-        let t410 = qd[7] * t21.1 * t169 - t21.0 * t405 - qd[7] * t21.0 * t170
-            + t21.1 * t406;
-        let t411 = t21.1 * t396 - qd[7] * t21.0 * t162 - qd[7] * t21.1 * t163
-            - t21.0 * t389;
-        let t412 = qd[7] * t21.1 * t162 + t21.0 * t396 - qd[7] * t21.0 * t163
-            + t21.1 * t389;
-        let t413 = t408 + t409;
-        let t414 = t178 * t411;
-        let t415 = t402 + t414;
-        let t416 = t408 - t409 + t414;
-        let t417 = (qd[7] * t21.0 * t169 + t21.1 * t405 + qd[7] * t21.1 * t170
-            + t21.0 * t406) - t404;
-        let t418 = qd[7] * t36 * t171 - qd[7] * t37 * t171 + t21.1 * t21.0 * t407
-            - t370 * qd[7] * t21.1 * t21.0 * t168 + t38 * t403 - t20 * t412;
-        let t419 = t413 - t415;
-        let t420 = t104 * (t413 + t415);
-        let t421 = t104 * t35 * t419 - t108 * qd[6] * t18.1 * t18.0 * t190
-            + t30 * qd[6] * t34 * t187 - t108 * qd[6] * t33 * t187
-            - t108 * t18.1 * t18.0 * t417;
-        let t422 = t18.1 * t411 - qd[6] * t18.0 * t181 - qd[6] * t18.1 * t182
-            - t18.0 * t397;
-        let t423 = qd[6] * t18.1 * t181 + t18.0 * t411 - qd[6] * t18.0 * t182
-            + t18.1 * t397;
-        let t424 = t196 * t412;
-        let t425 = t420 + t421 + t424;
-        let t426 = t15.1 * t422 - qd[5] * t15.0 * t199 + qd[5] * t15.1 * t200
-            + t15.0 * t412;
-        let t427 = t104 * (t416 + t425)
-            - ((t104 * (t31 - t32) * (t425 - t416)
-                - t108 * qd[5] * t15.1 * t15.0 * (t202 - t203) + t30 * qd[5] * t32 * t205
-                - t108 * qd[5] * t31 * t205
-                - t108 * t15.1 * t15.0
-                    * (t17 * t422
-                        - ((t18.1 * t418 - qd[6] * t18.0 * t188 + qd[6] * t18.1 * t189
-                            + t18.0 * t410)))));
-        let t428 = t14.1 * t426 - qd[4] * t14.0 * t208 - qd[4] * t14.1 * t209
-            - t14.0 * t423;
-        let t429 = t373 + t428;
-        let t430 = qd[2] * t211
-            + (qd[11] * t27.1 * t107 + t27.0 * t371 - t109 * qd[11] * t27.0
-                + qd[4] * t14.1 * t208 + t14.0 * t426 - qd[4] * t14.0 * t209
-                + t14.1 * t423);
-        let t431 = nalgebra::convert::<f64, T>(70.45700399999998_f64) * t256
-            - ((t0 * t256 - t48 * qd[2] + t2 * t257 - t49 * qd[2] + t27.0 * t341
-                + t27.1 * t342 + t14.0 * t368 + t14.1 * t369
-                + nalgebra::convert::<f64, T>(3.2_f64) * t256));
-        let t432 = t431 - t430;
-        let t433 = t430 + t431;
-        let t434 = t429 - qd[2] * t212;
+        let t408 = t405 - t407;
+        let t409 = t2 * (t404 + t408);
+        let t410 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t411 = t2 * (t377 + t381);
+        let t412 = t2 * t385 * t382 + t349 * t20.1 * t20.0 * t397;
+        let t413 = t402 * t43;
+        let t414 = t410 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t411 + t412
+            + t413;
+        let t415 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t416 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t417 = t416 + t375 - t376;
+        let t418 = t406 * t38;
+        let t419 = t415 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t417
+            - t418;
+        let t420 = t414 - t419;
+        let t421 = t18.1 * t18.1;
+        let t422 = t18.0 * t18.0;
+        let t423 = t421 - t422;
+        let t424 = t404 - t408;
+        let t425 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t426 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t427 = t22.1 * t22.0 * t358 + t361 * t368 - t426;
+        let t428 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t429 = t22.0 * t391 + t22.1 * t395;
+        let t430 = t428 - t429;
+        let t431 = t20.1 * t427 - t20.0 * t430;
+        let t432 = t129 * t38;
+        let t433 = t425 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t431
+            - t432 + t132 * t43;
+        let t434 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t435 = qd[9] * t359 * t358 - qd[9] * t360 * t358 + t22.1 * t22.0 * t362
+            - t434 * qd[9] * t22.1 * t22.0 * t368 - t361 * t370;
+        let t436 = qd[9] * t22.1 * t391 + t22.0 * t398 - qd[9] * t22.0 * t395
+            - t22.1 * t399;
+        let t437 = t20.1 * t435 - qd[8] * t20.0 * t427 - qd[8] * t20.1 * t430
+            + t20.0 * t436 - t129 * t72 + t132 * t73;
+        let t438 = t2 * t423 * t424 - t349 * qd[7] * t18.1 * t18.0 * t420
+            + t363 * qd[7] * t422 * t433 - t349 * qd[7] * t421 * t433
+            - t349 * t18.1 * t18.0 * t437;
         (
-            t406,
-            t407,
             t408,
             t409,
             t410,
@@ -2793,13 +2827,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t432,
             t433,
             t434,
+            t435,
+            t436,
+            t437,
+            t438,
         )
     };
     let (
-        t435,
-        t436,
-        t437,
-        t438,
         t439,
         t440,
         t441,
@@ -2825,59 +2859,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t461,
         t462,
         t463,
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
     ) = {
-        let t435 = t0 * t255 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2]
-            + t1 * (t255 + nalgebra::convert::<f64, T>(0.2022_f64) * qd[2])
-            + t1 * (t255 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) + t2 * t255
-            - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2] + t27.1 * t341
-            - t27.0 * t342 + t14.1 * t368 - t14.0 * t369
-            - nalgebra::convert::<f64, T>(70.45700399999998_f64) * t255;
-        let t436 = t434 + t435;
-        let t437 = t434 - t435;
-        let t438 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t439 = t208 * t259 + t209 * t260;
-        let t440 = t427 + t209 * t260 + t208 * t259;
-        let t441 = t104 * (t440 - t439);
-        let t442 = t208 * t261 + t423;
-        let t443 = nalgebra::convert::<f64, T>(16.787002_f64) * t260 - t369;
-        let t444 = t443 - t442;
-        let t445 = t442 + t443;
-        let t446 = t426 - t209 * t261;
-        let t447 = t368 - nalgebra::convert::<f64, T>(16.787002_f64) * t259;
-        let t448 = t446 + t447;
-        let t449 = t446 - t447;
-        let t450 = t104 * t14.1 * t444 - t438 * t14.0 * t448;
-        let t451 = t104 * t14.0 * t444 + t104 * t14.1 * t448;
-        let t452 = t104 * t14.1 * t445 + t438 * t14.0 * t449;
-        let t453 = t104 * t14.1 * t449 - t104 * t14.0 * t445;
-        let t454 = t15.0 * t199 * t261 - t15.1 * t200 * t261;
-        let t455 = t15.1 * t200 * t261 - t15.0 * t199 * t261;
-        let t456 = qd[6] * t33 * t190 - qd[6] * t34 * t190 + t18.1 * t18.0 * t419
-            - t370 * qd[6] * t18.1 * t18.0 * t187 + t35 * t417
-            - (t15.1 * t204 * t261 + qd[5] * t207 + t199 * t260);
-        let t457 = t15.0 * t205 * t261 - t15.1 * t202 * t261 + t201 * t262
-            - ((t305 * t15.0 * t261
-                - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t15.1 * t261
-                + t54 * qd[5] + t52 * t262 + t307 * t260
-                - ((t60 * t270 - t62 * t266 - t63 * t267 + t55 * t269 - t308 * t268
-                    + t21.0 * t355 + t21.1 * t356 - t20 * t359))));
-        let t458 = t17 * t423
-            - ((qd[6] * t18.1 * t188 + t18.0 * t418 + qd[6] * t18.0 * t189
-                - t18.1 * t410)) + qd[5] * t206 + t15.0 * t204 * t261 + t200 * t260;
-        let t459 = t305 * t15.1 * t261
-            - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t15.0 * t261
-            + t53 * qd[5] + t306 * t263 - t51 * t260 + t18.1 * t361 - t18.0 * t362
-            - t16 * t365 + t15.0 * t203 * t261 - t15.1 * t205 * t261 - t201 * t263;
-        let t460 = t412 - qd[5] * t199;
-        let t461 = t15.0 * t201 * t261
-            - nalgebra::convert::<f64, T>(11.817002_f64) * t263 + t367;
-        let t462 = t460 + t461;
-        let t463 = t460 - t461;
+        let t439 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t440 = t439 * t74;
+        let t441 = t409 - t438 + t440;
+        let t442 = t409 + t438;
+        let t443 = t373 - t401 + t403 - t407;
+        let t444 = t443 + t440;
+        let t445 = t2 * (t442 + t444);
+        let t446 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t447 = t2 * (t414 + t419);
+        let t448 = t2 * t423 * t420 - t349 * t18.1 * t18.0 * t433;
+        let t449 = t446 + t447 + t448;
+        let t450 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t451 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t452 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t453 = t452 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t411 - t412
+            + t413 - t418;
+        let t454 = t439 * t45;
+        let t455 = t450 + t451 + t453 + t454;
+        let t456 = t449 - t455;
+        let t457 = t16.1 * t16.1;
+        let t458 = t16.0 * t16.0;
+        let t459 = t457 - t458;
+        let t460 = t442 - t444;
+        let t461 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t462 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t463 = t462 - ((t20.1 * t20.0 * t382 - t385 * t397) + t121 * t49);
+        let t464 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t465 = (t20.0 * t427 + t20.1 * t430);
+        let t466 = t134 * t49 - t465 - t464;
+        let t467 = t18.1 * t463 - t18.0 * t466;
+        let t468 = t132 * t50 - t467 - t461;
+        let t469 = t121 * t75;
         (
-            t435,
-            t436,
-            t437,
-            t438,
             t439,
             t440,
             t441,
@@ -2903,15 +2924,15 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t461,
             t462,
             t463,
+            t464,
+            t465,
+            t466,
+            t467,
+            t468,
+            t469,
         )
     };
     let (
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
         t470,
         t471,
         t472,
@@ -2935,45 +2956,66 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t490,
         t491,
         t492,
+        t493,
+        t494,
+        t495,
+        t496,
+        t497,
+        t498,
     ) = {
-        let t464 = t422 + qd[5] * t200;
-        let t465 = t366 + t15.1 * t201 * t261
-            - nalgebra::convert::<f64, T>(11.817002_f64) * t262;
-        let t466 = t464 + t465;
-        let t467 = t464 - t465;
-        let t468 = t455 - t454;
-        let t469 = t454 + t455;
-        let t470 = t104 * t15.1 * t462 - t438 * t15.0 * t466;
-        let t471 = (t104 * t15.0 * (t456 + t457) + t104 * t15.1 * (t458 + t459));
-        let t472 = t104 * t15.1 * t463 - t438 * t15.0 * t467;
-        let t473 = (t104 * t15.0 * (t456 - t457) + t104 * t15.1 * (t458 - t459));
-        let t474 = t14.1 * t470 - t438 * t14.0 * t468;
-        let t475 = t14.0 * t470 + t104 * t14.1 * t468;
-        let t476 = t14.1 * t472 - t438 * t14.0 * t469;
-        let t477 = t14.0 * t472 + t104 * t14.1 * t469;
-        let t478 = t181 * t266 + t182 * t267;
-        let t479 = t188 * t267 + t189 * t266 - (t181 * t268 + t182 * t269);
-        let t480 = t182 * t267 + t181 * t266;
-        let t481 = t418 + t186 * t267 + t189 * t270 - t181 * t263;
-        let t482 = t184 * t267 - t187 * t266 + t183 * t268 - t362;
-        let t483 = t481 + t482;
-        let t484 = t481 - t482;
-        let t485 = t188 * t270 - t186 * t266 - t182 * t263 - t410;
-        let t486 = t361 + t187 * t267 - t185 * t266 + t183 * t269;
-        let t487 = t485 + t486;
-        let t488 = t485 - t486;
-        let t489 = t416 + t182 * t269 + t181 * t268 - (t189 * t266 + t188 * t267);
-        let t490 = t479 + t489;
-        let t491 = t397 + t181 * t270;
-        let t492 = nalgebra::convert::<f64, T>(11.171002_f64) * t269 - t183 * t266
-            - t364;
+        let t470 = (qd[8] * t383 * t382 - qd[8] * t384 * t382 + t20.1 * t20.0 * t386
+            + t434 * qd[8] * t20.1 * t20.0 * t397 - t385 * t400) + t469;
+        let t471 = t134 * t75
+            - ((qd[8] * t20.1 * t427 + t20.0 * t435 - qd[8] * t20.0 * t430
+                - t20.1 * t436));
+        let t472 = (qd[7] * t18.0 * t463 + t18.1 * t470 + qd[7] * t18.1 * t466
+            + t18.0 * t471) - t469;
+        let t473 = t2 * t459 * t460 - t349 * qd[6] * t16.1 * t16.0 * t456
+            + t363 * qd[6] * t458 * t468 - t349 * qd[6] * t457 * t468
+            - t349 * t16.1 * t16.0 * t472;
+        let t474 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t475 = t474 * t77;
+        let t476 = t445 + t473 + t475;
+        let t477 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t478 = t2 * (t449 + t455);
+        let t479 = t2 * t459 * t456 - t349 * t16.1 * t16.0 * t468;
+        let t480 = t474 * t57;
+        let t481 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t477 + t478
+            + t479 + t480;
+        let t482 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t483 = t482 + t451 + t447 - t448 + t454;
+        let t484 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t483;
+        let t485 = t15.1 * t15.1;
+        let t486 = t15.0 * t15.0;
+        let t487 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t488 = t18.1 * t18.0 * t420 + t423 * t433 - t121 * t56 - t487;
+        let t489 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t490 = t18.0 * t463 + t18.1 * t466;
+        let t491 = t489 + t490;
+        let t492 = t16.1 * t488 + t16.0 * t491;
+        let t493 = t111 * t52 - t492 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t494 = qd[7] * t421 * t420 - qd[7] * t422 * t420 + t18.1 * t18.0 * t424
+            - t434 * qd[7] * t18.1 * t18.0 * t433 + t423 * t437 - t121 * t77;
+        let t495 = qd[7] * t18.1 * t463 - t18.0 * t470 - qd[7] * t18.0 * t466
+            + t18.1 * t471;
+        let t496 = t2 * (t441 + t476)
+            - ((t2 * (t485 - t486) * (t476 - t441)
+                - t349 * qd[5] * t15.1 * t15.0 * (t481 - t484)
+                + t363 * qd[5] * t486 * t493 - t349 * qd[5] * t485 * t493
+                - t349 * t15.1 * t15.0
+                    * (t111 * t76
+                        - ((t16.1 * t494 - qd[6] * t16.0 * t488 + qd[6] * t16.1 * t491
+                            + t16.0 * t495)))));
+        out0[(2, 2)] = t2
+            * (t200 * t81 + t65 * t86 + t339 + t340 * t201 + t496
+                + nalgebra::convert::<f64, T>(0.3_f64) * t202
+                - nalgebra::convert::<f64, T>(0.124_f64) * t203
+                - (t65 * t86 + t200 * t81));
+        let t497 = t496 + t63 * t113 + t59 * t106;
+        let t498 = t59 * t106 + t63 * t113;
+        out0[(4, 2)] = t2 * (t497 + t498) - (t13.1 * t63 + t13.0 * t59) * t81 - t64 * t86
+            + t169 * t215;
         (
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
             t470,
             t471,
             t472,
@@ -2997,15 +3039,15 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t490,
             t491,
             t492,
+            t493,
+            t494,
+            t495,
+            t496,
+            t497,
+            t498,
         )
     };
     let (
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
         t499,
         t500,
         t501,
@@ -3029,46 +3071,73 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t519,
         t520,
         t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+        t528,
     ) = {
-        let t493 = t492 - t491;
-        let t494 = t491 + t492;
-        let t495 = t411 - t182 * t270;
-        let t496 = t363
-            - (nalgebra::convert::<f64, T>(11.171002_f64) * t268 + t183 * t267);
-        let t497 = t495 + t496;
-        let t498 = t495 - t496;
-        let t499 = t478 + t480;
-        let t500 = t480 - t478;
-        let t501 = t104 * t18.1 * t493 - t438 * t18.0 * t497;
-        let t502 = t104 * t18.0 * t493 + t104 * t18.1 * t497;
-        let t503 = t104 * t18.1 * t494 + t438 * t18.0 * t498;
-        let t504 = t104 * t18.1 * t498 - t104 * t18.0 * t494;
-        let t505 = t15.1 * t501 + t104 * t15.0 * t499;
-        let t506 = (t15.0 * (t104 * t18.1 * t483 - t438 * t18.0 * t487 - t16 * t502)
-            - t438 * t15.1 * t490);
-        let t507 = t104 * t15.0 * t500 - t15.1 * t503;
-        let t508 = (t15.0 * (t104 * t18.1 * t484 - t438 * t18.0 * t488 - t16 * t504)
-            - t438 * t15.1 * (t489 - t479));
-        let t509 = t14.1 * t505 - t14.0 * t502;
-        let t510 = t14.0 * t505 + t14.1 * t502;
-        let t511 = t14.1 * t507 - t14.0 * t504;
-        let t512 = t14.0 * t507 + t14.1 * t504;
-        let t513 = t162 * t273 + t163 * t274;
-        let t514 = t169 * t274 - t170 * t273 - (t162 * t275 + t163 * t276);
-        let t515 = t163 * t274 + t162 * t273;
-        let t516 = t167 * t274 - t170 * t277 + t162 * t271 - t405;
-        let t517 = t165 * t274 - t168 * t273 + t164 * t275 - t356;
-        let t518 = t516 + t517;
-        let t519 = t516 - t517;
-        let t520 = t406 + t169 * t277 - t167 * t273 + t163 * t271;
-        let t521 = t355 + t168 * t274 - t166 * t273 + t164 * t276;
+        let t499 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t477 + t478 - t479
+            + t480;
+        let t500 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t501 = t500 + t111 * t61 - ((t16.0 * t488 - t16.1 * t491));
+        let t502 = qd[6] * t457 * t456 - qd[6] * t458 * t456 + t16.1 * t16.0 * t460
+            - t434 * qd[6] * t16.1 * t16.0 * t468 + t459 * t472
+            - (t15.1 * t499 * t107 + qd[5] * t501 + t53 * t113);
+        let t503 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t504 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t505 = t390 * t157;
+        let t506 = t365 * t154;
+        let t507 = t504 * t163 - t505 - t506 + t26 * t170 - t155 * t160;
+        let t508 = t162 * t153;
+        let t509 = t24 * t170;
+        let t510 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t157 - t390 * t163
+            - t393 * t154 + t508 + t509;
+        let t511 = t350 * t156 + t364 * t148 - t388 * t145 + t146 * t167 - t175 * t150
+            + t25.1 * t507 - t25.0 * t510;
+        let t512 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t513 = t364 * t156 + t355 * t148 - t392 * t145 - (t33 * t144 + t23 * t150)
+            - ((t512 * t154 - t365 * t163 - t393 * t157 + t24 * t160 + t26 * t153)
+                + t151 * t176);
+        let t514 = t374 * t147 + t387 * t140 - t426 * t138 + t32 * t143 - t139 * t150
+            + t22.1 * t511 - t22.0 * t513;
+        let t515 = t428 * t138 - t387 * t147 - t378 * t140 + t174 * t143 - t41 * t137
+            - ((t379 * t145 - t388 * t156 - t392 * t148 + t23 * t167 + t175 * t144
+                + t25.0 * t507 + t25.1 * t510 + t151 * t171));
+        let t516 = t410 * t135 + t425 * t127 + t462 * t124 - (t184 * t133 + t125 * t142)
+            + t20.1 * t514 - t20.0 * t515 - t129 * t185;
+        let t517 = t425 * t135 + t415 * t127 - t464 * t124 + t48 * t123 - t19 * t133
+            + t416 * t138 - t426 * t147 - t428 * t140 + t21 * t150 - t180 * t137
+            + t22.0 * t511 + t22.1 * t513 - t121 * t185;
+        let t518 = t15.0 * t493 * t107 - t15.1 * t481 * t107 + t62 * t109
+            - ((t503 * t15.0 * t107
+                - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t15.1 * t107
+                + t500 * qd[5] + t60 * t109 + t190 * t113
+                - ((t482 * t116 - t487 * t126 - t489 * t118 + t17 * t131 - t191 * t115
+                    + t18.0 * t516 + t18.1 * t517 - t121 * t186))));
+        let t519 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t520 = t519 + t16.1 * t16.0 * t456 + t459 * t468;
+        let t521 = t111 * t79
+            - ((qd[6] * t16.1 * t488 + t16.0 * t494 + qd[6] * t16.0 * t491
+                - t16.1 * t495)) + qd[5] * t520 + t15.0 * t499 * t107 + t58 * t113;
+        let t522 = t446 * t126 - t461 * t118 - t487 * t116 + t191 * t120 + t117 * t131
+            + t18.1 * t516 - t18.0 * t517;
+        let t523 = t450 * t118 - t461 * t126 - t489 * t116 - (t55 * t115 + t17 * t120)
+            - ((t462 * t135 - t464 * t127 + t452 * t124 - (t19 * t142 + t184 * t123)
+                - ((t20.0 * t514 + t20.1 * t515) + t121 * t181 + t129 * t178))
+                + t121 * t192);
+        let t524 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t525 = t503 * t15.1 * t107
+            - nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t15.0 * t107
+            + t519 * qd[5] + t189 * t120 - t54 * t113 + t16.1 * t522 - t16.0 * t523
+            - t524 * t195 + t15.0 * t484 * t107 - t15.1 * t493 * t107 - t62 * t120;
+        let t526 = (t2 * t15.0 * (t502 - t518) + t2 * t15.1 * (t521 - t525));
+        let t527 = t15.1 * t58 - t15.0 * t53;
+        out0[(5, 2)] = t13.1 * t527 * t81 - t526 - t13.0 * t527 * t86 + t169 * t227;
+        let t528 = t494 + t483 * t118 + t491 * t116 - t46 * t120;
         (
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
             t499,
             t500,
             t501,
@@ -3092,16 +3161,16 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t519,
             t520,
             t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+            t527,
+            t528,
         )
     };
     let (
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
         t529,
         t530,
         t531,
@@ -3124,45 +3193,50 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t548,
         t549,
         t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
     ) = {
-        let t522 = t520 + t521;
-        let t523 = t520 - t521;
-        let t524 = t402 + t170 * t273 - t169 * t274 + t163 * t276 + t162 * t275;
-        let t525 = t514 + t524;
-        let t526 = t162 * t277 + t389;
-        let t527 = nalgebra::convert::<f64, T>(7.943002_f64) * t276 - t164 * t273 - t358;
-        let t528 = t527 - t526;
-        let t529 = t526 + t527;
-        let t530 = t396 - t163 * t277;
-        let t531 = t357
-            - (nalgebra::convert::<f64, T>(7.943002_f64) * t275 + t164 * t274);
-        let t532 = t530 + t531;
-        let t533 = t530 - t531;
-        let t534 = t513 + t515;
-        let t535 = t515 - t513;
-        let t536 = t104 * t21.0 * t518;
-        let t537 = t104 * t21.1 * t522;
-        let t538 = t104 * t21.1 * t518 - t438 * t21.0 * t522;
-        let t539 = t104 * t21.1 * t528 - t438 * t21.0 * t532;
-        let t540 = t104 * t21.0 * t528 + t104 * t21.1 * t532;
-        let t541 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t542 = t541 * t534;
-        let t543 = t438 * t525 + t20 * t540;
-        let t544 = t104 * t21.0 * t519;
-        let t545 = t104 * t21.1 * t523;
-        let t546 = t104 * t21.1 * t519 - t438 * t21.0 * t523;
-        let t547 = t104 * t21.1 * t529 + t438 * t21.0 * t533;
-        let t548 = t104 * t21.1 * t533 - t104 * t21.0 * t529;
-        let t549 = t541 * t535;
-        let t550 = t438 * (t524 - t514) + t20 * t548;
+        let t529 = t449 * t118 - t468 * t126 + t57 * t115 - t523;
+        let t530 = t528 - t529;
+        let t531 = t488 * t116 - t483 * t126 - t51 * t120 - t495;
+        let t532 = t522 + t468 * t118 - t455 * t126 + t57 * t131;
+        let t533 = t531 - t532;
+        let t534 = t441 + t51 * t131 + t46 * t115 - (t491 * t126 + t488 * t118);
+        let t535 = t488 * t118 + t491 * t126 - (t46 * t115 + t51 * t131);
+        let t536 = (t15.0 * (t2 * t16.1 * t530 - t199 * t16.0 * t533 - t524 * t239)
+            - t199 * t15.1 * (t534 - t535));
+        let t537 = t16.1 * t51 + t16.0 * t46;
+        out0[(6, 2)] = t169 * t241 - t536 - (t13.1 * t15.1 * t537 + t13.0 * t52) * t81
+            - (t13.1 * t52 - t13.0 * t15.1 * t537) * t86;
+        let t538 = t453 * t127 - t466 * t124 + t39 * t133 - t470;
+        let t539 = t414 * t127 - t433 * t135 + t50 * t123 - t517;
+        let t540 = t538 - t539;
+        let t541 = t471 + t463 * t124 - t453 * t135 + t44 * t133;
+        let t542 = t516 + t433 * t127 - t419 * t135 + t50 * t142;
+        let t543 = t541 - t542;
+        let t544 = t2 * t18.1 * t540 - t199 * t18.0 * t543;
+        let t545 = t443 + t466 * t135 - t463 * t127 + t44 * t142 + t39 * t123;
+        let t546 = t463 * t127 - t466 * t135 - (t39 * t123 + t44 * t142);
+        let t547 = t199 * (t545 - t546) + t121 * t253;
+        let t548 = t2 * t18.0 * t540;
+        let t549 = t2 * t18.1 * t543;
+        let t550 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t551 = t550 * t251;
+        let t552 = (t15.0 * (t16.1 * t544 + t16.0 * t547 + t524 * t255)
+            - t15.1 * (t548 + t549 - t551));
+        let t553 = t18.1 * t44 + t18.0 * t39;
+        let t554 = t15.0 * t45 - t15.1 * t16.1 * t553;
+        out0[(7, 2)] = (t13.1 * t554 + t13.0 * t16.0 * t553) * t81 - t552
+            - (t13.0 * t554 - t13.1 * t16.0 * t553) * t86 + t169 * t257;
+        let t555 = t435 - (t417 * t140 + t430 * t138 + t31 * t143);
+        let t556 = t397 * t147 - t377 * t140 + t43 * t137 - t515;
+        let t557 = t555 - t556;
         (
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
-            t528,
             t529,
             t530,
             t531,
@@ -3185,16 +3259,16 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t548,
             t549,
             t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
         )
     };
     let (
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
         t558,
         t559,
         t560,
@@ -3217,47 +3291,49 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t577,
         t578,
         t579,
+        t580,
+        t581,
+        t582,
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
     ) = {
-        let t551 = t18.1 * t539 + t104 * t18.0 * t534;
-        let t552 = t18.0 * t539 - t438 * t18.1 * t534;
-        let t553 = t104 * t18.0 * t535 - t18.1 * t547;
-        let t554 = t18.0 * t547 + t438 * t18.1 * t535;
-        let t555 = t15.1 * t551 + t15.0 * t540;
-        let t556 = (t15.0 * (t18.1 * t538 + t18.0 * t543 - t16 * t552)
-            - t15.1 * (t536 + t537 - t542));
-        let t557 = t15.1 * t553 + t15.0 * t548;
-        let t558 = (t15.0 * (t18.1 * t546 + t18.0 * t550 + t16 * t554)
-            - t15.1 * (t544 + t545 - t549));
-        let t559 = t14.1 * t555 - t14.0 * t552;
-        let t560 = t14.0 * t555 + t14.1 * t552;
-        let t561 = t14.1 * t557 + t14.0 * t554;
-        let t562 = t14.0 * t557 - t14.1 * t554;
-        let t563 = t141 * t282 - t140 * t281;
-        let t564 = t141 * t284 - t140 * t283 - (t147 * t282 + t148 * t281);
-        let t565 = t140 * t281 - t141 * t282;
-        let t566 = t392 - (t145 * t282 + t148 * t285 + t140 * t279);
-        let t567 = t146 * t281 - t143 * t282 + t142 * t283 - t349;
-        let t568 = t566 + t567;
-        let t569 = t566 - t567;
-        let t570 = t147 * t285 - t145 * t281 - t141 * t279 - t387;
-        let t571 = t348 + t146 * t282 - t144 * t281 - t142 * t284;
-        let t572 = t570 + t571;
-        let t573 = t570 - t571;
-        let t574 = t391 + t148 * t281 + t147 * t282 + t140 * t283 - t141 * t284;
-        let t575 = t104 * (t564 + t574);
-        let t576 = t379 - t140 * t285;
-        let t577 = t351
-            - (t142 * t281 + nalgebra::convert::<f64, T>(4.356002_f64) * t284);
-        let t578 = t576 + t577;
-        let t579 = t576 - t577;
+        let t558 = t427 * t138 - t417 * t147 - t37 * t143 - t436;
+        let t559 = t514 + t397 * t140 - t381 * t147 - t43 * t150;
+        let t560 = t558 - t559;
+        let t561 = t2 * t20.1 * t557 - t199 * t20.0 * t560 - t129 * t269;
+        let t562 = t405 + t430 * t147 + t427 * t140 + t31 * t137 - t37 * t150;
+        let t563 = t37 * t150 - t31 * t137 - (t427 * t140 + t430 * t147);
+        let t564 = t2 * (t562 - t563) - t121 * t269;
+        let t565 = t18.1 * t561 - t18.0 * t564;
+        let t566 = (t2 * t20.0 * t557 + t2 * t20.1 * t560);
+        let t567 = t550 * t267;
+        let t568 = t129 * t264;
+        let t569 = (t566 + t567 + t568) - t121 * t271;
+        let t570 = t132 * t269;
+        let t571 = t18.0 * t561;
+        let t572 = t18.1 * t564;
+        let t573 = (t15.0 * (t16.1 * t565 - t16.0 * t569 - t524 * t273)
+            - t15.1 * (t570 + t571 + t572));
+        let t574 = t20.1 * t37 + t20.0 * t31;
+        let t575 = t16.1 * t18.1 * t574 + t16.0 * t38;
+        let t576 = t15.1 * t575 + t15.0 * t18.0 * t574;
+        let t577 = t16.1 * t38 - t16.0 * t18.1 * t574;
+        out0[(8, 2)] = t169 * t275 - t573 - (t13.1 * t576 + t13.0 * t577) * t81
+            - (t13.1 * t577 - t13.0 * t576) * t86;
+        let t578 = t398 + t380 * t148 - t395 * t145 - t28 * t150;
+        let t579 = t354 * t148 - t368 * t156 + t36 * t144 - t513;
+        let t580 = t578 - t579;
+        let t581 = t391 * t145 - t380 * t156 + t42 * t150 - t399;
+        let t582 = t511 + t368 * t148 - t357 * t156 + t36 * t167;
+        let t583 = t581 - t582;
+        let t584 = t2 * t22.1 * t580 - t199 * t22.0 * t583;
+        let t585 = t347 + t395 * t156 - t391 * t148 + t28 * t144 - t42 * t167;
+        let t586 = t391 * t148 - t395 * t156 + t29 * t167 - t28 * t144;
+        let t587 = t585 - t586;
         (
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
             t558,
             t559,
             t560,
@@ -3280,17 +3356,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t577,
             t578,
             t579,
+            t580,
+            t581,
+            t582,
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
         )
     };
     let (
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
         t588,
         t589,
         t590,
@@ -3312,45 +3388,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t606,
         t607,
         t608,
+        t609,
+        t610,
+        t611,
+        t612,
+        t613,
+        t614,
+        t615,
+        t616,
+        t617,
     ) = {
-        let t580 = t388 - t141 * t285;
-        let t581 = t350 + t142 * t282 - nalgebra::convert::<f64, T>(4.356002_f64) * t283;
-        let t582 = t580 + t581;
-        let t583 = t580 - t581;
-        let t584 = t565 - t563;
-        let t585 = t563 + t565;
-        let t586 = t104 * t23.1 * t578 - t438 * t23.0 * t582;
-        let t587 = t104 * t23.0 * t578 + t104 * t23.1 * t582;
-        let t588 = (t104 * t23.0 * t568 + t104 * t23.1 * t572);
-        let t589 = t19 * t587;
-        let t590 = t541 * t584;
-        let t591 = t160 * t586;
-        let t592 = t104 * t23.1 * t568 - t438 * t23.0 * t572 - t160 * t587;
-        let t593 = t575 - t20 * t587;
-        let t594 = t104 * t23.1 * t579 - t438 * t23.0 * t583;
-        let t595 = t104 * t23.0 * t579 + t104 * t23.1 * t583;
-        let t596 = (t104 * t23.0 * t569 + t104 * t23.1 * t573);
-        let t597 = t19 * t595;
-        let t598 = t541 * t585;
-        let t599 = t160 * t594;
-        let t600 = t104 * t23.1 * t569 - t438 * t23.0 * t573 - t160 * t595;
-        let t601 = t104 * (t574 - t564) - t20 * t595;
-        let t602 = t21.0 * t592;
-        let t603 = t21.1 * t593;
-        let t604 = t21.1 * t592 - t21.0 * t593;
-        let t605 = t21.1 * t586 - t438 * t21.0 * t584;
-        let t606 = t21.0 * t586 + t104 * t21.1 * t584;
-        let t607 = (t588 + t590 + t591) - t20 * t606;
-        let t608 = t21.0 * t600;
+        let t588 = t20.1 * t584 + t2 * t20.0 * t587 + t129 * t289;
+        let t589 = t2 * t22.0 * t580;
+        let t590 = t2 * t22.1 * t583;
+        let t591 = t589 + t590 + t121 * t289;
+        let t592 = t18.1 * t588 - t18.0 * t591;
+        let t593 = (t20.0 * t584 - t199 * t20.1 * t587);
+        let t594 = t121 * t287;
+        let t595 = t129 * t286;
+        let t596 = (t593 + t594 + t595) - t121 * t291;
+        let t597 = t132 * t289;
+        let t598 = t18.0 * t588;
+        let t599 = t18.1 * t591;
+        let t600 = (t15.0 * (t16.1 * t592 - t16.0 * t596 - t524 * t293)
+            - t15.1 * (t598 + t599 - t597));
+        let t601 = t29 * t22.1 - t22.0 * t28;
+        let t602 = t18.1 * t20.1 * t601 - t18.0 * t30;
+        let t603 = t16.1 * t602 - t16.0 * t20.0 * t601;
+        let t604 = t18.0 * t20.1 * t601 + t18.1 * t30;
+        let t605 = t15.1 * t603 + t15.0 * t604;
+        let t606 = t16.0 * t602 + t16.1 * t20.0 * t601;
+        out0[(9, 2)] = (t13.1 * t605 - t13.0 * t606) * t81 - t600
+            - (t13.0 * t605 + t13.1 * t606) * t86 + t169 * t295;
+        let t607 = t509 + t512 * t157 + t366 * t154;
+        let t608 = t508 + t504 * t157
+            + nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t163 - t510;
+        let t609 = t607 - t608;
+        let t610 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t611 = t506 + t610 * t163 + t34 * t170;
+        let t612 = t507 + t162 * t160
+            - (t505 + nalgebra::convert::<f64, T>(0.02805339439632_f64) * t163);
+        let t613 = t611 + t612;
+        let t614 = t2 * t25.1 * t609 + t199 * t25.0 * t613;
+        let t615 = t369 * t157 - t393 * t163 + t24 * t153 - t34 * t160;
+        let t616 = t366 * t163 - t365 * t157 + t26 * t160 - t68 * t153;
+        let t617 = t199 * (t615 - t616) + t151 * t306;
         (
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
             t588,
             t589,
             t590,
@@ -3372,18 +3455,18 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t606,
             t607,
             t608,
+            t609,
+            t610,
+            t611,
+            t612,
+            t613,
+            t614,
+            t615,
+            t616,
+            t617,
         )
     };
     let (
-        t609,
-        t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
         t618,
         t619,
         t620,
@@ -3404,48 +3487,51 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t635,
         t636,
         t637,
+        t638,
+        t639,
+        t640,
+        t641,
+        t642,
+        t643,
+        t644,
+        t645,
+        t646,
+        t647,
     ) = {
-        let t609 = t21.1 * t601;
-        let t610 = t21.1 * t600 - t21.0 * t601;
-        let t611 = t21.1 * t594 - t438 * t21.0 * t585;
-        let t612 = t21.0 * t594 + t104 * t21.1 * t585;
-        let t613 = (t596 + t598 + t599) - t20 * t612;
-        let t614 = t18.1 * t605 - t18.0 * t587;
-        let t615 = t18.0 * t605 + t18.1 * t587;
-        let t616 = t18.1 * t611 - t18.0 * t595;
-        let t617 = t18.0 * t611 + t18.1 * t595;
-        let t618 = t15.1 * t614 + t15.0 * t606;
-        let t619 = (t15.0 * (t18.1 * t604 - t18.0 * t607 - t16 * t615)
-            - t15.1 * (t589 + t602 + t603));
-        let t620 = t15.1 * t616 + t15.0 * t612;
-        let t621 = (t15.0 * (t18.1 * t610 - t18.0 * t613 - t16 * t617)
-            - t15.1 * (t597 + t608 + t609));
-        let t622 = t14.1 * t618 - t14.0 * t615;
-        let t623 = t14.0 * t618 + t14.1 * t615;
-        let t624 = t14.1 * t620 - t14.0 * t617;
-        let t625 = t14.0 * t620 + t14.1 * t617;
-        let t626 = t138 * t287 - t124 * t286;
-        let t627 = t131 * t287 - t132 * t286 + t138 * t289 - t124 * t288;
-        let t628 = t124 * t290;
-        let t629 = t124 * t286 - t125 * t287;
-        let t630 = t382 + t129 * t287 - t132 * t290 - t124 * t284;
-        let t631 = t127 * t287 - t130 * t286 + t126 * t288 - t345;
-        let t632 = t630 + t631;
-        let t633 = t630 - t631;
-        let t634 = t131 * t290 - t129 * t286 + t125 * t284 - t377;
-        let t635 = t344 + t130 * t287 - t128 * t286 + t126 * t289;
-        let t636 = t634 + t635;
-        let t637 = t634 - t635;
+        let t618 = t22.1 * t614 + t22.0 * t617;
+        let t619 = t2 * t25.0 * t609;
+        let t620 = t2 * t25.1 * t613;
+        let t621 = nalgebra::convert::<f64, T>(0.044_f64);
+        let t622 = t621 * t304;
+        let t623 = t619 - t620 - t622;
+        let t624 = t20.1 * t618 + t20.0 * t623 - t129 * t310;
+        let t625 = t22.0 * t614;
+        let t626 = t22.1 * t617;
+        let t627 = t625 - t626 - t121 * t310;
+        let t628 = t18.1 * t624 - t18.0 * t627;
+        let t629 = (t20.0 * t618 - t20.1 * t623);
+        let t630 = t121 * t308;
+        let t631 = t129 * t307;
+        let t632 = (t630 - t631 - t629) + t121 * t312;
+        let t633 = t132 * t310;
+        let t634 = t18.0 * t624;
+        let t635 = t18.1 * t627;
+        let t636 = (t15.0 * (t16.1 * t628 + t16.0 * t632 - t524 * t314)
+            - t15.1 * (t633 + t634 + t635));
+        let t637 = t26 * t25.1 - t68 * t25.0;
+        let t638 = t20.1 * t22.1 * t637 + t20.0 * t27;
+        let t639 = t18.1 * t638 - t18.0 * t22.0 * t637;
+        let t640 = t20.0 * t22.1 * t637 - t20.1 * t27;
+        let t641 = t16.1 * t639 - t16.0 * t640;
+        let t642 = t18.0 * t638 + t18.1 * t22.0 * t637;
+        let t643 = t15.1 * t641 + t15.0 * t642;
+        let t644 = t16.0 * t639 + t16.1 * t640;
+        out0[(10, 2)] = (t13.1 * t643 - t13.0 * t644) * t81 - t636
+            - (t13.0 * t643 + t13.1 * t644) * t86 + t169 * t316;
+        let t645 = t339 + t92 * t101 + t10 * t88;
+        let t646 = t10 * t88 + t11 * t101;
+        let t647 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
         (
-            t609,
-            t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
             t618,
             t619,
             t620,
@@ -3466,19 +3552,19 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t635,
             t636,
             t637,
+            t638,
+            t639,
+            t640,
+            t641,
+            t642,
+            t643,
+            t644,
+            t645,
+            t646,
+            t647,
         )
     };
     let (
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-        t644,
-        t645,
-        t646,
-        t647,
         t648,
         t649,
         t650,
@@ -3498,49 +3584,52 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t664,
         t665,
         t666,
+        t667,
     ) = {
-        let t638 = t381 + t132 * t286 - t131 * t287 + t124 * t288 - t125 * t289;
-        let t639 = t627 + t638;
-        let t640 = t638 - t627;
-        let t641 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t289
-            - t126 * t286 - t347;
-        let t642 = t641 - t628;
-        let t643 = t628 + t641;
-        let t644 = t378 + t138 * t290;
-        let t645 = t346
-            - (nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t288 + t126 * t287);
-        let t646 = t644 + t645;
-        let t647 = t644 - t645;
-        let t648 = t629 - t626;
-        let t649 = t626 + t629;
-        let t650 = t104 * t24.1 * t632 - t438 * t24.0 * t636;
-        let t651 = t104 * t24.0 * t632 + t104 * t24.1 * t636;
-        let t652 = t104 * t24.1 * t642 - t438 * t24.0 * t646;
-        let t653 = t104 * t24.0 * t642 + t104 * t24.1 * t646;
-        let t654 = t104 * t24.0 * t633;
-        let t655 = t104 * t24.1 * t637;
-        let t656 = t104 * t24.1 * t633 - t438 * t24.0 * t637;
-        let t657 = t104 * t24.1 * t643 + t438 * t24.0 * t647;
-        let t658 = t104 * t24.1 * t647 - t104 * t24.0 * t643;
-        let t659 = t23.1 * t652 + t104 * t23.0 * t648;
-        let t660 = t23.0 * t652 - t438 * t23.1 * t648;
-        let t661 = (t23.0 * t650 - t438 * t23.1 * t639);
-        let t662 = t19 * t660;
-        let t663 = t20 * t653;
-        let t664 = t160 * t659;
-        let t665 = t23.1 * t650 + t104 * t23.0 * t639 - t160 * t660;
-        let t666 = t651 - t20 * t660;
+        out0[(11, 2)] = t2 * (t645 + t646) - (t11 * t5.1 + t5.0 * t10) * t81 - t12 * t86
+            - t647 * t324;
+        let t648 = t66 * t102;
+        let t649 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t650 = t649 * qd[12]
+            - nalgebra::convert::<f64, T>(0.0041600489_f64) * t8.1 * t93 - t648;
+        let t651 = t92 * t90;
+        let t652 = nalgebra::convert::<f64, T>(0.0026450467999999997_f64);
+        let t653 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t654 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t655 = t651
+            + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t8.0 * t93
+            - t652 * t8.1 * t93
+            - ((t651 - t648
+                - (t653 * t8.0 * t93
+                    + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t8.1 * t93
+                    + t654 * qd[12])));
+        let t656 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t657 = t656 * qd[12];
+        let t658 = t657 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t8.0 * t93
+            + t9 * t102;
+        let t659 = t653 * t8.1 * t93;
+        let t660 = t657 - t652 * t8.0 * t93 - t659 + t11 * t96 - t91 * t102
+            + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t8.0 * t93 - t659
+            - t92 * t96;
+        let t661 = (t2 * t8.0 * (t650 - t655) + t2 * t8.1 * (t658 - t660));
+        let t662 = t340 * t333;
+        let t663 = t9 * t8.1 - t66 * t8.0;
+        out0[(12, 2)] = t662 - t661 + t5.1 * t663 * t81 - t5.0 * t663 * t86
+            - t647 * t335;
+        out0[(5, 3)] = -((t2 * t15.0 * t218 + t2 * t15.1 * t221));
+        out0[(6, 3)] = (t15.0 * t234 + t199 * t15.1 * t237);
+        out0[(7, 3)] = -((t15.0 * t252 - t15.1 * t253));
+        out0[(8, 3)] = -((t15.0 * t270 - t15.1 * t271));
+        out0[(9, 3)] = -((t15.0 * t290 - t15.1 * t291));
+        out0[(10, 3)] = -((t15.0 * t311 - t15.1 * t312));
+        out0[(12, 3)] = -((t2 * t8.1 * t329 - t2 * t8.0 * t326));
+        let t664 = t209 - t208;
+        let t665 = t211 + t212;
+        let t666 = t2 * t13.1 * t664 - t199 * t13.0 * t665;
+        let t667 = t2 * t13.0 * t664 + t2 * t13.1 * t665;
+        out0[(0, 4)] = t1.1 * t666 - t1.0 * t667;
+        out0[(1, 4)] = t1.0 * t666 + t1.1 * t667;
         (
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-            t644,
-            t645,
-            t646,
-            t647,
             t648,
             t649,
             t650,
@@ -3560,10 +3649,10 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t664,
             t665,
             t666,
+            t667,
         )
     };
     let (
-        t667,
         t668,
         t669,
         t670,
@@ -3578,54 +3667,48 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t679,
         t680,
         t681,
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
     ) = {
-        let t667 = t104 * t23.0 * t649 - t23.1 * t657;
-        let t668 = t23.0 * t657 + t438 * t23.1 * t649;
-        let t669 = (t23.0 * t656 - t438 * t23.1 * t640);
-        let t670 = t19 * t668;
-        let t671 = t20 * t658;
-        let t672 = t160 * t667;
-        let t673 = t23.1 * t656 + t104 * t23.0 * t640 + t160 * t668;
-        let t674 = t654 + t655 + t20 * t668;
-        let t675 = t21.0 * t665;
-        let t676 = t21.1 * t666;
-        let t677 = t21.1 * t665 - t21.0 * t666;
-        let t678 = t21.1 * t659 - t21.0 * t653;
-        let t679 = t21.0 * t659 + t21.1 * t653;
-        let t680 = (t661 + t663 + t664) - t20 * t679;
-        let t681 = t21.0 * t673;
-        let t682 = t21.1 * t674;
-        let t683 = t21.1 * t673 - t21.0 * t674;
-        let t684 = t21.1 * t667 - t21.0 * t658;
-        let t685 = t21.0 * t667 + t21.1 * t658;
-        let t686 = (t669 + t671 + t672) - t20 * t685;
-        let t687 = t18.1 * t678 - t18.0 * t660;
-        let t688 = t18.0 * t678 + t18.1 * t660;
-        let t689 = t18.1 * t684 + t18.0 * t668;
-        let t690 = t18.0 * t684 - t18.1 * t668;
-        let t691 = t15.1 * t687 + t15.0 * t679;
-        let t692 = (t15.0 * (t18.1 * t677 - t18.0 * t680 - t16 * t688)
-            - t15.1 * (t662 + t675 + t676));
-        let t693 = t15.1 * t689 + t15.0 * t685;
-        let t694 = (t15.0 * (t18.1 * t683 - t18.0 * t686 - t16 * t690)
-            - t15.1 * (t681 + t682 - t670));
-        let t695 = t14.1 * t691 - t14.0 * t688;
+        let t668 = t2 * (t497 - t498);
+        out0[(2, 4)] = t668 + t169 * t667;
+        out0[(4, 4)] = t668;
+        out0[(5, 4)] = t527 * t113 - t526;
+        out0[(6, 4)] = -(t536 + t15.1 * t537 * t113 + t52 * t106);
+        out0[(7, 4)] = t554 * t113 - t552 + t16.0 * t553 * t106;
+        out0[(8, 4)] = -(t573 + t576 * t113 + t577 * t106);
+        out0[(9, 4)] = t605 * t113 - t600 - t606 * t106;
+        out0[(10, 4)] = t643 * t113 - t636 - t644 * t106;
+        let t669 = t216 + t217;
+        let t670 = t219 + t220;
+        let t671 = t2 * t15.1 * t669 - t199 * t15.0 * t670;
+        let t672 = t224 - t223;
+        let t673 = t13.1 * t671 - t199 * t13.0 * t672;
+        let t674 = t13.0 * t671 + t2 * t13.1 * t672;
+        out0[(0, 5)] = t1.1 * t673 - t1.0 * t674;
+        out0[(1, 5)] = t1.0 * t673 + t1.1 * t674;
+        let t675 = (t2 * t15.0 * (t502 + t518) + t2 * t15.1 * (t521 + t525));
+        out0[(2, 5)] = t169 * t674 - t675;
+        out0[(3, 5)] = -((t2 * t15.0 * t669 + t2 * t15.1 * t670));
+        out0[(4, 5)] = -t675;
+        out0[(5, 5)] = t2
+            * (t15.0 * t501 * t107 - t15.1 * t520 * t107 - (t53 * t109 + t58 * t120)
+                + t15.1 * t520 * t107 - t15.0 * t501 * t107 + t58 * t120 + t53 * t109
+                + t475 + t445 - t473);
+        out0[(6, 5)] = t2 * t16.0 * t530 + t2 * t16.1 * t533 - t111 * t234
+            - t15.1 * (t492 - t524 * t52) * t107 + t537 * t120 - t15.0 * t483 * t107;
+        let t676 = t453 + t121 * t45;
+        out0[(7, 5)] = t16.0 * t544 - t16.1 * t547 + t111 * t252
+            - t15.1 * (t16.1 * t467 + t16.0 * t676 + t524 * t16.0 * t553) * t107
+            + t16.1 * t553 * t120 - t15.0 * t490 * t107 + t45 * t109;
+        let t677 = t431 - t432;
+        let t678 = t417 - t121 * t38;
+        let t679 = t18.1 * t677 - t18.0 * t678;
+        let t680 = t121 * t18.0 * t574 - ((t129 * t574 - t465));
+        out0[(8, 5)] = t16.0 * t565 + t16.1 * t569 + t111 * t270
+            - t15.1 * (t16.1 * t679 - t16.0 * t680 - t524 * t577) * t107 + t575 * t120
+            - t15.0 * (t132 * t38 + t18.0 * t677 + t18.1 * t678) * t107
+            - t18.0 * t574 * t109;
+        let t681 = t20.1 * t396 + t20.0 * t380 - t129 * t20.0 * t601;
         (
-            t667,
             t668,
             t669,
             t670,
@@ -3640,6 +3723,71 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t679,
             t680,
             t681,
+        )
+    };
+    let (
+        t682,
+        t683,
+        t684,
+        t685,
+        t686,
+        t687,
+        t688,
+        t689,
+        t690,
+        t691,
+        t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+    ) = {
+        let t682 = t429 - t121 * t20.0 * t601;
+        let t683 = t18.1 * t681 - t18.0 * t682;
+        let t684 = ((t20.0 * t396 - t20.1 * t380) + t121 * t30 + t129 * t20.1 * t601)
+            - t121 * t604;
+        out0[(9, 5)] = t16.0 * t592 + t16.1 * t596 + t111 * t290
+            - t15.1 * (t16.1 * t683 - t16.0 * t684 - t524 * t606) * t107 - t603 * t120
+            - t15.0 * (t132 * t20.0 * t601 + t18.0 * t681 + t18.1 * t682) * t107
+            + t604 * t109;
+        let t685 = t610 + t151 * t27;
+        let t686 = t22.1 * t367 + t22.0 * t685;
+        let t687 = t20.1 * t686 - t20.0 * t394 - t129 * t640;
+        let t688 = t22.0 * t367 - t22.1 * t685 - t121 * t640;
+        let t689 = t18.1 * t687 - t18.0 * t688;
+        let t690 = ((t20.0 * t686 + t20.1 * t394) + t121 * t22.0 * t637 + t129 * t638)
+            - t121 * t642;
+        out0[(10, 5)] = t16.0 * t628 - t16.1 * t632 + t111 * t311
+            - t15.1 * (t16.1 * t689 - t16.0 * t690 - t524 * t644) * t107 - t641 * t120
+            - t15.0 * (t132 * t640 + t18.0 * t687 + t18.1 * t688) * t107 + t642 * t109;
+        let t691 = t229 - t228;
+        let t692 = t231 + t232;
+        let t693 = t2 * t16.1 * t691 - t199 * t16.0 * t692;
+        let t694 = t235 + t236;
+        let t695 = t15.1 * t693 + t2 * t15.0 * t694;
+        let t696 = t2 * t16.0 * t691 + t2 * t16.1 * t692;
+        let t697 = t13.1 * t695 - t13.0 * t696;
+        let t698 = t13.0 * t695 + t13.1 * t696;
+        out0[(0, 6)] = t1.1 * t697 - t1.0 * t698;
+        out0[(1, 6)] = t1.0 * t697 + t1.1 * t698;
+        let t699 = t528 + t529;
+        let t700 = t531 + t532;
+        let t701 = t535 + t534;
+        let t702 = (t15.0 * (t2 * t16.1 * t699 - t199 * t16.0 * t700 - t524 * t696)
+            - t199 * t15.1 * t701);
+        out0[(2, 6)] = t169 * t698 - t702;
+        out0[(3, 6)] = -((t15.0 * t693 - t199 * t15.1 * t694));
+        out0[(4, 6)] = -t702;
+        out0[(5, 6)] = t2 * t16.0 * t699 + t2 * t16.1 * t700 + t111 * t693;
+        out0[(6, 6)] = t2 * t701;
+        out0[(7, 6)] = t548 + t549 - t551 + t467 * t118 - t553 * t131 + t676 * t126;
+        (
             t682,
             t683,
             t684,
@@ -3654,16 +3802,16 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t693,
             t694,
             t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
         )
     };
     let (
-        t696,
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
-        t702,
         t703,
         t704,
         t705,
@@ -3683,49 +3831,43 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t719,
         t720,
         t721,
-        t722,
-        t723,
-        t724,
     ) = {
-        let t696 = t14.0 * t691 + t14.1 * t688;
-        let t697 = t14.1 * t693 - t14.0 * t690;
-        let t698 = t14.0 * t693 + t14.1 * t690;
-        let t699 = t118 * t294 - t237 * t293;
-        let t700 = t115 * t293 - t96 * t294 + t118 * t296 - t237 * t295;
-        let t701 = t118 * t297;
-        let t702 = t90 * t293 - t91 * t294;
-        let t703 = t320 + t94 * t294 + t115 * t297;
-        let t704 = t318 + t239 * t293 + t91 * t291;
-        let t705 = t375 * t294 - t97 * t293 + t90 * t295 - t91 * t296;
-        let t706 = t319 + t93 * t294
-            + nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t293 - t324;
-        let t707 = t703 + t706;
-        let t708 = t703 - t706;
-        let t709 = t323 + t92 * t296
-            - (t317 + nalgebra::convert::<f64, T>(0.02805339439632_f64) * t293);
-        let t710 = t709 - t704;
-        let t711 = t704 + t709;
-        let t712 = t700 + t705;
-        let t713 = t326 - t121 * t293 - t327;
-        let t714 = t713 - t322;
-        let t715 = t322 + t713;
-        let t716 = t325 - (t321 + t328 * t295);
-        let t717 = t701 + t716;
-        let t718 = t701 - t716;
-        let t719 = t702 - t699;
-        let t720 = t699 + t702;
-        let t721 = t104 * t25.0 * t707;
-        let t722 = t104 * t25.1 * t710;
-        let t723 = t104 * t25.1 * t707 - t438 * t25.0 * t710;
-        let t724 = t104 * t25.1 * t714 - t438 * t25.0 * t717;
+        out0[(8, 6)] = t570 + t571 + t572 + t679 * t118 - t18.1 * t574 * t131
+            - t680 * t126 - t38 * t115;
+        out0[(9, 6)] = t598 - t597 + t599 + t683 * t118 + t602 * t131 - t684 * t126
+            - t20.0 * t601 * t115;
+        out0[(10, 6)] = t633 + t634 + t635 + t689 * t118 + t639 * t131 - t690 * t126
+            - t640 * t115;
+        let t703 = t243 - t242;
+        let t704 = t245 + t246;
+        let t705 = t2 * t18.1 * t703 - t199 * t18.0 * t704;
+        let t706 = t249 + t250;
+        let t707 = t16.1 * t705 + t2 * t16.0 * t706;
+        let t708 = t2 * t18.0 * t703 + t2 * t18.1 * t704;
+        let t709 = t15.1 * t707 + t15.0 * t708;
+        let t710 = t16.0 * t705 - t199 * t16.1 * t706;
+        let t711 = t13.1 * t709 - t13.0 * t710;
+        let t712 = t13.0 * t709 + t13.1 * t710;
+        out0[(0, 7)] = t1.1 * t711 - t1.0 * t712;
+        out0[(1, 7)] = t1.0 * t711 + t1.1 * t712;
+        let t713 = t538 + t539;
+        let t714 = t541 + t542;
+        let t715 = t2 * t18.1 * t713 - t199 * t18.0 * t714;
+        let t716 = t546 + t545;
+        let t717 = t199 * t716 + t121 * t708;
+        let t718 = t2 * t18.0 * t713;
+        let t719 = t2 * t18.1 * t714;
+        let t720 = t550 * t706;
+        let t721 = (t15.0 * (t16.1 * t715 + t16.0 * t717 - t524 * t710)
+            - t15.1 * (t718 + t719 - t720));
+        out0[(2, 7)] = t169 * t712 - t721;
+        out0[(3, 7)] = -((t15.0 * t707 - t15.1 * t708));
+        out0[(4, 7)] = -t721;
+        out0[(5, 7)] = t16.0 * t715 - t16.1 * t717 + t111 * t707;
+        out0[(6, 7)] = t718 + t719 - t720;
+        out0[(7, 7)] = t2 * t716;
+        out0[(8, 7)] = t677 * t127 - t566 - t567 - t568 - t574 * t142 - t678 * t135;
         (
-            t696,
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
-            t702,
             t703,
             t704,
             t705,
@@ -3745,12 +3887,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t719,
             t720,
             t721,
-            t722,
-            t723,
-            t724,
         )
     };
     let (
+        t722,
+        t723,
+        t724,
         t725,
         t726,
         t727,
@@ -3774,43 +3916,45 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t745,
         t746,
         t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
     ) = {
-        let t725 = t104 * t25.0 * t714 + t104 * t25.1 * t717;
-        let t726 = nalgebra::convert::<f64, T>(0.044_f64);
-        let t727 = t726 * t719;
-        let t728 = t438 * t712 + t29 * t725;
-        let t729 = t721 + t722 - t727;
-        let t730 = t104 * t25.0 * t708;
-        let t731 = t104 * t25.1 * t711;
-        let t732 = t104 * t25.1 * t708 + t438 * t25.0 * t711;
-        let t733 = t104 * t25.1 * t715 + t438 * t25.0 * t718;
-        let t734 = t104 * t25.1 * t718 - t104 * t25.0 * t715;
-        let t735 = t726 * t720;
-        let t736 = t438 * (t705 - t700) + t29 * t734;
-        let t737 = t730 - t731 - t735;
-        let t738 = t24.1 * t723 + t24.0 * t728;
-        let t739 = t24.0 * t723 - t24.1 * t728;
-        let t740 = t24.1 * t724 + t104 * t24.0 * t719;
-        let t741 = t24.0 * t724 - t438 * t24.1 * t719;
-        let t742 = t24.0 * t732;
-        let t743 = t24.1 * t736;
-        let t744 = t24.1 * t732 + t24.0 * t736;
-        let t745 = t104 * t24.0 * t720 - t24.1 * t733;
-        let t746 = t24.0 * t733 + t438 * t24.1 * t720;
-        let t747 = t23.1 * t740 + t23.0 * t725;
-        let t748 = t23.0 * t740 - t23.1 * t725;
-        let t749 = (t23.0 * t738 - t23.1 * t729);
-        let t750 = t19 * t748;
-        let t751 = t20 * t741;
-        let t752 = t160 * t747;
-        let t753 = t23.1 * t738 + t23.0 * t729 - t160 * t748;
+        out0[(9, 7)] = t681 * t127 - t593 - t594 - t595 + t20.1 * t601 * t142
+            - t682 * t135 - t30 * t123;
+        out0[(10, 7)] = t630 - t629 - t631 + t687 * t127 + t638 * t142 - t688 * t135
+            - t22.0 * t637 * t123;
+        let t722 = t258 + t259;
+        let t723 = t261 + t262;
+        let t724 = t2 * t20.1 * t722 - t199 * t20.0 * t723;
+        let t725 = t266 - t265;
+        let t726 = t18.1 * t724 - t199 * t18.0 * t725;
+        let t727 = t2 * t20.0 * t722 + t2 * t20.1 * t723;
+        let t728 = t16.1 * t726 - t16.0 * t727;
+        let t729 = t18.0 * t724 + t2 * t18.1 * t725;
+        let t730 = t15.1 * t728 + t15.0 * t729;
+        let t731 = t16.0 * t726 + t16.1 * t727;
+        let t732 = t13.1 * t730 - t13.0 * t731;
+        let t733 = t13.0 * t730 + t13.1 * t731;
+        out0[(0, 8)] = t1.1 * t732 - t1.0 * t733;
+        out0[(1, 8)] = t1.0 * t732 + t1.1 * t733;
+        let t734 = t555 + t556;
+        let t735 = t558 + t559;
+        let t736 = t2 * t20.1 * t734 - t199 * t20.0 * t735 - t129 * t727;
+        let t737 = t2 * (t563 + t562);
+        let t738 = t737 - t121 * t727;
+        let t739 = t18.1 * t736 - t18.0 * t738;
+        let t740 = (t2 * t20.0 * t734 + t2 * t20.1 * t735);
+        let t741 = t550 * t725;
+        let t742 = t129 * t724;
+        let t743 = (t740 + t741 + t742) - t121 * t729;
+        let t744 = t132 * t727;
+        let t745 = t18.0 * t736;
+        let t746 = t18.1 * t738;
+        let t747 = (t15.0 * (t16.1 * t739 - t16.0 * t743 - t524 * t731)
+            - t15.1 * (t744 + t745 + t746));
+        out0[(2, 8)] = t169 * t733 - t747;
         (
+            t722,
+            t723,
+            t724,
             t725,
             t726,
             t727,
@@ -3834,15 +3978,15 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t745,
             t746,
             t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
         )
     };
     let (
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
         t754,
         t755,
         t756,
@@ -3858,53 +4002,46 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t766,
         t767,
         t768,
-        t769,
-        t770,
-        t771,
-        t772,
-        t773,
-        t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-        t782,
     ) = {
-        let t754 = t739 - t20 * t748;
-        let t755 = t23.1 * t745 + t23.0 * t734;
-        let t756 = t23.0 * t745 - t23.1 * t734;
-        let t757 = (t23.0 * t744 - t23.1 * t737);
-        let t758 = t19 * t756;
-        let t759 = t20 * t746;
-        let t760 = t160 * t755;
-        let t761 = t23.1 * t744 + t23.0 * t737 - t160 * t756;
-        let t762 = t742 - t743 - t20 * t756;
-        let t763 = t21.0 * t753;
-        let t764 = t21.1 * t754;
-        let t765 = t21.1 * t753 - t21.0 * t754;
-        let t766 = t21.1 * t747 - t21.0 * t741;
-        let t767 = t21.0 * t747 + t21.1 * t741;
-        let t768 = (t749 + t751 + t752) - t20 * t767;
-        let t769 = t21.0 * t761;
-        let t770 = t21.1 * t762;
-        let t771 = t21.1 * t761 - t21.0 * t762;
-        let t772 = t21.1 * t755 + t21.0 * t746;
-        let t773 = t21.0 * t755 - t21.1 * t746;
-        let t774 = (t759 - t760 - t757) + t20 * t773;
-        let t775 = t18.1 * t766 - t18.0 * t748;
-        let t776 = t18.0 * t766 + t18.1 * t748;
-        let t777 = t18.1 * t772 - t18.0 * t756;
-        let t778 = t18.0 * t772 + t18.1 * t756;
-        let t779 = t15.1 * t775 + t15.0 * t767;
-        let t780 = (t15.0 * (t18.1 * t765 - t18.0 * t768 - t16 * t776)
-            - t15.1 * (t750 + t763 + t764));
-        let t781 = t15.1 * t777 + t15.0 * t773;
-        let t782 = (t15.0 * (t18.1 * t771 + t18.0 * t774 - t16 * t778)
-            - t15.1 * (t758 + t769 + t770));
+        out0[(3, 8)] = -((t15.0 * t728 - t15.1 * t729));
+        out0[(4, 8)] = -t747;
+        out0[(5, 8)] = t16.0 * t739 + t16.1 * t743 + t111 * t728;
+        out0[(6, 8)] = t744 + t745 + t746;
+        out0[(7, 8)] = -(t740 + t741 + t742);
+        out0[(8, 8)] = t737;
+        out0[(9, 8)] = t589 + t590 - t396 * t140 - t601 * t150 + t380 * t147;
+        out0[(10, 8)] = t625 - t626 - t686 * t140 - t22.1 * t637 * t150 - t394 * t147
+            + t27 * t137;
+        let t748 = t277 - t276;
+        let t749 = t279 + t280;
+        let t750 = t2 * t22.1 * t748 - t199 * t22.0 * t749;
+        let t751 = t284 - t283;
+        let t752 = t20.1 * t750 + t2 * t20.0 * t751;
+        let t753 = t2 * t22.0 * t748 + t2 * t22.1 * t749;
+        let t754 = t18.1 * t752 - t18.0 * t753;
+        let t755 = t20.0 * t750 - t199 * t20.1 * t751;
+        let t756 = t16.1 * t754 - t16.0 * t755;
+        let t757 = t18.0 * t752 + t18.1 * t753;
+        let t758 = t15.1 * t756 + t15.0 * t757;
+        let t759 = t16.0 * t754 + t16.1 * t755;
+        let t760 = t13.1 * t758 - t13.0 * t759;
+        let t761 = t13.0 * t758 + t13.1 * t759;
+        out0[(0, 9)] = t1.1 * t760 - t1.0 * t761;
+        out0[(1, 9)] = t1.0 * t760 + t1.1 * t761;
+        let t762 = t578 + t579;
+        let t763 = t581 + t582;
+        let t764 = t2 * t22.1 * t762 - t199 * t22.0 * t763;
+        let t765 = t586 + t585;
+        let t766 = t20.1 * t764 + t2 * t20.0 * t765 - t129 * t755;
+        let t767 = t2 * t22.0 * t762 + t2 * t22.1 * t763;
+        let t768 = t767 - t121 * t755;
         (
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
             t754,
             t755,
             t756,
@@ -3920,6 +4057,65 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t766,
             t767,
             t768,
+        )
+    };
+    let (
+        t769,
+        t770,
+        t771,
+        t772,
+        t773,
+        t774,
+        t775,
+        t776,
+        t777,
+        t778,
+        t779,
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+    ) = {
+        let t769 = t18.1 * t766 - t18.0 * t768;
+        let t770 = (t20.0 * t764 - t199 * t20.1 * t765);
+        let t771 = t121 * t753;
+        let t772 = t129 * t752;
+        let t773 = (t770 + t771 + t772) - t121 * t757;
+        let t774 = t132 * t755;
+        let t775 = t18.0 * t766;
+        let t776 = t18.1 * t768;
+        let t777 = (t15.0 * (t16.1 * t769 - t16.0 * t773 - t524 * t759)
+            - t15.1 * (t774 + t775 + t776));
+        out0[(2, 9)] = t169 * t761 - t777;
+        out0[(3, 9)] = -((t15.0 * t756 - t15.1 * t757));
+        out0[(4, 9)] = -t777;
+        out0[(5, 9)] = t16.0 * t769 + t16.1 * t773 + t111 * t756;
+        out0[(6, 9)] = t774 + t775 + t776;
+        out0[(7, 9)] = -(t770 + t771 + t772);
+        out0[(8, 9)] = t767;
+        out0[(9, 9)] = t2 * t765;
+        out0[(10, 9)] = t619 - t620 - t622 + t367 * t148 + t637 * t167 + t685 * t156;
+        let t778 = t296 - t164;
+        let t779 = t298 + t299;
+        let t780 = t2 * t25.1 * t778 - t199 * t25.0 * t779;
+        let t781 = t303 - t302;
+        let t782 = t22.1 * t780 + t2 * t22.0 * t781;
+        let t783 = t2 * t25.0 * t778 + t2 * t25.1 * t779;
+        let t784 = t20.1 * t782 + t20.0 * t783;
+        let t785 = t22.0 * t780 - t199 * t22.1 * t781;
+        let t786 = t18.1 * t784 - t18.0 * t785;
+        let t787 = t20.0 * t782 - t20.1 * t783;
+        let t788 = t16.1 * t786 - t16.0 * t787;
+        let t789 = t18.0 * t784 + t18.1 * t785;
+        let t790 = t15.1 * t788 + t15.0 * t789;
+        (
             t769,
             t770,
             t771,
@@ -3934,17 +4130,17 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t780,
             t781,
             t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
         )
     };
     let (
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
         t791,
         t792,
         t793,
@@ -3966,55 +4162,44 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         t809,
         t810,
         t811,
+        t812,
+        t813,
+        t814,
+        t815,
     ) = {
-        let t783 = t14.1 * t779 - t14.0 * t776;
-        let t784 = t14.0 * t779 + t14.1 * t776;
-        let t785 = t14.1 * t781 - t14.0 * t778;
-        let t786 = t14.0 * t781 + t14.1 * t778;
-        let t787 = t107 * t299 + t109 * t300;
-        let t788 = t107 * t301;
-        let t789 = t372 + t101 * t300 + t107 * t299;
-        let t790 = t104 * (t789 - t787);
-        let t791 = nalgebra::convert::<f64, T>(1.670001_f64) * t300 - t342;
-        let t792 = t791 - t788;
-        let t793 = t788 + t791;
-        let t794 = t371 - t109 * t301;
-        let t795 = t341 - nalgebra::convert::<f64, T>(1.670001_f64) * t299;
-        let t796 = t794 + t795;
-        let t797 = t794 - t795;
-        let t798 = t104 * t27.1 * t792 - t438 * t27.0 * t796;
-        let t799 = t104 * t27.0 * t792 + t104 * t27.1 * t796;
-        let t800 = t104 * t27.1 * t793 + t438 * t27.0 * t797;
-        let t801 = t104 * t27.1 * t797 - t104 * t27.0 * t793;
-        let t802 = t99 * t28.0 * t301 - t100 * t28.1 * t301;
-        let t803 = t106 * qd[12];
-        let t804 = t106 * t28.1 * t301 - t253 * t28.0 * t301;
-        let t805 = t105 * qd[12]
-            - nalgebra::convert::<f64, T>(0.0041600489_f64) * t28.1 * t301 - t335;
-        let t806 = t333 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t28.0 * t301
-            + t106 * t302;
-        let t807 = t334
-            + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t28.0 * t301
-            - t330 * t28.1 * t301
-            - ((t334 - t335
-                - (t331 * t28.0 * t301
-                    + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t28.1
-                        * t301 + t103 * qd[12])));
-        let t808 = t333 - t330 * t28.0 * t301 - t332 + t109 * t304 - t100 * t302
-            + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t28.0 * t301 - t332
-            - t101 * t304;
-        let t809 = t101 * t28.0 * t301 - t339 - t340;
-        let t810 = t809 - t337;
-        let t811 = t337 + t809;
+        let t791 = t16.0 * t786 + t16.1 * t787;
+        let t792 = t13.1 * t790 - t13.0 * t791;
+        let t793 = t13.0 * t790 + t13.1 * t791;
+        out0[(0, 10)] = t1.1 * t792 - t1.0 * t793;
+        out0[(1, 10)] = t1.0 * t792 + t1.1 * t793;
+        let t794 = t607 + t608;
+        let t795 = t612 - t611;
+        let t796 = t2 * t25.1 * t794 - t199 * t25.0 * t795;
+        let t797 = t616 + t615;
+        let t798 = t199 * t797 + t151 * t783;
+        let t799 = t22.1 * t796 + t22.0 * t798;
+        let t800 = t2 * t25.0 * t794;
+        let t801 = t2 * t25.1 * t795;
+        let t802 = t621 * t781;
+        let t803 = t800 + t801 - t802;
+        let t804 = t20.1 * t799 + t20.0 * t803 - t129 * t787;
+        let t805 = t22.0 * t796 - t22.1 * t798;
+        let t806 = t805 - t121 * t787;
+        let t807 = t18.1 * t804 - t18.0 * t806;
+        let t808 = (t20.0 * t799 - t20.1 * t803);
+        let t809 = t121 * t785;
+        let t810 = t129 * t784;
+        let t811 = (t808 + t809 + t810) - t121 * t789;
+        let t812 = t132 * t787;
+        let t813 = t18.0 * t804;
+        let t814 = t18.1 * t806;
+        let t815 = (t15.0 * (t16.1 * t807 - t16.0 * t811 - t524 * t791)
+            - t15.1 * (t812 + t813 + t814));
+        out0[(2, 10)] = t169 * t793 - t815;
+        out0[(3, 10)] = -((t15.0 * t788 - t15.1 * t789));
+        out0[(4, 10)] = -t815;
+        out0[(5, 10)] = t16.0 * t807 + t16.1 * t811 + t111 * t788;
         (
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
             t791,
             t792,
             t793,
@@ -4036,229 +4221,47 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             t809,
             t810,
             t811,
-        )
-    };
-    let (
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
-        t828,
-    ) = {
-        let t812 = t338 + t336 - nalgebra::convert::<f64, T>(1.050001_f64) * t303;
-        let t813 = t803 + t812;
-        let t814 = t803 - t812;
-        let t815 = t804 - t802;
-        let t816 = t802 + t804;
-        let t817 = t104 * t28.1 * t810 - t438 * t28.0 * t813;
-        let t818 = (t104 * t28.0 * (t805 + t807) + t104 * t28.1 * (t806 + t808));
-        let t819 = t11 * t815;
-        let t820 = t104 * t28.1 * t811 + t438 * t28.0 * t814;
-        let t821 = (t104 * t28.0 * (t805 - t807) + t104 * t28.1 * (t806 - t808));
-        let t822 = t11 * t816;
-        let t823 = t27.1 * t817 - t438 * t27.0 * t815;
-        let t824 = t27.0 * t817 + t104 * t27.1 * t815;
-        let t825 = t27.1 * t820 + t438 * t27.0 * t816;
-        let t826 = t104 * t27.1 * t816 - t27.0 * t820;
-        let t827 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        let t828 = nalgebra::convert::<f64, T>(1.6078744621093044_f64);
-        (
             t812,
             t813,
             t814,
             t815,
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-            t828,
         )
     };
-    let mut out0 = nalgebra::SMatrix::<T, 13, 13>::zeros();
-    out0[(0, 0)] = -(t828 * qd[2] * t213.1 * t213.0);
-    out0[(0, 1)] = t827 * qd[2] * t213.1 * t213.1;
-    out0[(0, 2)] = t104 * t213.1 * t432 - t438 * t213.0 * t436;
-    out0[(0, 4)] = t213.1 * t450 - t213.0 * t451;
-    out0[(0, 5)] = t213.1 * t474 - t213.0 * t475;
-    out0[(0, 6)] = t213.1 * t509 - t213.0 * t510;
-    out0[(0, 7)] = t213.1 * t559 - t213.0 * t560;
-    out0[(0, 8)] = t213.1 * t622 - t213.0 * t623;
-    out0[(0, 9)] = t213.1 * t695 - t213.0 * t696;
-    out0[(0, 10)] = t213.1 * t783 - t213.0 * t784;
-    out0[(0, 11)] = t213.1 * t798 - t213.0 * t799;
-    out0[(0, 12)] = t213.1 * t823 - t213.0 * t824;
-    out0[(1, 0)] = -(t828 * qd[2] * t213.0 * t213.0);
-    out0[(1, 1)] = t827 * qd[2] * t213.1 * t213.0;
-    out0[(1, 2)] = t104 * t213.0 * t432 + t104 * t213.1 * t436;
-    out0[(1, 4)] = t213.0 * t450 + t213.1 * t451;
-    out0[(1, 5)] = t213.0 * t474 + t213.1 * t475;
-    out0[(1, 6)] = t213.0 * t509 + t213.1 * t510;
-    out0[(1, 7)] = t213.0 * t559 + t213.1 * t560;
-    out0[(1, 8)] = t213.0 * t622 + t213.1 * t623;
-    out0[(1, 9)] = t213.0 * t695 + t213.1 * t696;
-    out0[(1, 10)] = t213.0 * t783 + t213.1 * t784;
-    out0[(1, 11)] = t213.0 * t798 + t213.1 * t799;
-    out0[(1, 12)] = t213.0 * t823 + t213.1 * t824;
-    out0[(2, 0)] = -(t104 * t213.1 * t433 + t438 * t213.0 * t437);
-    out0[(2, 1)] = t104 * t213.1 * t437 - t104 * t213.0 * t433;
-    out0[(2, 2)] = t104
-        * (t212 * t256 + t211 * t255 + t372 + t11 * t373 + t427
-            + nalgebra::convert::<f64, T>(0.3_f64) * t428
-            - nalgebra::convert::<f64, T>(0.124_f64) * t429
-            - (t211 * t255 + t212 * t256));
-    out0[(2, 4)] = t441 + t13 * t451;
-    out0[(2, 5)] = t13 * t475 - t471;
-    out0[(2, 6)] = t13 * t510 - t506;
-    out0[(2, 7)] = t13 * t560 - t556;
-    out0[(2, 8)] = t13 * t623 - t619;
-    out0[(2, 9)] = t13 * t696 - t692;
-    out0[(2, 10)] = t13 * t784 - t780;
-    out0[(2, 11)] = t790 - t26 * t799;
-    out0[(2, 12)] = t819 - t818 - t26 * t824;
-    out0[(3, 5)] = -((t104 * t15.0 * t462 + t104 * t15.1 * t466));
-    out0[(3, 6)] = -((t15.0 * t501 - t438 * t15.1 * t499));
-    out0[(3, 7)] = -((t15.0 * t551 - t15.1 * t540));
-    out0[(3, 8)] = -((t15.0 * t614 - t15.1 * t606));
-    out0[(3, 9)] = -((t15.0 * t687 - t15.1 * t679));
-    out0[(3, 10)] = -((t15.0 * t775 - t15.1 * t767));
-    out0[(3, 12)] = -((t104 * t28.0 * t810 + t104 * t28.1 * t813));
-    out0[(4, 0)] = -(t213.1 * t452 + t213.0 * t453);
-    out0[(4, 1)] = t213.1 * t453 - t213.0 * t452;
-    out0[(4, 2)] = t104 * (t440 + t439) - (t14.1 * t209 + t14.0 * t208) * t256
-        - t210 * t255 + t13 * t453;
-    out0[(4, 4)] = t441;
-    out0[(4, 5)] = -t471;
-    out0[(4, 6)] = -t506;
-    out0[(4, 7)] = -t556;
-    out0[(4, 8)] = -t619;
-    out0[(4, 9)] = -t692;
-    out0[(4, 10)] = -t780;
-    out0[(5, 0)] = t213.1 * t476 - t213.0 * t477;
-    out0[(5, 1)] = t213.0 * t476 + t213.1 * t477;
-    out0[(5, 2)] = t14.1 * t214 * t256 - t473 - t14.0 * t214 * t255 + t13 * t477;
-    out0[(5, 3)] = -((t104 * t15.0 * t463 + t104 * t15.1 * t467));
-    out0[(5, 4)] = t214 * t260 - t473;
-    out0[(5, 5)] = t104
-        * (t15.0 * t207 * t261 - t15.1 * t206 * t261 - (t199 * t262 + t200 * t263)
-            + t15.1 * t206 * t261 - t15.0 * t207 * t261 + t200 * t263 + t199 * t262
-            + t424 + t420 - t421);
-    out0[(5, 6)] = t104 * t18.0 * t483 + t104 * t18.1 * t487 + t17 * t501;
-    out0[(5, 7)] = t18.0 * t538 - t18.1 * t543 + t17 * t551;
-    out0[(5, 8)] = t18.0 * t604 + t18.1 * t607 + t17 * t614;
-    out0[(5, 9)] = t18.0 * t677 + t18.1 * t680 + t17 * t687;
-    out0[(5, 10)] = t18.0 * t765 + t18.1 * t768 + t17 * t775;
-    out0[(6, 0)] = t213.1 * t511 - t213.0 * t512;
-    out0[(6, 1)] = t213.0 * t511 + t213.1 * t512;
-    out0[(6, 2)] = t13 * t512 - t508 - (t14.1 * t15.1 * t215 + t14.0 * t194) * t256
-        - (t14.1 * t194 - t14.0 * t15.1 * t215) * t255;
-    out0[(6, 3)] = (t15.0 * t503 + t438 * t15.1 * t500);
-    out0[(6, 4)] = -(t508 + t15.1 * t215 * t260 + t194 * t259);
-    out0[(6, 5)] = t104 * t18.0 * t484 + t104 * t18.1 * t488 - t17 * t503
-        - t15.1 * (t193 - t16 * t194) * t261 + t215 * t263 - t15.0 * t186 * t261;
-    out0[(6, 6)] = t104 * t490;
-    out0[(6, 7)] = t536 + t537 - t542;
-    out0[(6, 8)] = t589 + t602 + t603;
-    out0[(6, 9)] = t662 + t675 + t676;
-    out0[(6, 10)] = t750 + t763 + t764;
-    out0[(7, 0)] = t213.1 * t561 - t213.0 * t562;
-    out0[(7, 1)] = t213.0 * t561 + t213.1 * t562;
-    out0[(7, 2)] = (t14.1 * t218 + t14.0 * t18.0 * t216) * t256 - t558
-        - (t14.0 * t218 - t14.1 * t18.0 * t216) * t255 + t13 * t562;
-    out0[(7, 3)] = -((t15.0 * t553 - t15.1 * t548));
-    out0[(7, 4)] = t218 * t260 - t558 + t18.0 * t216 * t259;
-    out0[(7, 5)] = t18.0 * t546 - t18.1 * t550 + t17 * t553
-        - t15.1 * (t18.1 * t174 + t18.0 * t217 + t16 * t18.0 * t216) * t261
-        + t18.1 * t216 * t263 - t15.0 * t175 * t261 + t176 * t262;
-    out0[(7, 6)] = t544 + t545 - t549 + t174 * t267 - t216 * t269 + t217 * t266;
-    out0[(7, 7)] = t104 * t525;
-    out0[(7, 8)] = -(t588 + t590 + t591);
-    out0[(7, 9)] = -(t661 + t663 + t664);
-    out0[(7, 10)] = -(t749 + t751 + t752);
-    out0[(8, 0)] = t213.1 * t624 - t213.0 * t625;
-    out0[(8, 1)] = t213.0 * t624 + t213.1 * t625;
-    out0[(8, 2)] = t13 * t625 - t621 - (t14.1 * t226 + t14.0 * t225) * t256
-        - (t14.1 * t225 - t14.0 * t226) * t255;
-    out0[(8, 3)] = -((t15.0 * t616 - t15.1 * t612));
-    out0[(8, 4)] = -(t621 + t226 * t260 + t225 * t259);
-    out0[(8, 5)] = t18.0 * t610 + t18.1 * t613 + t17 * t616
-        - t15.1 * (t18.1 * t222 - t18.0 * t223 - t16 * t225) * t261 + t224 * t263
-        - t15.0 * (t19 * t153 + t21.0 * t220 + t21.1 * t221) * t261
-        - t21.0 * t219 * t262;
-    out0[(8, 6)] = t597 + t608 + t609 + t222 * t267 - t21.1 * t219 * t269 - t223 * t266
-        - t153 * t268;
-    out0[(8, 7)] = t220 * t274 - t596 - t598 - t599 - t219 * t276 - t221 * t273;
-    out0[(8, 8)] = t575;
-    out0[(8, 9)] = t651;
-    out0[(8, 10)] = t739;
-    out0[(9, 0)] = t213.1 * t697 - t213.0 * t698;
-    out0[(9, 1)] = t213.0 * t697 + t213.1 * t698;
-    out0[(9, 2)] = (t14.1 * t236 - t14.0 * t235) * t256 - t694
-        - (t14.0 * t236 + t14.1 * t235) * t255 + t13 * t698;
-    out0[(9, 3)] = -((t15.0 * t689 - t15.1 * t685));
-    out0[(9, 4)] = t236 * t260 - t694 - t235 * t259;
-    out0[(9, 5)] = t18.0 * t683 + t18.1 * t686 + t17 * t689
-        - t15.1 * (t18.1 * t230 - t18.0 * t233 - t16 * t235) * t261 - t234 * t263
-        - t15.0 * (t19 * t23.0 * t227 + t21.0 * t228 + t21.1 * t229) * t261
-        + t232 * t262;
-    out0[(9, 6)] = t681 - t670 + t682 + t230 * t267 + t231 * t269 - t233 * t266
-        - t23.0 * t227 * t268;
-    out0[(9, 7)] = t228 * t274 - t669 - t671 - t672 + t23.1 * t227 * t276 - t229 * t273
-        - t139 * t275;
-    out0[(9, 8)] = t654 + t655 - t136 * t282 - t227 * t284 + t129 * t281;
-    out0[(9, 9)] = t104 * t639;
-    out0[(9, 10)] = t721 + t722 - t727;
-    out0[(10, 0)] = t213.1 * t785 - t213.0 * t786;
-    out0[(10, 1)] = t213.0 * t785 + t213.1 * t786;
-    out0[(10, 2)] = (t14.1 * t252 - t14.0 * t251) * t256 - t782
-        - (t14.0 * t252 + t14.1 * t251) * t255 + t13 * t786;
-    out0[(10, 3)] = -((t15.0 * t777 - t15.1 * t773));
-    out0[(10, 4)] = t252 * t260 - t782 - t251 * t259;
-    out0[(10, 5)] = t18.0 * t771 - t18.1 * t774 + t17 * t777
-        - t15.1 * (t18.1 * t246 - t18.0 * t249 - t16 * t251) * t261 - t250 * t263
-        - t15.0 * (t19 * t243 + t21.0 * t244 + t21.1 * t245) * t261 + t248 * t262;
-    out0[(10, 6)] = t758 + t769 + t770 + t246 * t267 + t247 * t269 - t249 * t266
-        - t243 * t268;
-    out0[(10, 7)] = t759 - t757 - t760 + t244 * t274 + t242 * t276 - t245 * t273
-        - t24.0 * t238 * t275;
-    out0[(10, 8)] = t742 - t743 - t241 * t282 - t24.1 * t238 * t284 - t117 * t281
-        + t119 * t283;
-    out0[(10, 9)] = t730 - t731 - t735 + t116 * t287 + t238 * t289 + t240 * t286;
-    out0[(10, 10)] = t104 * t712;
-    out0[(11, 0)] = -(t213.1 * t800 + t213.0 * t801);
-    out0[(11, 1)] = t213.1 * t801 - t213.0 * t800;
-    out0[(11, 2)] = t104 * (t789 + t787) - (t109 * t27.1 + t27.0 * t107) * t256
-        - t110 * t255 - t26 * t801;
-    out0[(11, 11)] = t790;
-    out0[(11, 12)] = t819 - t818;
-    out0[(12, 0)] = -(t213.1 * t825 + t213.0 * t826);
-    out0[(12, 1)] = t213.1 * t826 - t213.0 * t825;
-    out0[(12, 2)] = t822 - t821 + t27.1 * t254 * t256 - t27.0 * t254 * t255 - t26 * t826;
-    out0[(12, 3)] = -((t104 * t28.1 * t814 - t104 * t28.0 * t811));
-    out0[(12, 11)] = t822 - t821 + t254 * t300;
-    out0[(12, 12)] = t104
-        * (t105 * t28.0 * t301 + t102 * t28.1 * t301 + t100 * t304 + t99 * t303
-            - (nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * t28.1 * t301
-                + t103 * t28.0 * t301 + t253 * t303 + t106 * t304));
+    let (t816, t817, t818, t819, t820, t821, t822, t823, t824, t825, t826, t827, t828) = {
+        out0[(6, 10)] = t812 + t813 + t814;
+        out0[(7, 10)] = -(t808 + t809 + t810);
+        out0[(8, 10)] = t805;
+        out0[(9, 10)] = t800 + t801 - t802;
+        out0[(10, 10)] = t2 * t797;
+        let t816 = t318 - t317;
+        let t817 = t320 + t321;
+        let t818 = t2 * t5.1 * t816 - t199 * t5.0 * t817;
+        let t819 = t2 * t5.0 * t816 + t2 * t5.1 * t817;
+        out0[(0, 11)] = t1.1 * t818 - t1.0 * t819;
+        out0[(1, 11)] = t1.0 * t818 + t1.1 * t819;
+        let t820 = t2 * (t645 - t646);
+        out0[(2, 11)] = t820 - t647 * t819;
+        out0[(11, 11)] = t820;
+        out0[(12, 11)] = t662 - t661 + t663 * t101;
+        let t821 = t325 - t98;
+        let t822 = t327 + t328;
+        let t823 = t2 * t8.1 * t821 - t199 * t8.0 * t822;
+        let t824 = t332 - t331;
+        let t825 = t5.1 * t823 - t199 * t5.0 * t824;
+        let t826 = t5.0 * t823 + t2 * t5.1 * t824;
+        out0[(0, 12)] = t1.1 * t825 - t1.0 * t826;
+        out0[(1, 12)] = t1.0 * t825 + t1.1 * t826;
+        let t827 = (t2 * t8.0 * (t650 + t655) + t2 * t8.1 * (t658 + t660));
+        let t828 = t340 * t824;
+        out0[(2, 12)] = t828 - t827 - t647 * t826;
+        out0[(3, 12)] = -((t2 * t8.0 * t821 + t2 * t8.1 * t822));
+        out0[(11, 12)] = t828 - t827;
+        out0[(12, 12)] = t2
+            * (t649 * t8.0 * t93 + t656 * t8.1 * t93 + t91 * t96 + t7 * t90
+                - (nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * t8.1 * t93
+                    + t654 * t8.0 * t93 + t66 * t90 + t9 * t96));
+        (t816, t817, t818, t819, t820, t821, t822, t823, t824, t825, t826, t827, t828)
+    };
     out0
 }
 ///  G(q), 13: G = T^T G_f, the gradient of the potential energy.
@@ -4281,57 +4284,57 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 13> {
-    let t0 = crate::trig::sin_cos(q[5]);
-    let t1 = crate::trig::sin_cos(q[6]);
+    let mut out0 = nalgebra::SVector::<T, 13>::zeros();
+    out0[3] = nalgebra::convert::<f64, T>(280.43849943000004_f64);
+    let t0 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t1 = crate::trig::sin_cos(q[5]);
     let t2 = crate::trig::sin_cos(q[7]);
     let t3 = crate::trig::sin_cos(q[8]);
     let t4 = crate::trig::sin_cos(q[9]);
-    let t5 = crate::trig::sin_cos(q[10]);
-    let t6 = crate::trig::sin_cos(q[12]);
-    let t7 = nalgebra::convert::<f64, T>(0.0077175_f64);
-    let t8 = nalgebra::convert::<f64, T>(0.0031605_f64);
-    let t9 = nalgebra::convert::<f64, T>(0.09996_f64)
-        + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t7 * t5.1
-        + nalgebra::convert::<f64, T>(0.0031605_f64) * t5.0;
-    let t10 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-    let t11 = t4.1 * t9 + nalgebra::convert::<f64, T>(0.1686299708_f64) * t4.0
+    let t5 = nalgebra::convert::<f64, T>(0.0077175_f64);
+    let t6 = crate::trig::sin_cos(q[10]);
+    let t7 = nalgebra::convert::<f64, T>(0.09996_f64)
+        + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t5 * t6.1
+        + nalgebra::convert::<f64, T>(0.0031605_f64) * t6.0;
+    let t8 = t4.1 * t7 + nalgebra::convert::<f64, T>(0.1686299708_f64) * t4.0
         - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-    let t12 = nalgebra::convert::<f64, T>(0.05096_f64)
-        - ((t7 * t5.0 - t8 * t5.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.359370165_f64)
+    let t9 = nalgebra::convert::<f64, T>(0.0031605_f64);
+    let t10 = nalgebra::convert::<f64, T>(0.05096_f64)
+        - ((t5 * t6.0 - t9 * t6.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+    let t11 = t3.1 * t8 - t3.0 * t10 - nalgebra::convert::<f64, T>(0.359370165_f64)
         - nalgebra::convert::<f64, T>(0.1908284_f64);
-    let t14 = nalgebra::convert::<f64, T>(0.3748415_f64)
-        + nalgebra::convert::<f64, T>(1.672704768_f64) + t4.0 * t9 - t10 * t4.1
+    let t12 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+    let t13 = nalgebra::convert::<f64, T>(0.3748415_f64)
+        + nalgebra::convert::<f64, T>(1.672704768_f64) + t4.0 * t7 - t12 * t4.1
         - nalgebra::convert::<f64, T>(0.125195_f64);
-    let t15 = nalgebra::convert::<f64, T>(0.08877_f64)
-        + nalgebra::convert::<f64, T>(0.655297665_f64) + t2.1 * t13 - t2.0 * t14;
-    let t16 = nalgebra::convert::<f64, T>(0.1268604_f64)
-        - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t11 + t3.1 * t12))));
-    let t17 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t18 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t19 = t18 * t0.0 * t1.1 * t2.1 - t17 * t0.1 * t2.0;
-    let t20 = t17 * t0.1 * t2.1 + t17 * t0.0 * t1.1 * t2.0;
-    let t21 = t3.1 * t19 - t17 * t0.0 * t1.0 * t3.0;
-    let t22 = t17 * t0.0 * t1.0 * t3.1 + t3.0 * t19;
-    let t23 = t4.1 * t21 - t4.0 * t20;
-    let mut out0 = nalgebra::SVector::<T, 13>::zeros();
-    out0[3] = nalgebra::convert::<f64, T>(280.43849943000004_f64);
-    out0[5] = -(t18 * t0.0
+    let t14 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t15 = crate::trig::sin_cos(q[6]);
+    let t16 = nalgebra::convert::<f64, T>(0.08877_f64)
+        + nalgebra::convert::<f64, T>(0.655297665_f64) + t2.1 * t11 - t2.0 * t13;
+    let t17 = nalgebra::convert::<f64, T>(0.1268604_f64)
+        - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t8 + t3.1 * t10))));
+    out0[5] = -(t0 * t1.0
         * (nalgebra::convert::<f64, T>(0.0185402_f64)
             + nalgebra::convert::<f64, T>(3.530036632_f64)
-            + (t2.0 * t13 + t2.1 * t14
+            + (t2.0 * t11 + t2.1 * t13
                 - nalgebra::convert::<f64, T>(0.21498480000000003_f64)))
-        + t17 * t0.1
-            * (t1.1 * t15 - t1.0 * t16
+        + t14 * t1.1
+            * (t15.1 * t16 - t15.0 * t17
                 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64)));
-    out0[6] = t18 * t0.0 * t1.1 * t16 + t18 * t0.0 * t1.0 * t15;
-    out0[7] = t14 * t19 + t13 * t20;
-    out0[8] = t12 * t21 + t11 * t22;
-    out0[9] = t9 * (t4.1 * t20 + t4.0 * t21) - t10 * t23;
-    out0[10] = -(t8 * (t5.1 * t23 + t5.0 * t22)
-        + nalgebra::convert::<f64, T>(0.0077175_f64) * (t5.1 * t22 - t5.0 * t23));
-    out0[12] = -(nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t6.0
-        + nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t6.1);
+    out0[6] = t0 * t1.0 * t15.1 * t17 + t0 * t1.0 * t15.0 * t16;
+    let t18 = t0 * t1.0 * t15.1 * t2.1 - t14 * t1.1 * t2.0;
+    let t19 = t14 * t1.1 * t2.1 + t14 * t1.0 * t15.1 * t2.0;
+    out0[7] = t13 * t18 + t11 * t19;
+    let t20 = t3.1 * t18 - t14 * t1.0 * t15.0 * t3.0;
+    let t21 = t14 * t1.0 * t15.0 * t3.1 + t3.0 * t18;
+    out0[8] = t10 * t20 + t8 * t21;
+    let t22 = t4.1 * t20 - t4.0 * t19;
+    out0[9] = t7 * (t4.1 * t19 + t4.0 * t20) - t12 * t22;
+    out0[10] = -(t9 * (t6.1 * t22 + t6.0 * t21)
+        + nalgebra::convert::<f64, T>(0.0077175_f64) * (t6.1 * t21 - t6.0 * t22));
+    let t23 = crate::trig::sin_cos(q[12]);
+    out0[12] = -(nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t23.0
+        + nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t23.1);
     out0
 }
 ///  A(q), 1 x 13: the lateral no-slip constraint A(q) qd = 0.
@@ -4354,8 +4357,8 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 13> {
-    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 1, 13>::zeros();
+    let t0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = -t0.0;
     out0[(0, 1)] = t0.1;
     out0
@@ -4380,8 +4383,8 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 12> {
-    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 13, 12>::zeros();
+    let t0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = t0.1;
     out0[(1, 0)] = t0.0;
     out0[(2, 1)] = T::one();
@@ -4417,16 +4420,16 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 13, 12> {
-    let t0 = crate::trig::sin_cos(q[2]);
-    let t1 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-    let t2 = t1 * t0.1;
-    let t3 = t1 * t0.0;
     let mut out0 = nalgebra::SMatrix::<T, 13, 12>::zeros();
+    let t0 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+    let t1 = crate::trig::sin_cos(q[2]);
+    let t2 = t0 * t1.1;
     out0[(0, 0)] = t2;
-    out0[(0, 1)] = t2;
+    let t3 = t0 * t1.0;
     out0[(1, 0)] = t3;
-    out0[(1, 1)] = t3;
     out0[(2, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
+    out0[(0, 1)] = t2;
+    out0[(1, 1)] = t3;
     out0[(2, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
@@ -4460,141 +4463,238 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 12, 12> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14) = {
-        let t0 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t1 = crate::trig::sin_cos(q[4]);
-        let t2 = crate::trig::sin_cos(q[5]);
-        let t3 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t5 = crate::trig::sin_cos(q[6]);
-        let t6 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.0825_f64);
+    let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    let (
+        t0,
+        t1,
+        t2,
+        t3,
+        t4,
+        t5,
+        t6,
+        t7,
+        t8,
+        t9,
+        t10,
+        t11,
+        t12,
+        t13,
+        t14,
+        t15,
+        t16,
+        t17,
+    ) = {
+        out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
+        let t0 = crate::trig::sin_cos(q[11]);
+        let t1 = crate::trig::sin_cos(q[12]);
+        let t2 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t1.1
+            + t2 * t1.0;
+        let t4 = nalgebra::convert::<f64, T>(0.0062_f64)
+            + nalgebra::convert::<f64, T>(0.08400008_f64) + t3;
+        let t5 = crate::trig::sin_cos(q[4]);
+        let t6 = crate::trig::sin_cos(q[5]);
+        let t7 = crate::trig::sin_cos(q[6]);
         let t8 = crate::trig::sin_cos(q[7]);
         let t9 = crate::trig::sin_cos(q[8]);
         let t10 = crate::trig::sin_cos(q[9]);
-        let t11 = crate::trig::sin_cos(q[10]);
-        let t12 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t13 = crate::trig::sin_cos(q[11]);
-        let t14 = crate::trig::sin_cos(q[12]);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14)
-    };
-    let (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t15 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t16 = t5.1 * t5.1 - t5.0 * t5.0;
-        let t17 = t8.1 * t8.1 - t8.0 * t8.0;
-        let t18 = t9.1 * t9.1 - t9.0 * t9.0;
-        let t19 = t10.1 * t10.1 - t10.0 * t10.0;
-        let t20 = t11.1 * t11.1 - t11.0 * t11.0;
-        let t21 = nalgebra::convert::<f64, T>(0.0091975114_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t26 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t14.1
-            + t26 * t14.0;
-        let t28 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
-            * (t14.1 * t14.1 - t14.0 * t14.0)
-            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * t14.1 * t14.0);
-        let t29 = (nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * t14.0
-            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * t14.1);
-        (t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
-    };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44) = {
-        let t30 = nalgebra::convert::<f64, T>(0.16_f64) * t27;
-        let t31 = nalgebra::convert::<f64, T>(0.0062_f64)
-            + nalgebra::convert::<f64, T>(0.08400008_f64) + t27;
-        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t33 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t34 = t13.1 * t31 - t33 * t13.0;
-        let t35 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t20
-            + nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * t11.1 * t11.0;
-        let t37 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.0
-            - t24 * t11.1;
-        let t38 = t24 * t11.0
-            + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t11.1;
-        let t39 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t40 = t23 * t11.1 + t39 * t11.0;
-        let t41 = t23 * t11.0 - nalgebra::convert::<f64, T>(0.0031605_f64) * t11.1;
-        let t42 = t36;
-        let t43 = nalgebra::convert::<f64, T>(0.176_f64) * t40;
-        let t44 = nalgebra::convert::<f64, T>(0.09996_f64)
-            + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t40;
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44)
-    };
-    let (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t45 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t35 + t36;
-        let t46 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
-            + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t43;
-        let t47 = nalgebra::convert::<f64, T>(0.01122881746_f64)
-            + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t35 - t42 + t43;
-        let t48 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
-            + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t37;
-        let t49 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t11.1 * t11.0
-            - nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t20 - t15 * t41
-            - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t50 = t38 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t51 = t45 - t46;
-        let t52 = t25 * (t45 + t46);
-        let t53 = t25 * t19 * t51 - t32 * t10.1 * t10.0 * t48;
-        let t54 = t10.1 * t49 - t10.0 * t50;
-        let t55 = t10.0 * t49 + t10.1 * t50;
-        let t56 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t57 = t10.1 * t44 + t56 * t10.0;
-        let t58 = t53;
-        let t59 = t57 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        (t45, t46, t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
-    };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
-        let t60 = nalgebra::convert::<f64, T>(0.05096_f64)
-            - ((t41 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-        let t61 = t10.0 * t44 - nalgebra::convert::<f64, T>(0.1686299708_f64) * t10.1
-            - nalgebra::convert::<f64, T>(0.125195_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.050376715_f64) + t52 + t53;
-        let t63 = nalgebra::convert::<f64, T>(0.04240908125_f64) + t47;
-        let t64 = t22 + t52 - t58;
-        let t65 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64) + t54;
-        let t66 = t10.1 * t10.0 * t51 + t19 * t48
-            - nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.007503119_f64) - t55;
-        let t68 = t62 - t63;
-        let t69 = t25 * (t62 + t63);
-        let t70 = t25 * t18 * t68 + t32 * t9.1 * t9.0 * t65;
-        let t71 = t9.1 * t66 - t9.0 * t67;
-        let t72 = t9.1 * t59 - t9.0 * t60;
-        let t73 = t9.0 * t59 + t9.1 * t60;
-        let t74 = t70;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
-    };
-    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t75 = (t9.0 * t66 + t9.1 * t67);
-        let t76 = nalgebra::convert::<f64, T>(0.768_f64) * t61;
-        let t77 = nalgebra::convert::<f64, T>(0.165_f64) * t72;
-        let t78 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t79 = t78 * t72;
-        let t80 = t72 - nalgebra::convert::<f64, T>(0.359370165_f64)
-            - nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.3748415_f64)
-            + nalgebra::convert::<f64, T>(1.672704768_f64) + t61;
-        let t82 = nalgebra::convert::<f64, T>(0.0982838_f64) - t73;
-        let t83 = nalgebra::convert::<f64, T>(0.06776391287_f64)
-            + nalgebra::convert::<f64, T>(0.642318630912_f64) + t69 + t70 + t76;
-        let t84 = nalgebra::convert::<f64, T>(0.032445047_f64)
-            + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t64 - t77;
-        let t85 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
-            + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t69 - t74 + t76 - t77;
-        let t86 = nalgebra::convert::<f64, T>(0.0277415678_f64)
-            + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t71 - t79
-            + t6 * t61;
-        let t87 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
-            - ((t9.1 * t9.0 * t68 - t18 * t65) + t7 * t73);
-        let t88 = nalgebra::convert::<f64, T>(0.384_f64) * t73 - t75
-            - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t89 = t83 - t84;
-        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+        let t11 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t12 = crate::trig::sin_cos(q[10]);
+        let t13 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t14 = t11 * t12.1 + t13 * t12.0;
+        let t15 = nalgebra::convert::<f64, T>(0.09996_f64)
+            + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t14;
+        let t16 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t17 = t10.1 * t15 + t16 * t10.0;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
     };
     let (
+        t18,
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+    ) = {
+        let t18 = t17 - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t19 = t11 * t12.0 - nalgebra::convert::<f64, T>(0.0031605_f64) * t12.1;
+        let t20 = nalgebra::convert::<f64, T>(0.05096_f64)
+            - ((t19 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+        let t21 = t9.1 * t18 - t9.0 * t20;
+        let t22 = t21 - nalgebra::convert::<f64, T>(0.359370165_f64)
+            - nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t23 = t10.0 * t15 - nalgebra::convert::<f64, T>(0.1686299708_f64) * t10.1
+            - nalgebra::convert::<f64, T>(0.125195_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.3748415_f64)
+            + nalgebra::convert::<f64, T>(1.672704768_f64) + t23;
+        let t25 = t8.1 * t22 - t8.0 * t24;
+        let t26 = nalgebra::convert::<f64, T>(0.08877_f64)
+            + nalgebra::convert::<f64, T>(0.655297665_f64) + t25;
+        let t27 = t9.0 * t18 + t9.1 * t20;
+        let t28 = nalgebra::convert::<f64, T>(0.0982838_f64) - t27;
+        let t29 = nalgebra::convert::<f64, T>(0.1268604_f64) - t28;
+        let t30 = t7.1 * t26 - t7.0 * t29;
+        let t31 = t30 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t32 = t8.0 * t22 + t8.1 * t24;
+        let t33 = t32 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0185402_f64)
+            + nalgebra::convert::<f64, T>(3.530036632_f64) + t33;
+        let t35 = t6.1 * t31 + t6.0 * t34;
+        let t36 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t35;
+        (
+            t18,
+            t19,
+            t20,
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+        )
+    };
+    let (t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47, t48, t49, t50) = {
+        let t37 = t7.0 * t26 + t7.1 * t29;
+        let t38 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
+            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t37;
+        let t39 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t0.0 * t4
+            + nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t0.1 + t5.0 * t36
+            + t5.1 * t38);
+        out0[(1, 0)] = -t39;
+        let t40 = t5.1 * t38 + t5.0 * t36;
+        out0[(3, 0)] = -t40;
+        let t41 = t6.1 * t34 - t6.0 * t31;
+        let t42 = t5.1 * t41;
+        out0[(4, 0)] = t42;
+        let t43 = t7.1 * t29 + t7.0 * t26;
+        let t44 = t5.1 * t6.1 * t43 + t5.0 * t30;
+        out0[(5, 0)] = -t44;
+        let t45 = t8.1 * t24 + t8.0 * t22;
+        let t46 = t6.0 * t25 - t6.1 * t7.1 * t45;
+        let t47 = t5.1 * t46 + t5.0 * t7.0 * t45;
+        out0[(6, 0)] = t47;
+        let t48 = t9.1 * t20 + t9.0 * t18;
+        let t49 = t7.1 * t8.1 * t48 + t7.0 * t21;
+        let t50 = t6.1 * t49 + t6.0 * t8.0 * t48;
+        (t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47, t48, t49, t50)
+    };
+    let (
+        t51,
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+    ) = {
+        let t51 = t7.1 * t21 - t7.0 * t8.1 * t48;
+        let t52 = t5.1 * t50 + t5.0 * t51;
+        out0[(7, 0)] = -t52;
+        let t53 = t16 * t10.1 - t10.0 * t15;
+        let t54 = t8.1 * t9.1 * t53 - t8.0 * t17;
+        let t55 = t7.1 * t54 - t7.0 * t9.0 * t53;
+        let t56 = t8.0 * t9.1 * t53 + t8.1 * t17;
+        let t57 = t6.1 * t55 + t6.0 * t56;
+        let t58 = t7.0 * t54 + t7.1 * t9.0 * t53;
+        let t59 = t5.1 * t57 - t5.0 * t58;
+        out0[(8, 0)] = t59;
+        let t60 = t13 * t12.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t12.0;
+        let t61 = t9.1 * t10.1 * t60 + t9.0 * t14;
+        let t62 = t8.1 * t61 - t8.0 * t10.0 * t60;
+        let t63 = t9.0 * t10.1 * t60 - t9.1 * t14;
+        let t64 = t7.1 * t62 - t7.0 * t63;
+        let t65 = t8.0 * t61 + t8.1 * t10.0 * t60;
+        let t66 = t6.1 * t64 + t6.0 * t65;
+        let t67 = t7.0 * t62 + t7.1 * t63;
+        (
+            t51,
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+        )
+    };
+    let (t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82) = {
+        let t68 = t5.1 * t66 - t5.0 * t67;
+        out0[(9, 0)] = t68;
+        let t69 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t70 = t69 * t0.1 + t0.0 * t4;
+        out0[(10, 0)] = -t70;
+        let t71 = t2 * t1.1
+            - nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t1.0;
+        let t72 = t0.1 * t71;
+        out0[(11, 0)] = t72;
+        out0[(0, 1)] = -t39;
+        let t73 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
+            * (t1.1 * t1.1 - t1.0 * t1.0)
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * t1.1 * t1.0);
+        let t74 = nalgebra::convert::<f64, T>(0.16_f64) * t3;
+        let t75 = t0.1 * t4 - t69 * t0.0;
+        let t76 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t78 = t12.1 * t12.1 - t12.0 * t12.0;
+        let t79 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t78
+            + nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * t12.1 * t12.0;
+        let t80 = nalgebra::convert::<f64, T>(0.00251141202_f64) + t77 + t79;
+        let t81 = nalgebra::convert::<f64, T>(0.176_f64) * t14;
+        let t82 = nalgebra::convert::<f64, T>(0.010177794559999998_f64)
+            + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t81;
+        (t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82)
+    };
+    let (
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
         t90,
         t91,
         t92,
@@ -4607,30 +4707,58 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t99,
         t100,
         t101,
+    ) = {
+        let t83 = t76 * (t80 + t82);
+        let t84 = t10.1 * t10.1 - t10.0 * t10.0;
+        let t85 = t80 - t82;
+        let t86 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t87 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t12.0
+            - t87 * t12.1;
+        let t89 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64)
+            + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t88;
+        let t90 = t76 * t84 * t85 - t86 * t10.1 * t10.0 * t89;
+        let t91 = nalgebra::convert::<f64, T>(0.050376715_f64) + t83 + t90;
+        let t92 = t79;
+        let t93 = nalgebra::convert::<f64, T>(0.01122881746_f64)
+            + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t77 - t92 + t81;
+        let t94 = nalgebra::convert::<f64, T>(0.04240908125_f64) + t93;
+        let t95 = t76 * (t91 + t94);
+        let t96 = t9.1 * t9.1 - t9.0 * t9.0;
+        let t97 = t91 - t94;
+        let t98 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t12.1 * t12.0
+            - nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t78 - t98 * t19
+            - nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t100 = t87 * t12.0
+            + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t12.1;
+        let t101 = t100 - nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        (
+            t83,
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+        )
+    };
+    let (
         t102,
         t103,
         t104,
-    ) = {
-        let t90 = t25 * (t83 + t84);
-        let t91 = t25 * t17 * t89 - t32 * t8.1 * t8.0 * t86;
-        let t92 = t8.1 * t87 - t8.0 * t88;
-        let t93 = t8.0 * t87 + t8.1 * t88;
-        let t94 = t8.1 * t80 - t8.0 * t81;
-        let t95 = t8.0 * t80 + t8.1 * t81;
-        let t96 = t91;
-        let t97 = nalgebra::convert::<f64, T>(0.165_f64) * t94;
-        let t98 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
-        let t99 = nalgebra::convert::<f64, T>(0.08877_f64)
-            + nalgebra::convert::<f64, T>(0.655297665_f64) + t94;
-        let t100 = nalgebra::convert::<f64, T>(0.1268604_f64) - t82;
-        let t101 = t95 - nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t102 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t90 + t91;
-        let t103 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t98 + t85 + t97;
-        let t104 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t98 + t90 - t96
-            + t97;
-        (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101, t102, t103, t104)
-    };
-    let (
         t105,
         t106,
         t107,
@@ -4646,26 +4774,34 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t117,
         t118,
         t119,
+        t120,
     ) = {
-        let t105 = t6 * t82 - t92 - nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t106 = t8.1 * t8.0 * t89 + t17 * t86 - t7 * t95
-            - nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t107 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t93;
-        let t108 = t102 - t103;
-        let t109 = t25 * (t102 + t103);
-        let t110 = t25 * t16 * t108 - t32 * t5.1 * t5.0 * t105;
-        let t111 = t5.0 * t106;
-        let t112 = t5.1 * t107;
-        let t113 = t5.1 * t106 + t5.0 * t107;
-        let t114 = t5.1 * t99 - t5.0 * t100;
-        let t115 = t5.0 * t99 + t5.1 * t100;
-        let t116 = nalgebra::convert::<f64, T>(0.632_f64) * t101;
-        let t117 = t114 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t118 = nalgebra::convert::<f64, T>(0.0185402_f64)
-            + nalgebra::convert::<f64, T>(3.530036632_f64) + t101;
-        let t119 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
-            + nalgebra::convert::<f64, T>(1.1154915757119999_f64) + t109 + t110 + t116;
+        let t102 = t10.1 * t99 - t10.0 * t101;
+        let t103 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64) + t102;
+        let t104 = t76 * t96 * t97 + t86 * t9.1 * t9.0 * t103;
+        let t105 = nalgebra::convert::<f64, T>(0.768_f64) * t23;
+        let t106 = nalgebra::convert::<f64, T>(0.06776391287_f64)
+            + nalgebra::convert::<f64, T>(0.642318630912_f64) + t95 + t104 + t105;
+        let t107 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t108 = t90;
+        let t109 = t107 + t83 - t108;
+        let t110 = nalgebra::convert::<f64, T>(0.165_f64) * t21;
+        let t111 = nalgebra::convert::<f64, T>(0.032445047_f64)
+            + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t109 - t110;
+        let t112 = t76 * (t106 + t111);
+        let t113 = t8.1 * t8.1 - t8.0 * t8.0;
+        let t114 = t106 - t111;
+        let t115 = t10.1 * t10.0 * t85 + t84 * t89
+            - nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t116 = t10.0 * t99 + t10.1 * t101;
+        let t117 = nalgebra::convert::<f64, T>(0.007503119_f64) - t116;
+        let t118 = t9.1 * t115 - t9.0 * t117;
+        let t119 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t120 = t119 * t21;
         (
+            t102,
+            t103,
+            t104,
             t105,
             t106,
             t107,
@@ -4681,10 +4817,10 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t117,
             t118,
             t119,
+            t120,
         )
     };
     let (
-        t120,
         t121,
         t122,
         t123,
@@ -4699,35 +4835,38 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t132,
         t133,
         t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
     ) = {
-        let t120 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t104;
-        let t121 = t25 * (t119 + t120);
-        let t122 = t2.1 * t117 + t2.0 * t118;
-        let t123 = (t25 * (t2.1 * t2.1 - t2.0 * t2.0) * (t119 - t120)
-            - t32 * t2.1 * t2.0
-                * (t4 * t114 - t113 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
-        let t124 = (t2.0
-            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t5.1 * t5.0 * t108
-                + t16 * t105)
-            + t2.1
-                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t4 * t115
-                    - ((t111 - t112))));
-        let t125 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t122;
-        let t126 = nalgebra::convert::<f64, T>(0.010436999999999998_f64)
-            + nalgebra::convert::<f64, T>(0.0017442000000000002_f64) + t115;
-        let t127 = t1.1 * t125 - t1.0 * t126;
-        let t128 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t13.0 * t31
-            + nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t13.1
-            + t1.0 * t125 + t1.1 * t126);
-        let t129 = t1.1 * t126 + t1.0 * t125;
-        let t130 = t2.1 * t118 - t2.0 * t117;
-        let t131 = t122;
-        let t132 = t1.1 * t130;
-        let t133 = t5.1 * t100 + t5.0 * t99;
-        let t134 = t2.0 * t133;
+        let t121 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t122 = nalgebra::convert::<f64, T>(0.0277415678_f64)
+            + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t118 - t120
+            + t121 * t23;
+        let t123 = t76 * t113 * t114 - t86 * t8.1 * t8.0 * t122;
+        let t124 = nalgebra::convert::<f64, T>(0.056503601400000006_f64) + t112 + t123;
+        let t125 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t126 = t104;
+        let t127 = nalgebra::convert::<f64, T>(0.07762300762999999_f64)
+            + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t95 - t126 + t105
+            - t110;
+        let t128 = nalgebra::convert::<f64, T>(0.165_f64) * t25;
+        let t129 = nalgebra::convert::<f64, T>(0.05285916268_f64) + t125 + t127 + t128;
+        let t130 = t76 * (t124 + t129);
+        let t131 = t7.1 * t7.1 - t7.0 * t7.0;
+        let t132 = t124 - t129;
+        let t133 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t134 = nalgebra::convert::<f64, T>(0.003928698160000001_f64)
+            - ((t9.1 * t9.0 * t97 - t96 * t103) + t133 * t27);
+        let t135 = (t9.0 * t115 + t9.1 * t117);
+        let t136 = nalgebra::convert::<f64, T>(0.384_f64) * t27 - t135
+            - nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t137 = t8.1 * t134 - t8.0 * t136;
+        let t138 = t121 * t28 - t137 - nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t139 = t76 * t131 * t132 - t86 * t7.1 * t7.0 * t138;
         (
-            t120,
             t121,
             t122,
             t123,
@@ -4742,14 +4881,14 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t132,
             t133,
             t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
         )
     };
     let (
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
         t140,
         t141,
         t142,
@@ -4760,28 +4899,45 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t147,
         t148,
         t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
     ) = {
-        let t135 = (t2.0 * (t113 - t3 * t114) - t2.1 * t104);
-        let t136 = t1.1 * t2.1 * t133 + t1.0 * t114;
-        let t137 = t8.1 * t81 + t8.0 * t80;
-        let t138 = t85 + t7 * t94;
-        let t139 = t2.0 * t94 - t2.1 * t5.1 * t137;
-        let t140 = (t2.0 * t5.1 * t137 + t2.1 * t94);
-        let t141 = (t2.0 * (t5.1 * t92 + t5.0 * t138 + t3 * t5.0 * t137) - t2.1 * t93);
-        let t142 = t1.1 * t139 + t1.0 * t5.0 * t137;
-        let t143 = t9.1 * t60 + t9.0 * t59;
-        let t144 = t6 * t72;
-        let t145 = t71 - t79;
-        let t146 = t64 - t7 * t72;
-        let t147 = t78 * t143 - t75;
-        let t148 = t8.0 * t145;
-        let t149 = t8.1 * t146;
+        let t140 = nalgebra::convert::<f64, T>(0.632_f64) * t33;
+        let t141 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
+            + nalgebra::convert::<f64, T>(1.1154915757119999_f64) + t130 + t139 + t140;
+        let t142 = t123;
+        let t143 = nalgebra::convert::<f64, T>(0.01822678872_f64) + t125 + t112 - t142
+            + t128;
+        let t144 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t143;
+        let t145 = t76 * (t141 + t144);
+        let t146 = t8.1 * t8.0 * t114 + t113 * t122 - t133 * t32
+            - nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t147 = t8.0 * t134 + t8.1 * t136;
+        let t148 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) + t147;
+        let t149 = t7.1 * t146 + t7.0 * t148;
+        let t150 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t151 = (t76 * (t6.1 * t6.1 - t6.0 * t6.0) * (t141 - t144)
+            - t86 * t6.1 * t6.0
+                * (t150 * t30 - t149 - nalgebra::convert::<f64, T>(0.00315747462_f64)));
+        let t152 = t5.1 * t36 - t5.0 * t38;
+        out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t73 + t74
+            + nalgebra::convert::<f64, T>(0.04_f64) * t75 + t145 - t151
+            + nalgebra::convert::<f64, T>(0.3_f64) * t152
+            - nalgebra::convert::<f64, T>(0.124_f64)
+                * (nalgebra::convert::<f64, T>(0.03340002_f64) + t75
+                    - nalgebra::convert::<f64, T>(0.01625_f64)
+                    + nalgebra::convert::<f64, T>(2.5180503_f64) + t152);
+        let t153 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t154 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t155 = t153 + t145 - t151 + t154 * t152;
+        out0[(3, 1)] = t155;
+        let t156 = t7.0 * t146;
         (
-            t135,
-            t136,
-            t137,
-            t138,
-            t139,
             t140,
             t141,
             t142,
@@ -4792,16 +4948,16 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t147,
             t148,
             t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
         )
     };
     let (
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
-        t155,
-        t156,
         t157,
         t158,
         t159,
@@ -4810,42 +4966,6 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t162,
         t163,
         t164,
-    ) = {
-        let t150 = t8.1 * t145 - t8.0 * t146;
-        let t151 = t7 * t8.0 * t143 - t147;
-        let t152 = t5.1 * t8.1 * t143 + t5.0 * t72;
-        let t153 = t5.1 * t72 - t5.0 * t8.1 * t143;
-        let t154 = t2.1 * t152 + t2.0 * t8.0 * t143;
-        let t155 = (t2.1 * t8.0 * t143 - t2.0 * t152);
-        let t156 = (t2.0 * (t5.1 * t150 - t5.0 * t151 - t3 * t153)
-            - t2.1 * (t144 + t148 + t149));
-        let t157 = t1.1 * t154 + t1.0 * t153;
-        let t158 = t56 * t10.1 - t10.0 * t44;
-        let t159 = (t9.0 * t54 - t9.1 * t47);
-        let t160 = t6 * t9.0 * t158;
-        let t161 = t7 * t57;
-        let t162 = t78 * t9.1 * t158;
-        let t163 = t9.1 * t54 + t9.0 * t47 - t78 * t9.0 * t158;
-        let t164 = t55 - t7 * t9.0 * t158;
-        (
-            t150,
-            t151,
-            t152,
-            t153,
-            t154,
-            t155,
-            t156,
-            t157,
-            t158,
-            t159,
-            t160,
-            t161,
-            t162,
-            t163,
-            t164,
-        )
-    };
-    let (
         t165,
         t166,
         t167,
@@ -4854,31 +4974,41 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t170,
         t171,
         t172,
-        t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
     ) = {
-        let t165 = t8.0 * t163;
-        let t166 = t8.1 * t164;
-        let t167 = t8.1 * t163 - t8.0 * t164;
-        let t168 = t8.1 * t9.1 * t158 - t8.0 * t57;
-        let t169 = t8.0 * t9.1 * t158 + t8.1 * t57;
-        let t170 = (t159 + t161 + t162) - t7 * t169;
-        let t171 = t5.1 * t168 - t5.0 * t9.0 * t158;
-        let t172 = t5.0 * t168 + t5.1 * t9.0 * t158;
-        let t173 = t2.1 * t171 + t2.0 * t169;
-        let t174 = (t2.0 * t171 - t2.1 * t169);
-        let t175 = (t2.0 * (t5.1 * t167 - t5.0 * t170 - t3 * t172)
-            - t2.1 * (t160 + t165 + t166));
-        let t176 = t1.1 * t173 - t1.0 * t172;
-        let t177 = t39 * t11.1 - nalgebra::convert::<f64, T>(0.0077175_f64) * t11.0;
-        let t178 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) + t15 * t40;
-        let t179 = t10.1 * t37 + t10.0 * t178;
+        let t157 = t7.1 * t148;
+        let t158 = (t6.0
+            * (nalgebra::convert::<f64, T>(0.00010540702_f64) + t7.1 * t7.0 * t132
+                + t131 * t138)
+            + t6.1
+                * (nalgebra::convert::<f64, T>(0.00075005854_f64) + t150 * t37
+                    - ((t156 - t157))));
+        let t159 = t154 * t5.0 * t41 - t158;
+        out0[(4, 1)] = t159;
+        let t160 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t161 = (t6.0 * (t149 - t160 * t30) - t6.1 * t143);
+        let t162 = t154 * (t5.1 * t30 - t5.0 * t6.1 * t43) - t161;
+        out0[(5, 1)] = t162;
+        let t163 = t127 + t133 * t25;
+        let t164 = (t6.0 * (t7.1 * t137 + t7.0 * t163 + t160 * t7.0 * t45)
+            - t6.1 * t147);
+        let t165 = t154 * (t5.0 * t46 - t5.1 * t7.0 * t45) - t164;
+        out0[(6, 1)] = t165;
+        let t166 = t118 - t120;
+        let t167 = t109 - t133 * t21;
+        let t168 = t8.1 * t166 - t8.0 * t167;
+        let t169 = t119 * t48 - t135;
+        let t170 = t133 * t8.0 * t48 - t169;
+        let t171 = t121 * t21;
+        let t172 = t8.0 * t166;
         (
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
             t165,
             t166,
             t167,
@@ -4887,16 +5017,16 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t170,
             t171,
             t172,
-            t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
         )
     };
     let (
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
         t180,
         t181,
         t182,
@@ -4907,28 +5037,36 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t187,
         t188,
         t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
     ) = {
-        let t180 = t10.0 * t37 - t10.1 * t178;
-        let t181 = t9.1 * t10.1 * t177 + t9.0 * t40;
-        let t182 = t9.0 * t10.1 * t177 - t9.1 * t40;
-        let t183 = (t9.0 * t179 + t9.1 * t38);
-        let t184 = t6 * t182;
-        let t185 = t7 * t10.0 * t177;
-        let t186 = t78 * t181;
-        let t187 = t9.1 * t179 - t9.0 * t38 - t78 * t182;
-        let t188 = t180 - t7 * t182;
-        let t189 = t8.0 * t187;
-        let t190 = t8.1 * t188;
-        let t191 = t8.1 * t187 - t8.0 * t188;
-        let t192 = t8.1 * t181 - t8.0 * t10.0 * t177;
-        let t193 = t8.0 * t181 + t8.1 * t10.0 * t177;
-        let t194 = (t183 + t185 + t186) - t7 * t193;
+        let t173 = t8.1 * t167;
+        let t174 = (t6.0 * (t7.1 * t168 - t7.0 * t170 - t160 * t51)
+            - t6.1 * (t171 + t172 + t173));
+        let t175 = t154 * (t5.1 * t51 - t5.0 * t50) - t174;
+        out0[(7, 1)] = t175;
+        let t176 = t9.1 * t102 + t9.0 * t93 - t119 * t9.0 * t53;
+        let t177 = t116 - t133 * t9.0 * t53;
+        let t178 = t8.1 * t176 - t8.0 * t177;
+        let t179 = (t9.0 * t102 - t9.1 * t93);
+        let t180 = t133 * t17;
+        let t181 = t119 * t9.1 * t53;
+        let t182 = (t179 + t180 + t181) - t133 * t56;
+        let t183 = t121 * t9.0 * t53;
+        let t184 = t8.0 * t176;
+        let t185 = t8.1 * t177;
+        let t186 = (t6.0 * (t7.1 * t178 - t7.0 * t182 - t160 * t58)
+            - t6.1 * (t183 + t184 + t185));
+        let t187 = t154 * (t5.0 * t57 + t5.1 * t58) - t186;
+        out0[(8, 1)] = t187;
+        let t188 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) + t98 * t14;
+        let t189 = t10.1 * t88 + t10.0 * t188;
         (
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
             t180,
             t181,
             t182,
@@ -4939,14 +5077,14 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t187,
             t188,
             t189,
-            t190,
-            t191,
-            t192,
-            t193,
-            t194,
         )
     };
     let (
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
         t195,
         t196,
         t197,
@@ -4959,28 +5097,34 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
         t204,
         t205,
         t206,
-        t207,
-        t208,
-        t209,
     ) = {
-        let t195 = t5.1 * t192 - t5.0 * t182;
-        let t196 = t5.0 * t192 + t5.1 * t182;
-        let t197 = t2.1 * t195 + t2.0 * t193;
-        let t198 = (t2.0 * t195 - t2.1 * t193);
-        let t199 = (t2.0 * (t5.1 * t191 - t5.0 * t194 - t3 * t196)
-            - t2.1 * (t184 + t189 + t190));
-        let t200 = t1.1 * t197 - t1.0 * t196;
-        let t201 = t33 * t13.1 + t13.0 * t31;
-        let t202 = t26 * t14.1
-            - nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t14.0;
-        let t203 = t27;
-        let t204 = t13.1 * t202;
-        let t205 = t21 + t121 - t123 + t0 * t127;
-        let t206 = t0 * t1.0 * t130 - t124;
-        let t207 = t0 * (t1.1 * t114 - t1.0 * t2.1 * t133) - t135;
-        let t208 = t0 * (t1.0 * t139 - t1.1 * t5.0 * t137) - t141;
-        let t209 = t0 * (t1.1 * t153 - t1.0 * t154) - t156;
+        let t190 = t9.1 * t189 - t9.0 * t100 - t119 * t63;
+        let t191 = t10.0 * t88 - t10.1 * t188;
+        let t192 = t191 - t133 * t63;
+        let t193 = t8.1 * t190 - t8.0 * t192;
+        let t194 = (t9.0 * t189 + t9.1 * t100);
+        let t195 = t133 * t10.0 * t60;
+        let t196 = t119 * t61;
+        let t197 = (t194 + t195 + t196) - t133 * t65;
+        let t198 = t121 * t63;
+        let t199 = t8.0 * t190;
+        let t200 = t8.1 * t192;
+        let t201 = (t6.0 * (t7.1 * t193 - t7.0 * t197 - t160 * t67)
+            - t6.1 * (t198 + t199 + t200));
+        let t202 = t154 * (t5.0 * t66 + t5.1 * t67) - t201;
+        out0[(9, 1)] = t202;
+        let t203 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
+        let t204 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t205 = t203 + t73 + t74 - t204 * t75;
+        out0[(10, 1)] = t205;
+        let t206 = (nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * t1.0
+            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * t1.1);
         (
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
             t195,
             t196,
             t197,
@@ -4993,178 +5137,132 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
             t204,
             t205,
             t206,
-            t207,
-            t208,
-            t209,
         )
     };
-    let (
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
-        t216,
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
-    ) = {
-        let t210 = t0 * (t1.0 * t173 + t1.1 * t172) - t175;
-        let t211 = t0 * (t1.0 * t197 + t1.1 * t196) - t199;
-        let t212 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
-        let t213 = t212 + t28 + t30 - t12 * t34;
-        let t214 = t29 + t12 * t13.0 * t202;
-        let t215 = t111 - t112 - t4 * t133;
-        let t216 = t5.0 * t92 - t5.1 * t138 - t4 * t5.1 * t137;
-        let t217 = t5.0 * t150 + t5.1 * t151 - t4 * t152;
-        let t218 = t5.0 * t167 + t5.1 * t170 + t4 * t171;
-        let t219 = t5.0 * t191 + t5.1 * t194 + t4 * t195;
-        let t220 = t144 + t148 + t149;
-        let t221 = t160 + t165 + t166;
-        let t222 = t184 + t189 + t190;
-        let t223 = t159 + t161 + t162;
-        let t224 = t183 + t185 + t186;
-        (
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
-            t216,
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-        )
+    let (t207, t208, t209, t210, t211, t212, t213, t214) = {
+        let t207 = t206 + t204 * t0.0 * t71;
+        out0[(11, 1)] = -t207;
+        out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+        let t208 = t35;
+        out0[(4, 2)] = -t208;
+        let t209 = t6.0 * t43;
+        out0[(5, 2)] = t209;
+        let t210 = (t6.0 * t7.1 * t45 + t6.1 * t25);
+        out0[(6, 2)] = t210;
+        let t211 = (t6.1 * t8.0 * t48 - t6.0 * t49);
+        out0[(7, 2)] = -t211;
+        let t212 = (t6.0 * t55 - t6.1 * t56);
+        out0[(8, 2)] = -t212;
+        let t213 = (t6.0 * t64 - t6.1 * t65);
+        out0[(9, 2)] = -t213;
+        let t214 = t3;
+        out0[(11, 2)] = -t214;
+        out0[(0, 3)] = -t40;
+        out0[(1, 3)] = t155;
+        (t207, t208, t209, t210, t211, t212, t213, t214)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
-    out0[(0, 1)] = -t128;
-    out0[(0, 3)] = -t129;
-    out0[(0, 4)] = t132;
-    out0[(0, 5)] = -t136;
-    out0[(0, 6)] = t142;
-    out0[(0, 7)] = -t157;
-    out0[(0, 8)] = t176;
-    out0[(0, 9)] = t200;
-    out0[(0, 10)] = -t201;
-    out0[(0, 11)] = t204;
-    out0[(1, 0)] = -t128;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t28 + t30
-        + nalgebra::convert::<f64, T>(0.04_f64) * t34 + t121 - t123
-        + nalgebra::convert::<f64, T>(0.3_f64) * t127
-        - nalgebra::convert::<f64, T>(0.124_f64)
-            * (nalgebra::convert::<f64, T>(0.03340002_f64) + t34
-                - nalgebra::convert::<f64, T>(0.01625_f64)
-                + nalgebra::convert::<f64, T>(2.5180503_f64) + t127);
-    out0[(1, 3)] = t205;
-    out0[(1, 4)] = t206;
-    out0[(1, 5)] = t207;
-    out0[(1, 6)] = t208;
-    out0[(1, 7)] = t209;
-    out0[(1, 8)] = t210;
-    out0[(1, 9)] = t211;
-    out0[(1, 10)] = t213;
-    out0[(1, 11)] = -t214;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
-    out0[(2, 4)] = -t131;
-    out0[(2, 5)] = t134;
-    out0[(2, 6)] = t140;
-    out0[(2, 7)] = -t155;
-    out0[(2, 8)] = -t174;
-    out0[(2, 9)] = -t198;
-    out0[(2, 11)] = -t203;
-    out0[(3, 0)] = -t129;
-    out0[(3, 1)] = t205;
-    out0[(3, 3)] = t21 + t121 - t123;
-    out0[(3, 4)] = -t124;
-    out0[(3, 5)] = -t135;
-    out0[(3, 6)] = -t141;
-    out0[(3, 7)] = -t156;
-    out0[(3, 8)] = -t175;
-    out0[(3, 9)] = -t199;
-    out0[(4, 0)] = t132;
-    out0[(4, 1)] = t206;
-    out0[(4, 2)] = -t131;
-    out0[(4, 3)] = -t124;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t109 - t110
-        + t116;
-    out0[(4, 5)] = t215;
-    out0[(4, 6)] = t216;
-    out0[(4, 7)] = t217;
-    out0[(4, 8)] = t218;
-    out0[(4, 9)] = t219;
-    out0[(5, 0)] = -t136;
-    out0[(5, 1)] = t207;
-    out0[(5, 2)] = t134;
-    out0[(5, 3)] = -t135;
-    out0[(5, 4)] = t215;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t90 - t96 + t97;
-    out0[(5, 6)] = t93;
-    out0[(5, 7)] = t220;
-    out0[(5, 8)] = t221;
-    out0[(5, 9)] = t222;
-    out0[(6, 0)] = t142;
-    out0[(6, 1)] = t208;
-    out0[(6, 2)] = t140;
-    out0[(6, 3)] = -t141;
-    out0[(6, 4)] = t216;
-    out0[(6, 5)] = t93;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t69 - t74 + t76
-        - t77;
-    out0[(6, 7)] = t147;
-    out0[(6, 8)] = -t223;
-    out0[(6, 9)] = -t224;
-    out0[(7, 0)] = -t157;
-    out0[(7, 1)] = t209;
-    out0[(7, 2)] = -t155;
-    out0[(7, 3)] = -t156;
-    out0[(7, 4)] = t217;
-    out0[(7, 5)] = t220;
-    out0[(7, 6)] = t147;
-    out0[(7, 7)] = t22 + t52 - t58;
-    out0[(7, 8)] = t55;
-    out0[(7, 9)] = t180;
-    out0[(8, 0)] = t176;
-    out0[(8, 1)] = t210;
-    out0[(8, 2)] = -t174;
-    out0[(8, 3)] = -t175;
-    out0[(8, 4)] = t218;
-    out0[(8, 5)] = t221;
-    out0[(8, 6)] = -t223;
-    out0[(8, 7)] = t55;
-    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t42 + t43;
-    out0[(8, 9)] = -t38;
-    out0[(9, 0)] = t200;
-    out0[(9, 1)] = t211;
-    out0[(9, 2)] = -t198;
-    out0[(9, 3)] = -t199;
-    out0[(9, 4)] = t219;
-    out0[(9, 5)] = t222;
-    out0[(9, 6)] = -t224;
-    out0[(9, 7)] = t180;
-    out0[(9, 8)] = -t38;
-    out0[(9, 9)] = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-    out0[(10, 0)] = -t201;
-    out0[(10, 1)] = t213;
-    out0[(10, 10)] = t212 + t28 + t30;
-    out0[(10, 11)] = -t29;
-    out0[(11, 0)] = t204;
-    out0[(11, 1)] = -t214;
-    out0[(11, 2)] = -t203;
-    out0[(11, 10)] = -t29;
-    out0[(11, 11)] = nalgebra::convert::<f64, T>(0.0041600489_f64);
+    let (t215, t216, t217, t218) = {
+        out0[(3, 3)] = t153 + t145 - t151;
+        out0[(4, 3)] = -t158;
+        out0[(5, 3)] = -t161;
+        out0[(6, 3)] = -t164;
+        out0[(7, 3)] = -t174;
+        out0[(8, 3)] = -t186;
+        out0[(9, 3)] = -t201;
+        out0[(0, 4)] = t42;
+        out0[(1, 4)] = t159;
+        out0[(2, 4)] = -t208;
+        out0[(3, 4)] = -t158;
+        out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t130 - t139
+            + t140;
+        let t215 = t156 - t157 - t150 * t43;
+        out0[(5, 4)] = t215;
+        let t216 = t7.0 * t137 - t7.1 * t163 - t150 * t7.1 * t45;
+        out0[(6, 4)] = t216;
+        let t217 = t7.0 * t168 + t7.1 * t170 - t150 * t49;
+        out0[(7, 4)] = t217;
+        let t218 = t7.0 * t178 + t7.1 * t182 + t150 * t55;
+        (t215, t216, t217, t218)
+    };
+    let (t219, t220, t221, t222) = {
+        out0[(8, 4)] = t218;
+        let t219 = t7.0 * t193 + t7.1 * t197 + t150 * t64;
+        out0[(9, 4)] = t219;
+        out0[(0, 5)] = -t44;
+        out0[(1, 5)] = t162;
+        out0[(2, 5)] = t209;
+        out0[(3, 5)] = -t161;
+        out0[(4, 5)] = t215;
+        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t112 - t142
+            + t128;
+        out0[(6, 5)] = t147;
+        let t220 = t171 + t172 + t173;
+        out0[(7, 5)] = t220;
+        let t221 = t183 + t184 + t185;
+        out0[(8, 5)] = t221;
+        let t222 = t198 + t199 + t200;
+        out0[(9, 5)] = t222;
+        out0[(0, 6)] = t47;
+        out0[(1, 6)] = t165;
+        out0[(2, 6)] = t210;
+        (t219, t220, t221, t222)
+    };
+    let (t223, t224) = {
+        out0[(3, 6)] = -t164;
+        out0[(4, 6)] = t216;
+        out0[(5, 6)] = t147;
+        out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t95 - t126
+            + t105 - t110;
+        out0[(7, 6)] = t169;
+        let t223 = t179 + t180 + t181;
+        out0[(8, 6)] = -t223;
+        let t224 = t194 + t195 + t196;
+        out0[(9, 6)] = -t224;
+        out0[(0, 7)] = -t52;
+        out0[(1, 7)] = t175;
+        out0[(2, 7)] = -t211;
+        out0[(3, 7)] = -t174;
+        out0[(4, 7)] = t217;
+        out0[(5, 7)] = t220;
+        out0[(6, 7)] = t169;
+        out0[(7, 7)] = t107 + t83 - t108;
+        out0[(8, 7)] = t116;
+        out0[(9, 7)] = t191;
+        (t223, t224)
+    };
+    {
+        out0[(0, 8)] = t59;
+        out0[(1, 8)] = t187;
+        out0[(2, 8)] = -t212;
+        out0[(3, 8)] = -t186;
+        out0[(4, 8)] = t218;
+        out0[(5, 8)] = t221;
+        out0[(6, 8)] = -t223;
+        out0[(7, 8)] = t116;
+        out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t92 + t81;
+        out0[(9, 8)] = -t100;
+        out0[(0, 9)] = t68;
+        out0[(1, 9)] = t202;
+        out0[(2, 9)] = -t213;
+        out0[(3, 9)] = -t201;
+        out0[(4, 9)] = t219;
+        out0[(5, 9)] = t222;
+        out0[(6, 9)] = -t224;
+        out0[(7, 9)] = t191;
+        out0[(8, 9)] = -t100;
+    }
+    {
+        out0[(9, 9)] = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        out0[(0, 10)] = -t70;
+        out0[(1, 10)] = t205;
+        out0[(10, 10)] = t203 + t73 + t74;
+        out0[(11, 10)] = -t206;
+        out0[(0, 11)] = t72;
+        out0[(1, 11)] = -t207;
+        out0[(2, 11)] = -t214;
+        out0[(10, 11)] = -t206;
+        out0[(11, 11)] = nalgebra::convert::<f64, T>(0.0041600489_f64);
+    }
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 12 x 12, with d/dt(Mbar) - 2 Cbar skew.
@@ -5188,6 +5286,7 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 12, 12> {
+    let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
     let (
         t0,
         t1,
@@ -5220,38 +5319,43 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t28,
         t29,
         t30,
+        t31,
+        t32,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t1 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t2 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t3 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t4 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t8 = nalgebra::convert::<f64, T>(1.050001_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t10 = crate::trig::sin_cos(q[4]);
-        let t11 = crate::trig::sin_cos(q[5]);
-        let t12 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t14 = crate::trig::sin_cos(q[6]);
-        let t15 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t0 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t1 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
+        let t2 = crate::trig::sin_cos(q[11]);
+        let t3 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t5 = crate::trig::sin_cos(q[12]);
+        let t6 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t7 = t3 + nalgebra::convert::<f64, T>(0.08400008_f64) + t4 * t5.1
+            + t6 * t5.0;
+        let t8 = t2.1 * t7;
+        let t9 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t10 = t9 * t2.0;
+        let t11 = t8 - t10;
+        let t12 = crate::trig::sin_cos(q[4]);
+        let t13 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t14 = crate::trig::sin_cos(q[5]);
+        let t15 = crate::trig::sin_cos(q[6]);
+        let t16 = nalgebra::convert::<f64, T>(0.08877_f64);
         let t17 = crate::trig::sin_cos(q[7]);
-        let t18 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.1908284_f64);
         let t19 = crate::trig::sin_cos(q[8]);
-        let t20 = crate::trig::sin_cos(q[9]);
-        let t21 = crate::trig::sin_cos(q[10]);
-        let t22 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t23 = crate::trig::sin_cos(q[11]);
-        let t24 = crate::trig::sin_cos(q[12]);
-        let t25 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t27 = t11.1 * t11.1;
-        let t28 = t11.0 * t11.0;
-        let t29 = t14.1 * t14.1;
-        let t30 = t14.0 * t14.0;
+        let t20 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t21 = crate::trig::sin_cos(q[9]);
+        let t22 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t24 = crate::trig::sin_cos(q[10]);
+        let t25 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t26 = t23 * t24.1 + t25 * t24.0;
+        let t27 = t22 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t26;
+        let t28 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t29 = t21.1 * t27 + t28 * t21.0;
+        let t30 = t29 - t20;
+        let t31 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.0173264_f64);
         (
             t0,
             t1,
@@ -5284,11 +5388,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t28,
             t29,
             t30,
+            t31,
+            t32,
         )
     };
     let (
-        t31,
-        t32,
         t33,
         t34,
         t35,
@@ -5318,41 +5422,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t59,
         t60,
         t61,
+        t62,
+        t63,
+        t64,
+        t65,
     ) = {
-        let t31 = t29 - t30;
-        let t32 = t17.1 * t17.1;
-        let t33 = t17.0 * t17.0;
-        let t34 = t32 - t33;
-        let t35 = t19.1 * t19.1;
-        let t36 = t19.0 * t19.0;
-        let t37 = t35 - t36;
-        let t38 = t20.1 * t20.1;
-        let t39 = t20.0 * t20.0;
-        let t40 = t38 - t39;
-        let t41 = t21.1 * t21.1;
-        let t42 = t21.0 * t21.0;
-        let t43 = t41 - t42;
-        let t44 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t34 = t23 * t24.0 - t33 * t24.1;
+        let t35 = t34 - t32;
+        let t36 = t31 - t35;
+        let t37 = t19.1 * t30 - t19.0 * t36;
+        let t38 = t37 - nalgebra::convert::<f64, T>(0.359370165_f64) - t18;
+        let t39 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t41 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t42 = t21.0 * t27 - t41 * t21.1 - t40;
+        let t43 = t39 + nalgebra::convert::<f64, T>(1.672704768_f64) + t42;
+        let t44 = t17.1 * t38 - t17.0 * t43;
+        let t45 = t16 + nalgebra::convert::<f64, T>(0.655297665_f64) + t44;
+        let t46 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t48 = t19.0 * t30 + t19.1 * t36;
+        let t49 = t47 - t48;
+        let t50 = t46 - t49;
+        let t51 = t15.1 * t45 - t15.0 * t50;
+        let t52 = t51 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t54 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t55 = t17.0 * t38 + t17.1 * t43;
+        let t56 = t55 - t54;
+        let t57 = t53 + nalgebra::convert::<f64, T>(3.530036632_f64) + t56;
+        let t58 = t13 + t14.1 * t52 + t14.0 * t57;
+        let t59 = t12.1 * t58;
+        let t60 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t61 = t15.0 * t45 + t15.1 * t50;
+        let t62 = t60 + t61;
+        let t63 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t62;
+        let t64 = t12.0 * t63;
+        let t65 = t59 - t64;
         (
-            t31,
-            t32,
             t33,
             t34,
             t35,
@@ -5382,13 +5490,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t59,
             t60,
             t61,
+            t62,
+            t63,
+            t64,
+            t65,
         )
     };
     let (
-        t62,
-        t63,
-        t64,
-        t65,
         t66,
         t67,
         t68,
@@ -5416,43 +5524,52 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t90,
         t91,
         t92,
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
     ) = {
-        let t62 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.050376715_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.04240908125_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t66 = nu[1]
+            * (nalgebra::convert::<f64, T>(0.03340002_f64) + t11
+                - nalgebra::convert::<f64, T>(0.01625_f64)
+                + nalgebra::convert::<f64, T>(2.5180503_f64) + t65
+                - nalgebra::convert::<f64, T>(1.772394186_f64)
+                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
+        let t67 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t68 = t67 * nu[11] * t5.0;
+        let t69 = t6 * nu[11] * t5.1;
+        let t70 = t69 - t68;
+        let t71 = nu[4] * t14.0 * t52;
+        let t72 = nu[5] * t15.0 * t45;
+        let t73 = nu[6] * t17.0 * t38;
+        let t74 = nu[7] * t19.0 * t30;
+        let t75 = nu[8] * t21.0 * t27;
+        let t76 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t77 = t76 * nu[9] * t24.0;
+        let t78 = t25 * nu[9] * t24.1;
+        let t79 = t78 - t77;
+        let t80 = t21.1 * t79;
+        let t81 = t28 * nu[8] * t21.1;
+        let t82 = t80 - t75 + t81;
+        let t83 = t19.1 * t82;
+        let t84 = nu[7] * t19.1 * t36;
+        let t85 = t23 * nu[9] * t24.1;
+        let t86 = t25 * nu[9] * t24.0;
+        let t87 = t85 + t86;
+        let t88 = t19.0 * t87;
+        let t89 = t83 - t74 - t84 + t88;
+        let t90 = t17.1 * t89;
+        let t91 = nu[6] * t17.1 * t43;
+        let t92 = nu[8] * t21.1 * t27 + t21.0 * t79 + t28 * nu[8] * t21.0;
+        let t93 = t17.0 * t92;
+        let t94 = t90 - t73 - t91 - t93;
+        let t95 = t15.1 * t94;
+        let t96 = nu[5] * t15.1 * t50;
+        let t97 = nu[7] * t19.1 * t30 + t19.0 * t82 - nu[7] * t19.0 * t36 - t19.1 * t87;
+        let t98 = t15.0 * t97;
         (
-            t62,
-            t63,
-            t64,
-            t65,
             t66,
             t67,
             t68,
@@ -5480,15 +5597,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t90,
             t91,
             t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
         )
     };
     let (
-        t93,
-        t94,
-        t95,
-        t96,
-        t97,
-        t98,
         t99,
         t100,
         t101,
@@ -5514,47 +5631,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t121,
         t122,
         t123,
+        t124,
+        t125,
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
     ) = {
-        let t93 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t95 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t99 = t92 + nalgebra::convert::<f64, T>(0.08400008_f64) + t93 * t24.1
-            + t98 * t24.0;
-        let t100 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t101 = t23.1 * t99;
-        let t102 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t103 = t102 * t23.0;
-        let t104 = t101 - t103;
-        let t105 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
-        let t107 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t108 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t109 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t43
-            + t108 * t21.1 * t21.0;
-        let t110 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t111 = t110 * t21.0 - t90 * t21.1;
-        let t112 = t90 * t21.0 + t91 * t21.1;
-        let t113 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t114 = t84 * t21.1 + t113 * t21.0;
-        let t115 = t84 * t21.0 - t85 * t21.1;
-        let t116 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t117 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t118 = t117 * t114;
-        let t119 = t76 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t114;
-        let t120 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t121 = t115 - t77;
-        let t122 = t78 + t106 + t109;
-        let t123 = t79 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t118;
+        let t99 = t95 - t72 - t96 - t98;
+        let t100 = t14.1 * t99;
+        let t101 = nu[4] * t14.1 * t57;
+        let t102 = nu[6] * t17.1 * t38;
+        let t103 = t17.0 * t89;
+        let t104 = nu[6] * t17.0 * t43;
+        let t105 = t17.1 * t92;
+        let t106 = t102 + t103 - t104 + t105;
+        let t107 = t14.0 * t106;
+        let t108 = t100 - t71 + t101 + t107;
+        let t109 = nu[5] * t15.1 * t45 + t15.0 * t94 - nu[5] * t15.0 * t50 + t15.1 * t97;
+        let t110 = (nu[10] * t2.1 * t7 + t2.0 * t70 - t9 * nu[10] * t2.0
+            + nu[3] * t12.1 * t58 + t12.0 * t108 - nu[3] * t12.0 * t63 + t12.1 * t109);
+        let t111 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t112 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t113 = nu[0] * t2.1 - t112 * nu[1] * t2.0;
+        let t114 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t115 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t116 = nu[1] + nu[10];
+        let t117 = t115 * t5.1 * t116;
+        let t118 = (t117 - t114 * nu[11]);
+        let t119 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t120 = t5.1 * t113 - nu[2] * t5.0;
+        let t121 = t5.1 * (t119 * t120 - t118);
+        let t122 = t67 * nu[11];
+        let t123 = t119 * (nu[2] * t5.1 + t5.0 * t113);
+        let t124 = (t9 * t5.0 * t116 + t122) - t123;
+        let t125 = t5.0 * t124;
+        let t126 = t2.0 * (t111 * t113 + t121 - t125);
+        let t127 = t112 * nu[1] * t2.1;
+        let t128 = nu[0] * t2.0;
+        let t129 = t127 + t128;
+        let t130 = nalgebra::convert::<f64, T>(0.08_f64) * t116 - t127 - t128;
+        let t131 = t3 * t116 + (t67 * t5.1 * t116 + t114 * t5.0 * t116) - t111 * t129
+            + t119 * t130;
         (
-            t93,
-            t94,
-            t95,
-            t96,
-            t97,
-            t98,
             t99,
             t100,
             t101,
@@ -5580,17 +5701,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t121,
             t122,
             t123,
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
         )
     };
     let (
-        t124,
-        t125,
-        t126,
-        t127,
-        t128,
-        t129,
-        t130,
-        t131,
         t132,
         t133,
         t134,
@@ -5614,48 +5735,51 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t152,
         t153,
         t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
     ) = {
-        let t124 = t80 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t106
-            - t109 + t118;
-        let t125 = t81 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t111;
-        let t126 = t105 * t21.1 * t21.0 - t89 * t43 - t25 * t115 - t82;
-        let t127 = t112 - t83;
-        let t128 = t122 - t123;
-        let t129 = t96 * (t122 + t123);
-        let t130 = t96 * t40 * t128 - t100 * t20.1 * t20.0 * t125;
-        let t131 = t20.1 * t126 - t20.0 * t127;
-        let t132 = t20.0 * t126 + t20.1 * t127;
-        let t133 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t134 = t20.1 * t119 + t133 * t20.0;
-        let t135 = t134 - t67;
-        let t136 = t68 - t121;
-        let t137 = t20.0 * t119 - t120 * t20.1 - t69;
-        let t138 = t70 + t129 + t130;
-        let t139 = t71 + t124;
-        let t140 = t72 + t129 - t130;
-        let t141 = t73 + t131;
-        let t142 = t20.1 * t20.0 * t128 + t40 * t125 - t74;
-        let t143 = t75 - t132;
-        let t144 = t138 - t139;
-        let t145 = t96 * (t138 + t139);
-        let t146 = t96 * t37 * t144 + t100 * t19.1 * t19.0 * t141;
-        let t147 = t19.1 * t142 - t19.0 * t143;
-        let t148 = t19.1 * t135 - t19.0 * t136;
-        let t149 = t19.0 * t135 + t19.1 * t136;
-        let t150 = (t19.0 * t142 + t19.1 * t143);
-        let t151 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t152 = t151 * t137;
-        let t153 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t154 = t153 * t148;
+        let t132 = t2.1 * t131;
+        let t133 = nu[1] + nu[3];
+        let t134 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t133;
+        let t135 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t136 = t135 * nu[1] * t12.0 + nu[0] * t12.1;
+        let t137 = (t60 * t14.1 * t133 - t53 * nu[4]);
+        let t138 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t139 = nu[2] * t14.0;
+        let t140 = t14.1 * t136;
+        let t141 = t140 - t139;
+        let t142 = nu[5] + t14.1 * t133;
+        let t143 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t144 = nu[4] * t15.1 + t14.0 * t15.0 * t133;
+        let t145 = (t46 * t142 + t143 * t144);
+        let t146 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t147 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t148 = t147 * nu[4] - t139 + t140;
+        let t149 = t135 * nu[1] * t12.1;
+        let t150 = nu[0] * t12.0;
+        let t151 = t149 + t147 * t14.0 * t133 - t150;
+        let t152 = t15.1 * t148 + t15.0 * t151;
+        let t153 = nu[6] - t144;
+        let t154 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t155 = t17.1 * t142;
+        let t156 = nu[4] * t15.0 - t14.0 * t15.1 * t133;
+        let t157 = t17.0 * t156;
+        let t158 = t155 - t157;
+        let t159 = (t39 * t153 - t154 * t158);
+        let t160 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t161 = t17.1 * t152;
+        let t162 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t163 = nu[2] * t14.1 + t14.0 * t136;
+        let t164 = t163 - t162 * t144;
         (
-            t124,
-            t125,
-            t126,
-            t127,
-            t128,
-            t129,
-            t130,
-            t131,
             t132,
             t133,
             t134,
@@ -5679,19 +5803,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t152,
             t153,
             t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
         )
     };
     let (
-        t155,
-        t156,
-        t157,
-        t158,
-        t159,
-        t160,
-        t161,
-        t162,
-        t163,
-        t164,
         t165,
         t166,
         t167,
@@ -5713,53 +5837,54 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t183,
         t184,
         t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
     ) = {
-        let t155 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t156 = t155 * t148;
-        let t157 = t148 - nalgebra::convert::<f64, T>(0.359370165_f64) - t58;
-        let t158 = t59 + nalgebra::convert::<f64, T>(1.672704768_f64) + t137;
-        let t159 = t60 - t149;
-        let t160 = t61 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t145 + t146
-            + t152;
-        let t161 = t62 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t140
-            - t154;
-        let t162 = t63 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t145 - t146
-            + t152 - t154;
-        let t163 = t64 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t147
-            - t156 + t15 * t137;
-        let t164 = t65 - ((t19.1 * t19.0 * t144 - t37 * t141) + t16 * t149);
-        let t165 = t18 * t149 - t150 - t66;
-        let t166 = t160 - t161;
-        let t167 = t96 * (t160 + t161);
-        let t168 = t96 * t34 * t166 - t100 * t17.1 * t17.0 * t163;
-        let t169 = t17.1 * t164 - t17.0 * t165;
-        let t170 = t17.0 * t164 + t17.1 * t165;
-        let t171 = t17.1 * t157 - t17.0 * t158;
-        let t172 = t17.0 * t157 + t17.1 * t158;
-        let t173 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t174 = t173 * t171;
-        let t175 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
-        let t176 = t49 + nalgebra::convert::<f64, T>(0.655297665_f64) + t171;
-        let t177 = t50 - t159;
-        let t178 = t172 - t51;
-        let t179 = t52 + t167 + t168;
-        let t180 = t53 + t175 + t162 + t174;
-        let t181 = t54 + t175 + t167 - t168 + t174;
-        let t182 = t15 * t159 - t169 - t55;
-        let t183 = t17.1 * t17.0 * t166 + t34 * t163 - t16 * t172 - t56;
-        let t184 = t57 + t170;
-        let t185 = t179 - t180;
+        let t165 = t17.0 * t164;
+        let t166 = t161 + t165;
+        let t167 = nu[7] + t155 - t157;
+        let t168 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t169 = t17.1 * t156 + t17.0 * t142;
+        let t170 = t19.1 * t153 + t19.0 * t169;
+        let t171 = (t31 * t167 - t168 * t170);
+        let t172 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t173 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t174 = t161 - t173 * t153 + t165;
+        let t175 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t176 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t177 = t15.1 * t151;
+        let t178 = t15.0 * t148;
+        let t179 = t176 * t142 + t177 - t178;
+        let t180 = t175 * t169 + t176 * t158 - t179;
+        let t181 = t19.1 * t174 - t19.0 * t180;
+        let t182 = nu[8] + t170;
+        let t183 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t184 = t19.1 * t169 - t19.0 * t153;
+        let t185 = t21.1 * t167 - t21.0 * t184;
+        let t186 = (t183 * t185
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t182);
+        let t187 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t188 = t17.1 * t164;
+        let t189 = t17.0 * t152;
+        let t190 = t188 - t162 * t153 - t189;
+        let t191 = t21.1 * t181 + t21.0 * t190;
+        let t192 = nu[9] - t185;
+        let t193 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t194 = t21.1 * t184 + t21.0 * t167;
+        let t195 = t24.1 * t182 - t24.0 * t194;
+        let t196 = t193 * t195;
+        let t197 = (t33 * t192 + t196);
         (
-            t155,
-            t156,
-            t157,
-            t158,
-            t159,
-            t160,
-            t161,
-            t162,
-            t163,
-            t164,
             t165,
             t166,
             t167,
@@ -5781,21 +5906,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t183,
             t184,
             t185,
+            t186,
+            t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
         )
     };
     let (
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
         t198,
         t199,
         t200,
@@ -5815,53 +5940,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t214,
         t215,
         t216,
+        t217,
+        t218,
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
     ) = {
-        let t186 = t96 * (t179 + t180);
-        let t187 = t96 * t31 * t185 - t100 * t14.1 * t14.0 * t182;
-        let t188 = t14.1 * t183 + t14.0 * t184;
-        let t189 = t14.1 * t176 - t14.0 * t177;
-        let t190 = t14.0 * t176 + t14.1 * t177;
-        let t191 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t192 = t191 * t178;
-        let t193 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
-        let t194 = t189 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t195 = t45 + nalgebra::convert::<f64, T>(3.530036632_f64) + t178;
-        let t196 = t46 + t190;
-        let t197 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t193 + t186
-            + t187 + t192;
-        let t198 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t181;
-        let t199 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t193 + t186 - t187
-            + t192;
-        let t200 = t13 * t189 - t188 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t201 = t44 + t11.1 * t194 + t11.0 * t195;
-        let t202 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t196;
-        let t203 = t10.1 * t201;
-        let t204 = t10.0 * t202;
-        let t205 = t203 - t204;
-        let t206 = t11.1 * t195 - t11.0 * t194;
-        let t207 = t14.1 * t177 + t14.0 * t176;
-        let t208 = t10.1 * t189 - t10.0 * t11.1 * t207;
-        let t209 = t17.1 * t158 + t17.0 * t157;
-        let t210 = t162 + t16 * t171;
-        let t211 = t11.0 * t171 - t11.1 * t14.1 * t209;
-        let t212 = t10.0 * t211 - t10.1 * t14.0 * t209;
-        let t213 = t19.1 * t136 + t19.0 * t135;
-        let t214 = t147 - t156;
-        let t215 = t140 - t16 * t148;
-        let t216 = t17.1 * t214 - t17.0 * t215;
+        let t198 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t199 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t200 = t19.1 * t180 + t19.0 * t174;
+        let t201 = t200 - t199 * t185;
+        let t202 = t24.1 * t191 + t24.0 * t201;
+        let t203 = t197 + t198 * t202;
+        let t204 = t24.1 * t203;
+        let t205 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t206 = t24.1 * t194 + t24.0 * t182;
+        let t207 = t76 * t192;
+        let t208 = t24.1 * t201 - t24.0 * t191;
+        let t209 = t198 * t208;
+        let t210 = t209 - ((t205 * t206 - t207));
+        let t211 = t24.0 * t210;
+        let t212 = t187 * t191 - t186 + t204 - t211;
+        let t213 = t21.1 * t212;
+        let t214 = t21.1 * t190;
+        let t215 = t21.0 * t181;
+        let t216 = t214 - t215;
+        let t217 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t218 = t135 * t182 + t214 - t215;
+        let t219 = (t23 * t195 + t25 * t206) + t217 * t218;
+        let t220 = (t32 * t194 + nalgebra::convert::<f64, T>(0.09996_f64) * t182)
+            + t187 * t216 + t219;
+        let t221 = t21.0 * t220;
+        let t222 = t172 * t181 - t171 + t213 - t221;
+        let t223 = t19.1 * t222;
+        let t224 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t225 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t226 = t24.0 * t203;
+        let t227 = t24.1 * t210;
+        let t228 = (t224 * t167 - t40 * t184) + t172 * t200
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t200
+                - ((t22 * t185 + t225 * t194)) + t226 + t227);
+        let t229 = t19.0 * t228;
+        let t230 = t160 * t166 - t159 + t223 + t229;
         (
-            t186,
-            t187,
-            t188,
-            t189,
-            t190,
-            t191,
-            t192,
-            t193,
-            t194,
-            t195,
-            t196,
-            t197,
             t198,
             t199,
             t200,
@@ -5881,23 +6011,23 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t214,
             t215,
             t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
         )
     };
     let (
-        t217,
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
         t231,
         t232,
         t233,
@@ -5915,55 +6045,67 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t245,
         t246,
         t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
     ) = {
-        let t217 = t16 * t17.0 * t213 - ((t155 * t213 - t150));
-        let t218 = t14.1 * t17.1 * t213 + t14.0 * t148;
-        let t219 = t14.1 * t148 - t14.0 * t17.1 * t213;
-        let t220 = t11.1 * t218 + t11.0 * t17.0 * t213;
-        let t221 = t10.1 * t219 - t10.0 * t220;
-        let t222 = t133 * t20.1 - t20.0 * t119;
-        let t223 = t19.1 * t131 + t19.0 * t124 - t155 * t19.0 * t222;
-        let t224 = t132 - t16 * t19.0 * t222;
-        let t225 = t17.1 * t223 - t17.0 * t224;
-        let t226 = t17.1 * t19.1 * t222 - t17.0 * t134;
-        let t227 = t17.0 * t19.1 * t222 + t17.1 * t134;
-        let t228 = ((t19.0 * t131 - t19.1 * t124) + t16 * t134 + t155 * t19.1 * t222)
-            - t16 * t227;
-        let t229 = t14.1 * t226 - t14.0 * t19.0 * t222;
-        let t230 = t14.0 * t226 + t14.1 * t19.0 * t222;
-        let t231 = t11.1 * t229 + t11.0 * t227;
-        let t232 = t10.0 * t231 + t10.1 * t230;
-        let t233 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t234 = t113 * t21.1 - t233 * t21.0;
-        let t235 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t236 = t235 + t25 * t114;
-        let t237 = t20.1 * t111 + t20.0 * t236;
-        let t238 = t19.1 * t20.1 * t234 + t19.0 * t114;
-        let t239 = t19.0 * t20.1 * t234 - t19.1 * t114;
-        let t240 = t19.1 * t237 - t19.0 * t112 - t155 * t239;
-        let t241 = t20.0 * t111 - t20.1 * t236 - t16 * t239;
-        let t242 = t17.1 * t240 - t17.0 * t241;
-        let t243 = t17.1 * t238 - t17.0 * t20.0 * t234;
-        let t244 = t17.0 * t238 + t17.1 * t20.0 * t234;
-        let t245 = ((t19.0 * t237 + t19.1 * t112) + t16 * t20.0 * t234 + t155 * t238)
-            - t16 * t244;
-        let t246 = t14.1 * t243 - t14.0 * t239;
-        let t247 = t14.0 * t243 + t14.1 * t239;
+        let t231 = t17.1 * t230;
+        let t232 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t233 = (t20 * t170 - t232 * t184);
+        let t234 = t188 - t189;
+        let t235 = t172 * t190;
+        let t236 = t21.0 * t212;
+        let t237 = t21.1 * t220;
+        let t238 = t160 * t234
+            - ((t47 * t169 + nalgebra::convert::<f64, T>(0.1908284_f64) * t153)) - t233
+            + t235 + t236 + t237;
+        let t239 = t17.0 * t238;
+        let t240 = t146 * t152 - t145 + t231 - t239;
+        let t241 = t15.1 * t240;
+        let t242 = t177 - t178;
+        let t243 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t244 = t19.0 * t222 - t19.1 * t228;
+        let t245 = (t18 * t158 + t243 * t169)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t179 - t244;
+        let t246 = (t54 * t156 + nalgebra::convert::<f64, T>(0.08877_f64) * t142)
+            + t146 * t242 - t245;
+        let t247 = t15.0 * t246;
+        let t248 = t14.1 * (t138 * t141 - t137 + t241 - t247);
+        let t249 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t250 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t251 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t252 = t17.0 * t230;
+        let t253 = t17.1 * t238;
+        let t254 = (t250 * nu[4] - t249 * t14.0 * t133) + t138 * t163
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t163
+                - ((t16 * t144 - t251 * t156)) + t252 + t253);
+        let t255 = t14.0 * t254;
+        let t256 = t12.0
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t136 - t134 + t248 + t255);
+        let t257 = t15.0 * t240;
+        let t258 = t15.1 * t246;
+        let t259 = t149 - t150;
+        let t260 = t13 * t133 - ((t250 * t14.1 * t133 - t53 * t14.0 * t133)) + t257
+            + t258 + nalgebra::convert::<f64, T>(5.616_f64) * t259;
+        let t261 = t12.1 * t260;
+        out0[(1, 0)] = t0 * (t126 - t1 - t66 - t110 + t132 + t256 + t261)
+            + nu[1]
+                * (t8 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t10 + t59
+                    - t64);
+        let t262 = t58 * t133;
         (
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
             t231,
             t232,
             t233,
@@ -5981,24 +6123,24 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t245,
             t246,
             t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
         )
     };
     let (
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
         t263,
         t264,
         t265,
@@ -6015,54 +6157,56 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t276,
         t277,
         t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
+        t288,
+        t289,
+        t290,
+        t291,
+        t292,
+        t293,
     ) = {
-        let t248 = t11.1 * t246 + t11.0 * t244;
-        let t249 = t10.0 * t248 + t10.1 * t247;
-        let t250 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t251 = t98 * t24.1 - t250 * t24.0;
-        let t252 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t253 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t254 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t255 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t256 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t257 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t258 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t259 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t260 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t261 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t262 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t263 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t264 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t265 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t266 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t263 = t109;
+        let t264 = nalgebra::convert::<f64, T>(16.787002_f64) * t259;
+        let t265 = t260;
+        let t266 = t262 + t263 + (t264 - t265);
         let t267 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t268 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t269 = t9 * nu[1] * t10.1;
-        let t270 = nu[1] + nu[3];
-        let t271 = nu[2] * t11.0;
-        let t272 = nu[4] * t14.0 - t11.0 * t14.1 * t270;
-        let t273 = nu[4] * t14.1 + t11.0 * t14.0 * t270;
-        let t274 = nu[5] + t11.1 * t270;
-        let t275 = t17.1 * t274;
-        let t276 = t17.1 * t272 + t17.0 * t274;
-        let t277 = t17.0 * t272;
-        let t278 = t275 - t277;
+        let t268 = t63 * t133;
+        let t269 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t136;
+        let t270 = t100 - t71 + t101 + t107 - t268 - ((t248 - t134 + t255 - t269));
+        out0[(3, 0)] = nu[1] * t65 - t0 * t12.1 * t266 - t267 * t12.0 * t270;
+        let t271 = nu[4] * t52;
+        let t272 = t14.0 * t62 * t133;
+        let t273 = nalgebra::convert::<f64, T>(11.817002_f64) * t163;
+        let t274 = t254;
+        let t275 = t102 + t103 - t104 + t105 - t271 - ((t272 - t273 + t274));
+        let t276 = nu[4] * t57;
+        let t277 = t14.1 * t62 * t133;
+        let t278 = nalgebra::convert::<f64, T>(11.171002_f64) * t141;
+        let t279 = t95 - t72 - t96 - t98 + t276 - ((t277 - t137 + t241 - t247 - t278));
+        let t280 = t0 * t14.1 * t275 - t267 * t14.0 * t279;
+        let t281 = t14.1 * t57 - t14.0 * t52;
+        out0[(4, 0)] = t12.1 * t280 + nu[1] * t12.0 * t281;
+        let t282 = t97;
+        let t283 = t45 * t142;
+        let t284 = t56 * t156;
+        let t285 = nalgebra::convert::<f64, T>(11.171002_f64) * t242;
+        let t286 = t246;
+        let t287 = t282 + t283 + (t285 - t284 - t286);
+        let t288 = t50 * t142;
+        let t289 = t56 * t144;
+        let t290 = nalgebra::convert::<f64, T>(7.943002_f64) * t152;
+        let t291 = t90 - t73 - t91 - t93 - t288 - ((t231 - t145 - t289 - t239 - t290));
+        let t292 = t0 * t15.1 * t287 + t267 * t15.0 * t291;
+        let t293 = t0 * t15.1 * t291 - t0 * t15.0 * t287;
         (
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
             t263,
             t264,
             t265,
@@ -6079,24 +6223,24 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t276,
             t277,
             t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+            t293,
         )
     };
     let (
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
         t294,
         t295,
         t296,
@@ -6113,54 +6257,56 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t307,
         t308,
         t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
     ) = {
-        let t279 = nu[6] - t273;
-        let t280 = t19.1 * t276 - t19.0 * t279;
-        let t281 = t19.1 * t279 + t19.0 * t276;
-        let t282 = nu[7] + t275 - t277;
-        let t283 = t20.1 * t280 + t20.0 * t282;
-        let t284 = t20.1 * t282 - t20.0 * t280;
-        let t285 = nu[8] + t281;
-        let t286 = t21.1 * t283 + t21.0 * t285;
-        let t287 = t21.1 * t285 - t21.0 * t283;
-        let t288 = nu[9] - t284;
-        let t289 = t22 * nu[1] * t23.1;
-        let t290 = nu[1] + nu[10];
-        let t291 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t270;
-        let t292 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t270;
-        let t293 = t252 * t11.1 * t270;
-        let t294 = t47 * nu[4];
-        let t295 = (t46 * t11.1 * t270 - t45 * nu[4]);
-        let t296 = t52 * t272;
-        let t297 = t55 * t273;
-        let t298 = t56 * t274;
-        let t299 = (t50 * t274 + t256 * t273);
-        let t300 = t61 * t276;
-        let t301 = t64 * t278;
-        let t302 = t65 * t279;
-        let t303 = (t59 * t279 - t258 * t278);
-        let t304 = t70 * t280;
-        let t305 = t73 * t281;
-        let t306 = t74 * t282;
-        let t307 = (t68 * t282 - t259 * t281);
-        let t308 = (t67 * t281 - t261 * t280);
-        let t309 = t78 * t283;
+        let t294 = t15.1 * t50 + t15.0 * t45;
+        let t295 = t12.1 * t51 - t12.0 * t14.1 * t294;
+        out0[(5, 0)] = nu[1] * t295 - t12.1 * t14.1 * t292 - t12.0 * t293;
+        let t296 = t38 * t153;
+        let t297 = t92;
+        let t298 = t49 * t169;
+        let t299 = nalgebra::convert::<f64, T>(7.943002_f64) * t234;
+        let t300 = t238;
+        let t301 = t296 + t297 + (t299 - t298 - t300);
+        let t302 = t43 * t153;
+        let t303 = t49 * t158;
+        let t304 = nalgebra::convert::<f64, T>(4.356002_f64) * t166;
+        let t305 = t83 - t74 - t84 + t88 - t302 - ((t223 - t159 - t303 + t229 - t304));
+        let t306 = t0 * t17.1 * t301 + t267 * t17.0 * t305;
+        let t307 = t0 * t17.1 * t305 - t0 * t17.0 * t301;
+        let t308 = t14.0 * t307 - t14.1 * t15.1 * t306;
+        let t309 = t17.1 * t43 + t17.0 * t38;
+        let t310 = t14.0 * t44 - t14.1 * t15.1 * t309;
+        let t311 = t12.0 * t310 - t12.1 * t15.0 * t309;
+        out0[(6, 0)] = t12.1 * t308 + t12.0 * t15.0 * t306 + nu[1] * t311;
+        let t312 = t30 * t167;
+        let t313 = t42 * t184;
+        let t314 = nalgebra::convert::<f64, T>(4.356002_f64) * t200;
+        let t315 = t228;
+        let t316 = t85 + t86 - t312 - ((t315 - t313 - t314));
+        let t317 = t36 * t167;
+        let t318 = t42 * t170;
+        let t319 = nalgebra::convert::<f64, T>(3.131002_f64) * t181;
+        let t320 = t80 - t75 + t81 - t317 - ((t318 - t171 + t213 - t221 - t319));
+        let t321 = t0 * t19.1 * t316 - t267 * t19.0 * t320;
+        let t322 = t0 * t19.0 * t316 + t0 * t19.1 * t320;
+        let t323 = t15.1 * t17.1 * t321 - t15.0 * t322;
+        let t324 = t14.1 * t323 + t14.0 * t17.0 * t321;
         (
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
             t294,
             t295,
             t296,
@@ -6177,24 +6323,24 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t307,
             t308,
             t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
         )
     };
     let (
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
         t325,
         t326,
         t327,
@@ -6211,65 +6357,56 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t338,
         t339,
         t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
     ) = {
-        let t310 = t81 * t284;
-        let t311 = t82 * t285;
-        let t312 = (t263 * t284
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t285);
-        let t313 = t90 * t288;
-        let t314 = t116 * t287;
-        let t315 = t233 * t288;
-        let t316 = (t85 * t288 + t314);
-        let t317 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11];
-        let t318 = t95 * t24.1 * t290;
-        let t319 = t250 * nu[11];
-        let t320 = (t318 - t94 * nu[11]);
-        let t321 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
-        let t322 = nu[1]
-            * (nalgebra::convert::<f64, T>(0.03340002_f64) + t104
-                - nalgebra::convert::<f64, T>(0.01625_f64)
-                + nalgebra::convert::<f64, T>(2.5180503_f64) + t205
-                - nalgebra::convert::<f64, T>(1.772394186_f64)
-                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
-        let t323 = t250 * nu[11] * t24.0;
-        let t324 = t98 * nu[11] * t24.1;
-        let t325 = t324 - t323;
-        let t326 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
-            * t24.1 * t24.0
-            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t24.0
-                * t24.0 - t97 * nu[11] * t24.1 * t24.1);
-        let t327 = nalgebra::convert::<f64, T>(0.16_f64) * t325;
-        let t328 = nu[10] * t23.0 * t99;
-        let t329 = t23.1 * t325;
-        let t330 = t102 * nu[10] * t23.1;
-        let t331 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
-            * t21.0;
-        let t332 = t107 * nu[9] * t42;
-        let t333 = t108 * nu[9] * t41;
-        let t334 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t42;
-        let t335 = t105 * nu[9] * t41;
-        let t336 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t21.1
-            * t21.0;
-        let t337 = t266 * nu[9] * t21.0 + t110 * nu[9] * t21.1;
-        let t338 = t110 * nu[9] * t21.0 - t90 * nu[9] * t21.1;
-        let t339 = t233 * nu[9] * t21.0;
-        let t340 = t84 * nu[9] * t21.1;
+        let t325 = t15.0 * t17.1 * t321 + t15.1 * t322;
+        let t326 = t19.1 * t36 + t19.0 * t30;
+        let t327 = t15.1 * t17.1 * t326 + t15.0 * t37;
+        let t328 = t14.1 * t327 + t14.0 * t17.0 * t326;
+        let t329 = t15.1 * t37 - t15.0 * t17.1 * t326;
+        let t330 = t12.1 * t329 - t12.0 * t328;
+        out0[(7, 0)] = t12.1 * t324 - t12.0 * t325 + nu[1] * t330;
+        let t331 = t27 * t182;
+        let t332 = t35 * t194;
+        let t333 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t216;
+        let t334 = t220;
+        let t335 = t331 + (t333 - t332 - t334);
+        let t336 = t28 * t182;
+        let t337 = t35 * t185;
+        let t338 = t217 * t191;
+        let t339 = t78 - t77 + t336 - ((t204 - t186 - t337 - t211 - t338));
+        let t340 = t0 * t21.1 * t335 + t267 * t21.0 * t339;
+        let t341 = t0 * t21.1 * t339 - t0 * t21.0 * t335;
+        let t342 = t17.1 * t19.1 * t340 + t17.0 * t341;
+        let t343 = t15.0 * t19.0 * t340 - t15.1 * t342;
+        let t344 = t17.1 * t341 - t17.0 * t19.1 * t340;
+        let t345 = t14.1 * t343 + t14.0 * t344;
+        let t346 = t15.0 * t342 + t15.1 * t19.0 * t340;
+        let t347 = t28 * t21.1 - t21.0 * t27;
+        let t348 = t17.1 * t19.1 * t347 - t17.0 * t29;
+        let t349 = t15.1 * t348 - t15.0 * t19.0 * t347;
+        let t350 = t17.0 * t19.1 * t347 + t17.1 * t29;
+        let t351 = t14.1 * t349 + t14.0 * t350;
+        let t352 = t15.0 * t348 + t15.1 * t19.0 * t347;
+        let t353 = t12.0 * t351 + t12.1 * t352;
+        out0[(8, 0)] = t12.1 * t345 + t12.0 * t346 + nu[1] * t353;
+        let t354 = t25 * t192;
+        let t355 = t354 - ((t197 - t196));
         (
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
             t325,
             t326,
             t327,
@@ -6286,24 +6423,24 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t338,
             t339,
             t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
         )
     };
     let (
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
         t356,
         t357,
         t358,
@@ -6320,56 +6457,56 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t369,
         t370,
         t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
     ) = {
-        let t341 = t113 * nu[9] * t21.0;
-        let t342 = t113 * nu[9] * t21.1;
-        let t343 = t342 - t339;
-        let t344 = t340 + t341;
-        let t345 = (t333 - t331 - t332);
-        let t346 = t338;
-        let t347 = t117 * t343;
-        let t348 = t347 - t345;
-        let t349 = t25 * t344;
-        let t350 = t335 - t334 + t336 - t349;
-        let t351 = t333 - t331 - t332 - nalgebra::convert::<f64, T>(0.176_f64) * t343;
-        let t352 = t96 * (t333 - t331 - t332 + t347);
-        let t353 = t100 * nu[8] * t20.1 * t20.0 * t128;
-        let t354 = t96 * t40 * t351;
-        let t355 = t26 * nu[8] * t39 * t125;
-        let t356 = t100 * nu[8] * t38 * t125;
-        let t357 = t26 * t20.1 * t20.0 * t337;
-        let t358 = nu[8] * t39 * t128;
-        let t359 = nu[8] * t38 * t128;
-        let t360 = t20.1 * t20.0 * t351;
-        let t361 = t265 * nu[8] * t20.1 * t20.0 * t125;
-        let t362 = t40 * t337;
-        let t363 = t20.1 * t350 - nu[8] * t20.0 * t126 - nu[8] * t20.1 * t127
-            + t20.0 * t338;
-        let t364 = nu[8] * t20.1 * t126 + t20.0 * t350 - nu[8] * t20.0 * t127
-            - t20.1 * t338;
-        let t365 = nu[8] * t20.0 * t119;
-        let t366 = t20.1 * t343;
-        let t367 = t133 * nu[8] * t20.1;
-        let t368 = t366 - t365 + t367;
-        let t369 = nu[8] * t20.1 * t119 + t20.0 * t343 + t133 * nu[8] * t20.0;
-        let t370 = (t354 - t353 + t355 - t356 + t357);
-        let t371 = t359 - t358 + t360 - t361 - t362;
+        let t356 = t193 * t206;
+        let t357 = t210;
+        let t358 = t207 + (t209 - t356 - t357);
+        let t359 = t267 * t24.0 * t355 + t0 * t24.1 * t358;
+        let t360 = t0 * t24.1 * t355 - t0 * t24.0 * t358;
+        let t361 = t19.0 * t360 - t19.1 * t21.1 * t359;
+        let t362 = t17.1 * t361 + t17.0 * t21.0 * t359;
+        let t363 = t19.0 * t21.1 * t359 + t19.1 * t360;
+        let t364 = t15.1 * t362 + t15.0 * t363;
+        let t365 = t17.0 * t361 - t17.1 * t21.0 * t359;
+        let t366 = t14.1 * t364 + t14.0 * t365;
+        let t367 = t15.0 * t362 - t15.1 * t363;
+        let t368 = t25 * t24.1 - t76 * t24.0;
+        let t369 = t19.1 * t21.1 * t368 + t19.0 * t26;
+        let t370 = t17.1 * t369 - t17.0 * t21.0 * t368;
+        let t371 = t19.0 * t21.1 * t368 - t19.1 * t26;
+        let t372 = t15.1 * t370 - t15.0 * t371;
+        let t373 = t17.0 * t369 + t17.1 * t21.0 * t368;
+        let t374 = t14.1 * t372 + t14.0 * t373;
+        let t375 = t15.0 * t370 + t15.1 * t371;
+        let t376 = t12.0 * t374 + t12.1 * t375;
+        out0[(9, 0)] = t12.1 * t366 - t12.0 * t367 + nu[1] * t376;
+        let t377 = t7 * t116;
+        let t378 = nalgebra::convert::<f64, T>(1.670001_f64) * t129;
+        let t379 = t131;
+        let t380 = (t378 + t379) - t377;
+        let t381 = t9 * t116;
+        let t382 = nalgebra::convert::<f64, T>(1.050001_f64) * t113;
+        let t383 = t69 - t68 - t381 - ((t121 - t125 - t382));
+        out0[(10, 0)] = t0 * t2.1 * t380 - t267 * t2.0 * t383 + nu[1] * t11;
+        let t384 = t6 * nu[11];
+        let t385 = t384 - ((t117 - t118));
+        let t386 = t115 * t5.0 * t116;
         (
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
             t356,
             t357,
             t358,
@@ -6386,24 +6523,24 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t369,
             t370,
             t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
         )
     };
     let (
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
         t387,
         t388,
         t389,
@@ -6420,60 +6557,61 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t400,
         t401,
         t402,
+        t403,
+        t404,
+        t405,
+        t406,
+        t407,
+        t408,
+        t409,
+        t410,
+        t411,
+        t412,
+        t413,
+        t414,
+        t415,
+        t416,
+        t417,
     ) = {
-        let t372 = t364;
-        let t373 = t352 - t353 + t354 + t355 - t356 + t357 - t348;
-        let t374 = t96 * (t347 - t345 + t352 - t353 + t354 + t355 - t356 + t357);
-        let t375 = t100 * nu[7] * t19.1 * t19.0 * t144;
-        let t376 = t96 * t37 * t373;
-        let t377 = t26 * nu[7] * t36 * t141;
-        let t378 = t100 * nu[7] * t35 * t141;
-        let t379 = t26 * t19.1 * t19.0 * t363;
-        let t380 = nu[7] * t19.0 * t135;
-        let t381 = t19.1 * t368;
-        let t382 = nu[7] * t19.1 * t136;
-        let t383 = t19.0 * t344;
-        let t384 = t381 - t380 - t382 + t383;
-        let t385 = nu[7] * t19.1 * t135 + t19.0 * t368 - nu[7] * t19.0 * t136
-            - t19.1 * t344;
-        let t386 = (t376 - t375 - t377 + t378 + t379);
-        let t387 = (nu[7] * t35 * t144 - nu[7] * t36 * t144 + t19.1 * t19.0 * t373
-            + t265 * nu[7] * t19.1 * t19.0 * t141 - t37 * t363);
-        let t388 = (nu[7] * t19.1 * t142 + t19.0 * t371 - nu[7] * t19.0 * t143
-            - t19.1 * t364);
-        let t389 = t385;
-        let t390 = t151 * t369;
-        let t391 = t153 * t384;
-        let t392 = t374 - t386 + t390 - t391;
-        let t393 = t19.1 * t371 - nu[7] * t19.0 * t142 - nu[7] * t19.1 * t143
-            + t19.0 * t364 - t155 * t384 + t15 * t369;
-        let t394 = t16 * t385;
-        let t395 = t387 + t394;
-        let t396 = t18 * t385;
-        let t397 = t396 - t388;
-        let t398 = t374 - t375 + t376 - t377 + t378 + t379 + t390
-            - ((t352 - t370 - t391));
-        let t399 = t96
-            * (t352 - t370 + t374 - t375 + t376 - t377 + t378 + t379 + t390 - t391);
-        let t400 = t100 * nu[6] * t17.1 * t17.0 * t166;
-        let t401 = t96 * t34 * t398;
-        let t402 = t26 * nu[6] * t33 * t163;
+        let t387 = t124;
+        let t388 = t122 + (t386 - t123 - t387);
+        let t389 = t267 * t5.0 * t385 + t0 * t5.1 * t388;
+        let t390 = t6 * t5.1 - t67 * t5.0;
+        out0[(11, 0)] = nu[1] * t2.0 * t390 - t2.1 * t389;
+        out0[(0, 1)] = -(t0 * (t66 + t110 + (t126 - t1 + t132 + t256 + t261)));
+        let t391 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
+        let t392 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
+            * t5.1 * t5.0
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t5.0
+                * t5.0 - t391 * nu[11] * t5.1 * t5.1);
+        let t393 = nalgebra::convert::<f64, T>(0.16_f64) * t70;
+        let t394 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t395 = nu[10] * t2.0 * t7;
+        let t396 = t2.1 * t70;
+        let t397 = t9 * nu[10] * t2.1;
+        let t398 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t24.1
+            * t24.0;
+        let t399 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t400 = t24.0 * t24.0;
+        let t401 = t399 * nu[9] * t400;
+        let t402 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t403 = t24.1 * t24.1;
+        let t404 = t402 * nu[9] * t403;
+        let t405 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t406 = t405 * t79;
+        let t407 = t0 * (t404 - t398 - t401 + t406);
+        let t408 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t409 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t410 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t411 = t403 - t400;
+        let t412 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t411
+            + t402 * t24.1 * t24.0;
+        let t413 = t409 + t410 + t412;
+        let t414 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t415 = t405 * t26;
+        let t416 = t414 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t415;
+        let t417 = t413 - t416;
         (
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
             t387,
             t388,
             t389,
@@ -6490,24 +6628,24 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t400,
             t401,
             t402,
+            t403,
+            t404,
+            t405,
+            t406,
+            t407,
+            t408,
+            t409,
+            t410,
+            t411,
+            t412,
+            t413,
+            t414,
+            t415,
+            t416,
+            t417,
         )
     };
     let (
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
         t418,
         t419,
         t420,
@@ -6524,78 +6662,6 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t431,
         t432,
         t433,
-    ) = {
-        let t403 = t100 * nu[6] * t32 * t163;
-        let t404 = t100 * t17.1 * t17.0 * t393;
-        let t405 = nu[6] * t33 * t166;
-        let t406 = nu[6] * t32 * t166;
-        let t407 = t17.1 * t17.0 * t398;
-        let t408 = t265 * nu[6] * t17.1 * t17.0 * t163;
-        let t409 = t34 * t393;
-        let t410 = nu[6] * t17.1 * t164 - t17.0 * t395 - nu[6] * t17.0 * t165
-            + t17.1 * t397;
-        let t411 = nu[6] * t17.0 * t157;
-        let t412 = t17.1 * t384;
-        let t413 = nu[6] * t17.1 * t157;
-        let t414 = t17.0 * t384;
-        let t415 = nu[6] * t17.0 * t158;
-        let t416 = t17.1 * t369;
-        let t417 = nu[6] * t17.1 * t158;
-        let t418 = t17.0 * t369;
-        let t419 = t412 - t411 - t417 - t418;
-        let t420 = t413 + t414 - t415 + t416;
-        let t421 = (t401 - t400 + t402 - t403 - t404);
-        let t422 = t410;
-        let t423 = t173 * t419;
-        let t424 = t399 - t421 + t423;
-        let t425 = (nu[6] * t17.0 * t164 + t17.1 * t395 + nu[6] * t17.1 * t165
-            + t17.0 * t397) - t394;
-        let t426 = t16 * t420;
-        let t427 = t406 - t405 + t407 - t408 + t409 - t426;
-        let t428 = t399 - t400 + t401 + t402 - t403 - t404
-            - ((t374 - t386 + t390 - t391 + t423));
-        let t429 = t96
-            * (t374 - t386 + t390 - t391 + t399 - t400 + t401 + t402 - t403 - t404
-                + t423);
-        let t430 = t100 * nu[5] * t14.1 * t14.0 * t185;
-        let t431 = t96 * t31 * t428;
-        let t432 = t26 * nu[5] * t30 * t182;
-        let t433 = t100 * nu[5] * t29 * t182;
-        (
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-        )
-    };
-    let (
         t434,
         t435,
         t436,
@@ -6613,64 +6679,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t448,
         t449,
         t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
     ) = {
-        let t434 = t100 * t14.1 * t14.0 * t425;
-        let t435 = nu[5] * t30 * t185;
-        let t436 = nu[5] * t29 * t185;
-        let t437 = t14.1 * t14.0 * t428;
-        let t438 = t265 * nu[5] * t14.1 * t14.0 * t182;
-        let t439 = t31 * t425;
-        let t440 = nu[5] * t14.0 * t176;
-        let t441 = t14.1 * t419;
-        let t442 = nu[5] * t14.1 * t177;
-        let t443 = t14.0 * t385;
-        let t444 = t441 - t440 - t442 - t443;
-        let t445 = nu[5] * t14.1 * t176 + t14.0 * t419 - nu[5] * t14.0 * t177
-            + t14.1 * t385;
-        let t446 = (nu[5] * t14.1 * t183 + t14.0 * t427 + nu[5] * t14.0 * t184
-            - t14.1 * t410);
-        let t447 = t191 * t420;
-        let t448 = t13 * t445;
-        let t449 = t96
-            * (t399 - t421 + t423 + t429 - t430 + t431 + t432 - t433 - t434 + t447);
-        let t450 = nu[4] * t11.0 * t194;
-        let t451 = t11.1 * t444;
-        let t452 = nu[4] * t11.1 * t195;
-        let t453 = t11.0 * t420;
-        let t454 = t451 - t450 + t452 + t453;
-        let t455 = (t96 * (t27 - t28)
-            * (t429 - t430 + t431 + t432 - t433 - t434 + t447 - t424)
-            - t100 * nu[4] * t11.1 * t11.0 * (t197 - t198) + t26 * nu[4] * t28 * t200
-            - t100 * nu[4] * t27 * t200
-            - t100 * t11.1 * t11.0
-                * (t13 * t444
-                    - ((t14.1 * t427 - nu[5] * t14.0 * t183 + nu[5] * t14.1 * t184
-                        + t14.0 * t410))));
-        let t456 = nu[3] * t10.0 * t201;
-        let t457 = t10.1 * t454;
-        let t458 = nu[3] * t10.1 * t202;
-        let t459 = t10.0 * t445;
-        let t460 = (nu[10] * t23.1 * t99 + t23.0 * t325 - t102 * nu[10] * t23.0
-            + nu[3] * t10.1 * t201 + t10.0 * t454 - nu[3] * t10.0 * t202 + t10.1 * t445);
-        let t461 = t201 * t270;
-        let t462 = t202 * t270;
-        let t463 = t445;
-        let t464 = t96 * (t449 - t455);
+        let t418 = t408 * nu[8] * t21.1 * t21.0 * t417;
+        let t419 = t21.1 * t21.1;
+        let t420 = t21.0 * t21.0;
+        let t421 = t419 - t420;
+        let t422 = t404 - t398 - t401 - nalgebra::convert::<f64, T>(0.176_f64) * t79;
+        let t423 = t0 * t421 * t422;
+        let t424 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t425 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t426 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t427 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t428 = t427 * t24.0 - t426 * t24.1;
+        let t429 = t425 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t428;
+        let t430 = t424 * nu[8] * t420 * t429;
+        let t431 = t408 * nu[8] * t419 * t429;
+        let t432 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t433 = t432 * nu[9] * t24.0 + t427 * nu[9] * t24.1;
+        let t434 = t424 * t21.1 * t21.0 * t433;
+        let t435 = (t423 - t418 + t430 - t431 + t434);
+        let t436 = (t404 - t398 - t401);
+        let t437 = t0 * (t406 - t436 + t407 - t418 + t423 + t430 - t431 + t434);
+        let t438 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t439 = t0 * (t413 + t416);
+        let t440 = t0 * t421 * t417 - t408 * t21.1 * t21.0 * t429;
+        let t441 = t438 + t439 + t440;
+        let t442 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t443 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t444 = t443 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t410
+            - t412 + t415;
+        let t445 = t442 + t444;
+        let t446 = t441 - t445;
+        let t447 = t408 * nu[7] * t19.1 * t19.0 * t446;
+        let t448 = t19.1 * t19.1;
+        let t449 = t19.0 * t19.0;
+        let t450 = t448 - t449;
         (
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
+            t429,
+            t430,
+            t431,
+            t432,
+            t433,
             t434,
             t435,
             t436,
@@ -6688,23 +6748,23 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t448,
             t449,
             t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
         )
     };
     let (
+        t451,
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
+        t462,
+        t463,
+        t464,
         t465,
         t466,
         t467,
@@ -6724,52 +6784,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t481,
         t482,
         t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
-        t495,
     ) = {
-        let t465 = t11.1 * t197 * t270;
-        let t466 = t11.0 * t200 * t270;
-        let t467 = t11.1 * t200 * t270;
-        let t468 = t11.0 * t198 * t270;
-        let t469 = t11.0 * t196 * t270;
-        let t470 = t11.1 * t196 * t270;
-        let t471 = t11.1 * t199 * t270;
-        let t472 = nu[4] * (t48 + t13 * t190 - ((t14.0 * t183 - t14.1 * t184)));
-        let t473 = nu[4] * (t47 + t14.1 * t14.0 * t185 + t31 * t182);
-        let t474 = t11.0 * t199 * t270;
-        let t475 = nu[4] * t194;
-        let t476 = nu[4] * t195;
-        let t477 = t11.1 * t195 * t270 - ((t11.0 * t194 * t270 - t11.1 * t195 * t270))
-            - t11.0 * t194 * t270;
-        let t478 = t179 * t273;
-        let t479 = t182 * t272;
-        let t480 = t182 * t273;
-        let t481 = t180 * t272;
-        let t482 = t178 * t272;
-        let t483 = t178 * t273;
-        let t484 = t181 * t273;
-        let t485 = t184 * t274;
-        let t486 = t183 * t274;
-        let t487 = t181 * t272;
-        let t488 = t176 * t274;
-        let t489 = t177 * t274;
-        let t490 = t177 * t273 + t176 * t272 + (t176 * t272 + t177 * t273);
-        let t491 = t160 * t278;
-        let t492 = t163 * t276;
-        let t493 = t163 * t278;
-        let t494 = t161 * t276;
-        let t495 = t159 * t276;
+        let t451 = t406 - t436;
+        let t452 = t407 - t418 + t423 + t430 - t431 + t434 - t451;
+        let t453 = t0 * t450 * t452;
+        let t454 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t455 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t456 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t457 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t458 = t456 * t24.1 * t24.0 - t457 * t411 - t199 * t34 - t455;
+        let t459 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t460 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t461 = t426 * t24.0 + t460 * t24.1;
+        let t462 = t461 - t459;
+        let t463 = t21.1 * t458 - t21.0 * t462;
+        let t464 = t454 + t463;
+        let t465 = t424 * nu[7] * t449 * t464;
+        let t466 = t408 * nu[7] * t448 * t464;
+        let t467 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t400;
+        let t468 = t456 * nu[9] * t403;
+        let t469 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t24.1
+            * t24.0;
+        let t470 = t199 * t87;
+        let t471 = t468 - t467 + t469 - t470;
+        let t472 = t427 * nu[9] * t24.0 - t426 * nu[9] * t24.1;
+        let t473 = t21.1 * t471 - nu[8] * t21.0 * t458 - nu[8] * t21.1 * t462
+            + t21.0 * t472;
+        let t474 = t424 * t19.1 * t19.0 * t473;
+        let t475 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t476 = t475 * t92;
+        let t477 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t478 = t477 * t89;
+        let t479 = t0
+            * (t407 - t435 + t437 - t447 + t453 - t465 + t466 + t474 + t476 - t478);
+        let t480 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t481 = t0 * (t441 + t445);
+        let t482 = t0 * t450 * t446 + t408 * t19.1 * t19.0 * t464;
+        let t483 = t475 * t42;
         (
+            t451,
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
+            t462,
+            t463,
+            t464,
             t465,
             t466,
             t467,
@@ -6789,21 +6855,21 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t481,
             t482,
             t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-            t495,
         )
     };
     let (
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
+        t495,
         t496,
         t497,
         t498,
@@ -6825,49 +6891,59 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t514,
         t515,
         t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
     ) = {
-        let t496 = t159 * t278;
-        let t497 = t162 * t278;
-        let t498 = t165 * t279;
-        let t499 = t164 * t279;
-        let t500 = t162 * t276;
-        let t501 = t157 * t279;
-        let t502 = t158 * t279;
-        let t503 = t369;
-        let t504 = t158 * t278 + t157 * t276 + (t157 * t276 + t158 * t278);
-        let t505 = t138 * t281;
-        let t506 = t141 * t280;
-        let t507 = t141 * t281;
-        let t508 = t139 * t280;
-        let t509 = t137 * t280;
-        let t510 = t137 * t281;
-        let t511 = t140 * t281;
-        let t512 = t143 * t282;
-        let t513 = t142 * t282;
-        let t514 = t140 * t280;
-        let t515 = t135 * t282;
-        let t516 = t136 * t282;
-        let t517 = t96 * (t352 - t370);
-        let t518 = t135 * t280 - t136 * t281 - ((t136 * t281 - t135 * t280));
-        let t519 = t122 * t284;
-        let t520 = t125 * t283;
-        let t521 = t125 * t284;
-        let t522 = t123 * t283;
-        let t523 = t121 * t283;
-        let t524 = t121 * t284;
-        let t525 = t124 * t284;
-        let t526 = t127 * t285;
+        let t484 = t480 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t481 + t482
+            + t483;
+        let t485 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t486 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t487 = t486 + t439 - t440;
+        let t488 = t477 * t37;
+        let t489 = t485 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t487
+            - t488;
+        let t490 = t484 - t489;
+        let t491 = t408 * nu[6] * t17.1 * t17.0 * t490;
+        let t492 = t17.1 * t17.1;
+        let t493 = t17.0 * t17.0;
+        let t494 = t492 - t493;
+        let t495 = t437 - t447 + t453 - t465 + t466 + t474 + t476
+            - ((t407 - t435 - t478));
+        let t496 = t0 * t494 * t495;
+        let t497 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t498 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t499 = t21.1 * t21.0 * t417 + t421 * t429 - t498;
+        let t500 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t501 = t21.0 * t458 + t21.1 * t462;
+        let t502 = t500 - t501;
+        let t503 = t19.1 * t499 - t19.0 * t502;
+        let t504 = t173 * t37;
+        let t505 = t497 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t503
+            - t504 + t176 * t42;
+        let t506 = t424 * nu[6] * t493 * t505;
+        let t507 = t408 * nu[6] * t492 * t505;
+        let t508 = nu[8] * t420 * t417;
+        let t509 = nu[8] * t419 * t417;
+        let t510 = t21.1 * t21.0 * t422;
+        let t511 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t512 = t511 * nu[8] * t21.1 * t21.0 * t429;
+        let t513 = t421 * t433;
+        let t514 = t509 - t508 + t510 - t512 - t513;
+        let t515 = nu[8] * t21.1 * t458 + t21.0 * t471 - nu[8] * t21.0 * t462
+            - t21.1 * t472;
+        let t516 = t19.1 * t514 - nu[7] * t19.0 * t499 - nu[7] * t19.1 * t502
+            + t19.0 * t515 - t173 * t89 + t176 * t92;
         (
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
+            t495,
             t496,
             t497,
             t498,
@@ -6889,19 +6965,19 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t514,
             t515,
             t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
         )
     };
     let (
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
         t527,
         t528,
         t529,
@@ -6925,49 +7001,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t547,
         t548,
         t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
     ) = {
-        let t527 = t126 * t285;
-        let t528 = t124 * t283;
-        let t529 = t119 * t285;
-        let t530 = t133 * t285;
-        let t531 = t119 * t283 - t120 * t284 - ((t133 * t284 - t119 * t283));
-        let t532 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t286;
-        let t533 = t116 * t286;
-        let t534 = t110 * t288;
-        let t535 = t113 * t288;
-        let t536 = t107 * t287;
-        let t537 = t536 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t286
-            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t288;
-        let t538 = t316 - t314 + t535;
-        let t539 = t535 - ((t316 - t314));
-        let t540 = t84 * t286 - t85 * t287 - ((t113 * t287 - t233 * t286));
-        let t541 = t99 * t290;
-        let t542 = t102 * t290;
-        let t543 = t96 * (t327 - t326);
-        let t544 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t290;
-        let t545 = t95 * t24.0 * t290;
-        let t546 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
-        let t547 = t98 * nu[11];
-        let t548 = t97 * t24.1 * t290;
-        let t549 = t318 - t320 + t547;
-        let t550 = t547 - ((t318 - t320));
-        let t551 = t98 * t24.1 * t290 - ((t93 * t24.0 * t290 - t94 * t24.1 * t290))
-            - t250 * t24.0 * t290;
-        let t552 = t7 * t551;
-        let t553 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
-        let t554 = nu[0] * t10.0;
-        let t555 = t269 - t554;
-        let t556 = t11.1 * t553;
-        let t557 = t556 - t271;
+        let t517 = t408 * t17.1 * t17.0 * t516;
+        let t518 = (t496 - t491 + t506 - t507 - t517);
+        let t519 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t520 = t519 * t94;
+        let t521 = (t453 - t447 - t465 + t466 + t474);
+        let t522 = t0
+            * (t437 - t521 + t476 - t478 + t479 - t491 + t496 + t506 - t507 - t517
+                + t520);
+        let t523 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t524 = t0 * (t484 + t489);
+        let t525 = t0 * t494 * t490 - t408 * t17.1 * t17.0 * t505;
+        let t526 = t523 + t524 + t525;
+        let t527 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t528 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t529 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t530 = t529 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t481 - t482
+            + t483 - t488;
+        let t531 = t519 * t44;
+        let t532 = t527 + t528 + t530 + t531;
+        let t533 = t526 - t532;
+        let t534 = t408 * nu[5] * t15.1 * t15.0 * t533;
+        let t535 = t15.1 * t15.1;
+        let t536 = t15.0 * t15.0;
+        let t537 = t535 - t536;
+        let t538 = t479 - t491 + t496 + t506 - t507 - t517
+            - ((t437 - t521 + t476 - t478 + t520));
+        let t539 = t0 * t537 * t538;
+        let t540 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t541 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t542 = t541 - ((t19.1 * t19.0 * t446 - t450 * t464) + t162 * t48);
+        let t543 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t544 = (t19.0 * t499 + t19.1 * t502);
+        let t545 = t175 * t48 - t544 - t543;
+        let t546 = t17.1 * t542 - t17.0 * t545;
+        let t547 = t176 * t49 - t546 - t540;
+        let t548 = t424 * nu[5] * t536 * t547;
+        let t549 = t408 * nu[5] * t535 * t547;
         (
+            t517,
+            t518,
+            t519,
+            t520,
+            t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
             t527,
             t528,
             t529,
@@ -6991,17 +7073,17 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t547,
             t548,
             t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
         )
     };
     let (
+        t550,
+        t551,
+        t552,
+        t553,
+        t554,
+        t555,
+        t556,
+        t557,
         t558,
         t559,
         t560,
@@ -7027,45 +7109,54 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t580,
         t581,
         t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-        t588,
     ) = {
-        let t558 = nu[2] * t11.1 + t11.0 * t553;
-        let t559 = t13 * nu[4] - t271 + t556;
-        let t560 = t269 + t13 * t11.0 * t270 - t554;
-        let t561 = t14.1 * t560;
-        let t562 = t14.1 * t559 + t14.0 * t560;
-        let t563 = t14.0 * t559;
-        let t564 = t561 - t563;
-        let t565 = t15 * t274 + t561 - t563;
-        let t566 = t558 - t16 * t273;
-        let t567 = t17.1 * t562;
-        let t568 = t17.0 * t566;
-        let t569 = t17.1 * t566;
-        let t570 = t567 + t568;
-        let t571 = t17.0 * t562;
-        let t572 = t569 - t571;
-        let t573 = t567 - t155 * t279 + t568;
-        let t574 = t569 - t16 * t279 - t571;
-        let t575 = t18 * t276 + t15 * t278 - t565;
-        let t576 = t19.1 * t573 - t19.0 * t575;
-        let t577 = t19.1 * t575 + t19.0 * t573;
-        let t578 = t20.1 * t574;
-        let t579 = t20.1 * t576 + t20.0 * t574;
-        let t580 = t20.0 * t576;
-        let t581 = t578 - t580;
-        let t582 = t9 * t285 + t578 - t580;
-        let t583 = t577 - t25 * t284;
-        let t584 = t21.1 * t579 + t21.0 * t583;
-        let t585 = t21.1 * t583 - t21.0 * t579;
-        let t586 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
-        let t587 = nu[0] * t23.0;
-        let t588 = t289 + t587;
+        let t550 = t162 * t97;
+        let t551 = (nu[7] * t448 * t446 - nu[7] * t449 * t446 + t19.1 * t19.0 * t452
+            + t511 * nu[7] * t19.1 * t19.0 * t464 - t450 * t473);
+        let t552 = t551 + t550;
+        let t553 = (nu[7] * t19.1 * t499 + t19.0 * t514 - nu[7] * t19.0 * t502
+            - t19.1 * t515);
+        let t554 = t175 * t97;
+        let t555 = t554 - t553;
+        let t556 = (nu[6] * t17.0 * t542 + t17.1 * t552 + nu[6] * t17.1 * t545
+            + t17.0 * t555) - t550;
+        let t557 = t408 * t15.1 * t15.0 * t556;
+        let t558 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t559 = t558 * t106;
+        let t560 = t0
+            * (t479 - t518 + t520 + t522 - t534 + t539 + t548 - t549 - t557 + t559);
+        let t561 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t562 = t0 * (t526 + t532);
+        let t563 = t0 * t537 * t533 - t408 * t15.1 * t15.0 * t547;
+        let t564 = t558 * t56;
+        let t565 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t561 + t562
+            + t563 + t564;
+        let t566 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t567 = t566 + t528 + t524 - t525 + t531;
+        let t568 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t567;
+        let t569 = t14.1 * t14.1;
+        let t570 = t14.0 * t14.0;
+        let t571 = t479 - t518 + t520;
+        let t572 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t573 = t17.1 * t17.0 * t490 + t494 * t505 - t162 * t55 - t572;
+        let t574 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t575 = t17.0 * t542 + t17.1 * t545;
+        let t576 = t574 + t575;
+        let t577 = t15.1 * t573 + t15.0 * t576;
+        let t578 = t147 * t51 - t577 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t579 = nu[6] * t493 * t490;
+        let t580 = nu[6] * t492 * t490;
+        let t581 = t17.1 * t17.0 * t495;
+        let t582 = t511 * nu[6] * t17.1 * t17.0 * t505;
         (
+            t550,
+            t551,
+            t552,
+            t553,
+            t554,
+            t555,
+            t556,
+            t557,
             t558,
             t559,
             t560,
@@ -7091,15 +7182,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t580,
             t581,
             t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
         )
     };
     let (
+        t583,
+        t584,
+        t585,
+        t586,
+        t587,
+        t588,
         t589,
         t590,
         t591,
@@ -7125,47 +7216,62 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t611,
         t612,
         t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
     ) = {
-        let t589 = nalgebra::convert::<f64, T>(0.08_f64) * t290 - t289 - t587;
-        let t590 = t24.1 * t586 - nu[2] * t24.0;
-        let t591 = t45 * t555;
-        let t592 = t253 * t558;
-        let t593 = t255 * t558;
-        let t594 = t256 * t564;
-        let t595 = t257 * t565;
-        let t596 = t258 * t572;
-        let t597 = t68 * t574;
-        let t598 = t259 * t577;
-        let t599 = t3 * t574;
-        let t600 = t262 * t577;
-        let t601 = t263 * t581;
-        let t602 = t113 * t582;
-        let t603 = t86 * t584;
-        let t604 = t84 * t582;
-        let t605 = t87 * t286 - t89 * t287 - t313 + t602 - t116 * t585;
-        let t606 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t287 - t89 * t286
-            - t91 * t288 + t603 + t604;
-        let t607 = t316 + t5 * t584;
-        let t608 = t5 * t585;
-        let t609 = t608 - ((t86 * t286 - t315));
-        let t610 = (t84 * t287 + t113 * t286) + t264 * t582;
-        let t611 = t95 * t590;
-        let t612 = t250 * t589;
-        let t613 = t8 * (nu[2] * t24.1 + t24.0 * t586);
-        let t614 = (t102 * t24.0 * t290 + t319) - t613;
-        let t615 = t24.1 * (t8 * t590 - t320);
-        let t616 = t24.0 * t614;
-        let t617 = t92 * t290 + (t250 * t24.1 * t290 + t94 * t24.0 * t290) - t6 * t588
-            + t8 * t589;
-        let t618 = t23.0 * (t6 * t586 + t615 - t616);
-        let t619 = t23.1 * t617;
+        let t583 = t494 * t516;
+        let t584 = t162 * t106;
+        let t585 = t580 - t579 + t581 - t582 + t583 - t584;
+        let t586 = nu[6] * t17.1 * t542 - t17.0 * t552 - nu[6] * t17.0 * t545
+            + t17.1 * t555;
+        let t587 = (t0 * (t569 - t570)
+            * (t522 - t534 + t539 + t548 - t549 - t557 + t559 - t571)
+            - t408 * nu[4] * t14.1 * t14.0 * (t565 - t568) + t424 * nu[4] * t570 * t578
+            - t408 * nu[4] * t569 * t578
+            - t408 * t14.1 * t14.0
+                * (t147 * t99
+                    - ((t15.1 * t585 - nu[5] * t15.0 * t573 + nu[5] * t15.1 * t576
+                        + t15.0 * t586))));
+        let t588 = nu[3] * t12.0 * t58;
+        let t589 = t12.1 * t108;
+        let t590 = nu[3] * t12.1 * t63;
+        let t591 = t12.0 * t109;
+        out0[(1, 1)] = t0
+            * (t393 - t392 + t394 * (t396 - t395 - t397) + t560 - t587
+                + nalgebra::convert::<f64, T>(0.3_f64) * (t589 - t588 - t590 - t591)
+                - nalgebra::convert::<f64, T>(0.124_f64)
+                    * (t396 - t395 - t397 - t588 + t589 - t590 - t591));
+        out0[(3, 1)] = t0
+            * (t560 - t587 + t63 * t259 + t58 * t136 + (t58 * t136 + t63 * t259))
+            - nu[0] * t65 + t135 * (t0 * t12.1 * t270 - t0 * t12.0 * t266);
+        let t592 = nu[5] * t536 * t533;
+        let t593 = nu[5] * t535 * t533;
+        let t594 = t15.1 * t15.0 * t538;
+        let t595 = t511 * nu[5] * t15.1 * t15.0 * t547;
+        let t596 = t537 * t556;
+        let t597 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t561 + t562 - t563
+            + t564;
+        let t598 = t14.1 * t597 * t133;
+        let t599 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t600 = nu[4] * (t599 + t147 * t61 - ((t15.0 * t573 - t15.1 * t576)));
+        let t601 = t52 * t259;
+        let t602 = t14.1 * t565 * t133;
+        let t603 = t14.0 * t578 * t133;
+        let t604 = t62 * t141;
+        let t605 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t606 = t480 * t169;
+        let t607 = t497 * t158;
+        let t608 = t541 * t153;
+        let t609 = t243 * t179;
+        let t610 = t154 * t234;
+        let t611 = t438 * t184;
+        let t612 = t454 * t170;
+        let t613 = t498 * t167;
         (
+            t583,
+            t584,
+            t585,
+            t586,
+            t587,
+            t588,
             t589,
             t590,
             t591,
@@ -7191,15 +7297,15 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t611,
             t612,
             t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
         )
     };
     let (
+        t614,
+        t615,
+        t616,
+        t617,
+        t618,
+        t619,
         t620,
         t621,
         t622,
@@ -7227,55 +7333,59 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t644,
         t645,
         t646,
-        t647,
-        t648,
-        t649,
-        t650,
     ) = {
-        let t620 = t21.1 * t605;
-        let t621 = t21.0 * t606;
-        let t622 = t21.1 * t607;
-        let t623 = t21.0 * t607;
-        let t624 = t21.1 * t609;
-        let t625 = t21.0 * t609;
-        let t626 = t309 + t310 - t311 - t600 + t601 + t620 - t621;
-        let t627 = t81 * t283 + t79 * t284 - t83 * t285 - t77 * t579 - t76 * t577
-            - ((t88 * t288 - t90 * t286 - t91 * t287 + t84 * t585 + t113 * t584))
-            - t25 * (t623 + t624);
-        let t628 = t4 * t579 - t312 + t622 - t625;
-        let t629 = (t77 * t283 + nalgebra::convert::<f64, T>(0.09996_f64) * t285)
-            + t4 * t581 + t610;
-        let t630 = t20.1 * t626;
-        let t631 = t20.0 * t627;
-        let t632 = t20.1 * t628;
-        let t633 = t20.0 * t628;
-        let t634 = t20.1 * t629;
-        let t635 = t20.0 * t629;
-        let t636 = t304 + t305 - t306 + t597 - t598 + t630 - t631;
-        let t637 = t75 * t282 - t73 * t280 - t71 * t281 - t69 * t576 + t260 * t574
-            - ((t80 * t285 - t82 * t283 - t83 * t284 + t76 * t581 + t262 * t579
-                + t21.0 * t605 + t21.1 * t606 + t25 * t610));
-        let t638 = t3 * t576 - t307 + t632 - t635;
-        let t639 = (t260 * t282 - t69 * t280) + t3 * t577
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t577
-                - ((t76 * t284 + t262 * t283)) + t623 + t624);
-        let t640 = t19.1 * t636;
-        let t641 = t19.0 * t637;
-        let t642 = t19.1 * t638;
-        let t643 = t19.0 * t639;
-        let t644 = t19.0 * t638 - t19.1 * t639;
-        let t645 = t155 * t644;
-        let t646 = t300 + t301 + t302 - t595 - t596 + t640 - t641 - t645;
-        let t647 = t64 * t276 + t62 * t278 - t66 * t279 - t74 * t280 - t75 * t281
-            + t72 * t282 + t60 * t570 - t58 * t565 + t67 * t577 - t261 * t576
-            + t20.0 * t626 + t20.1 * t627 - t16 * t644;
-        let t648 = t2 * t570 - t303 + t642 + t643;
-        let t649 = t2 * t572
-            - ((t60 * t276 + nalgebra::convert::<f64, T>(0.1908284_f64) * t279)) - t308
-            + t599 + t633 + t634;
-        let t650 = (t58 * t278 + t257 * t276)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t565 - t644;
+        let t614 = t31 * t190;
+        let t615 = t168 * t200;
+        let t616 = t409 * t194;
+        let t617 = t425 * t185;
+        let t618 = t455 * t182;
+        let t619 = t225 * t200;
+        let t620 = t183 * t216;
+        let t621 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t622 = t426 * t192;
+        let t623 = t25 * t218;
+        let t624 = t621 * t206 - t457 * t195 - t622 + t623 - t193 * t208;
+        let t625 = t24.1 * t624;
+        let t626 = t205 * t202;
+        let t627 = t23 * t218;
+        let t628 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t195 - t457 * t206
+            - t460 * t192 + t626 + t627;
+        let t629 = t24.0 * t628;
+        let t630 = t616 + t617 - t618 - t619 + t620 + t625 - t629;
+        let t631 = t21.1 * t630;
+        let t632 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t633 = t425 * t194 + t414 * t185 - t459 * t182 - t32 * t191 - t22 * t200
+            - ((t632 * t192 - t426 * t206 - t460 * t195 + t23 * t208 + t25 * t202))
+            - t199 * (t226 + t227);
+        let t634 = t21.0 * t633;
+        let t635 = t611 + t612 - t613 + t614 - t615 + t631 - t634;
+        let t636 = t19.1 * t635;
+        let t637 = t500 * t167 - t454 * t184 - t442 * t170 - t40 * t181 + t224 * t190
+            - ((t443 * t182 - t455 * t194 - t459 * t185 + t22 * t216 + t225 * t191
+                + t24.0 * t624 + t24.1 * t628 + t199 * t219));
+        let t638 = t19.0 * t637;
+        let t639 = t173 * t244;
+        let t640 = t606 + t607 + t608 - t609 - t610 + t636 - t638 - t639;
+        let t641 = t497 * t169 + t485 * t158 - t543 * t153 - t498 * t184 - t500 * t170
+            + t486 * t167 + t47 * t166 - t18 * t179 + t20 * t200 - t232 * t181
+            + t21.0 * t630 + t21.1 * t633 - t162 * t244;
+        let t642 = (t605 * t14.0 * t133
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t14.1 * t133
+            + t599 * nu[4] + t60 * t141 + t250 * t259
+            - ((t566 * t142 - t572 * t156 - t574 * t144 + t16 * t242 - t251 * t152
+                + t17.0 * t640 + t17.1 * t641 - t162 * t245)));
+        let t643 = (nu[5] * t15.1 * t573 + t15.0 * t585 + nu[5] * t15.0 * t576
+            - t15.1 * t586);
+        let t644 = t147 * t109;
+        let t645 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t646 = nu[4] * (t645 + t15.1 * t15.0 * t533 + t537 * t547);
         (
+            t614,
+            t615,
+            t616,
+            t617,
+            t618,
+            t619,
             t620,
             t621,
             t622,
@@ -7303,13 +7413,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t644,
             t645,
             t646,
-            t647,
-            t648,
-            t649,
-            t650,
         )
     };
     let (
+        t647,
+        t648,
+        t649,
+        t650,
         t651,
         t652,
         t653,
@@ -7338,50 +7448,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t676,
         t677,
         t678,
-        t679,
-        t680,
-        t681,
     ) = {
-        let t651 = t17.1 * t646;
-        let t652 = t17.0 * t647;
-        let t653 = t17.1 * t648;
-        let t654 = t17.0 * t648;
-        let t655 = t17.1 * t649;
-        let t656 = t17.0 * t649;
-        let t657 = t53 * t273 - t55 * t272 - t57 * t274 - t51 * t562 - t49 * t558
-            - ((t65 * t276 - t66 * t278 + t63 * t279 - t58 * t572 - t257 * t570
-                - ((t19.0 * t636 + t19.1 * t637)) - t16 * (t599 - t308 + t633 + t634)
-                - t155 * (t642 + t643))) - t16 * (t654 + t655);
-        let t658 = t1 * t562 - t299 + t653 - t656;
-        let t659 = (t51 * t272 + nalgebra::convert::<f64, T>(0.08877_f64) * t274)
-            + t1 * t564 - t650;
-        let t660 = t14.1 * (t296 - t297 - t298 + t593 + t594 + t651 - t652);
-        let t661 = t14.0 * t657;
-        let t662 = t14.1 * t658;
-        let t663 = t14.0 * t658;
-        let t664 = t14.1 * t659;
-        let t665 = t14.0 * t659;
-        let t666 = t12 * (t663 + t664);
-        let t667 = (t254 * nu[4] - t253 * t11.0 * t270) + t0 * t558
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t558
-                - ((t49 * t273 - t255 * t272)) + t654 + t655);
-        let t668 = t11.1 * (t0 * t557 - t295 + t662 - t665);
-        let t669 = t11.0 * t667;
-        let t670 = t44 * t270 - ((t254 * t11.1 * t270 - t45 * t11.0 * t270)) + t663
-            + t664 + nalgebra::convert::<f64, T>(5.616_f64) * t555;
-        let t671 = t10.0
-            * (nalgebra::convert::<f64, T>(4.97_f64) * t553 - t291 + t668 + t669);
-        let t672 = t10.1 * t670;
-        let t673 = nalgebra::convert::<f64, T>(16.787002_f64) * t555;
-        let t674 = t670;
-        let t675 = t673 - t461 - t463 - t674;
-        let t676 = t461 + t463 + (t673 - t674);
-        let t677 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t553;
-        let t678 = t451 - t291 - t450 + t452 + t453 - t462 + t668 + t669 - t677;
-        let t679 = t451 - t450 + t452 + t453 - t462 - ((t668 - t291 + t669 - t677));
-        let t680 = t196 * t557;
-        let t681 = t196 * t558;
+        let t647 = t14.0 * t597 * t133;
+        let t648 = t57 * t259;
+        let t649 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t14.0 * t133;
+        let t650 = t605 * t14.1 * t133;
+        let t651 = t645 * nu[4];
+        let t652 = t14.1 * t578 * t133;
+        let t653 = t14.0 * t568 * t133;
+        let t654 = t53 * t259;
+        let t655 = t249 * t163;
+        let t656 = t523 * t156;
+        let t657 = t540 * t144;
+        let t658 = t572 * t142;
+        let t659 = t251 * t163;
+        let t660 = t143 * t242;
+        let t661 = t17.1 * t640;
+        let t662 = t17.0 * t641;
+        let t663 = t15.1 * (t656 - t657 - t658 + t659 + t660 + t661 - t662);
+        let t664 = t527 * t144 - t540 * t156 - t574 * t142 - t54 * t152 - t16 * t163
+            - ((t541 * t169 - t543 * t158 + t529 * t153 - t18 * t234 - t243 * t166
+                - ((t19.0 * t635 + t19.1 * t637)) - t162 * (t235 - t233 + t236 + t237)
+                - t173 * (t223 + t229))) - t162 * (t252 + t253);
+        let t665 = t15.0 * t664;
+        let t666 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t667 = t666 * (t257 + t258);
+        let t668 = t62 * t163;
+        let t669 = (t0 * t14.0
+            * (t593 - t592 + t594 - t595 + t596 - t598 - t600 - t601
+                - ((t603 - t602 + t604 - t642)))
+            + t0 * t14.1
+                * (t644 - t643 + t646 + t647 + t648
+                    - ((t650 - t649 + t651 - t652 + t653 - t654 + t655 + t663 - t665
+                        - t667 - t668))));
+        out0[(4, 1)] = t135 * t12.0 * t280 - t669 - nu[0] * t12.0 * t281;
+        let t670 = t567 * t144;
+        let t671 = t576 * t142;
+        let t672 = t45 * t163;
+        let t673 = t526 * t144;
+        let t674 = t547 * t156;
+        let t675 = t56 * t152;
+        let t676 = t664;
+        let t677 = t580 - t579 + t581 - t582 + t583 - t584 + t670 + t671 - t672
+            - ((t673 - t674 + t675 - t676));
+        let t678 = t586;
         (
+            t647,
+            t648,
+            t649,
+            t650,
             t651,
             t652,
             t653,
@@ -7410,12 +7525,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t676,
             t677,
             t678,
-            t679,
-            t680,
-            t681,
         )
     };
     let (
+        t679,
+        t680,
+        t681,
         t682,
         t683,
         t684,
@@ -7444,63 +7559,57 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t707,
         t708,
         t709,
-        t710,
-        t711,
-        t712,
     ) = {
-        let t682 = nalgebra::convert::<f64, T>(11.817002_f64) * t558;
-        let t683 = t194 * t555;
-        let t684 = t195 * t555;
-        let t685 = (t252 * t11.0 * t270
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t270
-            + t48 * nu[4] + t46 * t557 + t254 * t555
-            - ((t54 * t274 - t56 * t272 - t57 * t273 + t49 * t564 - t255 * t562
-                + t17.0 * t646 + t17.1 * t647 - t16 * t650)));
-        let t686 = t667;
-        let t687 = t413 + t414 - t415 + t416 + t469 - t475 - t682 + t686;
-        let t688 = t413 + t414 - t415 + t416 - t475 - ((t469 - t682 + t686));
-        let t689 = nalgebra::convert::<f64, T>(11.171002_f64) * t557;
-        let t690 = t441 - t295 - t440 - t442 - t443 + t470 + t476 + t662 - t665 - t689;
-        let t691 = t441 - t440 - t442 - t443 + t476
-            - ((t470 - t295 + t662 - t665 - t689));
-        let t692 = t96 * t11.1 * t687 - t267 * t11.0 * t690;
-        let t693 = (t96 * t11.0
-            * (t436 - t435 + t437 - t438 + t439 - t465 + t466 - t471 - t472 + t680 - t683
-                - t685)
-            + t96 * t11.1
-                * (t293 - t292 + t294 - t446 + t448 - t467 + t468 + t473 + t474 - t591
-                    + t592 + t660 - t661 - t666 - t681 + t684));
-        let t694 = t96 * t11.1 * t688 - t267 * t11.0 * t691;
-        let t695 = (t96 * t11.0
-            * (t436 - t435 + t437 - t438 + t439 - t471 - t472 - t683
-                - ((t466 - t465 + t680 - t685)))
-            + t96 * t11.1
-                * (t448 - t446 + t473 + t474 + t684
-                    - ((t293 - t292 + t294 - t467 + t468 - t591 + t592 + t660 - t661
-                        - t666 - t681))));
-        let t696 = t178 * t562;
-        let t697 = t178 * t564;
-        let t698 = nalgebra::convert::<f64, T>(11.171002_f64) * t564;
-        let t699 = t176 * t558;
-        let t700 = t177 * t558;
-        let t701 = t657;
-        let t702 = t659;
-        let t703 = t406 - t405 + t407 - t408 + t409 - t426 + t478 - t479 + t484 + t485
-            + t696 - t699 - t701;
-        let t704 = t406 - t405 + t407 - t408 + t409 - t426 + t484 + t485 - t699
-            - ((t478 - t479 + t696 - t701));
-        let t705 = t296 - t297 - t298 - t422 + t480 - t481 + t486 - t487 + t593 + t594
-            + t651 - t652 + t697 - t700;
-        let t706 = t486 - t422 - t487 - t700
-            - ((t296 - t297 - t298 + t480 - t481 + t593 + t594 + t651 - t652 + t697));
-        let t707 = t698 - t389 - t482 - t488 - t702;
-        let t708 = t389 + t488 + (t698 - t482 - t702);
-        let t709 = nalgebra::convert::<f64, T>(7.943002_f64) * t562;
-        let t710 = t412 - t299 - t411 - t417 - t418 - t483 - t489 + t653 - t656 - t709;
-        let t711 = t412 - t411 - t417 - t418 - t489
-            - ((t653 - t299 - t483 - t656 - t709));
-        let t712 = t96 * t14.1 * t707 - t267 * t14.0 * t710;
+        let t679 = t573 * t142;
+        let t680 = t567 * t156;
+        let t681 = t50 * t163;
+        let t682 = t547 * t144;
+        let t683 = t532 * t156;
+        let t684 = t56 * t242;
+        let t685 = t679 - t678 - t680 - t681
+            - ((t656 - t657 - t658 + t682 - t683 + t659 + t660 + t661 - t662 + t684));
+        let t686 = (t14.0 * (t0 * t15.1 * t677 - t267 * t15.0 * t685 - t666 * t293)
+            - t267 * t14.1
+                * (t479 - t518 + t520 - t576 * t156 - t573 * t144 + t50 * t242
+                    + t45 * t152
+                    - ((t573 * t144 + t576 * t156 - t45 * t152 - t50 * t242))));
+        out0[(5, 1)] = t135 * (t12.1 * t293 - t12.0 * t14.1 * t292) - t686
+            - nu[0] * t295;
+        let t687 = t530 * t158;
+        let t688 = t545 * t153;
+        let t689 = t38 * t179;
+        let t690 = t484 * t158;
+        let t691 = t505 * t169;
+        let t692 = t49 * t166;
+        let t693 = t641;
+        let t694 = t687 - t551 - t550 - t688 + t689 - ((t690 - t691 + t692 - t693));
+        let t695 = t542 * t153;
+        let t696 = t530 * t169;
+        let t697 = t43 * t179;
+        let t698 = t505 * t158;
+        let t699 = t489 * t169;
+        let t700 = t49 * t234;
+        let t701 = t554 - t553 + t695 - t696 + t697
+            - ((t606 + t607 + t608 + t698 - t699 - t609 - t610 + t636 - t638 - t639
+                + t700));
+        let t702 = t0 * t17.1 * t694 - t267 * t17.0 * t701;
+        let t703 = t267
+            * (t437 - t521 + t476 - t478 + t545 * t169 - t542 * t158 + t43 * t234
+                + t38 * t166 - ((t542 * t158 - t545 * t169 - t38 * t166 - t43 * t234)))
+            + t162 * t307;
+        let t704 = t0 * t17.0 * t694;
+        let t705 = t0 * t17.1 * t701;
+        let t706 = (t14.0 * (t15.1 * t702 + t15.0 * t703 + t666 * t15.0 * t306)
+            - t14.1 * (t704 + t705));
+        out0[(6, 1)] = t135 * (t12.0 * t308 - t12.1 * t15.0 * t306) - t706
+            - nu[0] * t311;
+        let t707 = t487 * t170;
+        let t708 = t502 * t167;
+        let t709 = t30 * t190;
         (
+            t679,
+            t680,
+            t681,
             t682,
             t683,
             t684,
@@ -7529,12 +7638,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t707,
             t708,
             t709,
-            t710,
-            t711,
-            t712,
         )
     };
     let (
+        t710,
+        t711,
+        t712,
         t713,
         t714,
         t715,
@@ -7564,50 +7673,50 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t739,
         t740,
         t741,
-        t742,
-        t743,
     ) = {
-        let t713 = t96 * t14.0 * t707 + t96 * t14.1 * t710;
-        let t714 = t96 * t14.1 * t708 + t267 * t14.0 * t711;
-        let t715 = t96 * t14.1 * t711 - t96 * t14.0 * t708;
-        let t716 = t96 * t11.0 * t490 + t11.1 * t712;
-        let t717 = (t11.0 * (t96 * t14.1 * t703 - t267 * t14.0 * t705 - t12 * t713)
-            - t267 * t11.1 * t424);
-        let t718 = (t11.0 * (t96 * t14.1 * t704 - t267 * t14.0 * t706 - t12 * t715)
-            - t267 * t11.1
-                * (t399 - t421 + t423 - t184 * t272 - t183 * t273 + t177 * t564
-                    + t176 * t562
-                    - ((t183 * t273 + t184 * t272 - t176 * t562 - t177 * t564))));
-        let t719 = t159 * t570;
-        let t720 = t159 * t572;
-        let t721 = nalgebra::convert::<f64, T>(7.943002_f64) * t572;
-        let t722 = t157 * t565;
-        let t723 = t158 * t565;
-        let t724 = t647;
-        let t725 = t649;
-        let t726 = t491 - t387 - t394 - t492 + t497 - t498 + t719 + t722 - t724;
-        let t727 = t497 - t387 - t394 - t498 + t722 - ((t491 - t492 + t719 - t724));
-        let t728 = t300 + t301 + t302 - t388 + t396 + t493 - t494 + t499 - t500 - t595
-            - t596 + t640 - t641 - t645 + t720 + t723;
-        let t729 = t396 - t388 + t499 - t500 + t723
-            - ((t300 + t301 + t302 + t493 - t494 - t595 - t596 + t640 - t641 - t645
-                + t720));
-        let t730 = t721 - t495 - t501 - t503 - t725;
-        let t731 = t501 + t503 + (t721 - t495 - t725);
-        let t732 = nalgebra::convert::<f64, T>(4.356002_f64) * t570;
-        let t733 = t381 - t303 - t380 - t382 + t383 - t496 - t502 + t642 + t643 - t732;
-        let t734 = t381 - t380 - t382 + t383 - t502
-            - ((t642 - t303 - t496 + t643 - t732));
-        let t735 = t96 * t17.1 * t726 - t267 * t17.0 * t728;
-        let t736 = t96 * t17.1 * t730 - t267 * t17.0 * t733;
-        let t737 = t96 * t17.0 * t730 + t96 * t17.1 * t733;
-        let t738 = t267 * t392 + t16 * t737;
-        let t739 = t96 * t17.0 * t726 - t268 * t504 + t96 * t17.1 * t728;
-        let t740 = t96 * t17.0 * t727;
-        let t741 = t96 * t17.1 * t729;
-        let t742 = t96 * t17.1 * t727 - t267 * t17.0 * t729;
-        let t743 = t96 * t17.1 * t731 + t267 * t17.0 * t734;
+        let t710 = t441 * t170;
+        let t711 = t464 * t184;
+        let t712 = t42 * t181;
+        let t713 = t637;
+        let t714 = t509 - t508 + t510 - t512 - t513 - t707 - t708 - t709
+            - ((t711 - t710 + t712 - t713));
+        let t715 = t515;
+        let t716 = t499 * t167;
+        let t717 = t487 * t184;
+        let t718 = t36 * t190;
+        let t719 = t464 * t170;
+        let t720 = t445 * t184;
+        let t721 = t42 * t200;
+        let t722 = t716 - t715 - t717 - t718
+            - ((t611 + t612 - t613 + t719 - t720 + t614 - t615 + t631 - t634 - t721));
+        let t723 = t0 * t19.1 * t714 - t267 * t19.0 * t722 - t173 * t322;
+        let t724 = t0
+            * (t407 - t435 + t502 * t184 + t499 * t170 - t36 * t200 + t30 * t181
+                - ((t36 * t200 - t499 * t170 - t502 * t184 - t30 * t181))) - t162 * t322;
+        let t725 = t17.1 * t723 - t17.0 * t724;
+        let t726 = (t0 * t19.0 * t714 + t0 * t19.1 * t722);
+        let t727 = t173 * t321;
+        let t728 = (t726 + t727) - t162 * t17.0 * t321;
+        let t729 = t176 * t322;
+        let t730 = t17.0 * t723;
+        let t731 = t17.1 * t724;
+        let t732 = (t14.0 * (t15.1 * t725 - t15.0 * t728 - t666 * t325)
+            - t14.1 * (t729 + t730 + t731));
+        out0[(7, 1)] = t135 * (t12.0 * t324 + t12.1 * t325) - t732 - nu[0] * t330;
+        let t733 = t444 * t185;
+        let t734 = t462 * t182;
+        let t735 = t27 * t200;
+        let t736 = t413 * t185;
+        let t737 = t429 * t194;
+        let t738 = t35 * t191;
+        let t739 = t633;
+        let t740 = t468 - t467 + t469 - t470 + t733 - t734 - t735
+            - ((t736 - t737 + t738 - t739));
+        let t741 = t472;
         (
+            t710,
+            t711,
+            t712,
             t713,
             t714,
             t715,
@@ -7637,11 +7746,11 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t739,
             t740,
             t741,
-            t742,
-            t743,
         )
     };
     let (
+        t742,
+        t743,
         t744,
         t745,
         t746,
@@ -7672,49 +7781,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t771,
         t772,
         t773,
-        t774,
     ) = {
-        let t744 = t96 * t17.1 * t734 - t96 * t17.0 * t731;
-        let t745 = t267
-            * (t374 - t386 + t390 - t391 + t165 * t276 - t164 * t278 + t158 * t572
-                + t157 * t570
-                - ((t164 * t278 - t165 * t276 - t157 * t570 - t158 * t572)))
-            + t16 * t744;
-        let t746 = t96 * t14.0 * t504 + t14.1 * t736;
-        let t747 = t14.0 * t736 - t267 * t14.1 * t504;
-        let t748 = t11.1 * t746 + t11.0 * t737;
-        let t749 = (t11.0 * (t14.1 * t735 + t14.0 * t738 - t12 * t747) - t11.1 * t739);
-        let t750 = t11.0 * t744 - t11.1 * t14.1 * t743;
-        let t751 = (t11.0 * (t14.1 * t742 + t14.0 * t745 + t12 * t14.0 * t743)
-            - t11.1 * (t740 + t741));
-        let t752 = t137 * t576;
-        let t753 = t137 * t577;
-        let t754 = nalgebra::convert::<f64, T>(4.356002_f64) * t577;
-        let t755 = t135 * t574;
-        let t756 = t136 * t574;
-        let t757 = t637;
-        let t758 = t639;
-        let t759 = t359 - t358 + t360 - t361 - t362 - t505 + t506 - t511 - t512 + t752
-            - t755 - t757;
-        let t760 = t359 - t358 + t360 - t361 - t362 - t511 - t512 - t755
-            - ((t506 - t505 + t752 - t757));
-        let t761 = t304 + t305 - t306 - t372 + t507 - t508 + t513 - t514 + t597 - t598
-            + t630 - t631 - t753 - t756;
-        let t762 = t513 - t372 - t514 - t756
-            - ((t304 + t305 - t306 + t507 - t508 + t597 - t598 + t630 - t631 - t753));
-        let t763 = t340 + t341 - t509 - t515 - t754 + t758;
-        let t764 = t340 + t341 - t515 - ((t758 - t509 - t754));
-        let t765 = nalgebra::convert::<f64, T>(3.131002_f64) * t576;
-        let t766 = t366 - t307 - t365 + t367 + t510 - t516 + t632 - t635 - t765;
-        let t767 = t366 - t365 + t367 - t516 - ((t510 - t307 + t632 - t635 - t765));
-        let t768 = t96 * t19.1 * t763 - t267 * t19.0 * t766;
-        let t769 = t96 * t19.0 * t763 + t96 * t19.1 * t766;
-        let t770 = t96 * t19.1 * t759 - t267 * t19.0 * t761 - t155 * t769;
-        let t771 = t517 - t16 * t769;
-        let t772 = t268 * t518 + (t96 * t19.0 * t759 + t96 * t19.1 * t761) + t155 * t768;
-        let t773 = t96 * t19.1 * t764 - t267 * t19.0 * t767;
-        let t774 = t96 * t19.0 * t764 + t96 * t19.1 * t767;
+        let t742 = t458 * t182;
+        let t743 = t444 * t194;
+        let t744 = t429 * t185;
+        let t745 = t416 * t194;
+        let t746 = t35 * t216;
+        let t747 = t742 - t741 - t743 + t41 * t200
+            - ((t616 + t617 - t618 + t744 - t745 - t619 + t620 + t625 - t629 + t746));
+        let t748 = t0 * t21.1 * t740 - t267 * t21.0 * t747;
+        let t749 = t406 - t436 + t462 * t194 - t458 * t185 - t41 * t216 + t27 * t191
+            - ((t458 * t185 - t462 * t194 - t27 * t191 + t28 * t216));
+        let t750 = t19.1 * t748 + t0 * t19.0 * t749 + t173 * t19.0 * t340;
+        let t751 = t0 * t21.0 * t740;
+        let t752 = t0 * t21.1 * t747;
+        let t753 = t751 + t752 + t162 * t19.0 * t340;
+        let t754 = t17.1 * t750 - t17.0 * t753;
+        let t755 = (t19.0 * t748 - t267 * t19.1 * t749);
+        let t756 = t162 * t341;
+        let t757 = t173 * t19.1 * t340;
+        let t758 = (t757 - t755 - t756) + t162 * t344;
+        let t759 = t176 * t19.0 * t340;
+        let t760 = t17.0 * t750;
+        let t761 = t17.1 * t753;
+        let t762 = (t14.0 * (t15.1 * t754 + t15.0 * t758 + t666 * t346)
+            - t14.1 * (t760 - t759 + t761));
+        out0[(8, 1)] = t135 * (t12.0 * t345 - t12.1 * t346) - t762 - nu[0] * t353;
+        let t763 = t427 * t192;
+        let t764 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t206;
+        let t765 = t628;
+        let t766 = t632 * t195 + t763 + t627 - ((t621 * t195 + t764 + t626 - t765));
+        let t767 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t768 = t399 * t195;
+        let t769 = t622 + t767 * t206 + t33 * t218 + (t456 * t206 - t622 - t768 + t623);
+        let t770 = t0 * t24.1 * t766 + t267 * t24.0 * t769;
+        let t771 = t267
+            * (t432 * t195 - t460 * t206 - t33 * t208 + t23 * t202
+                - ((t427 * t206 - t426 * t195 - t76 * t202 + t25 * t208))) + t199 * t360;
+        let t772 = t21.1 * t770 + t21.0 * t771;
+        let t773 = t0 * t24.0 * t766;
         (
+            t742,
+            t743,
             t744,
             t745,
             t746,
@@ -7745,10 +7853,10 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t771,
             t772,
             t773,
-            t774,
         )
     };
     let (
+        t774,
         t775,
         t776,
         t777,
@@ -7771,55 +7879,58 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t794,
         t795,
         t796,
-        t797,
-        t798,
-        t799,
-        t800,
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
     ) = {
-        let t775 = (t96 * t19.0 * t760 + t96 * t19.1 * t762);
-        let t776 = t15 * t774;
-        let t777 = t155 * t773;
-        let t778 = t96 * t19.1 * t760 - t267 * t19.0 * t762 - t155 * t774;
-        let t779 = t96
-            * (t352 - t370 + t143 * t280 + t142 * t281 - t136 * t577 + t135 * t576
-                - ((t136 * t577 - t142 * t281 - t143 * t280 - t135 * t576)))
-            - t16 * t774;
-        let t780 = t17.1 * t770 - t17.0 * t771;
-        let t781 = t17.1 * t768 - t267 * t17.0 * t518;
-        let t782 = t96 * t17.1 * t518 + t17.0 * t768;
-        let t783 = t772 - t16 * t782;
-        let t784 = t15 * t769 + t17.0 * t770 + t17.1 * t771;
-        let t785 = t17.0 * t778;
-        let t786 = t17.1 * t779;
-        let t787 = t17.1 * t778 - t17.0 * t779;
-        let t788 = (t775 + t777) - t16 * t17.0 * t773;
-        let t789 = t14.1 * t781 - t14.0 * t769;
-        let t790 = t14.0 * t781 + t14.1 * t769;
-        let t791 = t14.1 * t17.1 * t773 - t14.0 * t774;
-        let t792 = t14.0 * t17.1 * t773 + t14.1 * t774;
-        let t793 = t11.1 * t789 + t11.0 * t782;
-        let t794 = (t11.0 * (t14.1 * t780 - t14.0 * t783 - t12 * t790) - t11.1 * t784);
-        let t795 = t11.1 * t791 + t11.0 * t17.0 * t773;
-        let t796 = (t11.0 * (t14.1 * t787 - t14.0 * t788 - t12 * t792)
-            - t11.1 * (t776 + t785 + t786));
-        let t797 = t121 * t579;
-        let t798 = t121 * t581;
-        let t799 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t581;
-        let t800 = t119 * t577;
-        let t801 = t627;
-        let t802 = t629;
-        let t803 = t335 - t334 + t336 - t349 + t519 - t520 + t525 - t526 + t797 - t800
-            - t801;
-        let t804 = t335 - t334 + t336 - t349 + t525 - t526 - t800
-            - ((t519 - t520 + t797 - t801));
-        let t805 = t309 + t310 - t311 - t346 + t521 - t522 + t527 - t528 + t601 + t620
-            - t621 + t798 + t116 * t577;
+        let t774 = t0 * t24.1 * t769;
+        let t775 = t773 - t774;
+        let t776 = t19.1 * t772 + t19.0 * t775 + t173 * t363;
+        let t777 = t21.0 * t770;
+        let t778 = t21.1 * t771;
+        let t779 = t777 - t778 + t162 * t363;
+        let t780 = t17.1 * t776 - t17.0 * t779;
+        let t781 = (t19.0 * t772 - t19.1 * t775);
+        let t782 = t162 * t21.0 * t359;
+        let t783 = t173 * t361;
+        let t784 = (t782 - t781 - t783) + t162 * t365;
+        let t785 = t176 * t363;
+        let t786 = t17.0 * t776;
+        let t787 = t17.1 * t779;
+        let t788 = (t14.0 * (t15.1 * t780 + t15.0 * t784 - t666 * t367)
+            - t14.1 * (t786 - t785 + t787));
+        out0[(9, 1)] = t135 * (t12.0 * t366 + t12.1 * t367) - t788 - nu[0] * t376;
+        out0[(10, 1)] = t0
+            * (t393 - t392 - t115 * t129 + t7 * t113 - ((t9 * t129 - t7 * t113)))
+            - nu[0] * t11 - t112 * (t0 * t2.0 * t380 + t0 * t2.1 * t383);
+        let t789 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
+        let t790 = t67 * t130;
+        let t791 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t5.0 * t116;
+        let t792 = t115 * t120;
+        let t793 = (t792
+            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t5.0 * t116
+            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t5.1 * t116
+            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11] - t790);
+        let t794 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11];
+        let t795 = t391 * t5.1 * t116;
+        let t796 = (t0 * t5.0
+            * (t789 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t5.1 * t116 - t790
+                - ((t791
+                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t5.1
+                        * t116 + t792 - t793)))
+            + t0 * t5.1
+                * (t794 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t5.0 * t116
+                    + t6 * t130
+                    - ((t794
+                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t5.0
+                            * t116 - t795 - t114 * t130))));
+        out0[(11, 1)] = t112 * t2.0 * t389 - t796 - nu[0] * t2.0 * t390;
+        out0[(4, 2)] = -((t0 * t14.0 * t275 + t0 * t14.1 * t279));
+        out0[(5, 2)] = t14.0 * t292;
+        out0[(6, 2)] = (t14.0 * t15.1 * t306 + t14.1 * t307);
+        out0[(7, 2)] = -((t14.0 * t323 - t14.1 * t17.0 * t321));
+        out0[(8, 2)] = -((t14.0 * t343 - t14.1 * t344));
+        out0[(9, 2)] = -((t14.0 * t364 - t14.1 * t365));
+        out0[(11, 2)] = -((t0 * t5.1 * t385 - t0 * t5.0 * t388));
         (
+            t774,
             t775,
             t776,
             t777,
@@ -7842,6 +7953,73 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t794,
             t795,
             t796,
+        )
+    };
+    let (
+        t797,
+        t798,
+        t799,
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
+        t806,
+        t807,
+        t808,
+        t809,
+        t810,
+        t811,
+        t812,
+    ) = {
+        let t797 = t264 - t262 - t263 - t265;
+        let t798 = t100 - t134 - t71 + t101 + t107 - t268 + t248 + t255 - t269;
+        out0[(0, 3)] = t0 * t12.1 * t797 - t267 * t12.0 * t798;
+        let t799 = t0 * (t560 - t587);
+        out0[(1, 3)] = t799 + t135 * (t0 * t12.0 * t797 + t0 * t12.1 * t798);
+        out0[(3, 3)] = t799;
+        out0[(4, 3)] = t281 * t259 - t669;
+        out0[(5, 3)] = -(t686 + t14.1 * t294 * t259 + t51 * t136);
+        out0[(6, 3)] = t310 * t259 - t706 + t15.0 * t309 * t136;
+        out0[(7, 3)] = -(t732 + t328 * t259 + t329 * t136);
+        out0[(8, 3)] = t351 * t259 - t762 - t352 * t136;
+        out0[(9, 3)] = t374 * t259 - t788 - t375 * t136;
+        let t800 = t14.1 * t57 * t133 - ((t14.0 * t52 * t133 - t14.1 * t57 * t133))
+            - t14.0 * t52 * t133;
+        let t801 = t102 + t103 - t104 + t105 + t272 - t271 - t273 + t274;
+        let t802 = t95 - t137 - t72 - t96 - t98 + t277 + t276 + t241 - t247 - t278;
+        let t803 = t0 * t14.1 * t801 - t267 * t14.0 * t802;
+        out0[(0, 4)] = t12.1 * t803 - t267 * t12.0 * t800;
+        let t804 = (t0 * t14.0
+            * (t593 - t592 + t594 - t595 + t596 - t602 + t603 - t598 - t600 + t604 - t601
+                - t642)
+            + t0 * t14.1
+                * (t650 - t649 + t651 - t643 + t644 - t652 + t653 + t646 + t647 - t654
+                    + t655 + t663 - t665 - t667 - t668 + t648));
+        out0[(1, 4)] = t135 * (t0 * t12.1 * t800 + t12.0 * t803) - t804;
+        out0[(2, 4)] = -((t0 * t14.0 * t801 + t0 * t14.1 * t802));
+        out0[(3, 4)] = -t804;
+        out0[(4, 4)] = t0 * (t522 + t559 - ((t539 - t534 + t548 - t549 - t557)));
+        out0[(5, 4)] = t0 * t15.0 * t677 - t14.1 * (t577 - t666 * t51) * t133
+            - t14.0 * t567 * t133 + t0 * t15.1 * t685 - t147 * t292 + t294 * t163;
+        let t805 = t530 + t162 * t44;
+        out0[(6, 4)] = t15.0 * t702
+            - t14.1 * (t15.1 * t546 + t15.0 * t805 + t666 * t15.0 * t309) * t133
+            - t14.0 * t575 * t133 - t15.1 * t703 - t147 * t15.1 * t306
+            + t15.1 * t309 * t163 + t44 * t141;
+        let t806 = t503 - t504;
+        let t807 = t487 - t162 * t37;
+        let t808 = t17.1 * t806 - t17.0 * t807;
+        let t809 = t162 * t17.0 * t326 - ((t173 * t326 - t544));
+        out0[(7, 4)] = t15.0 * t725
+            - t14.1 * (t15.1 * t808 - t15.0 * t809 - t666 * t329) * t133
+            - t14.0 * (t176 * t37 + t17.0 * t806 + t17.1 * t807) * t133 + t15.1 * t728
+            + t147 * t323 + t327 * t163 - t17.0 * t326 * t141;
+        let t810 = t19.1 * t463 + t19.0 * t444 - t173 * t19.0 * t347;
+        let t811 = t501 - t162 * t19.0 * t347;
+        let t812 = t17.1 * t810 - t17.0 * t811;
+        (
             t797,
             t798,
             t799,
@@ -7851,16 +8029,16 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t803,
             t804,
             t805,
+            t806,
+            t807,
+            t808,
+            t809,
+            t810,
+            t811,
+            t812,
         )
     };
     let (
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-        t812,
         t813,
         t814,
         t815,
@@ -7882,51 +8060,55 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t831,
         t832,
         t833,
-        t834,
-        t835,
-        t836,
     ) = {
-        let t806 = t527 - t346 - t528 + t120 * t577
-            - ((t309 + t310 - t311 + t521 - t522 - t600 + t601 + t620 - t621 + t798));
-        let t807 = t347 - t345 + t127 * t283 - t126 * t284 - t120 * t581 + t119 * t579
-            - ((t126 * t284 - t127 * t283 - t119 * t579 + t133 * t581));
-        let t808 = t799 - t523 - t529 - t802;
-        let t809 = t529 + (t799 - t523 - t802);
-        let t810 = t264 * t579;
-        let t811 = t342 - t312 - t339 - t524 + t530 + t622 - t625 - t810;
-        let t812 = t342 - t339 + t530 - ((t622 - t312 - t524 - t625 - t810));
-        let t813 = t96 * t20.0 * t803;
-        let t814 = t96 * t20.1 * t805;
-        let t815 = t96 * t20.1 * t803 - t267 * t20.0 * t805;
-        let t816 = t96 * t20.1 * t808 - t267 * t20.0 * t811;
-        let t817 = t96 * t20.0 * t808 + t96 * t20.1 * t811;
-        let t818 = t96 * t20.0 * t804;
-        let t819 = t96 * t20.1 * t806;
-        let t820 = t96 * t20.1 * t804 - t267 * t20.0 * t806;
-        let t821 = t96 * t20.1 * t809 + t267 * t20.0 * t812;
-        let t822 = t96 * t20.1 * t812 - t96 * t20.0 * t809;
-        let t823 = t96 * t19.0 * t531 + t19.1 * t816;
-        let t824 = t19.0 * t816 - t267 * t19.1 * t531;
-        let t825 = t96 * t19.0 * t348 + t19.1 * t815 - t155 * t824;
-        let t826 = t813 + t814 - t16 * t824;
-        let t827 = (t19.0 * t815 - t267 * t19.1 * t348) + t16 * t817 + t155 * t823;
-        let t828 = (t19.0 * t820 - t267 * t19.1 * t807);
-        let t829 = t15 * t19.0 * t821;
-        let t830 = t16 * t822;
-        let t831 = t155 * t19.1 * t821;
-        let t832 = t19.1 * t820 + t96 * t19.0 * t807 + t155 * t19.0 * t821;
-        let t833 = t818 + t819 + t16 * t19.0 * t821;
-        let t834 = t17.1 * t825 - t17.0 * t826;
-        let t835 = t17.1 * t823 - t17.0 * t817;
-        let t836 = t17.0 * t823 + t17.1 * t817;
+        let t813 = ((t19.0 * t463 - t19.1 * t444) + t162 * t29 + t173 * t19.1 * t347)
+            - t162 * t350;
+        out0[(8, 4)] = t15.0 * t754
+            - t14.1 * (t15.1 * t812 - t15.0 * t813 - t666 * t352) * t133
+            - t14.0 * (t176 * t19.0 * t347 + t17.0 * t810 + t17.1 * t811) * t133
+            - t15.1 * t758 + t147 * t343 - t349 * t163 + t350 * t141;
+        let t814 = t767 + t199 * t26;
+        let t815 = t21.1 * t428 + t21.0 * t814;
+        let t816 = t19.1 * t815 - t19.0 * t461 - t173 * t371;
+        let t817 = t21.0 * t428 - t21.1 * t814 - t162 * t371;
+        let t818 = t17.1 * t816 - t17.0 * t817;
+        let t819 = ((t19.0 * t815 + t19.1 * t461) + t162 * t21.0 * t368 + t173 * t369)
+            - t162 * t373;
+        out0[(9, 4)] = t15.0 * t780
+            - t14.1 * (t15.1 * t818 - t15.0 * t819 - t666 * t375) * t133
+            - t14.0 * (t176 * t371 + t17.0 * t816 + t17.1 * t817) * t133 - t15.1 * t784
+            + t147 * t364 - t372 * t163 + t373 * t141;
+        let t820 = t50 * t144 + t45 * t156 + (t45 * t156 + t50 * t144);
+        let t821 = t285 - t282 - t284 - t283 - t286;
+        let t822 = t90 - t145 - t73 - t91 - t93 - t289 - t288 + t231 - t239 - t290;
+        let t823 = t0 * t15.1 * t821 - t267 * t15.0 * t822;
+        let t824 = t0 * t14.0 * t820 + t14.1 * t823;
+        let t825 = t0 * t15.0 * t821 + t0 * t15.1 * t822;
+        out0[(0, 5)] = t12.1 * t824 - t12.0 * t825;
+        let t826 = t580 - t579 + t581 - t582 + t583 - t584 + t673 - t674 + t670 + t671
+            + t675 - t672 - t676;
+        let t827 = t656 - t657 - t658 - t678 + t682 - t683 + t679 - t680 + t659 + t660
+            + t661 - t662 + t684 - t681;
+        let t828 = (t14.0 * (t0 * t15.1 * t826 - t267 * t15.0 * t827 - t666 * t825)
+            - t267 * t14.1 * t571);
+        out0[(1, 5)] = t135 * (t12.0 * t824 + t12.1 * t825) - t828;
+        out0[(2, 5)] = -((t14.0 * t823 - t267 * t14.1 * t820));
+        out0[(3, 5)] = -t828;
+        out0[(4, 5)] = t0 * t15.0 * t826 + t0 * t15.1 * t827 + t147 * t823;
+        out0[(5, 5)] = t0 * t571;
+        out0[(6, 5)] = t546 * t144 + t805 * t156 + t704 + t705 - t309 * t242;
+        out0[(7, 5)] = t808 * t144 - t809 * t156 + t729 + t730 + t731
+            - t17.1 * t326 * t242 - t37 * t152;
+        out0[(8, 5)] = t812 * t144 - t813 * t156 - t759 + t760 + t761 + t348 * t242
+            - t19.0 * t347 * t152;
+        out0[(9, 5)] = t818 * t144 - t819 * t156 - t785 + t786 + t787 + t370 * t242
+            - t371 * t152;
+        let t829 = t43 * t158 + t38 * t169 + (t38 * t169 + t43 * t158);
+        let t830 = t299 - t298 - t296 - t297 - t300;
+        let t831 = t83 - t159 - t74 - t84 + t88 - t303 - t302 + t223 + t229 - t304;
+        let t832 = t0 * t17.1 * t830 - t267 * t17.0 * t831;
+        let t833 = t0 * t15.0 * t829 + t15.1 * t832;
         (
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-            t812,
             t813,
             t814,
             t815,
@@ -7948,12 +8130,12 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t831,
             t832,
             t833,
-            t834,
-            t835,
-            t836,
         )
     };
     let (
+        t834,
+        t835,
+        t836,
         t837,
         t838,
         t839,
@@ -7973,54 +8155,48 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t853,
         t854,
         t855,
-        t856,
-        t857,
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
-        t864,
-        t865,
-        t866,
-        t867,
     ) = {
-        let t837 = t827 - t16 * t836;
-        let t838 = t15 * t824 + t17.0 * t825 + t17.1 * t826;
-        let t839 = t17.0 * t832;
-        let t840 = t17.1 * t833;
-        let t841 = t17.1 * t832 - t17.0 * t833;
-        let t842 = t17.1 * t19.1 * t821 + t17.0 * t822;
-        let t843 = t17.1 * t822 - t17.0 * t19.1 * t821;
-        let t844 = (t831 - t828 - t830) + t16 * t843;
-        let t845 = t14.1 * t835 - t14.0 * t824;
-        let t846 = t14.0 * t835 + t14.1 * t824;
-        let t847 = t14.0 * t19.0 * t821 - t14.1 * t842;
-        let t848 = t14.0 * t842 + t14.1 * t19.0 * t821;
-        let t849 = t11.1 * t845 + t11.0 * t836;
-        let t850 = (t11.0 * (t14.1 * t834 - t14.0 * t837 - t12 * t846) - t11.1 * t838);
-        let t851 = t11.1 * t847 + t11.0 * t843;
-        let t852 = (t11.0 * (t14.1 * t841 + t14.0 * t844 + t12 * t848)
-            - t11.1 * (t839 - t829 + t840));
-        let t853 = t606;
-        let t854 = t609;
-        let t855 = t532 + t534 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t287
-            + t603 + t604 - t853;
-        let t856 = t88 * t287 + t534 + t604 - ((t87 * t287 + t532 + t603 - t853));
-        let t857 = t313 + t235 * t286 + t85 * t582 + (t105 * t286 - t313 - t536 + t602);
-        let t858 = t608 - t315 - t533 - t854;
-        let t859 = t315 + (t608 - t533 - t854);
-        let t860 = t267 * t21.0 * t537 + t96 * t21.1 * t855;
-        let t861 = t96 * t21.1 * t858 - t267 * t21.0 * t538;
-        let t862 = t96 * t21.1 * t538 + t96 * t21.0 * t858;
-        let t863 = t96 * t21.0 * t855 - t96 * t21.1 * t537
-            - nalgebra::convert::<f64, T>(0.044_f64) * t540;
-        let t864 = t96 * t21.0 * t856;
-        let t865 = t96 * t21.1 * t857;
-        let t866 = t96 * t21.1 * t856 + t267 * t21.0 * t857;
-        let t867 = t864 - t865;
+        let t834 = t0 * t17.0 * t830 + t0 * t17.1 * t831;
+        let t835 = t14.1 * t833 + t14.0 * t834;
+        let t836 = t15.0 * t832 - t267 * t15.1 * t829;
+        out0[(0, 6)] = t12.1 * t835 - t12.0 * t836;
+        let t837 = t690 - t551 - t550 - t691 + t687 - t688 + t692 + t689 - t693;
+        let t838 = t606 + t607 + t608 - t553 + t554 + t698 - t699 + t695 - t696 - t609
+            - t610 + t636 - t638 - t639 + t700 + t697;
+        let t839 = t0 * t17.1 * t837 - t267 * t17.0 * t838;
+        let t840 = t437 - t521 + t476 - t478;
+        let t841 = t267 * t840 + t162 * t834;
+        let t842 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t843 = t0 * t17.0 * t837 - t842 * t829 + t0 * t17.1 * t838;
+        let t844 = (t14.0 * (t15.1 * t839 + t15.0 * t841 - t666 * t836) - t14.1 * t843);
+        out0[(1, 6)] = t135 * (t12.0 * t835 + t12.1 * t836) - t844;
+        out0[(2, 6)] = -((t14.0 * t833 - t14.1 * t834));
+        out0[(3, 6)] = -t844;
+        out0[(4, 6)] = t15.0 * t839 - t15.1 * t841 + t147 * t833;
+        out0[(5, 6)] = t843;
+        out0[(6, 6)] = t0 * t840;
+        out0[(7, 6)] = t806 * t158 - t807 * t169 - t726 - t727 - t326 * t234;
+        out0[(8, 6)] = t810 * t158 - t811 * t169 - t755 - t756 + t757
+            + t19.1 * t347 * t234 - t29 * t166;
+        out0[(9, 6)] = t816 * t158 - t817 * t169 - t781 + t782 - t783 + t369 * t234
+            - t21.0 * t368 * t166;
+        let t845 = t30 * t184 - t36 * t170 - ((t36 * t170 - t30 * t184));
+        let t846 = t85 + t86 - t313 - t312 - t314 + t315;
+        let t847 = t80 - t171 - t75 + t81 + t318 - t317 + t213 - t221 - t319;
+        let t848 = t0 * t19.1 * t846 - t267 * t19.0 * t847;
+        let t849 = t17.1 * t848 - t267 * t17.0 * t845;
+        let t850 = t0 * t19.0 * t846 + t0 * t19.1 * t847;
+        let t851 = t15.1 * t849 - t15.0 * t850;
+        let t852 = t0 * t17.1 * t845 + t17.0 * t848;
+        let t853 = t14.1 * t851 + t14.0 * t852;
+        let t854 = t15.0 * t849 + t15.1 * t850;
+        out0[(0, 7)] = t12.1 * t853 - t12.0 * t854;
+        let t855 = t509 - t508 + t510 - t512 - t513 - t710 + t711 - t707 - t708 + t712
+            - t709 - t713;
         (
+            t834,
+            t835,
+            t836,
             t837,
             t838,
             t839,
@@ -8040,6 +8216,71 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t853,
             t854,
             t855,
+        )
+    };
+    let (
+        t856,
+        t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+        t868,
+        t869,
+        t870,
+        t871,
+        t872,
+        t873,
+        t874,
+        t875,
+        t876,
+        t877,
+        t878,
+    ) = {
+        let t856 = t611 + t612 - t613 - t715 + t719 - t720 + t716 - t717 + t614 - t615
+            + t631 - t634 - t721 - t718;
+        let t857 = t0 * t19.1 * t855 - t267 * t19.0 * t856 - t173 * t850;
+        let t858 = t0 * (t407 - t435);
+        let t859 = t858 - t162 * t850;
+        let t860 = t17.1 * t857 - t17.0 * t859;
+        let t861 = t842 * t845 + (t0 * t19.0 * t855 + t0 * t19.1 * t856) + t173 * t848;
+        let t862 = t861 - t162 * t852;
+        let t863 = t176 * t850 + t17.0 * t857 + t17.1 * t859;
+        let t864 = (t14.0 * (t15.1 * t860 - t15.0 * t862 - t666 * t854) - t14.1 * t863);
+        out0[(1, 7)] = t135 * (t12.0 * t853 + t12.1 * t854) - t864;
+        out0[(2, 7)] = -((t14.0 * t851 - t14.1 * t852));
+        out0[(3, 7)] = -t864;
+        out0[(4, 7)] = t15.0 * t860 + t15.1 * t862 + t147 * t851;
+        out0[(5, 7)] = t863;
+        out0[(6, 7)] = -t861;
+        out0[(7, 7)] = t858;
+        out0[(8, 7)] = t444 * t184 - t463 * t170 + t751 + t752 - t347 * t200;
+        out0[(9, 7)] = t777 - t815 * t170 - t461 * t184 - t778 - t21.1 * t368 * t200
+            + t26 * t181;
+        let t865 = t27 * t194 - t41 * t185 - ((t28 * t185 - t27 * t194));
+        let t866 = t333 - t332 - t331 - t334;
+        let t867 = t78 - t186 - t77 - t337 + t336 + t204 - t211 - t338;
+        let t868 = t0 * t21.1 * t866 - t267 * t21.0 * t867;
+        let t869 = t0 * t19.0 * t865 + t19.1 * t868;
+        let t870 = t0 * t21.0 * t866 + t0 * t21.1 * t867;
+        let t871 = t17.1 * t869 - t17.0 * t870;
+        let t872 = t19.0 * t868 - t267 * t19.1 * t865;
+        let t873 = t15.1 * t871 - t15.0 * t872;
+        let t874 = t17.0 * t869 + t17.1 * t870;
+        let t875 = t14.1 * t873 + t14.0 * t874;
+        let t876 = t15.0 * t871 + t15.1 * t872;
+        out0[(0, 8)] = t12.1 * t875 - t12.0 * t876;
+        let t877 = t468 - t467 + t469 - t470 + t736 - t737 + t733 - t734 + t738 - t735
+            - t739;
+        let t878 = t616 + t617 - t618 - t741 + t744 - t745 + t742 - t743 + t620 + t625
+            - t629 + t746 + t193 * t200;
+        (
             t856,
             t857,
             t858,
@@ -8052,20 +8293,20 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t865,
             t866,
             t867,
+            t868,
+            t869,
+            t870,
+            t871,
+            t872,
+            t873,
+            t874,
+            t875,
+            t876,
+            t877,
+            t878,
         )
     };
     let (
-        t868,
-        t869,
-        t870,
-        t871,
-        t872,
-        t873,
-        t874,
-        t875,
-        t876,
-        t877,
-        t878,
         t879,
         t880,
         t881,
@@ -8086,52 +8327,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t896,
         t897,
         t898,
+        t899,
+        t900,
+        t901,
+        t902,
     ) = {
-        let t868 = t267 * t21.0 * t539 + t96 * t21.1 * t859;
-        let t869 = t96 * t21.1 * t539 - t96 * t21.0 * t859;
-        let t870 = t267
-            * (t266 * t287 - t91 * t286 - t85 * t585 + t84 * t584
-                - ((t110 * t286 - t90 * t287 - t233 * t584 + t113 * t585))) + t25 * t869;
-        let t871 = t20.0 * t860;
-        let t872 = t25 * t20.1 * t862;
-        let t873 = t20.1 * t860 + t9 * t20.0 * t862;
-        let t874 = t96 * t20.0 * t540 + t20.1 * t861;
-        let t875 = t20.0 * t861 - t267 * t20.1 * t540;
-        let t876 = t20.0 * t866;
-        let t877 = t20.1 * t870;
-        let t878 = t20.1 * t866 + t20.0 * t870;
-        let t879 = t19.1 * t874 + t19.0 * t862;
-        let t880 = t19.0 * t874 - t19.1 * t862;
-        let t881 = t19.1 * t873 + t19.0 * t863 - t155 * t880;
-        let t882 = t871 - t872 - t16 * t880;
-        let t883 = (t19.0 * t873 - t19.1 * t863) + t16 * t875 + t155 * t879;
-        let t884 = t19.0 * t869 - t19.1 * t20.1 * t868;
-        let t885 = t19.0 * t20.1 * t868 + t19.1 * t869;
-        let t886 = (t19.0 * t878 - t19.1 * t867);
-        let t887 = t15 * t885;
-        let t888 = t16 * t20.0 * t868;
-        let t889 = t155 * t884;
-        let t890 = t19.1 * t878 + t19.0 * t867 + t155 * t885;
-        let t891 = t876 - t877 + t16 * t885;
-        let t892 = t17.1 * t881 - t17.0 * t882;
-        let t893 = t17.1 * t879 - t17.0 * t875;
-        let t894 = t17.0 * t879 + t17.1 * t875;
-        let t895 = t883 - t16 * t894;
-        let t896 = t15 * t880 + t17.0 * t881 + t17.1 * t882;
-        let t897 = t17.0 * t890;
-        let t898 = t17.1 * t891;
+        let t879 = t0 * t21.1 * t877 - t267 * t21.0 * t878;
+        let t880 = t0 * t19.0 * t451 + t19.1 * t879 - t173 * t872;
+        let t881 = t0 * t21.0 * t877;
+        let t882 = t0 * t21.1 * t878;
+        let t883 = t881 + t882 - t162 * t872;
+        let t884 = t17.1 * t880 - t17.0 * t883;
+        let t885 = (t19.0 * t879 - t267 * t19.1 * t451) + t162 * t870 + t173 * t869;
+        let t886 = t885 - t162 * t874;
+        let t887 = t176 * t872 + t17.0 * t880 + t17.1 * t883;
+        let t888 = (t14.0 * (t15.1 * t884 - t15.0 * t886 - t666 * t876) - t14.1 * t887);
+        out0[(1, 8)] = t135 * (t12.0 * t875 + t12.1 * t876) - t888;
+        out0[(2, 8)] = -((t14.0 * t873 - t14.1 * t874));
+        out0[(3, 8)] = -t888;
+        out0[(4, 8)] = t15.0 * t884 + t15.1 * t886 + t147 * t873;
+        out0[(5, 8)] = t887;
+        out0[(6, 8)] = -t885;
+        out0[(7, 8)] = t881 + t882;
+        out0[(8, 8)] = t0 * t451;
+        out0[(9, 8)] = t428 * t185 + t814 * t194 + t773 - t774 + t368 * t216;
+        let t889 = t23 * t206 - t33 * t195 - ((t25 * t195 - t76 * t206));
+        let t890 = t197 - t196 + t354;
+        let t891 = t209 - t207 - t356 - t357;
+        let t892 = t0 * t24.1 * t891 - t267 * t24.0 * t890;
+        let t893 = t0 * t21.0 * t889 + t21.1 * t892;
+        let t894 = t0 * t24.1 * t890 + t0 * t24.0 * t891;
+        let t895 = t19.1 * t893 + t19.0 * t894;
+        let t896 = t21.0 * t892 - t267 * t21.1 * t889;
+        let t897 = t17.1 * t895 - t17.0 * t896;
+        let t898 = t19.0 * t893 - t19.1 * t894;
+        let t899 = t15.1 * t897 - t15.0 * t898;
+        let t900 = t17.0 * t895 + t17.1 * t896;
+        let t901 = t14.1 * t899 + t14.0 * t900;
+        let t902 = t15.0 * t897 + t15.1 * t898;
         (
-            t868,
-            t869,
-            t870,
-            t871,
-            t872,
-            t873,
-            t874,
-            t875,
-            t876,
-            t877,
-            t878,
             t879,
             t880,
             t881,
@@ -8152,13 +8386,13 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t896,
             t897,
             t898,
+            t899,
+            t900,
+            t901,
+            t902,
         )
     };
     let (
-        t899,
-        t900,
-        t901,
-        t902,
         t903,
         t904,
         t905,
@@ -8179,62 +8413,45 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
         t920,
         t921,
         t922,
-        t923,
-        t924,
-        t925,
     ) = {
-        let t899 = t17.1 * t890 - t17.0 * t891;
-        let t900 = t17.1 * t884 + t17.0 * t20.0 * t868;
-        let t901 = t17.0 * t884 - t17.1 * t20.0 * t868;
-        let t902 = (t888 - t886 - t889) + t16 * t901;
-        let t903 = t14.1 * t893 - t14.0 * t880;
-        let t904 = t14.0 * t893 + t14.1 * t880;
-        let t905 = t14.1 * t900 + t14.0 * t885;
-        let t906 = t14.0 * t900 - t14.1 * t885;
-        let t907 = t11.1 * t903 + t11.0 * t894;
-        let t908 = (t11.0 * (t14.1 * t892 - t14.0 * t895 - t12 * t904) - t11.1 * t896);
-        let t909 = t11.1 * t905 + t11.0 * t901;
-        let t910 = (t11.0 * (t14.1 * t899 + t14.0 * t902 - t12 * t906)
-            - t11.1 * (t897 - t887 + t898));
-        let t911 = nalgebra::convert::<f64, T>(1.670001_f64) * t588;
-        let t912 = t617;
-        let t913 = t541 + t911 + t912;
-        let t914 = (t911 + t912) - t541;
-        let t915 = nalgebra::convert::<f64, T>(1.050001_f64) * t586;
-        let t916 = t324 - t323 - t542 + t615 - t616 - t915;
-        let t917 = t324 - t323 - t542 - ((t615 - t616 - t915));
-        let t918 = (t611
-            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t290
-            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t24.1 * t290
-            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11] - t612);
-        let t919 = t614;
-        let t920 = t545 - t319 - t613 - t919;
-        let t921 = t319 + (t545 - t613 - t919);
-        let t922 = t96 * t24.1 * t920 - t267 * t24.0 * t549;
-        let t923 = (t96 * t24.1
-            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t548
-                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t24.0 * t290)
-            + t96 * t24.0
-                * (t544 + t546
-                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t24.1
-                        * t290 + t611 - t612 - t918));
-        let t924 = t267 * t24.0 * t550 + t96 * t24.1 * t921;
-        let t925 = (t96 * t24.0
-            * (t546 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.1 * t290 - t612
-                - ((t544
-                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t24.1
-                        * t290 + t611 - t918)))
-            + t96 * t24.1
-                * (t317 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.0 * t290
-                    + t98 * t589
-                    - ((t317
-                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t24.0
-                            * t290 - t548 - t94 * t589))));
+        out0[(0, 9)] = t12.1 * t901 - t12.0 * t902;
+        let t903 = t768 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t206
+            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t192;
+        let t904 = t764 + t763 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t195
+            + t626 + t627 - t765;
+        let t905 = t267 * t24.0 * t903 + t0 * t24.1 * t904;
+        let t906 = t21.1 * t905 + t135 * t21.0 * t894;
+        let t907 = t0 * t24.0 * t904 - t0 * t24.1 * t903
+            - nalgebra::convert::<f64, T>(0.044_f64) * t889;
+        let t908 = t19.1 * t906 + t19.0 * t907 - t173 * t898;
+        let t909 = t21.0 * t905;
+        let t910 = t199 * t21.1 * t894;
+        let t911 = t909 - t910 - t162 * t898;
+        let t912 = t17.1 * t908 - t17.0 * t911;
+        let t913 = (t19.0 * t906 - t19.1 * t907) + t162 * t896 + t173 * t895;
+        let t914 = t913 - t162 * t900;
+        let t915 = t176 * t898 + t17.0 * t908 + t17.1 * t911;
+        let t916 = (t14.0 * (t15.1 * t912 - t15.0 * t914 - t666 * t902) - t14.1 * t915);
+        out0[(1, 9)] = t135 * (t12.0 * t901 + t12.1 * t902) - t916;
+        out0[(2, 9)] = -((t14.0 * t899 - t14.1 * t900));
+        out0[(3, 9)] = -t916;
+        out0[(4, 9)] = t15.0 * t912 + t15.1 * t914 + t147 * t899;
+        out0[(5, 9)] = t915;
+        out0[(6, 9)] = -t913;
+        out0[(7, 9)] = t909 - t910;
+        out0[(8, 9)] = t907;
+        let t917 = t377 + t378 + t379;
+        let t918 = t69 - t68 - t381 + t121 - t125 - t382;
+        out0[(0, 10)] = -(t0 * t2.1 * t917 + t267 * t2.0 * t918);
+        let t919 = t0 * (t393 - t392);
+        out0[(1, 10)] = t919 - t112 * (t0 * t2.1 * t918 - t0 * t2.0 * t917);
+        out0[(10, 10)] = t919;
+        out0[(11, 10)] = -(t796 + t390 * t129);
+        let t920 = t6 * t5.1 * t116 - ((t4 * t5.0 * t116 - t114 * t5.1 * t116))
+            - t67 * t5.0 * t116;
+        let t921 = t117 - t118 + t384;
+        let t922 = t386 - t122 - t123 - t387;
         (
-            t899,
-            t900,
-            t901,
-            t902,
             t903,
             t904,
             t905,
@@ -8255,146 +8472,24 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
             t920,
             t921,
             t922,
-            t923,
-            t924,
-            t925,
         )
     };
-    let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 1)] = -(t96 * (t322 + t460 + (t618 - t321 + t619 + t671 + t672)));
-    out0[(0, 3)] = t96 * t10.1 * t675 - t267 * t10.0 * t678;
-    out0[(0, 4)] = t10.1 * t692 - t267 * t10.0 * t477;
-    out0[(0, 5)] = t10.1 * t716 - t10.0 * t713;
-    out0[(0, 6)] = t10.1 * t748 - t10.0 * t747;
-    out0[(0, 7)] = t10.1 * t793 - t10.0 * t790;
-    out0[(0, 8)] = t10.1 * t849 - t10.0 * t846;
-    out0[(0, 9)] = t10.1 * t907 - t10.0 * t904;
-    out0[(0, 10)] = -(t96 * t23.1 * t913 + t267 * t23.0 * t916);
-    out0[(0, 11)] = t23.1 * t922 - t267 * t23.0 * t551;
-    out0[(1, 0)] = t96 * (t618 - t321 - t322 - t460 + t619 + t671 + t672)
-        + nu[1]
-            * (t101 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t103 + t203
-                - t204);
-    out0[(1, 1)] = t96
-        * (t327 - t326 + t7 * (t329 - t328 - t330) + t449 - t455
-            + nalgebra::convert::<f64, T>(0.3_f64) * (t457 - t456 - t458 - t459)
-            - nalgebra::convert::<f64, T>(0.124_f64)
-                * (t329 - t328 - t330 - t456 + t457 - t458 - t459));
-    out0[(1, 3)] = t464 + t9 * (t96 * t10.0 * t675 + t96 * t10.1 * t678);
-    out0[(1, 4)] = t9 * (t96 * t10.1 * t477 + t10.0 * t692) - t693;
-    out0[(1, 5)] = t9 * (t10.0 * t716 + t10.1 * t713) - t717;
-    out0[(1, 6)] = t9 * (t10.0 * t748 + t10.1 * t747) - t749;
-    out0[(1, 7)] = t9 * (t10.0 * t793 + t10.1 * t790) - t794;
-    out0[(1, 8)] = t9 * (t10.0 * t849 + t10.1 * t846) - t850;
-    out0[(1, 9)] = t9 * (t10.0 * t907 + t10.1 * t904) - t908;
-    out0[(1, 10)] = t543 - t22 * (t96 * t23.1 * t916 - t96 * t23.0 * t913);
-    out0[(1, 11)] = t552 - t923 - t22 * (t96 * t23.1 * t551 + t23.0 * t922);
-    out0[(2, 4)] = -((t96 * t11.0 * t687 + t96 * t11.1 * t690));
-    out0[(2, 5)] = -((t11.0 * t712 - t267 * t11.1 * t490));
-    out0[(2, 6)] = -((t11.0 * t746 - t11.1 * t737));
-    out0[(2, 7)] = -((t11.0 * t789 - t11.1 * t782));
-    out0[(2, 8)] = -((t11.0 * t845 - t11.1 * t836));
-    out0[(2, 9)] = -((t11.0 * t903 - t11.1 * t894));
-    out0[(2, 11)] = -((t96 * t24.1 * t549 + t96 * t24.0 * t920));
-    out0[(3, 0)] = nu[1] * t205 - t96 * t10.1 * t676 - t267 * t10.0 * t679;
-    out0[(3, 1)] = t96
-        * (t449 - t455 + t202 * t555 + t201 * t553 + (t201 * t553 + t202 * t555))
-        - nu[0] * t205 + t9 * (t96 * t10.1 * t679 - t96 * t10.0 * t676);
-    out0[(3, 3)] = t464;
-    out0[(3, 4)] = -t693;
-    out0[(3, 5)] = -t717;
-    out0[(3, 6)] = -t749;
-    out0[(3, 7)] = -t794;
-    out0[(3, 8)] = -t850;
-    out0[(3, 9)] = -t908;
-    out0[(4, 0)] = t10.1 * t694 + nu[1] * t10.0 * t206;
-    out0[(4, 1)] = t9 * t10.0 * t694 - t695 - nu[0] * t10.0 * t206;
-    out0[(4, 2)] = -((t96 * t11.0 * t688 + t96 * t11.1 * t691));
-    out0[(4, 3)] = t206 * t555 - t695;
-    out0[(4, 4)] = t96 * (t429 + t447 - ((t431 - t430 + t432 - t433 - t434)));
-    out0[(4, 5)] = t96 * t14.0 * t703 + t96 * t14.1 * t705 + t13 * t712;
-    out0[(4, 6)] = t14.0 * t735 - t14.1 * t738 + t13 * t746;
-    out0[(4, 7)] = t14.0 * t780 + t14.1 * t783 + t13 * t789;
-    out0[(4, 8)] = t14.0 * t834 + t14.1 * t837 + t13 * t845;
-    out0[(4, 9)] = t14.0 * t892 + t14.1 * t895 + t13 * t903;
-    out0[(5, 0)] = nu[1] * t208 - t10.1 * t11.1 * t714 - t10.0 * t715;
-    out0[(5, 1)] = t9 * (t10.1 * t715 - t10.0 * t11.1 * t714) - t718 - nu[0] * t208;
-    out0[(5, 2)] = t11.0 * t714;
-    out0[(5, 3)] = -(t718 + t11.1 * t207 * t555 + t189 * t553);
-    out0[(5, 4)] = t96 * t14.0 * t704 - t11.1 * (t188 - t12 * t189) * t270
-        - t11.0 * t181 * t270 + t96 * t14.1 * t706 - t13 * t714 + t207 * t558;
-    out0[(5, 5)] = t96 * t424;
-    out0[(5, 6)] = t739;
-    out0[(5, 7)] = t784;
-    out0[(5, 8)] = t838;
-    out0[(5, 9)] = t896;
-    out0[(6, 0)] = t10.1 * t750 + t10.0 * t14.0 * t743 + nu[1] * t212;
-    out0[(6, 1)] = t9 * (t10.0 * t750 - t10.1 * t14.0 * t743) - t751 - nu[0] * t212;
-    out0[(6, 2)] = (t11.0 * t14.1 * t743 + t11.1 * t744);
-    out0[(6, 3)] = t211 * t555 - t751 + t14.0 * t209 * t553;
-    out0[(6, 4)] = t14.0 * t742
-        - t11.1 * (t14.1 * t169 + t14.0 * t210 + t12 * t14.0 * t209) * t270
-        - t11.0 * t170 * t270 - t14.1 * t745 - t13 * t14.1 * t743 + t14.1 * t209 * t558
-        + t171 * t557;
-    out0[(6, 5)] = t169 * t273 + t210 * t272 + t740 + t741 - t209 * t564;
-    out0[(6, 6)] = t96 * t392;
-    out0[(6, 7)] = -t772;
-    out0[(6, 8)] = -t827;
-    out0[(6, 9)] = -t883;
-    out0[(7, 0)] = t10.1 * t795 - t10.0 * t792 + nu[1] * t221;
-    out0[(7, 1)] = t9 * (t10.0 * t795 + t10.1 * t792) - t796 - nu[0] * t221;
-    out0[(7, 2)] = -((t11.0 * t791 - t11.1 * t17.0 * t773));
-    out0[(7, 3)] = -(t796 + t220 * t555 + t219 * t553);
-    out0[(7, 4)] = t14.0 * t787
-        - t11.1 * (t14.1 * t216 - t14.0 * t217 - t12 * t219) * t270
-        - t11.0 * (t15 * t148 + t17.0 * t214 + t17.1 * t215) * t270 + t14.1 * t788
-        + t13 * t791 + t218 * t558 - t17.0 * t213 * t557;
-    out0[(7, 5)] = t216 * t273 - t217 * t272 + t776 + t785 + t786 - t17.1 * t213 * t564
-        - t148 * t562;
-    out0[(7, 6)] = t214 * t278 - t215 * t276 - t775 - t777 - t213 * t572;
-    out0[(7, 7)] = t517;
-    out0[(7, 8)] = t813 + t814;
-    out0[(7, 9)] = t871 - t872;
-    out0[(8, 0)] = t10.1 * t851 + t10.0 * t848 + nu[1] * t232;
-    out0[(8, 1)] = t9 * (t10.0 * t851 - t10.1 * t848) - t852 - nu[0] * t232;
-    out0[(8, 2)] = -((t11.0 * t847 - t11.1 * t843));
-    out0[(8, 3)] = t231 * t555 - t852 - t230 * t553;
-    out0[(8, 4)] = t14.0 * t841
-        - t11.1 * (t14.1 * t225 - t14.0 * t228 - t12 * t230) * t270
-        - t11.0 * (t15 * t19.0 * t222 + t17.0 * t223 + t17.1 * t224) * t270
-        - t14.1 * t844 + t13 * t847 - t229 * t558 + t227 * t557;
-    out0[(8, 5)] = t225 * t273 - t228 * t272 - t829 + t839 + t840 + t226 * t564
-        - t19.0 * t222 * t562;
-    out0[(8, 6)] = t223 * t278 - t224 * t276 - t828 - t830 + t831 + t19.1 * t222 * t572
-        - t134 * t570;
-    out0[(8, 7)] = t124 * t280 - t131 * t281 + t818 + t819 - t222 * t577;
-    out0[(8, 8)] = t96 * t348;
-    out0[(8, 9)] = t863;
-    out0[(9, 0)] = t10.1 * t909 - t10.0 * t906 + nu[1] * t249;
-    out0[(9, 1)] = t9 * (t10.0 * t909 + t10.1 * t906) - t910 - nu[0] * t249;
-    out0[(9, 2)] = -((t11.0 * t905 - t11.1 * t901));
-    out0[(9, 3)] = t248 * t555 - t910 - t247 * t553;
-    out0[(9, 4)] = t14.0 * t899
-        - t11.1 * (t14.1 * t242 - t14.0 * t245 - t12 * t247) * t270
-        - t11.0 * (t15 * t239 + t17.0 * t240 + t17.1 * t241) * t270 - t14.1 * t902
-        + t13 * t905 - t246 * t558 + t244 * t557;
-    out0[(9, 5)] = t242 * t273 - t245 * t272 - t887 + t897 + t898 + t243 * t564
-        - t239 * t562;
-    out0[(9, 6)] = t240 * t278 - t241 * t276 - t886 + t888 - t889 + t238 * t572
-        - t20.0 * t234 * t570;
-    out0[(9, 7)] = t876 - t237 * t281 - t112 * t280 - t877 - t20.1 * t234 * t577
-        + t114 * t576;
-    out0[(9, 8)] = t111 * t284 + t236 * t283 + t864 - t865 + t234 * t581;
-    out0[(10, 0)] = t96 * t23.1 * t914 - t267 * t23.0 * t917 + nu[1] * t104;
-    out0[(10, 1)] = t96
-        * (t327 - t326 - t95 * t588 + t99 * t586 - ((t102 * t588 - t99 * t586)))
-        - nu[0] * t104 - t22 * (t96 * t23.0 * t914 + t96 * t23.1 * t917);
-    out0[(10, 10)] = t543;
-    out0[(10, 11)] = t552 - t923;
-    out0[(11, 0)] = nu[1] * t23.0 * t251 - t23.1 * t924;
-    out0[(11, 1)] = t22 * t23.0 * t924 - t925 - nu[0] * t23.0 * t251;
-    out0[(11, 2)] = -((t96 * t24.1 * t550 - t96 * t24.0 * t921));
-    out0[(11, 10)] = -(t925 + t251 * t588);
+    let (t923, t924, t925) = {
+        let t923 = t0 * t5.1 * t922 - t267 * t5.0 * t921;
+        out0[(0, 11)] = t2.1 * t923 - t267 * t2.0 * t920;
+        let t924 = t394 * t920;
+        let t925 = (t0 * t5.1
+            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t795
+                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t5.0 * t116)
+            + t0 * t5.0
+                * (t791 + t789
+                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t5.1
+                        * t116 + t792 - t790 - t793));
+        out0[(1, 11)] = t924 - t925 - t112 * (t0 * t2.1 * t920 + t2.0 * t923);
+        out0[(2, 11)] = -((t0 * t5.1 * t921 + t0 * t5.0 * t922));
+        out0[(10, 11)] = t924 - t925;
+        (t923, t924, t925)
+    };
     out0
 }
 ///  Gbar(q) = S^T G, 12.
@@ -8417,57 +8512,57 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 12> {
-    let t0 = crate::trig::sin_cos(q[5]);
-    let t1 = crate::trig::sin_cos(q[6]);
+    let mut out0 = nalgebra::SVector::<T, 12>::zeros();
+    out0[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64);
+    let t0 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t1 = crate::trig::sin_cos(q[5]);
     let t2 = crate::trig::sin_cos(q[7]);
     let t3 = crate::trig::sin_cos(q[8]);
     let t4 = crate::trig::sin_cos(q[9]);
-    let t5 = crate::trig::sin_cos(q[10]);
-    let t6 = crate::trig::sin_cos(q[12]);
-    let t7 = nalgebra::convert::<f64, T>(0.0077175_f64);
-    let t8 = nalgebra::convert::<f64, T>(0.0031605_f64);
-    let t9 = nalgebra::convert::<f64, T>(0.09996_f64)
-        + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t7 * t5.1
-        + nalgebra::convert::<f64, T>(0.0031605_f64) * t5.0;
-    let t10 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-    let t11 = t4.1 * t9 + nalgebra::convert::<f64, T>(0.1686299708_f64) * t4.0
+    let t5 = nalgebra::convert::<f64, T>(0.0077175_f64);
+    let t6 = crate::trig::sin_cos(q[10]);
+    let t7 = nalgebra::convert::<f64, T>(0.09996_f64)
+        + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t5 * t6.1
+        + nalgebra::convert::<f64, T>(0.0031605_f64) * t6.0;
+    let t8 = t4.1 * t7 + nalgebra::convert::<f64, T>(0.1686299708_f64) * t4.0
         - nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-    let t12 = nalgebra::convert::<f64, T>(0.05096_f64)
-        - ((t7 * t5.0 - t8 * t5.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
-    let t13 = t3.1 * t11 - t3.0 * t12 - nalgebra::convert::<f64, T>(0.359370165_f64)
+    let t9 = nalgebra::convert::<f64, T>(0.0031605_f64);
+    let t10 = nalgebra::convert::<f64, T>(0.05096_f64)
+        - ((t5 * t6.0 - t9 * t6.1 - nalgebra::convert::<f64, T>(0.0173264_f64)));
+    let t11 = t3.1 * t8 - t3.0 * t10 - nalgebra::convert::<f64, T>(0.359370165_f64)
         - nalgebra::convert::<f64, T>(0.1908284_f64);
-    let t14 = nalgebra::convert::<f64, T>(0.3748415_f64)
-        + nalgebra::convert::<f64, T>(1.672704768_f64) + t4.0 * t9 - t10 * t4.1
+    let t12 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+    let t13 = nalgebra::convert::<f64, T>(0.3748415_f64)
+        + nalgebra::convert::<f64, T>(1.672704768_f64) + t4.0 * t7 - t12 * t4.1
         - nalgebra::convert::<f64, T>(0.125195_f64);
-    let t15 = nalgebra::convert::<f64, T>(0.08877_f64)
-        + nalgebra::convert::<f64, T>(0.655297665_f64) + t2.1 * t13 - t2.0 * t14;
-    let t16 = nalgebra::convert::<f64, T>(0.1268604_f64)
-        - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t11 + t3.1 * t12))));
-    let t17 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t18 = nalgebra::convert::<f64, T>(9.81_f64);
-    let t19 = t18 * t0.0 * t1.1 * t2.1 - t17 * t0.1 * t2.0;
-    let t20 = t17 * t0.1 * t2.1 + t17 * t0.0 * t1.1 * t2.0;
-    let t21 = t3.1 * t19 - t17 * t0.0 * t1.0 * t3.0;
-    let t22 = t17 * t0.0 * t1.0 * t3.1 + t3.0 * t19;
-    let t23 = t4.1 * t21 - t4.0 * t20;
-    let mut out0 = nalgebra::SVector::<T, 12>::zeros();
-    out0[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64);
-    out0[4] = -(t18 * t0.0
+    let t14 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t15 = crate::trig::sin_cos(q[6]);
+    let t16 = nalgebra::convert::<f64, T>(0.08877_f64)
+        + nalgebra::convert::<f64, T>(0.655297665_f64) + t2.1 * t11 - t2.0 * t13;
+    let t17 = nalgebra::convert::<f64, T>(0.1268604_f64)
+        - ((nalgebra::convert::<f64, T>(0.0982838_f64) - ((t3.0 * t8 + t3.1 * t10))));
+    out0[4] = -(t0 * t1.0
         * (nalgebra::convert::<f64, T>(0.0185402_f64)
             + nalgebra::convert::<f64, T>(3.530036632_f64)
-            + (t2.0 * t13 + t2.1 * t14
+            + (t2.0 * t11 + t2.1 * t13
                 - nalgebra::convert::<f64, T>(0.21498480000000003_f64)))
-        + t17 * t0.1
-            * (t1.1 * t15 - t1.0 * t16
+        + t14 * t1.1
+            * (t15.1 * t16 - t15.0 * t17
                 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64)));
-    out0[5] = t18 * t0.0 * t1.1 * t16 + t18 * t0.0 * t1.0 * t15;
-    out0[6] = t14 * t19 + t13 * t20;
-    out0[7] = t12 * t21 + t11 * t22;
-    out0[8] = t9 * (t4.1 * t20 + t4.0 * t21) - t10 * t23;
-    out0[9] = -(t8 * (t5.1 * t23 + t5.0 * t22)
-        + nalgebra::convert::<f64, T>(0.0077175_f64) * (t5.1 * t22 - t5.0 * t23));
-    out0[11] = -(nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t6.0
-        + nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t6.1);
+    out0[5] = t0 * t1.0 * t15.1 * t17 + t0 * t1.0 * t15.0 * t16;
+    let t18 = t0 * t1.0 * t15.1 * t2.1 - t14 * t1.1 * t2.0;
+    let t19 = t14 * t1.1 * t2.1 + t14 * t1.0 * t15.1 * t2.0;
+    out0[6] = t13 * t18 + t11 * t19;
+    let t20 = t3.1 * t18 - t14 * t1.0 * t15.0 * t3.0;
+    let t21 = t14 * t1.0 * t15.0 * t3.1 + t3.0 * t18;
+    out0[7] = t10 * t20 + t8 * t21;
+    let t22 = t4.1 * t20 - t4.0 * t19;
+    out0[8] = t7 * (t4.1 * t19 + t4.0 * t20) - t12 * t22;
+    out0[9] = -(t9 * (t6.1 * t22 + t6.0 * t21)
+        + nalgebra::convert::<f64, T>(0.0077175_f64) * (t6.1 * t21 - t6.0 * t22));
+    let t23 = crate::trig::sin_cos(q[12]);
+    out0[11] = -(nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t23.0
+        + nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t23.1);
     out0
 }
 ///  Bbar(q) = S^T B, 12 x 12; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -8490,11 +8585,11 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     _q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 12, 12> {
-    let t0 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
     let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    let t0 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
     out0[(0, 0)] = t0;
-    out0[(0, 1)] = t0;
     out0[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
+    out0[(0, 1)] = t0;
     out0[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
     out0[(2, 2)] = T::one();
     out0[(3, 3)] = T::one();
@@ -8536,6 +8631,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 12, 12>,
     nalgebra::SMatrix<T, 13, 12>,
 ) {
+    let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    let mut out1 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    let mut out2 = nalgebra::SVector::<T, 12>::zeros();
+    let mut out3 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    let mut out4 = nalgebra::SMatrix::<T, 13, 12>::zeros();
     let (
         t0,
         t1,
@@ -8570,40 +8670,45 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t30,
         t31,
         t32,
+        t33,
+        t34,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t1 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t2 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t3 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t4 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t8 = nalgebra::convert::<f64, T>(1.050001_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t10 = crate::trig::sin_cos(q[4]);
-        let t11 = crate::trig::sin_cos(q[5]);
-        let t12 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t14 = crate::trig::sin_cos(q[6]);
-        let t15 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t17 = crate::trig::sin_cos(q[7]);
-        let t18 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t19 = crate::trig::sin_cos(q[8]);
-        let t20 = crate::trig::sin_cos(q[9]);
-        let t21 = crate::trig::sin_cos(q[10]);
-        let t22 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t23 = crate::trig::sin_cos(q[11]);
-        let t24 = crate::trig::sin_cos(q[12]);
-        let t25 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t27 = t11.1 * t11.1;
-        let t28 = t11.0 * t11.0;
-        let t29 = t27 - t28;
-        let t30 = t14.1 * t14.1;
-        let t31 = t14.0 * t14.0;
-        let t32 = t30 - t31;
+        out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
+        let t0 = crate::trig::sin_cos(q[11]);
+        let t1 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t3 = crate::trig::sin_cos(q[12]);
+        let t4 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t5 = t2 * t3.1 + t4 * t3.0;
+        let t6 = t1 + nalgebra::convert::<f64, T>(0.08400008_f64) + t5;
+        let t7 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t8 = crate::trig::sin_cos(q[4]);
+        let t9 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t10 = crate::trig::sin_cos(q[5]);
+        let t11 = crate::trig::sin_cos(q[6]);
+        let t12 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t13 = crate::trig::sin_cos(q[7]);
+        let t14 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t15 = crate::trig::sin_cos(q[8]);
+        let t16 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t17 = crate::trig::sin_cos(q[9]);
+        let t18 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t20 = crate::trig::sin_cos(q[10]);
+        let t21 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t22 = t19 * t20.1 + t21 * t20.0;
+        let t23 = t18 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t22;
+        let t24 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t25 = t17.1 * t23 + t24 * t17.0;
+        let t26 = t25 - t16;
+        let t27 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t30 = t19 * t20.0 - t29 * t20.1;
+        let t31 = t30 - t28;
+        let t32 = t27 - t31;
+        let t33 = t15.1 * t26 - t15.0 * t32;
+        let t34 = t33 - nalgebra::convert::<f64, T>(0.359370165_f64) - t14;
         (
             t0,
             t1,
@@ -8638,11 +8743,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t30,
             t31,
             t32,
+            t33,
+            t34,
         )
     };
     let (
-        t33,
-        t34,
         t35,
         t36,
         t37,
@@ -8674,43 +8779,47 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t63,
         t64,
         t65,
+        t66,
     ) = {
-        let t33 = t17.1 * t17.1;
-        let t34 = t17.0 * t17.0;
-        let t35 = t33 - t34;
-        let t36 = t19.1 * t19.1;
-        let t37 = t19.0 * t19.0;
-        let t38 = t36 - t37;
-        let t39 = t20.1 * t20.1;
-        let t40 = t20.0 * t20.0;
-        let t41 = t39 - t40;
-        let t42 = t21.1 * t21.1;
-        let t43 = t21.0 * t21.0;
-        let t44 = t42 - t43;
-        let t45 = t24.1 * t24.1;
-        let t46 = t24.0 * t24.0;
-        let t47 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t35 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t38 = t17.0 * t23 - t37 * t17.1 - t36;
+        let t39 = t35 + nalgebra::convert::<f64, T>(1.672704768_f64) + t38;
+        let t40 = t13.1 * t34 - t13.0 * t39;
+        let t41 = t12 + nalgebra::convert::<f64, T>(0.655297665_f64) + t40;
+        let t42 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t44 = t15.0 * t26 + t15.1 * t32;
+        let t45 = t43 - t44;
+        let t46 = t42 - t45;
+        let t47 = t11.1 * t41 - t11.0 * t46;
+        let t48 = t47 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
         let t49 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t51 = t13.0 * t34 + t13.1 * t39;
+        let t52 = t51 - t50;
+        let t53 = t49 + nalgebra::convert::<f64, T>(3.530036632_f64) + t52;
+        let t54 = t10.1 * t48 + t10.0 * t53;
+        let t55 = t9 + t54;
+        let t56 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t57 = t11.0 * t41 + t11.1 * t46;
+        let t58 = t56 + t57;
+        let t59 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t58;
+        let t60 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t0.0 * t6 + t7 * t0.1
+            + t8.0 * t55 + t8.1 * t59);
+        out0[(1, 0)] = -t60;
+        let t61 = t8.1 * t59 + t8.0 * t55;
+        out0[(3, 0)] = -t61;
+        let t62 = t10.1 * t53 - t10.0 * t48;
+        let t63 = t8.1 * t62;
+        out0[(4, 0)] = t63;
+        let t64 = t11.1 * t46 + t11.0 * t41;
+        let t65 = t8.1 * t10.1 * t64 + t8.0 * t47;
+        out0[(5, 0)] = -t65;
+        let t66 = t13.1 * t39 + t13.0 * t34;
         (
-            t33,
-            t34,
             t35,
             t36,
             t37,
@@ -8742,10 +8851,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t63,
             t64,
             t65,
+            t66,
         )
     };
     let (
-        t66,
         t67,
         t68,
         t69,
@@ -8775,45 +8884,44 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t93,
         t94,
         t95,
-        t96,
-        t97,
-        t98,
     ) = {
-        let t66 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.050376715_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.04240908125_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t67 = t10.0 * t40 - t10.1 * t11.1 * t66;
+        let t68 = t8.1 * t67 + t8.0 * t11.0 * t66;
+        out0[(6, 0)] = t68;
+        let t69 = t15.1 * t32 + t15.0 * t26;
+        let t70 = t11.1 * t13.1 * t69 + t11.0 * t33;
+        let t71 = t10.1 * t70 + t10.0 * t13.0 * t69;
+        let t72 = t11.1 * t33 - t11.0 * t13.1 * t69;
+        let t73 = t8.1 * t71 + t8.0 * t72;
+        out0[(7, 0)] = -t73;
+        let t74 = t24 * t17.1 - t17.0 * t23;
+        let t75 = t13.1 * t15.1 * t74 - t13.0 * t25;
+        let t76 = t11.1 * t75 - t11.0 * t15.0 * t74;
+        let t77 = t13.0 * t15.1 * t74 + t13.1 * t25;
+        let t78 = t10.1 * t76 + t10.0 * t77;
+        let t79 = t11.0 * t75 + t11.1 * t15.0 * t74;
+        let t80 = t8.1 * t78 - t8.0 * t79;
+        out0[(8, 0)] = t80;
+        let t81 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t82 = t21 * t20.1 - t81 * t20.0;
+        let t83 = t15.1 * t17.1 * t82 + t15.0 * t22;
+        let t84 = t13.1 * t83 - t13.0 * t17.0 * t82;
+        let t85 = t15.0 * t17.1 * t82 - t15.1 * t22;
+        let t86 = t11.1 * t84 - t11.0 * t85;
+        let t87 = t13.0 * t83 + t13.1 * t17.0 * t82;
+        let t88 = t10.1 * t86 + t10.0 * t87;
+        let t89 = t11.0 * t84 + t11.1 * t85;
+        let t90 = t8.1 * t88 - t8.0 * t89;
+        out0[(9, 0)] = t90;
+        let t91 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t92 = t91 * t0.1 + t0.0 * t6;
+        out0[(10, 0)] = -t92;
+        let t93 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t94 = t4 * t3.1 - t93 * t3.0;
+        let t95 = t0.1 * t94;
+        out0[(11, 0)] = t95;
+        out0[(0, 1)] = -t60;
         (
-            t66,
             t67,
             t68,
             t69,
@@ -8843,12 +8951,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t93,
             t94,
             t95,
-            t96,
-            t97,
-            t98,
         )
     };
     let (
+        t96,
+        t97,
+        t98,
         t99,
         t100,
         t101,
@@ -8883,42 +8991,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t130,
         t131,
     ) = {
-        let t99 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.0041600489_f64);
-        let t101 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
-        let t102 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t104 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t106 = t97 * t24.1 + t105 * t24.0;
-        let t107 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64) * (t45 - t46)
-            + t104 * t24.1 * t24.0);
-        let t108 = (t101 * t24.0 - t102 * t24.1);
-        let t109 = nalgebra::convert::<f64, T>(0.16_f64);
-        let t110 = t109 * t106;
-        let t111 = t96 + nalgebra::convert::<f64, T>(0.08400008_f64) + t106;
-        let t112 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t113 = t23.1 * t111;
-        let t114 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t115 = t114 * t23.0;
-        let t116 = t113 - t115;
-        let t117 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t118 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
-        let t119 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t120 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t121 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t44
-            + t120 * t21.1 * t21.0;
-        let t122 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t123 = t122 * t21.0 - t94 * t21.1;
-        let t124 = t94 * t21.0 + t95 * t21.1;
-        let t125 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t126 = t88 * t21.1 + t125 * t21.0;
-        let t127 = t88 * t21.0 - t89 * t21.1;
-        let t128 = t121;
-        let t129 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t130 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t131 = t130 * t126;
+        let t96 = t3.1 * t3.1;
+        let t97 = t3.0 * t3.0;
+        let t98 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
+        let t99 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64) * (t96 - t97)
+            + t98 * t3.1 * t3.0);
+        let t100 = nalgebra::convert::<f64, T>(0.16_f64);
+        let t101 = t100 * t5;
+        let t102 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t103 = t0.1 * t6;
+        let t104 = t91 * t0.0;
+        let t105 = t103 - t104;
+        let t106 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t107 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t109 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t111 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t112 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t113 = t20.1 * t20.1;
+        let t114 = t20.0 * t20.0;
+        let t115 = t113 - t114;
+        let t116 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t115
+            + t116 * t20.1 * t20.0;
+        let t118 = t111 + t112 + t117;
+        let t119 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t120 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t121 = t120 * t22;
+        let t122 = t119 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t121;
+        let t123 = t106 * (t118 + t122);
+        let t124 = t17.1 * t17.1;
+        let t125 = t17.0 * t17.0;
+        let t126 = t124 - t125;
+        let t127 = t118 - t122;
+        let t128 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t130 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t131 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
         (
+            t96,
+            t97,
+            t98,
             t99,
             t100,
             t101,
@@ -8988,41 +9102,48 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t162,
         t163,
         t164,
+        t165,
+        t166,
+        t167,
     ) = {
-        let t132 = t80 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t126;
-        let t133 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t134 = t127 - t81;
-        let t135 = t82 + t118 + t121;
-        let t136 = t83 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t131;
-        let t137 = t84 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t118
-            - t128 + t131;
-        let t138 = t85 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t123;
-        let t139 = t117 * t21.1 * t21.0 - t93 * t44 - t25 * t127 - t86;
-        let t140 = t124 - t87;
-        let t141 = t135 - t136;
-        let t142 = t103 * (t135 + t136);
-        let t143 = t103 * t41 * t141 - t112 * t20.1 * t20.0 * t138;
-        let t144 = t20.1 * t139 - t20.0 * t140;
-        let t145 = t20.0 * t139 + t20.1 * t140;
-        let t146 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t147 = t20.1 * t132 + t146 * t20.0;
-        let t148 = t143;
-        let t149 = t147 - t71;
-        let t150 = t72 - t134;
-        let t151 = t20.0 * t132 - t133 * t20.1 - t73;
-        let t152 = t74 + t142 + t143;
-        let t153 = t75 + t137;
-        let t154 = t76 + t142 - t148;
-        let t155 = t77 + t144;
-        let t156 = t20.1 * t20.0 * t141 + t41 * t138 - t78;
-        let t157 = t79 - t145;
-        let t158 = t152 - t153;
-        let t159 = t103 * (t152 + t153);
-        let t160 = t103 * t38 * t158 + t112 * t19.1 * t19.0 * t155;
-        let t161 = t19.1 * t156 - t19.0 * t157;
-        let t162 = t19.1 * t149 - t19.0 * t150;
-        let t163 = t19.0 * t149 + t19.1 * t150;
-        let t164 = t160;
+        let t132 = t131 * t20.0 - t130 * t20.1;
+        let t133 = t129 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t132;
+        let t134 = t106 * t126 * t127 - t128 * t17.1 * t17.0 * t133;
+        let t135 = t110 + t123 + t134;
+        let t136 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t137 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t138 = t117;
+        let t139 = t137 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t112
+            - t138 + t121;
+        let t140 = t136 + t139;
+        let t141 = t106 * (t135 + t140);
+        let t142 = t15.1 * t15.1;
+        let t143 = t15.0 * t15.0;
+        let t144 = t142 - t143;
+        let t145 = t135 - t140;
+        let t146 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t147 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t148 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t149 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t150 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t151 = t148 * t20.1 * t20.0 - t149 * t115 - t150 * t30 - t147;
+        let t152 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t153 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t154 = t130 * t20.0 + t153 * t20.1;
+        let t155 = t154 - t152;
+        let t156 = t17.1 * t151 - t17.0 * t155;
+        let t157 = t146 + t156;
+        let t158 = t106 * t144 * t145 + t128 * t15.1 * t15.0 * t157;
+        let t159 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t160 = t159 * t38;
+        let t161 = t109 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t141 + t158
+            + t160;
+        let t162 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t163 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t164 = t134;
+        let t165 = t163 + t123 - t164;
+        let t166 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t167 = t166 * t33;
         (
             t132,
             t133,
@@ -9057,12 +9178,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t162,
             t163,
             t164,
+            t165,
+            t166,
+            t167,
         )
     };
     let (
-        t165,
-        t166,
-        t167,
         t168,
         t169,
         t170,
@@ -9093,48 +9214,53 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t195,
         t196,
         t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
     ) = {
-        let t165 = (t19.0 * t156 + t19.1 * t157);
-        let t166 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t167 = t166 * t151;
-        let t168 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t169 = t168 * t162;
-        let t170 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t171 = t170 * t162;
-        let t172 = t162 - nalgebra::convert::<f64, T>(0.359370165_f64) - t62;
-        let t173 = t63 + nalgebra::convert::<f64, T>(1.672704768_f64) + t151;
-        let t174 = t64 - t163;
-        let t175 = t65 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t159 + t160
-            + t167;
-        let t176 = t66 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t154
-            - t169;
-        let t177 = t67 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t159 - t164
-            + t167 - t169;
-        let t178 = t68 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t161
-            - t171 + t15 * t151;
-        let t179 = t69 - ((t19.1 * t19.0 * t158 - t38 * t155) + t16 * t163);
-        let t180 = t18 * t163 - t165 - t70;
-        let t181 = t175 - t176;
-        let t182 = t103 * (t175 + t176);
-        let t183 = t103 * t35 * t181 - t112 * t17.1 * t17.0 * t178;
-        let t184 = t17.1 * t179 - t17.0 * t180;
-        let t185 = t17.0 * t179 + t17.1 * t180;
-        let t186 = t17.1 * t172 - t17.0 * t173;
-        let t187 = t17.0 * t172 + t17.1 * t173;
-        let t188 = t183;
-        let t189 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t190 = t189 * t186;
-        let t191 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
-        let t192 = t53 + nalgebra::convert::<f64, T>(0.655297665_f64) + t186;
-        let t193 = t54 - t174;
-        let t194 = t187 - t55;
-        let t195 = t56 + t182 + t183;
-        let t196 = t57 + t191 + t177 + t190;
-        let t197 = t58 + t191 + t182 - t188 + t190;
+        let t168 = t162 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t165
+            - t167;
+        let t169 = t106 * (t161 + t168);
+        let t170 = t13.1 * t13.1;
+        let t171 = t13.0 * t13.0;
+        let t172 = t170 - t171;
+        let t173 = t161 - t168;
+        let t174 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t175 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t176 = t17.1 * t17.0 * t127 + t126 * t133 - t175;
+        let t177 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t178 = t17.0 * t151 + t17.1 * t155;
+        let t179 = t177 - t178;
+        let t180 = t15.1 * t176 - t15.0 * t179;
+        let t181 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t182 = t181 * t33;
+        let t183 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t184 = t174 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t180
+            - t182 + t183 * t38;
+        let t185 = t106 * t172 * t173 - t128 * t13.1 * t13.0 * t184;
+        let t186 = t108 + t169 + t185;
+        let t187 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t188 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t189 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t190 = t158;
+        let t191 = t189 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t141 - t190
+            + t160 - t167;
+        let t192 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t193 = t192 * t40;
+        let t194 = t187 + t188 + t191 + t193;
+        let t195 = t106 * (t186 + t194);
+        let t196 = t11.1 * t11.1;
+        let t197 = t11.0 * t11.0;
+        let t198 = t196 - t197;
+        let t199 = t186 - t194;
+        let t200 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t201 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t202 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t203 = t201 - ((t15.1 * t15.0 * t145 - t144 * t157) + t202 * t44);
         (
-            t165,
-            t166,
-            t167,
             t168,
             t169,
             t170,
@@ -9165,15 +9291,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t195,
             t196,
             t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
         )
     };
     let (
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
-        t203,
         t204,
         t205,
         t206,
@@ -9201,49 +9327,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t228,
         t229,
         t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
     ) = {
-        let t198 = t15 * t174 - t184 - t59;
-        let t199 = t17.1 * t17.0 * t181 + t35 * t178 - t16 * t187 - t60;
-        let t200 = t61 + t185;
-        let t201 = t195 - t196;
-        let t202 = t103 * (t195 + t196);
-        let t203 = t103 * t32 * t201 - t112 * t14.1 * t14.0 * t198;
-        let t204 = t14.0 * t199;
-        let t205 = t14.1 * t200;
-        let t206 = t14.1 * t199 + t14.0 * t200;
-        let t207 = t14.1 * t192 - t14.0 * t193;
-        let t208 = t14.0 * t192 + t14.1 * t193;
-        let t209 = t203;
-        let t210 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t211 = t210 * t194;
-        let t212 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
-        let t213 = t207 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t214 = t49 + nalgebra::convert::<f64, T>(3.530036632_f64) + t194;
-        let t215 = t50 + t208;
-        let t216 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t212 + t202
-            + t203 + t211;
-        let t217 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t197;
-        let t218 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t212 + t202 - t209
-            + t211;
-        let t219 = t13 * t207 - t206 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t220 = t51 + t14.1 * t14.0 * t201 + t32 * t198;
-        let t221 = t52 + t13 * t208 - ((t204 - t205));
-        let t222 = t216 - t217;
-        let t223 = t103 * (t216 + t217);
-        let t224 = t11.1 * t213 + t11.0 * t214;
-        let t225 = (t103 * t29 * t222 - t112 * t11.1 * t11.0 * t219);
-        let t226 = (t11.0 * t220 + t11.1 * t221);
-        let t227 = t47 + t224;
-        let t228 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t215;
-        let t229 = t10.1 * t227;
-        let t230 = t10.0 * t228;
+        let t204 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t205 = (t15.0 * t176 + t15.1 * t179);
+        let t206 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t207 = t206 * t44 - t205 - t204;
+        let t208 = t13.1 * t203 - t13.0 * t207;
+        let t209 = t183 * t45 - t208 - t200;
+        let t210 = t106 * t198 * t199 - t128 * t11.1 * t11.0 * t209;
+        let t211 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t212 = t211 * t52;
+        let t213 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t107 + t195
+            + t210 + t212;
+        let t214 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t215 = t185;
+        let t216 = t214 + t188 + t169 - t215 + t193;
+        let t217 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t216;
+        let t218 = t106 * (t213 + t217);
+        let t219 = t10.1 * t10.1;
+        let t220 = t10.0 * t10.0;
+        let t221 = t219 - t220;
+        let t222 = t213 - t217;
+        let t223 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t224 = t13.1 * t13.0 * t173 + t172 * t184 - t202 * t51 - t223;
+        let t225 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t226 = t13.0 * t203 + t13.1 * t207;
+        let t227 = t225 + t226;
+        let t228 = t11.1 * t224 + t11.0 * t227;
+        let t229 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t230 = t229 * t47 - t228 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t231 = (t106 * t221 * t222 - t128 * t10.1 * t10.0 * t230);
+        let t232 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t233 = t8.1 * t55;
+        let t234 = t8.0 * t59;
+        let t235 = t233 - t234;
+        let t236 = nalgebra::convert::<f64, T>(0.124_f64);
+        let t237 = nalgebra::convert::<f64, T>(0.03340002_f64) + t105
+            - nalgebra::convert::<f64, T>(0.01625_f64)
+            + nalgebra::convert::<f64, T>(2.5180503_f64) + t235;
+        out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t99 + t101
+            + t102 * t105 + t218 - t231 + t232 * t235 - t236 * t237;
+        let t238 = nalgebra::convert::<f64, T>(0.0091975114_f64);
         (
-            t198,
-            t199,
-            t200,
-            t201,
-            t202,
-            t203,
             t204,
             t205,
             t206,
@@ -9271,17 +9404,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t228,
             t229,
             t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
         )
     };
     let (
-        t231,
-        t232,
-        t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
         t239,
         t240,
         t241,
@@ -9307,53 +9440,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t261,
         t262,
         t263,
+        t264,
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
+        t270,
     ) = {
-        let t231 = t229 - t230;
-        let t232 = nalgebra::convert::<f64, T>(0.3_f64);
-        let t233 = nalgebra::convert::<f64, T>(0.03340002_f64) + t116
-            - nalgebra::convert::<f64, T>(0.01625_f64)
-            + nalgebra::convert::<f64, T>(2.5180503_f64) + t231;
-        let t234 = nalgebra::convert::<f64, T>(0.124_f64);
-        let t235 = crate::trig::sin_cos(q[2]);
-        let t236 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t23.0 * t111 + t99 * t23.1
-            + t10.0 * t227 + t10.1 * t228);
-        let t237 = t10.1 * t228 + t10.0 * t227;
-        let t238 = t11.1 * t214 - t11.0 * t213;
-        let t239 = t224;
-        let t240 = t10.1 * t238;
-        let t241 = t14.1 * t193 + t14.0 * t192;
-        let t242 = t206 - t12 * t207;
-        let t243 = t11.0 * t241;
-        let t244 = (t11.0 * t242 - t11.1 * t197);
-        let t245 = t10.1 * t11.1 * t241 + t10.0 * t207;
-        let t246 = t10.1 * t207 - t10.0 * t11.1 * t241;
-        let t247 = t17.1 * t173 + t17.0 * t172;
-        let t248 = t177 + t16 * t186;
-        let t249 = t14.1 * t184 + t14.0 * t248 + t12 * t14.0 * t247;
-        let t250 = t11.0 * t186 - t11.1 * t14.1 * t247;
-        let t251 = (t11.0 * t14.1 * t247 + t11.1 * t186);
-        let t252 = (t11.0 * t249 - t11.1 * t185);
-        let t253 = t10.1 * t250 + t10.0 * t14.0 * t247;
-        let t254 = t10.0 * t250 - t10.1 * t14.0 * t247;
-        let t255 = t19.1 * t150 + t19.0 * t149;
-        let t256 = t15 * t162;
-        let t257 = t161 - t171;
-        let t258 = t154 - t16 * t162;
-        let t259 = t170 * t255 - t165;
-        let t260 = t17.0 * t257;
-        let t261 = t17.1 * t258;
-        let t262 = t17.1 * t257 - t17.0 * t258;
-        let t263 = t16 * t17.0 * t255 - t259;
+        let t239 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t240 = t238 + t218 - t231 + t239 * t235;
+        out0[(3, 1)] = t240;
+        let t241 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t242 = t241 + t11.1 * t11.0 * t199 + t198 * t209;
+        let t243 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t244 = t11.0 * t224;
+        let t245 = t11.1 * t227;
+        let t246 = t243 + t229 * t57 - ((t244 - t245));
+        let t247 = (t10.0 * t242 + t10.1 * t246);
+        let t248 = t239 * t8.0 * t62 - t247;
+        out0[(4, 1)] = t248;
+        let t249 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t250 = t228 - t249 * t47;
+        let t251 = (t10.0 * t250 - t10.1 * t216);
+        let t252 = t8.1 * t47 - t8.0 * t10.1 * t64;
+        let t253 = t239 * t252 - t251;
+        out0[(5, 1)] = t253;
+        let t254 = t191 + t202 * t40;
+        let t255 = t11.1 * t208 + t11.0 * t254 + t249 * t11.0 * t66;
+        let t256 = (t10.0 * t255 - t10.1 * t226);
+        let t257 = t8.0 * t67 - t8.1 * t11.0 * t66;
+        let t258 = t239 * t257 - t256;
+        out0[(6, 1)] = t258;
+        let t259 = t180 - t182;
+        let t260 = t165 - t202 * t33;
+        let t261 = t13.1 * t259 - t13.0 * t260;
+        let t262 = t181 * t69 - t205;
+        let t263 = t202 * t13.0 * t69 - t262;
+        let t264 = t11.1 * t261 - t11.0 * t263 - t249 * t72;
+        let t265 = t183 * t33;
+        let t266 = t13.0 * t259;
+        let t267 = t13.1 * t260;
+        let t268 = t265 + t266 + t267;
+        let t269 = (t10.0 * t264 - t10.1 * t268);
+        let t270 = t8.1 * t72 - t8.0 * t71;
         (
-            t231,
-            t232,
-            t233,
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
             t239,
             t240,
             t241,
@@ -9379,16 +9510,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t261,
             t262,
             t263,
+            t264,
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+            t270,
         )
     };
     let (
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
         t271,
         t272,
         t273,
@@ -9415,48 +9546,52 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t294,
         t295,
         t296,
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
     ) = {
-        let t264 = t256 + t260 + t261;
-        let t265 = t14.1 * t17.1 * t255 + t14.0 * t162;
-        let t266 = t14.1 * t162 - t14.0 * t17.1 * t255;
-        let t267 = t14.1 * t262 - t14.0 * t263 - t12 * t266;
-        let t268 = t11.1 * t265 + t11.0 * t17.0 * t255;
-        let t269 = (t11.1 * t17.0 * t255 - t11.0 * t265);
-        let t270 = (t11.0 * t267 - t11.1 * t264);
-        let t271 = t10.1 * t268 + t10.0 * t266;
-        let t272 = t10.1 * t266 - t10.0 * t268;
-        let t273 = t146 * t20.1 - t20.0 * t132;
-        let t274 = (t19.0 * t144 - t19.1 * t137);
-        let t275 = t15 * t19.0 * t273;
-        let t276 = t16 * t147;
-        let t277 = t170 * t19.1 * t273;
-        let t278 = t19.1 * t144 + t19.0 * t137 - t170 * t19.0 * t273;
-        let t279 = t145 - t16 * t19.0 * t273;
-        let t280 = t17.0 * t278;
-        let t281 = t17.1 * t279;
-        let t282 = t17.1 * t278 - t17.0 * t279;
-        let t283 = t17.1 * t19.1 * t273 - t17.0 * t147;
-        let t284 = t17.0 * t19.1 * t273 + t17.1 * t147;
-        let t285 = (t274 + t276 + t277) - t16 * t284;
-        let t286 = t275 + t280 + t281;
-        let t287 = t14.1 * t283 - t14.0 * t19.0 * t273;
-        let t288 = t14.0 * t283 + t14.1 * t19.0 * t273;
-        let t289 = t14.1 * t282 - t14.0 * t285 - t12 * t288;
-        let t290 = t11.1 * t287 + t11.0 * t284;
-        let t291 = (t11.0 * t287 - t11.1 * t284);
-        let t292 = (t11.0 * t289 - t11.1 * t286);
-        let t293 = t10.1 * t290 - t10.0 * t288;
-        let t294 = t10.0 * t290 + t10.1 * t288;
-        let t295 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t296 = t125 * t21.1 - t295 * t21.0;
+        let t271 = t239 * t270 - t269;
+        out0[(7, 1)] = t271;
+        let t272 = t15.1 * t156 + t15.0 * t139 - t181 * t15.0 * t74;
+        let t273 = t178 - t202 * t15.0 * t74;
+        let t274 = t13.1 * t272 - t13.0 * t273;
+        let t275 = (t15.0 * t156 - t15.1 * t139);
+        let t276 = t202 * t25;
+        let t277 = t181 * t15.1 * t74;
+        let t278 = (t275 + t276 + t277) - t202 * t77;
+        let t279 = t11.1 * t274 - t11.0 * t278 - t249 * t79;
+        let t280 = t183 * t15.0 * t74;
+        let t281 = t13.0 * t272;
+        let t282 = t13.1 * t273;
+        let t283 = t280 + t281 + t282;
+        let t284 = (t10.0 * t279 - t10.1 * t283);
+        let t285 = t8.0 * t78 + t8.1 * t79;
+        let t286 = t239 * t285 - t284;
+        out0[(8, 1)] = t286;
+        let t287 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t288 = t287 + t150 * t22;
+        let t289 = t17.1 * t132 + t17.0 * t288;
+        let t290 = t15.1 * t289 - t15.0 * t154 - t181 * t85;
+        let t291 = t17.0 * t132 - t17.1 * t288;
+        let t292 = t291 - t202 * t85;
+        let t293 = t13.1 * t290 - t13.0 * t292;
+        let t294 = (t15.0 * t289 + t15.1 * t154);
+        let t295 = t202 * t17.0 * t82;
+        let t296 = t181 * t83;
+        let t297 = (t294 + t295 + t296) - t202 * t87;
+        let t298 = t11.1 * t293 - t11.0 * t297 - t249 * t89;
+        let t299 = t183 * t85;
+        let t300 = t13.0 * t290;
+        let t301 = t13.1 * t292;
+        let t302 = t299 + t300 + t301;
+        let t303 = (t10.0 * t298 - t10.1 * t302);
+        let t304 = t8.0 * t88 + t8.1 * t89;
         (
-            t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
             t271,
             t272,
             t273,
@@ -9483,17 +9618,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t294,
             t295,
             t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
         )
     };
     let (
-        t297,
-        t298,
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
         t305,
         t306,
         t307,
@@ -9509,59 +9644,44 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t317,
         t318,
         t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
     ) = {
-        let t297 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t298 = t297 + t25 * t126;
-        let t299 = t20.1 * t123 + t20.0 * t298;
-        let t300 = t20.0 * t123 - t20.1 * t298;
-        let t301 = t19.1 * t20.1 * t296 + t19.0 * t126;
-        let t302 = t19.0 * t20.1 * t296 - t19.1 * t126;
-        let t303 = (t19.0 * t299 + t19.1 * t124);
-        let t304 = t15 * t302;
-        let t305 = t16 * t20.0 * t296;
-        let t306 = t170 * t301;
-        let t307 = t19.1 * t299 - t19.0 * t124 - t170 * t302;
-        let t308 = t300 - t16 * t302;
-        let t309 = t17.0 * t307;
-        let t310 = t17.1 * t308;
-        let t311 = t17.1 * t307 - t17.0 * t308;
-        let t312 = t17.1 * t301 - t17.0 * t20.0 * t296;
-        let t313 = t17.0 * t301 + t17.1 * t20.0 * t296;
-        let t314 = (t303 + t305 + t306) - t16 * t313;
-        let t315 = t304 + t309 + t310;
-        let t316 = t14.1 * t312 - t14.0 * t302;
-        let t317 = t14.0 * t312 + t14.1 * t302;
-        let t318 = t14.1 * t311 - t14.0 * t314 - t12 * t317;
-        let t319 = t11.1 * t316 + t11.0 * t313;
-        let t320 = (t11.0 * t316 - t11.1 * t313);
-        let t321 = (t11.0 * t318 - t11.1 * t315);
-        let t322 = t10.1 * t319 - t10.0 * t317;
-        let t323 = t10.0 * t319 + t10.1 * t317;
-        let t324 = t114 * t23.1 + t23.0 * t111;
-        let t325 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t326 = t105 * t24.1 - t325 * t24.0;
-        let t327 = t106;
-        let t328 = t23.1 * t326;
-        let t329 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t305 = t239 * t304 - t303;
+        out0[(9, 1)] = t305;
+        let t306 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
+        let t307 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t308 = t306 + t99 + t101 - t307 * t105;
+        out0[(10, 1)] = t308;
+        let t309 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t310 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t311 = (t309 * t3.0 - t310 * t3.1);
+        let t312 = t311 + t307 * t0.0 * t94;
+        out0[(11, 1)] = -t312;
+        out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+        let t313 = t54;
+        out0[(4, 2)] = -t313;
+        let t314 = t10.0 * t64;
+        out0[(5, 2)] = t314;
+        let t315 = (t10.0 * t11.1 * t66 + t10.1 * t40);
+        out0[(6, 2)] = t315;
+        let t316 = (t10.1 * t13.0 * t69 - t10.0 * t70);
+        out0[(7, 2)] = -t316;
+        let t317 = (t10.0 * t76 - t10.1 * t77);
+        out0[(8, 2)] = -t317;
+        let t318 = (t10.0 * t86 - t10.1 * t87);
+        out0[(9, 2)] = -t318;
+        let t319 = t5;
+        out0[(11, 2)] = -t319;
+        out0[(0, 3)] = -t61;
+        out0[(1, 3)] = t240;
+        out0[(3, 3)] = t238 + t218 - t231;
+        out0[(4, 3)] = -t247;
+        out0[(5, 3)] = -t251;
+        out0[(6, 3)] = -t256;
+        out0[(7, 3)] = -t269;
+        out0[(8, 3)] = -t284;
+        out0[(9, 3)] = -t303;
+        out0[(0, 4)] = t63;
         (
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
             t305,
             t306,
             t307,
@@ -9577,21 +9697,90 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t317,
             t318,
             t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
         )
     };
+    let (t320, t321, t322, t323, t324, t325, t326, t327, t328) = {
+        out0[(1, 4)] = t248;
+        out0[(2, 4)] = -t313;
+        out0[(3, 4)] = -t247;
+        let t320 = t210;
+        out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t195 - t320
+            + t212;
+        let t321 = t244 - t245 - t229 * t64;
+        out0[(5, 4)] = t321;
+        let t322 = t11.0 * t208 - t11.1 * t254 - t229 * t11.1 * t66;
+        out0[(6, 4)] = t322;
+        let t323 = t11.0 * t261 + t11.1 * t263 - t229 * t70;
+        out0[(7, 4)] = t323;
+        let t324 = t11.0 * t274 + t11.1 * t278 + t229 * t76;
+        out0[(8, 4)] = t324;
+        let t325 = t11.0 * t293 + t11.1 * t297 + t229 * t86;
+        out0[(9, 4)] = t325;
+        out0[(0, 5)] = -t65;
+        out0[(1, 5)] = t253;
+        out0[(2, 5)] = t314;
+        out0[(3, 5)] = -t251;
+        out0[(4, 5)] = t321;
+        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t169 - t215
+            + t193;
+        out0[(6, 5)] = t226;
+        let t326 = t265 + t266 + t267;
+        out0[(7, 5)] = t326;
+        let t327 = t280 + t281 + t282;
+        out0[(8, 5)] = t327;
+        let t328 = t299 + t300 + t301;
+        out0[(9, 5)] = t328;
+        out0[(0, 6)] = t68;
+        out0[(1, 6)] = t258;
+        out0[(2, 6)] = t315;
+        out0[(3, 6)] = -t256;
+        out0[(4, 6)] = t322;
+        out0[(5, 6)] = t226;
+        out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t141 - t190
+            + t160 - t167;
+        out0[(7, 6)] = t262;
+        (t320, t321, t322, t323, t324, t325, t326, t327, t328)
+    };
+    let (t329, t330, t331) = {
+        let t329 = t275 + t276 + t277;
+        out0[(8, 6)] = -t329;
+        let t330 = t294 + t295 + t296;
+        out0[(9, 6)] = -t330;
+        out0[(0, 7)] = -t73;
+        out0[(1, 7)] = t271;
+        out0[(2, 7)] = -t316;
+        out0[(3, 7)] = -t269;
+        out0[(4, 7)] = t323;
+        out0[(5, 7)] = t326;
+        out0[(6, 7)] = t262;
+        out0[(7, 7)] = t163 + t123 - t164;
+        out0[(8, 7)] = t178;
+        out0[(9, 7)] = t291;
+        out0[(0, 8)] = t80;
+        out0[(1, 8)] = t286;
+        out0[(2, 8)] = -t317;
+        out0[(3, 8)] = -t284;
+        out0[(4, 8)] = t324;
+        out0[(5, 8)] = t327;
+        out0[(6, 8)] = -t329;
+        out0[(7, 8)] = t178;
+        out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t138 + t121;
+        out0[(9, 8)] = -t154;
+        out0[(0, 9)] = t90;
+        out0[(1, 9)] = t305;
+        out0[(2, 9)] = -t318;
+        out0[(3, 9)] = -t303;
+        out0[(4, 9)] = t325;
+        out0[(5, 9)] = t328;
+        out0[(6, 9)] = -t330;
+        out0[(7, 9)] = t291;
+        out0[(8, 9)] = -t154;
+        let t331 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        out0[(9, 9)] = t331;
+        out0[(0, 10)] = -t92;
+        (t329, t330, t331)
+    };
     let (
-        t330,
-        t331,
         t332,
         t333,
         t334,
@@ -9620,46 +9809,46 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t357,
         t358,
         t359,
-        t360,
-        t361,
-        t362,
     ) = {
-        let t330 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t331 = t330 * t11.0 * t14.1 * t17.1 - t329 * t11.1 * t17.0;
-        let t332 = t329 * t11.1 * t17.1 + t329 * t11.0 * t14.1 * t17.0;
-        let t333 = t19.1 * t331 - t329 * t11.0 * t14.0 * t19.0;
-        let t334 = t329 * t11.0 * t14.0 * t19.1 + t19.0 * t331;
-        let t335 = t20.1 * t333 - t20.0 * t332;
-        let t336 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t339 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t340 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t341 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t342 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t343 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t344 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t345 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t346 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t347 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t348 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t349 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t350 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t351 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t352 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t353 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t354 = t48 + t223 - t225 + t9 * t231;
-        let t355 = t9 * t10.0 * t238 - t226;
-        let t356 = t9 * t246 - t244;
-        let t357 = t9 * t254 - t252;
-        let t358 = t9 * t272 - t270;
-        let t359 = t9 * t294 - t292;
-        let t360 = t9 * t323 - t321;
-        let t361 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
-        let t362 = t361 + t107 + t110 - t22 * t116;
+        out0[(1, 10)] = t308;
+        out0[(10, 10)] = t306 + t99 + t101;
+        out0[(11, 10)] = -t311;
+        out0[(0, 11)] = t95;
+        out0[(1, 11)] = -t312;
+        out0[(2, 11)] = -t319;
+        out0[(10, 11)] = -t311;
+        let t332 = nalgebra::convert::<f64, T>(0.0041600489_f64);
+        out0[(11, 11)] = t332;
+        let t333 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
+        let t334 = nu[1]
+            * (t237 - nalgebra::convert::<f64, T>(1.772394186_f64)
+                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
+        let t335 = t93 * nu[11] * t3.0;
+        let t336 = t4 * nu[11] * t3.1;
+        let t337 = t336 - t335;
+        let t338 = nu[4] * t10.0 * t48;
+        let t339 = nu[5] * t11.0 * t41;
+        let t340 = nu[6] * t13.0 * t34;
+        let t341 = nu[7] * t15.0 * t26;
+        let t342 = nu[8] * t17.0 * t23;
+        let t343 = t81 * nu[9] * t20.0;
+        let t344 = t21 * nu[9] * t20.1;
+        let t345 = t344 - t343;
+        let t346 = t17.1 * t345;
+        let t347 = t24 * nu[8] * t17.1;
+        let t348 = t346 - t342 + t347;
+        let t349 = t15.1 * t348;
+        let t350 = nu[7] * t15.1 * t32;
+        let t351 = t19 * nu[9] * t20.1;
+        let t352 = t21 * nu[9] * t20.0;
+        let t353 = t351 + t352;
+        let t354 = t15.0 * t353;
+        let t355 = t349 - t341 - t350 + t354;
+        let t356 = t13.1 * t355;
+        let t357 = nu[6] * t13.1 * t39;
+        let t358 = nu[8] * t17.1 * t23 + t17.0 * t345 + t24 * nu[8] * t17.0;
+        let t359 = t13.0 * t358;
         (
-            t330,
-            t331,
             t332,
             t333,
             t334,
@@ -9688,12 +9877,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t357,
             t358,
             t359,
-            t360,
-            t361,
-            t362,
         )
     };
     let (
+        t360,
+        t361,
+        t362,
         t363,
         t364,
         t365,
@@ -9728,40 +9917,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t394,
         t395,
     ) = {
-        let t363 = t108 + t22 * t23.0 * t326;
-        let t364 = t204 - t205 - t13 * t241;
-        let t365 = t14.0 * t184 - t14.1 * t248 - t13 * t14.1 * t247;
-        let t366 = t14.0 * t262 + t14.1 * t263 - t13 * t265;
-        let t367 = t14.0 * t282 + t14.1 * t285 + t13 * t287;
-        let t368 = t14.0 * t311 + t14.1 * t314 + t13 * t316;
-        let t369 = t256 + t260 + t261;
-        let t370 = t275 + t280 + t281;
-        let t371 = t304 + t309 + t310;
-        let t372 = t274 + t276 + t277;
-        let t373 = t303 + t305 + t306;
-        let t374 = t9 * nu[1] * t10.1;
-        let t375 = nu[1] + nu[3];
-        let t376 = nu[2] * t11.0;
-        let t377 = nu[4] * t14.0 - t11.0 * t14.1 * t375;
-        let t378 = nu[4] * t14.1 + t11.0 * t14.0 * t375;
-        let t379 = nu[5] + t11.1 * t375;
-        let t380 = t17.1 * t379;
-        let t381 = t17.1 * t377 + t17.0 * t379;
-        let t382 = t17.0 * t377;
-        let t383 = t380 - t382;
-        let t384 = nu[6] - t378;
-        let t385 = t19.1 * t381 - t19.0 * t384;
-        let t386 = t19.1 * t384 + t19.0 * t381;
-        let t387 = nu[7] + t380 - t382;
-        let t388 = t20.1 * t385 + t20.0 * t387;
-        let t389 = t20.1 * t387 - t20.0 * t385;
-        let t390 = nu[8] + t386;
-        let t391 = t21.1 * t388 + t21.0 * t390;
-        let t392 = t21.1 * t390 - t21.0 * t388;
-        let t393 = nu[9] - t389;
-        let t394 = t22 * nu[1] * t23.1;
-        let t395 = nu[1] + nu[10];
+        let t360 = t356 - t340 - t357 - t359;
+        let t361 = t11.1 * t360;
+        let t362 = nu[5] * t11.1 * t46;
+        let t363 = nu[7] * t15.1 * t26 + t15.0 * t348 - nu[7] * t15.0 * t32
+            - t15.1 * t353;
+        let t364 = t11.0 * t363;
+        let t365 = t361 - t339 - t362 - t364;
+        let t366 = t10.1 * t365;
+        let t367 = nu[4] * t10.1 * t53;
+        let t368 = nu[6] * t13.1 * t34;
+        let t369 = t13.0 * t355;
+        let t370 = nu[6] * t13.0 * t39;
+        let t371 = t13.1 * t358;
+        let t372 = t368 + t369 - t370 + t371;
+        let t373 = t10.0 * t372;
+        let t374 = t366 - t338 + t367 + t373;
+        let t375 = nu[5] * t11.1 * t41 + t11.0 * t360 - nu[5] * t11.0 * t46
+            + t11.1 * t363;
+        let t376 = (nu[10] * t0.1 * t6 + t0.0 * t337 - t91 * nu[10] * t0.0
+            + nu[3] * t8.1 * t55 + t8.0 * t374 - nu[3] * t8.0 * t59 + t8.1 * t375);
+        let t377 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t378 = nu[0] * t0.1 - t307 * nu[1] * t0.0;
+        let t379 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t380 = nu[1] + nu[10];
+        let t381 = t7 * t3.1 * t380;
+        let t382 = (t381 - t379 * nu[11]);
+        let t383 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t384 = t3.1 * t378 - nu[2] * t3.0;
+        let t385 = t3.1 * (t383 * t384 - t382);
+        let t386 = t93 * nu[11];
+        let t387 = t383 * (nu[2] * t3.1 + t3.0 * t378);
+        let t388 = (t91 * t3.0 * t380 + t386) - t387;
+        let t389 = t3.0 * t388;
+        let t390 = t0.0 * (t377 * t378 + t385 - t389);
+        let t391 = t307 * nu[1] * t0.1;
+        let t392 = nu[0] * t0.0;
+        let t393 = t391 + t392;
+        let t394 = nalgebra::convert::<f64, T>(0.08_f64) * t380 - t391 - t392;
+        let t395 = t1 * t380 + (t93 * t3.1 * t380 + t379 * t3.0 * t380) - t377 * t393
+            + t383 * t394;
         (
+            t360,
+            t361,
+            t362,
             t363,
             t364,
             t365,
@@ -9831,43 +10030,46 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t426,
         t427,
         t428,
+        t429,
+        t430,
+        t431,
     ) = {
-        let t396 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t375;
-        let t397 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t375;
-        let t398 = t337 * t11.1 * t375;
-        let t399 = t51 * nu[4];
-        let t400 = (t50 * t11.1 * t375 - t49 * nu[4]);
-        let t401 = t56 * t377;
-        let t402 = t59 * t378;
-        let t403 = t60 * t379;
-        let t404 = (t54 * t379 + t341 * t378);
-        let t405 = t65 * t381;
-        let t406 = t68 * t383;
-        let t407 = t69 * t384;
-        let t408 = (t63 * t384 - t343 * t383);
-        let t409 = t74 * t385;
-        let t410 = t77 * t386;
-        let t411 = t78 * t387;
-        let t412 = (t72 * t387 - t344 * t386);
-        let t413 = (t71 * t386 - t346 * t385);
-        let t414 = t82 * t388;
-        let t415 = t85 * t389;
-        let t416 = t86 * t390;
-        let t417 = (t348 * t389
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t390);
-        let t418 = t94 * t393;
-        let t419 = t129 * t392;
-        let t420 = t295 * t393;
-        let t421 = (t89 * t393 + t419);
-        let t422 = t101 * nu[11];
-        let t423 = t99 * t24.1 * t395;
-        let t424 = t325 * nu[11];
-        let t425 = (t423 - t98 * nu[11]);
-        let t426 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
-        let t427 = nu[1]
-            * (t233 - nalgebra::convert::<f64, T>(1.772394186_f64)
-                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
-        let t428 = t325 * nu[11] * t24.0;
+        let t396 = t0.1 * t395;
+        let t397 = nu[1] + nu[3];
+        let t398 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t397;
+        let t399 = t239 * nu[1] * t8.0 + nu[0] * t8.1;
+        let t400 = (t56 * t10.1 * t397 - t49 * nu[4]);
+        let t401 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t402 = nu[2] * t10.0;
+        let t403 = t10.1 * t399;
+        let t404 = t403 - t402;
+        let t405 = nu[5] + t10.1 * t397;
+        let t406 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t407 = nu[4] * t11.1 + t10.0 * t11.0 * t397;
+        let t408 = (t42 * t405 + t406 * t407);
+        let t409 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t410 = t229 * nu[4] - t402 + t403;
+        let t411 = t239 * nu[1] * t8.1;
+        let t412 = nu[0] * t8.0;
+        let t413 = t411 + t229 * t10.0 * t397 - t412;
+        let t414 = t11.1 * t410 + t11.0 * t413;
+        let t415 = nu[6] - t407;
+        let t416 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t417 = t13.1 * t405;
+        let t418 = nu[4] * t11.0 - t10.0 * t11.1 * t397;
+        let t419 = t13.0 * t418;
+        let t420 = t417 - t419;
+        let t421 = (t35 * t415 - t416 * t420);
+        let t422 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t423 = t13.1 * t414;
+        let t424 = nu[2] * t10.1 + t10.0 * t399;
+        let t425 = t424 - t202 * t407;
+        let t426 = t13.0 * t425;
+        let t427 = t423 + t426;
+        let t428 = nu[7] + t417 - t419;
+        let t429 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t430 = t13.1 * t418 + t13.0 * t405;
+        let t431 = t15.1 * t415 + t15.0 * t430;
         (
             t396,
             t397,
@@ -9902,12 +10104,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t426,
             t427,
             t428,
+            t429,
+            t430,
+            t431,
         )
     };
     let (
-        t429,
-        t430,
-        t431,
         t432,
         t433,
         t434,
@@ -9938,49 +10140,51 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t459,
         t460,
         t461,
+        t462,
+        t463,
+        t464,
+        t465,
+        t466,
+        t467,
     ) = {
-        let t429 = t105 * nu[11] * t24.1;
-        let t430 = t429 - t428;
-        let t431 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
-            * t24.1 * t24.0
-            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t46
-            - t104 * nu[11] * t45);
-        let t432 = t109 * t430;
-        let t433 = nu[10] * t23.0 * t111;
-        let t434 = t23.1 * t430;
-        let t435 = t114 * nu[10] * t23.1;
-        let t436 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
-            * t21.0;
-        let t437 = t119 * nu[9] * t43;
-        let t438 = t120 * nu[9] * t42;
-        let t439 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t43;
-        let t440 = t117 * nu[9] * t42;
-        let t441 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t21.1
-            * t21.0;
-        let t442 = t351 * nu[9] * t21.0 + t122 * nu[9] * t21.1;
-        let t443 = t122 * nu[9] * t21.0 - t94 * nu[9] * t21.1;
-        let t444 = t295 * nu[9] * t21.0;
-        let t445 = t88 * nu[9] * t21.1;
-        let t446 = t125 * nu[9] * t21.0;
-        let t447 = t125 * nu[9] * t21.1;
-        let t448 = t447 - t444;
-        let t449 = t445 + t446;
-        let t450 = (t438 - t436 - t437);
-        let t451 = t443;
-        let t452 = t130 * t448;
-        let t453 = t452 - t450;
-        let t454 = t25 * t449;
-        let t455 = t440 - t439 + t441 - t454;
-        let t456 = t438 - t436 - t437 - nalgebra::convert::<f64, T>(0.176_f64) * t448;
-        let t457 = t103 * (t438 - t436 - t437 + t452);
-        let t458 = t112 * nu[8] * t20.1 * t20.0 * t141;
-        let t459 = t103 * t41 * t456;
-        let t460 = t26 * nu[8] * t40 * t138;
-        let t461 = t112 * nu[8] * t39 * t138;
+        let t432 = (t27 * t428 - t429 * t431);
+        let t433 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t434 = t423 - t181 * t415 + t426;
+        let t435 = t11.1 * t413;
+        let t436 = t11.0 * t410;
+        let t437 = t183 * t405 + t435 - t436;
+        let t438 = t206 * t430 + t183 * t420 - t437;
+        let t439 = t15.1 * t434 - t15.0 * t438;
+        let t440 = nu[8] + t431;
+        let t441 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t442 = t15.1 * t430 - t15.0 * t415;
+        let t443 = t17.1 * t428 - t17.0 * t442;
+        let t444 = (t441 * t443
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t440);
+        let t445 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t446 = t13.1 * t425;
+        let t447 = t13.0 * t414;
+        let t448 = t446 - t202 * t415 - t447;
+        let t449 = t17.1 * t439 + t17.0 * t448;
+        let t450 = nu[9] - t443;
+        let t451 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t452 = t17.1 * t442 + t17.0 * t428;
+        let t453 = t20.1 * t440 - t20.0 * t452;
+        let t454 = t451 * t453;
+        let t455 = (t29 * t450 + t454);
+        let t456 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t457 = t15.1 * t438 + t15.0 * t434;
+        let t458 = t457 - t150 * t443;
+        let t459 = t20.1 * t449 + t20.0 * t458;
+        let t460 = t455 + t456 * t459;
+        let t461 = t20.1 * t460;
+        let t462 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t463 = t20.1 * t452 + t20.0 * t440;
+        let t464 = t81 * t450;
+        let t465 = t20.1 * t458 - t20.0 * t449;
+        let t466 = t456 * t465;
+        let t467 = t466 - ((t462 * t463 - t464));
         (
-            t429,
-            t430,
-            t431,
             t432,
             t433,
             t434,
@@ -10011,15 +10215,15 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t459,
             t460,
             t461,
+            t462,
+            t463,
+            t464,
+            t465,
+            t466,
+            t467,
         )
     };
     let (
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-        t467,
         t468,
         t469,
         t470,
@@ -10047,52 +10251,60 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t492,
         t493,
         t494,
+        t495,
+        t496,
+        t497,
+        t498,
+        t499,
+        t500,
+        t501,
+        t502,
+        t503,
     ) = {
-        let t462 = t26 * t20.1 * t20.0 * t442;
-        let t463 = nu[8] * t40 * t141;
-        let t464 = nu[8] * t39 * t141;
-        let t465 = t20.1 * t20.0 * t456;
-        let t466 = t350 * nu[8] * t20.1 * t20.0 * t138;
-        let t467 = t41 * t442;
-        let t468 = t20.1 * t455 - nu[8] * t20.0 * t139 - nu[8] * t20.1 * t140
-            + t20.0 * t443;
-        let t469 = nu[8] * t20.1 * t139 + t20.0 * t455 - nu[8] * t20.0 * t140
-            - t20.1 * t443;
-        let t470 = nu[8] * t20.0 * t132;
-        let t471 = t20.1 * t448;
-        let t472 = t146 * nu[8] * t20.1;
-        let t473 = t471 - t470 + t472;
-        let t474 = nu[8] * t20.1 * t132 + t20.0 * t448 + t146 * nu[8] * t20.0;
-        let t475 = (t459 - t458 + t460 - t461 + t462);
-        let t476 = t464 - t463 + t465 - t466 - t467;
-        let t477 = t469;
-        let t478 = t457 - t458 + t459 + t460 - t461 + t462 - t453;
-        let t479 = t103 * (t452 - t450 + t457 - t458 + t459 + t460 - t461 + t462);
-        let t480 = t112 * nu[7] * t19.1 * t19.0 * t158;
-        let t481 = t103 * t38 * t478;
-        let t482 = t26 * nu[7] * t37 * t155;
-        let t483 = t112 * nu[7] * t36 * t155;
-        let t484 = t26 * t19.1 * t19.0 * t468;
-        let t485 = nu[7] * t19.0 * t149;
-        let t486 = t19.1 * t473;
-        let t487 = nu[7] * t19.1 * t150;
-        let t488 = t19.0 * t449;
-        let t489 = t486 - t485 - t487 + t488;
-        let t490 = nu[7] * t19.1 * t149 + t19.0 * t473 - nu[7] * t19.0 * t150
-            - t19.1 * t449;
-        let t491 = (t481 - t480 - t482 + t483 + t484);
-        let t492 = (nu[7] * t36 * t158 - nu[7] * t37 * t158 + t19.1 * t19.0 * t478
-            + t350 * nu[7] * t19.1 * t19.0 * t155 - t38 * t468);
-        let t493 = (nu[7] * t19.1 * t156 + t19.0 * t476 - nu[7] * t19.0 * t157
-            - t19.1 * t469);
-        let t494 = t490;
+        let t468 = t20.0 * t467;
+        let t469 = t445 * t449 - t444 + t461 - t468;
+        let t470 = t17.1 * t469;
+        let t471 = t17.1 * t448;
+        let t472 = t17.0 * t439;
+        let t473 = t471 - t472;
+        let t474 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t475 = t239 * t440 + t471 - t472;
+        let t476 = (t19 * t453 + t21 * t463) + t474 * t475;
+        let t477 = (t28 * t452 + nalgebra::convert::<f64, T>(0.09996_f64) * t440)
+            + t445 * t473 + t476;
+        let t478 = t17.0 * t477;
+        let t479 = t433 * t439 - t432 + t470 - t478;
+        let t480 = t15.1 * t479;
+        let t481 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t482 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t483 = t20.0 * t460;
+        let t484 = t20.1 * t467;
+        let t485 = (t481 * t428 - t36 * t442) + t433 * t457
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t457
+                - ((t18 * t443 + t482 * t452)) + t483 + t484);
+        let t486 = t15.0 * t485;
+        let t487 = t422 * t427 - t421 + t480 + t486;
+        let t488 = t13.1 * t487;
+        let t489 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t490 = (t16 * t431 - t489 * t442);
+        let t491 = t446 - t447;
+        let t492 = t433 * t448;
+        let t493 = t17.0 * t469;
+        let t494 = t17.1 * t477;
+        let t495 = t422 * t491
+            - ((t43 * t430 + nalgebra::convert::<f64, T>(0.1908284_f64) * t415)) - t490
+            + t492 + t493 + t494;
+        let t496 = t13.0 * t495;
+        let t497 = t409 * t414 - t408 + t488 - t496;
+        let t498 = t11.1 * t497;
+        let t499 = t435 - t436;
+        let t500 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t501 = t15.0 * t479 - t15.1 * t485;
+        let t502 = (t14 * t420 + t500 * t430)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t437 - t501;
+        let t503 = (t50 * t418 + nalgebra::convert::<f64, T>(0.08877_f64) * t405)
+            + t409 * t499 - t502;
         (
-            t462,
-            t463,
-            t464,
-            t465,
-            t466,
-            t467,
             t468,
             t469,
             t470,
@@ -10120,18 +10332,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t492,
             t493,
             t494,
+            t495,
+            t496,
+            t497,
+            t498,
+            t499,
+            t500,
+            t501,
+            t502,
+            t503,
         )
     };
     let (
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
         t504,
         t505,
         t506,
@@ -10156,54 +10368,62 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t525,
         t526,
         t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+        t535,
+        t536,
+        t537,
     ) = {
-        let t495 = t166 * t474;
-        let t496 = t168 * t489;
-        let t497 = t479 - t491 + t495 - t496;
-        let t498 = t19.1 * t476 - nu[7] * t19.0 * t156 - nu[7] * t19.1 * t157
-            + t19.0 * t469 - t170 * t489 + t15 * t474;
-        let t499 = t16 * t490;
-        let t500 = t492 + t499;
-        let t501 = t18 * t490;
-        let t502 = t501 - t493;
-        let t503 = t479 - t480 + t481 - t482 + t483 + t484 + t495
-            - ((t457 - t475 - t496));
-        let t504 = t103
-            * (t457 - t475 + t479 - t480 + t481 - t482 + t483 + t484 + t495 - t496);
-        let t505 = t112 * nu[6] * t17.1 * t17.0 * t181;
-        let t506 = t103 * t35 * t503;
-        let t507 = t26 * nu[6] * t34 * t178;
-        let t508 = t112 * nu[6] * t33 * t178;
-        let t509 = t112 * t17.1 * t17.0 * t498;
-        let t510 = nu[6] * t34 * t181;
-        let t511 = nu[6] * t33 * t181;
-        let t512 = t17.1 * t17.0 * t503;
-        let t513 = t350 * nu[6] * t17.1 * t17.0 * t178;
-        let t514 = t35 * t498;
-        let t515 = nu[6] * t17.1 * t179 - t17.0 * t500 - nu[6] * t17.0 * t180
-            + t17.1 * t502;
-        let t516 = nu[6] * t17.0 * t172;
-        let t517 = t17.1 * t489;
-        let t518 = nu[6] * t17.1 * t172;
-        let t519 = t17.0 * t489;
-        let t520 = nu[6] * t17.0 * t173;
-        let t521 = t17.1 * t474;
-        let t522 = nu[6] * t17.1 * t173;
-        let t523 = t17.0 * t474;
-        let t524 = t517 - t516 - t522 - t523;
-        let t525 = t518 + t519 - t520 + t521;
-        let t526 = (t506 - t505 + t507 - t508 - t509);
-        let t527 = t515;
+        let t504 = t11.0 * t503;
+        let t505 = t10.1 * (t401 * t404 - t400 + t498 - t504);
+        let t506 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t507 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t508 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t509 = t13.0 * t487;
+        let t510 = t13.1 * t495;
+        let t511 = (t507 * nu[4] - t506 * t10.0 * t397) + t401 * t424
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t424
+                - ((t12 * t407 - t508 * t418)) + t509 + t510);
+        let t512 = t10.0 * t511;
+        let t513 = t8.0
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t399 - t398 + t505 + t512);
+        let t514 = t11.0 * t497;
+        let t515 = t11.1 * t503;
+        let t516 = t411 - t412;
+        let t517 = t9 * t397 - ((t507 * t10.1 * t397 - t49 * t10.0 * t397)) + t514 + t515
+            + nalgebra::convert::<f64, T>(5.616_f64) * t516;
+        let t518 = t8.1 * t517;
+        out1[(1, 0)] = t106 * (t390 - t333 - t334 - t376 + t396 + t513 + t518)
+            + nu[1]
+                * (t103 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t104
+                    + t233 - t234);
+        let t519 = t55 * t397;
+        let t520 = t375;
+        let t521 = nalgebra::convert::<f64, T>(16.787002_f64) * t516;
+        let t522 = t517;
+        let t523 = t519 + t520 + (t521 - t522);
+        let t524 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t525 = t59 * t397;
+        let t526 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t399;
+        let t527 = t366 - t338 + t367 + t373 - t525 - ((t505 - t398 + t512 - t526));
+        out1[(3, 0)] = nu[1] * t235 - t106 * t8.1 * t523 - t524 * t8.0 * t527;
+        let t528 = nu[4] * t48;
+        let t529 = t10.0 * t58 * t397;
+        let t530 = nalgebra::convert::<f64, T>(11.817002_f64) * t424;
+        let t531 = t511;
+        let t532 = t368 + t369 - t370 + t371 - t528 - ((t529 - t530 + t531));
+        let t533 = nu[4] * t53;
+        let t534 = t10.1 * t58 * t397;
+        let t535 = nalgebra::convert::<f64, T>(11.171002_f64) * t404;
+        let t536 = t361 - t339 - t362 - t364 + t533
+            - ((t534 - t400 + t498 - t504 - t535));
+        let t537 = t106 * t10.1 * t532 - t524 * t10.0 * t536;
         (
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
             t504,
             t505,
             t506,
@@ -10228,19 +10448,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t525,
             t526,
             t527,
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+            t534,
+            t535,
+            t536,
+            t537,
         )
     };
     let (
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
         t538,
         t539,
         t540,
@@ -10264,64 +10484,56 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t558,
         t559,
         t560,
+        t561,
+        t562,
+        t563,
+        t564,
+        t565,
+        t566,
+        t567,
+        t568,
+        t569,
+        t570,
     ) = {
-        let t528 = t189 * t524;
-        let t529 = t504 - t526 + t528;
-        let t530 = (nu[6] * t17.0 * t179 + t17.1 * t500 + nu[6] * t17.1 * t180
-            + t17.0 * t502) - t499;
-        let t531 = t16 * t525;
-        let t532 = t511 - t510 + t512 - t513 + t514 - t531;
-        let t533 = t504 - t505 + t506 + t507 - t508 - t509
-            - ((t479 - t491 + t495 - t496 + t528));
-        let t534 = t103
-            * (t479 - t491 + t495 - t496 + t504 - t505 + t506 + t507 - t508 - t509
-                + t528);
-        let t535 = t112 * nu[5] * t14.1 * t14.0 * t201;
-        let t536 = t103 * t32 * t533;
-        let t537 = t26 * nu[5] * t31 * t198;
-        let t538 = t112 * nu[5] * t30 * t198;
-        let t539 = t112 * t14.1 * t14.0 * t530;
-        let t540 = nu[5] * t31 * t201;
-        let t541 = nu[5] * t30 * t201;
-        let t542 = t14.1 * t14.0 * t533;
-        let t543 = t350 * nu[5] * t14.1 * t14.0 * t198;
-        let t544 = t32 * t530;
-        let t545 = nu[5] * t14.0 * t192;
-        let t546 = t14.1 * t524;
-        let t547 = nu[5] * t14.1 * t193;
-        let t548 = t14.0 * t490;
-        let t549 = t546 - t545 - t547 - t548;
-        let t550 = nu[5] * t14.1 * t192 + t14.0 * t524 - nu[5] * t14.0 * t193
-            + t14.1 * t490;
-        let t551 = (nu[5] * t14.1 * t199 + t14.0 * t532 + nu[5] * t14.0 * t200
-            - t14.1 * t515);
-        let t552 = t210 * t525;
-        let t553 = t13 * t550;
-        let t554 = t103
-            * (t504 - t526 + t528 + t534 - t535 + t536 + t537 - t538 - t539 + t552);
-        let t555 = nu[4] * t11.0 * t213;
-        let t556 = t11.1 * t549;
-        let t557 = nu[4] * t11.1 * t214;
-        let t558 = t11.0 * t525;
-        let t559 = t556 - t555 + t557 + t558;
-        let t560 = (t103 * t29 * (t534 - t535 + t536 + t537 - t538 - t539 + t552 - t529)
-            - t112 * nu[4] * t11.1 * t11.0 * t222 + t26 * nu[4] * t28 * t219
-            - t112 * nu[4] * t27 * t219
-            - t112 * t11.1 * t11.0
-                * (t13 * t549
-                    - ((t14.1 * t532 - nu[5] * t14.0 * t199 + nu[5] * t14.1 * t200
-                        + t14.0 * t515))));
+        out1[(4, 0)] = t8.1 * t537 + nu[1] * t8.0 * t62;
+        let t538 = t363;
+        let t539 = t41 * t405;
+        let t540 = t52 * t418;
+        let t541 = nalgebra::convert::<f64, T>(11.171002_f64) * t499;
+        let t542 = t503;
+        let t543 = t538 + t539 + (t541 - t540 - t542);
+        let t544 = t46 * t405;
+        let t545 = t52 * t407;
+        let t546 = nalgebra::convert::<f64, T>(7.943002_f64) * t414;
+        let t547 = t356 - t340 - t357 - t359 - t544
+            - ((t488 - t408 - t545 - t496 - t546));
+        let t548 = t106 * t11.1 * t543 + t524 * t11.0 * t547;
+        let t549 = t106 * t11.1 * t547 - t106 * t11.0 * t543;
+        out1[(5, 0)] = nu[1] * t252 - t8.1 * t10.1 * t548 - t8.0 * t549;
+        let t550 = t34 * t415;
+        let t551 = t358;
+        let t552 = t45 * t430;
+        let t553 = nalgebra::convert::<f64, T>(7.943002_f64) * t491;
+        let t554 = t495;
+        let t555 = t550 + t551 + (t553 - t552 - t554);
+        let t556 = t39 * t415;
+        let t557 = t45 * t420;
+        let t558 = nalgebra::convert::<f64, T>(4.356002_f64) * t427;
+        let t559 = t349 - t341 - t350 + t354 - t556
+            - ((t480 - t421 - t557 + t486 - t558));
+        let t560 = t106 * t13.1 * t555 + t524 * t13.0 * t559;
+        let t561 = t106 * t13.1 * t559 - t106 * t13.0 * t555;
+        let t562 = t10.0 * t561 - t10.1 * t11.1 * t560;
+        out1[(6, 0)] = t8.1 * t562 + t8.0 * t11.0 * t560 + nu[1] * t257;
+        let t563 = t26 * t428;
+        let t564 = t38 * t442;
+        let t565 = nalgebra::convert::<f64, T>(4.356002_f64) * t457;
+        let t566 = t485;
+        let t567 = t351 + t352 - t563 - ((t566 - t564 - t565));
+        let t568 = t32 * t428;
+        let t569 = t38 * t431;
+        let t570 = nalgebra::convert::<f64, T>(3.131002_f64) * t439;
         (
-            t528,
-            t529,
-            t530,
-            t531,
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
             t538,
             t539,
             t540,
@@ -10345,19 +10557,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t558,
             t559,
             t560,
+            t561,
+            t562,
+            t563,
+            t564,
+            t565,
+            t566,
+            t567,
+            t568,
+            t569,
+            t570,
         )
     };
     let (
-        t561,
-        t562,
-        t563,
-        t564,
-        t565,
-        t566,
-        t567,
-        t568,
-        t569,
-        t570,
         t571,
         t572,
         t573,
@@ -10381,53 +10593,55 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t591,
         t592,
         t593,
+        t594,
+        t595,
+        t596,
+        t597,
+        t598,
+        t599,
+        t600,
+        t601,
+        t602,
+        t603,
+        t604,
     ) = {
-        let t561 = nu[3] * t10.0 * t227;
-        let t562 = t10.1 * t559;
-        let t563 = nu[3] * t10.1 * t228;
-        let t564 = t10.0 * t550;
-        let t565 = (nu[10] * t23.1 * t111 + t23.0 * t430 - t114 * nu[10] * t23.0
-            + nu[3] * t10.1 * t227 + t10.0 * t559 - nu[3] * t10.0 * t228 + t10.1 * t550);
-        let t566 = t227 * t375;
-        let t567 = t228 * t375;
-        let t568 = t550;
-        let t569 = t103 * (t554 - t560);
-        let t570 = t11.1 * t216 * t375;
-        let t571 = t11.0 * t219 * t375;
-        let t572 = t11.1 * t219 * t375;
-        let t573 = t11.0 * t217 * t375;
-        let t574 = t11.0 * t215 * t375;
-        let t575 = t11.1 * t215 * t375;
-        let t576 = t11.1 * t218 * t375;
-        let t577 = nu[4] * t221;
-        let t578 = nu[4] * t220;
-        let t579 = t11.0 * t218 * t375;
-        let t580 = nu[4] * t213;
-        let t581 = nu[4] * t214;
-        let t582 = t11.1 * t214 * t375 - ((t11.0 * t213 * t375 - t11.1 * t214 * t375))
-            - t11.0 * t213 * t375;
-        let t583 = t195 * t378;
-        let t584 = t198 * t377;
-        let t585 = t198 * t378;
-        let t586 = t196 * t377;
-        let t587 = t194 * t377;
-        let t588 = t194 * t378;
-        let t589 = t197 * t378;
-        let t590 = t200 * t379;
-        let t591 = t199 * t379;
-        let t592 = t197 * t377;
-        let t593 = t192 * t379;
+        let t571 = t346 - t342 + t347 - t568 - ((t569 - t432 + t470 - t478 - t570));
+        let t572 = t106 * t15.1 * t567 - t524 * t15.0 * t571;
+        let t573 = t106 * t15.0 * t567 + t106 * t15.1 * t571;
+        let t574 = t11.1 * t13.1 * t572 - t11.0 * t573;
+        let t575 = t10.1 * t574 + t10.0 * t13.0 * t572;
+        let t576 = t11.0 * t13.1 * t572 + t11.1 * t573;
+        out1[(7, 0)] = t8.1 * t575 - t8.0 * t576 + nu[1] * t270;
+        let t577 = t23 * t440;
+        let t578 = t31 * t452;
+        let t579 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t473;
+        let t580 = t477;
+        let t581 = t577 + (t579 - t578 - t580);
+        let t582 = t24 * t440;
+        let t583 = t31 * t443;
+        let t584 = t474 * t449;
+        let t585 = t344 - t343 + t582 - ((t461 - t444 - t583 - t468 - t584));
+        let t586 = t106 * t17.1 * t581 + t524 * t17.0 * t585;
+        let t587 = t106 * t17.1 * t585 - t106 * t17.0 * t581;
+        let t588 = t13.1 * t15.1 * t586 + t13.0 * t587;
+        let t589 = t11.0 * t15.0 * t586 - t11.1 * t588;
+        let t590 = t13.1 * t587 - t13.0 * t15.1 * t586;
+        let t591 = t10.1 * t589 + t10.0 * t590;
+        let t592 = t11.0 * t588 + t11.1 * t15.0 * t586;
+        out1[(8, 0)] = t8.1 * t591 + t8.0 * t592 + nu[1] * t285;
+        let t593 = t21 * t450;
+        let t594 = t593 - ((t455 - t454));
+        let t595 = t451 * t463;
+        let t596 = t467;
+        let t597 = t464 + (t466 - t595 - t596);
+        let t598 = t524 * t20.0 * t594 + t106 * t20.1 * t597;
+        let t599 = t106 * t20.1 * t594 - t106 * t20.0 * t597;
+        let t600 = t15.0 * t599 - t15.1 * t17.1 * t598;
+        let t601 = t13.1 * t600 + t13.0 * t17.0 * t598;
+        let t602 = t15.0 * t17.1 * t598 + t15.1 * t599;
+        let t603 = t11.1 * t601 + t11.0 * t602;
+        let t604 = t13.0 * t600 - t13.1 * t17.0 * t598;
         (
-            t561,
-            t562,
-            t563,
-            t564,
-            t565,
-            t566,
-            t567,
-            t568,
-            t569,
-            t570,
             t571,
             t572,
             t573,
@@ -10451,20 +10665,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t591,
             t592,
             t593,
+            t594,
+            t595,
+            t596,
+            t597,
+            t598,
+            t599,
+            t600,
+            t601,
+            t602,
+            t603,
+            t604,
         )
     };
     let (
-        t594,
-        t595,
-        t596,
-        t597,
-        t598,
-        t599,
-        t600,
-        t601,
-        t602,
-        t603,
-        t604,
         t605,
         t606,
         t607,
@@ -10487,52 +10701,58 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t624,
         t625,
         t626,
+        t627,
+        t628,
+        t629,
+        t630,
+        t631,
+        t632,
+        t633,
+        t634,
+        t635,
+        t636,
     ) = {
-        let t594 = t193 * t379;
-        let t595 = t193 * t378 + t192 * t377 + (t192 * t377 + t193 * t378);
-        let t596 = t175 * t383;
-        let t597 = t178 * t381;
-        let t598 = t178 * t383;
-        let t599 = t176 * t381;
-        let t600 = t174 * t381;
-        let t601 = t174 * t383;
-        let t602 = t177 * t383;
-        let t603 = t180 * t384;
-        let t604 = t179 * t384;
-        let t605 = t177 * t381;
-        let t606 = t172 * t384;
-        let t607 = t173 * t384;
-        let t608 = t474;
-        let t609 = t173 * t383 + t172 * t381 + (t172 * t381 + t173 * t383);
-        let t610 = t152 * t386;
-        let t611 = t155 * t385;
-        let t612 = t155 * t386;
-        let t613 = t153 * t385;
-        let t614 = t151 * t385;
-        let t615 = t151 * t386;
-        let t616 = t154 * t386;
-        let t617 = t157 * t387;
-        let t618 = t156 * t387;
-        let t619 = t154 * t385;
-        let t620 = t149 * t387;
-        let t621 = t150 * t387;
-        let t622 = t103 * (t457 - t475);
-        let t623 = t149 * t385 - t150 * t386 - ((t150 * t386 - t149 * t385));
-        let t624 = t135 * t389;
-        let t625 = t138 * t388;
-        let t626 = t138 * t389;
+        let t605 = t10.1 * t603 + t10.0 * t604;
+        let t606 = t11.0 * t601 - t11.1 * t602;
+        out1[(9, 0)] = t8.1 * t605 - t8.0 * t606 + nu[1] * t304;
+        let t607 = t6 * t380;
+        let t608 = nalgebra::convert::<f64, T>(1.670001_f64) * t393;
+        let t609 = t395;
+        let t610 = (t608 + t609) - t607;
+        let t611 = t91 * t380;
+        let t612 = nalgebra::convert::<f64, T>(1.050001_f64) * t378;
+        let t613 = t336 - t335 - t611 - ((t385 - t389 - t612));
+        out1[(10, 0)] = t106 * t0.1 * t610 - t524 * t0.0 * t613 + nu[1] * t105;
+        let t614 = t4 * nu[11];
+        let t615 = t614 - ((t381 - t382));
+        let t616 = t7 * t3.0 * t380;
+        let t617 = t388;
+        let t618 = t386 + (t616 - t387 - t617);
+        let t619 = t524 * t3.0 * t615 + t106 * t3.1 * t618;
+        out1[(11, 0)] = nu[1] * t0.0 * t94 - t0.1 * t619;
+        out1[(0, 1)] = -(t106 * (t334 + t376 + (t390 - t333 + t396 + t513 + t518)));
+        let t620 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
+            * t3.1 * t3.0
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t97
+            - t98 * nu[11] * t96);
+        let t621 = t100 * t337;
+        let t622 = nu[10] * t0.0 * t6;
+        let t623 = t0.1 * t337;
+        let t624 = t91 * nu[10] * t0.1;
+        let t625 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t20.1
+            * t20.0;
+        let t626 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t627 = t626 * nu[9] * t114;
+        let t628 = t116 * nu[9] * t113;
+        let t629 = t120 * t345;
+        let t630 = t106 * (t628 - t625 - t627 + t629);
+        let t631 = t128 * nu[8] * t17.1 * t17.0 * t127;
+        let t632 = t628 - t625 - t627 - nalgebra::convert::<f64, T>(0.176_f64) * t345;
+        let t633 = t106 * t126 * t632;
+        let t634 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t635 = t634 * nu[8] * t125 * t133;
+        let t636 = t128 * nu[8] * t124 * t133;
         (
-            t594,
-            t595,
-            t596,
-            t597,
-            t598,
-            t599,
-            t600,
-            t601,
-            t602,
-            t603,
-            t604,
             t605,
             t606,
             t607,
@@ -10555,19 +10775,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t624,
             t625,
             t626,
+            t627,
+            t628,
+            t629,
+            t630,
+            t631,
+            t632,
+            t633,
+            t634,
+            t635,
+            t636,
         )
     };
     let (
-        t627,
-        t628,
-        t629,
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
         t637,
         t638,
         t639,
@@ -10591,53 +10811,62 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t657,
         t658,
         t659,
+        t660,
+        t661,
+        t662,
+        t663,
+        t664,
+        t665,
+        t666,
+        t667,
+        t668,
+        t669,
+        t670,
+        t671,
+        t672,
     ) = {
-        let t627 = t136 * t388;
-        let t628 = t134 * t388;
-        let t629 = t134 * t389;
-        let t630 = t137 * t389;
-        let t631 = t140 * t390;
-        let t632 = t139 * t390;
-        let t633 = t137 * t388;
-        let t634 = t132 * t390;
-        let t635 = t146 * t390;
-        let t636 = t132 * t388 - t133 * t389 - ((t146 * t389 - t132 * t388));
-        let t637 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t391;
-        let t638 = t129 * t391;
-        let t639 = t122 * t393;
-        let t640 = t125 * t393;
-        let t641 = t119 * t392;
-        let t642 = t641 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t391
-            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t393;
-        let t643 = t421 - t419 + t640;
-        let t644 = t640 - ((t421 - t419));
-        let t645 = t88 * t391 - t89 * t392 - ((t125 * t392 - t295 * t391));
-        let t646 = t111 * t395;
-        let t647 = t114 * t395;
-        let t648 = t103 * (t432 - t431);
-        let t649 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t395;
-        let t650 = t99 * t24.0 * t395;
-        let t651 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
-        let t652 = t105 * nu[11];
-        let t653 = t104 * t24.1 * t395;
-        let t654 = t423 - t425 + t652;
-        let t655 = t652 - ((t423 - t425));
-        let t656 = t105 * t24.1 * t395 - ((t97 * t24.0 * t395 - t98 * t24.1 * t395))
-            - t325 * t24.0 * t395;
-        let t657 = t7 * t656;
-        let t658 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
-        let t659 = nu[0] * t10.0;
+        let t637 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t638 = t637 * nu[9] * t20.0 + t131 * nu[9] * t20.1;
+        let t639 = t634 * t17.1 * t17.0 * t638;
+        let t640 = (t633 - t631 + t635 - t636 + t639);
+        let t641 = (t628 - t625 - t627);
+        let t642 = t106 * (t629 - t641 + t630 - t631 + t633 + t635 - t636 + t639);
+        let t643 = t128 * nu[7] * t15.1 * t15.0 * t145;
+        let t644 = t629 - t641;
+        let t645 = t630 - t631 + t633 + t635 - t636 + t639 - t644;
+        let t646 = t106 * t144 * t645;
+        let t647 = t634 * nu[7] * t143 * t157;
+        let t648 = t128 * nu[7] * t142 * t157;
+        let t649 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t114;
+        let t650 = t148 * nu[9] * t113;
+        let t651 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t20.1
+            * t20.0;
+        let t652 = t150 * t353;
+        let t653 = t650 - t649 + t651 - t652;
+        let t654 = t131 * nu[9] * t20.0 - t130 * nu[9] * t20.1;
+        let t655 = t17.1 * t653 - nu[8] * t17.0 * t151 - nu[8] * t17.1 * t155
+            + t17.0 * t654;
+        let t656 = t634 * t15.1 * t15.0 * t655;
+        let t657 = t159 * t358;
+        let t658 = t166 * t355;
+        let t659 = t106
+            * (t630 - t640 + t642 - t643 + t646 - t647 + t648 + t656 + t657 - t658);
+        let t660 = t128 * nu[6] * t13.1 * t13.0 * t173;
+        let t661 = t642 - t643 + t646 - t647 + t648 + t656 + t657
+            - ((t630 - t640 - t658));
+        let t662 = t106 * t172 * t661;
+        let t663 = t634 * nu[6] * t171 * t184;
+        let t664 = t128 * nu[6] * t170 * t184;
+        let t665 = nu[8] * t125 * t127;
+        let t666 = nu[8] * t124 * t127;
+        let t667 = t17.1 * t17.0 * t632;
+        let t668 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t669 = t668 * nu[8] * t17.1 * t17.0 * t133;
+        let t670 = t126 * t638;
+        let t671 = t666 - t665 + t667 - t669 - t670;
+        let t672 = nu[8] * t17.1 * t151 + t17.0 * t653 - nu[8] * t17.0 * t155
+            - t17.1 * t654;
         (
-            t627,
-            t628,
-            t629,
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
             t637,
             t638,
             t639,
@@ -10661,22 +10890,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t657,
             t658,
             t659,
+            t660,
+            t661,
+            t662,
+            t663,
+            t664,
+            t665,
+            t666,
+            t667,
+            t668,
+            t669,
+            t670,
+            t671,
+            t672,
         )
     };
     let (
-        t660,
-        t661,
-        t662,
-        t663,
-        t664,
-        t665,
-        t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
         t673,
         t674,
         t675,
@@ -10697,54 +10926,77 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t690,
         t691,
         t692,
+        t693,
+        t694,
+        t695,
+        t696,
+        t697,
+        t698,
+        t699,
+        t700,
+        t701,
+        t702,
+        t703,
+        t704,
+        t705,
+        t706,
+        t707,
     ) = {
-        let t660 = t374 - t659;
-        let t661 = t11.1 * t658;
-        let t662 = t661 - t376;
-        let t663 = nu[2] * t11.1 + t11.0 * t658;
-        let t664 = t13 * nu[4] - t376 + t661;
-        let t665 = t374 + t13 * t11.0 * t375 - t659;
-        let t666 = t14.1 * t665;
-        let t667 = t14.1 * t664 + t14.0 * t665;
-        let t668 = t14.0 * t664;
-        let t669 = t666 - t668;
-        let t670 = t15 * t379 + t666 - t668;
-        let t671 = t663 - t16 * t378;
-        let t672 = t17.1 * t667;
-        let t673 = t17.0 * t671;
-        let t674 = t17.1 * t671;
-        let t675 = t672 + t673;
-        let t676 = t17.0 * t667;
-        let t677 = t674 - t676;
-        let t678 = t672 - t170 * t384 + t673;
-        let t679 = t674 - t16 * t384 - t676;
-        let t680 = t18 * t381 + t15 * t383 - t670;
-        let t681 = t19.1 * t678 - t19.0 * t680;
-        let t682 = t19.1 * t680 + t19.0 * t678;
-        let t683 = t20.1 * t679;
-        let t684 = t20.1 * t681 + t20.0 * t679;
-        let t685 = t20.0 * t681;
-        let t686 = t683 - t685;
-        let t687 = t9 * t390 + t683 - t685;
-        let t688 = t682 - t25 * t389;
-        let t689 = t21.1 * t684 + t21.0 * t688;
-        let t690 = t21.1 * t688 - t21.0 * t684;
-        let t691 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
-        let t692 = nu[0] * t23.0;
+        let t673 = t15.1 * t671 - nu[7] * t15.0 * t176 - nu[7] * t15.1 * t179
+            + t15.0 * t672 - t181 * t355 + t183 * t358;
+        let t674 = t128 * t13.1 * t13.0 * t673;
+        let t675 = (t662 - t660 + t663 - t664 - t674);
+        let t676 = t192 * t360;
+        let t677 = (t646 - t643 - t647 + t648 + t656);
+        let t678 = t106
+            * (t642 - t677 + t657 - t658 + t659 - t660 + t662 + t663 - t664 - t674
+                + t676);
+        let t679 = t128 * nu[5] * t11.1 * t11.0 * t199;
+        let t680 = t659 - t660 + t662 + t663 - t664 - t674
+            - ((t642 - t677 + t657 - t658 + t676));
+        let t681 = t106 * t198 * t680;
+        let t682 = t634 * nu[5] * t197 * t209;
+        let t683 = t128 * nu[5] * t196 * t209;
+        let t684 = t202 * t363;
+        let t685 = (nu[7] * t142 * t145 - nu[7] * t143 * t145 + t15.1 * t15.0 * t645
+            + t668 * nu[7] * t15.1 * t15.0 * t157 - t144 * t655);
+        let t686 = t685 + t684;
+        let t687 = (nu[7] * t15.1 * t176 + t15.0 * t671 - nu[7] * t15.0 * t179
+            - t15.1 * t672);
+        let t688 = t206 * t363;
+        let t689 = t688 - t687;
+        let t690 = (nu[6] * t13.0 * t203 + t13.1 * t686 + nu[6] * t13.1 * t207
+            + t13.0 * t689) - t684;
+        let t691 = t128 * t11.1 * t11.0 * t690;
+        let t692 = t211 * t372;
+        let t693 = t106
+            * (t659 - t675 + t676 + t678 - t679 + t681 + t682 - t683 - t691 + t692);
+        let t694 = t659 - t675 + t676;
+        let t695 = nu[6] * t171 * t173;
+        let t696 = nu[6] * t170 * t173;
+        let t697 = t13.1 * t13.0 * t661;
+        let t698 = t668 * nu[6] * t13.1 * t13.0 * t184;
+        let t699 = t172 * t673;
+        let t700 = t202 * t372;
+        let t701 = t696 - t695 + t697 - t698 + t699 - t700;
+        let t702 = nu[6] * t13.1 * t203 - t13.0 * t686 - nu[6] * t13.0 * t207
+            + t13.1 * t689;
+        let t703 = (t106 * t221 * (t678 - t679 + t681 + t682 - t683 - t691 + t692 - t694)
+            - t128 * nu[4] * t10.1 * t10.0 * t222 + t634 * nu[4] * t220 * t230
+            - t128 * nu[4] * t219 * t230
+            - t128 * t10.1 * t10.0
+                * (t229 * t365
+                    - ((t11.1 * t701 - nu[5] * t11.0 * t224 + nu[5] * t11.1 * t227
+                        + t11.0 * t702))));
+        let t704 = nu[3] * t8.0 * t55;
+        let t705 = t8.1 * t374;
+        let t706 = nu[3] * t8.1 * t59;
+        let t707 = t8.0 * t375;
+        out1[(1, 1)] = t106
+            * (t621 - t620 + t102 * (t623 - t622 - t624) + t693 - t703
+                + t232 * (t705 - t704 - t706 - t707)
+                - t236 * (t623 - t622 - t624 - t704 + t705 - t706 - t707));
         (
-            t660,
-            t661,
-            t662,
-            t663,
-            t664,
-            t665,
-            t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
-            t672,
             t673,
             t674,
             t675,
@@ -10765,24 +11017,24 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t690,
             t691,
             t692,
+            t693,
+            t694,
+            t695,
+            t696,
+            t697,
+            t698,
+            t699,
+            t700,
+            t701,
+            t702,
+            t703,
+            t704,
+            t705,
+            t706,
+            t707,
         )
     };
     let (
-        t693,
-        t694,
-        t695,
-        t696,
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
         t708,
         t709,
         t710,
@@ -10801,58 +11053,64 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t723,
         t724,
         t725,
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
+        t731,
+        t732,
+        t733,
+        t734,
+        t735,
+        t736,
+        t737,
+        t738,
+        t739,
+        t740,
+        t741,
+        t742,
     ) = {
-        let t693 = t394 + t692;
-        let t694 = nalgebra::convert::<f64, T>(0.08_f64) * t395 - t394 - t692;
-        let t695 = t24.1 * t691 - nu[2] * t24.0;
-        let t696 = t49 * t660;
-        let t697 = t338 * t663;
-        let t698 = t340 * t663;
-        let t699 = t341 * t669;
-        let t700 = t342 * t670;
-        let t701 = t343 * t677;
-        let t702 = t72 * t679;
-        let t703 = t344 * t682;
-        let t704 = t3 * t679;
-        let t705 = t347 * t682;
-        let t706 = t348 * t686;
-        let t707 = t125 * t687;
-        let t708 = t90 * t689;
-        let t709 = t88 * t687;
-        let t710 = t91 * t391 - t93 * t392 - t418 + t707 - t129 * t690;
-        let t711 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t392 - t93 * t391
-            - t95 * t393 + t708 + t709;
-        let t712 = t421 + t5 * t689;
-        let t713 = t5 * t690;
-        let t714 = t713 - ((t90 * t391 - t420));
-        let t715 = (t88 * t392 + t125 * t391) + t349 * t687;
-        let t716 = t99 * t695;
-        let t717 = t325 * t694;
-        let t718 = t8 * (nu[2] * t24.1 + t24.0 * t691);
-        let t719 = (t114 * t24.0 * t395 + t424) - t718;
-        let t720 = t24.1 * (t8 * t695 - t425);
-        let t721 = t24.0 * t719;
-        let t722 = t96 * t395 + (t325 * t24.1 * t395 + t98 * t24.0 * t395) - t6 * t693
-            + t8 * t694;
-        let t723 = t23.0 * (t6 * t691 + t720 - t721);
-        let t724 = t23.1 * t722;
-        let t725 = t21.1 * t710;
+        out1[(3, 1)] = t106
+            * (t693 - t703 + t59 * t516 + t55 * t399 + (t55 * t399 + t59 * t516))
+            - nu[0] * t235 + t239 * (t106 * t8.1 * t527 - t106 * t8.0 * t523);
+        let t708 = nu[5] * t197 * t199;
+        let t709 = nu[5] * t196 * t199;
+        let t710 = t11.1 * t11.0 * t680;
+        let t711 = t668 * nu[5] * t11.1 * t11.0 * t209;
+        let t712 = t198 * t690;
+        let t713 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t107 + t195 - t320
+            + t212;
+        let t714 = t10.1 * t713 * t397;
+        let t715 = nu[4] * t246;
+        let t716 = t48 * t516;
+        let t717 = t10.1 * t213 * t397;
+        let t718 = t10.0 * t230 * t397;
+        let t719 = t58 * t404;
+        let t720 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t721 = t109 * t430;
+        let t722 = t174 * t420;
+        let t723 = t201 * t415;
+        let t724 = t500 * t437;
+        let t725 = t416 * t491;
+        let t726 = t110 * t442;
+        let t727 = t146 * t431;
+        let t728 = t175 * t428;
+        let t729 = t27 * t448;
+        let t730 = t429 * t457;
+        let t731 = t111 * t452;
+        let t732 = t129 * t443;
+        let t733 = t147 * t440;
+        let t734 = t482 * t457;
+        let t735 = t441 * t473;
+        let t736 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t737 = t130 * t450;
+        let t738 = t21 * t475;
+        let t739 = t736 * t463 - t149 * t453 - t737 + t738 - t451 * t465;
+        let t740 = t20.1 * t739;
+        let t741 = t462 * t459;
+        let t742 = t19 * t475;
         (
-            t693,
-            t694,
-            t695,
-            t696,
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
             t708,
             t709,
             t710,
@@ -10871,89 +11129,6 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t723,
             t724,
             t725,
-        )
-    };
-    let (
-        t726,
-        t727,
-        t728,
-        t729,
-        t730,
-        t731,
-        t732,
-        t733,
-        t734,
-        t735,
-        t736,
-        t737,
-        t738,
-        t739,
-        t740,
-        t741,
-        t742,
-        t743,
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
-        t754,
-        t755,
-        t756,
-        t757,
-        t758,
-    ) = {
-        let t726 = t21.0 * t711;
-        let t727 = t21.1 * t712;
-        let t728 = t21.0 * t712;
-        let t729 = t21.1 * t714;
-        let t730 = t21.0 * t714;
-        let t731 = t414 + t415 - t416 - t705 + t706 + t725 - t726;
-        let t732 = t85 * t388 + t83 * t389 - t87 * t390 - t81 * t684 - t80 * t682
-            - ((t92 * t393 - t94 * t391 - t95 * t392 + t88 * t690 + t125 * t689))
-            - t25 * (t728 + t729);
-        let t733 = t4 * t684 - t417 + t727 - t730;
-        let t734 = (t81 * t388 + nalgebra::convert::<f64, T>(0.09996_f64) * t390)
-            + t4 * t686 + t715;
-        let t735 = t20.1 * t731;
-        let t736 = t20.0 * t732;
-        let t737 = t20.1 * t733;
-        let t738 = t20.0 * t733;
-        let t739 = t20.1 * t734;
-        let t740 = t20.0 * t734;
-        let t741 = t409 + t410 - t411 + t702 - t703 + t735 - t736;
-        let t742 = t79 * t387 - t77 * t385 - t75 * t386 - t73 * t681 + t345 * t679
-            - ((t84 * t390 - t86 * t388 - t87 * t389 + t80 * t686 + t347 * t684
-                + t21.0 * t710 + t21.1 * t711 + t25 * t715));
-        let t743 = t3 * t681 - t412 + t737 - t740;
-        let t744 = (t345 * t387 - t73 * t385) + t3 * t682
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t682
-                - ((t80 * t389 + t347 * t388)) + t728 + t729);
-        let t745 = t19.1 * t741;
-        let t746 = t19.0 * t742;
-        let t747 = t19.1 * t743;
-        let t748 = t19.0 * t744;
-        let t749 = t19.0 * t743 - t19.1 * t744;
-        let t750 = t170 * t749;
-        let t751 = t405 + t406 + t407 - t700 - t701 + t745 - t746 - t750;
-        let t752 = t68 * t381 + t66 * t383 - t70 * t384 - t78 * t385 - t79 * t386
-            + t76 * t387 + t64 * t675 - t62 * t670 + t71 * t682 - t346 * t681
-            + t20.0 * t731 + t20.1 * t732 - t16 * t749;
-        let t753 = t2 * t675 - t408 + t747 + t748;
-        let t754 = t2 * t677
-            - ((t64 * t381 + nalgebra::convert::<f64, T>(0.1908284_f64) * t384)) - t413
-            + t704 + t738 + t739;
-        let t755 = (t62 * t383 + t342 * t381)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t670 - t749;
-        let t756 = t17.1 * t751;
-        let t757 = t17.0 * t752;
-        let t758 = t17.1 * t753;
-        (
             t726,
             t727,
             t728,
@@ -10971,25 +11146,25 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t740,
             t741,
             t742,
-            t743,
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
-            t754,
-            t755,
-            t756,
-            t757,
-            t758,
         )
     };
     let (
+        t743,
+        t744,
+        t745,
+        t746,
+        t747,
+        t748,
+        t749,
+        t750,
+        t751,
+        t752,
+        t753,
+        t754,
+        t755,
+        t756,
+        t757,
+        t758,
         t759,
         t760,
         t761,
@@ -11010,66 +11185,75 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t776,
         t777,
         t778,
-        t779,
-        t780,
-        t781,
-        t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
     ) = {
-        let t759 = t17.0 * t753;
-        let t760 = t17.1 * t754;
-        let t761 = t17.0 * t754;
-        let t762 = t57 * t378 - t59 * t377 - t61 * t379 - t55 * t667 - t53 * t663
-            - ((t69 * t381 - t70 * t383 + t67 * t384 - t62 * t677 - t342 * t675
-                - ((t19.0 * t741 + t19.1 * t742)) - t16 * (t704 - t413 + t738 + t739)
-                - t170 * (t747 + t748))) - t16 * (t759 + t760);
-        let t763 = t1 * t667 - t404 + t758 - t761;
-        let t764 = (t55 * t377 + nalgebra::convert::<f64, T>(0.08877_f64) * t379)
-            + t1 * t669 - t755;
-        let t765 = t14.1 * (t401 - t402 - t403 + t698 + t699 + t756 - t757);
-        let t766 = t14.0 * t762;
-        let t767 = t14.1 * t763;
-        let t768 = t14.0 * t763;
-        let t769 = t14.1 * t764;
-        let t770 = t14.0 * t764;
-        let t771 = t12 * (t768 + t769);
-        let t772 = (t339 * nu[4] - t338 * t11.0 * t375) + t0 * t663
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t663
-                - ((t53 * t378 - t340 * t377)) + t759 + t760);
-        let t773 = t11.1 * (t0 * t662 - t400 + t767 - t770);
-        let t774 = t11.0 * t772;
-        let t775 = t47 * t375 - ((t339 * t11.1 * t375 - t49 * t11.0 * t375)) + t768
-            + t769 + nalgebra::convert::<f64, T>(5.616_f64) * t660;
-        let t776 = t10.0
-            * (nalgebra::convert::<f64, T>(4.97_f64) * t658 - t396 + t773 + t774);
-        let t777 = t10.1 * t775;
-        let t778 = nalgebra::convert::<f64, T>(16.787002_f64) * t660;
-        let t779 = t775;
-        let t780 = t778 - t566 - t568 - t779;
-        let t781 = t566 + t568 + (t778 - t779);
-        let t782 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t658;
-        let t783 = t556 - t396 - t555 + t557 + t558 - t567 + t773 + t774 - t782;
-        let t784 = t556 - t555 + t557 + t558 - t567 - ((t773 - t396 + t774 - t782));
-        let t785 = t215 * t662;
-        let t786 = t215 * t663;
-        let t787 = nalgebra::convert::<f64, T>(11.817002_f64) * t663;
-        let t788 = t213 * t660;
-        let t789 = t214 * t660;
-        let t790 = (t337 * t11.0 * t375
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t375
-            + t52 * nu[4] + t50 * t662 + t339 * t660
-            - ((t58 * t379 - t60 * t377 - t61 * t378 + t53 * t669 - t340 * t667
-                + t17.0 * t751 + t17.1 * t752 - t16 * t755)));
-        let t791 = t772;
+        let t743 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t453 - t149 * t463
+            - t153 * t450 + t741 + t742;
+        let t744 = t20.0 * t743;
+        let t745 = t731 + t732 - t733 - t734 + t735 + t740 - t744;
+        let t746 = t17.1 * t745;
+        let t747 = t129 * t452 + t119 * t443 - t152 * t440 - t28 * t449 - t18 * t457
+            - ((t331 * t450 - t130 * t463 - t153 * t453 + t19 * t465 + t21 * t459))
+            - t150 * (t483 + t484);
+        let t748 = t17.0 * t747;
+        let t749 = t726 + t727 - t728 + t729 - t730 + t746 - t748;
+        let t750 = t15.1 * t749;
+        let t751 = t177 * t428 - t146 * t442 - t136 * t431 - t36 * t439 + t481 * t448
+            - ((t137 * t440 - t147 * t452 - t152 * t443 + t18 * t473 + t482 * t449
+                + t20.0 * t739 + t20.1 * t743 + t150 * t476));
+        let t752 = t15.0 * t751;
+        let t753 = t181 * t501;
+        let t754 = t721 + t722 + t723 - t724 - t725 + t750 - t752 - t753;
+        let t755 = t174 * t430 + t162 * t420 - t204 * t415 - t175 * t442 - t177 * t431
+            + t163 * t428 + t43 * t427 - t14 * t437 + t16 * t457 - t489 * t439
+            + t17.0 * t745 + t17.1 * t747 - t202 * t501;
+        let t756 = (t720 * t10.0 * t397
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t10.1 * t397
+            + t243 * nu[4] + t56 * t404 + t507 * t516
+            - ((t214 * t405 - t223 * t418 - t225 * t407 + t12 * t499 - t508 * t414
+                + t13.0 * t754 + t13.1 * t755 - t202 * t502)));
+        let t757 = (nu[5] * t11.1 * t224 + t11.0 * t701 + nu[5] * t11.0 * t227
+            - t11.1 * t702);
+        let t758 = t229 * t375;
+        let t759 = nu[4] * t242;
+        let t760 = t10.0 * t713 * t397;
+        let t761 = t53 * t516;
+        let t762 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t10.0 * t397;
+        let t763 = t720 * t10.1 * t397;
+        let t764 = t241 * nu[4];
+        let t765 = t10.1 * t230 * t397;
+        let t766 = t10.0 * t217 * t397;
+        let t767 = t49 * t516;
+        let t768 = t506 * t424;
+        let t769 = t108 * t418;
+        let t770 = t200 * t407;
+        let t771 = t223 * t405;
+        let t772 = t508 * t424;
+        let t773 = t406 * t499;
+        let t774 = t13.1 * t754;
+        let t775 = t13.0 * t755;
+        let t776 = t11.1 * (t769 - t770 - t771 + t772 + t773 + t774 - t775);
+        let t777 = t187 * t407 - t200 * t418 - t225 * t405 - t50 * t414 - t12 * t424
+            - ((t201 * t430 - t204 * t420 + t189 * t415 - t14 * t491 - t500 * t427
+                - ((t15.0 * t749 + t15.1 * t751)) - t202 * (t492 - t490 + t493 + t494)
+                - t181 * (t480 + t486))) - t202 * (t509 + t510);
+        let t778 = t11.0 * t777;
         (
+            t743,
+            t744,
+            t745,
+            t746,
+            t747,
+            t748,
+            t749,
+            t750,
+            t751,
+            t752,
+            t753,
+            t754,
+            t755,
+            t756,
+            t757,
+            t758,
             t759,
             t760,
             t761,
@@ -11090,22 +11274,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t776,
             t777,
             t778,
-            t779,
-            t780,
-            t781,
-            t782,
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
         )
     };
     let (
+        t779,
+        t780,
+        t781,
+        t782,
+        t783,
+        t784,
+        t785,
+        t786,
+        t787,
+        t788,
+        t789,
+        t790,
+        t791,
         t792,
         t793,
         t794,
@@ -11127,75 +11311,69 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t810,
         t811,
         t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
     ) = {
-        let t792 = t518 + t519 - t520 + t521 + t574 - t580 - t787 + t791;
-        let t793 = t518 + t519 - t520 + t521 - t580 - ((t574 - t787 + t791));
-        let t794 = nalgebra::convert::<f64, T>(11.171002_f64) * t662;
-        let t795 = t546 - t400 - t545 - t547 - t548 + t575 + t581 + t767 - t770 - t794;
-        let t796 = t546 - t545 - t547 - t548 + t581
-            - ((t575 - t400 + t767 - t770 - t794));
-        let t797 = t103 * t11.1 * t792 - t352 * t11.0 * t795;
-        let t798 = (t103 * t11.0
-            * (t541 - t540 + t542 - t543 + t544 - t570 + t571 - t576 - t577 + t785 - t788
-                - t790)
-            + t103 * t11.1
-                * (t398 - t397 + t399 - t551 + t553 - t572 + t573 + t578 + t579 - t696
-                    + t697 + t765 - t766 - t771 - t786 + t789));
-        let t799 = t103 * t11.1 * t793 - t352 * t11.0 * t796;
-        let t800 = (t103 * t11.0
-            * (t541 - t540 + t542 - t543 + t544 - t576 - t577 - t788
-                - ((t571 - t570 + t785 - t790)))
-            + t103 * t11.1
-                * (t553 - t551 + t578 + t579 + t789
-                    - ((t398 - t397 + t399 - t572 + t573 - t696 + t697 + t765 - t766
-                        - t771 - t786))));
-        let t801 = t194 * t667;
-        let t802 = t194 * t669;
-        let t803 = nalgebra::convert::<f64, T>(11.171002_f64) * t669;
-        let t804 = t192 * t663;
-        let t805 = t193 * t663;
-        let t806 = t762;
-        let t807 = t764;
-        let t808 = t511 - t510 + t512 - t513 + t514 - t531 + t583 - t584 + t589 + t590
-            + t801 - t804 - t806;
-        let t809 = t511 - t510 + t512 - t513 + t514 - t531 + t589 + t590 - t804
-            - ((t583 - t584 + t801 - t806));
-        let t810 = t401 - t402 - t403 - t527 + t585 - t586 + t591 - t592 + t698 + t699
-            + t756 - t757 + t802 - t805;
-        let t811 = t591 - t527 - t592 - t805
-            - ((t401 - t402 - t403 + t585 - t586 + t698 + t699 + t756 - t757 + t802));
-        let t812 = t803 - t494 - t587 - t593 - t807;
-        let t813 = t494 + t593 + (t803 - t587 - t807);
-        let t814 = nalgebra::convert::<f64, T>(7.943002_f64) * t667;
-        let t815 = t517 - t404 - t516 - t522 - t523 - t588 - t594 + t758 - t761 - t814;
-        let t816 = t517 - t516 - t522 - t523 - t594
-            - ((t758 - t404 - t588 - t761 - t814));
-        let t817 = t103 * t14.1 * t812 - t352 * t14.0 * t815;
-        let t818 = t103 * t14.0 * t812 + t103 * t14.1 * t815;
-        let t819 = t103 * t14.1 * t813 + t352 * t14.0 * t816;
-        let t820 = t103 * t14.1 * t816 - t103 * t14.0 * t813;
-        let t821 = t103 * t11.0 * t595 + t11.1 * t817;
-        let t822 = (t11.0 * (t103 * t14.1 * t808 - t352 * t14.0 * t810 - t12 * t818)
-            - t352 * t11.1 * t529);
-        let t823 = (t11.0 * (t103 * t14.1 * t809 - t352 * t14.0 * t811 - t12 * t820)
-            - t352 * t11.1
-                * (t504 - t526 + t528 - t200 * t377 - t199 * t378 + t193 * t669
-                    + t192 * t667
-                    - ((t199 * t378 + t200 * t377 - t192 * t667 - t193 * t669))));
-        let t824 = t174 * t675;
+        let t779 = t249 * (t514 + t515);
+        let t780 = t58 * t424;
+        let t781 = (t106 * t10.0
+            * (t709 - t708 + t710 - t711 + t712 - t714 - t715 - t716
+                - ((t718 - t717 + t719 - t756)))
+            + t106 * t10.1
+                * (t758 - t757 + t759 + t760 + t761
+                    - ((t763 - t762 + t764 - t765 + t766 - t767 + t768 + t776 - t778
+                        - t779 - t780))));
+        out1[(4, 1)] = t239 * t8.0 * t537 - t781 - nu[0] * t8.0 * t62;
+        let t782 = t216 * t407;
+        let t783 = t227 * t405;
+        let t784 = t41 * t424;
+        let t785 = t186 * t407;
+        let t786 = t209 * t418;
+        let t787 = t52 * t414;
+        let t788 = t777;
+        let t789 = t696 - t695 + t697 - t698 + t699 - t700 + t782 + t783 - t784
+            - ((t785 - t786 + t787 - t788));
+        let t790 = t702;
+        let t791 = t224 * t405;
+        let t792 = t216 * t418;
+        let t793 = t46 * t424;
+        let t794 = t209 * t407;
+        let t795 = t194 * t418;
+        let t796 = t52 * t499;
+        let t797 = t791 - t790 - t792 - t793
+            - ((t769 - t770 - t771 + t794 - t795 + t772 + t773 + t774 - t775 + t796));
+        let t798 = (t10.0 * (t106 * t11.1 * t789 - t524 * t11.0 * t797 - t249 * t549)
+            - t524 * t10.1
+                * (t659 - t675 + t676 - t227 * t418 - t224 * t407 + t46 * t499
+                    + t41 * t414
+                    - ((t224 * t407 + t227 * t418 - t41 * t414 - t46 * t499))));
+        out1[(5, 1)] = t239 * (t8.1 * t549 - t8.0 * t10.1 * t548) - t798 - nu[0] * t252;
+        let t799 = t191 * t420;
+        let t800 = t207 * t415;
+        let t801 = t34 * t437;
+        let t802 = t161 * t420;
+        let t803 = t184 * t430;
+        let t804 = t45 * t427;
+        let t805 = t755;
+        let t806 = t799 - t685 - t684 - t800 + t801 - ((t802 - t803 + t804 - t805));
+        let t807 = t203 * t415;
+        let t808 = t191 * t430;
+        let t809 = t39 * t437;
+        let t810 = t184 * t420;
+        let t811 = t168 * t430;
+        let t812 = t45 * t491;
         (
+            t779,
+            t780,
+            t781,
+            t782,
+            t783,
+            t784,
+            t785,
+            t786,
+            t787,
+            t788,
+            t789,
+            t790,
+            t791,
             t792,
             t793,
             t794,
@@ -11217,21 +11395,21 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t810,
             t811,
             t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
         )
     };
     let (
+        t813,
+        t814,
+        t815,
+        t816,
+        t817,
+        t818,
+        t819,
+        t820,
+        t821,
+        t822,
+        t823,
+        t824,
         t825,
         t826,
         t827,
@@ -11254,61 +11432,67 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t844,
         t845,
         t846,
-        t847,
-        t848,
-        t849,
-        t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
     ) = {
-        let t825 = t174 * t677;
-        let t826 = nalgebra::convert::<f64, T>(7.943002_f64) * t677;
-        let t827 = t172 * t670;
-        let t828 = t173 * t670;
-        let t829 = t752;
-        let t830 = t754;
-        let t831 = t596 - t492 - t499 - t597 + t602 - t603 + t824 + t827 - t829;
-        let t832 = t602 - t492 - t499 - t603 + t827 - ((t596 - t597 + t824 - t829));
-        let t833 = t405 + t406 + t407 - t493 + t501 + t598 - t599 + t604 - t605 - t700
-            - t701 + t745 - t746 - t750 + t825 + t828;
-        let t834 = t501 - t493 + t604 - t605 + t828
-            - ((t405 + t406 + t407 + t598 - t599 - t700 - t701 + t745 - t746 - t750
-                + t825));
-        let t835 = t826 - t600 - t606 - t608 - t830;
-        let t836 = t606 + t608 + (t826 - t600 - t830);
-        let t837 = nalgebra::convert::<f64, T>(4.356002_f64) * t675;
-        let t838 = t486 - t408 - t485 - t487 + t488 - t601 - t607 + t747 + t748 - t837;
-        let t839 = t486 - t485 - t487 + t488 - t607
-            - ((t747 - t408 - t601 + t748 - t837));
-        let t840 = t103 * t17.1 * t831 - t352 * t17.0 * t833;
-        let t841 = t103 * t17.1 * t835 - t352 * t17.0 * t838;
-        let t842 = t103 * t17.0 * t835 + t103 * t17.1 * t838;
-        let t843 = t352 * t497 + t16 * t842;
-        let t844 = t103 * t17.0 * t831 - t353 * t609 + t103 * t17.1 * t833;
-        let t845 = t103 * t17.0 * t832;
-        let t846 = t103 * t17.1 * t834;
-        let t847 = t103 * t17.1 * t832 - t352 * t17.0 * t834;
-        let t848 = t103 * t17.1 * t836 + t352 * t17.0 * t839;
-        let t849 = t103 * t17.1 * t839 - t103 * t17.0 * t836;
-        let t850 = t352
-            * (t479 - t491 + t495 - t496 + t180 * t381 - t179 * t383 + t173 * t677
-                + t172 * t675
-                - ((t179 * t383 - t180 * t381 - t172 * t675 - t173 * t677)))
-            + t16 * t849;
-        let t851 = t103 * t14.0 * t609 + t14.1 * t841;
-        let t852 = t14.0 * t841 - t352 * t14.1 * t609;
-        let t853 = t11.1 * t851 + t11.0 * t842;
-        let t854 = (t11.0 * (t14.1 * t840 + t14.0 * t843 - t12 * t852) - t11.1 * t844);
-        let t855 = t11.0 * t849 - t11.1 * t14.1 * t848;
-        let t856 = (t11.0 * (t14.1 * t847 + t14.0 * t850 + t12 * t14.0 * t848)
-            - t11.1 * (t845 + t846));
-        let t857 = t151 * t681;
+        let t813 = t688 - t687 + t807 - t808 + t809
+            - ((t721 + t722 + t723 + t810 - t811 - t724 - t725 + t750 - t752 - t753
+                + t812));
+        let t814 = t106 * t13.1 * t806 - t524 * t13.0 * t813;
+        let t815 = t524
+            * (t642 - t677 + t657 - t658 + t207 * t430 - t203 * t420 + t39 * t491
+                + t34 * t427 - ((t203 * t420 - t207 * t430 - t34 * t427 - t39 * t491)))
+            + t202 * t561;
+        let t816 = t106 * t13.0 * t806;
+        let t817 = t106 * t13.1 * t813;
+        let t818 = (t10.0 * (t11.1 * t814 + t11.0 * t815 + t249 * t11.0 * t560)
+            - t10.1 * (t816 + t817));
+        out1[(6, 1)] = t239 * (t8.0 * t562 - t8.1 * t11.0 * t560) - t818 - nu[0] * t257;
+        let t819 = t165 * t431;
+        let t820 = t179 * t428;
+        let t821 = t26 * t448;
+        let t822 = t135 * t431;
+        let t823 = t157 * t442;
+        let t824 = t38 * t439;
+        let t825 = t751;
+        let t826 = t666 - t665 + t667 - t669 - t670 - t819 - t820 - t821
+            - ((t823 - t822 + t824 - t825));
+        let t827 = t672;
+        let t828 = t176 * t428;
+        let t829 = t165 * t442;
+        let t830 = t32 * t448;
+        let t831 = t157 * t431;
+        let t832 = t140 * t442;
+        let t833 = t38 * t457;
+        let t834 = t828 - t827 - t829 - t830
+            - ((t726 + t727 - t728 + t831 - t832 + t729 - t730 + t746 - t748 - t833));
+        let t835 = t106 * t15.1 * t826 - t524 * t15.0 * t834 - t181 * t573;
+        let t836 = t106
+            * (t630 - t640 + t179 * t442 + t176 * t431 - t32 * t457 + t26 * t439
+                - ((t32 * t457 - t176 * t431 - t179 * t442 - t26 * t439))) - t202 * t573;
+        let t837 = t13.1 * t835 - t13.0 * t836;
+        let t838 = (t106 * t15.0 * t826 + t106 * t15.1 * t834);
+        let t839 = t181 * t572;
+        let t840 = (t838 + t839) - t202 * t13.0 * t572;
+        let t841 = t183 * t573;
+        let t842 = t13.0 * t835;
+        let t843 = t13.1 * t836;
+        let t844 = (t10.0 * (t11.1 * t837 - t11.0 * t840 - t249 * t576)
+            - t10.1 * (t841 + t842 + t843));
+        out1[(7, 1)] = t239 * (t8.0 * t575 + t8.1 * t576) - t844 - nu[0] * t270;
+        let t845 = t139 * t443;
+        let t846 = t155 * t440;
         (
+            t813,
+            t814,
+            t815,
+            t816,
+            t817,
+            t818,
+            t819,
+            t820,
+            t821,
+            t822,
+            t823,
+            t824,
             t825,
             t826,
             t827,
@@ -11331,20 +11515,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t844,
             t845,
             t846,
-            t847,
-            t848,
-            t849,
-            t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
         )
     };
     let (
+        t847,
+        t848,
+        t849,
+        t850,
+        t851,
+        t852,
+        t853,
+        t854,
+        t855,
+        t856,
+        t857,
         t858,
         t859,
         t860,
@@ -11369,58 +11553,59 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t879,
         t880,
         t881,
-        t882,
-        t883,
-        t884,
-        t885,
-        t886,
-        t887,
-        t888,
-        t889,
-        t890,
     ) = {
-        let t858 = t151 * t682;
-        let t859 = nalgebra::convert::<f64, T>(4.356002_f64) * t682;
-        let t860 = t149 * t679;
-        let t861 = t150 * t679;
-        let t862 = t742;
-        let t863 = t744;
-        let t864 = t464 - t463 + t465 - t466 - t467 - t610 + t611 - t616 - t617 + t857
-            - t860 - t862;
-        let t865 = t464 - t463 + t465 - t466 - t467 - t616 - t617 - t860
-            - ((t611 - t610 + t857 - t862));
-        let t866 = t409 + t410 - t411 - t477 + t612 - t613 + t618 - t619 + t702 - t703
-            + t735 - t736 - t858 - t861;
-        let t867 = t618 - t477 - t619 - t861
-            - ((t409 + t410 - t411 + t612 - t613 + t702 - t703 + t735 - t736 - t858));
-        let t868 = t445 + t446 - t614 - t620 - t859 + t863;
-        let t869 = t445 + t446 - t620 - ((t863 - t614 - t859));
-        let t870 = nalgebra::convert::<f64, T>(3.131002_f64) * t681;
-        let t871 = t471 - t412 - t470 + t472 + t615 - t621 + t737 - t740 - t870;
-        let t872 = t471 - t470 + t472 - t621 - ((t615 - t412 + t737 - t740 - t870));
-        let t873 = t103 * t19.1 * t868 - t352 * t19.0 * t871;
-        let t874 = t103 * t19.0 * t868 + t103 * t19.1 * t871;
-        let t875 = t103 * t19.1 * t864 - t352 * t19.0 * t866 - t170 * t874;
-        let t876 = t622 - t16 * t874;
-        let t877 = t353 * t623 + (t103 * t19.0 * t864 + t103 * t19.1 * t866)
-            + t170 * t873;
-        let t878 = t103 * t19.1 * t869 - t352 * t19.0 * t872;
-        let t879 = t103 * t19.0 * t869 + t103 * t19.1 * t872;
-        let t880 = (t103 * t19.0 * t865 + t103 * t19.1 * t867);
-        let t881 = t15 * t879;
-        let t882 = t170 * t878;
-        let t883 = t103 * t19.1 * t865 - t352 * t19.0 * t867 - t170 * t879;
-        let t884 = t103
-            * (t457 - t475 + t157 * t385 + t156 * t386 - t150 * t682 + t149 * t681
-                - ((t150 * t682 - t156 * t386 - t157 * t385 - t149 * t681)))
-            - t16 * t879;
-        let t885 = t17.1 * t875 - t17.0 * t876;
-        let t886 = t17.1 * t873 - t352 * t17.0 * t623;
-        let t887 = t103 * t17.1 * t623 + t17.0 * t873;
-        let t888 = t877 - t16 * t887;
-        let t889 = t15 * t874 + t17.0 * t875 + t17.1 * t876;
-        let t890 = t17.0 * t883;
+        let t847 = t23 * t457;
+        let t848 = t118 * t443;
+        let t849 = t133 * t452;
+        let t850 = t31 * t449;
+        let t851 = t747;
+        let t852 = t650 - t649 + t651 - t652 + t845 - t846 - t847
+            - ((t848 - t849 + t850 - t851));
+        let t853 = t654;
+        let t854 = t151 * t440;
+        let t855 = t139 * t452;
+        let t856 = t133 * t443;
+        let t857 = t122 * t452;
+        let t858 = t31 * t473;
+        let t859 = t854 - t853 - t855 + t37 * t457
+            - ((t731 + t732 - t733 + t856 - t857 - t734 + t735 + t740 - t744 + t858));
+        let t860 = t106 * t17.1 * t852 - t524 * t17.0 * t859;
+        let t861 = t629 - t641 + t155 * t452 - t151 * t443 - t37 * t473 + t23 * t449
+            - ((t151 * t443 - t155 * t452 - t23 * t449 + t24 * t473));
+        let t862 = t15.1 * t860 + t106 * t15.0 * t861 + t181 * t15.0 * t586;
+        let t863 = t106 * t17.0 * t852;
+        let t864 = t106 * t17.1 * t859;
+        let t865 = t863 + t864 + t202 * t15.0 * t586;
+        let t866 = t13.1 * t862 - t13.0 * t865;
+        let t867 = (t15.0 * t860 - t524 * t15.1 * t861);
+        let t868 = t202 * t587;
+        let t869 = t181 * t15.1 * t586;
+        let t870 = (t869 - t867 - t868) + t202 * t590;
+        let t871 = t183 * t15.0 * t586;
+        let t872 = t13.0 * t862;
+        let t873 = t13.1 * t865;
+        let t874 = (t10.0 * (t11.1 * t866 + t11.0 * t870 + t249 * t592)
+            - t10.1 * (t872 - t871 + t873));
+        out1[(8, 1)] = t239 * (t8.0 * t591 - t8.1 * t592) - t874 - nu[0] * t285;
+        let t875 = t131 * t450;
+        let t876 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t463;
+        let t877 = t743;
+        let t878 = t331 * t453 + t875 + t742 - ((t736 * t453 + t876 + t741 - t877));
+        let t879 = t626 * t453;
+        let t880 = t737 + t287 * t463 + t29 * t475 + (t148 * t463 - t737 - t879 + t738);
+        let t881 = t106 * t20.1 * t878 + t524 * t20.0 * t880;
         (
+            t847,
+            t848,
+            t849,
+            t850,
+            t851,
+            t852,
+            t853,
+            t854,
+            t855,
+            t856,
+            t857,
             t858,
             t859,
             t860,
@@ -11445,18 +11630,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t879,
             t880,
             t881,
-            t882,
-            t883,
-            t884,
-            t885,
-            t886,
-            t887,
-            t888,
-            t889,
-            t890,
         )
     };
     let (
+        t882,
+        t883,
+        t884,
+        t885,
+        t886,
+        t887,
+        t888,
+        t889,
+        t890,
         t891,
         t892,
         t893,
@@ -11474,63 +11659,70 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t905,
         t906,
         t907,
-        t908,
-        t909,
-        t910,
-        t911,
-        t912,
-        t913,
-        t914,
-        t915,
-        t916,
-        t917,
-        t918,
-        t919,
-        t920,
-        t921,
-        t922,
-        t923,
     ) = {
-        let t891 = t17.1 * t884;
-        let t892 = t17.1 * t883 - t17.0 * t884;
-        let t893 = (t880 + t882) - t16 * t17.0 * t878;
-        let t894 = t14.1 * t886 - t14.0 * t874;
-        let t895 = t14.0 * t886 + t14.1 * t874;
-        let t896 = t14.1 * t17.1 * t878 - t14.0 * t879;
-        let t897 = t14.0 * t17.1 * t878 + t14.1 * t879;
-        let t898 = t11.1 * t894 + t11.0 * t887;
-        let t899 = (t11.0 * (t14.1 * t885 - t14.0 * t888 - t12 * t895) - t11.1 * t889);
-        let t900 = t11.1 * t896 + t11.0 * t17.0 * t878;
-        let t901 = (t11.0 * (t14.1 * t892 - t14.0 * t893 - t12 * t897)
-            - t11.1 * (t881 + t890 + t891));
-        let t902 = t134 * t684;
-        let t903 = t134 * t686;
-        let t904 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t686;
-        let t905 = t132 * t682;
-        let t906 = t732;
-        let t907 = t734;
-        let t908 = t440 - t439 + t441 - t454 + t624 - t625 + t630 - t631 + t902 - t905
-            - t906;
-        let t909 = t440 - t439 + t441 - t454 + t630 - t631 - t905
-            - ((t624 - t625 + t902 - t906));
-        let t910 = t414 + t415 - t416 - t451 + t626 - t627 + t632 - t633 + t706 + t725
-            - t726 + t903 + t129 * t682;
-        let t911 = t632 - t451 - t633 + t133 * t682
-            - ((t414 + t415 - t416 + t626 - t627 - t705 + t706 + t725 - t726 + t903));
-        let t912 = t452 - t450 + t140 * t388 - t139 * t389 - t133 * t686 + t132 * t684
-            - ((t139 * t389 - t140 * t388 - t132 * t684 + t146 * t686));
-        let t913 = t904 - t628 - t634 - t907;
-        let t914 = t634 + (t904 - t628 - t907);
-        let t915 = t349 * t684;
-        let t916 = t447 - t417 - t444 - t629 + t635 + t727 - t730 - t915;
-        let t917 = t447 - t444 + t635 - ((t727 - t417 - t629 - t730 - t915));
-        let t918 = t103 * t20.0 * t908;
-        let t919 = t103 * t20.1 * t910;
-        let t920 = t103 * t20.1 * t908 - t352 * t20.0 * t910;
-        let t921 = t103 * t20.1 * t913 - t352 * t20.0 * t916;
-        let t922 = t103 * t20.0 * t913 + t103 * t20.1 * t916;
-        let t923 = t103 * t20.0 * t909;
+        let t882 = t524
+            * (t637 * t453 - t153 * t463 - t29 * t465 + t19 * t459
+                - ((t131 * t463 - t130 * t453 - t81 * t459 + t21 * t465))) + t150 * t599;
+        let t883 = t17.1 * t881 + t17.0 * t882;
+        let t884 = t106 * t20.0 * t878;
+        let t885 = t106 * t20.1 * t880;
+        let t886 = t884 - t885;
+        let t887 = t15.1 * t883 + t15.0 * t886 + t181 * t602;
+        let t888 = t17.0 * t881;
+        let t889 = t17.1 * t882;
+        let t890 = t888 - t889 + t202 * t602;
+        let t891 = t13.1 * t887 - t13.0 * t890;
+        let t892 = (t15.0 * t883 - t15.1 * t886);
+        let t893 = t202 * t17.0 * t598;
+        let t894 = t181 * t600;
+        let t895 = (t893 - t892 - t894) + t202 * t604;
+        let t896 = t183 * t602;
+        let t897 = t13.0 * t887;
+        let t898 = t13.1 * t890;
+        let t899 = (t10.0 * (t11.1 * t891 + t11.0 * t895 - t249 * t606)
+            - t10.1 * (t897 - t896 + t898));
+        out1[(9, 1)] = t239 * (t8.0 * t605 + t8.1 * t606) - t899 - nu[0] * t304;
+        out1[(10, 1)] = t106
+            * (t621 - t620 - t7 * t393 + t6 * t378 - ((t91 * t393 - t6 * t378)))
+            - nu[0] * t105 - t307 * (t106 * t0.0 * t610 + t106 * t0.1 * t613);
+        let t900 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
+        let t901 = t93 * t394;
+        let t902 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t3.0 * t380;
+        let t903 = t7 * t384;
+        let t904 = (t903
+            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t3.0 * t380
+            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t3.1 * t380
+            - t310 * nu[11] - t901);
+        let t905 = t309 * nu[11];
+        let t906 = t98 * t3.1 * t380;
+        let t907 = (t106 * t3.0
+            * (t900 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t3.1 * t380 - t901
+                - ((t902
+                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t3.1
+                        * t380 + t903 - t904)))
+            + t106 * t3.1
+                * (t905 + t332 * t3.0 * t380 + t4 * t394
+                    - ((t905
+                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t3.0
+                            * t380 - t906 - t379 * t394))));
+        out1[(11, 1)] = t307 * t0.0 * t619 - t907 - nu[0] * t0.0 * t94;
+        out1[(4, 2)] = -((t106 * t10.0 * t532 + t106 * t10.1 * t536));
+        out1[(5, 2)] = t10.0 * t548;
+        out1[(6, 2)] = (t10.0 * t11.1 * t560 + t10.1 * t561);
+        out1[(7, 2)] = -((t10.0 * t574 - t10.1 * t13.0 * t572));
+        out1[(8, 2)] = -((t10.0 * t589 - t10.1 * t590));
+        out1[(9, 2)] = -((t10.0 * t603 - t10.1 * t604));
+        out1[(11, 2)] = -((t106 * t3.1 * t615 - t106 * t3.0 * t618));
         (
+            t882,
+            t883,
+            t884,
+            t885,
+            t886,
+            t887,
+            t888,
+            t889,
+            t890,
             t891,
             t892,
             t893,
@@ -11548,6 +11740,76 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t905,
             t906,
             t907,
+        )
+    };
+    let (
+        t908,
+        t909,
+        t910,
+        t911,
+        t912,
+        t913,
+        t914,
+        t915,
+        t916,
+        t917,
+        t918,
+        t919,
+        t920,
+        t921,
+        t922,
+        t923,
+    ) = {
+        let t908 = t521 - t519 - t520 - t522;
+        let t909 = t366 - t398 - t338 + t367 + t373 - t525 + t505 + t512 - t526;
+        out1[(0, 3)] = t106 * t8.1 * t908 - t524 * t8.0 * t909;
+        let t910 = t106 * (t693 - t703);
+        out1[(1, 3)] = t910 + t239 * (t106 * t8.0 * t908 + t106 * t8.1 * t909);
+        out1[(3, 3)] = t910;
+        out1[(4, 3)] = t62 * t516 - t781;
+        out1[(5, 3)] = -(t798 + t10.1 * t64 * t516 + t47 * t399);
+        out1[(6, 3)] = t67 * t516 - t818 + t11.0 * t66 * t399;
+        out1[(7, 3)] = -(t844 + t71 * t516 + t72 * t399);
+        out1[(8, 3)] = t78 * t516 - t874 - t79 * t399;
+        out1[(9, 3)] = t88 * t516 - t899 - t89 * t399;
+        let t911 = t10.1 * t53 * t397 - ((t10.0 * t48 * t397 - t10.1 * t53 * t397))
+            - t10.0 * t48 * t397;
+        let t912 = t368 + t369 - t370 + t371 + t529 - t528 - t530 + t531;
+        let t913 = t361 - t400 - t339 - t362 - t364 + t534 + t533 + t498 - t504 - t535;
+        let t914 = t106 * t10.1 * t912 - t524 * t10.0 * t913;
+        out1[(0, 4)] = t8.1 * t914 - t524 * t8.0 * t911;
+        let t915 = (t106 * t10.0
+            * (t709 - t708 + t710 - t711 + t712 - t717 + t718 - t714 - t715 + t719 - t716
+                - t756)
+            + t106 * t10.1
+                * (t763 - t762 + t764 - t757 + t758 - t765 + t766 + t759 + t760 - t767
+                    + t768 + t776 - t778 - t779 - t780 + t761));
+        out1[(1, 4)] = t239 * (t106 * t8.1 * t911 + t8.0 * t914) - t915;
+        out1[(2, 4)] = -((t106 * t10.0 * t912 + t106 * t10.1 * t913));
+        out1[(3, 4)] = -t915;
+        out1[(4, 4)] = t106 * (t678 + t692 - ((t681 - t679 + t682 - t683 - t691)));
+        out1[(5, 4)] = t106 * t11.0 * t789 - t10.1 * t250 * t397 - t10.0 * t216 * t397
+            + t106 * t11.1 * t797 - t229 * t548 + t64 * t424;
+        out1[(6, 4)] = t11.0 * t814 - t10.1 * t255 * t397 - t10.0 * t226 * t397
+            - t11.1 * t815 - t229 * t11.1 * t560 + t11.1 * t66 * t424 + t40 * t404;
+        out1[(7, 4)] = t11.0 * t837 - t10.1 * t264 * t397 - t10.0 * t268 * t397
+            + t11.1 * t840 + t229 * t574 + t70 * t424 - t13.0 * t69 * t404;
+        out1[(8, 4)] = t11.0 * t866 - t10.1 * t279 * t397 - t10.0 * t283 * t397
+            - t11.1 * t870 + t229 * t589 - t76 * t424 + t77 * t404;
+        out1[(9, 4)] = t11.0 * t891 - t10.1 * t298 * t397 - t10.0 * t302 * t397
+            - t11.1 * t895 + t229 * t603 - t86 * t424 + t87 * t404;
+        let t916 = t46 * t407 + t41 * t418 + (t41 * t418 + t46 * t407);
+        let t917 = t541 - t538 - t540 - t539 - t542;
+        let t918 = t356 - t408 - t340 - t357 - t359 - t545 - t544 + t488 - t496 - t546;
+        let t919 = t106 * t11.1 * t917 - t524 * t11.0 * t918;
+        let t920 = t106 * t10.0 * t916 + t10.1 * t919;
+        let t921 = t106 * t11.0 * t917 + t106 * t11.1 * t918;
+        out1[(0, 5)] = t8.1 * t920 - t8.0 * t921;
+        let t922 = t696 - t695 + t697 - t698 + t699 - t700 + t785 - t786 + t782 + t783
+            + t787 - t784 - t788;
+        let t923 = t769 - t770 - t771 - t790 + t794 - t795 + t791 - t792 + t772 + t773
+            + t774 - t775 + t796 - t793;
+        (
             t908,
             t909,
             t910,
@@ -11584,56 +11846,50 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t938,
         t939,
         t940,
-        t941,
-        t942,
-        t943,
-        t944,
-        t945,
-        t946,
-        t947,
-        t948,
-        t949,
-        t950,
-        t951,
-        t952,
-        t953,
-        t954,
-        t955,
-        t956,
     ) = {
-        let t924 = t103 * t20.1 * t911;
-        let t925 = t103 * t20.1 * t909 - t352 * t20.0 * t911;
-        let t926 = t103 * t20.1 * t914 + t352 * t20.0 * t917;
-        let t927 = t103 * t20.1 * t917 - t103 * t20.0 * t914;
-        let t928 = t103 * t19.0 * t636 + t19.1 * t921;
-        let t929 = t19.0 * t921 - t352 * t19.1 * t636;
-        let t930 = t103 * t19.0 * t453 + t19.1 * t920 - t170 * t929;
-        let t931 = t918 + t919 - t16 * t929;
-        let t932 = (t19.0 * t920 - t352 * t19.1 * t453) + t16 * t922 + t170 * t928;
-        let t933 = (t19.0 * t925 - t352 * t19.1 * t912);
-        let t934 = t15 * t19.0 * t926;
-        let t935 = t16 * t927;
-        let t936 = t170 * t19.1 * t926;
-        let t937 = t19.1 * t925 + t103 * t19.0 * t912 + t170 * t19.0 * t926;
-        let t938 = t923 + t924 + t16 * t19.0 * t926;
-        let t939 = t17.1 * t930 - t17.0 * t931;
-        let t940 = t17.1 * t928 - t17.0 * t922;
-        let t941 = t17.0 * t928 + t17.1 * t922;
-        let t942 = t932 - t16 * t941;
-        let t943 = t15 * t929 + t17.0 * t930 + t17.1 * t931;
-        let t944 = t17.0 * t937;
-        let t945 = t17.1 * t938;
-        let t946 = t17.1 * t937 - t17.0 * t938;
-        let t947 = t17.1 * t19.1 * t926 + t17.0 * t927;
-        let t948 = t17.1 * t927 - t17.0 * t19.1 * t926;
-        let t949 = (t936 - t933 - t935) + t16 * t948;
-        let t950 = t14.1 * t940 - t14.0 * t929;
-        let t951 = t14.0 * t940 + t14.1 * t929;
-        let t952 = t14.0 * t19.0 * t926 - t14.1 * t947;
-        let t953 = t14.0 * t947 + t14.1 * t19.0 * t926;
-        let t954 = t11.1 * t950 + t11.0 * t941;
-        let t955 = (t11.0 * (t14.1 * t939 - t14.0 * t942 - t12 * t951) - t11.1 * t943);
-        let t956 = t11.1 * t952 + t11.0 * t948;
+        let t924 = (t10.0 * (t106 * t11.1 * t922 - t524 * t11.0 * t923 - t249 * t921)
+            - t524 * t10.1 * t694);
+        out1[(1, 5)] = t239 * (t8.0 * t920 + t8.1 * t921) - t924;
+        out1[(2, 5)] = -((t10.0 * t919 - t524 * t10.1 * t916));
+        out1[(3, 5)] = -t924;
+        out1[(4, 5)] = t106 * t11.0 * t922 + t106 * t11.1 * t923 + t229 * t919;
+        out1[(5, 5)] = t106 * t694;
+        out1[(6, 5)] = t208 * t407 + t254 * t418 + t816 + t817 - t66 * t499;
+        out1[(7, 5)] = t261 * t407 - t263 * t418 + t841 + t842 + t843
+            - t13.1 * t69 * t499 - t33 * t414;
+        out1[(8, 5)] = t274 * t407 - t278 * t418 - t871 + t872 + t873 + t75 * t499
+            - t15.0 * t74 * t414;
+        out1[(9, 5)] = t293 * t407 - t297 * t418 - t896 + t897 + t898 + t84 * t499
+            - t85 * t414;
+        let t925 = t39 * t420 + t34 * t430 + (t34 * t430 + t39 * t420);
+        let t926 = t553 - t552 - t550 - t551 - t554;
+        let t927 = t349 - t421 - t341 - t350 + t354 - t557 - t556 + t480 + t486 - t558;
+        let t928 = t106 * t13.1 * t926 - t524 * t13.0 * t927;
+        let t929 = t106 * t11.0 * t925 + t11.1 * t928;
+        let t930 = t106 * t13.0 * t926 + t106 * t13.1 * t927;
+        let t931 = t10.1 * t929 + t10.0 * t930;
+        let t932 = t11.0 * t928 - t524 * t11.1 * t925;
+        out1[(0, 6)] = t8.1 * t931 - t8.0 * t932;
+        let t933 = t802 - t685 - t684 - t803 + t799 - t800 + t804 + t801 - t805;
+        let t934 = t721 + t722 + t723 - t687 + t688 + t810 - t811 + t807 - t808 - t724
+            - t725 + t750 - t752 - t753 + t812 + t809;
+        let t935 = t106 * t13.1 * t933 - t524 * t13.0 * t934;
+        let t936 = t642 - t677 + t657 - t658;
+        let t937 = t524 * t936 + t202 * t930;
+        let t938 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t939 = t106 * t13.0 * t933 - t938 * t925 + t106 * t13.1 * t934;
+        let t940 = (t10.0 * (t11.1 * t935 + t11.0 * t937 - t249 * t932) - t10.1 * t939);
+        out1[(1, 6)] = t239 * (t8.0 * t931 + t8.1 * t932) - t940;
+        out1[(2, 6)] = -((t10.0 * t929 - t10.1 * t930));
+        out1[(3, 6)] = -t940;
+        out1[(4, 6)] = t11.0 * t935 - t11.1 * t937 + t229 * t929;
+        out1[(5, 6)] = t939;
+        out1[(6, 6)] = t106 * t936;
+        out1[(7, 6)] = t259 * t420 - t260 * t430 - t838 - t839 - t69 * t491;
+        out1[(8, 6)] = t272 * t420 - t273 * t430 - t867 - t868 + t869
+            + t15.1 * t74 * t491 - t25 * t427;
+        out1[(9, 6)] = t290 * t420 - t292 * t430 - t892 + t893 - t894 + t83 * t491
+            - t17.0 * t82 * t427;
         (
             t924,
             t925,
@@ -11652,6 +11908,77 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t938,
             t939,
             t940,
+        )
+    };
+    let (
+        t941,
+        t942,
+        t943,
+        t944,
+        t945,
+        t946,
+        t947,
+        t948,
+        t949,
+        t950,
+        t951,
+        t952,
+        t953,
+        t954,
+        t955,
+        t956,
+        t957,
+        t958,
+        t959,
+        t960,
+        t961,
+        t962,
+        t963,
+        t964,
+        t965,
+        t966,
+    ) = {
+        let t941 = t26 * t442 - t32 * t431 - ((t32 * t431 - t26 * t442));
+        let t942 = t351 + t352 - t564 - t563 - t565 + t566;
+        let t943 = t346 - t432 - t342 + t347 + t569 - t568 + t470 - t478 - t570;
+        let t944 = t106 * t15.1 * t942 - t524 * t15.0 * t943;
+        let t945 = t13.1 * t944 - t524 * t13.0 * t941;
+        let t946 = t106 * t15.0 * t942 + t106 * t15.1 * t943;
+        let t947 = t11.1 * t945 - t11.0 * t946;
+        let t948 = t106 * t13.1 * t941 + t13.0 * t944;
+        let t949 = t10.1 * t947 + t10.0 * t948;
+        let t950 = t11.0 * t945 + t11.1 * t946;
+        out1[(0, 7)] = t8.1 * t949 - t8.0 * t950;
+        let t951 = t666 - t665 + t667 - t669 - t670 - t822 + t823 - t819 - t820 + t824
+            - t821 - t825;
+        let t952 = t726 + t727 - t728 - t827 + t831 - t832 + t828 - t829 + t729 - t730
+            + t746 - t748 - t833 - t830;
+        let t953 = t106 * t15.1 * t951 - t524 * t15.0 * t952 - t181 * t946;
+        let t954 = t106 * (t630 - t640);
+        let t955 = t954 - t202 * t946;
+        let t956 = t13.1 * t953 - t13.0 * t955;
+        let t957 = t938 * t941 + (t106 * t15.0 * t951 + t106 * t15.1 * t952)
+            + t181 * t944;
+        let t958 = t957 - t202 * t948;
+        let t959 = t183 * t946 + t13.0 * t953 + t13.1 * t955;
+        let t960 = (t10.0 * (t11.1 * t956 - t11.0 * t958 - t249 * t950) - t10.1 * t959);
+        out1[(1, 7)] = t239 * (t8.0 * t949 + t8.1 * t950) - t960;
+        out1[(2, 7)] = -((t10.0 * t947 - t10.1 * t948));
+        out1[(3, 7)] = -t960;
+        out1[(4, 7)] = t11.0 * t956 + t11.1 * t958 + t229 * t947;
+        out1[(5, 7)] = t959;
+        out1[(6, 7)] = -t957;
+        out1[(7, 7)] = t954;
+        out1[(8, 7)] = t139 * t442 - t156 * t431 + t863 + t864 - t74 * t457;
+        out1[(9, 7)] = t888 - t289 * t431 - t154 * t442 - t889 - t17.1 * t82 * t457
+            + t22 * t439;
+        let t961 = t23 * t452 - t37 * t443 - ((t24 * t443 - t23 * t452));
+        let t962 = t579 - t578 - t577 - t580;
+        let t963 = t344 - t444 - t343 - t583 + t582 + t461 - t468 - t584;
+        let t964 = t106 * t17.1 * t962 - t524 * t17.0 * t963;
+        let t965 = t106 * t15.0 * t961 + t15.1 * t964;
+        let t966 = t106 * t17.0 * t962 + t106 * t17.1 * t963;
+        (
             t941,
             t942,
             t943,
@@ -11668,19 +11995,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t954,
             t955,
             t956,
+            t957,
+            t958,
+            t959,
+            t960,
+            t961,
+            t962,
+            t963,
+            t964,
+            t965,
+            t966,
         )
     };
     let (
-        t957,
-        t958,
-        t959,
-        t960,
-        t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
         t967,
         t968,
         t969,
@@ -11704,56 +12031,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t987,
         t988,
         t989,
+        t990,
+        t991,
+        t992,
     ) = {
-        let t957 = (t11.0 * (t14.1 * t946 + t14.0 * t949 + t12 * t953)
-            - t11.1 * (t944 - t934 + t945));
-        let t958 = t711;
-        let t959 = t714;
-        let t960 = t637 + t639 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t392
-            + t708 + t709 - t958;
-        let t961 = t92 * t392 + t639 + t709 - ((t91 * t392 + t637 + t708 - t958));
-        let t962 = t418 + t297 * t391 + t89 * t687 + (t117 * t391 - t418 - t641 + t707);
-        let t963 = t713 - t420 - t638 - t959;
-        let t964 = t420 + (t713 - t638 - t959);
-        let t965 = t352 * t21.0 * t642 + t103 * t21.1 * t960;
-        let t966 = t103 * t21.1 * t963 - t352 * t21.0 * t643;
-        let t967 = t103 * t21.1 * t643 + t103 * t21.0 * t963;
-        let t968 = t103 * t21.0 * t960 - t103 * t21.1 * t642
-            - nalgebra::convert::<f64, T>(0.044_f64) * t645;
-        let t969 = t103 * t21.0 * t961;
-        let t970 = t103 * t21.1 * t962;
-        let t971 = t103 * t21.1 * t961 + t352 * t21.0 * t962;
-        let t972 = t969 - t970;
-        let t973 = t352 * t21.0 * t644 + t103 * t21.1 * t964;
-        let t974 = t103 * t21.1 * t644 - t103 * t21.0 * t964;
-        let t975 = t352
-            * (t351 * t392 - t95 * t391 - t89 * t690 + t88 * t689
-                - ((t122 * t391 - t94 * t392 - t295 * t689 + t125 * t690))) + t25 * t974;
-        let t976 = t20.0 * t965;
-        let t977 = t25 * t20.1 * t967;
-        let t978 = t20.1 * t965 + t9 * t20.0 * t967;
-        let t979 = t103 * t20.0 * t645 + t20.1 * t966;
-        let t980 = t20.0 * t966 - t352 * t20.1 * t645;
-        let t981 = t20.0 * t971;
-        let t982 = t20.1 * t975;
-        let t983 = t20.1 * t971 + t20.0 * t975;
-        let t984 = t19.1 * t979 + t19.0 * t967;
-        let t985 = t19.0 * t979 - t19.1 * t967;
-        let t986 = t19.1 * t978 + t19.0 * t968 - t170 * t985;
-        let t987 = t976 - t977 - t16 * t985;
-        let t988 = (t19.0 * t978 - t19.1 * t968) + t16 * t980 + t170 * t984;
-        let t989 = t19.0 * t974 - t19.1 * t20.1 * t973;
+        let t967 = t13.1 * t965 - t13.0 * t966;
+        let t968 = t15.0 * t964 - t524 * t15.1 * t961;
+        let t969 = t11.1 * t967 - t11.0 * t968;
+        let t970 = t13.0 * t965 + t13.1 * t966;
+        let t971 = t10.1 * t969 + t10.0 * t970;
+        let t972 = t11.0 * t967 + t11.1 * t968;
+        out1[(0, 8)] = t8.1 * t971 - t8.0 * t972;
+        let t973 = t650 - t649 + t651 - t652 + t848 - t849 + t845 - t846 + t850 - t847
+            - t851;
+        let t974 = t731 + t732 - t733 - t853 + t856 - t857 + t854 - t855 + t735 + t740
+            - t744 + t858 + t451 * t457;
+        let t975 = t106 * t17.1 * t973 - t524 * t17.0 * t974;
+        let t976 = t106 * t15.0 * t644 + t15.1 * t975 - t181 * t968;
+        let t977 = t106 * t17.0 * t973;
+        let t978 = t106 * t17.1 * t974;
+        let t979 = t977 + t978 - t202 * t968;
+        let t980 = t13.1 * t976 - t13.0 * t979;
+        let t981 = (t15.0 * t975 - t524 * t15.1 * t644) + t202 * t966 + t181 * t965;
+        let t982 = t981 - t202 * t970;
+        let t983 = t183 * t968 + t13.0 * t976 + t13.1 * t979;
+        let t984 = (t10.0 * (t11.1 * t980 - t11.0 * t982 - t249 * t972) - t10.1 * t983);
+        out1[(1, 8)] = t239 * (t8.0 * t971 + t8.1 * t972) - t984;
+        out1[(2, 8)] = -((t10.0 * t969 - t10.1 * t970));
+        out1[(3, 8)] = -t984;
+        out1[(4, 8)] = t11.0 * t980 + t11.1 * t982 + t229 * t969;
+        out1[(5, 8)] = t983;
+        out1[(6, 8)] = -t981;
+        out1[(7, 8)] = t977 + t978;
+        out1[(8, 8)] = t106 * t644;
+        out1[(9, 8)] = t132 * t443 + t288 * t452 + t884 - t885 + t82 * t473;
+        let t985 = t19 * t463 - t29 * t453 - ((t21 * t453 - t81 * t463));
+        let t986 = t455 - t454 + t593;
+        let t987 = t466 - t464 - t595 - t596;
+        let t988 = t106 * t20.1 * t987 - t524 * t20.0 * t986;
+        let t989 = t106 * t17.0 * t985 + t17.1 * t988;
+        let t990 = t106 * t20.1 * t986 + t106 * t20.0 * t987;
+        let t991 = t15.1 * t989 + t15.0 * t990;
+        let t992 = t17.0 * t988 - t524 * t17.1 * t985;
         (
-            t957,
-            t958,
-            t959,
-            t960,
-            t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
             t967,
             t968,
             t969,
@@ -11777,12 +12097,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t987,
             t988,
             t989,
+            t990,
+            t991,
+            t992,
         )
     };
     let (
-        t990,
-        t991,
-        t992,
         t993,
         t994,
         t995,
@@ -11806,53 +12126,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t1013,
         t1014,
         t1015,
-        t1016,
-        t1017,
-        t1018,
-        t1019,
-        t1020,
-        t1021,
-        t1022,
     ) = {
-        let t990 = t19.0 * t20.1 * t973 + t19.1 * t974;
-        let t991 = (t19.0 * t983 - t19.1 * t972);
-        let t992 = t15 * t990;
-        let t993 = t16 * t20.0 * t973;
-        let t994 = t170 * t989;
-        let t995 = t19.1 * t983 + t19.0 * t972 + t170 * t990;
-        let t996 = t981 - t982 + t16 * t990;
-        let t997 = t17.1 * t986 - t17.0 * t987;
-        let t998 = t17.1 * t984 - t17.0 * t980;
-        let t999 = t17.0 * t984 + t17.1 * t980;
-        let t1000 = t988 - t16 * t999;
-        let t1001 = t15 * t985 + t17.0 * t986 + t17.1 * t987;
-        let t1002 = t17.0 * t995;
-        let t1003 = t17.1 * t996;
-        let t1004 = t17.1 * t995 - t17.0 * t996;
-        let t1005 = t17.1 * t989 + t17.0 * t20.0 * t973;
-        let t1006 = t17.0 * t989 - t17.1 * t20.0 * t973;
-        let t1007 = (t993 - t991 - t994) + t16 * t1006;
-        let t1008 = t14.1 * t998 - t14.0 * t985;
-        let t1009 = t14.0 * t998 + t14.1 * t985;
-        let t1010 = t14.1 * t1005 + t14.0 * t990;
-        let t1011 = t14.0 * t1005 - t14.1 * t990;
-        let t1012 = t11.1 * t1008 + t11.0 * t999;
-        let t1013 = (t11.0 * (t14.1 * t997 - t14.0 * t1000 - t12 * t1009)
-            - t11.1 * t1001);
-        let t1014 = t11.1 * t1010 + t11.0 * t1006;
-        let t1015 = (t11.0 * (t14.1 * t1004 + t14.0 * t1007 - t12 * t1011)
-            - t11.1 * (t1002 - t992 + t1003));
-        let t1016 = nalgebra::convert::<f64, T>(1.670001_f64) * t693;
-        let t1017 = t722;
-        let t1018 = t646 + t1016 + t1017;
-        let t1019 = (t1016 + t1017) - t646;
-        let t1020 = nalgebra::convert::<f64, T>(1.050001_f64) * t691;
-        let t1021 = t429 - t428 - t647 + t720 - t721 - t1020;
-        let t1022 = t429 - t428 - t647 - ((t720 - t721 - t1020));
+        let t993 = t13.1 * t991 - t13.0 * t992;
+        let t994 = t15.0 * t989 - t15.1 * t990;
+        let t995 = t11.1 * t993 - t11.0 * t994;
+        let t996 = t13.0 * t991 + t13.1 * t992;
+        let t997 = t10.1 * t995 + t10.0 * t996;
+        let t998 = t11.0 * t993 + t11.1 * t994;
+        out1[(0, 9)] = t8.1 * t997 - t8.0 * t998;
+        let t999 = t879 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t463
+            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t450;
+        let t1000 = t876 + t875
+            + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t453 + t741 + t742
+            - t877;
+        let t1001 = t524 * t20.0 * t999 + t106 * t20.1 * t1000;
+        let t1002 = t17.1 * t1001 + t239 * t17.0 * t990;
+        let t1003 = t106 * t20.0 * t1000 - t106 * t20.1 * t999
+            - nalgebra::convert::<f64, T>(0.044_f64) * t985;
+        let t1004 = t15.1 * t1002 + t15.0 * t1003 - t181 * t994;
+        let t1005 = t17.0 * t1001;
+        let t1006 = t150 * t17.1 * t990;
+        let t1007 = t1005 - t1006 - t202 * t994;
+        let t1008 = t13.1 * t1004 - t13.0 * t1007;
+        let t1009 = (t15.0 * t1002 - t15.1 * t1003) + t202 * t992 + t181 * t991;
+        let t1010 = t1009 - t202 * t996;
+        let t1011 = t183 * t994 + t13.0 * t1004 + t13.1 * t1007;
+        let t1012 = (t10.0 * (t11.1 * t1008 - t11.0 * t1010 - t249 * t998)
+            - t10.1 * t1011);
+        out1[(1, 9)] = t239 * (t8.0 * t997 + t8.1 * t998) - t1012;
+        out1[(2, 9)] = -((t10.0 * t995 - t10.1 * t996));
+        out1[(3, 9)] = -t1012;
+        out1[(4, 9)] = t11.0 * t1008 + t11.1 * t1010 + t229 * t995;
+        out1[(5, 9)] = t1011;
+        out1[(6, 9)] = -t1009;
+        out1[(7, 9)] = t1005 - t1006;
+        out1[(8, 9)] = t1003;
+        let t1013 = t607 + t608 + t609;
+        let t1014 = t336 - t335 - t611 + t385 - t389 - t612;
+        out1[(0, 10)] = -(t106 * t0.1 * t1013 + t524 * t0.0 * t1014);
+        let t1015 = t106 * (t621 - t620);
+        out1[(1, 10)] = t1015 - t307 * (t106 * t0.1 * t1014 - t106 * t0.0 * t1013);
+        out1[(10, 10)] = t1015;
+        out1[(11, 10)] = -(t907 + t94 * t393);
         (
-            t990,
-            t991,
-            t992,
             t993,
             t994,
             t995,
@@ -11876,6 +12192,70 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1013,
             t1014,
             t1015,
+        )
+    };
+    let (
+        t1016,
+        t1017,
+        t1018,
+        t1019,
+        t1020,
+        t1021,
+        t1022,
+        t1023,
+        t1024,
+        t1025,
+        t1026,
+        t1027,
+        t1028,
+        t1029,
+    ) = {
+        let t1016 = t4 * t3.1 * t380 - ((t2 * t3.0 * t380 - t379 * t3.1 * t380))
+            - t93 * t3.0 * t380;
+        let t1017 = t381 - t382 + t614;
+        let t1018 = t616 - t386 - t387 - t617;
+        let t1019 = t106 * t3.1 * t1018 - t524 * t3.0 * t1017;
+        out1[(0, 11)] = t0.1 * t1019 - t524 * t0.0 * t1016;
+        let t1020 = t102 * t1016;
+        let t1021 = (t106 * t3.1
+            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t906
+                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t3.0 * t380)
+            + t106 * t3.0
+                * (t902 + t900
+                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t3.1
+                        * t380 + t903 - t901 - t904));
+        out1[(1, 11)] = t1020 - t1021 - t307 * (t106 * t0.1 * t1016 + t0.0 * t1019);
+        out1[(2, 11)] = -((t106 * t3.1 * t1017 + t106 * t3.0 * t1018));
+        out1[(10, 11)] = t1020 - t1021;
+        out2[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64);
+        let t1022 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t1023 = nalgebra::convert::<f64, T>(9.81_f64);
+        out2[4] = -(t1022 * t10.0 * t53 + t1023 * t10.1 * t48);
+        out2[5] = t1022 * t10.0 * t11.1 * t46 + t1022 * t10.0 * t11.0 * t41;
+        let t1024 = t1022 * t10.0 * t11.1 * t13.1 - t1023 * t10.1 * t13.0;
+        let t1025 = t1023 * t10.1 * t13.1 + t1023 * t10.0 * t11.1 * t13.0;
+        out2[6] = t39 * t1024 + t34 * t1025;
+        let t1026 = t15.1 * t1024 - t1023 * t10.0 * t11.0 * t15.0;
+        let t1027 = t1023 * t10.0 * t11.0 * t15.1 + t15.0 * t1024;
+        out2[7] = t32 * t1026 + t26 * t1027;
+        let t1028 = t17.1 * t1026 - t17.0 * t1025;
+        out2[8] = t23 * (t17.1 * t1025 + t17.0 * t1026) - t37 * t1028;
+        out2[9] = -(t29 * (t20.1 * t1028 + t20.0 * t1027)
+            + t81 * (t20.1 * t1027 - t20.0 * t1028));
+        out2[11] = -(nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t3.0
+            + nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t3.1);
+        let t1029 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        out3[(0, 0)] = t1029;
+        out3[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
+        out3[(0, 1)] = t1029;
+        out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
+        out3[(2, 2)] = T::one();
+        out3[(3, 3)] = T::one();
+        out3[(4, 4)] = T::one();
+        out3[(5, 5)] = T::one();
+        out3[(6, 6)] = T::one();
+        out3[(7, 7)] = T::one();
+        (
             t1016,
             t1017,
             t1018,
@@ -11883,315 +12263,36 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             t1020,
             t1021,
             t1022,
+            t1023,
+            t1024,
+            t1025,
+            t1026,
+            t1027,
+            t1028,
+            t1029,
         )
     };
-    let (t1023, t1024, t1025, t1026, t1027, t1028, t1029, t1030) = {
-        let t1023 = (t716
-            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t395
-            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t24.1 * t395
-            - t102 * nu[11] - t717);
-        let t1024 = t719;
-        let t1025 = t650 - t424 - t718 - t1024;
-        let t1026 = t424 + (t650 - t718 - t1024);
-        let t1027 = t103 * t24.1 * t1025 - t352 * t24.0 * t654;
-        let t1028 = (t103 * t24.1
-            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t653
-                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t24.0 * t395)
-            + t103 * t24.0
-                * (t649 + t651
-                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t24.1
-                        * t395 + t716 - t717 - t1023));
-        let t1029 = t352 * t24.0 * t655 + t103 * t24.1 * t1026;
-        let t1030 = (t103 * t24.0
-            * (t651 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.1 * t395 - t717
-                - ((t649
-                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t24.1
-                        * t395 + t716 - t1023)))
-            + t103 * t24.1
-                * (t422 + t100 * t24.0 * t395 + t105 * t694
-                    - ((t422
-                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t24.0
-                            * t395 - t653 - t98 * t694))));
-        (t1023, t1024, t1025, t1026, t1027, t1028, t1029, t1030)
+    let (t1030,) = {
+        out3[(8, 8)] = T::one();
+        out3[(9, 9)] = T::one();
+        out3[(10, 10)] = T::one();
+        out3[(11, 11)] = T::one();
+        let t1030 = crate::trig::sin_cos(q[2]);
+        out4[(0, 0)] = t1030.1;
+        out4[(1, 0)] = t1030.0;
+        out4[(2, 1)] = T::one();
+        out4[(3, 2)] = T::one();
+        out4[(4, 3)] = T::one();
+        out4[(5, 4)] = T::one();
+        out4[(6, 5)] = T::one();
+        out4[(7, 6)] = T::one();
+        out4[(8, 7)] = T::one();
+        out4[(9, 8)] = T::one();
+        out4[(10, 9)] = T::one();
+        out4[(11, 10)] = T::one();
+        out4[(12, 11)] = T::one();
+        (t1030,)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
-    out0[(0, 1)] = -t236;
-    out0[(0, 3)] = -t237;
-    out0[(0, 4)] = t240;
-    out0[(0, 5)] = -t245;
-    out0[(0, 6)] = t253;
-    out0[(0, 7)] = -t271;
-    out0[(0, 8)] = t293;
-    out0[(0, 9)] = t322;
-    out0[(0, 10)] = -t324;
-    out0[(0, 11)] = t328;
-    out0[(1, 0)] = -t236;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t107 + t110
-        + t7 * t116 + t223 - t225 + t232 * t231 - t234 * t233;
-    out0[(1, 3)] = t354;
-    out0[(1, 4)] = t355;
-    out0[(1, 5)] = t356;
-    out0[(1, 6)] = t357;
-    out0[(1, 7)] = t358;
-    out0[(1, 8)] = t359;
-    out0[(1, 9)] = t360;
-    out0[(1, 10)] = t362;
-    out0[(1, 11)] = -t363;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
-    out0[(2, 4)] = -t239;
-    out0[(2, 5)] = t243;
-    out0[(2, 6)] = t251;
-    out0[(2, 7)] = -t269;
-    out0[(2, 8)] = -t291;
-    out0[(2, 9)] = -t320;
-    out0[(2, 11)] = -t327;
-    out0[(3, 0)] = -t237;
-    out0[(3, 1)] = t354;
-    out0[(3, 3)] = t48 + t223 - t225;
-    out0[(3, 4)] = -t226;
-    out0[(3, 5)] = -t244;
-    out0[(3, 6)] = -t252;
-    out0[(3, 7)] = -t270;
-    out0[(3, 8)] = -t292;
-    out0[(3, 9)] = -t321;
-    out0[(4, 0)] = t240;
-    out0[(4, 1)] = t355;
-    out0[(4, 2)] = -t239;
-    out0[(4, 3)] = -t226;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t202 - t209
-        + t211;
-    out0[(4, 5)] = t364;
-    out0[(4, 6)] = t365;
-    out0[(4, 7)] = t366;
-    out0[(4, 8)] = t367;
-    out0[(4, 9)] = t368;
-    out0[(5, 0)] = -t245;
-    out0[(5, 1)] = t356;
-    out0[(5, 2)] = t243;
-    out0[(5, 3)] = -t244;
-    out0[(5, 4)] = t364;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t182 - t188 + t190;
-    out0[(5, 6)] = t185;
-    out0[(5, 7)] = t369;
-    out0[(5, 8)] = t370;
-    out0[(5, 9)] = t371;
-    out0[(6, 0)] = t253;
-    out0[(6, 1)] = t357;
-    out0[(6, 2)] = t251;
-    out0[(6, 3)] = -t252;
-    out0[(6, 4)] = t365;
-    out0[(6, 5)] = t185;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t159 - t164 + t167
-        - t169;
-    out0[(6, 7)] = t259;
-    out0[(6, 8)] = -t372;
-    out0[(6, 9)] = -t373;
-    out0[(7, 0)] = -t271;
-    out0[(7, 1)] = t358;
-    out0[(7, 2)] = -t269;
-    out0[(7, 3)] = -t270;
-    out0[(7, 4)] = t366;
-    out0[(7, 5)] = t369;
-    out0[(7, 6)] = t259;
-    out0[(7, 7)] = t76 + t142 - t148;
-    out0[(7, 8)] = t145;
-    out0[(7, 9)] = t300;
-    out0[(8, 0)] = t293;
-    out0[(8, 1)] = t359;
-    out0[(8, 2)] = -t291;
-    out0[(8, 3)] = -t292;
-    out0[(8, 4)] = t367;
-    out0[(8, 5)] = t370;
-    out0[(8, 6)] = -t372;
-    out0[(8, 7)] = t145;
-    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t128 + t131;
-    out0[(8, 9)] = -t124;
-    out0[(9, 0)] = t322;
-    out0[(9, 1)] = t360;
-    out0[(9, 2)] = -t320;
-    out0[(9, 3)] = -t321;
-    out0[(9, 4)] = t368;
-    out0[(9, 5)] = t371;
-    out0[(9, 6)] = -t373;
-    out0[(9, 7)] = t300;
-    out0[(9, 8)] = -t124;
-    out0[(9, 9)] = t92;
-    out0[(10, 0)] = -t324;
-    out0[(10, 1)] = t362;
-    out0[(10, 10)] = t361 + t107 + t110;
-    out0[(10, 11)] = -t108;
-    out0[(11, 0)] = t328;
-    out0[(11, 1)] = -t363;
-    out0[(11, 2)] = -t327;
-    out0[(11, 10)] = -t108;
-    out0[(11, 11)] = t100;
-    let mut out1 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out1[(0, 1)] = -(t103 * (t427 + t565 + (t723 - t426 + t724 + t776 + t777)));
-    out1[(0, 3)] = t103 * t10.1 * t780 - t352 * t10.0 * t783;
-    out1[(0, 4)] = t10.1 * t797 - t352 * t10.0 * t582;
-    out1[(0, 5)] = t10.1 * t821 - t10.0 * t818;
-    out1[(0, 6)] = t10.1 * t853 - t10.0 * t852;
-    out1[(0, 7)] = t10.1 * t898 - t10.0 * t895;
-    out1[(0, 8)] = t10.1 * t954 - t10.0 * t951;
-    out1[(0, 9)] = t10.1 * t1012 - t10.0 * t1009;
-    out1[(0, 10)] = -(t103 * t23.1 * t1018 + t352 * t23.0 * t1021);
-    out1[(0, 11)] = t23.1 * t1027 - t352 * t23.0 * t656;
-    out1[(1, 0)] = t103 * (t723 - t426 - t427 - t565 + t724 + t776 + t777)
-        + nu[1]
-            * (t113 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t115 + t229
-                - t230);
-    out1[(1, 1)] = t103
-        * (t432 - t431 + t7 * (t434 - t433 - t435) + t554 - t560
-            + t232 * (t562 - t561 - t563 - t564)
-            - t234 * (t434 - t433 - t435 - t561 + t562 - t563 - t564));
-    out1[(1, 3)] = t569 + t9 * (t103 * t10.0 * t780 + t103 * t10.1 * t783);
-    out1[(1, 4)] = t9 * (t103 * t10.1 * t582 + t10.0 * t797) - t798;
-    out1[(1, 5)] = t9 * (t10.0 * t821 + t10.1 * t818) - t822;
-    out1[(1, 6)] = t9 * (t10.0 * t853 + t10.1 * t852) - t854;
-    out1[(1, 7)] = t9 * (t10.0 * t898 + t10.1 * t895) - t899;
-    out1[(1, 8)] = t9 * (t10.0 * t954 + t10.1 * t951) - t955;
-    out1[(1, 9)] = t9 * (t10.0 * t1012 + t10.1 * t1009) - t1013;
-    out1[(1, 10)] = t648 - t22 * (t103 * t23.1 * t1021 - t103 * t23.0 * t1018);
-    out1[(1, 11)] = t657 - t1028 - t22 * (t103 * t23.1 * t656 + t23.0 * t1027);
-    out1[(2, 4)] = -((t103 * t11.0 * t792 + t103 * t11.1 * t795));
-    out1[(2, 5)] = -((t11.0 * t817 - t352 * t11.1 * t595));
-    out1[(2, 6)] = -((t11.0 * t851 - t11.1 * t842));
-    out1[(2, 7)] = -((t11.0 * t894 - t11.1 * t887));
-    out1[(2, 8)] = -((t11.0 * t950 - t11.1 * t941));
-    out1[(2, 9)] = -((t11.0 * t1008 - t11.1 * t999));
-    out1[(2, 11)] = -((t103 * t24.1 * t654 + t103 * t24.0 * t1025));
-    out1[(3, 0)] = nu[1] * t231 - t103 * t10.1 * t781 - t352 * t10.0 * t784;
-    out1[(3, 1)] = t103
-        * (t554 - t560 + t228 * t660 + t227 * t658 + (t227 * t658 + t228 * t660))
-        - nu[0] * t231 + t9 * (t103 * t10.1 * t784 - t103 * t10.0 * t781);
-    out1[(3, 3)] = t569;
-    out1[(3, 4)] = -t798;
-    out1[(3, 5)] = -t822;
-    out1[(3, 6)] = -t854;
-    out1[(3, 7)] = -t899;
-    out1[(3, 8)] = -t955;
-    out1[(3, 9)] = -t1013;
-    out1[(4, 0)] = t10.1 * t799 + nu[1] * t10.0 * t238;
-    out1[(4, 1)] = t9 * t10.0 * t799 - t800 - nu[0] * t10.0 * t238;
-    out1[(4, 2)] = -((t103 * t11.0 * t793 + t103 * t11.1 * t796));
-    out1[(4, 3)] = t238 * t660 - t800;
-    out1[(4, 4)] = t103 * (t534 + t552 - ((t536 - t535 + t537 - t538 - t539)));
-    out1[(4, 5)] = t103 * t14.0 * t808 + t103 * t14.1 * t810 + t13 * t817;
-    out1[(4, 6)] = t14.0 * t840 - t14.1 * t843 + t13 * t851;
-    out1[(4, 7)] = t14.0 * t885 + t14.1 * t888 + t13 * t894;
-    out1[(4, 8)] = t14.0 * t939 + t14.1 * t942 + t13 * t950;
-    out1[(4, 9)] = t14.0 * t997 + t14.1 * t1000 + t13 * t1008;
-    out1[(5, 0)] = nu[1] * t246 - t10.1 * t11.1 * t819 - t10.0 * t820;
-    out1[(5, 1)] = t9 * (t10.1 * t820 - t10.0 * t11.1 * t819) - t823 - nu[0] * t246;
-    out1[(5, 2)] = t11.0 * t819;
-    out1[(5, 3)] = -(t823 + t11.1 * t241 * t660 + t207 * t658);
-    out1[(5, 4)] = t103 * t14.0 * t809 - t11.1 * t242 * t375 - t11.0 * t197 * t375
-        + t103 * t14.1 * t811 - t13 * t819 + t241 * t663;
-    out1[(5, 5)] = t103 * t529;
-    out1[(5, 6)] = t844;
-    out1[(5, 7)] = t889;
-    out1[(5, 8)] = t943;
-    out1[(5, 9)] = t1001;
-    out1[(6, 0)] = t10.1 * t855 + t10.0 * t14.0 * t848 + nu[1] * t254;
-    out1[(6, 1)] = t9 * (t10.0 * t855 - t10.1 * t14.0 * t848) - t856 - nu[0] * t254;
-    out1[(6, 2)] = (t11.0 * t14.1 * t848 + t11.1 * t849);
-    out1[(6, 3)] = t250 * t660 - t856 + t14.0 * t247 * t658;
-    out1[(6, 4)] = t14.0 * t847 - t11.1 * t249 * t375 - t11.0 * t185 * t375
-        - t14.1 * t850 - t13 * t14.1 * t848 + t14.1 * t247 * t663 + t186 * t662;
-    out1[(6, 5)] = t184 * t378 + t248 * t377 + t845 + t846 - t247 * t669;
-    out1[(6, 6)] = t103 * t497;
-    out1[(6, 7)] = -t877;
-    out1[(6, 8)] = -t932;
-    out1[(6, 9)] = -t988;
-    out1[(7, 0)] = t10.1 * t900 - t10.0 * t897 + nu[1] * t272;
-    out1[(7, 1)] = t9 * (t10.0 * t900 + t10.1 * t897) - t901 - nu[0] * t272;
-    out1[(7, 2)] = -((t11.0 * t896 - t11.1 * t17.0 * t878));
-    out1[(7, 3)] = -(t901 + t268 * t660 + t266 * t658);
-    out1[(7, 4)] = t14.0 * t892 - t11.1 * t267 * t375 - t11.0 * t264 * t375
-        + t14.1 * t893 + t13 * t896 + t265 * t663 - t17.0 * t255 * t662;
-    out1[(7, 5)] = t262 * t378 - t263 * t377 + t881 + t890 + t891 - t17.1 * t255 * t669
-        - t162 * t667;
-    out1[(7, 6)] = t257 * t383 - t258 * t381 - t880 - t882 - t255 * t677;
-    out1[(7, 7)] = t622;
-    out1[(7, 8)] = t918 + t919;
-    out1[(7, 9)] = t976 - t977;
-    out1[(8, 0)] = t10.1 * t956 + t10.0 * t953 + nu[1] * t294;
-    out1[(8, 1)] = t9 * (t10.0 * t956 - t10.1 * t953) - t957 - nu[0] * t294;
-    out1[(8, 2)] = -((t11.0 * t952 - t11.1 * t948));
-    out1[(8, 3)] = t290 * t660 - t957 - t288 * t658;
-    out1[(8, 4)] = t14.0 * t946 - t11.1 * t289 * t375 - t11.0 * t286 * t375
-        - t14.1 * t949 + t13 * t952 - t287 * t663 + t284 * t662;
-    out1[(8, 5)] = t282 * t378 - t285 * t377 - t934 + t944 + t945 + t283 * t669
-        - t19.0 * t273 * t667;
-    out1[(8, 6)] = t278 * t383 - t279 * t381 - t933 - t935 + t936 + t19.1 * t273 * t677
-        - t147 * t675;
-    out1[(8, 7)] = t137 * t385 - t144 * t386 + t923 + t924 - t273 * t682;
-    out1[(8, 8)] = t103 * t453;
-    out1[(8, 9)] = t968;
-    out1[(9, 0)] = t10.1 * t1014 - t10.0 * t1011 + nu[1] * t323;
-    out1[(9, 1)] = t9 * (t10.0 * t1014 + t10.1 * t1011) - t1015 - nu[0] * t323;
-    out1[(9, 2)] = -((t11.0 * t1010 - t11.1 * t1006));
-    out1[(9, 3)] = t319 * t660 - t1015 - t317 * t658;
-    out1[(9, 4)] = t14.0 * t1004 - t11.1 * t318 * t375 - t11.0 * t315 * t375
-        - t14.1 * t1007 + t13 * t1010 - t316 * t663 + t313 * t662;
-    out1[(9, 5)] = t311 * t378 - t314 * t377 - t992 + t1002 + t1003 + t312 * t669
-        - t302 * t667;
-    out1[(9, 6)] = t307 * t383 - t308 * t381 - t991 + t993 - t994 + t301 * t677
-        - t20.0 * t296 * t675;
-    out1[(9, 7)] = t981 - t299 * t386 - t124 * t385 - t982 - t20.1 * t296 * t682
-        + t126 * t681;
-    out1[(9, 8)] = t123 * t389 + t298 * t388 + t969 - t970 + t296 * t686;
-    out1[(10, 0)] = t103 * t23.1 * t1019 - t352 * t23.0 * t1022 + nu[1] * t116;
-    out1[(10, 1)] = t103
-        * (t432 - t431 - t99 * t693 + t111 * t691 - ((t114 * t693 - t111 * t691)))
-        - nu[0] * t116 - t22 * (t103 * t23.0 * t1019 + t103 * t23.1 * t1022);
-    out1[(10, 10)] = t648;
-    out1[(10, 11)] = t657 - t1028;
-    out1[(11, 0)] = nu[1] * t23.0 * t326 - t23.1 * t1029;
-    out1[(11, 1)] = t22 * t23.0 * t1029 - t1030 - nu[0] * t23.0 * t326;
-    out1[(11, 2)] = -((t103 * t24.1 * t655 - t103 * t24.0 * t1026));
-    out1[(11, 10)] = -(t1030 + t326 * t693);
-    let mut out2 = nalgebra::SVector::<T, 12>::zeros();
-    out2[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64);
-    out2[4] = -(t330 * t11.0 * t214 + t329 * t11.1 * t213);
-    out2[5] = t330 * t11.0 * t14.1 * t193 + t330 * t11.0 * t14.0 * t192;
-    out2[6] = t173 * t331 + t172 * t332;
-    out2[7] = t150 * t333 + t149 * t334;
-    out2[8] = t132 * (t20.1 * t332 + t20.0 * t333) - t133 * t335;
-    out2[9] = -(t89 * (t21.1 * t335 + t21.0 * t334)
-        + t295 * (t21.1 * t334 - t21.0 * t335));
-    out2[11] = -(nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t24.0
-        + nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t24.1);
-    let mut out3 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out3[(0, 0)] = t336;
-    out3[(0, 1)] = t336;
-    out3[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
-    out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
-    out3[(2, 2)] = T::one();
-    out3[(3, 3)] = T::one();
-    out3[(4, 4)] = T::one();
-    out3[(5, 5)] = T::one();
-    out3[(6, 6)] = T::one();
-    out3[(7, 7)] = T::one();
-    out3[(8, 8)] = T::one();
-    out3[(9, 9)] = T::one();
-    out3[(10, 10)] = T::one();
-    out3[(11, 11)] = T::one();
-    let mut out4 = nalgebra::SMatrix::<T, 13, 12>::zeros();
-    out4[(0, 0)] = t235.1;
-    out4[(1, 0)] = t235.0;
-    out4[(2, 1)] = T::one();
-    out4[(3, 2)] = T::one();
-    out4[(4, 3)] = T::one();
-    out4[(5, 4)] = T::one();
-    out4[(6, 5)] = T::one();
-    out4[(7, 6)] = T::one();
-    out4[(8, 7)] = T::one();
-    out4[(9, 8)] = T::one();
-    out4[(10, 9)] = T::one();
-    out4[(11, 10)] = T::one();
-    out4[(12, 11)] = T::one();
     (out0, out1, out2, out3, out4)
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 13: the bias of M qdd + b = B tau + A^T lambda (what
@@ -12217,6 +12318,7 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 13> {
+    let mut out0 = nalgebra::SVector::<T, 13>::zeros();
     let (
         t0,
         t1,
@@ -12237,26 +12339,28 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t16,
         t17,
         t18,
+        t19,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(38.670001_f64);
-        let t1 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t2 = nalgebra::convert::<f64, T>(10.13_f64);
-        let t3 = nalgebra::convert::<f64, T>(4.97_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t5 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t6 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t7 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t8 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t9 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t10 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t11 = nalgebra::convert::<f64, T>(1.050001_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.062_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t14 = crate::trig::sin_cos(q[4]);
-        let t15 = crate::trig::sin_cos(q[5]);
-        let t16 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t17 = crate::trig::sin_cos(q[6]);
-        let t18 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t0 = crate::trig::sin_cos(q[2]);
+        let t1 = nalgebra::convert::<f64, T>(38.670001_f64);
+        let t2 = qd[1] * t0.1 - qd[0] * t0.0;
+        let t3 = t1 * t2 - nalgebra::convert::<f64, T>(1.4860000199999999_f64) * qd[2];
+        let t4 = nalgebra::convert::<f64, T>(10.13_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.062_f64);
+        let t6 = t2 - t5 * qd[2];
+        let t7 = t4 * t6 - nalgebra::convert::<f64, T>(0.01625_f64) * qd[2];
+        let t8 = crate::trig::sin_cos(q[11]);
+        let t9 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t10 = qd[0] * t0.1 + qd[1] * t0.0;
+        let t11 = nalgebra::convert::<f64, T>(0.02_f64);
+        let t12 = t6 + t11 * qd[2];
+        let t13 = t8.1 * t12 - t8.0 * t10;
+        let t14 = qd[2] * t8.1 * t2 - qd[2] * t8.0 * t10 + qd[11] * t13;
+        let t15 = qd[2] + qd[11];
+        let t16 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t17 = t16 * t15 + t9 * t13;
+        let t18 = crate::trig::sin_cos(q[12]);
+        let t19 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
         (
             t0,
             t1,
@@ -12277,10 +12381,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t16,
             t17,
             t18,
+            t19,
         )
     };
     let (
-        t19,
         t20,
         t21,
         t22,
@@ -12299,28 +12403,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t35,
         t36,
         t37,
+        t38,
+        t39,
     ) = {
-        let t19 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t20 = crate::trig::sin_cos(q[7]);
-        let t21 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t22 = crate::trig::sin_cos(q[8]);
-        let t23 = crate::trig::sin_cos(q[9]);
-        let t24 = crate::trig::sin_cos(q[10]);
-        let t25 = nalgebra::convert::<f64, T>(0.02_f64);
-        let t26 = crate::trig::sin_cos(q[11]);
-        let t27 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t28 = crate::trig::sin_cos(q[12]);
-        let t29 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t30 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t20 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t21 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t22 = t8.1 * t10 + t8.0 * t12;
+        let t23 = qd[3] * t18.1 + t18.0 * t22;
+        let t24 = t18.1 * t14 - t21 * t18.0 - qd[12] * t23;
+        let t25 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t26 = t13 + t25 * t15;
+        let t27 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t29 = t20 * t26 + (t27 * t18.1 * t15 + t28 * t18.0 * t15);
+        let t30 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t31 = (t30 * t18.0 * t15 + t27 * qd[12]) - t20 * t23;
+        let t32 = t19 * qd[12] * t18.0 * t15 + t20 * t24
+            - (t18.1 * t15 * t29 + qd[12] * t31);
+        let t33 = t18.1 * t22 - qd[3] * t18.0;
+        let t34 = t21 * t18.1 + t18.0 * t14 + qd[12] * t33;
+        let t35 = t20 * t33 - ((t19 * t18.1 * t15 - t28 * qd[12]));
+        let t36 = t19 * qd[12] * t18.1 * t15 - t20 * t34 + qd[12] * t35
+            + t18.0 * t15 * t29;
+        let t37 = t9 * t14 - t15 * t17 + t18.1 * t32 - t18.0 * t36;
+        let t38 = qd[2] * t8.1 * t10 + qd[2] * t8.0 * t2 + qd[11] * t22;
+        let t39 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
         (
-            t19,
             t20,
             t21,
             t22,
@@ -12339,11 +12447,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t35,
             t36,
             t37,
+            t38,
+            t39,
         )
     };
     let (
-        t38,
-        t39,
         t40,
         t41,
         t42,
@@ -12361,29 +12469,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t54,
         t55,
         t56,
+        t57,
+        t58,
+        t59,
     ) = {
-        let t38 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t41 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t42 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t44 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.050376715_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.04240908125_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t40 = t18.1 * t15 * t35 - t18.0 * t15 * t31
+            - (t20 * t38 + (t39 * qd[12] * t18.0 * t15 - t28 * qd[12] * t18.1 * t15));
+        let t41 = t9 * t22 * t15 - t9 * t38 + t40;
+        let t42 = crate::trig::sin_cos(q[4]);
+        let t43 = nalgebra::convert::<f64, T>(4.97_f64);
+        let t44 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t45 = t6 + t44 * qd[2];
+        let t46 = t42.1 * t45 - t42.0 * t10;
+        let t47 = qd[2] * t42.1 * t2 - qd[2] * t42.0 * t10 + qd[4] * t46;
+        let t48 = qd[2] + qd[4];
+        let t49 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t50 = t49 * t48 + t43 * t46;
+        let t51 = crate::trig::sin_cos(q[5]);
+        let t52 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t54 = t42.1 * t10 + t42.0 * t45;
+        let t55 = qd[3] * t51.1 + t51.0 * t54;
+        let t56 = t51.1 * t47 - t21 * t51.0 - qd[5] * t55;
+        let t57 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t59 = t53 * t46 - ((t57 * t51.1 * t48 - t58 * t51.0 * t48));
         (
-            t38,
-            t39,
             t40,
             t41,
             t42,
@@ -12401,12 +12512,12 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t54,
             t55,
             t56,
+            t57,
+            t58,
+            t59,
         )
     };
     let (
-        t57,
-        t58,
-        t59,
         t60,
         t61,
         t62,
@@ -12423,30 +12534,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t73,
         t74,
         t75,
+        t76,
+        t77,
+        t78,
+        t79,
     ) = {
-        let t57 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.02805339439632_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t75 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t60 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t61 = t53 * t55 + (t57 * qd[5] - t60 * t51.0 * t48);
+        let t62 = crate::trig::sin_cos(q[6]);
+        let t63 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t64 = qd[2] * t42.1 * t10 + qd[2] * t42.0 * t2 + qd[4] * t54;
+        let t65 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t66 = t65 * qd[5] * t51.1 * t48 - t64;
+        let t67 = t46 + t65 * t51.0 * t48;
+        let t68 = t51.1 * t54 - qd[3] * t51.0;
+        let t69 = t68 + t65 * qd[5];
+        let t70 = t62.1 * t67 - t62.0 * t69;
+        let t71 = t62.1 * t56 + t62.0 * t66 + qd[6] * t70;
+        let t72 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t73 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t74 = qd[5] * t62.0 - t51.0 * t62.1 * t48;
+        let t75 = qd[5] * t51.1 * t62.0 * t48 - qd[6] * t74;
+        let t76 = qd[5] * t62.1 + t51.0 * t62.0 * t48;
+        let t77 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t79 = t77 * t55 - ((t78 * t76 - t72 * t74));
         (
-            t57,
-            t58,
-            t59,
             t60,
             t61,
             t62,
@@ -12463,13 +12576,13 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t73,
             t74,
             t75,
+            t76,
+            t77,
+            t78,
+            t79,
         )
     };
     let (
-        t76,
-        t77,
-        t78,
-        t79,
         t80,
         t81,
         t82,
@@ -12485,31 +12598,34 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t92,
         t93,
         t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
     ) = {
-        let t76 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t78 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t82 = crate::trig::sin_cos(q[2]);
-        let t83 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t84 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t85 = qd[0] * t82.1 + qd[1] * t82.0;
-        let t86 = qd[1] * t82.1 - qd[0] * t82.0;
-        let t87 = t86 - t12 * qd[2];
-        let t88 = t87 + t13 * qd[2];
-        let t89 = t14.1 * t85 + t14.0 * t88;
-        let t90 = t14.1 * t88 - t14.0 * t85;
-        let t91 = qd[2] + qd[4];
-        let t92 = t15.1 * t89 - qd[3] * t15.0;
-        let t93 = qd[3] * t15.1 + t15.0 * t89;
-        let t94 = t92 + t16 * qd[5];
+        let t80 = qd[6] + t51.1 * t48;
+        let t81 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t82 = t63 * t70
+            + (t81 * t74 + nalgebra::convert::<f64, T>(0.08877_f64) * t80);
+        let t83 = crate::trig::sin_cos(q[7]);
+        let t84 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t85 = t21 * t51.1 + t51.0 * t47 + qd[5] * t68;
+        let t86 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t87 = t85 - t86 * t75;
+        let t88 = t55 - t86 * t76;
+        let t89 = t62.1 * t69 + t62.0 * t67;
+        let t90 = t83.1 * t88 - t83.0 * t89;
+        let t91 = t83.1 * t71 + t83.0 * t87 + qd[7] * t90;
+        let t92 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t93 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t94 = qd[6] * t76 - qd[5] * t51.1 * t62.1 * t48;
+        let t95 = t83.1 * t74 + t83.0 * t80;
+        let t96 = qd[5] * t51.0 * t83.1 * t48 + t83.0 * t94 + qd[7] * t95;
+        let t97 = t83.1 * t80 - t83.0 * t74;
+        let t98 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.0825_f64);
         (
-            t76,
-            t77,
-            t78,
-            t79,
             t80,
             t81,
             t82,
@@ -12525,14 +12641,14 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t92,
             t93,
             t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
         )
     };
     let (
-        t95,
-        t96,
-        t97,
-        t98,
-        t99,
         t100,
         t101,
         t102,
@@ -12547,32 +12663,35 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t111,
         t112,
         t113,
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
     ) = {
-        let t95 = t90 + t16 * t15.0 * t91;
-        let t96 = qd[5] * t17.0 - t15.0 * t17.1 * t91;
-        let t97 = qd[5] * t17.1 + t15.0 * t17.0 * t91;
-        let t98 = t17.1 * t94 + t17.0 * t95;
-        let t99 = t17.1 * t95 - t17.0 * t94;
-        let t100 = qd[6] + t15.1 * t91;
-        let t101 = t99 + t18 * t100;
-        let t102 = t93 - t19 * t97;
-        let t103 = t20.1 * t96 + t20.0 * t100;
-        let t104 = t20.1 * t100 - t20.0 * t96;
-        let t105 = t20.1 * t98 + t20.0 * t102;
-        let t106 = t20.1 * t102 - t20.0 * t98;
-        let t107 = qd[7] - t97;
-        let t108 = t105 - t81 * t107;
-        let t109 = t106 - t19 * t107;
-        let t110 = t21 * t103 + t18 * t104 - t101;
-        let t111 = t22.1 * t103 - t22.0 * t107;
-        let t112 = t22.1 * t107 + t22.0 * t103;
-        let t113 = t22.1 * t108 - t22.0 * t110;
+        let t100 = t70 + t99 * t80;
+        let t101 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t102 = (t101 * t97 + t92 * t95) - t98 * t100;
+        let t103 = qd[7] - t76;
+        let t104 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t105 = t84 * t90
+            - ((t104 * t95 + nalgebra::convert::<f64, T>(0.1908284_f64) * t103));
+        let t106 = crate::trig::sin_cos(q[8]);
+        let t107 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t109 = t91 + t108 * t75;
+        let t110 = t62.1 * t66 - t62.0 * t56 - qd[6] * t89;
+        let t111 = t110 - t86 * qd[5] * t51.0 * t48;
+        let t112 = t83.1 * t94 - qd[5] * t51.0 * t83.0 * t48 + qd[7] * t97;
+        let t113 = t108 * t112 - t99 * t96 - t111;
+        let t114 = t108 * t95 + t99 * t97 - t100;
+        let t115 = t83.1 * t89 + t83.0 * t88;
+        let t116 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t117 = t115 - t116 * t103;
+        let t118 = t106.1 * t114 + t106.0 * t117;
+        let t119 = t106.1 * t109 - t106.0 * t113 - qd[8] * t118;
         (
-            t95,
-            t96,
-            t97,
-            t98,
-            t99,
             t100,
             t101,
             t102,
@@ -12587,15 +12706,15 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t111,
             t112,
             t113,
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
         )
     };
     let (
-        t114,
-        t115,
-        t116,
-        t117,
-        t118,
-        t119,
         t120,
         t121,
         t122,
@@ -12609,33 +12728,35 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t130,
         t131,
         t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
     ) = {
-        let t114 = t22.1 * t110 + t22.0 * t108;
-        let t115 = qd[8] + t104;
-        let t116 = t23.1 * t111 + t23.0 * t115;
-        let t117 = t23.1 * t115 - t23.0 * t111;
-        let t118 = t23.1 * t113 + t23.0 * t109;
-        let t119 = t23.1 * t109 - t23.0 * t113;
-        let t120 = qd[9] + t112;
-        let t121 = t119 + nalgebra::convert::<f64, T>(0.088_f64) * t120;
-        let t122 = t114 - t29 * t117;
-        let t123 = t24.1 * t116 + t24.0 * t120;
-        let t124 = t24.1 * t120 - t24.0 * t116;
-        let t125 = t24.1 * t118 + t24.0 * t122;
-        let t126 = t24.1 * t122 - t24.0 * t118;
-        let t127 = qd[10] - t117;
-        let t128 = t87 + t25 * qd[2];
-        let t129 = t26.1 * t85 + t26.0 * t128;
-        let t130 = t26.1 * t128 - t26.0 * t85;
-        let t131 = qd[2] + qd[11];
-        let t132 = t130 + t27 * t131;
+        let t120 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t121 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t122 = t106.1 * t95 - t106.0 * t103;
+        let t123 = t106.1 * t75 - t106.0 * t112 - qd[8] * t122;
+        let t124 = t106.1 * t103 + t106.0 * t95;
+        let t125 = t90 - t86 * t103;
+        let t126 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t127 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t128 = t107 * t125 - ((t126 * t124 - t127 * t122));
+        let t129 = qd[8] + t97;
+        let t130 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t131 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t132 = t107 * t118 + (t131 * t129 - t130 * t122);
+        let t133 = crate::trig::sin_cos(q[9]);
+        let t134 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t135 = t83.1 * t87 - t83.0 * t71 - qd[7] * t115;
+        let t136 = t99 * t75 + t135;
+        let t137 = t106.1 * t117 - t106.0 * t114;
+        let t138 = t133.1 * t125 - t133.0 * t137;
+        let t139 = t133.1 * t119 + t133.0 * t136 + qd[9] * t138;
         (
-            t114,
-            t115,
-            t116,
-            t117,
-            t118,
-            t119,
             t120,
             t121,
             t122,
@@ -12649,16 +12770,16 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t130,
             t131,
             t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
         )
     };
     let (
-        t133,
-        t134,
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
         t140,
         t141,
         t142,
@@ -12671,42 +12792,37 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t149,
         t150,
         t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
     ) = {
-        let t133 = t28.1 * t129 - qd[3] * t28.0;
-        let t134 = qd[3] * t28.1 + t28.0 * t129;
-        let t135 = t0 * t85 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2];
-        let t136 = t0 * t86
-            - nalgebra::convert::<f64, T>(1.4860000199999999_f64) * qd[2];
-        let t137 = t2 * t85 - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2];
-        let t138 = t2 * t87 - nalgebra::convert::<f64, T>(0.01625_f64) * qd[2];
-        let t139 = nalgebra::convert::<f64, T>(0.010436999999999998_f64);
-        let t140 = t3 * t89 - t139 * t91;
-        let t141 = t30 * t91 + t3 * t90;
-        let t142 = nalgebra::convert::<f64, T>(0.008436813080000001_f64);
-        let t143 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t144 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t145 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t146 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t147 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t148 = t143 * t15.1 * t91 - t142 * t15.0 * t91
-            + nalgebra::convert::<f64, T>(0.00010540702_f64) * qd[5] + t145 * t93
-            - t32 * t90;
-        let t149 = t143 * t15.0 * t91
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t15.1 * t91
-            + t34 * qd[5] + t33 * t92 + t146 * t90;
-        let t150 = nalgebra::convert::<f64, T>(0.0264383118_f64) * qd[5]
-            - t144 * t15.0 * t91
-            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t15.1 * t91 + t31 * t93
-            + t147 * t92;
-        let t151 = t4 * t92 - ((t33 * t15.1 * t91 - t32 * qd[5]));
+        let t140 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t141 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t142 = t106.1 * t112 + t106.0 * t75 - qd[8] * t124;
+        let t143 = t133.1 * t122 + t133.0 * t129;
+        let t144 = t133.1 * t96 + t133.0 * t142 + qd[9] * t143;
+        let t145 = t133.1 * t129 - t133.0 * t122;
+        let t146 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t147 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t148 = t146 * t118 - ((t147 * t145 + t140 * t143));
+        let t149 = qd[9] + t124;
+        let t150 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t151 = t134 * t138
+            + (t150 * t143 + nalgebra::convert::<f64, T>(0.09996_f64) * t149);
+        let t152 = crate::trig::sin_cos(q[10]);
+        let t153 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t154 = t106.1 * t113 + t106.0 * t109 + qd[8] * t137;
+        let t155 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t156 = t154 + t155 * t144;
+        let t157 = t118 - t155 * t145;
+        let t158 = t133.1 * t137 + t133.0 * t125;
+        let t159 = t152.1 * t157 - t152.0 * t158;
         (
-            t133,
-            t134,
-            t135,
-            t136,
-            t137,
-            t138,
-            t139,
             t140,
             t141,
             t142,
@@ -12719,17 +12835,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t149,
             t150,
             t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
         )
     };
     let (
-        t152,
-        t153,
-        t154,
-        t155,
-        t156,
-        t157,
-        t158,
-        t159,
         t160,
         t161,
         t162,
@@ -12741,42 +12857,41 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t168,
         t169,
         t170,
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
     ) = {
-        let t152 = t4 * t93 + (t146 * qd[5] - t145 * t15.0 * t91);
-        let t153 = t4 * t90 - ((t146 * t15.1 * t91 - t32 * t15.0 * t91));
-        let t154 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t155 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t156 = t37 * t96 - t39 * t97 - t40 * t100 + t154 * t93 + t155 * t99;
-        let t157 = t38 * t97 - t39 * t96 - t41 * t100 - (t36 * t98 + t35 * t93);
-        let t158 = nalgebra::convert::<f64, T>(0.01822678872_f64) * t100 - t40 * t96
-            - t41 * t97 + t35 * t99 - t154 * t98;
-        let t159 = t5 * t98
-            - ((nalgebra::convert::<f64, T>(0.1268604_f64) * t100 + t155 * t97));
-        let t160 = t5 * t99
-            + (t36 * t96 + nalgebra::convert::<f64, T>(0.08877_f64) * t100);
-        let t161 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t162 = t161 * t93 - ((t35 * t97 - t154 * t96));
-        let t163 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t164 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t165 = t44 * t103 + t46 * t104 + t47 * t107 - (t163 * t101 + t164 * t106);
-        let t166 = t46 * t103 + t45 * t104 - t48 * t107 + t43 * t105 - t42 * t101;
-        let t167 = t47 * t103 - t48 * t104
-            + nalgebra::convert::<f64, T>(0.07762300762999999_f64) * t107
-            - (t42 * t106 + t163 * t105);
-        let t168 = t6 * t105
-            - ((nalgebra::convert::<f64, T>(0.3748415_f64) * t107 - t164 * t104));
-        let t169 = t6 * t106
-            - ((t43 * t103 + nalgebra::convert::<f64, T>(0.1908284_f64) * t107));
-        let t170 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t160 = t152.1 * t139 + t152.0 * t156 + qd[10] * t159;
+        let t161 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t162 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t163 = t133.1 * t142 - t133.0 * t96 + qd[9] * t145;
+        let t164 = t152.1 * t143 + t152.0 * t149;
+        let t165 = t152.1 * t123 + t152.0 * t163 + qd[10] * t164;
+        let t166 = t152.1 * t149 - t152.0 * t143;
+        let t167 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t168 = t138 + nalgebra::convert::<f64, T>(0.088_f64) * t149;
+        let t169 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t170 = t167 * t168 + (t169 * t166 + t161 * t164);
+        let t171 = qd[10] - t145;
+        let t172 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t173 = t153 * t159
+            - ((t172 * t164 - nalgebra::convert::<f64, T>(0.0077175_f64) * t171));
+        let t174 = t153 * t160 - ((t162 * t165 - t161 * t144))
+            - (t166 * t170 + t171 * t173);
+        let t175 = t152.1 * t158 + t152.0 * t157;
+        let t176 = t152.1 * t156 - t152.0 * t139 - qd[10] * t175;
+        let t177 = t152.1 * t163 - t152.0 * t123 + qd[10] * t166;
+        let t178 = t153 * t175
+            + (nalgebra::convert::<f64, T>(0.0031605_f64) * t171 + t162 * t166);
+        let t179 = t153 * t176 - ((t172 * t177 - t169 * t144)) + t171 * t178
+            + t164 * t170;
         (
-            t152,
-            t153,
-            t154,
-            t155,
-            t156,
-            t157,
-            t158,
-            t159,
             t160,
             t161,
             t162,
@@ -12788,18 +12903,18 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t168,
             t169,
             t170,
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
         )
     };
     let (
-        t171,
-        t172,
-        t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
         t180,
         t181,
         t182,
@@ -12810,53 +12925,6 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t187,
         t188,
         t189,
-    ) = {
-        let t171 = (t42 * t104 + t163 * t103) - t170 * t101;
-        let t172 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t173 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t174 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t175 = t52 * t111 + t55 * t112 - t56 * t115 + t50 * t109 - t172 * t114;
-        let t176 = t57 * t115 - t55 * t111 - t53 * t112 + t173 * t109 - t51 * t113;
-        let t177 = t54 * t115 - t56 * t111 - t57 * t112 + t49 * t114 - t174 * t113;
-        let t178 = t7 * t113 - ((t50 * t115 - t172 * t112));
-        let t179 = t7 * t114 + (t173 * t115 - t51 * t111);
-        let t180 = t7 * t109 - ((t49 * t112 - t174 * t111));
-        let t181 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t182 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t183 = t60 * t116 + t62 * t117 - t63 * t120 + t182 * t119 - t181 * t114;
-        let t184 = t62 * t116 + t61 * t117 - t64 * t120 - (t59 * t118 + t58 * t114);
-        let t185 = nalgebra::convert::<f64, T>(0.01122881746_f64) * t120 - t63 * t116
-            - t64 * t117 + t58 * t119 + t181 * t118;
-        let t186 = t8 * t118
-            - ((t182 * t117
-                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t120));
-        let t187 = t8 * t119
-            + (t59 * t116 + nalgebra::convert::<f64, T>(0.09996_f64) * t120);
-        let t188 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t189 = t188 * t114 - ((t58 * t117 + t181 * t116));
-        (
-            t171,
-            t172,
-            t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
-            t180,
-            t181,
-            t182,
-            t183,
-            t184,
-            t185,
-            t186,
-            t187,
-            t188,
-            t189,
-        )
-    };
-    let (
         t190,
         t191,
         t192,
@@ -12867,49 +12935,54 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t197,
         t198,
         t199,
-        t200,
-        t201,
-        t202,
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
     ) = {
-        let t190 = t67 * t123 - t69 * t124 - t70 * t127 + t79 * t121 - t80 * t126;
-        let t191 = t68 * t124 - t69 * t123 - t71 * t127 + t66 * t125 + t65 * t121;
-        let t192 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t127
-            - t70 * t123 - t71 * t124 + t65 * t126 + t79 * t125;
-        let t193 = t9 * t125
-            + (nalgebra::convert::<f64, T>(0.0031605_f64) * t127 + t80 * t124);
-        let t194 = t9 * t126
-            - ((t66 * t123 - nalgebra::convert::<f64, T>(0.0077175_f64) * t127));
-        let t195 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t196 = t195 * t121 + (t65 * t124 + t79 * t123);
-        let t197 = t72 * t131 + t10 * t130;
-        let t198 = nalgebra::convert::<f64, T>(0.0026450467999999997_f64);
-        let t199 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
-        let t200 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
-        let t201 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * qd[12]
-            - t198 * t28.0 * t131 - t199 * t28.1 * t131 + t78 * t134 - t74 * t132;
-        let t202 = t75 * t133 - t83 * t132
-            - (t199 * t28.0 * t131
-                + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t28.1 * t131
-                + t76 * qd[12]);
-        let t203 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t28.1 * t131
-            - t200 * t28.0 * t131
-            + nalgebra::convert::<f64, T>(0.0041600489_f64) * qd[12] + t77 * t133
-            - t73 * t134;
-        let t204 = t11 * t133 - ((t75 * t28.1 * t131 - t74 * qd[12]));
-        let t205 = (t78 * t28.0 * t131 + t83 * qd[12]) - t11 * t134;
-        let t206 = t11 * t132 + (t83 * t28.1 * t131 + t74 * t28.0 * t131);
-        let t207 = nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[1] * qd[2]
-            * t82.1
-            - nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[0] * qd[2]
-                * t82.0;
-        let t208 = qd[2] * t14.1 * t86 - qd[2] * t14.0 * t85 + qd[4] * t90;
+        let t180 = t134 * t139 - ((t140 * t123 - t141 * t144)) + t145 * t148
+            - t149 * t151 + t152.1 * t174 - t152.0 * t179;
+        let t181 = t133.1 * t136 - t133.0 * t119 - qd[9] * t158;
+        let t182 = t134 * t158
+            - ((t141 * t145
+                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t149));
+        let t183 = t181 - t155 * t123;
+        let t184 = t164 * t173 - t166 * t178
+            - (t167 * t183 + (t161 * t177 - t169 * t165));
+        let t185 = t134 * t181 - ((t147 * t123 - t150 * t163)) + t149 * t182
+            - t143 * t148 - t184;
+        let t186 = t107 * t119 - ((t121 * t123 - t120 * t96)) + t129 * t132 - t124 * t128
+            + t133.1 * t180 - t133.0 * t185;
+        let t187 = t107 * t137 - ((t120 * t129 - t121 * t124));
+        let t188 = t152.0 * t174 + t152.1 * t179;
+        let t189 = (t130 * t142 + t131 * t96) - t107 * t154 + t129 * t187 - t122 * t128
+            - ((t146 * t154 - ((t140 * t163 - t147 * t144)) + t143 * t151 - t145 * t182
+                + t188));
+        let t190 = t106.1 * t186 - t106.0 * t189;
+        let t191 = t84 * t91 - ((t93 * t96 - t92 * t75)) + t97 * t102 - t103 * t105
+            + t190;
+        let t192 = t84 * t115
+            - ((nalgebra::convert::<f64, T>(0.3748415_f64) * t103 - t93 * t97));
+        let t193 = t107 * t136 + (t126 * t123 + t127 * t142) + t124 * t187 - t122 * t132
+            + t133.0 * t180 + t133.1 * t185;
+        let t194 = t84 * t135 - ((t104 * t112 - t101 * t75)) + t103 * t192 - t95 * t102
+            + t193;
+        let t195 = t63 * t71 - ((t73 * t75 - t72 * qd[5] * t51.0 * t48)) + t76 * t79
+            - t80 * t82 + t83.1 * t191 - t83.0 * t194;
+        let t196 = t63 * t89
+            - ((nalgebra::convert::<f64, T>(0.1268604_f64) * t80 + t73 * t76));
+        let t197 = t106.0 * t186 + t106.1 * t189;
+        let t198 = t95 * t105 - t97 * t192 - (t98 * t111 + (t101 * t96 - t92 * t112))
+            - t197;
+        let t199 = t63 * t110 - ((t78 * qd[5] * t51.0 * t48 - t81 * t94)) + t80 * t196
+            - t74 * t79 - t198;
         (
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
             t190,
             t191,
             t192,
@@ -12920,18 +12993,18 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t197,
             t198,
             t199,
-            t200,
-            t201,
-            t202,
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
         )
     };
     let (
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
         t209,
         t210,
         t211,
@@ -12943,35 +13016,49 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t217,
         t218,
         t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
-        t225,
-        t226,
-        t227,
     ) = {
-        let t209 = qd[2] * t14.1 * t85 + qd[2] * t14.0 * t86 + qd[4] * t89;
-        let t210 = t15.1 * t208 - t84 * t15.0 - qd[5] * t93;
-        let t211 = t84 * t15.1 + t15.0 * t208 + qd[5] * t92;
-        let t212 = t16 * qd[5] * t15.1 * t91 - t209;
-        let t213 = qd[6] * t97 - qd[5] * t15.1 * t17.1 * t91;
-        let t214 = qd[5] * t15.1 * t17.0 * t91 - qd[6] * t96;
-        let t215 = t17.1 * t210 + t17.0 * t212 + qd[6] * t99;
-        let t216 = t17.1 * t212 - t17.0 * t210 - qd[6] * t98;
-        let t217 = t216 - t19 * qd[5] * t15.0 * t91;
-        let t218 = t211 - t19 * t214;
-        let t219 = t20.1 * t213 - qd[5] * t15.0 * t20.0 * t91 + qd[7] * t104;
-        let t220 = qd[5] * t15.0 * t20.1 * t91 + t20.0 * t213 + qd[7] * t103;
-        let t221 = t20.1 * t215 + t20.0 * t218 + qd[7] * t106;
-        let t222 = t20.1 * t218 - t20.0 * t215 - qd[7] * t105;
-        let t223 = t221 + t21 * t214;
-        let t224 = t18 * t214 + t222;
-        let t225 = t21 * t219 - t18 * t220 - t217;
-        let t226 = t22.1 * t219 + t22.0 * t214 - qd[8] * t112;
-        let t227 = t22.1 * t214 - t22.0 * t219 - qd[8] * t111;
+        let t200 = t62.1 * t195 - t62.0 * t199;
+        let t201 = t52 * qd[5] * t51.0 * t48 + t53 * t56 + qd[5] * t61
+            - t51.1 * t48 * t59 + t200;
+        let t202 = t53 * t68 - ((t52 * t51.1 * t48 - t58 * qd[5]));
+        let t203 = t83.0 * t191 + t83.1 * t194;
+        let t204 = t52 * qd[5] * t51.1 * t48 - t53 * t85 + qd[5] * t202
+            + t51.0 * t48 * t59
+            - ((t77 * t85 - ((t78 * t75 - t72 * t94)) + t74 * t82 - t76 * t196 + t203));
+        let t205 = t43 * t47 - t48 * t50 + t51.1 * t201 - t51.0 * t204;
+        let t206 = nalgebra::convert::<f64, T>(0.010436999999999998_f64);
+        let t207 = t43 * t54 - t206 * t48;
+        let t208 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t209 = t62.0 * t195 + t62.1 * t199;
+        let t210 = t48 * t207 - t43 * t64
+            + (t208 * qd[5] * t51.0 * t48 + t58 * qd[5] * t51.1 * t48) - t53 * t64
+            + t51.0 * t48 * t61 + t51.1 * t48 * t202 + t209;
+        let t211 = t1 * qd[2] * t2 - qd[2] * t3 + t4 * qd[2] * t2 - qd[2] * t7
+            + t8.1 * t37 - t8.0 * t41 + t42.1 * t205 - t42.0 * t210;
+        let t212 = t1 * t10 - nalgebra::convert::<f64, T>(0.076_f64) * qd[2];
+        let t213 = nalgebra::convert::<f64, T>(1.6_f64) * qd[2] * t10;
+        let t214 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t215 = t4 * t10 - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2];
+        let t216 = t8.0 * t37 + t8.1 * t41;
+        let t217 = t42.0 * t205 + t42.1 * t210;
+        let t218 = qd[2] * t215 - nalgebra::convert::<f64, T>(10.13_f64) * qd[2] * t10
+            + t216 + t217;
+        let t219 = qd[2] * t212
+            - nalgebra::convert::<f64, T>(38.670001_f64) * qd[2] * t10
+            + t214 * qd[2] * (t10 + nalgebra::convert::<f64, T>(0.2022_f64) * qd[2])
+            - t213
+            + t214 * qd[2] * (t10 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2])
+            - t213 + t218;
         (
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
             t209,
             t210,
             t211,
@@ -12983,17 +13070,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t217,
             t218,
             t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
         )
     };
     let (
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
         t228,
         t229,
         t230,
@@ -13004,36 +13091,51 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t235,
         t236,
         t237,
-        t238,
-        t239,
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
-        t246,
     ) = {
-        let t228 = t22.1 * t223 - t22.0 * t225 - qd[8] * t114;
-        let t229 = t22.1 * t225 + t22.0 * t223 + qd[8] * t113;
-        let t230 = t23.1 * t226 - t23.0 * t220 + qd[9] * t117;
-        let t231 = t23.1 * t220 + t23.0 * t226 + qd[9] * t116;
-        let t232 = t23.1 * t228 + t23.0 * t224 + qd[9] * t119;
-        let t233 = t23.1 * t224 - t23.0 * t228 - qd[9] * t118;
-        let t234 = t233 - t29 * t227;
-        let t235 = t229 + t29 * t231;
-        let t236 = t24.1 * t230 - t24.0 * t227 + qd[10] * t124;
-        let t237 = t24.1 * t227 + t24.0 * t230 + qd[10] * t123;
-        let t238 = t24.1 * t232 + t24.0 * t235 + qd[10] * t126;
-        let t239 = t24.1 * t235 - t24.0 * t232 - qd[10] * t125;
-        let t240 = qd[2] * t26.1 * t86 - qd[2] * t26.0 * t85 + qd[11] * t130;
-        let t241 = qd[2] * t26.1 * t85 + qd[2] * t26.0 * t86 + qd[11] * t129;
-        let t242 = t28.1 * t240 - t84 * t28.0 - qd[12] * t134;
-        let t243 = t84 * t28.1 + t28.0 * t240 + qd[12] * t133;
-        let t244 = nalgebra::convert::<f64, T>(1.6_f64) * qd[2] * t85;
-        let t245 = t30 * t209;
-        let t246 = t139 * t208;
+        let t220 = nalgebra::convert::<f64, T>(0.15837563451776648_f64);
+        let t221 = nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[1] * qd[2]
+            * t0.1
+            - nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[0] * qd[2] * t0.0;
+        out0[0] = t0.1 * t211 - t0.0 * t219 + t220 * t0.1 * t221;
+        out0[1] = t0.0 * t211 + t0.1 * t219 + t220 * t0.0 * t221;
+        let t222 = t49 * t64;
+        let t223 = t206 * t47;
+        let t224 = t54 * t50;
+        let t225 = t46 * t207;
+        let t226 = t16 * t38;
+        let t227 = t22 * t17;
+        let t228 = nalgebra::convert::<f64, T>(0.62_f64) * t22 * t13;
+        let t229 = nalgebra::convert::<f64, T>(0.0026450467999999997_f64);
+        let t230 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t231 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t232 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t18.1 * t15
+            - t230 * t18.0 * t15 + nalgebra::convert::<f64, T>(0.0041600489_f64) * qd[12]
+            + t231 * t33 - t39 * t23;
+        let t233 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t234 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t235 = t19 * t33 - t27 * t26
+            - (t233 * t18.0 * t15
+                + nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t18.1 * t15
+                + t234 * qd[12]);
+        let t236 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * qd[12]
+            - t229 * t18.0 * t15 - t233 * t18.1 * t15 + t30 * t23 - t28 * t26;
+        let t237 = (t18.0
+            * (nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * qd[12] * t18.0
+                * t15 - t229 * qd[12] * t18.1 * t15 + t28 * t38 + t30 * t34
+                - (t18.1 * t15 * t232 + qd[12] * t235 + t23 * t29 + t26 * t31))
+            + t18.1
+                * (nalgebra::convert::<f64, T>(0.004265056566666666_f64) * qd[12] * t18.0
+                    * t15 - t233 * qd[12] * t18.1 * t15 + t19 * t24 + t27 * t38
+                    + qd[12] * t236 + t18.0 * t15 * t232 + t26 * t35 - t33 * t29));
         (
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
             t228,
             t229,
             t230,
@@ -13044,18 +13146,18 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t235,
             t236,
             t237,
-            t238,
-            t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
         )
     };
     let (
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+        t246,
         t247,
         t248,
         t249,
@@ -13067,35 +13169,45 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t255,
         t256,
         t257,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
-        t263,
-        t264,
-        t265,
     ) = {
-        let t247 = t89 * t141;
-        let t248 = t90 * t140;
-        let t249 = t40 * t213;
-        let t250 = t41 * t214;
-        let t251 = nalgebra::convert::<f64, T>(0.01822678872_f64) * qd[5] * t15.0 * t91;
-        let t252 = t35 * t216;
-        let t253 = t154 * t215;
-        let t254 = t96 * t157;
-        let t255 = t97 * t156;
-        let t256 = t98 * t160;
-        let t257 = t99 * t159;
-        let t258 = t47 * t219;
-        let t259 = t48 * t220;
-        let t260 = nalgebra::convert::<f64, T>(0.07762300762999999_f64) * t214;
-        let t261 = t42 * t222;
-        let t262 = t163 * t221;
-        let t263 = t103 * t166;
-        let t264 = t104 * t165;
-        let t265 = t105 * t169;
+        let t238 = t25 * t40;
+        let t239 = nalgebra::convert::<f64, T>(0.008436813080000001_f64);
+        let t240 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t241 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t242 = nalgebra::convert::<f64, T>(0.0264383118_f64) * qd[5]
+            - t240 * t51.0 * t48
+            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t51.1 * t48 + t208 * t55
+            + t241 * t68;
+        let t243 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t244 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t245 = t243 * t51.0 * t48
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t51.1 * t48
+            + t244 * qd[5] + t52 * t68 + t57 * t46;
+        let t246 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t247 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t248 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t249 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t250 = nalgebra::convert::<f64, T>(0.01822678872_f64) * t80 - t248 * t74
+            - t249 * t76 + t78 * t70 - t72 * t89;
+        let t251 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t252 = t251 * t76 - t247 * t74 - t249 * t80 - (t81 * t89 + t78 * t55);
+        let t253 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t254 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t255 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t256 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t257 = t255 * t95 - t256 * t97
+            + nalgebra::convert::<f64, T>(0.07762300762999999_f64) * t103
+            - (t101 * t90 + t92 * t115);
         (
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
+            t246,
             t247,
             t248,
             t249,
@@ -13107,17 +13219,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t255,
             t256,
             t257,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
-            t263,
-            t264,
-            t265,
         )
     };
     let (
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
+        t263,
+        t264,
+        t265,
         t266,
         t267,
         t268,
@@ -13130,34 +13242,37 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t275,
         t276,
         t277,
-        t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
     ) = {
-        let t266 = t106 * t168;
-        let t267 = t56 * t226;
-        let t268 = t57 * t227;
-        let t269 = t54 * t220;
-        let t270 = t49 * t229;
-        let t271 = t174 * t228;
-        let t272 = t111 * t176;
-        let t273 = t112 * t175;
-        let t274 = t113 * t179;
-        let t275 = t114 * t178;
-        let t276 = t63 * t230;
-        let t277 = t64 * t231;
-        let t278 = nalgebra::convert::<f64, T>(0.01122881746_f64) * t227;
-        let t279 = t58 * t233;
-        let t280 = t181 * t232;
-        let t281 = t116 * t184;
-        let t282 = t117 * t183;
-        let t283 = t118 * t187;
-        let t284 = t119 * t186;
+        let t258 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t259 = t254 * t95 + t258 * t97 - t256 * t103 + t104 * t115 - t101 * t100;
+        let t260 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t261 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t262 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t263 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t264 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t265 = t264 * t129 - t262 * t122 - t263 * t124 + t126 * t118 - t127 * t137;
+        let t266 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t267 = t263 * t129 - t261 * t122 - t266 * t124 + t131 * t125 - t130 * t137;
+        let t268 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t269 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t270 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t271 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t272 = nalgebra::convert::<f64, T>(0.01122881746_f64) * t149 - t270 * t143
+            - t271 * t145 + t147 * t138 + t140 * t158;
+        let t273 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t274 = t269 * t143 + t273 * t145 - t271 * t149 - (t150 * t158 + t147 * t118);
+        let t275 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t276 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t277 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
         (
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
+            t263,
+            t264,
+            t265,
             t266,
             t267,
             t268,
@@ -13170,16 +13285,16 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t275,
             t276,
             t277,
-            t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
         )
     };
     let (
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
+        t283,
+        t284,
         t285,
         t286,
         t287,
@@ -13193,40 +13308,51 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t295,
         t296,
         t297,
-        t298,
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
     ) = {
-        let t285 = t70 * t236;
-        let t286 = t71 * t237;
-        let t287 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t231;
-        let t288 = t65 * t239;
-        let t289 = t79 * t238;
-        let t290 = t123 * t191;
-        let t291 = t124 * t190;
-        let t292 = t125 * t194;
-        let t293 = t126 * t193;
-        let t294 = t67 * t236 + t69 * t237
-            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t231 + t79 * t234
-            - t80 * t239 + t124 * t192 - t127 * t191 + t121 * t194 - t126 * t196;
-        let t295 = t66 * t238 + t65 * t234
-            - (t69 * t236 + t68 * t237
-                + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t231)
-            + t127 * t190 - t123 * t192 + t125 * t196 - t121 * t193;
-        let t296 = t9 * t238 - ((t80 * t237 - t79 * t231)) - (t124 * t196 + t127 * t194);
-        let t297 = t9 * t239 - ((t66 * t236 - t65 * t231)) + t127 * t193 + t123 * t196;
-        let t298 = t123 * t194 - t124 * t193 - (t195 * t234 + (t79 * t236 - t65 * t237));
-        let t299 = t72 * t241;
-        let t300 = t129 * t197;
-        let t301 = nalgebra::convert::<f64, T>(0.62_f64) * t129 * t130;
-        let t302 = t75 * qd[12] * t28.0 * t131 + t11 * t242
-            - (t28.1 * t131 * t206 + qd[12] * t205);
-        let t303 = t75 * qd[12] * t28.1 * t131 - t11 * t243 + qd[12] * t204
-            + t28.0 * t131 * t206;
+        let t278 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t279 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t171
+            - t277 * t164 - t278 * t166 + t169 * t159 + t161 * t175;
+        let t280 = nalgebra::convert::<f64, T>(0.02805339439632_f64);
+        let t281 = t280 * t166 - t276 * t164 - t278 * t171 + t172 * t175 + t169 * t168;
+        let t282 = t275 * t177 + t276 * t165
+            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t144 + t161 * t183
+            - t162 * t176 + t166 * t279 - t171 * t281 + t168 * t173 - t159 * t170;
+        let t283 = t275 * t164 - t276 * t166 - t277 * t171 + t161 * t168 - t162 * t159;
+        let t284 = t172 * t160 + t169 * t183
+            - (t276 * t177 + t280 * t165
+                + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t144)
+            + t171 * t283 - t164 * t279 + t175 * t170 - t168 * t178;
+        let t285 = t268 * t163 - t269 * t144
+            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t123
+            + t141 * t181 - t140 * t154 + t145 * t272 - t149 * t274 + t138 * t148
+            - t118 * t151 + t152.1 * t282 - t152.0 * t284;
+        let t286 = t268 * t143 + t269 * t145 - t270 * t149 + t141 * t138 - t140 * t118;
+        let t287 = t277 * t177;
+        let t288 = t278 * t165;
+        let t289 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t144;
+        let t290 = t169 * t176;
+        let t291 = t161 * t160;
+        let t292 = t164 * t281;
+        let t293 = t166 * t283;
+        let t294 = t175 * t173;
+        let t295 = t159 * t178;
+        let t296 = t269 * t163 - t273 * t144
+            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t123
+            - (t150 * t139 + t147 * t154) + t149 * t286 - t143 * t272 + t118 * t182
+            - t158 * t148
+            - ((t288 - t287 + t289 + t290 + t291 + t292 - t293 + t294 - t295)
+                + t155 * t188);
+        let t297 = t260 * t142 - t261 * t123 + t262 * t96 + t120 * t136 - t121 * t154
+            + t125 * t132 - t118 * t128 - (t124 * t265 + t129 * t267) + t133.1 * t285
+            - t133.0 * t296;
         (
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
             t285,
             t286,
             t287,
@@ -13240,15 +13366,15 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t295,
             t296,
             t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
         )
     };
     let (
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
         t304,
         t305,
         t306,
@@ -13263,56 +13389,40 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t315,
         t316,
         t317,
-        t318,
-        t319,
-        t320,
-        t321,
-        t322,
     ) = {
-        let t304 = t28.1 * t131 * t204 - t28.0 * t131 * t205
-            - (t11 * t241 + (t73 * qd[12] * t28.0 * t131 - t74 * qd[12] * t28.1 * t131));
-        let t305 = (t28.0
-            * (nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * qd[12] * t28.0
-                * t131 - t198 * qd[12] * t28.1 * t131 + t74 * t241 + t78 * t243
-                - (t28.1 * t131 * t203 + qd[12] * t202 + t134 * t206 + t132 * t205))
-            + t28.1
-                * (nalgebra::convert::<f64, T>(0.004265056566666666_f64) * qd[12] * t28.0
-                    * t131 - t199 * qd[12] * t28.1 * t131 + t75 * t242 + t83 * t241
-                    + qd[12] * t201 + t28.0 * t131 * t203 + t132 * t204 - t133 * t206));
-        let t306 = t27 * t304;
-        let t307 = t10 * t240 - t131 * t197 + t28.1 * t302 - t28.0 * t303;
-        let t308 = t10 * t129 * t131 - t10 * t241 + t304;
-        let t309 = t26.0 * t307 + t26.1 * t308;
-        let t310 = t24.0 * t294;
-        let t311 = t24.1 * t295;
-        let t312 = t24.0 * t296 + t24.1 * t297;
-        let t313 = t29 * t298;
-        let t314 = t60 * t230 - t62 * t231
-            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t227
-            + t182 * t233 - t181 * t229 + t117 * t185 - t120 * t184 + t119 * t189
-            - t114 * t187 + t24.1 * t294 - t24.0 * t295;
-        let t315 = t62 * t230 - t61 * t231
-            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t227
-            - (t59 * t232 + t58 * t229) + t120 * t183 - t116 * t185 + t114 * t186
-            - t118 * t189
-            - ((t286 - t285 + t287 + t288 + t289 + t290 - t291 + t292 - t293)
-                + t29 * t312);
-        let t316 = t8 * t232 - ((t181 * t227 - t182 * t231)) + t117 * t189 - t120 * t187
-            + t24.1 * t296 - t24.0 * t297;
-        let t317 = t8 * t233 - ((t58 * t227 - t59 * t230)) + t120 * t186 - t116 * t189
-            - t298;
-        let t318 = t23.0 * t314;
-        let t319 = t23.1 * t315;
-        let t320 = t52 * t226 - t55 * t227 + t56 * t220 + t50 * t224 - t172 * t229
-            + t109 * t179 - t114 * t180 - (t112 * t177 + t115 * t176) + t23.1 * t314
-            - t23.0 * t315;
-        let t321 = t53 * t227 - t55 * t226 - t57 * t220 + t173 * t224 - t51 * t228
-            + t115 * t175 - t111 * t177 + t109 * t178 - t113 * t180
-            - ((t277 - t276 - t278 + t279 + t280 + t281 - t282 + t283 - t284 + t310
-                + t311 - t313));
-        let t322 = t7 * t228 - ((t172 * t227 - t50 * t220)) + t115 * t179 - t112 * t180
-            + t23.1 * t316 - t23.0 * t317;
+        let t298 = t260 * t122 + t261 * t124 - t262 * t129 + t120 * t125 - t121 * t118;
+        let t299 = t270 * t163;
+        let t300 = t271 * t144;
+        let t301 = nalgebra::convert::<f64, T>(0.01122881746_f64) * t123;
+        let t302 = t147 * t181;
+        let t303 = t140 * t139;
+        let t304 = t143 * t274;
+        let t305 = t145 * t286;
+        let t306 = t158 * t151;
+        let t307 = t138 * t182;
+        let t308 = t152.0 * t282;
+        let t309 = t152.1 * t284;
+        let t310 = t155 * t184;
+        let t311 = t266 * t123 - t261 * t142 - t263 * t96 + t131 * t136 - t130 * t119
+            + t129 * t298 - t122 * t265 + t125 * t187 - t137 * t128
+            - ((t300 - t299 - t301 + t302 + t303 + t304 - t305 + t306 - t307 + t308
+                + t309 - t310));
+        let t312 = t253 * t112 - t254 * t96
+            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t75
+            - (t92 * t111 + t93 * t135) + t97 * t257 - t103 * t259 + t90 * t102
+            + t100 * t105 + t106.1 * t297 - t106.0 * t311 - t116 * t197;
+        let t313 = t253 * t95 + t254 * t97 + t255 * t103 - (t92 * t100 + t93 * t90);
+        let t314 = t262 * t142;
+        let t315 = t263 * t123;
+        let t316 = t264 * t96;
+        let t317 = t126 * t154;
         (
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
             t304,
             t305,
             t306,
@@ -13327,14 +13437,14 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t315,
             t316,
             t317,
-            t318,
-            t319,
-            t320,
-            t321,
-            t322,
         )
     };
     let (
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
         t323,
         t324,
         t325,
@@ -13350,53 +13460,40 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t335,
         t336,
         t337,
-        t338,
-        t339,
-        t340,
-        t341,
     ) = {
-        let t323 = (t51 * t226 + t173 * t220) - t7 * t229 + t115 * t178 - t111 * t180
-            - ((t188 * t229 - ((t181 * t230 - t58 * t231)) + t116 * t187 - t117 * t186
-                + t312));
-        let t324 = t7 * t224 + (t49 * t227 + t174 * t226) + t112 * t178 - t111 * t179
-            + t23.0 * t316 + t23.1 * t317;
-        let t325 = t22.1 * t322 - t22.0 * t323;
-        let t326 = t22.0 * t322 + t22.1 * t323;
-        let t327 = (t22.0 * t320 + t22.1 * t321);
-        let t328 = t19 * t324;
-        let t329 = t81 * t325;
-        let t330 = t44 * t219 - t46 * t220
-            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t214
-            - (t163 * t217 + t164 * t222) + t104 * t167 - t107 * t166 + t106 * t171
-            + t101 * t169 + t22.1 * t320 - t22.0 * t321 - t81 * t326;
-        let t331 = t46 * t219 - t45 * t220
-            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t214 + t43 * t221
-            - t42 * t217 + t107 * t165 - t103 * t167 - (t101 * t168 + t105 * t171) + t268
-            - t267 - t269 + t270 - t271 + t272 + t273 + t275 - t274 + t318 + t319
-            - t19 * t326;
-        let t332 = t6 * t221 - ((t164 * t220 - t163 * t214)) + t104 * t171 - t107 * t169
-            + t325;
-        let t333 = t6 * t222 - ((t43 * t219 - t42 * t214)) + t107 * t168 - t103 * t171
-            + t324;
-        let t334 = t103 * t169 - t104 * t168 - (t170 * t217 + (t42 * t220 - t163 * t219))
-            - t326;
-        let t335 = t20.0 * t330;
-        let t336 = t20.1 * t331;
-        let t337 = t20.0 * t332 + t20.1 * t333;
-        let t338 = t19 * t334;
-        let t339 = t37 * t213 - t39 * t214
-            + nalgebra::convert::<f64, T>(0.005487918_f64) * qd[5] * t15.0 * t91
-            + t154 * t211 + t155 * t216 + t97 * t158 - t100 * t157 + t99 * t162
-            - t93 * t160 + t20.1 * t330 - t20.0 * t331;
-        let t340 = t38 * t214 - t39 * t213
-            + nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * qd[5] * t15.0
-                * t91 - (t36 * t215 + t35 * t211) + t100 * t156 - t96 * t158 + t93 * t159
-            - t98 * t162
-            - ((t258 + t259 - t260 - (t261 + t262) + t263 - t264 + t265 - t266
-                - (t327 + t328 + t329)) + t19 * t337);
-        let t341 = t5 * t215 - ((t155 * t214 - t154 * qd[5] * t15.0 * t91)) + t97 * t162
-            - t100 * t160 + t20.1 * t332 - t20.0 * t333;
+        let t318 = t127 * t119;
+        let t319 = t122 * t267;
+        let t320 = t124 * t298;
+        let t321 = t137 * t132;
+        let t322 = t118 * t187;
+        let t323 = t133.0 * t285;
+        let t324 = t133.1 * t296;
+        let t325 = t254 * t112 - t258 * t96
+            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t75 + t104 * t91
+            - t101 * t111 + t103 * t313 - t95 * t257 - (t100 * t192 + t115 * t102) + t315
+            - t314 - t316 + t317 - t318 + t319 + t320 + t322 - t321 + t323 + t324
+            - t86 * t197;
+        let t326 = t246 * t94 - t247 * t75
+            + nalgebra::convert::<f64, T>(0.005487918_f64) * qd[5] * t51.0 * t48
+            + t72 * t85 + t73 * t110 + t76 * t250 - t80 * t252 + t70 * t79 - t55 * t82
+            + t83.1 * t312 - t83.0 * t325;
+        let t327 = t246 * t74 - t247 * t76 - t248 * t80 + t72 * t55 + t73 * t70;
+        let t328 = t255 * t112;
+        let t329 = t256 * t96;
+        let t330 = nalgebra::convert::<f64, T>(0.07762300762999999_f64) * t75;
+        let t331 = t101 * t135;
+        let t332 = t92 * t91;
+        let t333 = t95 * t259;
+        let t334 = t97 * t313;
+        let t335 = t115 * t105;
+        let t336 = t90 * t192;
+        let t337 = (t106.0 * t297 + t106.1 * t311);
         (
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
             t323,
             t324,
             t325,
@@ -13412,79 +13509,110 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t335,
             t336,
             t337,
+        )
+    };
+    let (
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+    ) = {
+        let t338 = t86 * t193;
+        let t339 = t116 * t190;
+        let t340 = t251 * t75 - t247 * t94
+            + nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * qd[5] * t51.0
+                * t48 - (t81 * t71 + t78 * t85) + t80 * t327 - t74 * t250 + t55 * t196
+            - t89 * t79
+            - ((t328 + t329 - t330 - (t331 + t332) + t333 - t334 + t335 - t336
+                - (t337 + t338 + t339)) + t86 * t203);
+        let t341 = t243 * t51.1 * t48 - t239 * t51.0 * t48
+            + nalgebra::convert::<f64, T>(0.00010540702_f64) * qd[5] + t60 * t55
+            - t58 * t46;
+        let t342 = t248 * t94;
+        let t343 = t249 * t75;
+        let t344 = nalgebra::convert::<f64, T>(0.01822678872_f64) * qd[5] * t51.0 * t48;
+        let t345 = t78 * t110;
+        let t346 = t72 * t71;
+        let t347 = t74 * t252;
+        let t348 = t76 * t327;
+        let t349 = t89 * t82;
+        let t350 = t70 * t196;
+        let t351 = t83.0 * t312;
+        let t352 = t83.1 * t325;
+        let t353 = t86 * t198;
+        let t354 = (t51.0
+            * (t58 * t64 + t60 * t85
+                - (t239 * qd[5] * t51.1 * t48
+                    + nalgebra::convert::<f64, T>(0.00315747462_f64) * qd[5] * t51.0
+                        * t48) + t46 * t61 - t55 * t59
+                - (t51.1 * t48 * t242 + qd[5] * t245) + t62.1 * t326 - t62.0 * t340
+                - nalgebra::convert::<f64, T>(0.316_f64) * t209)
+            + t51.1
+                * (t243 * qd[5] * t51.1 * t48
+                    + nalgebra::convert::<f64, T>(0.028110917399999998_f64) * qd[5]
+                        * t51.0 * t48 + t52 * t56 - t57 * t64 + qd[5] * t341
+                    + t51.0 * t48 * t242 + t46 * t202 - t68 * t59
+                    - ((t345 - t346 - (t342 + t343 + t344) + t347 - t348 + t349 - t350
+                        + t351 + t352 - t353))));
+        out0[2] = t10 * t3 - t2 * t212 + t10 * t7 - t6 * t215 - t222 - t223 + t224 - t225
+            - t226 + t227 - t228 - t237 + t238 + t11 * t216 - t354 + t44 * t217
+            - t5 * t218
+            - nalgebra::convert::<f64, T>(0.08549999999999999_f64) * qd[2] * t2
+            + nalgebra::convert::<f64, T>(1.50225002_f64) * qd[2] * t10;
+        out0[3] = nalgebra::convert::<f64, T>(154.2132_f64)
+            - ((t18.0 * t32 + t18.1 * t36)) - ((t51.0 * t201 + t51.1 * t204));
+        out0[4] = t224 - t222 - t223 - t225 - t354;
+        (
             t338,
             t339,
             t340,
             t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
         )
     };
-    let (t342, t343, t344, t345, t346, t347, t348, t349, t350, t351, t352, t353, t354) = {
-        let t342 = t5 * t216 - ((t35 * qd[5] * t15.0 * t91 - t36 * t213)) + t100 * t159
-            - t96 * t162 - t334;
-        let t343 = t17.1 * t341 - t17.0 * t342;
-        let t344 = t17.0 * t341 + t17.1 * t342;
-        let t345 = t33 * qd[5] * t15.0 * t91 + t4 * t210 + qd[5] * t152
-            - t15.1 * t91 * t153 + t343;
-        let t346 = t33 * qd[5] * t15.1 * t91 - t4 * t211 + qd[5] * t151
-            + t15.0 * t91 * t153
-            - ((t161 * t211 - ((t35 * t214 - t154 * t213)) + t96 * t160 - t97 * t159
-                + t337));
-        let t347 = (t15.0
-            * (t32 * t209 + t145 * t211
-                - (t142 * qd[5] * t15.1 * t91
-                    + nalgebra::convert::<f64, T>(0.00315747462_f64) * qd[5] * t15.0
-                        * t91) + t90 * t152 - t93 * t153
-                - (t15.1 * t91 * t150 + qd[5] * t149) + t17.1 * t339 - t17.0 * t340
-                - nalgebra::convert::<f64, T>(0.316_f64) * t344)
-            + t15.1
-                * (t143 * qd[5] * t15.1 * t91
-                    + nalgebra::convert::<f64, T>(0.028110917399999998_f64) * qd[5]
-                        * t15.0 * t91 + t33 * t210 - t146 * t209 + qd[5] * t148
-                    + t15.0 * t91 * t150 + t90 * t151 - t92 * t153
-                    - ((t252 - t253 - (t249 + t250 + t251) + t254 - t255 + t256 - t257
-                        + t335 + t336 - t338))));
-        let t348 = t3 * t208 - t91 * t141 + t15.1 * t345 - t15.0 * t346;
-        let t349 = t91 * t140 - t3 * t209
-            + (t31 * qd[5] * t15.0 * t91 + t32 * qd[5] * t15.1 * t91) - t4 * t209
-            + t15.0 * t91 * t152 + t15.1 * t91 * t151 + t344;
-        let t350 = t14.0 * t348 + t14.1 * t349;
-        let t351 = qd[2] * t137 - nalgebra::convert::<f64, T>(10.13_f64) * qd[2] * t85
-            + t309 + t350;
-        let t352 = t0 * qd[2] * t86 - qd[2] * t136 + t2 * qd[2] * t86 - qd[2] * t138
-            + t26.1 * t307 - t26.0 * t308 + t14.1 * t348 - t14.0 * t349;
-        let t353 = qd[2] * t135
-            - nalgebra::convert::<f64, T>(38.670001_f64) * qd[2] * t85
-            + t1 * qd[2] * (t85 + nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) - t244
-            + t1 * qd[2] * (t85 - nalgebra::convert::<f64, T>(0.2022_f64) * qd[2]) - t244
-            + t351;
-        let t354 = nalgebra::convert::<f64, T>(0.15837563451776648_f64);
-        (t342, t343, t344, t345, t346, t347, t348, t349, t350, t351, t352, t353, t354)
-    };
-    let mut out0 = nalgebra::SVector::<T, 13>::zeros();
-    out0[0] = t82.1 * t352 - t82.0 * t353 + t354 * t82.1 * t207;
-    out0[1] = t82.0 * t352 + t82.1 * t353 + t354 * t82.0 * t207;
-    out0[2] = t85 * t136 - t86 * t135 + t85 * t138 - t87 * t137 - t245 - t246 + t247
-        - t248 - t299 + t300 - t301 - t305 + t306 + t25 * t309 - t347 + t13 * t350
-        - t12 * t351 - nalgebra::convert::<f64, T>(0.08549999999999999_f64) * qd[2] * t86
-        + nalgebra::convert::<f64, T>(1.50225002_f64) * qd[2] * t85;
-    out0[3] = nalgebra::convert::<f64, T>(154.2132_f64) - ((t28.0 * t302 + t28.1 * t303))
-        - ((t15.0 * t345 + t15.1 * t346));
-    out0[4] = t247 - t245 - t246 - t248 - t347;
-    out0[5] = t34 * qd[5] * t15.0 * t91 - t144 * qd[5] * t15.1 * t91 + t31 * t211
-        + t147 * t210 - t15.0 * t91 * t149 + t15.1 * t91 * t148 - t92 * t152 + t93 * t151
-        + t17.0 * t339 + t17.1 * t340 + t16 * t343;
-    out0[6] = t252 - t249 - t250 - t251 - t253 + t254 - t255 + t256 - t257 + t335 + t336
-        - t338;
-    out0[7] = t258 + t259 - t260 - t261 - t262 + t263 - t264 + t265 - t266 - t327 - t328
-        - t329;
-    out0[8] = t268 - t267 - t269 + t270 - t271 + t272 + t273 - t274 + t275 + t318 + t319;
-    out0[9] = t277 - t276 - t278 + t279 + t280 + t281 - t282 + t283 - t284 + t310 + t311
-        - t313;
-    out0[10] = t286 - t285 + t287 + t288 + t289 + t290 - t291 + t292 - t293;
-    out0[11] = t300 - t299 - t301 - t305 + t306;
-    out0[12] = t77 * t242 - t200 * qd[12] * t28.1 * t131 - t76 * qd[12] * t28.0 * t131
-        - t73 * t243 - t28.0 * t131 * t202 + t28.1 * t131 * t201 + t133 * t205
-        + t134 * t204;
+    {
+        out0[5] = t244 * qd[5] * t51.0 * t48 - t240 * qd[5] * t51.1 * t48 + t208 * t85
+            + t241 * t56 - t51.0 * t48 * t245 + t51.1 * t48 * t341 - t68 * t61
+            + t55 * t202 + t62.0 * t326 + t62.1 * t340 + t65 * t200;
+        out0[6] = t345 - t342 - t343 - t344 - t346 + t347 - t348 + t349 - t350 + t351
+            + t352 - t353;
+        out0[7] = t328 + t329 - t330 - t331 - t332 + t333 - t334 + t335 - t336 - t337
+            - t338 - t339;
+        out0[8] = t315 - t314 - t316 + t317 - t318 + t319 + t320 - t321 + t322 + t323
+            + t324;
+        out0[9] = t300 - t299 - t301 + t302 + t303 + t304 - t305 + t306 - t307 + t308
+            + t309 - t310;
+        out0[10] = t288 - t287 + t289 + t290 + t291 + t292 - t293 + t294 - t295;
+        out0[11] = t227 - t226 - t228 - t237 + t238;
+        out0[12] = t231 * t24 - t230 * qd[12] * t18.1 * t15 - t234 * qd[12] * t18.0 * t15
+            - t39 * t34 - t18.0 * t15 * t235 + t18.1 * t15 * t236 + t33 * t31
+            + t23 * t35;
+    }
     out0
 }
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 12: the reduced bias, contracted with nu before
@@ -13509,6 +13637,7 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SVector<T, 12> {
+    let mut out0 = nalgebra::SVector::<T, 12>::zeros();
     let (
         t0,
         t1,
@@ -13542,37 +13671,38 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t29,
         t30,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t1 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t2 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t3 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t4 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t8 = nalgebra::convert::<f64, T>(1.050001_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t10 = crate::trig::sin_cos(q[4]);
-        let t11 = crate::trig::sin_cos(q[5]);
-        let t12 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t0 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t1 = crate::trig::sin_cos(q[11]);
+        let t2 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t4 = crate::trig::sin_cos(q[12]);
+        let t5 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t6 = t2 + nalgebra::convert::<f64, T>(0.08400008_f64) + t3 * t4.1
+            + t5 * t4.0;
+        let t7 = t1.1 * t6;
+        let t8 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t9 = t8 * t1.0;
+        let t10 = t7 - t9;
+        let t11 = crate::trig::sin_cos(q[4]);
+        let t12 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t13 = crate::trig::sin_cos(q[5]);
         let t14 = crate::trig::sin_cos(q[6]);
-        let t15 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t17 = crate::trig::sin_cos(q[7]);
-        let t18 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t19 = crate::trig::sin_cos(q[8]);
+        let t15 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t16 = crate::trig::sin_cos(q[7]);
+        let t17 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t18 = crate::trig::sin_cos(q[8]);
+        let t19 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
         let t20 = crate::trig::sin_cos(q[9]);
-        let t21 = crate::trig::sin_cos(q[10]);
-        let t22 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t23 = crate::trig::sin_cos(q[11]);
-        let t24 = crate::trig::sin_cos(q[12]);
-        let t25 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t27 = t11.1 * t11.1;
-        let t28 = t11.0 * t11.0;
-        let t29 = t14.1 * t14.1;
-        let t30 = t14.0 * t14.0;
+        let t21 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t23 = crate::trig::sin_cos(q[10]);
+        let t24 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t25 = t22 * t23.1 + t24 * t23.0;
+        let t26 = t21 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t25;
+        let t27 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t28 = t20.1 * t26 + t27 * t20.0;
+        let t29 = t28 - t19;
+        let t30 = nalgebra::convert::<f64, T>(0.05096_f64);
         (
             t0,
             t1,
@@ -13640,37 +13770,37 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t60,
         t61,
     ) = {
-        let t31 = t29 - t30;
-        let t32 = t17.1 * t17.1;
-        let t33 = t17.0 * t17.0;
-        let t34 = t32 - t33;
-        let t35 = t19.1 * t19.1;
-        let t36 = t19.0 * t19.0;
-        let t37 = t35 - t36;
-        let t38 = t20.1 * t20.1;
-        let t39 = t20.0 * t20.0;
-        let t40 = t38 - t39;
-        let t41 = t21.1 * t21.1;
-        let t42 = t21.0 * t21.0;
-        let t43 = t41 - t42;
-        let t44 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t33 = t22 * t23.0 - t32 * t23.1;
+        let t34 = t33 - t31;
+        let t35 = t30 - t34;
+        let t36 = t18.1 * t29 - t18.0 * t35;
+        let t37 = t36 - nalgebra::convert::<f64, T>(0.359370165_f64) - t17;
+        let t38 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t39 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t40 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t41 = t20.0 * t26 - t40 * t20.1 - t39;
+        let t42 = t38 + nalgebra::convert::<f64, T>(1.672704768_f64) + t41;
+        let t43 = t16.1 * t37 - t16.0 * t42;
+        let t44 = t15 + nalgebra::convert::<f64, T>(0.655297665_f64) + t43;
+        let t45 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t47 = t18.0 * t29 + t18.1 * t35;
+        let t48 = t46 - t47;
+        let t49 = t45 - t48;
+        let t50 = t14.1 * t44 - t14.0 * t49;
+        let t51 = t50 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t52 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t54 = t16.0 * t37 + t16.1 * t42;
+        let t55 = t54 - t53;
+        let t56 = t52 + nalgebra::convert::<f64, T>(3.530036632_f64) + t55;
+        let t57 = t12 + t13.1 * t51 + t13.0 * t56;
+        let t58 = t11.1 * t57;
+        let t59 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t60 = t14.0 * t44 + t14.1 * t49;
+        let t61 = t59 + t60;
         (
             t31,
             t32,
@@ -13738,37 +13868,42 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t91,
         t92,
     ) = {
-        let t62 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t66 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.050376715_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.04240908125_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t62 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t61;
+        let t63 = t11.0 * t62;
+        let t64 = t58 - t63;
+        let t65 = nu[1]
+            * (nalgebra::convert::<f64, T>(0.03340002_f64) + t10
+                - nalgebra::convert::<f64, T>(0.01625_f64)
+                + nalgebra::convert::<f64, T>(2.5180503_f64) + t64
+                - nalgebra::convert::<f64, T>(1.772394186_f64)
+                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
+        let t66 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t67 = t66 * nu[11] * t4.0;
+        let t68 = t5 * nu[11] * t4.1;
+        let t69 = t68 - t67;
+        let t70 = nu[4] * t13.0 * t51;
+        let t71 = nu[5] * t14.0 * t44;
+        let t72 = nu[6] * t16.0 * t37;
+        let t73 = nu[7] * t18.0 * t29;
+        let t74 = nu[8] * t20.0 * t26;
+        let t75 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t76 = t75 * nu[9] * t23.0;
+        let t77 = t24 * nu[9] * t23.1;
+        let t78 = t77 - t76;
+        let t79 = t20.1 * t78;
+        let t80 = t27 * nu[8] * t20.1;
+        let t81 = t79 - t74 + t80;
+        let t82 = t18.1 * t81;
+        let t83 = nu[7] * t18.1 * t35;
+        let t84 = t22 * nu[9] * t23.1;
+        let t85 = t24 * nu[9] * t23.0;
+        let t86 = t84 + t85;
+        let t87 = t18.0 * t86;
+        let t88 = t82 - t73 - t83 + t87;
+        let t89 = t16.1 * t88;
+        let t90 = nu[6] * t16.1 * t42;
+        let t91 = nu[8] * t20.1 * t26 + t20.0 * t78 + t27 * nu[8] * t20.0;
+        let t92 = t16.0 * t91;
         (
             t62,
             t63,
@@ -13836,39 +13971,38 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t122,
         t123,
     ) = {
-        let t93 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t95 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t99 = t92 + nalgebra::convert::<f64, T>(0.08400008_f64) + t93 * t24.1
-            + t98 * t24.0;
-        let t100 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t101 = t23.1 * t99;
-        let t102 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t103 = t102 * t23.0;
-        let t104 = t101 - t103;
-        let t105 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
-        let t107 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t108 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t109 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t43
-            + t108 * t21.1 * t21.0;
-        let t110 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t111 = t110 * t21.0 - t90 * t21.1;
-        let t112 = t90 * t21.0 + t91 * t21.1;
-        let t113 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t114 = t84 * t21.1 + t113 * t21.0;
-        let t115 = t84 * t21.0 - t85 * t21.1;
-        let t116 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t117 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t118 = t117 * t114;
-        let t119 = t76 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t114;
-        let t120 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t121 = t115 - t77;
-        let t122 = t78 + t106 + t109;
-        let t123 = t79 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t118;
+        let t93 = t89 - t72 - t90 - t92;
+        let t94 = t14.1 * t93;
+        let t95 = nu[5] * t14.1 * t49;
+        let t96 = nu[7] * t18.1 * t29 + t18.0 * t81 - nu[7] * t18.0 * t35 - t18.1 * t86;
+        let t97 = t14.0 * t96;
+        let t98 = t94 - t71 - t95 - t97;
+        let t99 = t13.1 * t98;
+        let t100 = nu[4] * t13.1 * t56;
+        let t101 = nu[6] * t16.1 * t37;
+        let t102 = t16.0 * t88;
+        let t103 = nu[6] * t16.0 * t42;
+        let t104 = t16.1 * t91;
+        let t105 = t101 + t102 - t103 + t104;
+        let t106 = t13.0 * t105;
+        let t107 = t99 - t70 + t100 + t106;
+        let t108 = nu[5] * t14.1 * t44 + t14.0 * t93 - nu[5] * t14.0 * t49 + t14.1 * t96;
+        let t109 = (nu[10] * t1.1 * t6 + t1.0 * t69 - t8 * nu[10] * t1.0
+            + nu[3] * t11.1 * t57 + t11.0 * t107 - nu[3] * t11.0 * t62 + t11.1 * t108);
+        let t110 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
+        let t111 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t112 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t113 = nu[0] * t1.1 - t112 * nu[1] * t1.0;
+        let t114 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t115 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t116 = nu[1] + nu[10];
+        let t117 = t115 * t4.1 * t116;
+        let t118 = (t117 - t114 * nu[11]);
+        let t119 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t120 = t4.1 * t113 - nu[2] * t4.0;
+        let t121 = t4.1 * (t119 * t120 - t118);
+        let t122 = t66 * nu[11];
+        let t123 = t119 * (nu[2] * t4.1 + t4.0 * t113);
         (
             t93,
             t94,
@@ -13936,38 +14070,38 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t153,
         t154,
     ) = {
-        let t124 = t80 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t106
-            - t109 + t118;
-        let t125 = t81 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t111;
-        let t126 = t105 * t21.1 * t21.0 - t89 * t43 - t25 * t115 - t82;
-        let t127 = t112 - t83;
-        let t128 = t122 - t123;
-        let t129 = t96 * (t122 + t123);
-        let t130 = t96 * t40 * t128 - t100 * t20.1 * t20.0 * t125;
-        let t131 = t20.1 * t126 - t20.0 * t127;
-        let t132 = t20.0 * t126 + t20.1 * t127;
-        let t133 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t134 = t20.1 * t119 + t133 * t20.0;
-        let t135 = t134 - t67;
-        let t136 = t68 - t121;
-        let t137 = t20.0 * t119 - t120 * t20.1 - t69;
-        let t138 = t70 + t129 + t130;
-        let t139 = t71 + t124;
-        let t140 = t72 + t129 - t130;
-        let t141 = t73 + t131;
-        let t142 = t20.1 * t20.0 * t128 + t40 * t125 - t74;
-        let t143 = t75 - t132;
-        let t144 = t138 - t139;
-        let t145 = t96 * (t138 + t139);
-        let t146 = t96 * t37 * t144 + t100 * t19.1 * t19.0 * t141;
-        let t147 = t19.1 * t142 - t19.0 * t143;
-        let t148 = t19.1 * t135 - t19.0 * t136;
-        let t149 = t19.0 * t135 + t19.1 * t136;
-        let t150 = (t19.0 * t142 + t19.1 * t143);
-        let t151 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t152 = t151 * t137;
-        let t153 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t154 = t153 * t148;
+        let t124 = (t8 * t4.0 * t116 + t122) - t123;
+        let t125 = t4.0 * t124;
+        let t126 = t1.0 * (t111 * t113 + t121 - t125);
+        let t127 = t112 * nu[1] * t1.1;
+        let t128 = nu[0] * t1.0;
+        let t129 = t127 + t128;
+        let t130 = nalgebra::convert::<f64, T>(0.08_f64) * t116 - t127 - t128;
+        let t131 = t2 * t116 + (t66 * t4.1 * t116 + t114 * t4.0 * t116) - t111 * t129
+            + t119 * t130;
+        let t132 = t1.1 * t131;
+        let t133 = nu[1] + nu[3];
+        let t134 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t133;
+        let t135 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t136 = t135 * nu[1] * t11.0 + nu[0] * t11.1;
+        let t137 = (t59 * t13.1 * t133 - t52 * nu[4]);
+        let t138 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t139 = nu[2] * t13.0;
+        let t140 = t13.1 * t136;
+        let t141 = t140 - t139;
+        let t142 = nu[5] + t13.1 * t133;
+        let t143 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t144 = nu[4] * t14.1 + t13.0 * t14.0 * t133;
+        let t145 = (t45 * t142 + t143 * t144);
+        let t146 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t147 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t148 = t147 * nu[4] - t139 + t140;
+        let t149 = t135 * nu[1] * t11.1;
+        let t150 = nu[0] * t11.0;
+        let t151 = t149 + t147 * t13.0 * t133 - t150;
+        let t152 = t14.1 * t148 + t14.0 * t151;
+        let t153 = nu[6] - t144;
+        let t154 = nalgebra::convert::<f64, T>(0.0982838_f64);
         (
             t124,
             t125,
@@ -14035,41 +14169,37 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t184,
         t185,
     ) = {
-        let t155 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t156 = t155 * t148;
-        let t157 = t148 - nalgebra::convert::<f64, T>(0.359370165_f64) - t58;
-        let t158 = t59 + nalgebra::convert::<f64, T>(1.672704768_f64) + t137;
-        let t159 = t60 - t149;
-        let t160 = t61 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t145 + t146
-            + t152;
-        let t161 = t62 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t140
-            - t154;
-        let t162 = t63 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t145 - t146
-            + t152 - t154;
-        let t163 = t64 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t147
-            - t156 + t15 * t137;
-        let t164 = t65 - ((t19.1 * t19.0 * t144 - t37 * t141) + t16 * t149);
-        let t165 = t18 * t149 - t150 - t66;
-        let t166 = t160 - t161;
-        let t167 = t96 * (t160 + t161);
-        let t168 = t96 * t34 * t166 - t100 * t17.1 * t17.0 * t163;
-        let t169 = t17.1 * t164 - t17.0 * t165;
-        let t170 = t17.0 * t164 + t17.1 * t165;
-        let t171 = t17.1 * t157 - t17.0 * t158;
-        let t172 = t17.0 * t157 + t17.1 * t158;
-        let t173 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t174 = t173 * t171;
-        let t175 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
-        let t176 = t49 + nalgebra::convert::<f64, T>(0.655297665_f64) + t171;
-        let t177 = t50 - t159;
-        let t178 = t172 - t51;
-        let t179 = t52 + t167 + t168;
-        let t180 = t53 + t175 + t162 + t174;
-        let t181 = t54 + t175 + t167 - t168 + t174;
-        let t182 = t15 * t159 - t169 - t55;
-        let t183 = t17.1 * t17.0 * t166 + t34 * t163 - t16 * t172 - t56;
-        let t184 = t57 + t170;
-        let t185 = t179 - t180;
+        let t155 = t16.1 * t142;
+        let t156 = nu[4] * t14.0 - t13.0 * t14.1 * t133;
+        let t157 = t16.0 * t156;
+        let t158 = t155 - t157;
+        let t159 = (t38 * t153 - t154 * t158);
+        let t160 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t161 = t16.1 * t152;
+        let t162 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t163 = nu[2] * t13.1 + t13.0 * t136;
+        let t164 = t163 - t162 * t144;
+        let t165 = t16.0 * t164;
+        let t166 = t161 + t165;
+        let t167 = nu[7] + t155 - t157;
+        let t168 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t169 = t16.1 * t156 + t16.0 * t142;
+        let t170 = t18.1 * t153 + t18.0 * t169;
+        let t171 = (t30 * t167 - t168 * t170);
+        let t172 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t173 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t174 = t161 - t173 * t153 + t165;
+        let t175 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t176 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t177 = t14.1 * t151;
+        let t178 = t14.0 * t148;
+        let t179 = t176 * t142 + t177 - t178;
+        let t180 = t175 * t169 + t176 * t158 - t179;
+        let t181 = t18.1 * t174 - t18.0 * t180;
+        let t182 = nu[8] + t170;
+        let t183 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t184 = t18.1 * t169 - t18.0 * t153;
+        let t185 = t20.1 * t167 - t20.0 * t184;
         (
             t155,
             t156,
@@ -14137,39 +14267,38 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t215,
         t216,
     ) = {
-        let t186 = t96 * (t179 + t180);
-        let t187 = t96 * t31 * t185 - t100 * t14.1 * t14.0 * t182;
-        let t188 = t14.1 * t183 + t14.0 * t184;
-        let t189 = t14.1 * t176 - t14.0 * t177;
-        let t190 = t14.0 * t176 + t14.1 * t177;
-        let t191 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t192 = t191 * t178;
-        let t193 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
-        let t194 = t189 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t195 = t45 + nalgebra::convert::<f64, T>(3.530036632_f64) + t178;
-        let t196 = t46 + t190;
-        let t197 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t193 + t186
-            + t187 + t192;
-        let t198 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t181;
-        let t199 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t193 + t186 - t187
-            + t192;
-        let t200 = t13 * t189 - t188 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t201 = t44 + t11.1 * t194 + t11.0 * t195;
-        let t202 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t196;
-        let t203 = t10.1 * t201;
-        let t204 = t10.0 * t202;
-        let t205 = t203 - t204;
-        let t206 = t11.1 * t195 - t11.0 * t194;
-        let t207 = t14.1 * t177 + t14.0 * t176;
-        let t208 = t10.1 * t189 - t10.0 * t11.1 * t207;
-        let t209 = t17.1 * t158 + t17.0 * t157;
-        let t210 = t162 + t16 * t171;
-        let t211 = t11.0 * t171 - t11.1 * t14.1 * t209;
-        let t212 = t10.0 * t211 - t10.1 * t14.0 * t209;
-        let t213 = t19.1 * t136 + t19.0 * t135;
-        let t214 = t147 - t156;
-        let t215 = t140 - t16 * t148;
-        let t216 = t17.1 * t214 - t17.0 * t215;
+        let t186 = (t183 * t185
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t182);
+        let t187 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t188 = t16.1 * t164;
+        let t189 = t16.0 * t152;
+        let t190 = t188 - t162 * t153 - t189;
+        let t191 = t20.1 * t181 + t20.0 * t190;
+        let t192 = nu[9] - t185;
+        let t193 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t194 = t20.1 * t184 + t20.0 * t167;
+        let t195 = t23.1 * t182 - t23.0 * t194;
+        let t196 = t193 * t195;
+        let t197 = (t32 * t192 + t196);
+        let t198 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t199 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t200 = t18.1 * t180 + t18.0 * t174;
+        let t201 = t200 - t199 * t185;
+        let t202 = t23.1 * t191 + t23.0 * t201;
+        let t203 = t197 + t198 * t202;
+        let t204 = t23.1 * t203;
+        let t205 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t206 = t23.1 * t194 + t23.0 * t182;
+        let t207 = t75 * t192;
+        let t208 = t23.1 * t201 - t23.0 * t191;
+        let t209 = t198 * t208;
+        let t210 = t209 - ((t205 * t206 - t207));
+        let t211 = t23.0 * t210;
+        let t212 = t187 * t191 - t186 + t204 - t211;
+        let t213 = t20.1 * t212;
+        let t214 = t20.1 * t190;
+        let t215 = t20.0 * t181;
+        let t216 = t214 - t215;
         (
             t186,
             t187,
@@ -14237,39 +14366,44 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t246,
         t247,
     ) = {
-        let t217 = t16 * t17.0 * t213 - ((t155 * t213 - t150));
-        let t218 = t14.1 * t17.1 * t213 + t14.0 * t148;
-        let t219 = t14.1 * t148 - t14.0 * t17.1 * t213;
-        let t220 = t11.1 * t218 + t11.0 * t17.0 * t213;
-        let t221 = t10.1 * t219 - t10.0 * t220;
-        let t222 = t133 * t20.1 - t20.0 * t119;
-        let t223 = t19.1 * t131 + t19.0 * t124 - t155 * t19.0 * t222;
-        let t224 = t132 - t16 * t19.0 * t222;
-        let t225 = t17.1 * t223 - t17.0 * t224;
-        let t226 = t17.1 * t19.1 * t222 - t17.0 * t134;
-        let t227 = t17.0 * t19.1 * t222 + t17.1 * t134;
-        let t228 = ((t19.0 * t131 - t19.1 * t124) + t16 * t134 + t155 * t19.1 * t222)
-            - t16 * t227;
-        let t229 = t14.1 * t226 - t14.0 * t19.0 * t222;
-        let t230 = t14.0 * t226 + t14.1 * t19.0 * t222;
-        let t231 = t11.1 * t229 + t11.0 * t227;
-        let t232 = t10.0 * t231 + t10.1 * t230;
-        let t233 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t234 = t113 * t21.1 - t233 * t21.0;
-        let t235 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t236 = t235 + t25 * t114;
-        let t237 = t20.1 * t111 + t20.0 * t236;
-        let t238 = t19.1 * t20.1 * t234 + t19.0 * t114;
-        let t239 = t19.0 * t20.1 * t234 - t19.1 * t114;
-        let t240 = t19.1 * t237 - t19.0 * t112 - t155 * t239;
-        let t241 = t20.0 * t111 - t20.1 * t236 - t16 * t239;
-        let t242 = t17.1 * t240 - t17.0 * t241;
-        let t243 = t17.1 * t238 - t17.0 * t20.0 * t234;
-        let t244 = t17.0 * t238 + t17.1 * t20.0 * t234;
-        let t245 = ((t19.0 * t237 + t19.1 * t112) + t16 * t20.0 * t234 + t155 * t238)
-            - t16 * t244;
-        let t246 = t14.1 * t243 - t14.0 * t239;
-        let t247 = t14.0 * t243 + t14.1 * t239;
+        let t217 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t218 = t135 * t182 + t214 - t215;
+        let t219 = (t22 * t195 + t24 * t206) + t217 * t218;
+        let t220 = (t31 * t194 + nalgebra::convert::<f64, T>(0.09996_f64) * t182)
+            + t187 * t216 + t219;
+        let t221 = t20.0 * t220;
+        let t222 = t172 * t181 - t171 + t213 - t221;
+        let t223 = t18.1 * t222;
+        let t224 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t225 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t226 = t23.0 * t203;
+        let t227 = t23.1 * t210;
+        let t228 = (t224 * t167 - t39 * t184) + t172 * t200
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t200
+                - ((t21 * t185 + t225 * t194)) + t226 + t227);
+        let t229 = t18.0 * t228;
+        let t230 = t160 * t166 - t159 + t223 + t229;
+        let t231 = t16.1 * t230;
+        let t232 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t233 = (t19 * t170 - t232 * t184);
+        let t234 = t188 - t189;
+        let t235 = t172 * t190;
+        let t236 = t20.0 * t212;
+        let t237 = t20.1 * t220;
+        let t238 = t160 * t234
+            - ((t46 * t169 + nalgebra::convert::<f64, T>(0.1908284_f64) * t153)) - t233
+            + t235 + t236 + t237;
+        let t239 = t16.0 * t238;
+        let t240 = t146 * t152 - t145 + t231 - t239;
+        let t241 = t14.1 * t240;
+        let t242 = t177 - t178;
+        let t243 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t244 = t18.0 * t222 - t18.1 * t228;
+        let t245 = (t17 * t158 + t243 * t169)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t179 - t244;
+        let t246 = (t53 * t156 + nalgebra::convert::<f64, T>(0.08877_f64) * t142)
+            + t146 * t242 - t245;
+        let t247 = t14.0 * t246;
         (
             t217,
             t218,
@@ -14337,37 +14471,42 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t277,
         t278,
     ) = {
-        let t248 = t11.1 * t246 + t11.0 * t244;
-        let t249 = t10.0 * t248 + t10.1 * t247;
-        let t250 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t251 = t98 * t24.1 - t250 * t24.0;
-        let t252 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t253 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t254 = t253 * t11.0 * t14.1 * t17.1 - t252 * t11.1 * t17.0;
-        let t255 = t252 * t11.1 * t17.1 + t252 * t11.0 * t14.1 * t17.0;
-        let t256 = t19.1 * t254 - t252 * t11.0 * t14.0 * t19.0;
-        let t257 = t252 * t11.0 * t14.0 * t19.1 + t19.0 * t254;
-        let t258 = t20.1 * t256 - t20.0 * t255;
-        let t259 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t260 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t261 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t262 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t263 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t264 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t265 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t266 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t267 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t268 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t269 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t270 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t271 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t272 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t273 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t274 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t275 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t276 = t9 * nu[1] * t10.1;
-        let t277 = nu[1] + nu[3];
-        let t278 = nu[2] * t11.0;
+        let t248 = t13.1 * (t138 * t141 - t137 + t241 - t247);
+        let t249 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t250 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t251 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t252 = t16.0 * t230;
+        let t253 = t16.1 * t238;
+        let t254 = (t250 * nu[4] - t249 * t13.0 * t133) + t138 * t163
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t163
+                - ((t15 * t144 - t251 * t156)) + t252 + t253);
+        let t255 = t13.0 * t254;
+        let t256 = t11.0
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t136 - t134 + t248 + t255);
+        let t257 = t14.0 * t240;
+        let t258 = t14.1 * t246;
+        let t259 = t149 - t150;
+        let t260 = t12 * t133 - ((t250 * t13.1 * t133 - t52 * t13.0 * t133)) + t257
+            + t258 + nalgebra::convert::<f64, T>(5.616_f64) * t259;
+        let t261 = t11.1 * t260;
+        let t262 = t57 * t133;
+        let t263 = t108;
+        let t264 = nalgebra::convert::<f64, T>(16.787002_f64) * t259;
+        let t265 = t260;
+        let t266 = t264 - t262 - t263 - t265;
+        let t267 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t268 = t62 * t133;
+        let t269 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t136;
+        let t270 = t99 - t134 - t70 + t100 + t106 - t268 + t248 + t255 - t269;
+        let t271 = t13.1 * t56 * t133 - ((t13.0 * t51 * t133 - t13.1 * t56 * t133))
+            - t13.0 * t51 * t133;
+        let t272 = t13.0 * t61 * t133;
+        let t273 = nu[4] * t51;
+        let t274 = nalgebra::convert::<f64, T>(11.817002_f64) * t163;
+        let t275 = t254;
+        let t276 = t101 + t102 - t103 + t104 + t272 - t273 - t274 + t275;
+        let t277 = t13.1 * t61 * t133;
+        let t278 = nu[4] * t56;
         (
             t248,
             t249,
@@ -14435,37 +14574,37 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t308,
         t309,
     ) = {
-        let t279 = nu[4] * t14.0 - t11.0 * t14.1 * t277;
-        let t280 = nu[4] * t14.1 + t11.0 * t14.0 * t277;
-        let t281 = nu[5] + t11.1 * t277;
-        let t282 = t17.1 * t281;
-        let t283 = t17.1 * t279 + t17.0 * t281;
-        let t284 = t17.0 * t279;
-        let t285 = t282 - t284;
-        let t286 = nu[6] - t280;
-        let t287 = t19.1 * t283 - t19.0 * t286;
-        let t288 = t19.1 * t286 + t19.0 * t283;
-        let t289 = nu[7] + t282 - t284;
-        let t290 = t20.1 * t287 + t20.0 * t289;
-        let t291 = t20.1 * t289 - t20.0 * t287;
-        let t292 = nu[8] + t288;
-        let t293 = t21.1 * t290 + t21.0 * t292;
-        let t294 = t21.1 * t292 - t21.0 * t290;
-        let t295 = nu[9] - t291;
-        let t296 = t22 * nu[1] * t23.1;
-        let t297 = nu[1] + nu[10];
-        let t298 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t277;
-        let t299 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t277;
-        let t300 = t259 * t11.1 * t277;
-        let t301 = t47 * nu[4];
-        let t302 = (t46 * t11.1 * t277 - t45 * nu[4]);
-        let t303 = t52 * t279;
-        let t304 = t55 * t280;
-        let t305 = t56 * t281;
-        let t306 = (t50 * t281 + t263 * t280);
-        let t307 = t61 * t283;
-        let t308 = t64 * t285;
-        let t309 = t65 * t286;
+        let t279 = nalgebra::convert::<f64, T>(11.171002_f64) * t141;
+        let t280 = t94 - t137 - t71 - t95 - t97 + t277 + t278 + t241 - t247 - t279;
+        let t281 = t0 * t13.1 * t276 - t267 * t13.0 * t280;
+        let t282 = t49 * t144 + t44 * t156 + (t44 * t156 + t49 * t144);
+        let t283 = t96;
+        let t284 = t55 * t156;
+        let t285 = t44 * t142;
+        let t286 = nalgebra::convert::<f64, T>(11.171002_f64) * t242;
+        let t287 = t246;
+        let t288 = t286 - t283 - t284 - t285 - t287;
+        let t289 = t55 * t144;
+        let t290 = t49 * t142;
+        let t291 = nalgebra::convert::<f64, T>(7.943002_f64) * t152;
+        let t292 = t89 - t145 - t72 - t90 - t92 - t289 - t290 + t231 - t239 - t291;
+        let t293 = t0 * t14.1 * t288 - t267 * t14.0 * t292;
+        let t294 = t0 * t13.0 * t282 + t13.1 * t293;
+        let t295 = t0 * t14.0 * t288 + t0 * t14.1 * t292;
+        let t296 = t42 * t158 + t37 * t169 + (t37 * t169 + t42 * t158);
+        let t297 = t48 * t169;
+        let t298 = t37 * t153;
+        let t299 = t91;
+        let t300 = nalgebra::convert::<f64, T>(7.943002_f64) * t234;
+        let t301 = t238;
+        let t302 = t300 - t297 - t298 - t299 - t301;
+        let t303 = t48 * t158;
+        let t304 = t42 * t153;
+        let t305 = nalgebra::convert::<f64, T>(4.356002_f64) * t166;
+        let t306 = t82 - t159 - t73 - t83 + t87 - t303 - t304 + t223 + t229 - t305;
+        let t307 = t0 * t16.1 * t302 - t267 * t16.0 * t306;
+        let t308 = t0 * t14.0 * t296 + t14.1 * t307;
+        let t309 = t0 * t16.0 * t302 + t0 * t16.1 * t306;
         (
             t279,
             t280,
@@ -14533,47 +14672,37 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t339,
         t340,
     ) = {
-        let t310 = (t59 * t286 - t265 * t285);
-        let t311 = t70 * t287;
-        let t312 = t73 * t288;
-        let t313 = t74 * t289;
-        let t314 = (t68 * t289 - t266 * t288);
-        let t315 = (t67 * t288 - t268 * t287);
-        let t316 = t78 * t290;
-        let t317 = t81 * t291;
-        let t318 = t82 * t292;
-        let t319 = (t270 * t291
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t292);
-        let t320 = t90 * t295;
-        let t321 = t116 * t294;
-        let t322 = t233 * t295;
-        let t323 = (t85 * t295 + t321);
-        let t324 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11];
-        let t325 = t95 * t24.1 * t297;
-        let t326 = t250 * nu[11];
-        let t327 = (t325 - t94 * nu[11]);
-        let t328 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
-        let t329 = nu[1]
-            * (nalgebra::convert::<f64, T>(0.03340002_f64) + t104
-                - nalgebra::convert::<f64, T>(0.01625_f64)
-                + nalgebra::convert::<f64, T>(2.5180503_f64) + t205
-                - nalgebra::convert::<f64, T>(1.772394186_f64)
-                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
-        let t330 = t250 * nu[11] * t24.0;
-        let t331 = t98 * nu[11] * t24.1;
-        let t332 = t331 - t330;
-        let t333 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
-            * t24.1 * t24.0
-            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t24.0
-                * t24.0 - t97 * nu[11] * t24.1 * t24.1);
-        let t334 = nalgebra::convert::<f64, T>(0.16_f64) * t332;
-        let t335 = t334 - t333;
-        let t336 = nu[10] * t23.0 * t99;
-        let t337 = t23.1 * t332;
-        let t338 = t102 * nu[10] * t23.1;
-        let t339 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
-            * t21.0;
-        let t340 = t107 * nu[9] * t42;
+        let t310 = t13.1 * t308 + t13.0 * t309;
+        let t311 = t14.0 * t307 - t267 * t14.1 * t296;
+        let t312 = t29 * t184 - t35 * t170 - ((t35 * t170 - t29 * t184));
+        let t313 = t41 * t184;
+        let t314 = t29 * t167;
+        let t315 = nalgebra::convert::<f64, T>(4.356002_f64) * t200;
+        let t316 = t228;
+        let t317 = t84 + t85 - t313 - t314 - t315 + t316;
+        let t318 = t41 * t170;
+        let t319 = t35 * t167;
+        let t320 = nalgebra::convert::<f64, T>(3.131002_f64) * t181;
+        let t321 = t79 - t171 - t74 + t80 + t318 - t319 + t213 - t221 - t320;
+        let t322 = t0 * t18.1 * t317 - t267 * t18.0 * t321;
+        let t323 = t16.1 * t322 - t267 * t16.0 * t312;
+        let t324 = t0 * t18.0 * t317 + t0 * t18.1 * t321;
+        let t325 = t14.1 * t323 - t14.0 * t324;
+        let t326 = t0 * t16.1 * t312 + t16.0 * t322;
+        let t327 = t13.1 * t325 + t13.0 * t326;
+        let t328 = t14.0 * t323 + t14.1 * t324;
+        let t329 = t26 * t194 - t40 * t185 - ((t27 * t185 - t26 * t194));
+        let t330 = t34 * t194;
+        let t331 = t26 * t182;
+        let t332 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t216;
+        let t333 = t220;
+        let t334 = t332 - t330 - t331 - t333;
+        let t335 = t34 * t185;
+        let t336 = t27 * t182;
+        let t337 = t217 * t191;
+        let t338 = t77 - t186 - t76 - t335 + t336 + t204 - t211 - t337;
+        let t339 = t0 * t20.1 * t334 - t267 * t20.0 * t338;
+        let t340 = t0 * t18.0 * t329 + t18.1 * t339;
         (
             t310,
             t311,
@@ -14641,39 +14770,37 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t370,
         t371,
     ) = {
-        let t341 = t108 * nu[9] * t41;
-        let t342 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t42;
-        let t343 = t105 * nu[9] * t41;
-        let t344 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t21.1
-            * t21.0;
-        let t345 = t273 * nu[9] * t21.0 + t110 * nu[9] * t21.1;
-        let t346 = t110 * nu[9] * t21.0 - t90 * nu[9] * t21.1;
-        let t347 = t233 * nu[9] * t21.0;
-        let t348 = t84 * nu[9] * t21.1;
-        let t349 = t113 * nu[9] * t21.0;
-        let t350 = t113 * nu[9] * t21.1;
-        let t351 = t350 - t347;
-        let t352 = t348 + t349;
-        let t353 = (t341 - t339 - t340);
-        let t354 = t346;
-        let t355 = t117 * t351;
-        let t356 = t355 - t353;
-        let t357 = t25 * t352;
-        let t358 = t343 - t342 + t344 - t357;
-        let t359 = t341 - t339 - t340 - nalgebra::convert::<f64, T>(0.176_f64) * t351;
-        let t360 = t96 * (t341 - t339 - t340 + t355);
-        let t361 = t100 * nu[8] * t20.1 * t20.0 * t128;
-        let t362 = t96 * t40 * t359;
-        let t363 = t26 * nu[8] * t39 * t125;
-        let t364 = t100 * nu[8] * t38 * t125;
-        let t365 = t26 * t20.1 * t20.0 * t345;
-        let t366 = nu[8] * t39 * t128;
-        let t367 = nu[8] * t38 * t128;
-        let t368 = t20.1 * t20.0 * t359;
-        let t369 = t272 * nu[8] * t20.1 * t20.0 * t125;
-        let t370 = t40 * t345;
-        let t371 = t20.1 * t358 - nu[8] * t20.0 * t126 - nu[8] * t20.1 * t127
-            + t20.0 * t346;
+        let t341 = t0 * t20.0 * t334 + t0 * t20.1 * t338;
+        let t342 = t16.1 * t340 - t16.0 * t341;
+        let t343 = t18.0 * t339 - t267 * t18.1 * t329;
+        let t344 = t14.1 * t342 - t14.0 * t343;
+        let t345 = t16.0 * t340 + t16.1 * t341;
+        let t346 = t13.1 * t344 + t13.0 * t345;
+        let t347 = t14.0 * t342 + t14.1 * t343;
+        let t348 = t22 * t206 - t32 * t195 - ((t24 * t195 - t75 * t206));
+        let t349 = t24 * t192;
+        let t350 = t197 - t196 + t349;
+        let t351 = t193 * t206;
+        let t352 = t210;
+        let t353 = t209 - t207 - t351 - t352;
+        let t354 = t0 * t23.1 * t353 - t267 * t23.0 * t350;
+        let t355 = t0 * t20.0 * t348 + t20.1 * t354;
+        let t356 = t0 * t23.1 * t350 + t0 * t23.0 * t353;
+        let t357 = t18.1 * t355 + t18.0 * t356;
+        let t358 = t20.0 * t354 - t267 * t20.1 * t348;
+        let t359 = t16.1 * t357 - t16.0 * t358;
+        let t360 = t18.0 * t355 - t18.1 * t356;
+        let t361 = t14.1 * t359 - t14.0 * t360;
+        let t362 = t16.0 * t357 + t16.1 * t358;
+        let t363 = t13.1 * t361 + t13.0 * t362;
+        let t364 = t14.0 * t359 + t14.1 * t360;
+        let t365 = t6 * t116;
+        let t366 = nalgebra::convert::<f64, T>(1.670001_f64) * t129;
+        let t367 = t131;
+        let t368 = t365 + t366 + t367;
+        let t369 = t8 * t116;
+        let t370 = nalgebra::convert::<f64, T>(1.050001_f64) * t113;
+        let t371 = t68 - t67 - t369 + t121 - t125 - t370;
         (
             t341,
             t342,
@@ -14739,44 +14866,53 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t399,
         t400,
         t401,
-        t402,
     ) = {
-        let t372 = nu[8] * t20.1 * t126 + t20.0 * t358 - nu[8] * t20.0 * t127
-            - t20.1 * t346;
-        let t373 = nu[8] * t20.0 * t119;
-        let t374 = t20.1 * t351;
-        let t375 = t133 * nu[8] * t20.1;
-        let t376 = t374 - t373 + t375;
-        let t377 = nu[8] * t20.1 * t119 + t20.0 * t351 + t133 * nu[8] * t20.0;
-        let t378 = (t362 - t361 + t363 - t364 + t365);
-        let t379 = t360 - t378;
-        let t380 = t367 - t366 + t368 - t369 - t370;
-        let t381 = t372;
-        let t382 = t360 - t361 + t362 + t363 - t364 + t365 - t356;
-        let t383 = t96 * (t355 - t353 + t360 - t361 + t362 + t363 - t364 + t365);
-        let t384 = t100 * nu[7] * t19.1 * t19.0 * t144;
-        let t385 = t96 * t37 * t382;
-        let t386 = t26 * nu[7] * t36 * t141;
-        let t387 = t100 * nu[7] * t35 * t141;
-        let t388 = t26 * t19.1 * t19.0 * t371;
-        let t389 = nu[7] * t19.0 * t135;
-        let t390 = t19.1 * t376;
-        let t391 = nu[7] * t19.1 * t136;
-        let t392 = t19.0 * t352;
-        let t393 = t390 - t389 - t391 + t392;
-        let t394 = nu[7] * t19.1 * t135 + t19.0 * t376 - nu[7] * t19.0 * t136
-            - t19.1 * t352;
-        let t395 = (t385 - t384 - t386 + t387 + t388);
-        let t396 = (nu[7] * t35 * t144 - nu[7] * t36 * t144 + t19.1 * t19.0 * t382
-            + t272 * nu[7] * t19.1 * t19.0 * t141 - t37 * t371);
-        let t397 = (nu[7] * t19.1 * t142 + t19.0 * t380 - nu[7] * t19.0 * t143
-            - t19.1 * t372);
-        let t398 = t394;
-        let t399 = t151 * t377;
-        let t400 = t153 * t393;
-        let t401 = t383 - t395 + t399 - t400;
-        let t402 = t19.1 * t380 - nu[7] * t19.0 * t142 - nu[7] * t19.1 * t143
-            + t19.0 * t372 - t155 * t393 + t15 * t377;
+        let t372 = t5 * t4.1 * t116 - ((t3 * t4.0 * t116 - t114 * t4.1 * t116))
+            - t66 * t4.0 * t116;
+        let t373 = t5 * nu[11];
+        let t374 = t117 - t118 + t373;
+        let t375 = t115 * t4.0 * t116;
+        let t376 = t124;
+        let t377 = t375 - t122 - t123 - t376;
+        let t378 = t0 * t4.1 * t377 - t267 * t4.0 * t374;
+        out0[0] = nu[3] * (t0 * t11.1 * t266 - t267 * t11.0 * t270)
+            - t0 * nu[1] * (t65 + t109 + (t126 - t110 + t132 + t256 + t261))
+            + nu[4] * (t11.1 * t281 - t267 * t11.0 * t271)
+            + nu[5] * (t11.1 * t294 - t11.0 * t295)
+            + nu[6] * (t11.1 * t310 - t11.0 * t311)
+            + nu[7] * (t11.1 * t327 - t11.0 * t328)
+            + nu[8] * (t11.1 * t346 - t11.0 * t347)
+            + nu[9] * (t11.1 * t363 - t11.0 * t364)
+            - nu[10] * (t0 * t1.1 * t368 + t267 * t1.0 * t371)
+            + nu[11] * (t1.1 * t378 - t267 * t1.0 * t372);
+        let t379 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
+        let t380 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
+            * t4.1 * t4.0
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t4.0
+                * t4.0 - t379 * nu[11] * t4.1 * t4.1);
+        let t381 = nalgebra::convert::<f64, T>(0.16_f64) * t69;
+        let t382 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t383 = nu[10] * t1.0 * t6;
+        let t384 = t1.1 * t69;
+        let t385 = t8 * nu[10] * t1.1;
+        let t386 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t23.1
+            * t23.0;
+        let t387 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t388 = t23.0 * t23.0;
+        let t389 = t387 * nu[9] * t388;
+        let t390 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t391 = t23.1 * t23.1;
+        let t392 = t390 * nu[9] * t391;
+        let t393 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t394 = t393 * t78;
+        let t395 = t0 * (t392 - t386 - t389 + t394);
+        let t396 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t397 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t398 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t399 = t391 - t388;
+        let t400 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t399
+            + t390 * t23.1 * t23.0;
+        let t401 = t397 + t398 + t400;
         (
             t372,
             t373,
@@ -14808,10 +14944,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t399,
             t400,
             t401,
-            t402,
         )
     };
     let (
+        t402,
         t403,
         t404,
         t405,
@@ -14842,43 +14978,41 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t430,
         t431,
         t432,
-        t433,
     ) = {
-        let t403 = t16 * t394;
-        let t404 = t396 + t403;
-        let t405 = t18 * t394;
-        let t406 = t405 - t397;
-        let t407 = t383 - t384 + t385 - t386 + t387 + t388 + t399
-            - ((t360 - t378 - t400));
-        let t408 = t96
-            * (t360 - t378 + t383 - t384 + t385 - t386 + t387 + t388 + t399 - t400);
-        let t409 = t100 * nu[6] * t17.1 * t17.0 * t166;
-        let t410 = t96 * t34 * t407;
-        let t411 = t26 * nu[6] * t33 * t163;
-        let t412 = t100 * nu[6] * t32 * t163;
-        let t413 = t100 * t17.1 * t17.0 * t402;
-        let t414 = nu[6] * t33 * t166;
-        let t415 = nu[6] * t32 * t166;
-        let t416 = t17.1 * t17.0 * t407;
-        let t417 = t272 * nu[6] * t17.1 * t17.0 * t163;
-        let t418 = t34 * t402;
-        let t419 = nu[6] * t17.1 * t164 - t17.0 * t404 - nu[6] * t17.0 * t165
-            + t17.1 * t406;
-        let t420 = nu[6] * t17.0 * t157;
-        let t421 = t17.1 * t393;
-        let t422 = nu[6] * t17.1 * t157;
-        let t423 = t17.0 * t393;
-        let t424 = nu[6] * t17.0 * t158;
-        let t425 = t17.1 * t377;
-        let t426 = nu[6] * t17.1 * t158;
-        let t427 = t17.0 * t377;
-        let t428 = t421 - t420 - t426 - t427;
-        let t429 = t422 + t423 - t424 + t425;
-        let t430 = (t410 - t409 + t411 - t412 - t413);
-        let t431 = t419;
-        let t432 = t173 * t428;
-        let t433 = t408 - t430 + t432;
+        let t402 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t403 = t393 * t25;
+        let t404 = t402 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t403;
+        let t405 = t401 - t404;
+        let t406 = t396 * nu[8] * t20.1 * t20.0 * t405;
+        let t407 = t20.1 * t20.1;
+        let t408 = t20.0 * t20.0;
+        let t409 = t407 - t408;
+        let t410 = t392 - t386 - t389 - nalgebra::convert::<f64, T>(0.176_f64) * t78;
+        let t411 = t0 * t409 * t410;
+        let t412 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t413 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t414 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t415 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t416 = t415 * t23.0 - t414 * t23.1;
+        let t417 = t413 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t416;
+        let t418 = t412 * nu[8] * t408 * t417;
+        let t419 = t396 * nu[8] * t407 * t417;
+        let t420 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t421 = t420 * nu[9] * t23.0 + t415 * nu[9] * t23.1;
+        let t422 = t412 * t20.1 * t20.0 * t421;
+        let t423 = (t411 - t406 + t418 - t419 + t422);
+        let t424 = (t392 - t386 - t389);
+        let t425 = t0 * (t394 - t424 + t395 - t406 + t411 + t418 - t419 + t422);
+        let t426 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t427 = t0 * (t401 + t404);
+        let t428 = t0 * t409 * t405 - t396 * t20.1 * t20.0 * t417;
+        let t429 = t426 + t427 + t428;
+        let t430 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t431 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t432 = t431 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t398
+            - t400 + t403;
         (
+            t402,
             t403,
             t404,
             t405,
@@ -14909,10 +15043,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t430,
             t431,
             t432,
-            t433,
         )
     };
     let (
+        t433,
         t434,
         t435,
         t436,
@@ -14943,54 +15077,42 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t461,
         t462,
         t463,
-        t464,
     ) = {
-        let t434 = (nu[6] * t17.0 * t164 + t17.1 * t404 + nu[6] * t17.1 * t165
-            + t17.0 * t406) - t403;
-        let t435 = t16 * t429;
-        let t436 = t415 - t414 + t416 - t417 + t418 - t435;
-        let t437 = t408 - t409 + t410 + t411 - t412 - t413
-            - ((t383 - t395 + t399 - t400 + t432));
-        let t438 = t96
-            * (t383 - t395 + t399 - t400 + t408 - t409 + t410 + t411 - t412 - t413
-                + t432);
-        let t439 = t100 * nu[5] * t14.1 * t14.0 * t185;
-        let t440 = t96 * t31 * t437;
-        let t441 = t26 * nu[5] * t30 * t182;
-        let t442 = t100 * nu[5] * t29 * t182;
-        let t443 = t100 * t14.1 * t14.0 * t434;
-        let t444 = nu[5] * t30 * t185;
-        let t445 = nu[5] * t29 * t185;
-        let t446 = t14.1 * t14.0 * t437;
-        let t447 = t272 * nu[5] * t14.1 * t14.0 * t182;
-        let t448 = t31 * t434;
-        let t449 = nu[5] * t14.0 * t176;
-        let t450 = t14.1 * t428;
-        let t451 = nu[5] * t14.1 * t177;
-        let t452 = t14.0 * t394;
-        let t453 = t450 - t449 - t451 - t452;
-        let t454 = nu[5] * t14.1 * t176 + t14.0 * t428 - nu[5] * t14.0 * t177
-            + t14.1 * t394;
-        let t455 = (nu[5] * t14.1 * t183 + t14.0 * t436 + nu[5] * t14.0 * t184
-            - t14.1 * t419);
-        let t456 = t191 * t429;
-        let t457 = t13 * t454;
-        let t458 = t96
-            * (t408 - t430 + t432 + t438 - t439 + t440 + t441 - t442 - t443 + t456);
-        let t459 = nu[4] * t11.0 * t194;
-        let t460 = t11.1 * t453;
-        let t461 = nu[4] * t11.1 * t195;
-        let t462 = t11.0 * t429;
-        let t463 = t460 - t459 + t461 + t462;
-        let t464 = (t96 * (t27 - t28)
-            * (t438 - t439 + t440 + t441 - t442 - t443 + t456 - t433)
-            - t100 * nu[4] * t11.1 * t11.0 * (t197 - t198) + t26 * nu[4] * t28 * t200
-            - t100 * nu[4] * t27 * t200
-            - t100 * t11.1 * t11.0
-                * (t13 * t453
-                    - ((t14.1 * t436 - nu[5] * t14.0 * t183 + nu[5] * t14.1 * t184
-                        + t14.0 * t419))));
+        let t433 = t430 + t432;
+        let t434 = t429 - t433;
+        let t435 = t396 * nu[7] * t18.1 * t18.0 * t434;
+        let t436 = t18.1 * t18.1;
+        let t437 = t18.0 * t18.0;
+        let t438 = t436 - t437;
+        let t439 = t394 - t424;
+        let t440 = t395 - t406 + t411 + t418 - t419 + t422 - t439;
+        let t441 = t0 * t438 * t440;
+        let t442 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t443 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t444 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t445 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t446 = t444 * t23.1 * t23.0 - t445 * t399 - t199 * t33 - t443;
+        let t447 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t448 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t449 = t414 * t23.0 + t448 * t23.1;
+        let t450 = t449 - t447;
+        let t451 = t20.1 * t446 - t20.0 * t450;
+        let t452 = t442 + t451;
+        let t453 = t412 * nu[7] * t437 * t452;
+        let t454 = t396 * nu[7] * t436 * t452;
+        let t455 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t388;
+        let t456 = t444 * nu[9] * t391;
+        let t457 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t23.1
+            * t23.0;
+        let t458 = t199 * t86;
+        let t459 = t456 - t455 + t457 - t458;
+        let t460 = t415 * nu[9] * t23.0 - t414 * nu[9] * t23.1;
+        let t461 = t20.1 * t459 - nu[8] * t20.0 * t446 - nu[8] * t20.1 * t450
+            + t20.0 * t460;
+        let t462 = t412 * t18.1 * t18.0 * t461;
+        let t463 = nalgebra::convert::<f64, T>(0.768_f64);
         (
+            t433,
             t434,
             t435,
             t436,
@@ -15021,10 +15143,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t461,
             t462,
             t463,
-            t464,
         )
     };
     let (
+        t464,
         t465,
         t466,
         t467,
@@ -15055,42 +15177,45 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t492,
         t493,
         t494,
-        t495,
     ) = {
-        let t465 = t458 - t464;
-        let t466 = nu[3] * t10.0 * t201;
-        let t467 = t10.1 * t463;
-        let t468 = nu[3] * t10.1 * t202;
-        let t469 = t10.0 * t454;
-        let t470 = (nu[10] * t23.1 * t99 + t23.0 * t332 - t102 * nu[10] * t23.0
-            + nu[3] * t10.1 * t201 + t10.0 * t463 - nu[3] * t10.0 * t202 + t10.1 * t454);
-        let t471 = t201 * t277;
-        let t472 = t202 * t277;
-        let t473 = t454;
-        let t474 = t11.1 * t197 * t277;
-        let t475 = t11.0 * t200 * t277;
-        let t476 = t11.1 * t200 * t277;
-        let t477 = t11.0 * t198 * t277;
-        let t478 = t11.0 * t196 * t277;
-        let t479 = t11.1 * t196 * t277;
-        let t480 = t11.1 * t199 * t277;
-        let t481 = nu[4] * (t48 + t13 * t190 - ((t14.0 * t183 - t14.1 * t184)));
-        let t482 = nu[4] * (t47 + t14.1 * t14.0 * t185 + t31 * t182);
-        let t483 = t11.0 * t199 * t277;
-        let t484 = nu[4] * t194;
-        let t485 = nu[4] * t195;
-        let t486 = t11.1 * t195 * t277 - ((t11.0 * t194 * t277 - t11.1 * t195 * t277))
-            - t11.0 * t194 * t277;
-        let t487 = t179 * t280;
-        let t488 = t182 * t279;
-        let t489 = t182 * t280;
-        let t490 = t180 * t279;
-        let t491 = t178 * t279;
-        let t492 = t178 * t280;
-        let t493 = t181 * t280;
-        let t494 = t184 * t281;
-        let t495 = t183 * t281;
+        let t464 = t463 * t91;
+        let t465 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t466 = t465 * t88;
+        let t467 = t0
+            * (t395 - t423 + t425 - t435 + t441 - t453 + t454 + t462 + t464 - t466);
+        let t468 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t469 = t0 * (t429 + t433);
+        let t470 = t0 * t438 * t434 + t396 * t18.1 * t18.0 * t452;
+        let t471 = t463 * t41;
+        let t472 = t468 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t469 + t470
+            + t471;
+        let t473 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t474 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t475 = t474 + t427 - t428;
+        let t476 = t465 * t36;
+        let t477 = t473 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t475
+            - t476;
+        let t478 = t472 - t477;
+        let t479 = t396 * nu[6] * t16.1 * t16.0 * t478;
+        let t480 = t16.1 * t16.1;
+        let t481 = t16.0 * t16.0;
+        let t482 = t480 - t481;
+        let t483 = t425 - t435 + t441 - t453 + t454 + t462 + t464
+            - ((t395 - t423 - t466));
+        let t484 = t0 * t482 * t483;
+        let t485 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t486 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t487 = t20.1 * t20.0 * t405 + t409 * t417 - t486;
+        let t488 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t489 = t20.0 * t446 + t20.1 * t450;
+        let t490 = t488 - t489;
+        let t491 = t18.1 * t487 - t18.0 * t490;
+        let t492 = t173 * t36;
+        let t493 = t485 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t491
+            - t492 + t176 * t41;
+        let t494 = t412 * nu[6] * t481 * t493;
         (
+            t464,
             t465,
             t466,
             t467,
@@ -15121,10 +15246,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t492,
             t493,
             t494,
-            t495,
         )
     };
     let (
+        t495,
         t496,
         t497,
         t498,
@@ -15155,40 +15280,45 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t523,
         t524,
         t525,
-        t526,
     ) = {
-        let t496 = t181 * t279;
-        let t497 = t176 * t281;
-        let t498 = t177 * t281;
-        let t499 = t177 * t280 + t176 * t279 + (t176 * t279 + t177 * t280);
-        let t500 = t160 * t285;
-        let t501 = t163 * t283;
-        let t502 = t163 * t285;
-        let t503 = t161 * t283;
-        let t504 = t159 * t283;
-        let t505 = t159 * t285;
-        let t506 = t162 * t285;
-        let t507 = t165 * t286;
-        let t508 = t164 * t286;
-        let t509 = t162 * t283;
-        let t510 = t157 * t286;
-        let t511 = t158 * t286;
-        let t512 = t377;
-        let t513 = t158 * t285 + t157 * t283 + (t157 * t283 + t158 * t285);
-        let t514 = t138 * t288;
-        let t515 = t141 * t287;
-        let t516 = t141 * t288;
-        let t517 = t139 * t287;
-        let t518 = t137 * t287;
-        let t519 = t137 * t288;
-        let t520 = t140 * t288;
-        let t521 = t143 * t289;
-        let t522 = t142 * t289;
-        let t523 = t140 * t287;
-        let t524 = t135 * t289;
-        let t525 = t136 * t289;
-        let t526 = t135 * t287 - t136 * t288 - ((t136 * t288 - t135 * t287));
+        let t495 = t396 * nu[6] * t480 * t493;
+        let t496 = nu[8] * t408 * t405;
+        let t497 = nu[8] * t407 * t405;
+        let t498 = t20.1 * t20.0 * t410;
+        let t499 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t500 = t499 * nu[8] * t20.1 * t20.0 * t417;
+        let t501 = t409 * t421;
+        let t502 = t497 - t496 + t498 - t500 - t501;
+        let t503 = nu[8] * t20.1 * t446 + t20.0 * t459 - nu[8] * t20.0 * t450
+            - t20.1 * t460;
+        let t504 = t18.1 * t502 - nu[7] * t18.0 * t487 - nu[7] * t18.1 * t490
+            + t18.0 * t503 - t173 * t88 + t176 * t91;
+        let t505 = t396 * t16.1 * t16.0 * t504;
+        let t506 = (t484 - t479 + t494 - t495 - t505);
+        let t507 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t508 = t507 * t93;
+        let t509 = (t441 - t435 - t453 + t454 + t462);
+        let t510 = t0
+            * (t425 - t509 + t464 - t466 + t467 - t479 + t484 + t494 - t495 - t505
+                + t508);
+        let t511 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t512 = t0 * (t472 + t477);
+        let t513 = t0 * t482 * t478 - t396 * t16.1 * t16.0 * t493;
+        let t514 = t511 + t512 + t513;
+        let t515 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t516 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t517 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t518 = t517 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t469 - t470
+            + t471 - t476;
+        let t519 = t507 * t43;
+        let t520 = t515 + t516 + t518 + t519;
+        let t521 = t514 - t520;
+        let t522 = t396 * nu[5] * t14.1 * t14.0 * t521;
+        let t523 = t14.1 * t14.1;
+        let t524 = t14.0 * t14.0;
+        let t525 = t523 - t524;
         (
+            t495,
             t496,
             t497,
             t498,
@@ -15219,10 +15349,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t523,
             t524,
             t525,
-            t526,
         )
     };
     let (
+        t526,
         t527,
         t528,
         t529,
@@ -15253,41 +15383,46 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t554,
         t555,
         t556,
-        t557,
     ) = {
-        let t527 = t122 * t291;
-        let t528 = t125 * t290;
-        let t529 = t125 * t291;
-        let t530 = t123 * t290;
-        let t531 = t121 * t290;
-        let t532 = t121 * t291;
-        let t533 = t124 * t291;
-        let t534 = t127 * t292;
-        let t535 = t126 * t292;
-        let t536 = t124 * t290;
-        let t537 = t119 * t292;
-        let t538 = t133 * t292;
-        let t539 = t119 * t290 - t120 * t291 - ((t133 * t291 - t119 * t290));
-        let t540 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t293;
-        let t541 = t116 * t293;
-        let t542 = t110 * t295;
-        let t543 = t113 * t295;
-        let t544 = t107 * t294;
-        let t545 = t544 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t293
-            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t295;
-        let t546 = t323 - t321 + t543;
-        let t547 = t543 - ((t323 - t321));
-        let t548 = t84 * t293 - t85 * t294 - ((t113 * t294 - t233 * t293));
-        let t549 = t99 * t297;
-        let t550 = t102 * t297;
-        let t551 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t297;
-        let t552 = t95 * t24.0 * t297;
-        let t553 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
-        let t554 = t98 * nu[11];
-        let t555 = t97 * t24.1 * t297;
-        let t556 = t325 - t327 + t554;
-        let t557 = t554 - ((t325 - t327));
+        let t526 = t467 - t479 + t484 + t494 - t495 - t505
+            - ((t425 - t509 + t464 - t466 + t508));
+        let t527 = t0 * t525 * t526;
+        let t528 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t529 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t530 = t529 - ((t18.1 * t18.0 * t434 - t438 * t452) + t162 * t47);
+        let t531 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t532 = (t18.0 * t487 + t18.1 * t490);
+        let t533 = t175 * t47 - t532 - t531;
+        let t534 = t16.1 * t530 - t16.0 * t533;
+        let t535 = t176 * t48 - t534 - t528;
+        let t536 = t412 * nu[5] * t524 * t535;
+        let t537 = t396 * nu[5] * t523 * t535;
+        let t538 = t162 * t96;
+        let t539 = (nu[7] * t436 * t434 - nu[7] * t437 * t434 + t18.1 * t18.0 * t440
+            + t499 * nu[7] * t18.1 * t18.0 * t452 - t438 * t461);
+        let t540 = t539 + t538;
+        let t541 = (nu[7] * t18.1 * t487 + t18.0 * t502 - nu[7] * t18.0 * t490
+            - t18.1 * t503);
+        let t542 = t175 * t96;
+        let t543 = t542 - t541;
+        let t544 = (nu[6] * t16.0 * t530 + t16.1 * t540 + nu[6] * t16.1 * t533
+            + t16.0 * t543) - t538;
+        let t545 = t396 * t14.1 * t14.0 * t544;
+        let t546 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t547 = t546 * t105;
+        let t548 = t0
+            * (t467 - t506 + t508 + t510 - t522 + t527 + t536 - t537 - t545 + t547);
+        let t549 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t550 = t0 * (t514 + t520);
+        let t551 = t0 * t525 * t521 - t396 * t14.1 * t14.0 * t535;
+        let t552 = t546 * t55;
+        let t553 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t549 + t550
+            + t551 + t552;
+        let t554 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t555 = t554 + t516 + t512 - t513 + t519;
+        let t556 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t555;
         (
+            t526,
             t527,
             t528,
             t529,
@@ -15318,10 +15453,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t554,
             t555,
             t556,
-            t557,
         )
     };
     let (
+        t557,
         t558,
         t559,
         t560,
@@ -15352,41 +15487,48 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t585,
         t586,
         t587,
-        t588,
     ) = {
-        let t558 = t98 * t24.1 * t297 - ((t93 * t24.0 * t297 - t94 * t24.1 * t297))
-            - t250 * t24.0 * t297;
-        let t559 = t7 * t558;
-        let t560 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
-        let t561 = nu[0] * t10.0;
-        let t562 = t276 - t561;
-        let t563 = t11.1 * t560;
-        let t564 = t563 - t278;
-        let t565 = nu[2] * t11.1 + t11.0 * t560;
-        let t566 = t13 * nu[4] - t278 + t563;
-        let t567 = t276 + t13 * t11.0 * t277 - t561;
-        let t568 = t14.1 * t567;
-        let t569 = t14.1 * t566 + t14.0 * t567;
-        let t570 = t14.0 * t566;
-        let t571 = t568 - t570;
-        let t572 = t15 * t281 + t568 - t570;
-        let t573 = t565 - t16 * t280;
-        let t574 = t17.1 * t569;
-        let t575 = t17.0 * t573;
-        let t576 = t17.1 * t573;
-        let t577 = t574 + t575;
-        let t578 = t17.0 * t569;
-        let t579 = t576 - t578;
-        let t580 = t574 - t155 * t286 + t575;
-        let t581 = t576 - t16 * t286 - t578;
-        let t582 = t18 * t283 + t15 * t285 - t572;
-        let t583 = t19.1 * t580 - t19.0 * t582;
-        let t584 = t19.1 * t582 + t19.0 * t580;
-        let t585 = t20.1 * t581;
-        let t586 = t20.1 * t583 + t20.0 * t581;
-        let t587 = t20.0 * t583;
-        let t588 = t585 - t587;
+        let t557 = t13.1 * t13.1;
+        let t558 = t13.0 * t13.0;
+        let t559 = t467 - t506 + t508;
+        let t560 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t561 = t16.1 * t16.0 * t478 + t482 * t493 - t162 * t54 - t560;
+        let t562 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t563 = t16.0 * t530 + t16.1 * t533;
+        let t564 = t562 + t563;
+        let t565 = t14.1 * t561 + t14.0 * t564;
+        let t566 = t147 * t50 - t565 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t567 = nu[6] * t481 * t478;
+        let t568 = nu[6] * t480 * t478;
+        let t569 = t16.1 * t16.0 * t483;
+        let t570 = t499 * nu[6] * t16.1 * t16.0 * t493;
+        let t571 = t482 * t504;
+        let t572 = t162 * t105;
+        let t573 = t568 - t567 + t569 - t570 + t571 - t572;
+        let t574 = nu[6] * t16.1 * t530 - t16.0 * t540 - nu[6] * t16.0 * t533
+            + t16.1 * t543;
+        let t575 = (t0 * (t557 - t558)
+            * (t510 - t522 + t527 + t536 - t537 - t545 + t547 - t559)
+            - t396 * nu[4] * t13.1 * t13.0 * (t553 - t556) + t412 * nu[4] * t558 * t566
+            - t396 * nu[4] * t557 * t566
+            - t396 * t13.1 * t13.0
+                * (t147 * t98
+                    - ((t14.1 * t573 - nu[5] * t14.0 * t561 + nu[5] * t14.1 * t564
+                        + t14.0 * t574))));
+        let t576 = nu[3] * t11.0 * t57;
+        let t577 = t11.1 * t107;
+        let t578 = nu[3] * t11.1 * t62;
+        let t579 = t11.0 * t108;
+        let t580 = t548 - t575;
+        let t581 = nu[5] * t524 * t521;
+        let t582 = nu[5] * t523 * t521;
+        let t583 = t14.1 * t14.0 * t526;
+        let t584 = t499 * nu[5] * t14.1 * t14.0 * t535;
+        let t585 = t525 * t544;
+        let t586 = t13.1 * t553 * t133;
+        let t587 = t13.0 * t566 * t133;
         (
+            t557,
             t558,
             t559,
             t560,
@@ -15417,10 +15559,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t585,
             t586,
             t587,
-            t588,
         )
     };
     let (
+        t588,
         t589,
         t590,
         t591,
@@ -15451,41 +15593,42 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t616,
         t617,
         t618,
-        t619,
     ) = {
-        let t589 = t9 * t292 + t585 - t587;
-        let t590 = t584 - t25 * t291;
-        let t591 = t21.1 * t586 + t21.0 * t590;
-        let t592 = t21.1 * t590 - t21.0 * t586;
-        let t593 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
-        let t594 = nu[0] * t23.0;
-        let t595 = t296 + t594;
-        let t596 = nalgebra::convert::<f64, T>(0.08_f64) * t297 - t296 - t594;
-        let t597 = t24.1 * t593 - nu[2] * t24.0;
-        let t598 = t45 * t562;
-        let t599 = t260 * t565;
-        let t600 = t262 * t565;
-        let t601 = t263 * t571;
-        let t602 = t264 * t572;
-        let t603 = t265 * t579;
-        let t604 = t68 * t581;
-        let t605 = t266 * t584;
-        let t606 = t3 * t581;
-        let t607 = t269 * t584;
-        let t608 = t270 * t588;
-        let t609 = t113 * t589;
-        let t610 = t86 * t591;
-        let t611 = t84 * t589;
-        let t612 = t87 * t293 - t89 * t294 - t320 + t609 - t116 * t592;
-        let t613 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t294 - t89 * t293
-            - t91 * t295 + t610 + t611;
-        let t614 = t323 + t5 * t591;
-        let t615 = t5 * t592;
-        let t616 = t615 - ((t86 * t293 - t322));
-        let t617 = (t84 * t294 + t113 * t293) + t271 * t589;
-        let t618 = t95 * t597;
-        let t619 = t250 * t596;
+        let t588 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t549 + t550 - t551
+            + t552;
+        let t589 = t13.1 * t588 * t133;
+        let t590 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t591 = nu[4] * (t590 + t147 * t60 - ((t14.0 * t561 - t14.1 * t564)));
+        let t592 = t61 * t141;
+        let t593 = t51 * t259;
+        let t594 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t595 = t468 * t169;
+        let t596 = t485 * t158;
+        let t597 = t529 * t153;
+        let t598 = t243 * t179;
+        let t599 = t154 * t234;
+        let t600 = t426 * t184;
+        let t601 = t442 * t170;
+        let t602 = t486 * t167;
+        let t603 = t30 * t190;
+        let t604 = t168 * t200;
+        let t605 = t397 * t194;
+        let t606 = t413 * t185;
+        let t607 = t443 * t182;
+        let t608 = t225 * t200;
+        let t609 = t183 * t216;
+        let t610 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t611 = t414 * t192;
+        let t612 = t24 * t218;
+        let t613 = t610 * t206 - t445 * t195 - t611 + t612 - t193 * t208;
+        let t614 = t23.1 * t613;
+        let t615 = t205 * t202;
+        let t616 = t22 * t218;
+        let t617 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t195 - t445 * t206
+            - t448 * t192 + t615 + t616;
+        let t618 = t23.0 * t617;
         (
+            t588,
             t589,
             t590,
             t591,
@@ -15516,10 +15659,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t616,
             t617,
             t618,
-            t619,
         )
     };
     let (
+        t619,
         t620,
         t621,
         t622,
@@ -15550,48 +15693,51 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t647,
         t648,
         t649,
-        t650,
     ) = {
-        let t620 = t8 * (nu[2] * t24.1 + t24.0 * t593);
-        let t621 = (t102 * t24.0 * t297 + t326) - t620;
-        let t622 = t24.1 * (t8 * t597 - t327);
-        let t623 = t24.0 * t621;
-        let t624 = t92 * t297 + (t250 * t24.1 * t297 + t94 * t24.0 * t297) - t6 * t595
-            + t8 * t596;
-        let t625 = t23.0 * (t6 * t593 + t622 - t623);
-        let t626 = t23.1 * t624;
-        let t627 = t21.1 * t612;
-        let t628 = t21.0 * t613;
-        let t629 = t21.1 * t614;
-        let t630 = t21.0 * t614;
-        let t631 = t21.1 * t616;
-        let t632 = t21.0 * t616;
-        let t633 = t316 + t317 - t318 - t607 + t608 + t627 - t628;
-        let t634 = t81 * t290 + t79 * t291 - t83 * t292 - t77 * t586 - t76 * t584
-            - ((t88 * t295 - t90 * t293 - t91 * t294 + t84 * t592 + t113 * t591))
-            - t25 * (t630 + t631);
-        let t635 = t4 * t586 - t319 + t629 - t632;
-        let t636 = (t77 * t290 + nalgebra::convert::<f64, T>(0.09996_f64) * t292)
-            + t4 * t588 + t617;
-        let t637 = t20.1 * t633;
-        let t638 = t20.0 * t634;
-        let t639 = t20.1 * t635;
-        let t640 = t20.0 * t635;
-        let t641 = t20.1 * t636;
-        let t642 = t20.0 * t636;
-        let t643 = t311 + t312 - t313 + t604 - t605 + t637 - t638;
-        let t644 = t75 * t289 - t73 * t287 - t71 * t288 - t69 * t583 + t267 * t581
-            - ((t80 * t292 - t82 * t290 - t83 * t291 + t76 * t588 + t269 * t586
-                + t21.0 * t612 + t21.1 * t613 + t25 * t617));
-        let t645 = t3 * t583 - t314 + t639 - t642;
-        let t646 = (t267 * t289 - t69 * t287) + t3 * t584
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t584
-                - ((t76 * t291 + t269 * t290)) + t630 + t631);
-        let t647 = t19.1 * t643;
-        let t648 = t19.0 * t644;
-        let t649 = t19.1 * t645;
-        let t650 = t19.0 * t646;
+        let t619 = t605 + t606 - t607 - t608 + t609 + t614 - t618;
+        let t620 = t20.1 * t619;
+        let t621 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t622 = t413 * t194 + t402 * t185 - t447 * t182 - t31 * t191 - t21 * t200
+            - ((t621 * t192 - t414 * t206 - t448 * t195 + t22 * t208 + t24 * t202))
+            - t199 * (t226 + t227);
+        let t623 = t20.0 * t622;
+        let t624 = t600 + t601 - t602 + t603 - t604 + t620 - t623;
+        let t625 = t18.1 * t624;
+        let t626 = t488 * t167 - t442 * t184 - t430 * t170 - t39 * t181 + t224 * t190
+            - ((t431 * t182 - t443 * t194 - t447 * t185 + t21 * t216 + t225 * t191
+                + t23.0 * t613 + t23.1 * t617 + t199 * t219));
+        let t627 = t18.0 * t626;
+        let t628 = t173 * t244;
+        let t629 = t595 + t596 + t597 - t598 - t599 + t625 - t627 - t628;
+        let t630 = t485 * t169 + t473 * t158 - t531 * t153 - t486 * t184 - t488 * t170
+            + t474 * t167 + t46 * t166 - t17 * t179 + t19 * t200 - t232 * t181
+            + t20.0 * t619 + t20.1 * t622 - t162 * t244;
+        let t631 = (t594 * t13.0 * t133
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t13.1 * t133
+            + t590 * nu[4] + t59 * t141 + t250 * t259
+            - ((t554 * t142 - t560 * t156 - t562 * t144 + t15 * t242 - t251 * t152
+                + t16.0 * t629 + t16.1 * t630 - t162 * t245)));
+        let t632 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t13.0 * t133;
+        let t633 = t594 * t13.1 * t133;
+        let t634 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t635 = t634 * nu[4];
+        let t636 = (nu[5] * t14.1 * t561 + t14.0 * t573 + nu[5] * t14.0 * t564
+            - t14.1 * t574);
+        let t637 = t147 * t108;
+        let t638 = t13.1 * t566 * t133;
+        let t639 = t13.0 * t556 * t133;
+        let t640 = nu[4] * (t634 + t14.1 * t14.0 * t521 + t525 * t535);
+        let t641 = t13.0 * t588 * t133;
+        let t642 = t52 * t259;
+        let t643 = t249 * t163;
+        let t644 = t511 * t156;
+        let t645 = t528 * t144;
+        let t646 = t560 * t142;
+        let t647 = t251 * t163;
+        let t648 = t143 * t242;
+        let t649 = t16.1 * t629;
         (
+            t619,
             t620,
             t621,
             t622,
@@ -15622,10 +15768,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t647,
             t648,
             t649,
-            t650,
         )
     };
     let (
+        t650,
         t651,
         t652,
         t653,
@@ -15656,53 +15802,51 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t678,
         t679,
         t680,
-        t681,
     ) = {
-        let t651 = t19.0 * t645 - t19.1 * t646;
-        let t652 = t155 * t651;
-        let t653 = t307 + t308 + t309 - t602 - t603 + t647 - t648 - t652;
-        let t654 = t64 * t283 + t62 * t285 - t66 * t286 - t74 * t287 - t75 * t288
-            + t72 * t289 + t60 * t577 - t58 * t572 + t67 * t584 - t268 * t583
-            + t20.0 * t633 + t20.1 * t634 - t16 * t651;
-        let t655 = t2 * t577 - t310 + t649 + t650;
-        let t656 = t2 * t579
-            - ((t60 * t283 + nalgebra::convert::<f64, T>(0.1908284_f64) * t286)) - t315
-            + t606 + t640 + t641;
-        let t657 = (t58 * t285 + t264 * t283)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t572 - t651;
-        let t658 = t17.1 * t653;
-        let t659 = t17.0 * t654;
-        let t660 = t17.1 * t655;
-        let t661 = t17.0 * t655;
-        let t662 = t17.1 * t656;
-        let t663 = t17.0 * t656;
-        let t664 = t53 * t280 - t55 * t279 - t57 * t281 - t51 * t569 - t49 * t565
-            - ((t65 * t283 - t66 * t285 + t63 * t286 - t58 * t579 - t264 * t577
-                - ((t19.0 * t643 + t19.1 * t644)) - t16 * (t606 - t315 + t640 + t641)
-                - t155 * (t649 + t650))) - t16 * (t661 + t662);
-        let t665 = t1 * t569 - t306 + t660 - t663;
-        let t666 = (t51 * t279 + nalgebra::convert::<f64, T>(0.08877_f64) * t281)
-            + t1 * t571 - t657;
-        let t667 = t14.1 * (t303 - t304 - t305 + t600 + t601 + t658 - t659);
-        let t668 = t14.0 * t664;
-        let t669 = t14.1 * t665;
-        let t670 = t14.0 * t665;
-        let t671 = t14.1 * t666;
-        let t672 = t14.0 * t666;
-        let t673 = t12 * (t670 + t671);
-        let t674 = (t261 * nu[4] - t260 * t11.0 * t277) + t0 * t565
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t565
-                - ((t49 * t280 - t262 * t279)) + t661 + t662);
-        let t675 = t11.1 * (t0 * t564 - t302 + t669 - t672);
-        let t676 = t11.0 * t674;
-        let t677 = t44 * t277 - ((t261 * t11.1 * t277 - t45 * t11.0 * t277)) + t670
-            + t671 + nalgebra::convert::<f64, T>(5.616_f64) * t562;
-        let t678 = t10.0
-            * (nalgebra::convert::<f64, T>(4.97_f64) * t560 - t298 + t675 + t676);
-        let t679 = t10.1 * t677;
-        let t680 = nalgebra::convert::<f64, T>(16.787002_f64) * t562;
-        let t681 = t677;
+        let t650 = t16.0 * t630;
+        let t651 = t14.1 * (t644 - t645 - t646 + t647 + t648 + t649 - t650);
+        let t652 = t515 * t144 - t528 * t156 - t562 * t142 - t53 * t152 - t15 * t163
+            - ((t529 * t169 - t531 * t158 + t517 * t153 - t17 * t234 - t243 * t166
+                - ((t18.0 * t624 + t18.1 * t626)) - t162 * (t235 - t233 + t236 + t237)
+                - t173 * (t223 + t229))) - t162 * (t252 + t253);
+        let t653 = t14.0 * t652;
+        let t654 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t655 = t654 * (t257 + t258);
+        let t656 = t61 * t163;
+        let t657 = t56 * t259;
+        let t658 = t0 * t13.0
+            * (t582 - t581 + t583 - t584 + t585 - t586 + t587 - t589 - t591 + t592 - t593
+                - t631)
+            + t0 * t13.1
+                * (t633 - t632 + t635 - t636 + t637 - t638 + t639 + t640 + t641 - t642
+                    + t643 + t651 - t653 - t655 - t656 + t657);
+        let t659 = t514 * t144;
+        let t660 = t535 * t156;
+        let t661 = t555 * t144;
+        let t662 = t564 * t142;
+        let t663 = t55 * t152;
+        let t664 = t44 * t163;
+        let t665 = t652;
+        let t666 = t568 - t567 + t569 - t570 + t571 - t572 + t659 - t660 + t661 + t662
+            + t663 - t664 - t665;
+        let t667 = t574;
+        let t668 = t535 * t144;
+        let t669 = t520 * t156;
+        let t670 = t561 * t142;
+        let t671 = t555 * t156;
+        let t672 = t55 * t242;
+        let t673 = t49 * t163;
+        let t674 = t644 - t645 - t646 - t667 + t668 - t669 + t670 - t671 + t647 + t648
+            + t649 - t650 + t672 - t673;
+        let t675 = t13.0 * (t0 * t14.1 * t666 - t267 * t14.0 * t674 - t654 * t295)
+            - t267 * t13.1 * t559;
+        let t676 = t472 * t158;
+        let t677 = t493 * t169;
+        let t678 = t518 * t158;
+        let t679 = t533 * t153;
+        let t680 = t48 * t166;
         (
+            t650,
             t651,
             t652,
             t653,
@@ -15733,10 +15877,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t678,
             t679,
             t680,
-            t681,
         )
     };
     let (
+        t681,
         t682,
         t683,
         t684,
@@ -15767,59 +15911,42 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t709,
         t710,
         t711,
-        t712,
     ) = {
-        let t682 = t680 - t471 - t473 - t681;
-        let t683 = t471 + t473 + (t680 - t681);
-        let t684 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t560;
-        let t685 = t460 - t298 - t459 + t461 + t462 - t472 + t675 + t676 - t684;
-        let t686 = t460 - t459 + t461 + t462 - t472 - ((t675 - t298 + t676 - t684));
-        let t687 = t196 * t564;
-        let t688 = t196 * t565;
-        let t689 = nalgebra::convert::<f64, T>(11.817002_f64) * t565;
-        let t690 = t194 * t562;
-        let t691 = t195 * t562;
-        let t692 = (t259 * t11.0 * t277
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t277
-            + t48 * nu[4] + t46 * t564 + t261 * t562
-            - ((t54 * t281 - t56 * t279 - t57 * t280 + t49 * t571 - t262 * t569
-                + t17.0 * t653 + t17.1 * t654 - t16 * t657)));
-        let t693 = t674;
-        let t694 = t422 + t423 - t424 + t425 + t478 - t484 - t689 + t693;
-        let t695 = t422 + t423 - t424 + t425 - t484 - ((t478 - t689 + t693));
-        let t696 = nalgebra::convert::<f64, T>(11.171002_f64) * t564;
-        let t697 = t450 - t302 - t449 - t451 - t452 + t479 + t485 + t669 - t672 - t696;
-        let t698 = t450 - t449 - t451 - t452 + t485
-            - ((t479 - t302 + t669 - t672 - t696));
-        let t699 = t96 * t11.0
-            * (t445 - t444 + t446 - t447 + t448 - t474 + t475 - t480 - t481 + t687 - t690
-                - t692)
-            + t96 * t11.1
-                * (t300 - t299 + t301 - t455 + t457 - t476 + t477 + t482 + t483 - t598
-                    + t599 + t667 - t668 - t673 - t688 + t691);
-        let t700 = t96 * t11.1 * t694 - t274 * t11.0 * t697;
-        let t701 = t96 * t11.1 * t695 - t274 * t11.0 * t698;
-        let t702 = (t96 * t11.0
-            * (t445 - t444 + t446 - t447 + t448 - t480 - t481 - t690
-                - ((t475 - t474 + t687 - t692)))
-            + t96 * t11.1
-                * (t457 - t455 + t482 + t483 + t691
-                    - ((t300 - t299 + t301 - t476 + t477 - t598 + t599 + t667 - t668
-                        - t673 - t688))));
-        let t703 = t178 * t569;
-        let t704 = t178 * t571;
-        let t705 = nalgebra::convert::<f64, T>(11.171002_f64) * t571;
-        let t706 = t176 * t565;
-        let t707 = t177 * t565;
-        let t708 = t664;
-        let t709 = t666;
-        let t710 = t415 - t414 + t416 - t417 + t418 - t435 + t487 - t488 + t493 + t494
-            + t703 - t706 - t708;
-        let t711 = t415 - t414 + t416 - t417 + t418 - t435 + t493 + t494 - t706
-            - ((t487 - t488 + t703 - t708));
-        let t712 = t303 - t304 - t305 - t431 + t489 - t490 + t495 - t496 + t600 + t601
-            + t658 - t659 + t704 - t707;
+        let t681 = t37 * t179;
+        let t682 = t630;
+        let t683 = t676 - t539 - t538 - t677 + t678 - t679 + t680 + t681 - t682;
+        let t684 = t493 * t158;
+        let t685 = t477 * t169;
+        let t686 = t530 * t153;
+        let t687 = t518 * t169;
+        let t688 = t48 * t234;
+        let t689 = t42 * t179;
+        let t690 = t595 + t596 + t597 - t541 + t542 + t684 - t685 + t686 - t687 - t598
+            - t599 + t625 - t627 - t628 + t688 + t689;
+        let t691 = t0 * t16.1 * t683 - t267 * t16.0 * t690;
+        let t692 = t425 - t509 + t464 - t466;
+        let t693 = t267 * t692 + t162 * t309;
+        let t694 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t695 = t0 * t16.0 * t683 - t694 * t296 + t0 * t16.1 * t690;
+        let t696 = t13.0 * (t14.1 * t691 + t14.0 * t693 - t654 * t311) - t13.1 * t695;
+        let t697 = t429 * t170;
+        let t698 = t452 * t184;
+        let t699 = t475 * t170;
+        let t700 = t490 * t167;
+        let t701 = t41 * t181;
+        let t702 = t29 * t190;
+        let t703 = t626;
+        let t704 = t497 - t496 + t498 - t500 - t501 - t697 + t698 - t699 - t700 + t701
+            - t702 - t703;
+        let t705 = t503;
+        let t706 = t452 * t170;
+        let t707 = t433 * t184;
+        let t708 = t487 * t167;
+        let t709 = t475 * t184;
+        let t710 = t41 * t200;
+        let t711 = t35 * t190;
         (
+            t681,
             t682,
             t683,
             t684,
@@ -15850,10 +15977,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t709,
             t710,
             t711,
-            t712,
         )
     };
     let (
+        t712,
         t713,
         t714,
         t715,
@@ -15884,51 +16011,43 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t740,
         t741,
         t742,
-        t743,
     ) = {
-        let t713 = t495 - t431 - t496 - t707
-            - ((t303 - t304 - t305 + t489 - t490 + t600 + t601 + t658 - t659 + t704));
-        let t714 = t705 - t398 - t491 - t497 - t709;
-        let t715 = t398 + t497 + (t705 - t491 - t709);
-        let t716 = nalgebra::convert::<f64, T>(7.943002_f64) * t569;
-        let t717 = t421 - t306 - t420 - t426 - t427 - t492 - t498 + t660 - t663 - t716;
-        let t718 = t421 - t420 - t426 - t427 - t498
-            - ((t660 - t306 - t492 - t663 - t716));
-        let t719 = t96 * t14.1 * t714 - t274 * t14.0 * t717;
-        let t720 = t96 * t14.0 * t714 + t96 * t14.1 * t717;
-        let t721 = t96 * t14.1 * t715 + t274 * t14.0 * t718;
-        let t722 = t96 * t14.1 * t718 - t96 * t14.0 * t715;
-        let t723 = t11.0 * (t96 * t14.1 * t710 - t274 * t14.0 * t712 - t12 * t720)
-            - t274 * t11.1 * t433;
-        let t724 = t96 * t11.0 * t499 + t11.1 * t719;
-        let t725 = (t11.0 * (t96 * t14.1 * t711 - t274 * t14.0 * t713 - t12 * t722)
-            - t274 * t11.1
-                * (t408 - t430 + t432 - t184 * t279 - t183 * t280 + t177 * t571
-                    + t176 * t569
-                    - ((t183 * t280 + t184 * t279 - t176 * t569 - t177 * t571))));
-        let t726 = t159 * t577;
-        let t727 = t159 * t579;
-        let t728 = nalgebra::convert::<f64, T>(7.943002_f64) * t579;
-        let t729 = t157 * t572;
-        let t730 = t158 * t572;
-        let t731 = t654;
-        let t732 = t656;
-        let t733 = t500 - t396 - t403 - t501 + t506 - t507 + t726 + t729 - t731;
-        let t734 = t506 - t396 - t403 - t507 + t729 - ((t500 - t501 + t726 - t731));
-        let t735 = t307 + t308 + t309 - t397 + t405 + t502 - t503 + t508 - t509 - t602
-            - t603 + t647 - t648 - t652 + t727 + t730;
-        let t736 = t405 - t397 + t508 - t509 + t730
-            - ((t307 + t308 + t309 + t502 - t503 - t602 - t603 + t647 - t648 - t652
-                + t727));
-        let t737 = t728 - t504 - t510 - t512 - t732;
-        let t738 = t510 + t512 + (t728 - t504 - t732);
-        let t739 = nalgebra::convert::<f64, T>(4.356002_f64) * t577;
-        let t740 = t390 - t310 - t389 - t391 + t392 - t505 - t511 + t649 + t650 - t739;
-        let t741 = t390 - t389 - t391 + t392 - t511
-            - ((t649 - t310 - t505 + t650 - t739));
-        let t742 = t96 * t17.1 * t733 - t274 * t17.0 * t735;
-        let t743 = t96 * t17.1 * t737 - t274 * t17.0 * t740;
+        let t712 = t600 + t601 - t602 - t705 + t706 - t707 + t708 - t709 + t603 - t604
+            + t620 - t623 - t710 - t711;
+        let t713 = t0 * t18.1 * t704 - t267 * t18.0 * t712 - t173 * t324;
+        let t714 = t395 - t423;
+        let t715 = t0 * t714 - t162 * t324;
+        let t716 = t16.1 * t713 - t16.0 * t715;
+        let t717 = t694 * t312 + (t0 * t18.0 * t704 + t0 * t18.1 * t712) + t173 * t322;
+        let t718 = t717 - t162 * t326;
+        let t719 = t176 * t324 + t16.0 * t713 + t16.1 * t715;
+        let t720 = t13.0 * (t14.1 * t716 - t14.0 * t718 - t654 * t328) - t13.1 * t719;
+        let t721 = t401 * t185;
+        let t722 = t417 * t194;
+        let t723 = t432 * t185;
+        let t724 = t450 * t182;
+        let t725 = t34 * t191;
+        let t726 = t26 * t200;
+        let t727 = t622;
+        let t728 = t456 - t455 + t457 - t458 + t721 - t722 + t723 - t724 + t725 - t726
+            - t727;
+        let t729 = t460;
+        let t730 = t417 * t185;
+        let t731 = t404 * t194;
+        let t732 = t446 * t182;
+        let t733 = t432 * t194;
+        let t734 = t34 * t216;
+        let t735 = t605 + t606 - t607 - t729 + t730 - t731 + t732 - t733 + t609 + t614
+            - t618 + t734 + t193 * t200;
+        let t736 = t0 * t20.1 * t728 - t267 * t20.0 * t735;
+        let t737 = t0 * t18.0 * t439 + t18.1 * t736 - t173 * t343;
+        let t738 = t0 * t20.0 * t728;
+        let t739 = t0 * t20.1 * t735;
+        let t740 = t738 + t739 - t162 * t343;
+        let t741 = t16.1 * t737 - t16.0 * t740;
+        let t742 = (t18.0 * t736 - t267 * t18.1 * t439) + t162 * t341 + t173 * t340;
         (
+            t712,
             t713,
             t714,
             t715,
@@ -15959,10 +16078,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t740,
             t741,
             t742,
-            t743,
         )
     };
     let (
+        t743,
         t744,
         t745,
         t746,
@@ -15992,50 +16111,70 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t770,
         t771,
         t772,
-        t773,
-        t774,
     ) = {
-        let t744 = t96 * t17.0 * t737 + t96 * t17.1 * t740;
-        let t745 = t274 * t401 + t16 * t744;
-        let t746 = t96 * t17.0 * t733 - t275 * t513 + t96 * t17.1 * t735;
-        let t747 = t96 * t17.0 * t734;
-        let t748 = t96 * t17.1 * t736;
-        let t749 = t96 * t17.1 * t734 - t274 * t17.0 * t736;
-        let t750 = t96 * t17.1 * t738 + t274 * t17.0 * t741;
-        let t751 = t96 * t17.1 * t741 - t96 * t17.0 * t738;
-        let t752 = t274
-            * (t383 - t395 + t399 - t400 + t165 * t283 - t164 * t285 + t158 * t579
-                + t157 * t577
-                - ((t164 * t285 - t165 * t283 - t157 * t577 - t158 * t579)))
-            + t16 * t751;
-        let t753 = t96 * t14.0 * t513 + t14.1 * t743;
-        let t754 = t14.0 * t743 - t274 * t14.1 * t513;
-        let t755 = t11.0 * (t14.1 * t742 + t14.0 * t745 - t12 * t754) - t11.1 * t746;
-        let t756 = t11.1 * t753 + t11.0 * t744;
-        let t757 = t11.0 * t751 - t11.1 * t14.1 * t750;
-        let t758 = (t11.0 * (t14.1 * t749 + t14.0 * t752 + t12 * t14.0 * t750)
-            - t11.1 * (t747 + t748));
-        let t759 = t137 * t583;
-        let t760 = t137 * t584;
-        let t761 = nalgebra::convert::<f64, T>(4.356002_f64) * t584;
-        let t762 = t135 * t581;
-        let t763 = t136 * t581;
-        let t764 = t644;
-        let t765 = t646;
-        let t766 = t367 - t366 + t368 - t369 - t370 - t514 + t515 - t520 - t521 + t759
-            - t762 - t764;
-        let t767 = t367 - t366 + t368 - t369 - t370 - t520 - t521 - t762
-            - ((t515 - t514 + t759 - t764));
-        let t768 = t311 + t312 - t313 - t381 + t516 - t517 + t522 - t523 + t604 - t605
-            + t637 - t638 - t760 - t763;
-        let t769 = t522 - t381 - t523 - t763
-            - ((t311 + t312 - t313 + t516 - t517 + t604 - t605 + t637 - t638 - t760));
-        let t770 = t348 + t349 - t518 - t524 - t761 + t765;
-        let t771 = t348 + t349 - t524 - ((t765 - t518 - t761));
-        let t772 = nalgebra::convert::<f64, T>(3.131002_f64) * t583;
-        let t773 = t374 - t314 - t373 + t375 + t519 - t525 + t639 - t642 - t772;
-        let t774 = t374 - t373 + t375 - t525 - ((t519 - t314 + t639 - t642 - t772));
+        let t743 = t742 - t162 * t345;
+        let t744 = t176 * t343 + t16.0 * t737 + t16.1 * t740;
+        let t745 = t13.0 * (t14.1 * t741 - t14.0 * t743 - t654 * t347) - t13.1 * t744;
+        let t746 = t387 * t195;
+        let t747 = t746 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t206
+            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t192;
+        let t748 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t206;
+        let t749 = t415 * t192;
+        let t750 = t617;
+        let t751 = t748 + t749 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t195
+            + t615 + t616 - t750;
+        let t752 = t267 * t23.0 * t747 + t0 * t23.1 * t751;
+        let t753 = t20.1 * t752 + t135 * t20.0 * t356;
+        let t754 = t0 * t23.0 * t751 - t0 * t23.1 * t747
+            - nalgebra::convert::<f64, T>(0.044_f64) * t348;
+        let t755 = t18.1 * t753 + t18.0 * t754 - t173 * t360;
+        let t756 = t20.0 * t752;
+        let t757 = t199 * t20.1 * t356;
+        let t758 = t756 - t757 - t162 * t360;
+        let t759 = t16.1 * t755 - t16.0 * t758;
+        let t760 = (t18.0 * t753 - t18.1 * t754) + t162 * t358 + t173 * t357;
+        let t761 = t760 - t162 * t362;
+        let t762 = t176 * t360 + t16.0 * t755 + t16.1 * t758;
+        let t763 = t13.0 * (t14.1 * t759 - t14.0 * t761 - t654 * t364) - t13.1 * t762;
+        let t764 = t381 - t380;
+        let t765 = t382 * t372;
+        let t766 = t379 * t4.1 * t116;
+        let t767 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t4.0 * t116;
+        let t768 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
+        let t769 = t115 * t120;
+        let t770 = t66 * t130;
+        let t771 = (t769
+            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t4.0 * t116
+            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t4.1 * t116
+            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11] - t770);
+        let t772 = (t0 * t4.1
+            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t766
+                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t4.0 * t116)
+            + t0 * t4.0
+                * (t767 + t768
+                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t4.1
+                        * t116 + t769 - t770 - t771));
+        out0[1] = nu[0]
+            * (t0 * (t126 - t110 - t65 - t109 + t132 + t256 + t261)
+                + nu[1]
+                    * (t7 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t9
+                        + t58 - t63))
+            + t0 * nu[1]
+                * (t381 - t380 + t382 * (t384 - t383 - t385) + t548 - t575
+                    + nalgebra::convert::<f64, T>(0.3_f64) * (t577 - t576 - t578 - t579)
+                    - nalgebra::convert::<f64, T>(0.124_f64)
+                        * (t384 - t383 - t385 - t576 + t577 - t578 - t579))
+            + nu[3] * (t0 * t580 + t135 * (t0 * t11.0 * t266 + t0 * t11.1 * t270))
+            + nu[4] * (t135 * (t0 * t11.1 * t271 + t11.0 * t281) - t658)
+            + nu[5] * (t135 * (t11.0 * t294 + t11.1 * t295) - t675)
+            + nu[6] * (t135 * (t11.0 * t310 + t11.1 * t311) - t696)
+            + nu[7] * (t135 * (t11.0 * t327 + t11.1 * t328) - t720)
+            + nu[8] * (t135 * (t11.0 * t346 + t11.1 * t347) - t745)
+            + nu[9] * (t135 * (t11.0 * t363 + t11.1 * t364) - t763)
+            + nu[10] * (t0 * t764 - t112 * (t0 * t1.1 * t371 - t0 * t1.0 * t368))
+            + nu[11] * (t765 - t772 - t112 * (t0 * t1.1 * t372 + t1.0 * t378));
         (
+            t743,
             t744,
             t745,
             t746,
@@ -16065,11 +16204,11 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t770,
             t771,
             t772,
-            t773,
-            t774,
         )
     };
     let (
+        t773,
+        t774,
         t775,
         t776,
         t777,
@@ -16095,49 +16234,85 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t797,
         t798,
         t799,
-        t800,
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
     ) = {
-        let t775 = t96 * t19.1 * t770 - t274 * t19.0 * t773;
-        let t776 = t96 * t19.0 * t770 + t96 * t19.1 * t773;
-        let t777 = t96 * t19.1 * t766 - t274 * t19.0 * t768 - t155 * t776;
-        let t778 = t96 * t379 - t16 * t776;
-        let t779 = t275 * t526 + (t96 * t19.0 * t766 + t96 * t19.1 * t768) + t155 * t775;
-        let t780 = t96 * t19.1 * t771 - t274 * t19.0 * t774;
-        let t781 = t96 * t19.0 * t771 + t96 * t19.1 * t774;
-        let t782 = (t96 * t19.0 * t767 + t96 * t19.1 * t769);
-        let t783 = t15 * t781;
-        let t784 = t155 * t780;
-        let t785 = t96 * t19.1 * t767 - t274 * t19.0 * t769 - t155 * t781;
-        let t786 = t96
-            * (t360 - t378 + t143 * t287 + t142 * t288 - t136 * t584 + t135 * t583
-                - ((t136 * t584 - t142 * t288 - t143 * t287 - t135 * t583)))
-            - t16 * t781;
-        let t787 = t17.1 * t777 - t17.0 * t778;
-        let t788 = t17.1 * t775 - t274 * t17.0 * t526;
-        let t789 = t96 * t17.1 * t526 + t17.0 * t775;
-        let t790 = t779 - t16 * t789;
-        let t791 = t15 * t776 + t17.0 * t777 + t17.1 * t778;
-        let t792 = t17.0 * t785;
-        let t793 = t17.1 * t786;
-        let t794 = t17.1 * t785 - t17.0 * t786;
-        let t795 = (t782 + t784) - t16 * t17.0 * t780;
-        let t796 = t14.1 * t788 - t14.0 * t776;
-        let t797 = t14.0 * t788 + t14.1 * t776;
-        let t798 = t14.1 * t17.1 * t780 - t14.0 * t781;
-        let t799 = t14.0 * t17.1 * t780 + t14.1 * t781;
-        let t800 = t11.0 * (t14.1 * t787 - t14.0 * t790 - t12 * t797) - t11.1 * t791;
-        let t801 = t11.1 * t796 + t11.0 * t789;
-        let t802 = t11.1 * t798 + t11.0 * t17.0 * t780;
-        let t803 = (t11.0 * (t14.1 * t794 - t14.0 * t795 - t12 * t799)
-            - t11.1 * (t783 + t792 + t793));
-        let t804 = t121 * t586;
-        let t805 = t121 * t588;
+        out0[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
+            - nu[4] * (t0 * t13.0 * t276 + t0 * t13.1 * t280)
+            - nu[5] * (t13.0 * t293 - t267 * t13.1 * t282)
+            - nu[6] * (t13.0 * t308 - t13.1 * t309)
+            - nu[7] * (t13.0 * t325 - t13.1 * t326)
+            - nu[8] * (t13.0 * t344 - t13.1 * t345)
+            - nu[9] * (t13.0 * t361 - t13.1 * t362)
+            - nu[11] * (t0 * t4.1 * t374 + t0 * t4.0 * t377);
+        let t773 = t262 + t263 + (t264 - t265);
+        let t774 = t99 - t70 + t100 + t106 - t268 - ((t248 - t134 + t255 - t269));
+        out0[3] = nu[0] * (nu[1] * t64 - t0 * t11.1 * t773 - t267 * t11.0 * t774)
+            + nu[1]
+                * (t0
+                    * (t548 - t575 + t62 * t259 + t57 * t136 + (t57 * t136 + t62 * t259))
+                    - nu[0] * t64 + t135 * (t0 * t11.1 * t774 - t0 * t11.0 * t773))
+            + t0 * nu[3] * t580 - nu[4] * t658 - nu[5] * t675 - nu[6] * t696
+            - nu[7] * t720 - nu[8] * t745 - nu[9] * t763;
+        let t775 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t776 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t777 = t101 + t102 - t103 + t104 - t273 - ((t272 - t274 + t275));
+        let t778 = t94 - t71 - t95 - t97 + t278 - ((t277 - t137 + t241 - t247 - t279));
+        let t779 = t0 * t13.1 * t777 - t267 * t13.0 * t778;
+        let t780 = t13.1 * t56 - t13.0 * t51;
+        let t781 = (t0 * t13.0
+            * (t582 - t581 + t583 - t584 + t585 - t589 - t591 - t593
+                - ((t587 - t586 + t592 - t631)))
+            + t0 * t13.1
+                * (t637 - t636 + t640 + t641 + t657
+                    - ((t633 - t632 + t635 - t638 + t639 - t642 + t643 + t651 - t653
+                        - t655 - t656))));
+        out0[4] = nu[0] * (t11.1 * t779 + nu[1] * t11.0 * t780) - t775 * t13.0 * t56
+            - t776 * t13.1 * t51
+            + nu[1] * (t135 * t11.0 * t779 - t781 - nu[0] * t11.0 * t780)
+            - nu[2] * (t0 * t13.0 * t777 + t0 * t13.1 * t778)
+            + nu[3] * (t780 * t259 - t781)
+            + t0 * nu[4] * (t510 + t547 - ((t527 - t522 + t536 - t537 - t545)))
+            + nu[5] * (t0 * t14.0 * t666 + t0 * t14.1 * t674 + t147 * t293)
+            + nu[6] * (t14.0 * t691 - t14.1 * t693 + t147 * t308)
+            + nu[7] * (t14.0 * t716 + t14.1 * t718 + t147 * t325)
+            + nu[8] * (t14.0 * t741 + t14.1 * t743 + t147 * t344)
+            + nu[9] * (t14.0 * t759 + t14.1 * t761 + t147 * t361);
+        let t782 = t283 + t285 + (t286 - t284 - t287);
+        let t783 = t89 - t72 - t90 - t92 - t290 - ((t231 - t145 - t289 - t239 - t291));
+        let t784 = t0 * t14.1 * t782 + t267 * t14.0 * t783;
+        let t785 = t0 * t14.1 * t783 - t0 * t14.0 * t782;
+        let t786 = t14.1 * t49 + t14.0 * t44;
+        let t787 = t11.1 * t50 - t11.0 * t13.1 * t786;
+        let t788 = t568 - t567 + t569 - t570 + t571 - t572 + t661 + t662 - t664
+            - ((t659 - t660 + t663 - t665));
+        let t789 = t670 - t667 - t671 - t673
+            - ((t644 - t645 - t646 + t668 - t669 + t647 + t648 + t649 - t650 + t672));
+        let t790 = (t13.0 * (t0 * t14.1 * t788 - t267 * t14.0 * t789 - t654 * t785)
+            - t267 * t13.1
+                * (t467 - t506 + t508 - t564 * t156 - t561 * t144 + t49 * t242
+                    + t44 * t152
+                    - ((t561 * t144 + t564 * t156 - t44 * t152 - t49 * t242))));
+        out0[5] = t775 * t13.0 * t14.1 * t49 + t775 * t13.0 * t14.0 * t44
+            + nu[0] * (nu[1] * t787 - t11.1 * t13.1 * t784 - t11.0 * t785)
+            + nu[1]
+                * (t135 * (t11.1 * t785 - t11.0 * t13.1 * t784) - t790 - nu[0] * t787)
+            + nu[2] * t13.0 * t784 - nu[3] * (t790 + t13.1 * t786 * t259 + t50 * t136)
+            + nu[4]
+                * (t0 * t14.0 * t788 - t13.1 * (t565 - t654 * t50) * t133
+                    - t13.0 * t555 * t133 + t0 * t14.1 * t789 - t147 * t784
+                    + t786 * t163) + t0 * nu[5] * t559 + nu[6] * t695 + nu[7] * t719
+            + nu[8] * t744 + nu[9] * t762;
+        let t791 = t775 * t13.0 * t14.1 * t16.1 - t776 * t13.1 * t16.0;
+        let t792 = t776 * t13.1 * t16.1 + t776 * t13.0 * t14.1 * t16.0;
+        let t793 = t298 + t299 + (t300 - t297 - t301);
+        let t794 = t82 - t73 - t83 + t87 - t304 - ((t223 - t159 - t303 + t229 - t305));
+        let t795 = t0 * t16.1 * t793 + t267 * t16.0 * t794;
+        let t796 = t0 * t16.1 * t794 - t0 * t16.0 * t793;
+        let t797 = t13.0 * t796 - t13.1 * t14.1 * t795;
+        let t798 = t16.1 * t42 + t16.0 * t37;
+        let t799 = t13.0 * t43 - t13.1 * t14.1 * t798;
         (
+            t773,
+            t774,
             t775,
             t776,
             t777,
@@ -16163,15 +16338,15 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t797,
             t798,
             t799,
-            t800,
-            t801,
-            t802,
-            t803,
-            t804,
-            t805,
         )
     };
     let (
+        t800,
+        t801,
+        t802,
+        t803,
+        t804,
+        t805,
         t806,
         t807,
         t808,
@@ -16196,51 +16371,67 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t827,
         t828,
         t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
     ) = {
-        let t806 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t588;
-        let t807 = t119 * t584;
-        let t808 = t634;
-        let t809 = t636;
-        let t810 = t343 - t342 + t344 - t357 + t527 - t528 + t533 - t534 + t804 - t807
-            - t808;
-        let t811 = t343 - t342 + t344 - t357 + t533 - t534 - t807
-            - ((t527 - t528 + t804 - t808));
-        let t812 = t316 + t317 - t318 - t354 + t529 - t530 + t535 - t536 + t608 + t627
-            - t628 + t805 + t116 * t584;
-        let t813 = t535 - t354 - t536 + t120 * t584
-            - ((t316 + t317 - t318 + t529 - t530 - t607 + t608 + t627 - t628 + t805));
-        let t814 = t355 - t353 + t127 * t290 - t126 * t291 - t120 * t588 + t119 * t586
-            - ((t126 * t291 - t127 * t290 - t119 * t586 + t133 * t588));
-        let t815 = t806 - t531 - t537 - t809;
-        let t816 = t537 + (t806 - t531 - t809);
-        let t817 = t271 * t586;
-        let t818 = t350 - t319 - t347 - t532 + t538 + t629 - t632 - t817;
-        let t819 = t350 - t347 + t538 - ((t629 - t319 - t532 - t632 - t817));
-        let t820 = t96 * t20.0 * t810;
-        let t821 = t96 * t20.1 * t812;
-        let t822 = t96 * t20.1 * t810 - t274 * t20.0 * t812;
-        let t823 = t96 * t20.1 * t815 - t274 * t20.0 * t818;
-        let t824 = t96 * t20.0 * t815 + t96 * t20.1 * t818;
-        let t825 = t96 * t20.0 * t811;
-        let t826 = t96 * t20.1 * t813;
-        let t827 = t96 * t20.1 * t811 - t274 * t20.0 * t813;
-        let t828 = t96 * t20.1 * t816 + t274 * t20.0 * t819;
-        let t829 = t96 * t20.1 * t819 - t96 * t20.0 * t816;
-        let t830 = t96 * t19.0 * t539 + t19.1 * t823;
-        let t831 = t19.0 * t823 - t274 * t19.1 * t539;
-        let t832 = t96 * t19.0 * t356 + t19.1 * t822 - t155 * t831;
-        let t833 = t820 + t821 - t16 * t831;
-        let t834 = (t19.0 * t822 - t274 * t19.1 * t356) + t16 * t824 + t155 * t830;
-        let t835 = (t19.0 * t827 - t274 * t19.1 * t814);
-        let t836 = t15 * t19.0 * t828;
+        let t800 = t11.0 * t799 - t11.1 * t14.0 * t798;
+        let t801 = t678 - t539 - t538 - t679 + t681 - ((t676 - t677 + t680 - t682));
+        let t802 = t542 - t541 + t686 - t687 + t689
+            - ((t595 + t596 + t597 + t684 - t685 - t598 - t599 + t625 - t627 - t628
+                + t688));
+        let t803 = t0 * t16.1 * t801 - t267 * t16.0 * t802;
+        let t804 = t267
+            * (t425 - t509 + t464 - t466 + t533 * t169 - t530 * t158 + t42 * t234
+                + t37 * t166 - ((t530 * t158 - t533 * t169 - t37 * t166 - t42 * t234)))
+            + t162 * t796;
+        let t805 = t0 * t16.0 * t801;
+        let t806 = t0 * t16.1 * t802;
+        let t807 = (t13.0 * (t14.1 * t803 + t14.0 * t804 + t654 * t14.0 * t795)
+            - t13.1 * (t805 + t806));
+        let t808 = t518 + t162 * t43;
+        out0[6] = t42 * t791 + t37 * t792
+            + nu[0] * (t11.1 * t797 + t11.0 * t14.0 * t795 + nu[1] * t800)
+            + nu[1]
+                * (t135 * (t11.0 * t797 - t11.1 * t14.0 * t795) - t807 - nu[0] * t800)
+            + nu[2] * (t13.0 * t14.1 * t795 + t13.1 * t796)
+            + nu[3] * (t799 * t259 - t807 + t14.0 * t798 * t136)
+            + nu[4]
+                * (t14.0 * t803
+                    - t13.1 * (t14.1 * t534 + t14.0 * t808 + t654 * t14.0 * t798) * t133
+                    - t13.0 * t563 * t133 - t14.1 * t804 - t147 * t14.1 * t795
+                    + t14.1 * t798 * t163 + t43 * t141)
+            + nu[5] * (t534 * t144 + t808 * t156 + t805 + t806 - t798 * t242)
+            + t0 * nu[6] * t692 - nu[7] * t717 - nu[8] * t742 - nu[9] * t760;
+        let t809 = t18.1 * t791 - t776 * t13.0 * t14.0 * t18.0;
+        let t810 = t776 * t13.0 * t14.0 * t18.1 + t18.0 * t791;
+        let t811 = t84 + t85 - t314 - ((t316 - t313 - t315));
+        let t812 = t79 - t74 + t80 - t319 - ((t318 - t171 + t213 - t221 - t320));
+        let t813 = t0 * t18.1 * t811 - t267 * t18.0 * t812;
+        let t814 = t0 * t18.0 * t811 + t0 * t18.1 * t812;
+        let t815 = t14.1 * t16.1 * t813 - t14.0 * t814;
+        let t816 = t13.1 * t815 + t13.0 * t16.0 * t813;
+        let t817 = t14.0 * t16.1 * t813 + t14.1 * t814;
+        let t818 = t18.1 * t35 + t18.0 * t29;
+        let t819 = t14.1 * t16.1 * t818 + t14.0 * t36;
+        let t820 = t13.1 * t819 + t13.0 * t16.0 * t818;
+        let t821 = t14.1 * t36 - t14.0 * t16.1 * t818;
+        let t822 = t11.1 * t821 - t11.0 * t820;
+        let t823 = t497 - t496 + t498 - t500 - t501 - t699 - t700 - t702
+            - ((t698 - t697 + t701 - t703));
+        let t824 = t708 - t705 - t709 - t711
+            - ((t600 + t601 - t602 + t706 - t707 + t603 - t604 + t620 - t623 - t710));
+        let t825 = t0 * t18.1 * t823 - t267 * t18.0 * t824 - t173 * t814;
+        let t826 = t0
+            * (t395 - t423 + t490 * t184 + t487 * t170 - t35 * t200 + t29 * t181
+                - ((t35 * t200 - t487 * t170 - t490 * t184 - t29 * t181))) - t162 * t814;
+        let t827 = t16.1 * t825 - t16.0 * t826;
+        let t828 = (t0 * t18.0 * t823 + t0 * t18.1 * t824);
+        let t829 = t173 * t813;
         (
+            t800,
+            t801,
+            t802,
+            t803,
+            t804,
+            t805,
             t806,
             t807,
             t808,
@@ -16265,16 +16456,16 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t827,
             t828,
             t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
         )
     };
     let (
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
+        t836,
         t837,
         t838,
         t839,
@@ -16298,49 +16489,64 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t857,
         t858,
         t859,
-        t860,
-        t861,
-        t862,
-        t863,
-        t864,
-        t865,
-        t866,
-        t867,
     ) = {
-        let t837 = t16 * t829;
-        let t838 = t155 * t19.1 * t828;
-        let t839 = t19.1 * t827 + t96 * t19.0 * t814 + t155 * t19.0 * t828;
-        let t840 = t825 + t826 + t16 * t19.0 * t828;
-        let t841 = t17.1 * t832 - t17.0 * t833;
-        let t842 = t17.1 * t830 - t17.0 * t824;
-        let t843 = t17.0 * t830 + t17.1 * t824;
-        let t844 = t834 - t16 * t843;
-        let t845 = t15 * t831 + t17.0 * t832 + t17.1 * t833;
-        let t846 = t17.0 * t839;
-        let t847 = t17.1 * t840;
-        let t848 = t17.1 * t839 - t17.0 * t840;
-        let t849 = t17.1 * t19.1 * t828 + t17.0 * t829;
-        let t850 = t17.1 * t829 - t17.0 * t19.1 * t828;
-        let t851 = (t838 - t835 - t837) + t16 * t850;
-        let t852 = t14.1 * t842 - t14.0 * t831;
-        let t853 = t14.0 * t842 + t14.1 * t831;
-        let t854 = t14.0 * t19.0 * t828 - t14.1 * t849;
-        let t855 = t14.0 * t849 + t14.1 * t19.0 * t828;
-        let t856 = t11.0 * (t14.1 * t841 - t14.0 * t844 - t12 * t853) - t11.1 * t845;
-        let t857 = t11.1 * t852 + t11.0 * t843;
-        let t858 = t11.1 * t854 + t11.0 * t850;
-        let t859 = (t11.0 * (t14.1 * t848 + t14.0 * t851 + t12 * t855)
-            - t11.1 * (t846 - t836 + t847));
-        let t860 = t613;
-        let t861 = t616;
-        let t862 = t540 + t542 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t294
-            + t610 + t611 - t860;
-        let t863 = t88 * t294 + t542 + t611 - ((t87 * t294 + t540 + t610 - t860));
-        let t864 = t320 + t235 * t293 + t85 * t589 + (t105 * t293 - t320 - t544 + t609);
-        let t865 = t615 - t322 - t541 - t861;
-        let t866 = t322 + (t615 - t541 - t861);
-        let t867 = t274 * t21.0 * t545 + t96 * t21.1 * t862;
+        let t830 = (t828 + t829) - t162 * t16.0 * t813;
+        let t831 = t176 * t814;
+        let t832 = t16.0 * t825;
+        let t833 = t16.1 * t826;
+        let t834 = (t13.0 * (t14.1 * t827 - t14.0 * t830 - t654 * t817)
+            - t13.1 * (t831 + t832 + t833));
+        let t835 = t491 - t492;
+        let t836 = t475 - t162 * t36;
+        let t837 = t16.1 * t835 - t16.0 * t836;
+        let t838 = t162 * t16.0 * t818 - ((t173 * t818 - t532));
+        out0[7] = t35 * t809 + t29 * t810
+            + nu[0] * (t11.1 * t816 - t11.0 * t817 + nu[1] * t822)
+            + nu[1] * (t135 * (t11.0 * t816 + t11.1 * t817) - t834 - nu[0] * t822)
+            - nu[2] * (t13.0 * t815 - t13.1 * t16.0 * t813)
+            - nu[3] * (t834 + t820 * t259 + t821 * t136)
+            + nu[4]
+                * (t14.0 * t827
+                    - t13.1 * (t14.1 * t837 - t14.0 * t838 - t654 * t821) * t133
+                    - t13.0 * (t176 * t36 + t16.0 * t835 + t16.1 * t836) * t133
+                    + t14.1 * t830 + t147 * t815 + t819 * t163 - t16.0 * t818 * t141)
+            + nu[5]
+                * (t837 * t144 - t838 * t156 + t831 + t832 + t833 - t16.1 * t818 * t242
+                    - t36 * t152)
+            + nu[6] * (t835 * t158 - t836 * t169 - t828 - t829 - t818 * t234)
+            + t0 * nu[7] * t714 + nu[8] * (t738 + t739) + nu[9] * (t756 - t757);
+        let t839 = t20.1 * t809 - t20.0 * t792;
+        let t840 = t331 + (t332 - t330 - t333);
+        let t841 = t77 - t76 + t336 - ((t204 - t186 - t335 - t211 - t337));
+        let t842 = t0 * t20.1 * t840 + t267 * t20.0 * t841;
+        let t843 = t0 * t20.1 * t841 - t0 * t20.0 * t840;
+        let t844 = t16.1 * t18.1 * t842 + t16.0 * t843;
+        let t845 = t14.0 * t18.0 * t842 - t14.1 * t844;
+        let t846 = t16.1 * t843 - t16.0 * t18.1 * t842;
+        let t847 = t13.1 * t845 + t13.0 * t846;
+        let t848 = t14.0 * t844 + t14.1 * t18.0 * t842;
+        let t849 = t27 * t20.1 - t20.0 * t26;
+        let t850 = t16.1 * t18.1 * t849 - t16.0 * t28;
+        let t851 = t14.1 * t850 - t14.0 * t18.0 * t849;
+        let t852 = t16.0 * t18.1 * t849 + t16.1 * t28;
+        let t853 = t13.1 * t851 + t13.0 * t852;
+        let t854 = t14.0 * t850 + t14.1 * t18.0 * t849;
+        let t855 = t11.0 * t853 + t11.1 * t854;
+        let t856 = t456 - t455 + t457 - t458 + t723 - t724 - t726
+            - ((t721 - t722 + t725 - t727));
+        let t857 = t732 - t729 - t733 + t40 * t200
+            - ((t605 + t606 - t607 + t730 - t731 - t608 + t609 + t614 - t618 + t734));
+        let t858 = t0 * t20.1 * t856 - t267 * t20.0 * t857;
+        let t859 = t394 - t424 + t450 * t194 - t446 * t185 - t40 * t216 + t26 * t191
+            - ((t446 * t185 - t450 * t194 - t26 * t191 + t27 * t216));
         (
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
+            t836,
             t837,
             t838,
             t839,
@@ -16364,17 +16570,17 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t857,
             t858,
             t859,
-            t860,
-            t861,
-            t862,
-            t863,
-            t864,
-            t865,
-            t866,
-            t867,
         )
     };
     let (
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
         t868,
         t869,
         t870,
@@ -16397,51 +16603,66 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t887,
         t888,
         t889,
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
-        t897,
-        t898,
     ) = {
-        let t868 = t96 * t21.1 * t865 - t274 * t21.0 * t546;
-        let t869 = t96 * t21.1 * t546 + t96 * t21.0 * t865;
-        let t870 = t96 * t21.0 * t862 - t96 * t21.1 * t545
-            - nalgebra::convert::<f64, T>(0.044_f64) * t548;
-        let t871 = t96 * t21.0 * t863;
-        let t872 = t96 * t21.1 * t864;
-        let t873 = t96 * t21.1 * t863 + t274 * t21.0 * t864;
-        let t874 = t871 - t872;
-        let t875 = t274 * t21.0 * t547 + t96 * t21.1 * t866;
-        let t876 = t96 * t21.1 * t547 - t96 * t21.0 * t866;
-        let t877 = t274
-            * (t273 * t294 - t91 * t293 - t85 * t592 + t84 * t591
-                - ((t110 * t293 - t90 * t294 - t233 * t591 + t113 * t592))) + t25 * t876;
-        let t878 = t20.0 * t867;
-        let t879 = t25 * t20.1 * t869;
-        let t880 = t20.1 * t867 + t9 * t20.0 * t869;
-        let t881 = t96 * t20.0 * t548 + t20.1 * t868;
-        let t882 = t20.0 * t868 - t274 * t20.1 * t548;
-        let t883 = t20.0 * t873;
-        let t884 = t20.1 * t877;
-        let t885 = t20.1 * t873 + t20.0 * t877;
-        let t886 = t19.1 * t881 + t19.0 * t869;
-        let t887 = t19.0 * t881 - t19.1 * t869;
-        let t888 = t19.1 * t880 + t19.0 * t870 - t155 * t887;
-        let t889 = t878 - t879 - t16 * t887;
-        let t890 = (t19.0 * t880 - t19.1 * t870) + t16 * t882 + t155 * t886;
-        let t891 = t19.0 * t876 - t19.1 * t20.1 * t875;
-        let t892 = t19.0 * t20.1 * t875 + t19.1 * t876;
-        let t893 = (t19.0 * t885 - t19.1 * t874);
-        let t894 = t15 * t892;
-        let t895 = t16 * t20.0 * t875;
-        let t896 = t155 * t891;
-        let t897 = t19.1 * t885 + t19.0 * t874 + t155 * t892;
-        let t898 = t883 - t884 + t16 * t892;
+        let t860 = t18.1 * t858 + t0 * t18.0 * t859 + t173 * t18.0 * t842;
+        let t861 = t0 * t20.0 * t856;
+        let t862 = t0 * t20.1 * t857;
+        let t863 = t861 + t862 + t162 * t18.0 * t842;
+        let t864 = t16.1 * t860 - t16.0 * t863;
+        let t865 = (t18.0 * t858 - t267 * t18.1 * t859);
+        let t866 = t162 * t843;
+        let t867 = t173 * t18.1 * t842;
+        let t868 = (t867 - t865 - t866) + t162 * t846;
+        let t869 = t176 * t18.0 * t842;
+        let t870 = t16.0 * t860;
+        let t871 = t16.1 * t863;
+        let t872 = (t13.0 * (t14.1 * t864 + t14.0 * t868 + t654 * t848)
+            - t13.1 * (t870 - t869 + t871));
+        let t873 = t18.1 * t451 + t18.0 * t432 - t173 * t18.0 * t849;
+        let t874 = t489 - t162 * t18.0 * t849;
+        let t875 = t16.1 * t873 - t16.0 * t874;
+        let t876 = ((t18.0 * t451 - t18.1 * t432) + t162 * t28 + t173 * t18.1 * t849)
+            - t162 * t852;
+        out0[8] = t26 * (t20.1 * t792 + t20.0 * t809) - t40 * t839
+            + nu[0] * (t11.1 * t847 + t11.0 * t848 + nu[1] * t855)
+            + nu[1] * (t135 * (t11.0 * t847 - t11.1 * t848) - t872 - nu[0] * t855)
+            - nu[2] * (t13.0 * t845 - t13.1 * t846)
+            + nu[3] * (t853 * t259 - t872 - t854 * t136)
+            + nu[4]
+                * (t14.0 * t864
+                    - t13.1 * (t14.1 * t875 - t14.0 * t876 - t654 * t854) * t133
+                    - t13.0 * (t176 * t18.0 * t849 + t16.0 * t873 + t16.1 * t874) * t133
+                    - t14.1 * t868 + t147 * t845 - t851 * t163 + t852 * t141)
+            + nu[5]
+                * (t875 * t144 - t876 * t156 - t869 + t870 + t871 + t850 * t242
+                    - t18.0 * t849 * t152)
+            + nu[6]
+                * (t873 * t158 - t874 * t169 - t865 - t866 + t867 + t18.1 * t849 * t234
+                    - t28 * t166)
+            + nu[7] * (t432 * t184 - t451 * t170 + t861 + t862 - t849 * t200)
+            + t0 * nu[8] * t439 + nu[9] * t754;
+        let t877 = t349 - ((t197 - t196));
+        let t878 = t207 + (t209 - t351 - t352);
+        let t879 = t267 * t23.0 * t877 + t0 * t23.1 * t878;
+        let t880 = t0 * t23.1 * t877 - t0 * t23.0 * t878;
+        let t881 = t18.0 * t880 - t18.1 * t20.1 * t879;
+        let t882 = t16.1 * t881 + t16.0 * t20.0 * t879;
+        let t883 = t18.0 * t20.1 * t879 + t18.1 * t880;
+        let t884 = t14.1 * t882 + t14.0 * t883;
+        let t885 = t16.0 * t881 - t16.1 * t20.0 * t879;
+        let t886 = t13.1 * t884 + t13.0 * t885;
+        let t887 = t14.0 * t882 - t14.1 * t883;
+        let t888 = t24 * t23.1 - t75 * t23.0;
+        let t889 = t18.1 * t20.1 * t888 + t18.0 * t25;
         (
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
             t868,
             t869,
             t870,
@@ -16464,18 +16685,18 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t887,
             t888,
             t889,
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
-            t897,
-            t898,
         )
     };
     let (
+        t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+        t897,
+        t898,
         t899,
         t900,
         t901,
@@ -16498,52 +16719,51 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t918,
         t919,
         t920,
-        t921,
-        t922,
-        t923,
-        t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
     ) = {
-        let t899 = t17.1 * t888 - t17.0 * t889;
-        let t900 = t17.1 * t886 - t17.0 * t882;
-        let t901 = t17.0 * t886 + t17.1 * t882;
-        let t902 = t890 - t16 * t901;
-        let t903 = t15 * t887 + t17.0 * t888 + t17.1 * t889;
-        let t904 = t17.0 * t897;
-        let t905 = t17.1 * t898;
-        let t906 = t17.1 * t897 - t17.0 * t898;
-        let t907 = t17.1 * t891 + t17.0 * t20.0 * t875;
-        let t908 = t17.0 * t891 - t17.1 * t20.0 * t875;
-        let t909 = (t895 - t893 - t896) + t16 * t908;
-        let t910 = t14.1 * t900 - t14.0 * t887;
-        let t911 = t14.0 * t900 + t14.1 * t887;
-        let t912 = t14.1 * t907 + t14.0 * t892;
-        let t913 = t14.0 * t907 - t14.1 * t892;
-        let t914 = t11.0 * (t14.1 * t899 - t14.0 * t902 - t12 * t911) - t11.1 * t903;
-        let t915 = t11.1 * t910 + t11.0 * t901;
-        let t916 = t11.1 * t912 + t11.0 * t908;
-        let t917 = (t11.0 * (t14.1 * t906 + t14.0 * t909 - t12 * t913)
-            - t11.1 * (t904 - t894 + t905));
-        let t918 = nalgebra::convert::<f64, T>(1.670001_f64) * t595;
-        let t919 = t624;
-        let t920 = t549 + t918 + t919;
-        let t921 = (t918 + t919) - t549;
-        let t922 = nalgebra::convert::<f64, T>(1.050001_f64) * t593;
-        let t923 = t331 - t330 - t550 + t622 - t623 - t922;
-        let t924 = t331 - t330 - t550 - ((t622 - t623 - t922));
-        let t925 = (t618
-            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t297
-            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t24.1 * t297
-            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11] - t619);
-        let t926 = t621;
-        let t927 = t552 - t326 - t620 - t926;
-        let t928 = t326 + (t552 - t620 - t926);
-        let t929 = t96 * t24.1 * t927 - t274 * t24.0 * t556;
+        let t890 = t16.1 * t889 - t16.0 * t20.0 * t888;
+        let t891 = t18.0 * t20.1 * t888 - t18.1 * t25;
+        let t892 = t14.1 * t890 - t14.0 * t891;
+        let t893 = t16.0 * t889 + t16.1 * t20.0 * t888;
+        let t894 = t13.1 * t892 + t13.0 * t893;
+        let t895 = t14.0 * t890 + t14.1 * t891;
+        let t896 = t11.0 * t894 + t11.1 * t895;
+        let t897 = t621 * t195 + t749 + t616 - ((t610 * t195 + t748 + t615 - t750));
+        let t898 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t899 = t611 + t898 * t206 + t32 * t218 + (t444 * t206 - t611 - t746 + t612);
+        let t900 = t0 * t23.1 * t897 + t267 * t23.0 * t899;
+        let t901 = t267
+            * (t420 * t195 - t448 * t206 - t32 * t208 + t22 * t202
+                - ((t415 * t206 - t414 * t195 - t75 * t202 + t24 * t208))) + t199 * t880;
+        let t902 = t20.1 * t900 + t20.0 * t901;
+        let t903 = t0 * t23.0 * t897;
+        let t904 = t0 * t23.1 * t899;
+        let t905 = t903 - t904;
+        let t906 = t18.1 * t902 + t18.0 * t905 + t173 * t883;
+        let t907 = t20.0 * t900;
+        let t908 = t20.1 * t901;
+        let t909 = t907 - t908 + t162 * t883;
+        let t910 = t16.1 * t906 - t16.0 * t909;
+        let t911 = (t18.0 * t902 - t18.1 * t905);
+        let t912 = t162 * t20.0 * t879;
+        let t913 = t173 * t881;
+        let t914 = (t912 - t911 - t913) + t162 * t885;
+        let t915 = t176 * t883;
+        let t916 = t16.0 * t906;
+        let t917 = t16.1 * t909;
+        let t918 = (t13.0 * (t14.1 * t910 + t14.0 * t914 - t654 * t887)
+            - t13.1 * (t916 - t915 + t917));
+        let t919 = t898 + t199 * t25;
+        let t920 = t20.1 * t416 + t20.0 * t919;
         (
+            t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+            t897,
+            t898,
             t899,
             t900,
             t901,
@@ -16566,172 +16786,66 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t918,
             t919,
             t920,
-            t921,
-            t922,
-            t923,
-            t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
         )
     };
-    let (t930, t931, t932) = {
-        let t930 = (t96 * t24.1
-            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t555
-                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t24.0 * t297)
-            + t96 * t24.0
-                * (t551 + t553
-                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t24.1
-                        * t297 + t618 - t619 - t925));
-        let t931 = t274 * t24.0 * t557 + t96 * t24.1 * t928;
-        let t932 = (t96 * t24.0
-            * (t553 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.1 * t297 - t619
-                - ((t551
-                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t24.1
-                        * t297 + t618 - t925)))
-            + t96 * t24.1
-                * (t324 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.0 * t297
-                    + t98 * t596
-                    - ((t324
-                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t24.0
-                            * t297 - t555 - t94 * t596))));
-        (t930, t931, t932)
-    };
-    let mut out0 = nalgebra::SVector::<T, 12>::zeros();
-    out0[0] = nu[3] * (t96 * t10.1 * t682 - t274 * t10.0 * t685)
-        - t96 * nu[1] * (t329 + t470 + (t625 - t328 + t626 + t678 + t679))
-        + nu[4] * (t10.1 * t700 - t274 * t10.0 * t486)
-        + nu[5] * (t10.1 * t724 - t10.0 * t720) + nu[6] * (t10.1 * t756 - t10.0 * t754)
-        + nu[7] * (t10.1 * t801 - t10.0 * t797) + nu[8] * (t10.1 * t857 - t10.0 * t853)
-        + nu[9] * (t10.1 * t915 - t10.0 * t911)
-        - nu[10] * (t96 * t23.1 * t920 + t274 * t23.0 * t923)
-        + nu[11] * (t23.1 * t929 - t274 * t23.0 * t558);
-    out0[1] = nu[0]
-        * (t96 * (t625 - t328 - t329 - t470 + t626 + t678 + t679)
+    let (t921, t922, t923, t924, t925, t926, t927, t928, t929, t930, t931, t932) = {
+        let t921 = t18.1 * t920 - t18.0 * t449 - t173 * t891;
+        let t922 = t20.0 * t416 - t20.1 * t919 - t162 * t891;
+        let t923 = t16.1 * t921 - t16.0 * t922;
+        let t924 = ((t18.0 * t920 + t18.1 * t449) + t162 * t20.0 * t888 + t173 * t889)
+            - t162 * t893;
+        out0[9] = nu[0] * (t11.1 * t886 - t11.0 * t887 + nu[1] * t896)
+            - t32 * (t23.1 * t839 + t23.0 * t810) - t75 * (t23.1 * t810 - t23.0 * t839)
+            + nu[1] * (t135 * (t11.0 * t886 + t11.1 * t887) - t918 - nu[0] * t896)
+            - nu[2] * (t13.0 * t884 - t13.1 * t885)
+            + nu[3] * (t894 * t259 - t918 - t895 * t136)
+            + nu[4]
+                * (t14.0 * t910
+                    - t13.1 * (t14.1 * t923 - t14.0 * t924 - t654 * t895) * t133
+                    - t13.0 * (t176 * t891 + t16.0 * t921 + t16.1 * t922) * t133
+                    - t14.1 * t914 + t147 * t884 - t892 * t163 + t893 * t141)
+            + nu[5]
+                * (t923 * t144 - t924 * t156 - t915 + t916 + t917 + t890 * t242
+                    - t891 * t152)
+            + nu[6]
+                * (t921 * t158 - t922 * t169 - t911 + t912 - t913 + t889 * t234
+                    - t20.0 * t888 * t166)
+            + nu[7]
+                * (t907 - t920 * t170 - t449 * t184 - t908 - t20.1 * t888 * t200
+                    + t25 * t181)
+            + nu[8] * (t416 * t185 + t919 * t194 + t903 - t904 + t888 * t216);
+        let t925 = (t366 + t367) - t365;
+        let t926 = t68 - t67 - t369 - ((t121 - t125 - t370));
+        out0[10] = nu[0] * (t0 * t1.1 * t925 - t267 * t1.0 * t926 + nu[1] * t10)
             + nu[1]
-                * (t101 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t103
-                    + t203 - t204))
-        + t96 * nu[1]
-            * (t334 - t333 + t7 * (t337 - t336 - t338) + t458 - t464
-                + nalgebra::convert::<f64, T>(0.3_f64) * (t467 - t466 - t468 - t469)
-                - nalgebra::convert::<f64, T>(0.124_f64)
-                    * (t337 - t336 - t338 - t466 + t467 - t468 - t469))
-        + nu[3] * (t96 * t465 + t9 * (t96 * t10.0 * t682 + t96 * t10.1 * t685))
-        + nu[4] * (t9 * (t96 * t10.1 * t486 + t10.0 * t700) - t699)
-        + nu[5] * (t9 * (t10.0 * t724 + t10.1 * t720) - t723)
-        + nu[6] * (t9 * (t10.0 * t756 + t10.1 * t754) - t755)
-        + nu[7] * (t9 * (t10.0 * t801 + t10.1 * t797) - t800)
-        + nu[8] * (t9 * (t10.0 * t857 + t10.1 * t853) - t856)
-        + nu[9] * (t9 * (t10.0 * t915 + t10.1 * t911) - t914)
-        + nu[10] * (t96 * t335 - t22 * (t96 * t23.1 * t923 - t96 * t23.0 * t920))
-        + nu[11] * (t559 - t930 - t22 * (t96 * t23.1 * t558 + t23.0 * t929));
-    out0[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-        - nu[4] * (t96 * t11.0 * t694 + t96 * t11.1 * t697)
-        - nu[5] * (t11.0 * t719 - t274 * t11.1 * t499)
-        - nu[6] * (t11.0 * t753 - t11.1 * t744) - nu[7] * (t11.0 * t796 - t11.1 * t789)
-        - nu[8] * (t11.0 * t852 - t11.1 * t843) - nu[9] * (t11.0 * t910 - t11.1 * t901)
-        - nu[11] * (t96 * t24.1 * t556 + t96 * t24.0 * t927);
-    out0[3] = nu[0] * (nu[1] * t205 - t96 * t10.1 * t683 - t274 * t10.0 * t686)
-        + nu[1]
-            * (t96
-                * (t458 - t464 + t202 * t562 + t201 * t560 + (t201 * t560 + t202 * t562))
-                - nu[0] * t205 + t9 * (t96 * t10.1 * t686 - t96 * t10.0 * t683))
-        + t96 * nu[3] * t465 - nu[4] * t699 - nu[5] * t723 - nu[6] * t755 - nu[7] * t800
-        - nu[8] * t856 - nu[9] * t914;
-    out0[4] = nu[0] * (t10.1 * t701 + nu[1] * t10.0 * t206) - t253 * t11.0 * t195
-        - t252 * t11.1 * t194 + nu[1] * (t9 * t10.0 * t701 - t702 - nu[0] * t10.0 * t206)
-        - nu[2] * (t96 * t11.0 * t695 + t96 * t11.1 * t698)
-        + nu[3] * (t206 * t562 - t702)
-        + t96 * nu[4] * (t438 + t456 - ((t440 - t439 + t441 - t442 - t443)))
-        + nu[5] * (t96 * t14.0 * t710 + t96 * t14.1 * t712 + t13 * t719)
-        + nu[6] * (t14.0 * t742 - t14.1 * t745 + t13 * t753)
-        + nu[7] * (t14.0 * t787 + t14.1 * t790 + t13 * t796)
-        + nu[8] * (t14.0 * t841 + t14.1 * t844 + t13 * t852)
-        + nu[9] * (t14.0 * t899 + t14.1 * t902 + t13 * t910);
-    out0[5] = t253 * t11.0 * t14.1 * t177 + t253 * t11.0 * t14.0 * t176
-        + nu[0] * (nu[1] * t208 - t10.1 * t11.1 * t721 - t10.0 * t722)
-        + nu[1] * (t9 * (t10.1 * t722 - t10.0 * t11.1 * t721) - t725 - nu[0] * t208)
-        + nu[2] * t11.0 * t721 - nu[3] * (t725 + t11.1 * t207 * t562 + t189 * t560)
-        + nu[4]
-            * (t96 * t14.0 * t711 - t11.1 * (t188 - t12 * t189) * t277
-                - t11.0 * t181 * t277 + t96 * t14.1 * t713 - t13 * t721 + t207 * t565)
-        + t96 * nu[5] * t433 + nu[6] * t746 + nu[7] * t791 + nu[8] * t845 + nu[9] * t903;
-    out0[6] = t158 * t254 + t157 * t255
-        + nu[0] * (t10.1 * t757 + t10.0 * t14.0 * t750 + nu[1] * t212)
-        + nu[1] * (t9 * (t10.0 * t757 - t10.1 * t14.0 * t750) - t758 - nu[0] * t212)
-        + nu[2] * (t11.0 * t14.1 * t750 + t11.1 * t751)
-        + nu[3] * (t211 * t562 - t758 + t14.0 * t209 * t560)
-        + nu[4]
-            * (t14.0 * t749
-                - t11.1 * (t14.1 * t169 + t14.0 * t210 + t12 * t14.0 * t209) * t277
-                - t11.0 * t170 * t277 - t14.1 * t752 - t13 * t14.1 * t750
-                + t14.1 * t209 * t565 + t171 * t564)
-        + nu[5] * (t169 * t280 + t210 * t279 + t747 + t748 - t209 * t571)
-        + t96 * nu[6] * t401 - nu[7] * t779 - nu[8] * t834 - nu[9] * t890;
-    out0[7] = t136 * t256 + t135 * t257
-        + nu[0] * (t10.1 * t802 - t10.0 * t799 + nu[1] * t221)
-        + nu[1] * (t9 * (t10.0 * t802 + t10.1 * t799) - t803 - nu[0] * t221)
-        - nu[2] * (t11.0 * t798 - t11.1 * t17.0 * t780)
-        - nu[3] * (t803 + t220 * t562 + t219 * t560)
-        + nu[4]
-            * (t14.0 * t794 - t11.1 * (t14.1 * t216 - t14.0 * t217 - t12 * t219) * t277
-                - t11.0 * (t15 * t148 + t17.0 * t214 + t17.1 * t215) * t277
-                + t14.1 * t795 + t13 * t798 + t218 * t565 - t17.0 * t213 * t564)
-        + nu[5]
-            * (t216 * t280 - t217 * t279 + t783 + t792 + t793 - t17.1 * t213 * t571
-                - t148 * t569)
-        + nu[6] * (t214 * t285 - t215 * t283 - t782 - t784 - t213 * t579)
-        + t96 * nu[7] * t379 + nu[8] * (t820 + t821) + nu[9] * (t878 - t879);
-    out0[8] = t119 * (t20.1 * t255 + t20.0 * t256) - t120 * t258
-        + nu[0] * (t10.1 * t858 + t10.0 * t855 + nu[1] * t232)
-        + nu[1] * (t9 * (t10.0 * t858 - t10.1 * t855) - t859 - nu[0] * t232)
-        - nu[2] * (t11.0 * t854 - t11.1 * t850)
-        + nu[3] * (t231 * t562 - t859 - t230 * t560)
-        + nu[4]
-            * (t14.0 * t848 - t11.1 * (t14.1 * t225 - t14.0 * t228 - t12 * t230) * t277
-                - t11.0 * (t15 * t19.0 * t222 + t17.0 * t223 + t17.1 * t224) * t277
-                - t14.1 * t851 + t13 * t854 - t229 * t565 + t227 * t564)
-        + nu[5]
-            * (t225 * t280 - t228 * t279 - t836 + t846 + t847 + t226 * t571
-                - t19.0 * t222 * t569)
-        + nu[6]
-            * (t223 * t285 - t224 * t283 - t835 - t837 + t838 + t19.1 * t222 * t579
-                - t134 * t577)
-        + nu[7] * (t124 * t287 - t131 * t288 + t825 + t826 - t222 * t584)
-        + t96 * nu[8] * t356 + nu[9] * t870;
-    out0[9] = nu[0] * (t10.1 * t916 - t10.0 * t913 + nu[1] * t249)
-        - t85 * (t21.1 * t258 + t21.0 * t257) - t233 * (t21.1 * t257 - t21.0 * t258)
-        + nu[1] * (t9 * (t10.0 * t916 + t10.1 * t913) - t917 - nu[0] * t249)
-        - nu[2] * (t11.0 * t912 - t11.1 * t908)
-        + nu[3] * (t248 * t562 - t917 - t247 * t560)
-        + nu[4]
-            * (t14.0 * t906 - t11.1 * (t14.1 * t242 - t14.0 * t245 - t12 * t247) * t277
-                - t11.0 * (t15 * t239 + t17.0 * t240 + t17.1 * t241) * t277
-                - t14.1 * t909 + t13 * t912 - t246 * t565 + t244 * t564)
-        + nu[5]
-            * (t242 * t280 - t245 * t279 - t894 + t904 + t905 + t243 * t571
-                - t239 * t569)
-        + nu[6]
-            * (t240 * t285 - t241 * t283 - t893 + t895 - t896 + t238 * t579
-                - t20.0 * t234 * t577)
-        + nu[7]
-            * (t883 - t237 * t288 - t112 * t287 - t884 - t20.1 * t234 * t584
-                + t114 * t583)
-        + nu[8] * (t111 * t291 + t236 * t290 + t871 - t872 + t234 * t588);
-    out0[10] = nu[0] * (t96 * t23.1 * t921 - t274 * t23.0 * t924 + nu[1] * t104)
-        + nu[1]
-            * (t96
-                * (t334 - t333 - t95 * t595 + t99 * t593 - ((t102 * t595 - t99 * t593)))
-                - nu[0] * t104 - t22 * (t96 * t23.0 * t921 + t96 * t23.1 * t924))
-        + t96 * nu[10] * t335 + nu[11] * (t559 - t930);
-    out0[11] = nu[0] * (nu[1] * t23.0 * t251 - t23.1 * t931)
-        - nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t24.0
-        - nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t24.1
-        + nu[1] * (t22 * t23.0 * t931 - t932 - nu[0] * t23.0 * t251)
-        - nu[2] * (t96 * t24.1 * t557 - t96 * t24.0 * t928)
-        - nu[10] * (t932 + t251 * t595);
+                * (t0
+                    * (t381 - t380 - t115 * t129 + t6 * t113 - ((t8 * t129 - t6 * t113)))
+                    - nu[0] * t10 - t112 * (t0 * t1.0 * t925 + t0 * t1.1 * t926))
+            + t0 * nu[10] * t764 + nu[11] * (t765 - t772);
+        let t927 = t373 - ((t117 - t118));
+        let t928 = t122 + (t375 - t123 - t376);
+        let t929 = t267 * t4.0 * t927 + t0 * t4.1 * t928;
+        let t930 = t5 * t4.1 - t66 * t4.0;
+        let t931 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11];
+        let t932 = (t0 * t4.0
+            * (t768 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t4.1 * t116 - t770
+                - ((t767
+                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t4.1
+                        * t116 + t769 - t771)))
+            + t0 * t4.1
+                * (t931 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t4.0 * t116
+                    + t5 * t130
+                    - ((t931
+                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t4.0
+                            * t116 - t766 - t114 * t130))));
+        out0[11] = nu[0] * (nu[1] * t1.0 * t930 - t1.1 * t929)
+            - nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t4.0
+            - nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t4.1
+            + nu[1] * (t112 * t1.0 * t929 - t932 - nu[0] * t1.0 * t930)
+            - nu[2] * (t0 * t4.1 * t927 - t0 * t4.0 * t928)
+            - nu[10] * (t932 + t930 * t129);
+        (t921, t922, t923, t924, t925, t926, t927, t928, t929, t930, t931, t932)
+    };
     out0
 }
 ///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
@@ -16761,6 +16875,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 12, 12>,
     nalgebra::SVector<T, 13>,
 ) {
+    let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    let mut out1 = nalgebra::SVector::<T, 12>::zeros();
+    let mut out2 = nalgebra::SMatrix::<T, 12, 12>::zeros();
+    let mut out3 = nalgebra::SVector::<T, 13>::zeros();
     let (
         t0,
         t1,
@@ -16795,40 +16913,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t30,
         t31,
         t32,
+        t33,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t1 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t2 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t3 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t4 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t5 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t7 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t8 = nalgebra::convert::<f64, T>(1.050001_f64);
-        let t9 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t10 = crate::trig::sin_cos(q[4]);
-        let t11 = crate::trig::sin_cos(q[5]);
-        let t12 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t14 = crate::trig::sin_cos(q[6]);
-        let t15 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t16 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t17 = crate::trig::sin_cos(q[7]);
-        let t18 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t19 = crate::trig::sin_cos(q[8]);
-        let t20 = crate::trig::sin_cos(q[9]);
-        let t21 = crate::trig::sin_cos(q[10]);
-        let t22 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t23 = crate::trig::sin_cos(q[11]);
-        let t24 = crate::trig::sin_cos(q[12]);
-        let t25 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t26 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t27 = t11.1 * t11.1;
-        let t28 = t11.0 * t11.0;
-        let t29 = t27 - t28;
-        let t30 = t14.1 * t14.1;
-        let t31 = t14.0 * t14.0;
-        let t32 = t30 - t31;
+        out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
+        let t0 = crate::trig::sin_cos(q[11]);
+        let t1 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t3 = crate::trig::sin_cos(q[12]);
+        let t4 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t5 = t2 * t3.1 + t4 * t3.0;
+        let t6 = t1 + nalgebra::convert::<f64, T>(0.08400008_f64) + t5;
+        let t7 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t8 = crate::trig::sin_cos(q[4]);
+        let t9 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t10 = crate::trig::sin_cos(q[5]);
+        let t11 = crate::trig::sin_cos(q[6]);
+        let t12 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t13 = crate::trig::sin_cos(q[7]);
+        let t14 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t15 = crate::trig::sin_cos(q[8]);
+        let t16 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t17 = crate::trig::sin_cos(q[9]);
+        let t18 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t20 = crate::trig::sin_cos(q[10]);
+        let t21 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t22 = t19 * t20.1 + t21 * t20.0;
+        let t23 = t18 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t22;
+        let t24 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t25 = t17.1 * t23 + t24 * t17.0;
+        let t26 = t25 - t16;
+        let t27 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t28 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t30 = t19 * t20.0 - t29 * t20.1;
+        let t31 = t30 - t28;
+        let t32 = t27 - t31;
+        let t33 = t15.1 * t26 - t15.0 * t32;
         (
             t0,
             t1,
@@ -16863,10 +16984,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t30,
             t31,
             t32,
+            t33,
         )
     };
     let (
-        t33,
         t34,
         t35,
         t36,
@@ -16900,41 +17021,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t64,
         t65,
     ) = {
-        let t33 = t17.1 * t17.1;
-        let t34 = t17.0 * t17.0;
-        let t35 = t33 - t34;
-        let t36 = t19.1 * t19.1;
-        let t37 = t19.0 * t19.0;
-        let t38 = t36 - t37;
-        let t39 = t20.1 * t20.1;
-        let t40 = t20.0 * t20.0;
-        let t41 = t39 - t40;
-        let t42 = t21.1 * t21.1;
-        let t43 = t21.0 * t21.0;
-        let t44 = t42 - t43;
-        let t45 = t24.1 * t24.1;
-        let t46 = t24.0 * t24.0;
-        let t47 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t34 = t33 - nalgebra::convert::<f64, T>(0.359370165_f64) - t14;
+        let t35 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t38 = t17.0 * t23 - t37 * t17.1 - t36;
+        let t39 = t35 + nalgebra::convert::<f64, T>(1.672704768_f64) + t38;
+        let t40 = t13.1 * t34 - t13.0 * t39;
+        let t41 = t12 + nalgebra::convert::<f64, T>(0.655297665_f64) + t40;
+        let t42 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t44 = t15.0 * t26 + t15.1 * t32;
+        let t45 = t43 - t44;
+        let t46 = t42 - t45;
+        let t47 = t11.1 * t41 - t11.0 * t46;
+        let t48 = t47 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
         let t49 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t51 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t54 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t55 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t57 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t58 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t59 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t60 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t61 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t62 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t63 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t51 = t13.0 * t34 + t13.1 * t39;
+        let t52 = t51 - t50;
+        let t53 = t49 + nalgebra::convert::<f64, T>(3.530036632_f64) + t52;
+        let t54 = t10.1 * t48 + t10.0 * t53;
+        let t55 = t9 + t54;
+        let t56 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t57 = t11.0 * t41 + t11.1 * t46;
+        let t58 = t56 + t57;
+        let t59 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t58;
+        let t60 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t0.0 * t6 + t7 * t0.1
+            + t8.0 * t55 + t8.1 * t59);
+        out0[(1, 0)] = -t60;
+        let t61 = t8.1 * t59 + t8.0 * t55;
+        out0[(3, 0)] = -t61;
+        let t62 = t10.1 * t53 - t10.0 * t48;
+        let t63 = t8.1 * t62;
+        out0[(4, 0)] = t63;
+        let t64 = t11.1 * t46 + t11.0 * t41;
+        let t65 = t8.1 * t10.1 * t64 + t8.0 * t47;
         (
-            t33,
             t34,
             t35,
             t36,
@@ -16999,44 +17123,42 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t92,
         t93,
         t94,
-        t95,
-        t96,
-        t97,
-        t98,
     ) = {
-        let t66 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t67 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t68 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t69 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t71 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t72 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t73 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.050376715_f64);
-        let t75 = nalgebra::convert::<f64, T>(0.04240908125_f64);
-        let t76 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t77 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t82 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t90 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
-        let t92 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t97 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t98 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        out0[(5, 0)] = -t65;
+        let t66 = t13.1 * t39 + t13.0 * t34;
+        let t67 = t10.0 * t40 - t10.1 * t11.1 * t66;
+        let t68 = t8.1 * t67 + t8.0 * t11.0 * t66;
+        out0[(6, 0)] = t68;
+        let t69 = t15.1 * t32 + t15.0 * t26;
+        let t70 = t11.1 * t13.1 * t69 + t11.0 * t33;
+        let t71 = t10.1 * t70 + t10.0 * t13.0 * t69;
+        let t72 = t11.1 * t33 - t11.0 * t13.1 * t69;
+        let t73 = t8.1 * t71 + t8.0 * t72;
+        out0[(7, 0)] = -t73;
+        let t74 = t24 * t17.1 - t17.0 * t23;
+        let t75 = t13.1 * t15.1 * t74 - t13.0 * t25;
+        let t76 = t11.1 * t75 - t11.0 * t15.0 * t74;
+        let t77 = t13.0 * t15.1 * t74 + t13.1 * t25;
+        let t78 = t10.1 * t76 + t10.0 * t77;
+        let t79 = t11.0 * t75 + t11.1 * t15.0 * t74;
+        let t80 = t8.1 * t78 - t8.0 * t79;
+        out0[(8, 0)] = t80;
+        let t81 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t82 = t21 * t20.1 - t81 * t20.0;
+        let t83 = t15.1 * t17.1 * t82 + t15.0 * t22;
+        let t84 = t13.1 * t83 - t13.0 * t17.0 * t82;
+        let t85 = t15.0 * t17.1 * t82 - t15.1 * t22;
+        let t86 = t11.1 * t84 - t11.0 * t85;
+        let t87 = t13.0 * t83 + t13.1 * t17.0 * t82;
+        let t88 = t10.1 * t86 + t10.0 * t87;
+        let t89 = t11.0 * t84 + t11.1 * t85;
+        let t90 = t8.1 * t88 - t8.0 * t89;
+        out0[(9, 0)] = t90;
+        let t91 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t92 = t91 * t0.1 + t0.0 * t6;
+        out0[(10, 0)] = -t92;
+        let t93 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t94 = t4 * t3.1 - t93 * t3.0;
         (
             t66,
             t67,
@@ -17067,13 +17189,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t92,
             t93,
             t94,
-            t95,
-            t96,
-            t97,
-            t98,
         )
     };
     let (
+        t95,
+        t96,
+        t97,
+        t98,
         t99,
         t100,
         t101,
@@ -17103,47 +17225,49 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t125,
         t126,
         t127,
-        t128,
-        t129,
-        t130,
-        t131,
     ) = {
-        let t99 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.0041600489_f64);
-        let t101 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
-        let t102 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t103 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t104 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t106 = t97 * t24.1 + t105 * t24.0;
-        let t107 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64) * (t45 - t46)
-            + t104 * t24.1 * t24.0);
-        let t108 = (t101 * t24.0 - t102 * t24.1);
-        let t109 = nalgebra::convert::<f64, T>(0.16_f64);
-        let t110 = t109 * t106;
-        let t111 = t96 + nalgebra::convert::<f64, T>(0.08400008_f64) + t106;
-        let t112 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t113 = t23.1 * t111;
-        let t114 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t115 = t114 * t23.0;
-        let t116 = t113 - t115;
-        let t117 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t118 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
-        let t119 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t120 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t121 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t44
-            + t120 * t21.1 * t21.0;
-        let t122 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t123 = t122 * t21.0 - t94 * t21.1;
-        let t124 = t94 * t21.0 + t95 * t21.1;
-        let t125 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t126 = t88 * t21.1 + t125 * t21.0;
-        let t127 = t88 * t21.0 - t89 * t21.1;
-        let t128 = t121;
-        let t129 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t130 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t131 = t130 * t126;
+        let t95 = t0.1 * t94;
+        out0[(11, 0)] = t95;
+        out0[(0, 1)] = -t60;
+        let t96 = t3.1 * t3.1;
+        let t97 = t3.0 * t3.0;
+        let t98 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
+        let t99 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64) * (t96 - t97)
+            + t98 * t3.1 * t3.0);
+        let t100 = nalgebra::convert::<f64, T>(0.16_f64);
+        let t101 = t100 * t5;
+        let t102 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t103 = t0.1 * t6;
+        let t104 = t91 * t0.0;
+        let t105 = t103 - t104;
+        let t106 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t107 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
+        let t108 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t109 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t111 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t112 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t113 = t20.1 * t20.1;
+        let t114 = t20.0 * t20.0;
+        let t115 = t113 - t114;
+        let t116 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t115
+            + t116 * t20.1 * t20.0;
+        let t118 = t111 + t112 + t117;
+        let t119 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t120 = nalgebra::convert::<f64, T>(0.176_f64);
+        let t121 = t120 * t22;
+        let t122 = t119 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t121;
+        let t123 = t106 * (t118 + t122);
+        let t124 = t17.1 * t17.1;
+        let t125 = t17.0 * t17.0;
+        let t126 = t124 - t125;
+        let t127 = t118 - t122;
         (
+            t95,
+            t96,
+            t97,
+            t98,
             t99,
             t100,
             t101,
@@ -17173,13 +17297,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t125,
             t126,
             t127,
-            t128,
-            t129,
-            t130,
-            t131,
         )
     };
     let (
+        t128,
+        t129,
+        t130,
+        t131,
         t132,
         t133,
         t134,
@@ -17211,44 +17335,49 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t160,
         t161,
         t162,
-        t163,
-        t164,
     ) = {
-        let t132 = t80 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t126;
-        let t133 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t134 = t127 - t81;
-        let t135 = t82 + t118 + t121;
-        let t136 = t83 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t131;
-        let t137 = t84 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t118
-            - t128 + t131;
-        let t138 = t85 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t123;
-        let t139 = t117 * t21.1 * t21.0 - t93 * t44 - t25 * t127 - t86;
-        let t140 = t124 - t87;
-        let t141 = t135 - t136;
-        let t142 = t103 * (t135 + t136);
-        let t143 = t103 * t41 * t141 - t112 * t20.1 * t20.0 * t138;
-        let t144 = t20.1 * t139 - t20.0 * t140;
-        let t145 = t20.0 * t139 + t20.1 * t140;
-        let t146 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t147 = t20.1 * t132 + t146 * t20.0;
-        let t148 = t143;
-        let t149 = t147 - t71;
-        let t150 = t72 - t134;
-        let t151 = t20.0 * t132 - t133 * t20.1 - t73;
-        let t152 = t74 + t142 + t143;
-        let t153 = t75 + t137;
-        let t154 = t76 + t142 - t148;
-        let t155 = t77 + t144;
-        let t156 = t20.1 * t20.0 * t141 + t41 * t138 - t78;
-        let t157 = t79 - t145;
-        let t158 = t152 - t153;
-        let t159 = t103 * (t152 + t153);
-        let t160 = t103 * t38 * t158 + t112 * t19.1 * t19.0 * t155;
-        let t161 = t19.1 * t156 - t19.0 * t157;
-        let t162 = t19.1 * t149 - t19.0 * t150;
-        let t163 = t19.0 * t149 + t19.1 * t150;
-        let t164 = t160;
+        let t128 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t130 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t131 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t132 = t131 * t20.0 - t130 * t20.1;
+        let t133 = t129 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t132;
+        let t134 = t106 * t126 * t127 - t128 * t17.1 * t17.0 * t133;
+        let t135 = t110 + t123 + t134;
+        let t136 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t137 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t138 = t117;
+        let t139 = t137 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t112
+            - t138 + t121;
+        let t140 = t136 + t139;
+        let t141 = t106 * (t135 + t140);
+        let t142 = t15.1 * t15.1;
+        let t143 = t15.0 * t15.0;
+        let t144 = t142 - t143;
+        let t145 = t135 - t140;
+        let t146 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t147 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t148 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t149 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t150 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t151 = t148 * t20.1 * t20.0 - t149 * t115 - t150 * t30 - t147;
+        let t152 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t153 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t154 = t130 * t20.0 + t153 * t20.1;
+        let t155 = t154 - t152;
+        let t156 = t17.1 * t151 - t17.0 * t155;
+        let t157 = t146 + t156;
+        let t158 = t106 * t144 * t145 + t128 * t15.1 * t15.0 * t157;
+        let t159 = nalgebra::convert::<f64, T>(0.768_f64);
+        let t160 = t159 * t38;
+        let t161 = t109 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t141 + t158
+            + t160;
+        let t162 = nalgebra::convert::<f64, T>(0.032445047_f64);
         (
+            t128,
+            t129,
+            t130,
+            t131,
             t132,
             t133,
             t134,
@@ -17280,11 +17409,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t160,
             t161,
             t162,
-            t163,
-            t164,
         )
     };
     let (
+        t163,
+        t164,
         t165,
         t166,
         t167,
@@ -17319,44 +17448,47 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t196,
         t197,
     ) = {
-        let t165 = (t19.0 * t156 + t19.1 * t157);
-        let t166 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t167 = t166 * t151;
-        let t168 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t169 = t168 * t162;
-        let t170 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t171 = t170 * t162;
-        let t172 = t162 - nalgebra::convert::<f64, T>(0.359370165_f64) - t62;
-        let t173 = t63 + nalgebra::convert::<f64, T>(1.672704768_f64) + t151;
-        let t174 = t64 - t163;
-        let t175 = t65 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t159 + t160
-            + t167;
-        let t176 = t66 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t154
-            - t169;
-        let t177 = t67 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t159 - t164
-            + t167 - t169;
-        let t178 = t68 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t161
-            - t171 + t15 * t151;
-        let t179 = t69 - ((t19.1 * t19.0 * t158 - t38 * t155) + t16 * t163);
-        let t180 = t18 * t163 - t165 - t70;
-        let t181 = t175 - t176;
-        let t182 = t103 * (t175 + t176);
-        let t183 = t103 * t35 * t181 - t112 * t17.1 * t17.0 * t178;
-        let t184 = t17.1 * t179 - t17.0 * t180;
-        let t185 = t17.0 * t179 + t17.1 * t180;
-        let t186 = t17.1 * t172 - t17.0 * t173;
-        let t187 = t17.0 * t172 + t17.1 * t173;
-        let t188 = t183;
-        let t189 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t190 = t189 * t186;
-        let t191 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
-        let t192 = t53 + nalgebra::convert::<f64, T>(0.655297665_f64) + t186;
-        let t193 = t54 - t174;
-        let t194 = t187 - t55;
-        let t195 = t56 + t182 + t183;
-        let t196 = t57 + t191 + t177 + t190;
-        let t197 = t58 + t191 + t182 - t188 + t190;
+        let t163 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t164 = t134;
+        let t165 = t163 + t123 - t164;
+        let t166 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t167 = t166 * t33;
+        let t168 = t162 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t165
+            - t167;
+        let t169 = t106 * (t161 + t168);
+        let t170 = t13.1 * t13.1;
+        let t171 = t13.0 * t13.0;
+        let t172 = t170 - t171;
+        let t173 = t161 - t168;
+        let t174 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t175 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t176 = t17.1 * t17.0 * t127 + t126 * t133 - t175;
+        let t177 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t178 = t17.0 * t151 + t17.1 * t155;
+        let t179 = t177 - t178;
+        let t180 = t15.1 * t176 - t15.0 * t179;
+        let t181 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t182 = t181 * t33;
+        let t183 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t184 = t174 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t180
+            - t182 + t183 * t38;
+        let t185 = t106 * t172 * t173 - t128 * t13.1 * t13.0 * t184;
+        let t186 = t108 + t169 + t185;
+        let t187 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t188 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t189 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t190 = t158;
+        let t191 = t189 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t141 - t190
+            + t160 - t167;
+        let t192 = nalgebra::convert::<f64, T>(0.165_f64);
+        let t193 = t192 * t40;
+        let t194 = t187 + t188 + t191 + t193;
+        let t195 = t106 * (t186 + t194);
+        let t196 = t11.1 * t11.1;
+        let t197 = t11.0 * t11.0;
         (
+            t163,
+            t164,
             t165,
             t166,
             t167,
@@ -17426,42 +17558,45 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t228,
         t229,
         t230,
+        t231,
+        t232,
     ) = {
-        let t198 = t15 * t174 - t184 - t59;
-        let t199 = t17.1 * t17.0 * t181 + t35 * t178 - t16 * t187 - t60;
-        let t200 = t61 + t185;
-        let t201 = t195 - t196;
-        let t202 = t103 * (t195 + t196);
-        let t203 = t103 * t32 * t201 - t112 * t14.1 * t14.0 * t198;
-        let t204 = t14.0 * t199;
-        let t205 = t14.1 * t200;
-        let t206 = t14.1 * t199 + t14.0 * t200;
-        let t207 = t14.1 * t192 - t14.0 * t193;
-        let t208 = t14.0 * t192 + t14.1 * t193;
-        let t209 = t203;
-        let t210 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t211 = t210 * t194;
-        let t212 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
-        let t213 = t207 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t214 = t49 + nalgebra::convert::<f64, T>(3.530036632_f64) + t194;
-        let t215 = t50 + t208;
-        let t216 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t212 + t202
-            + t203 + t211;
-        let t217 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t197;
-        let t218 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t212 + t202 - t209
-            + t211;
-        let t219 = t13 * t207 - t206 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t220 = t51 + t14.1 * t14.0 * t201 + t32 * t198;
-        let t221 = t52 + t13 * t208 - ((t204 - t205));
-        let t222 = t216 - t217;
-        let t223 = t103 * (t216 + t217);
-        let t224 = t11.1 * t213 + t11.0 * t214;
-        let t225 = (t103 * t29 * t222 - t112 * t11.1 * t11.0 * t219);
-        let t226 = (t11.0 * t220 + t11.1 * t221);
-        let t227 = t47 + t224;
-        let t228 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t215;
-        let t229 = t10.1 * t227;
-        let t230 = t10.0 * t228;
+        let t198 = t196 - t197;
+        let t199 = t186 - t194;
+        let t200 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t201 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t202 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t203 = t201 - ((t15.1 * t15.0 * t145 - t144 * t157) + t202 * t44);
+        let t204 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t205 = (t15.0 * t176 + t15.1 * t179);
+        let t206 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t207 = t206 * t44 - t205 - t204;
+        let t208 = t13.1 * t203 - t13.0 * t207;
+        let t209 = t183 * t45 - t208 - t200;
+        let t210 = t106 * t198 * t199 - t128 * t11.1 * t11.0 * t209;
+        let t211 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t212 = t211 * t52;
+        let t213 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t107 + t195
+            + t210 + t212;
+        let t214 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t215 = t185;
+        let t216 = t214 + t188 + t169 - t215 + t193;
+        let t217 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t216;
+        let t218 = t106 * (t213 + t217);
+        let t219 = t10.1 * t10.1;
+        let t220 = t10.0 * t10.0;
+        let t221 = t219 - t220;
+        let t222 = t213 - t217;
+        let t223 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t224 = t13.1 * t13.0 * t173 + t172 * t184 - t202 * t51 - t223;
+        let t225 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t226 = t13.0 * t203 + t13.1 * t207;
+        let t227 = t225 + t226;
+        let t228 = t11.1 * t224 + t11.0 * t227;
+        let t229 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t230 = t229 * t47 - t228 - nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t231 = (t106 * t221 * t222 - t128 * t10.1 * t10.0 * t230);
+        let t232 = nalgebra::convert::<f64, T>(0.3_f64);
         (
             t198,
             t199,
@@ -17496,11 +17631,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t228,
             t229,
             t230,
+            t231,
+            t232,
         )
     };
     let (
-        t231,
-        t232,
         t233,
         t234,
         t235,
@@ -17531,48 +17666,46 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t260,
         t261,
         t262,
-        t263,
     ) = {
-        let t231 = t229 - t230;
-        let t232 = nalgebra::convert::<f64, T>(0.3_f64);
-        let t233 = nalgebra::convert::<f64, T>(0.03340002_f64) + t116
+        let t233 = t8.1 * t55;
+        let t234 = t8.0 * t59;
+        let t235 = t233 - t234;
+        let t236 = nalgebra::convert::<f64, T>(0.124_f64);
+        let t237 = nalgebra::convert::<f64, T>(0.03340002_f64) + t105
             - nalgebra::convert::<f64, T>(0.01625_f64)
-            + nalgebra::convert::<f64, T>(2.5180503_f64) + t231;
-        let t234 = nalgebra::convert::<f64, T>(0.124_f64);
-        let t235 = crate::trig::sin_cos(q[2]);
-        let t236 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t23.0 * t111 + t99 * t23.1
-            + t10.0 * t227 + t10.1 * t228);
-        let t237 = t10.1 * t228 + t10.0 * t227;
-        let t238 = t11.1 * t214 - t11.0 * t213;
-        let t239 = t224;
-        let t240 = t10.1 * t238;
-        let t241 = t14.1 * t193 + t14.0 * t192;
-        let t242 = t206 - t12 * t207;
-        let t243 = t11.0 * t241;
-        let t244 = (t11.0 * t242 - t11.1 * t197);
-        let t245 = t10.1 * t11.1 * t241 + t10.0 * t207;
-        let t246 = t10.1 * t207 - t10.0 * t11.1 * t241;
-        let t247 = t17.1 * t173 + t17.0 * t172;
-        let t248 = t177 + t16 * t186;
-        let t249 = t14.1 * t184 + t14.0 * t248 + t12 * t14.0 * t247;
-        let t250 = t11.0 * t186 - t11.1 * t14.1 * t247;
-        let t251 = (t11.0 * t14.1 * t247 + t11.1 * t186);
-        let t252 = (t11.0 * t249 - t11.1 * t185);
-        let t253 = t10.1 * t250 + t10.0 * t14.0 * t247;
-        let t254 = t10.0 * t250 - t10.1 * t14.0 * t247;
-        let t255 = t19.1 * t150 + t19.0 * t149;
-        let t256 = t15 * t162;
-        let t257 = t161 - t171;
-        let t258 = t154 - t16 * t162;
-        let t259 = t170 * t255 - t165;
-        let t260 = t17.0 * t257;
-        let t261 = t17.1 * t258;
-        let t262 = t17.1 * t257 - t17.0 * t258;
-        let t263 = t16 * t17.0 * t255 - t259;
+            + nalgebra::convert::<f64, T>(2.5180503_f64) + t235;
+        out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t99 + t101
+            + t102 * t105 + t218 - t231 + t232 * t235 - t236 * t237;
+        let t238 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t239 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t240 = t238 + t218 - t231 + t239 * t235;
+        out0[(3, 1)] = t240;
+        let t241 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t242 = t241 + t11.1 * t11.0 * t199 + t198 * t209;
+        let t243 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t244 = t11.0 * t224;
+        let t245 = t11.1 * t227;
+        let t246 = t243 + t229 * t57 - ((t244 - t245));
+        let t247 = (t10.0 * t242 + t10.1 * t246);
+        let t248 = t239 * t8.0 * t62 - t247;
+        out0[(4, 1)] = t248;
+        let t249 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t250 = t228 - t249 * t47;
+        let t251 = (t10.0 * t250 - t10.1 * t216);
+        let t252 = t8.1 * t47 - t8.0 * t10.1 * t64;
+        let t253 = t239 * t252 - t251;
+        out0[(5, 1)] = t253;
+        let t254 = t191 + t202 * t40;
+        let t255 = t11.1 * t208 + t11.0 * t254 + t249 * t11.0 * t66;
+        let t256 = (t10.0 * t255 - t10.1 * t226);
+        let t257 = t8.0 * t67 - t8.1 * t11.0 * t66;
+        let t258 = t239 * t257 - t256;
+        out0[(6, 1)] = t258;
+        let t259 = t180 - t182;
+        let t260 = t165 - t202 * t33;
+        let t261 = t13.1 * t259 - t13.0 * t260;
+        let t262 = t181 * t69 - t205;
         (
-            t231,
-            t232,
             t233,
             t234,
             t235,
@@ -17603,10 +17736,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t260,
             t261,
             t262,
-            t263,
         )
     };
     let (
+        t263,
         t264,
         t265,
         t266,
@@ -17639,42 +17772,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t293,
         t294,
         t295,
-        t296,
     ) = {
-        let t264 = t256 + t260 + t261;
-        let t265 = t14.1 * t17.1 * t255 + t14.0 * t162;
-        let t266 = t14.1 * t162 - t14.0 * t17.1 * t255;
-        let t267 = t14.1 * t262 - t14.0 * t263 - t12 * t266;
-        let t268 = t11.1 * t265 + t11.0 * t17.0 * t255;
-        let t269 = (t11.1 * t17.0 * t255 - t11.0 * t265);
-        let t270 = (t11.0 * t267 - t11.1 * t264);
-        let t271 = t10.1 * t268 + t10.0 * t266;
-        let t272 = t10.1 * t266 - t10.0 * t268;
-        let t273 = t146 * t20.1 - t20.0 * t132;
-        let t274 = (t19.0 * t144 - t19.1 * t137);
-        let t275 = t15 * t19.0 * t273;
-        let t276 = t16 * t147;
-        let t277 = t170 * t19.1 * t273;
-        let t278 = t19.1 * t144 + t19.0 * t137 - t170 * t19.0 * t273;
-        let t279 = t145 - t16 * t19.0 * t273;
-        let t280 = t17.0 * t278;
-        let t281 = t17.1 * t279;
-        let t282 = t17.1 * t278 - t17.0 * t279;
-        let t283 = t17.1 * t19.1 * t273 - t17.0 * t147;
-        let t284 = t17.0 * t19.1 * t273 + t17.1 * t147;
-        let t285 = (t274 + t276 + t277) - t16 * t284;
-        let t286 = t275 + t280 + t281;
-        let t287 = t14.1 * t283 - t14.0 * t19.0 * t273;
-        let t288 = t14.0 * t283 + t14.1 * t19.0 * t273;
-        let t289 = t14.1 * t282 - t14.0 * t285 - t12 * t288;
-        let t290 = t11.1 * t287 + t11.0 * t284;
-        let t291 = (t11.0 * t287 - t11.1 * t284);
-        let t292 = (t11.0 * t289 - t11.1 * t286);
-        let t293 = t10.1 * t290 - t10.0 * t288;
-        let t294 = t10.0 * t290 + t10.1 * t288;
-        let t295 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t296 = t125 * t21.1 - t295 * t21.0;
+        let t263 = t202 * t13.0 * t69 - t262;
+        let t264 = t11.1 * t261 - t11.0 * t263 - t249 * t72;
+        let t265 = t183 * t33;
+        let t266 = t13.0 * t259;
+        let t267 = t13.1 * t260;
+        let t268 = t265 + t266 + t267;
+        let t269 = (t10.0 * t264 - t10.1 * t268);
+        let t270 = t8.1 * t72 - t8.0 * t71;
+        let t271 = t239 * t270 - t269;
+        out0[(7, 1)] = t271;
+        let t272 = t15.1 * t156 + t15.0 * t139 - t181 * t15.0 * t74;
+        let t273 = t178 - t202 * t15.0 * t74;
+        let t274 = t13.1 * t272 - t13.0 * t273;
+        let t275 = (t15.0 * t156 - t15.1 * t139);
+        let t276 = t202 * t25;
+        let t277 = t181 * t15.1 * t74;
+        let t278 = (t275 + t276 + t277) - t202 * t77;
+        let t279 = t11.1 * t274 - t11.0 * t278 - t249 * t79;
+        let t280 = t183 * t15.0 * t74;
+        let t281 = t13.0 * t272;
+        let t282 = t13.1 * t273;
+        let t283 = t280 + t281 + t282;
+        let t284 = (t10.0 * t279 - t10.1 * t283);
+        let t285 = t8.0 * t78 + t8.1 * t79;
+        let t286 = t239 * t285 - t284;
+        out0[(8, 1)] = t286;
+        let t287 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t288 = t287 + t150 * t22;
+        let t289 = t17.1 * t132 + t17.0 * t288;
+        let t290 = t15.1 * t289 - t15.0 * t154 - t181 * t85;
+        let t291 = t17.0 * t132 - t17.1 * t288;
+        let t292 = t291 - t202 * t85;
+        let t293 = t13.1 * t290 - t13.0 * t292;
+        let t294 = (t15.0 * t289 + t15.1 * t154);
+        let t295 = t202 * t17.0 * t82;
         (
+            t263,
             t264,
             t265,
             t266,
@@ -17707,10 +17842,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t293,
             t294,
             t295,
-            t296,
         )
     };
     let (
+        t296,
         t297,
         t298,
         t299,
@@ -17734,51 +17869,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t317,
         t318,
         t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
     ) = {
-        let t297 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t298 = t297 + t25 * t126;
-        let t299 = t20.1 * t123 + t20.0 * t298;
-        let t300 = t20.0 * t123 - t20.1 * t298;
-        let t301 = t19.1 * t20.1 * t296 + t19.0 * t126;
-        let t302 = t19.0 * t20.1 * t296 - t19.1 * t126;
-        let t303 = (t19.0 * t299 + t19.1 * t124);
-        let t304 = t15 * t302;
-        let t305 = t16 * t20.0 * t296;
-        let t306 = t170 * t301;
-        let t307 = t19.1 * t299 - t19.0 * t124 - t170 * t302;
-        let t308 = t300 - t16 * t302;
-        let t309 = t17.0 * t307;
-        let t310 = t17.1 * t308;
-        let t311 = t17.1 * t307 - t17.0 * t308;
-        let t312 = t17.1 * t301 - t17.0 * t20.0 * t296;
-        let t313 = t17.0 * t301 + t17.1 * t20.0 * t296;
-        let t314 = (t303 + t305 + t306) - t16 * t313;
-        let t315 = t304 + t309 + t310;
-        let t316 = t14.1 * t312 - t14.0 * t302;
-        let t317 = t14.0 * t312 + t14.1 * t302;
-        let t318 = t14.1 * t311 - t14.0 * t314 - t12 * t317;
-        let t319 = t11.1 * t316 + t11.0 * t313;
-        let t320 = (t11.0 * t316 - t11.1 * t313);
-        let t321 = (t11.0 * t318 - t11.1 * t315);
-        let t322 = t10.1 * t319 - t10.0 * t317;
-        let t323 = t10.0 * t319 + t10.1 * t317;
-        let t324 = t114 * t23.1 + t23.0 * t111;
-        let t325 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t326 = t105 * t24.1 - t325 * t24.0;
-        let t327 = t106;
-        let t328 = t23.1 * t326;
-        let t329 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t296 = t181 * t83;
+        let t297 = (t294 + t295 + t296) - t202 * t87;
+        let t298 = t11.1 * t293 - t11.0 * t297 - t249 * t89;
+        let t299 = t183 * t85;
+        let t300 = t13.0 * t290;
+        let t301 = t13.1 * t292;
+        let t302 = t299 + t300 + t301;
+        let t303 = (t10.0 * t298 - t10.1 * t302);
+        let t304 = t8.0 * t88 + t8.1 * t89;
+        let t305 = t239 * t304 - t303;
+        out0[(9, 1)] = t305;
+        let t306 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
+        let t307 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t308 = t306 + t99 + t101 - t307 * t105;
+        out0[(10, 1)] = t308;
+        let t309 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t310 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t311 = (t309 * t3.0 - t310 * t3.1);
+        let t312 = t311 + t307 * t0.0 * t94;
+        out0[(11, 1)] = -t312;
+        out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+        let t313 = t54;
+        out0[(4, 2)] = -t313;
+        let t314 = t10.0 * t64;
+        out0[(5, 2)] = t314;
+        let t315 = (t10.0 * t11.1 * t66 + t10.1 * t40);
+        out0[(6, 2)] = t315;
+        let t316 = (t10.1 * t13.0 * t69 - t10.0 * t70);
+        out0[(7, 2)] = -t316;
+        let t317 = (t10.0 * t76 - t10.1 * t77);
+        out0[(8, 2)] = -t317;
+        let t318 = (t10.0 * t86 - t10.1 * t87);
+        out0[(9, 2)] = -t318;
+        let t319 = t5;
+        out0[(11, 2)] = -t319;
         (
+            t296,
             t297,
             t298,
             t299,
@@ -17802,20 +17930,88 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t317,
             t318,
             t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
         )
     };
+    let (t320, t321, t322, t323, t324, t325, t326, t327) = {
+        out0[(0, 3)] = -t61;
+        out0[(1, 3)] = t240;
+        out0[(3, 3)] = t238 + t218 - t231;
+        out0[(4, 3)] = -t247;
+        out0[(5, 3)] = -t251;
+        out0[(6, 3)] = -t256;
+        out0[(7, 3)] = -t269;
+        out0[(8, 3)] = -t284;
+        out0[(9, 3)] = -t303;
+        out0[(0, 4)] = t63;
+        out0[(1, 4)] = t248;
+        out0[(2, 4)] = -t313;
+        out0[(3, 4)] = -t247;
+        let t320 = t210;
+        out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t195 - t320
+            + t212;
+        let t321 = t244 - t245 - t229 * t64;
+        out0[(5, 4)] = t321;
+        let t322 = t11.0 * t208 - t11.1 * t254 - t229 * t11.1 * t66;
+        out0[(6, 4)] = t322;
+        let t323 = t11.0 * t261 + t11.1 * t263 - t229 * t70;
+        out0[(7, 4)] = t323;
+        let t324 = t11.0 * t274 + t11.1 * t278 + t229 * t76;
+        out0[(8, 4)] = t324;
+        let t325 = t11.0 * t293 + t11.1 * t297 + t229 * t86;
+        out0[(9, 4)] = t325;
+        out0[(0, 5)] = -t65;
+        out0[(1, 5)] = t253;
+        out0[(2, 5)] = t314;
+        out0[(3, 5)] = -t251;
+        out0[(4, 5)] = t321;
+        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t169 - t215
+            + t193;
+        out0[(6, 5)] = t226;
+        let t326 = t265 + t266 + t267;
+        out0[(7, 5)] = t326;
+        let t327 = t280 + t281 + t282;
+        (t320, t321, t322, t323, t324, t325, t326, t327)
+    };
+    let (t328, t329, t330) = {
+        out0[(8, 5)] = t327;
+        let t328 = t299 + t300 + t301;
+        out0[(9, 5)] = t328;
+        out0[(0, 6)] = t68;
+        out0[(1, 6)] = t258;
+        out0[(2, 6)] = t315;
+        out0[(3, 6)] = -t256;
+        out0[(4, 6)] = t322;
+        out0[(5, 6)] = t226;
+        out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t141 - t190
+            + t160 - t167;
+        out0[(7, 6)] = t262;
+        let t329 = t275 + t276 + t277;
+        out0[(8, 6)] = -t329;
+        let t330 = t294 + t295 + t296;
+        out0[(9, 6)] = -t330;
+        out0[(0, 7)] = -t73;
+        out0[(1, 7)] = t271;
+        out0[(2, 7)] = -t316;
+        out0[(3, 7)] = -t269;
+        out0[(4, 7)] = t323;
+        out0[(5, 7)] = t326;
+        out0[(6, 7)] = t262;
+        out0[(7, 7)] = t163 + t123 - t164;
+        out0[(8, 7)] = t178;
+        out0[(9, 7)] = t291;
+        out0[(0, 8)] = t80;
+        out0[(1, 8)] = t286;
+        out0[(2, 8)] = -t317;
+        out0[(3, 8)] = -t284;
+        out0[(4, 8)] = t324;
+        out0[(5, 8)] = t327;
+        out0[(6, 8)] = -t329;
+        out0[(7, 8)] = t178;
+        out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t138 + t121;
+        out0[(9, 8)] = -t154;
+        (t328, t329, t330)
+    };
     let (
-        t330,
         t331,
         t332,
         t333,
@@ -17832,58 +18028,45 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t344,
         t345,
         t346,
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
-        t359,
-        t360,
-        t361,
-        t362,
     ) = {
-        let t330 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t331 = t330 * t11.0 * t14.1 * t17.1 - t329 * t11.1 * t17.0;
-        let t332 = t329 * t11.1 * t17.1 + t329 * t11.0 * t14.1 * t17.0;
-        let t333 = t19.1 * t331 - t329 * t11.0 * t14.0 * t19.0;
-        let t334 = t329 * t11.0 * t14.0 * t19.1 + t19.0 * t331;
-        let t335 = t20.1 * t333 - t20.0 * t332;
-        let t336 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t338 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t339 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t340 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t341 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t342 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t343 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t344 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t345 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t346 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t347 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t348 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t349 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t350 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t351 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t352 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t353 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t354 = t48 + t223 - t225 + t9 * t231;
-        let t355 = t9 * t10.0 * t238 - t226;
-        let t356 = t9 * t246 - t244;
-        let t357 = t9 * t254 - t252;
-        let t358 = t9 * t272 - t270;
-        let t359 = t9 * t294 - t292;
-        let t360 = t9 * t323 - t321;
-        let t361 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
-        let t362 = t361 + t107 + t110 - t22 * t116;
+        out0[(0, 9)] = t90;
+        out0[(1, 9)] = t305;
+        out0[(2, 9)] = -t318;
+        out0[(3, 9)] = -t303;
+        out0[(4, 9)] = t325;
+        out0[(5, 9)] = t328;
+        out0[(6, 9)] = -t330;
+        out0[(7, 9)] = t291;
+        out0[(8, 9)] = -t154;
+        let t331 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        out0[(9, 9)] = t331;
+        out0[(0, 10)] = -t92;
+        out0[(1, 10)] = t308;
+        out0[(10, 10)] = t306 + t99 + t101;
+        out0[(11, 10)] = -t311;
+        out0[(0, 11)] = t95;
+        out0[(1, 11)] = -t312;
+        out0[(2, 11)] = -t319;
+        out0[(10, 11)] = -t311;
+        let t332 = nalgebra::convert::<f64, T>(0.0041600489_f64);
+        out0[(11, 11)] = t332;
+        let t333 = nu[1]
+            * (t237 - nalgebra::convert::<f64, T>(1.772394186_f64)
+                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
+        let t334 = t93 * nu[11] * t3.0;
+        let t335 = t4 * nu[11] * t3.1;
+        let t336 = t335 - t334;
+        let t337 = nu[4] * t10.0 * t48;
+        let t338 = nu[5] * t11.0 * t41;
+        let t339 = nu[6] * t13.0 * t34;
+        let t340 = nu[7] * t15.0 * t26;
+        let t341 = nu[8] * t17.0 * t23;
+        let t342 = t81 * nu[9] * t20.0;
+        let t343 = t21 * nu[9] * t20.1;
+        let t344 = t343 - t342;
+        let t345 = t17.1 * t344;
+        let t346 = t24 * nu[8] * t17.1;
         (
-            t330,
             t331,
             t332,
             t333,
@@ -17900,25 +18083,25 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t344,
             t345,
             t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
-            t361,
-            t362,
         )
     };
     let (
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
+        t357,
+        t358,
+        t359,
+        t360,
+        t361,
+        t362,
         t363,
         t364,
         t365,
@@ -17938,55 +18121,62 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t379,
         t380,
         t381,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-        t389,
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
     ) = {
-        let t363 = t108 + t22 * t23.0 * t326;
-        let t364 = t204 - t205 - t13 * t241;
-        let t365 = t14.0 * t184 - t14.1 * t248 - t13 * t14.1 * t247;
-        let t366 = t14.0 * t262 + t14.1 * t263 - t13 * t265;
-        let t367 = t14.0 * t282 + t14.1 * t285 + t13 * t287;
-        let t368 = t14.0 * t311 + t14.1 * t314 + t13 * t316;
-        let t369 = t256 + t260 + t261;
-        let t370 = t275 + t280 + t281;
-        let t371 = t304 + t309 + t310;
-        let t372 = t274 + t276 + t277;
-        let t373 = t303 + t305 + t306;
-        let t374 = t9 * nu[1] * t10.1;
-        let t375 = nu[1] + nu[3];
-        let t376 = nu[2] * t11.0;
-        let t377 = nu[4] * t14.0 - t11.0 * t14.1 * t375;
-        let t378 = nu[4] * t14.1 + t11.0 * t14.0 * t375;
-        let t379 = nu[5] + t11.1 * t375;
-        let t380 = t17.1 * t379;
-        let t381 = t17.1 * t377 + t17.0 * t379;
-        let t382 = t17.0 * t377;
-        let t383 = t380 - t382;
-        let t384 = nu[6] - t378;
-        let t385 = t19.1 * t381 - t19.0 * t384;
-        let t386 = t19.1 * t384 + t19.0 * t381;
-        let t387 = nu[7] + t380 - t382;
-        let t388 = t20.1 * t385 + t20.0 * t387;
-        let t389 = t20.1 * t387 - t20.0 * t385;
-        let t390 = nu[8] + t386;
-        let t391 = t21.1 * t388 + t21.0 * t390;
-        let t392 = t21.1 * t390 - t21.0 * t388;
-        let t393 = nu[9] - t389;
-        let t394 = t22 * nu[1] * t23.1;
-        let t395 = nu[1] + nu[10];
+        let t347 = t345 - t341 + t346;
+        let t348 = t15.1 * t347;
+        let t349 = nu[7] * t15.1 * t32;
+        let t350 = t19 * nu[9] * t20.1;
+        let t351 = t21 * nu[9] * t20.0;
+        let t352 = t350 + t351;
+        let t353 = t15.0 * t352;
+        let t354 = t348 - t340 - t349 + t353;
+        let t355 = t13.1 * t354;
+        let t356 = nu[6] * t13.1 * t39;
+        let t357 = nu[8] * t17.1 * t23 + t17.0 * t344 + t24 * nu[8] * t17.0;
+        let t358 = t13.0 * t357;
+        let t359 = t355 - t339 - t356 - t358;
+        let t360 = t11.1 * t359;
+        let t361 = nu[5] * t11.1 * t46;
+        let t362 = nu[7] * t15.1 * t26 + t15.0 * t347 - nu[7] * t15.0 * t32
+            - t15.1 * t352;
+        let t363 = t11.0 * t362;
+        let t364 = t360 - t338 - t361 - t363;
+        let t365 = t10.1 * t364;
+        let t366 = nu[4] * t10.1 * t53;
+        let t367 = nu[6] * t13.1 * t34;
+        let t368 = t13.0 * t354;
+        let t369 = nu[6] * t13.0 * t39;
+        let t370 = t13.1 * t357;
+        let t371 = t367 + t368 - t369 + t370;
+        let t372 = t10.0 * t371;
+        let t373 = t365 - t337 + t366 + t372;
+        let t374 = nu[5] * t11.1 * t41 + t11.0 * t359 - nu[5] * t11.0 * t46
+            + t11.1 * t362;
+        let t375 = (nu[10] * t0.1 * t6 + t0.0 * t336 - t91 * nu[10] * t0.0
+            + nu[3] * t8.1 * t55 + t8.0 * t373 - nu[3] * t8.0 * t59 + t8.1 * t374);
+        let t376 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
+        let t377 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t378 = nu[0] * t0.1 - t307 * nu[1] * t0.0;
+        let t379 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t380 = nu[1] + nu[10];
+        let t381 = t7 * t3.1 * t380;
         (
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+            t361,
+            t362,
             t363,
             t364,
             t365,
@@ -18006,23 +18196,23 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t379,
             t380,
             t381,
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
         )
     };
     let (
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
+        t387,
+        t388,
+        t389,
+        t390,
+        t391,
+        t392,
+        t393,
+        t394,
+        t395,
         t396,
         t397,
         t398,
@@ -18044,56 +18234,58 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t414,
         t415,
         t416,
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
     ) = {
-        let t396 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t375;
-        let t397 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t11.0 * t375;
-        let t398 = t337 * t11.1 * t375;
-        let t399 = t51 * nu[4];
-        let t400 = (t50 * t11.1 * t375 - t49 * nu[4]);
-        let t401 = t56 * t377;
-        let t402 = t59 * t378;
-        let t403 = t60 * t379;
-        let t404 = (t54 * t379 + t341 * t378);
-        let t405 = t65 * t381;
-        let t406 = t68 * t383;
-        let t407 = t69 * t384;
-        let t408 = (t63 * t384 - t343 * t383);
-        let t409 = t74 * t385;
-        let t410 = t77 * t386;
-        let t411 = t78 * t387;
-        let t412 = (t72 * t387 - t344 * t386);
-        let t413 = (t71 * t386 - t346 * t385);
-        let t414 = t82 * t388;
-        let t415 = t85 * t389;
-        let t416 = t86 * t390;
-        let t417 = (t348 * t389
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t390);
-        let t418 = t94 * t393;
-        let t419 = t129 * t392;
-        let t420 = t295 * t393;
-        let t421 = (t89 * t393 + t419);
-        let t422 = t101 * nu[11];
-        let t423 = t99 * t24.1 * t395;
-        let t424 = t325 * nu[11];
-        let t425 = (t423 - t98 * nu[11]);
-        let t426 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
-        let t427 = nu[1]
-            * (t233 - nalgebra::convert::<f64, T>(1.772394186_f64)
-                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
-        let t428 = t325 * nu[11] * t24.0;
+        let t382 = (t381 - t379 * nu[11]);
+        let t383 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t384 = t3.1 * t378 - nu[2] * t3.0;
+        let t385 = t3.1 * (t383 * t384 - t382);
+        let t386 = t93 * nu[11];
+        let t387 = t383 * (nu[2] * t3.1 + t3.0 * t378);
+        let t388 = (t91 * t3.0 * t380 + t386) - t387;
+        let t389 = t3.0 * t388;
+        let t390 = t0.0 * (t377 * t378 + t385 - t389);
+        let t391 = t307 * nu[1] * t0.1;
+        let t392 = nu[0] * t0.0;
+        let t393 = t391 + t392;
+        let t394 = nalgebra::convert::<f64, T>(0.08_f64) * t380 - t391 - t392;
+        let t395 = t1 * t380 + (t93 * t3.1 * t380 + t379 * t3.0 * t380) - t377 * t393
+            + t383 * t394;
+        let t396 = t0.1 * t395;
+        let t397 = nu[1] + nu[3];
+        let t398 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t397;
+        let t399 = t239 * nu[1] * t8.0 + nu[0] * t8.1;
+        let t400 = (t56 * t10.1 * t397 - t49 * nu[4]);
+        let t401 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t402 = nu[2] * t10.0;
+        let t403 = t10.1 * t399;
+        let t404 = t403 - t402;
+        let t405 = nu[5] + t10.1 * t397;
+        let t406 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t407 = nu[4] * t11.1 + t10.0 * t11.0 * t397;
+        let t408 = (t42 * t405 + t406 * t407);
+        let t409 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t410 = t229 * nu[4] - t402 + t403;
+        let t411 = t239 * nu[1] * t8.1;
+        let t412 = nu[0] * t8.0;
+        let t413 = t411 + t229 * t10.0 * t397 - t412;
+        let t414 = t11.1 * t410 + t11.0 * t413;
+        let t415 = nu[6] - t407;
+        let t416 = nalgebra::convert::<f64, T>(0.0982838_f64);
         (
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
             t396,
             t397,
             t398,
@@ -18115,21 +18307,21 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t414,
             t415,
             t416,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
         )
     };
     let (
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
+        t424,
+        t425,
+        t426,
+        t427,
+        t428,
         t429,
         t430,
         t431,
@@ -18153,56 +18345,56 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t449,
         t450,
         t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
     ) = {
-        let t429 = t105 * nu[11] * t24.1;
-        let t430 = t429 - t428;
-        let t431 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
-            * t24.1 * t24.0
-            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t46
-            - t104 * nu[11] * t45);
-        let t432 = t109 * t430;
-        let t433 = t432 - t431;
-        let t434 = nu[10] * t23.0 * t111;
-        let t435 = t23.1 * t430;
-        let t436 = t114 * nu[10] * t23.1;
-        let t437 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t21.1
-            * t21.0;
-        let t438 = t119 * nu[9] * t43;
-        let t439 = t120 * nu[9] * t42;
-        let t440 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t43;
-        let t441 = t117 * nu[9] * t42;
-        let t442 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t21.1
-            * t21.0;
-        let t443 = t351 * nu[9] * t21.0 + t122 * nu[9] * t21.1;
-        let t444 = t122 * nu[9] * t21.0 - t94 * nu[9] * t21.1;
-        let t445 = t295 * nu[9] * t21.0;
-        let t446 = t88 * nu[9] * t21.1;
-        let t447 = t125 * nu[9] * t21.0;
-        let t448 = t125 * nu[9] * t21.1;
-        let t449 = t448 - t445;
-        let t450 = t446 + t447;
-        let t451 = (t439 - t437 - t438);
-        let t452 = t444;
-        let t453 = t130 * t449;
-        let t454 = t453 - t451;
-        let t455 = t25 * t450;
-        let t456 = t441 - t440 + t442 - t455;
-        let t457 = t439 - t437 - t438 - nalgebra::convert::<f64, T>(0.176_f64) * t449;
-        let t458 = t103 * (t439 - t437 - t438 + t453);
-        let t459 = t112 * nu[8] * t20.1 * t20.0 * t141;
-        let t460 = t103 * t41 * t457;
-        let t461 = t26 * nu[8] * t40 * t138;
+        let t417 = t13.1 * t405;
+        let t418 = nu[4] * t11.0 - t10.0 * t11.1 * t397;
+        let t419 = t13.0 * t418;
+        let t420 = t417 - t419;
+        let t421 = (t35 * t415 - t416 * t420);
+        let t422 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t423 = t13.1 * t414;
+        let t424 = nu[2] * t10.1 + t10.0 * t399;
+        let t425 = t424 - t202 * t407;
+        let t426 = t13.0 * t425;
+        let t427 = t423 + t426;
+        let t428 = nu[7] + t417 - t419;
+        let t429 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t430 = t13.1 * t418 + t13.0 * t405;
+        let t431 = t15.1 * t415 + t15.0 * t430;
+        let t432 = (t27 * t428 - t429 * t431);
+        let t433 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t434 = t423 - t181 * t415 + t426;
+        let t435 = t11.1 * t413;
+        let t436 = t11.0 * t410;
+        let t437 = t183 * t405 + t435 - t436;
+        let t438 = t206 * t430 + t183 * t420 - t437;
+        let t439 = t15.1 * t434 - t15.0 * t438;
+        let t440 = nu[8] + t431;
+        let t441 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t442 = t15.1 * t430 - t15.0 * t415;
+        let t443 = t17.1 * t428 - t17.0 * t442;
+        let t444 = (t441 * t443
+            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t440);
+        let t445 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t446 = t13.1 * t425;
+        let t447 = t13.0 * t414;
+        let t448 = t446 - t202 * t415 - t447;
+        let t449 = t17.1 * t439 + t17.0 * t448;
+        let t450 = nu[9] - t443;
+        let t451 = nalgebra::convert::<f64, T>(0.1451393708_f64);
         (
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
+            t424,
+            t425,
+            t426,
+            t427,
+            t428,
             t429,
             t430,
             t431,
@@ -18226,19 +18418,19 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t449,
             t450,
             t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
         )
     };
     let (
+        t452,
+        t453,
+        t454,
+        t455,
+        t456,
+        t457,
+        t458,
+        t459,
+        t460,
+        t461,
         t462,
         t463,
         t464,
@@ -18264,53 +18456,56 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t484,
         t485,
         t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
     ) = {
-        let t462 = t112 * nu[8] * t39 * t138;
-        let t463 = t26 * t20.1 * t20.0 * t443;
-        let t464 = nu[8] * t40 * t141;
-        let t465 = nu[8] * t39 * t141;
-        let t466 = t20.1 * t20.0 * t457;
-        let t467 = t350 * nu[8] * t20.1 * t20.0 * t138;
-        let t468 = t41 * t443;
-        let t469 = t20.1 * t456 - nu[8] * t20.0 * t139 - nu[8] * t20.1 * t140
-            + t20.0 * t444;
-        let t470 = nu[8] * t20.1 * t139 + t20.0 * t456 - nu[8] * t20.0 * t140
-            - t20.1 * t444;
-        let t471 = nu[8] * t20.0 * t132;
-        let t472 = t20.1 * t449;
-        let t473 = t146 * nu[8] * t20.1;
-        let t474 = t472 - t471 + t473;
-        let t475 = nu[8] * t20.1 * t132 + t20.0 * t449 + t146 * nu[8] * t20.0;
-        let t476 = (t460 - t459 + t461 - t462 + t463);
-        let t477 = t458 - t476;
-        let t478 = t465 - t464 + t466 - t467 - t468;
-        let t479 = t470;
-        let t480 = t458 - t459 + t460 + t461 - t462 + t463 - t454;
-        let t481 = t103 * (t453 - t451 + t458 - t459 + t460 + t461 - t462 + t463);
-        let t482 = t112 * nu[7] * t19.1 * t19.0 * t158;
-        let t483 = t103 * t38 * t480;
-        let t484 = t26 * nu[7] * t37 * t155;
-        let t485 = t112 * nu[7] * t36 * t155;
-        let t486 = t26 * t19.1 * t19.0 * t469;
-        let t487 = nu[7] * t19.0 * t149;
-        let t488 = t19.1 * t474;
-        let t489 = nu[7] * t19.1 * t150;
-        let t490 = t19.0 * t450;
-        let t491 = t488 - t487 - t489 + t490;
-        let t492 = nu[7] * t19.1 * t149 + t19.0 * t474 - nu[7] * t19.0 * t150
-            - t19.1 * t450;
-        let t493 = (t483 - t482 - t484 + t485 + t486);
-        let t494 = (nu[7] * t36 * t158 - nu[7] * t37 * t158 + t19.1 * t19.0 * t480
-            + t350 * nu[7] * t19.1 * t19.0 * t155 - t38 * t469);
+        let t452 = t17.1 * t442 + t17.0 * t428;
+        let t453 = t20.1 * t440 - t20.0 * t452;
+        let t454 = t451 * t453;
+        let t455 = (t29 * t450 + t454);
+        let t456 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t457 = t15.1 * t438 + t15.0 * t434;
+        let t458 = t457 - t150 * t443;
+        let t459 = t20.1 * t449 + t20.0 * t458;
+        let t460 = t455 + t456 * t459;
+        let t461 = t20.1 * t460;
+        let t462 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t463 = t20.1 * t452 + t20.0 * t440;
+        let t464 = t81 * t450;
+        let t465 = t20.1 * t458 - t20.0 * t449;
+        let t466 = t456 * t465;
+        let t467 = t466 - ((t462 * t463 - t464));
+        let t468 = t20.0 * t467;
+        let t469 = t445 * t449 - t444 + t461 - t468;
+        let t470 = t17.1 * t469;
+        let t471 = t17.1 * t448;
+        let t472 = t17.0 * t439;
+        let t473 = t471 - t472;
+        let t474 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t475 = t239 * t440 + t471 - t472;
+        let t476 = (t19 * t453 + t21 * t463) + t474 * t475;
+        let t477 = (t28 * t452 + nalgebra::convert::<f64, T>(0.09996_f64) * t440)
+            + t445 * t473 + t476;
+        let t478 = t17.0 * t477;
+        let t479 = t433 * t439 - t432 + t470 - t478;
+        let t480 = t15.1 * t479;
+        let t481 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t482 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t483 = t20.0 * t460;
+        let t484 = t20.1 * t467;
+        let t485 = (t481 * t428 - t36 * t442) + t433 * t457
+            + (nalgebra::convert::<f64, T>(1.666_f64) * t457
+                - ((t18 * t443 + t482 * t452)) + t483 + t484);
+        let t486 = t15.0 * t485;
         (
+            t452,
+            t453,
+            t454,
+            t455,
+            t456,
+            t457,
+            t458,
+            t459,
+            t460,
+            t461,
             t462,
             t463,
             t464,
@@ -18336,17 +18531,17 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t484,
             t485,
             t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
         )
     };
     let (
+        t487,
+        t488,
+        t489,
+        t490,
+        t491,
+        t492,
+        t493,
+        t494,
         t495,
         t496,
         t497,
@@ -18374,52 +18569,59 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t519,
         t520,
         t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
     ) = {
-        let t495 = (nu[7] * t19.1 * t156 + t19.0 * t478 - nu[7] * t19.0 * t157
-            - t19.1 * t470);
-        let t496 = t492;
-        let t497 = t166 * t475;
-        let t498 = t168 * t491;
-        let t499 = t481 - t493 + t497 - t498;
-        let t500 = t19.1 * t478 - nu[7] * t19.0 * t156 - nu[7] * t19.1 * t157
-            + t19.0 * t470 - t170 * t491 + t15 * t475;
-        let t501 = t16 * t492;
-        let t502 = t494 + t501;
-        let t503 = t18 * t492;
-        let t504 = t503 - t495;
-        let t505 = t481 - t482 + t483 - t484 + t485 + t486 + t497
-            - ((t458 - t476 - t498));
-        let t506 = t103
-            * (t458 - t476 + t481 - t482 + t483 - t484 + t485 + t486 + t497 - t498);
-        let t507 = t112 * nu[6] * t17.1 * t17.0 * t181;
-        let t508 = t103 * t35 * t505;
-        let t509 = t26 * nu[6] * t34 * t178;
-        let t510 = t112 * nu[6] * t33 * t178;
-        let t511 = t112 * t17.1 * t17.0 * t500;
-        let t512 = nu[6] * t34 * t181;
-        let t513 = nu[6] * t33 * t181;
-        let t514 = t17.1 * t17.0 * t505;
-        let t515 = t350 * nu[6] * t17.1 * t17.0 * t178;
-        let t516 = t35 * t500;
-        let t517 = nu[6] * t17.1 * t179 - t17.0 * t502 - nu[6] * t17.0 * t180
-            + t17.1 * t504;
-        let t518 = nu[6] * t17.0 * t172;
-        let t519 = t17.1 * t491;
-        let t520 = nu[6] * t17.1 * t172;
-        let t521 = t17.0 * t491;
-        let t522 = nu[6] * t17.0 * t173;
-        let t523 = t17.1 * t475;
-        let t524 = nu[6] * t17.1 * t173;
-        let t525 = t17.0 * t475;
-        let t526 = t519 - t518 - t524 - t525;
-        let t527 = t520 + t521 - t522 + t523;
+        let t487 = t422 * t427 - t421 + t480 + t486;
+        let t488 = t13.1 * t487;
+        let t489 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t490 = (t16 * t431 - t489 * t442);
+        let t491 = t446 - t447;
+        let t492 = t433 * t448;
+        let t493 = t17.0 * t469;
+        let t494 = t17.1 * t477;
+        let t495 = t422 * t491
+            - ((t43 * t430 + nalgebra::convert::<f64, T>(0.1908284_f64) * t415)) - t490
+            + t492 + t493 + t494;
+        let t496 = t13.0 * t495;
+        let t497 = t409 * t414 - t408 + t488 - t496;
+        let t498 = t11.1 * t497;
+        let t499 = t435 - t436;
+        let t500 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t501 = t15.0 * t479 - t15.1 * t485;
+        let t502 = (t14 * t420 + t500 * t430)
+            - nalgebra::convert::<f64, T>(3.587_f64) * t437 - t501;
+        let t503 = (t50 * t418 + nalgebra::convert::<f64, T>(0.08877_f64) * t405)
+            + t409 * t499 - t502;
+        let t504 = t11.0 * t503;
+        let t505 = t10.1 * (t401 * t404 - t400 + t498 - t504);
+        let t506 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t507 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t508 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t509 = t13.0 * t487;
+        let t510 = t13.1 * t495;
+        let t511 = (t507 * nu[4] - t506 * t10.0 * t397) + t401 * t424
+            + (nalgebra::convert::<f64, T>(3.228_f64) * t424
+                - ((t12 * t407 - t508 * t418)) + t509 + t510);
+        let t512 = t10.0 * t511;
+        let t513 = t8.0
+            * (nalgebra::convert::<f64, T>(4.97_f64) * t399 - t398 + t505 + t512);
+        let t514 = t11.0 * t497;
+        let t515 = t11.1 * t503;
+        let t516 = t411 - t412;
+        let t517 = t9 * t397 - ((t507 * t10.1 * t397 - t49 * t10.0 * t397)) + t514 + t515
+            + nalgebra::convert::<f64, T>(5.616_f64) * t516;
+        let t518 = t8.1 * t517;
+        let t519 = t55 * t397;
+        let t520 = t374;
+        let t521 = nalgebra::convert::<f64, T>(16.787002_f64) * t516;
         (
+            t487,
+            t488,
+            t489,
+            t490,
+            t491,
+            t492,
+            t493,
+            t494,
             t495,
             t496,
             t497,
@@ -18447,15 +18649,15 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t519,
             t520,
             t521,
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
         )
     };
     let (
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
         t528,
         t529,
         t530,
@@ -18485,52 +18687,50 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t554,
         t555,
         t556,
-        t557,
-        t558,
-        t559,
-        t560,
     ) = {
-        let t528 = (t508 - t507 + t509 - t510 - t511);
-        let t529 = t517;
-        let t530 = t189 * t526;
-        let t531 = t506 - t528 + t530;
-        let t532 = (nu[6] * t17.0 * t179 + t17.1 * t502 + nu[6] * t17.1 * t180
-            + t17.0 * t504) - t501;
-        let t533 = t16 * t527;
-        let t534 = t513 - t512 + t514 - t515 + t516 - t533;
-        let t535 = t506 - t507 + t508 + t509 - t510 - t511
-            - ((t481 - t493 + t497 - t498 + t530));
-        let t536 = t103
-            * (t481 - t493 + t497 - t498 + t506 - t507 + t508 + t509 - t510 - t511
-                + t530);
-        let t537 = t112 * nu[5] * t14.1 * t14.0 * t201;
-        let t538 = t103 * t32 * t535;
-        let t539 = t26 * nu[5] * t31 * t198;
-        let t540 = t112 * nu[5] * t30 * t198;
-        let t541 = t112 * t14.1 * t14.0 * t532;
-        let t542 = nu[5] * t31 * t201;
-        let t543 = nu[5] * t30 * t201;
-        let t544 = t14.1 * t14.0 * t535;
-        let t545 = t350 * nu[5] * t14.1 * t14.0 * t198;
-        let t546 = t32 * t532;
-        let t547 = nu[5] * t14.0 * t192;
-        let t548 = t14.1 * t526;
-        let t549 = nu[5] * t14.1 * t193;
-        let t550 = t14.0 * t492;
-        let t551 = t548 - t547 - t549 - t550;
-        let t552 = nu[5] * t14.1 * t192 + t14.0 * t526 - nu[5] * t14.0 * t193
-            + t14.1 * t492;
-        let t553 = (nu[5] * t14.1 * t199 + t14.0 * t534 + nu[5] * t14.0 * t200
-            - t14.1 * t517);
-        let t554 = t210 * t527;
-        let t555 = t13 * t552;
-        let t556 = t103
-            * (t506 - t528 + t530 + t536 - t537 + t538 + t539 - t540 - t541 + t554);
-        let t557 = nu[4] * t11.0 * t213;
-        let t558 = t11.1 * t551;
-        let t559 = nu[4] * t11.1 * t214;
-        let t560 = t11.0 * t527;
+        let t522 = t517;
+        let t523 = t521 - t519 - t520 - t522;
+        let t524 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t525 = t59 * t397;
+        let t526 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t399;
+        let t527 = t365 - t398 - t337 + t366 + t372 - t525 + t505 + t512 - t526;
+        let t528 = t10.1 * t53 * t397 - ((t10.0 * t48 * t397 - t10.1 * t53 * t397))
+            - t10.0 * t48 * t397;
+        let t529 = t10.0 * t58 * t397;
+        let t530 = nu[4] * t48;
+        let t531 = nalgebra::convert::<f64, T>(11.817002_f64) * t424;
+        let t532 = t511;
+        let t533 = t367 + t368 - t369 + t370 + t529 - t530 - t531 + t532;
+        let t534 = t10.1 * t58 * t397;
+        let t535 = nu[4] * t53;
+        let t536 = nalgebra::convert::<f64, T>(11.171002_f64) * t404;
+        let t537 = t360 - t400 - t338 - t361 - t363 + t534 + t535 + t498 - t504 - t536;
+        let t538 = t106 * t10.1 * t533 - t524 * t10.0 * t537;
+        let t539 = t46 * t407 + t41 * t418 + (t41 * t418 + t46 * t407);
+        let t540 = t362;
+        let t541 = t52 * t418;
+        let t542 = t41 * t405;
+        let t543 = nalgebra::convert::<f64, T>(11.171002_f64) * t499;
+        let t544 = t503;
+        let t545 = t543 - t540 - t541 - t542 - t544;
+        let t546 = t52 * t407;
+        let t547 = t46 * t405;
+        let t548 = nalgebra::convert::<f64, T>(7.943002_f64) * t414;
+        let t549 = t355 - t408 - t339 - t356 - t358 - t546 - t547 + t488 - t496 - t548;
+        let t550 = t106 * t11.1 * t545 - t524 * t11.0 * t549;
+        let t551 = t106 * t10.0 * t539 + t10.1 * t550;
+        let t552 = t106 * t11.0 * t545 + t106 * t11.1 * t549;
+        let t553 = t39 * t420 + t34 * t430 + (t34 * t430 + t39 * t420);
+        let t554 = t45 * t430;
+        let t555 = t34 * t415;
+        let t556 = t357;
         (
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+            t527,
             t528,
             t529,
             t530,
@@ -18560,13 +18760,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t554,
             t555,
             t556,
-            t557,
-            t558,
-            t559,
-            t560,
         )
     };
     let (
+        t557,
+        t558,
+        t559,
+        t560,
         t561,
         t562,
         t563,
@@ -18598,51 +18798,47 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t589,
         t590,
         t591,
-        t592,
-        t593,
     ) = {
-        let t561 = t558 - t557 + t559 + t560;
-        let t562 = (t103 * t29 * (t536 - t537 + t538 + t539 - t540 - t541 + t554 - t531)
-            - t112 * nu[4] * t11.1 * t11.0 * t222 + t26 * nu[4] * t28 * t219
-            - t112 * nu[4] * t27 * t219
-            - t112 * t11.1 * t11.0
-                * (t13 * t551
-                    - ((t14.1 * t534 - nu[5] * t14.0 * t199 + nu[5] * t14.1 * t200
-                        + t14.0 * t517))));
-        let t563 = t556 - t562;
-        let t564 = nu[3] * t10.0 * t227;
-        let t565 = t10.1 * t561;
-        let t566 = nu[3] * t10.1 * t228;
-        let t567 = t10.0 * t552;
-        let t568 = (nu[10] * t23.1 * t111 + t23.0 * t430 - t114 * nu[10] * t23.0
-            + nu[3] * t10.1 * t227 + t10.0 * t561 - nu[3] * t10.0 * t228 + t10.1 * t552);
-        let t569 = t227 * t375;
-        let t570 = t228 * t375;
-        let t571 = t552;
-        let t572 = t11.1 * t216 * t375;
-        let t573 = t11.0 * t219 * t375;
-        let t574 = t11.1 * t219 * t375;
-        let t575 = t11.0 * t217 * t375;
-        let t576 = t11.0 * t215 * t375;
-        let t577 = t11.1 * t215 * t375;
-        let t578 = t11.1 * t218 * t375;
-        let t579 = nu[4] * t221;
-        let t580 = nu[4] * t220;
-        let t581 = t11.0 * t218 * t375;
-        let t582 = nu[4] * t213;
-        let t583 = nu[4] * t214;
-        let t584 = t11.1 * t214 * t375 - ((t11.0 * t213 * t375 - t11.1 * t214 * t375))
-            - t11.0 * t213 * t375;
-        let t585 = t195 * t378;
-        let t586 = t198 * t377;
-        let t587 = t198 * t378;
-        let t588 = t196 * t377;
-        let t589 = t194 * t377;
-        let t590 = t194 * t378;
-        let t591 = t197 * t378;
-        let t592 = t200 * t379;
-        let t593 = t199 * t379;
+        let t557 = nalgebra::convert::<f64, T>(7.943002_f64) * t491;
+        let t558 = t495;
+        let t559 = t557 - t554 - t555 - t556 - t558;
+        let t560 = t45 * t420;
+        let t561 = t39 * t415;
+        let t562 = nalgebra::convert::<f64, T>(4.356002_f64) * t427;
+        let t563 = t348 - t421 - t340 - t349 + t353 - t560 - t561 + t480 + t486 - t562;
+        let t564 = t106 * t13.1 * t559 - t524 * t13.0 * t563;
+        let t565 = t106 * t11.0 * t553 + t11.1 * t564;
+        let t566 = t106 * t13.0 * t559 + t106 * t13.1 * t563;
+        let t567 = t10.1 * t565 + t10.0 * t566;
+        let t568 = t11.0 * t564 - t524 * t11.1 * t553;
+        let t569 = t26 * t442 - t32 * t431 - ((t32 * t431 - t26 * t442));
+        let t570 = t38 * t442;
+        let t571 = t26 * t428;
+        let t572 = nalgebra::convert::<f64, T>(4.356002_f64) * t457;
+        let t573 = t485;
+        let t574 = t350 + t351 - t570 - t571 - t572 + t573;
+        let t575 = t38 * t431;
+        let t576 = t32 * t428;
+        let t577 = nalgebra::convert::<f64, T>(3.131002_f64) * t439;
+        let t578 = t345 - t432 - t341 + t346 + t575 - t576 + t470 - t478 - t577;
+        let t579 = t106 * t15.1 * t574 - t524 * t15.0 * t578;
+        let t580 = t13.1 * t579 - t524 * t13.0 * t569;
+        let t581 = t106 * t15.0 * t574 + t106 * t15.1 * t578;
+        let t582 = t11.1 * t580 - t11.0 * t581;
+        let t583 = t106 * t13.1 * t569 + t13.0 * t579;
+        let t584 = t10.1 * t582 + t10.0 * t583;
+        let t585 = t11.0 * t580 + t11.1 * t581;
+        let t586 = t23 * t452 - t37 * t443 - ((t24 * t443 - t23 * t452));
+        let t587 = t31 * t452;
+        let t588 = t23 * t440;
+        let t589 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t473;
+        let t590 = t477;
+        let t591 = t589 - t587 - t588 - t590;
         (
+            t557,
+            t558,
+            t559,
+            t560,
             t561,
             t562,
             t563,
@@ -18674,11 +18870,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t589,
             t590,
             t591,
-            t592,
-            t593,
         )
     };
     let (
+        t592,
+        t593,
         t594,
         t595,
         t596,
@@ -18713,40 +18909,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t625,
         t626,
     ) = {
-        let t594 = t197 * t377;
-        let t595 = t192 * t379;
-        let t596 = t193 * t379;
-        let t597 = t193 * t378 + t192 * t377 + (t192 * t377 + t193 * t378);
-        let t598 = t175 * t383;
-        let t599 = t178 * t381;
-        let t600 = t178 * t383;
-        let t601 = t176 * t381;
-        let t602 = t174 * t381;
-        let t603 = t174 * t383;
-        let t604 = t177 * t383;
-        let t605 = t180 * t384;
-        let t606 = t179 * t384;
-        let t607 = t177 * t381;
-        let t608 = t172 * t384;
-        let t609 = t173 * t384;
-        let t610 = t475;
-        let t611 = t173 * t383 + t172 * t381 + (t172 * t381 + t173 * t383);
-        let t612 = t152 * t386;
-        let t613 = t155 * t385;
-        let t614 = t155 * t386;
-        let t615 = t153 * t385;
-        let t616 = t151 * t385;
-        let t617 = t151 * t386;
-        let t618 = t154 * t386;
-        let t619 = t157 * t387;
-        let t620 = t156 * t387;
-        let t621 = t154 * t385;
-        let t622 = t149 * t387;
-        let t623 = t150 * t387;
-        let t624 = t149 * t385 - t150 * t386 - ((t150 * t386 - t149 * t385));
-        let t625 = t135 * t389;
-        let t626 = t138 * t388;
+        let t592 = t31 * t443;
+        let t593 = t24 * t440;
+        let t594 = t474 * t449;
+        let t595 = t343 - t444 - t342 - t592 + t593 + t461 - t468 - t594;
+        let t596 = t106 * t17.1 * t591 - t524 * t17.0 * t595;
+        let t597 = t106 * t15.0 * t586 + t15.1 * t596;
+        let t598 = t106 * t17.0 * t591 + t106 * t17.1 * t595;
+        let t599 = t13.1 * t597 - t13.0 * t598;
+        let t600 = t15.0 * t596 - t524 * t15.1 * t586;
+        let t601 = t11.1 * t599 - t11.0 * t600;
+        let t602 = t13.0 * t597 + t13.1 * t598;
+        let t603 = t10.1 * t601 + t10.0 * t602;
+        let t604 = t11.0 * t599 + t11.1 * t600;
+        let t605 = t19 * t463 - t29 * t453 - ((t21 * t453 - t81 * t463));
+        let t606 = t21 * t450;
+        let t607 = t455 - t454 + t606;
+        let t608 = t451 * t463;
+        let t609 = t467;
+        let t610 = t466 - t464 - t608 - t609;
+        let t611 = t106 * t20.1 * t610 - t524 * t20.0 * t607;
+        let t612 = t106 * t17.0 * t605 + t17.1 * t611;
+        let t613 = t106 * t20.1 * t607 + t106 * t20.0 * t610;
+        let t614 = t15.1 * t612 + t15.0 * t613;
+        let t615 = t17.0 * t611 - t524 * t17.1 * t605;
+        let t616 = t13.1 * t614 - t13.0 * t615;
+        let t617 = t15.0 * t612 - t15.1 * t613;
+        let t618 = t11.1 * t616 - t11.0 * t617;
+        let t619 = t13.0 * t614 + t13.1 * t615;
+        let t620 = t10.1 * t618 + t10.0 * t619;
+        let t621 = t11.0 * t616 + t11.1 * t617;
+        let t622 = t6 * t380;
+        let t623 = nalgebra::convert::<f64, T>(1.670001_f64) * t393;
+        let t624 = t395;
+        let t625 = t622 + t623 + t624;
+        let t626 = t91 * t380;
         (
+            t592,
+            t593,
             t594,
             t595,
             t596,
@@ -18816,42 +19016,55 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t657,
         t658,
         t659,
+        t660,
     ) = {
-        let t627 = t138 * t389;
-        let t628 = t136 * t388;
-        let t629 = t134 * t388;
-        let t630 = t134 * t389;
-        let t631 = t137 * t389;
-        let t632 = t140 * t390;
-        let t633 = t139 * t390;
-        let t634 = t137 * t388;
-        let t635 = t132 * t390;
-        let t636 = t146 * t390;
-        let t637 = t132 * t388 - t133 * t389 - ((t146 * t389 - t132 * t388));
-        let t638 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t391;
-        let t639 = t129 * t391;
-        let t640 = t122 * t393;
-        let t641 = t125 * t393;
-        let t642 = t119 * t392;
-        let t643 = t642 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t391
-            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t393;
-        let t644 = t421 - t419 + t641;
-        let t645 = t641 - ((t421 - t419));
-        let t646 = t88 * t391 - t89 * t392 - ((t125 * t392 - t295 * t391));
-        let t647 = t111 * t395;
-        let t648 = t114 * t395;
-        let t649 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t395;
-        let t650 = t99 * t24.0 * t395;
-        let t651 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
-        let t652 = t105 * nu[11];
-        let t653 = t104 * t24.1 * t395;
-        let t654 = t423 - t425 + t652;
-        let t655 = t652 - ((t423 - t425));
-        let t656 = t105 * t24.1 * t395 - ((t97 * t24.0 * t395 - t98 * t24.1 * t395))
-            - t325 * t24.0 * t395;
-        let t657 = t7 * t656;
-        let t658 = t9 * nu[1] * t10.0 + nu[0] * t10.1;
-        let t659 = nu[0] * t10.0;
+        let t627 = nalgebra::convert::<f64, T>(1.050001_f64) * t378;
+        let t628 = t335 - t334 - t626 + t385 - t389 - t627;
+        let t629 = t4 * t3.1 * t380 - ((t2 * t3.0 * t380 - t379 * t3.1 * t380))
+            - t93 * t3.0 * t380;
+        let t630 = t4 * nu[11];
+        let t631 = t381 - t382 + t630;
+        let t632 = t7 * t3.0 * t380;
+        let t633 = t388;
+        let t634 = t632 - t386 - t387 - t633;
+        let t635 = t106 * t3.1 * t634 - t524 * t3.0 * t631;
+        out1[0] = nu[3] * (t106 * t8.1 * t523 - t524 * t8.0 * t527)
+            - t106 * nu[1] * (t333 + t375 + (t390 - t376 + t396 + t513 + t518))
+            + nu[4] * (t8.1 * t538 - t524 * t8.0 * t528)
+            + nu[5] * (t8.1 * t551 - t8.0 * t552) + nu[6] * (t8.1 * t567 - t8.0 * t568)
+            + nu[7] * (t8.1 * t584 - t8.0 * t585) + nu[8] * (t8.1 * t603 - t8.0 * t604)
+            + nu[9] * (t8.1 * t620 - t8.0 * t621)
+            - nu[10] * (t106 * t0.1 * t625 + t524 * t0.0 * t628)
+            + nu[11] * (t0.1 * t635 - t524 * t0.0 * t629);
+        let t636 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
+            * t3.1 * t3.0
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t97
+            - t98 * nu[11] * t96);
+        let t637 = t100 * t336;
+        let t638 = nu[10] * t0.0 * t6;
+        let t639 = t0.1 * t336;
+        let t640 = t91 * nu[10] * t0.1;
+        let t641 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t20.1
+            * t20.0;
+        let t642 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
+        let t643 = t642 * nu[9] * t114;
+        let t644 = t116 * nu[9] * t113;
+        let t645 = t120 * t344;
+        let t646 = t106 * (t644 - t641 - t643 + t645);
+        let t647 = t128 * nu[8] * t17.1 * t17.0 * t127;
+        let t648 = t644 - t641 - t643 - nalgebra::convert::<f64, T>(0.176_f64) * t344;
+        let t649 = t106 * t126 * t648;
+        let t650 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t651 = t650 * nu[8] * t125 * t133;
+        let t652 = t128 * nu[8] * t124 * t133;
+        let t653 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t654 = t653 * nu[9] * t20.0 + t131 * nu[9] * t20.1;
+        let t655 = t650 * t17.1 * t17.0 * t654;
+        let t656 = (t649 - t647 + t651 - t652 + t655);
+        let t657 = (t644 - t641 - t643);
+        let t658 = t106 * (t645 - t657 + t646 - t647 + t649 + t651 - t652 + t655);
+        let t659 = t128 * nu[7] * t15.1 * t15.0 * t145;
+        let t660 = t645 - t657;
         (
             t627,
             t628,
@@ -18886,10 +19099,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t657,
             t658,
             t659,
+            t660,
         )
     };
     let (
-        t660,
         t661,
         t662,
         t663,
@@ -18922,42 +19135,54 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t690,
         t691,
         t692,
+        t693,
+        t694,
+        t695,
     ) = {
-        let t660 = t374 - t659;
-        let t661 = t11.1 * t658;
-        let t662 = t661 - t376;
-        let t663 = nu[2] * t11.1 + t11.0 * t658;
-        let t664 = t13 * nu[4] - t376 + t661;
-        let t665 = t374 + t13 * t11.0 * t375 - t659;
-        let t666 = t14.1 * t665;
-        let t667 = t14.1 * t664 + t14.0 * t665;
-        let t668 = t14.0 * t664;
-        let t669 = t666 - t668;
-        let t670 = t15 * t379 + t666 - t668;
-        let t671 = t663 - t16 * t378;
-        let t672 = t17.1 * t667;
-        let t673 = t17.0 * t671;
-        let t674 = t17.1 * t671;
-        let t675 = t672 + t673;
-        let t676 = t17.0 * t667;
-        let t677 = t674 - t676;
-        let t678 = t672 - t170 * t384 + t673;
-        let t679 = t674 - t16 * t384 - t676;
-        let t680 = t18 * t381 + t15 * t383 - t670;
-        let t681 = t19.1 * t678 - t19.0 * t680;
-        let t682 = t19.1 * t680 + t19.0 * t678;
-        let t683 = t20.1 * t679;
-        let t684 = t20.1 * t681 + t20.0 * t679;
-        let t685 = t20.0 * t681;
-        let t686 = t683 - t685;
-        let t687 = t9 * t390 + t683 - t685;
-        let t688 = t682 - t25 * t389;
-        let t689 = t21.1 * t684 + t21.0 * t688;
-        let t690 = t21.1 * t688 - t21.0 * t684;
-        let t691 = nu[0] * t23.1 - t22 * nu[1] * t23.0;
-        let t692 = nu[0] * t23.0;
+        let t661 = t646 - t647 + t649 + t651 - t652 + t655 - t660;
+        let t662 = t106 * t144 * t661;
+        let t663 = t650 * nu[7] * t143 * t157;
+        let t664 = t128 * nu[7] * t142 * t157;
+        let t665 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t114;
+        let t666 = t148 * nu[9] * t113;
+        let t667 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t20.1
+            * t20.0;
+        let t668 = t150 * t352;
+        let t669 = t666 - t665 + t667 - t668;
+        let t670 = t131 * nu[9] * t20.0 - t130 * nu[9] * t20.1;
+        let t671 = t17.1 * t669 - nu[8] * t17.0 * t151 - nu[8] * t17.1 * t155
+            + t17.0 * t670;
+        let t672 = t650 * t15.1 * t15.0 * t671;
+        let t673 = t159 * t357;
+        let t674 = t166 * t354;
+        let t675 = t106
+            * (t646 - t656 + t658 - t659 + t662 - t663 + t664 + t672 + t673 - t674);
+        let t676 = t128 * nu[6] * t13.1 * t13.0 * t173;
+        let t677 = t658 - t659 + t662 - t663 + t664 + t672 + t673
+            - ((t646 - t656 - t674));
+        let t678 = t106 * t172 * t677;
+        let t679 = t650 * nu[6] * t171 * t184;
+        let t680 = t128 * nu[6] * t170 * t184;
+        let t681 = nu[8] * t125 * t127;
+        let t682 = nu[8] * t124 * t127;
+        let t683 = t17.1 * t17.0 * t648;
+        let t684 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t685 = t684 * nu[8] * t17.1 * t17.0 * t133;
+        let t686 = t126 * t654;
+        let t687 = t682 - t681 + t683 - t685 - t686;
+        let t688 = nu[8] * t17.1 * t151 + t17.0 * t669 - nu[8] * t17.0 * t155
+            - t17.1 * t670;
+        let t689 = t15.1 * t687 - nu[7] * t15.0 * t176 - nu[7] * t15.1 * t179
+            + t15.0 * t688 - t181 * t354 + t183 * t357;
+        let t690 = t128 * t13.1 * t13.0 * t689;
+        let t691 = (t678 - t676 + t679 - t680 - t690);
+        let t692 = t192 * t359;
+        let t693 = (t662 - t659 - t663 + t664 + t672);
+        let t694 = t106
+            * (t658 - t693 + t673 - t674 + t675 - t676 + t678 + t679 - t680 - t690
+                + t692);
+        let t695 = t128 * nu[5] * t11.1 * t11.0 * t199;
         (
-            t660,
             t661,
             t662,
             t663,
@@ -18990,12 +19215,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t690,
             t691,
             t692,
+            t693,
+            t694,
+            t695,
         )
     };
     let (
-        t693,
-        t694,
-        t695,
         t696,
         t697,
         t698,
@@ -19026,46 +19251,60 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t723,
         t724,
         t725,
+        t726,
+        t727,
+        t728,
+        t729,
+        t730,
     ) = {
-        let t693 = t394 + t692;
-        let t694 = nalgebra::convert::<f64, T>(0.08_f64) * t395 - t394 - t692;
-        let t695 = t24.1 * t691 - nu[2] * t24.0;
-        let t696 = t49 * t660;
-        let t697 = t338 * t663;
-        let t698 = t340 * t663;
-        let t699 = t341 * t669;
-        let t700 = t342 * t670;
-        let t701 = t343 * t677;
-        let t702 = t72 * t679;
-        let t703 = t344 * t682;
-        let t704 = t3 * t679;
-        let t705 = t347 * t682;
-        let t706 = t348 * t686;
-        let t707 = t125 * t687;
-        let t708 = t90 * t689;
-        let t709 = t88 * t687;
-        let t710 = t91 * t391 - t93 * t392 - t418 + t707 - t129 * t690;
-        let t711 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t392 - t93 * t391
-            - t95 * t393 + t708 + t709;
-        let t712 = t421 + t5 * t689;
-        let t713 = t5 * t690;
-        let t714 = t713 - ((t90 * t391 - t420));
-        let t715 = (t88 * t392 + t125 * t391) + t349 * t687;
-        let t716 = t99 * t695;
-        let t717 = t325 * t694;
-        let t718 = t8 * (nu[2] * t24.1 + t24.0 * t691);
-        let t719 = (t114 * t24.0 * t395 + t424) - t718;
-        let t720 = t24.1 * (t8 * t695 - t425);
-        let t721 = t24.0 * t719;
-        let t722 = t96 * t395 + (t325 * t24.1 * t395 + t98 * t24.0 * t395) - t6 * t693
-            + t8 * t694;
-        let t723 = t23.0 * (t6 * t691 + t720 - t721);
-        let t724 = t23.1 * t722;
-        let t725 = t21.1 * t710;
+        let t696 = t675 - t676 + t678 + t679 - t680 - t690
+            - ((t658 - t693 + t673 - t674 + t692));
+        let t697 = t106 * t198 * t696;
+        let t698 = t650 * nu[5] * t197 * t209;
+        let t699 = t128 * nu[5] * t196 * t209;
+        let t700 = t202 * t362;
+        let t701 = (nu[7] * t142 * t145 - nu[7] * t143 * t145 + t15.1 * t15.0 * t661
+            + t684 * nu[7] * t15.1 * t15.0 * t157 - t144 * t671);
+        let t702 = t701 + t700;
+        let t703 = (nu[7] * t15.1 * t176 + t15.0 * t687 - nu[7] * t15.0 * t179
+            - t15.1 * t688);
+        let t704 = t206 * t362;
+        let t705 = t704 - t703;
+        let t706 = (nu[6] * t13.0 * t203 + t13.1 * t702 + nu[6] * t13.1 * t207
+            + t13.0 * t705) - t700;
+        let t707 = t128 * t11.1 * t11.0 * t706;
+        let t708 = t211 * t371;
+        let t709 = t106
+            * (t675 - t691 + t692 + t694 - t695 + t697 + t698 - t699 - t707 + t708);
+        let t710 = t675 - t691 + t692;
+        let t711 = nu[6] * t171 * t173;
+        let t712 = nu[6] * t170 * t173;
+        let t713 = t13.1 * t13.0 * t677;
+        let t714 = t684 * nu[6] * t13.1 * t13.0 * t184;
+        let t715 = t172 * t689;
+        let t716 = t202 * t371;
+        let t717 = t712 - t711 + t713 - t714 + t715 - t716;
+        let t718 = nu[6] * t13.1 * t203 - t13.0 * t702 - nu[6] * t13.0 * t207
+            + t13.1 * t705;
+        let t719 = (t106 * t221 * (t694 - t695 + t697 + t698 - t699 - t707 + t708 - t710)
+            - t128 * nu[4] * t10.1 * t10.0 * t222 + t650 * nu[4] * t220 * t230
+            - t128 * nu[4] * t219 * t230
+            - t128 * t10.1 * t10.0
+                * (t229 * t364
+                    - ((t11.1 * t717 - nu[5] * t11.0 * t224 + nu[5] * t11.1 * t227
+                        + t11.0 * t718))));
+        let t720 = nu[3] * t8.0 * t55;
+        let t721 = t8.1 * t373;
+        let t722 = nu[3] * t8.1 * t59;
+        let t723 = t8.0 * t374;
+        let t724 = t709 - t719;
+        let t725 = nu[5] * t197 * t199;
+        let t726 = nu[5] * t196 * t199;
+        let t727 = t11.1 * t11.0 * t696;
+        let t728 = t684 * nu[5] * t11.1 * t11.0 * t209;
+        let t729 = t198 * t706;
+        let t730 = t10.1 * t213 * t397;
         (
-            t693,
-            t694,
-            t695,
             t696,
             t697,
             t698,
@@ -19096,14 +19335,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t723,
             t724,
             t725,
+            t726,
+            t727,
+            t728,
+            t729,
+            t730,
         )
     };
     let (
-        t726,
-        t727,
-        t728,
-        t729,
-        t730,
         t731,
         t732,
         t733,
@@ -19132,58 +19371,54 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t756,
         t757,
         t758,
+        t759,
+        t760,
+        t761,
+        t762,
+        t763,
+        t764,
+        t765,
     ) = {
-        let t726 = t21.0 * t711;
-        let t727 = t21.1 * t712;
-        let t728 = t21.0 * t712;
-        let t729 = t21.1 * t714;
-        let t730 = t21.0 * t714;
-        let t731 = t414 + t415 - t416 - t705 + t706 + t725 - t726;
-        let t732 = t85 * t388 + t83 * t389 - t87 * t390 - t81 * t684 - t80 * t682
-            - ((t92 * t393 - t94 * t391 - t95 * t392 + t88 * t690 + t125 * t689))
-            - t25 * (t728 + t729);
-        let t733 = t4 * t684 - t417 + t727 - t730;
-        let t734 = (t81 * t388 + nalgebra::convert::<f64, T>(0.09996_f64) * t390)
-            + t4 * t686 + t715;
-        let t735 = t20.1 * t731;
-        let t736 = t20.0 * t732;
-        let t737 = t20.1 * t733;
-        let t738 = t20.0 * t733;
-        let t739 = t20.1 * t734;
-        let t740 = t20.0 * t734;
-        let t741 = t409 + t410 - t411 + t702 - t703 + t735 - t736;
-        let t742 = t79 * t387 - t77 * t385 - t75 * t386 - t73 * t681 + t345 * t679
-            - ((t84 * t390 - t86 * t388 - t87 * t389 + t80 * t686 + t347 * t684
-                + t21.0 * t710 + t21.1 * t711 + t25 * t715));
-        let t743 = t3 * t681 - t412 + t737 - t740;
-        let t744 = (t345 * t387 - t73 * t385) + t3 * t682
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t682
-                - ((t80 * t389 + t347 * t388)) + t728 + t729);
-        let t745 = t19.1 * t741;
-        let t746 = t19.0 * t742;
-        let t747 = t19.1 * t743;
-        let t748 = t19.0 * t744;
-        let t749 = t19.0 * t743 - t19.1 * t744;
-        let t750 = t170 * t749;
-        let t751 = t405 + t406 + t407 - t700 - t701 + t745 - t746 - t750;
-        let t752 = t68 * t381 + t66 * t383 - t70 * t384 - t78 * t385 - t79 * t386
-            + t76 * t387 + t64 * t675 - t62 * t670 + t71 * t682 - t346 * t681
-            + t20.0 * t731 + t20.1 * t732 - t16 * t749;
-        let t753 = t2 * t675 - t408 + t747 + t748;
-        let t754 = t2 * t677
-            - ((t64 * t381 + nalgebra::convert::<f64, T>(0.1908284_f64) * t384)) - t413
-            + t704 + t738 + t739;
-        let t755 = (t62 * t383 + t342 * t381)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t670 - t749;
-        let t756 = t17.1 * t751;
-        let t757 = t17.0 * t752;
-        let t758 = t17.1 * t753;
+        let t731 = t10.0 * t230 * t397;
+        let t732 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t107 + t195 - t320
+            + t212;
+        let t733 = t10.1 * t732 * t397;
+        let t734 = nu[4] * t246;
+        let t735 = t58 * t404;
+        let t736 = t48 * t516;
+        let t737 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t738 = t109 * t430;
+        let t739 = t174 * t420;
+        let t740 = t201 * t415;
+        let t741 = t500 * t437;
+        let t742 = t416 * t491;
+        let t743 = t110 * t442;
+        let t744 = t146 * t431;
+        let t745 = t175 * t428;
+        let t746 = t27 * t448;
+        let t747 = t429 * t457;
+        let t748 = t111 * t452;
+        let t749 = t129 * t443;
+        let t750 = t147 * t440;
+        let t751 = t482 * t457;
+        let t752 = t441 * t473;
+        let t753 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t754 = t130 * t450;
+        let t755 = t21 * t475;
+        let t756 = t753 * t463 - t149 * t453 - t754 + t755 - t451 * t465;
+        let t757 = t20.1 * t756;
+        let t758 = t462 * t459;
+        let t759 = t19 * t475;
+        let t760 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t453 - t149 * t463
+            - t153 * t450 + t758 + t759;
+        let t761 = t20.0 * t760;
+        let t762 = t748 + t749 - t750 - t751 + t752 + t757 - t761;
+        let t763 = t17.1 * t762;
+        let t764 = t129 * t452 + t119 * t443 - t152 * t440 - t28 * t449 - t18 * t457
+            - ((t331 * t450 - t130 * t463 - t153 * t453 + t19 * t465 + t21 * t459))
+            - t150 * (t483 + t484);
+        let t765 = t17.0 * t764;
         (
-            t726,
-            t727,
-            t728,
-            t729,
-            t730,
             t731,
             t732,
             t733,
@@ -19212,16 +19447,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t756,
             t757,
             t758,
+            t759,
+            t760,
+            t761,
+            t762,
+            t763,
+            t764,
+            t765,
         )
     };
     let (
-        t759,
-        t760,
-        t761,
-        t762,
-        t763,
-        t764,
-        t765,
         t766,
         t767,
         t768,
@@ -19248,60 +19483,69 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t789,
         t790,
         t791,
+        t792,
+        t793,
+        t794,
+        t795,
+        t796,
+        t797,
+        t798,
+        t799,
+        t800,
     ) = {
-        let t759 = t17.0 * t753;
-        let t760 = t17.1 * t754;
-        let t761 = t17.0 * t754;
-        let t762 = t57 * t378 - t59 * t377 - t61 * t379 - t55 * t667 - t53 * t663
-            - ((t69 * t381 - t70 * t383 + t67 * t384 - t62 * t677 - t342 * t675
-                - ((t19.0 * t741 + t19.1 * t742)) - t16 * (t704 - t413 + t738 + t739)
-                - t170 * (t747 + t748))) - t16 * (t759 + t760);
-        let t763 = t1 * t667 - t404 + t758 - t761;
-        let t764 = (t55 * t377 + nalgebra::convert::<f64, T>(0.08877_f64) * t379)
-            + t1 * t669 - t755;
-        let t765 = t14.1 * (t401 - t402 - t403 + t698 + t699 + t756 - t757);
-        let t766 = t14.0 * t762;
-        let t767 = t14.1 * t763;
-        let t768 = t14.0 * t763;
-        let t769 = t14.1 * t764;
-        let t770 = t14.0 * t764;
-        let t771 = t12 * (t768 + t769);
-        let t772 = (t339 * nu[4] - t338 * t11.0 * t375) + t0 * t663
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t663
-                - ((t53 * t378 - t340 * t377)) + t759 + t760);
-        let t773 = t11.1 * (t0 * t662 - t400 + t767 - t770);
-        let t774 = t11.0 * t772;
-        let t775 = t47 * t375 - ((t339 * t11.1 * t375 - t49 * t11.0 * t375)) + t768
-            + t769 + nalgebra::convert::<f64, T>(5.616_f64) * t660;
-        let t776 = t10.0
-            * (nalgebra::convert::<f64, T>(4.97_f64) * t658 - t396 + t773 + t774);
-        let t777 = t10.1 * t775;
-        let t778 = nalgebra::convert::<f64, T>(16.787002_f64) * t660;
-        let t779 = t775;
-        let t780 = t778 - t569 - t571 - t779;
-        let t781 = t569 + t571 + (t778 - t779);
-        let t782 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t658;
-        let t783 = t558 - t396 - t557 + t559 + t560 - t570 + t773 + t774 - t782;
-        let t784 = t558 - t557 + t559 + t560 - t570 - ((t773 - t396 + t774 - t782));
-        let t785 = t215 * t662;
-        let t786 = t215 * t663;
-        let t787 = nalgebra::convert::<f64, T>(11.817002_f64) * t663;
-        let t788 = t213 * t660;
-        let t789 = t214 * t660;
-        let t790 = (t337 * t11.0 * t375
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t11.1 * t375
-            + t52 * nu[4] + t50 * t662 + t339 * t660
-            - ((t58 * t379 - t60 * t377 - t61 * t378 + t53 * t669 - t340 * t667
-                + t17.0 * t751 + t17.1 * t752 - t16 * t755)));
-        let t791 = t772;
+        let t766 = t743 + t744 - t745 + t746 - t747 + t763 - t765;
+        let t767 = t15.1 * t766;
+        let t768 = t177 * t428 - t146 * t442 - t136 * t431 - t36 * t439 + t481 * t448
+            - ((t137 * t440 - t147 * t452 - t152 * t443 + t18 * t473 + t482 * t449
+                + t20.0 * t756 + t20.1 * t760 + t150 * t476));
+        let t769 = t15.0 * t768;
+        let t770 = t181 * t501;
+        let t771 = t738 + t739 + t740 - t741 - t742 + t767 - t769 - t770;
+        let t772 = t174 * t430 + t162 * t420 - t204 * t415 - t175 * t442 - t177 * t431
+            + t163 * t428 + t43 * t427 - t14 * t437 + t16 * t457 - t489 * t439
+            + t17.0 * t762 + t17.1 * t764 - t202 * t501;
+        let t773 = (t737 * t10.0 * t397
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t10.1 * t397
+            + t243 * nu[4] + t56 * t404 + t507 * t516
+            - ((t214 * t405 - t223 * t418 - t225 * t407 + t12 * t499 - t508 * t414
+                + t13.0 * t771 + t13.1 * t772 - t202 * t502)));
+        let t774 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t10.0 * t397;
+        let t775 = t737 * t10.1 * t397;
+        let t776 = t241 * nu[4];
+        let t777 = (nu[5] * t11.1 * t224 + t11.0 * t717 + nu[5] * t11.0 * t227
+            - t11.1 * t718);
+        let t778 = t229 * t374;
+        let t779 = t10.1 * t230 * t397;
+        let t780 = t10.0 * t217 * t397;
+        let t781 = nu[4] * t242;
+        let t782 = t10.0 * t732 * t397;
+        let t783 = t49 * t516;
+        let t784 = t506 * t424;
+        let t785 = t108 * t418;
+        let t786 = t200 * t407;
+        let t787 = t223 * t405;
+        let t788 = t508 * t424;
+        let t789 = t406 * t499;
+        let t790 = t13.1 * t771;
+        let t791 = t13.0 * t772;
+        let t792 = t11.1 * (t785 - t786 - t787 + t788 + t789 + t790 - t791);
+        let t793 = t187 * t407 - t200 * t418 - t225 * t405 - t50 * t414 - t12 * t424
+            - ((t201 * t430 - t204 * t420 + t189 * t415 - t14 * t491 - t500 * t427
+                - ((t15.0 * t766 + t15.1 * t768)) - t202 * (t492 - t490 + t493 + t494)
+                - t181 * (t480 + t486))) - t202 * (t509 + t510);
+        let t794 = t11.0 * t793;
+        let t795 = t249 * (t514 + t515);
+        let t796 = t58 * t424;
+        let t797 = t53 * t516;
+        let t798 = t106 * t10.0
+            * (t726 - t725 + t727 - t728 + t729 - t730 + t731 - t733 - t734 + t735 - t736
+                - t773)
+            + t106 * t10.1
+                * (t775 - t774 + t776 - t777 + t778 - t779 + t780 + t781 + t782 - t783
+                    + t784 + t792 - t794 - t795 - t796 + t797);
+        let t799 = t186 * t407;
+        let t800 = t209 * t418;
         (
-            t759,
-            t760,
-            t761,
-            t762,
-            t763,
-            t764,
-            t765,
             t766,
             t767,
             t768,
@@ -19328,18 +19572,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t789,
             t790,
             t791,
+            t792,
+            t793,
+            t794,
+            t795,
+            t796,
+            t797,
+            t798,
+            t799,
+            t800,
         )
     };
     let (
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
-        t800,
         t801,
         t802,
         t803,
@@ -19364,72 +19608,58 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t822,
         t823,
         t824,
+        t825,
+        t826,
+        t827,
+        t828,
+        t829,
+        t830,
+        t831,
+        t832,
+        t833,
+        t834,
+        t835,
     ) = {
-        let t792 = t520 + t521 - t522 + t523 + t576 - t582 - t787 + t791;
-        let t793 = t520 + t521 - t522 + t523 - t582 - ((t576 - t787 + t791));
-        let t794 = nalgebra::convert::<f64, T>(11.171002_f64) * t662;
-        let t795 = t548 - t400 - t547 - t549 - t550 + t577 + t583 + t767 - t770 - t794;
-        let t796 = t548 - t547 - t549 - t550 + t583
-            - ((t577 - t400 + t767 - t770 - t794));
-        let t797 = t103 * t11.0
-            * (t543 - t542 + t544 - t545 + t546 - t572 + t573 - t578 - t579 + t785 - t788
-                - t790)
-            + t103 * t11.1
-                * (t398 - t397 + t399 - t553 + t555 - t574 + t575 + t580 + t581 - t696
-                    + t697 + t765 - t766 - t771 - t786 + t789);
-        let t798 = t103 * t11.1 * t792 - t352 * t11.0 * t795;
-        let t799 = t103 * t11.1 * t793 - t352 * t11.0 * t796;
-        let t800 = (t103 * t11.0
-            * (t543 - t542 + t544 - t545 + t546 - t578 - t579 - t788
-                - ((t573 - t572 + t785 - t790)))
-            + t103 * t11.1
-                * (t555 - t553 + t580 + t581 + t789
-                    - ((t398 - t397 + t399 - t574 + t575 - t696 + t697 + t765 - t766
-                        - t771 - t786))));
-        let t801 = t194 * t667;
-        let t802 = t194 * t669;
-        let t803 = nalgebra::convert::<f64, T>(11.171002_f64) * t669;
-        let t804 = t192 * t663;
-        let t805 = t193 * t663;
-        let t806 = t762;
-        let t807 = t764;
-        let t808 = t513 - t512 + t514 - t515 + t516 - t533 + t585 - t586 + t591 + t592
-            + t801 - t804 - t806;
-        let t809 = t513 - t512 + t514 - t515 + t516 - t533 + t591 + t592 - t804
-            - ((t585 - t586 + t801 - t806));
-        let t810 = t401 - t402 - t403 - t529 + t587 - t588 + t593 - t594 + t698 + t699
-            + t756 - t757 + t802 - t805;
-        let t811 = t593 - t529 - t594 - t805
-            - ((t401 - t402 - t403 + t587 - t588 + t698 + t699 + t756 - t757 + t802));
-        let t812 = t803 - t496 - t589 - t595 - t807;
-        let t813 = t496 + t595 + (t803 - t589 - t807);
-        let t814 = nalgebra::convert::<f64, T>(7.943002_f64) * t667;
-        let t815 = t519 - t404 - t518 - t524 - t525 - t590 - t596 + t758 - t761 - t814;
-        let t816 = t519 - t518 - t524 - t525 - t596
-            - ((t758 - t404 - t590 - t761 - t814));
-        let t817 = t103 * t14.1 * t812 - t352 * t14.0 * t815;
-        let t818 = t103 * t14.0 * t812 + t103 * t14.1 * t815;
-        let t819 = t103 * t14.1 * t813 + t352 * t14.0 * t816;
-        let t820 = t103 * t14.1 * t816 - t103 * t14.0 * t813;
-        let t821 = t11.0 * (t103 * t14.1 * t808 - t352 * t14.0 * t810 - t12 * t818)
-            - t352 * t11.1 * t531;
-        let t822 = t103 * t11.0 * t597 + t11.1 * t817;
-        let t823 = (t11.0 * (t103 * t14.1 * t809 - t352 * t14.0 * t811 - t12 * t820)
-            - t352 * t11.1
-                * (t506 - t528 + t530 - t200 * t377 - t199 * t378 + t193 * t669
-                    + t192 * t667
-                    - ((t199 * t378 + t200 * t377 - t192 * t667 - t193 * t669))));
-        let t824 = t174 * t675;
+        let t801 = t216 * t407;
+        let t802 = t227 * t405;
+        let t803 = t52 * t414;
+        let t804 = t41 * t424;
+        let t805 = t793;
+        let t806 = t712 - t711 + t713 - t714 + t715 - t716 + t799 - t800 + t801 + t802
+            + t803 - t804 - t805;
+        let t807 = t718;
+        let t808 = t209 * t407;
+        let t809 = t194 * t418;
+        let t810 = t224 * t405;
+        let t811 = t216 * t418;
+        let t812 = t52 * t499;
+        let t813 = t46 * t424;
+        let t814 = t785 - t786 - t787 - t807 + t808 - t809 + t810 - t811 + t788 + t789
+            + t790 - t791 + t812 - t813;
+        let t815 = t10.0 * (t106 * t11.1 * t806 - t524 * t11.0 * t814 - t249 * t552)
+            - t524 * t10.1 * t710;
+        let t816 = t161 * t420;
+        let t817 = t184 * t430;
+        let t818 = t191 * t420;
+        let t819 = t207 * t415;
+        let t820 = t45 * t427;
+        let t821 = t34 * t437;
+        let t822 = t772;
+        let t823 = t816 - t701 - t700 - t817 + t818 - t819 + t820 + t821 - t822;
+        let t824 = t184 * t420;
+        let t825 = t168 * t430;
+        let t826 = t203 * t415;
+        let t827 = t191 * t430;
+        let t828 = t45 * t491;
+        let t829 = t39 * t437;
+        let t830 = t738 + t739 + t740 - t703 + t704 + t824 - t825 + t826 - t827 - t741
+            - t742 + t767 - t769 - t770 + t828 + t829;
+        let t831 = t106 * t13.1 * t823 - t524 * t13.0 * t830;
+        let t832 = t658 - t693 + t673 - t674;
+        let t833 = t524 * t832 + t202 * t566;
+        let t834 = nalgebra::convert::<f64, T>(0.04125_f64);
+        let t835 = t106 * t13.0 * t823 - t834 * t553 + t106 * t13.1 * t830;
         (
-            t792,
-            t793,
-            t794,
-            t795,
-            t796,
-            t797,
-            t798,
-            t799,
-            t800,
             t801,
             t802,
             t803,
@@ -19454,20 +19684,20 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t822,
             t823,
             t824,
+            t825,
+            t826,
+            t827,
+            t828,
+            t829,
+            t830,
+            t831,
+            t832,
+            t833,
+            t834,
+            t835,
         )
     };
     let (
-        t825,
-        t826,
-        t827,
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
         t836,
         t837,
         t838,
@@ -19490,61 +19720,60 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t855,
         t856,
         t857,
+        t858,
+        t859,
+        t860,
+        t861,
+        t862,
+        t863,
+        t864,
+        t865,
+        t866,
+        t867,
+        t868,
+        t869,
+        t870,
     ) = {
-        let t825 = t174 * t677;
-        let t826 = nalgebra::convert::<f64, T>(7.943002_f64) * t677;
-        let t827 = t172 * t670;
-        let t828 = t173 * t670;
-        let t829 = t752;
-        let t830 = t754;
-        let t831 = t598 - t494 - t501 - t599 + t604 - t605 + t824 + t827 - t829;
-        let t832 = t604 - t494 - t501 - t605 + t827 - ((t598 - t599 + t824 - t829));
-        let t833 = t405 + t406 + t407 - t495 + t503 + t600 - t601 + t606 - t607 - t700
-            - t701 + t745 - t746 - t750 + t825 + t828;
-        let t834 = t503 - t495 + t606 - t607 + t828
-            - ((t405 + t406 + t407 + t600 - t601 - t700 - t701 + t745 - t746 - t750
-                + t825));
-        let t835 = t826 - t602 - t608 - t610 - t830;
-        let t836 = t608 + t610 + (t826 - t602 - t830);
-        let t837 = nalgebra::convert::<f64, T>(4.356002_f64) * t675;
-        let t838 = t488 - t408 - t487 - t489 + t490 - t603 - t609 + t747 + t748 - t837;
-        let t839 = t488 - t487 - t489 + t490 - t609
-            - ((t747 - t408 - t603 + t748 - t837));
-        let t840 = t103 * t17.1 * t831 - t352 * t17.0 * t833;
-        let t841 = t103 * t17.1 * t835 - t352 * t17.0 * t838;
-        let t842 = t103 * t17.0 * t835 + t103 * t17.1 * t838;
-        let t843 = t352 * t499 + t16 * t842;
-        let t844 = t103 * t17.0 * t831 - t353 * t611 + t103 * t17.1 * t833;
-        let t845 = t103 * t17.0 * t832;
-        let t846 = t103 * t17.1 * t834;
-        let t847 = t103 * t17.1 * t832 - t352 * t17.0 * t834;
-        let t848 = t103 * t17.1 * t836 + t352 * t17.0 * t839;
-        let t849 = t103 * t17.1 * t839 - t103 * t17.0 * t836;
-        let t850 = t352
-            * (t481 - t493 + t497 - t498 + t180 * t381 - t179 * t383 + t173 * t677
-                + t172 * t675
-                - ((t179 * t383 - t180 * t381 - t172 * t675 - t173 * t677)))
-            + t16 * t849;
-        let t851 = t103 * t14.0 * t611 + t14.1 * t841;
-        let t852 = t14.0 * t841 - t352 * t14.1 * t611;
-        let t853 = t11.0 * (t14.1 * t840 + t14.0 * t843 - t12 * t852) - t11.1 * t844;
-        let t854 = t11.1 * t851 + t11.0 * t842;
-        let t855 = t11.0 * t849 - t11.1 * t14.1 * t848;
-        let t856 = (t11.0 * (t14.1 * t847 + t14.0 * t850 + t12 * t14.0 * t848)
-            - t11.1 * (t845 + t846));
-        let t857 = t151 * t681;
+        let t836 = t10.0 * (t11.1 * t831 + t11.0 * t833 - t249 * t568) - t10.1 * t835;
+        let t837 = t135 * t431;
+        let t838 = t157 * t442;
+        let t839 = t165 * t431;
+        let t840 = t179 * t428;
+        let t841 = t38 * t439;
+        let t842 = t26 * t448;
+        let t843 = t768;
+        let t844 = t682 - t681 + t683 - t685 - t686 - t837 + t838 - t839 - t840 + t841
+            - t842 - t843;
+        let t845 = t688;
+        let t846 = t157 * t431;
+        let t847 = t140 * t442;
+        let t848 = t176 * t428;
+        let t849 = t165 * t442;
+        let t850 = t38 * t457;
+        let t851 = t32 * t448;
+        let t852 = t743 + t744 - t745 - t845 + t846 - t847 + t848 - t849 + t746 - t747
+            + t763 - t765 - t850 - t851;
+        let t853 = t106 * t15.1 * t844 - t524 * t15.0 * t852 - t181 * t581;
+        let t854 = t646 - t656;
+        let t855 = t106 * t854 - t202 * t581;
+        let t856 = t13.1 * t853 - t13.0 * t855;
+        let t857 = t834 * t569 + (t106 * t15.0 * t844 + t106 * t15.1 * t852)
+            + t181 * t579;
+        let t858 = t857 - t202 * t583;
+        let t859 = t183 * t581 + t13.0 * t853 + t13.1 * t855;
+        let t860 = t10.0 * (t11.1 * t856 - t11.0 * t858 - t249 * t585) - t10.1 * t859;
+        let t861 = t118 * t443;
+        let t862 = t133 * t452;
+        let t863 = t139 * t443;
+        let t864 = t155 * t440;
+        let t865 = t31 * t449;
+        let t866 = t23 * t457;
+        let t867 = t764;
+        let t868 = t666 - t665 + t667 - t668 + t861 - t862 + t863 - t864 + t865 - t866
+            - t867;
+        let t869 = t670;
+        let t870 = t133 * t443;
         (
-            t825,
-            t826,
-            t827,
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
             t836,
             t837,
             t838,
@@ -19567,22 +19796,22 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t855,
             t856,
             t857,
+            t858,
+            t859,
+            t860,
+            t861,
+            t862,
+            t863,
+            t864,
+            t865,
+            t866,
+            t867,
+            t868,
+            t869,
+            t870,
         )
     };
     let (
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
-        t864,
-        t865,
-        t866,
-        t867,
-        t868,
-        t869,
-        t870,
         t871,
         t872,
         t873,
@@ -19603,62 +19832,62 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t888,
         t889,
         t890,
+        t891,
+        t892,
+        t893,
+        t894,
+        t895,
+        t896,
+        t897,
+        t898,
+        t899,
+        t900,
+        t901,
+        t902,
+        t903,
+        t904,
+        t905,
     ) = {
-        let t858 = t151 * t682;
-        let t859 = nalgebra::convert::<f64, T>(4.356002_f64) * t682;
-        let t860 = t149 * t679;
-        let t861 = t150 * t679;
-        let t862 = t742;
-        let t863 = t744;
-        let t864 = t465 - t464 + t466 - t467 - t468 - t612 + t613 - t618 - t619 + t857
-            - t860 - t862;
-        let t865 = t465 - t464 + t466 - t467 - t468 - t618 - t619 - t860
-            - ((t613 - t612 + t857 - t862));
-        let t866 = t409 + t410 - t411 - t479 + t614 - t615 + t620 - t621 + t702 - t703
-            + t735 - t736 - t858 - t861;
-        let t867 = t620 - t479 - t621 - t861
-            - ((t409 + t410 - t411 + t614 - t615 + t702 - t703 + t735 - t736 - t858));
-        let t868 = t446 + t447 - t616 - t622 - t859 + t863;
-        let t869 = t446 + t447 - t622 - ((t863 - t616 - t859));
-        let t870 = nalgebra::convert::<f64, T>(3.131002_f64) * t681;
-        let t871 = t472 - t412 - t471 + t473 + t617 - t623 + t737 - t740 - t870;
-        let t872 = t472 - t471 + t473 - t623 - ((t617 - t412 + t737 - t740 - t870));
-        let t873 = t103 * t19.1 * t868 - t352 * t19.0 * t871;
-        let t874 = t103 * t19.0 * t868 + t103 * t19.1 * t871;
-        let t875 = t103 * t19.1 * t864 - t352 * t19.0 * t866 - t170 * t874;
-        let t876 = t103 * t477 - t16 * t874;
-        let t877 = t353 * t624 + (t103 * t19.0 * t864 + t103 * t19.1 * t866)
-            + t170 * t873;
-        let t878 = t103 * t19.1 * t869 - t352 * t19.0 * t872;
-        let t879 = t103 * t19.0 * t869 + t103 * t19.1 * t872;
-        let t880 = (t103 * t19.0 * t865 + t103 * t19.1 * t867);
-        let t881 = t15 * t879;
-        let t882 = t170 * t878;
-        let t883 = t103 * t19.1 * t865 - t352 * t19.0 * t867 - t170 * t879;
-        let t884 = t103
-            * (t458 - t476 + t157 * t385 + t156 * t386 - t150 * t682 + t149 * t681
-                - ((t150 * t682 - t156 * t386 - t157 * t385 - t149 * t681)))
-            - t16 * t879;
-        let t885 = t17.1 * t875 - t17.0 * t876;
-        let t886 = t17.1 * t873 - t352 * t17.0 * t624;
-        let t887 = t103 * t17.1 * t624 + t17.0 * t873;
-        let t888 = t877 - t16 * t887;
-        let t889 = t15 * t874 + t17.0 * t875 + t17.1 * t876;
-        let t890 = t17.0 * t883;
+        let t871 = t122 * t452;
+        let t872 = t151 * t440;
+        let t873 = t139 * t452;
+        let t874 = t31 * t473;
+        let t875 = t748 + t749 - t750 - t869 + t870 - t871 + t872 - t873 + t752 + t757
+            - t761 + t874 + t451 * t457;
+        let t876 = t106 * t17.1 * t868 - t524 * t17.0 * t875;
+        let t877 = t106 * t15.0 * t660 + t15.1 * t876 - t181 * t600;
+        let t878 = t106 * t17.0 * t868;
+        let t879 = t106 * t17.1 * t875;
+        let t880 = t878 + t879 - t202 * t600;
+        let t881 = t13.1 * t877 - t13.0 * t880;
+        let t882 = (t15.0 * t876 - t524 * t15.1 * t660) + t202 * t598 + t181 * t597;
+        let t883 = t882 - t202 * t602;
+        let t884 = t183 * t600 + t13.0 * t877 + t13.1 * t880;
+        let t885 = t10.0 * (t11.1 * t881 - t11.0 * t883 - t249 * t604) - t10.1 * t884;
+        let t886 = t642 * t453;
+        let t887 = t886 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t463
+            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t450;
+        let t888 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t463;
+        let t889 = t131 * t450;
+        let t890 = t760;
+        let t891 = t888 + t889 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t453
+            + t758 + t759 - t890;
+        let t892 = t524 * t20.0 * t887 + t106 * t20.1 * t891;
+        let t893 = t17.1 * t892 + t239 * t17.0 * t613;
+        let t894 = t106 * t20.0 * t891 - t106 * t20.1 * t887
+            - nalgebra::convert::<f64, T>(0.044_f64) * t605;
+        let t895 = t15.1 * t893 + t15.0 * t894 - t181 * t617;
+        let t896 = t17.0 * t892;
+        let t897 = t150 * t17.1 * t613;
+        let t898 = t896 - t897 - t202 * t617;
+        let t899 = t13.1 * t895 - t13.0 * t898;
+        let t900 = (t15.0 * t893 - t15.1 * t894) + t202 * t615 + t181 * t614;
+        let t901 = t900 - t202 * t619;
+        let t902 = t183 * t617 + t13.0 * t895 + t13.1 * t898;
+        let t903 = t10.0 * (t11.1 * t899 - t11.0 * t901 - t249 * t621) - t10.1 * t902;
+        let t904 = t637 - t636;
+        let t905 = t102 * t629;
         (
-            t858,
-            t859,
-            t860,
-            t861,
-            t862,
-            t863,
-            t864,
-            t865,
-            t866,
-            t867,
-            t868,
-            t869,
-            t870,
             t871,
             t872,
             t873,
@@ -19679,24 +19908,24 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t888,
             t889,
             t890,
+            t891,
+            t892,
+            t893,
+            t894,
+            t895,
+            t896,
+            t897,
+            t898,
+            t899,
+            t900,
+            t901,
+            t902,
+            t903,
+            t904,
+            t905,
         )
     };
     let (
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
-        t897,
-        t898,
-        t899,
-        t900,
-        t901,
-        t902,
-        t903,
-        t904,
-        t905,
         t906,
         t907,
         t908,
@@ -19715,62 +19944,127 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t921,
         t922,
         t923,
+        t924,
+        t925,
+        t926,
+        t927,
+        t928,
+        t929,
+        t930,
+        t931,
+        t932,
+        t933,
+        t934,
+        t935,
     ) = {
-        let t891 = t17.1 * t884;
-        let t892 = t17.1 * t883 - t17.0 * t884;
-        let t893 = (t880 + t882) - t16 * t17.0 * t878;
-        let t894 = t14.1 * t886 - t14.0 * t874;
-        let t895 = t14.0 * t886 + t14.1 * t874;
-        let t896 = t14.1 * t17.1 * t878 - t14.0 * t879;
-        let t897 = t14.0 * t17.1 * t878 + t14.1 * t879;
-        let t898 = t11.0 * (t14.1 * t885 - t14.0 * t888 - t12 * t895) - t11.1 * t889;
-        let t899 = t11.1 * t894 + t11.0 * t887;
-        let t900 = t11.1 * t896 + t11.0 * t17.0 * t878;
-        let t901 = (t11.0 * (t14.1 * t892 - t14.0 * t893 - t12 * t897)
-            - t11.1 * (t881 + t890 + t891));
-        let t902 = t134 * t684;
-        let t903 = t134 * t686;
-        let t904 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t686;
-        let t905 = t132 * t682;
-        let t906 = t732;
-        let t907 = t734;
-        let t908 = t441 - t440 + t442 - t455 + t625 - t626 + t631 - t632 + t902 - t905
-            - t906;
-        let t909 = t441 - t440 + t442 - t455 + t631 - t632 - t905
-            - ((t625 - t626 + t902 - t906));
-        let t910 = t414 + t415 - t416 - t452 + t627 - t628 + t633 - t634 + t706 + t725
-            - t726 + t903 + t129 * t682;
-        let t911 = t633 - t452 - t634 + t133 * t682
-            - ((t414 + t415 - t416 + t627 - t628 - t705 + t706 + t725 - t726 + t903));
-        let t912 = t453 - t451 + t140 * t388 - t139 * t389 - t133 * t686 + t132 * t684
-            - ((t139 * t389 - t140 * t388 - t132 * t684 + t146 * t686));
-        let t913 = t904 - t629 - t635 - t907;
-        let t914 = t635 + (t904 - t629 - t907);
-        let t915 = t349 * t684;
-        let t916 = t448 - t417 - t445 - t630 + t636 + t727 - t730 - t915;
-        let t917 = t448 - t445 + t636 - ((t727 - t417 - t630 - t730 - t915));
-        let t918 = t103 * t20.0 * t908;
-        let t919 = t103 * t20.1 * t910;
-        let t920 = t103 * t20.1 * t908 - t352 * t20.0 * t910;
-        let t921 = t103 * t20.1 * t913 - t352 * t20.0 * t916;
-        let t922 = t103 * t20.0 * t913 + t103 * t20.1 * t916;
-        let t923 = t103 * t20.0 * t909;
+        let t906 = t98 * t3.1 * t380;
+        let t907 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t3.0 * t380;
+        let t908 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
+        let t909 = t7 * t384;
+        let t910 = t93 * t394;
+        let t911 = (t909
+            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t3.0 * t380
+            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t3.1 * t380
+            - t310 * nu[11] - t910);
+        let t912 = (t106 * t3.1
+            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t906
+                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t3.0 * t380)
+            + t106 * t3.0
+                * (t907 + t908
+                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t3.1
+                        * t380 + t909 - t910 - t911));
+        out1[1] = nu[0]
+            * (t106 * (t390 - t376 - t333 - t375 + t396 + t513 + t518)
+                + nu[1]
+                    * (t103 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t104
+                        + t233 - t234))
+            + t106 * nu[1]
+                * (t637 - t636 + t102 * (t639 - t638 - t640) + t709 - t719
+                    + t232 * (t721 - t720 - t722 - t723)
+                    - t236 * (t639 - t638 - t640 - t720 + t721 - t722 - t723))
+            + nu[3] * (t106 * t724 + t239 * (t106 * t8.0 * t523 + t106 * t8.1 * t527))
+            + nu[4] * (t239 * (t106 * t8.1 * t528 + t8.0 * t538) - t798)
+            + nu[5] * (t239 * (t8.0 * t551 + t8.1 * t552) - t815)
+            + nu[6] * (t239 * (t8.0 * t567 + t8.1 * t568) - t836)
+            + nu[7] * (t239 * (t8.0 * t584 + t8.1 * t585) - t860)
+            + nu[8] * (t239 * (t8.0 * t603 + t8.1 * t604) - t885)
+            + nu[9] * (t239 * (t8.0 * t620 + t8.1 * t621) - t903)
+            + nu[10] * (t106 * t904 - t307 * (t106 * t0.1 * t628 - t106 * t0.0 * t625))
+            + nu[11] * (t905 - t912 - t307 * (t106 * t0.1 * t629 + t0.0 * t635));
+        out1[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
+            - nu[4] * (t106 * t10.0 * t533 + t106 * t10.1 * t537)
+            - nu[5] * (t10.0 * t550 - t524 * t10.1 * t539)
+            - nu[6] * (t10.0 * t565 - t10.1 * t566)
+            - nu[7] * (t10.0 * t582 - t10.1 * t583)
+            - nu[8] * (t10.0 * t601 - t10.1 * t602)
+            - nu[9] * (t10.0 * t618 - t10.1 * t619)
+            - nu[11] * (t106 * t3.1 * t631 + t106 * t3.0 * t634);
+        let t913 = t519 + t520 + (t521 - t522);
+        let t914 = t365 - t337 + t366 + t372 - t525 - ((t505 - t398 + t512 - t526));
+        out1[3] = nu[0] * (nu[1] * t235 - t106 * t8.1 * t913 - t524 * t8.0 * t914)
+            + nu[1]
+                * (t106
+                    * (t709 - t719 + t59 * t516 + t55 * t399 + (t55 * t399 + t59 * t516))
+                    - nu[0] * t235 + t239 * (t106 * t8.1 * t914 - t106 * t8.0 * t913))
+            + t106 * nu[3] * t724 - nu[4] * t798 - nu[5] * t815 - nu[6] * t836
+            - nu[7] * t860 - nu[8] * t885 - nu[9] * t903;
+        let t915 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t916 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t917 = t367 + t368 - t369 + t370 - t530 - ((t529 - t531 + t532));
+        let t918 = t360 - t338 - t361 - t363 + t535
+            - ((t534 - t400 + t498 - t504 - t536));
+        let t919 = t106 * t10.1 * t917 - t524 * t10.0 * t918;
+        let t920 = (t106 * t10.0
+            * (t726 - t725 + t727 - t728 + t729 - t733 - t734 - t736
+                - ((t731 - t730 + t735 - t773)))
+            + t106 * t10.1
+                * (t778 - t777 + t781 + t782 + t797
+                    - ((t775 - t774 + t776 - t779 + t780 - t783 + t784 + t792 - t794
+                        - t795 - t796))));
+        out1[4] = nu[0] * (t8.1 * t919 + nu[1] * t8.0 * t62) - t915 * t10.0 * t53
+            - t916 * t10.1 * t48
+            + nu[1] * (t239 * t8.0 * t919 - t920 - nu[0] * t8.0 * t62)
+            - nu[2] * (t106 * t10.0 * t917 + t106 * t10.1 * t918)
+            + nu[3] * (t62 * t516 - t920)
+            + t106 * nu[4] * (t694 + t708 - ((t697 - t695 + t698 - t699 - t707)))
+            + nu[5] * (t106 * t11.0 * t806 + t106 * t11.1 * t814 + t229 * t550)
+            + nu[6] * (t11.0 * t831 - t11.1 * t833 + t229 * t565)
+            + nu[7] * (t11.0 * t856 + t11.1 * t858 + t229 * t582)
+            + nu[8] * (t11.0 * t881 + t11.1 * t883 + t229 * t601)
+            + nu[9] * (t11.0 * t899 + t11.1 * t901 + t229 * t618);
+        let t921 = t540 + t542 + (t543 - t541 - t544);
+        let t922 = t355 - t339 - t356 - t358 - t547
+            - ((t488 - t408 - t546 - t496 - t548));
+        let t923 = t106 * t11.1 * t921 + t524 * t11.0 * t922;
+        let t924 = t106 * t11.1 * t922 - t106 * t11.0 * t921;
+        let t925 = t712 - t711 + t713 - t714 + t715 - t716 + t801 + t802 - t804
+            - ((t799 - t800 + t803 - t805));
+        let t926 = t810 - t807 - t811 - t813
+            - ((t785 - t786 - t787 + t808 - t809 + t788 + t789 + t790 - t791 + t812));
+        let t927 = (t10.0 * (t106 * t11.1 * t925 - t524 * t11.0 * t926 - t249 * t924)
+            - t524 * t10.1
+                * (t675 - t691 + t692 - t227 * t418 - t224 * t407 + t46 * t499
+                    + t41 * t414
+                    - ((t224 * t407 + t227 * t418 - t41 * t414 - t46 * t499))));
+        out1[5] = t915 * t10.0 * t11.1 * t46 + t915 * t10.0 * t11.0 * t41
+            + nu[0] * (nu[1] * t252 - t8.1 * t10.1 * t923 - t8.0 * t924)
+            + nu[1] * (t239 * (t8.1 * t924 - t8.0 * t10.1 * t923) - t927 - nu[0] * t252)
+            + nu[2] * t10.0 * t923 - nu[3] * (t927 + t10.1 * t64 * t516 + t47 * t399)
+            + nu[4]
+                * (t106 * t11.0 * t925 - t10.1 * t250 * t397 - t10.0 * t216 * t397
+                    + t106 * t11.1 * t926 - t229 * t923 + t64 * t424)
+            + t106 * nu[5] * t710 + nu[6] * t835 + nu[7] * t859 + nu[8] * t884
+            + nu[9] * t902;
+        let t928 = t915 * t10.0 * t11.1 * t13.1 - t916 * t10.1 * t13.0;
+        let t929 = t916 * t10.1 * t13.1 + t916 * t10.0 * t11.1 * t13.0;
+        let t930 = t555 + t556 + (t557 - t554 - t558);
+        let t931 = t348 - t340 - t349 + t353 - t561
+            - ((t480 - t421 - t560 + t486 - t562));
+        let t932 = t106 * t13.1 * t930 + t524 * t13.0 * t931;
+        let t933 = t106 * t13.1 * t931 - t106 * t13.0 * t930;
+        let t934 = t10.0 * t933 - t10.1 * t11.1 * t932;
+        let t935 = t818 - t701 - t700 - t819 + t821 - ((t816 - t817 + t820 - t822));
         (
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
-            t897,
-            t898,
-            t899,
-            t900,
-            t901,
-            t902,
-            t903,
-            t904,
-            t905,
             t906,
             t907,
             t908,
@@ -19789,21 +20083,21 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t921,
             t922,
             t923,
+            t924,
+            t925,
+            t926,
+            t927,
+            t928,
+            t929,
+            t930,
+            t931,
+            t932,
+            t933,
+            t934,
+            t935,
         )
     };
     let (
-        t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
-        t930,
-        t931,
-        t932,
-        t933,
-        t934,
-        t935,
         t936,
         t937,
         t938,
@@ -19825,53 +20119,88 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t954,
         t955,
         t956,
+        t957,
+        t958,
+        t959,
+        t960,
+        t961,
+        t962,
+        t963,
+        t964,
+        t965,
+        t966,
+        t967,
+        t968,
     ) = {
-        let t924 = t103 * t20.1 * t911;
-        let t925 = t103 * t20.1 * t909 - t352 * t20.0 * t911;
-        let t926 = t103 * t20.1 * t914 + t352 * t20.0 * t917;
-        let t927 = t103 * t20.1 * t917 - t103 * t20.0 * t914;
-        let t928 = t103 * t19.0 * t637 + t19.1 * t921;
-        let t929 = t19.0 * t921 - t352 * t19.1 * t637;
-        let t930 = t103 * t19.0 * t454 + t19.1 * t920 - t170 * t929;
-        let t931 = t918 + t919 - t16 * t929;
-        let t932 = (t19.0 * t920 - t352 * t19.1 * t454) + t16 * t922 + t170 * t928;
-        let t933 = (t19.0 * t925 - t352 * t19.1 * t912);
-        let t934 = t15 * t19.0 * t926;
-        let t935 = t16 * t927;
-        let t936 = t170 * t19.1 * t926;
-        let t937 = t19.1 * t925 + t103 * t19.0 * t912 + t170 * t19.0 * t926;
-        let t938 = t923 + t924 + t16 * t19.0 * t926;
-        let t939 = t17.1 * t930 - t17.0 * t931;
-        let t940 = t17.1 * t928 - t17.0 * t922;
-        let t941 = t17.0 * t928 + t17.1 * t922;
-        let t942 = t932 - t16 * t941;
-        let t943 = t15 * t929 + t17.0 * t930 + t17.1 * t931;
-        let t944 = t17.0 * t937;
-        let t945 = t17.1 * t938;
-        let t946 = t17.1 * t937 - t17.0 * t938;
-        let t947 = t17.1 * t19.1 * t926 + t17.0 * t927;
-        let t948 = t17.1 * t927 - t17.0 * t19.1 * t926;
-        let t949 = (t936 - t933 - t935) + t16 * t948;
-        let t950 = t14.1 * t940 - t14.0 * t929;
-        let t951 = t14.0 * t940 + t14.1 * t929;
-        let t952 = t14.0 * t19.0 * t926 - t14.1 * t947;
-        let t953 = t14.0 * t947 + t14.1 * t19.0 * t926;
-        let t954 = t11.0 * (t14.1 * t939 - t14.0 * t942 - t12 * t951) - t11.1 * t943;
-        let t955 = t11.1 * t950 + t11.0 * t941;
-        let t956 = t11.1 * t952 + t11.0 * t948;
+        let t936 = t704 - t703 + t826 - t827 + t829
+            - ((t738 + t739 + t740 + t824 - t825 - t741 - t742 + t767 - t769 - t770
+                + t828));
+        let t937 = t106 * t13.1 * t935 - t524 * t13.0 * t936;
+        let t938 = t524
+            * (t658 - t693 + t673 - t674 + t207 * t430 - t203 * t420 + t39 * t491
+                + t34 * t427 - ((t203 * t420 - t207 * t430 - t34 * t427 - t39 * t491)))
+            + t202 * t933;
+        let t939 = t106 * t13.0 * t935;
+        let t940 = t106 * t13.1 * t936;
+        let t941 = (t10.0 * (t11.1 * t937 + t11.0 * t938 + t249 * t11.0 * t932)
+            - t10.1 * (t939 + t940));
+        out1[6] = t39 * t928 + t34 * t929
+            + nu[0] * (t8.1 * t934 + t8.0 * t11.0 * t932 + nu[1] * t257)
+            + nu[1] * (t239 * (t8.0 * t934 - t8.1 * t11.0 * t932) - t941 - nu[0] * t257)
+            + nu[2] * (t10.0 * t11.1 * t932 + t10.1 * t933)
+            + nu[3] * (t67 * t516 - t941 + t11.0 * t66 * t399)
+            + nu[4]
+                * (t11.0 * t937 - t10.1 * t255 * t397 - t10.0 * t226 * t397
+                    - t11.1 * t938 - t229 * t11.1 * t932 + t11.1 * t66 * t424
+                    + t40 * t404)
+            + nu[5] * (t208 * t407 + t254 * t418 + t939 + t940 - t66 * t499)
+            + t106 * nu[6] * t832 - nu[7] * t857 - nu[8] * t882 - nu[9] * t900;
+        let t942 = t15.1 * t928 - t916 * t10.0 * t11.0 * t15.0;
+        let t943 = t916 * t10.0 * t11.0 * t15.1 + t15.0 * t928;
+        let t944 = t350 + t351 - t571 - ((t573 - t570 - t572));
+        let t945 = t345 - t341 + t346 - t576 - ((t575 - t432 + t470 - t478 - t577));
+        let t946 = t106 * t15.1 * t944 - t524 * t15.0 * t945;
+        let t947 = t106 * t15.0 * t944 + t106 * t15.1 * t945;
+        let t948 = t11.1 * t13.1 * t946 - t11.0 * t947;
+        let t949 = t10.1 * t948 + t10.0 * t13.0 * t946;
+        let t950 = t11.0 * t13.1 * t946 + t11.1 * t947;
+        let t951 = t682 - t681 + t683 - t685 - t686 - t839 - t840 - t842
+            - ((t838 - t837 + t841 - t843));
+        let t952 = t848 - t845 - t849 - t851
+            - ((t743 + t744 - t745 + t846 - t847 + t746 - t747 + t763 - t765 - t850));
+        let t953 = t106 * t15.1 * t951 - t524 * t15.0 * t952 - t181 * t947;
+        let t954 = t106
+            * (t646 - t656 + t179 * t442 + t176 * t431 - t32 * t457 + t26 * t439
+                - ((t32 * t457 - t176 * t431 - t179 * t442 - t26 * t439))) - t202 * t947;
+        let t955 = t13.1 * t953 - t13.0 * t954;
+        let t956 = (t106 * t15.0 * t951 + t106 * t15.1 * t952);
+        let t957 = t181 * t946;
+        let t958 = (t956 + t957) - t202 * t13.0 * t946;
+        let t959 = t183 * t947;
+        let t960 = t13.0 * t953;
+        let t961 = t13.1 * t954;
+        let t962 = (t10.0 * (t11.1 * t955 - t11.0 * t958 - t249 * t950)
+            - t10.1 * (t959 + t960 + t961));
+        out1[7] = t32 * t942 + t26 * t943
+            + nu[0] * (t8.1 * t949 - t8.0 * t950 + nu[1] * t270)
+            + nu[1] * (t239 * (t8.0 * t949 + t8.1 * t950) - t962 - nu[0] * t270)
+            - nu[2] * (t10.0 * t948 - t10.1 * t13.0 * t946)
+            - nu[3] * (t962 + t71 * t516 + t72 * t399)
+            + nu[4]
+                * (t11.0 * t955 - t10.1 * t264 * t397 - t10.0 * t268 * t397
+                    + t11.1 * t958 + t229 * t948 + t70 * t424 - t13.0 * t69 * t404)
+            + nu[5]
+                * (t261 * t407 - t263 * t418 + t959 + t960 + t961 - t13.1 * t69 * t499
+                    - t33 * t414)
+            + nu[6] * (t259 * t420 - t260 * t430 - t956 - t957 - t69 * t491)
+            + t106 * nu[7] * t854 + nu[8] * (t878 + t879) + nu[9] * (t896 - t897);
+        let t963 = t17.1 * t942 - t17.0 * t929;
+        let t964 = t588 + (t589 - t587 - t590);
+        let t965 = t343 - t342 + t593 - ((t461 - t444 - t592 - t468 - t594));
+        let t966 = t106 * t17.1 * t964 + t524 * t17.0 * t965;
+        let t967 = t106 * t17.1 * t965 - t106 * t17.0 * t964;
+        let t968 = t13.1 * t15.1 * t966 + t13.0 * t967;
         (
-            t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
-            t930,
-            t931,
-            t932,
-            t933,
-            t934,
-            t935,
             t936,
             t937,
             t938,
@@ -19893,21 +20222,21 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t954,
             t955,
             t956,
+            t957,
+            t958,
+            t959,
+            t960,
+            t961,
+            t962,
+            t963,
+            t964,
+            t965,
+            t966,
+            t967,
+            t968,
         )
     };
     let (
-        t957,
-        t958,
-        t959,
-        t960,
-        t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
-        t967,
-        t968,
         t969,
         t970,
         t971,
@@ -19929,58 +20258,75 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t987,
         t988,
         t989,
+        t990,
+        t991,
+        t992,
+        t993,
+        t994,
+        t995,
+        t996,
+        t997,
+        t998,
+        t999,
+        t1000,
+        t1001,
+        t1002,
     ) = {
-        let t957 = (t11.0 * (t14.1 * t946 + t14.0 * t949 + t12 * t953)
-            - t11.1 * (t944 - t934 + t945));
-        let t958 = t711;
-        let t959 = t714;
-        let t960 = t638 + t640 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t392
-            + t708 + t709 - t958;
-        let t961 = t92 * t392 + t640 + t709 - ((t91 * t392 + t638 + t708 - t958));
-        let t962 = t418 + t297 * t391 + t89 * t687 + (t117 * t391 - t418 - t642 + t707);
-        let t963 = t713 - t420 - t639 - t959;
-        let t964 = t420 + (t713 - t639 - t959);
-        let t965 = t352 * t21.0 * t643 + t103 * t21.1 * t960;
-        let t966 = t103 * t21.1 * t963 - t352 * t21.0 * t644;
-        let t967 = t103 * t21.1 * t644 + t103 * t21.0 * t963;
-        let t968 = t103 * t21.0 * t960 - t103 * t21.1 * t643
-            - nalgebra::convert::<f64, T>(0.044_f64) * t646;
-        let t969 = t103 * t21.0 * t961;
-        let t970 = t103 * t21.1 * t962;
-        let t971 = t103 * t21.1 * t961 + t352 * t21.0 * t962;
-        let t972 = t969 - t970;
-        let t973 = t352 * t21.0 * t645 + t103 * t21.1 * t964;
-        let t974 = t103 * t21.1 * t645 - t103 * t21.0 * t964;
-        let t975 = t352
-            * (t351 * t392 - t95 * t391 - t89 * t690 + t88 * t689
-                - ((t122 * t391 - t94 * t392 - t295 * t689 + t125 * t690))) + t25 * t974;
-        let t976 = t20.0 * t965;
-        let t977 = t25 * t20.1 * t967;
-        let t978 = t20.1 * t965 + t9 * t20.0 * t967;
-        let t979 = t103 * t20.0 * t646 + t20.1 * t966;
-        let t980 = t20.0 * t966 - t352 * t20.1 * t646;
-        let t981 = t20.0 * t971;
-        let t982 = t20.1 * t975;
-        let t983 = t20.1 * t971 + t20.0 * t975;
-        let t984 = t19.1 * t979 + t19.0 * t967;
-        let t985 = t19.0 * t979 - t19.1 * t967;
-        let t986 = t19.1 * t978 + t19.0 * t968 - t170 * t985;
-        let t987 = t976 - t977 - t16 * t985;
-        let t988 = (t19.0 * t978 - t19.1 * t968) + t16 * t980 + t170 * t984;
-        let t989 = t19.0 * t974 - t19.1 * t20.1 * t973;
+        let t969 = t11.0 * t15.0 * t966 - t11.1 * t968;
+        let t970 = t13.1 * t967 - t13.0 * t15.1 * t966;
+        let t971 = t10.1 * t969 + t10.0 * t970;
+        let t972 = t11.0 * t968 + t11.1 * t15.0 * t966;
+        let t973 = t666 - t665 + t667 - t668 + t863 - t864 - t866
+            - ((t861 - t862 + t865 - t867));
+        let t974 = t872 - t869 - t873 + t37 * t457
+            - ((t748 + t749 - t750 + t870 - t871 - t751 + t752 + t757 - t761 + t874));
+        let t975 = t106 * t17.1 * t973 - t524 * t17.0 * t974;
+        let t976 = t645 - t657 + t155 * t452 - t151 * t443 - t37 * t473 + t23 * t449
+            - ((t151 * t443 - t155 * t452 - t23 * t449 + t24 * t473));
+        let t977 = t15.1 * t975 + t106 * t15.0 * t976 + t181 * t15.0 * t966;
+        let t978 = t106 * t17.0 * t973;
+        let t979 = t106 * t17.1 * t974;
+        let t980 = t978 + t979 + t202 * t15.0 * t966;
+        let t981 = t13.1 * t977 - t13.0 * t980;
+        let t982 = (t15.0 * t975 - t524 * t15.1 * t976);
+        let t983 = t202 * t967;
+        let t984 = t181 * t15.1 * t966;
+        let t985 = (t984 - t982 - t983) + t202 * t970;
+        let t986 = t183 * t15.0 * t966;
+        let t987 = t13.0 * t977;
+        let t988 = t13.1 * t980;
+        let t989 = (t10.0 * (t11.1 * t981 + t11.0 * t985 + t249 * t972)
+            - t10.1 * (t987 - t986 + t988));
+        out1[8] = t23 * (t17.1 * t929 + t17.0 * t942) - t37 * t963
+            + nu[0] * (t8.1 * t971 + t8.0 * t972 + nu[1] * t285)
+            + nu[1] * (t239 * (t8.0 * t971 - t8.1 * t972) - t989 - nu[0] * t285)
+            - nu[2] * (t10.0 * t969 - t10.1 * t970)
+            + nu[3] * (t78 * t516 - t989 - t79 * t399)
+            + nu[4]
+                * (t11.0 * t981 - t10.1 * t279 * t397 - t10.0 * t283 * t397
+                    - t11.1 * t985 + t229 * t969 - t76 * t424 + t77 * t404)
+            + nu[5]
+                * (t274 * t407 - t278 * t418 - t986 + t987 + t988 + t75 * t499
+                    - t15.0 * t74 * t414)
+            + nu[6]
+                * (t272 * t420 - t273 * t430 - t982 - t983 + t984 + t15.1 * t74 * t491
+                    - t25 * t427)
+            + nu[7] * (t139 * t442 - t156 * t431 + t978 + t979 - t74 * t457)
+            + t106 * nu[8] * t660 + nu[9] * t894;
+        let t990 = t606 - ((t455 - t454));
+        let t991 = t464 + (t466 - t608 - t609);
+        let t992 = t524 * t20.0 * t990 + t106 * t20.1 * t991;
+        let t993 = t106 * t20.1 * t990 - t106 * t20.0 * t991;
+        let t994 = t15.0 * t993 - t15.1 * t17.1 * t992;
+        let t995 = t13.1 * t994 + t13.0 * t17.0 * t992;
+        let t996 = t15.0 * t17.1 * t992 + t15.1 * t993;
+        let t997 = t11.1 * t995 + t11.0 * t996;
+        let t998 = t13.0 * t994 - t13.1 * t17.0 * t992;
+        let t999 = t10.1 * t997 + t10.0 * t998;
+        let t1000 = t11.0 * t995 - t11.1 * t996;
+        let t1001 = t331 * t453 + t889 + t759 - ((t753 * t453 + t888 + t758 - t890));
+        let t1002 = t754 + t287 * t463 + t29 * t475 + (t148 * t463 - t754 - t886 + t755);
         (
-            t957,
-            t958,
-            t959,
-            t960,
-            t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
-            t967,
-            t968,
             t969,
             t970,
             t971,
@@ -20002,22 +20348,22 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t987,
             t988,
             t989,
+            t990,
+            t991,
+            t992,
+            t993,
+            t994,
+            t995,
+            t996,
+            t997,
+            t998,
+            t999,
+            t1000,
+            t1001,
+            t1002,
         )
     };
     let (
-        t990,
-        t991,
-        t992,
-        t993,
-        t994,
-        t995,
-        t996,
-        t997,
-        t998,
-        t999,
-        t1000,
-        t1001,
-        t1002,
         t1003,
         t1004,
         t1005,
@@ -20038,55 +20384,89 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t1020,
         t1021,
         t1022,
+        t1023,
+        t1024,
+        t1025,
+        t1026,
+        t1027,
+        t1028,
+        t1029,
     ) = {
-        let t990 = t19.0 * t20.1 * t973 + t19.1 * t974;
-        let t991 = (t19.0 * t983 - t19.1 * t972);
-        let t992 = t15 * t990;
-        let t993 = t16 * t20.0 * t973;
-        let t994 = t170 * t989;
-        let t995 = t19.1 * t983 + t19.0 * t972 + t170 * t990;
-        let t996 = t981 - t982 + t16 * t990;
-        let t997 = t17.1 * t986 - t17.0 * t987;
-        let t998 = t17.1 * t984 - t17.0 * t980;
-        let t999 = t17.0 * t984 + t17.1 * t980;
-        let t1000 = t988 - t16 * t999;
-        let t1001 = t15 * t985 + t17.0 * t986 + t17.1 * t987;
-        let t1002 = t17.0 * t995;
-        let t1003 = t17.1 * t996;
-        let t1004 = t17.1 * t995 - t17.0 * t996;
-        let t1005 = t17.1 * t989 + t17.0 * t20.0 * t973;
-        let t1006 = t17.0 * t989 - t17.1 * t20.0 * t973;
-        let t1007 = (t993 - t991 - t994) + t16 * t1006;
-        let t1008 = t14.1 * t998 - t14.0 * t985;
-        let t1009 = t14.0 * t998 + t14.1 * t985;
-        let t1010 = t14.1 * t1005 + t14.0 * t990;
-        let t1011 = t14.0 * t1005 - t14.1 * t990;
-        let t1012 = t11.0 * (t14.1 * t997 - t14.0 * t1000 - t12 * t1009) - t11.1 * t1001;
-        let t1013 = t11.1 * t1008 + t11.0 * t999;
-        let t1014 = t11.1 * t1010 + t11.0 * t1006;
-        let t1015 = (t11.0 * (t14.1 * t1004 + t14.0 * t1007 - t12 * t1011)
-            - t11.1 * (t1002 - t992 + t1003));
-        let t1016 = nalgebra::convert::<f64, T>(1.670001_f64) * t693;
-        let t1017 = t722;
-        let t1018 = t647 + t1016 + t1017;
-        let t1019 = (t1016 + t1017) - t647;
-        let t1020 = nalgebra::convert::<f64, T>(1.050001_f64) * t691;
-        let t1021 = t429 - t428 - t648 + t720 - t721 - t1020;
-        let t1022 = t429 - t428 - t648 - ((t720 - t721 - t1020));
+        let t1003 = t106 * t20.1 * t1001 + t524 * t20.0 * t1002;
+        let t1004 = t524
+            * (t653 * t453 - t153 * t463 - t29 * t465 + t19 * t459
+                - ((t131 * t463 - t130 * t453 - t81 * t459 + t21 * t465))) + t150 * t993;
+        let t1005 = t17.1 * t1003 + t17.0 * t1004;
+        let t1006 = t106 * t20.0 * t1001;
+        let t1007 = t106 * t20.1 * t1002;
+        let t1008 = t1006 - t1007;
+        let t1009 = t15.1 * t1005 + t15.0 * t1008 + t181 * t996;
+        let t1010 = t17.0 * t1003;
+        let t1011 = t17.1 * t1004;
+        let t1012 = t1010 - t1011 + t202 * t996;
+        let t1013 = t13.1 * t1009 - t13.0 * t1012;
+        let t1014 = (t15.0 * t1005 - t15.1 * t1008);
+        let t1015 = t202 * t17.0 * t992;
+        let t1016 = t181 * t994;
+        let t1017 = (t1015 - t1014 - t1016) + t202 * t998;
+        let t1018 = t183 * t996;
+        let t1019 = t13.0 * t1009;
+        let t1020 = t13.1 * t1012;
+        let t1021 = (t10.0 * (t11.1 * t1013 + t11.0 * t1017 - t249 * t1000)
+            - t10.1 * (t1019 - t1018 + t1020));
+        out1[9] = nu[0] * (t8.1 * t999 - t8.0 * t1000 + nu[1] * t304)
+            - t29 * (t20.1 * t963 + t20.0 * t943) - t81 * (t20.1 * t943 - t20.0 * t963)
+            + nu[1] * (t239 * (t8.0 * t999 + t8.1 * t1000) - t1021 - nu[0] * t304)
+            - nu[2] * (t10.0 * t997 - t10.1 * t998)
+            + nu[3] * (t88 * t516 - t1021 - t89 * t399)
+            + nu[4]
+                * (t11.0 * t1013 - t10.1 * t298 * t397 - t10.0 * t302 * t397
+                    - t11.1 * t1017 + t229 * t997 - t86 * t424 + t87 * t404)
+            + nu[5]
+                * (t293 * t407 - t297 * t418 - t1018 + t1019 + t1020 + t84 * t499
+                    - t85 * t414)
+            + nu[6]
+                * (t290 * t420 - t292 * t430 - t1014 + t1015 - t1016 + t83 * t491
+                    - t17.0 * t82 * t427)
+            + nu[7]
+                * (t1010 - t289 * t431 - t154 * t442 - t1011 - t17.1 * t82 * t457
+                    + t22 * t439)
+            + nu[8] * (t132 * t443 + t288 * t452 + t1006 - t1007 + t82 * t473);
+        let t1022 = (t623 + t624) - t622;
+        let t1023 = t335 - t334 - t626 - ((t385 - t389 - t627));
+        out1[10] = nu[0] * (t106 * t0.1 * t1022 - t524 * t0.0 * t1023 + nu[1] * t105)
+            + nu[1]
+                * (t106
+                    * (t637 - t636 - t7 * t393 + t6 * t378 - ((t91 * t393 - t6 * t378)))
+                    - nu[0] * t105 - t307 * (t106 * t0.0 * t1022 + t106 * t0.1 * t1023))
+            + t106 * nu[10] * t904 + nu[11] * (t905 - t912);
+        let t1024 = t630 - ((t381 - t382));
+        let t1025 = t386 + (t632 - t387 - t633);
+        let t1026 = t524 * t3.0 * t1024 + t106 * t3.1 * t1025;
+        let t1027 = t309 * nu[11];
+        let t1028 = (t106 * t3.0
+            * (t908 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t3.1 * t380 - t910
+                - ((t907
+                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t3.1
+                        * t380 + t909 - t911)))
+            + t106 * t3.1
+                * (t1027 + t332 * t3.0 * t380 + t4 * t394
+                    - ((t1027
+                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t3.0
+                            * t380 - t906 - t379 * t394))));
+        out1[11] = nu[0] * (nu[1] * t0.0 * t94 - t0.1 * t1026)
+            - nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t3.0
+            - nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t3.1
+            + nu[1] * (t307 * t0.0 * t1026 - t1028 - nu[0] * t0.0 * t94)
+            - nu[2] * (t106 * t3.1 * t1024 - t106 * t3.0 * t1025)
+            - nu[10] * (t1028 + t94 * t393);
+        let t1029 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        out2[(0, 0)] = t1029;
+        out2[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
+        out2[(0, 1)] = t1029;
+        out2[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
+        out2[(2, 2)] = T::one();
         (
-            t990,
-            t991,
-            t992,
-            t993,
-            t994,
-            t995,
-            t996,
-            t997,
-            t998,
-            t999,
-            t1000,
-            t1001,
-            t1002,
             t1003,
             t1004,
             t1005,
@@ -20107,306 +20487,41 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t1020,
             t1021,
             t1022,
+            t1023,
+            t1024,
+            t1025,
+            t1026,
+            t1027,
+            t1028,
+            t1029,
         )
     };
-    let (t1023, t1024, t1025, t1026, t1027, t1028, t1029, t1030) = {
-        let t1023 = (t716
-            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t24.0 * t395
-            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t24.1 * t395
-            - t102 * nu[11] - t717);
-        let t1024 = t719;
-        let t1025 = t650 - t424 - t718 - t1024;
-        let t1026 = t424 + (t650 - t718 - t1024);
-        let t1027 = t103 * t24.1 * t1025 - t352 * t24.0 * t654;
-        let t1028 = (t103 * t24.1
-            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t653
-                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t24.0 * t395)
-            + t103 * t24.0
-                * (t649 + t651
-                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t24.1
-                        * t395 + t716 - t717 - t1023));
-        let t1029 = t352 * t24.0 * t655 + t103 * t24.1 * t1026;
-        let t1030 = (t103 * t24.0
-            * (t651 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t24.1 * t395 - t717
-                - ((t649
-                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t24.1
-                        * t395 + t716 - t1023)))
-            + t103 * t24.1
-                * (t422 + t100 * t24.0 * t395 + t105 * t694
-                    - ((t422
-                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t24.0
-                            * t395 - t653 - t98 * t694))));
-        (t1023, t1024, t1025, t1026, t1027, t1028, t1029, t1030)
+    let (t1030,) = {
+        out2[(3, 3)] = T::one();
+        out2[(4, 4)] = T::one();
+        out2[(5, 5)] = T::one();
+        out2[(6, 6)] = T::one();
+        out2[(7, 7)] = T::one();
+        out2[(8, 8)] = T::one();
+        out2[(9, 9)] = T::one();
+        out2[(10, 10)] = T::one();
+        out2[(11, 11)] = T::one();
+        let t1030 = crate::trig::sin_cos(q[2]);
+        out3[0] = nu[0] * t1030.1;
+        out3[1] = nu[0] * t1030.0;
+        out3[2] = nu[1];
+        out3[3] = nu[2];
+        out3[4] = nu[3];
+        out3[5] = nu[4];
+        out3[6] = nu[5];
+        out3[7] = nu[6];
+        out3[8] = nu[7];
+        out3[9] = nu[8];
+        out3[10] = nu[9];
+        out3[11] = nu[10];
+        out3[12] = nu[11];
+        (t1030,)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
-    out0[(0, 1)] = -t236;
-    out0[(0, 3)] = -t237;
-    out0[(0, 4)] = t240;
-    out0[(0, 5)] = -t245;
-    out0[(0, 6)] = t253;
-    out0[(0, 7)] = -t271;
-    out0[(0, 8)] = t293;
-    out0[(0, 9)] = t322;
-    out0[(0, 10)] = -t324;
-    out0[(0, 11)] = t328;
-    out0[(1, 0)] = -t236;
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t107 + t110
-        + t7 * t116 + t223 - t225 + t232 * t231 - t234 * t233;
-    out0[(1, 3)] = t354;
-    out0[(1, 4)] = t355;
-    out0[(1, 5)] = t356;
-    out0[(1, 6)] = t357;
-    out0[(1, 7)] = t358;
-    out0[(1, 8)] = t359;
-    out0[(1, 9)] = t360;
-    out0[(1, 10)] = t362;
-    out0[(1, 11)] = -t363;
-    out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
-    out0[(2, 4)] = -t239;
-    out0[(2, 5)] = t243;
-    out0[(2, 6)] = t251;
-    out0[(2, 7)] = -t269;
-    out0[(2, 8)] = -t291;
-    out0[(2, 9)] = -t320;
-    out0[(2, 11)] = -t327;
-    out0[(3, 0)] = -t237;
-    out0[(3, 1)] = t354;
-    out0[(3, 3)] = t48 + t223 - t225;
-    out0[(3, 4)] = -t226;
-    out0[(3, 5)] = -t244;
-    out0[(3, 6)] = -t252;
-    out0[(3, 7)] = -t270;
-    out0[(3, 8)] = -t292;
-    out0[(3, 9)] = -t321;
-    out0[(4, 0)] = t240;
-    out0[(4, 1)] = t355;
-    out0[(4, 2)] = -t239;
-    out0[(4, 3)] = -t226;
-    out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t202 - t209
-        + t211;
-    out0[(4, 5)] = t364;
-    out0[(4, 6)] = t365;
-    out0[(4, 7)] = t366;
-    out0[(4, 8)] = t367;
-    out0[(4, 9)] = t368;
-    out0[(5, 0)] = -t245;
-    out0[(5, 1)] = t356;
-    out0[(5, 2)] = t243;
-    out0[(5, 3)] = -t244;
-    out0[(5, 4)] = t364;
-    out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t182 - t188 + t190;
-    out0[(5, 6)] = t185;
-    out0[(5, 7)] = t369;
-    out0[(5, 8)] = t370;
-    out0[(5, 9)] = t371;
-    out0[(6, 0)] = t253;
-    out0[(6, 1)] = t357;
-    out0[(6, 2)] = t251;
-    out0[(6, 3)] = -t252;
-    out0[(6, 4)] = t365;
-    out0[(6, 5)] = t185;
-    out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t159 - t164 + t167
-        - t169;
-    out0[(6, 7)] = t259;
-    out0[(6, 8)] = -t372;
-    out0[(6, 9)] = -t373;
-    out0[(7, 0)] = -t271;
-    out0[(7, 1)] = t358;
-    out0[(7, 2)] = -t269;
-    out0[(7, 3)] = -t270;
-    out0[(7, 4)] = t366;
-    out0[(7, 5)] = t369;
-    out0[(7, 6)] = t259;
-    out0[(7, 7)] = t76 + t142 - t148;
-    out0[(7, 8)] = t145;
-    out0[(7, 9)] = t300;
-    out0[(8, 0)] = t293;
-    out0[(8, 1)] = t359;
-    out0[(8, 2)] = -t291;
-    out0[(8, 3)] = -t292;
-    out0[(8, 4)] = t367;
-    out0[(8, 5)] = t370;
-    out0[(8, 6)] = -t372;
-    out0[(8, 7)] = t145;
-    out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t128 + t131;
-    out0[(8, 9)] = -t124;
-    out0[(9, 0)] = t322;
-    out0[(9, 1)] = t360;
-    out0[(9, 2)] = -t320;
-    out0[(9, 3)] = -t321;
-    out0[(9, 4)] = t368;
-    out0[(9, 5)] = t371;
-    out0[(9, 6)] = -t373;
-    out0[(9, 7)] = t300;
-    out0[(9, 8)] = -t124;
-    out0[(9, 9)] = t92;
-    out0[(10, 0)] = -t324;
-    out0[(10, 1)] = t362;
-    out0[(10, 10)] = t361 + t107 + t110;
-    out0[(10, 11)] = -t108;
-    out0[(11, 0)] = t328;
-    out0[(11, 1)] = -t363;
-    out0[(11, 2)] = -t327;
-    out0[(11, 10)] = -t108;
-    out0[(11, 11)] = t100;
-    let mut out1 = nalgebra::SVector::<T, 12>::zeros();
-    out1[0] = nu[3] * (t103 * t10.1 * t780 - t352 * t10.0 * t783)
-        - t103 * nu[1] * (t427 + t568 + (t723 - t426 + t724 + t776 + t777))
-        + nu[4] * (t10.1 * t798 - t352 * t10.0 * t584)
-        + nu[5] * (t10.1 * t822 - t10.0 * t818) + nu[6] * (t10.1 * t854 - t10.0 * t852)
-        + nu[7] * (t10.1 * t899 - t10.0 * t895) + nu[8] * (t10.1 * t955 - t10.0 * t951)
-        + nu[9] * (t10.1 * t1013 - t10.0 * t1009)
-        - nu[10] * (t103 * t23.1 * t1018 + t352 * t23.0 * t1021)
-        + nu[11] * (t23.1 * t1027 - t352 * t23.0 * t656);
-    out1[1] = nu[0]
-        * (t103 * (t723 - t426 - t427 - t568 + t724 + t776 + t777)
-            + nu[1]
-                * (t113 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t115
-                    + t229 - t230))
-        + t103 * nu[1]
-            * (t432 - t431 + t7 * (t435 - t434 - t436) + t556 - t562
-                + t232 * (t565 - t564 - t566 - t567)
-                - t234 * (t435 - t434 - t436 - t564 + t565 - t566 - t567))
-        + nu[3] * (t103 * t563 + t9 * (t103 * t10.0 * t780 + t103 * t10.1 * t783))
-        + nu[4] * (t9 * (t103 * t10.1 * t584 + t10.0 * t798) - t797)
-        + nu[5] * (t9 * (t10.0 * t822 + t10.1 * t818) - t821)
-        + nu[6] * (t9 * (t10.0 * t854 + t10.1 * t852) - t853)
-        + nu[7] * (t9 * (t10.0 * t899 + t10.1 * t895) - t898)
-        + nu[8] * (t9 * (t10.0 * t955 + t10.1 * t951) - t954)
-        + nu[9] * (t9 * (t10.0 * t1013 + t10.1 * t1009) - t1012)
-        + nu[10] * (t103 * t433 - t22 * (t103 * t23.1 * t1021 - t103 * t23.0 * t1018))
-        + nu[11] * (t657 - t1028 - t22 * (t103 * t23.1 * t656 + t23.0 * t1027));
-    out1[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-        - nu[4] * (t103 * t11.0 * t792 + t103 * t11.1 * t795)
-        - nu[5] * (t11.0 * t817 - t352 * t11.1 * t597)
-        - nu[6] * (t11.0 * t851 - t11.1 * t842) - nu[7] * (t11.0 * t894 - t11.1 * t887)
-        - nu[8] * (t11.0 * t950 - t11.1 * t941) - nu[9] * (t11.0 * t1008 - t11.1 * t999)
-        - nu[11] * (t103 * t24.1 * t654 + t103 * t24.0 * t1025);
-    out1[3] = nu[0] * (nu[1] * t231 - t103 * t10.1 * t781 - t352 * t10.0 * t784)
-        + nu[1]
-            * (t103
-                * (t556 - t562 + t228 * t660 + t227 * t658 + (t227 * t658 + t228 * t660))
-                - nu[0] * t231 + t9 * (t103 * t10.1 * t784 - t103 * t10.0 * t781))
-        + t103 * nu[3] * t563 - nu[4] * t797 - nu[5] * t821 - nu[6] * t853 - nu[7] * t898
-        - nu[8] * t954 - nu[9] * t1012;
-    out1[4] = nu[0] * (t10.1 * t799 + nu[1] * t10.0 * t238) - t330 * t11.0 * t214
-        - t329 * t11.1 * t213 + nu[1] * (t9 * t10.0 * t799 - t800 - nu[0] * t10.0 * t238)
-        - nu[2] * (t103 * t11.0 * t793 + t103 * t11.1 * t796)
-        + nu[3] * (t238 * t660 - t800)
-        + t103 * nu[4] * (t536 + t554 - ((t538 - t537 + t539 - t540 - t541)))
-        + nu[5] * (t103 * t14.0 * t808 + t103 * t14.1 * t810 + t13 * t817)
-        + nu[6] * (t14.0 * t840 - t14.1 * t843 + t13 * t851)
-        + nu[7] * (t14.0 * t885 + t14.1 * t888 + t13 * t894)
-        + nu[8] * (t14.0 * t939 + t14.1 * t942 + t13 * t950)
-        + nu[9] * (t14.0 * t997 + t14.1 * t1000 + t13 * t1008);
-    out1[5] = t330 * t11.0 * t14.1 * t193 + t330 * t11.0 * t14.0 * t192
-        + nu[0] * (nu[1] * t246 - t10.1 * t11.1 * t819 - t10.0 * t820)
-        + nu[1] * (t9 * (t10.1 * t820 - t10.0 * t11.1 * t819) - t823 - nu[0] * t246)
-        + nu[2] * t11.0 * t819 - nu[3] * (t823 + t11.1 * t241 * t660 + t207 * t658)
-        + nu[4]
-            * (t103 * t14.0 * t809 - t11.1 * t242 * t375 - t11.0 * t197 * t375
-                + t103 * t14.1 * t811 - t13 * t819 + t241 * t663) + t103 * nu[5] * t531
-        + nu[6] * t844 + nu[7] * t889 + nu[8] * t943 + nu[9] * t1001;
-    out1[6] = t173 * t331 + t172 * t332
-        + nu[0] * (t10.1 * t855 + t10.0 * t14.0 * t848 + nu[1] * t254)
-        + nu[1] * (t9 * (t10.0 * t855 - t10.1 * t14.0 * t848) - t856 - nu[0] * t254)
-        + nu[2] * (t11.0 * t14.1 * t848 + t11.1 * t849)
-        + nu[3] * (t250 * t660 - t856 + t14.0 * t247 * t658)
-        + nu[4]
-            * (t14.0 * t847 - t11.1 * t249 * t375 - t11.0 * t185 * t375 - t14.1 * t850
-                - t13 * t14.1 * t848 + t14.1 * t247 * t663 + t186 * t662)
-        + nu[5] * (t184 * t378 + t248 * t377 + t845 + t846 - t247 * t669)
-        + t103 * nu[6] * t499 - nu[7] * t877 - nu[8] * t932 - nu[9] * t988;
-    out1[7] = t150 * t333 + t149 * t334
-        + nu[0] * (t10.1 * t900 - t10.0 * t897 + nu[1] * t272)
-        + nu[1] * (t9 * (t10.0 * t900 + t10.1 * t897) - t901 - nu[0] * t272)
-        - nu[2] * (t11.0 * t896 - t11.1 * t17.0 * t878)
-        - nu[3] * (t901 + t268 * t660 + t266 * t658)
-        + nu[4]
-            * (t14.0 * t892 - t11.1 * t267 * t375 - t11.0 * t264 * t375 + t14.1 * t893
-                + t13 * t896 + t265 * t663 - t17.0 * t255 * t662)
-        + nu[5]
-            * (t262 * t378 - t263 * t377 + t881 + t890 + t891 - t17.1 * t255 * t669
-                - t162 * t667)
-        + nu[6] * (t257 * t383 - t258 * t381 - t880 - t882 - t255 * t677)
-        + t103 * nu[7] * t477 + nu[8] * (t918 + t919) + nu[9] * (t976 - t977);
-    out1[8] = t132 * (t20.1 * t332 + t20.0 * t333) - t133 * t335
-        + nu[0] * (t10.1 * t956 + t10.0 * t953 + nu[1] * t294)
-        + nu[1] * (t9 * (t10.0 * t956 - t10.1 * t953) - t957 - nu[0] * t294)
-        - nu[2] * (t11.0 * t952 - t11.1 * t948)
-        + nu[3] * (t290 * t660 - t957 - t288 * t658)
-        + nu[4]
-            * (t14.0 * t946 - t11.1 * t289 * t375 - t11.0 * t286 * t375 - t14.1 * t949
-                + t13 * t952 - t287 * t663 + t284 * t662)
-        + nu[5]
-            * (t282 * t378 - t285 * t377 - t934 + t944 + t945 + t283 * t669
-                - t19.0 * t273 * t667)
-        + nu[6]
-            * (t278 * t383 - t279 * t381 - t933 - t935 + t936 + t19.1 * t273 * t677
-                - t147 * t675)
-        + nu[7] * (t137 * t385 - t144 * t386 + t923 + t924 - t273 * t682)
-        + t103 * nu[8] * t454 + nu[9] * t968;
-    out1[9] = nu[0] * (t10.1 * t1014 - t10.0 * t1011 + nu[1] * t323)
-        - t89 * (t21.1 * t335 + t21.0 * t334) - t295 * (t21.1 * t334 - t21.0 * t335)
-        + nu[1] * (t9 * (t10.0 * t1014 + t10.1 * t1011) - t1015 - nu[0] * t323)
-        - nu[2] * (t11.0 * t1010 - t11.1 * t1006)
-        + nu[3] * (t319 * t660 - t1015 - t317 * t658)
-        + nu[4]
-            * (t14.0 * t1004 - t11.1 * t318 * t375 - t11.0 * t315 * t375 - t14.1 * t1007
-                + t13 * t1010 - t316 * t663 + t313 * t662)
-        + nu[5]
-            * (t311 * t378 - t314 * t377 - t992 + t1002 + t1003 + t312 * t669
-                - t302 * t667)
-        + nu[6]
-            * (t307 * t383 - t308 * t381 - t991 + t993 - t994 + t301 * t677
-                - t20.0 * t296 * t675)
-        + nu[7]
-            * (t981 - t299 * t386 - t124 * t385 - t982 - t20.1 * t296 * t682
-                + t126 * t681)
-        + nu[8] * (t123 * t389 + t298 * t388 + t969 - t970 + t296 * t686);
-    out1[10] = nu[0] * (t103 * t23.1 * t1019 - t352 * t23.0 * t1022 + nu[1] * t116)
-        + nu[1]
-            * (t103
-                * (t432 - t431 - t99 * t693 + t111 * t691
-                    - ((t114 * t693 - t111 * t691))) - nu[0] * t116
-                - t22 * (t103 * t23.0 * t1019 + t103 * t23.1 * t1022))
-        + t103 * nu[10] * t433 + nu[11] * (t657 - t1028);
-    out1[11] = nu[0] * (nu[1] * t23.0 * t326 - t23.1 * t1029)
-        - nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t24.0
-        - nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t24.1
-        + nu[1] * (t22 * t23.0 * t1029 - t1030 - nu[0] * t23.0 * t326)
-        - nu[2] * (t103 * t24.1 * t655 - t103 * t24.0 * t1026)
-        - nu[10] * (t1030 + t326 * t693);
-    let mut out2 = nalgebra::SMatrix::<T, 12, 12>::zeros();
-    out2[(0, 0)] = t336;
-    out2[(0, 1)] = t336;
-    out2[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
-    out2[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
-    out2[(2, 2)] = T::one();
-    out2[(3, 3)] = T::one();
-    out2[(4, 4)] = T::one();
-    out2[(5, 5)] = T::one();
-    out2[(6, 6)] = T::one();
-    out2[(7, 7)] = T::one();
-    out2[(8, 8)] = T::one();
-    out2[(9, 9)] = T::one();
-    out2[(10, 10)] = T::one();
-    out2[(11, 11)] = T::one();
-    let mut out3 = nalgebra::SVector::<T, 13>::zeros();
-    out3[0] = nu[0] * t235.1;
-    out3[1] = nu[0] * t235.0;
-    out3[2] = nu[1];
-    out3[3] = nu[2];
-    out3[4] = nu[3];
-    out3[5] = nu[4];
-    out3[6] = nu[5];
-    out3[7] = nu[6];
-    out3[8] = nu[7];
-    out3[9] = nu[8];
-    out3[10] = nu[9];
-    out3[11] = nu[10];
-    out3[12] = nu[11];
     (out0, out1, out2, out3)
 }
 /// The parameter polynomials K_i(p) that functions written as sums of K_i times a state

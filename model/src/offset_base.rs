@@ -602,6 +602,7 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = sc0.0 * sc0.1;
     let w2 = sc0.1 * sc0.1;
@@ -611,17 +612,16 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     let w6 = k[2] * sc0.0;
     let w7 = k[3] * sc0.1;
     let w8 = k[3] * sc0.0;
-    let t0 = w5 + w8;
-    let t1 = w7 - w6;
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = k[0] + w4;
-    out0[(0, 1)] = w3;
-    out0[(0, 2)] = -t0;
     out0[(1, 0)] = w3;
-    out0[(1, 1)] = k[4] - w4;
-    out0[(1, 2)] = t1;
+    let t0 = w5 + w8;
     out0[(2, 0)] = -t0;
+    out0[(0, 1)] = w3;
+    out0[(1, 1)] = k[4] - w4;
+    let t1 = w7 - w6;
     out0[(2, 1)] = t1;
+    out0[(0, 2)] = -t0;
+    out0[(1, 2)] = t1;
     out0[(2, 2)] = k[5];
     out0[(3, 3)] = k[6];
     out0
@@ -647,6 +647,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = qd[0] * sc0.1;
     let w2 = qd[1] * sc0.1;
@@ -677,17 +678,16 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     let w27 = k[10] * qd[1];
     let w28 = k[10] * w8;
     let w29 = k[10] * w9;
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = -(w21 + w19 + w16 + w24);
-    out0[(0, 1)] = w17 - w18 + w22 - w20 - qd[2] * k[9] - w23;
-    out0[(0, 2)] = w29 - w25 - w7 * k[8] - w27 - w8 * k[8] - w4 * k[11] + w5 * k[12];
     out0[(1, 0)] = w17 - w18 + w22 - w20 - w23 - qd[2] * k[13];
-    out0[(1, 1)] = w16 + w19 + w21 + w24 - w1 * k[7] - w3 * k[7] - qd[2] * k[8];
-    out0[(1, 2)] = w26 + w28 - w6 * k[8] - qd[1] * k[8] + w9 * k[8] - w4 * k[12]
-        - w5 * k[11];
     out0[(2, 0)] = w25 + w27 + w7 * k[14] + w8 * k[14] - w29 + w4 * k[15] - w5 * k[16];
+    out0[(0, 1)] = w17 - w18 + w22 - w20 - qd[2] * k[9] - w23;
+    out0[(1, 1)] = w16 + w19 + w21 + w24 - w1 * k[7] - w3 * k[7] - qd[2] * k[8];
     out0[(2, 1)] = w6 * k[14] - w26 + qd[1] * k[14] - w28 - w9 * k[14] + w4 * k[16]
         + w5 * k[15];
+    out0[(0, 2)] = w29 - w25 - w7 * k[8] - w27 - w8 * k[8] - w4 * k[11] + w5 * k[12];
+    out0[(1, 2)] = w26 + w28 - w6 * k[8] - qd[1] * k[8] + w9 * k[8] - w4 * k[12]
+        - w5 * k[11];
     out0[(2, 2)] = w1 * k[17] + w3 * k[17] + qd[2] * k[18];
     out0
 }
@@ -711,8 +711,8 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
-    let sc0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
+    let sc0 = crate::trig::sin_cos(q[2]);
     out0[0] = -(sc0.1 * k[19]);
     out0[1] = -(sc0.0 * k[19]);
     out0[2] = -k[20];
@@ -739,8 +739,8 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 4> {
-    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 1, 4>::zeros();
+    let t0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = -t0.0;
     out0[(0, 1)] = t0.1;
     out0[(0, 2)] = -nalgebra::convert::<f64, T>(0.2_f64);
@@ -766,13 +766,13 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
-    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
-    let t1 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
-    out0[(0, 0)] = t1.1;
-    out0[(0, 1)] = t0 * t1.1 - nalgebra::convert::<f64, T>(0.2_f64) * t1.0;
-    out0[(1, 0)] = t1.0;
-    out0[(1, 1)] = t0 * t1.0 + nalgebra::convert::<f64, T>(0.2_f64) * t1.1;
+    let t0 = crate::trig::sin_cos(q[2]);
+    out0[(0, 0)] = t0.1;
+    out0[(1, 0)] = t0.0;
+    let t1 = nalgebra::convert::<f64, T>(0.05_f64);
+    out0[(0, 1)] = t1 * t0.1 - nalgebra::convert::<f64, T>(0.2_f64) * t0.0;
+    out0[(1, 1)] = t1 * t0.0 + nalgebra::convert::<f64, T>(0.2_f64) * t0.1;
     out0[(2, 1)] = T::one();
     out0[(3, 2)] = T::one();
     out0
@@ -797,15 +797,15 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = k[22] * sc0.1;
     let w2 = k[22] * sc0.0;
-    let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
     out0[(0, 0)] = w1;
-    out0[(0, 1)] = -w1;
     out0[(1, 0)] = w2;
-    out0[(1, 1)] = -w2;
     out0[(2, 0)] = k[23];
+    out0[(0, 1)] = -w1;
+    out0[(1, 1)] = -w2;
     out0[(2, 1)] = k[24];
     out0[(3, 2)] = T::one();
     out0
@@ -832,8 +832,8 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = k[4];
-    out0[(0, 1)] = k[25];
     out0[(1, 0)] = k[25];
+    out0[(0, 1)] = k[25];
     out0[(1, 1)] = k[26];
     out0[(2, 2)] = k[6];
     out0
@@ -861,8 +861,8 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = -(nu[0] * k[7] + nu[1] * k[27]);
-    out0[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
     out0[(1, 0)] = nu[0] * k[29] + nu[1] * k[30];
+    out0[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
     out0[(1, 1)] = nu[0] * k[31] + nu[1] * k[32];
     out0
 }
@@ -914,8 +914,8 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = k[22];
-    out0[(0, 1)] = -k[22];
     out0[(1, 0)] = k[34];
+    out0[(0, 1)] = -k[22];
     out0[(1, 1)] = k[34];
     out0[(2, 2)] = T::one();
     out0
@@ -948,33 +948,33 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 3, 3>,
     nalgebra::SMatrix<T, 4, 3>,
 ) {
-    let sc0 = crate::trig::sin_cos(q[2]);
-    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out2 = nalgebra::SVector::<T, 3>::zeros();
+    let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
+    let sc0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = k[4];
-    out0[(0, 1)] = k[25];
     out0[(1, 0)] = k[25];
+    out0[(0, 1)] = k[25];
     out0[(1, 1)] = k[26];
     out0[(2, 2)] = k[6];
-    let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out1[(0, 0)] = -(nu[0] * k[7] + nu[1] * k[27]);
-    out1[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
     out1[(1, 0)] = nu[0] * k[29] + nu[1] * k[30];
+    out1[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
     out1[(1, 1)] = nu[0] * k[31] + nu[1] * k[32];
-    let mut out2 = nalgebra::SVector::<T, 3>::zeros();
     out2[0] = -k[19];
     out2[1] = -k[33];
     out2[2] = k[21];
-    let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out3[(0, 0)] = k[22];
-    out3[(0, 1)] = -k[22];
     out3[(1, 0)] = k[34];
+    out3[(0, 1)] = -k[22];
     out3[(1, 1)] = k[34];
     out3[(2, 2)] = T::one();
-    let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
     out4[(0, 0)] = sc0.1;
-    out4[(0, 1)] = t0 * sc0.1 - nalgebra::convert::<f64, T>(0.2_f64) * sc0.0;
     out4[(1, 0)] = sc0.0;
+    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
+    out4[(0, 1)] = t0 * sc0.1 - nalgebra::convert::<f64, T>(0.2_f64) * sc0.0;
     out4[(1, 1)] = nalgebra::convert::<f64, T>(0.2_f64) * sc0.1 + t0 * sc0.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
@@ -1003,6 +1003,7 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
+    let mut out0 = nalgebra::SVector::<T, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = qd[0] * qd[2];
     let w2 = qd[1] * qd[2];
@@ -1034,7 +1035,6 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     let w28 = w20 * sc0.1;
     let w29 = w23 * sc0.0;
     let w30 = w23 * sc0.1;
-    let mut out0 = nalgebra::SVector::<T, 4>::zeros();
     out0[0] = w22 * k[36] - w24 * k[35] - w16 * k[36] - w17 * k[37] - w28 * k[7]
         - w2 * k[38] - w21 * k[37] - k[7] * w11 + k[7] * w30 - k[11] * w13 + w14 * k[39]
         - k[19] * sc0.1;
@@ -1068,10 +1068,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     _q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SVector<T, 3> {
+    let mut out0 = nalgebra::SVector::<T, 3>::zeros();
     let w0 = nu[0] * nu[1];
     let w1 = nu[0] * nu[0];
     let w2 = nu[1] * nu[1];
-    let mut out0 = nalgebra::SVector::<T, 3>::zeros();
     out0[0] = -(k[19] + w0 * k[44] + w1 * k[7] + w2 * k[28]);
     out0[1] = w0 * k[45] - k[33] + w1 * k[29] + w2 * k[32];
     out0[2] = k[21];
@@ -1104,6 +1104,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 3, 3>,
     nalgebra::SVector<T, 4>,
 ) {
+    let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out1 = nalgebra::SVector::<T, 3>::zeros();
+    let mut out2 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out3 = nalgebra::SVector::<T, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = nu[1] * nu[0];
     let w2 = nu[0] * sc0.1;
@@ -1112,24 +1116,20 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     let w5 = nu[1] * sc0.1;
     let w6 = nu[1] * sc0.0;
     let w7 = nu[1] * nu[1];
-    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
-    let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = k[4];
-    out0[(0, 1)] = k[25];
     out0[(1, 0)] = k[25];
+    out0[(0, 1)] = k[25];
     out0[(1, 1)] = k[26];
     out0[(2, 2)] = k[6];
-    let mut out1 = nalgebra::SVector::<T, 3>::zeros();
     out1[0] = -(k[19] + w1 * k[44] + w4 * k[7] + w7 * k[28]);
     out1[1] = w1 * k[45] - k[33] + w4 * k[29] + w7 * k[32];
     out1[2] = k[21];
-    let mut out2 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out2[(0, 0)] = k[22];
-    out2[(0, 1)] = -k[22];
     out2[(1, 0)] = k[34];
+    out2[(0, 1)] = -k[22];
     out2[(1, 1)] = k[34];
     out2[(2, 2)] = T::one();
-    let mut out3 = nalgebra::SVector::<T, 4>::zeros();
+    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
     out3[0] = w2 + t0 * w5 - nalgebra::convert::<f64, T>(0.2_f64) * w6;
     out3[1] = w3 + nalgebra::convert::<f64, T>(0.2_f64) * w5 + t0 * w6;
     out3[2] = nu[1];
@@ -1155,296 +1155,308 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
 ) -> nalgebra::SVector<T, 46> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
-        let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.3_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t7 = p.m_base_link * p.cx_base_link;
-        let t8 = p.m_base_link * p.cy_base_link;
-        let t9 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t10 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
-    };
-    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21) = {
-        let t11 = p.m_base_link * p.cx_base_link * p.cx_base_link;
-        let t12 = p.m_right_wheel * p.cx_right_wheel;
-        let t13 = p.m_right_wheel * p.cy_right_wheel;
-        let t14 = p.cz_right_wheel * p.cz_right_wheel;
-        let t15 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
-        let t16 = p.cx_right_wheel * p.cx_right_wheel;
-        let t17 = p.m_right_wheel * t16;
-        let t18 = p.m_left_wheel * p.cx_left_wheel;
-        let t19 = p.m_left_wheel * p.cy_left_wheel;
-        let t20 = p.cz_left_wheel * p.cz_left_wheel;
-        let t21 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
-        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
-    };
-    let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
-        let t22 = p.cx_left_wheel * p.cx_left_wheel;
-        let t23 = p.m_left_wheel * t22;
-        let t24 = p.m_carriage * p.cx_carriage;
-        let t25 = p.m_carriage * p.cy_carriage;
-        let t26 = p.m_carriage * p.cy_carriage * p.cy_carriage;
-        let t27 = p.m_carriage * p.cx_carriage * p.cx_carriage;
-        let t28 = t3 * p.m_carriage;
-        let t29 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
-        let t30 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0225_f64);
-        let t32 = t0 * p.m_left_wheel;
-        (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
-    };
-    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
-        let t33 = t2 * p.m_left_wheel;
-        let t34 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.0625_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.05_f64);
-        let t38 = t0 * p.m_right_wheel;
-        let t39 = t1 * p.m_right_wheel;
-        let t40 = nalgebra::convert::<f64, T>(0.3_f64);
-        let t41 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t42 = T::one() / p.r;
-        let t43 = nalgebra::convert::<f64, T>(0.5_f64);
-        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
-    };
-    let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
-        let t44 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t45 = p.m_right_wheel * p.cz_right_wheel * t42;
-        let t46 = p.m_left_wheel * p.cz_left_wheel * t42;
-        let t47 = T::one() / (p.r * p.r);
-        let t48 = p.m_right_wheel * t16 * t47;
-        let t49 = t9 * p.m_right_wheel * p.cz_right_wheel * t42;
-        let t50 = p.m_right_wheel * t14 * t47;
-        let t51 = p.iyy_right_wheel * t47;
-        let t52 = p.m_left_wheel * t22 * t47;
-        let t53 = t9 * p.m_left_wheel * p.cz_left_wheel * t42;
-        let t54 = p.m_left_wheel * t20 * t47;
-        (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
-    };
-    let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
-        let t55 = p.iyy_left_wheel * t47;
-        let t56 = t40 * p.m_right_wheel * p.cz_right_wheel * t42;
-        let t57 = t34 * p.m_left_wheel * p.cz_left_wheel * t42;
-        let t58 = p.iyz_right_wheel * t42;
-        let t59 = p.iyz_left_wheel * t42;
-        let t60 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t42;
-        let t61 = t0 * p.m_right_wheel * p.cz_right_wheel * t42;
-        let t62 = p.ixz_right_wheel * t42;
-        let t63 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t42;
-        let t64 = t0 * p.m_left_wheel * p.cz_left_wheel * t42;
-        let t65 = p.ixz_left_wheel * t42;
-        (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
-    };
-    let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t66 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47;
-        let t67 = p.ixy_right_wheel * t47;
-        let t68 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47;
-        let t69 = p.ixy_left_wheel * t47;
-        let t70 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47;
-        let t71 = nalgebra::convert::<f64, T>(0.0225_f64);
-        let t72 = t71 * p.m_right_wheel * p.cx_right_wheel * t47;
-        let t73 = t1 * p.ixy_right_wheel * t47;
-        let t74 = t6 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47;
-        let t75 = nalgebra::convert::<f64, T>(0.0625_f64);
-        let t76 = t75 * p.m_left_wheel * p.cx_left_wheel * t47;
-        (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
-    };
-    let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t77 = t2 * p.ixy_left_wheel * t47;
-        let t78 = t3 * p.m_right_wheel * t16 * t47;
-        let t79 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t42;
-        let t80 = t3 * p.m_right_wheel * t14 * t47;
-        let t81 = t3 * p.iyy_right_wheel * t47;
-        let t82 = t6 * p.m_left_wheel * t22 * t47;
-        let t83 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t42;
-        let t84 = nalgebra::convert::<f64, T>(0.125_f64);
-        let t85 = t6 * p.m_left_wheel * t20 * t47;
-        let t86 = t6 * p.iyy_left_wheel * t47;
-        let t87 = t31 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47;
-        (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
-    };
-    let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
-        let t88 = nalgebra::convert::<f64, T>(0.0033749999999999995_f64)
-            * p.m_right_wheel * p.cx_right_wheel * t47;
-        let t89 = t71 * p.ixy_right_wheel * t47;
-        let t90 = t35 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47;
-        let t91 = nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel
-            * p.cx_left_wheel * t47;
-        let t92 = t75 * p.ixy_left_wheel * t47;
-        let t93 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t94 = t36 * p.m_left_wheel * p.cz_left_wheel * t42;
-        let t95 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t96 = t5 * p.m_base_link;
-        let t97 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
-        let t98 = t5 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47;
-        (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
-    };
-    let (t99, t100, t101, t102, t103, t104, t105, t106) = {
-        let t99 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t100 = t99 * p.m_right_wheel * p.cx_right_wheel * t47;
-        let t101 = t0 * p.ixy_right_wheel * t47;
-        let t102 = t0 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47;
-        let t103 = t99 * p.m_left_wheel * p.cx_left_wheel * t47;
-        let t104 = t5 * p.ixy_left_wheel * t47;
-        let t105 = nalgebra::convert::<f64, T>(3.0_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.08_f64);
-        (t99, t100, t101, t102, t103, t104, t105, t106)
-    };
     let mut out0 = nalgebra::SVector::<T, 46>::zeros();
-    out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
-    out0[1] = t48 + t49 + t50 + t51 + t52 + t53 + t54 + t55;
-    out0[2] = t8 + t13 + t19 + t25 + t29 + t33 - t39 - t1 * p.m_right_wheel * t16 * t47
-        + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t42 - t56
-        - t1 * p.m_right_wheel * t14 * t47 - t1 * p.iyy_right_wheel * t47
-        - p.iyz_right_wheel * t42 + t2 * p.m_left_wheel * t22 * t47
-        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t42 + t57
-        + t2 * p.m_left_wheel * t20 * t47 + t2 * p.iyy_left_wheel * t47
-        - p.iyz_left_wheel * t42;
-    out0[3] = t7 + t12 + t18 + t24 + t28 - t32 - t38;
-    out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t48 + t49
-        + t50 + t51 + t52 + t53 + t54 + t55;
-    out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
-        + t10 + t11 + t15 + t17 + t21 + t23 + t26 + t27
-        + t30 * p.m_carriage * p.cy_carriage + t4 * p.m_carriage * p.cx_carriage
-        + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
-        + t34 * p.m_left_wheel * p.cy_left_wheel - t36 * p.m_left_wheel * p.cx_left_wheel
-        + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
-        - t40 * p.m_right_wheel * p.cy_right_wheel
-        - t36 * p.m_right_wheel * p.cx_right_wheel + t35 * p.m_right_wheel
-        + t31 * p.m_right_wheel * t16 * t47
-        - t40 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t42
-        + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t42 + t31 * p.m_right_wheel * t14 * t47 + t31 * p.iyy_right_wheel * t47
-        + t4 * p.iyz_right_wheel * t42 + t35 * p.m_left_wheel * t22 * t47
-        + t34 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t42
-        + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t42
-        + t35 * p.m_left_wheel * t20 * t47 + t35 * p.iyy_left_wheel * t47
-        - t43 * p.iyz_left_wheel * t42;
-    out0[6] = p.m_carriage;
-    out0[7] = p.m_right_wheel * p.cx_right_wheel * t47
-        + p.m_left_wheel * p.cx_left_wheel * t47;
-    out0[8] = t3 * p.m_right_wheel * p.cx_right_wheel * t47
-        - t6 * p.m_left_wheel * p.cx_left_wheel * t47;
-    out0[9] = t45 + t46;
-    out0[10] = t57 + t34 * p.m_right_wheel * p.cz_right_wheel * t42;
-    out0[11] = t7 + t12 + t18 + t24 + t28 - t32 - t38 + t60
-        + t31 * p.m_right_wheel * p.cx_right_wheel * t47 - t61 - t62 + t63
-        + t35 * p.m_left_wheel * p.cx_left_wheel * t47 - t64 - t65;
-    out0[12] = t8 + t13 + t19 + t25 + t29 + t33 - t39
-        - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
-            * p.cz_right_wheel * t42
-        + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
-            * t42;
-    out0[13] = t45 + t46 + t48 + t50 + t51 + t52 + t54 + t55;
-    out0[14] = t66 - t1 * p.m_right_wheel * p.cx_right_wheel * t47 - t67 + t68
-        + t2 * p.m_left_wheel * p.cx_left_wheel * t47 - t69;
-    out0[15] = t60 - t61 - t62 + t63 - t64 - t65 + t70 - t72 - t73 - t74 - t76 + t77;
-    out0[16] = t58 + t59 + t78 - t79
-        + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t42 + t80 + t81 - t82 - t83 - t84 * p.m_left_wheel * p.cz_left_wheel * t42
-        - t85 - t86;
-    out0[17] = t70 - t72 - t73 - t74 - t76 + t77;
-    out0[18] = t87 - t88 - t89 + t90 + t91 - t92;
-    out0[19] = t41 * p.m_right_wheel * p.cx_right_wheel * t42
-        + t41 * p.m_left_wheel * p.cx_left_wheel * t42;
-    out0[20] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
-        * p.cx_right_wheel * t42
-        - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t42;
-    out0[21] = t41 * p.m_carriage;
-    out0[22] = t42;
-    out0[23] = t3 * t42;
-    out0[24] = t2 * t42;
-    out0[25] = t58 - p.m_left_wheel * p.cy_left_wheel - t32 + t59 - t79 - t83
-        + t37 * p.m_base_link - p.m_base_link * p.cy_base_link + t5 * p.m_right_wheel
-        + t5 * p.m_right_wheel * t16 * t47 - p.m_right_wheel * p.cy_right_wheel
-        + t93 * p.m_right_wheel * p.cz_right_wheel * t42
-        + t5 * p.m_right_wheel * t14 * t47 + t5 * p.iyy_right_wheel * t47
-        - t0 * p.m_left_wheel * t22 * t47 - t94 - t0 * p.m_left_wheel * t20 * t47
-        - t0 * p.iyy_left_wheel * t47
-        + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
-        - p.m_carriage * p.cy_carriage;
-    out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
-        + t10 + t11 + t15 + t17 + t21 + t23 + t26 + t27
-        + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
-        + t93 * p.m_base_link * p.cx_base_link
-        - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
-        + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
-        + t30 * p.m_right_wheel * t16 * t47 - t36 * p.m_right_wheel * p.cy_right_wheel
-        - t36 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t42
-        + t95 * p.m_right_wheel * p.cz_right_wheel * t42
-        + t30 * p.m_right_wheel * t14 * t47 + t30 * p.iyy_right_wheel * t47
-        + t93 * p.iyz_right_wheel * t42 + t30 * p.m_left_wheel
-        + t30 * p.m_left_wheel * t22 * t47 + t93 * p.m_left_wheel * p.cy_left_wheel
-        + t93 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t42
-        + t95 * p.m_left_wheel * p.cz_left_wheel * t42 + t30 * p.m_left_wheel * t20 * t47
-        + t30 * p.iyy_left_wheel * t47 - t36 * p.iyz_left_wheel * t42
-        + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
-        + nalgebra::convert::<f64, T>(0.7_f64) * p.m_carriage * p.cx_carriage
-        - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
-            * p.cy_carriage;
-    out0[27] = t5 * p.m_right_wheel * p.cx_right_wheel * t47
-        - t0 * p.m_left_wheel * p.cx_left_wheel * t47;
-    out0[28] = t7 + t12 + t18 + t24 + t60 - t62 + t63 - t65 + t96
-        + t30 * p.m_right_wheel * p.cx_right_wheel * t47
-        + t30 * p.m_left_wheel * p.cx_left_wheel * t47 + t97;
-    out0[29] = t66 - t67 + t68 - t69 - t0 * p.m_right_wheel * p.cx_right_wheel * t47
-        + t5 * p.m_left_wheel * p.cx_left_wheel * t47;
-    out0[30] = t7 + t12 + t18 + t24 + t60 - t62 + t63 - t65 + t96 + t97 + t98 - t100
-        - t101 - t102 - t103 + t104;
-    out0[31] = t98 - t100 - t101 - t102 - t103 + t104;
-    out0[32] = t30 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47
-        - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t47 - t99 * p.ixy_right_wheel * t47
-        + t30 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47
-        + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel * t47
-        - t99 * p.ixy_left_wheel * t47;
-    out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
-        * p.cx_right_wheel * t42
-        - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t42;
-    out0[34] = t5 * t42;
-    out0[35] = t9 * p.m_right_wheel * p.cx_right_wheel * t47
-        + t9 * p.m_left_wheel * p.cx_left_wheel * t47;
-    out0[36] = t48 + t50 + t51 + t52 + t54 + t55
-        + t105 * p.m_right_wheel * p.cz_right_wheel * t42
-        + t105 * p.m_left_wheel * p.cz_left_wheel * t42;
-    out0[37] = t4 * p.m_right_wheel * p.cx_right_wheel * t47
-        - t43 * p.m_left_wheel * p.cx_left_wheel * t47;
-    out0[38] = t49 + t53;
-    out0[39] = t8 + t13 + t19 + t25 + t29 + t33 - t39 - t56 + t57;
-    out0[40] = t9 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47
-        - t40 * p.m_right_wheel * p.cx_right_wheel * t47 - t44 * p.ixy_right_wheel * t47
-        + t9 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47
-        + t34 * p.m_left_wheel * p.cx_left_wheel * t47 - t44 * p.ixy_left_wheel * t47;
-    out0[41] = t4 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47 - t94
-        + t9 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t42
-        - nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t47 - t36 * p.m_right_wheel * p.cz_right_wheel * t42
-        - t40 * p.ixy_right_wheel * t47 - t44 * p.ixz_right_wheel * t42
-        - t43 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47
-        + t9 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t42
-        - t84 * p.m_left_wheel * p.cx_left_wheel * t47 + t34 * p.ixy_left_wheel * t47
-        - t44 * p.ixz_left_wheel * t42;
-    out0[42] = t3 * p.m_right_wheel * p.cz_right_wheel * t42
-        - t6 * p.m_left_wheel * p.cz_left_wheel * t42 + t58 + t59 + t78 - t79 + t80 + t81
-        - t82 - t83 - t85 - t86;
-    out0[43] = t87 - t88 - t89 + t90 + t91 - t92
-        + t3 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t42
-        - nalgebra::convert::<f64, T>(0.03_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t42 - t1 * p.ixz_right_wheel * t42
-        - t6 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t42
-        + t37 * p.m_left_wheel * p.cz_left_wheel * t42 + t2 * p.ixz_left_wheel * t42;
-    out0[44] = t93 * p.m_right_wheel * p.cx_right_wheel * t47
-        - t36 * p.m_left_wheel * p.cx_left_wheel * t47;
-    out0[45] = t7 + t12 + t18 + t24 + t60 - t62 + t63 - t65 + t96 + t97
-        + t93 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t47
-        - t106 * p.m_right_wheel * p.cx_right_wheel * t47 - t36 * p.ixy_right_wheel * t47
-        - t36 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t47
-        - t106 * p.m_left_wheel * p.cx_left_wheel * t47 + t93 * p.ixy_left_wheel * t47;
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11) = {
+        out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
+        let t0 = p.cx_right_wheel * p.cx_right_wheel;
+        let t1 = T::one() / (p.r * p.r);
+        let t2 = p.m_right_wheel * t0 * t1;
+        let t3 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t4 = T::one() / p.r;
+        let t5 = t3 * p.m_right_wheel * p.cz_right_wheel * t4;
+        let t6 = p.cz_right_wheel * p.cz_right_wheel;
+        let t7 = p.m_right_wheel * t6 * t1;
+        let t8 = p.iyy_right_wheel * t1;
+        let t9 = p.cx_left_wheel * p.cx_left_wheel;
+        let t10 = p.m_left_wheel * t9 * t1;
+        let t11 = t3 * p.m_left_wheel * p.cz_left_wheel * t4;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11)
+    };
+    let (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23) = {
+        let t12 = p.cz_left_wheel * p.cz_left_wheel;
+        let t13 = p.m_left_wheel * t12 * t1;
+        let t14 = p.iyy_left_wheel * t1;
+        out0[1] = t2 + t5 + t7 + t8 + t10 + t11 + t13 + t14;
+        let t15 = p.m_base_link * p.cy_base_link;
+        let t16 = p.m_right_wheel * p.cy_right_wheel;
+        let t17 = p.m_left_wheel * p.cy_left_wheel;
+        let t18 = p.m_carriage * p.cy_carriage;
+        let t19 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
+        let t20 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t21 = t20 * p.m_left_wheel;
+        let t22 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t23 = t22 * p.m_right_wheel;
+        (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23)
+    };
+    let (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
+        let t24 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t25 = t24 * p.m_right_wheel * p.cz_right_wheel * t4;
+        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t27 = t26 * p.m_left_wheel * p.cz_left_wheel * t4;
+        out0[2] = t15 + t16 + t17 + t18 + t19 + t21 - t23
+            - t22 * p.m_right_wheel * t0 * t1
+            + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4 - t25
+            - t22 * p.m_right_wheel * t6 * t1 - t22 * p.iyy_right_wheel * t1
+            - p.iyz_right_wheel * t4 + t20 * p.m_left_wheel * t9 * t1
+            + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4 + t27
+            + t20 * p.m_left_wheel * t12 * t1 + t20 * p.iyy_left_wheel * t1
+            - p.iyz_left_wheel * t4;
+        let t28 = p.m_base_link * p.cx_base_link;
+        let t29 = p.m_right_wheel * p.cx_right_wheel;
+        let t30 = p.m_left_wheel * p.cx_left_wheel;
+        let t31 = p.m_carriage * p.cx_carriage;
+        let t32 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t33 = t32 * p.m_carriage;
+        let t34 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t35 = t34 * p.m_left_wheel;
+        (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35)
+    };
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46) = {
+        let t36 = t34 * p.m_right_wheel;
+        out0[3] = t28 + t29 + t30 + t31 + t33 - t35 - t36;
+        out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t2
+            + t5 + t7 + t8 + t10 + t11 + t13 + t14;
+        let t37 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        let t38 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t39 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
+        let t40 = p.m_right_wheel * t0;
+        let t41 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
+        let t42 = p.m_left_wheel * t9;
+        let t43 = p.m_carriage * p.cy_carriage * p.cy_carriage;
+        let t44 = p.m_carriage * p.cx_carriage * p.cx_carriage;
+        let t45 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.3_f64);
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46)
+    };
+    let (t47, t48, t49, t50, t51, t52, t53) = {
+        let t47 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.5_f64);
+        out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
+            + t37 + t38 + t39 + t40 + t41 + t42 + t43 + t44
+            + t45 * p.m_carriage * p.cy_carriage + t46 * p.m_carriage * p.cx_carriage
+            + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
+            + t26 * p.m_left_wheel * p.cy_left_wheel
+            - t47 * p.m_left_wheel * p.cx_left_wheel
+            + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
+            - t24 * p.m_right_wheel * p.cy_right_wheel
+            - t47 * p.m_right_wheel * p.cx_right_wheel + t48 * p.m_right_wheel
+            + t49 * p.m_right_wheel * t0 * t1
+            - t24 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4
+            + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
+                * t4 + t49 * p.m_right_wheel * t6 * t1 + t49 * p.iyy_right_wheel * t1
+            + t46 * p.iyz_right_wheel * t4 + t48 * p.m_left_wheel * t9 * t1
+            + t26 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4
+            + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel
+                * t4 + t48 * p.m_left_wheel * t12 * t1 + t48 * p.iyy_left_wheel * t1
+            - t50 * p.iyz_left_wheel * t4;
+        out0[6] = p.m_carriage;
+        out0[7] = p.m_right_wheel * p.cx_right_wheel * t1
+            + p.m_left_wheel * p.cx_left_wheel * t1;
+        let t51 = nalgebra::convert::<f64, T>(0.25_f64);
+        out0[8] = t32 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t51 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t52 = p.m_right_wheel * p.cz_right_wheel * t4;
+        let t53 = p.m_left_wheel * p.cz_left_wheel * t4;
+        out0[9] = t52 + t53;
+        out0[10] = t27 + t26 * p.m_right_wheel * p.cz_right_wheel * t4;
+        (t47, t48, t49, t50, t51, t52, t53)
+    };
+    let (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63) = {
+        let t54 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4;
+        let t55 = t34 * p.m_right_wheel * p.cz_right_wheel * t4;
+        let t56 = p.ixz_right_wheel * t4;
+        let t57 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4;
+        let t58 = t34 * p.m_left_wheel * p.cz_left_wheel * t4;
+        let t59 = p.ixz_left_wheel * t4;
+        out0[11] = t28 + t29 + t30 + t31 + t33 - t35 - t36 + t54
+            + t49 * p.m_right_wheel * p.cx_right_wheel * t1 - t55 - t56 + t57
+            + t48 * p.m_left_wheel * p.cx_left_wheel * t1 - t58 - t59;
+        out0[12] = t15 + t16 + t17 + t18 + t19 + t21 - t23
+            - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
+                * p.cz_right_wheel * t4
+            + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
+                * t4;
+        out0[13] = t52 + t53 + t2 + t7 + t8 + t10 + t13 + t14;
+        let t60 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t61 = p.ixy_right_wheel * t1;
+        let t62 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t63 = p.ixy_left_wheel * t1;
+        (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
+    };
+    let (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
+        out0[14] = t60 - t22 * p.m_right_wheel * p.cx_right_wheel * t1 - t61 + t62
+            + t20 * p.m_left_wheel * p.cx_left_wheel * t1 - t63;
+        let t64 = t32 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t65 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t66 = t65 * p.m_right_wheel * p.cx_right_wheel * t1;
+        let t67 = t22 * p.ixy_right_wheel * t1;
+        let t68 = t51 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t69 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t70 = t69 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t71 = t20 * p.ixy_left_wheel * t1;
+        out0[15] = t54 - t55 - t56 + t57 - t58 - t59 + t64 - t66 - t67 - t68 - t70 + t71;
+        let t72 = p.iyz_right_wheel * t4;
+        let t73 = p.iyz_left_wheel * t4;
+        let t74 = t32 * p.m_right_wheel * t0 * t1;
+        (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
+    };
+    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85) = {
+        let t75 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4;
+        let t76 = t32 * p.m_right_wheel * t6 * t1;
+        let t77 = t32 * p.iyy_right_wheel * t1;
+        let t78 = t51 * p.m_left_wheel * t9 * t1;
+        let t79 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4;
+        let t80 = nalgebra::convert::<f64, T>(0.125_f64);
+        let t81 = t51 * p.m_left_wheel * t12 * t1;
+        let t82 = t51 * p.iyy_left_wheel * t1;
+        out0[16] = t72 + t73 + t74 - t75
+            + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
+                * t4 + t76 + t77 - t78 - t79
+            - t80 * p.m_left_wheel * p.cz_left_wheel * t4 - t81 - t82;
+        out0[17] = t64 - t66 - t67 - t68 - t70 + t71;
+        let t83 = t49 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t84 = nalgebra::convert::<f64, T>(0.0033749999999999995_f64)
+            * p.m_right_wheel * p.cx_right_wheel * t1;
+        let t85 = t65 * p.ixy_right_wheel * t1;
+        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85)
+    };
+    let (t86, t87, t88, t89, t90, t91) = {
+        let t86 = t48 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t87 = nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel
+            * p.cx_left_wheel * t1;
+        let t88 = t69 * p.ixy_left_wheel * t1;
+        out0[18] = t83 - t84 - t85 + t86 + t87 - t88;
+        let t89 = nalgebra::convert::<f64, T>(9.81_f64);
+        out0[19] = t89 * p.m_right_wheel * p.cx_right_wheel * t4
+            + t89 * p.m_left_wheel * p.cx_left_wheel * t4;
+        out0[20] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
+            * p.cx_right_wheel * t4
+            - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
+                * t4;
+        out0[21] = t89 * p.m_carriage;
+        out0[22] = t4;
+        out0[23] = t32 * t4;
+        out0[24] = t20 * t4;
+        let t90 = nalgebra::convert::<f64, T>(0.05_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.2_f64);
+        (t86, t87, t88, t89, t90, t91)
+    };
+    let (t92, t93, t94, t95, t96, t97, t98, t99) = {
+        let t92 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t93 = t47 * p.m_left_wheel * p.cz_left_wheel * t4;
+        out0[25] = t72 - p.m_left_wheel * p.cy_left_wheel - t35 + t73 - t75 - t79
+            + t90 * p.m_base_link - p.m_base_link * p.cy_base_link
+            + t91 * p.m_right_wheel + t91 * p.m_right_wheel * t0 * t1
+            - p.m_right_wheel * p.cy_right_wheel
+            + t92 * p.m_right_wheel * p.cz_right_wheel * t4
+            + t91 * p.m_right_wheel * t6 * t1 + t91 * p.iyy_right_wheel * t1
+            - t34 * p.m_left_wheel * t9 * t1 - t93 - t34 * p.m_left_wheel * t12 * t1
+            - t34 * p.iyy_left_wheel * t1
+            + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
+            - p.m_carriage * p.cy_carriage;
+        let t94 = nalgebra::convert::<f64, T>(0.08_f64);
+        out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
+            + p.izz_carriage + t37 + t38 + t39 + t40 + t41 + t42 + t43 + t44
+            + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
+            + t92 * p.m_base_link * p.cx_base_link
+            - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
+            + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
+            + t45 * p.m_right_wheel * t0 * t1 - t47 * p.m_right_wheel * p.cy_right_wheel
+            - t47 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4
+            + t94 * p.m_right_wheel * p.cz_right_wheel * t4
+            + t45 * p.m_right_wheel * t6 * t1 + t45 * p.iyy_right_wheel * t1
+            + t92 * p.iyz_right_wheel * t4 + t45 * p.m_left_wheel
+            + t45 * p.m_left_wheel * t9 * t1 + t92 * p.m_left_wheel * p.cy_left_wheel
+            + t92 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4
+            + t94 * p.m_left_wheel * p.cz_left_wheel * t4
+            + t45 * p.m_left_wheel * t12 * t1 + t45 * p.iyy_left_wheel * t1
+            - t47 * p.iyz_left_wheel * t4
+            + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
+            + nalgebra::convert::<f64, T>(0.7_f64) * p.m_carriage * p.cx_carriage
+            - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
+                * p.cy_carriage;
+        out0[27] = t91 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t34 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t95 = t91 * p.m_base_link;
+        let t96 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
+        out0[28] = t28 + t29 + t30 + t31 + t54 - t56 + t57 - t59 + t95
+            + t45 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t45 * p.m_left_wheel * p.cx_left_wheel * t1 + t96;
+        out0[29] = t60 - t61 + t62 - t63 - t34 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t91 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t97 = t91 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t98 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t99 = t98 * p.m_right_wheel * p.cx_right_wheel * t1;
+        (t92, t93, t94, t95, t96, t97, t98, t99)
+    };
+    let (t100, t101, t102, t103, t104) = {
+        let t100 = t34 * p.ixy_right_wheel * t1;
+        let t101 = t34 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t102 = t98 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t103 = t91 * p.ixy_left_wheel * t1;
+        out0[30] = t28 + t29 + t30 + t31 + t54 - t56 + t57 - t59 + t95 + t96 + t97 - t99
+            - t100 - t101 - t102 + t103;
+        out0[31] = t97 - t99 - t100 - t101 - t102 + t103;
+        out0[32] = t45 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
+            - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
+                * t1 - t98 * p.ixy_right_wheel * t1
+            + t45 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel
+                * t1 - t98 * p.ixy_left_wheel * t1;
+        out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
+            * p.cx_right_wheel * t4
+            - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
+                * t4;
+        out0[34] = t91 * t4;
+        out0[35] = t3 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t3 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t104 = nalgebra::convert::<f64, T>(3.0_f64);
+        out0[36] = t2 + t7 + t8 + t10 + t13 + t14
+            + t104 * p.m_right_wheel * p.cz_right_wheel * t4
+            + t104 * p.m_left_wheel * p.cz_left_wheel * t4;
+        out0[37] = t46 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t50 * p.m_left_wheel * p.cx_left_wheel * t1;
+        (t100, t101, t102, t103, t104)
+    };
+    let (t105, t106) = {
+        out0[38] = t5 + t11;
+        out0[39] = t15 + t16 + t17 + t18 + t19 + t21 - t23 - t25 + t27;
+        let t105 = nalgebra::convert::<f64, T>(2.0_f64);
+        out0[40] = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
+            - t24 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t105 * p.ixy_right_wheel * t1
+            + t3 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            + t26 * p.m_left_wheel * p.cx_left_wheel * t1 - t105 * p.ixy_left_wheel * t1;
+        out0[41] = t46 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1 - t93
+            + t3 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4
+            - nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cx_right_wheel
+                * t1 - t47 * p.m_right_wheel * p.cz_right_wheel * t4
+            - t24 * p.ixy_right_wheel * t1 - t105 * p.ixz_right_wheel * t4
+            - t50 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            + t3 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4
+            - t80 * p.m_left_wheel * p.cx_left_wheel * t1 + t26 * p.ixy_left_wheel * t1
+            - t105 * p.ixz_left_wheel * t4;
+        out0[42] = t32 * p.m_right_wheel * p.cz_right_wheel * t4
+            - t51 * p.m_left_wheel * p.cz_left_wheel * t4 + t72 + t73 + t74 - t75 + t76
+            + t77 - t78 - t79 - t81 - t82;
+        out0[43] = t83 - t84 - t85 + t86 + t87 - t88
+            + t32 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4
+            - nalgebra::convert::<f64, T>(0.03_f64) * p.m_right_wheel * p.cz_right_wheel
+                * t4 - t22 * p.ixz_right_wheel * t4
+            - t51 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4
+            + t90 * p.m_left_wheel * p.cz_left_wheel * t4 + t20 * p.ixz_left_wheel * t4;
+        out0[44] = t92 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t47 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t106 = nalgebra::convert::<f64, T>(0.08_f64);
+        out0[45] = t28 + t29 + t30 + t31 + t54 - t56 + t57 - t59 + t95 + t96
+            + t92 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
+            - t106 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t47 * p.ixy_right_wheel * t1
+            - t47 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            - t106 * p.m_left_wheel * p.cx_left_wheel * t1 + t92 * p.ixy_left_wheel * t1;
+        (t105, t106)
+    };
     out0
 }

@@ -690,93 +690,119 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
-    let sc0 = crate::trig::sin_cos(q[2]);
-    let sc1 = crate::trig::sin_cos(q[4]);
-    let sc2 = crate::trig::sin_cos(q[3]);
-    let w3 = sc0.1 * sc2.1;
-    let w4 = sc0.0 * sc0.1;
-    let w5 = sc0.1 * sc2.0;
-    let w6 = sc0.1 * sc0.1;
-    let w7 = sc0.0 * sc2.1;
-    let w8 = sc1.0 * sc1.1;
-    let w9 = sc1.1 * sc1.1;
-    let w10 = sc0.0 * sc2.0;
-    let w11 = w3 * sc1.1;
-    let w12 = w3 * sc1.0;
-    let w13 = w5 * sc1.1;
-    let w14 = w5 * sc1.0;
-    let w15 = w7 * sc1.1;
-    let w16 = w7 * sc1.0;
-    let w17 = w10 * sc1.1;
-    let w18 = w10 * sc1.0;
-    let w19 = k[1] * w4;
-    let w20 = k[1] * w6;
-    let w21 = k[2] * sc0.1;
-    let w22 = k[2] * sc0.0;
-    let w23 = k[3] * w3;
-    let w24 = k[3] * w5;
-    let w25 = k[3] * w7;
-    let w26 = k[3] * w10;
-    let w27 = k[4] * w11;
-    let w28 = k[4] * w12;
-    let w29 = k[4] * w13;
-    let w30 = k[4] * w14;
-    let w31 = k[4] * w15;
-    let w32 = k[4] * w16;
-    let w33 = k[4] * w17;
-    let w34 = k[4] * w18;
-    let w35 = k[5] * w3;
-    let w36 = k[5] * w5;
-    let w37 = k[5] * w7;
-    let w38 = k[5] * w10;
-    let w39 = k[6] * w11;
-    let w40 = k[6] * w12;
-    let w41 = k[6] * w13;
-    let w42 = k[6] * w14;
-    let w43 = k[6] * w15;
-    let w44 = k[6] * w16;
-    let w45 = k[6] * w17;
-    let w46 = k[6] * w18;
-    let w47 = k[7] * sc0.1;
-    let w48 = k[7] * sc0.0;
-    let w49 = k[10] * w8;
-    let w50 = k[11] * w9;
-    let w51 = k[13] * sc1.1;
-    let w52 = k[14] * sc1.0;
-    let t0 = w26 - w21 - w23 - w29 - w36 - w42 - w31 - w37 - w44 - w48;
-    let t1 = w26 - w23 - w29 - w36 - w42 - w31 - w37 - w44;
-    let t2 = w34 + w39 - w28 - w45;
-    let t3 = w27 + w35 + w40 + w47 - w24 - w25 - w33 - w22 - w38 - w46;
-    let t4 = w27 + w35 + w40 - w24 - w25 - w33 - w38 - w46;
-    let t5 = w41 + w43 - w30 - w32;
-    let t6 = k[12] + w49 + w50;
-    let t7 = w52 - w51;
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    out0[(0, 0)] = k[0] + w20;
-    out0[(0, 1)] = w19;
-    out0[(0, 2)] = t0;
-    out0[(0, 3)] = t1;
-    out0[(0, 4)] = t2;
-    out0[(1, 0)] = w19;
-    out0[(1, 1)] = k[8] - w20;
-    out0[(1, 2)] = t3;
-    out0[(1, 3)] = t4;
-    out0[(1, 4)] = t5;
-    out0[(2, 0)] = t0;
-    out0[(2, 1)] = t3;
-    out0[(2, 2)] = k[9] + w49 + w50;
-    out0[(2, 3)] = t6;
-    out0[(2, 4)] = t7;
-    out0[(3, 0)] = t1;
-    out0[(3, 1)] = t4;
-    out0[(3, 2)] = t6;
-    out0[(3, 3)] = t6;
-    out0[(3, 4)] = t7;
-    out0[(4, 0)] = t2;
-    out0[(4, 1)] = t5;
-    out0[(4, 2)] = t7;
-    out0[(4, 3)] = t7;
-    out0[(4, 4)] = k[15];
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9) = {
+        let sc0 = crate::trig::sin_cos(q[2]);
+        let sc1 = crate::trig::sin_cos(q[4]);
+        let sc2 = crate::trig::sin_cos(q[3]);
+        let w3 = sc0.1 * sc2.1;
+        let w4 = sc0.0 * sc0.1;
+        let w5 = sc0.1 * sc2.0;
+        let w6 = sc0.1 * sc0.1;
+        let w7 = sc0.0 * sc2.1;
+        let w8 = sc1.0 * sc1.1;
+        let w9 = sc1.1 * sc1.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9)
+    };
+    let (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19) = {
+        let w10 = sc0.0 * sc2.0;
+        let w11 = w3 * sc1.1;
+        let w12 = w3 * sc1.0;
+        let w13 = w5 * sc1.1;
+        let w14 = w5 * sc1.0;
+        let w15 = w7 * sc1.1;
+        let w16 = w7 * sc1.0;
+        let w17 = w10 * sc1.1;
+        let w18 = w10 * sc1.0;
+        let w19 = k[1] * w4;
+        (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19)
+    };
+    let (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
+        let w20 = k[1] * w6;
+        let w21 = k[2] * sc0.1;
+        let w22 = k[2] * sc0.0;
+        let w23 = k[3] * w3;
+        let w24 = k[3] * w5;
+        let w25 = k[3] * w7;
+        let w26 = k[3] * w10;
+        let w27 = k[4] * w11;
+        let w28 = k[4] * w12;
+        let w29 = k[4] * w13;
+        (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
+    };
+    let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39) = {
+        let w30 = k[4] * w14;
+        let w31 = k[4] * w15;
+        let w32 = k[4] * w16;
+        let w33 = k[4] * w17;
+        let w34 = k[4] * w18;
+        let w35 = k[5] * w3;
+        let w36 = k[5] * w5;
+        let w37 = k[5] * w7;
+        let w38 = k[5] * w10;
+        let w39 = k[6] * w11;
+        (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39)
+    };
+    let (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49) = {
+        let w40 = k[6] * w12;
+        let w41 = k[6] * w13;
+        let w42 = k[6] * w14;
+        let w43 = k[6] * w15;
+        let w44 = k[6] * w16;
+        let w45 = k[6] * w17;
+        let w46 = k[6] * w18;
+        let w47 = k[7] * sc0.1;
+        let w48 = k[7] * sc0.0;
+        let w49 = k[10] * w8;
+        (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49)
+    };
+    let (w50, w51, w52, t0, t1, t2) = {
+        let w50 = k[11] * w9;
+        let w51 = k[13] * sc1.1;
+        let w52 = k[14] * sc1.0;
+        out0[(0, 0)] = k[0] + w20;
+        out0[(1, 0)] = w19;
+        let t0 = w26 - w21 - w23 - w29 - w36 - w42 - w31 - w37 - w44 - w48;
+        out0[(2, 0)] = t0;
+        let t1 = w26 - w23 - w29 - w36 - w42 - w31 - w37 - w44;
+        out0[(3, 0)] = t1;
+        let t2 = w34 + w39 - w28 - w45;
+        (w50, w51, w52, t0, t1, t2)
+    };
+    let (t3, t4, t5) = {
+        out0[(4, 0)] = t2;
+        out0[(0, 1)] = w19;
+        out0[(1, 1)] = k[8] - w20;
+        let t3 = w27 + w35 + w40 + w47 - w24 - w25 - w33 - w22 - w38 - w46;
+        out0[(2, 1)] = t3;
+        let t4 = w27 + w35 + w40 - w24 - w25 - w33 - w38 - w46;
+        out0[(3, 1)] = t4;
+        let t5 = w41 + w43 - w30 - w32;
+        out0[(4, 1)] = t5;
+        out0[(0, 2)] = t0;
+        (t3, t4, t5)
+    };
+    let (t6, t7) = {
+        out0[(1, 2)] = t3;
+        out0[(2, 2)] = k[9] + w49 + w50;
+        let t6 = k[12] + w49 + w50;
+        out0[(3, 2)] = t6;
+        let t7 = w52 - w51;
+        out0[(4, 2)] = t7;
+        out0[(0, 3)] = t1;
+        out0[(1, 3)] = t4;
+        out0[(2, 3)] = t6;
+        out0[(3, 3)] = t6;
+        (t6, t7)
+    };
+    {
+        out0[(4, 3)] = t7;
+        out0[(0, 4)] = t2;
+        out0[(1, 4)] = t5;
+        out0[(2, 4)] = t7;
+        out0[(3, 4)] = t7;
+        out0[(4, 4)] = k[15];
+    }
     out0
 }
 ///  C(q, qd), 5 x 5: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -800,7 +826,8 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
+    let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12) = {
         let sc0 = crate::trig::sin_cos(q[2]);
         let sc1 = crate::trig::sin_cos(q[4]);
         let sc2 = crate::trig::sin_cos(q[3]);
@@ -813,10 +840,10 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w9 = qd[4] * sc1.0;
         let w10 = w3 * sc0.0;
         let w11 = w3 * sc0.1;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
-    };
-    let (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23) = {
         let w12 = w5 * sc0.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12)
+    };
+    let (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25) = {
         let w13 = w4 * sc0.1;
         let w14 = w6 * sc2.1;
         let w15 = w7 * sc0.1;
@@ -828,11 +855,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w21 = w19 * sc1.1;
         let w22 = w7 * sc2.0;
         let w23 = qd[3] * sc0.1;
-        (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23)
-    };
-    let (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
         let w24 = w23 * sc2.1;
         let w25 = w23 * sc2.0;
+        (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25)
+    };
+    let (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38) = {
         let w26 = qd[3] * sc2.1;
         let w27 = w26 * sc0.0;
         let w28 = qd[3] * sc1.1;
@@ -843,12 +870,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w33 = w9 * sc1.1;
         let w34 = w8 * sc1.1;
         let w35 = w10 * sc0.1;
-        (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35)
-    };
-    let (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47) = {
         let w36 = w11 * sc0.1;
         let w37 = w12 * sc0.1;
         let w38 = w13 * sc0.1;
+        (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38)
+    };
+    let (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51) = {
         let w39 = w14 * sc1.1;
         let w40 = w14 * sc1.0;
         let w41 = w16 * sc1.1;
@@ -858,13 +885,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w45 = w22 * sc1.1;
         let w46 = w22 * sc1.0;
         let w47 = w24 * sc1.1;
-        (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
-    };
-    let (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w48 = w24 * sc1.0;
         let w49 = w25 * sc1.1;
         let w50 = w25 * sc1.0;
         let w51 = w27 * sc1.1;
+        (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51)
+    };
+    let (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64) = {
         let w52 = w27 * sc1.0;
         let w53 = w32 * sc1.1;
         let w54 = w32 * sc1.0;
@@ -873,14 +900,14 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w57 = w56 * sc1.1;
         let w58 = w56 * sc1.0;
         let w59 = w8 * sc0.1;
-        (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
-    };
-    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
         let w60 = w59 * sc2.0;
         let w61 = w55 * sc2.0;
         let w62 = w61 * sc1.0;
         let w63 = w8 * sc2.1;
         let w64 = w63 * sc0.0;
+        (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64)
+    };
+    let (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77) = {
         let w65 = qd[4] * sc2.1;
         let w66 = w65 * sc0.0;
         let w67 = w66 * sc1.0;
@@ -888,24 +915,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w69 = w68 * sc2.0;
         let w70 = qd[4] * sc0.0;
         let w71 = w70 * sc2.0;
-        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
-    };
-    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
         let w72 = w71 * sc1.0;
         let w73 = k[1] * w15;
         let w74 = k[1] * w17;
         let w75 = k[3] * w14;
         let w76 = k[3] * w16;
         let w77 = k[3] * w18;
+        (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77)
+    };
+    let (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90) = {
         let w78 = k[3] * w22;
         let w79 = k[3] * w24;
         let w80 = k[3] * w25;
         let w81 = k[3] * w27;
         let w82 = k[3] * w32;
         let w83 = k[4] * w39;
-        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
-    };
-    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95) = {
         let w84 = k[4] * w41;
         let w85 = k[4] * w43;
         let w86 = k[4] * w45;
@@ -913,14 +937,14 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w88 = k[4] * w49;
         let w89 = k[4] * w51;
         let w90 = k[4] * w53;
+        (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90)
+    };
+    let (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103) = {
         let w91 = k[4] * w58;
         let w92 = k[4] * w62;
         let w93 = k[4] * w67;
         let w94 = k[4] * w72;
         let w95 = k[5] * w14;
-        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95)
-    };
-    let (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107) = {
         let w96 = k[5] * w16;
         let w97 = k[5] * w18;
         let w98 = k[5] * w22;
@@ -929,13 +953,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w101 = k[5] * w27;
         let w102 = k[5] * w32;
         let w103 = k[6] * w40;
+        (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103)
+    };
+    let (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116) = {
         let w104 = k[6] * w42;
         let w105 = k[6] * w44;
         let w106 = k[6] * w46;
         let w107 = k[6] * w48;
-        (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107)
-    };
-    let (w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119) = {
         let w108 = k[6] * w50;
         let w109 = k[6] * w52;
         let w110 = k[6] * w54;
@@ -945,12 +969,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w114 = k[6] * w69;
         let w115 = k[10] * w21;
         let w116 = k[10] * w30;
+        (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116)
+    };
+    let (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129) = {
         let w117 = k[10] * w34;
         let w118 = k[11] * w20;
         let w119 = k[11] * w29;
-        (w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119)
-    };
-    let (w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131) = {
         let w120 = k[11] * w33;
         let w121 = k[13] * w9;
         let w122 = k[14] * w8;
@@ -961,55 +985,61 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w127 = k[16] * w38;
         let w128 = k[17] * w15;
         let w129 = k[17] * w17;
+        (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129)
+    };
+    let (w130, w131, w132, w133, w134, w135, w136, w137) = {
         let w130 = k[19] * w10;
         let w131 = k[19] * w11;
-        (w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131)
-    };
-    let (w132, w133, w134, w135, w136, w137, t0, t1, t2) = {
         let w132 = k[19] * qd[1];
         let w133 = k[19] * w12;
         let w134 = k[19] * w13;
         let w135 = k[28] * qd[2];
         let w136 = k[28] * qd[3];
         let w137 = k[28] * qd[4];
-        let t0 = w117 - w137 - w120;
-        let t1 = w115 + w116 + w121 + w122 - w135 - w118 - w136 - w119;
-        let t2 = w118 + w119 + w135 + w136 - w115 - w116;
-        (w132, w133, w134, w135, w136, w137, t0, t1, t2)
+        out0[(0, 0)] = -(w124 + w126 + w73 + w129);
+        out0[(1, 0)] = w74 + w127 - w123 - w125 - w128 - qd[2] * k[22];
+        out0[(2, 0)] = w130 + w132 + w11 * k[23] + w12 * k[23] - w134 + w6 * k[24]
+            - w7 * k[25];
+        out0[(0, 1)] = w74 + w127 - w123 - w125 - qd[2] * k[18] - w128;
+        out0[(1, 1)] = w73 + w124 + w126 + w129 - w3 * k[16] - w5 * k[16]
+            - qd[2] * k[17];
+        (w130, w131, w132, w133, w134, w135, w136, w137)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    out0[(0, 0)] = -(w124 + w126 + w73 + w129);
-    out0[(0, 1)] = w74 + w127 - w123 - w125 - qd[2] * k[18] - w128;
-    out0[(0, 2)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
-        - w83 - w99 - w87 + w110 + w134 - w130 - w11 * k[17] - w132 - w12 * k[17]
-        - w6 * k[20] - w95 - w103 + w7 * k[21] - w107 - w112 - w113;
-    out0[(0, 3)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
-        - w83 - w99 - w87 + w110 - w95 - w103 - w107 - w112 - w113;
-    out0[(0, 4)] = k[4] * w42 - w41 * k[6] - k[6] * w43 + k[4] * w44 - k[6] * w49
-        + k[4] * w50 - k[6] * w51 + k[4] * w52 - k[4] * w57 - k[6] * w58 + k[4] * w69
-        + k[6] * w72;
-    out0[(1, 0)] = w74 + w127 - w123 - w125 - w128 - qd[2] * k[22];
-    out0[(1, 1)] = w73 + w124 + w126 + w129 - w3 * k[16] - w5 * k[16] - qd[2] * k[17];
-    out0[(1, 2)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
-        + w111 + w131 + w133 - w10 * k[17] - qd[1] * k[17] + w13 * k[17] - w6 * k[21]
-        - w104 - w97 - w7 * k[20] - w88 - w108 - w89 - w101 - w109 - w114;
-    out0[(1, 3)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
-        + w111 - w104 - w97 - w88 - w108 - w89 - w101 - w109 - w114;
-    out0[(1, 4)] = w39 * k[6] - w40 * k[4] - k[6] * w45 + k[4] * w46 + k[6] * w47
-        - k[4] * w48 - k[6] * w53 + k[4] * w54 - k[4] * w60 - k[6] * w62 - k[4] * w64
-        - k[6] * w67;
-    out0[(2, 0)] = w130 + w132 + w11 * k[23] + w12 * k[23] - w134 + w6 * k[24]
-        - w7 * k[25];
-    out0[(2, 1)] = w10 * k[23] - w131 + qd[1] * k[23] - w133 - w13 * k[23] + w6 * k[25]
-        + w7 * k[24];
-    out0[(2, 2)] = w117 + w3 * k[26] + w5 * k[26] + qd[2] * k[27] - w137 - w120;
-    out0[(2, 3)] = t0;
-    out0[(2, 4)] = t1;
-    out0[(3, 2)] = t0;
-    out0[(3, 3)] = t0;
-    out0[(3, 4)] = t1;
-    out0[(4, 2)] = t2;
-    out0[(4, 3)] = t2;
+    let (t0, t1) = {
+        out0[(2, 1)] = w10 * k[23] - w131 + qd[1] * k[23] - w133 - w13 * k[23]
+            + w6 * k[25] + w7 * k[24];
+        out0[(0, 2)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
+            - w83 - w99 - w87 + w110 + w134 - w130 - w11 * k[17] - w132 - w12 * k[17]
+            - w6 * k[20] - w95 - w103 + w7 * k[21] - w107 - w112 - w113;
+        out0[(1, 2)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
+            + w111 + w131 + w133 - w10 * k[17] - qd[1] * k[17] + w13 * k[17] - w6 * k[21]
+            - w104 - w97 - w7 * k[20] - w88 - w108 - w89 - w101 - w109 - w114;
+        out0[(2, 2)] = w117 + w3 * k[26] + w5 * k[26] + qd[2] * k[27] - w137 - w120;
+        let t0 = w117 - w137 - w120;
+        out0[(3, 2)] = t0;
+        let t1 = w118 + w119 + w135 + w136 - w115 - w116;
+        out0[(4, 2)] = t1;
+        out0[(0, 3)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
+            - w83 - w99 - w87 + w110 - w95 - w103 - w107 - w112 - w113;
+        out0[(1, 3)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
+            + w111 - w104 - w97 - w88 - w108 - w89 - w101 - w109 - w114;
+        out0[(2, 3)] = t0;
+        out0[(3, 3)] = t0;
+        out0[(4, 3)] = t1;
+        (t0, t1)
+    };
+    let (t2,) = {
+        out0[(0, 4)] = k[4] * w42 - w41 * k[6] - k[6] * w43 + k[4] * w44 - k[6] * w49
+            + k[4] * w50 - k[6] * w51 + k[4] * w52 - k[4] * w57 - k[6] * w58 + k[4] * w69
+            + k[6] * w72;
+        out0[(1, 4)] = w39 * k[6] - w40 * k[4] - k[6] * w45 + k[4] * w46 + k[6] * w47
+            - k[4] * w48 - k[6] * w53 + k[4] * w54 - k[4] * w60 - k[6] * w62 - k[4] * w64
+            - k[6] * w67;
+        let t2 = w115 + w116 + w121 + w122 - w135 - w118 - w136 - w119;
+        out0[(2, 4)] = t2;
+        out0[(3, 4)] = t2;
+        (t2,)
+    };
     out0
 }
 ///  G(q), 5: G = T^T G_f, the gradient of the potential energy.
@@ -1032,9 +1062,9 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 5> {
+    let mut out0 = nalgebra::SVector::<T, 5>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let sc1 = crate::trig::sin_cos(q[4]);
-    let mut out0 = nalgebra::SVector::<T, 5>::zeros();
     out0[0] = -(sc0.1 * k[29]);
     out0[1] = -(sc0.0 * k[29]);
     out0[2] = -k[30];
@@ -1061,8 +1091,8 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 5> {
-    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 1, 5>::zeros();
+    let t0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = -t0.0;
     out0[(0, 1)] = t0.1;
     out0[(0, 2)] = -nalgebra::convert::<f64, T>(0.001_f64);
@@ -1088,11 +1118,11 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
-    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
+    let t0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = t0.1;
-    out0[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * t0.0);
     out0[(1, 0)] = t0.0;
+    out0[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * t0.0);
     out0[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * t0.1;
     out0[(2, 1)] = T::one();
     out0[(3, 2)] = T::one();
@@ -1119,15 +1149,15 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
+    let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = k[33] * sc0.1;
     let w2 = k[33] * sc0.0;
-    let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
     out0[(0, 0)] = w1;
-    out0[(0, 1)] = w1;
     out0[(1, 0)] = w2;
-    out0[(1, 1)] = w2;
     out0[(2, 0)] = k[34];
+    out0[(0, 1)] = w1;
+    out0[(1, 1)] = w2;
     out0[(2, 1)] = -k[34];
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
@@ -1153,6 +1183,7 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[3]);
     let sc1 = crate::trig::sin_cos(q[4]);
     let w2 = sc1.1 * sc0.1;
@@ -1177,29 +1208,28 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     let w21 = k[42] * w3;
     let w22 = k[42] * w4;
     let w23 = k[43] * sc0.0;
-    let t0 = w10 + w13 + w11 + w8 + k[2];
-    let t1 = w10 + w13 + w11 + w8;
-    let t2 = w12 - w9;
-    let t3 = k[12] + w14 + w15 + w18 + w19 + w21 - w23;
-    let t4 = w17 + w22 - w20 - w16;
-    let t5 = w17 - w16;
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = k[8];
-    out0[(0, 1)] = -t0;
-    out0[(0, 2)] = -t1;
-    out0[(0, 3)] = t2;
+    let t0 = w10 + w13 + w11 + w8 + k[2];
     out0[(1, 0)] = -t0;
+    let t1 = w10 + w13 + w11 + w8;
+    out0[(2, 0)] = -t1;
+    let t2 = w12 - w9;
+    out0[(3, 0)] = t2;
+    out0[(0, 1)] = -t0;
     out0[(1, 1)] = w14 + w15 + k[35] + sc0.1 * k[36] + w2 * k[37] + w3 * k[38]
         - sc0.0 * k[39];
-    out0[(1, 2)] = t3;
-    out0[(1, 3)] = t4;
-    out0[(2, 0)] = -t1;
+    let t3 = k[12] + w14 + w15 + w18 + w19 + w21 - w23;
     out0[(2, 1)] = t3;
-    out0[(2, 2)] = k[12] + w14 + w15;
-    out0[(2, 3)] = t5;
-    out0[(3, 0)] = t2;
+    let t4 = w17 + w22 - w20 - w16;
     out0[(3, 1)] = t4;
+    out0[(0, 2)] = -t1;
+    out0[(1, 2)] = t3;
+    out0[(2, 2)] = k[12] + w14 + w15;
+    let t5 = w17 - w16;
     out0[(3, 2)] = t5;
+    out0[(0, 3)] = t2;
+    out0[(1, 3)] = t4;
+    out0[(2, 3)] = t5;
     out0[(3, 3)] = k[15];
     out0
 }
@@ -1224,89 +1254,114 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let sc0 = crate::trig::sin_cos(q[3]);
-    let sc1 = crate::trig::sin_cos(q[4]);
-    let w2 = nu[1] * sc0.1;
-    let w3 = nu[1] * sc0.0;
-    let w4 = nu[2] * sc0.1;
-    let w5 = nu[2] * sc0.0;
-    let w6 = nu[3] * sc1.1;
-    let w7 = nu[3] * sc1.0;
-    let w8 = w2 * sc1.1;
-    let w9 = w2 * sc1.0;
-    let w10 = w3 * sc1.1;
-    let w11 = nu[1] * sc1.1;
-    let w12 = w11 * sc1.0;
-    let w13 = w11 * sc1.1;
-    let w14 = w3 * sc1.0;
-    let w15 = w4 * sc1.1;
-    let w16 = w4 * sc1.0;
-    let w17 = w5 * sc1.1;
-    let w18 = nu[2] * sc1.1;
-    let w19 = w18 * sc1.0;
-    let w20 = w18 * sc1.1;
-    let w21 = w5 * sc1.0;
-    let w22 = w6 * sc0.1;
-    let w23 = w7 * sc0.1;
-    let w24 = w6 * sc0.0;
-    let w25 = w7 * sc1.1;
-    let w26 = w6 * sc1.1;
-    let w27 = w7 * sc0.0;
-    let w28 = k[3] * w3;
-    let w29 = k[3] * w5;
-    let w30 = k[4] * w8;
-    let w31 = k[4] * w14;
-    let w32 = k[4] * w15;
-    let w33 = k[4] * w27;
-    let w34 = k[5] * w2;
-    let w35 = k[5] * w4;
-    let w36 = k[6] * w9;
-    let w37 = k[6] * w10;
-    let w38 = k[6] * w16;
-    let w39 = k[6] * w24;
-    let w40 = k[10] * w13;
-    let w41 = k[10] * w20;
-    let w42 = k[10] * w26;
-    let w43 = k[11] * w12;
-    let w44 = k[11] * w19;
-    let w45 = k[11] * w25;
-    let w46 = k[13] * w7;
-    let w47 = k[14] * w6;
-    let w48 = k[28] * nu[1];
-    let w49 = k[28] * nu[2];
-    let w50 = k[28] * nu[3];
-    let w51 = k[40] * w3;
-    let w52 = k[40] * w5;
-    let w53 = k[41] * w9;
-    let w54 = k[41] * w10;
-    let w55 = k[41] * w17;
-    let w56 = k[41] * w23;
-    let w57 = k[42] * w8;
-    let w58 = k[42] * w14;
-    let w59 = k[42] * w21;
-    let w60 = k[42] * w22;
-    let w61 = k[43] * w2;
-    let w62 = k[43] * w4;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
-    out0[(0, 1)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - nu[0] * k[17]
-        - nu[1] * k[44] - w35;
-    out0[(0, 2)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - w35;
-    out0[(0, 3)] = w31 - w37 - k[6] * w23 - w17 * k[6] + k[4] * w21 - k[4] * w22;
-    out0[(1, 0)] = w30 + w34 + w36 - w28 + nu[0] * k[23] + nu[1] * k[45];
-    out0[(1, 1)] = w42 + w60 - w45 - w55 - w50 - w62 - w59 - w52 - w56 + nu[0] * k[26]
-        + nu[1] * k[27];
-    out0[(1, 2)] = w42 + w60 - w45 - w51 - w54 - w55 - w50 - w58 - w62 - w59 - w52 - w56
-        - w61;
-    out0[(1, 3)] = w40 + w41 + w46 + w47 + w57 - w53 - w43 - w44 - w48 - w49
-        + w15 * k[42] - w16 * k[41] - w24 * k[41] - w27 * k[42];
-    out0[(2, 0)] = w30 + w34 + w36 - w28;
-    out0[(2, 1)] = w42 + w51 + w54 + w58 + w61 - w45 - w50;
-    out0[(2, 2)] = w42 - w45 - w50;
-    out0[(2, 3)] = w40 + w41 + w46 + w47 - w43 - w44 - w48 - w49;
-    out0[(3, 0)] = w37 - w31;
-    out0[(3, 1)] = w43 + w44 + w48 + w49 + w53 - w40 - w57 - w41;
-    out0[(3, 2)] = w43 + w44 + w48 + w49 - w40 - w41;
+    let (sc0, sc1, w2, w3, w4, w5, w6, w7, w8) = {
+        let sc0 = crate::trig::sin_cos(q[3]);
+        let sc1 = crate::trig::sin_cos(q[4]);
+        let w2 = nu[1] * sc0.1;
+        let w3 = nu[1] * sc0.0;
+        let w4 = nu[2] * sc0.1;
+        let w5 = nu[2] * sc0.0;
+        let w6 = nu[3] * sc1.1;
+        let w7 = nu[3] * sc1.0;
+        let w8 = w2 * sc1.1;
+        (sc0, sc1, w2, w3, w4, w5, w6, w7, w8)
+    };
+    let (w9, w10, w11, w12, w13, w14, w15, w16, w17) = {
+        let w9 = w2 * sc1.0;
+        let w10 = w3 * sc1.1;
+        let w11 = nu[1] * sc1.1;
+        let w12 = w11 * sc1.0;
+        let w13 = w11 * sc1.1;
+        let w14 = w3 * sc1.0;
+        let w15 = w4 * sc1.1;
+        let w16 = w4 * sc1.0;
+        let w17 = w5 * sc1.1;
+        (w9, w10, w11, w12, w13, w14, w15, w16, w17)
+    };
+    let (w18, w19, w20, w21, w22, w23, w24, w25, w26) = {
+        let w18 = nu[2] * sc1.1;
+        let w19 = w18 * sc1.0;
+        let w20 = w18 * sc1.1;
+        let w21 = w5 * sc1.0;
+        let w22 = w6 * sc0.1;
+        let w23 = w7 * sc0.1;
+        let w24 = w6 * sc0.0;
+        let w25 = w7 * sc1.1;
+        let w26 = w6 * sc1.1;
+        (w18, w19, w20, w21, w22, w23, w24, w25, w26)
+    };
+    let (w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
+        let w27 = w7 * sc0.0;
+        let w28 = k[3] * w3;
+        let w29 = k[3] * w5;
+        let w30 = k[4] * w8;
+        let w31 = k[4] * w14;
+        let w32 = k[4] * w15;
+        let w33 = k[4] * w27;
+        let w34 = k[5] * w2;
+        let w35 = k[5] * w4;
+        (w27, w28, w29, w30, w31, w32, w33, w34, w35)
+    };
+    let (w36, w37, w38, w39, w40, w41, w42, w43, w44) = {
+        let w36 = k[6] * w9;
+        let w37 = k[6] * w10;
+        let w38 = k[6] * w16;
+        let w39 = k[6] * w24;
+        let w40 = k[10] * w13;
+        let w41 = k[10] * w20;
+        let w42 = k[10] * w26;
+        let w43 = k[11] * w12;
+        let w44 = k[11] * w19;
+        (w36, w37, w38, w39, w40, w41, w42, w43, w44)
+    };
+    let (w45, w46, w47, w48, w49, w50, w51, w52, w53) = {
+        let w45 = k[11] * w25;
+        let w46 = k[13] * w7;
+        let w47 = k[14] * w6;
+        let w48 = k[28] * nu[1];
+        let w49 = k[28] * nu[2];
+        let w50 = k[28] * nu[3];
+        let w51 = k[40] * w3;
+        let w52 = k[40] * w5;
+        let w53 = k[41] * w9;
+        (w45, w46, w47, w48, w49, w50, w51, w52, w53)
+    };
+    let (w54, w55, w56, w57, w58, w59, w60, w61, w62) = {
+        let w54 = k[41] * w10;
+        let w55 = k[41] * w17;
+        let w56 = k[41] * w23;
+        let w57 = k[42] * w8;
+        let w58 = k[42] * w14;
+        let w59 = k[42] * w21;
+        let w60 = k[42] * w22;
+        let w61 = k[43] * w2;
+        let w62 = k[43] * w4;
+        (w54, w55, w56, w57, w58, w59, w60, w61, w62)
+    };
+    {
+        out0[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
+        out0[(1, 0)] = w30 + w34 + w36 - w28 + nu[0] * k[23] + nu[1] * k[45];
+        out0[(2, 0)] = w30 + w34 + w36 - w28;
+        out0[(3, 0)] = w37 - w31;
+        out0[(0, 1)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36
+            - nu[0] * k[17] - nu[1] * k[44] - w35;
+        out0[(1, 1)] = w42 + w60 - w45 - w55 - w50 - w62 - w59 - w52 - w56
+            + nu[0] * k[26] + nu[1] * k[27];
+        out0[(2, 1)] = w42 + w51 + w54 + w58 + w61 - w45 - w50;
+        out0[(3, 1)] = w43 + w44 + w48 + w49 + w53 - w40 - w57 - w41;
+        out0[(0, 2)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - w35;
+    }
+    {
+        out0[(1, 2)] = w42 + w60 - w45 - w51 - w54 - w55 - w50 - w58 - w62 - w59 - w52
+            - w56 - w61;
+        out0[(2, 2)] = w42 - w45 - w50;
+        out0[(3, 2)] = w43 + w44 + w48 + w49 - w40 - w41;
+        out0[(0, 3)] = w31 - w37 - k[6] * w23 - w17 * k[6] + k[4] * w21 - k[4] * w22;
+        out0[(1, 3)] = w40 + w41 + w46 + w47 + w57 - w53 - w43 - w44 - w48 - w49
+            + w15 * k[42] - w16 * k[41] - w24 * k[41] - w27 * k[42];
+        out0[(2, 3)] = w40 + w41 + w46 + w47 - w43 - w44 - w48 - w49;
+    }
     out0
 }
 ///  Gbar(q) = S^T G, 4.
@@ -1329,8 +1384,8 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
-    let sc0 = crate::trig::sin_cos(q[4]);
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
+    let sc0 = crate::trig::sin_cos(q[4]);
     out0[0] = -k[29];
     out0[1] = -k[30];
     out0[3] = -(sc0.1 * k[31] + sc0.0 * k[32]);
@@ -1358,8 +1413,8 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 4, 4> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = k[33];
-    out0[(0, 1)] = k[33];
     out0[(1, 0)] = k[34];
+    out0[(0, 1)] = k[33];
     out0[(1, 1)] = -k[34];
     out0[(2, 2)] = T::one();
     out0[(3, 3)] = T::one();
@@ -1393,7 +1448,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SMatrix<T, 5, 4>,
 ) {
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9) = {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out2 = nalgebra::SVector::<T, 4>::zeros();
+    let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
         let sc0 = crate::trig::sin_cos(q[2]);
         let sc1 = crate::trig::sin_cos(q[3]);
         let sc2 = crate::trig::sin_cos(q[4]);
@@ -1404,11 +1464,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w7 = sc2.1 * nu[3];
         let w8 = sc2.0 * nu[3];
         let w9 = sc2.1 * sc1.1;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9)
-    };
-    let (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19) = {
         let w10 = sc2.0 * sc1.1;
         let w11 = sc1.0 * sc2.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
+    };
+    let (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23) = {
         let w12 = sc2.0 * sc2.1;
         let w13 = sc2.1 * sc2.1;
         let w14 = sc2.0 * sc1.0;
@@ -1417,35 +1477,32 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w17 = w11 * nu[1];
         let w18 = w12 * nu[1];
         let w19 = w13 * nu[1];
-        (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19)
-    };
-    let (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
         let w20 = w14 * nu[1];
         let w21 = w9 * nu[2];
         let w22 = w10 * nu[2];
         let w23 = w11 * nu[2];
+        (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23)
+    };
+    let (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
         let w24 = w12 * nu[2];
         let w25 = w13 * nu[2];
         let w26 = w14 * nu[2];
         let w27 = w9 * nu[3];
         let w28 = w10 * nu[3];
         let w29 = w11 * nu[3];
-        (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
-    };
-    let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39) = {
         let w30 = w12 * nu[3];
         let w31 = w13 * nu[3];
         let w32 = w14 * nu[3];
         let w33 = k[3] * w4;
         let w34 = k[3] * w6;
         let w35 = k[3] * sc1.1;
+        (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35)
+    };
+    let (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47) = {
         let w36 = k[4] * w15;
         let w37 = k[4] * w20;
         let w38 = k[4] * w21;
         let w39 = k[4] * w32;
-        (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39)
-    };
-    let (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49) = {
         let w40 = k[4] * w10;
         let w41 = k[4] * w11;
         let w42 = k[5] * w3;
@@ -1454,11 +1511,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w45 = k[6] * w16;
         let w46 = k[6] * w17;
         let w47 = k[6] * w22;
+        (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
+    };
+    let (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w48 = k[6] * w29;
         let w49 = k[6] * w9;
-        (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49)
-    };
-    let (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w50 = k[6] * w14;
         let w51 = k[10] * w19;
         let w52 = k[10] * w25;
@@ -1469,9 +1526,9 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w57 = k[11] * w30;
         let w58 = k[11] * w13;
         let w59 = k[13] * w8;
-        (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
+        (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
     };
-    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
+    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
         let w60 = k[13] * sc2.1;
         let w61 = k[14] * w7;
         let w62 = k[14] * sc2.0;
@@ -1482,11 +1539,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w67 = k[40] * w6;
         let w68 = k[40] * sc1.1;
         let w69 = k[41] * w16;
-        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
-    };
-    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79) = {
         let w70 = k[41] * w17;
         let w71 = k[41] * w23;
+        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
+    };
+    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
         let w72 = k[41] * w28;
         let w73 = k[41] * w9;
         let w74 = k[41] * w14;
@@ -1495,78 +1552,82 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w77 = k[42] * w26;
         let w78 = k[42] * w27;
         let w79 = k[42] * w10;
-        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79)
-    };
-    let (w80, w81, w82, w83, t0, t1, t2, t3, t4, t5) = {
         let w80 = k[42] * w11;
         let w81 = k[43] * w3;
         let w82 = k[43] * w5;
         let w83 = k[43] * sc1.0;
-        let t0 = w35 + w50 + w44 + k[2] + w41;
-        let t1 = w35 + w50 + w44 + w41;
-        let t2 = w49 - w40;
-        let t3 = k[12] + w54 + w58 + w68 + w73 + w79 - w83;
-        let t4 = w62 - w60 + w80 - w74;
-        let t5 = w62 - w60;
-        (w80, w81, w82, w83, t0, t1, t2, t3, t4, t5)
+        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = k[8];
-    out0[(0, 1)] = -t0;
-    out0[(0, 2)] = -t1;
-    out0[(0, 3)] = t2;
-    out0[(1, 0)] = -t0;
-    out0[(1, 1)] = w54 + w58 + k[35] + sc1.1 * k[36] + w9 * k[37] + w10 * k[38]
-        - sc1.0 * k[39];
-    out0[(1, 2)] = t3;
-    out0[(1, 3)] = t4;
-    out0[(2, 0)] = -t1;
-    out0[(2, 1)] = t3;
-    out0[(2, 2)] = k[12] + w54 + w58;
-    out0[(2, 3)] = t5;
-    out0[(3, 0)] = t2;
-    out0[(3, 1)] = t4;
-    out0[(3, 2)] = t5;
-    out0[(3, 3)] = k[15];
-    let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out1[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
-    out1[(0, 1)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48
-        - nu[0] * k[17] - nu[1] * k[44];
-    out1[(0, 2)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48;
-    out1[(0, 3)] = w37 - w46 - w23 * k[6] + w26 * k[4] - k[4] * w27 - k[6] * w28;
-    out1[(1, 0)] = w36 + w42 + w45 - w33 + nu[0] * k[23] + nu[1] * k[45];
-    out1[(1, 1)] = w53 - w65 + w78 - w67 - w72 - w57 + nu[0] * k[26] + nu[1] * k[27]
-        - w82 - w71 - w77;
-    out1[(1, 2)] = w53 - w65 + w78 - w67 - w72 - w57 - w76 - w66 - w82 - w71 - w77 - w81
-        - w70;
-    out1[(1, 3)] = w51 + w52 + w59 + w61 - w56 + w75 - w55 - w63 - w64 - w69
-        + w21 * k[42] - w22 * k[41] - w29 * k[41] - w32 * k[42];
-    out1[(2, 0)] = w36 + w42 + w45 - w33;
-    out1[(2, 1)] = w53 + w66 - w65 + w70 + w76 + w81 - w57;
-    out1[(2, 2)] = w53 - w65 - w57;
-    out1[(2, 3)] = w51 + w52 + w59 + w61 - w56 - w55 - w63 - w64;
-    out1[(3, 0)] = w46 - w37;
-    out1[(3, 1)] = w55 + w56 + w63 + w64 - w51 - w52 + w69 - w75;
-    out1[(3, 2)] = w55 + w56 + w63 + w64 - w51 - w52;
-    let mut out2 = nalgebra::SVector::<T, 4>::zeros();
-    out2[0] = -k[29];
-    out2[1] = -k[30];
-    out2[3] = -(sc2.1 * k[31] + sc2.0 * k[32]);
-    let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out3[(0, 0)] = k[33];
-    out3[(0, 1)] = k[33];
-    out3[(1, 0)] = k[34];
-    out3[(1, 1)] = -k[34];
-    out3[(2, 2)] = T::one();
-    out3[(3, 3)] = T::one();
-    let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    out4[(0, 0)] = sc0.1;
-    out4[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * sc0.0);
-    out4[(1, 0)] = sc0.0;
-    out4[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * sc0.1;
-    out4[(2, 1)] = T::one();
-    out4[(3, 2)] = T::one();
-    out4[(4, 3)] = T::one();
+    let (t0, t1, t2, t3, t4) = {
+        out0[(0, 0)] = k[8];
+        let t0 = w35 + w50 + w44 + k[2] + w41;
+        out0[(1, 0)] = -t0;
+        let t1 = w35 + w50 + w44 + w41;
+        out0[(2, 0)] = -t1;
+        let t2 = w49 - w40;
+        out0[(3, 0)] = t2;
+        out0[(0, 1)] = -t0;
+        out0[(1, 1)] = w54 + w58 + k[35] + sc1.1 * k[36] + w9 * k[37] + w10 * k[38]
+            - sc1.0 * k[39];
+        let t3 = k[12] + w54 + w58 + w68 + w73 + w79 - w83;
+        out0[(2, 1)] = t3;
+        let t4 = w62 - w60 + w80 - w74;
+        (t0, t1, t2, t3, t4)
+    };
+    let (t5,) = {
+        out0[(3, 1)] = t4;
+        out0[(0, 2)] = -t1;
+        out0[(1, 2)] = t3;
+        out0[(2, 2)] = k[12] + w54 + w58;
+        let t5 = w62 - w60;
+        out0[(3, 2)] = t5;
+        out0[(0, 3)] = t2;
+        out0[(1, 3)] = t4;
+        out0[(2, 3)] = t5;
+        out0[(3, 3)] = k[15];
+        out1[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
+        out1[(1, 0)] = w36 + w42 + w45 - w33 + nu[0] * k[23] + nu[1] * k[45];
+        (t5,)
+    };
+    {
+        out1[(2, 0)] = w36 + w42 + w45 - w33;
+        out1[(3, 0)] = w46 - w37;
+        out1[(0, 1)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48
+            - nu[0] * k[17] - nu[1] * k[44];
+        out1[(1, 1)] = w53 - w65 + w78 - w67 - w72 - w57 + nu[0] * k[26] + nu[1] * k[27]
+            - w82 - w71 - w77;
+        out1[(2, 1)] = w53 + w66 - w65 + w70 + w76 + w81 - w57;
+        out1[(3, 1)] = w55 + w56 + w63 + w64 - w51 - w52 + w69 - w75;
+        out1[(0, 2)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48;
+        out1[(1, 2)] = w53 - w65 + w78 - w67 - w72 - w57 - w76 - w66 - w82 - w71 - w77
+            - w81 - w70;
+        out1[(2, 2)] = w53 - w65 - w57;
+        out1[(3, 2)] = w55 + w56 + w63 + w64 - w51 - w52;
+        out1[(0, 3)] = w37 - w46 - w23 * k[6] + w26 * k[4] - k[4] * w27 - k[6] * w28;
+        out1[(1, 3)] = w51 + w52 + w59 + w61 - w56 + w75 - w55 - w63 - w64 - w69
+            + w21 * k[42] - w22 * k[41] - w29 * k[41] - w32 * k[42];
+    }
+    {
+        out1[(2, 3)] = w51 + w52 + w59 + w61 - w56 - w55 - w63 - w64;
+        out2[0] = -k[29];
+        out2[1] = -k[30];
+        out2[3] = -(sc2.1 * k[31] + sc2.0 * k[32]);
+        out3[(0, 0)] = k[33];
+        out3[(1, 0)] = k[34];
+        out3[(0, 1)] = k[33];
+        out3[(1, 1)] = -k[34];
+        out3[(2, 2)] = T::one();
+        out3[(3, 3)] = T::one();
+        out4[(0, 0)] = sc0.1;
+        out4[(1, 0)] = sc0.0;
+    }
+    {
+        out4[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * sc0.0);
+        out4[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * sc0.1;
+        out4[(2, 1)] = T::one();
+        out4[(3, 2)] = T::one();
+        out4[(4, 3)] = T::one();
+    }
     (out0, out1, out2, out3, out4)
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 5: the bias of M qdd + b = B tau + A^T lambda (what
@@ -1592,6 +1653,7 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 5> {
+    let mut out0 = nalgebra::SVector::<T, 5>::zeros();
     let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12) = {
         let sc0 = crate::trig::sin_cos(q[2]);
         let sc1 = crate::trig::sin_cos(q[4]);
@@ -1788,36 +1850,35 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         let w156 = k[58] * w54;
         let w157 = k[59] * w45;
         let w158 = k[59] * w55;
+        out0[0] = w31 * k[47] - w66 * k[46] - w25 * k[47] - w26 * k[48] - w70 * k[16]
+            - w4 * k[49] - w30 * k[48] - w17 * k[16] + w72 * k[16] - w34 * k[50]
+            - w73 * k[51] - w74 * k[52] + w35 * k[53] + w37 * k[53] + w79 * k[51]
+            + w42 * k[50] + w80 * k[52] - w86 * k[52] + w88 * k[51] - w90 * k[52]
+            + w93 * k[51] - w19 * k[20] - k[5] * w46 - k[4] * w99 - k[6] * w100
+            + k[3] * w47 + k[3] * w48 + k[4] * w105 + w20 * k[54] + k[5] * w52
+            + k[6] * w106 - w112 * k[52] + w114 * k[51] - w116 * k[52] + w119 * k[51]
+            - k[5] * w57 - k[4] * w125 - k[6] * w126 + k[3] * w58 + k[3] * w60
+            + k[4] * w131 + k[5] * w65 + k[6] * w132 - k[4] * w135 - k[6] * w136
+            + k[4] * w147 + k[6] * w150 - k[29] * sc0.1;
+        out0[1] = w68 * k[46] - w12 * k[46] - w3 * k[22] - w25 * k[48] + w26 * k[47]
+            - w69 * k[16] - w4 * k[48] + w30 * k[47] + w31 * k[48] + w71 * k[16]
+            - w18 * k[16] - w34 * k[53] - w75 * k[51] - w35 * k[50] - w76 * k[52]
+            - w77 * k[51] - w37 * k[50] - w78 * k[52] + w42 * k[53] + w83 * k[52]
+            - w84 * k[51] - w95 * k[52] + w98 * k[51] - w19 * k[54] - k[3] * w46
+            - k[4] * w101 - k[5] * w47 - k[6] * w102 - k[4] * w103 - k[5] * w48
+            - k[6] * w104 - k[20] * w20 + k[3] * w52 + w109 * k[52] - w110 * k[51]
+            - w121 * k[52] + w124 * k[51] - k[3] * w57 - k[4] * w127 - k[5] * w58
+            - k[6] * w128 - k[4] * w129 - k[5] * w60 - k[6] * w130 + k[3] * w65
+            - k[4] * w138 - k[6] * w140 - k[4] * w142 - k[6] * w145 - k[29] * sc0.0;
+        out0[2] = w153 + w154 + w157 + w158 - w155 - w152 - w156 - w151 - k[30]
+            + w24 * k[55] + w13 * k[56] - w14 * k[57] + w29 * k[23] + w15 * k[57]
+            + w16 * k[56] + w5 * k[23] - w32 * k[23] + w8 * k[60];
+        out0[3] = w153 + w154 + w157 + w158 - w155 - w152 - w156 - w151;
+        out0[4] = k[10] * w6 + w39 * k[58] - w40 * k[59] + w8 * k[28] + k[11] * w50
+            - k[10] * w51 + k[28] * w10 + k[11] * w62 - k[10] * w63 - k[31] * sc1.1
+            - k[32] * sc1.0;
         (w156, w157, w158)
     };
-    let mut out0 = nalgebra::SVector::<T, 5>::zeros();
-    out0[0] = w31 * k[47] - w66 * k[46] - w25 * k[47] - w26 * k[48] - w70 * k[16]
-        - w4 * k[49] - w30 * k[48] - w17 * k[16] + w72 * k[16] - w34 * k[50]
-        - w73 * k[51] - w74 * k[52] + w35 * k[53] + w37 * k[53] + w79 * k[51]
-        + w42 * k[50] + w80 * k[52] - w86 * k[52] + w88 * k[51] - w90 * k[52]
-        + w93 * k[51] - w19 * k[20] - k[5] * w46 - k[4] * w99 - k[6] * w100 + k[3] * w47
-        + k[3] * w48 + k[4] * w105 + w20 * k[54] + k[5] * w52 + k[6] * w106
-        - w112 * k[52] + w114 * k[51] - w116 * k[52] + w119 * k[51] - k[5] * w57
-        - k[4] * w125 - k[6] * w126 + k[3] * w58 + k[3] * w60 + k[4] * w131 + k[5] * w65
-        + k[6] * w132 - k[4] * w135 - k[6] * w136 + k[4] * w147 + k[6] * w150
-        - k[29] * sc0.1;
-    out0[1] = w68 * k[46] - w12 * k[46] - w3 * k[22] - w25 * k[48] + w26 * k[47]
-        - w69 * k[16] - w4 * k[48] + w30 * k[47] + w31 * k[48] + w71 * k[16]
-        - w18 * k[16] - w34 * k[53] - w75 * k[51] - w35 * k[50] - w76 * k[52]
-        - w77 * k[51] - w37 * k[50] - w78 * k[52] + w42 * k[53] + w83 * k[52]
-        - w84 * k[51] - w95 * k[52] + w98 * k[51] - w19 * k[54] - k[3] * w46
-        - k[4] * w101 - k[5] * w47 - k[6] * w102 - k[4] * w103 - k[5] * w48 - k[6] * w104
-        - k[20] * w20 + k[3] * w52 + w109 * k[52] - w110 * k[51] - w121 * k[52]
-        + w124 * k[51] - k[3] * w57 - k[4] * w127 - k[5] * w58 - k[6] * w128
-        - k[4] * w129 - k[5] * w60 - k[6] * w130 + k[3] * w65 - k[4] * w138 - k[6] * w140
-        - k[4] * w142 - k[6] * w145 - k[29] * sc0.0;
-    out0[2] = w153 + w154 + w157 + w158 - w155 - w152 - w156 - w151 - k[30] + w24 * k[55]
-        + w13 * k[56] - w14 * k[57] + w29 * k[23] + w15 * k[57] + w16 * k[56]
-        + w5 * k[23] - w32 * k[23] + w8 * k[60];
-    out0[3] = w153 + w154 + w157 + w158 - w155 - w152 - w156 - w151;
-    out0[4] = k[10] * w6 + w39 * k[58] - w40 * k[59] + w8 * k[28] + k[11] * w50
-        - k[10] * w51 + k[28] * w10 + k[11] * w62 - k[10] * w63 - k[31] * sc1.1
-        - k[32] * sc1.0;
     out0
 }
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 4: the reduced bias, contracted with nu before
@@ -1842,7 +1903,8 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SVector<T, 4> {
-    let (sc0, sc1, w2, w3, w4, w5, w6, w7, w8) = {
+    let mut out0 = nalgebra::SVector::<T, 4>::zeros();
+    let (sc0, sc1, w2, w3, w4, w5, w6, w7, w8, w9) = {
         let sc0 = crate::trig::sin_cos(q[4]);
         let sc1 = crate::trig::sin_cos(q[3]);
         let w2 = nu[0] * nu[1];
@@ -1852,10 +1914,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w6 = nu[1] * nu[1];
         let w7 = nu[2] * nu[3];
         let w8 = nu[2] * nu[2];
-        (sc0, sc1, w2, w3, w4, w5, w6, w7, w8)
-    };
-    let (w9, w10, w11, w12, w13, w14, w15, w16, w17) = {
         let w9 = w2 * sc1.1;
+        (sc0, sc1, w2, w3, w4, w5, w6, w7, w8, w9)
+    };
+    let (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19) = {
         let w10 = w2 * sc1.0;
         let w11 = w4 * sc1.1;
         let w12 = w4 * sc1.0;
@@ -1864,11 +1926,11 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w15 = w8 * sc1.1;
         let w16 = w8 * sc1.0;
         let w17 = nu[3] * nu[3];
-        (w9, w10, w11, w12, w13, w14, w15, w16, w17)
-    };
-    let (w18, w19, w20, w21, w22, w23, w24, w25, w26) = {
         let w18 = w17 * sc0.1;
         let w19 = w17 * sc0.0;
+        (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19)
+    };
+    let (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
         let w20 = w9 * sc0.1;
         let w21 = w9 * sc0.0;
         let w22 = w10 * sc0.1;
@@ -1876,57 +1938,54 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w24 = w11 * sc0.1;
         let w25 = w11 * sc0.0;
         let w26 = w12 * sc0.1;
-        (w18, w19, w20, w21, w22, w23, w24, w25, w26)
-    };
-    let (w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
         let w27 = w4 * sc0.1;
         let w28 = w27 * sc0.0;
         let w29 = w27 * sc0.1;
+        (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
+    };
+    let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39) = {
         let w30 = w12 * sc0.0;
         let w31 = w5 * sc1.1;
         let w32 = w31 * sc0.1;
         let w33 = w31 * sc0.0;
         let w34 = w5 * sc0.1;
         let w35 = w34 * sc1.0;
-        (w27, w28, w29, w30, w31, w32, w33, w34, w35)
-    };
-    let (w36, w37, w38, w39, w40, w41, w42, w43, w44) = {
         let w36 = w34 * sc0.0;
         let w37 = w34 * sc0.1;
         let w38 = w5 * sc1.0;
         let w39 = w38 * sc0.0;
+        (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39)
+    };
+    let (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49) = {
         let w40 = w13 * sc0.1;
         let w41 = w13 * sc0.0;
         let w42 = w14 * sc0.1;
         let w43 = w6 * sc0.1;
         let w44 = w43 * sc0.0;
-        (w36, w37, w38, w39, w40, w41, w42, w43, w44)
-    };
-    let (w45, w46, w47, w48, w49, w50, w51, w52, w53) = {
         let w45 = w43 * sc0.1;
         let w46 = w14 * sc0.0;
         let w47 = w7 * sc1.1;
         let w48 = w47 * sc0.1;
         let w49 = w47 * sc0.0;
+        (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49)
+    };
+    let (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w50 = w7 * sc0.1;
         let w51 = w50 * sc1.0;
         let w52 = w50 * sc0.0;
         let w53 = w50 * sc0.1;
-        (w45, w46, w47, w48, w49, w50, w51, w52, w53)
-    };
-    let (w54, w55, w56, w57, w58, w59, w60, w61, w62) = {
         let w54 = w7 * sc1.0;
         let w55 = w54 * sc0.0;
         let w56 = w15 * sc0.1;
         let w57 = w15 * sc0.0;
         let w58 = w16 * sc0.1;
         let w59 = w8 * sc0.1;
+        (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
+    };
+    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
         let w60 = w59 * sc0.0;
         let w61 = w59 * sc0.1;
         let w62 = w16 * sc0.0;
-        (w54, w55, w56, w57, w58, w59, w60, w61, w62)
-    };
-    let (w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
         let w63 = w18 * sc1.1;
         let w64 = w19 * sc1.1;
         let w65 = w18 * sc1.0;
@@ -1934,11 +1993,11 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w67 = k[3] * w10;
         let w68 = k[4] * w20;
         let w69 = k[5] * w9;
+        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
+    };
+    let (w70, w71, w72, w73, w74, w75, w76, w77, w78) = {
         let w70 = k[6] * w21;
         let w71 = k[10] * w5;
-        (w63, w64, w65, w66, w67, w68, w69, w70, w71)
-    };
-    let (w72, w73, w74, w75, w76, w77, w78) = {
         let w72 = k[10] * w7;
         let w73 = k[13] * w19;
         let w74 = k[14] * w18;
@@ -1946,23 +2005,25 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w76 = k[58] * w52;
         let w77 = k[59] * w37;
         let w78 = k[59] * w53;
-        (w72, w73, w74, w75, w76, w77, w78)
+        out0[0] = w12 * k[53] - k[4] * w63 - k[29] - w2 * k[48] - w3 * k[16]
+            - w11 * k[50] - w24 * k[51] - w25 * k[52] - w35 * k[52] + w39 * k[51]
+            - w6 * k[44] - k[5] * w13 - k[4] * w40 - k[6] * w41 + k[3] * w14
+            - w51 * k[52] + w55 * k[51] - k[5] * w15 - k[4] * w56 - k[6] * w57
+            + k[3] * w16 - k[6] * w64;
+        (w70, w71, w72, w73, w74, w75, w76, w77, w78)
     };
-    let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = w12 * k[53] - k[4] * w63 - k[29] - w2 * k[48] - w3 * k[16] - w11 * k[50]
-        - w24 * k[51] - w25 * k[52] - w35 * k[52] + w39 * k[51] - w6 * k[44] - k[5] * w13
-        - k[4] * w40 - k[6] * w41 + k[3] * w14 - w51 * k[52] + w55 * k[51] - k[5] * w15
-        - k[4] * w56 - k[6] * w57 + k[3] * w16 - k[6] * w64;
-    out0[1] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67
-        + w3 * k[23] - k[30] - w75 + w2 * k[61] - w11 * k[39] - w26 * k[37] - w12 * k[36]
-        - w30 * k[38] + w32 * k[38] - w33 * k[37] + w6 * k[27] + w48 * k[38]
-        - w49 * k[37] - w15 * k[43] - w58 * k[41] - w16 * k[40] - w62 * k[42]
-        - w65 * k[41] - w66 * k[42];
-    out0[2] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67 - w75
-        + w13 * k[43] + w42 * k[41] + w14 * k[40] + w46 * k[42];
-    out0[3] = w22 * k[6] - w23 * k[4] + w4 * k[10] + w28 * k[58] - w29 * k[59]
-        + w6 * k[28] - w40 * k[42] + w41 * k[41] + k[11] * w44 - k[10] * w45 + w8 * k[28]
-        + k[11] * w60 - k[10] * w61 - sc0.1 * k[31] - sc0.0 * k[32];
+    {
+        out0[1] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67
+            + w3 * k[23] - k[30] - w75 + w2 * k[61] - w11 * k[39] - w26 * k[37]
+            - w12 * k[36] - w30 * k[38] + w32 * k[38] - w33 * k[37] + w6 * k[27]
+            + w48 * k[38] - w49 * k[37] - w15 * k[43] - w58 * k[41] - w16 * k[40]
+            - w62 * k[42] - w65 * k[41] - w66 * k[42];
+        out0[2] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67 - w75
+            + w13 * k[43] + w42 * k[41] + w14 * k[40] + w46 * k[42];
+        out0[3] = w22 * k[6] - w23 * k[4] + w4 * k[10] + w28 * k[58] - w29 * k[59]
+            + w6 * k[28] - w40 * k[42] + w41 * k[41] + k[11] * w44 - k[10] * w45
+            + w8 * k[28] + k[11] * w60 - k[10] * w61 - sc0.1 * k[31] - sc0.0 * k[32];
+    }
     out0
 }
 ///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
@@ -1992,7 +2053,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SVector<T, 5>,
 ) {
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10) = {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out1 = nalgebra::SVector::<T, 4>::zeros();
+    let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out3 = nalgebra::SVector::<T, 5>::zeros();
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
         let sc0 = crate::trig::sin_cos(q[3]);
         let sc1 = crate::trig::sin_cos(q[4]);
         let sc2 = crate::trig::sin_cos(q[2]);
@@ -2004,10 +2069,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w8 = nu[3] * nu[1];
         let w9 = nu[1] * sc2.1;
         let w10 = nu[1] * sc2.0;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10)
-    };
-    let (w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21) = {
         let w11 = nu[1] * nu[1];
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
+    };
+    let (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23) = {
         let w12 = nu[3] * nu[2];
         let w13 = nu[2] * nu[2];
         let w14 = sc1.1 * sc0.1;
@@ -2018,11 +2083,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w19 = sc1.0 * sc0.0;
         let w20 = w3 * sc0.1;
         let w21 = w3 * sc0.0;
-        (w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21)
-    };
-    let (w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32) = {
         let w22 = w7 * sc0.1;
         let w23 = w7 * sc0.0;
+        (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23)
+    };
+    let (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
         let w24 = w11 * sc0.1;
         let w25 = w11 * sc0.0;
         let w26 = w13 * sc0.1;
@@ -2032,12 +2097,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w30 = w28 * sc1.0;
         let w31 = w20 * sc1.1;
         let w32 = w20 * sc1.0;
-        (w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32)
-    };
-    let (w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43) = {
         let w33 = w21 * sc1.1;
         let w34 = w21 * sc1.0;
         let w35 = w22 * sc1.1;
+        (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35)
+    };
+    let (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47) = {
         let w36 = w22 * sc1.0;
         let w37 = w23 * sc1.1;
         let w38 = w7 * sc1.1;
@@ -2046,13 +2111,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w41 = w23 * sc1.0;
         let w42 = w8 * sc0.1;
         let w43 = w42 * sc1.1;
-        (w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43)
-    };
-    let (w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54) = {
         let w44 = w42 * sc1.0;
         let w45 = w8 * sc1.1;
         let w46 = w45 * sc0.0;
         let w47 = w45 * sc1.0;
+        (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
+    };
+    let (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w48 = w45 * sc1.1;
         let w49 = w8 * sc0.0;
         let w50 = w49 * sc1.0;
@@ -2060,37 +2125,34 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w52 = w24 * sc1.0;
         let w53 = w25 * sc1.1;
         let w54 = w11 * sc1.1;
-        (w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54)
-    };
-    let (w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65) = {
         let w55 = w54 * sc1.0;
         let w56 = w54 * sc1.1;
         let w57 = w25 * sc1.0;
         let w58 = w12 * sc0.1;
         let w59 = w58 * sc1.1;
+        (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
+    };
+    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
         let w60 = w58 * sc1.0;
         let w61 = w12 * sc1.1;
         let w62 = w61 * sc0.0;
         let w63 = w61 * sc1.0;
         let w64 = w61 * sc1.1;
         let w65 = w12 * sc0.0;
-        (w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65)
-    };
-    let (w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76) = {
         let w66 = w65 * sc1.0;
         let w67 = w26 * sc1.1;
         let w68 = w26 * sc1.0;
         let w69 = w27 * sc1.1;
         let w70 = w13 * sc1.1;
         let w71 = w70 * sc1.0;
+        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
+    };
+    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
         let w72 = w70 * sc1.1;
         let w73 = w27 * sc1.0;
         let w74 = w29 * sc0.1;
         let w75 = w30 * sc0.1;
         let w76 = w29 * sc0.0;
-        (w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76)
-    };
-    let (w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87) = {
         let w77 = w30 * sc0.0;
         let w78 = k[3] * w21;
         let w79 = k[3] * sc0.1;
@@ -2098,13 +2160,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w81 = k[4] * w15;
         let w82 = k[4] * w16;
         let w83 = k[5] * w20;
+        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
+    };
+    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95) = {
         let w84 = k[5] * sc0.0;
         let w85 = k[6] * w32;
         let w86 = k[6] * w14;
         let w87 = k[6] * w19;
-        (w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87)
-    };
-    let (w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98) = {
         let w88 = k[10] * w8;
         let w89 = k[10] * w12;
         let w90 = k[10] * w17;
@@ -2113,12 +2175,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w93 = k[13] * sc1.1;
         let w94 = k[14] * w29;
         let w95 = k[14] * sc1.0;
+        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95)
+    };
+    let (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, t0) = {
         let w96 = k[40] * sc0.1;
         let w97 = k[41] * w14;
         let w98 = k[41] * w19;
-        (w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98)
-    };
-    let (w99, w100, w101, w102, w103, w104, w105, t0, t1, t2, t3) = {
         let w99 = k[42] * w15;
         let w100 = k[42] * w16;
         let w101 = k[43] * sc0.0;
@@ -2126,63 +2188,65 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w103 = k[58] * w63;
         let w104 = k[59] * w48;
         let w105 = k[59] * w64;
+        out0[(0, 0)] = k[8];
         let t0 = w82 + w87 + w79 + w84 + k[2];
+        (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, t0)
+    };
+    let (t1, t2, t3, t4) = {
+        out0[(1, 0)] = -t0;
         let t1 = w82 + w87 + w79 + w84;
+        out0[(2, 0)] = -t1;
         let t2 = w86 - w81;
+        out0[(3, 0)] = t2;
+        out0[(0, 1)] = -t0;
+        out0[(1, 1)] = w90 + w91 + k[35] + sc0.1 * k[36] + w14 * k[37] + k[38] * w15
+            - k[39] * sc0.0;
         let t3 = k[12] + w90 + w91 + w96 + w97 + w99 - w101;
-        (w99, w100, w101, w102, w103, w104, w105, t0, t1, t2, t3)
-    };
-    let (t4, t5) = {
+        out0[(2, 1)] = t3;
         let t4 = w95 + w100 - w93 - w98;
-        let t5 = w95 - w93;
-        (t4, t5)
+        out0[(3, 1)] = t4;
+        out0[(0, 2)] = -t1;
+        (t1, t2, t3, t4)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = k[8];
-    out0[(0, 1)] = -t0;
-    out0[(0, 2)] = -t1;
-    out0[(0, 3)] = t2;
-    out0[(1, 0)] = -t0;
-    out0[(1, 1)] = w90 + w91 + k[35] + sc0.1 * k[36] + w14 * k[37] + k[38] * w15
-        - k[39] * sc0.0;
-    out0[(1, 2)] = t3;
-    out0[(1, 3)] = t4;
-    out0[(2, 0)] = -t1;
-    out0[(2, 1)] = t3;
-    out0[(2, 2)] = k[12] + w90 + w91;
-    out0[(2, 3)] = t5;
-    out0[(3, 0)] = t2;
-    out0[(3, 1)] = t4;
-    out0[(3, 2)] = t5;
-    out0[(3, 3)] = k[15];
-    let mut out1 = nalgebra::SVector::<T, 4>::zeros();
-    out1[0] = w23 * k[53] - k[29] - w3 * k[48] - w6 * k[16] - w22 * k[50] - w35 * k[51]
-        - w36 * k[52] - w46 * k[52] + w50 * k[51] - w11 * k[44] - k[5] * w24 - k[4] * w51
-        - k[6] * w52 + k[3] * w25 - w62 * k[52] + w66 * k[51] - k[5] * w26 - k[4] * w67
-        - k[6] * w68 + k[3] * w27 - k[4] * w74 - k[6] * w75;
-    out1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78 - w102
-        - k[30] + w3 * k[61] + w6 * k[23] - w22 * k[39] - w37 * k[37] - w23 * k[36]
-        - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[27] + w59 * k[38]
-        - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40] - w73 * k[42]
-        - w76 * k[41] - w77 * k[42];
-    out1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78 - w102
-        + w24 * k[43] + w53 * k[41] + w25 * k[40] + w57 * k[42];
-    out1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[58] - w40 * k[59]
-        + w11 * k[28] - w51 * k[42] + w52 * k[41] + k[11] * w55 - k[10] * w56
-        + w13 * k[28] + k[11] * w71 - k[10] * w72 - k[31] * sc1.1 - k[32] * sc1.0;
-    let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out2[(0, 0)] = k[33];
-    out2[(0, 1)] = k[33];
-    out2[(1, 0)] = k[34];
-    out2[(1, 1)] = -k[34];
-    out2[(2, 2)] = T::one();
-    out2[(3, 3)] = T::one();
-    let mut out3 = nalgebra::SVector::<T, 5>::zeros();
-    out3[0] = w4 - nalgebra::convert::<f64, T>(0.001_f64) * w10;
-    out3[1] = w5 + nalgebra::convert::<f64, T>(0.001_f64) * w9;
-    out3[2] = nu[1];
-    out3[3] = nu[2];
-    out3[4] = nu[3];
+    let (t5,) = {
+        out0[(1, 2)] = t3;
+        out0[(2, 2)] = k[12] + w90 + w91;
+        let t5 = w95 - w93;
+        out0[(3, 2)] = t5;
+        out0[(0, 3)] = t2;
+        out0[(1, 3)] = t4;
+        out0[(2, 3)] = t5;
+        out0[(3, 3)] = k[15];
+        out1[0] = w23 * k[53] - k[29] - w3 * k[48] - w6 * k[16] - w22 * k[50]
+            - w35 * k[51] - w36 * k[52] - w46 * k[52] + w50 * k[51] - w11 * k[44]
+            - k[5] * w24 - k[4] * w51 - k[6] * w52 + k[3] * w25 - w62 * k[52]
+            + w66 * k[51] - k[5] * w26 - k[4] * w67 - k[6] * w68 + k[3] * w27
+            - k[4] * w74 - k[6] * w75;
+        out1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
+            - w102 - k[30] + w3 * k[61] + w6 * k[23] - w22 * k[39] - w37 * k[37]
+            - w23 * k[36] - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[27]
+            + w59 * k[38] - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40]
+            - w73 * k[42] - w76 * k[41] - w77 * k[42];
+        out1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
+            - w102 + w24 * k[43] + w53 * k[41] + w25 * k[40] + w57 * k[42];
+        out1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[58] - w40 * k[59]
+            + w11 * k[28] - w51 * k[42] + w52 * k[41] + k[11] * w55 - k[10] * w56
+            + w13 * k[28] + k[11] * w71 - k[10] * w72 - k[31] * sc1.1 - k[32] * sc1.0;
+        (t5,)
+    };
+    {
+        out2[(0, 0)] = k[33];
+        out2[(1, 0)] = k[34];
+        out2[(0, 1)] = k[33];
+        out2[(1, 1)] = -k[34];
+        out2[(2, 2)] = T::one();
+        out2[(3, 3)] = T::one();
+        out3[0] = w4 - nalgebra::convert::<f64, T>(0.001_f64) * w10;
+        out3[1] = w5 + nalgebra::convert::<f64, T>(0.001_f64) * w9;
+        out3[2] = nu[1];
+        out3[3] = nu[2];
+        out3[4] = nu[3];
+    }
     (out0, out1, out2, out3)
 }
 ///  The parameter polynomials K_i(p) that functions written as sums of K_i times a state
@@ -2204,267 +2268,277 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
 ) -> nalgebra::SVector<T, 62> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10) = {
-        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t4 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t5 = p.m_base_link * p.cx_base_link;
-        let t6 = p.m_base_link * p.cy_base_link;
-        let t7 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        let t8 = p.m_base_link * p.cx_base_link * p.cx_base_link;
-        let t9 = p.m_wheel_r * p.cx_wheel_r;
-        let t10 = p.m_wheel_r * p.cy_wheel_r;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10)
-    };
-    let (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21) = {
-        let t11 = p.cz_wheel_r * p.cz_wheel_r;
-        let t12 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
-        let t13 = p.cx_wheel_r * p.cx_wheel_r;
-        let t14 = p.m_wheel_r * t13;
-        let t15 = p.m_wheel_l * p.cx_wheel_l;
-        let t16 = p.m_wheel_l * p.cy_wheel_l;
-        let t17 = p.cz_wheel_l * p.cz_wheel_l;
-        let t18 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
-        let t19 = p.cx_wheel_l * p.cx_wheel_l;
-        let t20 = p.m_wheel_l * t19;
-        let t21 = p.m_link1 * p.cy_link1 * p.cy_link1;
-        (t11, t12, t13, t14, t15, t16, t17, t18, t19, t20, t21)
-    };
-    let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32) = {
-        let t22 = p.m_link1 * p.cx_link1 * p.cx_link1;
-        let t23 = p.cz_link2 * p.cz_link2;
-        let t24 = p.m_link2 * t23;
-        let t25 = p.m_link2 * p.cy_link2 * p.cy_link2;
-        let t26 = p.cx_link2 * p.cx_link2;
-        let t27 = p.m_link2 * t26;
-        let t28 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t30 = t0 * p.m_wheel_l;
-        let t31 = t2 * p.m_wheel_l;
-        let t32 = nalgebra::convert::<f64, T>(0.35_f64);
-        (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32)
-    };
-    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43) = {
-        let t33 = t32 * p.m_wheel_l * p.cy_wheel_l;
-        let t34 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t36 = nalgebra::convert::<f64, T>(1e-6_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
-        let t38 = t0 * p.m_wheel_r;
-        let t39 = t1 * p.m_wheel_r;
-        let t40 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t41 = t40 * p.m_wheel_r * p.cy_wheel_r;
-        let t42 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t43 = T::one() / p.r;
-        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43)
-    };
-    let (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54) = {
-        let t44 = p.m_wheel_r * p.cz_wheel_r * t43;
-        let t45 = p.m_wheel_l * p.cz_wheel_l * t43;
-        let t46 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t47 = T::one() / (p.r * p.r);
-        let t48 = p.m_wheel_r * t13 * t47;
-        let t49 = t4 * p.m_wheel_r * p.cz_wheel_r * t43;
-        let t50 = p.m_wheel_r * t11 * t47;
-        let t51 = p.iyy_wheel_r * t47;
-        let t52 = p.m_wheel_l * t19 * t47;
-        let t53 = t4 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t54 = p.m_wheel_l * t17 * t47;
-        (t44, t45, t46, t47, t48, t49, t50, t51, t52, t53, t54)
-    };
-    let (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65) = {
-        let t55 = p.iyy_wheel_l * t47;
-        let t56 = t40 * p.m_wheel_r * p.cz_wheel_r * t43;
-        let t57 = t32 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t58 = p.iyz_wheel_r * t43;
-        let t59 = p.iyz_wheel_l * t43;
-        let t60 = t34 * p.m_wheel_r * t13 * t47;
-        let t61 = t40 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43;
-        let t62 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t63 = t62 * p.m_wheel_r * p.cz_wheel_r * t43;
-        let t64 = t34 * p.m_wheel_r * t11 * t47;
-        let t65 = t34 * p.iyy_wheel_r * t47;
-        (t55, t56, t57, t58, t59, t60, t61, t62, t63, t64, t65)
-    };
-    let (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t66 = t32 * p.iyz_wheel_r * t43;
-        let t67 = t34 * p.m_wheel_l * t19 * t47;
-        let t68 = t32 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43;
-        let t69 = t62 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t70 = t34 * p.m_wheel_l * t17 * t47;
-        let t71 = t34 * p.iyy_wheel_l * t47;
-        let t72 = t40 * p.iyz_wheel_l * t43;
-        let t73 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43;
-        let t74 = t34 * p.m_wheel_r * p.cx_wheel_r * t47;
-        let t75 = t0 * p.m_wheel_r * p.cz_wheel_r * t43;
-        let t76 = p.ixz_wheel_r * t43;
-        (t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76)
-    };
-    let (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87) = {
-        let t77 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43;
-        let t78 = t34 * p.m_wheel_l * p.cx_wheel_l * t47;
-        let t79 = t0 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t80 = p.ixz_wheel_l * t43;
-        let t81 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
-        let t82 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t83 = t82 * p.m_wheel_r * p.cx_wheel_r * t47;
-        let t84 = t1 * p.ixy_wheel_r * t47;
-        let t85 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
-        let t86 = t82 * p.m_wheel_l * p.cx_wheel_l * t47;
-        let t87 = t2 * p.ixy_wheel_l * t47;
-        (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87)
-    };
-    let (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98) = {
-        let t88 = t2 * p.m_wheel_r * t13 * t47;
-        let t89 = p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43;
-        let t90 = t2 * p.m_wheel_r * t11 * t47;
-        let t91 = t2 * p.iyy_wheel_r * t47;
-        let t92 = t1 * p.m_wheel_l * t19 * t47;
-        let t93 = p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43;
-        let t94 = t1 * p.m_wheel_l * t17 * t47;
-        let t95 = t1 * p.iyy_wheel_l * t47;
-        let t96 = t34 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
-        let t97 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
-            * p.cx_wheel_r * t47;
-        let t98 = t82 * p.ixy_wheel_r * t47;
-        (t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
-    };
-    let (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108, t109) = {
-        let t99 = t34 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
-        let t100 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
-            * p.cx_wheel_l * t47;
-        let t101 = t82 * p.ixy_wheel_l * t47;
-        let t102 = t3 * p.m_base_link;
-        let t103 = t3 * p.m_link1;
-        let t104 = t3 * p.m_link2;
-        let t105 = nalgebra::convert::<f64, T>(3.0_f64);
-        let t106 = t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47;
-        let t107 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t108 = t107 * p.m_wheel_r * p.cx_wheel_r * t47;
-        let t109 = t40 * p.ixy_wheel_r * t47;
-        (t99, t100, t101, t102, t103, t104, t105, t106, t107, t108, t109)
-    };
-    let (t110, t111, t112) = {
-        let t110 = t40 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47;
-        let t111 = t107 * p.m_wheel_l * p.cx_wheel_l * t47;
-        let t112 = t32 * p.ixy_wheel_l * t47;
-        (t110, t111, t112)
-    };
     let mut out0 = nalgebra::SVector::<T, 62>::zeros();
-    out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
-    out0[1] = t48 + t49 + t50 + t51 + t52 + t53 + t54 + t55;
-    out0[2] = t6 + t10 + t16 + t31 - t39 - t1 * p.m_wheel_r * t13 * t47
-        + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43 - t56
-        - t1 * p.m_wheel_r * t11 * t47 - t1 * p.iyy_wheel_r * t47 - p.iyz_wheel_r * t43
-        + t2 * p.m_wheel_l * t19 * t47 + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
-        + t57 + t2 * p.m_wheel_l * t17 * t47 + t2 * p.iyy_wheel_l * t47
-        - p.iyz_wheel_l * t43;
-    out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
-    out0[4] = p.m_link2 * p.cx_link2;
-    out0[5] = p.m_link1 * p.cx_link1;
-    out0[6] = p.m_link2 * p.cz_link2;
-    out0[7] = t5 + t9 + t15 - t30 - t38;
-    out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t48
-        + t49 + t50 + t51 + t52 + t53 + t54 + t55;
-    out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1 + p.ixx_link2
-        + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t33
-        - t35 * p.m_wheel_l * p.cx_wheel_l + t37 * p.m_wheel_l - t41
-        - t35 * p.m_wheel_r * p.cx_wheel_r + t37 * p.m_wheel_r + t60 - t61 + t63 + t64
-        + t65 + t66 + t67 + t68 + t69 + t70 + t71 - t72;
-    out0[10] = t4 * p.m_link2 * p.cx_link2 * p.cz_link2 - t29 * p.ixz_link2;
-    out0[11] = p.izz_link2 + t27 - p.m_link2 * t23 - p.ixx_link2;
-    out0[12] = p.izz_link1 + p.ixx_link2 + t21 + t22 + t24 + t25;
-    out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
-    out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
-    out0[15] = p.iyy_link2 + t24 + t27;
-    out0[16] = p.m_wheel_r * p.cx_wheel_r * t47 + p.m_wheel_l * p.cx_wheel_l * t47;
-    out0[17] = t2 * p.m_wheel_r * p.cx_wheel_r * t47
-        - t1 * p.m_wheel_l * p.cx_wheel_l * t47;
-    out0[18] = t44 + t45;
-    out0[19] = t28 * p.m_wheel_r * p.cz_wheel_r * t43
-        + t28 * p.m_wheel_l * p.cz_wheel_l * t43;
-    out0[20] = t5 + t9 + t15 - t30 - t38 + t73 + t74 - t75 - t76 + t77 + t78 - t79 - t80;
-    out0[21] = t6 + t10 + t16 + t31 - t39
-        - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
-            * p.cz_wheel_r * t43
-        + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
-            * p.cz_wheel_l * t43;
-    out0[22] = t44 + t45 + t48 + t50 + t51 + t52 + t54 + t55;
-    out0[23] = p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
-        - t1 * p.m_wheel_r * p.cx_wheel_r * t47 - p.ixy_wheel_r * t47
-        + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
-        + t2 * p.m_wheel_l * p.cx_wheel_l * t47 - p.ixy_wheel_l * t47;
-    out0[24] = t73 - t75 - t76 + t77 - t79 - t80 + t81 - t83 - t84 - t85 - t86 + t87;
-    out0[25] = t58 + t59 + t88 - t89
-        + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t43
-        + t90 + t91 - t92 - t93
-        - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t43
-        - t94 - t95;
-    out0[26] = t81 - t83 - t84 - t85 - t86 + t87;
-    out0[27] = t96 - t97 - t98 + t99 + t100 - t101;
-    out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
-    out0[29] = t42 * p.m_wheel_r * p.cx_wheel_r * t43
-        + t42 * p.m_wheel_l * p.cx_wheel_l * t43;
-    out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
-        * t43
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t43;
-    out0[31] = t42 * p.m_link2 * p.cx_link2;
-    out0[32] = t42 * p.m_link2 * p.cz_link2;
-    out0[33] = t43;
-    out0[34] = t2 * t43;
-    out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-        + p.ixx_link2 + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t33
-        + t34 * p.m_wheel_l - t41 + t34 * p.m_wheel_r + t60 - t61 + t63 + t64 + t65 + t66
-        + t67 + t68 + t69 + t70 + t71 - t72 + t36 * p.m_base_link
-        + t46 * p.m_base_link * p.cx_base_link + t36 * p.m_link1 + t36 * p.m_link2;
-    out0[36] = t46 * p.m_link1 * p.cx_link1;
-    out0[37] = t46 * p.m_link2 * p.cx_link2;
-    out0[38] = t46 * p.m_link2 * p.cz_link2;
-    out0[39] = t46 * p.m_link1 * p.cy_link1 + t46 * p.m_link2 * p.cy_link2;
-    out0[40] = t3 * p.m_link1 * p.cx_link1;
-    out0[41] = t3 * p.m_link2 * p.cx_link2;
-    out0[42] = t3 * p.m_link2 * p.cz_link2;
-    out0[43] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
-    out0[44] = t5 + t9 + t15 + t73 + t74 - t76 + t77 + t78 - t80 + t102 + t103 + t104;
-    out0[45] = t5 + t9 + t15 + t73 - t76 + t77 - t80 + t81 - t83 - t84 - t85 - t86 + t87
-        + t102 + t103 + t104;
-    out0[46] = t4 * p.m_wheel_r * p.cx_wheel_r * t47
-        + t4 * p.m_wheel_l * p.cx_wheel_l * t47;
-    out0[47] = t48 + t50 + t51 + t52 + t54 + t55
-        + t105 * p.m_wheel_r * p.cz_wheel_r * t43
-        + t105 * p.m_wheel_l * p.cz_wheel_l * t43;
-    out0[48] = t32 * p.m_wheel_r * p.cx_wheel_r * t47
-        - t40 * p.m_wheel_l * p.cx_wheel_l * t47;
-    out0[49] = t49 + t53;
-    out0[50] = t4 * p.m_link1 * p.cx_link1;
-    out0[51] = t4 * p.m_link2 * p.cx_link2;
-    out0[52] = t4 * p.m_link2 * p.cz_link2;
-    out0[53] = t4 * p.m_link1 * p.cy_link1 + t4 * p.m_link2 * p.cy_link2;
-    out0[54] = t6 + t10 + t16 + t31 - t39 - t56 + t57;
-    out0[55] = t4 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t47
-        - t40 * p.m_wheel_r * p.cx_wheel_r * t47 - t29 * p.ixy_wheel_r * t47
-        + t4 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t47
-        + t32 * p.m_wheel_l * p.cx_wheel_l * t47 - t29 * p.ixy_wheel_l * t47;
-    out0[56] = t106 + t4 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43 - t108
-        - t35 * p.m_wheel_r * p.cz_wheel_r * t43 - t109 - t29 * p.ixz_wheel_r * t43
-        - t110 + t4 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43 - t111
-        - t35 * p.m_wheel_l * p.cz_wheel_l * t43 + t112 - t29 * p.ixz_wheel_l * t43;
-    out0[57] = t2 * p.m_wheel_r * p.cz_wheel_r * t43
-        - t1 * p.m_wheel_l * p.cz_wheel_l * t43 + t58 + t59 + t88 - t89 + t90 + t91 - t92
-        - t93 - t94 - t95;
-    out0[58] = t4 * p.m_link2 * t26 - t29 * p.m_link2 * t23 - t29 * p.ixx_link2
-        + t4 * p.izz_link2;
-    out0[59] = nalgebra::convert::<f64, T>(4.0_f64) * p.m_link2 * p.cx_link2 * p.cz_link2
-        - nalgebra::convert::<f64, T>(4.0_f64) * p.ixz_link2;
-    out0[60] = t96 - t97 - t98 + t99 + t100 - t101
-        + t2 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43
-        - nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_r * p.cz_wheel_r * t43
-        - t1 * p.ixz_wheel_r * t43 - t1 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43
-        + nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_l * p.cz_wheel_l * t43
-        + t2 * p.ixz_wheel_l * t43;
-    out0[61] = t5 + t9 + t15 + t73 - t76 + t77 - t80 + t102 + t103 + t104 + t106 - t108
-        - t109 - t110 - t111 + t112;
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12) = {
+        out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
+        let t0 = p.cx_wheel_r * p.cx_wheel_r;
+        let t1 = T::one() / (p.r * p.r);
+        let t2 = p.m_wheel_r * t0 * t1;
+        let t3 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t4 = T::one() / p.r;
+        let t5 = t3 * p.m_wheel_r * p.cz_wheel_r * t4;
+        let t6 = p.cz_wheel_r * p.cz_wheel_r;
+        let t7 = p.m_wheel_r * t6 * t1;
+        let t8 = p.iyy_wheel_r * t1;
+        let t9 = p.cx_wheel_l * p.cx_wheel_l;
+        let t10 = p.m_wheel_l * t9 * t1;
+        let t11 = t3 * p.m_wheel_l * p.cz_wheel_l * t4;
+        let t12 = p.cz_wheel_l * p.cz_wheel_l;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12)
+    };
+    let (t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25) = {
+        let t13 = p.m_wheel_l * t12 * t1;
+        let t14 = p.iyy_wheel_l * t1;
+        out0[1] = t2 + t5 + t7 + t8 + t10 + t11 + t13 + t14;
+        let t15 = p.m_base_link * p.cy_base_link;
+        let t16 = p.m_wheel_r * p.cy_wheel_r;
+        let t17 = p.m_wheel_l * p.cy_wheel_l;
+        let t18 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t19 = t18 * p.m_wheel_l;
+        let t20 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t21 = t20 * p.m_wheel_r;
+        let t22 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t23 = t22 * p.m_wheel_r * p.cz_wheel_r * t4;
+        let t24 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t25 = t24 * p.m_wheel_l * p.cz_wheel_l * t4;
+        (t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25)
+    };
+    let (t26, t27, t28, t29, t30, t31, t32) = {
+        out0[2] = t15 + t16 + t17 + t19 - t21 - t20 * p.m_wheel_r * t0 * t1
+            + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t4 - t23
+            - t20 * p.m_wheel_r * t6 * t1 - t20 * p.iyy_wheel_r * t1 - p.iyz_wheel_r * t4
+            + t18 * p.m_wheel_l * t9 * t1
+            + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t4 + t25
+            + t18 * p.m_wheel_l * t12 * t1 + t18 * p.iyy_wheel_l * t1
+            - p.iyz_wheel_l * t4;
+        out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
+        out0[4] = p.m_link2 * p.cx_link2;
+        out0[5] = p.m_link1 * p.cx_link1;
+        out0[6] = p.m_link2 * p.cz_link2;
+        let t26 = p.m_base_link * p.cx_base_link;
+        let t27 = p.m_wheel_r * p.cx_wheel_r;
+        let t28 = p.m_wheel_l * p.cx_wheel_l;
+        let t29 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t30 = t29 * p.m_wheel_l;
+        let t31 = t29 * p.m_wheel_r;
+        out0[7] = t26 + t27 + t28 - t30 - t31;
+        out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t2
+            + t5 + t7 + t8 + t10 + t11 + t13 + t14;
+        let t32 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        (t26, t27, t28, t29, t30, t31, t32)
+    };
+    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46) = {
+        let t33 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t34 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
+        let t35 = p.m_wheel_r * t0;
+        let t36 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
+        let t37 = p.m_wheel_l * t9;
+        let t38 = p.m_link1 * p.cy_link1 * p.cy_link1;
+        let t39 = p.m_link1 * p.cx_link1 * p.cx_link1;
+        let t40 = p.cz_link2 * p.cz_link2;
+        let t41 = p.m_link2 * t40;
+        let t42 = p.m_link2 * p.cy_link2 * p.cy_link2;
+        let t43 = t24 * p.m_wheel_l * p.cy_wheel_l;
+        let t44 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
+        let t46 = t22 * p.m_wheel_r * p.cy_wheel_r;
+        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46)
+    };
+    let (t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60) = {
+        let t47 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t48 = t47 * p.m_wheel_r * t0 * t1;
+        let t49 = t22 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t4;
+        let t50 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t51 = t50 * p.m_wheel_r * p.cz_wheel_r * t4;
+        let t52 = t47 * p.m_wheel_r * t6 * t1;
+        let t53 = t47 * p.iyy_wheel_r * t1;
+        let t54 = t24 * p.iyz_wheel_r * t4;
+        let t55 = t47 * p.m_wheel_l * t9 * t1;
+        let t56 = t24 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t4;
+        let t57 = t50 * p.m_wheel_l * p.cz_wheel_l * t4;
+        let t58 = t47 * p.m_wheel_l * t12 * t1;
+        let t59 = t47 * p.iyy_wheel_l * t1;
+        let t60 = t22 * p.iyz_wheel_l * t4;
+        (t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60)
+    };
+    let (t61, t62, t63, t64, t65) = {
+        out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
+            + p.ixx_link2 + t32 + t33 + t34 + t35 + t36 + t37 + t38 + t39 + t41 + t42
+            + t43 - t44 * p.m_wheel_l * p.cx_wheel_l + t45 * p.m_wheel_l - t46
+            - t44 * p.m_wheel_r * p.cx_wheel_r + t45 * p.m_wheel_r + t48 - t49 + t51
+            + t52 + t53 + t54 + t55 + t56 + t57 + t58 + t59 - t60;
+        let t61 = nalgebra::convert::<f64, T>(2.0_f64);
+        out0[10] = t3 * p.m_link2 * p.cx_link2 * p.cz_link2 - t61 * p.ixz_link2;
+        let t62 = p.cx_link2 * p.cx_link2;
+        let t63 = p.m_link2 * t62;
+        out0[11] = p.izz_link2 + t63 - p.m_link2 * t40 - p.ixx_link2;
+        out0[12] = p.izz_link1 + p.ixx_link2 + t38 + t39 + t41 + t42;
+        out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
+        out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
+        out0[15] = p.iyy_link2 + t41 + t63;
+        out0[16] = p.m_wheel_r * p.cx_wheel_r * t1 + p.m_wheel_l * p.cx_wheel_l * t1;
+        out0[17] = t18 * p.m_wheel_r * p.cx_wheel_r * t1
+            - t20 * p.m_wheel_l * p.cx_wheel_l * t1;
+        let t64 = p.m_wheel_r * p.cz_wheel_r * t4;
+        let t65 = p.m_wheel_l * p.cz_wheel_l * t4;
+        (t61, t62, t63, t64, t65)
+    };
+    let (t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
+        out0[18] = t64 + t65;
+        let t66 = nalgebra::convert::<f64, T>(0.5_f64);
+        out0[19] = t66 * p.m_wheel_r * p.cz_wheel_r * t4
+            + t66 * p.m_wheel_l * p.cz_wheel_l * t4;
+        let t67 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4;
+        let t68 = t47 * p.m_wheel_r * p.cx_wheel_r * t1;
+        let t69 = t29 * p.m_wheel_r * p.cz_wheel_r * t4;
+        let t70 = p.ixz_wheel_r * t4;
+        let t71 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4;
+        let t72 = t47 * p.m_wheel_l * p.cx_wheel_l * t1;
+        let t73 = t29 * p.m_wheel_l * p.cz_wheel_l * t4;
+        let t74 = p.ixz_wheel_l * t4;
+        out0[20] = t26 + t27 + t28 - t30 - t31 + t67 + t68 - t69 - t70 + t71 + t72 - t73
+            - t74;
+        out0[21] = t15 + t16 + t17 + t19 - t21
+            - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
+                * p.cz_wheel_r * t4
+            + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
+                * p.cz_wheel_l * t4;
+        out0[22] = t64 + t65 + t2 + t7 + t8 + t10 + t13 + t14;
+        (t66, t67, t68, t69, t70, t71, t72, t73, t74)
+    };
+    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86) = {
+        out0[23] = p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1
+            - t20 * p.m_wheel_r * p.cx_wheel_r * t1 - p.ixy_wheel_r * t1
+            + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1
+            + t18 * p.m_wheel_l * p.cx_wheel_l * t1 - p.ixy_wheel_l * t1;
+        let t75 = t18 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1;
+        let t76 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t77 = t76 * p.m_wheel_r * p.cx_wheel_r * t1;
+        let t78 = t20 * p.ixy_wheel_r * t1;
+        let t79 = t20 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1;
+        let t80 = t76 * p.m_wheel_l * p.cx_wheel_l * t1;
+        let t81 = t18 * p.ixy_wheel_l * t1;
+        out0[24] = t67 - t69 - t70 + t71 - t73 - t74 + t75 - t77 - t78 - t79 - t80 + t81;
+        let t82 = p.iyz_wheel_r * t4;
+        let t83 = p.iyz_wheel_l * t4;
+        let t84 = t18 * p.m_wheel_r * t0 * t1;
+        let t85 = p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t4;
+        let t86 = t18 * p.m_wheel_r * t6 * t1;
+        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86)
+    };
+    let (t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97) = {
+        let t87 = t18 * p.iyy_wheel_r * t1;
+        let t88 = t20 * p.m_wheel_l * t9 * t1;
+        let t89 = p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t4;
+        let t90 = t20 * p.m_wheel_l * t12 * t1;
+        let t91 = t20 * p.iyy_wheel_l * t1;
+        out0[25] = t82 + t83 + t84 - t85
+            + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t4
+            + t86 + t87 - t88 - t89
+            - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t4
+            - t90 - t91;
+        out0[26] = t75 - t77 - t78 - t79 - t80 + t81;
+        let t92 = t47 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1;
+        let t93 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
+            * p.cx_wheel_r * t1;
+        let t94 = t76 * p.ixy_wheel_r * t1;
+        let t95 = t47 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1;
+        let t96 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
+            * p.cx_wheel_l * t1;
+        let t97 = t76 * p.ixy_wheel_l * t1;
+        out0[27] = t92 - t93 - t94 + t95 + t96 - t97;
+        (t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97)
+    };
+    let (t98, t99, t100) = {
+        out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
+        let t98 = nalgebra::convert::<f64, T>(9.81_f64);
+        out0[29] = t98 * p.m_wheel_r * p.cx_wheel_r * t4
+            + t98 * p.m_wheel_l * p.cx_wheel_l * t4;
+        out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
+            * t4
+            - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t4;
+        out0[31] = t98 * p.m_link2 * p.cx_link2;
+        out0[32] = t98 * p.m_link2 * p.cz_link2;
+        out0[33] = t4;
+        out0[34] = t18 * t4;
+        let t99 = nalgebra::convert::<f64, T>(1e-6_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.002_f64);
+        out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
+            + p.ixx_link2 + t32 + t33 + t34 + t35 + t36 + t37 + t38 + t39 + t41 + t42
+            + t43 + t47 * p.m_wheel_l - t46 + t47 * p.m_wheel_r + t48 - t49 + t51 + t52
+            + t53 + t54 + t55 + t56 + t57 + t58 + t59 - t60 + t99 * p.m_base_link
+            + t100 * p.m_base_link * p.cx_base_link + t99 * p.m_link1 + t99 * p.m_link2;
+        out0[36] = t100 * p.m_link1 * p.cx_link1;
+        out0[37] = t100 * p.m_link2 * p.cx_link2;
+        out0[38] = t100 * p.m_link2 * p.cz_link2;
+        (t98, t99, t100)
+    };
+    let (t101, t102, t103, t104, t105) = {
+        out0[39] = t100 * p.m_link1 * p.cy_link1 + t100 * p.m_link2 * p.cy_link2;
+        let t101 = nalgebra::convert::<f64, T>(0.001_f64);
+        out0[40] = t101 * p.m_link1 * p.cx_link1;
+        out0[41] = t101 * p.m_link2 * p.cx_link2;
+        out0[42] = t101 * p.m_link2 * p.cz_link2;
+        out0[43] = t101 * p.m_link1 * p.cy_link1 + t101 * p.m_link2 * p.cy_link2;
+        let t102 = t101 * p.m_base_link;
+        let t103 = t101 * p.m_link1;
+        let t104 = t101 * p.m_link2;
+        out0[44] = t26 + t27 + t28 + t67 + t68 - t70 + t71 + t72 - t74 + t102 + t103
+            + t104;
+        out0[45] = t26 + t27 + t28 + t67 - t70 + t71 - t74 + t75 - t77 - t78 - t79 - t80
+            + t81 + t102 + t103 + t104;
+        out0[46] = t3 * p.m_wheel_r * p.cx_wheel_r * t1
+            + t3 * p.m_wheel_l * p.cx_wheel_l * t1;
+        let t105 = nalgebra::convert::<f64, T>(3.0_f64);
+        out0[47] = t2 + t7 + t8 + t10 + t13 + t14
+            + t105 * p.m_wheel_r * p.cz_wheel_r * t4
+            + t105 * p.m_wheel_l * p.cz_wheel_l * t4;
+        (t101, t102, t103, t104, t105)
+    };
+    let (t106, t107, t108, t109, t110, t111) = {
+        out0[48] = t24 * p.m_wheel_r * p.cx_wheel_r * t1
+            - t22 * p.m_wheel_l * p.cx_wheel_l * t1;
+        out0[49] = t5 + t11;
+        out0[50] = t3 * p.m_link1 * p.cx_link1;
+        out0[51] = t3 * p.m_link2 * p.cx_link2;
+        out0[52] = t3 * p.m_link2 * p.cz_link2;
+        out0[53] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
+        out0[54] = t15 + t16 + t17 + t19 - t21 - t23 + t25;
+        out0[55] = t3 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1
+            - t22 * p.m_wheel_r * p.cx_wheel_r * t1 - t61 * p.ixy_wheel_r * t1
+            + t3 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1
+            + t24 * p.m_wheel_l * p.cx_wheel_l * t1 - t61 * p.ixy_wheel_l * t1;
+        let t106 = t24 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1;
+        let t107 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t108 = t107 * p.m_wheel_r * p.cx_wheel_r * t1;
+        let t109 = t22 * p.ixy_wheel_r * t1;
+        let t110 = t22 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1;
+        let t111 = t107 * p.m_wheel_l * p.cx_wheel_l * t1;
+        (t106, t107, t108, t109, t110, t111)
+    };
+    let (t112,) = {
+        let t112 = t24 * p.ixy_wheel_l * t1;
+        out0[56] = t106 + t3 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4 - t108
+            - t44 * p.m_wheel_r * p.cz_wheel_r * t4 - t109 - t61 * p.ixz_wheel_r * t4
+            - t110 + t3 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4 - t111
+            - t44 * p.m_wheel_l * p.cz_wheel_l * t4 + t112 - t61 * p.ixz_wheel_l * t4;
+        out0[57] = t18 * p.m_wheel_r * p.cz_wheel_r * t4
+            - t20 * p.m_wheel_l * p.cz_wheel_l * t4 + t82 + t83 + t84 - t85 + t86 + t87
+            - t88 - t89 - t90 - t91;
+        out0[58] = t3 * p.m_link2 * t62 - t61 * p.m_link2 * t40 - t61 * p.ixx_link2
+            + t3 * p.izz_link2;
+        out0[59] = nalgebra::convert::<f64, T>(4.0_f64) * p.m_link2 * p.cx_link2
+            * p.cz_link2 - nalgebra::convert::<f64, T>(4.0_f64) * p.ixz_link2;
+        out0[60] = t92 - t93 - t94 + t95 + t96 - t97
+            + t18 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4
+            - nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_r * p.cz_wheel_r * t4
+            - t20 * p.ixz_wheel_r * t4
+            - t20 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4
+            + nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_l * p.cz_wheel_l * t4
+            + t18 * p.ixz_wheel_l * t4;
+        out0[61] = t26 + t27 + t28 + t67 - t70 + t71 - t74 + t102 + t103 + t104 + t106
+            - t108 - t109 - t110 - t111 + t112;
+        (t112,)
+    };
     out0
 }

@@ -3,7 +3,9 @@
 //! With qd_f = T qd and qdd_f = T qdd + Tdot qd, the folded equations M qdd + C qd + G are
 //! T^T (M_f qdd_f + C_f qd_f + G_f) (docs/design.md), so at qdd = 0
 //!
-//!     b(q, qd) = T^T RNEA_f(q_f, qd_f = T qd, qdd_f = Tdot qd),
+//! ```text
+//! b(q, qd) = T^T RNEA_f(q_f, qd_f = T qd, qdd_f = Tdot qd),
+//! ```
 //!
 //! where RNEA_f(q_f, qd_f, qdd_f) = M_f qdd_f + C_f qd_f + G_f is one forward pass of velocities and
 //! accelerations (a_child = X a_parent + S qdd + v x S qd, gravity as the base's acceleration +g e_z)

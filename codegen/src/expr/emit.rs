@@ -6,6 +6,13 @@
 //! powers become repeated products (`x^-2` is `T::one() / (x * x)`), and literals
 //! are `nalgebra::convert::<f64, T>(lit)` with `lit` Rust's shortest round-trip
 //! form, so f64 instantiations see exactly the arena's constants.
+//!
+//! Statements follow the outputs, not the arena: each output entry (in column-major order, the
+//! matrix's storage order) is preceded by the temporaries it needs that are not emitted yet and
+//! stored as soon as they are, see [`schedule`]. Emitting every temporary first and every store
+//! last kept hundreds of values alive across the whole function, which the 16 SSE registers of a
+//! portable x86-64 build turned into stack spills (two thirds of a 7-DoF arm's Coriolis matrix's
+//! instructions were moves).
 
 use super::arena::{Arena, Id, Node};
 use super::count::{OpCount, tree_ops};
@@ -171,6 +178,55 @@ fn product(items: &[Form], ops: &mut OpCount) -> TokenStream {
     ts
 }
 
+/// One step of the emitted body: compute plan node `i`, or store entry `k` of output `o`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Step {
+    Node(usize),
+    Store(usize, usize),
+}
+
+/// The order of the body: for each nonzero output entry in column-major order, its not yet
+/// scheduled dependencies depth-first (operands before users, in operand order), then its store.
+/// Deterministic: it depends only on the outputs and the arena.
+fn schedule(arena: &Arena, plan: &super::cse::Plan, outputs: &[Output]) -> Vec<Step> {
+    let mut done = vec![false; plan.order.len()];
+    let mut steps = Vec::with_capacity(plan.order.len() + outputs.len());
+    // An explicit stack (node position, next operand) keeps deep chains off the call stack.
+    let mut stack: Vec<(usize, usize)> = Vec::new();
+    for (o, out) in outputs.iter().enumerate() {
+        for col in 0..out.cols {
+            for row in 0..out.rows {
+                let k = row * out.cols + col;
+                let e = out.data[k];
+                if arena.as_num(e) == Some(0.0) {
+                    continue;
+                }
+                let root = plan.pos(e);
+                if !done[root] {
+                    stack.push((root, 0));
+                }
+                while let Some(&mut (at, ref mut next)) = stack.last_mut() {
+                    let ops = arena.operands(plan.order[at]);
+                    if let Some(&child) = ops.get(*next) {
+                        *next += 1;
+                        let c = plan.pos(child);
+                        if !done[c] {
+                            done[c] = true;
+                            stack.push((c, 0));
+                        }
+                    } else {
+                        done[at] = true;
+                        steps.push(Step::Node(at));
+                        stack.pop();
+                    }
+                }
+                steps.push(Step::Store(o, k));
+            }
+        }
+    }
+    steps
+}
+
 /// Emits the function described by `spec`; see the module documentation.
 pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats), Error> {
     let name = &spec.name;
@@ -215,8 +271,9 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
     let mut forms: Vec<Option<Form>> = vec![None; plan.order.len()];
     let mut stmts: Vec<TokenStream> = spec.prelude.iter().map(|p| p.1.clone()).collect();
     let mut temporaries = 0usize;
-    let mut temp_names: Vec<proc_macro2::Ident> =
-        spec.prelude.iter().map(|p| p.0.clone()).collect();
+    // The name each statement binds (None for a store), for `chunk_lets`.
+    let mut temp_names: Vec<Option<proc_macro2::Ident>> =
+        spec.prelude.iter().map(|p| Some(p.0.clone())).collect();
     // With a sin_cos path, sin(a) and cos(a) both in the plan come from one call: the first of
     // the two emits it and leaves the other's form in `paired`.
     let mut partner: Vec<Option<usize>> = vec![None; plan.order.len()];
@@ -234,7 +291,36 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
         }
     }
     let mut paired: Vec<Option<Form>> = vec![None; plan.order.len()];
-    for (i, &id) in plan.order.iter().enumerate() {
+    let (ret_types, out_decls, out_names) = outputs(arena, spec);
+    for step in schedule(arena, &plan, &spec.outputs) {
+        let i = match step {
+            Step::Node(i) => i,
+            Step::Store(o, k) => {
+                let out = &spec.outputs[o];
+                let f = take_form(arena, &plan, &mut forms, &mut ops, out.data[k]).ok_or_else(
+                    || Error::Emit {
+                        reason: format!(
+                            "function '{name}': output '{}' entry {k} missing",
+                            out.name
+                        ),
+                    },
+                )?;
+                let ts = materialize(f).ts;
+                let var = &out_names[o];
+                let (r, c) = (
+                    Literal::usize_unsuffixed(k / out.cols),
+                    Literal::usize_unsuffixed(k % out.cols),
+                );
+                stmts.push(if out.cols == 1 {
+                    quote!(#var[#r] = #ts;)
+                } else {
+                    quote!(#var[(#r, #c)] = #ts;)
+                });
+                temp_names.push(None);
+                continue;
+            }
+        };
+        let id = plan.order[i];
         if let Some(f) = paired[i].take() {
             forms[i] = Some(f);
             continue;
@@ -324,7 +410,7 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
                 let t = format_ident!("t{}", temporaries);
                 temporaries += 1;
                 stmts.push(quote!(let #t = #path(#x);));
-                temp_names.push(t.clone());
+                temp_names.push(Some(t.clone()));
                 let atom = |ts: TokenStream| Form {
                     ts,
                     prec: Prec::Atom,
@@ -363,7 +449,7 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
             temporaries += 1;
             let ts = &form.ts;
             stmts.push(quote!(let #t = #ts;));
-            temp_names.push(t.clone());
+            temp_names.push(Some(t.clone()));
             Form {
                 ts: quote!(#t),
                 prec: Prec::Atom,
@@ -374,7 +460,7 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
         });
     }
     let stmts = chunk_lets(stmts, &temp_names);
-    let (ret_types, out_stmts, out_names) = outputs(arena, spec, &plan, &mut forms, &mut ops)?;
+    let out_stmts = out_decls;
     ops.total = ops.add + ops.mul + ops.trig;
     let fname = format_ident!("{}", spec.name);
     let args = &spec.args;
@@ -413,8 +499,8 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
             clippy::precedence
         )]
         pub fn #fname<T: nalgebra::RealField + Copy>(#args) -> #ret {
-            #(#stmts)*
             #(#out_stmts)*
+            #(#stmts)*
             #ret_val
         }
     };
@@ -428,13 +514,15 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
     ))
 }
 
-/// Groups `let` statements into blocks returning tuples, about sqrt(n) per block.
+/// Groups statements into blocks that return the temporaries they bind, about sqrt(n) per block.
 ///
 /// Every `let` opens a debuginfo scope nested in the previous one; thousands of
 /// them in one block (a 7-DoF Coriolis matrix has ~4500) overflow LLVM's stack
 /// while it writes debug info. `let (t0, .., tk) = { let t0 = ..; ..; (t0, .., tk) };`
-/// keeps the nesting depth near 2 sqrt(n) without changing the generated values.
-fn chunk_lets(stmts: Vec<TokenStream>, names: &[proc_macro2::Ident]) -> Vec<TokenStream> {
+/// keeps the nesting depth near 2 sqrt(n) without changing the generated values; stores into
+/// the outputs (`names` entry `None`) stay in their block, and a block binding nothing is a plain
+/// block.
+fn chunk_lets(stmts: Vec<TokenStream>, names: &[Option<proc_macro2::Ident>]) -> Vec<TokenStream> {
     let n = stmts.len();
     if n <= 64 {
         return stmts;
@@ -443,7 +531,14 @@ fn chunk_lets(stmts: Vec<TokenStream>, names: &[proc_macro2::Ident]) -> Vec<Toke
     stmts
         .chunks(size)
         .zip(names.chunks(size))
-        .map(|(body, ids)| quote!(let (#(#ids),*,) = { #(#body)* (#(#ids),*,) };))
+        .map(|(body, ids)| {
+            let ids: Vec<&proc_macro2::Ident> = ids.iter().flatten().collect();
+            if ids.is_empty() {
+                quote!({ #(#body)* })
+            } else {
+                quote!(let (#(#ids),*,) = { #(#body)* (#(#ids),*,) };)
+            }
+        })
         .collect()
 }
 
@@ -523,15 +618,10 @@ fn product_form(factors: Vec<(bool, Form, i32)>, ops: &mut OpCount) -> Form {
 
 type OutputParts = (Vec<TokenStream>, Vec<TokenStream>, Vec<TokenStream>);
 
-/// Return types, assignment statements and variable names of the outputs.
-fn outputs(
-    arena: &Arena,
-    spec: &FnSpec,
-    plan: &super::cse::Plan,
-    forms: &mut [Option<Form>],
-    ops: &mut OpCount,
-) -> Result<OutputParts, Error> {
-    let (mut types, mut stmts, mut names) = (Vec::new(), Vec::new(), Vec::new());
+/// Return types, declarations (zero-filled; stores follow as the body computes the entries) and
+/// variable names of the outputs.
+fn outputs(arena: &Arena, spec: &FnSpec) -> OutputParts {
+    let (mut types, mut decls, mut names) = (Vec::new(), Vec::new(), Vec::new());
     for (n, o) in spec.outputs.iter().enumerate() {
         let var = format_ident!("out{}", n);
         let (c, r, cl) = (
@@ -539,48 +629,26 @@ fn outputs(
             Literal::usize_unsuffixed(o.rows),
             Literal::usize_unsuffixed(o.cols),
         );
-        let ty = if c == 1 {
-            quote!(nalgebra::SVector<T, #r>)
+        let (ty, ctor) = if c == 1 {
+            (
+                quote!(nalgebra::SVector<T, #r>),
+                quote!(nalgebra::SVector::<T, #r>),
+            )
         } else {
-            quote!(nalgebra::SMatrix<T, #r, #cl>)
+            (
+                quote!(nalgebra::SMatrix<T, #r, #cl>),
+                quote!(nalgebra::SMatrix::<T, #r, #cl>),
+            )
         };
-        let ctor = if c == 1 {
-            quote!(nalgebra::SVector::<T, #r>)
+        if o.data.iter().all(|&e| arena.as_num(e) == Some(0.0)) {
+            decls.push(quote!(let #var = #ctor::zeros();));
         } else {
-            quote!(nalgebra::SMatrix::<T, #r, #cl>)
-        };
-        let mut assigns = Vec::new();
-        for (k, &e) in o.data.iter().enumerate() {
-            if arena.as_num(e) == Some(0.0) {
-                continue;
-            }
-            let f = take_form(arena, plan, forms, ops, e).ok_or_else(|| Error::Emit {
-                reason: format!(
-                    "function '{}': output '{}' entry {k} missing",
-                    spec.name, o.name
-                ),
-            })?;
-            let ts = materialize(f).ts;
-            let (i, j) = (
-                Literal::usize_unsuffixed(k / c),
-                Literal::usize_unsuffixed(k % c),
-            );
-            assigns.push(if c == 1 {
-                quote!(#var[#i] = #ts;)
-            } else {
-                quote!(#var[(#i, #j)] = #ts;)
-            });
-        }
-        if assigns.is_empty() {
-            stmts.push(quote!(let #var = #ctor::zeros();));
-        } else {
-            stmts.push(quote!(let mut #var = #ctor::zeros();));
-            stmts.extend(assigns);
+            decls.push(quote!(let mut #var = #ctor::zeros();));
         }
         types.push(ty);
         names.push(quote!(#var));
     }
-    Ok((types, stmts, names))
+    (types, decls, names)
 }
 
 /// Pretty-prints emitted items as a file (syn + prettyplease; byte-stable).

@@ -248,10 +248,10 @@ int main(int argc, char ** argv)
     for (int j = 0; j < nf; ++j)
       out << (i + j ? "," : "") << m_f(i, j);
   out << "],\"terms\":{";
-  std::vector<double> y(nv * nv);
   for (std::size_t g = 0; g < gens.size(); ++g)
   {
     auto & gen = gens[g].second;
+    std::vector<double> y(gen.fun->Range());
     const bool with_v = gens[g].first == "C" || gens[g].first == "bias";
     const auto & xs = with_v ? xs_qv : xs_q;
     const double t_gen = median_ns(samples, sample_ns, n_inputs, [&](int k) {
