@@ -422,8 +422,8 @@ fn m_difference(
     let g = &d.geometry;
     let (c, s) = (q[2].cos(), q[2].sin());
     let mut t = vec![vec![0.0; nq]; nf];
-    for i in 0..3 {
-        t[i][i] = 1.0;
+    for (i, row) in t.iter_mut().enumerate().take(3) {
+        row[i] = 1.0;
     }
     for (row, cy, sign) in [
         (3, g.axle_offset[1] - g.axle_half_length, g.wheel_signs[0]),

@@ -45,9 +45,8 @@ fn count_line(line: &str) -> usize {
             i += 1;
             while i < b.len() {
                 let d = b[i];
-                if d.is_ascii_alphanumeric() || d == b'.' || d == b'_' {
-                    i += 1;
-                } else if (d == b'+' || d == b'-') && matches!(b[i - 1], b'e' | b'E') {
+                let exponent_sign = (d == b'+' || d == b'-') && matches!(b[i - 1], b'e' | b'E');
+                if d.is_ascii_alphanumeric() || d == b'.' || d == b'_' || exponent_sign {
                     i += 1;
                 } else {
                     break;
@@ -68,6 +67,8 @@ fn count_line(line: &str) -> usize {
                 };
             }
             operand = true;
+        } else if c.is_ascii_whitespace() {
+            i += 1;
         } else if c == b'.' {
             // A field or method: `.sin()` and `.cos()` count, `.0` and the rest do not.
             i += 1;
