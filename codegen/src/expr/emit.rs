@@ -9,7 +9,7 @@
 //!
 //! Statements follow the outputs, not the arena: each output entry (in column-major order, the
 //! matrix's storage order) is preceded by the temporaries it needs that are not emitted yet and
-//! stored as soon as they are, see [`schedule`]. Emitting every temporary first and every store
+//! stored as soon as they are (`schedule`). Emitting every temporary first and every store
 //! last kept hundreds of values alive across the whole function, which the 16 SSE registers of a
 //! portable x86-64 build turned into stack spills (two thirds of a 7-DoF arm's Coriolis matrix's
 //! instructions were moves).
