@@ -456,7 +456,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 41;
+pub const NK: usize = 49;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -562,6 +562,9 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             s,
         }
     }
+    fn bias(&self, q: &SVector<T, NQ>, qd: &SVector<T, NQ>) -> SVector<T, NQ> {
+        bias(&self.params, &self.k, q, qd)
+    }
     fn reduced_bias(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SVector<T, NV> {
         reduced_bias(&self.params, &self.k, q, nu)
     }
@@ -620,6 +623,7 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = sc0.0 * sc0.1;
     let w2 = sc0.1 * sc0.1;
@@ -629,17 +633,16 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     let w6 = k[2] * sc0.0;
     let w7 = k[3] * sc0.1;
     let w8 = k[3] * sc0.0;
-    let t0 = w5 + w8;
-    let t1 = w7 - w6;
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = k[0] + w4;
-    out0[(0, 1)] = w3;
-    out0[(0, 2)] = -t0;
     out0[(1, 0)] = w3;
-    out0[(1, 1)] = k[4] - w4;
-    out0[(1, 2)] = t1;
+    let t0 = w5 + w8;
     out0[(2, 0)] = -t0;
+    out0[(0, 1)] = w3;
+    out0[(1, 1)] = k[4] - w4;
+    let t1 = w7 - w6;
     out0[(2, 1)] = t1;
+    out0[(0, 2)] = -t0;
+    out0[(1, 2)] = t1;
     out0[(2, 2)] = k[5];
     out0[(3, 3)] = k[6];
     out0
@@ -665,6 +668,7 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = qd[0] * sc0.1;
     let w2 = qd[1] * sc0.1;
@@ -695,17 +699,16 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     let w27 = k[10] * qd[1];
     let w28 = k[10] * w8;
     let w29 = k[10] * w9;
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = -(w21 + w19 + w16 + w24);
-    out0[(0, 1)] = w17 - w18 + w22 - w20 - qd[2] * k[9] - w23;
-    out0[(0, 2)] = w29 - w25 - w7 * k[8] - w27 - w8 * k[8] - w4 * k[11] + w5 * k[12];
     out0[(1, 0)] = w17 - w18 + w22 - w20 - w23 - qd[2] * k[13];
-    out0[(1, 1)] = w16 + w19 + w21 + w24 - w1 * k[7] - w3 * k[7] - qd[2] * k[8];
-    out0[(1, 2)] = w26 + w28 - w6 * k[8] - qd[1] * k[8] + w9 * k[8] - w4 * k[12]
-        - w5 * k[11];
     out0[(2, 0)] = w25 + w27 + w7 * k[14] + w8 * k[14] - w29 + w4 * k[15] - w5 * k[16];
+    out0[(0, 1)] = w17 - w18 + w22 - w20 - qd[2] * k[9] - w23;
+    out0[(1, 1)] = w16 + w19 + w21 + w24 - w1 * k[7] - w3 * k[7] - qd[2] * k[8];
     out0[(2, 1)] = w6 * k[14] - w26 + qd[1] * k[14] - w28 - w9 * k[14] + w4 * k[16]
         + w5 * k[15];
+    out0[(0, 2)] = w29 - w25 - w7 * k[8] - w27 - w8 * k[8] - w4 * k[11] + w5 * k[12];
+    out0[(1, 2)] = w26 + w28 - w6 * k[8] - qd[1] * k[8] + w9 * k[8] - w4 * k[12]
+        - w5 * k[11];
     out0[(2, 2)] = w1 * k[17] + w3 * k[17] + qd[2] * k[18];
     out0
 }
@@ -729,8 +732,8 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
-    let sc0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
+    let sc0 = crate::trig::sin_cos(q[2]);
     out0[0] = -(sc0.1 * k[19]);
     out0[1] = -(sc0.0 * k[19]);
     out0[2] = -k[20];
@@ -757,8 +760,8 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 4> {
-    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 1, 4>::zeros();
+    let t0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = -t0.0;
     out0[(0, 1)] = t0.1;
     out0[(0, 2)] = -nalgebra::convert::<f64, T>(0.2_f64);
@@ -784,13 +787,13 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
-    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
-    let t1 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
-    out0[(0, 0)] = t1.1;
-    out0[(0, 1)] = t0 * t1.1 - nalgebra::convert::<f64, T>(0.2_f64) * t1.0;
-    out0[(1, 0)] = t1.0;
-    out0[(1, 1)] = t0 * t1.0 + nalgebra::convert::<f64, T>(0.2_f64) * t1.1;
+    let t0 = crate::trig::sin_cos(q[2]);
+    out0[(0, 0)] = t0.1;
+    out0[(1, 0)] = t0.0;
+    let t1 = nalgebra::convert::<f64, T>(0.05_f64);
+    out0[(0, 1)] = t1 * t0.1 - nalgebra::convert::<f64, T>(0.2_f64) * t0.0;
+    out0[(1, 1)] = t1 * t0.0 + nalgebra::convert::<f64, T>(0.2_f64) * t0.1;
     out0[(2, 1)] = T::one();
     out0[(3, 2)] = T::one();
     out0
@@ -815,15 +818,15 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = k[22] * sc0.1;
     let w2 = k[22] * sc0.0;
-    let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
     out0[(0, 0)] = w1;
-    out0[(0, 1)] = -w1;
     out0[(1, 0)] = w2;
-    out0[(1, 1)] = -w2;
     out0[(2, 0)] = k[23];
+    out0[(0, 1)] = -w1;
+    out0[(1, 1)] = -w2;
     out0[(2, 1)] = k[24];
     out0[(3, 2)] = T::one();
     out0
@@ -850,8 +853,8 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = k[4];
-    out0[(0, 1)] = k[25];
     out0[(1, 0)] = k[25];
+    out0[(0, 1)] = k[25];
     out0[(1, 1)] = k[26];
     out0[(2, 2)] = k[6];
     out0
@@ -879,8 +882,8 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = -(nu[0] * k[7] + nu[1] * k[27]);
-    out0[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
     out0[(1, 0)] = nu[0] * k[29] + nu[1] * k[30];
+    out0[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
     out0[(1, 1)] = nu[0] * k[31] + nu[1] * k[32];
     out0
 }
@@ -932,8 +935,8 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 3, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = k[22];
-    out0[(0, 1)] = -k[22];
     out0[(1, 0)] = k[34];
+    out0[(0, 1)] = -k[22];
     out0[(1, 1)] = k[34];
     out0[(2, 2)] = T::one();
     out0
@@ -966,37 +969,103 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 3, 3>,
     nalgebra::SMatrix<T, 4, 3>,
 ) {
-    let sc0 = crate::trig::sin_cos(q[2]);
-    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
     let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out2 = nalgebra::SVector::<T, 3>::zeros();
+    let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
+    let sc0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = k[4];
-    out0[(0, 1)] = k[25];
     out0[(1, 0)] = k[25];
+    out0[(0, 1)] = k[25];
     out0[(1, 1)] = k[26];
     out0[(2, 2)] = k[6];
-    let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out1[(0, 0)] = -(nu[0] * k[7] + nu[1] * k[27]);
-    out1[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
     out1[(1, 0)] = nu[0] * k[29] + nu[1] * k[30];
+    out1[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
     out1[(1, 1)] = nu[0] * k[31] + nu[1] * k[32];
-    let mut out2 = nalgebra::SVector::<T, 3>::zeros();
     out2[0] = -k[19];
     out2[1] = -k[33];
     out2[2] = k[21];
-    let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out3[(0, 0)] = k[22];
-    out3[(0, 1)] = -k[22];
     out3[(1, 0)] = k[34];
+    out3[(0, 1)] = -k[22];
     out3[(1, 1)] = k[34];
     out3[(2, 2)] = T::one();
-    let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
     out4[(0, 0)] = sc0.1;
-    out4[(0, 1)] = t0 * sc0.1 - nalgebra::convert::<f64, T>(0.2_f64) * sc0.0;
     out4[(1, 0)] = sc0.0;
+    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
+    out4[(0, 1)] = t0 * sc0.1 - nalgebra::convert::<f64, T>(0.2_f64) * sc0.0;
     out4[(1, 1)] = nalgebra::convert::<f64, T>(0.2_f64) * sc0.1 + t0 * sc0.0;
     out4[(2, 1)] = T::one();
     out4[(3, 2)] = T::one();
     (out0, out1, out2, out3, out4)
+}
+///  b(q, qd) = C(q, qd) qd + G(q), 4: the bias of M qdd + b = B tau + A^T lambda (what
+///  recursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler
+///  pass, never forming C.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn bias<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    qd: &nalgebra::SVector<T, NQ>,
+) -> nalgebra::SVector<T, 4> {
+    let mut out0 = nalgebra::SVector::<T, 4>::zeros();
+    let sc0 = crate::trig::sin_cos(q[2]);
+    let w1 = qd[0] * qd[2];
+    let w2 = qd[1] * qd[2];
+    let w3 = qd[1] * qd[1];
+    let w4 = qd[2] * qd[2];
+    let w5 = qd[1] * qd[0];
+    let w6 = w5 * sc0.1;
+    let w7 = w1 * sc0.1;
+    let w8 = w1 * sc0.0;
+    let w9 = w2 * sc0.1;
+    let w10 = w2 * sc0.0;
+    let w11 = w3 * sc0.1;
+    let w12 = w3 * sc0.0;
+    let w13 = w4 * sc0.1;
+    let w14 = w4 * sc0.0;
+    let w15 = w6 * sc0.0;
+    let w16 = w8 * sc0.1;
+    let w17 = w7 * sc0.1;
+    let w18 = qd[0] * qd[0];
+    let w19 = w18 * sc0.1;
+    let w20 = w19 * sc0.1;
+    let w21 = w10 * sc0.1;
+    let w22 = w9 * sc0.1;
+    let w23 = w11 * sc0.1;
+    let w24 = w15 * sc0.1;
+    let w25 = w6 * sc0.1;
+    let w26 = w25 * sc0.1;
+    let w27 = w20 * sc0.0;
+    let w28 = w20 * sc0.1;
+    let w29 = w23 * sc0.0;
+    let w30 = w23 * sc0.1;
+    out0[0] = w22 * k[36] - w24 * k[35] - w16 * k[36] - w17 * k[37] - w28 * k[7]
+        - w2 * k[38] - w21 * k[37] - k[7] * w11 + k[7] * w30 - k[11] * w13 + w14 * k[39]
+        - k[19] * sc0.1;
+    out0[1] = w26 * k[35] - w6 * k[35] - w1 * k[13] - w16 * k[37] + w17 * k[36]
+        - w27 * k[7] - w2 * k[37] + w21 * k[36] + w22 * k[37] + k[7] * w29 - k[7] * w12
+        - w13 * k[39] - k[11] * w14 - k[19] * sc0.0;
+    out0[2] = w15 * k[40] - k[20] + w7 * k[41] - w8 * k[42] + w20 * k[14] + w9 * k[42]
+        + w10 * k[41] + k[14] * w3 - k[14] * w23 + w4 * k[43];
+    out0[3] = k[21];
+    out0
 }
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 3: the reduced bias, contracted with nu before
 ///  common subexpression elimination instead of forming Cbar.
@@ -1020,12 +1089,12 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     _q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SVector<T, 3> {
+    let mut out0 = nalgebra::SVector::<T, 3>::zeros();
     let w0 = nu[0] * nu[1];
     let w1 = nu[0] * nu[0];
     let w2 = nu[1] * nu[1];
-    let mut out0 = nalgebra::SVector::<T, 3>::zeros();
-    out0[0] = -(k[19] + w0 * k[35] + w1 * k[7] + w2 * k[28]);
-    out0[1] = w0 * k[36] - k[33] + w1 * k[29] + w2 * k[32];
+    out0[0] = -(k[19] + w0 * k[44] + w1 * k[7] + w2 * k[28]);
+    out0[1] = w0 * k[45] - k[33] + w1 * k[29] + w2 * k[32];
     out0[2] = k[21];
     out0
 }
@@ -1056,6 +1125,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 3, 3>,
     nalgebra::SVector<T, 4>,
 ) {
+    let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out1 = nalgebra::SVector::<T, 3>::zeros();
+    let mut out2 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out3 = nalgebra::SVector::<T, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = nu[1] * nu[0];
     let w2 = nu[0] * sc0.1;
@@ -1064,24 +1137,20 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     let w5 = nu[1] * sc0.1;
     let w6 = nu[1] * sc0.0;
     let w7 = nu[1] * nu[1];
-    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
-    let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out0[(0, 0)] = k[4];
-    out0[(0, 1)] = k[25];
     out0[(1, 0)] = k[25];
+    out0[(0, 1)] = k[25];
     out0[(1, 1)] = k[26];
     out0[(2, 2)] = k[6];
-    let mut out1 = nalgebra::SVector::<T, 3>::zeros();
-    out1[0] = -(k[19] + w1 * k[35] + w4 * k[7] + w7 * k[28]);
-    out1[1] = w1 * k[36] - k[33] + w4 * k[29] + w7 * k[32];
+    out1[0] = -(k[19] + w1 * k[44] + w4 * k[7] + w7 * k[28]);
+    out1[1] = w1 * k[45] - k[33] + w4 * k[29] + w7 * k[32];
     out1[2] = k[21];
-    let mut out2 = nalgebra::SMatrix::<T, 3, 3>::zeros();
     out2[(0, 0)] = k[22];
-    out2[(0, 1)] = -k[22];
     out2[(1, 0)] = k[34];
+    out2[(0, 1)] = -k[22];
     out2[(1, 1)] = k[34];
     out2[(2, 2)] = T::one();
-    let mut out3 = nalgebra::SVector::<T, 4>::zeros();
+    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
     out3[0] = w2 + t0 * w5 - nalgebra::convert::<f64, T>(0.2_f64) * w6;
     out3[1] = w3 + nalgebra::convert::<f64, T>(0.2_f64) * w5 + t0 * w6;
     out3[2] = nu[1];
@@ -1118,19 +1187,19 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 3, 3>,
     nalgebra::SMatrix<T, 4, 4>,
 ) {
+    let out0 = nalgebra::SMatrix::<T, 3, 4>::zeros();
+    let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
+    let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = nu[0] * sc0.1;
     let w2 = nu[0] * sc0.0;
     let w3 = nu[1] * sc0.1;
     let w4 = nu[1] * sc0.0;
+    out1[(0, 0)] = -(nu[0] * k[35] + nu[1] * k[44]);
+    out1[(1, 0)] = nu[0] * k[47] + nu[1] * k[45];
+    out1[(0, 1)] = -(nu[0] * k[44] + nu[1] * k[46]);
+    out1[(1, 1)] = nu[0] * k[45] + nu[1] * k[48];
     let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-    let out0 = nalgebra::SMatrix::<T, 3, 4>::zeros();
-    let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    out1[(0, 0)] = -(nu[0] * k[37] + nu[1] * k[35]);
-    out1[(0, 1)] = -(nu[0] * k[35] + nu[1] * k[38]);
-    out1[(1, 0)] = nu[0] * k[39] + nu[1] * k[36];
-    out1[(1, 1)] = nu[0] * k[36] + nu[1] * k[40];
-    let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out2[(0, 2)] = -(w2 + t0 * w3 + nalgebra::convert::<f64, T>(0.05_f64) * w4);
     out2[(1, 2)] = w1 + nalgebra::convert::<f64, T>(0.05_f64) * w3 - t0 * w4;
     (out0, out1, out2)
@@ -1153,273 +1222,333 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 41> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
-        let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.3_f64);
-        let t5 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t7 = p.m_base_link * p.cx_base_link;
-        let t8 = p.m_base_link * p.cy_base_link;
-        let t9 = nalgebra::convert::<f64, T>(2.0_f64);
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
+) -> nalgebra::SVector<T, 49> {
+    let mut out0 = nalgebra::SVector::<T, 49>::zeros();
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11) = {
+        out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
+        let t0 = p.cx_right_wheel * p.cx_right_wheel;
+        let t1 = T::one() / (p.r * p.r);
+        let t2 = p.m_right_wheel * t0 * t1;
+        let t3 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t4 = T::one() / p.r;
+        let t5 = t3 * p.m_right_wheel * p.cz_right_wheel * t4;
+        let t6 = p.cz_right_wheel * p.cz_right_wheel;
+        let t7 = p.m_right_wheel * t6 * t1;
+        let t8 = p.iyy_right_wheel * t1;
+        let t9 = p.cx_left_wheel * p.cx_left_wheel;
+        let t10 = p.m_left_wheel * t9 * t1;
+        let t11 = t3 * p.m_left_wheel * p.cz_left_wheel * t4;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11)
     };
-    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        let t11 = p.m_base_link * p.cx_base_link * p.cx_base_link;
-        let t12 = p.m_right_wheel * p.cx_right_wheel;
-        let t13 = p.m_right_wheel * p.cy_right_wheel;
-        let t14 = p.cz_right_wheel * p.cz_right_wheel;
-        let t15 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
-        let t16 = p.cx_right_wheel * p.cx_right_wheel;
-        let t17 = p.m_right_wheel * t16;
-        let t18 = p.m_left_wheel * p.cx_left_wheel;
-        let t19 = p.m_left_wheel * p.cy_left_wheel;
-        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
+    let (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23) = {
+        let t12 = p.cz_left_wheel * p.cz_left_wheel;
+        let t13 = p.m_left_wheel * t12 * t1;
+        let t14 = p.iyy_left_wheel * t1;
+        out0[1] = t2 + t5 + t7 + t8 + t10 + t11 + t13 + t14;
+        let t15 = p.m_base_link * p.cy_base_link;
+        let t16 = p.m_right_wheel * p.cy_right_wheel;
+        let t17 = p.m_left_wheel * p.cy_left_wheel;
+        let t18 = p.m_carriage * p.cy_carriage;
+        let t19 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
+        let t20 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t21 = t20 * p.m_left_wheel;
+        let t22 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t23 = t22 * p.m_right_wheel;
+        (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23)
     };
-    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = p.cz_left_wheel * p.cz_left_wheel;
-        let t21 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
-        let t22 = p.cx_left_wheel * p.cx_left_wheel;
-        let t23 = p.m_left_wheel * t22;
-        let t24 = p.m_carriage * p.cx_carriage;
-        let t25 = p.m_carriage * p.cy_carriage;
-        let t26 = p.m_carriage * p.cy_carriage * p.cy_carriage;
-        let t27 = p.m_carriage * p.cx_carriage * p.cx_carriage;
-        let t28 = t3 * p.m_carriage;
-        let t29 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
-        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    let (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
+        let t24 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t25 = t24 * p.m_right_wheel * p.cz_right_wheel * t4;
+        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t27 = t26 * p.m_left_wheel * p.cz_left_wheel * t4;
+        out0[2] = t15 + t16 + t17 + t18 + t19 + t21 - t23
+            - t22 * p.m_right_wheel * t0 * t1
+            + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4 - t25
+            - t22 * p.m_right_wheel * t6 * t1 - t22 * p.iyy_right_wheel * t1
+            - p.iyz_right_wheel * t4 + t20 * p.m_left_wheel * t9 * t1
+            + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4 + t27
+            + t20 * p.m_left_wheel * t12 * t1 + t20 * p.iyy_left_wheel * t1
+            - p.iyz_left_wheel * t4;
+        let t28 = p.m_base_link * p.cx_base_link;
+        let t29 = p.m_right_wheel * p.cx_right_wheel;
+        let t30 = p.m_left_wheel * p.cx_left_wheel;
+        let t31 = p.m_carriage * p.cx_carriage;
+        let t32 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t33 = t32 * p.m_carriage;
+        let t34 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t35 = t34 * p.m_left_wheel;
+        (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35)
     };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.0225_f64);
-        let t32 = t0 * p.m_left_wheel;
-        let t33 = t2 * p.m_left_wheel;
-        let t34 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.0625_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t37 = t0 * p.m_right_wheel;
-        let t38 = t1 * p.m_right_wheel;
-        let t39 = nalgebra::convert::<f64, T>(0.3_f64);
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
+    let (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46) = {
+        let t36 = t34 * p.m_right_wheel;
+        out0[3] = t28 + t29 + t30 + t31 + t33 - t35 - t36;
+        out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t2
+            + t5 + t7 + t8 + t10 + t11 + t13 + t14;
+        let t37 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        let t38 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t39 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
+        let t40 = p.m_right_wheel * t0;
+        let t41 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
+        let t42 = p.m_left_wheel * t9;
+        let t43 = p.m_carriage * p.cy_carriage * p.cy_carriage;
+        let t44 = p.m_carriage * p.cx_carriage * p.cx_carriage;
+        let t45 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.3_f64);
+        (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46)
     };
-    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t41 = T::one() / p.r;
-        let t42 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t43 = p.m_right_wheel * p.cz_right_wheel * t41;
-        let t44 = p.m_left_wheel * p.cz_left_wheel * t41;
-        let t45 = T::one() / (p.r * p.r);
-        let t46 = t5 * p.m_base_link;
-        let t47 = t0 * p.m_right_wheel * p.cz_right_wheel * t41;
-        let t48 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
-        let t49 = nalgebra::convert::<f64, T>(0.4_f64);
-        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
+    let (t47, t48, t49, t50, t51, t52, t53) = {
+        let t47 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t50 = nalgebra::convert::<f64, T>(0.5_f64);
+        out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
+            + t37 + t38 + t39 + t40 + t41 + t42 + t43 + t44
+            + t45 * p.m_carriage * p.cy_carriage + t46 * p.m_carriage * p.cx_carriage
+            + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
+            + t26 * p.m_left_wheel * p.cy_left_wheel
+            - t47 * p.m_left_wheel * p.cx_left_wheel
+            + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
+            - t24 * p.m_right_wheel * p.cy_right_wheel
+            - t47 * p.m_right_wheel * p.cx_right_wheel + t48 * p.m_right_wheel
+            + t49 * p.m_right_wheel * t0 * t1
+            - t24 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4
+            + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
+                * t4 + t49 * p.m_right_wheel * t6 * t1 + t49 * p.iyy_right_wheel * t1
+            + t46 * p.iyz_right_wheel * t4 + t48 * p.m_left_wheel * t9 * t1
+            + t26 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4
+            + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel
+                * t4 + t48 * p.m_left_wheel * t12 * t1 + t48 * p.iyy_left_wheel * t1
+            - t50 * p.iyz_left_wheel * t4;
+        out0[6] = p.m_carriage;
+        out0[7] = p.m_right_wheel * p.cx_right_wheel * t1
+            + p.m_left_wheel * p.cx_left_wheel * t1;
+        let t51 = nalgebra::convert::<f64, T>(0.25_f64);
+        out0[8] = t32 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t51 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t52 = p.m_right_wheel * p.cz_right_wheel * t4;
+        let t53 = p.m_left_wheel * p.cz_left_wheel * t4;
+        out0[9] = t52 + t53;
+        out0[10] = t27 + t26 * p.m_right_wheel * p.cz_right_wheel * t4;
+        (t47, t48, t49, t50, t51, t52, t53)
     };
-    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = p.m_right_wheel * t16 * t45;
-        let t51 = t9 * p.m_right_wheel * p.cz_right_wheel * t41;
-        let t52 = p.m_right_wheel * t14 * t45;
-        let t53 = p.iyy_right_wheel * t45;
-        let t54 = p.m_left_wheel * t22 * t45;
-        let t55 = t9 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t56 = p.m_left_wheel * t20 * t45;
-        let t57 = p.iyy_left_wheel * t45;
-        let t58 = t34 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t59 = p.iyz_right_wheel * t41;
-        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    let (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63) = {
+        let t54 = t34 * p.m_right_wheel * p.cz_right_wheel * t4;
+        let t55 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4;
+        let t56 = p.ixz_right_wheel * t4;
+        let t57 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4;
+        let t58 = t34 * p.m_left_wheel * p.cz_left_wheel * t4;
+        let t59 = p.ixz_left_wheel * t4;
+        out0[11] = t28 + t29 + t30 + t31 + t33 - t35 - t36 - t54 + t55
+            + t49 * p.m_right_wheel * p.cx_right_wheel * t1 - t56 + t57
+            + t48 * p.m_left_wheel * p.cx_left_wheel * t1 - t58 - t59;
+        out0[12] = t15 + t16 + t17 + t18 + t19 + t21 - t23
+            - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
+                * p.cz_right_wheel * t4
+            + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
+                * t4;
+        out0[13] = t52 + t53 + t2 + t7 + t8 + t10 + t13 + t14;
+        let t60 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t61 = p.ixy_right_wheel * t1;
+        let t62 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t63 = p.ixy_left_wheel * t1;
+        (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
     };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = p.iyz_left_wheel * t41;
-        let t61 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41;
-        let t62 = p.ixz_right_wheel * t41;
-        let t63 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41;
-        let t64 = t0 * p.m_left_wheel * p.cz_left_wheel * t41;
-        let t65 = p.ixz_left_wheel * t41;
-        let t66 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45;
-        let t67 = p.ixy_right_wheel * t45;
-        let t68 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45;
-        let t69 = p.ixy_left_wheel * t45;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+    let (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
+        out0[14] = t20 * p.m_left_wheel * p.cx_left_wheel * t1
+            - t22 * p.m_right_wheel * p.cx_right_wheel * t1 + t60 - t61 + t62 - t63;
+        let t64 = t32 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t65 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t66 = t65 * p.m_right_wheel * p.cx_right_wheel * t1;
+        let t67 = t22 * p.ixy_right_wheel * t1;
+        let t68 = t51 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t69 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t70 = t69 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t71 = t20 * p.ixy_left_wheel * t1;
+        out0[15] = t55 - t54 - t56 + t57 - t58 - t59 + t64 - t66 - t67 - t68 - t70 + t71;
+        let t72 = p.iyz_right_wheel * t4;
+        let t73 = p.iyz_left_wheel * t4;
+        let t74 = t32 * p.m_right_wheel * t0 * t1;
+        (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
     };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45;
-        let t71 = nalgebra::convert::<f64, T>(0.0225_f64);
-        let t72 = t71 * p.m_right_wheel * p.cx_right_wheel * t45;
-        let t73 = t1 * p.ixy_right_wheel * t45;
-        let t74 = t6 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45;
-        let t75 = nalgebra::convert::<f64, T>(0.0625_f64);
-        let t76 = t75 * p.m_left_wheel * p.cx_left_wheel * t45;
-        let t77 = t2 * p.ixy_left_wheel * t45;
-        let t78 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41;
-        let t79 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41;
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85) = {
+        let t75 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4;
+        let t76 = t32 * p.m_right_wheel * t6 * t1;
+        let t77 = t32 * p.iyy_right_wheel * t1;
+        let t78 = t51 * p.m_left_wheel * t9 * t1;
+        let t79 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4;
+        let t80 = nalgebra::convert::<f64, T>(0.125_f64);
+        let t81 = t51 * p.m_left_wheel * t12 * t1;
+        let t82 = t51 * p.iyy_left_wheel * t1;
+        out0[16] = t72 + t73 + t74 - t75
+            + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
+                * t4 + t76 + t77 - t78 - t79
+            - t80 * p.m_left_wheel * p.cz_left_wheel * t4 - t81 - t82;
+        out0[17] = t64 - t66 - t67 - t68 - t70 + t71;
+        let t83 = t49 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t84 = nalgebra::convert::<f64, T>(0.0033749999999999995_f64)
+            * p.m_right_wheel * p.cx_right_wheel * t1;
+        let t85 = t65 * p.ixy_right_wheel * t1;
+        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t80 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t81 = nalgebra::convert::<f64, T>(0.7_f64);
-        let t82 = t5 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45;
-        let t83 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t84 = t83 * p.m_right_wheel * p.cx_right_wheel * t45;
-        let t85 = t0 * p.ixy_right_wheel * t45;
-        let t86 = t0 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45;
-        let t87 = t83 * p.m_left_wheel * p.cx_left_wheel * t45;
-        let t88 = t5 * p.ixy_left_wheel * t45;
-        let t89 = nalgebra::convert::<f64, T>(0.08_f64);
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+    let (t86, t87, t88, t89, t90, t91) = {
+        let t86 = t48 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t87 = nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel
+            * p.cx_left_wheel * t1;
+        let t88 = t69 * p.ixy_left_wheel * t1;
+        out0[18] = t83 - t84 - t85 + t86 + t87 - t88;
+        let t89 = nalgebra::convert::<f64, T>(9.81_f64);
+        out0[19] = t89 * p.m_right_wheel * p.cx_right_wheel * t4
+            + t89 * p.m_left_wheel * p.cx_left_wheel * t4;
+        out0[20] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
+            * p.cx_right_wheel * t4
+            - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
+                * t4;
+        out0[21] = t89 * p.m_carriage;
+        out0[22] = t4;
+        out0[23] = t32 * t4;
+        out0[24] = t20 * t4;
+        let t90 = nalgebra::convert::<f64, T>(0.05_f64);
+        let t91 = nalgebra::convert::<f64, T>(0.2_f64);
+        (t86, t87, t88, t89, t90, t91)
     };
-    let mut out0 = nalgebra::SVector::<T, 41>::zeros();
-    out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
-    out0[1] = t50 + t51 + t52 + t53 + t54 + t55 + t56 + t57;
-    out0[2] = t8 + t13 + t19 + t25 + t29 + t33 - t38 - t1 * p.m_right_wheel * t16 * t45
-        + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
-        - t39 * p.m_right_wheel * p.cz_right_wheel * t41
-        - t1 * p.m_right_wheel * t14 * t45 - t1 * p.iyy_right_wheel * t45
-        - p.iyz_right_wheel * t41 + t2 * p.m_left_wheel * t22 * t45
-        + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41 + t58
-        + t2 * p.m_left_wheel * t20 * t45 + t2 * p.iyy_left_wheel * t45
-        - p.iyz_left_wheel * t41;
-    out0[3] = t7 + t12 + t18 + t24 + t28 - t32 - t37;
-    out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t50 + t51
-        + t52 + t53 + t54 + t55 + t56 + t57;
-    out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
-        + t10 + t11 + t15 + t17 + t21 + t23 + t26 + t27
-        + t30 * p.m_carriage * p.cy_carriage + t4 * p.m_carriage * p.cx_carriage
-        + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
-        + t34 * p.m_left_wheel * p.cy_left_wheel - t36 * p.m_left_wheel * p.cx_left_wheel
-        + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
-        - t39 * p.m_right_wheel * p.cy_right_wheel
-        - t36 * p.m_right_wheel * p.cx_right_wheel + t35 * p.m_right_wheel
-        + t31 * p.m_right_wheel * t16 * t45
-        - t39 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
-        + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t41 + t31 * p.m_right_wheel * t14 * t45 + t31 * p.iyy_right_wheel * t45
-        + t4 * p.iyz_right_wheel * t41 + t35 * p.m_left_wheel * t22 * t45
-        + t34 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
-        + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t41
-        + t35 * p.m_left_wheel * t20 * t45 + t35 * p.iyy_left_wheel * t45
-        - nalgebra::convert::<f64, T>(0.5_f64) * p.iyz_left_wheel * t41;
-    out0[6] = p.m_carriage;
-    out0[7] = p.m_right_wheel * p.cx_right_wheel * t45
-        + p.m_left_wheel * p.cx_left_wheel * t45;
-    out0[8] = t3 * p.m_right_wheel * p.cx_right_wheel * t45
-        - t6 * p.m_left_wheel * p.cx_left_wheel * t45;
-    out0[9] = t43 + t44;
-    out0[10] = t58 + t34 * p.m_right_wheel * p.cz_right_wheel * t41;
-    out0[11] = t7 + t12 + t18 + t24 + t28 - t32 - t37 - t47 + t61
-        + t31 * p.m_right_wheel * p.cx_right_wheel * t45 - t62 + t63
-        + t35 * p.m_left_wheel * p.cx_left_wheel * t45 - t64 - t65;
-    out0[12] = t8 + t13 + t19 + t25 + t29 + t33 - t38
-        - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
-            * p.cz_right_wheel * t41
-        + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
-            * t41;
-    out0[13] = t43 + t44 + t50 + t52 + t53 + t54 + t56 + t57;
-    out0[14] = t2 * p.m_left_wheel * p.cx_left_wheel * t45
-        - t1 * p.m_right_wheel * p.cx_right_wheel * t45 + t66 - t67 + t68 - t69;
-    out0[15] = t61 - t47 - t62 + t63 - t64 - t65 + t70 - t72 - t73 - t74 - t76 + t77;
-    out0[16] = t59 + t60 + t3 * p.m_right_wheel * t16 * t45 - t78
-        + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
-            * t41 + t3 * p.m_right_wheel * t14 * t45 + t3 * p.iyy_right_wheel * t45
-        - t6 * p.m_left_wheel * t22 * t45 - t79
-        - nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel * t41
-        - t6 * p.m_left_wheel * t20 * t45 - t6 * p.iyy_left_wheel * t45;
-    out0[17] = t70 - t72 - t73 - t74 - t76 + t77;
-    out0[18] = t31 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45
-        - nalgebra::convert::<f64, T>(0.0033749999999999995_f64) * p.m_right_wheel
-            * p.cx_right_wheel * t45 - t71 * p.ixy_right_wheel * t45
-        + t35 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45
-        + nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t45 - t75 * p.ixy_left_wheel * t45;
-    out0[19] = t40 * p.m_right_wheel * p.cx_right_wheel * t41
-        + t40 * p.m_left_wheel * p.cx_left_wheel * t41;
-    out0[20] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
-        * p.cx_right_wheel * t41
-        - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t41;
-    out0[21] = t40 * p.m_carriage;
-    out0[22] = t41;
-    out0[23] = t3 * t41;
-    out0[24] = t2 * t41;
-    out0[25] = nalgebra::convert::<f64, T>(0.05_f64) * p.m_base_link
-        - p.m_left_wheel * p.cy_left_wheel - t32 - p.m_base_link * p.cy_base_link
-        - p.m_carriage * p.cy_carriage + t5 * p.m_right_wheel
-        + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage + t59
-        + t60 - t78 - t79 + t5 * p.m_right_wheel * t16 * t45
-        - p.m_right_wheel * p.cy_right_wheel
-        + t49 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t5 * p.m_right_wheel * t14 * t45 + t5 * p.iyy_right_wheel * t45
-        - t0 * p.m_left_wheel * t22 * t45 - t36 * p.m_left_wheel * p.cz_left_wheel * t41
-        - t0 * p.m_left_wheel * t20 * t45 - t0 * p.iyy_left_wheel * t45;
-    out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
-        + t10 + t11 + t15 + t17 + t21 + t23 + t26 + t27
-        + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
-        + t49 * p.m_base_link * p.cx_base_link
-        - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
-        + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
-        + t30 * p.m_right_wheel * t16 * t45 - t36 * p.m_right_wheel * p.cy_right_wheel
-        - t36 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t41
-        + t80 * p.m_right_wheel * p.cz_right_wheel * t41
-        + t30 * p.m_right_wheel * t14 * t45 + t30 * p.iyy_right_wheel * t45
-        + t49 * p.iyz_right_wheel * t41 + t30 * p.m_left_wheel
-        + t30 * p.m_left_wheel * t22 * t45 + t49 * p.m_left_wheel * p.cy_left_wheel
-        + t49 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t41
-        + t80 * p.m_left_wheel * p.cz_left_wheel * t41 + t30 * p.m_left_wheel * t20 * t45
-        + t30 * p.iyy_left_wheel * t45 - t36 * p.iyz_left_wheel * t41
-        + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
-        + t81 * p.m_carriage * p.cx_carriage
-        - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
-            * p.cy_carriage;
-    out0[27] = t5 * p.m_right_wheel * p.cx_right_wheel * t45
-        - t0 * p.m_left_wheel * p.cx_left_wheel * t45;
-    out0[28] = t7 + t12 + t18 + t24 + t46 + t48 + t61 - t62 + t63 - t65
-        + t30 * p.m_right_wheel * p.cx_right_wheel * t45
-        + t30 * p.m_left_wheel * p.cx_left_wheel * t45;
-    out0[29] = t5 * p.m_left_wheel * p.cx_left_wheel * t45
-        - t0 * p.m_right_wheel * p.cx_right_wheel * t45 + t66 - t67 + t68 - t69;
-    out0[30] = t7 + t12 + t18 + t24 + t46 + t48 + t61 - t62 + t63 - t65 + t82 - t84 - t85
-        - t86 - t87 + t88;
-    out0[31] = t82 - t84 - t85 - t86 - t87 + t88;
-    out0[32] = t30 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45
-        - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t45 - t83 * p.ixy_right_wheel * t45
-        + t30 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45
-        + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel * t45
-        - t83 * p.ixy_left_wheel * t45;
-    out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
-        * p.cx_right_wheel * t41
-        - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
-            * t41;
-    out0[34] = t5 * t41;
-    out0[35] = t49 * p.m_right_wheel * p.cx_right_wheel * t45
-        - t36 * p.m_left_wheel * p.cx_left_wheel * t45;
-    out0[36] = t7 + t12 + t18 + t24 + t46 + t48 + t61 - t62 + t63 - t65
-        + t49 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45
-        - t89 * p.m_right_wheel * p.cx_right_wheel * t45 - t36 * p.ixy_right_wheel * t45
-        - t36 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45
-        - t89 * p.m_left_wheel * p.cx_left_wheel * t45 + t49 * p.ixy_left_wheel * t45;
-    out0[37] = t9 * p.m_right_wheel * p.cx_right_wheel * t45
-        + t9 * p.m_left_wheel * p.cx_left_wheel * t45;
-    out0[38] = t49 * p.m_base_link + t9 * p.m_base_link * p.cx_base_link
-        + t9 * p.m_right_wheel * p.cx_right_wheel
-        + t9 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t41
-        + t80 * p.m_right_wheel * p.cx_right_wheel * t45 - t42 * p.ixz_right_wheel * t41
-        + t9 * p.m_left_wheel * p.cx_left_wheel
-        + t9 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t41
-        + t80 * p.m_left_wheel * p.cx_left_wheel * t45 - t42 * p.ixz_left_wheel * t41
-        + t81 * p.m_carriage + t9 * p.m_carriage * p.cx_carriage;
-    out0[39] = t9 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45
-        - t36 * p.m_right_wheel * p.cx_right_wheel * t45 - t42 * p.ixy_right_wheel * t45
-        + t9 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45
-        + t49 * p.m_left_wheel * p.cx_left_wheel * t45 - t42 * p.ixy_left_wheel * t45;
-    out0[40] = t80 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t45
-        - nalgebra::convert::<f64, T>(0.016_f64) * p.m_right_wheel * p.cx_right_wheel
-            * t45 - t89 * p.ixy_right_wheel * t45
-        + t80 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t45
-        + nalgebra::convert::<f64, T>(0.016_f64) * p.m_left_wheel * p.cx_left_wheel * t45
-        - t89 * p.ixy_left_wheel * t45;
+    let (t92, t93, t94, t95, t96, t97, t98, t99) = {
+        let t92 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t93 = t47 * p.m_left_wheel * p.cz_left_wheel * t4;
+        out0[25] = t90 * p.m_base_link - p.m_left_wheel * p.cy_left_wheel - t35
+            - p.m_base_link * p.cy_base_link - p.m_carriage * p.cy_carriage
+            + t91 * p.m_right_wheel
+            + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage + t72
+            + t73 - t75 - t79 + t91 * p.m_right_wheel * t0 * t1
+            - p.m_right_wheel * p.cy_right_wheel
+            + t92 * p.m_right_wheel * p.cz_right_wheel * t4
+            + t91 * p.m_right_wheel * t6 * t1 + t91 * p.iyy_right_wheel * t1
+            - t34 * p.m_left_wheel * t9 * t1 - t93 - t34 * p.m_left_wheel * t12 * t1
+            - t34 * p.iyy_left_wheel * t1;
+        let t94 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.7_f64);
+        out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
+            + p.izz_carriage + t37 + t38 + t39 + t40 + t41 + t42 + t43 + t44
+            + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
+            + t92 * p.m_base_link * p.cx_base_link
+            - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
+            + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
+            + t45 * p.m_right_wheel * t0 * t1 - t47 * p.m_right_wheel * p.cy_right_wheel
+            - t47 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4
+            + t94 * p.m_right_wheel * p.cz_right_wheel * t4
+            + t45 * p.m_right_wheel * t6 * t1 + t45 * p.iyy_right_wheel * t1
+            + t92 * p.iyz_right_wheel * t4 + t45 * p.m_left_wheel
+            + t45 * p.m_left_wheel * t9 * t1 + t92 * p.m_left_wheel * p.cy_left_wheel
+            + t92 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4
+            + t94 * p.m_left_wheel * p.cz_left_wheel * t4
+            + t45 * p.m_left_wheel * t12 * t1 + t45 * p.iyy_left_wheel * t1
+            - t47 * p.iyz_left_wheel * t4
+            + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
+            + t95 * p.m_carriage * p.cx_carriage
+            - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
+                * p.cy_carriage;
+        out0[27] = t91 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t34 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t96 = t91 * p.m_base_link;
+        let t97 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
+        out0[28] = t28 + t29 + t30 + t31 + t96 + t97 + t55 - t56 + t57 - t59
+            + t45 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t45 * p.m_left_wheel * p.cx_left_wheel * t1;
+        out0[29] = t91 * p.m_left_wheel * p.cx_left_wheel * t1
+            - t34 * p.m_right_wheel * p.cx_right_wheel * t1 + t60 - t61 + t62 - t63;
+        let t98 = t91 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t99 = nalgebra::convert::<f64, T>(0.04_f64);
+        (t92, t93, t94, t95, t96, t97, t98, t99)
+    };
+    let (t100, t101, t102, t103, t104, t105) = {
+        let t100 = t99 * p.m_right_wheel * p.cx_right_wheel * t1;
+        let t101 = t34 * p.ixy_right_wheel * t1;
+        let t102 = t34 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t103 = t99 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t104 = t91 * p.ixy_left_wheel * t1;
+        out0[30] = t28 + t29 + t30 + t31 + t96 + t97 + t55 - t56 + t57 - t59 + t98 - t100
+            - t101 - t102 - t103 + t104;
+        out0[31] = t98 - t100 - t101 - t102 - t103 + t104;
+        out0[32] = t45 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
+            - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
+                * t1 - t99 * p.ixy_right_wheel * t1
+            + t45 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel
+                * t1 - t99 * p.ixy_left_wheel * t1;
+        out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
+            * p.cx_right_wheel * t4
+            - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
+                * t4;
+        out0[34] = t91 * t4;
+        out0[35] = t3 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t3 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t105 = nalgebra::convert::<f64, T>(3.0_f64);
+        out0[36] = t2 + t7 + t8 + t10 + t13 + t14
+            + t105 * p.m_right_wheel * p.cz_right_wheel * t4
+            + t105 * p.m_left_wheel * p.cz_left_wheel * t4;
+        (t100, t101, t102, t103, t104, t105)
+    };
+    let (t106, t107, t108, t109, t110, t111, t112, t113, t114) = {
+        out0[37] = t46 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t50 * p.m_left_wheel * p.cx_left_wheel * t1;
+        out0[38] = t5 + t11;
+        out0[39] = t15 + t16 + t17 + t18 + t19 + t21 - t23 - t25 + t27;
+        let t106 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t107 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t108 = t107 * p.ixy_right_wheel * t1;
+        let t109 = t3 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t110 = t107 * p.ixy_left_wheel * t1;
+        out0[40] = t106 - t24 * p.m_right_wheel * p.cx_right_wheel * t1 - t108 + t109
+            + t26 * p.m_left_wheel * p.cx_left_wheel * t1 - t110;
+        let t111 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4;
+        let t112 = t107 * p.ixz_right_wheel * t4;
+        let t113 = t3 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4;
+        let t114 = t107 * p.ixz_left_wheel * t4;
+        (t106, t107, t108, t109, t110, t111, t112, t113, t114)
+    };
+    let (t115,) = {
+        out0[41] = t46 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1 - t93
+            + t111
+            - nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cx_right_wheel
+                * t1 - t47 * p.m_right_wheel * p.cz_right_wheel * t4
+            - t24 * p.ixy_right_wheel * t1 - t112
+            - t50 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1 + t113
+            - t80 * p.m_left_wheel * p.cx_left_wheel * t1 + t26 * p.ixy_left_wheel * t1
+            - t114;
+        out0[42] = t32 * p.m_right_wheel * p.cz_right_wheel * t4
+            - t51 * p.m_left_wheel * p.cz_left_wheel * t4 + t72 + t73 + t74 - t75 + t76
+            + t77 - t78 - t79 - t81 - t82;
+        out0[43] = t83 - t84 - t85 + t86 + t87 - t88
+            + t32 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4
+            - nalgebra::convert::<f64, T>(0.03_f64) * p.m_right_wheel * p.cz_right_wheel
+                * t4 - t22 * p.ixz_right_wheel * t4
+            - t51 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4
+            + t90 * p.m_left_wheel * p.cz_left_wheel * t4 + t20 * p.ixz_left_wheel * t4;
+        out0[44] = t92 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t47 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t115 = nalgebra::convert::<f64, T>(0.08_f64);
+        out0[45] = t28 + t29 + t30 + t31 + t96 + t97 + t55 - t56 + t57 - t59
+            + t92 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
+            - t115 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t47 * p.ixy_right_wheel * t1
+            - t47 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            - t115 * p.m_left_wheel * p.cx_left_wheel * t1 + t92 * p.ixy_left_wheel * t1;
+        out0[46] = t111 - t112 + t113 - t114 + t92 * p.m_base_link
+            + t3 * p.m_base_link * p.cx_base_link
+            + t3 * p.m_right_wheel * p.cx_right_wheel
+            + t94 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t3 * p.m_left_wheel * p.cx_left_wheel
+            + t94 * p.m_left_wheel * p.cx_left_wheel * t1 + t95 * p.m_carriage
+            + t3 * p.m_carriage * p.cx_carriage;
+        out0[47] = t106 - t108 + t109 - t110
+            - t47 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t92 * p.m_left_wheel * p.cx_left_wheel * t1;
+        out0[48] = t94 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
+            - nalgebra::convert::<f64, T>(0.016_f64) * p.m_right_wheel * p.cx_right_wheel
+                * t1 - t115 * p.ixy_right_wheel * t1
+            + t94 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            + nalgebra::convert::<f64, T>(0.016_f64) * p.m_left_wheel * p.cx_left_wheel
+                * t1 - t115 * p.ixy_left_wheel * t1;
+        (t115,)
+    };
     out0
 }

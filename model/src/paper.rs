@@ -544,7 +544,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 62;
+pub const NK: usize = 68;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -650,6 +650,9 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             s,
         }
     }
+    fn bias(&self, q: &SVector<T, NQ>, qd: &SVector<T, NQ>) -> SVector<T, NQ> {
+        bias(&self.params, &self.k, q, qd)
+    }
     fn reduced_bias(&self, q: &SVector<T, NQ>, nu: &SVector<T, NV>) -> SVector<T, NV> {
         reduced_bias(&self.params, &self.k, q, nu)
     }
@@ -708,93 +711,119 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
-    let sc0 = crate::trig::sin_cos(q[2]);
-    let sc1 = crate::trig::sin_cos(q[4]);
-    let sc2 = crate::trig::sin_cos(q[3]);
-    let w3 = sc0.1 * sc2.1;
-    let w4 = sc0.0 * sc0.1;
-    let w5 = sc0.1 * sc2.0;
-    let w6 = sc0.1 * sc0.1;
-    let w7 = sc0.0 * sc2.1;
-    let w8 = sc1.0 * sc1.1;
-    let w9 = sc1.1 * sc1.1;
-    let w10 = sc0.0 * sc2.0;
-    let w11 = w3 * sc1.1;
-    let w12 = w3 * sc1.0;
-    let w13 = w5 * sc1.1;
-    let w14 = w5 * sc1.0;
-    let w15 = w7 * sc1.1;
-    let w16 = w7 * sc1.0;
-    let w17 = w10 * sc1.1;
-    let w18 = w10 * sc1.0;
-    let w19 = k[1] * w4;
-    let w20 = k[1] * w6;
-    let w21 = k[2] * sc0.1;
-    let w22 = k[2] * sc0.0;
-    let w23 = k[3] * w3;
-    let w24 = k[3] * w5;
-    let w25 = k[3] * w7;
-    let w26 = k[3] * w10;
-    let w27 = k[4] * w11;
-    let w28 = k[4] * w12;
-    let w29 = k[4] * w13;
-    let w30 = k[4] * w14;
-    let w31 = k[4] * w15;
-    let w32 = k[4] * w16;
-    let w33 = k[4] * w17;
-    let w34 = k[4] * w18;
-    let w35 = k[5] * w3;
-    let w36 = k[5] * w5;
-    let w37 = k[5] * w7;
-    let w38 = k[5] * w10;
-    let w39 = k[6] * w11;
-    let w40 = k[6] * w12;
-    let w41 = k[6] * w13;
-    let w42 = k[6] * w14;
-    let w43 = k[6] * w15;
-    let w44 = k[6] * w16;
-    let w45 = k[6] * w17;
-    let w46 = k[6] * w18;
-    let w47 = k[7] * sc0.1;
-    let w48 = k[7] * sc0.0;
-    let w49 = k[10] * w8;
-    let w50 = k[11] * w9;
-    let w51 = k[13] * sc1.1;
-    let w52 = k[14] * sc1.0;
-    let t0 = w26 - w21 - w23 - w29 - w36 - w42 - w31 - w37 - w44 - w48;
-    let t1 = w26 - w23 - w29 - w36 - w42 - w31 - w37 - w44;
-    let t2 = w34 + w39 - w28 - w45;
-    let t3 = w27 + w35 + w40 + w47 - w24 - w25 - w33 - w22 - w38 - w46;
-    let t4 = w27 + w35 + w40 - w24 - w25 - w33 - w38 - w46;
-    let t5 = w41 + w43 - w30 - w32;
-    let t6 = k[12] + w49 + w50;
-    let t7 = w52 - w51;
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    out0[(0, 0)] = k[0] + w20;
-    out0[(0, 1)] = w19;
-    out0[(0, 2)] = t0;
-    out0[(0, 3)] = t1;
-    out0[(0, 4)] = t2;
-    out0[(1, 0)] = w19;
-    out0[(1, 1)] = k[8] - w20;
-    out0[(1, 2)] = t3;
-    out0[(1, 3)] = t4;
-    out0[(1, 4)] = t5;
-    out0[(2, 0)] = t0;
-    out0[(2, 1)] = t3;
-    out0[(2, 2)] = k[9] + w49 + w50;
-    out0[(2, 3)] = t6;
-    out0[(2, 4)] = t7;
-    out0[(3, 0)] = t1;
-    out0[(3, 1)] = t4;
-    out0[(3, 2)] = t6;
-    out0[(3, 3)] = t6;
-    out0[(3, 4)] = t7;
-    out0[(4, 0)] = t2;
-    out0[(4, 1)] = t5;
-    out0[(4, 2)] = t7;
-    out0[(4, 3)] = t7;
-    out0[(4, 4)] = k[15];
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9) = {
+        let sc0 = crate::trig::sin_cos(q[2]);
+        let sc1 = crate::trig::sin_cos(q[4]);
+        let sc2 = crate::trig::sin_cos(q[3]);
+        let w3 = sc0.1 * sc2.1;
+        let w4 = sc0.0 * sc0.1;
+        let w5 = sc0.1 * sc2.0;
+        let w6 = sc0.1 * sc0.1;
+        let w7 = sc0.0 * sc2.1;
+        let w8 = sc1.0 * sc1.1;
+        let w9 = sc1.1 * sc1.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9)
+    };
+    let (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19) = {
+        let w10 = sc0.0 * sc2.0;
+        let w11 = w3 * sc1.1;
+        let w12 = w3 * sc1.0;
+        let w13 = w5 * sc1.1;
+        let w14 = w5 * sc1.0;
+        let w15 = w7 * sc1.1;
+        let w16 = w7 * sc1.0;
+        let w17 = w10 * sc1.1;
+        let w18 = w10 * sc1.0;
+        let w19 = k[1] * w4;
+        (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19)
+    };
+    let (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
+        let w20 = k[1] * w6;
+        let w21 = k[2] * sc0.1;
+        let w22 = k[2] * sc0.0;
+        let w23 = k[3] * w3;
+        let w24 = k[3] * w5;
+        let w25 = k[3] * w7;
+        let w26 = k[3] * w10;
+        let w27 = k[4] * w11;
+        let w28 = k[4] * w12;
+        let w29 = k[4] * w13;
+        (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
+    };
+    let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39) = {
+        let w30 = k[4] * w14;
+        let w31 = k[4] * w15;
+        let w32 = k[4] * w16;
+        let w33 = k[4] * w17;
+        let w34 = k[4] * w18;
+        let w35 = k[5] * w3;
+        let w36 = k[5] * w5;
+        let w37 = k[5] * w7;
+        let w38 = k[5] * w10;
+        let w39 = k[6] * w11;
+        (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39)
+    };
+    let (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49) = {
+        let w40 = k[6] * w12;
+        let w41 = k[6] * w13;
+        let w42 = k[6] * w14;
+        let w43 = k[6] * w15;
+        let w44 = k[6] * w16;
+        let w45 = k[6] * w17;
+        let w46 = k[6] * w18;
+        let w47 = k[7] * sc0.1;
+        let w48 = k[7] * sc0.0;
+        let w49 = k[10] * w8;
+        (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49)
+    };
+    let (w50, w51, w52, t0, t1, t2) = {
+        let w50 = k[11] * w9;
+        let w51 = k[13] * sc1.1;
+        let w52 = k[14] * sc1.0;
+        out0[(0, 0)] = k[0] + w20;
+        out0[(1, 0)] = w19;
+        let t0 = w26 - w21 - w23 - w29 - w36 - w42 - w31 - w37 - w44 - w48;
+        out0[(2, 0)] = t0;
+        let t1 = w26 - w23 - w29 - w36 - w42 - w31 - w37 - w44;
+        out0[(3, 0)] = t1;
+        let t2 = w34 + w39 - w28 - w45;
+        (w50, w51, w52, t0, t1, t2)
+    };
+    let (t3, t4, t5) = {
+        out0[(4, 0)] = t2;
+        out0[(0, 1)] = w19;
+        out0[(1, 1)] = k[8] - w20;
+        let t3 = w27 + w35 + w40 + w47 - w24 - w25 - w33 - w22 - w38 - w46;
+        out0[(2, 1)] = t3;
+        let t4 = w27 + w35 + w40 - w24 - w25 - w33 - w38 - w46;
+        out0[(3, 1)] = t4;
+        let t5 = w41 + w43 - w30 - w32;
+        out0[(4, 1)] = t5;
+        out0[(0, 2)] = t0;
+        (t3, t4, t5)
+    };
+    let (t6, t7) = {
+        out0[(1, 2)] = t3;
+        out0[(2, 2)] = k[9] + w49 + w50;
+        let t6 = k[12] + w49 + w50;
+        out0[(3, 2)] = t6;
+        let t7 = w52 - w51;
+        out0[(4, 2)] = t7;
+        out0[(0, 3)] = t1;
+        out0[(1, 3)] = t4;
+        out0[(2, 3)] = t6;
+        out0[(3, 3)] = t6;
+        (t6, t7)
+    };
+    {
+        out0[(4, 3)] = t7;
+        out0[(0, 4)] = t2;
+        out0[(1, 4)] = t5;
+        out0[(2, 4)] = t7;
+        out0[(3, 4)] = t7;
+        out0[(4, 4)] = k[15];
+    }
     out0
 }
 ///  C(q, qd), 5 x 5: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -818,7 +847,8 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
+    let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12) = {
         let sc0 = crate::trig::sin_cos(q[2]);
         let sc1 = crate::trig::sin_cos(q[4]);
         let sc2 = crate::trig::sin_cos(q[3]);
@@ -831,10 +861,10 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w9 = qd[4] * sc1.0;
         let w10 = w3 * sc0.0;
         let w11 = w3 * sc0.1;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
-    };
-    let (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23) = {
         let w12 = w5 * sc0.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12)
+    };
+    let (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25) = {
         let w13 = w4 * sc0.1;
         let w14 = w6 * sc2.1;
         let w15 = w7 * sc0.1;
@@ -846,11 +876,11 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w21 = w19 * sc1.1;
         let w22 = w7 * sc2.0;
         let w23 = qd[3] * sc0.1;
-        (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23)
-    };
-    let (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
         let w24 = w23 * sc2.1;
         let w25 = w23 * sc2.0;
+        (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25)
+    };
+    let (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38) = {
         let w26 = qd[3] * sc2.1;
         let w27 = w26 * sc0.0;
         let w28 = qd[3] * sc1.1;
@@ -861,12 +891,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w33 = w9 * sc1.1;
         let w34 = w8 * sc1.1;
         let w35 = w10 * sc0.1;
-        (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35)
-    };
-    let (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47) = {
         let w36 = w11 * sc0.1;
         let w37 = w12 * sc0.1;
         let w38 = w13 * sc0.1;
+        (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38)
+    };
+    let (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51) = {
         let w39 = w14 * sc1.1;
         let w40 = w14 * sc1.0;
         let w41 = w16 * sc1.1;
@@ -876,13 +906,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w45 = w22 * sc1.1;
         let w46 = w22 * sc1.0;
         let w47 = w24 * sc1.1;
-        (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
-    };
-    let (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w48 = w24 * sc1.0;
         let w49 = w25 * sc1.1;
         let w50 = w25 * sc1.0;
         let w51 = w27 * sc1.1;
+        (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51)
+    };
+    let (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64) = {
         let w52 = w27 * sc1.0;
         let w53 = w32 * sc1.1;
         let w54 = w32 * sc1.0;
@@ -891,14 +921,14 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w57 = w56 * sc1.1;
         let w58 = w56 * sc1.0;
         let w59 = w8 * sc0.1;
-        (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
-    };
-    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
         let w60 = w59 * sc2.0;
         let w61 = w55 * sc2.0;
         let w62 = w61 * sc1.0;
         let w63 = w8 * sc2.1;
         let w64 = w63 * sc0.0;
+        (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64)
+    };
+    let (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77) = {
         let w65 = qd[4] * sc2.1;
         let w66 = w65 * sc0.0;
         let w67 = w66 * sc1.0;
@@ -906,24 +936,21 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w69 = w68 * sc2.0;
         let w70 = qd[4] * sc0.0;
         let w71 = w70 * sc2.0;
-        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
-    };
-    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
         let w72 = w71 * sc1.0;
         let w73 = k[1] * w15;
         let w74 = k[1] * w17;
         let w75 = k[3] * w14;
         let w76 = k[3] * w16;
         let w77 = k[3] * w18;
+        (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77)
+    };
+    let (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90) = {
         let w78 = k[3] * w22;
         let w79 = k[3] * w24;
         let w80 = k[3] * w25;
         let w81 = k[3] * w27;
         let w82 = k[3] * w32;
         let w83 = k[4] * w39;
-        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
-    };
-    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95) = {
         let w84 = k[4] * w41;
         let w85 = k[4] * w43;
         let w86 = k[4] * w45;
@@ -931,14 +958,14 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w88 = k[4] * w49;
         let w89 = k[4] * w51;
         let w90 = k[4] * w53;
+        (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90)
+    };
+    let (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103) = {
         let w91 = k[4] * w58;
         let w92 = k[4] * w62;
         let w93 = k[4] * w67;
         let w94 = k[4] * w72;
         let w95 = k[5] * w14;
-        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95)
-    };
-    let (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107) = {
         let w96 = k[5] * w16;
         let w97 = k[5] * w18;
         let w98 = k[5] * w22;
@@ -947,13 +974,13 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w101 = k[5] * w27;
         let w102 = k[5] * w32;
         let w103 = k[6] * w40;
+        (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103)
+    };
+    let (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116) = {
         let w104 = k[6] * w42;
         let w105 = k[6] * w44;
         let w106 = k[6] * w46;
         let w107 = k[6] * w48;
-        (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107)
-    };
-    let (w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119) = {
         let w108 = k[6] * w50;
         let w109 = k[6] * w52;
         let w110 = k[6] * w54;
@@ -963,12 +990,12 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w114 = k[6] * w69;
         let w115 = k[10] * w21;
         let w116 = k[10] * w30;
+        (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116)
+    };
+    let (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129) = {
         let w117 = k[10] * w34;
         let w118 = k[11] * w20;
         let w119 = k[11] * w29;
-        (w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119)
-    };
-    let (w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131) = {
         let w120 = k[11] * w33;
         let w121 = k[13] * w9;
         let w122 = k[14] * w8;
@@ -979,55 +1006,61 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
         let w127 = k[16] * w38;
         let w128 = k[17] * w15;
         let w129 = k[17] * w17;
+        (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129)
+    };
+    let (w130, w131, w132, w133, w134, w135, w136, w137) = {
         let w130 = k[19] * w10;
         let w131 = k[19] * w11;
-        (w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131)
-    };
-    let (w132, w133, w134, w135, w136, w137, t0, t1, t2) = {
         let w132 = k[19] * qd[1];
         let w133 = k[19] * w12;
         let w134 = k[19] * w13;
         let w135 = k[28] * qd[2];
         let w136 = k[28] * qd[3];
         let w137 = k[28] * qd[4];
-        let t0 = w117 - w137 - w120;
-        let t1 = w115 + w116 + w121 + w122 - w135 - w118 - w136 - w119;
-        let t2 = w118 + w119 + w135 + w136 - w115 - w116;
-        (w132, w133, w134, w135, w136, w137, t0, t1, t2)
+        out0[(0, 0)] = -(w124 + w126 + w73 + w129);
+        out0[(1, 0)] = w74 + w127 - w123 - w125 - w128 - qd[2] * k[22];
+        out0[(2, 0)] = w130 + w132 + w11 * k[23] + w12 * k[23] - w134 + w6 * k[24]
+            - w7 * k[25];
+        out0[(0, 1)] = w74 + w127 - w123 - w125 - qd[2] * k[18] - w128;
+        out0[(1, 1)] = w73 + w124 + w126 + w129 - w3 * k[16] - w5 * k[16]
+            - qd[2] * k[17];
+        (w130, w131, w132, w133, w134, w135, w136, w137)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    out0[(0, 0)] = -(w124 + w126 + w73 + w129);
-    out0[(0, 1)] = w74 + w127 - w123 - w125 - qd[2] * k[18] - w128;
-    out0[(0, 2)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
-        - w83 - w99 - w87 + w110 + w134 - w130 - w11 * k[17] - w132 - w12 * k[17]
-        - w6 * k[20] - w95 - w103 + w7 * k[21] - w107 - w112 - w113;
-    out0[(0, 3)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
-        - w83 - w99 - w87 + w110 - w95 - w103 - w107 - w112 - w113;
-    out0[(0, 4)] = k[4] * w42 - w41 * k[6] - k[6] * w43 + k[4] * w44 - k[6] * w49
-        + k[4] * w50 - k[6] * w51 + k[4] * w52 - k[4] * w57 - k[6] * w58 + k[4] * w69
-        + k[6] * w72;
-    out0[(1, 0)] = w74 + w127 - w123 - w125 - w128 - qd[2] * k[22];
-    out0[(1, 1)] = w73 + w124 + w126 + w129 - w3 * k[16] - w5 * k[16] - qd[2] * k[17];
-    out0[(1, 2)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
-        + w111 + w131 + w133 - w10 * k[17] - qd[1] * k[17] + w13 * k[17] - w6 * k[21]
-        - w104 - w97 - w7 * k[20] - w88 - w108 - w89 - w101 - w109 - w114;
-    out0[(1, 3)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
-        + w111 - w104 - w97 - w88 - w108 - w89 - w101 - w109 - w114;
-    out0[(1, 4)] = w39 * k[6] - w40 * k[4] - k[6] * w45 + k[4] * w46 + k[6] * w47
-        - k[4] * w48 - k[6] * w53 + k[4] * w54 - k[4] * w60 - k[6] * w62 - k[4] * w64
-        - k[6] * w67;
-    out0[(2, 0)] = w130 + w132 + w11 * k[23] + w12 * k[23] - w134 + w6 * k[24]
-        - w7 * k[25];
-    out0[(2, 1)] = w10 * k[23] - w131 + qd[1] * k[23] - w133 - w13 * k[23] + w6 * k[25]
-        + w7 * k[24];
-    out0[(2, 2)] = w117 + w3 * k[26] + w5 * k[26] + qd[2] * k[27] - w137 - w120;
-    out0[(2, 3)] = t0;
-    out0[(2, 4)] = t1;
-    out0[(3, 2)] = t0;
-    out0[(3, 3)] = t0;
-    out0[(3, 4)] = t1;
-    out0[(4, 2)] = t2;
-    out0[(4, 3)] = t2;
+    let (t0, t1) = {
+        out0[(2, 1)] = w10 * k[23] - w131 + qd[1] * k[23] - w133 - w13 * k[23]
+            + w6 * k[25] + w7 * k[24];
+        out0[(0, 2)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
+            - w83 - w99 - w87 + w110 + w134 - w130 - w11 * k[17] - w132 - w12 * k[17]
+            - w6 * k[20] - w95 - w103 + w7 * k[21] - w107 - w112 - w113;
+        out0[(1, 2)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
+            + w111 + w131 + w133 - w10 * k[17] - qd[1] * k[17] + w13 * k[17] - w6 * k[21]
+            - w104 - w97 - w7 * k[20] - w88 - w108 - w89 - w101 - w109 - w114;
+        out0[(2, 2)] = w117 + w3 * k[26] + w5 * k[26] + qd[2] * k[27] - w137 - w120;
+        let t0 = w117 - w137 - w120;
+        out0[(3, 2)] = t0;
+        let t1 = w118 + w119 + w135 + w136 - w115 - w116;
+        out0[(4, 2)] = t1;
+        out0[(0, 3)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
+            - w83 - w99 - w87 + w110 - w95 - w103 - w107 - w112 - w113;
+        out0[(1, 3)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
+            + w111 - w104 - w97 - w88 - w108 - w89 - w101 - w109 - w114;
+        out0[(2, 3)] = t0;
+        out0[(3, 3)] = t0;
+        out0[(4, 3)] = t1;
+        (t0, t1)
+    };
+    let (t2,) = {
+        out0[(0, 4)] = k[4] * w42 - w41 * k[6] - k[6] * w43 + k[4] * w44 - k[6] * w49
+            + k[4] * w50 - k[6] * w51 + k[4] * w52 - k[4] * w57 - k[6] * w58 + k[4] * w69
+            + k[6] * w72;
+        out0[(1, 4)] = w39 * k[6] - w40 * k[4] - k[6] * w45 + k[4] * w46 + k[6] * w47
+            - k[4] * w48 - k[6] * w53 + k[4] * w54 - k[4] * w60 - k[6] * w62 - k[4] * w64
+            - k[6] * w67;
+        let t2 = w115 + w116 + w121 + w122 - w135 - w118 - w136 - w119;
+        out0[(2, 4)] = t2;
+        out0[(3, 4)] = t2;
+        (t2,)
+    };
     out0
 }
 ///  G(q), 5: G = T^T G_f, the gradient of the potential energy.
@@ -1050,9 +1083,9 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 5> {
+    let mut out0 = nalgebra::SVector::<T, 5>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let sc1 = crate::trig::sin_cos(q[4]);
-    let mut out0 = nalgebra::SVector::<T, 5>::zeros();
     out0[0] = -(sc0.1 * k[29]);
     out0[1] = -(sc0.0 * k[29]);
     out0[2] = -k[30];
@@ -1079,8 +1112,8 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 5> {
-    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 1, 5>::zeros();
+    let t0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = -t0.0;
     out0[(0, 1)] = t0.1;
     out0[(0, 2)] = -nalgebra::convert::<f64, T>(0.001_f64);
@@ -1106,11 +1139,11 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
-    let t0 = crate::trig::sin_cos(q[2]);
     let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
+    let t0 = crate::trig::sin_cos(q[2]);
     out0[(0, 0)] = t0.1;
-    out0[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * t0.0);
     out0[(1, 0)] = t0.0;
+    out0[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * t0.0);
     out0[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * t0.1;
     out0[(2, 1)] = T::one();
     out0[(3, 2)] = T::one();
@@ -1137,15 +1170,15 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
+    let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = k[33] * sc0.1;
     let w2 = k[33] * sc0.0;
-    let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
     out0[(0, 0)] = w1;
-    out0[(0, 1)] = w1;
     out0[(1, 0)] = w2;
-    out0[(1, 1)] = w2;
     out0[(2, 0)] = k[34];
+    out0[(0, 1)] = w1;
+    out0[(1, 1)] = w2;
     out0[(2, 1)] = -k[34];
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
@@ -1171,6 +1204,7 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     let sc0 = crate::trig::sin_cos(q[3]);
     let sc1 = crate::trig::sin_cos(q[4]);
     let w2 = sc1.1 * sc0.1;
@@ -1195,29 +1229,28 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     let w21 = k[42] * w3;
     let w22 = k[42] * w4;
     let w23 = k[43] * sc0.0;
-    let t0 = w10 + w13 + w11 + w8 + k[2];
-    let t1 = w10 + w13 + w11 + w8;
-    let t2 = w12 - w9;
-    let t3 = k[12] + w14 + w15 + w18 + w19 + w21 - w23;
-    let t4 = w17 + w22 - w20 - w16;
-    let t5 = w17 - w16;
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = k[8];
-    out0[(0, 1)] = -t0;
-    out0[(0, 2)] = -t1;
-    out0[(0, 3)] = t2;
+    let t0 = w10 + w13 + w11 + w8 + k[2];
     out0[(1, 0)] = -t0;
+    let t1 = w10 + w13 + w11 + w8;
+    out0[(2, 0)] = -t1;
+    let t2 = w12 - w9;
+    out0[(3, 0)] = t2;
+    out0[(0, 1)] = -t0;
     out0[(1, 1)] = w14 + w15 + k[35] + sc0.1 * k[36] + w2 * k[37] + w3 * k[38]
         - sc0.0 * k[39];
-    out0[(1, 2)] = t3;
-    out0[(1, 3)] = t4;
-    out0[(2, 0)] = -t1;
+    let t3 = k[12] + w14 + w15 + w18 + w19 + w21 - w23;
     out0[(2, 1)] = t3;
-    out0[(2, 2)] = k[12] + w14 + w15;
-    out0[(2, 3)] = t5;
-    out0[(3, 0)] = t2;
+    let t4 = w17 + w22 - w20 - w16;
     out0[(3, 1)] = t4;
+    out0[(0, 2)] = -t1;
+    out0[(1, 2)] = t3;
+    out0[(2, 2)] = k[12] + w14 + w15;
+    let t5 = w17 - w16;
     out0[(3, 2)] = t5;
+    out0[(0, 3)] = t2;
+    out0[(1, 3)] = t4;
+    out0[(2, 3)] = t5;
     out0[(3, 3)] = k[15];
     out0
 }
@@ -1242,89 +1275,114 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
-    let sc0 = crate::trig::sin_cos(q[3]);
-    let sc1 = crate::trig::sin_cos(q[4]);
-    let w2 = nu[1] * sc0.1;
-    let w3 = nu[1] * sc0.0;
-    let w4 = nu[2] * sc0.1;
-    let w5 = nu[2] * sc0.0;
-    let w6 = nu[3] * sc1.1;
-    let w7 = nu[3] * sc1.0;
-    let w8 = w2 * sc1.1;
-    let w9 = w2 * sc1.0;
-    let w10 = w3 * sc1.1;
-    let w11 = nu[1] * sc1.1;
-    let w12 = w11 * sc1.0;
-    let w13 = w11 * sc1.1;
-    let w14 = w3 * sc1.0;
-    let w15 = w4 * sc1.1;
-    let w16 = w4 * sc1.0;
-    let w17 = w5 * sc1.1;
-    let w18 = nu[2] * sc1.1;
-    let w19 = w18 * sc1.0;
-    let w20 = w18 * sc1.1;
-    let w21 = w5 * sc1.0;
-    let w22 = w6 * sc0.1;
-    let w23 = w7 * sc0.1;
-    let w24 = w6 * sc0.0;
-    let w25 = w7 * sc1.1;
-    let w26 = w6 * sc1.1;
-    let w27 = w7 * sc0.0;
-    let w28 = k[3] * w3;
-    let w29 = k[3] * w5;
-    let w30 = k[4] * w8;
-    let w31 = k[4] * w14;
-    let w32 = k[4] * w15;
-    let w33 = k[4] * w27;
-    let w34 = k[5] * w2;
-    let w35 = k[5] * w4;
-    let w36 = k[6] * w9;
-    let w37 = k[6] * w10;
-    let w38 = k[6] * w16;
-    let w39 = k[6] * w24;
-    let w40 = k[10] * w13;
-    let w41 = k[10] * w20;
-    let w42 = k[10] * w26;
-    let w43 = k[11] * w12;
-    let w44 = k[11] * w19;
-    let w45 = k[11] * w25;
-    let w46 = k[13] * w7;
-    let w47 = k[14] * w6;
-    let w48 = k[28] * nu[1];
-    let w49 = k[28] * nu[2];
-    let w50 = k[28] * nu[3];
-    let w51 = k[40] * w3;
-    let w52 = k[40] * w5;
-    let w53 = k[41] * w9;
-    let w54 = k[41] * w10;
-    let w55 = k[41] * w17;
-    let w56 = k[41] * w23;
-    let w57 = k[42] * w8;
-    let w58 = k[42] * w14;
-    let w59 = k[42] * w21;
-    let w60 = k[42] * w22;
-    let w61 = k[43] * w2;
-    let w62 = k[43] * w4;
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
-    out0[(0, 1)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - nu[0] * k[17]
-        - nu[1] * k[44] - w35;
-    out0[(0, 2)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - w35;
-    out0[(0, 3)] = w31 - w37 - k[6] * w23 - w17 * k[6] + k[4] * w21 - k[4] * w22;
-    out0[(1, 0)] = w30 + w34 + w36 - w28 + nu[0] * k[23] + nu[1] * k[45];
-    out0[(1, 1)] = w42 + w60 - w45 - w55 - w50 - w62 - w59 - w52 - w56 + nu[0] * k[26]
-        + nu[1] * k[27];
-    out0[(1, 2)] = w42 + w60 - w45 - w51 - w54 - w55 - w50 - w58 - w62 - w59 - w52 - w56
-        - w61;
-    out0[(1, 3)] = w40 + w41 + w46 + w47 + w57 - w53 - w43 - w44 - w48 - w49
-        + w15 * k[42] - w16 * k[41] - w24 * k[41] - w27 * k[42];
-    out0[(2, 0)] = w30 + w34 + w36 - w28;
-    out0[(2, 1)] = w42 + w51 + w54 + w58 + w61 - w45 - w50;
-    out0[(2, 2)] = w42 - w45 - w50;
-    out0[(2, 3)] = w40 + w41 + w46 + w47 - w43 - w44 - w48 - w49;
-    out0[(3, 0)] = w37 - w31;
-    out0[(3, 1)] = w43 + w44 + w48 + w49 + w53 - w40 - w57 - w41;
-    out0[(3, 2)] = w43 + w44 + w48 + w49 - w40 - w41;
+    let (sc0, sc1, w2, w3, w4, w5, w6, w7, w8) = {
+        let sc0 = crate::trig::sin_cos(q[3]);
+        let sc1 = crate::trig::sin_cos(q[4]);
+        let w2 = nu[1] * sc0.1;
+        let w3 = nu[1] * sc0.0;
+        let w4 = nu[2] * sc0.1;
+        let w5 = nu[2] * sc0.0;
+        let w6 = nu[3] * sc1.1;
+        let w7 = nu[3] * sc1.0;
+        let w8 = w2 * sc1.1;
+        (sc0, sc1, w2, w3, w4, w5, w6, w7, w8)
+    };
+    let (w9, w10, w11, w12, w13, w14, w15, w16, w17) = {
+        let w9 = w2 * sc1.0;
+        let w10 = w3 * sc1.1;
+        let w11 = nu[1] * sc1.1;
+        let w12 = w11 * sc1.0;
+        let w13 = w11 * sc1.1;
+        let w14 = w3 * sc1.0;
+        let w15 = w4 * sc1.1;
+        let w16 = w4 * sc1.0;
+        let w17 = w5 * sc1.1;
+        (w9, w10, w11, w12, w13, w14, w15, w16, w17)
+    };
+    let (w18, w19, w20, w21, w22, w23, w24, w25, w26) = {
+        let w18 = nu[2] * sc1.1;
+        let w19 = w18 * sc1.0;
+        let w20 = w18 * sc1.1;
+        let w21 = w5 * sc1.0;
+        let w22 = w6 * sc0.1;
+        let w23 = w7 * sc0.1;
+        let w24 = w6 * sc0.0;
+        let w25 = w7 * sc1.1;
+        let w26 = w6 * sc1.1;
+        (w18, w19, w20, w21, w22, w23, w24, w25, w26)
+    };
+    let (w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
+        let w27 = w7 * sc0.0;
+        let w28 = k[3] * w3;
+        let w29 = k[3] * w5;
+        let w30 = k[4] * w8;
+        let w31 = k[4] * w14;
+        let w32 = k[4] * w15;
+        let w33 = k[4] * w27;
+        let w34 = k[5] * w2;
+        let w35 = k[5] * w4;
+        (w27, w28, w29, w30, w31, w32, w33, w34, w35)
+    };
+    let (w36, w37, w38, w39, w40, w41, w42, w43, w44) = {
+        let w36 = k[6] * w9;
+        let w37 = k[6] * w10;
+        let w38 = k[6] * w16;
+        let w39 = k[6] * w24;
+        let w40 = k[10] * w13;
+        let w41 = k[10] * w20;
+        let w42 = k[10] * w26;
+        let w43 = k[11] * w12;
+        let w44 = k[11] * w19;
+        (w36, w37, w38, w39, w40, w41, w42, w43, w44)
+    };
+    let (w45, w46, w47, w48, w49, w50, w51, w52, w53) = {
+        let w45 = k[11] * w25;
+        let w46 = k[13] * w7;
+        let w47 = k[14] * w6;
+        let w48 = k[28] * nu[1];
+        let w49 = k[28] * nu[2];
+        let w50 = k[28] * nu[3];
+        let w51 = k[40] * w3;
+        let w52 = k[40] * w5;
+        let w53 = k[41] * w9;
+        (w45, w46, w47, w48, w49, w50, w51, w52, w53)
+    };
+    let (w54, w55, w56, w57, w58, w59, w60, w61, w62) = {
+        let w54 = k[41] * w10;
+        let w55 = k[41] * w17;
+        let w56 = k[41] * w23;
+        let w57 = k[42] * w8;
+        let w58 = k[42] * w14;
+        let w59 = k[42] * w21;
+        let w60 = k[42] * w22;
+        let w61 = k[43] * w2;
+        let w62 = k[43] * w4;
+        (w54, w55, w56, w57, w58, w59, w60, w61, w62)
+    };
+    {
+        out0[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
+        out0[(1, 0)] = w30 + w34 + w36 - w28 + nu[0] * k[23] + nu[1] * k[45];
+        out0[(2, 0)] = w30 + w34 + w36 - w28;
+        out0[(3, 0)] = w37 - w31;
+        out0[(0, 1)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36
+            - nu[0] * k[17] - nu[1] * k[44] - w35;
+        out0[(1, 1)] = w42 + w60 - w45 - w55 - w50 - w62 - w59 - w52 - w56
+            + nu[0] * k[26] + nu[1] * k[27];
+        out0[(2, 1)] = w42 + w51 + w54 + w58 + w61 - w45 - w50;
+        out0[(3, 1)] = w43 + w44 + w48 + w49 + w53 - w40 - w57 - w41;
+        out0[(0, 2)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - w35;
+    }
+    {
+        out0[(1, 2)] = w42 + w60 - w45 - w51 - w54 - w55 - w50 - w58 - w62 - w59 - w52
+            - w56 - w61;
+        out0[(2, 2)] = w42 - w45 - w50;
+        out0[(3, 2)] = w43 + w44 + w48 + w49 - w40 - w41;
+        out0[(0, 3)] = w31 - w37 - k[6] * w23 - w17 * k[6] + k[4] * w21 - k[4] * w22;
+        out0[(1, 3)] = w40 + w41 + w46 + w47 + w57 - w53 - w43 - w44 - w48 - w49
+            + w15 * k[42] - w16 * k[41] - w24 * k[41] - w27 * k[42];
+        out0[(2, 3)] = w40 + w41 + w46 + w47 - w43 - w44 - w48 - w49;
+    }
     out0
 }
 ///  Gbar(q) = S^T G, 4.
@@ -1347,8 +1405,8 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
-    let sc0 = crate::trig::sin_cos(q[4]);
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
+    let sc0 = crate::trig::sin_cos(q[4]);
     out0[0] = -k[29];
     out0[1] = -k[30];
     out0[3] = -(sc0.1 * k[31] + sc0.0 * k[32]);
@@ -1376,8 +1434,8 @@ pub fn reduced_input_matrix<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 4, 4> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
     out0[(0, 0)] = k[33];
-    out0[(0, 1)] = k[33];
     out0[(1, 0)] = k[34];
+    out0[(0, 1)] = k[33];
     out0[(1, 1)] = -k[34];
     out0[(2, 2)] = T::one();
     out0[(3, 3)] = T::one();
@@ -1411,7 +1469,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SMatrix<T, 5, 4>,
 ) {
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9) = {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out2 = nalgebra::SVector::<T, 4>::zeros();
+    let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
         let sc0 = crate::trig::sin_cos(q[2]);
         let sc1 = crate::trig::sin_cos(q[3]);
         let sc2 = crate::trig::sin_cos(q[4]);
@@ -1422,11 +1485,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w7 = sc2.1 * nu[3];
         let w8 = sc2.0 * nu[3];
         let w9 = sc2.1 * sc1.1;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9)
-    };
-    let (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19) = {
         let w10 = sc2.0 * sc1.1;
         let w11 = sc1.0 * sc2.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
+    };
+    let (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23) = {
         let w12 = sc2.0 * sc2.1;
         let w13 = sc2.1 * sc2.1;
         let w14 = sc2.0 * sc1.0;
@@ -1435,35 +1498,32 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w17 = w11 * nu[1];
         let w18 = w12 * nu[1];
         let w19 = w13 * nu[1];
-        (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19)
-    };
-    let (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
         let w20 = w14 * nu[1];
         let w21 = w9 * nu[2];
         let w22 = w10 * nu[2];
         let w23 = w11 * nu[2];
+        (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23)
+    };
+    let (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
         let w24 = w12 * nu[2];
         let w25 = w13 * nu[2];
         let w26 = w14 * nu[2];
         let w27 = w9 * nu[3];
         let w28 = w10 * nu[3];
         let w29 = w11 * nu[3];
-        (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
-    };
-    let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39) = {
         let w30 = w12 * nu[3];
         let w31 = w13 * nu[3];
         let w32 = w14 * nu[3];
         let w33 = k[3] * w4;
         let w34 = k[3] * w6;
         let w35 = k[3] * sc1.1;
+        (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35)
+    };
+    let (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47) = {
         let w36 = k[4] * w15;
         let w37 = k[4] * w20;
         let w38 = k[4] * w21;
         let w39 = k[4] * w32;
-        (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39)
-    };
-    let (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49) = {
         let w40 = k[4] * w10;
         let w41 = k[4] * w11;
         let w42 = k[5] * w3;
@@ -1472,11 +1532,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w45 = k[6] * w16;
         let w46 = k[6] * w17;
         let w47 = k[6] * w22;
+        (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
+    };
+    let (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w48 = k[6] * w29;
         let w49 = k[6] * w9;
-        (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49)
-    };
-    let (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w50 = k[6] * w14;
         let w51 = k[10] * w19;
         let w52 = k[10] * w25;
@@ -1487,9 +1547,9 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w57 = k[11] * w30;
         let w58 = k[11] * w13;
         let w59 = k[13] * w8;
-        (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
+        (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
     };
-    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
+    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
         let w60 = k[13] * sc2.1;
         let w61 = k[14] * w7;
         let w62 = k[14] * sc2.0;
@@ -1500,11 +1560,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w67 = k[40] * w6;
         let w68 = k[40] * sc1.1;
         let w69 = k[41] * w16;
-        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
-    };
-    let (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79) = {
         let w70 = k[41] * w17;
         let w71 = k[41] * w23;
+        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
+    };
+    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
         let w72 = k[41] * w28;
         let w73 = k[41] * w9;
         let w74 = k[41] * w14;
@@ -1513,79 +1573,334 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w77 = k[42] * w26;
         let w78 = k[42] * w27;
         let w79 = k[42] * w10;
-        (w70, w71, w72, w73, w74, w75, w76, w77, w78, w79)
-    };
-    let (w80, w81, w82, w83, t0, t1, t2, t3, t4, t5) = {
         let w80 = k[42] * w11;
         let w81 = k[43] * w3;
         let w82 = k[43] * w5;
         let w83 = k[43] * sc1.0;
-        let t0 = w35 + w50 + w44 + k[2] + w41;
-        let t1 = w35 + w50 + w44 + w41;
-        let t2 = w49 - w40;
-        let t3 = k[12] + w54 + w58 + w68 + w73 + w79 - w83;
-        let t4 = w62 - w60 + w80 - w74;
-        let t5 = w62 - w60;
-        (w80, w81, w82, w83, t0, t1, t2, t3, t4, t5)
+        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = k[8];
-    out0[(0, 1)] = -t0;
-    out0[(0, 2)] = -t1;
-    out0[(0, 3)] = t2;
-    out0[(1, 0)] = -t0;
-    out0[(1, 1)] = w54 + w58 + k[35] + sc1.1 * k[36] + w9 * k[37] + w10 * k[38]
-        - sc1.0 * k[39];
-    out0[(1, 2)] = t3;
-    out0[(1, 3)] = t4;
-    out0[(2, 0)] = -t1;
-    out0[(2, 1)] = t3;
-    out0[(2, 2)] = k[12] + w54 + w58;
-    out0[(2, 3)] = t5;
-    out0[(3, 0)] = t2;
-    out0[(3, 1)] = t4;
-    out0[(3, 2)] = t5;
-    out0[(3, 3)] = k[15];
-    let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out1[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
-    out1[(0, 1)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48
-        - nu[0] * k[17] - nu[1] * k[44];
-    out1[(0, 2)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48;
-    out1[(0, 3)] = w37 - w46 - w23 * k[6] + w26 * k[4] - k[4] * w27 - k[6] * w28;
-    out1[(1, 0)] = w36 + w42 + w45 - w33 + nu[0] * k[23] + nu[1] * k[45];
-    out1[(1, 1)] = w53 - w65 + w78 - w67 - w72 - w57 + nu[0] * k[26] + nu[1] * k[27]
-        - w82 - w71 - w77;
-    out1[(1, 2)] = w53 - w65 + w78 - w67 - w72 - w57 - w76 - w66 - w82 - w71 - w77 - w81
-        - w70;
-    out1[(1, 3)] = w51 + w52 + w59 + w61 - w56 + w75 - w55 - w63 - w64 - w69
-        + w21 * k[42] - w22 * k[41] - w29 * k[41] - w32 * k[42];
-    out1[(2, 0)] = w36 + w42 + w45 - w33;
-    out1[(2, 1)] = w53 + w66 - w65 + w70 + w76 + w81 - w57;
-    out1[(2, 2)] = w53 - w65 - w57;
-    out1[(2, 3)] = w51 + w52 + w59 + w61 - w56 - w55 - w63 - w64;
-    out1[(3, 0)] = w46 - w37;
-    out1[(3, 1)] = w55 + w56 + w63 + w64 - w51 - w52 + w69 - w75;
-    out1[(3, 2)] = w55 + w56 + w63 + w64 - w51 - w52;
-    let mut out2 = nalgebra::SVector::<T, 4>::zeros();
-    out2[0] = -k[29];
-    out2[1] = -k[30];
-    out2[3] = -(sc2.1 * k[31] + sc2.0 * k[32]);
-    let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out3[(0, 0)] = k[33];
-    out3[(0, 1)] = k[33];
-    out3[(1, 0)] = k[34];
-    out3[(1, 1)] = -k[34];
-    out3[(2, 2)] = T::one();
-    out3[(3, 3)] = T::one();
-    let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    out4[(0, 0)] = sc0.1;
-    out4[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * sc0.0);
-    out4[(1, 0)] = sc0.0;
-    out4[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * sc0.1;
-    out4[(2, 1)] = T::one();
-    out4[(3, 2)] = T::one();
-    out4[(4, 3)] = T::one();
+    let (t0, t1, t2, t3, t4) = {
+        out0[(0, 0)] = k[8];
+        let t0 = w35 + w50 + w44 + k[2] + w41;
+        out0[(1, 0)] = -t0;
+        let t1 = w35 + w50 + w44 + w41;
+        out0[(2, 0)] = -t1;
+        let t2 = w49 - w40;
+        out0[(3, 0)] = t2;
+        out0[(0, 1)] = -t0;
+        out0[(1, 1)] = w54 + w58 + k[35] + sc1.1 * k[36] + w9 * k[37] + w10 * k[38]
+            - sc1.0 * k[39];
+        let t3 = k[12] + w54 + w58 + w68 + w73 + w79 - w83;
+        out0[(2, 1)] = t3;
+        let t4 = w62 - w60 + w80 - w74;
+        (t0, t1, t2, t3, t4)
+    };
+    let (t5,) = {
+        out0[(3, 1)] = t4;
+        out0[(0, 2)] = -t1;
+        out0[(1, 2)] = t3;
+        out0[(2, 2)] = k[12] + w54 + w58;
+        let t5 = w62 - w60;
+        out0[(3, 2)] = t5;
+        out0[(0, 3)] = t2;
+        out0[(1, 3)] = t4;
+        out0[(2, 3)] = t5;
+        out0[(3, 3)] = k[15];
+        out1[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
+        out1[(1, 0)] = w36 + w42 + w45 - w33 + nu[0] * k[23] + nu[1] * k[45];
+        (t5,)
+    };
+    {
+        out1[(2, 0)] = w36 + w42 + w45 - w33;
+        out1[(3, 0)] = w46 - w37;
+        out1[(0, 1)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48
+            - nu[0] * k[17] - nu[1] * k[44];
+        out1[(1, 1)] = w53 - w65 + w78 - w67 - w72 - w57 + nu[0] * k[26] + nu[1] * k[27]
+            - w82 - w71 - w77;
+        out1[(2, 1)] = w53 + w66 - w65 + w70 + w76 + w81 - w57;
+        out1[(3, 1)] = w55 + w56 + w63 + w64 - w51 - w52 + w69 - w75;
+        out1[(0, 2)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48;
+        out1[(1, 2)] = w53 - w65 + w78 - w67 - w72 - w57 - w76 - w66 - w82 - w71 - w77
+            - w81 - w70;
+        out1[(2, 2)] = w53 - w65 - w57;
+        out1[(3, 2)] = w55 + w56 + w63 + w64 - w51 - w52;
+        out1[(0, 3)] = w37 - w46 - w23 * k[6] + w26 * k[4] - k[4] * w27 - k[6] * w28;
+        out1[(1, 3)] = w51 + w52 + w59 + w61 - w56 + w75 - w55 - w63 - w64 - w69
+            + w21 * k[42] - w22 * k[41] - w29 * k[41] - w32 * k[42];
+    }
+    {
+        out1[(2, 3)] = w51 + w52 + w59 + w61 - w56 - w55 - w63 - w64;
+        out2[0] = -k[29];
+        out2[1] = -k[30];
+        out2[3] = -(sc2.1 * k[31] + sc2.0 * k[32]);
+        out3[(0, 0)] = k[33];
+        out3[(1, 0)] = k[34];
+        out3[(0, 1)] = k[33];
+        out3[(1, 1)] = -k[34];
+        out3[(2, 2)] = T::one();
+        out3[(3, 3)] = T::one();
+        out4[(0, 0)] = sc0.1;
+        out4[(1, 0)] = sc0.0;
+    }
+    {
+        out4[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * sc0.0);
+        out4[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * sc0.1;
+        out4[(2, 1)] = T::one();
+        out4[(3, 2)] = T::one();
+        out4[(4, 3)] = T::one();
+    }
     (out0, out1, out2, out3, out4)
+}
+///  b(q, qd) = C(q, qd) qd + G(q), 5: the bias of M qdd + b = B tau + A^T lambda (what
+///  recursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler
+///  pass, never forming C.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn bias<T: nalgebra::RealField + Copy>(
+    _p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    qd: &nalgebra::SVector<T, NQ>,
+) -> nalgebra::SVector<T, 5> {
+    let mut out0 = nalgebra::SVector::<T, 5>::zeros();
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12) = {
+        let sc0 = crate::trig::sin_cos(q[2]);
+        let sc1 = crate::trig::sin_cos(q[4]);
+        let sc2 = crate::trig::sin_cos(q[3]);
+        let w3 = qd[0] * qd[2];
+        let w4 = qd[1] * qd[2];
+        let w5 = qd[1] * qd[1];
+        let w6 = qd[2] * qd[3];
+        let w7 = qd[2] * qd[4];
+        let w8 = qd[2] * qd[2];
+        let w9 = qd[3] * qd[4];
+        let w10 = qd[3] * qd[3];
+        let w11 = qd[1] * qd[0];
+        let w12 = w11 * sc0.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12)
+    };
+    let (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25) = {
+        let w13 = w3 * sc0.1;
+        let w14 = w3 * sc0.0;
+        let w15 = w4 * sc0.1;
+        let w16 = w4 * sc0.0;
+        let w17 = w5 * sc0.1;
+        let w18 = w5 * sc0.0;
+        let w19 = w8 * sc0.1;
+        let w20 = w8 * sc0.0;
+        let w21 = qd[4] * qd[4];
+        let w22 = w21 * sc1.1;
+        let w23 = w21 * sc1.0;
+        let w24 = w12 * sc0.0;
+        let w25 = w14 * sc0.1;
+        (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25)
+    };
+    let (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38) = {
+        let w26 = w13 * sc0.1;
+        let w27 = qd[0] * qd[0];
+        let w28 = w27 * sc0.1;
+        let w29 = w28 * sc0.1;
+        let w30 = w16 * sc0.1;
+        let w31 = w15 * sc0.1;
+        let w32 = w17 * sc0.1;
+        let w33 = w6 * sc0.1;
+        let w34 = w33 * sc2.1;
+        let w35 = w33 * sc2.0;
+        let w36 = w6 * sc2.1;
+        let w37 = w36 * sc0.0;
+        let w38 = w6 * sc1.1;
+        (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38)
+    };
+    let (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51) = {
+        let w39 = w38 * sc1.0;
+        let w40 = w38 * sc1.1;
+        let w41 = w6 * sc0.0;
+        let w42 = w41 * sc2.0;
+        let w43 = w7 * sc1.1;
+        let w44 = w43 * sc1.0;
+        let w45 = w43 * sc1.1;
+        let w46 = w19 * sc2.1;
+        let w47 = w19 * sc2.0;
+        let w48 = w20 * sc2.1;
+        let w49 = w8 * sc1.1;
+        let w50 = w49 * sc1.0;
+        let w51 = w49 * sc1.1;
+        (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51)
+    };
+    let (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64) = {
+        let w52 = w20 * sc2.0;
+        let w53 = w9 * sc1.1;
+        let w54 = w53 * sc1.0;
+        let w55 = w53 * sc1.1;
+        let w56 = w10 * sc0.1;
+        let w57 = w56 * sc2.1;
+        let w58 = w56 * sc2.0;
+        let w59 = w10 * sc2.1;
+        let w60 = w59 * sc0.0;
+        let w61 = w10 * sc1.1;
+        let w62 = w61 * sc1.0;
+        let w63 = w61 * sc1.1;
+        let w64 = w10 * sc0.0;
+        (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64)
+    };
+    let (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77) = {
+        let w65 = w64 * sc2.0;
+        let w66 = w24 * sc0.1;
+        let w67 = w12 * sc0.1;
+        let w68 = w67 * sc0.1;
+        let w69 = w29 * sc0.0;
+        let w70 = w29 * sc0.1;
+        let w71 = w32 * sc0.0;
+        let w72 = w32 * sc0.1;
+        let w73 = w34 * sc1.1;
+        let w74 = w34 * sc1.0;
+        let w75 = w35 * sc1.1;
+        let w76 = w35 * sc1.0;
+        let w77 = w37 * sc1.1;
+        (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77)
+    };
+    let (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90) = {
+        let w78 = w37 * sc1.0;
+        let w79 = w42 * sc1.1;
+        let w80 = w42 * sc1.0;
+        let w81 = w7 * sc0.1;
+        let w82 = w81 * sc2.1;
+        let w83 = w82 * sc1.1;
+        let w84 = w82 * sc1.0;
+        let w85 = w43 * sc0.1;
+        let w86 = w85 * sc2.0;
+        let w87 = w81 * sc2.0;
+        let w88 = w87 * sc1.0;
+        let w89 = w43 * sc2.1;
+        let w90 = w89 * sc0.0;
+        (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90)
+    };
+    let (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103) = {
+        let w91 = w7 * sc2.1;
+        let w92 = w91 * sc0.0;
+        let w93 = w92 * sc1.0;
+        let w94 = w43 * sc0.0;
+        let w95 = w94 * sc2.0;
+        let w96 = w7 * sc0.0;
+        let w97 = w96 * sc2.0;
+        let w98 = w97 * sc1.0;
+        let w99 = w46 * sc1.1;
+        let w100 = w46 * sc1.0;
+        let w101 = w47 * sc1.1;
+        let w102 = w47 * sc1.0;
+        let w103 = w48 * sc1.1;
+        (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103)
+    };
+    let (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116) = {
+        let w104 = w48 * sc1.0;
+        let w105 = w52 * sc1.1;
+        let w106 = w52 * sc1.0;
+        let w107 = w9 * sc0.1;
+        let w108 = w107 * sc2.1;
+        let w109 = w108 * sc1.1;
+        let w110 = w108 * sc1.0;
+        let w111 = w53 * sc0.1;
+        let w112 = w111 * sc2.0;
+        let w113 = w107 * sc2.0;
+        let w114 = w113 * sc1.0;
+        let w115 = w53 * sc2.1;
+        let w116 = w115 * sc0.0;
+        (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116)
+    };
+    let (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129) = {
+        let w117 = w9 * sc2.1;
+        let w118 = w117 * sc0.0;
+        let w119 = w118 * sc1.0;
+        let w120 = w53 * sc0.0;
+        let w121 = w120 * sc2.0;
+        let w122 = w9 * sc0.0;
+        let w123 = w122 * sc2.0;
+        let w124 = w123 * sc1.0;
+        let w125 = w57 * sc1.1;
+        let w126 = w57 * sc1.0;
+        let w127 = w58 * sc1.1;
+        let w128 = w58 * sc1.0;
+        let w129 = w60 * sc1.1;
+        (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129)
+    };
+    let (w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142) = {
+        let w130 = w60 * sc1.0;
+        let w131 = w65 * sc1.1;
+        let w132 = w65 * sc1.0;
+        let w133 = w21 * sc0.1;
+        let w134 = w133 * sc2.1;
+        let w135 = w134 * sc1.1;
+        let w136 = w134 * sc1.0;
+        let w137 = w22 * sc0.1;
+        let w138 = w137 * sc2.0;
+        let w139 = w133 * sc2.0;
+        let w140 = w139 * sc1.0;
+        let w141 = w22 * sc2.1;
+        let w142 = w141 * sc0.0;
+        (w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142)
+    };
+    let (w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155) = {
+        let w143 = w21 * sc2.1;
+        let w144 = w143 * sc0.0;
+        let w145 = w144 * sc1.0;
+        let w146 = w22 * sc0.0;
+        let w147 = w146 * sc2.0;
+        let w148 = w21 * sc0.0;
+        let w149 = w148 * sc2.0;
+        let w150 = w149 * sc1.0;
+        let w151 = k[10] * w7;
+        let w152 = k[10] * w9;
+        let w153 = k[13] * w23;
+        let w154 = k[14] * w22;
+        let w155 = k[58] * w44;
+        (w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155)
+    };
+    let (w156, w157, w158) = {
+        let w156 = k[58] * w54;
+        let w157 = k[59] * w45;
+        let w158 = k[59] * w55;
+        out0[0] = w31 * k[47] - w66 * k[46] - w25 * k[47] - w26 * k[48] - w70 * k[16]
+            - w4 * k[49] - w30 * k[48] - w17 * k[16] + w72 * k[16] - w34 * k[50]
+            - w73 * k[51] - w74 * k[52] + w35 * k[53] + w37 * k[53] + w79 * k[51]
+            + w42 * k[50] + w80 * k[52] - w86 * k[52] + w88 * k[51] - w90 * k[52]
+            + w93 * k[51] - w19 * k[20] - k[5] * w46 - k[4] * w99 - k[6] * w100
+            + k[3] * w47 + k[3] * w48 + k[4] * w105 + w20 * k[54] + k[5] * w52
+            + k[6] * w106 - w112 * k[52] + w114 * k[51] - w116 * k[52] + w119 * k[51]
+            - k[5] * w57 - k[4] * w125 - k[6] * w126 + k[3] * w58 + k[3] * w60
+            + k[4] * w131 + k[5] * w65 + k[6] * w132 - k[4] * w135 - k[6] * w136
+            + k[4] * w147 + k[6] * w150 - k[29] * sc0.1;
+        out0[1] = w68 * k[46] - w12 * k[46] - w3 * k[22] - w25 * k[48] + w26 * k[47]
+            - w69 * k[16] - w4 * k[48] + w30 * k[47] + w31 * k[48] + w71 * k[16]
+            - w18 * k[16] - w34 * k[53] - w75 * k[51] - w35 * k[50] - w76 * k[52]
+            - w77 * k[51] - w37 * k[50] - w78 * k[52] + w42 * k[53] + w83 * k[52]
+            - w84 * k[51] - w95 * k[52] + w98 * k[51] - w19 * k[54] - k[3] * w46
+            - k[4] * w101 - k[5] * w47 - k[6] * w102 - k[4] * w103 - k[5] * w48
+            - k[6] * w104 - k[20] * w20 + k[3] * w52 + w109 * k[52] - w110 * k[51]
+            - w121 * k[52] + w124 * k[51] - k[3] * w57 - k[4] * w127 - k[5] * w58
+            - k[6] * w128 - k[4] * w129 - k[5] * w60 - k[6] * w130 + k[3] * w65
+            - k[4] * w138 - k[6] * w140 - k[4] * w142 - k[6] * w145 - k[29] * sc0.0;
+        out0[2] = w153 + w154 + w157 + w158 - w155 - w152 - w156 - w151 - k[30]
+            + w24 * k[55] + w13 * k[56] - w14 * k[57] + w29 * k[23] + w15 * k[57]
+            + w16 * k[56] + w5 * k[23] - w32 * k[23] + w8 * k[60];
+        out0[3] = w153 + w154 + w157 + w158 - w155 - w152 - w156 - w151;
+        out0[4] = k[10] * w6 + w39 * k[58] - w40 * k[59] + w8 * k[28] + k[11] * w50
+            - k[10] * w51 + k[28] * w10 + k[11] * w62 - k[10] * w63 - k[31] * sc1.1
+            - k[32] * sc1.0;
+        (w156, w157, w158)
+    };
+    out0
 }
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 4: the reduced bias, contracted with nu before
 ///  common subexpression elimination instead of forming Cbar.
@@ -1609,7 +1924,8 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SVector<T, 4> {
-    let (sc0, sc1, w2, w3, w4, w5, w6, w7, w8) = {
+    let mut out0 = nalgebra::SVector::<T, 4>::zeros();
+    let (sc0, sc1, w2, w3, w4, w5, w6, w7, w8, w9) = {
         let sc0 = crate::trig::sin_cos(q[4]);
         let sc1 = crate::trig::sin_cos(q[3]);
         let w2 = nu[0] * nu[1];
@@ -1619,10 +1935,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w6 = nu[1] * nu[1];
         let w7 = nu[2] * nu[3];
         let w8 = nu[2] * nu[2];
-        (sc0, sc1, w2, w3, w4, w5, w6, w7, w8)
-    };
-    let (w9, w10, w11, w12, w13, w14, w15, w16, w17) = {
         let w9 = w2 * sc1.1;
+        (sc0, sc1, w2, w3, w4, w5, w6, w7, w8, w9)
+    };
+    let (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19) = {
         let w10 = w2 * sc1.0;
         let w11 = w4 * sc1.1;
         let w12 = w4 * sc1.0;
@@ -1631,11 +1947,11 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w15 = w8 * sc1.1;
         let w16 = w8 * sc1.0;
         let w17 = nu[3] * nu[3];
-        (w9, w10, w11, w12, w13, w14, w15, w16, w17)
-    };
-    let (w18, w19, w20, w21, w22, w23, w24, w25, w26) = {
         let w18 = w17 * sc0.1;
         let w19 = w17 * sc0.0;
+        (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19)
+    };
+    let (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
         let w20 = w9 * sc0.1;
         let w21 = w9 * sc0.0;
         let w22 = w10 * sc0.1;
@@ -1643,57 +1959,54 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w24 = w11 * sc0.1;
         let w25 = w11 * sc0.0;
         let w26 = w12 * sc0.1;
-        (w18, w19, w20, w21, w22, w23, w24, w25, w26)
-    };
-    let (w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
         let w27 = w4 * sc0.1;
         let w28 = w27 * sc0.0;
         let w29 = w27 * sc0.1;
+        (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
+    };
+    let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39) = {
         let w30 = w12 * sc0.0;
         let w31 = w5 * sc1.1;
         let w32 = w31 * sc0.1;
         let w33 = w31 * sc0.0;
         let w34 = w5 * sc0.1;
         let w35 = w34 * sc1.0;
-        (w27, w28, w29, w30, w31, w32, w33, w34, w35)
-    };
-    let (w36, w37, w38, w39, w40, w41, w42, w43, w44) = {
         let w36 = w34 * sc0.0;
         let w37 = w34 * sc0.1;
         let w38 = w5 * sc1.0;
         let w39 = w38 * sc0.0;
+        (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39)
+    };
+    let (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49) = {
         let w40 = w13 * sc0.1;
         let w41 = w13 * sc0.0;
         let w42 = w14 * sc0.1;
         let w43 = w6 * sc0.1;
         let w44 = w43 * sc0.0;
-        (w36, w37, w38, w39, w40, w41, w42, w43, w44)
-    };
-    let (w45, w46, w47, w48, w49, w50, w51, w52, w53) = {
         let w45 = w43 * sc0.1;
         let w46 = w14 * sc0.0;
         let w47 = w7 * sc1.1;
         let w48 = w47 * sc0.1;
         let w49 = w47 * sc0.0;
+        (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49)
+    };
+    let (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w50 = w7 * sc0.1;
         let w51 = w50 * sc1.0;
         let w52 = w50 * sc0.0;
         let w53 = w50 * sc0.1;
-        (w45, w46, w47, w48, w49, w50, w51, w52, w53)
-    };
-    let (w54, w55, w56, w57, w58, w59, w60, w61, w62) = {
         let w54 = w7 * sc1.0;
         let w55 = w54 * sc0.0;
         let w56 = w15 * sc0.1;
         let w57 = w15 * sc0.0;
         let w58 = w16 * sc0.1;
         let w59 = w8 * sc0.1;
+        (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
+    };
+    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
         let w60 = w59 * sc0.0;
         let w61 = w59 * sc0.1;
         let w62 = w16 * sc0.0;
-        (w54, w55, w56, w57, w58, w59, w60, w61, w62)
-    };
-    let (w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
         let w63 = w18 * sc1.1;
         let w64 = w19 * sc1.1;
         let w65 = w18 * sc1.0;
@@ -1701,35 +2014,37 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w67 = k[3] * w10;
         let w68 = k[4] * w20;
         let w69 = k[5] * w9;
+        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
+    };
+    let (w70, w71, w72, w73, w74, w75, w76, w77, w78) = {
         let w70 = k[6] * w21;
         let w71 = k[10] * w5;
-        (w63, w64, w65, w66, w67, w68, w69, w70, w71)
-    };
-    let (w72, w73, w74, w75, w76, w77, w78) = {
         let w72 = k[10] * w7;
         let w73 = k[13] * w19;
         let w74 = k[14] * w18;
-        let w75 = k[52] * w36;
-        let w76 = k[52] * w52;
-        let w77 = k[53] * w37;
-        let w78 = k[53] * w53;
-        (w72, w73, w74, w75, w76, w77, w78)
+        let w75 = k[58] * w36;
+        let w76 = k[58] * w52;
+        let w77 = k[59] * w37;
+        let w78 = k[59] * w53;
+        out0[0] = w12 * k[53] - k[4] * w63 - k[29] - w2 * k[48] - w3 * k[16]
+            - w11 * k[50] - w24 * k[51] - w25 * k[52] - w35 * k[52] + w39 * k[51]
+            - w6 * k[44] - k[5] * w13 - k[4] * w40 - k[6] * w41 + k[3] * w14
+            - w51 * k[52] + w55 * k[51] - k[5] * w15 - k[4] * w56 - k[6] * w57
+            + k[3] * w16 - k[6] * w64;
+        (w70, w71, w72, w73, w74, w75, w76, w77, w78)
     };
-    let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    out0[0] = w12 * k[50] - k[4] * w63 - k[29] - w2 * k[46] - w3 * k[16] - w11 * k[47]
-        - w24 * k[48] - w25 * k[49] - w35 * k[49] + w39 * k[48] - w6 * k[44] - k[5] * w13
-        - k[4] * w40 - k[6] * w41 + k[3] * w14 - w51 * k[49] + w55 * k[48] - k[5] * w15
-        - k[4] * w56 - k[6] * w57 + k[3] * w16 - k[6] * w64;
-    out0[1] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67
-        + w3 * k[23] - k[30] - w75 + w2 * k[51] - w11 * k[39] - w26 * k[37] - w12 * k[36]
-        - w30 * k[38] + w32 * k[38] - w33 * k[37] + w6 * k[27] + w48 * k[38]
-        - w49 * k[37] - w15 * k[43] - w58 * k[41] - w16 * k[40] - w62 * k[42]
-        - w65 * k[41] - w66 * k[42];
-    out0[2] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67 - w75
-        + w13 * k[43] + w42 * k[41] + w14 * k[40] + w46 * k[42];
-    out0[3] = w22 * k[6] - w23 * k[4] + w4 * k[10] + w28 * k[52] - w29 * k[53]
-        + w6 * k[28] - w40 * k[42] + w41 * k[41] + k[11] * w44 - k[10] * w45 + w8 * k[28]
-        + k[11] * w60 - k[10] * w61 - sc0.1 * k[31] - sc0.0 * k[32];
+    {
+        out0[1] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67
+            + w3 * k[23] - k[30] - w75 + w2 * k[61] - w11 * k[39] - w26 * k[37]
+            - w12 * k[36] - w30 * k[38] + w32 * k[38] - w33 * k[37] + w6 * k[27]
+            + w48 * k[38] - w49 * k[37] - w15 * k[43] - w58 * k[41] - w16 * k[40]
+            - w62 * k[42] - w65 * k[41] - w66 * k[42];
+        out0[2] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67 - w75
+            + w13 * k[43] + w42 * k[41] + w14 * k[40] + w46 * k[42];
+        out0[3] = w22 * k[6] - w23 * k[4] + w4 * k[10] + w28 * k[58] - w29 * k[59]
+            + w6 * k[28] - w40 * k[42] + w41 * k[41] + k[11] * w44 - k[10] * w45
+            + w8 * k[28] + k[11] * w60 - k[10] * w61 - sc0.1 * k[31] - sc0.0 * k[32];
+    }
     out0
 }
 ///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
@@ -1759,7 +2074,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SVector<T, 5>,
 ) {
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10) = {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out1 = nalgebra::SVector::<T, 4>::zeros();
+    let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out3 = nalgebra::SVector::<T, 5>::zeros();
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
         let sc0 = crate::trig::sin_cos(q[3]);
         let sc1 = crate::trig::sin_cos(q[4]);
         let sc2 = crate::trig::sin_cos(q[2]);
@@ -1771,10 +2090,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w8 = nu[3] * nu[1];
         let w9 = nu[1] * sc2.1;
         let w10 = nu[1] * sc2.0;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10)
-    };
-    let (w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21) = {
         let w11 = nu[1] * nu[1];
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
+    };
+    let (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23) = {
         let w12 = nu[3] * nu[2];
         let w13 = nu[2] * nu[2];
         let w14 = sc1.1 * sc0.1;
@@ -1785,11 +2104,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w19 = sc1.0 * sc0.0;
         let w20 = w3 * sc0.1;
         let w21 = w3 * sc0.0;
-        (w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21)
-    };
-    let (w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32) = {
         let w22 = w7 * sc0.1;
         let w23 = w7 * sc0.0;
+        (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23)
+    };
+    let (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
         let w24 = w11 * sc0.1;
         let w25 = w11 * sc0.0;
         let w26 = w13 * sc0.1;
@@ -1799,12 +2118,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w30 = w28 * sc1.0;
         let w31 = w20 * sc1.1;
         let w32 = w20 * sc1.0;
-        (w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32)
-    };
-    let (w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43) = {
         let w33 = w21 * sc1.1;
         let w34 = w21 * sc1.0;
         let w35 = w22 * sc1.1;
+        (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35)
+    };
+    let (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47) = {
         let w36 = w22 * sc1.0;
         let w37 = w23 * sc1.1;
         let w38 = w7 * sc1.1;
@@ -1813,13 +2132,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w41 = w23 * sc1.0;
         let w42 = w8 * sc0.1;
         let w43 = w42 * sc1.1;
-        (w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43)
-    };
-    let (w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54) = {
         let w44 = w42 * sc1.0;
         let w45 = w8 * sc1.1;
         let w46 = w45 * sc0.0;
         let w47 = w45 * sc1.0;
+        (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
+    };
+    let (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w48 = w45 * sc1.1;
         let w49 = w8 * sc0.0;
         let w50 = w49 * sc1.0;
@@ -1827,37 +2146,34 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w52 = w24 * sc1.0;
         let w53 = w25 * sc1.1;
         let w54 = w11 * sc1.1;
-        (w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54)
-    };
-    let (w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65) = {
         let w55 = w54 * sc1.0;
         let w56 = w54 * sc1.1;
         let w57 = w25 * sc1.0;
         let w58 = w12 * sc0.1;
         let w59 = w58 * sc1.1;
+        (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
+    };
+    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
         let w60 = w58 * sc1.0;
         let w61 = w12 * sc1.1;
         let w62 = w61 * sc0.0;
         let w63 = w61 * sc1.0;
         let w64 = w61 * sc1.1;
         let w65 = w12 * sc0.0;
-        (w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65)
-    };
-    let (w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76) = {
         let w66 = w65 * sc1.0;
         let w67 = w26 * sc1.1;
         let w68 = w26 * sc1.0;
         let w69 = w27 * sc1.1;
         let w70 = w13 * sc1.1;
         let w71 = w70 * sc1.0;
+        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
+    };
+    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
         let w72 = w70 * sc1.1;
         let w73 = w27 * sc1.0;
         let w74 = w29 * sc0.1;
         let w75 = w30 * sc0.1;
         let w76 = w29 * sc0.0;
-        (w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76)
-    };
-    let (w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87) = {
         let w77 = w30 * sc0.0;
         let w78 = k[3] * w21;
         let w79 = k[3] * sc0.1;
@@ -1865,13 +2181,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w81 = k[4] * w15;
         let w82 = k[4] * w16;
         let w83 = k[5] * w20;
+        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
+    };
+    let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95) = {
         let w84 = k[5] * sc0.0;
         let w85 = k[6] * w32;
         let w86 = k[6] * w14;
         let w87 = k[6] * w19;
-        (w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87)
-    };
-    let (w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98) = {
         let w88 = k[10] * w8;
         let w89 = k[10] * w12;
         let w90 = k[10] * w17;
@@ -1880,76 +2196,78 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w93 = k[13] * sc1.1;
         let w94 = k[14] * w29;
         let w95 = k[14] * sc1.0;
+        (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95)
+    };
+    let (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, t0) = {
         let w96 = k[40] * sc0.1;
         let w97 = k[41] * w14;
         let w98 = k[41] * w19;
-        (w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98)
-    };
-    let (w99, w100, w101, w102, w103, w104, w105, t0, t1, t2, t3) = {
         let w99 = k[42] * w15;
         let w100 = k[42] * w16;
         let w101 = k[43] * sc0.0;
-        let w102 = k[52] * w47;
-        let w103 = k[52] * w63;
-        let w104 = k[53] * w48;
-        let w105 = k[53] * w64;
+        let w102 = k[58] * w47;
+        let w103 = k[58] * w63;
+        let w104 = k[59] * w48;
+        let w105 = k[59] * w64;
+        out0[(0, 0)] = k[8];
         let t0 = w82 + w87 + w79 + w84 + k[2];
+        (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, t0)
+    };
+    let (t1, t2, t3, t4) = {
+        out0[(1, 0)] = -t0;
         let t1 = w82 + w87 + w79 + w84;
+        out0[(2, 0)] = -t1;
         let t2 = w86 - w81;
+        out0[(3, 0)] = t2;
+        out0[(0, 1)] = -t0;
+        out0[(1, 1)] = w90 + w91 + k[35] + sc0.1 * k[36] + w14 * k[37] + k[38] * w15
+            - k[39] * sc0.0;
         let t3 = k[12] + w90 + w91 + w96 + w97 + w99 - w101;
-        (w99, w100, w101, w102, w103, w104, w105, t0, t1, t2, t3)
-    };
-    let (t4, t5) = {
+        out0[(2, 1)] = t3;
         let t4 = w95 + w100 - w93 - w98;
-        let t5 = w95 - w93;
-        (t4, t5)
+        out0[(3, 1)] = t4;
+        out0[(0, 2)] = -t1;
+        (t1, t2, t3, t4)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out0[(0, 0)] = k[8];
-    out0[(0, 1)] = -t0;
-    out0[(0, 2)] = -t1;
-    out0[(0, 3)] = t2;
-    out0[(1, 0)] = -t0;
-    out0[(1, 1)] = w90 + w91 + k[35] + sc0.1 * k[36] + w14 * k[37] + k[38] * w15
-        - k[39] * sc0.0;
-    out0[(1, 2)] = t3;
-    out0[(1, 3)] = t4;
-    out0[(2, 0)] = -t1;
-    out0[(2, 1)] = t3;
-    out0[(2, 2)] = k[12] + w90 + w91;
-    out0[(2, 3)] = t5;
-    out0[(3, 0)] = t2;
-    out0[(3, 1)] = t4;
-    out0[(3, 2)] = t5;
-    out0[(3, 3)] = k[15];
-    let mut out1 = nalgebra::SVector::<T, 4>::zeros();
-    out1[0] = w23 * k[50] - k[29] - w3 * k[46] - w6 * k[16] - w22 * k[47] - w35 * k[48]
-        - w36 * k[49] - w46 * k[49] + w50 * k[48] - w11 * k[44] - k[5] * w24 - k[4] * w51
-        - k[6] * w52 + k[3] * w25 - w62 * k[49] + w66 * k[48] - k[5] * w26 - k[4] * w67
-        - k[6] * w68 + k[3] * w27 - k[4] * w74 - k[6] * w75;
-    out1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78 - w102
-        - k[30] + w3 * k[51] + w6 * k[23] - w22 * k[39] - w37 * k[37] - w23 * k[36]
-        - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[27] + w59 * k[38]
-        - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40] - w73 * k[42]
-        - w76 * k[41] - w77 * k[42];
-    out1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78 - w102
-        + w24 * k[43] + w53 * k[41] + w25 * k[40] + w57 * k[42];
-    out1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[52] - w40 * k[53]
-        + w11 * k[28] - w51 * k[42] + w52 * k[41] + k[11] * w55 - k[10] * w56
-        + w13 * k[28] + k[11] * w71 - k[10] * w72 - k[31] * sc1.1 - k[32] * sc1.0;
-    let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out2[(0, 0)] = k[33];
-    out2[(0, 1)] = k[33];
-    out2[(1, 0)] = k[34];
-    out2[(1, 1)] = -k[34];
-    out2[(2, 2)] = T::one();
-    out2[(3, 3)] = T::one();
-    let mut out3 = nalgebra::SVector::<T, 5>::zeros();
-    out3[0] = w4 - nalgebra::convert::<f64, T>(0.001_f64) * w10;
-    out3[1] = w5 + nalgebra::convert::<f64, T>(0.001_f64) * w9;
-    out3[2] = nu[1];
-    out3[3] = nu[2];
-    out3[4] = nu[3];
+    let (t5,) = {
+        out0[(1, 2)] = t3;
+        out0[(2, 2)] = k[12] + w90 + w91;
+        let t5 = w95 - w93;
+        out0[(3, 2)] = t5;
+        out0[(0, 3)] = t2;
+        out0[(1, 3)] = t4;
+        out0[(2, 3)] = t5;
+        out0[(3, 3)] = k[15];
+        out1[0] = w23 * k[53] - k[29] - w3 * k[48] - w6 * k[16] - w22 * k[50]
+            - w35 * k[51] - w36 * k[52] - w46 * k[52] + w50 * k[51] - w11 * k[44]
+            - k[5] * w24 - k[4] * w51 - k[6] * w52 + k[3] * w25 - w62 * k[52]
+            + w66 * k[51] - k[5] * w26 - k[4] * w67 - k[6] * w68 + k[3] * w27
+            - k[4] * w74 - k[6] * w75;
+        out1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
+            - w102 - k[30] + w3 * k[61] + w6 * k[23] - w22 * k[39] - w37 * k[37]
+            - w23 * k[36] - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[27]
+            + w59 * k[38] - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40]
+            - w73 * k[42] - w76 * k[41] - w77 * k[42];
+        out1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
+            - w102 + w24 * k[43] + w53 * k[41] + w25 * k[40] + w57 * k[42];
+        out1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[58] - w40 * k[59]
+            + w11 * k[28] - w51 * k[42] + w52 * k[41] + k[11] * w55 - k[10] * w56
+            + w13 * k[28] + k[11] * w71 - k[10] * w72 - k[31] * sc1.1 - k[32] * sc1.0;
+        (t5,)
+    };
+    {
+        out2[(0, 0)] = k[33];
+        out2[(1, 0)] = k[34];
+        out2[(0, 1)] = k[33];
+        out2[(1, 1)] = -k[34];
+        out2[(2, 2)] = T::one();
+        out2[(3, 3)] = T::one();
+        out3[0] = w4 - nalgebra::convert::<f64, T>(0.001_f64) * w10;
+        out3[1] = w5 + nalgebra::convert::<f64, T>(0.001_f64) * w9;
+        out3[2] = nu[1];
+        out3[3] = nu[2];
+        out3[4] = nu[3];
+    }
     (out0, out1, out2, out3)
 }
 ///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 4 x 5, 4 x 4 and 5 x 5, with the
@@ -1982,7 +2300,10 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SMatrix<T, 5, 5>,
 ) {
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14) = {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 5>::zeros();
+    let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out2 = nalgebra::SMatrix::<T, 5, 5>::zeros();
+    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15) = {
         let sc0 = crate::trig::sin_cos(q[4]);
         let sc1 = crate::trig::sin_cos(q[2]);
         let sc2 = crate::trig::sin_cos(q[3]);
@@ -1998,10 +2319,27 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w12 = nu[1] * sc2.0;
         let w13 = nu[1] * nu[1];
         let w14 = nu[3] * nu[2];
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14)
-    };
-    let (w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
         let w15 = nu[2] * sc2.1;
+        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15)
+    };
+    let (
+        w16,
+        w17,
+        w18,
+        w19,
+        w20,
+        w21,
+        w22,
+        w23,
+        w24,
+        w25,
+        w26,
+        w27,
+        w28,
+        w29,
+        w30,
+        w31,
+    ) = {
         let w16 = nu[2] * sc2.0;
         let w17 = nu[2] * nu[2];
         let w18 = sc0.1 * nu[3];
@@ -2016,11 +2354,28 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w27 = sc0.1 * a[2];
         let w28 = a[2] * sc2.0;
         let w29 = sc0.0 * a[2];
-        (w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
-    };
-    let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44) = {
         let w30 = sc0.1 * a[3];
         let w31 = sc0.0 * a[3];
+        (w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31)
+    };
+    let (
+        w32,
+        w33,
+        w34,
+        w35,
+        w36,
+        w37,
+        w38,
+        w39,
+        w40,
+        w41,
+        w42,
+        w43,
+        w44,
+        w45,
+        w46,
+        w47,
+    ) = {
         let w32 = w10 * nu[0];
         let w33 = w12 * nu[0];
         let w34 = w4 * sc0.1;
@@ -2034,12 +2389,29 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w42 = w12 * sc0.1;
         let w43 = sc0.1 * nu[1];
         let w44 = w43 * sc0.0;
-        (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44)
-    };
-    let (w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
         let w45 = w43 * sc0.1;
         let w46 = w12 * sc0.0;
         let w47 = w10 * nu[1];
+        (w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
+    };
+    let (
+        w48,
+        w49,
+        w50,
+        w51,
+        w52,
+        w53,
+        w54,
+        w55,
+        w56,
+        w57,
+        w58,
+        w59,
+        w60,
+        w61,
+        w62,
+        w63,
+    ) = {
         let w48 = w12 * nu[1];
         let w49 = w15 * sc0.1;
         let w50 = w15 * sc0.0;
@@ -2052,13 +2424,30 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w57 = w16 * nu[2];
         let w58 = w18 * sc2.1;
         let w59 = w19 * sc2.1;
-        (w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
-    };
-    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74) = {
         let w60 = w18 * sc2.0;
         let w61 = w19 * sc0.1;
         let w62 = w18 * sc0.1;
         let w63 = w19 * sc2.0;
+        (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63)
+    };
+    let (
+        w64,
+        w65,
+        w66,
+        w67,
+        w68,
+        w69,
+        w70,
+        w71,
+        w72,
+        w73,
+        w74,
+        w75,
+        w76,
+        w77,
+        w78,
+        w79,
+    ) = {
         let w64 = w18 * nu[3];
         let w65 = w19 * nu[3];
         let w66 = w20 * sc0.1;
@@ -2070,14 +2459,31 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w72 = w24 * sc0.1;
         let w73 = w25 * sc0.1;
         let w74 = w23 * sc0.1;
-        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74)
-    };
-    let (w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89) = {
         let w75 = w25 * sc2.0;
         let w76 = w27 * sc2.1;
         let w77 = w29 * sc2.1;
         let w78 = w28 * sc0.1;
         let w79 = w29 * sc0.1;
+        (w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79)
+    };
+    let (
+        w80,
+        w81,
+        w82,
+        w83,
+        w84,
+        w85,
+        w86,
+        w87,
+        w88,
+        w89,
+        w90,
+        w91,
+        w92,
+        w93,
+        w94,
+        w95,
+    ) = {
         let w80 = w27 * sc0.1;
         let w81 = w29 * sc2.0;
         let w82 = w30 * sc2.1;
@@ -2088,15 +2494,15 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w87 = w41 * nu[0];
         let w88 = w42 * nu[0];
         let w89 = w46 * nu[0];
-        (w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89)
+        let w90 = w49 * nu[1];
+        let w91 = w50 * nu[1];
+        let w92 = w51 * nu[1];
+        let w93 = w53 * nu[1];
+        let w94 = w54 * nu[1];
+        let w95 = w55 * nu[1];
+        (w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95)
     };
     let (
-        w90,
-        w91,
-        w92,
-        w93,
-        w94,
-        w95,
         w96,
         w97,
         w98,
@@ -2106,13 +2512,14 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w102,
         w103,
         w104,
+        w105,
+        w106,
+        w107,
+        w108,
+        w109,
+        w110,
+        w111,
     ) = {
-        let w90 = w49 * nu[1];
-        let w91 = w50 * nu[1];
-        let w92 = w51 * nu[1];
-        let w93 = w53 * nu[1];
-        let w94 = w54 * nu[1];
-        let w95 = w55 * nu[1];
         let w96 = w58 * nu[1];
         let w97 = w59 * nu[1];
         let w98 = w60 * nu[1];
@@ -2122,16 +2529,33 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w102 = w40 * nu[1];
         let w103 = w41 * nu[1];
         let w104 = w42 * nu[1];
-        (w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104)
+        let w105 = w44 * nu[1];
+        let w106 = w45 * nu[1];
+        let w107 = w46 * nu[1];
+        let w108 = w58 * nu[2];
+        let w109 = w59 * nu[2];
+        let w110 = w60 * nu[2];
+        let w111 = w61 * nu[2];
+        (
+            w96,
+            w97,
+            w98,
+            w99,
+            w100,
+            w101,
+            w102,
+            w103,
+            w104,
+            w105,
+            w106,
+            w107,
+            w108,
+            w109,
+            w110,
+            w111,
+        )
     };
     let (
-        w105,
-        w106,
-        w107,
-        w108,
-        w109,
-        w110,
-        w111,
         w112,
         w113,
         w114,
@@ -2140,41 +2564,6 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w117,
         w118,
         w119,
-    ) = {
-        let w105 = w44 * nu[1];
-        let w106 = w45 * nu[1];
-        let w107 = w46 * nu[1];
-        let w108 = w58 * nu[2];
-        let w109 = w59 * nu[2];
-        let w110 = w60 * nu[2];
-        let w111 = w61 * nu[2];
-        let w112 = w62 * nu[2];
-        let w113 = w63 * nu[2];
-        let w114 = w49 * nu[2];
-        let w115 = w50 * nu[2];
-        let w116 = w51 * nu[2];
-        let w117 = w53 * nu[2];
-        let w118 = w54 * nu[2];
-        let w119 = w55 * nu[2];
-        (
-            w105,
-            w106,
-            w107,
-            w108,
-            w109,
-            w110,
-            w111,
-            w112,
-            w113,
-            w114,
-            w115,
-            w116,
-            w117,
-            w118,
-            w119,
-        )
-    };
-    let (
         w120,
         w121,
         w122,
@@ -2183,14 +2572,15 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w125,
         w126,
         w127,
-        w128,
-        w129,
-        w130,
-        w131,
-        w132,
-        w133,
-        w134,
     ) = {
+        let w112 = w62 * nu[2];
+        let w113 = w63 * nu[2];
+        let w114 = w49 * nu[2];
+        let w115 = w50 * nu[2];
+        let w116 = w51 * nu[2];
+        let w117 = w53 * nu[2];
+        let w118 = w54 * nu[2];
+        let w119 = w55 * nu[2];
         let w120 = w58 * nu[3];
         let w121 = w59 * nu[3];
         let w122 = w60 * nu[3];
@@ -2199,14 +2589,15 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w125 = k[3] * w6;
         let w126 = k[3] * w12;
         let w127 = k[3] * w21;
-        let w128 = k[4] * w87;
-        let w129 = k[4] * w88;
-        let w130 = k[4] * w34;
-        let w131 = k[4] * w40;
-        let w132 = k[4] * w66;
-        let w133 = k[4] * w69;
-        let w134 = k[5] * w33;
         (
+            w112,
+            w113,
+            w114,
+            w115,
+            w116,
+            w117,
+            w118,
+            w119,
             w120,
             w121,
             w122,
@@ -2215,16 +2606,16 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w125,
             w126,
             w127,
-            w128,
-            w129,
-            w130,
-            w131,
-            w132,
-            w133,
-            w134,
         )
     };
     let (
+        w128,
+        w129,
+        w130,
+        w131,
+        w132,
+        w133,
+        w134,
         w135,
         w136,
         w137,
@@ -2234,13 +2625,14 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w141,
         w142,
         w143,
-        w144,
-        w145,
-        w146,
-        w147,
-        w148,
-        w149,
     ) = {
+        let w128 = k[4] * w87;
+        let w129 = k[4] * w88;
+        let w130 = k[4] * w34;
+        let w131 = k[4] * w40;
+        let w132 = k[4] * w66;
+        let w133 = k[4] * w69;
+        let w134 = k[5] * w33;
         let w135 = k[5] * w4;
         let w136 = k[5] * w10;
         let w137 = k[5] * w20;
@@ -2250,13 +2642,14 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w141 = k[6] * w41;
         let w142 = k[6] * w67;
         let w143 = k[6] * w68;
-        let w144 = k[10] * nu[1];
-        let w145 = k[10] * nu[2];
-        let w146 = k[10] * nu[3];
-        let w147 = k[10] * a[1];
-        let w148 = k[10] * a[2];
-        let w149 = k[13] * w64;
         (
+            w128,
+            w129,
+            w130,
+            w131,
+            w132,
+            w133,
+            w134,
             w135,
             w136,
             w137,
@@ -2266,15 +2659,15 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w141,
             w142,
             w143,
-            w144,
-            w145,
-            w146,
-            w147,
-            w148,
-            w149,
         )
     };
     let (
+        w144,
+        w145,
+        w146,
+        w147,
+        w148,
+        w149,
         w150,
         w151,
         w152,
@@ -2285,12 +2678,13 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w157,
         w158,
         w159,
-        w160,
-        w161,
-        w162,
-        w163,
-        w164,
     ) = {
+        let w144 = k[10] * nu[1];
+        let w145 = k[10] * nu[2];
+        let w146 = k[10] * nu[3];
+        let w147 = k[10] * a[1];
+        let w148 = k[10] * a[2];
+        let w149 = k[13] * w64;
         let w150 = k[13] * w31;
         let w151 = k[14] * w65;
         let w152 = k[14] * w30;
@@ -2301,12 +2695,13 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w157 = k[37] * w51;
         let w158 = k[37] * w59;
         let w159 = k[38] * w40;
-        let w160 = k[38] * w46;
-        let w161 = k[38] * w55;
-        let w162 = k[38] * w58;
-        let w163 = k[39] * w10;
-        let w164 = k[39] * w15;
         (
+            w144,
+            w145,
+            w146,
+            w147,
+            w148,
+            w149,
             w150,
             w151,
             w152,
@@ -2317,14 +2712,14 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w157,
             w158,
             w159,
-            w160,
-            w161,
-            w162,
-            w163,
-            w164,
         )
     };
     let (
+        w160,
+        w161,
+        w162,
+        w163,
+        w164,
         w165,
         w166,
         w167,
@@ -2336,11 +2731,12 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w173,
         w174,
         w175,
-        w176,
-        w177,
-        w178,
-        w179,
     ) = {
+        let w160 = k[38] * w46;
+        let w161 = k[38] * w55;
+        let w162 = k[38] * w58;
+        let w163 = k[39] * w10;
+        let w164 = k[39] * w15;
         let w165 = k[41] * w102;
         let w166 = k[41] * w107;
         let w167 = k[41] * w71;
@@ -2349,14 +2745,15 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w170 = k[42] * w104;
         let w171 = k[42] * w70;
         let w172 = k[42] * w75;
-        let w173 = k[47] * w10;
-        let w174 = k[47] * w15;
-        let w175 = k[48] * w40;
-        let w176 = k[48] * w49;
-        let w177 = k[48] * w63;
-        let w178 = k[49] * w41;
-        let w179 = k[49] * w50;
+        let w173 = k[50] * w10;
+        let w174 = k[50] * w15;
+        let w175 = k[51] * w40;
         (
+            w160,
+            w161,
+            w162,
+            w163,
+            w164,
             w165,
             w166,
             w167,
@@ -2368,13 +2765,13 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w173,
             w174,
             w175,
-            w176,
-            w177,
-            w178,
-            w179,
         )
     };
     let (
+        w176,
+        w177,
+        w178,
+        w179,
         w180,
         w181,
         w182,
@@ -2387,26 +2784,28 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w189,
         w190,
         w191,
-        w192,
-        w193,
-        w194,
     ) = {
-        let w180 = k[49] * w60;
-        let w181 = k[50] * w12;
-        let w182 = k[50] * w16;
-        let w183 = k[52] * w8;
-        let w184 = k[52] * w44;
-        let w185 = k[52] * w14;
-        let w186 = k[52] * w53;
-        let w187 = k[52] * w61;
-        let w188 = k[52] * w73;
-        let w189 = k[52] * w79;
-        let w190 = k[53] * w45;
-        let w191 = k[53] * w54;
-        let w192 = k[53] * w62;
-        let w193 = k[53] * w74;
-        let w194 = k[53] * w80;
+        let w176 = k[51] * w49;
+        let w177 = k[51] * w63;
+        let w178 = k[52] * w41;
+        let w179 = k[52] * w50;
+        let w180 = k[52] * w60;
+        let w181 = k[53] * w12;
+        let w182 = k[53] * w16;
+        let w183 = k[58] * w8;
+        let w184 = k[58] * w44;
+        let w185 = k[58] * w14;
+        let w186 = k[58] * w53;
+        let w187 = k[58] * w61;
+        let w188 = k[58] * w73;
+        let w189 = k[58] * w79;
+        let w190 = k[59] * w45;
+        let w191 = k[59] * w54;
         (
+            w176,
+            w177,
+            w178,
+            w179,
             w180,
             w181,
             w182,
@@ -2419,79 +2818,83 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w189,
             w190,
             w191,
-            w192,
-            w193,
-            w194,
         )
     };
-    let (w195, w196, w197, w198, w199, w200, t0) = {
-        let w195 = k[54] * w99;
-        let w196 = k[54] * w111;
-        let w197 = k[55] * w100;
-        let w198 = k[55] * w112;
-        let w199 = k[60] * w18;
-        let w200 = k[61] * w19;
-        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        (w195, w196, w197, w198, w199, w200, t0)
+    let (w192, w193, w194, w195, w196, w197, w198, w199, w200) = {
+        let w192 = k[59] * w62;
+        let w193 = k[59] * w74;
+        let w194 = k[59] * w80;
+        let w195 = k[62] * w99;
+        let w196 = k[62] * w111;
+        let w197 = k[63] * w100;
+        let w198 = k[63] * w112;
+        let w199 = k[66] * w18;
+        let w200 = k[67] * w19;
+        out0[(0, 3)] = w38 * k[53] + w92 * k[51] + w39 * k[50] + w95 * k[52]
+            - w96 * k[52] + w97 * k[51] + k[3] * w47 + k[4] * w104 + k[5] * w48
+            + k[6] * w107 - w108 * k[52] + w109 * k[51] + k[3] * w56 + k[4] * w116
+            + k[5] * w57 + k[6] * w119 + k[4] * w122 + k[6] * w123 - k[5] * w22
+            - k[4] * w70 - k[6] * w71 + k[3] * w24 - k[5] * w26 - k[4] * w76 - k[6] * w77
+            + k[3] * w28 - k[6] * w84 + k[4] * w85;
+        out0[(1, 3)] = w127 - w134 - w142 - w129 - w137 - w124 - w139 - w132
+            - w91 * k[38] - w38 * k[36] - w90 * k[37] + w39 * k[39] - w98 * k[38]
+            + w101 * k[37] - w110 * k[38] + w113 * k[37] - w56 * k[40] - w114 * k[41]
+            - w115 * k[42] + k[43] * w57 - k[41] * w120 - k[42] * w121 - k[39] * w22
+            - k[37] * w72 - k[36] * w24 - k[38] * w75 - k[43] * w26 - k[41] * w78
+            - k[40] * w28 - k[42] * w81 + k[42] * w82 - k[41] * w83;
+        out0[(2, 3)] = w127 - w134 - w142 - w129 - w137 + w165 + w169 - w124 - w139
+            - w132 - w168 - w172 + w47 * k[40] - w48 * k[43] - k[43] * w22 - k[40] * w24;
+        out0[(3, 3)] = w133 + w138 - w128 - w143 + w170 + w171 - w166 - w167;
+        out0[(0, 4)] = w91 * k[51] - k[6] * w78 - k[6] * w83 - w90 * k[52] + w98 * k[51]
+            + w101 * k[52] - k[6] * w102 + k[4] * w103 + w110 * k[51] + w113 * k[52]
+            - k[6] * w114 + k[4] * w115 - k[6] * w120 + k[4] * w121 - k[6] * w72
+            + k[4] * w75 + k[4] * w81 - k[4] * w82;
+        out0[(1, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151
+            + w183 + w185 - w148 - w188 + w193 + w194 - w92 * k[38] + w95 * k[37]
+            - w96 * k[37] - w97 * k[38] - w195 - w197 - w108 * k[37] - w109 * k[38]
+            - w196 - w198 - w116 * k[42] + k[41] * w119 - k[42] * w122 + k[41] * w123
+            + k[38] * w70 - k[37] * w71 + k[42] * w76 - k[41] * w77 - w189 - k[41] * w84
+            - k[42] * w85;
+        out0[(2, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151
+            + w170 + w171 + w183 + w185 - w148 - w188 - w166 - w167 + w193 + w194 - w195
+            - w197 - w196 - w198 - w189;
+        (w192, w193, w194, w195, w196, w197, w198, w199, w200)
     };
-    let mut out0 = nalgebra::SMatrix::<T, 4, 5>::zeros();
-    out0[(0, 3)] = w38 * k[50] + w92 * k[48] + w39 * k[47] + w95 * k[49] - w96 * k[49]
-        + w97 * k[48] + k[3] * w47 + k[4] * w104 + k[5] * w48 + k[6] * w107
-        - w108 * k[49] + w109 * k[48] + k[3] * w56 + k[4] * w116 + k[5] * w57
-        + k[6] * w119 + k[4] * w122 + k[6] * w123 - k[5] * w22 - k[4] * w70 - k[6] * w71
-        + k[3] * w24 - k[5] * w26 - k[4] * w76 - k[6] * w77 + k[3] * w28 - k[6] * w84
-        + k[4] * w85;
-    out0[(0, 4)] = w91 * k[48] - w90 * k[49] + w98 * k[48] + w101 * k[49] - k[6] * w102
-        + k[4] * w103 + w110 * k[48] + w113 * k[49] - k[6] * w114 + k[4] * w115
-        - k[6] * w120 + k[4] * w121 - k[6] * w72 + k[4] * w75 - k[6] * w78 + k[4] * w81
-        - k[4] * w82 - k[6] * w83;
-    out0[(1, 3)] = w127 - w134 - w142 - w129 - w137 - w124 - w139 - w132 - w91 * k[38]
-        - w38 * k[36] - w90 * k[37] + w39 * k[39] - w98 * k[38] + w101 * k[37]
-        - w110 * k[38] + w113 * k[37] - w56 * k[40] - w114 * k[41] - w115 * k[42]
-        + k[43] * w57 - k[41] * w120 - k[42] * w121 - k[39] * w22 - k[37] * w72
-        - k[36] * w24 - k[38] * w75 - k[43] * w26 - k[41] * w78 - k[40] * w28
-        - k[42] * w81 + k[42] * w82 - k[41] * w83;
-    out0[(1, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151 + w183
-        + w185 - w148 - w188 + w193 + w194 - w92 * k[38] + w95 * k[37] - w96 * k[37]
-        - w97 * k[38] - w195 - w197 - w108 * k[37] - w109 * k[38] - w196 - w198
-        - w116 * k[42] + k[41] * w119 - k[42] * w122 + k[41] * w123 + k[38] * w70
-        - k[37] * w71 + k[42] * w76 - k[41] * w77 - w189 - k[41] * w84 - k[42] * w85;
-    out0[(2, 3)] = w127 - w134 - w142 - w129 - w137 + w165 + w169 - w124 - w139 - w132
-        - w168 - w172 + w47 * k[40] - w48 * k[43] - k[43] * w22 - k[40] * w24;
-    out0[(2, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151 + w170
-        + w171 + w183 + w185 - w148 - w188 - w166 - w167 + w193 + w194 - w195 - w197
-        - w196 - w198 - w189;
-    out0[(3, 3)] = w133 + w138 - w128 - w143 + w170 + w171 - w166 - w167;
-    out0[(3, 4)] = w165 - w142 - w129 + w169 - w139 - w132 - w168 - w172 - w7 * k[52]
-        + w93 * k[54] + w94 * k[55] - k[11] * w13 + w105 * k[53] + w106 * k[52]
-        - k[11] * w17 + w117 * k[53] + k[52] * w118 + k[14] * w23 + k[13] * w25
-        + k[14] * w27 + k[13] * w29 - k[32] * sc0.1 + k[31] * sc0.0;
-    let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    out1[(0, 0)] = -(nu[0] * k[56] + nu[1] * k[46]);
-    out1[(0, 1)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
-        - nu[0] * k[46] - nu[1] * k[57] - w178;
-    out1[(0, 2)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173 - w178;
-    out1[(0, 3)] = w46 * k[48] - w42 * k[49] - w51 * k[49] + w55 * k[48] - k[48] * w58
-        - k[49] * w59;
-    out1[(1, 0)] = w131 + w136 + w141 - w126 + nu[0] * k[58] + nu[1] * k[51];
-    out1[(1, 1)] = w130 + w135 + w140 - w125 + w162 - w146 - w154 - w158 - w164 - w187
-        - w157 - w161 + w192 + nu[0] * k[51] + nu[1] * k[59];
-    out1[(1, 2)] = w162 - w153 - w156 - w146 - w154 - w158 - w163 - w164 - w160 - w187
-        - w157 - w161 + w192;
-    out1[(1, 3)] = w159 - w155 - w184 - w186 - w144 - w145 + w190 + w191 + w199 + w200
-        + w49 * k[38] - w50 * k[37] - k[37] * w60 - k[38] * w63;
-    out1[(2, 0)] = w131 + w136 + w141 - w126;
-    out1[(2, 1)] = w130 + w135 + w140 + w153 + w156 - w125 + w160 + w163 - w146 - w187
-        + w192;
-    out1[(2, 2)] = w192 - w146 - w187;
-    out1[(2, 3)] = w190 - w184 - w186 - w144 - w145 + w191 + w199 + w200;
-    out1[(3, 0)] = k[6] * w42 - k[4] * w46;
-    out1[(3, 1)] = w144 + w145 + w155 + w184 + w186 - w159 + w36 * k[6] - w37 * k[4]
-        - w190 - w191;
-    out1[(3, 2)] = w144 + w145 + w184 + w186 - w190 - w191;
-    let mut out2 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    out2[(0, 2)] = -(w5 + t0 * w9);
-    out2[(1, 2)] = w3 - t0 * w11;
+    {
+        out0[(3, 4)] = w165 - w142 - w129 + w169 - w139 - w132 - w168 - w172 - w7 * k[58]
+            + w93 * k[62] + w94 * k[63] - k[11] * w13 + w105 * k[59] + w106 * k[58]
+            - k[11] * w17 + w117 * k[59] + w118 * k[58] + k[14] * w23 + k[13] * w25
+            + k[14] * w27 + k[13] * w29 - k[32] * sc0.1 + k[31] * sc0.0;
+        out1[(0, 0)] = -(nu[0] * k[46] + nu[1] * k[48]);
+        out1[(1, 0)] = w131 + w136 + w141 - w126 + nu[0] * k[55] + nu[1] * k[61];
+        out1[(2, 0)] = w131 + w136 + w141 - w126;
+        out1[(3, 0)] = k[6] * w42 - k[4] * w46;
+        out1[(0, 1)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
+            - nu[0] * k[48] - nu[1] * k[64] - w178;
+        out1[(1, 1)] = w130 + w135 + w140 - w125 + w162 - w146 - w154 - w158 - w164
+            - w187 - w157 - w161 + w192 + nu[0] * k[61] + nu[1] * k[65];
+        out1[(2, 1)] = w130 + w135 + w140 + w153 + w156 - w125 + w160 + w163 - w146
+            - w187 + w192;
+        out1[(3, 1)] = w144 + w145 + w155 + w184 + w186 - w159 + w36 * k[6] - w37 * k[4]
+            - w190 - w191;
+        out1[(0, 2)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
+            - w178;
+        out1[(1, 2)] = w162 - w153 - w156 - w146 - w154 - w158 - w163 - w164 - w160
+            - w187 - w157 - w161 + w192;
+        out1[(2, 2)] = w192 - w146 - w187;
+        out1[(3, 2)] = w144 + w145 + w184 + w186 - w190 - w191;
+        out1[(0, 3)] = w46 * k[51] - w42 * k[52] - w51 * k[52] + w55 * k[51]
+            - w58 * k[51] - w59 * k[52];
+        out1[(1, 3)] = w159 - w155 - w184 - w186 - w144 - w145 + w190 + w191 + w199
+            + w200 + w49 * k[38] - w50 * k[37] - k[37] * w60 - k[38] * w63;
+        out1[(2, 3)] = w190 - w184 - w186 - w144 - w145 + w191 + w199 + w200;
+    }
+    let (t0,) = {
+        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+        out2[(0, 2)] = -(w5 + t0 * w9);
+        out2[(1, 2)] = w3 - t0 * w11;
+        (t0,)
+    };
     (out0, out1, out2)
 }
 ///  The parameter polynomials K_i(p) that functions written as sums of K_i times a state
@@ -2512,249 +2915,301 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 62> {
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9) = {
-        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t4 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t5 = p.m_base_link * p.cx_base_link;
-        let t6 = p.m_base_link * p.cy_base_link;
-        let t7 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        let t8 = p.m_base_link * p.cx_base_link * p.cx_base_link;
-        let t9 = p.m_wheel_r * p.cx_wheel_r;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9)
+) -> nalgebra::SVector<T, 68> {
+    let mut out0 = nalgebra::SVector::<T, 68>::zeros();
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12) = {
+        out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
+        let t0 = p.cx_wheel_r * p.cx_wheel_r;
+        let t1 = T::one() / (p.r * p.r);
+        let t2 = p.m_wheel_r * t0 * t1;
+        let t3 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t4 = T::one() / p.r;
+        let t5 = t3 * p.m_wheel_r * p.cz_wheel_r * t4;
+        let t6 = p.cz_wheel_r * p.cz_wheel_r;
+        let t7 = p.m_wheel_r * t6 * t1;
+        let t8 = p.iyy_wheel_r * t1;
+        let t9 = p.cx_wheel_l * p.cx_wheel_l;
+        let t10 = p.m_wheel_l * t9 * t1;
+        let t11 = t3 * p.m_wheel_l * p.cz_wheel_l * t4;
+        let t12 = p.cz_wheel_l * p.cz_wheel_l;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12)
     };
-    let (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
-        let t10 = p.m_wheel_r * p.cy_wheel_r;
-        let t11 = p.cz_wheel_r * p.cz_wheel_r;
-        let t12 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
-        let t13 = p.cx_wheel_r * p.cx_wheel_r;
-        let t14 = p.m_wheel_r * t13;
-        let t15 = p.m_wheel_l * p.cx_wheel_l;
-        let t16 = p.m_wheel_l * p.cy_wheel_l;
-        let t17 = p.cz_wheel_l * p.cz_wheel_l;
-        let t18 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
-        let t19 = p.cx_wheel_l * p.cx_wheel_l;
-        (t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
+    let (t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25) = {
+        let t13 = p.m_wheel_l * t12 * t1;
+        let t14 = p.iyy_wheel_l * t1;
+        out0[1] = t2 + t5 + t7 + t8 + t10 + t11 + t13 + t14;
+        let t15 = p.m_base_link * p.cy_base_link;
+        let t16 = p.m_wheel_r * p.cy_wheel_r;
+        let t17 = p.m_wheel_l * p.cy_wheel_l;
+        let t18 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t19 = t18 * p.m_wheel_l;
+        let t20 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t21 = t20 * p.m_wheel_r;
+        let t22 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t23 = t22 * p.m_wheel_r * p.cz_wheel_r * t4;
+        let t24 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t25 = t24 * p.m_wheel_l * p.cz_wheel_l * t4;
+        (t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25)
     };
-    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
-        let t20 = p.m_wheel_l * t19;
-        let t21 = p.m_link1 * p.cy_link1 * p.cy_link1;
-        let t22 = p.m_link1 * p.cx_link1 * p.cx_link1;
-        let t23 = p.cz_link2 * p.cz_link2;
-        let t24 = p.m_link2 * t23;
-        let t25 = p.m_link2 * p.cy_link2 * p.cy_link2;
-        let t26 = p.cx_link2 * p.cx_link2;
-        let t27 = p.m_link2 * t26;
-        let t28 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t29 = nalgebra::convert::<f64, T>(2.0_f64);
-        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    let (t26, t27, t28, t29, t30, t31, t32) = {
+        out0[2] = t15 + t16 + t17 + t19 - t21 - t20 * p.m_wheel_r * t0 * t1
+            + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t4 - t23
+            - t20 * p.m_wheel_r * t6 * t1 - t20 * p.iyy_wheel_r * t1 - p.iyz_wheel_r * t4
+            + t18 * p.m_wheel_l * t9 * t1
+            + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t4 + t25
+            + t18 * p.m_wheel_l * t12 * t1 + t18 * p.iyy_wheel_l * t1
+            - p.iyz_wheel_l * t4;
+        out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
+        out0[4] = p.m_link2 * p.cx_link2;
+        out0[5] = p.m_link1 * p.cx_link1;
+        out0[6] = p.m_link2 * p.cz_link2;
+        let t26 = p.m_base_link * p.cx_base_link;
+        let t27 = p.m_wheel_r * p.cx_wheel_r;
+        let t28 = p.m_wheel_l * p.cx_wheel_l;
+        let t29 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t30 = t29 * p.m_wheel_l;
+        let t31 = t29 * p.m_wheel_r;
+        out0[7] = t26 + t27 + t28 - t30 - t31;
+        out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t2
+            + t5 + t7 + t8 + t10 + t11 + t13 + t14;
+        let t32 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        (t26, t27, t28, t29, t30, t31, t32)
     };
-    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
-        let t30 = t0 * p.m_wheel_l;
-        let t31 = t2 * p.m_wheel_l;
-        let t32 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t33 = t32 * p.m_wheel_l * p.cy_wheel_l;
-        let t34 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t35 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t36 = nalgebra::convert::<f64, T>(1e-6_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
-        let t38 = t0 * p.m_wheel_r;
-        let t39 = t1 * p.m_wheel_r;
-        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
+    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46) = {
+        let t33 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t34 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
+        let t35 = p.m_wheel_r * t0;
+        let t36 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
+        let t37 = p.m_wheel_l * t9;
+        let t38 = p.m_link1 * p.cy_link1 * p.cy_link1;
+        let t39 = p.m_link1 * p.cx_link1 * p.cx_link1;
+        let t40 = p.cz_link2 * p.cz_link2;
+        let t41 = p.m_link2 * t40;
+        let t42 = p.m_link2 * p.cy_link2 * p.cy_link2;
+        let t43 = t24 * p.m_wheel_l * p.cy_wheel_l;
+        let t44 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
+        let t46 = t22 * p.m_wheel_r * p.cy_wheel_r;
+        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46)
     };
-    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
-        let t40 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t41 = t40 * p.m_wheel_r * p.cy_wheel_r;
-        let t42 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t43 = T::one() / p.r;
-        let t44 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t45 = p.m_wheel_r * p.cz_wheel_r * t43;
-        let t46 = p.m_wheel_l * p.cz_wheel_l * t43;
-        let t47 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t48 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t49 = T::one() / (p.r * p.r);
-        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
+    let (t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60) = {
+        let t47 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t48 = t47 * p.m_wheel_r * t0 * t1;
+        let t49 = t22 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t4;
+        let t50 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t51 = t50 * p.m_wheel_r * p.cz_wheel_r * t4;
+        let t52 = t47 * p.m_wheel_r * t6 * t1;
+        let t53 = t47 * p.iyy_wheel_r * t1;
+        let t54 = t24 * p.iyz_wheel_r * t4;
+        let t55 = t47 * p.m_wheel_l * t9 * t1;
+        let t56 = t24 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t4;
+        let t57 = t50 * p.m_wheel_l * p.cz_wheel_l * t4;
+        let t58 = t47 * p.m_wheel_l * t12 * t1;
+        let t59 = t47 * p.iyy_wheel_l * t1;
+        let t60 = t22 * p.iyz_wheel_l * t4;
+        (t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60)
     };
-    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t50 = t3 * p.m_base_link;
-        let t51 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t52 = t51 * p.m_wheel_r * p.cx_wheel_r * t49;
-        let t53 = t51 * p.m_wheel_l * p.cx_wheel_l * t49;
-        let t54 = p.m_wheel_r * t13 * t49;
-        let t55 = t4 * p.m_wheel_r * p.cz_wheel_r * t43;
-        let t56 = p.m_wheel_r * t11 * t49;
-        let t57 = p.iyy_wheel_r * t49;
-        let t58 = p.m_wheel_l * t19 * t49;
-        let t59 = t4 * p.m_wheel_l * p.cz_wheel_l * t43;
-        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    let (t61, t62, t63, t64, t65) = {
+        out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
+            + p.ixx_link2 + t32 + t33 + t34 + t35 + t36 + t37 + t38 + t39 + t41 + t42
+            + t43 - t44 * p.m_wheel_l * p.cx_wheel_l + t45 * p.m_wheel_l - t46
+            - t44 * p.m_wheel_r * p.cx_wheel_r + t45 * p.m_wheel_r + t48 - t49 + t51
+            + t52 + t53 + t54 + t55 + t56 + t57 + t58 + t59 - t60;
+        let t61 = nalgebra::convert::<f64, T>(2.0_f64);
+        out0[10] = t3 * p.m_link2 * p.cx_link2 * p.cz_link2 - t61 * p.ixz_link2;
+        let t62 = p.cx_link2 * p.cx_link2;
+        let t63 = p.m_link2 * t62;
+        out0[11] = p.izz_link2 + t63 - p.m_link2 * t40 - p.ixx_link2;
+        out0[12] = p.izz_link1 + p.ixx_link2 + t38 + t39 + t41 + t42;
+        out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
+        out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
+        out0[15] = p.iyy_link2 + t41 + t63;
+        out0[16] = p.m_wheel_r * p.cx_wheel_r * t1 + p.m_wheel_l * p.cx_wheel_l * t1;
+        out0[17] = t18 * p.m_wheel_r * p.cx_wheel_r * t1
+            - t20 * p.m_wheel_l * p.cx_wheel_l * t1;
+        let t64 = p.m_wheel_r * p.cz_wheel_r * t4;
+        let t65 = p.m_wheel_l * p.cz_wheel_l * t4;
+        (t61, t62, t63, t64, t65)
     };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = p.m_wheel_l * t17 * t49;
-        let t61 = p.iyy_wheel_l * t49;
-        let t62 = t34 * p.m_wheel_r * t13 * t49;
-        let t63 = t40 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43;
-        let t64 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t65 = t64 * p.m_wheel_r * p.cz_wheel_r * t43;
-        let t66 = t34 * p.m_wheel_r * t11 * t49;
-        let t67 = t34 * p.iyy_wheel_r * t49;
-        let t68 = t32 * p.iyz_wheel_r * t43;
-        let t69 = t34 * p.m_wheel_l * t19 * t49;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+    let (t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
+        out0[18] = t64 + t65;
+        let t66 = nalgebra::convert::<f64, T>(0.5_f64);
+        out0[19] = t66 * p.m_wheel_r * p.cz_wheel_r * t4
+            + t66 * p.m_wheel_l * p.cz_wheel_l * t4;
+        let t67 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4;
+        let t68 = t47 * p.m_wheel_r * p.cx_wheel_r * t1;
+        let t69 = t29 * p.m_wheel_r * p.cz_wheel_r * t4;
+        let t70 = p.ixz_wheel_r * t4;
+        let t71 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4;
+        let t72 = t47 * p.m_wheel_l * p.cx_wheel_l * t1;
+        let t73 = t29 * p.m_wheel_l * p.cz_wheel_l * t4;
+        let t74 = p.ixz_wheel_l * t4;
+        out0[20] = t26 + t27 + t28 - t30 - t31 + t67 + t68 - t69 - t70 + t71 + t72 - t73
+            - t74;
+        out0[21] = t15 + t16 + t17 + t19 - t21
+            - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
+                * p.cz_wheel_r * t4
+            + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
+                * p.cz_wheel_l * t4;
+        out0[22] = t64 + t65 + t2 + t7 + t8 + t10 + t13 + t14;
+        (t66, t67, t68, t69, t70, t71, t72, t73, t74)
     };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        let t70 = t32 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43;
-        let t71 = t64 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t72 = t34 * p.m_wheel_l * t17 * t49;
-        let t73 = t34 * p.iyy_wheel_l * t49;
-        let t74 = t40 * p.iyz_wheel_l * t43;
-        let t75 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43;
-        let t76 = t34 * p.m_wheel_r * p.cx_wheel_r * t49;
-        let t77 = t0 * p.m_wheel_r * p.cz_wheel_r * t43;
-        let t78 = p.ixz_wheel_r * t43;
-        let t79 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43;
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86) = {
+        out0[23] = t18 * p.m_wheel_l * p.cx_wheel_l * t1
+            - t20 * p.m_wheel_r * p.cx_wheel_r * t1
+            + p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1 - p.ixy_wheel_r * t1
+            + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1 - p.ixy_wheel_l * t1;
+        let t75 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t76 = t75 * p.m_wheel_r * p.cx_wheel_r * t1;
+        let t77 = t75 * p.m_wheel_l * p.cx_wheel_l * t1;
+        let t78 = t18 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1;
+        let t79 = t20 * p.ixy_wheel_r * t1;
+        let t80 = t20 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1;
+        let t81 = t18 * p.ixy_wheel_l * t1;
+        out0[24] = t67 - t76 - t77 - t69 - t70 + t71 - t73 - t74 + t78 - t79 - t80 + t81;
+        let t82 = p.iyz_wheel_r * t4;
+        let t83 = p.iyz_wheel_l * t4;
+        let t84 = t18 * p.m_wheel_r * t0 * t1;
+        let t85 = p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t4;
+        let t86 = t18 * p.m_wheel_r * t6 * t1;
+        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        let t80 = t34 * p.m_wheel_l * p.cx_wheel_l * t49;
-        let t81 = t0 * p.m_wheel_l * p.cz_wheel_l * t43;
-        let t82 = p.ixz_wheel_l * t43;
-        let t83 = t2 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49;
-        let t84 = t1 * p.ixy_wheel_r * t49;
-        let t85 = t1 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49;
-        let t86 = t2 * p.ixy_wheel_l * t49;
-        let t87 = t3 * p.m_link1;
-        let t88 = t3 * p.m_link2;
-        let t89 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+    let (t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97) = {
+        let t87 = t18 * p.iyy_wheel_r * t1;
+        let t88 = t20 * p.m_wheel_l * t9 * t1;
+        let t89 = p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t4;
+        let t90 = t20 * p.m_wheel_l * t12 * t1;
+        let t91 = t20 * p.iyy_wheel_l * t1;
+        out0[25] = t82 + t83 + t84 - t85
+            + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t4
+            + t86 + t87 - t88 - t89
+            - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t4
+            - t90 - t91;
+        out0[26] = t78 - t76 - t77 - t79 - t80 + t81;
+        let t92 = t47 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1;
+        let t93 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
+            * p.cx_wheel_r * t1;
+        let t94 = t75 * p.ixy_wheel_r * t1;
+        let t95 = t47 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1;
+        let t96 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
+            * p.cx_wheel_l * t1;
+        let t97 = t75 * p.ixy_wheel_l * t1;
+        out0[27] = t92 - t93 - t94 + t95 + t96 - t97;
+        (t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97)
     };
-    let mut out0 = nalgebra::SVector::<T, 62>::zeros();
-    out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
-    out0[1] = t54 + t55 + t56 + t57 + t58 + t59 + t60 + t61;
-    out0[2] = t6 + t10 + t16 + t31 - t39 - t1 * p.m_wheel_r * t13 * t49
-        + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43
-        - t40 * p.m_wheel_r * p.cz_wheel_r * t43 - t1 * p.m_wheel_r * t11 * t49
-        - t1 * p.iyy_wheel_r * t49 - p.iyz_wheel_r * t43 + t2 * p.m_wheel_l * t19 * t49
-        + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
-        + t32 * p.m_wheel_l * p.cz_wheel_l * t43 + t2 * p.m_wheel_l * t17 * t49
-        + t2 * p.iyy_wheel_l * t49 - p.iyz_wheel_l * t43;
-    out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
-    out0[4] = p.m_link2 * p.cx_link2;
-    out0[5] = p.m_link1 * p.cx_link1;
-    out0[6] = p.m_link2 * p.cz_link2;
-    out0[7] = t5 + t9 + t15 - t30 - t38;
-    out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t54
-        + t55 + t56 + t57 + t58 + t59 + t60 + t61;
-    out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1 + p.ixx_link2
-        + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t33
-        - t35 * p.m_wheel_l * p.cx_wheel_l + t37 * p.m_wheel_l - t41
-        - t35 * p.m_wheel_r * p.cx_wheel_r + t37 * p.m_wheel_r + t62 - t63 + t65 + t66
-        + t67 + t68 + t69 + t70 + t71 + t72 + t73 - t74;
-    out0[10] = t4 * p.m_link2 * p.cx_link2 * p.cz_link2 - t29 * p.ixz_link2;
-    out0[11] = p.izz_link2 + t27 - p.m_link2 * t23 - p.ixx_link2;
-    out0[12] = p.izz_link1 + p.ixx_link2 + t21 + t22 + t24 + t25;
-    out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
-    out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
-    out0[15] = p.iyy_link2 + t24 + t27;
-    out0[16] = p.m_wheel_r * p.cx_wheel_r * t49 + p.m_wheel_l * p.cx_wheel_l * t49;
-    out0[17] = t2 * p.m_wheel_r * p.cx_wheel_r * t49
-        - t1 * p.m_wheel_l * p.cx_wheel_l * t49;
-    out0[18] = t45 + t46;
-    out0[19] = t28 * p.m_wheel_r * p.cz_wheel_r * t43
-        + t28 * p.m_wheel_l * p.cz_wheel_l * t43;
-    out0[20] = t5 + t9 + t15 - t30 - t38 + t75 + t76 - t77 - t78 + t79 + t80 - t81 - t82;
-    out0[21] = t6 + t10 + t16 + t31 - t39
-        - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
-            * p.cz_wheel_r * t43
-        + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
-            * p.cz_wheel_l * t43;
-    out0[22] = t45 + t46 + t54 + t56 + t57 + t58 + t60 + t61;
-    out0[23] = t2 * p.m_wheel_l * p.cx_wheel_l * t49
-        - t1 * p.m_wheel_r * p.cx_wheel_r * t49
-        + p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49 - p.ixy_wheel_r * t49
-        + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49 - p.ixy_wheel_l * t49;
-    out0[24] = t75 - t52 - t53 - t77 - t78 + t79 - t81 - t82 + t83 - t84 - t85 + t86;
-    out0[25] = p.iyz_wheel_r * t43 + p.iyz_wheel_l * t43 + t2 * p.m_wheel_r * t13 * t49
-        - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t43
-        + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t43
-        + t2 * p.m_wheel_r * t11 * t49 + t2 * p.iyy_wheel_r * t49
-        - t1 * p.m_wheel_l * t19 * t49 - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t43
-        - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t43
-        - t1 * p.m_wheel_l * t17 * t49 - t1 * p.iyy_wheel_l * t49;
-    out0[26] = t83 - t52 - t53 - t84 - t85 + t86;
-    out0[27] = t34 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49
-        - nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
-            * p.cx_wheel_r * t49 - t51 * p.ixy_wheel_r * t49
-        + t34 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49
-        + nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
-            * p.cx_wheel_l * t49 - t51 * p.ixy_wheel_l * t49;
-    out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
-    out0[29] = t42 * p.m_wheel_r * p.cx_wheel_r * t43
-        + t42 * p.m_wheel_l * p.cx_wheel_l * t43;
-    out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
-        * t43
-        - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t43;
-    out0[31] = t42 * p.m_link2 * p.cx_link2;
-    out0[32] = t42 * p.m_link2 * p.cz_link2;
-    out0[33] = t43;
-    out0[34] = t2 * t43;
-    out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-        + p.ixx_link2 + t7 + t8 + t12 + t14 + t18 + t20 + t21 + t22 + t24 + t25 + t33
-        + t34 * p.m_wheel_l - t41 + t34 * p.m_wheel_r + t62 - t63 + t65 + t66 + t67 + t68
-        + t69 + t70 + t71 + t72 + t73 - t74 + t36 * p.m_base_link
-        + t47 * p.m_base_link * p.cx_base_link + t36 * p.m_link1 + t36 * p.m_link2;
-    out0[36] = t47 * p.m_link1 * p.cx_link1;
-    out0[37] = t47 * p.m_link2 * p.cx_link2;
-    out0[38] = t47 * p.m_link2 * p.cz_link2;
-    out0[39] = t47 * p.m_link1 * p.cy_link1 + t47 * p.m_link2 * p.cy_link2;
-    out0[40] = t3 * p.m_link1 * p.cx_link1;
-    out0[41] = t3 * p.m_link2 * p.cx_link2;
-    out0[42] = t3 * p.m_link2 * p.cz_link2;
-    out0[43] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
-    out0[44] = t5 + t9 + t15 + t50 + t75 + t76 - t78 + t79 + t80 - t82 + t87 + t88;
-    out0[45] = t5 + t9 + t15 + t50 - t52 - t53 + t75 - t78 + t79 - t82 + t83 - t84 - t85
-        + t86 + t87 + t88;
-    out0[46] = t32 * p.m_wheel_r * p.cx_wheel_r * t49
-        - t40 * p.m_wheel_l * p.cx_wheel_l * t49;
-    out0[47] = t4 * p.m_link1 * p.cx_link1;
-    out0[48] = t4 * p.m_link2 * p.cx_link2;
-    out0[49] = t4 * p.m_link2 * p.cz_link2;
-    out0[50] = t4 * p.m_link1 * p.cy_link1 + t4 * p.m_link2 * p.cy_link2;
-    out0[51] = t5 + t9 + t15 + t50 + t75 - t78 + t79 - t82 + t87 + t88
-        + t32 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49
-        - t89 * p.m_wheel_r * p.cx_wheel_r * t49 - t40 * p.ixy_wheel_r * t49
-        - t40 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49
-        - t89 * p.m_wheel_l * p.cx_wheel_l * t49 + t32 * p.ixy_wheel_l * t49;
-    out0[52] = t4 * p.m_link2 * t26 - t29 * p.m_link2 * t23 - t29 * p.ixx_link2
-        + t4 * p.izz_link2;
-    out0[53] = t48 * p.m_link2 * p.cx_link2 * p.cz_link2 - t44 * p.ixz_link2;
-    out0[54] = nalgebra::convert::<f64, T>(8.0_f64) * p.m_link2 * p.cx_link2 * p.cz_link2
-        - nalgebra::convert::<f64, T>(8.0_f64) * p.ixz_link2;
-    out0[55] = t48 * p.m_link2 * t26 - t44 * p.m_link2 * t23 - t44 * p.ixx_link2
-        + t48 * p.izz_link2;
-    out0[56] = t4 * p.m_wheel_r * p.cx_wheel_r * t49
-        + t4 * p.m_wheel_l * p.cx_wheel_l * t49;
-    out0[57] = t47 * p.m_base_link + t4 * p.m_base_link * p.cx_base_link
-        + t4 * p.m_wheel_r * p.cx_wheel_r
-        + t4 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t43
-        + t64 * p.m_wheel_r * p.cx_wheel_r * t49 - t29 * p.ixz_wheel_r * t43
-        + t4 * p.m_wheel_l * p.cx_wheel_l
-        + t4 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t43
-        + t64 * p.m_wheel_l * p.cx_wheel_l * t49 - t29 * p.ixz_wheel_l * t43
-        + t47 * p.m_link1 + t47 * p.m_link2;
-    out0[58] = t4 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49
-        - t40 * p.m_wheel_r * p.cx_wheel_r * t49 - t29 * p.ixy_wheel_r * t49
-        + t4 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49
-        + t32 * p.m_wheel_l * p.cx_wheel_l * t49 - t29 * p.ixy_wheel_l * t49;
-    out0[59] = t64 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t49
-        - nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_r
-            * p.cx_wheel_r * t49 - t89 * p.ixy_wheel_r * t49
-        + t64 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t49
-        + nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_l
-            * p.cx_wheel_l * t49 - t89 * p.ixy_wheel_l * t49;
-    out0[60] = t4 * p.m_link2 * p.cx_link2 * p.cy_link2 - t29 * p.ixy_link2;
-    out0[61] = t4 * p.m_link2 * p.cy_link2 * p.cz_link2 - t29 * p.iyz_link2;
+    let (t98, t99, t100) = {
+        out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
+        let t98 = nalgebra::convert::<f64, T>(9.81_f64);
+        out0[29] = t98 * p.m_wheel_r * p.cx_wheel_r * t4
+            + t98 * p.m_wheel_l * p.cx_wheel_l * t4;
+        out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
+            * t4
+            - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t4;
+        out0[31] = t98 * p.m_link2 * p.cx_link2;
+        out0[32] = t98 * p.m_link2 * p.cz_link2;
+        out0[33] = t4;
+        out0[34] = t18 * t4;
+        let t99 = nalgebra::convert::<f64, T>(1e-6_f64);
+        let t100 = nalgebra::convert::<f64, T>(0.002_f64);
+        out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
+            + p.ixx_link2 + t32 + t33 + t34 + t35 + t36 + t37 + t38 + t39 + t41 + t42
+            + t43 + t47 * p.m_wheel_l - t46 + t47 * p.m_wheel_r + t48 - t49 + t51 + t52
+            + t53 + t54 + t55 + t56 + t57 + t58 + t59 - t60 + t99 * p.m_base_link
+            + t100 * p.m_base_link * p.cx_base_link + t99 * p.m_link1 + t99 * p.m_link2;
+        out0[36] = t100 * p.m_link1 * p.cx_link1;
+        out0[37] = t100 * p.m_link2 * p.cx_link2;
+        out0[38] = t100 * p.m_link2 * p.cz_link2;
+        (t98, t99, t100)
+    };
+    let (t101, t102, t103, t104, t105) = {
+        out0[39] = t100 * p.m_link1 * p.cy_link1 + t100 * p.m_link2 * p.cy_link2;
+        let t101 = nalgebra::convert::<f64, T>(0.001_f64);
+        out0[40] = t101 * p.m_link1 * p.cx_link1;
+        out0[41] = t101 * p.m_link2 * p.cx_link2;
+        out0[42] = t101 * p.m_link2 * p.cz_link2;
+        out0[43] = t101 * p.m_link1 * p.cy_link1 + t101 * p.m_link2 * p.cy_link2;
+        let t102 = t101 * p.m_base_link;
+        let t103 = t101 * p.m_link1;
+        let t104 = t101 * p.m_link2;
+        out0[44] = t26 + t27 + t28 + t102 + t67 + t68 - t70 + t71 + t72 - t74 + t103
+            + t104;
+        out0[45] = t26 + t27 + t28 + t102 - t76 - t77 + t67 - t70 + t71 - t74 + t78 - t79
+            - t80 + t81 + t103 + t104;
+        out0[46] = t3 * p.m_wheel_r * p.cx_wheel_r * t1
+            + t3 * p.m_wheel_l * p.cx_wheel_l * t1;
+        let t105 = nalgebra::convert::<f64, T>(3.0_f64);
+        out0[47] = t2 + t7 + t8 + t10 + t13 + t14
+            + t105 * p.m_wheel_r * p.cz_wheel_r * t4
+            + t105 * p.m_wheel_l * p.cz_wheel_l * t4;
+        (t101, t102, t103, t104, t105)
+    };
+    let (t106, t107, t108, t109, t110, t111) = {
+        out0[48] = t24 * p.m_wheel_r * p.cx_wheel_r * t1
+            - t22 * p.m_wheel_l * p.cx_wheel_l * t1;
+        out0[49] = t5 + t11;
+        out0[50] = t3 * p.m_link1 * p.cx_link1;
+        out0[51] = t3 * p.m_link2 * p.cx_link2;
+        out0[52] = t3 * p.m_link2 * p.cz_link2;
+        out0[53] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
+        out0[54] = t15 + t16 + t17 + t19 - t21 - t23 + t25;
+        out0[55] = t3 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1
+            - t22 * p.m_wheel_r * p.cx_wheel_r * t1 - t61 * p.ixy_wheel_r * t1
+            + t3 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1
+            + t24 * p.m_wheel_l * p.cx_wheel_l * t1 - t61 * p.ixy_wheel_l * t1;
+        let t106 = t24 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1;
+        let t107 = t3 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4;
+        let t108 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t109 = t108 * p.m_wheel_r * p.cx_wheel_r * t1;
+        let t110 = t22 * p.ixy_wheel_r * t1;
+        let t111 = t61 * p.ixz_wheel_r * t4;
+        (t106, t107, t108, t109, t110, t111)
+    };
+    let (t112, t113, t114, t115, t116, t117, t118) = {
+        let t112 = t22 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1;
+        let t113 = t3 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4;
+        let t114 = t108 * p.m_wheel_l * p.cx_wheel_l * t1;
+        let t115 = t24 * p.ixy_wheel_l * t1;
+        let t116 = t61 * p.ixz_wheel_l * t4;
+        out0[56] = t106 + t107 - t109 - t44 * p.m_wheel_r * p.cz_wheel_r * t4 - t110
+            - t111 - t112 + t113 - t114 - t44 * p.m_wheel_l * p.cz_wheel_l * t4 + t115
+            - t116;
+        out0[57] = t18 * p.m_wheel_r * p.cz_wheel_r * t4
+            - t20 * p.m_wheel_l * p.cz_wheel_l * t4 + t82 + t83 + t84 - t85 + t86 + t87
+            - t88 - t89 - t90 - t91;
+        out0[58] = t3 * p.m_link2 * t62 - t61 * p.m_link2 * t40 - t61 * p.ixx_link2
+            + t3 * p.izz_link2;
+        let t117 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t118 = nalgebra::convert::<f64, T>(4.0_f64);
+        out0[59] = t117 * p.m_link2 * p.cx_link2 * p.cz_link2 - t118 * p.ixz_link2;
+        out0[60] = t92 - t93 - t94 + t95 + t96 - t97
+            + t18 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4
+            - nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_r * p.cz_wheel_r * t4
+            - t20 * p.ixz_wheel_r * t4
+            - t20 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4
+            + nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_l * p.cz_wheel_l * t4
+            + t18 * p.ixz_wheel_l * t4;
+        out0[61] = t26 + t27 + t28 + t102 + t67 - t70 + t71 - t74 + t103 + t104 + t106
+            - t109 - t110 - t112 - t114 + t115;
+        out0[62] = nalgebra::convert::<f64, T>(8.0_f64) * p.m_link2 * p.cx_link2
+            * p.cz_link2 - nalgebra::convert::<f64, T>(8.0_f64) * p.ixz_link2;
+        (t112, t113, t114, t115, t116, t117, t118)
+    };
+    {
+        out0[63] = t117 * p.m_link2 * t62 - t118 * p.m_link2 * t40 - t118 * p.ixx_link2
+            + t117 * p.izz_link2;
+        out0[64] = t107 - t111 + t113 - t116 + t100 * p.m_base_link
+            + t3 * p.m_base_link * p.cx_base_link + t3 * p.m_wheel_r * p.cx_wheel_r
+            + t50 * p.m_wheel_r * p.cx_wheel_r * t1 + t3 * p.m_wheel_l * p.cx_wheel_l
+            + t50 * p.m_wheel_l * p.cx_wheel_l * t1 + t100 * p.m_link1
+            + t100 * p.m_link2;
+        out0[65] = t50 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1
+            - nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_r
+                * p.cx_wheel_r * t1 - t108 * p.ixy_wheel_r * t1
+            + t50 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1
+            + nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_l
+                * p.cx_wheel_l * t1 - t108 * p.ixy_wheel_l * t1;
+        out0[66] = t3 * p.m_link2 * p.cx_link2 * p.cy_link2 - t61 * p.ixy_link2;
+        out0[67] = t3 * p.m_link2 * p.cy_link2 * p.cz_link2 - t61 * p.iyz_link2;
+    }
     out0
 }

@@ -27,9 +27,10 @@ use std::collections::{BTreeMap, BTreeSet};
 /// of the arm's generation time (0.89 s in the bench, against 0.2 s before the rewrite).
 const POLY_MAX_TERMS: usize = 1000;
 
-/// The functions built by [`bias::contract`] and [`derivatives::partials`], left out of the
-/// module's operation totals.
-const CONTRACTED: [&str; 3] = [
+/// The functions built by [`bias::contract`] and [`derivatives::partials`] (and the Newton-Euler
+/// `bias`), left out of the module's operation totals.
+const CONTRACTED: [&str; 4] = [
+    "bias",
     "reduced_bias",
     "reduced_forward_terms",
     "reduced_dynamics_partials",
@@ -316,6 +317,14 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
                 ("s", &d.s),
             ],
             extra: Extra::Nu,
+        },
+        FnDef {
+            name: "bias",
+            doc: format!(
+                "b(q, qd) = C(q, qd) qd + G(q), {nq}: the bias of M qdd + b = B tau + A^T lambda (what\nrecursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler\npass, never forming C."
+            ),
+            outputs: vec![("bias", &contracted.full_bias)],
+            extra: Extra::Qd,
         },
         FnDef {
             name: "reduced_bias",
