@@ -327,6 +327,49 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             qd,
         }
     }
+    fn factor_reduced_mass(
+        &self,
+        mbar: &SMatrix<T, NV, NV>,
+    ) -> Option<crate::MassFactor<T, NV>> {
+        factor_reduced_mass(mbar)
+    }
+    fn solve_reduced_mass(
+        &self,
+        f: &crate::MassFactor<T, NV>,
+        b: &SVector<T, NV>,
+    ) -> SVector<T, NV> {
+        solve_reduced_mass(f, b)
+    }
+    fn reduced_input_map(
+        &self,
+        bbar: &SMatrix<T, NV, NU>,
+        tau: &SVector<T, NU>,
+    ) -> SVector<T, NV> {
+        reduced_input_map(bbar, tau)
+    }
+    fn reduced_input_map_transpose(
+        &self,
+        bbar: &SMatrix<T, NV, NU>,
+        nu: &SVector<T, NV>,
+    ) -> SVector<T, NU> {
+        reduced_input_map_transpose(bbar, nu)
+    }
+    fn reduced_forward_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> Option<SVector<T, NV>> {
+        reduced_forward_dynamics(&self.params, &self.k, q, nu, tau)
+    }
+    fn inverse_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        nudot: &SVector<T, NV>,
+    ) -> Option<SVector<T, NU>> {
+        inverse_dynamics(&self.params, &self.k, q, nu, nudot)
+    }
 }
 ///  M(q), the 10 x 10 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
 #[allow(
@@ -16935,6 +16978,452 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     out3[8] = nu[7];
     out3[9] = nu[8];
     (out0, out1, out2, out3)
+}
+/// Structural nonzeros of L below the diagonal in Mbar = L^T D L ([`factor_reduced_mass`]),
+/// out of NV (NV - 1) / 2.
+pub const MASS_FACTOR_NONZEROS: usize = 36;
+/// Mbar = L^T D L (NV x NV, L unit lower triangular, D diagonal) of `m`, a matrix with the
+/// structural zeros of this model's Mbar(q) ([`reduced_mass_matrix`]): Featherstone's sparse
+/// factorisation, eliminating from the last coordinate to the first, straight-line code over
+/// the entries that can be nonzero (the rest of L stays exactly zero). No pivoting; `None`
+/// when a pivot D_k is not positive and finite (`m` not positive definite).
+#[allow(clippy::too_many_lines, clippy::similar_names, clippy::many_single_char_names)]
+pub fn factor_reduced_mass<T: nalgebra::RealField + Copy>(
+    m: &nalgebra::SMatrix<T, 9, 9>,
+) -> Option<crate::MassFactor<T, 9>> {
+    let d8 = m[(8, 8)];
+    let r8 = T::one() / d8;
+    let l8_7 = m[(8, 7)] * r8;
+    let h7_7_1 = m[(7, 7)] - l8_7 * m[(8, 7)];
+    let h7_6_2 = m[(7, 6)] - l8_7 * m[(8, 6)];
+    let h7_5_3 = m[(7, 5)] - l8_7 * m[(8, 5)];
+    let h7_4_4 = m[(7, 4)] - l8_7 * m[(8, 4)];
+    let h7_3_5 = m[(7, 3)] - l8_7 * m[(8, 3)];
+    let h7_2_6 = m[(7, 2)] - l8_7 * m[(8, 2)];
+    let h7_1_7 = m[(7, 1)] - l8_7 * m[(8, 1)];
+    let h7_0_8 = m[(7, 0)] - l8_7 * m[(8, 0)];
+    let l8_6 = m[(8, 6)] * r8;
+    let h6_6_9 = m[(6, 6)] - l8_6 * m[(8, 6)];
+    let h6_5_10 = m[(6, 5)] - l8_6 * m[(8, 5)];
+    let h6_4_11 = m[(6, 4)] - l8_6 * m[(8, 4)];
+    let h6_3_12 = m[(6, 3)] - l8_6 * m[(8, 3)];
+    let h6_2_13 = m[(6, 2)] - l8_6 * m[(8, 2)];
+    let h6_1_14 = m[(6, 1)] - l8_6 * m[(8, 1)];
+    let h6_0_15 = m[(6, 0)] - l8_6 * m[(8, 0)];
+    let l8_5 = m[(8, 5)] * r8;
+    let h5_5_16 = m[(5, 5)] - l8_5 * m[(8, 5)];
+    let h5_4_17 = m[(5, 4)] - l8_5 * m[(8, 4)];
+    let h5_3_18 = m[(5, 3)] - l8_5 * m[(8, 3)];
+    let h5_2_19 = m[(5, 2)] - l8_5 * m[(8, 2)];
+    let h5_1_20 = m[(5, 1)] - l8_5 * m[(8, 1)];
+    let h5_0_21 = m[(5, 0)] - l8_5 * m[(8, 0)];
+    let l8_4 = m[(8, 4)] * r8;
+    let h4_4_22 = m[(4, 4)] - l8_4 * m[(8, 4)];
+    let h4_3_23 = m[(4, 3)] - l8_4 * m[(8, 3)];
+    let h4_2_24 = m[(4, 2)] - l8_4 * m[(8, 2)];
+    let h4_1_25 = m[(4, 1)] - l8_4 * m[(8, 1)];
+    let h4_0_26 = m[(4, 0)] - l8_4 * m[(8, 0)];
+    let l8_3 = m[(8, 3)] * r8;
+    let h3_3_27 = m[(3, 3)] - l8_3 * m[(8, 3)];
+    let h3_2_28 = m[(3, 2)] - l8_3 * m[(8, 2)];
+    let h3_1_29 = m[(3, 1)] - l8_3 * m[(8, 1)];
+    let h3_0_30 = m[(3, 0)] - l8_3 * m[(8, 0)];
+    let l8_2 = m[(8, 2)] * r8;
+    let h2_2_31 = m[(2, 2)] - l8_2 * m[(8, 2)];
+    let h2_1_32 = m[(2, 1)] - l8_2 * m[(8, 1)];
+    let h2_0_33 = m[(2, 0)] - l8_2 * m[(8, 0)];
+    let l8_1 = m[(8, 1)] * r8;
+    let h1_1_34 = m[(1, 1)] - l8_1 * m[(8, 1)];
+    let h1_0_35 = m[(1, 0)] - l8_1 * m[(8, 0)];
+    let l8_0 = m[(8, 0)] * r8;
+    let h0_0_36 = m[(0, 0)] - l8_0 * m[(8, 0)];
+    let d7 = h7_7_1;
+    let r7 = T::one() / d7;
+    let l7_6 = h7_6_2 * r7;
+    let h6_6_37 = h6_6_9 - l7_6 * h7_6_2;
+    let h6_5_38 = h6_5_10 - l7_6 * h7_5_3;
+    let h6_4_39 = h6_4_11 - l7_6 * h7_4_4;
+    let h6_3_40 = h6_3_12 - l7_6 * h7_3_5;
+    let h6_2_41 = h6_2_13 - l7_6 * h7_2_6;
+    let h6_1_42 = h6_1_14 - l7_6 * h7_1_7;
+    let h6_0_43 = h6_0_15 - l7_6 * h7_0_8;
+    let l7_5 = h7_5_3 * r7;
+    let h5_5_44 = h5_5_16 - l7_5 * h7_5_3;
+    let h5_4_45 = h5_4_17 - l7_5 * h7_4_4;
+    let h5_3_46 = h5_3_18 - l7_5 * h7_3_5;
+    let h5_2_47 = h5_2_19 - l7_5 * h7_2_6;
+    let h5_1_48 = h5_1_20 - l7_5 * h7_1_7;
+    let h5_0_49 = h5_0_21 - l7_5 * h7_0_8;
+    let l7_4 = h7_4_4 * r7;
+    let h4_4_50 = h4_4_22 - l7_4 * h7_4_4;
+    let h4_3_51 = h4_3_23 - l7_4 * h7_3_5;
+    let h4_2_52 = h4_2_24 - l7_4 * h7_2_6;
+    let h4_1_53 = h4_1_25 - l7_4 * h7_1_7;
+    let h4_0_54 = h4_0_26 - l7_4 * h7_0_8;
+    let l7_3 = h7_3_5 * r7;
+    let h3_3_55 = h3_3_27 - l7_3 * h7_3_5;
+    let h3_2_56 = h3_2_28 - l7_3 * h7_2_6;
+    let h3_1_57 = h3_1_29 - l7_3 * h7_1_7;
+    let h3_0_58 = h3_0_30 - l7_3 * h7_0_8;
+    let l7_2 = h7_2_6 * r7;
+    let h2_2_59 = h2_2_31 - l7_2 * h7_2_6;
+    let h2_1_60 = h2_1_32 - l7_2 * h7_1_7;
+    let h2_0_61 = h2_0_33 - l7_2 * h7_0_8;
+    let l7_1 = h7_1_7 * r7;
+    let h1_1_62 = h1_1_34 - l7_1 * h7_1_7;
+    let h1_0_63 = h1_0_35 - l7_1 * h7_0_8;
+    let l7_0 = h7_0_8 * r7;
+    let h0_0_64 = h0_0_36 - l7_0 * h7_0_8;
+    let d6 = h6_6_37;
+    let r6 = T::one() / d6;
+    let l6_5 = h6_5_38 * r6;
+    let h5_5_65 = h5_5_44 - l6_5 * h6_5_38;
+    let h5_4_66 = h5_4_45 - l6_5 * h6_4_39;
+    let h5_3_67 = h5_3_46 - l6_5 * h6_3_40;
+    let h5_2_68 = h5_2_47 - l6_5 * h6_2_41;
+    let h5_1_69 = h5_1_48 - l6_5 * h6_1_42;
+    let h5_0_70 = h5_0_49 - l6_5 * h6_0_43;
+    let l6_4 = h6_4_39 * r6;
+    let h4_4_71 = h4_4_50 - l6_4 * h6_4_39;
+    let h4_3_72 = h4_3_51 - l6_4 * h6_3_40;
+    let h4_2_73 = h4_2_52 - l6_4 * h6_2_41;
+    let h4_1_74 = h4_1_53 - l6_4 * h6_1_42;
+    let h4_0_75 = h4_0_54 - l6_4 * h6_0_43;
+    let l6_3 = h6_3_40 * r6;
+    let h3_3_76 = h3_3_55 - l6_3 * h6_3_40;
+    let h3_2_77 = h3_2_56 - l6_3 * h6_2_41;
+    let h3_1_78 = h3_1_57 - l6_3 * h6_1_42;
+    let h3_0_79 = h3_0_58 - l6_3 * h6_0_43;
+    let l6_2 = h6_2_41 * r6;
+    let h2_2_80 = h2_2_59 - l6_2 * h6_2_41;
+    let h2_1_81 = h2_1_60 - l6_2 * h6_1_42;
+    let h2_0_82 = h2_0_61 - l6_2 * h6_0_43;
+    let l6_1 = h6_1_42 * r6;
+    let h1_1_83 = h1_1_62 - l6_1 * h6_1_42;
+    let h1_0_84 = h1_0_63 - l6_1 * h6_0_43;
+    let l6_0 = h6_0_43 * r6;
+    let h0_0_85 = h0_0_64 - l6_0 * h6_0_43;
+    let d5 = h5_5_65;
+    let r5 = T::one() / d5;
+    let l5_4 = h5_4_66 * r5;
+    let h4_4_86 = h4_4_71 - l5_4 * h5_4_66;
+    let h4_3_87 = h4_3_72 - l5_4 * h5_3_67;
+    let h4_2_88 = h4_2_73 - l5_4 * h5_2_68;
+    let h4_1_89 = h4_1_74 - l5_4 * h5_1_69;
+    let h4_0_90 = h4_0_75 - l5_4 * h5_0_70;
+    let l5_3 = h5_3_67 * r5;
+    let h3_3_91 = h3_3_76 - l5_3 * h5_3_67;
+    let h3_2_92 = h3_2_77 - l5_3 * h5_2_68;
+    let h3_1_93 = h3_1_78 - l5_3 * h5_1_69;
+    let h3_0_94 = h3_0_79 - l5_3 * h5_0_70;
+    let l5_2 = h5_2_68 * r5;
+    let h2_2_95 = h2_2_80 - l5_2 * h5_2_68;
+    let h2_1_96 = h2_1_81 - l5_2 * h5_1_69;
+    let h2_0_97 = h2_0_82 - l5_2 * h5_0_70;
+    let l5_1 = h5_1_69 * r5;
+    let h1_1_98 = h1_1_83 - l5_1 * h5_1_69;
+    let h1_0_99 = h1_0_84 - l5_1 * h5_0_70;
+    let l5_0 = h5_0_70 * r5;
+    let h0_0_100 = h0_0_85 - l5_0 * h5_0_70;
+    let d4 = h4_4_86;
+    let r4 = T::one() / d4;
+    let l4_3 = h4_3_87 * r4;
+    let h3_3_101 = h3_3_91 - l4_3 * h4_3_87;
+    let h3_2_102 = h3_2_92 - l4_3 * h4_2_88;
+    let h3_1_103 = h3_1_93 - l4_3 * h4_1_89;
+    let h3_0_104 = h3_0_94 - l4_3 * h4_0_90;
+    let l4_2 = h4_2_88 * r4;
+    let h2_2_105 = h2_2_95 - l4_2 * h4_2_88;
+    let h2_1_106 = h2_1_96 - l4_2 * h4_1_89;
+    let h2_0_107 = h2_0_97 - l4_2 * h4_0_90;
+    let l4_1 = h4_1_89 * r4;
+    let h1_1_108 = h1_1_98 - l4_1 * h4_1_89;
+    let h1_0_109 = h1_0_99 - l4_1 * h4_0_90;
+    let l4_0 = h4_0_90 * r4;
+    let h0_0_110 = h0_0_100 - l4_0 * h4_0_90;
+    let d3 = h3_3_101;
+    let r3 = T::one() / d3;
+    let l3_2 = h3_2_102 * r3;
+    let h2_2_111 = h2_2_105 - l3_2 * h3_2_102;
+    let h2_1_112 = h2_1_106 - l3_2 * h3_1_103;
+    let h2_0_113 = h2_0_107 - l3_2 * h3_0_104;
+    let l3_1 = h3_1_103 * r3;
+    let h1_1_114 = h1_1_108 - l3_1 * h3_1_103;
+    let h1_0_115 = h1_0_109 - l3_1 * h3_0_104;
+    let l3_0 = h3_0_104 * r3;
+    let h0_0_116 = h0_0_110 - l3_0 * h3_0_104;
+    let d2 = h2_2_111;
+    let r2 = T::one() / d2;
+    let l2_1 = h2_1_112 * r2;
+    let h1_1_117 = h1_1_114 - l2_1 * h2_1_112;
+    let h1_0_118 = h1_0_115 - l2_1 * h2_0_113;
+    let l2_0 = h2_0_113 * r2;
+    let h0_0_119 = h0_0_116 - l2_0 * h2_0_113;
+    let d1 = h1_1_117;
+    let r1 = T::one() / d1;
+    let l1_0 = h1_0_118 * r1;
+    let h0_0_120 = h0_0_119 - l1_0 * h1_0_118;
+    let d0 = h0_0_120;
+    let d = nalgebra::SVector::<T, 9>::from([d0, d1, d2, d3, d4, d5, d6, d7, d8]);
+    if !d.iter().all(|x| *x > T::zero() && x.is_finite()) {
+        return None;
+    }
+    let mut l = nalgebra::SMatrix::<T, 9, 9>::identity();
+    l[(8, 7)] = l8_7;
+    l[(8, 6)] = l8_6;
+    l[(8, 5)] = l8_5;
+    l[(8, 4)] = l8_4;
+    l[(8, 3)] = l8_3;
+    l[(8, 2)] = l8_2;
+    l[(8, 1)] = l8_1;
+    l[(8, 0)] = l8_0;
+    l[(7, 6)] = l7_6;
+    l[(7, 5)] = l7_5;
+    l[(7, 4)] = l7_4;
+    l[(7, 3)] = l7_3;
+    l[(7, 2)] = l7_2;
+    l[(7, 1)] = l7_1;
+    l[(7, 0)] = l7_0;
+    l[(6, 5)] = l6_5;
+    l[(6, 4)] = l6_4;
+    l[(6, 3)] = l6_3;
+    l[(6, 2)] = l6_2;
+    l[(6, 1)] = l6_1;
+    l[(6, 0)] = l6_0;
+    l[(5, 4)] = l5_4;
+    l[(5, 3)] = l5_3;
+    l[(5, 2)] = l5_2;
+    l[(5, 1)] = l5_1;
+    l[(5, 0)] = l5_0;
+    l[(4, 3)] = l4_3;
+    l[(4, 2)] = l4_2;
+    l[(4, 1)] = l4_1;
+    l[(4, 0)] = l4_0;
+    l[(3, 2)] = l3_2;
+    l[(3, 1)] = l3_1;
+    l[(3, 0)] = l3_0;
+    l[(2, 1)] = l2_1;
+    l[(2, 0)] = l2_0;
+    l[(1, 0)] = l1_0;
+    Some(crate::MassFactor { l, d })
+}
+/// x (NV) with Mbar x = b, from the factor Mbar = L^T D L of [`factor_reduced_mass`]:
+/// L^T z = b, D y = z, L x = y, reading only the structural nonzeros of L.
+#[allow(clippy::too_many_lines, clippy::similar_names, clippy::many_single_char_names)]
+pub fn solve_reduced_mass<T: nalgebra::RealField + Copy>(
+    f: &crate::MassFactor<T, 9>,
+    b: &nalgebra::SVector<T, 9>,
+) -> nalgebra::SVector<T, 9> {
+    let x1 = b[0] - f.l[(8, 0)] * b[8];
+    let x2 = b[1] - f.l[(8, 1)] * b[8];
+    let x3 = b[2] - f.l[(8, 2)] * b[8];
+    let x4 = b[3] - f.l[(8, 3)] * b[8];
+    let x5 = b[4] - f.l[(8, 4)] * b[8];
+    let x6 = b[5] - f.l[(8, 5)] * b[8];
+    let x7 = b[6] - f.l[(8, 6)] * b[8];
+    let x8 = b[7] - f.l[(8, 7)] * b[8];
+    let x9 = x1 - f.l[(7, 0)] * x8;
+    let x10 = x2 - f.l[(7, 1)] * x8;
+    let x11 = x3 - f.l[(7, 2)] * x8;
+    let x12 = x4 - f.l[(7, 3)] * x8;
+    let x13 = x5 - f.l[(7, 4)] * x8;
+    let x14 = x6 - f.l[(7, 5)] * x8;
+    let x15 = x7 - f.l[(7, 6)] * x8;
+    let x16 = x9 - f.l[(6, 0)] * x15;
+    let x17 = x10 - f.l[(6, 1)] * x15;
+    let x18 = x11 - f.l[(6, 2)] * x15;
+    let x19 = x12 - f.l[(6, 3)] * x15;
+    let x20 = x13 - f.l[(6, 4)] * x15;
+    let x21 = x14 - f.l[(6, 5)] * x15;
+    let x22 = x16 - f.l[(5, 0)] * x21;
+    let x23 = x17 - f.l[(5, 1)] * x21;
+    let x24 = x18 - f.l[(5, 2)] * x21;
+    let x25 = x19 - f.l[(5, 3)] * x21;
+    let x26 = x20 - f.l[(5, 4)] * x21;
+    let x27 = x22 - f.l[(4, 0)] * x26;
+    let x28 = x23 - f.l[(4, 1)] * x26;
+    let x29 = x24 - f.l[(4, 2)] * x26;
+    let x30 = x25 - f.l[(4, 3)] * x26;
+    let x31 = x27 - f.l[(3, 0)] * x30;
+    let x32 = x28 - f.l[(3, 1)] * x30;
+    let x33 = x29 - f.l[(3, 2)] * x30;
+    let x34 = x31 - f.l[(2, 0)] * x33;
+    let x35 = x32 - f.l[(2, 1)] * x33;
+    let x36 = x34 - f.l[(1, 0)] * x35;
+    let x37 = x36 / f.d[0];
+    let x38 = x35 / f.d[1];
+    let x39 = x33 / f.d[2];
+    let x40 = x30 / f.d[3];
+    let x41 = x26 / f.d[4];
+    let x42 = x21 / f.d[5];
+    let x43 = x15 / f.d[6];
+    let x44 = x8 / f.d[7];
+    let x45 = b[8] / f.d[8];
+    let x46 = x38 - f.l[(1, 0)] * x37;
+    let x47 = x39 - f.l[(2, 0)] * x37;
+    let x48 = x47 - f.l[(2, 1)] * x46;
+    let x49 = x40 - f.l[(3, 0)] * x37;
+    let x50 = x49 - f.l[(3, 1)] * x46;
+    let x51 = x50 - f.l[(3, 2)] * x48;
+    let x52 = x41 - f.l[(4, 0)] * x37;
+    let x53 = x52 - f.l[(4, 1)] * x46;
+    let x54 = x53 - f.l[(4, 2)] * x48;
+    let x55 = x54 - f.l[(4, 3)] * x51;
+    let x56 = x42 - f.l[(5, 0)] * x37;
+    let x57 = x56 - f.l[(5, 1)] * x46;
+    let x58 = x57 - f.l[(5, 2)] * x48;
+    let x59 = x58 - f.l[(5, 3)] * x51;
+    let x60 = x59 - f.l[(5, 4)] * x55;
+    let x61 = x43 - f.l[(6, 0)] * x37;
+    let x62 = x61 - f.l[(6, 1)] * x46;
+    let x63 = x62 - f.l[(6, 2)] * x48;
+    let x64 = x63 - f.l[(6, 3)] * x51;
+    let x65 = x64 - f.l[(6, 4)] * x55;
+    let x66 = x65 - f.l[(6, 5)] * x60;
+    let x67 = x44 - f.l[(7, 0)] * x37;
+    let x68 = x67 - f.l[(7, 1)] * x46;
+    let x69 = x68 - f.l[(7, 2)] * x48;
+    let x70 = x69 - f.l[(7, 3)] * x51;
+    let x71 = x70 - f.l[(7, 4)] * x55;
+    let x72 = x71 - f.l[(7, 5)] * x60;
+    let x73 = x72 - f.l[(7, 6)] * x66;
+    let x74 = x45 - f.l[(8, 0)] * x37;
+    let x75 = x74 - f.l[(8, 1)] * x46;
+    let x76 = x75 - f.l[(8, 2)] * x48;
+    let x77 = x76 - f.l[(8, 3)] * x51;
+    let x78 = x77 - f.l[(8, 4)] * x55;
+    let x79 = x78 - f.l[(8, 5)] * x60;
+    let x80 = x79 - f.l[(8, 6)] * x66;
+    let x81 = x80 - f.l[(8, 7)] * x73;
+    nalgebra::SVector::<T, 9>::from([x37, x46, x48, x51, x55, x60, x66, x73, x81])
+}
+/// Bbar x (NV) for a matrix `bbar` with the structural zeros of this model's Bbar(q)
+/// ([`reduced_input_matrix`]): only the entries that can be nonzero are read.
+pub fn reduced_input_map<T: nalgebra::RealField + Copy>(
+    bbar: &nalgebra::SMatrix<T, 9, 9>,
+    x: &nalgebra::SVector<T, 9>,
+) -> nalgebra::SVector<T, 9> {
+    nalgebra::SVector::<
+        T,
+        9,
+    >::from([
+        bbar[(0, 0)] * x[0] + bbar[(0, 1)] * x[1],
+        bbar[(1, 0)] * x[0] + bbar[(1, 1)] * x[1],
+        bbar[(2, 2)] * x[2],
+        bbar[(3, 3)] * x[3],
+        bbar[(4, 4)] * x[4],
+        bbar[(5, 5)] * x[5],
+        bbar[(6, 6)] * x[6],
+        bbar[(7, 7)] * x[7],
+        bbar[(8, 8)] * x[8],
+    ])
+}
+/// Bbar^T x (NU), as [`reduced_input_map`]: with x = nu, the input-joint rates.
+pub fn reduced_input_map_transpose<T: nalgebra::RealField + Copy>(
+    bbar: &nalgebra::SMatrix<T, 9, 9>,
+    x: &nalgebra::SVector<T, 9>,
+) -> nalgebra::SVector<T, 9> {
+    nalgebra::SVector::<
+        T,
+        9,
+    >::from([
+        bbar[(0, 0)] * x[0] + bbar[(1, 0)] * x[1],
+        bbar[(0, 1)] * x[0] + bbar[(1, 1)] * x[1],
+        bbar[(2, 2)] * x[2],
+        bbar[(3, 3)] * x[3],
+        bbar[(4, 4)] * x[4],
+        bbar[(5, 5)] * x[5],
+        bbar[(6, 6)] * x[6],
+        bbar[(7, 7)] * x[7],
+        bbar[(8, 8)] * x[8],
+    ])
+}
+/// Inverse dynamics: the joint torques tau (NU) of reduced torque taubar = Mbar(q) nudot +
+/// Cbar(q, nu) nu + Gbar(q), tau = Bbar^+ taubar (the least-squares solution of Bbar tau = taubar,
+/// exact when Bbar has full column rank), the convention of the controller's computed-torque path.
+/// Bbar is structurally blockdiag(Bbar_v, D) here (a 2 x 2 wheel block, a diagonal arm block),
+/// so Bbar^+ = Bbar^-1: the wheel block is solved by Cramer's rule, the arm entries divided by D.
+/// `None` when Bbar is singular or the result is not finite.
+pub fn inverse_dynamics<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, 9>,
+    nudot: &nalgebra::SVector<T, 9>,
+) -> Option<nalgebra::SVector<T, 9>> {
+    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let t = nalgebra::SVector::<
+        T,
+        9,
+    >::from([
+        mbar[(0, 0)] * nudot[0] + mbar[(0, 1)] * nudot[1] + mbar[(0, 2)] * nudot[2]
+            + mbar[(0, 3)] * nudot[3] + mbar[(0, 4)] * nudot[4] + mbar[(0, 5)] * nudot[5]
+            + mbar[(0, 6)] * nudot[6] + mbar[(0, 7)] * nudot[7] + mbar[(0, 8)] * nudot[8]
+            + bias[0],
+        mbar[(1, 0)] * nudot[0] + mbar[(1, 1)] * nudot[1] + mbar[(1, 2)] * nudot[2]
+            + mbar[(1, 3)] * nudot[3] + mbar[(1, 4)] * nudot[4] + mbar[(1, 5)] * nudot[5]
+            + mbar[(1, 6)] * nudot[6] + mbar[(1, 7)] * nudot[7] + mbar[(1, 8)] * nudot[8]
+            + bias[1],
+        mbar[(2, 0)] * nudot[0] + mbar[(2, 1)] * nudot[1] + mbar[(2, 2)] * nudot[2]
+            + mbar[(2, 3)] * nudot[3] + mbar[(2, 4)] * nudot[4] + mbar[(2, 5)] * nudot[5]
+            + mbar[(2, 6)] * nudot[6] + mbar[(2, 7)] * nudot[7] + mbar[(2, 8)] * nudot[8]
+            + bias[2],
+        mbar[(3, 0)] * nudot[0] + mbar[(3, 1)] * nudot[1] + mbar[(3, 2)] * nudot[2]
+            + mbar[(3, 3)] * nudot[3] + mbar[(3, 4)] * nudot[4] + mbar[(3, 5)] * nudot[5]
+            + mbar[(3, 6)] * nudot[6] + mbar[(3, 7)] * nudot[7] + mbar[(3, 8)] * nudot[8]
+            + bias[3],
+        mbar[(4, 0)] * nudot[0] + mbar[(4, 1)] * nudot[1] + mbar[(4, 2)] * nudot[2]
+            + mbar[(4, 3)] * nudot[3] + mbar[(4, 4)] * nudot[4] + mbar[(4, 5)] * nudot[5]
+            + mbar[(4, 6)] * nudot[6] + mbar[(4, 7)] * nudot[7] + mbar[(4, 8)] * nudot[8]
+            + bias[4],
+        mbar[(5, 0)] * nudot[0] + mbar[(5, 1)] * nudot[1] + mbar[(5, 2)] * nudot[2]
+            + mbar[(5, 3)] * nudot[3] + mbar[(5, 4)] * nudot[4] + mbar[(5, 5)] * nudot[5]
+            + mbar[(5, 6)] * nudot[6] + mbar[(5, 7)] * nudot[7] + mbar[(5, 8)] * nudot[8]
+            + bias[5],
+        mbar[(6, 0)] * nudot[0] + mbar[(6, 1)] * nudot[1] + mbar[(6, 2)] * nudot[2]
+            + mbar[(6, 3)] * nudot[3] + mbar[(6, 4)] * nudot[4] + mbar[(6, 5)] * nudot[5]
+            + mbar[(6, 6)] * nudot[6] + mbar[(6, 7)] * nudot[7] + mbar[(6, 8)] * nudot[8]
+            + bias[6],
+        mbar[(7, 0)] * nudot[0] + mbar[(7, 1)] * nudot[1] + mbar[(7, 2)] * nudot[2]
+            + mbar[(7, 3)] * nudot[3] + mbar[(7, 4)] * nudot[4] + mbar[(7, 5)] * nudot[5]
+            + mbar[(7, 6)] * nudot[6] + mbar[(7, 7)] * nudot[7] + mbar[(7, 8)] * nudot[8]
+            + bias[7],
+        mbar[(8, 0)] * nudot[0] + mbar[(8, 1)] * nudot[1] + mbar[(8, 2)] * nudot[2]
+            + mbar[(8, 3)] * nudot[3] + mbar[(8, 4)] * nudot[4] + mbar[(8, 5)] * nudot[5]
+            + mbar[(8, 6)] * nudot[6] + mbar[(8, 7)] * nudot[7] + mbar[(8, 8)] * nudot[8]
+            + bias[8],
+    ]);
+    let det = bbar[(0, 0)] * bbar[(1, 1)] - bbar[(0, 1)] * bbar[(1, 0)];
+    let tau = nalgebra::SVector::<
+        T,
+        9,
+    >::from([
+        (bbar[(1, 1)] * t[0] - bbar[(0, 1)] * t[1]) / det,
+        (bbar[(0, 0)] * t[1] - bbar[(1, 0)] * t[0]) / det,
+        t[2] / bbar[(2, 2)],
+        t[3] / bbar[(3, 3)],
+        t[4] / bbar[(4, 4)],
+        t[5] / bbar[(5, 5)],
+        t[6] / bbar[(6, 6)],
+        t[7] / bbar[(7, 7)],
+        t[8] / bbar[(8, 8)],
+    ]);
+    tau.iter().all(|v| v.is_finite()).then_some(tau)
+}
+/// Forward dynamics: nudot (NV) solving Mbar(q) nudot = Bbar(q) tau - (Cbar(q, nu) nu + Gbar(q))
+/// with the sparse factorisation Mbar = L^T D L; `None` when Mbar is not positive definite or
+/// the result is not finite.
+pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, 9>,
+    tau: &nalgebra::SVector<T, 9>,
+) -> Option<nalgebra::SVector<T, 9>> {
+    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let f = factor_reduced_mass(&mbar)?;
+    let x = solve_reduced_mass(&f, &(reduced_input_map(&bbar, tau) - bias));
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 /// The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 /// monomial read (`Model::new` computes them once); empty for a model without parameters.

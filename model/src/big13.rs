@@ -360,6 +360,49 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             qd,
         }
     }
+    fn factor_reduced_mass(
+        &self,
+        mbar: &SMatrix<T, NV, NV>,
+    ) -> Option<crate::MassFactor<T, NV>> {
+        factor_reduced_mass(mbar)
+    }
+    fn solve_reduced_mass(
+        &self,
+        f: &crate::MassFactor<T, NV>,
+        b: &SVector<T, NV>,
+    ) -> SVector<T, NV> {
+        solve_reduced_mass(f, b)
+    }
+    fn reduced_input_map(
+        &self,
+        bbar: &SMatrix<T, NV, NU>,
+        tau: &SVector<T, NU>,
+    ) -> SVector<T, NV> {
+        reduced_input_map(bbar, tau)
+    }
+    fn reduced_input_map_transpose(
+        &self,
+        bbar: &SMatrix<T, NV, NU>,
+        nu: &SVector<T, NV>,
+    ) -> SVector<T, NU> {
+        reduced_input_map_transpose(bbar, nu)
+    }
+    fn reduced_forward_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> Option<SVector<T, NV>> {
+        reduced_forward_dynamics(&self.params, &self.k, q, nu, tau)
+    }
+    fn inverse_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        nudot: &SVector<T, NV>,
+    ) -> Option<SVector<T, NU>> {
+        inverse_dynamics(&self.params, &self.k, q, nu, nudot)
+    }
 }
 ///  M(q), the 13 x 13 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
 #[allow(
@@ -19112,6 +19155,608 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     out3[11] = nu[10];
     out3[12] = nu[11];
     (out0, out1, out2, out3)
+}
+/// Structural nonzeros of L below the diagonal in Mbar = L^T D L ([`factor_reduced_mass`]),
+/// out of NV (NV - 1) / 2.
+pub const MASS_FACTOR_NONZEROS: usize = 52;
+/// Mbar = L^T D L (NV x NV, L unit lower triangular, D diagonal) of `m`, a matrix with the
+/// structural zeros of this model's Mbar(q) ([`reduced_mass_matrix`]): Featherstone's sparse
+/// factorisation, eliminating from the last coordinate to the first, straight-line code over
+/// the entries that can be nonzero (the rest of L stays exactly zero). No pivoting; `None`
+/// when a pivot D_k is not positive and finite (`m` not positive definite).
+#[allow(clippy::too_many_lines, clippy::similar_names, clippy::many_single_char_names)]
+pub fn factor_reduced_mass<T: nalgebra::RealField + Copy>(
+    m: &nalgebra::SMatrix<T, 12, 12>,
+) -> Option<crate::MassFactor<T, 12>> {
+    let d11 = m[(11, 11)];
+    let r11 = T::one() / d11;
+    let l11_10 = m[(11, 10)] * r11;
+    let h10_10_1 = m[(10, 10)] - l11_10 * m[(11, 10)];
+    let h10_2_2 = -(l11_10 * m[(11, 2)]);
+    let h10_1_3 = m[(10, 1)] - l11_10 * m[(11, 1)];
+    let h10_0_4 = m[(10, 0)] - l11_10 * m[(11, 0)];
+    let l11_2 = m[(11, 2)] * r11;
+    let h2_2_5 = m[(2, 2)] - l11_2 * m[(11, 2)];
+    let h2_1_6 = -(l11_2 * m[(11, 1)]);
+    let h2_0_7 = -(l11_2 * m[(11, 0)]);
+    let l11_1 = m[(11, 1)] * r11;
+    let h1_1_8 = m[(1, 1)] - l11_1 * m[(11, 1)];
+    let h1_0_9 = m[(1, 0)] - l11_1 * m[(11, 0)];
+    let l11_0 = m[(11, 0)] * r11;
+    let h0_0_10 = m[(0, 0)] - l11_0 * m[(11, 0)];
+    let d10 = h10_10_1;
+    let r10 = T::one() / d10;
+    let l10_2 = h10_2_2 * r10;
+    let h2_2_11 = h2_2_5 - l10_2 * h10_2_2;
+    let h2_1_12 = h2_1_6 - l10_2 * h10_1_3;
+    let h2_0_13 = h2_0_7 - l10_2 * h10_0_4;
+    let l10_1 = h10_1_3 * r10;
+    let h1_1_14 = h1_1_8 - l10_1 * h10_1_3;
+    let h1_0_15 = h1_0_9 - l10_1 * h10_0_4;
+    let l10_0 = h10_0_4 * r10;
+    let h0_0_16 = h0_0_10 - l10_0 * h10_0_4;
+    let d9 = m[(9, 9)];
+    let r9 = T::one() / d9;
+    let l9_8 = m[(9, 8)] * r9;
+    let h8_8_17 = m[(8, 8)] - l9_8 * m[(9, 8)];
+    let h8_7_18 = m[(8, 7)] - l9_8 * m[(9, 7)];
+    let h8_6_19 = m[(8, 6)] - l9_8 * m[(9, 6)];
+    let h8_5_20 = m[(8, 5)] - l9_8 * m[(9, 5)];
+    let h8_4_21 = m[(8, 4)] - l9_8 * m[(9, 4)];
+    let h8_3_22 = m[(8, 3)] - l9_8 * m[(9, 3)];
+    let h8_2_23 = m[(8, 2)] - l9_8 * m[(9, 2)];
+    let h8_1_24 = m[(8, 1)] - l9_8 * m[(9, 1)];
+    let h8_0_25 = m[(8, 0)] - l9_8 * m[(9, 0)];
+    let l9_7 = m[(9, 7)] * r9;
+    let h7_7_26 = m[(7, 7)] - l9_7 * m[(9, 7)];
+    let h7_6_27 = m[(7, 6)] - l9_7 * m[(9, 6)];
+    let h7_5_28 = m[(7, 5)] - l9_7 * m[(9, 5)];
+    let h7_4_29 = m[(7, 4)] - l9_7 * m[(9, 4)];
+    let h7_3_30 = m[(7, 3)] - l9_7 * m[(9, 3)];
+    let h7_2_31 = m[(7, 2)] - l9_7 * m[(9, 2)];
+    let h7_1_32 = m[(7, 1)] - l9_7 * m[(9, 1)];
+    let h7_0_33 = m[(7, 0)] - l9_7 * m[(9, 0)];
+    let l9_6 = m[(9, 6)] * r9;
+    let h6_6_34 = m[(6, 6)] - l9_6 * m[(9, 6)];
+    let h6_5_35 = m[(6, 5)] - l9_6 * m[(9, 5)];
+    let h6_4_36 = m[(6, 4)] - l9_6 * m[(9, 4)];
+    let h6_3_37 = m[(6, 3)] - l9_6 * m[(9, 3)];
+    let h6_2_38 = m[(6, 2)] - l9_6 * m[(9, 2)];
+    let h6_1_39 = m[(6, 1)] - l9_6 * m[(9, 1)];
+    let h6_0_40 = m[(6, 0)] - l9_6 * m[(9, 0)];
+    let l9_5 = m[(9, 5)] * r9;
+    let h5_5_41 = m[(5, 5)] - l9_5 * m[(9, 5)];
+    let h5_4_42 = m[(5, 4)] - l9_5 * m[(9, 4)];
+    let h5_3_43 = m[(5, 3)] - l9_5 * m[(9, 3)];
+    let h5_2_44 = m[(5, 2)] - l9_5 * m[(9, 2)];
+    let h5_1_45 = m[(5, 1)] - l9_5 * m[(9, 1)];
+    let h5_0_46 = m[(5, 0)] - l9_5 * m[(9, 0)];
+    let l9_4 = m[(9, 4)] * r9;
+    let h4_4_47 = m[(4, 4)] - l9_4 * m[(9, 4)];
+    let h4_3_48 = m[(4, 3)] - l9_4 * m[(9, 3)];
+    let h4_2_49 = m[(4, 2)] - l9_4 * m[(9, 2)];
+    let h4_1_50 = m[(4, 1)] - l9_4 * m[(9, 1)];
+    let h4_0_51 = m[(4, 0)] - l9_4 * m[(9, 0)];
+    let l9_3 = m[(9, 3)] * r9;
+    let h3_3_52 = m[(3, 3)] - l9_3 * m[(9, 3)];
+    let h3_2_53 = -(l9_3 * m[(9, 2)]);
+    let h3_1_54 = m[(3, 1)] - l9_3 * m[(9, 1)];
+    let h3_0_55 = m[(3, 0)] - l9_3 * m[(9, 0)];
+    let l9_2 = m[(9, 2)] * r9;
+    let h2_2_56 = h2_2_11 - l9_2 * m[(9, 2)];
+    let h2_1_57 = h2_1_12 - l9_2 * m[(9, 1)];
+    let h2_0_58 = h2_0_13 - l9_2 * m[(9, 0)];
+    let l9_1 = m[(9, 1)] * r9;
+    let h1_1_59 = h1_1_14 - l9_1 * m[(9, 1)];
+    let h1_0_60 = h1_0_15 - l9_1 * m[(9, 0)];
+    let l9_0 = m[(9, 0)] * r9;
+    let h0_0_61 = h0_0_16 - l9_0 * m[(9, 0)];
+    let d8 = h8_8_17;
+    let r8 = T::one() / d8;
+    let l8_7 = h8_7_18 * r8;
+    let h7_7_62 = h7_7_26 - l8_7 * h8_7_18;
+    let h7_6_63 = h7_6_27 - l8_7 * h8_6_19;
+    let h7_5_64 = h7_5_28 - l8_7 * h8_5_20;
+    let h7_4_65 = h7_4_29 - l8_7 * h8_4_21;
+    let h7_3_66 = h7_3_30 - l8_7 * h8_3_22;
+    let h7_2_67 = h7_2_31 - l8_7 * h8_2_23;
+    let h7_1_68 = h7_1_32 - l8_7 * h8_1_24;
+    let h7_0_69 = h7_0_33 - l8_7 * h8_0_25;
+    let l8_6 = h8_6_19 * r8;
+    let h6_6_70 = h6_6_34 - l8_6 * h8_6_19;
+    let h6_5_71 = h6_5_35 - l8_6 * h8_5_20;
+    let h6_4_72 = h6_4_36 - l8_6 * h8_4_21;
+    let h6_3_73 = h6_3_37 - l8_6 * h8_3_22;
+    let h6_2_74 = h6_2_38 - l8_6 * h8_2_23;
+    let h6_1_75 = h6_1_39 - l8_6 * h8_1_24;
+    let h6_0_76 = h6_0_40 - l8_6 * h8_0_25;
+    let l8_5 = h8_5_20 * r8;
+    let h5_5_77 = h5_5_41 - l8_5 * h8_5_20;
+    let h5_4_78 = h5_4_42 - l8_5 * h8_4_21;
+    let h5_3_79 = h5_3_43 - l8_5 * h8_3_22;
+    let h5_2_80 = h5_2_44 - l8_5 * h8_2_23;
+    let h5_1_81 = h5_1_45 - l8_5 * h8_1_24;
+    let h5_0_82 = h5_0_46 - l8_5 * h8_0_25;
+    let l8_4 = h8_4_21 * r8;
+    let h4_4_83 = h4_4_47 - l8_4 * h8_4_21;
+    let h4_3_84 = h4_3_48 - l8_4 * h8_3_22;
+    let h4_2_85 = h4_2_49 - l8_4 * h8_2_23;
+    let h4_1_86 = h4_1_50 - l8_4 * h8_1_24;
+    let h4_0_87 = h4_0_51 - l8_4 * h8_0_25;
+    let l8_3 = h8_3_22 * r8;
+    let h3_3_88 = h3_3_52 - l8_3 * h8_3_22;
+    let h3_2_89 = h3_2_53 - l8_3 * h8_2_23;
+    let h3_1_90 = h3_1_54 - l8_3 * h8_1_24;
+    let h3_0_91 = h3_0_55 - l8_3 * h8_0_25;
+    let l8_2 = h8_2_23 * r8;
+    let h2_2_92 = h2_2_56 - l8_2 * h8_2_23;
+    let h2_1_93 = h2_1_57 - l8_2 * h8_1_24;
+    let h2_0_94 = h2_0_58 - l8_2 * h8_0_25;
+    let l8_1 = h8_1_24 * r8;
+    let h1_1_95 = h1_1_59 - l8_1 * h8_1_24;
+    let h1_0_96 = h1_0_60 - l8_1 * h8_0_25;
+    let l8_0 = h8_0_25 * r8;
+    let h0_0_97 = h0_0_61 - l8_0 * h8_0_25;
+    let d7 = h7_7_62;
+    let r7 = T::one() / d7;
+    let l7_6 = h7_6_63 * r7;
+    let h6_6_98 = h6_6_70 - l7_6 * h7_6_63;
+    let h6_5_99 = h6_5_71 - l7_6 * h7_5_64;
+    let h6_4_100 = h6_4_72 - l7_6 * h7_4_65;
+    let h6_3_101 = h6_3_73 - l7_6 * h7_3_66;
+    let h6_2_102 = h6_2_74 - l7_6 * h7_2_67;
+    let h6_1_103 = h6_1_75 - l7_6 * h7_1_68;
+    let h6_0_104 = h6_0_76 - l7_6 * h7_0_69;
+    let l7_5 = h7_5_64 * r7;
+    let h5_5_105 = h5_5_77 - l7_5 * h7_5_64;
+    let h5_4_106 = h5_4_78 - l7_5 * h7_4_65;
+    let h5_3_107 = h5_3_79 - l7_5 * h7_3_66;
+    let h5_2_108 = h5_2_80 - l7_5 * h7_2_67;
+    let h5_1_109 = h5_1_81 - l7_5 * h7_1_68;
+    let h5_0_110 = h5_0_82 - l7_5 * h7_0_69;
+    let l7_4 = h7_4_65 * r7;
+    let h4_4_111 = h4_4_83 - l7_4 * h7_4_65;
+    let h4_3_112 = h4_3_84 - l7_4 * h7_3_66;
+    let h4_2_113 = h4_2_85 - l7_4 * h7_2_67;
+    let h4_1_114 = h4_1_86 - l7_4 * h7_1_68;
+    let h4_0_115 = h4_0_87 - l7_4 * h7_0_69;
+    let l7_3 = h7_3_66 * r7;
+    let h3_3_116 = h3_3_88 - l7_3 * h7_3_66;
+    let h3_2_117 = h3_2_89 - l7_3 * h7_2_67;
+    let h3_1_118 = h3_1_90 - l7_3 * h7_1_68;
+    let h3_0_119 = h3_0_91 - l7_3 * h7_0_69;
+    let l7_2 = h7_2_67 * r7;
+    let h2_2_120 = h2_2_92 - l7_2 * h7_2_67;
+    let h2_1_121 = h2_1_93 - l7_2 * h7_1_68;
+    let h2_0_122 = h2_0_94 - l7_2 * h7_0_69;
+    let l7_1 = h7_1_68 * r7;
+    let h1_1_123 = h1_1_95 - l7_1 * h7_1_68;
+    let h1_0_124 = h1_0_96 - l7_1 * h7_0_69;
+    let l7_0 = h7_0_69 * r7;
+    let h0_0_125 = h0_0_97 - l7_0 * h7_0_69;
+    let d6 = h6_6_98;
+    let r6 = T::one() / d6;
+    let l6_5 = h6_5_99 * r6;
+    let h5_5_126 = h5_5_105 - l6_5 * h6_5_99;
+    let h5_4_127 = h5_4_106 - l6_5 * h6_4_100;
+    let h5_3_128 = h5_3_107 - l6_5 * h6_3_101;
+    let h5_2_129 = h5_2_108 - l6_5 * h6_2_102;
+    let h5_1_130 = h5_1_109 - l6_5 * h6_1_103;
+    let h5_0_131 = h5_0_110 - l6_5 * h6_0_104;
+    let l6_4 = h6_4_100 * r6;
+    let h4_4_132 = h4_4_111 - l6_4 * h6_4_100;
+    let h4_3_133 = h4_3_112 - l6_4 * h6_3_101;
+    let h4_2_134 = h4_2_113 - l6_4 * h6_2_102;
+    let h4_1_135 = h4_1_114 - l6_4 * h6_1_103;
+    let h4_0_136 = h4_0_115 - l6_4 * h6_0_104;
+    let l6_3 = h6_3_101 * r6;
+    let h3_3_137 = h3_3_116 - l6_3 * h6_3_101;
+    let h3_2_138 = h3_2_117 - l6_3 * h6_2_102;
+    let h3_1_139 = h3_1_118 - l6_3 * h6_1_103;
+    let h3_0_140 = h3_0_119 - l6_3 * h6_0_104;
+    let l6_2 = h6_2_102 * r6;
+    let h2_2_141 = h2_2_120 - l6_2 * h6_2_102;
+    let h2_1_142 = h2_1_121 - l6_2 * h6_1_103;
+    let h2_0_143 = h2_0_122 - l6_2 * h6_0_104;
+    let l6_1 = h6_1_103 * r6;
+    let h1_1_144 = h1_1_123 - l6_1 * h6_1_103;
+    let h1_0_145 = h1_0_124 - l6_1 * h6_0_104;
+    let l6_0 = h6_0_104 * r6;
+    let h0_0_146 = h0_0_125 - l6_0 * h6_0_104;
+    let d5 = h5_5_126;
+    let r5 = T::one() / d5;
+    let l5_4 = h5_4_127 * r5;
+    let h4_4_147 = h4_4_132 - l5_4 * h5_4_127;
+    let h4_3_148 = h4_3_133 - l5_4 * h5_3_128;
+    let h4_2_149 = h4_2_134 - l5_4 * h5_2_129;
+    let h4_1_150 = h4_1_135 - l5_4 * h5_1_130;
+    let h4_0_151 = h4_0_136 - l5_4 * h5_0_131;
+    let l5_3 = h5_3_128 * r5;
+    let h3_3_152 = h3_3_137 - l5_3 * h5_3_128;
+    let h3_2_153 = h3_2_138 - l5_3 * h5_2_129;
+    let h3_1_154 = h3_1_139 - l5_3 * h5_1_130;
+    let h3_0_155 = h3_0_140 - l5_3 * h5_0_131;
+    let l5_2 = h5_2_129 * r5;
+    let h2_2_156 = h2_2_141 - l5_2 * h5_2_129;
+    let h2_1_157 = h2_1_142 - l5_2 * h5_1_130;
+    let h2_0_158 = h2_0_143 - l5_2 * h5_0_131;
+    let l5_1 = h5_1_130 * r5;
+    let h1_1_159 = h1_1_144 - l5_1 * h5_1_130;
+    let h1_0_160 = h1_0_145 - l5_1 * h5_0_131;
+    let l5_0 = h5_0_131 * r5;
+    let h0_0_161 = h0_0_146 - l5_0 * h5_0_131;
+    let d4 = h4_4_147;
+    let r4 = T::one() / d4;
+    let l4_3 = h4_3_148 * r4;
+    let h3_3_162 = h3_3_152 - l4_3 * h4_3_148;
+    let h3_2_163 = h3_2_153 - l4_3 * h4_2_149;
+    let h3_1_164 = h3_1_154 - l4_3 * h4_1_150;
+    let h3_0_165 = h3_0_155 - l4_3 * h4_0_151;
+    let l4_2 = h4_2_149 * r4;
+    let h2_2_166 = h2_2_156 - l4_2 * h4_2_149;
+    let h2_1_167 = h2_1_157 - l4_2 * h4_1_150;
+    let h2_0_168 = h2_0_158 - l4_2 * h4_0_151;
+    let l4_1 = h4_1_150 * r4;
+    let h1_1_169 = h1_1_159 - l4_1 * h4_1_150;
+    let h1_0_170 = h1_0_160 - l4_1 * h4_0_151;
+    let l4_0 = h4_0_151 * r4;
+    let h0_0_171 = h0_0_161 - l4_0 * h4_0_151;
+    let d3 = h3_3_162;
+    let r3 = T::one() / d3;
+    let l3_2 = h3_2_163 * r3;
+    let h2_2_172 = h2_2_166 - l3_2 * h3_2_163;
+    let h2_1_173 = h2_1_167 - l3_2 * h3_1_164;
+    let h2_0_174 = h2_0_168 - l3_2 * h3_0_165;
+    let l3_1 = h3_1_164 * r3;
+    let h1_1_175 = h1_1_169 - l3_1 * h3_1_164;
+    let h1_0_176 = h1_0_170 - l3_1 * h3_0_165;
+    let l3_0 = h3_0_165 * r3;
+    let h0_0_177 = h0_0_171 - l3_0 * h3_0_165;
+    let d2 = h2_2_172;
+    let r2 = T::one() / d2;
+    let l2_1 = h2_1_173 * r2;
+    let h1_1_178 = h1_1_175 - l2_1 * h2_1_173;
+    let h1_0_179 = h1_0_176 - l2_1 * h2_0_174;
+    let l2_0 = h2_0_174 * r2;
+    let h0_0_180 = h0_0_177 - l2_0 * h2_0_174;
+    let d1 = h1_1_178;
+    let r1 = T::one() / d1;
+    let l1_0 = h1_0_179 * r1;
+    let h0_0_181 = h0_0_180 - l1_0 * h1_0_179;
+    let d0 = h0_0_181;
+    let d = nalgebra::SVector::<
+        T,
+        12,
+    >::from([d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11]);
+    if !d.iter().all(|x| *x > T::zero() && x.is_finite()) {
+        return None;
+    }
+    let mut l = nalgebra::SMatrix::<T, 12, 12>::identity();
+    l[(11, 10)] = l11_10;
+    l[(11, 2)] = l11_2;
+    l[(11, 1)] = l11_1;
+    l[(11, 0)] = l11_0;
+    l[(10, 2)] = l10_2;
+    l[(10, 1)] = l10_1;
+    l[(10, 0)] = l10_0;
+    l[(9, 8)] = l9_8;
+    l[(9, 7)] = l9_7;
+    l[(9, 6)] = l9_6;
+    l[(9, 5)] = l9_5;
+    l[(9, 4)] = l9_4;
+    l[(9, 3)] = l9_3;
+    l[(9, 2)] = l9_2;
+    l[(9, 1)] = l9_1;
+    l[(9, 0)] = l9_0;
+    l[(8, 7)] = l8_7;
+    l[(8, 6)] = l8_6;
+    l[(8, 5)] = l8_5;
+    l[(8, 4)] = l8_4;
+    l[(8, 3)] = l8_3;
+    l[(8, 2)] = l8_2;
+    l[(8, 1)] = l8_1;
+    l[(8, 0)] = l8_0;
+    l[(7, 6)] = l7_6;
+    l[(7, 5)] = l7_5;
+    l[(7, 4)] = l7_4;
+    l[(7, 3)] = l7_3;
+    l[(7, 2)] = l7_2;
+    l[(7, 1)] = l7_1;
+    l[(7, 0)] = l7_0;
+    l[(6, 5)] = l6_5;
+    l[(6, 4)] = l6_4;
+    l[(6, 3)] = l6_3;
+    l[(6, 2)] = l6_2;
+    l[(6, 1)] = l6_1;
+    l[(6, 0)] = l6_0;
+    l[(5, 4)] = l5_4;
+    l[(5, 3)] = l5_3;
+    l[(5, 2)] = l5_2;
+    l[(5, 1)] = l5_1;
+    l[(5, 0)] = l5_0;
+    l[(4, 3)] = l4_3;
+    l[(4, 2)] = l4_2;
+    l[(4, 1)] = l4_1;
+    l[(4, 0)] = l4_0;
+    l[(3, 2)] = l3_2;
+    l[(3, 1)] = l3_1;
+    l[(3, 0)] = l3_0;
+    l[(2, 1)] = l2_1;
+    l[(2, 0)] = l2_0;
+    l[(1, 0)] = l1_0;
+    Some(crate::MassFactor { l, d })
+}
+/// x (NV) with Mbar x = b, from the factor Mbar = L^T D L of [`factor_reduced_mass`]:
+/// L^T z = b, D y = z, L x = y, reading only the structural nonzeros of L.
+#[allow(clippy::too_many_lines, clippy::similar_names, clippy::many_single_char_names)]
+pub fn solve_reduced_mass<T: nalgebra::RealField + Copy>(
+    f: &crate::MassFactor<T, 12>,
+    b: &nalgebra::SVector<T, 12>,
+) -> nalgebra::SVector<T, 12> {
+    let x1 = b[0] - f.l[(11, 0)] * b[11];
+    let x2 = b[1] - f.l[(11, 1)] * b[11];
+    let x3 = b[2] - f.l[(11, 2)] * b[11];
+    let x4 = b[10] - f.l[(11, 10)] * b[11];
+    let x5 = x1 - f.l[(10, 0)] * x4;
+    let x6 = x2 - f.l[(10, 1)] * x4;
+    let x7 = x3 - f.l[(10, 2)] * x4;
+    let x8 = x5 - f.l[(9, 0)] * b[9];
+    let x9 = x6 - f.l[(9, 1)] * b[9];
+    let x10 = x7 - f.l[(9, 2)] * b[9];
+    let x11 = b[3] - f.l[(9, 3)] * b[9];
+    let x12 = b[4] - f.l[(9, 4)] * b[9];
+    let x13 = b[5] - f.l[(9, 5)] * b[9];
+    let x14 = b[6] - f.l[(9, 6)] * b[9];
+    let x15 = b[7] - f.l[(9, 7)] * b[9];
+    let x16 = b[8] - f.l[(9, 8)] * b[9];
+    let x17 = x8 - f.l[(8, 0)] * x16;
+    let x18 = x9 - f.l[(8, 1)] * x16;
+    let x19 = x10 - f.l[(8, 2)] * x16;
+    let x20 = x11 - f.l[(8, 3)] * x16;
+    let x21 = x12 - f.l[(8, 4)] * x16;
+    let x22 = x13 - f.l[(8, 5)] * x16;
+    let x23 = x14 - f.l[(8, 6)] * x16;
+    let x24 = x15 - f.l[(8, 7)] * x16;
+    let x25 = x17 - f.l[(7, 0)] * x24;
+    let x26 = x18 - f.l[(7, 1)] * x24;
+    let x27 = x19 - f.l[(7, 2)] * x24;
+    let x28 = x20 - f.l[(7, 3)] * x24;
+    let x29 = x21 - f.l[(7, 4)] * x24;
+    let x30 = x22 - f.l[(7, 5)] * x24;
+    let x31 = x23 - f.l[(7, 6)] * x24;
+    let x32 = x25 - f.l[(6, 0)] * x31;
+    let x33 = x26 - f.l[(6, 1)] * x31;
+    let x34 = x27 - f.l[(6, 2)] * x31;
+    let x35 = x28 - f.l[(6, 3)] * x31;
+    let x36 = x29 - f.l[(6, 4)] * x31;
+    let x37 = x30 - f.l[(6, 5)] * x31;
+    let x38 = x32 - f.l[(5, 0)] * x37;
+    let x39 = x33 - f.l[(5, 1)] * x37;
+    let x40 = x34 - f.l[(5, 2)] * x37;
+    let x41 = x35 - f.l[(5, 3)] * x37;
+    let x42 = x36 - f.l[(5, 4)] * x37;
+    let x43 = x38 - f.l[(4, 0)] * x42;
+    let x44 = x39 - f.l[(4, 1)] * x42;
+    let x45 = x40 - f.l[(4, 2)] * x42;
+    let x46 = x41 - f.l[(4, 3)] * x42;
+    let x47 = x43 - f.l[(3, 0)] * x46;
+    let x48 = x44 - f.l[(3, 1)] * x46;
+    let x49 = x45 - f.l[(3, 2)] * x46;
+    let x50 = x47 - f.l[(2, 0)] * x49;
+    let x51 = x48 - f.l[(2, 1)] * x49;
+    let x52 = x50 - f.l[(1, 0)] * x51;
+    let x53 = x52 / f.d[0];
+    let x54 = x51 / f.d[1];
+    let x55 = x49 / f.d[2];
+    let x56 = x46 / f.d[3];
+    let x57 = x42 / f.d[4];
+    let x58 = x37 / f.d[5];
+    let x59 = x31 / f.d[6];
+    let x60 = x24 / f.d[7];
+    let x61 = x16 / f.d[8];
+    let x62 = b[9] / f.d[9];
+    let x63 = x4 / f.d[10];
+    let x64 = b[11] / f.d[11];
+    let x65 = x54 - f.l[(1, 0)] * x53;
+    let x66 = x55 - f.l[(2, 0)] * x53;
+    let x67 = x66 - f.l[(2, 1)] * x65;
+    let x68 = x56 - f.l[(3, 0)] * x53;
+    let x69 = x68 - f.l[(3, 1)] * x65;
+    let x70 = x69 - f.l[(3, 2)] * x67;
+    let x71 = x57 - f.l[(4, 0)] * x53;
+    let x72 = x71 - f.l[(4, 1)] * x65;
+    let x73 = x72 - f.l[(4, 2)] * x67;
+    let x74 = x73 - f.l[(4, 3)] * x70;
+    let x75 = x58 - f.l[(5, 0)] * x53;
+    let x76 = x75 - f.l[(5, 1)] * x65;
+    let x77 = x76 - f.l[(5, 2)] * x67;
+    let x78 = x77 - f.l[(5, 3)] * x70;
+    let x79 = x78 - f.l[(5, 4)] * x74;
+    let x80 = x59 - f.l[(6, 0)] * x53;
+    let x81 = x80 - f.l[(6, 1)] * x65;
+    let x82 = x81 - f.l[(6, 2)] * x67;
+    let x83 = x82 - f.l[(6, 3)] * x70;
+    let x84 = x83 - f.l[(6, 4)] * x74;
+    let x85 = x84 - f.l[(6, 5)] * x79;
+    let x86 = x60 - f.l[(7, 0)] * x53;
+    let x87 = x86 - f.l[(7, 1)] * x65;
+    let x88 = x87 - f.l[(7, 2)] * x67;
+    let x89 = x88 - f.l[(7, 3)] * x70;
+    let x90 = x89 - f.l[(7, 4)] * x74;
+    let x91 = x90 - f.l[(7, 5)] * x79;
+    let x92 = x91 - f.l[(7, 6)] * x85;
+    let x93 = x61 - f.l[(8, 0)] * x53;
+    let x94 = x93 - f.l[(8, 1)] * x65;
+    let x95 = x94 - f.l[(8, 2)] * x67;
+    let x96 = x95 - f.l[(8, 3)] * x70;
+    let x97 = x96 - f.l[(8, 4)] * x74;
+    let x98 = x97 - f.l[(8, 5)] * x79;
+    let x99 = x98 - f.l[(8, 6)] * x85;
+    let x100 = x99 - f.l[(8, 7)] * x92;
+    let x101 = x62 - f.l[(9, 0)] * x53;
+    let x102 = x101 - f.l[(9, 1)] * x65;
+    let x103 = x102 - f.l[(9, 2)] * x67;
+    let x104 = x103 - f.l[(9, 3)] * x70;
+    let x105 = x104 - f.l[(9, 4)] * x74;
+    let x106 = x105 - f.l[(9, 5)] * x79;
+    let x107 = x106 - f.l[(9, 6)] * x85;
+    let x108 = x107 - f.l[(9, 7)] * x92;
+    let x109 = x108 - f.l[(9, 8)] * x100;
+    let x110 = x63 - f.l[(10, 0)] * x53;
+    let x111 = x110 - f.l[(10, 1)] * x65;
+    let x112 = x111 - f.l[(10, 2)] * x67;
+    let x113 = x64 - f.l[(11, 0)] * x53;
+    let x114 = x113 - f.l[(11, 1)] * x65;
+    let x115 = x114 - f.l[(11, 2)] * x67;
+    let x116 = x115 - f.l[(11, 10)] * x112;
+    nalgebra::SVector::<
+        T,
+        12,
+    >::from([x53, x65, x67, x70, x74, x79, x85, x92, x100, x109, x112, x116])
+}
+/// Bbar x (NV) for a matrix `bbar` with the structural zeros of this model's Bbar(q)
+/// ([`reduced_input_matrix`]): only the entries that can be nonzero are read.
+pub fn reduced_input_map<T: nalgebra::RealField + Copy>(
+    bbar: &nalgebra::SMatrix<T, 12, 12>,
+    x: &nalgebra::SVector<T, 12>,
+) -> nalgebra::SVector<T, 12> {
+    nalgebra::SVector::<
+        T,
+        12,
+    >::from([
+        bbar[(0, 0)] * x[0] + bbar[(0, 1)] * x[1],
+        bbar[(1, 0)] * x[0] + bbar[(1, 1)] * x[1],
+        bbar[(2, 2)] * x[2],
+        bbar[(3, 3)] * x[3],
+        bbar[(4, 4)] * x[4],
+        bbar[(5, 5)] * x[5],
+        bbar[(6, 6)] * x[6],
+        bbar[(7, 7)] * x[7],
+        bbar[(8, 8)] * x[8],
+        bbar[(9, 9)] * x[9],
+        bbar[(10, 10)] * x[10],
+        bbar[(11, 11)] * x[11],
+    ])
+}
+/// Bbar^T x (NU), as [`reduced_input_map`]: with x = nu, the input-joint rates.
+pub fn reduced_input_map_transpose<T: nalgebra::RealField + Copy>(
+    bbar: &nalgebra::SMatrix<T, 12, 12>,
+    x: &nalgebra::SVector<T, 12>,
+) -> nalgebra::SVector<T, 12> {
+    nalgebra::SVector::<
+        T,
+        12,
+    >::from([
+        bbar[(0, 0)] * x[0] + bbar[(1, 0)] * x[1],
+        bbar[(0, 1)] * x[0] + bbar[(1, 1)] * x[1],
+        bbar[(2, 2)] * x[2],
+        bbar[(3, 3)] * x[3],
+        bbar[(4, 4)] * x[4],
+        bbar[(5, 5)] * x[5],
+        bbar[(6, 6)] * x[6],
+        bbar[(7, 7)] * x[7],
+        bbar[(8, 8)] * x[8],
+        bbar[(9, 9)] * x[9],
+        bbar[(10, 10)] * x[10],
+        bbar[(11, 11)] * x[11],
+    ])
+}
+/// Inverse dynamics: the joint torques tau (NU) of reduced torque taubar = Mbar(q) nudot +
+/// Cbar(q, nu) nu + Gbar(q), tau = Bbar^+ taubar (the least-squares solution of Bbar tau = taubar,
+/// exact when Bbar has full column rank), the convention of the controller's computed-torque path.
+/// Bbar is structurally blockdiag(Bbar_v, D) here (a 2 x 2 wheel block, a diagonal arm block),
+/// so Bbar^+ = Bbar^-1: the wheel block is solved by Cramer's rule, the arm entries divided by D.
+/// `None` when Bbar is singular or the result is not finite.
+pub fn inverse_dynamics<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, 12>,
+    nudot: &nalgebra::SVector<T, 12>,
+) -> Option<nalgebra::SVector<T, 12>> {
+    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let t = nalgebra::SVector::<
+        T,
+        12,
+    >::from([
+        mbar[(0, 0)] * nudot[0] + mbar[(0, 1)] * nudot[1] + mbar[(0, 3)] * nudot[3]
+            + mbar[(0, 4)] * nudot[4] + mbar[(0, 5)] * nudot[5] + mbar[(0, 6)] * nudot[6]
+            + mbar[(0, 7)] * nudot[7] + mbar[(0, 8)] * nudot[8] + mbar[(0, 9)] * nudot[9]
+            + mbar[(0, 10)] * nudot[10] + mbar[(0, 11)] * nudot[11] + bias[0],
+        mbar[(1, 0)] * nudot[0] + mbar[(1, 1)] * nudot[1] + mbar[(1, 3)] * nudot[3]
+            + mbar[(1, 4)] * nudot[4] + mbar[(1, 5)] * nudot[5] + mbar[(1, 6)] * nudot[6]
+            + mbar[(1, 7)] * nudot[7] + mbar[(1, 8)] * nudot[8] + mbar[(1, 9)] * nudot[9]
+            + mbar[(1, 10)] * nudot[10] + mbar[(1, 11)] * nudot[11] + bias[1],
+        mbar[(2, 2)] * nudot[2] + mbar[(2, 4)] * nudot[4] + mbar[(2, 5)] * nudot[5]
+            + mbar[(2, 6)] * nudot[6] + mbar[(2, 7)] * nudot[7] + mbar[(2, 8)] * nudot[8]
+            + mbar[(2, 9)] * nudot[9] + mbar[(2, 11)] * nudot[11] + bias[2],
+        mbar[(3, 0)] * nudot[0] + mbar[(3, 1)] * nudot[1] + mbar[(3, 3)] * nudot[3]
+            + mbar[(3, 4)] * nudot[4] + mbar[(3, 5)] * nudot[5] + mbar[(3, 6)] * nudot[6]
+            + mbar[(3, 7)] * nudot[7] + mbar[(3, 8)] * nudot[8] + mbar[(3, 9)] * nudot[9]
+            + bias[3],
+        mbar[(4, 0)] * nudot[0] + mbar[(4, 1)] * nudot[1] + mbar[(4, 2)] * nudot[2]
+            + mbar[(4, 3)] * nudot[3] + mbar[(4, 4)] * nudot[4] + mbar[(4, 5)] * nudot[5]
+            + mbar[(4, 6)] * nudot[6] + mbar[(4, 7)] * nudot[7] + mbar[(4, 8)] * nudot[8]
+            + mbar[(4, 9)] * nudot[9] + bias[4],
+        mbar[(5, 0)] * nudot[0] + mbar[(5, 1)] * nudot[1] + mbar[(5, 2)] * nudot[2]
+            + mbar[(5, 3)] * nudot[3] + mbar[(5, 4)] * nudot[4] + mbar[(5, 5)] * nudot[5]
+            + mbar[(5, 6)] * nudot[6] + mbar[(5, 7)] * nudot[7] + mbar[(5, 8)] * nudot[8]
+            + mbar[(5, 9)] * nudot[9] + bias[5],
+        mbar[(6, 0)] * nudot[0] + mbar[(6, 1)] * nudot[1] + mbar[(6, 2)] * nudot[2]
+            + mbar[(6, 3)] * nudot[3] + mbar[(6, 4)] * nudot[4] + mbar[(6, 5)] * nudot[5]
+            + mbar[(6, 6)] * nudot[6] + mbar[(6, 7)] * nudot[7] + mbar[(6, 8)] * nudot[8]
+            + mbar[(6, 9)] * nudot[9] + bias[6],
+        mbar[(7, 0)] * nudot[0] + mbar[(7, 1)] * nudot[1] + mbar[(7, 2)] * nudot[2]
+            + mbar[(7, 3)] * nudot[3] + mbar[(7, 4)] * nudot[4] + mbar[(7, 5)] * nudot[5]
+            + mbar[(7, 6)] * nudot[6] + mbar[(7, 7)] * nudot[7] + mbar[(7, 8)] * nudot[8]
+            + mbar[(7, 9)] * nudot[9] + bias[7],
+        mbar[(8, 0)] * nudot[0] + mbar[(8, 1)] * nudot[1] + mbar[(8, 2)] * nudot[2]
+            + mbar[(8, 3)] * nudot[3] + mbar[(8, 4)] * nudot[4] + mbar[(8, 5)] * nudot[5]
+            + mbar[(8, 6)] * nudot[6] + mbar[(8, 7)] * nudot[7] + mbar[(8, 8)] * nudot[8]
+            + mbar[(8, 9)] * nudot[9] + bias[8],
+        mbar[(9, 0)] * nudot[0] + mbar[(9, 1)] * nudot[1] + mbar[(9, 2)] * nudot[2]
+            + mbar[(9, 3)] * nudot[3] + mbar[(9, 4)] * nudot[4] + mbar[(9, 5)] * nudot[5]
+            + mbar[(9, 6)] * nudot[6] + mbar[(9, 7)] * nudot[7] + mbar[(9, 8)] * nudot[8]
+            + mbar[(9, 9)] * nudot[9] + bias[9],
+        mbar[(10, 0)] * nudot[0] + mbar[(10, 1)] * nudot[1] + mbar[(10, 10)] * nudot[10]
+            + mbar[(10, 11)] * nudot[11] + bias[10],
+        mbar[(11, 0)] * nudot[0] + mbar[(11, 1)] * nudot[1] + mbar[(11, 2)] * nudot[2]
+            + mbar[(11, 10)] * nudot[10] + mbar[(11, 11)] * nudot[11] + bias[11],
+    ]);
+    let det = bbar[(0, 0)] * bbar[(1, 1)] - bbar[(0, 1)] * bbar[(1, 0)];
+    let tau = nalgebra::SVector::<
+        T,
+        12,
+    >::from([
+        (bbar[(1, 1)] * t[0] - bbar[(0, 1)] * t[1]) / det,
+        (bbar[(0, 0)] * t[1] - bbar[(1, 0)] * t[0]) / det,
+        t[2] / bbar[(2, 2)],
+        t[3] / bbar[(3, 3)],
+        t[4] / bbar[(4, 4)],
+        t[5] / bbar[(5, 5)],
+        t[6] / bbar[(6, 6)],
+        t[7] / bbar[(7, 7)],
+        t[8] / bbar[(8, 8)],
+        t[9] / bbar[(9, 9)],
+        t[10] / bbar[(10, 10)],
+        t[11] / bbar[(11, 11)],
+    ]);
+    tau.iter().all(|v| v.is_finite()).then_some(tau)
+}
+/// Forward dynamics: nudot (NV) solving Mbar(q) nudot = Bbar(q) tau - (Cbar(q, nu) nu + Gbar(q))
+/// with the sparse factorisation Mbar = L^T D L; `None` when Mbar is not positive definite or
+/// the result is not finite.
+pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, 12>,
+    tau: &nalgebra::SVector<T, 12>,
+) -> Option<nalgebra::SVector<T, 12>> {
+    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let f = factor_reduced_mass(&mbar)?;
+    let x = solve_reduced_mass(&f, &(reduced_input_map(&bbar, tau) - bias));
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 /// The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 /// monomial read (`Model::new` computes them once); empty for a model without parameters.

@@ -82,6 +82,73 @@ pub struct ForwardTerms<T: RealField + Copy, const NQ: usize, const NV: usize, c
     pub qd: SVector<T, NQ>,
 }
 
+/// The factorisation Mbar = L^T D L of a reduced mass matrix, as [`Dynamics::factor_reduced_mass`]
+/// returns it: L (NV x NV) unit lower triangular, D (NV) the positive pivots.
+///
+/// This is Featherstone's ordering (eliminating from the last coordinate to the first), the one that
+/// keeps the branch-induced zeros of a tree's mass matrix: L_kj can be nonzero only when coordinate j
+/// is an ancestor of coordinate k.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MassFactor<T: RealField + Copy, const NV: usize> {
+    /// L, unit lower triangular.
+    pub l: SMatrix<T, NV, NV>,
+    /// The diagonal of D, every entry positive.
+    pub d: SVector<T, NV>,
+}
+
+impl<T: RealField + Copy, const NV: usize> MassFactor<T, NV> {
+    /// The dense factorisation Mbar = L^T D L of a symmetric `m` (k = NV-1 down to 0:
+    /// D_k = H_kk, L_ki = H_ki / D_k, H_ij -= L_ki H_kj for i < k, j <= i), no pivoting; `None` when
+    /// a pivot is not positive and finite.
+    pub fn dense(m: &SMatrix<T, NV, NV>) -> Option<Self> {
+        let mut h = *m;
+        let mut l = SMatrix::<T, NV, NV>::identity();
+        let mut d = SVector::<T, NV>::zeros();
+        for k in (0..NV).rev() {
+            let dk = h[(k, k)];
+            if !(dk > T::zero() && dk.is_finite()) {
+                return None;
+            }
+            d[k] = dk;
+            for i in (0..k).rev() {
+                let a = h[(k, i)] / dk;
+                for j in 0..=i {
+                    let hkj = h[(k, j)];
+                    h[(i, j)] -= a * hkj;
+                }
+                l[(k, i)] = a;
+            }
+        }
+        Some(MassFactor { l, d })
+    }
+
+    /// x (NV) with L^T D L x = b: L^T z = b, D y = z, L x = y (dense).
+    pub fn solve(&self, b: &SVector<T, NV>) -> SVector<T, NV> {
+        let mut x = *b;
+        for k in (0..NV).rev() {
+            for i in 0..k {
+                let v = self.l[(k, i)] * x[k];
+                x[i] -= v;
+            }
+        }
+        for k in 0..NV {
+            x[k] /= self.d[k];
+        }
+        for k in 0..NV {
+            for i in 0..k {
+                let v = self.l[(k, i)] * x[i];
+                x[k] -= v;
+            }
+        }
+        x
+    }
+
+    /// L^T D L, the matrix the factor is of.
+    pub fn product(&self) -> SMatrix<T, NV, NV> {
+        self.l.transpose() * SMatrix::<T, NV, NV>::from_diagonal(&self.d) * self.l
+    }
+}
+
 /// Constrained Lagrangian dynamics M qdd + C qd + G = B tau + A^T lambda, A qd = 0,
 /// and the reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau with qd = S nu.
 pub trait Dynamics<
@@ -180,5 +247,73 @@ pub trait Dynamics<
             bbar: r.bbar,
             qd: r.s * nu,
         }
+    }
+
+    /// Mbar = L^T D L of `mbar`, this model's Mbar at some q (L unit lower triangular, D diagonal,
+    /// [`MassFactor`]); `None` when `mbar` is not positive definite (a pivot not positive and finite).
+    /// Generated models override this with straight-line code over the structural nonzeros of their
+    /// Mbar; this default is the dense [`MassFactor::dense`].
+    fn factor_reduced_mass(&self, mbar: &SMatrix<T, NV, NV>) -> Option<MassFactor<T, NV>> {
+        MassFactor::dense(mbar)
+    }
+
+    /// The factor of Mbar(q) ([`Dynamics::factor_reduced_mass`] of [`Dynamics::reduced_mass_matrix`]).
+    fn reduced_mass_factor(&self, q: &SVector<T, NQ>) -> Option<MassFactor<T, NV>> {
+        self.factor_reduced_mass(&self.reduced_mass_matrix(q))
+    }
+
+    /// x (NV) with Mbar x = b from the factor Mbar = L^T D L. Generated models override this with
+    /// straight-line code over the structural nonzeros of L; this default is [`MassFactor::solve`].
+    fn solve_reduced_mass(&self, f: &MassFactor<T, NV>, b: &SVector<T, NV>) -> SVector<T, NV> {
+        f.solve(b)
+    }
+
+    /// Bbar x (NV) for `bbar`, this model's Bbar at some q. Generated models read only its
+    /// structural nonzeros; this default is the dense product.
+    fn reduced_input_map(&self, bbar: &SMatrix<T, NV, NU>, x: &SVector<T, NU>) -> SVector<T, NV> {
+        bbar * x
+    }
+
+    /// Bbar^T x (NU), as [`Dynamics::reduced_input_map`]; with x = nu, the input-joint rates.
+    fn reduced_input_map_transpose(
+        &self,
+        bbar: &SMatrix<T, NV, NU>,
+        x: &SVector<T, NV>,
+    ) -> SVector<T, NU> {
+        bbar.tr_mul(x)
+    }
+
+    /// Forward dynamics: nudot (NV) solving Mbar(q) nudot = Bbar(q) tau - (Cbar(q, nu) nu + Gbar(q));
+    /// `None` when Mbar is not positive definite or the result is not finite. Generated models
+    /// override this with their sparse factorisation; this default solves by nalgebra's Cholesky.
+    fn reduced_forward_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> Option<SVector<T, NV>> {
+        let r = self.reduced_forward_terms(q, nu);
+        let x = r.mbar.cholesky()?.solve(&(r.bbar * tau - r.bias));
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
+
+    /// Inverse dynamics: the joint torques tau (NU) of the reduced torque
+    /// taubar = Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q), tau = Bbar^+ taubar, the least-squares
+    /// solution of Bbar tau = taubar (exact when Bbar has full column rank; the controller's
+    /// computed-torque convention, which for Bbar = blockdiag(Bbar_v, I) is Bbar_v^-1 on the wheels
+    /// and the identity on the arm). `None` when Bbar lacks full column rank or the result is not
+    /// finite. This default solves the normal equations Bbar^T Bbar tau = Bbar^T taubar by Cholesky.
+    fn inverse_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        nudot: &SVector<T, NV>,
+    ) -> Option<SVector<T, NU>> {
+        let r = self.reduced_forward_terms(q, nu);
+        let taubar = r.mbar * nudot + r.bias;
+        let tau = (r.bbar.transpose() * r.bbar)
+            .cholesky()?
+            .solve(&r.bbar.tr_mul(&taubar));
+        tau.iter().all(|v| v.is_finite()).then_some(tau)
     }
 }

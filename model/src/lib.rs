@@ -7,7 +7,7 @@
 
 mod dynamics;
 pub mod trig;
-pub use dynamics::{ArmJoint, Dynamics, ForwardTerms, JointKind, ReducedTerms};
+pub use dynamics::{ArmJoint, Dynamics, ForwardTerms, JointKind, MassFactor, ReducedTerms};
 
 #[rustfmt::skip]
 pub mod arm7;

@@ -578,6 +578,49 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             qd,
         }
     }
+    fn factor_reduced_mass(
+        &self,
+        mbar: &SMatrix<T, NV, NV>,
+    ) -> Option<crate::MassFactor<T, NV>> {
+        factor_reduced_mass(mbar)
+    }
+    fn solve_reduced_mass(
+        &self,
+        f: &crate::MassFactor<T, NV>,
+        b: &SVector<T, NV>,
+    ) -> SVector<T, NV> {
+        solve_reduced_mass(f, b)
+    }
+    fn reduced_input_map(
+        &self,
+        bbar: &SMatrix<T, NV, NU>,
+        tau: &SVector<T, NU>,
+    ) -> SVector<T, NV> {
+        reduced_input_map(bbar, tau)
+    }
+    fn reduced_input_map_transpose(
+        &self,
+        bbar: &SMatrix<T, NV, NU>,
+        nu: &SVector<T, NV>,
+    ) -> SVector<T, NU> {
+        reduced_input_map_transpose(bbar, nu)
+    }
+    fn reduced_forward_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> Option<SVector<T, NV>> {
+        reduced_forward_dynamics(&self.params, &self.k, q, nu, tau)
+    }
+    fn inverse_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        nudot: &SVector<T, NV>,
+    ) -> Option<SVector<T, NU>> {
+        inverse_dynamics(&self.params, &self.k, q, nu, nudot)
+    }
 }
 ///  M(q), the 4 x 4 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
 #[allow(
@@ -1066,6 +1109,123 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     out3[2] = nu[1];
     out3[3] = nu[2];
     (out0, out1, out2, out3)
+}
+/// Structural nonzeros of L below the diagonal in Mbar = L^T D L ([`factor_reduced_mass`]),
+/// out of NV (NV - 1) / 2.
+pub const MASS_FACTOR_NONZEROS: usize = 1;
+/// Mbar = L^T D L (NV x NV, L unit lower triangular, D diagonal) of `m`, a matrix with the
+/// structural zeros of this model's Mbar(q) ([`reduced_mass_matrix`]): Featherstone's sparse
+/// factorisation, eliminating from the last coordinate to the first, straight-line code over
+/// the entries that can be nonzero (the rest of L stays exactly zero). No pivoting; `None`
+/// when a pivot D_k is not positive and finite (`m` not positive definite).
+#[allow(clippy::too_many_lines, clippy::similar_names, clippy::many_single_char_names)]
+pub fn factor_reduced_mass<T: nalgebra::RealField + Copy>(
+    m: &nalgebra::SMatrix<T, 3, 3>,
+) -> Option<crate::MassFactor<T, 3>> {
+    let d2 = m[(2, 2)];
+    let d1 = m[(1, 1)];
+    let r1 = T::one() / d1;
+    let l1_0 = m[(1, 0)] * r1;
+    let h0_0_1 = m[(0, 0)] - l1_0 * m[(1, 0)];
+    let d0 = h0_0_1;
+    let d = nalgebra::SVector::<T, 3>::from([d0, d1, d2]);
+    if !d.iter().all(|x| *x > T::zero() && x.is_finite()) {
+        return None;
+    }
+    let mut l = nalgebra::SMatrix::<T, 3, 3>::identity();
+    l[(1, 0)] = l1_0;
+    Some(crate::MassFactor { l, d })
+}
+/// x (NV) with Mbar x = b, from the factor Mbar = L^T D L of [`factor_reduced_mass`]:
+/// L^T z = b, D y = z, L x = y, reading only the structural nonzeros of L.
+#[allow(clippy::too_many_lines, clippy::similar_names, clippy::many_single_char_names)]
+pub fn solve_reduced_mass<T: nalgebra::RealField + Copy>(
+    f: &crate::MassFactor<T, 3>,
+    b: &nalgebra::SVector<T, 3>,
+) -> nalgebra::SVector<T, 3> {
+    let x1 = b[0] - f.l[(1, 0)] * b[1];
+    let x2 = x1 / f.d[0];
+    let x3 = b[1] / f.d[1];
+    let x4 = b[2] / f.d[2];
+    let x5 = x3 - f.l[(1, 0)] * x2;
+    nalgebra::SVector::<T, 3>::from([x2, x5, x4])
+}
+/// Bbar x (NV) for a matrix `bbar` with the structural zeros of this model's Bbar(q)
+/// ([`reduced_input_matrix`]): only the entries that can be nonzero are read.
+pub fn reduced_input_map<T: nalgebra::RealField + Copy>(
+    bbar: &nalgebra::SMatrix<T, 3, 3>,
+    x: &nalgebra::SVector<T, 3>,
+) -> nalgebra::SVector<T, 3> {
+    nalgebra::SVector::<
+        T,
+        3,
+    >::from([
+        bbar[(0, 0)] * x[0] + bbar[(0, 1)] * x[1],
+        bbar[(1, 0)] * x[0] + bbar[(1, 1)] * x[1],
+        bbar[(2, 2)] * x[2],
+    ])
+}
+/// Bbar^T x (NU), as [`reduced_input_map`]: with x = nu, the input-joint rates.
+pub fn reduced_input_map_transpose<T: nalgebra::RealField + Copy>(
+    bbar: &nalgebra::SMatrix<T, 3, 3>,
+    x: &nalgebra::SVector<T, 3>,
+) -> nalgebra::SVector<T, 3> {
+    nalgebra::SVector::<
+        T,
+        3,
+    >::from([
+        bbar[(0, 0)] * x[0] + bbar[(1, 0)] * x[1],
+        bbar[(0, 1)] * x[0] + bbar[(1, 1)] * x[1],
+        bbar[(2, 2)] * x[2],
+    ])
+}
+/// Inverse dynamics: the joint torques tau (NU) of reduced torque taubar = Mbar(q) nudot +
+/// Cbar(q, nu) nu + Gbar(q), tau = Bbar^+ taubar (the least-squares solution of Bbar tau = taubar,
+/// exact when Bbar has full column rank), the convention of the controller's computed-torque path.
+/// Bbar is structurally blockdiag(Bbar_v, D) here (a 2 x 2 wheel block, a diagonal arm block),
+/// so Bbar^+ = Bbar^-1: the wheel block is solved by Cramer's rule, the arm entries divided by D.
+/// `None` when Bbar is singular or the result is not finite.
+pub fn inverse_dynamics<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, 3>,
+    nudot: &nalgebra::SVector<T, 3>,
+) -> Option<nalgebra::SVector<T, 3>> {
+    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let t = nalgebra::SVector::<
+        T,
+        3,
+    >::from([
+        mbar[(0, 0)] * nudot[0] + mbar[(0, 1)] * nudot[1] + bias[0],
+        mbar[(1, 0)] * nudot[0] + mbar[(1, 1)] * nudot[1] + bias[1],
+        mbar[(2, 2)] * nudot[2] + bias[2],
+    ]);
+    let det = bbar[(0, 0)] * bbar[(1, 1)] - bbar[(0, 1)] * bbar[(1, 0)];
+    let tau = nalgebra::SVector::<
+        T,
+        3,
+    >::from([
+        (bbar[(1, 1)] * t[0] - bbar[(0, 1)] * t[1]) / det,
+        (bbar[(0, 0)] * t[1] - bbar[(1, 0)] * t[0]) / det,
+        t[2] / bbar[(2, 2)],
+    ]);
+    tau.iter().all(|v| v.is_finite()).then_some(tau)
+}
+/// Forward dynamics: nudot (NV) solving Mbar(q) nudot = Bbar(q) tau - (Cbar(q, nu) nu + Gbar(q))
+/// with the sparse factorisation Mbar = L^T D L; `None` when Mbar is not positive definite or
+/// the result is not finite.
+pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, 3>,
+    tau: &nalgebra::SVector<T, 3>,
+) -> Option<nalgebra::SVector<T, 3>> {
+    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let f = factor_reduced_mass(&mbar)?;
+    let x = solve_reduced_mass(&f, &(reduced_input_map(&bbar, tau) - bias));
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 ///  The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 ///  monomial read (`Model::new` computes them once); empty for a model without parameters.

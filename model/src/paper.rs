@@ -666,6 +666,49 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
             qd,
         }
     }
+    fn factor_reduced_mass(
+        &self,
+        mbar: &SMatrix<T, NV, NV>,
+    ) -> Option<crate::MassFactor<T, NV>> {
+        factor_reduced_mass(mbar)
+    }
+    fn solve_reduced_mass(
+        &self,
+        f: &crate::MassFactor<T, NV>,
+        b: &SVector<T, NV>,
+    ) -> SVector<T, NV> {
+        solve_reduced_mass(f, b)
+    }
+    fn reduced_input_map(
+        &self,
+        bbar: &SMatrix<T, NV, NU>,
+        tau: &SVector<T, NU>,
+    ) -> SVector<T, NV> {
+        reduced_input_map(bbar, tau)
+    }
+    fn reduced_input_map_transpose(
+        &self,
+        bbar: &SMatrix<T, NV, NU>,
+        nu: &SVector<T, NV>,
+    ) -> SVector<T, NU> {
+        reduced_input_map_transpose(bbar, nu)
+    }
+    fn reduced_forward_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> Option<SVector<T, NV>> {
+        reduced_forward_dynamics(&self.params, &self.k, q, nu, tau)
+    }
+    fn inverse_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        nudot: &SVector<T, NV>,
+    ) -> Option<SVector<T, NU>> {
+        inverse_dynamics(&self.params, &self.k, q, nu, nudot)
+    }
 }
 ///  M(q), the 5 x 5 mass matrix of q = (x, y, theta, q_r): M = T^T M_f T with T the wheel folding; symmetric positive definite.
 #[allow(
@@ -1930,6 +1973,164 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     out3[3] = nu[2];
     out3[4] = nu[3];
     (out0, out1, out2, out3)
+}
+/// Structural nonzeros of L below the diagonal in Mbar = L^T D L ([`factor_reduced_mass`]),
+/// out of NV (NV - 1) / 2.
+pub const MASS_FACTOR_NONZEROS: usize = 6;
+/// Mbar = L^T D L (NV x NV, L unit lower triangular, D diagonal) of `m`, a matrix with the
+/// structural zeros of this model's Mbar(q) ([`reduced_mass_matrix`]): Featherstone's sparse
+/// factorisation, eliminating from the last coordinate to the first, straight-line code over
+/// the entries that can be nonzero (the rest of L stays exactly zero). No pivoting; `None`
+/// when a pivot D_k is not positive and finite (`m` not positive definite).
+#[allow(clippy::too_many_lines, clippy::similar_names, clippy::many_single_char_names)]
+pub fn factor_reduced_mass<T: nalgebra::RealField + Copy>(
+    m: &nalgebra::SMatrix<T, 4, 4>,
+) -> Option<crate::MassFactor<T, 4>> {
+    let d3 = m[(3, 3)];
+    let r3 = T::one() / d3;
+    let l3_2 = m[(3, 2)] * r3;
+    let h2_2_1 = m[(2, 2)] - l3_2 * m[(3, 2)];
+    let h2_1_2 = m[(2, 1)] - l3_2 * m[(3, 1)];
+    let h2_0_3 = m[(2, 0)] - l3_2 * m[(3, 0)];
+    let l3_1 = m[(3, 1)] * r3;
+    let h1_1_4 = m[(1, 1)] - l3_1 * m[(3, 1)];
+    let h1_0_5 = m[(1, 0)] - l3_1 * m[(3, 0)];
+    let l3_0 = m[(3, 0)] * r3;
+    let h0_0_6 = m[(0, 0)] - l3_0 * m[(3, 0)];
+    let d2 = h2_2_1;
+    let r2 = T::one() / d2;
+    let l2_1 = h2_1_2 * r2;
+    let h1_1_7 = h1_1_4 - l2_1 * h2_1_2;
+    let h1_0_8 = h1_0_5 - l2_1 * h2_0_3;
+    let l2_0 = h2_0_3 * r2;
+    let h0_0_9 = h0_0_6 - l2_0 * h2_0_3;
+    let d1 = h1_1_7;
+    let r1 = T::one() / d1;
+    let l1_0 = h1_0_8 * r1;
+    let h0_0_10 = h0_0_9 - l1_0 * h1_0_8;
+    let d0 = h0_0_10;
+    let d = nalgebra::SVector::<T, 4>::from([d0, d1, d2, d3]);
+    if !d.iter().all(|x| *x > T::zero() && x.is_finite()) {
+        return None;
+    }
+    let mut l = nalgebra::SMatrix::<T, 4, 4>::identity();
+    l[(3, 2)] = l3_2;
+    l[(3, 1)] = l3_1;
+    l[(3, 0)] = l3_0;
+    l[(2, 1)] = l2_1;
+    l[(2, 0)] = l2_0;
+    l[(1, 0)] = l1_0;
+    Some(crate::MassFactor { l, d })
+}
+/// x (NV) with Mbar x = b, from the factor Mbar = L^T D L of [`factor_reduced_mass`]:
+/// L^T z = b, D y = z, L x = y, reading only the structural nonzeros of L.
+#[allow(clippy::too_many_lines, clippy::similar_names, clippy::many_single_char_names)]
+pub fn solve_reduced_mass<T: nalgebra::RealField + Copy>(
+    f: &crate::MassFactor<T, 4>,
+    b: &nalgebra::SVector<T, 4>,
+) -> nalgebra::SVector<T, 4> {
+    let x1 = b[0] - f.l[(3, 0)] * b[3];
+    let x2 = b[1] - f.l[(3, 1)] * b[3];
+    let x3 = b[2] - f.l[(3, 2)] * b[3];
+    let x4 = x1 - f.l[(2, 0)] * x3;
+    let x5 = x2 - f.l[(2, 1)] * x3;
+    let x6 = x4 - f.l[(1, 0)] * x5;
+    let x7 = x6 / f.d[0];
+    let x8 = x5 / f.d[1];
+    let x9 = x3 / f.d[2];
+    let x10 = b[3] / f.d[3];
+    let x11 = x8 - f.l[(1, 0)] * x7;
+    let x12 = x9 - f.l[(2, 0)] * x7;
+    let x13 = x12 - f.l[(2, 1)] * x11;
+    let x14 = x10 - f.l[(3, 0)] * x7;
+    let x15 = x14 - f.l[(3, 1)] * x11;
+    let x16 = x15 - f.l[(3, 2)] * x13;
+    nalgebra::SVector::<T, 4>::from([x7, x11, x13, x16])
+}
+/// Bbar x (NV) for a matrix `bbar` with the structural zeros of this model's Bbar(q)
+/// ([`reduced_input_matrix`]): only the entries that can be nonzero are read.
+pub fn reduced_input_map<T: nalgebra::RealField + Copy>(
+    bbar: &nalgebra::SMatrix<T, 4, 4>,
+    x: &nalgebra::SVector<T, 4>,
+) -> nalgebra::SVector<T, 4> {
+    nalgebra::SVector::<
+        T,
+        4,
+    >::from([
+        bbar[(0, 0)] * x[0] + bbar[(0, 1)] * x[1],
+        bbar[(1, 0)] * x[0] + bbar[(1, 1)] * x[1],
+        bbar[(2, 2)] * x[2],
+        bbar[(3, 3)] * x[3],
+    ])
+}
+/// Bbar^T x (NU), as [`reduced_input_map`]: with x = nu, the input-joint rates.
+pub fn reduced_input_map_transpose<T: nalgebra::RealField + Copy>(
+    bbar: &nalgebra::SMatrix<T, 4, 4>,
+    x: &nalgebra::SVector<T, 4>,
+) -> nalgebra::SVector<T, 4> {
+    nalgebra::SVector::<
+        T,
+        4,
+    >::from([
+        bbar[(0, 0)] * x[0] + bbar[(1, 0)] * x[1],
+        bbar[(0, 1)] * x[0] + bbar[(1, 1)] * x[1],
+        bbar[(2, 2)] * x[2],
+        bbar[(3, 3)] * x[3],
+    ])
+}
+/// Inverse dynamics: the joint torques tau (NU) of reduced torque taubar = Mbar(q) nudot +
+/// Cbar(q, nu) nu + Gbar(q), tau = Bbar^+ taubar (the least-squares solution of Bbar tau = taubar,
+/// exact when Bbar has full column rank), the convention of the controller's computed-torque path.
+/// Bbar is structurally blockdiag(Bbar_v, D) here (a 2 x 2 wheel block, a diagonal arm block),
+/// so Bbar^+ = Bbar^-1: the wheel block is solved by Cramer's rule, the arm entries divided by D.
+/// `None` when Bbar is singular or the result is not finite.
+pub fn inverse_dynamics<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, 4>,
+    nudot: &nalgebra::SVector<T, 4>,
+) -> Option<nalgebra::SVector<T, 4>> {
+    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let t = nalgebra::SVector::<
+        T,
+        4,
+    >::from([
+        mbar[(0, 0)] * nudot[0] + mbar[(0, 1)] * nudot[1] + mbar[(0, 2)] * nudot[2]
+            + mbar[(0, 3)] * nudot[3] + bias[0],
+        mbar[(1, 0)] * nudot[0] + mbar[(1, 1)] * nudot[1] + mbar[(1, 2)] * nudot[2]
+            + mbar[(1, 3)] * nudot[3] + bias[1],
+        mbar[(2, 0)] * nudot[0] + mbar[(2, 1)] * nudot[1] + mbar[(2, 2)] * nudot[2]
+            + mbar[(2, 3)] * nudot[3] + bias[2],
+        mbar[(3, 0)] * nudot[0] + mbar[(3, 1)] * nudot[1] + mbar[(3, 2)] * nudot[2]
+            + mbar[(3, 3)] * nudot[3] + bias[3],
+    ]);
+    let det = bbar[(0, 0)] * bbar[(1, 1)] - bbar[(0, 1)] * bbar[(1, 0)];
+    let tau = nalgebra::SVector::<
+        T,
+        4,
+    >::from([
+        (bbar[(1, 1)] * t[0] - bbar[(0, 1)] * t[1]) / det,
+        (bbar[(0, 0)] * t[1] - bbar[(1, 0)] * t[0]) / det,
+        t[2] / bbar[(2, 2)],
+        t[3] / bbar[(3, 3)],
+    ]);
+    tau.iter().all(|v| v.is_finite()).then_some(tau)
+}
+/// Forward dynamics: nudot (NV) solving Mbar(q) nudot = Bbar(q) tau - (Cbar(q, nu) nu + Gbar(q))
+/// with the sparse factorisation Mbar = L^T D L; `None` when Mbar is not positive definite or
+/// the result is not finite.
+pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, 4>,
+    tau: &nalgebra::SVector<T, 4>,
+) -> Option<nalgebra::SVector<T, 4>> {
+    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let f = factor_reduced_mass(&mbar)?;
+    let x = solve_reduced_mass(&f, &(reduced_input_map(&bbar, tau) - bias));
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 ///  The parameter polynomials K_i(p) that functions written as sums of K_i times a state
 ///  monomial read (`Model::new` computes them once); empty for a model without parameters.

@@ -12,7 +12,7 @@
 //!   `model/src/<name>.rs` and the module list is recomputed from the robot
 //!   directories plus this name (it depends only on names, not on contents).
 //! - `--out DIR` writes `<DIR>/<name>.rs` only and never touches the module list:
-//!   an out-of-tree crate includes the module itself next to `pub use model::{ArmJoint, Dynamics, ForwardTerms, JointKind, ReducedTerms, trig};`.
+//!   an out-of-tree crate includes the module itself next to `pub use model::{ArmJoint, Dynamics, ForwardTerms, JointKind, MassFactor, ReducedTerms, trig};`.
 
 use anyhow::{Context, Result, bail};
 use codegen::generate::{Generated, HEADER, generate, modlist::module_list};

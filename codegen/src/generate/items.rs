@@ -30,6 +30,7 @@ pub(crate) fn items(
         f64_lit(g.wheel_signs[1]),
     );
     let gravity = f64_lit(d.robot.gravity);
+    let forward_methods = super::forward::impl_methods();
 
     let (params_struct, params_impls) = params(d);
     let arm_joints = super::meta::emit_arm_joints(d);
@@ -203,6 +204,7 @@ pub(crate) fn items(
                 let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
                 crate::ForwardTerms { mbar, bias, bbar, qd }
             }
+            #forward_methods
         }
     })
 }

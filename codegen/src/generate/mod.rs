@@ -5,7 +5,7 @@
 //! together with a readable summary and statistics. The pieces:
 //!
 //! - [`module`]: the generated module and its ten functions; `items` the constants, `Params` and
-//!   `Model`; [`doc`] the module's documentation with the verifier's report;
+//!   `Model`; `forward` the sparse factorisation of Mbar, forward and inverse dynamics; [`doc`] the module's documentation with the verifier's report;
 //! - [`summary`] and [`print`](mod@print): the text summary a reviewer reads;
 //! - [`modlist`]: the crate root `model/src/lib.rs` listing every robot module;
 //! - [`report`]: numeric evaluation of a model at one state (the `eval` JSON);
@@ -15,6 +15,7 @@
 
 mod bias;
 pub mod doc;
+mod forward;
 mod items;
 mod meta;
 pub mod modlist;

@@ -23,7 +23,7 @@ pub fn module_list(names: &[String]) -> String {
         let links: Vec<String> = names.iter().map(|n| format!("[`{n}`]")).collect();
         let _ = writeln!(s, "//!\n//! Robot modules: {}.", links.join(", "));
     }
-    s.push_str("#![cfg_attr(not(feature = \"std\"), no_std)]\n\nmod dynamics;\npub mod trig;\npub use dynamics::{ArmJoint, Dynamics, ForwardTerms, JointKind, ReducedTerms};\n");
+    s.push_str("#![cfg_attr(not(feature = \"std\"), no_std)]\n\nmod dynamics;\npub mod trig;\npub use dynamics::{ArmJoint, Dynamics, ForwardTerms, JointKind, MassFactor, ReducedTerms};\n");
     for n in &names {
         let _ = write!(s, "\n#[rustfmt::skip]\npub mod {n};\n");
     }
@@ -68,7 +68,7 @@ mod tests {
         assert!(a.contains("pub const ROBOTS: [&str; 2] = [\"arm7\", \"paper\"];"));
         assert!(a.contains("#![cfg_attr(not(feature = \"std\"), no_std)]"));
         assert!(
-            a.contains("mod dynamics;\npub mod trig;\npub use dynamics::{ArmJoint, Dynamics, ForwardTerms, JointKind, ReducedTerms};")
+            a.contains("mod dynamics;\npub mod trig;\npub use dynamics::{ArmJoint, Dynamics, ForwardTerms, JointKind, MassFactor, ReducedTerms};")
         );
     }
 

@@ -7,7 +7,7 @@
 //! deterministic.
 
 use super::shared::{HEADER, gen_error, names};
-use super::{bias, doc, items};
+use super::{bias, doc, forward, items};
 use crate::Error;
 use crate::derive::Derived;
 use crate::derive::VerifyReport;
@@ -435,6 +435,7 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
         }
         fns.push(tokens);
     }
+    fns.push(forward::functions(d));
     fns.push(emit_coefficients(&arena, &table, &param_bindings)?);
 
     let docs = doc::module_doc(d, report, &coords, &vels, &inputs);

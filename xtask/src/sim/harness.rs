@@ -17,7 +17,7 @@ const MAIN: &str = "\
 //! Simulator for robot __ROBOT__ (written by cargo xtask sim; do not edit).
 
 // The generated module names the model crate's items through `crate::`.
-pub use model::{ArmJoint, Dynamics, ForwardTerms, JointKind, ReducedTerms, trig};
+pub use model::{ArmJoint, Dynamics, ForwardTerms, JointKind, MassFactor, ReducedTerms, trig};
 
 #[rustfmt::skip]
 #[allow(clippy::all, clippy::pedantic)]

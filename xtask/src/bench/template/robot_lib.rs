@@ -1,10 +1,10 @@
 //! Bench harness crate of robot `__ROBOT__`: its generated module, instantiated in f64 and timed
 //! here next to the independent numeric oracle (written by `cargo xtask bench`; do not edit).
 //!
-//! The generated module refers to `crate::Dynamics`, `crate::ReducedTerms`, `crate::ForwardTerms`,
+//! The generated module refers to `crate::Dynamics`, `crate::ReducedTerms`, `crate::ForwardTerms`, `crate::MassFactor`,
 //! `crate::ArmJoint`, `crate::JointKind` and `crate::trig`, hence the re-exports.
 
-pub use model::{ArmJoint, Dynamics, ForwardTerms, JointKind, ReducedTerms, trig};
+pub use model::{ArmJoint, Dynamics, ForwardTerms, JointKind, MassFactor, ReducedTerms, trig};
 
 #[allow(clippy::all, unused)]
 pub mod __ROBOT__;
