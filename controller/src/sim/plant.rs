@@ -14,11 +14,17 @@
 //! A_w f = Bbar^T P (Bbar tau - h) for i in K, f_i = slip law for i not in K (h = Cbar nu + Gbar + taubar_d).
 //! That system needs P b_k only for the stuck coordinates k and is solved by a fixed-size Cholesky
 //! factorisation (identity off K), so a step allocates nothing.
+//!
+//! Every stage of the RK4 step is the model's forward dynamics nudot = Mbar^-1 (Bbar (tau - f) - h) taken
+//! in its generated parts, because the friction f needs them in between: the fused terms
+//! (`reduced_forward_terms`), the sparse factorisation Mbar = L^T D L (`factor_reduced_mass`) and its
+//! solve (`solve_reduced_mass`), and the products with Bbar over its structural nonzeros
+//! (`reduced_input_map` and its transpose). The stuck-block solve reuses the same factor.
 
 use super::disturbance::Disturbance;
 use super::error::Error;
 use super::friction::{Friction, SlipMode};
-use model::Dynamics;
+use model::{Dynamics, MassFactor};
 use nalgebra::{SMatrix, SVector};
 
 /// The plant's state at one instant.
@@ -51,7 +57,8 @@ struct Rate<const NQ: usize, const NV: usize, const NU: usize> {
 /// interleaved comparison).
 #[derive(Clone, Copy, Debug)]
 struct Terms<const NQ: usize, const NV: usize, const NU: usize> {
-    chol: nalgebra::Cholesky<f64, nalgebra::Const<NV>>,
+    /// Mbar = L^T D L.
+    factor: MassFactor<f64, NV>,
     bbar: SMatrix<f64, NV, NU>,
     /// h = Cbar nu + Gbar + taubar_d.
     h: SVector<f64, NV>,
@@ -151,7 +158,9 @@ where
 
     /// Joint rates w = Bbar(q)^T nu (NU): wheel spin rates about their joint axes, then arm joint rates.
     pub fn joint_rates(&self) -> SVector<f64, NU> {
-        self.model.reduced_input_matrix(&self.state.q).transpose() * self.state.nu
+        let bbar = self.model.reduced_input_matrix(&self.state.q);
+        self.model
+            .reduced_input_map_transpose(&bbar, &self.state.nu)
     }
 
     /// [`Plant::joint_rates`] from the model terms at the current state, which are kept for the next
@@ -159,10 +168,14 @@ where
     /// instead of two per step when the caller needs the rates before stepping, as the motors do.
     pub fn joint_rates_for_step(&mut self) -> Result<SVector<f64, NU>, Error> {
         if let Some(k) = &self.current_terms {
-            return Ok(k.bbar.transpose() * self.state.nu);
+            return Ok(self
+                .model
+                .reduced_input_map_transpose(&k.bbar, &self.state.nu));
         }
         let k = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
-        let w = k.bbar.transpose() * self.state.nu;
+        let w = self
+            .model
+            .reduced_input_map_transpose(&k.bbar, &self.state.nu);
         self.current_terms = Some(k);
         Ok(w)
     }
@@ -196,12 +209,12 @@ where
     fn friction_forces(
         &self,
         bbar: &SMatrix<f64, NV, NU>,
-        chol: &nalgebra::Cholesky<f64, nalgebra::Const<NV>>,
+        factor: &MassFactor<f64, NV>,
         tau: &SVector<f64, NU>,
         h: &SVector<f64, NV>,
         w: &SVector<f64, NU>,
     ) -> SVector<f64, NU> {
-        let mut f = self.holding_forces(bbar, chol, tau, h, w);
+        let mut f = self.holding_forces(bbar, factor, tau, h, w);
         for i in 0..NU {
             if self.sticks(i) {
                 let b = self.friction.params[i].breakaway();
@@ -211,7 +224,7 @@ where
         f
     }
 
-    /// Mbar (factored), Bbar, h = Cbar nu + Gbar + taubar_d and qdot = S nu at (t, q, nu).
+    /// Mbar (factored as L^T D L), Bbar, h = Cbar nu + Gbar + taubar_d and qdot = S nu at (t, q, nu).
     #[inline(always)]
     fn terms(
         &self,
@@ -222,13 +235,16 @@ where
         // One fused call for exactly what the step reads (the plant's hot path): Mbar, the bias
         // Cbar nu + Gbar contracted with nu when generated (Cbar is never formed), Bbar and S nu.
         let r = self.model.reduced_forward_terms(q, nu);
-        let chol = r.mbar.cholesky().ok_or_else(|| Error::Plant {
-            time: t,
-            problem: "reduced mass matrix is not positive definite".into(),
-        })?;
+        let factor = self
+            .model
+            .factor_reduced_mass(&r.mbar)
+            .ok_or_else(|| Error::Plant {
+                time: t,
+                problem: "reduced mass matrix is not positive definite (a pivot of Mbar = L^T D L is not positive and finite)".into(),
+            })?;
         let h = r.bias + self.disturbance.at(t);
         Ok(Terms {
-            chol,
+            factor,
             bbar: r.bbar,
             h,
             qd: r.qd,
@@ -243,9 +259,13 @@ where
         nu: &SVector<f64, NV>,
         tau: &SVector<f64, NU>,
     ) -> Rate<NQ, NV, NU> {
-        let w = k.bbar.transpose() * nu;
-        let friction = self.friction_forces(&k.bbar, &k.chol, tau, &k.h, &w);
-        let nud = k.chol.solve(&(k.bbar * (tau - friction) - k.h));
+        let m = &self.model;
+        let w = m.reduced_input_map_transpose(&k.bbar, nu);
+        let friction = self.friction_forces(&k.bbar, &k.factor, tau, &k.h, &w);
+        let nud = m.solve_reduced_mass(
+            &k.factor,
+            &(m.reduced_input_map(&k.bbar, &(tau - friction)) - k.h),
+        );
         Rate {
             qd: k.qd,
             phid: [w[0], w[1]],
@@ -271,7 +291,9 @@ where
     /// breakaway level; otherwise it slips in the direction the holding force would have to resist.
     /// Returns whether a sticking coordinate still has a nonzero rate (it then needs projecting).
     fn update_modes(&mut self, tau: &SVector<f64, NU>, k: &Terms<NQ, NV, NU>) -> bool {
-        let w = k.bbar.transpose() * self.state.nu;
+        let w = self
+            .model
+            .reduced_input_map_transpose(&k.bbar, &self.state.nu);
         for i in 0..NU {
             if !self.friction.params[i].is_active() {
                 continue;
@@ -294,7 +316,7 @@ where
             0
         };
         for _ in 0..rounds {
-            let raw = self.holding_forces(&k.bbar, &k.chol, tau, &k.h, &w);
+            let raw = self.holding_forces(&k.bbar, &k.factor, tau, &k.h, &w);
             let mut worst: Option<(usize, f64)> = None;
             for i in 0..NU {
                 if self.sticks(i) {
@@ -318,7 +340,7 @@ where
     fn holding_forces(
         &self,
         bbar: &SMatrix<f64, NV, NU>,
-        chol: &nalgebra::Cholesky<f64, nalgebra::Const<NV>>,
+        factor: &MassFactor<f64, NV>,
         tau: &SVector<f64, NU>,
         h: &SVector<f64, NV>,
         w: &SVector<f64, NU>,
@@ -341,9 +363,12 @@ where
         // A_KK f_K = [J P (Bbar tau - h)]_K - [A_w f_N]_K = [J P (Bbar (tau - f_N) - h)]_K, f_N the slip
         // forces (rhs, zero on K): one solve for the right-hand side, and P J_K^T only for the stuck
         // columns, instead of the whole NU x NU A_w (most steps have few stuck joints).
-        let j = bbar.transpose();
-        let g = j * chol.solve(&(bbar * (tau - rhs) - h));
-        let pjk = stuck_columns(bbar, chol, &stuck);
+        let m = &self.model;
+        let g = m.reduced_input_map_transpose(
+            bbar,
+            &m.solve_reduced_mass(factor, &(m.reduced_input_map(bbar, &(tau - rhs)) - h)),
+        );
+        let pjk = stuck_columns(m, bbar, factor, &stuck);
         solve_stuck(bbar, &pjk, &stuck, &g, &rhs).unwrap_or(rhs)
     }
 
@@ -355,20 +380,22 @@ where
             return;
         }
         let q = self.state.q;
-        let Some(chol) = self.model.reduced_mass_matrix(&q).cholesky() else {
+        let Some(factor) = self.model.reduced_mass_factor(&q) else {
             return;
         };
         let bbar = self.model.reduced_input_matrix(&q);
         let j = bbar.transpose();
-        let w = j * self.state.nu;
+        let w = self
+            .model
+            .reduced_input_map_transpose(&bbar, &self.state.nu);
         let stuck: [bool; NU] = core::array::from_fn(|i| self.sticks(i));
         // lambda is zero off K, so P J^T lambda = sum over K of (P J_K^T) lambda_K.
-        let pjk = stuck_columns(&bbar, &chol, &stuck);
+        let pjk = stuck_columns(&self.model, &bbar, &factor, &stuck);
         if let Some(lambda) = solve_stuck(&bbar, &pjk, &stuck, &(-w), &SVector::zeros()) {
             let nu = self.state.nu + pjk * lambda;
             // Zero the stuck rates exactly and map back through nu = (J^T J)^-1 J^T w, so that a body at
             // rest keeps nu = 0 bit for bit instead of accumulating rounding-level creep.
-            let mut w_new = j * nu;
+            let mut w_new = self.model.reduced_input_map_transpose(&bbar, &nu);
             for (wi, s) in w_new.iter_mut().zip(stuck.iter()) {
                 if *s {
                     *wi = 0.0;
@@ -443,15 +470,18 @@ where
 /// P J^T restricted to the stuck columns: column i is P b_i (b_i column i of Bbar, P = Mbar^-1) when
 /// `stuck[i]`, zero otherwise, so that (P J^T x) = pjk x for any x that vanishes off the stuck set.
 #[inline(always)]
-fn stuck_columns<const NV: usize, const NU: usize>(
+fn stuck_columns<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
+    model: &D,
     bbar: &SMatrix<f64, NV, NU>,
-    chol: &nalgebra::Cholesky<f64, nalgebra::Const<NV>>,
+    factor: &MassFactor<f64, NV>,
     stuck: &[bool; NU],
-) -> SMatrix<f64, NV, NU> {
+) -> SMatrix<f64, NV, NU>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC>,
+{
     let mut pjk = SMatrix::<f64, NV, NU>::zeros();
     for (i, _) in stuck.iter().enumerate().filter(|(_, s)| **s) {
-        let mut c = bbar.column(i).into_owned();
-        chol.solve_mut(&mut c);
+        let c = model.solve_reduced_mass(factor, &bbar.column(i).into_owned());
         pjk.set_column(i, &c);
     }
     pjk
