@@ -293,10 +293,9 @@ where
                     + nn_a.get(j).copied().unwrap_or_else(T::zero)
             }),
         );
-        // Model terms at q, each evaluated once: Mbar serves the feedforward and the monitor, Bbar the torque
-        // mapping. The computed-torque modes take all of them from the model's fused call, which shares
-        // their trigonometry; the other modes need only Bbar (and Mbar when the monitor runs, Gbar with
-        // the gravity feedforward).
+        // Model terms at q, each evaluated once: Bbar serves the torque mapping, Mbar the monitor. The
+        // computed-torque modes take their feedforward from the model's inverse dynamics; the other modes
+        // need only Bbar (and Mbar when the monitor runs, Gbar with the gravity feedforward).
         let mut ff = SVector::<T, NV>::zeros();
         let (mbar, bbar) = if cfg.mode.uses_model() {
             let nu_d = stack::<T, NV, NA>(
@@ -317,15 +316,25 @@ where
                         .map_or(T::zero(), |(a, b)| *a + lam(j) * *b)
                 }),
             );
-            // Cbar is evaluated at nu_d: the fused call's velocity argument.
-            let terms = self.model.reduced_dynamics(&q, &nu_d);
-            ff = terms.mbar * nudot_d + terms.cbar * nu_d + terms.gbar;
-            if ff.iter().all(|x| x.is_finite()) {
-                taubar += ff;
-            } else {
-                ff = SVector::zeros();
+            // The model's inverse dynamics tau_ff = Bbar^+ (Mbar nudot_d + Cbar(q, nu_d) nu_d + Gbar), Cbar
+            // at nu_d; the feedforward enters taubar (and the telemetry) in reduced coordinates,
+            // ff = Bbar tau_ff, which is Mbar nudot_d + Cbar nu_d + Gbar itself since Bbar is invertible
+            // (checked in new).
+            let bbar = self.model.reduced_input_matrix(&q);
+            if let Some(tau_ff) = self.model.inverse_dynamics(&q, &nu_d, &nudot_d) {
+                ff = bbar * tau_ff;
+                if ff.iter().all(|x| x.is_finite()) {
+                    taubar += ff;
+                } else {
+                    ff = SVector::zeros();
+                }
             }
-            (Some(terms.mbar), terms.bbar)
+            (
+                cfg.monitor
+                    .enabled
+                    .then(|| self.model.reduced_mass_matrix(&q)),
+                bbar,
+            )
         } else {
             if cfg.gravity_feedforward {
                 let gbar = self.model.reduced_gravity_vector(&q);

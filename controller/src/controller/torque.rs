@@ -1,5 +1,10 @@
 //! Torque mapping: reduced torques to wheel torques through Bbar = blockdiag(Bbar_v, I), the clamps of
 //! the actuator limits, and the small vector helpers of the reduced coordinates.
+//!
+//! The convention is tau = Bbar^+ taubar, the least-squares solution of Bbar tau = taubar, which for
+//! Bbar = blockdiag(Bbar_v, I) is tau_w = Bbar_v^-1 taubar_v on the wheels and the reduced torque itself
+//! on the arm. The model's `Dynamics::inverse_dynamics` follows the same convention, so the
+//! computed-torque feedforward it returns maps back to reduced coordinates as Bbar tau.
 
 use crate::lit;
 use nalgebra::{Matrix2, RealField, SMatrix, SVector, Vector2};

@@ -126,7 +126,7 @@ pub fn json(row: &Row) -> serde_json::Value {
 }
 
 /// The generated-function columns of the table: (json key, header).
-const EVALS: [(&str, &str); 8] = [
+const EVALS: [(&str, &str); 13] = [
     ("mass_matrix_ns", "M"),
     ("coriolis_matrix_ns", "C"),
     ("coriolis_times_qd_ns", "C·qd"),
@@ -135,6 +135,11 @@ const EVALS: [(&str, &str); 8] = [
     ("reduced_coriolis_matrix_ns", "Cbar"),
     ("reduced_gravity_vector_ns", "Gbar"),
     ("reduced_input_matrix_ns", "Bbar"),
+    ("reduced_forward_terms_ns", "fwd terms"),
+    ("mass_factor_ns", "LtDL"),
+    ("forward_dynamics_ns", "FD"),
+    ("forward_cholesky_ns", "FD chol"),
+    ("inverse_dynamics_ns", "ID"),
 ];
 
 fn fmt_ns(v: f64) -> String {

@@ -11,7 +11,7 @@ pub mod __ROBOT__;
 
 use __ROBOT__ as m;
 use bench_kit::{Config, Rng, median_ns, rel_err};
-use nalgebra::{DMatrix, DVector, SVector};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 use std::hint::black_box;
 
 /// One random state: q, qd = S(q) nu folded or not, nu, and the full-tree q_f, qd_f of the oracle.
@@ -19,6 +19,8 @@ struct State {
     q: SVector<f64, { m::NQ }>,
     qd: SVector<f64, { m::NQ }>,
     nu: SVector<f64, { m::NV }>,
+    /// Mbar(q), the input of the factorisation timed alone.
+    mbar: SMatrix<f64, { m::NV }, { m::NV }>,
     q_f: Vec<f64>,
     qd_f: Vec<f64>,
 }
@@ -53,6 +55,7 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
                 q,
                 qd,
                 nu,
+                mbar: m::reduced_mass_matrix(&p, &k, &q),
                 q_f,
                 qd_f,
             }
@@ -122,6 +125,36 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
     put(
         "reduced_input_matrix_ns",
         median_ns(cfg, &states, |s| m::reduced_input_matrix(&p, &k, &s.q)),
+    );
+    // Forward dynamics: the generated sparse L^T D L against the fused terms solved by nalgebra's
+    // dense Cholesky (the plant's former path), the factorisation alone, and the inverse dynamics.
+    let tau = SVector::<f64, { m::NU }>::from_fn(|i, _| 0.1 * (i as f64 + 1.0));
+    put(
+        "reduced_forward_terms_ns",
+        median_ns(cfg, &states, |s| m::reduced_forward_terms(&p, &k, &s.q, &s.nu)),
+    );
+    put(
+        "mass_factor_ns",
+        median_ns(cfg, &states, |s| m::factor_reduced_mass(&s.mbar)),
+    );
+    put(
+        "forward_dynamics_ns",
+        median_ns(cfg, &states, |s| {
+            m::reduced_forward_dynamics(&p, &k, &s.q, &s.nu, &tau)
+        }),
+    );
+    put(
+        "forward_cholesky_ns",
+        median_ns(cfg, &states, |s| {
+            let (mbar, h, bbar, _) = m::reduced_forward_terms(&p, &k, &s.q, &s.nu);
+            mbar.cholesky().map(|c| c.solve(&(bbar * tau - h)))
+        }),
+    );
+    put(
+        "inverse_dynamics_ns",
+        median_ns(cfg, &states, |s| {
+            m::inverse_dynamics(&p, &k, &s.q, &s.nu, &s.nu)
+        }),
     );
     put(
         "oracle_crba_ns",
