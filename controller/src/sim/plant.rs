@@ -24,7 +24,7 @@
 use super::disturbance::Disturbance;
 use super::error::Error;
 use super::friction::{Friction, SlipMode};
-use model::{Dynamics, ForwardTerms, MassFactor};
+use model::{Dynamics, MassFactor};
 use nalgebra::{SMatrix, SVector};
 
 /// The plant's state at one instant.
@@ -51,62 +51,19 @@ struct Rate<const NQ: usize, const NV: usize, const NU: usize> {
 
 /// The model terms at one state, shared by the friction logic and the derivative.
 ///
-/// The helpers that read them (`rate_from`, `friction_forces`, `holding_forces`) are
-/// `#[inline(always)]`: inlined into `step`, the terms stay in registers instead of being copied
-/// between calls (a 100 s run took about 5 % less time in an interleaved comparison). They are
-/// evaluated in place ([`eval_terms`]) into one of the plant's two slots, so that the kilobytes of
-/// Mbar's factor and Bbar are not moved around either.
+/// The helpers that build and read them (`terms`, `rate`, `rate_from`, `friction_forces`,
+/// `holding_forces`) are `#[inline(always)]`: inlined into `step`, the terms stay in registers
+/// instead of being copied between calls (a 100 s run took about 5 % less time in an
+/// interleaved comparison).
 #[derive(Clone, Copy, Debug)]
 struct Terms<const NQ: usize, const NV: usize, const NU: usize> {
-    /// The fused terms; `fwd.bias` holds h = Cbar nu + Gbar + taubar_d.
-    fwd: ForwardTerms<f64, NQ, NV, NU>,
     /// Mbar = L^T D L.
     factor: MassFactor<f64, NV>,
-}
-
-impl<const NQ: usize, const NV: usize, const NU: usize> Terms<NQ, NV, NU> {
-    /// A slot before its first evaluation.
-    fn empty() -> Self {
-        Terms {
-            fwd: ForwardTerms {
-                mbar: SMatrix::identity(),
-                bias: SVector::zeros(),
-                bbar: SMatrix::zeros(),
-                qd: SVector::zeros(),
-            },
-            factor: MassFactor {
-                l: SMatrix::identity(),
-                d: SVector::repeat(1.0),
-            },
-        }
-    }
-}
-
-/// Evaluates into `out` Mbar (factored as L^T D L), Bbar, h = Cbar nu + Gbar + taubar_d and qdot = S nu at
-/// (t, q, nu).
-#[inline(always)]
-fn eval_terms<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
-    model: &D,
-    disturbance: &Disturbance<NV>,
-    t: f64,
-    q: &SVector<f64, NQ>,
-    nu: &SVector<f64, NV>,
-    out: &mut Terms<NQ, NV, NU>,
-) -> Result<(), Error>
-where
-    D: Dynamics<f64, NQ, NV, NU, NC>,
-{
-    // One fused call for exactly what the step reads (the plant's hot path): Mbar, the bias
-    // Cbar nu + Gbar contracted with nu when generated (Cbar is never formed), Bbar and S nu.
-    out.fwd = model.reduced_forward_terms(q, nu);
-    out.fwd.bias += disturbance.at(t);
-    out.factor = model
-        .factor_reduced_mass(&out.fwd.mbar)
-        .ok_or_else(|| Error::Plant {
-            time: t,
-            problem: "reduced mass matrix is not positive definite (a pivot of Mbar = L^T D L is not positive and finite)".into(),
-        })?;
-    Ok(())
+    bbar: SMatrix<f64, NV, NU>,
+    /// h = Cbar nu + Gbar + taubar_d.
+    h: SVector<f64, NV>,
+    /// qdot = S(q) nu at the state the terms are of.
+    qd: SVector<f64, NQ>,
 }
 
 /// Integrates the reduced dynamics of `D` ("true" parameters) under joint torques tau.
@@ -119,13 +76,10 @@ pub struct Plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC:
     modes: [SlipMode; NU],
     disturbance: Disturbance<NV>,
     last_friction: SVector<f64, NU>,
-    /// The model terms at the current state when `current_valid` (evaluated for the joint rates the
-    /// hardware reads before a step): the step that follows starts from them instead of evaluating the
-    /// model again at the same state. Invalidated whenever the state or the disturbance changes.
-    current: Terms<NQ, NV, NU>,
-    current_valid: bool,
-    /// The terms of the RK4 stage being evaluated.
-    stage: Terms<NQ, NV, NU>,
+    /// The model terms at the current state when they have already been evaluated (for the joint rates
+    /// the hardware reads before a step): the step that follows starts from them instead of evaluating
+    /// the model again at the same state. Cleared whenever the state or the disturbance changes.
+    current_terms: Option<Terms<NQ, NV, NU>>,
 }
 
 impl<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize> Plant<D, NQ, NV, NU, NC>
@@ -158,9 +112,7 @@ where
             modes: [SlipMode::Stick; NU],
             disturbance: Disturbance::none(),
             last_friction: SVector::zeros(),
-            current: Terms::empty(),
-            current_valid: false,
-            stage: Terms::empty(),
+            current_terms: None,
         })
     }
 
@@ -173,20 +125,20 @@ where
     /// Sets the disturbance taubar_d(t).
     pub fn with_disturbance(mut self, disturbance: Disturbance<NV>) -> Self {
         self.disturbance = disturbance;
-        self.current_valid = false;
+        self.current_terms = None;
         self
     }
 
     /// Sets the independent velocities (e.g. an initial condition).
     pub fn set_velocity(&mut self, nu: SVector<f64, NV>) {
         self.state.nu = nu;
-        self.current_valid = false;
+        self.current_terms = None;
     }
 
     /// Replaces the whole state (time, q, wheel angles, nu).
     pub fn set_state(&mut self, state: PlantState<NQ, NV>) {
         self.state = state;
-        self.current_valid = false;
+        self.current_terms = None;
     }
 
     /// The current state.
@@ -215,21 +167,17 @@ where
     /// [`Plant::step`] (it would evaluate them at this same state first): one evaluation of the model
     /// instead of two per step when the caller needs the rates before stepping, as the motors do.
     pub fn joint_rates_for_step(&mut self) -> Result<SVector<f64, NU>, Error> {
-        if !self.current_valid {
-            let s = &self.state;
-            eval_terms(
-                &self.model,
-                &self.disturbance,
-                s.time,
-                &s.q,
-                &s.nu,
-                &mut self.current,
-            )?;
-            self.current_valid = true;
+        if let Some(k) = &self.current_terms {
+            return Ok(self
+                .model
+                .reduced_input_map_transpose(&k.bbar, &self.state.nu));
         }
-        Ok(self
+        let k = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
+        let w = self
             .model
-            .reduced_input_map_transpose(&self.current.fwd.bbar, &self.state.nu))
+            .reduced_input_map_transpose(&k.bbar, &self.state.nu);
+        self.current_terms = Some(k);
+        Ok(w)
     }
 
     /// Kinetic energy 1/2 nu^T Mbar(q) nu, J.
@@ -242,10 +190,9 @@ where
     /// qdot comes from the model terms kept for the next step when they are at hand.
     pub fn constraint_residual(&self) -> SVector<f64, NC> {
         let q = &self.state.q;
-        let qd = if self.current_valid {
-            self.current.fwd.qd
-        } else {
-            self.model.null_space(q) * self.state.nu
+        let qd = match &self.current_terms {
+            Some(k) => k.qd,
+            None => self.model.null_space(q) * self.state.nu,
         };
         self.model.constraint_matrix(q) * qd
     }
@@ -277,6 +224,33 @@ where
         f
     }
 
+    /// Mbar (factored as L^T D L), Bbar, h = Cbar nu + Gbar + taubar_d and qdot = S nu at (t, q, nu).
+    #[inline(always)]
+    fn terms(
+        &self,
+        t: f64,
+        q: &SVector<f64, NQ>,
+        nu: &SVector<f64, NV>,
+    ) -> Result<Terms<NQ, NV, NU>, Error> {
+        // One fused call for exactly what the step reads (the plant's hot path): Mbar, the bias
+        // Cbar nu + Gbar contracted with nu when generated (Cbar is never formed), Bbar and S nu.
+        let r = self.model.reduced_forward_terms(q, nu);
+        let factor = self
+            .model
+            .factor_reduced_mass(&r.mbar)
+            .ok_or_else(|| Error::Plant {
+                time: t,
+                problem: "reduced mass matrix is not positive definite (a pivot of Mbar = L^T D L is not positive and finite)".into(),
+            })?;
+        let h = r.bias + self.disturbance.at(t);
+        Ok(Terms {
+            factor,
+            bbar: r.bbar,
+            h,
+            qd: r.qd,
+        })
+    }
+
     /// The state derivative at a state whose terms are `k`, under joint torques tau, modes held.
     #[inline(always)]
     fn rate_from(
@@ -286,45 +260,40 @@ where
         tau: &SVector<f64, NU>,
     ) -> Rate<NQ, NV, NU> {
         let m = &self.model;
-        let (bbar, h) = (&k.fwd.bbar, &k.fwd.bias);
-        let w = m.reduced_input_map_transpose(bbar, nu);
-        let friction = self.friction_forces(bbar, &k.factor, tau, h, &w);
+        let w = m.reduced_input_map_transpose(&k.bbar, nu);
+        let friction = self.friction_forces(&k.bbar, &k.factor, tau, &k.h, &w);
         let nud = m.solve_reduced_mass(
             &k.factor,
-            &(m.reduced_input_map(bbar, &(tau - friction)) - h),
+            &(m.reduced_input_map(&k.bbar, &(tau - friction)) - k.h),
         );
         Rate {
-            qd: k.fwd.qd,
+            qd: k.qd,
             phid: [w[0], w[1]],
             nud,
             friction,
         }
     }
 
-    /// The state derivative at (t, q, nu) under joint torques tau, with the friction modes held, from
-    /// terms evaluated into the stage slot.
+    /// The state derivative at (t, q, nu) under joint torques tau, with the friction modes held.
     #[inline(always)]
-    fn stage_rate(
-        &mut self,
+    fn rate(
+        &self,
         t: f64,
         q: &SVector<f64, NQ>,
         nu: &SVector<f64, NV>,
         tau: &SVector<f64, NU>,
     ) -> Result<Rate<NQ, NV, NU>, Error> {
-        eval_terms(&self.model, &self.disturbance, t, q, nu, &mut self.stage)?;
-        Ok(self.rate_from(&self.stage, nu, tau))
+        Ok(self.rate_from(&self.terms(t, q, nu)?, nu, tau))
     }
 
     /// Decides the stick-slip modes at the start of a step (Karnopp): a coordinate inside the dead band,
     /// or one whose rate crossed zero during the last step, sticks if its holding force is within the
     /// breakaway level; otherwise it slips in the direction the holding force would have to resist.
     /// Returns whether a sticking coordinate still has a nonzero rate (it then needs projecting).
-    fn update_modes(&mut self, tau: &SVector<f64, NU>) -> bool {
-        // The terms at the current state (valid here); borrowed, not copied, while the modes change.
-        let k = &self.current;
+    fn update_modes(&mut self, tau: &SVector<f64, NU>, k: &Terms<NQ, NV, NU>) -> bool {
         let w = self
             .model
-            .reduced_input_map_transpose(&k.fwd.bbar, &self.state.nu);
+            .reduced_input_map_transpose(&k.bbar, &self.state.nu);
         for i in 0..NU {
             if !self.friction.params[i].is_active() {
                 continue;
@@ -347,7 +316,7 @@ where
             0
         };
         for _ in 0..rounds {
-            let raw = self.holding_forces(&k.fwd.bbar, &k.factor, tau, &k.fwd.bias, &w);
+            let raw = self.holding_forces(&k.bbar, &k.factor, tau, &k.h, &w);
             let mut worst: Option<(usize, f64)> = None;
             for i in 0..NU {
                 if self.sticks(i) {
@@ -444,45 +413,29 @@ where
     /// Friction modes are decided once at the start of the step and held for its four stages; the
     /// holding forces of sticking coordinates are re-solved at every stage.
     pub fn step(&mut self, tau: &SVector<f64, NU>, dt: f64) -> Result<(), Error> {
-        if !self.current_valid {
-            let s = &self.state;
-            eval_terms(
-                &self.model,
-                &self.disturbance,
-                s.time,
-                &s.q,
-                &s.nu,
-                &mut self.current,
-            )?;
-        }
-        // Whatever follows changes the state: the kept terms are used once more and invalidated.
-        self.current_valid = false;
-        if self.friction.is_active() && self.update_modes(tau) {
+        // Whatever follows changes the state: the kept terms are used once more and dropped.
+        let mut k0 = match self.current_terms.take() {
+            Some(k) => k,
+            None => self.terms(self.state.time, &self.state.q, &self.state.nu)?,
+        };
+        if self.friction.is_active() && self.update_modes(tau, &k0) {
             self.project_stuck();
-            let s = &self.state;
-            eval_terms(
-                &self.model,
-                &self.disturbance,
-                s.time,
-                &s.q,
-                &s.nu,
-                &mut self.current,
-            )?;
+            k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
         }
         let s = self.state;
         let all_stuck = (0..NU).all(|i| self.sticks(i));
         if all_stuck {
             // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the robot stays
             // exactly where it is; only the holding forces are recorded.
-            self.last_friction = self.rate_from(&self.current, &s.nu, tau).friction;
+            self.last_friction = self.rate_from(&k0, &s.nu, tau).friction;
             self.state.time = s.time + dt;
             return Ok(());
         }
-        let k1 = self.rate_from(&self.current, &s.nu, tau);
+        let k1 = self.rate_from(&k0, &s.nu, tau);
         let h2 = 0.5 * dt;
-        let k2 = self.stage_rate(s.time + h2, &(s.q + k1.qd * h2), &(s.nu + k1.nud * h2), tau)?;
-        let k3 = self.stage_rate(s.time + h2, &(s.q + k2.qd * h2), &(s.nu + k2.nud * h2), tau)?;
-        let k4 = self.stage_rate(s.time + dt, &(s.q + k3.qd * dt), &(s.nu + k3.nud * dt), tau)?;
+        let k2 = self.rate(s.time + h2, &(s.q + k1.qd * h2), &(s.nu + k1.nud * h2), tau)?;
+        let k3 = self.rate(s.time + h2, &(s.q + k2.qd * h2), &(s.nu + k2.nud * h2), tau)?;
+        let k4 = self.rate(s.time + dt, &(s.q + k3.qd * dt), &(s.nu + k3.nud * dt), tau)?;
         let w6 = dt / 6.0;
         self.state.q = s.q + (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) * w6;
         self.state.nu = s.nu + (k1.nud + 2.0 * k2.nud + 2.0 * k3.nud + k4.nud) * w6;
