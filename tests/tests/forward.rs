@@ -144,13 +144,13 @@ fn check<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
             .reduced_mass_factor(&q)
             .unwrap_or_else(|| panic!("{name}: Mbar not factored"));
         assert!(f.d.iter().all(|x| *x > 0.0), "{name}: D = {:?}", f.d);
-        for k in 0..NV {
+        for (k, row) in anc.iter().enumerate() {
             assert_eq!(f.l[(k, k)], 1.0, "{name}: L[{k}][{k}]");
             for j in k + 1..NV {
                 assert_eq!(f.l[(k, j)], 0.0, "{name}: L[{k}][{j}] above the diagonal");
             }
-            for j in 0..k {
-                if !anc[k][j] {
+            for (j, is_ancestor) in row.iter().enumerate().take(k) {
+                if !is_ancestor {
                     assert_eq!(
                         f.l[(k, j)],
                         0.0,
