@@ -248,3 +248,32 @@ fn non_positive_pivot_is_none_not_nan() {
     let diff = DMatrix::from_column_slice(m::NV, m::NV, (a.l - b.l).as_slice()).amax();
     assert!(diff < 1e-12, "sparse and dense L differ by {diff:e}");
 }
+
+/// A model whose Mbar is not positive definite (every mass and moment of inertia negated) makes the
+/// forward dynamics `None` and the simulator's plant report an error instead of integrating NaN.
+#[test]
+fn plant_reports_a_mass_matrix_that_is_not_positive_definite() {
+    use model::paper as m;
+    let mut p = m::Params::<f64>::default();
+    for name in m::Params::<f64>::NAMES {
+        if name.starts_with("m_")
+            || name.starts_with("ixx_")
+            || name.starts_with("iyy_")
+            || name.starts_with("izz_")
+        {
+            let v = p.get_mut(name).expect("listed field");
+            *v = -*v;
+        }
+    }
+    let model = m::Model::new(p);
+    let q = SVector::<f64, { m::NQ }>::from([0.1, 0.2, 0.3, 0.4, 0.5]);
+    let zero = SVector::<f64, { m::NV }>::zeros();
+    assert!(model.reduced_forward_dynamics(&q, &zero, &zero).is_none());
+    assert!(model.reduced_mass_factor(&q).is_none());
+    let mut plant = controller::sim::Plant::<_, 5, 4, 4, 1>::new(model, q).expect("dimensions");
+    let err = plant
+        .step(&SVector::zeros(), 1e-3)
+        .expect_err("the plant refuses an indefinite Mbar");
+    assert!(err.to_string().contains("not positive definite"), "{err}");
+    assert_eq!(plant.state().q, q, "the state was not advanced");
+}
