@@ -61,6 +61,7 @@ impl FrictionParams {
 
     /// Sliding friction f = (a0 + a1 exp(-a2 |w|)) s + b w, with the slip direction s = +-1 given
     /// separately so that it can be held constant over an integration step.
+    #[inline]
     pub fn slip(&self, w: f64, direction: f64) -> f64 {
         (self.a0 + self.a1 * libm::exp(-self.a2 * w.abs())) * direction + self.viscous * w
     }

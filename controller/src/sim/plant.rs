@@ -75,6 +75,8 @@ pub struct Plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC:
     friction: Friction<NU>,
     modes: [SlipMode; NU],
     disturbance: Disturbance<NV>,
+    /// Whether the disturbance is nonzero anywhere: without one, the RK4 stages skip evaluating it.
+    disturbed: bool,
     last_friction: SVector<f64, NU>,
     /// The model terms at the current state when they have already been evaluated (for the joint rates
     /// the hardware reads before a step): the step that follows starts from them instead of evaluating
@@ -111,6 +113,7 @@ where
             friction: Friction::none(),
             modes: [SlipMode::Stick; NU],
             disturbance: Disturbance::none(),
+            disturbed: false,
             last_friction: SVector::zeros(),
             current_terms: None,
         })
@@ -124,6 +127,7 @@ where
 
     /// Sets the disturbance taubar_d(t).
     pub fn with_disturbance(mut self, disturbance: Disturbance<NV>) -> Self {
+        self.disturbed = disturbance.bound().iter().any(|a| *a != 0.0);
         self.disturbance = disturbance;
         self.current_terms = None;
         self
@@ -242,7 +246,13 @@ where
                 time: t,
                 problem: "reduced mass matrix is not positive definite (a pivot of Mbar = L^T D L is not positive and finite)".into(),
             })?;
-        let h = r.bias + self.disturbance.at(t);
+        // Without a disturbance h is the bias itself (adding the zero vector would change at most the
+        // sign of an exact zero).
+        let h = if self.disturbed {
+            r.bias + self.disturbance.at(t)
+        } else {
+            r.bias
+        };
         Ok(Terms {
             factor,
             bbar: r.bbar,
