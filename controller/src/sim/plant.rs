@@ -73,6 +73,10 @@ pub struct Plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC:
     pub model: D,
     state: PlantState<NQ, NV>,
     friction: Friction<NU>,
+    /// `friction.params[i].is_active()` for every coordinate, and whether any is: fixed with the
+    /// friction model and read several times per RK4 stage.
+    active: [bool; NU],
+    any_active: bool,
     modes: [SlipMode; NU],
     disturbance: Disturbance<NV>,
     /// Whether the disturbance is nonzero anywhere: without one, the RK4 stages skip evaluating it.
@@ -111,6 +115,8 @@ where
             model,
             state,
             friction: Friction::none(),
+            active: [false; NU],
+            any_active: false,
             modes: [SlipMode::Stick; NU],
             disturbance: Disturbance::none(),
             disturbed: false,
@@ -121,6 +127,8 @@ where
 
     /// Sets the friction model.
     pub fn with_friction(mut self, friction: Friction<NU>) -> Self {
+        self.active = core::array::from_fn(|i| friction.params[i].is_active());
+        self.any_active = self.active.contains(&true);
         self.friction = friction;
         self
     }
@@ -204,7 +212,7 @@ where
     /// Whether coordinate i has friction and is held by it (stick mode). The mode is tested first:
     /// it is one comparison and usually decides.
     fn sticks(&self, i: usize) -> bool {
-        self.modes[i] == SlipMode::Stick && self.friction.params[i].is_active()
+        self.modes[i] == SlipMode::Stick && self.active[i]
     }
 
     /// Friction forces at the current modes: slip law on sliding coordinates, the holding force
@@ -305,7 +313,7 @@ where
             .model
             .reduced_input_map_transpose(&k.bbar, &self.state.nu);
         for i in 0..NU {
-            if !self.friction.params[i].is_active() {
+            if !self.active[i] {
                 continue;
             }
             // A sliding coordinate whose rate changed sign during the last step crossed zero inside it.
@@ -358,8 +366,8 @@ where
         let mut rhs = SVector::<f64, NU>::zeros();
         let mut stuck = [false; NU];
         for i in 0..NU {
-            let p = &self.friction.params[i];
-            if p.is_active() {
+            if self.active[i] {
+                let p = &self.friction.params[i];
                 match self.modes[i] {
                     SlipMode::Stick => stuck[i] = true,
                     m => rhs[i] = p.slip(w[i], m.direction()),
@@ -428,7 +436,7 @@ where
             Some(k) => k,
             None => self.terms(self.state.time, &self.state.q, &self.state.nu)?,
         };
-        if self.friction.is_active() && self.update_modes(tau, &k0) {
+        if self.any_active && self.update_modes(tau, &k0) {
             self.project_stuck();
             k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
         }
@@ -458,7 +466,7 @@ where
         }
         self.state.time = s.time + dt;
         self.last_friction = k1.friction;
-        if self.friction.is_active() {
+        if self.any_active {
             self.project_stuck();
         }
         let finite = self
