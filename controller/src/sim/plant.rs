@@ -254,13 +254,14 @@ where
                 time: t,
                 problem: "reduced mass matrix is not positive definite (a pivot of Mbar = L^T D L is not positive and finite)".into(),
             })?;
-        // Without a disturbance h is the bias itself (adding the zero vector would change at most the
-        // sign of an exact zero).
-        let h = if self.disturbed {
-            r.bias + self.disturbance.at(t)
+        // Without a disturbance its evaluation is skipped (the zero vector is still added, so h is
+        // bit for bit what it always was).
+        let d = if self.disturbed {
+            self.disturbance.at(t)
         } else {
-            r.bias
+            SVector::zeros()
         };
+        let h = r.bias + d;
         Ok(Terms {
             factor,
             bbar: r.bbar,
