@@ -236,6 +236,18 @@ where
         f
     }
 
+    /// taubar_d(t), NV; the zero vector without evaluating the disturbance when there is none. Kept
+    /// out of line: `terms` then keeps the shape it has with a plain call, and the stages copy no more
+    /// than they did (an inlined test here cost three memcpys of the terms per step on big13).
+    #[inline(never)]
+    fn disturbance_at(&self, t: f64) -> SVector<f64, NV> {
+        if self.disturbed {
+            self.disturbance.at(t)
+        } else {
+            SVector::zeros()
+        }
+    }
+
     /// Mbar (factored as L^T D L), Bbar, h = Cbar nu + Gbar + taubar_d and qdot = S nu at (t, q, nu).
     #[inline(always)]
     fn terms(
@@ -254,14 +266,7 @@ where
                 time: t,
                 problem: "reduced mass matrix is not positive definite (a pivot of Mbar = L^T D L is not positive and finite)".into(),
             })?;
-        // Without a disturbance its evaluation is skipped (the zero vector is still added, so h is
-        // bit for bit what it always was).
-        let d = if self.disturbed {
-            self.disturbance.at(t)
-        } else {
-            SVector::zeros()
-        };
-        let h = r.bias + d;
+        let h = r.bias + self.disturbance_at(t);
         Ok(Terms {
             factor,
             bbar: r.bbar,
