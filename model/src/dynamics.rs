@@ -6,7 +6,7 @@
 //! velocities nu = (v, omega, qdot_r), NU = 2 + n inputs
 //! tau = (tau_R, tau_L, tau_r), NC nonholonomic constraints.
 
-use nalgebra::{Cholesky, RealField, SMatrix, SVector};
+use nalgebra::{RealField, SMatrix, SVector};
 
 /// The kind of an arm joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -116,6 +116,71 @@ pub struct ForwardDerivatives<
     pub dnudot_dtau: SMatrix<T, NV, NU>,
     /// d(S(q) nu)/dq, NQ x NQ.
     pub dqd_dq: SMatrix<T, NQ, NQ>,
+/// The factorisation Mbar = L^T D L of a reduced mass matrix, as [`Dynamics::factor_reduced_mass`]
+/// returns it: L (NV x NV) unit lower triangular, D (NV) the positive pivots.
+///
+/// This is Featherstone's ordering (eliminating from the last coordinate to the first), the one that
+/// keeps the branch-induced zeros of a tree's mass matrix: L_kj can be nonzero only when coordinate j
+/// is an ancestor of coordinate k.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MassFactor<T: RealField + Copy, const NV: usize> {
+    /// L, unit lower triangular.
+    pub l: SMatrix<T, NV, NV>,
+    /// The diagonal of D, every entry positive.
+    pub d: SVector<T, NV>,
+}
+
+impl<T: RealField + Copy, const NV: usize> MassFactor<T, NV> {
+    /// The dense factorisation Mbar = L^T D L of a symmetric `m` (k = NV-1 down to 0:
+    /// D_k = H_kk, L_ki = H_ki / D_k, H_ij -= L_ki H_kj for i < k, j <= i), no pivoting; `None` when
+    /// a pivot is not positive and finite.
+    pub fn dense(m: &SMatrix<T, NV, NV>) -> Option<Self> {
+        let mut h = *m;
+        let mut l = SMatrix::<T, NV, NV>::identity();
+        let mut d = SVector::<T, NV>::zeros();
+        for k in (0..NV).rev() {
+            let dk = h[(k, k)];
+            if !(dk > T::zero() && dk.is_finite()) {
+                return None;
+            }
+            d[k] = dk;
+            for i in (0..k).rev() {
+                let a = h[(k, i)] / dk;
+                for j in 0..=i {
+                    let hkj = h[(k, j)];
+                    h[(i, j)] -= a * hkj;
+                }
+                l[(k, i)] = a;
+            }
+        }
+        Some(MassFactor { l, d })
+    }
+
+    /// x (NV) with L^T D L x = b: L^T z = b, D y = z, L x = y (dense).
+    pub fn solve(&self, b: &SVector<T, NV>) -> SVector<T, NV> {
+        let mut x = *b;
+        for k in (0..NV).rev() {
+            for i in 0..k {
+                let v = self.l[(k, i)] * x[k];
+                x[i] -= v;
+            }
+        }
+        for k in 0..NV {
+            x[k] /= self.d[k];
+        }
+        for k in 0..NV {
+            for i in 0..k {
+                let v = self.l[(k, i)] * x[i];
+                x[k] -= v;
+            }
+        }
+        x
+    }
+
+    /// L^T D L, the matrix the factor is of.
+    pub fn product(&self) -> SMatrix<T, NV, NV> {
+        self.l.transpose() * SMatrix::<T, NV, NV>::from_diagonal(&self.d) * self.l
+    }
 }
 
 /// Constrained Lagrangian dynamics M qdd + C qd + G = B tau + A^T lambda, A qd = 0,
@@ -225,6 +290,73 @@ pub trait Dynamics<
         }
     }
 
+    /// Mbar = L^T D L of `mbar`, this model's Mbar at some q (L unit lower triangular, D diagonal,
+    /// [`MassFactor`]); `None` when `mbar` is not positive definite (a pivot not positive and finite).
+    /// Generated models override this with straight-line code over the structural nonzeros of their
+    /// Mbar; this default is the dense [`MassFactor::dense`].
+    fn factor_reduced_mass(&self, mbar: &SMatrix<T, NV, NV>) -> Option<MassFactor<T, NV>> {
+        MassFactor::dense(mbar)
+    }
+
+    /// The factor of Mbar(q) ([`Dynamics::factor_reduced_mass`] of [`Dynamics::reduced_mass_matrix`]).
+    fn reduced_mass_factor(&self, q: &SVector<T, NQ>) -> Option<MassFactor<T, NV>> {
+        self.factor_reduced_mass(&self.reduced_mass_matrix(q))
+    }
+
+    /// x (NV) with Mbar x = b from the factor Mbar = L^T D L. Generated models override this with
+    /// straight-line code over the structural nonzeros of L; this default is [`MassFactor::solve`].
+    fn solve_reduced_mass(&self, f: &MassFactor<T, NV>, b: &SVector<T, NV>) -> SVector<T, NV> {
+        f.solve(b)
+    }
+
+    /// Bbar x (NV) for `bbar`, this model's Bbar at some q. Generated models read only its
+    /// structural nonzeros; this default is the dense product.
+    fn reduced_input_map(&self, bbar: &SMatrix<T, NV, NU>, x: &SVector<T, NU>) -> SVector<T, NV> {
+        bbar * x
+    }
+
+    /// Bbar^T x (NU), as [`Dynamics::reduced_input_map`]; with x = nu, the input-joint rates.
+    fn reduced_input_map_transpose(
+        &self,
+        bbar: &SMatrix<T, NV, NU>,
+        x: &SVector<T, NV>,
+    ) -> SVector<T, NU> {
+        bbar.tr_mul(x)
+    }
+
+    /// Forward dynamics: nudot (NV) solving Mbar(q) nudot = Bbar(q) tau - (Cbar(q, nu) nu + Gbar(q));
+    /// `None` when Mbar is not positive definite or the result is not finite. Generated models
+    /// override this with their sparse factorisation; this default solves by nalgebra's Cholesky.
+    fn reduced_forward_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        tau: &SVector<T, NU>,
+    ) -> Option<SVector<T, NV>> {
+        let r = self.reduced_forward_terms(q, nu);
+        let x = r.mbar.cholesky()?.solve(&(r.bbar * tau - r.bias));
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
+
+    /// Inverse dynamics: the joint torques tau (NU) of the reduced torque
+    /// taubar = Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q), tau = Bbar^+ taubar, the least-squares
+    /// solution of Bbar tau = taubar (exact when Bbar has full column rank; the controller's
+    /// computed-torque convention, which for Bbar = blockdiag(Bbar_v, I) is Bbar_v^-1 on the wheels
+    /// and the identity on the arm). `None` when Bbar lacks full column rank or the result is not
+    /// finite. This default solves the normal equations Bbar^T Bbar tau = Bbar^T taubar by Cholesky.
+    fn inverse_dynamics(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        nudot: &SVector<T, NV>,
+    ) -> Option<SVector<T, NU>> {
+        let r = self.reduced_forward_terms(q, nu);
+        let taubar = r.mbar * nudot + r.bias;
+        let tau = (r.bbar.transpose() * r.bbar)
+            .cholesky()?
+            .solve(&r.bbar.tr_mul(&taubar));
+        tau.iter().all(|v| v.is_finite()).then_some(tau)
+    }
     /// The partials of r(q, nu, a, tau) = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau with
     /// respect to q (NV x NQ) and nu (NV x NV), and of qd = S(q) nu with respect to q (NQ x NQ).
     /// Generated models override this with the symbolic partials of the contracted residual; this
@@ -266,16 +398,17 @@ pub trait Dynamics<
         tau: &SVector<T, NU>,
     ) -> Option<ForwardDerivatives<T, NQ, NV, NU>> {
         let terms = self.reduced_forward_terms(q, nu);
-        // The one factorisation of Mbar: every solve below goes through `chol`. A generated
-        // factor of Mbar can replace the Cholesky decomposition here.
-        let chol = Cholesky::new(terms.mbar)?;
-        let nudot = chol.solve(&(terms.bbar * tau - terms.bias));
+        // The one factorisation of Mbar (the model's own: sparse L^T D L in generated models), and
+        // every solve below goes through it.
+        let f = self.factor_reduced_mass(&terms.mbar)?;
+        let solve = |b: &SVector<T, NV>| self.solve_reduced_mass(&f, b);
+        let nudot = solve(&(terms.bbar * tau - terms.bias));
         let p = self.reduced_dynamics_partials(q, nu, &nudot, tau);
         let out = ForwardDerivatives {
             nudot,
-            dnudot_dq: -chol.solve(&p.dr_dq),
-            dnudot_dnu: -chol.solve(&p.dr_dnu),
-            dnudot_dtau: chol.solve(&terms.bbar),
+            dnudot_dq: -solve_columns(&p.dr_dq, solve),
+            dnudot_dnu: -solve_columns(&p.dr_dnu, solve),
+            dnudot_dtau: solve_columns(&terms.bbar, solve),
             dqd_dq: p.dqd_dq,
         };
         let finite = out.nudot.iter().all(|x| x.is_finite())
@@ -285,6 +418,18 @@ pub trait Dynamics<
             && out.dqd_dq.iter().all(|x| x.is_finite());
         finite.then_some(out)
     }
+}
+
+/// X (NV x C) with Mbar X = B, column by column through `solve` (x = Mbar^-1 b).
+fn solve_columns<T: RealField + Copy, const NV: usize, const C: usize>(
+    b: &SMatrix<T, NV, C>,
+    solve: impl Fn(&SVector<T, NV>) -> SVector<T, NV>,
+) -> SMatrix<T, NV, C> {
+    let mut x = SMatrix::<T, NV, C>::zeros();
+    for j in 0..C {
+        x.set_column(j, &solve(&b.column(j).into_owned()));
+    }
+    x
 }
 
 /// The Jacobian d g / d x (R x N) by central differences, column j from x_j +- h_j with

@@ -8,7 +8,8 @@
 mod dynamics;
 pub mod trig;
 pub use dynamics::{
-    ArmJoint, Dynamics, ForwardDerivatives, ForwardTerms, JointKind, ReducedTerms, ResidualPartials,
+    ArmJoint, Dynamics, ForwardDerivatives, ForwardTerms, JointKind, MassFactor, ReducedTerms,
+    ResidualPartials,
 };
 
 #[rustfmt::skip]

@@ -30,6 +30,7 @@ pub(crate) fn items(
         f64_lit(g.wheel_signs[1]),
     );
     let gravity = f64_lit(d.robot.gravity);
+    let forward_methods = super::forward::impl_methods();
 
     let (params_struct, params_impls) = params(d);
     let arm_joints = super::meta::emit_arm_joints(d);
@@ -216,6 +217,7 @@ pub(crate) fn items(
                 let (dr_dq, dr_dnu, dqd_dq) = reduced_dynamics_partials(&self.params, &self.k, q, nu, a, tau);
                 crate::ResidualPartials { dr_dq, dr_dnu, dqd_dq }
             }
+            #forward_methods
         }
     })
 }
