@@ -34,6 +34,8 @@ pub mod config;
 mod controller;
 mod error;
 pub mod faults;
+#[cfg(feature = "hal")]
+pub mod hal;
 pub mod hardware;
 pub mod kinematics;
 pub mod monitor;
