@@ -149,3 +149,177 @@ impl<T: RealField + Copy> Default for MotorModel<T> {
         Self::paper()
     }
 }
+
+/// The frames a processor-in-the-loop run exchanges once per control period: the host sends a
+/// [`wire::SensorFrame`], the firmware answers with a [`wire::CommandFrame`]. Every field is one
+/// little-endian 32-bit word, so the frames are the same on the host and on the target.
+pub mod wire {
+    use super::{Commands, Sensors};
+
+    /// What the firmware does with a sensor frame.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[repr(u32)]
+    pub enum Control {
+        /// Run one control period on the sensors.
+        Step = 0,
+        /// Send the report frame and exit.
+        Stop = 1,
+        /// Panic (a fault-injection test of the panic handler).
+        Panic = 2,
+        /// Execute an undefined instruction (a fault-injection test of the HardFault handler).
+        Fault = 3,
+    }
+
+    /// What a command frame carries.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    #[repr(u32)]
+    pub enum Status {
+        /// The controller's commands for the period.
+        Commands = 0,
+        /// The outputs were put in the safe state by the panic handler.
+        Panicked = 1,
+        /// The outputs were put in the safe state by the HardFault handler.
+        HardFault = 2,
+        /// The end-of-run report, no commands: `a` = stack high-water mark of the control loop
+        /// (the stack painted again after start-up), `b` = timer ticks of the
+        /// [`CALIBRATION_INSTRUCTIONS`] calibration loop, `c` = stack high-water mark of the start-up
+        /// (building the controller), bytes.
+        Report = 3,
+    }
+
+    /// Host to firmware: control word and one sensor sample.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct SensorFrame<const NA: usize> {
+        /// What to do.
+        pub control: Control,
+        /// The sample.
+        pub sensors: Sensors<f32, NA>,
+    }
+
+    /// Firmware to host: status, three status words and the commands.
+    #[derive(Clone, Copy, Debug, PartialEq)]
+    pub struct CommandFrame<const NA: usize> {
+        /// What the frame carries.
+        pub status: Status,
+        /// Commands: the fault code; report: stack bytes.
+        pub a: u32,
+        /// Commands: timer ticks of the step; report: ticks of the calibration loop.
+        pub b: u32,
+        /// Commands: 1 when the wheel brakes are engaged; report: start-up stack bytes.
+        pub c: u32,
+        /// The commands (zero in the safe state and the report).
+        pub commands: Commands<f32, NA>,
+    }
+
+    /// Instructions the firmware's timer calibration loop executes (a two-instruction loop run
+    /// half as many times).
+    pub const CALIBRATION_INSTRUCTIONS: u32 = 2_000_000;
+
+    /// Bytes of a sensor frame with NA arm joints: (4 + NA) words.
+    pub const fn sensor_frame_len(na: usize) -> usize {
+        4 * (4 + na)
+    }
+
+    /// Bytes of a command frame with NA arm joints: (6 + NA) words.
+    pub const fn command_frame_len(na: usize) -> usize {
+        4 * (6 + na)
+    }
+
+    fn put(out: &mut [u8], k: usize, w: u32) {
+        if let Some(s) = out.get_mut(4 * k..4 * k + 4) {
+            s.copy_from_slice(&w.to_le_bytes());
+        }
+    }
+
+    fn get(b: &[u8], k: usize) -> u32 {
+        let mut w = [0u8; 4];
+        if let Some(s) = b.get(4 * k..4 * k + 4) {
+            w.copy_from_slice(s);
+        }
+        u32::from_le_bytes(w)
+    }
+
+    impl<const NA: usize> SensorFrame<NA> {
+        /// Writes the frame into `out` ([`sensor_frame_len`] bytes; a shorter buffer gets a prefix).
+        pub fn encode(&self, out: &mut [u8]) {
+            let s = &self.sensors;
+            put(out, 0, self.control as u32);
+            put(out, 1, s.time.to_bits());
+            put(out, 2, s.wheel_counts[0] as u32);
+            put(out, 3, s.wheel_counts[1] as u32);
+            for (j, a) in s.arm_positions.iter().enumerate() {
+                put(out, 4 + j, a.to_bits());
+            }
+        }
+
+        /// Reads a frame; `None` for an unknown control word.
+        pub fn decode(b: &[u8]) -> Option<Self> {
+            let control = match get(b, 0) {
+                0 => Control::Step,
+                1 => Control::Stop,
+                2 => Control::Panic,
+                3 => Control::Fault,
+                _ => return None,
+            };
+            Some(Self {
+                control,
+                sensors: Sensors {
+                    time: f32::from_bits(get(b, 1)),
+                    wheel_counts: [get(b, 2) as i32, get(b, 3) as i32],
+                    arm_positions: core::array::from_fn(|j| f32::from_bits(get(b, 4 + j))),
+                },
+            })
+        }
+    }
+
+    impl<const NA: usize> CommandFrame<NA> {
+        /// Writes the frame into `out` ([`command_frame_len`] bytes; a shorter buffer gets a prefix).
+        pub fn encode(&self, out: &mut [u8]) {
+            put(out, 0, self.status as u32);
+            put(out, 1, self.a);
+            put(out, 2, self.b);
+            put(out, 3, self.c);
+            let c = &self.commands;
+            put(out, 4, c.wheel_duty[0].to_bits());
+            put(out, 5, c.wheel_duty[1].to_bits());
+            for (j, e) in c.arm_effort.iter().enumerate() {
+                put(out, 6 + j, e.to_bits());
+            }
+        }
+
+        /// Reads a frame; `None` for an unknown status word.
+        pub fn decode(b: &[u8]) -> Option<Self> {
+            let status = match get(b, 0) {
+                0 => Status::Commands,
+                1 => Status::Panicked,
+                2 => Status::HardFault,
+                3 => Status::Report,
+                _ => return None,
+            };
+            Some(Self {
+                status,
+                a: get(b, 1),
+                b: get(b, 2),
+                c: get(b, 3),
+                commands: Commands {
+                    wheel_duty: [f32::from_bits(get(b, 4)), f32::from_bits(get(b, 5))],
+                    arm_effort: core::array::from_fn(|j| f32::from_bits(get(b, 6 + j))),
+                },
+            })
+        }
+
+        /// The safe state: zero duty, brakes engaged, zero arm effort.
+        pub fn safe(status: Status) -> Self {
+            Self {
+                status,
+                a: 0,
+                b: 0,
+                c: 1,
+                commands: Commands {
+                    wheel_duty: [0.0; 2],
+                    arm_effort: [0.0; NA],
+                },
+            }
+        }
+    }
+}

@@ -93,7 +93,11 @@ impl RobotIo<2> for Io {
         Ok([self.1 as i32, -(self.1 as i32)])
     }
     fn arm_positions(&mut self) -> Result<[f32; 2], IoError> {
-        if self.1 == 3 { Err(IoError) } else { Ok([0.1, -0.2]) }
+        if self.1 == 3 {
+            Err(IoError)
+        } else {
+            Ok([0.1, -0.2])
+        }
     }
     fn set_arm_effort(&mut self, effort: &[f32; 2]) -> Result<(), IoError> {
         self.0.borrow_mut().arm = *effort;

@@ -1,8 +1,9 @@
-//! Project automation: `cargo xtask codegen [--check]`, `eval`, `sim`, `bench`.
+//! Project automation: `cargo xtask codegen [--check]`, `eval`, `sim`, `bench`, `pil`.
 
 mod bench;
 mod codegen;
 mod eval;
+mod pil;
 mod sim;
 mod workspace;
 
@@ -28,6 +29,8 @@ enum Command {
     Sim(sim::Args),
     /// Benchmarks: derivation, emission and evaluation costs.
     Bench(bench::Args),
+    /// Processor-in-the-loop: the firmware under QEMU against the simulator.
+    Pil(pil::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -37,6 +40,7 @@ fn main() -> std::process::ExitCode {
         Command::Eval(a) => eval::run(a),
         Command::Sim(a) => sim::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Pil(a) => pil::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -25,6 +25,7 @@ pub mod app;
 pub mod metrics;
 pub mod models;
 pub mod output;
+pub mod pil;
 pub mod plot;
 pub mod run;
 pub mod scenario;

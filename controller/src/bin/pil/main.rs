@@ -1,0 +1,358 @@
+//! `pil`: processor-in-the-loop runs of the firmware under QEMU against the plant simulator.
+//!
+//! Usually started by `cargo xtask pil [scenario]`, in two calls: `pil settings` writes the f32
+//! configuration of a scenario as Rust source for the firmware's build, `pil run` starts the built
+//! firmware in `qemu-system-arm`, closes the loop with the simulated robot every control period,
+//! runs the host f32 controller on the same inputs and alone, and writes `metrics.json`.
+
+mod elf;
+mod qemu;
+
+use clap::{Parser, Subcommand};
+use controller::sim::Error;
+use controller::sim::pil::{Comparison, Stepper, config_f32, firmware_settings, run};
+use controller::sim::run::config;
+use controller::sim::scenario::{Scenario, parse_mode};
+use model::paper;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "pil",
+    about = "Processor-in-the-loop runs of the firmware under QEMU"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(Subcommand, Debug)]
+enum Cmd {
+    /// Write the firmware's settings (f32 configuration and parameters) for a scenario.
+    Settings {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// Controller variant.
+        #[arg(long, default_value = "nn")]
+        controller: String,
+        /// The Rust file to write.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Run the firmware against the simulator.
+    Run {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// Controller variant (the firmware must have been built with its settings).
+        #[arg(long, default_value = "nn")]
+        controller: String,
+        /// The firmware ELF.
+        #[arg(long)]
+        elf: PathBuf,
+        /// Output folder (metrics.json, qemu.log, the pipes).
+        #[arg(long)]
+        out: PathBuf,
+        /// Simulated seconds (default: the scenario's duration).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Make the firmware panic (`panic`) or fault (`fault`) at step --inject-step.
+        #[arg(long)]
+        inject: Option<String>,
+        /// Step of the injected failure.
+        #[arg(long, default_value_t = 100)]
+        inject_step: u64,
+    },
+}
+
+fn load(
+    path: &Path,
+    controller: &str,
+) -> Result<
+    (
+        Scenario,
+        controller::config::Config<f64, 2>,
+        paper::Model<f64>,
+        paper::Model<f64>,
+    ),
+    Error,
+> {
+    let s = Scenario::load(path)?;
+    if s.robot != "paper" {
+        return Err(Error::Scenario {
+            path: path.into(),
+            element: "robot".into(),
+            problem: format!(
+                "the firmware is built for the paper robot, not '{}'",
+                s.robot
+            ),
+        });
+    }
+    let (nominal, plant) = controller::sim_models!(paper, &s, path)?;
+    let mode = parse_mode(controller).ok_or_else(|| Error::Scenario {
+        path: "command line".into(),
+        element: "--controller".into(),
+        problem: format!(
+            "unknown controller '{controller}' (feedback, nn, computed_torque, computed_torque_nn)"
+        ),
+    })?;
+    let cfg = config::<_, { paper::NQ }, { paper::NV }, { paper::NU }, { paper::NC }, { paper::NA }>(
+        &s, mode, &nominal,
+    )?;
+    Ok((s, cfg, nominal, plant))
+}
+
+fn io(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Io {
+        path: path.into(),
+        reason: e.to_string(),
+    }
+}
+
+/// Three significant digits: the same value when both round to the same 3-digit mantissa.
+fn same_3_digits(a: f64, b: f64) -> bool {
+    format!("{a:.2e}") == format!("{b:.2e}")
+}
+
+fn main() -> ExitCode {
+    match Cli::parse().command {
+        Cmd::Settings {
+            scenario,
+            controller,
+            out,
+        } => {
+            let r = load(&scenario, &controller).and_then(|(_, cfg, nominal, _)| {
+                let text = firmware_settings(
+                    &scenario.display().to_string(),
+                    &config_f32(&cfg),
+                    &nominal.params().cast::<f32>(),
+                )?;
+                // Written only when it changed: the firmware's build script reruns on its date.
+                if std::fs::read_to_string(&out).ok().as_deref() != Some(text.as_str()) {
+                    controller::sim::output::write(&out, &text)?;
+                }
+                Ok(())
+            });
+            report(r)
+        }
+        Cmd::Run {
+            scenario,
+            controller,
+            elf,
+            out,
+            duration,
+            inject,
+            inject_step,
+        } => report(pil(
+            &scenario,
+            &controller,
+            &elf,
+            &out,
+            duration,
+            inject.as_deref(),
+            inject_step,
+        )),
+    }
+}
+
+fn report(r: Result<(), Error>) -> ExitCode {
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn pil(
+    path: &Path,
+    controller: &str,
+    elf: &Path,
+    out: &Path,
+    duration: Option<f64>,
+    inject: Option<&str>,
+    inject_step: u64,
+) -> Result<(), Error> {
+    let (s, cfg, nominal, plant) = load(path, controller)?;
+    let inject = match inject {
+        None => None,
+        Some("panic") => Some((qemu::Inject::Panic, inject_step)),
+        Some("fault") => Some((qemu::Inject::Fault, inject_step)),
+        Some(x) => {
+            return Err(Error::Scenario {
+                path: "command line".into(),
+                element: "--inject".into(),
+                problem: format!("unknown failure '{x}' (panic, fault)"),
+            });
+        }
+    };
+    let bytes = std::fs::read(elf).map_err(|e| io(elf, e))?;
+    let (text, data, bss) = elf::sizes(&bytes).map_err(|e| io(elf, e))?;
+    std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
+    let steps = (duration.unwrap_or(s.duration) * s.controller_rate).round() as u64;
+    let c32 = config_f32(&cfg);
+    let nominal32 = || paper::Model::new(nominal.params().cast::<f32>());
+    let label = controller;
+    let t0 = std::time::Instant::now();
+    let mut fw = qemu::Firmware::<{ paper::NA }>::start(elf, out, inject)?;
+    let (pil_m, cmp) = run(
+        &s,
+        label,
+        &c32,
+        nominal32(),
+        &plant,
+        steps,
+        Some(&mut fw as &mut dyn Stepper<2>),
+    )?;
+    let ticks = std::mem::take(&mut fw.ticks);
+    let log = fw.log();
+    let (stack, cal_ticks, startup_stack) = fw.stop()?;
+    let wall = t0.elapsed().as_secs_f64();
+    let (host_m, _) = run(&s, label, &c32, nominal32(), &plant, steps, None)?;
+    let per_tick = f64::from(controller::hardware::wire::CALIBRATION_INSTRUCTIONS)
+        / f64::from(cal_ticks.max(1));
+    let mean_ticks = ticks.iter().map(|t| f64::from(*t)).sum::<f64>() / ticks.len().max(1) as f64;
+    let max_ticks = ticks.iter().copied().max().unwrap_or(0);
+    let pairs = [
+        (
+            "rms_position_second_half",
+            pil_m.rms_position_second_half,
+            host_m.rms_position_second_half,
+        ),
+        (
+            "rms_heading_second_half",
+            pil_m.rms_heading_second_half,
+            host_m.rms_heading_second_half,
+        ),
+        (
+            "rms_arm_second_half",
+            pil_m.rms_arm_second_half,
+            host_m.rms_arm_second_half,
+        ),
+        ("rms_position", pil_m.rms_position, host_m.rms_position),
+        ("rms_arm", pil_m.rms_arm, host_m.rms_arm),
+    ];
+    let metrics_match = pairs.iter().all(|(_, a, b)| same_3_digits(*a, *b));
+    let mut json = serde_json::to_value(&pil_m).map_err(|e| io(out, e))?;
+    let extra = serde_json::json!({
+        "scenario": path.file_stem().map(|x| x.to_string_lossy().into_owned()),
+        "simulated_seconds": steps as f64 / s.controller_rate,
+        "max_command_difference": cmp.max_command_difference,
+        "max_abs_command_difference": cmp.max_abs_command_difference,
+        "steps_with_commands_not_bit_identical": cmp.steps_differing,
+        "fault_code_mismatches": cmp.fault_code_mismatches,
+        "text_bytes": text,
+        "data_bytes": data,
+        "bss_bytes": bss,
+        "stack_bytes": stack,
+        "startup_stack_bytes": startup_stack,
+        "flash_bytes": text + data,
+        "ram_bytes": data + bss + u64::from(stack.max(startup_stack)),
+        "instructions_per_step": mean_ticks * per_tick,
+        "max_instructions_per_step": f64::from(max_ticks) * per_tick,
+        "instructions_per_timer_tick": per_tick,
+        "metrics_match_host_f32_3_digits": metrics_match,
+        "host_f32": serde_json::to_value(&host_m).map_err(|e| io(out, e))?,
+        "wall_seconds": wall,
+    });
+    if let (Some(o), Some(e)) = (json.as_object_mut(), extra.as_object()) {
+        for (k, v) in e {
+            o.insert(k.clone(), v.clone());
+        }
+    }
+    let text_json = serde_json::to_string_pretty(&json).map_err(|e| io(out, e))? + "\n";
+    controller::sim::output::write(&out.join("metrics.json"), &text_json)?;
+    print_table(
+        &pil_m,
+        &host_m,
+        &cmp,
+        steps,
+        (text, data, bss, stack, startup_stack),
+        mean_ticks * per_tick,
+        f64::from(max_ticks) * per_tick,
+        wall,
+    );
+    for line in log.lines().filter(|l| l.starts_with("wmm-firmware")) {
+        println!("{line}");
+    }
+    let faults = pil_m.fault_steps;
+    if faults > 0 || cmp.fault_code_mismatches > 0 {
+        return Err(Error::Plant {
+            time: 0.0,
+            problem: format!(
+                "{faults} fault steps in the PIL run ({} fault codes differ from the host's)",
+                cmp.fault_code_mismatches
+            ),
+        });
+    }
+    if cmp.max_command_difference > 1e-5 || !metrics_match {
+        return Err(Error::Plant {
+            time: 0.0,
+            problem: format!(
+                "the firmware's commands differ from the host f32 controller's by {:.3e} of their limits, metrics equal to 3 digits: {metrics_match}",
+                cmp.max_command_difference
+            ),
+        });
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn print_table(
+    pil: &controller::sim::metrics::Metrics,
+    host: &controller::sim::metrics::Metrics,
+    cmp: &Comparison,
+    steps: u64,
+    mem: (u64, u64, u64, u32, u32),
+    ips: f64,
+    ips_max: f64,
+    wall: f64,
+) {
+    println!("{:<34} {:>14} {:>14}", "", "firmware (PIL)", "host f32");
+    for (k, a, b) in [
+        (
+            "rms position 2nd half (m)",
+            pil.rms_position_second_half,
+            host.rms_position_second_half,
+        ),
+        (
+            "rms heading 2nd half (rad)",
+            pil.rms_heading_second_half,
+            host.rms_heading_second_half,
+        ),
+        (
+            "rms arm 2nd half (rad)",
+            pil.rms_arm_second_half,
+            host.rms_arm_second_half,
+        ),
+        (
+            "max position error (m)",
+            pil.max_position_error,
+            host.max_position_error,
+        ),
+        (
+            "peak wheel torque (N m)",
+            pil.peak_wheel_torque,
+            host.peak_wheel_torque,
+        ),
+    ] {
+        println!("{k:<34} {a:>14.4e} {b:>14.4e}");
+    }
+    println!(
+        "{:<34} {:>14} {:>14}",
+        "fault steps", pil.fault_steps, host.fault_steps
+    );
+    println!(
+        "steps {steps}; commands differ by at most {:.3e} of their limits ({:.3e} absolute), {} steps not bit-identical",
+        cmp.max_command_difference, cmp.max_abs_command_difference, cmp.steps_differing
+    );
+    let (text, data, bss, stack, startup) = mem;
+    let peak = u64::from(stack.max(startup));
+    println!(
+        "flash {} B (text {text} + data {data}); RAM {} B (data {data} + bss {bss} + stack {peak}: control loop {stack}, start-up {startup})",
+        text + data,
+        data + bss + peak
+    );
+    println!("instructions per step: mean {ips:.0}, max {ips_max:.0}; wall {wall:.1} s");
+}

@@ -1,0 +1,128 @@
+//! Cortex-M4F firmware: the paper's controller in f32, one control period per sensor sample.
+//!
+//! Under QEMU (`cargo xtask pil`) the board is the processor-in-the-loop link of [`board`]: each
+//! period the host simulator sends a sensor frame over a semihosting pipe, the firmware runs
+//! `Controller::step` on it and answers with the command frame. The instructions of every step are
+//! counted with SysTick ([`measure`]), the stack high-water mark by painting. A real board replaces
+//! [`board`] with `controller::hal::HalHardware` over its HAL (docs/hardware.md) and calls
+//! `Controller::run_once` from its 100 Hz timer.
+//!
+//! The panic and HardFault handlers put the outputs in the safe state (zero duty, brakes engaged,
+//! zero arm effort) before anything else, then report over semihosting and exit with a failure.
+#![no_std]
+#![no_main]
+
+mod board;
+mod measure;
+
+use controller::Controller;
+use controller::hardware::wire::{CommandFrame, Control, Status};
+use cortex_m_rt::{ExceptionFrame, entry, exception};
+use cortex_m_semihosting::{debug, heprintln, hprintln};
+
+/// The robot the firmware is built for: a generated module of the `model` crate, picked by feature.
+#[cfg(feature = "paper")]
+mod robot {
+    pub use model::paper::{Model, NA, NC, NQ, NU, NV, Params};
+}
+use robot::{Model, NA, NC, NQ, NU, NV};
+
+/// The configuration and nominal parameters the firmware runs (written by the build script).
+mod settings {
+    #[allow(unused_imports)]
+    use super::robot::{NA, Params};
+    include!(concat!(env!("OUT_DIR"), "/config.rs"));
+}
+
+/// The controller on the firmware's robot, in f32.
+type Ctl = Controller<f32, Model<f32>, NQ, NV, NU, NC, NA>;
+
+/// Builds the controller into a static (in .bss): its state then stays out of `main`'s frame, and
+/// the temporaries of the construction leave the stack when this returns. `None` for an invalid
+/// configuration (or a second call).
+#[inline(never)]
+fn build() -> Option<&'static mut Ctl> {
+    let ctl = Ctl::new(Model::new(settings::params()), settings::config()).ok()?;
+    cortex_m::singleton!(: Ctl = ctl)
+}
+
+/// Reports a start-up failure and exits.
+fn fail(what: &str) -> ! {
+    board::safe_outputs(Status::Panicked);
+    heprintln!("wmm-firmware: {}", what);
+    debug::exit(debug::EXIT_FAILURE);
+    #[allow(clippy::empty_loop)]
+    loop {}
+}
+
+#[entry]
+fn main() -> ! {
+    let Some(mut cp) = cortex_m::Peripherals::take() else {
+        fail("core peripherals already taken")
+    };
+    measure::start_timer(&mut cp.SYST);
+    let cal_ticks = measure::calibrate();
+    measure::paint_stack();
+    let Ok(mut link) = board::Link::<NA>::open() else {
+        fail("cannot open the semihosting pipes sensors.pipe and commands.pipe")
+    };
+    let Some(ctl) = build() else {
+        fail("the built-in configuration is invalid")
+    };
+    hprintln!(
+        "wmm-firmware: controller state {} bytes",
+        core::mem::size_of::<Ctl>()
+    );
+    // The start-up's high-water mark, then a fresh coat for the control loop's.
+    let startup_stack = measure::stack_used();
+    measure::paint_stack();
+    loop {
+        let Some(frame) = link.receive() else {
+            fail("the host closed the sensor pipe or sent a garbled frame")
+        };
+        match frame.control {
+            Control::Step => {
+                let t0 = measure::now();
+                let out = ctl.step(&frame.sensors);
+                let ticks = measure::since(t0);
+                link.send(&CommandFrame {
+                    status: Status::Commands,
+                    a: out.fault as u32,
+                    b: ticks,
+                    c: 0,
+                    commands: out.commands,
+                });
+            }
+            Control::Stop => {
+                let mut report = CommandFrame::<NA>::safe(Status::Report);
+                report.a = measure::stack_used();
+                report.b = cal_ticks;
+                report.c = startup_stack;
+                link.send(&report);
+                debug::exit(debug::EXIT_SUCCESS);
+            }
+            Control::Panic => panic!("deliberate panic requested by the host"),
+            Control::Fault => cortex_m::asm::udf(),
+        }
+    }
+}
+
+/// Safe outputs first, then the report: a panic may come from anywhere, including the link.
+#[panic_handler]
+fn panic(info: &core::panic::PanicInfo<'_>) -> ! {
+    board::safe_outputs(Status::Panicked);
+    heprintln!("wmm-firmware: panic: {}", info);
+    debug::exit(debug::EXIT_FAILURE);
+    #[allow(clippy::empty_loop)]
+    loop {}
+}
+
+/// A fault (undefined instruction, bus error, escalated usage fault): safe outputs, then the report.
+#[exception]
+unsafe fn HardFault(ef: &ExceptionFrame) -> ! {
+    board::safe_outputs(Status::HardFault);
+    heprintln!("wmm-firmware: hard fault at pc {:#010x}", ef.pc());
+    debug::exit(debug::EXIT_FAILURE);
+    #[allow(clippy::empty_loop)]
+    loop {}
+}
