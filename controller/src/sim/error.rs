@@ -42,6 +42,14 @@ pub enum Error {
         /// Which dimensions disagree.
         problem: String,
     },
+    /// The firmware of a processor-in-the-loop run failed or stopped answering.
+    #[error("firmware at step {step}: {problem}")]
+    Firmware {
+        /// Control step (0 before the first).
+        step: u64,
+        /// What happened, with the firmware's own messages.
+        problem: String,
+    },
     /// A plot could not be drawn.
     #[error("{path}: cannot draw plot: {reason}")]
     Plot {

@@ -278,8 +278,8 @@ fn pil(
     }
     let faults = pil_m.fault_steps;
     if faults > 0 || cmp.fault_code_mismatches > 0 {
-        return Err(Error::Plant {
-            time: 0.0,
+        return Err(Error::Firmware {
+            step: steps,
             problem: format!(
                 "{faults} fault steps in the PIL run ({} fault codes differ from the host's)",
                 cmp.fault_code_mismatches
@@ -287,8 +287,8 @@ fn pil(
         });
     }
     if cmp.max_command_difference > 1e-5 || !metrics_match {
-        return Err(Error::Plant {
-            time: 0.0,
+        return Err(Error::Firmware {
+            step: steps,
             problem: format!(
                 "the firmware's commands differ from the host f32 controller's by {:.3e} of their limits, metrics equal to 3 digits: {metrics_match}",
                 cmp.max_command_difference

@@ -57,6 +57,8 @@ pub struct Firmware<const NA: usize> {
     pub ticks: Vec<u32>,
     /// The last command frame received.
     pub last: Option<CommandFrame<NA>>,
+    /// The current control step.
+    step: u64,
 }
 
 impl<const NA: usize> Firmware<NA> {
@@ -115,6 +117,7 @@ impl<const NA: usize> Firmware<NA> {
             inject,
             ticks: Vec::new(),
             last: None,
+            step: 0,
         };
         // Polled, so that a QEMU that exits at once (a bad ELF, say) is reported at once.
         let t0 = std::time::Instant::now();
@@ -157,12 +160,23 @@ impl<const NA: usize> Firmware<NA> {
 
     /// Ends QEMU and turns `what` into an error carrying the firmware's messages.
     fn fail(&mut self, what: &str) -> Error {
+        // A firmware that sent its safe frame is still reporting and exits by itself: give it 2 s.
+        let t0 = std::time::Instant::now();
+        while matches!(self.child.try_wait(), Ok(None)) && t0.elapsed() < Duration::from_secs(2) {
+            std::thread::sleep(Duration::from_millis(10));
+        }
         let _ = self.child.kill();
         let _ = self.child.wait();
-        let log = self.log();
-        Error::Plant {
-            time: 0.0,
-            problem: format!("firmware: {what}; QEMU said: {}", log.trim()),
+        // The firmware's own lines (QEMU's warnings about the board's unused devices left out).
+        let said: Vec<String> = self
+            .log()
+            .lines()
+            .filter(|l| !l.starts_with("qemu-system-arm: warning"))
+            .map(str::to_owned)
+            .collect();
+        Error::Firmware {
+            step: self.step,
+            problem: format!("{what}; it said: {}", said.join(" / ")),
         }
     }
 
@@ -230,6 +244,7 @@ impl<const NA: usize> Stepper<NA> for Firmware<NA> {
         k: u64,
         sensors: &Sensors<f32, NA>,
     ) -> Result<(Commands<f32, NA>, u32), Error> {
+        self.step = k;
         let control = match self.inject {
             Some((Inject::Panic, at)) if at == k => Control::Panic,
             Some((Inject::Fault, at)) if at == k => Control::Fault,
@@ -252,7 +267,7 @@ impl<const NA: usize> Stepper<NA> for Firmware<NA> {
                 let safe =
                     c.wheel_duty == [0.0; 2] && c.arm_effort.iter().all(|e| *e == 0.0) && f.c == 1;
                 Err(self.fail(&format!(
-                    "{what} at step {k}; last command frame: duty {:?}, arm effort {:?}, brakes {} ({})",
+                    "{what}; last command frame: duty {:?}, arm effort {:?}, brakes {} ({})",
                     c.wheel_duty,
                     c.arm_effort,
                     if f.c == 1 { "engaged" } else { "released" },
