@@ -9,7 +9,8 @@ use nalgebra::RealField;
 
 /// Wraps an angle to (-pi, pi] through atan2, so that heading errors never grow with turns.
 pub fn wrap_angle<T: RealField + Copy>(a: T) -> T {
-    a.sin().atan2(a.cos())
+    let (s, c) = crate::sin_cos(a);
+    crate::atan2(s, c)
 }
 
 /// Body-frame tracking error e = Gamma(theta) (p_ref - p), eq. (26): e1 = c dx + s dy, e2 = -s dx + c dy,
@@ -17,7 +18,7 @@ pub fn wrap_angle<T: RealField + Copy>(a: T) -> T {
 pub fn tracking_error<T: RealField + Copy>(pose: &[T; 3], reference: &[T; 3]) -> [T; 3] {
     let [x, y, th] = *pose;
     let [xr, yr, thr] = *reference;
-    let (s, c) = th.sin_cos();
+    let (s, c) = crate::sin_cos(th);
     let (dx, dy) = (xr - x, yr - y);
     [c * dx + s * dy, -s * dx + c * dy, wrap_angle(thr - th)]
 }
@@ -25,18 +26,20 @@ pub fn tracking_error<T: RealField + Copy>(pose: &[T; 3], reference: &[T; 3]) ->
 /// Velocity command (25): v_c = v_r cos e3 + k1 e1, omega_c = omega_r + k2 v_r e2 + k3 v_r sin e3.
 pub fn velocity_command<T: RealField + Copy>(e: &[T; 3], v_r: T, omega_r: T, k: [T; 3]) -> [T; 2] {
     let [k1, k2, k3] = k;
+    let (s3, c3) = crate::sin_cos(e[2]);
     [
-        v_r * e[2].cos() + k1 * e[0],
-        omega_r + k2 * v_r * e[1] + k3 * v_r * e[2].sin(),
+        v_r * c3 + k1 * e[0],
+        omega_r + k2 * v_r * e[1] + k3 * v_r * s3,
     ]
 }
 
 /// Error kinematics edot for a robot moving at (v, omega) and a reference at (v_r, omega_r):
 /// e1dot = omega e2 - v + v_r cos e3, e2dot = -omega e1 + v_r sin e3, e3dot = omega_r - omega.
 pub fn error_rate<T: RealField + Copy>(e: &[T; 3], v: T, omega: T, v_r: T, omega_r: T) -> [T; 3] {
+    let (s3, c3) = crate::sin_cos(e[2]);
     [
-        omega * e[1] - v + v_r * e[2].cos(),
-        -omega * e[0] + v_r * e[2].sin(),
+        omega * e[1] - v + v_r * c3,
+        -omega * e[0] + v_r * s3,
         omega_r - omega,
     ]
 }
@@ -53,7 +56,7 @@ pub fn velocity_command_rate<T: RealField + Copy>(
     k: [T; 3],
 ) -> [T; 2] {
     let [k1, k2, k3] = k;
-    let (s3, c3) = e[2].sin_cos();
+    let (s3, c3) = crate::sin_cos(e[2]);
     [
         vdot_r * c3 - v_r * s3 * edot[2] + k1 * edot[0],
         omegadot_r + k2 * (vdot_r * e[1] + v_r * edot[1]) + k3 * (vdot_r * s3 + v_r * c3 * edot[2]),
@@ -62,7 +65,7 @@ pub fn velocity_command_rate<T: RealField + Copy>(
 
 /// V1 = (e1^2 + e2^2)/2 + (1 - cos e3)/k2.
 pub fn lyapunov_v1<T: RealField + Copy>(e: &[T; 3], k2: T) -> T {
-    lyapunov_v1_with_cos(e, e[2].cos(), k2)
+    lyapunov_v1_with_cos(e, crate::sin_cos(e[2]).1, k2)
 }
 
 /// [`lyapunov_v1`] with cos e3 given, for callers that already have it (the kinematic law does).

@@ -60,8 +60,31 @@ pub(crate) fn chord<T: nalgebra::RealField + Copy>(h: T) -> T {
         let h2 = h * h;
         T::one() - h2 / lit(6.0) + h2 * h2 / lit(120.0)
     } else {
-        h.sin() / h
+        sin_cos(h).0 / h
     }
+}
+
+/// (sin x, cos x) for the controller's own trigonometry. For f32 the single-precision
+/// [`model::trig::sin_cos`]: `RealField`'s f32 functions are libm's `sinf`/`cosf` without std,
+/// which compute in f64 and so run as soft-float calls on a single-precision FPU (the Cortex-M4F),
+/// and the platform's with std, whose last bits may differ from the target's. Other scalars keep
+/// their own `sin_cos` (for f64 with std, the platform's functions).
+pub(crate) fn sin_cos<T: nalgebra::RealField + Copy>(x: T) -> (T, T) {
+    if (&x as &dyn core::any::Any).is::<f32>() {
+        model::trig::sin_cos(x)
+    } else {
+        x.sin_cos()
+    }
+}
+
+/// atan2(y, x); for f32 libm's `atan2f` (single precision throughout) on every target, so that the
+/// host and the firmware compute the same bits.
+pub(crate) fn atan2<T: nalgebra::RealField + Copy>(y: T, x: T) -> T {
+    let (ay, ax): (&dyn core::any::Any, &dyn core::any::Any) = (&y, &x);
+    if let (Some(&yf), Some(&xf)) = (ay.downcast_ref::<f32>(), ax.downcast_ref::<f32>()) {
+        return lit(f64::from(libm::atan2f(yf, xf)));
+    }
+    y.atan2(x)
 }
 
 /// Converts an f64 constant into the scalar type.
