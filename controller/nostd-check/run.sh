@@ -2,8 +2,8 @@
 # No-std proof of the controller, called by CI. Does whichever of these is possible:
 #  1. host: build the `#![no_std] #![no_main]` check binary with panic=abort and -nostartfiles (no crt,
 #     no entry point needed) and verify that no std symbol made it into the binary;
-#  2. thumbv7em-none-eabihf (installed with rustup when possible): build the controller library and the
-#     check binary for the bare-metal target, where std does not even exist.
+#  2. thumbv7em-none-eabihf (with the toolchain firmware/toolchain.sh picks): build the controller
+#     library and the check binary for the bare-metal target, where std does not even exist.
 # Exit status is non-zero when any attempted build fails, or when neither could be attempted.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -38,11 +38,15 @@ echo "host: ok ($(stat -c %s "$bin") bytes)"
 done_any=1
 
 echo "== thumbv7em-none-eabihf"
-if ! rustup target list --installed 2>/dev/null | grep -q thumbv7em-none-eabihf; then
-    rustup target add thumbv7em-none-eabihf || echo "rustup could not install thumbv7em-none-eabihf; skipping"
-fi
-if rustup target list --installed 2>/dev/null | grep -q thumbv7em-none-eabihf; then
-    cargo build --locked --manifest-path "$manifest" --release --target thumbv7em-none-eabihf --target-dir "$target_dir/thumb" -j2
-    echo "thumbv7em-none-eabihf: ok"
+# The toolchain the firmware uses (rustup's target within a time bound, else Debian's Rust with
+# -Z build-std=core): firmware/toolchain.sh.
+# shellcheck source=firmware/toolchain.sh
+source "$here/../../firmware/toolchain.sh"
+if thumb_toolchain "${WMM_FIRMWARE_TOOLCHAIN:-auto}"; then
+    env -u CARGO_TARGET_DIR "${THUMB_CARGO[@]}" build --locked --manifest-path "$manifest" --release \
+        --target thumbv7em-none-eabihf --target-dir "$target_dir/thumb-$THUMB_KIND" "${THUMB_FLAGS[@]}" -j2
+    echo "thumbv7em-none-eabihf ($THUMB_KIND toolchain): ok"
+else
+    echo "no toolchain for thumbv7em-none-eabihf; skipping"
 fi
 test "$done_any" = 1

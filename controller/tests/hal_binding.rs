@@ -106,8 +106,9 @@ impl RobotIo<2> for Io {
 }
 
 type Bridge = HBridge<Pwm, Pin, Pin>;
+type Robot = HalHardware<Io, Pwm, Pin, Pin, Pwm, Pin, Pin>;
 
-fn robot() -> (HalHardware<Io, Pwm, Pin, Pin, Pwm, Pin, Pin>, Shared) {
+fn robot() -> (Robot, Shared) {
     let w: Shared = Rc::default();
     let bridge = |i: usize, invert: bool| -> Bridge {
         HBridge {

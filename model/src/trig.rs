@@ -51,7 +51,7 @@ pub const F32_FAST_RANGE: f32 = 8192.0;
 /// `libm::sincosf`. Every operation is an IEEE single-precision add, multiply or conversion, so the
 /// result has the same bits on every target.
 pub fn sin_cos_f32(x: f32) -> (f32, f32) {
-    if !(x.abs() <= F32_FAST_RANGE) {
+    if x.is_nan() || x.abs() > F32_FAST_RANGE {
         return libm::sincosf(x);
     }
     // Round to nearest: |x 2/pi| <= 5216, well inside i32.

@@ -33,7 +33,7 @@ pub struct Args {
     /// Control step at which --inject strikes.
     #[arg(long, default_value_t = 100)]
     pub inject_step: u64,
-    /// Output folder (default target/pil/<scenario>).
+    /// Output folder (default `target/pil/<scenario>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -93,9 +93,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !st.success() {
         bail!("{}: cannot write the firmware settings", scenario.display());
     }
+    // The firmware reads its settings from one fixed file, rewritten only when they change: its
+    // build script reruns on the file's date and on the variable's value, so runs with the same
+    // settings into other folders reuse the built firmware.
+    let text = std::fs::read_to_string(&settings)
+        .with_context(|| format!("{}: cannot read", settings.display()))?;
+    let fixed = root.join("target/firmware/settings.rs");
+    if std::fs::read_to_string(&fixed).ok().as_deref() != Some(text.as_str()) {
+        std::fs::create_dir_all(root.join("target/firmware"))?;
+        let tmp = fixed.with_extension("rs.tmp");
+        std::fs::write(&tmp, &text).with_context(|| format!("{}: cannot write", tmp.display()))?;
+        std::fs::rename(&tmp, &fixed)
+            .with_context(|| format!("{}: cannot write", fixed.display()))?;
+    }
     let build = Command::new("bash")
         .arg(root.join("firmware/build.sh"))
-        .env("WMM_FIRMWARE_CONFIG", &settings)
+        .env("WMM_FIRMWARE_CONFIG", &fixed)
         .env("CARGO_TARGET_DIR", root.join("target"))
         .output()
         .context("cannot run firmware/build.sh")?;

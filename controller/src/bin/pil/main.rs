@@ -65,18 +65,17 @@ enum Cmd {
     },
 }
 
-fn load(
-    path: &Path,
-    controller: &str,
-) -> Result<
-    (
-        Scenario,
-        controller::config::Config<f64, 2>,
-        paper::Model<f64>,
-        paper::Model<f64>,
-    ),
-    Error,
-> {
+/// A loaded scenario: the scenario, the f64 configuration of the variant, the nominal and the
+/// plant model.
+type Loaded = (
+    Scenario,
+    controller::config::Config<f64, { paper::NA }>,
+    paper::Model<f64>,
+    paper::Model<f64>,
+);
+
+/// Loads a scenario of the paper robot and builds the variant's configuration.
+fn load(path: &Path, controller: &str) -> Result<Loaded, Error> {
     let s = Scenario::load(path)?;
     if s.robot != "paper" {
         return Err(Error::Scenario {
