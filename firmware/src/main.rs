@@ -25,6 +25,10 @@ use cortex_m_semihosting::{debug, heprintln, hprintln};
 mod robot {
     pub use model::paper::{Model, NA, NC, NQ, NU, NV, Params};
 }
+#[cfg(all(feature = "arm7", not(feature = "paper")))]
+mod robot {
+    pub use model::arm7::{Model, NA, NC, NQ, NU, NV, Params};
+}
 use robot::{Model, NA, NC, NQ, NU, NV};
 
 /// The configuration and nominal parameters the firmware runs (written by the build script).
