@@ -23,11 +23,18 @@ use cortex_m_semihosting::{debug, heprintln, hprintln};
 /// The robot the firmware is built for: a generated module of the `model` crate, picked by feature.
 #[cfg(feature = "paper")]
 mod robot {
-    pub use model::paper::{Model, NA, NC, NQ, NU, NV, Params};
+    #[allow(unused_imports)]
+    pub use model::paper::{ARM_JOINTS, Model, NA, NAME, NC, NQ, NU, NV, Params};
 }
 #[cfg(all(feature = "arm7", not(feature = "paper")))]
 mod robot {
-    pub use model::arm7::{Model, NA, NC, NQ, NU, NV, Params};
+    #[allow(unused_imports)]
+    pub use model::arm7::{ARM_JOINTS, Model, NA, NAME, NC, NQ, NU, NV, Params};
+}
+#[cfg(all(feature = "big13", not(any(feature = "paper", feature = "arm7"))))]
+mod robot {
+    #[allow(unused_imports)]
+    pub use model::big13::{ARM_JOINTS, Model, NA, NAME, NC, NQ, NU, NV, Params};
 }
 use robot::{Model, NA, NC, NQ, NU, NV};
 
@@ -73,12 +80,18 @@ fn main() -> ! {
     let Some(ctl) = build() else {
         fail("the built-in configuration is invalid")
     };
-    hprintln!(
-        "wmm-firmware: controller state {} bytes",
-        core::mem::size_of::<Ctl>()
-    );
-    // The start-up's high-water mark, then a fresh coat for the control loop's.
+    // The name as bytes: formatting a `str` through `{}` would link core's padding code (6 KB).
+    if let Ok(mut out) = cortex_m_semihosting::hio::hstdout() {
+        let _ = out.write_all(b"wmm-firmware: robot ");
+        let _ = out.write_all(robot::NAME.as_bytes());
+    }
+    hprintln!(", controller state {} bytes", core::mem::size_of::<Ctl>());
+    // The start-up's high-water mark, then a fresh coat for the control loop's. A stack that
+    // reached the statics has overwritten them: stop rather than run on corrupted state.
     let startup_stack = measure::stack_used();
+    if startup_stack >= measure::stack_capacity() {
+        fail("building the controller overflowed the stack into the statics");
+    }
     measure::paint_stack();
     loop {
         let Some(frame) = link.receive() else {
@@ -100,6 +113,9 @@ fn main() -> ! {
             Control::Stop => {
                 let mut report = CommandFrame::<NA>::safe(Status::Report);
                 report.a = measure::stack_used();
+                if report.a >= measure::stack_capacity() {
+                    fail("the control loop overflowed the stack into the statics");
+                }
                 report.b = cal_ticks;
                 report.c = startup_stack;
                 link.send(&report);

@@ -78,7 +78,13 @@ pub fn paint_stack() {
     }
 }
 
-/// Bytes between the top of the stack and the deepest overwritten word.
+/// Bytes the stack may use: from the end of the statics to the top of RAM.
+pub fn stack_capacity() -> u32 {
+    (stack_top() - ((stack_bottom() + 3) & !3)) as u32
+}
+
+/// Bytes between the top of the stack and the deepest overwritten word (equal to
+/// [`stack_capacity`] when the stack reached the statics: an overflow).
 pub fn stack_used() -> u32 {
     let mut a = (stack_bottom() + 3) & !3;
     let top = stack_top();

@@ -1,4 +1,4 @@
-//! `cargo xtask pil [scenario] [--controller nn] [--duration S] [--inject panic|fault]`:
+//! `cargo xtask pil [scenario | --robot NAME] [--controller nn] [--duration S] [--inject panic|fault]`:
 //! processor-in-the-loop, the firmware under QEMU against the plant simulator.
 //!
 //! Three steps, each a child process (xtask links neither the model nor the controller):
@@ -17,9 +17,13 @@ use std::process::Command;
 /// Command-line arguments of `cargo xtask pil`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Scenario name under scenarios/ (without .yaml) or a path.
-    #[arg(default_value = "fig9_experiment")]
-    pub scenario: String,
+    /// Scenario name under scenarios/ (without .yaml) or a path (default fig9_experiment, unless
+    /// --robot is given).
+    pub scenario: Option<String>,
+    /// Run the default scenario of this generated robot instead (paper, arm7, big13: the robots the
+    /// firmware has a feature for).
+    #[arg(long, conflicts_with = "scenario")]
+    pub robot: Option<String>,
     /// Controller variant the firmware runs: feedback, nn, computed_torque, computed_torque_nn.
     #[arg(long, default_value = "nn")]
     pub controller: String,
@@ -70,11 +74,18 @@ fn pil_bin(root: &Path) -> Command {
 /// Runs `cargo xtask pil`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let root = crate::workspace::root()?;
-    let scenario = scenario_path(&root, &args.scenario)?;
-    let name = scenario
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "scenario".into());
+    // The scenario as the pil binary takes it: a file, or --robot NAME for a default scenario.
+    let (which, name): (Vec<std::ffi::OsString>, String) = match &args.robot {
+        Some(r) => (vec!["--robot".into(), r.into()], r.clone()),
+        None => {
+            let file = scenario_path(&root, args.scenario.as_deref().unwrap_or("fig9_experiment"))?;
+            let name = file
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scenario".into());
+            (vec![file.into_os_string()], name)
+        }
+    };
     let out = match &args.out {
         Some(o) if o.is_absolute() => o.clone(),
         Some(o) => std::env::current_dir()?.join(o),
@@ -84,15 +95,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let settings = out.join("settings.rs");
     let st = pil_bin(&root)
         .arg("settings")
-        .arg(&scenario)
+        .args(&which)
         .args(["--controller", &args.controller])
         .arg("--out")
         .arg(&settings)
-        .status()
+        .stderr(std::process::Stdio::inherit())
+        .output()
         .context("cannot run cargo")?;
-    if !st.success() {
-        bail!("{}: cannot write the firmware settings", scenario.display());
+    if !st.status.success() {
+        bail!("{name}: cannot write the firmware settings");
     }
+    // `pil settings` prints the scenario's robot: the firmware feature to build.
+    let robot = String::from_utf8_lossy(&st.stdout).trim().to_string();
     // The firmware reads its settings from one fixed file, rewritten only when they change: its
     // build script reruns on the file's date and on the variable's value, so runs with the same
     // settings into other folders reuse the built firmware.
@@ -109,6 +123,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let build = Command::new("bash")
         .arg(root.join("firmware/build.sh"))
         .env("WMM_FIRMWARE_CONFIG", &fixed)
+        .env("WMM_FIRMWARE_ROBOT", &robot)
         .env("CARGO_TARGET_DIR", root.join("target"))
         .output()
         .context("cannot run firmware/build.sh")?;
@@ -122,7 +137,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let mut cmd = pil_bin(&root);
     cmd.arg("run")
-        .arg(&scenario)
+        .args(&which)
         .args(["--controller", &args.controller])
         .arg("--elf")
         .arg(&elf)

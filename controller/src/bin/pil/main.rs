@@ -9,11 +9,12 @@ mod elf;
 mod qemu;
 
 use clap::{Parser, Subcommand};
+use controller::config::Config;
 use controller::sim::Error;
 use controller::sim::pil::{Comparison, Stepper, config_f32, firmware_settings, run};
 use controller::sim::run::config;
 use controller::sim::scenario::{Scenario, parse_mode};
-use model::paper;
+use model::Dynamics;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -27,27 +28,35 @@ struct Cli {
     command: Cmd,
 }
 
+/// Which scenario: a file, or a robot's default scenario.
+#[derive(clap::Args, Debug, Clone)]
+struct Which {
+    /// The scenario file.
+    scenario: Option<PathBuf>,
+    /// The default scenario of this generated robot (instead of a file).
+    #[arg(long)]
+    robot: Option<String>,
+    /// Controller variant.
+    #[arg(long, default_value = "nn")]
+    controller: String,
+}
+
 #[derive(Subcommand, Debug)]
 enum Cmd {
-    /// Write the firmware's settings (f32 configuration and parameters) for a scenario.
+    /// Write the firmware's settings (f32 configuration and parameters) for a scenario and print
+    /// the scenario's robot.
     Settings {
-        /// The scenario file.
-        scenario: PathBuf,
-        /// Controller variant.
-        #[arg(long, default_value = "nn")]
-        controller: String,
+        #[command(flatten)]
+        which: Which,
         /// The Rust file to write.
         #[arg(long)]
         out: PathBuf,
     },
     /// Run the firmware against the simulator.
     Run {
-        /// The scenario file.
-        scenario: PathBuf,
-        /// Controller variant (the firmware must have been built with its settings).
-        #[arg(long, default_value = "nn")]
-        controller: String,
-        /// The firmware ELF.
+        #[command(flatten)]
+        which: Which,
+        /// The firmware ELF (built with the settings of the same scenario and variant).
         #[arg(long)]
         elf: PathBuf,
         /// Output folder (metrics.json, qemu.log, the pipes).
@@ -65,40 +74,12 @@ enum Cmd {
     },
 }
 
-/// A loaded scenario: the scenario, the f64 configuration of the variant, the nominal and the
-/// plant model.
-type Loaded = (
-    Scenario,
-    controller::config::Config<f64, { paper::NA }>,
-    paper::Model<f64>,
-    paper::Model<f64>,
-);
-
-/// Loads a scenario of the paper robot and builds the variant's configuration.
-fn load(path: &Path, controller: &str) -> Result<Loaded, Error> {
-    let s = Scenario::load(path)?;
-    if s.robot != "paper" {
-        return Err(Error::Scenario {
-            path: path.into(),
-            element: "robot".into(),
-            problem: format!(
-                "the firmware is built for the paper robot, not '{}'",
-                s.robot
-            ),
-        });
-    }
-    let (nominal, plant) = controller::sim_models!(paper, &s, path)?;
-    let mode = parse_mode(controller).ok_or_else(|| Error::Scenario {
-        path: "command line".into(),
-        element: "--controller".into(),
-        problem: format!(
-            "unknown controller '{controller}' (feedback, nn, computed_torque, computed_torque_nn)"
-        ),
-    })?;
-    let cfg = config::<_, { paper::NQ }, { paper::NV }, { paper::NU }, { paper::NC }, { paper::NA }>(
-        &s, mode, &nominal,
-    )?;
-    Ok((s, cfg, nominal, plant))
+/// The options of `pil run` besides the scenario.
+struct RunOpts {
+    elf: PathBuf,
+    out: PathBuf,
+    duration: Option<f64>,
+    inject: Option<(qemu::Inject, u64)>,
 }
 
 fn io(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -113,48 +94,86 @@ fn same_3_digits(a: f64, b: f64) -> bool {
     format!("{a:.2e}") == format!("{b:.2e}")
 }
 
-fn main() -> ExitCode {
-    match Cli::parse().command {
-        Cmd::Settings {
-            scenario,
-            controller,
-            out,
-        } => {
-            let r = load(&scenario, &controller).and_then(|(_, cfg, nominal, _)| {
-                let text = firmware_settings(
-                    &scenario.display().to_string(),
-                    &config_f32(&cfg),
-                    &nominal.params().cast::<f32>(),
-                )?;
-                // Written only when it changed: the firmware's build script reruns on its date.
-                if std::fs::read_to_string(&out).ok().as_deref() != Some(text.as_str()) {
-                    controller::sim::output::write(&out, &text)?;
-                }
-                Ok(())
-            });
-            report(r)
-        }
-        Cmd::Run {
-            scenario,
-            controller,
-            elf,
-            out,
-            duration,
-            inject,
-            inject_step,
-        } => report(pil(
-            &scenario,
-            &controller,
-            &elf,
-            &out,
-            duration,
-            inject.as_deref(),
-            inject_step,
+/// The scenario and the name it is reported under.
+fn scenario(w: &Which) -> Result<(Scenario, PathBuf), Error> {
+    match (&w.scenario, &w.robot) {
+        (Some(p), None) => Ok((Scenario::load(p)?, p.clone())),
+        (None, Some(r)) => Ok((
+            Scenario::default_for(r)?,
+            PathBuf::from(format!("<default scenario of {r}>")),
         )),
+        _ => Err(Error::Scenario {
+            path: "command line".into(),
+            element: "scenario".into(),
+            problem: "give a scenario file or --robot NAME (not both)".into(),
+        }),
     }
 }
 
-fn report(r: Result<(), Error>) -> ExitCode {
+fn main() -> ExitCode {
+    let cmd = Cli::parse().command;
+    let which = match &cmd {
+        Cmd::Settings { which, .. } | Cmd::Run { which, .. } => which.clone(),
+    };
+    let r = scenario(&which).and_then(|(s, path)| {
+        let mode = parse_mode(&which.controller).ok_or_else(|| Error::Scenario {
+            path: "command line".into(),
+            element: "--controller".into(),
+            problem: format!(
+                "unknown controller '{}' (feedback, nn, computed_torque, computed_torque_nn)",
+                which.controller
+            ),
+        })?;
+        model::dispatch!(s.robot.as_str(), m => {
+            let (nominal, plant) = controller::sim_models!(m, &s, &path)?;
+            let cfg = config::<_, { m::NQ }, { m::NV }, { m::NU }, { m::NC }, { m::NA }>(
+                &s, mode, &nominal,
+            )?;
+            let p32 = nominal.params().cast::<f32>();
+            match &cmd {
+                Cmd::Settings { out, .. } => {
+                    let values: Vec<(&str, f32)> = m::Params::<f32>::NAMES
+                        .iter()
+                        .map(|n| (*n, p32.get(n).unwrap_or(f32::NAN)))
+                        .collect();
+                    let text =
+                        firmware_settings(&path.display().to_string(), &config_f32(&cfg), &values)?;
+                    // Written only when it changed: the firmware's build script reruns on its date.
+                    if std::fs::read_to_string(out).ok().as_deref() != Some(text.as_str()) {
+                        controller::sim::output::write(out, &text)?;
+                    }
+                    println!("{}", s.robot);
+                    Ok(())
+                }
+                Cmd::Run { elf, out, duration, inject, inject_step, .. } => {
+                    let inject = match inject.as_deref() {
+                        None => None,
+                        Some("panic") => Some((qemu::Inject::Panic, *inject_step)),
+                        Some("fault") => Some((qemu::Inject::Fault, *inject_step)),
+                        Some(x) => {
+                            return Err(Error::Scenario {
+                                path: "command line".into(),
+                                element: "--inject".into(),
+                                problem: format!("unknown failure '{x}' (panic, fault)"),
+                            });
+                        }
+                    };
+                    let opts = RunOpts { elf: elf.clone(), out: out.clone(), duration: *duration, inject };
+                    pil::<_, _, { m::NQ }, { m::NV }, { m::NU }, { m::NC }, { m::NA }>(
+                        &s, &path, &which.controller, &opts, &plant, || m::Model::new(p32), &cfg,
+                    )
+                }
+            }
+        }, _ => Err(Error::Scenario {
+            path: path.clone(),
+            element: "robot".into(),
+            problem: format!(
+                "no generated robot '{}' (known: {})",
+                s.robot,
+                model::ROBOTS.join(", ")
+            ),
+        }))
+    });
     match r {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -164,51 +183,52 @@ fn report(r: Result<(), Error>) -> ExitCode {
     }
 }
 
-fn pil(
+/// One PIL run of scenario `s` with the controller configuration `cfg`, then the host f32 run.
+#[allow(clippy::too_many_arguments)]
+fn pil<
+    D,
+    D32,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+    const NC: usize,
+    const NA: usize,
+>(
+    s: &Scenario,
     path: &Path,
     controller: &str,
-    elf: &Path,
-    out: &Path,
-    duration: Option<f64>,
-    inject: Option<&str>,
-    inject_step: u64,
-) -> Result<(), Error> {
-    let (s, cfg, nominal, plant) = load(path, controller)?;
-    let inject = match inject {
-        None => None,
-        Some("panic") => Some((qemu::Inject::Panic, inject_step)),
-        Some("fault") => Some((qemu::Inject::Fault, inject_step)),
-        Some(x) => {
-            return Err(Error::Scenario {
-                path: "command line".into(),
-                element: "--inject".into(),
-                problem: format!("unknown failure '{x}' (panic, fault)"),
-            });
-        }
-    };
+    opts: &RunOpts,
+    plant: &D,
+    nominal32: impl Fn() -> D32,
+    cfg: &Config<f64, NA>,
+) -> Result<(), Error>
+where
+    D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
+    D32: Dynamics<f32, NQ, NV, NU, NC>,
+{
+    let (elf, out) = (opts.elf.as_path(), opts.out.as_path());
     let bytes = std::fs::read(elf).map_err(|e| io(elf, e))?;
     let (text, data, bss) = elf::sizes(&bytes).map_err(|e| io(elf, e))?;
     std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
-    let steps = (duration.unwrap_or(s.duration) * s.controller_rate).round() as u64;
-    let c32 = config_f32(&cfg);
-    let nominal32 = || paper::Model::new(nominal.params().cast::<f32>());
+    let steps = (opts.duration.unwrap_or(s.duration) * s.controller_rate).round() as u64;
+    let c32 = config_f32(cfg);
     let label = controller;
     let t0 = std::time::Instant::now();
-    let mut fw = qemu::Firmware::<{ paper::NA }>::start(elf, out, inject)?;
+    let mut fw = qemu::Firmware::<NA>::start(elf, out, opts.inject)?;
     let (pil_m, cmp) = run(
-        &s,
+        s,
         label,
         &c32,
         nominal32(),
-        &plant,
+        plant,
         steps,
-        Some(&mut fw as &mut dyn Stepper<2>),
+        Some(&mut fw as &mut dyn Stepper<NA>),
     )?;
     let ticks = std::mem::take(&mut fw.ticks);
     let log = fw.log();
     let (stack, cal_ticks, startup_stack) = fw.stop()?;
     let wall = t0.elapsed().as_secs_f64();
-    let (host_m, _) = run(&s, label, &c32, nominal32(), &plant, steps, None)?;
+    let (host_m, _) = run(s, label, &c32, nominal32(), plant, steps, None)?;
     let per_tick = f64::from(controller::hardware::wire::CALIBRATION_INSTRUCTIONS)
         / f64::from(cal_ticks.max(1));
     let mean_ticks = ticks.iter().map(|t| f64::from(*t)).sum::<f64>() / ticks.len().max(1) as f64;
@@ -235,7 +255,8 @@ fn pil(
     let metrics_match = pairs.iter().all(|(_, a, b)| same_3_digits(*a, *b));
     let mut json = serde_json::to_value(&pil_m).map_err(|e| io(out, e))?;
     let extra = serde_json::json!({
-        "scenario": path.file_stem().map(|x| x.to_string_lossy().into_owned()),
+        "scenario": path.display().to_string(),
+        "robot": s.robot,
         "simulated_seconds": steps as f64 / s.controller_rate,
         "max_command_difference": cmp.max_command_difference,
         "max_abs_command_difference": cmp.max_abs_command_difference,
