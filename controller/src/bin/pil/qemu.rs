@@ -97,7 +97,12 @@ impl<const NA: usize> Firmware<NA> {
             .stdout(out)
             .stderr(err)
             .spawn()
-            .map_err(|e| io(Path::new("qemu-system-arm"), format!("cannot start: {e}")))?;
+            .map_err(|e| {
+                io(
+                    Path::new("qemu-system-arm"),
+                    format!("cannot start: {e} (Debian package qemu-system-arm)"),
+                )
+            })?;
         // Opening a pipe blocks until the other end opens it: in a thread, so that a QEMU that
         // never opens them ends the run with an error instead of a hang.
         let (tx, rx) = channel();
