@@ -17,6 +17,8 @@ mod measure;
 
 use controller::Controller;
 use controller::hardware::wire::{CommandFrame, Control, Status};
+use core::mem::MaybeUninit;
+use core::sync::atomic::{AtomicBool, Ordering};
 use cortex_m_rt::{ExceptionFrame, entry, exception};
 use cortex_m_semihosting::{debug, heprintln, hprintln};
 
@@ -49,12 +51,21 @@ mod settings {
 type Ctl = Controller<f32, Model<f32>, NQ, NV, NU, NC, NA>;
 
 /// Builds the controller into a static (in .bss): its state then stays out of `main`'s frame, and
-/// the temporaries of the construction leave the stack when this returns. `None` for an invalid
-/// configuration (or a second call).
+/// `Controller::new` writes its result straight into the static rather than into a stack
+/// temporary that would be copied (40 KB each). `None` for an invalid configuration (or a second
+/// call).
 #[inline(never)]
 fn build() -> Option<&'static mut Ctl> {
-    let ctl = Ctl::new(Model::new(settings::params()), settings::config()).ok()?;
-    cortex_m::singleton!(: Ctl = ctl)
+    static mut SLOT: MaybeUninit<Result<Ctl, controller::Error>> = MaybeUninit::uninit();
+    static TAKEN: AtomicBool = AtomicBool::new(false);
+    if TAKEN.swap(true, Ordering::SeqCst) {
+        return None;
+    }
+    // SAFETY: TAKEN lets exactly one call through, so this is the only reference to SLOT ever made.
+    let slot = unsafe { &mut *core::ptr::addr_of_mut!(SLOT) };
+    slot.write(Ctl::new(Model::new(settings::params()), settings::config()))
+        .as_mut()
+        .ok()
 }
 
 /// Reports a start-up failure and exits.
