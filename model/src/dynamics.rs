@@ -116,6 +116,8 @@ pub struct ForwardDerivatives<
     pub dnudot_dtau: SMatrix<T, NV, NU>,
     /// d(S(q) nu)/dq, NQ x NQ.
     pub dqd_dq: SMatrix<T, NQ, NQ>,
+}
+
 /// The factorisation Mbar = L^T D L of a reduced mass matrix, as [`Dynamics::factor_reduced_mass`]
 /// returns it: L (NV x NV) unit lower triangular, D (NV) the positive pivots.
 ///

@@ -108,6 +108,10 @@ pub fn config_f32<const NA: usize>(c: &Config<f64, NA>) -> Config<f32, NA> {
             arm_margin: f(k.arm_margin),
             recovery_samples: k.recovery_samples,
             safe_arm: k.safe_arm,
+            stale_fraction: f(k.stale_fraction),
+            resume_time: f(k.resume_time),
+            hold_time: f(k.hold_time),
+            arm_stale_speed: f(k.arm_stale_speed),
         },
         monitor: MonitorBounds {
             w_ideal: f(m.w_ideal),
