@@ -10,9 +10,9 @@
 //! stepper's. Metrics are the simulator's, measured on the true plant state.
 
 use super::error::Error;
-use super::hardware::{SensorConfig, SimHardware};
+use super::hardware::SimHardware;
 use super::metrics::{Accumulator, Metrics, wrap_angle};
-use super::run::{counts_per_turn, motor, plant};
+use super::run::{controller_error, motor, plant, sensor_config};
 use super::scenario::Scenario;
 use crate::config::{
     Config, EstimatorConfig, FaultConfig, Gains, Limits, MonitorBounds, ReferenceConfig, Sinusoid,
@@ -229,16 +229,8 @@ where
     D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
     D32: Dynamics<f32, NQ, NV, NU, NC>,
 {
-    let mut ctrl = Controller::new(nominal, *cfg).map_err(|e| Error::Scenario {
-        path: "scenario".into(),
-        element: "controller".into(),
-        problem: e.to_string(),
-    })?;
-    let sensors = SensorConfig {
-        counts_per_turn: counts_per_turn(s),
-        arm_noise_std: s.sensors.arm_noise_std,
-        seed: s.seed.wrapping_add(2000),
-    };
+    let mut ctrl = Controller::new(nominal, *cfg).map_err(controller_error)?;
+    let sensors = sensor_config(s);
     let arm_centre: Vec<f64> = cfg
         .reference
         .arm

@@ -104,6 +104,26 @@ pub fn counts_per_turn(s: &Scenario) -> f64 {
     s.sensors.encoder_ppr * s.sensors.quadrature * gear
 }
 
+/// The simulated sensors of scenario `s`: its encoder resolution and arm noise, the noise seeded from
+/// the scenario's seed (offset so that it does not repeat the plant's or the networks' streams). The
+/// simulator and the processor-in-the-loop host use this one definition, so both see the same samples.
+pub fn sensor_config(s: &Scenario) -> SensorConfig {
+    SensorConfig {
+        counts_per_turn: counts_per_turn(s),
+        arm_noise_std: s.sensors.arm_noise_std,
+        seed: s.seed.wrapping_add(2000),
+    }
+}
+
+/// A controller configuration the controller rejects, as a scenario error.
+pub(crate) fn controller_error(e: crate::Error) -> Error {
+    Error::Scenario {
+        path: "scenario".into(),
+        element: "controller".into(),
+        problem: e.to_string(),
+    }
+}
+
 fn arm_reference<const NA: usize>(
     s: &Scenario,
     base: &[crate::config::Sinusoid<f64>; NA],
@@ -395,16 +415,8 @@ where
         cfg.nn_vehicle.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
         cfg.nn_arm.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
     }
-    let mut ctrl = Controller::new(nominal.clone(), cfg).map_err(|e| Error::Scenario {
-        path: "scenario".into(),
-        element: "controller".into(),
-        problem: e.to_string(),
-    })?;
-    let sensors = SensorConfig {
-        counts_per_turn: counts_per_turn(s),
-        arm_noise_std: s.sensors.arm_noise_std,
-        seed: s.seed.wrapping_add(2000),
-    };
+    let mut ctrl = Controller::new(nominal.clone(), cfg).map_err(controller_error)?;
+    let sensors = sensor_config(s);
     let mut hw: SimHardware<D, NQ, NV, NU, NC, NA> = SimHardware::new(
         plant(s, plant_model.clone(), &cfg.reference.arm.map(|a| a.bias))?,
         motor(s),

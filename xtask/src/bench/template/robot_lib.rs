@@ -160,18 +160,11 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
             m::inverse_dynamics(&p, &k, &s.q, &s.nu, &s.nu)
         }),
     );
-    // Derivatives: forward dynamics by Cholesky (the solve `Dynamics::reduced_forward_dynamics_derivatives`
-    // uses), the generated residual partials alone, and one whole derivative evaluation (forward
-    // terms, one factorisation, the partials at a = nudot, the solves). tau is drawn from the state.
+    // Derivatives: the generated residual partials alone, and one whole derivative evaluation
+    // (forward terms, one factorisation, the partials at a = nudot, the solves); forward dynamics
+    // itself is timed above. tau is drawn from the state.
     let model = m::Model::new(p);
     let tau_of = |s: &State| SVector::<f64, { m::NU }>::from_fn(|i, _| 3.0 * s.nu[i % m::NV]);
-    put(
-        "forward_dynamics_cholesky_ns",
-        median_ns(cfg, &states, |s| {
-            let f = m::reduced_forward_terms(&p, &k, &s.q, &s.nu);
-            nalgebra::Cholesky::new(f.0).map(|c| c.solve(&(f.2 * tau_of(s) - f.1)))
-        }),
-    );
     put(
         "residual_partials_ns",
         median_ns(cfg, &states, |s| {
