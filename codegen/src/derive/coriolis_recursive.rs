@@ -18,25 +18,11 @@
 //! joints head the chain: C_f\[x|y\]\[i\] = R_2(theta) (F1_i linear x, y), and the (x, y) block is 0
 //! (M_f does not depend on x or y, and M_f\[x\]\[x\], M_f\[x\]\[y\], M_f\[y\]\[y\] are constant).
 
-use super::crba::{Recursion, Spatial, cross, gsub, inertia_times, z_motion};
+use super::crba::{Recursion, Spatial, force_cross, gsub, inertia_times, motion_cross, z_motion};
 use super::kinematics::V3;
 use super::kinematics::yaw_rotate;
 use crate::expr::{Arena, Id, Matrix};
 use std::collections::BTreeMap;
-
-/// v x m for motions m = (w; v) x (w2; v2) = (w x w2; w x v2 + v x w2).
-fn motion_cross(a: &mut Arena, (w, v): &Spatial, (w2, v2): &Spatial) -> Spatial {
-    let ww = cross(a, w, w2);
-    let (wv, vw) = (cross(a, w, v2), cross(a, v, w2));
-    (ww, [0, 1, 2].map(|k| a.add_grouped(&[wv[k], vw[k]])))
-}
-
-/// v x* f for a motion (w; v) and a force (n; f): (w x n + v x f; w x f).
-fn force_cross(a: &mut Arena, (w, v): &Spatial, (n, f): &Spatial) -> Spatial {
-    let (wn, vf) = (cross(a, w, n), cross(a, v, f));
-    let wf = cross(a, w, f);
-    ([0, 1, 2].map(|k| a.add_grouped(&[wn[k], vf[k]])), wf)
-}
 
 /// (F1, F2, F3) for one joint, all in its frame: with t1 = I^C (v x S), t2 = v x* (I^C S),
 /// t3 = S x* H and d = d/dt (I^C S), F1 = 1/2 (t2 + d + t1 + t3), F2 = I^C S and

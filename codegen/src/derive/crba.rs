@@ -286,6 +286,20 @@ pub(super) fn cross(a: &mut Arena, u: &V3, v: &V3) -> V3 {
     [term(a, 1, 2), term(a, 2, 0), term(a, 0, 1)]
 }
 
+/// v x m for motions m = (w; v) x (w2; v2) = (w x w2; w x v2 + v x w2), the motion cross product.
+pub(super) fn motion_cross(a: &mut Arena, (w, v): &Spatial, (w2, v2): &Spatial) -> Spatial {
+    let ww = cross(a, w, w2);
+    let (wv, vw) = (cross(a, w, v2), cross(a, v, w2));
+    (ww, [0, 1, 2].map(|k| a.add_grouped(&[wv[k], vw[k]])))
+}
+
+/// v x* f for a motion (w; v) and a force (n; f): (w x n + v x f; w x f), the force cross product.
+pub(super) fn force_cross(a: &mut Arena, (w, v): &Spatial, (n, f): &Spatial) -> Spatial {
+    let (wn, vf) = (cross(a, w, n), cross(a, v, f));
+    let wf = cross(a, w, f);
+    ([0, 1, 2].map(|k| a.add_grouped(&[wn[k], vf[k]])), wf)
+}
+
 /// The spatial force I (w; v) = (Ibar w + h x v; m v - h x w) of an inertia moving with (w; v).
 pub(super) fn inertia_times(a: &mut Arena, x: &Inertia, (w, v): &Spatial) -> Spatial {
     let ib = |r: usize, c: usize| x.i[sym(r, c)];

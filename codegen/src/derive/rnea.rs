@@ -13,24 +13,10 @@
 //! grows with the number of links, not with their square as C does. The joint frames, transforms and
 //! inertias are the CRBA's ([`Recursion`]), so this is the same model as M_f, C_f and G_f.
 
-use super::crba::{Recursion, Spatial, cross, inertia_times};
+use super::crba::{Recursion, Spatial, force_cross, inertia_times, motion_cross};
 use super::kinematics::{V3, yaw_rotate};
 use crate::expr::{Arena, Id, Matrix};
 use std::collections::BTreeMap;
-
-/// (w; v) x (w2; v2) = (w x w2; w x v2 + v x w2), the motion cross product.
-fn motion_cross(a: &mut Arena, (w, v): &Spatial, (w2, v2): &Spatial) -> Spatial {
-    let ww = cross(a, w, w2);
-    let (wv, vw) = (cross(a, w, v2), cross(a, v, w2));
-    (ww, [0, 1, 2].map(|k| a.add_grouped(&[wv[k], vw[k]])))
-}
-
-/// (w; v) x* (n; f) = (w x n + v x f; w x f), the force cross product.
-fn force_cross(a: &mut Arena, (w, v): &Spatial, (n, f): &Spatial) -> Spatial {
-    let (wn, vf) = (cross(a, w, n), cross(a, v, f));
-    let wf = cross(a, w, f);
-    ([0, 1, 2].map(|k| a.add_grouped(&[wn[k], vf[k]])), wf)
-}
 
 /// x + y componentwise.
 fn add(a: &mut Arena, x: &Spatial, y: &Spatial) -> Spatial {
