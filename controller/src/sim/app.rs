@@ -34,7 +34,7 @@ pub struct Args {
     /// Folder holding the scenario files (default: `scenarios/` of the workspace root).
     #[arg(long)]
     pub scenarios_dir: Option<PathBuf>,
-    /// Output folder; each scenario writes into <out>/<scenario>/ (default: `target/sim/` of the
+    /// Output folder; each scenario writes into `<out>/<scenario>/` (default: `target/sim/` of the
     /// workspace root).
     #[arg(long)]
     pub out: Option<PathBuf>,
