@@ -11,6 +11,8 @@ pub use dynamics::{
     ArmJoint, Dynamics, ForwardDerivatives, ForwardTerms, JointKind, MassFactor, ReducedTerms,
     ResidualPartials,
 };
+mod identification;
+pub use identification::{Identification, body_of_standard, standard_of_body};
 
 #[rustfmt::skip]
 pub mod arm7;

@@ -1712,3 +1712,598 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     };
     out0
 }
+/// Number of standard inertial parameters: ten per lumped link.
+pub const NTH: usize = 40;
+/// The standard parameters, per link in the order m, mx, my, mz, xx, xy, xz, yy, yz, zz: mass
+/// (kg), first moments m c (kg m, link axes) and the inertia about the link frame's origin
+/// I_o = I_c + m (c^T c 1 - c c^T) (kg m^2, link axes).
+pub const STANDARD_PARAMETERS: [&str; NTH] = [
+    "m_base_link",
+    "mx_base_link",
+    "my_base_link",
+    "mz_base_link",
+    "xx_base_link",
+    "xy_base_link",
+    "xz_base_link",
+    "yy_base_link",
+    "yz_base_link",
+    "zz_base_link",
+    "m_right_wheel",
+    "mx_right_wheel",
+    "my_right_wheel",
+    "mz_right_wheel",
+    "xx_right_wheel",
+    "xy_right_wheel",
+    "xz_right_wheel",
+    "yy_right_wheel",
+    "yz_right_wheel",
+    "zz_right_wheel",
+    "m_left_wheel",
+    "mx_left_wheel",
+    "my_left_wheel",
+    "mz_left_wheel",
+    "xx_left_wheel",
+    "xy_left_wheel",
+    "xz_left_wheel",
+    "yy_left_wheel",
+    "yz_left_wheel",
+    "zz_left_wheel",
+    "m_carriage",
+    "mx_carriage",
+    "my_carriage",
+    "mz_carriage",
+    "xx_carriage",
+    "xy_carriage",
+    "xz_carriage",
+    "yy_carriage",
+    "yz_carriage",
+    "zz_carriage",
+];
+/// Number of base parameters (the rank of the regressor).
+pub const NB: usize = 9;
+/// The base parameters: `<name>r_<link>` when other standard parameters are grouped into it.
+pub const BASE_PARAMETERS: [&str; NB] = [
+    "mr_base_link",
+    "mxr_base_link",
+    "myr_base_link",
+    "zzr_base_link",
+    "mx_right_wheel",
+    "xy_right_wheel",
+    "mx_left_wheel",
+    "xy_left_wheel",
+    "m_carriage",
+];
+/// Each base parameter as a linear combination of standard parameters (coefficients from the
+/// kinematic constants, the wheel radius at the description's value).
+pub const BASE_PARAMETER_EXPRESSIONS: [&str; NB] = [
+    "m_base_link + m_right_wheel + 25 mz_right_wheel + 156.25 yy_right_wheel + m_left_wheel + 25 mz_left_wheel + 156.25 yy_left_wheel",
+    "mx_base_link - 0.2 m_right_wheel - 5 mz_right_wheel - 12.5 xz_right_wheel - 31.25 yy_right_wheel - 0.2 m_left_wheel - 5 mz_left_wheel - 12.5 xz_left_wheel - 31.25 yy_left_wheel + mx_carriage",
+    "my_base_link - 0.15 m_right_wheel + my_right_wheel - 3.75 mz_right_wheel - 23.4375 yy_right_wheel - 12.5 yz_right_wheel + 0.25 m_left_wheel + my_left_wheel + 6.25 mz_left_wheel + 39.0625 yy_left_wheel - 12.5 yz_left_wheel + my_carriage",
+    "zz_base_link + 0.0625 m_right_wheel - 0.3 my_right_wheel + 1.5625 mz_right_wheel + 5 xz_right_wheel + 9.765625 yy_right_wheel + 3.75 yz_right_wheel + zz_right_wheel + 0.1025 m_left_wheel + 0.5 my_left_wheel + 2.5625 mz_left_wheel + 5 xz_left_wheel + 16.015625 yy_left_wheel - 6.25 yz_left_wheel + zz_left_wheel + 0.3 mx_carriage + 0.04 my_carriage + zz_carriage",
+    "mx_right_wheel",
+    "xy_right_wheel",
+    "mx_left_wheel",
+    "xy_left_wheel",
+    "m_carriage",
+];
+/// The standard parameter leading each base parameter (the columns of Y that Y_b keeps).
+pub const BASE_COLUMNS: [usize; NB] = [0, 1, 2, 9, 11, 15, 21, 25, 30];
+/// Standard parameters with a zero column in Y: they do not act on the reduced dynamics.
+pub const UNIDENTIFIABLE: [&str; 14] = [
+    "mz_base_link",
+    "xx_base_link",
+    "xy_base_link",
+    "xz_base_link",
+    "yy_base_link",
+    "yz_base_link",
+    "xx_right_wheel",
+    "xx_left_wheel",
+    "mz_carriage",
+    "xx_carriage",
+    "xy_carriage",
+    "xz_carriage",
+    "yy_carriage",
+    "yz_carriage",
+];
+/// Standard parameters whose columns of Y are combinations of earlier ones: they act only
+/// through the base parameters they are grouped into.
+pub const REGROUPED: [&str; 17] = [
+    "m_right_wheel",
+    "my_right_wheel",
+    "mz_right_wheel",
+    "xz_right_wheel",
+    "yy_right_wheel",
+    "yz_right_wheel",
+    "zz_right_wheel",
+    "m_left_wheel",
+    "my_left_wheel",
+    "mz_left_wheel",
+    "xz_left_wheel",
+    "yy_left_wheel",
+    "yz_left_wheel",
+    "zz_left_wheel",
+    "mx_carriage",
+    "my_carriage",
+    "zz_carriage",
+];
+/// theta (NTH) of `p`: per link (m, m c, I_o) with I_o = I_c + m (c^T c 1 - c c^T).
+pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH> {
+    let links = [
+        crate::identification::standard_of_body(
+            p.m_base_link,
+            [p.cx_base_link, p.cy_base_link, p.cz_base_link],
+            [
+                p.ixx_base_link,
+                p.ixy_base_link,
+                p.ixz_base_link,
+                p.iyy_base_link,
+                p.iyz_base_link,
+                p.izz_base_link,
+            ],
+        ),
+        crate::identification::standard_of_body(
+            p.m_right_wheel,
+            [p.cx_right_wheel, p.cy_right_wheel, p.cz_right_wheel],
+            [
+                p.ixx_right_wheel,
+                p.ixy_right_wheel,
+                p.ixz_right_wheel,
+                p.iyy_right_wheel,
+                p.iyz_right_wheel,
+                p.izz_right_wheel,
+            ],
+        ),
+        crate::identification::standard_of_body(
+            p.m_left_wheel,
+            [p.cx_left_wheel, p.cy_left_wheel, p.cz_left_wheel],
+            [
+                p.ixx_left_wheel,
+                p.ixy_left_wheel,
+                p.ixz_left_wheel,
+                p.iyy_left_wheel,
+                p.iyz_left_wheel,
+                p.izz_left_wheel,
+            ],
+        ),
+        crate::identification::standard_of_body(
+            p.m_carriage,
+            [p.cx_carriage, p.cy_carriage, p.cz_carriage],
+            [
+                p.ixx_carriage,
+                p.ixy_carriage,
+                p.ixz_carriage,
+                p.iyy_carriage,
+                p.iyz_carriage,
+                p.izz_carriage,
+            ],
+        ),
+    ];
+    let mut theta = SVector::<T, NTH>::zeros();
+    for (k, x) in theta.iter_mut().enumerate() {
+        *x = links[k / 10][k % 10];
+    }
+    theta
+}
+/// Writes theta (NTH) into the inertial fields of `p` (c = (m c) / m, I_c = I_o - m (c^T c 1 - c c^T));
+/// the kinematic parameters are left alone.
+pub fn params_from_standard<T: RealField + Copy>(
+    theta: &SVector<T, NTH>,
+    p: &mut Params<T>,
+) {
+    {
+        let (m, c, ic) = crate::identification::body_of_standard(theta, 0);
+        p.m_base_link = m;
+        [p.cx_base_link, p.cy_base_link, p.cz_base_link] = c;
+        [
+            p.ixx_base_link,
+            p.ixy_base_link,
+            p.ixz_base_link,
+            p.iyy_base_link,
+            p.iyz_base_link,
+            p.izz_base_link,
+        ] = ic;
+    }
+    {
+        let (m, c, ic) = crate::identification::body_of_standard(theta, 10);
+        p.m_right_wheel = m;
+        [p.cx_right_wheel, p.cy_right_wheel, p.cz_right_wheel] = c;
+        [
+            p.ixx_right_wheel,
+            p.ixy_right_wheel,
+            p.ixz_right_wheel,
+            p.iyy_right_wheel,
+            p.iyz_right_wheel,
+            p.izz_right_wheel,
+        ] = ic;
+    }
+    {
+        let (m, c, ic) = crate::identification::body_of_standard(theta, 20);
+        p.m_left_wheel = m;
+        [p.cx_left_wheel, p.cy_left_wheel, p.cz_left_wheel] = c;
+        [
+            p.ixx_left_wheel,
+            p.ixy_left_wheel,
+            p.ixz_left_wheel,
+            p.iyy_left_wheel,
+            p.iyz_left_wheel,
+            p.izz_left_wheel,
+        ] = ic;
+    }
+    {
+        let (m, c, ic) = crate::identification::body_of_standard(theta, 30);
+        p.m_carriage = m;
+        [p.cx_carriage, p.cy_carriage, p.cz_carriage] = c;
+        [
+            p.ixx_carriage,
+            p.ixy_carriage,
+            p.ixz_carriage,
+            p.iyy_carriage,
+            p.iyz_carriage,
+            p.izz_carriage,
+        ] = ic;
+    }
+}
+/// beta (NB) = P theta: each base parameter as in BASE_PARAMETER_EXPRESSIONS.
+#[allow(clippy::excessive_precision, clippy::unreadable_literal)]
+pub fn base_parameters<T: RealField + Copy>(theta: &SVector<T, NTH>) -> SVector<T, NB> {
+    let mut beta = SVector::<T, NB>::zeros();
+    beta[0] = theta[0] + nalgebra::convert::<f64, T>(1.0_f64) * theta[10]
+        + nalgebra::convert::<f64, T>(25.0_f64) * theta[13]
+        + nalgebra::convert::<f64, T>(156.25_f64) * theta[17]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[20]
+        + nalgebra::convert::<f64, T>(25.0_f64) * theta[23]
+        + nalgebra::convert::<f64, T>(156.25_f64) * theta[27];
+    beta[1] = theta[1] + nalgebra::convert::<f64, T>(-0.2_f64) * theta[10]
+        + nalgebra::convert::<f64, T>(-5.0_f64) * theta[13]
+        + nalgebra::convert::<f64, T>(-12.5_f64) * theta[16]
+        + nalgebra::convert::<f64, T>(-31.25_f64) * theta[17]
+        + nalgebra::convert::<f64, T>(-0.2_f64) * theta[20]
+        + nalgebra::convert::<f64, T>(-5.0_f64) * theta[23]
+        + nalgebra::convert::<f64, T>(-12.5_f64) * theta[26]
+        + nalgebra::convert::<f64, T>(-31.25_f64) * theta[27]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[31];
+    beta[2] = theta[2] + nalgebra::convert::<f64, T>(-0.15_f64) * theta[10]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[12]
+        + nalgebra::convert::<f64, T>(-3.75_f64) * theta[13]
+        + nalgebra::convert::<f64, T>(-23.4375_f64) * theta[17]
+        + nalgebra::convert::<f64, T>(-12.5_f64) * theta[18]
+        + nalgebra::convert::<f64, T>(0.25_f64) * theta[20]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[22]
+        + nalgebra::convert::<f64, T>(6.25_f64) * theta[23]
+        + nalgebra::convert::<f64, T>(39.0625_f64) * theta[27]
+        + nalgebra::convert::<f64, T>(-12.5_f64) * theta[28]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[32];
+    beta[3] = theta[9] + nalgebra::convert::<f64, T>(0.0625_f64) * theta[10]
+        + nalgebra::convert::<f64, T>(-0.3_f64) * theta[12]
+        + nalgebra::convert::<f64, T>(1.5625_f64) * theta[13]
+        + nalgebra::convert::<f64, T>(5.0_f64) * theta[16]
+        + nalgebra::convert::<f64, T>(9.765625_f64) * theta[17]
+        + nalgebra::convert::<f64, T>(3.75_f64) * theta[18]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[19]
+        + nalgebra::convert::<f64, T>(0.1025_f64) * theta[20]
+        + nalgebra::convert::<f64, T>(0.5_f64) * theta[22]
+        + nalgebra::convert::<f64, T>(2.5625_f64) * theta[23]
+        + nalgebra::convert::<f64, T>(5.0_f64) * theta[26]
+        + nalgebra::convert::<f64, T>(16.015625_f64) * theta[27]
+        + nalgebra::convert::<f64, T>(-6.25_f64) * theta[28]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[29]
+        + nalgebra::convert::<f64, T>(0.3_f64) * theta[31]
+        + nalgebra::convert::<f64, T>(0.04_f64) * theta[32]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[39];
+    beta[4] = theta[11];
+    beta[5] = theta[15];
+    beta[6] = theta[21];
+    beta[7] = theta[25];
+    beta[8] = theta[30];
+    beta
+}
+///  Y(q, nu, nudot), NV x NTH: Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q) = Y theta with theta =
+///  standard_parameters(p); reads only the kinematic parameters of `p` (the wheel radius).
+///  Evaluated at zero yaw like the other reduced functions (it ignores q[0..3]).
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn regressor<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+    nudot: &nalgebra::SVector<T, NV>,
+) -> nalgebra::SMatrix<T, 3, 40> {
+    let mut out0 = nalgebra::SMatrix::<T, 3, 40>::zeros();
+    let (t0, t1, t2, t3, t4, t5, t6) = {
+        let t0 = nalgebra::convert::<f64, T>(0.05_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t2 = nu[1] * nu[1];
+        out0[(0, 0)] = nudot[0] + t0 * nudot[1] - t1 * t2;
+        let t3 = nalgebra::convert::<f64, T>(0.2_f64);
+        out0[(1, 0)] = t0 * nudot[0]
+            + nalgebra::convert::<f64, T>(0.04250000000000001_f64) * nudot[1]
+            + t3 * nu[0] * nu[1];
+        let t4 = t2;
+        out0[(0, 1)] = -t4;
+        let t5 = nu[0] * nu[1];
+        let t6 = nalgebra::convert::<f64, T>(0.4_f64);
+        (t0, t1, t2, t3, t4, t5, t6)
+    };
+    let (t7, t8, t9, t10, t11) = {
+        let t7 = t6 * nudot[1];
+        out0[(1, 1)] = t5 + t7;
+        out0[(0, 2)] = -nudot[1];
+        let t8 = nalgebra::convert::<f64, T>(0.1_f64);
+        out0[(1, 2)] = -(nudot[0] + t8 * nudot[1]);
+        out0[(1, 9)] = nudot[1];
+        out0[(0, 10)] = nudot[0] + t3 * nudot[1];
+        let t9 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t10 = t9 * nudot[1];
+        let t11 = nalgebra::convert::<f64, T>(0.1_f64);
+        (t7, t8, t9, t10, t11)
+    };
+    let (t12, t13, t14, t15, t16, t17, t18, t19, t20) = {
+        let t12 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t13 = t0 * nu[1];
+        let t14 = nu[0] + t13;
+        let t15 = t14;
+        let t16 = nalgebra::convert::<f64, T>(0.15_f64);
+        out0[(1, 10)] = t3 * nudot[0] + t10
+            + nu[1]
+                * (t11 * (nu[0] + t12 * nu[1] - t15)
+                    + t11 * (t16 * nu[1] - ((nu[0] + t3 * nu[1] - t15)))
+                    - nalgebra::convert::<f64, T>(0.030000000000000006_f64) * nu[1]);
+        let t17 = T::one() / p.r;
+        let t18 = nalgebra::convert::<f64, T>(9.81_f64) * t17;
+        let t19 = t16 * nu[1] * t17;
+        let t20 = t17 * t14;
+        (t12, t13, t14, t15, t16, t17, t18, t19, t20)
+    };
+    let (t21, t22, t23, t24, t25) = {
+        let t21 = t19 + t20;
+        let t22 = nu[0] * t17 * t21;
+        let t23 = t1 * t17 * t21;
+        out0[(0, 11)] = -(t18 + t22 + nu[1] * (nu[1] + t23));
+        out0[(1, 11)] = nu[0] * (nu[1] - t23)
+            + nu[1]
+                * (t13 - t0 * (nu[1] + nalgebra::convert::<f64, T>(0.15_f64) * t17 * t21)
+                    - nalgebra::convert::<f64, T>(0.0325_f64) * t17 * t21)
+            - nalgebra::convert::<f64, T>(1.9620000000000002_f64) * t17;
+        out0[(0, 12)] = -nudot[1];
+        out0[(1, 12)] = -(nudot[0]
+            + nalgebra::convert::<f64, T>(0.39999999999999997_f64) * nudot[1]);
+        let t24 = nalgebra::convert::<f64, T>(2.0_f64) * t17 * nudot[0];
+        out0[(0, 13)] = t24 + t6 * t17 * nudot[1];
+        let t25 = nalgebra::convert::<f64, T>(0.08_f64) * t17 * nudot[1];
+        (t21, t22, t23, t24, t25)
+    };
+    let (t26, t27, t28, t29, t30) = {
+        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.5_f64);
+        out0[(1, 13)] = t6 * t17 * nudot[0] + t25
+            + nu[1]
+                * (t3 * (t19 + t26 * t21) + t3 * (t3 * nu[1] * t17 - t27 * t21)
+                    - nalgebra::convert::<f64, T>(0.07_f64) * nu[1] * t17);
+        let t28 = t19 + t20 - t21;
+        out0[(0, 15)] = -(t27 * nu[1] * t17 * t28);
+        out0[(1, 15)] = -(t22 + nu[1] * (t23 + t8 * t17 * t28));
+        let t29 = t17 * t2;
+        out0[(0, 16)] = t29;
+        let t30 = nu[0] * nu[1] * t17;
+        out0[(1, 16)] = -t30;
+        (t26, t27, t28, t29, t30)
+    };
+    let (t31, t32, t33, t34, t35) = {
+        let t31 = T::one() / (p.r * p.r);
+        let t32 = nudot[0] * t31;
+        out0[(0, 17)] = t32 + t3 * nudot[1] * t31;
+        let t33 = t9 * nudot[1] * t31;
+        out0[(1, 17)] = t3 * nudot[0] * t31 + t33;
+        let t34 = t17 * nudot[1];
+        out0[(0, 18)] = t34;
+        let t35 = t17 * nudot[0];
+        out0[(1, 18)] = t35
+            + nalgebra::convert::<f64, T>(0.39999999999999997_f64) * t17 * nudot[1];
+        out0[(1, 19)] = nudot[1];
+        (t31, t32, t33, t34, t35)
+    };
+    let (t36, t37, t38, t39, t40, t41) = {
+        out0[(0, 20)] = nudot[0] - t1 * nudot[1];
+        let t36 = nalgebra::convert::<f64, T>(0.25_f64);
+        out0[(1, 20)] = t10 - t1 * nudot[0]
+            + nu[1]
+                * (t11 * (nu[0] - t15 - nalgebra::convert::<f64, T>(0.45_f64) * nu[1])
+                    - t11 * (t36 * nu[1] + (nu[0] - t1 * nu[1] - t15))
+                    + nalgebra::convert::<f64, T>(0.05000000000000001_f64) * nu[1]);
+        let t37 = nalgebra::convert::<f64, T>(0.25_f64) * nu[1] * t17;
+        let t38 = t17 * t14;
+        let t39 = t37 - t38;
+        let t40 = nu[0] * t17 * t39;
+        let t41 = t1 * t17 * t39;
+        out0[(0, 21)] = t40 - t18 - nu[1] * (nu[1] + t41);
+        out0[(1, 21)] = nu[0] * (nu[1] - t41)
+            + nu[1]
+                * (t13 - t0 * (nu[1] + t36 * t17 * t39)
+                    + nalgebra::convert::<f64, T>(0.0525_f64) * t17 * t39)
+            + nalgebra::convert::<f64, T>(1.9620000000000002_f64) * t17;
+        (t36, t37, t38, t39, t40, t41)
+    };
+    let (t42, t43, t44) = {
+        out0[(0, 22)] = -nudot[1];
+        out0[(1, 22)] = t7 - nudot[0];
+        let t42 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t43 = t42 * t17 * nudot[1];
+        out0[(0, 23)] = t24 - t43;
+        out0[(1, 23)] = t25 - t42 * t17 * nudot[0]
+            + nu[1]
+                * (t3 * (t26 * t39 - t1 * nu[1] * t17)
+                    - t3 * (t27 * t39 + t36 * nu[1] * t17)
+                    + nalgebra::convert::<f64, T>(0.09000000000000002_f64) * nu[1]
+                        * t17);
+        let t44 = t37 - t38 - t39;
+        out0[(0, 25)] = -(t27 * nu[1] * t17 * t44);
+        out0[(1, 25)] = t40 + nu[1] * (t11 * t17 * t44 - t41);
+        out0[(0, 26)] = t29;
+        (t42, t43, t44)
+    };
+    let (t45,) = {
+        out0[(1, 26)] = -t30;
+        out0[(0, 27)] = t32 - t1 * nudot[1] * t31;
+        out0[(1, 27)] = t33 - t1 * nudot[0] * t31;
+        out0[(0, 28)] = t34;
+        out0[(1, 28)] = t35 - t43;
+        out0[(1, 29)] = nudot[1];
+        let t45 = nalgebra::convert::<f64, T>(0.030000000000000002_f64);
+        out0[(0, 30)] = nudot[0] + t45 * nudot[1]
+            - nalgebra::convert::<f64, T>(0.35_f64) * t2;
+        out0[(1, 30)] = t45 * nudot[0]
+            + nalgebra::convert::<f64, T>(0.1234_f64) * nudot[1] + t12 * nu[0] * nu[1]
+            + nu[1]
+                * (t11
+                    * (nu[0] - t15
+                        + nalgebra::convert::<f64, T>(0.010000000000000002_f64) * nu[1])
+                    - t11
+                        * (nalgebra::convert::<f64, T>(0.02_f64) * nu[1]
+                            + (nu[0] + t45 * nu[1] - t15))
+                    + nalgebra::convert::<f64, T>(0.003999999999999998_f64) * nu[1]);
+        out0[(2, 30)] = nalgebra::convert::<f64, T>(9.81_f64) + nudot[2];
+        (t45,)
+    };
+    {
+        out0[(0, 31)] = -t4;
+        out0[(1, 31)] = t5 + nalgebra::convert::<f64, T>(0.7_f64) * nudot[1];
+        out0[(0, 32)] = -nudot[1];
+        out0[(1, 32)] = -(nudot[0]
+            + nalgebra::convert::<f64, T>(0.060000000000000005_f64) * nudot[1]);
+        out0[(1, 39)] = nudot[1];
+    }
+    out0
+}
+///  Y_b(q, nu, nudot), NV x NB: the columns BASE_COLUMNS of Y, with Y_b base_parameters(theta) = Y theta.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn base_regressor<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+    nudot: &nalgebra::SVector<T, NV>,
+) -> nalgebra::SMatrix<T, 3, 9> {
+    let mut out0 = nalgebra::SMatrix::<T, 3, 9>::zeros();
+    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
+    let t1 = nalgebra::convert::<f64, T>(0.2_f64);
+    let t2 = nu[1] * nu[1];
+    out0[(0, 0)] = nudot[0] + t0 * nudot[1] - t1 * t2;
+    out0[(1, 0)] = t0 * nudot[0]
+        + nalgebra::convert::<f64, T>(0.04250000000000001_f64) * nudot[1]
+        + nalgebra::convert::<f64, T>(0.2_f64) * nu[0] * nu[1];
+    out0[(0, 1)] = -t2;
+    out0[(1, 1)] = nu[0] * nu[1] + nalgebra::convert::<f64, T>(0.4_f64) * nudot[1];
+    out0[(0, 2)] = -nudot[1];
+    let t3 = nalgebra::convert::<f64, T>(0.1_f64);
+    out0[(1, 2)] = -(nudot[0] + t3 * nudot[1]);
+    out0[(1, 3)] = nudot[1];
+    let t4 = T::one() / p.r;
+    let t5 = nalgebra::convert::<f64, T>(9.81_f64) * t4;
+    let t6 = nalgebra::convert::<f64, T>(0.15_f64) * nu[1] * t4;
+    let t7 = t0 * nu[1];
+    let t8 = nu[0] + t7;
+    let t9 = t4 * t8;
+    let t10 = t6 + t9;
+    let t11 = nu[0] * t4 * t10;
+    let t12 = t1 * t4 * t10;
+    out0[(0, 4)] = -(t5 + t11 + nu[1] * (nu[1] + t12));
+    out0[(1, 4)] = nu[0] * (nu[1] - t12)
+        + nu[1]
+            * (t7 - t0 * (nu[1] + nalgebra::convert::<f64, T>(0.15_f64) * t4 * t10)
+                - nalgebra::convert::<f64, T>(0.0325_f64) * t4 * t10)
+        - nalgebra::convert::<f64, T>(1.9620000000000002_f64) * t4;
+    let t13 = nalgebra::convert::<f64, T>(0.5_f64);
+    let t14 = t6 + t9 - t10;
+    out0[(0, 5)] = -(t13 * nu[1] * t4 * t14);
+    out0[(1, 5)] = -(t11 + nu[1] * (t12 + t3 * t4 * t14));
+    let t15 = nalgebra::convert::<f64, T>(0.25_f64) * nu[1] * t4;
+    let t16 = t4 * t8;
+    let t17 = t15 - t16;
+    let t18 = nu[0] * t4 * t17;
+    let t19 = t1 * t4 * t17;
+    out0[(0, 6)] = t18 - t5 - nu[1] * (nu[1] + t19);
+    out0[(1, 6)] = nu[0] * (nu[1] - t19)
+        + nu[1]
+            * (t7 - t0 * (nu[1] + nalgebra::convert::<f64, T>(0.25_f64) * t4 * t17)
+                + nalgebra::convert::<f64, T>(0.0525_f64) * t4 * t17)
+        + nalgebra::convert::<f64, T>(1.9620000000000002_f64) * t4;
+    let t20 = t15 - t16 - t17;
+    out0[(0, 7)] = -(t13 * nu[1] * t4 * t20);
+    let t21 = nalgebra::convert::<f64, T>(0.1_f64);
+    out0[(1, 7)] = t18 + nu[1] * (t21 * t4 * t20 - t19);
+    let t22 = nalgebra::convert::<f64, T>(0.030000000000000002_f64);
+    out0[(0, 8)] = nudot[0] + t22 * nudot[1]
+        - nalgebra::convert::<f64, T>(0.35_f64) * t2;
+    let t23 = t8;
+    out0[(1, 8)] = t22 * nudot[0] + nalgebra::convert::<f64, T>(0.1234_f64) * nudot[1]
+        + nalgebra::convert::<f64, T>(0.35_f64) * nu[0] * nu[1]
+        + nu[1]
+            * (t21
+                * (nu[0] - t23
+                    + nalgebra::convert::<f64, T>(0.010000000000000002_f64) * nu[1])
+                - t21
+                    * (nalgebra::convert::<f64, T>(0.02_f64) * nu[1]
+                        + (nu[0] + t22 * nu[1] - t23))
+                + nalgebra::convert::<f64, T>(0.003999999999999998_f64) * nu[1]);
+    out0[(2, 8)] = nalgebra::convert::<f64, T>(9.81_f64) + nudot[2];
+    out0
+}
+impl<T: RealField + Copy> crate::Identification<T, NQ, NV, NTH, NB> for Model<T> {
+    const STANDARD_PARAMETERS: &'static [&'static str] = &STANDARD_PARAMETERS;
+    const BASE_PARAMETERS: &'static [&'static str] = &BASE_PARAMETERS;
+    const BASE_PARAMETER_EXPRESSIONS: &'static [&'static str] = &BASE_PARAMETER_EXPRESSIONS;
+    const BASE_COLUMNS: &'static [usize] = &BASE_COLUMNS;
+    const UNIDENTIFIABLE: &'static [&'static str] = &UNIDENTIFIABLE;
+    const REGROUPED: &'static [&'static str] = &REGROUPED;
+    fn standard_parameters(&self) -> SVector<T, NTH> {
+        standard_parameters(&self.params)
+    }
+    fn with_standard_parameters(&self, theta: &SVector<T, NTH>) -> Self {
+        let mut p = self.params;
+        params_from_standard(theta, &mut p);
+        Model::new(p)
+    }
+    fn regressor(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        nudot: &SVector<T, NV>,
+    ) -> SMatrix<T, NV, NTH> {
+        regressor(&self.params, q, nu, nudot)
+    }
+    fn base_regressor(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        nudot: &SVector<T, NV>,
+    ) -> SMatrix<T, NV, NB> {
+        base_regressor(&self.params, q, nu, nudot)
+    }
+    fn base_parameters(&self, theta: &SVector<T, NTH>) -> SVector<T, NB> {
+        base_parameters(theta)
+    }
+}

@@ -3414,3 +3414,947 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     }
     out0
 }
+/// Number of standard inertial parameters: ten per lumped link.
+pub const NTH: usize = 50;
+/// The standard parameters, per link in the order m, mx, my, mz, xx, xy, xz, yy, yz, zz: mass
+/// (kg), first moments m c (kg m, link axes) and the inertia about the link frame's origin
+/// I_o = I_c + m (c^T c 1 - c c^T) (kg m^2, link axes).
+pub const STANDARD_PARAMETERS: [&str; NTH] = [
+    "m_base_link",
+    "mx_base_link",
+    "my_base_link",
+    "mz_base_link",
+    "xx_base_link",
+    "xy_base_link",
+    "xz_base_link",
+    "yy_base_link",
+    "yz_base_link",
+    "zz_base_link",
+    "m_wheel_r",
+    "mx_wheel_r",
+    "my_wheel_r",
+    "mz_wheel_r",
+    "xx_wheel_r",
+    "xy_wheel_r",
+    "xz_wheel_r",
+    "yy_wheel_r",
+    "yz_wheel_r",
+    "zz_wheel_r",
+    "m_wheel_l",
+    "mx_wheel_l",
+    "my_wheel_l",
+    "mz_wheel_l",
+    "xx_wheel_l",
+    "xy_wheel_l",
+    "xz_wheel_l",
+    "yy_wheel_l",
+    "yz_wheel_l",
+    "zz_wheel_l",
+    "m_link1",
+    "mx_link1",
+    "my_link1",
+    "mz_link1",
+    "xx_link1",
+    "xy_link1",
+    "xz_link1",
+    "yy_link1",
+    "yz_link1",
+    "zz_link1",
+    "m_link2",
+    "mx_link2",
+    "my_link2",
+    "mz_link2",
+    "xx_link2",
+    "xy_link2",
+    "xz_link2",
+    "yy_link2",
+    "yz_link2",
+    "zz_link2",
+];
+/// Number of base parameters (the rank of the regressor).
+pub const NB: usize = 18;
+/// The base parameters: `<name>r_<link>` when other standard parameters are grouped into it.
+pub const BASE_PARAMETERS: [&str; NB] = [
+    "mr_base_link",
+    "mxr_base_link",
+    "myr_base_link",
+    "zzr_base_link",
+    "mx_wheel_r",
+    "xy_wheel_r",
+    "mx_wheel_l",
+    "xy_wheel_l",
+    "mx_link1",
+    "myr_link1",
+    "zzr_link1",
+    "mx_link2",
+    "mz_link2",
+    "xxr_link2",
+    "xy_link2",
+    "xz_link2",
+    "yy_link2",
+    "yz_link2",
+];
+/// Each base parameter as a linear combination of standard parameters (coefficients from the
+/// kinematic constants, the wheel radius at the description's value).
+pub const BASE_PARAMETER_EXPRESSIONS: [&str; NB] = [
+    "m_base_link + m_wheel_r + 40 mz_wheel_r + 400 yy_wheel_r + m_wheel_l + 40 mz_wheel_l + 400 yy_wheel_l + m_link1 + m_link2",
+    "mx_base_link - 0.001 m_wheel_r - 0.04 mz_wheel_r - 20 xz_wheel_r - 0.4 yy_wheel_r - 0.001 m_wheel_l - 0.04 mz_wheel_l - 20 xz_wheel_l - 0.4 yy_wheel_l",
+    "my_base_link - 0.175 m_wheel_r + my_wheel_r - 7 mz_wheel_r - 70 yy_wheel_r - 20 yz_wheel_r + 0.175 m_wheel_l + my_wheel_l + 7 mz_wheel_l + 70 yy_wheel_l - 20 yz_wheel_l",
+    "zz_base_link + 0.030626 m_wheel_r - 0.35 my_wheel_r + 1.22504 mz_wheel_r + 0.04 xz_wheel_r + 12.2504 yy_wheel_r + 7 yz_wheel_r + zz_wheel_r + 0.030626 m_wheel_l + 0.35 my_wheel_l + 1.22504 mz_wheel_l + 0.04 xz_wheel_l + 12.2504 yy_wheel_l - 7 yz_wheel_l + zz_wheel_l",
+    "mx_wheel_r",
+    "xy_wheel_r",
+    "mx_wheel_l",
+    "xy_wheel_l",
+    "mx_link1",
+    "my_link1 + my_link2",
+    "zz_link1 + zz_link2",
+    "mx_link2",
+    "mz_link2",
+    "xx_link2 - zz_link2",
+    "xy_link2",
+    "xz_link2",
+    "yy_link2",
+    "yz_link2",
+];
+/// The standard parameter leading each base parameter (the columns of Y that Y_b keeps).
+pub const BASE_COLUMNS: [usize; NB] = [
+    0, 1, 2, 9, 11, 15, 21, 25, 31, 32, 39, 41, 43, 44, 45, 46, 47, 48,
+];
+/// Standard parameters with a zero column in Y: they do not act on the reduced dynamics.
+pub const UNIDENTIFIABLE: [&str; 14] = [
+    "mz_base_link",
+    "xx_base_link",
+    "xy_base_link",
+    "xz_base_link",
+    "yy_base_link",
+    "yz_base_link",
+    "xx_wheel_r",
+    "xx_wheel_l",
+    "mz_link1",
+    "xx_link1",
+    "xy_link1",
+    "xz_link1",
+    "yy_link1",
+    "yz_link1",
+];
+/// Standard parameters whose columns of Y are combinations of earlier ones: they act only
+/// through the base parameters they are grouped into.
+pub const REGROUPED: [&str; 18] = [
+    "m_wheel_r",
+    "my_wheel_r",
+    "mz_wheel_r",
+    "xz_wheel_r",
+    "yy_wheel_r",
+    "yz_wheel_r",
+    "zz_wheel_r",
+    "m_wheel_l",
+    "my_wheel_l",
+    "mz_wheel_l",
+    "xz_wheel_l",
+    "yy_wheel_l",
+    "yz_wheel_l",
+    "zz_wheel_l",
+    "m_link1",
+    "m_link2",
+    "my_link2",
+    "zz_link2",
+];
+/// theta (NTH) of `p`: per link (m, m c, I_o) with I_o = I_c + m (c^T c 1 - c c^T).
+pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH> {
+    let links = [
+        crate::identification::standard_of_body(
+            p.m_base_link,
+            [p.cx_base_link, p.cy_base_link, p.cz_base_link],
+            [
+                p.ixx_base_link,
+                p.ixy_base_link,
+                p.ixz_base_link,
+                p.iyy_base_link,
+                p.iyz_base_link,
+                p.izz_base_link,
+            ],
+        ),
+        crate::identification::standard_of_body(
+            p.m_wheel_r,
+            [p.cx_wheel_r, p.cy_wheel_r, p.cz_wheel_r],
+            [
+                p.ixx_wheel_r,
+                p.ixy_wheel_r,
+                p.ixz_wheel_r,
+                p.iyy_wheel_r,
+                p.iyz_wheel_r,
+                p.izz_wheel_r,
+            ],
+        ),
+        crate::identification::standard_of_body(
+            p.m_wheel_l,
+            [p.cx_wheel_l, p.cy_wheel_l, p.cz_wheel_l],
+            [
+                p.ixx_wheel_l,
+                p.ixy_wheel_l,
+                p.ixz_wheel_l,
+                p.iyy_wheel_l,
+                p.iyz_wheel_l,
+                p.izz_wheel_l,
+            ],
+        ),
+        crate::identification::standard_of_body(
+            p.m_link1,
+            [p.cx_link1, p.cy_link1, p.cz_link1],
+            [
+                p.ixx_link1,
+                p.ixy_link1,
+                p.ixz_link1,
+                p.iyy_link1,
+                p.iyz_link1,
+                p.izz_link1,
+            ],
+        ),
+        crate::identification::standard_of_body(
+            p.m_link2,
+            [p.cx_link2, p.cy_link2, p.cz_link2],
+            [
+                p.ixx_link2,
+                p.ixy_link2,
+                p.ixz_link2,
+                p.iyy_link2,
+                p.iyz_link2,
+                p.izz_link2,
+            ],
+        ),
+    ];
+    let mut theta = SVector::<T, NTH>::zeros();
+    for (k, x) in theta.iter_mut().enumerate() {
+        *x = links[k / 10][k % 10];
+    }
+    theta
+}
+/// Writes theta (NTH) into the inertial fields of `p` (c = (m c) / m, I_c = I_o - m (c^T c 1 - c c^T));
+/// the kinematic parameters are left alone.
+pub fn params_from_standard<T: RealField + Copy>(
+    theta: &SVector<T, NTH>,
+    p: &mut Params<T>,
+) {
+    {
+        let (m, c, ic) = crate::identification::body_of_standard(theta, 0);
+        p.m_base_link = m;
+        [p.cx_base_link, p.cy_base_link, p.cz_base_link] = c;
+        [
+            p.ixx_base_link,
+            p.ixy_base_link,
+            p.ixz_base_link,
+            p.iyy_base_link,
+            p.iyz_base_link,
+            p.izz_base_link,
+        ] = ic;
+    }
+    {
+        let (m, c, ic) = crate::identification::body_of_standard(theta, 10);
+        p.m_wheel_r = m;
+        [p.cx_wheel_r, p.cy_wheel_r, p.cz_wheel_r] = c;
+        [
+            p.ixx_wheel_r,
+            p.ixy_wheel_r,
+            p.ixz_wheel_r,
+            p.iyy_wheel_r,
+            p.iyz_wheel_r,
+            p.izz_wheel_r,
+        ] = ic;
+    }
+    {
+        let (m, c, ic) = crate::identification::body_of_standard(theta, 20);
+        p.m_wheel_l = m;
+        [p.cx_wheel_l, p.cy_wheel_l, p.cz_wheel_l] = c;
+        [
+            p.ixx_wheel_l,
+            p.ixy_wheel_l,
+            p.ixz_wheel_l,
+            p.iyy_wheel_l,
+            p.iyz_wheel_l,
+            p.izz_wheel_l,
+        ] = ic;
+    }
+    {
+        let (m, c, ic) = crate::identification::body_of_standard(theta, 30);
+        p.m_link1 = m;
+        [p.cx_link1, p.cy_link1, p.cz_link1] = c;
+        [p.ixx_link1, p.ixy_link1, p.ixz_link1, p.iyy_link1, p.iyz_link1, p.izz_link1] = ic;
+    }
+    {
+        let (m, c, ic) = crate::identification::body_of_standard(theta, 40);
+        p.m_link2 = m;
+        [p.cx_link2, p.cy_link2, p.cz_link2] = c;
+        [p.ixx_link2, p.ixy_link2, p.ixz_link2, p.iyy_link2, p.iyz_link2, p.izz_link2] = ic;
+    }
+}
+/// beta (NB) = P theta: each base parameter as in BASE_PARAMETER_EXPRESSIONS.
+#[allow(clippy::excessive_precision, clippy::unreadable_literal)]
+pub fn base_parameters<T: RealField + Copy>(theta: &SVector<T, NTH>) -> SVector<T, NB> {
+    let mut beta = SVector::<T, NB>::zeros();
+    beta[0] = theta[0] + nalgebra::convert::<f64, T>(1.0_f64) * theta[10]
+        + nalgebra::convert::<f64, T>(40.0_f64) * theta[13]
+        + nalgebra::convert::<f64, T>(400.0_f64) * theta[17]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[20]
+        + nalgebra::convert::<f64, T>(40.0_f64) * theta[23]
+        + nalgebra::convert::<f64, T>(400.0_f64) * theta[27]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[30]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[40];
+    beta[1] = theta[1] + nalgebra::convert::<f64, T>(-0.001_f64) * theta[10]
+        + nalgebra::convert::<f64, T>(-0.04_f64) * theta[13]
+        + nalgebra::convert::<f64, T>(-20.0_f64) * theta[16]
+        + nalgebra::convert::<f64, T>(-0.4_f64) * theta[17]
+        + nalgebra::convert::<f64, T>(-0.001_f64) * theta[20]
+        + nalgebra::convert::<f64, T>(-0.04_f64) * theta[23]
+        + nalgebra::convert::<f64, T>(-20.0_f64) * theta[26]
+        + nalgebra::convert::<f64, T>(-0.4_f64) * theta[27];
+    beta[2] = theta[2] + nalgebra::convert::<f64, T>(-0.175_f64) * theta[10]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[12]
+        + nalgebra::convert::<f64, T>(-7.0_f64) * theta[13]
+        + nalgebra::convert::<f64, T>(-70.0_f64) * theta[17]
+        + nalgebra::convert::<f64, T>(-20.0_f64) * theta[18]
+        + nalgebra::convert::<f64, T>(0.175_f64) * theta[20]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[22]
+        + nalgebra::convert::<f64, T>(7.0_f64) * theta[23]
+        + nalgebra::convert::<f64, T>(70.0_f64) * theta[27]
+        + nalgebra::convert::<f64, T>(-20.0_f64) * theta[28];
+    beta[3] = theta[9] + nalgebra::convert::<f64, T>(0.030626_f64) * theta[10]
+        + nalgebra::convert::<f64, T>(-0.35_f64) * theta[12]
+        + nalgebra::convert::<f64, T>(1.22504_f64) * theta[13]
+        + nalgebra::convert::<f64, T>(0.04_f64) * theta[16]
+        + nalgebra::convert::<f64, T>(12.2504_f64) * theta[17]
+        + nalgebra::convert::<f64, T>(7.0_f64) * theta[18]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[19]
+        + nalgebra::convert::<f64, T>(0.030626_f64) * theta[20]
+        + nalgebra::convert::<f64, T>(0.35_f64) * theta[22]
+        + nalgebra::convert::<f64, T>(1.22504_f64) * theta[23]
+        + nalgebra::convert::<f64, T>(0.04_f64) * theta[26]
+        + nalgebra::convert::<f64, T>(12.2504_f64) * theta[27]
+        + nalgebra::convert::<f64, T>(-7.0_f64) * theta[28]
+        + nalgebra::convert::<f64, T>(1.0_f64) * theta[29];
+    beta[4] = theta[11];
+    beta[5] = theta[15];
+    beta[6] = theta[21];
+    beta[7] = theta[25];
+    beta[8] = theta[31];
+    beta[9] = theta[32] + nalgebra::convert::<f64, T>(1.0_f64) * theta[42];
+    beta[10] = theta[39] + nalgebra::convert::<f64, T>(1.0_f64) * theta[49];
+    beta[11] = theta[41];
+    beta[12] = theta[43];
+    beta[13] = theta[44] + nalgebra::convert::<f64, T>(-1.0_f64) * theta[49];
+    beta[14] = theta[45];
+    beta[15] = theta[46];
+    beta[16] = theta[47];
+    beta[17] = theta[48];
+    beta
+}
+///  Y(q, nu, nudot), NV x NTH: Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q) = Y theta with theta =
+///  standard_parameters(p); reads only the kinematic parameters of `p` (the wheel radius).
+///  Evaluated at zero yaw like the other reduced functions (it ignores q[0..3]).
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn regressor<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+    nudot: &nalgebra::SVector<T, NV>,
+) -> nalgebra::SMatrix<T, 4, 50> {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 50>::zeros();
+    let (t0, t1, t2, t3, t4, t5, t6) = {
+        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t1 = nu[1] * nu[1];
+        out0[(0, 0)] = nudot[0] - t0 * t1;
+        let t2 = nalgebra::convert::<f64, T>(1e-6_f64) * nudot[1];
+        let t3 = nalgebra::convert::<f64, T>(0.001_f64);
+        out0[(1, 0)] = t2 + t3 * nu[0] * nu[1];
+        out0[(0, 1)] = -t1;
+        let t4 = nalgebra::convert::<f64, T>(0.002_f64);
+        out0[(1, 1)] = nu[0] * nu[1] + t4 * nudot[1];
+        out0[(0, 2)] = -nudot[1];
+        out0[(1, 2)] = -nudot[0];
+        out0[(1, 9)] = nudot[1];
+        let t5 = nalgebra::convert::<f64, T>(0.175_f64);
+        out0[(0, 10)] = nudot[0] + t5 * nudot[1];
+        let t6 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        (t0, t1, t2, t3, t4, t5, t6)
+    };
+    let (t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
+        let t7 = t6 * nudot[1];
+        out0[(1, 10)] = t5 * nudot[0] + t7;
+        let t8 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t9 = T::one() / p.r;
+        let t10 = t8 * t9;
+        let t11 = t5 * nu[1] * t9;
+        let t12 = nu[0] * t9;
+        let t13 = t11 + t12;
+        let t14 = nu[0] * t9 * t13;
+        let t15 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t16 = t15 * t9 * t13;
+        out0[(0, 11)] = -(t10 + t14 + nu[1] * (nu[1] + t16));
+        let t17 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        out0[(1, 11)] = nu[0] * (nu[1] - t16)
+            - nalgebra::convert::<f64, T>(1.71675_f64) * t9 - t17 * nu[1] * t9 * t13;
+        out0[(0, 12)] = -nudot[1];
+        (t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
+    };
+    let (t18, t19, t20, t21, t22, t23, t24, t25, t26, t27) = {
+        let t18 = nalgebra::convert::<f64, T>(0.35_f64);
+        out0[(1, 12)] = -(nudot[0] + t18 * nudot[1]);
+        let t19 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t20 = t19 * t9 * nudot[0];
+        let t21 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t22 = t21 * t9 * nudot[1];
+        out0[(0, 13)] = t20 + t22;
+        let t23 = nalgebra::convert::<f64, T>(0.06124999999999999_f64) * t9 * nudot[1];
+        let t24 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.5_f64);
+        out0[(1, 13)] = t21 * t9 * nudot[0] + t23
+            + nu[1]
+                * (t3 * (t11 + t24 * t13)
+                    - nalgebra::convert::<f64, T>(0.00035_f64) * nu[1] * t9
+                    + t3 * (t11 - t25 * t13));
+        let t26 = t11 + t12 - t13;
+        out0[(0, 15)] = -(t25 * nu[1] * t9 * t26);
+        out0[(1, 15)] = -(t14
+            + nu[1] * (t16 + nalgebra::convert::<f64, T>(0.0875_f64) * t9 * t26));
+        let t27 = t9 * t1;
+        (t18, t19, t20, t21, t22, t23, t24, t25, t26, t27)
+    };
+    let (t28, t29, t30, t31, t32, t33) = {
+        out0[(0, 16)] = t27;
+        let t28 = nu[0] * nu[1] * t9;
+        out0[(1, 16)] = -t28;
+        let t29 = T::one() / (p.r * p.r);
+        let t30 = nudot[0] * t29;
+        out0[(0, 17)] = t30 + t5 * nudot[1] * t29;
+        let t31 = t6 * nudot[1] * t29;
+        out0[(1, 17)] = t5 * nudot[0] * t29 + t31;
+        let t32 = t9 * nudot[1];
+        out0[(0, 18)] = t32;
+        let t33 = t9 * nudot[0];
+        out0[(1, 18)] = t22 + t33;
+        out0[(1, 19)] = nudot[1];
+        out0[(0, 20)] = nudot[0] - t15 * nudot[1];
+        out0[(1, 20)] = t7 - t15 * nudot[0];
+        (t28, t29, t30, t31, t32, t33)
+    };
+    let (t34, t35, t36, t37, t38, t39) = {
+        let t34 = t15 * nu[1] * t9;
+        let t35 = t12 - t34;
+        let t36 = nu[0] * t9 * t35;
+        let t37 = t5 * t9 * t35;
+        out0[(0, 21)] = nu[1] * (t37 - nu[1]) - t10 - t36;
+        out0[(1, 21)] = nalgebra::convert::<f64, T>(1.71675_f64) * t9
+            + nu[0] * (nu[1] + t37) - t17 * nu[1] * t9 * t35;
+        out0[(0, 22)] = -nudot[1];
+        out0[(1, 22)] = t21 * nudot[1] - nudot[0];
+        let t38 = t18 * t9 * nudot[1];
+        out0[(0, 23)] = t20 - t38;
+        out0[(1, 23)] = t23 - t18 * t9 * nudot[0]
+            + nu[1]
+                * (t3 * (t24 * t35 - t34)
+                    + nalgebra::convert::<f64, T>(0.00035_f64) * nu[1] * t9
+                    - t3 * (t34 + t25 * t35));
+        let t39 = t12 - t34 - t35;
+        out0[(0, 25)] = -(t25 * nu[1] * t9 * t39);
+        out0[(1, 25)] = nu[1]
+            * (t37 + nalgebra::convert::<f64, T>(0.0875_f64) * t9 * t39) - t36;
+        out0[(0, 26)] = t27;
+        (t34, t35, t36, t37, t38, t39)
+    };
+    let (t40, t41, t42, t43, t44, t45, t46, t47, t48) = {
+        out0[(1, 26)] = -t28;
+        out0[(0, 27)] = t30 - t15 * nudot[1] * t29;
+        out0[(1, 27)] = t31 - t15 * nudot[0] * t29;
+        out0[(0, 28)] = t32;
+        out0[(1, 28)] = t33 - t38;
+        out0[(1, 29)] = nudot[1];
+        let t40 = t0 * nu[1];
+        let t41 = t3 * nu[1];
+        let t42 = crate::trig::sin_cos(q[3]);
+        let t43 = nu[0] * t42.1;
+        let t44 = t3 * nu[1] * t42.0;
+        let t45 = t43 + t44;
+        let t46 = t3 * nu[1] * t42.1;
+        let t47 = nu[0] * t42.0;
+        let t48 = t46 - t47;
+        (t40, t41, t42, t43, t44, t45, t46, t47, t48)
+    };
+    let (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60) = {
+        let t49 = t42.1 * t48;
+        let t50 = t41 - ((t42.0 * t45 + t49));
+        let t51 = t46 - t47 - t48;
+        let t52 = t24 * t42.1 * t51;
+        let t53 = t45;
+        let t54 = t43 + t44 - t53;
+        out0[(0, 30)] = nudot[0] + nu[1] * (t24 * t50 - t40)
+            + nu[2] * (t52 - t25 * t42.0 * t54);
+        let t55 = t24 * t42.0 * t51;
+        out0[(1, 30)] = t2 + nu[0] * (t41 - t25 * t50)
+            + t3 * nu[2] * (t55 + t24 * t42.1 * t54);
+        let t56 = t25 * t42.1 * t51;
+        let t57 = t25 * t42.0 * t51;
+        out0[(2, 30)] = nu[0] * (t24 * t42.0 * t54 - t56)
+            - t3 * nu[1] * (t57 + t25 * t42.1 * t54);
+        let t58 = nu[1] * t42.1;
+        let t59 = nu[1] + nu[2];
+        let t60 = nu[2] * t42.1;
+        (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60)
+    };
+    let (t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72) = {
+        let t61 = t58 + t42.1 * t59 + t60;
+        out0[(0, 31)] = -(t42.0 * nudot[1] + t42.0 * nudot[2] + t24 * nu[1] * t61
+            + nu[2] * t42.1 * t59);
+        let t62 = t42.0 * nudot[0];
+        let t63 = nu[1] * t42.1;
+        let t64 = t42.1 * t59 - t58 - t60;
+        let t65 = nalgebra::convert::<f64, T>(0.0005_f64);
+        let t66 = nu[2] * t42.0;
+        let t67 = t42.0 * t59;
+        let t68 = nu[1] * t42.0;
+        let t69 = t42.0 * t59;
+        out0[(1, 31)] = t4 * t42.1 * nudot[1] - t62 + t3 * t42.1 * nudot[2]
+            + nu[0] * (t63 + t24 * t64)
+            + nu[1] * (t44 - t65 * (t66 + t67 + t68) + t65 * (t69 - t66 - t68))
+            - t0 * nu[2] * t42.0 * t59;
+        let t70 = t59;
+        let t71 = nu[1] + nu[2] - t70;
+        out0[(2, 31)] = t3 * t42.1 * nudot[1] - t62 + nu[0] * (t63 + t24 * t42.1 * t71)
+            + nu[1]
+                * (t24 * (t19 * nu[0] * t42.1 + t4 * nu[1] * t42.0) - nu[0] * t42.1
+                    + t65 * t42.0 * t71);
+        let t72 = t42.1 * nudot[1];
+        (t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72)
+    };
+    let (t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83, t84) = {
+        let t73 = t42.1 * nudot[2];
+        let t74 = nu[1] * t42.0;
+        let t75 = nu[2] * t42.0;
+        out0[(0, 32)] = nu[2] * t42.0 * t59 - t72 - t73
+            + t24 * nu[1] * (t74 + t69 + t75);
+        let t76 = t42.1 * nudot[0];
+        let t77 = nalgebra::convert::<f64, T>(0.002_f64) * t42.0 * nudot[1];
+        let t78 = t0 * t42.0 * nudot[2];
+        out0[(1, 32)] = nu[0] * (t24 * (t74 - t67 + t75) - t68) - t76 - t77 - t78
+            + nu[1] * (t46 - t65 * t61 + t65 * t64) - t0 * nu[2] * t42.1 * t59;
+        let t79 = t0 * t42.0 * nudot[1];
+        let t80 = nu[0] * t42.0;
+        let t81 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t82 = t4 * nu[1] * t42.1 - t81 * nu[0] * t42.0;
+        let t83 = t24 * t82;
+        out0[(2, 32)] = nu[1] * (t80 + t83 + t65 * t42.1 * t71) - t76 - t79
+            - nu[0] * (t68 + t25 * t42.0 * t71);
+        let t84 = nudot[1] + nudot[2];
+        (t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83, t84)
+    };
+    let (t85, t86, t87, t88, t89, t90, t91, t92, t93, t94) = {
+        out0[(1, 39)] = t84;
+        out0[(2, 39)] = t84;
+        let t85 = crate::trig::sin_cos(q[4]);
+        let t86 = t85.1 * t85.1;
+        let t87 = t86 * t45;
+        let t88 = t85.0 * t85.0;
+        let t89 = t88 * t45;
+        let t90 = t41 - ((t49 + t42.0 * (t87 + t89)));
+        let t91 = t87 - t53 + t89;
+        out0[(0, 40)] = nudot[0] + nu[1] * (t24 * t90 - t40)
+            + nu[2] * (t52 - t25 * t42.0 * t91);
+        out0[(1, 40)] = t2 + nu[0] * (t41 - t25 * t90)
+            + t3 * nu[2] * (t55 + t24 * t42.1 * t91);
+        out0[(2, 40)] = nu[0] * (t24 * t42.0 * t91 - t56)
+            - t3 * nu[1] * (t57 + t25 * t42.1 * t91);
+        let t92 = nu[1] * t42.1 * t85.1;
+        let t93 = nu[3] * t42.0 * t85.0;
+        let t94 = t42.1 * t85.1 * t59;
+        (t85, t86, t87, t88, t89, t90, t91, t92, t93, t94)
+    };
+    let (t95, t96, t97, t98, t99, t100, t101, t102, t103, t104, t105) = {
+        let t95 = t94 - t93;
+        let t96 = (nu[2] * t42.1 * t85.1 - t93);
+        out0[(0, 41)] = nu[2] * (nu[3] * t42.0 * t85.0 - t42.1 * t85.1 * t59)
+            - t42.0 * t85.1 * nudot[1] - t42.0 * t85.1 * nudot[2]
+            - t42.1 * t85.0 * nudot[3] - t24 * nu[1] * (t92 + t95 + t96)
+            + nu[3] * (t42.0 * t85.0 * t59 - nu[3] * t42.1 * t85.1);
+        let t97 = t42.0 * t85.1 * nudot[0];
+        let t98 = t42.0 * t85.1 * t59;
+        let t99 = nu[1] * t42.0 * t85.1;
+        let t100 = nu[2] * t42.0 * t85.1;
+        let t101 = nu[3] * t42.1 * t85.0;
+        let t102 = t101 + t98;
+        let t103 = nu[3] * t42.0 * t85.1 + t42.1 * t85.0 * t59;
+        out0[(1, 41)] = t4 * t42.1 * t85.1 * nudot[1] - t97
+            + t3 * t42.1 * t85.1 * nudot[2] - t0 * t42.0 * t85.0 * nudot[3]
+            + nu[0] * (nu[1] * t42.1 * t85.1 + t24 * (t94 - t93 - t92 - t96))
+            + nu[1]
+                * (t3 * nu[1] * t42.0 * t85.1
+                    - t65 * (t98 + t99 + t100 + t81 * nu[3] * t42.1 * t85.0)
+                    + t65 * (t102 - t101 - t99 - t100)) - t3 * nu[2] * t102
+            - nu[3] * (t25 * t85.0 * t51 + t3 * t103);
+        out0[(2, 41)] = t3 * t42.1 * t85.1 * nudot[1] - t97
+            + nu[0] * nu[1] * t42.1 * t85.1
+            + nu[1] * (t85.1 * t45 - nu[0] * t42.1 * t85.1) - t25 * nu[3] * t85.0 * t51;
+        out0[(3, 41)] = nu[1] * (t85.0 * t48 + nu[0] * t42.0 * t85.0) - t8 * t85.1
+            - t42.1 * t85.0 * nudot[0] - t0 * t42.0 * t85.0 * nudot[1]
+            - nu[0] * nu[1] * t42.0 * t85.0;
+        let t104 = t86 * t59;
+        let t105 = t88 * t59;
+        (t95, t96, t97, t98, t99, t100, t101, t102, t103, t104, t105)
+    };
+    let (t106, t107, t108, t109, t110, t111, t112, t113, t114, t115, t116) = {
+        let t106 = t104 + t105;
+        let t107 = t70 + t104 + t105;
+        out0[(0, 42)] = t24 * nu[1] * (t74 + t75 + t42.0 * t106) - t72 - t73
+            + t25 * nu[2] * t42.0 * t107;
+        out0[(1, 42)] = nu[0] * (t24 * (t74 + t75 - t42.0 * t106) - t68) - t76 - t77
+            - t78
+            + nu[1]
+                * (t46 - t65 * (t58 + t60 + t42.1 * t106)
+                    + t65 * (t42.1 * t106 - t58 - t60)) - t65 * nu[2] * t42.1 * t107;
+        let t108 = t106 - t70;
+        out0[(2, 42)] = nu[1] * (t80 + t83 + t65 * t42.1 * t108) - t76 - t79
+            - nu[0] * (t68 + t25 * t42.0 * t108);
+        let t109 = nu[1] * t42.1 * t85.0;
+        let t110 = nu[3] * t42.0 * t85.1;
+        let t111 = t42.1 * t85.0 * t59;
+        let t112 = (t110 + nu[2] * t42.1 * t85.0);
+        out0[(0, 43)] = t42.1 * t85.1 * nudot[3] - t42.0 * t85.0 * nudot[1]
+            - t42.0 * t85.0 * nudot[2] - t24 * nu[1] * (t109 + (t110 + t111) + t112)
+            - nu[2] * t103 - nu[3] * t102;
+        let t113 = t42.0 * t85.0 * nudot[0];
+        let t114 = nu[1] * t42.0 * t85.0;
+        let t115 = t42.0 * t85.0 * t59;
+        let t116 = nu[2] * t42.0 * t85.0;
+        (t106, t107, t108, t109, t110, t111, t112, t113, t114, t115, t116)
+    };
+    let (t117, t118, t119, t120, t121, t122, t123, t124) = {
+        let t117 = nu[3] * t42.1 * t85.1;
+        let t118 = t117 - t115;
+        out0[(1, 43)] = t4 * t42.1 * t85.0 * nudot[1] - t113
+            + t3 * t42.1 * t85.0 * nudot[2] + t3 * t42.0 * t85.1 * nudot[3]
+            + nu[0] * (nu[1] * t42.1 * t85.0 + t24 * (t110 + t111 - t109 - t112))
+            + nu[1]
+                * (t65 * (t19 * nu[3] * t42.1 * t85.1 - t114 - t115 - t116)
+                    + t3 * nu[1] * t42.0 * t85.0 + t65 * (t117 - t114 - t116 - t118))
+            + t3 * nu[2] * t118 + t3 * nu[3] * t95;
+        out0[(2, 43)] = t3 * t42.1 * t85.0 * nudot[1] - t113
+            + nu[0] * nu[1] * t42.1 * t85.0
+            + nu[1] * (t85.0 * t45 - nu[0] * t42.1 * t85.0);
+        let t119 = t25 * t85.1 * t82;
+        out0[(3, 43)] = t42.1 * t85.1 * nudot[0] - t8 * t85.0
+            + t3 * t42.0 * t85.1 * nudot[1] + nu[0] * nu[1] * t42.0 * t85.1
+            - nu[1] * (t119 + nu[0] * t42.0 * t85.1) + nu[2] * (t85.1 * t48 - t119);
+        let t120 = t86 - t88;
+        let t121 = t24 - t25 * t120;
+        let t122 = nudot[1] * t121 + nudot[2] * t121 + nu[1] * nu[3] * t85.1 * t85.0
+            + nu[2] * nu[3] * t85.1 * t85.0 + nu[3] * t85.1 * t85.0 * t59;
+        out0[(1, 44)] = t122;
+        out0[(2, 44)] = t122;
+        out0[(3, 44)] = -(nu[1] * t85.1 * t85.0 * t59 + nu[2] * t85.1 * t85.0 * t59);
+        let t123 = nu[3] * nu[3];
+        let t124 = t85.0 * nudot[3] + t85.1 * t123;
+        out0[(1, 45)] = -t124;
+        (t117, t118, t119, t120, t121, t122, t123, t124)
+    };
+    let (t125, t126, t127, t128, t129, t130) = {
+        out0[(2, 45)] = -t124;
+        out0[(3, 45)] = -(t85.0 * nudot[1] + t85.0 * nudot[2]);
+        let t125 = t19 * nu[3] * t86 - t81 * nu[3] * t88;
+        let t126 = t81 * t85.1 * t85.0 * nudot[1] + t81 * t85.1 * t85.0 * nudot[2]
+            + t25 * nu[1] * t125 + t25 * nu[2] * t125 + nu[3] * (t86 * t59 - t105);
+        out0[(1, 46)] = -t126;
+        out0[(2, 46)] = -t126;
+        let t127 = t88 * t59 - t104;
+        out0[(3, 46)] = -(nu[1] * t127 + nu[2] * t127);
+        out0[(3, 47)] = nudot[3];
+        let t128 = t85.1 * nudot[3] - t85.0 * t123;
+        out0[(1, 48)] = t128;
+        out0[(2, 48)] = t128;
+        out0[(3, 48)] = t85.1 * nudot[1] + t85.1 * nudot[2];
+        let t129 = t24 + t24 * t120;
+        let t130 = nudot[1] * t129 + nudot[2] * t129 - nu[1] * nu[3] * t85.1 * t85.0
+            - nu[2] * nu[3] * t85.1 * t85.0 - nu[3] * t85.1 * t85.0 * t59;
+        (t125, t126, t127, t128, t129, t130)
+    };
+    {
+        out0[(1, 49)] = t130;
+        out0[(2, 49)] = t130;
+        out0[(3, 49)] = nu[1] * t85.1 * t85.0 * t59 + nu[2] * t85.1 * t85.0 * t59;
+    }
+    out0
+}
+///  Y_b(q, nu, nudot), NV x NB: the columns BASE_COLUMNS of Y, with Y_b base_parameters(theta) = Y theta.
+#[allow(
+    unused_variables,
+    clippy::too_many_lines,
+    clippy::unreadable_literal,
+    clippy::excessive_precision,
+    clippy::approx_constant,
+    clippy::many_single_char_names,
+    clippy::similar_names,
+    clippy::neg_multiply,
+    clippy::let_and_return,
+    clippy::double_parens,
+    clippy::suboptimal_flops,
+    clippy::precedence
+)]
+pub fn base_regressor<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+    nudot: &nalgebra::SVector<T, NV>,
+) -> nalgebra::SMatrix<T, 4, 18> {
+    let mut out0 = nalgebra::SMatrix::<T, 4, 18>::zeros();
+    let (t0, t1, t2, t3, t4) = {
+        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t1 = nu[1] * nu[1];
+        out0[(0, 0)] = nudot[0] - t0 * t1;
+        let t2 = nalgebra::convert::<f64, T>(0.001_f64);
+        out0[(1, 0)] = nalgebra::convert::<f64, T>(1e-6_f64) * nudot[1]
+            + t2 * nu[0] * nu[1];
+        out0[(0, 1)] = -t1;
+        let t3 = nalgebra::convert::<f64, T>(0.002_f64);
+        out0[(1, 1)] = nu[0] * nu[1] + t3 * nudot[1];
+        out0[(0, 2)] = -nudot[1];
+        out0[(1, 2)] = -nudot[0];
+        out0[(1, 3)] = nudot[1];
+        let t4 = nalgebra::convert::<f64, T>(9.81_f64);
+        (t0, t1, t2, t3, t4)
+    };
+    let (t5, t6, t7, t8, t9, t10, t11, t12, t13, t14) = {
+        let t5 = T::one() / p.r;
+        let t6 = t4 * t5;
+        let t7 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t8 = t7 * nu[1] * t5;
+        let t9 = nu[0] * t5;
+        let t10 = t8 + t9;
+        let t11 = nu[0] * t5 * t10;
+        let t12 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t13 = t12 * t5 * t10;
+        out0[(0, 4)] = -(t6 + t11 + nu[1] * (nu[1] + t13));
+        let t14 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        out0[(1, 4)] = nu[0] * (nu[1] - t13)
+            - nalgebra::convert::<f64, T>(1.71675_f64) * t5 - t14 * nu[1] * t5 * t10;
+        (t5, t6, t7, t8, t9, t10, t11, t12, t13, t14)
+    };
+    let (t15, t16, t17, t18, t19, t20, t21) = {
+        let t15 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t16 = t8 + t9 - t10;
+        out0[(0, 5)] = -(t15 * nu[1] * t5 * t16);
+        out0[(1, 5)] = -(t11
+            + nu[1] * (t13 + nalgebra::convert::<f64, T>(0.0875_f64) * t5 * t16));
+        let t17 = t12 * nu[1] * t5;
+        let t18 = t9 - t17;
+        let t19 = nu[0] * t5 * t18;
+        let t20 = t7 * t5 * t18;
+        out0[(0, 6)] = nu[1] * (t20 - nu[1]) - t6 - t19;
+        out0[(1, 6)] = nalgebra::convert::<f64, T>(1.71675_f64) * t5
+            + nu[0] * (nu[1] + t20) - t14 * nu[1] * t5 * t18;
+        let t21 = t9 - t17 - t18;
+        out0[(0, 7)] = -(t15 * nu[1] * t5 * t21);
+        (t15, t16, t17, t18, t19, t20, t21)
+    };
+    let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31) = {
+        out0[(1, 7)] = nu[1] * (t20 + nalgebra::convert::<f64, T>(0.0875_f64) * t5 * t21)
+            - t19;
+        let t22 = crate::trig::sin_cos(q[3]);
+        let t23 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t24 = nu[1] * t22.1;
+        let t25 = nu[1] + nu[2];
+        let t26 = nu[2] * t22.1;
+        let t27 = t24 + t22.1 * t25 + t26;
+        out0[(0, 8)] = -(t22.0 * nudot[1] + t22.0 * nudot[2] + t23 * nu[1] * t27
+            + nu[2] * t22.1 * t25);
+        let t28 = t22.0 * nudot[0];
+        let t29 = nu[1] * t22.1;
+        let t30 = t22.1 * t25 - t24 - t26;
+        let t31 = t2 * nu[1] * t22.0;
+        (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
+    };
+    let (t32, t33, t34, t35, t36, t37, t38, t39, t40) = {
+        let t32 = nalgebra::convert::<f64, T>(0.0005_f64);
+        let t33 = nu[2] * t22.0;
+        let t34 = t22.0 * t25;
+        let t35 = nu[1] * t22.0;
+        let t36 = t22.0 * t25;
+        out0[(1, 8)] = t3 * t22.1 * nudot[1] - t28 + t2 * t22.1 * nudot[2]
+            + nu[0] * (t29 + t23 * t30)
+            + nu[1] * (t31 - t32 * (t33 + t34 + t35) + t32 * (t36 - t33 - t35))
+            - t0 * nu[2] * t22.0 * t25;
+        let t37 = nu[1] + nu[2] - t25;
+        let t38 = nalgebra::convert::<f64, T>(2.0_f64);
+        out0[(2, 8)] = t2 * t22.1 * nudot[1] - t28 + nu[0] * (t29 + t23 * t22.1 * t37)
+            + nu[1]
+                * (t23 * (t38 * nu[0] * t22.1 + t3 * nu[1] * t22.0) - nu[0] * t22.1
+                    + t32 * t22.0 * t37);
+        let t39 = nu[1] * t22.0;
+        let t40 = nu[2] * t22.0;
+        out0[(0, 9)] = nu[2] * t22.0 * t25 - t22.1 * nudot[1] - t22.1 * nudot[2]
+            + t23 * nu[1] * (t39 + t36 + t40);
+        (t32, t33, t34, t35, t36, t37, t38, t39, t40)
+    };
+    let (t41, t42, t43, t44, t45, t46, t47, t48) = {
+        let t41 = t22.1 * nudot[0];
+        let t42 = t2 * nu[1] * t22.1;
+        out0[(1, 9)] = nu[0] * (t23 * (t39 - t34 + t40) - t35) - t41
+            - nalgebra::convert::<f64, T>(0.002_f64) * t22.0 * nudot[1]
+            - t0 * t22.0 * nudot[2] + nu[1] * (t42 - t32 * t27 + t32 * t30)
+            - t0 * nu[2] * t22.1 * t25;
+        let t43 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t44 = t3 * nu[1] * t22.1 - t43 * nu[0] * t22.0;
+        out0[(2, 9)] = nu[1] * (nu[0] * t22.0 + t23 * t44 + t32 * t22.1 * t37) - t41
+            - t0 * t22.0 * nudot[1] - nu[0] * (t35 + t15 * t22.0 * t37);
+        let t45 = nudot[1] + nudot[2];
+        out0[(1, 10)] = t45;
+        out0[(2, 10)] = t45;
+        let t46 = crate::trig::sin_cos(q[4]);
+        let t47 = nu[1] * t22.1 * t46.1;
+        let t48 = nu[3] * t22.0 * t46.0;
+        (t41, t42, t43, t44, t45, t46, t47, t48)
+    };
+    let (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
+        let t49 = t22.1 * t46.1 * t25;
+        let t50 = t49 - t48;
+        let t51 = (nu[2] * t22.1 * t46.1 - t48);
+        out0[(0, 11)] = nu[2] * (nu[3] * t22.0 * t46.0 - t22.1 * t46.1 * t25)
+            - t22.0 * t46.1 * nudot[1] - t22.0 * t46.1 * nudot[2]
+            - t22.1 * t46.0 * nudot[3] - t23 * nu[1] * (t47 + t50 + t51)
+            + nu[3] * (t22.0 * t46.0 * t25 - nu[3] * t22.1 * t46.1);
+        let t52 = t22.0 * t46.1 * nudot[0];
+        let t53 = t22.0 * t46.1 * t25;
+        let t54 = nu[1] * t22.0 * t46.1;
+        let t55 = nu[2] * t22.0 * t46.1;
+        let t56 = nu[3] * t22.1 * t46.0;
+        let t57 = t56 + t53;
+        let t58 = nu[0] * t22.0;
+        let t59 = t42 - t58;
+        (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    };
+    let (t60, t61, t62, t63, t64, t65, t66, t67) = {
+        let t60 = t42 - t58 - t59;
+        let t61 = nu[3] * t22.0 * t46.1 + t22.1 * t46.0 * t25;
+        out0[(1, 11)] = t3 * t22.1 * t46.1 * nudot[1] - t52
+            + t2 * t22.1 * t46.1 * nudot[2] - t0 * t22.0 * t46.0 * nudot[3]
+            + nu[0] * (nu[1] * t22.1 * t46.1 + t23 * (t49 - t48 - t47 - t51))
+            + nu[1]
+                * (t2 * nu[1] * t22.0 * t46.1
+                    - t32 * (t53 + t54 + t55 + t43 * nu[3] * t22.1 * t46.0)
+                    + t32 * (t57 - t56 - t54 - t55)) - t2 * nu[2] * t57
+            - nu[3] * (t15 * t46.0 * t60 + t2 * t61);
+        let t62 = nu[0] * t22.1 + t31;
+        out0[(2, 11)] = t2 * t22.1 * t46.1 * nudot[1] - t52
+            + nu[0] * nu[1] * t22.1 * t46.1
+            + nu[1] * (t46.1 * t62 - nu[0] * t22.1 * t46.1) - t15 * nu[3] * t46.0 * t60;
+        out0[(3, 11)] = nu[1] * (t46.0 * t59 + nu[0] * t22.0 * t46.0) - t4 * t46.1
+            - t22.1 * t46.0 * nudot[0] - t0 * t22.0 * t46.0 * nudot[1]
+            - nu[0] * nu[1] * t22.0 * t46.0;
+        let t63 = nu[1] * t22.1 * t46.0;
+        let t64 = nu[3] * t22.0 * t46.1;
+        let t65 = t22.1 * t46.0 * t25;
+        let t66 = (t64 + nu[2] * t22.1 * t46.0);
+        out0[(0, 12)] = t22.1 * t46.1 * nudot[3] - t22.0 * t46.0 * nudot[1]
+            - t22.0 * t46.0 * nudot[2] - t23 * nu[1] * (t63 + (t64 + t65) + t66)
+            - nu[2] * t61 - nu[3] * t57;
+        let t67 = t22.0 * t46.0 * nudot[0];
+        (t60, t61, t62, t63, t64, t65, t66, t67)
+    };
+    let (t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
+        let t68 = nu[1] * t22.0 * t46.0;
+        let t69 = t22.0 * t46.0 * t25;
+        let t70 = nu[2] * t22.0 * t46.0;
+        let t71 = nu[3] * t22.1 * t46.1;
+        let t72 = t71 - t69;
+        out0[(1, 12)] = t3 * t22.1 * t46.0 * nudot[1] - t67
+            + t2 * t22.1 * t46.0 * nudot[2] + t2 * t22.0 * t46.1 * nudot[3]
+            + nu[0] * (nu[1] * t22.1 * t46.0 + t23 * (t64 + t65 - t63 - t66))
+            + nu[1]
+                * (t32 * (t38 * nu[3] * t22.1 * t46.1 - t68 - t69 - t70)
+                    + t2 * nu[1] * t22.0 * t46.0 + t32 * (t71 - t68 - t70 - t72))
+            + t2 * nu[2] * t72 + t2 * nu[3] * t50;
+        out0[(2, 12)] = t2 * t22.1 * t46.0 * nudot[1] - t67
+            + nu[0] * nu[1] * t22.1 * t46.0
+            + nu[1] * (t46.0 * t62 - nu[0] * t22.1 * t46.0);
+        let t73 = t15 * t46.1 * t44;
+        out0[(3, 12)] = t22.1 * t46.1 * nudot[0] - t4 * t46.0
+            + t2 * t22.0 * t46.1 * nudot[1] + nu[0] * nu[1] * t22.0 * t46.1
+            - nu[1] * (t73 + nu[0] * t22.0 * t46.1) + nu[2] * (t46.1 * t59 - t73);
+        let t74 = t46.1 * t46.1;
+        let t75 = t46.0 * t46.0;
+        let t76 = t23 - t15 * (t74 - t75);
+        (t68, t69, t70, t71, t72, t73, t74, t75, t76)
+    };
+    let (t77, t78, t79, t80, t81) = {
+        let t77 = nudot[1] * t76 + nudot[2] * t76 + nu[1] * nu[3] * t46.1 * t46.0
+            + nu[2] * nu[3] * t46.1 * t46.0 + nu[3] * t46.1 * t46.0 * t25;
+        out0[(1, 13)] = t77;
+        out0[(2, 13)] = t77;
+        out0[(3, 13)] = -(nu[1] * t46.1 * t46.0 * t25 + nu[2] * t46.1 * t46.0 * t25);
+        let t78 = nu[3] * nu[3];
+        let t79 = t46.0 * nudot[3] + t46.1 * t78;
+        out0[(1, 14)] = -t79;
+        out0[(2, 14)] = -t79;
+        out0[(3, 14)] = -(t46.0 * nudot[1] + t46.0 * nudot[2]);
+        let t80 = t38 * nu[3] * t74 - t43 * nu[3] * t75;
+        let t81 = t43 * t46.1 * t46.0 * nudot[1] + t43 * t46.1 * t46.0 * nudot[2]
+            + t15 * nu[1] * t80 + t15 * nu[2] * t80 + nu[3] * (t74 * t25 - t75 * t25);
+        out0[(1, 15)] = -t81;
+        (t77, t78, t79, t80, t81)
+    };
+    let (t82, t83) = {
+        out0[(2, 15)] = -t81;
+        let t82 = t75 * t25 - t74 * t25;
+        out0[(3, 15)] = -(nu[1] * t82 + nu[2] * t82);
+        out0[(3, 16)] = nudot[3];
+        let t83 = t46.1 * nudot[3] - t46.0 * t78;
+        out0[(1, 17)] = t83;
+        out0[(2, 17)] = t83;
+        out0[(3, 17)] = t46.1 * nudot[1] + t46.1 * nudot[2];
+        (t82, t83)
+    };
+    out0
+}
+impl<T: RealField + Copy> crate::Identification<T, NQ, NV, NTH, NB> for Model<T> {
+    const STANDARD_PARAMETERS: &'static [&'static str] = &STANDARD_PARAMETERS;
+    const BASE_PARAMETERS: &'static [&'static str] = &BASE_PARAMETERS;
+    const BASE_PARAMETER_EXPRESSIONS: &'static [&'static str] = &BASE_PARAMETER_EXPRESSIONS;
+    const BASE_COLUMNS: &'static [usize] = &BASE_COLUMNS;
+    const UNIDENTIFIABLE: &'static [&'static str] = &UNIDENTIFIABLE;
+    const REGROUPED: &'static [&'static str] = &REGROUPED;
+    fn standard_parameters(&self) -> SVector<T, NTH> {
+        standard_parameters(&self.params)
+    }
+    fn with_standard_parameters(&self, theta: &SVector<T, NTH>) -> Self {
+        let mut p = self.params;
+        params_from_standard(theta, &mut p);
+        Model::new(p)
+    }
+    fn regressor(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        nudot: &SVector<T, NV>,
+    ) -> SMatrix<T, NV, NTH> {
+        regressor(&self.params, q, nu, nudot)
+    }
+    fn base_regressor(
+        &self,
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        nudot: &SVector<T, NV>,
+    ) -> SMatrix<T, NV, NB> {
+        base_regressor(&self.params, q, nu, nudot)
+    }
+    fn base_parameters(&self, theta: &SVector<T, NTH>) -> SVector<T, NB> {
+        base_parameters(theta)
+    }
+}

@@ -353,6 +353,19 @@ pub(super) fn recursion(
     p: &ParamSet,
     q_arm: &[Id],
 ) -> Result<Recursion, Error> {
+    recursion_with(a, robot, p, q_arm, None)
+}
+
+/// [`recursion`], with each link's own inertia taken from `standard` when given: per link, in
+/// [`Robot::links`] order, (m, h = m c, Ibar about the link origin) in link axes, which the
+/// identification regressor makes symbols of (the dynamics are linear in them).
+pub(super) fn recursion_with(
+    a: &mut Arena,
+    robot: &Robot,
+    p: &ParamSet,
+    q_arm: &[Id],
+    standard: Option<&[Inertia]>,
+) -> Result<Recursion, Error> {
     let coords = joint_coords(robot)?;
     let zero = a.num(0.0);
     let nl = robot.links.len();
@@ -392,8 +405,12 @@ pub(super) fn recursion(
     // Each body's own inertia in its frame F(L): c_F = Q^T c, I_F = Q^T I_c Q, about the origin.
     let body: Vec<Inertia> = (0..nl)
         .map(|l| {
-            let bp = &p.bodies[l];
             let qt = frame[l].transpose();
+            if let Some(own) = standard {
+                // About the origin already: only the axes turn into F(L).
+                return const_rotate(a, &qt, &own[l]);
+            }
+            let bp = &p.bodies[l];
             let c = const_mul(a, &qt, &bp.com);
             let ic = Inertia {
                 m: bp.mass,

@@ -21,6 +21,8 @@ pub mod frames;
 pub mod kinematics;
 pub mod params;
 pub mod reduce;
+pub mod regressor;
+pub mod regressor_base;
 mod rnea;
 pub mod sample;
 pub mod verify;

@@ -22,6 +22,7 @@ mod meta;
 pub mod modlist;
 pub mod module;
 pub mod print;
+pub mod regressor;
 pub mod report;
 mod shared;
 pub mod summary;

@@ -23,7 +23,7 @@ pub fn module_list(names: &[String]) -> String {
         let links: Vec<String> = names.iter().map(|n| format!("[`{n}`]")).collect();
         let _ = writeln!(s, "//!\n//! Robot modules: {}.", links.join(", "));
     }
-    s.push_str("#![cfg_attr(not(feature = \"std\"), no_std)]\n\nmod dynamics;\npub mod trig;\npub use dynamics::{\n    ArmJoint, Dynamics, ForwardDerivatives, ForwardTerms, JointKind, MassFactor, ReducedTerms,\n    ResidualPartials,\n};\n");
+    s.push_str("#![cfg_attr(not(feature = \"std\"), no_std)]\n\nmod dynamics;\npub mod trig;\npub use dynamics::{\n    ArmJoint, Dynamics, ForwardDerivatives, ForwardTerms, JointKind, MassFactor, ReducedTerms,\n    ResidualPartials,\n};\nmod identification;\npub use identification::{Identification, body_of_standard, standard_of_body};\n");
     for n in &names {
         let _ = write!(s, "\n#[rustfmt::skip]\npub mod {n};\n");
     }

@@ -493,6 +493,9 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
     }
     fns.push(forward::functions(d));
     fns.push(emit_coefficients(&arena, &table, &param_bindings)?);
+    if !d.params.is_empty() {
+        fns.push(super::regressor::items(d)?.tokens);
+    }
 
     let docs = doc::module_doc(d, report, &coords, &vels, &inputs);
     let doc_attrs = docs.iter().map(|line| {
