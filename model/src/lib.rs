@@ -2,7 +2,7 @@
 //!
 //! Generated constrained dynamics of wheeled mobile manipulators.
 //!
-//! Robot modules: [`arm7`], [`big13`], [`offset_base`], [`paper`].
+//! Robot modules: [`arm7`], [`arm7_sym`], [`big13`], [`offset_base`], [`paper`].
 #![cfg_attr(not(feature = "std"), no_std)]
 
 mod dynamics;
@@ -18,6 +18,9 @@ pub use identification::{Identification, body_of_standard, standard_of_body};
 pub mod arm7;
 
 #[rustfmt::skip]
+pub mod arm7_sym;
+
+#[rustfmt::skip]
 pub mod big13;
 
 #[rustfmt::skip]
@@ -27,7 +30,7 @@ pub mod offset_base;
 pub mod paper;
 
 /// Names of every generated robot module, sorted.
-pub const ROBOTS: [&str; 4] = ["arm7", "big13", "offset_base", "paper"];
+pub const ROBOTS: [&str; 5] = ["arm7", "arm7_sym", "big13", "offset_base", "paper"];
 
 /// Evaluates `$body` with `$m` naming the robot module called `$name` (a `&str`),
 /// or `$otherwise` when no module has that name.
@@ -37,6 +40,10 @@ macro_rules! dispatch {
         match $name {
             "arm7" => {
                 use $crate::arm7 as $m;
+                $body
+            }
+            "arm7_sym" => {
+                use $crate::arm7_sym as $m;
                 $body
             }
             "big13" => {

@@ -1773,13 +1773,13 @@ pub const BASE_PARAMETERS: [&str; NB] = [
     "xy_left_wheel",
     "m_carriage",
 ];
-/// Each base parameter as a linear combination of standard parameters (coefficients from the
-/// kinematic constants, the wheel radius at the description's value).
+/// Each base parameter as a linear combination of standard parameters; the coefficients are
+/// products of kinematic constants and powers of the wheel radius r (`p.r`).
 pub const BASE_PARAMETER_EXPRESSIONS: [&str; NB] = [
-    "m_base_link + m_right_wheel + 25 mz_right_wheel + 156.25 yy_right_wheel + m_left_wheel + 25 mz_left_wheel + 156.25 yy_left_wheel",
-    "mx_base_link - 0.2 m_right_wheel - 5 mz_right_wheel - 12.5 xz_right_wheel - 31.25 yy_right_wheel - 0.2 m_left_wheel - 5 mz_left_wheel - 12.5 xz_left_wheel - 31.25 yy_left_wheel + mx_carriage",
-    "my_base_link - 0.15 m_right_wheel + my_right_wheel - 3.75 mz_right_wheel - 23.4375 yy_right_wheel - 12.5 yz_right_wheel + 0.25 m_left_wheel + my_left_wheel + 6.25 mz_left_wheel + 39.0625 yy_left_wheel - 12.5 yz_left_wheel + my_carriage",
-    "zz_base_link + 0.0625 m_right_wheel - 0.3 my_right_wheel + 1.5625 mz_right_wheel + 5 xz_right_wheel + 9.765625 yy_right_wheel + 3.75 yz_right_wheel + zz_right_wheel + 0.1025 m_left_wheel + 0.5 my_left_wheel + 2.5625 mz_left_wheel + 5 xz_left_wheel + 16.015625 yy_left_wheel - 6.25 yz_left_wheel + zz_left_wheel + 0.3 mx_carriage + 0.04 my_carriage + zz_carriage",
+    "m_base_link + m_right_wheel + 2 mz_right_wheel / r + yy_right_wheel / r^2 + m_left_wheel + 2 mz_left_wheel / r + yy_left_wheel / r^2",
+    "mx_base_link - 0.2 m_right_wheel - 0.4 mz_right_wheel / r - xz_right_wheel / r - 0.2 yy_right_wheel / r^2 - 0.2 m_left_wheel - 0.4 mz_left_wheel / r - xz_left_wheel / r - 0.2 yy_left_wheel / r^2 + mx_carriage",
+    "my_base_link - 0.15 m_right_wheel + my_right_wheel - 0.3 mz_right_wheel / r - 0.15 yy_right_wheel / r^2 - yz_right_wheel / r + 0.25 m_left_wheel + my_left_wheel + 0.5 mz_left_wheel / r + 0.25 yy_left_wheel / r^2 - yz_left_wheel / r + my_carriage",
+    "zz_base_link + 0.0625 m_right_wheel - 0.3 my_right_wheel + 0.125 mz_right_wheel / r + 0.4 xz_right_wheel / r + 0.0625 yy_right_wheel / r^2 + 0.3 yz_right_wheel / r + zz_right_wheel + 0.1025 m_left_wheel + 0.5 my_left_wheel + 0.205 mz_left_wheel / r + 0.4 xz_left_wheel / r + 0.1025 yy_left_wheel / r^2 - 0.5 yz_left_wheel / r + zz_left_wheel + 0.3 mx_carriage + 0.04 my_carriage + zz_carriage",
     "mx_right_wheel",
     "xy_right_wheel",
     "mx_left_wheel",
@@ -1943,53 +1943,50 @@ pub fn params_from_standard<T: RealField + Copy>(
         ] = ic;
     }
 }
-/// beta (NB) = P theta: each base parameter as in BASE_PARAMETER_EXPRESSIONS.
-#[allow(clippy::excessive_precision, clippy::unreadable_literal)]
-pub fn base_parameters<T: RealField + Copy>(theta: &SVector<T, NTH>) -> SVector<T, NB> {
+/// beta (NB) = P(r) theta: each base parameter as in BASE_PARAMETER_EXPRESSIONS, with the
+/// wheel radius r = p.r (the only field of `p` it reads).
+#[allow(clippy::excessive_precision, clippy::unreadable_literal, unused_variables)]
+pub fn base_parameters<T: RealField + Copy>(
+    p: &Params<T>,
+    theta: &SVector<T, NTH>,
+) -> SVector<T, NB> {
+    let r = p.r;
     let mut beta = SVector::<T, NB>::zeros();
-    beta[0] = theta[0] + nalgebra::convert::<f64, T>(1.0_f64) * theta[10]
-        + nalgebra::convert::<f64, T>(25.0_f64) * theta[13]
-        + nalgebra::convert::<f64, T>(156.25_f64) * theta[17]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[20]
-        + nalgebra::convert::<f64, T>(25.0_f64) * theta[23]
-        + nalgebra::convert::<f64, T>(156.25_f64) * theta[27];
-    beta[1] = theta[1] + nalgebra::convert::<f64, T>(-0.2_f64) * theta[10]
-        + nalgebra::convert::<f64, T>(-5.0_f64) * theta[13]
-        + nalgebra::convert::<f64, T>(-12.5_f64) * theta[16]
-        + nalgebra::convert::<f64, T>(-31.25_f64) * theta[17]
-        + nalgebra::convert::<f64, T>(-0.2_f64) * theta[20]
-        + nalgebra::convert::<f64, T>(-5.0_f64) * theta[23]
-        + nalgebra::convert::<f64, T>(-12.5_f64) * theta[26]
-        + nalgebra::convert::<f64, T>(-31.25_f64) * theta[27]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[31];
-    beta[2] = theta[2] + nalgebra::convert::<f64, T>(-0.15_f64) * theta[10]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[12]
-        + nalgebra::convert::<f64, T>(-3.75_f64) * theta[13]
-        + nalgebra::convert::<f64, T>(-23.4375_f64) * theta[17]
-        + nalgebra::convert::<f64, T>(-12.5_f64) * theta[18]
-        + nalgebra::convert::<f64, T>(0.25_f64) * theta[20]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[22]
-        + nalgebra::convert::<f64, T>(6.25_f64) * theta[23]
-        + nalgebra::convert::<f64, T>(39.0625_f64) * theta[27]
-        + nalgebra::convert::<f64, T>(-12.5_f64) * theta[28]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[32];
-    beta[3] = theta[9] + nalgebra::convert::<f64, T>(0.0625_f64) * theta[10]
-        + nalgebra::convert::<f64, T>(-0.3_f64) * theta[12]
-        + nalgebra::convert::<f64, T>(1.5625_f64) * theta[13]
-        + nalgebra::convert::<f64, T>(5.0_f64) * theta[16]
-        + nalgebra::convert::<f64, T>(9.765625_f64) * theta[17]
-        + nalgebra::convert::<f64, T>(3.75_f64) * theta[18]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[19]
-        + nalgebra::convert::<f64, T>(0.1025_f64) * theta[20]
-        + nalgebra::convert::<f64, T>(0.5_f64) * theta[22]
-        + nalgebra::convert::<f64, T>(2.5625_f64) * theta[23]
-        + nalgebra::convert::<f64, T>(5.0_f64) * theta[26]
-        + nalgebra::convert::<f64, T>(16.015625_f64) * theta[27]
-        + nalgebra::convert::<f64, T>(-6.25_f64) * theta[28]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[29]
-        + nalgebra::convert::<f64, T>(0.3_f64) * theta[31]
-        + nalgebra::convert::<f64, T>(0.04_f64) * theta[32]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[39];
+    beta[0] = theta[0] + theta[10]
+        + (nalgebra::convert::<f64, T>(2.0_f64) / r) * theta[13]
+        + (nalgebra::convert::<f64, T>(1.0_f64) / (r * r)) * theta[17] + theta[20]
+        + (nalgebra::convert::<f64, T>(2.0_f64) / r) * theta[23]
+        + (nalgebra::convert::<f64, T>(1.0_f64) / (r * r)) * theta[27];
+    beta[1] = theta[1] + (nalgebra::convert::<f64, T>(-0.2_f64)) * theta[10]
+        + (nalgebra::convert::<f64, T>(-0.4_f64) / r) * theta[13]
+        + (nalgebra::convert::<f64, T>(-1.0_f64) / r) * theta[16]
+        + (nalgebra::convert::<f64, T>(-0.2_f64) / (r * r)) * theta[17]
+        + (nalgebra::convert::<f64, T>(-0.2_f64)) * theta[20]
+        + (nalgebra::convert::<f64, T>(-0.4_f64) / r) * theta[23]
+        + (nalgebra::convert::<f64, T>(-1.0_f64) / r) * theta[26]
+        + (nalgebra::convert::<f64, T>(-0.2_f64) / (r * r)) * theta[27] + theta[31];
+    beta[2] = theta[2] + (nalgebra::convert::<f64, T>(-0.15_f64)) * theta[10] + theta[12]
+        + (nalgebra::convert::<f64, T>(-0.3_f64) / r) * theta[13]
+        + (nalgebra::convert::<f64, T>(-0.15_f64) / (r * r)) * theta[17]
+        + (nalgebra::convert::<f64, T>(-1.0_f64) / r) * theta[18]
+        + (nalgebra::convert::<f64, T>(0.25_f64)) * theta[20] + theta[22]
+        + (nalgebra::convert::<f64, T>(0.5_f64) / r) * theta[23]
+        + (nalgebra::convert::<f64, T>(0.25_f64) / (r * r)) * theta[27]
+        + (nalgebra::convert::<f64, T>(-1.0_f64) / r) * theta[28] + theta[32];
+    beta[3] = theta[9] + (nalgebra::convert::<f64, T>(0.0625_f64)) * theta[10]
+        + (nalgebra::convert::<f64, T>(-0.3_f64)) * theta[12]
+        + (nalgebra::convert::<f64, T>(0.125_f64) / r) * theta[13]
+        + (nalgebra::convert::<f64, T>(0.4_f64) / r) * theta[16]
+        + (nalgebra::convert::<f64, T>(0.0625_f64) / (r * r)) * theta[17]
+        + (nalgebra::convert::<f64, T>(0.3_f64) / r) * theta[18] + theta[19]
+        + (nalgebra::convert::<f64, T>(0.1025_f64)) * theta[20]
+        + (nalgebra::convert::<f64, T>(0.5_f64)) * theta[22]
+        + (nalgebra::convert::<f64, T>(0.205_f64) / r) * theta[23]
+        + (nalgebra::convert::<f64, T>(0.4_f64) / r) * theta[26]
+        + (nalgebra::convert::<f64, T>(0.1025_f64) / (r * r)) * theta[27]
+        + (nalgebra::convert::<f64, T>(-0.5_f64) / r) * theta[28] + theta[29]
+        + (nalgebra::convert::<f64, T>(0.3_f64)) * theta[31]
+        + (nalgebra::convert::<f64, T>(0.04_f64)) * theta[32] + theta[39];
     beta[4] = theta[11];
     beta[5] = theta[15];
     beta[6] = theta[21];
@@ -2186,91 +2183,15 @@ pub fn regressor<T: nalgebra::RealField + Copy>(
     }
     out0
 }
-///  Y_b(q, nu, nudot), NV x NB: the columns BASE_COLUMNS of Y, with Y_b base_parameters(theta) = Y theta.
-#[allow(
-    unused_variables,
-    clippy::too_many_lines,
-    clippy::unreadable_literal,
-    clippy::excessive_precision,
-    clippy::approx_constant,
-    clippy::many_single_char_names,
-    clippy::similar_names,
-    clippy::neg_multiply,
-    clippy::let_and_return,
-    clippy::double_parens,
-    clippy::suboptimal_flops,
-    clippy::precedence
-)]
-pub fn base_regressor<T: nalgebra::RealField + Copy>(
+/// Y_b(q, nu, nudot), NV x NB: the columns BASE_COLUMNS of Y, with Y_b base_parameters(theta) = Y theta.
+pub fn base_regressor<T: RealField + Copy>(
     p: &Params<T>,
-    q: &nalgebra::SVector<T, NQ>,
-    nu: &nalgebra::SVector<T, NV>,
-    nudot: &nalgebra::SVector<T, NV>,
-) -> nalgebra::SMatrix<T, 3, 9> {
-    let mut out0 = nalgebra::SMatrix::<T, 3, 9>::zeros();
-    let t0 = nalgebra::convert::<f64, T>(0.05_f64);
-    let t1 = nalgebra::convert::<f64, T>(0.2_f64);
-    let t2 = nu[1] * nu[1];
-    out0[(0, 0)] = nudot[0] + t0 * nudot[1] - t1 * t2;
-    out0[(1, 0)] = t0 * nudot[0]
-        + nalgebra::convert::<f64, T>(0.04250000000000001_f64) * nudot[1]
-        + nalgebra::convert::<f64, T>(0.2_f64) * nu[0] * nu[1];
-    out0[(0, 1)] = -t2;
-    out0[(1, 1)] = nu[0] * nu[1] + nalgebra::convert::<f64, T>(0.4_f64) * nudot[1];
-    out0[(0, 2)] = -nudot[1];
-    let t3 = nalgebra::convert::<f64, T>(0.1_f64);
-    out0[(1, 2)] = -(nudot[0] + t3 * nudot[1]);
-    out0[(1, 3)] = nudot[1];
-    let t4 = T::one() / p.r;
-    let t5 = nalgebra::convert::<f64, T>(9.81_f64) * t4;
-    let t6 = nalgebra::convert::<f64, T>(0.15_f64) * nu[1] * t4;
-    let t7 = t0 * nu[1];
-    let t8 = nu[0] + t7;
-    let t9 = t4 * t8;
-    let t10 = t6 + t9;
-    let t11 = nu[0] * t4 * t10;
-    let t12 = t1 * t4 * t10;
-    out0[(0, 4)] = -(t5 + t11 + nu[1] * (nu[1] + t12));
-    out0[(1, 4)] = nu[0] * (nu[1] - t12)
-        + nu[1]
-            * (t7 - t0 * (nu[1] + nalgebra::convert::<f64, T>(0.15_f64) * t4 * t10)
-                - nalgebra::convert::<f64, T>(0.0325_f64) * t4 * t10)
-        - nalgebra::convert::<f64, T>(1.9620000000000002_f64) * t4;
-    let t13 = nalgebra::convert::<f64, T>(0.5_f64);
-    let t14 = t6 + t9 - t10;
-    out0[(0, 5)] = -(t13 * nu[1] * t4 * t14);
-    out0[(1, 5)] = -(t11 + nu[1] * (t12 + t3 * t4 * t14));
-    let t15 = nalgebra::convert::<f64, T>(0.25_f64) * nu[1] * t4;
-    let t16 = t4 * t8;
-    let t17 = t15 - t16;
-    let t18 = nu[0] * t4 * t17;
-    let t19 = t1 * t4 * t17;
-    out0[(0, 6)] = t18 - t5 - nu[1] * (nu[1] + t19);
-    out0[(1, 6)] = nu[0] * (nu[1] - t19)
-        + nu[1]
-            * (t7 - t0 * (nu[1] + nalgebra::convert::<f64, T>(0.25_f64) * t4 * t17)
-                + nalgebra::convert::<f64, T>(0.0525_f64) * t4 * t17)
-        + nalgebra::convert::<f64, T>(1.9620000000000002_f64) * t4;
-    let t20 = t15 - t16 - t17;
-    out0[(0, 7)] = -(t13 * nu[1] * t4 * t20);
-    let t21 = nalgebra::convert::<f64, T>(0.1_f64);
-    out0[(1, 7)] = t18 + nu[1] * (t21 * t4 * t20 - t19);
-    let t22 = nalgebra::convert::<f64, T>(0.030000000000000002_f64);
-    out0[(0, 8)] = nudot[0] + t22 * nudot[1]
-        - nalgebra::convert::<f64, T>(0.35_f64) * t2;
-    let t23 = t8;
-    out0[(1, 8)] = t22 * nudot[0] + nalgebra::convert::<f64, T>(0.1234_f64) * nudot[1]
-        + nalgebra::convert::<f64, T>(0.35_f64) * nu[0] * nu[1]
-        + nu[1]
-            * (t21
-                * (nu[0] - t23
-                    + nalgebra::convert::<f64, T>(0.010000000000000002_f64) * nu[1])
-                - t21
-                    * (nalgebra::convert::<f64, T>(0.02_f64) * nu[1]
-                        + (nu[0] + t22 * nu[1] - t23))
-                + nalgebra::convert::<f64, T>(0.003999999999999998_f64) * nu[1]);
-    out0[(2, 8)] = nalgebra::convert::<f64, T>(9.81_f64) + nudot[2];
-    out0
+    q: &SVector<T, NQ>,
+    nu: &SVector<T, NV>,
+    nudot: &SVector<T, NV>,
+) -> SMatrix<T, NV, NB> {
+    let y = regressor(p, q, nu, nudot);
+    SMatrix::<T, NV, NB>::from_fn(|i, k| y[(i, BASE_COLUMNS[k])])
 }
 impl<T: RealField + Copy> crate::Identification<T, NQ, NV, NTH, NB> for Model<T> {
     const STANDARD_PARAMETERS: &'static [&'static str] = &STANDARD_PARAMETERS;
@@ -2304,6 +2225,6 @@ impl<T: RealField + Copy> crate::Identification<T, NQ, NV, NTH, NB> for Model<T>
         base_regressor(&self.params, q, nu, nudot)
     }
     fn base_parameters(&self, theta: &SVector<T, NTH>) -> SVector<T, NB> {
-        base_parameters(theta)
+        base_parameters(&self.params, theta)
     }
 }

@@ -3494,13 +3494,13 @@ pub const BASE_PARAMETERS: [&str; NB] = [
     "yy_link2",
     "yz_link2",
 ];
-/// Each base parameter as a linear combination of standard parameters (coefficients from the
-/// kinematic constants, the wheel radius at the description's value).
+/// Each base parameter as a linear combination of standard parameters; the coefficients are
+/// products of kinematic constants and powers of the wheel radius r (`p.r`).
 pub const BASE_PARAMETER_EXPRESSIONS: [&str; NB] = [
-    "m_base_link + m_wheel_r + 40 mz_wheel_r + 400 yy_wheel_r + m_wheel_l + 40 mz_wheel_l + 400 yy_wheel_l + m_link1 + m_link2",
-    "mx_base_link - 0.001 m_wheel_r - 0.04 mz_wheel_r - 20 xz_wheel_r - 0.4 yy_wheel_r - 0.001 m_wheel_l - 0.04 mz_wheel_l - 20 xz_wheel_l - 0.4 yy_wheel_l",
-    "my_base_link - 0.175 m_wheel_r + my_wheel_r - 7 mz_wheel_r - 70 yy_wheel_r - 20 yz_wheel_r + 0.175 m_wheel_l + my_wheel_l + 7 mz_wheel_l + 70 yy_wheel_l - 20 yz_wheel_l",
-    "zz_base_link + 0.030626 m_wheel_r - 0.35 my_wheel_r + 1.22504 mz_wheel_r + 0.04 xz_wheel_r + 12.2504 yy_wheel_r + 7 yz_wheel_r + zz_wheel_r + 0.030626 m_wheel_l + 0.35 my_wheel_l + 1.22504 mz_wheel_l + 0.04 xz_wheel_l + 12.2504 yy_wheel_l - 7 yz_wheel_l + zz_wheel_l",
+    "m_base_link + m_wheel_r + 2 mz_wheel_r / r + yy_wheel_r / r^2 + m_wheel_l + 2 mz_wheel_l / r + yy_wheel_l / r^2 + m_link1 + m_link2",
+    "mx_base_link - 0.001 m_wheel_r - 0.002 mz_wheel_r / r - xz_wheel_r / r - 0.001 yy_wheel_r / r^2 - 0.001 m_wheel_l - 0.002 mz_wheel_l / r - xz_wheel_l / r - 0.001 yy_wheel_l / r^2",
+    "my_base_link - 0.175 m_wheel_r + my_wheel_r - 0.35 mz_wheel_r / r - 0.175 yy_wheel_r / r^2 - yz_wheel_r / r + 0.175 m_wheel_l + my_wheel_l + 0.35 mz_wheel_l / r + 0.175 yy_wheel_l / r^2 - yz_wheel_l / r",
+    "zz_base_link + 0.030626 m_wheel_r - 0.35 my_wheel_r + 0.061252 mz_wheel_r / r + 0.002 xz_wheel_r / r + 0.030626 yy_wheel_r / r^2 + 0.35 yz_wheel_r / r + zz_wheel_r + 0.030626 m_wheel_l + 0.35 my_wheel_l + 0.061252 mz_wheel_l / r + 0.002 xz_wheel_l / r + 0.030626 yy_wheel_l / r^2 - 0.35 yz_wheel_l / r + zz_wheel_l",
     "mx_wheel_r",
     "xy_wheel_r",
     "mx_wheel_l",
@@ -3687,60 +3687,59 @@ pub fn params_from_standard<T: RealField + Copy>(
         [p.ixx_link2, p.ixy_link2, p.ixz_link2, p.iyy_link2, p.iyz_link2, p.izz_link2] = ic;
     }
 }
-/// beta (NB) = P theta: each base parameter as in BASE_PARAMETER_EXPRESSIONS.
-#[allow(clippy::excessive_precision, clippy::unreadable_literal)]
-pub fn base_parameters<T: RealField + Copy>(theta: &SVector<T, NTH>) -> SVector<T, NB> {
+/// beta (NB) = P(r) theta: each base parameter as in BASE_PARAMETER_EXPRESSIONS, with the
+/// wheel radius r = p.r (the only field of `p` it reads).
+#[allow(clippy::excessive_precision, clippy::unreadable_literal, unused_variables)]
+pub fn base_parameters<T: RealField + Copy>(
+    p: &Params<T>,
+    theta: &SVector<T, NTH>,
+) -> SVector<T, NB> {
+    let r = p.r;
     let mut beta = SVector::<T, NB>::zeros();
-    beta[0] = theta[0] + nalgebra::convert::<f64, T>(1.0_f64) * theta[10]
-        + nalgebra::convert::<f64, T>(40.0_f64) * theta[13]
-        + nalgebra::convert::<f64, T>(400.0_f64) * theta[17]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[20]
-        + nalgebra::convert::<f64, T>(40.0_f64) * theta[23]
-        + nalgebra::convert::<f64, T>(400.0_f64) * theta[27]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[30]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[40];
-    beta[1] = theta[1] + nalgebra::convert::<f64, T>(-0.001_f64) * theta[10]
-        + nalgebra::convert::<f64, T>(-0.04_f64) * theta[13]
-        + nalgebra::convert::<f64, T>(-20.0_f64) * theta[16]
-        + nalgebra::convert::<f64, T>(-0.4_f64) * theta[17]
-        + nalgebra::convert::<f64, T>(-0.001_f64) * theta[20]
-        + nalgebra::convert::<f64, T>(-0.04_f64) * theta[23]
-        + nalgebra::convert::<f64, T>(-20.0_f64) * theta[26]
-        + nalgebra::convert::<f64, T>(-0.4_f64) * theta[27];
-    beta[2] = theta[2] + nalgebra::convert::<f64, T>(-0.175_f64) * theta[10]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[12]
-        + nalgebra::convert::<f64, T>(-7.0_f64) * theta[13]
-        + nalgebra::convert::<f64, T>(-70.0_f64) * theta[17]
-        + nalgebra::convert::<f64, T>(-20.0_f64) * theta[18]
-        + nalgebra::convert::<f64, T>(0.175_f64) * theta[20]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[22]
-        + nalgebra::convert::<f64, T>(7.0_f64) * theta[23]
-        + nalgebra::convert::<f64, T>(70.0_f64) * theta[27]
-        + nalgebra::convert::<f64, T>(-20.0_f64) * theta[28];
-    beta[3] = theta[9] + nalgebra::convert::<f64, T>(0.030626_f64) * theta[10]
-        + nalgebra::convert::<f64, T>(-0.35_f64) * theta[12]
-        + nalgebra::convert::<f64, T>(1.22504_f64) * theta[13]
-        + nalgebra::convert::<f64, T>(0.04_f64) * theta[16]
-        + nalgebra::convert::<f64, T>(12.2504_f64) * theta[17]
-        + nalgebra::convert::<f64, T>(7.0_f64) * theta[18]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[19]
-        + nalgebra::convert::<f64, T>(0.030626_f64) * theta[20]
-        + nalgebra::convert::<f64, T>(0.35_f64) * theta[22]
-        + nalgebra::convert::<f64, T>(1.22504_f64) * theta[23]
-        + nalgebra::convert::<f64, T>(0.04_f64) * theta[26]
-        + nalgebra::convert::<f64, T>(12.2504_f64) * theta[27]
-        + nalgebra::convert::<f64, T>(-7.0_f64) * theta[28]
-        + nalgebra::convert::<f64, T>(1.0_f64) * theta[29];
+    beta[0] = theta[0] + theta[10]
+        + (nalgebra::convert::<f64, T>(2.0_f64) / r) * theta[13]
+        + (nalgebra::convert::<f64, T>(1.0_f64) / (r * r)) * theta[17] + theta[20]
+        + (nalgebra::convert::<f64, T>(2.0_f64) / r) * theta[23]
+        + (nalgebra::convert::<f64, T>(1.0_f64) / (r * r)) * theta[27] + theta[30]
+        + theta[40];
+    beta[1] = theta[1] + (nalgebra::convert::<f64, T>(-0.001_f64)) * theta[10]
+        + (nalgebra::convert::<f64, T>(-0.002_f64) / r) * theta[13]
+        + (nalgebra::convert::<f64, T>(-1.0_f64) / r) * theta[16]
+        + (nalgebra::convert::<f64, T>(-0.001_f64) / (r * r)) * theta[17]
+        + (nalgebra::convert::<f64, T>(-0.001_f64)) * theta[20]
+        + (nalgebra::convert::<f64, T>(-0.002_f64) / r) * theta[23]
+        + (nalgebra::convert::<f64, T>(-1.0_f64) / r) * theta[26]
+        + (nalgebra::convert::<f64, T>(-0.001_f64) / (r * r)) * theta[27];
+    beta[2] = theta[2] + (nalgebra::convert::<f64, T>(-0.175_f64)) * theta[10]
+        + theta[12] + (nalgebra::convert::<f64, T>(-0.35_f64) / r) * theta[13]
+        + (nalgebra::convert::<f64, T>(-0.175_f64) / (r * r)) * theta[17]
+        + (nalgebra::convert::<f64, T>(-1.0_f64) / r) * theta[18]
+        + (nalgebra::convert::<f64, T>(0.175_f64)) * theta[20] + theta[22]
+        + (nalgebra::convert::<f64, T>(0.35_f64) / r) * theta[23]
+        + (nalgebra::convert::<f64, T>(0.175_f64) / (r * r)) * theta[27]
+        + (nalgebra::convert::<f64, T>(-1.0_f64) / r) * theta[28];
+    beta[3] = theta[9] + (nalgebra::convert::<f64, T>(0.030626_f64)) * theta[10]
+        + (nalgebra::convert::<f64, T>(-0.35_f64)) * theta[12]
+        + (nalgebra::convert::<f64, T>(0.061252_f64) / r) * theta[13]
+        + (nalgebra::convert::<f64, T>(0.002_f64) / r) * theta[16]
+        + (nalgebra::convert::<f64, T>(0.030626_f64) / (r * r)) * theta[17]
+        + (nalgebra::convert::<f64, T>(0.35_f64) / r) * theta[18] + theta[19]
+        + (nalgebra::convert::<f64, T>(0.030626_f64)) * theta[20]
+        + (nalgebra::convert::<f64, T>(0.35_f64)) * theta[22]
+        + (nalgebra::convert::<f64, T>(0.061252_f64) / r) * theta[23]
+        + (nalgebra::convert::<f64, T>(0.002_f64) / r) * theta[26]
+        + (nalgebra::convert::<f64, T>(0.030626_f64) / (r * r)) * theta[27]
+        + (nalgebra::convert::<f64, T>(-0.35_f64) / r) * theta[28] + theta[29];
     beta[4] = theta[11];
     beta[5] = theta[15];
     beta[6] = theta[21];
     beta[7] = theta[25];
     beta[8] = theta[31];
-    beta[9] = theta[32] + nalgebra::convert::<f64, T>(1.0_f64) * theta[42];
-    beta[10] = theta[39] + nalgebra::convert::<f64, T>(1.0_f64) * theta[49];
+    beta[9] = theta[32] + theta[42];
+    beta[10] = theta[39] + theta[49];
     beta[11] = theta[41];
     beta[12] = theta[43];
-    beta[13] = theta[44] + nalgebra::convert::<f64, T>(-1.0_f64) * theta[49];
+    beta[13] = theta[44] - theta[49];
     beta[14] = theta[45];
     beta[15] = theta[46];
     beta[16] = theta[47];
@@ -4093,235 +4092,15 @@ pub fn regressor<T: nalgebra::RealField + Copy>(
     }
     out0
 }
-///  Y_b(q, nu, nudot), NV x NB: the columns BASE_COLUMNS of Y, with Y_b base_parameters(theta) = Y theta.
-#[allow(
-    unused_variables,
-    clippy::too_many_lines,
-    clippy::unreadable_literal,
-    clippy::excessive_precision,
-    clippy::approx_constant,
-    clippy::many_single_char_names,
-    clippy::similar_names,
-    clippy::neg_multiply,
-    clippy::let_and_return,
-    clippy::double_parens,
-    clippy::suboptimal_flops,
-    clippy::precedence
-)]
-pub fn base_regressor<T: nalgebra::RealField + Copy>(
+/// Y_b(q, nu, nudot), NV x NB: the columns BASE_COLUMNS of Y, with Y_b base_parameters(theta) = Y theta.
+pub fn base_regressor<T: RealField + Copy>(
     p: &Params<T>,
-    q: &nalgebra::SVector<T, NQ>,
-    nu: &nalgebra::SVector<T, NV>,
-    nudot: &nalgebra::SVector<T, NV>,
-) -> nalgebra::SMatrix<T, 4, 18> {
-    let mut out0 = nalgebra::SMatrix::<T, 4, 18>::zeros();
-    let (t0, t1, t2, t3, t4) = {
-        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t1 = nu[1] * nu[1];
-        out0[(0, 0)] = nudot[0] - t0 * t1;
-        let t2 = nalgebra::convert::<f64, T>(0.001_f64);
-        out0[(1, 0)] = nalgebra::convert::<f64, T>(1e-6_f64) * nudot[1]
-            + t2 * nu[0] * nu[1];
-        out0[(0, 1)] = -t1;
-        let t3 = nalgebra::convert::<f64, T>(0.002_f64);
-        out0[(1, 1)] = nu[0] * nu[1] + t3 * nudot[1];
-        out0[(0, 2)] = -nudot[1];
-        out0[(1, 2)] = -nudot[0];
-        out0[(1, 3)] = nudot[1];
-        let t4 = nalgebra::convert::<f64, T>(9.81_f64);
-        (t0, t1, t2, t3, t4)
-    };
-    let (t5, t6, t7, t8, t9, t10, t11, t12, t13, t14) = {
-        let t5 = T::one() / p.r;
-        let t6 = t4 * t5;
-        let t7 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t8 = t7 * nu[1] * t5;
-        let t9 = nu[0] * t5;
-        let t10 = t8 + t9;
-        let t11 = nu[0] * t5 * t10;
-        let t12 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t13 = t12 * t5 * t10;
-        out0[(0, 4)] = -(t6 + t11 + nu[1] * (nu[1] + t13));
-        let t14 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        out0[(1, 4)] = nu[0] * (nu[1] - t13)
-            - nalgebra::convert::<f64, T>(1.71675_f64) * t5 - t14 * nu[1] * t5 * t10;
-        (t5, t6, t7, t8, t9, t10, t11, t12, t13, t14)
-    };
-    let (t15, t16, t17, t18, t19, t20, t21) = {
-        let t15 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t16 = t8 + t9 - t10;
-        out0[(0, 5)] = -(t15 * nu[1] * t5 * t16);
-        out0[(1, 5)] = -(t11
-            + nu[1] * (t13 + nalgebra::convert::<f64, T>(0.0875_f64) * t5 * t16));
-        let t17 = t12 * nu[1] * t5;
-        let t18 = t9 - t17;
-        let t19 = nu[0] * t5 * t18;
-        let t20 = t7 * t5 * t18;
-        out0[(0, 6)] = nu[1] * (t20 - nu[1]) - t6 - t19;
-        out0[(1, 6)] = nalgebra::convert::<f64, T>(1.71675_f64) * t5
-            + nu[0] * (nu[1] + t20) - t14 * nu[1] * t5 * t18;
-        let t21 = t9 - t17 - t18;
-        out0[(0, 7)] = -(t15 * nu[1] * t5 * t21);
-        (t15, t16, t17, t18, t19, t20, t21)
-    };
-    let (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31) = {
-        out0[(1, 7)] = nu[1] * (t20 + nalgebra::convert::<f64, T>(0.0875_f64) * t5 * t21)
-            - t19;
-        let t22 = crate::trig::sin_cos(q[3]);
-        let t23 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t24 = nu[1] * t22.1;
-        let t25 = nu[1] + nu[2];
-        let t26 = nu[2] * t22.1;
-        let t27 = t24 + t22.1 * t25 + t26;
-        out0[(0, 8)] = -(t22.0 * nudot[1] + t22.0 * nudot[2] + t23 * nu[1] * t27
-            + nu[2] * t22.1 * t25);
-        let t28 = t22.0 * nudot[0];
-        let t29 = nu[1] * t22.1;
-        let t30 = t22.1 * t25 - t24 - t26;
-        let t31 = t2 * nu[1] * t22.0;
-        (t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
-    };
-    let (t32, t33, t34, t35, t36, t37, t38, t39, t40) = {
-        let t32 = nalgebra::convert::<f64, T>(0.0005_f64);
-        let t33 = nu[2] * t22.0;
-        let t34 = t22.0 * t25;
-        let t35 = nu[1] * t22.0;
-        let t36 = t22.0 * t25;
-        out0[(1, 8)] = t3 * t22.1 * nudot[1] - t28 + t2 * t22.1 * nudot[2]
-            + nu[0] * (t29 + t23 * t30)
-            + nu[1] * (t31 - t32 * (t33 + t34 + t35) + t32 * (t36 - t33 - t35))
-            - t0 * nu[2] * t22.0 * t25;
-        let t37 = nu[1] + nu[2] - t25;
-        let t38 = nalgebra::convert::<f64, T>(2.0_f64);
-        out0[(2, 8)] = t2 * t22.1 * nudot[1] - t28 + nu[0] * (t29 + t23 * t22.1 * t37)
-            + nu[1]
-                * (t23 * (t38 * nu[0] * t22.1 + t3 * nu[1] * t22.0) - nu[0] * t22.1
-                    + t32 * t22.0 * t37);
-        let t39 = nu[1] * t22.0;
-        let t40 = nu[2] * t22.0;
-        out0[(0, 9)] = nu[2] * t22.0 * t25 - t22.1 * nudot[1] - t22.1 * nudot[2]
-            + t23 * nu[1] * (t39 + t36 + t40);
-        (t32, t33, t34, t35, t36, t37, t38, t39, t40)
-    };
-    let (t41, t42, t43, t44, t45, t46, t47, t48) = {
-        let t41 = t22.1 * nudot[0];
-        let t42 = t2 * nu[1] * t22.1;
-        out0[(1, 9)] = nu[0] * (t23 * (t39 - t34 + t40) - t35) - t41
-            - nalgebra::convert::<f64, T>(0.002_f64) * t22.0 * nudot[1]
-            - t0 * t22.0 * nudot[2] + nu[1] * (t42 - t32 * t27 + t32 * t30)
-            - t0 * nu[2] * t22.1 * t25;
-        let t43 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t44 = t3 * nu[1] * t22.1 - t43 * nu[0] * t22.0;
-        out0[(2, 9)] = nu[1] * (nu[0] * t22.0 + t23 * t44 + t32 * t22.1 * t37) - t41
-            - t0 * t22.0 * nudot[1] - nu[0] * (t35 + t15 * t22.0 * t37);
-        let t45 = nudot[1] + nudot[2];
-        out0[(1, 10)] = t45;
-        out0[(2, 10)] = t45;
-        let t46 = crate::trig::sin_cos(q[4]);
-        let t47 = nu[1] * t22.1 * t46.1;
-        let t48 = nu[3] * t22.0 * t46.0;
-        (t41, t42, t43, t44, t45, t46, t47, t48)
-    };
-    let (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t49 = t22.1 * t46.1 * t25;
-        let t50 = t49 - t48;
-        let t51 = (nu[2] * t22.1 * t46.1 - t48);
-        out0[(0, 11)] = nu[2] * (nu[3] * t22.0 * t46.0 - t22.1 * t46.1 * t25)
-            - t22.0 * t46.1 * nudot[1] - t22.0 * t46.1 * nudot[2]
-            - t22.1 * t46.0 * nudot[3] - t23 * nu[1] * (t47 + t50 + t51)
-            + nu[3] * (t22.0 * t46.0 * t25 - nu[3] * t22.1 * t46.1);
-        let t52 = t22.0 * t46.1 * nudot[0];
-        let t53 = t22.0 * t46.1 * t25;
-        let t54 = nu[1] * t22.0 * t46.1;
-        let t55 = nu[2] * t22.0 * t46.1;
-        let t56 = nu[3] * t22.1 * t46.0;
-        let t57 = t56 + t53;
-        let t58 = nu[0] * t22.0;
-        let t59 = t42 - t58;
-        (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
-    };
-    let (t60, t61, t62, t63, t64, t65, t66, t67) = {
-        let t60 = t42 - t58 - t59;
-        let t61 = nu[3] * t22.0 * t46.1 + t22.1 * t46.0 * t25;
-        out0[(1, 11)] = t3 * t22.1 * t46.1 * nudot[1] - t52
-            + t2 * t22.1 * t46.1 * nudot[2] - t0 * t22.0 * t46.0 * nudot[3]
-            + nu[0] * (nu[1] * t22.1 * t46.1 + t23 * (t49 - t48 - t47 - t51))
-            + nu[1]
-                * (t2 * nu[1] * t22.0 * t46.1
-                    - t32 * (t53 + t54 + t55 + t43 * nu[3] * t22.1 * t46.0)
-                    + t32 * (t57 - t56 - t54 - t55)) - t2 * nu[2] * t57
-            - nu[3] * (t15 * t46.0 * t60 + t2 * t61);
-        let t62 = nu[0] * t22.1 + t31;
-        out0[(2, 11)] = t2 * t22.1 * t46.1 * nudot[1] - t52
-            + nu[0] * nu[1] * t22.1 * t46.1
-            + nu[1] * (t46.1 * t62 - nu[0] * t22.1 * t46.1) - t15 * nu[3] * t46.0 * t60;
-        out0[(3, 11)] = nu[1] * (t46.0 * t59 + nu[0] * t22.0 * t46.0) - t4 * t46.1
-            - t22.1 * t46.0 * nudot[0] - t0 * t22.0 * t46.0 * nudot[1]
-            - nu[0] * nu[1] * t22.0 * t46.0;
-        let t63 = nu[1] * t22.1 * t46.0;
-        let t64 = nu[3] * t22.0 * t46.1;
-        let t65 = t22.1 * t46.0 * t25;
-        let t66 = (t64 + nu[2] * t22.1 * t46.0);
-        out0[(0, 12)] = t22.1 * t46.1 * nudot[3] - t22.0 * t46.0 * nudot[1]
-            - t22.0 * t46.0 * nudot[2] - t23 * nu[1] * (t63 + (t64 + t65) + t66)
-            - nu[2] * t61 - nu[3] * t57;
-        let t67 = t22.0 * t46.0 * nudot[0];
-        (t60, t61, t62, t63, t64, t65, t66, t67)
-    };
-    let (t68, t69, t70, t71, t72, t73, t74, t75, t76) = {
-        let t68 = nu[1] * t22.0 * t46.0;
-        let t69 = t22.0 * t46.0 * t25;
-        let t70 = nu[2] * t22.0 * t46.0;
-        let t71 = nu[3] * t22.1 * t46.1;
-        let t72 = t71 - t69;
-        out0[(1, 12)] = t3 * t22.1 * t46.0 * nudot[1] - t67
-            + t2 * t22.1 * t46.0 * nudot[2] + t2 * t22.0 * t46.1 * nudot[3]
-            + nu[0] * (nu[1] * t22.1 * t46.0 + t23 * (t64 + t65 - t63 - t66))
-            + nu[1]
-                * (t32 * (t38 * nu[3] * t22.1 * t46.1 - t68 - t69 - t70)
-                    + t2 * nu[1] * t22.0 * t46.0 + t32 * (t71 - t68 - t70 - t72))
-            + t2 * nu[2] * t72 + t2 * nu[3] * t50;
-        out0[(2, 12)] = t2 * t22.1 * t46.0 * nudot[1] - t67
-            + nu[0] * nu[1] * t22.1 * t46.0
-            + nu[1] * (t46.0 * t62 - nu[0] * t22.1 * t46.0);
-        let t73 = t15 * t46.1 * t44;
-        out0[(3, 12)] = t22.1 * t46.1 * nudot[0] - t4 * t46.0
-            + t2 * t22.0 * t46.1 * nudot[1] + nu[0] * nu[1] * t22.0 * t46.1
-            - nu[1] * (t73 + nu[0] * t22.0 * t46.1) + nu[2] * (t46.1 * t59 - t73);
-        let t74 = t46.1 * t46.1;
-        let t75 = t46.0 * t46.0;
-        let t76 = t23 - t15 * (t74 - t75);
-        (t68, t69, t70, t71, t72, t73, t74, t75, t76)
-    };
-    let (t77, t78, t79, t80, t81) = {
-        let t77 = nudot[1] * t76 + nudot[2] * t76 + nu[1] * nu[3] * t46.1 * t46.0
-            + nu[2] * nu[3] * t46.1 * t46.0 + nu[3] * t46.1 * t46.0 * t25;
-        out0[(1, 13)] = t77;
-        out0[(2, 13)] = t77;
-        out0[(3, 13)] = -(nu[1] * t46.1 * t46.0 * t25 + nu[2] * t46.1 * t46.0 * t25);
-        let t78 = nu[3] * nu[3];
-        let t79 = t46.0 * nudot[3] + t46.1 * t78;
-        out0[(1, 14)] = -t79;
-        out0[(2, 14)] = -t79;
-        out0[(3, 14)] = -(t46.0 * nudot[1] + t46.0 * nudot[2]);
-        let t80 = t38 * nu[3] * t74 - t43 * nu[3] * t75;
-        let t81 = t43 * t46.1 * t46.0 * nudot[1] + t43 * t46.1 * t46.0 * nudot[2]
-            + t15 * nu[1] * t80 + t15 * nu[2] * t80 + nu[3] * (t74 * t25 - t75 * t25);
-        out0[(1, 15)] = -t81;
-        (t77, t78, t79, t80, t81)
-    };
-    let (t82, t83) = {
-        out0[(2, 15)] = -t81;
-        let t82 = t75 * t25 - t74 * t25;
-        out0[(3, 15)] = -(nu[1] * t82 + nu[2] * t82);
-        out0[(3, 16)] = nudot[3];
-        let t83 = t46.1 * nudot[3] - t46.0 * t78;
-        out0[(1, 17)] = t83;
-        out0[(2, 17)] = t83;
-        out0[(3, 17)] = t46.1 * nudot[1] + t46.1 * nudot[2];
-        (t82, t83)
-    };
-    out0
+    q: &SVector<T, NQ>,
+    nu: &SVector<T, NV>,
+    nudot: &SVector<T, NV>,
+) -> SMatrix<T, NV, NB> {
+    let y = regressor(p, q, nu, nudot);
+    SMatrix::<T, NV, NB>::from_fn(|i, k| y[(i, BASE_COLUMNS[k])])
 }
 impl<T: RealField + Copy> crate::Identification<T, NQ, NV, NTH, NB> for Model<T> {
     const STANDARD_PARAMETERS: &'static [&'static str] = &STANDARD_PARAMETERS;
@@ -4355,6 +4134,6 @@ impl<T: RealField + Copy> crate::Identification<T, NQ, NV, NTH, NB> for Model<T>
         base_regressor(&self.params, q, nu, nudot)
     }
     fn base_parameters(&self, theta: &SVector<T, NTH>) -> SVector<T, NB> {
-        base_parameters(theta)
+        base_parameters(&self.params, theta)
     }
 }

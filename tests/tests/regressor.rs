@@ -7,7 +7,8 @@
 //! functions of the same model to 1e-12 relative (the scale of an entry is the sum of the
 //! magnitudes of its terms), and the oracle's (numeric CRBA, finite-difference Christoffel
 //! symbols, numeric folding and projection, which share nothing with the generator) to 1e-7;
-//! Y_b beta = Y theta for physical and for arbitrary theta; the stacked regressor has rank NB and
+//! Y_b beta = Y theta for physical and for arbitrary theta, at the description's wheel radius
+//! and at others (the grouping coefficients are functions of it); the stacked regressor has rank NB and
 //! its base columns full rank; the unidentifiable parameters' columns are zero; and
 //! params_from_standard inverts standard_parameters.
 
@@ -135,7 +136,11 @@ macro_rules! check_robot {
         let mut rng = Rng($seed);
         let mut samples = Vec::new();
         for set in 0..3 {
-            let values = random_params(&defaults, &links, &wheels, &mut rng);
+            let mut values = random_params(&defaults, &links, &wheels, &mut rng);
+            // The grouping coefficients are functions of the wheel radius: change it too.
+            if set > 0 {
+                *values.get_mut("r").expect("r") *= rng.uniform(0.7, 1.3);
+            }
             let mut p = m::Params::<f64>::default();
             for (k, v) in &values {
                 *p.get_mut(k).expect("a field") = *v;
@@ -160,7 +165,7 @@ macro_rules! check_robot {
                     m::NAME
                 );
             }
-            let beta = m::base_parameters(&theta);
+            let beta = m::base_parameters(&p, &theta);
             let arbitrary: SVector<f64, { m::NTH }> = SVector::from_fn(|_, _| rng.uniform(-1.0, 1.0));
             let beta_arbitrary = model.base_parameters(&arbitrary);
             for _ in 0..STATES {
@@ -263,4 +268,10 @@ fn paper_regressor_and_base_parameters() {
 #[test]
 fn offset_base_regressor_and_base_parameters() {
     check_robot!(offset_base, 0xD1B5_4A32_D192_ED03);
+}
+
+#[test]
+fn arm7_sym_regressor_and_base_parameters() {
+    // The 7-DoF arm on its base, 10 links: the regressor beyond the paper's robot.
+    check_robot!(arm7_sym, 0x94D0_49BB_1331_11EB);
 }

@@ -3,14 +3,16 @@
 //! `Identification` impl.
 //!
 //! The regressor is derived by [`crate::derive::regressor`] and its base parameters found by
-//! [`crate::derive::regressor_base`]; both functions are straight-line code from the engine's
-//! `emit_fn` (common subexpressions shared across the columns).
+//! [`crate::derive::regressor_base`]; `regressor` is straight-line code from the engine's
+//! `emit_fn` (common subexpressions shared across the columns) and `base_regressor` selects its
+//! base columns (a second straight-line function of the base columns alone would add about two
+//! thirds of the regressor's lines to a 7-DoF arm's module for a third of its operations).
 
 use super::shared::gen_error;
 use crate::Error;
 use crate::derive::Derived;
 use crate::derive::regressor::{PREFIXES, Regressor, regressor};
-use crate::derive::regressor_base::{BaseParameters, base_parameters};
+use crate::derive::regressor_base::{BaseParameters, Coefficient, base_parameters};
 use crate::expr::emit::{FnSpec, Output, emit_fn, f64_lit};
 use crate::expr::{Arena, Id};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -48,18 +50,75 @@ fn base_name(names: &[String], b: usize, grouped: bool) -> String {
     format!("{pre}r_{link}")
 }
 
+/// A power of r as a factor written before a name ("r ", "r^2 ") and a divisor after it (" / r").
+fn radius_power(k: i32) -> (String, String) {
+    match k {
+        0 => (String::new(), String::new()),
+        1 => ("r ".to_owned(), String::new()),
+        -1 => (String::new(), " / r".to_owned()),
+        k if k < 0 => (String::new(), format!(" / r^{}", -k)),
+        k => (format!("r^{k} "), String::new()),
+    }
+}
+
+/// The text of `c name` with its sign: "+ name", "- 2 name / r", "+ (0.5 + 2 / r) name".
+fn term_text(c: &Coefficient, name: &str) -> String {
+    if let [(k, v)] = c.terms[..] {
+        let sign = if v < 0.0 { "- " } else { "+ " };
+        let number = if v.abs() == 1.0 {
+            String::new()
+        } else {
+            format!("{} ", coefficient_text(v))
+        };
+        let (before, after) = radius_power(k);
+        return format!("{sign}{number}{before}{name}{after}");
+    }
+    let inner: String = c
+        .terms
+        .iter()
+        .enumerate()
+        .map(|(i, &(k, v))| {
+            let sign = match (i, v < 0.0) {
+                (0, true) => "-",
+                (0, false) => "",
+                (_, true) => " - ",
+                (_, false) => " + ",
+            };
+            let (before, after) = radius_power(k);
+            format!("{sign}{}{}{after}", coefficient_text(v), before.trim_end().replace('r', " r"))
+        })
+        .collect();
+    format!("+ ({inner}) {name}")
+}
+
 /// `names[b] + c1 names[j1] + ...` with unit coefficients left out.
-fn expression(names: &[String], b: usize, group: &[(usize, f64)]) -> String {
+fn expression(names: &[String], b: usize, group: &[(usize, Coefficient)]) -> String {
     let mut s = names[b].clone();
-    for &(j, c) in group {
-        s.push_str(if c < 0.0 { " - " } else { " + " });
-        if c.abs() != 1.0 {
-            s.push_str(&coefficient_text(c));
-            s.push(' ');
-        }
-        s.push_str(&names[j]);
+    for (j, c) in group {
+        s.push(' ');
+        s.push_str(&term_text(c, &names[*j]));
     }
     s
+}
+
+/// The tokens of coefficient `c` of type T, reading the wheel radius `p.r`.
+fn coefficient_tokens(c: &Coefficient) -> TokenStream {
+    let terms = c.terms.iter().map(|&(k, v)| {
+        let lit = f64_lit(v);
+        let number = quote!(nalgebra::convert::<f64, T>(#lit));
+        match k {
+            0 => number,
+            -1 => quote!(#number / r),
+            -2 => quote!(#number / (r * r)),
+            1 => quote!(#number * r),
+            2 => quote!(#number * r * r),
+            k => {
+                let k = Literal::i32_unsuffixed(k);
+                quote!(#number * r.powi(#k))
+            }
+        }
+    });
+    quote!((#(#terms)+*))
 }
 
 /// The arguments' bindings: `q[i]`, `nu[i]`, `nudot[i]` and `p.<field>`.
@@ -177,10 +236,16 @@ pub fn items(d: &Derived) -> Result<Emitted, Error> {
         expressions.push(expression(names, b, group));
         let bl = Literal::usize_unsuffixed(b);
         let kl = Literal::usize_unsuffixed(k);
-        let terms = group.iter().map(|&(j, c)| {
-            let jl = Literal::usize_unsuffixed(j);
-            let cl = f64_lit(c);
-            quote!(+ nalgebra::convert::<f64, T>(#cl) * theta[#jl])
+        let terms = group.iter().map(|(j, c)| {
+            let jl = Literal::usize_unsuffixed(*j);
+            match c.terms[..] {
+                [(0, v)] if v == 1.0 => quote!(+ theta[#jl]),
+                [(0, v)] if v == -1.0 => quote!(- theta[#jl]),
+                _ => {
+                    let ct = coefficient_tokens(c);
+                    quote!(+ #ct * theta[#jl])
+                }
+            }
         });
         beta.push(quote!(beta[#kl] = theta[#bl] #(#terms)*;));
     }
@@ -204,14 +269,6 @@ pub fn items(d: &Derived) -> Result<Emitted, Error> {
         &all,
         "Y(q, nu, nudot), NV x NTH: Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q) = Y theta with theta =\nstandard_parameters(p); reads only the kinematic parameters of `p` (the wheel radius).\nEvaluated at zero yaw like the other reduced functions (it ignores q[0..3]).",
     )?;
-    let yb_fn = emit_regressor(
-        &arena,
-        d,
-        &r,
-        "base_regressor",
-        &base.base,
-        "Y_b(q, nu, nudot), NV x NB: the columns BASE_COLUMNS of Y, with Y_b base_parameters(theta) = Y theta.",
-    )?;
     let tokens = quote! {
         /// Number of standard inertial parameters: ten per lumped link.
         pub const NTH: usize = #nth_lit;
@@ -223,8 +280,8 @@ pub fn items(d: &Derived) -> Result<Emitted, Error> {
         pub const NB: usize = #nb_lit;
         /// The base parameters: `<name>r_<link>` when other standard parameters are grouped into it.
         pub const BASE_PARAMETERS: [&str; NB] = [#(#base_names),*];
-        /// Each base parameter as a linear combination of standard parameters (coefficients from the
-        /// kinematic constants, the wheel radius at the description's value).
+        /// Each base parameter as a linear combination of standard parameters; the coefficients are
+        /// products of kinematic constants and powers of the wheel radius r (`p.r`).
         pub const BASE_PARAMETER_EXPRESSIONS: [&str; NB] = [#(#expressions),*];
         /// The standard parameter leading each base parameter (the columns of Y that Y_b keeps).
         pub const BASE_COLUMNS: [usize; NB] = [#(#base_cols),*];
@@ -250,9 +307,11 @@ pub fn items(d: &Derived) -> Result<Emitted, Error> {
             #({ #to_params })*
         }
 
-        /// beta (NB) = P theta: each base parameter as in BASE_PARAMETER_EXPRESSIONS.
-        #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
-        pub fn base_parameters<T: RealField + Copy>(theta: &SVector<T, NTH>) -> SVector<T, NB> {
+        /// beta (NB) = P(r) theta: each base parameter as in BASE_PARAMETER_EXPRESSIONS, with the
+        /// wheel radius r = p.r (the only field of `p` it reads).
+        #[allow(clippy::excessive_precision, clippy::unreadable_literal, unused_variables)]
+        pub fn base_parameters<T: RealField + Copy>(p: &Params<T>, theta: &SVector<T, NTH>) -> SVector<T, NB> {
+            let r = p.r;
             let mut beta = SVector::<T, NB>::zeros();
             #(#beta)*
             beta
@@ -260,7 +319,16 @@ pub fn items(d: &Derived) -> Result<Emitted, Error> {
 
         #y_fn
 
-        #yb_fn
+        /// Y_b(q, nu, nudot), NV x NB: the columns BASE_COLUMNS of Y, with Y_b base_parameters(theta) = Y theta.
+        pub fn base_regressor<T: RealField + Copy>(
+            p: &Params<T>,
+            q: &SVector<T, NQ>,
+            nu: &SVector<T, NV>,
+            nudot: &SVector<T, NV>,
+        ) -> SMatrix<T, NV, NB> {
+            let y = regressor(p, q, nu, nudot);
+            SMatrix::<T, NV, NB>::from_fn(|i, k| y[(i, BASE_COLUMNS[k])])
+        }
 
         impl<T: RealField + Copy> crate::Identification<T, NQ, NV, NTH, NB> for Model<T> {
             const STANDARD_PARAMETERS: &'static [&'static str] = &STANDARD_PARAMETERS;
@@ -284,7 +352,7 @@ pub fn items(d: &Derived) -> Result<Emitted, Error> {
                 base_regressor(&self.params, q, nu, nudot)
             }
             fn base_parameters(&self, theta: &SVector<T, NTH>) -> SVector<T, NB> {
-                base_parameters(theta)
+                base_parameters(&self.params, theta)
             }
         }
     };
