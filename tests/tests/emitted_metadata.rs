@@ -4,12 +4,20 @@
 use model::{ArmJoint, Dynamics, JointKind};
 use std::path::PathBuf;
 
-/// `model/robots/<name>/robot.urdf` of a checked-in robot.
+/// The URDF of a checked-in robot: the `urdf:` entry of `model/robots/<name>/robot.yaml`, relative
+/// to that directory (`robot.urdf`, or another robot's, as `arm7_sym` reuses `../arm7/robot.urdf`).
 fn urdf_of(name: &str) -> urdf_rs::Robot {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../model/robots")
-        .join(name)
-        .join("robot.urdf");
+        .join(name);
+    let yaml = std::fs::read_to_string(dir.join("robot.yaml"))
+        .unwrap_or_else(|e| panic!("{name}/robot.yaml: {e}"));
+    let file = yaml
+        .lines()
+        .find_map(|l| l.strip_prefix("urdf:"))
+        .map(|v| v.trim().trim_matches(['"', '\'']))
+        .unwrap_or_else(|| panic!("{name}/robot.yaml has no urdf entry"));
+    let path = dir.join(file);
     urdf_rs::read_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 

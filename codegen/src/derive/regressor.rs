@@ -1,6 +1,6 @@
 //! The identification regressor: Mbar(q) nudot + Cbar(q, nu) nu + Gbar(q) = Y(q, nu, nudot) theta.
 //!
-//! theta holds ten standard inertial parameters per lumped link, in [`Robot::links`] order:
+//! theta holds ten standard inertial parameters per lumped link, in `Robot::links` order:
 //! (m, m c_x, m c_y, m c_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz) with c the centre of mass in link
 //! axes and I_o = I_c + m (c^T c 1 - c c^T) the inertia about the link frame's origin (the joint
 //! frame) in link axes. A spatial inertia about a frame's origin is (m, h = m c, I_o), linear in
@@ -8,7 +8,7 @@
 //! is linear in the spatial inertias, so the reduced left-hand side is linear in theta.
 //!
 //! The derivation is rerun with each link's own spatial inertia built from theta symbols
-//! ([`super::crba::recursion_with`]); the kinematic parameters (the wheel radius `p.r`) stay the
+//! (`crba::recursion_with`); the kinematic parameters (the wheel radius `p.r`) stay the
 //! model's symbols. Column j of Y is the left-hand side with theta_j = 1 and every other theta
 //! symbol 0 (exact, the expression being linear); [`regressor`] checks the linearity numerically
 //! before returning.
