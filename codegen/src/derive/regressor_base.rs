@@ -141,18 +141,18 @@ fn structure(
     w: &DMatrix<f64>,
     norms: &[f64],
 ) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
-    let (nv, nth) = (r.y.rows, r.y.cols);
+    let nv = r.y.rows;
     let max_norm = norms.iter().copied().fold(0.0, f64::max);
     let (mut base, mut zero, mut dependent) = (Vec::new(), Vec::new(), Vec::new());
     let mut basis: Vec<DVector<f64>> = Vec::new();
-    for j in 0..nth {
+    for (j, &norm) in norms.iter().enumerate() {
         // Symbolically zero columns are zero without a tolerance.
         let symbolic_zero = (0..nv).all(|i| a.as_num(r.y.get(i, j)) == Some(0.0));
-        if symbolic_zero || norms[j] <= ZERO_TOL * max_norm {
+        if symbolic_zero || norm <= ZERO_TOL * max_norm {
             zero.push(j);
             continue;
         }
-        let mut u = w.column(j) / norms[j];
+        let mut u = w.column(j) / norm;
         // Modified Gram-Schmidt, twice, for an orthogonal residual to rounding.
         for _ in 0..2 {
             for b in &basis {

@@ -243,8 +243,8 @@ pub fn items(d: &Derived) -> Result<Emitted, Error> {
         let terms = group.iter().map(|(j, c)| {
             let jl = Literal::usize_unsuffixed(*j);
             match c.terms[..] {
-                [(0, v)] if v == 1.0 => quote!(+ theta[#jl]),
-                [(0, v)] if v == -1.0 => quote!(- theta[#jl]),
+                [(0, 1.0)] => quote!(+ theta[#jl]),
+                [(0, -1.0)] => quote!(- theta[#jl]),
                 _ => {
                     let ct = coefficient_tokens(c);
                     quote!(+ #ct * theta[#jl])
