@@ -39752,7 +39752,7 @@ pub const REGROUPED: [&str; 33] = [
 /// theta (NTH) of `p`: per link (m, m c, I_o) with I_o = I_c + m (c^T c 1 - c c^T).
 pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH> {
     let links = [
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_base_link,
             [p.cx_base_link, p.cy_base_link, p.cz_base_link],
             [
@@ -39764,7 +39764,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_base_link,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_wheel_r,
             [p.cx_wheel_r, p.cy_wheel_r, p.cz_wheel_r],
             [
@@ -39776,7 +39776,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_wheel_r,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_wheel_l,
             [p.cx_wheel_l, p.cy_wheel_l, p.cz_wheel_l],
             [
@@ -39788,7 +39788,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_wheel_l,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_link1,
             [p.cx_link1, p.cy_link1, p.cz_link1],
             [
@@ -39800,7 +39800,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_link1,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_link2,
             [p.cx_link2, p.cy_link2, p.cz_link2],
             [
@@ -39812,7 +39812,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_link2,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_link3,
             [p.cx_link3, p.cy_link3, p.cz_link3],
             [
@@ -39824,7 +39824,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_link3,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_link4,
             [p.cx_link4, p.cy_link4, p.cz_link4],
             [
@@ -39836,7 +39836,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_link4,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_link5,
             [p.cx_link5, p.cy_link5, p.cz_link5],
             [
@@ -39848,7 +39848,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_link5,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_link6,
             [p.cx_link6, p.cy_link6, p.cz_link6],
             [
@@ -39860,7 +39860,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_link6,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_link7,
             [p.cx_link7, p.cy_link7, p.cz_link7],
             [
@@ -39886,7 +39886,7 @@ pub fn params_from_standard<T: RealField + Copy>(
     p: &mut Params<T>,
 ) {
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 0);
+        let (m, c, ic) = crate::body_of_standard(theta, 0);
         p.m_base_link = m;
         [p.cx_base_link, p.cy_base_link, p.cz_base_link] = c;
         [
@@ -39899,7 +39899,7 @@ pub fn params_from_standard<T: RealField + Copy>(
         ] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 10);
+        let (m, c, ic) = crate::body_of_standard(theta, 10);
         p.m_wheel_r = m;
         [p.cx_wheel_r, p.cy_wheel_r, p.cz_wheel_r] = c;
         [
@@ -39912,7 +39912,7 @@ pub fn params_from_standard<T: RealField + Copy>(
         ] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 20);
+        let (m, c, ic) = crate::body_of_standard(theta, 20);
         p.m_wheel_l = m;
         [p.cx_wheel_l, p.cy_wheel_l, p.cz_wheel_l] = c;
         [
@@ -39925,43 +39925,43 @@ pub fn params_from_standard<T: RealField + Copy>(
         ] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 30);
+        let (m, c, ic) = crate::body_of_standard(theta, 30);
         p.m_link1 = m;
         [p.cx_link1, p.cy_link1, p.cz_link1] = c;
         [p.ixx_link1, p.ixy_link1, p.ixz_link1, p.iyy_link1, p.iyz_link1, p.izz_link1] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 40);
+        let (m, c, ic) = crate::body_of_standard(theta, 40);
         p.m_link2 = m;
         [p.cx_link2, p.cy_link2, p.cz_link2] = c;
         [p.ixx_link2, p.ixy_link2, p.ixz_link2, p.iyy_link2, p.iyz_link2, p.izz_link2] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 50);
+        let (m, c, ic) = crate::body_of_standard(theta, 50);
         p.m_link3 = m;
         [p.cx_link3, p.cy_link3, p.cz_link3] = c;
         [p.ixx_link3, p.ixy_link3, p.ixz_link3, p.iyy_link3, p.iyz_link3, p.izz_link3] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 60);
+        let (m, c, ic) = crate::body_of_standard(theta, 60);
         p.m_link4 = m;
         [p.cx_link4, p.cy_link4, p.cz_link4] = c;
         [p.ixx_link4, p.ixy_link4, p.ixz_link4, p.iyy_link4, p.iyz_link4, p.izz_link4] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 70);
+        let (m, c, ic) = crate::body_of_standard(theta, 70);
         p.m_link5 = m;
         [p.cx_link5, p.cy_link5, p.cz_link5] = c;
         [p.ixx_link5, p.ixy_link5, p.ixz_link5, p.iyy_link5, p.iyz_link5, p.izz_link5] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 80);
+        let (m, c, ic) = crate::body_of_standard(theta, 80);
         p.m_link6 = m;
         [p.cx_link6, p.cy_link6, p.cz_link6] = c;
         [p.ixx_link6, p.ixy_link6, p.ixz_link6, p.iyy_link6, p.iyz_link6, p.izz_link6] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 90);
+        let (m, c, ic) = crate::body_of_standard(theta, 90);
         p.m_link7 = m;
         [p.cx_link7, p.cy_link7, p.cz_link7] = c;
         [p.ixx_link7, p.ixy_link7, p.ixz_link7, p.iyy_link7, p.iyz_link7, p.izz_link7] = ic;

@@ -1829,7 +1829,7 @@ pub const REGROUPED: [&str; 17] = [
 /// theta (NTH) of `p`: per link (m, m c, I_o) with I_o = I_c + m (c^T c 1 - c c^T).
 pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH> {
     let links = [
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_base_link,
             [p.cx_base_link, p.cy_base_link, p.cz_base_link],
             [
@@ -1841,7 +1841,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_base_link,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_right_wheel,
             [p.cx_right_wheel, p.cy_right_wheel, p.cz_right_wheel],
             [
@@ -1853,7 +1853,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_right_wheel,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_left_wheel,
             [p.cx_left_wheel, p.cy_left_wheel, p.cz_left_wheel],
             [
@@ -1865,7 +1865,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_left_wheel,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_carriage,
             [p.cx_carriage, p.cy_carriage, p.cz_carriage],
             [
@@ -1891,7 +1891,7 @@ pub fn params_from_standard<T: RealField + Copy>(
     p: &mut Params<T>,
 ) {
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 0);
+        let (m, c, ic) = crate::body_of_standard(theta, 0);
         p.m_base_link = m;
         [p.cx_base_link, p.cy_base_link, p.cz_base_link] = c;
         [
@@ -1904,7 +1904,7 @@ pub fn params_from_standard<T: RealField + Copy>(
         ] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 10);
+        let (m, c, ic) = crate::body_of_standard(theta, 10);
         p.m_right_wheel = m;
         [p.cx_right_wheel, p.cy_right_wheel, p.cz_right_wheel] = c;
         [
@@ -1917,7 +1917,7 @@ pub fn params_from_standard<T: RealField + Copy>(
         ] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 20);
+        let (m, c, ic) = crate::body_of_standard(theta, 20);
         p.m_left_wheel = m;
         [p.cx_left_wheel, p.cy_left_wheel, p.cz_left_wheel] = c;
         [
@@ -1930,7 +1930,7 @@ pub fn params_from_standard<T: RealField + Copy>(
         ] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 30);
+        let (m, c, ic) = crate::body_of_standard(theta, 30);
         p.m_carriage = m;
         [p.cx_carriage, p.cy_carriage, p.cz_carriage] = c;
         [

@@ -3562,7 +3562,7 @@ pub const REGROUPED: [&str; 18] = [
 /// theta (NTH) of `p`: per link (m, m c, I_o) with I_o = I_c + m (c^T c 1 - c c^T).
 pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH> {
     let links = [
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_base_link,
             [p.cx_base_link, p.cy_base_link, p.cz_base_link],
             [
@@ -3574,7 +3574,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_base_link,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_wheel_r,
             [p.cx_wheel_r, p.cy_wheel_r, p.cz_wheel_r],
             [
@@ -3586,7 +3586,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_wheel_r,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_wheel_l,
             [p.cx_wheel_l, p.cy_wheel_l, p.cz_wheel_l],
             [
@@ -3598,7 +3598,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_wheel_l,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_link1,
             [p.cx_link1, p.cy_link1, p.cz_link1],
             [
@@ -3610,7 +3610,7 @@ pub fn standard_parameters<T: RealField + Copy>(p: &Params<T>) -> SVector<T, NTH
                 p.izz_link1,
             ],
         ),
-        crate::identification::standard_of_body(
+        crate::standard_of_body(
             p.m_link2,
             [p.cx_link2, p.cy_link2, p.cz_link2],
             [
@@ -3636,7 +3636,7 @@ pub fn params_from_standard<T: RealField + Copy>(
     p: &mut Params<T>,
 ) {
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 0);
+        let (m, c, ic) = crate::body_of_standard(theta, 0);
         p.m_base_link = m;
         [p.cx_base_link, p.cy_base_link, p.cz_base_link] = c;
         [
@@ -3649,7 +3649,7 @@ pub fn params_from_standard<T: RealField + Copy>(
         ] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 10);
+        let (m, c, ic) = crate::body_of_standard(theta, 10);
         p.m_wheel_r = m;
         [p.cx_wheel_r, p.cy_wheel_r, p.cz_wheel_r] = c;
         [
@@ -3662,7 +3662,7 @@ pub fn params_from_standard<T: RealField + Copy>(
         ] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 20);
+        let (m, c, ic) = crate::body_of_standard(theta, 20);
         p.m_wheel_l = m;
         [p.cx_wheel_l, p.cy_wheel_l, p.cz_wheel_l] = c;
         [
@@ -3675,13 +3675,13 @@ pub fn params_from_standard<T: RealField + Copy>(
         ] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 30);
+        let (m, c, ic) = crate::body_of_standard(theta, 30);
         p.m_link1 = m;
         [p.cx_link1, p.cy_link1, p.cz_link1] = c;
         [p.ixx_link1, p.ixy_link1, p.ixz_link1, p.iyy_link1, p.iyz_link1, p.izz_link1] = ic;
     }
     {
-        let (m, c, ic) = crate::identification::body_of_standard(theta, 40);
+        let (m, c, ic) = crate::body_of_standard(theta, 40);
         p.m_link2 = m;
         [p.cx_link2, p.cy_link2, p.cz_link2] = c;
         [p.ixx_link2, p.ixy_link2, p.ixz_link2, p.iyy_link2, p.iyz_link2, p.izz_link2] = ic;

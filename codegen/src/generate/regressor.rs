@@ -221,11 +221,11 @@ pub fn items(d: &Derived) -> Result<Emitted, Error> {
             .map(|pre| field_of(format!("{pre}_{s}")))
             .collect::<Result<_, _>>()?;
         from_params.push(quote! {
-            crate::identification::standard_of_body(p.#m, [p.#cx, p.#cy, p.#cz], [#(p.#ic),*])
+            crate::standard_of_body(p.#m, [p.#cx, p.#cy, p.#cz], [#(p.#ic),*])
         });
         let at = Literal::usize_unsuffixed(10 * l);
         to_params.push(quote! {
-            let (m, c, ic) = crate::identification::body_of_standard(theta, #at);
+            let (m, c, ic) = crate::body_of_standard(theta, #at);
             p.#m = m;
             [p.#cx, p.#cy, p.#cz] = c;
             [#(p.#ic),*] = ic;

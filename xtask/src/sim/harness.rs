@@ -17,7 +17,7 @@ const MAIN: &str = "\
 //! Simulator for robot __ROBOT__ (written by cargo xtask sim; do not edit).
 
 // The generated module names the model crate's items through `crate::`.
-pub use model::{ArmJoint, Dynamics, ForwardTerms, JointKind, MassFactor, ReducedTerms, ResidualPartials, trig};
+pub use model::{ArmJoint, Dynamics, ForwardTerms, Identification, JointKind, MassFactor, ReducedTerms, ResidualPartials, body_of_standard, standard_of_body, trig};
 
 #[rustfmt::skip]
 #[allow(clippy::all, clippy::pedantic)]

@@ -4,7 +4,7 @@
 //! The generated module refers to `crate::Dynamics`, `crate::ReducedTerms`, `crate::ForwardTerms`, `crate::MassFactor`, `crate::ResidualPartials`,
 //! `crate::ArmJoint`, `crate::JointKind` and `crate::trig`, hence the re-exports.
 
-pub use model::{ArmJoint, Dynamics, ForwardTerms, JointKind, MassFactor, ReducedTerms, ResidualPartials, trig};
+pub use model::{ArmJoint, Dynamics, ForwardTerms, Identification, JointKind, MassFactor, ReducedTerms, ResidualPartials, body_of_standard, standard_of_body, trig};
 
 #[allow(clippy::all, unused)]
 pub mod __ROBOT__;
