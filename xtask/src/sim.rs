@@ -36,6 +36,10 @@ pub struct Args {
     /// Skip the PNG plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// A parameter file (as `cargo xtask identify --out` writes it) for the controller's nominal
+    /// model in every run, in place of each scenario's `nominal_params_file`.
+    #[arg(long, value_name = "FILE")]
+    pub nominal_params: Option<PathBuf>,
 }
 
 /// Whether a `--robot` value names a description file rather than a robot under model/robots/.
@@ -45,8 +49,15 @@ fn is_path(robot: &str) -> bool {
 }
 
 /// The simulator options every run gets: controllers, plots, output folder.
-fn common_args(args: &Args, out: &Path) -> Vec<std::ffi::OsString> {
+fn common_args(args: &Args, out: &Path) -> anyhow::Result<Vec<std::ffi::OsString>> {
     let mut v: Vec<std::ffi::OsString> = Vec::new();
+    if let Some(p) = &args.nominal_params {
+        // The simulator runs from the workspace root: the caller's relative path is resolved here.
+        let abs = std::fs::canonicalize(p)
+            .with_context(|| format!("--nominal-params {}: cannot read", p.display()))?;
+        v.push("--nominal-params".into());
+        v.push(abs.into());
+    }
     for c in &args.controllers {
         v.push("--controller".into());
         v.push(c.into());
@@ -56,7 +67,7 @@ fn common_args(args: &Args, out: &Path) -> Vec<std::ffi::OsString> {
     if args.no_plots {
         v.push("--no-plots".into());
     }
-    v
+    Ok(v)
 }
 
 /// Runs `cargo xtask sim`.
@@ -123,7 +134,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             cmd.arg("--robot").arg(n);
         }
         cmd.arg("--scenarios-dir").arg(root.join("scenarios"));
-        cmd.args(common_args(&args, &out));
+        cmd.args(common_args(&args, &out)?);
         let status = cmd
             .status()
             .context("cannot start cargo run for the simulator")?;
@@ -133,7 +144,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     for p in paths {
         let yaml = std::fs::canonicalize(p).with_context(|| format!("--robot {p}: cannot read"))?;
-        harness::run(&root, &yaml, &common_args(&args, &out))?;
+        harness::run(&root, &yaml, &common_args(&args, &out)?)?;
     }
     Ok(())
 }

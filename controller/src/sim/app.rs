@@ -41,6 +41,10 @@ pub struct Args {
     /// Skip the PNG plots (metrics and CSV only).
     #[arg(long)]
     pub no_plots: bool,
+    /// A parameter file (as `cargo xtask identify --out` writes it) for the controller's nominal model
+    /// of every scenario run, in place of the scenario's `nominal_params_file`.
+    #[arg(long, value_name = "FILE")]
+    pub nominal_params: Option<PathBuf>,
 }
 
 /// Runs one scenario on the robot it names; `progress` gets the run label and its fraction done.
@@ -158,6 +162,9 @@ fn run_one(
     bar.finish_and_clear();
     let dir = out.join(stem);
     output::write(&dir.join("log.csv"), &output::csv(&runs))?;
+    if scenario.identification_log {
+        output::write_identification(&dir, scenario, &runs)?;
+    }
     let file = MetricsFile {
         scenario: stem,
         robot: &scenario.robot,
@@ -175,6 +182,14 @@ fn run_one(
         .iter()
         .map(|r| output::table_line(stem, &r.metrics, wall_ms))
         .collect())
+}
+
+/// The scenario with `--nominal-params`, when given, as its `nominal_params_file`.
+fn with_nominal(mut s: Scenario, args: &Args) -> Scenario {
+    if let Some(p) = &args.nominal_params {
+        s.nominal_params_file = Some(p.clone());
+    }
+    s
 }
 
 /// Parses the command line and runs every scenario and robot it names through `runner`; `robots`
@@ -208,7 +223,11 @@ pub fn run(args: &Args, robots: &[&str], runner: Runner<'_>) -> Result<bool, Err
         let stem = f
             .file_stem()
             .map_or_else(|| "scenario".into(), |s| s.to_string_lossy().into_owned());
-        report(Scenario::load(f).and_then(|s| run_one(&s, f, &stem, args, &out, runner)));
+        report(
+            Scenario::load(f)
+                .map(|s| with_nominal(s, args))
+                .and_then(|s| run_one(&s, f, &stem, args, &out, runner)),
+        );
     }
     for name in &args.robots {
         if !robots.contains(&name.as_str()) {
@@ -224,7 +243,9 @@ pub fn run(args: &Args, robots: &[&str], runner: Runner<'_>) -> Result<bool, Err
         }
         let path = PathBuf::from(format!("<default scenario of {name}>"));
         report(
-            Scenario::default_for(name).and_then(|s| run_one(&s, &path, name, args, &out, runner)),
+            Scenario::default_for(name)
+                .map(|s| with_nominal(s, args))
+                .and_then(|s| run_one(&s, &path, name, args, &out, runner)),
         );
     }
     println!("{}", output::table_header());
@@ -258,6 +279,18 @@ macro_rules! sim_run {
                 { $m::NC },
                 { $m::NA },
             >($s, &nominal, &plant, &payload, $variants, $progress)
+            .map(|mut runs| {
+                // The plant's true parameters, for the identification log's side file.
+                let p = *plant.params();
+                let named: Vec<(String, f64)> = $m::Params::<f64>::NAMES
+                    .iter()
+                    .filter_map(|n| p.get(n).map(|v| (n.to_string(), v)))
+                    .collect();
+                for r in &mut runs {
+                    r.plant_params = named.clone();
+                }
+                runs
+            })
         })
     };
 }

@@ -50,6 +50,26 @@ pub enum Error {
         /// What happened, with the firmware's own messages.
         problem: String,
     },
+    /// A log (CSV) is invalid at a line and column (both from 1).
+    #[error("{path}:{line}:{column}: {problem}")]
+    Log {
+        /// The log file.
+        path: PathBuf,
+        /// Line, from 1 (the header is line 1).
+        line: usize,
+        /// Column (field), from 1.
+        column: usize,
+        /// What is wrong.
+        problem: String,
+    },
+    /// An identification could not be carried out on a log.
+    #[error("{path}: identification: {problem}")]
+    Identify {
+        /// The log file.
+        path: PathBuf,
+        /// What went wrong.
+        problem: String,
+    },
     /// A plot could not be drawn.
     #[error("{path}: cannot draw plot: {reason}")]
     Plot {

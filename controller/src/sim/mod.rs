@@ -16,6 +16,7 @@ pub mod fault_metrics;
 pub mod faults;
 pub mod friction;
 pub mod hardware;
+pub mod identify;
 pub mod injector;
 pub mod plant;
 

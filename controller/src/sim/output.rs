@@ -6,7 +6,8 @@
 use super::error::Error;
 use super::fault_metrics::FaultReport;
 use super::metrics::Metrics;
-use super::run::{Row, RunResult};
+use super::run::{IdentRow, Row, RunResult};
+use super::scenario::Scenario;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -70,6 +71,114 @@ pub fn csv(runs: &[RunResult]) -> String {
         }
     }
     out
+}
+
+/// The identification log's header for NQ coordinates and NU inputs (NV = NU): time, the measured
+/// q, the encoder angles, the controller's velocity estimates, the applied torques, then the truth.
+pub fn identification_header(nq: usize, nu: usize) -> String {
+    let mut h = String::from("t");
+    let mut group = |prefix: &str, n: usize| {
+        for i in 0..n {
+            let _ = write!(h, ",{prefix}{i}");
+        }
+    };
+    group("q_meas", nq);
+    h.push_str(",phi_r_meas,phi_l_meas,v_est,omega_est,w_r_est,w_l_est");
+    let mut group = |prefix: &str, n: usize| {
+        for i in 0..n {
+            let _ = write!(h, ",{prefix}{i}");
+        }
+    };
+    group("tau", nu);
+    group("q_true", nq);
+    group("nu_true", nu);
+    group("nudot_true", nu);
+    group("friction_true", nu);
+    h.push('\n');
+    h
+}
+
+/// The identification log of one run ([`IdentRow`] per control step).
+pub fn identification_csv(rows: &[IdentRow]) -> String {
+    let (nq, nu) = rows.first().map_or((0, 0), |r| (r.q.len(), r.tau.len()));
+    let mut out = identification_header(nq, nu);
+    for r in rows {
+        let _ = write!(out, "{}", r.t);
+        let fields =
+            r.q.iter()
+                .chain(&r.wheel_angles)
+                .chain(&r.velocity_estimate)
+                .chain(&r.tau)
+                .chain(&r.q_true)
+                .chain(&r.nu_true)
+                .chain(&r.nudot_true)
+                .chain(&r.friction_true);
+        for x in fields {
+            let _ = write!(out, ",{x}");
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The plant's true parameters as a parameter file (`robot:`, `params:`) that a scenario's
+/// `nominal_params_file` accepts and `identify` reads as the truth.
+pub fn params_yaml(robot: &str, header: &str, params: &[(String, f64)]) -> String {
+    let mut out = String::new();
+    for line in header.lines() {
+        let _ = writeln!(out, "# {line}");
+    }
+    let _ = writeln!(out, "robot: {robot}\nparams:");
+    for (name, value) in params {
+        let _ = writeln!(out, "  {name}: {value:?}");
+    }
+    out
+}
+
+/// Writes, for a scenario with `identification_log: true`, `identification_<run>.csv` per run,
+/// `plant_params.yaml` (the plant's parameters) and, with friction, `plant_friction.yaml` (the law's
+/// coefficients on every joint) into `dir`, each atomically.
+pub fn write_identification(dir: &Path, s: &Scenario, runs: &[RunResult]) -> Result<(), Error> {
+    for run in runs {
+        let name = format!("identification_{}.csv", run.metrics.controller);
+        write_atomic(&dir.join(name), &identification_csv(&run.ident))?;
+    }
+    if let Some(run) = runs.first() {
+        let header = "The simulated plant's true parameters (written by the simulator).";
+        write_atomic(
+            &dir.join("plant_params.yaml"),
+            &params_yaml(&s.robot, header, &run.plant_params),
+        )?;
+    }
+    if let Some(f) = &s.friction {
+        let text = format!(
+            "# The simulated plant's friction law on every joint: (a0 + a1 exp(-a2 |w|)) sgn(w) + viscous w.\n\
+             a0: {:?}\na1: {:?}\na2: {:?}\nviscous: {:?}\n",
+            f.a0, f.a1, f.a2, f.viscous
+        );
+        write_atomic(&dir.join("plant_friction.yaml"), &text)?;
+    }
+    Ok(())
+}
+
+/// Writes `text` to `path` atomically: into a temporary file beside it, then renamed over it, so a
+/// reader never sees a half-written file and a failed write leaves the old one.
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), Error> {
+    let io = |p: &Path, e: std::io::Error| Error::Io {
+        path: p.to_path_buf(),
+        reason: e.to_string(),
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    }
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = std::path::PathBuf::from(tmp);
+    std::fs::write(&tmp, text).map_err(|e| io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        io(path, e)
+    })
 }
 
 /// `metrics.json`: the scenario's name and description and one metrics object per run.

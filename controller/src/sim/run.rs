@@ -60,6 +60,30 @@ pub struct Row {
     pub fault: u8,
 }
 
+/// One control step of the identification log (`identification_log: true`): what a robot's log holds,
+/// then the plant's truth (simulation only).
+#[derive(Clone, Debug, PartialEq)]
+pub struct IdentRow {
+    /// Sensor time t_k, s.
+    pub t: f64,
+    /// Measured q (NQ): the odometry pose (x, y, theta) and the arm position sensors, noise included.
+    pub q: Vec<f64>,
+    /// Wheel angles (right, left) from the encoder counters, rad (quantised, unwrapped).
+    pub wheel_angles: [f64; 2],
+    /// The controller's velocity estimate (v, omega) and wheel rate estimates (right, left).
+    pub velocity_estimate: [f64; 4],
+    /// Joint torques tau (NU) the plant receives during the control period from t_k.
+    pub tau: Vec<f64>,
+    /// The plant's true q (NQ) at t_k.
+    pub q_true: Vec<f64>,
+    /// The plant's true nu (NV) at t_k.
+    pub nu_true: Vec<f64>,
+    /// The plant's mean nudot (NV) over the control period from t_k: (nu(t_k+1) - nu(t_k)) / period.
+    pub nudot_true: Vec<f64>,
+    /// The friction (NU, joint units) the plant applied in the last plant step of that period.
+    pub friction_true: Vec<f64>,
+}
+
 /// The result of one controller variant.
 #[derive(Clone, Debug)]
 pub struct RunResult {
@@ -69,6 +93,11 @@ pub struct RunResult {
     pub rows: Vec<Row>,
     /// The injected faults' metrics and the command checks.
     pub faults: FaultReport,
+    /// The identification log, every control step (empty unless the scenario asks for it).
+    pub ident: Vec<IdentRow>,
+    /// The plant's parameters by name (`Params::NAMES`; empty for a numeric model), set by
+    /// `sim_run!`.
+    pub plant_params: Vec<(String, f64)>,
 }
 
 /// A plant model carrying the given payloads (parameter name, added mass), or None when the robot has
@@ -444,6 +473,14 @@ where
     let mut last_reference = [0.0; 3];
     let mut weights = 0.0;
     let lim = cfg.limits;
+    let mut ident = Vec::with_capacity(if s.identification_log {
+        steps as usize
+    } else {
+        0
+    });
+    // Encoder counters unwrapped across the i32 wrap, as a logger on the robot would.
+    let mut counts: Option<([i32; 2], [i64; 2])> = None;
+    let cpt = sensors.counts_per_turn;
     for k in 0..steps {
         inj.begin_step(k);
         if inj.payload_changed() {
@@ -492,6 +529,14 @@ where
         }
         let mut sample = hw.read();
         inj.corrupt(&mut sample);
+        let wc = sample.wheel_counts;
+        let unwrapped = match counts {
+            None => wc.map(i64::from),
+            Some((prev, acc)) => {
+                core::array::from_fn(|i| acc[i] + i64::from(wc[i].wrapping_sub(prev[i])))
+            }
+        };
+        counts = Some((wc, unwrapped));
         let out = ctrl.step(&sample);
         hw.write(&out.commands);
         let tel = &out.telemetry;
@@ -572,6 +617,29 @@ where
         hw.advance(period)?;
         let tau = hw.applied_torque();
         m_peak(&mut acc.m, &tau);
+        if s.identification_log {
+            let after = hw.plant.state();
+            let tel = &out.telemetry;
+            let mut q: Vec<f64> = tel.pose.to_vec();
+            q.extend(sample.arm_positions);
+            let turn = core::f64::consts::TAU / cpt;
+            ident.push(IdentRow {
+                t: st.time,
+                q,
+                wheel_angles: unwrapped.map(|c| c as f64 * turn),
+                velocity_estimate: [
+                    tel.velocity[0],
+                    tel.velocity[1],
+                    tel.wheel_speed[0],
+                    tel.wheel_speed[1],
+                ],
+                tau: tau.iter().copied().collect(),
+                q_true: st.q.iter().copied().collect(),
+                nu_true: st.nu.iter().copied().collect(),
+                nudot_true: (after.nu - st.nu).iter().map(|d| d / period).collect(),
+                friction_true: hw.plant.friction_output().iter().copied().collect(),
+            });
+        }
         if k % 1000 == 0 {
             progress(name, k as f64 / steps as f64);
         }
@@ -594,6 +662,8 @@ where
         metrics: acc.finish(),
         rows,
         faults: report,
+        ident,
+        plant_params: Vec::new(),
     })
 }
 

@@ -71,6 +71,16 @@ pub struct Scenario {
     /// Injected faults (`{ at, duration, kind, ... }`, [`super::faults`]); absent means none.
     #[serde(default)]
     pub faults: Vec<FaultSpec>,
+    /// A parameter file (`robot:` and `params:`, as `cargo xtask identify --out` writes it) applied to
+    /// the controller's nominal model only, after `params`; relative paths are from the scenario
+    /// file's folder. Absent: the nominal model keeps the description's values.
+    #[serde(default)]
+    pub nominal_params_file: Option<PathBuf>,
+    /// Write, per run, the identification log `identification_<run>.csv` (every control step:
+    /// measured q, encoder angles, estimated wheel rates, applied torques and the plant's true q, nu,
+    /// nudot) and the plant's true parameters `plant_params.yaml` beside `log.csv`.
+    #[serde(default)]
+    pub identification_log: bool,
 }
 
 /// One entry of `runs`: a bare variant name or a labelled, retuned variant.
@@ -135,6 +145,23 @@ pub struct PlantSpec {
     /// Plant-only parameter overrides, applied after the scales.
     #[serde(default)]
     pub params: BTreeMap<String, f64>,
+    /// A seeded per-link perturbation of the plant, applied after the scales and before `params`.
+    #[serde(default)]
+    pub perturbation: Option<PerturbationSpec>,
+}
+
+/// Per link, the plant's mass, centre-of-mass offsets and inertia tensor (about the centre of mass)
+/// each multiplied by 1 + fraction or 1 - fraction, the sign drawn from a seeded stream: three draws
+/// per link in the declaration order of the model's parameters. One factor for the whole tensor keeps
+/// it positive definite and within the triangle inequality.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PerturbationSpec {
+    /// Relative change of every perturbed quantity, in [0, 1).
+    pub fraction: f64,
+    /// Seed of the sign stream.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
 }
 
 /// Initial pose: axle midpoint (x, y) in m, heading in degrees, arm joint positions.
@@ -378,6 +405,7 @@ impl Default for PlantSpec {
             mass_scale: 1.0,
             inertia_scale: 1.0,
             params: BTreeMap::new(),
+            perturbation: None,
         }
     }
 }
@@ -582,6 +610,14 @@ impl Scenario {
         }
         positive("plant.mass_scale", self.plant.mass_scale)?;
         positive("plant.inertia_scale", self.plant.inertia_scale)?;
+        if let Some(p) = &self.plant.perturbation {
+            if !(p.fraction.is_finite() && (0.0..1.0).contains(&p.fraction)) {
+                return Err(bad(
+                    "plant.perturbation.fraction",
+                    format!("must be in [0, 1), got {}", p.fraction),
+                ));
+            }
+        }
         if let Some(f) = &self.friction {
             for (k, v) in [
                 ("a0", f.a0),
