@@ -1,14 +1,15 @@
 # Identification of the paper's robot: an excitation run whose log `cargo xtask identify` fits.
 #
 # The plant differs from the description by +-30 % per link (mass, centre of mass and inertia
-# tensor each scaled by 1.3 or 0.7, signs from a seeded stream), has the paper's friction law with a
-# viscous term on every joint, the paper's motors and 600-pulse encoders behind the 10:1 gear, and
-# arm position noise. The computed-torque controller with the description's (wrong) parameters
+# tensor each scaled by 1.3 or 0.7, signs from a seeded stream); the wheel encoders resolve the
+# paper's 600 pulses x 4 behind the 10:1 gear (24 000 counts per wheel turn) and the arm position
+# sensors have 0.2 mrad of noise; the actuators are ideal torque sources (the paper's motors
+# saturate on this reference). Without friction (`identify_excitation_friction` has it). The computed-torque controller with the description's (wrong) parameters
 # tracks a reference that excites every base parameter: the vehicle's speed and turn rate and each
 # arm joint a sinusoid of its own frequency (incommensurate, so the joints' phases never repeat and
 # the arm sweeps its configurations), inside the URDF's limits and the motors' torque. The last
 # quarter of the log is the validation trajectory (`identify --validation-fraction`, default 0.25).
-description: "Identification: excitation of the paper's robot, plant +-30 % per link, friction, noise"
+description: "Identification: excitation of the paper's robot, plant +-30 % per link, noise"
 robot: paper
 runs: [computed_torque]
 identification_log: true
@@ -18,9 +19,8 @@ controller_rate: 1000.0
 log_rate: 20.0
 seed: 18
 start: { x: 0.0, y: 0.0, theta_deg: 0.0, arm: [1.5, 1.0] }
-sensors: { encoder_ppr: 600, quadrature: 4, arm_noise_std: 0.0002 }
-motor: { kind: paper, gear_ratio: 10.0 }
-friction: { a0: 0.2, a1: 0.02, a2: 0.01, viscous: 0.01 }
+sensors: { encoder_ppr: 6000, quadrature: 4, arm_noise_std: 0.0002 }
+motor: { kind: ideal }
 plant:
   perturbation: { fraction: 0.3, seed: 18 }
 reference:

@@ -53,9 +53,49 @@ struct Args {
     /// The last fraction of the log kept for validation.
     #[arg(long, default_value_t = Options::default().validation_fraction)]
     validation_fraction: f64,
-    /// A parameter file for the nominal model (the fit's starting point; default: the description).
+    /// A parameter file for the nominal model, the fit's starting point (default: `nominal_params.yaml`
+    /// beside the log when there is one, else the description).
     #[arg(long)]
     nominal: Option<PathBuf>,
+    /// Fit with the regressor found numerically from the dynamics alone, even when the robot's
+    /// module has a generated one (a cross-check).
+    #[arg(long)]
+    numeric_regressor: bool,
+}
+
+/// Evaluates `$body` with `$m` naming the module of robot `$name` when that module has a generated
+/// regressor (every robot generated with `parameters: symbolic`; list a new one here), else
+/// `$otherwise`.
+macro_rules! with_generated_regressor {
+    ($name:expr, $m:ident => $body:expr, _ => $otherwise:expr) => {
+        match $name {
+            "paper" => {
+                use model::paper as $m;
+                $body
+            }
+            "offset_base" => {
+                use model::offset_base as $m;
+                $body
+            }
+            _ => $otherwise,
+        }
+    };
+}
+
+/// The description's parameters by name, with a nominal file's on top.
+fn nominal_map(
+    names: &[&str],
+    get: &dyn Fn(&str) -> Option<f64>,
+    file: Option<&NominalParamsFile>,
+) -> BTreeMap<String, f64> {
+    let mut nominal: BTreeMap<String, f64> = names
+        .iter()
+        .filter_map(|n| get(n).map(|v| (n.to_string(), v)))
+        .collect();
+    if let Some(f) = file {
+        nominal.extend(f.params.clone());
+    }
+    nominal
 }
 
 fn run(args: &Args) -> Result<Report, Error> {
@@ -68,10 +108,18 @@ fn run(args: &Args) -> Result<Report, Error> {
         friction: args.friction || truth.as_ref().is_some_and(|t| t.friction.is_some()),
         ..Options::default()
     };
+    // The fit starts from --nominal, else the simulator's record of the controller's nominal model
+    // beside the log, else the description.
+    let beside = args
+        .log
+        .parent()
+        .map(|d| d.join("nominal_params.yaml"))
+        .filter(|p| p.is_file());
     let nominal_file = args
         .nominal
-        .as_ref()
-        .map(|p| NominalParamsFile::load(p))
+        .clone()
+        .or(beside)
+        .map(|p| NominalParamsFile::load(&p))
         .transpose()?;
     let unknown = || Error::Identify {
         path: args.log.clone(),
@@ -81,6 +129,21 @@ fn run(args: &Args) -> Result<Report, Error> {
             model::ROBOTS.join(", ")
         ),
     };
+    if !args.numeric_regressor {
+        let generated = with_generated_regressor!(args.robot.as_str(), m => {
+            let base = m::Params::<f64>::default();
+            let nominal = nominal_map(&m::Params::<f64>::NAMES, &|n| base.get(n), nominal_file.as_ref());
+            let robot = controller::identification_model!(m, &args.robot, nominal);
+            let log = IdentLog::load(&args.log, m::NQ, m::NU)?;
+            let model = m::Model::new(base);
+            Some(identify::<_, { m::NQ }, { m::NV }, { m::NU }, { m::NC }>(
+                &model, &robot, &log, truth.as_ref(), &opts,
+            ))
+        }, _ => None);
+        if let Some(r) = generated {
+            return r;
+        }
+    }
     model::dispatch!(args.robot.as_str(), m => {
         let acc = Accessors {
             names: &m::Params::<f64>::NAMES,
@@ -98,14 +161,7 @@ fn run(args: &Args) -> Result<Report, Error> {
             });
         }
         let base = m::Params::<f64>::default();
-        let mut nominal: BTreeMap<String, f64> = acc
-            .names
-            .iter()
-            .filter_map(|n| base.get(n).map(|v| (n.to_string(), v)))
-            .collect();
-        if let Some(f) = &nominal_file {
-            nominal.extend(f.params.clone());
-        }
+        let nominal = nominal_map(acc.names, &|n| base.get(n), nominal_file.as_ref());
         let numeric = NumericModel::<_, _, { m::NQ }, { m::NV }>::new::<{ m::NU }, { m::NC }>(acc, base, 40);
         let robot = numeric.robot_model::<{ m::NU }, { m::NC }>(&args.robot, nominal);
         let log = IdentLog::load(&args.log, m::NQ, m::NU)?;

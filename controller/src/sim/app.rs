@@ -280,14 +280,18 @@ macro_rules! sim_run {
                 { $m::NA },
             >($s, &nominal, &plant, &payload, $variants, $progress)
             .map(|mut runs| {
-                // The plant's true parameters, for the identification log's side file.
-                let p = *plant.params();
-                let named: Vec<(String, f64)> = $m::Params::<f64>::NAMES
-                    .iter()
-                    .filter_map(|n| p.get(n).map(|v| (n.to_string(), v)))
-                    .collect();
+                // The plant's and the controller's parameters, for the identification log's side
+                // files.
+                let named = |p: &$m::Params<f64>| -> Vec<(String, f64)> {
+                    $m::Params::<f64>::NAMES
+                        .iter()
+                        .filter_map(|n| p.get(n).map(|v| (n.to_string(), v)))
+                        .collect()
+                };
+                let (truth, nominal_params) = (named(plant.params()), named(nominal.params()));
                 for r in &mut runs {
-                    r.plant_params = named.clone();
+                    r.plant_params = truth.clone();
+                    r.nominal_params = nominal_params.clone();
                 }
                 runs
             })

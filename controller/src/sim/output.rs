@@ -136,7 +136,8 @@ pub fn params_yaml(robot: &str, header: &str, params: &[(String, f64)]) -> Strin
 }
 
 /// Writes, for a scenario with `identification_log: true`, `identification_<run>.csv` per run,
-/// `plant_params.yaml` (the plant's parameters) and, with friction, `plant_friction.yaml` (the law's
+/// `plant_params.yaml` (the plant's parameters), `nominal_params.yaml` (the controller's) and, with
+/// friction, `plant_friction.yaml` (the law's
 /// coefficients on every joint) into `dir`, each atomically.
 pub fn write_identification(dir: &Path, s: &Scenario, runs: &[RunResult]) -> Result<(), Error> {
     for run in runs {
@@ -148,6 +149,11 @@ pub fn write_identification(dir: &Path, s: &Scenario, runs: &[RunResult]) -> Res
         write_atomic(
             &dir.join("plant_params.yaml"),
             &params_yaml(&s.robot, header, &run.plant_params),
+        )?;
+        let header = "The controller's nominal parameters in this run (written by the simulator).";
+        write_atomic(
+            &dir.join("nominal_params.yaml"),
+            &params_yaml(&s.robot, header, &run.nominal_params),
         )?;
     }
     if let Some(f) = &s.friction {

@@ -98,6 +98,8 @@ pub struct RunResult {
     /// The plant's parameters by name (`Params::NAMES`; empty for a numeric model), set by
     /// `sim_run!`.
     pub plant_params: Vec<(String, f64)>,
+    /// The controller's nominal parameters by name, set by `sim_run!`.
+    pub nominal_params: Vec<(String, f64)>,
 }
 
 /// A plant model carrying the given payloads (parameter name, added mass), or None when the robot has
@@ -664,6 +666,7 @@ where
         faults: report,
         ident,
         plant_params: Vec::new(),
+        nominal_params: Vec::new(),
     })
 }
 

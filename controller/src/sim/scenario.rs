@@ -78,7 +78,8 @@ pub struct Scenario {
     pub nominal_params_file: Option<PathBuf>,
     /// Write, per run, the identification log `identification_<run>.csv` (every control step:
     /// measured q, encoder angles, estimated wheel rates, applied torques and the plant's true q, nu,
-    /// nudot) and the plant's true parameters `plant_params.yaml` beside `log.csv`.
+    /// nudot), the plant's true parameters `plant_params.yaml` and the controller's nominal ones
+    /// `nominal_params.yaml` beside `log.csv`.
     #[serde(default)]
     pub identification_log: bool,
 }

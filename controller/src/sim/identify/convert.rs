@@ -1,9 +1,14 @@
 //! Fitted base parameters back to a robot's parameters, and their physical consistency.
 //!
 //! The base parameters beta = P theta fix only NB combinations of the NTH standard parameters theta.
-//! Of all theta that give the fitted beta, the one closest to the nominal theta_0 (in the Euclidean
-//! norm of theta) is theta = theta_0 + P^+ (beta - P theta_0), P^+ the Moore-Penrose pseudo-inverse
-//! (by SVD); the unidentifiable directions keep their nominal values. `params_from_standard` then
+//! Of all theta that give the fitted beta, the write-back takes the one closest to the nominal
+//! theta_0 in the norm of the change relative to each parameter's nominal size: with
+//! D = diag(d_j), d_j = max(|theta_0,j|, 1e-6 max_k |theta_0,k|), it minimises ||D^-1 (theta -
+//! theta_0)|| subject to P theta = beta, so theta = theta_0 + D (P D)^+ (beta - P theta_0), (P D)^+
+//! the Moore-Penrose pseudo-inverse (by SVD). In the unscaled norm a grouped term with a large
+//! coefficient (400 yy_wheel in the vehicle's forward inertia m + 400 yy_wheel + ...) would take
+//! the whole correction and turn a wheel's inertia negative; scaled, each parameter changes in
+//! proportion to its size. Directions the base parameters do not see keep their nominal values. `params_from_standard` then
 //! turns theta into masses, centres of mass and inertias about the centre of mass. A link is
 //! physically consistent when its mass is positive and its inertia about the centre of mass is
 //! positive definite and satisfies the triangle inequality of its principal moments
@@ -11,7 +16,7 @@
 
 use super::RobotModel;
 use super::report::Consistency;
-use nalgebra::{DVector, Matrix3};
+use nalgebra::{DMatrix, DVector, Matrix3};
 use std::collections::BTreeMap;
 
 /// The named parameters of theta_0 + P^+ (beta - P theta_0), and each link's consistency.
@@ -21,11 +26,15 @@ pub fn write_back<const NQ: usize, const NV: usize>(
     beta: &DVector<f64>,
 ) -> Result<(Vec<(String, f64)>, Vec<Consistency>), String> {
     let p = &robot.base_map;
-    let pinv = p
+    let big = theta_nominal.amax();
+    let d = theta_nominal.map(|t| t.abs().max(1e-6 * big).max(f64::MIN_POSITIVE));
+    let pd = p * DMatrix::from_diagonal(&d);
+    let pinv = pd
         .clone()
-        .pseudo_inverse(1e-12 * p.norm().max(1.0))
+        .pseudo_inverse(1e-12 * pd.norm().max(f64::MIN_POSITIVE))
         .map_err(|e| format!("no pseudo-inverse of the base-parameter map: {e}"))?;
-    let theta = theta_nominal + pinv * (beta - p * theta_nominal);
+    let step = pinv * (beta - p * theta_nominal);
+    let theta = theta_nominal + step.component_mul(&d);
     let params = (robot.params_of)(&theta, &robot.nominal);
     let consistency = consistency(&params);
     Ok((params, consistency))

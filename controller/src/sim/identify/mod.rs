@@ -26,6 +26,7 @@
 pub mod convert;
 pub mod filter;
 pub mod fit;
+pub mod generated;
 pub mod log;
 pub mod numeric;
 pub mod report;
@@ -86,6 +87,8 @@ pub type ParamsFn<'a> =
 pub struct RobotModel<'a, const NQ: usize, const NV: usize> {
     /// Robot module name.
     pub robot: &'a str,
+    /// Where the regressor comes from: `generated` (the module's) or `numeric` ([`numeric`]).
+    pub regressor: &'static str,
     /// Names of the base parameters (NB).
     pub base_names: Vec<String>,
     /// Each base parameter as a linear combination of standard parameters, printed.
@@ -401,6 +404,7 @@ where
         .map(|tr| report::derivative_errors(&s.nu, &s.nudot, tr, &est));
     Ok(Report {
         robot: robot.robot.to_string(),
+        regressor: robot.regressor.to_string(),
         log: log.path.display().to_string(),
         condition_number: fit.condition_number,
         prediction_rms_rel,

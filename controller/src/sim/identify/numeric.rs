@@ -322,6 +322,7 @@ impl<P: Copy + 'static, D, const NQ: usize, const NV: usize> NumericModel<P, D, 
         });
         RobotModel {
             robot,
+            regressor: "numeric",
             base_names,
             base_expressions,
             base_regressor: Box::new(move |q, nu, nd| {

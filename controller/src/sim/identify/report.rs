@@ -81,6 +81,8 @@ pub struct DerivativeErrors {
 pub struct Report {
     /// Robot module.
     pub robot: String,
+    /// `generated` (the module's regressor) or `numeric` (found from the dynamics alone).
+    pub regressor: String,
     /// The log file.
     pub log: String,
     /// s_max / s_min of the weighted observation matrix.
@@ -159,9 +161,10 @@ impl Report {
         let mut o = String::new();
         let _ = writeln!(
             o,
-            "identify {}: {} ({} estimation samples, {} validation samples from t = {:.2} s; \
+            "identify {} ({} regressor): {} ({} estimation samples, {} validation samples from t = {:.2} s; \
              zero-phase 4th-order Butterworth at {} Hz, decimated by {})",
             self.robot,
+            self.regressor,
             self.log,
             self.estimation_samples,
             self.validation_samples,
