@@ -2,13 +2,15 @@
 #
 # The plant differs from the description by +-30 % per link (mass, centre of mass and inertia
 # tensor each scaled by 1.3 or 0.7, signs from a seeded stream); the wheel encoders resolve the
-# paper's 600 pulses x 4 behind the 10:1 gear (24 000 counts per wheel turn) and the arm position
-# sensors have 0.2 mrad of noise; the actuators are ideal torque sources (the paper's motors
-# saturate on this reference). Without friction (`identify_excitation_friction` has it). The computed-torque controller with the description's (wrong) parameters
-# tracks a reference that excites every base parameter: the vehicle's speed and turn rate and each
-# arm joint a sinusoid of its own frequency (incommensurate, so the joints' phases never repeat and
-# the arm sweeps its configurations), inside the URDF's limits and the motors' torque. The last
-# quarter of the log is the validation trajectory (`identify --validation-fraction`, default 0.25).
+# paper's 600 pulses x 4 behind the 10:1 gear (24 000 counts per wheel turn), the arm position
+# sensors have 0.2 mrad of noise, the actuators are ideal torque sources (the paper's motors
+# saturate on this reference), and there is no friction (`identify_excitation_friction` has it).
+# The computed-torque controller with the description's (wrong) parameters tracks a reference that
+# excites every base parameter: the vehicle's speed and turn rate and each arm joint a sinusoid of
+# its own frequency (the controller's reference has one sinusoid per channel; the frequencies are
+# incommensurate, so the joints' phases never repeat and the arm sweeps its configurations), inside
+# the URDF's limits. The last quarter of the log is the validation trajectory (`identify
+# --validation-fraction`, default 0.25).
 description: "Identification: excitation of the paper's robot, plant +-30 % per link, noise"
 robot: paper
 runs: [computed_torque]

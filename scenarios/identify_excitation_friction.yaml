@@ -4,13 +4,14 @@
 # friction; samples with a joint slower than 0.05 rad/s, where it may stick, are left out).
 #
 # The plant differs from the description by +-30 % per link (mass, centre of mass and inertia
-# tensor each scaled by 1.3 or 0.7, signs from a seeded stream), has the paper's friction law with a
-# viscous term on every joint, the paper's motors and 600-pulse encoders behind the 10:1 gear, and
-# arm position noise. The computed-torque controller with the description's (wrong) parameters
-# tracks a reference that excites every base parameter: the vehicle's speed and turn rate and each
-# arm joint a sinusoid of its own frequency (incommensurate, so the joints' phases never repeat and
-# the arm sweeps its configurations), inside the URDF's limits and the motors' torque. The last
-# quarter of the log is the validation trajectory (`identify --validation-fraction`, default 0.25).
+# tensor each scaled by 1.3 or 0.7, signs from a seeded stream); encoders, arm noise and actuators
+# as in `identify_excitation`.
+# The computed-torque controller with the description's (wrong) parameters tracks a reference that
+# excites every base parameter: the vehicle's speed and turn rate and each arm joint a sinusoid of
+# its own frequency (the controller's reference has one sinusoid per channel; the frequencies are
+# incommensurate, so the joints' phases never repeat and the arm sweeps its configurations), inside
+# the URDF's limits. The last quarter of the log is the validation trajectory (`identify
+# --validation-fraction`, default 0.25).
 description: "Identification: excitation of the paper's robot, plant +-30 % per link, friction, noise"
 robot: paper
 runs: [computed_torque]
