@@ -1,8 +1,9 @@
-//! Project automation: `cargo xtask codegen [--check]`, `eval`, `sim`, `bench`, `pil`.
+//! Project automation: `cargo xtask codegen [--check]`, `eval`, `sim`, `identify`, `bench`, `pil`.
 
 mod bench;
 mod codegen;
 mod eval;
+mod identify;
 mod pil;
 mod sim;
 mod workspace;
@@ -27,6 +28,8 @@ enum Command {
     Eval(eval::Args),
     /// Run the paper's scenarios in the simulator, with plots and metrics.
     Sim(sim::Args),
+    /// Fit a robot's base inertial parameters to an identification log.
+    Identify(identify::Args),
     /// Benchmarks: derivation, emission and evaluation costs.
     Bench(bench::Args),
     /// Processor-in-the-loop: the firmware under QEMU against the simulator.
@@ -39,6 +42,7 @@ fn main() -> std::process::ExitCode {
         Command::Codegen(a) => codegen::run(a),
         Command::Eval(a) => eval::run(a),
         Command::Sim(a) => sim::run(a),
+        Command::Identify(a) => identify::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Pil(a) => pil::run(a),
     };
