@@ -155,7 +155,8 @@ impl IdentLog {
                 format!("{} samples: too few to identify anything", log.t.len()),
             ));
         }
-        let dt = log.dt();
+        // Every step must be the first one: the filter and the differences assume a uniform rate.
+        let dt = log.t[1] - log.t[0];
         if !(dt > 0.0) {
             return Err(log_error(
                 path,
@@ -165,13 +166,14 @@ impl IdentLog {
             ));
         }
         for (k, w) in log.t.windows(2).enumerate() {
-            if ((w[1] - w[0]) - dt).abs() > 1e-6 * dt.max(1e-9) + 1e-9 {
+            if ((w[1] - w[0]) - dt).abs() > 1e-6 * dt {
                 return Err(log_error(
                     path,
                     k + 3,
                     t_col + 1,
                     format!(
-                        "time step {} s differs from the log's {dt} s: the filter needs uniform samples",
+                        "time step {} s differs from the log's first step {dt} s: the filter needs \
+                         uniform samples",
                         w[1] - w[0]
                     ),
                 ));

@@ -1,0 +1,210 @@
+//! Identification end to end on a short log: the paper's robot on the `identify_excitation` plant
+//! (+-30 % per link, quantised encoders, arm noise), 20 s instead of 60 s; the fit checked against the
+//! plant's true base parameters, computed here from the plant's parameters by the generated
+//! `standard_parameters` and `base_parameters` (not by the identification). Also: the fitted file is
+//! what a scenario's `nominal_params_file` loads, and bad logs are errors naming line and column.
+#![cfg(feature = "sim")]
+
+use controller::sim::identify::log::{IdentLog, PlantTruth};
+use controller::sim::identify::numeric::{Accessors, NumericModel};
+use controller::sim::identify::{Options, identify};
+use controller::sim::models::NominalParamsFile;
+use controller::sim::output;
+use controller::sim::run;
+use controller::sim::scenario::Scenario;
+use model::paper;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+fn scenario(seconds: f64) -> Scenario {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/identify_excitation.yaml");
+    let mut s = Scenario::load(&p).unwrap_or_else(|e| panic!("{e}"));
+    s.duration = seconds;
+    s
+}
+
+fn named(p: &paper::Params<f64>) -> BTreeMap<String, f64> {
+    paper::Params::<f64>::NAMES
+        .iter()
+        .filter_map(|n| p.get(n).map(|v| (n.to_string(), v)))
+        .collect()
+}
+
+/// The log (through its CSV text, as `identify` reads it) and the plant's and controller's parameters.
+fn simulate(s: &Scenario) -> (IdentLog, paper::Params<f64>, paper::Params<f64>) {
+    let (nominal, plant) =
+        controller::sim_models!(paper, s, Path::new("identify_excitation.yaml")).expect("models");
+    let runs = run::run_scenario::<
+        _,
+        { paper::NQ },
+        { paper::NV },
+        { paper::NU },
+        { paper::NC },
+        { paper::NA },
+    >(s, &nominal, &plant, None, &mut |_, _| {})
+    .expect("run");
+    let csv = output::identification_csv(&runs[0].ident);
+    let log = IdentLog::parse(&csv, Path::new("log.csv"), paper::NQ, paper::NU).expect("log");
+    (log, *plant.params(), *nominal.params())
+}
+
+#[test]
+fn a_short_log_identifies_the_plant() {
+    let s = scenario(20.0);
+    let (log, plant, nominal) = simulate(&s);
+    let truth = PlantTruth {
+        params: NominalParamsFile {
+            robot: "paper".into(),
+            params: named(&plant),
+        },
+        friction: None,
+    };
+    let robot = controller::identification_model!(paper, "paper", named(&nominal));
+    let model = paper::Model::new(nominal);
+    let report = identify::<_, { paper::NQ }, { paper::NV }, { paper::NU }, { paper::NC }>(
+        &model,
+        &robot,
+        &log,
+        Some(&truth),
+        &Options::default(),
+    )
+    .expect("identify");
+    let beta_true = paper::base_parameters(&paper::standard_parameters(&plant));
+    let beta_nominal = paper::base_parameters(&paper::standard_parameters(&nominal));
+    // The parameters the motion must excite: the vehicle's forward and yaw inertia, the arm's
+    // gravity moment and the link inertias about their joints.
+    for name in [
+        "mr_base_link",
+        "zzr_base_link",
+        "zzr_link1",
+        "mz_link2",
+        "yy_link2",
+    ] {
+        let b = report
+            .base_parameters
+            .iter()
+            .find(|b| b.name == name)
+            .unwrap_or_else(|| panic!("no base parameter {name}"));
+        assert!(b.well_conditioned, "{name} poorly conditioned: {b:?}");
+    }
+    let mut checked = 0;
+    for (j, b) in report.base_parameters.iter().enumerate() {
+        assert_eq!(b.truth, Some(beta_true[j]), "{}", b.name);
+        if b.well_conditioned {
+            let err = (b.estimate - beta_true[j]).abs() / beta_true[j].abs();
+            assert!(
+                err < 0.05,
+                "{}: {} vs true {} ({err})",
+                b.name,
+                b.estimate,
+                beta_true[j]
+            );
+            // The plant is not the nominal model: the fit moved towards the truth.
+            let nominal_err = (beta_nominal[j] - beta_true[j]).abs() / beta_true[j].abs();
+            assert!(
+                err < nominal_err,
+                "{}: {err} vs nominal {nominal_err}",
+                b.name
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 5);
+    assert!(
+        report.prediction_rms_rel < 0.02,
+        "validation torque RMS {}",
+        report.prediction_rms_rel
+    );
+    // The fitted file is what a scenario's nominal_params_file loads, and it carries the fit.
+    let dir = std::env::temp_dir().join(format!("wmm_identify_{}", std::process::id()));
+    let file = dir.join("fitted.yaml");
+    output::write_atomic(&file, &report.params_yaml()).expect("write");
+    let mut s2 = scenario(1.0);
+    s2.nominal_params_file = Some(file.clone());
+    let (fitted, _) = controller::sim_models!(paper, &s2, Path::new("x.yaml")).expect("loads");
+    let beta_fit = paper::base_parameters(&paper::standard_parameters(fitted.params()));
+    for (j, b) in report.base_parameters.iter().enumerate() {
+        assert!(
+            (beta_fit[j] - b.estimate).abs() <= 1e-9 * b.estimate.abs().max(1e-6),
+            "{}",
+            b.name
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The regressor found numerically from the dynamics alone spans what the generated one does: both
+/// predict the validation torques alike.
+#[test]
+fn the_numeric_regressor_agrees_with_the_generated_one() {
+    let (log, _, nominal) = simulate(&scenario(12.0));
+    let opts = Options::default();
+    let robot = controller::identification_model!(paper, "paper", named(&nominal));
+    let model = paper::Model::new(nominal);
+    let acc = Accessors {
+        names: &paper::Params::<f64>::NAMES,
+        field: paper::Params::<f64>::get_mut,
+        make: paper::Model::new,
+    };
+    let numeric = NumericModel::<_, _, { paper::NQ }, { paper::NV }>::new::<
+        { paper::NU },
+        { paper::NC },
+    >(acc, nominal, 40);
+    assert_eq!(numeric.independent.len(), paper::NB);
+    let nrobot = numeric.robot_model::<{ paper::NU }, { paper::NC }>("paper", named(&nominal));
+    let run = |r| {
+        identify::<_, { paper::NQ }, { paper::NV }, { paper::NU }, { paper::NC }>(
+            &model, r, &log, None, &opts,
+        )
+        .expect("identify")
+    };
+    let (g, n) = (run(&robot), run(&nrobot));
+    assert!((g.prediction_rms_rel - n.prediction_rms_rel).abs() < 1e-6 * g.prediction_rms_rel);
+    assert!(
+        g.base_parameters
+            .iter()
+            .all(|b| b.truth.is_none() && b.rel_error.is_none())
+    );
+}
+
+#[test]
+fn bad_logs_name_line_column_and_problem() {
+    let header = output::identification_header(paper::NQ, paper::NU);
+    let fields = header.trim_end().split(',').count();
+    let row = |t: f64| {
+        let mut v = vec![format!("{t}")];
+        v.extend((1..fields).map(|_| "0".to_string()));
+        v.join(",")
+    };
+    let good = format!("{header}{}\n{}\n{}\n", row(0.0), row(0.001), row(0.002));
+    assert!(IdentLog::parse(&good, Path::new("a.csv"), paper::NQ, paper::NU).is_ok());
+    let cases = [
+        (
+            good.replacen("q_meas2", "q_measX", 1),
+            "a.csv:1:",
+            "no column 'q_meas2'",
+        ),
+        (
+            good.replace("\n0.001,0,", "\n0.001,zero,"),
+            "a.csv:3:2:",
+            "'zero' is not a finite number",
+        ),
+        (
+            format!("{header}{}\n{}\n{}\n", row(0.0), row(0.001), row(0.005)),
+            "a.csv:4:1:",
+            "time step",
+        ),
+        (
+            format!("{header}{}\n0.001,1\n", row(0.0)),
+            "a.csv:3:",
+            "2 fields",
+        ),
+        (String::new(), "a.csv:1:1:", "empty"),
+    ];
+    for (text, at, problem) in cases {
+        let e = IdentLog::parse(&text, Path::new("a.csv"), paper::NQ, paper::NU)
+            .expect_err("bad log")
+            .to_string();
+        assert!(e.starts_with(at) && e.contains(problem), "{e}");
+    }
+}
