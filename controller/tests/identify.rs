@@ -69,8 +69,8 @@ fn a_short_log_identifies_the_plant() {
         &Options::default(),
     )
     .expect("identify");
-    let beta_true = paper::base_parameters(&paper::standard_parameters(&plant));
-    let beta_nominal = paper::base_parameters(&paper::standard_parameters(&nominal));
+    let beta_true = paper::base_parameters(&plant, &paper::standard_parameters(&plant));
+    let beta_nominal = paper::base_parameters(&nominal, &paper::standard_parameters(&nominal));
     // The parameters the motion must excite: the vehicle's forward and yaw inertia, the arm's
     // gravity moment and the link inertias about their joints.
     for name in [
@@ -122,7 +122,10 @@ fn a_short_log_identifies_the_plant() {
     let mut s2 = scenario(1.0);
     s2.nominal_params_file = Some(file.clone());
     let (fitted, _) = controller::sim_models!(paper, &s2, Path::new("x.yaml")).expect("loads");
-    let beta_fit = paper::base_parameters(&paper::standard_parameters(fitted.params()));
+    let beta_fit = paper::base_parameters(
+        fitted.params(),
+        &paper::standard_parameters(fitted.params()),
+    );
     for (j, b) in report.base_parameters.iter().enumerate() {
         assert!(
             (beta_fit[j] - b.estimate).abs() <= 1e-9 * b.estimate.abs().max(1e-6),

@@ -177,7 +177,9 @@ fn structure(
 /// scaled to unit norm and unscaled.
 fn grouping(w: &DMatrix<f64>, base: &[usize], dependent: &[usize]) -> Result<DMatrix<f64>, String> {
     let norms: Vec<f64> = (0..w.ncols()).map(|j| w.column(j).norm()).collect();
-    let wb = DMatrix::from_fn(w.nrows(), base.len(), |i, k| w[(i, base[k])] / norms[base[k]]);
+    let wb = DMatrix::from_fn(w.nrows(), base.len(), |i, k| {
+        w[(i, base[k])] / norms[base[k]]
+    });
     let wd = DMatrix::from_fn(w.nrows(), dependent.len(), |i, k| w[(i, dependent[k])]);
     let k = wb.svd(true, true).solve(&wd, 1e-12)?;
     Ok(DMatrix::from_fn(base.len(), dependent.len(), |b, j| {
@@ -208,7 +210,11 @@ fn fit_radius(radii: &[f64], values: &[f64]) -> Option<Vec<(i32, f64)>> {
         let Ok(c) = v.clone().svd(true, true).solve(&rhs, 1e-14) else {
             continue;
         };
-        let terms: Vec<(i32, f64)> = ks.iter().zip(c.iter()).map(|(&k, &c)| (k, snap(c))).collect();
+        let terms: Vec<(i32, f64)> = ks
+            .iter()
+            .zip(c.iter())
+            .map(|(&k, &c)| (k, snap(c)))
+            .collect();
         let fits = radii.iter().zip(values).all(|(&r, &y)| {
             let p: f64 = terms.iter().map(|&(k, c)| c * r.powi(k)).sum();
             (p - y).abs() <= 1e-10 * scale
@@ -239,11 +245,18 @@ pub fn base_parameters(a: &Arena, d: &Derived, r: &Regressor) -> Result<BasePara
     let norms: Vec<f64> = (0..nth).map(|j| w.column(j).norm()).collect();
     let max_norm = norms.iter().copied().fold(0.0, f64::max);
     if max_norm == 0.0 || !max_norm.is_finite() {
-        return Err(fail("regressor", "the stacked regressor is zero or not finite".into()));
+        return Err(fail(
+            "regressor",
+            "the stacked regressor is zero or not finite".into(),
+        ));
     }
     let (base, zero, dependent) = structure(a, r, &w, &norms);
     let mut sv = DMatrix::from_fn(w.nrows(), nth, |i, j| {
-        if norms[j] > 0.0 { w[(i, j)] / norms[j] } else { 0.0 }
+        if norms[j] > 0.0 {
+            w[(i, j)] / norms[j]
+        } else {
+            0.0
+        }
     })
     .singular_values()
     .as_slice()
@@ -253,11 +266,17 @@ pub fn base_parameters(a: &Arena, d: &Derived, r: &Regressor) -> Result<BasePara
     if rank != base.len() {
         return Err(fail(
             "base parameters",
-            format!("the stacked regressor has rank {rank} but {} base columns were found", base.len()),
+            format!(
+                "the stacked regressor has rank {rank} but {} base columns were found",
+                base.len()
+            ),
         ));
     }
     // The grouping at several wheel radii (same states), then each coefficient as a function of r.
-    let radius = d.params.iter().find(|p| p.symbol == d.geometry.wheel_radius);
+    let radius = d
+        .params
+        .iter()
+        .find(|p| p.symbol == d.geometry.wheel_radius);
     let r0 = radius.map_or(1.0, |p| p.default);
     let mut ks = Vec::new();
     let radii: Vec<f64> = match radius {
@@ -269,19 +288,31 @@ pub fn base_parameters(a: &Arena, d: &Derived, r: &Regressor) -> Result<BasePara
             Some(p) => stacked(a, d, r, states, seed, Some((p.symbol, rv)))?,
             None => w.clone(),
         };
-        ks.push(grouping(&wr, &base, &dependent).map_err(|e| fail("regressor", format!("grouping solve failed: {e}")))?);
+        ks.push(
+            grouping(&wr, &base, &dependent)
+                .map_err(|e| fail("regressor", format!("grouping solve failed: {e}")))?,
+        );
     }
     let mut groups: Vec<Vec<(usize, Coefficient)>> = vec![Vec::new(); base.len()];
     for (dj, &j) in dependent.iter().enumerate() {
         for (bi, &b) in base.iter().enumerate() {
             let values: Vec<f64> = ks.iter().map(|k| k[(bi, dj)]).collect();
             // Negligible at every radius, relative to the two columns' norms: not grouped.
-            if values.iter().all(|v| (v * norms[b] / norms[j]).abs() <= DEPENDENT_TOL) {
+            if values
+                .iter()
+                .all(|v| (v * norms[b] / norms[j]).abs() <= DEPENDENT_TOL)
+            {
                 continue;
             }
             let coefficient = match fit_radius(&radii, &values) {
-                Some(terms) if radius.is_some() => Coefficient { terms, exact_in_radius: true },
-                _ => Coefficient { terms: vec![(0, snap(values[0]))], exact_in_radius: radius.is_none() },
+                Some(terms) if radius.is_some() => Coefficient {
+                    terms,
+                    exact_in_radius: true,
+                },
+                _ => Coefficient {
+                    terms: vec![(0, snap(values[0]))],
+                    exact_in_radius: radius.is_none(),
+                },
             };
             groups[bi].push((j, coefficient));
         }
@@ -290,7 +321,14 @@ pub fn base_parameters(a: &Arena, d: &Derived, r: &Regressor) -> Result<BasePara
     // grouping as fitted and rounded, column by column.
     let mut worst = 0.0f64;
     for rv in [r0, 1.7 * r0] {
-        let check = stacked(a, d, r, 16.max(nth.div_ceil(nv)), 0xBA5E_0002, radius.map(|p| (p.symbol, rv)))?;
+        let check = stacked(
+            a,
+            d,
+            r,
+            16.max(nth.div_ceil(nv)),
+            0xBA5E_0002,
+            radius.map(|p| (p.symbol, rv)),
+        )?;
         for &j in &dependent {
             let mut res = check.column(j).clone_owned();
             let scale = res.norm();

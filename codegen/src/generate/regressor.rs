@@ -85,7 +85,11 @@ fn term_text(c: &Coefficient, name: &str) -> String {
                 (_, false) => " + ",
             };
             let (before, after) = radius_power(k);
-            format!("{sign}{}{}{after}", coefficient_text(v), before.trim_end().replace('r', " r"))
+            format!(
+                "{sign}{}{}{after}",
+                coefficient_text(v),
+                before.trim_end().replace('r', " r")
+            )
         })
         .collect();
     format!("+ ({inner}) {name}")

@@ -73,6 +73,10 @@ macro_rules! with_generated_regressor {
                 use model::paper as $m;
                 $body
             }
+            "arm7_sym" => {
+                use model::arm7_sym as $m;
+                $body
+            }
             "offset_base" => {
                 use model::offset_base as $m;
                 $body

@@ -4,8 +4,9 @@
 
 /// Builds the [`super::RobotModel`] of the generated module `$m` (an identifier naming it) for robot
 /// name `$robot`, starting from the named parameters `$nominal` (a `BTreeMap<String, f64>`): its
-/// base regressor at the description's kinematic parameters, P (beta = P theta) as
-/// `base_parameters` of each unit vector, and the conversions by name through `Params::get_mut`.
+/// base regressor at the description's kinematic parameters (the wheel radius), P (beta = P theta)
+/// as `base_parameters` of each unit vector at the same radius, and the conversions by name through
+/// `Params::get_mut`. The plant must share the description's kinematic parameters.
 #[macro_export]
 macro_rules! identification_model {
     ($m:ident, $robot:expr, $nominal:expr) => {{
@@ -21,12 +22,13 @@ macro_rules! identification_model {
             }
             Ok(p)
         };
-        let base_map = DMatrix::from_fn($m::NB, $m::NTH, |i, j| {
-            $m::base_parameters(&SVector::<f64, { $m::NTH }>::from_fn(|k, _| {
-                if k == j { 1.0 } else { 0.0 }
-            }))[i]
-        });
         let params = $m::Params::<f64>::default();
+        let base_map = DMatrix::from_fn($m::NB, $m::NTH, |i, j| {
+            $m::base_parameters(
+                &params,
+                &SVector::<f64, { $m::NTH }>::from_fn(|k, _| if k == j { 1.0 } else { 0.0 }),
+            )[i]
+        });
         RobotModel::<{ $m::NQ }, { $m::NV }> {
             robot: $robot,
             regressor: "generated",
