@@ -178,11 +178,11 @@ fn main() -> ExitCode {
     let args = Args::parse();
     match run(&args) {
         Ok(report) => {
-            if let Some(out) = &args.out {
-                if let Err(e) = write_atomic(out, &report.params_yaml()) {
-                    eprintln!("error: {e}");
-                    return ExitCode::FAILURE;
-                }
+            if let Some(out) = &args.out
+                && let Err(e) = write_atomic(out, &report.params_yaml())
+            {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
             }
             if args.json {
                 print!("{}", report.json());

@@ -611,13 +611,13 @@ impl Scenario {
         }
         positive("plant.mass_scale", self.plant.mass_scale)?;
         positive("plant.inertia_scale", self.plant.inertia_scale)?;
-        if let Some(p) = &self.plant.perturbation {
-            if !(p.fraction.is_finite() && (0.0..1.0).contains(&p.fraction)) {
-                return Err(bad(
-                    "plant.perturbation.fraction",
-                    format!("must be in [0, 1), got {}", p.fraction),
-                ));
-            }
+        if let Some(p) = &self.plant.perturbation
+            && !(p.fraction.is_finite() && (0.0..1.0).contains(&p.fraction))
+        {
+            return Err(bad(
+                "plant.perturbation.fraction",
+                format!("must be in [0, 1), got {}", p.fraction),
+            ));
         }
         if let Some(f) = &self.friction {
             for (k, v) in [

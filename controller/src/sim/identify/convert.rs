@@ -19,12 +19,15 @@ use super::report::Consistency;
 use nalgebra::{DMatrix, DVector, Matrix3};
 use std::collections::BTreeMap;
 
+/// The written-back parameters by name and each link's consistency.
+pub type WrittenBack = (Vec<(String, f64)>, Vec<Consistency>);
+
 /// The named parameters of theta_0 + P^+ (beta - P theta_0), and each link's consistency.
 pub fn write_back<const NQ: usize, const NV: usize>(
     robot: &RobotModel<'_, NQ, NV>,
     theta_nominal: &DVector<f64>,
     beta: &DVector<f64>,
-) -> Result<(Vec<(String, f64)>, Vec<Consistency>), String> {
+) -> Result<WrittenBack, String> {
     let p = &robot.base_map;
     let big = theta_nominal.amax();
     let d = theta_nominal.map(|t| t.abs().max(1e-6 * big).max(f64::MIN_POSITIVE));

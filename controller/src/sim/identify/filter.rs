@@ -117,7 +117,10 @@ mod tests {
         let f = ZeroPhaseLowPass::new(5.0, rate).expect("filter");
         let t: Vec<f64> = (0..20_000).map(|k| k as f64 / rate).collect();
         let slow: Vec<f64> = t.iter().map(|t| (2.0 * t).sin()).collect();
-        let fast: Vec<f64> = t.iter().map(|t| (2.0 * 3.14159 * 60.0 * t).sin()).collect();
+        let fast: Vec<f64> = t
+            .iter()
+            .map(|t| (core::f64::consts::TAU * 60.0 * t).sin())
+            .collect();
         let ys = f.apply(&slow);
         let yf = f.apply(&fast);
         // 0.32 Hz against a 5 Hz cut-off: |H|^2 = 1 / (1 + (f/fc)^8) = 1 - 3e-10, and no phase.

@@ -51,11 +51,11 @@ pub enum FitError {
     Numerical,
 }
 
+/// x, the singular values and V of a solve.
+type Solved = (DVector<f64>, DVector<f64>, DMatrix<f64>);
+
 /// Solves min ||y - W x|| by the SVD; returns x, the SVD's singular values and V.
-fn svd_solve(
-    w: &DMatrix<f64>,
-    y: &DVector<f64>,
-) -> Result<(DVector<f64>, DVector<f64>, DMatrix<f64>), FitError> {
+fn svd_solve(w: &DMatrix<f64>, y: &DVector<f64>) -> Result<Solved, FitError> {
     let svd = w
         .clone()
         .try_svd(true, true, f64::EPSILON, 200)
@@ -67,7 +67,7 @@ fn svd_solve(
     let smax = s.max();
     let smin = s.min();
     let v = vt.transpose();
-    if !(smin > smax * 1e-13) || !smax.is_finite() {
+    if smin.is_nan() || smin <= smax * 1e-13 || !smax.is_finite() {
         // The right singular vector of the smallest singular value names the unexcited direction.
         let k = s.imin();
         let col = v.column(k);

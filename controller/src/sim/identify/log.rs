@@ -157,7 +157,7 @@ impl IdentLog {
         }
         // Every step must be the first one: the filter and the differences assume a uniform rate.
         let dt = log.t[1] - log.t[0];
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             return Err(log_error(
                 path,
                 3,

@@ -266,7 +266,7 @@ where
     let split = t1 - opts.validation_fraction * (t1 - t0);
     let keep = |k: usize| {
         let t = log.t[k];
-        k % opts.decimate.max(1) == 0
+        k.is_multiple_of(opts.decimate.max(1))
             && t >= t0 + opts.trim
             && t <= t1 - opts.trim
             && (!opts.friction || s.w[k].iter().all(|w| w.abs() >= opts.stick_rate))
@@ -304,7 +304,7 @@ where
                 let i = (j - nb) / 2;
                 format!(
                     "{} friction of input {i}",
-                    if (j - nb) % 2 == 0 {
+                    if (j - nb).is_multiple_of(2) {
                         "Coulomb"
                     } else {
                         "viscous"
