@@ -195,9 +195,13 @@ mod tests {
         for (x, t) in fit.x.iter().zip([1.0, -2.0, 0.5]) {
             assert!((x - t).abs() < 1e-3, "{x} vs {t}");
         }
-        // Uniform noise of width a has standard deviation a / sqrt(12).
-        assert!((fit.equation_sigma[0] / (1e-3 / 12f64.sqrt()) - 1.0).abs() < 0.1);
+        // Uniform noise of width a has standard deviation a / sqrt(12). The first, unweighted solve
+        // spreads the noisy equation's error into the quiet one's residual, so only the noisy one's
+        // level is the noise's, and the quiet one comes out well below it.
         assert!((fit.equation_sigma[1] / (1e-1 / 12f64.sqrt()) - 1.0).abs() < 0.1);
+        assert!(fit.equation_sigma[0] < 0.1 * fit.equation_sigma[1]);
+        // Weighted, the quiet equation pins the solution: its residual is its noise.
+        assert!((fit.residual_rms[0] / (1e-3 / 12f64.sqrt()) - 1.0).abs() < 0.1);
         assert!(fit.std.iter().all(|s| *s > 0.0 && *s < 1e-3));
     }
 
