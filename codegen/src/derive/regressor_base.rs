@@ -9,9 +9,7 @@
 //! kept so far is below [`DEPENDENT_TOL`] of its norm is dependent; every other column is kept.
 //! The kept columns are the base columns W_b (full column rank), the dependent ones W_d, and the
 //! grouping coefficients K solve W_b K = W_d (least squares by SVD, exact at the solution because
-//! the dependence is exact), so that
-//!
-//!     Y theta = Y_b (theta_b + K theta_d) = Y_b beta.
+//! the dependence is exact), so that Y theta = Y_b (theta_b + K theta_d) = Y_b beta.
 //!
 //! K depends only on kinematic constants: the joint geometry (numbers in the model) and the wheel
 //! radius r, a parameter. To state it for every r, K is computed at the same states at six radii
@@ -47,10 +45,10 @@ const CHECK_TOL: f64 = 1e-10;
 
 /// Wheel radii, as multiples of the description's, at which the grouping is computed to find
 /// how each coefficient depends on the radius; the last one only checks the fit.
-const RADII: [f64; 6] = [1.0, 0.5, 0.7, 1.4, 2.0, 2.9];
+pub const RADII: [f64; 6] = [1.0, 0.5, 0.7, 1.4, 2.0, 2.9];
 /// Powers of the wheel radius a coefficient may contain (the rolling map is v / r and the
 /// velocities enter the energy quadratically).
-const POWERS: [i32; 5] = [0, -1, -2, 1, 2];
+pub const POWERS: [i32; 5] = [0, -1, -2, 1, 2];
 
 /// A grouping coefficient as a Laurent polynomial in the wheel radius: sum of c r^k over
 /// `terms` = (k, c).
@@ -143,18 +141,18 @@ fn structure(
     w: &DMatrix<f64>,
     norms: &[f64],
 ) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
-    let (nv, nth) = (r.y.rows, r.y.cols);
+    let nv = r.y.rows;
     let max_norm = norms.iter().copied().fold(0.0, f64::max);
     let (mut base, mut zero, mut dependent) = (Vec::new(), Vec::new(), Vec::new());
     let mut basis: Vec<DVector<f64>> = Vec::new();
-    for j in 0..nth {
+    for (j, &norm) in norms.iter().enumerate() {
         // Symbolically zero columns are zero without a tolerance.
         let symbolic_zero = (0..nv).all(|i| a.as_num(r.y.get(i, j)) == Some(0.0));
-        if symbolic_zero || norms[j] <= ZERO_TOL * max_norm {
+        if symbolic_zero || norm <= ZERO_TOL * max_norm {
             zero.push(j);
             continue;
         }
-        let mut u = w.column(j) / norms[j];
+        let mut u = w.column(j) / norm;
         // Modified Gram-Schmidt, twice, for an orthogonal residual to rounding.
         for _ in 0..2 {
             for b in &basis {
