@@ -211,3 +211,82 @@ fn bad_logs_name_line_column_and_problem() {
         assert!(e.starts_with(at) && e.contains(problem), "{e}");
     }
 }
+
+/// The perturbation scales each link's mass, centre of mass and inertia tensor by exactly 1.3 or 0.7
+/// (one factor for the whole tensor), leaves the kinematic parameters alone, and repeats with its seed.
+#[test]
+fn the_perturbation_is_per_link_and_seeded() {
+    let s = scenario(1.0);
+    let (nominal, plant) = controller::sim_models!(paper, &s, Path::new("x.yaml")).expect("models");
+    let (n, p) = (named(nominal.params()), named(plant.params()));
+    assert_eq!(n["r"], p["r"]);
+    let mut seen = std::collections::BTreeSet::new();
+    for link in ["base_link", "wheel_r", "wheel_l", "link1", "link2"] {
+        let ratio = |k: &str| p[&format!("{k}_{link}")] / n[&format!("{k}_{link}")];
+        let m = ratio("m");
+        assert!(
+            (m - 1.3).abs() < 1e-12 || (m - 0.7).abs() < 1e-12,
+            "{link}: {m}"
+        );
+        seen.insert((m * 10.0).round() as i64);
+        let i = ratio("izz");
+        for k in ["ixx", "iyy"] {
+            assert!((ratio(k) - i).abs() < 1e-12, "{link} {k}");
+        }
+        assert!((i - 1.3).abs() < 1e-12 || (i - 0.7).abs() < 1e-12);
+    }
+    assert_eq!(seen.len(), 2, "both signs occur");
+    let (_, again) = controller::sim_models!(paper, &s, Path::new("x.yaml")).expect("models");
+    assert_eq!(again.params(), plant.params());
+}
+
+#[test]
+fn bad_perturbations_and_parameter_files_name_file_key_and_problem() {
+    let e = Scenario::parse(
+        "plant: { perturbation: { fraction: 1.5 } }",
+        Path::new("bad.yaml"),
+    )
+    .expect_err("fraction")
+    .to_string();
+    assert!(
+        e.contains("bad.yaml: plant.perturbation.fraction: must be in [0, 1)"),
+        "{e}"
+    );
+    let dir = std::env::temp_dir().join(format!("wmm_identify_files_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let cases = [
+        (
+            "other.yaml",
+            "robot: arm7_sym\nparams: {}\n",
+            "robot: the parameters are of robot 'arm7_sym'",
+        ),
+        (
+            "unknown.yaml",
+            "robot: paper\nparams: { m_bogus: 1.0 }\n",
+            "params.m_bogus: robot 'paper' has no such parameter",
+        ),
+        ("broken.yaml", "robot: paper\nparams: [1, 2\n", "yaml:"),
+    ];
+    for (name, text, problem) in cases {
+        let f = dir.join(name);
+        std::fs::write(&f, text).expect("write");
+        let mut s = scenario(1.0);
+        s.nominal_params_file = Some(f.clone());
+        let e = controller::sim_models!(paper, &s, Path::new("x.yaml"))
+            .map(|_| ())
+            .expect_err("bad file")
+            .to_string();
+        assert!(
+            e.starts_with(&f.display().to_string()) && e.contains(problem),
+            "{e}"
+        );
+    }
+    let mut s = scenario(1.0);
+    s.nominal_params_file = Some("missing.yaml".into());
+    let e = controller::sim_models!(paper, &s, Path::new("scenarios/x.yaml"))
+        .map(|_| ())
+        .expect_err("missing")
+        .to_string();
+    assert!(e.starts_with("scenarios/missing.yaml: "), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
