@@ -3,7 +3,7 @@
 //! Each case is timed twice: by this thread's CPU time (group `cpu`) and by the wall clock (group `wall`).
 
 use controller::nn::{NnConfig, Rvfl, fast_tanh};
-use controller::{Config, Controller, Mode, Sensors};
+use controller::{Config, Mode, Sensors};
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 use model::paper::Model;
@@ -11,15 +11,7 @@ use nalgebra::RealField;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-type Paper<T> = Controller<
-    T,
-    Model<T>,
-    { model::paper::NQ },
-    { model::paper::NV },
-    { model::paper::NU },
-    { model::paper::NC },
-    { model::paper::NA },
->;
+type Paper<T> = controller::controller_type!(T, model::paper);
 
 /// A sane sample k of a slowly moving synthetic robot, so that the control law runs on every call.
 fn sample<T: RealField + Copy>(k: u64) -> Sensors<T, 2> {
@@ -130,7 +122,7 @@ fn steps(c: &mut Criterion) {
         g.finish();
     }
     // One network alone (18 inputs, 18 hidden units, 2 outputs): forward pass plus tuning step.
-    let mut net = Rvfl::<f64, 2>::new(&NnConfig::paper_vehicle(), 18);
+    let mut net = Rvfl::<f64, 2, 18, 18>::new(&NnConfig::paper_vehicle(), 18);
     let x: [f64; 32] = std::array::from_fn(|i| (i as f64 * 0.37).sin());
     let mut g = c.benchmark_group("parts");
     g.bench_function("rvfl_18_18_2_forward_update_f64_wall", |b| {

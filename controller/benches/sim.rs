@@ -52,6 +52,8 @@ fn bench(c: &mut Criterion) {
                 { paper::NU },
                 { paper::NC },
                 { paper::NA },
+                { controller::nn::input_capacity(paper::NA) },
+                { controller::nn::hidden_units(paper::NA) },
             >(s, &nominal, &plant, Some(&variants), &mut |_, _| {})
             .unwrap_or_else(|e| panic!("{e}"))
         };

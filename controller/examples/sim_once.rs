@@ -39,6 +39,8 @@ fn main() {
         { paper::NU },
         { paper::NC },
         { paper::NA },
+        { controller::nn::input_capacity(paper::NA) },
+        { controller::nn::hidden_units(paper::NA) },
     >(&s, &nominal, &plant, Some(&variants), &mut |_, _| {});
     let wall = t0.elapsed().as_secs_f64();
     match r {

@@ -332,8 +332,9 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
     ///   below half the joint's velocity limit;
     /// - k5_j = 10 and lambda_j = 5 as in the paper;
     ///
-    /// and networks of the paper's input signals (10 + 4 NA and 8 + 5 NA inputs) with
-    /// L = clamp(18 + 6 (NA - 2), 18, 48) hidden units (48 from 7 arm joints on: the vehicle network has
+    /// and networks of the paper's input signals (10 + 4 NA and 8 + 5 NA inputs, at most
+    /// [`crate::nn::input_capacity`]`(NA)`) with L = [`crate::nn::hidden_units`]`(NA)` =
+    /// clamp(18 + 6 (NA - 2), 18, 48) hidden units (48 from 7 arm joints on: the vehicle network has
     /// to represent the arm's reaction on the base as well as the friction), and the gravity feedforward on.
     pub fn for_arm(joints: &[model::ArmJoint; NA]) -> Self {
         let mut c = Self::paper();
@@ -368,7 +369,7 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 r.amp = lit(amp);
             }
         }
-        let hidden = (18 + 6 * NA.saturating_sub(2)).clamp(18, crate::nn::MAX_HIDDEN);
+        let hidden = crate::nn::hidden_units(NA);
         c.nn_vehicle.hidden = hidden;
         c.nn_arm.hidden = hidden;
         c.gravity_feedforward = true;

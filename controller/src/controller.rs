@@ -3,11 +3,13 @@
 //! kinematic law, velocity and arm errors, networks, model feedforward, torque mapping through Bbar,
 //! actuator limits, learning and the Lyapunov monitor.
 //!
-//! The pieces it calls live in files named after them: [`estimator`] (sample checks, odometry, rate
+//! The pieces it calls live in files named after them: [`build`] (construction and its checks),
+//! [`estimator`] (sample checks, odometry, rate
 //! filters), [`fault_state`] (trip and recovery), [`network_input`] (the networks' input vectors),
 //! [`torque`] (wheel-torque mapping and clamps), [`safe_output`] (the command while a fault is
 //! active), and the telemetry in [`crate::telemetry`].
 
+mod build;
 mod estimator;
 mod fault_state;
 mod network_input;
@@ -18,12 +20,11 @@ use crate::config::{Config, SaturationPolicy};
 use crate::faults::FaultCode;
 use crate::hardware::{Commands, Hardware, Sensors};
 use crate::kinematics::kinematic_law;
+use crate::lit;
 use crate::monitor;
-use crate::nn::{MAX_INPUTS, Rvfl};
-use crate::odometry::WheelGeometry;
+use crate::nn::Rvfl;
 use crate::reference::Reference;
 use crate::telemetry::{StepOutput, Telemetry};
-use crate::{Error, lit};
 use estimator::{Estimator, low_pass};
 use fault_state::FaultState;
 use model::Dynamics;
@@ -31,9 +32,15 @@ use nalgebra::{RealField, SVector};
 use network_input::{SignalValues, smooth_sign};
 use torque::{clamp_abs, head, solve_wheels, stack, wheel_block};
 
-/// The NN-compensated tracking controller for a robot model D with NA arm joints.
+/// The NN-compensated tracking controller for a robot model D with NA arm joints, its two networks
+/// sized for up to NI inputs and NH hidden units each.
 ///
-/// Dimensions: NQ = 3 + NA, NV = NU = 2 + NA (checked by [`Controller::new`]).
+/// Dimensions: NQ = 3 + NA, NV = NU = 2 + NA (checked by [`Controller::new`]). NI and NH are the
+/// networks' storage, fixed at compile time so that the state holds no unused capacity: the paper's
+/// networks for NA arm joints need NI = [`crate::nn::input_capacity`]`(NA)` and NH =
+/// [`crate::nn::hidden_units`]`(NA)` (18 and 18 for the paper's robot), which
+/// [`crate::controller_type!`] names for a generated robot module; a configuration that needs more is
+/// refused by [`Controller::new`]. NH is a multiple of [`crate::nn::LANES`].
 #[derive(Clone, Debug)]
 pub struct Controller<
     T,
@@ -43,6 +50,8 @@ pub struct Controller<
     const NU: usize,
     const NC: usize,
     const NA: usize,
+    const NI: usize,
+    const NH: usize,
 > {
     model: D,
     cfg: Config<T, NA>,
@@ -51,8 +60,8 @@ pub struct Controller<
     /// Previous e_c and its filtered derivative.
     e_c_prev: Option<[T; 2]>,
     e_c_dot: [T; 2],
-    nn_vehicle: Rvfl<T, 2>,
-    nn_arm: Rvfl<T, NA>,
+    nn_vehicle: Rvfl<T, 2, NI, NH>,
+    nn_arm: Rvfl<T, NA, NI, NH>,
     fault: FaultState,
     /// Last configuration q at which the law ran (for the holding effort).
     hold_q: SVector<T, NQ>,
@@ -70,96 +79,21 @@ pub struct Controller<
     streak: u32,
 }
 
-impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
-    Controller<T, D, NQ, NV, NU, NC, NA>
+impl<
+    T,
+    D,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+    const NC: usize,
+    const NA: usize,
+    const NI: usize,
+    const NH: usize,
+> Controller<T, D, NQ, NV, NU, NC, NA, NI, NH>
 where
     T: RealField + Copy,
     D: Dynamics<T, NQ, NV, NU, NC>,
 {
-    /// Builds a controller after checking the configuration, the dimensions and the structure of the
-    /// model's reduced input matrix Bbar = [[Bbar_v, 0], [0, I]] (wheel block 2 x 2 non-singular, arm
-    /// block the identity) at a few configurations.
-    pub fn new(model: D, config: Config<T, NA>) -> Result<Self, Error> {
-        if NQ != NA + 3 || NV != NA + 2 || NU != NA + 2 {
-            return Err(Error::Dimensions {
-                model: D::NAME,
-                nq: NQ,
-                nv: NV,
-                nu: NU,
-                na: NA,
-            });
-        }
-        config.validate()?;
-        let geometry_ok = [model.wheel_radius(), model.axle_half_length()]
-            .iter()
-            .all(|x| x.is_finite() && *x > T::zero());
-        if !geometry_ok {
-            return Err(Error::InputMatrix {
-                model: D::NAME,
-                problem: "needs a positive wheel radius and axle half length",
-            });
-        }
-        for k in 0..3 {
-            let q = SVector::<T, NQ>::from_fn(|i, _| lit::<T>(0.37 * (k * (i + 1)) as f64));
-            let b = model.reduced_input_matrix(&q);
-            let scale = b.amax().max(T::one());
-            let tol = scale * lit(1e-6);
-            for i in 0..NV {
-                for j in 0..NU {
-                    let want = if i >= 2 && j >= 2 {
-                        if i == j { T::one() } else { T::zero() }
-                    } else if (i < 2) != (j < 2) {
-                        T::zero()
-                    } else {
-                        continue;
-                    };
-                    if b.get((i, j)).is_none_or(|x| (*x - want).abs() > tol) {
-                        return Err(Error::InputMatrix {
-                            model: D::NAME,
-                            problem: "is not blockdiag(Bbar_v, I)",
-                        });
-                    }
-                }
-            }
-            if wheel_block::<T, NV, NU>(&b).is_none() {
-                return Err(Error::InputMatrix {
-                    model: D::NAME,
-                    problem: "wheel block is singular",
-                });
-            }
-        }
-        let geometry = WheelGeometry {
-            radius: model.wheel_radius(),
-            half_axle: model.axle_half_length(),
-            signs: model.wheel_signs(),
-            counts_per_turn: config.estimator.counts_per_turn,
-        };
-        Ok(Self {
-            reference: Reference::new(config.reference),
-            est: Estimator::new(geometry, config.estimator.initial_pose),
-            e_c_prev: None,
-            e_c_dot: [T::zero(); 2],
-            nn_vehicle: Rvfl::new(&config.nn_vehicle, config.nn_vehicle.input_len(NA)),
-            nn_arm: Rvfl::new(&config.nn_arm, config.nn_arm.input_len(NA)),
-            fault: FaultState::new(),
-            hold_q: SVector::zeros(),
-            law_ran: false,
-            safe_commands: Commands {
-                wheel_duty: [T::zero(); 2],
-                arm_effort: [T::zero(); NA],
-            },
-            ramp: (0, 0),
-            law_commands: Commands {
-                wheel_duty: [T::zero(); 2],
-                arm_effort: [T::zero(); NA],
-            },
-            held: 0,
-            streak: 0,
-            model,
-            cfg: config,
-        })
-    }
-
     /// The configuration.
     pub fn config(&self) -> &Config<T, NA> {
         &self.cfg
@@ -169,11 +103,11 @@ where
         &self.model
     }
     /// The vehicle network.
-    pub fn nn_vehicle(&self) -> &Rvfl<T, 2> {
+    pub fn nn_vehicle(&self) -> &Rvfl<T, 2, NI, NH> {
         &self.nn_vehicle
     }
     /// The arm network.
-    pub fn nn_arm(&self) -> &Rvfl<T, NA> {
+    pub fn nn_arm(&self) -> &Rvfl<T, NA, NI, NH> {
         &self.nn_arm
     }
     /// Estimated pose of the axle midpoint.
@@ -349,7 +283,7 @@ where
                 qdd_ref: rs.qdd,
                 sgn_arm: self.est.arm_rate.map(smooth_sign),
             };
-            let mut x = [T::zero(); MAX_INPUTS];
+            let mut x = [T::zero(); NI];
             sig.fill(&cfg.nn_vehicle.inputs, &mut x);
             nn_v = self.nn_vehicle.forward(&x);
             sig.fill(&cfg.nn_arm.inputs, &mut x);

@@ -19,6 +19,19 @@ pub enum Error {
         field: &'static str,
         problem: &'static str,
     },
+    /// A network's input vector or hidden units exceed the capacity NI, NH of the controller's type.
+    #[error(
+        "config field {field}: {inputs} inputs and {hidden} hidden units do not fit the network's \
+         capacity of {input_capacity} inputs and {hidden_capacity} hidden units (the controller's \
+         type parameters NI and NH)"
+    )]
+    NetworkSize {
+        field: &'static str,
+        inputs: usize,
+        hidden: usize,
+        input_capacity: usize,
+        hidden_capacity: usize,
+    },
     /// The model's reduced input matrix does not have the structure the torque mapping needs.
     #[error("model {model}: reduced input matrix {problem}")]
     InputMatrix {

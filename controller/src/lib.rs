@@ -9,11 +9,15 @@
 //! ([`model::Dynamics`]) and the scalar (f32, f64).
 //!
 //! ```text
-//! use model::paper::{self, NA, NC, NQ, NU, NV};
-//! let mut ctl = Controller::<f64, paper::Model<f64>, NQ, NV, NU, NC, NA>::new(model, Config::paper())?;
+//! // Controller<f64, paper::Model<f64>, NQ, NV, NU, NC, NA, NI, NH> with the paper's network sizes:
+//! type Ctl = controller::controller_type!(f64, model::paper);
+//! let mut ctl = Ctl::new(model, Config::paper())?;
 //! // Any other generated robot: Config::for_arm(&robot::ARM_JOINTS).
 //! loop { let out = ctl.run_once(&mut robot); /* every 10 ms; out.fault, out.telemetry */ }
 //! ```
+//!
+//! The controller's state is a fixed-size value (no heap): its networks are stored at the capacity
+//! its type names, NI inputs and NH hidden units ([`nn`]), 4.3 kB in f32 for the paper's robot.
 //!
 //! No heap, no panics (clippy denies indexing, unwrap, expect and panic in this crate), no unsafe; every
 //! command is finite and within [`config::Limits`]. The no-std proof is `controller/nostd-check/run.sh`:
@@ -52,6 +56,29 @@ pub use error::Error;
 pub use faults::FaultCode;
 pub use hardware::{Commands, Hardware, MotorModel, Sensors};
 pub use telemetry::{StepOutput, Telemetry};
+
+/// The [`Controller`] type for the generated robot module `$m` (a path such as `model::paper`, or a
+/// module identifier inside `model::dispatch!`) in scalar `$t`: the module's `Model<$t>` and
+/// dimensions, and networks sized for the paper's input vectors and the hidden units of
+/// [`Config::for_arm`], NI = [`nn::input_capacity`]`(NA)`, NH = [`nn::hidden_units`]`(NA)` (18 and
+/// 18 for the paper's robot). A configuration with larger networks needs a `Controller` type with
+/// larger NI or NH written out.
+#[macro_export]
+macro_rules! controller_type {
+    ($t:ty, $($m:ident)::+) => {
+        $crate::Controller<
+            $t,
+            $($m)::+::Model<$t>,
+            { $($m)::+::NQ },
+            { $($m)::+::NV },
+            { $($m)::+::NU },
+            { $($m)::+::NC },
+            { $($m)::+::NA },
+            { $crate::nn::input_capacity($($m)::+::NA) },
+            { $crate::nn::hidden_units($($m)::+::NA) },
+        >
+    };
+}
 
 /// sin(h) / h, the chord factor of an arc turning by 2h; a Taylor series below |h| = 0.01 (error < 1e-17,
 /// and no division by zero), where one control period's turn almost always lies.

@@ -150,8 +150,8 @@ fn nn_compensation_reduces_the_friction_error() {
         |_, _| {},
     );
     let mut cfg = config(Mode::Neural);
-    cfg.nn_vehicle.learning_rate = [20.0; controller::nn::MAX_HIDDEN + 1];
-    cfg.nn_arm.learning_rate = [20.0; controller::nn::MAX_HIDDEN + 1];
+    cfg.nn_vehicle.learning_rate = 20.0;
+    cfg.nn_arm.learning_rate = 20.0;
     cfg.gains.k6 = 0.1;
     let nn = run(
         Fixture::default(),

@@ -73,15 +73,7 @@ fn every_robot_builds_a_controller() {
     macro_rules! builds {
         ($m:ident) => {{
             let c = Config::<f64, { $m::NA }>::for_arm(&$m::ARM_JOINTS);
-            let ctl = Controller::<
-                f64,
-                $m::Model<f64>,
-                { $m::NQ },
-                { $m::NV },
-                { $m::NU },
-                { $m::NC },
-                { $m::NA },
-            >::new($m::Model::default(), c);
+            let ctl = <controller::controller_type!(f64, $m)>::new($m::Model::default(), c);
             assert!(ctl.is_ok(), "{}: {:?}", $m::NAME, ctl.err());
         }};
     }
@@ -103,6 +95,8 @@ fn a_configuration_of_another_size_is_rejected() {
         { arm7::NU },
         { arm7::NC },
         6,
+        96,
+        48,
     >::new(arm7::Model::default(), Config::<f64, 6>::paper());
     let e = r.expect_err("dimension mismatch accepted");
     assert!(matches!(e, Error::Dimensions { na: 6, nq: 10, .. }), "{e}");

@@ -5,20 +5,12 @@ mod common;
 
 use common::plant::Plant;
 use controller::config::Sinusoid;
-use controller::{Config, Controller, Hardware, Mode, MotorModel};
+use controller::{Config, Hardware, Mode, MotorModel};
 use model::Dynamics;
 use model::paper::Model;
 use nalgebra::{SVector, Vector4};
 
-type Paper<T> = Controller<
-    T,
-    Model<T>,
-    { model::paper::NQ },
-    { model::paper::NV },
-    { model::paper::NU },
-    { model::paper::NC },
-    { model::paper::NA },
->;
+type Paper<T> = controller::controller_type!(T, model::paper);
 
 /// The paper's 1 kg m^2 wheels on 5 cm radius make 2 I_w / r^2 = 800 kg of apparent mass, far beyond
 /// what the paper's 20 mN m motors move: these tests use a gear of 30 and a modest speed. For the same

@@ -130,8 +130,8 @@ fn weights_stay_bounded_under_long_random_excitation() {
     for (k6, w_max) in [(0.0, 3.0), (1.0, 1e9), (0.5, 1e9), (2.0, 1.0)] {
         let mut cfg = NnConfig::<f64>::paper_vehicle();
         cfg.w_max = w_max;
-        cfg.learning_rate = [100.0; controller::nn::MAX_HIDDEN + 1];
-        let mut net = Rvfl::<f64, 2>::new(&cfg, 18);
+        cfg.learning_rate = 100.0;
+        let mut net = Rvfl::<f64, 2, 18, 18>::new(&cfg, 18);
         let bound = net.weight_bound(k6);
         let expected = if k6 > 0.0 {
             (19.0f64.sqrt() / k6).min(w_max)
@@ -182,6 +182,35 @@ fn invalid_configs_are_rejected() {
     let mut cfg = Config::<f64, 2>::paper();
     cfg.nn_arm.hidden = 0;
     assert!(Ctl::new(Fixture::default(), cfg).is_err());
+    // Networks larger than the controller type's capacity (18 inputs, 18 hidden units) are refused,
+    // naming the network and both sizes.
+    let mut cfg = Config::<f64, 2>::paper();
+    cfg.nn_arm.hidden = 24;
+    let e = Ctl::new(Fixture::default(), cfg).expect_err("24 hidden units in an NH = 18 network");
+    assert!(matches!(
+        e,
+        controller::Error::NetworkSize {
+            field: "nn_arm",
+            inputs: 18,
+            hidden: 24,
+            input_capacity: 18,
+            hidden_capacity: 18,
+        }
+    ));
+    assert!(
+        e.to_string()
+            .starts_with("config field nn_arm: 18 inputs and 24 hidden units")
+    );
+    let mut cfg = Config::<f64, 2>::paper();
+    cfg.nn_vehicle.inputs[9] = Some((controller::nn::Signal::Nu, 1.0));
+    assert!(matches!(
+        Ctl::new(Fixture::default(), cfg),
+        Err(controller::Error::NetworkSize {
+            field: "nn_vehicle",
+            inputs: 20,
+            ..
+        })
+    ));
     let mut cfg = Config::<f64, 2>::paper();
     cfg.limits.arm_position[1] = (1.0, -1.0);
     assert!(Ctl::new(Fixture::default(), cfg).is_err());
@@ -226,9 +255,9 @@ fn fast_tanh_is_close_to_tanh_and_bounded() {
 #[test]
 fn forward_and_update_match_direct_evaluation() {
     let cfg = NnConfig::<f64>::paper_arm();
-    let mut net = Rvfl::<f64, 2>::new(&cfg, 18);
-    let again = Rvfl::<f64, 2>::new(&cfg, 18);
-    let other = Rvfl::<f64, 2>::new(&NnConfig { seed: 99, ..cfg }, 18);
+    let mut net = Rvfl::<f64, 2, 18, 18>::new(&cfg, 18);
+    let again = Rvfl::<f64, 2, 18, 18>::new(&cfg, 18);
+    let other = Rvfl::<f64, 2, 18, 18>::new(&NnConfig { seed: 99, ..cfg }, 18);
     assert_eq!(net.sizes(), (18, 18));
     let bound = 1.0 / 18f64.sqrt();
     let mut differs = false;
@@ -255,14 +284,14 @@ fn forward_and_update_match_direct_evaluation() {
     let (e, dt, f) = ([0.3, -0.4], 0.01, 1.0);
     net.update(&e, 2.0, 0.5, dt);
     let leak = 1.0 / (1.0 + dt * f * 0.5 * 2.0);
-    for (k, row) in net.weights().iter().enumerate() {
+    for (k, row) in net.weights().enumerate() {
         for i in 0..2 {
             assert!((row[i] - dt * f * sigma[k] * e[i] * leak).abs() < 1e-8);
         }
     }
     let y = net.forward(&x);
     for (i, yi) in y.iter().enumerate() {
-        let direct: f64 = (0..19).map(|k| net.weights()[k][i] * sigma[k]).sum();
+        let direct: f64 = net.weights().zip(&sigma).map(|(w, s)| w[i] * s).sum();
         assert!((yi - direct).abs() < 1e-8, "{yi} vs {direct}");
     }
 }

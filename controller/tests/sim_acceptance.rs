@@ -21,6 +21,8 @@ fn metrics(name: &str) -> Vec<Metrics> {
         { paper::NU },
         { paper::NC },
         { paper::NA },
+        { controller::nn::input_capacity(paper::NA) },
+        { controller::nn::hidden_units(paper::NA) },
     >(&s, &nominal, &plant, None, &mut |_, _| {})
     .unwrap_or_else(|e| panic!("{e}"));
     runs.into_iter().map(|r| r.metrics).collect()

@@ -27,6 +27,8 @@ fn run_csv(s: &Scenario) -> (String, Vec<controller::sim::metrics::Metrics>) {
         { paper::NU },
         { paper::NC },
         { paper::NA },
+        { controller::nn::input_capacity(paper::NA) },
+        { controller::nn::hidden_units(paper::NA) },
     >(s, &nominal, &plant, None, &mut |_, _| {})
     .expect("runs");
     (

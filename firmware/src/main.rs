@@ -15,10 +15,8 @@
 mod board;
 mod measure;
 
-use controller::Controller;
 use controller::hardware::wire::{CommandFrame, Control, Status};
 use core::mem::MaybeUninit;
-use core::sync::atomic::{AtomicBool, Ordering};
 use cortex_m_rt::{ExceptionFrame, entry, exception};
 use cortex_m_semihosting::{debug, heprintln, hprintln};
 
@@ -38,7 +36,7 @@ mod robot {
     #[allow(unused_imports)]
     pub use model::big13::{ARM_JOINTS, Model, NA, NAME, NC, NQ, NU, NV, Params};
 }
-use robot::{Model, NA, NC, NQ, NU, NV};
+use robot::{Model, NA};
 
 /// The configuration and nominal parameters the firmware runs (written by the build script).
 mod settings {
@@ -47,25 +45,17 @@ mod settings {
     include!(concat!(env!("OUT_DIR"), "/config.rs"));
 }
 
-/// The controller on the firmware's robot, in f32.
-type Ctl = Controller<f32, Model<f32>, NQ, NV, NU, NC, NA>;
+/// The controller on the firmware's robot, in f32, its networks sized for the robot's arm
+/// (`controller::nn::input_capacity(NA)` inputs, `controller::nn::hidden_units(NA)` hidden units).
+type Ctl = controller::controller_type!(f32, robot);
 
-/// Builds the controller into a static (in .bss): its state then stays out of `main`'s frame, and
-/// `Controller::new` writes its result straight into the static rather than into a stack
-/// temporary that would be copied (40 KB each). `None` for an invalid configuration (or a second
-/// call).
+/// Builds the controller in a static (in .bss): `Controller::new_in` assembles the state in the
+/// static and draws the networks there, so that the start-up makes no copy of it on the stack, and
+/// the state stays out of `main`'s frame. `None` for an invalid configuration (or a second call).
 #[inline(never)]
 fn build() -> Option<&'static mut Ctl> {
-    static mut SLOT: MaybeUninit<Result<Ctl, controller::Error>> = MaybeUninit::uninit();
-    static TAKEN: AtomicBool = AtomicBool::new(false);
-    if TAKEN.swap(true, Ordering::SeqCst) {
-        return None;
-    }
-    // SAFETY: TAKEN lets exactly one call through, so this is the only reference to SLOT ever made.
-    let slot = unsafe { &mut *core::ptr::addr_of_mut!(SLOT) };
-    slot.write(Ctl::new(Model::new(settings::params()), settings::config()))
-        .as_mut()
-        .ok()
+    let slot = cortex_m::singleton!(: MaybeUninit<Ctl> = MaybeUninit::uninit())?;
+    Ctl::new_in(slot, Model::new(settings::params()), settings::config()).ok()
 }
 
 /// Reports a start-up failure and exits.

@@ -40,7 +40,7 @@ impl Hardware<f32, 2> for FakeRobot {
 fn exercise() -> f32 {
     let params = Params::<f64>::default().cast::<f32>();
     let Ok(mut ctl) =
-        Controller::<f32, Model<f32>, 5, 4, 4, 1, 2>::new(Model::new(params), Config::paper())
+        Controller::<f32, Model<f32>, 5, 4, 4, 1, 2, 18, 18>::new(Model::new(params), Config::paper())
     else {
         return -1.0;
     };

@@ -1,7 +1,7 @@
 //! Network-input assembly: the signals an input vector is built from and their concatenation.
 
 use crate::lit;
-use crate::nn::{MAX_INPUTS, Signal};
+use crate::nn::Signal;
 use nalgebra::RealField;
 
 /// The signals a network input vector is assembled from.
@@ -40,8 +40,8 @@ impl<T: RealField + Copy, const NA: usize> SignalValues<T, NA> {
         }
     }
 
-    /// x = concat(scale_i * signal_i) into `out` (signals beyond MAX_INPUTS entries are dropped).
-    pub(super) fn fill(&self, inputs: &[Option<(Signal, T)>], out: &mut [T; MAX_INPUTS]) {
+    /// x = concat(scale_i * signal_i) into `out` (entries beyond the end of `out` are dropped).
+    pub(super) fn fill(&self, inputs: &[Option<(Signal, T)>], out: &mut [T]) {
         // A fresh iterator over the free slots for every signal: one shared slot iterator zipped
         // with each signal would lose a slot at the end of every signal (zip polls its left side
         // first), which is the bug the tests below pin.
@@ -65,7 +65,10 @@ pub(super) fn smooth_sign<T: RealField + Copy>(x: T) -> T {
 #[cfg(test)]
 mod tests {
     use super::SignalValues;
-    use crate::nn::{MAX_INPUTS, Signal};
+    use crate::nn::Signal;
+
+    /// A buffer larger than any input vector of the tests.
+    const MAX_INPUTS: usize = 96;
 
     fn values() -> SignalValues<f64, 2> {
         let pair = |a: f64| [a, a + 0.5];

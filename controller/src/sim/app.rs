@@ -237,7 +237,7 @@ pub fn run(args: &Args, robots: &[&str], runner: Runner<'_>) -> Result<bool, Err
 
 /// Runs scenario `$s` (file `$path`) on the generated robot module `$m` (an identifier naming the
 /// module): its models by [`crate::sim_models`], then [`super::run::run_scenario`] with the module's
-/// dimensions.
+/// dimensions and the networks sized as [`crate::controller_type!`] sizes them.
 #[macro_export]
 macro_rules! sim_run {
     ($m:ident, $s:expr, $path:expr, $variants:expr, $progress:expr) => {
@@ -257,6 +257,8 @@ macro_rules! sim_run {
                 { $m::NU },
                 { $m::NC },
                 { $m::NA },
+                { $crate::nn::input_capacity($m::NA) },
+                { $crate::nn::hidden_units($m::NA) },
             >($s, &nominal, &plant, &payload, $variants, $progress)
         })
     };

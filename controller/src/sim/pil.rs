@@ -42,7 +42,7 @@ fn nn(n: &NnConfig<f64>) -> NnConfig<f32> {
         hidden: n.hidden,
         seed: n.seed,
         v_scale: f(n.v_scale),
-        learning_rate: n.learning_rate.map(f),
+        learning_rate: f(n.learning_rate),
         w_max: f(n.w_max),
     }
 }
@@ -205,7 +205,7 @@ pub struct Comparison {
 }
 
 /// Closes the loop of scenario `s` for `steps` control periods around the f32 controller on
-/// `nominal` with configuration `cfg`. With a stepper, the stepper's commands drive the plant and the
+/// `nominal` with configuration `cfg` and networks sized NI, NH (the firmware's). With a stepper, the stepper's commands drive the plant and the
 /// host controller runs alongside on the same sensors; without one, the host controller drives it.
 #[allow(clippy::too_many_arguments)]
 pub fn run<
@@ -216,6 +216,8 @@ pub fn run<
     const NU: usize,
     const NC: usize,
     const NA: usize,
+    const NI: usize,
+    const NH: usize,
 >(
     s: &Scenario,
     label: &str,
@@ -229,7 +231,8 @@ where
     D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
     D32: Dynamics<f32, NQ, NV, NU, NC>,
 {
-    let mut ctrl = Controller::new(nominal, *cfg).map_err(controller_error)?;
+    let mut ctrl = Controller::<f32, D32, NQ, NV, NU, NC, NA, NI, NH>::new(nominal, *cfg)
+        .map_err(controller_error)?;
     let sensors = sensor_config(s);
     let arm_centre: Vec<f64> = cfg
         .reference

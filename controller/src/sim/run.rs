@@ -229,11 +229,11 @@ where
     vec_into("k5", &k.k5, &mut c.gains.k5)?;
     vec_into("lambda", &k.lambda, &mut c.gains.lambda)?;
     if let Some(f) = k.learning_rate {
-        c.nn_vehicle.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
-        c.nn_arm.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
+        c.nn_vehicle.learning_rate = f;
+        c.nn_arm.learning_rate = f;
     }
     if let Some(f) = k.vehicle_learning_rate {
-        c.nn_vehicle.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
+        c.nn_vehicle.learning_rate = f;
     }
     if let Some(w) = k.w_max {
         c.nn_vehicle.w_max = w;
@@ -252,7 +252,7 @@ where
 }
 
 /// Runs every run of `s` (or the variants named in `variants` when given) with the nominal model in the
-/// controller and `plant_model` in the plant. `progress` gets the run label and its fraction done.
+/// controller (its networks sized NI, NH: see [`crate::Controller`]) and `plant_model` in the plant. `progress` gets the run label and its fraction done.
 /// A scenario with payload faults needs [`run_scenario_with`] (here no parameter can be changed).
 pub fn run_scenario<
     D,
@@ -261,6 +261,8 @@ pub fn run_scenario<
     const NU: usize,
     const NC: usize,
     const NA: usize,
+    const NI: usize,
+    const NH: usize,
 >(
     s: &Scenario,
     nominal: &D,
@@ -271,7 +273,7 @@ pub fn run_scenario<
 where
     D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
 {
-    run_scenario_with::<D, NQ, NV, NU, NC, NA>(
+    run_scenario_with::<D, NQ, NV, NU, NC, NA, NI, NH>(
         s,
         nominal,
         plant_model,
@@ -290,6 +292,8 @@ pub fn run_scenario_with<
     const NU: usize,
     const NC: usize,
     const NA: usize,
+    const NI: usize,
+    const NH: usize,
 >(
     s: &Scenario,
     nominal: &D,
@@ -323,7 +327,7 @@ where
                 spec.controller
             ),
         })?;
-        out.push(run_one::<D, NQ, NV, NU, NC, NA>(
+        out.push(run_one::<D, NQ, NV, NU, NC, NA, NI, NH>(
             s,
             mode,
             spec,
@@ -394,7 +398,16 @@ where
     Ok(p)
 }
 
-fn run_one<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>(
+fn run_one<
+    D,
+    const NQ: usize,
+    const NV: usize,
+    const NU: usize,
+    const NC: usize,
+    const NA: usize,
+    const NI: usize,
+    const NH: usize,
+>(
     s: &Scenario,
     mode: Mode,
     spec: &RunSpec,
@@ -412,10 +425,11 @@ where
         cfg.gains.k6 = k6;
     }
     if let Some(f) = spec.learning_rate {
-        cfg.nn_vehicle.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
-        cfg.nn_arm.learning_rate = [f; crate::nn::MAX_HIDDEN + 1];
+        cfg.nn_vehicle.learning_rate = f;
+        cfg.nn_arm.learning_rate = f;
     }
-    let mut ctrl = Controller::new(nominal.clone(), cfg).map_err(controller_error)?;
+    let mut ctrl = Controller::<f64, D, NQ, NV, NU, NC, NA, NI, NH>::new(nominal.clone(), cfg)
+        .map_err(controller_error)?;
     let sensors = sensor_config(s);
     let mut hw: SimHardware<D, NQ, NV, NU, NC, NA> = SimHardware::new(
         plant(s, plant_model.clone(), &cfg.reference.arm.map(|a| a.bias))?,

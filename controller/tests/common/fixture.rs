@@ -244,4 +244,4 @@ impl<T: RealField + Copy> Dynamics<T, 5, 4, 4, 1> for Fixture<T> {
 }
 
 /// The paper's gains with this fixture, feedback mode selectable.
-pub type Ctl<T> = controller::Controller<T, Fixture<T>, 5, 4, 4, 1, 2>;
+pub type Ctl<T> = controller::Controller<T, Fixture<T>, 5, 4, 4, 1, 2, 18, 18>;

@@ -159,7 +159,17 @@ fn main() -> ExitCode {
                         }
                     };
                     let opts = RunOpts { elf: elf.clone(), out: out.clone(), duration: *duration, inject };
-                    pil::<_, _, { m::NQ }, { m::NV }, { m::NU }, { m::NC }, { m::NA }>(
+                    pil::<
+                        _,
+                        _,
+                        { m::NQ },
+                        { m::NV },
+                        { m::NU },
+                        { m::NC },
+                        { m::NA },
+                        { controller::nn::input_capacity(m::NA) },
+                        { controller::nn::hidden_units(m::NA) },
+                    >(
                         &s, &path, &which.controller, &opts, &plant, || m::Model::new(p32), &cfg,
                     )
                 }
@@ -193,6 +203,8 @@ fn pil<
     const NU: usize,
     const NC: usize,
     const NA: usize,
+    const NI: usize,
+    const NH: usize,
 >(
     s: &Scenario,
     path: &Path,
@@ -215,7 +227,7 @@ where
     let label = controller;
     let t0 = std::time::Instant::now();
     let mut fw = qemu::Firmware::<NA>::start(elf, out, opts.inject)?;
-    let (pil_m, cmp) = run(
+    let (pil_m, cmp) = run::<D, D32, NQ, NV, NU, NC, NA, NI, NH>(
         s,
         label,
         &c32,
@@ -228,7 +240,8 @@ where
     let log = fw.log();
     let (stack, cal_ticks, startup_stack) = fw.stop()?;
     let wall = t0.elapsed().as_secs_f64();
-    let (host_m, _) = run(s, label, &c32, nominal32(), plant, steps, None)?;
+    let (host_m, _) =
+        run::<D, D32, NQ, NV, NU, NC, NA, NI, NH>(s, label, &c32, nominal32(), plant, steps, None)?;
     let per_tick = f64::from(controller::hardware::wire::CALIBRATION_INSTRUCTIONS)
         / f64::from(cal_ticks.max(1));
     let mean_ticks = ticks.iter().map(|t| f64::from(*t)).sum::<f64>() / ticks.len().max(1) as f64;
