@@ -438,7 +438,10 @@ impl<T: RealField + Copy, const NO: usize, const NI: usize, const NH: usize> Rvf
         y
     }
 
-    /// sigma_k = tanh(V^T (1, x))_k for the hidden units of blocks B0 .. B0 + NB.
+    /// sigma_k = tanh(V^T (1, x))_k for the hidden units of blocks B0 .. B0 + NB. Out of line: one
+    /// copy per block pair, where inlining every pair into the forward pass (its loops unrolled over
+    /// the compile-time number of inputs) made the 7-joint arm's firmware 50 KB larger.
+    #[inline(never)]
     fn hidden<const B0: usize, const NB: usize>(&mut self, x: &[T]) {
         self.hidden_at::<NB>(x, B0);
     }
