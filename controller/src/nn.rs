@@ -54,10 +54,10 @@ const ARM_SIGNALS: [Signal; 9] = {
 /// Number of inputs of a list of signals for `na` arm joints: the sum of [`Signal::len`].
 pub const fn signals_len(signals: &[Signal], na: usize) -> usize {
     let mut n = 0;
-    let mut i = 0;
-    while i < signals.len() {
-        n += signals[i].len(na);
-        i += 1;
+    let mut rest = signals;
+    while let [first, tail @ ..] = rest {
+        n += first.len(na);
+        rest = tail;
     }
     n
 }
@@ -311,7 +311,7 @@ impl<T: RealField + Copy, const NO: usize, const NI: usize, const NH: usize> Rvf
     /// The storage's shape, checked at compile time for every network type that is built: at least
     /// one input and one block of hidden units, whole blocks only.
     const SHAPE: () = assert!(
-        NI > 0 && NH > 0 && NH % LANES == 0,
+        NI > 0 && NH > 0 && NH.is_multiple_of(LANES),
         "an Rvfl needs NI >= 1 inputs and NH hidden units, a positive multiple of nn::LANES"
     );
 
@@ -673,7 +673,7 @@ mod tests {
             let v = NnConfig::<f64>::paper_vehicle().input_len(na);
             let a = NnConfig::<f64>::paper_arm().input_len(na);
             assert_eq!(input_capacity(na), v.max(a), "{na} joints");
-            assert_eq!(hidden_units(na) % LANES, 0);
+            assert!(hidden_units(na).is_multiple_of(LANES));
         }
         assert_eq!((input_capacity(2), hidden_units(2)), (18, 18));
         assert_eq!((input_capacity(7), hidden_units(7)), (43, 48));

@@ -190,7 +190,7 @@ fn a_failed_sensor_read_is_rejected_by_the_controller() {
     let params = Params::<f64>::default().cast::<f32>();
     let mut ctl = controller::Controller::<f32, Model<f32>, 5, 4, 4, 1, 2, 18, 18>::new(
         Model::new(params),
-        { controller::Config::paper() },
+        controller::Config::paper(),
     )
     .expect("paper config is valid");
     let mut faults = Vec::new();
