@@ -4,10 +4,10 @@
 //! actuator limits, learning and the Lyapunov monitor.
 //!
 //! The pieces it calls live in files named after them: [`build`] (construction and its checks),
-//! [`estimator`] (sample checks, odometry, rate
-//! filters), [`fault_state`] (trip and recovery), [`network_input`] (the networks' input vectors),
-//! [`torque`] (wheel-torque mapping and clamps), [`safe_output`] (the command while a fault is
-//! active), and the telemetry in [`crate::telemetry`].
+//! [`estimator`] (sample checks, odometry, rate filters), [`fault_state`] (trip and recovery),
+//! [`network_input`] (the networks' input vectors), [`torque`] (wheel-torque mapping and clamps),
+//! [`safe_output`] (the command while a fault is active), and the telemetry in
+//! [`crate::telemetry`].
 
 mod build;
 mod estimator;

@@ -17,7 +17,8 @@
 //! ```
 //!
 //! The controller's state is a fixed-size value (no heap): its networks are stored at the capacity
-//! its type names, NI inputs and NH hidden units ([`nn`]), 4.3 kB in f32 for the paper's robot.
+//! its type names, NI inputs and NH hidden units ([`nn`]): 4 848 bytes in f32 for the paper's robot.
+//! [`Controller::new_in`] builds it in place, in a static for instance.
 //!
 //! No heap, no panics (clippy denies indexing, unwrap, expect and panic in this crate), no unsafe; every
 //! command is finite and within [`config::Limits`]. The no-std proof is `controller/nostd-check/run.sh`:

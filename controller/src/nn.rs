@@ -25,8 +25,8 @@
 //! hidden units (NH a multiple of [`LANES`]), and a configuration uses n <= NI of them and L <= NH.
 //! The paper's networks for a robot with NA arm joints need [`input_capacity`]`(NA)` inputs and
 //! [`hidden_units`]`(NA)` hidden units, which is what [`crate::Config::paper`] and
-//! [`crate::Config::for_arm`] configure: 18 and 18 for the paper's two-joint arm (1.6 kB per f32
-//! network), 43 and 48 for seven joints.
+//! [`crate::Config::for_arm`] configure: 18 and 18 for the paper's two-joint arm (1 776 bytes per
+//! f32 network), 43 and 48 for seven joints.
 
 use crate::{Error, lit};
 use nalgebra::RealField;
@@ -250,8 +250,8 @@ impl<T, const NH: usize> Row<T, NH> {
 }
 
 /// One RVFL network with NO outputs and room for NI inputs and NH hidden units (NH a multiple of
-/// [`LANES`]), all stored inline: f32 storage is 4 ((NI + 1) NH + (NH + 1) NO + NH) bytes plus a few
-/// words.
+/// [`LANES`]), all stored inline: in f32 about 4 ((NI + 1) NH + (NH + 1) NO + NH) bytes, each
+/// first-layer row padded to a multiple of 16 bytes.
 #[derive(Clone, Debug)]
 pub struct Rvfl<T, const NO: usize, const NI: usize, const NH: usize> {
     n_in: usize,
@@ -678,5 +678,8 @@ mod tests {
         assert_eq!((input_capacity(2), hidden_units(2)), (18, 18));
         assert_eq!((input_capacity(7), hidden_units(7)), (43, 48));
         assert_eq!((input_capacity(10), hidden_units(10)), (58, 48));
+        // The storage is what the sizes say: 19 first-layer rows of 18 f32 (72 bytes, padded to 80),
+        // 19 x 2 output weights, 18 activations and five words.
+        assert_eq!(core::mem::size_of::<Rvfl<f32, 2, 18, 18>>(), 1776);
     }
 }

@@ -1,5 +1,6 @@
-//! The controller on the generated paper model (`model::paper`): construction in f64 and f32, V4
-//! against the separately generated reduced mass matrix, and closed-loop tracking on the RK4 plant.
+//! The controller on the generated paper model (`model::paper`): construction in f64 and f32 (by value
+//! and in place), V4 against the separately generated reduced mass matrix, and closed-loop tracking
+//! on the RK4 plant.
 
 mod common;
 
@@ -91,4 +92,65 @@ fn computed_torque_tracks_the_paper_robot() {
     assert!(checked_v4 > 1900);
     assert!(pos < 0.02, "position RMS {pos}");
     assert!(arm < 0.02, "arm RMS {arm}");
+}
+
+/// `new_in` (the firmware's construction, in f32) builds in its slot the controller `new` returns:
+/// the same networks and, on a closed loop of the paper robot, commands equal to the bit on every
+/// step. An invalid configuration is refused with the same error as `new`.
+#[test]
+fn new_in_builds_the_controller_new_returns() {
+    let model = Model::<f64>::default();
+    let cfg = config(Mode::Neural);
+    let m32 = Model::<f32>::new(model.params().cast::<f32>());
+    let c32 = controller::sim::pil::config_f32(&cfg);
+    let mut by_value = Paper::<f32>::new(m32, c32).expect("valid");
+    let mut slot = std::mem::MaybeUninit::uninit();
+    let in_place = Paper::<f32>::new_in(&mut slot, m32, c32).expect("valid");
+    for k in 0..18 {
+        for j in 0..=18 {
+            let v = by_value.nn_vehicle().first_layer(k, j);
+            assert!(v.is_some() && v == in_place.nn_vehicle().first_layer(k, j));
+            assert_eq!(
+                by_value.nn_arm().first_layer(k, j),
+                in_place.nn_arm().first_layer(k, j)
+            );
+        }
+    }
+    let [ax, _] = model.axle_offset();
+    let mut plant = Plant::new(
+        model,
+        SVector::from([-ax, 0.0, 0.0, 0.0, 1.0]),
+        cfg.estimator.counts_per_turn,
+    );
+    plant.motor = cfg.motor;
+    let mut ran = 0;
+    for _ in 0..1000 {
+        let s = plant.read();
+        let s32 = controller::Sensors {
+            time: s.time as f32,
+            wheel_counts: s.wheel_counts,
+            arm_positions: s.arm_positions.map(|x| x as f32),
+        };
+        let (a, b) = (by_value.step(&s32), in_place.step(&s32));
+        let bits = |c: &controller::Commands<f32, 2>| {
+            c.wheel_duty
+                .iter()
+                .chain(c.arm_effort.iter())
+                .map(|x| x.to_bits())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&a.commands), bits(&b.commands));
+        assert_eq!(a.fault, b.fault);
+        ran += usize::from(!a.fault.is_fault());
+        plant.write(&controller::Commands {
+            wheel_duty: a.commands.wheel_duty.map(f64::from),
+            arm_effort: a.commands.arm_effort.map(f64::from),
+        });
+    }
+    assert!(ran > 900, "the law ran on {ran} of 1000 steps");
+    let mut bad = c32;
+    bad.nn_arm.hidden = 19;
+    let mut slot = std::mem::MaybeUninit::uninit();
+    let e = Paper::<f32>::new_in(&mut slot, m32, bad).expect_err("19 hidden units in NH = 18");
+    assert_eq!(Some(e), Paper::<f32>::new(m32, bad).err());
 }
