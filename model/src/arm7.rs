@@ -11928,48 +11928,26 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t16,
         t17,
         t18,
-        t19,
-        t20,
-        t21,
-        t22,
-        t23,
-        t24,
-        t25,
-        t26,
-        t27,
-        t28,
-        t29,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t1 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t2 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t3 = crate::trig::sin_cos(q[3]);
-        let t4 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t5 = t2 * t3.1 - t4 * t3.0;
-        let t6 = crate::trig::sin_cos(q[4]);
-        let t7 = crate::trig::sin_cos(q[5]);
-        let t8 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t9 = crate::trig::sin_cos(q[6]);
-        let t10 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t11 = crate::trig::sin_cos(q[7]);
-        let t12 = crate::trig::sin_cos(q[8]);
-        let t13 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t14 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t15 = crate::trig::sin_cos(q[9]);
-        let t16 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t17 = t14 * t15.1 - t16 * t15.0;
-        let t18 = t13 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t17;
-        let t19 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t20 = t12.1 * t18 - t19 * t12.0;
-        let t21 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t23 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t24 = t14 * t15.0 + t23 * t15.1;
-        let t25 = t22 + t24;
-        let t26 = t21 - t25;
-        let t27 = t11.1 * t20 - t11.0 * t26;
-        let t28 = t27 - nalgebra::convert::<f64, T>(0.423225_f64) - t10;
-        let t29 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t0 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t1 = crate::trig::sin_cos(q[3]);
+        let t2 = t0 * t1.1 - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t1.0;
+        let t3 = nalgebra::convert::<f64, T>(3.9_f64);
+        let t4 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t1.1 + t0 * t1.0;
+        let t5 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t6 = t5 * nu[1] * t2;
+        let t7 = nu[0] * t4;
+        let t8 = t6 - t7;
+        let t9 = nu[2] * t8 - nu[0] * nu[1] * t4;
+        let t10 = nu[1] + nu[2];
+        let t11 = crate::trig::sin_cos(q[4]);
+        let t12 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t13 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t14 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t15 = t5 * nu[1] * t4 + nu[0] * t2;
+        let t16 = t11.1 * t9 - t14 * t11.0 - nu[3] * t11.0 * t15;
+        let t17 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t18 = t17 * t11.0 * t10 + t13 * t8;
         (
             t0,
             t1,
@@ -11990,6 +11968,49 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t16,
             t17,
             t18,
+        )
+    };
+    let (
+        t19,
+        t20,
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
+        t34,
+        t35,
+        t36,
+        t37,
+    ) = {
+        let t19 = t12 * t11.0 * t10 - nalgebra::convert::<f64, T>(3.6_f64) * t11.0 * t15;
+        let t20 = crate::trig::sin_cos(q[5]);
+        let t21 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t22 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t23 = nu[3] * t20.0 - t11.0 * t20.1 * t10;
+        let t24 = nu[3] * t11.1 * t20.0 * t10 - nu[4] * t23;
+        let t25 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t27 = nu[0] * nu[1] * t2;
+        let t28 = nu[2] * t15;
+        let t29 = t26 * nu[3] * t11.1 * t10 - t27 - t28;
+        let t30 = t6 + t26 * t11.0 * t10 - t7;
+        let t31 = t20.1 * t30;
+        let t32 = t26 * nu[3] + t11.1 * t15;
+        let t33 = t20.0 * t32;
+        let t34 = t31 - t33;
+        let t35 = t20.1 * t16 + t20.0 * t29 + nu[4] * t34;
+        let t36 = nu[3] * t20.1;
+        let t37 = t11.0 * t20.0 * t10;
+        (
             t19,
             t20,
             t21,
@@ -12001,17 +12022,17 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t27,
             t28,
             t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
         )
     };
     let (
-        t30,
-        t31,
-        t32,
-        t33,
-        t34,
-        t35,
-        t36,
-        t37,
         t38,
         t39,
         t40,
@@ -12031,51 +12052,27 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t54,
         t55,
         t56,
-        t57,
-        t58,
-        t59,
     ) = {
-        let t30 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t31 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t32 = t30 + (t12.0 * t18 + t31 * t12.1);
-        let t33 = t32 - nalgebra::convert::<f64, T>(1.96992_f64) - t29;
-        let t34 = t9.1 * t28 - t9.0 * t33;
-        let t35 = t8 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t34;
-        let t36 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t38 = t11.0 * t20 + t11.1 * t26;
-        let t39 = t38 - t37;
-        let t40 = t36 + t39;
-        let t41 = t7.1 * t35 - t7.0 * t40;
-        let t42 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t44 = t9.0 * t28 + t9.1 * t33;
-        let t45 = t43 + t44;
-        let t46 = t45 - nalgebra::convert::<f64, T>(3.20108_f64) - t42;
-        let t47 = t6.1 * t41 - t6.0 * t46;
-        let t48 = t5 * t47;
-        let t49 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t3.1
-            + t2 * t3.0;
-        let t50 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t51 = t7.0 * t35 + t7.1 * t40;
-        let t52 = t50 + t51;
-        let t53 = t52 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t54 = t49 * t53;
-        let t55 = t48 - t54;
-        let t56 = nu[1]
-            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t55 - t1);
-        let t57 = t2 * nu[2] * t3.1 - t4 * nu[2] * t3.0;
-        let t58 = nu[3] * t6.0 * t41;
-        let t59 = nu[4] * t7.0 * t35;
+        let t38 = t36 + t37;
+        let t39 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t40 = t25 * t11.0 * t15 - ((t39 * t38 - t21 * t23));
+        let t41 = nu[4] + t11.1 * t10;
+        let t42 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t44 = (t42 * t23 + t43 * t41) + t25 * t34;
+        let t45 = crate::trig::sin_cos(q[6]);
+        let t46 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t48 = nu[4] * t38 - nu[3] * t11.1 * t20.1 * t10;
+        let t49 = t45.1 * t23 - t45.0 * t41;
+        let t50 = nu[3] * t11.0 * t45.1 * t10 - t45.0 * t48 - nu[5] * t49;
+        let t51 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t52 = t45.1 * t35;
+        let t53 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t54 = t53 * t24;
+        let t55 = t14 * t11.1 + t11.0 * t9 + nu[3] * t11.1 * t15;
+        let t56 = t55 - t54;
         (
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
-            t36,
-            t37,
             t38,
             t39,
             t40,
@@ -12095,12 +12092,12 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t54,
             t55,
             t56,
-            t57,
-            t58,
-            t59,
         )
     };
     let (
+        t57,
+        t58,
+        t59,
         t60,
         t61,
         t62,
@@ -12117,52 +12114,30 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t73,
         t74,
         t75,
-        t76,
-        t77,
-        t78,
-        t79,
-        t80,
-        t81,
-        t82,
-        t83,
-        t84,
-        t85,
-        t86,
-        t87,
-        t88,
-        t89,
     ) = {
-        let t60 = nu[5] * t9.0 * t28;
-        let t61 = nu[6] * t11.0 * t20;
-        let t62 = nu[7] * t12.0 * t18;
-        let t63 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t64 = t63 * nu[8] * t15.0;
-        let t65 = t16 * nu[8] * t15.1;
-        let t66 = t64 + t65;
-        let t67 = t12.1 * t66;
-        let t68 = t19 * nu[7] * t12.1;
-        let t69 = t62 + t67 + t68;
-        let t70 = t11.1 * t69;
-        let t71 = nu[6] * t11.1 * t26;
-        let t72 = t14 * nu[8] * t15.1;
-        let t73 = t16 * nu[8] * t15.0;
-        let t74 = t72 - t73;
-        let t75 = t11.0 * t74;
-        let t76 = t75 - t61 - t70 - t71;
-        let t77 = t9.1 * t76;
-        let t78 = nu[5] * t9.1 * t33;
-        let t79 = nu[7] * t12.1 * t18 - t12.0 * t66 - t19 * nu[7] * t12.0;
-        let t80 = t9.0 * t79;
-        let t81 = t77 - t60 - t78 - t80;
-        let t82 = t7.1 * t81;
-        let t83 = nu[4] * t7.1 * t40;
-        let t84 = nu[6] * t11.1 * t20 - t11.0 * t69 - nu[6] * t11.0 * t26 - t11.1 * t74;
-        let t85 = t7.0 * t84;
-        let t86 = t82 - t59 - t83 - t85;
-        let t87 = t6.1 * t86;
-        let t88 = nu[3] * t6.1 * t46;
-        let t89 = nu[5] * t9.1 * t28 + t9.0 * t76 - nu[5] * t9.0 * t33 + t9.1 * t79;
+        let t57 = t45.0 * t56;
+        let t58 = t11.0 * t15 - t53 * t38;
+        let t59 = t45.1 * t58;
+        let t60 = t20.1 * t32 + t20.0 * t30;
+        let t61 = t45.0 * t60;
+        let t62 = t59 + t61;
+        let t63 = nu[5] * t62;
+        let t64 = t52 - t57 - t63;
+        let t65 = t45.1 * t41 + t45.0 * t23;
+        let t66 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t68 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t69 = t68 * t41;
+        let t70 = t69 + t31 - t33;
+        let t71 = t51 * t70 - ((t66 * t65 + t67 * t49));
+        let t72 = nu[5] + t36 + t37;
+        let t73 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t75 = (t74 * t72 - t73 * t49) + t51 * t62;
         (
+            t57,
+            t58,
+            t59,
             t60,
             t61,
             t62,
@@ -12179,6 +12154,49 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t73,
             t74,
             t75,
+        )
+    };
+    let (
+        t76,
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+        t93,
+        t94,
+    ) = {
+        let t76 = crate::trig::sin_cos(q[7]);
+        let t77 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t79 = t45.1 * t48 + nu[3] * t11.0 * t45.0 * t10 - nu[5] * t65;
+        let t80 = t76.1 * t49 + t76.0 * t72;
+        let t81 = t76.1 * t24 - t76.0 * t79 - nu[6] * t80;
+        let t82 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t84 = t83 * t24 + t52 - t57 - t63;
+        let t85 = t53 * nu[3] * t11.0 * t10;
+        let t86 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t87 = t20.1 * t29;
+        let t88 = t20.0 * t16;
+        let t89 = nu[4] * t60;
+        let t90 = t68 * t50 - t85 - t86 * t79 + t87 - t88 - t89;
+        let t91 = t69 - t86 * t49 - t68 * t65 + t31 - t33;
+        let t92 = t76.1 * t91;
+        let t93 = t45.1 * t60;
+        let t94 = t45.0 * t58;
+        (
             t76,
             t77,
             t78,
@@ -12193,14 +12211,14 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t87,
             t88,
             t89,
+            t90,
+            t91,
+            t92,
+            t93,
+            t94,
         )
     };
     let (
-        t90,
-        t91,
-        t92,
-        t93,
-        t94,
         t95,
         t96,
         t97,
@@ -12220,50 +12238,27 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t111,
         t112,
         t113,
-        t114,
-        t115,
-        t116,
-        t117,
-        t118,
-        t119,
     ) = {
-        let t90 = t6.0 * t89;
-        let t91 = t87 - t58 - t88 - t90;
-        let t92 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t3.0
-            + t4 * nu[2] * t3.1;
-        let t93 = nu[4] * t7.1 * t35 + t7.0 * t81 - nu[4] * t7.0 * t40 + t7.1 * t84;
-        let t94 = (t47 * t57 + t49 * t91 - t53 * t92 + t5 * t93);
-        let t95 = t1 * nu[1];
-        let t96 = nu[1] + nu[2];
-        let t97 = nalgebra::convert::<f64, T>(0.1365_f64) * t96;
-        let t98 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t99 = t98 * nu[1] * t49 + nu[0] * t5;
-        let t100 = (t50 * t6.1 * t96 - t42 * nu[3]);
-        let t101 = nu[4] + t6.1 * t96;
-        let t102 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t103 = nu[3] * t7.1;
-        let t104 = t6.0 * t7.0 * t96;
-        let t105 = t103 + t104;
-        let t106 = (t36 * t101 + t102 * t105);
-        let t107 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t108 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t109 = t108 * nu[3] + t6.1 * t99;
-        let t110 = t98 * nu[1] * t5;
-        let t111 = nu[0] * t49;
-        let t112 = t110 + t108 * t6.0 * t96 - t111;
-        let t113 = t7.1 * t109 + t7.0 * t112;
-        let t114 = nu[5] + t103 + t104;
-        let t115 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t116 = nu[3] * t7.0 - t6.0 * t7.1 * t96;
-        let t117 = t9.1 * t101 + t9.0 * t116;
-        let t118 = (t29 * t114 + t115 * t117);
-        let t119 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t95 = t83 * t72 + t93 - t94;
+        let t96 = t76.0 * t95;
+        let t97 = t92 - t96;
+        let t98 = t76.1 * t84 + t76.0 * t90 + nu[6] * t97;
+        let t99 = t76.1 * t72;
+        let t100 = t76.0 * t49;
+        let t101 = t99 - t100;
+        let t102 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t103 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t104 = t53 * t72 + t59 + t61;
+        let t105 = t102 * t80 + t103 * t104;
+        let t106 = nu[6] + t65;
+        let t107 = t78 * t80 + t82 * t97;
+        let t108 = crate::trig::sin_cos(q[8]);
+        let t109 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t111 = t76.1 * t79 + t76.0 * t24 + nu[6] * t101;
+        let t112 = t108.1 * t80 - t108.0 * t106;
+        let t113 = t108.1 * t50 - t108.0 * t111 - nu[7] * t112;
         (
-            t90,
-            t91,
-            t92,
-            t93,
-            t94,
             t95,
             t96,
             t97,
@@ -12283,15 +12278,15 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t111,
             t112,
             t113,
-            t114,
-            t115,
-            t116,
-            t117,
-            t118,
-            t119,
         )
     };
     let (
+        t114,
+        t115,
+        t116,
+        t117,
+        t118,
+        t119,
         t120,
         t121,
         t122,
@@ -12305,6 +12300,49 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t130,
         t131,
         t132,
+    ) = {
+        let t114 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t115 = t45.1 * t56;
+        let t116 = t45.0 * t35;
+        let t117 = t93 - t94;
+        let t118 = nu[5] * t117;
+        let t119 = t54 + t115 + t116 + t118;
+        let t120 = t108.1 * t104;
+        let t121 = t76.1 * t95 + t76.0 * t91;
+        let t122 = t108.0 * t121;
+        let t123 = t120 + t122;
+        let t124 = t108.1 * t98 - t108.0 * t119 - nu[7] * t123;
+        let t125 = t108.1 * t106;
+        let t126 = t108.0 * t80;
+        let t127 = t125 + t126;
+        let t128 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t129 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t130 = t114 * t97 - ((t129 * t112 - t128 * t127));
+        let t131 = nu[7] + t99 - t100;
+        let t132 = nalgebra::convert::<f64, T>(0.01392_f64);
+        (
+            t114,
+            t115,
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
+            t125,
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+        )
+    };
+    let (
         t133,
         t134,
         t135,
@@ -12322,51 +12360,29 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t147,
         t148,
         t149,
+        t150,
+        t151,
     ) = {
-        let t120 = t9.1 * t113;
-        let t121 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t122 = t6.0 * t99 - t121 * t105;
-        let t123 = t9.0 * t122;
-        let t124 = t120 - t123;
-        let t125 = nu[6] + t117;
-        let t126 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t127 = t11.1 * t114;
-        let t128 = t9.1 * t116 - t9.0 * t101;
-        let t129 = t11.0 * t128;
-        let t130 = t127 - t129;
-        let t131 = (t21 * t125 + t126 * t130);
-        let t132 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t133 = t132 * t114 + t120 - t123;
-        let t134 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t135 = t134 * t101;
-        let t136 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t137 = t7.1 * t112;
-        let t138 = t7.0 * t109;
-        let t139 = t135 - t136 * t128 - t134 * t117 + t137 - t138;
-        let t140 = t11.1 * t133 + t11.0 * t139;
-        let t141 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t142 = nu[7] + t127 - t129;
-        let t143 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t144 = t12.1 * t125;
-        let t145 = t11.1 * t128 + t11.0 * t114;
-        let t146 = t12.0 * t145;
-        let t147 = t144 + t146;
-        let t148 = (t141 * t142 + t143 * t147);
-        let t149 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t133 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t134 = (t132 * t112 + t133 * t131) - t114 * t123;
+        let t135 = crate::trig::sin_cos(q[9]);
+        let t136 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t137 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t138 = t108.1 * t111 + t108.0 * t50 - nu[7] * t127;
+        let t139 = t135.1 * t112 - t135.0 * t131;
+        let t140 = t135.1 * t81 + t135.0 * t138 + nu[8] * t139;
+        let t141 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t142 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t143 = t76.1 * t90;
+        let t144 = t76.0 * t84;
+        let t145 = nu[6] * t121;
+        let t146 = t143 - t142 * t113 - t144 - t145;
+        let t147 = t142 * t127 + t92 - t96;
+        let t148 = t108.1 * t121 - t108.0 * t104;
+        let t149 = t135.1 * t147 + t135.0 * t148;
+        let t150 = t135.1 * t124 - t135.0 * t146 - nu[8] * t149;
+        let t151 = t135.1 * t131 + t135.0 * t112;
         (
-            t120,
-            t121,
-            t122,
-            t123,
-            t124,
-            t125,
-            t126,
-            t127,
-            t128,
-            t129,
-            t130,
-            t131,
-            t132,
             t133,
             t134,
             t135,
@@ -12384,11 +12400,11 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t147,
             t148,
             t149,
+            t150,
+            t151,
         )
     };
     let (
-        t150,
-        t151,
         t152,
         t153,
         t154,
@@ -12408,49 +12424,30 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t168,
         t169,
         t170,
-        t171,
-        t172,
-        t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
     ) = {
-        let t150 = t9.1 * t122;
-        let t151 = t9.0 * t113;
-        let t152 = t121 * t114 + t150 + t151;
-        let t153 = t12.1 * t140 - t12.0 * t152;
-        let t154 = nu[8] - t144 - t146;
-        let t155 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t156 = t12.1 * t145 - t12.0 * t125;
-        let t157 = t15.1 * t142 + t15.0 * t156;
-        let t158 = t155 * t157;
-        let t159 = (t23 * t154 + t158);
-        let t160 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t161 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t162 = t11.1 * t139;
-        let t163 = t11.0 * t133;
-        let t164 = t161 * t147 + t162 - t163;
-        let t165 = t15.1 * t153 - t15.0 * t164;
-        let t166 = t160 * t165 - t159;
-        let t167 = t15.1 * t166;
-        let t168 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t169 = t15.1 * t156 - t15.0 * t142;
-        let t170 = t63 * t154;
-        let t171 = t15.1 * t164 + t15.0 * t153;
-        let t172 = t160 * t171;
-        let t173 = (t168 * t169 - t170) + t172;
-        let t174 = t15.0 * t173;
-        let t175 = t148 + t149 * t153 + t167 + t174;
-        let t176 = t12.1 * t175;
-        let t177 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t178 = (t14 * t157 + t16 * t169);
-        let t179 = t12.1 * t152;
+        let t152 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t153 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t154 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t155 = t154 * t131 - t120 - t122;
+        let t156 = (t152 * t151 + t153 * t139) + t141 * t155;
+        let t157 = nu[8] - t125 - t126;
+        let t158 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t159 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t160 = (t158 * t139 - t159 * t157) + t141 * t149;
+        let t161 = t141 * t150 - ((t136 * t113 + t137 * t140)) - t151 * t156
+            + t157 * t160;
+        let t162 = t135.1 * t138 - t135.0 * t81 - nu[8] * t151;
+        let t163 = t135.1 * t148 - t135.0 * t147;
+        let t164 = t135.1 * t146 + t135.0 * t124 + nu[8] * t163;
+        let t165 = t141 * t163 - ((t136 * t157 + t137 * t151));
+        let t166 = t157 * t165 - ((t158 * t162 - t159 * t113)) - t141 * t164
+            - t139 * t156;
+        let t167 = t114 * t124 - ((t110 * t113 - t109 * t81)) - t127 * t130 - t131 * t134
+            + t135.1 * t161 - t135.0 * t166;
+        let t168 = (t152 * t140 + t153 * t162);
+        let t169 = t108.1 * t119;
+        let t170 = t108.0 * t98;
         (
-            t150,
-            t151,
             t152,
             t153,
             t154,
@@ -12470,18 +12467,18 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t168,
             t169,
             t170,
-            t171,
-            t172,
-            t173,
-            t174,
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
         )
     };
     let (
+        t171,
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
         t180,
         t181,
         t182,
@@ -12492,6 +12489,55 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t187,
         t188,
         t189,
+    ) = {
+        let t171 = nu[7] * t148;
+        let t172 = t169 + t170 + t171;
+        let t173 = (t109 * t131 + t110 * t127) + t114 * t148;
+        let t174 = t154 * t81 - t169 - t170 - t171;
+        let t175 = t141 * t174;
+        let t176 = t139 * t160;
+        let t177 = t151 * t165;
+        let t178 = (t132 * t138 + t133 * t81) + t168 - t114 * t172 + t131 * t173
+            - t112 * t130 + t175 - t176 + t177;
+        let t179 = t82 * t98 - ((t78 * t81 - t77 * t50)) + t101 * t105 - t106 * t107
+            + t108.1 * t167 - t108.0 * t178;
+        let t180 = t76.1 * t179;
+        let t181 = t82 * t121 - ((t102 * t106 + t78 * t101));
+        let t182 = t135.0 * t161 + t135.1 * t166;
+        let t183 = t143 - t144 - t145;
+        let t184 = t78 * t111 - ((t128 * t113 + t129 * t138)) + t106 * t181 - t80 * t105
+            + t112 * t134 + t127 * t173 - t182
+            + nalgebra::convert::<f64, T>(3.5_f64) * t183;
+        let t185 = t76.0 * t184;
+        let t186 = t51 * t64 - ((t47 * t50 - t46 * t24)) - t65 * t71 + t72 * t75 + t180
+            - t185;
+        let t187 = t115 + t116 + t118;
+        let t188 = (t46 * t72 + t47 * t65) + t51 * t117;
+        let t189 = t102 * t111 + t103 * t119 + t80 * t107 - t101 * t181
+            - ((t108.0 * t167 + t108.1 * t178));
+        (
+            t171,
+            t172,
+            t173,
+            t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
+        )
+    };
+    let (
         t190,
         t191,
         t192,
@@ -12511,51 +12557,38 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t206,
         t207,
         t208,
-        t209,
     ) = {
-        let t180 = t12.0 * t140;
-        let t181 = t179 + t180;
-        let t182 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t183 = t182 * t142 - t179 - t180;
-        let t184 = t160 * t183;
-        let t185 = (t22 * t156 + t177 * t142) + t178 - t149 * t181 + t184;
-        let t186 = t12.0 * t185;
-        let t187 = nalgebra::convert::<f64, T>(1.9_f64) * t140 - t131 + t176 - t186;
-        let t188 = t11.1 * t187;
-        let t189 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t190 = t15.0 * t166 - t15.1 * t173;
-        let t191 = t162 - t163;
-        let t192 = t126 * t145 - ((t189 * t156 - t13 * t147)) - t190
-            + nalgebra::convert::<f64, T>(3.5_f64) * t191;
-        let t193 = t11.0 * t192;
-        let t194 = t118 + t119 * t124 + t188 - t193;
-        let t195 = t9.1 * t194;
-        let t196 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t197 = t150 + t151;
-        let t198 = t21 * t145 + nalgebra::convert::<f64, T>(1.9_f64) * t152
-            - ((t12.0 * t175 + t12.1 * t185));
-        let t199 = (t196 * t114 - t37 * t128) + t119 * t197 + t198;
-        let t200 = t9.0 * t199;
-        let t201 = t107 * t113 - t106 + t195 + t200;
-        let t202 = t7.1 * t201;
-        let t203 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t204 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t205 = (t10 * t117 + t204 * t128);
-        let t206 = t137 - t138;
-        let t207 = t135 + t137 - t138;
-        let t208 = t119 * t207;
-        let t209 = t11.0 * t187;
+        let t190 = t72 * t188 - ((t74 * t24 - t73 * t79)) - t51 * t187 - t49 * t71
+            - t189;
+        let t191 = t25 * t35 - ((t22 * t24 - t21 * nu[3] * t11.0 * t10)) + t38 * t40
+            - t41 * t44 + t45.1 * t186 - t45.0 * t190;
+        let t192 = t20.1 * t191;
+        let t193 = (t67 * t79 - t66 * t50);
+        let t194 = t87 - t88 - t89;
+        let t195 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t196 = t25 * t60 - ((t195 * t41 + t22 * t38));
+        let t197 = t87 - t85 - t88 - t89;
+        let t198 = t51 * t197;
+        let t199 = t49 * t75;
+        let t200 = t65 * t188;
+        let t201 = t76.0 * t179;
+        let t202 = t76.1 * t184;
+        let t203 = t25 * t194 - ((t39 * nu[3] * t11.0 * t10 - t42 * t48)) - t193
+            + t41 * t196 - t23 * t40 + t198 - t199 + t200 + t201 + t202;
+        let t204 = t20.0 * t203;
+        let t205 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t206 = t13 * t11.1 * t15 - ((t12 * t11.1 * t10 - t205 * nu[3]));
+        let t207 = t45.0 * t186 + t45.1 * t190;
+        let t208 = t3 * t9 - nalgebra::convert::<f64, T>(3.9_f64) * t10 * t8
+            + t11.1
+                * (t12 * nu[3] * t11.0 * t10 + t13 * t16 - t11.1 * t10 * t18
+                    - nu[3] * t19 + t192 - t204)
+            - t11.0
+                * (t12 * nu[3] * t11.1 * t10 - t13 * t55 + nu[3] * t206
+                    + t11.0 * t10 * t18
+                    - ((nalgebra::convert::<f64, T>(2.4_f64) * t55
+                        - ((t39 * t24 - t21 * t48)) + t23 * t44 - t38 * t196 - t207)));
         (
-            t180,
-            t181,
-            t182,
-            t183,
-            t184,
-            t185,
-            t186,
-            t187,
-            t188,
-            t189,
             t190,
             t191,
             t192,
@@ -12575,10 +12608,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t206,
             t207,
             t208,
-            t209,
         )
     };
     let (
+        t209,
         t210,
         t211,
         t212,
@@ -12596,56 +12629,36 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t224,
         t225,
         t226,
-        t227,
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
-        t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
     ) = {
-        let t210 = t11.1 * t192;
-        let t211 = (t43 * t116 + t203 * t101) - t205 + t107 * t206 + t208 + t209 + t210;
-        let t212 = t7.0 * t211;
-        let t213 = t6.1
-            * (nalgebra::convert::<f64, T>(3.6_f64) * t6.1 * t99 - t100 + t202 - t212);
-        let t214 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t215 = t9.0 * t194 - t9.1 * t199;
-        let t216 = t50 * t6.0 * t96 - nalgebra::convert::<f64, T>(3.6_f64) * t6.0 * t99
-            - ((t107 * t6.0 * t99 - ((t8 * t105 - t214 * t116)) - t215));
-        let t217 = t6.0 * t216;
-        let t218 = t49
-            * (t97 + nalgebra::convert::<f64, T>(3.9_f64) * t99 + t213 - t217);
-        let t219 = t7.0 * t201;
-        let t220 = t7.1 * t211;
-        let t221 = t110 - t111;
-        let t222 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t6.0 * t96
-            + t219 + t220 + nalgebra::convert::<f64, T>(7.5_f64) * t221;
-        let t223 = t5 * t222;
-        let t224 = t47 * t96;
-        let t225 = t93;
-        let t226 = nalgebra::convert::<f64, T>(17.63_f64) * t221;
-        let t227 = t222;
-        let t228 = t226 - t224 - t225 - t227;
-        let t229 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t230 = t53 * t96;
-        let t231 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t99;
-        let t232 = t97 - t58 + t87 - t88 - t90 - t230 + t213 - t217 - t231;
-        let t233 = t6.1 * t46 * t96 + (t6.0 * t41 * t96 + t6.1 * t46 * t96)
-            + t6.0 * t41 * t96;
-        let t234 = t89;
-        let t235 = t6.0 * t52 * t96;
-        let t236 = nu[3] * t41;
-        let t237 = nalgebra::convert::<f64, T>(13.73_f64) * t6.0 * t99;
-        let t238 = t216;
-        let t239 = t6.1 * t52 * t96;
+        let t209 = nalgebra::convert::<f64, T>(0.1365_f64);
+        let t210 = t209 * t10 + t3 * t15;
+        let t211 = t20.0 * t191;
+        let t212 = t20.1 * t203;
+        let t213 = t27 + t28;
+        let t214 = t17 * nu[3] * t11.1 * t10 + t10 * t210 - t11.0 * t10 * t19
+            + t11.1 * t10 * t206 + t211 + t212
+            - nalgebra::convert::<f64, T>(7.5_f64) * t213;
+        out0[0] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] * nu[1]
+            + t2 * t208 - t4 * t214;
+        let t215 = t209 * t9;
+        let t216 = t3 * t15 * t8;
+        let t217 = t8 * t210;
+        let t218 = nalgebra::convert::<f64, T>(0.0508752_f64);
+        let t219 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t220 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) * nu[3]
+            - t219 * t11.0 * t10
+            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t11.1 * t10
+            + t17 * t11.1 * t15;
+        let t221 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t222 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t223 = t222 * nu[3] - t221 * t11.0 * t10
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t11.1 * t10
+            + t12 * t11.1 * t15;
+        let t224 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t225 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t226 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
         (
+            t209,
             t210,
             t211,
             t212,
@@ -12663,6 +12676,55 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t224,
             t225,
             t226,
+        )
+    };
+    let (
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+        t243,
+        t244,
+        t245,
+    ) = {
+        let t227 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t228 = t226 * t23 + t227 * t38
+            + nalgebra::convert::<f64, T>(0.014483929999999997_f64) * t41 + t39 * t34
+            - t21 * t60;
+        let t229 = nalgebra::convert::<f64, T>(0.024095699999999998_f64) * t38
+            - t225 * t23 + t227 * t41 - t42 * t60 - t43 * t11.0 * t15;
+        let t230 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t231 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t232 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t233 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t234 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t235 = t233 * t65 - t232 * t49 + t234 * t72 + t66 * t62 + t67 * t117;
+        let t236 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t237 = t74 * t70 - t231 * t49 - t236 * t65 - t233 * t72 - t73 * t117;
+        let t238 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t239 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t240 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t241 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t242 = t241 * t101 - t240 * t80
+            + nalgebra::convert::<f64, T>(0.01155841_f64) * t106 - t77 * t121;
+        let t243 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t244 = t239 * t80
+            + nalgebra::convert::<f64, T>(0.052501900000000004_f64) * t101 + t241 * t106
+            - t243 * t121;
+        let t245 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        (
             t227,
             t228,
             t229,
@@ -12676,15 +12738,15 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t237,
             t238,
             t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+            t245,
         )
     };
     let (
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
         t246,
         t247,
         t248,
@@ -12704,52 +12766,32 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t262,
         t263,
         t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
     ) = {
-        let t240 = nu[3] * t46;
-        let t241 = nalgebra::convert::<f64, T>(10.13_f64) * t6.1 * t99;
-        let t242 = t0 * t6.1 * (t235 - t234 - t236 - t237 - t238)
-            - t229 * t6.0
-                * (t82 - t100 - t59 - t83 - t85 + t239 - t240 + t202 - t212 - t241);
-        let t243 = t45 * t116;
-        let t244 = t35 * t101;
-        let t245 = t84;
-        let t246 = nalgebra::convert::<f64, T>(10.13_f64) * t206;
-        let t247 = t211;
-        let t248 = t243 - t244 - t245 + t246 - t247;
-        let t249 = t45 * t105;
-        let t250 = t40 * t101;
-        let t251 = nalgebra::convert::<f64, T>(7.73_f64) * t113;
-        let t252 = t77 - t106 - t60 - t78 - t80 + t249 - t250 + t195 + t200 - t251;
-        let t253 = t0 * t7.1 * t248 - t229 * t7.0 * t252;
-        let t254 = t0 * t6.0 * (t40 * t105 + t35 * t116 + (t35 * t116 + t40 * t105))
-            + t6.1 * t253;
-        let t255 = t0 * t7.0 * t248 + t0 * t7.1 * t252;
-        let t256 = t28 * t128 - t33 * t117 - ((t33 * t117 - t28 * t128));
-        let t257 = t79;
-        let t258 = t39 * t128;
-        let t259 = t28 * t114;
-        let t260 = nalgebra::convert::<f64, T>(7.73_f64) * t197;
-        let t261 = t199;
-        let t262 = t261 - t257 - t258 - t259 - t260;
-        let t263 = t39 * t117;
-        let t264 = t33 * t114;
-        let t265 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t124;
-        let t266 = t118 - t61 - t70 - t71 + t75 + t263 - t264 + t188 - t193 - t265;
-        let t267 = t0 * t9.1 * t262 - t229 * t9.0 * t266;
-        let t268 = t7.1 * t267 - t229 * t7.0 * t256;
-        let t269 = t0 * t9.0 * t262 + t0 * t9.1 * t266;
+        let t246 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t247 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t248 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t249 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t250 = t247 * t112 + t248 * t127 + t249 * t131 - t128 * t123 + t129 * t148;
+        let t251 = t246 * t112 - nalgebra::convert::<f64, T>(0.008513664_f64) * t127
+            - t248 * t131 - t132 * t148 - t133 * t97;
+        let t252 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t253 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t254 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t255 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t256 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t257 = t256 * t157 - t254 * t139 - t255 * t151 - t152 * t149 - t153 * t163;
+        let t258 = nalgebra::convert::<f64, T>(0.030064214999999995_f64);
+        let t259 = t255 * t157 - t253 * t139 - t258 * t151 + t158 * t163 - t159 * t155;
+        let t260 = t252 * t162 + t253 * t140 - t254 * t113 + t136 * t174 + t137 * t164
+            - t151 * t257 - t157 * t259 - t149 * t156 + t155 * t160;
+        let t261 = t252 * t139 + t253 * t151 - t254 * t157 + t136 * t155 + t137 * t149;
+        let t262 = t255 * t113 - t253 * t162 - t258 * t140 + t158 * t150 - t159 * t174
+            + t157 * t261 - t139 * t257 + t155 * t165 - t163 * t156;
+        let t263 = t245 * t138 + t246 * t113 + t247 * t81 - t109 * t183 - t110 * t172
+            - t127 * t250 - t131 * t251 - t123 * t130 - t97 * t134 + t135.1 * t260
+            - t135.0 * t262;
+        let t264 = t254 * t162;
         (
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
             t246,
             t247,
             t248,
@@ -12769,14 +12811,14 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t262,
             t263,
             t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
         )
     };
     let (
+        t265,
+        t266,
+        t267,
+        t268,
+        t269,
         t270,
         t271,
         t272,
@@ -12791,6 +12833,55 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t281,
         t282,
         t283,
+    ) = {
+        let t265 = t255 * t140;
+        let t266 = t245 * t112 - t246 * t127 + t247 * t131 - t109 * t97 - t110 * t123;
+        let t267 = t152 * t164;
+        let t268 = t153 * t150;
+        let t269 = t139 * t259;
+        let t270 = t151 * t261;
+        let t271 = t163 * t160;
+        let t272 = t149 * t165;
+        let t273 = t246 * t138 - t248 * t81 - t264 - t265
+            + nalgebra::convert::<f64, T>(0.016345242_f64) * t113 - t132 * t124
+            - t133 * t183 + t131 * t266 - t112 * t250 + t97 * t173 - t148 * t130 - t267
+            - t268 + t269 + t270 - t271 + t272 + t154 * t182;
+        let t274 = t238 * t111 + t239 * t81
+            + nalgebra::convert::<f64, T>(0.00281083_f64) * t50 + t77 * t119 + t78 * t183
+            + t101 * t242 - t106 * t244 + t97 * t105 - t104 * t107 + t108.1 * t263
+            - t108.0 * t273;
+        let t275 = t247 * t138;
+        let t276 = t248 * t113;
+        let t277 = t238 * t80 + t239 * t101 - t240 * t106 + t77 * t104 + t78 * t97;
+        let t278 = t128 * t172;
+        let t279 = t129 * t124;
+        let t280 = t112 * t251;
+        let t281 = t127 * t266;
+        let t282 = t148 * t134;
+        let t283 = t123 * t173;
+        (
+            t265,
+            t266,
+            t267,
+            t268,
+            t269,
+            t270,
+            t271,
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+        )
+    };
+    let (
         t284,
         t285,
         t286,
@@ -12807,52 +12898,41 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t297,
         t298,
         t299,
+        t300,
+        t301,
+        t302,
     ) = {
-        let t270 = t6.1 * t268 - t6.0 * t269;
-        let t271 = t0 * t7.1 * t256 + t7.0 * t267;
-        let t272 = t26 * t130 + t20 * t145 + (t20 * t145 + t26 * t130);
-        let t273 = t32 * t145;
-        let t274 = t20 * t125;
-        let t275 = nalgebra::convert::<f64, T>(5.13_f64) * t191;
-        let t276 = t192;
-        let t277 = t72 - t73 + t273 - t274 + t275 - t276;
-        let t278 = t32 * t130;
-        let t279 = t26 * t125;
-        let t280 = nalgebra::convert::<f64, T>(3.23_f64) * t140;
-        let t281 = t278 - t131 - t62 - t67 - t68 - t279 + t176 - t186 - t280;
-        let t282 = t0 * t11.1 * t277 - t229 * t11.0 * t281;
-        let t283 = t0 * t9.0 * t272 + t9.1 * t282;
-        let t284 = t0 * t11.0 * t277 + t0 * t11.1 * t281;
-        let t285 = t7.1 * t283 - t7.0 * t284;
-        let t286 = t9.0 * t282 - t229 * t9.1 * t272;
-        let t287 = t6.1 * t285 - t6.0 * t286;
-        let t288 = t7.0 * t283 + t7.1 * t284;
-        let t289 = t18 * t156 - t31 * t147 - ((t19 * t147 - t18 * t156));
-        let t290 = t25 * t156;
-        let t291 = t18 * t142;
-        let t292 = nalgebra::convert::<f64, T>(3.23_f64) * t181;
-        let t293 = t185;
-        let t294 = t290 - t291 - t292 - t293;
-        let t295 = t25 * t147;
-        let t296 = t19 * t142;
-        let t297 = nalgebra::convert::<f64, T>(1.63_f64) * t153;
-        let t298 = t148 - t64 - t65 - t295 - t296 + t167 + t174 - t297;
-        let t299 = t0 * t12.1 * t294 - t229 * t12.0 * t298;
+        let t284 = (t135.0 * t260 + t135.1 * t262);
+        let t285 = t154 * (t168 + t175 - t176 + t177);
+        let t286 = t239 * t111 - nalgebra::convert::<f64, T>(0.00813829_f64) * t50 + t275
+            - t276 + nalgebra::convert::<f64, T>(0.061453970000000004_f64) * t81
+            - t243 * t98 + t106 * t277 - t80 * t242 + t104 * t181 - t121 * t105 - t278
+            + t279 + t280 + t281 + t282 + t283 - t284 + t285;
+        let t287 = t201 + t202;
+        let t288 = t230 * t79 - t231 * t50 - t232 * t24 - t46 * t197 - t47 * t187
+            - t65 * t235 - t72 * t237 - t62 * t71 + t70 * t75 + t76.1 * t274
+            - t76.0 * t286 - t86 * t287;
+        let t289 = t230 * t49 + t231 * t65 - t232 * t72 - t46 * t70 - t47 * t62;
+        let t290 = t240 * t111;
+        let t291 = t241 * t81;
+        let t292 = nalgebra::convert::<f64, T>(0.01155841_f64) * t50;
+        let t293 = t77 * t98;
+        let t294 = t80 * t244;
+        let t295 = t101 * t277;
+        let t296 = t121 * t107;
+        let t297 = t97 * t181;
+        let t298 = (t108.0 * t263 + t108.1 * t273);
+        let t299 = t236 * t50 - t231 * t79 - t233 * t24 - t73 * t64 + t74 * t197
+            + t72 * t289 - t49 * t235 + t70 * t188 - t117 * t71
+            - ((t291 - t290 - t292 - t293 + t294 - t295 + t296 - t297 - t298))
+            + t68 * t287;
+        let t300 = t224 * t48 - t225 * t24
+            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * nu[3] * t11.0
+                * t10 + t21 * t55 + t22 * t194 + t38 * t228 - t41 * t229 + t34 * t40
+            - t11.0 * t15 * t44 + t45.1 * t288 - t45.0 * t299;
+        let t301 = t232 * t79;
+        let t302 = t233 * t50;
         (
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
             t284,
             t285,
             t286,
@@ -12869,12 +12949,12 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t297,
             t298,
             t299,
+            t300,
+            t301,
+            t302,
         )
     };
     let (
-        t300,
-        t301,
-        t302,
         t303,
         t304,
         t305,
@@ -12894,53 +12974,33 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t319,
         t320,
         t321,
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
     ) = {
-        let t300 = t11.1 * t299 - t229 * t11.0 * t289;
-        let t301 = t0 * t12.0 * t294 + t0 * t12.1 * t298;
-        let t302 = t9.1 * t300 - t9.0 * t301;
-        let t303 = t0 * t11.1 * t289 + t11.0 * t299;
-        let t304 = t7.1 * t302 - t7.0 * t303;
-        let t305 = t9.0 * t300 + t9.1 * t301;
-        let t306 = t6.1 * t304 - t6.0 * t305;
-        let t307 = t7.0 * t302 + t7.1 * t303;
-        let t308 = t14 * t169 - t23 * t157 - ((t16 * t157 - t63 * t169));
-        let t309 = t16 * t154;
-        let t310 = t158 - t159 - t309;
-        let t311 = t155 * t169;
-        let t312 = t173;
-        let t313 = t312 - t170 - t311 - t172;
-        let t314 = t0 * t15.1 * t313 - t229 * t15.0 * t310;
-        let t315 = t12.1 * t314 - t229 * t12.0 * t308;
-        let t316 = t0 * t15.1 * t310 + t0 * t15.0 * t313;
-        let t317 = t11.1 * t315 + t11.0 * t316;
-        let t318 = t0 * t12.1 * t308 + t12.0 * t314;
-        let t319 = t9.1 * t317 - t9.0 * t318;
-        let t320 = t11.0 * t315 - t11.1 * t316;
-        let t321 = t7.1 * t319 - t7.0 * t320;
-        let t322 = t9.0 * t317 + t9.1 * t318;
-        let t323 = t6.1 * t321 - t6.0 * t322;
-        let t324 = t7.0 * t319 + t7.1 * t320;
-        out0[0] = nu[2] * (t0 * t5 * t228 - t229 * t49 * t232)
-            - t0 * nu[1] * (t56 + t94 + (t218 - t95 + t223))
-            + nu[3] * (t229 * t49 * t233 + t5 * t242) + nu[4] * (t5 * t254 - t49 * t255)
-            + nu[5] * (t5 * t270 - t49 * t271) + nu[6] * (t5 * t287 - t49 * t288)
-            + nu[7] * (t5 * t306 - t49 * t307) + nu[8] * (t5 * t323 - t49 * t324);
-        let t325 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t15.1
-            * t15.0;
-        let t326 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t327 = t15.0 * t15.0;
-        let t328 = t326 * nu[8] * t327;
+        let t303 = t224 * t23 - t225 * t38 + t226 * t41 + t195 * t11.0 * t15 + t22 * t34;
+        let t304 = t66 * t187;
+        let t305 = t67 * t64;
+        let t306 = t49 * t237;
+        let t307 = t65 * t289;
+        let t308 = t117 * t75;
+        let t309 = t62 * t188;
+        let t310 = t76.0 * t274;
+        let t311 = t76.1 * t286;
+        let t312 = t68 * t189;
+        let t313 = t83 * (t180 - t185);
+        let t314 = nalgebra::convert::<f64, T>(0.04070256_f64) * t24 - t225 * t48
+            - nalgebra::convert::<f64, T>(0.002074249_f64) * nu[3] * t11.0 * t10 - t301
+            - t302 - t42 * t35 - t39 * t55 + t41 * t303 - t23 * t228 + t11.0 * t15 * t196
+            - t60 * t40 + t304 + t305 + t306 + t307 - t308 + t309 + t310 + t311 + t312
+            + t313 + t68 * t207;
+        let t315 = nalgebra::convert::<f64, T>(0.000287981_f64) * nu[3]
+            - t218 * t11.0 * t10 - t221 * t11.1 * t10 - t205 * t8 + t12 * t11.0 * t15;
+        let t316 = t226 * t48;
+        let t317 = t227 * t24;
+        let t318 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) * nu[3] * t11.0
+            * t10;
+        let t319 = t39 * t194;
+        let t320 = t21 * t35;
+        let t321 = t23 * t229;
         (
-            t300,
-            t301,
-            t302,
             t303,
             t304,
             t305,
@@ -12960,16 +13020,16 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t319,
             t320,
             t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
         )
     };
     let (
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
         t329,
         t330,
         t331,
@@ -12982,57 +13042,49 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t338,
         t339,
         t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
-        t357,
-        t358,
     ) = {
-        let t329 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t330 = t15.1 * t15.1;
-        let t331 = t329 * nu[8] * t330;
-        let t332 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t333 = t332 * t66;
-        let t334 = t0 * (t331 - t325 - t328 - t333);
-        let t335 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t336 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t337 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
-        let t338 = t330 - t327;
-        let t339 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t338
-            + t329 * t15.1 * t15.0;
-        let t340 = t336 + t337 + t339;
-        let t341 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t342 = t332 * t17;
-        let t343 = t341 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t342;
-        let t344 = t340 - t343;
-        let t345 = t335 * nu[7] * t12.1 * t12.0 * t344;
-        let t346 = t12.1 * t12.1;
-        let t347 = t12.0 * t12.0;
-        let t348 = t346 - t347;
-        let t349 = t331 - t325 - t328 + nalgebra::convert::<f64, T>(0.176_f64) * t66;
-        let t350 = t0 * t348 * t349;
-        let t351 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t352 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t353 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t354 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t355 = t353 * t15.1 + t354 * t15.0;
-        let t356 = t352 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t355);
-        let t357 = t351 * nu[7] * t347 * t356;
-        let t358 = t335 * nu[7] * t346 * t356;
+        let t322 = t38 * t303;
+        let t323 = t60 * t44;
+        let t324 = t34 * t196;
+        let t325 = (t45.0 * t288 + t45.1 * t299);
+        let t326 = t68 * (t198 - t193 - t199 + t200 + t201 + t202);
+        let t327 = (t11.0
+            * (nalgebra::convert::<f64, T>(0.00298574_f64) * nu[3] * t11.0 * t10
+                - t218 * nu[3] * t11.1 * t10 + t205 * t213
+                + nalgebra::convert::<f64, T>(0.11520000000000001_f64) * t55
+                - t11.1 * t10 * t220 - nu[3] * t223 - t11.0 * t15 * t18 - t8 * t19
+                + t20.1 * t300 - t20.0 * t314
+                - nalgebra::convert::<f64, T>(0.316_f64) * (t211 + t212))
+            + t11.1
+                * (nalgebra::convert::<f64, T>(0.013930999999999999_f64) * nu[3] * t11.0
+                    * t10 - t221 * nu[3] * t11.1 * t10 + t12 * t16 + nu[3] * t315
+                    + t11.0 * t10 * t220 + t8 * t206 - t11.1 * t15 * t18
+                    - ((t316 + t317 - t318 + t319 - t320 + t321 - t322 + t323 - t324
+                        - t325 + t326))));
+        let t328 = t152 * t135.1 - t153 * t135.0;
+        let t329 = t128 + nalgebra::convert::<f64, T>(0.14343999999999998_f64) + t328;
+        let t330 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t331 = t108.1 * t329 - t330 * t108.0;
+        let t332 = t102 - (t132 + (t152 * t135.0 + t136 * t135.1));
+        let t333 = t76.1 * t331 - t76.0 * t332;
+        let t334 = t333 - nalgebra::convert::<f64, T>(0.423225_f64) - t66;
+        let t335 = (t243
+            + (t108.0 * t329 + nalgebra::convert::<f64, T>(0.15571_f64) * t108.1))
+            - nalgebra::convert::<f64, T>(1.96992_f64) - t46;
+        let t336 = t45.1 * t334 - t45.0 * t335;
+        let t337 = t39 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t336;
+        let t338 = t195 + t76.0 * t331 + t76.1 * t332 - t73;
+        let t339 = t20.1 * t337 - t20.0 * t338;
+        let t340 = (t42 + (t45.0 * t334 + t45.1 * t335))
+            - nalgebra::convert::<f64, T>(3.20108_f64) - t205;
         (
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
             t329,
             t330,
             t331,
@@ -13045,1788 +13097,56 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t338,
             t339,
             t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
         )
     };
-    let (
-        t359,
-        t360,
-        t361,
-        t362,
-        t363,
-        t364,
-        t365,
-        t366,
-        t367,
-        t368,
-        t369,
-        t370,
-        t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
-        t387,
-        t388,
-    ) = {
-        let t359 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t360 = t359 * nu[8] * t15.0 - t354 * nu[8] * t15.1;
-        let t361 = t335 * t12.1 * t12.0 * t360;
-        let t362 = (t350 - t345 + t357 - t358 - t361);
-        let t363 = (t331 - t325 - t328);
-        let t364 = t0 * (t334 - t363 - t333 - t345 + t350 + t357 - t358 - t361);
-        let t365 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t366 = t0 * (t340 + t343);
-        let t367 = t0 * t348 * t344 - t335 * t12.1 * t12.0 * t356;
-        let t368 = t365 + t366 + t367;
-        let t369 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t370 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t371 = t370 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t337
-            - t339 + t342;
-        let t372 = t369 + t371;
-        let t373 = t368 - t372;
-        let t374 = t335 * nu[6] * t11.1 * t11.0 * t373;
-        let t375 = t11.1 * t11.1;
-        let t376 = t11.0 * t11.0;
-        let t377 = t375 - t376;
-        let t378 = t363 + t333;
-        let t379 = t334 - t345 + t350 + t357 - t358 - t361 + t378;
-        let t380 = t0 * t377 * t379;
-        let t381 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t382 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t383 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t384 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t385 = t382 + t182 * t24 - ((t383 * t15.1 * t15.0 - t384 * t338));
-        let t386 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t387 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t388 = t387 * t15.1 - t353 * t15.0;
-        (
-            t359,
-            t360,
-            t361,
-            t362,
-            t363,
-            t364,
-            t365,
-            t366,
-            t367,
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-        )
-    };
-    let (
-        t389,
-        t390,
-        t391,
-        t392,
-        t393,
-        t394,
-        t395,
-        t396,
-        t397,
-        t398,
-        t399,
-        t400,
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-    ) = {
-        let t389 = t386 + t388;
-        let t390 = t12.1 * t385 + t12.0 * t389;
-        let t391 = t381 + t390;
-        let t392 = t351 * nu[6] * t376 * t391;
-        let t393 = t335 * nu[6] * t375 * t391;
-        let t394 = (t383 * nu[8] * t330
-            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t327
-            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t15.1
-                * t15.0);
-        let t395 = t182 * t74;
-        let t396 = t395 - t394;
-        let t397 = t353 * nu[8] * t15.1 + t354 * nu[8] * t15.0;
-        let t398 = t12.1 * t396 - nu[7] * t12.0 * t385 + nu[7] * t12.1 * t389
-            - t12.0 * t397;
-        let t399 = t335 * t11.1 * t11.0 * t398;
-        let t400 = nalgebra::convert::<f64, T>(0.768_f64) * t79;
-        let t401 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t402 = t401 * t76;
-        let t403 = t0
-            * (t334 - t362 + t364 - t374 + t380 + t392 - t393 - t399 - t400 - t402);
-        let t404 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t405 = t0 * (t368 + t372);
-        let t406 = t0 * t377 * t373 - t335 * t11.1 * t11.0 * t391;
-        let t407 = nalgebra::convert::<f64, T>(0.768_f64) * t32;
-        let t408 = t404 + nalgebra::convert::<f64, T>(0.75644928_f64) + t405 + t406
-            - t407;
-        let t409 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t410 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t411 = t410 + t366 - t367;
-        let t412 = t401 * t27;
-        let t413 = t409 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t411
-            - t412;
-        let t414 = t408 - t413;
-        let t415 = t335 * nu[5] * t9.1 * t9.0 * t414;
-        let t416 = t9.1 * t9.1;
-        let t417 = t9.0 * t9.0;
-        let t418 = t416 - t417;
-        (
-            t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
-            t396,
-            t397,
-            t398,
-            t399,
-            t400,
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-        )
-    };
-    let (
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
-        t448,
-    ) = {
-        let t419 = t364 - t374 + t380 + t392 - t393 - t399 - t400
-            - ((t334 - t362 - t402));
-        let t420 = t0 * t418 * t419;
-        let t421 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t422 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t423 = t422 + (t12.1 * t12.0 * t344 + t348 * t356);
-        let t424 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t425 = t12.0 * t385 - t12.1 * t389;
-        let t426 = t424 - t425;
-        let t427 = t11.1 * t423 + t11.0 * t426;
-        let t428 = t427 - nalgebra::convert::<f64, T>(0.1625184_f64) + t132 * t27
-            + t121 * t32 - t421;
-        let t429 = t351 * nu[5] * t417 * t428;
-        let t430 = t335 * nu[5] * t416 * t428;
-        let t431 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t432 = nu[7] * t346 * t344 - nu[7] * t347 * t344 + t12.1 * t12.0 * t349
-            - t431 * nu[7] * t12.1 * t12.0 * t356 + t348 * t360;
-        let t433 = nu[7] * t12.1 * t385 + t12.0 * t396 + nu[7] * t12.0 * t389
-            + t12.1 * t397;
-        let t434 = t132 * t76
-            - ((nu[6] * t11.0 * t423 - t11.1 * t432 - nu[6] * t11.1 * t426
-                + t11.0 * t433)) + t134 * t79;
-        let t435 = t335 * t9.1 * t9.0 * t434;
-        let t436 = (t420 - t415 + t429 - t430 - t435);
-        let t437 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t438 = t437 * t81;
-        let t439 = (t380 - t374 + t392 - t393 - t399);
-        let t440 = t0
-            * (t364 - t439 - t400 - t402 + t403 - t415 + t420 + t429 - t430 - t435
-                + t438);
-        let t441 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t442 = t0 * (t408 + t413);
-        let t443 = t0 * t418 * t414 - t335 * t9.1 * t9.0 * t428;
-        let t444 = t441 + t442 + t443;
-        let t445 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t446 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t447 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t448 = t447 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t405 - t406
-            - t407 - t412;
-        (
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
-            t448,
-        )
-    };
-    let (
-        t449,
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-    ) = {
-        let t449 = t437 * t34;
-        let t450 = t445 + t446 + t448 + t449;
-        let t451 = t444 - t450;
-        let t452 = t335 * nu[4] * t7.1 * t7.0 * t451;
-        let t453 = t7.1 * t7.1;
-        let t454 = t7.0 * t7.0;
-        let t455 = t453 - t454;
-        let t456 = t403 - t415 + t420 + t429 - t430 - t435
-            - ((t364 - t439 - t400 - t402 + t438));
-        let t457 = t0 * t455 * t456;
-        let t458 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t459 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t460 = t11.1 * t11.0 * t373 + t377 * t391 + t134 * t38 - t459;
-        let t461 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t462 = t11.1 * t426 - t11.0 * t423;
-        let t463 = t132 * t38 - t462 - t461;
-        let t464 = t9.1 * t460 - t9.0 * t463;
-        let t465 = t464 - t121 * t39 - t458;
-        let t466 = t351 * nu[4] * t454 * t465;
-        let t467 = t335 * nu[4] * t453 * t465;
-        let t468 = nu[6] * t376 * t373;
-        let t469 = nu[6] * t375 * t373;
-        let t470 = t11.1 * t11.0 * t379;
-        let t471 = t431 * nu[6] * t11.1 * t11.0 * t391;
-        let t472 = t377 * t398;
-        let t473 = t134 * t84;
-        let t474 = t469 - t468 + t470 - t471 + t472 + t473;
-        let t475 = (nu[6] * t11.1 * t423 + t11.0 * t432 + nu[6] * t11.0 * t426
-            + t11.1 * t433);
-        let t476 = t132 * t84;
-        let t477 = t475 + t476;
-        let t478 = t9.1 * t474 - nu[5] * t9.0 * t460 - nu[5] * t9.1 * t463 - t9.0 * t477
-            - t121 * t84;
-        (
-            t449,
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-            t476,
-            t477,
-            t478,
-        )
-    };
-    let (
-        t479,
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
-        t504,
-        t505,
-        t506,
-        t507,
-        t508,
-    ) = {
-        let t479 = t335 * t7.1 * t7.0 * t478;
-        let t480 = nalgebra::convert::<f64, T>(0.632_f64) * t89;
-        let t481 = t0
-            * (t403 - t436 + t438 + t440 - t452 + t457 + t466 - t467 - t479 - t480);
-        let t482 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t483 = t0 * (t444 + t450);
-        let t484 = t0 * t455 * t451 - t335 * t7.1 * t7.0 * t465;
-        let t485 = nalgebra::convert::<f64, T>(0.632_f64) * t45;
-        let t486 = nalgebra::convert::<f64, T>(0.0508752_f64) + t482 + t483 + t484
-            - t485;
-        let t487 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t488 = t487 + t446 + t442 - t443 + t449;
-        let t489 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t488;
-        let t490 = t6.1 * t6.1;
-        let t491 = t6.0 * t6.0;
-        let t492 = t403 - t436 + t438;
-        let t493 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t494 = t493 + t134 * t44 - ((t9.1 * t9.0 * t414 + t418 * t428));
-        let t495 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t496 = t9.0 * t460 + t9.1 * t463;
-        let t497 = t495 - t496;
-        let t498 = t7.1 * t494 - t7.0 * t497;
-        let t499 = nalgebra::convert::<f64, T>(0.00298574_f64) + t108 * t41 - t498;
-        let t500 = (nu[5] * t416 * t414 - nu[5] * t417 * t414 + t9.1 * t9.0 * t419
-            - t431 * nu[5] * t9.1 * t9.0 * t428 + t418 * t434);
-        let t501 = t134 * t89;
-        let t502 = t501 - t500;
-        let t503 = nu[5] * t9.1 * t460 + t9.0 * t474 - nu[5] * t9.0 * t463 + t9.1 * t477;
-        let t504 = (t0 * (t490 - t491)
-            * (t440 - t452 + t457 + t466 - t467 - t479 - t480 - t492)
-            - t335 * nu[3] * t6.1 * t6.0 * (t486 - t489) + t351 * nu[3] * t491 * t499
-            - t335 * nu[3] * t490 * t499
-            - t335 * t6.1 * t6.0
-                * (t108 * t86
-                    - ((t7.1 * t502 - nu[4] * t7.0 * t494 - nu[4] * t7.1 * t497
-                        + t7.0 * t503))));
-        let t505 = t481 - t504;
-        let t506 = nu[4] * t454 * t451;
-        let t507 = nu[4] * t453 * t451;
-        let t508 = t7.1 * t7.0 * t456;
-        (
-            t479,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
-            t504,
-            t505,
-            t506,
-            t507,
-            t508,
-        )
-    };
-    let (
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-    ) = {
-        let t509 = t431 * nu[4] * t7.1 * t7.0 * t465;
-        let t510 = t455 * t478;
-        let t511 = t6.1 * t486 * t96;
-        let t512 = t6.0 * t499 * t96;
-        let t513 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t482 + t483
-            - t484 - t485;
-        let t514 = t6.1 * t513 * t96;
-        let t515 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t516 = nu[3] * (t515 + t108 * t51 - ((t7.0 * t494 + t7.1 * t497)));
-        let t517 = t6.1 * t52 * t99;
-        let t518 = t41 * t221;
-        let t519 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t520 = t404 * t128;
-        let t521 = t421 * t117;
-        let t522 = t459 * t114;
-        let t523 = t29 * t207;
-        let t524 = t115 * t197;
-        let t525 = t365 * t145;
-        let t526 = t381 * t130;
-        let t527 = t422 * t125;
-        let t528 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t529 = t528 * t152;
-        let t530 = t126 * t191;
-        let t531 = t336 * t156;
-        let t532 = t352 * t147;
-        let t533 = t382 * t142;
-        let t534 = t141 * t191;
-        let t535 = t143 * t181;
-        let t536 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t537 = t353 * t154;
-        let t538 = t23 * t183;
-        (
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
-            t528,
-            t529,
-            t530,
-            t531,
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-        )
-    };
-    let (
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
-        t558,
-        t559,
-        t560,
-        t561,
-        t562,
-        t563,
-        t564,
-        t565,
-        t566,
-        t567,
-        t568,
-    ) = {
-        let t539 = t536 * t169 + t384 * t157 - t537 + t538 + t155 * t171;
-        let t540 = t15.1 * t539;
-        let t541 = t168 * t165;
-        let t542 = t63 * t183;
-        let t543 = t387 * t154 - t384 * t169
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t157 + t541 - t542;
-        let t544 = t15.0 * t543;
-        let t545 = t531 - t532 + t533 - t534 - t535 + t540 - t544;
-        let t546 = t12.1 * t545;
-        let t547 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t548 = t352 * t156 - t341 * t147 - t386 * t142 - t353 * t169 - t387 * t157
-            + t547 * t154 - t22 * t153 - t177 * t191 - t14 * t171 - t16 * t165
-            + t182 * t190;
-        let t549 = t12.0 * t548;
-        let t550 = t525 + t526 - t527 + t529 + t530 + t546 - t549;
-        let t551 = t11.1 * t550;
-        let t552 = t381 * t145 + t369 * t130 + t424 * t125 + t382 * t156 + t386 * t147
-            + t370 * t142 - t30 * t140 - t13 * t181 + t189 * t153
-            - ((t15.0 * t539 + t15.1 * t543)) + t182 * (t178 + t184);
-        let t553 = t11.0 * t552;
-        let t554 = t209 + t210;
-        let t555 = t136 * t554;
-        let t556 = t520 + t521 - t522 - t523 - t524 + t551 - t553 - t555;
-        let t557 = t196 * t207 - t421 * t128 - t409 * t117 - t461 * t114 - t37 * t124
-            - ((t424 * t130 - t422 * t145 + t410 * t125 - t528 * t140
-                - ((t12.0 * t545 + t12.1 * t548)))) + t134 * t554;
-        let t558 = (t515 * nu[3] - t519 * t6.0 * t96
-            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t6.1 * t96
-            + t50 * t6.1 * t99
-            - ((t493 * t116 + t495 * t105 + t487 * t101 + t8 * t206 - t214 * t113
-                - ((t9.0 * t556 + t9.1 * t557)) + t134 * (t208 - t205 + t209 + t210))));
-        let t559 = nalgebra::convert::<f64, T>(0.0508752_f64) * t6.0 * t96;
-        let t560 = t519 * t6.1 * t96;
-        let t561 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t562 = t561 * nu[3];
-        let t563 = (nu[4] * t7.1 * t494 + t7.0 * t502 - nu[4] * t7.0 * t497
-            - t7.1 * t503);
-        let t564 = t108 * t93;
-        let t565 = t6.1 * t499 * t96;
-        let t566 = t6.0 * t489 * t96;
-        let t567 = nu[3] * (t561 + t7.1 * t7.0 * t451 + t455 * t465);
-        let t568 = t6.0 * t513 * t96;
-        (
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
-            t558,
-            t559,
-            t560,
-            t561,
-            t562,
-            t563,
-            t564,
-            t565,
-            t566,
-            t567,
-            t568,
-        )
-    };
-    let (
-        t569,
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-        t575,
-        t576,
-        t577,
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-        t588,
-        t589,
-        t590,
-        t591,
-        t592,
-        t593,
-        t594,
-        t595,
-        t596,
-        t597,
-        t598,
-    ) = {
-        let t569 = t42 * t221;
-        let t570 = t50 * t6.0 * t99;
-        let t571 = t441 * t116;
-        let t572 = t458 * t105;
-        let t573 = t493 * t101;
-        let t574 = t36 * t6.0 * t99;
-        let t575 = t102 * t206;
-        let t576 = t9.1 * t556;
-        let t577 = t9.0 * t557;
-        let t578 = t7.1 * (t571 - t572 + t573 + t574 + t575 + t576 - t577);
-        let t579 = t445 * t105 - t458 * t116 + t495 * t101 - t459 * t128 + t461 * t117
-            + t447 * t114 - t43 * t113 - t203 * t6.0 * t99 + t10 * t197 + t204 * t124
-            + t11.0 * t550 + t11.1 * t552 + t134 * t198 + t132 * (t188 - t193)
-            + t134 * t215;
-        let t580 = t7.0 * t579;
-        let t581 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t582 = t581 * (t219 + t220);
-        let t583 = t6.0 * t52 * t99;
-        let t584 = t46 * t221;
-        let t585 = t0 * t6.0
-            * (t507 - t506 + t508 - t509 + t510 - t511 + t512 - t514 - t516 + t517 - t518
-                - t558)
-            + t0 * t6.1
-                * (t562 - t559 - t560 - t563 + t564 - t565 + t566 + t567 + t568 - t569
-                    + t570 + t578 - t580 - t582 - t583 - t584);
-        let t586 = t444 * t105;
-        let t587 = t465 * t116;
-        let t588 = t488 * t105;
-        let t589 = t497 * t101;
-        let t590 = t45 * t113;
-        let t591 = t6.0 * t35 * t99;
-        let t592 = t579;
-        let t593 = t501 - t500 + t586 - t587 + t588 - t589 - t590 - t591 - t592;
-        let t594 = t503;
-        let t595 = t465 * t105;
-        let t596 = t450 * t116;
-        let t597 = t494 * t101;
-        let t598 = t488 * t116;
-        (
-            t569,
-            t570,
-            t571,
-            t572,
-            t573,
-            t574,
-            t575,
-            t576,
-            t577,
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
-            t589,
-            t590,
-            t591,
-            t592,
-            t593,
-            t594,
-            t595,
-            t596,
-            t597,
-            t598,
-        )
-    };
-    let (
-        t599,
-        t600,
-        t601,
-        t602,
-        t603,
-        t604,
-        t605,
-        t606,
-        t607,
-        t608,
-        t609,
-        t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
-        t620,
-        t621,
-        t622,
-        t623,
-        t624,
-        t625,
-        t626,
-        t627,
-        t628,
-    ) = {
-        let t599 = t45 * t206;
-        let t600 = t6.0 * t40 * t99;
-        let t601 = t571 - t572 + t573 - t594 + t595 - t596 + t597 - t598 + t574 + t575
-            + t576 - t577 - t599 - t600;
-        let t602 = t6.0 * (t0 * t7.1 * t593 - t229 * t7.0 * t601 - t581 * t255)
-            - t229 * t6.1 * t492;
-        let t603 = t408 * t117;
-        let t604 = t428 * t128;
-        let t605 = t448 * t117;
-        let t606 = t463 * t114;
-        let t607 = t39 * t124;
-        let t608 = t28 * t207;
-        let t609 = t557;
-        let t610 = t469 - t468 + t470 - t471 + t472 + t473 - t603 - t604 - t605 - t606
-            + t607 - t608 - t609;
-        let t611 = t428 * t117;
-        let t612 = t413 * t128;
-        let t613 = t460 * t114;
-        let t614 = t448 * t128;
-        let t615 = t39 * t197;
-        let t616 = t33 * t207;
-        let t617 = t520 + t521 - t522 + t475 + t476 - t611 - t612 + t613 - t614 - t523
-            - t524 + t551 - t553 - t555 - t615 - t616;
-        let t618 = t0 * t9.1 * t610 - t229 * t9.0 * t617;
-        let t619 = t364 - t439 - t400 - t402;
-        let t620 = t0 * t619 + t134 * t269;
-        let t621 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t622 = t621 * t256 - ((t0 * t9.0 * t610 + t0 * t9.1 * t617));
-        let t623 = t6.0 * (t7.1 * t618 - t7.0 * t620 - t581 * t271) - t6.1 * t622;
-        let t624 = t432;
-        let t625 = t368 * t130;
-        let t626 = t391 * t145;
-        let t627 = t411 * t130;
-        let t628 = t426 * t125;
-        (
-            t599,
-            t600,
-            t601,
-            t602,
-            t603,
-            t604,
-            t605,
-            t606,
-            t607,
-            t608,
-            t609,
-            t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
-            t620,
-            t621,
-            t622,
-            t623,
-            t624,
-            t625,
-            t626,
-            t627,
-            t628,
-        )
-    };
-    let (
-        t629,
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
-        t637,
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-        t644,
-        t645,
-        t646,
-        t647,
-        t648,
-        t649,
-        t650,
-        t651,
-        t652,
-        t653,
-        t654,
-        t655,
-        t656,
-        t657,
-        t658,
-    ) = {
-        let t629 = t32 * t140;
-        let t630 = t20 * t152;
-        let t631 = t552;
-        let t632 = t625 - t624 - t626 + t627 - t628 - t629 - t630 - t631;
-        let t633 = t433;
-        let t634 = t391 * t130;
-        let t635 = t372 * t145;
-        let t636 = t423 * t125;
-        let t637 = t411 * t145;
-        let t638 = t32 * t191;
-        let t639 = t26 * t152;
-        let t640 = t525 + t526 - t527 - t633 + t634 - t635 - t636 - t637 + t529 + t530
-            + t546 - t549 - t638 - t639;
-        let t641 = t0 * t11.1 * t632 - t229 * t11.0 * t640 - t136 * t284;
-        let t642 = t334 - t362;
-        let t643 = t134 * t284;
-        let t644 = t643 - t229 * t642;
-        let t645 = t9.1 * t641 - t9.0 * t644;
-        let t646 = t621 * t272;
-        let t647 = t0 * t11.0 * t632;
-        let t648 = t0 * t11.1 * t640;
-        let t649 = t132 * t282;
-        let t650 = t646 + t647 + t648 + t649 + t134 * t286;
-        let t651 = t643 - ((t9.0 * t641 + t9.1 * t644));
-        let t652 = t6.0 * (t7.1 * t645 - t7.0 * t650 - t581 * t288) - t6.1 * t651;
-        let t653 = t340 * t147;
-        let t654 = t356 * t156;
-        let t655 = t371 * t147;
-        let t656 = t389 * t142;
-        let t657 = t25 * t153;
-        let t658 = t18 * t191;
-        (
-            t629,
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
-            t637,
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-            t644,
-            t645,
-            t646,
-            t647,
-            t648,
-            t649,
-            t650,
-            t651,
-            t652,
-            t653,
-            t654,
-            t655,
-            t656,
-            t657,
-            t658,
-        )
-    };
-    let (
-        t659,
-        t660,
-        t661,
-        t662,
-        t663,
-        t664,
-        t665,
-        t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-    ) = {
-        let t659 = t548;
-        let t660 = t395 - t394 - t653 - t654 - t655 + t656 - t657 - t658 - t659;
-        let t661 = t397;
-        let t662 = t356 * t147;
-        let t663 = t343 * t156;
-        let t664 = t385 * t142;
-        let t665 = t371 * t156;
-        let t666 = t25 * t181;
-        let t667 = t531 - t532 + t533 + t661 - t662 - t663 + t664 - t665 - t535 + t540
-            - t544 + t666 - t155 * t191;
-        let t668 = t0 * t12.1 * t660 - t229 * t12.0 * t667;
-        let t669 = t229 * t11.0 * t378 + t11.1 * t668 - t136 * t303;
-        let t670 = t0 * t12.0 * t660;
-        let t671 = t0 * t12.1 * t667;
-        let t672 = t134 * t303;
-        let t673 = t670 + t671 + t672;
-        let t674 = t9.1 * t669 - t9.0 * t673;
-        let t675 = t0 * t11.1 * t378;
-        let t676 = t11.0 * t668;
-        let t677 = t121 * t301;
-        let t678 = t132 * t300;
-        let t679 = t676 - t675 - t677 + t678 + t134 * t305;
-        let t680 = t672 - ((t9.0 * t669 + t9.1 * t673));
-        let t681 = t6.0 * (t7.1 * t674 - t7.0 * t679 - t581 * t307) - t6.1 * t680;
-        let t682 = t326 * t157;
-        let t683 = t682 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t169
-            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t154;
-        let t684 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t169;
-        let t685 = t354 * t154;
-        let t686 = t543;
-        let t687 = t684 - t685 - nalgebra::convert::<f64, T>(0.041059595_f64) * t157
-            + t541 - t542 - t686;
-        let t688 = t0 * t15.1 * t687 - t229 * t15.0 * t683;
-        (
-            t659,
-            t660,
-            t661,
-            t662,
-            t663,
-            t664,
-            t665,
-            t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
-            t680,
-            t681,
-            t682,
-            t683,
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-        )
-    };
-    let (
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-        t696,
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-        t710,
-        t711,
-        t712,
-        t713,
-        t714,
-        t715,
-    ) = {
-        let t689 = t12.1 * t688 - t161 * t12.0 * t316;
-        let t690 = nalgebra::convert::<f64, T>(0.044_f64) * t308
-            - ((t0 * t15.1 * t683 + t0 * t15.0 * t687));
-        let t691 = t11.1 * t689 - t11.0 * t690 - t136 * t320;
-        let t692 = t12.0 * t688;
-        let t693 = t182 * t12.1 * t316;
-        let t694 = t134 * t320;
-        let t695 = t692 + t693 + t694;
-        let t696 = t9.1 * t691 - t9.0 * t695;
-        let t697 = t11.0 * t689;
-        let t698 = t11.1 * t690;
-        let t699 = t121 * t318;
-        let t700 = t132 * t317;
-        let t701 = t697 + t698 - t699 + t700 + t134 * t322;
-        let t702 = t694 - ((t9.0 * t691 + t9.1 * t695));
-        let t703 = t6.0 * (t7.1 * t696 - t7.0 * t701 - t581 * t324) - t6.1 * t702;
-        out0[1] = nu[0]
-            * (t0 * (t218 - t95 - t56 - t94 + t223)
-                + nu[1]
-                    * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t48 - t54))
-            + t0 * nu[1]
-                * (t481 - t504
-                    + nalgebra::convert::<f64, T>(0.24_f64)
-                        * (t5 * t91 - t47 * t92 - t53 * t57 - t49 * t93))
-            + nu[2] * (t0 * t505 + t98 * (t0 * t49 * t228 + t0 * t5 * t232))
-            + nu[3] * (t98 * (t49 * t242 - t0 * t5 * t233) - t585)
-            + nu[4] * (t98 * (t49 * t254 + t5 * t255) - t602)
-            + nu[5] * (t98 * (t49 * t270 + t5 * t271) - t623)
-            + nu[6] * (t98 * (t49 * t287 + t5 * t288) - t652)
-            + nu[7] * (t98 * (t49 * t306 + t5 * t307) - t681)
-            + nu[8] * (t98 * (t49 * t323 + t5 * t324) - t703);
-        let t704 = t224 + t225 + (t226 - t227);
-        let t705 = t87 - t58 - t88 - t90 - t230 - ((t97 + t213 - t217 - t231));
-        out0[2] = nu[0] * (nu[1] * t55 - t0 * t5 * t704 - t229 * t49 * t705)
-            + nu[1]
-                * (t0 * (t481 - t504 + t53 * t221 + t47 * t99 + (t47 * t99 + t53 * t221))
-                    + t98 * (t0 * t5 * t705 - t0 * t49 * t704) - nu[0] * t55)
-            + t0 * nu[2] * t505 - nu[3] * t585 - nu[4] * t602 - nu[5] * t623
-            - nu[6] * t652 - nu[7] * t681 - nu[8] * t703;
-        let t706 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t707 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t708 = t0 * t6.1 * (t234 + t236 + (t235 - t237 - t238))
-            + t229 * t6.0
-                * (t82 - t59 - t83 - t85 - t240 - ((t239 - t100 + t202 - t212 - t241)));
-        let t709 = t6.1 * t46 + t6.0 * t41;
-        let t710 = (t0 * t6.0
-            * (t507 - t506 + t508 - t509 + t510 - t514 - t516 - t518
-                - ((t512 - t511 + t517 - t558)))
-            + t0 * t6.1
-                * (t564 - t563 + t567 + t568 - t584
-                    - ((t562 - t559 - t560 - t565 + t566 - t569 + t570 + t578 - t580
-                        - t582 - t583))));
-        out0[3] = t706 * t6.0 * t46 - t707 * t6.1 * t41
-            - nu[0] * (t5 * t708 + nu[1] * t49 * t709)
-            + nu[1] * (nu[0] * t49 * t709 - t710 - t98 * t49 * t708)
-            - nu[2] * (t710 + t709 * t221)
-            + t0 * nu[3] * (t440 - t480 - ((t457 - t452 + t466 - t467 - t479)))
-            + nu[4] * (t0 * t7.0 * t593 + t0 * t7.1 * t601 + t108 * t253)
-            + nu[5] * (t7.0 * t618 + t7.1 * t620 + t108 * t268)
-            + nu[6] * (t7.0 * t645 + t7.1 * t650 + t108 * t285)
-            + nu[7] * (t7.0 * t674 + t7.1 * t679 + t108 * t304)
-            + nu[8] * (t7.0 * t696 + t7.1 * t701 + t108 * t321);
-        let t711 = t244 + t245 + (t243 + t246 - t247);
-        let t712 = t77 - t60 - t78 - t80 - t250 - ((t249 - t106 + t195 + t200 - t251));
-        let t713 = t0 * t7.1 * t711 + t229 * t7.0 * t712;
-        let t714 = t0 * t7.1 * t712 - t0 * t7.0 * t711;
-        let t715 = t7.1 * t40 + t7.0 * t35;
-        (
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
-            t696,
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-            t710,
-            t711,
-            t712,
-            t713,
-            t714,
-            t715,
-        )
-    };
-    let (
-        t716,
-        t717,
-        t718,
-        t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
-        t725,
-        t726,
-        t727,
-        t728,
-        t729,
-        t730,
-        t731,
-        t732,
-        t733,
-        t734,
-        t735,
-        t736,
-        t737,
-        t738,
-        t739,
-        t740,
-        t741,
-        t742,
-        t743,
-    ) = {
-        let t716 = t5 * t41 - t49 * t6.1 * t715;
-        let t717 = t501 - t500 + t588 - t589 - t591 - ((t586 - t587 - t590 - t592));
-        let t718 = t597 - t594 - t598 - t600
-            - ((t571 - t572 + t573 + t595 - t596 + t574 + t575 + t576 - t577 - t599));
-        let t719 = (t6.0 * (t0 * t7.1 * t717 - t229 * t7.0 * t718 - t581 * t714)
-            - t229 * t6.1
-                * (t403 - t436 + t438 + t497 * t116 - t494 * t105 + t40 * t206
-                    + t35 * t113
-                    - ((t494 * t105 - t497 * t116 - t35 * t113 - t40 * t206))));
-        out0[4] = t706 * t6.0 * t7.1 * t40 + t706 * t6.0 * t7.0 * t35
-            + nu[0] * (nu[1] * t716 - t5 * t6.1 * t713 - t49 * t714)
-            + nu[1] * (t98 * (t5 * t714 - t49 * t6.1 * t713) - t719 - nu[0] * t716)
-            - nu[2] * (t719 + t6.1 * t715 * t221 + t41 * t99)
-            + nu[3]
-                * (t0 * t7.0 * t717 - t6.1 * (t498 - t581 * t41) * t96
-                    - t6.0 * t488 * t96 + t0 * t7.1 * t718 - t108 * t713
-                    + t6.0 * t715 * t99) + t0 * nu[4] * t492 + nu[5] * t622
-            + nu[6] * t651 + nu[7] * t680 + nu[8] * t702;
-        let t720 = t706 * t6.0 * t7.1 * t9.1 + t706 * t6.1 * t9.0;
-        let t721 = t706 * t6.1 * t9.1 - t707 * t6.0 * t7.1 * t9.0;
-        let t722 = t257 + t259 + (t261 - t258 - t260);
-        let t723 = t75 - t61 - t70 - t71 - t264 - ((t118 + t263 + t188 - t193 - t265));
-        let t724 = t0 * t9.1 * t722 + t229 * t9.0 * t723;
-        let t725 = t0 * t9.1 * t723 - t0 * t9.0 * t722;
-        let t726 = t6.1 * t7.1 * t724 + t6.0 * t725;
-        let t727 = t9.1 * t33 + t9.0 * t28;
-        let t728 = t6.1 * t7.1 * t727 + t6.0 * t34;
-        let t729 = t49 * t728 + t5 * t7.0 * t727;
-        let t730 = t469 - t468 + t470 - t471 + t472 + t473 - t605 - t606 - t608
-            - ((t607 - t603 - t604 - t609));
-        let t731 = t475 + t476 + t613 - t614 - t616
-            - ((t520 + t521 - t522 - t611 - t612 - t523 - t524 + t551 - t553 - t555
-                - t615));
-        let t732 = t0 * t9.1 * t730 - t229 * t9.0 * t731;
-        let t733 = t0
-            * (t364 - t439 - t400 - t402 + t463 * t128 + t460 * t117 - t33 * t197
-                + t28 * t124 - ((t33 * t197 - t460 * t117 - t463 * t128 - t28 * t124)))
-            + t134 * t725;
-        let t734 = t0 * t9.0 * t730 + t0 * t9.1 * t731;
-        let t735 = (t6.0 * (t7.1 * t732 - t7.0 * t733 + t581 * t7.0 * t724)
-            + t6.1 * t734);
-        let t736 = t448 + t134 * t34;
-        out0[5] = t33 * t720 - t28 * t721
-            + nu[0] * (t49 * t7.0 * t724 - t5 * t726 - nu[1] * t729)
-            + nu[1] * (nu[0] * t729 - t735 - t98 * (t49 * t726 + t5 * t7.0 * t724))
-            + nu[2] * (t7.0 * t727 * t99 - t735 - t728 * t221)
-            + nu[3]
-                * (t6.0 * t496 * t96
-                    - t6.1 * (t7.1 * t464 - t7.0 * t736 + t581 * t7.0 * t727) * t96
-                    + t7.0 * t732 + t7.1 * t733 - t108 * t7.1 * t724
-                    + t6.0 * t7.1 * t727 * t99 - t6.1 * t34 * t99)
-            + nu[4] * (t464 * t105 - t736 * t116 - t734 - t727 * t206)
-            + t0 * nu[5] * t619 + nu[6] * (t646 + t647 + t648 + t649)
-            + nu[7] * (t676 - t675 - t677 + t678) + nu[8] * (t697 + t698 - t699 + t700);
-        let t737 = t11.1 * t720 - t707 * t6.0 * t7.0 * t11.0;
-        let t738 = t707 * t6.0 * t7.0 * t11.1 + t11.0 * t720;
-        let t739 = t72 - t73 - t274 - ((t273 + t275 - t276));
-        let t740 = t62 + t67 + t68 + t279 + (t278 - t131 + t176 - t186 - t280);
-        let t741 = t0 * t11.1 * t739 + t229 * t11.0 * t740;
-        let t742 = t0 * t11.0 * t739 - t0 * t11.1 * t740;
-        let t743 = t7.1 * t9.1 * t741 - t7.0 * t742;
-        (
-            t716,
-            t717,
-            t718,
-            t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
-            t725,
-            t726,
-            t727,
-            t728,
-            t729,
-            t730,
-            t731,
-            t732,
-            t733,
-            t734,
-            t735,
-            t736,
-            t737,
-            t738,
-            t739,
-            t740,
-            t741,
-            t742,
-            t743,
-        )
-    };
-    let (
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
-        t754,
-        t755,
-        t756,
-        t757,
-        t758,
-        t759,
-        t760,
-        t761,
-        t762,
-        t763,
-        t764,
-        t765,
-        t766,
-        t767,
-        t768,
-        t769,
-        t770,
-        t771,
-        t772,
-    ) = {
-        let t744 = t6.1 * t743 - t6.0 * t9.0 * t741;
-        let t745 = t7.0 * t9.1 * t741 + t7.1 * t742;
-        let t746 = t11.1 * t26 + t11.0 * t20;
-        let t747 = t7.1 * t9.1 * t746 + t7.0 * t27;
-        let t748 = t6.0 * t9.0 * t746 - t6.1 * t747;
-        let t749 = t7.1 * t27 - t7.0 * t9.1 * t746;
-        let t750 = t49 * t748 + t5 * t749;
-        let t751 = t627 - t624 - t628 - t630 - ((t625 - t626 - t629 - t631));
-        let t752 = t633 + t636 + t637 + t639
-            + (t525 + t526 - t527 + t634 - t635 + t529 + t530 + t546 - t549 - t638);
-        let t753 = t0 * t11.1 * t751 + t229 * t11.0 * t752 - t136 * t742;
-        let t754 = t134 * t742;
-        let t755 = t754
-            - t229
-                * (t334 - t362 + t426 * t145 + t423 * t130 + t26 * t191 + t20 * t140
-                    + (t423 * t130 + t426 * t145 + t20 * t140 + t26 * t191));
-        let t756 = t9.1 * t753 - t9.0 * t755;
-        let t757 = t0 * t11.0 * t751;
-        let t758 = t0 * t11.1 * t752;
-        let t759 = t132 * t741;
-        let t760 = t757 - t758 + t759 + t134 * t9.0 * t741;
-        let t761 = (t9.0 * t753 + t9.1 * t755);
-        let t762 = (t6.0 * (t7.1 * t756 - t7.0 * t760 - t581 * t745)
-            - t6.1 * (t754 - t761));
-        let t763 = t427 + t136 * t27;
-        let t764 = t134 * t27;
-        let t765 = t764 - t411;
-        let t766 = t9.1 * t763 + t9.0 * t765;
-        let t767 = t462 - t132 * t746 - t134 * t9.0 * t746;
-        out0[6] = t26 * t737 + t20 * t738
-            + nu[0] * (t5 * t744 - t49 * t745 + nu[1] * t750)
-            + nu[1] * (t98 * (t49 * t744 + t5 * t745) - t762 - nu[0] * t750)
-            + nu[2] * (t748 * t221 - t762 - t749 * t99)
-            + nu[3]
-                * (t6.1 * (t7.1 * t766 + t7.0 * t767 + t581 * t749) * t96
-                    - t6.0 * (t764 - ((t9.1 * t765 - t9.0 * t763))) * t96 + t7.0 * t756
-                    + t7.1 * t760 + t108 * t743 + t6.0 * t747 * t99
-                    + t6.1 * t9.0 * t746 * t99)
-            + nu[4]
-                * (t754 - t766 * t105 - t767 * t116 - t761 - t9.1 * t746 * t206
-                    - t27 * t113)
-            + nu[5] * (t763 * t117 - t765 * t128 + t757 - t758 + t759 + t746 * t197)
-            + t0 * nu[6] * t642 - nu[7] * (t670 + t671) - nu[8] * (t692 + t693);
-        let t768 = t12.1 * t737 + t12.0 * t721;
-        let t769 = t291 + (t290 - t292 - t293);
-        let t770 = t64 + t65 + t296 + (t148 - t295 + t167 + t174 - t297);
-        let t771 = t229 * t12.0 * t770 - t0 * t12.1 * t769;
-        let t772 = t0 * t12.0 * t769 + t0 * t12.1 * t770;
-        (
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
-            t754,
-            t755,
-            t756,
-            t757,
-            t758,
-            t759,
-            t760,
-            t761,
-            t762,
-            t763,
-            t764,
-            t765,
-            t766,
-            t767,
-            t768,
-            t769,
-            t770,
-            t771,
-            t772,
-        )
-    };
-    let (
-        t773,
-        t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-        t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
-        t800,
-        t801,
-        t802,
-    ) = {
-        let t773 = t9.1 * t11.1 * t771 + t9.0 * t772;
-        let t774 = t7.1 * t773 - t7.0 * t11.0 * t771;
-        let t775 = t9.0 * t11.1 * t771 - t9.1 * t772;
-        let t776 = t6.1 * t774 - t6.0 * t775;
-        let t777 = t7.0 * t773 + t7.1 * t11.0 * t771;
-        let t778 = t19 * t12.1 + t12.0 * t18;
-        let t779 = t9.1 * t11.1 * t778 + t9.0 * t20;
-        let t780 = t7.0 * t11.0 * t778 - t7.1 * t779;
-        let t781 = t9.1 * t20 - t9.0 * t11.1 * t778;
-        let t782 = t6.1 * t780 - t6.0 * t781;
-        let t783 = t7.0 * t779 + t7.1 * t11.0 * t778;
-        let t784 = t49 * t782 - t5 * t783;
-        let t785 = t395 - t394 - t655 + t656 - t658 + (t653 + t654 + t657 + t659);
-        let t786 = t661 + t664 - t665 - t19 * t191
-            - ((t531 - t532 + t533 - t662 - t663 - t534 - t535 + t540 - t544 + t666));
-        let t787 = t0 * t12.1 * t785 - t229 * t12.0 * t786;
-        let t788 = t385 * t147 - t363 - t333 - t389 * t156 - t31 * t181 + t18 * t153
-            - ((t389 * t156 - t385 * t147 - t18 * t153 + t19 * t181));
-        let t789 = t11.1 * t787 - t229 * t11.0 * t788 - t136 * t11.0 * t771;
-        let t790 = t0 * t12.0 * t785;
-        let t791 = t0 * t12.1 * t786;
-        let t792 = t134 * t11.0 * t771;
-        let t793 = t790 + t791 + t792;
-        let t794 = t9.1 * t789 - t9.0 * t793;
-        let t795 = t11.0 * t787;
-        let t796 = t0 * t11.1 * t788;
-        let t797 = t121 * t772;
-        let t798 = t132 * t11.1 * t771;
-        let t799 = t795 + t796 + t797 + t798 + t134 * t775;
-        let t800 = (t9.0 * t789 + t9.1 * t793);
-        let t801 = (t6.0 * (t7.1 * t794 - t7.0 * t799 - t581 * t777)
-            - t6.1 * (t792 - t800));
-        let t802 = t11.1 * t390 - t11.0 * t371 + t136 * t11.0 * t778;
-        (
-            t773,
-            t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-            t782,
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
-            t792,
-            t793,
-            t794,
-            t795,
-            t796,
-            t797,
-            t798,
-            t799,
-            t800,
-            t801,
-            t802,
-        )
-    };
-    let (
-        t803,
-        t804,
-        t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
-        t828,
-        t829,
-        t830,
-        t831,
-    ) = {
-        let t803 = t134 * t11.0 * t778;
-        let t804 = t425 - t803;
-        let t805 = t9.1 * t802 - t9.0 * t804;
-        let t806 = t11.0 * t390 + t11.1 * t371 - (t121 * t20 + t132 * t11.1 * t778)
-            + t134 * t781;
-        out0[7] = t31 * t768 - t18 * (t12.1 * t721 - t12.0 * t737)
-            + nu[0] * (t5 * t776 - t49 * t777 + nu[1] * t784)
-            + nu[1] * (t98 * (t49 * t776 + t5 * t777) - t801 - nu[0] * t784)
-            + nu[2] * (t782 * t221 - t801 + t783 * t99)
-            + nu[3]
-                * (t6.0 * (t803 + (t9.0 * t802 + t9.1 * t804)) * t96
-                    - t6.1 * (t7.1 * t805 - t7.0 * t806 + t581 * t783) * t96
-                    + t7.0 * t794 + t7.1 * t799 + t108 * t774 - t6.0 * t780 * t99
-                    - t6.1 * t781 * t99)
-            + nu[4]
-                * (t805 * t105 - t806 * t116 + t792 - t800 - t779 * t206
-                    + t11.0 * t778 * t113)
-            + nu[5]
-                * (t795 - t802 * t117 - t804 * t128 + t796 + t797 + t798
-                    + t11.1 * t778 * t197 - t20 * t124)
-            + nu[6] * (t390 * t130 - t371 * t145 - ((t790 + t791)) - t778 * t191)
-            - t0 * nu[7] * t378 + nu[8] * t690;
-        let t807 = t309 + (t158 - t159);
-        let t808 = t170 + (t312 - t311 - t172);
-        let t809 = t229 * t15.0 * t807 - t0 * t15.1 * t808;
-        let t810 = t0 * t15.1 * t807 + t0 * t15.0 * t808;
-        let t811 = t11.1 * t12.1 * t809 - t11.0 * t810;
-        let t812 = t9.1 * t811 - t9.0 * t12.0 * t809;
-        let t813 = t11.0 * t12.1 * t809 + t11.1 * t810;
-        let t814 = t7.1 * t812 - t7.0 * t813;
-        let t815 = t9.0 * t811 + t9.1 * t12.0 * t809;
-        let t816 = t6.1 * t814 - t6.0 * t815;
-        let t817 = t7.0 * t812 + t7.1 * t813;
-        let t818 = t16 * t15.1 + t63 * t15.0;
-        let t819 = t11.0 * t17 - t11.1 * t12.1 * t818;
-        let t820 = t9.1 * t819 + t9.0 * t12.0 * t818;
-        let t821 = t11.0 * t12.1 * t818 + t11.1 * t17;
-        let t822 = t7.1 * t820 + t7.0 * t821;
-        let t823 = t9.0 * t819 - t9.1 * t12.0 * t818;
-        let t824 = t6.1 * t822 - t6.0 * t823;
-        let t825 = t7.0 * t820 - t7.1 * t821;
-        let t826 = t49 * t824 + t5 * t825;
-        let t827 = t547 * t157 + t685 + t542 + (t684 - t536 * t157 + t541 - t686);
-        let t828 = t537 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t169
-            + t16 * t183 + (t383 * t169 - t537 + t682 + t538);
-        let t829 = t229 * t15.0 * t828 - t0 * t15.1 * t827;
-        let t830 = t0
-            * (t387 * t169 - t359 * t157 - t23 * t171 + t14 * t165
-                - ((t353 * t157 - t354 * t169 - t63 * t165 + t16 * t171))) - t182 * t810;
-        let t831 = t12.1 * t829 - t12.0 * t830;
-        (
-            t803,
-            t804,
-            t805,
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-            t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-            t828,
-            t829,
-            t830,
-            t831,
-        )
-    };
-    let (
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
-        t837,
-        t838,
-        t839,
-        t840,
-        t841,
-        t842,
-        t843,
-        t844,
-        t845,
-        t846,
-        t847,
-        t848,
-        t849,
-        t850,
-        t851,
-        t852,
-    ) = {
-        let t832 = t0 * t15.0 * t827 + t0 * t15.1 * t828;
-        let t833 = t11.1 * t831 - t11.0 * t832 - t136 * t813;
-        let t834 = t12.0 * t829;
-        let t835 = t12.1 * t830;
-        let t836 = t134 * t813;
-        let t837 = t834 + t835 + t836;
-        let t838 = t9.1 * t833 - t9.0 * t837;
-        let t839 = t11.0 * t831;
-        let t840 = t11.1 * t832;
-        let t841 = t121 * t12.0 * t809;
-        let t842 = t132 * t811;
-        let t843 = t839 + t840 - t841 + t842 + t134 * t815;
-        let t844 = (t9.0 * t833 + t9.1 * t837);
-        let t845 = (t6.0 * (t7.1 * t838 - t7.0 * t843 - t581 * t817)
-            - t6.1 * (t836 - t844));
-        let t846 = t547 + t182 * t17;
-        let t847 = t12.1 * t355 + t12.0 * t846;
-        let t848 = t11.0 * t388 - t11.1 * t847 + t136 * t821;
-        let t849 = t134 * t821;
-        let t850 = t12.1 * t846 - t12.0 * t355 - t849;
-        let t851 = t9.1 * t848 - t9.0 * t850;
-        let t852 = t121 * t12.0 * t818 + t132 * t819 - (t11.0 * t847 + t11.1 * t388)
-            + t134 * t823;
-        out0[8] = t23 * (t15.1 * t768 + t15.0 * t738)
-            - t63 * (t15.1 * t738 - t15.0 * t768)
-            + nu[0] * (t5 * t816 - t49 * t817 + nu[1] * t826)
-            + nu[1] * (t98 * (t49 * t816 + t5 * t817) - t845 - nu[0] * t826)
-            + nu[2] * (t824 * t221 - t845 - t825 * t99)
-            + nu[3]
-                * (t6.0 * (t849 + (t9.0 * t848 + t9.1 * t850)) * t96
-                    - t6.1 * (t7.1 * t851 - t7.0 * t852 - t581 * t825) * t96
-                    + t7.0 * t838 + t7.1 * t843 + t108 * t814 - t6.0 * t822 * t99
-                    - t6.1 * t823 * t99)
-            + nu[4]
-                * (t851 * t105 - t852 * t116 + t836 - t844 + t820 * t206 + t821 * t113)
-            + nu[5]
-                * (t839 - t848 * t117 - t850 * t128 + t840 - t841 + t842 - t819 * t197
-                    + t12.0 * t818 * t124)
-            + nu[6]
-                * (t388 * t145 - t847 * t130 - ((t834 + t835)) - t12.1 * t818 * t191
-                    + t17 * t140)
-            + nu[7] * (t355 * t147 - t846 * t156 + t832 + t818 * t181);
-        (
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
-            t837,
-            t838,
-            t839,
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-            t850,
-            t851,
-            t852,
-        )
+    let (t341, t342, t343, t344, t345, t346, t347, t348, t349, t350) = {
+        let t341 = t2 * (t11.1 * t339 - t11.0 * t340);
+        let t342 = t4
+            * (t12 + t20.0 * t337 + t20.1 * t338
+                - nalgebra::convert::<f64, T>(0.1365_f64));
+        out0[1] = t215 + t216 - t217 - t327 + t5 * (t4 * t208 + t2 * t214)
+            + nu[0] * nu[1]
+                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t341 - t342);
+        out0[2] = t215 + t216 - t217 - t327 + nu[0] * nu[1] * (t341 - t342);
+        out0[3] = t222 * nu[3] * t11.0 * t10 - t219 * nu[3] * t11.1 * t10 + t17 * t16
+            - t11.0 * t10 * t223 + t11.1 * t10 * t315 + t11.1 * t15 * t19
+            + t11.0 * t15 * t206 + t20.0 * t300 + t20.1 * t314 + t26 * (t192 - t204)
+            - nu[0] * nu[1] * t4 * (t11.1 * t340 + t11.0 * t339);
+        out0[4] = t316 + t317 - t318 + t319 - t320 + t321 - t322 + t323 - t324 - t325
+            + t326
+            + nu[0] * nu[1] * (t2 * t339 - t4 * t11.1 * (t20.1 * t338 + t20.0 * t337));
+        let t343 = t45.1 * t335 + t45.0 * t334;
+        out0[5] = t234 * t24 - t301 - t302 + t304 + t305 + t306 + t307 - t308 + t309
+            + t310 + t311 + t312 + t313
+            - nu[0] * nu[1]
+                * (t4 * (t11.1 * t20.1 * t343 + t11.0 * t336) + t2 * t20.0 * t343);
+        let t344 = t76.1 * t332 + t76.0 * t331;
+        out0[6] = t291 - t290 - t292 - t293 + t294 - t295 + t296 - t297 - t298
+            + nu[0] * nu[1]
+                * (t4
+                    * (t11.0 * t45.0 * t344
+                        - t11.1 * (t20.1 * t45.1 * t344 + t20.0 * t333))
+                    + t2 * (t20.1 * t333 - t20.0 * t45.1 * t344));
+        let t345 = t330 * t108.1 + t108.0 * t329;
+        let t346 = t45.1 * t76.1 * t345 + t45.0 * t331;
+        out0[7] = t275 - t276 + t249 * t81 - t278 + t279 + t280 + t281 + t282 + t283
+            - t284 + t285
+            + nu[0] * nu[1]
+                * (t4
+                    * (t11.1 * (t20.0 * t76.0 * t345 - t20.1 * t346)
+                        - t11.0 * (t45.1 * t331 - t45.0 * t76.1 * t345))
+                    - t2 * (t20.0 * t346 + t20.1 * t76.0 * t345));
+        let t347 = t153 * t135.1 + t159 * t135.0;
+        let t348 = t76.0 * t328 - t76.1 * t108.1 * t347;
+        let t349 = t45.1 * t348 + t45.0 * t108.0 * t347;
+        let t350 = t76.0 * t108.1 * t347 + t76.1 * t328;
+        out0[8] = t256 * t113 - t264 - t265 - t267 - t268 + t269 + t270 - t271 + t272
+            + nu[0] * nu[1]
+                * (t4
+                    * (t11.1 * (t20.1 * t349 + t20.0 * t350)
+                        - t11.0 * (t45.0 * t348 - t45.1 * t108.0 * t347))
+                    + t2 * (t20.0 * t349 - t20.1 * t350));
+        (t341, t342, t343, t344, t345, t346, t347, t348, t349, t350)
     };
     out0
 }
@@ -14887,13 +13207,6 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t22,
         t23,
         t24,
-        t25,
-        t26,
-        t27,
-        t28,
-        t29,
-        t30,
-        t31,
     ) = {
         out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
         let t0 = crate::trig::sin_cos(q[3]);
@@ -14918,16 +13231,9 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t19 = nalgebra::convert::<f64, T>(0.01392_f64);
         let t20 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
         let t21 = t11 * t12.0 + t20 * t12.1;
-        let t22 = t19 + t21;
-        let t23 = t18 - t22;
-        let t24 = t8.1 * t17 - t8.0 * t23;
-        let t25 = t24 - nalgebra::convert::<f64, T>(0.423225_f64) - t7;
-        let t26 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t29 = t27 + (t9.0 * t15 + t28 * t9.1);
-        let t30 = t29 - nalgebra::convert::<f64, T>(1.96992_f64) - t26;
-        let t31 = t6.1 * t25 - t6.0 * t30;
+        let t22 = t18 - (t19 + t21);
+        let t23 = t8.1 * t17 - t8.0 * t22;
+        let t24 = t23 - nalgebra::convert::<f64, T>(0.423225_f64) - t7;
         (
             t0,
             t1,
@@ -14954,16 +13260,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t22,
             t23,
             t24,
-            t25,
-            t26,
-            t27,
-            t28,
-            t29,
-            t30,
-            t31,
         )
     };
     let (
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
         t32,
         t33,
         t34,
@@ -14981,53 +13287,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t46,
         t47,
         t48,
-        t49,
-        t50,
-        t51,
-        t52,
-        t53,
-        t54,
-        t55,
-        t56,
-        t57,
-        t58,
-        t59,
     ) = {
-        let t32 = t5 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t31;
-        let t33 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t35 = t8.0 * t17 + t8.1 * t23;
-        let t36 = t35 - t34;
-        let t37 = t33 + t36;
-        let t38 = t4.1 * t32 - t4.0 * t37;
-        let t39 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t41 = t6.0 * t25 + t6.1 * t30;
-        let t42 = t40 + t41;
-        let t43 = t42 - nalgebra::convert::<f64, T>(3.20108_f64) - t39;
-        let t44 = t3.1 * t38 - t3.0 * t43;
-        let t45 = nalgebra::convert::<f64, T>(0.04997916927067833_f64);
-        let t46 = t1 * t0.1 - t45 * t0.0;
-        let t47 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
-        let t48 = t4.0 * t32 + t4.1 * t37;
-        let t49 = t47 + t48;
-        let t50 = t49 - nalgebra::convert::<f64, T>(0.1365_f64);
-        let t51 = (t2 * t44 + t46 * t50
+        let t25 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t26 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t27 = t26 + (t9.0 * t15 + nalgebra::convert::<f64, T>(0.15571_f64) * t9.1);
+        let t28 = t27 - nalgebra::convert::<f64, T>(1.96992_f64) - t25;
+        let t29 = t6.1 * t24 - t6.0 * t28;
+        let t30 = t5 + nalgebra::convert::<f64, T>(0.6377250000000001_f64) + t29;
+        let t31 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t32 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t33 = t8.0 * t17 + t8.1 * t22;
+        let t34 = t33 - t32;
+        let t35 = t31 + t34;
+        let t36 = t4.1 * t30 - t4.0 * t35;
+        let t37 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t38 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t39 = t6.0 * t24 + t6.1 * t28;
+        let t40 = t38 + t39;
+        let t41 = t40 - nalgebra::convert::<f64, T>(3.20108_f64) - t37;
+        let t42 = t3.1 * t36 - t3.0 * t41;
+        let t43 = t1 * t0.1
+            - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0.0;
+        let t44 = nalgebra::convert::<f64, T>(0.11520000000000001_f64);
+        let t45 = t4.0 * t30 + t4.1 * t35;
+        let t46 = t44 + t45 - nalgebra::convert::<f64, T>(0.1365_f64);
+        let t47 = (t2 * t42 + t43 * t46
             - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        out0[(1, 0)] = -t51;
-        let t52 = t46 * t50 + t2 * t44;
-        out0[(2, 0)] = -t52;
-        let t53 = t3.1 * t43 + t3.0 * t38;
-        let t54 = t46 * t53;
-        out0[(3, 0)] = -t54;
-        let t55 = t4.1 * t37 + t4.0 * t32;
-        let t56 = t46 * t3.1 * t55 + t2 * t38;
-        out0[(4, 0)] = -t56;
-        let t57 = t6.1 * t30 + t6.0 * t25;
-        let t58 = t3.1 * t4.1 * t57 + t3.0 * t31;
-        let t59 = t2 * t4.0 * t57 - t46 * t58;
-        out0[(5, 0)] = t59;
+        out0[(1, 0)] = -t47;
+        let t48 = t43 * t46 + t2 * t42;
+        out0[(2, 0)] = -t48;
         (
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
             t32,
             t33,
             t34,
@@ -15045,6 +13341,58 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t46,
             t47,
             t48,
+        )
+    };
+    let (
+        t49,
+        t50,
+        t51,
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
+        t66,
+        t67,
+        t68,
+        t69,
+    ) = {
+        let t49 = t3.1 * t41 + t3.0 * t36;
+        let t50 = t43 * t49;
+        out0[(3, 0)] = -t50;
+        let t51 = t4.1 * t35 + t4.0 * t30;
+        let t52 = t43 * t3.1 * t51 + t2 * t36;
+        out0[(4, 0)] = -t52;
+        let t53 = t6.1 * t28 + t6.0 * t24;
+        let t54 = t3.1 * t4.1 * t53 + t3.0 * t29;
+        let t55 = t2 * t4.0 * t53 - t43 * t54;
+        out0[(5, 0)] = t55;
+        let t56 = t8.1 * t22 + t8.0 * t17;
+        let t57 = t4.1 * t6.1 * t56 + t4.0 * t23;
+        let t58 = t3.0 * t6.0 * t56 - t3.1 * t57;
+        let t59 = t4.1 * t23 - t4.0 * t6.1 * t56;
+        let t60 = t43 * t58 - t2 * t59;
+        out0[(6, 0)] = t60;
+        let t61 = t16 * t9.1 + t9.0 * t15;
+        let t62 = t6.1 * t8.1 * t61 + t6.0 * t17;
+        let t63 = t4.0 * t8.0 * t61 - t4.1 * t62;
+        let t64 = t6.1 * t17 - t6.0 * t8.1 * t61;
+        let t65 = t3.1 * t63 - t3.0 * t64;
+        let t66 = t4.0 * t62 + t4.1 * t8.0 * t61;
+        let t67 = t43 * t65 + t2 * t66;
+        out0[(7, 0)] = t67;
+        let t68 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t69 = t13 * t12.1 + t68 * t12.0;
+        (
             t49,
             t50,
             t51,
@@ -15056,19 +13404,19 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t57,
             t58,
             t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
         )
     };
     let (
-        t60,
-        t61,
-        t62,
-        t63,
-        t64,
-        t65,
-        t66,
-        t67,
-        t68,
-        t69,
         t70,
         t71,
         t72,
@@ -15088,51 +13436,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t86,
         t87,
         t88,
+        t89,
+        t90,
+        t91,
+        t92,
+        t93,
     ) = {
-        let t60 = t8.1 * t23 + t8.0 * t17;
-        let t61 = t4.1 * t6.1 * t60 + t4.0 * t24;
-        let t62 = t3.0 * t6.0 * t60 - t3.1 * t61;
-        let t63 = t4.1 * t24 - t4.0 * t6.1 * t60;
-        let t64 = t46 * t62 - t2 * t63;
-        out0[(6, 0)] = t64;
-        let t65 = t16 * t9.1 + t9.0 * t15;
-        let t66 = t6.1 * t8.1 * t65 + t6.0 * t17;
-        let t67 = t4.0 * t8.0 * t65 - t4.1 * t66;
-        let t68 = t6.1 * t17 - t6.0 * t8.1 * t65;
-        let t69 = t3.1 * t67 - t3.0 * t68;
-        let t70 = t4.0 * t66 + t4.1 * t8.0 * t65;
-        let t71 = t46 * t69 + t2 * t70;
-        out0[(7, 0)] = t71;
-        let t72 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t73 = t13 * t12.1 + t72 * t12.0;
-        let t74 = t8.0 * t14 - t8.1 * t9.1 * t73;
-        let t75 = t6.1 * t74 + t6.0 * t9.0 * t73;
-        let t76 = t8.0 * t9.1 * t73 + t8.1 * t14;
-        let t77 = t4.1 * t75 + t4.0 * t76;
-        let t78 = t6.0 * t74 - t6.1 * t9.0 * t73;
-        let t79 = t3.1 * t77 - t3.0 * t78;
-        let t80 = t4.0 * t75 - t4.1 * t76;
-        let t81 = t46 * t79 - t2 * t80;
-        out0[(8, 0)] = t81;
-        out0[(0, 1)] = -t51;
-        let t82 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t83 = nalgebra::convert::<f64, T>(1.01154128_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.0193444_f64);
-        let t85 = nalgebra::convert::<f64, T>(0.0196034_f64);
-        let t86 = nalgebra::convert::<f64, T>(0.0599069_f64);
-        let t87 = nalgebra::convert::<f64, T>(0.002234874_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t70 = t8.0 * t14 - t8.1 * t9.1 * t69;
+        let t71 = t6.1 * t70 + t6.0 * t9.0 * t69;
+        let t72 = t8.0 * t9.1 * t69 + t8.1 * t14;
+        let t73 = t4.1 * t71 + t4.0 * t72;
+        let t74 = t6.0 * t70 - t6.1 * t9.0 * t69;
+        let t75 = t3.1 * t73 - t3.0 * t74;
+        let t76 = t4.0 * t71 - t4.1 * t72;
+        let t77 = t43 * t75 - t2 * t76;
+        out0[(8, 0)] = t77;
+        out0[(0, 1)] = -t47;
+        let t78 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t79 = nalgebra::convert::<f64, T>(0.0193444_f64);
+        let t80 = nalgebra::convert::<f64, T>(0.0196034_f64);
+        let t81 = nalgebra::convert::<f64, T>(0.0599069_f64);
+        let t82 = nalgebra::convert::<f64, T>(0.002234874_f64);
+        let t83 = nalgebra::convert::<f64, T>(0.031646115999999995_f64);
+        let t84 = t12.1 * t12.1 - t12.0 * t12.0;
+        let t85 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t84
+            + nalgebra::convert::<f64, T>(0.0011167839999999994_f64) * t12.1 * t12.0;
+        let t86 = t82 + t83 + t85;
+        let t87 = nalgebra::convert::<f64, T>(0.008513664_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.176_f64) * t14;
+        let t89 = t87 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t88;
+        let t90 = t78 * (t86 + t89);
+        let t91 = t9.1 * t9.1 - t9.0 * t9.0;
+        let t92 = t86 - t89;
+        let t93 = nalgebra::convert::<f64, T>(2.0_f64);
         (
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
-            t65,
-            t66,
-            t67,
-            t68,
-            t69,
             t70,
             t71,
             t72,
@@ -15152,14 +13489,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t86,
             t87,
             t88,
+            t89,
+            t90,
+            t91,
+            t92,
+            t93,
         )
     };
     let (
-        t89,
-        t90,
-        t91,
-        t92,
-        t93,
         t94,
         t95,
         t96,
@@ -15186,50 +13523,38 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t117,
         t118,
         t119,
-        t120,
-        t121,
     ) = {
-        let t89 = t12.1 * t12.1;
-        let t90 = t12.0 * t12.0;
-        let t91 = t89 - t90;
-        let t92 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t93 = nalgebra::convert::<f64, T>(0.0015819010000000019_f64) * t91
-            + t92 * t12.1 * t12.0;
-        let t94 = t87 + t88 + t93;
-        let t95 = nalgebra::convert::<f64, T>(0.008513664_f64);
-        let t96 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t97 = t96 * t14;
-        let t98 = t95 + nalgebra::convert::<f64, T>(0.020454297999999996_f64) + t97;
-        let t99 = t82 * (t94 + t98);
-        let t100 = t9.1 * t9.1;
-        let t101 = t9.0 * t9.0;
-        let t102 = t100 - t101;
-        let t103 = t94 - t98;
-        let t104 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t105 = nalgebra::convert::<f64, T>(0.000791899_f64);
-        let t106 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t107 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t108 = t106 * t12.1 + t107 * t12.0;
-        let t109 = t105 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t108);
-        let t110 = t82 * t102 * t103 - t104 * t9.1 * t9.0 * t109;
-        let t111 = t86 + t99 + t110;
-        let t112 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
-        let t113 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
-        let t114 = t93;
-        let t115 = t113 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t88
-            - t114 + t97;
-        let t116 = t112 + t115;
-        let t117 = t82 * (t111 + t116);
-        let t118 = t8.1 * t8.1;
-        let t119 = t8.0 * t8.0;
-        let t120 = t118 - t119;
-        let t121 = t111 - t116;
+        let t94 = nalgebra::convert::<f64, T>(0.000791899_f64);
+        let t95 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t96 = t95 * t12.1
+            + nalgebra::convert::<f64, T>(0.0003407585016270667_f64) * t12.0;
+        let t97 = t94 - (nalgebra::convert::<f64, T>(0.014617679999999997_f64) + t96);
+        let t98 = t78 * t91 * t92 - t93 * t9.1 * t9.0 * t97;
+        let t99 = t81 + t90 + t98;
+        let t100 = nalgebra::convert::<f64, T>(0.052501900000000004_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.008952069999999998_f64);
+        let t102 = t85;
+        let t103 = t101 + nalgebra::convert::<f64, T>(0.012622719999999999_f64) + t83
+            - t102 + t88;
+        let t104 = t100 + t103;
+        let t105 = t78 * (t99 + t104);
+        let t106 = t8.1 * t8.1 - t8.0 * t8.0;
+        let t107 = t99 - t104;
+        let t108 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t109 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t111 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t112 = t109 + t111 * t21
+            - ((nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * t12.1 * t12.0
+                - t110 * t84));
+        let t113 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t114 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t115 = t114 * t12.1 - t95 * t12.0;
+        let t116 = t115;
+        let t117 = t113 + t116;
+        let t118 = t9.1 * t112 + t9.0 * t117;
+        let t119 = t108 + t118;
         (
-            t89,
-            t90,
-            t91,
-            t92,
-            t93,
             t94,
             t95,
             t96,
@@ -15256,11 +13581,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t117,
             t118,
             t119,
-            t120,
-            t121,
         )
     };
     let (
+        t120,
+        t121,
         t122,
         t123,
         t124,
@@ -15285,52 +13610,39 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t143,
         t144,
         t145,
-        t146,
-        t147,
-        t148,
-        t149,
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
     ) = {
-        let t122 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t123 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t124 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t125 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t126 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t127 = t123 + t126 * t21 - ((t124 * t12.1 * t12.0 - t125 * t91));
-        let t128 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t129 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t130 = t129 * t12.1 - t106 * t12.0;
-        let t131 = t130;
-        let t132 = t128 + t131;
-        let t133 = t9.1 * t127 + t9.0 * t132;
-        let t134 = t122 + t133;
-        let t135 = t82 * t120 * t121 - t104 * t8.1 * t8.0 * t134;
-        let t136 = nalgebra::convert::<f64, T>(0.768_f64) * t29;
-        let t137 = t85 + nalgebra::convert::<f64, T>(0.75644928_f64) + t117 + t135
-            - t136;
-        let t138 = nalgebra::convert::<f64, T>(0.0199578_f64);
-        let t139 = nalgebra::convert::<f64, T>(0.01155841_f64);
-        let t140 = t110;
-        let t141 = t139 + t99 - t140;
-        let t142 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t143 = t142 * t24;
-        let t144 = t138 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t141
-            - t143;
-        let t145 = t82 * (t137 + t144);
-        let t146 = t6.1 * t6.1;
-        let t147 = t6.0 * t6.0;
-        let t148 = t146 - t147;
-        let t149 = t137 - t144;
-        let t150 = nalgebra::convert::<f64, T>(0.003735957_f64);
-        let t151 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t152 = t151 + (t9.1 * t9.0 * t103 + t102 * t109);
-        let t153 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t154 = t9.0 * t127 - t9.1 * t132;
+        let t120 = t78 * t106 * t107 - t93 * t8.1 * t8.0 * t119;
+        let t121 = nalgebra::convert::<f64, T>(0.768_f64) * t27;
+        let t122 = t80 + nalgebra::convert::<f64, T>(0.75644928_f64) + t105 + t120
+            - t121;
+        let t123 = nalgebra::convert::<f64, T>(0.0199578_f64);
+        let t124 = nalgebra::convert::<f64, T>(0.01155841_f64);
+        let t125 = t98;
+        let t126 = t124 + t90 - t125;
+        let t127 = nalgebra::convert::<f64, T>(0.165_f64) * t23;
+        let t128 = t123 + nalgebra::convert::<f64, T>(0.034916062500000004_f64) + t126
+            - t127;
+        let t129 = t78 * (t122 + t128);
+        let t130 = t6.1 * t6.1 - t6.0 * t6.0;
+        let t131 = t122 - t128;
+        let t132 = nalgebra::convert::<f64, T>(0.003735957_f64);
+        let t133 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t134 = t133 + (t9.1 * t9.0 * t92 + t91 * t97);
+        let t135 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t136 = t9.0 * t112 - t9.1 * t117;
+        let t137 = t136;
+        let t138 = t135 - t137;
+        let t139 = t8.1 * t134 + t8.0 * t138;
+        let t140 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t141 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t142 = t139 - nalgebra::convert::<f64, T>(0.1625184_f64) + t140 * t23
+            + t141 * t27 - t132;
+        let t143 = t78 * t130 * t131 - t93 * t6.1 * t6.0 * t142;
+        let t144 = t79 + t129 + t143;
+        let t145 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
         (
+            t120,
+            t121,
             t122,
             t123,
             t124,
@@ -15355,18 +13667,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t143,
             t144,
             t145,
-            t146,
-            t147,
-            t148,
-            t149,
-            t150,
-            t151,
-            t152,
-            t153,
-            t154,
         )
     };
     let (
+        t146,
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
         t155,
         t156,
         t157,
@@ -15384,59 +13696,45 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t169,
         t170,
         t171,
-        t172,
-        t173,
-        t174,
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
-        t180,
-        t181,
-        t182,
-        t183,
-        t184,
-        t185,
-        t186,
-        t187,
     ) = {
-        let t155 = t154;
-        let t156 = t153 - t155;
-        let t157 = t8.1 * t152 + t8.0 * t156;
-        let t158 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t159 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t160 = t157 - nalgebra::convert::<f64, T>(0.1625184_f64) + t158 * t24
-            + t159 * t29 - t150;
-        let t161 = t82 * t148 * t149 - t104 * t6.1 * t6.0 * t160;
-        let t162 = t84 + t145 + t161;
-        let t163 = nalgebra::convert::<f64, T>(0.024095699999999998_f64);
-        let t164 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
-        let t165 = nalgebra::convert::<f64, T>(0.01660686_f64);
-        let t166 = t135;
-        let t167 = t165 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t117 - t166
-            - t136 - t143;
-        let t168 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t169 = t168 * t31;
-        let t170 = t163 + t164 + t167 + t169;
-        let t171 = t82 * (t162 + t170);
-        let t172 = t4.1 * t4.1;
-        let t173 = t4.0 * t4.0;
-        let t174 = t172 - t173;
-        let t175 = t162 - t170;
-        let t176 = nalgebra::convert::<f64, T>(0.002802663_f64);
-        let t177 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t178 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t179 = t8.1 * t8.0 * t121 + t120 * t134 + t178 * t35 - t177;
-        let t180 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t181 = t8.0 * t152;
-        let t182 = t8.1 * t156;
-        let t183 = t182 - t181;
-        let t184 = t158 * t35 - t183 - t180;
-        let t185 = t6.1 * t179 - t6.0 * t184;
-        let t186 = t185 - t159 * t36 - t176;
-        let t187 = t82 * t174 * t175 - t104 * t4.1 * t4.0 * t186;
+        let t146 = nalgebra::convert::<f64, T>(0.05261231250000001_f64);
+        let t147 = nalgebra::convert::<f64, T>(0.01660686_f64);
+        let t148 = t120;
+        let t149 = t147 + nalgebra::convert::<f64, T>(0.7913653425_f64) + t105 - t148
+            - t121 - t127;
+        let t150 = nalgebra::convert::<f64, T>(0.165_f64) * t29;
+        let t151 = t145 + t146 + t149 + t150;
+        let t152 = t78 * (t144 + t151);
+        let t153 = t4.1 * t4.1 - t4.0 * t4.0;
+        let t154 = t144 - t151;
+        let t155 = nalgebra::convert::<f64, T>(0.002802663_f64);
+        let t156 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t157 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t158 = t8.1 * t8.0 * t107 + t106 * t119 + t157 * t33 - t156;
+        let t159 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t160 = t8.0 * t134;
+        let t161 = t8.1 * t138;
+        let t162 = t161 - t160;
+        let t163 = t140 * t33 - t162 - t159;
+        let t164 = t6.1 * t158 - t6.0 * t163;
+        let t165 = t164 - t141 * t34 - t155;
+        let t166 = t78 * t153 * t154 - t93 * t4.1 * t4.0 * t165;
+        let t167 = nalgebra::convert::<f64, T>(0.632_f64) * t40;
+        let t168 = nalgebra::convert::<f64, T>(0.0508752_f64)
+            + nalgebra::convert::<f64, T>(1.01154128_f64) + t152 + t166 - t167;
+        let t169 = nalgebra::convert::<f64, T>(0.013930999999999999_f64);
+        let t170 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
+        let t171 = t143;
         (
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
             t155,
             t156,
             t157,
@@ -15454,6 +13752,64 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t169,
             t170,
             t171,
+        )
+    };
+    let (
+        t172,
+        t173,
+        t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+    ) = {
+        let t172 = t170 + t146 + t129 - t171 + t150;
+        let t173 = t169 + t172;
+        let t174 = t78 * (t168 + t173);
+        let t175 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t176 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t177 = t176 + t157 * t39 - ((t6.1 * t6.0 * t131 + t130 * t142));
+        let t178 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t179 = t6.0 * t158 + t6.1 * t163;
+        let t180 = t179;
+        let t181 = t178 - t180;
+        let t182 = t4.1 * t177 - t4.0 * t181;
+        let t183 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t184 = (t78 * (t3.1 * t3.1 - t3.0 * t3.0) * (t168 - t173)
+            - t93 * t3.1 * t3.0 * (t175 + t183 * t36 - t182));
+        let t185 = t43 * t42;
+        let t186 = t2 * t46;
+        let t187 = t185 - t186;
+        out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t174 - t184
+            + nalgebra::convert::<f64, T>(0.24_f64) * t187;
+        let t188 = nalgebra::convert::<f64, T>(0.0164298_f64);
+        let t189 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t190 = t188 + t174 - t184 + t189 * t187;
+        out0[(2, 1)] = t190;
+        let t191 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t192 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t193 = t4.0 * t177;
+        let t194 = t4.1 * t181;
+        let t195 = (t3.0 * (t191 + t4.1 * t4.0 * t154 + t153 * t165)
+            + t3.1 * (t192 + t183 * t45 - ((t193 + t194))));
+        (
             t172,
             t173,
             t174,
@@ -15470,17 +13826,17 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t185,
             t186,
             t187,
+            t188,
+            t189,
+            t190,
+            t191,
+            t192,
+            t193,
+            t194,
+            t195,
         )
     };
     let (
-        t188,
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
-        t195,
         t196,
         t197,
         t198,
@@ -15503,51 +13859,35 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t215,
         t216,
         t217,
-        t218,
     ) = {
-        let t188 = nalgebra::convert::<f64, T>(0.632_f64) * t42;
-        let t189 = nalgebra::convert::<f64, T>(0.0508752_f64) + t83 + t171 + t187 - t188;
-        let t190 = nalgebra::convert::<f64, T>(0.014483929999999997_f64);
-        let t191 = t161;
-        let t192 = t190 + t164 + t145 - t191 + t169;
-        let t193 = nalgebra::convert::<f64, T>(0.013930999999999999_f64) + t192;
-        let t194 = t82 * (t189 + t193);
-        let t195 = t3.1 * t3.1;
-        let t196 = t3.0 * t3.0;
-        let t197 = t195 - t196;
-        let t198 = t189 - t193;
-        let t199 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t200 = t199 + t178 * t41 - ((t6.1 * t6.0 * t149 + t148 * t160));
-        let t201 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t202 = t6.0 * t179 + t6.1 * t184;
-        let t203 = t202;
-        let t204 = t201 - t203;
-        let t205 = t4.1 * t200 - t4.0 * t204;
-        let t206 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t207 = nalgebra::convert::<f64, T>(0.00298574_f64) + t206 * t38 - t205;
-        let t208 = (t82 * t197 * t198 - t104 * t3.1 * t3.0 * t207);
-        let t209 = nalgebra::convert::<f64, T>(0.24_f64);
-        let t210 = t46 * t44;
-        let t211 = t2 * t50;
-        let t212 = t210 - t211;
-        out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t194 - t208
-            + t209 * t212;
-        let t213 = nalgebra::convert::<f64, T>(0.0164298_f64);
-        let t214 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t215 = t213 + t194 - t208 + t214 * t212;
-        out0[(2, 1)] = t215;
-        let t216 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t217 = t216 + t4.1 * t4.0 * t175 + t174 * t186;
-        let t218 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t196 = t195 + t189 * t2 * t49;
+        out0[(3, 1)] = -t196;
+        let t197 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t198 = (t3.0 * (t182 - t197 * t36) - t3.1 * t172);
+        let t199 = t43 * t36 - t2 * t3.1 * t51;
+        let t200 = t189 * t199 - t198;
+        out0[(4, 1)] = t200;
+        let t201 = t149 + t157 * t29;
+        let t202 = (t3.0 * (t4.1 * t164 - t4.0 * t201 + t197 * t4.0 * t53)
+            + t3.1 * t179);
+        let t203 = t2 * t54 + t43 * t4.0 * t53;
+        let t204 = t202 + t189 * t203;
+        out0[(5, 1)] = -t204;
+        let t205 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t206 = t139 + t205 * t23;
+        let t207 = t157 * t23;
+        let t208 = t207 - t126;
+        let t209 = t6.1 * t206 + t6.0 * t208;
+        let t210 = t140 * t56;
+        let t211 = t162 - t210 - t157 * t6.0 * t56;
+        let t212 = t207 - ((t6.1 * t208 - t6.0 * t206));
+        let t213 = (t3.0 * (t4.1 * t209 + t4.0 * t211 + t197 * t59) + t3.1 * t212);
+        let t214 = t2 * t58 + t43 * t59;
+        let t215 = t213 + t189 * t214;
+        out0[(6, 1)] = t215;
+        let t216 = t8.1 * t118 - t8.0 * t103 + t205 * t8.0 * t61;
+        let t217 = t157 * t8.0 * t61;
         (
-            t188,
-            t189,
-            t190,
-            t191,
-            t192,
-            t193,
-            t194,
-            t195,
             t196,
             t197,
             t198,
@@ -15570,10 +13910,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t215,
             t216,
             t217,
-            t218,
         )
     };
     let (
+        t218,
         t219,
         t220,
         t221,
@@ -15598,46 +13938,35 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t240,
         t241,
         t242,
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
     ) = {
-        let t219 = t4.0 * t200;
-        let t220 = t4.1 * t204;
-        let t221 = t218 + t206 * t48 - ((t219 + t220));
-        let t222 = (t3.0 * t217 + t3.1 * t221);
-        let t223 = t222 + t214 * t2 * t53;
-        out0[(3, 1)] = -t223;
-        let t224 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t225 = t205 - t224 * t38;
-        let t226 = (t3.0 * t225 - t3.1 * t192);
-        let t227 = t46 * t38 - t2 * t3.1 * t55;
-        let t228 = t214 * t227 - t226;
-        out0[(4, 1)] = t228;
-        let t229 = t167 + t178 * t31;
-        let t230 = t4.1 * t185 - t4.0 * t229 + t224 * t4.0 * t57;
-        let t231 = (t3.0 * t230 + t3.1 * t202);
-        let t232 = t2 * t58 + t46 * t4.0 * t57;
-        let t233 = t231 + t214 * t232;
-        out0[(5, 1)] = -t233;
-        let t234 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t235 = t157 + t234 * t24;
-        let t236 = t178 * t24;
-        let t237 = t236 - t141;
-        let t238 = t6.1 * t235 + t6.0 * t237;
-        let t239 = t158 * t60;
-        let t240 = t183 - t239 - t178 * t6.0 * t60;
-        let t241 = t4.1 * t238 + t4.0 * t240 + t224 * t63;
-        let t242 = t236 - ((t6.1 * t237 - t6.0 * t235));
-        let t243 = (t3.0 * t241 + t3.1 * t242);
-        let t244 = t2 * t62 + t46 * t63;
-        let t245 = t243 + t214 * t244;
-        out0[(6, 1)] = t245;
-        let t246 = t8.1 * t133 - t8.0 * t115 + t234 * t8.0 * t65;
-        let t247 = t178 * t8.0 * t65;
+        let t218 = t136 - t217;
+        let t219 = t6.1 * t216 - t6.0 * t218;
+        let t220 = t8.0 * t118;
+        let t221 = t8.1 * t103;
+        let t222 = t141 * t17;
+        let t223 = t140 * t8.1 * t61;
+        let t224 = t220 + t221 - (t222 + t223) + t157 * t64;
+        let t225 = t217 + (t6.0 * t216 + t6.1 * t218);
+        let t226 = (t3.0 * (t4.1 * t219 - t4.0 * t224 + t197 * t66) + t3.1 * t225);
+        let t227 = t2 * t65 - t43 * t66;
+        let t228 = t189 * t227 - t226;
+        out0[(7, 1)] = t228;
+        let t229 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t230 = t229 + t111 * t14;
+        let t231 = t9.1 * t96 + t9.0 * t230;
+        let t232 = t8.0 * t115 - t8.1 * t231 + t205 * t72;
+        let t233 = t9.1 * t230 - t9.0 * t96;
+        let t234 = t157 * t72;
+        let t235 = t233 - t234;
+        let t236 = t6.1 * t232 - t6.0 * t235;
+        let t237 = t8.0 * t231;
+        let t238 = t8.1 * t115;
+        let t239 = t141 * t9.0 * t69;
+        let t240 = t140 * t70;
+        let t241 = t239 + t240 - (t237 + t238) + t157 * t74;
+        let t242 = t234 + (t6.0 * t232 + t6.1 * t235);
         (
+            t218,
             t219,
             t220,
             t221,
@@ -15662,23 +13991,99 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t240,
             t241,
             t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
         )
     };
+    let (t243, t244, t245, t246, t247, t248, t249, t250) = {
+        let t243 = (t3.0 * (t4.1 * t236 - t4.0 * t241 - t197 * t76) + t3.1 * t242);
+        let t244 = t2 * t75 + t43 * t76;
+        let t245 = t189 * t244 - t243;
+        out0[(8, 1)] = t245;
+        out0[(0, 2)] = -t48;
+        out0[(1, 2)] = t190;
+        out0[(2, 2)] = t188 + t174 - t184;
+        out0[(3, 2)] = -t195;
+        out0[(4, 2)] = -t198;
+        out0[(5, 2)] = -t202;
+        out0[(6, 2)] = t213;
+        out0[(7, 2)] = -t226;
+        out0[(8, 2)] = -t243;
+        out0[(0, 3)] = -t50;
+        out0[(1, 3)] = -t196;
+        out0[(2, 3)] = -t195;
+        out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t152 - t166
+            - t167;
+        let t246 = t193 + t194 - t183 * t51;
+        out0[(4, 3)] = t246;
+        let t247 = t4.0 * t164 + t4.1 * t201 - t183 * t4.1 * t53;
+        out0[(5, 3)] = t247;
+        let t248 = t4.1 * t211 - t4.0 * t209 - t183 * t57;
+        out0[(6, 3)] = t248;
+        let t249 = t4.0 * t219 + t4.1 * t224 + t183 * t63;
+        out0[(7, 3)] = t249;
+        let t250 = t4.0 * t236 + t4.1 * t241 + t183 * t73;
+        (t243, t244, t245, t246, t247, t248, t249, t250)
+    };
+    let (t251, t252, t253) = {
+        out0[(8, 3)] = t250;
+        out0[(0, 4)] = -t52;
+        out0[(1, 4)] = t200;
+        out0[(2, 4)] = -t198;
+        out0[(3, 4)] = t246;
+        out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t129 - t171
+            + t150;
+        out0[(5, 4)] = -t180;
+        out0[(6, 4)] = t212;
+        out0[(7, 4)] = -t225;
+        out0[(8, 4)] = -t242;
+        out0[(0, 5)] = t55;
+        out0[(1, 5)] = -t204;
+        out0[(2, 5)] = -t202;
+        out0[(3, 5)] = t247;
+        out0[(4, 5)] = -t180;
+        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t105 - t148 - t121
+            - t127;
+        let t251 = t161 - t160 - t210;
+        out0[(6, 5)] = t251;
+        let t252 = t220 + t221 - t222 - t223;
+        out0[(7, 5)] = t252;
+        let t253 = t239 - t237 - t238 + t240;
+        out0[(8, 5)] = t253;
+        out0[(0, 6)] = t60;
+        out0[(1, 6)] = t215;
+        out0[(2, 6)] = t213;
+        out0[(3, 6)] = t248;
+        (t251, t252, t253)
+    };
+    let (t254, t255, t256) = {
+        out0[(4, 6)] = t212;
+        out0[(5, 6)] = t251;
+        out0[(6, 6)] = t124 + t90 - t125;
+        out0[(7, 6)] = -t137;
+        let t254 = t233;
+        out0[(8, 6)] = -t254;
+        out0[(0, 7)] = t67;
+        out0[(1, 7)] = t228;
+        out0[(2, 7)] = -t226;
+        out0[(3, 7)] = t249;
+        out0[(4, 7)] = -t225;
+        out0[(5, 7)] = t252;
+        out0[(6, 7)] = -t137;
+        out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t102 + t88;
+        out0[(8, 7)] = -t116;
+        out0[(0, 8)] = t77;
+        out0[(1, 8)] = t245;
+        out0[(2, 8)] = -t243;
+        out0[(3, 8)] = t250;
+        out0[(4, 8)] = -t242;
+        out0[(5, 8)] = t253;
+        out0[(6, 8)] = -t254;
+        out0[(7, 8)] = -t116;
+        out0[(8, 8)] = t229;
+        let t255 = nalgebra::convert::<f64, T>(3.9_f64);
+        let t256 = t189 * nu[1] * t43;
+        (t254, t255, t256)
+    };
     let (
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
         t257,
         t258,
         t259,
@@ -15700,50 +14105,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t275,
         t276,
         t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
     ) = {
-        let t248 = t154 - t247;
-        let t249 = t6.1 * t246 - t6.0 * t248;
-        let t250 = t8.0 * t133;
-        let t251 = t8.1 * t115;
-        let t252 = t159 * t17;
-        let t253 = t158 * t8.1 * t65;
-        let t254 = t250 + t251 - (t252 + t253) + t178 * t68;
-        let t255 = t4.1 * t249 - t4.0 * t254 + t224 * t70;
-        let t256 = t247 + (t6.0 * t246 + t6.1 * t248);
-        let t257 = (t3.0 * t255 + t3.1 * t256);
-        let t258 = t2 * t69 - t46 * t70;
-        let t259 = t214 * t258 - t257;
-        out0[(7, 1)] = t259;
-        let t260 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t261 = t260 + t126 * t14;
-        let t262 = t9.1 * t108 + t9.0 * t261;
-        let t263 = t8.0 * t130 - t8.1 * t262 + t234 * t76;
-        let t264 = t9.1 * t261 - t9.0 * t108;
-        let t265 = t178 * t76;
-        let t266 = t264 - t265;
-        let t267 = t6.1 * t263 - t6.0 * t266;
-        let t268 = t8.0 * t262;
-        let t269 = t8.1 * t130;
-        let t270 = t159 * t9.0 * t73;
-        let t271 = t158 * t74;
-        let t272 = t270 + t271 - (t268 + t269) + t178 * t78;
-        let t273 = t4.1 * t267 - t4.0 * t272 - t224 * t80;
-        let t274 = t265 + (t6.0 * t263 + t6.1 * t266);
-        let t275 = (t3.0 * t273 + t3.1 * t274);
-        let t276 = t2 * t79 + t46 * t80;
-        let t277 = t214 * t276 - t275;
-        out0[(8, 1)] = t277;
-        out0[(0, 2)] = -t52;
+        let t257 = nu[0] * t2;
+        let t258 = t256 - t257;
+        let t259 = nu[2] * t258 - nu[0] * nu[1] * t2;
+        let t260 = nu[1] + nu[2];
+        let t261 = nalgebra::convert::<f64, T>(3.6_f64);
+        let t262 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t263 = t189 * nu[1] * t2 + nu[0] * t43;
+        let t264 = t3.1 * t259 - t262 * t3.0 - nu[3] * t3.0 * t263;
+        let t265 = nalgebra::convert::<f64, T>(0.25200000000000006_f64);
+        let t266 = t265 * t3.0 * t260 + t261 * t258;
+        let t267 = t44 * t3.0 * t260
+            - nalgebra::convert::<f64, T>(3.6_f64) * t3.0 * t263;
+        let t268 = nalgebra::convert::<f64, T>(0.06_f64);
+        let t269 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
+        let t270 = nu[3] * t4.0 - t3.0 * t4.1 * t260;
+        let t271 = nu[3] * t3.1 * t4.0 * t260 - nu[4] * t270;
+        let t272 = nalgebra::convert::<f64, T>(2.4_f64);
+        let t273 = nu[0] * nu[1] * t43;
+        let t274 = nu[2] * t263;
+        let t275 = t183 * nu[3] * t3.1 * t260 - t273 - t274;
+        let t276 = t256 + t183 * t3.0 * t260 - t257;
+        let t277 = t4.1 * t276;
+        let t278 = t183 * nu[3] + t3.1 * t263;
+        let t279 = t4.0 * t278;
+        let t280 = t277 - t279;
+        let t281 = t4.1 * t264 + t4.0 * t275 + nu[4] * t280;
+        let t282 = nu[3] * t4.1;
         (
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
             t257,
             t258,
             t259,
@@ -15765,84 +14160,19 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t275,
             t276,
             t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
         )
     };
-    let (t278, t279, t280, t281, t282, t283) = {
-        out0[(1, 2)] = t215;
-        out0[(2, 2)] = t213 + t194 - t208;
-        out0[(3, 2)] = -t222;
-        out0[(4, 2)] = -t226;
-        out0[(5, 2)] = -t231;
-        out0[(6, 2)] = t243;
-        out0[(7, 2)] = -t257;
-        out0[(8, 2)] = -t275;
-        out0[(0, 3)] = -t54;
-        out0[(1, 3)] = -t223;
-        out0[(2, 3)] = -t222;
-        let t278 = t187;
-        out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t171 - t278
-            - t188;
-        let t279 = t219 + t220 - t206 * t55;
-        out0[(4, 3)] = t279;
-        let t280 = t4.0 * t185 + t4.1 * t229 - t206 * t4.1 * t57;
-        out0[(5, 3)] = t280;
-        let t281 = t4.1 * t240 - t4.0 * t238 - t206 * t61;
-        out0[(6, 3)] = t281;
-        let t282 = t4.0 * t249 + t4.1 * t254 + t206 * t67;
-        out0[(7, 3)] = t282;
-        let t283 = t4.0 * t267 + t4.1 * t272 + t206 * t77;
-        out0[(8, 3)] = t283;
-        out0[(0, 4)] = -t56;
-        out0[(1, 4)] = t228;
-        out0[(2, 4)] = -t226;
-        out0[(3, 4)] = t279;
-        out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t145 - t191
-            + t169;
-        out0[(5, 4)] = -t203;
-        out0[(6, 4)] = t242;
-        out0[(7, 4)] = -t256;
-        out0[(8, 4)] = -t274;
-        out0[(0, 5)] = t59;
-        (t278, t279, t280, t281, t282, t283)
-    };
-    let (t284, t285, t286, t287) = {
-        out0[(1, 5)] = -t233;
-        out0[(2, 5)] = -t231;
-        out0[(3, 5)] = t280;
-        out0[(4, 5)] = -t203;
-        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t117 - t166 - t136
-            - t143;
-        let t284 = t182 - t181 - t239;
-        out0[(6, 5)] = t284;
-        let t285 = t250 + t251 - t252 - t253;
-        out0[(7, 5)] = t285;
-        let t286 = t270 - t268 - t269 + t271;
-        out0[(8, 5)] = t286;
-        out0[(0, 6)] = t64;
-        out0[(1, 6)] = t245;
-        out0[(2, 6)] = t243;
-        out0[(3, 6)] = t281;
-        out0[(4, 6)] = t242;
-        out0[(5, 6)] = t284;
-        out0[(6, 6)] = t139 + t99 - t140;
-        out0[(7, 6)] = -t155;
-        let t287 = t264;
-        out0[(8, 6)] = -t287;
-        out0[(0, 7)] = t71;
-        out0[(1, 7)] = t259;
-        out0[(2, 7)] = -t257;
-        out0[(3, 7)] = t282;
-        out0[(4, 7)] = -t256;
-        out0[(5, 7)] = t285;
-        out0[(6, 7)] = -t155;
-        out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t114 + t97;
-        out0[(8, 7)] = -t131;
-        out0[(0, 8)] = t81;
-        out0[(1, 8)] = t277;
-        out0[(2, 8)] = -t275;
-        (t284, t285, t286, t287)
-    };
     let (
+        t283,
+        t284,
+        t285,
+        t286,
+        t287,
         t288,
         t289,
         t290,
@@ -15864,48 +14194,39 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t306,
         t307,
         t308,
-        t309,
-        t310,
-        t311,
-        t312,
-        t313,
-        t314,
     ) = {
-        out0[(3, 8)] = t283;
-        out0[(4, 8)] = -t274;
-        out0[(5, 8)] = t286;
-        out0[(6, 8)] = -t287;
-        out0[(7, 8)] = -t131;
-        out0[(8, 8)] = t260;
-        let t288 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
-        let t289 = nu[1]
-            * (nalgebra::convert::<f64, T>(2.1155999999999997_f64) + t212 - t288);
-        let t290 = t1 * nu[2] * t0.1 - t45 * nu[2] * t0.0;
-        let t291 = nu[3] * t3.0 * t38;
-        let t292 = nu[4] * t4.0 * t32;
-        let t293 = nu[5] * t6.0 * t25;
-        let t294 = nu[6] * t8.0 * t17;
-        let t295 = nu[7] * t9.0 * t15;
-        let t296 = t72 * nu[8] * t12.0;
-        let t297 = t13 * nu[8] * t12.1;
-        let t298 = t296 + t297;
-        let t299 = t9.1 * t298;
-        let t300 = t16 * nu[7] * t9.1;
-        let t301 = t295 + t299 + t300;
-        let t302 = t8.1 * t301;
-        let t303 = nu[6] * t8.1 * t23;
-        let t304 = t11 * nu[8] * t12.1;
-        let t305 = t13 * nu[8] * t12.0;
-        let t306 = t304 - t305;
-        let t307 = t8.0 * t306;
-        let t308 = t307 - t294 - t302 - t303;
-        let t309 = t6.1 * t308;
-        let t310 = nu[5] * t6.1 * t30;
-        let t311 = nu[7] * t9.1 * t15 - t9.0 * t298 - t16 * nu[7] * t9.0;
-        let t312 = t6.0 * t311;
-        let t313 = t309 - t293 - t310 - t312;
-        let t314 = t4.1 * t313;
+        let t283 = t3.0 * t4.0 * t260;
+        let t284 = t282 + t283;
+        let t285 = t272 * t3.0 * t263 - ((t5 * t284 - t268 * t270));
+        let t286 = nu[4] + t3.1 * t260;
+        let t287 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
+        let t288 = (t38 * t270 + t287 * t286) + t272 * t280;
+        let t289 = nalgebra::convert::<f64, T>(0.065_f64);
+        let t290 = nu[4] * t284 - nu[3] * t3.1 * t4.1 * t260;
+        let t291 = t6.1 * t270 - t6.0 * t286;
+        let t292 = nu[3] * t3.0 * t6.1 * t260 - t6.0 * t290 - nu[5] * t291;
+        let t293 = nalgebra::convert::<f64, T>(2.6_f64);
+        let t294 = t6.1 * t281;
+        let t295 = t141 * t271;
+        let t296 = t262 * t3.1 + t3.0 * t259 + nu[3] * t3.1 * t263;
+        let t297 = t296 - t295;
+        let t298 = t6.0 * t297;
+        let t299 = t3.0 * t263 - t141 * t284;
+        let t300 = t6.1 * t299;
+        let t301 = t4.1 * t278 + t4.0 * t276;
+        let t302 = t6.0 * t301;
+        let t303 = t300 + t302;
+        let t304 = nu[5] * t303;
+        let t305 = t294 - t298 - t304;
+        let t306 = t6.1 * t286 + t6.0 * t270;
+        let t307 = nalgebra::convert::<f64, T>(0.1014_f64);
+        let t308 = t157 * t286;
         (
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
             t288,
             t289,
             t290,
@@ -15927,15 +14248,15 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t306,
             t307,
             t308,
-            t309,
-            t310,
-            t311,
-            t312,
-            t313,
-            t314,
         )
     };
     let (
+        t309,
+        t310,
+        t311,
+        t312,
+        t313,
+        t314,
         t315,
         t316,
         t317,
@@ -15956,55 +14277,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t332,
         t333,
         t334,
-        t335,
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
     ) = {
-        let t315 = nu[4] * t4.1 * t37;
-        let t316 = nu[6] * t8.1 * t17 - t8.0 * t301 - nu[6] * t8.0 * t23 - t8.1 * t306;
-        let t317 = t4.0 * t316;
-        let t318 = t314 - t292 - t315 - t317;
-        let t319 = t3.1 * t318;
-        let t320 = nu[3] * t3.1 * t43;
-        let t321 = nu[5] * t6.1 * t25 + t6.0 * t308 - nu[5] * t6.0 * t30 + t6.1 * t311;
-        let t322 = t3.0 * t321;
-        let t323 = t319 - t291 - t320 - t322;
-        let t324 = nalgebra::convert::<f64, T>(0.9987502603949663_f64) * nu[2] * t0.0
-            + t45 * nu[2] * t0.1;
-        let t325 = nu[4] * t4.1 * t32 + t4.0 * t313 - nu[4] * t4.0 * t37 + t4.1 * t316;
-        let t326 = (t44 * t290 + t2 * t323 - t50 * t324 + t46 * t325);
-        let t327 = t288 * nu[1];
-        let t328 = nu[1] + nu[2];
-        let t329 = nalgebra::convert::<f64, T>(0.1365_f64) * t328;
-        let t330 = t214 * nu[1] * t2 + nu[0] * t46;
-        let t331 = (t47 * t3.1 * t328 - t39 * nu[3]);
-        let t332 = nu[4] + t3.1 * t328;
-        let t333 = nalgebra::convert::<f64, T>(0.09119999999999999_f64);
-        let t334 = nu[3] * t4.1;
-        let t335 = t3.0 * t4.0 * t328;
-        let t336 = t334 + t335;
-        let t337 = (t33 * t332 + t333 * t336);
-        let t338 = nalgebra::convert::<f64, T>(2.4_f64);
-        let t339 = t206 * nu[3] + t3.1 * t330;
-        let t340 = t214 * nu[1] * t46;
-        let t341 = nu[0] * t2;
-        let t342 = t340 + t206 * t3.0 * t328 - t341;
-        let t343 = t4.1 * t339 + t4.0 * t342;
-        let t344 = nu[5] + t334 + t335;
-        let t345 = nalgebra::convert::<f64, T>(0.065_f64);
-        let t346 = nu[3] * t4.0 - t3.0 * t4.1 * t328;
-        let t347 = t6.1 * t332 + t6.0 * t346;
+        let t309 = t308 + t277 - t279;
+        let t310 = t293 * t309 - ((t7 * t306 + t307 * t291));
+        let t311 = nu[5] + t282 + t283;
+        let t312 = nalgebra::convert::<f64, T>(0.0988_f64);
+        let t313 = (t312 * t311 - t32 * t291) + t293 * t303;
+        let t314 = nalgebra::convert::<f64, T>(0.0722_f64);
+        let t315 = nalgebra::convert::<f64, T>(0.209_f64);
+        let t316 = t6.1 * t290 + nu[3] * t3.0 * t6.0 * t260 - nu[5] * t306;
+        let t317 = t8.1 * t291 + t8.0 * t311;
+        let t318 = t8.1 * t271 - t8.0 * t316 - nu[6] * t317;
+        let t319 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t320 = t140 * t271 + t294 - t298 - t304;
+        let t321 = t141 * nu[3] * t3.0 * t260;
+        let t322 = t4.1 * t275;
+        let t323 = t4.0 * t264;
+        let t324 = nu[4] * t301;
+        let t325 = t157 * t292 - t321 - t205 * t316 + t322 - t323 - t324;
+        let t326 = t308 - t205 * t291 - t157 * t306 + t277 - t279;
+        let t327 = t8.1 * t326;
+        let t328 = t6.1 * t301;
+        let t329 = t6.0 * t299;
+        let t330 = t140 * t311 + t328 - t329;
+        let t331 = t8.0 * t330;
+        let t332 = t327 - t331;
+        let t333 = t8.1 * t320 + t8.0 * t325 + nu[6] * t332;
+        let t334 = t8.1 * t311;
         (
+            t309,
+            t310,
+            t311,
+            t312,
+            t313,
+            t314,
             t315,
             t316,
             t317,
@@ -16025,22 +14331,22 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t332,
             t333,
             t334,
-            t335,
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
         )
     };
     let (
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
+        t347,
         t348,
         t349,
         t350,
@@ -16054,6 +14360,63 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t358,
         t359,
         t360,
+    ) = {
+        let t335 = t8.0 * t291;
+        let t336 = t334 - t335;
+        let t337 = nalgebra::convert::<f64, T>(1.9_f64);
+        let t338 = t141 * t311 + t300 + t302;
+        let t339 = t18 * t317 + t337 * t338;
+        let t340 = nu[6] + t306;
+        let t341 = t315 * t317 + t319 * t332;
+        let t342 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t343 = nalgebra::convert::<f64, T>(0.01392_f64);
+        let t344 = t8.1 * t316 + t8.0 * t271 + nu[6] * t336;
+        let t345 = t9.1 * t317 - t9.0 * t340;
+        let t346 = t9.1 * t292 - t9.0 * t344 - nu[7] * t345;
+        let t347 = nalgebra::convert::<f64, T>(1.6_f64);
+        let t348 = t6.1 * t297;
+        let t349 = t6.0 * t281;
+        let t350 = t328 - t329;
+        let t351 = nu[5] * t350;
+        let t352 = t295 + t348 + t349 + t351;
+        let t353 = t9.1 * t338;
+        let t354 = t8.1 * t330 + t8.0 * t326;
+        let t355 = t9.0 * t354;
+        let t356 = t353 + t355;
+        let t357 = t9.1 * t333 - t9.0 * t352 - nu[7] * t356;
+        let t358 = t9.1 * t340;
+        let t359 = t9.0 * t317;
+        let t360 = t358 + t359;
+        (
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
+            t357,
+            t358,
+            t359,
+            t360,
+        )
+    };
+    let (
         t361,
         t362,
         t363,
@@ -16074,54 +14437,41 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t378,
         t379,
         t380,
+        t381,
+        t382,
+        t383,
+        t384,
+        t385,
+        t386,
     ) = {
-        let t348 = (t26 * t344 + t345 * t347);
-        let t349 = nalgebra::convert::<f64, T>(2.6_f64);
-        let t350 = t6.1 * t343;
-        let t351 = t3.0 * t330 - t159 * t336;
-        let t352 = t6.0 * t351;
-        let t353 = t350 - t352;
-        let t354 = nu[6] + t347;
-        let t355 = nalgebra::convert::<f64, T>(0.209_f64);
-        let t356 = t8.1 * t344;
-        let t357 = t6.1 * t346 - t6.0 * t332;
-        let t358 = t8.0 * t357;
-        let t359 = t356 - t358;
-        let t360 = (t18 * t354 + t355 * t359);
-        let t361 = t158 * t344 + t350 - t352;
-        let t362 = t178 * t332;
-        let t363 = t4.1 * t342;
-        let t364 = t4.0 * t339;
-        let t365 = t362 - t234 * t357 - t178 * t347 + t363 - t364;
-        let t366 = t8.1 * t361 + t8.0 * t365;
-        let t367 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t368 = nu[7] + t356 - t358;
-        let t369 = nalgebra::convert::<f64, T>(0.01392_f64);
-        let t370 = t9.1 * t354;
-        let t371 = t8.1 * t357 + t8.0 * t344;
-        let t372 = t9.0 * t371;
-        let t373 = t370 + t372;
-        let t374 = (t367 * t368 + t369 * t373);
-        let t375 = nalgebra::convert::<f64, T>(1.6_f64);
-        let t376 = t6.1 * t351;
-        let t377 = t6.0 * t343;
-        let t378 = t159 * t344 + t376 + t377;
-        let t379 = t9.1 * t366 - t9.0 * t378;
-        let t380 = nu[8] - t370 - t372;
+        let t361 = nalgebra::convert::<f64, T>(0.0104_f64);
+        let t362 = t347 * t332 - ((t361 * t345 - t10 * t360));
+        let t363 = nu[7] + t334 - t335;
+        let t364 = nalgebra::convert::<f64, T>(0.0816_f64);
+        let t365 = (t19 * t345 + t364 * t363) - t347 * t356;
+        let t366 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t367 = t9.1 * t344 + t9.0 * t292 - nu[7] * t360;
+        let t368 = t12.1 * t345 - t12.0 * t363;
+        let t369 = t12.1 * t318 + t12.0 * t367 + nu[8] * t368;
+        let t370 = nalgebra::convert::<f64, T>(1.63_f64);
+        let t371 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t372 = t8.1 * t325;
+        let t373 = t8.0 * t320;
+        let t374 = nu[6] * t354;
+        let t375 = t372 - t371 * t346 - t373 - t374;
+        let t376 = t371 * t360 + t327 - t331;
+        let t377 = t9.1 * t354 - t9.0 * t338;
+        let t378 = t12.1 * t376 + t12.0 * t377;
+        let t379 = t12.1 * t357 - t12.0 * t375 - nu[8] * t378;
+        let t380 = t12.1 * t363 + t12.0 * t345;
+        let t381 = t111 * t363 - t353 - t355;
+        let t382 = (t11 * t380 + t13 * t368) + t370 * t381;
+        let t383 = nu[8] - t358 - t359;
+        let t384 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
+        let t385 = (t384 * t368 - t68 * t383) + t370 * t378;
+        let t386 = t370 * t379 - ((t20 * t346 + t366 * t369)) - t380 * t382
+            + t383 * t385;
         (
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
-            t357,
-            t358,
-            t359,
-            t360,
             t361,
             t362,
             t363,
@@ -16142,15 +14492,15 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t378,
             t379,
             t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
         )
     };
     let (
-        t381,
-        t382,
-        t383,
-        t384,
-        t385,
-        t386,
         t387,
         t388,
         t389,
@@ -16177,48 +14527,41 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t410,
         t411,
         t412,
-        t413,
     ) = {
-        let t381 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t382 = t9.1 * t371 - t9.0 * t354;
-        let t383 = t12.1 * t368 + t12.0 * t382;
-        let t384 = t381 * t383;
-        let t385 = (t20 * t380 + t384);
-        let t386 = nalgebra::convert::<f64, T>(1.63_f64);
-        let t387 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t388 = t8.1 * t365;
-        let t389 = t8.0 * t361;
-        let t390 = t387 * t373 + t388 - t389;
-        let t391 = t12.1 * t379 - t12.0 * t390;
-        let t392 = t386 * t391 - t385;
-        let t393 = t12.1 * t392;
-        let t394 = nalgebra::convert::<f64, T>(0.16610999999999998_f64);
-        let t395 = t12.1 * t382 - t12.0 * t368;
-        let t396 = t72 * t380;
-        let t397 = t12.1 * t390 + t12.0 * t379;
-        let t398 = t386 * t397;
-        let t399 = (t394 * t395 - t396) + t398;
-        let t400 = t12.0 * t399;
-        let t401 = t374 + t375 * t379 + t393 + t400;
-        let t402 = t9.1 * t401;
-        let t403 = nalgebra::convert::<f64, T>(0.0816_f64);
-        let t404 = (t11 * t383 + t13 * t395);
-        let t405 = t9.1 * t378;
-        let t406 = t9.0 * t366;
-        let t407 = t405 + t406;
-        let t408 = t126 * t368 - t405 - t406;
-        let t409 = t386 * t408;
-        let t410 = (t19 * t382 + t403 * t368) + t404 - t375 * t407 + t409;
-        let t411 = t9.0 * t410;
-        let t412 = nalgebra::convert::<f64, T>(1.9_f64) * t366 - t360 + t402 - t411;
-        let t413 = t8.1 * t412;
+        let t387 = t12.1 * t367 - t12.0 * t318 - nu[8] * t380;
+        let t388 = t12.1 * t377 - t12.0 * t376;
+        let t389 = t12.1 * t375 + t12.0 * t357 + nu[8] * t388;
+        let t390 = t370 * t388 - ((t20 * t383 + t366 * t380));
+        let t391 = t383 * t390 - ((t384 * t387 - t68 * t346)) - t370 * t389
+            - t368 * t382;
+        let t392 = t347 * t357 - ((t343 * t346 - t342 * t318)) - t360 * t362
+            - t363 * t365 + t12.1 * t386 - t12.0 * t391;
+        let t393 = (t11 * t369 + t13 * t387);
+        let t394 = t9.1 * t352;
+        let t395 = t9.0 * t333;
+        let t396 = nu[7] * t377;
+        let t397 = t394 + t395 + t396;
+        let t398 = (t342 * t363 + t343 * t360) + t347 * t377;
+        let t399 = t111 * t318 - t394 - t395 - t396;
+        let t400 = t370 * t399;
+        let t401 = t368 * t385;
+        let t402 = t380 * t390;
+        let t403 = (t19 * t367 + t364 * t318) + t393 - t347 * t397 + t363 * t398
+            - t345 * t362 + t400 - t401 + t402;
+        let t404 = t319 * t333 - ((t315 * t318 - t314 * t292)) + t336 * t339
+            - t340 * t341 + t9.1 * t392 - t9.0 * t403;
+        let t405 = t8.1 * t404;
+        let t406 = t319 * t354 - ((t18 * t340 + t315 * t336));
+        let t407 = t12.0 * t386 + t12.1 * t391;
+        let t408 = t372 - t373 - t374;
+        let t409 = t315 * t344 - ((t10 * t346 + t361 * t367)) + t340 * t406 - t317 * t339
+            + t345 * t365 + t360 * t398 - t407
+            + nalgebra::convert::<f64, T>(3.5_f64) * t408;
+        let t410 = t8.0 * t409;
+        let t411 = t293 * t305 - ((t289 * t292 - t25 * t271)) - t306 * t310 + t311 * t313
+            + t405 - t410;
+        let t412 = t348 + t349 + t351;
         (
-            t381,
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
             t387,
             t388,
             t389,
@@ -16245,10 +14588,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t410,
             t411,
             t412,
-            t413,
         )
     };
     let (
+        t413,
         t414,
         t415,
         t416,
@@ -16273,55 +14616,51 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t435,
         t436,
         t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
     ) = {
-        let t414 = nalgebra::convert::<f64, T>(0.0104_f64);
-        let t415 = t12.0 * t392 - t12.1 * t399;
-        let t416 = t388 - t389;
-        let t417 = t355 * t371 - ((t414 * t382 - t10 * t373)) - t415
-            + nalgebra::convert::<f64, T>(3.5_f64) * t416;
-        let t418 = t8.0 * t417;
-        let t419 = t348 + t349 * t353 + t413 - t418;
-        let t420 = t6.1 * t419;
-        let t421 = nalgebra::convert::<f64, T>(0.0988_f64);
-        let t422 = t376 + t377;
-        let t423 = t18 * t371 + nalgebra::convert::<f64, T>(1.9_f64) * t378
-            - ((t9.0 * t401 + t9.1 * t410));
-        let t424 = (t421 * t344 - t34 * t357) + t349 * t422 + t423;
-        let t425 = t6.0 * t424;
-        let t426 = t338 * t343 - t337 + t420 + t425;
-        let t427 = t4.1 * t426;
-        let t428 = nalgebra::convert::<f64, T>(0.10559999999999999_f64);
-        let t429 = nalgebra::convert::<f64, T>(0.1014_f64);
-        let t430 = (t7 * t347 + t429 * t357);
-        let t431 = t363 - t364;
-        let t432 = t362 + t363 - t364;
-        let t433 = t349 * t432;
-        let t434 = t8.0 * t412;
-        let t435 = t8.1 * t417;
-        let t436 = (t40 * t346 + t428 * t332) - t430 + t338 * t431 + t433 + t434 + t435;
-        let t437 = t4.0 * t436;
-        let t438 = t3.1
-            * (nalgebra::convert::<f64, T>(3.6_f64) * t3.1 * t330 - t331 + t427 - t437);
-        let t439 = nalgebra::convert::<f64, T>(0.06_f64);
-        let t440 = t6.0 * t419 - t6.1 * t424;
-        let t441 = t47 * t3.0 * t328 - nalgebra::convert::<f64, T>(3.6_f64) * t3.0 * t330
-            - ((t338 * t3.0 * t330 - ((t5 * t336 - t439 * t346)) - t440));
-        let t442 = t3.0 * t441;
-        let t443 = t2
-            * (t329 + nalgebra::convert::<f64, T>(3.9_f64) * t330 + t438 - t442);
-        let t444 = t4.0 * t426;
-        let t445 = t4.1 * t436;
-        let t446 = t340 - t341;
+        let t413 = (t25 * t311 + t289 * t306) + t293 * t350;
+        let t414 = t18 * t344 + t337 * t352 + t317 * t341 - t336 * t406
+            - ((t9.0 * t392 + t9.1 * t403));
+        let t415 = t311 * t413 - ((t312 * t271 - t32 * t316)) - t293 * t412 - t291 * t310
+            - t414;
+        let t416 = t272 * t281 - ((t269 * t271 - t268 * nu[3] * t3.0 * t260))
+            + t284 * t285 - t286 * t288 + t6.1 * t411 - t6.0 * t415;
+        let t417 = t4.1 * t416;
+        let t418 = (t307 * t316 - t7 * t292);
+        let t419 = t322 - t323 - t324;
+        let t420 = t272 * t301 - ((t31 * t286 + t269 * t284));
+        let t421 = t322 - t321 - t323 - t324;
+        let t422 = t293 * t421;
+        let t423 = t291 * t313;
+        let t424 = t306 * t413;
+        let t425 = t8.0 * t404;
+        let t426 = t8.1 * t409;
+        let t427 = t272 * t419 - ((t5 * nu[3] * t3.0 * t260 - t38 * t290)) - t418
+            + t286 * t420 - t270 * t285 + t422 - t423 + t424 + t425 + t426;
+        let t428 = t4.0 * t427;
+        let t429 = t261 * t3.1 * t263 - ((t44 * t3.1 * t260 - t37 * nu[3]));
+        let t430 = t6.0 * t411 + t6.1 * t415;
+        let t431 = t255 * t259 - nalgebra::convert::<f64, T>(3.9_f64) * t260 * t258
+            + t3.1
+                * (t44 * nu[3] * t3.0 * t260 + t261 * t264 - t3.1 * t260 * t266
+                    - nu[3] * t267 + t417 - t428)
+            - t3.0
+                * (t44 * nu[3] * t3.1 * t260 - t261 * t296 + nu[3] * t429
+                    + t3.0 * t260 * t266
+                    - ((nalgebra::convert::<f64, T>(2.4_f64) * t296
+                        - ((t5 * t271 - t268 * t290)) + t270 * t288 - t284 * t420
+                        - t430)));
+        let t432 = nalgebra::convert::<f64, T>(0.1365_f64);
+        let t433 = t432 * t260 + t255 * t263;
+        let t434 = t4.0 * t416;
+        let t435 = t4.1 * t427;
+        let t436 = t273 + t274;
+        let t437 = t265 * nu[3] * t3.1 * t260 + t260 * t433 - t3.0 * t260 * t267
+            + t3.1 * t260 * t429 + t434 + t435
+            - nalgebra::convert::<f64, T>(7.5_f64) * t436;
+        out1[0] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] * nu[1]
+            + t43 * t431 - t2 * t437;
         (
+            t413,
             t414,
             t415,
             t416,
@@ -16346,18 +14685,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t435,
             t436,
             t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
         )
     };
     let (
+        t438,
+        t439,
+        t440,
+        t441,
+        t442,
+        t443,
+        t444,
+        t445,
+        t446,
         t447,
         t448,
         t449,
@@ -16375,62 +14714,53 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t461,
         t462,
         t463,
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
     ) = {
-        let t447 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t3.0 * t328
-            + t444 + t445 + nalgebra::convert::<f64, T>(7.5_f64) * t446;
-        let t448 = t46 * t447;
-        let t449 = t44 * t328;
-        let t450 = t325;
-        let t451 = nalgebra::convert::<f64, T>(17.63_f64) * t446;
-        let t452 = t447;
-        let t453 = t451 - t449 - t450 - t452;
-        let t454 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t455 = t50 * t328;
-        let t456 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t330;
-        let t457 = t329 - t291 + t319 - t320 - t322 - t455 + t438 - t442 - t456;
-        let t458 = t3.1 * t43 * t328 + (t3.0 * t38 * t328 + t3.1 * t43 * t328)
-            + t3.0 * t38 * t328;
-        let t459 = t321;
-        let t460 = t3.0 * t49 * t328;
-        let t461 = nu[3] * t38;
-        let t462 = nalgebra::convert::<f64, T>(13.73_f64) * t3.0 * t330;
-        let t463 = t441;
-        let t464 = t3.1 * t49 * t328;
-        let t465 = nu[3] * t43;
-        let t466 = nalgebra::convert::<f64, T>(10.13_f64) * t3.1 * t330;
-        let t467 = t82 * t3.1 * (t460 - t459 - t461 - t462 - t463)
-            - t454 * t3.0
-                * (t314 - t331 - t292 - t315 - t317 + t464 - t465 + t427 - t437 - t466);
-        let t468 = t42 * t346;
-        let t469 = t32 * t332;
-        let t470 = t316;
-        let t471 = nalgebra::convert::<f64, T>(10.13_f64) * t431;
-        let t472 = t436;
-        let t473 = t468 - t469 - t470 + t471 - t472;
-        let t474 = t42 * t336;
-        let t475 = t37 * t332;
-        let t476 = nalgebra::convert::<f64, T>(7.73_f64) * t343;
-        let t477 = t309 - t337 - t293 - t310 - t312 + t474 - t475 + t420 + t425 - t476;
-        let t478 = t82 * t4.1 * t473 - t454 * t4.0 * t477;
-        let t479 = t82 * t3.0 * (t37 * t336 + t32 * t346 + (t32 * t346 + t37 * t336))
-            + t3.1 * t478;
+        let t438 = t432 * t259;
+        let t439 = t255 * t263 * t258;
+        let t440 = t258 * t433;
+        let t441 = nalgebra::convert::<f64, T>(0.0508752_f64);
+        let t442 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t443 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) * nu[3]
+            - t442 * t3.0 * t260
+            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t3.1 * t260
+            + t265 * t3.1 * t263;
+        let t444 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t445 = t192 * nu[3] - t444 * t3.0 * t260
+            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t3.1 * t260
+            + t44 * t3.1 * t263;
+        let t446 = t176 * t270 + t178 * t284 + t170 * t286 + t5 * t280 - t268 * t301;
+        let t447 = t145 * t284 - t155 * t270 + t178 * t286 - t38 * t301
+            - t287 * t3.0 * t263;
+        let t448 = t159 * t306 - t156 * t291 + t147 * t311 + t7 * t303 + t307 * t350;
+        let t449 = t312 * t309 - t132 * t291 - t123 * t306 - t159 * t311 - t32 * t350;
+        let t450 = t135 * t336 - t133 * t317 + t124 * t340 - t314 * t354;
+        let t451 = t108 * t317 + t100 * t336 + t135 * t340 - t26 * t354;
+        let t452 = t109 * t345 + t113 * t360 + t101 * t363 - t10 * t356 + t361 * t377;
+        let t453 = t94 * t345 - t87 * t360 - t113 * t363 - t19 * t377 - t364 * t332;
+        let t454 = nalgebra::convert::<f64, T>(0.033228017_f64);
+        let t455 = t229 * t383 - t95 * t368 - t114 * t380 - t11 * t378 - t13 * t388;
+        let t456 = nalgebra::convert::<f64, T>(0.030064214999999995_f64);
+        let t457 = t114 * t383 - t110 * t368 - t456 * t380 + t384 * t388 - t68 * t381;
+        let t458 = t454 * t387 + t110 * t369 - t95 * t346 + t20 * t399 + t366 * t389
+            - t380 * t455 - t383 * t457 - t378 * t382 + t381 * t385;
+        let t459 = t454 * t368 + t110 * t380 - t95 * t383 + t20 * t381 + t366 * t378;
+        let t460 = t114 * t346 - t110 * t387 - t456 * t369 + t384 * t379 - t68 * t399
+            + t383 * t459 - t368 * t455 + t381 * t390 - t388 * t382;
+        let t461 = t82 * t367 + t94 * t346 + t109 * t318 - t342 * t408 - t343 * t397
+            - t360 * t452 - t363 * t453 - t356 * t362 - t332 * t365 + t12.1 * t458
+            - t12.0 * t460;
+        let t462 = t95 * t387;
+        let t463 = t114 * t369;
         (
+            t438,
+            t439,
+            t440,
+            t441,
+            t442,
+            t443,
+            t444,
+            t445,
+            t446,
             t447,
             t448,
             t449,
@@ -16448,6 +14778,74 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t461,
             t462,
             t463,
+        )
+    };
+    let (
+        t464,
+        t465,
+        t466,
+        t467,
+        t468,
+        t469,
+        t470,
+        t471,
+        t472,
+        t473,
+        t474,
+        t475,
+        t476,
+        t477,
+        t478,
+        t479,
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
+        t487,
+        t488,
+        t489,
+    ) = {
+        let t464 = t82 * t345 - t94 * t360 + t109 * t363 - t342 * t332 - t343 * t356;
+        let t465 = t11 * t389;
+        let t466 = t13 * t379;
+        let t467 = t368 * t457;
+        let t468 = t380 * t459;
+        let t469 = t388 * t385;
+        let t470 = t378 * t390;
+        let t471 = t94 * t367 - t113 * t318 - t462 - t463
+            + nalgebra::convert::<f64, T>(0.016345242_f64) * t346 - t19 * t357
+            - t364 * t408 + t363 * t464 - t345 * t452 + t332 * t398 - t377 * t362 - t465
+            - t466 + t467 + t468 - t469 + t470 + t111 * t407;
+        let t472 = t81 * t344 + t108 * t318
+            + nalgebra::convert::<f64, T>(0.00281083_f64) * t292 + t314 * t352
+            + t315 * t408 + t336 * t450 - t340 * t451 + t332 * t339 - t338 * t341
+            + t9.1 * t461 - t9.0 * t471;
+        let t473 = t109 * t367;
+        let t474 = t113 * t346;
+        let t475 = t81 * t317 + t108 * t336 - t133 * t340 + t314 * t338 + t315 * t332;
+        let t476 = t10 * t397;
+        let t477 = t361 * t357;
+        let t478 = t345 * t453;
+        let t479 = t360 * t464;
+        let t480 = t377 * t365;
+        let t481 = t356 * t398;
+        let t482 = (t12.0 * t458 + t12.1 * t460);
+        let t483 = t111 * (t393 + t400 - t401 + t402);
+        let t484 = t108 * t344 - nalgebra::convert::<f64, T>(0.00813829_f64) * t292
+            + t473 - t474 + nalgebra::convert::<f64, T>(0.061453970000000004_f64) * t318
+            - t26 * t333 + t340 * t475 - t317 * t450 + t338 * t406 - t354 * t339 - t476
+            + t477 + t478 + t479 + t480 + t481 - t482 + t483;
+        let t485 = t425 + t426;
+        let t486 = t80 * t316 - t132 * t292 - t156 * t271 - t25 * t421 - t289 * t412
+            - t306 * t448 - t311 * t449 - t303 * t310 + t309 * t313 + t8.1 * t472
+            - t8.0 * t484 - t205 * t485;
+        let t487 = t80 * t291 + t132 * t306 - t156 * t311 - t25 * t309 - t289 * t303;
+        let t488 = t133 * t344;
+        let t489 = t135 * t318;
+        (
             t464,
             t465,
             t466,
@@ -16464,19 +14862,19 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t477,
             t478,
             t479,
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
+            t487,
+            t488,
+            t489,
         )
     };
     let (
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
         t490,
         t491,
         t492,
@@ -16500,51 +14898,49 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t510,
         t511,
         t512,
+        t513,
+        t514,
+        t515,
     ) = {
-        let t480 = t82 * t4.0 * t473 + t82 * t4.1 * t477;
-        let t481 = t25 * t357 - t30 * t347 - ((t30 * t347 - t25 * t357));
-        let t482 = t311;
-        let t483 = t36 * t357;
-        let t484 = t25 * t344;
-        let t485 = nalgebra::convert::<f64, T>(7.73_f64) * t422;
-        let t486 = t424;
-        let t487 = t486 - t482 - t483 - t484 - t485;
-        let t488 = t36 * t347;
-        let t489 = t30 * t344;
-        let t490 = nalgebra::convert::<f64, T>(5.130000000000001_f64) * t353;
-        let t491 = t348 - t294 - t302 - t303 + t307 + t488 - t489 + t413 - t418 - t490;
-        let t492 = t82 * t6.1 * t487 - t454 * t6.0 * t491;
-        let t493 = t4.1 * t492 - t454 * t4.0 * t481;
-        let t494 = t82 * t6.0 * t487 + t82 * t6.1 * t491;
-        let t495 = t3.1 * t493 - t3.0 * t494;
-        let t496 = t82 * t4.1 * t481 + t4.0 * t492;
-        let t497 = t23 * t359 + t17 * t371 + (t17 * t371 + t23 * t359);
-        let t498 = t29 * t371;
-        let t499 = t17 * t354;
-        let t500 = nalgebra::convert::<f64, T>(5.13_f64) * t416;
-        let t501 = t417;
-        let t502 = t304 - t305 + t498 - t499 + t500 - t501;
-        let t503 = t29 * t359;
-        let t504 = t23 * t354;
-        let t505 = nalgebra::convert::<f64, T>(3.23_f64) * t366;
-        let t506 = t503 - t360 - t295 - t299 - t300 - t504 + t402 - t411 - t505;
-        let t507 = t82 * t8.1 * t502 - t454 * t8.0 * t506;
-        let t508 = t82 * t6.0 * t497 + t6.1 * t507;
-        let t509 = t82 * t8.0 * t502 + t82 * t8.1 * t506;
-        let t510 = t4.1 * t508 - t4.0 * t509;
-        let t511 = t6.0 * t507 - t454 * t6.1 * t497;
-        let t512 = t3.1 * t510 - t3.0 * t511;
+        let t490 = nalgebra::convert::<f64, T>(0.01155841_f64) * t292;
+        let t491 = t314 * t333;
+        let t492 = t317 * t451;
+        let t493 = t336 * t475;
+        let t494 = t354 * t341;
+        let t495 = t332 * t406;
+        let t496 = (t9.0 * t461 + t9.1 * t471);
+        let t497 = t123 * t292 - t132 * t316 - t159 * t271 - t32 * t305 + t312 * t421
+            + t311 * t487 - t291 * t448 + t309 * t413 - t350 * t310
+            - ((t489 - t488 - t490 - t491 + t492 - t493 + t494 - t495 - t496))
+            + t157 * t485;
+        let t498 = t79 * t290 - t155 * t271
+            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * nu[3] * t3.0
+                * t260 + t268 * t296 + t269 * t419 + t284 * t446 - t286 * t447
+            + t280 * t285 - t3.0 * t263 * t288 + t6.1 * t486 - t6.0 * t497;
+        let t499 = t156 * t316;
+        let t500 = t159 * t292;
+        let t501 = t79 * t270 - t155 * t284 + t176 * t286 + t31 * t3.0 * t263
+            + t269 * t280;
+        let t502 = t7 * t412;
+        let t503 = t307 * t305;
+        let t504 = t291 * t449;
+        let t505 = t306 * t487;
+        let t506 = t350 * t313;
+        let t507 = t303 * t413;
+        let t508 = t8.0 * t472;
+        let t509 = t8.1 * t484;
+        let t510 = t157 * t414;
+        let t511 = t140 * (t405 - t410);
+        let t512 = nalgebra::convert::<f64, T>(0.04070256_f64) * t271 - t155 * t290
+            - nalgebra::convert::<f64, T>(0.002074249_f64) * nu[3] * t3.0 * t260 - t499
+            - t500 - t38 * t281 - t5 * t296 + t286 * t501 - t270 * t446
+            + t3.0 * t263 * t420 - t301 * t285 + t502 + t503 + t504 + t505 - t506 + t507
+            + t508 + t509 + t510 + t511 + t157 * t430;
+        let t513 = t191 * nu[3] - t441 * t3.0 * t260 - t444 * t3.1 * t260 - t37 * t258
+            + t44 * t3.0 * t263;
+        let t514 = t176 * t290;
+        let t515 = t178 * t271;
         (
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
             t490,
             t491,
             t492,
@@ -16568,1501 +14964,69 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t510,
             t511,
             t512,
-        )
-    };
-    let (
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-    ) = {
-        let t513 = t4.0 * t508 + t4.1 * t509;
-        let t514 = t15 * t382 - t28 * t373 - ((t16 * t373 - t15 * t382));
-        let t515 = t22 * t382;
-        let t516 = t15 * t368;
-        let t517 = nalgebra::convert::<f64, T>(3.23_f64) * t407;
-        let t518 = t410;
-        let t519 = t515 - t516 - t517 - t518;
-        let t520 = t22 * t373;
-        let t521 = t16 * t368;
-        let t522 = nalgebra::convert::<f64, T>(1.63_f64) * t379;
-        let t523 = t374 - t296 - t297 - t520 - t521 + t393 + t400 - t522;
-        let t524 = t82 * t9.1 * t519 - t454 * t9.0 * t523;
-        let t525 = t8.1 * t524 - t454 * t8.0 * t514;
-        let t526 = t82 * t9.0 * t519 + t82 * t9.1 * t523;
-        let t527 = t6.1 * t525 - t6.0 * t526;
-        let t528 = t82 * t8.1 * t514 + t8.0 * t524;
-        let t529 = t4.1 * t527 - t4.0 * t528;
-        let t530 = t6.0 * t525 + t6.1 * t526;
-        let t531 = t3.1 * t529 - t3.0 * t530;
-        let t532 = t4.0 * t527 + t4.1 * t528;
-        let t533 = t11 * t395 - t20 * t383 - ((t13 * t383 - t72 * t395));
-        let t534 = t13 * t380;
-        let t535 = t384 - t385 - t534;
-        let t536 = t381 * t395;
-        let t537 = t399;
-        let t538 = t537 - t396 - t536 - t398;
-        let t539 = t82 * t12.1 * t538 - t454 * t12.0 * t535;
-        let t540 = t9.1 * t539 - t454 * t9.0 * t533;
-        let t541 = t82 * t12.1 * t535 + t82 * t12.0 * t538;
-        let t542 = t8.1 * t540 + t8.0 * t541;
-        let t543 = t82 * t9.1 * t533 + t9.0 * t539;
-        let t544 = t6.1 * t542 - t6.0 * t543;
-        let t545 = t8.0 * t540 - t8.1 * t541;
-        (
             t513,
             t514,
             t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
-            t528,
-            t529,
-            t530,
-            t531,
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
         )
     };
-    let (
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
-        t558,
-        t559,
-        t560,
-        t561,
-        t562,
-        t563,
-        t564,
-        t565,
-        t566,
-        t567,
-        t568,
-        t569,
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-        t575,
-        t576,
-        t577,
-    ) = {
-        let t546 = t4.1 * t544 - t4.0 * t545;
-        let t547 = t6.0 * t542 + t6.1 * t543;
-        let t548 = t3.1 * t546 - t3.0 * t547;
-        let t549 = t4.0 * t544 + t4.1 * t545;
-        out1[0] = nu[2] * (t82 * t46 * t453 - t454 * t2 * t457)
-            - t82 * nu[1] * (t289 + t326 + (t443 - t327 + t448))
-            + nu[3] * (t454 * t2 * t458 + t46 * t467) + nu[4] * (t46 * t479 - t2 * t480)
-            + nu[5] * (t46 * t495 - t2 * t496) + nu[6] * (t46 * t512 - t2 * t513)
-            + nu[7] * (t46 * t531 - t2 * t532) + nu[8] * (t46 * t548 - t2 * t549);
-        let t550 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t12.1
-            * t12.0;
-        let t551 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
-        let t552 = t551 * nu[8] * t90;
-        let t553 = t92 * nu[8] * t89;
-        let t554 = t96 * t298;
-        let t555 = t82 * (t553 - t550 - t552 - t554);
-        let t556 = t104 * nu[7] * t9.1 * t9.0 * t103;
-        let t557 = t553 - t550 - t552 + nalgebra::convert::<f64, T>(0.176_f64) * t298;
-        let t558 = t82 * t102 * t557;
-        let t559 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t560 = t559 * nu[7] * t101 * t109;
-        let t561 = t104 * nu[7] * t100 * t109;
-        let t562 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t563 = t562 * nu[8] * t12.0 - t107 * nu[8] * t12.1;
-        let t564 = t104 * t9.1 * t9.0 * t563;
-        let t565 = (t558 - t556 + t560 - t561 - t564);
-        let t566 = (t553 - t550 - t552);
-        let t567 = t82 * (t555 - t566 - t554 - t556 + t558 + t560 - t561 - t564);
-        let t568 = t104 * nu[6] * t8.1 * t8.0 * t121;
-        let t569 = t566 + t554;
-        let t570 = t555 - t556 + t558 + t560 - t561 - t564 + t569;
-        let t571 = t82 * t120 * t570;
-        let t572 = t559 * nu[6] * t119 * t134;
-        let t573 = t104 * nu[6] * t118 * t134;
-        let t574 = (t124 * nu[8] * t89
-            - nalgebra::convert::<f64, T>(0.0031638020000000038_f64) * nu[8] * t90
-            + nalgebra::convert::<f64, T>(0.0022335679999999987_f64) * nu[8] * t12.1
-                * t12.0);
-        let t575 = t126 * t306;
-        let t576 = t575 - t574;
-        let t577 = t106 * nu[8] * t12.1 + t107 * nu[8] * t12.0;
-        (
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
-            t558,
-            t559,
-            t560,
-            t561,
-            t562,
-            t563,
-            t564,
-            t565,
-            t566,
-            t567,
-            t568,
-            t569,
-            t570,
-            t571,
-            t572,
-            t573,
-            t574,
-            t575,
-            t576,
-            t577,
-        )
-    };
-    let (
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-        t588,
-        t589,
-        t590,
-        t591,
-        t592,
-        t593,
-        t594,
-        t595,
-        t596,
-        t597,
-        t598,
-        t599,
-        t600,
-        t601,
-        t602,
-        t603,
-        t604,
-        t605,
-        t606,
-        t607,
-        t608,
-        t609,
-        t610,
-    ) = {
-        let t578 = t9.1 * t576 - nu[7] * t9.0 * t127 + nu[7] * t9.1 * t132 - t9.0 * t577;
-        let t579 = t104 * t8.1 * t8.0 * t578;
-        let t580 = nalgebra::convert::<f64, T>(0.768_f64) * t311;
-        let t581 = t142 * t308;
-        let t582 = t82
-            * (t555 - t565 + t567 - t568 + t571 + t572 - t573 - t579 - t580 - t581);
-        let t583 = t104 * nu[5] * t6.1 * t6.0 * t149;
-        let t584 = t567 - t568 + t571 + t572 - t573 - t579 - t580
-            - ((t555 - t565 - t581));
-        let t585 = t82 * t148 * t584;
-        let t586 = t559 * nu[5] * t147 * t160;
-        let t587 = t104 * nu[5] * t146 * t160;
-        let t588 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t589 = nu[7] * t100 * t103 - nu[7] * t101 * t103 + t9.1 * t9.0 * t557
-            - t588 * nu[7] * t9.1 * t9.0 * t109 + t102 * t563;
-        let t590 = nu[7] * t9.1 * t127 + t9.0 * t576 + nu[7] * t9.0 * t132 + t9.1 * t577;
-        let t591 = t158 * t308
-            - ((nu[6] * t8.0 * t152 - t8.1 * t589 - nu[6] * t8.1 * t156 + t8.0 * t590))
-            + t178 * t311;
-        let t592 = t104 * t6.1 * t6.0 * t591;
-        let t593 = (t585 - t583 + t586 - t587 - t592);
-        let t594 = t168 * t313;
-        let t595 = (t571 - t568 + t572 - t573 - t579);
-        let t596 = t82
-            * (t567 - t595 - t580 - t581 + t582 - t583 + t585 + t586 - t587 - t592
-                + t594);
-        let t597 = t104 * nu[4] * t4.1 * t4.0 * t175;
-        let t598 = t582 - t583 + t585 + t586 - t587 - t592
-            - ((t567 - t595 - t580 - t581 + t594));
-        let t599 = t82 * t174 * t598;
-        let t600 = t559 * nu[4] * t173 * t186;
-        let t601 = t104 * nu[4] * t172 * t186;
-        let t602 = nu[6] * t119 * t121;
-        let t603 = nu[6] * t118 * t121;
-        let t604 = t8.1 * t8.0 * t570;
-        let t605 = t588 * nu[6] * t8.1 * t8.0 * t134;
-        let t606 = t120 * t578;
-        let t607 = t178 * t316;
-        let t608 = t603 - t602 + t604 - t605 + t606 + t607;
-        let t609 = (nu[6] * t8.1 * t152 + t8.0 * t589 + nu[6] * t8.0 * t156
-            + t8.1 * t590);
-        let t610 = t158 * t316;
-        (
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-            t588,
-            t589,
-            t590,
-            t591,
-            t592,
-            t593,
-            t594,
-            t595,
-            t596,
-            t597,
-            t598,
-            t599,
-            t600,
-            t601,
-            t602,
-            t603,
-            t604,
-            t605,
-            t606,
-            t607,
-            t608,
-            t609,
-            t610,
-        )
-    };
-    let (
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
-        t620,
-        t621,
-        t622,
-        t623,
-        t624,
-        t625,
-        t626,
-        t627,
-        t628,
-        t629,
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
-        t637,
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-    ) = {
-        let t611 = t609 + t610;
-        let t612 = t6.1 * t608 - nu[5] * t6.0 * t179 - nu[5] * t6.1 * t184 - t6.0 * t611
-            - t159 * t316;
-        let t613 = t104 * t4.1 * t4.0 * t612;
-        let t614 = nalgebra::convert::<f64, T>(0.632_f64) * t321;
-        let t615 = t82
-            * (t582 - t593 + t594 + t596 - t597 + t599 + t600 - t601 - t613 - t614);
-        let t616 = t582 - t593 + t594;
-        let t617 = (nu[5] * t146 * t149 - nu[5] * t147 * t149 + t6.1 * t6.0 * t584
-            - t588 * nu[5] * t6.1 * t6.0 * t160 + t148 * t591);
-        let t618 = t178 * t321;
-        let t619 = t618 - t617;
-        let t620 = nu[5] * t6.1 * t179 + t6.0 * t608 - nu[5] * t6.0 * t184 + t6.1 * t611;
-        let t621 = (t82 * t197 * (t596 - t597 + t599 + t600 - t601 - t613 - t614 - t616)
-            - t104 * nu[3] * t3.1 * t3.0 * t198 + t559 * nu[3] * t196 * t207
-            - t104 * nu[3] * t195 * t207
-            - t104 * t3.1 * t3.0
-                * (t206 * t318
-                    - ((t4.1 * t619 - nu[4] * t4.0 * t200 - nu[4] * t4.1 * t204
-                        + t4.0 * t620))));
-        let t622 = t615 - t621;
-        let t623 = nu[4] * t173 * t175;
-        let t624 = nu[4] * t172 * t175;
-        let t625 = t4.1 * t4.0 * t598;
-        let t626 = t588 * nu[4] * t4.1 * t4.0 * t186;
-        let t627 = t174 * t612;
-        let t628 = t3.1 * t189 * t328;
-        let t629 = t3.0 * t207 * t328;
-        let t630 = nalgebra::convert::<f64, T>(0.046446600000000005_f64) + t83 + t171
-            - t278 - t188;
-        let t631 = t3.1 * t630 * t328;
-        let t632 = nu[3] * t221;
-        let t633 = t3.1 * t49 * t330;
-        let t634 = t38 * t446;
-        let t635 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t636 = t85 * t357;
-        let t637 = t150 * t347;
-        let t638 = t177 * t344;
-        let t639 = t26 * t432;
-        let t640 = t345 * t422;
-        let t641 = t86 * t371;
-        let t642 = t122 * t359;
-        let t643 = t151 * t354;
-        (
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
-            t620,
-            t621,
-            t622,
-            t623,
-            t624,
-            t625,
-            t626,
-            t627,
-            t628,
-            t629,
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
-            t637,
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-        )
-    };
-    let (
-        t644,
-        t645,
-        t646,
-        t647,
-        t648,
-        t649,
-        t650,
-        t651,
-        t652,
-        t653,
-        t654,
-        t655,
-        t656,
-        t657,
-        t658,
-        t659,
-        t660,
-        t661,
-        t662,
-        t663,
-        t664,
-        t665,
-        t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-    ) = {
-        let t644 = nalgebra::convert::<f64, T>(0.0722_f64);
-        let t645 = t644 * t378;
-        let t646 = t355 * t416;
-        let t647 = t87 * t382;
-        let t648 = t105 * t373;
-        let t649 = t123 * t368;
-        let t650 = t367 * t416;
-        let t651 = t369 * t407;
-        let t652 = nalgebra::convert::<f64, T>(0.033228017_f64);
-        let t653 = t106 * t380;
-        let t654 = t20 * t408;
-        let t655 = t652 * t395 + t125 * t383 - t653 + t654 + t381 * t397;
-        let t656 = t12.1 * t655;
-        let t657 = t394 * t391;
-        let t658 = t72 * t408;
-        let t659 = t129 * t380 - t125 * t395
-            - nalgebra::convert::<f64, T>(0.030064214999999995_f64) * t383 + t657 - t658;
-        let t660 = t12.0 * t659;
-        let t661 = t647 - t648 + t649 - t650 - t651 + t656 - t660;
-        let t662 = t9.1 * t661;
-        let t663 = t105 * t382 - t95 * t373 - t128 * t368 - t106 * t395 - t129 * t383
-            + t260 * t380 - t19 * t379 - t403 * t416 - t11 * t397 - t13 * t391
-            + t126 * t415;
-        let t664 = t9.0 * t663;
-        let t665 = t641 + t642 - t643 + t645 + t646 + t662 - t664;
-        let t666 = t8.1 * t665;
-        let t667 = t122 * t371 + t112 * t359 + t153 * t354 + t123 * t382 + t128 * t373
-            + t113 * t368 - t27 * t366 - t10 * t407 + t414 * t379
-            - ((t12.0 * t655 + t12.1 * t659)) + t126 * (t404 + t409);
-        let t668 = t8.0 * t667;
-        let t669 = t434 + t435;
-        let t670 = t234 * t669;
-        let t671 = t636 + t637 - t638 - t639 - t640 + t666 - t668 - t670;
-        let t672 = t421 * t432 - t150 * t357 - t138 * t347 - t180 * t344 - t34 * t353
-            - ((t153 * t359 - t151 * t371 + t139 * t354 - t644 * t366
-                - ((t9.0 * t661 + t9.1 * t663)))) + t178 * t669;
-        let t673 = (t218 * nu[3] - t635 * t3.0 * t328
-            - nalgebra::convert::<f64, T>(0.013930999999999999_f64) * t3.1 * t328
-            + t47 * t3.1 * t330
-            - ((t199 * t346 + t201 * t336 + t190 * t332 + t5 * t431 - t439 * t343
-                - ((t6.0 * t671 + t6.1 * t672)) + t178 * (t433 - t430 + t434 + t435))));
-        let t674 = nalgebra::convert::<f64, T>(0.0508752_f64) * t3.0 * t328;
-        let t675 = t635 * t3.1 * t328;
-        let t676 = t216 * nu[3];
-        (
-            t644,
-            t645,
-            t646,
-            t647,
-            t648,
-            t649,
-            t650,
-            t651,
-            t652,
-            t653,
-            t654,
-            t655,
-            t656,
-            t657,
-            t658,
-            t659,
-            t660,
-            t661,
-            t662,
-            t663,
-            t664,
-            t665,
-            t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-        )
-    };
-    let (
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-        t696,
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-    ) = {
-        let t677 = (nu[4] * t4.1 * t200 + t4.0 * t619 - nu[4] * t4.0 * t204
-            - t4.1 * t620);
-        let t678 = t206 * t325;
-        let t679 = t3.1 * t207 * t328;
-        let t680 = t3.0 * t193 * t328;
-        let t681 = nu[3] * t217;
-        let t682 = t3.0 * t630 * t328;
-        let t683 = t39 * t446;
-        let t684 = t47 * t3.0 * t330;
-        let t685 = t84 * t346;
-        let t686 = t176 * t336;
-        let t687 = t199 * t332;
-        let t688 = t33 * t3.0 * t330;
-        let t689 = t333 * t431;
-        let t690 = t6.1 * t671;
-        let t691 = t6.0 * t672;
-        let t692 = t4.1 * (t685 - t686 + t687 + t688 + t689 + t690 - t691);
-        let t693 = t163 * t336 - t176 * t346 + t201 * t332 - t177 * t357 + t180 * t347
-            + t165 * t344 - t40 * t343 - t428 * t3.0 * t330 + t7 * t422 + t429 * t353
-            + t8.0 * t665 + t8.1 * t667 + t178 * t423 + t158 * (t413 - t418)
-            + t178 * t440;
-        let t694 = t4.0 * t693;
-        let t695 = t224 * (t444 + t445);
-        let t696 = t3.0 * t49 * t330;
-        let t697 = t43 * t446;
-        let t698 = t82 * t3.0
-            * (t624 - t623 + t625 - t626 + t627 - t628 + t629 - t631 - t632 + t633 - t634
-                - t673)
-            + t82 * t3.1
-                * (t676 - t674 - t675 - t677 + t678 - t679 + t680 + t681 + t682 - t683
-                    + t684 + t692 - t694 - t695 - t696 - t697);
-        let t699 = t162 * t336;
-        let t700 = t186 * t346;
-        let t701 = t192 * t336;
-        let t702 = t204 * t332;
-        let t703 = t42 * t343;
-        let t704 = t3.0 * t32 * t330;
-        let t705 = t693;
-        let t706 = t618 - t617 + t699 - t700 + t701 - t702 - t703 - t704 - t705;
-        let t707 = t620;
-        let t708 = t186 * t336;
-        let t709 = t170 * t346;
-        (
-            t677,
-            t678,
-            t679,
-            t680,
-            t681,
-            t682,
-            t683,
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
-            t696,
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-        )
-    };
-    let (
-        t710,
-        t711,
-        t712,
-        t713,
-        t714,
-        t715,
-        t716,
-        t717,
-        t718,
-        t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
-        t725,
-        t726,
-        t727,
-        t728,
-        t729,
-        t730,
-        t731,
-        t732,
-        t733,
-        t734,
-        t735,
-        t736,
-        t737,
-        t738,
-        t739,
-        t740,
-        t741,
-        t742,
-    ) = {
-        let t710 = t200 * t332;
-        let t711 = t192 * t346;
-        let t712 = t42 * t431;
-        let t713 = t3.0 * t37 * t330;
-        let t714 = t685 - t686 + t687 - t707 + t708 - t709 + t710 - t711 + t688 + t689
-            + t690 - t691 - t712 - t713;
-        let t715 = t3.0 * (t82 * t4.1 * t706 - t454 * t4.0 * t714 - t224 * t480)
-            - t454 * t3.1 * t616;
-        let t716 = t137 * t347;
-        let t717 = t160 * t357;
-        let t718 = t167 * t347;
-        let t719 = t184 * t344;
-        let t720 = t36 * t353;
-        let t721 = t25 * t432;
-        let t722 = t672;
-        let t723 = t603 - t602 + t604 - t605 + t606 + t607 - t716 - t717 - t718 - t719
-            + t720 - t721 - t722;
-        let t724 = t160 * t347;
-        let t725 = t144 * t357;
-        let t726 = t179 * t344;
-        let t727 = t167 * t357;
-        let t728 = t36 * t422;
-        let t729 = t30 * t432;
-        let t730 = t636 + t637 - t638 + t609 + t610 - t724 - t725 + t726 - t727 - t639
-            - t640 + t666 - t668 - t670 - t728 - t729;
-        let t731 = t82 * t6.1 * t723 - t454 * t6.0 * t730;
-        let t732 = t567 - t595 - t580 - t581;
-        let t733 = t82 * t732 + t178 * t494;
-        let t734 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t735 = t734 * t481 - ((t82 * t6.0 * t723 + t82 * t6.1 * t730));
-        let t736 = t3.0 * (t4.1 * t731 - t4.0 * t733 - t224 * t496) - t3.1 * t735;
-        let t737 = t589;
-        let t738 = t111 * t359;
-        let t739 = t134 * t371;
-        let t740 = t141 * t359;
-        let t741 = t156 * t354;
-        let t742 = t29 * t366;
-        (
-            t710,
-            t711,
-            t712,
-            t713,
-            t714,
-            t715,
-            t716,
-            t717,
-            t718,
-            t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
-            t725,
-            t726,
-            t727,
-            t728,
-            t729,
-            t730,
-            t731,
-            t732,
-            t733,
-            t734,
-            t735,
-            t736,
-            t737,
-            t738,
-            t739,
-            t740,
-            t741,
-            t742,
-        )
-    };
-    let (
-        t743,
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
-        t754,
-        t755,
-        t756,
-        t757,
-        t758,
-        t759,
-        t760,
-        t761,
-        t762,
-        t763,
-        t764,
-        t765,
-        t766,
-        t767,
-        t768,
-        t769,
-        t770,
-        t771,
-        t772,
-        t773,
-        t774,
-        t775,
-    ) = {
-        let t743 = t17 * t378;
-        let t744 = t667;
-        let t745 = t738 - t737 - t739 + t740 - t741 - t742 - t743 - t744;
-        let t746 = t590;
-        let t747 = t134 * t359;
-        let t748 = t116 * t371;
-        let t749 = t152 * t354;
-        let t750 = t141 * t371;
-        let t751 = t29 * t416;
-        let t752 = t23 * t378;
-        let t753 = t641 + t642 - t643 - t746 + t747 - t748 - t749 - t750 + t645 + t646
-            + t662 - t664 - t751 - t752;
-        let t754 = t82 * t8.1 * t745 - t454 * t8.0 * t753 - t234 * t509;
-        let t755 = t555 - t565;
-        let t756 = t178 * t509;
-        let t757 = t756 - t454 * t755;
-        let t758 = t6.1 * t754 - t6.0 * t757;
-        let t759 = t734 * t497;
-        let t760 = t82 * t8.0 * t745;
-        let t761 = t82 * t8.1 * t753;
-        let t762 = t158 * t507;
-        let t763 = t759 + t760 + t761 + t762 + t178 * t511;
-        let t764 = t756 - ((t6.0 * t754 + t6.1 * t757));
-        let t765 = t3.0 * (t4.1 * t758 - t4.0 * t763 - t224 * t513) - t3.1 * t764;
-        let t766 = t94 * t373;
-        let t767 = t109 * t382;
-        let t768 = t115 * t373;
-        let t769 = t132 * t368;
-        let t770 = t22 * t379;
-        let t771 = t15 * t416;
-        let t772 = t663;
-        let t773 = t575 - t574 - t766 - t767 - t768 + t769 - t770 - t771 - t772;
-        let t774 = t577;
-        let t775 = t109 * t373;
-        (
-            t743,
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
-            t754,
-            t755,
-            t756,
-            t757,
-            t758,
-            t759,
-            t760,
-            t761,
-            t762,
-            t763,
-            t764,
-            t765,
-            t766,
-            t767,
-            t768,
-            t769,
-            t770,
-            t771,
-            t772,
-            t773,
-            t774,
-            t775,
-        )
-    };
-    let (
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-        t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
-        t800,
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
-        t806,
-        t807,
-        t808,
-    ) = {
-        let t776 = t98 * t382;
-        let t777 = t127 * t368;
-        let t778 = t115 * t382;
-        let t779 = t22 * t407;
-        let t780 = t647 - t648 + t649 + t774 - t775 - t776 + t777 - t778 - t651 + t656
-            - t660 + t779 - t381 * t416;
-        let t781 = t82 * t9.1 * t773 - t454 * t9.0 * t780;
-        let t782 = t454 * t8.0 * t569 + t8.1 * t781 - t234 * t528;
-        let t783 = t82 * t9.0 * t773;
-        let t784 = t82 * t9.1 * t780;
-        let t785 = t178 * t528;
-        let t786 = t783 + t784 + t785;
-        let t787 = t6.1 * t782 - t6.0 * t786;
-        let t788 = t82 * t8.1 * t569;
-        let t789 = t8.0 * t781;
-        let t790 = t159 * t526;
-        let t791 = t158 * t525;
-        let t792 = t789 - t788 - t790 + t791 + t178 * t530;
-        let t793 = t785 - ((t6.0 * t782 + t6.1 * t786));
-        let t794 = t3.0 * (t4.1 * t787 - t4.0 * t792 - t224 * t532) - t3.1 * t793;
-        let t795 = t551 * t383;
-        let t796 = t795 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t395
-            - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t380;
-        let t797 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t395;
-        let t798 = t107 * t380;
-        let t799 = t659;
-        let t800 = t797 - t798 - nalgebra::convert::<f64, T>(0.041059595_f64) * t383
-            + t657 - t658 - t799;
-        let t801 = t82 * t12.1 * t800 - t454 * t12.0 * t796;
-        let t802 = t9.1 * t801 - t387 * t9.0 * t541;
-        let t803 = nalgebra::convert::<f64, T>(0.044_f64) * t533
-            - ((t82 * t12.1 * t796 + t82 * t12.0 * t800));
-        let t804 = t8.1 * t802 - t8.0 * t803 - t234 * t545;
-        let t805 = t9.0 * t801;
-        let t806 = t126 * t9.1 * t541;
-        let t807 = t178 * t545;
-        let t808 = t805 + t806 + t807;
-        (
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-            t782,
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
-            t792,
-            t793,
-            t794,
-            t795,
-            t796,
-            t797,
-            t798,
-            t799,
-            t800,
-            t801,
-            t802,
-            t803,
-            t804,
-            t805,
-            t806,
-            t807,
-            t808,
-        )
-    };
-    let (
-        t809,
-        t810,
-        t811,
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
-        t837,
-    ) = {
-        let t809 = t6.1 * t804 - t6.0 * t808;
-        let t810 = t8.0 * t802;
-        let t811 = t8.1 * t803;
-        let t812 = t159 * t543;
-        let t813 = t158 * t542;
-        let t814 = t810 + t811 - t812 + t813 + t178 * t547;
-        let t815 = t807 - ((t6.0 * t804 + t6.1 * t808));
-        let t816 = t3.0 * (t4.1 * t809 - t4.0 * t814 - t224 * t549) - t3.1 * t815;
-        out1[1] = nu[0]
-            * (t82 * (t443 - t327 - t289 - t326 + t448)
-                + nu[1]
-                    * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t210
-                        - t211))
-            + t82 * nu[1]
-                * (t615 - t621
-                    + t209 * (t46 * t323 - t44 * t324 - t50 * t290 - t2 * t325))
-            + nu[2] * (t82 * t622 + t214 * (t82 * t2 * t453 + t82 * t46 * t457))
-            + nu[3] * (t214 * (t2 * t467 - t82 * t46 * t458) - t698)
-            + nu[4] * (t214 * (t2 * t479 + t46 * t480) - t715)
-            + nu[5] * (t214 * (t2 * t495 + t46 * t496) - t736)
-            + nu[6] * (t214 * (t2 * t512 + t46 * t513) - t765)
-            + nu[7] * (t214 * (t2 * t531 + t46 * t532) - t794)
-            + nu[8] * (t214 * (t2 * t548 + t46 * t549) - t816);
-        let t817 = t449 + t450 + (t451 - t452);
-        let t818 = t319 - t291 - t320 - t322 - t455 - ((t329 + t438 - t442 - t456));
-        out1[2] = nu[0] * (nu[1] * t212 - t82 * t46 * t817 - t454 * t2 * t818)
-            + nu[1]
-                * (t82
-                    * (t615 - t621 + t50 * t446 + t44 * t330 + (t44 * t330 + t50 * t446))
-                    + t214 * (t82 * t46 * t818 - t82 * t2 * t817) - nu[0] * t212)
-            + t82 * nu[2] * t622 - nu[3] * t698 - nu[4] * t715 - nu[5] * t736
-            - nu[6] * t765 - nu[7] * t794 - nu[8] * t816;
-        let t819 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t820 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t821 = t82 * t3.1 * (t459 + t461 + (t460 - t462 - t463))
-            + t454 * t3.0
-                * (t314 - t292 - t315 - t317 - t465
-                    - ((t464 - t331 + t427 - t437 - t466)));
-        let t822 = (t82 * t3.0
-            * (t624 - t623 + t625 - t626 + t627 - t631 - t632 - t634
-                - ((t629 - t628 + t633 - t673)))
-            + t82 * t3.1
-                * (t678 - t677 + t681 + t682 - t697
-                    - ((t676 - t674 - t675 - t679 + t680 - t683 + t684 + t692 - t694
-                        - t695 - t696))));
-        out1[3] = t819 * t3.0 * t43 - t820 * t3.1 * t38
-            - nu[0] * (t46 * t821 + nu[1] * t2 * t53)
-            + nu[1] * (nu[0] * t2 * t53 - t822 - t214 * t2 * t821)
-            - nu[2] * (t822 + t53 * t446)
-            + t82 * nu[3] * (t596 - t614 - ((t599 - t597 + t600 - t601 - t613)))
-            + nu[4] * (t82 * t4.0 * t706 + t82 * t4.1 * t714 + t206 * t478)
-            + nu[5] * (t4.0 * t731 + t4.1 * t733 + t206 * t493)
-            + nu[6] * (t4.0 * t758 + t4.1 * t763 + t206 * t510)
-            + nu[7] * (t4.0 * t787 + t4.1 * t792 + t206 * t529)
-            + nu[8] * (t4.0 * t809 + t4.1 * t814 + t206 * t546);
-        let t823 = t469 + t470 + (t468 + t471 - t472);
-        let t824 = t309 - t293 - t310 - t312 - t475
-            - ((t474 - t337 + t420 + t425 - t476));
-        let t825 = t82 * t4.1 * t823 + t454 * t4.0 * t824;
-        let t826 = t82 * t4.1 * t824 - t82 * t4.0 * t823;
-        let t827 = t618 - t617 + t701 - t702 - t704 - ((t699 - t700 - t703 - t705));
-        let t828 = t710 - t707 - t711 - t713
-            - ((t685 - t686 + t687 + t708 - t709 + t688 + t689 + t690 - t691 - t712));
-        let t829 = (t3.0 * (t82 * t4.1 * t827 - t454 * t4.0 * t828 - t224 * t826)
-            - t454 * t3.1
-                * (t582 - t593 + t594 + t204 * t346 - t200 * t336 + t37 * t431
-                    + t32 * t343
-                    - ((t200 * t336 - t204 * t346 - t32 * t343 - t37 * t431))));
-        out1[4] = t819 * t3.0 * t4.1 * t37 + t819 * t3.0 * t4.0 * t32
-            + nu[0] * (nu[1] * t227 - t46 * t3.1 * t825 - t2 * t826)
-            + nu[1] * (t214 * (t46 * t826 - t2 * t3.1 * t825) - t829 - nu[0] * t227)
-            - nu[2] * (t829 + t3.1 * t55 * t446 + t38 * t330)
-            + nu[3]
-                * (t82 * t4.0 * t827 - t3.1 * t225 * t328 - t3.0 * t192 * t328
-                    + t82 * t4.1 * t828 - t206 * t825 + t3.0 * t55 * t330)
-            + t82 * nu[4] * t616 + nu[5] * t735 + nu[6] * t764 + nu[7] * t793
-            + nu[8] * t815;
-        let t830 = t819 * t3.0 * t4.1 * t6.1 + t819 * t3.1 * t6.0;
-        let t831 = t819 * t3.1 * t6.1 - t820 * t3.0 * t4.1 * t6.0;
-        let t832 = t482 + t484 + (t486 - t483 - t485);
-        let t833 = t307 - t294 - t302 - t303 - t489
-            - ((t348 + t488 + t413 - t418 - t490));
-        let t834 = t82 * t6.1 * t832 + t454 * t6.0 * t833;
-        let t835 = t82 * t6.1 * t833 - t82 * t6.0 * t832;
-        let t836 = t3.1 * t4.1 * t834 + t3.0 * t835;
-        let t837 = t603 - t602 + t604 - t605 + t606 + t607 - t718 - t719 - t721
-            - ((t720 - t716 - t717 - t722));
-        (
-            t809,
-            t810,
-            t811,
-            t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
-            t837,
-        )
-    };
-    let (
-        t838,
-        t839,
-        t840,
-        t841,
-        t842,
-        t843,
-        t844,
-        t845,
-        t846,
-        t847,
-        t848,
-        t849,
-        t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
-        t864,
-        t865,
-        t866,
-        t867,
-        t868,
-    ) = {
-        let t838 = t609 + t610 + t726 - t727 - t729
-            - ((t636 + t637 - t638 - t724 - t725 - t639 - t640 + t666 - t668 - t670
-                - t728));
-        let t839 = t82 * t6.1 * t837 - t454 * t6.0 * t838;
-        let t840 = t82
-            * (t567 - t595 - t580 - t581 + t184 * t357 + t179 * t347 - t30 * t422
-                + t25 * t353 - ((t30 * t422 - t179 * t347 - t184 * t357 - t25 * t353)))
-            + t178 * t835;
-        let t841 = t82 * t6.0 * t837 + t82 * t6.1 * t838;
-        let t842 = (t3.0 * (t4.1 * t839 - t4.0 * t840 + t224 * t4.0 * t834)
-            + t3.1 * t841);
-        out1[5] = t30 * t830 - t25 * t831
-            + nu[0] * (t2 * t4.0 * t834 - t46 * t836 - nu[1] * t232)
-            + nu[1] * (nu[0] * t232 - t842 - t214 * (t2 * t836 + t46 * t4.0 * t834))
-            + nu[2] * (t4.0 * t57 * t330 - t842 - t58 * t446)
-            + nu[3]
-                * (t3.0 * t202 * t328 - t3.1 * t230 * t328 + t4.0 * t839 + t4.1 * t840
-                    - t206 * t4.1 * t834 + t3.0 * t4.1 * t57 * t330 - t3.1 * t31 * t330)
-            + nu[4] * (t185 * t336 - t229 * t346 - t841 - t57 * t431)
-            + t82 * nu[5] * t732 + nu[6] * (t759 + t760 + t761 + t762)
-            + nu[7] * (t789 - t788 - t790 + t791) + nu[8] * (t810 + t811 - t812 + t813);
-        let t843 = t8.1 * t830 - t820 * t3.0 * t4.0 * t8.0;
-        let t844 = t820 * t3.0 * t4.0 * t8.1 + t8.0 * t830;
-        let t845 = t304 - t305 - t499 - ((t498 + t500 - t501));
-        let t846 = t295 + t299 + t300 + t504 + (t503 - t360 + t402 - t411 - t505);
-        let t847 = t82 * t8.1 * t845 + t454 * t8.0 * t846;
-        let t848 = t82 * t8.0 * t845 - t82 * t8.1 * t846;
-        let t849 = t4.1 * t6.1 * t847 - t4.0 * t848;
-        let t850 = t3.1 * t849 - t3.0 * t6.0 * t847;
-        let t851 = t4.0 * t6.1 * t847 + t4.1 * t848;
-        let t852 = t740 - t737 - t741 - t743 - ((t738 - t739 - t742 - t744));
-        let t853 = t746 + t749 + t750 + t752
-            + (t641 + t642 - t643 + t747 - t748 + t645 + t646 + t662 - t664 - t751);
-        let t854 = t82 * t8.1 * t852 + t454 * t8.0 * t853 - t234 * t848;
-        let t855 = t178 * t848;
-        let t856 = t855
-            - t454
-                * (t555 - t565 + t156 * t371 + t152 * t359 + t23 * t416 + t17 * t366
-                    + (t152 * t359 + t156 * t371 + t17 * t366 + t23 * t416));
-        let t857 = t6.1 * t854 - t6.0 * t856;
-        let t858 = t82 * t8.0 * t852;
-        let t859 = t82 * t8.1 * t853;
-        let t860 = t158 * t847;
-        let t861 = t858 - t859 + t860 + t178 * t6.0 * t847;
-        let t862 = (t6.0 * t854 + t6.1 * t856);
-        let t863 = (t3.0 * (t4.1 * t857 - t4.0 * t861 - t224 * t851)
-            - t3.1 * (t855 - t862));
-        out1[6] = t23 * t843 + t17 * t844
-            + nu[0] * (t46 * t850 - t2 * t851 + nu[1] * t244)
-            + nu[1] * (t214 * (t2 * t850 + t46 * t851) - t863 - nu[0] * t244)
-            + nu[2] * (t62 * t446 - t863 - t63 * t330)
-            + nu[3]
-                * (t3.1 * t241 * t328 - t3.0 * t242 * t328 + t4.0 * t857 + t4.1 * t861
-                    + t206 * t849 + t3.0 * t61 * t330 + t3.1 * t6.0 * t60 * t330)
-            + nu[4]
-                * (t855 - t238 * t336 - t240 * t346 - t862 - t6.1 * t60 * t431
-                    - t24 * t343)
-            + nu[5] * (t235 * t347 - t237 * t357 + t858 - t859 + t860 + t60 * t422)
-            + t82 * nu[6] * t755 - nu[7] * (t783 + t784) - nu[8] * (t805 + t806);
-        let t864 = t9.1 * t843 + t9.0 * t831;
-        let t865 = t516 + (t515 - t517 - t518);
-        let t866 = t296 + t297 + t521 + (t374 - t520 + t393 + t400 - t522);
-        let t867 = t454 * t9.0 * t866 - t82 * t9.1 * t865;
-        let t868 = t82 * t9.0 * t865 + t82 * t9.1 * t866;
-        (
-            t838,
-            t839,
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-            t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
-            t858,
-            t859,
-            t860,
-            t861,
-            t862,
-            t863,
-            t864,
-            t865,
-            t866,
-            t867,
-            t868,
-        )
-    };
-    let (
-        t869,
-        t870,
-        t871,
-        t872,
-        t873,
-        t874,
-        t875,
-        t876,
-        t877,
-        t878,
-        t879,
-        t880,
-        t881,
-        t882,
-        t883,
-        t884,
-        t885,
-        t886,
-        t887,
-        t888,
-        t889,
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
-        t897,
-        t898,
-        t899,
-        t900,
-    ) = {
-        let t869 = t6.1 * t8.1 * t867 + t6.0 * t868;
-        let t870 = t4.1 * t869 - t4.0 * t8.0 * t867;
-        let t871 = t6.0 * t8.1 * t867 - t6.1 * t868;
-        let t872 = t3.1 * t870 - t3.0 * t871;
-        let t873 = t4.0 * t869 + t4.1 * t8.0 * t867;
-        let t874 = t575 - t574 - t768 + t769 - t771 + (t766 + t767 + t770 + t772);
-        let t875 = t774 + t777 - t778 - t16 * t416
-            - ((t647 - t648 + t649 - t775 - t776 - t650 - t651 + t656 - t660 + t779));
-        let t876 = t82 * t9.1 * t874 - t454 * t9.0 * t875;
-        let t877 = t127 * t373 - t566 - t554 - t132 * t382 - t28 * t407 + t15 * t379
-            - ((t132 * t382 - t127 * t373 - t15 * t379 + t16 * t407));
-        let t878 = t8.1 * t876 - t454 * t8.0 * t877 - t234 * t8.0 * t867;
-        let t879 = t82 * t9.0 * t874;
-        let t880 = t82 * t9.1 * t875;
-        let t881 = t178 * t8.0 * t867;
-        let t882 = t879 + t880 + t881;
-        let t883 = t6.1 * t878 - t6.0 * t882;
-        let t884 = t8.0 * t876;
-        let t885 = t82 * t8.1 * t877;
-        let t886 = t159 * t868;
-        let t887 = t158 * t8.1 * t867;
-        let t888 = t884 + t885 + t886 + t887 + t178 * t871;
-        let t889 = (t6.0 * t878 + t6.1 * t882);
-        let t890 = (t3.0 * (t4.1 * t883 - t4.0 * t888 - t224 * t873)
-            - t3.1 * (t881 - t889));
-        out1[7] = t28 * t864 - t15 * (t9.1 * t831 - t9.0 * t843)
-            + nu[0] * (t46 * t872 - t2 * t873 + nu[1] * t258)
-            + nu[1] * (t214 * (t2 * t872 + t46 * t873) - t890 - nu[0] * t258)
-            + nu[2] * (t69 * t446 - t890 + t70 * t330)
-            + nu[3]
-                * (t3.0 * t256 * t328 - t3.1 * t255 * t328 + t4.0 * t883 + t4.1 * t888
-                    + t206 * t870 - t3.0 * t67 * t330 - t3.1 * t68 * t330)
-            + nu[4]
-                * (t249 * t336 - t254 * t346 + t881 - t889 - t66 * t431
-                    + t8.0 * t65 * t343)
-            + nu[5]
-                * (t884 - t246 * t347 - t248 * t357 + t885 + t886 + t887
-                    + t8.1 * t65 * t422 - t17 * t353)
-            + nu[6] * (t133 * t359 - t115 * t371 - ((t879 + t880)) - t65 * t416)
-            - t82 * nu[7] * t569 + nu[8] * t803;
-        let t891 = t534 + (t384 - t385);
-        let t892 = t396 + (t537 - t536 - t398);
-        let t893 = t454 * t12.0 * t891 - t82 * t12.1 * t892;
-        let t894 = t82 * t12.1 * t891 + t82 * t12.0 * t892;
-        let t895 = t8.1 * t9.1 * t893 - t8.0 * t894;
-        let t896 = t6.1 * t895 - t6.0 * t9.0 * t893;
-        let t897 = t8.0 * t9.1 * t893 + t8.1 * t894;
-        let t898 = t4.1 * t896 - t4.0 * t897;
-        let t899 = t6.0 * t895 + t6.1 * t9.0 * t893;
-        let t900 = t3.1 * t898 - t3.0 * t899;
-        (
-            t869,
-            t870,
-            t871,
-            t872,
-            t873,
-            t874,
-            t875,
-            t876,
-            t877,
-            t878,
-            t879,
-            t880,
-            t881,
-            t882,
-            t883,
-            t884,
-            t885,
-            t886,
-            t887,
-            t888,
-            t889,
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
-            t897,
-            t898,
-            t899,
-            t900,
-        )
-    };
-    let (
-        t901,
-        t902,
-        t903,
-        t904,
-        t905,
-        t906,
-        t907,
-        t908,
-        t909,
-        t910,
-        t911,
-        t912,
-        t913,
-        t914,
-        t915,
-        t916,
-        t917,
-        t918,
-        t919,
-        t920,
-        t921,
-    ) = {
-        let t901 = t4.0 * t896 + t4.1 * t897;
-        let t902 = t260 * t383 + t798 + t658 + (t797 - t652 * t383 + t657 - t799);
-        let t903 = t653 + nalgebra::convert::<f64, T>(0.007831577999999999_f64) * t395
-            + t13 * t408 + (t124 * t395 - t653 + t795 + t654);
-        let t904 = t454 * t12.0 * t903 - t82 * t12.1 * t902;
-        let t905 = t82
-            * (t129 * t395 - t562 * t383 - t20 * t397 + t11 * t391
-                - ((t106 * t383 - t107 * t395 - t72 * t391 + t13 * t397))) - t126 * t894;
-        let t906 = t9.1 * t904 - t9.0 * t905;
-        let t907 = t82 * t12.0 * t902 + t82 * t12.1 * t903;
-        let t908 = t8.1 * t906 - t8.0 * t907 - t234 * t897;
-        let t909 = t9.0 * t904;
-        let t910 = t9.1 * t905;
-        let t911 = t178 * t897;
-        let t912 = t909 + t910 + t911;
-        let t913 = t6.1 * t908 - t6.0 * t912;
-        let t914 = t8.0 * t906;
-        let t915 = t8.1 * t907;
-        let t916 = t159 * t9.0 * t893;
-        let t917 = t158 * t895;
-        let t918 = t914 + t915 - t916 + t917 + t178 * t899;
-        let t919 = (t6.0 * t908 + t6.1 * t912);
-        let t920 = (t3.0 * (t4.1 * t913 - t4.0 * t918 - t224 * t901)
-            - t3.1 * (t911 - t919));
-        out1[8] = t20 * (t12.1 * t864 + t12.0 * t844)
-            - t72 * (t12.1 * t844 - t12.0 * t864)
-            + nu[0] * (t46 * t900 - t2 * t901 + nu[1] * t276)
-            + nu[1] * (t214 * (t2 * t900 + t46 * t901) - t920 - nu[0] * t276)
-            + nu[2] * (t79 * t446 - t920 - t80 * t330)
-            + nu[3]
-                * (t3.0 * t274 * t328 - t3.1 * t273 * t328 + t4.0 * t913 + t4.1 * t918
-                    + t206 * t898 - t3.0 * t77 * t330 - t3.1 * t78 * t330)
-            + nu[4] * (t267 * t336 - t272 * t346 + t911 - t919 + t75 * t431 + t76 * t343)
-            + nu[5]
-                * (t914 - t263 * t347 - t266 * t357 + t915 - t916 + t917 - t74 * t422
-                    + t9.0 * t73 * t353)
-            + nu[6]
-                * (t130 * t371 - t262 * t359 - ((t909 + t910)) - t9.1 * t73 * t416
-                    + t14 * t366)
-            + nu[7] * (t108 * t373 - t261 * t382 + t907 + t73 * t407);
-        let t921 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-        out2[(0, 0)] = t921;
+    let (t516, t517, t518, t519, t520, t521, t522, t523, t524, t525, t526) = {
+        let t516 = nalgebra::convert::<f64, T>(0.014483929999999997_f64) * nu[3] * t3.0
+            * t260;
+        let t517 = t5 * t419;
+        let t518 = t268 * t281;
+        let t519 = t270 * t447;
+        let t520 = t284 * t501;
+        let t521 = t301 * t288;
+        let t522 = t280 * t420;
+        let t523 = (t6.0 * t486 + t6.1 * t497);
+        let t524 = t157 * (t422 - t418 - t423 + t424 + t425 + t426);
+        let t525 = (t3.0
+            * (t175 * nu[3] * t3.0 * t260 - t441 * nu[3] * t3.1 * t260 + t37 * t436
+                + nalgebra::convert::<f64, T>(0.11520000000000001_f64) * t296
+                - t3.1 * t260 * t443 - nu[3] * t445 - t3.0 * t263 * t266 - t258 * t267
+                + t4.1 * t498 - t4.0 * t512 - t197 * (t434 + t435))
+            + t3.1
+                * (t169 * nu[3] * t3.0 * t260 - t444 * nu[3] * t3.1 * t260 + t44 * t264
+                    + nu[3] * t513 + t3.0 * t260 * t443 + t258 * t429
+                    - t3.1 * t263 * t266
+                    - ((t514 + t515 - t516 + t517 - t518 + t519 - t520 + t521 - t522
+                        - t523 + t524))));
+        out1[1] = t438 + t439 - t440 - t525 + t189 * (t2 * t431 + t43 * t437)
+            + nu[0] * nu[1]
+                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t185 - t186);
+        out1[2] = t438 + t439 - t440 - t525 + nu[0] * nu[1] * t187;
+        out1[3] = t192 * nu[3] * t3.0 * t260 - t442 * nu[3] * t3.1 * t260 + t265 * t264
+            - t3.0 * t260 * t445 + t3.1 * t260 * t513 + t3.1 * t263 * t267
+            + t3.0 * t263 * t429 + t4.0 * t498 + t4.1 * t512 + t183 * (t417 - t428)
+            - nu[0] * nu[1] * t2 * t49;
+        out1[4] = t514 + t515 - t516 + t517 - t518 + t519 - t520 + t521 - t522 - t523
+            + t524 + nu[0] * nu[1] * t199;
+        out1[5] = t147 * t271 - t499 - t500 + t502 + t503 + t504 + t505 - t506 + t507
+            + t508 + t509 + t510 + t511 - nu[0] * nu[1] * t203;
+        out1[6] = t489 - t488 - t490 - t491 + t492 - t493 + t494 - t495 - t496
+            + nu[0] * nu[1] * t214;
+        out1[7] = t473 - t474 + t101 * t318 - t476 + t477 + t478 + t479 + t480 + t481
+            - t482 + t483 + nu[0] * nu[1] * t227;
+        out1[8] = t229 * t346 - t462 - t463 - t465 - t466 + t467 + t468 - t469 + t470
+            + nu[0] * nu[1] * t244;
+        let t526 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
+        out2[(0, 0)] = t526;
         out2[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-        out2[(0, 1)] = t921;
+        out2[(0, 1)] = t526;
         out2[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
         out2[(2, 2)] = T::one();
         out2[(3, 3)] = T::one();
         out2[(4, 4)] = T::one();
+        (t516, t517, t518, t519, t520, t521, t522, t523, t524, t525, t526)
+    };
+    let (t527,) = {
         out2[(5, 5)] = T::one();
         out2[(6, 6)] = T::one();
         out2[(7, 7)] = T::one();
         out2[(8, 8)] = T::one();
-        (
-            t901,
-            t902,
-            t903,
-            t904,
-            t905,
-            t906,
-            t907,
-            t908,
-            t909,
-            t910,
-            t911,
-            t912,
-            t913,
-            t914,
-            t915,
-            t916,
-            t917,
-            t918,
-            t919,
-            t920,
-            t921,
-        )
-    };
-    let (t922,) = {
-        let t922 = crate::trig::sin_cos(q[2]);
-        out3[0] = nu[0] * t922.1;
-        out3[1] = nu[0] * t922.0;
+        let t527 = crate::trig::sin_cos(q[2]);
+        out3[0] = nu[0] * t527.1;
+        out3[1] = nu[0] * t527.0;
         out3[2] = nu[1];
         out3[3] = nu[2];
         out3[4] = nu[3];
@@ -18071,7 +15035,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         out3[7] = nu[6];
         out3[8] = nu[7];
         out3[9] = nu[8];
-        (t922,)
+        (t527,)
     };
     (out0, out1, out2, out3)
 }
@@ -28087,7 +25051,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3002 = (t188 * t2979 - t21 * t11.1 * t138) + t2999
             + nalgebra::convert::<f64, T>(1.6_f64) * t11.0 * t205 + t3001;
         let t3003 = t11.0 * t3002;
-        let t3004 = t2980 + t141 * t205 + t2998 + t3003;
+        let t3004 = t141 * t205 + t2980 + t2998 + t3003;
         let t3005 = t10.1 * t3004;
         let t3006 = t10.1 * t206;
         let t3007 = t14.0 * t2989 - t14.1 * t2995;

@@ -13724,49 +13724,28 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t18,
         t19,
         t20,
-        t21,
-        t22,
-        t23,
-        t24,
-        t25,
-        t26,
-        t27,
-        t28,
-        t29,
-        t30,
     ) = {
-        let t0 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t1 = crate::trig::sin_cos(q[11]);
-        let t2 = nalgebra::convert::<f64, T>(0.0062_f64);
-        let t3 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t4 = crate::trig::sin_cos(q[12]);
-        let t5 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t6 = t2 + nalgebra::convert::<f64, T>(0.08400008_f64) + t3 * t4.1
-            + t5 * t4.0;
-        let t7 = t1.1 * t6;
-        let t8 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t9 = t8 * t1.0;
-        let t10 = t7 - t9;
-        let t11 = crate::trig::sin_cos(q[4]);
-        let t12 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t13 = crate::trig::sin_cos(q[5]);
-        let t14 = crate::trig::sin_cos(q[6]);
-        let t15 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t16 = crate::trig::sin_cos(q[7]);
-        let t17 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t18 = crate::trig::sin_cos(q[8]);
-        let t19 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t20 = crate::trig::sin_cos(q[9]);
-        let t21 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t22 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t23 = crate::trig::sin_cos(q[10]);
-        let t24 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t25 = t22 * t23.1 + t24 * t23.0;
-        let t26 = t21 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t25;
-        let t27 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t28 = t20.1 * t26 + t27 * t20.0;
-        let t29 = t28 - t19;
-        let t30 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t0 = crate::trig::sin_cos(q[11]);
+        let t1 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t2 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t3 = t2 * nu[1] * t0.1;
+        let t4 = nu[0] * t0.0;
+        let t5 = t3 + t4;
+        let t6 = nu[0] * nu[1] * t0.0 + nu[10] * t5;
+        let t7 = nu[1] + nu[10];
+        let t8 = nalgebra::convert::<f64, T>(0.0062_f64);
+        let t9 = t8 * t7 - t1 * t5;
+        let t10 = crate::trig::sin_cos(q[12]);
+        let t11 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t12 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t13 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t14 = nu[0] * t0.1 - t2 * nu[1] * t0.0;
+        let t15 = nu[2] * t10.1 + t10.0 * t14;
+        let t16 = t13 * t10.0 + t10.1 * t6 + nu[11] * t15;
+        let t17 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t18 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t19 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t20 = t19 * t7 - t3 - t4;
         (
             t0,
             t1,
@@ -13789,19 +13768,19 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t18,
             t19,
             t20,
-            t21,
-            t22,
-            t23,
-            t24,
-            t25,
-            t26,
-            t27,
-            t28,
-            t29,
-            t30,
         )
     };
     let (
+        t21,
+        t22,
+        t23,
+        t24,
+        t25,
+        t26,
+        t27,
+        t28,
+        t29,
+        t30,
         t31,
         t32,
         t33,
@@ -13813,6 +13792,56 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t39,
         t40,
         t41,
+    ) = {
+        let t21 = (t17 * t10.1 * t7 + t18 * t10.0 * t7) + t12 * t20;
+        let t22 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t23 = (t22 * t10.0 * t7 + t17 * nu[11]) - t12 * t15;
+        let t24 = t11 * nu[11] * t10.0 * t7 - t12 * t16 - t10.1 * t7 * t21
+            - nu[11] * t23;
+        let t25 = t10.1 * t14 - nu[2] * t10.0;
+        let t26 = t10.0 * t6 - t13 * t10.1 - nu[11] * t25;
+        let t27 = t12 * t25 - ((t11 * t10.1 * t7 - t18 * nu[11]));
+        let t28 = t11 * nu[11] * t10.1 * t7 + t12 * t26 + nu[11] * t27
+            + t10.0 * t7 * t21;
+        let t29 = t10.1 * t24 - t1 * t6 - t7 * t9 - t10.0 * t28;
+        let t30 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t31 = (t30 * nu[11] * t10.0 * t7 - t18 * nu[11] * t10.1 * t7);
+        let t32 = t10.0 * t7 * t23;
+        let t33 = t10.1 * t7 * t27;
+        let t34 = nu[0] * nu[1] * t0.1 + nu[10] * t14;
+        let t35 = t1 * t7 * t14 - t31 - t32 + t33
+            - nalgebra::convert::<f64, T>(1.670001_f64) * t34;
+        let t36 = crate::trig::sin_cos(q[4]);
+        let t37 = nalgebra::convert::<f64, T>(4.97_f64);
+        let t38 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t39 = t38 * nu[1] * t36.1;
+        let t40 = nu[0] * t36.0;
+        let t41 = t39 - t40;
+        (
+            t21,
+            t22,
+            t23,
+            t24,
+            t25,
+            t26,
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
+            t34,
+            t35,
+            t36,
+            t37,
+            t38,
+            t39,
+            t40,
+            t41,
+        )
+    };
+    let (
         t42,
         t43,
         t44,
@@ -13833,50 +13862,30 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t59,
         t60,
         t61,
+        t62,
     ) = {
-        let t31 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t32 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t33 = t22 * t23.0 - t32 * t23.1;
-        let t34 = t33 - t31;
-        let t35 = t30 - t34;
-        let t36 = t18.1 * t29 - t18.0 * t35;
-        let t37 = t36 - nalgebra::convert::<f64, T>(0.359370165_f64) - t17;
-        let t38 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t39 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t40 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t41 = t20.0 * t26 - t40 * t20.1 - t39;
-        let t42 = t38 + nalgebra::convert::<f64, T>(1.672704768_f64) + t41;
-        let t43 = t16.1 * t37 - t16.0 * t42;
-        let t44 = t15 + nalgebra::convert::<f64, T>(0.655297665_f64) + t43;
-        let t45 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t47 = t18.0 * t29 + t18.1 * t35;
-        let t48 = t46 - t47;
-        let t49 = t45 - t48;
-        let t50 = t14.1 * t44 - t14.0 * t49;
-        let t51 = t50 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t52 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t53 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t54 = t16.0 * t37 + t16.1 * t42;
-        let t55 = t54 - t53;
-        let t56 = t52 + nalgebra::convert::<f64, T>(3.530036632_f64) + t55;
-        let t57 = t12 + t13.1 * t51 + t13.0 * t56;
-        let t58 = t11.1 * t57;
-        let t59 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t60 = t14.0 * t44 + t14.1 * t49;
-        let t61 = t59 + t60;
+        let t42 = nu[3] * t41 - nu[0] * nu[1] * t36.0;
+        let t43 = nu[1] + nu[3];
+        let t44 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t45 = t44 * t43 + t37 * t41;
+        let t46 = crate::trig::sin_cos(q[5]);
+        let t47 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t49 = t38 * nu[1] * t36.0 + nu[0] * t36.1;
+        let t50 = nu[2] * t46.1 + t46.0 * t49;
+        let t51 = t46.1 * t42 - t13 * t46.0 - nu[4] * t50;
+        let t52 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t53 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t54 = t48 * t41 - ((t52 * t46.1 * t43 - t53 * t46.0 * t43));
+        let t55 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t56 = (t52 * nu[4] - t55 * t46.0 * t43) + t48 * t50;
+        let t57 = crate::trig::sin_cos(q[6]);
+        let t58 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t59 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t60 = nu[4] * t57.0 - t46.0 * t57.1 * t43;
+        let t61 = nu[4] * t46.1 * t57.0 * t43 - nu[5] * t60;
+        let t62 = nalgebra::convert::<f64, T>(3.228_f64);
         (
-            t31,
-            t32,
-            t33,
-            t34,
-            t35,
-            t36,
-            t37,
-            t38,
-            t39,
-            t40,
-            t41,
             t42,
             t43,
             t44,
@@ -13897,10 +13906,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t59,
             t60,
             t61,
+            t62,
         )
     };
     let (
-        t62,
         t63,
         t64,
         t65,
@@ -13922,54 +13931,30 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t81,
         t82,
         t83,
-        t84,
-        t85,
-        t86,
-        t87,
-        t88,
-        t89,
-        t90,
-        t91,
-        t92,
     ) = {
-        let t62 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t61;
-        let t63 = t11.0 * t62;
-        let t64 = t58 - t63;
-        let t65 = nu[1]
-            * (nalgebra::convert::<f64, T>(0.03340002_f64) + t10
-                - nalgebra::convert::<f64, T>(0.01625_f64)
-                + nalgebra::convert::<f64, T>(2.5180503_f64) + t64
-                - nalgebra::convert::<f64, T>(1.772394186_f64)
-                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
-        let t66 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t67 = t66 * nu[11] * t4.0;
-        let t68 = t5 * nu[11] * t4.1;
-        let t69 = t68 - t67;
-        let t70 = nu[4] * t13.0 * t51;
-        let t71 = nu[5] * t14.0 * t44;
-        let t72 = nu[6] * t16.0 * t37;
-        let t73 = nu[7] * t18.0 * t29;
-        let t74 = nu[8] * t20.0 * t26;
-        let t75 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t76 = t75 * nu[9] * t23.0;
-        let t77 = t24 * nu[9] * t23.1;
-        let t78 = t77 - t76;
-        let t79 = t20.1 * t78;
-        let t80 = t27 * nu[8] * t20.1;
-        let t81 = t79 - t74 + t80;
-        let t82 = t18.1 * t81;
-        let t83 = nu[7] * t18.1 * t35;
-        let t84 = t22 * nu[9] * t23.1;
-        let t85 = t24 * nu[9] * t23.0;
-        let t86 = t84 + t85;
-        let t87 = t18.0 * t86;
-        let t88 = t82 - t73 - t83 + t87;
-        let t89 = t16.1 * t88;
-        let t90 = nu[6] * t16.1 * t42;
-        let t91 = nu[8] * t20.1 * t26 + t20.0 * t78 + t27 * nu[8] * t20.0;
-        let t92 = t16.0 * t91;
+        let t63 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t64 = nu[0] * nu[1] * t36.1;
+        let t65 = nu[3] * t49;
+        let t66 = t63 * nu[4] * t46.1 * t43 - t64 - t65;
+        let t67 = t39 + t63 * t46.0 * t43 - t40;
+        let t68 = t57.1 * t67;
+        let t69 = nu[2] * t46.0;
+        let t70 = t46.1 * t49;
+        let t71 = t63 * nu[4] - t69 + t70;
+        let t72 = t57.0 * t71;
+        let t73 = t68 - t72;
+        let t74 = t57.1 * t51 + t57.0 * t66 + nu[5] * t73;
+        let t75 = nu[4] * t57.1 + t46.0 * t57.0 * t43;
+        let t76 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t77 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t78 = t77 * t50 - ((t76 * t75 - t58 * t60));
+        let t79 = nu[5] + t46.1 * t43;
+        let t80 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t81 = (t80 * t60 + nalgebra::convert::<f64, T>(0.08877_f64) * t79)
+            + t62 * t73;
+        let t82 = crate::trig::sin_cos(q[7]);
+        let t83 = nalgebra::convert::<f64, T>(0.3748415_f64);
         (
-            t62,
             t63,
             t64,
             t65,
@@ -13991,18 +13976,18 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t81,
             t82,
             t83,
-            t84,
-            t85,
-            t86,
-            t87,
-            t88,
-            t89,
-            t90,
-            t91,
-            t92,
         )
     };
     let (
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
         t93,
         t94,
         t95,
@@ -14015,6 +14000,53 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t102,
         t103,
         t104,
+    ) = {
+        let t84 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t85 = nu[5] * t75 - nu[4] * t46.1 * t57.1 * t43;
+        let t86 = t82.1 * t60 + t82.0 * t79;
+        let t87 = nu[4] * t46.0 * t82.1 * t43 + t82.0 * t85 + nu[6] * t86;
+        let t88 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t89 = t82.1 * t74;
+        let t90 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t91 = t70 - t69;
+        let t92 = t13 * t46.1 + t46.0 * t42 + nu[4] * t91;
+        let t93 = t92 - t90 * t61;
+        let t94 = t82.0 * t93;
+        let t95 = t50 - t90 * t75;
+        let t96 = t82.1 * t95;
+        let t97 = t57.1 * t71 + t57.0 * t67;
+        let t98 = t82.0 * t97;
+        let t99 = t96 - t98;
+        let t100 = nu[6] * t99;
+        let t101 = t89 + t94 + t100;
+        let t102 = t82.1 * t79;
+        let t103 = t82.0 * t60;
+        let t104 = t102 - t103;
+        (
+            t84,
+            t85,
+            t86,
+            t87,
+            t88,
+            t89,
+            t90,
+            t91,
+            t92,
+            t93,
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+        )
+    };
+    let (
         t105,
         t106,
         t107,
@@ -14034,52 +14066,32 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t121,
         t122,
         t123,
+        t124,
+        t125,
     ) = {
-        let t93 = t89 - t72 - t90 - t92;
-        let t94 = t14.1 * t93;
-        let t95 = nu[5] * t14.1 * t49;
-        let t96 = nu[7] * t18.1 * t29 + t18.0 * t81 - nu[7] * t18.0 * t35 - t18.1 * t86;
-        let t97 = t14.0 * t96;
-        let t98 = t94 - t71 - t95 - t97;
-        let t99 = t13.1 * t98;
-        let t100 = nu[4] * t13.1 * t56;
-        let t101 = nu[6] * t16.1 * t37;
-        let t102 = t16.0 * t88;
-        let t103 = nu[6] * t16.0 * t42;
-        let t104 = t16.1 * t91;
-        let t105 = t101 + t102 - t103 + t104;
-        let t106 = t13.0 * t105;
-        let t107 = t99 - t70 + t100 + t106;
-        let t108 = nu[5] * t14.1 * t44 + t14.0 * t93 - nu[5] * t14.0 * t49 + t14.1 * t96;
-        let t109 = (nu[10] * t1.1 * t6 + t1.0 * t69 - t8 * nu[10] * t1.0
-            + nu[3] * t11.1 * t57 + t11.0 * t107 - nu[3] * t11.0 * t62 + t11.1 * t108);
-        let t110 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
-        let t111 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t112 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t113 = nu[0] * t1.1 - t112 * nu[1] * t1.0;
-        let t114 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t115 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t116 = nu[1] + nu[10];
-        let t117 = t115 * t4.1 * t116;
-        let t118 = (t117 - t114 * nu[11]);
-        let t119 = nalgebra::convert::<f64, T>(1.050001_f64);
-        let t120 = t4.1 * t113 - nu[2] * t4.0;
-        let t121 = t4.1 * (t119 * t120 - t118);
-        let t122 = t66 * nu[11];
-        let t123 = t119 * (nu[2] * t4.1 + t4.0 * t113);
+        let t105 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t106 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t107 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t108 = t107 * t79 + t68 - t72;
+        let t109 = (t105 * t104 + t83 * t86) - t106 * t108;
+        let t110 = nu[6] - t75;
+        let t111 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t112 = t88 * t99
+            - ((t111 * t86 + nalgebra::convert::<f64, T>(0.1908284_f64) * t110));
+        let t113 = crate::trig::sin_cos(q[8]);
+        let t114 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t115 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t116 = t82.1 * t85 - nu[4] * t46.0 * t82.0 * t43 + nu[6] * t104;
+        let t117 = t113.1 * t86 - t113.0 * t110;
+        let t118 = t113.1 * t61 - t113.0 * t116 - nu[7] * t117;
+        let t119 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t120 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t121 = t120 * t61 + t89 + t94 + t100;
+        let t122 = t57.1 * t66;
+        let t123 = t57.0 * t51;
+        let t124 = nu[5] * t97;
+        let t125 = t122 - t90 * nu[4] * t46.0 * t43 - t123 - t124;
         (
-            t93,
-            t94,
-            t95,
-            t96,
-            t97,
-            t98,
-            t99,
-            t100,
-            t101,
-            t102,
-            t103,
-            t104,
             t105,
             t106,
             t107,
@@ -14099,11 +14111,11 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t121,
             t122,
             t123,
+            t124,
+            t125,
         )
     };
     let (
-        t124,
-        t125,
         t126,
         t127,
         t128,
@@ -14125,50 +14137,29 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t144,
         t145,
         t146,
-        t147,
-        t148,
-        t149,
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
     ) = {
-        let t124 = (t8 * t4.0 * t116 + t122) - t123;
-        let t125 = t4.0 * t124;
-        let t126 = t1.0 * (t111 * t113 + t121 - t125);
-        let t127 = t112 * nu[1] * t1.1;
-        let t128 = nu[0] * t1.0;
-        let t129 = t127 + t128;
-        let t130 = nalgebra::convert::<f64, T>(0.08_f64) * t116 - t127 - t128;
-        let t131 = t2 * t116 + (t66 * t4.1 * t116 + t114 * t4.0 * t116) - t111 * t129
-            + t119 * t130;
-        let t132 = t1.1 * t131;
-        let t133 = nu[1] + nu[3];
-        let t134 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t133;
-        let t135 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t136 = t135 * nu[1] * t11.0 + nu[0] * t11.1;
-        let t137 = (t59 * t13.1 * t133 - t52 * nu[4]);
-        let t138 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t139 = nu[2] * t13.0;
-        let t140 = t13.1 * t136;
-        let t141 = t140 - t139;
-        let t142 = nu[5] + t13.1 * t133;
-        let t143 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t144 = nu[4] * t14.1 + t13.0 * t14.0 * t133;
-        let t145 = (t45 * t142 + t143 * t144);
-        let t146 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t147 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t148 = t147 * nu[4] - t139 + t140;
-        let t149 = t135 * nu[1] * t11.1;
-        let t150 = nu[0] * t11.0;
-        let t151 = t149 + t147 * t13.0 * t133 - t150;
-        let t152 = t14.1 * t148 + t14.0 * t151;
-        let t153 = nu[6] - t144;
-        let t154 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t126 = t120 * t116 - t107 * t87 - t125;
+        let t127 = t120 * t86 + t107 * t104 - t108;
+        let t128 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t129 = t82.1 * t97;
+        let t130 = t82.0 * t95;
+        let t131 = t129 - t128 * t110 + t130;
+        let t132 = t113.1 * t127 + t113.0 * t131;
+        let t133 = t113.1 * t121 - t113.0 * t126 - nu[7] * t132;
+        let t134 = t113.1 * t110 + t113.0 * t86;
+        let t135 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t136 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t137 = t96 - t90 * t110 - t98;
+        let t138 = t119 * t137 - ((t135 * t134 - t136 * t117));
+        let t139 = nu[7] + t102 - t103;
+        let t140 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t141 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t142 = (t141 * t139 - t140 * t117) + t119 * t132;
+        let t143 = crate::trig::sin_cos(q[9]);
+        let t144 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t145 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t146 = t113.1 * t116 + t113.0 * t61 - nu[7] * t134;
         (
-            t124,
-            t125,
             t126,
             t127,
             t128,
@@ -14190,17 +14181,17 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t144,
             t145,
             t146,
-            t147,
-            t148,
-            t149,
-            t150,
-            t151,
-            t152,
-            t153,
-            t154,
         )
     };
     let (
+        t147,
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
         t155,
         t156,
         t157,
@@ -14214,6 +14205,54 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t165,
         t166,
         t167,
+    ) = {
+        let t147 = t143.1 * t117 + t143.0 * t139;
+        let t148 = t143.1 * t87 + t143.0 * t146 + nu[8] * t147;
+        let t149 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t150 = t82.1 * t93;
+        let t151 = t82.0 * t74;
+        let t152 = t129 + t130;
+        let t153 = nu[6] * t152;
+        let t154 = t107 * t61 + t150 - t151 - t153;
+        let t155 = t143.1 * t137;
+        let t156 = t113.1 * t131 - t113.0 * t127;
+        let t157 = t143.0 * t156;
+        let t158 = t155 - t157;
+        let t159 = t143.1 * t133 + t143.0 * t154 + nu[8] * t158;
+        let t160 = t143.1 * t139 - t143.0 * t117;
+        let t161 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t162 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t163 = t162 * t132 - ((t161 * t160 + t144 * t147));
+        let t164 = nu[8] + t134;
+        let t165 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t166 = (t165 * t147 + nalgebra::convert::<f64, T>(0.09996_f64) * t164)
+            + t149 * t158;
+        let t167 = crate::trig::sin_cos(q[10]);
+        (
+            t147,
+            t148,
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
+        )
+    };
+    let (
         t168,
         t169,
         t170,
@@ -14232,52 +14271,32 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t183,
         t184,
         t185,
+        t186,
+        t187,
+        t188,
     ) = {
-        let t155 = t16.1 * t142;
-        let t156 = nu[4] * t14.0 - t13.0 * t14.1 * t133;
-        let t157 = t16.0 * t156;
-        let t158 = t155 - t157;
-        let t159 = (t38 * t153 - t154 * t158);
-        let t160 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t161 = t16.1 * t152;
-        let t162 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t163 = nu[2] * t13.1 + t13.0 * t136;
-        let t164 = t163 - t162 * t144;
-        let t165 = t16.0 * t164;
-        let t166 = t161 + t165;
-        let t167 = nu[7] + t155 - t157;
-        let t168 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t169 = t16.1 * t156 + t16.0 * t142;
-        let t170 = t18.1 * t153 + t18.0 * t169;
-        let t171 = (t30 * t167 - t168 * t170);
-        let t172 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t173 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t174 = t161 - t173 * t153 + t165;
-        let t175 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t176 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t177 = t14.1 * t151;
-        let t178 = t14.0 * t148;
-        let t179 = t176 * t142 + t177 - t178;
-        let t180 = t175 * t169 + t176 * t158 - t179;
-        let t181 = t18.1 * t174 - t18.0 * t180;
-        let t182 = nu[8] + t170;
-        let t183 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t184 = t18.1 * t169 - t18.0 * t153;
-        let t185 = t20.1 * t167 - t20.0 * t184;
+        let t168 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t169 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t170 = t143.1 * t146 - t143.0 * t87 + nu[8] * t160;
+        let t171 = t167.1 * t147 + t167.0 * t164;
+        let t172 = t167.1 * t118 + t167.0 * t170 + nu[9] * t171;
+        let t173 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t174 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t175 = t113.1 * t126 + t113.0 * t121 + nu[7] * t156;
+        let t176 = t174 * t148 + t175;
+        let t177 = t132 - t174 * t160;
+        let t178 = t143.1 * t156 + t143.0 * t137;
+        let t179 = t167.1 * t177 - t167.0 * t178;
+        let t180 = t167.1 * t159 + t167.0 * t176 + nu[9] * t179;
+        let t181 = t167.1 * t164 - t167.0 * t147;
+        let t182 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t183 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t184 = t38 * t164 + t155 - t157;
+        let t185 = (t182 * t181 + t168 * t171) + t183 * t184;
+        let t186 = nu[9] - t160;
+        let t187 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t188 = nalgebra::convert::<f64, T>(0.0077175_f64);
         (
-            t155,
-            t156,
-            t157,
-            t158,
-            t159,
-            t160,
-            t161,
-            t162,
-            t163,
-            t164,
-            t165,
-            t166,
-            t167,
             t168,
             t169,
             t170,
@@ -14296,12 +14315,12 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t183,
             t184,
             t185,
+            t186,
+            t187,
+            t188,
         )
     };
     let (
-        t186,
-        t187,
-        t188,
         t189,
         t190,
         t191,
@@ -14323,50 +14342,37 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t207,
         t208,
         t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
-        t216,
     ) = {
-        let t186 = (t183 * t185
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t182);
-        let t187 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t188 = t16.1 * t164;
-        let t189 = t16.0 * t152;
-        let t190 = t188 - t162 * t153 - t189;
-        let t191 = t20.1 * t181 + t20.0 * t190;
-        let t192 = nu[9] - t185;
-        let t193 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t194 = t20.1 * t184 + t20.0 * t167;
-        let t195 = t23.1 * t182 - t23.0 * t194;
-        let t196 = t193 * t195;
-        let t197 = (t32 * t192 + t196);
-        let t198 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t199 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t200 = t18.1 * t180 + t18.0 * t174;
-        let t201 = t200 - t199 * t185;
-        let t202 = t23.1 * t191 + t23.0 * t201;
-        let t203 = t197 + t198 * t202;
-        let t204 = t23.1 * t203;
-        let t205 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t206 = t23.1 * t194 + t23.0 * t182;
-        let t207 = t75 * t192;
-        let t208 = t23.1 * t201 - t23.0 * t191;
-        let t209 = t198 * t208;
-        let t210 = t209 - ((t205 * t206 - t207));
-        let t211 = t23.0 * t210;
-        let t212 = t187 * t191 - t186 + t204 - t211;
-        let t213 = t20.1 * t212;
-        let t214 = t20.1 * t190;
-        let t215 = t20.0 * t181;
-        let t216 = t214 - t215;
+        let t189 = t173 * t179 - ((t187 * t171 - t188 * t186));
+        let t190 = t173 * t180 - ((t169 * t172 - t168 * t148)) - t181 * t185
+            - t186 * t189;
+        let t191 = t167.1 * t170 - t167.0 * t118 + nu[9] * t181;
+        let t192 = t167.1 * t178 + t167.0 * t177;
+        let t193 = t167.1 * t176 - t167.0 * t159 - nu[9] * t192;
+        let t194 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t195 = (t194 * t186 + t169 * t181) + t173 * t192;
+        let t196 = t173 * t193 - ((t187 * t191 - t182 * t148)) + t186 * t195
+            + t171 * t185;
+        let t197 = t149 * t159 - ((t144 * t118 - t145 * t148)) + t160 * t163
+            - t164 * t166 + t167.1 * t190 - t167.0 * t196;
+        let t198 = t143.1 * t154;
+        let t199 = t143.0 * t133;
+        let t200 = nu[8] * t178;
+        let t201 = t198 - t199 - t200;
+        let t202 = t149 * t178
+            - ((t145 * t160
+                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t164));
+        let t203 = t198 - t174 * t118 - t199 - t200;
+        let t204 = t171 * t189 - ((t168 * t191 - t182 * t172)) - t183 * t203
+            - t181 * t195;
+        let t205 = t149 * t201 - ((t161 * t118 - t165 * t170)) + t164 * t202
+            - t147 * t163 - t204;
+        let t206 = t119 * t133 - ((t115 * t118 - t114 * t87)) - t134 * t138 + t139 * t142
+            + t143.1 * t197 - t143.0 * t205;
+        let t207 = t113.1 * t206;
+        let t208 = t119 * t156 - ((t114 * t139 - t115 * t134));
+        let t209 = t167.0 * t190;
         (
-            t186,
-            t187,
-            t188,
             t189,
             t190,
             t191,
@@ -14388,16 +14394,16 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t207,
             t208,
             t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
-            t216,
         )
     };
     let (
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
+        t216,
         t217,
         t218,
         t219,
@@ -14412,6 +14418,59 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t228,
         t229,
         t230,
+    ) = {
+        let t210 = t167.1 * t196;
+        let t211 = (t140 * t146 + t141 * t87) - t119 * t175 + t139 * t208 - t117 * t138
+            - ((t162 * t175 - ((t144 * t170 - t161 * t148)) + t147 * t166 - t160 * t202
+                + t209 + t210));
+        let t212 = t113.0 * t211;
+        let t213 = t88 * t101 - ((t84 * t87 - t83 * t61)) + t104 * t109 - t110 * t112
+            + t207 - t212;
+        let t214 = (t135 * t118 + t136 * t146);
+        let t215 = t150 - t151 - t153;
+        let t216 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t217 = t88 * t152 - ((t216 * t110 - t84 * t104));
+        let t218 = t119 * t154;
+        let t219 = t117 * t142;
+        let t220 = t134 * t208;
+        let t221 = t143.0 * t197;
+        let t222 = t143.1 * t205;
+        let t223 = t214 - ((t111 * t116 - t105 * t61)) + t88 * t215 + t110 * t217
+            - t86 * t109 + t218 - t219 + t220 + t221 + t222;
+        let t224 = t62 * t74 - ((t59 * t61 - t58 * nu[4] * t46.0 * t43)) + t75 * t78
+            - t79 * t81 + t82.1 * t213 - t82.0 * t223;
+        let t225 = t57.1 * t224;
+        let t226 = t122 - t123 - t124;
+        let t227 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t228 = t62 * t97 - ((t227 * t79 + t59 * t75));
+        let t229 = t113.0 * t206 + t113.1 * t211;
+        let t230 = t86 * t112 - ((t105 * t87 - t83 * t116)) - t106 * t125 - t104 * t217
+            - t229;
+        (
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+            t219,
+            t220,
+            t221,
+            t222,
+            t223,
+            t224,
+            t225,
+            t226,
+            t227,
+            t228,
+            t229,
+            t230,
+        )
+    };
+    let (
         t231,
         t232,
         t233,
@@ -14429,60 +14488,41 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t245,
         t246,
         t247,
+        t248,
+        t249,
+        t250,
     ) = {
-        let t217 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t218 = t135 * t182 + t214 - t215;
-        let t219 = (t22 * t195 + t24 * t206) + t217 * t218;
-        let t220 = (t31 * t194 + nalgebra::convert::<f64, T>(0.09996_f64) * t182)
-            + t187 * t216 + t219;
-        let t221 = t20.0 * t220;
-        let t222 = t172 * t181 - t171 + t213 - t221;
-        let t223 = t18.1 * t222;
-        let t224 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t225 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t226 = t23.0 * t203;
-        let t227 = t23.1 * t210;
-        let t228 = (t224 * t167 - t39 * t184) + t172 * t200
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t200
-                - ((t21 * t185 + t225 * t194)) + t226 + t227);
-        let t229 = t18.0 * t228;
-        let t230 = t160 * t166 - t159 + t223 + t229;
-        let t231 = t16.1 * t230;
-        let t232 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t233 = (t19 * t170 - t232 * t184);
-        let t234 = t188 - t189;
-        let t235 = t172 * t190;
-        let t236 = t20.0 * t212;
-        let t237 = t20.1 * t220;
-        let t238 = t160 * t234
-            - ((t46 * t169 + nalgebra::convert::<f64, T>(0.1908284_f64) * t153)) - t233
-            + t235 + t236 + t237;
-        let t239 = t16.0 * t238;
-        let t240 = t146 * t152 - t145 + t231 - t239;
-        let t241 = t14.1 * t240;
-        let t242 = t177 - t178;
-        let t243 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t244 = t18.0 * t222 - t18.1 * t228;
-        let t245 = (t17 * t158 + t243 * t169)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t179 - t244;
-        let t246 = (t53 * t156 + nalgebra::convert::<f64, T>(0.08877_f64) * t142)
-            + t146 * t242 - t245;
-        let t247 = t14.0 * t246;
+        let t231 = t62 * t226 - ((t76 * nu[4] * t46.0 * t43 - t80 * t85)) + t79 * t228
+            - t60 * t78 - t230;
+        let t232 = t57.0 * t231;
+        let t233 = t47 * nu[4] * t46.0 * t43 + t48 * t51 - t46.1 * t43 * t54
+            + nu[4] * t56 + t225 - t232;
+        let t234 = t48 * t91 - ((t47 * t46.1 * t43 - t53 * nu[4]));
+        let t235 = t82.0 * t213;
+        let t236 = t82.1 * t223;
+        let t237 = t47 * nu[4] * t46.1 * t43 - t48 * t92 + nu[4] * t234
+            + t46.0 * t43 * t54
+            - ((t77 * t92 - ((t76 * t61 - t58 * t85)) + t60 * t81 - t75 * t228 + t235
+                + t236));
+        let t238 = t37 * t42 - t43 * t45 + t46.1 * t233 - t46.0 * t237;
+        let t239 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t240 = nalgebra::convert::<f64, T>(0.010436999999999998_f64);
+        let t241 = t37 * t49 - t240 * t43;
+        let t242 = t57.0 * t224;
+        let t243 = t57.1 * t231;
+        let t244 = t64 + t65;
+        let t245 = (t239 * nu[4] * t46.0 * t43 + t53 * nu[4] * t46.1 * t43) + t43 * t241
+            + t46.0 * t43 * t56 + t46.1 * t43 * t234 + t242 + t243
+            - nalgebra::convert::<f64, T>(5.616_f64) * t244;
+        out0[0] = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1] * nu[1]
+            + t0.1 * t29 - t0.0 * t35 + t36.1 * t238 - t36.0 * t245;
+        let t246 = nalgebra::convert::<f64, T>(10.13_f64) * nu[0]
+            - nalgebra::convert::<f64, T>(0.0095_f64) * nu[1];
+        let t247 = t44 * t244;
+        let t248 = t240 * t42;
+        let t249 = t49 * t45;
+        let t250 = t41 * t241;
         (
-            t217,
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
             t231,
             t232,
             t233,
@@ -14500,12 +14540,12 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t245,
             t246,
             t247,
+            t248,
+            t249,
+            t250,
         )
     };
     let (
-        t248,
-        t249,
-        t250,
         t251,
         t252,
         t253,
@@ -14527,54 +14567,44 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t269,
         t270,
         t271,
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
     ) = {
-        let t248 = t13.1 * (t138 * t141 - t137 + t241 - t247);
-        let t249 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t250 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t251 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t252 = t16.0 * t230;
-        let t253 = t16.1 * t238;
-        let t254 = (t250 * nu[4] - t249 * t13.0 * t133) + t138 * t163
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t163
-                - ((t15 * t144 - t251 * t156)) + t252 + t253);
-        let t255 = t13.0 * t254;
-        let t256 = t11.0
-            * (nalgebra::convert::<f64, T>(4.97_f64) * t136 - t134 + t248 + t255);
-        let t257 = t14.0 * t240;
-        let t258 = t14.1 * t246;
-        let t259 = t149 - t150;
-        let t260 = t12 * t133 - ((t250 * t13.1 * t133 - t52 * t13.0 * t133)) + t257
-            + t258 + nalgebra::convert::<f64, T>(5.616_f64) * t259;
-        let t261 = t11.1 * t260;
-        let t262 = t57 * t133;
-        let t263 = t108;
-        let t264 = nalgebra::convert::<f64, T>(16.787002_f64) * t259;
-        let t265 = t260;
-        let t266 = t264 - t262 - t263 - t265;
-        let t267 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t268 = t62 * t133;
-        let t269 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t136;
-        let t270 = t99 - t134 - t70 + t100 + t106 - t268 + t248 + t255 - t269;
-        let t271 = t13.1 * t56 * t133 - ((t13.0 * t51 * t133 - t13.1 * t56 * t133))
-            - t13.0 * t51 * t133;
-        let t272 = t13.0 * t61 * t133;
-        let t273 = nu[4] * t51;
-        let t274 = nalgebra::convert::<f64, T>(11.817002_f64) * t163;
-        let t275 = t254;
-        let t276 = t101 + t102 - t103 + t104 + t272 - t273 - t274 + t275;
-        let t277 = t13.1 * t61 * t133;
-        let t278 = nu[4] * t56;
+        let t251 = t8 * t34;
+        let t252 = t14 * t9;
+        let t253 = nalgebra::convert::<f64, T>(0.62_f64) * t14 * t5;
+        let t254 = nalgebra::convert::<f64, T>(0.0026450467999999997_f64);
+        let t255 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t256 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t257 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t10.1 * t7
+            - t255 * t10.0 * t7 + nalgebra::convert::<f64, T>(0.0041600489_f64) * nu[11]
+            - t30 * t15 + t256 * t25;
+        let t258 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t259 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t260 = t11 * t25 - t258 * t10.0 * t7
+            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t10.1 * t7
+            - t259 * nu[11] - t17 * t20;
+        let t261 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11]
+            - t254 * t10.0 * t7 - t258 * t10.1 * t7 - t18 * t20 + t22 * t15;
+        let t262 = (t10.0
+            * (nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * nu[11] * t10.0
+                * t7 - t254 * nu[11] * t10.1 * t7 + t18 * t34 - t22 * t26
+                - t10.1 * t7 * t257 - nu[11] * t260 - t15 * t21 - t20 * t23)
+            + t10.1
+                * (nalgebra::convert::<f64, T>(0.004265056566666666_f64) * nu[11] * t10.0
+                    * t7 - t258 * nu[11] * t10.1 * t7 - t11 * t16 + t17 * t34
+                    + nu[11] * t261 + t10.0 * t7 * t257 + t20 * t27 - t25 * t21));
+        let t263 = t19 * (t33 - t31 - t12 * t34 - t32);
+        let t264 = t0.0 * t29;
+        let t265 = t0.1 * t35;
+        let t266 = nalgebra::convert::<f64, T>(0.008436813080000001_f64);
+        let t267 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t268 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t269 = nalgebra::convert::<f64, T>(0.0264383118_f64) * nu[4]
+            - t267 * t46.0 * t43
+            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t46.1 * t43 + t239 * t50
+            + t268 * t91;
+        let t270 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t271 = nalgebra::convert::<f64, T>(0.00075005854_f64);
         (
-            t248,
-            t249,
-            t250,
             t251,
             t252,
             t253,
@@ -14596,16 +14626,16 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t269,
             t270,
             t271,
-            t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
         )
     };
     let (
+        t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
         t279,
         t280,
         t281,
@@ -14620,6 +14650,59 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t290,
         t291,
         t292,
+    ) = {
+        let t272 = t270 * t46.0 * t43
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t46.1 * t43
+            + t271 * nu[4] + t47 * t91 + t52 * t41;
+        let t273 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t274 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t275 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t276 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t277 = nalgebra::convert::<f64, T>(0.01822678872_f64) * t79 - t275 * t60
+            - t276 * t75 + t76 * t73 - t58 * t97;
+        let t278 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t279 = t278 * t75 - t274 * t60 - t276 * t79 - t80 * t97 - t76 * t50;
+        let t280 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t281 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t282 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t283 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t284 = t282 * t86 - t283 * t104
+            + nalgebra::convert::<f64, T>(0.07762300762999999_f64) * t110 - t105 * t99
+            - t83 * t152;
+        let t285 = t281 * t86 + nalgebra::convert::<f64, T>(0.032445047_f64) * t104
+            - t283 * t110 + t111 * t152 - t105 * t108;
+        let t286 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t287 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t288 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t289 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t290 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t291 = t290 * t139 - t288 * t117 - t289 * t134 + t135 * t132 - t136 * t156;
+        let t292 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        (
+            t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
+            t283,
+            t284,
+            t285,
+            t286,
+            t287,
+            t288,
+            t289,
+            t290,
+            t291,
+            t292,
+        )
+    };
+    let (
         t293,
         t294,
         t295,
@@ -14637,53 +14720,42 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t307,
         t308,
         t309,
+        t310,
+        t311,
+        t312,
+        t313,
     ) = {
-        let t279 = nalgebra::convert::<f64, T>(11.171002_f64) * t141;
-        let t280 = t94 - t137 - t71 - t95 - t97 + t277 + t278 + t241 - t247 - t279;
-        let t281 = t0 * t13.1 * t276 - t267 * t13.0 * t280;
-        let t282 = t49 * t144 + t44 * t156 + (t44 * t156 + t49 * t144);
-        let t283 = t96;
-        let t284 = t55 * t156;
-        let t285 = t44 * t142;
-        let t286 = nalgebra::convert::<f64, T>(11.171002_f64) * t242;
-        let t287 = t246;
-        let t288 = t286 - t283 - t284 - t285 - t287;
-        let t289 = t55 * t144;
-        let t290 = t49 * t142;
-        let t291 = nalgebra::convert::<f64, T>(7.943002_f64) * t152;
-        let t292 = t89 - t145 - t72 - t90 - t92 - t289 - t290 + t231 - t239 - t291;
-        let t293 = t0 * t14.1 * t288 - t267 * t14.0 * t292;
-        let t294 = t0 * t13.0 * t282 + t13.1 * t293;
-        let t295 = t0 * t14.0 * t288 + t0 * t14.1 * t292;
-        let t296 = t42 * t158 + t37 * t169 + (t37 * t169 + t42 * t158);
-        let t297 = t48 * t169;
-        let t298 = t37 * t153;
-        let t299 = t91;
-        let t300 = nalgebra::convert::<f64, T>(7.943002_f64) * t234;
-        let t301 = t238;
-        let t302 = t300 - t297 - t298 - t299 - t301;
-        let t303 = t48 * t158;
-        let t304 = t42 * t153;
-        let t305 = nalgebra::convert::<f64, T>(4.356002_f64) * t166;
-        let t306 = t82 - t159 - t73 - t83 + t87 - t303 - t304 + t223 + t229 - t305;
-        let t307 = t0 * t16.1 * t302 - t267 * t16.0 * t306;
-        let t308 = t0 * t14.0 * t296 + t14.1 * t307;
-        let t309 = t0 * t16.0 * t302 + t0 * t16.1 * t306;
+        let t293 = t289 * t139 - t287 * t117 - t292 * t134 - t140 * t156 + t141 * t137;
+        let t294 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t295 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t296 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t297 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t298 = nalgebra::convert::<f64, T>(0.01122881746_f64) * t164 - t296 * t147
+            - t297 * t160 + t161 * t158 + t144 * t178;
+        let t299 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t300 = t295 * t147 + t299 * t160 - t297 * t164 - t165 * t178 - t161 * t132;
+        let t301 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t302 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t303 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t304 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t305 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t186
+            - t303 * t171 - t304 * t181 + t182 * t179 + t168 * t192;
+        let t306 = nalgebra::convert::<f64, T>(0.02805339439632_f64);
+        let t307 = t306 * t181 - t302 * t171 - t304 * t186 + t187 * t192 + t182 * t184;
+        let t308 = t301 * t191 + t302 * t172
+            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t148 + t168 * t203
+            - t169 * t193 + t181 * t305 - t186 * t307 - t179 * t185 + t184 * t189;
+        let t309 = t301 * t171 - t302 * t181 - t303 * t186 + t168 * t184 - t169 * t179;
+        let t310 = t187 * t180 - t302 * t191 - t306 * t172
+            - nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t148 + t182 * t203
+            + t186 * t309 - t171 * t305 - t184 * t195 + t192 * t185;
+        let t311 = t294 * t170 - t295 * t148
+            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t118
+            - t144 * t175 + t145 * t201 + t160 * t298 - t164 * t300 + t158 * t163
+            - t132 * t166 + t167.1 * t308 - t167.0 * t310;
+        let t312 = t294 * t147 + t295 * t160 - t296 * t164 - t144 * t132 + t145 * t158;
+        let t313 = t303 * t191;
         (
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
             t293,
             t294,
             t295,
@@ -14701,13 +14773,13 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t307,
             t308,
             t309,
+            t310,
+            t311,
+            t312,
+            t313,
         )
     };
     let (
-        t310,
-        t311,
-        t312,
-        t313,
         t314,
         t315,
         t316,
@@ -14729,49 +14801,35 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t332,
         t333,
         t334,
-        t335,
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
     ) = {
-        let t310 = t13.1 * t308 + t13.0 * t309;
-        let t311 = t14.0 * t307 - t267 * t14.1 * t296;
-        let t312 = t29 * t184 - t35 * t170 - ((t35 * t170 - t29 * t184));
-        let t313 = t41 * t184;
-        let t314 = t29 * t167;
-        let t315 = nalgebra::convert::<f64, T>(4.356002_f64) * t200;
-        let t316 = t228;
-        let t317 = t84 + t85 - t313 - t314 - t315 + t316;
-        let t318 = t41 * t170;
-        let t319 = t35 * t167;
-        let t320 = nalgebra::convert::<f64, T>(3.131002_f64) * t181;
-        let t321 = t79 - t171 - t74 + t80 + t318 - t319 + t213 - t221 - t320;
-        let t322 = t0 * t18.1 * t317 - t267 * t18.0 * t321;
-        let t323 = t16.1 * t322 - t267 * t16.0 * t312;
-        let t324 = t0 * t18.0 * t317 + t0 * t18.1 * t321;
-        let t325 = t14.1 * t323 - t14.0 * t324;
-        let t326 = t0 * t16.1 * t312 + t16.0 * t322;
-        let t327 = t13.1 * t325 + t13.0 * t326;
-        let t328 = t14.0 * t323 + t14.1 * t324;
-        let t329 = t26 * t194 - t40 * t185 - ((t27 * t185 - t26 * t194));
-        let t330 = t34 * t194;
-        let t331 = t26 * t182;
-        let t332 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t216;
-        let t333 = t220;
-        let t334 = t332 - t330 - t331 - t333;
-        let t335 = t34 * t185;
-        let t336 = t27 * t182;
-        let t337 = t217 * t191;
-        let t338 = t77 - t186 - t76 - t335 + t336 + t204 - t211 - t337;
-        let t339 = t0 * t20.1 * t334 - t267 * t20.0 * t338;
-        let t340 = t0 * t18.0 * t329 + t18.1 * t339;
+        let t314 = t304 * t172;
+        let t315 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t148;
+        let t316 = t182 * t193;
+        let t317 = t168 * t180;
+        let t318 = t171 * t307;
+        let t319 = t181 * t309;
+        let t320 = t192 * t189;
+        let t321 = t179 * t195;
+        let t322 = t295 * t170 - t299 * t148
+            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t118 - t165 * t159
+            - t161 * t175 + t164 * t312 - t147 * t298 + t132 * t202 - t178 * t163
+            - ((t314 - t313 + t315 + t316 + t317 + t318 - t319 + t320 - t321))
+            - t174 * (t209 + t210);
+        let t323 = t286 * t146 - t287 * t118 + t288 * t87 + t114 * t154 - t115 * t175
+            - t134 * t291 - t139 * t293 - t132 * t138 + t137 * t142 + t143.1 * t311
+            - t143.0 * t322;
+        let t324 = t286 * t117 + t287 * t134 - t288 * t139 + t114 * t137 - t115 * t132;
+        let t325 = t296 * t170;
+        let t326 = t297 * t148;
+        let t327 = nalgebra::convert::<f64, T>(0.01122881746_f64) * t118;
+        let t328 = t161 * t201;
+        let t329 = t144 * t159;
+        let t330 = t147 * t300;
+        let t331 = t160 * t312;
+        let t332 = t178 * t166;
+        let t333 = t158 * t202;
+        let t334 = t167.0 * t308;
         (
-            t310,
-            t311,
-            t312,
-            t313,
             t314,
             t315,
             t316,
@@ -14793,15 +14851,15 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t332,
             t333,
             t334,
-            t335,
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
         )
     };
     let (
+        t335,
+        t336,
+        t337,
+        t338,
+        t339,
+        t340,
         t341,
         t342,
         t343,
@@ -14817,6 +14875,66 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t353,
         t354,
         t355,
+    ) = {
+        let t335 = t167.1 * t310;
+        let t336 = t174 * t204;
+        let t337 = t292 * t118 - t287 * t146 - t289 * t87 - t140 * t133 + t141 * t154
+            + t139 * t324 - t117 * t291 + t137 * t208 - t156 * t138
+            - ((t326 - t325 - t327 + t328 + t329 + t330 - t331 + t332 - t333 + t334
+                + t335 - t336));
+        let t338 = t280 * t116 - t281 * t87
+            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t61 - t83 * t125
+            - t84 * t215 + t104 * t284 - t110 * t285 + t99 * t109 + t108 * t112
+            + t113.1 * t323 - t113.0 * t337 - t128 * t229;
+        let t339 = t288 * t146;
+        let t340 = t289 * t118;
+        let t341 = t280 * t86 + t281 * t104 + t282 * t110 - t83 * t108 - t84 * t99;
+        let t342 = t135 * t175;
+        let t343 = t136 * t133;
+        let t344 = t117 * t293;
+        let t345 = t134 * t324;
+        let t346 = t156 * t142;
+        let t347 = t132 * t208;
+        let t348 = t143.0 * t311;
+        let t349 = t143.1 * t322;
+        let t350 = t281 * t116
+            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t61 - t339 + t340
+            - nalgebra::convert::<f64, T>(0.04348643025_f64) * t87 + t111 * t101
+            - t105 * t125 + t110 * t341 - t86 * t284 - t108 * t217 - t152 * t109 + t342
+            - t343 + t344 + t345 - t346 + t347 + t348 + t349 - t90 * t229;
+        let t351 = t273 * t85 - t274 * t61
+            + nalgebra::convert::<f64, T>(0.005487918_f64) * nu[4] * t46.0 * t43
+            + t58 * t92 + t59 * t226 + t75 * t277 - t79 * t279 + t73 * t78 - t50 * t81
+            + t82.1 * t338 - t82.0 * t350;
+        let t352 = t273 * t60 - t274 * t75 - t275 * t79 + t58 * t50 + t59 * t73;
+        let t353 = t282 * t116;
+        let t354 = t283 * t87;
+        let t355 = nalgebra::convert::<f64, T>(0.07762300762999999_f64) * t61;
+        (
+            t335,
+            t336,
+            t337,
+            t338,
+            t339,
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+        )
+    };
+    let (
         t356,
         t357,
         t358,
@@ -14833,54 +14951,41 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t369,
         t370,
         t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
     ) = {
-        let t341 = t0 * t20.0 * t334 + t0 * t20.1 * t338;
-        let t342 = t16.1 * t340 - t16.0 * t341;
-        let t343 = t18.0 * t339 - t267 * t18.1 * t329;
-        let t344 = t14.1 * t342 - t14.0 * t343;
-        let t345 = t16.0 * t340 + t16.1 * t341;
-        let t346 = t13.1 * t344 + t13.0 * t345;
-        let t347 = t14.0 * t342 + t14.1 * t343;
-        let t348 = t22 * t206 - t32 * t195 - ((t24 * t195 - t75 * t206));
-        let t349 = t24 * t192;
-        let t350 = t197 - t196 + t349;
-        let t351 = t193 * t206;
-        let t352 = t210;
-        let t353 = t209 - t207 - t351 - t352;
-        let t354 = t0 * t23.1 * t353 - t267 * t23.0 * t350;
-        let t355 = t0 * t20.0 * t348 + t20.1 * t354;
-        let t356 = t0 * t23.1 * t350 + t0 * t23.0 * t353;
-        let t357 = t18.1 * t355 + t18.0 * t356;
-        let t358 = t20.0 * t354 - t267 * t20.1 * t348;
-        let t359 = t16.1 * t357 - t16.0 * t358;
-        let t360 = t18.0 * t355 - t18.1 * t356;
-        let t361 = t14.1 * t359 - t14.0 * t360;
-        let t362 = t16.0 * t357 + t16.1 * t358;
-        let t363 = t13.1 * t361 + t13.0 * t362;
-        let t364 = t14.0 * t359 + t14.1 * t360;
-        let t365 = t6 * t116;
-        let t366 = nalgebra::convert::<f64, T>(1.670001_f64) * t129;
-        let t367 = t131;
-        let t368 = t365 + t366 + t367;
-        let t369 = t8 * t116;
-        let t370 = nalgebra::convert::<f64, T>(1.050001_f64) * t113;
-        let t371 = t68 - t67 - t369 + t121 - t125 - t370;
+        let t356 = t105 * t215;
+        let t357 = t83 * t101;
+        let t358 = t86 * t285;
+        let t359 = t104 * t341;
+        let t360 = t152 * t112;
+        let t361 = t99 * t217;
+        let t362 = (t113.0 * t323 + t113.1 * t337);
+        let t363 = t90 * (t214 + t218 - t219 + t220 + t221 + t222);
+        let t364 = t128 * (t207 - t212);
+        let t365 = t278 * t61 - t274 * t85
+            + nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * nu[4] * t46.0
+                * t43 - t80 * t74 - t76 * t92 + t79 * t352 - t60 * t277 + t50 * t228
+            - t97 * t78
+            - ((t353 + t354 - t355 - t356 - t357 + t358 - t359 + t360 - t361 - t362
+                - t363 - t364)) - t90 * (t235 + t236);
+        let t366 = t270 * t46.1 * t43 - t266 * t46.0 * t43
+            + nalgebra::convert::<f64, T>(0.00010540702_f64) * nu[4] - t53 * t41
+            + t55 * t50;
+        let t367 = t275 * t85;
+        let t368 = t276 * t61;
+        let t369 = nalgebra::convert::<f64, T>(0.01822678872_f64) * nu[4] * t46.0 * t43;
+        let t370 = t76 * t226;
+        let t371 = t58 * t74;
+        let t372 = t60 * t279;
+        let t373 = t75 * t352;
+        let t374 = t97 * t81;
+        let t375 = t73 * t228;
+        let t376 = t82.0 * t338;
         (
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
             t356,
             t357,
             t358,
@@ -14897,14 +15002,14 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t369,
             t370,
             t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
         )
     };
     let (
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
         t377,
         t378,
         t379,
@@ -14926,63 +15031,44 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t395,
         t396,
         t397,
-        t398,
-        t399,
-        t400,
-        t401,
     ) = {
-        let t372 = t5 * t4.1 * t116 - ((t3 * t4.0 * t116 - t114 * t4.1 * t116))
-            - t66 * t4.0 * t116;
-        let t373 = t5 * nu[11];
-        let t374 = t117 - t118 + t373;
-        let t375 = t115 * t4.0 * t116;
-        let t376 = t124;
-        let t377 = t375 - t122 - t123 - t376;
-        let t378 = t0 * t4.1 * t377 - t267 * t4.0 * t374;
-        out0[0] = nu[3] * (t0 * t11.1 * t266 - t267 * t11.0 * t270)
-            - t0 * nu[1] * (t65 + t109 + (t126 - t110 + t132 + t256 + t261))
-            + nu[4] * (t11.1 * t281 - t267 * t11.0 * t271)
-            + nu[5] * (t11.1 * t294 - t11.0 * t295)
-            + nu[6] * (t11.1 * t310 - t11.0 * t311)
-            + nu[7] * (t11.1 * t327 - t11.0 * t328)
-            + nu[8] * (t11.1 * t346 - t11.0 * t347)
-            + nu[9] * (t11.1 * t363 - t11.0 * t364)
-            - nu[10] * (t0 * t1.1 * t368 + t267 * t1.0 * t371)
-            + nu[11] * (t1.1 * t378 - t267 * t1.0 * t372);
-        let t379 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
-        let t380 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
-            * t4.1 * t4.0
-            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t4.0
-                * t4.0 - t379 * nu[11] * t4.1 * t4.1);
-        let t381 = nalgebra::convert::<f64, T>(0.16_f64) * t69;
-        let t382 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t383 = nu[10] * t1.0 * t6;
-        let t384 = t1.1 * t69;
-        let t385 = t8 * nu[10] * t1.1;
-        let t386 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t23.1
-            * t23.0;
-        let t387 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t388 = t23.0 * t23.0;
-        let t389 = t387 * nu[9] * t388;
-        let t390 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t391 = t23.1 * t23.1;
-        let t392 = t390 * nu[9] * t391;
-        let t393 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t394 = t393 * t78;
-        let t395 = t0 * (t392 - t386 - t389 + t394);
-        let t396 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t397 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t398 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
-        let t399 = t391 - t388;
-        let t400 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t399
-            + t390 * t23.1 * t23.0;
-        let t401 = t397 + t398 + t400;
+        let t377 = t82.1 * t350;
+        let t378 = t90 * t230;
+        let t379 = (t46.0
+            * (t53 * t244 - t266 * nu[4] * t46.1 * t43
+                - nalgebra::convert::<f64, T>(0.00315747462_f64) * nu[4] * t46.0 * t43
+                + t55 * t92 - t46.1 * t43 * t269 - nu[4] * t272 - t50 * t54 + t41 * t56
+                + t57.1 * t351 - t57.0 * t365
+                - nalgebra::convert::<f64, T>(0.316_f64) * (t242 + t243))
+            + t46.1
+                * (t270 * nu[4] * t46.1 * t43
+                    + nalgebra::convert::<f64, T>(0.028110917399999998_f64) * nu[4]
+                        * t46.0 * t43 + t47 * t51 - t52 * t244 + nu[4] * t366
+                    + t46.0 * t43 * t269 + t41 * t234 - t91 * t54
+                    - ((t370 - t367 - t368 - t369 - t371 + t372 - t373 + t374 - t375
+                        + t376 + t377 - t378))));
+        let t380 = t36.0 * t238;
+        let t381 = t36.1 * t245;
+        let t382 = t0.1
+            * (t8 + nalgebra::convert::<f64, T>(0.08400008_f64) + t30 * t10.1
+                + t256 * t10.0);
+        let t383 = t22 * t0.0;
+        let t384 = t182 * t167.1 + t168 * t167.0;
+        let t385 = t161 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t384;
+        let t386 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t387 = t143.1 * t385 + t386 * t143.0;
+        let t388 = t387 - t135;
+        let t389 = t114 - ((t182 * t167.0 - t194 * t167.1 - t165));
+        let t390 = t113.1 * t388 - t113.0 * t389;
+        let t391 = t390 - nalgebra::convert::<f64, T>(0.359370165_f64) - t105;
+        let t392 = t216 + nalgebra::convert::<f64, T>(1.672704768_f64) + t143.0 * t385
+            - nalgebra::convert::<f64, T>(0.1686299708_f64) * t143.1 - t140;
+        let t393 = t82.1 * t391 - t82.0 * t392;
+        let t394 = t76 + nalgebra::convert::<f64, T>(0.655297665_f64) + t393;
+        let t395 = t227 - ((t111 - ((t113.0 * t388 + t113.1 * t389))));
+        let t396 = t57.1 * t394 - t57.0 * t395;
+        let t397 = t396 - t239;
         (
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
             t377,
             t378,
             t379,
@@ -15004,1912 +15090,77 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t395,
             t396,
             t397,
-            t398,
-            t399,
-            t400,
-            t401,
         )
     };
-    let (
-        t402,
-        t403,
-        t404,
-        t405,
-        t406,
-        t407,
-        t408,
-        t409,
-        t410,
-        t411,
-        t412,
-        t413,
-        t414,
-        t415,
-        t416,
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
-        t432,
-    ) = {
-        let t402 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t403 = t393 * t25;
-        let t404 = t402 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t403;
-        let t405 = t401 - t404;
-        let t406 = t396 * nu[8] * t20.1 * t20.0 * t405;
-        let t407 = t20.1 * t20.1;
-        let t408 = t20.0 * t20.0;
-        let t409 = t407 - t408;
-        let t410 = t392 - t386 - t389 - nalgebra::convert::<f64, T>(0.176_f64) * t78;
-        let t411 = t0 * t409 * t410;
-        let t412 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t413 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t414 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t415 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t416 = t415 * t23.0 - t414 * t23.1;
-        let t417 = t413 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t416;
-        let t418 = t412 * nu[8] * t408 * t417;
-        let t419 = t396 * nu[8] * t407 * t417;
-        let t420 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t421 = t420 * nu[9] * t23.0 + t415 * nu[9] * t23.1;
-        let t422 = t412 * t20.1 * t20.0 * t421;
-        let t423 = (t411 - t406 + t418 - t419 + t422);
-        let t424 = (t392 - t386 - t389);
-        let t425 = t0 * (t394 - t424 + t395 - t406 + t411 + t418 - t419 + t422);
-        let t426 = nalgebra::convert::<f64, T>(0.050376715_f64);
-        let t427 = t0 * (t401 + t404);
-        let t428 = t0 * t409 * t405 - t396 * t20.1 * t20.0 * t417;
-        let t429 = t426 + t427 + t428;
-        let t430 = nalgebra::convert::<f64, T>(0.04240908125_f64);
-        let t431 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t432 = t431 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t398
-            - t400 + t403;
-        (
-            t402,
-            t403,
-            t404,
-            t405,
-            t406,
-            t407,
-            t408,
-            t409,
-            t410,
-            t411,
-            t412,
-            t413,
-            t414,
-            t415,
-            t416,
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
-            t432,
-        )
+    let (t398, t399, t400, t401, t402, t403, t404, t405, t406, t407, t408) = {
+        let t398 = t53 + nalgebra::convert::<f64, T>(3.530036632_f64)
+            + (t82.0 * t391 + t82.1 * t392 - t80);
+        let t399 = t36.1 * (t44 + t46.1 * t397 + t46.0 * t398);
+        let t400 = t36.0
+            * (nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t47 + t57.0 * t394
+                + t57.1 * t395);
+        out0[1] = nalgebra::convert::<f64, T>(0.062_f64) * nu[1] * t246 - t247 - t248
+            + t249 - t250 - t251 + t252 + t253 - t262 + t263
+            + nalgebra::convert::<f64, T>(0.02_f64) * (t264 + t265) - t379
+            + nalgebra::convert::<f64, T>(0.15_f64) * (t380 + t381)
+            - nalgebra::convert::<f64, T>(0.062_f64)
+                * (nu[1] * t246 - nalgebra::convert::<f64, T>(10.13_f64) * nu[0] * nu[1]
+                    + t264 + t265 + t380 + t381)
+            - nalgebra::convert::<f64, T>(0.6280600000000001_f64) * nu[0] * nu[1]
+            + nu[0] * nu[1]
+                * (t382 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t383
+                    + t399 - t400);
+        out0[2] = nalgebra::convert::<f64, T>(154.2132_f64)
+            - ((t10.0 * t24 + t10.1 * t28)) - ((t46.0 * t233 + t46.1 * t237));
+        out0[3] = t249 - t247 - t248 - t250 - t379 + nu[0] * nu[1] * (t399 - t400);
+        out0[4] = t271 * nu[4] * t46.0 * t43 - t267 * nu[4] * t46.1 * t43 + t239 * t92
+            + t268 * t51 - t46.0 * t43 * t272 + t46.1 * t43 * t366 - t91 * t56
+            + t50 * t234 + t57.0 * t351 + t57.1 * t365 + t63 * (t225 - t232)
+            + nu[0] * nu[1] * t36.0 * (t46.1 * t398 - t46.0 * t397);
+        out0[5] = t370 - t367 - t368 - t369 - t371 + t372 - t373 + t374 - t375 + t376
+            + t377 - t378
+            + nu[0] * nu[1]
+                * (t36.1 * t396 - t36.0 * t46.1 * (t57.1 * t395 + t57.0 * t394));
+        let t401 = t82.1 * t392 + t82.0 * t391;
+        out0[6] = t353 + t354 - t355 - t356 - t357 + t358 - t359 + t360 - t361 - t362
+            - t363 - t364
+            + nu[0] * nu[1]
+                * (t36.0 * (t46.0 * t393 - t46.1 * t57.1 * t401) - t36.1 * t57.0 * t401);
+        let t402 = t113.1 * t389 + t113.0 * t388;
+        out0[7] = t340 - t339 - t290 * t87 + t342 - t343 + t344 + t345 - t346 + t347
+            + t348 + t349
+            + nu[0] * nu[1]
+                * (t36.1 * (t57.1 * t390 - t57.0 * t82.1 * t402)
+                    - t36.0
+                        * (t46.1 * (t57.1 * t82.1 * t402 + t57.0 * t390)
+                            + t46.0 * t82.0 * t402));
+        let t403 = t386 * t143.1 - t143.0 * t385;
+        let t404 = t82.1 * t113.1 * t403 - t82.0 * t387;
+        out0[8] = t326 - t325 - t327 + t328 + t329 + t330 - t331 + t332 - t333 + t334
+            + t335 - t336
+            + nu[0] * nu[1]
+                * (t36.0
+                    * (t46.1 * (t57.1 * t404 - t57.0 * t113.0 * t403)
+                        + t46.0 * (t82.0 * t113.1 * t403 + t82.1 * t387))
+                    + t36.1 * (t57.0 * t404 + t57.1 * t113.0 * t403));
+        let t405 = t168 * t167.1 - t188 * t167.0;
+        let t406 = t113.1 * t143.1 * t405 + t113.0 * t384;
+        let t407 = t82.1 * t406 - t82.0 * t143.0 * t405;
+        let t408 = t113.0 * t143.1 * t405 - t113.1 * t384;
+        out0[9] = t314 - t313 + t315 + t316 + t317 + t318 - t319 + t320 - t321
+            + nu[0] * nu[1]
+                * (t36.0
+                    * (t46.1 * (t57.1 * t407 - t57.0 * t408)
+                        + t46.0 * (t82.0 * t406 + t82.1 * t143.0 * t405))
+                    + t36.1 * (t57.0 * t407 + t57.1 * t408));
+        out0[10] = t252 - t251 + t253 - t262 + t263 + nu[0] * nu[1] * (t382 - t383);
+        (t398, t399, t400, t401, t402, t403, t404, t405, t406, t407, t408)
     };
-    let (
-        t433,
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-        t444,
-        t445,
-        t446,
-        t447,
-        t448,
-        t449,
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-    ) = {
-        let t433 = t430 + t432;
-        let t434 = t429 - t433;
-        let t435 = t396 * nu[7] * t18.1 * t18.0 * t434;
-        let t436 = t18.1 * t18.1;
-        let t437 = t18.0 * t18.0;
-        let t438 = t436 - t437;
-        let t439 = t394 - t424;
-        let t440 = t395 - t406 + t411 + t418 - t419 + t422 - t439;
-        let t441 = t0 * t438 * t440;
-        let t442 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t443 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t444 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t445 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t446 = t444 * t23.1 * t23.0 - t445 * t399 - t199 * t33 - t443;
-        let t447 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t448 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t449 = t414 * t23.0 + t448 * t23.1;
-        let t450 = t449 - t447;
-        let t451 = t20.1 * t446 - t20.0 * t450;
-        let t452 = t442 + t451;
-        let t453 = t412 * nu[7] * t437 * t452;
-        let t454 = t396 * nu[7] * t436 * t452;
-        let t455 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t388;
-        let t456 = t444 * nu[9] * t391;
-        let t457 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t23.1
-            * t23.0;
-        let t458 = t199 * t86;
-        let t459 = t456 - t455 + t457 - t458;
-        let t460 = t415 * nu[9] * t23.0 - t414 * nu[9] * t23.1;
-        let t461 = t20.1 * t459 - nu[8] * t20.0 * t446 - nu[8] * t20.1 * t450
-            + t20.0 * t460;
-        let t462 = t412 * t18.1 * t18.0 * t461;
-        let t463 = nalgebra::convert::<f64, T>(0.768_f64);
-        (
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-            t444,
-            t445,
-            t446,
-            t447,
-            t448,
-            t449,
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-        )
-    };
-    let (
-        t464,
-        t465,
-        t466,
-        t467,
-        t468,
-        t469,
-        t470,
-        t471,
-        t472,
-        t473,
-        t474,
-        t475,
-        t476,
-        t477,
-        t478,
-        t479,
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
-    ) = {
-        let t464 = t463 * t91;
-        let t465 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t466 = t465 * t88;
-        let t467 = t0
-            * (t395 - t423 + t425 - t435 + t441 - t453 + t454 + t462 + t464 - t466);
-        let t468 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t469 = t0 * (t429 + t433);
-        let t470 = t0 * t438 * t434 + t396 * t18.1 * t18.0 * t452;
-        let t471 = t463 * t41;
-        let t472 = t468 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t469 + t470
-            + t471;
-        let t473 = nalgebra::convert::<f64, T>(0.032445047_f64);
-        let t474 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t475 = t474 + t427 - t428;
-        let t476 = t465 * t36;
-        let t477 = t473 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t475
-            - t476;
-        let t478 = t472 - t477;
-        let t479 = t396 * nu[6] * t16.1 * t16.0 * t478;
-        let t480 = t16.1 * t16.1;
-        let t481 = t16.0 * t16.0;
-        let t482 = t480 - t481;
-        let t483 = t425 - t435 + t441 - t453 + t454 + t462 + t464
-            - ((t395 - t423 - t466));
-        let t484 = t0 * t482 * t483;
-        let t485 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t486 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t487 = t20.1 * t20.0 * t405 + t409 * t417 - t486;
-        let t488 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t489 = t20.0 * t446 + t20.1 * t450;
-        let t490 = t488 - t489;
-        let t491 = t18.1 * t487 - t18.0 * t490;
-        let t492 = t173 * t36;
-        let t493 = t485 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t491
-            - t492 + t176 * t41;
-        let t494 = t412 * nu[6] * t481 * t493;
-        (
-            t464,
-            t465,
-            t466,
-            t467,
-            t468,
-            t469,
-            t470,
-            t471,
-            t472,
-            t473,
-            t474,
-            t475,
-            t476,
-            t477,
-            t478,
-            t479,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-        )
-    };
-    let (
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
-        t504,
-        t505,
-        t506,
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-        t525,
-    ) = {
-        let t495 = t396 * nu[6] * t480 * t493;
-        let t496 = nu[8] * t408 * t405;
-        let t497 = nu[8] * t407 * t405;
-        let t498 = t20.1 * t20.0 * t410;
-        let t499 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t500 = t499 * nu[8] * t20.1 * t20.0 * t417;
-        let t501 = t409 * t421;
-        let t502 = t497 - t496 + t498 - t500 - t501;
-        let t503 = nu[8] * t20.1 * t446 + t20.0 * t459 - nu[8] * t20.0 * t450
-            - t20.1 * t460;
-        let t504 = t18.1 * t502 - nu[7] * t18.0 * t487 - nu[7] * t18.1 * t490
-            + t18.0 * t503 - t173 * t88 + t176 * t91;
-        let t505 = t396 * t16.1 * t16.0 * t504;
-        let t506 = (t484 - t479 + t494 - t495 - t505);
-        let t507 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t508 = t507 * t93;
-        let t509 = (t441 - t435 - t453 + t454 + t462);
-        let t510 = t0
-            * (t425 - t509 + t464 - t466 + t467 - t479 + t484 + t494 - t495 - t505
-                + t508);
-        let t511 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t512 = t0 * (t472 + t477);
-        let t513 = t0 * t482 * t478 - t396 * t16.1 * t16.0 * t493;
-        let t514 = t511 + t512 + t513;
-        let t515 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t516 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
-        let t517 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t518 = t517 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t469 - t470
-            + t471 - t476;
-        let t519 = t507 * t43;
-        let t520 = t515 + t516 + t518 + t519;
-        let t521 = t514 - t520;
-        let t522 = t396 * nu[5] * t14.1 * t14.0 * t521;
-        let t523 = t14.1 * t14.1;
-        let t524 = t14.0 * t14.0;
-        let t525 = t523 - t524;
-        (
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
-            t504,
-            t505,
-            t506,
-            t507,
-            t508,
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-            t524,
-            t525,
-        )
-    };
-    let (
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-    ) = {
-        let t526 = t467 - t479 + t484 + t494 - t495 - t505
-            - ((t425 - t509 + t464 - t466 + t508));
-        let t527 = t0 * t525 * t526;
-        let t528 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t529 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t530 = t529 - ((t18.1 * t18.0 * t434 - t438 * t452) + t162 * t47);
-        let t531 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t532 = (t18.0 * t487 + t18.1 * t490);
-        let t533 = t175 * t47 - t532 - t531;
-        let t534 = t16.1 * t530 - t16.0 * t533;
-        let t535 = t176 * t48 - t534 - t528;
-        let t536 = t412 * nu[5] * t524 * t535;
-        let t537 = t396 * nu[5] * t523 * t535;
-        let t538 = t162 * t96;
-        let t539 = (nu[7] * t436 * t434 - nu[7] * t437 * t434 + t18.1 * t18.0 * t440
-            + t499 * nu[7] * t18.1 * t18.0 * t452 - t438 * t461);
-        let t540 = t539 + t538;
-        let t541 = (nu[7] * t18.1 * t487 + t18.0 * t502 - nu[7] * t18.0 * t490
-            - t18.1 * t503);
-        let t542 = t175 * t96;
-        let t543 = t542 - t541;
-        let t544 = (nu[6] * t16.0 * t530 + t16.1 * t540 + nu[6] * t16.1 * t533
-            + t16.0 * t543) - t538;
-        let t545 = t396 * t14.1 * t14.0 * t544;
-        let t546 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t547 = t546 * t105;
-        let t548 = t0
-            * (t467 - t506 + t508 + t510 - t522 + t527 + t536 - t537 - t545 + t547);
-        let t549 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
-        let t550 = t0 * (t514 + t520);
-        let t551 = t0 * t525 * t521 - t396 * t14.1 * t14.0 * t535;
-        let t552 = t546 * t55;
-        let t553 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t549 + t550
-            + t551 + t552;
-        let t554 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t555 = t554 + t516 + t512 - t513 + t519;
-        let t556 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t555;
-        (
-            t526,
-            t527,
-            t528,
-            t529,
-            t530,
-            t531,
-            t532,
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-        )
-    };
-    let (
-        t557,
-        t558,
-        t559,
-        t560,
-        t561,
-        t562,
-        t563,
-        t564,
-        t565,
-        t566,
-        t567,
-        t568,
-        t569,
-        t570,
-        t571,
-        t572,
-        t573,
-        t574,
-        t575,
-        t576,
-        t577,
-        t578,
-        t579,
-        t580,
-        t581,
-        t582,
-        t583,
-        t584,
-        t585,
-        t586,
-        t587,
-    ) = {
-        let t557 = t13.1 * t13.1;
-        let t558 = t13.0 * t13.0;
-        let t559 = t467 - t506 + t508;
-        let t560 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t561 = t16.1 * t16.0 * t478 + t482 * t493 - t162 * t54 - t560;
-        let t562 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t563 = t16.0 * t530 + t16.1 * t533;
-        let t564 = t562 + t563;
-        let t565 = t14.1 * t561 + t14.0 * t564;
-        let t566 = t147 * t50 - t565 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t567 = nu[6] * t481 * t478;
-        let t568 = nu[6] * t480 * t478;
-        let t569 = t16.1 * t16.0 * t483;
-        let t570 = t499 * nu[6] * t16.1 * t16.0 * t493;
-        let t571 = t482 * t504;
-        let t572 = t162 * t105;
-        let t573 = t568 - t567 + t569 - t570 + t571 - t572;
-        let t574 = nu[6] * t16.1 * t530 - t16.0 * t540 - nu[6] * t16.0 * t533
-            + t16.1 * t543;
-        let t575 = (t0 * (t557 - t558)
-            * (t510 - t522 + t527 + t536 - t537 - t545 + t547 - t559)
-            - t396 * nu[4] * t13.1 * t13.0 * (t553 - t556) + t412 * nu[4] * t558 * t566
-            - t396 * nu[4] * t557 * t566
-            - t396 * t13.1 * t13.0
-                * (t147 * t98
-                    - ((t14.1 * t573 - nu[5] * t14.0 * t561 + nu[5] * t14.1 * t564
-                        + t14.0 * t574))));
-        let t576 = nu[3] * t11.0 * t57;
-        let t577 = t11.1 * t107;
-        let t578 = nu[3] * t11.1 * t62;
-        let t579 = t11.0 * t108;
-        let t580 = t548 - t575;
-        let t581 = nu[5] * t524 * t521;
-        let t582 = nu[5] * t523 * t521;
-        let t583 = t14.1 * t14.0 * t526;
-        let t584 = t499 * nu[5] * t14.1 * t14.0 * t535;
-        let t585 = t525 * t544;
-        let t586 = t13.1 * t553 * t133;
-        let t587 = t13.0 * t566 * t133;
-        (
-            t557,
-            t558,
-            t559,
-            t560,
-            t561,
-            t562,
-            t563,
-            t564,
-            t565,
-            t566,
-            t567,
-            t568,
-            t569,
-            t570,
-            t571,
-            t572,
-            t573,
-            t574,
-            t575,
-            t576,
-            t577,
-            t578,
-            t579,
-            t580,
-            t581,
-            t582,
-            t583,
-            t584,
-            t585,
-            t586,
-            t587,
-        )
-    };
-    let (
-        t588,
-        t589,
-        t590,
-        t591,
-        t592,
-        t593,
-        t594,
-        t595,
-        t596,
-        t597,
-        t598,
-        t599,
-        t600,
-        t601,
-        t602,
-        t603,
-        t604,
-        t605,
-        t606,
-        t607,
-        t608,
-        t609,
-        t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-    ) = {
-        let t588 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t549 + t550 - t551
-            + t552;
-        let t589 = t13.1 * t588 * t133;
-        let t590 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t591 = nu[4] * (t590 + t147 * t60 - ((t14.0 * t561 - t14.1 * t564)));
-        let t592 = t61 * t141;
-        let t593 = t51 * t259;
-        let t594 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t595 = t468 * t169;
-        let t596 = t485 * t158;
-        let t597 = t529 * t153;
-        let t598 = t243 * t179;
-        let t599 = t154 * t234;
-        let t600 = t426 * t184;
-        let t601 = t442 * t170;
-        let t602 = t486 * t167;
-        let t603 = t30 * t190;
-        let t604 = t168 * t200;
-        let t605 = t397 * t194;
-        let t606 = t413 * t185;
-        let t607 = t443 * t182;
-        let t608 = t225 * t200;
-        let t609 = t183 * t216;
-        let t610 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
-        let t611 = t414 * t192;
-        let t612 = t24 * t218;
-        let t613 = t610 * t206 - t445 * t195 - t611 + t612 - t193 * t208;
-        let t614 = t23.1 * t613;
-        let t615 = t205 * t202;
-        let t616 = t22 * t218;
-        let t617 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t195 - t445 * t206
-            - t448 * t192 + t615 + t616;
-        let t618 = t23.0 * t617;
-        (
-            t588,
-            t589,
-            t590,
-            t591,
-            t592,
-            t593,
-            t594,
-            t595,
-            t596,
-            t597,
-            t598,
-            t599,
-            t600,
-            t601,
-            t602,
-            t603,
-            t604,
-            t605,
-            t606,
-            t607,
-            t608,
-            t609,
-            t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-        )
-    };
-    let (
-        t619,
-        t620,
-        t621,
-        t622,
-        t623,
-        t624,
-        t625,
-        t626,
-        t627,
-        t628,
-        t629,
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
-        t637,
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-        t644,
-        t645,
-        t646,
-        t647,
-        t648,
-        t649,
-    ) = {
-        let t619 = t605 + t606 - t607 - t608 + t609 + t614 - t618;
-        let t620 = t20.1 * t619;
-        let t621 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t622 = t413 * t194 + t402 * t185 - t447 * t182 - t31 * t191 - t21 * t200
-            - ((t621 * t192 - t414 * t206 - t448 * t195 + t22 * t208 + t24 * t202))
-            - t199 * (t226 + t227);
-        let t623 = t20.0 * t622;
-        let t624 = t600 + t601 - t602 + t603 - t604 + t620 - t623;
-        let t625 = t18.1 * t624;
-        let t626 = t488 * t167 - t442 * t184 - t430 * t170 - t39 * t181 + t224 * t190
-            - ((t431 * t182 - t443 * t194 - t447 * t185 + t21 * t216 + t225 * t191
-                + t23.0 * t613 + t23.1 * t617 + t199 * t219));
-        let t627 = t18.0 * t626;
-        let t628 = t173 * t244;
-        let t629 = t595 + t596 + t597 - t598 - t599 + t625 - t627 - t628;
-        let t630 = t485 * t169 + t473 * t158 - t531 * t153 - t486 * t184 - t488 * t170
-            + t474 * t167 + t46 * t166 - t17 * t179 + t19 * t200 - t232 * t181
-            + t20.0 * t619 + t20.1 * t622 - t162 * t244;
-        let t631 = (t594 * t13.0 * t133
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t13.1 * t133
-            + t590 * nu[4] + t59 * t141 + t250 * t259
-            - ((t554 * t142 - t560 * t156 - t562 * t144 + t15 * t242 - t251 * t152
-                + t16.0 * t629 + t16.1 * t630 - t162 * t245)));
-        let t632 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t13.0 * t133;
-        let t633 = t594 * t13.1 * t133;
-        let t634 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t635 = t634 * nu[4];
-        let t636 = (nu[5] * t14.1 * t561 + t14.0 * t573 + nu[5] * t14.0 * t564
-            - t14.1 * t574);
-        let t637 = t147 * t108;
-        let t638 = t13.1 * t566 * t133;
-        let t639 = t13.0 * t556 * t133;
-        let t640 = nu[4] * (t634 + t14.1 * t14.0 * t521 + t525 * t535);
-        let t641 = t13.0 * t588 * t133;
-        let t642 = t52 * t259;
-        let t643 = t249 * t163;
-        let t644 = t511 * t156;
-        let t645 = t528 * t144;
-        let t646 = t560 * t142;
-        let t647 = t251 * t163;
-        let t648 = t143 * t242;
-        let t649 = t16.1 * t629;
-        (
-            t619,
-            t620,
-            t621,
-            t622,
-            t623,
-            t624,
-            t625,
-            t626,
-            t627,
-            t628,
-            t629,
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
-            t637,
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-            t644,
-            t645,
-            t646,
-            t647,
-            t648,
-            t649,
-        )
-    };
-    let (
-        t650,
-        t651,
-        t652,
-        t653,
-        t654,
-        t655,
-        t656,
-        t657,
-        t658,
-        t659,
-        t660,
-        t661,
-        t662,
-        t663,
-        t664,
-        t665,
-        t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-    ) = {
-        let t650 = t16.0 * t630;
-        let t651 = t14.1 * (t644 - t645 - t646 + t647 + t648 + t649 - t650);
-        let t652 = t515 * t144 - t528 * t156 - t562 * t142 - t53 * t152 - t15 * t163
-            - ((t529 * t169 - t531 * t158 + t517 * t153 - t17 * t234 - t243 * t166
-                - ((t18.0 * t624 + t18.1 * t626)) - t162 * (t235 - t233 + t236 + t237)
-                - t173 * (t223 + t229))) - t162 * (t252 + t253);
-        let t653 = t14.0 * t652;
-        let t654 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t655 = t654 * (t257 + t258);
-        let t656 = t61 * t163;
-        let t657 = t56 * t259;
-        let t658 = t0 * t13.0
-            * (t582 - t581 + t583 - t584 + t585 - t586 + t587 - t589 - t591 + t592 - t593
-                - t631)
-            + t0 * t13.1
-                * (t633 - t632 + t635 - t636 + t637 - t638 + t639 + t640 + t641 - t642
-                    + t643 + t651 - t653 - t655 - t656 + t657);
-        let t659 = t514 * t144;
-        let t660 = t535 * t156;
-        let t661 = t555 * t144;
-        let t662 = t564 * t142;
-        let t663 = t55 * t152;
-        let t664 = t44 * t163;
-        let t665 = t652;
-        let t666 = t568 - t567 + t569 - t570 + t571 - t572 + t659 - t660 + t661 + t662
-            + t663 - t664 - t665;
-        let t667 = t574;
-        let t668 = t535 * t144;
-        let t669 = t520 * t156;
-        let t670 = t561 * t142;
-        let t671 = t555 * t156;
-        let t672 = t55 * t242;
-        let t673 = t49 * t163;
-        let t674 = t644 - t645 - t646 - t667 + t668 - t669 + t670 - t671 + t647 + t648
-            + t649 - t650 + t672 - t673;
-        let t675 = t13.0 * (t0 * t14.1 * t666 - t267 * t14.0 * t674 - t654 * t295)
-            - t267 * t13.1 * t559;
-        let t676 = t472 * t158;
-        let t677 = t493 * t169;
-        let t678 = t518 * t158;
-        let t679 = t533 * t153;
-        let t680 = t48 * t166;
-        (
-            t650,
-            t651,
-            t652,
-            t653,
-            t654,
-            t655,
-            t656,
-            t657,
-            t658,
-            t659,
-            t660,
-            t661,
-            t662,
-            t663,
-            t664,
-            t665,
-            t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
-            t680,
-        )
-    };
-    let (
-        t681,
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-        t696,
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-        t710,
-        t711,
-    ) = {
-        let t681 = t37 * t179;
-        let t682 = t630;
-        let t683 = t676 - t539 - t538 - t677 + t678 - t679 + t680 + t681 - t682;
-        let t684 = t493 * t158;
-        let t685 = t477 * t169;
-        let t686 = t530 * t153;
-        let t687 = t518 * t169;
-        let t688 = t48 * t234;
-        let t689 = t42 * t179;
-        let t690 = t595 + t596 + t597 - t541 + t542 + t684 - t685 + t686 - t687 - t598
-            - t599 + t625 - t627 - t628 + t688 + t689;
-        let t691 = t0 * t16.1 * t683 - t267 * t16.0 * t690;
-        let t692 = t425 - t509 + t464 - t466;
-        let t693 = t267 * t692 + t162 * t309;
-        let t694 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t695 = t0 * t16.0 * t683 - t694 * t296 + t0 * t16.1 * t690;
-        let t696 = t13.0 * (t14.1 * t691 + t14.0 * t693 - t654 * t311) - t13.1 * t695;
-        let t697 = t429 * t170;
-        let t698 = t452 * t184;
-        let t699 = t475 * t170;
-        let t700 = t490 * t167;
-        let t701 = t41 * t181;
-        let t702 = t29 * t190;
-        let t703 = t626;
-        let t704 = t497 - t496 + t498 - t500 - t501 - t697 + t698 - t699 - t700 + t701
-            - t702 - t703;
-        let t705 = t503;
-        let t706 = t452 * t170;
-        let t707 = t433 * t184;
-        let t708 = t487 * t167;
-        let t709 = t475 * t184;
-        let t710 = t41 * t200;
-        let t711 = t35 * t190;
-        (
-            t681,
-            t682,
-            t683,
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
-            t696,
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-            t710,
-            t711,
-        )
-    };
-    let (
-        t712,
-        t713,
-        t714,
-        t715,
-        t716,
-        t717,
-        t718,
-        t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
-        t725,
-        t726,
-        t727,
-        t728,
-        t729,
-        t730,
-        t731,
-        t732,
-        t733,
-        t734,
-        t735,
-        t736,
-        t737,
-        t738,
-        t739,
-        t740,
-        t741,
-        t742,
-    ) = {
-        let t712 = t600 + t601 - t602 - t705 + t706 - t707 + t708 - t709 + t603 - t604
-            + t620 - t623 - t710 - t711;
-        let t713 = t0 * t18.1 * t704 - t267 * t18.0 * t712 - t173 * t324;
-        let t714 = t395 - t423;
-        let t715 = t0 * t714 - t162 * t324;
-        let t716 = t16.1 * t713 - t16.0 * t715;
-        let t717 = t694 * t312 + (t0 * t18.0 * t704 + t0 * t18.1 * t712) + t173 * t322;
-        let t718 = t717 - t162 * t326;
-        let t719 = t176 * t324 + t16.0 * t713 + t16.1 * t715;
-        let t720 = t13.0 * (t14.1 * t716 - t14.0 * t718 - t654 * t328) - t13.1 * t719;
-        let t721 = t401 * t185;
-        let t722 = t417 * t194;
-        let t723 = t432 * t185;
-        let t724 = t450 * t182;
-        let t725 = t34 * t191;
-        let t726 = t26 * t200;
-        let t727 = t622;
-        let t728 = t456 - t455 + t457 - t458 + t721 - t722 + t723 - t724 + t725 - t726
-            - t727;
-        let t729 = t460;
-        let t730 = t417 * t185;
-        let t731 = t404 * t194;
-        let t732 = t446 * t182;
-        let t733 = t432 * t194;
-        let t734 = t34 * t216;
-        let t735 = t605 + t606 - t607 - t729 + t730 - t731 + t732 - t733 + t609 + t614
-            - t618 + t734 + t193 * t200;
-        let t736 = t0 * t20.1 * t728 - t267 * t20.0 * t735;
-        let t737 = t0 * t18.0 * t439 + t18.1 * t736 - t173 * t343;
-        let t738 = t0 * t20.0 * t728;
-        let t739 = t0 * t20.1 * t735;
-        let t740 = t738 + t739 - t162 * t343;
-        let t741 = t16.1 * t737 - t16.0 * t740;
-        let t742 = (t18.0 * t736 - t267 * t18.1 * t439) + t162 * t341 + t173 * t340;
-        (
-            t712,
-            t713,
-            t714,
-            t715,
-            t716,
-            t717,
-            t718,
-            t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
-            t725,
-            t726,
-            t727,
-            t728,
-            t729,
-            t730,
-            t731,
-            t732,
-            t733,
-            t734,
-            t735,
-            t736,
-            t737,
-            t738,
-            t739,
-            t740,
-            t741,
-            t742,
-        )
-    };
-    let (
-        t743,
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
-        t754,
-        t755,
-        t756,
-        t757,
-        t758,
-        t759,
-        t760,
-        t761,
-        t762,
-        t763,
-        t764,
-        t765,
-        t766,
-        t767,
-        t768,
-        t769,
-        t770,
-        t771,
-        t772,
-    ) = {
-        let t743 = t742 - t162 * t345;
-        let t744 = t176 * t343 + t16.0 * t737 + t16.1 * t740;
-        let t745 = t13.0 * (t14.1 * t741 - t14.0 * t743 - t654 * t347) - t13.1 * t744;
-        let t746 = t387 * t195;
-        let t747 = t746 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t206
-            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t192;
-        let t748 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t206;
-        let t749 = t415 * t192;
-        let t750 = t617;
-        let t751 = t748 + t749 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t195
-            + t615 + t616 - t750;
-        let t752 = t267 * t23.0 * t747 + t0 * t23.1 * t751;
-        let t753 = t20.1 * t752 + t135 * t20.0 * t356;
-        let t754 = t0 * t23.0 * t751 - t0 * t23.1 * t747
-            - nalgebra::convert::<f64, T>(0.044_f64) * t348;
-        let t755 = t18.1 * t753 + t18.0 * t754 - t173 * t360;
-        let t756 = t20.0 * t752;
-        let t757 = t199 * t20.1 * t356;
-        let t758 = t756 - t757 - t162 * t360;
-        let t759 = t16.1 * t755 - t16.0 * t758;
-        let t760 = (t18.0 * t753 - t18.1 * t754) + t162 * t358 + t173 * t357;
-        let t761 = t760 - t162 * t362;
-        let t762 = t176 * t360 + t16.0 * t755 + t16.1 * t758;
-        let t763 = t13.0 * (t14.1 * t759 - t14.0 * t761 - t654 * t364) - t13.1 * t762;
-        let t764 = t381 - t380;
-        let t765 = t382 * t372;
-        let t766 = t379 * t4.1 * t116;
-        let t767 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t4.0 * t116;
-        let t768 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
-        let t769 = t115 * t120;
-        let t770 = t66 * t130;
-        let t771 = (t769
-            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t4.0 * t116
-            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t4.1 * t116
-            - nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11] - t770);
-        let t772 = (t0 * t4.1
-            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t766
-                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t4.0 * t116)
-            + t0 * t4.0
-                * (t767 + t768
-                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t4.1
-                        * t116 + t769 - t770 - t771));
-        out0[1] = nu[0]
-            * (t0 * (t126 - t110 - t65 - t109 + t132 + t256 + t261)
-                + nu[1]
-                    * (t7 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t9
-                        + t58 - t63))
-            + t0 * nu[1]
-                * (t381 - t380 + t382 * (t384 - t383 - t385) + t548 - t575
-                    + nalgebra::convert::<f64, T>(0.3_f64) * (t577 - t576 - t578 - t579)
-                    - nalgebra::convert::<f64, T>(0.124_f64)
-                        * (t384 - t383 - t385 - t576 + t577 - t578 - t579))
-            + nu[3] * (t0 * t580 + t135 * (t0 * t11.0 * t266 + t0 * t11.1 * t270))
-            + nu[4] * (t135 * (t0 * t11.1 * t271 + t11.0 * t281) - t658)
-            + nu[5] * (t135 * (t11.0 * t294 + t11.1 * t295) - t675)
-            + nu[6] * (t135 * (t11.0 * t310 + t11.1 * t311) - t696)
-            + nu[7] * (t135 * (t11.0 * t327 + t11.1 * t328) - t720)
-            + nu[8] * (t135 * (t11.0 * t346 + t11.1 * t347) - t745)
-            + nu[9] * (t135 * (t11.0 * t363 + t11.1 * t364) - t763)
-            + nu[10] * (t0 * t764 - t112 * (t0 * t1.1 * t371 - t0 * t1.0 * t368))
-            + nu[11] * (t765 - t772 - t112 * (t0 * t1.1 * t372 + t1.0 * t378));
-        (
-            t743,
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
-            t754,
-            t755,
-            t756,
-            t757,
-            t758,
-            t759,
-            t760,
-            t761,
-            t762,
-            t763,
-            t764,
-            t765,
-            t766,
-            t767,
-            t768,
-            t769,
-            t770,
-            t771,
-            t772,
-        )
-    };
-    let (
-        t773,
-        t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-        t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
-    ) = {
-        out0[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-            - nu[4] * (t0 * t13.0 * t276 + t0 * t13.1 * t280)
-            - nu[5] * (t13.0 * t293 - t267 * t13.1 * t282)
-            - nu[6] * (t13.0 * t308 - t13.1 * t309)
-            - nu[7] * (t13.0 * t325 - t13.1 * t326)
-            - nu[8] * (t13.0 * t344 - t13.1 * t345)
-            - nu[9] * (t13.0 * t361 - t13.1 * t362)
-            - nu[11] * (t0 * t4.1 * t374 + t0 * t4.0 * t377);
-        let t773 = t262 + t263 + (t264 - t265);
-        let t774 = t99 - t70 + t100 + t106 - t268 - ((t248 - t134 + t255 - t269));
-        out0[3] = nu[0] * (nu[1] * t64 - t0 * t11.1 * t773 - t267 * t11.0 * t774)
-            + nu[1]
-                * (t0
-                    * (t548 - t575 + t62 * t259 + t57 * t136 + (t57 * t136 + t62 * t259))
-                    - nu[0] * t64 + t135 * (t0 * t11.1 * t774 - t0 * t11.0 * t773))
-            + t0 * nu[3] * t580 - nu[4] * t658 - nu[5] * t675 - nu[6] * t696
-            - nu[7] * t720 - nu[8] * t745 - nu[9] * t763;
-        let t775 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t776 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t777 = t101 + t102 - t103 + t104 - t273 - ((t272 - t274 + t275));
-        let t778 = t94 - t71 - t95 - t97 + t278 - ((t277 - t137 + t241 - t247 - t279));
-        let t779 = t0 * t13.1 * t777 - t267 * t13.0 * t778;
-        let t780 = t13.1 * t56 - t13.0 * t51;
-        let t781 = (t0 * t13.0
-            * (t582 - t581 + t583 - t584 + t585 - t589 - t591 - t593
-                - ((t587 - t586 + t592 - t631)))
-            + t0 * t13.1
-                * (t637 - t636 + t640 + t641 + t657
-                    - ((t633 - t632 + t635 - t638 + t639 - t642 + t643 + t651 - t653
-                        - t655 - t656))));
-        out0[4] = nu[0] * (t11.1 * t779 + nu[1] * t11.0 * t780) - t775 * t13.0 * t56
-            - t776 * t13.1 * t51
-            + nu[1] * (t135 * t11.0 * t779 - t781 - nu[0] * t11.0 * t780)
-            - nu[2] * (t0 * t13.0 * t777 + t0 * t13.1 * t778)
-            + nu[3] * (t780 * t259 - t781)
-            + t0 * nu[4] * (t510 + t547 - ((t527 - t522 + t536 - t537 - t545)))
-            + nu[5] * (t0 * t14.0 * t666 + t0 * t14.1 * t674 + t147 * t293)
-            + nu[6] * (t14.0 * t691 - t14.1 * t693 + t147 * t308)
-            + nu[7] * (t14.0 * t716 + t14.1 * t718 + t147 * t325)
-            + nu[8] * (t14.0 * t741 + t14.1 * t743 + t147 * t344)
-            + nu[9] * (t14.0 * t759 + t14.1 * t761 + t147 * t361);
-        let t782 = t283 + t285 + (t286 - t284 - t287);
-        let t783 = t89 - t72 - t90 - t92 - t290 - ((t231 - t145 - t289 - t239 - t291));
-        let t784 = t0 * t14.1 * t782 + t267 * t14.0 * t783;
-        let t785 = t0 * t14.1 * t783 - t0 * t14.0 * t782;
-        let t786 = t14.1 * t49 + t14.0 * t44;
-        let t787 = t11.1 * t50 - t11.0 * t13.1 * t786;
-        let t788 = t568 - t567 + t569 - t570 + t571 - t572 + t661 + t662 - t664
-            - ((t659 - t660 + t663 - t665));
-        let t789 = t670 - t667 - t671 - t673
-            - ((t644 - t645 - t646 + t668 - t669 + t647 + t648 + t649 - t650 + t672));
-        let t790 = (t13.0 * (t0 * t14.1 * t788 - t267 * t14.0 * t789 - t654 * t785)
-            - t267 * t13.1
-                * (t467 - t506 + t508 - t564 * t156 - t561 * t144 + t49 * t242
-                    + t44 * t152
-                    - ((t561 * t144 + t564 * t156 - t44 * t152 - t49 * t242))));
-        out0[5] = t775 * t13.0 * t14.1 * t49 + t775 * t13.0 * t14.0 * t44
-            + nu[0] * (nu[1] * t787 - t11.1 * t13.1 * t784 - t11.0 * t785)
-            + nu[1]
-                * (t135 * (t11.1 * t785 - t11.0 * t13.1 * t784) - t790 - nu[0] * t787)
-            + nu[2] * t13.0 * t784 - nu[3] * (t790 + t13.1 * t786 * t259 + t50 * t136)
-            + nu[4]
-                * (t0 * t14.0 * t788 - t13.1 * (t565 - t654 * t50) * t133
-                    - t13.0 * t555 * t133 + t0 * t14.1 * t789 - t147 * t784
-                    + t786 * t163) + t0 * nu[5] * t559 + nu[6] * t695 + nu[7] * t719
-            + nu[8] * t744 + nu[9] * t762;
-        let t791 = t775 * t13.0 * t14.1 * t16.1 - t776 * t13.1 * t16.0;
-        let t792 = t776 * t13.1 * t16.1 + t776 * t13.0 * t14.1 * t16.0;
-        let t793 = t298 + t299 + (t300 - t297 - t301);
-        let t794 = t82 - t73 - t83 + t87 - t304 - ((t223 - t159 - t303 + t229 - t305));
-        let t795 = t0 * t16.1 * t793 + t267 * t16.0 * t794;
-        let t796 = t0 * t16.1 * t794 - t0 * t16.0 * t793;
-        let t797 = t13.0 * t796 - t13.1 * t14.1 * t795;
-        let t798 = t16.1 * t42 + t16.0 * t37;
-        let t799 = t13.0 * t43 - t13.1 * t14.1 * t798;
-        (
-            t773,
-            t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-            t782,
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
-            t792,
-            t793,
-            t794,
-            t795,
-            t796,
-            t797,
-            t798,
-            t799,
-        )
-    };
-    let (
-        t800,
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
-        t828,
-        t829,
-    ) = {
-        let t800 = t11.0 * t799 - t11.1 * t14.0 * t798;
-        let t801 = t678 - t539 - t538 - t679 + t681 - ((t676 - t677 + t680 - t682));
-        let t802 = t542 - t541 + t686 - t687 + t689
-            - ((t595 + t596 + t597 + t684 - t685 - t598 - t599 + t625 - t627 - t628
-                + t688));
-        let t803 = t0 * t16.1 * t801 - t267 * t16.0 * t802;
-        let t804 = t267
-            * (t425 - t509 + t464 - t466 + t533 * t169 - t530 * t158 + t42 * t234
-                + t37 * t166 - ((t530 * t158 - t533 * t169 - t37 * t166 - t42 * t234)))
-            + t162 * t796;
-        let t805 = t0 * t16.0 * t801;
-        let t806 = t0 * t16.1 * t802;
-        let t807 = (t13.0 * (t14.1 * t803 + t14.0 * t804 + t654 * t14.0 * t795)
-            - t13.1 * (t805 + t806));
-        let t808 = t518 + t162 * t43;
-        out0[6] = t42 * t791 + t37 * t792
-            + nu[0] * (t11.1 * t797 + t11.0 * t14.0 * t795 + nu[1] * t800)
-            + nu[1]
-                * (t135 * (t11.0 * t797 - t11.1 * t14.0 * t795) - t807 - nu[0] * t800)
-            + nu[2] * (t13.0 * t14.1 * t795 + t13.1 * t796)
-            + nu[3] * (t799 * t259 - t807 + t14.0 * t798 * t136)
-            + nu[4]
-                * (t14.0 * t803
-                    - t13.1 * (t14.1 * t534 + t14.0 * t808 + t654 * t14.0 * t798) * t133
-                    - t13.0 * t563 * t133 - t14.1 * t804 - t147 * t14.1 * t795
-                    + t14.1 * t798 * t163 + t43 * t141)
-            + nu[5] * (t534 * t144 + t808 * t156 + t805 + t806 - t798 * t242)
-            + t0 * nu[6] * t692 - nu[7] * t717 - nu[8] * t742 - nu[9] * t760;
-        let t809 = t18.1 * t791 - t776 * t13.0 * t14.0 * t18.0;
-        let t810 = t776 * t13.0 * t14.0 * t18.1 + t18.0 * t791;
-        let t811 = t84 + t85 - t314 - ((t316 - t313 - t315));
-        let t812 = t79 - t74 + t80 - t319 - ((t318 - t171 + t213 - t221 - t320));
-        let t813 = t0 * t18.1 * t811 - t267 * t18.0 * t812;
-        let t814 = t0 * t18.0 * t811 + t0 * t18.1 * t812;
-        let t815 = t14.1 * t16.1 * t813 - t14.0 * t814;
-        let t816 = t13.1 * t815 + t13.0 * t16.0 * t813;
-        let t817 = t14.0 * t16.1 * t813 + t14.1 * t814;
-        let t818 = t18.1 * t35 + t18.0 * t29;
-        let t819 = t14.1 * t16.1 * t818 + t14.0 * t36;
-        let t820 = t13.1 * t819 + t13.0 * t16.0 * t818;
-        let t821 = t14.1 * t36 - t14.0 * t16.1 * t818;
-        let t822 = t11.1 * t821 - t11.0 * t820;
-        let t823 = t497 - t496 + t498 - t500 - t501 - t699 - t700 - t702
-            - ((t698 - t697 + t701 - t703));
-        let t824 = t708 - t705 - t709 - t711
-            - ((t600 + t601 - t602 + t706 - t707 + t603 - t604 + t620 - t623 - t710));
-        let t825 = t0 * t18.1 * t823 - t267 * t18.0 * t824 - t173 * t814;
-        let t826 = t0
-            * (t395 - t423 + t490 * t184 + t487 * t170 - t35 * t200 + t29 * t181
-                - ((t35 * t200 - t487 * t170 - t490 * t184 - t29 * t181))) - t162 * t814;
-        let t827 = t16.1 * t825 - t16.0 * t826;
-        let t828 = (t0 * t18.0 * t823 + t0 * t18.1 * t824);
-        let t829 = t173 * t813;
-        (
-            t800,
-            t801,
-            t802,
-            t803,
-            t804,
-            t805,
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-            t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-            t828,
-            t829,
-        )
-    };
-    let (
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-        t836,
-        t837,
-        t838,
-        t839,
-        t840,
-        t841,
-        t842,
-        t843,
-        t844,
-        t845,
-        t846,
-        t847,
-        t848,
-        t849,
-        t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
-        t858,
-        t859,
-    ) = {
-        let t830 = (t828 + t829) - t162 * t16.0 * t813;
-        let t831 = t176 * t814;
-        let t832 = t16.0 * t825;
-        let t833 = t16.1 * t826;
-        let t834 = (t13.0 * (t14.1 * t827 - t14.0 * t830 - t654 * t817)
-            - t13.1 * (t831 + t832 + t833));
-        let t835 = t491 - t492;
-        let t836 = t475 - t162 * t36;
-        let t837 = t16.1 * t835 - t16.0 * t836;
-        let t838 = t162 * t16.0 * t818 - ((t173 * t818 - t532));
-        out0[7] = t35 * t809 + t29 * t810
-            + nu[0] * (t11.1 * t816 - t11.0 * t817 + nu[1] * t822)
-            + nu[1] * (t135 * (t11.0 * t816 + t11.1 * t817) - t834 - nu[0] * t822)
-            - nu[2] * (t13.0 * t815 - t13.1 * t16.0 * t813)
-            - nu[3] * (t834 + t820 * t259 + t821 * t136)
-            + nu[4]
-                * (t14.0 * t827
-                    - t13.1 * (t14.1 * t837 - t14.0 * t838 - t654 * t821) * t133
-                    - t13.0 * (t176 * t36 + t16.0 * t835 + t16.1 * t836) * t133
-                    + t14.1 * t830 + t147 * t815 + t819 * t163 - t16.0 * t818 * t141)
-            + nu[5]
-                * (t837 * t144 - t838 * t156 + t831 + t832 + t833 - t16.1 * t818 * t242
-                    - t36 * t152)
-            + nu[6] * (t835 * t158 - t836 * t169 - t828 - t829 - t818 * t234)
-            + t0 * nu[7] * t714 + nu[8] * (t738 + t739) + nu[9] * (t756 - t757);
-        let t839 = t20.1 * t809 - t20.0 * t792;
-        let t840 = t331 + (t332 - t330 - t333);
-        let t841 = t77 - t76 + t336 - ((t204 - t186 - t335 - t211 - t337));
-        let t842 = t0 * t20.1 * t840 + t267 * t20.0 * t841;
-        let t843 = t0 * t20.1 * t841 - t0 * t20.0 * t840;
-        let t844 = t16.1 * t18.1 * t842 + t16.0 * t843;
-        let t845 = t14.0 * t18.0 * t842 - t14.1 * t844;
-        let t846 = t16.1 * t843 - t16.0 * t18.1 * t842;
-        let t847 = t13.1 * t845 + t13.0 * t846;
-        let t848 = t14.0 * t844 + t14.1 * t18.0 * t842;
-        let t849 = t27 * t20.1 - t20.0 * t26;
-        let t850 = t16.1 * t18.1 * t849 - t16.0 * t28;
-        let t851 = t14.1 * t850 - t14.0 * t18.0 * t849;
-        let t852 = t16.0 * t18.1 * t849 + t16.1 * t28;
-        let t853 = t13.1 * t851 + t13.0 * t852;
-        let t854 = t14.0 * t850 + t14.1 * t18.0 * t849;
-        let t855 = t11.0 * t853 + t11.1 * t854;
-        let t856 = t456 - t455 + t457 - t458 + t723 - t724 - t726
-            - ((t721 - t722 + t725 - t727));
-        let t857 = t732 - t729 - t733 + t40 * t200
-            - ((t605 + t606 - t607 + t730 - t731 - t608 + t609 + t614 - t618 + t734));
-        let t858 = t0 * t20.1 * t856 - t267 * t20.0 * t857;
-        let t859 = t394 - t424 + t450 * t194 - t446 * t185 - t40 * t216 + t26 * t191
-            - ((t446 * t185 - t450 * t194 - t26 * t191 + t27 * t216));
-        (
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-            t836,
-            t837,
-            t838,
-            t839,
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-            t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
-            t858,
-            t859,
-        )
-    };
-    let (
-        t860,
-        t861,
-        t862,
-        t863,
-        t864,
-        t865,
-        t866,
-        t867,
-        t868,
-        t869,
-        t870,
-        t871,
-        t872,
-        t873,
-        t874,
-        t875,
-        t876,
-        t877,
-        t878,
-        t879,
-        t880,
-        t881,
-        t882,
-        t883,
-        t884,
-        t885,
-        t886,
-        t887,
-        t888,
-        t889,
-    ) = {
-        let t860 = t18.1 * t858 + t0 * t18.0 * t859 + t173 * t18.0 * t842;
-        let t861 = t0 * t20.0 * t856;
-        let t862 = t0 * t20.1 * t857;
-        let t863 = t861 + t862 + t162 * t18.0 * t842;
-        let t864 = t16.1 * t860 - t16.0 * t863;
-        let t865 = (t18.0 * t858 - t267 * t18.1 * t859);
-        let t866 = t162 * t843;
-        let t867 = t173 * t18.1 * t842;
-        let t868 = (t867 - t865 - t866) + t162 * t846;
-        let t869 = t176 * t18.0 * t842;
-        let t870 = t16.0 * t860;
-        let t871 = t16.1 * t863;
-        let t872 = (t13.0 * (t14.1 * t864 + t14.0 * t868 + t654 * t848)
-            - t13.1 * (t870 - t869 + t871));
-        let t873 = t18.1 * t451 + t18.0 * t432 - t173 * t18.0 * t849;
-        let t874 = t489 - t162 * t18.0 * t849;
-        let t875 = t16.1 * t873 - t16.0 * t874;
-        let t876 = ((t18.0 * t451 - t18.1 * t432) + t162 * t28 + t173 * t18.1 * t849)
-            - t162 * t852;
-        out0[8] = t26 * (t20.1 * t792 + t20.0 * t809) - t40 * t839
-            + nu[0] * (t11.1 * t847 + t11.0 * t848 + nu[1] * t855)
-            + nu[1] * (t135 * (t11.0 * t847 - t11.1 * t848) - t872 - nu[0] * t855)
-            - nu[2] * (t13.0 * t845 - t13.1 * t846)
-            + nu[3] * (t853 * t259 - t872 - t854 * t136)
-            + nu[4]
-                * (t14.0 * t864
-                    - t13.1 * (t14.1 * t875 - t14.0 * t876 - t654 * t854) * t133
-                    - t13.0 * (t176 * t18.0 * t849 + t16.0 * t873 + t16.1 * t874) * t133
-                    - t14.1 * t868 + t147 * t845 - t851 * t163 + t852 * t141)
-            + nu[5]
-                * (t875 * t144 - t876 * t156 - t869 + t870 + t871 + t850 * t242
-                    - t18.0 * t849 * t152)
-            + nu[6]
-                * (t873 * t158 - t874 * t169 - t865 - t866 + t867 + t18.1 * t849 * t234
-                    - t28 * t166)
-            + nu[7] * (t432 * t184 - t451 * t170 + t861 + t862 - t849 * t200)
-            + t0 * nu[8] * t439 + nu[9] * t754;
-        let t877 = t349 - ((t197 - t196));
-        let t878 = t207 + (t209 - t351 - t352);
-        let t879 = t267 * t23.0 * t877 + t0 * t23.1 * t878;
-        let t880 = t0 * t23.1 * t877 - t0 * t23.0 * t878;
-        let t881 = t18.0 * t880 - t18.1 * t20.1 * t879;
-        let t882 = t16.1 * t881 + t16.0 * t20.0 * t879;
-        let t883 = t18.0 * t20.1 * t879 + t18.1 * t880;
-        let t884 = t14.1 * t882 + t14.0 * t883;
-        let t885 = t16.0 * t881 - t16.1 * t20.0 * t879;
-        let t886 = t13.1 * t884 + t13.0 * t885;
-        let t887 = t14.0 * t882 - t14.1 * t883;
-        let t888 = t24 * t23.1 - t75 * t23.0;
-        let t889 = t18.1 * t20.1 * t888 + t18.0 * t25;
-        (
-            t860,
-            t861,
-            t862,
-            t863,
-            t864,
-            t865,
-            t866,
-            t867,
-            t868,
-            t869,
-            t870,
-            t871,
-            t872,
-            t873,
-            t874,
-            t875,
-            t876,
-            t877,
-            t878,
-            t879,
-            t880,
-            t881,
-            t882,
-            t883,
-            t884,
-            t885,
-            t886,
-            t887,
-            t888,
-            t889,
-        )
-    };
-    let (
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
-        t897,
-        t898,
-        t899,
-        t900,
-        t901,
-        t902,
-        t903,
-        t904,
-        t905,
-        t906,
-        t907,
-        t908,
-        t909,
-        t910,
-        t911,
-        t912,
-        t913,
-        t914,
-        t915,
-        t916,
-        t917,
-        t918,
-        t919,
-        t920,
-    ) = {
-        let t890 = t16.1 * t889 - t16.0 * t20.0 * t888;
-        let t891 = t18.0 * t20.1 * t888 - t18.1 * t25;
-        let t892 = t14.1 * t890 - t14.0 * t891;
-        let t893 = t16.0 * t889 + t16.1 * t20.0 * t888;
-        let t894 = t13.1 * t892 + t13.0 * t893;
-        let t895 = t14.0 * t890 + t14.1 * t891;
-        let t896 = t11.0 * t894 + t11.1 * t895;
-        let t897 = t621 * t195 + t749 + t616 - ((t610 * t195 + t748 + t615 - t750));
-        let t898 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t899 = t611 + t898 * t206 + t32 * t218 + (t444 * t206 - t611 - t746 + t612);
-        let t900 = t0 * t23.1 * t897 + t267 * t23.0 * t899;
-        let t901 = t267
-            * (t420 * t195 - t448 * t206 - t32 * t208 + t22 * t202
-                - ((t415 * t206 - t414 * t195 - t75 * t202 + t24 * t208))) + t199 * t880;
-        let t902 = t20.1 * t900 + t20.0 * t901;
-        let t903 = t0 * t23.0 * t897;
-        let t904 = t0 * t23.1 * t899;
-        let t905 = t903 - t904;
-        let t906 = t18.1 * t902 + t18.0 * t905 + t173 * t883;
-        let t907 = t20.0 * t900;
-        let t908 = t20.1 * t901;
-        let t909 = t907 - t908 + t162 * t883;
-        let t910 = t16.1 * t906 - t16.0 * t909;
-        let t911 = (t18.0 * t902 - t18.1 * t905);
-        let t912 = t162 * t20.0 * t879;
-        let t913 = t173 * t881;
-        let t914 = (t912 - t911 - t913) + t162 * t885;
-        let t915 = t176 * t883;
-        let t916 = t16.0 * t906;
-        let t917 = t16.1 * t909;
-        let t918 = (t13.0 * (t14.1 * t910 + t14.0 * t914 - t654 * t887)
-            - t13.1 * (t916 - t915 + t917));
-        let t919 = t898 + t199 * t25;
-        let t920 = t20.1 * t416 + t20.0 * t919;
-        (
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
-            t897,
-            t898,
-            t899,
-            t900,
-            t901,
-            t902,
-            t903,
-            t904,
-            t905,
-            t906,
-            t907,
-            t908,
-            t909,
-            t910,
-            t911,
-            t912,
-            t913,
-            t914,
-            t915,
-            t916,
-            t917,
-            t918,
-            t919,
-            t920,
-        )
-    };
-    let (t921, t922, t923, t924, t925, t926, t927, t928, t929, t930, t931, t932) = {
-        let t921 = t18.1 * t920 - t18.0 * t449 - t173 * t891;
-        let t922 = t20.0 * t416 - t20.1 * t919 - t162 * t891;
-        let t923 = t16.1 * t921 - t16.0 * t922;
-        let t924 = ((t18.0 * t920 + t18.1 * t449) + t162 * t20.0 * t888 + t173 * t889)
-            - t162 * t893;
-        out0[9] = nu[0] * (t11.1 * t886 - t11.0 * t887 + nu[1] * t896)
-            - t32 * (t23.1 * t839 + t23.0 * t810) - t75 * (t23.1 * t810 - t23.0 * t839)
-            + nu[1] * (t135 * (t11.0 * t886 + t11.1 * t887) - t918 - nu[0] * t896)
-            - nu[2] * (t13.0 * t884 - t13.1 * t885)
-            + nu[3] * (t894 * t259 - t918 - t895 * t136)
-            + nu[4]
-                * (t14.0 * t910
-                    - t13.1 * (t14.1 * t923 - t14.0 * t924 - t654 * t895) * t133
-                    - t13.0 * (t176 * t891 + t16.0 * t921 + t16.1 * t922) * t133
-                    - t14.1 * t914 + t147 * t884 - t892 * t163 + t893 * t141)
-            + nu[5]
-                * (t923 * t144 - t924 * t156 - t915 + t916 + t917 + t890 * t242
-                    - t891 * t152)
-            + nu[6]
-                * (t921 * t158 - t922 * t169 - t911 + t912 - t913 + t889 * t234
-                    - t20.0 * t888 * t166)
-            + nu[7]
-                * (t907 - t920 * t170 - t449 * t184 - t908 - t20.1 * t888 * t200
-                    + t25 * t181)
-            + nu[8] * (t416 * t185 + t919 * t194 + t903 - t904 + t888 * t216);
-        let t925 = (t366 + t367) - t365;
-        let t926 = t68 - t67 - t369 - ((t121 - t125 - t370));
-        out0[10] = nu[0] * (t0 * t1.1 * t925 - t267 * t1.0 * t926 + nu[1] * t10)
-            + nu[1]
-                * (t0
-                    * (t381 - t380 - t115 * t129 + t6 * t113 - ((t8 * t129 - t6 * t113)))
-                    - nu[0] * t10 - t112 * (t0 * t1.0 * t925 + t0 * t1.1 * t926))
-            + t0 * nu[10] * t764 + nu[11] * (t765 - t772);
-        let t927 = t373 - ((t117 - t118));
-        let t928 = t122 + (t375 - t123 - t376);
-        let t929 = t267 * t4.0 * t927 + t0 * t4.1 * t928;
-        let t930 = t5 * t4.1 - t66 * t4.0;
-        let t931 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11];
-        let t932 = (t0 * t4.0
-            * (t768 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t4.1 * t116 - t770
-                - ((t767
-                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t4.1
-                        * t116 + t769 - t771)))
-            + t0 * t4.1
-                * (t931 + nalgebra::convert::<f64, T>(0.0041600489_f64) * t4.0 * t116
-                    + t5 * t130
-                    - ((t931
-                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t4.0
-                            * t116 - t766 - t114 * t130))));
-        out0[11] = nu[0] * (nu[1] * t1.0 * t930 - t1.1 * t929)
-            - nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t4.0
-            - nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t4.1
-            + nu[1] * (t112 * t1.0 * t929 - t932 - nu[0] * t1.0 * t930)
-            - nu[2] * (t0 * t4.1 * t927 - t0 * t4.0 * t928)
-            - nu[10] * (t932 + t930 * t129);
-        (t921, t922, t923, t924, t925, t926, t927, t928, t929, t930, t931, t932)
-    };
+    {
+        out0[11] = t30 * t26 - t255 * nu[11] * t10.1 * t7 - t259 * nu[11] * t10.0 * t7
+            - t256 * t16 - t10.0 * t7 * t260 + t10.1 * t7 * t261 + t25 * t23 + t15 * t27
+            + nu[0] * nu[1] * t0.0 * (t256 * t10.1 - t17 * t10.0);
+    }
     out0
 }
 ///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
@@ -16971,13 +15222,6 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t24,
         t25,
         t26,
-        t27,
-        t28,
-        t29,
-        t30,
-        t31,
-        t32,
-        t33,
     ) = {
         out0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
         let t0 = crate::trig::sin_cos(q[11]);
@@ -16991,29 +15235,22 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t8 = crate::trig::sin_cos(q[4]);
         let t9 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
         let t10 = crate::trig::sin_cos(q[5]);
-        let t11 = crate::trig::sin_cos(q[6]);
-        let t12 = nalgebra::convert::<f64, T>(0.08877_f64);
-        let t13 = crate::trig::sin_cos(q[7]);
-        let t14 = nalgebra::convert::<f64, T>(0.1908284_f64);
-        let t15 = crate::trig::sin_cos(q[8]);
-        let t16 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t17 = crate::trig::sin_cos(q[9]);
-        let t18 = nalgebra::convert::<f64, T>(0.09996_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t20 = crate::trig::sin_cos(q[10]);
-        let t21 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t22 = t19 * t20.1 + t21 * t20.0;
-        let t23 = t18 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t22;
-        let t24 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t25 = t17.1 * t23 + t24 * t17.0;
-        let t26 = t25 - t16;
-        let t27 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t28 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t29 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t30 = t19 * t20.0 - t29 * t20.1;
-        let t31 = t30 - t28;
-        let t32 = t27 - t31;
-        let t33 = t15.1 * t26 - t15.0 * t32;
+        let t11 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t12 = crate::trig::sin_cos(q[6]);
+        let t13 = nalgebra::convert::<f64, T>(0.08877_f64);
+        let t14 = crate::trig::sin_cos(q[7]);
+        let t15 = nalgebra::convert::<f64, T>(0.1908284_f64);
+        let t16 = crate::trig::sin_cos(q[8]);
+        let t17 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t18 = crate::trig::sin_cos(q[9]);
+        let t19 = nalgebra::convert::<f64, T>(0.09996_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t21 = crate::trig::sin_cos(q[10]);
+        let t22 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t23 = t20 * t21.1 + t22 * t21.0;
+        let t24 = t19 + nalgebra::convert::<f64, T>(0.12892017599999997_f64) + t23;
+        let t25 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t26 = t18.1 * t24 + t25 * t18.0;
         (
             t0,
             t1,
@@ -17042,16 +15279,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t24,
             t25,
             t26,
-            t27,
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
         )
     };
     let (
+        t27,
+        t28,
+        t29,
+        t30,
+        t31,
+        t32,
+        t33,
         t34,
         t35,
         t36,
@@ -17073,56 +15310,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t52,
         t53,
         t54,
-        t55,
-        t56,
-        t57,
-        t58,
-        t59,
-        t60,
-        t61,
-        t62,
-        t63,
-        t64,
-        t65,
     ) = {
-        let t34 = t33 - nalgebra::convert::<f64, T>(0.359370165_f64) - t14;
+        let t27 = t26 - t17;
+        let t28 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t29 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t30 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t31 = t20 * t21.0 - t30 * t21.1;
+        let t32 = t28 - ((t31 - t29));
+        let t33 = t16.1 * t27 - t16.0 * t32;
+        let t34 = t33 - nalgebra::convert::<f64, T>(0.359370165_f64) - t15;
         let t35 = nalgebra::convert::<f64, T>(0.3748415_f64);
         let t36 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t37 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t38 = t17.0 * t23 - t37 * t17.1 - t36;
-        let t39 = t35 + nalgebra::convert::<f64, T>(1.672704768_f64) + t38;
-        let t40 = t13.1 * t34 - t13.0 * t39;
-        let t41 = t12 + nalgebra::convert::<f64, T>(0.655297665_f64) + t40;
-        let t42 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t43 = nalgebra::convert::<f64, T>(0.0982838_f64);
-        let t44 = t15.0 * t26 + t15.1 * t32;
-        let t45 = t43 - t44;
-        let t46 = t42 - t45;
-        let t47 = t11.1 * t41 - t11.0 * t46;
-        let t48 = t47 - nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.0185402_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t51 = t13.0 * t34 + t13.1 * t39;
-        let t52 = t51 - t50;
-        let t53 = t49 + nalgebra::convert::<f64, T>(3.530036632_f64) + t52;
-        let t54 = t10.1 * t48 + t10.0 * t53;
-        let t55 = t9 + t54;
-        let t56 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t57 = t11.0 * t41 + t11.1 * t46;
-        let t58 = t56 + t57;
-        let t59 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t58;
-        let t60 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t0.0 * t6 + t7 * t0.1
-            + t8.0 * t55 + t8.1 * t59);
-        out0[(1, 0)] = -t60;
-        let t61 = t8.1 * t59 + t8.0 * t55;
-        out0[(3, 0)] = -t61;
-        let t62 = t10.1 * t53 - t10.0 * t48;
-        let t63 = t8.1 * t62;
-        out0[(4, 0)] = t63;
-        let t64 = t11.1 * t46 + t11.0 * t41;
-        let t65 = t8.1 * t10.1 * t64 + t8.0 * t47;
+        let t37 = t18.0 * t24 - nalgebra::convert::<f64, T>(0.1686299708_f64) * t18.1
+            - t36;
+        let t38 = t35 + nalgebra::convert::<f64, T>(1.672704768_f64) + t37;
+        let t39 = t14.1 * t34 - t14.0 * t38;
+        let t40 = t13 + nalgebra::convert::<f64, T>(0.655297665_f64) + t39;
+        let t41 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t42 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t43 = t16.0 * t27 + t16.1 * t32;
+        let t44 = t42 - t43;
+        let t45 = t41 - t44;
+        let t46 = t12.1 * t40 - t12.0 * t45;
+        let t47 = t46 - t11;
+        let t48 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t50 = t14.0 * t34 + t14.1 * t38;
+        let t51 = t50 - t49;
+        let t52 = t48 + nalgebra::convert::<f64, T>(3.530036632_f64) + t51;
+        let t53 = t10.1 * t47 + t10.0 * t52;
+        let t54 = t9 + t53;
         (
+            t27,
+            t28,
+            t29,
+            t30,
+            t31,
+            t32,
+            t33,
             t34,
             t35,
             t36,
@@ -17144,20 +15369,20 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t52,
             t53,
             t54,
-            t55,
-            t56,
-            t57,
-            t58,
-            t59,
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
-            t65,
         )
     };
     let (
+        t55,
+        t56,
+        t57,
+        t58,
+        t59,
+        t60,
+        t61,
+        t62,
+        t63,
+        t64,
+        t65,
         t66,
         t67,
         t68,
@@ -17169,6 +15394,63 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t74,
         t75,
         t76,
+    ) = {
+        let t55 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t56 = t12.0 * t40 + t12.1 * t45;
+        let t57 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) + t55 + t56;
+        let t58 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t0.0 * t6 + t7 * t0.1
+            + t8.0 * t54 + t8.1 * t57);
+        out0[(1, 0)] = -t58;
+        let t59 = t8.1 * t57 + t8.0 * t54;
+        out0[(3, 0)] = -t59;
+        let t60 = t10.1 * t52 - t10.0 * t47;
+        let t61 = t8.1 * t60;
+        out0[(4, 0)] = t61;
+        let t62 = t12.1 * t45 + t12.0 * t40;
+        let t63 = t8.1 * t10.1 * t62 + t8.0 * t46;
+        out0[(5, 0)] = -t63;
+        let t64 = t14.1 * t38 + t14.0 * t34;
+        let t65 = t10.0 * t39 - t10.1 * t12.1 * t64;
+        let t66 = t8.1 * t65 + t8.0 * t12.0 * t64;
+        out0[(6, 0)] = t66;
+        let t67 = t16.1 * t32 + t16.0 * t27;
+        let t68 = t12.1 * t14.1 * t67 + t12.0 * t33;
+        let t69 = t10.1 * t68 + t10.0 * t14.0 * t67;
+        let t70 = t12.1 * t33 - t12.0 * t14.1 * t67;
+        let t71 = t8.1 * t69 + t8.0 * t70;
+        out0[(7, 0)] = -t71;
+        let t72 = t25 * t18.1 - t18.0 * t24;
+        let t73 = t14.1 * t16.1 * t72 - t14.0 * t26;
+        let t74 = t12.1 * t73 - t12.0 * t16.0 * t72;
+        let t75 = t14.0 * t16.1 * t72 + t14.1 * t26;
+        let t76 = t10.1 * t74 + t10.0 * t75;
+        (
+            t55,
+            t56,
+            t57,
+            t58,
+            t59,
+            t60,
+            t61,
+            t62,
+            t63,
+            t64,
+            t65,
+            t66,
+            t67,
+            t68,
+            t69,
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+        )
+    };
+    let (
         t77,
         t78,
         t79,
@@ -17187,54 +15469,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t92,
         t93,
         t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
     ) = {
-        out0[(5, 0)] = -t65;
-        let t66 = t13.1 * t39 + t13.0 * t34;
-        let t67 = t10.0 * t40 - t10.1 * t11.1 * t66;
-        let t68 = t8.1 * t67 + t8.0 * t11.0 * t66;
-        out0[(6, 0)] = t68;
-        let t69 = t15.1 * t32 + t15.0 * t26;
-        let t70 = t11.1 * t13.1 * t69 + t11.0 * t33;
-        let t71 = t10.1 * t70 + t10.0 * t13.0 * t69;
-        let t72 = t11.1 * t33 - t11.0 * t13.1 * t69;
-        let t73 = t8.1 * t71 + t8.0 * t72;
-        out0[(7, 0)] = -t73;
-        let t74 = t24 * t17.1 - t17.0 * t23;
-        let t75 = t13.1 * t15.1 * t74 - t13.0 * t25;
-        let t76 = t11.1 * t75 - t11.0 * t15.0 * t74;
-        let t77 = t13.0 * t15.1 * t74 + t13.1 * t25;
-        let t78 = t10.1 * t76 + t10.0 * t77;
-        let t79 = t11.0 * t75 + t11.1 * t15.0 * t74;
-        let t80 = t8.1 * t78 - t8.0 * t79;
-        out0[(8, 0)] = t80;
-        let t81 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t82 = t21 * t20.1 - t81 * t20.0;
-        let t83 = t15.1 * t17.1 * t82 + t15.0 * t22;
-        let t84 = t13.1 * t83 - t13.0 * t17.0 * t82;
-        let t85 = t15.0 * t17.1 * t82 - t15.1 * t22;
-        let t86 = t11.1 * t84 - t11.0 * t85;
-        let t87 = t13.0 * t83 + t13.1 * t17.0 * t82;
-        let t88 = t10.1 * t86 + t10.0 * t87;
-        let t89 = t11.0 * t84 + t11.1 * t85;
-        let t90 = t8.1 * t88 - t8.0 * t89;
-        out0[(9, 0)] = t90;
-        let t91 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t92 = t91 * t0.1 + t0.0 * t6;
-        out0[(10, 0)] = -t92;
-        let t93 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t94 = t4 * t3.1 - t93 * t3.0;
+        let t77 = t12.0 * t73 + t12.1 * t16.0 * t72;
+        let t78 = t8.1 * t76 - t8.0 * t77;
+        out0[(8, 0)] = t78;
+        let t79 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t80 = t22 * t21.1 - t79 * t21.0;
+        let t81 = t16.1 * t18.1 * t80 + t16.0 * t23;
+        let t82 = t14.1 * t81 - t14.0 * t18.0 * t80;
+        let t83 = t16.0 * t18.1 * t80 - t16.1 * t23;
+        let t84 = t12.1 * t82 - t12.0 * t83;
+        let t85 = t14.0 * t81 + t14.1 * t18.0 * t80;
+        let t86 = t10.1 * t84 + t10.0 * t85;
+        let t87 = t12.0 * t82 + t12.1 * t83;
+        let t88 = t8.1 * t86 - t8.0 * t87;
+        out0[(9, 0)] = t88;
+        let t89 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t90 = t89 * t0.1 + t0.0 * t6;
+        out0[(10, 0)] = -t90;
+        let t91 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t92 = t4 * t3.1 - t91 * t3.0;
+        let t93 = t0.1 * t92;
+        out0[(11, 0)] = t93;
+        out0[(0, 1)] = -t58;
+        let t94 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
+            * (t3.1 * t3.1 - t3.0 * t3.0)
+            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * t3.1 * t3.0);
+        let t95 = nalgebra::convert::<f64, T>(0.16_f64) * t5;
+        let t96 = t0.1 * t6;
+        let t97 = t89 * t0.0;
+        let t98 = t96 - t97;
+        let t99 = nalgebra::convert::<f64, T>(0.5_f64);
         (
-            t66,
-            t67,
-            t68,
-            t69,
-            t70,
-            t71,
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
             t77,
             t78,
             t79,
@@ -17253,14 +15524,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t92,
             t93,
             t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
         )
     };
     let (
-        t95,
-        t96,
-        t97,
-        t98,
-        t99,
         t100,
         t101,
         t102,
@@ -17290,49 +15561,37 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t126,
         t127,
     ) = {
-        let t95 = t0.1 * t94;
-        out0[(11, 0)] = t95;
-        out0[(0, 1)] = -t60;
-        let t96 = t3.1 * t3.1;
-        let t97 = t3.0 * t3.0;
-        let t98 = nalgebra::convert::<f64, T>(0.0022900030000000005_f64);
-        let t99 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64) * (t96 - t97)
-            + t98 * t3.1 * t3.0);
-        let t100 = nalgebra::convert::<f64, T>(0.16_f64);
-        let t101 = t100 * t5;
-        let t102 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t103 = t0.1 * t6;
-        let t104 = t91 * t0.0;
-        let t105 = t103 - t104;
-        let t106 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t107 = nalgebra::convert::<f64, T>(1.1154915757119999_f64);
-        let t108 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
-        let t109 = nalgebra::convert::<f64, T>(0.06776391287_f64);
-        let t110 = nalgebra::convert::<f64, T>(0.050376715_f64);
-        let t111 = nalgebra::convert::<f64, T>(0.00251141202_f64);
-        let t112 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
-        let t113 = t20.1 * t20.1;
-        let t114 = t20.0 * t20.0;
-        let t115 = t113 - t114;
-        let t116 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t117 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t115
-            + t116 * t20.1 * t20.0;
-        let t118 = t111 + t112 + t117;
-        let t119 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
-        let t120 = nalgebra::convert::<f64, T>(0.176_f64);
-        let t121 = t120 * t22;
-        let t122 = t119 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t121;
-        let t123 = t106 * (t118 + t122);
-        let t124 = t17.1 * t17.1;
-        let t125 = t17.0 * t17.0;
-        let t126 = t124 - t125;
-        let t127 = t118 - t122;
+        let t100 = nalgebra::convert::<f64, T>(0.056503601400000006_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.06776391287_f64);
+        let t102 = nalgebra::convert::<f64, T>(0.050376715_f64);
+        let t103 = nalgebra::convert::<f64, T>(0.00251141202_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.02926967259632_f64);
+        let t105 = t21.1 * t21.1 - t21.0 * t21.0;
+        let t106 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64) * t105
+            + nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * t21.1 * t21.0;
+        let t107 = t103 + t104 + t106;
+        let t108 = nalgebra::convert::<f64, T>(0.010177794559999998_f64);
+        let t109 = nalgebra::convert::<f64, T>(0.176_f64) * t23;
+        let t110 = t108 + nalgebra::convert::<f64, T>(0.018539601387999996_f64) + t109;
+        let t111 = t99 * (t107 + t110);
+        let t112 = t18.1 * t18.1 - t18.0 * t18.0;
+        let t113 = t107 - t110;
+        let t114 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t115 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
+        let t116 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t118 = t117 * t21.0 - t116 * t21.1;
+        let t119 = t115 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t118;
+        let t120 = t99 * t112 * t113 - t114 * t18.1 * t18.0 * t119;
+        let t121 = t102 + t111 + t120;
+        let t122 = nalgebra::convert::<f64, T>(0.04240908125_f64);
+        let t123 = nalgebra::convert::<f64, T>(0.01122881746_f64);
+        let t124 = t106;
+        let t125 = t123 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t104
+            - t124 + t109;
+        let t126 = t122 + t125;
+        let t127 = t99 * (t121 + t126);
         (
-            t95,
-            t96,
-            t97,
-            t98,
-            t99,
             t100,
             t101,
             t102,
@@ -17392,51 +15651,38 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t153,
         t154,
         t155,
-        t156,
-        t157,
-        t158,
-        t159,
-        t160,
-        t161,
-        t162,
     ) = {
-        let t128 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t129 = nalgebra::convert::<f64, T>(0.0015094359999999999_f64);
-        let t130 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t131 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t132 = t131 * t20.0 - t130 * t20.1;
-        let t133 = t129 + nalgebra::convert::<f64, T>(0.0127722646304_f64) - t132;
-        let t134 = t106 * t126 * t127 - t128 * t17.1 * t17.0 * t133;
-        let t135 = t110 + t123 + t134;
-        let t136 = nalgebra::convert::<f64, T>(0.04240908125_f64);
-        let t137 = nalgebra::convert::<f64, T>(0.01122881746_f64);
-        let t138 = t117;
-        let t139 = t137 + nalgebra::convert::<f64, T>(0.011344975487999997_f64) + t112
-            - t138 + t121;
-        let t140 = t136 + t139;
-        let t141 = t106 * (t135 + t140);
-        let t142 = t15.1 * t15.1;
-        let t143 = t15.0 * t15.0;
-        let t144 = t142 - t143;
-        let t145 = t135 - t140;
-        let t146 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t147 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t148 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t149 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t150 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t151 = t148 * t20.1 * t20.0 - t149 * t115 - t150 * t30 - t147;
-        let t152 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t153 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t154 = t130 * t20.0 + t153 * t20.1;
-        let t155 = t154 - t152;
-        let t156 = t17.1 * t151 - t17.0 * t155;
-        let t157 = t146 + t156;
-        let t158 = t106 * t144 * t145 + t128 * t15.1 * t15.0 * t157;
-        let t159 = nalgebra::convert::<f64, T>(0.768_f64);
-        let t160 = t159 * t38;
-        let t161 = t109 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t141 + t158
-            + t160;
-        let t162 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t128 = t16.1 * t16.1 - t16.0 * t16.0;
+        let t129 = t121 - t126;
+        let t130 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t131 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t132 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t133 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t134 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * t21.1 * t21.0
+            - t132 * t105 - t133 * t31 - t131;
+        let t135 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t136 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t137 = t116 * t21.0 + t136 * t21.1;
+        let t138 = t137 - t135;
+        let t139 = t18.1 * t134 - t18.0 * t138;
+        let t140 = t130 + t139;
+        let t141 = t99 * t128 * t129 + t114 * t16.1 * t16.0 * t140;
+        let t142 = nalgebra::convert::<f64, T>(0.768_f64) * t37;
+        let t143 = t101 + nalgebra::convert::<f64, T>(0.642318630912_f64) + t127 + t141
+            + t142;
+        let t144 = nalgebra::convert::<f64, T>(0.032445047_f64);
+        let t145 = nalgebra::convert::<f64, T>(0.01104138325_f64);
+        let t146 = t120;
+        let t147 = t145 + t111 - t146;
+        let t148 = nalgebra::convert::<f64, T>(0.165_f64) * t33;
+        let t149 = t144 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t147
+            - t148;
+        let t150 = t99 * (t143 + t149);
+        let t151 = t14.1 * t14.1 - t14.0 * t14.0;
+        let t152 = t143 - t149;
+        let t153 = nalgebra::convert::<f64, T>(0.0277415678_f64);
+        let t154 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t155 = t18.1 * t18.0 * t113 + t112 * t119 - t154;
         (
             t128,
             t129,
@@ -17466,16 +15712,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t153,
             t154,
             t155,
-            t156,
-            t157,
-            t158,
-            t159,
-            t160,
-            t161,
-            t162,
         )
     };
     let (
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
         t163,
         t164,
         t165,
@@ -17497,60 +15743,45 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t181,
         t182,
         t183,
-        t184,
-        t185,
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
     ) = {
-        let t163 = nalgebra::convert::<f64, T>(0.01104138325_f64);
-        let t164 = t134;
-        let t165 = t163 + t123 - t164;
-        let t166 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t167 = t166 * t33;
-        let t168 = t162 + nalgebra::convert::<f64, T>(0.029648038612500004_f64) + t165
-            - t167;
-        let t169 = t106 * (t161 + t168);
-        let t170 = t13.1 * t13.1;
-        let t171 = t13.0 * t13.0;
-        let t172 = t170 - t171;
-        let t173 = t161 - t168;
-        let t174 = nalgebra::convert::<f64, T>(0.0277415678_f64);
-        let t175 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t176 = t17.1 * t17.0 * t127 + t126 * t133 - t175;
-        let t177 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t178 = t17.0 * t151 + t17.1 * t155;
-        let t179 = t177 - t178;
-        let t180 = t15.1 * t176 - t15.0 * t179;
-        let t181 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t182 = t181 * t33;
-        let t183 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t184 = t174 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t180
-            - t182 + t183 * t38;
-        let t185 = t106 * t172 * t173 - t128 * t13.1 * t13.0 * t184;
-        let t186 = t108 + t169 + t185;
-        let t187 = nalgebra::convert::<f64, T>(0.05285916268_f64);
-        let t188 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
-        let t189 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
-        let t190 = t158;
-        let t191 = t189 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t141 - t190
-            + t160 - t167;
-        let t192 = nalgebra::convert::<f64, T>(0.165_f64);
-        let t193 = t192 * t40;
-        let t194 = t187 + t188 + t191 + t193;
-        let t195 = t106 * (t186 + t194);
-        let t196 = t11.1 * t11.1;
-        let t197 = t11.0 * t11.0;
+        let t156 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t157 = t18.0 * t134 + t18.1 * t138;
+        let t158 = t156 - t157;
+        let t159 = t16.1 * t155 - t16.0 * t158;
+        let t160 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t161 = t160 * t33;
+        let t162 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t163 = t153 + nalgebra::convert::<f64, T>(0.13799814336000002_f64) + t159
+            - t161 + t162 * t37;
+        let t164 = t99 * t151 * t152 - t114 * t14.1 * t14.0 * t163;
+        let t165 = t100 + t150 + t164;
+        let t166 = nalgebra::convert::<f64, T>(0.05285916268_f64);
+        let t167 = nalgebra::convert::<f64, T>(0.0540620573625_f64);
+        let t168 = nalgebra::convert::<f64, T>(0.07762300762999999_f64);
+        let t169 = t141;
+        let t170 = t168 + nalgebra::convert::<f64, T>(0.6719666695245_f64) + t127 - t169
+            + t142 - t148;
+        let t171 = nalgebra::convert::<f64, T>(0.165_f64) * t39;
+        let t172 = t166 + t167 + t170 + t171;
+        let t173 = t99 * (t165 + t172);
+        let t174 = t12.1 * t12.1 - t12.0 * t12.0;
+        let t175 = t165 - t172;
+        let t176 = nalgebra::convert::<f64, T>(0.008288661_f64);
+        let t177 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t178 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t179 = t177 - ((t16.1 * t16.0 * t129 - t128 * t140) + t178 * t43);
+        let t180 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t181 = (t16.0 * t155 + t16.1 * t158);
+        let t182 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t183 = t182 * t43 - t181 - t180;
         (
+            t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
             t163,
             t164,
             t165,
@@ -17572,6 +15803,73 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t181,
             t182,
             t183,
+        )
+    };
+    let (
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+    ) = {
+        let t184 = t14.1 * t179 - t14.0 * t183;
+        let t185 = t162 * t44 - t184 - t176;
+        let t186 = t99 * t174 * t175 - t114 * t12.1 * t12.0 * t185;
+        let t187 = nalgebra::convert::<f64, T>(0.632_f64) * t51;
+        let t188 = nalgebra::convert::<f64, T>(0.008436813080000001_f64)
+            + nalgebra::convert::<f64, T>(1.1154915757119999_f64) + t173 + t186 + t187;
+        let t189 = nalgebra::convert::<f64, T>(0.028110917399999998_f64);
+        let t190 = nalgebra::convert::<f64, T>(0.01822678872_f64);
+        let t191 = t164;
+        let t192 = t190 + t167 + t150 - t191 + t171;
+        let t193 = t189 + t192;
+        let t194 = t99 * (t188 + t193);
+        let t195 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t196 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t197 = t14.1 * t14.0 * t152 + t151 * t163 - t178 * t50 - t196;
+        let t198 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t199 = t14.0 * t179 + t14.1 * t183;
+        let t200 = t198 + t199;
+        let t201 = t12.1 * t197 + t12.0 * t200;
+        let t202 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t203 = (t99 * (t10.1 * t10.1 - t10.0 * t10.0) * (t188 - t193)
+            - t114 * t10.1 * t10.0 * (t202 * t46 - t201 - t195));
+        let t204 = t8.1 * t54;
+        let t205 = t8.0 * t57;
+        let t206 = t204 - t205;
+        out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t94 + t95
+            + nalgebra::convert::<f64, T>(0.04_f64) * t98 + t194 - t203
+            + nalgebra::convert::<f64, T>(0.3_f64) * t206
+            - nalgebra::convert::<f64, T>(0.124_f64)
+                * (nalgebra::convert::<f64, T>(0.03340002_f64) + t98
+                    - nalgebra::convert::<f64, T>(0.01625_f64)
+                    + nalgebra::convert::<f64, T>(2.5180503_f64) + t206);
+        let t207 = nalgebra::convert::<f64, T>(0.0091975114_f64);
+        let t208 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t209 = t207 + t194 - t203 + t208 * t206;
+        out0[(3, 1)] = t209;
+        (
             t184,
             t185,
             t186,
@@ -17586,21 +15884,21 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t195,
             t196,
             t197,
+            t198,
+            t199,
+            t200,
+            t201,
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
         )
     };
     let (
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
         t210,
         t211,
         t212,
@@ -17624,56 +15922,41 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t230,
         t231,
         t232,
+        t233,
+        t234,
     ) = {
-        let t198 = t196 - t197;
-        let t199 = t186 - t194;
-        let t200 = nalgebra::convert::<f64, T>(0.008288661_f64);
-        let t201 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t202 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t203 = t201 - ((t15.1 * t15.0 * t145 - t144 * t157) + t202 * t44);
-        let t204 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t205 = (t15.0 * t176 + t15.1 * t179);
-        let t206 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t207 = t206 * t44 - t205 - t204;
-        let t208 = t13.1 * t203 - t13.0 * t207;
-        let t209 = t183 * t45 - t208 - t200;
-        let t210 = t106 * t198 * t199 - t128 * t11.1 * t11.0 * t209;
-        let t211 = nalgebra::convert::<f64, T>(0.632_f64);
-        let t212 = t211 * t52;
-        let t213 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) + t107 + t195
-            + t210 + t212;
-        let t214 = nalgebra::convert::<f64, T>(0.01822678872_f64);
-        let t215 = t185;
-        let t216 = t214 + t188 + t169 - t215 + t193;
-        let t217 = nalgebra::convert::<f64, T>(0.028110917399999998_f64) + t216;
-        let t218 = t106 * (t213 + t217);
-        let t219 = t10.1 * t10.1;
-        let t220 = t10.0 * t10.0;
-        let t221 = t219 - t220;
-        let t222 = t213 - t217;
-        let t223 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t224 = t13.1 * t13.0 * t173 + t172 * t184 - t202 * t51 - t223;
-        let t225 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t226 = t13.0 * t203 + t13.1 * t207;
-        let t227 = t225 + t226;
-        let t228 = t11.1 * t224 + t11.0 * t227;
-        let t229 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t230 = t229 * t47 - t228 - nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t231 = (t106 * t221 * t222 - t128 * t10.1 * t10.0 * t230);
-        let t232 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t210 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t211 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t212 = t12.0 * t197;
+        let t213 = t12.1 * t200;
+        let t214 = (t10.0 * (t210 + t12.1 * t12.0 * t175 + t174 * t185)
+            + t10.1 * (t211 + t202 * t56 - ((t212 - t213))));
+        let t215 = t208 * t8.0 * t60 - t214;
+        out0[(4, 1)] = t215;
+        let t216 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t217 = (t10.0 * (t201 - t216 * t46) - t10.1 * t192);
+        let t218 = t8.1 * t46 - t8.0 * t10.1 * t62;
+        let t219 = t208 * t218 - t217;
+        out0[(5, 1)] = t219;
+        let t220 = t170 + t178 * t39;
+        let t221 = (t10.0 * (t12.1 * t184 + t12.0 * t220 + t216 * t12.0 * t64)
+            - t10.1 * t199);
+        let t222 = t8.0 * t65 - t8.1 * t12.0 * t64;
+        let t223 = t208 * t222 - t221;
+        out0[(6, 1)] = t223;
+        let t224 = t159 - t161;
+        let t225 = t147 - t178 * t33;
+        let t226 = t14.1 * t224 - t14.0 * t225;
+        let t227 = t160 * t67 - t181;
+        let t228 = t178 * t14.0 * t67 - t227;
+        let t229 = t162 * t33;
+        let t230 = t14.0 * t224;
+        let t231 = t14.1 * t225;
+        let t232 = (t10.0 * (t12.1 * t226 - t12.0 * t228 - t216 * t70)
+            - t10.1 * (t229 + t230 + t231));
+        let t233 = t8.1 * t70 - t8.0 * t69;
+        let t234 = t208 * t233 - t232;
         (
-            t198,
-            t199,
-            t200,
-            t201,
-            t202,
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
-            t209,
             t210,
             t211,
             t212,
@@ -17697,11 +15980,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t230,
             t231,
             t232,
+            t233,
+            t234,
         )
     };
     let (
-        t233,
-        t234,
         t235,
         t236,
         t237,
@@ -17728,50 +16011,37 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t258,
         t259,
         t260,
-        t261,
-        t262,
     ) = {
-        let t233 = t8.1 * t55;
-        let t234 = t8.0 * t59;
-        let t235 = t233 - t234;
-        let t236 = nalgebra::convert::<f64, T>(0.124_f64);
-        let t237 = nalgebra::convert::<f64, T>(0.03340002_f64) + t105
-            - nalgebra::convert::<f64, T>(0.01625_f64)
-            + nalgebra::convert::<f64, T>(2.5180503_f64) + t235;
-        out0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t99 + t101
-            + t102 * t105 + t218 - t231 + t232 * t235 - t236 * t237;
-        let t238 = nalgebra::convert::<f64, T>(0.0091975114_f64);
-        let t239 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t240 = t238 + t218 - t231 + t239 * t235;
-        out0[(3, 1)] = t240;
-        let t241 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t242 = t241 + t11.1 * t11.0 * t199 + t198 * t209;
-        let t243 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t244 = t11.0 * t224;
-        let t245 = t11.1 * t227;
-        let t246 = t243 + t229 * t57 - ((t244 - t245));
-        let t247 = (t10.0 * t242 + t10.1 * t246);
-        let t248 = t239 * t8.0 * t62 - t247;
-        out0[(4, 1)] = t248;
-        let t249 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t250 = t228 - t249 * t47;
-        let t251 = (t10.0 * t250 - t10.1 * t216);
-        let t252 = t8.1 * t47 - t8.0 * t10.1 * t64;
-        let t253 = t239 * t252 - t251;
-        out0[(5, 1)] = t253;
-        let t254 = t191 + t202 * t40;
-        let t255 = t11.1 * t208 + t11.0 * t254 + t249 * t11.0 * t66;
-        let t256 = (t10.0 * t255 - t10.1 * t226);
-        let t257 = t8.0 * t67 - t8.1 * t11.0 * t66;
-        let t258 = t239 * t257 - t256;
-        out0[(6, 1)] = t258;
-        let t259 = t180 - t182;
-        let t260 = t165 - t202 * t33;
-        let t261 = t13.1 * t259 - t13.0 * t260;
-        let t262 = t181 * t69 - t205;
+        out0[(7, 1)] = t234;
+        let t235 = t16.1 * t139 + t16.0 * t125 - t160 * t16.0 * t72;
+        let t236 = t157 - t178 * t16.0 * t72;
+        let t237 = t14.1 * t235 - t14.0 * t236;
+        let t238 = (t16.0 * t139 - t16.1 * t125);
+        let t239 = t178 * t26;
+        let t240 = t160 * t16.1 * t72;
+        let t241 = (t238 + t239 + t240) - t178 * t75;
+        let t242 = t162 * t16.0 * t72;
+        let t243 = t14.0 * t235;
+        let t244 = t14.1 * t236;
+        let t245 = (t10.0 * (t12.1 * t237 - t12.0 * t241 - t216 * t77)
+            - t10.1 * (t242 + t243 + t244));
+        let t246 = t8.0 * t76 + t8.1 * t77;
+        let t247 = t208 * t246 - t245;
+        out0[(8, 1)] = t247;
+        let t248 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t249 = t248 + t133 * t23;
+        let t250 = t18.1 * t118 + t18.0 * t249;
+        let t251 = t16.1 * t250 - t16.0 * t137 - t160 * t83;
+        let t252 = t18.0 * t118 - t18.1 * t249;
+        let t253 = t252 - t178 * t83;
+        let t254 = t14.1 * t251 - t14.0 * t253;
+        let t255 = (t16.0 * t250 + t16.1 * t137);
+        let t256 = t178 * t18.0 * t80;
+        let t257 = t160 * t81;
+        let t258 = (t255 + t256 + t257) - t178 * t85;
+        let t259 = t162 * t83;
+        let t260 = t14.0 * t251;
         (
-            t233,
-            t234,
             t235,
             t236,
             t237,
@@ -17798,11 +16068,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t258,
             t259,
             t260,
-            t261,
-            t262,
         )
     };
     let (
+        t261,
+        t262,
         t263,
         t264,
         t265,
@@ -17819,60 +16089,39 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t276,
         t277,
         t278,
-        t279,
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
     ) = {
-        let t263 = t202 * t13.0 * t69 - t262;
-        let t264 = t11.1 * t261 - t11.0 * t263 - t249 * t72;
-        let t265 = t183 * t33;
-        let t266 = t13.0 * t259;
-        let t267 = t13.1 * t260;
-        let t268 = t265 + t266 + t267;
-        let t269 = (t10.0 * t264 - t10.1 * t268);
-        let t270 = t8.1 * t72 - t8.0 * t71;
-        let t271 = t239 * t270 - t269;
-        out0[(7, 1)] = t271;
-        let t272 = t15.1 * t156 + t15.0 * t139 - t181 * t15.0 * t74;
-        let t273 = t178 - t202 * t15.0 * t74;
-        let t274 = t13.1 * t272 - t13.0 * t273;
-        let t275 = (t15.0 * t156 - t15.1 * t139);
-        let t276 = t202 * t25;
-        let t277 = t181 * t15.1 * t74;
-        let t278 = (t275 + t276 + t277) - t202 * t77;
-        let t279 = t11.1 * t274 - t11.0 * t278 - t249 * t79;
-        let t280 = t183 * t15.0 * t74;
-        let t281 = t13.0 * t272;
-        let t282 = t13.1 * t273;
-        let t283 = t280 + t281 + t282;
-        let t284 = (t10.0 * t279 - t10.1 * t283);
-        let t285 = t8.0 * t78 + t8.1 * t79;
-        let t286 = t239 * t285 - t284;
-        out0[(8, 1)] = t286;
-        let t287 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t288 = t287 + t150 * t22;
-        let t289 = t17.1 * t132 + t17.0 * t288;
-        let t290 = t15.1 * t289 - t15.0 * t154 - t181 * t85;
-        let t291 = t17.0 * t132 - t17.1 * t288;
-        let t292 = t291 - t202 * t85;
-        let t293 = t13.1 * t290 - t13.0 * t292;
-        let t294 = (t15.0 * t289 + t15.1 * t154);
-        let t295 = t202 * t17.0 * t82;
+        let t261 = t14.1 * t253;
+        let t262 = (t10.0 * (t12.1 * t254 - t12.0 * t258 - t216 * t87)
+            - t10.1 * (t259 + t260 + t261));
+        let t263 = t8.0 * t86 + t8.1 * t87;
+        let t264 = t208 * t263 - t262;
+        out0[(9, 1)] = t264;
+        let t265 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
+        let t266 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t267 = t265 + t94 + t95 - t266 * t98;
+        out0[(10, 1)] = t267;
+        let t268 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t269 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t270 = (t268 * t3.0 - t269 * t3.1);
+        let t271 = t270 + t266 * t0.0 * t92;
+        out0[(11, 1)] = -t271;
+        out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+        let t272 = t53;
+        out0[(4, 2)] = -t272;
+        let t273 = t10.0 * t62;
+        out0[(5, 2)] = t273;
+        let t274 = (t10.0 * t12.1 * t64 + t10.1 * t39);
+        out0[(6, 2)] = t274;
+        let t275 = (t10.1 * t14.0 * t67 - t10.0 * t68);
+        out0[(7, 2)] = -t275;
+        let t276 = (t10.0 * t74 - t10.1 * t75);
+        out0[(8, 2)] = -t276;
+        let t277 = (t10.0 * t84 - t10.1 * t85);
+        out0[(9, 2)] = -t277;
+        let t278 = t5;
         (
+            t261,
+            t262,
             t263,
             t264,
             t265,
@@ -17889,26 +16138,111 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t276,
             t277,
             t278,
-            t279,
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
         )
     };
+    let (t279, t280, t281, t282, t283) = {
+        out0[(11, 2)] = -t278;
+        out0[(0, 3)] = -t59;
+        out0[(1, 3)] = t209;
+        out0[(3, 3)] = t207 + t194 - t203;
+        out0[(4, 3)] = -t214;
+        out0[(5, 3)] = -t217;
+        out0[(6, 3)] = -t221;
+        out0[(7, 3)] = -t232;
+        out0[(8, 3)] = -t245;
+        out0[(9, 3)] = -t262;
+        out0[(0, 4)] = t61;
+        out0[(1, 4)] = t215;
+        out0[(2, 4)] = -t272;
+        out0[(3, 4)] = -t214;
+        out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t173 - t186
+            + t187;
+        let t279 = t212 - t213 - t202 * t62;
+        out0[(5, 4)] = t279;
+        let t280 = t12.0 * t184 - t12.1 * t220 - t202 * t12.1 * t64;
+        out0[(6, 4)] = t280;
+        let t281 = t12.0 * t226 + t12.1 * t228 - t202 * t68;
+        out0[(7, 4)] = t281;
+        let t282 = t12.0 * t237 + t12.1 * t241 + t202 * t74;
+        out0[(8, 4)] = t282;
+        let t283 = t12.0 * t254 + t12.1 * t258 + t202 * t84;
+        out0[(9, 4)] = t283;
+        out0[(0, 5)] = -t63;
+        out0[(1, 5)] = t219;
+        out0[(2, 5)] = t273;
+        (t279, t280, t281, t282, t283)
+    };
+    let (t284, t285, t286, t287, t288) = {
+        out0[(3, 5)] = -t217;
+        out0[(4, 5)] = t279;
+        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t150 - t191
+            + t171;
+        out0[(6, 5)] = t199;
+        let t284 = t229 + t230 + t231;
+        out0[(7, 5)] = t284;
+        let t285 = t242 + t243 + t244;
+        out0[(8, 5)] = t285;
+        let t286 = t259 + t260 + t261;
+        out0[(9, 5)] = t286;
+        out0[(0, 6)] = t66;
+        out0[(1, 6)] = t223;
+        out0[(2, 6)] = t274;
+        out0[(3, 6)] = -t221;
+        out0[(4, 6)] = t280;
+        out0[(5, 6)] = t199;
+        out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t127 - t169
+            + t142 - t148;
+        out0[(7, 6)] = t227;
+        let t287 = t238 + t239 + t240;
+        out0[(8, 6)] = -t287;
+        let t288 = t255 + t256 + t257;
+        out0[(9, 6)] = -t288;
+        out0[(0, 7)] = -t71;
+        out0[(1, 7)] = t234;
+        out0[(2, 7)] = -t275;
+        out0[(3, 7)] = -t232;
+        out0[(4, 7)] = t281;
+        out0[(5, 7)] = t284;
+        (t284, t285, t286, t287, t288)
+    };
+    let (t289,) = {
+        out0[(6, 7)] = t227;
+        out0[(7, 7)] = t145 + t111 - t146;
+        out0[(8, 7)] = t157;
+        out0[(9, 7)] = t252;
+        out0[(0, 8)] = t78;
+        out0[(1, 8)] = t247;
+        out0[(2, 8)] = -t276;
+        out0[(3, 8)] = -t245;
+        out0[(4, 8)] = t282;
+        out0[(5, 8)] = t285;
+        out0[(6, 8)] = -t287;
+        out0[(7, 8)] = t157;
+        out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t124 + t109;
+        out0[(9, 8)] = -t137;
+        out0[(0, 9)] = t88;
+        out0[(1, 9)] = t264;
+        out0[(2, 9)] = -t277;
+        out0[(3, 9)] = -t262;
+        out0[(4, 9)] = t283;
+        out0[(5, 9)] = t286;
+        out0[(6, 9)] = -t288;
+        out0[(7, 9)] = t252;
+        out0[(8, 9)] = -t137;
+        let t289 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        out0[(9, 9)] = t289;
+        out0[(0, 10)] = -t90;
+        out0[(1, 10)] = t267;
+        out0[(10, 10)] = t265 + t94 + t95;
+        (t289,)
+    };
     let (
+        t290,
+        t291,
+        t292,
+        t293,
+        t294,
+        t295,
         t296,
         t297,
         t298,
@@ -17925,51 +16259,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t309,
         t310,
         t311,
-        t312,
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
     ) = {
-        let t296 = t181 * t83;
-        let t297 = (t294 + t295 + t296) - t202 * t87;
-        let t298 = t11.1 * t293 - t11.0 * t297 - t249 * t89;
-        let t299 = t183 * t85;
-        let t300 = t13.0 * t290;
-        let t301 = t13.1 * t292;
-        let t302 = t299 + t300 + t301;
-        let t303 = (t10.0 * t298 - t10.1 * t302);
-        let t304 = t8.0 * t88 + t8.1 * t89;
-        let t305 = t239 * t304 - t303;
-        out0[(9, 1)] = t305;
-        let t306 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
-        let t307 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t308 = t306 + t99 + t101 - t307 * t105;
-        out0[(10, 1)] = t308;
-        let t309 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
-        let t310 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t311 = (t309 * t3.0 - t310 * t3.1);
-        let t312 = t311 + t307 * t0.0 * t94;
-        out0[(11, 1)] = -t312;
-        out0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
-        let t313 = t54;
-        out0[(4, 2)] = -t313;
-        let t314 = t10.0 * t64;
-        out0[(5, 2)] = t314;
-        let t315 = (t10.0 * t11.1 * t66 + t10.1 * t40);
-        out0[(6, 2)] = t315;
-        let t316 = (t10.1 * t13.0 * t69 - t10.0 * t70);
-        out0[(7, 2)] = -t316;
-        let t317 = (t10.0 * t76 - t10.1 * t77);
-        out0[(8, 2)] = -t317;
-        let t318 = (t10.0 * t86 - t10.1 * t87);
-        out0[(9, 2)] = -t318;
-        let t319 = t5;
-        out0[(11, 2)] = -t319;
+        out0[(11, 10)] = -t270;
+        out0[(0, 11)] = t93;
+        out0[(1, 11)] = -t271;
+        out0[(2, 11)] = -t278;
+        out0[(10, 11)] = -t270;
+        let t290 = nalgebra::convert::<f64, T>(0.0041600489_f64);
+        out0[(11, 11)] = t290;
+        let t291 = nalgebra::convert::<f64, T>(0.62_f64);
+        let t292 = t266 * nu[1] * t0.1;
+        let t293 = nu[0] * t0.0;
+        let t294 = t292 + t293;
+        let t295 = nu[0] * nu[1] * t0.0 + nu[10] * t294;
+        let t296 = nu[1] + nu[10];
+        let t297 = t1 * t296 - t291 * t294;
+        let t298 = nalgebra::convert::<f64, T>(1.050001_f64);
+        let t299 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t300 = nu[0] * t0.1 - t266 * nu[1] * t0.0;
+        let t301 = nu[2] * t3.1 + t3.0 * t300;
+        let t302 = t299 * t3.0 + t3.1 * t295 + nu[11] * t301;
+        let t303 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t304 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t305 = t304 * t296 - t292 - t293;
+        let t306 = (t91 * t3.1 * t296 + t303 * t3.0 * t296) + t298 * t305;
+        let t307 = (t89 * t3.0 * t296 + t91 * nu[11]) - t298 * t301;
+        let t308 = t7 * nu[11] * t3.0 * t296 - t298 * t302 - t3.1 * t296 * t306
+            - nu[11] * t307;
+        let t309 = t3.1 * t300 - nu[2] * t3.0;
+        let t310 = t3.0 * t295 - t299 * t3.1 - nu[11] * t309;
+        let t311 = t298 * t309 - ((t7 * t3.1 * t296 - t303 * nu[11]));
         (
+            t290,
+            t291,
+            t292,
+            t293,
+            t294,
+            t295,
             t296,
             t297,
             t298,
@@ -17986,96 +16312,28 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t309,
             t310,
             t311,
-            t312,
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
         )
     };
-    let (t320, t321, t322, t323, t324, t325, t326, t327) = {
-        out0[(0, 3)] = -t61;
-        out0[(1, 3)] = t240;
-        out0[(3, 3)] = t238 + t218 - t231;
-        out0[(4, 3)] = -t247;
-        out0[(5, 3)] = -t251;
-        out0[(6, 3)] = -t256;
-        out0[(7, 3)] = -t269;
-        out0[(8, 3)] = -t284;
-        out0[(9, 3)] = -t303;
-        out0[(0, 4)] = t63;
-        out0[(1, 4)] = t248;
-        out0[(2, 4)] = -t313;
-        out0[(3, 4)] = -t247;
-        let t320 = t210;
-        out0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t195 - t320
-            + t212;
-        let t321 = t244 - t245 - t229 * t64;
-        out0[(5, 4)] = t321;
-        let t322 = t11.0 * t208 - t11.1 * t254 - t229 * t11.1 * t66;
-        out0[(6, 4)] = t322;
-        let t323 = t11.0 * t261 + t11.1 * t263 - t229 * t70;
-        out0[(7, 4)] = t323;
-        let t324 = t11.0 * t274 + t11.1 * t278 + t229 * t76;
-        out0[(8, 4)] = t324;
-        let t325 = t11.0 * t293 + t11.1 * t297 + t229 * t86;
-        out0[(9, 4)] = t325;
-        out0[(0, 5)] = -t65;
-        out0[(1, 5)] = t253;
-        out0[(2, 5)] = t314;
-        out0[(3, 5)] = -t251;
-        out0[(4, 5)] = t321;
-        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t169 - t215
-            + t193;
-        out0[(6, 5)] = t226;
-        let t326 = t265 + t266 + t267;
-        out0[(7, 5)] = t326;
-        let t327 = t280 + t281 + t282;
-        (t320, t321, t322, t323, t324, t325, t326, t327)
-    };
-    let (t328, t329, t330) = {
-        out0[(8, 5)] = t327;
-        let t328 = t299 + t300 + t301;
-        out0[(9, 5)] = t328;
-        out0[(0, 6)] = t68;
-        out0[(1, 6)] = t258;
-        out0[(2, 6)] = t315;
-        out0[(3, 6)] = -t256;
-        out0[(4, 6)] = t322;
-        out0[(5, 6)] = t226;
-        out0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t141 - t190
-            + t160 - t167;
-        out0[(7, 6)] = t262;
-        let t329 = t275 + t276 + t277;
-        out0[(8, 6)] = -t329;
-        let t330 = t294 + t295 + t296;
-        out0[(9, 6)] = -t330;
-        out0[(0, 7)] = -t73;
-        out0[(1, 7)] = t271;
-        out0[(2, 7)] = -t316;
-        out0[(3, 7)] = -t269;
-        out0[(4, 7)] = t323;
-        out0[(5, 7)] = t326;
-        out0[(6, 7)] = t262;
-        out0[(7, 7)] = t163 + t123 - t164;
-        out0[(8, 7)] = t178;
-        out0[(9, 7)] = t291;
-        out0[(0, 8)] = t80;
-        out0[(1, 8)] = t286;
-        out0[(2, 8)] = -t317;
-        out0[(3, 8)] = -t284;
-        out0[(4, 8)] = t324;
-        out0[(5, 8)] = t327;
-        out0[(6, 8)] = -t329;
-        out0[(7, 8)] = t178;
-        out0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t138 + t121;
-        out0[(9, 8)] = -t154;
-        (t328, t329, t330)
-    };
     let (
+        t312,
+        t313,
+        t314,
+        t315,
+        t316,
+        t317,
+        t318,
+        t319,
+        t320,
+        t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
         t331,
         t332,
         t333,
@@ -18085,52 +16343,57 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t337,
         t338,
         t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
     ) = {
-        out0[(0, 9)] = t90;
-        out0[(1, 9)] = t305;
-        out0[(2, 9)] = -t318;
-        out0[(3, 9)] = -t303;
-        out0[(4, 9)] = t325;
-        out0[(5, 9)] = t328;
-        out0[(6, 9)] = -t330;
-        out0[(7, 9)] = t291;
-        out0[(8, 9)] = -t154;
-        let t331 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        out0[(9, 9)] = t331;
-        out0[(0, 10)] = -t92;
-        out0[(1, 10)] = t308;
-        out0[(10, 10)] = t306 + t99 + t101;
-        out0[(11, 10)] = -t311;
-        out0[(0, 11)] = t95;
-        out0[(1, 11)] = -t312;
-        out0[(2, 11)] = -t319;
-        out0[(10, 11)] = -t311;
-        let t332 = nalgebra::convert::<f64, T>(0.0041600489_f64);
-        out0[(11, 11)] = t332;
-        let t333 = nu[1]
-            * (t237 - nalgebra::convert::<f64, T>(1.772394186_f64)
-                - nalgebra::convert::<f64, T>(1.4860000199999999_f64));
-        let t334 = t93 * nu[11] * t3.0;
-        let t335 = t4 * nu[11] * t3.1;
-        let t336 = t335 - t334;
-        let t337 = nu[4] * t10.0 * t48;
-        let t338 = nu[5] * t11.0 * t41;
-        let t339 = nu[6] * t13.0 * t34;
-        let t340 = nu[7] * t15.0 * t26;
-        let t341 = nu[8] * t17.0 * t23;
-        let t342 = t81 * nu[9] * t20.0;
-        let t343 = t21 * nu[9] * t20.1;
-        let t344 = t343 - t342;
-        let t345 = t17.1 * t344;
-        let t346 = t24 * nu[8] * t17.1;
+        let t312 = t7 * nu[11] * t3.1 * t296 + t298 * t310 + nu[11] * t311
+            + t3.0 * t296 * t306;
+        let t313 = t3.1 * t308 - t291 * t295 - t296 * t297 - t3.0 * t312;
+        let t314 = (t2 * nu[11] * t3.0 * t296 - t303 * nu[11] * t3.1 * t296);
+        let t315 = t3.0 * t296 * t307;
+        let t316 = t3.1 * t296 * t311;
+        let t317 = nu[0] * nu[1] * t0.1 + nu[10] * t300;
+        let t318 = t291 * t296 * t300 - t314 - t315 + t316
+            - nalgebra::convert::<f64, T>(1.670001_f64) * t317;
+        let t319 = nalgebra::convert::<f64, T>(4.97_f64);
+        let t320 = t208 * nu[1] * t8.1;
+        let t321 = nu[0] * t8.0;
+        let t322 = t320 - t321;
+        let t323 = nu[3] * t322 - nu[0] * nu[1] * t8.0;
+        let t324 = nu[1] + nu[3];
+        let t325 = t9 * t324 + t319 * t322;
+        let t326 = nalgebra::convert::<f64, T>(0.646_f64);
+        let t327 = t208 * nu[1] * t8.0 + nu[0] * t8.1;
+        let t328 = nu[2] * t10.1 + t10.0 * t327;
+        let t329 = t10.1 * t323 - t299 * t10.0 - nu[4] * t328;
+        let t330 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t331 = t326 * t322 - ((t330 * t10.1 * t324 - t48 * t10.0 * t324));
+        let t332 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
+        let t333 = (t330 * nu[4] - t332 * t10.0 * t324) + t326 * t328;
+        let t334 = nalgebra::convert::<f64, T>(0.1268604_f64);
+        let t335 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
+        let t336 = nu[4] * t12.0 - t10.0 * t12.1 * t324;
+        let t337 = nu[4] * t10.1 * t12.0 * t324 - nu[5] * t336;
+        let t338 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t339 = nu[0] * nu[1] * t8.1;
         (
+            t312,
+            t313,
+            t314,
+            t315,
+            t316,
+            t317,
+            t318,
+            t319,
+            t320,
+            t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
             t331,
             t332,
             t333,
@@ -18140,16 +16403,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t337,
             t338,
             t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
         )
     };
     let (
+        t340,
+        t341,
+        t342,
+        t343,
+        t344,
+        t345,
+        t346,
         t347,
         t348,
         t349,
@@ -18171,60 +16434,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t365,
         t366,
         t367,
-        t368,
-        t369,
-        t370,
-        t371,
-        t372,
-        t373,
-        t374,
-        t375,
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
-        t381,
     ) = {
-        let t347 = t345 - t341 + t346;
-        let t348 = t15.1 * t347;
-        let t349 = nu[7] * t15.1 * t32;
-        let t350 = t19 * nu[9] * t20.1;
-        let t351 = t21 * nu[9] * t20.0;
-        let t352 = t350 + t351;
-        let t353 = t15.0 * t352;
-        let t354 = t348 - t340 - t349 + t353;
-        let t355 = t13.1 * t354;
-        let t356 = nu[6] * t13.1 * t39;
-        let t357 = nu[8] * t17.1 * t23 + t17.0 * t344 + t24 * nu[8] * t17.0;
-        let t358 = t13.0 * t357;
-        let t359 = t355 - t339 - t356 - t358;
-        let t360 = t11.1 * t359;
-        let t361 = nu[5] * t11.1 * t46;
-        let t362 = nu[7] * t15.1 * t26 + t15.0 * t347 - nu[7] * t15.0 * t32
-            - t15.1 * t352;
-        let t363 = t11.0 * t362;
-        let t364 = t360 - t338 - t361 - t363;
-        let t365 = t10.1 * t364;
-        let t366 = nu[4] * t10.1 * t53;
-        let t367 = nu[6] * t13.1 * t34;
-        let t368 = t13.0 * t354;
-        let t369 = nu[6] * t13.0 * t39;
-        let t370 = t13.1 * t357;
-        let t371 = t367 + t368 - t369 + t370;
-        let t372 = t10.0 * t371;
-        let t373 = t365 - t337 + t366 + t372;
-        let t374 = nu[5] * t11.1 * t41 + t11.0 * t359 - nu[5] * t11.0 * t46
-            + t11.1 * t362;
-        let t375 = (nu[10] * t0.1 * t6 + t0.0 * t336 - t91 * nu[10] * t0.0
-            + nu[3] * t8.1 * t55 + t8.0 * t373 - nu[3] * t8.0 * t59 + t8.1 * t374);
-        let t376 = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1];
-        let t377 = nalgebra::convert::<f64, T>(0.62_f64);
-        let t378 = nu[0] * t0.1 - t307 * nu[1] * t0.0;
-        let t379 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t380 = nu[1] + nu[10];
-        let t381 = t7 * t3.1 * t380;
+        let t340 = nu[3] * t327;
+        let t341 = t202 * nu[4] * t10.1 * t324 - t339 - t340;
+        let t342 = t320 + t202 * t10.0 * t324 - t321;
+        let t343 = t12.1 * t342;
+        let t344 = nu[2] * t10.0;
+        let t345 = t10.1 * t327;
+        let t346 = t202 * nu[4] - t344 + t345;
+        let t347 = t12.0 * t346;
+        let t348 = t343 - t347;
+        let t349 = t12.1 * t329 + t12.0 * t341 + nu[5] * t348;
+        let t350 = nu[4] * t12.1 + t10.0 * t12.0 * t324;
+        let t351 = nalgebra::convert::<f64, T>(3.228_f64);
+        let t352 = t351 * t328 - ((t13 * t350 - t334 * t336));
+        let t353 = nu[5] + t10.1 * t324;
+        let t354 = (t49 * t336 + nalgebra::convert::<f64, T>(0.08877_f64) * t353)
+            + t338 * t348;
+        let t355 = nalgebra::convert::<f64, T>(0.3748415_f64);
+        let t356 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t357 = nu[5] * t350 - nu[4] * t10.1 * t12.1 * t324;
+        let t358 = t14.1 * t336 + t14.0 * t353;
+        let t359 = nu[4] * t10.0 * t14.1 * t324 + t14.0 * t357 + nu[6] * t358;
+        let t360 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t361 = t14.1 * t349;
+        let t362 = t345 - t344;
+        let t363 = t299 * t10.1 + t10.0 * t323 + nu[4] * t362;
+        let t364 = t363 - t178 * t337;
+        let t365 = t14.0 * t364;
+        let t366 = t328 - t178 * t350;
+        let t367 = t14.1 * t366;
         (
+            t340,
+            t341,
+            t342,
+            t343,
+            t344,
+            t345,
+            t346,
             t347,
             t348,
             t349,
@@ -18246,23 +16493,23 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t365,
             t366,
             t367,
-            t368,
-            t369,
-            t370,
-            t371,
-            t372,
-            t373,
-            t374,
-            t375,
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
-            t381,
         )
     };
     let (
+        t368,
+        t369,
+        t370,
+        t371,
+        t372,
+        t373,
+        t374,
+        t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
+        t381,
         t382,
         t383,
         t384,
@@ -18277,6 +16524,68 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t393,
         t394,
         t395,
+    ) = {
+        let t368 = t12.1 * t346 + t12.0 * t342;
+        let t369 = t14.0 * t368;
+        let t370 = t367 - t369;
+        let t371 = nu[6] * t370;
+        let t372 = t361 + t365 + t371;
+        let t373 = t14.1 * t353;
+        let t374 = t14.0 * t336;
+        let t375 = t373 - t374;
+        let t376 = nalgebra::convert::<f64, T>(3.587_f64);
+        let t377 = t162 * t353 + t343 - t347;
+        let t378 = (t15 * t375 + t355 * t358) - t376 * t377;
+        let t379 = nu[6] - t350;
+        let t380 = t360 * t370
+            - ((t42 * t358 + nalgebra::convert::<f64, T>(0.1908284_f64) * t379));
+        let t381 = nalgebra::convert::<f64, T>(0.125195_f64);
+        let t382 = t14.1 * t357 - nu[4] * t10.0 * t14.0 * t324 + nu[6] * t375;
+        let t383 = t16.1 * t358 - t16.0 * t379;
+        let t384 = t16.1 * t337 - t16.0 * t382 - nu[7] * t383;
+        let t385 = nalgebra::convert::<f64, T>(1.225_f64);
+        let t386 = t182 * t337 + t361 + t365 + t371;
+        let t387 = t12.1 * t341;
+        let t388 = t12.0 * t329;
+        let t389 = nu[5] * t368;
+        let t390 = t387 - t178 * nu[4] * t10.0 * t324 - t388 - t389;
+        let t391 = t182 * t382 - t162 * t359 - t390;
+        let t392 = t182 * t358 + t162 * t375 - t377;
+        let t393 = t14.1 * t368;
+        let t394 = t14.0 * t366;
+        let t395 = t393 - t160 * t379 + t394;
+        (
+            t368,
+            t369,
+            t370,
+            t371,
+            t372,
+            t373,
+            t374,
+            t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
+            t381,
+            t382,
+            t383,
+            t384,
+            t385,
+            t386,
+            t387,
+            t388,
+            t389,
+            t390,
+            t391,
+            t392,
+            t393,
+            t394,
+            t395,
+        )
+    };
+    let (
         t396,
         t397,
         t398,
@@ -18298,58 +16607,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t414,
         t415,
         t416,
+        t417,
+        t418,
+        t419,
+        t420,
+        t421,
+        t422,
+        t423,
     ) = {
-        let t382 = (t381 - t379 * nu[11]);
-        let t383 = nalgebra::convert::<f64, T>(1.050001_f64);
-        let t384 = t3.1 * t378 - nu[2] * t3.0;
-        let t385 = t3.1 * (t383 * t384 - t382);
-        let t386 = t93 * nu[11];
-        let t387 = t383 * (nu[2] * t3.1 + t3.0 * t378);
-        let t388 = (t91 * t3.0 * t380 + t386) - t387;
-        let t389 = t3.0 * t388;
-        let t390 = t0.0 * (t377 * t378 + t385 - t389);
-        let t391 = t307 * nu[1] * t0.1;
-        let t392 = nu[0] * t0.0;
-        let t393 = t391 + t392;
-        let t394 = nalgebra::convert::<f64, T>(0.08_f64) * t380 - t391 - t392;
-        let t395 = t1 * t380 + (t93 * t3.1 * t380 + t379 * t3.0 * t380) - t377 * t393
-            + t383 * t394;
-        let t396 = t0.1 * t395;
-        let t397 = nu[1] + nu[3];
-        let t398 = nalgebra::convert::<f64, T>(0.010436999999999998_f64) * t397;
-        let t399 = t239 * nu[1] * t8.0 + nu[0] * t8.1;
-        let t400 = (t56 * t10.1 * t397 - t49 * nu[4]);
-        let t401 = nalgebra::convert::<f64, T>(0.646_f64);
-        let t402 = nu[2] * t10.0;
-        let t403 = t10.1 * t399;
-        let t404 = t403 - t402;
-        let t405 = nu[5] + t10.1 * t397;
-        let t406 = nalgebra::convert::<f64, T>(0.21498480000000003_f64);
-        let t407 = nu[4] * t11.1 + t10.0 * t11.0 * t397;
-        let t408 = (t42 * t405 + t406 * t407);
-        let t409 = nalgebra::convert::<f64, T>(3.228_f64);
-        let t410 = t229 * nu[4] - t402 + t403;
-        let t411 = t239 * nu[1] * t8.1;
-        let t412 = nu[0] * t8.0;
-        let t413 = t411 + t229 * t10.0 * t397 - t412;
-        let t414 = t11.1 * t410 + t11.0 * t413;
-        let t415 = nu[6] - t407;
-        let t416 = nalgebra::convert::<f64, T>(0.0982838_f64);
+        let t396 = t16.1 * t392 + t16.0 * t395;
+        let t397 = t16.1 * t386 - t16.0 * t391 - nu[7] * t396;
+        let t398 = t16.1 * t379 + t16.0 * t358;
+        let t399 = nalgebra::convert::<f64, T>(0.05096_f64);
+        let t400 = t367 - t178 * t379 - t369;
+        let t401 = t385 * t400 - ((t17 * t398 - t399 * t383));
+        let t402 = nu[7] + t373 - t374;
+        let t403 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t404 = (t403 * t402 - t36 * t383) + t385 * t396;
+        let t405 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
+        let t406 = nalgebra::convert::<f64, T>(0.0173264_f64);
+        let t407 = t16.1 * t382 + t16.0 * t337 - nu[7] * t398;
+        let t408 = t18.1 * t383 + t18.0 * t402;
+        let t409 = t18.1 * t359 + t18.0 * t407 + nu[8] * t408;
+        let t410 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t411 = t14.1 * t364;
+        let t412 = t14.0 * t349;
+        let t413 = t393 + t394;
+        let t414 = nu[6] * t413;
+        let t415 = t162 * t337 + t411 - t412 - t414;
+        let t416 = t18.1 * t400;
+        let t417 = t16.1 * t395 - t16.0 * t392;
+        let t418 = t18.0 * t417;
+        let t419 = t416 - t418;
+        let t420 = t18.1 * t397 + t18.0 * t415 + nu[8] * t419;
+        let t421 = t18.1 * t402 - t18.0 * t383;
+        let t422 = nalgebra::convert::<f64, T>(1.666_f64);
+        let t423 = t422 * t396 - ((t19 * t421 + t405 * t408));
         (
-            t382,
-            t383,
-            t384,
-            t385,
-            t386,
-            t387,
-            t388,
-            t389,
-            t390,
-            t391,
-            t392,
-            t393,
-            t394,
-            t395,
             t396,
             t397,
             t398,
@@ -18371,16 +16665,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t414,
             t415,
             t416,
+            t417,
+            t418,
+            t419,
+            t420,
+            t421,
+            t422,
+            t423,
         )
     };
     let (
-        t417,
-        t418,
-        t419,
-        t420,
-        t421,
-        t422,
-        t423,
         t424,
         t425,
         t426,
@@ -18410,50 +16704,39 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t450,
         t451,
     ) = {
-        let t417 = t13.1 * t405;
-        let t418 = nu[4] * t11.0 - t10.0 * t11.1 * t397;
-        let t419 = t13.0 * t418;
-        let t420 = t417 - t419;
-        let t421 = (t35 * t415 - t416 * t420);
-        let t422 = nalgebra::convert::<f64, T>(3.587_f64);
-        let t423 = t13.1 * t414;
-        let t424 = nu[2] * t10.1 + t10.0 * t399;
-        let t425 = t424 - t202 * t407;
-        let t426 = t13.0 * t425;
-        let t427 = t423 + t426;
-        let t428 = nu[7] + t417 - t419;
-        let t429 = nalgebra::convert::<f64, T>(0.125195_f64);
-        let t430 = t13.1 * t418 + t13.0 * t405;
-        let t431 = t15.1 * t415 + t15.0 * t430;
-        let t432 = (t27 * t428 - t429 * t431);
-        let t433 = nalgebra::convert::<f64, T>(1.225_f64);
-        let t434 = t423 - t181 * t415 + t426;
-        let t435 = t11.1 * t413;
-        let t436 = t11.0 * t410;
-        let t437 = t183 * t405 + t435 - t436;
-        let t438 = t206 * t430 + t183 * t420 - t437;
-        let t439 = t15.1 * t434 - t15.0 * t438;
-        let t440 = nu[8] + t431;
-        let t441 = nalgebra::convert::<f64, T>(0.0173264_f64);
-        let t442 = t15.1 * t430 - t15.0 * t415;
-        let t443 = t17.1 * t428 - t17.0 * t442;
-        let t444 = (t441 * t443
-            - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t440);
-        let t445 = nalgebra::convert::<f64, T>(1.666_f64);
-        let t446 = t13.1 * t425;
-        let t447 = t13.0 * t414;
-        let t448 = t446 - t202 * t415 - t447;
-        let t449 = t17.1 * t439 + t17.0 * t448;
-        let t450 = nu[9] - t443;
-        let t451 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t424 = nu[8] + t398;
+        let t425 = (t29 * t408 + nalgebra::convert::<f64, T>(0.09996_f64) * t424)
+            + t410 * t419;
+        let t426 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t427 = t18.1 * t407 - t18.0 * t359 + nu[8] * t421;
+        let t428 = t21.1 * t408 + t21.0 * t424;
+        let t429 = t21.1 * t384 + t21.0 * t427 + nu[9] * t428;
+        let t430 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t431 = t16.1 * t391 + t16.0 * t386 + nu[7] * t417;
+        let t432 = t133 * t409 + t431;
+        let t433 = t396 - t133 * t421;
+        let t434 = t18.1 * t417 + t18.0 * t400;
+        let t435 = t21.1 * t433 - t21.0 * t434;
+        let t436 = t21.1 * t420 + t21.0 * t432 + nu[9] * t435;
+        let t437 = t21.1 * t424 - t21.0 * t408;
+        let t438 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
+        let t439 = t208 * t424 + t416 - t418;
+        let t440 = (t20 * t437 + t22 * t428) + t438 * t439;
+        let t441 = nu[9] - t421;
+        let t442 = nalgebra::convert::<f64, T>(0.1451393708_f64);
+        let t443 = t430 * t435 - ((t442 * t428 - t79 * t441));
+        let t444 = t430 * t436 - ((t426 * t429 - t22 * t409)) - t437 * t440
+            - t441 * t443;
+        let t445 = t21.1 * t427 - t21.0 * t384 + nu[9] * t437;
+        let t446 = t21.1 * t434 + t21.0 * t433;
+        let t447 = t21.1 * t432 - t21.0 * t420 - nu[9] * t446;
+        let t448 = (t30 * t441 + t426 * t437) + t430 * t446;
+        let t449 = t430 * t447 - ((t442 * t445 - t20 * t409)) + t441 * t448
+            + t428 * t440;
+        let t450 = t410 * t420 - ((t405 * t384 - t406 * t409)) + t421 * t423
+            - t424 * t425 + t21.1 * t444 - t21.0 * t449;
+        let t451 = t18.1 * t415;
         (
-            t417,
-            t418,
-            t419,
-            t420,
-            t421,
-            t422,
-            t423,
             t424,
             t425,
             t426,
@@ -18513,52 +16796,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t477,
         t478,
         t479,
-        t480,
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
     ) = {
-        let t452 = t17.1 * t442 + t17.0 * t428;
-        let t453 = t20.1 * t440 - t20.0 * t452;
-        let t454 = t451 * t453;
-        let t455 = (t29 * t450 + t454);
-        let t456 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t457 = t15.1 * t438 + t15.0 * t434;
-        let t458 = t457 - t150 * t443;
-        let t459 = t20.1 * t449 + t20.0 * t458;
-        let t460 = t455 + t456 * t459;
-        let t461 = t20.1 * t460;
-        let t462 = nalgebra::convert::<f64, T>(0.1451393708_f64);
-        let t463 = t20.1 * t452 + t20.0 * t440;
-        let t464 = t81 * t450;
-        let t465 = t20.1 * t458 - t20.0 * t449;
-        let t466 = t456 * t465;
-        let t467 = t466 - ((t462 * t463 - t464));
-        let t468 = t20.0 * t467;
-        let t469 = t445 * t449 - t444 + t461 - t468;
-        let t470 = t17.1 * t469;
-        let t471 = t17.1 * t448;
-        let t472 = t17.0 * t439;
-        let t473 = t471 - t472;
-        let t474 = nalgebra::convert::<f64, T>(1.4650019999999997_f64);
-        let t475 = t239 * t440 + t471 - t472;
-        let t476 = (t19 * t453 + t21 * t463) + t474 * t475;
-        let t477 = (t28 * t452 + nalgebra::convert::<f64, T>(0.09996_f64) * t440)
-            + t445 * t473 + t476;
-        let t478 = t17.0 * t477;
-        let t479 = t433 * t439 - t432 + t470 - t478;
-        let t480 = t15.1 * t479;
-        let t481 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t482 = nalgebra::convert::<f64, T>(0.023490599999999997_f64);
-        let t483 = t20.0 * t460;
-        let t484 = t20.1 * t467;
-        let t485 = (t481 * t428 - t36 * t442) + t433 * t457
-            + (nalgebra::convert::<f64, T>(1.666_f64) * t457
-                - ((t18 * t443 + t482 * t452)) + t483 + t484);
-        let t486 = t15.0 * t485;
+        let t452 = t18.0 * t397;
+        let t453 = nu[8] * t434;
+        let t454 = t451 - t452 - t453;
+        let t455 = t410 * t434
+            - ((t406 * t421
+                - nalgebra::convert::<f64, T>(0.023490599999999997_f64) * t424));
+        let t456 = t451 - t133 * t384 - t452 - t453;
+        let t457 = t428 * t443 - ((t22 * t445 - t20 * t429)) - t438 * t456 - t437 * t448;
+        let t458 = t410 * t454 - ((t19 * t384 - t29 * t427)) + t424 * t455 - t408 * t423
+            - t457;
+        let t459 = t385 * t397 - ((t381 * t384 - t28 * t359)) - t398 * t401 + t402 * t404
+            + t18.1 * t450 - t18.0 * t458;
+        let t460 = t16.1 * t459;
+        let t461 = t385 * t417 - ((t28 * t402 - t381 * t398));
+        let t462 = t21.0 * t444;
+        let t463 = t21.1 * t449;
+        let t464 = (t36 * t407 + t403 * t359) - t385 * t431 + t402 * t461 - t383 * t401
+            - ((t422 * t431 - ((t405 * t427 - t19 * t409)) + t408 * t425 - t421 * t455
+                + t462 + t463));
+        let t465 = t16.0 * t464;
+        let t466 = t360 * t372 - ((t356 * t359 - t355 * t337)) + t375 * t378
+            - t379 * t380 + t460 - t465;
+        let t467 = (t17 * t384 + t399 * t407);
+        let t468 = t411 - t412 - t414;
+        let t469 = t360 * t413 - ((t35 * t379 - t356 * t375));
+        let t470 = t385 * t415;
+        let t471 = t383 * t404;
+        let t472 = t398 * t461;
+        let t473 = t18.0 * t450;
+        let t474 = t18.1 * t458;
+        let t475 = t467 - ((t42 * t382 - t15 * t337)) + t360 * t468 + t379 * t469
+            - t358 * t378 + t470 - t471 + t472 + t473 + t474;
+        let t476 = t338 * t349 - ((t335 * t337 - t334 * nu[4] * t10.0 * t324))
+            + t350 * t352 - t353 * t354 + t14.1 * t466 - t14.0 * t475;
+        let t477 = t12.1 * t476;
+        let t478 = t387 - t388 - t389;
+        let t479 = t338 * t368 - ((t41 * t353 + t335 * t350));
         (
             t452,
             t453,
@@ -18588,16 +16863,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t477,
             t478,
             t479,
-            t480,
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
         )
     };
     let (
+        t480,
+        t481,
+        t482,
+        t483,
+        t484,
+        t485,
+        t486,
         t487,
         t488,
         t489,
@@ -18618,66 +16893,54 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t504,
         t505,
         t506,
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
     ) = {
-        let t487 = t422 * t427 - t421 + t480 + t486;
-        let t488 = t13.1 * t487;
-        let t489 = nalgebra::convert::<f64, T>(0.05096_f64);
-        let t490 = (t16 * t431 - t489 * t442);
-        let t491 = t446 - t447;
-        let t492 = t433 * t448;
-        let t493 = t17.0 * t469;
-        let t494 = t17.1 * t477;
-        let t495 = t422 * t491
-            - ((t43 * t430 + nalgebra::convert::<f64, T>(0.1908284_f64) * t415)) - t490
-            + t492 + t493 + t494;
-        let t496 = t13.0 * t495;
-        let t497 = t409 * t414 - t408 + t488 - t496;
-        let t498 = t11.1 * t497;
-        let t499 = t435 - t436;
-        let t500 = nalgebra::convert::<f64, T>(0.3748415_f64);
-        let t501 = t15.0 * t479 - t15.1 * t485;
-        let t502 = (t14 * t420 + t500 * t430)
-            - nalgebra::convert::<f64, T>(3.587_f64) * t437 - t501;
-        let t503 = (t50 * t418 + nalgebra::convert::<f64, T>(0.08877_f64) * t405)
-            + t409 * t499 - t502;
-        let t504 = t11.0 * t503;
-        let t505 = t10.1 * (t401 * t404 - t400 + t498 - t504);
-        let t506 = nalgebra::convert::<f64, T>(0.0017442000000000002_f64);
-        let t507 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t508 = nalgebra::convert::<f64, T>(0.1268604_f64);
-        let t509 = t13.0 * t487;
-        let t510 = t13.1 * t495;
-        let t511 = (t507 * nu[4] - t506 * t10.0 * t397) + t401 * t424
-            + (nalgebra::convert::<f64, T>(3.228_f64) * t424
-                - ((t12 * t407 - t508 * t418)) + t509 + t510);
-        let t512 = t10.0 * t511;
-        let t513 = t8.0
-            * (nalgebra::convert::<f64, T>(4.97_f64) * t399 - t398 + t505 + t512);
-        let t514 = t11.0 * t497;
-        let t515 = t11.1 * t503;
-        let t516 = t411 - t412;
-        let t517 = t9 * t397 - ((t507 * t10.1 * t397 - t49 * t10.0 * t397)) + t514 + t515
-            + nalgebra::convert::<f64, T>(5.616_f64) * t516;
-        let t518 = t8.1 * t517;
-        let t519 = t55 * t397;
-        let t520 = t374;
-        let t521 = nalgebra::convert::<f64, T>(16.787002_f64) * t516;
+        let t480 = t16.0 * t459 + t16.1 * t464;
+        let t481 = t358 * t380 - ((t15 * t359 - t355 * t382)) - t376 * t390 - t375 * t469
+            - t480;
+        let t482 = t338 * t478 - ((t13 * nu[4] * t10.0 * t324 - t49 * t357))
+            + t353 * t479 - t336 * t352 - t481;
+        let t483 = t12.0 * t482;
+        let t484 = t55 * nu[4] * t10.0 * t324 + t326 * t329 - t10.1 * t324 * t331
+            + nu[4] * t333 + t477 - t483;
+        let t485 = t326 * t362 - ((t55 * t10.1 * t324 - t48 * nu[4]));
+        let t486 = t14.0 * t466;
+        let t487 = t14.1 * t475;
+        let t488 = t55 * nu[4] * t10.1 * t324 - t326 * t363 + nu[4] * t485
+            + t10.0 * t324 * t331
+            - ((t351 * t363 - ((t13 * t337 - t334 * t357)) + t336 * t354 - t350 * t479
+                + t486 + t487));
+        let t489 = t319 * t323 - t324 * t325 + t10.1 * t484 - t10.0 * t488;
+        let t490 = nalgebra::convert::<f64, T>(0.010436999999999998_f64);
+        let t491 = t319 * t327 - t490 * t324;
+        let t492 = t12.0 * t476;
+        let t493 = t12.1 * t482;
+        let t494 = t339 + t340;
+        let t495 = (t11 * nu[4] * t10.0 * t324 + t48 * nu[4] * t10.1 * t324)
+            + t324 * t491 + t10.0 * t324 * t333 + t10.1 * t324 * t485 + t492 + t493
+            - nalgebra::convert::<f64, T>(5.616_f64) * t494;
+        out1[0] = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1] * nu[1]
+            + t0.1 * t313 - t0.0 * t318 + t8.1 * t489 - t8.0 * t495;
+        let t496 = nalgebra::convert::<f64, T>(10.13_f64) * nu[0]
+            - nalgebra::convert::<f64, T>(0.0095_f64) * nu[1];
+        let t497 = t9 * t494;
+        let t498 = t490 * t323;
+        let t499 = t327 * t325;
+        let t500 = t322 * t491;
+        let t501 = t1 * t317;
+        let t502 = t300 * t297;
+        let t503 = nalgebra::convert::<f64, T>(0.62_f64) * t300 * t294;
+        let t504 = nalgebra::convert::<f64, T>(0.0026450467999999997_f64);
+        let t505 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t506 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t3.1 * t296
+            - t505 * t3.0 * t296 + t290 * nu[11] - t2 * t301 + t4 * t309;
         (
+            t480,
+            t481,
+            t482,
+            t483,
+            t484,
+            t485,
+            t486,
             t487,
             t488,
             t489,
@@ -18698,6 +16961,85 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t504,
             t505,
             t506,
+        )
+    };
+    let (
+        t507,
+        t508,
+        t509,
+        t510,
+        t511,
+        t512,
+        t513,
+        t514,
+        t515,
+        t516,
+        t517,
+        t518,
+        t519,
+        t520,
+        t521,
+        t522,
+        t523,
+        t524,
+        t525,
+        t526,
+        t527,
+        t528,
+        t529,
+        t530,
+        t531,
+        t532,
+        t533,
+        t534,
+    ) = {
+        let t507 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t508 = t7 * t309 - t507 * t3.0 * t296
+            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t3.1 * t296
+            - t269 * nu[11] - t91 * t305;
+        let t509 = t268 * nu[11] - t504 * t3.0 * t296 - t507 * t3.1 * t296 - t303 * t305
+            + t89 * t301;
+        let t510 = (t3.0
+            * (nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * nu[11] * t3.0
+                * t296 - t504 * nu[11] * t3.1 * t296 + t303 * t317 - t89 * t310
+                - t3.1 * t296 * t506 - nu[11] * t508 - t301 * t306 - t305 * t307)
+            + t3.1
+                * (nalgebra::convert::<f64, T>(0.004265056566666666_f64) * nu[11] * t3.0
+                    * t296 - t507 * nu[11] * t3.1 * t296 - t7 * t302 + t91 * t317
+                    + nu[11] * t509 + t3.0 * t296 * t506 + t305 * t311 - t309 * t306));
+        let t511 = t304 * (t316 - t314 - t298 * t317 - t315);
+        let t512 = t0.0 * t313;
+        let t513 = t0.1 * t318;
+        let t514 = nalgebra::convert::<f64, T>(0.008436813080000001_f64);
+        let t515 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t516 = nalgebra::convert::<f64, T>(0.0185402_f64);
+        let t517 = nalgebra::convert::<f64, T>(0.0264383118_f64) * nu[4]
+            - t515 * t10.0 * t324
+            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t10.1 * t324 + t11 * t328
+            + t516 * t362;
+        let t518 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t519 = t518 * t10.0 * t324
+            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t10.1 * t324
+            + t211 * nu[4] + t55 * t362 + t330 * t322;
+        let t520 = t190 * t353 - t196 * t336 - t198 * t350 + t13 * t348 - t334 * t368;
+        let t521 = t166 * t350 - t176 * t336 - t198 * t353 - t49 * t368 - t13 * t328;
+        let t522 = t177 * t358 - t180 * t375 + t168 * t379 - t15 * t370 - t355 * t413;
+        let t523 = t153 * t358 + t144 * t375 - t180 * t379 + t42 * t413 - t15 * t377;
+        let t524 = t145 * t402 - t154 * t383 - t156 * t398 + t17 * t396 - t399 * t417;
+        let t525 = t156 * t402 - t130 * t383 - t122 * t398 - t36 * t417 + t403 * t400;
+        let t526 = t123 * t424 - t131 * t408 - t135 * t421 + t19 * t419 + t405 * t434;
+        let t527 = t115 * t408 + t108 * t421 - t135 * t424 - t29 * t434 - t19 * t396;
+        let t528 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
+        let t529 = t289 * t441 - t116 * t428 - t136 * t437 + t20 * t435 + t22 * t446;
+        let t530 = nalgebra::convert::<f64, T>(0.02805339439632_f64);
+        let t531 = t530 * t437 - t132 * t428 - t136 * t441 + t442 * t446 + t20 * t439;
+        let t532 = t528 * t445 + t132 * t429
+            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t409 + t22 * t456
+            - t426 * t447 + t437 * t529 - t441 * t531 - t435 * t440 + t439 * t443;
+        let t533 = t528 * t428 - t132 * t437 - t116 * t441 + t22 * t439 - t426 * t435;
+        let t534 = t442 * t436 - t132 * t445 - t530 * t429 - t117 * t409 + t20 * t456
+            + t441 * t533 - t428 * t529 - t439 * t448 + t446 * t440;
+        (
             t507,
             t508,
             t509,
@@ -18713,22 +17055,22 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t519,
             t520,
             t521,
+            t522,
+            t523,
+            t524,
+            t525,
+            t526,
+            t527,
+            t528,
+            t529,
+            t530,
+            t531,
+            t532,
+            t533,
+            t534,
         )
     };
     let (
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-        t533,
-        t534,
         t535,
         t536,
         t537,
@@ -18751,57 +17093,57 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t554,
         t555,
         t556,
+        t557,
+        t558,
+        t559,
+        t560,
+        t561,
+        t562,
     ) = {
-        let t522 = t517;
-        let t523 = t521 - t519 - t520 - t522;
-        let t524 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t525 = t59 * t397;
-        let t526 = nalgebra::convert::<f64, T>(11.817002000000002_f64) * t399;
-        let t527 = t365 - t398 - t337 + t366 + t372 - t525 + t505 + t512 - t526;
-        let t528 = t10.1 * t53 * t397 - ((t10.0 * t48 * t397 - t10.1 * t53 * t397))
-            - t10.0 * t48 * t397;
-        let t529 = t10.0 * t58 * t397;
-        let t530 = nu[4] * t48;
-        let t531 = nalgebra::convert::<f64, T>(11.817002_f64) * t424;
-        let t532 = t511;
-        let t533 = t367 + t368 - t369 + t370 + t529 - t530 - t531 + t532;
-        let t534 = t10.1 * t58 * t397;
-        let t535 = nu[4] * t53;
-        let t536 = nalgebra::convert::<f64, T>(11.171002_f64) * t404;
-        let t537 = t360 - t400 - t338 - t361 - t363 + t534 + t535 + t498 - t504 - t536;
-        let t538 = t106 * t10.1 * t533 - t524 * t10.0 * t537;
-        let t539 = t46 * t407 + t41 * t418 + (t41 * t418 + t46 * t407);
-        let t540 = t362;
-        let t541 = t52 * t418;
-        let t542 = t41 * t405;
-        let t543 = nalgebra::convert::<f64, T>(11.171002_f64) * t499;
-        let t544 = t503;
-        let t545 = t543 - t540 - t541 - t542 - t544;
-        let t546 = t52 * t407;
-        let t547 = t46 * t405;
-        let t548 = nalgebra::convert::<f64, T>(7.943002_f64) * t414;
-        let t549 = t355 - t408 - t339 - t356 - t358 - t546 - t547 + t488 - t496 - t548;
-        let t550 = t106 * t11.1 * t545 - t524 * t11.0 * t549;
-        let t551 = t106 * t10.0 * t539 + t10.1 * t550;
-        let t552 = t106 * t11.0 * t545 + t106 * t11.1 * t549;
-        let t553 = t39 * t420 + t34 * t430 + (t34 * t430 + t39 * t420);
-        let t554 = t45 * t430;
-        let t555 = t34 * t415;
-        let t556 = t357;
+        let t535 = t103 * t427 - t115 * t409
+            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t384
+            - t405 * t431 + t406 * t454 + t421 * t526 - t424 * t527 + t419 * t423
+            - t396 * t425 + t21.1 * t532 - t21.0 * t534;
+        let t536 = t103 * t408 + t115 * t421 - t131 * t424 - t405 * t396 + t406 * t419;
+        let t537 = t116 * t445;
+        let t538 = t136 * t429;
+        let t539 = t248 * t409;
+        let t540 = t20 * t447;
+        let t541 = t22 * t436;
+        let t542 = t428 * t531;
+        let t543 = t437 * t533;
+        let t544 = t446 * t443;
+        let t545 = t435 * t448;
+        let t546 = t115 * t427 - t108 * t409
+            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t384 - t29 * t420
+            - t19 * t431 + t424 * t536 - t408 * t526 + t396 * t455 - t434 * t423
+            - ((t538 - t537 + t539 + t540 + t541 + t542 - t543 + t544 - t545))
+            - t133 * (t462 + t463);
+        let t547 = t102 * t407 - t130 * t384 + t154 * t359 + t28 * t415 - t381 * t431
+            - t398 * t524 - t402 * t525 - t396 * t401 + t400 * t404 + t18.1 * t535
+            - t18.0 * t546;
+        let t548 = t102 * t383 + t130 * t398 - t154 * t402 + t28 * t400 - t381 * t396;
+        let t549 = t131 * t427;
+        let t550 = t135 * t409;
+        let t551 = nalgebra::convert::<f64, T>(0.01122881746_f64) * t384;
+        let t552 = t19 * t454;
+        let t553 = t405 * t420;
+        let t554 = t408 * t527;
+        let t555 = t421 * t536;
+        let t556 = t434 * t425;
+        let t557 = t419 * t455;
+        let t558 = t21.0 * t532;
+        let t559 = t21.1 * t534;
+        let t560 = t133 * t457;
+        let t561 = t122 * t384 - t130 * t407 - t156 * t359 - t36 * t397 + t403 * t415
+            + t402 * t548 - t383 * t524 + t400 * t461 - t417 * t401
+            - ((t550 - t549 - t551 + t552 + t553 + t554 - t555 + t556 - t557 + t558
+                + t559 - t560));
+        let t562 = t101 * t382 - t153 * t359
+            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t337 - t355 * t390
+            - t356 * t468 + t375 * t522 - t379 * t523 + t370 * t378 + t377 * t380
+            + t16.1 * t547 - t16.0 * t561 - t160 * t480;
         (
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
-            t528,
-            t529,
-            t530,
-            t531,
-            t532,
-            t533,
-            t534,
             t535,
             t536,
             t537,
@@ -18824,15 +17166,15 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t554,
             t555,
             t556,
+            t557,
+            t558,
+            t559,
+            t560,
+            t561,
+            t562,
         )
     };
     let (
-        t557,
-        t558,
-        t559,
-        t560,
-        t561,
-        t562,
         t563,
         t564,
         t565,
@@ -18861,50 +17203,49 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t588,
         t589,
         t590,
-        t591,
     ) = {
-        let t557 = nalgebra::convert::<f64, T>(7.943002_f64) * t491;
-        let t558 = t495;
-        let t559 = t557 - t554 - t555 - t556 - t558;
-        let t560 = t45 * t420;
-        let t561 = t39 * t415;
-        let t562 = nalgebra::convert::<f64, T>(4.356002_f64) * t427;
-        let t563 = t348 - t421 - t340 - t349 + t353 - t560 - t561 + t480 + t486 - t562;
-        let t564 = t106 * t13.1 * t559 - t524 * t13.0 * t563;
-        let t565 = t106 * t11.0 * t553 + t11.1 * t564;
-        let t566 = t106 * t13.0 * t559 + t106 * t13.1 * t563;
-        let t567 = t10.1 * t565 + t10.0 * t566;
-        let t568 = t11.0 * t564 - t524 * t11.1 * t553;
-        let t569 = t26 * t442 - t32 * t431 - ((t32 * t431 - t26 * t442));
-        let t570 = t38 * t442;
-        let t571 = t26 * t428;
-        let t572 = nalgebra::convert::<f64, T>(4.356002_f64) * t457;
-        let t573 = t485;
-        let t574 = t350 + t351 - t570 - t571 - t572 + t573;
-        let t575 = t38 * t431;
-        let t576 = t32 * t428;
-        let t577 = nalgebra::convert::<f64, T>(3.131002_f64) * t439;
-        let t578 = t345 - t432 - t341 + t346 + t575 - t576 + t470 - t478 - t577;
-        let t579 = t106 * t15.1 * t574 - t524 * t15.0 * t578;
-        let t580 = t13.1 * t579 - t524 * t13.0 * t569;
-        let t581 = t106 * t15.0 * t574 + t106 * t15.1 * t578;
-        let t582 = t11.1 * t580 - t11.0 * t581;
-        let t583 = t106 * t13.1 * t569 + t13.0 * t579;
-        let t584 = t10.1 * t582 + t10.0 * t583;
-        let t585 = t11.0 * t580 + t11.1 * t581;
-        let t586 = t23 * t452 - t37 * t443 - ((t24 * t443 - t23 * t452));
-        let t587 = t31 * t452;
-        let t588 = t23 * t440;
-        let t589 = nalgebra::convert::<f64, T>(3.1310019999999996_f64) * t473;
-        let t590 = t477;
-        let t591 = t589 - t587 - t588 - t590;
+        let t563 = t154 * t407;
+        let t564 = t156 * t384;
+        let t565 = t101 * t358 + t153 * t375 + t177 * t379 - t355 * t377 - t356 * t370;
+        let t566 = t17 * t431;
+        let t567 = t399 * t397;
+        let t568 = t383 * t525;
+        let t569 = t398 * t548;
+        let t570 = t417 * t404;
+        let t571 = t396 * t461;
+        let t572 = t18.0 * t535;
+        let t573 = t18.1 * t546;
+        let t574 = t153 * t382
+            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t337 - t563 + t564
+            - nalgebra::convert::<f64, T>(0.04348643025_f64) * t359 + t42 * t372
+            - t15 * t390 + t379 * t565 - t358 * t522 - t377 * t469 - t413 * t378 + t566
+            - t567 + t568 + t569 - t570 + t571 + t572 + t573 - t178 * t480;
+        let t575 = t100 * t357 - t176 * t337
+            + nalgebra::convert::<f64, T>(0.005487918_f64) * nu[4] * t10.0 * t324
+            + t334 * t363 + t335 * t478 + t350 * t520 - t353 * t521 + t348 * t352
+            - t328 * t354 + t14.1 * t562 - t14.0 * t574;
+        let t576 = t100 * t336 - t176 * t350 - t196 * t353 + t334 * t328 + t335 * t348;
+        let t577 = t177 * t382;
+        let t578 = t180 * t359;
+        let t579 = nalgebra::convert::<f64, T>(0.07762300762999999_f64) * t337;
+        let t580 = t15 * t468;
+        let t581 = t355 * t372;
+        let t582 = t358 * t523;
+        let t583 = t375 * t565;
+        let t584 = t413 * t380;
+        let t585 = t370 * t469;
+        let t586 = (t16.0 * t547 + t16.1 * t561);
+        let t587 = t178 * (t467 + t470 - t471 + t472 + t473 + t474);
+        let t588 = t160 * (t460 - t465);
+        let t589 = t166 * t337 - t176 * t357
+            + nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * nu[4] * t10.0
+                * t324 - t49 * t349 - t13 * t363 + t353 * t576 - t336 * t520
+            + t328 * t479 - t368 * t352
+            - ((t577 + t578 - t579 - t580 - t581 + t582 - t583 + t584 - t585 - t586
+                - t587 - t588)) - t178 * (t486 + t487);
+        let t590 = t518 * t10.1 * t324 - t514 * t10.0 * t324 + t210 * nu[4] - t48 * t322
+            + t332 * t328;
         (
-            t557,
-            t558,
-            t559,
-            t560,
-            t561,
-            t562,
             t563,
             t564,
             t565,
@@ -18933,10 +17274,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t588,
             t589,
             t590,
-            t591,
         )
     };
     let (
+        t591,
         t592,
         t593,
         t594,
@@ -18952,63 +17293,67 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t604,
         t605,
         t606,
-        t607,
-        t608,
-        t609,
-        t610,
-        t611,
-        t612,
-        t613,
-        t614,
-        t615,
-        t616,
-        t617,
-        t618,
-        t619,
-        t620,
-        t621,
-        t622,
-        t623,
-        t624,
-        t625,
-        t626,
     ) = {
-        let t592 = t31 * t443;
-        let t593 = t24 * t440;
-        let t594 = t474 * t449;
-        let t595 = t343 - t444 - t342 - t592 + t593 + t461 - t468 - t594;
-        let t596 = t106 * t17.1 * t591 - t524 * t17.0 * t595;
-        let t597 = t106 * t15.0 * t586 + t15.1 * t596;
-        let t598 = t106 * t17.0 * t591 + t106 * t17.1 * t595;
-        let t599 = t13.1 * t597 - t13.0 * t598;
-        let t600 = t15.0 * t596 - t524 * t15.1 * t586;
-        let t601 = t11.1 * t599 - t11.0 * t600;
-        let t602 = t13.0 * t597 + t13.1 * t598;
-        let t603 = t10.1 * t601 + t10.0 * t602;
-        let t604 = t11.0 * t599 + t11.1 * t600;
-        let t605 = t19 * t463 - t29 * t453 - ((t21 * t453 - t81 * t463));
-        let t606 = t21 * t450;
-        let t607 = t455 - t454 + t606;
-        let t608 = t451 * t463;
-        let t609 = t467;
-        let t610 = t466 - t464 - t608 - t609;
-        let t611 = t106 * t20.1 * t610 - t524 * t20.0 * t607;
-        let t612 = t106 * t17.0 * t605 + t17.1 * t611;
-        let t613 = t106 * t20.1 * t607 + t106 * t20.0 * t610;
-        let t614 = t15.1 * t612 + t15.0 * t613;
-        let t615 = t17.0 * t611 - t524 * t17.1 * t605;
-        let t616 = t13.1 * t614 - t13.0 * t615;
-        let t617 = t15.0 * t612 - t15.1 * t613;
-        let t618 = t11.1 * t616 - t11.0 * t617;
-        let t619 = t13.0 * t614 + t13.1 * t615;
-        let t620 = t10.1 * t618 + t10.0 * t619;
-        let t621 = t11.0 * t616 + t11.1 * t617;
-        let t622 = t6 * t380;
-        let t623 = nalgebra::convert::<f64, T>(1.670001_f64) * t393;
-        let t624 = t395;
-        let t625 = t622 + t623 + t624;
-        let t626 = t91 * t380;
+        let t591 = t196 * t357;
+        let t592 = t198 * t337;
+        let t593 = nalgebra::convert::<f64, T>(0.01822678872_f64) * nu[4] * t10.0 * t324;
+        let t594 = t13 * t478;
+        let t595 = t334 * t349;
+        let t596 = t336 * t521;
+        let t597 = t350 * t576;
+        let t598 = t368 * t354;
+        let t599 = t348 * t479;
+        let t600 = t14.0 * t562;
+        let t601 = t14.1 * t574;
+        let t602 = t178 * t481;
+        let t603 = (t10.0
+            * (t48 * t494 - t514 * nu[4] * t10.1 * t324 - t195 * nu[4] * t10.0 * t324
+                + t332 * t363 - t10.1 * t324 * t517 - nu[4] * t519 - t328 * t331
+                + t322 * t333 + t12.1 * t575 - t12.0 * t589 - t216 * (t492 + t493))
+            + t10.1
+                * (t518 * nu[4] * t10.1 * t324 + t189 * nu[4] * t10.0 * t324 + t55 * t329
+                    - t330 * t494 + nu[4] * t590 + t10.0 * t324 * t517 + t322 * t485
+                    - t362 * t331
+                    - ((t594 - t591 - t592 - t593 - t595 + t596 - t597 + t598 - t599
+                        + t600 + t601 - t602))));
+        let t604 = t8.0 * t489;
+        let t605 = t8.1 * t495;
+        out1[1] = nalgebra::convert::<f64, T>(0.062_f64) * nu[1] * t496 - t497 - t498
+            + t499 - t500 - t501 + t502 + t503 - t510 + t511
+            + nalgebra::convert::<f64, T>(0.02_f64) * (t512 + t513) - t603
+            + nalgebra::convert::<f64, T>(0.15_f64) * (t604 + t605)
+            - nalgebra::convert::<f64, T>(0.062_f64)
+                * (nu[1] * t496 - nalgebra::convert::<f64, T>(10.13_f64) * nu[0] * nu[1]
+                    + t512 + t513 + t604 + t605)
+            - nalgebra::convert::<f64, T>(0.6280600000000001_f64) * nu[0] * nu[1]
+            + nu[0] * nu[1]
+                * (t96 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t97 + t204
+                    - t205);
+        out1[2] = nalgebra::convert::<f64, T>(154.2132_f64)
+            - ((t3.0 * t308 + t3.1 * t312)) - ((t10.0 * t484 + t10.1 * t488));
+        out1[3] = t499 - t497 - t498 - t500 - t603 + nu[0] * nu[1] * t206;
+        out1[4] = t211 * nu[4] * t10.0 * t324 - t515 * nu[4] * t10.1 * t324 + t11 * t363
+            + t516 * t329 - t10.0 * t324 * t519 + t10.1 * t324 * t590 - t362 * t333
+            + t328 * t485 + t12.0 * t575 + t12.1 * t589 + t202 * (t477 - t483)
+            + nu[0] * nu[1] * t8.0 * t60;
+        out1[5] = t594 - t591 - t592 - t593 - t595 + t596 - t597 + t598 - t599 + t600
+            + t601 - t602 + nu[0] * nu[1] * t218;
+        out1[6] = t577 + t578 - t579 - t580 - t581 + t582 - t583 + t584 - t585 - t586
+            - t587 - t588 + nu[0] * nu[1] * t222;
+        out1[7] = t564 - t563 - t145 * t359 + t566 - t567 + t568 + t569 - t570 + t571
+            + t572 + t573 + nu[0] * nu[1] * t233;
+        out1[8] = t550 - t549 - t551 + t552 + t553 + t554 - t555 + t556 - t557 + t558
+            + t559 - t560 + nu[0] * nu[1] * t246;
+        out1[9] = t538 - t537 + t539 + t540 + t541 + t542 - t543 + t544 - t545
+            + nu[0] * nu[1] * t263;
+        out1[10] = t502 - t501 + t503 - t510 + t511 + nu[0] * nu[1] * t98;
+        out1[11] = t2 * t310 - t505 * nu[11] * t3.1 * t296 - t269 * nu[11] * t3.0 * t296
+            - t4 * t302 - t3.0 * t296 * t508 + t3.1 * t296 * t509 + t309 * t307
+            + t301 * t311 + nu[0] * nu[1] * t0.0 * t92;
+        let t606 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        out2[(0, 0)] = t606;
         (
+            t591,
             t592,
             t593,
             t594,
@@ -19024,1543 +17369,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t604,
             t605,
             t606,
-            t607,
-            t608,
-            t609,
-            t610,
-            t611,
-            t612,
-            t613,
-            t614,
-            t615,
-            t616,
-            t617,
-            t618,
-            t619,
-            t620,
-            t621,
-            t622,
-            t623,
-            t624,
-            t625,
-            t626,
         )
     };
-    let (
-        t627,
-        t628,
-        t629,
-        t630,
-        t631,
-        t632,
-        t633,
-        t634,
-        t635,
-        t636,
-        t637,
-        t638,
-        t639,
-        t640,
-        t641,
-        t642,
-        t643,
-        t644,
-        t645,
-        t646,
-        t647,
-        t648,
-        t649,
-        t650,
-        t651,
-        t652,
-        t653,
-        t654,
-        t655,
-        t656,
-        t657,
-        t658,
-        t659,
-        t660,
-    ) = {
-        let t627 = nalgebra::convert::<f64, T>(1.050001_f64) * t378;
-        let t628 = t335 - t334 - t626 + t385 - t389 - t627;
-        let t629 = t4 * t3.1 * t380 - ((t2 * t3.0 * t380 - t379 * t3.1 * t380))
-            - t93 * t3.0 * t380;
-        let t630 = t4 * nu[11];
-        let t631 = t381 - t382 + t630;
-        let t632 = t7 * t3.0 * t380;
-        let t633 = t388;
-        let t634 = t632 - t386 - t387 - t633;
-        let t635 = t106 * t3.1 * t634 - t524 * t3.0 * t631;
-        out1[0] = nu[3] * (t106 * t8.1 * t523 - t524 * t8.0 * t527)
-            - t106 * nu[1] * (t333 + t375 + (t390 - t376 + t396 + t513 + t518))
-            + nu[4] * (t8.1 * t538 - t524 * t8.0 * t528)
-            + nu[5] * (t8.1 * t551 - t8.0 * t552) + nu[6] * (t8.1 * t567 - t8.0 * t568)
-            + nu[7] * (t8.1 * t584 - t8.0 * t585) + nu[8] * (t8.1 * t603 - t8.0 * t604)
-            + nu[9] * (t8.1 * t620 - t8.0 * t621)
-            - nu[10] * (t106 * t0.1 * t625 + t524 * t0.0 * t628)
-            + nu[11] * (t0.1 * t635 - t524 * t0.0 * t629);
-        let t636 = (nalgebra::convert::<f64, T>(0.0032400195333333335_f64) * nu[11]
-            * t3.1 * t3.0
-            + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * nu[11] * t97
-            - t98 * nu[11] * t96);
-        let t637 = t100 * t336;
-        let t638 = nu[10] * t0.0 * t6;
-        let t639 = t0.1 * t336;
-        let t640 = t91 * nu[10] * t0.1;
-        let t641 = nalgebra::convert::<f64, T>(0.004865112800000002_f64) * nu[9] * t20.1
-            * t20.0;
-        let t642 = nalgebra::convert::<f64, T>(0.0027336313000000004_f64);
-        let t643 = t642 * nu[9] * t114;
-        let t644 = t116 * nu[9] * t113;
-        let t645 = t120 * t344;
-        let t646 = t106 * (t644 - t641 - t643 + t645);
-        let t647 = t128 * nu[8] * t17.1 * t17.0 * t127;
-        let t648 = t644 - t641 - t643 - nalgebra::convert::<f64, T>(0.176_f64) * t344;
-        let t649 = t106 * t126 * t648;
-        let t650 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t651 = t650 * nu[8] * t125 * t133;
-        let t652 = t128 * nu[8] * t124 * t133;
-        let t653 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t654 = t653 * nu[9] * t20.0 + t131 * nu[9] * t20.1;
-        let t655 = t650 * t17.1 * t17.0 * t654;
-        let t656 = (t649 - t647 + t651 - t652 + t655);
-        let t657 = (t644 - t641 - t643);
-        let t658 = t106 * (t645 - t657 + t646 - t647 + t649 + t651 - t652 + t655);
-        let t659 = t128 * nu[7] * t15.1 * t15.0 * t145;
-        let t660 = t645 - t657;
-        (
-            t627,
-            t628,
-            t629,
-            t630,
-            t631,
-            t632,
-            t633,
-            t634,
-            t635,
-            t636,
-            t637,
-            t638,
-            t639,
-            t640,
-            t641,
-            t642,
-            t643,
-            t644,
-            t645,
-            t646,
-            t647,
-            t648,
-            t649,
-            t650,
-            t651,
-            t652,
-            t653,
-            t654,
-            t655,
-            t656,
-            t657,
-            t658,
-            t659,
-            t660,
-        )
-    };
-    let (
-        t661,
-        t662,
-        t663,
-        t664,
-        t665,
-        t666,
-        t667,
-        t668,
-        t669,
-        t670,
-        t671,
-        t672,
-        t673,
-        t674,
-        t675,
-        t676,
-        t677,
-        t678,
-        t679,
-        t680,
-        t681,
-        t682,
-        t683,
-        t684,
-        t685,
-        t686,
-        t687,
-        t688,
-        t689,
-        t690,
-        t691,
-        t692,
-        t693,
-        t694,
-        t695,
-    ) = {
-        let t661 = t646 - t647 + t649 + t651 - t652 + t655 - t660;
-        let t662 = t106 * t144 * t661;
-        let t663 = t650 * nu[7] * t143 * t157;
-        let t664 = t128 * nu[7] * t142 * t157;
-        let t665 = nalgebra::convert::<f64, T>(0.002432556400000001_f64) * nu[9] * t114;
-        let t666 = t148 * nu[9] * t113;
-        let t667 = nalgebra::convert::<f64, T>(0.005467262600000001_f64) * nu[9] * t20.1
-            * t20.0;
-        let t668 = t150 * t352;
-        let t669 = t666 - t665 + t667 - t668;
-        let t670 = t131 * nu[9] * t20.0 - t130 * nu[9] * t20.1;
-        let t671 = t17.1 * t669 - nu[8] * t17.0 * t151 - nu[8] * t17.1 * t155
-            + t17.0 * t670;
-        let t672 = t650 * t15.1 * t15.0 * t671;
-        let t673 = t159 * t357;
-        let t674 = t166 * t354;
-        let t675 = t106
-            * (t646 - t656 + t658 - t659 + t662 - t663 + t664 + t672 + t673 - t674);
-        let t676 = t128 * nu[6] * t13.1 * t13.0 * t173;
-        let t677 = t658 - t659 + t662 - t663 + t664 + t672 + t673
-            - ((t646 - t656 - t674));
-        let t678 = t106 * t172 * t677;
-        let t679 = t650 * nu[6] * t171 * t184;
-        let t680 = t128 * nu[6] * t170 * t184;
-        let t681 = nu[8] * t125 * t127;
-        let t682 = nu[8] * t124 * t127;
-        let t683 = t17.1 * t17.0 * t648;
-        let t684 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t685 = t684 * nu[8] * t17.1 * t17.0 * t133;
-        let t686 = t126 * t654;
-        let t687 = t682 - t681 + t683 - t685 - t686;
-        let t688 = nu[8] * t17.1 * t151 + t17.0 * t669 - nu[8] * t17.0 * t155
-            - t17.1 * t670;
-        let t689 = t15.1 * t687 - nu[7] * t15.0 * t176 - nu[7] * t15.1 * t179
-            + t15.0 * t688 - t181 * t354 + t183 * t357;
-        let t690 = t128 * t13.1 * t13.0 * t689;
-        let t691 = (t678 - t676 + t679 - t680 - t690);
-        let t692 = t192 * t359;
-        let t693 = (t662 - t659 - t663 + t664 + t672);
-        let t694 = t106
-            * (t658 - t693 + t673 - t674 + t675 - t676 + t678 + t679 - t680 - t690
-                + t692);
-        let t695 = t128 * nu[5] * t11.1 * t11.0 * t199;
-        (
-            t661,
-            t662,
-            t663,
-            t664,
-            t665,
-            t666,
-            t667,
-            t668,
-            t669,
-            t670,
-            t671,
-            t672,
-            t673,
-            t674,
-            t675,
-            t676,
-            t677,
-            t678,
-            t679,
-            t680,
-            t681,
-            t682,
-            t683,
-            t684,
-            t685,
-            t686,
-            t687,
-            t688,
-            t689,
-            t690,
-            t691,
-            t692,
-            t693,
-            t694,
-            t695,
-        )
-    };
-    let (
-        t696,
-        t697,
-        t698,
-        t699,
-        t700,
-        t701,
-        t702,
-        t703,
-        t704,
-        t705,
-        t706,
-        t707,
-        t708,
-        t709,
-        t710,
-        t711,
-        t712,
-        t713,
-        t714,
-        t715,
-        t716,
-        t717,
-        t718,
-        t719,
-        t720,
-        t721,
-        t722,
-        t723,
-        t724,
-        t725,
-        t726,
-        t727,
-        t728,
-        t729,
-        t730,
-    ) = {
-        let t696 = t675 - t676 + t678 + t679 - t680 - t690
-            - ((t658 - t693 + t673 - t674 + t692));
-        let t697 = t106 * t198 * t696;
-        let t698 = t650 * nu[5] * t197 * t209;
-        let t699 = t128 * nu[5] * t196 * t209;
-        let t700 = t202 * t362;
-        let t701 = (nu[7] * t142 * t145 - nu[7] * t143 * t145 + t15.1 * t15.0 * t661
-            + t684 * nu[7] * t15.1 * t15.0 * t157 - t144 * t671);
-        let t702 = t701 + t700;
-        let t703 = (nu[7] * t15.1 * t176 + t15.0 * t687 - nu[7] * t15.0 * t179
-            - t15.1 * t688);
-        let t704 = t206 * t362;
-        let t705 = t704 - t703;
-        let t706 = (nu[6] * t13.0 * t203 + t13.1 * t702 + nu[6] * t13.1 * t207
-            + t13.0 * t705) - t700;
-        let t707 = t128 * t11.1 * t11.0 * t706;
-        let t708 = t211 * t371;
-        let t709 = t106
-            * (t675 - t691 + t692 + t694 - t695 + t697 + t698 - t699 - t707 + t708);
-        let t710 = t675 - t691 + t692;
-        let t711 = nu[6] * t171 * t173;
-        let t712 = nu[6] * t170 * t173;
-        let t713 = t13.1 * t13.0 * t677;
-        let t714 = t684 * nu[6] * t13.1 * t13.0 * t184;
-        let t715 = t172 * t689;
-        let t716 = t202 * t371;
-        let t717 = t712 - t711 + t713 - t714 + t715 - t716;
-        let t718 = nu[6] * t13.1 * t203 - t13.0 * t702 - nu[6] * t13.0 * t207
-            + t13.1 * t705;
-        let t719 = (t106 * t221 * (t694 - t695 + t697 + t698 - t699 - t707 + t708 - t710)
-            - t128 * nu[4] * t10.1 * t10.0 * t222 + t650 * nu[4] * t220 * t230
-            - t128 * nu[4] * t219 * t230
-            - t128 * t10.1 * t10.0
-                * (t229 * t364
-                    - ((t11.1 * t717 - nu[5] * t11.0 * t224 + nu[5] * t11.1 * t227
-                        + t11.0 * t718))));
-        let t720 = nu[3] * t8.0 * t55;
-        let t721 = t8.1 * t373;
-        let t722 = nu[3] * t8.1 * t59;
-        let t723 = t8.0 * t374;
-        let t724 = t709 - t719;
-        let t725 = nu[5] * t197 * t199;
-        let t726 = nu[5] * t196 * t199;
-        let t727 = t11.1 * t11.0 * t696;
-        let t728 = t684 * nu[5] * t11.1 * t11.0 * t209;
-        let t729 = t198 * t706;
-        let t730 = t10.1 * t213 * t397;
-        (
-            t696,
-            t697,
-            t698,
-            t699,
-            t700,
-            t701,
-            t702,
-            t703,
-            t704,
-            t705,
-            t706,
-            t707,
-            t708,
-            t709,
-            t710,
-            t711,
-            t712,
-            t713,
-            t714,
-            t715,
-            t716,
-            t717,
-            t718,
-            t719,
-            t720,
-            t721,
-            t722,
-            t723,
-            t724,
-            t725,
-            t726,
-            t727,
-            t728,
-            t729,
-            t730,
-        )
-    };
-    let (
-        t731,
-        t732,
-        t733,
-        t734,
-        t735,
-        t736,
-        t737,
-        t738,
-        t739,
-        t740,
-        t741,
-        t742,
-        t743,
-        t744,
-        t745,
-        t746,
-        t747,
-        t748,
-        t749,
-        t750,
-        t751,
-        t752,
-        t753,
-        t754,
-        t755,
-        t756,
-        t757,
-        t758,
-        t759,
-        t760,
-        t761,
-        t762,
-        t763,
-        t764,
-        t765,
-    ) = {
-        let t731 = t10.0 * t230 * t397;
-        let t732 = nalgebra::convert::<f64, T>(0.0264383118_f64) + t107 + t195 - t320
-            + t212;
-        let t733 = t10.1 * t732 * t397;
-        let t734 = nu[4] * t246;
-        let t735 = t58 * t404;
-        let t736 = t48 * t516;
-        let t737 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t738 = t109 * t430;
-        let t739 = t174 * t420;
-        let t740 = t201 * t415;
-        let t741 = t500 * t437;
-        let t742 = t416 * t491;
-        let t743 = t110 * t442;
-        let t744 = t146 * t431;
-        let t745 = t175 * t428;
-        let t746 = t27 * t448;
-        let t747 = t429 * t457;
-        let t748 = t111 * t452;
-        let t749 = t129 * t443;
-        let t750 = t147 * t440;
-        let t751 = t482 * t457;
-        let t752 = t441 * t473;
-        let t753 = nalgebra::convert::<f64, T>(0.03048595079632_f64);
-        let t754 = t130 * t450;
-        let t755 = t21 * t475;
-        let t756 = t753 * t463 - t149 * t453 - t754 + t755 - t451 * t465;
-        let t757 = t20.1 * t756;
-        let t758 = t462 * t459;
-        let t759 = t19 * t475;
-        let t760 = nalgebra::convert::<f64, T>(0.02805339439632_f64) * t453 - t149 * t463
-            - t153 * t450 + t758 + t759;
-        let t761 = t20.0 * t760;
-        let t762 = t748 + t749 - t750 - t751 + t752 + t757 - t761;
-        let t763 = t17.1 * t762;
-        let t764 = t129 * t452 + t119 * t443 - t152 * t440 - t28 * t449 - t18 * t457
-            - ((t331 * t450 - t130 * t463 - t153 * t453 + t19 * t465 + t21 * t459))
-            - t150 * (t483 + t484);
-        let t765 = t17.0 * t764;
-        (
-            t731,
-            t732,
-            t733,
-            t734,
-            t735,
-            t736,
-            t737,
-            t738,
-            t739,
-            t740,
-            t741,
-            t742,
-            t743,
-            t744,
-            t745,
-            t746,
-            t747,
-            t748,
-            t749,
-            t750,
-            t751,
-            t752,
-            t753,
-            t754,
-            t755,
-            t756,
-            t757,
-            t758,
-            t759,
-            t760,
-            t761,
-            t762,
-            t763,
-            t764,
-            t765,
-        )
-    };
-    let (
-        t766,
-        t767,
-        t768,
-        t769,
-        t770,
-        t771,
-        t772,
-        t773,
-        t774,
-        t775,
-        t776,
-        t777,
-        t778,
-        t779,
-        t780,
-        t781,
-        t782,
-        t783,
-        t784,
-        t785,
-        t786,
-        t787,
-        t788,
-        t789,
-        t790,
-        t791,
-        t792,
-        t793,
-        t794,
-        t795,
-        t796,
-        t797,
-        t798,
-        t799,
-        t800,
-    ) = {
-        let t766 = t743 + t744 - t745 + t746 - t747 + t763 - t765;
-        let t767 = t15.1 * t766;
-        let t768 = t177 * t428 - t146 * t442 - t136 * t431 - t36 * t439 + t481 * t448
-            - ((t137 * t440 - t147 * t452 - t152 * t443 + t18 * t473 + t482 * t449
-                + t20.0 * t756 + t20.1 * t760 + t150 * t476));
-        let t769 = t15.0 * t768;
-        let t770 = t181 * t501;
-        let t771 = t738 + t739 + t740 - t741 - t742 + t767 - t769 - t770;
-        let t772 = t174 * t430 + t162 * t420 - t204 * t415 - t175 * t442 - t177 * t431
-            + t163 * t428 + t43 * t427 - t14 * t437 + t16 * t457 - t489 * t439
-            + t17.0 * t762 + t17.1 * t764 - t202 * t501;
-        let t773 = (t737 * t10.0 * t397
-            - nalgebra::convert::<f64, T>(0.028110917399999998_f64) * t10.1 * t397
-            + t243 * nu[4] + t56 * t404 + t507 * t516
-            - ((t214 * t405 - t223 * t418 - t225 * t407 + t12 * t499 - t508 * t414
-                + t13.0 * t771 + t13.1 * t772 - t202 * t502)));
-        let t774 = nalgebra::convert::<f64, T>(0.008436813080000001_f64) * t10.0 * t397;
-        let t775 = t737 * t10.1 * t397;
-        let t776 = t241 * nu[4];
-        let t777 = (nu[5] * t11.1 * t224 + t11.0 * t717 + nu[5] * t11.0 * t227
-            - t11.1 * t718);
-        let t778 = t229 * t374;
-        let t779 = t10.1 * t230 * t397;
-        let t780 = t10.0 * t217 * t397;
-        let t781 = nu[4] * t242;
-        let t782 = t10.0 * t732 * t397;
-        let t783 = t49 * t516;
-        let t784 = t506 * t424;
-        let t785 = t108 * t418;
-        let t786 = t200 * t407;
-        let t787 = t223 * t405;
-        let t788 = t508 * t424;
-        let t789 = t406 * t499;
-        let t790 = t13.1 * t771;
-        let t791 = t13.0 * t772;
-        let t792 = t11.1 * (t785 - t786 - t787 + t788 + t789 + t790 - t791);
-        let t793 = t187 * t407 - t200 * t418 - t225 * t405 - t50 * t414 - t12 * t424
-            - ((t201 * t430 - t204 * t420 + t189 * t415 - t14 * t491 - t500 * t427
-                - ((t15.0 * t766 + t15.1 * t768)) - t202 * (t492 - t490 + t493 + t494)
-                - t181 * (t480 + t486))) - t202 * (t509 + t510);
-        let t794 = t11.0 * t793;
-        let t795 = t249 * (t514 + t515);
-        let t796 = t58 * t424;
-        let t797 = t53 * t516;
-        let t798 = t106 * t10.0
-            * (t726 - t725 + t727 - t728 + t729 - t730 + t731 - t733 - t734 + t735 - t736
-                - t773)
-            + t106 * t10.1
-                * (t775 - t774 + t776 - t777 + t778 - t779 + t780 + t781 + t782 - t783
-                    + t784 + t792 - t794 - t795 - t796 + t797);
-        let t799 = t186 * t407;
-        let t800 = t209 * t418;
-        (
-            t766,
-            t767,
-            t768,
-            t769,
-            t770,
-            t771,
-            t772,
-            t773,
-            t774,
-            t775,
-            t776,
-            t777,
-            t778,
-            t779,
-            t780,
-            t781,
-            t782,
-            t783,
-            t784,
-            t785,
-            t786,
-            t787,
-            t788,
-            t789,
-            t790,
-            t791,
-            t792,
-            t793,
-            t794,
-            t795,
-            t796,
-            t797,
-            t798,
-            t799,
-            t800,
-        )
-    };
-    let (
-        t801,
-        t802,
-        t803,
-        t804,
-        t805,
-        t806,
-        t807,
-        t808,
-        t809,
-        t810,
-        t811,
-        t812,
-        t813,
-        t814,
-        t815,
-        t816,
-        t817,
-        t818,
-        t819,
-        t820,
-        t821,
-        t822,
-        t823,
-        t824,
-        t825,
-        t826,
-        t827,
-        t828,
-        t829,
-        t830,
-        t831,
-        t832,
-        t833,
-        t834,
-        t835,
-    ) = {
-        let t801 = t216 * t407;
-        let t802 = t227 * t405;
-        let t803 = t52 * t414;
-        let t804 = t41 * t424;
-        let t805 = t793;
-        let t806 = t712 - t711 + t713 - t714 + t715 - t716 + t799 - t800 + t801 + t802
-            + t803 - t804 - t805;
-        let t807 = t718;
-        let t808 = t209 * t407;
-        let t809 = t194 * t418;
-        let t810 = t224 * t405;
-        let t811 = t216 * t418;
-        let t812 = t52 * t499;
-        let t813 = t46 * t424;
-        let t814 = t785 - t786 - t787 - t807 + t808 - t809 + t810 - t811 + t788 + t789
-            + t790 - t791 + t812 - t813;
-        let t815 = t10.0 * (t106 * t11.1 * t806 - t524 * t11.0 * t814 - t249 * t552)
-            - t524 * t10.1 * t710;
-        let t816 = t161 * t420;
-        let t817 = t184 * t430;
-        let t818 = t191 * t420;
-        let t819 = t207 * t415;
-        let t820 = t45 * t427;
-        let t821 = t34 * t437;
-        let t822 = t772;
-        let t823 = t816 - t701 - t700 - t817 + t818 - t819 + t820 + t821 - t822;
-        let t824 = t184 * t420;
-        let t825 = t168 * t430;
-        let t826 = t203 * t415;
-        let t827 = t191 * t430;
-        let t828 = t45 * t491;
-        let t829 = t39 * t437;
-        let t830 = t738 + t739 + t740 - t703 + t704 + t824 - t825 + t826 - t827 - t741
-            - t742 + t767 - t769 - t770 + t828 + t829;
-        let t831 = t106 * t13.1 * t823 - t524 * t13.0 * t830;
-        let t832 = t658 - t693 + t673 - t674;
-        let t833 = t524 * t832 + t202 * t566;
-        let t834 = nalgebra::convert::<f64, T>(0.04125_f64);
-        let t835 = t106 * t13.0 * t823 - t834 * t553 + t106 * t13.1 * t830;
-        (
-            t801,
-            t802,
-            t803,
-            t804,
-            t805,
-            t806,
-            t807,
-            t808,
-            t809,
-            t810,
-            t811,
-            t812,
-            t813,
-            t814,
-            t815,
-            t816,
-            t817,
-            t818,
-            t819,
-            t820,
-            t821,
-            t822,
-            t823,
-            t824,
-            t825,
-            t826,
-            t827,
-            t828,
-            t829,
-            t830,
-            t831,
-            t832,
-            t833,
-            t834,
-            t835,
-        )
-    };
-    let (
-        t836,
-        t837,
-        t838,
-        t839,
-        t840,
-        t841,
-        t842,
-        t843,
-        t844,
-        t845,
-        t846,
-        t847,
-        t848,
-        t849,
-        t850,
-        t851,
-        t852,
-        t853,
-        t854,
-        t855,
-        t856,
-        t857,
-        t858,
-        t859,
-        t860,
-        t861,
-        t862,
-        t863,
-        t864,
-        t865,
-        t866,
-        t867,
-        t868,
-        t869,
-        t870,
-    ) = {
-        let t836 = t10.0 * (t11.1 * t831 + t11.0 * t833 - t249 * t568) - t10.1 * t835;
-        let t837 = t135 * t431;
-        let t838 = t157 * t442;
-        let t839 = t165 * t431;
-        let t840 = t179 * t428;
-        let t841 = t38 * t439;
-        let t842 = t26 * t448;
-        let t843 = t768;
-        let t844 = t682 - t681 + t683 - t685 - t686 - t837 + t838 - t839 - t840 + t841
-            - t842 - t843;
-        let t845 = t688;
-        let t846 = t157 * t431;
-        let t847 = t140 * t442;
-        let t848 = t176 * t428;
-        let t849 = t165 * t442;
-        let t850 = t38 * t457;
-        let t851 = t32 * t448;
-        let t852 = t743 + t744 - t745 - t845 + t846 - t847 + t848 - t849 + t746 - t747
-            + t763 - t765 - t850 - t851;
-        let t853 = t106 * t15.1 * t844 - t524 * t15.0 * t852 - t181 * t581;
-        let t854 = t646 - t656;
-        let t855 = t106 * t854 - t202 * t581;
-        let t856 = t13.1 * t853 - t13.0 * t855;
-        let t857 = t834 * t569 + (t106 * t15.0 * t844 + t106 * t15.1 * t852)
-            + t181 * t579;
-        let t858 = t857 - t202 * t583;
-        let t859 = t183 * t581 + t13.0 * t853 + t13.1 * t855;
-        let t860 = t10.0 * (t11.1 * t856 - t11.0 * t858 - t249 * t585) - t10.1 * t859;
-        let t861 = t118 * t443;
-        let t862 = t133 * t452;
-        let t863 = t139 * t443;
-        let t864 = t155 * t440;
-        let t865 = t31 * t449;
-        let t866 = t23 * t457;
-        let t867 = t764;
-        let t868 = t666 - t665 + t667 - t668 + t861 - t862 + t863 - t864 + t865 - t866
-            - t867;
-        let t869 = t670;
-        let t870 = t133 * t443;
-        (
-            t836,
-            t837,
-            t838,
-            t839,
-            t840,
-            t841,
-            t842,
-            t843,
-            t844,
-            t845,
-            t846,
-            t847,
-            t848,
-            t849,
-            t850,
-            t851,
-            t852,
-            t853,
-            t854,
-            t855,
-            t856,
-            t857,
-            t858,
-            t859,
-            t860,
-            t861,
-            t862,
-            t863,
-            t864,
-            t865,
-            t866,
-            t867,
-            t868,
-            t869,
-            t870,
-        )
-    };
-    let (
-        t871,
-        t872,
-        t873,
-        t874,
-        t875,
-        t876,
-        t877,
-        t878,
-        t879,
-        t880,
-        t881,
-        t882,
-        t883,
-        t884,
-        t885,
-        t886,
-        t887,
-        t888,
-        t889,
-        t890,
-        t891,
-        t892,
-        t893,
-        t894,
-        t895,
-        t896,
-        t897,
-        t898,
-        t899,
-        t900,
-        t901,
-        t902,
-        t903,
-        t904,
-        t905,
-    ) = {
-        let t871 = t122 * t452;
-        let t872 = t151 * t440;
-        let t873 = t139 * t452;
-        let t874 = t31 * t473;
-        let t875 = t748 + t749 - t750 - t869 + t870 - t871 + t872 - t873 + t752 + t757
-            - t761 + t874 + t451 * t457;
-        let t876 = t106 * t17.1 * t868 - t524 * t17.0 * t875;
-        let t877 = t106 * t15.0 * t660 + t15.1 * t876 - t181 * t600;
-        let t878 = t106 * t17.0 * t868;
-        let t879 = t106 * t17.1 * t875;
-        let t880 = t878 + t879 - t202 * t600;
-        let t881 = t13.1 * t877 - t13.0 * t880;
-        let t882 = (t15.0 * t876 - t524 * t15.1 * t660) + t202 * t598 + t181 * t597;
-        let t883 = t882 - t202 * t602;
-        let t884 = t183 * t600 + t13.0 * t877 + t13.1 * t880;
-        let t885 = t10.0 * (t11.1 * t881 - t11.0 * t883 - t249 * t604) - t10.1 * t884;
-        let t886 = t642 * t453;
-        let t887 = t886 + nalgebra::convert::<f64, T>(0.004762069499999999_f64) * t463
-            + nalgebra::convert::<f64, T>(0.0031477090000000007_f64) * t450;
-        let t888 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64) * t463;
-        let t889 = t131 * t450;
-        let t890 = t760;
-        let t891 = t888 + t889 + nalgebra::convert::<f64, T>(0.03768057669632_f64) * t453
-            + t758 + t759 - t890;
-        let t892 = t524 * t20.0 * t887 + t106 * t20.1 * t891;
-        let t893 = t17.1 * t892 + t239 * t17.0 * t613;
-        let t894 = t106 * t20.0 * t891 - t106 * t20.1 * t887
-            - nalgebra::convert::<f64, T>(0.044_f64) * t605;
-        let t895 = t15.1 * t893 + t15.0 * t894 - t181 * t617;
-        let t896 = t17.0 * t892;
-        let t897 = t150 * t17.1 * t613;
-        let t898 = t896 - t897 - t202 * t617;
-        let t899 = t13.1 * t895 - t13.0 * t898;
-        let t900 = (t15.0 * t893 - t15.1 * t894) + t202 * t615 + t181 * t614;
-        let t901 = t900 - t202 * t619;
-        let t902 = t183 * t617 + t13.0 * t895 + t13.1 * t898;
-        let t903 = t10.0 * (t11.1 * t899 - t11.0 * t901 - t249 * t621) - t10.1 * t902;
-        let t904 = t637 - t636;
-        let t905 = t102 * t629;
-        (
-            t871,
-            t872,
-            t873,
-            t874,
-            t875,
-            t876,
-            t877,
-            t878,
-            t879,
-            t880,
-            t881,
-            t882,
-            t883,
-            t884,
-            t885,
-            t886,
-            t887,
-            t888,
-            t889,
-            t890,
-            t891,
-            t892,
-            t893,
-            t894,
-            t895,
-            t896,
-            t897,
-            t898,
-            t899,
-            t900,
-            t901,
-            t902,
-            t903,
-            t904,
-            t905,
-        )
-    };
-    let (
-        t906,
-        t907,
-        t908,
-        t909,
-        t910,
-        t911,
-        t912,
-        t913,
-        t914,
-        t915,
-        t916,
-        t917,
-        t918,
-        t919,
-        t920,
-        t921,
-        t922,
-        t923,
-        t924,
-        t925,
-        t926,
-        t927,
-        t928,
-        t929,
-        t930,
-        t931,
-        t932,
-        t933,
-        t934,
-        t935,
-    ) = {
-        let t906 = t98 * t3.1 * t380;
-        let t907 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t3.0 * t380;
-        let t908 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * nu[11];
-        let t909 = t7 * t384;
-        let t910 = t93 * t394;
-        let t911 = (t909
-            - nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * t3.0 * t380
-            - nalgebra::convert::<f64, T>(0.004265056566666666_f64) * t3.1 * t380
-            - t310 * nu[11] - t910);
-        let t912 = (t106 * t3.1
-            * (nalgebra::convert::<f64, T>(0.00020005166666666667_f64) * nu[11] - t906
-                + nalgebra::convert::<f64, T>(0.005780058666666667_f64) * t3.0 * t380)
-            + t106 * t3.0
-                * (t907 + t908
-                    - nalgebra::convert::<f64, T>(0.0068050956999999995_f64) * t3.1
-                        * t380 + t909 - t910 - t911));
-        out1[1] = nu[0]
-            * (t106 * (t390 - t376 - t333 - t375 + t396 + t513 + t518)
-                + nu[1]
-                    * (t103 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t104
-                        + t233 - t234))
-            + t106 * nu[1]
-                * (t637 - t636 + t102 * (t639 - t638 - t640) + t709 - t719
-                    + t232 * (t721 - t720 - t722 - t723)
-                    - t236 * (t639 - t638 - t640 - t720 + t721 - t722 - t723))
-            + nu[3] * (t106 * t724 + t239 * (t106 * t8.0 * t523 + t106 * t8.1 * t527))
-            + nu[4] * (t239 * (t106 * t8.1 * t528 + t8.0 * t538) - t798)
-            + nu[5] * (t239 * (t8.0 * t551 + t8.1 * t552) - t815)
-            + nu[6] * (t239 * (t8.0 * t567 + t8.1 * t568) - t836)
-            + nu[7] * (t239 * (t8.0 * t584 + t8.1 * t585) - t860)
-            + nu[8] * (t239 * (t8.0 * t603 + t8.1 * t604) - t885)
-            + nu[9] * (t239 * (t8.0 * t620 + t8.1 * t621) - t903)
-            + nu[10] * (t106 * t904 - t307 * (t106 * t0.1 * t628 - t106 * t0.0 * t625))
-            + nu[11] * (t905 - t912 - t307 * (t106 * t0.1 * t629 + t0.0 * t635));
-        out1[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-            - nu[4] * (t106 * t10.0 * t533 + t106 * t10.1 * t537)
-            - nu[5] * (t10.0 * t550 - t524 * t10.1 * t539)
-            - nu[6] * (t10.0 * t565 - t10.1 * t566)
-            - nu[7] * (t10.0 * t582 - t10.1 * t583)
-            - nu[8] * (t10.0 * t601 - t10.1 * t602)
-            - nu[9] * (t10.0 * t618 - t10.1 * t619)
-            - nu[11] * (t106 * t3.1 * t631 + t106 * t3.0 * t634);
-        let t913 = t519 + t520 + (t521 - t522);
-        let t914 = t365 - t337 + t366 + t372 - t525 - ((t505 - t398 + t512 - t526));
-        out1[3] = nu[0] * (nu[1] * t235 - t106 * t8.1 * t913 - t524 * t8.0 * t914)
-            + nu[1]
-                * (t106
-                    * (t709 - t719 + t59 * t516 + t55 * t399 + (t55 * t399 + t59 * t516))
-                    - nu[0] * t235 + t239 * (t106 * t8.1 * t914 - t106 * t8.0 * t913))
-            + t106 * nu[3] * t724 - nu[4] * t798 - nu[5] * t815 - nu[6] * t836
-            - nu[7] * t860 - nu[8] * t885 - nu[9] * t903;
-        let t915 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t916 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t917 = t367 + t368 - t369 + t370 - t530 - ((t529 - t531 + t532));
-        let t918 = t360 - t338 - t361 - t363 + t535
-            - ((t534 - t400 + t498 - t504 - t536));
-        let t919 = t106 * t10.1 * t917 - t524 * t10.0 * t918;
-        let t920 = (t106 * t10.0
-            * (t726 - t725 + t727 - t728 + t729 - t733 - t734 - t736
-                - ((t731 - t730 + t735 - t773)))
-            + t106 * t10.1
-                * (t778 - t777 + t781 + t782 + t797
-                    - ((t775 - t774 + t776 - t779 + t780 - t783 + t784 + t792 - t794
-                        - t795 - t796))));
-        out1[4] = nu[0] * (t8.1 * t919 + nu[1] * t8.0 * t62) - t915 * t10.0 * t53
-            - t916 * t10.1 * t48
-            + nu[1] * (t239 * t8.0 * t919 - t920 - nu[0] * t8.0 * t62)
-            - nu[2] * (t106 * t10.0 * t917 + t106 * t10.1 * t918)
-            + nu[3] * (t62 * t516 - t920)
-            + t106 * nu[4] * (t694 + t708 - ((t697 - t695 + t698 - t699 - t707)))
-            + nu[5] * (t106 * t11.0 * t806 + t106 * t11.1 * t814 + t229 * t550)
-            + nu[6] * (t11.0 * t831 - t11.1 * t833 + t229 * t565)
-            + nu[7] * (t11.0 * t856 + t11.1 * t858 + t229 * t582)
-            + nu[8] * (t11.0 * t881 + t11.1 * t883 + t229 * t601)
-            + nu[9] * (t11.0 * t899 + t11.1 * t901 + t229 * t618);
-        let t921 = t540 + t542 + (t543 - t541 - t544);
-        let t922 = t355 - t339 - t356 - t358 - t547
-            - ((t488 - t408 - t546 - t496 - t548));
-        let t923 = t106 * t11.1 * t921 + t524 * t11.0 * t922;
-        let t924 = t106 * t11.1 * t922 - t106 * t11.0 * t921;
-        let t925 = t712 - t711 + t713 - t714 + t715 - t716 + t801 + t802 - t804
-            - ((t799 - t800 + t803 - t805));
-        let t926 = t810 - t807 - t811 - t813
-            - ((t785 - t786 - t787 + t808 - t809 + t788 + t789 + t790 - t791 + t812));
-        let t927 = (t10.0 * (t106 * t11.1 * t925 - t524 * t11.0 * t926 - t249 * t924)
-            - t524 * t10.1
-                * (t675 - t691 + t692 - t227 * t418 - t224 * t407 + t46 * t499
-                    + t41 * t414
-                    - ((t224 * t407 + t227 * t418 - t41 * t414 - t46 * t499))));
-        out1[5] = t915 * t10.0 * t11.1 * t46 + t915 * t10.0 * t11.0 * t41
-            + nu[0] * (nu[1] * t252 - t8.1 * t10.1 * t923 - t8.0 * t924)
-            + nu[1] * (t239 * (t8.1 * t924 - t8.0 * t10.1 * t923) - t927 - nu[0] * t252)
-            + nu[2] * t10.0 * t923 - nu[3] * (t927 + t10.1 * t64 * t516 + t47 * t399)
-            + nu[4]
-                * (t106 * t11.0 * t925 - t10.1 * t250 * t397 - t10.0 * t216 * t397
-                    + t106 * t11.1 * t926 - t229 * t923 + t64 * t424)
-            + t106 * nu[5] * t710 + nu[6] * t835 + nu[7] * t859 + nu[8] * t884
-            + nu[9] * t902;
-        let t928 = t915 * t10.0 * t11.1 * t13.1 - t916 * t10.1 * t13.0;
-        let t929 = t916 * t10.1 * t13.1 + t916 * t10.0 * t11.1 * t13.0;
-        let t930 = t555 + t556 + (t557 - t554 - t558);
-        let t931 = t348 - t340 - t349 + t353 - t561
-            - ((t480 - t421 - t560 + t486 - t562));
-        let t932 = t106 * t13.1 * t930 + t524 * t13.0 * t931;
-        let t933 = t106 * t13.1 * t931 - t106 * t13.0 * t930;
-        let t934 = t10.0 * t933 - t10.1 * t11.1 * t932;
-        let t935 = t818 - t701 - t700 - t819 + t821 - ((t816 - t817 + t820 - t822));
-        (
-            t906,
-            t907,
-            t908,
-            t909,
-            t910,
-            t911,
-            t912,
-            t913,
-            t914,
-            t915,
-            t916,
-            t917,
-            t918,
-            t919,
-            t920,
-            t921,
-            t922,
-            t923,
-            t924,
-            t925,
-            t926,
-            t927,
-            t928,
-            t929,
-            t930,
-            t931,
-            t932,
-            t933,
-            t934,
-            t935,
-        )
-    };
-    let (
-        t936,
-        t937,
-        t938,
-        t939,
-        t940,
-        t941,
-        t942,
-        t943,
-        t944,
-        t945,
-        t946,
-        t947,
-        t948,
-        t949,
-        t950,
-        t951,
-        t952,
-        t953,
-        t954,
-        t955,
-        t956,
-        t957,
-        t958,
-        t959,
-        t960,
-        t961,
-        t962,
-        t963,
-        t964,
-        t965,
-        t966,
-        t967,
-        t968,
-    ) = {
-        let t936 = t704 - t703 + t826 - t827 + t829
-            - ((t738 + t739 + t740 + t824 - t825 - t741 - t742 + t767 - t769 - t770
-                + t828));
-        let t937 = t106 * t13.1 * t935 - t524 * t13.0 * t936;
-        let t938 = t524
-            * (t658 - t693 + t673 - t674 + t207 * t430 - t203 * t420 + t39 * t491
-                + t34 * t427 - ((t203 * t420 - t207 * t430 - t34 * t427 - t39 * t491)))
-            + t202 * t933;
-        let t939 = t106 * t13.0 * t935;
-        let t940 = t106 * t13.1 * t936;
-        let t941 = (t10.0 * (t11.1 * t937 + t11.0 * t938 + t249 * t11.0 * t932)
-            - t10.1 * (t939 + t940));
-        out1[6] = t39 * t928 + t34 * t929
-            + nu[0] * (t8.1 * t934 + t8.0 * t11.0 * t932 + nu[1] * t257)
-            + nu[1] * (t239 * (t8.0 * t934 - t8.1 * t11.0 * t932) - t941 - nu[0] * t257)
-            + nu[2] * (t10.0 * t11.1 * t932 + t10.1 * t933)
-            + nu[3] * (t67 * t516 - t941 + t11.0 * t66 * t399)
-            + nu[4]
-                * (t11.0 * t937 - t10.1 * t255 * t397 - t10.0 * t226 * t397
-                    - t11.1 * t938 - t229 * t11.1 * t932 + t11.1 * t66 * t424
-                    + t40 * t404)
-            + nu[5] * (t208 * t407 + t254 * t418 + t939 + t940 - t66 * t499)
-            + t106 * nu[6] * t832 - nu[7] * t857 - nu[8] * t882 - nu[9] * t900;
-        let t942 = t15.1 * t928 - t916 * t10.0 * t11.0 * t15.0;
-        let t943 = t916 * t10.0 * t11.0 * t15.1 + t15.0 * t928;
-        let t944 = t350 + t351 - t571 - ((t573 - t570 - t572));
-        let t945 = t345 - t341 + t346 - t576 - ((t575 - t432 + t470 - t478 - t577));
-        let t946 = t106 * t15.1 * t944 - t524 * t15.0 * t945;
-        let t947 = t106 * t15.0 * t944 + t106 * t15.1 * t945;
-        let t948 = t11.1 * t13.1 * t946 - t11.0 * t947;
-        let t949 = t10.1 * t948 + t10.0 * t13.0 * t946;
-        let t950 = t11.0 * t13.1 * t946 + t11.1 * t947;
-        let t951 = t682 - t681 + t683 - t685 - t686 - t839 - t840 - t842
-            - ((t838 - t837 + t841 - t843));
-        let t952 = t848 - t845 - t849 - t851
-            - ((t743 + t744 - t745 + t846 - t847 + t746 - t747 + t763 - t765 - t850));
-        let t953 = t106 * t15.1 * t951 - t524 * t15.0 * t952 - t181 * t947;
-        let t954 = t106
-            * (t646 - t656 + t179 * t442 + t176 * t431 - t32 * t457 + t26 * t439
-                - ((t32 * t457 - t176 * t431 - t179 * t442 - t26 * t439))) - t202 * t947;
-        let t955 = t13.1 * t953 - t13.0 * t954;
-        let t956 = (t106 * t15.0 * t951 + t106 * t15.1 * t952);
-        let t957 = t181 * t946;
-        let t958 = (t956 + t957) - t202 * t13.0 * t946;
-        let t959 = t183 * t947;
-        let t960 = t13.0 * t953;
-        let t961 = t13.1 * t954;
-        let t962 = (t10.0 * (t11.1 * t955 - t11.0 * t958 - t249 * t950)
-            - t10.1 * (t959 + t960 + t961));
-        out1[7] = t32 * t942 + t26 * t943
-            + nu[0] * (t8.1 * t949 - t8.0 * t950 + nu[1] * t270)
-            + nu[1] * (t239 * (t8.0 * t949 + t8.1 * t950) - t962 - nu[0] * t270)
-            - nu[2] * (t10.0 * t948 - t10.1 * t13.0 * t946)
-            - nu[3] * (t962 + t71 * t516 + t72 * t399)
-            + nu[4]
-                * (t11.0 * t955 - t10.1 * t264 * t397 - t10.0 * t268 * t397
-                    + t11.1 * t958 + t229 * t948 + t70 * t424 - t13.0 * t69 * t404)
-            + nu[5]
-                * (t261 * t407 - t263 * t418 + t959 + t960 + t961 - t13.1 * t69 * t499
-                    - t33 * t414)
-            + nu[6] * (t259 * t420 - t260 * t430 - t956 - t957 - t69 * t491)
-            + t106 * nu[7] * t854 + nu[8] * (t878 + t879) + nu[9] * (t896 - t897);
-        let t963 = t17.1 * t942 - t17.0 * t929;
-        let t964 = t588 + (t589 - t587 - t590);
-        let t965 = t343 - t342 + t593 - ((t461 - t444 - t592 - t468 - t594));
-        let t966 = t106 * t17.1 * t964 + t524 * t17.0 * t965;
-        let t967 = t106 * t17.1 * t965 - t106 * t17.0 * t964;
-        let t968 = t13.1 * t15.1 * t966 + t13.0 * t967;
-        (
-            t936,
-            t937,
-            t938,
-            t939,
-            t940,
-            t941,
-            t942,
-            t943,
-            t944,
-            t945,
-            t946,
-            t947,
-            t948,
-            t949,
-            t950,
-            t951,
-            t952,
-            t953,
-            t954,
-            t955,
-            t956,
-            t957,
-            t958,
-            t959,
-            t960,
-            t961,
-            t962,
-            t963,
-            t964,
-            t965,
-            t966,
-            t967,
-            t968,
-        )
-    };
-    let (
-        t969,
-        t970,
-        t971,
-        t972,
-        t973,
-        t974,
-        t975,
-        t976,
-        t977,
-        t978,
-        t979,
-        t980,
-        t981,
-        t982,
-        t983,
-        t984,
-        t985,
-        t986,
-        t987,
-        t988,
-        t989,
-        t990,
-        t991,
-        t992,
-        t993,
-        t994,
-        t995,
-        t996,
-        t997,
-        t998,
-        t999,
-        t1000,
-        t1001,
-        t1002,
-    ) = {
-        let t969 = t11.0 * t15.0 * t966 - t11.1 * t968;
-        let t970 = t13.1 * t967 - t13.0 * t15.1 * t966;
-        let t971 = t10.1 * t969 + t10.0 * t970;
-        let t972 = t11.0 * t968 + t11.1 * t15.0 * t966;
-        let t973 = t666 - t665 + t667 - t668 + t863 - t864 - t866
-            - ((t861 - t862 + t865 - t867));
-        let t974 = t872 - t869 - t873 + t37 * t457
-            - ((t748 + t749 - t750 + t870 - t871 - t751 + t752 + t757 - t761 + t874));
-        let t975 = t106 * t17.1 * t973 - t524 * t17.0 * t974;
-        let t976 = t645 - t657 + t155 * t452 - t151 * t443 - t37 * t473 + t23 * t449
-            - ((t151 * t443 - t155 * t452 - t23 * t449 + t24 * t473));
-        let t977 = t15.1 * t975 + t106 * t15.0 * t976 + t181 * t15.0 * t966;
-        let t978 = t106 * t17.0 * t973;
-        let t979 = t106 * t17.1 * t974;
-        let t980 = t978 + t979 + t202 * t15.0 * t966;
-        let t981 = t13.1 * t977 - t13.0 * t980;
-        let t982 = (t15.0 * t975 - t524 * t15.1 * t976);
-        let t983 = t202 * t967;
-        let t984 = t181 * t15.1 * t966;
-        let t985 = (t984 - t982 - t983) + t202 * t970;
-        let t986 = t183 * t15.0 * t966;
-        let t987 = t13.0 * t977;
-        let t988 = t13.1 * t980;
-        let t989 = (t10.0 * (t11.1 * t981 + t11.0 * t985 + t249 * t972)
-            - t10.1 * (t987 - t986 + t988));
-        out1[8] = t23 * (t17.1 * t929 + t17.0 * t942) - t37 * t963
-            + nu[0] * (t8.1 * t971 + t8.0 * t972 + nu[1] * t285)
-            + nu[1] * (t239 * (t8.0 * t971 - t8.1 * t972) - t989 - nu[0] * t285)
-            - nu[2] * (t10.0 * t969 - t10.1 * t970)
-            + nu[3] * (t78 * t516 - t989 - t79 * t399)
-            + nu[4]
-                * (t11.0 * t981 - t10.1 * t279 * t397 - t10.0 * t283 * t397
-                    - t11.1 * t985 + t229 * t969 - t76 * t424 + t77 * t404)
-            + nu[5]
-                * (t274 * t407 - t278 * t418 - t986 + t987 + t988 + t75 * t499
-                    - t15.0 * t74 * t414)
-            + nu[6]
-                * (t272 * t420 - t273 * t430 - t982 - t983 + t984 + t15.1 * t74 * t491
-                    - t25 * t427)
-            + nu[7] * (t139 * t442 - t156 * t431 + t978 + t979 - t74 * t457)
-            + t106 * nu[8] * t660 + nu[9] * t894;
-        let t990 = t606 - ((t455 - t454));
-        let t991 = t464 + (t466 - t608 - t609);
-        let t992 = t524 * t20.0 * t990 + t106 * t20.1 * t991;
-        let t993 = t106 * t20.1 * t990 - t106 * t20.0 * t991;
-        let t994 = t15.0 * t993 - t15.1 * t17.1 * t992;
-        let t995 = t13.1 * t994 + t13.0 * t17.0 * t992;
-        let t996 = t15.0 * t17.1 * t992 + t15.1 * t993;
-        let t997 = t11.1 * t995 + t11.0 * t996;
-        let t998 = t13.0 * t994 - t13.1 * t17.0 * t992;
-        let t999 = t10.1 * t997 + t10.0 * t998;
-        let t1000 = t11.0 * t995 - t11.1 * t996;
-        let t1001 = t331 * t453 + t889 + t759 - ((t753 * t453 + t888 + t758 - t890));
-        let t1002 = t754 + t287 * t463 + t29 * t475 + (t148 * t463 - t754 - t886 + t755);
-        (
-            t969,
-            t970,
-            t971,
-            t972,
-            t973,
-            t974,
-            t975,
-            t976,
-            t977,
-            t978,
-            t979,
-            t980,
-            t981,
-            t982,
-            t983,
-            t984,
-            t985,
-            t986,
-            t987,
-            t988,
-            t989,
-            t990,
-            t991,
-            t992,
-            t993,
-            t994,
-            t995,
-            t996,
-            t997,
-            t998,
-            t999,
-            t1000,
-            t1001,
-            t1002,
-        )
-    };
-    let (
-        t1003,
-        t1004,
-        t1005,
-        t1006,
-        t1007,
-        t1008,
-        t1009,
-        t1010,
-        t1011,
-        t1012,
-        t1013,
-        t1014,
-        t1015,
-        t1016,
-        t1017,
-        t1018,
-        t1019,
-        t1020,
-        t1021,
-        t1022,
-        t1023,
-        t1024,
-        t1025,
-        t1026,
-        t1027,
-        t1028,
-        t1029,
-    ) = {
-        let t1003 = t106 * t20.1 * t1001 + t524 * t20.0 * t1002;
-        let t1004 = t524
-            * (t653 * t453 - t153 * t463 - t29 * t465 + t19 * t459
-                - ((t131 * t463 - t130 * t453 - t81 * t459 + t21 * t465))) + t150 * t993;
-        let t1005 = t17.1 * t1003 + t17.0 * t1004;
-        let t1006 = t106 * t20.0 * t1001;
-        let t1007 = t106 * t20.1 * t1002;
-        let t1008 = t1006 - t1007;
-        let t1009 = t15.1 * t1005 + t15.0 * t1008 + t181 * t996;
-        let t1010 = t17.0 * t1003;
-        let t1011 = t17.1 * t1004;
-        let t1012 = t1010 - t1011 + t202 * t996;
-        let t1013 = t13.1 * t1009 - t13.0 * t1012;
-        let t1014 = (t15.0 * t1005 - t15.1 * t1008);
-        let t1015 = t202 * t17.0 * t992;
-        let t1016 = t181 * t994;
-        let t1017 = (t1015 - t1014 - t1016) + t202 * t998;
-        let t1018 = t183 * t996;
-        let t1019 = t13.0 * t1009;
-        let t1020 = t13.1 * t1012;
-        let t1021 = (t10.0 * (t11.1 * t1013 + t11.0 * t1017 - t249 * t1000)
-            - t10.1 * (t1019 - t1018 + t1020));
-        out1[9] = nu[0] * (t8.1 * t999 - t8.0 * t1000 + nu[1] * t304)
-            - t29 * (t20.1 * t963 + t20.0 * t943) - t81 * (t20.1 * t943 - t20.0 * t963)
-            + nu[1] * (t239 * (t8.0 * t999 + t8.1 * t1000) - t1021 - nu[0] * t304)
-            - nu[2] * (t10.0 * t997 - t10.1 * t998)
-            + nu[3] * (t88 * t516 - t1021 - t89 * t399)
-            + nu[4]
-                * (t11.0 * t1013 - t10.1 * t298 * t397 - t10.0 * t302 * t397
-                    - t11.1 * t1017 + t229 * t997 - t86 * t424 + t87 * t404)
-            + nu[5]
-                * (t293 * t407 - t297 * t418 - t1018 + t1019 + t1020 + t84 * t499
-                    - t85 * t414)
-            + nu[6]
-                * (t290 * t420 - t292 * t430 - t1014 + t1015 - t1016 + t83 * t491
-                    - t17.0 * t82 * t427)
-            + nu[7]
-                * (t1010 - t289 * t431 - t154 * t442 - t1011 - t17.1 * t82 * t457
-                    + t22 * t439)
-            + nu[8] * (t132 * t443 + t288 * t452 + t1006 - t1007 + t82 * t473);
-        let t1022 = (t623 + t624) - t622;
-        let t1023 = t335 - t334 - t626 - ((t385 - t389 - t627));
-        out1[10] = nu[0] * (t106 * t0.1 * t1022 - t524 * t0.0 * t1023 + nu[1] * t105)
-            + nu[1]
-                * (t106
-                    * (t637 - t636 - t7 * t393 + t6 * t378 - ((t91 * t393 - t6 * t378)))
-                    - nu[0] * t105 - t307 * (t106 * t0.0 * t1022 + t106 * t0.1 * t1023))
-            + t106 * nu[10] * t904 + nu[11] * (t905 - t912);
-        let t1024 = t630 - ((t381 - t382));
-        let t1025 = t386 + (t632 - t387 - t633);
-        let t1026 = t524 * t3.0 * t1024 + t106 * t3.1 * t1025;
-        let t1027 = t309 * nu[11];
-        let t1028 = (t106 * t3.0
-            * (t908 - nalgebra::convert::<f64, T>(0.0041600489_f64) * t3.1 * t380 - t910
-                - ((t907
-                    - nalgebra::convert::<f64, T>(0.0026450467999999997_f64) * t3.1
-                        * t380 + t909 - t911)))
-            + t106 * t3.1
-                * (t1027 + t332 * t3.0 * t380 + t4 * t394
-                    - ((t1027
-                        + nalgebra::convert::<f64, T>(0.0016200097666666667_f64) * t3.0
-                            * t380 - t906 - t379 * t394))));
-        out1[11] = nu[0] * (nu[1] * t0.0 * t94 - t0.1 * t1026)
-            - nalgebra::convert::<f64, T>(0.22072529430000004_f64) * t3.0
-            - nalgebra::convert::<f64, T>(0.4267354905000001_f64) * t3.1
-            + nu[1] * (t307 * t0.0 * t1026 - t1028 - nu[0] * t0.0 * t94)
-            - nu[2] * (t106 * t3.1 * t1024 - t106 * t3.0 * t1025)
-            - nu[10] * (t1028 + t94 * t393);
-        let t1029 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        out2[(0, 0)] = t1029;
+    let (t607,) = {
         out2[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
-        out2[(0, 1)] = t1029;
+        out2[(0, 1)] = t606;
         out2[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
         out2[(2, 2)] = T::one();
-        (
-            t1003,
-            t1004,
-            t1005,
-            t1006,
-            t1007,
-            t1008,
-            t1009,
-            t1010,
-            t1011,
-            t1012,
-            t1013,
-            t1014,
-            t1015,
-            t1016,
-            t1017,
-            t1018,
-            t1019,
-            t1020,
-            t1021,
-            t1022,
-            t1023,
-            t1024,
-            t1025,
-            t1026,
-            t1027,
-            t1028,
-            t1029,
-        )
-    };
-    let (t1030,) = {
         out2[(3, 3)] = T::one();
         out2[(4, 4)] = T::one();
         out2[(5, 5)] = T::one();
@@ -20570,9 +17385,9 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         out2[(9, 9)] = T::one();
         out2[(10, 10)] = T::one();
         out2[(11, 11)] = T::one();
-        let t1030 = crate::trig::sin_cos(q[2]);
-        out3[0] = nu[0] * t1030.1;
-        out3[1] = nu[0] * t1030.0;
+        let t607 = crate::trig::sin_cos(q[2]);
+        out3[0] = nu[0] * t607.1;
+        out3[1] = nu[0] * t607.0;
         out3[2] = nu[1];
         out3[3] = nu[2];
         out3[4] = nu[3];
@@ -20584,7 +17399,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         out3[10] = nu[9];
         out3[11] = nu[10];
         out3[12] = nu[11];
-        (t1030,)
+        (t607,)
     };
     (out0, out1, out2, out3)
 }

@@ -544,7 +544,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 68;
+pub const NK: usize = 70;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -2079,7 +2079,7 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     {
         out0[1] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67
             + w3 * k[23] - k[30] - w75 + w2 * k[61] - w11 * k[39] - w26 * k[37]
-            - w12 * k[36] - w30 * k[38] + w32 * k[38] - w33 * k[37] + w6 * k[27]
+            - w12 * k[36] - w30 * k[38] + w32 * k[38] - w33 * k[37] + w6 * k[62]
             + w48 * k[38] - w49 * k[37] - w15 * k[43] - w58 * k[41] - w16 * k[40]
             - w62 * k[42] - w65 * k[41] - w66 * k[42];
         out0[2] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67 - w75
@@ -2288,7 +2288,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             - k[4] * w74 - k[6] * w75;
         out1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
             - w102 - k[30] + w3 * k[61] + w6 * k[23] - w22 * k[39] - w37 * k[37]
-            - w23 * k[36] - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[27]
+            - w23 * k[36] - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[62]
             + w59 * k[38] - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40]
             - w73 * k[42] - w76 * k[41] - w77 * k[42];
         out1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
@@ -2867,12 +2867,12 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w192 = k[59] * w62;
         let w193 = k[59] * w74;
         let w194 = k[59] * w80;
-        let w195 = k[62] * w99;
-        let w196 = k[62] * w111;
-        let w197 = k[63] * w100;
-        let w198 = k[63] * w112;
-        let w199 = k[66] * w18;
-        let w200 = k[67] * w19;
+        let w195 = k[63] * w99;
+        let w196 = k[63] * w111;
+        let w197 = k[64] * w100;
+        let w198 = k[64] * w112;
+        let w199 = k[68] * w18;
+        let w200 = k[69] * w19;
         out0[(0, 3)] = w38 * k[53] + w92 * k[51] + w39 * k[50] + w95 * k[52]
             - w96 * k[52] + w97 * k[51] + k[3] * w47 + k[4] * w104 + k[5] * w48
             + k[6] * w107 - w108 * k[52] + w109 * k[51] + k[3] * w56 + k[4] * w116
@@ -2905,17 +2905,17 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
     };
     {
         out0[(3, 4)] = w165 - w142 - w129 + w169 - w139 - w132 - w168 - w172 - w7 * k[58]
-            + w93 * k[62] + w94 * k[63] - k[11] * w13 + w105 * k[59] + w106 * k[58]
+            + w93 * k[63] + w94 * k[64] - k[11] * w13 + w105 * k[59] + w106 * k[58]
             - k[11] * w17 + w117 * k[59] + w118 * k[58] + k[14] * w23 + k[13] * w25
             + k[14] * w27 + k[13] * w29 - k[32] * sc0.1 + k[31] * sc0.0;
         out1[(0, 0)] = -(nu[0] * k[46] + nu[1] * k[48]);
-        out1[(1, 0)] = w131 + w136 + w141 - w126 + nu[0] * k[55] + nu[1] * k[61];
+        out1[(1, 0)] = w131 + w136 + w141 - w126 + nu[0] * k[55] + nu[1] * k[66];
         out1[(2, 0)] = w131 + w136 + w141 - w126;
         out1[(3, 0)] = k[6] * w42 - k[4] * w46;
         out1[(0, 1)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
-            - nu[0] * k[48] - nu[1] * k[64] - w178;
+            - nu[0] * k[48] - nu[1] * k[65] - w178;
         out1[(1, 1)] = w130 + w135 + w140 - w125 + w162 - w146 - w154 - w158 - w164
-            - w187 - w157 - w161 + w192 + nu[0] * k[61] + nu[1] * k[65];
+            - w187 - w157 - w161 + w192 + nu[0] * k[66] + nu[1] * k[67];
         out1[(2, 1)] = w130 + w135 + w140 + w153 + w156 - w125 + w160 + w163 - w146
             - w187 + w192;
         out1[(3, 1)] = w144 + w145 + w155 + w184 + w186 - w159 + w36 * k[6] - w37 * k[4]
@@ -3116,8 +3116,8 @@ pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 68> {
-    let mut out0 = nalgebra::SVector::<T, 68>::zeros();
+) -> nalgebra::SVector<T, 70> {
+    let mut out0 = nalgebra::SVector::<T, 70>::zeros();
     let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12) = {
         out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
         let t0 = p.cx_wheel_r * p.cx_wheel_r;
@@ -3365,7 +3365,7 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t111 = t61 * p.ixz_wheel_r * t4;
         (t106, t107, t108, t109, t110, t111)
     };
-    let (t112, t113, t114, t115, t116, t117, t118) = {
+    let (t112, t113, t114, t115, t116, t117, t118, t119, t120, t121) = {
         let t112 = t22 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1;
         let t113 = t3 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4;
         let t114 = t108 * p.m_wheel_l * p.cx_wheel_l * t1;
@@ -3382,35 +3382,41 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t117 = nalgebra::convert::<f64, T>(4.0_f64);
         let t118 = nalgebra::convert::<f64, T>(4.0_f64);
         out0[59] = t117 * p.m_link2 * p.cx_link2 * p.cz_link2 - t118 * p.ixz_link2;
-        out0[60] = t92 - t93 - t94 + t95 + t96 - t97
-            + t18 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4
-            - nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_r * p.cz_wheel_r * t4
-            - t20 * p.ixz_wheel_r * t4
-            - t20 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4
-            + nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_l * p.cz_wheel_l * t4
-            + t18 * p.ixz_wheel_l * t4;
-        out0[61] = t26 + t27 + t28 + t102 + t67 - t70 + t71 - t74 + t103 + t104 + t106
-            - t109 - t110 - t112 - t114 + t115;
-        out0[62] = nalgebra::convert::<f64, T>(8.0_f64) * p.m_link2 * p.cx_link2
-            * p.cz_link2 - nalgebra::convert::<f64, T>(8.0_f64) * p.ixz_link2;
-        (t112, t113, t114, t115, t116, t117, t118)
+        let t119 = t18 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4;
+        let t120 = t20 * p.ixz_wheel_r * t4;
+        let t121 = t20 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4;
+        (t112, t113, t114, t115, t116, t117, t118, t119, t120, t121)
     };
-    {
-        out0[63] = t117 * p.m_link2 * t62 - t118 * p.m_link2 * t40 - t118 * p.ixx_link2
+    let (t122,) = {
+        let t122 = t18 * p.ixz_wheel_l * t4;
+        out0[60] = t92 - t93 - t94 + t95 + t96 - t97 + t119
+            - nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_r * p.cz_wheel_r * t4
+            - t120 - t121
+            + nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_l * p.cz_wheel_l * t4
+            + t122;
+        out0[61] = t26 + t27 + t28 + t102 + t103 + t104 + t106 + t107 - t109 - t110
+            - t111 - t112 + t113 - t114 + t115 - t116;
+        out0[62] = t92 - t93 - t94 + t95 + t96 - t97 + t119 - t120 - t121 + t122;
+        out0[63] = nalgebra::convert::<f64, T>(8.0_f64) * p.m_link2 * p.cx_link2
+            * p.cz_link2 - nalgebra::convert::<f64, T>(8.0_f64) * p.ixz_link2;
+        out0[64] = t117 * p.m_link2 * t62 - t118 * p.m_link2 * t40 - t118 * p.ixx_link2
             + t117 * p.izz_link2;
-        out0[64] = t107 - t111 + t113 - t116 + t100 * p.m_base_link
+        out0[65] = t107 - t111 + t113 - t116 + t100 * p.m_base_link
             + t3 * p.m_base_link * p.cx_base_link + t3 * p.m_wheel_r * p.cx_wheel_r
             + t50 * p.m_wheel_r * p.cx_wheel_r * t1 + t3 * p.m_wheel_l * p.cx_wheel_l
             + t50 * p.m_wheel_l * p.cx_wheel_l * t1 + t100 * p.m_link1
             + t100 * p.m_link2;
-        out0[65] = t50 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1
+        out0[66] = t26 + t27 + t28 + t102 + t67 - t70 + t71 - t74 + t103 + t104 + t106
+            - t109 - t110 - t112 - t114 + t115;
+        out0[67] = t50 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1
             - nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_r
                 * p.cx_wheel_r * t1 - t108 * p.ixy_wheel_r * t1
             + t50 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1
             + nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_l
                 * p.cx_wheel_l * t1 - t108 * p.ixy_wheel_l * t1;
-        out0[66] = t3 * p.m_link2 * p.cx_link2 * p.cy_link2 - t61 * p.ixy_link2;
-        out0[67] = t3 * p.m_link2 * p.cy_link2 * p.cz_link2 - t61 * p.iyz_link2;
-    }
+        out0[68] = t3 * p.m_link2 * p.cx_link2 * p.cy_link2 - t61 * p.ixy_link2;
+        out0[69] = t3 * p.m_link2 * p.cy_link2 * p.cz_link2 - t61 * p.iyz_link2;
+        (t122,)
+    };
     out0
 }
