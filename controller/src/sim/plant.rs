@@ -248,6 +248,15 @@ where
         }
     }
 
+    /// Mbar = L^T D L at time t, or the error naming the time when a pivot is not positive and finite.
+    #[inline(always)]
+    fn factor_at(&self, t: f64, mbar: &SMatrix<f64, NV, NV>) -> Result<MassFactor<f64, NV>, Error> {
+        self.model.factor_reduced_mass(mbar).ok_or_else(|| Error::Plant {
+            time: t,
+            problem: "reduced mass matrix is not positive definite (a pivot of Mbar = L^T D L is not positive and finite)".into(),
+        })
+    }
+
     /// Mbar (factored as L^T D L), Bbar, h = Cbar nu + Gbar + taubar_d and qdot = S nu at (t, q, nu).
     #[inline(always)]
     fn terms(
@@ -259,13 +268,7 @@ where
         // One fused call for exactly what the step reads (the plant's hot path): Mbar, the bias
         // Cbar nu + Gbar contracted with nu when generated (Cbar is never formed), Bbar and S nu.
         let r = self.model.reduced_forward_terms(q, nu);
-        let factor = self
-            .model
-            .factor_reduced_mass(&r.mbar)
-            .ok_or_else(|| Error::Plant {
-                time: t,
-                problem: "reduced mass matrix is not positive definite (a pivot of Mbar = L^T D L is not positive and finite)".into(),
-            })?;
+        let factor = self.factor_at(t, &r.mbar)?;
         let h = r.bias + self.disturbance_at(t);
         Ok(Terms {
             factor,
@@ -283,22 +286,36 @@ where
         nu: &SVector<f64, NV>,
         tau: &SVector<f64, NU>,
     ) -> Rate<NQ, NV, NU> {
+        self.rate_of(&k.factor, &k.bbar, &k.h, &k.qd, nu, tau)
+    }
+
+    /// The state derivative from the terms at a state (Mbar's factor, Bbar, h and qdot = S nu), under
+    /// joint torques tau, modes held: nudot = Mbar^-1 (Bbar (tau - friction) - h).
+    #[inline(always)]
+    fn rate_of(
+        &self,
+        factor: &MassFactor<f64, NV>,
+        bbar: &SMatrix<f64, NV, NU>,
+        h: &SVector<f64, NV>,
+        qd: &SVector<f64, NQ>,
+        nu: &SVector<f64, NV>,
+        tau: &SVector<f64, NU>,
+    ) -> Rate<NQ, NV, NU> {
         let m = &self.model;
-        let w = m.reduced_input_map_transpose(&k.bbar, nu);
-        let friction = self.friction_forces(&k.bbar, &k.factor, tau, &k.h, &w);
-        let nud = m.solve_reduced_mass(
-            &k.factor,
-            &(m.reduced_input_map(&k.bbar, &(tau - friction)) - k.h),
-        );
+        let w = m.reduced_input_map_transpose(bbar, nu);
+        let friction = self.friction_forces(bbar, factor, tau, h, &w);
+        let nud = m.solve_reduced_mass(factor, &(m.reduced_input_map(bbar, &(tau - friction)) - h));
         Rate {
-            qd: k.qd,
+            qd: *qd,
             phid: [w[0], w[1]],
             nud,
             friction,
         }
     }
 
-    /// The state derivative at (t, q, nu) under joint torques tau, with the friction modes held.
+    /// The state derivative at (t, q, nu) under joint torques tau, with the friction modes held. The
+    /// terms are read where the model returns them, never gathered into a [`Terms`]: the inner RK4
+    /// stages would otherwise copy Bbar and the factor once more each.
     #[inline(always)]
     fn rate(
         &self,
@@ -307,7 +324,10 @@ where
         nu: &SVector<f64, NV>,
         tau: &SVector<f64, NU>,
     ) -> Result<Rate<NQ, NV, NU>, Error> {
-        Ok(self.rate_from(&self.terms(t, q, nu)?, nu, tau))
+        let r = self.model.reduced_forward_terms(q, nu);
+        let factor = self.factor_at(t, &r.mbar)?;
+        let h = r.bias + self.disturbance_at(t);
+        Ok(self.rate_of(&factor, &r.bbar, &h, &r.qd, nu, tau))
     }
 
     /// Decides the stick-slip modes at the start of a step (Karnopp): a coordinate inside the dead band,
