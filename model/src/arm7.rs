@@ -7584,11 +7584,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 9, 9>,
     nalgebra::SMatrix<T, 10, 9>,
 ) {
-    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out2 = nalgebra::SVector::<T, 9>::zeros();
-    let mut out3 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out4 = nalgebra::SMatrix::<T, 10, 9>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        nalgebra::SVector::<T, 9>::zeros(),
+        nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        nalgebra::SMatrix::<T, 10, 9>::zeros(),
+    );
     let (
         t0,
         t1,
@@ -7624,7 +7626,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t31,
         t32,
     ) = {
-        out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
+        out.0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
         let t0 = crate::trig::sin_cos(q[3]);
         let t1 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
         let t2 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0.1 + t1 * t0.0;
@@ -7745,19 +7747,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t50 = t49 - nalgebra::convert::<f64, T>(0.1365_f64);
         let t51 = (t2 * t44 + t46 * t50
             - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        out0[(1, 0)] = -t51;
+        out.0[(1, 0)] = -t51;
         let t52 = t46 * t50 + t2 * t44;
-        out0[(2, 0)] = -t52;
+        out.0[(2, 0)] = -t52;
         let t53 = t3.1 * t43 + t3.0 * t38;
         let t54 = t46 * t53;
-        out0[(3, 0)] = -t54;
+        out.0[(3, 0)] = -t54;
         let t55 = t4.1 * t37 + t4.0 * t32;
         let t56 = t46 * t3.1 * t55 + t2 * t38;
-        out0[(4, 0)] = -t56;
+        out.0[(4, 0)] = -t56;
         let t57 = t6.1 * t30 + t6.0 * t25;
         let t58 = t3.1 * t4.1 * t57 + t3.0 * t31;
         let t59 = t2 * t4.0 * t57 - t46 * t58;
-        out0[(5, 0)] = t59;
+        out.0[(5, 0)] = t59;
         let t60 = t8.1 * t23 + t8.0 * t17;
         let t61 = t4.1 * t6.1 * t60 + t4.0 * t24;
         (
@@ -7827,7 +7829,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t62 = t3.0 * t6.0 * t60 - t3.1 * t61;
         let t63 = t4.1 * t24 - t4.0 * t6.1 * t60;
         let t64 = t46 * t62 - t2 * t63;
-        out0[(6, 0)] = t64;
+        out.0[(6, 0)] = t64;
         let t65 = t16 * t9.1 + t9.0 * t15;
         let t66 = t6.1 * t8.1 * t65 + t6.0 * t17;
         let t67 = t4.0 * t8.0 * t65 - t4.1 * t66;
@@ -7835,7 +7837,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t69 = t3.1 * t67 - t3.0 * t68;
         let t70 = t4.0 * t66 + t4.1 * t8.0 * t65;
         let t71 = t46 * t69 + t2 * t70;
-        out0[(7, 0)] = t71;
+        out.0[(7, 0)] = t71;
         let t72 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
         let t73 = t13 * t12.1 + t72 * t12.0;
         let t74 = t8.0 * t14 - t8.1 * t9.1 * t73;
@@ -7846,8 +7848,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t79 = t3.1 * t77 - t3.0 * t78;
         let t80 = t4.0 * t75 - t4.1 * t76;
         let t81 = t46 * t79 - t2 * t80;
-        out0[(8, 0)] = t81;
-        out0[(0, 1)] = -t51;
+        out.0[(8, 0)] = t81;
+        out.0[(0, 1)] = -t51;
         let t82 = nalgebra::convert::<f64, T>(0.5_f64);
         let t83 = nalgebra::convert::<f64, T>(1.01154128_f64);
         let t84 = nalgebra::convert::<f64, T>(0.0193444_f64);
@@ -8270,12 +8272,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t210 = t46 * t44;
         let t211 = t2 * t50;
         let t212 = t210 - t211;
-        out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t194 - t208
+        out.0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t194 - t208
             + t209 * t212;
         let t213 = nalgebra::convert::<f64, T>(0.0164298_f64);
         let t214 = nalgebra::convert::<f64, T>(0.12_f64);
         let t215 = t213 + t194 - t208 + t214 * t212;
-        out0[(2, 1)] = t215;
+        out.0[(2, 1)] = t215;
         let t216 = nalgebra::convert::<f64, T>(0.000287981_f64);
         let t217 = t216 + t4.1 * t4.0 * t175 + t174 * t186;
         let t218 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
@@ -8284,7 +8286,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t221 = t218 + t206 * t48 - ((t219 + t220));
         let t222 = (t3.0 * t217 + t3.1 * t221);
         let t223 = t222 + t214 * t2 * t53;
-        out0[(3, 1)] = -t223;
+        out.0[(3, 1)] = -t223;
         let t224 = nalgebra::convert::<f64, T>(0.316_f64);
         (
             t194,
@@ -8357,13 +8359,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t226 = (t3.0 * t225 - t3.1 * t192);
         let t227 = t46 * t38 - t2 * t3.1 * t55;
         let t228 = t214 * t227 - t226;
-        out0[(4, 1)] = t228;
+        out.0[(4, 1)] = t228;
         let t229 = t167 + t178 * t31;
         let t230 = t4.1 * t185 - t4.0 * t229 + t224 * t4.0 * t57;
         let t231 = (t3.0 * t230 + t3.1 * t202);
         let t232 = t2 * t58 + t46 * t4.0 * t57;
         let t233 = t231 + t214 * t232;
-        out0[(5, 1)] = -t233;
+        out.0[(5, 1)] = -t233;
         let t234 = nalgebra::convert::<f64, T>(0.384_f64);
         let t235 = t157 + t234 * t24;
         let t236 = t178 * t24;
@@ -8376,7 +8378,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t243 = (t3.0 * t241 + t3.1 * t242);
         let t244 = t2 * t62 + t46 * t63;
         let t245 = t243 + t214 * t244;
-        out0[(6, 1)] = t245;
+        out.0[(6, 1)] = t245;
         let t246 = t8.1 * t133 - t8.0 * t115 + t234 * t8.0 * t65;
         let t247 = t178 * t8.0 * t65;
         let t248 = t154 - t247;
@@ -8449,7 +8451,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t257 = (t3.0 * t255 + t3.1 * t256);
         let t258 = t2 * t69 - t46 * t70;
         let t259 = t214 * t258 - t257;
-        out0[(7, 1)] = t259;
+        out.0[(7, 1)] = t259;
         let t260 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
         let t261 = t260 + t126 * t14;
         let t262 = t9.1 * t108 + t9.0 * t261;
@@ -8468,17 +8470,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t275 = (t3.0 * t273 + t3.1 * t274);
         let t276 = t2 * t79 + t46 * t80;
         let t277 = t214 * t276 - t275;
-        out0[(8, 1)] = t277;
-        out0[(0, 2)] = -t52;
-        out0[(1, 2)] = t215;
-        out0[(2, 2)] = t213 + t194 - t208;
-        out0[(3, 2)] = -t222;
-        out0[(4, 2)] = -t226;
-        out0[(5, 2)] = -t231;
-        out0[(6, 2)] = t243;
-        out0[(7, 2)] = -t257;
-        out0[(8, 2)] = -t275;
-        out0[(0, 3)] = -t54;
+        out.0[(8, 1)] = t277;
+        out.0[(0, 2)] = -t52;
+        out.0[(1, 2)] = t215;
+        out.0[(2, 2)] = t213 + t194 - t208;
+        out.0[(3, 2)] = -t222;
+        out.0[(4, 2)] = -t226;
+        out.0[(5, 2)] = -t231;
+        out.0[(6, 2)] = t243;
+        out.0[(7, 2)] = -t257;
+        out.0[(8, 2)] = -t275;
+        out.0[(0, 3)] = -t54;
         (
             t256,
             t257,
@@ -8505,75 +8507,76 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         )
     };
     let (t278, t279, t280, t281, t282, t283, t284, t285, t286) = {
-        out0[(1, 3)] = -t223;
-        out0[(2, 3)] = -t222;
+        out.0[(1, 3)] = -t223;
+        out.0[(2, 3)] = -t222;
         let t278 = t187;
-        out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t171 - t278
+        out.0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t171 - t278
             - t188;
         let t279 = t219 + t220 - t206 * t55;
-        out0[(4, 3)] = t279;
+        out.0[(4, 3)] = t279;
         let t280 = t4.0 * t185 + t4.1 * t229 - t206 * t4.1 * t57;
-        out0[(5, 3)] = t280;
+        out.0[(5, 3)] = t280;
         let t281 = t4.1 * t240 - t4.0 * t238 - t206 * t61;
-        out0[(6, 3)] = t281;
+        out.0[(6, 3)] = t281;
         let t282 = t4.0 * t249 + t4.1 * t254 + t206 * t67;
-        out0[(7, 3)] = t282;
+        out.0[(7, 3)] = t282;
         let t283 = t4.0 * t267 + t4.1 * t272 + t206 * t77;
-        out0[(8, 3)] = t283;
-        out0[(0, 4)] = -t56;
-        out0[(1, 4)] = t228;
-        out0[(2, 4)] = -t226;
-        out0[(3, 4)] = t279;
-        out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t145 - t191
+        out.0[(8, 3)] = t283;
+        out.0[(0, 4)] = -t56;
+        out.0[(1, 4)] = t228;
+        out.0[(2, 4)] = -t226;
+        out.0[(3, 4)] = t279;
+        out.0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t145 - t191
             + t169;
-        out0[(5, 4)] = -t203;
-        out0[(6, 4)] = t242;
-        out0[(7, 4)] = -t256;
-        out0[(8, 4)] = -t274;
-        out0[(0, 5)] = t59;
-        out0[(1, 5)] = -t233;
-        out0[(2, 5)] = -t231;
-        out0[(3, 5)] = t280;
-        out0[(4, 5)] = -t203;
-        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t117 - t166 - t136
-            - t143;
+        out.0[(5, 4)] = -t203;
+        out.0[(6, 4)] = t242;
+        out.0[(7, 4)] = -t256;
+        out.0[(8, 4)] = -t274;
+        out.0[(0, 5)] = t59;
+        out.0[(1, 5)] = -t233;
+        out.0[(2, 5)] = -t231;
+        out.0[(3, 5)] = t280;
+        out.0[(4, 5)] = -t203;
+        out.0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t117 - t166
+            - t136 - t143;
         let t284 = t182 - t181 - t239;
-        out0[(6, 5)] = t284;
+        out.0[(6, 5)] = t284;
         let t285 = t250 + t251 - t252 - t253;
-        out0[(7, 5)] = t285;
+        out.0[(7, 5)] = t285;
         let t286 = t270 - t268 - t269 + t271;
         (t278, t279, t280, t281, t282, t283, t284, t285, t286)
     };
     let (t287, t288, t289, t290, t291, t292) = {
-        out0[(8, 5)] = t286;
-        out0[(0, 6)] = t64;
-        out0[(1, 6)] = t245;
-        out0[(2, 6)] = t243;
-        out0[(3, 6)] = t281;
-        out0[(4, 6)] = t242;
-        out0[(5, 6)] = t284;
-        out0[(6, 6)] = t139 + t99 - t140;
-        out0[(7, 6)] = -t155;
+        out.0[(8, 5)] = t286;
+        out.0[(0, 6)] = t64;
+        out.0[(1, 6)] = t245;
+        out.0[(2, 6)] = t243;
+        out.0[(3, 6)] = t281;
+        out.0[(4, 6)] = t242;
+        out.0[(5, 6)] = t284;
+        out.0[(6, 6)] = t139 + t99 - t140;
+        out.0[(7, 6)] = -t155;
         let t287 = t264;
-        out0[(8, 6)] = -t287;
-        out0[(0, 7)] = t71;
-        out0[(1, 7)] = t259;
-        out0[(2, 7)] = -t257;
-        out0[(3, 7)] = t282;
-        out0[(4, 7)] = -t256;
-        out0[(5, 7)] = t285;
-        out0[(6, 7)] = -t155;
-        out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t114 + t97;
-        out0[(8, 7)] = -t131;
-        out0[(0, 8)] = t81;
-        out0[(1, 8)] = t277;
-        out0[(2, 8)] = -t275;
-        out0[(3, 8)] = t283;
-        out0[(4, 8)] = -t274;
-        out0[(5, 8)] = t286;
-        out0[(6, 8)] = -t287;
-        out0[(7, 8)] = -t131;
-        out0[(8, 8)] = t260;
+        out.0[(8, 6)] = -t287;
+        out.0[(0, 7)] = t71;
+        out.0[(1, 7)] = t259;
+        out.0[(2, 7)] = -t257;
+        out.0[(3, 7)] = t282;
+        out.0[(4, 7)] = -t256;
+        out.0[(5, 7)] = t285;
+        out.0[(6, 7)] = -t155;
+        out.0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t114
+            + t97;
+        out.0[(8, 7)] = -t131;
+        out.0[(0, 8)] = t81;
+        out.0[(1, 8)] = t277;
+        out.0[(2, 8)] = -t275;
+        out.0[(3, 8)] = t283;
+        out.0[(4, 8)] = -t274;
+        out.0[(5, 8)] = t286;
+        out.0[(6, 8)] = -t287;
+        out.0[(7, 8)] = -t131;
+        out.0[(8, 8)] = t260;
         let t288 = nalgebra::convert::<f64, T>(0.874409393878635_f64);
         let t289 = t288 * nu[1];
         let t290 = nu[1]
@@ -9071,7 +9074,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t447 = nalgebra::convert::<f64, T>(0.25200000000000006_f64) * t3.0 * t328
             + t444 + t445 + nalgebra::convert::<f64, T>(7.5_f64) * t446;
         let t448 = t46 * t447;
-        out1[(1, 0)] = t82 * (t443 - t289 - t290 - t327 + t448)
+        out.1[(1, 0)] = t82 * (t443 - t289 - t290 - t327 + t448)
             + nu[1]
                 * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t210 - t211);
         let t449 = t44 * t328;
@@ -9083,7 +9086,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t455 = t50 * t328;
         let t456 = nalgebra::convert::<f64, T>(13.729999999999999_f64) * t330;
         let t457 = t320 - t292 - t321 - t323 - t455 - ((t329 + t438 - t442 - t456));
-        out1[(2, 0)] = nu[1] * t212 - t82 * t46 * t453 - t454 * t2 * t457;
+        out.1[(2, 0)] = nu[1] * t212 - t82 * t46 * t453 - t454 * t2 * t457;
         let t458 = t322;
         let t459 = nu[3] * t38;
         let t460 = t3.0 * t49 * t328;
@@ -9164,7 +9167,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             + t454 * t3.0
                 * (t315 - t293 - t316 - t318 - t463
                     - ((t464 - t331 + t427 - t437 - t465)));
-        out1[(3, 0)] = -(t46 * t466 + nu[1] * t2 * t53);
+        out.1[(3, 0)] = -(t46 * t466 + nu[1] * t2 * t53);
         let t467 = t32 * t332;
         let t468 = t317;
         let t469 = t42 * t346;
@@ -9178,7 +9181,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             - ((t474 - t337 + t420 + t425 - t475));
         let t477 = t82 * t4.1 * t472 + t454 * t4.0 * t476;
         let t478 = t82 * t4.1 * t476 - t82 * t4.0 * t472;
-        out1[(4, 0)] = nu[1] * t227 - t46 * t3.1 * t477 - t2 * t478;
+        out.1[(4, 0)] = nu[1] * t227 - t46 * t3.1 * t477 - t2 * t478;
         let t479 = t312;
         let t480 = t25 * t344;
         let t481 = t36 * t357;
@@ -9193,7 +9196,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t489 = t82 * t6.1 * t484 + t454 * t6.0 * t488;
         let t490 = t82 * t6.1 * t488 - t82 * t6.0 * t484;
         let t491 = t3.1 * t4.1 * t489 + t3.0 * t490;
-        out1[(5, 0)] = t2 * t4.0 * t489 - t46 * t491 - nu[1] * t232;
+        out.1[(5, 0)] = t2 * t4.0 * t489 - t46 * t491 - nu[1] * t232;
         (
             t461,
             t462,
@@ -9276,7 +9279,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t503 = t4.1 * t6.1 * t501 - t4.0 * t502;
         let t504 = t3.1 * t503 - t3.0 * t6.0 * t501;
         let t505 = t4.0 * t6.1 * t501 + t4.1 * t502;
-        out1[(6, 0)] = t46 * t504 - t2 * t505 + nu[1] * t244;
+        out.1[(6, 0)] = t46 * t504 - t2 * t505 + nu[1] * t244;
         let t506 = t15 * t368;
         let t507 = t22 * t382;
         let t508 = nalgebra::convert::<f64, T>(3.23_f64) * t407;
@@ -9293,7 +9296,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t519 = t6.0 * t8.1 * t515 - t6.1 * t516;
         let t520 = t3.1 * t518 - t3.0 * t519;
         let t521 = t4.0 * t517 + t4.1 * t8.0 * t515;
-        out1[(7, 0)] = t46 * t520 - t2 * t521 + nu[1] * t258;
+        out.1[(7, 0)] = t46 * t520 - t2 * t521 + nu[1] * t258;
         let t522 = t13 * t380;
         let t523 = t522 + (t384 - t385);
         (
@@ -9377,8 +9380,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t533 = t6.0 * t529 + t6.1 * t9.0 * t527;
         let t534 = t3.1 * t532 - t3.0 * t533;
         let t535 = t4.0 * t530 + t4.1 * t531;
-        out1[(8, 0)] = t46 * t534 - t2 * t535 + nu[1] * t276;
-        out1[(0, 1)] = -(t82 * (t290 + t327 + (t443 - t289 + t448)));
+        out.1[(8, 0)] = t46 * t534 - t2 * t535 + nu[1] * t276;
+        out.1[(0, 1)] = -(t82 * (t290 + t327 + (t443 - t289 + t448)));
         let t536 = nalgebra::convert::<f64, T>(0.0063276040000000075_f64) * nu[8] * t12.1
             * t12.0;
         let t537 = nalgebra::convert::<f64, T>(0.0011167839999999994_f64);
@@ -9615,9 +9618,9 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
                 * (t206 * t319
                     - ((t4.1 * t605 - nu[4] * t4.0 * t200 - nu[4] * t4.1 * t204
                         + t4.0 * t606))));
-        out1[(1, 1)] = t82
+        out.1[(1, 1)] = t82
             * (t601 - t607 + t209 * (t46 * t324 - t44 * t325 - t50 * t291 - t2 * t326));
-        out1[(2, 1)] = t82
+        out.1[(2, 1)] = t82
             * (t601 - t607 + t50 * t446 + t44 * t330 + (t44 * t330 + t50 * t446))
             + t214 * (t82 * t46 * t457 - t82 * t2 * t453) - nu[0] * t212;
         let t608 = nu[4] * t173 * t175;
@@ -9861,7 +9864,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
                 * (t660 - t659 + t661 + t662 - t663
                     - ((t666 - t664 - t665 - t667 + t668 - t669 + t670 + t678 - t680
                         - t681 - t682))));
-        out1[(3, 1)] = nu[0] * t2 * t53 - t683 - t214 * t2 * t466;
+        out.1[(3, 1)] = nu[0] * t2 * t53 - t683 - t214 * t2 * t466;
         let t684 = t192 * t336;
         let t685 = t204 * t332;
         let t686 = t3.0 * t32 * t330;
@@ -9954,7 +9957,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
                 * (t568 - t579 + t580 + t204 * t346 - t200 * t336 + t37 * t431
                     + t32 * t343
                     - ((t200 * t336 - t204 * t346 - t32 * t343 - t37 * t431))));
-        out1[(4, 1)] = t214 * (t46 * t478 - t2 * t3.1 * t477) - t700 - nu[0] * t227;
+        out.1[(4, 1)] = t214 * (t46 * t478 - t2 * t3.1 * t477) - t700 - nu[0] * t227;
         let t701 = t167 * t347;
         let t702 = t184 * t344;
         let t703 = t25 * t432;
@@ -9981,7 +9984,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t718 = t82 * t6.0 * t708 + t82 * t6.1 * t715;
         let t719 = (t3.0 * (t4.1 * t716 - t4.0 * t717 + t224 * t4.0 * t489)
             + t3.1 * t718);
-        out1[(5, 1)] = nu[0] * t232 - t719 - t214 * (t2 * t491 + t46 * t4.0 * t489);
+        out.1[(5, 1)] = nu[0] * t232 - t719 - t214 * (t2 * t491 + t46 * t4.0 * t489);
         let t720 = t575;
         (
             t689,
@@ -10084,7 +10087,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t745 = (t6.0 * t737 + t6.1 * t739);
         let t746 = (t3.0 * (t4.1 * t740 - t4.0 * t744 - t224 * t505)
             - t3.1 * (t738 - t745));
-        out1[(6, 1)] = t214 * (t2 * t504 + t46 * t505) - t746 - nu[0] * t244;
+        out.1[(6, 1)] = t214 * (t2 * t504 + t46 * t505) - t746 - nu[0] * t244;
         let t747 = t115 * t373;
         let t748 = t132 * t368;
         let t749 = t15 * t416;
@@ -10189,7 +10192,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t775 = (t6.0 * t764 + t6.1 * t768);
         let t776 = (t3.0 * (t4.1 * t769 - t4.0 * t774 - t224 * t521)
             - t3.1 * (t767 - t775));
-        out1[(7, 1)] = t214 * (t2 * t520 + t46 * t521) - t776 - nu[0] * t258;
+        out.1[(7, 1)] = t214 * (t2 * t520 + t46 * t521) - t776 - nu[0] * t258;
         let t777 = t107 * t380;
         let t778 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64) * t395;
         let t779 = t644;
@@ -10274,35 +10277,35 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t798 = (t6.0 * t787 + t6.1 * t791);
         let t799 = (t3.0 * (t4.1 * t792 - t4.0 * t797 - t224 * t535)
             - t3.1 * (t790 - t798));
-        out1[(8, 1)] = t214 * (t2 * t534 + t46 * t535) - t799 - nu[0] * t276;
+        out.1[(8, 1)] = t214 * (t2 * t534 + t46 * t535) - t799 - nu[0] * t276;
         let t800 = t451 - t449 - t450 - t452;
         let t801 = t329 - t292 + t320 - t321 - t323 - t455 + t438 - t442 - t456;
-        out1[(0, 2)] = t82 * t46 * t800 - t454 * t2 * t801;
+        out.1[(0, 2)] = t82 * t46 * t800 - t454 * t2 * t801;
         let t802 = t82 * (t601 - t607);
-        out1[(1, 2)] = t802 + t214 * (t82 * t2 * t800 + t82 * t46 * t801);
-        out1[(2, 2)] = t802;
-        out1[(3, 2)] = -(t683 + t53 * t446);
-        out1[(4, 2)] = -(t700 + t3.1 * t55 * t446 + t38 * t330);
-        out1[(5, 2)] = t4.0 * t57 * t330 - t719 - t58 * t446;
-        out1[(6, 2)] = t62 * t446 - t746 - t63 * t330;
-        out1[(7, 2)] = t69 * t446 - t776 + t70 * t330;
-        out1[(8, 2)] = t79 * t446 - t799 - t80 * t330;
+        out.1[(1, 2)] = t802 + t214 * (t82 * t2 * t800 + t82 * t46 * t801);
+        out.1[(2, 2)] = t802;
+        out.1[(3, 2)] = -(t683 + t53 * t446);
+        out.1[(4, 2)] = -(t700 + t3.1 * t55 * t446 + t38 * t330);
+        out.1[(5, 2)] = t4.0 * t57 * t330 - t719 - t58 * t446;
+        out.1[(6, 2)] = t62 * t446 - t746 - t63 * t330;
+        out.1[(7, 2)] = t69 * t446 - t776 + t70 * t330;
+        out.1[(8, 2)] = t79 * t446 - t799 - t80 * t330;
         let t803 = t3.1 * t43 * t328 + (t3.0 * t38 * t328 + t3.1 * t43 * t328)
             + t3.0 * t38 * t328;
         let t804 = t82 * t3.1 * (t460 - t458 - t459 - t461 - t462)
             - t454 * t3.0
                 * (t315 - t331 - t293 - t316 - t318 + t464 - t463 + t427 - t437 - t465);
-        out1[(0, 3)] = t454 * t2 * t803 + t46 * t804;
+        out.1[(0, 3)] = t454 * t2 * t803 + t46 * t804;
         let t805 = (t82 * t3.0
             * (t609 - t608 + t610 - t611 + t612 - t617 + t618 - t614 - t615 + t619 - t616
                 - t658)
             + t82 * t3.1
                 * (t666 - t664 - t665 - t659 + t660 - t667 + t668 + t661 + t662 - t669
                     + t670 + t678 - t680 - t681 - t682 - t663));
-        out1[(1, 3)] = t214 * (t2 * t804 - t82 * t46 * t803) - t805;
-        out1[(2, 3)] = -t805;
-        out1[(3, 3)] = t82 * (t582 - t600 - ((t585 - t583 + t586 - t587 - t599)));
-        out1[(4, 3)] = t82 * t4.0 * t691 - t3.1 * t225 * t328 - t3.0 * t192 * t328
+        out.1[(1, 3)] = t214 * (t2 * t804 - t82 * t46 * t803) - t805;
+        out.1[(2, 3)] = -t805;
+        out.1[(3, 3)] = t82 * (t582 - t600 - ((t585 - t583 + t586 - t587 - t599)));
+        out.1[(4, 3)] = t82 * t4.0 * t691 - t3.1 * t225 * t328 - t3.0 * t192 * t328
             + t82 * t4.1 * t699 - t206 * t477 + t3.0 * t55 * t330;
         (
             t787,
@@ -10348,14 +10351,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t824,
         t825,
     ) = {
-        out1[(5, 3)] = t3.0 * t202 * t328 - t3.1 * t230 * t328 + t4.0 * t716
+        out.1[(5, 3)] = t3.0 * t202 * t328 - t3.1 * t230 * t328 + t4.0 * t716
             + t4.1 * t717 - t206 * t4.1 * t489 + t3.0 * t4.1 * t57 * t330
             - t3.1 * t31 * t330;
-        out1[(6, 3)] = t3.1 * t241 * t328 - t3.0 * t242 * t328 + t4.0 * t740
+        out.1[(6, 3)] = t3.1 * t241 * t328 - t3.0 * t242 * t328 + t4.0 * t740
             + t4.1 * t744 + t206 * t503 + t3.0 * t61 * t330 + t3.1 * t6.0 * t60 * t330;
-        out1[(7, 3)] = t3.0 * t256 * t328 - t3.1 * t255 * t328 + t4.0 * t769
+        out.1[(7, 3)] = t3.0 * t256 * t328 - t3.1 * t255 * t328 + t4.0 * t769
             + t4.1 * t774 + t206 * t518 - t3.0 * t67 * t330 - t3.1 * t68 * t330;
-        out1[(8, 3)] = t3.0 * t274 * t328 - t3.1 * t273 * t328 + t4.0 * t792
+        out.1[(8, 3)] = t3.0 * t274 * t328 - t3.1 * t273 * t328 + t4.0 * t792
             + t4.1 * t797 + t206 * t532 - t3.0 * t77 * t330 - t3.1 * t78 * t330;
         let t806 = t469 - t467 - t468 + t470 - t471;
         let t807 = t310 - t337 - t294 - t311 - t313 + t474 - t473 + t420 + t425 - t475;
@@ -10363,22 +10366,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t809 = t82 * t3.0 * (t37 * t336 + t32 * t346 + (t32 * t346 + t37 * t336))
             + t3.1 * t808;
         let t810 = t82 * t4.0 * t806 + t82 * t4.1 * t807;
-        out1[(0, 4)] = t46 * t809 - t2 * t810;
+        out.1[(0, 4)] = t46 * t809 - t2 * t810;
         let t811 = t604 - t603 + t687 - t688 + t684 - t685 - t689 - t686 - t690;
         let t812 = t671 - t672 + t673 - t692 + t696 - t697 + t693 - t694 + t674 + t675
             + t676 - t677 - t698 - t695;
         let t813 = (t3.0 * (t82 * t4.1 * t811 - t454 * t4.0 * t812 - t224 * t810)
             - t454 * t3.1 * t602);
-        out1[(1, 4)] = t214 * (t2 * t809 + t46 * t810) - t813;
-        out1[(2, 4)] = -t813;
-        out1[(3, 4)] = t82 * t4.0 * t811 + t82 * t4.1 * t812 + t206 * t808;
-        out1[(4, 4)] = t82 * t602;
-        out1[(5, 4)] = t185 * t336 - t229 * t346 - t718 - t57 * t431;
-        out1[(6, 4)] = t738 - t238 * t336 - t240 * t346 - t745 - t6.1 * t60 * t431
+        out.1[(1, 4)] = t214 * (t2 * t809 + t46 * t810) - t813;
+        out.1[(2, 4)] = -t813;
+        out.1[(3, 4)] = t82 * t4.0 * t811 + t82 * t4.1 * t812 + t206 * t808;
+        out.1[(4, 4)] = t82 * t602;
+        out.1[(5, 4)] = t185 * t336 - t229 * t346 - t718 - t57 * t431;
+        out.1[(6, 4)] = t738 - t238 * t336 - t240 * t346 - t745 - t6.1 * t60 * t431
             - t24 * t343;
-        out1[(7, 4)] = t249 * t336 - t254 * t346 + t767 - t775 - t66 * t431
+        out.1[(7, 4)] = t249 * t336 - t254 * t346 + t767 - t775 - t66 * t431
             + t8.0 * t65 * t343;
-        out1[(8, 4)] = t267 * t336 - t272 * t346 + t790 - t798 + t75 * t431 + t76 * t343;
+        out.1[(8, 4)] = t267 * t336 - t272 * t346 + t790 - t798 + t75 * t431
+            + t76 * t343;
         let t814 = t25 * t357 - t30 * t347 - ((t30 * t347 - t25 * t357));
         let t815 = t483 - t479 - t481 - t480 - t482;
         let t816 = t348 - t295 - t303 - t304 + t308 + t486 - t485 + t413 - t418 - t487;
@@ -10387,7 +10391,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t819 = t82 * t6.0 * t815 + t82 * t6.1 * t816;
         let t820 = t3.1 * t818 - t3.0 * t819;
         let t821 = t82 * t4.1 * t814 + t4.0 * t817;
-        out1[(0, 5)] = t46 * t820 - t2 * t821;
+        out.1[(0, 5)] = t46 * t820 - t2 * t821;
         let t822 = t589 - t588 + t590 - t591 + t592 + t593 - t704 - t705 - t701 - t702
             + t706 - t703 - t707;
         let t823 = t621 + t622 - t623 + t595 + t596 - t712 - t713 + t709 - t710 - t624
@@ -10448,16 +10452,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t827 = nalgebra::convert::<f64, T>(0.04125_f64);
         let t828 = t827 * t814 - ((t82 * t6.0 * t822 + t82 * t6.1 * t823));
         let t829 = (t3.0 * (t4.1 * t824 - t4.0 * t826 - t224 * t821) - t3.1 * t828);
-        out1[(1, 5)] = t214 * (t2 * t820 + t46 * t821) - t829;
-        out1[(2, 5)] = -t829;
-        out1[(3, 5)] = t4.0 * t824 + t4.1 * t826 + t206 * t818;
-        out1[(4, 5)] = t828;
-        out1[(5, 5)] = t825;
-        out1[(6, 5)] = t235 * t347 - t237 * t357 + t741 - t742 + t743 + t60 * t422;
-        out1[(7, 5)] = t770 - t246 * t347 - t248 * t357 + t771 + t772 + t773
+        out.1[(1, 5)] = t214 * (t2 * t820 + t46 * t821) - t829;
+        out.1[(2, 5)] = -t829;
+        out.1[(3, 5)] = t4.0 * t824 + t4.1 * t826 + t206 * t818;
+        out.1[(4, 5)] = t828;
+        out.1[(5, 5)] = t825;
+        out.1[(6, 5)] = t235 * t347 - t237 * t357 + t741 - t742 + t743 + t60 * t422;
+        out.1[(7, 5)] = t770 - t246 * t347 - t248 * t357 + t771 + t772 + t773
             + t8.1 * t65 * t422 - t17 * t353;
-        out1[(8, 5)] = t793 - t263 * t347 - t266 * t357 + t794 - t795 + t796 - t74 * t422
-            + t9.0 * t73 * t353;
+        out.1[(8, 5)] = t793 - t263 * t347 - t266 * t357 + t794 - t795 + t796
+            - t74 * t422 + t9.0 * t73 * t353;
         let t830 = t23 * t359 + t17 * t371 + (t17 * t371 + t23 * t359);
         let t831 = t305 - t306 + t493 - t492 + t494 - t495;
         let t832 = t498 - t360 - t296 - t300 - t301 - t497 + t402 - t411 - t499;
@@ -10468,7 +10472,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t837 = t6.0 * t833 - t454 * t6.1 * t830;
         let t838 = t3.1 * t836 - t3.0 * t837;
         let t839 = t4.0 * t834 + t4.1 * t835;
-        out1[(0, 6)] = t46 * t838 - t2 * t839;
+        out.1[(0, 6)] = t46 * t838 - t2 * t839;
         let t840 = t724 - t720 - t725 + t721 - t722 - t726 - t723 - t727;
         let t841 = t626 + t627 - t628 - t729 + t733 - t734 - t730 - t731 + t630 + t631
             + t647 - t649 - t735 - t732;
@@ -10539,14 +10543,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t851 = t847 + t848 + t849 + t850 + t178 * t837;
         let t852 = t844 - ((t6.0 * t842 + t6.1 * t845));
         let t853 = (t3.0 * (t4.1 * t846 - t4.0 * t851 - t224 * t839) - t3.1 * t852);
-        out1[(1, 6)] = t214 * (t2 * t838 + t46 * t839) - t853;
-        out1[(2, 6)] = -t853;
-        out1[(3, 6)] = t4.0 * t846 + t4.1 * t851 + t206 * t836;
-        out1[(4, 6)] = t852;
-        out1[(5, 6)] = t847 + t848 + t849 + t850;
-        out1[(6, 6)] = t82 * t843;
-        out1[(7, 6)] = t133 * t359 - t115 * t371 - ((t765 + t766)) - t65 * t416;
-        out1[(8, 6)] = t130 * t371 - t262 * t359 - ((t788 + t789)) - t9.1 * t73 * t416
+        out.1[(1, 6)] = t214 * (t2 * t838 + t46 * t839) - t853;
+        out.1[(2, 6)] = -t853;
+        out.1[(3, 6)] = t4.0 * t846 + t4.1 * t851 + t206 * t836;
+        out.1[(4, 6)] = t852;
+        out.1[(5, 6)] = t847 + t848 + t849 + t850;
+        out.1[(6, 6)] = t82 * t843;
+        out.1[(7, 6)] = t133 * t359 - t115 * t371 - ((t765 + t766)) - t65 * t416;
+        out.1[(8, 6)] = t130 * t371 - t262 * t359 - ((t788 + t789)) - t9.1 * t73 * t416
             + t14 * t366;
         let t854 = t15 * t382 - t28 * t373 - ((t16 * t373 - t15 * t382));
         let t855 = t507 - t506 - t508 - t509;
@@ -10560,7 +10564,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t863 = t6.0 * t858 + t6.1 * t859;
         let t864 = t3.1 * t862 - t3.0 * t863;
         let t865 = t4.0 * t860 + t4.1 * t861;
-        out1[(0, 7)] = t46 * t864 - t2 * t865;
+        out.1[(0, 7)] = t46 * t864 - t2 * t865;
         let t866 = t561 - t560 - t750 - t751 - t747 + t748 - t752 - t749 - t753;
         let t867 = t632 - t633 + t634 + t755 - t758 - t759 + t756 - t757 - t636 + t641
             - t645 + t760 - t381 * t416;
@@ -10633,14 +10637,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t879 = t876 - t875 - t877 + t878 + t178 * t863;
         let t880 = t872 - ((t6.0 * t869 + t6.1 * t873));
         let t881 = (t3.0 * (t4.1 * t874 - t4.0 * t879 - t224 * t865) - t3.1 * t880);
-        out1[(1, 7)] = t214 * (t2 * t864 + t46 * t865) - t881;
-        out1[(2, 7)] = -t881;
-        out1[(3, 7)] = t4.0 * t874 + t4.1 * t879 + t206 * t862;
-        out1[(4, 7)] = t880;
-        out1[(5, 7)] = t876 - t875 - t877 + t878;
-        out1[(6, 7)] = -((t870 + t871));
-        out1[(7, 7)] = -(t82 * t555);
-        out1[(8, 7)] = t108 * t373 - t261 * t382 + t786 + t73 * t407;
+        out.1[(1, 7)] = t214 * (t2 * t864 + t46 * t865) - t881;
+        out.1[(2, 7)] = -t881;
+        out.1[(3, 7)] = t4.0 * t874 + t4.1 * t879 + t206 * t862;
+        out.1[(4, 7)] = t880;
+        out.1[(5, 7)] = t876 - t875 - t877 + t878;
+        out.1[(6, 7)] = -((t870 + t871));
+        out.1[(7, 7)] = -(t82 * t555);
+        out.1[(8, 7)] = t108 * t373 - t261 * t382 + t786 + t73 * t407;
         let t882 = t11 * t395 - t20 * t383 - ((t13 * t383 - t72 * t395));
         let t883 = t384 - t385 - t522;
         let t884 = t525 - t396 - t524 - t398;
@@ -10655,7 +10659,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t893 = t6.0 * t888 + t6.1 * t889;
         let t894 = t3.1 * t892 - t3.0 * t893;
         let t895 = t4.0 * t890 + t4.1 * t891;
-        out1[(0, 8)] = t46 * t894 - t2 * t895;
+        out.1[(0, 8)] = t46 * t894 - t2 * t895;
         let t896 = t781 - nalgebra::convert::<f64, T>(0.004667775999999995_f64) * t395
             - nalgebra::convert::<f64, T>(0.004933590996745865_f64) * t380;
         let t897 = t778 - t777 - nalgebra::convert::<f64, T>(0.041059595_f64) * t383
@@ -10728,26 +10732,26 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t911 = t907 + t908 - t909 + t910 + t178 * t893;
         let t912 = t904 - ((t6.0 * t901 + t6.1 * t905));
         let t913 = (t3.0 * (t4.1 * t906 - t4.0 * t911 - t224 * t895) - t3.1 * t912);
-        out1[(1, 8)] = t214 * (t2 * t894 + t46 * t895) - t913;
-        out1[(2, 8)] = -t913;
-        out1[(3, 8)] = t4.0 * t906 + t4.1 * t911 + t206 * t892;
-        out1[(4, 8)] = t912;
-        out1[(5, 8)] = t907 + t908 - t909 + t910;
-        out1[(6, 8)] = -((t902 + t903));
-        out1[(7, 8)] = t900;
+        out.1[(1, 8)] = t214 * (t2 * t894 + t46 * t895) - t913;
+        out.1[(2, 8)] = -t913;
+        out.1[(3, 8)] = t4.0 * t906 + t4.1 * t911 + t206 * t892;
+        out.1[(4, 8)] = t912;
+        out.1[(5, 8)] = t907 + t908 - t909 + t910;
+        out.1[(6, 8)] = -((t902 + t903));
+        out.1[(7, 8)] = t900;
         let t914 = nalgebra::convert::<f64, T>(9.81_f64);
         let t915 = nalgebra::convert::<f64, T>(9.81_f64);
-        out2[3] = t914 * t3.0 * t43 - t915 * t3.1 * t38;
-        out2[4] = t914 * t3.0 * t4.1 * t37 + t914 * t3.0 * t4.0 * t32;
+        out.2[3] = t914 * t3.0 * t43 - t915 * t3.1 * t38;
+        out.2[4] = t914 * t3.0 * t4.1 * t37 + t914 * t3.0 * t4.0 * t32;
         let t916 = t914 * t3.0 * t4.1 * t6.1 + t914 * t3.1 * t6.0;
         let t917 = t914 * t3.1 * t6.1 - t915 * t3.0 * t4.1 * t6.0;
-        out2[5] = t30 * t916 - t25 * t917;
+        out.2[5] = t30 * t916 - t25 * t917;
         let t918 = t8.1 * t916 - t915 * t3.0 * t4.0 * t8.0;
         let t919 = t915 * t3.0 * t4.0 * t8.1 + t8.0 * t916;
-        out2[6] = t23 * t918 + t17 * t919;
+        out.2[6] = t23 * t918 + t17 * t919;
         let t920 = t9.1 * t918 + t9.0 * t917;
-        out2[7] = t28 * t920 - t15 * (t9.1 * t917 - t9.0 * t918);
-        out2[8] = t20 * (t12.1 * t920 + t12.0 * t919)
+        out.2[7] = t28 * t920 - t15 * (t9.1 * t917 - t9.0 * t918);
+        out.2[8] = t20 * (t12.1 * t920 + t12.0 * t919)
             - t72 * (t12.1 * t919 - t12.0 * t920);
         let t921 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
         (
@@ -10775,31 +10779,31 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         )
     };
     let (t922,) = {
-        out3[(0, 0)] = t921;
-        out3[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-        out3[(0, 1)] = t921;
-        out3[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-        out3[(2, 2)] = T::one();
-        out3[(3, 3)] = T::one();
-        out3[(4, 4)] = T::one();
-        out3[(5, 5)] = T::one();
-        out3[(6, 6)] = T::one();
-        out3[(7, 7)] = T::one();
-        out3[(8, 8)] = T::one();
+        out.3[(0, 0)] = t921;
+        out.3[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+        out.3[(0, 1)] = t921;
+        out.3[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+        out.3[(2, 2)] = T::one();
+        out.3[(3, 3)] = T::one();
+        out.3[(4, 4)] = T::one();
+        out.3[(5, 5)] = T::one();
+        out.3[(6, 6)] = T::one();
+        out.3[(7, 7)] = T::one();
+        out.3[(8, 8)] = T::one();
         let t922 = crate::trig::sin_cos(q[2]);
-        out4[(0, 0)] = t922.1;
-        out4[(1, 0)] = t922.0;
-        out4[(2, 1)] = T::one();
-        out4[(3, 2)] = T::one();
-        out4[(4, 3)] = T::one();
-        out4[(5, 4)] = T::one();
-        out4[(6, 5)] = T::one();
-        out4[(7, 6)] = T::one();
-        out4[(8, 7)] = T::one();
-        out4[(9, 8)] = T::one();
+        out.4[(0, 0)] = t922.1;
+        out.4[(1, 0)] = t922.0;
+        out.4[(2, 1)] = T::one();
+        out.4[(3, 2)] = T::one();
+        out.4[(4, 3)] = T::one();
+        out.4[(5, 4)] = T::one();
+        out.4[(6, 5)] = T::one();
+        out.4[(7, 6)] = T::one();
+        out.4[(8, 7)] = T::one();
+        out.4[(9, 8)] = T::one();
         (t922,)
     };
-    (out0, out1, out2, out3, out4)
+    out
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 10: the bias of M qdd + b = B tau + A^T lambda (what
 ///  recursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler
@@ -13177,10 +13181,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 9, 9>,
     nalgebra::SVector<T, 10>,
 ) {
-    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out1 = nalgebra::SVector::<T, 9>::zeros();
-    let mut out2 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out3 = nalgebra::SVector::<T, 10>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        nalgebra::SVector::<T, 9>::zeros(),
+        nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        nalgebra::SVector::<T, 10>::zeros(),
+    );
     let (
         t0,
         t1,
@@ -13208,7 +13214,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t23,
         t24,
     ) = {
-        out0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
+        out.0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
         let t0 = crate::trig::sin_cos(q[3]);
         let t1 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
         let t2 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0.1 + t1 * t0.0;
@@ -13313,9 +13319,9 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t46 = t44 + t45 - nalgebra::convert::<f64, T>(0.1365_f64);
         let t47 = (t2 * t42 + t43 * t46
             - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        out0[(1, 0)] = -t47;
+        out.0[(1, 0)] = -t47;
         let t48 = t43 * t46 + t2 * t42;
-        out0[(2, 0)] = -t48;
+        out.0[(2, 0)] = -t48;
         (
             t25,
             t26,
@@ -13368,20 +13374,20 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     ) = {
         let t49 = t3.1 * t41 + t3.0 * t36;
         let t50 = t43 * t49;
-        out0[(3, 0)] = -t50;
+        out.0[(3, 0)] = -t50;
         let t51 = t4.1 * t35 + t4.0 * t30;
         let t52 = t43 * t3.1 * t51 + t2 * t36;
-        out0[(4, 0)] = -t52;
+        out.0[(4, 0)] = -t52;
         let t53 = t6.1 * t28 + t6.0 * t24;
         let t54 = t3.1 * t4.1 * t53 + t3.0 * t29;
         let t55 = t2 * t4.0 * t53 - t43 * t54;
-        out0[(5, 0)] = t55;
+        out.0[(5, 0)] = t55;
         let t56 = t8.1 * t22 + t8.0 * t17;
         let t57 = t4.1 * t6.1 * t56 + t4.0 * t23;
         let t58 = t3.0 * t6.0 * t56 - t3.1 * t57;
         let t59 = t4.1 * t23 - t4.0 * t6.1 * t56;
         let t60 = t43 * t58 - t2 * t59;
-        out0[(6, 0)] = t60;
+        out.0[(6, 0)] = t60;
         let t61 = t16 * t9.1 + t9.0 * t15;
         let t62 = t6.1 * t8.1 * t61 + t6.0 * t17;
         let t63 = t4.0 * t8.0 * t61 - t4.1 * t62;
@@ -13389,7 +13395,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t65 = t3.1 * t63 - t3.0 * t64;
         let t66 = t4.0 * t62 + t4.1 * t8.0 * t61;
         let t67 = t43 * t65 + t2 * t66;
-        out0[(7, 0)] = t67;
+        out.0[(7, 0)] = t67;
         let t68 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
         let t69 = t13 * t12.1 + t68 * t12.0;
         (
@@ -13450,8 +13456,8 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t75 = t3.1 * t73 - t3.0 * t74;
         let t76 = t4.0 * t71 - t4.1 * t72;
         let t77 = t43 * t75 - t2 * t76;
-        out0[(8, 0)] = t77;
-        out0[(0, 1)] = -t47;
+        out.0[(8, 0)] = t77;
+        out.0[(0, 1)] = -t47;
         let t78 = nalgebra::convert::<f64, T>(0.5_f64);
         let t79 = nalgebra::convert::<f64, T>(0.0193444_f64);
         let t80 = nalgebra::convert::<f64, T>(0.0196034_f64);
@@ -13797,12 +13803,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t185 = t43 * t42;
         let t186 = t2 * t46;
         let t187 = t185 - t186;
-        out0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t174 - t184
+        out.0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t174 - t184
             + nalgebra::convert::<f64, T>(0.24_f64) * t187;
         let t188 = nalgebra::convert::<f64, T>(0.0164298_f64);
         let t189 = nalgebra::convert::<f64, T>(0.12_f64);
         let t190 = t188 + t174 - t184 + t189 * t187;
-        out0[(2, 1)] = t190;
+        out.0[(2, 1)] = t190;
         let t191 = nalgebra::convert::<f64, T>(0.000287981_f64);
         let t192 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
         let t193 = t4.0 * t177;
@@ -13861,18 +13867,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t217,
     ) = {
         let t196 = t195 + t189 * t2 * t49;
-        out0[(3, 1)] = -t196;
+        out.0[(3, 1)] = -t196;
         let t197 = nalgebra::convert::<f64, T>(0.316_f64);
         let t198 = (t3.0 * (t182 - t197 * t36) - t3.1 * t172);
         let t199 = t43 * t36 - t2 * t3.1 * t51;
         let t200 = t189 * t199 - t198;
-        out0[(4, 1)] = t200;
+        out.0[(4, 1)] = t200;
         let t201 = t149 + t157 * t29;
         let t202 = (t3.0 * (t4.1 * t164 - t4.0 * t201 + t197 * t4.0 * t53)
             + t3.1 * t179);
         let t203 = t2 * t54 + t43 * t4.0 * t53;
         let t204 = t202 + t189 * t203;
-        out0[(5, 1)] = -t204;
+        out.0[(5, 1)] = -t204;
         let t205 = nalgebra::convert::<f64, T>(0.384_f64);
         let t206 = t139 + t205 * t23;
         let t207 = t157 * t23;
@@ -13884,7 +13890,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t213 = (t3.0 * (t4.1 * t209 + t4.0 * t211 + t197 * t59) + t3.1 * t212);
         let t214 = t2 * t58 + t43 * t59;
         let t215 = t213 + t189 * t214;
-        out0[(6, 1)] = t215;
+        out.0[(6, 1)] = t215;
         let t216 = t8.1 * t118 - t8.0 * t103 + t205 * t8.0 * t61;
         let t217 = t157 * t8.0 * t61;
         (
@@ -13950,7 +13956,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t226 = (t3.0 * (t4.1 * t219 - t4.0 * t224 + t197 * t66) + t3.1 * t225);
         let t227 = t2 * t65 - t43 * t66;
         let t228 = t189 * t227 - t226;
-        out0[(7, 1)] = t228;
+        out.0[(7, 1)] = t228;
         let t229 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
         let t230 = t229 + t111 * t14;
         let t231 = t9.1 * t96 + t9.0 * t230;
@@ -13997,88 +14003,89 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t243 = (t3.0 * (t4.1 * t236 - t4.0 * t241 - t197 * t76) + t3.1 * t242);
         let t244 = t2 * t75 + t43 * t76;
         let t245 = t189 * t244 - t243;
-        out0[(8, 1)] = t245;
-        out0[(0, 2)] = -t48;
-        out0[(1, 2)] = t190;
-        out0[(2, 2)] = t188 + t174 - t184;
-        out0[(3, 2)] = -t195;
-        out0[(4, 2)] = -t198;
-        out0[(5, 2)] = -t202;
-        out0[(6, 2)] = t213;
-        out0[(7, 2)] = -t226;
-        out0[(8, 2)] = -t243;
-        out0[(0, 3)] = -t50;
-        out0[(1, 3)] = -t196;
-        out0[(2, 3)] = -t195;
-        out0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t152 - t166
+        out.0[(8, 1)] = t245;
+        out.0[(0, 2)] = -t48;
+        out.0[(1, 2)] = t190;
+        out.0[(2, 2)] = t188 + t174 - t184;
+        out.0[(3, 2)] = -t195;
+        out.0[(4, 2)] = -t198;
+        out.0[(5, 2)] = -t202;
+        out.0[(6, 2)] = t213;
+        out.0[(7, 2)] = -t226;
+        out.0[(8, 2)] = -t243;
+        out.0[(0, 3)] = -t50;
+        out.0[(1, 3)] = -t196;
+        out.0[(2, 3)] = -t195;
+        out.0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t152 - t166
             - t167;
         let t246 = t193 + t194 - t183 * t51;
-        out0[(4, 3)] = t246;
+        out.0[(4, 3)] = t246;
         let t247 = t4.0 * t164 + t4.1 * t201 - t183 * t4.1 * t53;
-        out0[(5, 3)] = t247;
+        out.0[(5, 3)] = t247;
         let t248 = t4.1 * t211 - t4.0 * t209 - t183 * t57;
-        out0[(6, 3)] = t248;
+        out.0[(6, 3)] = t248;
         let t249 = t4.0 * t219 + t4.1 * t224 + t183 * t63;
-        out0[(7, 3)] = t249;
+        out.0[(7, 3)] = t249;
         let t250 = t4.0 * t236 + t4.1 * t241 + t183 * t73;
         (t243, t244, t245, t246, t247, t248, t249, t250)
     };
     let (t251, t252, t253) = {
-        out0[(8, 3)] = t250;
-        out0[(0, 4)] = -t52;
-        out0[(1, 4)] = t200;
-        out0[(2, 4)] = -t198;
-        out0[(3, 4)] = t246;
-        out0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t129 - t171
+        out.0[(8, 3)] = t250;
+        out.0[(0, 4)] = -t52;
+        out.0[(1, 4)] = t200;
+        out.0[(2, 4)] = -t198;
+        out.0[(3, 4)] = t246;
+        out.0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t129 - t171
             + t150;
-        out0[(5, 4)] = -t180;
-        out0[(6, 4)] = t212;
-        out0[(7, 4)] = -t225;
-        out0[(8, 4)] = -t242;
-        out0[(0, 5)] = t55;
-        out0[(1, 5)] = -t204;
-        out0[(2, 5)] = -t202;
-        out0[(3, 5)] = t247;
-        out0[(4, 5)] = -t180;
-        out0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t105 - t148 - t121
-            - t127;
+        out.0[(5, 4)] = -t180;
+        out.0[(6, 4)] = t212;
+        out.0[(7, 4)] = -t225;
+        out.0[(8, 4)] = -t242;
+        out.0[(0, 5)] = t55;
+        out.0[(1, 5)] = -t204;
+        out.0[(2, 5)] = -t202;
+        out.0[(3, 5)] = t247;
+        out.0[(4, 5)] = -t180;
+        out.0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t105 - t148
+            - t121 - t127;
         let t251 = t161 - t160 - t210;
-        out0[(6, 5)] = t251;
+        out.0[(6, 5)] = t251;
         let t252 = t220 + t221 - t222 - t223;
-        out0[(7, 5)] = t252;
+        out.0[(7, 5)] = t252;
         let t253 = t239 - t237 - t238 + t240;
-        out0[(8, 5)] = t253;
-        out0[(0, 6)] = t60;
-        out0[(1, 6)] = t215;
-        out0[(2, 6)] = t213;
-        out0[(3, 6)] = t248;
+        out.0[(8, 5)] = t253;
+        out.0[(0, 6)] = t60;
+        out.0[(1, 6)] = t215;
+        out.0[(2, 6)] = t213;
+        out.0[(3, 6)] = t248;
         (t251, t252, t253)
     };
     let (t254, t255, t256) = {
-        out0[(4, 6)] = t212;
-        out0[(5, 6)] = t251;
-        out0[(6, 6)] = t124 + t90 - t125;
-        out0[(7, 6)] = -t137;
+        out.0[(4, 6)] = t212;
+        out.0[(5, 6)] = t251;
+        out.0[(6, 6)] = t124 + t90 - t125;
+        out.0[(7, 6)] = -t137;
         let t254 = t233;
-        out0[(8, 6)] = -t254;
-        out0[(0, 7)] = t67;
-        out0[(1, 7)] = t228;
-        out0[(2, 7)] = -t226;
-        out0[(3, 7)] = t249;
-        out0[(4, 7)] = -t225;
-        out0[(5, 7)] = t252;
-        out0[(6, 7)] = -t137;
-        out0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t102 + t88;
-        out0[(8, 7)] = -t116;
-        out0[(0, 8)] = t77;
-        out0[(1, 8)] = t245;
-        out0[(2, 8)] = -t243;
-        out0[(3, 8)] = t250;
-        out0[(4, 8)] = -t242;
-        out0[(5, 8)] = t253;
-        out0[(6, 8)] = -t254;
-        out0[(7, 8)] = -t116;
-        out0[(8, 8)] = t229;
+        out.0[(8, 6)] = -t254;
+        out.0[(0, 7)] = t67;
+        out.0[(1, 7)] = t228;
+        out.0[(2, 7)] = -t226;
+        out.0[(3, 7)] = t249;
+        out.0[(4, 7)] = -t225;
+        out.0[(5, 7)] = t252;
+        out.0[(6, 7)] = -t137;
+        out.0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t102
+            + t88;
+        out.0[(8, 7)] = -t116;
+        out.0[(0, 8)] = t77;
+        out.0[(1, 8)] = t245;
+        out.0[(2, 8)] = -t243;
+        out.0[(3, 8)] = t250;
+        out.0[(4, 8)] = -t242;
+        out.0[(5, 8)] = t253;
+        out.0[(6, 8)] = -t254;
+        out.0[(7, 8)] = -t116;
+        out.0[(8, 8)] = t229;
         let t255 = nalgebra::convert::<f64, T>(3.9_f64);
         let t256 = t189 * nu[1] * t43;
         (t254, t255, t256)
@@ -14657,7 +14664,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t437 = t265 * nu[3] * t3.1 * t260 + t260 * t433 - t3.0 * t260 * t267
             + t3.1 * t260 * t429 + t434 + t435
             - nalgebra::convert::<f64, T>(7.5_f64) * t436;
-        out1[0] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] * nu[1]
+        out.1[0] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] * nu[1]
             + t43 * t431 - t2 * t437;
         (
             t413,
@@ -14991,53 +14998,53 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
                     - t3.1 * t263 * t266
                     - ((t514 + t515 - t516 + t517 - t518 + t519 - t520 + t521 - t522
                         - t523 + t524))));
-        out1[1] = t438 + t439 - t440 - t525 + t189 * (t2 * t431 + t43 * t437)
+        out.1[1] = t438 + t439 - t440 - t525 + t189 * (t2 * t431 + t43 * t437)
             + nu[0] * nu[1]
                 * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t185 - t186);
-        out1[2] = t438 + t439 - t440 - t525 + nu[0] * nu[1] * t187;
-        out1[3] = t192 * nu[3] * t3.0 * t260 - t442 * nu[3] * t3.1 * t260 + t265 * t264
+        out.1[2] = t438 + t439 - t440 - t525 + nu[0] * nu[1] * t187;
+        out.1[3] = t192 * nu[3] * t3.0 * t260 - t442 * nu[3] * t3.1 * t260 + t265 * t264
             - t3.0 * t260 * t445 + t3.1 * t260 * t513 + t3.1 * t263 * t267
             + t3.0 * t263 * t429 + t4.0 * t498 + t4.1 * t512 + t183 * (t417 - t428)
             - nu[0] * nu[1] * t2 * t49;
-        out1[4] = t514 + t515 - t516 + t517 - t518 + t519 - t520 + t521 - t522 - t523
+        out.1[4] = t514 + t515 - t516 + t517 - t518 + t519 - t520 + t521 - t522 - t523
             + t524 + nu[0] * nu[1] * t199;
-        out1[5] = t147 * t271 - t499 - t500 + t502 + t503 + t504 + t505 - t506 + t507
+        out.1[5] = t147 * t271 - t499 - t500 + t502 + t503 + t504 + t505 - t506 + t507
             + t508 + t509 + t510 + t511 - nu[0] * nu[1] * t203;
-        out1[6] = t489 - t488 - t490 - t491 + t492 - t493 + t494 - t495 - t496
+        out.1[6] = t489 - t488 - t490 - t491 + t492 - t493 + t494 - t495 - t496
             + nu[0] * nu[1] * t214;
-        out1[7] = t473 - t474 + t101 * t318 - t476 + t477 + t478 + t479 + t480 + t481
+        out.1[7] = t473 - t474 + t101 * t318 - t476 + t477 + t478 + t479 + t480 + t481
             - t482 + t483 + nu[0] * nu[1] * t227;
-        out1[8] = t229 * t346 - t462 - t463 - t465 - t466 + t467 + t468 - t469 + t470
+        out.1[8] = t229 * t346 - t462 - t463 - t465 - t466 + t467 + t468 - t469 + t470
             + nu[0] * nu[1] * t244;
         let t526 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-        out2[(0, 0)] = t526;
-        out2[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-        out2[(0, 1)] = t526;
-        out2[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-        out2[(2, 2)] = T::one();
-        out2[(3, 3)] = T::one();
-        out2[(4, 4)] = T::one();
+        out.2[(0, 0)] = t526;
+        out.2[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+        out.2[(0, 1)] = t526;
+        out.2[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+        out.2[(2, 2)] = T::one();
+        out.2[(3, 3)] = T::one();
+        out.2[(4, 4)] = T::one();
         (t516, t517, t518, t519, t520, t521, t522, t523, t524, t525, t526)
     };
     let (t527,) = {
-        out2[(5, 5)] = T::one();
-        out2[(6, 6)] = T::one();
-        out2[(7, 7)] = T::one();
-        out2[(8, 8)] = T::one();
+        out.2[(5, 5)] = T::one();
+        out.2[(6, 6)] = T::one();
+        out.2[(7, 7)] = T::one();
+        out.2[(8, 8)] = T::one();
         let t527 = crate::trig::sin_cos(q[2]);
-        out3[0] = nu[0] * t527.1;
-        out3[1] = nu[0] * t527.0;
-        out3[2] = nu[1];
-        out3[3] = nu[2];
-        out3[4] = nu[3];
-        out3[5] = nu[4];
-        out3[6] = nu[5];
-        out3[7] = nu[6];
-        out3[8] = nu[7];
-        out3[9] = nu[8];
+        out.3[0] = nu[0] * t527.1;
+        out.3[1] = nu[0] * t527.0;
+        out.3[2] = nu[1];
+        out.3[3] = nu[2];
+        out.3[4] = nu[3];
+        out.3[5] = nu[4];
+        out.3[6] = nu[5];
+        out.3[7] = nu[6];
+        out.3[8] = nu[7];
+        out.3[9] = nu[8];
         (t527,)
     };
-    (out0, out1, out2, out3)
+    out
 }
 ///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 9 x 10, 9 x 9 and 10 x 10, with the
 ///  residual r = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau contracted with a and tau before
@@ -15069,9 +15076,11 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 9, 9>,
     nalgebra::SMatrix<T, 10, 10>,
 ) {
-    let mut out0 = nalgebra::SMatrix::<T, 9, 10>::zeros();
-    let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out2 = nalgebra::SMatrix::<T, 10, 10>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 9, 10>::zeros(),
+        nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        nalgebra::SMatrix::<T, 10, 10>::zeros(),
+    );
     let (
         t0,
         t1,
@@ -16584,7 +16593,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t502 = t6.0 * t497 - t6.1 * t498;
         let t503 = t4 * t502;
         let t504 = t44 * t501 + t503;
-        out0[(0, 3)] = t0 * nu[1] * (t54 - t95 - ((t240 + t282 - t289 + t293)))
+        out.0[(0, 3)] = t0 * nu[1] * (t54 - t95 - ((t240 + t282 - t289 + t293)))
             - nu[2]
                 * (t0 * t44 * t299 + t0 * t4 * t300 + t301 * t4 * t305
                     + t301 * t101 * t306)
@@ -17032,7 +17041,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t626 = t625 + t44 * t492;
         let t627 = t4 * t501;
         let t628 = t627 - t44 * t502;
-        out0[(1, 3)] = nu[0] * (t0 * (t240 + t54 - t95 + t282 - t289 + t293) - t505)
+        out.0[(1, 3)] = nu[0] * (t0 * (t240 + t54 - t95 + t282 - t289 + t293) - t505)
             + t100 * nu[1] * (t42 * t55 - t4 * t94 + t52 * t93 - t44 * t90)
             + t100 * nu[2] * (t506 - t0 * t101 * t300 - t0 * t44 * t305 + t0 * t4 * t306)
             + nu[3] * (t100 * (t550 + t0 * t44 * t308 + t101 * t324) - t549)
@@ -17050,7 +17059,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t629 = t294 + t295 + (t297 - t298);
         let t630 = t86 - t57 - t87 - t89 - t302 - ((t98 + t231 - t238 - t304));
         let t631 = t0 * t4 * t629;
-        out0[(2, 3)] = nu[0]
+        out.0[(2, 3)] = nu[0]
             * (t0 * t44 * t629 - t505 + t301 * t4 * t300 - t301 * t4 * t630
                 + t0 * t101 * t306)
             + nu[1]
@@ -17068,7 +17077,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t637 = (t0 * t45.0 * (t508 - ((t507 - t535)))
             + t0 * t45.1 * (t548 - ((t536 + t537 + t542 - t544 - t546 - t547))));
         let t638 = nu[0] * t4 * t473;
-        out0[(3, 3)] = nu[0] * (t44 * t634 + t4 * t635 - t636)
+        out.0[(3, 3)] = nu[0] * (t44 * t634 + t4 * t635 - t636)
             + nu[1] * (t100 * t101 * t635 - t637 - t100 * t4 * t634 + t638)
             + nu[2] * (t473 * t242 - t637)
             + nu[4] * (t0 * t6.1 * t557 - t0 * t6.0 * t554 - t114 * t344)
@@ -17090,7 +17099,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t649 = (t45.0 * (t0 * t6.1 * t647 + t301 * t6.0 * t648 - t545 * t646)
             - t301 * t45.1 * (t34 * t243 - t39 * t245 - ((t39 * t245 - t34 * t243))));
         let t650 = t4 * t45.1 * t643;
-        out0[(4, 3)] = nu[0]
+        out.0[(4, 3)] = nu[0]
             * (t44 * t45.1 * t643 + t4 * t45.1 * t644 - t4 * t645 - t101 * t646
                 - nu[1] * t620)
             + nu[1]
@@ -17119,7 +17128,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t666 = (t45.0 * (t6.1 * t663 - t6.0 * t664 - t545 * t6.0 * t658)
             + t45.1 * t665);
         let t667 = t4 * t657;
-        out0[(5, 3)] = nu[0]
+        out.0[(5, 3)] = nu[0]
             * (t44 * t657 + t4 * t660 + t4 * t6.0 * t655 - t101 * t6.0 * t658
                 + nu[1] * t622)
             + nu[1]
@@ -17310,7 +17319,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t695 = (t45.0 * (t6.1 * t689 - t6.0 * t693 - t545 * t683)
             + t45.1 * (t687 + t694));
         let t696 = t4 * t677;
-        out0[(6, 3)] = nu[0]
+        out.0[(6, 3)] = nu[0]
             * (t4 * t681 - t44 * t677 - t4 * t682 - t101 * t683 + nu[1] * t624)
             + nu[1]
                 * (t100 * (t696 + t101 * t681 - t44 * t682 + t4 * t683) - t695
@@ -17361,7 +17370,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t734 = (t45.0 * (t6.1 * t727 - t6.0 * t732 - t545 * t716)
             - t45.1 * (t725 - t733));
         let t735 = t4 * t710;
-        out0[(7, 3)] = nu[0]
+        out.0[(7, 3)] = nu[0]
             * (t4 * t714 - t44 * t710 - t4 * t715 - t101 * t716 + nu[1] * t626)
             + nu[1]
                 * (t100 * (t735 + t101 * t714 - t44 * t715 + t4 * t716) - t734
@@ -17558,7 +17567,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t766 = t8.0 * t760 + t8.1 * t761;
         let t767 = (t45.0 * (t6.1 * t762 - t6.0 * t765) + t45.1 * t766);
         let t768 = t4 * t753;
-        out0[(8, 3)] = nu[0] * (nu[1] * t628 - t44 * t753 - t4 * t754)
+        out.0[(8, 3)] = nu[0] * (nu[1] * t628 - t44 * t753 - t4 * t754)
             + nu[1] * (t100 * (t768 - t44 * t754) - t767 - nu[0] * t628)
             - nu[2] * (t767 + t501 * t242 + t502 * t241)
             + nu[3]
@@ -18070,7 +18079,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t953 = t45.0 * t482 + t45.1 * t8.0 * t481;
         let t954 = t45.0 * t489 + t45.1 * t490;
         let t955 = t45.0 * t499 + t45.1 * t500;
-        out0[(0, 4)] = t0 * nu[1] * (t769 - t776 - ((t857 + t862)))
+        out.0[(0, 4)] = t0 * nu[1] * (t769 - t776 - ((t857 + t862)))
             + nu[2] * (t0 * t4 * t864 - t301 * t101 * t865)
             + nu[3] * (t4 * t870 - t301 * t101 * t867)
             + nu[4] * (t4 * t881 - t101 * t882) + nu[5] * (t4 * t896 - t101 * t897)
@@ -20392,7 +20401,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1647 = t45.1 * t1645 - t45.0 * t1646;
         let t1648 = t100 * t101 * t955;
         let t1649 = t1647 + t1648;
-        out0[(1, 4)] = nu[0] * (t0 * (t769 - t776 + t857 + t862) - t636)
+        out.0[(1, 4)] = nu[0] * (t0 * (t769 - t776 + t857 + t862) - t636)
             + t0 * nu[1] * (t618 * (t473 * t55 + t4 * t775) - t1162)
             + nu[2] * (t100 * (t0 * t101 * t864 + t0 * t4 * t865) - t301 * t1161)
             + nu[3] * (t100 * (t0 * t4 * t867 + t101 * t870) - t1316)
@@ -20405,7 +20414,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t1587 + a[5] * t1596 + a[6] * t1610 - a[7] * t1628 - a[8] * t1649;
         let t1650 = t858 + t863 + t859 + t860;
         let t1651 = t771 - t772 - t773 - t774 - t856;
-        out0[(2, 4)] = nu[0] * (t0 * t4 * t1650 - t636 - t301 * t101 * t1651)
+        out.0[(2, 4)] = nu[0] * (t0 * t4 * t1650 - t636 - t301 * t101 * t1651)
             + nu[1]
                 * (t638 - t0 * (t1162 + t956 * t473 * t102)
                     + t100 * (t0 * t101 * t1650 + t0 * t4 * t1651))
@@ -20428,7 +20437,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 * (t1297
                     - ((t1169 + t1179 - t1298 + t1299 + t1300 + t1309 - t1313 - t1314
                         - t1315))));
-        out0[(3, 4)] = t1652 * t45.1 * t51 + t1652 * t45.0 * t46
+        out.0[(3, 4)] = t1652 * t45.1 * t51 + t1652 * t45.0 * t46
             + nu[0] * (t4 * t1653 + nu[1] * t101 * t951)
             + nu[1] * (t100 * t101 * t1653 - t1656 - nu[0] * t101 * t951)
             + nu[2] * (t287 * t951 - t1656)
@@ -20469,7 +20478,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1672 = t45.0 * t474 * t287;
         let t1673 = t45.1 * t474 * t102;
         let t1674 = t4 * t45.0 * t474 * a[0];
-        out0[(4, 4)] = t1652 * t45.1 * t6.1 * t39 + t1652 * t45.1 * t6.0 * t34
+        out.0[(4, 4)] = t1652 * t45.1 * t6.1 * t39 + t1652 * t45.1 * t6.0 * t34
             + nu[0] * (t4 * t45.0 * t643 + t4 * t45.1 * t1659 - t101 * t1660 + t1661)
             + nu[1]
                 * (t100 * (t101 * t45.0 * t643 + t101 * t45.1 * t1659 + t4 * t1660)
@@ -20522,7 +20531,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1701 = nu[0] * t101 * t952;
         let t1702 = t287 * t952;
         let t1703 = t4 * a[0] * t952;
-        out0[(5, 4)] = t32 * t1676 + t27 * t1677
+        out.0[(5, 4)] = t32 * t1676 + t27 * t1677
             + nu[0] * (t4 * t1682 - t101 * t6.0 * t1680 + t1683)
             + nu[1] * (t100 * (t101 * t1682 + t4 * t6.0 * t1680) - t1700 - t1701)
             + nu[2] * (t1702 - t1700)
@@ -20741,7 +20750,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1746 = nu[0] * t101 * t953;
         let t1747 = t287 * t953;
         let t1748 = t4 * a[0] * t953;
-        out0[(6, 4)] = t25 * t1704 + t19 * t1705
+        out.0[(6, 4)] = t25 * t1704 + t19 * t1705
             + nu[0] * (t4 * t1711 - t101 * t1712 + t1713)
             + nu[1] * (t100 * (t101 * t1711 + t4 * t1712) - t1745 - t1746)
             + nu[2] * (t1747 - t1745)
@@ -20974,7 +20983,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1804 = nu[0] * t101 * t954;
         let t1805 = t287 * t954;
         let t1806 = t4 * a[0] * t954;
-        out0[(7, 4)] = t30 * t1749 + t17 * (t11.1 * t1677 + t11.0 * t1704)
+        out.0[(7, 4)] = t30 * t1749 + t17 * (t11.1 * t1677 + t11.0 * t1704)
             + nu[0] * (t4 * t1757 - t101 * t1758 - t1759)
             + nu[1] * (t100 * (t101 * t1757 + t4 * t1758) - t1803 + t1804)
             - nu[2] * (t1803 + t1805)
@@ -21220,7 +21229,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1872 = nu[0] * t101 * t955;
         let t1873 = t287 * t955;
         let t1874 = t4 * a[0] * t955;
-        out0[(8, 4)] = t22 * (t14.1 * t1749 + t14.0 * t1705)
+        out.0[(8, 4)] = t22 * (t14.1 * t1749 + t14.0 * t1705)
             - t62 * (t14.1 * t1705 - t14.0 * t1749)
             + nu[0] * (t4 * t1816 - t101 * t1817 - t1818)
             + nu[1] * (t100 * (t101 * t1816 + t4 * t1817) - t1871 + t1872)
@@ -21738,7 +21747,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2056 = t4 * t45.1 * t2055 - t101 * t489;
         let t2057 = t6.1 * t498 - t6.0 * t497;
         let t2058 = t4 * t45.1 * t2057 - t101 * t499;
-        out0[(0, 5)] = t0 * nu[1] * (t1876 - t1885 - ((t1960 + t1964)))
+        out.0[(0, 5)] = t0 * nu[1] * (t1876 - t1885 - ((t1960 + t1964)))
             + nu[2] * (t0 * t4 * t1967 - t301 * t101 * t1969)
             + nu[3] * (t4 * t1971 - t101 * t45.0 * t474 * t97)
             + nu[4] * (t4 * t1975 - t101 * t1976) + nu[5] * (t4 * t1990 - t101 * t1991)
@@ -22450,7 +22459,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2264 = t101 * t45.1 * t2057 + t4 * t499;
         let t2265 = t100 * t2264;
         let t2266 = t45.0 * t2263 + t2265;
-        out0[(1, 5)] = nu[0] * (t0 * (t1876 - t1885 + t1960 + t1964) - t2059)
+        out.0[(1, 5)] = nu[0] * (t0 * (t1876 - t1885 + t1960 + t1964) - t2059)
             + t0 * nu[1]
                 * (t2061 - t2066
                     + t618 * (t45.1 * t474 * t55 - t46 * t770 - t101 * t85 + t4 * t1884))
@@ -22465,7 +22474,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t2246 + a[5] * t2251 + a[6] * t2256 + a[7] * t2261 + a[8] * t2266;
         let t2267 = t218 - t229 + t1965 - t1966 + t1961 + t1962;
         let t2268 = t1877 + t1883 - t1968 - t1959;
-        out0[(2, 5)] = nu[0] * (t0 * t4 * t2267 - t2059 - t301 * t101 * t2268)
+        out.0[(2, 5)] = nu[0] * (t0 * t4 * t2267 - t2059 - t301 * t101 * t2268)
             + nu[1]
                 * (t0
                     * (t46 * t287 - t45.1 * t474 * t102 + t2061 - t2066
@@ -22496,7 +22505,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2276 = t1618 - t1623 + t2275;
         let t2277 = t114 * t2057;
         let t2278 = t1640 - t1644 + t2277;
-        out0[(3, 5)] = t1674 + t1675 * t45.1 * t474 + nu[0] * (t1661 + t4 * t2269)
+        out.0[(3, 5)] = t1674 + t1675 * t45.1 * t474 + nu[0] * (t1661 + t4 * t2269)
             + nu[1] * (t100 * t101 * t2269 - t1671 - t2270) + nu[2] * (t1672 - t2270)
             - t301 * nu[3] * t2060
             + nu[4]
@@ -22519,7 +22528,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             - t301 * t45.1
                 * (t1149 * t110 - t1143 * t1887 + t34 * t222 - t39 * t1951
                     - ((t1143 * t1887 - t1149 * t110 - t34 * t222 + t39 * t1951))));
-        out0[(4, 5)] = t1652 * t45.0 * t6.1 * t34 - t1675 * t45.0 * t6.0 * t39
+        out.0[(4, 5)] = t1652 * t45.0 * t6.1 * t34 - t1675 * t45.0 * t6.0 * t39
             + nu[0] * (t4 * t45.1 * t2279 + t101 * t2280 + nu[1] * t2245)
             + nu[1]
                 * (t100 * (t101 * t45.1 * t2279 - t4 * t2280) - t2283 - nu[0] * t2245)
@@ -22553,7 +22562,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2298 = t6.1 * t477 * t102;
         let t2299 = t45.0 * t6.0 * t477 * t102;
         let t2300 = a[0] * t2052;
-        out0[(5, 5)] = nu[0]
+        out.0[(5, 5)] = nu[0]
             * (t4 * t2288 + t101 * t6.1 * t655 - t101 * t6.0 * t2286 + t2289)
             - t1675 * t45.0 * t6.0 * t8.1 * t32 - t1675 * t45.0 * t6.0 * t8.0 * t27
             + nu[1]
@@ -22749,7 +22758,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2326 = t45.0 * t102 * t2053;
         let t2327 = t26 * t222;
         let t2328 = a[0] * t2054;
-        out0[(6, 5)] = nu[0] * (t4 * t2308 - t101 * t2309 + t2310) - t25 * t2301
+        out.0[(6, 5)] = nu[0] * (t4 * t2308 - t101 * t2309 + t2310) - t25 * t2301
             - t19 * t2302 + nu[1] * (t100 * (t101 * t2308 + t4 * t2309) - t2322 - t2323)
             + nu[2] * (t2324 - t2322 + t2325)
             + nu[3]
@@ -22802,7 +22811,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2360 = t45.0 * t102 * t2055;
         let t2361 = t10.0 * t487 * t222;
         let t2362 = a[0] * t2056;
-        out0[(7, 5)] = t30 * t2329
+        out.0[(7, 5)] = t30 * t2329
             - t17 * (t1652 * t45.0 * t6.0 * t8.0 * t11.1 + t11.0 * t2301)
             + nu[0] * (t4 * t2337 - t101 * t2338 + t2339)
             + nu[1] * (t100 * (t101 * t2337 + t4 * t2338) - t2356 - t2357)
@@ -23013,7 +23022,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2397 = t45.0 * t102 * t2057;
         let t2398 = t498 * t222;
         let t2399 = a[0] * t2058;
-        out0[(8, 5)] = t22 * (t14.1 * t2329 - t14.0 * t2302)
+        out.0[(8, 5)] = t22 * (t14.1 * t2329 - t14.0 * t2302)
             + t62 * (t14.1 * t2302 + t14.0 * t2329)
             + nu[0] * (t4 * t2372 - t101 * t2373 + t2374)
             + nu[1] * (t100 * (t101 * t2372 + t4 * t2373) - t2393 - t2394)
@@ -23524,7 +23533,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2576 = t8.1 * t11.0 * t495 - t8.0 * t496;
         let t2577 = t45.1 * t6.1 * t2576 - t45.0 * t497;
         let t2578 = t4 * t2577 - t101 * t6.0 * t2576;
-        out0[(0, 6)] = nu[2] * (t0 * t4 * t2482 - t301 * t101 * t2484)
+        out.0[(0, 6)] = nu[2] * (t0 * t4 * t2482 - t301 * t101 * t2484)
             - t0 * nu[1] * (t2401 + t2416 + (t2475 + t2479))
             + nu[3] * (t4 * t2492 - t301 * t101 * t2485)
             + nu[4] * (t4 * t2500 - t101 * t2501) + nu[5] * (t4 * t2508 - t101 * t2509)
@@ -24428,7 +24437,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         t2890,
     ) = {
         let t2822 = t2821 - t2819;
-        out0[(1, 6)] = nu[0] * (t2579 + t0 * (t2475 - t2401 - t2416 + t2479))
+        out.0[(1, 6)] = nu[0] * (t2579 + t0 * (t2475 - t2401 - t2416 + t2479))
             + t0 * nu[1]
                 * (t2600 - t2616
                     + t618
@@ -24444,7 +24453,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t2797 + a[5] * t2801 + a[6] * t2808 + a[7] * t2815 + a[8] * t2822;
         let t2823 = t2480 - t2481 + t2476 + t2477;
         let t2824 = t2402 - t2403 - t2404 + t2413 + t2483 - t2474;
-        out0[(2, 6)] = nu[0] * (t2579 + t0 * t4 * t2823 - t301 * t101 * t2824)
+        out.0[(2, 6)] = nu[0] * (t2579 + t0 * t4 * t2823 - t301 * t101 * t2824)
             + nu[1]
                 * (t0
                     * (t2600 - t2616 - t478 * t102 - t6.0 * t477 * t287
@@ -24470,7 +24479,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2832 = t2831 - t6.0 * t2809 - t144 * t6.1 * t488;
         let t2833 = t114 * t6.1 * t2576;
         let t2834 = t144 * t6.1 * t497 - t6.0 * t2816 + t2833;
-        out0[(3, 6)] = t1703 + t1652 * t45.0 * t33 + t1675 * t45.1 * t6.1 * t477
+        out.0[(3, 6)] = t1703 + t1652 * t45.0 * t33 + t1675 * t45.1 * t6.1 * t477
             + nu[0] * (t1683 + t4 * t2825)
             + nu[1] * (t100 * t101 * t2825 - t1701 - t2826) + nu[2] * (t1702 - t2826)
             + t0 * nu[3] * (t2588 - t2599 - ((t2593 - t2591 - t2595 + t2596 - t2598)))
@@ -24494,7 +24503,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             - t301 * t45.1
                 * (t2587 - t2586 - t1053 * t123 - t110 * t2609 - t477 * t120
                     - ((t110 * t2609 + t1053 * t123 + t477 * t120))));
-        out0[(4, 6)] = t2300 - t1652 * t45.0 * t6.0 * t477
+        out.0[(4, 6)] = t2300 - t1652 * t45.0 * t6.0 * t477
             + nu[0] * (t2289 + t4 * t45.1 * t2837 - t101 * t2838)
             + nu[1] * (t100 * (t101 * t45.1 * t2837 + t4 * t2838) - t2296 - t2841)
             + nu[2] * (t2297 + t2298 - t2841)
@@ -24522,7 +24531,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2851 = t1685 - t1687 + t0 * t8.0 * t2847 + t0 * t8.1 * t2848;
         let t2852 = (t45.0 * (t6.1 * t2849 - t6.0 * t2850 - t545 * t6.0 * t2844)
             + t45.1 * t2851);
-        out0[(5, 6)] = t32 * t2842 + t27 * t2843
+        out.0[(5, 6)] = t32 * t2842 + t27 * t2843
             + nu[0] * (t4 * t2846 - t101 * t6.0 * t2844 + nu[1] * t2800)
             + nu[1] * (t100 * (t101 * t2846 + t4 * t6.0 * t2844) - t2852 - nu[0] * t2800)
             + nu[2] * (t287 * t2569 - t2852 - t6.0 * t102 * t2568)
@@ -24569,7 +24578,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2877 = t45.1 * t8.1 * t481 * t102;
         let t2878 = t8.0 * t481 * t222;
         let t2879 = a[0] * t2572;
-        out0[(6, 6)] = t10.1 * t25 * t2842 + t10.0 * t19 * t2842
+        out.0[(6, 6)] = t10.1 * t25 * t2842 + t10.0 * t19 * t2842
             + nu[0] * (t4 * t2858 - t101 * t2859 + t2860)
             + nu[1] * (t100 * (t101 * t2858 + t4 * t2859) - t2872 - t2873)
             + nu[2] * (t2874 - t2872 - t2875)
@@ -24769,7 +24778,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2913 = t222 * t2573;
         let t2914 = t19 * t211;
         let t2915 = a[0] * t2575;
-        out0[(7, 6)] = t30 * t2880 + t17 * (t11.1 * t2843 + t10.1 * t11.0 * t2842)
+        out.0[(7, 6)] = t30 * t2880 + t17 * (t11.1 * t2843 + t10.1 * t11.0 * t2842)
             + nu[0] * (t4 * t2888 - t101 * t2889 + t2890)
             + nu[1] * (t100 * (t101 * t2888 + t4 * t2889) - t2907 - t2908)
             + nu[2] * (t2909 - t2907 - t2910)
@@ -24830,7 +24839,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2952 = t222 * t2576;
         let t2953 = t11.0 * t495 * t211;
         let t2954 = a[0] * t2578;
-        out0[(8, 6)] = t22 * (t14.1 * t2880 + t10.0 * t14.0 * t2842)
+        out.0[(8, 6)] = t22 * (t14.1 * t2880 + t10.0 * t14.0 * t2842)
             - t62 * (t10.0 * t14.1 * t2842 - t14.0 * t2880)
             + nu[0] * (t4 * t2925 - t101 * t2926 + t2927)
             + nu[1] * (t100 * (t101 * t2925 + t4 * t2926) - t2946 - t2947)
@@ -25496,7 +25505,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3127 = t45.1 * t3126 - t45.0 * t8.0 * t3125;
         let t3128 = t6.0 * t8.1 * t3125 + t6.1 * t496;
         let t3129 = t4 * t3127 - t101 * t3128;
-        out0[(0, 7)] = nu[3] * (t4 * t3042 - t301 * t101 * t3035)
+        out.0[(0, 7)] = nu[3] * (t4 * t3042 - t301 * t101 * t3035)
             - t0 * nu[1] * (t2956 + t2977 + (t3025 + t3029))
             - nu[2] * (t0 * t4 * t3032 + t301 * t101 * t3034)
             + nu[4] * (t4 * t3052 - t101 * t3053) + nu[5] * (t4 * t3062 - t101 * t3063)
@@ -26443,7 +26452,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3414 = t101 * t3127 + t4 * t3128;
         let t3415 = t100 * t3414;
         let t3416 = t3415 - t3413;
-        out0[(1, 7)] = nu[0] * (t3130 + t0 * (t3025 - t2956 - t2977 + t3029))
+        out.0[(1, 7)] = nu[0] * (t3130 + t0 * (t3025 - t2956 - t2977 + t3029))
             + t0 * nu[1]
                 * (t3183 - t3200
                     + t618 * (t4 * t2975 - t483 * t55 - t484 * t770 - t101 * t2976))
@@ -26458,7 +26467,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t3375 + a[5] * t3380 + a[6] * t3389 + a[7] * t3402 + a[8] * t3416;
         let t3417 = t3026 - t3030 - t3031 + t3027;
         let t3418 = t2957 + t2958 + t2972 - t2974 - t3033 - t3024;
-        out0[(2, 7)] = nu[0] * (t3130 + t0 * t4 * t3417 - t301 * t101 * t3418)
+        out.0[(2, 7)] = nu[0] * (t3130 + t0 * t4 * t3417 - t301 * t101 * t3418)
             + nu[1]
                 * (t0
                     * (t3183 - t3200 + t483 * t102 + t484 * t287
@@ -26484,7 +26493,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3425 = t6.0 * t3392 + t6.1 * t3394 + t3424;
         let t3426 = t114 * t3126;
         let t3427 = t6.0 * t3405 + t6.1 * t3408 + t3426;
-        out0[(3, 7)] = t1748 - t1652 * t45.0 * t8.0 * t481 + t1675 * t45.1 * t482
+        out.0[(3, 7)] = t1748 - t1652 * t45.0 * t8.0 * t481 + t1675 * t45.1 * t482
             + nu[0] * (t1713 + t4 * t3419)
             + nu[1] * (t100 * t101 * t3419 - t1746 - t3420) + nu[2] * (t1747 - t3420)
             + t0 * nu[3] * (t3153 - t3182 - ((t3164 - t3162 + t3169 - t3170 - t3181)))
@@ -26508,7 +26517,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 * (t26 * t222 + t3138 - t3150 + t3151 - t123 * t3193 + t110 * t3192
                     - t8.1 * t481 * t120
                     - ((t123 * t3193 - t2327 - t110 * t3192 + t8.1 * t481 * t120))));
-        out0[(4, 7)] = t2328 + t1652 * t45.0 * t6.1 * t26
+        out.0[(4, 7)] = t2328 + t1652 * t45.0 * t6.1 * t26
             - t1652 * t45.0 * t6.0 * t8.1 * t481
             + nu[0] * (t2310 + t4 * t45.1 * t3430 - t101 * t3431)
             + nu[1] * (t100 * (t101 * t45.1 * t3430 + t4 * t3431) - t2323 - t3434)
@@ -26539,7 +26548,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3446 = t3383 - t1024 - t1028;
         let t3447 = t1611 - t1612 + t1613;
         let t3448 = t1633 - t1632 + t3406;
-        out0[(5, 7)] = t2879 + t481 * t2842
+        out.0[(5, 7)] = t2879 + t481 * t2842
             + nu[0] * (t2860 + t4 * t3439 - t101 * t6.0 * t3437)
             + nu[1] * (t100 * (t101 * t3439 + t4 * t6.0 * t3437) - t2873 - t3445)
             + nu[2] * (t2874 - t2875 - t3445)
@@ -26580,7 +26589,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3468 = (t8.0 * t3459 + t8.1 * t3462);
         let t3469 = (t45.0 * (t6.1 * t3463 - t6.0 * t3467 - t545 * t3456)
             - t45.1 * (t3461 - t3468));
-        out0[(6, 7)] = nu[0] * (t4 * t3455 - t101 * t3456 + nu[1] * t3388) - t25 * t3450
+        out.0[(6, 7)] = nu[0] * (t4 * t3455 - t101 * t3456 + nu[1] * t3388) - t25 * t3450
             - t19 * t3451
             + nu[1] * (t100 * (t101 * t3455 + t4 * t3456) - t3469 - nu[0] * t3388)
             + nu[2] * (t287 * t3118 - t3469 - t102 * t3119)
@@ -26787,7 +26796,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3504 = t10.1 * t487 * t120;
         let t3505 = t10.0 * t487 * t211;
         let t3506 = a[0] * t3124;
-        out0[(7, 7)] = nu[0] * (t4 * t3477 - t101 * t3478 + t3479) - t30 * t11.1 * t3450
+        out.0[(7, 7)] = nu[0] * (t4 * t3477 - t101 * t3478 + t3479) - t30 * t11.1 * t3450
             - t11.0 * t17 * t3450
             + nu[1] * (t100 * (t101 * t3477 + t4 * t3478) - t3497 - t3498)
             + nu[2] * (t3499 - t3497 - t3500)
@@ -26852,7 +26861,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3546 = t16 * t205;
         let t3547 = t11.0 * t495 * t205;
         let t3548 = a[0] * t3129;
-        out0[(8, 7)] = nu[0] * (t4 * t3516 - t101 * t3517 + t3518)
+        out.0[(8, 7)] = nu[0] * (t4 * t3516 - t101 * t3517 + t3518)
             - t22 * (t11.1 * t14.1 * t3450 + t14.0 * t3451)
             - t62 * (t11.1 * t14.0 * t3450 - t14.1 * t3451)
             + nu[1] * (t100 * (t101 * t3516 + t4 * t3517) - t3537 - t3538)
@@ -27511,7 +27520,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3713 = t45.1 * t3711 - t45.0 * t3712;
         let t3714 = t6.0 * t3710 + t6.1 * t10.0 * t11.0 * t495;
         let t3715 = t4 * t3713 - t101 * t3714;
-        out0[(0, 8)] = nu[3] * (t301 * t101 * t3625 - t4 * t3632)
+        out.0[(0, 8)] = nu[3] * (t301 * t101 * t3625 - t4 * t3632)
             - t0 * nu[1] * (t3550 + t3576 + (t3615 + t3619))
             - nu[2] * (t0 * t4 * t3622 + t301 * t101 * t3624)
             + nu[4] * (t4 * t3642 - t101 * t3643) + nu[5] * (t4 * t3656 - t101 * t3657)
@@ -28485,7 +28494,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4019 = t101 * t3713 + t4 * t3714;
         let t4020 = t100 * t4019;
         let t4021 = t4020 - t4018;
-        out0[(1, 8)] = nu[0] * (t3716 + t0 * (t3615 - t3550 - t3576 + t3619))
+        out.0[(1, 8)] = nu[0] * (t3716 + t0 * (t3615 - t3550 - t3576 + t3619))
             + t0 * nu[1]
                 * (t3789 - t3806
                     + t618 * (t492 * t770 - t491 * t55 + t4 * t3574 - t101 * t3575))
@@ -28500,7 +28509,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t3977 + a[5] * t3981 + a[6] * t3989 + a[7] * t4002 + a[8] * t4021;
         let t4022 = t3616 - t3620 - t3621 + t3617;
         let t4023 = t3571 - t3551 - t3552 - t3573 + t3623 - t3614;
-        out0[(2, 8)] = nu[0] * (t3716 + t0 * t4 * t4022 - t301 * t101 * t4023)
+        out.0[(2, 8)] = nu[0] * (t3716 + t0 * t4 * t4022 - t301 * t101 * t4023)
             + nu[1]
                 * (t0
                     * (t3789 - t3806 + t491 * t102 - t492 * t287
@@ -28525,7 +28534,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4029 = t6.0 * t3993 + t6.1 * t3997 + t114 * t3705;
         let t4030 = t114 * t3711;
         let t4031 = t6.0 * t4008 + t6.1 * t4014 + t4030;
-        out0[(3, 8)] = t1652 * t45.0 * t490 - t1806 - t1675 * t45.1 * t489
+        out.0[(3, 8)] = t1652 * t45.0 * t490 - t1806 - t1675 * t45.1 * t489
             + nu[0] * (t4 * t4024 - t1759)
             + nu[1] * (t1804 - t4025 + t100 * t101 * t4024) - nu[2] * (t1805 + t4025)
             + t0 * nu[3] * (t3755 - t3788 - ((t3766 - t3764 + t3774 - t3775 - t3787)))
@@ -28549,7 +28558,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 * (t3731 - t10.0 * t487 * t222 - t3752 + t3753 - t123 * t3799
                     - t110 * t3798 - t488 * t120
                     - ((t2361 + t110 * t3798 + t123 * t3799 + t488 * t120))));
-        out0[(4, 8)] = t2362 - t1652 * t45.0 * t6.1 * t10.0 * t487
+        out.0[(4, 8)] = t2362 - t1652 * t45.0 * t6.1 * t10.0 * t487
             - t1652 * t45.0 * t6.0 * t488
             + nu[0] * (t2339 + t4 * t45.1 * t4034 - t101 * t4035)
             + nu[1] * (t100 * (t101 * t45.1 * t4034 + t4 * t4035) - t2357 - t4038)
@@ -28581,7 +28590,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4050 = t1613 - t3768 - t3769;
         let t4051 = t3994 + t3995 + t3996;
         let t4052 = t4009 + t4010 + t4011;
-        out0[(5, 8)] = t2915 + t19 * t3449 + t10.1 * t487 * t2842
+        out.0[(5, 8)] = t2915 + t19 * t3449 + t10.1 * t487 * t2842
             + nu[0] * (t2890 + t4 * t4043 - t101 * t6.0 * t4041)
             + nu[1] * (t100 * (t101 * t4043 + t4 * t6.0 * t4041) - t2908 - t4049)
             + nu[2] * (t2909 - t2910 - t4049)
@@ -28618,7 +28627,8 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4070 = (t8.0 * t4062 + t8.1 * t4064);
         let t4071 = (t45.0 * (t6.1 * t4065 - t6.0 * t4069 - t545 * t4059)
             - t45.1 * (t4063 - t4070));
-        out0[(6, 8)] = t3506 - t487 * t3450 + nu[0] * (t3479 + t4 * t4058 - t101 * t4059)
+        out.0[(6, 8)] = t3506 - t487 * t3450
+            + nu[0] * (t3479 + t4 * t4058 - t101 * t4059)
             + nu[1] * (t100 * (t101 * t4058 + t4 * t4059) - t3498 - t4071)
             + nu[2] * (t3499 - t3500 - t4071)
             + nu[3]
@@ -28808,7 +28818,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4096 = (t8.0 * t4085 + t8.1 * t4089);
         let t4097 = (t45.0 * (t6.1 * t4090 - t6.0 * t4095 - t545 * t4080)
             - t45.1 * (t4088 - t4096));
-        out0[(7, 8)] = t30 * t4073 + t17 * (t11.0 * t2842 + t11.1 * t4072)
+        out.0[(7, 8)] = t30 * t4073 + t17 * (t11.0 * t2842 + t11.1 * t4072)
             + nu[0] * (t4 * t4079 - t101 * t4080 + nu[1] * t4001)
             + nu[1] * (t100 * (t101 * t4079 + t4 * t4080) - t4097 - nu[0] * t4001)
             + nu[2] * (t287 * t3707 - t4097 - t102 * t3708)
@@ -28874,7 +28884,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4137 = t10.1 * t11.0 * t495 * t211;
         let t4138 = t11.1 * t495 * t132;
         let t4139 = a[0] * t3715;
-        out0[(8, 8)] = t22 * t14.1 * t4073 + t13 * t14.0 * t4073
+        out.0[(8, 8)] = t22 * t14.1 * t4073 + t13 * t14.0 * t4073
             + nu[0] * (t4 * t4107 - t101 * t4108 + t4109)
             + nu[1] * (t100 * (t101 * t4107 + t4 * t4108) - t4129 - t4130)
             + nu[2] * (t4131 - t4129 - t4132)
@@ -29524,7 +29534,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4300 = t45.1 * t4298 - t45.0 * t4299;
         let t4301 = t6.0 * t4296 + t6.1 * t4297;
         let t4302 = t4 * t4300 - t101 * t4301;
-        out0[(0, 9)] = nu[3] * (t301 * t101 * t4215 + t4 * t4222)
+        out.0[(0, 9)] = nu[3] * (t301 * t101 * t4215 + t4 * t4222)
             - t0 * nu[1] * (t4141 + t4172 + (t4205 + t4209))
             - nu[2] * (t0 * t4 * t4212 + t301 * t101 * t4214)
             + nu[4] * (t4 * t4232 - t101 * t4233) + nu[5] * (t4 * t4246 - t101 * t4247)
@@ -30523,7 +30533,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4631 = t45.0 * t4629 - t45.1 * t4630;
         let t4632 = t101 * t4300 + t4 * t4301;
         let t4633 = t100 * t4632 - t4631;
-        out0[(1, 9)] = nu[0] * (t4303 + t0 * (t4205 - t4141 - t4172 + t4209))
+        out.0[(1, 9)] = nu[0] * (t4303 + t0 * (t4205 - t4141 - t4172 + t4209))
             + t0 * nu[1]
                 * (t4402 - t4419
                     + t618 * (t4 * t4170 - t501 * t55 - t502 * t770 - t101 * t4171))
@@ -30538,7 +30548,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t4595 + a[5] * t4599 + a[6] * t4607 + a[7] * t4617 + a[8] * t4633;
         let t4634 = t4206 - t4210 - t4211 + t4207;
         let t4635 = t4167 - t4142 - t4143 - t4169 - t4213 - t4204;
-        out0[(2, 9)] = nu[0] * (t4303 + t0 * t4 * t4634 - t301 * t101 * t4635)
+        out.0[(2, 9)] = nu[0] * (t4303 + t0 * t4 * t4634 - t301 * t101 * t4635)
             + nu[1]
                 * (t0
                     * (t4402 - t4419 + t501 * t102 + t502 * t287
@@ -30562,7 +30572,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4640 = t3426 + t6.0 * t4602 + t6.1 * t4603;
         let t4641 = t4030 + t6.0 * t4610 + t6.1 * t4613;
         let t4642 = t6.0 * t4623 + t6.1 * t4628 + t114 * t4298;
-        out0[(3, 9)] = t1652 * t45.0 * t500 - t1874 - t1675 * t45.1 * t499
+        out.0[(3, 9)] = t1652 * t45.0 * t500 - t1874 - t1675 * t45.1 * t499
             - nu[0] * (t1818 + t4 * t4636)
             + nu[1] * (t1872 - t4637 - t100 * t101 * t4636) - nu[2] * (t1873 + t4637)
             + t0 * nu[3] * (t4368 - t4401 - ((t4379 - t4377 + t4387 - t4388 - t4400)))
@@ -30586,7 +30596,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 * (t4343 - t498 * t222 - t4365 + t4366 - t123 * t4412 - t110 * t4411
                     + t497 * t120
                     - ((t2398 + t110 * t4411 + t123 * t4412 - t497 * t120))));
-        out0[(4, 9)] = t2399 - t1652 * t45.0 * t6.1 * t498 + t1652 * t45.0 * t6.0 * t497
+        out.0[(4, 9)] = t2399 - t1652 * t45.0 * t6.1 * t498 + t1652 * t45.0 * t6.0 * t497
             + nu[0] * (t2374 - t4 * t45.1 * t4645 - t101 * t4646)
             + nu[1] * (t100 * (t4 * t4646 - t101 * t45.1 * t4645) - t2394 - t4649)
             + nu[2] * (t2395 - t2396 - t4649)
@@ -30616,7 +30626,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4661 = t3406 - t4381 - t4382;
         let t4662 = t4010 + t4011 + t4611 - t4612;
         let t4663 = t4624 + t4625 - t4626 + t4627;
-        out0[(5, 9)] = t2954 - t11.0 * t495 * t3449 - t496 * t2842
+        out.0[(5, 9)] = t2954 - t11.0 * t495 * t3449 - t496 * t2842
             + nu[0] * (t2927 - t4 * t4654 + t101 * t6.0 * t4652)
             - nu[1] * (t2947 + t4660 + t100 * (t101 * t4654 + t4 * t6.0 * t4652))
             + nu[2] * (t2948 - t2949 - t4660)
@@ -30802,7 +30812,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4681 = (t8.0 * t4673 + t8.1 * t4675);
         let t4682 = (t45.0 * (t6.1 * t4676 - t6.0 * t4680 - t545 * t4670)
             - t45.1 * (t4674 - t4681));
-        out0[(6, 9)] = t3548 - t16 * t4072 - t11.1 * t495 * t3450
+        out.0[(6, 9)] = t3548 - t16 * t4072 - t11.1 * t495 * t3450
             + nu[0] * (t3518 + t4 * t4669 - t101 * t4670)
             + nu[1] * (t100 * (t101 * t4669 + t4 * t4670) - t3538 - t4682)
             + nu[2] * (t3539 - t3540 - t4682)
@@ -30844,7 +30854,8 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4707 = (t8.0 * t4696 + t8.1 * t4700);
         let t4708 = (t45.0 * (t6.1 * t4701 - t6.0 * t4706 - t545 * t4691)
             - t45.1 * (t4699 - t4707));
-        out0[(7, 9)] = t4139 + t495 * t4073 + nu[0] * (t4109 + t4 * t4690 - t101 * t4691)
+        out.0[(7, 9)] = t4139 + t495 * t4073
+            + nu[0] * (t4109 + t4 * t4690 - t101 * t4691)
             + nu[1] * (t100 * (t101 * t4690 + t4 * t4691) - t4130 - t4708)
             + nu[2] * (t4131 - t4132 - t4708)
             + nu[3]
@@ -31042,7 +31053,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         t4809,
         t4810,
     ) = {
-        out0[(8, 9)] = t22 * (t14.1 * t3450 - t14.0 * t4709)
+        out.0[(8, 9)] = t22 * (t14.1 * t3450 - t14.0 * t4709)
             + t62 * (t14.0 * t3450 + t14.1 * t4709)
             + nu[0] * (t4 * t4717 - t101 * t4718 + nu[1] * t4632)
             + nu[1] * (t100 * (t101 * t4717 + t4 * t4718) - t4737 - nu[0] * t4632)
@@ -31129,7 +31140,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4801 = t0 * t8.1 * t11.1 * t4798 - t301 * t8.0 * t10.1 * t11.0 * t4798;
         let t4802 = t45.1 * t4800 - t45.0 * t4801;
         let t4803 = t6.0 * t4799 + t301 * t6.1 * t10.0 * t11.0 * t4798;
-        out1[(0, 0)] = nu[3] * t4 * t4781 - t301 * nu[1] * t4776
+        out.1[(0, 0)] = nu[3] * t4 * t4781 - t301 * nu[1] * t4776
             - nu[2] * (t0 * t4 * t4777 + t301 * t101 * t4778)
             - nu[4] * (t4 * t45.1 * t4784 + t101 * t4785)
             + nu[5] * (t4 * t4790 - t101 * t6.0 * t4788)
@@ -31555,7 +31566,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4911 = t0 * t10.0 * t11.1 * t14.1 * t4908 - t301 * t10.1 * t14.0 * t4908;
         let t4912 = t8.0 * t4909 + t0 * t8.1 * t11.0 * t14.1 * t4908;
         let t4913 = nu[8] * (t45.0 * (t6.1 * t4910 - t6.0 * t4911) + t45.1 * t4912);
-        out1[(1, 0)] = t0 * (t4812 - t4805 - t4810 - t4811 + t4813)
+        out.1[(1, 0)] = t0 * (t4812 - t4805 - t4810 - t4811 + t4813)
             + nu[1] * (t4814 + t467 - t4807) + t0 * nu[0] * t4776
             + t100 * nu[2] * (t0 * t4 * t4778 - t0 * t101 * t4777)
             + nu[3] * (t100 * t101 * t4781 - t4854)
@@ -31563,7 +31574,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + nu[5] * (t100 * (t101 * t4790 + t4 * t6.0 * t4788) - t4872)
             + nu[6] * (t4887 + t100 * (t101 * t4796 + t4 * t4797))
             + nu[7] * (t100 * (t101 * t4802 - t4 * t4803) - t4906) - t4913;
-        out1[(2, 0)] = nu[1] * t4808 - t631 - t301 * t101 * t630 - t4913
+        out.1[(2, 0)] = nu[1] * t4808 - t631 - t301 * t101 * t630 - t4913
             + nu[0] * (t301 * t4 * t4777 + t0 * t101 * t4778)
             + nu[1]
                 * (t0 * (t467 - t4807 - ((t101 * t42 - t469)))
@@ -31574,7 +31585,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4915 = t101 * t473;
         let t4916 = (t0 * t45.0 * (t4815 - ((t4816 - t4841)))
             + t0 * t45.1 * (t4853 - ((t4842 + t4843 + t4848 - t4850 - t4851 - t4852))));
-        out1[(3, 0)] = nu[0] * t4 * t4914 - t4 * t634 - nu[1] * t101 * t473
+        out.1[(3, 0)] = nu[0] * t4 * t4914 - t4 * t634 - nu[1] * t101 * t473
             + nu[1] * (t4915 - t4916 + t100 * t101 * t4914) + nu[2] * (t4915 - t4916)
             + nu[4] * (t0 * t6.1 * t4861 - t0 * t6.0 * t4858 - t114 * t4784)
             + nu[5] * (t6.0 * t4870 + t144 * t6.1 * t4789 + t114 * t6.1 * t4788)
@@ -31588,7 +31599,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4921 = (t45.0 * (t0 * t6.1 * t4919 + t301 * t6.0 * t4920 - t545 * t4918)
             - t301 * t45.1
                 * (t34 * t4738 - t39 * t4740 - ((t39 * t4740 - t34 * t4738))));
-        out1[(4, 0)] = nu[1] * t2047 - t650 - t101 * t645
+        out.1[(4, 0)] = nu[1] * t2047 - t650 - t101 * t645
             + nu[0] * (t4 * t45.1 * t4917 - t101 * t4918)
             + nu[1] * (t100 * (t101 * t45.1 * t4917 + t4 * t4918) - t4921 - t2047)
             + nu[2] * (t2048 - t475 - t4921)
@@ -31607,7 +31618,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4929 = t0 * t8.0 * t4925 + t0 * t8.1 * t4926;
         let t4930 = (t45.0 * (t6.1 * t4927 - t6.0 * t4928 - t545 * t6.0 * t4922)
             + t45.1 * t4929);
-        out1[(5, 0)] = t101 * t6.0 * t655 - t667 - nu[1] * t2565
+        out.1[(5, 0)] = t101 * t6.0 * t655 - t667 - nu[1] * t2565
             + nu[0] * (t4 * t4924 - t101 * t6.0 * t4922)
             + nu[1] * (t100 * (t101 * t4924 + t4 * t6.0 * t4922) - t4930 + t2565)
             + nu[2] * (t479 + t2566 - t4930)
@@ -31635,7 +31646,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4946 = (t8.0 * t4938 - t8.1 * t4940);
         let t4947 = (t45.0 * (t6.1 * t4941 - t6.0 * t4945 - t545 * t4935)
             + t45.1 * (t4939 + t4946));
-        out1[(6, 0)] = t696 - t101 * t682 + nu[1] * t3113
+        out.1[(6, 0)] = t696 - t101 * t682 + nu[1] * t3113
             + nu[0] * (t4 * t4934 - t101 * t4935)
             + nu[1] * (t100 * (t101 * t4934 + t4 * t4935) - t4947 - t3113)
             - nu[2] * (t485 + t3114 + t4947)
@@ -31815,7 +31826,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4968 = (t8.0 * t4957 + t8.1 * t4961);
         let t4969 = (t45.0 * (t6.1 * t4962 - t6.0 * t4967 - t545 * t4952)
             - t45.1 * (t4960 - t4968));
-        out1[(7, 0)] = t735 - t101 * t715 + nu[1] * t3700
+        out.1[(7, 0)] = t735 - t101 * t715 + nu[1] * t3700
             + nu[0] * (t4 * t4951 - t101 * t4952)
             + nu[1] * (t100 * (t101 * t4951 + t4 * t4952) - t4969 - t3700)
             + nu[2] * (t493 - t3701 - t4969)
@@ -31839,7 +31850,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4980 = t4978 - t4979;
         let t4981 = t8.0 * t4975 + t8.1 * t4976;
         let t4982 = (t45.0 * (t6.1 * t4977 - t6.0 * t4980) + t45.1 * t4981);
-        out1[(8, 0)] = t768 - t101 * t754 + nu[1] * t4291 - nu[1] * (t4982 + t4291)
+        out.1[(8, 0)] = t768 - t101 * t754 + nu[1] * t4291 - nu[1] * (t4982 + t4291)
             - nu[2] * (t503 + t4292 + t4982)
             + nu[3]
                 * (t6.0 * t4977 + t6.1 * t4980 - t4 * t45.0 * t499 - t4 * t45.1 * t500)
@@ -32342,7 +32353,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5156 = t8.0 * t5151 + t8.1 * t5152;
         let t5157 = t45.1 * t5155 - t45.0 * t5156;
         let t5158 = t6.0 * t5153 + t6.1 * t5154;
-        out1[(0, 1)] = nu[2] * (t0 * t4 * t5071 - t301 * t101 * t5074)
+        out.1[(0, 1)] = nu[2] * (t0 * t4 * t5071 - t301 * t101 * t5074)
             - t0 * (t4810 + t4811 + (t4812 - t4805 + t4813))
             - t0 * nu[1] * (t4983 + (t5063 - t4804 + t5067))
             + nu[3] * (t301 * t101 * t5075 + t4 * t5078)
@@ -33005,7 +33016,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5328 = t5324 + t5325 - t5326 + t5327 + t144 * t5156;
         let t5329 = t5321 - ((t8.0 * t5318 + t8.1 * t5322));
         let t5330 = t45.0 * (t6.1 * t5323 - t6.0 * t5328 - t545 * t5158) - t45.1 * t5329;
-        out1[(1, 1)] = t0
+        out.1[(1, 1)] = t0
             * (t5159 - t5160 + t618 * (t91 - t56 - t42 * t770 - t101 * t94))
             + nu[0] * (t4814 + t467 - t4807 + t0 * (t5063 - t4804 - t4983 + t5067))
             + t100 * nu[2] * (t0 * t101 * t5071 + t0 * t4 * t5074)
@@ -33017,7 +33028,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + nu[8] * (t100 * (t101 * t5157 + t4 * t5158) - t5330);
         let t5331 = t5068 + (t5069 - t5070);
         let t5332 = t5072 + (t96 + t5059 - t5062 - t5073);
-        out1[(2, 1)] = t0
+        out.1[(2, 1)] = t0
             * (t5159 - t5160 + t42 * t287 + t52 * t102 + (t52 * t102 + t42 * t287))
             + t100 * (t0 * t4 * t630 - t0 * t101 * t629) - nu[0] * t4808
             + nu[0] * (t467 - t4807 - t0 * t4 * t5331 + t301 * t101 * t5332)
@@ -33035,7 +33046,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 - ((t5206 - t5203 - t5204 - t5205 - t5208 + t5209 + t5217 - t5219 - t5220
                     - t5221)))
             - t0 * t45.0 * (t5163 + t5165 + (t5162 - t5161 + t5164 - t5202)));
-        out1[(3, 1)] = nu[0] * t101 * t473 - t5333 - t100 * t101 * t634
+        out.1[(3, 1)] = nu[0] * t101 * t473 - t5333 - t100 * t101 * t634
             + nu[0] * (t4 * t5334 - t101 * t473) + nu[1] * (t100 * t101 * t5334 - t5335)
             - nu[2] * (t1579 + t5335)
             + nu[4] * (t0 * t6.0 * t5231 + t0 * t6.1 * t5238 + t114 * t5088)
@@ -33058,7 +33069,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                     + t39 * t5052
                     - ((t45.0 * t6.0 * t1143 + t45.0 * t6.1 * t1149 - t34 * t4987
                         - t39 * t5052))));
-        out1[(4, 1)] = t100 * (t4 * t645 - t101 * t45.1 * t643) - t5336 - nu[0] * t2047
+        out.1[(4, 1)] = t100 * (t4 * t645 - t101 * t45.1 * t643) - t5336 - nu[0] * t2047
             + nu[0] * (t2046 - t2045 + t4 * t45.1 * t5339 + t101 * t5340)
             + nu[1] * (t100 * (t101 * t45.1 * t5339 - t4 * t5340) - t5343)
             - nu[2] * (t5343 + t100 * t4 * t45.1 * t474 + t1585 * t101 * t46)
@@ -33084,7 +33095,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5354 = t0 * t8.0 * t5350 + t0 * t8.1 * t5351;
         let t5355 = (t45.0 * (t6.1 * t5352 - t6.0 * t5353 - t545 * t6.0 * t5347)
             + t45.1 * t5354);
-        out1[(5, 1)] = nu[0] * t2565 - t5344 - t100 * (t101 * t657 + t4 * t6.0 * t655)
+        out.1[(5, 1)] = nu[0] * t2565 - t5344 - t100 * (t101 * t657 + t4 * t6.0 * t655)
             + nu[0] * (t4 * t5349 - t2563 - t2564 - t101 * t6.0 * t5347)
             + nu[1] * (t100 * (t101 * t5349 + t4 * t6.0 * t5347) - t5355)
             + nu[2] * (t1585 * t101 * t6.0 * t477 - t5355 - t100 * t4 * t478)
@@ -33122,7 +33133,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5374 = (t8.0 * t5366 + t8.1 * t5368);
         let t5375 = (t45.0 * (t6.1 * t5369 - t6.0 * t5373 - t545 * t5363)
             - t45.1 * (t5367 - t5374));
-        out1[(6, 1)] = t100 * (t101 * t677 + t4 * t682) - t5356 - nu[0] * t3113
+        out.1[(6, 1)] = t100 * (t101 * t677 + t4 * t682) - t5356 - nu[0] * t3113
             + nu[0] * (t3111 + t3112 + t4 * t5362 - t101 * t5363)
             + nu[1] * (t100 * (t101 * t5362 + t4 * t5363) - t5375)
             + nu[2] * (t100 * t4 * t483 - t5375 - t1585 * t101 * t484)
@@ -33283,7 +33294,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5401 = (t8.0 * t5390 + t8.1 * t5394);
         let t5402 = (t45.0 * (t6.1 * t5395 - t6.0 * t5400 - t545 * t5385)
             - t45.1 * (t5393 - t5401));
-        out1[(7, 1)] = t100 * (t101 * t710 + t4 * t715) - t5376 - nu[0] * t3700
+        out.1[(7, 1)] = t100 * (t101 * t710 + t4 * t715) - t5376 - nu[0] * t3700
             + nu[0] * (t3698 - t3699 + t4 * t5384 - t101 * t5385)
             + nu[1] * (t100 * (t101 * t5384 + t4 * t5385) - t5402)
             + nu[2] * (t100 * t4 * t491 - t5402 + t1585 * t101 * t492)
@@ -33336,7 +33347,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5432 = (t8.0 * t5421 + t8.1 * t5425);
         let t5433 = (t45.0 * (t6.1 * t5426 - t6.0 * t5431 - t545 * t5414)
             - t45.1 * (t5424 - t5432));
-        out1[(8, 1)] = t100 * (t101 * t753 + t4 * t754) - t5403 - nu[0] * t4291
+        out.1[(8, 1)] = t100 * (t101 * t753 + t4 * t754) - t5403 - nu[0] * t4291
             + nu[0] * (t4289 + t4290 + t4 * t5413 - t101 * t5414)
             + nu[1] * (t100 * (t101 * t5413 + t4 * t5414) - t5433)
             + nu[2] * (t100 * t4 * t501 - t5433 - t1585 * t101 * t502)
@@ -33354,56 +33365,56 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 * (t5004 * t1003 - t4996 * t1631 - ((t5422 + t5423))
                     - t11.1 * t495 * t5040 + t16 * t5003)
             + nu[7] * (t5420 - t983 * t5005 - t1630 * t5011 + t495 * t5032);
-        out1[(0, 2)] = t956 * (t506 - t301 * t101 * t305);
+        out.1[(0, 2)] = t956 * (t506 - t301 * t101 * t305);
         let t5434 = t5159 - t5160;
-        out1[(1, 2)] = t956 * (t0 * t5434 + t100 * (t0 * t101 * t299 + t0 * t4 * t305));
-        out1[(2, 2)] = t5434;
-        out1[(3, 2)] = -(t956 * (t5333 + t473 * t287));
-        out1[(4, 2)] = -(t956 * (t5336 + t45.1 * t474 * t287 + t46 * t102));
-        out1[(5, 2)] = t956 * (t6.0 * t477 * t102 - t5344 - t478 * t287);
-        out1[(6, 2)] = t956 * (t483 * t287 - t5356 - t484 * t102);
-        out1[(7, 2)] = t956 * (t491 * t287 - t5376 + t492 * t102);
-        out1[(8, 2)] = t956 * (t501 * t287 - t5403 - t502 * t102);
-        out1[(0, 3)] = t956 * (t301 * t101 * t308 + t550);
+        out.1[(1, 2)] = t956 * (t0 * t5434 + t100 * (t0 * t101 * t299 + t0 * t4 * t305));
+        out.1[(2, 2)] = t5434;
+        out.1[(3, 2)] = -(t956 * (t5333 + t473 * t287));
+        out.1[(4, 2)] = -(t956 * (t5336 + t45.1 * t474 * t287 + t46 * t102));
+        out.1[(5, 2)] = t956 * (t6.0 * t477 * t102 - t5344 - t478 * t287);
+        out.1[(6, 2)] = t956 * (t483 * t287 - t5356 - t484 * t102);
+        out.1[(7, 2)] = t956 * (t491 * t287 - t5376 + t492 * t102);
+        out.1[(8, 2)] = t956 * (t501 * t287 - t5403 - t502 * t102);
+        out.1[(0, 3)] = t956 * (t301 * t101 * t308 + t550);
         let t5435 = t0 * t45.0 * t1222 + t0 * t45.1 * t1296;
-        out1[(1, 3)] = t956 * (t100 * (t101 * t321 - t0 * t4 * t308) - t5435);
-        out1[(2, 3)] = -(t979 * t5435);
-        out1[(3, 3)] = t1115 - t1138 - ((t1118 - t1116 + t1119 - t1120 - t1136));
-        out1[(4, 3)] = t956
+        out.1[(1, 3)] = t956 * (t100 * (t101 * t321 - t0 * t4 * t308) - t5435);
+        out.1[(2, 3)] = -(t979 * t5435);
+        out.1[(3, 3)] = t1115 - t1138 - ((t1118 - t1116 + t1119 - t1120 - t1136));
+        out.1[(4, 3)] = t956
             * (t0 * t6.0 * t1662 - t45.1 * t1583 * t97 - t45.0 * t1060 * t97
                 + t0 * t6.1 * t1664 - t114 * t643 + t45.0 * t474 * t102);
-        out1[(5, 3)] = t956
+        out.1[(5, 3)] = t956
             * (t45.0 * t1148 * t97 - t45.1 * t1593 * t97 + t6.0 * t1688 + t6.1 * t1690
                 - t114 * t6.1 * t655 + t45.0 * t6.1 * t477 * t102 - t45.1 * t33 * t102);
-        out1[(6, 3)] = t956
+        out.1[(6, 3)] = t956
             * (t45.1 * t1606 * t97 - t45.0 * t1607 * t97 + t6.0 * t1724 + t6.1 * t1729
                 + t114 * t676 + t45.0 * t482 * t102 + t45.1 * t8.0 * t481 * t102);
-        out1[(7, 3)] = t956
+        out.1[(7, 3)] = t956
             * (t45.0 * t1625 * t97 - t45.1 * t1624 * t97 + t6.0 * t1776 + t6.1 * t1782
                 + t114 * t708 - t45.0 * t489 * t102 - t45.1 * t490 * t102);
-        out1[(8, 3)] = t956
+        out.1[(8, 3)] = t956
             * (t45.0 * t1646 * t97 - t45.1 * t1645 * t97 + t6.0 * t1842 + t6.1 * t1848
                 + t114 * t751 - t45.0 * t499 * t102 - t45.1 * t500 * t102);
-        out1[(0, 4)] = t956 * (t559 - t101 * t345);
+        out.1[(0, 4)] = t956 * (t559 - t101 * t345);
         let t5436 = t45.0 * t1335 - t301 * t45.1 * t1140;
-        out1[(1, 4)] = t956 * (t100 * (t101 * t341 + t4 * t345) - t5436);
-        out1[(2, 4)] = -(t979 * t5436);
-        out1[(3, 4)] = t956 * (t0 * t6.0 * t1324 + t0 * t6.1 * t1333 + t114 * t340);
-        out1[(4, 4)] = t1140;
-        out1[(5, 4)] = t956 * (t1053 * t110 - t1590 * t123 - t1698 - t477 * t222);
-        out1[(6, 4)] = t956
+        out.1[(1, 4)] = t956 * (t100 * (t101 * t341 + t4 * t345) - t5436);
+        out.1[(2, 4)] = -(t979 * t5436);
+        out.1[(3, 4)] = t956 * (t0 * t6.0 * t1324 + t0 * t6.1 * t1333 + t114 * t340);
+        out.1[(4, 4)] = t1140;
+        out.1[(5, 4)] = t956 * (t1053 * t110 - t1590 * t123 - t1698 - t477 * t222);
+        out.1[(6, 4)] = t956
             * (t1721 - t1600 * t110 - t1604 * t123 - t1742 - t8.1 * t481 * t222
                 - t26 * t120);
-        out1[(7, 4)] = t956
+        out.1[(7, 4)] = t956
             * (t1617 * t110 - t1622 * t123 + t1773 - t1800 - t488 * t222
                 + t10.0 * t487 * t120);
-        out1[(8, 4)] = t956
+        out.1[(8, 4)] = t956
             * (t1639 * t110 - t1643 * t123 + t1839 - t1868 + t497 * t222 + t498 * t120);
-        out1[(0, 5)] = t956 * (t570 - t101 * t373);
+        out.1[(0, 5)] = t956 * (t570 - t101 * t373);
         let t5437 = t45.0 * t1374 - t45.1 * t1391;
-        out1[(1, 5)] = t956 * (t100 * (t101 * t367 + t4 * t373) - t5437);
-        out1[(2, 5)] = -(t979 * t5437);
-        out1[(3, 5)] = t956 * (t6.0 * t1369 + t6.1 * t1372 + t114 * t365);
+        out.1[(1, 5)] = t956 * (t100 * (t101 * t367 + t4 * t373) - t5437);
+        out.1[(2, 5)] = -(t979 * t5437);
+        out.1[(3, 5)] = t956 * (t6.0 * t1369 + t6.1 * t1372 + t114 * t365);
         (
             t5396,
             t5397,
@@ -33450,54 +33461,54 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         )
     };
     let (t5438, t5439, t5440, t5441) = {
-        out1[(4, 5)] = t956 * t1391;
-        out1[(5, 5)] = t1371;
-        out1[(6, 5)] = t956
+        out.1[(4, 5)] = t956 * t1391;
+        out.1[(5, 5)] = t1371;
+        out.1[(6, 5)] = t956
             * (t1597 * t124 - t1599 * t136 + t1726 - t1727 + t1728 + t481 * t211);
-        out1[(7, 5)] = t956
+        out.1[(7, 5)] = t956
             * (t1778 - t1614 * t124 - t1616 * t136 + t1779 + t1780 + t1781
                 + t10.1 * t487 * t211 - t19 * t132);
-        out1[(8, 5)] = t956
+        out.1[(8, 5)] = t956
             * (t1844 - t1635 * t124 - t1638 * t136 + t1845 - t1846 + t1847 - t496 * t211
                 + t11.0 * t495 * t132);
-        out1[(0, 6)] = t956 * (t586 - t101 * t404);
+        out.1[(0, 6)] = t956 * (t586 - t101 * t404);
         let t5438 = t45.0 * t1427 - t45.1 * t1450;
-        out1[(1, 6)] = t956 * (t100 * (t101 * t397 + t4 * t404) - t5438);
-        out1[(2, 6)] = -(t979 * t5438);
-        out1[(3, 6)] = t956 * (t6.0 * t1419 + t6.1 * t1425 + t114 * t395);
-        out1[(4, 6)] = t956 * t1450;
-        out1[(5, 6)] = t956 * (t1421 + t1422 + t1423 + t1424);
-        out1[(6, 6)] = t1415;
-        out1[(7, 6)] = t956
+        out.1[(1, 6)] = t956 * (t100 * (t101 * t397 + t4 * t404) - t5438);
+        out.1[(2, 6)] = -(t979 * t5438);
+        out.1[(3, 6)] = t956 * (t6.0 * t1419 + t6.1 * t1425 + t114 * t395);
+        out.1[(4, 6)] = t956 * t1450;
+        out.1[(5, 6)] = t956 * (t1421 + t1422 + t1423 + t1424);
+        out.1[(6, 6)] = t1415;
+        out.1[(7, 6)] = t956
             * (t1005 * t138 - t989 * t155 - ((t1771 + t1772)) - t487 * t205);
-        out1[(8, 6)] = t956
+        out.1[(8, 6)] = t956
             * (t1003 * t155 - t1631 * t138 - ((t1837 + t1838)) - t11.1 * t495 * t205
                 + t16 * t150);
-        out1[(0, 7)] = t956 * (t609 - t101 * t437);
+        out.1[(0, 7)] = t956 * (t609 - t101 * t437);
         let t5439 = t45.0 * t1488 - t45.1 * t1514;
-        out1[(1, 7)] = t956 * (t100 * (t101 * t431 + t4 * t437) - t5439);
-        out1[(2, 7)] = -(t979 * t5439);
-        out1[(3, 7)] = t956 * (t6.0 * t1480 + t6.1 * t1486 + t114 * t429);
-        out1[(4, 7)] = t956 * t1514;
-        out1[(5, 7)] = t956 * (t1483 - t1482 - t1484 + t1485);
-        out1[(6, 7)] = -(t979 * (t1475 + t1476));
-        out1[(7, 7)] = -t1083;
-        out1[(8, 7)] = t956 * (t983 * t157 - t1630 * t167 + t1833 + t495 * t193);
-        out1[(0, 8)] = t956 * (t617 - t101 * t466);
+        out.1[(1, 7)] = t956 * (t100 * (t101 * t431 + t4 * t437) - t5439);
+        out.1[(2, 7)] = -(t979 * t5439);
+        out.1[(3, 7)] = t956 * (t6.0 * t1480 + t6.1 * t1486 + t114 * t429);
+        out.1[(4, 7)] = t956 * t1514;
+        out.1[(5, 7)] = t956 * (t1483 - t1482 - t1484 + t1485);
+        out.1[(6, 7)] = -(t979 * (t1475 + t1476));
+        out.1[(7, 7)] = -t1083;
+        out.1[(8, 7)] = t956 * (t983 * t157 - t1630 * t167 + t1833 + t495 * t193);
+        out.1[(0, 8)] = t956 * (t617 - t101 * t466);
         let t5440 = t45.0 * t1552 - t45.1 * t1573;
-        out1[(1, 8)] = t956 * (t100 * (t101 * t465 + t4 * t466) - t5440);
-        out1[(2, 8)] = -(t979 * t5440);
-        out1[(3, 8)] = t956 * (t6.0 * t1544 + t6.1 * t1550 + t114 * t463);
-        out1[(4, 8)] = t956 * t1573;
-        out1[(5, 8)] = t956 * (t1546 + t1547 - t1548 + t1549);
-        out1[(6, 8)] = -(t979 * (t1539 + t1540));
-        out1[(7, 8)] = t956 * t1535;
+        out.1[(1, 8)] = t956 * (t100 * (t101 * t465 + t4 * t466) - t5440);
+        out.1[(2, 8)] = -(t979 * t5440);
+        out.1[(3, 8)] = t956 * (t6.0 * t1544 + t6.1 * t1550 + t114 * t463);
+        out.1[(4, 8)] = t956 * t1573;
+        out.1[(5, 8)] = t956 * (t1546 + t1547 - t1548 + t1549);
+        out.1[(6, 8)] = -(t979 * (t1539 + t1540));
+        out.1[(7, 8)] = t956 * t1535;
         let t5441 = crate::trig::sin_cos(q[2]);
-        out2[(0, 2)] = -(nu[0] * t5441.0);
-        out2[(1, 2)] = nu[0] * t5441.1;
+        out.2[(0, 2)] = -(nu[0] * t5441.0);
+        out.2[(1, 2)] = nu[0] * t5441.1;
         (t5438, t5439, t5440, t5441)
     };
-    (out0, out1, out2)
+    out
 }
 /// Structural nonzeros of L below the diagonal in Mbar = L^T D L ([`factor_reduced_mass`]),
 /// out of NV (NV - 1) / 2.

@@ -1012,37 +1012,39 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 3, 3>,
     nalgebra::SMatrix<T, 4, 3>,
 ) {
-    let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    let mut out2 = nalgebra::SVector::<T, 3>::zeros();
-    let mut out3 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    let mut out4 = nalgebra::SMatrix::<T, 4, 3>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 3, 3>::zeros(),
+        nalgebra::SMatrix::<T, 3, 3>::zeros(),
+        nalgebra::SVector::<T, 3>::zeros(),
+        nalgebra::SMatrix::<T, 3, 3>::zeros(),
+        nalgebra::SMatrix::<T, 4, 3>::zeros(),
+    );
     let sc0 = crate::trig::sin_cos(q[2]);
-    out0[(0, 0)] = k[4];
-    out0[(1, 0)] = k[25];
-    out0[(0, 1)] = k[25];
-    out0[(1, 1)] = k[26];
-    out0[(2, 2)] = k[6];
-    out1[(0, 0)] = -(nu[0] * k[7] + nu[1] * k[27]);
-    out1[(1, 0)] = nu[0] * k[29] + nu[1] * k[30];
-    out1[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
-    out1[(1, 1)] = nu[0] * k[31] + nu[1] * k[32];
-    out2[0] = -k[19];
-    out2[1] = -k[33];
-    out2[2] = k[21];
-    out3[(0, 0)] = k[22];
-    out3[(1, 0)] = k[34];
-    out3[(0, 1)] = -k[22];
-    out3[(1, 1)] = k[34];
-    out3[(2, 2)] = T::one();
-    out4[(0, 0)] = sc0.1;
-    out4[(1, 0)] = sc0.0;
+    out.0[(0, 0)] = k[4];
+    out.0[(1, 0)] = k[25];
+    out.0[(0, 1)] = k[25];
+    out.0[(1, 1)] = k[26];
+    out.0[(2, 2)] = k[6];
+    out.1[(0, 0)] = -(nu[0] * k[7] + nu[1] * k[27]);
+    out.1[(1, 0)] = nu[0] * k[29] + nu[1] * k[30];
+    out.1[(0, 1)] = -(nu[0] * k[27] + nu[1] * k[28]);
+    out.1[(1, 1)] = nu[0] * k[31] + nu[1] * k[32];
+    out.2[0] = -k[19];
+    out.2[1] = -k[33];
+    out.2[2] = k[21];
+    out.3[(0, 0)] = k[22];
+    out.3[(1, 0)] = k[34];
+    out.3[(0, 1)] = -k[22];
+    out.3[(1, 1)] = k[34];
+    out.3[(2, 2)] = T::one();
+    out.4[(0, 0)] = sc0.1;
+    out.4[(1, 0)] = sc0.0;
     let t0 = nalgebra::convert::<f64, T>(0.05_f64);
-    out4[(0, 1)] = t0 * sc0.1 - nalgebra::convert::<f64, T>(0.2_f64) * sc0.0;
-    out4[(1, 1)] = nalgebra::convert::<f64, T>(0.2_f64) * sc0.1 + t0 * sc0.0;
-    out4[(2, 1)] = T::one();
-    out4[(3, 2)] = T::one();
-    (out0, out1, out2, out3, out4)
+    out.4[(0, 1)] = t0 * sc0.1 - nalgebra::convert::<f64, T>(0.2_f64) * sc0.0;
+    out.4[(1, 1)] = nalgebra::convert::<f64, T>(0.2_f64) * sc0.1 + t0 * sc0.0;
+    out.4[(2, 1)] = T::one();
+    out.4[(3, 2)] = T::one();
+    out
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 4: the bias of M qdd + b = B tau + A^T lambda (what
 ///  recursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler
@@ -1168,10 +1170,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 3, 3>,
     nalgebra::SVector<T, 4>,
 ) {
-    let mut out0 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    let mut out1 = nalgebra::SVector::<T, 3>::zeros();
-    let mut out2 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    let mut out3 = nalgebra::SVector::<T, 4>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 3, 3>::zeros(),
+        nalgebra::SVector::<T, 3>::zeros(),
+        nalgebra::SMatrix::<T, 3, 3>::zeros(),
+        nalgebra::SVector::<T, 4>::zeros(),
+    );
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = nu[1] * nu[0];
     let w2 = nu[0] * sc0.1;
@@ -1180,25 +1184,25 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     let w5 = nu[1] * sc0.1;
     let w6 = nu[1] * sc0.0;
     let w7 = nu[1] * nu[1];
-    out0[(0, 0)] = k[4];
-    out0[(1, 0)] = k[25];
-    out0[(0, 1)] = k[25];
-    out0[(1, 1)] = k[26];
-    out0[(2, 2)] = k[6];
-    out1[0] = -(k[19] + w1 * k[44] + w4 * k[7] + w7 * k[28]);
-    out1[1] = w1 * k[45] - k[33] + w4 * k[29] + w7 * k[32];
-    out1[2] = k[21];
-    out2[(0, 0)] = k[22];
-    out2[(1, 0)] = k[34];
-    out2[(0, 1)] = -k[22];
-    out2[(1, 1)] = k[34];
-    out2[(2, 2)] = T::one();
+    out.0[(0, 0)] = k[4];
+    out.0[(1, 0)] = k[25];
+    out.0[(0, 1)] = k[25];
+    out.0[(1, 1)] = k[26];
+    out.0[(2, 2)] = k[6];
+    out.1[0] = -(k[19] + w1 * k[44] + w4 * k[7] + w7 * k[28]);
+    out.1[1] = w1 * k[45] - k[33] + w4 * k[29] + w7 * k[32];
+    out.1[2] = k[21];
+    out.2[(0, 0)] = k[22];
+    out.2[(1, 0)] = k[34];
+    out.2[(0, 1)] = -k[22];
+    out.2[(1, 1)] = k[34];
+    out.2[(2, 2)] = T::one();
     let t0 = nalgebra::convert::<f64, T>(0.05_f64);
-    out3[0] = w2 + t0 * w5 - nalgebra::convert::<f64, T>(0.2_f64) * w6;
-    out3[1] = w3 + nalgebra::convert::<f64, T>(0.2_f64) * w5 + t0 * w6;
-    out3[2] = nu[1];
-    out3[3] = nu[2];
-    (out0, out1, out2, out3)
+    out.3[0] = w2 + t0 * w5 - nalgebra::convert::<f64, T>(0.2_f64) * w6;
+    out.3[1] = w3 + nalgebra::convert::<f64, T>(0.2_f64) * w5 + t0 * w6;
+    out.3[2] = nu[1];
+    out.3[3] = nu[2];
+    out
 }
 ///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 3 x 4, 3 x 3 and 4 x 4, with the
 ///  residual r = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau contracted with a and tau before
@@ -1230,22 +1234,24 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 3, 3>,
     nalgebra::SMatrix<T, 4, 4>,
 ) {
-    let out0 = nalgebra::SMatrix::<T, 3, 4>::zeros();
-    let mut out1 = nalgebra::SMatrix::<T, 3, 3>::zeros();
-    let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 3, 4>::zeros(),
+        nalgebra::SMatrix::<T, 3, 3>::zeros(),
+        nalgebra::SMatrix::<T, 4, 4>::zeros(),
+    );
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = nu[0] * sc0.1;
     let w2 = nu[0] * sc0.0;
     let w3 = nu[1] * sc0.1;
     let w4 = nu[1] * sc0.0;
-    out1[(0, 0)] = -(nu[0] * k[35] + nu[1] * k[44]);
-    out1[(1, 0)] = nu[0] * k[47] + nu[1] * k[45];
-    out1[(0, 1)] = -(nu[0] * k[44] + nu[1] * k[46]);
-    out1[(1, 1)] = nu[0] * k[45] + nu[1] * k[48];
+    out.1[(0, 0)] = -(nu[0] * k[35] + nu[1] * k[44]);
+    out.1[(1, 0)] = nu[0] * k[47] + nu[1] * k[45];
+    out.1[(0, 1)] = -(nu[0] * k[44] + nu[1] * k[46]);
+    out.1[(1, 1)] = nu[0] * k[45] + nu[1] * k[48];
     let t0 = nalgebra::convert::<f64, T>(0.2_f64);
-    out2[(0, 2)] = -(w2 + t0 * w3 + nalgebra::convert::<f64, T>(0.05_f64) * w4);
-    out2[(1, 2)] = w1 + nalgebra::convert::<f64, T>(0.05_f64) * w3 - t0 * w4;
-    (out0, out1, out2)
+    out.2[(0, 2)] = -(w2 + t0 * w3 + nalgebra::convert::<f64, T>(0.05_f64) * w4);
+    out.2[(1, 2)] = w1 + nalgebra::convert::<f64, T>(0.05_f64) * w3 - t0 * w4;
+    out
 }
 /// Structural nonzeros of L below the diagonal in Mbar = L^T D L ([`factor_reduced_mass`]),
 /// out of NV (NV - 1) / 2.

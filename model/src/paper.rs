@@ -1512,11 +1512,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SMatrix<T, 5, 4>,
 ) {
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    let mut out2 = nalgebra::SVector::<T, 4>::zeros();
-    let mut out3 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    let mut out4 = nalgebra::SMatrix::<T, 5, 4>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 4, 4>::zeros(),
+        nalgebra::SMatrix::<T, 4, 4>::zeros(),
+        nalgebra::SVector::<T, 4>::zeros(),
+        nalgebra::SMatrix::<T, 4, 4>::zeros(),
+        nalgebra::SMatrix::<T, 5, 4>::zeros(),
+    );
     let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
         let sc0 = crate::trig::sin_cos(q[2]);
         let sc1 = crate::trig::sin_cos(q[3]);
@@ -1623,76 +1625,76 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
     };
     let (t0, t1, t2, t3, t4) = {
-        out0[(0, 0)] = k[8];
+        out.0[(0, 0)] = k[8];
         let t0 = w35 + w50 + w44 + k[2] + w41;
-        out0[(1, 0)] = -t0;
+        out.0[(1, 0)] = -t0;
         let t1 = w35 + w50 + w44 + w41;
-        out0[(2, 0)] = -t1;
+        out.0[(2, 0)] = -t1;
         let t2 = w49 - w40;
-        out0[(3, 0)] = t2;
-        out0[(0, 1)] = -t0;
-        out0[(1, 1)] = w54 + w58 + k[35] + sc1.1 * k[36] + w9 * k[37] + w10 * k[38]
+        out.0[(3, 0)] = t2;
+        out.0[(0, 1)] = -t0;
+        out.0[(1, 1)] = w54 + w58 + k[35] + sc1.1 * k[36] + w9 * k[37] + w10 * k[38]
             - sc1.0 * k[39];
         let t3 = k[12] + w54 + w58 + w68 + w73 + w79 - w83;
-        out0[(2, 1)] = t3;
+        out.0[(2, 1)] = t3;
         let t4 = w62 - w60 + w80 - w74;
         (t0, t1, t2, t3, t4)
     };
     let (t5,) = {
-        out0[(3, 1)] = t4;
-        out0[(0, 2)] = -t1;
-        out0[(1, 2)] = t3;
-        out0[(2, 2)] = k[12] + w54 + w58;
+        out.0[(3, 1)] = t4;
+        out.0[(0, 2)] = -t1;
+        out.0[(1, 2)] = t3;
+        out.0[(2, 2)] = k[12] + w54 + w58;
         let t5 = w62 - w60;
-        out0[(3, 2)] = t5;
-        out0[(0, 3)] = t2;
-        out0[(1, 3)] = t4;
-        out0[(2, 3)] = t5;
-        out0[(3, 3)] = k[15];
-        out1[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
-        out1[(1, 0)] = w36 + w42 + w45 - w33 + nu[0] * k[23] + nu[1] * k[45];
+        out.0[(3, 2)] = t5;
+        out.0[(0, 3)] = t2;
+        out.0[(1, 3)] = t4;
+        out.0[(2, 3)] = t5;
+        out.0[(3, 3)] = k[15];
+        out.1[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
+        out.1[(1, 0)] = w36 + w42 + w45 - w33 + nu[0] * k[23] + nu[1] * k[45];
         (t5,)
     };
     {
-        out1[(2, 0)] = w36 + w42 + w45 - w33;
-        out1[(3, 0)] = w46 - w37;
-        out1[(0, 1)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48
+        out.1[(2, 0)] = w36 + w42 + w45 - w33;
+        out.1[(3, 0)] = w46 - w37;
+        out.1[(0, 1)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48
             - nu[0] * k[17] - nu[1] * k[44];
-        out1[(1, 1)] = w53 - w65 + w78 - w67 - w72 - w57 + nu[0] * k[26] + nu[1] * k[27]
+        out.1[(1, 1)] = w53 - w65 + w78 - w67 - w72 - w57 + nu[0] * k[26] + nu[1] * k[27]
             - w82 - w71 - w77;
-        out1[(2, 1)] = w53 + w66 - w65 + w70 + w76 + w81 - w57;
-        out1[(3, 1)] = w55 + w56 + w63 + w64 - w51 - w52 + w69 - w75;
-        out1[(0, 2)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48;
-        out1[(1, 2)] = w53 - w65 + w78 - w67 - w72 - w57 - w76 - w66 - w82 - w71 - w77
+        out.1[(2, 1)] = w53 + w66 - w65 + w70 + w76 + w81 - w57;
+        out.1[(3, 1)] = w55 + w56 + w63 + w64 - w51 - w52 + w69 - w75;
+        out.1[(0, 2)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48;
+        out.1[(1, 2)] = w53 - w65 + w78 - w67 - w72 - w57 - w76 - w66 - w82 - w71 - w77
             - w81 - w70;
-        out1[(2, 2)] = w53 - w65 - w57;
-        out1[(3, 2)] = w55 + w56 + w63 + w64 - w51 - w52;
-        out1[(0, 3)] = w37 - w46 - w23 * k[6] + w26 * k[4] - k[4] * w27 - k[6] * w28;
-        out1[(1, 3)] = w51 + w52 + w59 + w61 - w56 + w75 - w55 - w63 - w64 - w69
+        out.1[(2, 2)] = w53 - w65 - w57;
+        out.1[(3, 2)] = w55 + w56 + w63 + w64 - w51 - w52;
+        out.1[(0, 3)] = w37 - w46 - w23 * k[6] + w26 * k[4] - k[4] * w27 - k[6] * w28;
+        out.1[(1, 3)] = w51 + w52 + w59 + w61 - w56 + w75 - w55 - w63 - w64 - w69
             + w21 * k[42] - w22 * k[41] - w29 * k[41] - w32 * k[42];
     }
     {
-        out1[(2, 3)] = w51 + w52 + w59 + w61 - w56 - w55 - w63 - w64;
-        out2[0] = -k[29];
-        out2[1] = -k[30];
-        out2[3] = -(sc2.1 * k[31] + sc2.0 * k[32]);
-        out3[(0, 0)] = k[33];
-        out3[(1, 0)] = k[34];
-        out3[(0, 1)] = k[33];
-        out3[(1, 1)] = -k[34];
-        out3[(2, 2)] = T::one();
-        out3[(3, 3)] = T::one();
-        out4[(0, 0)] = sc0.1;
-        out4[(1, 0)] = sc0.0;
+        out.1[(2, 3)] = w51 + w52 + w59 + w61 - w56 - w55 - w63 - w64;
+        out.2[0] = -k[29];
+        out.2[1] = -k[30];
+        out.2[3] = -(sc2.1 * k[31] + sc2.0 * k[32]);
+        out.3[(0, 0)] = k[33];
+        out.3[(1, 0)] = k[34];
+        out.3[(0, 1)] = k[33];
+        out.3[(1, 1)] = -k[34];
+        out.3[(2, 2)] = T::one();
+        out.3[(3, 3)] = T::one();
+        out.4[(0, 0)] = sc0.1;
+        out.4[(1, 0)] = sc0.0;
     }
     {
-        out4[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * sc0.0);
-        out4[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * sc0.1;
-        out4[(2, 1)] = T::one();
-        out4[(3, 2)] = T::one();
-        out4[(4, 3)] = T::one();
+        out.4[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * sc0.0);
+        out.4[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * sc0.1;
+        out.4[(2, 1)] = T::one();
+        out.4[(3, 2)] = T::one();
+        out.4[(4, 3)] = T::one();
     }
-    (out0, out1, out2, out3, out4)
+    out
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 5: the bias of M qdd + b = B tau + A^T lambda (what
 ///  recursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler
@@ -2117,10 +2119,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SVector<T, 5>,
 ) {
-    let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    let mut out1 = nalgebra::SVector::<T, 4>::zeros();
-    let mut out2 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    let mut out3 = nalgebra::SVector::<T, 5>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 4, 4>::zeros(),
+        nalgebra::SVector::<T, 4>::zeros(),
+        nalgebra::SMatrix::<T, 4, 4>::zeros(),
+        nalgebra::SVector::<T, 5>::zeros(),
+    );
     let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
         let sc0 = crate::trig::sin_cos(q[3]);
         let sc1 = crate::trig::sin_cos(q[4]);
@@ -2252,66 +2256,66 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w103 = k[58] * w63;
         let w104 = k[59] * w48;
         let w105 = k[59] * w64;
-        out0[(0, 0)] = k[8];
+        out.0[(0, 0)] = k[8];
         let t0 = w82 + w87 + w79 + w84 + k[2];
         (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, t0)
     };
     let (t1, t2, t3, t4) = {
-        out0[(1, 0)] = -t0;
+        out.0[(1, 0)] = -t0;
         let t1 = w82 + w87 + w79 + w84;
-        out0[(2, 0)] = -t1;
+        out.0[(2, 0)] = -t1;
         let t2 = w86 - w81;
-        out0[(3, 0)] = t2;
-        out0[(0, 1)] = -t0;
-        out0[(1, 1)] = w90 + w91 + k[35] + sc0.1 * k[36] + w14 * k[37] + k[38] * w15
+        out.0[(3, 0)] = t2;
+        out.0[(0, 1)] = -t0;
+        out.0[(1, 1)] = w90 + w91 + k[35] + sc0.1 * k[36] + w14 * k[37] + k[38] * w15
             - k[39] * sc0.0;
         let t3 = k[12] + w90 + w91 + w96 + w97 + w99 - w101;
-        out0[(2, 1)] = t3;
+        out.0[(2, 1)] = t3;
         let t4 = w95 + w100 - w93 - w98;
-        out0[(3, 1)] = t4;
-        out0[(0, 2)] = -t1;
+        out.0[(3, 1)] = t4;
+        out.0[(0, 2)] = -t1;
         (t1, t2, t3, t4)
     };
     let (t5,) = {
-        out0[(1, 2)] = t3;
-        out0[(2, 2)] = k[12] + w90 + w91;
+        out.0[(1, 2)] = t3;
+        out.0[(2, 2)] = k[12] + w90 + w91;
         let t5 = w95 - w93;
-        out0[(3, 2)] = t5;
-        out0[(0, 3)] = t2;
-        out0[(1, 3)] = t4;
-        out0[(2, 3)] = t5;
-        out0[(3, 3)] = k[15];
-        out1[0] = w23 * k[53] - k[29] - w3 * k[48] - w6 * k[16] - w22 * k[50]
+        out.0[(3, 2)] = t5;
+        out.0[(0, 3)] = t2;
+        out.0[(1, 3)] = t4;
+        out.0[(2, 3)] = t5;
+        out.0[(3, 3)] = k[15];
+        out.1[0] = w23 * k[53] - k[29] - w3 * k[48] - w6 * k[16] - w22 * k[50]
             - w35 * k[51] - w36 * k[52] - w46 * k[52] + w50 * k[51] - w11 * k[44]
             - k[5] * w24 - k[4] * w51 - k[6] * w52 + k[3] * w25 - w62 * k[52]
             + w66 * k[51] - k[5] * w26 - k[4] * w67 - k[6] * w68 + k[3] * w27
             - k[4] * w74 - k[6] * w75;
-        out1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
+        out.1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
             - w102 - k[30] + w3 * k[61] + w6 * k[23] - w22 * k[39] - w37 * k[37]
             - w23 * k[36] - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[62]
             + w59 * k[38] - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40]
             - w73 * k[42] - w76 * k[41] - w77 * k[42];
-        out1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
+        out.1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
             - w102 + w24 * k[43] + w53 * k[41] + w25 * k[40] + w57 * k[42];
-        out1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[58] - w40 * k[59]
+        out.1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[58] - w40 * k[59]
             + w11 * k[28] - w51 * k[42] + w52 * k[41] + k[11] * w55 - k[10] * w56
             + w13 * k[28] + k[11] * w71 - k[10] * w72 - k[31] * sc1.1 - k[32] * sc1.0;
         (t5,)
     };
     {
-        out2[(0, 0)] = k[33];
-        out2[(1, 0)] = k[34];
-        out2[(0, 1)] = k[33];
-        out2[(1, 1)] = -k[34];
-        out2[(2, 2)] = T::one();
-        out2[(3, 3)] = T::one();
-        out3[0] = w4 - nalgebra::convert::<f64, T>(0.001_f64) * w10;
-        out3[1] = w5 + nalgebra::convert::<f64, T>(0.001_f64) * w9;
-        out3[2] = nu[1];
-        out3[3] = nu[2];
-        out3[4] = nu[3];
+        out.2[(0, 0)] = k[33];
+        out.2[(1, 0)] = k[34];
+        out.2[(0, 1)] = k[33];
+        out.2[(1, 1)] = -k[34];
+        out.2[(2, 2)] = T::one();
+        out.2[(3, 3)] = T::one();
+        out.3[0] = w4 - nalgebra::convert::<f64, T>(0.001_f64) * w10;
+        out.3[1] = w5 + nalgebra::convert::<f64, T>(0.001_f64) * w9;
+        out.3[2] = nu[1];
+        out.3[3] = nu[2];
+        out.3[4] = nu[3];
     }
-    (out0, out1, out2, out3)
+    out
 }
 ///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 4 x 5, 4 x 4 and 5 x 5, with the
 ///  residual r = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau contracted with a and tau before
@@ -2343,9 +2347,11 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 4, 4>,
     nalgebra::SMatrix<T, 5, 5>,
 ) {
-    let mut out0 = nalgebra::SMatrix::<T, 4, 5>::zeros();
-    let mut out1 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    let mut out2 = nalgebra::SMatrix::<T, 5, 5>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 4, 5>::zeros(),
+        nalgebra::SMatrix::<T, 4, 4>::zeros(),
+        nalgebra::SMatrix::<T, 5, 5>::zeros(),
+    );
     let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15) = {
         let sc0 = crate::trig::sin_cos(q[4]);
         let sc1 = crate::trig::sin_cos(q[2]);
@@ -2873,72 +2879,72 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w198 = k[64] * w112;
         let w199 = k[68] * w18;
         let w200 = k[69] * w19;
-        out0[(0, 3)] = w38 * k[53] + w92 * k[51] + w39 * k[50] + w95 * k[52]
+        out.0[(0, 3)] = w38 * k[53] + w92 * k[51] + w39 * k[50] + w95 * k[52]
             - w96 * k[52] + w97 * k[51] + k[3] * w47 + k[4] * w104 + k[5] * w48
             + k[6] * w107 - w108 * k[52] + w109 * k[51] + k[3] * w56 + k[4] * w116
             + k[5] * w57 + k[6] * w119 + k[4] * w122 + k[6] * w123 - k[5] * w22
             - k[4] * w70 - k[6] * w71 + k[3] * w24 - k[5] * w26 - k[4] * w76 - k[6] * w77
             + k[3] * w28 - k[6] * w84 + k[4] * w85;
-        out0[(1, 3)] = w127 - w134 - w142 - w129 - w137 - w124 - w139 - w132
+        out.0[(1, 3)] = w127 - w134 - w142 - w129 - w137 - w124 - w139 - w132
             - w91 * k[38] - w38 * k[36] - w90 * k[37] + w39 * k[39] - w98 * k[38]
             + w101 * k[37] - w110 * k[38] + w113 * k[37] - w56 * k[40] - w114 * k[41]
             - w115 * k[42] + k[43] * w57 - k[41] * w120 - k[42] * w121 - k[39] * w22
             - k[37] * w72 - k[36] * w24 - k[38] * w75 - k[43] * w26 - k[41] * w78
             - k[40] * w28 - k[42] * w81 + k[42] * w82 - k[41] * w83;
-        out0[(2, 3)] = w127 - w134 - w142 - w129 - w137 + w165 + w169 - w124 - w139
+        out.0[(2, 3)] = w127 - w134 - w142 - w129 - w137 + w165 + w169 - w124 - w139
             - w132 - w168 - w172 + w47 * k[40] - w48 * k[43] - k[43] * w22 - k[40] * w24;
-        out0[(3, 3)] = w133 + w138 - w128 - w143 + w170 + w171 - w166 - w167;
-        out0[(0, 4)] = w91 * k[51] - k[6] * w78 - k[6] * w83 - w90 * k[52] + w98 * k[51]
+        out.0[(3, 3)] = w133 + w138 - w128 - w143 + w170 + w171 - w166 - w167;
+        out.0[(0, 4)] = w91 * k[51] - k[6] * w78 - k[6] * w83 - w90 * k[52] + w98 * k[51]
             + w101 * k[52] - k[6] * w102 + k[4] * w103 + w110 * k[51] + w113 * k[52]
             - k[6] * w114 + k[4] * w115 - k[6] * w120 + k[4] * w121 - k[6] * w72
             + k[4] * w75 + k[4] * w81 - k[4] * w82;
-        out0[(1, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151
+        out.0[(1, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151
             + w183 + w185 - w148 - w188 + w193 + w194 - w92 * k[38] + w95 * k[37]
             - w96 * k[37] - w97 * k[38] - w195 - w197 - w108 * k[37] - w109 * k[38]
             - w196 - w198 - w116 * k[42] + k[41] * w119 - k[42] * w122 + k[41] * w123
             + k[38] * w70 - k[37] * w71 + k[42] * w76 - k[41] * w77 - w189 - k[41] * w84
             - k[42] * w85;
-        out0[(2, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151
+        out.0[(2, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151
             + w170 + w171 + w183 + w185 - w148 - w188 - w166 - w167 + w193 + w194 - w195
             - w197 - w196 - w198 - w189;
         (w192, w193, w194, w195, w196, w197, w198, w199, w200)
     };
     {
-        out0[(3, 4)] = w165 - w142 - w129 + w169 - w139 - w132 - w168 - w172 - w7 * k[58]
-            + w93 * k[63] + w94 * k[64] - k[11] * w13 + w105 * k[59] + w106 * k[58]
-            - k[11] * w17 + w117 * k[59] + w118 * k[58] + k[14] * w23 + k[13] * w25
-            + k[14] * w27 + k[13] * w29 - k[32] * sc0.1 + k[31] * sc0.0;
-        out1[(0, 0)] = -(nu[0] * k[46] + nu[1] * k[48]);
-        out1[(1, 0)] = w131 + w136 + w141 - w126 + nu[0] * k[55] + nu[1] * k[66];
-        out1[(2, 0)] = w131 + w136 + w141 - w126;
-        out1[(3, 0)] = k[6] * w42 - k[4] * w46;
-        out1[(0, 1)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
+        out.0[(3, 4)] = w165 - w142 - w129 + w169 - w139 - w132 - w168 - w172
+            - w7 * k[58] + w93 * k[63] + w94 * k[64] - k[11] * w13 + w105 * k[59]
+            + w106 * k[58] - k[11] * w17 + w117 * k[59] + w118 * k[58] + k[14] * w23
+            + k[13] * w25 + k[14] * w27 + k[13] * w29 - k[32] * sc0.1 + k[31] * sc0.0;
+        out.1[(0, 0)] = -(nu[0] * k[46] + nu[1] * k[48]);
+        out.1[(1, 0)] = w131 + w136 + w141 - w126 + nu[0] * k[55] + nu[1] * k[66];
+        out.1[(2, 0)] = w131 + w136 + w141 - w126;
+        out.1[(3, 0)] = k[6] * w42 - k[4] * w46;
+        out.1[(0, 1)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
             - nu[0] * k[48] - nu[1] * k[65] - w178;
-        out1[(1, 1)] = w130 + w135 + w140 - w125 + w162 - w146 - w154 - w158 - w164
+        out.1[(1, 1)] = w130 + w135 + w140 - w125 + w162 - w146 - w154 - w158 - w164
             - w187 - w157 - w161 + w192 + nu[0] * k[66] + nu[1] * k[67];
-        out1[(2, 1)] = w130 + w135 + w140 + w153 + w156 - w125 + w160 + w163 - w146
+        out.1[(2, 1)] = w130 + w135 + w140 + w153 + w156 - w125 + w160 + w163 - w146
             - w187 + w192;
-        out1[(3, 1)] = w144 + w145 + w155 + w184 + w186 - w159 + w36 * k[6] - w37 * k[4]
+        out.1[(3, 1)] = w144 + w145 + w155 + w184 + w186 - w159 + w36 * k[6] - w37 * k[4]
             - w190 - w191;
-        out1[(0, 2)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
+        out.1[(0, 2)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
             - w178;
-        out1[(1, 2)] = w162 - w153 - w156 - w146 - w154 - w158 - w163 - w164 - w160
+        out.1[(1, 2)] = w162 - w153 - w156 - w146 - w154 - w158 - w163 - w164 - w160
             - w187 - w157 - w161 + w192;
-        out1[(2, 2)] = w192 - w146 - w187;
-        out1[(3, 2)] = w144 + w145 + w184 + w186 - w190 - w191;
-        out1[(0, 3)] = w46 * k[51] - w42 * k[52] - w51 * k[52] + w55 * k[51]
+        out.1[(2, 2)] = w192 - w146 - w187;
+        out.1[(3, 2)] = w144 + w145 + w184 + w186 - w190 - w191;
+        out.1[(0, 3)] = w46 * k[51] - w42 * k[52] - w51 * k[52] + w55 * k[51]
             - w58 * k[51] - w59 * k[52];
-        out1[(1, 3)] = w159 - w155 - w184 - w186 - w144 - w145 + w190 + w191 + w199
+        out.1[(1, 3)] = w159 - w155 - w184 - w186 - w144 - w145 + w190 + w191 + w199
             + w200 + w49 * k[38] - w50 * k[37] - k[37] * w60 - k[38] * w63;
-        out1[(2, 3)] = w190 - w184 - w186 - w144 - w145 + w191 + w199 + w200;
+        out.1[(2, 3)] = w190 - w184 - w186 - w144 - w145 + w191 + w199 + w200;
     }
     let (t0,) = {
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        out2[(0, 2)] = -(w5 + t0 * w9);
-        out2[(1, 2)] = w3 - t0 * w11;
+        out.2[(0, 2)] = -(w5 + t0 * w9);
+        out.2[(1, 2)] = w3 - t0 * w11;
         (t0,)
     };
-    (out0, out1, out2)
+    out
 }
 /// Structural nonzeros of L below the diagonal in Mbar = L^T D L ([`factor_reduced_mass`]),
 /// out of NV (NV - 1) / 2.

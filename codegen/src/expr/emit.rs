@@ -480,7 +480,7 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
     let ret_val = if out_names.len() == 1 {
         out_names[0].clone()
     } else {
-        quote!((#(#out_names),*))
+        quote!(out)
     };
     let tokens = quote! {
         #(#docs)*
@@ -618,12 +618,15 @@ fn product_form(factors: Vec<(bool, Form, i32)>, ops: &mut OpCount) -> Form {
 
 type OutputParts = (Vec<TokenStream>, Vec<TokenStream>, Vec<TokenStream>);
 
-/// Return types, declarations (zero-filled; stores follow as the body computes the entries) and
+/// Return types, the declaration (zero-filled; stores follow as the body computes the entries) and
 /// variable names of the outputs.
 fn outputs(arena: &Arena, spec: &FnSpec) -> OutputParts {
-    let (mut types, mut decls, mut names) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut types, mut ctors, mut names) = (Vec::new(), Vec::new(), Vec::new());
+    // Several outputs live in one tuple that is itself the returned value, so every store lands in the
+    // caller's return slot; separate locals gathered into a tuple at the end were built on the stack,
+    // zeroed there and copied out on every call.
+    let several = spec.outputs.len() > 1;
     for (n, o) in spec.outputs.iter().enumerate() {
-        let var = format_ident!("out{}", n);
         let (c, r, cl) = (
             o.cols,
             Literal::usize_unsuffixed(o.rows),
@@ -640,15 +643,27 @@ fn outputs(arena: &Arena, spec: &FnSpec) -> OutputParts {
                 quote!(nalgebra::SMatrix::<T, #r, #cl>),
             )
         };
-        if o.data.iter().all(|&e| arena.as_num(e) == Some(0.0)) {
-            decls.push(quote!(let #var = #ctor::zeros();));
-        } else {
-            decls.push(quote!(let mut #var = #ctor::zeros();));
-        }
         types.push(ty);
-        names.push(quote!(#var));
+        ctors.push(quote!(#ctor::zeros()));
+        names.push(if several {
+            let i = Literal::usize_unsuffixed(n);
+            quote!(out.#i)
+        } else {
+            let var = format_ident!("out{}", n);
+            quote!(#var)
+        });
     }
-    (types, decls, names)
+    let written = spec
+        .outputs
+        .iter()
+        .any(|o| o.data.iter().any(|&e| arena.as_num(e) != Some(0.0)));
+    let binding = match (several, written) {
+        (true, true) => quote!(let mut out = (#(#ctors),*);),
+        (true, false) => quote!(let out = (#(#ctors),*);),
+        (false, true) => quote!(let mut out0 = #(#ctors)*;),
+        (false, false) => quote!(let out0 = #(#ctors)*;),
+    };
+    (types, vec![binding], names)
 }
 
 /// Pretty-prints emitted items as a file (syn + prettyplease; byte-stable).
