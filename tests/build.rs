@@ -76,6 +76,7 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
         sin_cos: Some(quote!(::model::trig::sin_cos)),
         prelude: Vec::new(),
         prelude_ops: Default::default(),
+        ret_struct: None,
     };
 
     let (x, y, rr) = (a.sym("p.x"), a.sym("p.y"), a.sym("p.r"));
@@ -117,6 +118,7 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
         sin_cos: Some(quote!(::model::trig::sin_cos)),
         prelude: Vec::new(),
         prelude_ops: Default::default(),
+        ret_struct: None,
     };
 
     let (z, o) = (a.num(0.0), a.num(1.0));
@@ -142,6 +144,7 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
         sin_cos: None,
         prelude: Vec::new(),
         prelude_ops: Default::default(),
+        ret_struct: None,
     };
     (a, vec![rot_spec, mixed_spec, unit_spec])
 }

@@ -122,6 +122,7 @@ fn spec(s: &Set) -> FnSpec {
         sin_cos: None,
         prelude: Vec::new(),
         prelude_ops: Default::default(),
+        ret_struct: None,
     }
 }
 

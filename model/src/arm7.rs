@@ -322,13 +322,7 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> crate::ForwardTerms<T, NQ, NV, NU> {
-        let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
-        crate::ForwardTerms {
-            mbar,
-            bias,
-            bbar,
-            qd,
-        }
+        reduced_forward_terms(&self.params, &self.k, q, nu)
     }
     fn reduced_dynamics_partials(
         &self,
@@ -13175,18 +13169,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
-) -> (
-    nalgebra::SMatrix<T, 9, 9>,
-    nalgebra::SVector<T, 9>,
-    nalgebra::SMatrix<T, 9, 9>,
-    nalgebra::SVector<T, 10>,
-) {
-    let mut out = (
-        nalgebra::SMatrix::<T, 9, 9>::zeros(),
-        nalgebra::SVector::<T, 9>::zeros(),
-        nalgebra::SMatrix::<T, 9, 9>::zeros(),
-        nalgebra::SVector::<T, 10>::zeros(),
-    );
+) -> crate::ForwardTerms<T, NQ, NV, NU> {
+    let mut out = crate::ForwardTerms::<T, NQ, NV, NU> {
+        mbar: nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        bias: nalgebra::SVector::<T, 9>::zeros(),
+        bbar: nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        qd: nalgebra::SVector::<T, 10>::zeros(),
+    };
     let (
         t0,
         t1,
@@ -13214,7 +13203,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t23,
         t24,
     ) = {
-        out.0[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
+        out.mbar[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
         let t0 = crate::trig::sin_cos(q[3]);
         let t1 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
         let t2 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0.1 + t1 * t0.0;
@@ -13319,9 +13308,9 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t46 = t44 + t45 - nalgebra::convert::<f64, T>(0.1365_f64);
         let t47 = (t2 * t42 + t43 * t46
             - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        out.0[(1, 0)] = -t47;
+        out.mbar[(1, 0)] = -t47;
         let t48 = t43 * t46 + t2 * t42;
-        out.0[(2, 0)] = -t48;
+        out.mbar[(2, 0)] = -t48;
         (
             t25,
             t26,
@@ -13374,20 +13363,20 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     ) = {
         let t49 = t3.1 * t41 + t3.0 * t36;
         let t50 = t43 * t49;
-        out.0[(3, 0)] = -t50;
+        out.mbar[(3, 0)] = -t50;
         let t51 = t4.1 * t35 + t4.0 * t30;
         let t52 = t43 * t3.1 * t51 + t2 * t36;
-        out.0[(4, 0)] = -t52;
+        out.mbar[(4, 0)] = -t52;
         let t53 = t6.1 * t28 + t6.0 * t24;
         let t54 = t3.1 * t4.1 * t53 + t3.0 * t29;
         let t55 = t2 * t4.0 * t53 - t43 * t54;
-        out.0[(5, 0)] = t55;
+        out.mbar[(5, 0)] = t55;
         let t56 = t8.1 * t22 + t8.0 * t17;
         let t57 = t4.1 * t6.1 * t56 + t4.0 * t23;
         let t58 = t3.0 * t6.0 * t56 - t3.1 * t57;
         let t59 = t4.1 * t23 - t4.0 * t6.1 * t56;
         let t60 = t43 * t58 - t2 * t59;
-        out.0[(6, 0)] = t60;
+        out.mbar[(6, 0)] = t60;
         let t61 = t16 * t9.1 + t9.0 * t15;
         let t62 = t6.1 * t8.1 * t61 + t6.0 * t17;
         let t63 = t4.0 * t8.0 * t61 - t4.1 * t62;
@@ -13395,7 +13384,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t65 = t3.1 * t63 - t3.0 * t64;
         let t66 = t4.0 * t62 + t4.1 * t8.0 * t61;
         let t67 = t43 * t65 + t2 * t66;
-        out.0[(7, 0)] = t67;
+        out.mbar[(7, 0)] = t67;
         let t68 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
         let t69 = t13 * t12.1 + t68 * t12.0;
         (
@@ -13456,8 +13445,8 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t75 = t3.1 * t73 - t3.0 * t74;
         let t76 = t4.0 * t71 - t4.1 * t72;
         let t77 = t43 * t75 - t2 * t76;
-        out.0[(8, 0)] = t77;
-        out.0[(0, 1)] = -t47;
+        out.mbar[(8, 0)] = t77;
+        out.mbar[(0, 1)] = -t47;
         let t78 = nalgebra::convert::<f64, T>(0.5_f64);
         let t79 = nalgebra::convert::<f64, T>(0.0193444_f64);
         let t80 = nalgebra::convert::<f64, T>(0.0196034_f64);
@@ -13803,12 +13792,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t185 = t43 * t42;
         let t186 = t2 * t46;
         let t187 = t185 - t186;
-        out.0[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t174 - t184
-            + nalgebra::convert::<f64, T>(0.24_f64) * t187;
+        out.mbar[(1, 1)] = nalgebra::convert::<f64, T>(1.8130649343580163_f64) + t174
+            - t184 + nalgebra::convert::<f64, T>(0.24_f64) * t187;
         let t188 = nalgebra::convert::<f64, T>(0.0164298_f64);
         let t189 = nalgebra::convert::<f64, T>(0.12_f64);
         let t190 = t188 + t174 - t184 + t189 * t187;
-        out.0[(2, 1)] = t190;
+        out.mbar[(2, 1)] = t190;
         let t191 = nalgebra::convert::<f64, T>(0.000287981_f64);
         let t192 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
         let t193 = t4.0 * t177;
@@ -13867,18 +13856,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t217,
     ) = {
         let t196 = t195 + t189 * t2 * t49;
-        out.0[(3, 1)] = -t196;
+        out.mbar[(3, 1)] = -t196;
         let t197 = nalgebra::convert::<f64, T>(0.316_f64);
         let t198 = (t3.0 * (t182 - t197 * t36) - t3.1 * t172);
         let t199 = t43 * t36 - t2 * t3.1 * t51;
         let t200 = t189 * t199 - t198;
-        out.0[(4, 1)] = t200;
+        out.mbar[(4, 1)] = t200;
         let t201 = t149 + t157 * t29;
         let t202 = (t3.0 * (t4.1 * t164 - t4.0 * t201 + t197 * t4.0 * t53)
             + t3.1 * t179);
         let t203 = t2 * t54 + t43 * t4.0 * t53;
         let t204 = t202 + t189 * t203;
-        out.0[(5, 1)] = -t204;
+        out.mbar[(5, 1)] = -t204;
         let t205 = nalgebra::convert::<f64, T>(0.384_f64);
         let t206 = t139 + t205 * t23;
         let t207 = t157 * t23;
@@ -13890,7 +13879,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t213 = (t3.0 * (t4.1 * t209 + t4.0 * t211 + t197 * t59) + t3.1 * t212);
         let t214 = t2 * t58 + t43 * t59;
         let t215 = t213 + t189 * t214;
-        out.0[(6, 1)] = t215;
+        out.mbar[(6, 1)] = t215;
         let t216 = t8.1 * t118 - t8.0 * t103 + t205 * t8.0 * t61;
         let t217 = t157 * t8.0 * t61;
         (
@@ -13956,7 +13945,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t226 = (t3.0 * (t4.1 * t219 - t4.0 * t224 + t197 * t66) + t3.1 * t225);
         let t227 = t2 * t65 - t43 * t66;
         let t228 = t189 * t227 - t226;
-        out.0[(7, 1)] = t228;
+        out.mbar[(7, 1)] = t228;
         let t229 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
         let t230 = t229 + t111 * t14;
         let t231 = t9.1 * t96 + t9.0 * t230;
@@ -14003,89 +13992,89 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t243 = (t3.0 * (t4.1 * t236 - t4.0 * t241 - t197 * t76) + t3.1 * t242);
         let t244 = t2 * t75 + t43 * t76;
         let t245 = t189 * t244 - t243;
-        out.0[(8, 1)] = t245;
-        out.0[(0, 2)] = -t48;
-        out.0[(1, 2)] = t190;
-        out.0[(2, 2)] = t188 + t174 - t184;
-        out.0[(3, 2)] = -t195;
-        out.0[(4, 2)] = -t198;
-        out.0[(5, 2)] = -t202;
-        out.0[(6, 2)] = t213;
-        out.0[(7, 2)] = -t226;
-        out.0[(8, 2)] = -t243;
-        out.0[(0, 3)] = -t50;
-        out.0[(1, 3)] = -t196;
-        out.0[(2, 3)] = -t195;
-        out.0[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t152 - t166
-            - t167;
+        out.mbar[(8, 1)] = t245;
+        out.mbar[(0, 2)] = -t48;
+        out.mbar[(1, 2)] = t190;
+        out.mbar[(2, 2)] = t188 + t174 - t184;
+        out.mbar[(3, 2)] = -t195;
+        out.mbar[(4, 2)] = -t198;
+        out.mbar[(5, 2)] = -t202;
+        out.mbar[(6, 2)] = t213;
+        out.mbar[(7, 2)] = -t226;
+        out.mbar[(8, 2)] = -t243;
+        out.mbar[(0, 3)] = -t50;
+        out.mbar[(1, 3)] = -t196;
+        out.mbar[(2, 3)] = -t195;
+        out.mbar[(3, 3)] = nalgebra::convert::<f64, T>(1.0579878800000002_f64) + t152
+            - t166 - t167;
         let t246 = t193 + t194 - t183 * t51;
-        out.0[(4, 3)] = t246;
+        out.mbar[(4, 3)] = t246;
         let t247 = t4.0 * t164 + t4.1 * t201 - t183 * t4.1 * t53;
-        out.0[(5, 3)] = t247;
+        out.mbar[(5, 3)] = t247;
         let t248 = t4.1 * t211 - t4.0 * t209 - t183 * t57;
-        out.0[(6, 3)] = t248;
+        out.mbar[(6, 3)] = t248;
         let t249 = t4.0 * t219 + t4.1 * t224 + t183 * t63;
-        out.0[(7, 3)] = t249;
+        out.mbar[(7, 3)] = t249;
         let t250 = t4.0 * t236 + t4.1 * t241 + t183 * t73;
         (t243, t244, t245, t246, t247, t248, t249, t250)
     };
     let (t251, t252, t253) = {
-        out.0[(8, 3)] = t250;
-        out.0[(0, 4)] = -t52;
-        out.0[(1, 4)] = t200;
-        out.0[(2, 4)] = -t198;
-        out.0[(3, 4)] = t246;
-        out.0[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t129 - t171
+        out.mbar[(8, 3)] = t250;
+        out.mbar[(0, 4)] = -t52;
+        out.mbar[(1, 4)] = t200;
+        out.mbar[(2, 4)] = -t198;
+        out.mbar[(3, 4)] = t246;
+        out.mbar[(4, 4)] = nalgebra::convert::<f64, T>(0.0670962425_f64) + t129 - t171
             + t150;
-        out.0[(5, 4)] = -t180;
-        out.0[(6, 4)] = t212;
-        out.0[(7, 4)] = -t225;
-        out.0[(8, 4)] = -t242;
-        out.0[(0, 5)] = t55;
-        out.0[(1, 5)] = -t204;
-        out.0[(2, 5)] = -t202;
-        out.0[(3, 5)] = t247;
-        out.0[(4, 5)] = -t180;
-        out.0[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t105 - t148
+        out.mbar[(5, 4)] = -t180;
+        out.mbar[(6, 4)] = t212;
+        out.mbar[(7, 4)] = -t225;
+        out.mbar[(8, 4)] = -t242;
+        out.mbar[(0, 5)] = t55;
+        out.mbar[(1, 5)] = -t204;
+        out.mbar[(2, 5)] = -t202;
+        out.mbar[(3, 5)] = t247;
+        out.mbar[(4, 5)] = -t180;
+        out.mbar[(5, 5)] = nalgebra::convert::<f64, T>(0.8079722025_f64) + t105 - t148
             - t121 - t127;
         let t251 = t161 - t160 - t210;
-        out.0[(6, 5)] = t251;
+        out.mbar[(6, 5)] = t251;
         let t252 = t220 + t221 - t222 - t223;
-        out.0[(7, 5)] = t252;
+        out.mbar[(7, 5)] = t252;
         let t253 = t239 - t237 - t238 + t240;
-        out.0[(8, 5)] = t253;
-        out.0[(0, 6)] = t60;
-        out.0[(1, 6)] = t215;
-        out.0[(2, 6)] = t213;
-        out.0[(3, 6)] = t248;
+        out.mbar[(8, 5)] = t253;
+        out.mbar[(0, 6)] = t60;
+        out.mbar[(1, 6)] = t215;
+        out.mbar[(2, 6)] = t213;
+        out.mbar[(3, 6)] = t248;
         (t251, t252, t253)
     };
     let (t254, t255, t256) = {
-        out.0[(4, 6)] = t212;
-        out.0[(5, 6)] = t251;
-        out.0[(6, 6)] = t124 + t90 - t125;
-        out.0[(7, 6)] = -t137;
+        out.mbar[(4, 6)] = t212;
+        out.mbar[(5, 6)] = t251;
+        out.mbar[(6, 6)] = t124 + t90 - t125;
+        out.mbar[(7, 6)] = -t137;
         let t254 = t233;
-        out.0[(8, 6)] = -t254;
-        out.0[(0, 7)] = t67;
-        out.0[(1, 7)] = t228;
-        out.0[(2, 7)] = -t226;
-        out.0[(3, 7)] = t249;
-        out.0[(4, 7)] = -t225;
-        out.0[(5, 7)] = t252;
-        out.0[(6, 7)] = -t137;
-        out.0[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t102
+        out.mbar[(8, 6)] = -t254;
+        out.mbar[(0, 7)] = t67;
+        out.mbar[(1, 7)] = t228;
+        out.mbar[(2, 7)] = -t226;
+        out.mbar[(3, 7)] = t249;
+        out.mbar[(4, 7)] = -t225;
+        out.mbar[(5, 7)] = t252;
+        out.mbar[(6, 7)] = -t137;
+        out.mbar[(7, 7)] = nalgebra::convert::<f64, T>(0.05322090599999999_f64) - t102
             + t88;
-        out.0[(8, 7)] = -t116;
-        out.0[(0, 8)] = t77;
-        out.0[(1, 8)] = t245;
-        out.0[(2, 8)] = -t243;
-        out.0[(3, 8)] = t250;
-        out.0[(4, 8)] = -t242;
-        out.0[(5, 8)] = t253;
-        out.0[(6, 8)] = -t254;
-        out.0[(7, 8)] = -t116;
-        out.0[(8, 8)] = t229;
+        out.mbar[(8, 7)] = -t116;
+        out.mbar[(0, 8)] = t77;
+        out.mbar[(1, 8)] = t245;
+        out.mbar[(2, 8)] = -t243;
+        out.mbar[(3, 8)] = t250;
+        out.mbar[(4, 8)] = -t242;
+        out.mbar[(5, 8)] = t253;
+        out.mbar[(6, 8)] = -t254;
+        out.mbar[(7, 8)] = -t116;
+        out.mbar[(8, 8)] = t229;
         let t255 = nalgebra::convert::<f64, T>(3.9_f64);
         let t256 = t189 * nu[1] * t43;
         (t254, t255, t256)
@@ -14664,7 +14653,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t437 = t265 * nu[3] * t3.1 * t260 + t260 * t433 - t3.0 * t260 * t267
             + t3.1 * t260 * t429 + t434 + t435
             - nalgebra::convert::<f64, T>(7.5_f64) * t436;
-        out.1[0] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] * nu[1]
+        out.bias[0] = nalgebra::convert::<f64, T>(0.874409393878635_f64) * nu[1] * nu[1]
             + t43 * t431 - t2 * t437;
         (
             t413,
@@ -14998,50 +14987,50 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
                     - t3.1 * t263 * t266
                     - ((t514 + t515 - t516 + t517 - t518 + t519 - t520 + t521 - t522
                         - t523 + t524))));
-        out.1[1] = t438 + t439 - t440 - t525 + t189 * (t2 * t431 + t43 * t437)
+        out.bias[1] = t438 + t439 - t440 - t525 + t189 * (t2 * t431 + t43 * t437)
             + nu[0] * nu[1]
                 * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t185 - t186);
-        out.1[2] = t438 + t439 - t440 - t525 + nu[0] * nu[1] * t187;
-        out.1[3] = t192 * nu[3] * t3.0 * t260 - t442 * nu[3] * t3.1 * t260 + t265 * t264
-            - t3.0 * t260 * t445 + t3.1 * t260 * t513 + t3.1 * t263 * t267
+        out.bias[2] = t438 + t439 - t440 - t525 + nu[0] * nu[1] * t187;
+        out.bias[3] = t192 * nu[3] * t3.0 * t260 - t442 * nu[3] * t3.1 * t260
+            + t265 * t264 - t3.0 * t260 * t445 + t3.1 * t260 * t513 + t3.1 * t263 * t267
             + t3.0 * t263 * t429 + t4.0 * t498 + t4.1 * t512 + t183 * (t417 - t428)
             - nu[0] * nu[1] * t2 * t49;
-        out.1[4] = t514 + t515 - t516 + t517 - t518 + t519 - t520 + t521 - t522 - t523
+        out.bias[4] = t514 + t515 - t516 + t517 - t518 + t519 - t520 + t521 - t522 - t523
             + t524 + nu[0] * nu[1] * t199;
-        out.1[5] = t147 * t271 - t499 - t500 + t502 + t503 + t504 + t505 - t506 + t507
+        out.bias[5] = t147 * t271 - t499 - t500 + t502 + t503 + t504 + t505 - t506 + t507
             + t508 + t509 + t510 + t511 - nu[0] * nu[1] * t203;
-        out.1[6] = t489 - t488 - t490 - t491 + t492 - t493 + t494 - t495 - t496
+        out.bias[6] = t489 - t488 - t490 - t491 + t492 - t493 + t494 - t495 - t496
             + nu[0] * nu[1] * t214;
-        out.1[7] = t473 - t474 + t101 * t318 - t476 + t477 + t478 + t479 + t480 + t481
+        out.bias[7] = t473 - t474 + t101 * t318 - t476 + t477 + t478 + t479 + t480 + t481
             - t482 + t483 + nu[0] * nu[1] * t227;
-        out.1[8] = t229 * t346 - t462 - t463 - t465 - t466 + t467 + t468 - t469 + t470
+        out.bias[8] = t229 * t346 - t462 - t463 - t465 - t466 + t467 + t468 - t469 + t470
             + nu[0] * nu[1] * t244;
         let t526 = nalgebra::convert::<f64, T>(11.11111111111111_f64);
-        out.2[(0, 0)] = t526;
-        out.2[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-        out.2[(0, 1)] = t526;
-        out.2[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
-        out.2[(2, 2)] = T::one();
-        out.2[(3, 3)] = T::one();
-        out.2[(4, 4)] = T::one();
+        out.bbar[(0, 0)] = t526;
+        out.bbar[(1, 0)] = nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+        out.bbar[(0, 1)] = t526;
+        out.bbar[(1, 1)] = -nalgebra::convert::<f64, T>(2.6666666666666665_f64);
+        out.bbar[(2, 2)] = T::one();
+        out.bbar[(3, 3)] = T::one();
+        out.bbar[(4, 4)] = T::one();
         (t516, t517, t518, t519, t520, t521, t522, t523, t524, t525, t526)
     };
     let (t527,) = {
-        out.2[(5, 5)] = T::one();
-        out.2[(6, 6)] = T::one();
-        out.2[(7, 7)] = T::one();
-        out.2[(8, 8)] = T::one();
+        out.bbar[(5, 5)] = T::one();
+        out.bbar[(6, 6)] = T::one();
+        out.bbar[(7, 7)] = T::one();
+        out.bbar[(8, 8)] = T::one();
         let t527 = crate::trig::sin_cos(q[2]);
-        out.3[0] = nu[0] * t527.1;
-        out.3[1] = nu[0] * t527.0;
-        out.3[2] = nu[1];
-        out.3[3] = nu[2];
-        out.3[4] = nu[3];
-        out.3[5] = nu[4];
-        out.3[6] = nu[5];
-        out.3[7] = nu[6];
-        out.3[8] = nu[7];
-        out.3[9] = nu[8];
+        out.qd[0] = nu[0] * t527.1;
+        out.qd[1] = nu[0] * t527.0;
+        out.qd[2] = nu[1];
+        out.qd[3] = nu[2];
+        out.qd[4] = nu[3];
+        out.qd[5] = nu[4];
+        out.qd[6] = nu[5];
+        out.qd[7] = nu[6];
+        out.qd[8] = nu[7];
+        out.qd[9] = nu[8];
         (t527,)
     };
     out
@@ -33882,7 +33871,12 @@ pub fn inverse_dynamics<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, 9>,
     nudot: &nalgebra::SVector<T, 9>,
 ) -> Option<nalgebra::SVector<T, 9>> {
-    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(
+        p,
+        k,
+        q,
+        nu,
+    );
     let t = nalgebra::SVector::<
         T,
         9,
@@ -33951,7 +33945,12 @@ pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, 9>,
     tau: &nalgebra::SVector<T, 9>,
 ) -> Option<nalgebra::SVector<T, 9>> {
-    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(
+        p,
+        k,
+        q,
+        nu,
+    );
     let f = factor_reduced_mass(&mbar)?;
     let x = solve_reduced_mass(&f, &(reduced_input_map(&bbar, tau) - bias));
     x.iter().all(|v| v.is_finite()).then_some(x)

@@ -355,13 +355,7 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> crate::ForwardTerms<T, NQ, NV, NU> {
-        let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
-        crate::ForwardTerms {
-            mbar,
-            bias,
-            bbar,
-            qd,
-        }
+        reduced_forward_terms(&self.params, &self.k, q, nu)
     }
     fn reduced_dynamics_partials(
         &self,
@@ -15186,18 +15180,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
-) -> (
-    nalgebra::SMatrix<T, 12, 12>,
-    nalgebra::SVector<T, 12>,
-    nalgebra::SMatrix<T, 12, 12>,
-    nalgebra::SVector<T, 13>,
-) {
-    let mut out = (
-        nalgebra::SMatrix::<T, 12, 12>::zeros(),
-        nalgebra::SVector::<T, 12>::zeros(),
-        nalgebra::SMatrix::<T, 12, 12>::zeros(),
-        nalgebra::SVector::<T, 13>::zeros(),
-    );
+) -> crate::ForwardTerms<T, NQ, NV, NU> {
+    let mut out = crate::ForwardTerms::<T, NQ, NV, NU> {
+        mbar: nalgebra::SMatrix::<T, 12, 12>::zeros(),
+        bias: nalgebra::SVector::<T, 12>::zeros(),
+        bbar: nalgebra::SMatrix::<T, 12, 12>::zeros(),
+        qd: nalgebra::SVector::<T, 13>::zeros(),
+    };
     let (
         t0,
         t1,
@@ -15227,7 +15216,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t25,
         t26,
     ) = {
-        out.0[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
+        out.mbar[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210929_f64);
         let t0 = crate::trig::sin_cos(q[11]);
         let t1 = nalgebra::convert::<f64, T>(0.0062_f64);
         let t2 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
@@ -15405,25 +15394,25 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t58 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
             + nalgebra::convert::<f64, T>(0.0095_f64) + t0.0 * t6 + t7 * t0.1
             + t8.0 * t54 + t8.1 * t57);
-        out.0[(1, 0)] = -t58;
+        out.mbar[(1, 0)] = -t58;
         let t59 = t8.1 * t57 + t8.0 * t54;
-        out.0[(3, 0)] = -t59;
+        out.mbar[(3, 0)] = -t59;
         let t60 = t10.1 * t52 - t10.0 * t47;
         let t61 = t8.1 * t60;
-        out.0[(4, 0)] = t61;
+        out.mbar[(4, 0)] = t61;
         let t62 = t12.1 * t45 + t12.0 * t40;
         let t63 = t8.1 * t10.1 * t62 + t8.0 * t46;
-        out.0[(5, 0)] = -t63;
+        out.mbar[(5, 0)] = -t63;
         let t64 = t14.1 * t38 + t14.0 * t34;
         let t65 = t10.0 * t39 - t10.1 * t12.1 * t64;
         let t66 = t8.1 * t65 + t8.0 * t12.0 * t64;
-        out.0[(6, 0)] = t66;
+        out.mbar[(6, 0)] = t66;
         let t67 = t16.1 * t32 + t16.0 * t27;
         let t68 = t12.1 * t14.1 * t67 + t12.0 * t33;
         let t69 = t10.1 * t68 + t10.0 * t14.0 * t67;
         let t70 = t12.1 * t33 - t12.0 * t14.1 * t67;
         let t71 = t8.1 * t69 + t8.0 * t70;
-        out.0[(7, 0)] = -t71;
+        out.mbar[(7, 0)] = -t71;
         let t72 = t25 * t18.1 - t18.0 * t24;
         let t73 = t14.1 * t16.1 * t72 - t14.0 * t26;
         let t74 = t12.1 * t73 - t12.0 * t16.0 * t72;
@@ -15481,7 +15470,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     ) = {
         let t77 = t12.0 * t73 + t12.1 * t16.0 * t72;
         let t78 = t8.1 * t76 - t8.0 * t77;
-        out.0[(8, 0)] = t78;
+        out.mbar[(8, 0)] = t78;
         let t79 = nalgebra::convert::<f64, T>(0.0077175_f64);
         let t80 = t22 * t21.1 - t79 * t21.0;
         let t81 = t16.1 * t18.1 * t80 + t16.0 * t23;
@@ -15492,15 +15481,15 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t86 = t10.1 * t84 + t10.0 * t85;
         let t87 = t12.0 * t82 + t12.1 * t83;
         let t88 = t8.1 * t86 - t8.0 * t87;
-        out.0[(9, 0)] = t88;
+        out.mbar[(9, 0)] = t88;
         let t89 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
         let t90 = t89 * t0.1 + t0.0 * t6;
-        out.0[(10, 0)] = -t90;
+        out.mbar[(10, 0)] = -t90;
         let t91 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
         let t92 = t4 * t3.1 - t91 * t3.0;
         let t93 = t0.1 * t92;
-        out.0[(11, 0)] = t93;
-        out.0[(0, 1)] = -t58;
+        out.mbar[(11, 0)] = t93;
+        out.mbar[(0, 1)] = -t58;
         let t94 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
             * (t3.1 * t3.1 - t3.0 * t3.0)
             + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * t3.1 * t3.0);
@@ -15862,8 +15851,8 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t204 = t8.1 * t54;
         let t205 = t8.0 * t57;
         let t206 = t204 - t205;
-        out.0[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t94 + t95
-            + nalgebra::convert::<f64, T>(0.04_f64) * t98 + t194 - t203
+        out.mbar[(1, 1)] = nalgebra::convert::<f64, T>(2.8107630366054237_f64) + t94
+            + t95 + nalgebra::convert::<f64, T>(0.04_f64) * t98 + t194 - t203
             + nalgebra::convert::<f64, T>(0.3_f64) * t206
             - nalgebra::convert::<f64, T>(0.124_f64)
                 * (nalgebra::convert::<f64, T>(0.03340002_f64) + t98
@@ -15872,7 +15861,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t207 = nalgebra::convert::<f64, T>(0.0091975114_f64);
         let t208 = nalgebra::convert::<f64, T>(0.088_f64);
         let t209 = t207 + t194 - t203 + t208 * t206;
-        out.0[(3, 1)] = t209;
+        out.mbar[(3, 1)] = t209;
         (
             t184,
             t185,
@@ -15936,18 +15925,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t214 = (t10.0 * (t210 + t12.1 * t12.0 * t175 + t174 * t185)
             + t10.1 * (t211 + t202 * t56 - ((t212 - t213))));
         let t215 = t208 * t8.0 * t60 - t214;
-        out.0[(4, 1)] = t215;
+        out.mbar[(4, 1)] = t215;
         let t216 = nalgebra::convert::<f64, T>(0.316_f64);
         let t217 = (t10.0 * (t201 - t216 * t46) - t10.1 * t192);
         let t218 = t8.1 * t46 - t8.0 * t10.1 * t62;
         let t219 = t208 * t218 - t217;
-        out.0[(5, 1)] = t219;
+        out.mbar[(5, 1)] = t219;
         let t220 = t170 + t178 * t39;
         let t221 = (t10.0 * (t12.1 * t184 + t12.0 * t220 + t216 * t12.0 * t64)
             - t10.1 * t199);
         let t222 = t8.0 * t65 - t8.1 * t12.0 * t64;
         let t223 = t208 * t222 - t221;
-        out.0[(6, 1)] = t223;
+        out.mbar[(6, 1)] = t223;
         let t224 = t159 - t161;
         let t225 = t147 - t178 * t33;
         let t226 = t14.1 * t224 - t14.0 * t225;
@@ -16016,7 +16005,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t259,
         t260,
     ) = {
-        out.0[(7, 1)] = t234;
+        out.mbar[(7, 1)] = t234;
         let t235 = t16.1 * t139 + t16.0 * t125 - t160 * t16.0 * t72;
         let t236 = t157 - t178 * t16.0 * t72;
         let t237 = t14.1 * t235 - t14.0 * t236;
@@ -16031,7 +16020,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             - t10.1 * (t242 + t243 + t244));
         let t246 = t8.0 * t76 + t8.1 * t77;
         let t247 = t208 * t246 - t245;
-        out.0[(8, 1)] = t247;
+        out.mbar[(8, 1)] = t247;
         let t248 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
         let t249 = t248 + t133 * t23;
         let t250 = t18.1 * t118 + t18.0 * t249;
@@ -16099,29 +16088,29 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             - t10.1 * (t259 + t260 + t261));
         let t263 = t8.0 * t86 + t8.1 * t87;
         let t264 = t208 * t263 - t262;
-        out.0[(9, 1)] = t264;
+        out.mbar[(9, 1)] = t264;
         let t265 = nalgebra::convert::<f64, T>(0.011137058083333335_f64);
         let t266 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
         let t267 = t265 + t94 + t95 - t266 * t98;
-        out.0[(10, 1)] = t267;
+        out.mbar[(10, 1)] = t267;
         let t268 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
         let t269 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
         let t270 = (t268 * t3.0 - t269 * t3.1);
         let t271 = t270 + t266 * t0.0 * t92;
-        out.0[(11, 1)] = -t271;
-        out.0[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+        out.mbar[(11, 1)] = -t271;
+        out.mbar[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
         let t272 = t53;
-        out.0[(4, 2)] = -t272;
+        out.mbar[(4, 2)] = -t272;
         let t273 = t10.0 * t62;
-        out.0[(5, 2)] = t273;
+        out.mbar[(5, 2)] = t273;
         let t274 = (t10.0 * t12.1 * t64 + t10.1 * t39);
-        out.0[(6, 2)] = t274;
+        out.mbar[(6, 2)] = t274;
         let t275 = (t10.1 * t14.0 * t67 - t10.0 * t68);
-        out.0[(7, 2)] = -t275;
+        out.mbar[(7, 2)] = -t275;
         let t276 = (t10.0 * t74 - t10.1 * t75);
-        out.0[(8, 2)] = -t276;
+        out.mbar[(8, 2)] = -t276;
         let t277 = (t10.0 * t84 - t10.1 * t85);
-        out.0[(9, 2)] = -t277;
+        out.mbar[(9, 2)] = -t277;
         let t278 = t5;
         (
             t261,
@@ -16145,99 +16134,100 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         )
     };
     let (t279, t280, t281, t282, t283) = {
-        out.0[(11, 2)] = -t278;
-        out.0[(0, 3)] = -t59;
-        out.0[(1, 3)] = t209;
-        out.0[(3, 3)] = t207 + t194 - t203;
-        out.0[(4, 3)] = -t214;
-        out.0[(5, 3)] = -t217;
-        out.0[(6, 3)] = -t221;
-        out.0[(7, 3)] = -t232;
-        out.0[(8, 3)] = -t245;
-        out.0[(9, 3)] = -t262;
-        out.0[(0, 4)] = t61;
-        out.0[(1, 4)] = t215;
-        out.0[(2, 4)] = -t272;
-        out.0[(3, 4)] = -t214;
-        out.0[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t173 - t186
-            + t187;
+        out.mbar[(11, 2)] = -t278;
+        out.mbar[(0, 3)] = -t59;
+        out.mbar[(1, 3)] = t209;
+        out.mbar[(3, 3)] = t207 + t194 - t203;
+        out.mbar[(4, 3)] = -t214;
+        out.mbar[(5, 3)] = -t217;
+        out.mbar[(6, 3)] = -t221;
+        out.mbar[(7, 3)] = -t232;
+        out.mbar[(8, 3)] = -t245;
+        out.mbar[(9, 3)] = -t262;
+        out.mbar[(0, 4)] = t61;
+        out.mbar[(1, 4)] = t215;
+        out.mbar[(2, 4)] = -t272;
+        out.mbar[(3, 4)] = -t214;
+        out.mbar[(4, 4)] = nalgebra::convert::<f64, T>(1.1419298875119999_f64) + t173
+            - t186 + t187;
         let t279 = t212 - t213 - t202 * t62;
-        out.0[(5, 4)] = t279;
+        out.mbar[(5, 4)] = t279;
         let t280 = t12.0 * t184 - t12.1 * t220 - t202 * t12.1 * t64;
-        out.0[(6, 4)] = t280;
+        out.mbar[(6, 4)] = t280;
         let t281 = t12.0 * t226 + t12.1 * t228 - t202 * t68;
-        out.0[(7, 4)] = t281;
+        out.mbar[(7, 4)] = t281;
         let t282 = t12.0 * t237 + t12.1 * t241 + t202 * t74;
-        out.0[(8, 4)] = t282;
+        out.mbar[(8, 4)] = t282;
         let t283 = t12.0 * t254 + t12.1 * t258 + t202 * t84;
-        out.0[(9, 4)] = t283;
-        out.0[(0, 5)] = -t63;
-        out.0[(1, 5)] = t219;
-        out.0[(2, 5)] = t273;
+        out.mbar[(9, 4)] = t283;
+        out.mbar[(0, 5)] = -t63;
+        out.mbar[(1, 5)] = t219;
+        out.mbar[(2, 5)] = t273;
         (t279, t280, t281, t282, t283)
     };
     let (t284, t285, t286, t287, t288) = {
-        out.0[(3, 5)] = -t217;
-        out.0[(4, 5)] = t279;
-        out.0[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t150 - t191
+        out.mbar[(3, 5)] = -t217;
+        out.mbar[(4, 5)] = t279;
+        out.mbar[(5, 5)] = nalgebra::convert::<f64, T>(0.0722888460825_f64) + t150 - t191
             + t171;
-        out.0[(6, 5)] = t199;
+        out.mbar[(6, 5)] = t199;
         let t284 = t229 + t230 + t231;
-        out.0[(7, 5)] = t284;
+        out.mbar[(7, 5)] = t284;
         let t285 = t242 + t243 + t244;
-        out.0[(8, 5)] = t285;
+        out.mbar[(8, 5)] = t285;
         let t286 = t259 + t260 + t261;
-        out.0[(9, 5)] = t286;
-        out.0[(0, 6)] = t66;
-        out.0[(1, 6)] = t223;
-        out.0[(2, 6)] = t274;
-        out.0[(3, 6)] = -t221;
-        out.0[(4, 6)] = t280;
-        out.0[(5, 6)] = t199;
-        out.0[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t127 - t169
+        out.mbar[(9, 5)] = t286;
+        out.mbar[(0, 6)] = t66;
+        out.mbar[(1, 6)] = t223;
+        out.mbar[(2, 6)] = t274;
+        out.mbar[(3, 6)] = -t221;
+        out.mbar[(4, 6)] = t280;
+        out.mbar[(5, 6)] = t199;
+        out.mbar[(6, 6)] = nalgebra::convert::<f64, T>(0.7495896771545_f64) + t127 - t169
             + t142 - t148;
-        out.0[(7, 6)] = t227;
+        out.mbar[(7, 6)] = t227;
         let t287 = t238 + t239 + t240;
-        out.0[(8, 6)] = -t287;
+        out.mbar[(8, 6)] = -t287;
         let t288 = t255 + t256 + t257;
-        out.0[(9, 6)] = -t288;
-        out.0[(0, 7)] = -t71;
-        out.0[(1, 7)] = t234;
-        out.0[(2, 7)] = -t275;
-        out.0[(3, 7)] = -t232;
-        out.0[(4, 7)] = t281;
-        out.0[(5, 7)] = t284;
+        out.mbar[(9, 6)] = -t288;
+        out.mbar[(0, 7)] = -t71;
+        out.mbar[(1, 7)] = t234;
+        out.mbar[(2, 7)] = -t275;
+        out.mbar[(3, 7)] = -t232;
+        out.mbar[(4, 7)] = t281;
+        out.mbar[(5, 7)] = t284;
         (t284, t285, t286, t287, t288)
     };
     let (t289,) = {
-        out.0[(6, 7)] = t227;
-        out.0[(7, 7)] = t145 + t111 - t146;
-        out.0[(8, 7)] = t157;
-        out.0[(9, 7)] = t252;
-        out.0[(0, 8)] = t78;
-        out.0[(1, 8)] = t247;
-        out.0[(2, 8)] = -t276;
-        out.0[(3, 8)] = -t245;
-        out.0[(4, 8)] = t282;
-        out.0[(5, 8)] = t285;
-        out.0[(6, 8)] = -t287;
-        out.0[(7, 8)] = t157;
-        out.0[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t124 + t109;
-        out.0[(9, 8)] = -t137;
-        out.0[(0, 9)] = t88;
-        out.0[(1, 9)] = t264;
-        out.0[(2, 9)] = -t277;
-        out.0[(3, 9)] = -t262;
-        out.0[(4, 9)] = t283;
-        out.0[(5, 9)] = t286;
-        out.0[(6, 9)] = -t288;
-        out.0[(7, 9)] = t252;
-        out.0[(8, 9)] = -t137;
+        out.mbar[(6, 7)] = t227;
+        out.mbar[(7, 7)] = t145 + t111 - t146;
+        out.mbar[(8, 7)] = t157;
+        out.mbar[(9, 7)] = t252;
+        out.mbar[(0, 8)] = t78;
+        out.mbar[(1, 8)] = t247;
+        out.mbar[(2, 8)] = -t276;
+        out.mbar[(3, 8)] = -t245;
+        out.mbar[(4, 8)] = t282;
+        out.mbar[(5, 8)] = t285;
+        out.mbar[(6, 8)] = -t287;
+        out.mbar[(7, 8)] = t157;
+        out.mbar[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t124
+            + t109;
+        out.mbar[(9, 8)] = -t137;
+        out.mbar[(0, 9)] = t88;
+        out.mbar[(1, 9)] = t264;
+        out.mbar[(2, 9)] = -t277;
+        out.mbar[(3, 9)] = -t262;
+        out.mbar[(4, 9)] = t283;
+        out.mbar[(5, 9)] = t286;
+        out.mbar[(6, 9)] = -t288;
+        out.mbar[(7, 9)] = t252;
+        out.mbar[(8, 9)] = -t137;
         let t289 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        out.0[(9, 9)] = t289;
-        out.0[(0, 10)] = -t90;
-        out.0[(1, 10)] = t267;
-        out.0[(10, 10)] = t265 + t94 + t95;
+        out.mbar[(9, 9)] = t289;
+        out.mbar[(0, 10)] = -t90;
+        out.mbar[(1, 10)] = t267;
+        out.mbar[(10, 10)] = t265 + t94 + t95;
         (t289,)
     };
     let (
@@ -16264,13 +16254,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t310,
         t311,
     ) = {
-        out.0[(11, 10)] = -t270;
-        out.0[(0, 11)] = t93;
-        out.0[(1, 11)] = -t271;
-        out.0[(2, 11)] = -t278;
-        out.0[(10, 11)] = -t270;
+        out.mbar[(11, 10)] = -t270;
+        out.mbar[(0, 11)] = t93;
+        out.mbar[(1, 11)] = -t271;
+        out.mbar[(2, 11)] = -t278;
+        out.mbar[(10, 11)] = -t270;
         let t290 = nalgebra::convert::<f64, T>(0.0041600489_f64);
-        out.0[(11, 11)] = t290;
+        out.mbar[(11, 11)] = t290;
         let t291 = nalgebra::convert::<f64, T>(0.62_f64);
         let t292 = t266 * nu[1] * t0.1;
         let t293 = nu[0] * t0.0;
@@ -16922,7 +16912,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t495 = (t11 * nu[4] * t10.0 * t324 + t48 * nu[4] * t10.1 * t324)
             + t324 * t491 + t10.0 * t324 * t333 + t10.1 * t324 * t485 + t492 + t493
             - nalgebra::convert::<f64, T>(5.616_f64) * t494;
-        out.1[0] = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1] * nu[1]
+        out.bias[0] = nalgebra::convert::<f64, T>(2.13031002_f64) * nu[1] * nu[1]
             + t0.1 * t313 - t0.0 * t318 + t8.1 * t489 - t8.0 * t495;
         let t496 = nalgebra::convert::<f64, T>(10.13_f64) * nu[0]
             - nalgebra::convert::<f64, T>(0.0095_f64) * nu[1];
@@ -17322,7 +17312,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
                         + t600 + t601 - t602))));
         let t604 = t8.0 * t489;
         let t605 = t8.1 * t495;
-        out.1[1] = nalgebra::convert::<f64, T>(0.062_f64) * nu[1] * t496 - t497 - t498
+        out.bias[1] = nalgebra::convert::<f64, T>(0.062_f64) * nu[1] * t496 - t497 - t498
             + t499 - t500 - t501 + t502 + t503 - t510 + t511
             + nalgebra::convert::<f64, T>(0.02_f64) * (t512 + t513) - t603
             + nalgebra::convert::<f64, T>(0.15_f64) * (t604 + t605)
@@ -17333,29 +17323,30 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             + nu[0] * nu[1]
                 * (t96 - nalgebra::convert::<f64, T>(0.7231938859999998_f64) - t97 + t204
                     - t205);
-        out.1[2] = nalgebra::convert::<f64, T>(154.2132_f64)
+        out.bias[2] = nalgebra::convert::<f64, T>(154.2132_f64)
             - ((t3.0 * t308 + t3.1 * t312)) - ((t10.0 * t484 + t10.1 * t488));
-        out.1[3] = t499 - t497 - t498 - t500 - t603 + nu[0] * nu[1] * t206;
-        out.1[4] = t211 * nu[4] * t10.0 * t324 - t515 * nu[4] * t10.1 * t324 + t11 * t363
-            + t516 * t329 - t10.0 * t324 * t519 + t10.1 * t324 * t590 - t362 * t333
-            + t328 * t485 + t12.0 * t575 + t12.1 * t589 + t202 * (t477 - t483)
-            + nu[0] * nu[1] * t8.0 * t60;
-        out.1[5] = t594 - t591 - t592 - t593 - t595 + t596 - t597 + t598 - t599 + t600
+        out.bias[3] = t499 - t497 - t498 - t500 - t603 + nu[0] * nu[1] * t206;
+        out.bias[4] = t211 * nu[4] * t10.0 * t324 - t515 * nu[4] * t10.1 * t324
+            + t11 * t363 + t516 * t329 - t10.0 * t324 * t519 + t10.1 * t324 * t590
+            - t362 * t333 + t328 * t485 + t12.0 * t575 + t12.1 * t589
+            + t202 * (t477 - t483) + nu[0] * nu[1] * t8.0 * t60;
+        out.bias[5] = t594 - t591 - t592 - t593 - t595 + t596 - t597 + t598 - t599 + t600
             + t601 - t602 + nu[0] * nu[1] * t218;
-        out.1[6] = t577 + t578 - t579 - t580 - t581 + t582 - t583 + t584 - t585 - t586
+        out.bias[6] = t577 + t578 - t579 - t580 - t581 + t582 - t583 + t584 - t585 - t586
             - t587 - t588 + nu[0] * nu[1] * t222;
-        out.1[7] = t564 - t563 - t145 * t359 + t566 - t567 + t568 + t569 - t570 + t571
+        out.bias[7] = t564 - t563 - t145 * t359 + t566 - t567 + t568 + t569 - t570 + t571
             + t572 + t573 + nu[0] * nu[1] * t233;
-        out.1[8] = t550 - t549 - t551 + t552 + t553 + t554 - t555 + t556 - t557 + t558
+        out.bias[8] = t550 - t549 - t551 + t552 + t553 + t554 - t555 + t556 - t557 + t558
             + t559 - t560 + nu[0] * nu[1] * t246;
-        out.1[9] = t538 - t537 + t539 + t540 + t541 + t542 - t543 + t544 - t545
+        out.bias[9] = t538 - t537 + t539 + t540 + t541 + t542 - t543 + t544 - t545
             + nu[0] * nu[1] * t263;
-        out.1[10] = t502 - t501 + t503 - t510 + t511 + nu[0] * nu[1] * t98;
-        out.1[11] = t2 * t310 - t505 * nu[11] * t3.1 * t296 - t269 * nu[11] * t3.0 * t296
-            - t4 * t302 - t3.0 * t296 * t508 + t3.1 * t296 * t509 + t309 * t307
-            + t301 * t311 + nu[0] * nu[1] * t0.0 * t92;
+        out.bias[10] = t502 - t501 + t503 - t510 + t511 + nu[0] * nu[1] * t98;
+        out.bias[11] = t2 * t310 - t505 * nu[11] * t3.1 * t296
+            - t269 * nu[11] * t3.0 * t296 - t4 * t302 - t3.0 * t296 * t508
+            + t3.1 * t296 * t509 + t309 * t307 + t301 * t311
+            + nu[0] * nu[1] * t0.0 * t92;
         let t606 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        out.2[(0, 0)] = t606;
+        out.bbar[(0, 0)] = t606;
         (
             t591,
             t592,
@@ -17376,33 +17367,33 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         )
     };
     let (t607,) = {
-        out.2[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
-        out.2[(0, 1)] = t606;
-        out.2[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
-        out.2[(2, 2)] = T::one();
-        out.2[(3, 3)] = T::one();
-        out.2[(4, 4)] = T::one();
-        out.2[(5, 5)] = T::one();
-        out.2[(6, 6)] = T::one();
-        out.2[(7, 7)] = T::one();
-        out.2[(8, 8)] = T::one();
-        out.2[(9, 9)] = T::one();
-        out.2[(10, 10)] = T::one();
-        out.2[(11, 11)] = T::one();
+        out.bbar[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
+        out.bbar[(0, 1)] = t606;
+        out.bbar[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
+        out.bbar[(2, 2)] = T::one();
+        out.bbar[(3, 3)] = T::one();
+        out.bbar[(4, 4)] = T::one();
+        out.bbar[(5, 5)] = T::one();
+        out.bbar[(6, 6)] = T::one();
+        out.bbar[(7, 7)] = T::one();
+        out.bbar[(8, 8)] = T::one();
+        out.bbar[(9, 9)] = T::one();
+        out.bbar[(10, 10)] = T::one();
+        out.bbar[(11, 11)] = T::one();
         let t607 = crate::trig::sin_cos(q[2]);
-        out.3[0] = nu[0] * t607.1;
-        out.3[1] = nu[0] * t607.0;
-        out.3[2] = nu[1];
-        out.3[3] = nu[2];
-        out.3[4] = nu[3];
-        out.3[5] = nu[4];
-        out.3[6] = nu[5];
-        out.3[7] = nu[6];
-        out.3[8] = nu[7];
-        out.3[9] = nu[8];
-        out.3[10] = nu[9];
-        out.3[11] = nu[10];
-        out.3[12] = nu[11];
+        out.qd[0] = nu[0] * t607.1;
+        out.qd[1] = nu[0] * t607.0;
+        out.qd[2] = nu[1];
+        out.qd[3] = nu[2];
+        out.qd[4] = nu[3];
+        out.qd[5] = nu[4];
+        out.qd[6] = nu[5];
+        out.qd[7] = nu[6];
+        out.qd[8] = nu[7];
+        out.qd[9] = nu[8];
+        out.qd[10] = nu[9];
+        out.qd[11] = nu[10];
+        out.qd[12] = nu[11];
         (t607,)
     };
     out
@@ -37536,7 +37527,12 @@ pub fn inverse_dynamics<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, 12>,
     nudot: &nalgebra::SVector<T, 12>,
 ) -> Option<nalgebra::SVector<T, 12>> {
-    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(
+        p,
+        k,
+        q,
+        nu,
+    );
     let t = nalgebra::SVector::<
         T,
         12,
@@ -37615,7 +37611,12 @@ pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, 12>,
     tau: &nalgebra::SVector<T, 12>,
 ) -> Option<nalgebra::SVector<T, 12>> {
-    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(
+        p,
+        k,
+        q,
+        nu,
+    );
     let f = factor_reduced_mass(&mbar)?;
     let x = solve_reduced_mass(&f, &(reduced_input_map(&bbar, tau) - bias));
     x.iter().all(|v| v.is_finite()).then_some(x)

@@ -573,13 +573,7 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> crate::ForwardTerms<T, NQ, NV, NU> {
-        let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
-        crate::ForwardTerms {
-            mbar,
-            bias,
-            bbar,
-            qd,
-        }
+        reduced_forward_terms(&self.params, &self.k, q, nu)
     }
     fn reduced_dynamics_partials(
         &self,
@@ -1164,18 +1158,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
-) -> (
-    nalgebra::SMatrix<T, 3, 3>,
-    nalgebra::SVector<T, 3>,
-    nalgebra::SMatrix<T, 3, 3>,
-    nalgebra::SVector<T, 4>,
-) {
-    let mut out = (
-        nalgebra::SMatrix::<T, 3, 3>::zeros(),
-        nalgebra::SVector::<T, 3>::zeros(),
-        nalgebra::SMatrix::<T, 3, 3>::zeros(),
-        nalgebra::SVector::<T, 4>::zeros(),
-    );
+) -> crate::ForwardTerms<T, NQ, NV, NU> {
+    let mut out = crate::ForwardTerms::<T, NQ, NV, NU> {
+        mbar: nalgebra::SMatrix::<T, 3, 3>::zeros(),
+        bias: nalgebra::SVector::<T, 3>::zeros(),
+        bbar: nalgebra::SMatrix::<T, 3, 3>::zeros(),
+        qd: nalgebra::SVector::<T, 4>::zeros(),
+    };
     let sc0 = crate::trig::sin_cos(q[2]);
     let w1 = nu[1] * nu[0];
     let w2 = nu[0] * sc0.1;
@@ -1184,24 +1173,24 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     let w5 = nu[1] * sc0.1;
     let w6 = nu[1] * sc0.0;
     let w7 = nu[1] * nu[1];
-    out.0[(0, 0)] = k[4];
-    out.0[(1, 0)] = k[25];
-    out.0[(0, 1)] = k[25];
-    out.0[(1, 1)] = k[26];
-    out.0[(2, 2)] = k[6];
-    out.1[0] = -(k[19] + w1 * k[44] + w4 * k[7] + w7 * k[28]);
-    out.1[1] = w1 * k[45] - k[33] + w4 * k[29] + w7 * k[32];
-    out.1[2] = k[21];
-    out.2[(0, 0)] = k[22];
-    out.2[(1, 0)] = k[34];
-    out.2[(0, 1)] = -k[22];
-    out.2[(1, 1)] = k[34];
-    out.2[(2, 2)] = T::one();
+    out.mbar[(0, 0)] = k[4];
+    out.mbar[(1, 0)] = k[25];
+    out.mbar[(0, 1)] = k[25];
+    out.mbar[(1, 1)] = k[26];
+    out.mbar[(2, 2)] = k[6];
+    out.bias[0] = -(k[19] + w1 * k[44] + w4 * k[7] + w7 * k[28]);
+    out.bias[1] = w1 * k[45] - k[33] + w4 * k[29] + w7 * k[32];
+    out.bias[2] = k[21];
+    out.bbar[(0, 0)] = k[22];
+    out.bbar[(1, 0)] = k[34];
+    out.bbar[(0, 1)] = -k[22];
+    out.bbar[(1, 1)] = k[34];
+    out.bbar[(2, 2)] = T::one();
     let t0 = nalgebra::convert::<f64, T>(0.05_f64);
-    out.3[0] = w2 + t0 * w5 - nalgebra::convert::<f64, T>(0.2_f64) * w6;
-    out.3[1] = w3 + nalgebra::convert::<f64, T>(0.2_f64) * w5 + t0 * w6;
-    out.3[2] = nu[1];
-    out.3[3] = nu[2];
+    out.qd[0] = w2 + t0 * w5 - nalgebra::convert::<f64, T>(0.2_f64) * w6;
+    out.qd[1] = w3 + nalgebra::convert::<f64, T>(0.2_f64) * w5 + t0 * w6;
+    out.qd[2] = nu[1];
+    out.qd[3] = nu[2];
     out
 }
 ///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 3 x 4, 3 x 3 and 4 x 4, with the
@@ -1335,7 +1324,12 @@ pub fn inverse_dynamics<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, 3>,
     nudot: &nalgebra::SVector<T, 3>,
 ) -> Option<nalgebra::SVector<T, 3>> {
-    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(
+        p,
+        k,
+        q,
+        nu,
+    );
     let t = nalgebra::SVector::<
         T,
         3,
@@ -1365,7 +1359,12 @@ pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, 3>,
     tau: &nalgebra::SVector<T, 3>,
 ) -> Option<nalgebra::SVector<T, 3>> {
-    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(
+        p,
+        k,
+        q,
+        nu,
+    );
     let f = factor_reduced_mass(&mbar)?;
     let x = solve_reduced_mass(&f, &(reduced_input_map(&bbar, tau) - bias));
     x.iter().all(|v| v.is_finite()).then_some(x)

@@ -661,13 +661,7 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> crate::ForwardTerms<T, NQ, NV, NU> {
-        let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
-        crate::ForwardTerms {
-            mbar,
-            bias,
-            bbar,
-            qd,
-        }
+        reduced_forward_terms(&self.params, &self.k, q, nu)
     }
     fn reduced_dynamics_partials(
         &self,
@@ -2113,18 +2107,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
-) -> (
-    nalgebra::SMatrix<T, 4, 4>,
-    nalgebra::SVector<T, 4>,
-    nalgebra::SMatrix<T, 4, 4>,
-    nalgebra::SVector<T, 5>,
-) {
-    let mut out = (
-        nalgebra::SMatrix::<T, 4, 4>::zeros(),
-        nalgebra::SVector::<T, 4>::zeros(),
-        nalgebra::SMatrix::<T, 4, 4>::zeros(),
-        nalgebra::SVector::<T, 5>::zeros(),
-    );
+) -> crate::ForwardTerms<T, NQ, NV, NU> {
+    let mut out = crate::ForwardTerms::<T, NQ, NV, NU> {
+        mbar: nalgebra::SMatrix::<T, 4, 4>::zeros(),
+        bias: nalgebra::SVector::<T, 4>::zeros(),
+        bbar: nalgebra::SMatrix::<T, 4, 4>::zeros(),
+        qd: nalgebra::SVector::<T, 5>::zeros(),
+    };
     let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
         let sc0 = crate::trig::sin_cos(q[3]);
         let sc1 = crate::trig::sin_cos(q[4]);
@@ -2256,64 +2245,64 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w103 = k[58] * w63;
         let w104 = k[59] * w48;
         let w105 = k[59] * w64;
-        out.0[(0, 0)] = k[8];
+        out.mbar[(0, 0)] = k[8];
         let t0 = w82 + w87 + w79 + w84 + k[2];
         (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, t0)
     };
     let (t1, t2, t3, t4) = {
-        out.0[(1, 0)] = -t0;
+        out.mbar[(1, 0)] = -t0;
         let t1 = w82 + w87 + w79 + w84;
-        out.0[(2, 0)] = -t1;
+        out.mbar[(2, 0)] = -t1;
         let t2 = w86 - w81;
-        out.0[(3, 0)] = t2;
-        out.0[(0, 1)] = -t0;
-        out.0[(1, 1)] = w90 + w91 + k[35] + sc0.1 * k[36] + w14 * k[37] + k[38] * w15
+        out.mbar[(3, 0)] = t2;
+        out.mbar[(0, 1)] = -t0;
+        out.mbar[(1, 1)] = w90 + w91 + k[35] + sc0.1 * k[36] + w14 * k[37] + k[38] * w15
             - k[39] * sc0.0;
         let t3 = k[12] + w90 + w91 + w96 + w97 + w99 - w101;
-        out.0[(2, 1)] = t3;
+        out.mbar[(2, 1)] = t3;
         let t4 = w95 + w100 - w93 - w98;
-        out.0[(3, 1)] = t4;
-        out.0[(0, 2)] = -t1;
+        out.mbar[(3, 1)] = t4;
+        out.mbar[(0, 2)] = -t1;
         (t1, t2, t3, t4)
     };
     let (t5,) = {
-        out.0[(1, 2)] = t3;
-        out.0[(2, 2)] = k[12] + w90 + w91;
+        out.mbar[(1, 2)] = t3;
+        out.mbar[(2, 2)] = k[12] + w90 + w91;
         let t5 = w95 - w93;
-        out.0[(3, 2)] = t5;
-        out.0[(0, 3)] = t2;
-        out.0[(1, 3)] = t4;
-        out.0[(2, 3)] = t5;
-        out.0[(3, 3)] = k[15];
-        out.1[0] = w23 * k[53] - k[29] - w3 * k[48] - w6 * k[16] - w22 * k[50]
+        out.mbar[(3, 2)] = t5;
+        out.mbar[(0, 3)] = t2;
+        out.mbar[(1, 3)] = t4;
+        out.mbar[(2, 3)] = t5;
+        out.mbar[(3, 3)] = k[15];
+        out.bias[0] = w23 * k[53] - k[29] - w3 * k[48] - w6 * k[16] - w22 * k[50]
             - w35 * k[51] - w36 * k[52] - w46 * k[52] + w50 * k[51] - w11 * k[44]
             - k[5] * w24 - k[4] * w51 - k[6] * w52 + k[3] * w25 - w62 * k[52]
             + w66 * k[51] - k[5] * w26 - k[4] * w67 - k[6] * w68 + k[3] * w27
             - k[4] * w74 - k[6] * w75;
-        out.1[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
+        out.bias[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
             - w102 - k[30] + w3 * k[61] + w6 * k[23] - w22 * k[39] - w37 * k[37]
             - w23 * k[36] - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[62]
             + w59 * k[38] - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40]
             - w73 * k[42] - w76 * k[41] - w77 * k[42];
-        out.1[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
+        out.bias[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
             - w102 + w24 * k[43] + w53 * k[41] + w25 * k[40] + w57 * k[42];
-        out.1[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[58] - w40 * k[59]
+        out.bias[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[58] - w40 * k[59]
             + w11 * k[28] - w51 * k[42] + w52 * k[41] + k[11] * w55 - k[10] * w56
             + w13 * k[28] + k[11] * w71 - k[10] * w72 - k[31] * sc1.1 - k[32] * sc1.0;
         (t5,)
     };
     {
-        out.2[(0, 0)] = k[33];
-        out.2[(1, 0)] = k[34];
-        out.2[(0, 1)] = k[33];
-        out.2[(1, 1)] = -k[34];
-        out.2[(2, 2)] = T::one();
-        out.2[(3, 3)] = T::one();
-        out.3[0] = w4 - nalgebra::convert::<f64, T>(0.001_f64) * w10;
-        out.3[1] = w5 + nalgebra::convert::<f64, T>(0.001_f64) * w9;
-        out.3[2] = nu[1];
-        out.3[3] = nu[2];
-        out.3[4] = nu[3];
+        out.bbar[(0, 0)] = k[33];
+        out.bbar[(1, 0)] = k[34];
+        out.bbar[(0, 1)] = k[33];
+        out.bbar[(1, 1)] = -k[34];
+        out.bbar[(2, 2)] = T::one();
+        out.bbar[(3, 3)] = T::one();
+        out.qd[0] = w4 - nalgebra::convert::<f64, T>(0.001_f64) * w10;
+        out.qd[1] = w5 + nalgebra::convert::<f64, T>(0.001_f64) * w9;
+        out.qd[2] = nu[1];
+        out.qd[3] = nu[2];
+        out.qd[4] = nu[3];
     }
     out
 }
@@ -3063,7 +3052,12 @@ pub fn inverse_dynamics<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, 4>,
     nudot: &nalgebra::SVector<T, 4>,
 ) -> Option<nalgebra::SVector<T, 4>> {
-    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(
+        p,
+        k,
+        q,
+        nu,
+    );
     let t = nalgebra::SVector::<
         T,
         4,
@@ -3099,7 +3093,12 @@ pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, 4>,
     tau: &nalgebra::SVector<T, 4>,
 ) -> Option<nalgebra::SVector<T, 4>> {
-    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(
+        p,
+        k,
+        q,
+        nu,
+    );
     let f = factor_reduced_mass(&mbar)?;
     let x = solve_reduced_mass(&f, &(reduced_input_map(&bbar, tau) - bias));
     x.iter().all(|v| v.is_finite()).then_some(x)

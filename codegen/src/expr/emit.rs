@@ -56,6 +56,17 @@ pub struct FnSpec {
     pub prelude: Vec<(proc_macro2::Ident, TokenStream)>,
     /// The operations of `prelude`, added to the emitted count.
     pub prelude_ops: OpCount,
+    /// A struct to return instead of a tuple, with one field per output (in order).
+    pub ret_struct: Option<RetStruct>,
+}
+
+/// A named struct returned by an emitted function: its type and the field of each output.
+#[derive(Clone, Debug)]
+pub struct RetStruct {
+    /// The struct's type, e.g. `quote!(crate::ForwardTerms<T, NQ, NV, NU>)`.
+    pub ty: TokenStream,
+    /// The field holding each output, in the order of `FnSpec::outputs`.
+    pub fields: Vec<proc_macro2::Ident>,
 }
 
 /// What emission did: operations before (tree) and after (emitted) CSE.
@@ -291,7 +302,7 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
         }
     }
     let mut paired: Vec<Option<Form>> = vec![None; plan.order.len()];
-    let (ret_types, out_decls, out_names) = outputs(arena, spec);
+    let (ret_types, out_decls, out_names) = outputs(arena, spec)?;
     for step in schedule(arena, &plan, &spec.outputs) {
         let i = match step {
             Step::Node(i) => i,
@@ -477,7 +488,7 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
     } else {
         quote!((#(#ret_types),*))
     };
-    let ret_val = if out_names.len() == 1 {
+    let ret_val = if out_names.len() == 1 && spec.ret_struct.is_none() {
         out_names[0].clone()
     } else {
         quote!(out)
@@ -620,12 +631,12 @@ type OutputParts = (Vec<TokenStream>, Vec<TokenStream>, Vec<TokenStream>);
 
 /// Return types, the declaration (zero-filled; stores follow as the body computes the entries) and
 /// variable names of the outputs.
-fn outputs(arena: &Arena, spec: &FnSpec) -> OutputParts {
+fn outputs(arena: &Arena, spec: &FnSpec) -> Result<OutputParts, Error> {
     let (mut types, mut ctors, mut names) = (Vec::new(), Vec::new(), Vec::new());
-    // Several outputs live in one tuple that is itself the returned value, so every store lands in the
-    // caller's return slot; separate locals gathered into a tuple at the end were built on the stack,
-    // zeroed there and copied out on every call.
-    let several = spec.outputs.len() > 1;
+    // Several outputs live in one tuple (or the named struct) that is itself the returned value, so
+    // every store lands in the caller's return slot; separate locals gathered into a tuple at the end
+    // were built on the stack, zeroed there and copied out on every call.
+    let several = spec.outputs.len() > 1 || spec.ret_struct.is_some();
     for (n, o) in spec.outputs.iter().enumerate() {
         let (c, r, cl) = (
             o.cols,
@@ -645,25 +656,53 @@ fn outputs(arena: &Arena, spec: &FnSpec) -> OutputParts {
         };
         types.push(ty);
         ctors.push(quote!(#ctor::zeros()));
-        names.push(if several {
-            let i = Literal::usize_unsuffixed(n);
-            quote!(out.#i)
-        } else {
-            let var = format_ident!("out{}", n);
-            quote!(#var)
-        });
+        names.push(
+            if let Some(f) = spec.ret_struct.as_ref().and_then(|r| r.fields.get(n)) {
+                quote!(out.#f)
+            } else if several {
+                let i = Literal::usize_unsuffixed(n);
+                quote!(out.#i)
+            } else {
+                let var = format_ident!("out{}", n);
+                quote!(#var)
+            },
+        );
     }
     let written = spec
         .outputs
         .iter()
         .any(|o| o.data.iter().any(|&e| arena.as_num(e) != Some(0.0)));
+    if let Some(r) = &spec.ret_struct {
+        let (ty, fields) = (&r.ty, &r.fields);
+        let m = if written { quote!(mut) } else { quote!() };
+        // The type's generic arguments are written with `::<>` in expression position.
+        let path: syn::Path = syn::parse2(ty.clone()).map_err(|e| Error::Emit {
+            reason: format!("function '{}': return type does not parse: {e}", spec.name),
+        })?;
+        let ctor_path = turbofish(path);
+        return Ok((
+            vec![ty.clone()],
+            vec![quote!(let #m out = #ctor_path { #(#fields: #ctors),* };)],
+            names,
+        ));
+    }
     let binding = match (several, written) {
         (true, true) => quote!(let mut out = (#(#ctors),*);),
         (true, false) => quote!(let out = (#(#ctors),*);),
         (false, true) => quote!(let mut out0 = #(#ctors)*;),
         (false, false) => quote!(let out0 = #(#ctors)*;),
     };
-    (types, vec![binding], names)
+    Ok((types, vec![binding], names))
+}
+
+/// `a::B<X, Y>` as `a::B::<X, Y>`, the form a path takes in expression position.
+fn turbofish(mut path: syn::Path) -> TokenStream {
+    if let Some(last) = path.segments.last_mut()
+        && let syn::PathArguments::AngleBracketed(args) = &mut last.arguments
+    {
+        args.colon2_token = Some(Default::default());
+    }
+    quote!(#path)
 }
 
 /// Pretty-prints emitted items as a file (syn + prettyplease; byte-stable).

@@ -25,6 +25,6 @@ mod subst;
 
 pub use arena::{Arena, Id, Node};
 pub use count::{OpCount, dag_ops, tree_ops};
-pub use emit::{EmitStats, FnSpec, Output, emit_fn, render_file};
+pub use emit::{EmitStats, FnSpec, Output, RetStruct, emit_fn, render_file};
 pub use eval::Evaluator;
 pub use matrix::Matrix;

@@ -86,7 +86,7 @@ pub(super) fn functions(d: &Derived) -> TokenStream {
             nu: &nalgebra::SVector<T, #nv_l>,
             tau: &nalgebra::SVector<T, #nu_l>,
         ) -> Option<nalgebra::SVector<T, #nv_l>> {
-            let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+            let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(p, k, q, nu);
             let f = factor_reduced_mass(&mbar)?;
             let x = solve_reduced_mass(&f, &(reduced_input_map(&bbar, tau) - bias));
             x.iter().all(|v| v.is_finite()).then_some(x)
@@ -359,7 +359,7 @@ fn inverse_fn(arena: &Arena, bbar: &Matrix, lower: &[Vec<bool>]) -> TokenStream 
             nu: &nalgebra::SVector<T, #nvl>,
             nudot: &nalgebra::SVector<T, #nvl>,
         ) -> Option<nalgebra::SVector<T, #nul>> {
-            let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+            let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(p, k, q, nu);
             let t = nalgebra::SVector::<T, #nvl>::from([#(#taubar),*]);
             #solve
             tau.iter().all(|v| v.is_finite()).then_some(tau)

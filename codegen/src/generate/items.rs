@@ -204,8 +204,7 @@ pub(crate) fn items(
                 q: &SVector<T, NQ>,
                 nu: &SVector<T, NV>,
             ) -> crate::ForwardTerms<T, NQ, NV, NU> {
-                let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
-                crate::ForwardTerms { mbar, bias, bbar, qd }
+                reduced_forward_terms(&self.params, &self.k, q, nu)
             }
             fn reduced_dynamics_partials(
                 &self,

@@ -12,7 +12,7 @@ use crate::Error;
 use crate::derive::Derived;
 use crate::derive::VerifyReport;
 use crate::expr::count::OpCount;
-use crate::expr::emit::{EmitStats, FnSpec, Output, emit_fn, render_file};
+use crate::expr::emit::{EmitStats, FnSpec, Output, RetStruct, emit_fn, render_file};
 use crate::expr::nf::NfLimits;
 use crate::expr::poly::{self, Coefficients, Context as PolyContext};
 use crate::expr::{Arena, Id, Matrix};
@@ -125,6 +125,16 @@ impl Candidate {
             outputs,
             prelude: self.prelude,
             prelude_ops: self.prelude_ops,
+            // The plant's hot path returns the trait's struct itself, so the trait method moves
+            // nothing (a tuple's matrices were copied into it on every call).
+            ret_struct: (def.name == "reduced_forward_terms").then(|| RetStruct {
+                ty: quote!(crate::ForwardTerms<T, NQ, NV, NU>),
+                fields: def
+                    .outputs
+                    .iter()
+                    .map(|(n, _)| format_ident!("{n}"))
+                    .collect(),
+            }),
         };
         emit_fn(arena, &spec)
     }
@@ -167,6 +177,7 @@ fn emit_coefficients(
         }],
         prelude: Vec::new(),
         prelude_ops: OpCount::default(),
+        ret_struct: None,
     };
     Ok(emit_fn(arena, &spec)?.0)
 }

@@ -150,7 +150,7 @@ pub fn run(yaml: &str, cfg: &Config) -> Result<serde_json::Value, String> {
     put(
         "forward_cholesky_ns",
         median_ns(cfg, &states, |s| {
-            let (mbar, h, bbar, _) = m::reduced_forward_terms(&p, &k, &s.q, &s.nu);
+            let model::ForwardTerms { mbar, bias: h, bbar, .. } = m::reduced_forward_terms(&p, &k, &s.q, &s.nu);
             mbar.cholesky().map(|c| c.solve(&(bbar * tau - h)))
         }),
     );
