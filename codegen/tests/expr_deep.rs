@@ -93,6 +93,7 @@ fn deep_chain_emits_shallow_code() {
         sin_cos: None,
         prelude: Vec::new(),
         prelude_ops: Default::default(),
+        ret_struct: None,
     };
     let (ts, stats) = emit_fn(&a, &spec).unwrap();
     // Inline depth is cut by temporaries: about N / MAX_INLINE_DEPTH of them.
@@ -124,6 +125,7 @@ fn emission_errors_name_the_problem() {
         sin_cos: None,
         prelude: Vec::new(),
         prelude_ops: Default::default(),
+        ret_struct: None,
     };
     let err = emit_fn(&a, &spec).unwrap_err().to_string();
     assert!(err.contains("q.y") && err.contains("'f'"), "{err}");
