@@ -171,6 +171,16 @@ pub struct FaultConfig<T> {
     /// An arm reading repeated to the bit right after a period in which the joint moved faster than this speed, rad/s or
     /// m/s, is a stuck sensor (code `ArmStale`); it must exceed the sensor's resolution per period.
     pub arm_stale_speed: T,
+    /// An arm reading beyond its limits plus `arm_margin`, but by at most this much more (rad or m), is
+    /// still trusted when it is finite and rate-consistent with the previous reading: the law runs and
+    /// drives the joint back into its range instead of stopping for good.
+    pub arm_recover_band: T,
+    /// The stuck-sensor residual's effort allowance, as a fraction of each joint's effort limit: the
+    /// friction, coupling and model error that may hold a joint still against the applied effort.
+    pub arm_residual_effort: T,
+    /// Resolution of the arm position sensors, rad or m: a reading repeated to the bit while the applied
+    /// effort, less the allowance, predicts more motion than this is a stuck sensor (code `ArmStale`).
+    pub arm_resolution: T,
 }
 
 /// Bounds of the paper's stability proof, for the runtime ultimate bound (73).
@@ -197,6 +207,20 @@ pub struct EstimatorConfig<T> {
     pub derivative_filter: T,
     /// Initial estimated pose (x, y, theta) of the axle midpoint.
     pub initial_pose: [T; 3],
+    /// Gain of an accepted absolute pose fix on the position estimate, in (0, 1]
+    /// ([`crate::pose_fix`]).
+    pub pose_fix_gain: T,
+    /// Gain of an accepted pose fix on the heading estimate, in (0, 1].
+    pub pose_fix_heading_gain: T,
+    /// A pose fix whose position differs from the estimate by more than this, m, is an outlier.
+    pub pose_fix_gate: T,
+    /// A pose fix whose heading differs from the estimate by more than this, rad, is an outlier.
+    pub pose_fix_heading_gate: T,
+    /// Consecutive outliers that agree with each other (within the gates) after which the estimate,
+    /// not the fixes, is taken to be wrong and the fixes are fused again.
+    pub pose_fix_confirm: u32,
+    /// Oldest pose fix the estimator can still place in its pose history, s of latency.
+    pub pose_fix_max_latency: T,
 }
 
 /// The whole configuration of a controller with NA arm joints.
@@ -295,6 +319,12 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 velocity_filter: lit(0.02),
                 derivative_filter: lit(0.05),
                 initial_pose: [zero; 3],
+                pose_fix_gain: lit(0.2),
+                pose_fix_heading_gain: lit(0.2),
+                pose_fix_gate: lit(0.1),
+                pose_fix_heading_gate: lit(0.1),
+                pose_fix_confirm: 3,
+                pose_fix_max_latency: lit(0.3),
             },
             faults: FaultConfig {
                 overrun: lit(1.5),
@@ -308,6 +338,9 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 resume_time: lit(0.2),
                 hold_time: lit(0.25),
                 arm_stale_speed: lit(0.2),
+                arm_recover_band: lit(0.5),
+                arm_residual_effort: lit(0.05),
+                arm_resolution: lit(1e-3),
             },
             monitor: MonitorBounds {
                 w_ideal: lit(10.0),
@@ -508,6 +541,21 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
         e.initial_pose
             .iter()
             .try_for_each(|x| finite("estimator.initial_pose", *x))?;
+        for (field, g) in [
+            ("estimator.pose_fix_gain", e.pose_fix_gain),
+            ("estimator.pose_fix_heading_gain", e.pose_fix_heading_gain),
+        ] {
+            pos(field, g)?;
+            if g > T::one() {
+                return Err(Error::Config {
+                    field,
+                    problem: "must not exceed 1",
+                });
+            }
+        }
+        pos("estimator.pose_fix_gate", e.pose_fix_gate)?;
+        pos("estimator.pose_fix_heading_gate", e.pose_fix_heading_gate)?;
+        pos("estimator.pose_fix_max_latency", e.pose_fix_max_latency)?;
         let f = &self.faults;
         pos("faults.early", f.early)?;
         if !(f.early < T::one()
@@ -526,6 +574,9 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
         nonneg("faults.resume_time", f.resume_time)?;
         nonneg("faults.hold_time", f.hold_time)?;
         pos("faults.arm_stale_speed", f.arm_stale_speed)?;
+        nonneg("faults.arm_recover_band", f.arm_recover_band)?;
+        pos("faults.arm_residual_effort", f.arm_residual_effort)?;
+        pos("faults.arm_resolution", f.arm_resolution)?;
         let m = &self.monitor;
         nonneg("monitor.w_ideal", m.w_ideal)?;
         nonneg("monitor.eps", m.eps)?;

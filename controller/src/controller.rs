@@ -8,6 +8,7 @@
 //! [`torque`] (wheel-torque mapping and clamps), [`safe_output`] (the command while a fault is
 //! active), and the telemetry in [`crate::telemetry`].
 
+mod arm_residual;
 mod estimator;
 mod fault_state;
 mod network_input;
@@ -21,6 +22,7 @@ use crate::kinematics::kinematic_law;
 use crate::monitor;
 use crate::nn::{MAX_INPUTS, Rvfl};
 use crate::odometry::WheelGeometry;
+use crate::pose_fix::{FixCounts, FixOutcome, PoseFix, PoseHistory};
 use crate::reference::Reference;
 use crate::telemetry::{StepOutput, Telemetry};
 use crate::{Error, lit};
@@ -68,6 +70,10 @@ pub struct Controller<
     held: u32,
     /// Consecutive steps the law has run.
     streak: u32,
+    /// The stuck-arm-sensor residual ([`arm_residual`]).
+    residual: arm_residual::ArmResidual<T, NA>,
+    /// The recorded poses absolute pose fixes are fused against ([`crate::pose_fix`]).
+    history: PoseHistory<T>,
 }
 
 impl<T, D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize, const NA: usize>
@@ -155,6 +161,11 @@ where
             },
             held: 0,
             streak: 0,
+            residual: arm_residual::ArmResidual::new(),
+            history: PoseHistory::new(PoseHistory::stride_for(
+                config.estimator.pose_fix_max_latency,
+                config.period,
+            )),
             model,
             cfg: config,
         })
@@ -181,6 +192,18 @@ where
         self.est.odometry.pose
     }
 
+    /// Fuses an absolute pose fix into the odometry estimate ([`crate::pose_fix`]: latency compensated
+    /// against the recorded poses, outliers rejected); call it between steps, when the fix arrives.
+    pub fn pose_fix(&mut self, fix: &PoseFix<T>) -> FixOutcome {
+        self.history
+            .fuse(fix, &mut self.est.odometry.pose, &self.cfg.estimator)
+    }
+
+    /// What the pose fixes given to [`Self::pose_fix`] became.
+    pub fn pose_fix_counts(&self) -> FixCounts {
+        self.history.counts()
+    }
+
     /// Reads the hardware, steps, writes the commands: one control period.
     pub fn run_once(&mut self, hw: &mut impl Hardware<T, NA>) -> StepOutput<T, NA> {
         let s = hw.read();
@@ -198,7 +221,18 @@ where
     /// law's over `faults.resume_time` (n = ceil(resume_time / period) steps: u_k = u_safe +
     /// k / n (u_law - u_safe), k = 1..n) with the networks' learning frozen, so the command does not
     /// jump and the networks do not learn from the transient.
+    ///
+    /// A sample the estimator accepts is also checked by the stuck-sensor residual ([`arm_residual`]:
+    /// code `ArmStale`), and the estimate is recorded for the pose fixes ([`Self::pose_fix`]).
     pub fn step(&mut self, sensors: &Sensors<T, NA>) -> StepOutput<T, NA> {
+        let out = self.step_checked(sensors);
+        self.residual.written(&out.commands.arm_effort);
+        self.history.record(sensors.time, self.est.odometry.pose);
+        out
+    }
+
+    /// [`Self::step`] without its bookkeeping.
+    fn step_checked(&mut self, sensors: &Sensors<T, NA>) -> StepOutput<T, NA> {
         let mut tel = Telemetry::zero();
         tel.time = if sensors.time.is_finite() {
             sensors.time
@@ -212,6 +246,17 @@ where
                 return self.safe(tel, code);
             }
         };
+        if self.residual.check(
+            &sensors.arm_positions,
+            dt,
+            self.law_ran,
+            &self.model,
+            &self.hold_q,
+            &self.cfg,
+        ) {
+            self.fault.trip(FaultCode::ArmStale);
+            return self.safe(tel, FaultCode::ArmStale);
+        }
         if !self.fault.admit(self.cfg.faults.recovery_samples) {
             return self.safe(tel, FaultCode::Recovering);
         }

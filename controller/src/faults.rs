@@ -1,7 +1,7 @@
 //! Fault codes and the per-sample plausibility checks.
 //!
 //! Each sample is checked in this order, the first failure wins: non-finite time, non-finite arm
-//! position, arm position outside its limits (plus margin), clock stalled (dt = 0), clock backwards
+//! position, arm position outside its limits (plus margin; [`check_arm_trusting`] trusts a rate-consistent one slightly beyond), clock stalled (dt = 0), clock backwards
 //! (dt < 0), too early (dt < early * period), clock jump (dt > jump * period), overrun
 //! (dt > overrun * period), encoder increment beyond what the motors can turn in dt, a wheel counter
 //! that stopped while the other wheel's says it turns (frozen), arm position jump beyond `arm_speed * dt`. While any fault is active the controller writes the safe command: zero wheel
@@ -146,6 +146,41 @@ pub fn check_arm<T: RealField + Copy, const NA: usize>(
         FaultCode::None
     } else {
         FaultCode::ArmOutOfLimits
+    }
+}
+
+/// [`check_arm`] with the previous finite reading `previous`, dt s before: a finite reading beyond the
+/// limits plus `arm_margin`, by at most `arm_recover_band` more on every joint, is trusted (`None`)
+/// when it is rate-consistent with `previous` ([`check_arm_rate`] at `limits.arm_speed`). A joint that
+/// coasted past its range (a robot without end stops, or stops beyond the configured limits) is then
+/// driven back into it by the law, instead of every later sample being `ArmOutOfLimits` and the safe
+/// command holding it there for good. A reading that jumped there, or lies further out, is still
+/// `ArmOutOfLimits`; the first reading has no previous one and is never trusted outside the limits.
+pub fn check_arm_trusting<T: RealField + Copy, const NA: usize>(
+    arm: &[T; NA],
+    previous: Option<&[T; NA]>,
+    dt: T,
+    limits: &Limits<T, NA>,
+    f: &FaultConfig<T>,
+) -> FaultCode {
+    let code = check_arm(arm, limits, f);
+    if code != FaultCode::ArmOutOfLimits {
+        return code;
+    }
+    let band = f.arm_margin + f.arm_recover_band;
+    let near = arm
+        .iter()
+        .zip(limits.arm_position.iter())
+        .all(|(q, (lo, hi))| *q >= *lo - band && *q <= *hi + band);
+    let consistent = previous.is_some_and(|p| {
+        dt.is_finite()
+            && dt > T::zero()
+            && !check_arm_rate(p, arm, dt, limits.arm_speed, f.encoder_margin).is_fault()
+    });
+    if near && consistent {
+        FaultCode::None
+    } else {
+        code
     }
 }
 

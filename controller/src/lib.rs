@@ -41,6 +41,7 @@ pub mod kinematics;
 pub mod monitor;
 pub mod nn;
 pub mod odometry;
+pub mod pose_fix;
 pub mod reference;
 #[cfg(feature = "sim")]
 pub mod sim;

@@ -26,6 +26,9 @@ pub(super) struct Estimator<T, const NA: usize> {
     accepted: [i32; 2],
     /// Unfiltered arm joint rates over the last accepted period (the stuck-sensor check).
     arm_raw: [T; NA],
+    /// The previous sample's arm reading when it was finite, accepted or not (a reading beyond the
+    /// limits is trusted when it is rate-consistent with it: [`faults::check_arm_trusting`]).
+    arm_previous: Option<[T; NA]>,
 }
 
 /// First-order low-pass x += alpha (raw - x), alpha = dt / (tau + dt).
@@ -45,13 +48,14 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             trusted_rates: None,
             accepted: [0; 2],
             arm_raw: [T::zero(); NA],
+            arm_previous: None,
         }
     }
 
     /// Checks a sample and updates the estimate; Ok(dt) when the law may run.
     ///
     /// A non-finite time drops the sample whole (the next sample is compared with the last accepted
-    /// one). A bad arm sample (non-finite, outside its limits, or stuck: a reading repeated to the bit
+    /// one). A bad arm sample (non-finite, outside its limits and not trusted by [`faults::check_arm_trusting`], or stuck: a reading repeated to the bit
     /// while the joint's rate exceeds `faults.arm_stale_speed`) keeps the last accepted arm positions
     /// and rates while the wheels' counters are still integrated. A stalled or early clock also keeps the last sample, so the next period covers the
     /// whole interval. A clock going backwards integrates the counters over a nominal period and re-seeds the
@@ -70,7 +74,18 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         }
         // A bad arm sample does not stop the odometry: the wheels' counters are still integrated, the
         // arm keeps its last accepted positions, and the arm's code is the sample's.
-        let arm = faults::check_arm(&s.arm_positions, &cfg.limits, &f);
+        let arm = faults::check_arm_trusting(
+            &s.arm_positions,
+            self.arm_previous.as_ref(),
+            self.last.map_or(T::zero(), |l| s.time - l.time),
+            &cfg.limits,
+            &f,
+        );
+        self.arm_previous = s
+            .arm_positions
+            .iter()
+            .all(|q| q.is_finite())
+            .then_some(s.arm_positions);
         let Some(last) = self.last else {
             if arm.is_fault() {
                 return Err(arm);

@@ -76,6 +76,22 @@ pub struct FaultReport {
     pub non_finite_commands: u64,
     /// Controller outputs with a command beyond its limit (must be 0).
     pub out_of_limit_commands: u64,
+    /// What the controller did with the absolute pose fixes, when the scenario has a pose sensor.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pose_fixes: Option<PoseFixReport>,
+}
+
+/// The pose fixes of a run: how many the sensor delivered and what the controller did with them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct PoseFixReport {
+    /// Fixes delivered to the controller.
+    pub delivered: u64,
+    /// Fused into the estimate.
+    pub fused: u64,
+    /// Rejected as outliers.
+    pub outliers: u64,
+    /// Dropped: older than the controller's pose history, or not finite.
+    pub dropped: u64,
 }
 
 impl FaultReport {

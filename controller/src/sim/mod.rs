@@ -17,6 +17,7 @@ pub mod faults;
 pub mod friction;
 pub mod hardware;
 pub mod injector;
+pub mod joint_stops;
 pub mod plant;
 
 pub use disturbance::Disturbance;
@@ -30,5 +31,6 @@ pub mod models;
 pub mod output;
 pub mod pil;
 pub mod plot;
+pub mod pose_fix;
 pub mod run;
 pub mod scenario;

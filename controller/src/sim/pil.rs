@@ -99,6 +99,12 @@ pub fn config_f32<const NA: usize>(c: &Config<f64, NA>) -> Config<f32, NA> {
             velocity_filter: f(e.velocity_filter),
             derivative_filter: f(e.derivative_filter),
             initial_pose: e.initial_pose.map(f),
+            pose_fix_gain: f(e.pose_fix_gain),
+            pose_fix_heading_gain: f(e.pose_fix_heading_gain),
+            pose_fix_gate: f(e.pose_fix_gate),
+            pose_fix_heading_gate: f(e.pose_fix_heading_gate),
+            pose_fix_confirm: e.pose_fix_confirm,
+            pose_fix_max_latency: f(e.pose_fix_max_latency),
         },
         faults: FaultConfig {
             overrun: f(k.overrun),
@@ -112,6 +118,9 @@ pub fn config_f32<const NA: usize>(c: &Config<f64, NA>) -> Config<f32, NA> {
             resume_time: f(k.resume_time),
             hold_time: f(k.hold_time),
             arm_stale_speed: f(k.arm_stale_speed),
+            arm_recover_band: f(k.arm_recover_band),
+            arm_residual_effort: f(k.arm_residual_effort),
+            arm_resolution: f(k.arm_resolution),
         },
         monitor: MonitorBounds {
             w_ideal: f(m.w_ideal),

@@ -463,6 +463,8 @@ where
         let w6 = dt / 6.0;
         self.state.q = s.q + (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) * w6;
         self.state.nu = s.nu + (k1.nud + 2.0 * k2.nud + 2.0 * k3.nud + k4.nud) * w6;
+        // The arm's end stops (`joint_stops.rs`): untouched while every joint is inside its range.
+        super::joint_stops::apply(&self.model, &mut self.state.q, &mut self.state.nu);
         for i in 0..2 {
             if self.sticks(i) {
                 continue; // a stuck wheel does not turn, whatever rounding says

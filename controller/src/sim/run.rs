@@ -444,6 +444,12 @@ where
     let mut last_reference = [0.0; 3];
     let mut weights = 0.0;
     let lim = cfg.limits;
+    let mut pose_sensor = s
+        .sensors
+        .pose_fix
+        .as_ref()
+        .map(|p| super::pose_fix::PoseFixSensor::new(p, s.seed.wrapping_add(3000)));
+    let mut delivered = 0u64;
     for k in 0..steps {
         inj.begin_step(k);
         if inj.payload_changed() {
@@ -494,6 +500,12 @@ where
         inj.corrupt(&mut sample);
         let out = ctrl.step(&sample);
         hw.write(&out.commands);
+        if let Some(p) = pose_sensor.as_mut() {
+            for fix in p.poll(st.time, period, pose) {
+                ctrl.pose_fix(&fix);
+                delivered += 1;
+            }
+        }
         let tel = &out.telemetry;
         let c = &out.commands;
         report.count(c, &lim);
@@ -589,6 +601,15 @@ where
                 .to_string()
         },
     );
+    if pose_sensor.is_some() {
+        let c = ctrl.pose_fix_counts();
+        report.pose_fixes = Some(fault_metrics::PoseFixReport {
+            delivered,
+            fused: c.fused.into(),
+            outliers: c.outliers.into(),
+            dropped: u64::from(c.too_old) + u64::from(c.not_finite),
+        });
+    }
     progress(name, 1.0);
     Ok(RunResult {
         metrics: acc.finish(),

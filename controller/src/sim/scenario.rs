@@ -202,6 +202,10 @@ pub struct SensorSpec {
     /// Standard deviation of the arm position noise, rad.
     #[serde(default)]
     pub arm_noise_std: f64,
+    /// An absolute pose sensor (`{ rate, noise, heading_noise, latency, outliers, outlier_size }`,
+    /// [`super::pose_fix`]); absent means none.
+    #[serde(default)]
+    pub pose_fix: Option<super::pose_fix::PoseFixSpec>,
 }
 
 /// The wheel motor: the paper's, or an ideal torque source (very large stall torque, no back-EMF limit).
@@ -397,6 +401,7 @@ impl Default for SensorSpec {
             encoder_ppr: ppr(),
             quadrature: quadrature(),
             arm_noise_std: 0.0,
+            pose_fix: None,
         }
     }
 }
@@ -617,6 +622,9 @@ impl Scenario {
                 "sensors.arm_noise_std",
                 "must be finite and non-negative".into(),
             ));
+        }
+        if let Some(p) = &self.sensors.pose_fix {
+            p.validate(path)?;
         }
         if self.motor_kind() != "paper" && self.motor_kind() != "ideal" {
             return Err(bad(

@@ -1,0 +1,84 @@
+//! The arm's end stops: the hardware's mechanical stops at the URDF position limits of every revolute
+//! or prismatic joint that has both limits.
+//!
+//! A stop is inelastic. When a plant step ends with joint j beyond its limit, q_j is put back on the
+//! limit. The joint's rate into the stop is then removed by the impulse the stop applies, which keeps
+//! the rest of the robot's momentum consistent (the impulse the plant's static friction applies is
+//! built the same way): with P = Mbar^-1 and b_j the joint's column of Bbar (w_j = b_j^T nu),
+//! delta nu = P b_j lambda with lambda = -w_j / (b_j^T P b_j), so that b_j^T (nu + delta nu) = 0.
+//! A rate away from the stop is left as it is, so the joint leaves the stop freely.
+//!
+//! A joint inside its range is not touched: the check is two comparisons per joint, so a run that never
+//! reaches a stop is bit for bit the same as without stops.
+
+use model::Dynamics;
+use nalgebra::SVector;
+
+/// Puts every bounded arm joint of `q` that is beyond a URDF limit of `D::ARM_JOINTS` back on that
+/// limit, and removes its rate into the stop from nu by the stop's impulse (see the module
+/// documentation). Arm joint j is coordinate 3 + j of q and input 2 + j of Bbar. Returns whether a
+/// joint was at a stop. Joints are handled one after the other; an impulse that gives another stopped
+/// joint a small rate into its stop again is removed on the next pass (at most NA passes).
+pub fn apply<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
+    model: &D,
+    q: &mut SVector<f64, NQ>,
+    nu: &mut SVector<f64, NV>,
+) -> bool
+where
+    D: Dynamics<f64, NQ, NV, NU, NC>,
+{
+    // (joint index, +1 at the upper stop, -1 at the lower one) for every joint at a stop.
+    let mut at_stop = [(0usize, 0.0f64); NU];
+    let mut n = 0;
+    for (j, joint) in D::ARM_JOINTS.iter().enumerate() {
+        if !(joint.is_bounded() && joint.lower < joint.upper) {
+            continue;
+        }
+        let Some(qj) = q.get_mut(3 + j) else {
+            continue;
+        };
+        let side = if *qj > joint.upper {
+            *qj = joint.upper;
+            1.0
+        } else if *qj < joint.lower {
+            *qj = joint.lower;
+            -1.0
+        } else {
+            continue;
+        };
+        if let Some(slot) = at_stop.get_mut(n) {
+            *slot = (j, side);
+            n += 1;
+        }
+    }
+    if n == 0 {
+        return false;
+    }
+    let bbar = model.reduced_input_matrix(q);
+    let Some(factor) = model.reduced_mass_factor(q) else {
+        return true;
+    };
+    for _ in 0..n {
+        let mut moved = false;
+        for &(j, side) in at_stop.iter().take(n) {
+            if 2 + j >= NU {
+                continue;
+            }
+            let b = bbar.column(2 + j).into_owned();
+            let w = b.dot(nu);
+            if w * side <= 0.0 {
+                continue;
+            }
+            let pb = model.solve_reduced_mass(&factor, &b);
+            let a = b.dot(&pb);
+            if a.is_finite() && a > 0.0 {
+                *nu += pb * (-w / a);
+                moved = true;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    true
+}
