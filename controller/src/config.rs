@@ -339,7 +339,7 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 hold_time: lit(0.25),
                 arm_stale_speed: lit(0.2),
                 arm_recover_band: lit(0.5),
-                arm_residual_effort: lit(0.05),
+                arm_residual_effort: lit(0.02),
                 arm_resolution: lit(1e-3),
             },
             monitor: MonitorBounds {

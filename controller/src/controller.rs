@@ -226,7 +226,7 @@ where
     /// code `ArmStale`), and the estimate is recorded for the pose fixes ([`Self::pose_fix`]).
     pub fn step(&mut self, sensors: &Sensors<T, NA>) -> StepOutput<T, NA> {
         let out = self.step_checked(sensors);
-        self.residual.written(&out.commands.arm_effort);
+        self.residual.written(&out.commands);
         self.history.record(sensors.time, self.est.odometry.pose);
         out
     }
@@ -246,12 +246,15 @@ where
                 return self.safe(tel, code);
             }
         };
+        let nu = stack::<T, NV, NA>(self.est.velocity, &self.est.arm_rate);
         if self.residual.check(
             &sensors.arm_positions,
             dt,
             self.law_ran,
             &self.model,
             &self.hold_q,
+            &nu,
+            self.est.wheel_speed,
             &self.cfg,
         ) {
             self.fault.trip(FaultCode::ArmStale);

@@ -62,26 +62,6 @@ faults:
     )
 }
 
-/// True when every tail row is `arm_out_of_limits` and the plant's arm really is beyond a URDF limit
-/// plus the controller's margin at the last row: the stop docs/faults.md describes, not a failure to
-/// recover. Any other persistent fault still fails the soak.
-fn stopped_beyond_limits(tail: &[&controller::sim::run::Row]) -> bool {
-    let margin = controller::config::Config::<f64, { paper::NA }>::for_robot(&paper::Model::new(
-        paper::Params::default(),
-    ))
-    .map(|c| c.faults.arm_margin)
-    .unwrap_or(0.0);
-    let Some(last) = tail.last() else {
-        return false;
-    };
-    let beyond = last
-        .arm
-        .iter()
-        .zip(paper::ARM_JOINTS.iter())
-        .any(|(q, j)| *q < j.lower - margin || *q > j.upper + margin);
-    beyond && tail.iter().all(|row| row.fault == 5)
-}
-
 /// Runs one loop and checks its invariants.
 fn check(faults: &[FaultDraw], mass: f64, inertia: f64, a0: f64, seed: u64) -> Result<(), String> {
     let text = scenario(faults, mass, inertia, a0, seed);
@@ -102,12 +82,6 @@ fn check(faults: &[FaultDraw], mass: f64, inertia: f64, a0: f64, seed: u64) -> R
             return Err(format!("weights not finite\n{text}"));
         }
         let tail: Vec<_> = r.rows.iter().filter(|row| row.t >= 2.7).collect();
-        if stopped_beyond_limits(&tail) {
-            // The documented stop (docs/faults.md): the simulator has no joint stops, so a joint that
-            // coasted beyond its URDF limit plus the margin under the safe command keeps every later
-            // sample `arm_out_of_limits`; the controller does not drive a joint back from there.
-            continue;
-        }
         if tail.is_empty() || tail.iter().any(|row| row.fault != 0) {
             let codes: Vec<u8> = tail.iter().map(|row| row.fault).collect();
             return Err(format!("not recovered at the end: codes {codes:?}\n{text}"));
@@ -195,25 +169,16 @@ fn schedules_the_soak_found() {
     }
 }
 
-/// The schedule the release soak found (a stuck sensor on the paper arm's joint 1, then two frozen
-/// wheel counters): the joint coasts beyond its URDF limit under the safe command and the run ends in
-/// the documented stop, which `check` accepts only in exactly this state.
+/// The schedule the release soak found (a stuck sensor on the paper arm's joint 1 while it moved, then
+/// two frozen wheel counters): without end stops and without the stuck-sensor residual the joint
+/// coasted beyond its URDF limit under the safe command and every later sample was
+/// `arm_out_of_limits`. It must now end in normal operation like every other schedule.
 #[test]
-fn a_joint_that_coasted_beyond_its_limit_ends_in_the_documented_stop() {
+fn the_schedule_that_ended_beyond_a_joint_limit_recovers() {
     let faults: Vec<FaultDraw> = vec![
         (4, 0.7431496002966121, 0.3615781608580233, false, 1, 0.0),
         (1, 1.1694412764081954, 0.3892660324430523, false, 0, 0.0),
         (1, 1.581493000051181, 0.1580367447678914, false, 0, 0.0),
     ];
-    let text = scenario(&faults, 0.8, 0.8, 0.0, 5);
-    let path = Path::new("<soak>");
-    let s = Scenario::parse(&text, path).unwrap();
-    let runs = controller::sim_run!(paper, &s, path, None, &mut |_, _| {}).unwrap();
-    let tail: Vec<_> = runs[0].rows.iter().filter(|row| row.t >= 2.7).collect();
-    assert!(
-        stopped_beyond_limits(&tail),
-        "{:?}",
-        tail.last().map(|r| &r.arm)
-    );
     check(&faults, 0.8, 0.8, 0.0, 5).unwrap();
 }

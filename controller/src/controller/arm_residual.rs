@@ -5,21 +5,25 @@
 //! right after a period faster than `faults.arm_stale_speed`). A joint moving slowly when its sensor
 //! sticks gives no such sign, but it still obeys its effort, and the law's effort grows as the
 //! reference moves away from the stuck reading. While joint j's reading repeats to the bit, the residual
-//! integrates the least motion the applied effort u_j can produce from rest,
+//! asks the model how the commands written for the period accelerate the joint if it were at rest:
 //!
-//!   m_j vdot_j = u_j - g_j - f_j,   |f_j| <= F_j,
+//!   a = Mbar^-1 (Bbar tau - Cbar nu nu - Gbar) at the last configuration where the law ran, nu the
+//!   estimated velocities (the frozen joint's rate is then zero), tau the wheel torques of the written
+//!   duties at the estimated wheel speeds (the controller's motor model) and the written arm efforts.
 //!
-//! with m_j = Mbar_jj and g_j = Gbar_j, the model's reduced inertia and gravity at the last
-//! configuration where the law ran, and f_j the friction of level F_j that opposes the motion most (a
-//! Coulomb law: the joint stays at rest while |u_j - g_j| <= F_j). F_j = `faults.arm_residual_effort`
-//! times the joint's effort limit stands for the friction, the coupling with the other joints and the
-//! model's error, none of which the controller knows. Integrated exactly over each period for the
-//! effort written in it (a joint that would reverse stops instead), the predicted displacement
-//! x_j is a lower bound of the motion; once |x_j| > `faults.arm_resolution` the sensor is stuck
-//! (code `ArmStale`) and stays so until its reading changes. A reading that changes restarts the
-//! prediction. The residual runs only once the law has run, so that the effort is the controller's own.
+//! Friction, which the controller does not know, may hold the joint: a friction force f_k of at most
+//! F_k on every input coordinate k (F_k = `faults.arm_residual_effort` times that coordinate's effort or
+//! wheel-torque limit, which also stands for the model's error) changes the joint's acceleration by at
+//! most A_j = sum_k |(Mbar^-1 Bbar)_jk| F_k. The residual integrates the least motion this allows from
+//! rest, a Coulomb law of level A_j on the acceleration a_j (the joint stays at rest while
+//! |a_j| <= A_j, and one that would reverse stops instead), exactly over each period. The predicted
+//! displacement x_j is so a lower bound of the motion; once |x_j| > `faults.arm_resolution` the sensor
+//! is stuck (code `ArmStale`) and stays so until its reading changes. A reading that changes restarts
+//! the prediction. The residual runs only once the law has run, so that the command is the
+//! controller's own.
 
 use crate::config::Config;
+use crate::hardware::Commands;
 use model::Dynamics;
 use nalgebra::{RealField, SVector};
 
@@ -33,8 +37,8 @@ pub(super) struct ArmResidual<T, const NA: usize> {
     moved: [T; NA],
     /// Joints whose sensor the residual found stuck.
     stuck: [bool; NA],
-    /// The arm effort written for the current period.
-    applied: [T; NA],
+    /// The commands written for the current period.
+    applied: Commands<T, NA>,
 }
 
 impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
@@ -45,18 +49,23 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
             rate: [T::zero(); NA],
             moved: [T::zero(); NA],
             stuck: [false; NA],
-            applied: [T::zero(); NA],
+            applied: Commands {
+                wheel_duty: [T::zero(); 2],
+                arm_effort: [T::zero(); NA],
+            },
         }
     }
 
-    /// Records the arm effort written at the end of a period (it acts until the next sample).
-    pub(super) fn written(&mut self, effort: &[T; NA]) {
-        self.applied = *effort;
+    /// Records the commands written at the end of a period (they act until the next sample).
+    pub(super) fn written(&mut self, commands: &Commands<T, NA>) {
+        self.applied = *commands;
     }
 
     /// Checks the reading of an accepted sample, dt s after the previous one, with the model at the
-    /// configuration `q` of the last period the law ran; `active` is false until the law has run.
-    /// True when a joint's sensor is stuck.
+    /// configuration `q` of the last period the law ran, the estimated velocities `nu` and wheel speeds
+    /// `wheel_speed` (rad/s); `active` is false until the law has run. True when a joint's sensor is
+    /// stuck.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn check<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
         &mut self,
         reading: &[T; NA],
@@ -64,6 +73,8 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
         active: bool,
         model: &D,
         q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+        wheel_speed: [T; 2],
         cfg: &Config<T, NA>,
     ) -> bool
     where
@@ -86,8 +97,32 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
             return false;
         }
         // The model only when a reading repeats: rare with a noisy sensor, short with a quiet one.
-        let g = model.reduced_gravity_vector(q);
-        let m = model.reduced_mass_matrix(q);
+        let r = model.reduced_forward_terms(q, nu);
+        let Some(factor) = model.factor_reduced_mass(&r.mbar) else {
+            return self.stuck.contains(&true);
+        };
+        let lim = &cfg.limits;
+        let share = cfg.faults.arm_residual_effort;
+        let tau = SVector::<T, NU>::from_fn(|k, _| match k {
+            0 | 1 => cfg.motor.torque_for_duty(
+                self.applied.wheel_duty.get(k).copied().unwrap_or_else(T::zero),
+                wheel_speed.get(k).copied().unwrap_or_else(T::zero),
+            ),
+            _ => self
+                .applied
+                .arm_effort
+                .get(k - 2)
+                .copied()
+                .unwrap_or_else(T::zero),
+        });
+        let bound = SVector::<T, NU>::from_fn(|k, _| {
+            share
+                * match k {
+                    0 | 1 => lim.wheel_torque,
+                    _ => lim.arm_effort.get(k - 2).copied().unwrap_or_else(T::zero),
+                }
+        });
+        let accel = model.solve_reduced_mass(&factor, &(model.reduced_input_map(&r.bbar, &tau) - r.bias));
         for j in 0..NA {
             let (Some(rate), Some(moved), Some(stuck)) = (
                 self.rate.get_mut(j),
@@ -102,15 +137,18 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
                 *stuck = false;
                 continue;
             }
-            let mass = m.get((j + 2, j + 2)).copied().unwrap_or_else(T::zero);
-            let force = self.applied.get(j).copied().unwrap_or_else(T::zero)
-                - g.get(j + 2).copied().unwrap_or_else(T::zero);
-            let allowance = cfg.faults.arm_residual_effort
-                * cfg.limits.arm_effort.get(j).copied().unwrap_or_else(T::zero);
-            if !(mass.is_finite() && mass > T::zero() && force.is_finite()) {
+            // Row 2 + j of Mbar^-1 Bbar (Mbar is symmetric): Bbar^T Mbar^-1 e_(2+j).
+            let unit = SVector::<T, NV>::from_fn(|i, _| if i == j + 2 { T::one() } else { T::zero() });
+            let row = model.reduced_input_map_transpose(&r.bbar, &model.solve_reduced_mass(&factor, &unit));
+            let allowance = row
+                .iter()
+                .zip(bound.iter())
+                .fold(T::zero(), |s, (p, f)| s + p.abs() * *f);
+            let a = accel.get(j + 2).copied().unwrap_or_else(T::zero);
+            if !(a.is_finite() && allowance.is_finite()) {
                 continue;
             }
-            let (v, x) = least_motion(*rate, force, allowance, mass, dt);
+            let (v, x) = least_motion(*rate, a, allowance, dt);
             *rate = v;
             *moved += x;
             *stuck |= moved.abs() > cfg.faults.arm_resolution;
@@ -119,28 +157,23 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
     }
 }
 
-/// One period dt of m vdot = F - f, |f| <= F_a opposing the motion most, from rate v: the new rate
-/// and the displacement. At rest the joint moves only when |F| > F_a; a moving joint that the
-/// friction would reverse within the period stops where its rate reaches zero.
-fn least_motion<T: RealField + Copy>(v: T, force: T, allowance: T, mass: T, dt: T) -> (T, T) {
+/// One period dt of vdot = a - f, |f| <= A opposing the motion most, from rate v: the new rate and
+/// the displacement. At rest the joint moves only when |a| > A; a moving joint that the friction
+/// would reverse within the period stops where its rate reaches zero.
+fn least_motion<T: RealField + Copy>(v: T, a: T, allowance: T, dt: T) -> (T, T) {
     let half = T::one() / (T::one() + T::one());
     let direction = if v != T::zero() {
         v.signum()
-    } else if force.abs() > allowance {
-        force.signum()
+    } else if a.abs() > allowance {
+        a.signum()
     } else {
         return (T::zero(), T::zero());
     };
-    let a = (force - allowance * direction) / mass;
-    let v1 = v + a * dt;
-    if v1 * direction < T::zero() || (v == T::zero() && a * direction <= T::zero()) {
-        // Stops within the period, after v^2 / (2 |a|).
-        let x = if a == T::zero() {
-            T::zero()
-        } else {
-            -v * v * half / a
-        };
-        return (T::zero(), x);
+    let net = a - allowance * direction;
+    let v1 = v + net * dt;
+    if v1 * direction < T::zero() {
+        // Stops within the period, after v^2 / (2 |net|).
+        return (T::zero(), -v * v * half / net);
     }
     (v1, (v + v1) * half * dt)
 }
