@@ -24,6 +24,10 @@ pub(super) struct Estimator<T, const NA: usize> {
     trusted_rates: Option<[T; 2]>,
     /// The last increments that passed the encoder checks, counts.
     accepted: [i32; 2],
+    /// Per wheel: its counter was found frozen and has not moved since. Its last moving increment is
+    /// kept in `accepted`, so that the counter stays stale while the other wheel turns even once the
+    /// robot has stopped (a frozen counter at rest reads like a wheel at rest).
+    frozen: [bool; 2],
     /// Unfiltered arm joint rates over the last accepted period (the stuck-sensor check).
     arm_raw: [T; NA],
     /// The previous sample's arm reading when it was finite, accepted or not (a reading beyond the
@@ -47,6 +51,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             arm_rate: [T::zero(); NA],
             trusted_rates: None,
             accepted: [0; 2],
+            frozen: [false; 2],
             arm_raw: [T::zero(); NA],
             arm_previous: None,
         }
@@ -244,11 +249,21 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         let limit =
             f.stale_fraction * cfg.limits.v_command / self.odometry.geometry.radius * dt / k;
         let accepted = self.accepted;
+        let frozen = self.frozen;
+        // A counter already found frozen stays stale while the other wheel turns at all.
         let stale: [bool; 2] = core::array::from_fn(|i| {
             raw.get(i) == Some(&0)
-                && predict(i).is_some_and(|p| p.abs() > limit)
-                && accepted.get(i).is_some_and(|a| real(*a).abs() > limit)
+                && if frozen.get(i).copied().unwrap_or(false) {
+                    raw.get(1 - i).is_some_and(|d| *d != 0)
+                        && !jump.get(1 - i).copied().unwrap_or(true)
+                } else {
+                    predict(i).is_some_and(|p| p.abs() > limit)
+                        && accepted.get(i).is_some_and(|a| real(*a).abs() > limit)
+                }
         });
+        for (f, (s, d)) in self.frozen.iter_mut().zip(stale.iter().zip(raw.iter())) {
+            *f = *s || (*f && *d == 0);
+        }
         let [jump_r, jump_l] = jump;
         let [stale_r, stale_l] = stale;
         let bad = [jump_r || stale_r, jump_l || stale_l];
@@ -260,7 +275,11 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             if raw.iter().all(|d| d.abs() >= 3) {
                 self.trusted_rates = Some(raw.map(|d| k * real(d) / dt));
             }
-            self.accepted = raw;
+            for ((a, d), f) in self.accepted.iter_mut().zip(raw).zip(self.frozen) {
+                if !f {
+                    *a = d;
+                }
+            }
             return (raw, FaultCode::None);
         };
         let round = |x: T| -> i32 {
