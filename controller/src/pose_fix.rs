@@ -14,7 +14,7 @@
 //! **Update.** With the innovation d = (z_x - x_m, z_y - y_m, wrap(z_theta - theta_m)), the estimate at
 //! t_m becomes p_m' = p_m + (k d_x, k d_y, k_theta d_theta) (k = `estimator.pose_fix_gain`,
 //! k_theta = `estimator.pose_fix_heading_gain`). Everything the odometry integrated since t_m is
-//! carried along rigidly: every later pose p (the current estimate and the history after t_m) becomes
+//! carried along rigidly: every later pose p (the current estimate and the history from t_m on) becomes
 //! p' = p_m' + R(k_theta d_theta) (p - p_m), theta' = theta + k_theta d_theta. A fix every T s with gain
 //! k removes a constant error with a time constant of about T / k.
 //!
@@ -212,7 +212,8 @@ impl<T: RealField + Copy> PoseHistory<T> {
         let within = |a: [T; 3], b: [T; 3]| {
             let [ax, ay, at] = a;
             let [bx, by, bt] = b;
-            (ax - bx).hypot(ay - by) <= cfg.pose_fix_gate && (at - bt).abs() <= cfg.pose_fix_heading_gate
+            (ax - bx).hypot(ay - by) <= cfg.pose_fix_gate
+                && (at - bt).abs() <= cfg.pose_fix_heading_gate
         };
         if within(d, [T::zero(); 3]) {
             self.outliers = 0;
@@ -240,7 +241,7 @@ impl<T: RealField + Copy> PoseHistory<T> {
         for i in 0..self.len {
             let idx = (self.newest + HISTORY + 1 - self.len + i) % HISTORY;
             if let Some(e) = self.entries.get_mut(idx)
-                && e.0 > fix.time
+                && e.0 >= fix.time
             {
                 carry(&mut e.1);
             }

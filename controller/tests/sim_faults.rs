@@ -174,3 +174,80 @@ fn a_slipping_wheel_turns_its_encoder_without_moving_the_base() {
         "average spin {slip_rate} rad/s against free speed {free}"
     );
 }
+
+#[test]
+fn a_sensor_stuck_on_a_slow_joint_is_seen_by_the_residual() {
+    // Joint 0 follows sin(0.698 t): at 2.2 s it turns round at 0.03 rad/s, far below the rate check's
+    // 0.2 rad/s, so only the model-based residual can see that its reading stopped.
+    let (f, non_finite, out_of_limit) =
+        one_fault("{ at: 2.2, duration: 0.3, kind: arm_stuck, joint: 0 }");
+    assert_eq!(f.detected_as.as_deref(), Some("arm_stale"), "{f:?}");
+    assert!(f.detected_after_periods.is_some_and(|p| p < 30), "{f:?}");
+    assert_eq!((non_finite, out_of_limit), (0, 0));
+    assert!(f.recovery_s.is_some(), "{f:?}");
+}
+
+/// The `nn` run of 14 s with a wheel slipping for 1 s at 6 s (after the start-up transient), with or without a
+/// pose sensor: the slip's metrics, the pose-fix report, and the largest odometry error
+/// |true - estimated position| over the last 2 s.
+fn slip_run(
+    pose_fix: &str,
+) -> (
+    FaultMetrics,
+    Option<controller::sim::fault_metrics::PoseFixReport>,
+    f64,
+) {
+    let t = text("  - { at: 6.0, duration: 1.0, kind: wheel_slip, wheel: right, traction: 0.0 }\n")
+        .replace("duration: 4.0", "duration: 14.0")
+        .replace(
+            "arm_noise_std: 0.001 }",
+            &format!("arm_noise_std: 0.001{pose_fix} }}"),
+        );
+    let path = Path::new("<test>");
+    let s = Scenario::parse(&t, path).expect("scenario");
+    let runs = controller::sim_run!(paper, &s, path, None, &mut |_, _| {}).expect("run");
+    let r = &runs[0];
+    assert_eq!(
+        (r.faults.non_finite_commands, r.faults.out_of_limit_commands),
+        (0, 0)
+    );
+    let odometry = r
+        .rows
+        .iter()
+        .filter(|row| row.t >= 12.0)
+        .map(|row| (row.pose[0] - row.estimate[0]).hypot(row.pose[1] - row.estimate[1]))
+        .fold(0.0, f64::max);
+    (r.faults.faults[0].clone(), r.faults.pose_fixes, odometry)
+}
+
+#[test]
+fn a_slip_is_recovered_with_a_pose_fix_and_not_without() {
+    let (_, none, alone) = slip_run("");
+    assert!(none.is_none());
+    let (fused, report, with_fix) =
+        slip_run(", pose_fix: { rate: 5.0, noise: 0.01, heading_noise: 0.005, latency: 0.1 }");
+    let report = report.expect("pose fix report");
+    assert!(report.delivered >= 65 && report.fused > 0, "{report:?}");
+    // Odometry alone keeps the slip's error; the fixes remove it to their own noise level (1 cm).
+    assert!(
+        alone > 0.05 && with_fix < 0.03,
+        "odometry error {alone} alone, {with_fix} with fixes"
+    );
+    assert!(fused.recovery_s.is_some_and(|r| r < 4.0), "{fused:?}");
+}
+
+#[test]
+fn a_bad_pose_fix_sensor_is_an_error_naming_the_key() {
+    let t = text("  - { at: 1.0, kind: overrun }\n").replace(
+        "arm_noise_std: 0.001 }",
+        "arm_noise_std: 0.001, pose_fix: { rate: 0.0 } }",
+    );
+    let e = Scenario::parse(&t, Path::new("scenarios/x.yaml"))
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(
+        e.contains("scenarios/x.yaml") && e.contains("sensors.pose_fix.rate"),
+        "{e}"
+    );
+}

@@ -105,7 +105,11 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
         let share = cfg.faults.arm_residual_effort;
         let tau = SVector::<T, NU>::from_fn(|k, _| match k {
             0 | 1 => cfg.motor.torque_for_duty(
-                self.applied.wheel_duty.get(k).copied().unwrap_or_else(T::zero),
+                self.applied
+                    .wheel_duty
+                    .get(k)
+                    .copied()
+                    .unwrap_or_else(T::zero),
                 wheel_speed.get(k).copied().unwrap_or_else(T::zero),
             ),
             _ => self
@@ -122,7 +126,8 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
                     _ => lim.arm_effort.get(k - 2).copied().unwrap_or_else(T::zero),
                 }
         });
-        let accel = model.solve_reduced_mass(&factor, &(model.reduced_input_map(&r.bbar, &tau) - r.bias));
+        let accel =
+            model.solve_reduced_mass(&factor, &(model.reduced_input_map(&r.bbar, &tau) - r.bias));
         for j in 0..NA {
             let (Some(rate), Some(moved), Some(stuck)) = (
                 self.rate.get_mut(j),
@@ -138,8 +143,10 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
                 continue;
             }
             // Row 2 + j of Mbar^-1 Bbar (Mbar is symmetric): Bbar^T Mbar^-1 e_(2+j).
-            let unit = SVector::<T, NV>::from_fn(|i, _| if i == j + 2 { T::one() } else { T::zero() });
-            let row = model.reduced_input_map_transpose(&r.bbar, &model.solve_reduced_mass(&factor, &unit));
+            let unit =
+                SVector::<T, NV>::from_fn(|i, _| if i == j + 2 { T::one() } else { T::zero() });
+            let row = model
+                .reduced_input_map_transpose(&r.bbar, &model.solve_reduced_mass(&factor, &unit));
             let allowance = row
                 .iter()
                 .zip(bound.iter())

@@ -30,9 +30,10 @@ pub(super) struct Estimator<T, const NA: usize> {
     frozen: [bool; 2],
     /// Unfiltered arm joint rates over the last accepted period (the stuck-sensor check).
     arm_raw: [T; NA],
-    /// The previous sample's arm reading when it was finite, accepted or not (a reading beyond the
-    /// limits is trusted when it is rate-consistent with it: [`faults::check_arm_trusting`]).
-    arm_previous: Option<[T; NA]>,
+    /// The previous sample's time stamp and arm reading when both were finite, accepted or not (a
+    /// reading beyond the limits is trusted when it is rate-consistent with it:
+    /// [`faults::check_arm_trusting`]).
+    arm_previous: Option<(T, [T; NA])>,
 }
 
 /// First-order low-pass x += alpha (raw - x), alpha = dt / (tau + dt).
@@ -81,8 +82,8 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         // arm keeps its last accepted positions, and the arm's code is the sample's.
         let arm = faults::check_arm_trusting(
             &s.arm_positions,
-            self.arm_previous.as_ref(),
-            self.last.map_or(T::zero(), |l| s.time - l.time),
+            self.arm_previous.as_ref().map(|p| &p.1),
+            self.arm_previous.map_or(T::zero(), |p| s.time - p.0),
             &cfg.limits,
             &f,
         );
@@ -90,7 +91,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             .arm_positions
             .iter()
             .all(|q| q.is_finite())
-            .then_some(s.arm_positions);
+            .then_some((s.time, s.arm_positions));
         let Some(last) = self.last else {
             if arm.is_fault() {
                 return Err(arm);

@@ -65,7 +65,10 @@ impl PoseFixSpec {
             ("outlier_size", self.outlier_size),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(bad(key, format!("must be finite and non-negative, got {v}")));
+                return Err(bad(
+                    key,
+                    format!("must be finite and non-negative, got {v}"),
+                ));
             }
         }
         if !(self.outliers.is_finite() && (0.0..1.0).contains(&self.outliers)) {
