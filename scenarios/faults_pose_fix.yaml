@@ -3,7 +3,7 @@
 # on the experiment-like configuration of fig9_experiment. The pose sensor (a localisation system or
 # motion capture) measures the axle midpoint at 5 Hz with 1 cm and 0.005 rad of noise, 0.1 s of latency
 # and 2 % wild outliers (1 m, 1 rad off); the controller fuses it (controller/src/pose_fix.rs).
-# docs/faults.md and docs/results.md compare it with the odometry-only runs of the other scenarios.
+# faults_no_pose_fix is the same without the sensor; docs/results.md compares the two.
 description: "Slip and frozen counters with an absolute pose fix (5 Hz, 1 cm, 0.1 s latency, 2 % outliers), fig. 9 configuration"
 robot: paper
 duration: 60.0

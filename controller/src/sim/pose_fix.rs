@@ -5,8 +5,9 @@
 //!
 //! A fix is measured at the control steps nearest to every 1 / `rate` s, stamped with the sample time
 //! of that step, and delivered `latency` s later: after the controller's step of the first control period
-//! at or after that instant (a controller that misses periods gets the fixes at its next run). The
-//! controller fuses it through [`crate::Controller::pose_fix`].
+//! at or after that instant. Nothing is measured or delivered in a period the controller misses (an
+//! overrun): its next run measures the fix that fell due and receives those whose time has come. The
+//! controller fuses them through [`crate::Controller::pose_fix`].
 
 use super::disturbance::standard_normal;
 use super::error::Error;
