@@ -222,7 +222,7 @@ where
     /// k / n (u_law - u_safe), k = 1..n) with the networks' learning frozen, so the command does not
     /// jump and the networks do not learn from the transient.
     ///
-    /// A sample the estimator accepts is also checked by the stuck-sensor residual ([`arm_residual`]:
+    /// A sample the estimator accepts is also checked by the stuck-sensor residual (`controller/arm_residual.rs`:
     /// code `ArmStale`), and the estimate is recorded for the pose fixes ([`Self::pose_fix`]).
     pub fn step(&mut self, sensors: &Sensors<T, NA>) -> StepOutput<T, NA> {
         let out = self.step_checked(sensors);
