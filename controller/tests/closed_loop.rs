@@ -405,14 +405,16 @@ fn faults_write_the_safe_command_and_name_the_cause() {
         FaultCode::NonFiniteArm,
     );
     // Recovery: sane samples at the nominal period after the last one (a bad arm sample still moves
-    // the estimator's clock: its wheel counters are integrated); the law runs on the third.
+    // the estimator's clock: its wheel counters are integrated); the law runs on the third. The
+    // readings move by a micro-radian per sample, as a live sensor's do: a reading repeated to the bit
+    // under the written commands is what the stuck-sensor residual reports as `ArmStale`.
     let arm = [good.arm_positions[0] + 1.0, good.arm_positions[1]];
     let codes: Vec<FaultCode> = (1..=4)
         .map(|k| {
             ctl.step(&controller::Sensors {
                 time: t + 0.55 + 0.01 * k as f64,
                 wheel_counts: c,
-                arm_positions: arm,
+                arm_positions: [arm[0] + 1e-6 * k as f64, arm[1] - 1e-6 * k as f64],
             })
             .fault
         })
