@@ -41,6 +41,8 @@ fn simulate(s: &Scenario) -> (IdentLog, paper::Params<f64>, paper::Params<f64>) 
         { paper::NU },
         { paper::NC },
         { paper::NA },
+        { controller::nn::input_capacity(paper::NA) },
+        { controller::nn::hidden_units(paper::NA) },
     >(s, &nominal, &plant, None, &mut |_, _| {})
     .expect("run");
     let csv = output::identification_csv(&runs[0].ident);

@@ -1132,13 +1132,7 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
         q: &SVector<T, NQ>,
         nu: &SVector<T, NV>,
     ) -> crate::ForwardTerms<T, NQ, NV, NU> {
-        let (mbar, bias, bbar, qd) = reduced_forward_terms(&self.params, &self.k, q, nu);
-        crate::ForwardTerms {
-            mbar,
-            bias,
-            bbar,
-            qd,
-        }
+        reduced_forward_terms(&self.params, &self.k, q, nu)
     }
     fn reduced_dynamics_partials(
         &self,
@@ -9174,11 +9168,13 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 9, 9>,
     nalgebra::SMatrix<T, 10, 9>,
 ) {
-    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out2 = nalgebra::SVector::<T, 9>::zeros();
-    let mut out3 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out4 = nalgebra::SMatrix::<T, 10, 9>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        nalgebra::SVector::<T, 9>::zeros(),
+        nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        nalgebra::SMatrix::<T, 10, 9>::zeros(),
+    );
     let (
         t0,
         t1,
@@ -9221,7 +9217,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t4 = p.m_wheel_l * p.cx_wheel_l * p.cx_wheel_l;
         let t5 = p.izz_wheel_l + p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l + t4;
         let t6 = t5 * t0 - p.m_wheel_l * p.cy_wheel_l;
-        out0[(0, 0)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
+        out.0[(0, 0)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
             + p.m_link3 + p.m_link4 + p.m_link5 + p.m_link6 + p.m_link7
             - p.m_wheel_r * p.cy_wheel_r * t0 - p.m_wheel_l * p.cy_wheel_l * t0 + t0 * t3
             + t0 * t6;
@@ -9352,10 +9348,10 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t59 = (p.iyz_wheel_l - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l);
         let t60 = t53 * p.m_wheel_l * p.cy_wheel_l;
         let t61 = t60 - t59 - t54 * t5 * t0;
-        out0[(1, 0)] = t0 * t58 - t55 + t0 * t61 - t54 * p.m_wheel_r * p.cy_wheel_r * t0
+        out.0[(1, 0)] = t0 * t58 - t55 + t0 * t61 - t54 * p.m_wheel_r * p.cy_wheel_r * t0
             + t53 * p.m_wheel_l * p.cy_wheel_l * t0;
         let t62 = t49 * t52 + t9 * t47;
-        out0[(2, 0)] = -t62;
+        out.0[(2, 0)] = -t62;
         let t63 = t10.1 * t46 + t10.0 * t41;
         let t64 = t49 * t63;
         (
@@ -9423,20 +9419,20 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t91,
         t92,
     ) = {
-        out0[(3, 0)] = -t64;
+        out.0[(3, 0)] = -t64;
         let t65 = t11.1 * t39 + t11.0 * t36;
         let t66 = t49 * t10.1 * t65 + t9 * t40;
-        out0[(4, 0)] = -t66;
+        out.0[(4, 0)] = -t66;
         let t67 = t12.1 * t32 - t12.0 * t29;
         let t68 = t10.1 * t11.1 * t67 - t10.0 * t33;
         let t69 = t49 * t68 - t9 * t11.0 * t67;
-        out0[(5, 0)] = t69;
+        out.0[(5, 0)] = t69;
         let t70 = t13.1 * t24 + t13.0 * t21;
         let t71 = t11.1 * t12.1 * t70 + t11.0 * t25;
         let t72 = t10.0 * t12.0 * t70 - t10.1 * t71;
         let t73 = t11.1 * t25 - t11.0 * t12.1 * t70;
         let t74 = t49 * t72 - t9 * t73;
-        out0[(6, 0)] = t74;
+        out.0[(6, 0)] = t74;
         let t75 = t14.1 * t19 + t14.0 * t18;
         let t76 = t12.1 * t13.1 * t75 + t12.0 * t20;
         let t77 = t11.0 * t13.0 * t75 - t11.1 * t76;
@@ -9444,7 +9440,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t79 = t10.1 * t77 - t10.0 * t78;
         let t80 = t11.0 * t76 + t11.1 * t13.0 * t75;
         let t81 = t49 * t79 + t9 * t80;
-        out0[(7, 0)] = t81;
+        out.0[(7, 0)] = t81;
         let t82 = p.m_link7 * p.cy_link7 * t15.1 + p.m_link7 * p.cx_link7 * t15.0;
         let t83 = t13.0 * t16 - t13.1 * t14.1 * t82;
         let t84 = t12.1 * t83 + t12.0 * t14.0 * t82;
@@ -9454,7 +9450,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t88 = t10.1 * t86 - t10.0 * t87;
         let t89 = t11.0 * t84 - t11.1 * t85;
         let t90 = t49 * t88 - t9 * t89;
-        out0[(8, 0)] = t90;
+        out.0[(8, 0)] = t90;
         let t91 = t56 + t57;
         let t92 = t60 - t59;
         (
@@ -9523,7 +9519,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t124,
         t125,
     ) = {
-        out0[(0, 1)] = t92 * t0 - t55 - t91 * t0 + t53 * t0 * t3 - t54 * t0 * t6;
+        out.0[(0, 1)] = t92 * t0 - t55 - t91 * t0 + t53 * t0 * t3 - t54 * t0 * t6;
         let t93 = p.m_link1 * p.cy_link1 * p.cy_link1;
         let t94 = p.m_link1 * p.cx_link1 * p.cx_link1;
         let t95 = nalgebra::convert::<f64, T>(0.5_f64);
@@ -9973,7 +9969,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t248 = p.m_link2 + t45;
         let t249 = p.m_link1 + t248;
         let t250 = nalgebra::convert::<f64, T>(0.0576_f64);
-        out0[(1, 1)] = p.izz_base_link + p.iyy_wheel_r + p.iyy_wheel_l + p.izz_link1
+        out.0[(1, 1)] = p.izz_base_link + p.iyy_wheel_r + p.iyy_wheel_l + p.izz_link1
             + p.m_base_link * p.cy_base_link * p.cy_base_link
             + p.m_base_link * p.cx_base_link * p.cx_base_link
             + p.m_wheel_r * p.cz_wheel_r * p.cz_wheel_r + t1
@@ -9986,7 +9982,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             - t54 * t0 * t61;
         let t251 = nalgebra::convert::<f64, T>(0.12_f64);
         let t252 = p.izz_link1 + t93 + t94 + t229 - t244 + t251 * t247;
-        out0[(2, 1)] = t252;
+        out.0[(2, 1)] = t252;
         let t253 = p.ixz_link2 - p.m_link2 * p.cx_link2 * p.cz_link2;
         let t254 = t253 + t11.1 * t11.0 * t208 + t207 * t218;
         let t255 = p.iyz_link2 - p.m_link2 * p.cy_link2 * p.cz_link2;
@@ -10062,18 +10058,18 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t289,
     ) = {
         let t260 = t259 + t251 * t9 * t63;
-        out0[(3, 1)] = -t260;
+        out.0[(3, 1)] = -t260;
         let t261 = t241 - t44 * t40;
         let t262 = (t10.0 * t261 - t10.1 * t227);
         let t263 = t49 * t40 - t9 * t10.1 * t65;
         let t264 = t251 * t263 - t262;
-        out0[(4, 1)] = t264;
+        out.0[(4, 1)] = t264;
         let t265 = t199 + t34 * t33;
         let t266 = t11.1 * t217 - t11.0 * t265 - t44 * t11.0 * t67;
         let t267 = (t10.0 * t266 + t10.1 * t238);
         let t268 = t9 * t68 + t49 * t11.0 * t67;
         let t269 = t251 * t268 - t267;
-        out0[(5, 1)] = t269;
+        out.0[(5, 1)] = t269;
         let t270 = t189 - t31 * t25;
         let t271 = t34 * t25;
         let t272 = t271 - t172;
@@ -10085,7 +10081,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t278 = (t10.0 * t276 - t10.1 * t277);
         let t279 = t9 * t72 + t49 * t73;
         let t280 = t251 * t279 - t278;
-        out0[(6, 1)] = t280;
+        out.0[(6, 1)] = t280;
         let t281 = t13.1 * t163 - t13.0 * t149 + t31 * t13.0 * t75;
         let t282 = t34 * t13.0 * t75;
         let t283 = t186 - t282;
@@ -10157,7 +10153,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t292 = (t10.0 * t290 + t10.1 * t291);
         let t293 = t9 * t79 - t49 * t80;
         let t294 = t251 * t293 - t292;
-        out0[(7, 1)] = t294;
+        out.0[(7, 1)] = t294;
         let t295 = t127 + t17 * t16;
         let t296 = t14.1 * t140 - t14.0 * t295;
         let t297 = t13.1 * t296 + t13.0 * t160 + t31 * t85;
@@ -10175,17 +10171,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t309 = (t10.0 * t307 + t10.1 * t308);
         let t310 = t9 * t88 + t49 * t89;
         let t311 = t251 * t310 - t309;
-        out0[(8, 1)] = t311;
-        out0[(0, 2)] = -t62;
-        out0[(1, 2)] = t252;
-        out0[(2, 2)] = p.izz_link1 + t93 + t94 + t229 - t244;
-        out0[(3, 2)] = -t259;
-        out0[(4, 2)] = -t262;
-        out0[(5, 2)] = -t267;
-        out0[(6, 2)] = -t278;
-        out0[(7, 2)] = -t292;
-        out0[(8, 2)] = -t309;
-        out0[(0, 3)] = -t64;
+        out.0[(8, 1)] = t311;
+        out.0[(0, 2)] = -t62;
+        out.0[(1, 2)] = t252;
+        out.0[(2, 2)] = p.izz_link1 + t93 + t94 + t229 - t244;
+        out.0[(3, 2)] = -t259;
+        out.0[(4, 2)] = -t262;
+        out.0[(5, 2)] = -t267;
+        out.0[(6, 2)] = -t278;
+        out.0[(7, 2)] = -t292;
+        out.0[(8, 2)] = -t309;
+        out.0[(0, 3)] = -t64;
         (
             t290,
             t291,
@@ -10212,76 +10208,76 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         )
     };
     let (t312, t313, t314, t315, t316, t317, t318, t319, t320) = {
-        out0[(1, 3)] = -t260;
-        out0[(2, 3)] = -t259;
+        out.0[(1, 3)] = -t260;
+        out.0[(2, 3)] = -t259;
         let t312 = t219;
-        out0[(3, 3)] = p.izz_link2 + t96 + t223 + t204 - t312 + t220 + t221;
+        out.0[(3, 3)] = p.izz_link2 + t96 + t223 + t204 - t312 + t220 + t221;
         let t313 = t256 + t257 - t242 * t65;
-        out0[(4, 3)] = t313;
+        out.0[(4, 3)] = t313;
         let t314 = t11.0 * t217 + t11.1 * t265 + t242 * t11.1 * t67;
-        out0[(5, 3)] = t314;
+        out.0[(5, 3)] = t314;
         let t315 = t11.0 * t273 + t11.1 * t275 - t242 * t71;
-        out0[(6, 3)] = t315;
+        out.0[(6, 3)] = t315;
         let t316 = t11.0 * t284 + t11.1 * t289 + t242 * t77;
-        out0[(7, 3)] = t316;
+        out.0[(7, 3)] = t316;
         let t317 = t11.0 * t301 + t11.1 * t306 + t242 * t86;
-        out0[(8, 3)] = t317;
-        out0[(0, 4)] = -t66;
-        out0[(1, 4)] = t264;
-        out0[(2, 4)] = -t262;
-        out0[(3, 4)] = t313;
-        out0[(4, 4)] = p.izz_link3 + t99 + t194 + t177 - t226 + t201 + t202;
-        out0[(5, 4)] = -t239;
-        out0[(6, 4)] = t277;
-        out0[(7, 4)] = -t291;
-        out0[(8, 4)] = -t308;
-        out0[(0, 5)] = t69;
-        out0[(1, 5)] = t269;
-        out0[(2, 5)] = -t267;
-        out0[(3, 5)] = t314;
-        out0[(4, 5)] = -t239;
-        out0[(5, 5)] = p.izz_link4 + t102 + t168 + t151 - t197 + t166 - t174 + t198;
+        out.0[(8, 3)] = t317;
+        out.0[(0, 4)] = -t66;
+        out.0[(1, 4)] = t264;
+        out.0[(2, 4)] = -t262;
+        out.0[(3, 4)] = t313;
+        out.0[(4, 4)] = p.izz_link3 + t99 + t194 + t177 - t226 + t201 + t202;
+        out.0[(5, 4)] = -t239;
+        out.0[(6, 4)] = t277;
+        out.0[(7, 4)] = -t291;
+        out.0[(8, 4)] = -t308;
+        out.0[(0, 5)] = t69;
+        out.0[(1, 5)] = t269;
+        out.0[(2, 5)] = -t267;
+        out.0[(3, 5)] = t314;
+        out.0[(4, 5)] = -t239;
+        out.0[(5, 5)] = p.izz_link4 + t102 + t168 + t151 - t197 + t166 - t174 + t198;
         let t318 = t213 + t214 - t274;
-        out0[(6, 5)] = t318;
+        out.0[(6, 5)] = t318;
         let t319 = t285 + t286 - t287 - t288;
-        out0[(7, 5)] = t319;
+        out.0[(7, 5)] = t319;
         let t320 = t302 - t303 + t304 + t305;
         (t312, t313, t314, t315, t316, t317, t318, t319, t320)
     };
     let (t321, t322, t323, t324, t325) = {
-        out0[(8, 5)] = t320;
-        out0[(0, 6)] = t74;
-        out0[(1, 6)] = t280;
-        out0[(2, 6)] = -t278;
-        out0[(3, 6)] = t315;
-        out0[(4, 6)] = t277;
-        out0[(5, 6)] = t318;
-        out0[(6, 6)] = p.izz_link5 + t105 + t145 + t132 - t171;
-        out0[(7, 6)] = -t187;
+        out.0[(8, 5)] = t320;
+        out.0[(0, 6)] = t74;
+        out.0[(1, 6)] = t280;
+        out.0[(2, 6)] = -t278;
+        out.0[(3, 6)] = t315;
+        out.0[(4, 6)] = t277;
+        out.0[(5, 6)] = t318;
+        out.0[(6, 6)] = p.izz_link5 + t105 + t145 + t132 - t171;
+        out.0[(7, 6)] = -t187;
         let t321 = t298;
-        out0[(8, 6)] = -t321;
-        out0[(0, 7)] = t81;
-        out0[(1, 7)] = t294;
-        out0[(2, 7)] = -t292;
-        out0[(3, 7)] = t316;
-        out0[(4, 7)] = -t291;
-        out0[(5, 7)] = t319;
-        out0[(6, 7)] = -t187;
-        out0[(7, 7)] = p.izz_link6 + t108 + t125 + t116 - t148 + t129 + t130;
-        out0[(8, 7)] = -t161;
-        out0[(0, 8)] = t90;
-        out0[(1, 8)] = t311;
-        out0[(2, 8)] = -t309;
-        out0[(3, 8)] = t317;
-        out0[(4, 8)] = -t308;
-        out0[(5, 8)] = t320;
-        out0[(6, 8)] = -t321;
-        out0[(7, 8)] = -t161;
-        out0[(8, 8)] = t127;
+        out.0[(8, 6)] = -t321;
+        out.0[(0, 7)] = t81;
+        out.0[(1, 7)] = t294;
+        out.0[(2, 7)] = -t292;
+        out.0[(3, 7)] = t316;
+        out.0[(4, 7)] = -t291;
+        out.0[(5, 7)] = t319;
+        out.0[(6, 7)] = -t187;
+        out.0[(7, 7)] = p.izz_link6 + t108 + t125 + t116 - t148 + t129 + t130;
+        out.0[(8, 7)] = -t161;
+        out.0[(0, 8)] = t90;
+        out.0[(1, 8)] = t311;
+        out.0[(2, 8)] = -t309;
+        out.0[(3, 8)] = t317;
+        out.0[(4, 8)] = -t308;
+        out.0[(5, 8)] = t320;
+        out.0[(6, 8)] = -t321;
+        out.0[(7, 8)] = -t161;
+        out.0[(8, 8)] = t127;
         let t322 = nu[0] * t0;
         let t323 = t53 * nu[1] * t0 + t322;
         let t324 = t322 - t54 * nu[1] * t0;
-        out1[(0, 0)] = -(p.m_wheel_r * p.cx_wheel_r * t0 * t323
+        out.1[(0, 0)] = -(p.m_wheel_r * p.cx_wheel_r * t0 * t323
             + p.m_wheel_l * p.cx_wheel_l * t0 * t324);
         let t325 = nu[1] * p.m_base_link * p.cx_base_link;
         (t321, t322, t323, t324, t325)
@@ -10799,8 +10795,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t485 = p.ixz_wheel_l - p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l;
         let t486 = t53 * p.m_wheel_l * p.cx_wheel_l * t324
             - t479 * (t481 * t485 * t324 - t484);
-        out1[(1, 0)] = t95 * (t325 + t326 + t327 - t332 - t369 + t473 + t478) - t0 * t483
-            + t0 * t486 + nu[1] * (t328 + t329 + t330 + t245 - t246 + t331);
+        out.1[(1, 0)] = t95 * (t325 + t326 + t327 - t332 - t369 + t473 + t478)
+            - t0 * t483 + t0 * t486 + nu[1] * (t328 + t329 + t330 + t245 - t246 + t331);
         let t487 = t47 * t370;
         let t488 = t368;
         let t489 = t249 * t474;
@@ -10879,7 +10875,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t524,
         t525,
     ) = {
-        out1[(2, 0)] = nu[1] * t247 - t95 * t49 * t491 - t479 * t9 * t494;
+        out.1[(2, 0)] = nu[1] * t247 - t95 * t49 * t491 - t479 * t9 * t494;
         let t495 = t364;
         let t496 = nu[3] * t41;
         let t497 = t10.0 * t51 * t370;
@@ -10892,7 +10888,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             + t479 * t10.0
                 * (t357 - t335 - t358 - t360 - t500
                     - ((t501 - t374 + t375 + t460 - t468 - t502)));
-        out1[(3, 0)] = -(t49 * t503 + nu[1] * t9 * t63);
+        out.1[(3, 0)] = -(t49 * t503 + nu[1] * t9 * t63);
         let t504 = t36 * t376;
         let t505 = t359;
         let t506 = t43 * t388;
@@ -10906,7 +10902,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             - ((t386 - t380 - t511 + t454 - t458 - t512));
         let t514 = t95 * t11.1 * t509 + t479 * t11.0 * t513;
         let t515 = t95 * t11.1 * t513 - t95 * t11.0 * t509;
-        out1[(4, 0)] = nu[1] * t263 - t49 * t10.1 * t514 - t9 * t515;
+        out.1[(4, 0)] = nu[1] * t263 - t49 * t10.1 * t514 - t9 * t515;
         let t516 = t354;
         let t517 = t29 * t387;
         let t518 = t38 * t398;
@@ -10989,7 +10985,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t526 = t95 * t12.1 * t521 - t479 * t12.0 * t525;
         let t527 = t95 * t12.0 * t521 + t95 * t12.1 * t525;
         let t528 = t10.1 * t11.1 * t526 - t10.0 * t527;
-        out1[(5, 0)] = t49 * t528 - t9 * t11.0 * t526 + nu[1] * t268;
+        out.1[(5, 0)] = t49 * t528 - t9 * t11.0 * t526 + nu[1] * t268;
         let t529 = t21 * t396;
         let t530 = t30 * t411;
         let t531 = t28 * t449;
@@ -11004,7 +11000,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t540 = t11.1 * t12.1 * t538 - t11.0 * t539;
         let t541 = t10.1 * t540 - t10.0 * t12.0 * t538;
         let t542 = t11.0 * t12.1 * t538 + t11.1 * t539;
-        out1[(6, 0)] = t49 * t541 - t9 * t542 + nu[1] * t279;
+        out.1[(6, 0)] = t49 * t541 - t9 * t542 + nu[1] * t279;
         let t543 = t18 * t409;
         let t544 = t23 * t421;
         let t545 = t27 * t442;
@@ -11089,7 +11085,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         t588,
     ) = {
         let t558 = t11.0 * t554 + t11.1 * t13.0 * t552;
-        out1[(7, 0)] = t49 * t557 - t9 * t558 + nu[1] * t293;
+        out.1[(7, 0)] = t49 * t557 - t9 * t558 + nu[1] * t293;
         let t559 = p.m_link7 * p.cy_link7 * t420;
         let t560 = t559 + (t423 - t424);
         let t561 = p.m_link7 * p.cz_link7 * t431;
@@ -11104,12 +11100,12 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t570 = t12.0 * t566 + t12.1 * t14.0 * t564;
         let t571 = t10.1 * t569 - t10.0 * t570;
         let t572 = t11.0 * t567 + t11.1 * t568;
-        out1[(8, 0)] = t49 * t571 - t9 * t572 + nu[1] * t310;
+        out.1[(8, 0)] = t49 * t571 - t9 * t572 + nu[1] * t310;
         let t573 = t482 * t323;
         let t574 = t573 - ((t573 - t480));
         let t575 = t485 * t324;
         let t576 = t575 - ((t575 - t484));
-        out1[(0, 1)] = t53 * p.m_wheel_l * p.cx_wheel_l * t0 * t324
+        out.1[(0, 1)] = t53 * p.m_wheel_l * p.cx_wheel_l * t0 * t324
             - t95 * (t332 + t369 + (t325 + t326 + t327 + t473 + t478)) - t479 * t0 * t574
             - t479 * t0 * t576 - t54 * p.m_wheel_r * p.cx_wheel_r * t0 * t323;
         let t577 = t121 * nu[8] * t15.1 * t15.0 * t120;
@@ -11344,11 +11340,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
                 * (t242 * t361
                     - ((t11.1 * t643 - nu[4] * t11.0 * t236 - nu[4] * t11.1 * t240
                         + t11.0 * t644))));
-        out1[(1, 1)] = t95
+        out.1[(1, 1)] = t95
             * (t639 - t645 + t53 * (t49 * t366 - t47 * t367 - t52 * t333 - t9 * t368))
             - nalgebra::convert::<f64, T>(0.12_f64) * t0 * t574 + t251 * t0 * t576
             - t53 * t0 * t483 - t54 * t0 * t486;
-        out1[(2, 1)] = t95
+        out.1[(2, 1)] = t95
             * (t639 - t645 + t52 * t474 + t47 * t372 + (t47 * t372 + t52 * t474))
             + t251 * (t95 * t49 * t494 - t95 * t9 * t491) - nu[0] * t247;
         let t646 = nu[4] * t206 * t208;
@@ -11592,7 +11588,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
                 * (t696 - t695 + t697 + t698 - t699
                     - ((t702 - t700 - t701 - t703 + t704 + t705 + t706 + t714 - t716
                         - t717 - t718))));
-        out1[(3, 1)] = nu[0] * t9 * t63 - t719 - t251 * t9 * t503;
+        out.1[(3, 1)] = nu[0] * t9 * t63 - t719 - t251 * t9 * t503;
         let t720 = t227 * t379;
         let t721 = t240 * t376;
         (
@@ -11686,7 +11682,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
                 * (t607 - t617 + t618 + t240 * t388 - t236 * t379 + t39 * t462
                     + t36 * t385
                     - ((t236 * t379 - t240 * t388 - t36 * t385 - t39 * t462))));
-        out1[(4, 1)] = t251 * (t49 * t515 - t9 * t10.1 * t514) - t736 - nu[0] * t263;
+        out.1[(4, 1)] = t251 * (t49 * t515 - t9 * t10.1 * t514) - t736 - nu[0] * t263;
         let t737 = t199 * t389;
         let t738 = t216 * t387;
         let t739 = t29 * t463;
@@ -11783,7 +11779,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     ) = {
         let t755 = (t10.0 * (t11.1 * t752 - t11.0 * t753 - t44 * t11.0 * t526)
             + t10.1 * t754);
-        out1[(5, 1)] = t251 * (t9 * t528 + t49 * t11.0 * t526) - t755 - nu[0] * t268;
+        out.1[(5, 1)] = t251 * (t9 * t528 + t49 * t11.0 * t526) - t755 - nu[0] * t268;
         let t756 = t613;
         let t757 = t172 * t400;
         let t758 = t188 * t396;
@@ -11816,7 +11812,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t781 = (t12.0 * t773 + t12.1 * t775);
         let t782 = (t10.0 * (t11.1 * t776 - t11.0 * t780 - t44 * t542)
             - t10.1 * (t774 - t781));
-        out1[(6, 1)] = t251 * (t9 * t541 + t49 * t542) - t782 - nu[0] * t279;
+        out.1[(6, 1)] = t251 * (t9 * t541 + t49 * t542) - t782 - nu[0] * t279;
         let t783 = t149 * t413;
         let t784 = t162 * t409;
         let t785 = t18 * t449;
@@ -11921,7 +11917,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t812 = (t12.0 * t801 + t12.1 * t805);
         let t813 = (t10.0 * (t11.1 * t806 - t11.0 * t811 - t44 * t558)
             - t10.1 * (t804 - t812));
-        out1[(7, 1)] = t251 * (t9 * t557 + t49 * t558) - t813 - nu[0] * t293;
+        out.1[(7, 1)] = t251 * (t9 * t557 + t49 * t558) - t813 - nu[0] * t293;
         let t814 = t127 * t422;
         let t815 = t139 * t420;
         let t816 = t113 * t422;
@@ -12017,19 +12013,19 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t839 = (t12.0 * t828 + t12.1 * t832);
         let t840 = (t10.0 * (t11.1 * t833 - t11.0 * t838 - t44 * t572)
             - t10.1 * (t831 - t839));
-        out1[(8, 1)] = t251 * (t9 * t571 + t49 * t572) - t840 - nu[0] * t310;
+        out.1[(8, 1)] = t251 * (t9 * t571 + t49 * t572) - t840 - nu[0] * t310;
         let t841 = t489 - t487 - t488 - t490;
         let t842 = t362 - t371 - t334 - t363 - t365 - t492 + t373 + t469 - t472 - t493;
-        out1[(0, 2)] = t95 * t49 * t841 - t479 * t9 * t842;
+        out.1[(0, 2)] = t95 * t49 * t841 - t479 * t9 * t842;
         let t843 = t95 * (t639 - t645);
-        out1[(1, 2)] = t843 + t251 * (t95 * t9 * t841 + t95 * t49 * t842);
-        out1[(2, 2)] = t843;
-        out1[(3, 2)] = -(t719 + t63 * t474);
-        out1[(4, 2)] = -(t736 + t10.1 * t65 * t474 + t40 * t372);
-        out1[(5, 2)] = t68 * t474 - t755 - t11.0 * t67 * t372;
-        out1[(6, 2)] = t72 * t474 - t782 - t73 * t372;
-        out1[(7, 2)] = t79 * t474 - t813 + t80 * t372;
-        out1[(8, 2)] = t88 * t474 - t840 - t89 * t372;
+        out.1[(1, 2)] = t843 + t251 * (t95 * t9 * t841 + t95 * t49 * t842);
+        out.1[(2, 2)] = t843;
+        out.1[(3, 2)] = -(t719 + t63 * t474);
+        out.1[(4, 2)] = -(t736 + t10.1 * t65 * t474 + t40 * t372);
+        out.1[(5, 2)] = t68 * t474 - t755 - t11.0 * t67 * t372;
+        out.1[(6, 2)] = t72 * t474 - t782 - t73 * t372;
+        out.1[(7, 2)] = t79 * t474 - t813 + t80 * t372;
+        out.1[(8, 2)] = t88 * t474 - t840 - t89 * t372;
         (
             t820,
             t821,
@@ -12081,27 +12077,27 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             - t479 * t10.0
                 * (t357 - t374 - t335 - t358 - t360 + t501 - t500 + t375 + t460 - t468
                     - t502);
-        out1[(0, 3)] = t479 * t9 * t844 + t49 * t845;
+        out.1[(0, 3)] = t479 * t9 * t844 + t49 * t845;
         let t846 = (t95 * t10.0
             * (t647 - t646 + t648 - t649 + t650 - t655 + t656 - t652 - t653 + t657 - t654
                 - t694)
             + t95 * t10.1
                 * (t702 - t700 - t701 - t695 + t696 - t703 + t704 + t697 + t698 + t705
                     + t706 + t714 - t716 - t717 - t718 - t699));
-        out1[(1, 3)] = t251 * (t9 * t845 - t95 * t49 * t844) - t846;
-        out1[(2, 3)] = -t846;
-        out1[(3, 3)] = t95 * (t620 - t638 - ((t623 - t621 + t624 - t625 - t637)));
-        out1[(4, 3)] = t95 * t11.0 * t727 - t10.1 * t261 * t370 - t10.0 * t227 * t370
+        out.1[(1, 3)] = t251 * (t9 * t845 - t95 * t49 * t844) - t846;
+        out.1[(2, 3)] = -t846;
+        out.1[(3, 3)] = t95 * (t620 - t638 - ((t623 - t621 + t624 - t625 - t637)));
+        out.1[(4, 3)] = t95 * t11.0 * t727 - t10.1 * t261 * t370 - t10.0 * t227 * t370
             + t95 * t11.1 * t735 - t242 * t514 + t10.0 * t65 * t372;
-        out1[(5, 3)] = t10.0 * t238 * t370 - t10.1 * t266 * t370 + t11.0 * t752
+        out.1[(5, 3)] = t10.0 * t238 * t370 - t10.1 * t266 * t370 + t11.0 * t752
             + t11.1 * t753 + t242 * t11.1 * t526 - t10.0 * t11.1 * t67 * t372
             - t10.1 * t33 * t372;
-        out1[(6, 3)] = t11.0 * t776 - t10.1 * t276 * t370 - t10.0 * t277 * t370
+        out.1[(6, 3)] = t11.0 * t776 - t10.1 * t276 * t370 - t10.0 * t277 * t370
             + t11.1 * t780 + t242 * t540 + t10.0 * t71 * t372
             + t10.1 * t12.0 * t70 * t372;
-        out1[(7, 3)] = t10.0 * t291 * t370 - t10.1 * t290 * t370 + t11.0 * t806
+        out.1[(7, 3)] = t10.0 * t291 * t370 - t10.1 * t290 * t370 + t11.0 * t806
             + t11.1 * t811 + t242 * t555 - t10.0 * t77 * t372 - t10.1 * t78 * t372;
-        out1[(8, 3)] = t10.0 * t308 * t370 - t10.1 * t307 * t370 + t11.0 * t833
+        out.1[(8, 3)] = t10.0 * t308 * t370 - t10.1 * t307 * t370 + t11.0 * t833
             + t11.1 * t838 + t242 * t569 - t10.0 * t86 * t372 - t10.1 * t87 * t372;
         let t847 = t507 - t506 - t504 - t505 - t508;
         let t848 = t352 - t380 - t336 + t353 - t355 - t511 - t510 + t386 + t454 - t458
@@ -12110,22 +12106,23 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t850 = t95 * t10.0 * (t39 * t379 + t36 * t388 + (t36 * t388 + t39 * t379))
             + t10.1 * t849;
         let t851 = t95 * t11.0 * t847 + t95 * t11.1 * t848;
-        out1[(0, 4)] = t49 * t850 - t9 * t851;
+        out.1[(0, 4)] = t49 * t850 - t9 * t851;
         let t852 = t642 - t641 + t723 - t724 + t720 - t721 + t725 - t722 - t726;
         let t853 = t707 + t708 + t709 - t728 + t732 - t733 + t729 - t730 + t710 - t711
             + t712 - t713 + t734 - t731;
         let t854 = (t10.0 * (t95 * t11.1 * t852 - t479 * t11.0 * t853 - t44 * t851)
             - t479 * t10.1 * t640);
-        out1[(1, 4)] = t251 * (t9 * t850 + t49 * t851) - t854;
-        out1[(2, 4)] = -t854;
-        out1[(3, 4)] = t95 * t11.0 * t852 + t95 * t11.1 * t853 + t242 * t849;
-        out1[(4, 4)] = t95 * t640;
-        out1[(5, 4)] = t217 * t379 - t265 * t388 - t754 + t67 * t462;
-        out1[(6, 4)] = t273 * t379 - t275 * t388 + t774 - t781 - t12.1 * t70 * t462
+        out.1[(1, 4)] = t251 * (t9 * t850 + t49 * t851) - t854;
+        out.1[(2, 4)] = -t854;
+        out.1[(3, 4)] = t95 * t11.0 * t852 + t95 * t11.1 * t853 + t242 * t849;
+        out.1[(4, 4)] = t95 * t640;
+        out.1[(5, 4)] = t217 * t379 - t265 * t388 - t754 + t67 * t462;
+        out.1[(6, 4)] = t273 * t379 - t275 * t388 + t774 - t781 - t12.1 * t70 * t462
             - t25 * t385;
-        out1[(7, 4)] = t284 * t379 - t289 * t388 + t804 - t812 - t76 * t462
+        out.1[(7, 4)] = t284 * t379 - t289 * t388 + t804 - t812 - t76 * t462
             + t13.0 * t75 * t385;
-        out1[(8, 4)] = t301 * t379 - t306 * t388 + t831 - t839 + t84 * t462 + t85 * t385;
+        out.1[(8, 4)] = t301 * t379 - t306 * t388 + t831 - t839 + t84 * t462
+            + t85 * t385;
         let t855 = t32 * t389 + t29 * t398 + (t29 * t398 + t32 * t389);
         let t856 = t516 + t518 + t517 + t519 + t520;
         let t857 = t390 - t337 - t345 - t346 + t350 + t523 + t522 + t395 + t448 - t452
@@ -12180,7 +12177,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t860 = t95 * t12.1 * t857 - t95 * t12.0 * t856;
         let t861 = t10.1 * t859 + t10.0 * t860;
         let t862 = t95 * t11.1 * t855 - t11.0 * t858;
-        out1[(0, 5)] = -(t49 * t861 + t9 * t862);
+        out.1[(0, 5)] = -(t49 * t861 + t9 * t862);
         let t863 = t627 - t626 + t628 - t629 + t630 + t631 - t740 - t741 - t737 - t738
             + t742 - t739 - t743;
         let t864 = t658 - t659 + t660 - t633 + t634 - t748 - t749 + t745 - t746 - t661
@@ -12191,16 +12188,16 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t868 = nalgebra::convert::<f64, T>(0.04125_f64);
         let t869 = t868 * t855 - ((t95 * t12.0 * t863 + t95 * t12.1 * t864));
         let t870 = (t10.0 * (t11.1 * t865 - t11.0 * t867 - t44 * t862) - t10.1 * t869);
-        out1[(1, 5)] = t251 * (t49 * t862 - t9 * t861) - t870;
-        out1[(2, 5)] = -t870;
-        out1[(3, 5)] = t11.0 * t865 + t11.1 * t867 - t242 * t859;
-        out1[(4, 5)] = t869;
-        out1[(5, 5)] = t866;
-        out1[(6, 5)] = t777 - t270 * t389 - t272 * t398 + t778 + t779 + t70 * t455;
-        out1[(7, 5)] = t807 - t281 * t389 - t283 * t398 + t808 + t809 + t810
+        out.1[(1, 5)] = t251 * (t49 * t862 - t9 * t861) - t870;
+        out.1[(2, 5)] = -t870;
+        out.1[(3, 5)] = t11.0 * t865 + t11.1 * t867 - t242 * t859;
+        out.1[(4, 5)] = t869;
+        out.1[(5, 5)] = t866;
+        out.1[(6, 5)] = t777 - t270 * t389 - t272 * t398 + t778 + t779 + t70 * t455;
+        out.1[(7, 5)] = t807 - t281 * t389 - t283 * t398 + t808 + t809 + t810
             + t13.1 * t75 * t455 - t20 * t394;
-        out1[(8, 5)] = t837 - t297 * t389 - t300 * t398 - t834 - t835 - t836 - t83 * t455
-            + t14.0 * t82 * t394;
+        out.1[(8, 5)] = t837 - t297 * t389 - t300 * t398 - t834 - t835 - t836
+            - t83 * t455 + t14.0 * t82 * t394;
         let t871 = t24 * t400 + t21 * t411 + (t21 * t411 + t24 * t400);
         let t872 = t347 - t348 - t530 - t529 + t531 - t532;
         let t873 = t408 - t401 - t338 - t342 - t343 - t535 - t534 + t438 - t446 - t536;
@@ -12211,7 +12208,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t878 = t12.0 * t874 - t479 * t12.1 * t871;
         let t879 = t10.1 * t877 - t10.0 * t878;
         let t880 = t11.0 * t875 + t11.1 * t876;
-        out1[(0, 6)] = t49 * t879 - t9 * t880;
+        out.1[(0, 6)] = t49 * t879 - t9 * t880;
         let t881 = t760 - t756 - t761 + t757 - t758 + t762 - t759 - t763;
         let t882 = t663 + t664 + t665 - t765 + t769 - t770 + t766 - t767 + t666 - t667
             + t683 - t685 + t771 - t768;
@@ -12281,14 +12278,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t892 = t888 + t889 + t890 + t891 + t34 * t878;
         let t893 = t885 - ((t12.0 * t883 + t12.1 * t886));
         let t894 = (t10.0 * (t11.1 * t887 - t11.0 * t892 - t44 * t880) - t10.1 * t893);
-        out1[(1, 6)] = t251 * (t9 * t879 + t49 * t880) - t894;
-        out1[(2, 6)] = -t894;
-        out1[(3, 6)] = t11.0 * t887 + t11.1 * t892 + t242 * t877;
-        out1[(4, 6)] = t893;
-        out1[(5, 6)] = t888 + t889 + t890 + t891;
-        out1[(6, 6)] = t95 * t884;
-        out1[(7, 6)] = t163 * t400 - t149 * t411 - ((t802 + t803)) - t75 * t449;
-        out1[(8, 6)] = t296 * t400 + t160 * t411 - ((t830 - t829)) - t14.1 * t82 * t449
+        out.1[(1, 6)] = t251 * (t9 * t879 + t49 * t880) - t894;
+        out.1[(2, 6)] = -t894;
+        out.1[(3, 6)] = t11.0 * t887 + t11.1 * t892 + t242 * t877;
+        out.1[(4, 6)] = t893;
+        out.1[(5, 6)] = t888 + t889 + t890 + t891;
+        out.1[(6, 6)] = t95 * t884;
+        out.1[(7, 6)] = t163 * t400 - t149 * t411 - ((t802 + t803)) - t75 * t449;
+        out.1[(8, 6)] = t296 * t400 + t160 * t411 - ((t830 - t829)) - t14.1 * t82 * t449
             + t16 * t407;
         let t895 = t18 * t421 - t19 * t413 - ((t19 * t413 - t18 * t421));
         let t896 = t544 - t543 - t545 - t546;
@@ -12302,7 +12299,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t904 = t12.0 * t899 + t12.1 * t900;
         let t905 = t10.1 * t903 - t10.0 * t904;
         let t906 = t11.0 * t901 + t11.1 * t902;
-        out1[(0, 7)] = t49 * t905 - t9 * t906;
+        out.1[(0, 7)] = t49 * t905 - t9 * t906;
         let t907 = t600 - t599 - t786 - t787 - t783 - t784 - t788 - t785 - t789;
         let t908 = t668 - t669 + t670 - t791 - t795 - t796 + t792 - t793 - t671 - t672
             + t677 - t681 + t797 - t794;
@@ -12376,14 +12373,14 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t920 = t917 - t916 - t918 + t919 + t34 * t904;
         let t921 = t913 - ((t12.0 * t910 + t12.1 * t914));
         let t922 = (t10.0 * (t11.1 * t915 - t11.0 * t920 - t44 * t906) - t10.1 * t921);
-        out1[(1, 7)] = t251 * (t9 * t905 + t49 * t906) - t922;
-        out1[(2, 7)] = -t922;
-        out1[(3, 7)] = t11.0 * t915 + t11.1 * t920 + t242 * t903;
-        out1[(4, 7)] = t921;
-        out1[(5, 7)] = t917 - t916 - t918 + t919;
-        out1[(6, 7)] = -((t911 + t912));
-        out1[(7, 7)] = -(t95 * t593);
-        out1[(8, 7)] = t82 * t442 - t140 * t413 - t295 * t421 - t827;
+        out.1[(1, 7)] = t251 * (t9 * t905 + t49 * t906) - t922;
+        out.1[(2, 7)] = -t922;
+        out.1[(3, 7)] = t11.0 * t915 + t11.1 * t920 + t242 * t903;
+        out.1[(4, 7)] = t921;
+        out.1[(5, 7)] = t917 - t916 - t918 + t919;
+        out.1[(6, 7)] = -((t911 + t912));
+        out.1[(7, 7)] = -(t95 * t593);
+        out.1[(8, 7)] = t82 * t442 - t140 * t413 - t295 * t421 - t827;
         let t923 = p.m_link7 * p.cx_link7 * t431 - p.m_link7 * p.cy_link7 * t422
             - ((p.m_link7 * p.cy_link7 * t422 - p.m_link7 * p.cx_link7 * t431));
         let t924 = t423 - t424 - t559;
@@ -12452,7 +12449,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     ) = {
         let t935 = t10.1 * t933 - t10.0 * t934;
         let t936 = t11.0 * t931 + t11.1 * t932;
-        out1[(0, 8)] = t49 * t935 - t9 * t936;
+        out.1[(0, 8)] = t49 * t935 - t9 * t936;
         let t937 = t673 - t821 - t820 - t822 + t481 * t138 * t420;
         let t938 = t678 - t816 - t817 - t814 - t815 - t679 - t818;
         let t939 = t95 * t15.1 * t938 - t479 * t15.0 * t937;
@@ -12472,22 +12469,22 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let t952 = t948 + t949 - t950 + t951 + t34 * t934;
         let t953 = t945 - ((t12.0 * t942 + t12.1 * t946));
         let t954 = (t10.0 * (t11.1 * t947 - t11.0 * t952 - t44 * t936) - t10.1 * t953);
-        out1[(1, 8)] = t251 * (t9 * t935 + t49 * t936) - t954;
-        out1[(2, 8)] = -t954;
-        out1[(3, 8)] = t11.0 * t947 + t11.1 * t952 + t242 * t933;
-        out1[(4, 8)] = t953;
-        out1[(5, 8)] = t948 + t949 - t950 + t951;
-        out1[(6, 8)] = -((t943 + t944));
-        out1[(7, 8)] = t941;
+        out.1[(1, 8)] = t251 * (t9 * t935 + t49 * t936) - t954;
+        out.1[(2, 8)] = -t954;
+        out.1[(3, 8)] = t11.0 * t947 + t11.1 * t952 + t242 * t933;
+        out.1[(4, 8)] = t953;
+        out.1[(5, 8)] = t948 + t949 - t950 + t951;
+        out.1[(6, 8)] = -((t943 + t944));
+        out.1[(7, 8)] = t941;
         let t955 = nalgebra::convert::<f64, T>(9.81_f64);
-        out2[0] = -(t955 * p.m_wheel_r * p.cx_wheel_r * t0
+        out.2[0] = -(t955 * p.m_wheel_r * p.cx_wheel_r * t0
             + t955 * p.m_wheel_l * p.cx_wheel_l * t0);
-        out2[1] = nalgebra::convert::<f64, T>(2.3544_f64) * p.m_wheel_l * p.cx_wheel_l
+        out.2[1] = nalgebra::convert::<f64, T>(2.3544_f64) * p.m_wheel_l * p.cx_wheel_l
             * t0
             - nalgebra::convert::<f64, T>(2.3544_f64) * p.m_wheel_r * p.cx_wheel_r * t0;
         let t956 = nalgebra::convert::<f64, T>(9.81_f64);
-        out2[3] = t956 * t10.0 * t46 - t955 * t10.1 * t41;
-        out2[4] = t956 * t10.0 * t11.1 * t39 + t956 * t10.0 * t11.0 * t36;
+        out.2[3] = t956 * t10.0 * t46 - t955 * t10.1 * t41;
+        out.2[4] = t956 * t10.0 * t11.1 * t39 + t956 * t10.0 * t11.0 * t36;
         (
             t935,
             t936,
@@ -12516,39 +12513,39 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     let (t957, t958, t959, t960, t961, t962) = {
         let t957 = t956 * t10.0 * t11.1 * t12.1 + t956 * t10.1 * t12.0;
         let t958 = t956 * t10.1 * t12.1 - t955 * t10.0 * t11.1 * t12.0;
-        out2[5] = -(t32 * t957 + t29 * t958);
+        out.2[5] = -(t32 * t957 + t29 * t958);
         let t959 = t13.1 * t957 - t955 * t10.0 * t11.0 * t13.0;
         let t960 = t955 * t10.0 * t11.0 * t13.1 + t13.0 * t957;
-        out2[6] = t24 * t959 + t21 * t960;
+        out.2[6] = t24 * t959 + t21 * t960;
         let t961 = t14.1 * t959 + t14.0 * t958;
-        out2[7] = t19 * t961 - t18 * (t14.1 * t958 - t14.0 * t959);
-        out2[8] = p.m_link7 * p.cy_link7 * (t15.1 * t961 + t15.0 * t960)
+        out.2[7] = t19 * t961 - t18 * (t14.1 * t958 - t14.0 * t959);
+        out.2[8] = p.m_link7 * p.cy_link7 * (t15.1 * t961 + t15.0 * t960)
             - p.m_link7 * p.cx_link7 * (t15.1 * t960 - t15.0 * t961);
-        out3[(0, 0)] = t0;
-        out3[(1, 0)] = t53 * t0;
-        out3[(0, 1)] = t0;
-        out3[(1, 1)] = -(t54 * t0);
-        out3[(2, 2)] = T::one();
-        out3[(3, 3)] = T::one();
-        out3[(4, 4)] = T::one();
-        out3[(5, 5)] = T::one();
-        out3[(6, 6)] = T::one();
-        out3[(7, 7)] = T::one();
-        out3[(8, 8)] = T::one();
+        out.3[(0, 0)] = t0;
+        out.3[(1, 0)] = t53 * t0;
+        out.3[(0, 1)] = t0;
+        out.3[(1, 1)] = -(t54 * t0);
+        out.3[(2, 2)] = T::one();
+        out.3[(3, 3)] = T::one();
+        out.3[(4, 4)] = T::one();
+        out.3[(5, 5)] = T::one();
+        out.3[(6, 6)] = T::one();
+        out.3[(7, 7)] = T::one();
+        out.3[(8, 8)] = T::one();
         let t962 = crate::trig::sin_cos(q[2]);
-        out4[(0, 0)] = t962.1;
-        out4[(1, 0)] = t962.0;
-        out4[(2, 1)] = T::one();
-        out4[(3, 2)] = T::one();
-        out4[(4, 3)] = T::one();
-        out4[(5, 4)] = T::one();
-        out4[(6, 5)] = T::one();
-        out4[(7, 6)] = T::one();
-        out4[(8, 7)] = T::one();
-        out4[(9, 8)] = T::one();
+        out.4[(0, 0)] = t962.1;
+        out.4[(1, 0)] = t962.0;
+        out.4[(2, 1)] = T::one();
+        out.4[(3, 2)] = T::one();
+        out.4[(4, 3)] = T::one();
+        out.4[(5, 4)] = T::one();
+        out.4[(6, 5)] = T::one();
+        out.4[(7, 6)] = T::one();
+        out.4[(8, 7)] = T::one();
+        out.4[(9, 8)] = T::one();
         (t957, t958, t959, t960, t961, t962)
     };
-    (out0, out1, out2, out3, out4)
+    out
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 10: the bias of M qdd + b = B tau + A^T lambda (what
 ///  recursive Newton-Euler with qdd = 0 computes), generated from a symbolic recursive Newton-Euler
@@ -16792,16 +16789,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     nu: &nalgebra::SVector<T, NV>,
-) -> (
-    nalgebra::SMatrix<T, 9, 9>,
-    nalgebra::SVector<T, 9>,
-    nalgebra::SMatrix<T, 9, 9>,
-    nalgebra::SVector<T, 10>,
-) {
-    let mut out0 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out1 = nalgebra::SVector::<T, 9>::zeros();
-    let mut out2 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out3 = nalgebra::SVector::<T, 10>::zeros();
+) -> crate::ForwardTerms<T, NQ, NV, NU> {
+    let mut out = crate::ForwardTerms::<T, NQ, NV, NU> {
+        mbar: nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        bias: nalgebra::SVector::<T, 9>::zeros(),
+        bbar: nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        qd: nalgebra::SVector::<T, 10>::zeros(),
+    };
     let (
         t0,
         t1,
@@ -16843,8 +16837,8 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t4 = p.m_wheel_l * p.cx_wheel_l * p.cx_wheel_l;
         let t5 = p.izz_wheel_l + p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l + t4;
         let t6 = t5 * t0 - p.m_wheel_l * p.cy_wheel_l;
-        out0[(0, 0)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2
-            + p.m_link3 + p.m_link4 + p.m_link5 + p.m_link6 + p.m_link7
+        out.mbar[(0, 0)] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1
+            + p.m_link2 + p.m_link3 + p.m_link4 + p.m_link5 + p.m_link6 + p.m_link7
             - p.m_wheel_r * p.cy_wheel_r * t0 - p.m_wheel_l * p.cy_wheel_l * t0 + t0 * t3
             + t0 * t6;
         let t7 = crate::trig::sin_cos(q[3]);
@@ -16972,10 +16966,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t59 = (p.iyz_wheel_l - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l);
         let t60 = t53 * p.m_wheel_l * p.cy_wheel_l;
         let t61 = t60 - t59 - t54 * t5 * t0;
-        out0[(1, 0)] = t0 * t58 - t55 + t0 * t61 - t54 * p.m_wheel_r * p.cy_wheel_r * t0
+        out.mbar[(1, 0)] = t0 * t58 - t55 + t0 * t61
+            - t54 * p.m_wheel_r * p.cy_wheel_r * t0
             + t53 * p.m_wheel_l * p.cy_wheel_l * t0;
         let t62 = t49 * t52 + t9 * t47;
-        out0[(2, 0)] = -t62;
+        out.mbar[(2, 0)] = -t62;
         (
             t32,
             t33,
@@ -17042,20 +17037,20 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
     ) = {
         let t63 = t10.1 * t46 + t10.0 * t41;
         let t64 = t49 * t63;
-        out0[(3, 0)] = -t64;
+        out.mbar[(3, 0)] = -t64;
         let t65 = t11.1 * t39 + t11.0 * t36;
         let t66 = t49 * t10.1 * t65 + t9 * t40;
-        out0[(4, 0)] = -t66;
+        out.mbar[(4, 0)] = -t66;
         let t67 = t12.1 * t32 - t12.0 * t29;
         let t68 = t10.1 * t11.1 * t67 - t10.0 * t33;
         let t69 = t49 * t68 - t9 * t11.0 * t67;
-        out0[(5, 0)] = t69;
+        out.mbar[(5, 0)] = t69;
         let t70 = t13.1 * t24 + t13.0 * t21;
         let t71 = t11.1 * t12.1 * t70 + t11.0 * t25;
         let t72 = t10.0 * t12.0 * t70 - t10.1 * t71;
         let t73 = t11.1 * t25 - t11.0 * t12.1 * t70;
         let t74 = t49 * t72 - t9 * t73;
-        out0[(6, 0)] = t74;
+        out.mbar[(6, 0)] = t74;
         let t75 = t14.1 * t19 + t14.0 * t18;
         let t76 = t12.1 * t13.1 * t75 + t12.0 * t20;
         let t77 = t11.0 * t13.0 * t75 - t11.1 * t76;
@@ -17063,7 +17058,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t79 = t10.1 * t77 - t10.0 * t78;
         let t80 = t11.0 * t76 + t11.1 * t13.0 * t75;
         let t81 = t49 * t79 + t9 * t80;
-        out0[(7, 0)] = t81;
+        out.mbar[(7, 0)] = t81;
         let t82 = p.m_link7 * p.cy_link7 * t15.1 + p.m_link7 * p.cx_link7 * t15.0;
         let t83 = t13.0 * t16 - t13.1 * t14.1 * t82;
         let t84 = t12.1 * t83 + t12.0 * t14.0 * t82;
@@ -17137,10 +17132,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t120,
         t121,
     ) = {
-        out0[(8, 0)] = t90;
+        out.mbar[(8, 0)] = t90;
         let t91 = t56 + t57;
         let t92 = t60 - t59;
-        out0[(0, 1)] = t92 * t0 - t55 - t91 * t0 + t53 * t0 * t3 - t54 * t0 * t6;
+        out.mbar[(0, 1)] = t92 * t0 - t55 - t91 * t0 + t53 * t0 * t3 - t54 * t0 * t6;
         let t93 = p.m_link1 * p.cy_link1 * p.cy_link1;
         let t94 = p.m_link1 * p.cx_link1 * p.cx_link1;
         let t95 = nalgebra::convert::<f64, T>(0.5_f64);
@@ -17582,7 +17577,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t248 = p.m_link2 + t45;
         let t249 = p.m_link1 + t248;
         let t250 = nalgebra::convert::<f64, T>(0.0576_f64);
-        out0[(1, 1)] = p.izz_base_link + p.iyy_wheel_r + p.iyy_wheel_l + p.izz_link1
+        out.mbar[(1, 1)] = p.izz_base_link + p.iyy_wheel_r + p.iyy_wheel_l + p.izz_link1
             + p.m_base_link * p.cy_base_link * p.cy_base_link
             + p.m_base_link * p.cx_base_link * p.cx_base_link
             + p.m_wheel_r * p.cz_wheel_r * p.cz_wheel_r + t1
@@ -17660,7 +17655,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t279,
         t280,
     ) = {
-        out0[(2, 1)] = t252;
+        out.mbar[(2, 1)] = t252;
         let t253 = p.ixz_link2 - p.m_link2 * p.cx_link2 * p.cz_link2;
         let t254 = t253 + t11.1 * t11.0 * t208 + t207 * t218;
         let t255 = p.iyz_link2 - p.m_link2 * p.cy_link2 * p.cz_link2;
@@ -17669,18 +17664,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t258 = t255 + t242 * t50 - ((t256 + t257));
         let t259 = (t10.0 * t254 + t10.1 * t258);
         let t260 = t259 + t251 * t9 * t63;
-        out0[(3, 1)] = -t260;
+        out.mbar[(3, 1)] = -t260;
         let t261 = t241 - t44 * t40;
         let t262 = (t10.0 * t261 - t10.1 * t227);
         let t263 = t49 * t40 - t9 * t10.1 * t65;
         let t264 = t251 * t263 - t262;
-        out0[(4, 1)] = t264;
+        out.mbar[(4, 1)] = t264;
         let t265 = t199 + t34 * t33;
         let t266 = t11.1 * t217 - t11.0 * t265 - t44 * t11.0 * t67;
         let t267 = (t10.0 * t266 + t10.1 * t238);
         let t268 = t9 * t68 + t49 * t11.0 * t67;
         let t269 = t251 * t268 - t267;
-        out0[(5, 1)] = t269;
+        out.mbar[(5, 1)] = t269;
         let t270 = t189 - t31 * t25;
         let t271 = t34 * t25;
         let t272 = t271 - t172;
@@ -17692,7 +17687,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t278 = (t10.0 * t276 - t10.1 * t277);
         let t279 = t9 * t72 + t49 * t73;
         let t280 = t251 * t279 - t278;
-        out0[(6, 1)] = t280;
+        out.mbar[(6, 1)] = t280;
         (
             t253,
             t254,
@@ -17771,7 +17766,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t292 = (t10.0 * t290 + t10.1 * t291);
         let t293 = t9 * t79 - t49 * t80;
         let t294 = t251 * t293 - t292;
-        out0[(7, 1)] = t294;
+        out.mbar[(7, 1)] = t294;
         let t295 = t127 + t17 * t16;
         let t296 = t14.1 * t140 - t14.0 * t295;
         let t297 = t13.1 * t296 + t13.0 * t160 + t31 * t85;
@@ -17789,7 +17784,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t309 = (t10.0 * t307 + t10.1 * t308);
         let t310 = t9 * t88 + t49 * t89;
         let t311 = t251 * t310 - t309;
-        out0[(8, 1)] = t311;
+        out.mbar[(8, 1)] = t311;
         (
             t281,
             t282,
@@ -17825,75 +17820,75 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         )
     };
     let (t312, t313, t314, t315, t316, t317) = {
-        out0[(0, 2)] = -t62;
-        out0[(1, 2)] = t252;
-        out0[(2, 2)] = p.izz_link1 + t93 + t94 + t229 - t244;
-        out0[(3, 2)] = -t259;
-        out0[(4, 2)] = -t262;
-        out0[(5, 2)] = -t267;
-        out0[(6, 2)] = -t278;
-        out0[(7, 2)] = -t292;
-        out0[(8, 2)] = -t309;
-        out0[(0, 3)] = -t64;
-        out0[(1, 3)] = -t260;
-        out0[(2, 3)] = -t259;
+        out.mbar[(0, 2)] = -t62;
+        out.mbar[(1, 2)] = t252;
+        out.mbar[(2, 2)] = p.izz_link1 + t93 + t94 + t229 - t244;
+        out.mbar[(3, 2)] = -t259;
+        out.mbar[(4, 2)] = -t262;
+        out.mbar[(5, 2)] = -t267;
+        out.mbar[(6, 2)] = -t278;
+        out.mbar[(7, 2)] = -t292;
+        out.mbar[(8, 2)] = -t309;
+        out.mbar[(0, 3)] = -t64;
+        out.mbar[(1, 3)] = -t260;
+        out.mbar[(2, 3)] = -t259;
         let t312 = t219;
-        out0[(3, 3)] = p.izz_link2 + t96 + t223 + t204 - t312 + t220 + t221;
+        out.mbar[(3, 3)] = p.izz_link2 + t96 + t223 + t204 - t312 + t220 + t221;
         let t313 = t256 + t257 - t242 * t65;
-        out0[(4, 3)] = t313;
+        out.mbar[(4, 3)] = t313;
         let t314 = t11.0 * t217 + t11.1 * t265 + t242 * t11.1 * t67;
-        out0[(5, 3)] = t314;
+        out.mbar[(5, 3)] = t314;
         let t315 = t11.0 * t273 + t11.1 * t275 - t242 * t71;
-        out0[(6, 3)] = t315;
+        out.mbar[(6, 3)] = t315;
         let t316 = t11.0 * t284 + t11.1 * t289 + t242 * t77;
-        out0[(7, 3)] = t316;
+        out.mbar[(7, 3)] = t316;
         let t317 = t11.0 * t301 + t11.1 * t306 + t242 * t86;
-        out0[(8, 3)] = t317;
-        out0[(0, 4)] = -t66;
-        out0[(1, 4)] = t264;
-        out0[(2, 4)] = -t262;
-        out0[(3, 4)] = t313;
-        out0[(4, 4)] = p.izz_link3 + t99 + t194 + t177 - t226 + t201 + t202;
-        out0[(5, 4)] = -t239;
-        out0[(6, 4)] = t277;
-        out0[(7, 4)] = -t291;
-        out0[(8, 4)] = -t308;
+        out.mbar[(8, 3)] = t317;
+        out.mbar[(0, 4)] = -t66;
+        out.mbar[(1, 4)] = t264;
+        out.mbar[(2, 4)] = -t262;
+        out.mbar[(3, 4)] = t313;
+        out.mbar[(4, 4)] = p.izz_link3 + t99 + t194 + t177 - t226 + t201 + t202;
+        out.mbar[(5, 4)] = -t239;
+        out.mbar[(6, 4)] = t277;
+        out.mbar[(7, 4)] = -t291;
+        out.mbar[(8, 4)] = -t308;
         (t312, t313, t314, t315, t316, t317)
     };
     let (t318, t319, t320, t321) = {
-        out0[(0, 5)] = t69;
-        out0[(1, 5)] = t269;
-        out0[(2, 5)] = -t267;
-        out0[(3, 5)] = t314;
-        out0[(4, 5)] = -t239;
-        out0[(5, 5)] = p.izz_link4 + t102 + t168 + t151 - t197 + t166 - t174 + t198;
+        out.mbar[(0, 5)] = t69;
+        out.mbar[(1, 5)] = t269;
+        out.mbar[(2, 5)] = -t267;
+        out.mbar[(3, 5)] = t314;
+        out.mbar[(4, 5)] = -t239;
+        out.mbar[(5, 5)] = p.izz_link4 + t102 + t168 + t151 - t197 + t166 - t174 + t198;
         let t318 = t213 + t214 - t274;
-        out0[(6, 5)] = t318;
+        out.mbar[(6, 5)] = t318;
         let t319 = t285 + t286 - t287 - t288;
-        out0[(7, 5)] = t319;
+        out.mbar[(7, 5)] = t319;
         let t320 = t302 - t303 + t304 + t305;
-        out0[(8, 5)] = t320;
-        out0[(0, 6)] = t74;
-        out0[(1, 6)] = t280;
-        out0[(2, 6)] = -t278;
-        out0[(3, 6)] = t315;
-        out0[(4, 6)] = t277;
-        out0[(5, 6)] = t318;
-        out0[(6, 6)] = p.izz_link5 + t105 + t145 + t132 - t171;
-        out0[(7, 6)] = -t187;
+        out.mbar[(8, 5)] = t320;
+        out.mbar[(0, 6)] = t74;
+        out.mbar[(1, 6)] = t280;
+        out.mbar[(2, 6)] = -t278;
+        out.mbar[(3, 6)] = t315;
+        out.mbar[(4, 6)] = t277;
+        out.mbar[(5, 6)] = t318;
+        out.mbar[(6, 6)] = p.izz_link5 + t105 + t145 + t132 - t171;
+        out.mbar[(7, 6)] = -t187;
         let t321 = t298;
-        out0[(8, 6)] = -t321;
-        out0[(0, 7)] = t81;
-        out0[(1, 7)] = t294;
-        out0[(2, 7)] = -t292;
-        out0[(3, 7)] = t316;
-        out0[(4, 7)] = -t291;
-        out0[(5, 7)] = t319;
-        out0[(6, 7)] = -t187;
-        out0[(7, 7)] = p.izz_link6 + t108 + t125 + t116 - t148 + t129 + t130;
-        out0[(8, 7)] = -t161;
-        out0[(0, 8)] = t90;
-        out0[(1, 8)] = t311;
+        out.mbar[(8, 6)] = -t321;
+        out.mbar[(0, 7)] = t81;
+        out.mbar[(1, 7)] = t294;
+        out.mbar[(2, 7)] = -t292;
+        out.mbar[(3, 7)] = t316;
+        out.mbar[(4, 7)] = -t291;
+        out.mbar[(5, 7)] = t319;
+        out.mbar[(6, 7)] = -t187;
+        out.mbar[(7, 7)] = p.izz_link6 + t108 + t125 + t116 - t148 + t129 + t130;
+        out.mbar[(8, 7)] = -t161;
+        out.mbar[(0, 8)] = t90;
+        out.mbar[(1, 8)] = t311;
         (t318, t319, t320, t321)
     };
     let (
@@ -17924,13 +17919,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t346,
         t347,
     ) = {
-        out0[(2, 8)] = -t309;
-        out0[(3, 8)] = t317;
-        out0[(4, 8)] = -t308;
-        out0[(5, 8)] = t320;
-        out0[(6, 8)] = -t321;
-        out0[(7, 8)] = -t161;
-        out0[(8, 8)] = t127;
+        out.mbar[(2, 8)] = -t309;
+        out.mbar[(3, 8)] = t317;
+        out.mbar[(4, 8)] = -t308;
+        out.mbar[(5, 8)] = t320;
+        out.mbar[(6, 8)] = -t321;
+        out.mbar[(7, 8)] = -t161;
+        out.mbar[(8, 8)] = t127;
         let t322 = nalgebra::convert::<f64, T>(9.81_f64);
         let t323 = nu[0] * t0;
         let t324 = t53 * nu[1] * t0 + t323;
@@ -18789,7 +18784,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t586 = t12.0 * t581 + t12.1 * t582;
         let t587 = t10.1 * t585 - t10.0 * t586;
         let t588 = t11.0 * t583 + t11.1 * t584;
-        out1[0] = nu[1]
+        out.bias[0] = nu[1]
             * (t53 * p.m_wheel_l * p.cx_wheel_l * t0 * t325
                 - t95 * (t330 + t367 + (t368 + t369 + t370 + t474 + t479))
                 - t480 * t0 * t484 - t480 * t0 * t488
@@ -19690,8 +19685,8 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t856 = t852 + t853 - t854 + t855 + t34 * t586;
         let t857 = t849 - ((t12.0 * t846 + t12.1 * t850));
         let t858 = t10.0 * (t11.1 * t851 - t11.0 * t856 - t44 * t588) - t10.1 * t857;
-        out1[1] = nalgebra::convert::<f64, T>(2.3544_f64) * p.m_wheel_l * p.cx_wheel_l
-            * t0
+        out.bias[1] = nalgebra::convert::<f64, T>(2.3544_f64) * p.m_wheel_l
+            * p.cx_wheel_l * t0
             - nalgebra::convert::<f64, T>(2.3544_f64) * p.m_wheel_r * p.cx_wheel_r * t0
             + nu[0]
                 * (t95 * (t368 + t369 + t370 - t330 - t367 + t474 + t479) - t0 * t590
@@ -19712,7 +19707,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t859 = t489 + t490 + (t491 - t492);
         let t860 = t360 - t332 - t361 - t363 - t494
             - ((t374 - t372 + t470 - t473 - t495));
-        out1[2] = nu[0] * (nu[1] * t247 - t95 * t49 * t859 - t480 * t9 * t860)
+        out.bias[2] = nu[0] * (nu[1] * t247 - t95 * t49 * t859 - t480 * t9 * t860)
             + nu[1]
                 * (t95
                     * (t654 - t660 + t52 * t475 + t47 * t373 + (t47 * t373 + t52 * t475))
@@ -19731,7 +19726,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
                 * (t715 - t714 + t718 + t719 - t734
                     - ((t713 - t711 - t712 - t716 + t717 + t720 + t721 + t729 - t731
                         - t732 - t733))));
-        out1[3] = t861 * t10.0 * t46 - t322 * t10.1 * t41
+        out.bias[3] = t861 * t10.0 * t46 - t322 * t10.1 * t41
             - nu[0] * (t49 * t862 + nu[1] * t9 * t63)
             + nu[1] * (nu[0] * t9 * t63 - t863 - t251 * t9 * t862)
             - nu[2] * (t863 + t63 * t475)
@@ -19754,7 +19749,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
                 * (t622 - t632 + t633 + t240 * t389 - t236 * t380 + t39 * t463
                     + t36 * t386
                     - ((t236 * t380 - t240 * t389 - t36 * t386 - t39 * t463))));
-        out1[4] = t861 * t10.0 * t11.1 * t39 + t861 * t10.0 * t11.0 * t36
+        out.bias[4] = t861 * t10.0 * t11.1 * t39 + t861 * t10.0 * t11.0 * t36
             + nu[0] * (nu[1] * t263 - t49 * t10.1 * t866 - t9 * t867)
             + nu[1] * (t251 * (t49 * t867 - t9 * t10.1 * t866) - t870 - nu[0] * t263)
             - nu[2] * (t870 + t10.1 * t65 * t475 + t40 * t373)
@@ -19850,8 +19845,8 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t882 = t95 * t12.0 * t878 + t95 * t12.1 * t879;
         let t883 = (t10.0 * (t11.1 * t880 - t11.0 * t881 - t44 * t11.0 * t875)
             + t10.1 * t882);
-        out1[5] = nu[0] * (t49 * t877 - t9 * t11.0 * t875 + nu[1] * t268) - t32 * t871
-            - t29 * t872
+        out.bias[5] = nu[0] * (t49 * t877 - t9 * t11.0 * t875 + nu[1] * t268)
+            - t32 * t871 - t29 * t872
             + nu[1] * (t251 * (t9 * t877 + t49 * t11.0 * t875) - t883 - nu[0] * t268)
             + nu[2] * (t68 * t475 - t883 - t11.0 * t67 * t373)
             + nu[3]
@@ -19955,7 +19950,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t903 = (t12.0 * t895 + t12.1 * t897);
         let t904 = (t10.0 * (t11.1 * t898 - t11.0 * t902 - t44 * t892)
             - t10.1 * (t896 - t903));
-        out1[6] = t24 * t884 + t21 * t885
+        out.bias[6] = t24 * t884 + t21 * t885
             + nu[0] * (t49 * t891 - t9 * t892 + nu[1] * t279)
             + nu[1] * (t251 * (t9 * t891 + t49 * t892) - t904 - nu[0] * t279)
             + nu[2] * (t72 * t475 - t904 - t73 * t373)
@@ -19998,7 +19993,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t930 = (t12.0 * t919 + t12.1 * t923);
         let t931 = (t10.0 * (t11.1 * t924 - t11.0 * t929 - t44 * t914)
             - t10.1 * (t922 - t930));
-        out1[7] = t19 * t905 - t18 * (t14.1 * t872 - t14.0 * t884)
+        out.bias[7] = t19 * t905 - t18 * (t14.1 * t872 - t14.0 * t884)
             + nu[0] * (t49 * t913 - t9 * t914 + nu[1] * t293)
             + nu[1] * (t251 * (t9 * t913 + t49 * t914) - t931 - nu[0] * t293)
             + nu[2] * (t79 * t475 - t931 + t80 * t373)
@@ -20114,7 +20109,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t960 = (t12.0 * t949 + t12.1 * t953);
         let t961 = (t10.0 * (t11.1 * t954 - t11.0 * t959 - t44 * t942)
             - t10.1 * (t952 - t960));
-        out1[8] = p.m_link7 * p.cy_link7 * (t15.1 * t905 + t15.0 * t885)
+        out.bias[8] = p.m_link7 * p.cy_link7 * (t15.1 * t905 + t15.0 * t885)
             - p.m_link7 * p.cx_link7 * (t15.1 * t885 - t15.0 * t905)
             + nu[0] * (t49 * t941 - t9 * t942 + nu[1] * t310)
             + nu[1] * (t251 * (t9 * t941 + t49 * t942) - t961 - nu[0] * t310)
@@ -20131,10 +20126,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
                 * (t296 * t401 + t160 * t412 - ((t951 - t950)) - t14.1 * t82 * t450
                     + t16 * t408)
             + nu[7] * (t82 * t443 - t140 * t414 - t295 * t422 - t948);
-        out2[(0, 0)] = t0;
-        out2[(1, 0)] = t53 * t0;
-        out2[(0, 1)] = t0;
-        out2[(1, 1)] = -(t54 * t0);
+        out.bbar[(0, 0)] = t0;
+        out.bbar[(1, 0)] = t53 * t0;
+        out.bbar[(0, 1)] = t0;
+        out.bbar[(1, 1)] = -(t54 * t0);
         (
             t934,
             t935,
@@ -20167,27 +20162,27 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         )
     };
     let (t962,) = {
-        out2[(2, 2)] = T::one();
-        out2[(3, 3)] = T::one();
-        out2[(4, 4)] = T::one();
-        out2[(5, 5)] = T::one();
-        out2[(6, 6)] = T::one();
-        out2[(7, 7)] = T::one();
-        out2[(8, 8)] = T::one();
+        out.bbar[(2, 2)] = T::one();
+        out.bbar[(3, 3)] = T::one();
+        out.bbar[(4, 4)] = T::one();
+        out.bbar[(5, 5)] = T::one();
+        out.bbar[(6, 6)] = T::one();
+        out.bbar[(7, 7)] = T::one();
+        out.bbar[(8, 8)] = T::one();
         let t962 = crate::trig::sin_cos(q[2]);
-        out3[0] = nu[0] * t962.1;
-        out3[1] = nu[0] * t962.0;
-        out3[2] = nu[1];
-        out3[3] = nu[2];
-        out3[4] = nu[3];
-        out3[5] = nu[4];
-        out3[6] = nu[5];
-        out3[7] = nu[6];
-        out3[8] = nu[7];
-        out3[9] = nu[8];
+        out.qd[0] = nu[0] * t962.1;
+        out.qd[1] = nu[0] * t962.0;
+        out.qd[2] = nu[1];
+        out.qd[3] = nu[2];
+        out.qd[4] = nu[3];
+        out.qd[5] = nu[4];
+        out.qd[6] = nu[5];
+        out.qd[7] = nu[6];
+        out.qd[8] = nu[7];
+        out.qd[9] = nu[8];
         (t962,)
     };
-    (out0, out1, out2, out3)
+    out
 }
 ///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 9 x 10, 9 x 9 and 10 x 10, with the
 ///  residual r = Mbar(q) a + Cbar(q, nu) nu + Gbar(q) - Bbar(q) tau contracted with a and tau before
@@ -20219,9 +20214,11 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
     nalgebra::SMatrix<T, 9, 9>,
     nalgebra::SMatrix<T, 10, 10>,
 ) {
-    let mut out0 = nalgebra::SMatrix::<T, 9, 10>::zeros();
-    let mut out1 = nalgebra::SMatrix::<T, 9, 9>::zeros();
-    let mut out2 = nalgebra::SMatrix::<T, 10, 10>::zeros();
+    let mut out = (
+        nalgebra::SMatrix::<T, 9, 10>::zeros(),
+        nalgebra::SMatrix::<T, 9, 9>::zeros(),
+        nalgebra::SMatrix::<T, 10, 10>::zeros(),
+    );
     let (
         t0,
         t1,
@@ -21735,7 +21732,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t471 = t5.0 * t466 - t5.1 * t467;
         let t472 = t4 * t471;
         let t473 = t38 * t470 + t472;
-        out0[(0, 3)] = t0 * nu[1] * (t50 - t90 - ((t213 + t259 - t264 + t268)))
+        out.0[(0, 3)] = t0 * nu[1] * (t50 - t90 - ((t213 + t259 - t264 + t268)))
             - nu[2]
                 * (t0 * t38 * t275 + t0 * t4 * t276 + t277 * t4 * t280
                     + t277 * t94 * t281)
@@ -22030,7 +22027,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t590 = t589 + t38 * t461;
         let t591 = t4 * t470;
         let t592 = t591 - t38 * t471;
-        out0[(1, 3)] = nu[0] * (t0 * (t213 + t50 - t90 + t259 - t264 + t268) - t474)
+        out.0[(1, 3)] = nu[0] * (t0 * (t213 + t50 - t90 + t259 - t264 + t268) - t474)
             + t93 * nu[1] * (t36 * t51 - t4 * t89 + t48 * t88 - t38 * t85)
             + t93 * nu[2] * (t475 - t0 * t94 * t276 - t0 * t38 * t280 + t0 * t4 * t281)
             + nu[3] * (t93 * (t516 + t0 * t38 * t282 + t94 * t296) - t515)
@@ -22047,7 +22044,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t593 = t269 + t270 + (t273 - t274);
         let t594 = t81 - t53 - t82 - t84 - t278 - ((t96 - t92 + t207 - t211 - t279));
         let t595 = t0 * t4 * t593;
-        out0[(2, 3)] = nu[0]
+        out.0[(2, 3)] = nu[0]
             * (t0 * t38 * t593 - t474 + t277 * t4 * t276 - t277 * t4 * t594
                 + t0 * t94 * t281)
             + nu[1]
@@ -22066,7 +22063,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t601 = (t0 * t40.0 * (t477 - ((t476 - t502)))
             + t0 * t40.1 * (t514 - ((t504 - t503 + t509 - t511 - t512 - t513))));
         let t602 = nu[0] * t4 * t442;
-        out0[(3, 3)] = nu[0] * (t38 * t598 + t4 * t599 - t600)
+        out.0[(3, 3)] = nu[0] * (t38 * t598 + t4 * t599 - t600)
             + nu[1] * (t93 * t94 * t599 - t601 - t93 * t4 * t598 + t602)
             + nu[2] * (t442 * t217 - t601)
             + nu[4] * (t0 * t5.0 * t520 + t0 * t5.1 * t523 - t106 * t314)
@@ -22240,7 +22237,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t613 = (t40.0 * (t277 * t5.0 * t612 - t0 * t5.1 * t611 - t45 * t610)
             - t277 * t40.1 * (t30 * t218 - t33 * t222 - ((t33 * t222 - t30 * t218))));
         let t614 = t4 * t40.1 * t607;
-        out0[(4, 3)] = nu[0]
+        out.0[(4, 3)] = nu[0]
             * (t38 * t40.1 * t607 + t4 * t40.1 * t608 - t4 * t609 - t94 * t610
                 - nu[1] * t584)
             + nu[1]
@@ -22270,7 +22267,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t630 = (t40.0 * (t5.1 * t627 - t5.0 * t628 - t45 * t5.0 * t622)
             + t40.1 * t629);
         let t631 = t4 * t621;
-        out0[(5, 3)] = nu[0]
+        out.0[(5, 3)] = nu[0]
             * (t4 * t624 - t38 * t621 - t4 * t5.0 * t619 - t94 * t5.0 * t622
                 + nu[1] * t586)
             + nu[1]
@@ -22313,7 +22310,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t659 = (t40.0 * (t5.1 * t653 - t5.0 * t657 - t45 * t647)
             + t40.1 * (t651 + t658));
         let t660 = t4 * t641;
-        out0[(6, 3)] = nu[0]
+        out.0[(6, 3)] = nu[0]
             * (t4 * t645 - t38 * t641 - t4 * t646 - t94 * t647 + nu[1] * t588)
             + nu[1]
                 * (t93 * (t660 + t94 * t645 - t38 * t646 + t4 * t647) - t659
@@ -22517,7 +22514,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t699 = (t40.0 * (t5.1 * t692 - t5.0 * t697 - t45 * t682)
             - t40.1 * (t690 - t698));
         let t700 = t4 * t674;
-        out0[(7, 3)] = nu[0]
+        out.0[(7, 3)] = nu[0]
             * (t4 * t680 - t38 * t674 - t4 * t681 - t94 * t682 + nu[1] * t590)
             + nu[1]
                 * (t93 * (t700 + t94 * t680 - t38 * t681 + t4 * t682) - t699
@@ -22563,7 +22560,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t731 = t6.0 * t725 + t6.1 * t726;
         let t732 = (t40.0 * (t5.1 * t727 - t5.0 * t730) + t40.1 * t731);
         let t733 = t4 * t718;
-        out0[(8, 3)] = nu[0] * (nu[1] * t592 - t38 * t718 - t4 * t719)
+        out.0[(8, 3)] = nu[0] * (nu[1] * t592 - t38 * t718 - t4 * t719)
             + nu[1] * (t93 * (t733 - t38 * t719) - t732 - nu[0] * t592)
             - nu[2] * (t732 + t470 * t217 + t471 * t214)
             + nu[3]
@@ -23254,7 +23251,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t922 = t40.0 * t451 + t40.1 * t6.0 * t450;
         let t923 = t40.0 * t458 + t40.1 * t459;
         let t924 = t40.0 * t468 + t40.1 * t469;
-        out0[(0, 4)] = t0 * nu[1] * (t734 - t741 - ((t827 + t832)))
+        out.0[(0, 4)] = t0 * nu[1] * (t734 - t741 - ((t827 + t832)))
             + nu[2] * (t0 * t4 * t834 - t277 * t94 * t835)
             + nu[3] * (t4 * t839 - t277 * t94 * t836) + nu[4] * (t4 * t850 - t94 * t851)
             + nu[5] * (t4 * t865 - t94 * t866) + nu[6] * (t4 * t882 - t94 * t883)
@@ -25454,7 +25451,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1626 = t40.1 * t1624 - t40.0 * t1625;
         let t1627 = t93 * t94 * t924;
         let t1628 = t1626 + t1627;
-        out0[(1, 4)] = nu[0] * (t0 * (t734 - t741 + t827 + t832) - t600)
+        out.0[(1, 4)] = nu[0] * (t0 * (t734 - t741 + t827 + t832) - t600)
             + t0 * nu[1] * (t582 * (t442 * t51 + t4 * t740) - t1148)
             + nu[2] * (t93 * (t0 * t94 * t834 + t0 * t4 * t835) - t277 * t1147)
             + nu[3] * (t93 * (t0 * t4 * t836 + t94 * t839) - t1288)
@@ -25467,7 +25464,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t1566 - a[5] * t1575 + a[6] * t1589 - a[7] * t1607 - a[8] * t1628;
         let t1629 = t833 - t828 + t829 + t830;
         let t1630 = t736 - t737 - t738 - t739 - t826;
-        out0[(2, 4)] = nu[0] * (t0 * t4 * t1629 - t600 - t277 * t94 * t1630)
+        out.0[(2, 4)] = nu[0] * (t0 * t4 * t1629 - t600 - t277 * t94 * t1630)
             + nu[1]
                 * (t602 - t0 * (t1148 + t925 * t442 * t95)
                     + t93 * (t0 * t94 * t1629 + t0 * t4 * t1630)) - t277 * nu[2] * t1147
@@ -25490,7 +25487,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 * (t1273
                     - ((t1272 + t1155 + t1163 - t1274 + t1275 + t1283 - t1285 - t1286
                         - t1287))));
-        out0[(3, 4)] = t1631 * t40.1 * t47 + t1631 * t40.0 * t42
+        out.0[(3, 4)] = t1631 * t40.1 * t47 + t1631 * t40.0 * t42
             + nu[0] * (t4 * t1632 + nu[1] * t94 * t920)
             + nu[1] * (t93 * t94 * t1632 - t1635 - nu[0] * t94 * t920)
             + nu[2] * (t260 * t920 - t1635)
@@ -25531,7 +25528,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1651 = t40.0 * t443 * t260;
         let t1652 = t40.1 * t443 * t95;
         let t1653 = t4 * t40.0 * t443 * a[0];
-        out0[(4, 4)] = t1631 * t40.1 * t5.1 * t33 + t1631 * t40.1 * t5.0 * t30
+        out.0[(4, 4)] = t1631 * t40.1 * t5.1 * t33 + t1631 * t40.1 * t5.0 * t30
             + nu[0] * (t4 * t40.0 * t607 + t4 * t40.1 * t1638 - t94 * t1639 + t1640)
             + nu[1]
                 * (t93 * (t94 * t40.0 * t607 + t94 * t40.1 * t1638 + t4 * t1639) - t1649
@@ -25735,7 +25732,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1680 = nu[0] * t94 * t921;
         let t1681 = t260 * t921;
         let t1682 = t4 * a[0] * t921;
-        out0[(5, 4)] = t23 * t1656 - t26 * t1655
+        out.0[(5, 4)] = t23 * t1656 - t26 * t1655
             + nu[0] * (t4 * t1661 - t94 * t5.0 * t1659 - t1662)
             + nu[1] * (t93 * (t94 * t1661 + t4 * t5.0 * t1659) - t1679 + t1680)
             - nu[2] * (t1679 + t1681)
@@ -25804,7 +25801,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1724 = nu[0] * t94 * t922;
         let t1725 = t260 * t922;
         let t1726 = t4 * a[0] * t922;
-        out0[(6, 4)] = t18 * t1683 + t15 * t1684
+        out.0[(6, 4)] = t18 * t1683 + t15 * t1684
             + nu[0] * (t4 * t1690 - t94 * t1691 + t1692)
             + nu[1] * (t93 * (t94 * t1690 + t4 * t1691) - t1723 - t1724)
             + nu[2] * (t1725 - t1723)
@@ -26038,7 +26035,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1782 = nu[0] * t94 * t923;
         let t1783 = t260 * t923;
         let t1784 = t4 * a[0] * t923;
-        out0[(7, 4)] = t13 * t1727 + t12 * (t8.1 * t1656 + t8.0 * t1683)
+        out.0[(7, 4)] = t13 * t1727 + t12 * (t8.1 * t1656 + t8.0 * t1683)
             + nu[0] * (t4 * t1735 - t94 * t1736 - t1737)
             + nu[1] * (t93 * (t94 * t1735 + t4 * t1736) - t1781 + t1782)
             - nu[2] * (t1781 + t1783)
@@ -26286,7 +26283,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t1848 = nu[0] * t94 * t924;
         let t1849 = t260 * t924;
         let t1850 = t4 * a[0] * t924;
-        out0[(8, 4)] = p.m_link7 * p.cy_link7 * (t9.1 * t1727 + t9.0 * t1684)
+        out.0[(8, 4)] = p.m_link7 * p.cy_link7 * (t9.1 * t1727 + t9.0 * t1684)
             - p.m_link7 * p.cx_link7 * (t9.1 * t1684 - t9.0 * t1727)
             + nu[0] * (t4 * t1794 - t94 * t1795 - t1796)
             + nu[1] * (t93 * (t94 * t1794 + t4 * t1795) - t1847 + t1848)
@@ -26982,7 +26979,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2038 = t4 * t40.1 * t2037 - t94 * t458;
         let t2039 = t5.1 * t467 - t5.0 * t466;
         let t2040 = t4 * t40.1 * t2039 - t94 * t468;
-        out0[(0, 5)] = t0 * nu[1] * (t1852 - t1861 - ((t1940 + t1944)))
+        out.0[(0, 5)] = t0 * nu[1] * (t1852 - t1861 - ((t1940 + t1944)))
             + nu[2] * (t0 * t4 * t1947 - t277 * t94 * t1949)
             + nu[3] * (t4 * t1953 - t94 * t40.0 * t443 * t91)
             + nu[4] * (t4 * t1957 - t94 * t1958) + nu[5] * (t4 * t1972 - t94 * t1973)
@@ -27557,7 +27554,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2252 = t94 * t40.1 * t2039 + t4 * t468;
         let t2253 = t93 * t2252;
         let t2254 = t40.0 * t2251 + t2253;
-        out0[(1, 5)] = nu[0] * (t0 * (t1852 - t1861 + t1940 + t1944) - t2041)
+        out.0[(1, 5)] = nu[0] * (t0 * (t1852 - t1861 + t1940 + t1944) - t2041)
             + t0 * nu[1]
                 * (t2043 - t2048
                     + t582 * (t40.1 * t443 * t51 - t41 * t735 - t94 * t80 + t4 * t1860))
@@ -27572,7 +27569,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t2234 + a[5] * t2239 + a[6] * t2244 + a[7] * t2249 + a[8] * t2254;
         let t2255 = t196 - t205 + t1945 - t1946 + t1941 + t1942;
         let t2256 = t1853 + t1859 - t1948 - t1939;
-        out0[(2, 5)] = nu[0] * (t0 * t4 * t2255 - t2041 - t277 * t94 * t2256)
+        out.0[(2, 5)] = nu[0] * (t0 * t4 * t2255 - t2041 - t277 * t94 * t2256)
             + nu[1]
                 * (t0
                     * (t2043 - t40.1 * t443 * t95 - t2048 + t41 * t260
@@ -27754,7 +27751,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2264 = t1597 - t1602 + t2263;
         let t2265 = t106 * t2039;
         let t2266 = t1619 - t1623 + t2265;
-        out0[(3, 5)] = t1653 + t1654 * t40.1 * t443 + nu[0] * (t1640 + t4 * t2257)
+        out.0[(3, 5)] = t1653 + t1654 * t40.1 * t443 + nu[0] * (t1640 + t4 * t2257)
             + nu[1] * (t93 * t94 * t2257 - t1650 - t2258) + nu[2] * (t1651 - t2258)
             - t277 * nu[3] * t2042
             + nu[4]
@@ -27777,7 +27774,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             - t277 * t40.1
                 * (t1135 * t103 - t1129 * t1863 + t30 * t198 - t33 * t1928
                     - ((t1129 * t1863 - t1135 * t103 - t30 * t198 + t33 * t1928))));
-        out0[(4, 5)] = t1631 * t40.0 * t5.1 * t30 - t1654 * t40.0 * t5.0 * t33
+        out.0[(4, 5)] = t1631 * t40.0 * t5.1 * t30 - t1654 * t40.0 * t5.0 * t33
             + nu[0] * (t4 * t40.1 * t2267 - t94 * t2268 + nu[1] * t2233)
             + nu[1] * (t93 * (t94 * t40.1 * t2267 + t4 * t2268) - t2271 - nu[0] * t2233)
             + nu[2] * (t40.1 * t260 * t2032 - t2271 + t443 * t95)
@@ -27810,7 +27807,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2286 = t5.1 * t446 * t95;
         let t2287 = t40.0 * t5.0 * t446 * t95;
         let t2288 = a[0] * t2034;
-        out0[(5, 5)] = t1654 * t40.0 * t5.0 * t6.1 * t26
+        out.0[(5, 5)] = t1654 * t40.0 * t5.0 * t6.1 * t26
             - t1654 * t40.0 * t5.0 * t6.0 * t23
             + nu[0] * (t94 * t5.0 * t2274 - t4 * t2276 - t94 * t5.1 * t619 + t2277)
             + nu[1]
@@ -27858,7 +27855,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2314 = t40.0 * t95 * t2035;
         let t2315 = t19 * t198;
         let t2316 = a[0] * t2036;
-        out0[(6, 5)] = nu[0] * (t4 * t2296 - t94 * t2297 + t2298) - t18 * t2289
+        out.0[(6, 5)] = nu[0] * (t4 * t2296 - t94 * t2297 + t2298) - t18 * t2289
             - t15 * t2290 + nu[1] * (t93 * (t94 * t2296 + t4 * t2297) - t2310 - t2311)
             + nu[2] * (t2312 - t2310 + t2313)
             + nu[3]
@@ -28062,7 +28059,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2348 = t40.0 * t95 * t2037;
         let t2349 = t7.0 * t456 * t198;
         let t2350 = a[0] * t2038;
-        out0[(7, 5)] = t13 * t2317
+        out.0[(7, 5)] = t13 * t2317
             - t12 * (t1631 * t40.0 * t5.0 * t6.0 * t8.1 + t8.0 * t2289)
             + nu[0] * (t4 * t2325 - t94 * t2326 + t2327)
             + nu[1] * (t93 * (t94 * t2325 + t4 * t2326) - t2344 - t2345)
@@ -28121,7 +28118,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2385 = t40.0 * t95 * t2039;
         let t2386 = t467 * t198;
         let t2387 = a[0] * t2040;
-        out0[(8, 5)] = p.m_link7 * p.cy_link7 * (t9.1 * t2317 - t9.0 * t2290)
+        out.0[(8, 5)] = p.m_link7 * p.cy_link7 * (t9.1 * t2317 - t9.0 * t2290)
             + p.m_link7 * p.cx_link7 * (t9.1 * t2290 + t9.0 * t2317)
             + nu[0] * (t4 * t2360 - t94 * t2361 + t2362)
             + nu[1] * (t93 * (t94 * t2360 + t4 * t2361) - t2381 - t2382)
@@ -28803,7 +28800,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2566 = t6.1 * t8.0 * t464 - t6.0 * t465;
         let t2567 = t40.1 * t5.1 * t2566 - t40.0 * t466;
         let t2568 = t4 * t2567 - t94 * t5.0 * t2566;
-        out0[(0, 6)] = nu[3] * (t277 * t94 * t2475 + t4 * t2482)
+        out.0[(0, 6)] = nu[3] * (t277 * t94 * t2475 + t4 * t2482)
             - t0 * nu[1] * (t2389 + t2404 + (t2465 + t2469))
             - nu[2] * (t0 * t4 * t2472 + t277 * t94 * t2474)
             + nu[4] * (t4 * t2490 - t94 * t2491) + nu[5] * (t4 * t2498 - t94 * t2499)
@@ -29565,7 +29562,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2815 = t94 * t2567 + t4 * t5.0 * t2566;
         let t2816 = t93 * t2815;
         let t2817 = t2816 - t2814;
-        out0[(1, 6)] = nu[0] * (t2569 + t0 * (t2465 - t2389 - t2404 + t2469))
+        out.0[(1, 6)] = nu[0] * (t2569 + t0 * (t2465 - t2389 - t2404 + t2469))
             + t0 * nu[1]
                 * (t2590 - t2606
                     - t582
@@ -29581,7 +29578,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t2792 - a[5] * t2796 + a[6] * t2803 + a[7] * t2810 + a[8] * t2817;
         let t2818 = t2466 - t2470 - t2471 + t2467;
         let t2819 = t2390 + t2391 + t2392 + t2401 + t2473 + t2464;
-        out0[(2, 6)] = nu[0] * (t2569 + t0 * t4 * t2818 + t277 * t94 * t2819)
+        out.0[(2, 6)] = nu[0] * (t2569 + t0 * t4 * t2818 + t277 * t94 * t2819)
             + nu[1]
                 * (t0
                     * (t2590 - t2606 + t447 * t95 + t5.0 * t446 * t260
@@ -29607,7 +29604,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2827 = t2826 - t5.0 * t2804 - t28 * t5.1 * t457;
         let t2828 = t106 * t5.1 * t2566;
         let t2829 = t28 * t5.1 * t466 - t5.0 * t2811 + t2828;
-        out0[(3, 6)] = t1631 * t40.0 * t27 - t1682 - t1654 * t40.1 * t5.1 * t446
+        out.0[(3, 6)] = t1631 * t40.0 * t27 - t1682 - t1654 * t40.1 * t5.1 * t446
             + nu[0] * (t4 * t2820 - t1662) + nu[1] * (t1680 - t2821 + t93 * t94 * t2820)
             - nu[2] * (t1681 + t2821)
             + t0 * nu[3] * (t2578 - t2589 - ((t2583 - t2581 - t2585 + t2586 - t2588)))
@@ -29631,7 +29628,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             - t277 * t40.1
                 * (t446 * t112 - t2576 - t2577 - t1042 * t115 - t103 * t2599
                     - ((t103 * t2599 + t1042 * t115 - t446 * t112))));
-        out0[(4, 6)] = t1631 * t40.0 * t5.0 * t446 - t2288
+        out.0[(4, 6)] = t1631 * t40.0 * t5.0 * t446 - t2288
             + nu[0] * (t2277 + t4 * t40.1 * t2832 + t94 * t2833)
             + nu[1] * (t93 * (t94 * t40.1 * t2832 - t4 * t2833) - t2284 - t2836)
             - nu[2] * (t2285 + t2286 + t2836)
@@ -29659,7 +29656,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2846 = t1664 - t1666 + t0 * t6.0 * t2842 + t0 * t6.1 * t2843;
         let t2847 = (t40.0 * (t5.1 * t2844 - t5.0 * t2845 - t45 * t5.0 * t2839)
             + t40.1 * t2846);
-        out0[(5, 6)] = t23 * t2838 - t26 * t2837
+        out.0[(5, 6)] = t23 * t2838 - t26 * t2837
             + nu[0] * (t4 * t2841 - t94 * t5.0 * t2839 - nu[1] * t2795)
             + nu[1] * (t93 * (t94 * t2841 + t4 * t5.0 * t2839) - t2847 + nu[0] * t2795)
             + nu[2] * (t5.0 * t95 * t2558 - t2847 - t260 * t2559)
@@ -29855,7 +29852,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2872 = t40.1 * t6.1 * t450 * t95;
         let t2873 = t6.0 * t450 * t198;
         let t2874 = a[0] * t2562;
-        out0[(6, 6)] = t7.1 * t18 * t2837 + t7.0 * t15 * t2837
+        out.0[(6, 6)] = t7.1 * t18 * t2837 + t7.0 * t15 * t2837
             + nu[0] * (t4 * t2853 - t94 * t2854 + t2855)
             + nu[1] * (t93 * (t94 * t2853 + t4 * t2854) - t2867 - t2868)
             + nu[2] * (t2869 - t2867 - t2870)
@@ -29908,7 +29905,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2908 = t198 * t2563;
         let t2909 = t14 * t190;
         let t2910 = a[0] * t2565;
-        out0[(7, 6)] = t13 * t2875 + t12 * (t8.1 * t2838 + t7.1 * t8.0 * t2837)
+        out.0[(7, 6)] = t13 * t2875 + t12 * (t8.1 * t2838 + t7.1 * t8.0 * t2837)
             + nu[0] * (t4 * t2883 - t94 * t2884 + t2885)
             + nu[1] * (t93 * (t94 * t2883 + t4 * t2884) - t2902 - t2903)
             + nu[2] * (t2904 - t2902 - t2905)
@@ -30123,7 +30120,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t2947 = t198 * t2566;
         let t2948 = t8.0 * t464 * t190;
         let t2949 = a[0] * t2568;
-        out0[(8, 6)] = p.m_link7 * p.cy_link7 * (t9.1 * t2875 + t7.0 * t9.0 * t2837)
+        out.0[(8, 6)] = p.m_link7 * p.cy_link7 * (t9.1 * t2875 + t7.0 * t9.0 * t2837)
             - p.m_link7 * p.cx_link7 * (t7.0 * t9.1 * t2837 - t9.0 * t2875)
             + nu[0] * (t4 * t2920 - t94 * t2921 + t2922)
             + nu[1] * (t93 * (t94 * t2920 + t4 * t2921) - t2941 - t2942)
@@ -30644,7 +30641,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3122 = t40.1 * t3121 - t40.0 * t6.0 * t3120;
         let t3123 = t5.0 * t6.1 * t3120 + t5.1 * t465;
         let t3124 = t4 * t3122 - t94 * t3123;
-        out0[(0, 7)] = nu[3] * (t4 * t3038 - t277 * t94 * t3031)
+        out.0[(0, 7)] = nu[3] * (t4 * t3038 - t277 * t94 * t3031)
             - t0 * nu[1] * (t2951 + t2972 + (t3021 + t3025))
             - nu[2] * (t0 * t4 * t3028 + t277 * t94 * t3030)
             + nu[4] * (t4 * t3048 - t94 * t3049) + nu[5] * (t4 * t3058 - t94 * t3059)
@@ -31608,7 +31605,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3415 = t94 * t3122 + t4 * t3123;
         let t3416 = t93 * t3415;
         let t3417 = t3416 - t3414;
-        out0[(1, 7)] = nu[0] * (t3125 + t0 * (t3021 - t2951 - t2972 + t3025))
+        out.0[(1, 7)] = nu[0] * (t3125 + t0 * (t3021 - t2951 - t2972 + t3025))
             + t0 * nu[1]
                 * (t3178 - t3195
                     + t582 * (t4 * t2970 - t452 * t51 - t453 * t735 - t94 * t2971))
@@ -31623,7 +31620,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t3376 + a[5] * t3381 + a[6] * t3390 + a[7] * t3403 + a[8] * t3417;
         let t3418 = t3022 - t3026 - t3027 + t3023;
         let t3419 = t2952 + t2953 + t2967 - t2969 - t3029 - t3020;
-        out0[(2, 7)] = nu[0] * (t3125 + t0 * t4 * t3418 - t277 * t94 * t3419)
+        out.0[(2, 7)] = nu[0] * (t3125 + t0 * t4 * t3418 - t277 * t94 * t3419)
             + nu[1]
                 * (t0
                     * (t3178 - t3195 + t452 * t95 + t453 * t260
@@ -31649,7 +31646,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3426 = t5.0 * t3393 + t5.1 * t3395 + t3425;
         let t3427 = t106 * t3121;
         let t3428 = t5.0 * t3406 + t5.1 * t3409 + t3427;
-        out0[(3, 7)] = t1726 - t1631 * t40.0 * t6.0 * t450 + t1654 * t40.1 * t451
+        out.0[(3, 7)] = t1726 - t1631 * t40.0 * t6.0 * t450 + t1654 * t40.1 * t451
             + nu[0] * (t1692 + t4 * t3420) + nu[1] * (t93 * t94 * t3420 - t1724 - t3421)
             + nu[2] * (t1725 - t3421)
             + t0 * nu[3] * (t3148 - t3177 - ((t3159 - t3157 + t3164 - t3165 - t3176)))
@@ -31673,7 +31670,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 * (t19 * t198 + t3133 - t3145 + t3146 - t115 * t3188 + t103 * t3187
                     - t6.1 * t450 * t112
                     - ((t115 * t3188 - t2315 - t103 * t3187 + t6.1 * t450 * t112))));
-        out0[(4, 7)] = t2316 + t1631 * t40.0 * t5.1 * t19
+        out.0[(4, 7)] = t2316 + t1631 * t40.0 * t5.1 * t19
             - t1631 * t40.0 * t5.0 * t6.1 * t450
             + nu[0] * (t2298 + t4 * t40.1 * t3431 - t94 * t3432)
             + nu[1] * (t93 * (t94 * t40.1 * t3431 + t4 * t3432) - t2311 - t3435)
@@ -31704,7 +31701,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3447 = t1012 - t1016 + t3384;
         let t3448 = t1590 - t1591 + t1592;
         let t3449 = t1611 + t1612 + t3407;
-        out0[(5, 7)] = t2874 + t450 * t2837
+        out.0[(5, 7)] = t2874 + t450 * t2837
             + nu[0] * (t2855 + t4 * t3440 - t94 * t5.0 * t3438)
             + nu[1] * (t93 * (t94 * t3440 + t4 * t5.0 * t3438) - t2868 - t3446)
             + nu[2] * (t2869 - t2870 - t3446)
@@ -31894,7 +31891,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3468 = (t6.0 * t3460 + t6.1 * t3462);
         let t3469 = (t40.0 * (t5.1 * t3463 - t5.0 * t3467 - t45 * t3457)
             - t40.1 * (t3461 - t3468));
-        out0[(6, 7)] = nu[0] * (t4 * t3456 - t94 * t3457 + nu[1] * t3389) - t18 * t3451
+        out.0[(6, 7)] = nu[0] * (t4 * t3456 - t94 * t3457 + nu[1] * t3389) - t18 * t3451
             - t15 * t3452
             + nu[1] * (t93 * (t94 * t3456 + t4 * t3457) - t3469 - nu[0] * t3389)
             + nu[2] * (t260 * t3113 - t3469 - t95 * t3114)
@@ -31954,7 +31951,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3504 = t7.1 * t456 * t112;
         let t3505 = t7.0 * t456 * t190;
         let t3506 = a[0] * t3119;
-        out0[(7, 7)] = nu[0] * (t4 * t3477 - t94 * t3478 + t3479) - t8.1 * t13 * t3451
+        out.0[(7, 7)] = nu[0] * (t4 * t3477 - t94 * t3478 + t3479) - t8.1 * t13 * t3451
             - t8.0 * t12 * t3451
             + nu[1] * (t93 * (t94 * t3477 + t4 * t3478) - t3497 - t3498)
             + nu[2] * (t3499 - t3497 - t3500)
@@ -32173,7 +32170,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3546 = t10 * t183;
         let t3547 = t8.0 * t464 * t183;
         let t3548 = a[0] * t3124;
-        out0[(8, 7)] = nu[0] * (t4 * t3516 - t94 * t3517 + t3518)
+        out.0[(8, 7)] = nu[0] * (t4 * t3516 - t94 * t3517 + t3518)
             - p.m_link7 * p.cy_link7 * (t8.1 * t9.1 * t3451 + t9.0 * t3452)
             - p.m_link7 * p.cx_link7 * (t8.1 * t9.0 * t3451 - t9.1 * t3452)
             + nu[1] * (t93 * (t94 * t3516 + t4 * t3517) - t3537 - t3538)
@@ -32686,7 +32683,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t3715 = t40.1 * t3713 - t40.0 * t3714;
         let t3716 = t5.0 * t3712 + t5.1 * t7.0 * t8.0 * t464;
         let t3717 = t4 * t3715 - t94 * t3716;
-        out0[(0, 8)] = nu[3] * (t277 * t94 * t3625 - t4 * t3632)
+        out.0[(0, 8)] = nu[3] * (t277 * t94 * t3625 - t4 * t3632)
             - t0 * nu[1] * (t3550 + t3576 + (t3615 + t3619))
             - nu[2] * (t0 * t4 * t3622 + t277 * t94 * t3624)
             + nu[4] * (t4 * t3642 - t94 * t3643) + nu[5] * (t4 * t3656 - t94 * t3657)
@@ -33678,7 +33675,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4028 = t94 * t3715 + t4 * t3716;
         let t4029 = t93 * t4028;
         let t4030 = t4027 + t4029;
-        out0[(1, 8)] = nu[0] * (t3718 + t0 * (t3615 - t3550 - t3576 + t3619))
+        out.0[(1, 8)] = nu[0] * (t3718 + t0 * (t3615 - t3550 - t3576 + t3619))
             + t0 * nu[1]
                 * (t3791 - t3808
                     + t582 * (t461 * t735 - t460 * t51 + t4 * t3574 - t94 * t3575))
@@ -33693,7 +33690,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t3986 + a[5] * t3990 + a[6] * t3998 + a[7] * t4011 + a[8] * t4030;
         let t4031 = t3616 - t3620 - t3621 + t3617;
         let t4032 = t3571 - t3551 - t3552 - t3573 + t3623 - t3614;
-        out0[(2, 8)] = nu[0] * (t3718 + t0 * t4 * t4031 - t277 * t94 * t4032)
+        out.0[(2, 8)] = nu[0] * (t3718 + t0 * t4 * t4031 - t277 * t94 * t4032)
             + nu[1]
                 * (t0
                     * (t3791 - t3808 + t460 * t95 - t461 * t260
@@ -33718,7 +33715,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4038 = t5.1 * t4006 - t5.0 * t4002 + t106 * t3707;
         let t4039 = t106 * t3713;
         let t4040 = t5.1 * t4023 - t5.0 * t4017 + t4039;
-        out0[(3, 8)] = t1631 * t40.0 * t459 - t1784 - t1654 * t40.1 * t458
+        out.0[(3, 8)] = t1631 * t40.0 * t459 - t1784 - t1654 * t40.1 * t458
             + nu[0] * (t4 * t4033 - t1737) + nu[1] * (t1782 - t4034 + t93 * t94 * t4033)
             - nu[2] * (t1783 + t4034)
             + t0 * nu[3] * (t3757 - t3790 - ((t3768 - t3766 + t3776 - t3777 - t3789)))
@@ -33742,7 +33739,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 * (t3733 - t7.0 * t456 * t198 - t3754 + t3755 - t115 * t3801
                     - t103 * t3800 - t457 * t112
                     - ((t2349 + t103 * t3800 + t115 * t3801 + t457 * t112))));
-        out0[(4, 8)] = t2350 - t1631 * t40.0 * t5.1 * t7.0 * t456
+        out.0[(4, 8)] = t2350 - t1631 * t40.0 * t5.1 * t7.0 * t456
             - t1631 * t40.0 * t5.0 * t457
             + nu[0] * (t2327 + t4 * t40.1 * t4043 - t94 * t4044)
             + nu[1] * (t93 * (t94 * t40.1 * t4043 + t4 * t4044) - t2345 - t4047)
@@ -33924,7 +33921,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4059 = t1592 - t3770 - t3771;
         let t4060 = t4004 - t4003 + t4005;
         let t4061 = t4019 - t4018 + t4020;
-        out0[(5, 8)] = t2910 + t14 * t3450 + t7.1 * t456 * t2837
+        out.0[(5, 8)] = t2910 + t14 * t3450 + t7.1 * t456 * t2837
             + nu[0] * (t2885 + t4 * t4052 - t94 * t5.0 * t4050)
             + nu[1] * (t93 * (t94 * t4052 + t4 * t5.0 * t4050) - t2903 - t4058)
             + nu[2] * (t2904 - t2905 - t4058)
@@ -33961,7 +33958,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4079 = (t6.0 * t4071 + t6.1 * t4073);
         let t4080 = (t40.0 * (t5.1 * t4074 - t5.0 * t4078 - t45 * t4068)
             - t40.1 * (t4072 - t4079));
-        out0[(6, 8)] = t3506 - t456 * t3451 + nu[0] * (t3479 + t4 * t4067 - t94 * t4068)
+        out.0[(6, 8)] = t3506 - t456 * t3451 + nu[0] * (t3479 + t4 * t4067 - t94 * t4068)
             + nu[1] * (t93 * (t94 * t4067 + t4 * t4068) - t3498 - t4080)
             + nu[2] * (t3499 - t3500 - t4080)
             + nu[3]
@@ -34004,7 +34001,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4105 = (t6.0 * t4094 + t6.1 * t4098);
         let t4106 = (t40.0 * (t5.1 * t4099 - t5.0 * t4104 - t45 * t4089)
             - t40.1 * (t4097 - t4105));
-        out0[(7, 8)] = t13 * t4082 + t12 * (t8.0 * t2837 + t8.1 * t4081)
+        out.0[(7, 8)] = t13 * t4082 + t12 * (t8.0 * t2837 + t8.1 * t4081)
             + nu[0] * (t4 * t4088 - t94 * t4089 + nu[1] * t4010)
             + nu[1] * (t93 * (t94 * t4088 + t4 * t4089) - t4106 - nu[0] * t4010)
             + nu[2] * (t260 * t3709 - t4106 - t95 * t3710)
@@ -34223,7 +34220,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4146 = t7.1 * t8.0 * t464 * t190;
         let t4147 = t8.1 * t464 * t122;
         let t4148 = a[0] * t3717;
-        out0[(8, 8)] = p.m_link7 * p.cy_link7 * t9.1 * t4082
+        out.0[(8, 8)] = p.m_link7 * p.cy_link7 * t9.1 * t4082
             + p.m_link7 * p.cx_link7 * t9.0 * t4082
             + nu[0] * (t4 * t4116 - t94 * t4117 + t4118)
             + nu[1] * (t93 * (t94 * t4116 + t4 * t4117) - t4138 - t4139)
@@ -34724,7 +34721,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4309 = t40.1 * t4307 - t40.0 * t4308;
         let t4310 = t5.0 * t4305 + t5.1 * t4306;
         let t4311 = t4 * t4309 - t94 * t4310;
-        out0[(0, 9)] = nu[3] * (t277 * t94 * t4224 + t4 * t4231)
+        out.0[(0, 9)] = nu[3] * (t277 * t94 * t4224 + t4 * t4231)
             - t0 * nu[1] * (t4150 + t4181 + (t4214 + t4218))
             - nu[2] * (t0 * t4 * t4221 + t277 * t94 * t4223)
             + nu[4] * (t4 * t4241 - t94 * t4242) + nu[5] * (t4 * t4255 - t94 * t4256)
@@ -35735,7 +35732,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4644 = t40.0 * t4642 - t40.1 * t4643;
         let t4645 = t94 * t4309 + t4 * t4310;
         let t4646 = t93 * t4645 - t4644;
-        out0[(1, 9)] = nu[0] * (t4312 + t0 * (t4214 - t4150 - t4181 + t4218))
+        out.0[(1, 9)] = nu[0] * (t4312 + t0 * (t4214 - t4150 - t4181 + t4218))
             + t0 * nu[1]
                 * (t4411 - t4428
                     + t582 * (t4 * t4179 - t470 * t51 - t471 * t735 - t94 * t4180))
@@ -35750,7 +35747,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + a[4] * t4608 + a[5] * t4612 + a[6] * t4620 + a[7] * t4630 + a[8] * t4646;
         let t4647 = t4215 - t4219 - t4220 + t4216;
         let t4648 = t4176 - t4151 - t4152 - t4178 - t4222 - t4213;
-        out0[(2, 9)] = nu[0] * (t4312 + t0 * t4 * t4647 - t277 * t94 * t4648)
+        out.0[(2, 9)] = nu[0] * (t4312 + t0 * t4 * t4647 - t277 * t94 * t4648)
             + nu[1]
                 * (t0
                     * (t4411 - t4428 + t470 * t95 + t471 * t260
@@ -35924,7 +35921,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         t4725,
     ) = {
         let t4655 = t5.0 * t4636 + t5.1 * t4641 + t106 * t4307;
-        out0[(3, 9)] = t1631 * t40.0 * t469 - t1850 - t1654 * t40.1 * t468
+        out.0[(3, 9)] = t1631 * t40.0 * t469 - t1850 - t1654 * t40.1 * t468
             - nu[0] * (t1796 + t4 * t4649) + nu[1] * (t1848 - t4650 - t93 * t94 * t4649)
             - nu[2] * (t1849 + t4650)
             + t0 * nu[3] * (t4377 - t4410 - ((t4388 - t4386 + t4396 - t4397 - t4409)))
@@ -35948,7 +35945,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 * (t4352 - t467 * t198 - t4374 + t4375 - t115 * t4421 - t103 * t4420
                     + t466 * t112
                     - ((t2386 + t103 * t4420 + t115 * t4421 - t466 * t112))));
-        out0[(4, 9)] = t2387 - t1631 * t40.0 * t5.1 * t467 + t1631 * t40.0 * t5.0 * t466
+        out.0[(4, 9)] = t2387 - t1631 * t40.0 * t5.1 * t467 + t1631 * t40.0 * t5.0 * t466
             + nu[0] * (t2362 - t4 * t40.1 * t4658 - t94 * t4659)
             + nu[1] * (t93 * (t4 * t4659 - t94 * t40.1 * t4658) - t2382 - t4662)
             + nu[2] * (t2383 - t2384 - t4662)
@@ -35978,7 +35975,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4674 = t3407 - t4390 - t4391;
         let t4675 = t4019 + t4020 + t4624 - t4625;
         let t4676 = t4637 - t4638 - t4639 + t4640;
-        out0[(5, 9)] = t2949 - t8.0 * t464 * t3450 - t465 * t2837
+        out.0[(5, 9)] = t2949 - t8.0 * t464 * t3450 - t465 * t2837
             + nu[0] * (t2922 - t4 * t4667 + t94 * t5.0 * t4665)
             - nu[1] * (t2942 + t4673 + t93 * (t94 * t4667 + t4 * t5.0 * t4665))
             + nu[2] * (t2943 - t2944 - t4673)
@@ -36016,7 +36013,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4694 = (t6.0 * t4686 + t6.1 * t4688);
         let t4695 = (t40.0 * (t5.1 * t4689 - t5.0 * t4693 - t45 * t4683)
             - t40.1 * (t4687 - t4694));
-        out0[(6, 9)] = t3548 - t10 * t4081 - t8.1 * t464 * t3451
+        out.0[(6, 9)] = t3548 - t10 * t4081 - t8.1 * t464 * t3451
             + nu[0] * (t3518 + t4 * t4682 - t94 * t4683)
             + nu[1] * (t93 * (t94 * t4682 + t4 * t4683) - t3538 - t4695)
             + nu[2] * (t3539 - t3540 - t4695)
@@ -36058,7 +36055,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4720 = (t6.0 * t4709 + t6.1 * t4713);
         let t4721 = (t40.0 * (t5.1 * t4714 - t5.0 * t4719 - t45 * t4704)
             - t40.1 * (t4712 - t4720));
-        out0[(7, 9)] = t4148 + t464 * t4082 + nu[0] * (t4118 + t4 * t4703 - t94 * t4704)
+        out.0[(7, 9)] = t4148 + t464 * t4082 + nu[0] * (t4118 + t4 * t4703 - t94 * t4704)
             + nu[1] * (t93 * (t94 * t4703 + t4 * t4704) - t4139 - t4721)
             + nu[2] * (t4140 - t4141 - t4721)
             + nu[3]
@@ -36256,7 +36253,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4749 = (t6.0 * t4738 + t6.1 * t4742);
         let t4750 = (t40.0 * (t5.1 * t4743 - t5.0 * t4748 - t45 * t4731)
             - t40.1 * (t4741 - t4749));
-        out0[(8, 9)] = p.m_link7 * p.cy_link7 * (t9.1 * t3451 - t9.0 * t4722)
+        out.0[(8, 9)] = p.m_link7 * p.cy_link7 * (t9.1 * t3451 - t9.0 * t4722)
             + p.m_link7 * p.cx_link7 * (t9.0 * t3451 + t9.1 * t4722)
             + nu[0] * (t4 * t4730 - t94 * t4731 + nu[1] * t4645)
             + nu[1] * (t93 * (t94 * t4730 + t4 * t4731) - t4750 - nu[0] * t4645)
@@ -36517,7 +36514,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4833 = t6.0 * t7.1 * t4829 + t6.1 * t4830;
         let t4834 = t40.1 * t4832 - t40.0 * t4833;
         let t4835 = t5.0 * t4831 + t5.1 * t7.0 * t4829;
-        out1[(0, 0)] = nu[1] * (t4805 - t277 * t4803 - t4804)
+        out.1[(0, 0)] = nu[1] * (t4805 - t277 * t4803 - t4804)
             - p.m_wheel_r * p.cx_wheel_r * t4751 * t4753
             - p.m_wheel_l * p.cx_wheel_l * t4751 * t4755
             - nu[0]
@@ -36972,7 +36969,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4957 = t0 * t7.0 * t8.1 * t9.1 * t4954 - t277 * t7.1 * t9.0 * t4954;
         let t4958 = t6.0 * t4955 + t0 * t6.1 * t8.0 * t9.1 * t4954;
         let t4959 = nu[8] * (t40.0 * (t5.1 * t4956 - t5.0 * t4957) + t40.1 * t4958);
-        out1[(1, 0)] = t0 * (t4836 + t4837 + t4838 - t4846 - t4847 + t4848 + t4849)
+        out.1[(1, 0)] = t0 * (t4836 + t4837 + t4838 - t4846 - t4847 + t4848 + t4849)
             - t4751 * t4853 + t4751 * t4857
             + nu[1] * (t4839 + t4840 + t4841 + t436 - t4842 + t4844)
             + nu[0] * (t0 * t4803 - t4751 * t4858 + t4751 * t4859)
@@ -36983,7 +36980,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + nu[5] * (t93 * (t94 * t4819 + t4 * t5.0 * t4817) - t4917)
             + nu[6] * (t93 * (t94 * t4825 + t4 * t4826) - t4932)
             + nu[7] * (t93 * (t94 * t4834 + t4 * t4835) - t4952) - t4959;
-        out1[(2, 0)] = nu[1] * t4843 - t595 - t277 * t94 * t594 - t4959
+        out.1[(2, 0)] = nu[1] * t4843 - t595 - t277 * t94 * t594 - t4959
             + nu[0] * (t277 * t4 * t4806 + t0 * t94 * t4807)
             + nu[1]
                 * (t0 * (t436 - t4842 - ((t94 * t36 - t438)))
@@ -36994,7 +36991,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4961 = t94 * t442;
         let t4962 = (t0 * t40.0 * (t4861 - ((t4860 - t4886)))
             + t0 * t40.1 * (t4898 - ((t4888 - t4887 + t4893 - t4895 - t4896 - t4897))));
-        out1[(3, 0)] = nu[0] * t4 * t4960 - t4 * t598 - nu[1] * t94 * t442
+        out.1[(3, 0)] = nu[0] * t4 * t4960 - t4 * t598 - nu[1] * t94 * t442
             + nu[1] * (t4961 - t4962 + t93 * t94 * t4960) + nu[2] * (t4961 - t4962)
             + nu[4] * (t0 * t5.0 * t4903 + t0 * t5.1 * t4906 - t106 * t4813)
             + nu[5] * (t5.0 * t4915 + t28 * t5.1 * t4818 + t106 * t5.1 * t4817)
@@ -37008,7 +37005,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4967 = (t40.0 * (t277 * t5.0 * t4966 - t0 * t5.1 * t4965 - t45 * t4964)
             - t277 * t40.1
                 * (t30 * t4759 - t33 * t4763 - ((t33 * t4763 - t30 * t4759))));
-        out1[(4, 0)] = nu[1] * t2029 - t614 - t94 * t609
+        out.1[(4, 0)] = nu[1] * t2029 - t614 - t94 * t609
             + nu[0] * (t4 * t40.1 * t4963 - t94 * t4964)
             + nu[1] * (t93 * (t94 * t40.1 * t4963 + t4 * t4964) - t2029 - t4967)
             + nu[2] * (t2030 - t444 - t4967)
@@ -37027,7 +37024,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4975 = t0 * t6.0 * t4971 - t0 * t6.1 * t4972;
         let t4976 = (t40.0 * (t5.1 * t4973 - t5.0 * t4974 - t45 * t5.0 * t4968)
             + t40.1 * t4975);
-        out1[(5, 0)] = t631 - t94 * t5.0 * t619 + nu[1] * t2555
+        out.1[(5, 0)] = t631 - t94 * t5.0 * t619 + nu[1] * t2555
             + nu[0] * (t4 * t4970 - t94 * t5.0 * t4968)
             + nu[1] * (t93 * (t94 * t4970 + t4 * t5.0 * t4968) - t2555 - t4976)
             - nu[2] * (t448 + t2556 + t4976)
@@ -37055,7 +37052,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t4992 = (t6.0 * t4984 - t6.1 * t4986);
         let t4993 = (t40.0 * (t5.1 * t4987 - t5.0 * t4991 - t45 * t4981)
             + t40.1 * (t4985 + t4992));
-        out1[(6, 0)] = t660 - t94 * t646 + nu[1] * t3108
+        out.1[(6, 0)] = t660 - t94 * t646 + nu[1] * t3108
             + nu[0] * (t4 * t4980 - t94 * t4981)
             + nu[1] * (t93 * (t94 * t4980 + t4 * t4981) - t3108 - t4993)
             - nu[2] * (t454 + t3109 + t4993)
@@ -37090,7 +37087,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5016 = (t6.0 * t5005 + t6.1 * t5009);
         let t5017 = (t40.0 * (t5.1 * t5010 - t5.0 * t5015 - t45 * t5000)
             - t40.1 * (t5008 - t5016));
-        out1[(7, 0)] = t700 - t94 * t681 + nu[1] * t3702
+        out.1[(7, 0)] = t700 - t94 * t681 + nu[1] * t3702
             + nu[0] * (t4 * t4999 - t94 * t5000)
             + nu[1] * (t93 * (t94 * t4999 + t4 * t5000) - t3702 - t5017)
             + nu[2] * (t462 - t3703 - t5017)
@@ -37263,7 +37260,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5028 = t5026 - t5027;
         let t5029 = t6.0 * t5023 + t6.1 * t5024;
         let t5030 = (t40.0 * (t5.1 * t5025 - t5.0 * t5028) + t40.1 * t5029);
-        out1[(8, 0)] = t733 - t94 * t719 + nu[1] * t4300 - nu[1] * (t4300 + t5030)
+        out.1[(8, 0)] = t733 - t94 * t719 + nu[1] * t4300 - nu[1] * (t4300 + t5030)
             - nu[2] * (t472 + t4301 + t5030)
             + nu[3]
                 * (t5.0 * t5025 + t5.1 * t5028 - t4 * t40.0 * t468 - t4 * t40.1 * t469)
@@ -37797,7 +37794,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5222 = t6.0 * t5217 + t6.1 * t5218;
         let t5223 = t40.1 * t5221 - t40.0 * t5222;
         let t5224 = t5.0 * t5219 + t5.1 * t5220;
-        out1[(0, 1)] = t582 * p.m_wheel_l * p.cx_wheel_l * t4751 * t4755
+        out.1[(0, 1)] = t582 * p.m_wheel_l * p.cx_wheel_l * t4751 * t4755
             - t0 * (t4846 + t4847 + (t4836 + t4837 + t4838 + t4848 + t4849))
             - t277 * t4751 * t5032 - t277 * t4751 * t5034
             - t4754 * p.m_wheel_r * p.cx_wheel_r * t4751 * t4753
@@ -38494,7 +38491,8 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5401 = t5397 + t5398 - t5399 + t5400 + t28 * t5222;
         let t5402 = t5394 - ((t6.0 * t5391 + t6.1 * t5395));
         let t5403 = t40.0 * (t5.1 * t5396 - t5.0 * t5401 - t45 * t5224) - t40.1 * t5402;
-        out1[(1, 1)] = t0 * (t5225 - t5226 + t582 * (t86 - t52 - t36 * t735 - t94 * t89))
+        out.1[(1, 1)] = t0
+            * (t5225 - t5226 + t582 * (t86 - t52 - t36 * t735 - t94 * t89))
             - t1564 * t4751 * t5032 + t93 * t4751 * t5034 - t582 * t4751 * t4853
             - t4754 * t4751 * t4857
             + nu[0]
@@ -38513,7 +38511,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + nu[8] * (t93 * (t94 * t5223 + t4 * t5224) - t5403);
         let t5404 = t5134 + (t5135 - t5136);
         let t5405 = t5138 + (t5037 - t5036 + t5118 - t5121 - t5139);
-        out1[(2, 1)] = t0
+        out.1[(2, 1)] = t0
             * (t5225 - t5226 + t36 * t260 + t48 * t95 + (t48 * t95 + t36 * t260))
             + t93 * (t0 * t4 * t594 - t0 * t94 * t593) - nu[0] * t4843
             + nu[0] * (t436 - t4842 - t0 * t4 * t5404 + t277 * t94 * t5405)
@@ -38531,7 +38529,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 - ((t5274 - t5271 - t5272 - t5273 + t5276 + t5277 + t5285 - t5287 - t5288
                     - t5289)))
             - t0 * t40.0 * (t5231 + t5233 + (t5230 - t5229 + t5232 - t5270)));
-        out1[(3, 1)] = nu[0] * t94 * t442 - t5406 - t93 * t94 * t598
+        out.1[(3, 1)] = nu[0] * t94 * t442 - t5406 - t93 * t94 * t598
             + nu[0] * (t4 * t5407 - t94 * t442) + nu[1] * (t93 * t94 * t5407 - t5408)
             - nu[2] * (t1558 + t5408)
             + nu[4] * (t0 * t5.0 * t5299 + t0 * t5.1 * t5306 + t106 * t5154)
@@ -38554,7 +38552,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                     + t33 * t5111
                     - ((t40.0 * t5.0 * t1129 + t40.0 * t5.1 * t1135 - t30 * t5042
                         - t33 * t5111))));
-        out1[(4, 1)] = t93 * (t4 * t609 - t94 * t40.1 * t607) - t5409 - nu[0] * t2029
+        out.1[(4, 1)] = t93 * (t4 * t609 - t94 * t40.1 * t607) - t5409 - nu[0] * t2029
             + nu[0] * (t2028 - t2027 + t4 * t40.1 * t5412 + t94 * t5413)
             + nu[1] * (t93 * (t94 * t40.1 * t5412 - t4 * t5413) - t5416)
             - nu[2] * (t5416 + t93 * t4 * t40.1 * t443 + t1564 * t94 * t41)
@@ -38580,7 +38578,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5427 = t0 * t6.0 * t5423 + t0 * t6.1 * t5424;
         let t5428 = (t40.0 * (t5.1 * t5425 - t5.0 * t5426 + t45 * t5.0 * t5420)
             + t40.1 * t5427);
-        out1[(5, 1)] = t93 * (t94 * t621 + t4 * t5.0 * t619) - t5417 - nu[0] * t2555
+        out.1[(5, 1)] = t93 * (t94 * t621 + t4 * t5.0 * t619) - t5417 - nu[0] * t2555
             + nu[0] * (t2553 + t2554 - t4 * t5422 + t94 * t5.0 * t5420)
             - nu[1] * (t5428 + t93 * (t94 * t5422 + t4 * t5.0 * t5420))
             + nu[2] * (t93 * t4 * t447 - t5428 - t1564 * t94 * t5.0 * t446)
@@ -38618,7 +38616,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5447 = (t6.0 * t5439 + t6.1 * t5441);
         let t5448 = (t40.0 * (t5.1 * t5442 - t5.0 * t5446 - t45 * t5436)
             - t40.1 * (t5440 - t5447));
-        out1[(6, 1)] = t93 * (t94 * t641 + t4 * t646) - t5429 - nu[0] * t3108
+        out.1[(6, 1)] = t93 * (t94 * t641 + t4 * t646) - t5429 - nu[0] * t3108
             + nu[0] * (t3106 + t3107 + t4 * t5435 - t94 * t5436)
             + nu[1] * (t93 * (t94 * t5435 + t4 * t5436) - t5448)
             + nu[2] * (t93 * t4 * t452 - t5448 - t1564 * t94 * t453)
@@ -38780,7 +38778,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5474 = (t6.0 * t5463 + t6.1 * t5467);
         let t5475 = (t40.0 * (t5.1 * t5468 - t5.0 * t5473 - t45 * t5458)
             - t40.1 * (t5466 - t5474));
-        out1[(7, 1)] = t93 * (t94 * t674 + t4 * t681) - t5449 - nu[0] * t3702
+        out.1[(7, 1)] = t93 * (t94 * t674 + t4 * t681) - t5449 - nu[0] * t3702
             + nu[0] * (t3700 - t3701 + t4 * t5457 - t94 * t5458)
             + nu[1] * (t93 * (t94 * t5457 + t4 * t5458) - t5475)
             + nu[2] * (t93 * t4 * t460 - t5475 + t1564 * t94 * t461)
@@ -38833,7 +38831,7 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let t5505 = (t6.0 * t5494 + t6.1 * t5498);
         let t5506 = (t40.0 * (t5.1 * t5499 - t5.0 * t5504 - t45 * t5487)
             - t40.1 * (t5497 - t5505));
-        out1[(8, 1)] = t93 * (t94 * t718 + t4 * t719) - t5476 - nu[0] * t4300
+        out.1[(8, 1)] = t93 * (t94 * t718 + t4 * t719) - t5476 - nu[0] * t4300
             + nu[0] * (t4298 + t4299 + t4 * t5486 - t94 * t5487)
             + nu[1] * (t93 * (t94 * t5486 + t4 * t5487) - t5506)
             + nu[2] * (t93 * t4 * t470 - t5506 - t1564 * t94 * t471)
@@ -38851,57 +38849,57 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
                 * (t5053 * t1610 + t5062 * t989 - ((t5496 - t5495)) - t8.1 * t464 * t5098
                     + t10 * t5060)
             + nu[7] * (t971 * t5063 - t1609 * t5070 - t5493 + t464 * t5091);
-        out1[(0, 2)] = t925 * (t475 - t277 * t94 * t280);
+        out.1[(0, 2)] = t925 * (t475 - t277 * t94 * t280);
         let t5507 = t5225 - t5226;
-        out1[(1, 2)] = t925 * (t0 * t5507 + t93 * (t0 * t94 * t275 + t0 * t4 * t280));
-        out1[(2, 2)] = t5507;
-        out1[(3, 2)] = -(t925 * (t5406 + t442 * t260));
-        out1[(4, 2)] = -(t925 * (t5409 + t40.1 * t443 * t260 + t41 * t95));
-        out1[(5, 2)] = t925 * (t447 * t260 - t5417 - t5.0 * t446 * t95);
-        out1[(6, 2)] = t925 * (t452 * t260 - t5429 - t453 * t95);
-        out1[(7, 2)] = t925 * (t460 * t260 - t5449 + t461 * t95);
-        out1[(8, 2)] = t925 * (t470 * t260 - t5476 - t471 * t95);
-        out1[(0, 3)] = t925 * (t277 * t94 * t282 + t516);
+        out.1[(1, 2)] = t925 * (t0 * t5507 + t93 * (t0 * t94 * t275 + t0 * t4 * t280));
+        out.1[(2, 2)] = t5507;
+        out.1[(3, 2)] = -(t925 * (t5406 + t442 * t260));
+        out.1[(4, 2)] = -(t925 * (t5409 + t40.1 * t443 * t260 + t41 * t95));
+        out.1[(5, 2)] = t925 * (t447 * t260 - t5417 - t5.0 * t446 * t95);
+        out.1[(6, 2)] = t925 * (t452 * t260 - t5429 - t453 * t95);
+        out.1[(7, 2)] = t925 * (t460 * t260 - t5449 + t461 * t95);
+        out.1[(8, 2)] = t925 * (t470 * t260 - t5476 - t471 * t95);
+        out.1[(0, 3)] = t925 * (t277 * t94 * t282 + t516);
         let t5508 = t0 * t40.0 * t1204 + t0 * t40.1 * t1271;
-        out1[(1, 3)] = t925 * (t93 * (t94 * t293 - t0 * t4 * t282) - t5508);
-        out1[(2, 3)] = -(t952 * t5508);
-        out1[(3, 3)] = t1101 - t1124 - ((t1104 - t1102 + t1105 - t1106 - t1122));
-        out1[(4, 3)] = t925
+        out.1[(1, 3)] = t925 * (t93 * (t94 * t293 - t0 * t4 * t282) - t5508);
+        out.1[(2, 3)] = -(t952 * t5508);
+        out.1[(3, 3)] = t1101 - t1124 - ((t1104 - t1102 + t1105 - t1106 - t1122));
+        out.1[(4, 3)] = t925
             * (t0 * t5.0 * t1641 - t40.1 * t1562 * t91 - t40.0 * t1051 * t91
                 + t0 * t5.1 * t1643 - t106 * t607 + t40.0 * t443 * t95);
-        out1[(5, 3)] = t925
+        out.1[(5, 3)] = t925
             * (t40.0 * t1134 * t91 - t40.1 * t1572 * t91 + t5.0 * t1667 + t5.1 * t1669
                 + t106 * t5.1 * t619 - t40.0 * t5.1 * t446 * t95 - t40.1 * t27 * t95);
-        out1[(6, 3)] = t925
+        out.1[(6, 3)] = t925
             * (t5.0 * t1702 - t40.1 * t1585 * t91 - t40.0 * t1586 * t91 + t5.1 * t1707
                 + t106 * t640 + t40.0 * t451 * t95 + t40.1 * t6.0 * t450 * t95);
-        out1[(7, 3)] = t925
+        out.1[(7, 3)] = t925
             * (t40.0 * t1604 * t91 - t40.1 * t1603 * t91 + t5.0 * t1754 + t5.1 * t1760
                 + t106 * t672 - t40.0 * t458 * t95 - t40.1 * t459 * t95);
-        out1[(8, 3)] = t925
+        out.1[(8, 3)] = t925
             * (t40.0 * t1625 * t91 - t40.1 * t1624 * t91 + t5.0 * t1818 + t5.1 * t1824
                 + t106 * t716 - t40.0 * t468 * t95 - t40.1 * t469 * t95);
-        out1[(0, 4)] = t925 * (t525 - t94 * t315);
+        out.1[(0, 4)] = t925 * (t525 - t94 * t315);
         let t5509 = t40.0 * t1307 - t277 * t40.1 * t1126;
-        out1[(1, 4)] = t925 * (t93 * (t94 * t311 + t4 * t315) - t5509);
-        out1[(2, 4)] = -(t952 * t5509);
-        out1[(3, 4)] = t925 * (t0 * t5.0 * t1296 + t0 * t5.1 * t1305 + t106 * t310);
-        out1[(4, 4)] = t1126;
-        out1[(5, 4)] = t925 * (t1042 * t103 - t1569 * t115 - t1677 + t446 * t198);
-        out1[(6, 4)] = t925
+        out.1[(1, 4)] = t925 * (t93 * (t94 * t311 + t4 * t315) - t5509);
+        out.1[(2, 4)] = -(t952 * t5509);
+        out.1[(3, 4)] = t925 * (t0 * t5.0 * t1296 + t0 * t5.1 * t1305 + t106 * t310);
+        out.1[(4, 4)] = t1126;
+        out.1[(5, 4)] = t925 * (t1042 * t103 - t1569 * t115 - t1677 + t446 * t198);
+        out.1[(6, 4)] = t925
             * (t1579 * t103 - t1583 * t115 + t1699 - t1720 - t6.1 * t450 * t198
                 - t19 * t112);
-        out1[(7, 4)] = t925
+        out.1[(7, 4)] = t925
             * (t1596 * t103 - t1601 * t115 + t1751 - t1778 - t457 * t198
                 + t7.0 * t456 * t112);
-        out1[(8, 4)] = t925
+        out.1[(8, 4)] = t925
             * (t1618 * t103 - t1622 * t115 + t1815 - t1844 + t466 * t198 + t467 * t112);
-        out1[(0, 5)] = -(t925 * (t536 + t94 * t341));
+        out.1[(0, 5)] = -(t925 * (t536 + t94 * t341));
         let t5510 = t40.0 * t1346 - t40.1 * t1364;
-        out1[(1, 5)] = t925 * (t93 * (t4 * t341 - t94 * t335) - t5510);
-        out1[(2, 5)] = -(t952 * t5510);
-        out1[(3, 5)] = t925 * (t5.0 * t1341 + t5.1 * t1344 - t106 * t333);
-        out1[(4, 5)] = t925 * t1364;
+        out.1[(1, 5)] = t925 * (t93 * (t4 * t341 - t94 * t335) - t5510);
+        out.1[(2, 5)] = -(t952 * t5510);
+        out.1[(3, 5)] = t925 * (t5.0 * t1341 + t5.1 * t1344 - t106 * t333);
+        out.1[(4, 5)] = t925 * t1364;
         (
             t5469,
             t5470,
@@ -38948,53 +38946,53 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         )
     };
     let (t5511, t5512, t5513, t5514) = {
-        out1[(5, 5)] = t1343;
-        out1[(6, 5)] = t925
+        out.1[(5, 5)] = t1343;
+        out.1[(6, 5)] = t925
             * (t1704 - t1576 * t116 - t1578 * t126 + t1705 + t1706 + t450 * t190);
-        out1[(7, 5)] = t925
+        out.1[(7, 5)] = t925
             * (t1756 - t1593 * t116 - t1595 * t126 + t1757 + t1758 + t1759
                 + t7.1 * t456 * t190 - t14 * t122);
-        out1[(8, 5)] = t925
+        out.1[(8, 5)] = t925
             * (t1823 - t1614 * t116 - t1617 * t126 - t1820 - t1821 - t1822 - t465 * t190
                 + t8.0 * t464 * t122);
-        out1[(0, 6)] = t925 * (t552 - t94 * t370);
+        out.1[(0, 6)] = t925 * (t552 - t94 * t370);
         let t5511 = t40.0 * t1400 - t40.1 * t1423;
-        out1[(1, 6)] = t925 * (t93 * (t94 * t363 + t4 * t370) - t5511);
-        out1[(2, 6)] = -(t952 * t5511);
-        out1[(3, 6)] = t925 * (t5.0 * t1392 + t5.1 * t1398 + t106 * t361);
-        out1[(4, 6)] = t925 * t1423;
-        out1[(5, 6)] = t925 * (t1394 + t1395 + t1396 + t1397);
-        out1[(6, 6)] = t1388;
-        out1[(7, 6)] = t925
+        out.1[(1, 6)] = t925 * (t93 * (t94 * t363 + t4 * t370) - t5511);
+        out.1[(2, 6)] = -(t952 * t5511);
+        out.1[(3, 6)] = t925 * (t5.0 * t1392 + t5.1 * t1398 + t106 * t361);
+        out.1[(4, 6)] = t925 * t1423;
+        out.1[(5, 6)] = t925 * (t1394 + t1395 + t1396 + t1397);
+        out.1[(6, 6)] = t1388;
+        out.1[(7, 6)] = t925
             * (t991 * t128 - t978 * t141 - ((t1749 + t1750)) - t456 * t183);
-        out1[(8, 6)] = t925
+        out.1[(8, 6)] = t925
             * (t1610 * t128 + t989 * t141 - ((t1814 - t1813)) - t8.1 * t464 * t183
                 + t10 * t137);
-        out1[(0, 7)] = t925 * (t573 - t94 * t406);
+        out.1[(0, 7)] = t925 * (t573 - t94 * t406);
         let t5512 = t40.0 * t1462 - t40.1 * t1489;
-        out1[(1, 7)] = t925 * (t93 * (t94 * t397 + t4 * t406) - t5512);
-        out1[(2, 7)] = -(t952 * t5512);
-        out1[(3, 7)] = t925 * (t5.0 * t1454 + t5.1 * t1460 + t106 * t395);
-        out1[(4, 7)] = t925 * t1489;
-        out1[(5, 7)] = t925 * (t1457 - t1456 - t1458 + t1459);
-        out1[(6, 7)] = -(t952 * (t1449 + t1450));
-        out1[(7, 7)] = -t1071;
-        out1[(8, 7)] = t925 * (t464 * t175 - t971 * t143 - t1609 * t152 - t1809);
-        out1[(0, 8)] = t925 * (t581 - t94 * t435);
+        out.1[(1, 7)] = t925 * (t93 * (t94 * t397 + t4 * t406) - t5512);
+        out.1[(2, 7)] = -(t952 * t5512);
+        out.1[(3, 7)] = t925 * (t5.0 * t1454 + t5.1 * t1460 + t106 * t395);
+        out.1[(4, 7)] = t925 * t1489;
+        out.1[(5, 7)] = t925 * (t1457 - t1456 - t1458 + t1459);
+        out.1[(6, 7)] = -(t952 * (t1449 + t1450));
+        out.1[(7, 7)] = -t1071;
+        out.1[(8, 7)] = t925 * (t464 * t175 - t971 * t143 - t1609 * t152 - t1809);
+        out.1[(0, 8)] = t925 * (t581 - t94 * t435);
         let t5513 = t40.0 * t1527 - t40.1 * t1552;
-        out1[(1, 8)] = t925 * (t93 * (t94 * t434 + t4 * t435) - t5513);
-        out1[(2, 8)] = -(t952 * t5513);
-        out1[(3, 8)] = t925 * (t5.0 * t1519 + t5.1 * t1525 + t106 * t432);
-        out1[(4, 8)] = t925 * t1552;
-        out1[(5, 8)] = t925 * (t1521 + t1522 - t1523 + t1524);
-        out1[(6, 8)] = -(t952 * (t1514 + t1515));
-        out1[(7, 8)] = t925 * t1510;
+        out.1[(1, 8)] = t925 * (t93 * (t94 * t434 + t4 * t435) - t5513);
+        out.1[(2, 8)] = -(t952 * t5513);
+        out.1[(3, 8)] = t925 * (t5.0 * t1519 + t5.1 * t1525 + t106 * t432);
+        out.1[(4, 8)] = t925 * t1552;
+        out.1[(5, 8)] = t925 * (t1521 + t1522 - t1523 + t1524);
+        out.1[(6, 8)] = -(t952 * (t1514 + t1515));
+        out.1[(7, 8)] = t925 * t1510;
         let t5514 = crate::trig::sin_cos(q[2]);
-        out2[(0, 2)] = -(nu[0] * t5514.0);
-        out2[(1, 2)] = nu[0] * t5514.1;
+        out.2[(0, 2)] = -(nu[0] * t5514.0);
+        out.2[(1, 2)] = nu[0] * t5514.1;
         (t5511, t5512, t5513, t5514)
     };
-    (out0, out1, out2)
+    out
 }
 /// Structural nonzeros of L below the diagonal in Mbar = L^T D L ([`factor_reduced_mass`]),
 /// out of NV (NV - 1) / 2.
@@ -39368,7 +39366,12 @@ pub fn inverse_dynamics<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, 9>,
     nudot: &nalgebra::SVector<T, 9>,
 ) -> Option<nalgebra::SVector<T, 9>> {
-    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(
+        p,
+        k,
+        q,
+        nu,
+    );
     let t = nalgebra::SVector::<
         T,
         9,
@@ -39437,7 +39440,12 @@ pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, 9>,
     tau: &nalgebra::SVector<T, 9>,
 ) -> Option<nalgebra::SVector<T, 9>> {
-    let (mbar, bias, bbar, _qd) = reduced_forward_terms(p, k, q, nu);
+    let crate::ForwardTerms { mbar, bias, bbar, .. } = reduced_forward_terms(
+        p,
+        k,
+        q,
+        nu,
+    );
     let f = factor_reduced_mass(&mbar)?;
     let x = solve_reduced_mass(&f, &(reduced_input_map(&bbar, tau) - bias));
     x.iter().all(|v| v.is_finite()).then_some(x)

@@ -82,10 +82,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     while let Some(a) = rest.next() {
         cmd.arg(a);
         // A file given to the binary is resolved here, where the caller's directory is known.
-        if a == "--nominal" {
-            if let Some(p) = rest.next() {
-                cmd.arg(absolute(Path::new(p))?);
-            }
+        if a == "--nominal"
+            && let Some(p) = rest.next()
+        {
+            cmd.arg(absolute(Path::new(p))?);
         }
     }
     let status = cmd

@@ -13,7 +13,9 @@
 //!
 //! evaluated at zero yaw as the reduced terms are (they do not depend on it). Its cost grows with
 //! the links, not with their square; the form that adds fewer operations to Mbar and Bbar (what
-//! `reduced_forward_terms` evaluates beside it) is kept. Every expression is built in the emission
+//! `reduced_forward_terms` evaluates beside it) is kept, except on a robot with symbolic
+//! parameters, which keeps the contraction (the forms differ for a non-axisymmetric wheel, and the
+//! identification regressor is that of the contraction). Every expression is built in the emission
 //! arena from the derived matrices, so they are the same mathematics as `coriolis_matrix`,
 //! `gravity_vector`, `reduced_coriolis_matrix`, `reduced_gravity_vector` and `null_space`.
 
@@ -44,7 +46,11 @@ pub(super) fn contract(arena: &mut Arena, d: &Derived) -> Contracted {
         roots.extend(h.data.iter().copied());
         dag_ops(arena, &roots).total
     };
-    let bias = if cost(arena, &recursive) < cost(arena, &contracted) {
+    // The two forms agree only for axisymmetric wheels: the Newton-Euler pass sees a spinning
+    // wheel's gyroscopic torque at spin angle 0, the Lagrangian form drops the spin angle from M. A
+    // robot with symbolic parameters can be given a non-axisymmetric wheel (its regressor's columns
+    // are such changes), and its regressor is derived from the Lagrangian form, so it keeps that.
+    let bias = if d.params.is_empty() && cost(arena, &recursive) < cost(arena, &contracted) {
         recursive
     } else {
         contracted

@@ -176,6 +176,7 @@ fn emit_regressor(
         sin_cos: Some(quote!(crate::trig::sin_cos)),
         prelude: Vec::new(),
         prelude_ops: Default::default(),
+        ret_struct: None,
     };
     let (tokens, _) = emit_fn(arena, &spec)?;
     Ok(tokens)

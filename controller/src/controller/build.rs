@@ -10,6 +10,7 @@ use crate::config::Config;
 use crate::hardware::Commands;
 use crate::nn::Rvfl;
 use crate::odometry::WheelGeometry;
+use crate::pose_fix::PoseHistory;
 use crate::reference::Reference;
 use crate::{Error, lit};
 use core::mem::MaybeUninit;
@@ -149,6 +150,11 @@ where
             },
             held: 0,
             streak: 0,
+            residual: super::arm_residual::ArmResidual::new(),
+            history: PoseHistory::new(PoseHistory::stride_for(
+                config.estimator.pose_fix_max_latency,
+                config.period,
+            )),
             model,
             cfg: config,
         }

@@ -24,8 +24,16 @@ pub(super) struct Estimator<T, const NA: usize> {
     trusted_rates: Option<[T; 2]>,
     /// The last increments that passed the encoder checks, counts.
     accepted: [i32; 2],
+    /// Per wheel: its counter was found frozen and has not moved since. Its last moving increment is
+    /// kept in `accepted`, so that the counter stays stale while the other wheel turns even once the
+    /// robot has stopped (a frozen counter at rest reads like a wheel at rest).
+    frozen: [bool; 2],
     /// Unfiltered arm joint rates over the last accepted period (the stuck-sensor check).
     arm_raw: [T; NA],
+    /// The previous sample's time stamp and arm reading when both were finite, accepted or not (a
+    /// reading beyond the limits is trusted when it is rate-consistent with it:
+    /// [`faults::check_arm_trusting`]).
+    arm_previous: Option<(T, [T; NA])>,
 }
 
 /// First-order low-pass x += alpha (raw - x), alpha = dt / (tau + dt).
@@ -44,14 +52,16 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             arm_rate: [T::zero(); NA],
             trusted_rates: None,
             accepted: [0; 2],
+            frozen: [false; 2],
             arm_raw: [T::zero(); NA],
+            arm_previous: None,
         }
     }
 
     /// Checks a sample and updates the estimate; Ok(dt) when the law may run.
     ///
     /// A non-finite time drops the sample whole (the next sample is compared with the last accepted
-    /// one). A bad arm sample (non-finite, outside its limits, or stuck: a reading repeated to the bit
+    /// one). A bad arm sample (non-finite, outside its limits and not trusted by [`faults::check_arm_trusting`], or stuck: a reading repeated to the bit
     /// while the joint's rate exceeds `faults.arm_stale_speed`) keeps the last accepted arm positions
     /// and rates while the wheels' counters are still integrated. A stalled or early clock also keeps the last sample, so the next period covers the
     /// whole interval. A clock going backwards integrates the counters over a nominal period and re-seeds the
@@ -70,7 +80,18 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         }
         // A bad arm sample does not stop the odometry: the wheels' counters are still integrated, the
         // arm keeps its last accepted positions, and the arm's code is the sample's.
-        let arm = faults::check_arm(&s.arm_positions, &cfg.limits, &f);
+        let arm = faults::check_arm_trusting(
+            &s.arm_positions,
+            self.arm_previous.as_ref().map(|p| &p.1),
+            self.arm_previous.map_or(T::zero(), |p| s.time - p.0),
+            &cfg.limits,
+            &f,
+        );
+        self.arm_previous = s
+            .arm_positions
+            .iter()
+            .all(|q| q.is_finite())
+            .then_some((s.time, s.arm_positions));
         let Some(last) = self.last else {
             if arm.is_fault() {
                 return Err(arm);
@@ -229,11 +250,21 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         let limit =
             f.stale_fraction * cfg.limits.v_command / self.odometry.geometry.radius * dt / k;
         let accepted = self.accepted;
+        let frozen = self.frozen;
+        // A counter already found frozen stays stale while the other wheel turns at all.
         let stale: [bool; 2] = core::array::from_fn(|i| {
             raw.get(i) == Some(&0)
-                && predict(i).is_some_and(|p| p.abs() > limit)
-                && accepted.get(i).is_some_and(|a| real(*a).abs() > limit)
+                && if frozen.get(i).copied().unwrap_or(false) {
+                    raw.get(1 - i).is_some_and(|d| *d != 0)
+                        && !jump.get(1 - i).copied().unwrap_or(true)
+                } else {
+                    predict(i).is_some_and(|p| p.abs() > limit)
+                        && accepted.get(i).is_some_and(|a| real(*a).abs() > limit)
+                }
         });
+        for (f, (s, d)) in self.frozen.iter_mut().zip(stale.iter().zip(raw.iter())) {
+            *f = *s || (*f && *d == 0);
+        }
         let [jump_r, jump_l] = jump;
         let [stale_r, stale_l] = stale;
         let bad = [jump_r || stale_r, jump_l || stale_l];
@@ -245,7 +276,11 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             if raw.iter().all(|d| d.abs() >= 3) {
                 self.trusted_rates = Some(raw.map(|d| k * real(d) / dt));
             }
-            self.accepted = raw;
+            for ((a, d), f) in self.accepted.iter_mut().zip(raw).zip(self.frozen) {
+                if !f {
+                    *a = d;
+                }
+            }
             return (raw, FaultCode::None);
         };
         let round = |x: T| -> i32 {

@@ -18,6 +18,7 @@ pub mod friction;
 pub mod hardware;
 pub mod identify;
 pub mod injector;
+pub mod joint_stops;
 pub mod plant;
 
 pub use disturbance::Disturbance;
@@ -31,5 +32,6 @@ pub mod models;
 pub mod output;
 pub mod pil;
 pub mod plot;
+pub mod pose_fix;
 pub mod run;
 pub mod scenario;

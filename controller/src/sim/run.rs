@@ -497,6 +497,12 @@ where
     // Encoder counters unwrapped across the i32 wrap, as a logger on the robot would.
     let mut counts: Option<([i32; 2], [i64; 2])> = None;
     let cpt = sensors.counts_per_turn;
+    let mut pose_sensor = s
+        .sensors
+        .pose_fix
+        .as_ref()
+        .map(|p| super::pose_fix::PoseFixSensor::new(p, s.seed.wrapping_add(3000)));
+    let mut delivered = 0u64;
     for k in 0..steps {
         inj.begin_step(k);
         if inj.payload_changed() {
@@ -555,6 +561,12 @@ where
         counts = Some((wc, unwrapped));
         let out = ctrl.step(&sample);
         hw.write(&out.commands);
+        if let Some(p) = pose_sensor.as_mut() {
+            for fix in p.poll(st.time, period, pose) {
+                ctrl.pose_fix(&fix);
+                delivered += 1;
+            }
+        }
         let tel = &out.telemetry;
         let c = &out.commands;
         report.count(c, &lim);
@@ -673,6 +685,15 @@ where
                 .to_string()
         },
     );
+    if pose_sensor.is_some() {
+        let c = ctrl.pose_fix_counts();
+        report.pose_fixes = Some(fault_metrics::PoseFixReport {
+            delivered,
+            fused: c.fused.into(),
+            outliers: c.outliers.into(),
+            dropped: u64::from(c.too_old) + u64::from(c.not_finite),
+        });
+    }
     progress(name, 1.0);
     Ok(RunResult {
         metrics: acc.finish(),

@@ -74,20 +74,22 @@ impl Dynamics<f64, 5, 4, 4, 1> for Rig {
     const COORDINATES: [&'static str; 5] = ["x", "y", "theta", "j1", "j2"];
     const VELOCITIES: [&'static str; 4] = ["v", "omega", "j1", "j2"];
     const INPUTS: [&'static str; 4] = ["wheel_r", "wheel_l", "j1", "j2"];
+    // Continuous joints: the rig's pendulums turn freely, so no end stop takes energy out of the
+    // conservation checks.
     const ARM_JOINTS: &'static [model::ArmJoint] = &[
         model::ArmJoint {
             name: "j1",
-            kind: model::JointKind::Revolute,
-            lower: -core::f64::consts::PI,
-            upper: core::f64::consts::PI,
+            kind: model::JointKind::Continuous,
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
             effort: f64::INFINITY,
             velocity: f64::INFINITY,
         },
         model::ArmJoint {
             name: "j2",
-            kind: model::JointKind::Revolute,
-            lower: -core::f64::consts::PI,
-            upper: core::f64::consts::PI,
+            kind: model::JointKind::Continuous,
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
             effort: f64::INFINITY,
             velocity: f64::INFINITY,
         },
