@@ -17,6 +17,50 @@ use core::mem::MaybeUninit;
 use model::Dynamics;
 use nalgebra::{RealField, SVector};
 
+/// The struct literal of a controller's initial state from `$model` and `$config` (both networks
+/// zero), shared by [`Controller::blank`] and [`Controller::blank_in`].
+macro_rules! initial_state {
+    ($model:ident, $config:ident) => {{
+        let model = $model;
+        let config = $config;
+        let geometry = WheelGeometry {
+            radius: model.wheel_radius(),
+            half_axle: model.axle_half_length(),
+            signs: model.wheel_signs(),
+            counts_per_turn: config.estimator.counts_per_turn,
+        };
+        Self {
+            reference: Reference::new(config.reference),
+            est: Estimator::new(geometry, config.estimator.initial_pose),
+            e_c_prev: None,
+            e_c_dot: [T::zero(); 2],
+            nn_vehicle: Rvfl::zeroed(),
+            nn_arm: Rvfl::zeroed(),
+            fault: FaultState::new(),
+            hold_q: SVector::zeros(),
+            law_ran: false,
+            safe_commands: Commands {
+                wheel_duty: [T::zero(); 2],
+                arm_effort: [T::zero(); NA],
+            },
+            ramp: (0, 0),
+            law_commands: Commands {
+                wheel_duty: [T::zero(); 2],
+                arm_effort: [T::zero(); NA],
+            },
+            held: 0,
+            streak: 0,
+            residual: super::arm_residual::ArmResidual::new(),
+            history: PoseHistory::new(PoseHistory::stride_for(
+                config.estimator.pose_fix_max_latency,
+                config.period,
+            )),
+            model,
+            cfg: config,
+        }
+    }};
+}
+
 impl<
     T,
     D,
@@ -54,7 +98,7 @@ where
         config: Config<T, NA>,
     ) -> Result<&mut Self, Error> {
         Self::check(&model, &config)?;
-        let c = slot.write(Self::blank(model, config));
+        let c = Self::blank_in(slot, model, config);
         c.draw_networks();
         Ok(c)
     }
@@ -118,46 +162,18 @@ where
     }
 
     /// The controller's initial state with both networks still zero (drawn by
-    /// [`Self::draw_networks`] where the state lies). Out of line: returned through the caller's
-    /// return slot, which the compiler points at [`Self::new_in`]'s slot, so that the state is
-    /// assembled in its destination rather than in a stack temporary that is then copied.
-    #[inline(never)]
+    /// [`Self::draw_networks`] where the state lies), by value for [`Self::new`].
     fn blank(model: D, config: Config<T, NA>) -> Self {
-        let geometry = WheelGeometry {
-            radius: model.wheel_radius(),
-            half_axle: model.axle_half_length(),
-            signs: model.wheel_signs(),
-            counts_per_turn: config.estimator.counts_per_turn,
-        };
-        Self {
-            reference: Reference::new(config.reference),
-            est: Estimator::new(geometry, config.estimator.initial_pose),
-            e_c_prev: None,
-            e_c_dot: [T::zero(); 2],
-            nn_vehicle: Rvfl::zeroed(),
-            nn_arm: Rvfl::zeroed(),
-            fault: FaultState::new(),
-            hold_q: SVector::zeros(),
-            law_ran: false,
-            safe_commands: Commands {
-                wheel_duty: [T::zero(); 2],
-                arm_effort: [T::zero(); NA],
-            },
-            ramp: (0, 0),
-            law_commands: Commands {
-                wheel_duty: [T::zero(); 2],
-                arm_effort: [T::zero(); NA],
-            },
-            held: 0,
-            streak: 0,
-            residual: super::arm_residual::ArmResidual::new(),
-            history: PoseHistory::new(PoseHistory::stride_for(
-                config.estimator.pose_fix_max_latency,
-                config.period,
-            )),
-            model,
-            cfg: config,
-        }
+        initial_state!(model, config)
+    }
+
+    /// [`Self::blank`] written into `slot`. Out of line, and the state written by this function
+    /// itself: the compiler then assembles it in the slot, where a value returned to
+    /// [`Self::new_in`] and written from there went through a stack temporary the size of the
+    /// whole state (5.3 KB for the paper robot in f32, measured by the firmware's stack paint).
+    #[inline(never)]
+    fn blank_in(slot: &mut MaybeUninit<Self>, model: D, config: Config<T, NA>) -> &mut Self {
+        slot.write(initial_state!(model, config))
     }
 
     /// Draws both networks' first layers from the configuration, in place.

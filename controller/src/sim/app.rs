@@ -52,7 +52,7 @@ pub type Runner<'a> = &'a dyn Fn(
     &Scenario,
     &Path,
     Option<&[String]>,
-    &mut dyn FnMut(&str, f64),
+    super::run::Progress<'_>,
 ) -> Result<Vec<RunResult>, Error>;
 
 /// The workspace root: the nearest directory at or above the current one holding a `Cargo.toml` with a
@@ -158,7 +158,8 @@ fn run_one(
         bar.set_position((f * 1000.0) as u64);
     };
     let runs = runner(scenario, path, variants, &mut on_progress)?;
-    let wall_ms = start.elapsed().as_secs_f64() * 1e3 / runs.len().max(1) as f64;
+    // The scenario's wall time, all its runs together (they run on parallel threads).
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     bar.finish_and_clear();
     let dir = out.join(stem);
     output::write(&dir.join("log.csv"), &output::csv(&runs))?;

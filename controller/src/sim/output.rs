@@ -264,7 +264,8 @@ pub fn table_header() -> String {
     )
 }
 
-/// One line of the summary table (units: m, rad, rad, m, N m, -, ms).
+/// One line of the summary table (units: m, rad, rad, m, N m, -, ms; the wall time is the whole
+/// scenario's, the same on each of its lines).
 pub fn table_line(scenario: &str, m: &Metrics, wall_ms: f64) -> String {
     format!(
         "{:<28} {:<20} {:>11.3e} {:>11.3e} {:>11.3e} {:>10.3} {:>9.3} {:>9.3} {:>6.0}ms",

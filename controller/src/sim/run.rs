@@ -24,6 +24,8 @@ use crate::hardware::{Commands, Hardware, MotorModel};
 use crate::{Config, Controller, FaultCode};
 use model::Dynamics;
 use nalgebra::SVector;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, PoisonError};
 
 /// One logged instant of a run.
 #[derive(Clone, Debug, PartialEq)]
@@ -104,7 +106,11 @@ pub struct RunResult {
 
 /// A plant model carrying the given payloads (parameter name, added mass), or None when the robot has
 /// no such parameter; see [`run_scenario_with`].
-pub type PayloadModel<'a, D> = &'a dyn Fn(&[(&str, f64)]) -> Option<D>;
+pub type PayloadModel<'a, D> = &'a (dyn Fn(&[(&str, f64)]) -> Option<D> + Sync);
+
+/// What a scenario's runs report their progress to: the run's label and its fraction done. Runs go
+/// on several threads ([`run_scenario_with`]), so it is called from each of them, one at a time.
+pub type Progress<'a> = &'a mut (dyn FnMut(&str, f64) + Send);
 
 /// Wheel motor of a scenario: the paper's, or an ideal torque source.
 ///
@@ -299,10 +305,10 @@ pub fn run_scenario<
     nominal: &D,
     plant_model: &D,
     variants: Option<&[String]>,
-    progress: &mut dyn FnMut(&str, f64),
+    progress: Progress<'_>,
 ) -> Result<Vec<RunResult>, Error>
 where
-    D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
+    D: Dynamics<f64, NQ, NV, NU, NC> + Clone + Send + Sync,
 {
     run_scenario_with::<D, NQ, NV, NU, NC, NA, NI, NH>(
         s,
@@ -331,10 +337,10 @@ pub fn run_scenario_with<
     plant_model: &D,
     payload: PayloadModel<'_, D>,
     variants: Option<&[String]>,
-    progress: &mut dyn FnMut(&str, f64),
+    progress: Progress<'_>,
 ) -> Result<Vec<RunResult>, Error>
 where
-    D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
+    D: Dynamics<f64, NQ, NV, NU, NC> + Clone + Send + Sync,
 {
     let specs: Vec<RunSpec> = match variants {
         Some(names) => names
@@ -348,27 +354,72 @@ where
             .collect(),
         None => s.runs.iter().map(|r| r.spec()).collect(),
     };
-    let mut out = Vec::with_capacity(specs.len());
+    let mut modes = Vec::with_capacity(specs.len());
     for spec in &specs {
-        let mode = parse_mode(&spec.controller).ok_or_else(|| Error::Scenario {
+        modes.push(parse_mode(&spec.controller).ok_or_else(|| Error::Scenario {
             path: "command line".into(),
             element: "--controller".into(),
             problem: format!(
                 "unknown controller '{}' (feedback, nn, computed_torque, computed_torque_nn)",
                 spec.controller
             ),
-        })?;
-        out.push(run_one::<D, NQ, NV, NU, NC, NA, NI, NH>(
+        })?);
+    }
+    // The runs are independent (each builds its own plant, controller and seeded noise from the
+    // scenario), so they go on as many threads as there are cores and runs; the results are the
+    // sequential ones, in the scenario's order.
+    let threads = std::thread::available_parallelism()
+        .map_or(1, core::num::NonZeroUsize::get)
+        .min(specs.len());
+    let run = |i: usize, progress: Progress<'_>| {
+        run_one::<D, NQ, NV, NU, NC, NA, NI, NH>(
             s,
-            mode,
-            spec,
+            modes[i],
+            &specs[i],
             nominal,
             plant_model,
             payload,
             progress,
-        )?);
+        )
+    };
+    if threads <= 1 {
+        return (0..specs.len()).map(|i| run(i, &mut *progress)).collect();
     }
-    Ok(out)
+    let progress = Mutex::new(progress);
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<Result<RunResult, Error>>>> =
+        (0..specs.len()).map(|_| Mutex::new(None)).collect();
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| {
+                let mut report = |name: &str, f: f64| {
+                    if let Ok(mut p) = progress.lock() {
+                        p(name, f);
+                    }
+                };
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(slot) = slots.get(i) else { break };
+                    let r = run(i, &mut report);
+                    *slot.lock().unwrap_or_else(PoisonError::into_inner) = Some(r);
+                }
+            });
+        }
+    });
+    slots
+        .into_iter()
+        .map(|m| {
+            m.into_inner()
+                .unwrap_or_else(PoisonError::into_inner)
+                .unwrap_or_else(|| {
+                    Err(Error::Scenario {
+                        path: "scenario".into(),
+                        element: "runs".into(),
+                        problem: "a run did not finish".into(),
+                    })
+                })
+        })
+        .collect()
 }
 
 /// Builds the plant of a scenario: q0 places the axle midpoint at the start pose
@@ -445,7 +496,7 @@ fn run_one<
     nominal: &D,
     plant_model: &D,
     payload: PayloadModel<'_, D>,
-    progress: &mut dyn FnMut(&str, f64),
+    progress: Progress<'_>,
 ) -> Result<RunResult, Error>
 where
     D: Dynamics<f64, NQ, NV, NU, NC> + Clone,
