@@ -42,16 +42,21 @@ fn check(report: &Report, beta_true: &[f64], tracking: (&Metrics, &Metrics), nn:
         }
     }
     let (urdf, fitted) = tracking;
+    let true_motion = report
+        .prediction_rms_rel_true_motion
+        .expect("a simulated log has the truth");
     let ratio = |a: f64, b: f64| a / b;
     println!(
         "{}: {well} of {} base parameters well conditioned, worst error {:.3} %; condition number \
-         {:.3e}; validation torque RMS {:.3} % (unfiltered {:.3} %)",
+         {:.3e}; validation torque RMS {:.3} % (unfiltered {:.3} %; along the true motion, \
+         unfiltered, {:.3} %)",
         report.robot,
         report.base_parameters.len(),
         100.0 * worst,
         report.condition_number,
         100.0 * report.prediction_rms_rel,
-        100.0 * report.prediction_rms_rel_raw
+        100.0 * report.prediction_rms_rel_raw,
+        100.0 * true_motion
     );
     for (label, m) in [("description", urdf), ("fitted", fitted), ("nn", nn)] {
         println!(
@@ -66,6 +71,8 @@ fn check(report: &Report, beta_true: &[f64], tracking: (&Metrics, &Metrics), nn:
     let ra = ratio(urdf.rms_arm_second_half, fitted.rms_arm_second_half);
     println!("  fitted vs description: position {rp:.2}x, arm {ra:.2}x better");
     assert!(report.prediction_rms_rel < 0.02);
+    // The applied torque itself, unfiltered, from the fitted parameters and the plant's motion.
+    assert!(true_motion < 0.02);
     assert!(rp >= 3.0 && ra >= 3.0, "position {rp}, arm {ra}");
 }
 

@@ -348,6 +348,54 @@ where
             raw2 += raw * raw;
         }
     }
+    // In simulation, the same fit along the plant's true motion (q, nu and the mean nudot over each
+    // control period, over which the applied torque is held) against the raw applied torque: what
+    // the fitted parameters predict when the motion is known, apart from the filter's estimates.
+    let prediction_rms_rel_true_motion = match log.truth.as_ref() {
+        Some(tr) => {
+            let mut t = Signals::<NQ, NV, NU> {
+                q: Vec::with_capacity(val.len()),
+                nu: Vec::with_capacity(val.len()),
+                nudot: Vec::with_capacity(val.len()),
+                w: Vec::with_capacity(val.len()),
+                tau: Vec::with_capacity(val.len()),
+            };
+            for k in &val {
+                let q = SVector::<f64, NQ>::from_fn(|i, _| tr.q[*k].get(i).copied().unwrap_or(0.0));
+                let nu =
+                    SVector::<f64, NV>::from_fn(|i, _| tr.nu[*k].get(i).copied().unwrap_or(0.0));
+                let nudot =
+                    SVector::<f64, NV>::from_fn(|i, _| tr.nudot[*k].get(i).copied().unwrap_or(0.0));
+                let bbar = model.reduced_input_matrix(&q);
+                t.w.push(bbar.transpose() * nu);
+                t.q.push(q);
+                t.nu.push(nu);
+                t.nudot.push(nudot);
+                t.tau
+                    .push(SVector::<f64, NU>::from_fn(|i, _| log.tau[*k][i]));
+            }
+            let (mut e2, mut r2) = (0.0, 0.0);
+            for j in 0..val.len() {
+                let (rows, _) =
+                    sample_rows::<D, NQ, NV, NU, NC>(model, robot, &t, j, opts.friction);
+                let pred = &rows * &fit.x;
+                let bbar = model.reduced_input_matrix(&t.q[j]);
+                let b = DMatrix::from_fn(NV, NU, |i, c| bbar[(i, c)]);
+                let tau = solve_square(b, pred).ok_or_else(|| {
+                    fail(
+                        log,
+                        format!("Bbar(q) is singular at t = {} s", log.t[val[j]]),
+                    )
+                })?;
+                for i in 0..NU {
+                    e2 += (tau[i] - t.tau[j][i]).powi(2);
+                    r2 += t.tau[j][i].powi(2);
+                }
+            }
+            Some((e2 / r2).sqrt())
+        }
+        None => None,
+    };
     let prediction_rms_rel = (err2.iter().sum::<f64>() / ref2.iter().sum::<f64>()).sqrt();
     let per_joint: Vec<f64> = err2
         .iter()
@@ -410,6 +458,7 @@ where
         prediction_rms_rel,
         prediction_rms_rel_per_input: per_joint,
         prediction_rms_rel_raw: (raw_err2 / raw2).sqrt(),
+        prediction_rms_rel_true_motion,
         residual_rms: fit.residual_rms.clone(),
         equation_sigma: fit.equation_sigma.clone(),
         estimation_samples: est.len(),

@@ -94,6 +94,9 @@ pub struct Report {
     pub prediction_rms_rel_per_input: Vec<f64>,
     /// The same against the raw (unfiltered) applied torques.
     pub prediction_rms_rel_raw: f64,
+    /// In simulation: the fit's torque along the plant's true motion (q, nu and each control
+    /// period's mean nudot) against the raw applied torque, on the validation part.
+    pub prediction_rms_rel_true_motion: Option<f64>,
     /// RMS of the fit's residual per equation (nu coordinate), estimation part.
     pub residual_rms: Vec<f64>,
     /// Residual standard deviation per equation after the unweighted solve (the inverse weights).
@@ -190,6 +193,14 @@ impl Report {
                 .join(", "),
             100.0 * self.prediction_rms_rel_raw
         );
+        if let Some(t) = self.prediction_rms_rel_true_motion {
+            let _ = writeln!(
+                o,
+                "validation along the plant's true motion: torque prediction RMS {:.3} % of the \
+                 applied (unfiltered) torque",
+                100.0 * t
+            );
+        }
         if let Some(d) = &self.derivative_errors {
             let _ = writeln!(
                 o,
