@@ -30,6 +30,7 @@ pub mod app;
 pub mod metrics;
 pub mod models;
 pub mod output;
+pub mod parallel;
 pub mod pil;
 pub mod plot;
 pub mod pose_fix;

@@ -24,8 +24,6 @@ use crate::hardware::{Commands, Hardware, MotorModel};
 use crate::{Config, Controller, FaultCode};
 use model::Dynamics;
 use nalgebra::SVector;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Mutex, PoisonError};
 
 /// One logged instant of a run.
 #[derive(Clone, Debug, PartialEq)]
@@ -108,9 +106,7 @@ pub struct RunResult {
 /// no such parameter; see [`run_scenario_with`].
 pub type PayloadModel<'a, D> = &'a (dyn Fn(&[(&str, f64)]) -> Option<D> + Sync);
 
-/// What a scenario's runs report their progress to: the run's label and its fraction done. Runs go
-/// on several threads ([`run_scenario_with`]), so it is called from each of them, one at a time.
-pub type Progress<'a> = &'a mut (dyn FnMut(&str, f64) + Send);
+pub use super::parallel::Progress;
 
 /// Wheel motor of a scenario: the paper's, or an ideal torque source.
 ///
@@ -366,12 +362,8 @@ where
         })?);
     }
     // The runs are independent (each builds its own plant, controller and seeded noise from the
-    // scenario), so they go on as many threads as there are cores and runs; the results are the
-    // sequential ones, in the scenario's order.
-    let threads = std::thread::available_parallelism()
-        .map_or(1, core::num::NonZeroUsize::get)
-        .min(specs.len());
-    let run = |i: usize, progress: Progress<'_>| {
+    // scenario), so they go on parallel threads; the results are the sequential ones, in order.
+    super::parallel::map(specs.len(), progress, &|i, progress| {
         run_one::<D, NQ, NV, NU, NC, NA, NI, NH>(
             s,
             modes[i],
@@ -381,45 +373,7 @@ where
             payload,
             progress,
         )
-    };
-    if threads <= 1 {
-        return (0..specs.len()).map(|i| run(i, &mut *progress)).collect();
-    }
-    let progress = Mutex::new(progress);
-    let next = AtomicUsize::new(0);
-    let slots: Vec<Mutex<Option<Result<RunResult, Error>>>> =
-        (0..specs.len()).map(|_| Mutex::new(None)).collect();
-    std::thread::scope(|scope| {
-        for _ in 0..threads {
-            scope.spawn(|| {
-                let mut report = |name: &str, f: f64| {
-                    if let Ok(mut p) = progress.lock() {
-                        p(name, f);
-                    }
-                };
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(slot) = slots.get(i) else { break };
-                    let r = run(i, &mut report);
-                    *slot.lock().unwrap_or_else(PoisonError::into_inner) = Some(r);
-                }
-            });
-        }
-    });
-    slots
-        .into_iter()
-        .map(|m| {
-            m.into_inner()
-                .unwrap_or_else(PoisonError::into_inner)
-                .unwrap_or_else(|| {
-                    Err(Error::Scenario {
-                        path: "scenario".into(),
-                        element: "runs".into(),
-                        problem: "a run did not finish".into(),
-                    })
-                })
-        })
-        .collect()
+    })
 }
 
 /// Builds the plant of a scenario: q0 places the axle midpoint at the start pose
