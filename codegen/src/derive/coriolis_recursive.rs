@@ -99,14 +99,7 @@ pub(super) fn coriolis(
     };
     vel[rec.base] = ([zero, zero, qd_f[2]], base_v);
     for l in &rec.links {
-        let (mut w, mut v) = l.motion_down(a, &vel[l.parent]);
-        let rate = qd_f[l.coord];
-        if l.revolute {
-            w[2] = a.add_grouped(&[w[2], rate]);
-        } else {
-            v[2] = a.add_grouped(&[v[2], rate]);
-        }
-        vel[l.child] = (w, v);
+        vel[l.child] = l.velocity_down(a, &vel[l.parent], qd_f[l.coord]);
     }
     // Backward pass: the momentum of every subtree in the frame of its root link.
     let mut parts: Vec<Vec<Spatial>> = (0..nl)

@@ -263,6 +263,18 @@ impl Link {
         }
         (w, v)
     }
+
+    /// The child's spatial velocity in its frame: the parent's `vel` carried down by
+    /// [`Self::motion_down`] plus the joint's own `rate`, about z (revolute) or along it (prismatic).
+    pub(super) fn velocity_down(&self, a: &mut Arena, vel: &Spatial, rate: Id) -> Spatial {
+        let (mut w, mut v) = self.motion_down(a, vel);
+        if self.revolute {
+            w[2] = a.add_grouped(&[w[2], rate]);
+        } else {
+            v[2] = a.add_grouped(&[v[2], rate]);
+        }
+        (w, v)
+    }
 }
 
 /// The unit motion about z, (e_z; 0) when `angular`, else along it, (0; e_z).

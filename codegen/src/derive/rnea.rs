@@ -70,14 +70,8 @@ fn rnea_full(
     };
     acc[rec.base] = ([zero; 3], [ax, ay, a.num(gravity)]);
     for l in &rec.links {
-        let (mut w, mut v) = l.motion_down(a, &vel[l.parent]);
         let rate = qd_f[l.coord];
-        if l.revolute {
-            w[2] = a.add_grouped(&[w[2], rate]);
-        } else {
-            v[2] = a.add_grouped(&[v[2], rate]);
-        }
-        let vc = (w, v);
+        let vc = l.velocity_down(a, &vel[l.parent], rate);
         let down = l.motion_down(a, &acc[l.parent]);
         let sqd = along_z(zero, l.revolute, rate);
         let vxs = motion_cross(a, &vc, &sqd);
