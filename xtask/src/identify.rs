@@ -9,7 +9,6 @@
 
 use anyhow::{Context, bail};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// Command-line arguments of `cargo xtask identify`.
 #[derive(clap::Args, Debug)]
@@ -52,22 +51,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !log.is_file() {
         bail!("--log {}: no such file", args.log.display());
     }
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(&root).args([
-        "run",
-        "-q",
-        "--release",
-        "-p",
-        "controller",
-        "--features",
-        "sim",
-        "--bin",
-        "identify",
-        "--",
-        "--robot",
-        &args.robot,
-    ]);
+    let mut cmd = crate::workspace::simulator_bin(&root, "identify", true);
+    cmd.args(["--robot", &args.robot]);
     cmd.arg("--log").arg(&log);
     if let Some(o) = &args.out {
         cmd.arg("--out").arg(absolute(o)?);

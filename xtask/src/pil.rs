@@ -52,25 +52,6 @@ fn scenario_path(root: &Path, s: &str) -> anyhow::Result<PathBuf> {
     std::fs::canonicalize(&file).with_context(|| format!("{}: no such scenario", file.display()))
 }
 
-/// `cargo run --release -p controller --features sim --bin pil -- <args>` from the root.
-fn pil_bin(root: &Path) -> Command {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(root).args([
-        "run",
-        "--release",
-        "-q",
-        "-p",
-        "controller",
-        "--features",
-        "sim",
-        "--bin",
-        "pil",
-        "--",
-    ]);
-    cmd
-}
-
 /// Runs `cargo xtask pil`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let root = crate::workspace::root()?;
@@ -93,7 +74,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
     let settings = out.join("settings.rs");
-    let st = pil_bin(&root)
+    let st = crate::workspace::simulator_bin(&root, "pil", true)
         .arg("settings")
         .args(&which)
         .args(["--controller", &args.controller])
@@ -135,7 +116,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let Some(elf) = stdout.lines().last().map(PathBuf::from) else {
         bail!("firmware/build.sh printed no ELF path");
     };
-    let mut cmd = pil_bin(&root);
+    let mut cmd = crate::workspace::simulator_bin(&root, "pil", true);
     cmd.arg("run")
         .args(&which)
         .args(["--controller", &args.controller])

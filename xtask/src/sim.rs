@@ -14,7 +14,6 @@ mod harness;
 
 use anyhow::{Context, bail};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// Command-line arguments of `cargo xtask sim`.
 #[derive(clap::Args, Debug)]
@@ -106,19 +105,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })?;
     }
     if !args.scenarios.is_empty() || !names.is_empty() || paths.is_empty() {
-        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-        let mut cmd = Command::new(cargo);
-        cmd.current_dir(&root).args([
-            "run",
-            "--release",
-            "-p",
-            "controller",
-            "--features",
-            "sim",
-            "--bin",
-            "sim",
-            "--",
-        ]);
+        let mut cmd = crate::workspace::simulator_bin(&root, "sim", false);
         for s in &args.scenarios {
             // Paths given relative to the caller's directory stay valid from the workspace root.
             let p = Path::new(s);

@@ -6,6 +6,7 @@
 
 use anyhow::{Result, bail};
 use std::path::{Path, PathBuf};
+use std::process::Command;
 
 /// The nearest directory at or above the current one holding this workspace: a `Cargo.toml`
 /// with a `[workspace]` table next to `model/robots` and `xtask/`.
@@ -21,6 +22,20 @@ pub fn root() -> Result<PathBuf> {
             here.display()
         ),
     }
+}
+
+/// `cargo run --release [-q] -p controller --features sim --bin <bin> --` from `root`: one of the
+/// simulator's binaries (sim, pil, identify), built if needed, its arguments appended by the caller.
+/// `quiet` hides cargo's own output.
+pub fn simulator_bin(root: &Path, bin: &str, quiet: bool) -> Command {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(root).args(["run", "--release"]);
+    if quiet {
+        cmd.arg("-q");
+    }
+    cmd.args(["-p", "controller", "--features", "sim", "--bin", bin, "--"]);
+    cmd
 }
 
 /// The nearest ancestor of `start` (itself included) that is the workspace root.
