@@ -331,15 +331,20 @@ where
     })?;
     // Validation: predicted joint torques against the applied ones (filtered as the fit saw them, and
     // raw).
+    // The joint torques the fit predicts at sample j of `sig` (log sample k):
+    // tau = Bbar^-1 (Yb beta + Bbar f).
+    let predict = |sig: &Signals<NQ, NV, NU>, j: usize, k: usize| {
+        let (rows, _) = sample_rows::<D, NQ, NV, NU, NC>(model, robot, sig, j, opts.friction);
+        let pred = &rows * &fit.x;
+        let bbar = model.reduced_input_matrix(&sig.q[j]);
+        let b = DMatrix::from_fn(NV, NU, |i, c| bbar[(i, c)]);
+        solve_square(b, pred)
+            .ok_or_else(|| fail(log, format!("Bbar(q) is singular at t = {} s", log.t[k])))
+    };
     let (mut err2, mut ref2) = (vec![0.0; NU], vec![0.0; NU]);
     let (mut raw_err2, mut raw2) = (0.0, 0.0);
     for k in &val {
-        let (rows, _) = sample_rows::<D, NQ, NV, NU, NC>(model, robot, &s, *k, opts.friction);
-        let pred = &rows * &fit.x;
-        let bbar = model.reduced_input_matrix(&s.q[*k]);
-        let b = DMatrix::from_fn(NV, NU, |i, j| bbar[(i, j)]);
-        let tau = solve_square(b, pred)
-            .ok_or_else(|| fail(log, format!("Bbar(q) is singular at t = {} s", log.t[*k])))?;
+        let tau = predict(&s, *k, *k)?;
         for i in 0..NU {
             err2[i] += (tau[i] - s.tau[*k][i]).powi(2);
             ref2[i] += s.tau[*k][i].powi(2);
@@ -353,40 +358,29 @@ where
     // the fitted parameters predict when the motion is known, apart from the filter's estimates.
     let prediction_rms_rel_true_motion = match log.truth.as_ref() {
         Some(tr) => {
+            let n = val.len();
             let mut t = Signals::<NQ, NV, NU> {
-                q: Vec::with_capacity(val.len()),
-                nu: Vec::with_capacity(val.len()),
-                nudot: Vec::with_capacity(val.len()),
-                w: Vec::with_capacity(val.len()),
-                tau: Vec::with_capacity(val.len()),
+                q: Vec::with_capacity(n),
+                nu: Vec::with_capacity(n),
+                nudot: Vec::with_capacity(n),
+                w: Vec::with_capacity(n),
+                tau: Vec::with_capacity(n),
             };
+            let column = |x: &[f64], i: usize| x.get(i).copied().unwrap_or(0.0);
             for k in &val {
-                let q = SVector::<f64, NQ>::from_fn(|i, _| tr.q[*k].get(i).copied().unwrap_or(0.0));
-                let nu =
-                    SVector::<f64, NV>::from_fn(|i, _| tr.nu[*k].get(i).copied().unwrap_or(0.0));
-                let nudot =
-                    SVector::<f64, NV>::from_fn(|i, _| tr.nudot[*k].get(i).copied().unwrap_or(0.0));
+                let q = SVector::<f64, NQ>::from_fn(|i, _| column(&tr.q[*k], i));
+                let nu = SVector::<f64, NV>::from_fn(|i, _| column(&tr.nu[*k], i));
                 let bbar = model.reduced_input_matrix(&q);
                 t.w.push(bbar.transpose() * nu);
                 t.q.push(q);
                 t.nu.push(nu);
-                t.nudot.push(nudot);
-                t.tau
-                    .push(SVector::<f64, NU>::from_fn(|i, _| log.tau[*k][i]));
+                t.nudot
+                    .push(SVector::from_fn(|i, _| column(&tr.nudot[*k], i)));
+                t.tau.push(SVector::from_fn(|i, _| log.tau[*k][i]));
             }
             let (mut e2, mut r2) = (0.0, 0.0);
-            for j in 0..val.len() {
-                let (rows, _) =
-                    sample_rows::<D, NQ, NV, NU, NC>(model, robot, &t, j, opts.friction);
-                let pred = &rows * &fit.x;
-                let bbar = model.reduced_input_matrix(&t.q[j]);
-                let b = DMatrix::from_fn(NV, NU, |i, c| bbar[(i, c)]);
-                let tau = solve_square(b, pred).ok_or_else(|| {
-                    fail(
-                        log,
-                        format!("Bbar(q) is singular at t = {} s", log.t[val[j]]),
-                    )
-                })?;
+            for (j, k) in val.iter().enumerate() {
+                let tau = predict(&t, j, *k)?;
                 for i in 0..NU {
                     e2 += (tau[i] - t.tau[j][i]).powi(2);
                     r2 += t.tau[j][i].powi(2);
