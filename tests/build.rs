@@ -72,8 +72,9 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
                 data: jac,
             },
         ],
-        // sin and cos of each angle from one call: the paired emission is compiled and checked.
+        // sin and cos of all three angles from one batched call at the start: compiled and checked.
         sin_cos: Some(quote!(::model::trig::sin_cos)),
+        sin_cos_batch: Some(quote!(::model::trig::sin_cos_n)),
         prelude: Vec::new(),
         prelude_ops: Default::default(),
         ret_struct: None,
@@ -115,7 +116,9 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
             cols: 1,
             data: vec![e0, e1, e2, e3, e4, e5],
         }],
+        // The angle is a sum, not an argument symbol: it stays out of the batch, paired in one call.
         sin_cos: Some(quote!(::model::trig::sin_cos)),
+        sin_cos_batch: Some(quote!(::model::trig::sin_cos_n)),
         prelude: Vec::new(),
         prelude_ops: Default::default(),
         ret_struct: None,
@@ -142,6 +145,7 @@ pub fn expression_sets() -> (Arena, Vec<FnSpec>) {
             },
         ],
         sin_cos: None,
+        sin_cos_batch: None,
         prelude: Vec::new(),
         prelude_ops: Default::default(),
         ret_struct: None,

@@ -120,6 +120,7 @@ fn spec(s: &Set) -> FnSpec {
         bindings,
         outputs: s.outputs.clone(),
         sin_cos: None,
+        sin_cos_batch: None,
         prelude: Vec::new(),
         prelude_ops: Default::default(),
         ret_struct: None,

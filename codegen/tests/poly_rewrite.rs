@@ -57,17 +57,17 @@ fn identities_cancel_and_parameters_move_into_coefficients() {
     let e2 = a.add(&[three, neg]);
     let params: BTreeSet<Id> = [pa, pb].into();
     let state = state_of(&[x, v], "q");
-    let sc = quote!(sin_cos);
+    let sc = quote!(sin_cos_n);
     let cx = Context {
         params: &params,
         state: &state,
-        sin_cos: &sc,
+        sin_cos_batch: &sc,
         limits: NfLimits::default(),
     };
     let mut table = Coefficients::default();
     let r = rewrite(&mut a, &[e1, e2], &cx, &mut table).expect("a trig polynomial");
     assert_eq!(table.len(), 2, "one coefficient each for a and b");
-    assert_eq!(r.prelude_ops.trig, 2, "one sin_cos pair for x");
+    assert_eq!(r.prelude_ops.trig, 2, "one (sin, cos) lane for x");
     // b cos(x) v is read by both entries, so it is one product of the prelude.
     let pairs = r
         .definitions
@@ -97,11 +97,11 @@ fn declines_angles_that_are_not_state_variables() {
     let e = a.mul(&[s, x]);
     let params: BTreeSet<Id> = [pa].into();
     let state = state_of(&[x], "q");
-    let sc = quote!(sin_cos);
+    let sc = quote!(sin_cos_n);
     let cx = Context {
         params: &params,
         state: &state,
-        sin_cos: &sc,
+        sin_cos_batch: &sc,
         limits: NfLimits::default(),
     };
     let mut table = Coefficients::default();
@@ -120,11 +120,11 @@ fn paper_reduced_terms_keep_their_values() {
     let params: BTreeSet<Id> = d.params.iter().map(|p| p.symbol).collect();
     let mut state = state_of(&d.q, "q");
     state.extend(state_of(&d.nu, "nu"));
-    let sc = quote!(sin_cos);
+    let sc = quote!(sin_cos_n);
     let cx = Context {
         params: &params,
         state: &state,
-        sin_cos: &sc,
+        sin_cos_batch: &sc,
         limits: NfLimits::default(),
     };
     let mut roots: Vec<Id> = d.mbar.data.clone();

@@ -661,15 +661,15 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = sc0.0 * sc0.1;
-    let w2 = sc0.1 * sc0.1;
+    let sc = crate::trig::sin_cos_n([q[2]]);
+    let w1 = sc[0].0 * sc[0].1;
+    let w2 = sc[0].1 * sc[0].1;
     let w3 = k[1] * w1;
     let w4 = k[1] * w2;
-    let w5 = k[2] * sc0.1;
-    let w6 = k[2] * sc0.0;
-    let w7 = k[3] * sc0.1;
-    let w8 = k[3] * sc0.0;
+    let w5 = k[2] * sc[0].1;
+    let w6 = k[2] * sc[0].0;
+    let w7 = k[3] * sc[0].1;
+    let w8 = k[3] * sc[0].0;
     out0[(0, 0)] = k[0] + w4;
     out0[(1, 0)] = w3;
     let t0 = w5 + w8;
@@ -706,22 +706,22 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = qd[0] * sc0.1;
-    let w2 = qd[1] * sc0.1;
-    let w3 = qd[1] * sc0.0;
-    let w4 = qd[2] * sc0.1;
-    let w5 = qd[2] * sc0.0;
-    let w6 = w1 * sc0.0;
-    let w7 = w1 * sc0.1;
-    let w8 = w3 * sc0.1;
-    let w9 = w2 * sc0.1;
-    let w10 = w5 * sc0.1;
-    let w11 = w4 * sc0.1;
-    let w12 = w6 * sc0.1;
-    let w13 = w7 * sc0.1;
-    let w14 = w8 * sc0.1;
-    let w15 = w9 * sc0.1;
+    let sc = crate::trig::sin_cos_n([q[2]]);
+    let w1 = qd[0] * sc[0].1;
+    let w2 = qd[1] * sc[0].1;
+    let w3 = qd[1] * sc[0].0;
+    let w4 = qd[2] * sc[0].1;
+    let w5 = qd[2] * sc[0].0;
+    let w6 = w1 * sc[0].0;
+    let w7 = w1 * sc[0].1;
+    let w8 = w3 * sc[0].1;
+    let w9 = w2 * sc[0].1;
+    let w10 = w5 * sc[0].1;
+    let w11 = w4 * sc[0].1;
+    let w12 = w6 * sc[0].1;
+    let w13 = w7 * sc[0].1;
+    let w14 = w8 * sc[0].1;
+    let w15 = w9 * sc[0].1;
     let w16 = k[1] * w10;
     let w17 = k[1] * w11;
     let w18 = k[7] * w12;
@@ -770,9 +770,9 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    let sc0 = crate::trig::sin_cos(q[2]);
-    out0[0] = -(sc0.1 * k[19]);
-    out0[1] = -(sc0.0 * k[19]);
+    let sc = crate::trig::sin_cos_n([q[2]]);
+    out0[0] = -(sc[0].1 * k[19]);
+    out0[1] = -(sc[0].0 * k[19]);
     out0[2] = -k[20];
     out0[3] = k[21];
     out0
@@ -798,9 +798,9 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 4> {
     let mut out0 = nalgebra::SMatrix::<T, 1, 4>::zeros();
-    let t0 = crate::trig::sin_cos(q[2]);
-    out0[(0, 0)] = -t0.0;
-    out0[(0, 1)] = t0.1;
+    let t0 = crate::trig::sin_cos_n([q[2]]);
+    out0[(0, 0)] = -t0[0].0;
+    out0[(0, 1)] = t0[0].1;
     out0[(0, 2)] = -nalgebra::convert::<f64, T>(0.2_f64);
     out0
 }
@@ -825,12 +825,12 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
-    let t0 = crate::trig::sin_cos(q[2]);
-    out0[(0, 0)] = t0.1;
-    out0[(1, 0)] = t0.0;
+    let t0 = crate::trig::sin_cos_n([q[2]]);
+    out0[(0, 0)] = t0[0].1;
+    out0[(1, 0)] = t0[0].0;
     let t1 = nalgebra::convert::<f64, T>(0.05_f64);
-    out0[(0, 1)] = t1 * t0.1 - nalgebra::convert::<f64, T>(0.2_f64) * t0.0;
-    out0[(1, 1)] = t1 * t0.0 + nalgebra::convert::<f64, T>(0.2_f64) * t0.1;
+    out0[(0, 1)] = t1 * t0[0].1 - nalgebra::convert::<f64, T>(0.2_f64) * t0[0].0;
+    out0[(1, 1)] = t1 * t0[0].0 + nalgebra::convert::<f64, T>(0.2_f64) * t0[0].1;
     out0[(2, 1)] = T::one();
     out0[(3, 2)] = T::one();
     out0
@@ -856,9 +856,9 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 3> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 3>::zeros();
-    let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = k[22] * sc0.1;
-    let w2 = k[22] * sc0.0;
+    let sc = crate::trig::sin_cos_n([q[2]]);
+    let w1 = k[22] * sc[0].1;
+    let w2 = k[22] * sc[0].0;
     out0[(0, 0)] = w1;
     out0[(1, 0)] = w2;
     out0[(2, 0)] = k[23];
@@ -1013,7 +1013,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         nalgebra::SMatrix::<T, 3, 3>::zeros(),
         nalgebra::SMatrix::<T, 4, 3>::zeros(),
     );
-    let sc0 = crate::trig::sin_cos(q[2]);
+    let sc = crate::trig::sin_cos_n([q[2]]);
     out.0[(0, 0)] = k[4];
     out.0[(1, 0)] = k[25];
     out.0[(0, 1)] = k[25];
@@ -1031,11 +1031,11 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     out.3[(0, 1)] = -k[22];
     out.3[(1, 1)] = k[34];
     out.3[(2, 2)] = T::one();
-    out.4[(0, 0)] = sc0.1;
-    out.4[(1, 0)] = sc0.0;
+    out.4[(0, 0)] = sc[0].1;
+    out.4[(1, 0)] = sc[0].0;
     let t0 = nalgebra::convert::<f64, T>(0.05_f64);
-    out.4[(0, 1)] = t0 * sc0.1 - nalgebra::convert::<f64, T>(0.2_f64) * sc0.0;
-    out.4[(1, 1)] = nalgebra::convert::<f64, T>(0.2_f64) * sc0.1 + t0 * sc0.0;
+    out.4[(0, 1)] = t0 * sc[0].1 - nalgebra::convert::<f64, T>(0.2_f64) * sc[0].0;
+    out.4[(1, 1)] = nalgebra::convert::<f64, T>(0.2_f64) * sc[0].1 + t0 * sc[0].0;
     out.4[(2, 1)] = T::one();
     out.4[(3, 2)] = T::one();
     out
@@ -1064,43 +1064,43 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    let sc0 = crate::trig::sin_cos(q[2]);
+    let sc = crate::trig::sin_cos_n([q[2]]);
     let w1 = qd[0] * qd[2];
     let w2 = qd[1] * qd[2];
     let w3 = qd[1] * qd[1];
     let w4 = qd[2] * qd[2];
     let w5 = qd[1] * qd[0];
-    let w6 = w5 * sc0.1;
-    let w7 = w1 * sc0.1;
-    let w8 = w1 * sc0.0;
-    let w9 = w2 * sc0.1;
-    let w10 = w2 * sc0.0;
-    let w11 = w3 * sc0.1;
-    let w12 = w3 * sc0.0;
-    let w13 = w4 * sc0.1;
-    let w14 = w4 * sc0.0;
-    let w15 = w6 * sc0.0;
-    let w16 = w8 * sc0.1;
-    let w17 = w7 * sc0.1;
+    let w6 = w5 * sc[0].1;
+    let w7 = w1 * sc[0].1;
+    let w8 = w1 * sc[0].0;
+    let w9 = w2 * sc[0].1;
+    let w10 = w2 * sc[0].0;
+    let w11 = w3 * sc[0].1;
+    let w12 = w3 * sc[0].0;
+    let w13 = w4 * sc[0].1;
+    let w14 = w4 * sc[0].0;
+    let w15 = w6 * sc[0].0;
+    let w16 = w8 * sc[0].1;
+    let w17 = w7 * sc[0].1;
     let w18 = qd[0] * qd[0];
-    let w19 = w18 * sc0.1;
-    let w20 = w19 * sc0.1;
-    let w21 = w10 * sc0.1;
-    let w22 = w9 * sc0.1;
-    let w23 = w11 * sc0.1;
-    let w24 = w15 * sc0.1;
-    let w25 = w6 * sc0.1;
-    let w26 = w25 * sc0.1;
-    let w27 = w20 * sc0.0;
-    let w28 = w20 * sc0.1;
-    let w29 = w23 * sc0.0;
-    let w30 = w23 * sc0.1;
+    let w19 = w18 * sc[0].1;
+    let w20 = w19 * sc[0].1;
+    let w21 = w10 * sc[0].1;
+    let w22 = w9 * sc[0].1;
+    let w23 = w11 * sc[0].1;
+    let w24 = w15 * sc[0].1;
+    let w25 = w6 * sc[0].1;
+    let w26 = w25 * sc[0].1;
+    let w27 = w20 * sc[0].0;
+    let w28 = w20 * sc[0].1;
+    let w29 = w23 * sc[0].0;
+    let w30 = w23 * sc[0].1;
     out0[0] = w22 * k[36] - w24 * k[35] - w16 * k[36] - w17 * k[37] - w28 * k[7]
         - w2 * k[38] - w21 * k[37] - k[7] * w11 + k[7] * w30 - k[11] * w13 + w14 * k[39]
-        - k[19] * sc0.1;
+        - k[19] * sc[0].1;
     out0[1] = w26 * k[35] - w6 * k[35] - w1 * k[13] - w16 * k[37] + w17 * k[36]
         - w27 * k[7] - w2 * k[37] + w21 * k[36] + w22 * k[37] + k[7] * w29 - k[7] * w12
-        - w13 * k[39] - k[11] * w14 - k[19] * sc0.0;
+        - w13 * k[39] - k[11] * w14 - k[19] * sc[0].0;
     out0[2] = w15 * k[40] - k[20] + w7 * k[41] - w8 * k[42] + w20 * k[14] + w9 * k[42]
         + w10 * k[41] + k[14] * w3 - k[14] * w23 + w4 * k[43];
     out0[3] = k[21];
@@ -1165,13 +1165,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         bbar: nalgebra::SMatrix::<T, 3, 3>::zeros(),
         qd: nalgebra::SVector::<T, 4>::zeros(),
     };
-    let sc0 = crate::trig::sin_cos(q[2]);
+    let sc = crate::trig::sin_cos_n([q[2]]);
     let w1 = nu[1] * nu[0];
-    let w2 = nu[0] * sc0.1;
-    let w3 = nu[0] * sc0.0;
+    let w2 = nu[0] * sc[0].1;
+    let w3 = nu[0] * sc[0].0;
     let w4 = nu[0] * nu[0];
-    let w5 = nu[1] * sc0.1;
-    let w6 = nu[1] * sc0.0;
+    let w5 = nu[1] * sc[0].1;
+    let w6 = nu[1] * sc[0].0;
     let w7 = nu[1] * nu[1];
     out.mbar[(0, 0)] = k[4];
     out.mbar[(1, 0)] = k[25];
@@ -1228,11 +1228,11 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         nalgebra::SMatrix::<T, 3, 3>::zeros(),
         nalgebra::SMatrix::<T, 4, 4>::zeros(),
     );
-    let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = nu[0] * sc0.1;
-    let w2 = nu[0] * sc0.0;
-    let w3 = nu[1] * sc0.1;
-    let w4 = nu[1] * sc0.0;
+    let sc = crate::trig::sin_cos_n([q[2]]);
+    let w1 = nu[0] * sc[0].1;
+    let w2 = nu[0] * sc[0].0;
+    let w3 = nu[1] * sc[0].1;
+    let w4 = nu[1] * sc[0].0;
     out.1[(0, 0)] = -(nu[0] * k[35] + nu[1] * k[44]);
     out.1[(1, 0)] = nu[0] * k[47] + nu[1] * k[45];
     out.1[(0, 1)] = -(nu[0] * k[44] + nu[1] * k[46]);
@@ -1414,11 +1414,11 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t16 = p.m_right_wheel * p.cy_right_wheel;
         let t17 = p.m_left_wheel * p.cy_left_wheel;
         let t18 = p.m_carriage * p.cy_carriage;
-        let t19 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
-        let t20 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t21 = t20 * p.m_left_wheel;
-        let t22 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t23 = t22 * p.m_right_wheel;
+        let t19 = nalgebra::convert::<f64, T>(0.25_f64);
+        let t20 = t19 * p.m_left_wheel;
+        let t21 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t22 = t21 * p.m_right_wheel;
+        let t23 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
         (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23)
     };
     let (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
@@ -1426,27 +1426,27 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t25 = t24 * p.m_right_wheel * p.cz_right_wheel * t4;
         let t26 = nalgebra::convert::<f64, T>(0.5_f64);
         let t27 = t26 * p.m_left_wheel * p.cz_left_wheel * t4;
-        out0[2] = t15 + t16 + t17 + t18 + t19 + t21 - t23
-            - t22 * p.m_right_wheel * t0 * t1
+        out0[2] = t15 + t16 + t17 + t18 + t20 - t22 + t23
+            - t21 * p.m_right_wheel * t0 * t1
             + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4 - t25
-            - t22 * p.m_right_wheel * t6 * t1 - t22 * p.iyy_right_wheel * t1
-            - p.iyz_right_wheel * t4 + t20 * p.m_left_wheel * t9 * t1
+            - t21 * p.m_right_wheel * t6 * t1 - t21 * p.iyy_right_wheel * t1
+            - p.iyz_right_wheel * t4 + t19 * p.m_left_wheel * t9 * t1
             + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4 + t27
-            + t20 * p.m_left_wheel * t12 * t1 + t20 * p.iyy_left_wheel * t1
+            + t19 * p.m_left_wheel * t12 * t1 + t19 * p.iyy_left_wheel * t1
             - p.iyz_left_wheel * t4;
         let t28 = p.m_base_link * p.cx_base_link;
         let t29 = p.m_right_wheel * p.cx_right_wheel;
         let t30 = p.m_left_wheel * p.cx_left_wheel;
         let t31 = p.m_carriage * p.cx_carriage;
-        let t32 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t33 = t32 * p.m_carriage;
-        let t34 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t35 = t34 * p.m_left_wheel;
+        let t32 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t33 = t32 * p.m_left_wheel;
+        let t34 = t32 * p.m_right_wheel;
+        let t35 = nalgebra::convert::<f64, T>(0.15_f64);
         (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35)
     };
     let (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46) = {
-        let t36 = t34 * p.m_right_wheel;
-        out0[3] = t28 + t29 + t30 + t31 + t33 - t35 - t36;
+        let t36 = t35 * p.m_carriage;
+        out0[3] = t28 + t29 + t30 + t31 - t33 - t34 + t36;
         out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t2
             + t5 + t7 + t8 + t10 + t11 + t13 + t14;
         let t37 = p.m_base_link * p.cy_base_link * p.cy_base_link;
@@ -1457,38 +1457,37 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t42 = p.m_left_wheel * t9;
         let t43 = p.m_carriage * p.cy_carriage * p.cy_carriage;
         let t44 = p.m_carriage * p.cx_carriage * p.cx_carriage;
-        let t45 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.04_f64);
         (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46)
     };
     let (t47, t48, t49, t50, t51, t52, t53) = {
-        let t47 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.4_f64);
         let t49 = nalgebra::convert::<f64, T>(0.0225_f64);
         let t50 = nalgebra::convert::<f64, T>(0.5_f64);
         out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
             + t37 + t38 + t39 + t40 + t41 + t42 + t43 + t44
-            + t45 * p.m_carriage * p.cy_carriage + t46 * p.m_carriage * p.cx_carriage
-            + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
             + t26 * p.m_left_wheel * p.cy_left_wheel
-            - t47 * p.m_left_wheel * p.cx_left_wheel
             + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
-            - t24 * p.m_right_wheel * p.cy_right_wheel
-            - t47 * p.m_right_wheel * p.cx_right_wheel + t48 * p.m_right_wheel
-            + t49 * p.m_right_wheel * t0 * t1
+            - t24 * p.m_right_wheel * p.cy_right_wheel + t45 * p.m_right_wheel
+            + t46 * p.m_carriage * p.cy_carriage + t47 * p.m_carriage * p.cx_carriage
+            + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
+            - t48 * p.m_left_wheel * p.cx_left_wheel
+            - t48 * p.m_right_wheel * p.cx_right_wheel + t49 * p.m_right_wheel * t0 * t1
             - t24 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4
             + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
                 * t4 + t49 * p.m_right_wheel * t6 * t1 + t49 * p.iyy_right_wheel * t1
-            + t46 * p.iyz_right_wheel * t4 + t48 * p.m_left_wheel * t9 * t1
+            + t47 * p.iyz_right_wheel * t4 + t45 * p.m_left_wheel * t9 * t1
             + t26 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4
             + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel
-                * t4 + t48 * p.m_left_wheel * t12 * t1 + t48 * p.iyy_left_wheel * t1
+                * t4 + t45 * p.m_left_wheel * t12 * t1 + t45 * p.iyy_left_wheel * t1
             - t50 * p.iyz_left_wheel * t4;
         out0[6] = p.m_carriage;
         out0[7] = p.m_right_wheel * p.cx_right_wheel * t1
             + p.m_left_wheel * p.cx_left_wheel * t1;
         let t51 = nalgebra::convert::<f64, T>(0.25_f64);
-        out0[8] = t32 * p.m_right_wheel * p.cx_right_wheel * t1
+        out0[8] = t35 * p.m_right_wheel * p.cx_right_wheel * t1
             - t51 * p.m_left_wheel * p.cx_left_wheel * t1;
         let t52 = p.m_right_wheel * p.cz_right_wheel * t4;
         let t53 = p.m_left_wheel * p.cz_left_wheel * t4;
@@ -1497,16 +1496,16 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         (t47, t48, t49, t50, t51, t52, t53)
     };
     let (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63) = {
-        let t54 = t34 * p.m_right_wheel * p.cz_right_wheel * t4;
+        let t54 = t32 * p.m_left_wheel * p.cz_left_wheel * t4;
         let t55 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4;
-        let t56 = p.ixz_right_wheel * t4;
-        let t57 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4;
-        let t58 = t34 * p.m_left_wheel * p.cz_left_wheel * t4;
+        let t56 = t32 * p.m_right_wheel * p.cz_right_wheel * t4;
+        let t57 = p.ixz_right_wheel * t4;
+        let t58 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4;
         let t59 = p.ixz_left_wheel * t4;
-        out0[11] = t28 + t29 + t30 + t31 + t33 - t35 - t36 - t54 + t55
-            + t49 * p.m_right_wheel * p.cx_right_wheel * t1 - t56 + t57
-            + t48 * p.m_left_wheel * p.cx_left_wheel * t1 - t58 - t59;
-        out0[12] = t15 + t16 + t17 + t18 + t19 + t21 - t23
+        out0[11] = t28 + t29 + t30 + t31 - t33 - t34 + t36 - t54 + t55
+            + t49 * p.m_right_wheel * p.cx_right_wheel * t1 - t56 - t57 + t58
+            + t45 * p.m_left_wheel * p.cx_left_wheel * t1 - t59;
+        out0[12] = t15 + t16 + t17 + t18 + t20 - t22 + t23
             - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
                 * p.cz_right_wheel * t4
             + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
@@ -1519,26 +1518,26 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
     };
     let (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
-        out0[14] = t20 * p.m_left_wheel * p.cx_left_wheel * t1
-            - t22 * p.m_right_wheel * p.cx_right_wheel * t1 + t60 - t61 + t62 - t63;
-        let t64 = t32 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        out0[14] = t19 * p.m_left_wheel * p.cx_left_wheel * t1
+            - t21 * p.m_right_wheel * p.cx_right_wheel * t1 + t60 - t61 + t62 - t63;
+        let t64 = t35 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
         let t65 = nalgebra::convert::<f64, T>(0.0225_f64);
         let t66 = t65 * p.m_right_wheel * p.cx_right_wheel * t1;
-        let t67 = t22 * p.ixy_right_wheel * t1;
+        let t67 = t21 * p.ixy_right_wheel * t1;
         let t68 = t51 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
         let t69 = nalgebra::convert::<f64, T>(0.0625_f64);
         let t70 = t69 * p.m_left_wheel * p.cx_left_wheel * t1;
-        let t71 = t20 * p.ixy_left_wheel * t1;
-        out0[15] = t55 - t54 - t56 + t57 - t58 - t59 + t64 - t66 - t67 - t68 - t70 + t71;
+        let t71 = t19 * p.ixy_left_wheel * t1;
+        out0[15] = t55 - t54 - t56 - t57 + t58 - t59 + t64 - t66 - t67 - t68 - t70 + t71;
         let t72 = p.iyz_right_wheel * t4;
         let t73 = p.iyz_left_wheel * t4;
-        let t74 = t32 * p.m_right_wheel * t0 * t1;
+        let t74 = t35 * p.m_right_wheel * t0 * t1;
         (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
     };
     let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85) = {
         let t75 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4;
-        let t76 = t32 * p.m_right_wheel * t6 * t1;
-        let t77 = t32 * p.iyy_right_wheel * t1;
+        let t76 = t35 * p.m_right_wheel * t6 * t1;
+        let t77 = t35 * p.iyy_right_wheel * t1;
         let t78 = t51 * p.m_left_wheel * t9 * t1;
         let t79 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4;
         let t80 = nalgebra::convert::<f64, T>(0.125_f64);
@@ -1556,7 +1555,7 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85)
     };
     let (t86, t87, t88, t89, t90, t91) = {
-        let t86 = t48 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t86 = t45 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
         let t87 = nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel
             * p.cx_left_wheel * t1;
         let t88 = t69 * p.ixy_left_wheel * t1;
@@ -1570,25 +1569,24 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
                 * t4;
         out0[21] = t89 * p.m_carriage;
         out0[22] = t4;
-        out0[23] = t32 * t4;
-        out0[24] = t20 * t4;
+        out0[23] = t35 * t4;
+        out0[24] = t19 * t4;
         let t90 = nalgebra::convert::<f64, T>(0.05_f64);
         let t91 = nalgebra::convert::<f64, T>(0.2_f64);
         (t86, t87, t88, t89, t90, t91)
     };
     let (t92, t93, t94, t95, t96, t97, t98, t99) = {
         let t92 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t93 = t47 * p.m_left_wheel * p.cz_left_wheel * t4;
-        out0[25] = t90 * p.m_base_link - p.m_left_wheel * p.cy_left_wheel - t35
-            - p.m_base_link * p.cy_base_link - p.m_carriage * p.cy_carriage
-            + t91 * p.m_right_wheel
-            + nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage + t72
-            + t73 - t75 - t79 + t91 * p.m_right_wheel * t0 * t1
+        let t93 = t48 * p.m_left_wheel * p.cz_left_wheel * t4;
+        out0[25] = nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
+            - p.m_left_wheel * p.cy_left_wheel - t33 - p.m_carriage * p.cy_carriage + t72
+            + t73 - t75 - t79 + t90 * p.m_base_link - p.m_base_link * p.cy_base_link
+            + t91 * p.m_right_wheel + t91 * p.m_right_wheel * t0 * t1
             - p.m_right_wheel * p.cy_right_wheel
             + t92 * p.m_right_wheel * p.cz_right_wheel * t4
             + t91 * p.m_right_wheel * t6 * t1 + t91 * p.iyy_right_wheel * t1
-            - t34 * p.m_left_wheel * t9 * t1 - t93 - t34 * p.m_left_wheel * t12 * t1
-            - t34 * p.iyy_left_wheel * t1;
+            - t32 * p.m_left_wheel * t9 * t1 - t93 - t32 * p.m_left_wheel * t12 * t1
+            - t32 * p.iyy_left_wheel * t1;
         let t94 = nalgebra::convert::<f64, T>(0.08_f64);
         let t95 = nalgebra::convert::<f64, T>(0.7_f64);
         out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
@@ -1597,46 +1595,46 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
             + t92 * p.m_base_link * p.cx_base_link
             - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
             + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
-            + t45 * p.m_right_wheel * t0 * t1 - t47 * p.m_right_wheel * p.cy_right_wheel
-            - t47 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4
+            + t46 * p.m_right_wheel * t0 * t1 - t48 * p.m_right_wheel * p.cy_right_wheel
+            - t48 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4
             + t94 * p.m_right_wheel * p.cz_right_wheel * t4
-            + t45 * p.m_right_wheel * t6 * t1 + t45 * p.iyy_right_wheel * t1
-            + t92 * p.iyz_right_wheel * t4 + t45 * p.m_left_wheel
-            + t45 * p.m_left_wheel * t9 * t1 + t92 * p.m_left_wheel * p.cy_left_wheel
+            + t46 * p.m_right_wheel * t6 * t1 + t46 * p.iyy_right_wheel * t1
+            + t92 * p.iyz_right_wheel * t4 + t46 * p.m_left_wheel
+            + t46 * p.m_left_wheel * t9 * t1 + t92 * p.m_left_wheel * p.cy_left_wheel
             + t92 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4
             + t94 * p.m_left_wheel * p.cz_left_wheel * t4
-            + t45 * p.m_left_wheel * t12 * t1 + t45 * p.iyy_left_wheel * t1
-            - t47 * p.iyz_left_wheel * t4
+            + t46 * p.m_left_wheel * t12 * t1 + t46 * p.iyy_left_wheel * t1
+            - t48 * p.iyz_left_wheel * t4
             + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
             + t95 * p.m_carriage * p.cx_carriage
             - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
                 * p.cy_carriage;
         out0[27] = t91 * p.m_right_wheel * p.cx_right_wheel * t1
-            - t34 * p.m_left_wheel * p.cx_left_wheel * t1;
-        let t96 = t91 * p.m_base_link;
-        let t97 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
-        out0[28] = t28 + t29 + t30 + t31 + t96 + t97 + t55 - t56 + t57 - t59
-            + t45 * p.m_right_wheel * p.cx_right_wheel * t1
-            + t45 * p.m_left_wheel * p.cx_left_wheel * t1;
+            - t32 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t96 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
+        let t97 = t91 * p.m_base_link;
+        out0[28] = t28 + t29 + t30 + t31 + t96 + t55 - t57 + t58 - t59 + t97
+            + t46 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t46 * p.m_left_wheel * p.cx_left_wheel * t1;
         out0[29] = t91 * p.m_left_wheel * p.cx_left_wheel * t1
-            - t34 * p.m_right_wheel * p.cx_right_wheel * t1 + t60 - t61 + t62 - t63;
+            - t32 * p.m_right_wheel * p.cx_right_wheel * t1 + t60 - t61 + t62 - t63;
         let t98 = t91 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
         let t99 = nalgebra::convert::<f64, T>(0.04_f64);
         (t92, t93, t94, t95, t96, t97, t98, t99)
     };
     let (t100, t101, t102, t103, t104, t105) = {
         let t100 = t99 * p.m_right_wheel * p.cx_right_wheel * t1;
-        let t101 = t34 * p.ixy_right_wheel * t1;
-        let t102 = t34 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t101 = t32 * p.ixy_right_wheel * t1;
+        let t102 = t32 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
         let t103 = t99 * p.m_left_wheel * p.cx_left_wheel * t1;
         let t104 = t91 * p.ixy_left_wheel * t1;
-        out0[30] = t28 + t29 + t30 + t31 + t96 + t97 + t55 - t56 + t57 - t59 + t98 - t100
+        out0[30] = t28 + t29 + t30 + t31 + t96 + t55 - t57 + t58 - t59 + t97 + t98 - t100
             - t101 - t102 - t103 + t104;
         out0[31] = t98 - t100 - t101 - t102 - t103 + t104;
-        out0[32] = t45 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
+        out0[32] = t46 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
             - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
                 * t1 - t99 * p.ixy_right_wheel * t1
-            + t45 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            + t46 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
             + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel
                 * t1 - t99 * p.ixy_left_wheel * t1;
         out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
@@ -1653,10 +1651,10 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         (t100, t101, t102, t103, t104, t105)
     };
     let (t106, t107, t108, t109, t110, t111, t112, t113, t114) = {
-        out0[37] = t46 * p.m_right_wheel * p.cx_right_wheel * t1
+        out0[37] = t47 * p.m_right_wheel * p.cx_right_wheel * t1
             - t50 * p.m_left_wheel * p.cx_left_wheel * t1;
         out0[38] = t5 + t11;
-        out0[39] = t15 + t16 + t17 + t18 + t19 + t21 - t23 - t25 + t27;
+        out0[39] = t15 + t16 + t17 + t18 + t20 - t22 + t23 - t25 + t27;
         let t106 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
         let t107 = nalgebra::convert::<f64, T>(2.0_f64);
         let t108 = t107 * p.ixy_right_wheel * t1;
@@ -1671,31 +1669,31 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         (t106, t107, t108, t109, t110, t111, t112, t113, t114)
     };
     let (t115,) = {
-        out0[41] = t46 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1 - t93
+        out0[41] = t47 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1 - t93
             + t111
             - nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cx_right_wheel
-                * t1 - t47 * p.m_right_wheel * p.cz_right_wheel * t4
+                * t1 - t48 * p.m_right_wheel * p.cz_right_wheel * t4
             - t24 * p.ixy_right_wheel * t1 - t112
             - t50 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1 + t113
             - t80 * p.m_left_wheel * p.cx_left_wheel * t1 + t26 * p.ixy_left_wheel * t1
             - t114;
-        out0[42] = t32 * p.m_right_wheel * p.cz_right_wheel * t4
+        out0[42] = t35 * p.m_right_wheel * p.cz_right_wheel * t4
             - t51 * p.m_left_wheel * p.cz_left_wheel * t4 + t72 + t73 + t74 - t75 + t76
             + t77 - t78 - t79 - t81 - t82;
         out0[43] = t83 - t84 - t85 + t86 + t87 - t88
-            + t32 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4
+            + t35 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4
             - nalgebra::convert::<f64, T>(0.03_f64) * p.m_right_wheel * p.cz_right_wheel
-                * t4 - t22 * p.ixz_right_wheel * t4
+                * t4 - t21 * p.ixz_right_wheel * t4
             - t51 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4
-            + t90 * p.m_left_wheel * p.cz_left_wheel * t4 + t20 * p.ixz_left_wheel * t4;
+            + t90 * p.m_left_wheel * p.cz_left_wheel * t4 + t19 * p.ixz_left_wheel * t4;
         out0[44] = t92 * p.m_right_wheel * p.cx_right_wheel * t1
-            - t47 * p.m_left_wheel * p.cx_left_wheel * t1;
+            - t48 * p.m_left_wheel * p.cx_left_wheel * t1;
         let t115 = nalgebra::convert::<f64, T>(0.08_f64);
-        out0[45] = t28 + t29 + t30 + t31 + t96 + t97 + t55 - t56 + t57 - t59
+        out0[45] = t28 + t29 + t30 + t31 + t96 + t55 - t57 + t58 - t59 + t97
             + t92 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
             - t115 * p.m_right_wheel * p.cx_right_wheel * t1
-            - t47 * p.ixy_right_wheel * t1
-            - t47 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            - t48 * p.ixy_right_wheel * t1
+            - t48 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
             - t115 * p.m_left_wheel * p.cx_left_wheel * t1 + t92 * p.ixy_left_wheel * t1;
         out0[46] = t111 - t112 + t113 - t114 + t92 * p.m_base_link
             + t3 * p.m_base_link * p.cx_base_link
@@ -1705,7 +1703,7 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
             + t94 * p.m_left_wheel * p.cx_left_wheel * t1 + t95 * p.m_carriage
             + t3 * p.m_carriage * p.cx_carriage;
         out0[47] = t106 - t108 + t109 - t110
-            - t47 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t48 * p.m_right_wheel * p.cx_right_wheel * t1
             + t92 * p.m_left_wheel * p.cx_left_wheel * t1;
         out0[48] = t94 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
             - nalgebra::convert::<f64, T>(0.016_f64) * p.m_right_wheel * p.cx_right_wheel

@@ -749,40 +749,40 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9) = {
-        let sc0 = crate::trig::sin_cos(q[2]);
-        let sc1 = crate::trig::sin_cos(q[4]);
-        let sc2 = crate::trig::sin_cos(q[3]);
-        let w3 = sc0.1 * sc2.1;
-        let w4 = sc0.0 * sc0.1;
-        let w5 = sc0.1 * sc2.0;
-        let w6 = sc0.1 * sc0.1;
-        let w7 = sc0.0 * sc2.1;
-        let w8 = sc1.0 * sc1.1;
-        let w9 = sc1.1 * sc1.1;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9)
+    let (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9) = {
+        let sc = crate::trig::sin_cos_n([q[2], q[4], q[3]]);
+        let w1 = sc[0].1 * sc[2].1;
+        let w2 = sc[0].0 * sc[0].1;
+        let w3 = sc[0].1 * sc[2].0;
+        let w4 = sc[0].1 * sc[0].1;
+        let w5 = sc[0].0 * sc[2].1;
+        let w6 = sc[1].0 * sc[1].1;
+        let w7 = sc[1].1 * sc[1].1;
+        let w8 = sc[0].0 * sc[2].0;
+        let w9 = w1 * sc[1].1;
+        (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9)
     };
     let (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19) = {
-        let w10 = sc0.0 * sc2.0;
-        let w11 = w3 * sc1.1;
-        let w12 = w3 * sc1.0;
-        let w13 = w5 * sc1.1;
-        let w14 = w5 * sc1.0;
-        let w15 = w7 * sc1.1;
-        let w16 = w7 * sc1.0;
-        let w17 = w10 * sc1.1;
-        let w18 = w10 * sc1.0;
-        let w19 = k[1] * w4;
+        let w10 = w1 * sc[1].0;
+        let w11 = w3 * sc[1].1;
+        let w12 = w3 * sc[1].0;
+        let w13 = w5 * sc[1].1;
+        let w14 = w5 * sc[1].0;
+        let w15 = w8 * sc[1].1;
+        let w16 = w8 * sc[1].0;
+        let w17 = k[1] * w2;
+        let w18 = k[1] * w4;
+        let w19 = k[2] * sc[0].1;
         (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19)
     };
     let (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
-        let w20 = k[1] * w6;
-        let w21 = k[2] * sc0.1;
-        let w22 = k[2] * sc0.0;
-        let w23 = k[3] * w3;
-        let w24 = k[3] * w5;
-        let w25 = k[3] * w7;
-        let w26 = k[3] * w10;
+        let w20 = k[2] * sc[0].0;
+        let w21 = k[3] * w1;
+        let w22 = k[3] * w3;
+        let w23 = k[3] * w5;
+        let w24 = k[3] * w8;
+        let w25 = k[4] * w9;
+        let w26 = k[4] * w10;
         let w27 = k[4] * w11;
         let w28 = k[4] * w12;
         let w29 = k[4] * w13;
@@ -792,12 +792,12 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let w30 = k[4] * w14;
         let w31 = k[4] * w15;
         let w32 = k[4] * w16;
-        let w33 = k[4] * w17;
-        let w34 = k[4] * w18;
-        let w35 = k[5] * w3;
-        let w36 = k[5] * w5;
-        let w37 = k[5] * w7;
-        let w38 = k[5] * w10;
+        let w33 = k[5] * w1;
+        let w34 = k[5] * w3;
+        let w35 = k[5] * w5;
+        let w36 = k[5] * w8;
+        let w37 = k[6] * w9;
+        let w38 = k[6] * w10;
         let w39 = k[6] * w11;
         (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39)
     };
@@ -807,55 +807,53 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let w42 = k[6] * w14;
         let w43 = k[6] * w15;
         let w44 = k[6] * w16;
-        let w45 = k[6] * w17;
-        let w46 = k[6] * w18;
-        let w47 = k[7] * sc0.1;
-        let w48 = k[7] * sc0.0;
-        let w49 = k[10] * w8;
+        let w45 = k[7] * sc[0].1;
+        let w46 = k[7] * sc[0].0;
+        let w47 = k[10] * w6;
+        let w48 = k[11] * w7;
+        let w49 = k[13] * sc[1].1;
         (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49)
     };
-    let (w50, w51, w52, t0, t1, t2) = {
-        let w50 = k[11] * w9;
-        let w51 = k[13] * sc1.1;
-        let w52 = k[14] * sc1.0;
-        out0[(0, 0)] = k[0] + w20;
-        out0[(1, 0)] = w19;
-        let t0 = w26 - w21 - w23 - w29 - w36 - w42 - w31 - w37 - w44 - w48;
+    let (w50, t0, t1, t2) = {
+        let w50 = k[14] * sc[1].0;
+        out0[(0, 0)] = k[0] + w18;
+        out0[(1, 0)] = w17;
+        let t0 = w24 - w19 - w21 - w27 - w34 - w40 - w29 - w35 - w42 - w46;
         out0[(2, 0)] = t0;
-        let t1 = w26 - w23 - w29 - w36 - w42 - w31 - w37 - w44;
+        let t1 = w24 - w21 - w27 - w34 - w40 - w29 - w35 - w42;
         out0[(3, 0)] = t1;
-        let t2 = w34 + w39 - w28 - w45;
-        (w50, w51, w52, t0, t1, t2)
+        let t2 = w32 + w37 - w26 - w43;
+        out0[(4, 0)] = t2;
+        out0[(0, 1)] = w17;
+        (w50, t0, t1, t2)
     };
     let (t3, t4, t5) = {
-        out0[(4, 0)] = t2;
-        out0[(0, 1)] = w19;
-        out0[(1, 1)] = k[8] - w20;
-        let t3 = w27 + w35 + w40 + w47 - w24 - w25 - w33 - w22 - w38 - w46;
+        out0[(1, 1)] = k[8] - w18;
+        let t3 = w25 + w33 + w38 + w45 - w22 - w23 - w31 - w20 - w36 - w44;
         out0[(2, 1)] = t3;
-        let t4 = w27 + w35 + w40 - w24 - w25 - w33 - w38 - w46;
+        let t4 = w25 + w33 + w38 - w22 - w23 - w31 - w36 - w44;
         out0[(3, 1)] = t4;
-        let t5 = w41 + w43 - w30 - w32;
+        let t5 = w39 + w41 - w28 - w30;
         out0[(4, 1)] = t5;
         out0[(0, 2)] = t0;
+        out0[(1, 2)] = t3;
+        out0[(2, 2)] = k[9] + w47 + w48;
         (t3, t4, t5)
     };
     let (t6, t7) = {
-        out0[(1, 2)] = t3;
-        out0[(2, 2)] = k[9] + w49 + w50;
-        let t6 = k[12] + w49 + w50;
+        let t6 = k[12] + w47 + w48;
         out0[(3, 2)] = t6;
-        let t7 = w52 - w51;
+        let t7 = w50 - w49;
         out0[(4, 2)] = t7;
         out0[(0, 3)] = t1;
         out0[(1, 3)] = t4;
         out0[(2, 3)] = t6;
         out0[(3, 3)] = t6;
+        out0[(4, 3)] = t7;
+        out0[(0, 4)] = t2;
         (t6, t7)
     };
     {
-        out0[(4, 3)] = t7;
-        out0[(0, 4)] = t2;
         out0[(1, 4)] = t5;
         out0[(2, 4)] = t7;
         out0[(3, 4)] = t7;
@@ -885,215 +883,213 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 5> {
     let mut out0 = nalgebra::SMatrix::<T, 5, 5>::zeros();
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12) = {
-        let sc0 = crate::trig::sin_cos(q[2]);
-        let sc1 = crate::trig::sin_cos(q[4]);
-        let sc2 = crate::trig::sin_cos(q[3]);
-        let w3 = qd[0] * sc0.1;
-        let w4 = qd[1] * sc0.1;
-        let w5 = qd[1] * sc0.0;
-        let w6 = qd[2] * sc0.1;
-        let w7 = qd[2] * sc0.0;
-        let w8 = qd[4] * sc1.1;
-        let w9 = qd[4] * sc1.0;
-        let w10 = w3 * sc0.0;
-        let w11 = w3 * sc0.1;
-        let w12 = w5 * sc0.1;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12)
+    let (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12) = {
+        let sc = crate::trig::sin_cos_n([q[2], q[4], q[3]]);
+        let w1 = qd[0] * sc[0].1;
+        let w2 = qd[1] * sc[0].1;
+        let w3 = qd[1] * sc[0].0;
+        let w4 = qd[2] * sc[0].1;
+        let w5 = qd[2] * sc[0].0;
+        let w6 = qd[4] * sc[1].1;
+        let w7 = qd[4] * sc[1].0;
+        let w8 = w1 * sc[0].0;
+        let w9 = w1 * sc[0].1;
+        let w10 = w3 * sc[0].1;
+        let w11 = w2 * sc[0].1;
+        let w12 = w4 * sc[2].1;
+        (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12)
     };
     let (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25) = {
-        let w13 = w4 * sc0.1;
-        let w14 = w6 * sc2.1;
-        let w15 = w7 * sc0.1;
-        let w16 = w6 * sc2.0;
-        let w17 = w6 * sc0.1;
-        let w18 = w7 * sc2.1;
-        let w19 = qd[2] * sc1.1;
-        let w20 = w19 * sc1.0;
-        let w21 = w19 * sc1.1;
-        let w22 = w7 * sc2.0;
-        let w23 = qd[3] * sc0.1;
-        let w24 = w23 * sc2.1;
-        let w25 = w23 * sc2.0;
+        let w13 = w5 * sc[0].1;
+        let w14 = w4 * sc[2].0;
+        let w15 = w4 * sc[0].1;
+        let w16 = w5 * sc[2].1;
+        let w17 = qd[2] * sc[1].1;
+        let w18 = w17 * sc[1].0;
+        let w19 = w17 * sc[1].1;
+        let w20 = w5 * sc[2].0;
+        let w21 = qd[3] * sc[0].1;
+        let w22 = w21 * sc[2].1;
+        let w23 = w21 * sc[2].0;
+        let w24 = qd[3] * sc[2].1;
+        let w25 = w24 * sc[0].0;
         (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25)
     };
     let (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38) = {
-        let w26 = qd[3] * sc2.1;
-        let w27 = w26 * sc0.0;
-        let w28 = qd[3] * sc1.1;
-        let w29 = w28 * sc1.0;
-        let w30 = w28 * sc1.1;
-        let w31 = qd[3] * sc0.0;
-        let w32 = w31 * sc2.0;
-        let w33 = w9 * sc1.1;
-        let w34 = w8 * sc1.1;
-        let w35 = w10 * sc0.1;
-        let w36 = w11 * sc0.1;
-        let w37 = w12 * sc0.1;
-        let w38 = w13 * sc0.1;
+        let w26 = qd[3] * sc[1].1;
+        let w27 = w26 * sc[1].0;
+        let w28 = w26 * sc[1].1;
+        let w29 = qd[3] * sc[0].0;
+        let w30 = w29 * sc[2].0;
+        let w31 = w7 * sc[1].1;
+        let w32 = w6 * sc[1].1;
+        let w33 = w8 * sc[0].1;
+        let w34 = w9 * sc[0].1;
+        let w35 = w10 * sc[0].1;
+        let w36 = w11 * sc[0].1;
+        let w37 = w12 * sc[1].1;
+        let w38 = w12 * sc[1].0;
         (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38)
     };
     let (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51) = {
-        let w39 = w14 * sc1.1;
-        let w40 = w14 * sc1.0;
-        let w41 = w16 * sc1.1;
-        let w42 = w16 * sc1.0;
-        let w43 = w18 * sc1.1;
-        let w44 = w18 * sc1.0;
-        let w45 = w22 * sc1.1;
-        let w46 = w22 * sc1.0;
-        let w47 = w24 * sc1.1;
-        let w48 = w24 * sc1.0;
-        let w49 = w25 * sc1.1;
-        let w50 = w25 * sc1.0;
-        let w51 = w27 * sc1.1;
+        let w39 = w14 * sc[1].1;
+        let w40 = w14 * sc[1].0;
+        let w41 = w16 * sc[1].1;
+        let w42 = w16 * sc[1].0;
+        let w43 = w20 * sc[1].1;
+        let w44 = w20 * sc[1].0;
+        let w45 = w22 * sc[1].1;
+        let w46 = w22 * sc[1].0;
+        let w47 = w23 * sc[1].1;
+        let w48 = w23 * sc[1].0;
+        let w49 = w25 * sc[1].1;
+        let w50 = w25 * sc[1].0;
+        let w51 = w30 * sc[1].1;
         (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51)
     };
     let (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64) = {
-        let w52 = w27 * sc1.0;
-        let w53 = w32 * sc1.1;
-        let w54 = w32 * sc1.0;
-        let w55 = qd[4] * sc0.1;
-        let w56 = w55 * sc2.1;
-        let w57 = w56 * sc1.1;
-        let w58 = w56 * sc1.0;
-        let w59 = w8 * sc0.1;
-        let w60 = w59 * sc2.0;
-        let w61 = w55 * sc2.0;
-        let w62 = w61 * sc1.0;
-        let w63 = w8 * sc2.1;
-        let w64 = w63 * sc0.0;
+        let w52 = w30 * sc[1].0;
+        let w53 = qd[4] * sc[0].1;
+        let w54 = w53 * sc[2].1;
+        let w55 = w54 * sc[1].1;
+        let w56 = w54 * sc[1].0;
+        let w57 = w6 * sc[0].1;
+        let w58 = w57 * sc[2].0;
+        let w59 = w53 * sc[2].0;
+        let w60 = w59 * sc[1].0;
+        let w61 = w6 * sc[2].1;
+        let w62 = w61 * sc[0].0;
+        let w63 = qd[4] * sc[2].1;
+        let w64 = w63 * sc[0].0;
         (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64)
     };
     let (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77) = {
-        let w65 = qd[4] * sc2.1;
-        let w66 = w65 * sc0.0;
-        let w67 = w66 * sc1.0;
-        let w68 = w8 * sc0.0;
-        let w69 = w68 * sc2.0;
-        let w70 = qd[4] * sc0.0;
-        let w71 = w70 * sc2.0;
-        let w72 = w71 * sc1.0;
-        let w73 = k[1] * w15;
-        let w74 = k[1] * w17;
-        let w75 = k[3] * w14;
-        let w76 = k[3] * w16;
-        let w77 = k[3] * w18;
+        let w65 = w64 * sc[1].0;
+        let w66 = w6 * sc[0].0;
+        let w67 = w66 * sc[2].0;
+        let w68 = qd[4] * sc[0].0;
+        let w69 = w68 * sc[2].0;
+        let w70 = w69 * sc[1].0;
+        let w71 = k[1] * w13;
+        let w72 = k[1] * w15;
+        let w73 = k[3] * w12;
+        let w74 = k[3] * w14;
+        let w75 = k[3] * w16;
+        let w76 = k[3] * w20;
+        let w77 = k[3] * w22;
         (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77)
     };
     let (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90) = {
-        let w78 = k[3] * w22;
-        let w79 = k[3] * w24;
-        let w80 = k[3] * w25;
-        let w81 = k[3] * w27;
-        let w82 = k[3] * w32;
-        let w83 = k[4] * w39;
-        let w84 = k[4] * w41;
-        let w85 = k[4] * w43;
-        let w86 = k[4] * w45;
-        let w87 = k[4] * w47;
-        let w88 = k[4] * w49;
-        let w89 = k[4] * w51;
-        let w90 = k[4] * w53;
+        let w78 = k[3] * w23;
+        let w79 = k[3] * w25;
+        let w80 = k[3] * w30;
+        let w81 = k[4] * w37;
+        let w82 = k[4] * w39;
+        let w83 = k[4] * w41;
+        let w84 = k[4] * w43;
+        let w85 = k[4] * w45;
+        let w86 = k[4] * w47;
+        let w87 = k[4] * w49;
+        let w88 = k[4] * w51;
+        let w89 = k[4] * w56;
+        let w90 = k[4] * w60;
         (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90)
     };
     let (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103) = {
-        let w91 = k[4] * w58;
-        let w92 = k[4] * w62;
-        let w93 = k[4] * w67;
-        let w94 = k[4] * w72;
-        let w95 = k[5] * w14;
-        let w96 = k[5] * w16;
-        let w97 = k[5] * w18;
-        let w98 = k[5] * w22;
-        let w99 = k[5] * w24;
-        let w100 = k[5] * w25;
-        let w101 = k[5] * w27;
-        let w102 = k[5] * w32;
-        let w103 = k[6] * w40;
+        let w91 = k[4] * w65;
+        let w92 = k[4] * w70;
+        let w93 = k[5] * w12;
+        let w94 = k[5] * w14;
+        let w95 = k[5] * w16;
+        let w96 = k[5] * w20;
+        let w97 = k[5] * w22;
+        let w98 = k[5] * w23;
+        let w99 = k[5] * w25;
+        let w100 = k[5] * w30;
+        let w101 = k[6] * w38;
+        let w102 = k[6] * w40;
+        let w103 = k[6] * w42;
         (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103)
     };
     let (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116) = {
-        let w104 = k[6] * w42;
-        let w105 = k[6] * w44;
-        let w106 = k[6] * w46;
-        let w107 = k[6] * w48;
-        let w108 = k[6] * w50;
-        let w109 = k[6] * w52;
-        let w110 = k[6] * w54;
-        let w111 = k[6] * w57;
-        let w112 = k[6] * w60;
-        let w113 = k[6] * w64;
-        let w114 = k[6] * w69;
-        let w115 = k[10] * w21;
-        let w116 = k[10] * w30;
+        let w104 = k[6] * w44;
+        let w105 = k[6] * w46;
+        let w106 = k[6] * w48;
+        let w107 = k[6] * w50;
+        let w108 = k[6] * w52;
+        let w109 = k[6] * w55;
+        let w110 = k[6] * w58;
+        let w111 = k[6] * w62;
+        let w112 = k[6] * w67;
+        let w113 = k[10] * w19;
+        let w114 = k[10] * w28;
+        let w115 = k[10] * w32;
+        let w116 = k[11] * w18;
         (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116)
     };
     let (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129) = {
-        let w117 = k[10] * w34;
-        let w118 = k[11] * w20;
-        let w119 = k[11] * w29;
-        let w120 = k[11] * w33;
-        let w121 = k[13] * w9;
-        let w122 = k[14] * w8;
-        let w123 = k[16] * w35;
-        let w124 = k[16] * w36;
-        let w125 = k[16] * w4;
-        let w126 = k[16] * w37;
-        let w127 = k[16] * w38;
-        let w128 = k[17] * w15;
-        let w129 = k[17] * w17;
+        let w117 = k[11] * w27;
+        let w118 = k[11] * w31;
+        let w119 = k[13] * w7;
+        let w120 = k[14] * w6;
+        let w121 = k[16] * w33;
+        let w122 = k[16] * w34;
+        let w123 = k[16] * w2;
+        let w124 = k[16] * w35;
+        let w125 = k[16] * w36;
+        let w126 = k[17] * w13;
+        let w127 = k[17] * w15;
+        let w128 = k[19] * w8;
+        let w129 = k[19] * w9;
         (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129)
     };
-    let (w130, w131, w132, w133, w134, w135, w136, w137) = {
-        let w130 = k[19] * w10;
-        let w131 = k[19] * w11;
-        let w132 = k[19] * qd[1];
-        let w133 = k[19] * w12;
-        let w134 = k[19] * w13;
-        let w135 = k[28] * qd[2];
-        let w136 = k[28] * qd[3];
-        let w137 = k[28] * qd[4];
-        out0[(0, 0)] = -(w124 + w126 + w73 + w129);
-        out0[(1, 0)] = w74 + w127 - w123 - w125 - w128 - qd[2] * k[22];
-        out0[(2, 0)] = w130 + w132 + w11 * k[23] + w12 * k[23] - w134 + w6 * k[24]
-            - w7 * k[25];
-        out0[(0, 1)] = w74 + w127 - w123 - w125 - qd[2] * k[18] - w128;
-        out0[(1, 1)] = w73 + w124 + w126 + w129 - w3 * k[16] - w5 * k[16]
+    let (w130, w131, w132, w133, w134, w135) = {
+        let w130 = k[19] * qd[1];
+        let w131 = k[19] * w10;
+        let w132 = k[19] * w11;
+        let w133 = k[28] * qd[2];
+        let w134 = k[28] * qd[3];
+        let w135 = k[28] * qd[4];
+        out0[(0, 0)] = -(w122 + w124 + w71 + w127);
+        out0[(1, 0)] = w72 + w125 - w121 - w123 - w126 - qd[2] * k[22];
+        out0[(2, 0)] = w128 + w130 + w9 * k[23] + w10 * k[23] - w132 + w4 * k[24]
+            - w5 * k[25];
+        out0[(0, 1)] = w72 + w125 - w121 - w123 - qd[2] * k[18] - w126;
+        out0[(1, 1)] = w71 + w122 + w124 + w127 - w1 * k[16] - w3 * k[16]
             - qd[2] * k[17];
-        (w130, w131, w132, w133, w134, w135, w136, w137)
+        out0[(2, 1)] = w8 * k[23] - w129 + qd[1] * k[23] - w131 - w11 * k[23]
+            + w4 * k[25] + w5 * k[24];
+        out0[(0, 2)] = w74 + w75 + w78 + w79 + w84 + w88 + w90 + w91 + w96 + w100 + w104
+            - w81 - w97 - w85 + w108 + w132 - w128 - w9 * k[17] - w130 - w10 * k[17]
+            - w4 * k[20] - w93 - w101 + w5 * k[21] - w105 - w110 - w111;
+        (w130, w131, w132, w133, w134, w135)
     };
     let (t0, t1) = {
-        out0[(2, 1)] = w10 * k[23] - w131 + qd[1] * k[23] - w133 - w13 * k[23]
-            + w6 * k[25] + w7 * k[24];
-        out0[(0, 2)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
-            - w83 - w99 - w87 + w110 + w134 - w130 - w11 * k[17] - w132 - w12 * k[17]
-            - w6 * k[20] - w95 - w103 + w7 * k[21] - w107 - w112 - w113;
-        out0[(1, 2)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
-            + w111 + w131 + w133 - w10 * k[17] - qd[1] * k[17] + w13 * k[17] - w6 * k[21]
-            - w104 - w97 - w7 * k[20] - w88 - w108 - w89 - w101 - w109 - w114;
-        out0[(2, 2)] = w117 + w3 * k[26] + w5 * k[26] + qd[2] * k[27] - w137 - w120;
-        let t0 = w117 - w137 - w120;
+        out0[(1, 2)] = w76 + w80 + w92 - w73 - w94 - w83 - w89 - w77 - w98 - w82 - w103
+            + w109 + w129 + w131 - w8 * k[17] - qd[1] * k[17] + w11 * k[17] - w4 * k[21]
+            - w102 - w95 - w5 * k[20] - w86 - w106 - w87 - w99 - w107 - w112;
+        out0[(2, 2)] = w115 + w1 * k[26] + w3 * k[26] + qd[2] * k[27] - w135 - w118;
+        let t0 = w115 - w135 - w118;
         out0[(3, 2)] = t0;
-        let t1 = w118 + w119 + w135 + w136 - w115 - w116;
+        let t1 = w116 + w117 + w133 + w134 - w113 - w114;
         out0[(4, 2)] = t1;
-        out0[(0, 3)] = w76 + w77 + w80 + w81 + w86 + w90 + w92 + w93 + w98 + w102 + w106
-            - w83 - w99 - w87 + w110 - w95 - w103 - w107 - w112 - w113;
-        out0[(1, 3)] = w78 + w82 + w94 - w75 - w96 - w85 - w91 - w79 - w100 - w84 - w105
-            + w111 - w104 - w97 - w88 - w108 - w89 - w101 - w109 - w114;
+        out0[(0, 3)] = w74 + w75 + w78 + w79 + w84 + w88 + w90 + w91 + w96 + w100 + w104
+            - w81 - w97 - w85 + w108 - w93 - w101 - w105 - w110 - w111;
+        out0[(1, 3)] = w76 + w80 + w92 - w73 - w94 - w83 - w89 - w77 - w98 - w82 - w103
+            + w109 - w102 - w95 - w86 - w106 - w87 - w99 - w107 - w112;
         out0[(2, 3)] = t0;
         out0[(3, 3)] = t0;
         out0[(4, 3)] = t1;
+        out0[(0, 4)] = k[4] * w40 - w39 * k[6] - k[6] * w41 + k[4] * w42 - k[6] * w47
+            + k[4] * w48 - k[6] * w49 + k[4] * w50 - k[4] * w55 - k[6] * w56 + k[4] * w67
+            + k[6] * w70;
+        out0[(1, 4)] = w37 * k[6] - w38 * k[4] - k[6] * w43 + k[4] * w44 + k[6] * w45
+            - k[4] * w46 - k[6] * w51 + k[4] * w52 - k[4] * w58 - k[6] * w60 - k[4] * w62
+            - k[6] * w65;
         (t0, t1)
     };
     let (t2,) = {
-        out0[(0, 4)] = k[4] * w42 - w41 * k[6] - k[6] * w43 + k[4] * w44 - k[6] * w49
-            + k[4] * w50 - k[6] * w51 + k[4] * w52 - k[4] * w57 - k[6] * w58 + k[4] * w69
-            + k[6] * w72;
-        out0[(1, 4)] = w39 * k[6] - w40 * k[4] - k[6] * w45 + k[4] * w46 + k[6] * w47
-            - k[4] * w48 - k[6] * w53 + k[4] * w54 - k[4] * w60 - k[6] * w62 - k[4] * w64
-            - k[6] * w67;
-        let t2 = w115 + w116 + w121 + w122 - w135 - w118 - w136 - w119;
+        let t2 = w113 + w114 + w119 + w120 - w133 - w116 - w134 - w117;
         out0[(2, 4)] = t2;
         out0[(3, 4)] = t2;
         (t2,)
@@ -1121,12 +1117,11 @@ pub fn gravity_vector<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 5> {
     let mut out0 = nalgebra::SVector::<T, 5>::zeros();
-    let sc0 = crate::trig::sin_cos(q[2]);
-    let sc1 = crate::trig::sin_cos(q[4]);
-    out0[0] = -(sc0.1 * k[29]);
-    out0[1] = -(sc0.0 * k[29]);
+    let sc = crate::trig::sin_cos_n([q[2], q[4]]);
+    out0[0] = -(sc[0].1 * k[29]);
+    out0[1] = -(sc[0].0 * k[29]);
     out0[2] = -k[30];
-    out0[4] = -(sc1.1 * k[31] + sc1.0 * k[32]);
+    out0[4] = -(sc[1].1 * k[31] + sc[1].0 * k[32]);
     out0
 }
 ///  A(q), 1 x 5: the lateral no-slip constraint A(q) qd = 0.
@@ -1150,9 +1145,9 @@ pub fn constraint_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 1, 5> {
     let mut out0 = nalgebra::SMatrix::<T, 1, 5>::zeros();
-    let t0 = crate::trig::sin_cos(q[2]);
-    out0[(0, 0)] = -t0.0;
-    out0[(0, 1)] = t0.1;
+    let t0 = crate::trig::sin_cos_n([q[2]]);
+    out0[(0, 0)] = -t0[0].0;
+    out0[(0, 1)] = t0[0].1;
     out0[(0, 2)] = -nalgebra::convert::<f64, T>(0.001_f64);
     out0
 }
@@ -1177,11 +1172,11 @@ pub fn null_space<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
     let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    let t0 = crate::trig::sin_cos(q[2]);
-    out0[(0, 0)] = t0.1;
-    out0[(1, 0)] = t0.0;
-    out0[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * t0.0);
-    out0[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * t0.1;
+    let t0 = crate::trig::sin_cos_n([q[2]]);
+    out0[(0, 0)] = t0[0].1;
+    out0[(1, 0)] = t0[0].0;
+    out0[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * t0[0].0);
+    out0[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * t0[0].1;
     out0[(2, 1)] = T::one();
     out0[(3, 2)] = T::one();
     out0[(4, 3)] = T::one();
@@ -1208,9 +1203,9 @@ pub fn input_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 5, 4> {
     let mut out0 = nalgebra::SMatrix::<T, 5, 4>::zeros();
-    let sc0 = crate::trig::sin_cos(q[2]);
-    let w1 = k[33] * sc0.1;
-    let w2 = k[33] * sc0.0;
+    let sc = crate::trig::sin_cos_n([q[2]]);
+    let w1 = k[33] * sc[0].1;
+    let w2 = k[33] * sc[0].0;
     out0[(0, 0)] = w1;
     out0[(1, 0)] = w2;
     out0[(2, 0)] = k[34];
@@ -1242,48 +1237,47 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    let sc0 = crate::trig::sin_cos(q[3]);
-    let sc1 = crate::trig::sin_cos(q[4]);
-    let w2 = sc1.1 * sc0.1;
-    let w3 = sc1.0 * sc0.1;
-    let w4 = sc0.0 * sc1.1;
-    let w5 = sc1.0 * sc1.1;
-    let w6 = sc1.1 * sc1.1;
-    let w7 = sc1.0 * sc0.0;
-    let w8 = k[3] * sc0.1;
+    let sc = crate::trig::sin_cos_n([q[3], q[4]]);
+    let w1 = sc[1].1 * sc[0].1;
+    let w2 = sc[1].0 * sc[0].1;
+    let w3 = sc[0].0 * sc[1].1;
+    let w4 = sc[1].0 * sc[1].1;
+    let w5 = sc[1].1 * sc[1].1;
+    let w6 = sc[1].0 * sc[0].0;
+    let w7 = k[3] * sc[0].1;
+    let w8 = k[4] * w2;
     let w9 = k[4] * w3;
-    let w10 = k[4] * w4;
-    let w11 = k[5] * sc0.0;
-    let w12 = k[6] * w2;
-    let w13 = k[6] * w7;
-    let w14 = k[10] * w5;
-    let w15 = k[11] * w6;
-    let w16 = k[13] * sc1.1;
-    let w17 = k[14] * sc1.0;
-    let w18 = k[40] * sc0.1;
-    let w19 = k[41] * w2;
-    let w20 = k[41] * w7;
+    let w10 = k[5] * sc[0].0;
+    let w11 = k[6] * w1;
+    let w12 = k[6] * w6;
+    let w13 = k[10] * w4;
+    let w14 = k[11] * w5;
+    let w15 = k[13] * sc[1].1;
+    let w16 = k[14] * sc[1].0;
+    let w17 = k[40] * sc[0].1;
+    let w18 = k[41] * w1;
+    let w19 = k[41] * w6;
+    let w20 = k[42] * w2;
     let w21 = k[42] * w3;
-    let w22 = k[42] * w4;
-    let w23 = k[43] * sc0.0;
+    let w22 = k[43] * sc[0].0;
     out0[(0, 0)] = k[8];
-    let t0 = w10 + w13 + w11 + w8 + k[2];
+    let t0 = w9 + w12 + w10 + w7 + k[2];
     out0[(1, 0)] = -t0;
-    let t1 = w10 + w13 + w11 + w8;
+    let t1 = w9 + w12 + w10 + w7;
     out0[(2, 0)] = -t1;
-    let t2 = w12 - w9;
+    let t2 = w11 - w8;
     out0[(3, 0)] = t2;
     out0[(0, 1)] = -t0;
-    out0[(1, 1)] = w14 + w15 + k[35] + sc0.1 * k[36] + w2 * k[37] + w3 * k[38]
-        - sc0.0 * k[39];
-    let t3 = k[12] + w14 + w15 + w18 + w19 + w21 - w23;
+    out0[(1, 1)] = w13 + w14 + k[35] + sc[0].1 * k[36] + w1 * k[37] + w2 * k[38]
+        - sc[0].0 * k[39];
+    let t3 = k[12] + w13 + w14 + w17 + w18 + w20 - w22;
     out0[(2, 1)] = t3;
-    let t4 = w17 + w22 - w20 - w16;
+    let t4 = w16 + w21 - w19 - w15;
     out0[(3, 1)] = t4;
     out0[(0, 2)] = -t1;
     out0[(1, 2)] = t3;
-    out0[(2, 2)] = k[12] + w14 + w15;
-    let t5 = w17 - w16;
+    out0[(2, 2)] = k[12] + w13 + w14;
+    let t5 = w16 - w15;
     out0[(3, 2)] = t5;
     out0[(0, 3)] = t2;
     out0[(1, 3)] = t4;
@@ -1313,112 +1307,111 @@ pub fn reduced_coriolis_matrix<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 4, 4> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 4>::zeros();
-    let (sc0, sc1, w2, w3, w4, w5, w6, w7, w8) = {
-        let sc0 = crate::trig::sin_cos(q[3]);
-        let sc1 = crate::trig::sin_cos(q[4]);
-        let w2 = nu[1] * sc0.1;
-        let w3 = nu[1] * sc0.0;
-        let w4 = nu[2] * sc0.1;
-        let w5 = nu[2] * sc0.0;
-        let w6 = nu[3] * sc1.1;
-        let w7 = nu[3] * sc1.0;
-        let w8 = w2 * sc1.1;
-        (sc0, sc1, w2, w3, w4, w5, w6, w7, w8)
+    let (sc, w1, w2, w3, w4, w5, w6, w7, w8) = {
+        let sc = crate::trig::sin_cos_n([q[3], q[4]]);
+        let w1 = nu[1] * sc[0].1;
+        let w2 = nu[1] * sc[0].0;
+        let w3 = nu[2] * sc[0].1;
+        let w4 = nu[2] * sc[0].0;
+        let w5 = nu[3] * sc[1].1;
+        let w6 = nu[3] * sc[1].0;
+        let w7 = w1 * sc[1].1;
+        let w8 = w1 * sc[1].0;
+        (sc, w1, w2, w3, w4, w5, w6, w7, w8)
     };
     let (w9, w10, w11, w12, w13, w14, w15, w16, w17) = {
-        let w9 = w2 * sc1.0;
-        let w10 = w3 * sc1.1;
-        let w11 = nu[1] * sc1.1;
-        let w12 = w11 * sc1.0;
-        let w13 = w11 * sc1.1;
-        let w14 = w3 * sc1.0;
-        let w15 = w4 * sc1.1;
-        let w16 = w4 * sc1.0;
-        let w17 = w5 * sc1.1;
+        let w9 = w2 * sc[1].1;
+        let w10 = nu[1] * sc[1].1;
+        let w11 = w10 * sc[1].0;
+        let w12 = w10 * sc[1].1;
+        let w13 = w2 * sc[1].0;
+        let w14 = w3 * sc[1].1;
+        let w15 = w3 * sc[1].0;
+        let w16 = w4 * sc[1].1;
+        let w17 = nu[2] * sc[1].1;
         (w9, w10, w11, w12, w13, w14, w15, w16, w17)
     };
     let (w18, w19, w20, w21, w22, w23, w24, w25, w26) = {
-        let w18 = nu[2] * sc1.1;
-        let w19 = w18 * sc1.0;
-        let w20 = w18 * sc1.1;
-        let w21 = w5 * sc1.0;
-        let w22 = w6 * sc0.1;
-        let w23 = w7 * sc0.1;
-        let w24 = w6 * sc0.0;
-        let w25 = w7 * sc1.1;
-        let w26 = w6 * sc1.1;
+        let w18 = w17 * sc[1].0;
+        let w19 = w17 * sc[1].1;
+        let w20 = w4 * sc[1].0;
+        let w21 = w5 * sc[0].1;
+        let w22 = w6 * sc[0].1;
+        let w23 = w5 * sc[0].0;
+        let w24 = w6 * sc[1].1;
+        let w25 = w5 * sc[1].1;
+        let w26 = w6 * sc[0].0;
         (w18, w19, w20, w21, w22, w23, w24, w25, w26)
     };
     let (w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
-        let w27 = w7 * sc0.0;
-        let w28 = k[3] * w3;
-        let w29 = k[3] * w5;
-        let w30 = k[4] * w8;
+        let w27 = k[3] * w2;
+        let w28 = k[3] * w4;
+        let w29 = k[4] * w7;
+        let w30 = k[4] * w13;
         let w31 = k[4] * w14;
-        let w32 = k[4] * w15;
-        let w33 = k[4] * w27;
-        let w34 = k[5] * w2;
-        let w35 = k[5] * w4;
+        let w32 = k[4] * w26;
+        let w33 = k[5] * w1;
+        let w34 = k[5] * w3;
+        let w35 = k[6] * w8;
         (w27, w28, w29, w30, w31, w32, w33, w34, w35)
     };
     let (w36, w37, w38, w39, w40, w41, w42, w43, w44) = {
         let w36 = k[6] * w9;
-        let w37 = k[6] * w10;
-        let w38 = k[6] * w16;
-        let w39 = k[6] * w24;
-        let w40 = k[10] * w13;
-        let w41 = k[10] * w20;
-        let w42 = k[10] * w26;
-        let w43 = k[11] * w12;
-        let w44 = k[11] * w19;
+        let w37 = k[6] * w15;
+        let w38 = k[6] * w23;
+        let w39 = k[10] * w12;
+        let w40 = k[10] * w19;
+        let w41 = k[10] * w25;
+        let w42 = k[11] * w11;
+        let w43 = k[11] * w18;
+        let w44 = k[11] * w24;
         (w36, w37, w38, w39, w40, w41, w42, w43, w44)
     };
     let (w45, w46, w47, w48, w49, w50, w51, w52, w53) = {
-        let w45 = k[11] * w25;
-        let w46 = k[13] * w7;
-        let w47 = k[14] * w6;
-        let w48 = k[28] * nu[1];
-        let w49 = k[28] * nu[2];
-        let w50 = k[28] * nu[3];
-        let w51 = k[40] * w3;
-        let w52 = k[40] * w5;
+        let w45 = k[13] * w6;
+        let w46 = k[14] * w5;
+        let w47 = k[28] * nu[1];
+        let w48 = k[28] * nu[2];
+        let w49 = k[28] * nu[3];
+        let w50 = k[40] * w2;
+        let w51 = k[40] * w4;
+        let w52 = k[41] * w8;
         let w53 = k[41] * w9;
         (w45, w46, w47, w48, w49, w50, w51, w52, w53)
     };
-    let (w54, w55, w56, w57, w58, w59, w60, w61, w62) = {
-        let w54 = k[41] * w10;
-        let w55 = k[41] * w17;
-        let w56 = k[41] * w23;
-        let w57 = k[42] * w8;
-        let w58 = k[42] * w14;
+    let (w54, w55, w56, w57, w58, w59, w60, w61) = {
+        let w54 = k[41] * w16;
+        let w55 = k[41] * w22;
+        let w56 = k[42] * w7;
+        let w57 = k[42] * w13;
+        let w58 = k[42] * w20;
         let w59 = k[42] * w21;
-        let w60 = k[42] * w22;
-        let w61 = k[43] * w2;
-        let w62 = k[43] * w4;
-        (w54, w55, w56, w57, w58, w59, w60, w61, w62)
+        let w60 = k[43] * w1;
+        let w61 = k[43] * w3;
+        out0[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
+        (w54, w55, w56, w57, w58, w59, w60, w61)
     };
     {
-        out0[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
-        out0[(1, 0)] = w30 + w34 + w36 - w28 + nu[0] * k[23] + nu[1] * k[45];
-        out0[(2, 0)] = w30 + w34 + w36 - w28;
-        out0[(3, 0)] = w37 - w31;
-        out0[(0, 1)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36
-            - nu[0] * k[17] - nu[1] * k[44] - w35;
-        out0[(1, 1)] = w42 + w60 - w45 - w55 - w50 - w62 - w59 - w52 - w56
+        out0[(1, 0)] = w29 + w33 + w35 - w27 + nu[0] * k[23] + nu[1] * k[45];
+        out0[(2, 0)] = w29 + w33 + w35 - w27;
+        out0[(3, 0)] = w36 - w30;
+        out0[(0, 1)] = w27 + w28 + w32 - w29 - w31 - w37 - w33 - w38 - w35
+            - nu[0] * k[17] - nu[1] * k[44] - w34;
+        out0[(1, 1)] = w41 + w59 - w44 - w54 - w49 - w61 - w58 - w51 - w55
             + nu[0] * k[26] + nu[1] * k[27];
-        out0[(2, 1)] = w42 + w51 + w54 + w58 + w61 - w45 - w50;
-        out0[(3, 1)] = w43 + w44 + w48 + w49 + w53 - w40 - w57 - w41;
-        out0[(0, 2)] = w28 + w29 + w33 - w30 - w32 - w38 - w34 - w39 - w36 - w35;
+        out0[(2, 1)] = w41 + w50 + w53 + w57 + w60 - w44 - w49;
+        out0[(3, 1)] = w42 + w43 + w47 + w48 + w52 - w39 - w56 - w40;
+        out0[(0, 2)] = w27 + w28 + w32 - w29 - w31 - w37 - w33 - w38 - w35 - w34;
+        out0[(1, 2)] = w41 + w59 - w44 - w50 - w53 - w54 - w49 - w57 - w61 - w58 - w51
+            - w55 - w60;
     }
     {
-        out0[(1, 2)] = w42 + w60 - w45 - w51 - w54 - w55 - w50 - w58 - w62 - w59 - w52
-            - w56 - w61;
-        out0[(2, 2)] = w42 - w45 - w50;
-        out0[(3, 2)] = w43 + w44 + w48 + w49 - w40 - w41;
-        out0[(0, 3)] = w31 - w37 - k[6] * w23 - w17 * k[6] + k[4] * w21 - k[4] * w22;
-        out0[(1, 3)] = w40 + w41 + w46 + w47 + w57 - w53 - w43 - w44 - w48 - w49
-            + w15 * k[42] - w16 * k[41] - w24 * k[41] - w27 * k[42];
-        out0[(2, 3)] = w40 + w41 + w46 + w47 - w43 - w44 - w48 - w49;
+        out0[(2, 2)] = w41 - w44 - w49;
+        out0[(3, 2)] = w42 + w43 + w47 + w48 - w39 - w40;
+        out0[(0, 3)] = w30 - w36 - k[6] * w22 - w16 * k[6] + k[4] * w20 - k[4] * w21;
+        out0[(1, 3)] = w39 + w40 + w45 + w46 + w56 - w52 - w42 - w43 - w47 - w48
+            + w14 * k[42] - w15 * k[41] - w23 * k[41] - w26 * k[42];
+        out0[(2, 3)] = w39 + w40 + w45 + w46 - w42 - w43 - w47 - w48;
     }
     out0
 }
@@ -1443,10 +1436,10 @@ pub fn reduced_gravity_vector<T: nalgebra::RealField + Copy>(
     q: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 4> {
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    let sc0 = crate::trig::sin_cos(q[4]);
+    let sc = crate::trig::sin_cos_n([q[4]]);
     out0[0] = -k[29];
     out0[1] = -k[30];
-    out0[3] = -(sc0.1 * k[31] + sc0.0 * k[32]);
+    out0[3] = -(sc[0].1 * k[31] + sc[0].0 * k[32]);
     out0
 }
 ///  Bbar(q) = S^T B, 4 x 4; reduced dynamics Mbar nudot + Cbar nu + Gbar = Bbar tau.
@@ -1513,31 +1506,31 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         nalgebra::SMatrix::<T, 4, 4>::zeros(),
         nalgebra::SMatrix::<T, 5, 4>::zeros(),
     );
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
-        let sc0 = crate::trig::sin_cos(q[2]);
-        let sc1 = crate::trig::sin_cos(q[3]);
-        let sc2 = crate::trig::sin_cos(q[4]);
-        let w3 = sc1.1 * nu[1];
-        let w4 = sc1.0 * nu[1];
-        let w5 = sc1.1 * nu[2];
-        let w6 = sc1.0 * nu[2];
-        let w7 = sc2.1 * nu[3];
-        let w8 = sc2.0 * nu[3];
-        let w9 = sc2.1 * sc1.1;
-        let w10 = sc2.0 * sc1.1;
-        let w11 = sc1.0 * sc2.1;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
+    let (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
+        let sc = crate::trig::sin_cos_n([q[2], q[3], q[4]]);
+        let w1 = sc[1].1 * nu[1];
+        let w2 = sc[1].0 * nu[1];
+        let w3 = sc[1].1 * nu[2];
+        let w4 = sc[1].0 * nu[2];
+        let w5 = sc[2].1 * nu[3];
+        let w6 = sc[2].0 * nu[3];
+        let w7 = sc[2].1 * sc[1].1;
+        let w8 = sc[2].0 * sc[1].1;
+        let w9 = sc[1].0 * sc[2].1;
+        let w10 = sc[2].0 * sc[2].1;
+        let w11 = sc[2].1 * sc[2].1;
+        (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
     };
     let (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23) = {
-        let w12 = sc2.0 * sc2.1;
-        let w13 = sc2.1 * sc2.1;
-        let w14 = sc2.0 * sc1.0;
+        let w12 = sc[2].0 * sc[1].0;
+        let w13 = w7 * nu[1];
+        let w14 = w8 * nu[1];
         let w15 = w9 * nu[1];
         let w16 = w10 * nu[1];
         let w17 = w11 * nu[1];
         let w18 = w12 * nu[1];
-        let w19 = w13 * nu[1];
-        let w20 = w14 * nu[1];
+        let w19 = w7 * nu[2];
+        let w20 = w8 * nu[2];
         let w21 = w9 * nu[2];
         let w22 = w10 * nu[2];
         let w23 = w11 * nu[2];
@@ -1545,145 +1538,143 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     };
     let (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
         let w24 = w12 * nu[2];
-        let w25 = w13 * nu[2];
-        let w26 = w14 * nu[2];
+        let w25 = w7 * nu[3];
+        let w26 = w8 * nu[3];
         let w27 = w9 * nu[3];
         let w28 = w10 * nu[3];
         let w29 = w11 * nu[3];
         let w30 = w12 * nu[3];
-        let w31 = w13 * nu[3];
-        let w32 = w14 * nu[3];
-        let w33 = k[3] * w4;
-        let w34 = k[3] * w6;
-        let w35 = k[3] * sc1.1;
+        let w31 = k[3] * w2;
+        let w32 = k[3] * w4;
+        let w33 = k[3] * sc[1].1;
+        let w34 = k[4] * w13;
+        let w35 = k[4] * w18;
         (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35)
     };
     let (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47) = {
-        let w36 = k[4] * w15;
-        let w37 = k[4] * w20;
-        let w38 = k[4] * w21;
-        let w39 = k[4] * w32;
-        let w40 = k[4] * w10;
-        let w41 = k[4] * w11;
-        let w42 = k[5] * w3;
-        let w43 = k[5] * w5;
-        let w44 = k[5] * sc1.0;
-        let w45 = k[6] * w16;
-        let w46 = k[6] * w17;
-        let w47 = k[6] * w22;
+        let w36 = k[4] * w19;
+        let w37 = k[4] * w30;
+        let w38 = k[4] * w8;
+        let w39 = k[4] * w9;
+        let w40 = k[5] * w1;
+        let w41 = k[5] * w3;
+        let w42 = k[5] * sc[1].0;
+        let w43 = k[6] * w14;
+        let w44 = k[6] * w15;
+        let w45 = k[6] * w20;
+        let w46 = k[6] * w27;
+        let w47 = k[6] * w7;
         (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
     };
     let (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
-        let w48 = k[6] * w29;
-        let w49 = k[6] * w9;
-        let w50 = k[6] * w14;
-        let w51 = k[10] * w19;
-        let w52 = k[10] * w25;
-        let w53 = k[10] * w31;
-        let w54 = k[10] * w12;
-        let w55 = k[11] * w18;
-        let w56 = k[11] * w24;
-        let w57 = k[11] * w30;
-        let w58 = k[11] * w13;
-        let w59 = k[13] * w8;
+        let w48 = k[6] * w12;
+        let w49 = k[10] * w17;
+        let w50 = k[10] * w23;
+        let w51 = k[10] * w29;
+        let w52 = k[10] * w10;
+        let w53 = k[11] * w16;
+        let w54 = k[11] * w22;
+        let w55 = k[11] * w28;
+        let w56 = k[11] * w11;
+        let w57 = k[13] * w6;
+        let w58 = k[13] * sc[2].1;
+        let w59 = k[14] * w5;
         (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
     };
     let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
-        let w60 = k[13] * sc2.1;
-        let w61 = k[14] * w7;
-        let w62 = k[14] * sc2.0;
-        let w63 = k[28] * nu[1];
-        let w64 = k[28] * nu[2];
-        let w65 = k[28] * nu[3];
-        let w66 = k[40] * w4;
-        let w67 = k[40] * w6;
-        let w68 = k[40] * sc1.1;
-        let w69 = k[41] * w16;
-        let w70 = k[41] * w17;
-        let w71 = k[41] * w23;
+        let w60 = k[14] * sc[2].0;
+        let w61 = k[28] * nu[1];
+        let w62 = k[28] * nu[2];
+        let w63 = k[28] * nu[3];
+        let w64 = k[40] * w2;
+        let w65 = k[40] * w4;
+        let w66 = k[40] * sc[1].1;
+        let w67 = k[41] * w14;
+        let w68 = k[41] * w15;
+        let w69 = k[41] * w21;
+        let w70 = k[41] * w26;
+        let w71 = k[41] * w7;
         (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
     };
-    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
-        let w72 = k[41] * w28;
-        let w73 = k[41] * w9;
-        let w74 = k[41] * w14;
-        let w75 = k[42] * w15;
-        let w76 = k[42] * w20;
-        let w77 = k[42] * w26;
-        let w78 = k[42] * w27;
-        let w79 = k[42] * w10;
-        let w80 = k[42] * w11;
-        let w81 = k[43] * w3;
-        let w82 = k[43] * w5;
-        let w83 = k[43] * sc1.0;
-        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
-    };
-    let (t0, t1, t2, t3, t4) = {
+    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, t0) = {
+        let w72 = k[41] * w12;
+        let w73 = k[42] * w13;
+        let w74 = k[42] * w18;
+        let w75 = k[42] * w24;
+        let w76 = k[42] * w25;
+        let w77 = k[42] * w8;
+        let w78 = k[42] * w9;
+        let w79 = k[43] * w1;
+        let w80 = k[43] * w3;
+        let w81 = k[43] * sc[1].0;
         out.0[(0, 0)] = k[8];
-        let t0 = w35 + w50 + w44 + k[2] + w41;
+        let t0 = w33 + w48 + w42 + k[2] + w39;
+        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, t0)
+    };
+    let (t1, t2, t3, t4) = {
         out.0[(1, 0)] = -t0;
-        let t1 = w35 + w50 + w44 + w41;
+        let t1 = w33 + w48 + w42 + w39;
         out.0[(2, 0)] = -t1;
-        let t2 = w49 - w40;
+        let t2 = w47 - w38;
         out.0[(3, 0)] = t2;
         out.0[(0, 1)] = -t0;
-        out.0[(1, 1)] = w54 + w58 + k[35] + sc1.1 * k[36] + w9 * k[37] + w10 * k[38]
-            - sc1.0 * k[39];
-        let t3 = k[12] + w54 + w58 + w68 + w73 + w79 - w83;
+        out.0[(1, 1)] = w52 + w56 + k[35] + sc[1].1 * k[36] + w7 * k[37] + w8 * k[38]
+            - sc[1].0 * k[39];
+        let t3 = k[12] + w52 + w56 + w66 + w71 + w77 - w81;
         out.0[(2, 1)] = t3;
-        let t4 = w62 - w60 + w80 - w74;
-        (t0, t1, t2, t3, t4)
-    };
-    let (t5,) = {
+        let t4 = w60 - w58 + w78 - w72;
         out.0[(3, 1)] = t4;
         out.0[(0, 2)] = -t1;
+        (t1, t2, t3, t4)
+    };
+    let (t5,) = {
         out.0[(1, 2)] = t3;
-        out.0[(2, 2)] = k[12] + w54 + w58;
-        let t5 = w62 - w60;
+        out.0[(2, 2)] = k[12] + w52 + w56;
+        let t5 = w60 - w58;
         out.0[(3, 2)] = t5;
         out.0[(0, 3)] = t2;
         out.0[(1, 3)] = t4;
         out.0[(2, 3)] = t5;
         out.0[(3, 3)] = k[15];
         out.1[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
-        out.1[(1, 0)] = w36 + w42 + w45 - w33 + nu[0] * k[23] + nu[1] * k[45];
+        out.1[(1, 0)] = w34 + w40 + w43 - w31 + nu[0] * k[23] + nu[1] * k[45];
+        out.1[(2, 0)] = w34 + w40 + w43 - w31;
+        out.1[(3, 0)] = w44 - w35;
         (t5,)
     };
     {
-        out.1[(2, 0)] = w36 + w42 + w45 - w33;
-        out.1[(3, 0)] = w46 - w37;
-        out.1[(0, 1)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48
+        out.1[(0, 1)] = w31 + w32 + w37 - w41 - w43 - w40 - w36 - w45 - w34 - w46
             - nu[0] * k[17] - nu[1] * k[44];
-        out.1[(1, 1)] = w53 - w65 + w78 - w67 - w72 - w57 + nu[0] * k[26] + nu[1] * k[27]
-            - w82 - w71 - w77;
-        out.1[(2, 1)] = w53 + w66 - w65 + w70 + w76 + w81 - w57;
-        out.1[(3, 1)] = w55 + w56 + w63 + w64 - w51 - w52 + w69 - w75;
-        out.1[(0, 2)] = w33 + w34 + w39 - w43 - w45 - w42 - w38 - w47 - w36 - w48;
-        out.1[(1, 2)] = w53 - w65 + w78 - w67 - w72 - w57 - w76 - w66 - w82 - w71 - w77
-            - w81 - w70;
-        out.1[(2, 2)] = w53 - w65 - w57;
-        out.1[(3, 2)] = w55 + w56 + w63 + w64 - w51 - w52;
-        out.1[(0, 3)] = w37 - w46 - w23 * k[6] + w26 * k[4] - k[4] * w27 - k[6] * w28;
-        out.1[(1, 3)] = w51 + w52 + w59 + w61 - w56 + w75 - w55 - w63 - w64 - w69
-            + w21 * k[42] - w22 * k[41] - w29 * k[41] - w32 * k[42];
+        out.1[(1, 1)] = w51 - w63 + w76 - w65 - w70 - w55 + nu[0] * k[26] + nu[1] * k[27]
+            - w80 - w69 - w75;
+        out.1[(2, 1)] = w51 + w64 - w63 + w68 + w74 + w79 - w55;
+        out.1[(3, 1)] = w53 + w54 + w61 + w62 - w49 - w50 + w67 - w73;
+        out.1[(0, 2)] = w31 + w32 + w37 - w41 - w43 - w40 - w36 - w45 - w34 - w46;
+        out.1[(1, 2)] = w51 - w63 + w76 - w65 - w70 - w55 - w74 - w64 - w80 - w69 - w75
+            - w79 - w68;
+        out.1[(2, 2)] = w51 - w63 - w55;
+        out.1[(3, 2)] = w53 + w54 + w61 + w62 - w49 - w50;
+        out.1[(0, 3)] = w35 - w44 - w21 * k[6] + w24 * k[4] - k[4] * w25 - k[6] * w26;
+        out.1[(1, 3)] = w49 + w50 + w57 + w59 - w54 + w73 - w53 - w61 - w62 - w67
+            + w19 * k[42] - w20 * k[41] - w27 * k[41] - w30 * k[42];
+        out.1[(2, 3)] = w49 + w50 + w57 + w59 - w54 - w53 - w61 - w62;
+        out.2[0] = -k[29];
     }
     {
-        out.1[(2, 3)] = w51 + w52 + w59 + w61 - w56 - w55 - w63 - w64;
-        out.2[0] = -k[29];
         out.2[1] = -k[30];
-        out.2[3] = -(sc2.1 * k[31] + sc2.0 * k[32]);
+        out.2[3] = -(sc[2].1 * k[31] + sc[2].0 * k[32]);
         out.3[(0, 0)] = k[33];
         out.3[(1, 0)] = k[34];
         out.3[(0, 1)] = k[33];
         out.3[(1, 1)] = -k[34];
         out.3[(2, 2)] = T::one();
         out.3[(3, 3)] = T::one();
-        out.4[(0, 0)] = sc0.1;
-        out.4[(1, 0)] = sc0.0;
+        out.4[(0, 0)] = sc[0].1;
+        out.4[(1, 0)] = sc[0].0;
+        out.4[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * sc[0].0);
+        out.4[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * sc[0].1;
     }
     {
-        out.4[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * sc0.0);
-        out.4[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * sc0.1;
         out.4[(2, 1)] = T::one();
         out.4[(3, 2)] = T::one();
         out.4[(4, 3)] = T::one();
@@ -1714,230 +1705,228 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 5> {
     let mut out0 = nalgebra::SVector::<T, 5>::zeros();
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12) = {
-        let sc0 = crate::trig::sin_cos(q[2]);
-        let sc1 = crate::trig::sin_cos(q[4]);
-        let sc2 = crate::trig::sin_cos(q[3]);
-        let w3 = qd[0] * qd[2];
-        let w4 = qd[1] * qd[2];
-        let w5 = qd[1] * qd[1];
-        let w6 = qd[2] * qd[3];
-        let w7 = qd[2] * qd[4];
-        let w8 = qd[2] * qd[2];
-        let w9 = qd[3] * qd[4];
-        let w10 = qd[3] * qd[3];
-        let w11 = qd[1] * qd[0];
-        let w12 = w11 * sc0.1;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12)
+    let (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12) = {
+        let sc = crate::trig::sin_cos_n([q[2], q[4], q[3]]);
+        let w1 = qd[0] * qd[2];
+        let w2 = qd[1] * qd[2];
+        let w3 = qd[1] * qd[1];
+        let w4 = qd[2] * qd[3];
+        let w5 = qd[2] * qd[4];
+        let w6 = qd[2] * qd[2];
+        let w7 = qd[3] * qd[4];
+        let w8 = qd[3] * qd[3];
+        let w9 = qd[1] * qd[0];
+        let w10 = w9 * sc[0].1;
+        let w11 = w1 * sc[0].1;
+        let w12 = w1 * sc[0].0;
+        (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12)
     };
     let (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25) = {
-        let w13 = w3 * sc0.1;
-        let w14 = w3 * sc0.0;
-        let w15 = w4 * sc0.1;
-        let w16 = w4 * sc0.0;
-        let w17 = w5 * sc0.1;
-        let w18 = w5 * sc0.0;
-        let w19 = w8 * sc0.1;
-        let w20 = w8 * sc0.0;
-        let w21 = qd[4] * qd[4];
-        let w22 = w21 * sc1.1;
-        let w23 = w21 * sc1.0;
-        let w24 = w12 * sc0.0;
-        let w25 = w14 * sc0.1;
+        let w13 = w2 * sc[0].1;
+        let w14 = w2 * sc[0].0;
+        let w15 = w3 * sc[0].1;
+        let w16 = w3 * sc[0].0;
+        let w17 = w6 * sc[0].1;
+        let w18 = w6 * sc[0].0;
+        let w19 = qd[4] * qd[4];
+        let w20 = w19 * sc[1].1;
+        let w21 = w19 * sc[1].0;
+        let w22 = w10 * sc[0].0;
+        let w23 = w12 * sc[0].1;
+        let w24 = w11 * sc[0].1;
+        let w25 = qd[0] * qd[0];
         (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25)
     };
     let (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38) = {
-        let w26 = w13 * sc0.1;
-        let w27 = qd[0] * qd[0];
-        let w28 = w27 * sc0.1;
-        let w29 = w28 * sc0.1;
-        let w30 = w16 * sc0.1;
-        let w31 = w15 * sc0.1;
-        let w32 = w17 * sc0.1;
-        let w33 = w6 * sc0.1;
-        let w34 = w33 * sc2.1;
-        let w35 = w33 * sc2.0;
-        let w36 = w6 * sc2.1;
-        let w37 = w36 * sc0.0;
-        let w38 = w6 * sc1.1;
+        let w26 = w25 * sc[0].1;
+        let w27 = w26 * sc[0].1;
+        let w28 = w14 * sc[0].1;
+        let w29 = w13 * sc[0].1;
+        let w30 = w15 * sc[0].1;
+        let w31 = w4 * sc[0].1;
+        let w32 = w31 * sc[2].1;
+        let w33 = w31 * sc[2].0;
+        let w34 = w4 * sc[2].1;
+        let w35 = w34 * sc[0].0;
+        let w36 = w4 * sc[1].1;
+        let w37 = w36 * sc[1].0;
+        let w38 = w36 * sc[1].1;
         (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38)
     };
     let (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51) = {
-        let w39 = w38 * sc1.0;
-        let w40 = w38 * sc1.1;
-        let w41 = w6 * sc0.0;
-        let w42 = w41 * sc2.0;
-        let w43 = w7 * sc1.1;
-        let w44 = w43 * sc1.0;
-        let w45 = w43 * sc1.1;
-        let w46 = w19 * sc2.1;
-        let w47 = w19 * sc2.0;
-        let w48 = w20 * sc2.1;
-        let w49 = w8 * sc1.1;
-        let w50 = w49 * sc1.0;
-        let w51 = w49 * sc1.1;
+        let w39 = w4 * sc[0].0;
+        let w40 = w39 * sc[2].0;
+        let w41 = w5 * sc[1].1;
+        let w42 = w41 * sc[1].0;
+        let w43 = w41 * sc[1].1;
+        let w44 = w17 * sc[2].1;
+        let w45 = w17 * sc[2].0;
+        let w46 = w18 * sc[2].1;
+        let w47 = w6 * sc[1].1;
+        let w48 = w47 * sc[1].0;
+        let w49 = w47 * sc[1].1;
+        let w50 = w18 * sc[2].0;
+        let w51 = w7 * sc[1].1;
         (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51)
     };
     let (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64) = {
-        let w52 = w20 * sc2.0;
-        let w53 = w9 * sc1.1;
-        let w54 = w53 * sc1.0;
-        let w55 = w53 * sc1.1;
-        let w56 = w10 * sc0.1;
-        let w57 = w56 * sc2.1;
-        let w58 = w56 * sc2.0;
-        let w59 = w10 * sc2.1;
-        let w60 = w59 * sc0.0;
-        let w61 = w10 * sc1.1;
-        let w62 = w61 * sc1.0;
-        let w63 = w61 * sc1.1;
-        let w64 = w10 * sc0.0;
+        let w52 = w51 * sc[1].0;
+        let w53 = w51 * sc[1].1;
+        let w54 = w8 * sc[0].1;
+        let w55 = w54 * sc[2].1;
+        let w56 = w54 * sc[2].0;
+        let w57 = w8 * sc[2].1;
+        let w58 = w57 * sc[0].0;
+        let w59 = w8 * sc[1].1;
+        let w60 = w59 * sc[1].0;
+        let w61 = w59 * sc[1].1;
+        let w62 = w8 * sc[0].0;
+        let w63 = w62 * sc[2].0;
+        let w64 = w22 * sc[0].1;
         (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64)
     };
     let (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77) = {
-        let w65 = w64 * sc2.0;
-        let w66 = w24 * sc0.1;
-        let w67 = w12 * sc0.1;
-        let w68 = w67 * sc0.1;
-        let w69 = w29 * sc0.0;
-        let w70 = w29 * sc0.1;
-        let w71 = w32 * sc0.0;
-        let w72 = w32 * sc0.1;
-        let w73 = w34 * sc1.1;
-        let w74 = w34 * sc1.0;
-        let w75 = w35 * sc1.1;
-        let w76 = w35 * sc1.0;
-        let w77 = w37 * sc1.1;
+        let w65 = w10 * sc[0].1;
+        let w66 = w65 * sc[0].1;
+        let w67 = w27 * sc[0].0;
+        let w68 = w27 * sc[0].1;
+        let w69 = w30 * sc[0].0;
+        let w70 = w30 * sc[0].1;
+        let w71 = w32 * sc[1].1;
+        let w72 = w32 * sc[1].0;
+        let w73 = w33 * sc[1].1;
+        let w74 = w33 * sc[1].0;
+        let w75 = w35 * sc[1].1;
+        let w76 = w35 * sc[1].0;
+        let w77 = w40 * sc[1].1;
         (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77)
     };
     let (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90) = {
-        let w78 = w37 * sc1.0;
-        let w79 = w42 * sc1.1;
-        let w80 = w42 * sc1.0;
-        let w81 = w7 * sc0.1;
-        let w82 = w81 * sc2.1;
-        let w83 = w82 * sc1.1;
-        let w84 = w82 * sc1.0;
-        let w85 = w43 * sc0.1;
-        let w86 = w85 * sc2.0;
-        let w87 = w81 * sc2.0;
-        let w88 = w87 * sc1.0;
-        let w89 = w43 * sc2.1;
-        let w90 = w89 * sc0.0;
+        let w78 = w40 * sc[1].0;
+        let w79 = w5 * sc[0].1;
+        let w80 = w79 * sc[2].1;
+        let w81 = w80 * sc[1].1;
+        let w82 = w80 * sc[1].0;
+        let w83 = w41 * sc[0].1;
+        let w84 = w83 * sc[2].0;
+        let w85 = w79 * sc[2].0;
+        let w86 = w85 * sc[1].0;
+        let w87 = w41 * sc[2].1;
+        let w88 = w87 * sc[0].0;
+        let w89 = w5 * sc[2].1;
+        let w90 = w89 * sc[0].0;
         (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90)
     };
     let (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103) = {
-        let w91 = w7 * sc2.1;
-        let w92 = w91 * sc0.0;
-        let w93 = w92 * sc1.0;
-        let w94 = w43 * sc0.0;
-        let w95 = w94 * sc2.0;
-        let w96 = w7 * sc0.0;
-        let w97 = w96 * sc2.0;
-        let w98 = w97 * sc1.0;
-        let w99 = w46 * sc1.1;
-        let w100 = w46 * sc1.0;
-        let w101 = w47 * sc1.1;
-        let w102 = w47 * sc1.0;
-        let w103 = w48 * sc1.1;
+        let w91 = w90 * sc[1].0;
+        let w92 = w41 * sc[0].0;
+        let w93 = w92 * sc[2].0;
+        let w94 = w5 * sc[0].0;
+        let w95 = w94 * sc[2].0;
+        let w96 = w95 * sc[1].0;
+        let w97 = w44 * sc[1].1;
+        let w98 = w44 * sc[1].0;
+        let w99 = w45 * sc[1].1;
+        let w100 = w45 * sc[1].0;
+        let w101 = w46 * sc[1].1;
+        let w102 = w46 * sc[1].0;
+        let w103 = w50 * sc[1].1;
         (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103)
     };
     let (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116) = {
-        let w104 = w48 * sc1.0;
-        let w105 = w52 * sc1.1;
-        let w106 = w52 * sc1.0;
-        let w107 = w9 * sc0.1;
-        let w108 = w107 * sc2.1;
-        let w109 = w108 * sc1.1;
-        let w110 = w108 * sc1.0;
-        let w111 = w53 * sc0.1;
-        let w112 = w111 * sc2.0;
-        let w113 = w107 * sc2.0;
-        let w114 = w113 * sc1.0;
-        let w115 = w53 * sc2.1;
-        let w116 = w115 * sc0.0;
+        let w104 = w50 * sc[1].0;
+        let w105 = w7 * sc[0].1;
+        let w106 = w105 * sc[2].1;
+        let w107 = w106 * sc[1].1;
+        let w108 = w106 * sc[1].0;
+        let w109 = w51 * sc[0].1;
+        let w110 = w109 * sc[2].0;
+        let w111 = w105 * sc[2].0;
+        let w112 = w111 * sc[1].0;
+        let w113 = w51 * sc[2].1;
+        let w114 = w113 * sc[0].0;
+        let w115 = w7 * sc[2].1;
+        let w116 = w115 * sc[0].0;
         (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116)
     };
     let (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129) = {
-        let w117 = w9 * sc2.1;
-        let w118 = w117 * sc0.0;
-        let w119 = w118 * sc1.0;
-        let w120 = w53 * sc0.0;
-        let w121 = w120 * sc2.0;
-        let w122 = w9 * sc0.0;
-        let w123 = w122 * sc2.0;
-        let w124 = w123 * sc1.0;
-        let w125 = w57 * sc1.1;
-        let w126 = w57 * sc1.0;
-        let w127 = w58 * sc1.1;
-        let w128 = w58 * sc1.0;
-        let w129 = w60 * sc1.1;
+        let w117 = w116 * sc[1].0;
+        let w118 = w51 * sc[0].0;
+        let w119 = w118 * sc[2].0;
+        let w120 = w7 * sc[0].0;
+        let w121 = w120 * sc[2].0;
+        let w122 = w121 * sc[1].0;
+        let w123 = w55 * sc[1].1;
+        let w124 = w55 * sc[1].0;
+        let w125 = w56 * sc[1].1;
+        let w126 = w56 * sc[1].0;
+        let w127 = w58 * sc[1].1;
+        let w128 = w58 * sc[1].0;
+        let w129 = w63 * sc[1].1;
         (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129)
     };
     let (w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142) = {
-        let w130 = w60 * sc1.0;
-        let w131 = w65 * sc1.1;
-        let w132 = w65 * sc1.0;
-        let w133 = w21 * sc0.1;
-        let w134 = w133 * sc2.1;
-        let w135 = w134 * sc1.1;
-        let w136 = w134 * sc1.0;
-        let w137 = w22 * sc0.1;
-        let w138 = w137 * sc2.0;
-        let w139 = w133 * sc2.0;
-        let w140 = w139 * sc1.0;
-        let w141 = w22 * sc2.1;
-        let w142 = w141 * sc0.0;
+        let w130 = w63 * sc[1].0;
+        let w131 = w19 * sc[0].1;
+        let w132 = w131 * sc[2].1;
+        let w133 = w132 * sc[1].1;
+        let w134 = w132 * sc[1].0;
+        let w135 = w20 * sc[0].1;
+        let w136 = w135 * sc[2].0;
+        let w137 = w131 * sc[2].0;
+        let w138 = w137 * sc[1].0;
+        let w139 = w20 * sc[2].1;
+        let w140 = w139 * sc[0].0;
+        let w141 = w19 * sc[2].1;
+        let w142 = w141 * sc[0].0;
         (w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142)
     };
     let (w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155) = {
-        let w143 = w21 * sc2.1;
-        let w144 = w143 * sc0.0;
-        let w145 = w144 * sc1.0;
-        let w146 = w22 * sc0.0;
-        let w147 = w146 * sc2.0;
-        let w148 = w21 * sc0.0;
-        let w149 = w148 * sc2.0;
-        let w150 = w149 * sc1.0;
-        let w151 = k[10] * w7;
-        let w152 = k[10] * w9;
-        let w153 = k[13] * w23;
-        let w154 = k[14] * w22;
-        let w155 = k[58] * w44;
+        let w143 = w142 * sc[1].0;
+        let w144 = w20 * sc[0].0;
+        let w145 = w144 * sc[2].0;
+        let w146 = w19 * sc[0].0;
+        let w147 = w146 * sc[2].0;
+        let w148 = w147 * sc[1].0;
+        let w149 = k[10] * w5;
+        let w150 = k[10] * w7;
+        let w151 = k[13] * w21;
+        let w152 = k[14] * w20;
+        let w153 = k[58] * w42;
+        let w154 = k[58] * w52;
+        let w155 = k[59] * w43;
         (w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155)
     };
-    let (w156, w157, w158) = {
-        let w156 = k[58] * w54;
-        let w157 = k[59] * w45;
-        let w158 = k[59] * w55;
-        out0[0] = w31 * k[47] - w66 * k[46] - w25 * k[47] - w26 * k[48] - w70 * k[16]
-            - w4 * k[49] - w30 * k[48] - w17 * k[16] + w72 * k[16] - w34 * k[50]
-            - w73 * k[51] - w74 * k[52] + w35 * k[53] + w37 * k[53] + w79 * k[51]
-            + w42 * k[50] + w80 * k[52] - w86 * k[52] + w88 * k[51] - w90 * k[52]
-            + w93 * k[51] - w19 * k[20] - k[5] * w46 - k[4] * w99 - k[6] * w100
-            + k[3] * w47 + k[3] * w48 + k[4] * w105 + w20 * k[54] + k[5] * w52
-            + k[6] * w106 - w112 * k[52] + w114 * k[51] - w116 * k[52] + w119 * k[51]
-            - k[5] * w57 - k[4] * w125 - k[6] * w126 + k[3] * w58 + k[3] * w60
-            + k[4] * w131 + k[5] * w65 + k[6] * w132 - k[4] * w135 - k[6] * w136
-            + k[4] * w147 + k[6] * w150 - k[29] * sc0.1;
-        out0[1] = w68 * k[46] - w12 * k[46] - w3 * k[22] - w25 * k[48] + w26 * k[47]
-            - w69 * k[16] - w4 * k[48] + w30 * k[47] + w31 * k[48] + w71 * k[16]
-            - w18 * k[16] - w34 * k[53] - w75 * k[51] - w35 * k[50] - w76 * k[52]
-            - w77 * k[51] - w37 * k[50] - w78 * k[52] + w42 * k[53] + w83 * k[52]
-            - w84 * k[51] - w95 * k[52] + w98 * k[51] - w19 * k[54] - k[3] * w46
-            - k[4] * w101 - k[5] * w47 - k[6] * w102 - k[4] * w103 - k[5] * w48
-            - k[6] * w104 - k[20] * w20 + k[3] * w52 + w109 * k[52] - w110 * k[51]
-            - w121 * k[52] + w124 * k[51] - k[3] * w57 - k[4] * w127 - k[5] * w58
-            - k[6] * w128 - k[4] * w129 - k[5] * w60 - k[6] * w130 + k[3] * w65
-            - k[4] * w138 - k[6] * w140 - k[4] * w142 - k[6] * w145 - k[29] * sc0.0;
-        out0[2] = w153 + w154 + w157 + w158 - w155 - w152 - w156 - w151 - k[30]
-            + w24 * k[55] + w13 * k[56] - w14 * k[57] + w29 * k[23] + w15 * k[57]
-            + w16 * k[56] + w5 * k[23] - w32 * k[23] + w8 * k[60];
-        out0[3] = w153 + w154 + w157 + w158 - w155 - w152 - w156 - w151;
-        out0[4] = k[10] * w6 + w39 * k[58] - w40 * k[59] + w8 * k[28] + k[11] * w50
-            - k[10] * w51 + k[28] * w10 + k[11] * w62 - k[10] * w63 - k[31] * sc1.1
-            - k[32] * sc1.0;
-        (w156, w157, w158)
+    let (w156,) = {
+        let w156 = k[59] * w53;
+        out0[0] = w29 * k[47] - w64 * k[46] - w23 * k[47] - w24 * k[48] - w68 * k[16]
+            - w2 * k[49] - w28 * k[48] - w15 * k[16] + w70 * k[16] - w32 * k[50]
+            - w71 * k[51] - w72 * k[52] + w33 * k[53] + w35 * k[53] + w77 * k[51]
+            + w40 * k[50] + w78 * k[52] - w84 * k[52] + w86 * k[51] - w88 * k[52]
+            + w91 * k[51] - w17 * k[20] - k[5] * w44 - k[4] * w97 - k[6] * w98
+            + k[3] * w45 + k[3] * w46 + k[4] * w103 + w18 * k[54] + k[5] * w50
+            + k[6] * w104 - w110 * k[52] + w112 * k[51] - w114 * k[52] + w117 * k[51]
+            - k[5] * w55 - k[4] * w123 - k[6] * w124 + k[3] * w56 + k[3] * w58
+            + k[4] * w129 + k[5] * w63 + k[6] * w130 - k[4] * w133 - k[6] * w134
+            + k[4] * w145 + k[6] * w148 - k[29] * sc[0].1;
+        out0[1] = w66 * k[46] - w10 * k[46] - w1 * k[22] - w23 * k[48] + w24 * k[47]
+            - w67 * k[16] - w2 * k[48] + w28 * k[47] + w29 * k[48] + w69 * k[16]
+            - w16 * k[16] - w32 * k[53] - w73 * k[51] - w33 * k[50] - w74 * k[52]
+            - w75 * k[51] - w35 * k[50] - w76 * k[52] + w40 * k[53] + w81 * k[52]
+            - w82 * k[51] - w93 * k[52] + w96 * k[51] - w17 * k[54] - k[3] * w44
+            - k[4] * w99 - k[5] * w45 - k[6] * w100 - k[4] * w101 - k[5] * w46
+            - k[6] * w102 - k[20] * w18 + k[3] * w50 + w107 * k[52] - w108 * k[51]
+            - w119 * k[52] + w122 * k[51] - k[3] * w55 - k[4] * w125 - k[5] * w56
+            - k[6] * w126 - k[4] * w127 - k[5] * w58 - k[6] * w128 + k[3] * w63
+            - k[4] * w136 - k[6] * w138 - k[4] * w140 - k[6] * w143 - k[29] * sc[0].0;
+        out0[2] = w151 + w152 + w155 + w156 - w153 - w150 - w154 - w149 - k[30]
+            + w22 * k[55] + w11 * k[56] - w12 * k[57] + w27 * k[23] + w13 * k[57]
+            + w14 * k[56] + w3 * k[23] - w30 * k[23] + w6 * k[60];
+        out0[3] = w151 + w152 + w155 + w156 - w153 - w150 - w154 - w149;
+        out0[4] = k[10] * w4 + w37 * k[58] - w38 * k[59] + w6 * k[28] + k[11] * w48
+            - k[10] * w49 + k[28] * w8 + k[11] * w60 - k[10] * w61 - k[31] * sc[1].1
+            - k[32] * sc[1].0;
+        (w156,)
     };
     out0
 }
@@ -1964,125 +1953,124 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SVector<T, 4> {
     let mut out0 = nalgebra::SVector::<T, 4>::zeros();
-    let (sc0, sc1, w2, w3, w4, w5, w6, w7, w8, w9) = {
-        let sc0 = crate::trig::sin_cos(q[4]);
-        let sc1 = crate::trig::sin_cos(q[3]);
-        let w2 = nu[0] * nu[1];
-        let w3 = nu[0] * nu[0];
-        let w4 = nu[1] * nu[2];
-        let w5 = nu[1] * nu[3];
-        let w6 = nu[1] * nu[1];
-        let w7 = nu[2] * nu[3];
-        let w8 = nu[2] * nu[2];
-        let w9 = w2 * sc1.1;
-        (sc0, sc1, w2, w3, w4, w5, w6, w7, w8, w9)
+    let (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9) = {
+        let sc = crate::trig::sin_cos_n([q[4], q[3]]);
+        let w1 = nu[0] * nu[1];
+        let w2 = nu[0] * nu[0];
+        let w3 = nu[1] * nu[2];
+        let w4 = nu[1] * nu[3];
+        let w5 = nu[1] * nu[1];
+        let w6 = nu[2] * nu[3];
+        let w7 = nu[2] * nu[2];
+        let w8 = w1 * sc[1].1;
+        let w9 = w1 * sc[1].0;
+        (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9)
     };
     let (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19) = {
-        let w10 = w2 * sc1.0;
-        let w11 = w4 * sc1.1;
-        let w12 = w4 * sc1.0;
-        let w13 = w6 * sc1.1;
-        let w14 = w6 * sc1.0;
-        let w15 = w8 * sc1.1;
-        let w16 = w8 * sc1.0;
-        let w17 = nu[3] * nu[3];
-        let w18 = w17 * sc0.1;
-        let w19 = w17 * sc0.0;
+        let w10 = w3 * sc[1].1;
+        let w11 = w3 * sc[1].0;
+        let w12 = w5 * sc[1].1;
+        let w13 = w5 * sc[1].0;
+        let w14 = w7 * sc[1].1;
+        let w15 = w7 * sc[1].0;
+        let w16 = nu[3] * nu[3];
+        let w17 = w16 * sc[0].1;
+        let w18 = w16 * sc[0].0;
+        let w19 = w8 * sc[0].1;
         (w10, w11, w12, w13, w14, w15, w16, w17, w18, w19)
     };
     let (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
-        let w20 = w9 * sc0.1;
-        let w21 = w9 * sc0.0;
-        let w22 = w10 * sc0.1;
-        let w23 = w10 * sc0.0;
-        let w24 = w11 * sc0.1;
-        let w25 = w11 * sc0.0;
-        let w26 = w12 * sc0.1;
-        let w27 = w4 * sc0.1;
-        let w28 = w27 * sc0.0;
-        let w29 = w27 * sc0.1;
+        let w20 = w8 * sc[0].0;
+        let w21 = w9 * sc[0].1;
+        let w22 = w9 * sc[0].0;
+        let w23 = w10 * sc[0].1;
+        let w24 = w10 * sc[0].0;
+        let w25 = w11 * sc[0].1;
+        let w26 = w3 * sc[0].1;
+        let w27 = w26 * sc[0].0;
+        let w28 = w26 * sc[0].1;
+        let w29 = w11 * sc[0].0;
         (w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
     };
     let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39) = {
-        let w30 = w12 * sc0.0;
-        let w31 = w5 * sc1.1;
-        let w32 = w31 * sc0.1;
-        let w33 = w31 * sc0.0;
-        let w34 = w5 * sc0.1;
-        let w35 = w34 * sc1.0;
-        let w36 = w34 * sc0.0;
-        let w37 = w34 * sc0.1;
-        let w38 = w5 * sc1.0;
-        let w39 = w38 * sc0.0;
+        let w30 = w4 * sc[1].1;
+        let w31 = w30 * sc[0].1;
+        let w32 = w30 * sc[0].0;
+        let w33 = w4 * sc[0].1;
+        let w34 = w33 * sc[1].0;
+        let w35 = w33 * sc[0].0;
+        let w36 = w33 * sc[0].1;
+        let w37 = w4 * sc[1].0;
+        let w38 = w37 * sc[0].0;
+        let w39 = w12 * sc[0].1;
         (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39)
     };
     let (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49) = {
-        let w40 = w13 * sc0.1;
-        let w41 = w13 * sc0.0;
-        let w42 = w14 * sc0.1;
-        let w43 = w6 * sc0.1;
-        let w44 = w43 * sc0.0;
-        let w45 = w43 * sc0.1;
-        let w46 = w14 * sc0.0;
-        let w47 = w7 * sc1.1;
-        let w48 = w47 * sc0.1;
-        let w49 = w47 * sc0.0;
+        let w40 = w12 * sc[0].0;
+        let w41 = w13 * sc[0].1;
+        let w42 = w5 * sc[0].1;
+        let w43 = w42 * sc[0].0;
+        let w44 = w42 * sc[0].1;
+        let w45 = w13 * sc[0].0;
+        let w46 = w6 * sc[1].1;
+        let w47 = w46 * sc[0].1;
+        let w48 = w46 * sc[0].0;
+        let w49 = w6 * sc[0].1;
         (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49)
     };
     let (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
-        let w50 = w7 * sc0.1;
-        let w51 = w50 * sc1.0;
-        let w52 = w50 * sc0.0;
-        let w53 = w50 * sc0.1;
-        let w54 = w7 * sc1.0;
-        let w55 = w54 * sc0.0;
-        let w56 = w15 * sc0.1;
-        let w57 = w15 * sc0.0;
-        let w58 = w16 * sc0.1;
-        let w59 = w8 * sc0.1;
+        let w50 = w49 * sc[1].0;
+        let w51 = w49 * sc[0].0;
+        let w52 = w49 * sc[0].1;
+        let w53 = w6 * sc[1].0;
+        let w54 = w53 * sc[0].0;
+        let w55 = w14 * sc[0].1;
+        let w56 = w14 * sc[0].0;
+        let w57 = w15 * sc[0].1;
+        let w58 = w7 * sc[0].1;
+        let w59 = w58 * sc[0].0;
         (w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
     };
     let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69) = {
-        let w60 = w59 * sc0.0;
-        let w61 = w59 * sc0.1;
-        let w62 = w16 * sc0.0;
-        let w63 = w18 * sc1.1;
-        let w64 = w19 * sc1.1;
-        let w65 = w18 * sc1.0;
-        let w66 = w19 * sc1.0;
-        let w67 = k[3] * w10;
-        let w68 = k[4] * w20;
-        let w69 = k[5] * w9;
+        let w60 = w58 * sc[0].1;
+        let w61 = w15 * sc[0].0;
+        let w62 = w17 * sc[1].1;
+        let w63 = w18 * sc[1].1;
+        let w64 = w17 * sc[1].0;
+        let w65 = w18 * sc[1].0;
+        let w66 = k[3] * w9;
+        let w67 = k[4] * w19;
+        let w68 = k[5] * w8;
+        let w69 = k[6] * w20;
         (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69)
     };
-    let (w70, w71, w72, w73, w74, w75, w76, w77, w78) = {
-        let w70 = k[6] * w21;
-        let w71 = k[10] * w5;
-        let w72 = k[10] * w7;
-        let w73 = k[13] * w19;
-        let w74 = k[14] * w18;
-        let w75 = k[58] * w36;
-        let w76 = k[58] * w52;
-        let w77 = k[59] * w37;
-        let w78 = k[59] * w53;
-        out0[0] = w12 * k[53] - k[4] * w63 - k[29] - w2 * k[48] - w3 * k[16]
-            - w11 * k[50] - w24 * k[51] - w25 * k[52] - w35 * k[52] + w39 * k[51]
-            - w6 * k[44] - k[5] * w13 - k[4] * w40 - k[6] * w41 + k[3] * w14
-            - w51 * k[52] + w55 * k[51] - k[5] * w15 - k[4] * w56 - k[6] * w57
-            + k[3] * w16 - k[6] * w64;
-        (w70, w71, w72, w73, w74, w75, w76, w77, w78)
+    let (w70, w71, w72, w73, w74, w75, w76, w77) = {
+        let w70 = k[10] * w4;
+        let w71 = k[10] * w6;
+        let w72 = k[13] * w18;
+        let w73 = k[14] * w17;
+        let w74 = k[58] * w35;
+        let w75 = k[58] * w51;
+        let w76 = k[59] * w36;
+        let w77 = k[59] * w52;
+        out0[0] = w11 * k[53] - k[4] * w62 - k[29] - w1 * k[48] - w2 * k[16]
+            - w10 * k[50] - w23 * k[51] - w24 * k[52] - w34 * k[52] + w38 * k[51]
+            - w5 * k[44] - k[5] * w12 - k[4] * w39 - k[6] * w40 + k[3] * w13
+            - w50 * k[52] + w54 * k[51] - k[5] * w14 - k[4] * w55 - k[6] * w56
+            + k[3] * w15 - k[6] * w63;
+        out0[1] = w67 + w68 + w69 + w72 + w73 + w76 + w77 - w70 - w75 - w71 - w66
+            + w2 * k[23] - k[30] - w74 + w1 * k[61] - w10 * k[39] - w25 * k[37]
+            - w11 * k[36] - w29 * k[38] + w31 * k[38] - w32 * k[37] + w5 * k[27]
+            + w47 * k[38] - w48 * k[37] - w14 * k[43] - w57 * k[41] - w15 * k[40]
+            - w61 * k[42] - w64 * k[41] - w65 * k[42];
+        (w70, w71, w72, w73, w74, w75, w76, w77)
     };
     {
-        out0[1] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67
-            + w3 * k[23] - k[30] - w75 + w2 * k[61] - w11 * k[39] - w26 * k[37]
-            - w12 * k[36] - w30 * k[38] + w32 * k[38] - w33 * k[37] + w6 * k[27]
-            + w48 * k[38] - w49 * k[37] - w15 * k[43] - w58 * k[41] - w16 * k[40]
-            - w62 * k[42] - w65 * k[41] - w66 * k[42];
-        out0[2] = w68 + w69 + w70 + w73 + w74 + w77 + w78 - w71 - w76 - w72 - w67 - w75
-            + w13 * k[43] + w42 * k[41] + w14 * k[40] + w46 * k[42];
-        out0[3] = w22 * k[6] - w23 * k[4] + w4 * k[10] + w28 * k[58] - w29 * k[59]
-            + w6 * k[28] - w40 * k[42] + w41 * k[41] + k[11] * w44 - k[10] * w45
-            + w8 * k[28] + k[11] * w60 - k[10] * w61 - sc0.1 * k[31] - sc0.0 * k[32];
+        out0[2] = w67 + w68 + w69 + w72 + w73 + w76 + w77 - w70 - w75 - w71 - w66 - w74
+            + w12 * k[43] + w41 * k[41] + w13 * k[40] + w45 * k[42];
+        out0[3] = w21 * k[6] - w22 * k[4] + w3 * k[10] + w27 * k[58] - w28 * k[59]
+            + w5 * k[28] - w39 * k[42] + w40 * k[41] + k[11] * w43 - k[10] * w44
+            + w7 * k[28] + k[11] * w59 - k[10] * w60 - sc[0].1 * k[31] - sc[0].0 * k[32];
     }
     out0
 }
@@ -2114,192 +2102,191 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         bbar: nalgebra::SMatrix::<T, 4, 4>::zeros(),
         qd: nalgebra::SVector::<T, 5>::zeros(),
     };
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
-        let sc0 = crate::trig::sin_cos(q[3]);
-        let sc1 = crate::trig::sin_cos(q[4]);
-        let sc2 = crate::trig::sin_cos(q[2]);
-        let w3 = nu[1] * nu[0];
-        let w4 = nu[0] * sc2.1;
-        let w5 = nu[0] * sc2.0;
-        let w6 = nu[0] * nu[0];
-        let w7 = nu[2] * nu[1];
-        let w8 = nu[3] * nu[1];
-        let w9 = nu[1] * sc2.1;
-        let w10 = nu[1] * sc2.0;
-        let w11 = nu[1] * nu[1];
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
+    let (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11) = {
+        let sc = crate::trig::sin_cos_n([q[3], q[4], q[2]]);
+        let w1 = nu[1] * nu[0];
+        let w2 = nu[0] * sc[2].1;
+        let w3 = nu[0] * sc[2].0;
+        let w4 = nu[0] * nu[0];
+        let w5 = nu[2] * nu[1];
+        let w6 = nu[3] * nu[1];
+        let w7 = nu[1] * sc[2].1;
+        let w8 = nu[1] * sc[2].0;
+        let w9 = nu[1] * nu[1];
+        let w10 = nu[3] * nu[2];
+        let w11 = nu[2] * nu[2];
+        (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11)
     };
     let (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23) = {
-        let w12 = nu[3] * nu[2];
-        let w13 = nu[2] * nu[2];
-        let w14 = sc1.1 * sc0.1;
-        let w15 = sc1.0 * sc0.1;
-        let w16 = sc0.0 * sc1.1;
-        let w17 = sc1.0 * sc1.1;
-        let w18 = sc1.1 * sc1.1;
-        let w19 = sc1.0 * sc0.0;
-        let w20 = w3 * sc0.1;
-        let w21 = w3 * sc0.0;
-        let w22 = w7 * sc0.1;
-        let w23 = w7 * sc0.0;
+        let w12 = sc[1].1 * sc[0].1;
+        let w13 = sc[1].0 * sc[0].1;
+        let w14 = sc[0].0 * sc[1].1;
+        let w15 = sc[1].0 * sc[1].1;
+        let w16 = sc[1].1 * sc[1].1;
+        let w17 = sc[1].0 * sc[0].0;
+        let w18 = w1 * sc[0].1;
+        let w19 = w1 * sc[0].0;
+        let w20 = w5 * sc[0].1;
+        let w21 = w5 * sc[0].0;
+        let w22 = w9 * sc[0].1;
+        let w23 = w9 * sc[0].0;
         (w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23)
     };
     let (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35) = {
-        let w24 = w11 * sc0.1;
-        let w25 = w11 * sc0.0;
-        let w26 = w13 * sc0.1;
-        let w27 = w13 * sc0.0;
-        let w28 = nu[3] * nu[3];
-        let w29 = w28 * sc1.1;
-        let w30 = w28 * sc1.0;
-        let w31 = w20 * sc1.1;
-        let w32 = w20 * sc1.0;
-        let w33 = w21 * sc1.1;
-        let w34 = w21 * sc1.0;
-        let w35 = w22 * sc1.1;
+        let w24 = w11 * sc[0].1;
+        let w25 = w11 * sc[0].0;
+        let w26 = nu[3] * nu[3];
+        let w27 = w26 * sc[1].1;
+        let w28 = w26 * sc[1].0;
+        let w29 = w18 * sc[1].1;
+        let w30 = w18 * sc[1].0;
+        let w31 = w19 * sc[1].1;
+        let w32 = w19 * sc[1].0;
+        let w33 = w20 * sc[1].1;
+        let w34 = w20 * sc[1].0;
+        let w35 = w21 * sc[1].1;
         (w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35)
     };
     let (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47) = {
-        let w36 = w22 * sc1.0;
-        let w37 = w23 * sc1.1;
-        let w38 = w7 * sc1.1;
-        let w39 = w38 * sc1.0;
-        let w40 = w38 * sc1.1;
-        let w41 = w23 * sc1.0;
-        let w42 = w8 * sc0.1;
-        let w43 = w42 * sc1.1;
-        let w44 = w42 * sc1.0;
-        let w45 = w8 * sc1.1;
-        let w46 = w45 * sc0.0;
-        let w47 = w45 * sc1.0;
+        let w36 = w5 * sc[1].1;
+        let w37 = w36 * sc[1].0;
+        let w38 = w36 * sc[1].1;
+        let w39 = w21 * sc[1].0;
+        let w40 = w6 * sc[0].1;
+        let w41 = w40 * sc[1].1;
+        let w42 = w40 * sc[1].0;
+        let w43 = w6 * sc[1].1;
+        let w44 = w43 * sc[0].0;
+        let w45 = w43 * sc[1].0;
+        let w46 = w43 * sc[1].1;
+        let w47 = w6 * sc[0].0;
         (w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
     };
     let (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
-        let w48 = w45 * sc1.1;
-        let w49 = w8 * sc0.0;
-        let w50 = w49 * sc1.0;
-        let w51 = w24 * sc1.1;
-        let w52 = w24 * sc1.0;
-        let w53 = w25 * sc1.1;
-        let w54 = w11 * sc1.1;
-        let w55 = w54 * sc1.0;
-        let w56 = w54 * sc1.1;
-        let w57 = w25 * sc1.0;
-        let w58 = w12 * sc0.1;
-        let w59 = w58 * sc1.1;
+        let w48 = w47 * sc[1].0;
+        let w49 = w22 * sc[1].1;
+        let w50 = w22 * sc[1].0;
+        let w51 = w23 * sc[1].1;
+        let w52 = w9 * sc[1].1;
+        let w53 = w52 * sc[1].0;
+        let w54 = w52 * sc[1].1;
+        let w55 = w23 * sc[1].0;
+        let w56 = w10 * sc[0].1;
+        let w57 = w56 * sc[1].1;
+        let w58 = w56 * sc[1].0;
+        let w59 = w10 * sc[1].1;
         (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
     };
     let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71) = {
-        let w60 = w58 * sc1.0;
-        let w61 = w12 * sc1.1;
-        let w62 = w61 * sc0.0;
-        let w63 = w61 * sc1.0;
-        let w64 = w61 * sc1.1;
-        let w65 = w12 * sc0.0;
-        let w66 = w65 * sc1.0;
-        let w67 = w26 * sc1.1;
-        let w68 = w26 * sc1.0;
-        let w69 = w27 * sc1.1;
-        let w70 = w13 * sc1.1;
-        let w71 = w70 * sc1.0;
+        let w60 = w59 * sc[0].0;
+        let w61 = w59 * sc[1].0;
+        let w62 = w59 * sc[1].1;
+        let w63 = w10 * sc[0].0;
+        let w64 = w63 * sc[1].0;
+        let w65 = w24 * sc[1].1;
+        let w66 = w24 * sc[1].0;
+        let w67 = w25 * sc[1].1;
+        let w68 = w11 * sc[1].1;
+        let w69 = w68 * sc[1].0;
+        let w70 = w68 * sc[1].1;
+        let w71 = w25 * sc[1].0;
         (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
     };
     let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83) = {
-        let w72 = w70 * sc1.1;
-        let w73 = w27 * sc1.0;
-        let w74 = w29 * sc0.1;
-        let w75 = w30 * sc0.1;
-        let w76 = w29 * sc0.0;
-        let w77 = w30 * sc0.0;
-        let w78 = k[3] * w21;
-        let w79 = k[3] * sc0.1;
-        let w80 = k[4] * w31;
-        let w81 = k[4] * w15;
-        let w82 = k[4] * w16;
-        let w83 = k[5] * w20;
+        let w72 = w27 * sc[0].1;
+        let w73 = w28 * sc[0].1;
+        let w74 = w27 * sc[0].0;
+        let w75 = w28 * sc[0].0;
+        let w76 = k[3] * w19;
+        let w77 = k[3] * sc[0].1;
+        let w78 = k[4] * w29;
+        let w79 = k[4] * w13;
+        let w80 = k[4] * w14;
+        let w81 = k[5] * w18;
+        let w82 = k[5] * sc[0].0;
+        let w83 = k[6] * w30;
         (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83)
     };
     let (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95) = {
-        let w84 = k[5] * sc0.0;
-        let w85 = k[6] * w32;
-        let w86 = k[6] * w14;
-        let w87 = k[6] * w19;
-        let w88 = k[10] * w8;
-        let w89 = k[10] * w12;
-        let w90 = k[10] * w17;
-        let w91 = k[11] * w18;
-        let w92 = k[13] * w30;
-        let w93 = k[13] * sc1.1;
-        let w94 = k[14] * w29;
-        let w95 = k[14] * sc1.0;
+        let w84 = k[6] * w12;
+        let w85 = k[6] * w17;
+        let w86 = k[10] * w6;
+        let w87 = k[10] * w10;
+        let w88 = k[10] * w15;
+        let w89 = k[11] * w16;
+        let w90 = k[13] * w28;
+        let w91 = k[13] * sc[1].1;
+        let w92 = k[14] * w27;
+        let w93 = k[14] * sc[1].0;
+        let w94 = k[40] * sc[0].1;
+        let w95 = k[41] * w12;
         (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95)
     };
-    let (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, t0) = {
-        let w96 = k[40] * sc0.1;
-        let w97 = k[41] * w14;
-        let w98 = k[41] * w19;
-        let w99 = k[42] * w15;
-        let w100 = k[42] * w16;
-        let w101 = k[43] * sc0.0;
-        let w102 = k[58] * w47;
-        let w103 = k[58] * w63;
-        let w104 = k[59] * w48;
-        let w105 = k[59] * w64;
+    let (w96, w97, w98, w99, w100, w101, w102, w103, t0, t1) = {
+        let w96 = k[41] * w17;
+        let w97 = k[42] * w13;
+        let w98 = k[42] * w14;
+        let w99 = k[43] * sc[0].0;
+        let w100 = k[58] * w45;
+        let w101 = k[58] * w61;
+        let w102 = k[59] * w46;
+        let w103 = k[59] * w62;
         out.mbar[(0, 0)] = k[8];
-        let t0 = w82 + w87 + w79 + w84 + k[2];
-        (w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, t0)
-    };
-    let (t1, t2, t3, t4) = {
+        let t0 = w80 + w85 + w77 + w82 + k[2];
         out.mbar[(1, 0)] = -t0;
-        let t1 = w82 + w87 + w79 + w84;
+        let t1 = w80 + w85 + w77 + w82;
+        (w96, w97, w98, w99, w100, w101, w102, w103, t0, t1)
+    };
+    let (t2, t3, t4) = {
         out.mbar[(2, 0)] = -t1;
-        let t2 = w86 - w81;
+        let t2 = w84 - w79;
         out.mbar[(3, 0)] = t2;
         out.mbar[(0, 1)] = -t0;
-        out.mbar[(1, 1)] = w90 + w91 + k[35] + sc0.1 * k[36] + w14 * k[37] + k[38] * w15
-            - k[39] * sc0.0;
-        let t3 = k[12] + w90 + w91 + w96 + w97 + w99 - w101;
+        out.mbar[(1, 1)] = w88 + w89 + k[35] + sc[0].1 * k[36] + w12 * k[37]
+            + k[38] * w13 - k[39] * sc[0].0;
+        let t3 = k[12] + w88 + w89 + w94 + w95 + w97 - w99;
         out.mbar[(2, 1)] = t3;
-        let t4 = w95 + w100 - w93 - w98;
+        let t4 = w93 + w98 - w91 - w96;
         out.mbar[(3, 1)] = t4;
         out.mbar[(0, 2)] = -t1;
-        (t1, t2, t3, t4)
+        out.mbar[(1, 2)] = t3;
+        out.mbar[(2, 2)] = k[12] + w88 + w89;
+        (t2, t3, t4)
     };
     let (t5,) = {
-        out.mbar[(1, 2)] = t3;
-        out.mbar[(2, 2)] = k[12] + w90 + w91;
-        let t5 = w95 - w93;
+        let t5 = w93 - w91;
         out.mbar[(3, 2)] = t5;
         out.mbar[(0, 3)] = t2;
         out.mbar[(1, 3)] = t4;
         out.mbar[(2, 3)] = t5;
         out.mbar[(3, 3)] = k[15];
-        out.bias[0] = w23 * k[53] - k[29] - w3 * k[48] - w6 * k[16] - w22 * k[50]
-            - w35 * k[51] - w36 * k[52] - w46 * k[52] + w50 * k[51] - w11 * k[44]
-            - k[5] * w24 - k[4] * w51 - k[6] * w52 + k[3] * w25 - w62 * k[52]
-            + w66 * k[51] - k[5] * w26 - k[4] * w67 - k[6] * w68 + k[3] * w27
-            - k[4] * w74 - k[6] * w75;
-        out.bias[1] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
-            - w102 - k[30] + w3 * k[61] + w6 * k[23] - w22 * k[39] - w37 * k[37]
-            - w23 * k[36] - w41 * k[38] + w43 * k[38] - w44 * k[37] + w11 * k[27]
-            + w59 * k[38] - w60 * k[37] - w26 * k[43] - w69 * k[41] - w27 * k[40]
-            - w73 * k[42] - w76 * k[41] - w77 * k[42];
-        out.bias[2] = w80 + w83 + w85 + w92 + w94 + w104 + w105 - w88 - w103 - w89 - w78
-            - w102 + w24 * k[43] + w53 * k[41] + w25 * k[40] + w57 * k[42];
-        out.bias[3] = w33 * k[6] - w34 * k[4] + w7 * k[10] + w39 * k[58] - w40 * k[59]
-            + w11 * k[28] - w51 * k[42] + w52 * k[41] + k[11] * w55 - k[10] * w56
-            + w13 * k[28] + k[11] * w71 - k[10] * w72 - k[31] * sc1.1 - k[32] * sc1.0;
+        out.bias[0] = w21 * k[53] - k[29] - w1 * k[48] - w4 * k[16] - w20 * k[50]
+            - w33 * k[51] - w34 * k[52] - w44 * k[52] + w48 * k[51] - w9 * k[44]
+            - k[5] * w22 - k[4] * w49 - k[6] * w50 + k[3] * w23 - w60 * k[52]
+            + w64 * k[51] - k[5] * w24 - k[4] * w65 - k[6] * w66 + k[3] * w25
+            - k[4] * w72 - k[6] * w73;
+        out.bias[1] = w78 + w81 + w83 + w90 + w92 + w102 + w103 - w86 - w101 - w87 - w76
+            - w100 - k[30] + w1 * k[61] + w4 * k[23] - w20 * k[39] - w35 * k[37]
+            - w21 * k[36] - w39 * k[38] + w41 * k[38] - w42 * k[37] + w9 * k[27]
+            + w57 * k[38] - w58 * k[37] - w24 * k[43] - w67 * k[41] - w25 * k[40]
+            - w71 * k[42] - w74 * k[41] - w75 * k[42];
+        out.bias[2] = w78 + w81 + w83 + w90 + w92 + w102 + w103 - w86 - w101 - w87 - w76
+            - w100 + w22 * k[43] + w51 * k[41] + w23 * k[40] + w55 * k[42];
+        out.bias[3] = w31 * k[6] - w32 * k[4] + w5 * k[10] + w37 * k[58] - w38 * k[59]
+            + w9 * k[28] - w49 * k[42] + w50 * k[41] + k[11] * w53 - k[10] * w54
+            + w11 * k[28] + k[11] * w69 - k[10] * w70 - k[31] * sc[1].1
+            - k[32] * sc[1].0;
+        out.bbar[(0, 0)] = k[33];
+        out.bbar[(1, 0)] = k[34];
         (t5,)
     };
     {
-        out.bbar[(0, 0)] = k[33];
-        out.bbar[(1, 0)] = k[34];
         out.bbar[(0, 1)] = k[33];
         out.bbar[(1, 1)] = -k[34];
         out.bbar[(2, 2)] = T::one();
         out.bbar[(3, 3)] = T::one();
-        out.qd[0] = w4 - nalgebra::convert::<f64, T>(0.001_f64) * w10;
-        out.qd[1] = w5 + nalgebra::convert::<f64, T>(0.001_f64) * w9;
+        out.qd[0] = w2 - nalgebra::convert::<f64, T>(0.001_f64) * w8;
+        out.qd[1] = w3 + nalgebra::convert::<f64, T>(0.001_f64) * w7;
         out.qd[2] = nu[1];
         out.qd[3] = nu[2];
         out.qd[4] = nu[3];
@@ -2341,206 +2328,121 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         nalgebra::SMatrix::<T, 4, 4>::zeros(),
         nalgebra::SMatrix::<T, 5, 5>::zeros(),
     );
-    let (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15) = {
-        let sc0 = crate::trig::sin_cos(q[4]);
-        let sc1 = crate::trig::sin_cos(q[2]);
-        let sc2 = crate::trig::sin_cos(q[3]);
-        let w3 = nu[0] * sc1.1;
-        let w4 = nu[0] * sc2.1;
-        let w5 = nu[0] * sc1.0;
-        let w6 = nu[0] * sc2.0;
-        let w7 = nu[2] * nu[1];
-        let w8 = nu[3] * nu[1];
-        let w9 = nu[1] * sc1.1;
-        let w10 = nu[1] * sc2.1;
-        let w11 = nu[1] * sc1.0;
-        let w12 = nu[1] * sc2.0;
-        let w13 = nu[1] * nu[1];
-        let w14 = nu[3] * nu[2];
-        let w15 = nu[2] * sc2.1;
-        (sc0, sc1, sc2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15)
+    let (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14) = {
+        let sc = crate::trig::sin_cos_n([q[4], q[2], q[3]]);
+        let w1 = nu[0] * sc[1].1;
+        let w2 = nu[0] * sc[2].1;
+        let w3 = nu[0] * sc[1].0;
+        let w4 = nu[0] * sc[2].0;
+        let w5 = nu[2] * nu[1];
+        let w6 = nu[3] * nu[1];
+        let w7 = nu[1] * sc[1].1;
+        let w8 = nu[1] * sc[2].1;
+        let w9 = nu[1] * sc[1].0;
+        let w10 = nu[1] * sc[2].0;
+        let w11 = nu[1] * nu[1];
+        let w12 = nu[3] * nu[2];
+        let w13 = nu[2] * sc[2].1;
+        let w14 = nu[2] * sc[2].0;
+        (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14)
+    };
+    let (w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29) = {
+        let w15 = nu[2] * nu[2];
+        let w16 = sc[0].1 * nu[3];
+        let w17 = sc[0].0 * nu[3];
+        let w18 = a[0] * sc[2].1;
+        let w19 = a[0] * sc[2].0;
+        let w20 = a[1] * sc[2].1;
+        let w21 = sc[0].1 * a[1];
+        let w22 = a[1] * sc[2].0;
+        let w23 = sc[0].0 * a[1];
+        let w24 = a[2] * sc[2].1;
+        let w25 = sc[0].1 * a[2];
+        let w26 = a[2] * sc[2].0;
+        let w27 = sc[0].0 * a[2];
+        let w28 = sc[0].1 * a[3];
+        let w29 = sc[0].0 * a[3];
+        (w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29)
+    };
+    let (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44) = {
+        let w30 = w8 * nu[0];
+        let w31 = w10 * nu[0];
+        let w32 = w2 * sc[0].1;
+        let w33 = w2 * sc[0].0;
+        let w34 = w4 * sc[0].1;
+        let w35 = w4 * sc[0].0;
+        let w36 = w13 * nu[1];
+        let w37 = w14 * nu[1];
+        let w38 = w8 * sc[0].1;
+        let w39 = w8 * sc[0].0;
+        let w40 = w10 * sc[0].1;
+        let w41 = sc[0].1 * nu[1];
+        let w42 = w41 * sc[0].0;
+        let w43 = w41 * sc[0].1;
+        let w44 = w10 * sc[0].0;
+        (w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44)
+    };
+    let (w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59) = {
+        let w45 = w8 * nu[1];
+        let w46 = w10 * nu[1];
+        let w47 = w13 * sc[0].1;
+        let w48 = w13 * sc[0].0;
+        let w49 = w14 * sc[0].1;
+        let w50 = sc[0].1 * nu[2];
+        let w51 = w50 * sc[0].0;
+        let w52 = w50 * sc[0].1;
+        let w53 = w14 * sc[0].0;
+        let w54 = w13 * nu[2];
+        let w55 = w14 * nu[2];
+        let w56 = w16 * sc[2].1;
+        let w57 = w17 * sc[2].1;
+        let w58 = w16 * sc[2].0;
+        let w59 = w17 * sc[0].1;
+        (w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59)
+    };
+    let (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74) = {
+        let w60 = w16 * sc[0].1;
+        let w61 = w17 * sc[2].0;
+        let w62 = w16 * nu[3];
+        let w63 = w17 * nu[3];
+        let w64 = w18 * sc[0].1;
+        let w65 = w18 * sc[0].0;
+        let w66 = w19 * sc[0].1;
+        let w67 = w19 * sc[0].0;
+        let w68 = w21 * sc[2].1;
+        let w69 = w23 * sc[2].1;
+        let w70 = w22 * sc[0].1;
+        let w71 = w23 * sc[0].1;
+        let w72 = w21 * sc[0].1;
+        let w73 = w23 * sc[2].0;
+        let w74 = w25 * sc[2].1;
+        (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74)
+    };
+    let (w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89) = {
+        let w75 = w27 * sc[2].1;
+        let w76 = w26 * sc[0].1;
+        let w77 = w27 * sc[0].1;
+        let w78 = w25 * sc[0].1;
+        let w79 = w27 * sc[2].0;
+        let w80 = w28 * sc[2].1;
+        let w81 = w29 * sc[2].1;
+        let w82 = w28 * sc[2].0;
+        let w83 = w29 * sc[2].0;
+        let w84 = w38 * nu[0];
+        let w85 = w39 * nu[0];
+        let w86 = w40 * nu[0];
+        let w87 = w44 * nu[0];
+        let w88 = w47 * nu[1];
+        let w89 = w48 * nu[1];
+        (w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89)
     };
     let (
-        w16,
-        w17,
-        w18,
-        w19,
-        w20,
-        w21,
-        w22,
-        w23,
-        w24,
-        w25,
-        w26,
-        w27,
-        w28,
-        w29,
-        w30,
-        w31,
-    ) = {
-        let w16 = nu[2] * sc2.0;
-        let w17 = nu[2] * nu[2];
-        let w18 = sc0.1 * nu[3];
-        let w19 = sc0.0 * nu[3];
-        let w20 = a[0] * sc2.1;
-        let w21 = a[0] * sc2.0;
-        let w22 = a[1] * sc2.1;
-        let w23 = sc0.1 * a[1];
-        let w24 = a[1] * sc2.0;
-        let w25 = sc0.0 * a[1];
-        let w26 = a[2] * sc2.1;
-        let w27 = sc0.1 * a[2];
-        let w28 = a[2] * sc2.0;
-        let w29 = sc0.0 * a[2];
-        let w30 = sc0.1 * a[3];
-        let w31 = sc0.0 * a[3];
-        (w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31)
-    };
-    let (
-        w32,
-        w33,
-        w34,
-        w35,
-        w36,
-        w37,
-        w38,
-        w39,
-        w40,
-        w41,
-        w42,
-        w43,
-        w44,
-        w45,
-        w46,
-        w47,
-    ) = {
-        let w32 = w10 * nu[0];
-        let w33 = w12 * nu[0];
-        let w34 = w4 * sc0.1;
-        let w35 = w4 * sc0.0;
-        let w36 = w6 * sc0.1;
-        let w37 = w6 * sc0.0;
-        let w38 = w15 * nu[1];
-        let w39 = w16 * nu[1];
-        let w40 = w10 * sc0.1;
-        let w41 = w10 * sc0.0;
-        let w42 = w12 * sc0.1;
-        let w43 = sc0.1 * nu[1];
-        let w44 = w43 * sc0.0;
-        let w45 = w43 * sc0.1;
-        let w46 = w12 * sc0.0;
-        let w47 = w10 * nu[1];
-        (w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47)
-    };
-    let (
-        w48,
-        w49,
-        w50,
-        w51,
-        w52,
-        w53,
-        w54,
-        w55,
-        w56,
-        w57,
-        w58,
-        w59,
-        w60,
-        w61,
-        w62,
-        w63,
-    ) = {
-        let w48 = w12 * nu[1];
-        let w49 = w15 * sc0.1;
-        let w50 = w15 * sc0.0;
-        let w51 = w16 * sc0.1;
-        let w52 = sc0.1 * nu[2];
-        let w53 = w52 * sc0.0;
-        let w54 = w52 * sc0.1;
-        let w55 = w16 * sc0.0;
-        let w56 = w15 * nu[2];
-        let w57 = w16 * nu[2];
-        let w58 = w18 * sc2.1;
-        let w59 = w19 * sc2.1;
-        let w60 = w18 * sc2.0;
-        let w61 = w19 * sc0.1;
-        let w62 = w18 * sc0.1;
-        let w63 = w19 * sc2.0;
-        (w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63)
-    };
-    let (
-        w64,
-        w65,
-        w66,
-        w67,
-        w68,
-        w69,
-        w70,
-        w71,
-        w72,
-        w73,
-        w74,
-        w75,
-        w76,
-        w77,
-        w78,
-        w79,
-    ) = {
-        let w64 = w18 * nu[3];
-        let w65 = w19 * nu[3];
-        let w66 = w20 * sc0.1;
-        let w67 = w20 * sc0.0;
-        let w68 = w21 * sc0.1;
-        let w69 = w21 * sc0.0;
-        let w70 = w23 * sc2.1;
-        let w71 = w25 * sc2.1;
-        let w72 = w24 * sc0.1;
-        let w73 = w25 * sc0.1;
-        let w74 = w23 * sc0.1;
-        let w75 = w25 * sc2.0;
-        let w76 = w27 * sc2.1;
-        let w77 = w29 * sc2.1;
-        let w78 = w28 * sc0.1;
-        let w79 = w29 * sc0.1;
-        (w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79)
-    };
-    let (
-        w80,
-        w81,
-        w82,
-        w83,
-        w84,
-        w85,
-        w86,
-        w87,
-        w88,
-        w89,
         w90,
         w91,
         w92,
         w93,
         w94,
         w95,
-    ) = {
-        let w80 = w27 * sc0.1;
-        let w81 = w29 * sc2.0;
-        let w82 = w30 * sc2.1;
-        let w83 = w31 * sc2.1;
-        let w84 = w30 * sc2.0;
-        let w85 = w31 * sc2.0;
-        let w86 = w40 * nu[0];
-        let w87 = w41 * nu[0];
-        let w88 = w42 * nu[0];
-        let w89 = w46 * nu[0];
-        let w90 = w49 * nu[1];
-        let w91 = w50 * nu[1];
-        let w92 = w51 * nu[1];
-        let w93 = w53 * nu[1];
-        let w94 = w54 * nu[1];
-        let w95 = w55 * nu[1];
-        (w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95)
-    };
-    let (
         w96,
         w97,
         w98,
@@ -2550,6 +2452,25 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w102,
         w103,
         w104,
+    ) = {
+        let w90 = w49 * nu[1];
+        let w91 = w51 * nu[1];
+        let w92 = w52 * nu[1];
+        let w93 = w53 * nu[1];
+        let w94 = w56 * nu[1];
+        let w95 = w57 * nu[1];
+        let w96 = w58 * nu[1];
+        let w97 = w59 * nu[1];
+        let w98 = w60 * nu[1];
+        let w99 = w61 * nu[1];
+        let w100 = w38 * nu[1];
+        let w101 = w39 * nu[1];
+        let w102 = w40 * nu[1];
+        let w103 = w42 * nu[1];
+        let w104 = w43 * nu[1];
+        (w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104)
+    };
+    let (
         w105,
         w106,
         w107,
@@ -2557,43 +2478,6 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w109,
         w110,
         w111,
-    ) = {
-        let w96 = w58 * nu[1];
-        let w97 = w59 * nu[1];
-        let w98 = w60 * nu[1];
-        let w99 = w61 * nu[1];
-        let w100 = w62 * nu[1];
-        let w101 = w63 * nu[1];
-        let w102 = w40 * nu[1];
-        let w103 = w41 * nu[1];
-        let w104 = w42 * nu[1];
-        let w105 = w44 * nu[1];
-        let w106 = w45 * nu[1];
-        let w107 = w46 * nu[1];
-        let w108 = w58 * nu[2];
-        let w109 = w59 * nu[2];
-        let w110 = w60 * nu[2];
-        let w111 = w61 * nu[2];
-        (
-            w96,
-            w97,
-            w98,
-            w99,
-            w100,
-            w101,
-            w102,
-            w103,
-            w104,
-            w105,
-            w106,
-            w107,
-            w108,
-            w109,
-            w110,
-            w111,
-        )
-    };
-    let (
         w112,
         w113,
         w114,
@@ -2602,32 +2486,30 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w117,
         w118,
         w119,
-        w120,
-        w121,
-        w122,
-        w123,
-        w124,
-        w125,
-        w126,
-        w127,
     ) = {
-        let w112 = w62 * nu[2];
-        let w113 = w63 * nu[2];
+        let w105 = w44 * nu[1];
+        let w106 = w56 * nu[2];
+        let w107 = w57 * nu[2];
+        let w108 = w58 * nu[2];
+        let w109 = w59 * nu[2];
+        let w110 = w60 * nu[2];
+        let w111 = w61 * nu[2];
+        let w112 = w47 * nu[2];
+        let w113 = w48 * nu[2];
         let w114 = w49 * nu[2];
-        let w115 = w50 * nu[2];
-        let w116 = w51 * nu[2];
+        let w115 = w51 * nu[2];
+        let w116 = w52 * nu[2];
         let w117 = w53 * nu[2];
-        let w118 = w54 * nu[2];
-        let w119 = w55 * nu[2];
-        let w120 = w58 * nu[3];
-        let w121 = w59 * nu[3];
-        let w122 = w60 * nu[3];
-        let w123 = w63 * nu[3];
-        let w124 = k[3] * w32;
-        let w125 = k[3] * w6;
-        let w126 = k[3] * w12;
-        let w127 = k[3] * w21;
+        let w118 = w56 * nu[3];
+        let w119 = w57 * nu[3];
         (
+            w105,
+            w106,
+            w107,
+            w108,
+            w109,
+            w110,
+            w111,
             w112,
             w113,
             w114,
@@ -2636,6 +2518,41 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w117,
             w118,
             w119,
+        )
+    };
+    let (
+        w120,
+        w121,
+        w122,
+        w123,
+        w124,
+        w125,
+        w126,
+        w127,
+        w128,
+        w129,
+        w130,
+        w131,
+        w132,
+        w133,
+        w134,
+    ) = {
+        let w120 = w58 * nu[3];
+        let w121 = w61 * nu[3];
+        let w122 = k[3] * w30;
+        let w123 = k[3] * w4;
+        let w124 = k[3] * w10;
+        let w125 = k[3] * w19;
+        let w126 = k[4] * w85;
+        let w127 = k[4] * w86;
+        let w128 = k[4] * w32;
+        let w129 = k[4] * w38;
+        let w130 = k[4] * w64;
+        let w131 = k[4] * w67;
+        let w132 = k[5] * w31;
+        let w133 = k[5] * w2;
+        let w134 = k[5] * w8;
+        (
             w120,
             w121,
             w122,
@@ -2644,16 +2561,16 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w125,
             w126,
             w127,
+            w128,
+            w129,
+            w130,
+            w131,
+            w132,
+            w133,
+            w134,
         )
     };
     let (
-        w128,
-        w129,
-        w130,
-        w131,
-        w132,
-        w133,
-        w134,
         w135,
         w136,
         w137,
@@ -2663,31 +2580,29 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w141,
         w142,
         w143,
+        w144,
+        w145,
+        w146,
+        w147,
+        w148,
+        w149,
     ) = {
-        let w128 = k[4] * w87;
-        let w129 = k[4] * w88;
-        let w130 = k[4] * w34;
-        let w131 = k[4] * w40;
-        let w132 = k[4] * w66;
-        let w133 = k[4] * w69;
-        let w134 = k[5] * w33;
-        let w135 = k[5] * w4;
-        let w136 = k[5] * w10;
-        let w137 = k[5] * w20;
-        let w138 = k[6] * w86;
-        let w139 = k[6] * w89;
-        let w140 = k[6] * w35;
-        let w141 = k[6] * w41;
-        let w142 = k[6] * w67;
-        let w143 = k[6] * w68;
+        let w135 = k[5] * w18;
+        let w136 = k[6] * w84;
+        let w137 = k[6] * w87;
+        let w138 = k[6] * w33;
+        let w139 = k[6] * w39;
+        let w140 = k[6] * w65;
+        let w141 = k[6] * w66;
+        let w142 = k[10] * nu[1];
+        let w143 = k[10] * nu[2];
+        let w144 = k[10] * nu[3];
+        let w145 = k[10] * a[1];
+        let w146 = k[10] * a[2];
+        let w147 = k[13] * w62;
+        let w148 = k[13] * w29;
+        let w149 = k[14] * w63;
         (
-            w128,
-            w129,
-            w130,
-            w131,
-            w132,
-            w133,
-            w134,
             w135,
             w136,
             w137,
@@ -2697,15 +2612,15 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w141,
             w142,
             w143,
+            w144,
+            w145,
+            w146,
+            w147,
+            w148,
+            w149,
         )
     };
     let (
-        w144,
-        w145,
-        w146,
-        w147,
-        w148,
-        w149,
         w150,
         w151,
         w152,
@@ -2716,30 +2631,28 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w157,
         w158,
         w159,
+        w160,
+        w161,
+        w162,
+        w163,
+        w164,
     ) = {
-        let w144 = k[10] * nu[1];
-        let w145 = k[10] * nu[2];
-        let w146 = k[10] * nu[3];
-        let w147 = k[10] * a[1];
-        let w148 = k[10] * a[2];
-        let w149 = k[13] * w64;
-        let w150 = k[13] * w31;
-        let w151 = k[14] * w65;
-        let w152 = k[14] * w30;
-        let w153 = k[36] * w12;
-        let w154 = k[36] * w16;
-        let w155 = k[37] * w41;
-        let w156 = k[37] * w42;
-        let w157 = k[37] * w51;
-        let w158 = k[37] * w59;
-        let w159 = k[38] * w40;
+        let w150 = k[14] * w28;
+        let w151 = k[36] * w10;
+        let w152 = k[36] * w14;
+        let w153 = k[37] * w39;
+        let w154 = k[37] * w40;
+        let w155 = k[37] * w49;
+        let w156 = k[37] * w57;
+        let w157 = k[38] * w38;
+        let w158 = k[38] * w44;
+        let w159 = k[38] * w53;
+        let w160 = k[38] * w56;
+        let w161 = k[39] * w8;
+        let w162 = k[39] * w13;
+        let w163 = k[41] * w100;
+        let w164 = k[41] * w105;
         (
-            w144,
-            w145,
-            w146,
-            w147,
-            w148,
-            w149,
             w150,
             w151,
             w152,
@@ -2750,14 +2663,14 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w157,
             w158,
             w159,
+            w160,
+            w161,
+            w162,
+            w163,
+            w164,
         )
     };
     let (
-        w160,
-        w161,
-        w162,
-        w163,
-        w164,
         w165,
         w166,
         w167,
@@ -2769,29 +2682,27 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w173,
         w174,
         w175,
+        w176,
+        w177,
+        w178,
+        w179,
     ) = {
-        let w160 = k[38] * w46;
-        let w161 = k[38] * w55;
-        let w162 = k[38] * w58;
-        let w163 = k[39] * w10;
-        let w164 = k[39] * w15;
-        let w165 = k[41] * w102;
-        let w166 = k[41] * w107;
-        let w167 = k[41] * w71;
-        let w168 = k[41] * w72;
-        let w169 = k[42] * w103;
-        let w170 = k[42] * w104;
-        let w171 = k[42] * w70;
-        let w172 = k[42] * w75;
-        let w173 = k[50] * w10;
-        let w174 = k[50] * w15;
-        let w175 = k[51] * w40;
+        let w165 = k[41] * w69;
+        let w166 = k[41] * w70;
+        let w167 = k[42] * w101;
+        let w168 = k[42] * w102;
+        let w169 = k[42] * w68;
+        let w170 = k[42] * w73;
+        let w171 = k[50] * w8;
+        let w172 = k[50] * w13;
+        let w173 = k[51] * w38;
+        let w174 = k[51] * w47;
+        let w175 = k[51] * w61;
+        let w176 = k[52] * w39;
+        let w177 = k[52] * w48;
+        let w178 = k[52] * w58;
+        let w179 = k[53] * w10;
         (
-            w160,
-            w161,
-            w162,
-            w163,
-            w164,
             w165,
             w166,
             w167,
@@ -2803,13 +2714,13 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w173,
             w174,
             w175,
+            w176,
+            w177,
+            w178,
+            w179,
         )
     };
     let (
-        w176,
-        w177,
-        w178,
-        w179,
         w180,
         w181,
         w182,
@@ -2822,28 +2733,26 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w189,
         w190,
         w191,
+        w192,
+        w193,
+        w194,
     ) = {
-        let w176 = k[51] * w49;
-        let w177 = k[51] * w63;
-        let w178 = k[52] * w41;
-        let w179 = k[52] * w50;
-        let w180 = k[52] * w60;
-        let w181 = k[53] * w12;
-        let w182 = k[53] * w16;
-        let w183 = k[58] * w8;
-        let w184 = k[58] * w44;
-        let w185 = k[58] * w14;
-        let w186 = k[58] * w53;
-        let w187 = k[58] * w61;
-        let w188 = k[58] * w73;
-        let w189 = k[58] * w79;
-        let w190 = k[59] * w45;
-        let w191 = k[59] * w54;
+        let w180 = k[53] * w14;
+        let w181 = k[58] * w6;
+        let w182 = k[58] * w42;
+        let w183 = k[58] * w12;
+        let w184 = k[58] * w51;
+        let w185 = k[58] * w59;
+        let w186 = k[58] * w71;
+        let w187 = k[58] * w77;
+        let w188 = k[59] * w43;
+        let w189 = k[59] * w52;
+        let w190 = k[59] * w60;
+        let w191 = k[59] * w72;
+        let w192 = k[59] * w78;
+        let w193 = k[62] * w97;
+        let w194 = k[62] * w109;
         (
-            w176,
-            w177,
-            w178,
-            w179,
             w180,
             w181,
             w182,
@@ -2856,81 +2765,78 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             w189,
             w190,
             w191,
+            w192,
+            w193,
+            w194,
         )
     };
-    let (w192, w193, w194, w195, w196, w197, w198, w199, w200) = {
-        let w192 = k[59] * w62;
-        let w193 = k[59] * w74;
-        let w194 = k[59] * w80;
-        let w195 = k[62] * w99;
-        let w196 = k[62] * w111;
-        let w197 = k[63] * w100;
-        let w198 = k[63] * w112;
-        let w199 = k[66] * w18;
-        let w200 = k[67] * w19;
-        out.0[(0, 3)] = w38 * k[53] + w92 * k[51] + w39 * k[50] + w95 * k[52]
-            - w96 * k[52] + w97 * k[51] + k[3] * w47 + k[4] * w104 + k[5] * w48
-            + k[6] * w107 - w108 * k[52] + w109 * k[51] + k[3] * w56 + k[4] * w116
-            + k[5] * w57 + k[6] * w119 + k[4] * w122 + k[6] * w123 - k[5] * w22
-            - k[4] * w70 - k[6] * w71 + k[3] * w24 - k[5] * w26 - k[4] * w76 - k[6] * w77
-            + k[3] * w28 - k[6] * w84 + k[4] * w85;
-        out.0[(1, 3)] = w127 - w134 - w142 - w129 - w137 - w124 - w139 - w132
-            - w91 * k[38] - w38 * k[36] - w90 * k[37] + w39 * k[39] - w98 * k[38]
-            + w101 * k[37] - w110 * k[38] + w113 * k[37] - w56 * k[40] - w114 * k[41]
-            - w115 * k[42] + k[43] * w57 - k[41] * w120 - k[42] * w121 - k[39] * w22
-            - k[37] * w72 - k[36] * w24 - k[38] * w75 - k[43] * w26 - k[41] * w78
-            - k[40] * w28 - k[42] * w81 + k[42] * w82 - k[41] * w83;
-        out.0[(2, 3)] = w127 - w134 - w142 - w129 - w137 + w165 + w169 - w124 - w139
-            - w132 - w168 - w172 + w47 * k[40] - w48 * k[43] - k[43] * w22 - k[40] * w24;
-        out.0[(3, 3)] = w133 + w138 - w128 - w143 + w170 + w171 - w166 - w167;
-        out.0[(0, 4)] = w91 * k[51] - k[6] * w78 - k[6] * w83 - w90 * k[52] + w98 * k[51]
-            + w101 * k[52] - k[6] * w102 + k[4] * w103 + w110 * k[51] + w113 * k[52]
-            - k[6] * w114 + k[4] * w115 - k[6] * w120 + k[4] * w121 - k[6] * w72
-            + k[4] * w75 + k[4] * w81 - k[4] * w82;
-        out.0[(1, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151
-            + w183 + w185 - w148 - w188 + w193 + w194 - w92 * k[38] + w95 * k[37]
-            - w96 * k[37] - w97 * k[38] - w195 - w197 - w108 * k[37] - w109 * k[38]
-            - w196 - w198 - w116 * k[42] + k[41] * w119 - k[42] * w122 + k[41] * w123
-            + k[38] * w70 - k[37] * w71 + k[42] * w76 - k[41] * w77 - w189 - k[41] * w84
-            - k[42] * w85;
-        out.0[(2, 4)] = w133 + w138 + w149 + w150 + w152 - w128 - w147 - w143 - w151
-            + w170 + w171 + w183 + w185 - w148 - w188 - w166 - w167 + w193 + w194 - w195
-            - w197 - w196 - w198 - w189;
-        (w192, w193, w194, w195, w196, w197, w198, w199, w200)
-    };
-    {
-        out.0[(3, 4)] = w165 - w142 - w129 + w169 - w139 - w132 - w168 - w172
-            - w7 * k[58] + w93 * k[62] + w94 * k[63] - k[11] * w13 + w105 * k[59]
-            + w106 * k[58] - k[11] * w17 + w117 * k[59] + w118 * k[58] + k[14] * w23
-            + k[13] * w25 + k[14] * w27 + k[13] * w29 - k[32] * sc0.1 + k[31] * sc0.0;
+    let (w195, w196, w197, w198) = {
+        let w195 = k[63] * w98;
+        let w196 = k[63] * w110;
+        let w197 = k[66] * w16;
+        let w198 = k[67] * w17;
+        out.0[(0, 3)] = w36 * k[53] + w90 * k[51] + w37 * k[50] + w93 * k[52]
+            - w94 * k[52] + w95 * k[51] + k[3] * w45 + k[4] * w102 + k[5] * w46
+            + k[6] * w105 - w106 * k[52] + w107 * k[51] + k[3] * w54 + k[4] * w114
+            + k[5] * w55 + k[6] * w117 + k[4] * w120 + k[6] * w121 - k[5] * w20
+            - k[4] * w68 - k[6] * w69 + k[3] * w22 - k[5] * w24 - k[4] * w74 - k[6] * w75
+            + k[3] * w26 - k[6] * w82 + k[4] * w83;
+        out.0[(1, 3)] = w125 - w132 - w140 - w127 - w135 - w122 - w137 - w130
+            - w89 * k[38] - w36 * k[36] - w88 * k[37] + w37 * k[39] - w96 * k[38]
+            + w99 * k[37] - w108 * k[38] + w111 * k[37] - w54 * k[40] - w112 * k[41]
+            - w113 * k[42] + k[43] * w55 - k[41] * w118 - k[42] * w119 - k[39] * w20
+            - k[37] * w70 - k[36] * w22 - k[38] * w73 - k[43] * w24 - k[41] * w76
+            - k[40] * w26 - k[42] * w79 + k[42] * w80 - k[41] * w81;
+        out.0[(2, 3)] = w125 - w132 - w140 - w127 - w135 + w163 + w167 - w122 - w137
+            - w130 - w166 - w170 + w45 * k[40] - w46 * k[43] - k[43] * w20 - k[40] * w22;
+        out.0[(3, 3)] = w131 + w136 - w126 - w141 + w168 + w169 - w164 - w165;
+        out.0[(0, 4)] = w89 * k[51] - k[6] * w76 - k[6] * w81 - w88 * k[52] + w96 * k[51]
+            + w99 * k[52] - k[6] * w100 + k[4] * w101 + w108 * k[51] + w111 * k[52]
+            - k[6] * w112 + k[4] * w113 - k[6] * w118 + k[4] * w119 - k[6] * w70
+            + k[4] * w73 + k[4] * w79 - k[4] * w80;
+        out.0[(1, 4)] = w131 + w136 + w147 + w148 + w150 - w126 - w145 - w141 - w149
+            + w181 + w183 - w146 - w186 + w191 + w192 - w90 * k[38] + w93 * k[37]
+            - w94 * k[37] - w95 * k[38] - w193 - w195 - w106 * k[37] - w107 * k[38]
+            - w194 - w196 - w114 * k[42] + k[41] * w117 - k[42] * w120 + k[41] * w121
+            + k[38] * w68 - k[37] * w69 + k[42] * w74 - k[41] * w75 - w187 - k[41] * w82
+            - k[42] * w83;
+        out.0[(2, 4)] = w131 + w136 + w147 + w148 + w150 - w126 - w145 - w141 - w149
+            + w168 + w169 + w181 + w183 - w146 - w186 - w164 - w165 + w191 + w192 - w193
+            - w195 - w194 - w196 - w187;
+        out.0[(3, 4)] = w163 - w140 - w127 + w167 - w137 - w130 - w166 - w170
+            - w5 * k[58] + w91 * k[62] + w92 * k[63] - k[11] * w11 + w103 * k[59]
+            + w104 * k[58] - k[11] * w15 + w115 * k[59] + w116 * k[58] + k[14] * w21
+            + k[13] * w23 + k[14] * w25 + k[13] * w27 - k[32] * sc[0].1
+            + k[31] * sc[0].0;
         out.1[(0, 0)] = -(nu[0] * k[46] + nu[1] * k[48]);
-        out.1[(1, 0)] = w131 + w136 + w141 - w126 + nu[0] * k[55] + nu[1] * k[61];
-        out.1[(2, 0)] = w131 + w136 + w141 - w126;
-        out.1[(3, 0)] = k[6] * w42 - k[4] * w46;
-        out.1[(0, 1)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
-            - nu[0] * k[48] - nu[1] * k[64] - w178;
-        out.1[(1, 1)] = w130 + w135 + w140 - w125 + w162 - w146 - w154 - w158 - w164
-            - w187 - w157 - w161 + w192 + nu[0] * k[61] + nu[1] * k[65];
-        out.1[(2, 1)] = w130 + w135 + w140 + w153 + w156 - w125 + w160 + w163 - w146
-            - w187 + w192;
-        out.1[(3, 1)] = w144 + w145 + w155 + w184 + w186 - w159 + w36 * k[6] - w37 * k[4]
-            - w190 - w191;
-        out.1[(0, 2)] = w177 + w181 + w182 - w175 - w180 - w174 - w176 - w179 - w173
-            - w178;
-        out.1[(1, 2)] = w162 - w153 - w156 - w146 - w154 - w158 - w163 - w164 - w160
-            - w187 - w157 - w161 + w192;
-        out.1[(2, 2)] = w192 - w146 - w187;
-        out.1[(3, 2)] = w144 + w145 + w184 + w186 - w190 - w191;
-        out.1[(0, 3)] = w46 * k[51] - w42 * k[52] - w51 * k[52] + w55 * k[51]
-            - w58 * k[51] - w59 * k[52];
-        out.1[(1, 3)] = w159 - w155 - w184 - w186 - w144 - w145 + w190 + w191 + w199
-            + w200 + w49 * k[38] - w50 * k[37] - k[37] * w60 - k[38] * w63;
-        out.1[(2, 3)] = w190 - w184 - w186 - w144 - w145 + w191 + w199 + w200;
-    }
+        out.1[(1, 0)] = w129 + w134 + w139 - w124 + nu[0] * k[55] + nu[1] * k[61];
+        out.1[(2, 0)] = w129 + w134 + w139 - w124;
+        (w195, w196, w197, w198)
+    };
     let (t0,) = {
+        out.1[(3, 0)] = k[6] * w40 - k[4] * w44;
+        out.1[(0, 1)] = w175 + w179 + w180 - w173 - w178 - w172 - w174 - w177 - w171
+            - nu[0] * k[48] - nu[1] * k[64] - w176;
+        out.1[(1, 1)] = w128 + w133 + w138 - w123 + w160 - w144 - w152 - w156 - w162
+            - w185 - w155 - w159 + w190 + nu[0] * k[61] + nu[1] * k[65];
+        out.1[(2, 1)] = w128 + w133 + w138 + w151 + w154 - w123 + w158 + w161 - w144
+            - w185 + w190;
+        out.1[(3, 1)] = w142 + w143 + w153 + w182 + w184 - w157 + w34 * k[6] - w35 * k[4]
+            - w188 - w189;
+        out.1[(0, 2)] = w175 + w179 + w180 - w173 - w178 - w172 - w174 - w177 - w171
+            - w176;
+        out.1[(1, 2)] = w160 - w151 - w154 - w144 - w152 - w156 - w161 - w162 - w158
+            - w185 - w155 - w159 + w190;
+        out.1[(2, 2)] = w190 - w144 - w185;
+        out.1[(3, 2)] = w142 + w143 + w182 + w184 - w188 - w189;
+        out.1[(0, 3)] = w44 * k[51] - w40 * k[52] - w49 * k[52] + w53 * k[51]
+            - w56 * k[51] - w57 * k[52];
+        out.1[(1, 3)] = w157 - w153 - w182 - w184 - w142 - w143 + w188 + w189 + w197
+            + w198 + w47 * k[38] - w48 * k[37] - k[37] * w58 - k[38] * w61;
+        out.1[(2, 3)] = w188 - w182 - w184 - w142 - w143 + w189 + w197 + w198;
         let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        out.2[(0, 2)] = -(w5 + t0 * w9);
-        out.2[(1, 2)] = w3 - t0 * w11;
+        out.2[(0, 2)] = -(w3 + t0 * w7);
+        out.2[(1, 2)] = w1 - t0 * w9;
         (t0,)
     };
     out
@@ -3193,9 +3099,9 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t41 = p.m_link2 * t40;
         let t42 = p.m_link2 * p.cy_link2 * p.cy_link2;
         let t43 = t24 * p.m_wheel_l * p.cy_wheel_l;
-        let t44 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
-        let t46 = t22 * p.m_wheel_r * p.cy_wheel_r;
+        let t44 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
+        let t45 = t22 * p.m_wheel_r * p.cy_wheel_r;
+        let t46 = nalgebra::convert::<f64, T>(0.002_f64);
         (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46)
     };
     let (t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60) = {
@@ -3218,9 +3124,9 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     let (t61, t62, t63, t64, t65) = {
         out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
             + p.ixx_link2 + t32 + t33 + t34 + t35 + t36 + t37 + t38 + t39 + t41 + t42
-            + t43 - t44 * p.m_wheel_l * p.cx_wheel_l + t45 * p.m_wheel_l - t46
-            - t44 * p.m_wheel_r * p.cx_wheel_r + t45 * p.m_wheel_r + t48 - t49 + t51
-            + t52 + t53 + t54 + t55 + t56 + t57 + t58 + t59 - t60;
+            + t43 + t44 * p.m_wheel_l - t45 + t44 * p.m_wheel_r
+            - t46 * p.m_wheel_l * p.cx_wheel_l - t46 * p.m_wheel_r * p.cx_wheel_r + t48
+            - t49 + t51 + t52 + t53 + t54 + t55 + t56 + t57 + t58 + t59 - t60;
         let t61 = nalgebra::convert::<f64, T>(2.0_f64);
         out0[10] = t3 * p.m_link2 * p.cx_link2 * p.cz_link2 - t61 * p.ixz_link2;
         let t62 = p.cx_link2 * p.cx_link2;
@@ -3319,7 +3225,7 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t100 = nalgebra::convert::<f64, T>(0.002_f64);
         out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
             + p.ixx_link2 + t32 + t33 + t34 + t35 + t36 + t37 + t38 + t39 + t41 + t42
-            + t43 + t47 * p.m_wheel_l - t46 + t47 * p.m_wheel_r + t48 - t49 + t51 + t52
+            + t43 + t47 * p.m_wheel_l - t45 + t47 * p.m_wheel_r + t48 - t49 + t51 + t52
             + t53 + t54 + t55 + t56 + t57 + t58 + t59 - t60 + t99 * p.m_base_link
             + t100 * p.m_base_link * p.cx_base_link + t99 * p.m_link1 + t99 * p.m_link2;
         out0[36] = t100 * p.m_link1 * p.cx_link1;
@@ -3337,10 +3243,10 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t102 = t101 * p.m_base_link;
         let t103 = t101 * p.m_link1;
         let t104 = t101 * p.m_link2;
-        out0[44] = t26 + t27 + t28 + t102 + t67 + t68 - t70 + t71 + t72 - t74 + t103
+        out0[44] = t26 + t27 + t28 + t67 + t68 - t70 + t71 + t72 - t74 + t102 + t103
             + t104;
-        out0[45] = t26 + t27 + t28 + t102 - t76 - t77 + t67 - t70 + t71 - t74 + t78 - t79
-            - t80 + t81 + t103 + t104;
+        out0[45] = t26 + t27 + t28 - t76 - t77 + t67 - t70 + t71 - t74 + t78 - t79 - t80
+            + t81 + t102 + t103 + t104;
         out0[46] = t3 * p.m_wheel_r * p.cx_wheel_r * t1
             + t3 * p.m_wheel_l * p.cx_wheel_l * t1;
         let t105 = nalgebra::convert::<f64, T>(3.0_f64);
@@ -3376,8 +3282,8 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         let t114 = t108 * p.m_wheel_l * p.cx_wheel_l * t1;
         let t115 = t24 * p.ixy_wheel_l * t1;
         let t116 = t61 * p.ixz_wheel_l * t4;
-        out0[56] = t106 + t107 - t109 - t44 * p.m_wheel_r * p.cz_wheel_r * t4 - t110
-            - t111 - t112 + t113 - t114 - t44 * p.m_wheel_l * p.cz_wheel_l * t4 + t115
+        out0[56] = t106 + t107 - t109 - t46 * p.m_wheel_r * p.cz_wheel_r * t4 - t110
+            - t111 - t112 + t113 - t114 - t46 * p.m_wheel_l * p.cz_wheel_l * t4 + t115
             - t116;
         out0[57] = t18 * p.m_wheel_r * p.cz_wheel_r * t4
             - t20 * p.m_wheel_l * p.cz_wheel_l * t4 + t82 + t83 + t84 - t85 + t86 + t87
@@ -3394,7 +3300,7 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
             - t20 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4
             + nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_l * p.cz_wheel_l * t4
             + t18 * p.ixz_wheel_l * t4;
-        out0[61] = t26 + t27 + t28 + t102 + t67 - t70 + t71 - t74 + t103 + t104 + t106
+        out0[61] = t26 + t27 + t28 + t67 - t70 + t71 - t74 + t102 + t103 + t104 + t106
             - t109 - t110 - t112 - t114 + t115;
         out0[62] = nalgebra::convert::<f64, T>(8.0_f64) * p.m_link2 * p.cx_link2
             * p.cz_link2 - nalgebra::convert::<f64, T>(8.0_f64) * p.ixz_link2;
@@ -3776,325 +3682,291 @@ pub fn regressor<T: nalgebra::RealField + Copy>(
 ) -> nalgebra::SMatrix<T, 4, 50> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 50>::zeros();
     let (t0, t1, t2, t3, t4, t5, t6) = {
-        let t0 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t1 = nu[1] * nu[1];
-        out0[(0, 0)] = nudot[0] - t0 * t1;
-        let t2 = nalgebra::convert::<f64, T>(1e-6_f64) * nudot[1];
-        let t3 = nalgebra::convert::<f64, T>(0.001_f64);
-        out0[(1, 0)] = t2 + t3 * nu[0] * nu[1];
-        out0[(0, 1)] = -t1;
-        let t4 = nalgebra::convert::<f64, T>(0.002_f64);
-        out0[(1, 1)] = nu[0] * nu[1] + t4 * nudot[1];
+        let t0 = crate::trig::sin_cos_n([q[3], q[4]]);
+        let t1 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t2 = nu[1] * nu[1];
+        let t3 = nudot[0] - t1 * t2;
+        out0[(0, 0)] = t3;
+        let t4 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t5 = nalgebra::convert::<f64, T>(1e-6_f64) * nudot[1] + t4 * nu[0] * nu[1];
+        out0[(1, 0)] = t5;
+        out0[(0, 1)] = -t2;
+        let t6 = nalgebra::convert::<f64, T>(0.002_f64);
+        out0[(1, 1)] = nu[0] * nu[1] + t6 * nudot[1];
         out0[(0, 2)] = -nudot[1];
         out0[(1, 2)] = -nudot[0];
         out0[(1, 9)] = nudot[1];
-        let t5 = nalgebra::convert::<f64, T>(0.175_f64);
-        out0[(0, 10)] = nudot[0] + t5 * nudot[1];
-        let t6 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
         (t0, t1, t2, t3, t4, t5, t6)
     };
-    let (t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17) = {
-        let t7 = t6 * nudot[1];
-        out0[(1, 10)] = t5 * nudot[0] + t7;
-        let t8 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t9 = T::one() / p.r;
-        let t10 = t8 * t9;
-        let t11 = t5 * nu[1] * t9;
-        let t12 = nu[0] * t9;
-        let t13 = t11 + t12;
-        let t14 = nu[0] * t9 * t13;
-        let t15 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t16 = t15 * t9 * t13;
-        out0[(0, 11)] = -(t10 + t14 + nu[1] * (nu[1] + t16));
-        let t17 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        out0[(1, 11)] = nu[0] * (nu[1] - t16)
-            - nalgebra::convert::<f64, T>(1.71675_f64) * t9 - t17 * nu[1] * t9 * t13;
+    let (t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17, t18) = {
+        let t7 = nalgebra::convert::<f64, T>(0.175_f64);
+        out0[(0, 10)] = nudot[0] + t7 * nudot[1];
+        let t8 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t9 = t8 * nudot[1];
+        out0[(1, 10)] = t7 * nudot[0] + t9;
+        let t10 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t11 = T::one() / p.r;
+        let t12 = t10 * t11;
+        let t13 = t7 * nu[1] * t11;
+        let t14 = nu[0] * t11;
+        let t15 = t13 + t14;
+        let t16 = nu[0] * t11 * t15;
+        let t17 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t18 = t17 * t11 * t15;
+        (t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17, t18)
+    };
+    let (t19, t20, t21, t22, t23, t24, t25, t26, t27) = {
+        out0[(0, 11)] = -(t12 + t16 + nu[1] * (nu[1] + t18));
+        let t19 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        out0[(1, 11)] = nu[0] * (nu[1] - t18)
+            - nalgebra::convert::<f64, T>(1.71675_f64) * t11 - t19 * nu[1] * t11 * t15;
         out0[(0, 12)] = -nudot[1];
-        (t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
+        let t20 = nalgebra::convert::<f64, T>(0.35_f64);
+        out0[(1, 12)] = -(nudot[0] + t20 * nudot[1]);
+        let t21 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t22 = t21 * t11 * nudot[0];
+        let t23 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t24 = t23 * t11 * nudot[1];
+        out0[(0, 13)] = t22 + t24;
+        let t25 = nalgebra::convert::<f64, T>(0.06124999999999999_f64) * t11 * nudot[1];
+        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t27 = nalgebra::convert::<f64, T>(0.5_f64);
+        (t19, t20, t21, t22, t23, t24, t25, t26, t27)
     };
-    let (t18, t19, t20, t21, t22, t23, t24, t25, t26, t27) = {
-        let t18 = nalgebra::convert::<f64, T>(0.35_f64);
-        out0[(1, 12)] = -(nudot[0] + t18 * nudot[1]);
-        let t19 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t20 = t19 * t9 * nudot[0];
-        let t21 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t22 = t21 * t9 * nudot[1];
-        out0[(0, 13)] = t20 + t22;
-        let t23 = nalgebra::convert::<f64, T>(0.06124999999999999_f64) * t9 * nudot[1];
-        let t24 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t25 = nalgebra::convert::<f64, T>(0.5_f64);
-        out0[(1, 13)] = t21 * t9 * nudot[0] + t23
+    let (t28, t29, t30, t31, t32, t33, t34) = {
+        out0[(1, 13)] = t23 * t11 * nudot[0] + t25
             + nu[1]
-                * (t3 * (t11 + t24 * t13)
-                    - nalgebra::convert::<f64, T>(0.00035_f64) * nu[1] * t9
-                    + t3 * (t11 - t25 * t13));
-        let t26 = t11 + t12 - t13;
-        out0[(0, 15)] = -(t25 * nu[1] * t9 * t26);
-        out0[(1, 15)] = -(t14
-            + nu[1] * (t16 + nalgebra::convert::<f64, T>(0.0875_f64) * t9 * t26));
-        let t27 = t9 * t1;
-        (t18, t19, t20, t21, t22, t23, t24, t25, t26, t27)
+                * (t4 * (t13 + t26 * t15)
+                    - nalgebra::convert::<f64, T>(0.00035_f64) * nu[1] * t11
+                    + t4 * (t13 - t27 * t15));
+        let t28 = t13 + t14 - t15;
+        out0[(0, 15)] = -(t27 * nu[1] * t11 * t28);
+        out0[(1, 15)] = -(t16
+            + nu[1] * (t18 + nalgebra::convert::<f64, T>(0.0875_f64) * t11 * t28));
+        let t29 = t11 * t2;
+        out0[(0, 16)] = t29;
+        let t30 = nu[0] * nu[1] * t11;
+        out0[(1, 16)] = -t30;
+        let t31 = T::one() / (p.r * p.r);
+        let t32 = nudot[0] * t31;
+        out0[(0, 17)] = t32 + t7 * nudot[1] * t31;
+        let t33 = t8 * nudot[1] * t31;
+        out0[(1, 17)] = t7 * nudot[0] * t31 + t33;
+        let t34 = t11 * nudot[1];
+        (t28, t29, t30, t31, t32, t33, t34)
     };
-    let (t28, t29, t30, t31, t32, t33) = {
-        out0[(0, 16)] = t27;
-        let t28 = nu[0] * nu[1] * t9;
-        out0[(1, 16)] = -t28;
-        let t29 = T::one() / (p.r * p.r);
-        let t30 = nudot[0] * t29;
-        out0[(0, 17)] = t30 + t5 * nudot[1] * t29;
-        let t31 = t6 * nudot[1] * t29;
-        out0[(1, 17)] = t5 * nudot[0] * t29 + t31;
-        let t32 = t9 * nudot[1];
-        out0[(0, 18)] = t32;
-        let t33 = t9 * nudot[0];
-        out0[(1, 18)] = t22 + t33;
+    let (t35, t36, t37, t38, t39) = {
+        out0[(0, 18)] = t34;
+        let t35 = t11 * nudot[0];
+        out0[(1, 18)] = t24 + t35;
         out0[(1, 19)] = nudot[1];
-        out0[(0, 20)] = nudot[0] - t15 * nudot[1];
-        out0[(1, 20)] = t7 - t15 * nudot[0];
-        (t28, t29, t30, t31, t32, t33)
-    };
-    let (t34, t35, t36, t37, t38, t39) = {
-        let t34 = t15 * nu[1] * t9;
-        let t35 = t12 - t34;
-        let t36 = nu[0] * t9 * t35;
-        let t37 = t5 * t9 * t35;
-        out0[(0, 21)] = nu[1] * (t37 - nu[1]) - t10 - t36;
-        out0[(1, 21)] = nalgebra::convert::<f64, T>(1.71675_f64) * t9
-            + nu[0] * (nu[1] + t37) - t17 * nu[1] * t9 * t35;
+        out0[(0, 20)] = nudot[0] - t17 * nudot[1];
+        out0[(1, 20)] = t9 - t17 * nudot[0];
+        let t36 = t17 * nu[1] * t11;
+        let t37 = t14 - t36;
+        let t38 = nu[0] * t11 * t37;
+        let t39 = t7 * t11 * t37;
+        out0[(0, 21)] = nu[1] * (t39 - nu[1]) - t12 - t38;
+        out0[(1, 21)] = nalgebra::convert::<f64, T>(1.71675_f64) * t11
+            + nu[0] * (nu[1] + t39) - t19 * nu[1] * t11 * t37;
         out0[(0, 22)] = -nudot[1];
-        out0[(1, 22)] = t21 * nudot[1] - nudot[0];
-        let t38 = t18 * t9 * nudot[1];
-        out0[(0, 23)] = t20 - t38;
-        out0[(1, 23)] = t23 - t18 * t9 * nudot[0]
+        out0[(1, 22)] = t23 * nudot[1] - nudot[0];
+        (t35, t36, t37, t38, t39)
+    };
+    let (t40, t41) = {
+        let t40 = t20 * t11 * nudot[1];
+        out0[(0, 23)] = t22 - t40;
+        out0[(1, 23)] = t25 - t20 * t11 * nudot[0]
             + nu[1]
-                * (t3 * (t24 * t35 - t34)
-                    + nalgebra::convert::<f64, T>(0.00035_f64) * nu[1] * t9
-                    - t3 * (t34 + t25 * t35));
-        let t39 = t12 - t34 - t35;
-        out0[(0, 25)] = -(t25 * nu[1] * t9 * t39);
+                * (t4 * (t26 * t37 - t36)
+                    + nalgebra::convert::<f64, T>(0.00035_f64) * nu[1] * t11
+                    - t4 * (t36 + t27 * t37));
+        let t41 = t14 - t36 - t37;
+        out0[(0, 25)] = -(t27 * nu[1] * t11 * t41);
         out0[(1, 25)] = nu[1]
-            * (t37 + nalgebra::convert::<f64, T>(0.0875_f64) * t9 * t39) - t36;
-        out0[(0, 26)] = t27;
-        (t34, t35, t36, t37, t38, t39)
-    };
-    let (t40, t41, t42, t43, t44, t45, t46, t47, t48) = {
-        out0[(1, 26)] = -t28;
-        out0[(0, 27)] = t30 - t15 * nudot[1] * t29;
-        out0[(1, 27)] = t31 - t15 * nudot[0] * t29;
-        out0[(0, 28)] = t32;
-        out0[(1, 28)] = t33 - t38;
+            * (t39 + nalgebra::convert::<f64, T>(0.0875_f64) * t11 * t41) - t38;
+        out0[(0, 26)] = t29;
+        out0[(1, 26)] = -t30;
+        out0[(0, 27)] = t32 - t17 * nudot[1] * t31;
+        out0[(1, 27)] = t33 - t17 * nudot[0] * t31;
+        out0[(0, 28)] = t34;
+        out0[(1, 28)] = t35 - t40;
         out0[(1, 29)] = nudot[1];
-        let t40 = t0 * nu[1];
-        let t41 = t3 * nu[1];
-        let t42 = crate::trig::sin_cos(q[3]);
-        let t43 = nu[0] * t42.1;
-        let t44 = t3 * nu[1] * t42.0;
-        let t45 = t43 + t44;
-        let t46 = t3 * nu[1] * t42.1;
-        let t47 = nu[0] * t42.0;
-        let t48 = t46 - t47;
-        (t40, t41, t42, t43, t44, t45, t46, t47, t48)
+        out0[(0, 30)] = t3;
+        (t40, t41)
     };
-    let (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60) = {
-        let t49 = t42.1 * t48;
-        let t50 = t41 - ((t42.0 * t45 + t49));
-        let t51 = t46 - t47 - t48;
-        let t52 = t24 * t42.1 * t51;
-        let t53 = t45;
-        let t54 = t43 + t44 - t53;
-        out0[(0, 30)] = nudot[0] + nu[1] * (t24 * t50 - t40)
-            + nu[2] * (t52 - t25 * t42.0 * t54);
-        let t55 = t24 * t42.0 * t51;
-        out0[(1, 30)] = t2 + nu[0] * (t41 - t25 * t50)
-            + t3 * nu[2] * (t55 + t24 * t42.1 * t54);
-        let t56 = t25 * t42.1 * t51;
-        let t57 = t25 * t42.0 * t51;
-        out0[(2, 30)] = nu[0] * (t24 * t42.0 * t54 - t56)
-            - t3 * nu[1] * (t57 + t25 * t42.1 * t54);
-        let t58 = nu[1] * t42.1;
-        let t59 = nu[1] + nu[2];
-        let t60 = nu[2] * t42.1;
-        (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60)
+    let (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
+        out0[(1, 30)] = t5;
+        let t42 = nu[1] * t0[0].1;
+        let t43 = nu[1] + nu[2];
+        let t44 = nu[2] * t0[0].1;
+        let t45 = t42 + t0[0].1 * t43 + t44;
+        out0[(0, 31)] = -(t0[0].0 * nudot[1] + t0[0].0 * nudot[2] + t26 * nu[1] * t45
+            + nu[2] * t0[0].1 * t43);
+        let t46 = t0[0].0 * nudot[0];
+        let t47 = nu[1] * t0[0].1;
+        let t48 = t0[0].1 * t43 - t42 - t44;
+        let t49 = t4 * nu[1] * t0[0].0;
+        let t50 = nalgebra::convert::<f64, T>(0.0005_f64);
+        let t51 = nu[2] * t0[0].0;
+        let t52 = t0[0].0 * t43;
+        let t53 = nu[1] * t0[0].0;
+        (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53)
     };
-    let (t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72) = {
-        let t61 = t58 + t42.1 * t59 + t60;
-        out0[(0, 31)] = -(t42.0 * nudot[1] + t42.0 * nudot[2] + t24 * nu[1] * t61
-            + nu[2] * t42.1 * t59);
-        let t62 = t42.0 * nudot[0];
-        let t63 = nu[1] * t42.1;
-        let t64 = t42.1 * t59 - t58 - t60;
-        let t65 = nalgebra::convert::<f64, T>(0.0005_f64);
-        let t66 = nu[2] * t42.0;
-        let t67 = t42.0 * t59;
-        let t68 = nu[1] * t42.0;
-        let t69 = t42.0 * t59;
-        out0[(1, 31)] = t4 * t42.1 * nudot[1] - t62 + t3 * t42.1 * nudot[2]
-            + nu[0] * (t63 + t24 * t64)
-            + nu[1] * (t44 - t65 * (t66 + t67 + t68) + t65 * (t69 - t66 - t68))
-            - t0 * nu[2] * t42.0 * t59;
-        let t70 = t59;
-        let t71 = nu[1] + nu[2] - t70;
-        out0[(2, 31)] = t3 * t42.1 * nudot[1] - t62 + nu[0] * (t63 + t24 * t42.1 * t71)
+    let (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63) = {
+        let t54 = t0[0].0 * t43;
+        out0[(1, 31)] = t6 * t0[0].1 * nudot[1] - t46 + t4 * t0[0].1 * nudot[2]
+            + nu[0] * (t47 + t26 * t48)
+            + nu[1] * (t49 - t50 * (t51 + t52 + t53) + t50 * (t54 - t51 - t53))
+            - t1 * nu[2] * t0[0].0 * t43;
+        let t55 = nu[1] + nu[2] - t43;
+        out0[(2, 31)] = t4 * t0[0].1 * nudot[1] - t46
+            + nu[0] * (t47 + t26 * t0[0].1 * t55)
             + nu[1]
-                * (t24 * (t19 * nu[0] * t42.1 + t4 * nu[1] * t42.0) - nu[0] * t42.1
-                    + t65 * t42.0 * t71);
-        let t72 = t42.1 * nudot[1];
-        (t61, t62, t63, t64, t65, t66, t67, t68, t69, t70, t71, t72)
+                * (t26 * (t21 * nu[0] * t0[0].1 + t6 * nu[1] * t0[0].0) - nu[0] * t0[0].1
+                    + t50 * t0[0].0 * t55);
+        let t56 = nu[1] * t0[0].0;
+        let t57 = nu[2] * t0[0].0;
+        let t58 = nu[2] * t0[0].0 * t43 - t0[0].1 * nudot[1] - t0[0].1 * nudot[2]
+            + t26 * nu[1] * (t56 + t54 + t57);
+        out0[(0, 32)] = t58;
+        let t59 = t0[0].1 * nudot[0];
+        let t60 = t4 * nu[1] * t0[0].1;
+        let t61 = nu[0] * (t26 * (t56 - t52 + t57) - t53) - t59
+            - nalgebra::convert::<f64, T>(0.002_f64) * t0[0].0 * nudot[1]
+            - t1 * t0[0].0 * nudot[2] + nu[1] * (t60 - t50 * t45 + t50 * t48)
+            - t1 * nu[2] * t0[0].1 * t43;
+        out0[(1, 32)] = t61;
+        let t62 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t63 = t6 * nu[1] * t0[0].1 - t62 * nu[0] * t0[0].0;
+        (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
     };
-    let (t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83, t84) = {
-        let t73 = t42.1 * nudot[2];
-        let t74 = nu[1] * t42.0;
-        let t75 = nu[2] * t42.0;
-        out0[(0, 32)] = nu[2] * t42.0 * t59 - t72 - t73
-            + t24 * nu[1] * (t74 + t69 + t75);
-        let t76 = t42.1 * nudot[0];
-        let t77 = nalgebra::convert::<f64, T>(0.002_f64) * t42.0 * nudot[1];
-        let t78 = t0 * t42.0 * nudot[2];
-        out0[(1, 32)] = nu[0] * (t24 * (t74 - t67 + t75) - t68) - t76 - t77 - t78
-            + nu[1] * (t46 - t65 * t61 + t65 * t64) - t0 * nu[2] * t42.1 * t59;
-        let t79 = t0 * t42.0 * nudot[1];
-        let t80 = nu[0] * t42.0;
-        let t81 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t82 = t4 * nu[1] * t42.1 - t81 * nu[0] * t42.0;
-        let t83 = t24 * t82;
-        out0[(2, 32)] = nu[1] * (t80 + t83 + t65 * t42.1 * t71) - t76 - t79
-            - nu[0] * (t68 + t25 * t42.0 * t71);
-        let t84 = nudot[1] + nudot[2];
-        (t73, t74, t75, t76, t77, t78, t79, t80, t81, t82, t83, t84)
+    let (t64, t65, t66, t67, t68, t69, t70, t71) = {
+        let t64 = nu[1] * (nu[0] * t0[0].0 + t26 * t63) - t59 - t1 * t0[0].0 * nudot[1]
+            - nu[0] * nu[1] * t0[0].0;
+        out0[(2, 32)] = t64;
+        let t65 = nudot[1] + nudot[2];
+        out0[(1, 39)] = t65;
+        out0[(2, 39)] = t65;
+        out0[(0, 40)] = t3;
+        out0[(1, 40)] = t5;
+        let t66 = nu[1] * t0[0].1 * t0[1].1;
+        let t67 = nu[3] * t0[0].0 * t0[1].0;
+        let t68 = t0[0].1 * t0[1].1 * t43;
+        let t69 = t68 - t67;
+        let t70 = (nu[2] * t0[0].1 * t0[1].1 - t67);
+        out0[(0, 41)] = nu[2] * (nu[3] * t0[0].0 * t0[1].0 - t0[0].1 * t0[1].1 * t43)
+            - t0[0].0 * t0[1].1 * nudot[1] - t0[0].0 * t0[1].1 * nudot[2]
+            - t0[0].1 * t0[1].0 * nudot[3] - t26 * nu[1] * (t66 + t69 + t70)
+            + nu[3] * (t0[0].0 * t0[1].0 * t43 - nu[3] * t0[0].1 * t0[1].1);
+        let t71 = t0[0].0 * t0[1].1 * nudot[0];
+        (t64, t65, t66, t67, t68, t69, t70, t71)
     };
-    let (t85, t86, t87, t88, t89, t90, t91, t92, t93, t94) = {
-        out0[(1, 39)] = t84;
-        out0[(2, 39)] = t84;
-        let t85 = crate::trig::sin_cos(q[4]);
-        let t86 = t85.1 * t85.1;
-        let t87 = t86 * t45;
-        let t88 = t85.0 * t85.0;
-        let t89 = t88 * t45;
-        let t90 = t41 - ((t49 + t42.0 * (t87 + t89)));
-        let t91 = t87 - t53 + t89;
-        out0[(0, 40)] = nudot[0] + nu[1] * (t24 * t90 - t40)
-            + nu[2] * (t52 - t25 * t42.0 * t91);
-        out0[(1, 40)] = t2 + nu[0] * (t41 - t25 * t90)
-            + t3 * nu[2] * (t55 + t24 * t42.1 * t91);
-        out0[(2, 40)] = nu[0] * (t24 * t42.0 * t91 - t56)
-            - t3 * nu[1] * (t57 + t25 * t42.1 * t91);
-        let t92 = nu[1] * t42.1 * t85.1;
-        let t93 = nu[3] * t42.0 * t85.0;
-        let t94 = t42.1 * t85.1 * t59;
-        (t85, t86, t87, t88, t89, t90, t91, t92, t93, t94)
-    };
-    let (t95, t96, t97, t98, t99, t100, t101, t102, t103, t104, t105) = {
-        let t95 = t94 - t93;
-        let t96 = (nu[2] * t42.1 * t85.1 - t93);
-        out0[(0, 41)] = nu[2] * (nu[3] * t42.0 * t85.0 - t42.1 * t85.1 * t59)
-            - t42.0 * t85.1 * nudot[1] - t42.0 * t85.1 * nudot[2]
-            - t42.1 * t85.0 * nudot[3] - t24 * nu[1] * (t92 + t95 + t96)
-            + nu[3] * (t42.0 * t85.0 * t59 - nu[3] * t42.1 * t85.1);
-        let t97 = t42.0 * t85.1 * nudot[0];
-        let t98 = t42.0 * t85.1 * t59;
-        let t99 = nu[1] * t42.0 * t85.1;
-        let t100 = nu[2] * t42.0 * t85.1;
-        let t101 = nu[3] * t42.1 * t85.0;
-        let t102 = t101 + t98;
-        let t103 = nu[3] * t42.0 * t85.1 + t42.1 * t85.0 * t59;
-        out0[(1, 41)] = t4 * t42.1 * t85.1 * nudot[1] - t97
-            + t3 * t42.1 * t85.1 * nudot[2] - t0 * t42.0 * t85.0 * nudot[3]
-            + nu[0] * (nu[1] * t42.1 * t85.1 + t24 * (t94 - t93 - t92 - t96))
+    let (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81) = {
+        let t72 = t0[0].0 * t0[1].1 * t43;
+        let t73 = nu[1] * t0[0].0 * t0[1].1;
+        let t74 = nu[2] * t0[0].0 * t0[1].1;
+        let t75 = nu[3] * t0[0].1 * t0[1].0;
+        let t76 = t75 + t72;
+        let t77 = nu[0] * t0[0].0;
+        let t78 = t60 - t77;
+        let t79 = t60 - t77 - t78;
+        let t80 = nu[3] * t0[0].0 * t0[1].1 + t0[0].1 * t0[1].0 * t43;
+        out0[(1, 41)] = t6 * t0[0].1 * t0[1].1 * nudot[1] - t71
+            + t4 * t0[0].1 * t0[1].1 * nudot[2] - t1 * t0[0].0 * t0[1].0 * nudot[3]
+            + nu[0] * (nu[1] * t0[0].1 * t0[1].1 + t26 * (t68 - t67 - t66 - t70))
             + nu[1]
-                * (t3 * nu[1] * t42.0 * t85.1
-                    - t65 * (t98 + t99 + t100 + t81 * nu[3] * t42.1 * t85.0)
-                    + t65 * (t102 - t101 - t99 - t100)) - t3 * nu[2] * t102
-            - nu[3] * (t25 * t85.0 * t51 + t3 * t103);
-        out0[(2, 41)] = t3 * t42.1 * t85.1 * nudot[1] - t97
-            + nu[0] * nu[1] * t42.1 * t85.1
-            + nu[1] * (t85.1 * t45 - nu[0] * t42.1 * t85.1) - t25 * nu[3] * t85.0 * t51;
-        out0[(3, 41)] = nu[1] * (t85.0 * t48 + nu[0] * t42.0 * t85.0) - t8 * t85.1
-            - t42.1 * t85.0 * nudot[0] - t0 * t42.0 * t85.0 * nudot[1]
-            - nu[0] * nu[1] * t42.0 * t85.0;
-        let t104 = t86 * t59;
-        let t105 = t88 * t59;
-        (t95, t96, t97, t98, t99, t100, t101, t102, t103, t104, t105)
+                * (t4 * nu[1] * t0[0].0 * t0[1].1
+                    - t50 * (t72 + t73 + t74 + t62 * nu[3] * t0[0].1 * t0[1].0)
+                    + t50 * (t76 - t75 - t73 - t74)) - t4 * nu[2] * t76
+            - nu[3] * (t27 * t0[1].0 * t79 + t4 * t80);
+        let t81 = nu[0] * t0[0].1 + t49;
+        out0[(2, 41)] = t4 * t0[0].1 * t0[1].1 * nudot[1] - t71
+            + nu[0] * nu[1] * t0[0].1 * t0[1].1
+            + nu[1] * (t0[1].1 * t81 - nu[0] * t0[0].1 * t0[1].1)
+            - t27 * nu[3] * t0[1].0 * t79;
+        out0[(3, 41)] = nu[1] * (t0[1].0 * t78 + nu[0] * t0[0].0 * t0[1].0)
+            - t10 * t0[1].1 - t0[0].1 * t0[1].0 * nudot[0]
+            - t1 * t0[0].0 * t0[1].0 * nudot[1] - nu[0] * nu[1] * t0[0].0 * t0[1].0;
+        out0[(0, 42)] = t58;
+        (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81)
     };
-    let (t106, t107, t108, t109, t110, t111, t112, t113, t114, t115, t116) = {
-        let t106 = t104 + t105;
-        let t107 = t70 + t104 + t105;
-        out0[(0, 42)] = t24 * nu[1] * (t74 + t75 + t42.0 * t106) - t72 - t73
-            + t25 * nu[2] * t42.0 * t107;
-        out0[(1, 42)] = nu[0] * (t24 * (t74 + t75 - t42.0 * t106) - t68) - t76 - t77
-            - t78
+    let (t82, t83, t84, t85, t86, t87, t88, t89, t90, t91) = {
+        out0[(1, 42)] = t61;
+        out0[(2, 42)] = t64;
+        let t82 = nu[1] * t0[0].1 * t0[1].0;
+        let t83 = nu[3] * t0[0].0 * t0[1].1;
+        let t84 = t0[0].1 * t0[1].0 * t43;
+        let t85 = (t83 + nu[2] * t0[0].1 * t0[1].0);
+        out0[(0, 43)] = t0[0].1 * t0[1].1 * nudot[3] - t0[0].0 * t0[1].0 * nudot[1]
+            - t0[0].0 * t0[1].0 * nudot[2] - t26 * nu[1] * (t82 + (t83 + t84) + t85)
+            - nu[2] * t80 - nu[3] * t76;
+        let t86 = t0[0].0 * t0[1].0 * nudot[0];
+        let t87 = nu[1] * t0[0].0 * t0[1].0;
+        let t88 = t0[0].0 * t0[1].0 * t43;
+        let t89 = nu[2] * t0[0].0 * t0[1].0;
+        let t90 = nu[3] * t0[0].1 * t0[1].1;
+        let t91 = t90 - t88;
+        out0[(1, 43)] = t6 * t0[0].1 * t0[1].0 * nudot[1] - t86
+            + t4 * t0[0].1 * t0[1].0 * nudot[2] + t4 * t0[0].0 * t0[1].1 * nudot[3]
+            + nu[0] * (nu[1] * t0[0].1 * t0[1].0 + t26 * (t83 + t84 - t82 - t85))
             + nu[1]
-                * (t46 - t65 * (t58 + t60 + t42.1 * t106)
-                    + t65 * (t42.1 * t106 - t58 - t60)) - t65 * nu[2] * t42.1 * t107;
-        let t108 = t106 - t70;
-        out0[(2, 42)] = nu[1] * (t80 + t83 + t65 * t42.1 * t108) - t76 - t79
-            - nu[0] * (t68 + t25 * t42.0 * t108);
-        let t109 = nu[1] * t42.1 * t85.0;
-        let t110 = nu[3] * t42.0 * t85.1;
-        let t111 = t42.1 * t85.0 * t59;
-        let t112 = (t110 + nu[2] * t42.1 * t85.0);
-        out0[(0, 43)] = t42.1 * t85.1 * nudot[3] - t42.0 * t85.0 * nudot[1]
-            - t42.0 * t85.0 * nudot[2] - t24 * nu[1] * (t109 + (t110 + t111) + t112)
-            - nu[2] * t103 - nu[3] * t102;
-        let t113 = t42.0 * t85.0 * nudot[0];
-        let t114 = nu[1] * t42.0 * t85.0;
-        let t115 = t42.0 * t85.0 * t59;
-        let t116 = nu[2] * t42.0 * t85.0;
-        (t106, t107, t108, t109, t110, t111, t112, t113, t114, t115, t116)
+                * (t50 * (t21 * nu[3] * t0[0].1 * t0[1].1 - t87 - t88 - t89)
+                    + t4 * nu[1] * t0[0].0 * t0[1].0 + t50 * (t90 - t87 - t89 - t91))
+            + t4 * nu[2] * t91 + t4 * nu[3] * t69;
+        (t82, t83, t84, t85, t86, t87, t88, t89, t90, t91)
     };
-    let (t117, t118, t119, t120, t121, t122, t123, t124) = {
-        let t117 = nu[3] * t42.1 * t85.1;
-        let t118 = t117 - t115;
-        out0[(1, 43)] = t4 * t42.1 * t85.0 * nudot[1] - t113
-            + t3 * t42.1 * t85.0 * nudot[2] + t3 * t42.0 * t85.1 * nudot[3]
-            + nu[0] * (nu[1] * t42.1 * t85.0 + t24 * (t110 + t111 - t109 - t112))
-            + nu[1]
-                * (t65 * (t19 * nu[3] * t42.1 * t85.1 - t114 - t115 - t116)
-                    + t3 * nu[1] * t42.0 * t85.0 + t65 * (t117 - t114 - t116 - t118))
-            + t3 * nu[2] * t118 + t3 * nu[3] * t95;
-        out0[(2, 43)] = t3 * t42.1 * t85.0 * nudot[1] - t113
-            + nu[0] * nu[1] * t42.1 * t85.0
-            + nu[1] * (t85.0 * t45 - nu[0] * t42.1 * t85.0);
-        let t119 = t25 * t85.1 * t82;
-        out0[(3, 43)] = t42.1 * t85.1 * nudot[0] - t8 * t85.0
-            + t3 * t42.0 * t85.1 * nudot[1] + nu[0] * nu[1] * t42.0 * t85.1
-            - nu[1] * (t119 + nu[0] * t42.0 * t85.1) + nu[2] * (t85.1 * t48 - t119);
-        let t120 = t86 - t88;
-        let t121 = t24 - t25 * t120;
-        let t122 = nudot[1] * t121 + nudot[2] * t121 + nu[1] * nu[3] * t85.1 * t85.0
-            + nu[2] * nu[3] * t85.1 * t85.0 + nu[3] * t85.1 * t85.0 * t59;
-        out0[(1, 44)] = t122;
-        out0[(2, 44)] = t122;
-        out0[(3, 44)] = -(nu[1] * t85.1 * t85.0 * t59 + nu[2] * t85.1 * t85.0 * t59);
-        let t123 = nu[3] * nu[3];
-        let t124 = t85.0 * nudot[3] + t85.1 * t123;
-        out0[(1, 45)] = -t124;
-        (t117, t118, t119, t120, t121, t122, t123, t124)
+    let (t92, t93, t94, t95, t96, t97, t98, t99) = {
+        out0[(2, 43)] = t4 * t0[0].1 * t0[1].0 * nudot[1] - t86
+            + nu[0] * nu[1] * t0[0].1 * t0[1].0
+            + nu[1] * (t0[1].0 * t81 - nu[0] * t0[0].1 * t0[1].0);
+        let t92 = t27 * t0[1].1 * t63;
+        out0[(3, 43)] = t0[0].1 * t0[1].1 * nudot[0] - t10 * t0[1].0
+            + t4 * t0[0].0 * t0[1].1 * nudot[1] + nu[0] * nu[1] * t0[0].0 * t0[1].1
+            - nu[1] * (t92 + nu[0] * t0[0].0 * t0[1].1) + nu[2] * (t0[1].1 * t78 - t92);
+        let t93 = t0[1].1 * t0[1].1;
+        let t94 = t0[1].0 * t0[1].0;
+        let t95 = t93 - t94;
+        let t96 = t26 - t27 * t95;
+        let t97 = nudot[1] * t96 + nudot[2] * t96 + nu[1] * nu[3] * t0[1].1 * t0[1].0
+            + nu[2] * nu[3] * t0[1].1 * t0[1].0 + nu[3] * t0[1].1 * t0[1].0 * t43;
+        out0[(1, 44)] = t97;
+        out0[(2, 44)] = t97;
+        out0[(3, 44)] = -(nu[1] * t0[1].1 * t0[1].0 * t43
+            + nu[2] * t0[1].1 * t0[1].0 * t43);
+        let t98 = nu[3] * nu[3];
+        let t99 = t0[1].0 * nudot[3] + t0[1].1 * t98;
+        out0[(1, 45)] = -t99;
+        (t92, t93, t94, t95, t96, t97, t98, t99)
     };
-    let (t125, t126, t127, t128, t129, t130) = {
-        out0[(2, 45)] = -t124;
-        out0[(3, 45)] = -(t85.0 * nudot[1] + t85.0 * nudot[2]);
-        let t125 = t19 * nu[3] * t86 - t81 * nu[3] * t88;
-        let t126 = t81 * t85.1 * t85.0 * nudot[1] + t81 * t85.1 * t85.0 * nudot[2]
-            + t25 * nu[1] * t125 + t25 * nu[2] * t125 + nu[3] * (t86 * t59 - t105);
-        out0[(1, 46)] = -t126;
-        out0[(2, 46)] = -t126;
-        let t127 = t88 * t59 - t104;
-        out0[(3, 46)] = -(nu[1] * t127 + nu[2] * t127);
+    let (t100, t101, t102, t103, t104) = {
+        out0[(2, 45)] = -t99;
+        out0[(3, 45)] = -(t0[1].0 * nudot[1] + t0[1].0 * nudot[2]);
+        let t100 = t21 * nu[3] * t93 - t62 * nu[3] * t94;
+        let t101 = t62 * t0[1].1 * t0[1].0 * nudot[1]
+            + t62 * t0[1].1 * t0[1].0 * nudot[2] + t27 * nu[1] * t100
+            + t27 * nu[2] * t100 + nu[3] * (t93 * t43 - t94 * t43);
+        out0[(1, 46)] = -t101;
+        out0[(2, 46)] = -t101;
+        let t102 = t94 * t43 - t93 * t43;
+        out0[(3, 46)] = -(nu[1] * t102 + nu[2] * t102);
         out0[(3, 47)] = nudot[3];
-        let t128 = t85.1 * nudot[3] - t85.0 * t123;
-        out0[(1, 48)] = t128;
-        out0[(2, 48)] = t128;
-        out0[(3, 48)] = t85.1 * nudot[1] + t85.1 * nudot[2];
-        let t129 = t24 + t24 * t120;
-        let t130 = nudot[1] * t129 + nudot[2] * t129 - nu[1] * nu[3] * t85.1 * t85.0
-            - nu[2] * nu[3] * t85.1 * t85.0 - nu[3] * t85.1 * t85.0 * t59;
-        (t125, t126, t127, t128, t129, t130)
+        let t103 = t0[1].1 * nudot[3] - t0[1].0 * t98;
+        out0[(1, 48)] = t103;
+        out0[(2, 48)] = t103;
+        out0[(3, 48)] = t0[1].1 * nudot[1] + t0[1].1 * nudot[2];
+        let t104 = t26 + t26 * t95;
+        (t100, t101, t102, t103, t104)
     };
-    {
-        out0[(1, 49)] = t130;
-        out0[(2, 49)] = t130;
-        out0[(3, 49)] = nu[1] * t85.1 * t85.0 * t59 + nu[2] * t85.1 * t85.0 * t59;
-    }
+    let (t105,) = {
+        let t105 = nudot[1] * t104 + nudot[2] * t104 - nu[1] * nu[3] * t0[1].1 * t0[1].0
+            - nu[2] * nu[3] * t0[1].1 * t0[1].0 - nu[3] * t0[1].1 * t0[1].0 * t43;
+        out0[(1, 49)] = t105;
+        out0[(2, 49)] = t105;
+        out0[(3, 49)] = nu[1] * t0[1].1 * t0[1].0 * t43
+            + nu[2] * t0[1].1 * t0[1].0 * t43;
+        (t105,)
+    };
     out0
 }
 /// Y_b(q, nu, nudot), NV x NB: the columns BASE_COLUMNS of Y, with Y_b base_parameters(theta) = Y theta.

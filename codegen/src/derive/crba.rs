@@ -19,6 +19,9 @@
 //!   frame is (0, 0, -g0): the base only yaws), G_f\[i\] = -g_C . (e_z x h^C) = g_x h_y - g_y h_x
 //!   (revolute) and -m^C g_z (prismatic); G_f is 0 for x, y and theta.
 //!
+//! The bodies are regrouped first (`regroup`): what a revolute joint cannot move is carried by
+//! its parent, which leaves M_f, C_f and G_f unchanged and every recursion shorter.
+//!
 //! Everything an entry needs is built once per joint (composites, forces, gravity directions) and
 //! shared through the arena, so M_f costs O(n) inertia transforms plus one force transform per
 //! (ancestor, joint) pair, and rotations about z cost 4 products per vector. The Lagrangian route
@@ -328,13 +331,58 @@ pub(super) fn inertia_times(a: &mut Arena, x: &Inertia, (w, v): &Spatial) -> Spa
     (n, f)
 }
 
+/// `body`, each link's own inertia, with the part its revolute joint cannot move handed to the
+/// parent (the regrouping of Khalil and Kleinfinger, applied numerically or symbolically alike).
+///
+/// A part dI of the child's inertia with dI S = 0 and invariant under Rz (a "rod" along the joint
+/// axis: the mass m, the first moment h_z e_z and yy (e_x e_x^T + e_y e_y^T)) has, for any joint
+/// angle and rate, the kinetic and potential energy it would have fixed to the parent: S = (e_z; 0)
+/// adds nothing to its velocity, and X(q)^T dI X(q) does not depend on q. So moving it to the parent
+/// (through the joint's constant part K, r) leaves the Lagrangian, and every joint torque of the
+/// recursion, unchanged (M, the Christoffel-consistent C and G depend on the Lagrangian only), while
+/// the child keeps (0, (h_x, h_y, 0), (xx - yy, 0, zz, xy, xz, yz)): no mass, and fewer products in
+/// I a + v x* I v and in the composites. Children are handled before their parents, so a part can
+/// travel up several joints; the composite of a revolute joint's subtree then has no mass, z first
+/// moment or yy. An axisymmetric wheel keeps its spin inertia zz alone. Prismatic joints and the
+/// base keep theirs.
+fn regroup(a: &mut Arena, links: &[Link], body: &mut [Inertia]) {
+    let zero = a.num(0.0);
+    for l in links.iter().rev() {
+        if !l.revolute {
+            continue;
+        }
+        let x = body[l.child];
+        let yy = x.i[1];
+        let part = Inertia {
+            m: x.m,
+            h: [zero, zero, x.h[2]],
+            i: [yy, yy, zero, zero, zero, zero],
+        };
+        body[l.child] = Inertia {
+            m: zero,
+            h: [x.h[0], x.h[1], zero],
+            i: [gsub(a, x.i[0], yy), zero, x.i[2], x.i[3], x.i[4], x.i[5]],
+        };
+        let turned = const_rotate(a, &l.k, &part);
+        let moved = shift(a, &l.r, &turned);
+        let p = body[l.parent];
+        body[l.parent] = Inertia {
+            m: a.add_grouped(&[p.m, moved.m]),
+            h: [0, 1, 2].map(|k| a.add_grouped(&[p.h[k], moved.h[k]])),
+            i: [0, 1, 2, 3, 4, 5].map(|k| a.add_grouped(&[p.i[k], moved.i[k]])),
+        };
+    }
+}
+
 /// The recursion's constant model: joint transforms, each link's own inertia and the composites.
 pub(super) struct Recursion {
     /// Joint transforms in [`Robot::joints`] order (parents before children).
     pub(super) links: Vec<Link>,
-    /// Each link's own inertia in its frame.
+    /// Each link's own inertia in its frame, regrouped (`regroup`): a revolute joint's child has
+    /// handed the part its joint cannot move to its parent.
     pub(super) body: Vec<Inertia>,
-    /// Each link's composite inertia (its subtree) in its frame; the base's is the whole robot.
+    /// Each link's composite inertia (its subtree, regrouped: so without its mass, z first moment
+    /// and yy when its joint is revolute) in its frame; the base's is the whole robot.
     pub(super) comp: Vec<Inertia>,
     /// The joint moving each link (None for the base).
     pub(super) parent_joint: Vec<Option<usize>>,
@@ -435,6 +483,8 @@ pub(super) fn recursion_with(
             shift(a, &c, &rotated)
         })
         .collect();
+    let mut body = body;
+    regroup(a, &links, &mut body);
     let mut parts: Vec<Vec<Inertia>> = body.iter().map(|b| vec![*b]).collect();
     // Backward pass: children are finished before their parent joint is reached.
     let mut comp: Vec<Inertia> = body.clone();

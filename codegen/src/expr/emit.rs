@@ -51,6 +51,11 @@ pub struct FnSpec {
     /// of one angle are needed (one argument reduction instead of two library calls); `None`
     /// emits `x.sin()` and `x.cos()`.
     pub sin_cos: Option<TokenStream>,
+    /// The path of a `fn([T; N]) -> [(T, T); N]` giving (sin, cos) of every lane in one call. With
+    /// it, every sine and cosine of an argument symbol (a joint angle) comes from one call at the
+    /// start of the function (see `batched_trig`); `None` leaves them to `sin_cos` where each is
+    /// first needed.
+    pub sin_cos_batch: Option<TokenStream>,
     /// `let` statements (name, statement) emitted first, e.g. the monomials of a
     /// [`poly`](super::poly) rewrite, which `bindings` may read by name.
     pub prelude: Vec<(proc_macro2::Ident, TokenStream)>,
@@ -238,6 +243,23 @@ fn schedule(arena: &Arena, plan: &super::cse::Plan, outputs: &[Output]) -> Vec<S
     steps
 }
 
+/// The lanes of the batched trigonometry: each argument symbol whose sine or cosine the plan
+/// holds, in plan order, with the positions of those Sin and Cos nodes.
+fn batched_trig(arena: &Arena, plan: &super::cse::Plan) -> Vec<(Id, Vec<usize>)> {
+    let mut lanes: Vec<(Id, Vec<usize>)> = Vec::new();
+    for (i, &id) in plan.order.iter().enumerate() {
+        if let Node::Sin(a) | Node::Cos(a) = arena.node(id)
+            && matches!(arena.node(a), Node::Sym(_))
+        {
+            match lanes.iter_mut().find(|l| l.0 == a) {
+                Some(l) => l.1.push(i),
+                None => lanes.push((a, vec![i])),
+            }
+        }
+    }
+    lanes
+}
+
 /// Emits the function described by `spec`; see the module documentation.
 pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats), Error> {
     let name = &spec.name;
@@ -302,6 +324,47 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
         }
     }
     let mut paired: Vec<Option<Form>> = vec![None; plan.order.len()];
+    // The batched trigonometry: its statement goes first, and its nodes' forms are set now.
+    let mut batched = vec![false; plan.order.len()];
+    if let Some(path) = &spec.sin_cos_batch {
+        let lanes = batched_trig(arena, &plan);
+        if !lanes.is_empty() {
+            let t = format_ident!("t{}", temporaries);
+            temporaries += 1;
+            let mut args = Vec::new();
+            for (lane, (arg, nodes)) in lanes.iter().enumerate() {
+                // The argument is a symbol: its binding is its form (nothing emitted yet).
+                let f = bindings
+                    .binary_search_by_key(arg, |b| b.0)
+                    .map(|k| bindings[k].1.clone())
+                    .map_err(|_| Error::UnboundSymbol {
+                        name: format!(
+                            "{} (in function '{name}')",
+                            arena.symbol_name(*arg).unwrap_or("?")
+                        ),
+                    })?;
+                args.push(materialize(f).ts);
+                ops.trig += 2;
+                let lane = Literal::usize_unsuffixed(lane);
+                for &i in nodes {
+                    let ts = if matches!(arena.node(plan.order[i]), Node::Sin(_)) {
+                        quote!(#t[#lane].0)
+                    } else {
+                        quote!(#t[#lane].1)
+                    };
+                    forms[i] = Some(Form {
+                        ts,
+                        prec: Prec::Atom,
+                        neg: false,
+                    });
+                    batched[i] = true;
+                    partner[i] = None;
+                }
+            }
+            stmts.push(quote!(let #t = #path([#(#args),*]);));
+            temp_names.push(Some(t));
+        }
+    }
     let (ret_types, out_decls, out_names) = outputs(arena, spec)?;
     for step in schedule(arena, &plan, &spec.outputs) {
         let i = match step {
@@ -332,6 +395,9 @@ pub fn emit_fn(arena: &Arena, spec: &FnSpec) -> Result<(TokenStream, EmitStats),
             }
         };
         let id = plan.order[i];
+        if batched[i] {
+            continue;
+        }
         if let Some(f) = paired[i].take() {
             forms[i] = Some(f);
             continue;

@@ -87,8 +87,8 @@ pub struct Context<'a> {
     pub params: &'a BTreeSet<Id>,
     /// Every state symbol (angles, velocities) and the Rust expression that reads it.
     pub state: &'a BTreeMap<Id, TokenStream>,
-    /// The path of a `fn(T) -> (T, T)` giving (sin x, cos x).
-    pub sin_cos: &'a TokenStream,
+    /// The path of a `fn([T; N]) -> [(T, T); N]` giving (sin, cos) of every lane.
+    pub sin_cos_batch: &'a TokenStream,
     /// Size bound of the normal form.
     pub limits: NfLimits,
 }
@@ -158,30 +158,35 @@ pub fn rewrite(
     let mut prelude = Vec::new();
     let mut bindings = Vec::new();
     let mut ops = OpCount::default();
-    let mut pair_of: BTreeMap<Id, proc_macro2::Ident> = BTreeMap::new();
+    // Every angle's (sin, cos) from one batched call, lane j for the j-th angle met.
+    let mut lane_of: BTreeMap<Id, usize> = BTreeMap::new();
+    let mut angles: Vec<TokenStream> = Vec::new();
     for (_, m) in &monos {
         for &(v, _) in m {
             if let NfVar::Cos(a) | NfVar::Sin(a) = v
-                && !pair_of.contains_key(&a)
+                && !lane_of.contains_key(&a)
             {
-                let name = format_ident!("sc{}", pair_of.len());
-                let (path, x) = (cx.sin_cos, &cx.state[&a]);
-                prelude.push((name.clone(), quote!(let #name = #path(#x);)));
+                lane_of.insert(a, angles.len());
+                angles.push(cx.state[&a].clone());
                 ops.trig += 2;
-                pair_of.insert(a, name);
             }
         }
+    }
+    let sc = format_ident!("sc");
+    if !angles.is_empty() {
+        let path = cx.sin_cos_batch;
+        prelude.push((sc.clone(), quote!(let #sc = #path([#(#angles),*]);)));
     }
     let var_ts = |v: NfVar| -> TokenStream {
         match v {
             NfVar::Sym(s) => cx.state[&s].clone(),
             NfVar::Cos(a) => {
-                let n = &pair_of[&a];
-                quote!(#n.1)
+                let j = proc_macro2::Literal::usize_unsuffixed(lane_of[&a]);
+                quote!(#sc[#j].1)
             }
             NfVar::Sin(a) => {
-                let n = &pair_of[&a];
-                quote!(#n.0)
+                let j = proc_macro2::Literal::usize_unsuffixed(lane_of[&a]);
+                quote!(#sc[#j].0)
             }
         }
     };

@@ -56,7 +56,7 @@ impl Candidate {
         self,
         arena: &Arena,
         def: &FnDef,
-        sin_cos: &TokenStream,
+        trig: &[TokenStream; 2],
         groups: [&BTreeSet<Id>; 3],
     ) -> Result<(TokenStream, EmitStats), Error> {
         let reads = &self.reads;
@@ -121,7 +121,8 @@ impl Candidate {
             args,
             bindings,
             // The model crate's (and an out-of-tree crate's re-export of) `model::trig`.
-            sin_cos: Some(sin_cos.clone()),
+            sin_cos: Some(trig[0].clone()),
+            sin_cos_batch: Some(trig[1].clone()),
             outputs,
             prelude: self.prelude,
             prelude_ops: self.prelude_ops,
@@ -169,6 +170,7 @@ fn emit_coefficients(
         args: quote!(p: &Params<T>),
         bindings,
         sin_cos: None,
+        sin_cos_batch: None,
         outputs: vec![Output {
             name: "coefficients".to_owned(),
             rows: table.len(),
@@ -384,7 +386,8 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
             (p.symbol, quote!(p.#f))
         })
         .collect();
-    let sin_cos = quote!(crate::trig::sin_cos);
+    // The one-angle and the batched (sin, cos) of `model::trig` (see `emit::FnSpec`).
+    let trig = [quote!(crate::trig::sin_cos), quote!(crate::trig::sin_cos_n)];
     let mut table = Coefficients::default();
     let mut fns = Vec::new();
     let (mut before, mut after) = (OpCount::default(), OpCount::default());
@@ -444,13 +447,13 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
             coefficients: false,
         };
         let (mut tokens, mut stats) =
-            dag.emit(&arena, def, &sin_cos, [&param_syms, &q_syms, &extra])?;
+            dag.emit(&arena, def, &trig, [&param_syms, &q_syms, &extra])?;
         // The normal-form rewrite, kept when it emits fewer operations.
         let mark = table.len();
         let cx = PolyContext {
             params: &param_syms,
             state: &state,
-            sin_cos: &sin_cos,
+            sin_cos_batch: &trig[1],
             // A normal form with more terms in one polynomial than the DAG has operations in
             // all its entries cannot be cheaper, so the attempt stops there.
             limits: NfLimits {
@@ -484,7 +487,7 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
                 reads,
                 coefficients: true,
             };
-            let (t, st) = cand.emit(&arena, def, &sin_cos, [&coef_syms, &q_syms, &extra])?;
+            let (t, st) = cand.emit(&arena, def, &trig, [&coef_syms, &q_syms, &extra])?;
             if st.ops_after.total < stats.ops_after.total {
                 (tokens, stats) = (t, st);
             } else {

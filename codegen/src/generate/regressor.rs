@@ -174,6 +174,7 @@ fn emit_regressor(
             data,
         }],
         sin_cos: Some(quote!(crate::trig::sin_cos)),
+        sin_cos_batch: Some(quote!(crate::trig::sin_cos_n)),
         prelude: Vec::new(),
         prelude_ops: Default::default(),
         ret_struct: None,

@@ -202,6 +202,7 @@ pub fn compare(
     let mut table = String::new();
     let mut checks = String::new();
     let mut verdicts: Vec<(String, f64, f64)> = Vec::new();
+    let mut fd_verdicts: Vec<(String, f64)> = Vec::new();
     for r in robots {
         progress(&format!(
             "Pinocchio: {} (taping, generating and compiling C, timing)",
@@ -328,14 +329,27 @@ pub fn compare(
                 lib_ns / our_ns,
             ));
         }
+        // Forward dynamics: ours is `reduced_forward_dynamics` (the fused terms, the generated sparse
+        // L^T D L factorisation and solve), Pinocchio's its generic ABA (no generated counterpart).
         let aba = pin.terms["ABA"]["generic_ns"].as_f64().unwrap_or(f64::NAN);
+        let our_fd = r.eval["forward_dynamics_ns"].as_f64().unwrap_or(f64::NAN);
         let _ = writeln!(
             table,
-            "| | forward dynamics (ABA) | - | - | - | - | {} | - | - |",
-            fmt_ns(aba)
+            "| | forward dynamics (ours: reduced_forward_dynamics; Pinocchio: ABA) | {} | - | - | - | {} | - | {:.1}x |",
+            fmt_ns(our_fd),
+            fmt_ns(aba),
+            aba / our_fd
         );
+        fd_verdicts.push((format!("{}: forward dynamics", r.name), aba / our_fd));
     }
-    Ok(render(&table, &checks, &verdicts, samples, sample_us))
+    Ok(render(
+        &table,
+        &checks,
+        &verdicts,
+        &fd_verdicts,
+        samples,
+        sample_us,
+    ))
 }
 
 /// The section text.
@@ -343,6 +357,7 @@ fn render(
     table: &str,
     checks: &str,
     verdicts: &[(String, f64, f64)],
+    fd_verdicts: &[(String, f64)],
     samples: usize,
     sample_us: u64,
 ) -> String {
@@ -369,7 +384,11 @@ fn render(
          Pinocchio's templates in double compiled into the same program with the same flags; medians over the \
          same number of samples, inputs cycled over 64 random states. Our terms are in the folded coordinates \
          q = (x, y, theta, q_r) (the wheel rates are functions of qd), Pinocchio's in the full tree: the same \
-         physics, with two more coordinates on Pinocchio's side. Operations (\"ops\") are counted by one counter \
+         physics, with two more coordinates on Pinocchio's side. Forward dynamics is not the same problem on \
+         the two sides: ours, `reduced_forward_dynamics`, is the constrained reduced system (NV = NQ - 1 \
+         velocities: rolling without slipping eliminates three of the full tree's NQ + 2), Pinocchio's ABA \
+         the unconstrained full tree; the issue's target compares the two as the forward dynamics each \
+         library gives for this robot. Operations (\"ops\") are counted by one counter \
          on both generated sources (binary + - * / and sin, cos, each half of a sin_cos). Ratios are Pinocchio / \
          ours.\n",
         PACKAGES[0].trim_start_matches("pin==")
@@ -382,14 +401,18 @@ fn render(
     s.push_str("\nCross-check (M_f = Q^T M_pin Q with Q the planar joint's base-frame rotation, folded by our T):\n\n");
     s.push_str(checks);
     s.push_str("\nTargets (at least 2x Pinocchio's generated code and 5x its generic library):\n\n| term | vs generated | met | vs generic | met |\n|---|---|---|---|---|\n");
+    let yes = |x: f64, t: f64| if x >= t { "yes" } else { "**no**" };
     for (name, g, l) in verdicts {
-        let yes = |x: f64, t: f64| if x >= t { "yes" } else { "**no**" };
         let _ = writeln!(
             s,
             "| {name} | {g:.2}x | {} | {l:.2}x | {} |",
             yes(*g, 2.0),
             yes(*l, 5.0)
         );
+    }
+    s.push_str("\nForward dynamics (at least 2x Pinocchio's generic ABA):\n\n| robot | ABA / ours | met |\n|---|---|---|\n");
+    for (name, x) in fd_verdicts {
+        let _ = writeln!(s, "| {name} | {x:.2}x | {} |", yes(*x, 2.0));
     }
     s
 }
