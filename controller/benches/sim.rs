@@ -4,7 +4,6 @@
 //! so time spent waiting for a core on a loaded machine is excluded); the wall-clock figure is printed
 //! once per case as well.
 
-use controller::sim::run;
 use controller::sim::scenario::Scenario;
 use criterion::{Criterion, criterion_group, criterion_main};
 use model::paper;
@@ -45,16 +44,15 @@ fn bench(c: &mut Criterion) {
             controller::sim_models!(paper, &s, Path::new(name)).unwrap_or_else(|e| panic!("{e}"));
         let variants = vec![variant.to_string()];
         let once = |s: &Scenario| {
-            run::run_scenario::<
-                _,
-                { paper::NQ },
-                { paper::NV },
-                { paper::NU },
-                { paper::NC },
-                { paper::NA },
-                { controller::nn::input_capacity(paper::NA) },
-                { controller::nn::hidden_units(paper::NA) },
-            >(s, &nominal, &plant, Some(&variants), &mut |_, _| {})
+            controller::run_robot!(
+                run_scenario,
+                paper,
+                s,
+                &nominal,
+                &plant,
+                Some(&variants),
+                &mut |_, _| {}
+            )
             .unwrap_or_else(|e| panic!("{e}"))
         };
         let t0 = Instant::now();

@@ -4,7 +4,7 @@
 //! the same binary under `valgrind --tool=callgrind` for instruction counts that do not depend on
 //! how busy the machine is.
 
-use controller::sim::{run, scenario::Scenario};
+use controller::sim::scenario::Scenario;
 use model::paper;
 use std::path::Path;
 use std::time::Instant;
@@ -32,16 +32,15 @@ fn main() {
     };
     let variants = vec![variant.to_string()];
     let t0 = Instant::now();
-    let r = run::run_scenario::<
-        _,
-        { paper::NQ },
-        { paper::NV },
-        { paper::NU },
-        { paper::NC },
-        { paper::NA },
-        { controller::nn::input_capacity(paper::NA) },
-        { controller::nn::hidden_units(paper::NA) },
-    >(&s, &nominal, &plant, Some(&variants), &mut |_, _| {});
+    let r = controller::run_robot!(
+        run_scenario,
+        paper,
+        &s,
+        &nominal,
+        &plant,
+        Some(&variants),
+        &mut |_, _| {}
+    );
     let wall = t0.elapsed().as_secs_f64();
     match r {
         Ok(r) => {

@@ -10,7 +10,6 @@ use controller::sim::identify::numeric::{Accessors, NumericModel};
 use controller::sim::identify::{Options, identify};
 use controller::sim::models::NominalParamsFile;
 use controller::sim::output;
-use controller::sim::run;
 use controller::sim::scenario::Scenario;
 use model::paper;
 use std::collections::BTreeMap;
@@ -34,16 +33,15 @@ fn named(p: &paper::Params<f64>) -> BTreeMap<String, f64> {
 fn simulate(s: &Scenario) -> (IdentLog, paper::Params<f64>, paper::Params<f64>) {
     let (nominal, plant) =
         controller::sim_models!(paper, s, Path::new("identify_excitation.yaml")).expect("models");
-    let runs = run::run_scenario::<
-        _,
-        { paper::NQ },
-        { paper::NV },
-        { paper::NU },
-        { paper::NC },
-        { paper::NA },
-        { controller::nn::input_capacity(paper::NA) },
-        { controller::nn::hidden_units(paper::NA) },
-    >(s, &nominal, &plant, None, &mut |_, _| {})
+    let runs = controller::run_robot!(
+        run_scenario,
+        paper,
+        s,
+        &nominal,
+        &plant,
+        None,
+        &mut |_, _| {}
+    )
     .expect("run");
     let csv = output::identification_csv(&runs[0].ident);
     let log = IdentLog::parse(&csv, Path::new("log.csv"), paper::NQ, paper::NU).expect("log");

@@ -15,7 +15,6 @@ use controller::sim::identify::{Options, identify};
 use controller::sim::metrics::Metrics;
 use controller::sim::models::NominalParamsFile;
 use controller::sim::output;
-use controller::sim::run;
 use controller::sim::scenario::Scenario;
 use model::{arm7_sym, paper};
 use std::path::{Path, PathBuf};
@@ -82,17 +81,9 @@ macro_rules! acceptance {
         let s = load($excite);
         let path = scenario_path($excite);
         let (nominal, plant) = controller::sim_models!($m, &s, &path).expect("models");
-        let runs = run::run_scenario::<
-            _,
-            { $m::NQ },
-            { $m::NV },
-            { $m::NU },
-            { $m::NC },
-            { $m::NA },
-            { controller::nn::input_capacity($m::NA) },
-            { controller::nn::hidden_units($m::NA) },
-        >(&s, &nominal, &plant, None, &mut |_, _| {})
-        .expect("excitation run");
+        let runs =
+            controller::run_robot!(run_scenario, $m, &s, &nominal, &plant, None, &mut |_, _| {})
+                .expect("excitation run");
         let csv = output::identification_csv(&runs[0].ident);
         let log = IdentLog::parse(&csv, Path::new("log.csv"), $m::NQ, $m::NU).expect("log");
         let named = |p: &$m::Params<f64>| {
@@ -130,16 +121,15 @@ macro_rules! acceptance {
         let track = |s: &Scenario, variants: &[&str]| {
             let (nominal, plant) = controller::sim_models!($m, s, &vpath).expect("models");
             let names: Vec<String> = variants.iter().map(|v| v.to_string()).collect();
-            run::run_scenario::<
-                _,
-                { $m::NQ },
-                { $m::NV },
-                { $m::NU },
-                { $m::NC },
-                { $m::NA },
-                { controller::nn::input_capacity($m::NA) },
-                { controller::nn::hidden_units($m::NA) },
-            >(s, &nominal, &plant, Some(&names), &mut |_, _| {})
+            controller::run_robot!(
+                run_scenario,
+                $m,
+                s,
+                &nominal,
+                &plant,
+                Some(&names),
+                &mut |_, _| {}
+            )
             .expect("validation run")
         };
         let urdf = track(&v, &["computed_torque", "nn"]);

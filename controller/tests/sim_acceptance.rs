@@ -3,7 +3,6 @@
 #![cfg(feature = "sim")]
 
 use controller::sim::metrics::Metrics;
-use controller::sim::run;
 use controller::sim::scenario::Scenario;
 use model::paper;
 use std::path::Path;
@@ -14,16 +13,15 @@ fn metrics(name: &str) -> Vec<Metrics> {
         .join(format!("{name}.yaml"));
     let s = Scenario::load(&p).unwrap_or_else(|e| panic!("{e}"));
     let (nominal, plant) = controller::sim_models!(paper, &s, &p).unwrap_or_else(|e| panic!("{e}"));
-    let runs = run::run_scenario::<
-        _,
-        { paper::NQ },
-        { paper::NV },
-        { paper::NU },
-        { paper::NC },
-        { paper::NA },
-        { controller::nn::input_capacity(paper::NA) },
-        { controller::nn::hidden_units(paper::NA) },
-    >(&s, &nominal, &plant, None, &mut |_, _| {})
+    let runs = controller::run_robot!(
+        run_scenario,
+        paper,
+        &s,
+        &nominal,
+        &plant,
+        None,
+        &mut |_, _| {}
+    )
     .unwrap_or_else(|e| panic!("{e}"));
     runs.into_iter().map(|r| r.metrics).collect()
 }

@@ -4,7 +4,6 @@
 #![cfg(feature = "sim")]
 
 use controller::sim::output;
-use controller::sim::run;
 use controller::sim::scenario::Scenario;
 use model::paper;
 use std::path::{Path, PathBuf};
@@ -20,16 +19,15 @@ fn load(name: &str) -> Scenario {
 
 fn run_csv(s: &Scenario) -> (String, Vec<controller::sim::metrics::Metrics>) {
     let (nominal, plant) = controller::sim_models!(paper, s, Path::new("test")).expect("models");
-    let runs = run::run_scenario::<
-        _,
-        { paper::NQ },
-        { paper::NV },
-        { paper::NU },
-        { paper::NC },
-        { paper::NA },
-        { controller::nn::input_capacity(paper::NA) },
-        { controller::nn::hidden_units(paper::NA) },
-    >(s, &nominal, &plant, None, &mut |_, _| {})
+    let runs = controller::run_robot!(
+        run_scenario,
+        paper,
+        s,
+        &nominal,
+        &plant,
+        None,
+        &mut |_, _| {}
+    )
     .expect("runs");
     (
         output::csv(&runs),

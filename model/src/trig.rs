@@ -39,9 +39,8 @@ pub fn sin_cos<T: RealField + Copy>(x: T) -> (T, T) {
 /// One call per angle in the middle of a long straight-line function puts a library call's latency
 /// (about 60 cycles) on the critical path of every joint it feeds, and makes each call a barrier for
 /// the out-of-order core; batched at the start, the lanes are independent and inlined. f64 lanes
-/// go through [`sin_cos_f64_n`], f32 lanes through [`sin_cos_f32`] one by one (the same bits as
-/// [`sin_cos`] gives them, so the firmware and the host f32 build still agree), other types
-/// through `RealField::sin_cos`.
+/// go through [`sin_cos_f64_n`], every other type's lanes one by one through [`sin_cos`] (so f32
+/// lanes have its bits, and the firmware and the host f32 build still agree).
 #[inline(always)]
 pub fn sin_cos_n<T: RealField + Copy, const N: usize>(x: [T; N]) -> [(T, T); N] {
     let any: &dyn Any = &x;
@@ -49,16 +48,7 @@ pub fn sin_cos_n<T: RealField + Copy, const N: usize>(x: [T; N]) -> [(T, T); N] 
         let r = sin_cos_f64_n(*v);
         return core::array::from_fn(|i| (nalgebra::convert(r[i].0), nalgebra::convert(r[i].1)));
     }
-    if let Some(v) = any.downcast_ref::<[f32; N]>() {
-        return core::array::from_fn(|i| {
-            let (s, c) = sin_cos_f32(v[i]);
-            (
-                nalgebra::convert(f64::from(s)),
-                nalgebra::convert(f64::from(c)),
-            )
-        });
-    }
-    x.map(|v| v.sin_cos())
+    x.map(sin_cos)
 }
 
 /// 1.5 * 2^52: adding it to |t| < 2^51 rounds t to the nearest integer k and leaves k's low bits

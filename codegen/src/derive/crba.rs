@@ -267,6 +267,13 @@ impl Link {
         (w, v)
     }
 
+    /// An inertia in the child's frame expressed in the parent's through the joint's constant part
+    /// (K, then the origin shift r), as at q = 0; the whole transfer turns by Rz(q + delta) first.
+    fn inertia_up_fixed(&self, a: &mut Arena, x: &Inertia) -> Inertia {
+        let turned = const_rotate(a, &self.k, x);
+        shift(a, &self.r, &turned)
+    }
+
     /// The child's spatial velocity in its frame: the parent's `vel` carried down by
     /// [`Self::motion_down`] plus the joint's own `rate`, about z (revolute) or along it (prismatic).
     pub(super) fn velocity_down(&self, a: &mut Arena, vel: &Spatial, rate: Id) -> Spatial {
@@ -331,6 +338,17 @@ pub(super) fn inertia_times(a: &mut Arena, x: &Inertia, (w, v): &Spatial) -> Spa
     (n, f)
 }
 
+/// The sum of inertias in one frame, entry by entry (partial sums kept whole, see
+/// [`Arena::add_grouped`]).
+fn total(a: &mut Arena, xs: &[Inertia]) -> Inertia {
+    Inertia {
+        m: a.add_grouped(&xs.iter().map(|x| x.m).collect::<Vec<_>>()),
+        h: [0, 1, 2].map(|k| a.add_grouped(&xs.iter().map(|x| x.h[k]).collect::<Vec<_>>())),
+        i: [0, 1, 2, 3, 4, 5]
+            .map(|k| a.add_grouped(&xs.iter().map(|x| x.i[k]).collect::<Vec<_>>())),
+    }
+}
+
 /// `body`, each link's own inertia, with the part its revolute joint cannot move handed to the
 /// parent (the regrouping of Khalil and Kleinfinger, applied numerically or symbolically alike).
 ///
@@ -363,14 +381,8 @@ fn regroup(a: &mut Arena, links: &[Link], body: &mut [Inertia]) {
             h: [x.h[0], x.h[1], zero],
             i: [gsub(a, x.i[0], yy), zero, x.i[2], x.i[3], x.i[4], x.i[5]],
         };
-        let turned = const_rotate(a, &l.k, &part);
-        let moved = shift(a, &l.r, &turned);
-        let p = body[l.parent];
-        body[l.parent] = Inertia {
-            m: a.add_grouped(&[p.m, moved.m]),
-            h: [0, 1, 2].map(|k| a.add_grouped(&[p.h[k], moved.h[k]])),
-            i: [0, 1, 2, 3, 4, 5].map(|k| a.add_grouped(&[p.i[k], moved.i[k]])),
-        };
+        let moved = l.inertia_up_fixed(a, &part);
+        body[l.parent] = total(a, &[body[l.parent], moved]);
     }
 }
 
@@ -463,7 +475,7 @@ pub(super) fn recursion_with(
         })
         .collect();
     // Each body's own inertia in its frame F(L): c_F = Q^T c, I_F = Q^T I_c Q, about the origin.
-    let body: Vec<Inertia> = (0..nl)
+    let mut body: Vec<Inertia> = (0..nl)
         .map(|l| {
             let qt = frame[l].transpose();
             if let Some(own) = standard {
@@ -483,17 +495,10 @@ pub(super) fn recursion_with(
             shift(a, &c, &rotated)
         })
         .collect();
-    let mut body = body;
     regroup(a, &links, &mut body);
     let mut parts: Vec<Vec<Inertia>> = body.iter().map(|b| vec![*b]).collect();
     // Backward pass: children are finished before their parent joint is reached.
     let mut comp: Vec<Inertia> = body.clone();
-    let total = |a: &mut Arena, xs: &[Inertia]| Inertia {
-        m: a.add_grouped(&xs.iter().map(|x| x.m).collect::<Vec<_>>()),
-        h: [0, 1, 2].map(|k| a.add_grouped(&xs.iter().map(|x| x.h[k]).collect::<Vec<_>>())),
-        i: [0, 1, 2, 3, 4, 5]
-            .map(|k| a.add_grouped(&xs.iter().map(|x| x.i[k]).collect::<Vec<_>>())),
-    };
     for l in links.iter().rev() {
         let ic = total(a, &parts[l.child]);
         comp[l.child] = ic;
@@ -501,9 +506,7 @@ pub(super) fn recursion_with(
             Some(z) => z.inertia(a, &ic),
             None => ic,
         };
-        let moved = const_rotate(a, &l.k, &rotated);
-        let shifted = shift(a, &l.r, &moved);
-        parts[l.parent].push(shifted);
+        parts[l.parent].push(l.inertia_up_fixed(a, &rotated));
     }
     let base = robot.base_link;
     comp[base] = total(a, &parts[base]);

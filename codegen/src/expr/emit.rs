@@ -738,9 +738,9 @@ fn outputs(arena: &Arena, spec: &FnSpec) -> Result<OutputParts, Error> {
         .outputs
         .iter()
         .any(|o| o.data.iter().any(|&e| arena.as_num(e) != Some(0.0)));
+    let m = if written { quote!(mut) } else { quote!() };
     if let Some(r) = &spec.ret_struct {
         let (ty, fields) = (&r.ty, &r.fields);
-        let m = if written { quote!(mut) } else { quote!() };
         // The type's generic arguments are written with `::<>` in expression position.
         let path: syn::Path = syn::parse2(ty.clone()).map_err(|e| Error::Emit {
             reason: format!("function '{}': return type does not parse: {e}", spec.name),
@@ -752,11 +752,10 @@ fn outputs(arena: &Arena, spec: &FnSpec) -> Result<OutputParts, Error> {
             names,
         ));
     }
-    let binding = match (several, written) {
-        (true, true) => quote!(let mut out = (#(#ctors),*);),
-        (true, false) => quote!(let out = (#(#ctors),*);),
-        (false, true) => quote!(let mut out0 = #(#ctors)*;),
-        (false, false) => quote!(let out0 = #(#ctors)*;),
+    let binding = if several {
+        quote!(let #m out = (#(#ctors),*);)
+    } else {
+        quote!(let #m out0 = #(#ctors)*;)
     };
     Ok((types, vec![binding], names))
 }

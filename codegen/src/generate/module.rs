@@ -120,7 +120,6 @@ impl Candidate {
                 .join("\n"),
             args,
             bindings,
-            // The model crate's (and an out-of-tree crate's re-export of) `model::trig`.
             sin_cos: Some(trig[0].clone()),
             sin_cos_batch: Some(trig[1].clone()),
             outputs,
@@ -386,8 +385,7 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
             (p.symbol, quote!(p.#f))
         })
         .collect();
-    // The one-angle and the batched (sin, cos) of `model::trig` (see `emit::FnSpec`).
-    let trig = [quote!(crate::trig::sin_cos), quote!(crate::trig::sin_cos_n)];
+    let trig = super::shared::trig_paths();
     let mut table = Coefficients::default();
     let mut fns = Vec::new();
     let (mut before, mut after) = (OpCount::default(), OpCount::default());

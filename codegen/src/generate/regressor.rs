@@ -8,7 +8,7 @@
 //! base columns (a second straight-line function of the base columns alone would add about two
 //! thirds of the regressor's lines to a 7-DoF arm's module for a third of its operations).
 
-use super::shared::gen_error;
+use super::shared::{gen_error, trig_paths};
 use crate::Error;
 use crate::derive::Derived;
 use crate::derive::regressor::{PREFIXES, Regressor, regressor};
@@ -158,6 +158,7 @@ fn emit_regressor(
             data.push(r.y.get(i, j));
         }
     }
+    let [sin_cos, sin_cos_batch] = trig_paths();
     let spec = FnSpec {
         name: name.to_owned(),
         doc: doc
@@ -173,8 +174,8 @@ fn emit_regressor(
             cols: cols.len(),
             data,
         }],
-        sin_cos: Some(quote!(crate::trig::sin_cos)),
-        sin_cos_batch: Some(quote!(crate::trig::sin_cos_n)),
+        sin_cos: Some(sin_cos),
+        sin_cos_batch: Some(sin_cos_batch),
         prelude: Vec::new(),
         prelude_ops: Default::default(),
         ret_struct: None,

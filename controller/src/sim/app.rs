@@ -257,6 +257,25 @@ pub fn run(args: &Args, robots: &[&str], runner: Runner<'_>) -> Result<bool, Err
     Ok(!failed)
 }
 
+/// Calls `$f`, [`super::run::run_scenario`] or [`super::run::run_scenario_with`], for the generated
+/// robot module `$m` (a path to it) with the remaining arguments: the module's dimensions and the
+/// networks sized as [`crate::controller_type!`] sizes them are its generic arguments.
+#[macro_export]
+macro_rules! run_robot {
+    ($f:ident, $($m:ident)::+, $($arg:expr),+ $(,)?) => {
+        $crate::sim::run::$f::<
+            _,
+            { $($m)::+::NQ },
+            { $($m)::+::NV },
+            { $($m)::+::NU },
+            { $($m)::+::NC },
+            { $($m)::+::NA },
+            { $crate::nn::input_capacity($($m)::+::NA) },
+            { $crate::nn::hidden_units($($m)::+::NA) },
+        >($($arg),+)
+    };
+}
+
 /// Runs scenario `$s` (file `$path`) on the generated robot module `$m` (an identifier naming the
 /// module): its models by [`crate::sim_models`], then [`super::run::run_scenario`] with the module's
 /// dimensions and the networks sized as [`crate::controller_type!`] sizes them.
@@ -272,16 +291,16 @@ macro_rules! sim_run {
                 }
                 Some($m::Model::new(p))
             };
-            $crate::sim::run::run_scenario_with::<
-                _,
-                { $m::NQ },
-                { $m::NV },
-                { $m::NU },
-                { $m::NC },
-                { $m::NA },
-                { $crate::nn::input_capacity($m::NA) },
-                { $crate::nn::hidden_units($m::NA) },
-            >($s, &nominal, &plant, &payload, $variants, $progress)
+            $crate::run_robot!(
+                run_scenario_with,
+                $m,
+                $s,
+                &nominal,
+                &plant,
+                &payload,
+                $variants,
+                $progress
+            )
             .map(|mut runs| {
                 // The plant's and the controller's parameters, for the identification log's side
                 // files.
