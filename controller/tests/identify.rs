@@ -116,8 +116,11 @@ fn a_short_log_identifies_the_plant() {
         report.prediction_rms_rel
     );
     // The fitted file is what a scenario's nominal_params_file loads, and it carries the fit.
-    let dir = std::env::temp_dir().join(format!("wmm_identify_{}", std::process::id()));
-    let file = dir.join("fitted.yaml");
+    let dir = tempfile::Builder::new()
+        .prefix("wmm_identify_")
+        .tempdir()
+        .expect("temp dir");
+    let file = dir.path().join("fitted.yaml");
     output::write_atomic(&file, &report.params_yaml()).expect("write");
     let mut s2 = scenario(1.0);
     s2.nominal_params_file = Some(file.clone());
@@ -133,7 +136,6 @@ fn a_short_log_identifies_the_plant() {
             b.name
         );
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The regressor found numerically from the dynamics alone spans what the generated one does: both
@@ -252,8 +254,10 @@ fn bad_perturbations_and_parameter_files_name_file_key_and_problem() {
         e.contains("bad.yaml: plant.perturbation.fraction: must be in [0, 1)"),
         "{e}"
     );
-    let dir = std::env::temp_dir().join(format!("wmm_identify_files_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("dir");
+    let dir = tempfile::Builder::new()
+        .prefix("wmm_identify_files_")
+        .tempdir()
+        .expect("temp dir");
     let cases = [
         (
             "other.yaml",
@@ -268,7 +272,7 @@ fn bad_perturbations_and_parameter_files_name_file_key_and_problem() {
         ("broken.yaml", "robot: paper\nparams: [1, 2\n", "yaml:"),
     ];
     for (name, text, problem) in cases {
-        let f = dir.join(name);
+        let f = dir.path().join(name);
         std::fs::write(&f, text).expect("write");
         let mut s = scenario(1.0);
         s.nominal_params_file = Some(f.clone());
@@ -288,5 +292,4 @@ fn bad_perturbations_and_parameter_files_name_file_key_and_problem() {
         .expect_err("missing")
         .to_string();
     assert!(e.starts_with("scenarios/missing.yaml: "), "{e}");
-    let _ = std::fs::remove_dir_all(&dir);
 }

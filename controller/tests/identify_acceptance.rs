@@ -113,8 +113,11 @@ macro_rules! acceptance {
                 .iter()
                 .copied()
                 .collect();
-        let dir = std::env::temp_dir().join(format!("wmm_identify_acc_{}", std::process::id()));
-        let file = dir.join(format!("{}.yaml", stringify!($m)));
+        let dir = tempfile::Builder::new()
+            .prefix("wmm_identify_acc_")
+            .tempdir()
+            .expect("temp dir");
+        let file = dir.path().join(format!("{}.yaml", stringify!($m)));
         output::write_atomic(&file, &report.params_yaml()).expect("write");
         let v = load($validate);
         let vpath = scenario_path($validate);
@@ -142,7 +145,6 @@ macro_rules! acceptance {
             (&urdf[0].metrics, &fitted[0].metrics),
             &urdf[1].metrics,
         );
-        let _ = std::fs::remove_dir_all(&dir);
     }};
 }
 

@@ -92,8 +92,11 @@ mod mutations {
 
     /// Writes the (possibly damaged) pair into a fresh temporary directory and loads it.
     fn load_pair(tag: &str, yaml: &[u8], urdf: &[u8]) -> Result<(), String> {
-        let dir = std::env::temp_dir().join(format!("bad-desc-{}-{tag}", std::process::id()));
-        std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+        let guard = tempfile::Builder::new()
+            .prefix(&format!("bad-desc-{tag}-"))
+            .tempdir()
+            .map_err(|e| e.to_string())?;
+        let dir = guard.path();
         std::fs::write(dir.join("robot.yaml"), yaml).map_err(|e| e.to_string())?;
         std::fs::write(dir.join("robot.urdf"), urdf).map_err(|e| e.to_string())?;
         match codegen::description::load(&dir.join("robot.yaml")) {

@@ -273,16 +273,19 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 mod tests {
     use super::*;
 
-    fn temp_dir(tag: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("xtask-codegen-{tag}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).expect("temp dir");
-        d
+    /// A fresh empty directory and its path; the directory is removed when the guard drops.
+    fn temp_dir(tag: &str) -> (tempfile::TempDir, PathBuf) {
+        let guard = tempfile::Builder::new()
+            .prefix(&format!("xtask-codegen-{tag}-"))
+            .tempdir()
+            .expect("temp dir");
+        let d = guard.path().to_path_buf();
+        (guard, d)
     }
 
     #[test]
     fn discovery_is_sorted_and_skips_directories_without_yaml() {
-        let d = temp_dir("discover");
+        let (_guard, d) = temp_dir("discover");
         for n in ["zeta", "alpha", "mid"] {
             std::fs::create_dir_all(d.join(n)).expect("dir");
             std::fs::write(d.join(n).join("robot.yaml"), "name: x\n").expect("yaml");
@@ -298,7 +301,7 @@ mod tests {
 
     #[test]
     fn atomic_write_replaces_and_leaves_no_temporary() {
-        let d = temp_dir("atomic");
+        let (_guard, d) = temp_dir("atomic");
         let p = d.join("f.rs");
         write_atomic(&p, b"one").expect("write");
         write_atomic(&p, b"two").expect("rewrite");
@@ -309,7 +312,7 @@ mod tests {
 
     #[test]
     fn check_names_stale_missing_and_orphaned_files_and_write_fixes_them() {
-        let d = temp_dir("check");
+        let (_guard, d) = temp_dir("check");
         let fresh = d.join("fresh.rs");
         let stale = d.join("stale.rs");
         let orphan = d.join("old.rs");

@@ -57,8 +57,11 @@ mod tests {
 
     #[test]
     fn the_root_is_found_from_any_directory_below_it() {
-        let d = std::env::temp_dir().join(format!("xtask-root-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
+        let guard = tempfile::Builder::new()
+            .prefix("xtask-root-")
+            .tempdir()
+            .expect("temp dir");
+        let d = guard.path().to_path_buf();
         std::fs::create_dir_all(d.join("model/robots/r")).expect("dirs");
         std::fs::create_dir_all(d.join("xtask/src")).expect("dirs");
         std::fs::write(d.join("Cargo.toml"), "[workspace]\nmembers = []\n").expect("manifest");

@@ -19,11 +19,14 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("xtask-e2e-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("temp dir");
-    d
+/// A fresh empty directory and its path; the directory is removed when the guard drops.
+fn temp_dir(tag: &str) -> (tempfile::TempDir, PathBuf) {
+    let guard = tempfile::Builder::new()
+        .prefix(&format!("xtask-e2e-{tag}-"))
+        .tempdir()
+        .expect("temp dir");
+    let d = guard.path().to_path_buf();
+    (guard, d)
 }
 
 /// Copies the checked-in offset_base robot as `rover`, adding transmission and gazebo elements
@@ -52,7 +55,7 @@ fn write_rover(dir: &Path) -> PathBuf {
 
 #[test]
 fn out_of_tree_robot_with_urdf_extras_generates_checks_and_evaluates() {
-    let tmp = temp_dir("rover");
+    let (_guard, tmp) = temp_dir("rover");
     let yaml = write_rover(&tmp.join("rover"));
     let yaml_s = yaml.to_str().expect("utf-8 path");
     let out = tmp.join("out");
@@ -152,7 +155,7 @@ fn out_of_tree_robot_with_urdf_extras_generates_checks_and_evaluates() {
 
 #[test]
 fn a_broken_description_writes_nothing() {
-    let tmp = temp_dir("broken");
+    let (_guard, tmp) = temp_dir("broken");
     let yaml = write_rover(&tmp.join("rover"));
     std::fs::write(
         &yaml,

@@ -301,12 +301,16 @@ fn both_routes_give_the_same_robot() {
     assert_eq!(via_urdf, inline);
 }
 
-fn write_temp(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("codegen-desc-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("robot.yaml");
+/// Writes `text` as `robot.yaml` into a fresh directory, returning the directory's guard (the
+/// directory is removed when it drops) and the file's path.
+fn write_temp(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::Builder::new()
+        .prefix(&format!("codegen-desc-{name}-"))
+        .tempdir()
+        .unwrap();
+    let path = dir.path().join("robot.yaml");
     std::fs::write(&path, text).unwrap();
-    path
+    (dir, path)
 }
 
 const WARN_BASE: &str = "name: warn\nbase: {link: b, drive: differential, right_wheel: jr, left_wheel: jl, wheel_radius: 0.1}\n";
@@ -316,9 +320,8 @@ fn significant_triangle_inequality_violation_is_an_error_with_the_fix() {
     let yaml = format!(
         "{WARN_BASE}links:\n  - {{name: b, mass: 1, inertia: {{ixx: 0.1, iyy: 0.2, izz: 0.5}}}}\n  - {{name: r, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\n  - {{name: l, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\njoints:\n  - {{name: jr, type: continuous, parent: b, child: r, origin: {{xyz: [0, -0.2, 0]}}, axis: [0, 1, 0]}}\n  - {{name: jl, type: continuous, parent: b, child: l, origin: {{xyz: [0, 0.2, 0]}}, axis: [0, 1, 0]}}\n"
     );
-    let e = load(&write_temp("triangle", &yaml))
-        .unwrap_err()
-        .to_string();
+    let (_dir, path) = write_temp("triangle", &yaml);
+    let e = load(&path).unwrap_err().to_string();
     // The moments, the violated inequality and the nearest consistent inertia (the
     // violation 0.2 moves each moment by 0.2 / 3: 0.1667, 0.2667, 0.4333).
     assert!(
@@ -337,9 +340,8 @@ fn lopsided_wheel_is_an_error_with_offset_and_asymmetry() {
     let yaml = format!(
         "{WARN_BASE}links:\n  - {{name: b, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\n  - {{name: r, mass: 1, com: {{xyz: [0.01, 0, 0]}}, inertia: {{ixx: 1, iyy: 1, izz: 1.5}}}}\n  - {{name: l, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\njoints:\n  - {{name: jr, type: continuous, parent: b, child: r, origin: {{xyz: [0, -0.2, 0]}}, axis: [0, 1, 0]}}\n  - {{name: jl, type: continuous, parent: b, child: l, origin: {{xyz: [0, 0.2, 0]}}, axis: [0, 1, 0]}}\n"
     );
-    let e = load(&write_temp("lopsided", &yaml))
-        .unwrap_err()
-        .to_string();
+    let (_dir, path) = write_temp("lopsided", &yaml);
+    let e = load(&path).unwrap_err().to_string();
     assert!(
         e.contains("wheel link 'r'") && e.contains("1.000e-2 m") && e.contains("5.000e-1 kg m^2"),
         "{e}"
@@ -377,7 +379,7 @@ fn urdf_defaults_and_extras() {
   <gazebo reference="arm"><mu1>0.5</mu1></gazebo>
 </robot>"#;
     let yaml = "name: d\nurdf: robot.urdf\nbase: {link: b, drive: differential, right_wheel: jr, left_wheel: jl, wheel_radius: 0.1}\n";
-    let path = write_temp("defaults", yaml);
+    let (_dir, path) = write_temp("defaults", yaml);
     std::fs::write(path.with_file_name("robot.urdf"), urdf).unwrap();
     let r = load(&path).unwrap();
     let a = &r.joints[r.arm_joints[0]];
@@ -399,7 +401,8 @@ fn rounded_wheel_rpy_is_snapped_with_a_warning() {
     let yaml = format!(
         "{WARN_BASE}links:\n  - {{name: b, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\n  - {{name: r, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1.5}}}}\n  - {{name: l, mass: 1, inertia: {{ixx: 1, iyy: 1.5, izz: 1}}}}\njoints:\n  - {{name: jr, type: continuous, parent: b, child: r, origin: {{xyz: [0, -0.2, 0], rpy: [-1.5708, 0, 0]}}, axis: [0, 0, 1]}}\n  - {{name: jl, type: continuous, parent: b, child: l, origin: {{xyz: [0, 0.2, 0]}}, axis: [0, 1, 0]}}\n"
     );
-    let r = load(&write_temp("snap", &yaml)).unwrap();
+    let (_dir, path) = write_temp("snap", &yaml);
+    let r = load(&path).unwrap();
     assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
     // cos(1.5708) = -3.67e-6: the deviation from +y.
     assert!(
@@ -477,7 +480,8 @@ fn a_locked_joint_is_fixed_at_its_position() {
     let yaml = format!(
         "{LOCK_BASE}links:\n  - {{name: b, mass: 1, inertia: {{ixx: 1, iyy: 1, izz: 1}}}}\n  - {{name: r, mass: 1, inertia: {{ixx: 1, iyy: 2, izz: 1}}}}\n  - {{name: l, mass: 1, inertia: {{ixx: 1, iyy: 2, izz: 1}}}}\n  - {{name: head, mass: 1, com: {{xyz: [0.2, 0, 0]}}, inertia: {{ixx: 0.1, iyy: 0.1, izz: 0.1}}}}\n  - {{name: arm, mass: 1, inertia: {{ixx: 0.1, iyy: 0.1, izz: 0.1}}}}\njoints:\n  - {{name: jr, type: continuous, parent: b, child: r, origin: {{xyz: [0, -0.2, 0]}}, axis: [0, 1, 0]}}\n  - {{name: jl, type: continuous, parent: b, child: l, origin: {{xyz: [0, 0.2, 0]}}, axis: [0, 1, 0]}}\n  - {{name: pan, type: revolute, parent: b, child: head, origin: {{xyz: [0, 0, 0.5]}}, axis: [0, 0, 1], limit: {{lower: -1, upper: 1}}}}\n  - {{name: j1, type: revolute, parent: b, child: arm, axis: [0, 1, 0], limit: {{lower: -1, upper: 1}}}}\nlocked:\n  pan: {p}\n"
     );
-    let r = load(&write_temp("lock", &yaml)).unwrap_or_else(|e| panic!("{e}"));
+    let (_dir, path) = write_temp("lock", &yaml);
+    let r = load(&path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(r.arm_joints.len(), 1, "only j1 stays a coordinate");
     assert!(
         r.warnings
@@ -496,7 +500,7 @@ fn a_locked_joint_is_fixed_at_its_position() {
 #[test]
 fn a_partial_override_replaces_only_what_it_names() {
     let dir = repo().join("tests/robots/planar2");
-    let tmp = write_temp(
+    let (_dir, tmp) = write_temp(
         "override",
         &std::fs::read_to_string(dir.join("robot.yaml"))
             .unwrap()

@@ -235,9 +235,12 @@ mod tests {
     /// coordinates, no warnings, and arm links whose inertia keeps its off-diagonal terms.
     #[test]
     fn family_members_load_with_expected_shape() {
-        let dir = std::env::temp_dir().join(format!("wmm-bench-family-{}", std::process::id()));
+        let dir = tempfile::Builder::new()
+            .prefix("wmm-bench-family-")
+            .tempdir()
+            .unwrap();
         for n in DOF_RANGE {
-            let yaml = write(&dir, n).unwrap();
+            let yaml = write(dir.path(), n).unwrap();
             let robot = codegen::description::load(&yaml).unwrap();
             assert_eq!(robot.name, name(n));
             assert_eq!(robot.arm_joints.len(), n, "family{n}: arm coordinates");
@@ -254,7 +257,7 @@ mod tests {
                 "family{n}: off-diagonal inertia kept"
             );
         }
-        std::fs::remove_dir_all(&dir).unwrap();
+        dir.close().unwrap();
     }
 
     /// The generator is deterministic and each member differs from the next only by its arm.
