@@ -211,29 +211,50 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     h.write(&entries)?;
     let build_times = h.build(&entries, &progress)?;
+    // With --against, Pinocchio's programs generate and compile their code now (before any timing, so
+    // that no compiler runs beside it) and then time their side after each of our rounds.
+    let ours: Vec<pinocchio::Ours<'_>> = entries
+        .iter()
+        .zip(&list)
+        .map(|(e, (_, yaml, _))| pinocchio::Ours {
+            name: &e.name,
+            yaml,
+            source: &e.source,
+        })
+        .collect();
+    let mut session = match &pin_exe {
+        Some(exe) => Some(pinocchio::Session::start(
+            &pin_dir,
+            exe,
+            &ours,
+            args.samples,
+            args.sample_us,
+            &progress,
+        )?),
+        None => None,
+    };
     progress("timing");
-    let evals = h.run_rounds(args.rounds.max(1), args.samples, args.sample_us, &progress)?;
-    let section = match &pin_exe {
-        Some(exe) => {
-            let ours: Vec<pinocchio::Ours<'_>> = entries
-                .iter()
-                .zip(&list)
-                .zip(&evals)
-                .map(|((e, (_, yaml, _)), eval)| pinocchio::Ours {
-                    name: &e.name,
-                    yaml,
-                    source: &e.source,
-                    eval,
-                })
-                .collect();
-            Some(pinocchio::compare(
-                &pin_dir,
-                exe,
-                &ours,
-                args.samples,
-                args.sample_us,
-                &progress,
-            )?)
+    let (evals, runs) = h.run_rounds(
+        args.rounds.max(1),
+        args.samples,
+        args.sample_us,
+        &progress,
+        &mut || match session.as_mut() {
+            Some(s) => {
+                progress("timing Pinocchio's side of the round");
+                s.round()
+            }
+            None => Ok(()),
+        },
+    )?;
+    let section = match session {
+        Some(s) => {
+            let how = pinocchio::Method {
+                samples: args.samples,
+                sample_us: args.sample_us,
+                command: args_line(&args),
+            };
+            Some(s.finish(&ours, &runs, &how)?)
         }
         None => None,
     };

@@ -255,19 +255,24 @@ impl Harness {
 
     /// Runs the runner `rounds` times; one JSON object per robot, in entry order, each number the
     /// median over the rounds (the other fields from the first round).
+    ///
+    /// `after_round` runs after each round (the Pinocchio comparison times its side there). Returns the
+    /// medians and every round's objects.
     pub fn run_rounds(
         &self,
         rounds: usize,
         samples: usize,
         sample_us: u64,
         progress: &dyn Fn(&str),
-    ) -> anyhow::Result<Vec<serde_json::Value>> {
+        after_round: &mut dyn FnMut() -> anyhow::Result<()>,
+    ) -> anyhow::Result<(Vec<serde_json::Value>, Vec<Vec<serde_json::Value>>)> {
         let mut runs = Vec::with_capacity(rounds);
         for r in 0..rounds {
             progress(&format!("timing, round {} of {rounds}", r + 1));
             runs.push(self.run(samples, sample_us)?);
+            after_round()?;
         }
-        Ok(median_of_runs(&runs))
+        Ok((median_of_runs(&runs), runs))
     }
 
     /// Runs the runner once; one JSON object per robot, in entry order.

@@ -6,8 +6,10 @@
 //             wheel, then the arm coordinates
 //   STATE     comma-separated check state in that order, (x, y, theta, phi_R, phi_L, q_r)
 //   WORKDIR   where CppADCodeGen writes and compiles its C sources (under target/)
-// Prints one JSON object on stdout: nv, the mass matrix at STATE in our full-tree coordinates and ordering, and
-// per term the median time of the generated and the generic function (ns) and the generated C source's path.
+// Once its code is generated and compiled, prints one JSON line on stdout: nv, the mass matrix at STATE in our
+// full-tree coordinates and ordering, and the path of each term's generated C source. Then, for every line read
+// from stdin, one timing round: a JSON line with per term the median time of the generated and the generic
+// function (ns). The program ends at the end of its input.
 //
 // The root joint is Pinocchio's planar joint: q = (x, y, cos theta, sin theta), v = (u_x, u_y, omega) with u the
 // base origin's velocity in the base frame (ours is (xdot, ydot) in the world). The mass matrix is therefore
@@ -241,55 +243,71 @@ int main(int argc, char ** argv)
     }
   }
 
-  std::ostringstream out;
-  out.precision(17);
-  out << "{\"nv\":" << nv << ",\"nq\":" << nq << ",\"m_full\":[";
-  for (int i = 0; i < nf; ++i)
-    for (int j = 0; j < nf; ++j)
-      out << (i + j ? "," : "") << m_f(i, j);
-  out << "],\"terms\":{";
-  for (std::size_t g = 0; g < gens.size(); ++g)
+  // The ready line: the model's size, M_f at the check state and the generated sources. Then one timing
+  // round per line read from stdin, so that the caller can interleave these rounds with its own timing
+  // (a slow phase of the machine then touches both sides of a round); end of input ends the program.
   {
-    auto & gen = gens[g].second;
-    std::vector<double> y(gen.fun->Range());
-    const bool with_v = gens[g].first == "C" || gens[g].first == "bias";
-    const auto & xs = with_v ? xs_qv : xs_q;
-    const double t_gen = median_ns(samples, sample_ns, n_inputs, [&](int k) {
-      gen.fun->ForwardZero(
-        CppAD::cg::ArrayView<const double>(xs[k].data(), size_t(xs[k].size())),
-        CppAD::cg::ArrayView<double>(y.data(), y.size()));
-      keep(y[0]);
-    });
-    double t_lib = 0;
-    const VectorXd zero = VectorXd::Zero(nv);
-    if (gens[g].first == "M")
-      t_lib = median_ns(samples, sample_ns, n_inputs, [&](int k) {
-        pinocchio::crba(model, data, qs[k], pinocchio::Convention::WORLD);
-        keep(data.M(0, 0));
-      });
-    else if (gens[g].first == "C")
-      t_lib = median_ns(samples, sample_ns, n_inputs, [&](int k) {
-        pinocchio::computeCoriolisMatrix(model, data, qs[k], vs[k]);
-        keep(data.C(0, 0));
-      });
-    else if (gens[g].first == "G")
-      t_lib = median_ns(samples, sample_ns, n_inputs, [&](int k) {
-        pinocchio::computeGeneralizedGravity(model, data, qs[k]);
-        keep(data.g[0]);
-      });
-    else
-      t_lib = median_ns(samples, sample_ns, n_inputs, [&](int k) {
-        pinocchio::rnea(model, data, qs[k], vs[k], zero);
-        keep(data.tau[0]);
-      });
-    out << (g ? "," : "") << "\"" << gens[g].first << "\":{\"generated_ns\":" << t_gen
-        << ",\"generic_ns\":" << t_lib << ",\"source\":\"" << gen.source << "\"}";
+    std::ostringstream out;
+    out.precision(17);
+    out << "{\"nv\":" << nv << ",\"nq\":" << nq << ",\"m_full\":[";
+    for (int i = 0; i < nf; ++i)
+      for (int j = 0; j < nf; ++j)
+        out << (i + j ? "," : "") << m_f(i, j);
+    out << "],\"sources\":{";
+    for (std::size_t g = 0; g < gens.size(); ++g)
+      out << (g ? "," : "") << "\"" << gens[g].first << "\":\"" << gens[g].second.source << "\"";
+    out << "}}";
+    std::cout << out.str() << std::endl;
   }
-  const double t_aba = median_ns(samples, sample_ns, n_inputs, [&](int k) {
-    pinocchio::aba(model, data, qs[k], vs[k], vs[(k + 1) % n_inputs], pinocchio::Convention::WORLD);
-    keep(data.ddq[0]);
-  });
-  out << ",\"ABA\":{\"generic_ns\":" << t_aba << "}}}";
-  std::cout << out.str() << std::endl;
+  std::string request;
+  while (std::getline(std::cin, request))
+  {
+    std::ostringstream out;
+    out.precision(17);
+    out << "{\"terms\":{";
+    for (std::size_t g = 0; g < gens.size(); ++g)
+    {
+      auto & gen = gens[g].second;
+      std::vector<double> y(gen.fun->Range());
+      const bool with_v = gens[g].first == "C" || gens[g].first == "bias";
+      const auto & xs = with_v ? xs_qv : xs_q;
+      const double t_gen = median_ns(samples, sample_ns, n_inputs, [&](int k) {
+        gen.fun->ForwardZero(
+          CppAD::cg::ArrayView<const double>(xs[k].data(), size_t(xs[k].size())),
+          CppAD::cg::ArrayView<double>(y.data(), y.size()));
+        keep(y[0]);
+      });
+      double t_lib = 0;
+      const VectorXd zero = VectorXd::Zero(nv);
+      if (gens[g].first == "M")
+        t_lib = median_ns(samples, sample_ns, n_inputs, [&](int k) {
+          pinocchio::crba(model, data, qs[k], pinocchio::Convention::WORLD);
+          keep(data.M(0, 0));
+        });
+      else if (gens[g].first == "C")
+        t_lib = median_ns(samples, sample_ns, n_inputs, [&](int k) {
+          pinocchio::computeCoriolisMatrix(model, data, qs[k], vs[k]);
+          keep(data.C(0, 0));
+        });
+      else if (gens[g].first == "G")
+        t_lib = median_ns(samples, sample_ns, n_inputs, [&](int k) {
+          pinocchio::computeGeneralizedGravity(model, data, qs[k]);
+          keep(data.g[0]);
+        });
+      else
+        t_lib = median_ns(samples, sample_ns, n_inputs, [&](int k) {
+          pinocchio::rnea(model, data, qs[k], vs[k], zero);
+          keep(data.tau[0]);
+        });
+      out << (g ? "," : "") << "\"" << gens[g].first << "\":{\"generated_ns\":" << t_gen
+          << ",\"generic_ns\":" << t_lib << "}";
+    }
+    const double t_aba = median_ns(samples, sample_ns, n_inputs, [&](int k) {
+      pinocchio::aba(model, data, qs[k], vs[k], vs[(k + 1) % n_inputs], pinocchio::Convention::WORLD);
+      keep(data.ddq[0]);
+    });
+    out << ",\"ABA\":{\"generic_ns\":" << t_aba << "}}}";
+    std::cout << out.str() << std::endl;
+  }
   return 0;
 }
