@@ -85,7 +85,7 @@ const COS_COEFFS: [f64; 6] = [
 /// (sin x_i, cos x_i) in double precision, every lane at once: x = k pi/2 + r with |r| <= pi/4
 /// (k by rounding, r by the four-part reduction above), the fdlibm kernels on r, and the quadrant
 /// k mod 4 applied by bit operations (a swap mask and two sign bits), so that a lane has no branch
-/// (LLVM compiles the lanes as a short scalar loop). Within 1.05 ulp of `libm::sincos` (checked in the
+/// (and LLVM can pack two lanes into one SSE2 register, as it did for a 10-lane batch). Within 1.05 ulp of `libm::sincos` (checked in the
 /// tests over random arguments up to the range and next to the multiples of pi/2), the same bits on
 /// every target (IEEE adds, multiplies and integer operations only, no fused multiply-add). When any
 /// lane is NaN, infinite or beyond [`F64_FAST_RANGE`], every lane goes to `libm::sincos`.

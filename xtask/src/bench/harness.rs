@@ -304,6 +304,14 @@ impl Harness {
     }
 }
 
+/// The median of the finite values of `xs` (an even count takes the lower middle), or None when
+/// there is none.
+pub(crate) fn median(mut xs: Vec<f64>) -> Option<f64> {
+    xs.retain(|x| x.is_finite());
+    xs.sort_by(f64::total_cmp);
+    xs.get(xs.len().checked_sub(1)? / 2).copied()
+}
+
 /// Per robot and per numeric field, the median over `runs` (an even count takes the lower middle);
 /// the first run supplies everything else.
 fn median_of_runs(runs: &[Vec<serde_json::Value>]) -> Vec<serde_json::Value> {
@@ -322,12 +330,11 @@ fn median_of_runs(runs: &[Vec<serde_json::Value>]) -> Vec<serde_json::Value> {
                 if !val.is_f64() {
                     continue;
                 }
-                let mut xs: Vec<f64> = runs
+                let xs: Vec<f64> = runs
                     .iter()
                     .filter_map(|r| r.get(i)?.get(key)?.as_f64())
                     .collect();
-                xs.sort_by(f64::total_cmp);
-                if let Some(&m) = xs.get((xs.len() - 1) / 2) {
+                if let Some(m) = median(xs) {
                     *val = serde_json::json!(m);
                 }
             }

@@ -392,13 +392,7 @@ impl Session {
                 );
             }
         }
-        let median = |mut xs: Vec<f64>| -> f64 {
-            xs.retain(|x| x.is_finite());
-            xs.sort_by(f64::total_cmp);
-            xs.get(xs.len().saturating_sub(1) / 2)
-                .copied()
-                .unwrap_or(f64::NAN)
-        };
+        let median = |xs: Vec<f64>| super::harness::median(xs).unwrap_or(f64::NAN);
         let mut table = String::new();
         let mut verdicts: Vec<(String, Ratio, Ratio)> = Vec::new();
         let mut fd_verdicts: Vec<(String, Ratio)> = Vec::new();
