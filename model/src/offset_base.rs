@@ -672,16 +672,16 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
     let w8 = k[3] * sc[0].0;
     out0[(0, 0)] = k[0] + w4;
     out0[(1, 0)] = w3;
-    let t0 = w5 + w8;
-    out0[(2, 0)] = -t0;
     out0[(0, 1)] = w3;
     out0[(1, 1)] = k[4] - w4;
-    let t1 = w7 - w6;
-    out0[(2, 1)] = t1;
-    out0[(0, 2)] = -t0;
-    out0[(1, 2)] = t1;
     out0[(2, 2)] = k[5];
     out0[(3, 3)] = k[6];
+    let t0 = w5 + w8;
+    out0[(2, 0)] = -t0;
+    out0[(0, 2)] = -t0;
+    let t1 = w7 - w6;
+    out0[(2, 1)] = t1;
+    out0[(1, 2)] = t1;
     out0
 }
 ///  C(q, qd), 4 x 4: C = T^T C_f T + T^T M_f Tdot with C_f Christoffel-consistent, so Mdot - 2C is skew.
@@ -1389,329 +1389,329 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
 ) -> nalgebra::SVector<T, 49> {
     let mut out0 = nalgebra::SVector::<T, 49>::zeros();
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11) = {
+    let (t0, t1, t2, t3, t4, t5, t6) = {
         out0[0] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage;
-        let t0 = p.cx_right_wheel * p.cx_right_wheel;
-        let t1 = T::one() / (p.r * p.r);
-        let t2 = p.m_right_wheel * t0 * t1;
-        let t3 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t4 = T::one() / p.r;
-        let t5 = t3 * p.m_right_wheel * p.cz_right_wheel * t4;
-        let t6 = p.cz_right_wheel * p.cz_right_wheel;
-        let t7 = p.m_right_wheel * t6 * t1;
-        let t8 = p.iyy_right_wheel * t1;
-        let t9 = p.cx_left_wheel * p.cx_left_wheel;
-        let t10 = p.m_left_wheel * t9 * t1;
-        let t11 = t3 * p.m_left_wheel * p.cz_left_wheel * t4;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11)
-    };
-    let (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23) = {
-        let t12 = p.cz_left_wheel * p.cz_left_wheel;
-        let t13 = p.m_left_wheel * t12 * t1;
-        let t14 = p.iyy_left_wheel * t1;
-        out0[1] = t2 + t5 + t7 + t8 + t10 + t11 + t13 + t14;
-        let t15 = p.m_base_link * p.cy_base_link;
-        let t16 = p.m_right_wheel * p.cy_right_wheel;
-        let t17 = p.m_left_wheel * p.cy_left_wheel;
-        let t18 = p.m_carriage * p.cy_carriage;
-        let t19 = nalgebra::convert::<f64, T>(0.25_f64);
-        let t20 = t19 * p.m_left_wheel;
-        let t21 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t22 = t21 * p.m_right_wheel;
-        let t23 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
-        (t12, t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23)
-    };
-    let (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35) = {
-        let t24 = nalgebra::convert::<f64, T>(0.3_f64);
-        let t25 = t24 * p.m_right_wheel * p.cz_right_wheel * t4;
-        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t27 = t26 * p.m_left_wheel * p.cz_left_wheel * t4;
-        out0[2] = t15 + t16 + t17 + t18 + t20 - t22 + t23
-            - t21 * p.m_right_wheel * t0 * t1
-            + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4 - t25
-            - t21 * p.m_right_wheel * t6 * t1 - t21 * p.iyy_right_wheel * t1
-            - p.iyz_right_wheel * t4 + t19 * p.m_left_wheel * t9 * t1
-            + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4 + t27
-            + t19 * p.m_left_wheel * t12 * t1 + t19 * p.iyy_left_wheel * t1
-            - p.iyz_left_wheel * t4;
-        let t28 = p.m_base_link * p.cx_base_link;
-        let t29 = p.m_right_wheel * p.cx_right_wheel;
-        let t30 = p.m_left_wheel * p.cx_left_wheel;
-        let t31 = p.m_carriage * p.cx_carriage;
-        let t32 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t33 = t32 * p.m_left_wheel;
-        let t34 = t32 * p.m_right_wheel;
-        let t35 = nalgebra::convert::<f64, T>(0.15_f64);
-        (t24, t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35)
-    };
-    let (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46) = {
-        let t36 = t35 * p.m_carriage;
-        out0[3] = t28 + t29 + t30 + t31 - t33 - t34 + t36;
-        out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t2
-            + t5 + t7 + t8 + t10 + t11 + t13 + t14;
-        let t37 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        let t38 = p.m_base_link * p.cx_base_link * p.cx_base_link;
-        let t39 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
-        let t40 = p.m_right_wheel * t0;
-        let t41 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
-        let t42 = p.m_left_wheel * t9;
-        let t43 = p.m_carriage * p.cy_carriage * p.cy_carriage;
-        let t44 = p.m_carriage * p.cx_carriage * p.cx_carriage;
-        let t45 = nalgebra::convert::<f64, T>(0.0625_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.04_f64);
-        (t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46)
-    };
-    let (t47, t48, t49, t50, t51, t52, t53) = {
-        let t47 = nalgebra::convert::<f64, T>(0.3_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.0225_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.5_f64);
-        out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
-            + t37 + t38 + t39 + t40 + t41 + t42 + t43 + t44
-            + t26 * p.m_left_wheel * p.cy_left_wheel
-            + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
-            - t24 * p.m_right_wheel * p.cy_right_wheel + t45 * p.m_right_wheel
-            + t46 * p.m_carriage * p.cy_carriage + t47 * p.m_carriage * p.cx_carriage
-            + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
-            - t48 * p.m_left_wheel * p.cx_left_wheel
-            - t48 * p.m_right_wheel * p.cx_right_wheel + t49 * p.m_right_wheel * t0 * t1
-            - t24 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4
-            + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
-                * t4 + t49 * p.m_right_wheel * t6 * t1 + t49 * p.iyy_right_wheel * t1
-            + t47 * p.iyz_right_wheel * t4 + t45 * p.m_left_wheel * t9 * t1
-            + t26 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4
-            + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel
-                * t4 + t45 * p.m_left_wheel * t12 * t1 + t45 * p.iyy_left_wheel * t1
-            - t50 * p.iyz_left_wheel * t4;
         out0[6] = p.m_carriage;
+        let t0 = nalgebra::convert::<f64, T>(9.81_f64);
+        out0[21] = t0 * p.m_carriage;
+        let t1 = T::one() / (p.r * p.r);
         out0[7] = p.m_right_wheel * p.cx_right_wheel * t1
             + p.m_left_wheel * p.cx_left_wheel * t1;
-        let t51 = nalgebra::convert::<f64, T>(0.25_f64);
-        out0[8] = t35 * p.m_right_wheel * p.cx_right_wheel * t1
-            - t51 * p.m_left_wheel * p.cx_left_wheel * t1;
-        let t52 = p.m_right_wheel * p.cz_right_wheel * t4;
-        let t53 = p.m_left_wheel * p.cz_left_wheel * t4;
-        out0[9] = t52 + t53;
-        out0[10] = t27 + t26 * p.m_right_wheel * p.cz_right_wheel * t4;
-        (t47, t48, t49, t50, t51, t52, t53)
+        let t2 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t3 = nalgebra::convert::<f64, T>(0.25_f64);
+        out0[8] = t2 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t3 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t4 = nalgebra::convert::<f64, T>(0.2_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.2_f64);
+        out0[27] = t4 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t5 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t6 = nalgebra::convert::<f64, T>(0.04_f64);
+        (t0, t1, t2, t3, t4, t5, t6)
     };
-    let (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63) = {
-        let t54 = t32 * p.m_left_wheel * p.cz_left_wheel * t4;
-        let t55 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4;
-        let t56 = t32 * p.m_right_wheel * p.cz_right_wheel * t4;
-        let t57 = p.ixz_right_wheel * t4;
-        let t58 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4;
-        let t59 = p.ixz_left_wheel * t4;
-        out0[11] = t28 + t29 + t30 + t31 - t33 - t34 + t36 - t54 + t55
-            + t49 * p.m_right_wheel * p.cx_right_wheel * t1 - t56 - t57 + t58
-            + t45 * p.m_left_wheel * p.cx_left_wheel * t1 - t59;
-        out0[12] = t15 + t16 + t17 + t18 + t20 - t22 + t23
-            - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
-                * p.cz_right_wheel * t4
-            + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
-                * t4;
-        out0[13] = t52 + t53 + t2 + t7 + t8 + t10 + t13 + t14;
-        let t60 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
-        let t61 = p.ixy_right_wheel * t1;
-        let t62 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
-        let t63 = p.ixy_left_wheel * t1;
-        (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
+    let (t7, t8, t9, t10, t11, t12, t13, t14) = {
+        let t7 = nalgebra::convert::<f64, T>(0.04_f64);
+        out0[32] = t6 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
+            - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
+                * t1 - t7 * p.ixy_right_wheel * t1
+            + t6 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel
+                * t1 - t7 * p.ixy_left_wheel * t1;
+        let t8 = nalgebra::convert::<f64, T>(2.0_f64);
+        out0[35] = t8 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t8 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t9 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.5_f64);
+        out0[37] = t9 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t10 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t11 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.4_f64);
+        out0[44] = t11 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t12 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t13 = nalgebra::convert::<f64, T>(0.08_f64);
+        let t14 = nalgebra::convert::<f64, T>(0.08_f64);
+        out0[48] = t13 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
+            - nalgebra::convert::<f64, T>(0.016_f64) * p.m_right_wheel * p.cx_right_wheel
+                * t1 - t14 * p.ixy_right_wheel * t1
+            + t13 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            + nalgebra::convert::<f64, T>(0.016_f64) * p.m_left_wheel * p.cx_left_wheel
+                * t1 - t14 * p.ixy_left_wheel * t1;
+        (t7, t8, t9, t10, t11, t12, t13, t14)
     };
-    let (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
-        out0[14] = t19 * p.m_left_wheel * p.cx_left_wheel * t1
-            - t21 * p.m_right_wheel * p.cx_right_wheel * t1 + t60 - t61 + t62 - t63;
-        let t64 = t35 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
-        let t65 = nalgebra::convert::<f64, T>(0.0225_f64);
-        let t66 = t65 * p.m_right_wheel * p.cx_right_wheel * t1;
-        let t67 = t21 * p.ixy_right_wheel * t1;
-        let t68 = t51 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
-        let t69 = nalgebra::convert::<f64, T>(0.0625_f64);
-        let t70 = t69 * p.m_left_wheel * p.cx_left_wheel * t1;
-        let t71 = t19 * p.ixy_left_wheel * t1;
-        out0[15] = t55 - t54 - t56 - t57 + t58 - t59 + t64 - t66 - t67 - t68 - t70 + t71;
-        let t72 = p.iyz_right_wheel * t4;
-        let t73 = p.iyz_left_wheel * t4;
-        let t74 = t35 * p.m_right_wheel * t0 * t1;
-        (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74)
-    };
-    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85) = {
-        let t75 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4;
-        let t76 = t35 * p.m_right_wheel * t6 * t1;
-        let t77 = t35 * p.iyy_right_wheel * t1;
-        let t78 = t51 * p.m_left_wheel * t9 * t1;
-        let t79 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4;
-        let t80 = nalgebra::convert::<f64, T>(0.125_f64);
-        let t81 = t51 * p.m_left_wheel * t12 * t1;
-        let t82 = t51 * p.iyy_left_wheel * t1;
-        out0[16] = t72 + t73 + t74 - t75
-            + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
-                * t4 + t76 + t77 - t78 - t79
-            - t80 * p.m_left_wheel * p.cz_left_wheel * t4 - t81 - t82;
-        out0[17] = t64 - t66 - t67 - t68 - t70 + t71;
-        let t83 = t49 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
-        let t84 = nalgebra::convert::<f64, T>(0.0033749999999999995_f64)
-            * p.m_right_wheel * p.cx_right_wheel * t1;
-        let t85 = t65 * p.ixy_right_wheel * t1;
-        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85)
-    };
-    let (t86, t87, t88, t89, t90, t91) = {
-        let t86 = t45 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
-        let t87 = nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel
-            * p.cx_left_wheel * t1;
-        let t88 = t69 * p.ixy_left_wheel * t1;
-        out0[18] = t83 - t84 - t85 + t86 + t87 - t88;
-        let t89 = nalgebra::convert::<f64, T>(9.81_f64);
-        out0[19] = t89 * p.m_right_wheel * p.cx_right_wheel * t4
-            + t89 * p.m_left_wheel * p.cx_left_wheel * t4;
+    let (t15, t16, t17, t18, t19) = {
+        let t15 = T::one() / p.r;
+        out0[19] = t0 * p.m_right_wheel * p.cx_right_wheel * t15
+            + t0 * p.m_left_wheel * p.cx_left_wheel * t15;
         out0[20] = nalgebra::convert::<f64, T>(1.4715_f64) * p.m_right_wheel
-            * p.cx_right_wheel * t4
+            * p.cx_right_wheel * t15
             - nalgebra::convert::<f64, T>(2.4525_f64) * p.m_left_wheel * p.cx_left_wheel
-                * t4;
-        out0[21] = t89 * p.m_carriage;
-        out0[22] = t4;
-        out0[23] = t35 * t4;
-        out0[24] = t19 * t4;
-        let t90 = nalgebra::convert::<f64, T>(0.05_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.2_f64);
-        (t86, t87, t88, t89, t90, t91)
+                * t15;
+        out0[22] = t15;
+        out0[23] = t2 * t15;
+        let t16 = nalgebra::convert::<f64, T>(0.25_f64);
+        out0[24] = t16 * t15;
+        out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
+            * p.cx_right_wheel * t15
+            - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
+                * t15;
+        out0[34] = t4 * t15;
+        let t17 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t18 = t17 * p.m_left_wheel * p.cz_left_wheel * t15;
+        out0[10] = t18 + t17 * p.m_right_wheel * p.cz_right_wheel * t15;
+        let t19 = p.m_right_wheel * p.cz_right_wheel * t15;
+        (t15, t16, t17, t18, t19)
+    };
+    let (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29) = {
+        let t20 = p.m_left_wheel * p.cz_left_wheel * t15;
+        out0[9] = t19 + t20;
+        let t21 = t8 * p.m_right_wheel * p.cz_right_wheel * t15;
+        let t22 = t8 * p.m_left_wheel * p.cz_left_wheel * t15;
+        out0[38] = t21 + t22;
+        let t23 = t8 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t15;
+        let t24 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t25 = t24 * p.ixz_right_wheel * t15;
+        let t26 = t8 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t15;
+        let t27 = t24 * p.ixz_left_wheel * t15;
+        let t28 = nalgebra::convert::<f64, T>(0.7_f64);
+        out0[46] = t23 - t25 + t26 - t27 + t11 * p.m_base_link
+            + t8 * p.m_base_link * p.cx_base_link
+            + t8 * p.m_right_wheel * p.cx_right_wheel
+            + t13 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t8 * p.m_left_wheel * p.cx_left_wheel
+            + t13 * p.m_left_wheel * p.cx_left_wheel * t1 + t28 * p.m_carriage
+            + t8 * p.m_carriage * p.cx_carriage;
+        let t29 = t12 * p.m_left_wheel * p.cz_left_wheel * t15;
+        (t20, t21, t22, t23, t24, t25, t26, t27, t28, t29)
+    };
+    let (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
+        let t30 = nalgebra::convert::<f64, T>(0.3_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.125_f64);
+        out0[41] = t9 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1 - t29
+            + t23
+            - nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cx_right_wheel
+                * t1 - t12 * p.m_right_wheel * p.cz_right_wheel * t15
+            - t30 * p.ixy_right_wheel * t1 - t25
+            - t10 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1 + t26
+            - t31 * p.m_left_wheel * p.cx_left_wheel * t1 + t17 * p.ixy_left_wheel * t1
+            - t27;
+        let t32 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t33 = p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t34 = p.ixy_right_wheel * t1;
+        let t35 = p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t36 = p.ixy_left_wheel * t1;
+        out0[14] = t16 * p.m_left_wheel * p.cx_left_wheel * t1
+            - t32 * p.m_right_wheel * p.cx_right_wheel * t1 + t33 - t34 + t35 - t36;
+        out0[29] = t4 * p.m_left_wheel * p.cx_left_wheel * t1
+            - t5 * p.m_right_wheel * p.cx_right_wheel * t1 + t33 - t34 + t35 - t36;
+        let t37 = t8 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t38 = t24 * p.ixy_right_wheel * t1;
+        let t39 = t8 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        (t30, t31, t32, t33, t34, t35, t36, t37, t38, t39)
+    };
+    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49, t50) = {
+        let t40 = t24 * p.ixy_left_wheel * t1;
+        out0[40] = t37 - t30 * p.m_right_wheel * p.cx_right_wheel * t1 - t38 + t39
+            + t17 * p.m_left_wheel * p.cx_left_wheel * t1 - t40;
+        out0[47] = t37 - t38 + t39 - t40 - t12 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t11 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t41 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t42 = t41 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t43 = nalgebra::convert::<f64, T>(0.0033749999999999995_f64)
+            * p.m_right_wheel * p.cx_right_wheel * t1;
+        let t44 = nalgebra::convert::<f64, T>(0.0225_f64);
+        let t45 = t44 * p.ixy_right_wheel * t1;
+        let t46 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t47 = t46 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t48 = nalgebra::convert::<f64, T>(0.015625_f64) * p.m_left_wheel
+            * p.cx_left_wheel * t1;
+        let t49 = nalgebra::convert::<f64, T>(0.0625_f64);
+        let t50 = t49 * p.ixy_left_wheel * t1;
+        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49, t50)
+    };
+    let (t51, t52, t53, t54, t55, t56, t57, t58, t59, t60) = {
+        let t51 = nalgebra::convert::<f64, T>(0.05_f64);
+        out0[43] = t42 - t43 - t45 + t47 + t48 - t50
+            + t2 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t15
+            - nalgebra::convert::<f64, T>(0.03_f64) * p.m_right_wheel * p.cz_right_wheel
+                * t15 - t32 * p.ixz_right_wheel * t15
+            - t3 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t15
+            + t51 * p.m_left_wheel * p.cz_left_wheel * t15
+            + t16 * p.ixz_left_wheel * t15;
+        out0[18] = t42 - t43 - t45 + t47 + t48 - t50;
+        let t52 = t2 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t53 = t44 * p.m_right_wheel * p.cx_right_wheel * t1;
+        let t54 = t32 * p.ixy_right_wheel * t1;
+        let t55 = t3 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t56 = t49 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t57 = t16 * p.ixy_left_wheel * t1;
+        out0[17] = t52 - t53 - t54 - t55 - t56 + t57;
+        let t58 = t5 * p.m_left_wheel * p.cz_left_wheel * t15;
+        let t59 = p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t15;
+        let t60 = t5 * p.m_right_wheel * p.cz_right_wheel * t15;
+        (t51, t52, t53, t54, t55, t56, t57, t58, t59, t60)
+    };
+    let (t61, t62, t63, t64, t65, t66, t67, t68, t69, t70) = {
+        let t61 = p.ixz_right_wheel * t15;
+        let t62 = p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t15;
+        let t63 = p.ixz_left_wheel * t15;
+        out0[15] = t59 - t58 - t60 - t61 + t62 - t63 + t52 - t53 - t54 - t55 - t56 + t57;
+        let t64 = p.m_base_link * p.cx_base_link;
+        let t65 = p.m_right_wheel * p.cx_right_wheel;
+        let t66 = p.m_left_wheel * p.cx_left_wheel;
+        let t67 = p.m_carriage * p.cx_carriage;
+        let t68 = t5 * p.m_left_wheel;
+        let t69 = t5 * p.m_right_wheel;
+        let t70 = t2 * p.m_carriage;
+        out0[11] = t64 + t65 + t66 + t67 - t68 - t69 + t70 - t58 + t59
+            + t41 * p.m_right_wheel * p.cx_right_wheel * t1 - t60 - t61 + t62
+            + t46 * p.m_left_wheel * p.cx_left_wheel * t1 - t63;
+        out0[3] = t64 + t65 + t66 + t67 - t68 - t69 + t70;
+        (t61, t62, t63, t64, t65, t66, t67, t68, t69, t70)
+    };
+    let (t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
+        let t71 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
+        let t72 = t4 * p.m_base_link;
+        out0[28] = t64 + t65 + t66 + t67 + t71 + t59 - t61 + t62 - t63 + t72
+            + t6 * p.m_right_wheel * p.cx_right_wheel * t1
+            + t6 * p.m_left_wheel * p.cx_left_wheel * t1;
+        out0[45] = t64 + t65 + t66 + t67 + t71 + t59 - t61 + t62 - t63 + t72
+            + t11 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
+            - t14 * p.m_right_wheel * p.cx_right_wheel * t1
+            - t12 * p.ixy_right_wheel * t1
+            - t12 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
+            - t14 * p.m_left_wheel * p.cx_left_wheel * t1 + t11 * p.ixy_left_wheel * t1;
+        let t73 = t4 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
+        let t74 = t7 * p.m_right_wheel * p.cx_right_wheel * t1;
+        let t75 = t5 * p.ixy_right_wheel * t1;
+        let t76 = t5 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
+        let t77 = t7 * p.m_left_wheel * p.cx_left_wheel * t1;
+        let t78 = t4 * p.ixy_left_wheel * t1;
+        out0[30] = t64 + t65 + t66 + t67 + t71 + t59 - t61 + t62 - t63 + t72 + t73 - t74
+            - t75 - t76 - t77 + t78;
+        out0[31] = t73 - t74 - t75 - t76 - t77 + t78;
+        let t79 = p.iyz_right_wheel * t15;
+        (t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    };
+    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91) = {
+        let t80 = p.iyz_left_wheel * t15;
+        let t81 = p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t15;
+        let t82 = p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t15;
+        let t83 = p.cx_right_wheel * p.cx_right_wheel;
+        let t84 = p.cz_right_wheel * p.cz_right_wheel;
+        let t85 = p.cx_left_wheel * p.cx_left_wheel;
+        let t86 = p.cz_left_wheel * p.cz_left_wheel;
+        out0[25] = nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
+            - p.m_left_wheel * p.cy_left_wheel - t68 - p.m_carriage * p.cy_carriage + t79
+            + t80 - t81 - t82 + t51 * p.m_base_link - p.m_base_link * p.cy_base_link
+            + t4 * p.m_right_wheel + t4 * p.m_right_wheel * t83 * t1
+            - p.m_right_wheel * p.cy_right_wheel
+            + t11 * p.m_right_wheel * p.cz_right_wheel * t15
+            + t4 * p.m_right_wheel * t84 * t1 + t4 * p.iyy_right_wheel * t1
+            - t5 * p.m_left_wheel * t85 * t1 - t29 - t5 * p.m_left_wheel * t86 * t1
+            - t5 * p.iyy_left_wheel * t1;
+        let t87 = p.m_right_wheel * t83 * t1;
+        let t88 = p.m_right_wheel * t84 * t1;
+        let t89 = p.iyy_right_wheel * t1;
+        let t90 = p.m_left_wheel * t85 * t1;
+        let t91 = p.m_left_wheel * t86 * t1;
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91)
     };
     let (t92, t93, t94, t95, t96, t97, t98, t99) = {
-        let t92 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t93 = t48 * p.m_left_wheel * p.cz_left_wheel * t4;
-        out0[25] = nalgebra::convert::<f64, T>(0.030000000000000002_f64) * p.m_carriage
-            - p.m_left_wheel * p.cy_left_wheel - t33 - p.m_carriage * p.cy_carriage + t72
-            + t73 - t75 - t79 + t90 * p.m_base_link - p.m_base_link * p.cy_base_link
-            + t91 * p.m_right_wheel + t91 * p.m_right_wheel * t0 * t1
-            - p.m_right_wheel * p.cy_right_wheel
-            + t92 * p.m_right_wheel * p.cz_right_wheel * t4
-            + t91 * p.m_right_wheel * t6 * t1 + t91 * p.iyy_right_wheel * t1
-            - t32 * p.m_left_wheel * t9 * t1 - t93 - t32 * p.m_left_wheel * t12 * t1
-            - t32 * p.iyy_left_wheel * t1;
-        let t94 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t95 = nalgebra::convert::<f64, T>(0.7_f64);
-        out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
-            + p.izz_carriage + t37 + t38 + t39 + t40 + t41 + t42 + t43 + t44
-            + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
-            + t92 * p.m_base_link * p.cx_base_link
-            - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
-            + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
-            + t46 * p.m_right_wheel * t0 * t1 - t48 * p.m_right_wheel * p.cy_right_wheel
-            - t48 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t4
-            + t94 * p.m_right_wheel * p.cz_right_wheel * t4
-            + t46 * p.m_right_wheel * t6 * t1 + t46 * p.iyy_right_wheel * t1
-            + t92 * p.iyz_right_wheel * t4 + t46 * p.m_left_wheel
-            + t46 * p.m_left_wheel * t9 * t1 + t92 * p.m_left_wheel * p.cy_left_wheel
-            + t92 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t4
-            + t94 * p.m_left_wheel * p.cz_left_wheel * t4
-            + t46 * p.m_left_wheel * t12 * t1 + t46 * p.iyy_left_wheel * t1
-            - t48 * p.iyz_left_wheel * t4
-            + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
-            + t95 * p.m_carriage * p.cx_carriage
-            - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
-                * p.cy_carriage;
-        out0[27] = t91 * p.m_right_wheel * p.cx_right_wheel * t1
-            - t32 * p.m_left_wheel * p.cx_left_wheel * t1;
-        let t96 = nalgebra::convert::<f64, T>(0.35_f64) * p.m_carriage;
-        let t97 = t91 * p.m_base_link;
-        out0[28] = t28 + t29 + t30 + t31 + t96 + t55 - t57 + t58 - t59 + t97
-            + t46 * p.m_right_wheel * p.cx_right_wheel * t1
-            + t46 * p.m_left_wheel * p.cx_left_wheel * t1;
-        out0[29] = t91 * p.m_left_wheel * p.cx_left_wheel * t1
-            - t32 * p.m_right_wheel * p.cx_right_wheel * t1 + t60 - t61 + t62 - t63;
-        let t98 = t91 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
-        let t99 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t92 = p.iyy_left_wheel * t1;
+        out0[13] = t19 + t20 + t87 + t88 + t89 + t90 + t91 + t92;
+        out0[1] = t87 + t21 + t88 + t89 + t90 + t22 + t91 + t92;
+        out0[4] = p.m_base_link + p.m_right_wheel + p.m_left_wheel + p.m_carriage + t87
+            + t21 + t88 + t89 + t90 + t22 + t91 + t92;
+        let t93 = nalgebra::convert::<f64, T>(3.0_f64);
+        out0[36] = t87 + t88 + t89 + t90 + t91 + t92
+            + t93 * p.m_right_wheel * p.cz_right_wheel * t15
+            + t93 * p.m_left_wheel * p.cz_left_wheel * t15;
+        let t94 = t2 * p.m_right_wheel * t83 * t1;
+        let t95 = t2 * p.m_right_wheel * t84 * t1;
+        let t96 = t2 * p.iyy_right_wheel * t1;
+        let t97 = t3 * p.m_left_wheel * t85 * t1;
+        let t98 = t3 * p.m_left_wheel * t86 * t1;
+        let t99 = t3 * p.iyy_left_wheel * t1;
+        out0[16] = t79 + t80 + t94 - t81
+            + nalgebra::convert::<f64, T>(0.075_f64) * p.m_right_wheel * p.cz_right_wheel
+                * t15 + t95 + t96 - t97 - t82
+            - t31 * p.m_left_wheel * p.cz_left_wheel * t15 - t98 - t99;
         (t92, t93, t94, t95, t96, t97, t98, t99)
     };
-    let (t100, t101, t102, t103, t104, t105) = {
-        let t100 = t99 * p.m_right_wheel * p.cx_right_wheel * t1;
-        let t101 = t32 * p.ixy_right_wheel * t1;
-        let t102 = t32 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
-        let t103 = t99 * p.m_left_wheel * p.cx_left_wheel * t1;
-        let t104 = t91 * p.ixy_left_wheel * t1;
-        out0[30] = t28 + t29 + t30 + t31 + t96 + t55 - t57 + t58 - t59 + t97 + t98 - t100
-            - t101 - t102 - t103 + t104;
-        out0[31] = t98 - t100 - t101 - t102 - t103 + t104;
-        out0[32] = t46 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
-            - nalgebra::convert::<f64, T>(0.008_f64) * p.m_right_wheel * p.cx_right_wheel
-                * t1 - t99 * p.ixy_right_wheel * t1
-            + t46 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
-            + nalgebra::convert::<f64, T>(0.008_f64) * p.m_left_wheel * p.cx_left_wheel
-                * t1 - t99 * p.ixy_left_wheel * t1;
-        out0[33] = nalgebra::convert::<f64, T>(1.9620000000000002_f64) * p.m_right_wheel
-            * p.cx_right_wheel * t4
-            - nalgebra::convert::<f64, T>(1.962_f64) * p.m_left_wheel * p.cx_left_wheel
-                * t4;
-        out0[34] = t91 * t4;
-        out0[35] = t3 * p.m_right_wheel * p.cx_right_wheel * t1
-            + t3 * p.m_left_wheel * p.cx_left_wheel * t1;
-        let t105 = nalgebra::convert::<f64, T>(3.0_f64);
-        out0[36] = t2 + t7 + t8 + t10 + t13 + t14
-            + t105 * p.m_right_wheel * p.cz_right_wheel * t4
-            + t105 * p.m_left_wheel * p.cz_left_wheel * t4;
-        (t100, t101, t102, t103, t104, t105)
+    let (t100, t101, t102, t103, t104, t105, t106, t107, t108) = {
+        out0[42] = t2 * p.m_right_wheel * p.cz_right_wheel * t15
+            - t3 * p.m_left_wheel * p.cz_left_wheel * t15 + t79 + t80 + t94 - t81 + t95
+            + t96 - t97 - t82 - t98 - t99;
+        let t100 = p.m_base_link * p.cy_base_link;
+        let t101 = p.m_right_wheel * p.cy_right_wheel;
+        let t102 = p.m_left_wheel * p.cy_left_wheel;
+        let t103 = p.m_carriage * p.cy_carriage;
+        let t104 = t16 * p.m_left_wheel;
+        let t105 = t32 * p.m_right_wheel;
+        let t106 = nalgebra::convert::<f64, T>(0.02_f64) * p.m_carriage;
+        out0[12] = t100 + t101 + t102 + t103 + t104 - t105 + t106
+            - nalgebra::convert::<f64, T>(0.22499999999999998_f64) * p.m_right_wheel
+                * p.cz_right_wheel * t15
+            + nalgebra::convert::<f64, T>(0.375_f64) * p.m_left_wheel * p.cz_left_wheel
+                * t15;
+        let t107 = t30 * p.m_right_wheel * p.cz_right_wheel * t15;
+        out0[2] = t100 + t101 + t102 + t103 + t104 - t105 + t106
+            - t32 * p.m_right_wheel * t83 * t1
+            + p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t15 - t107
+            - t32 * p.m_right_wheel * t84 * t1 - t32 * p.iyy_right_wheel * t1
+            - p.iyz_right_wheel * t15 + t16 * p.m_left_wheel * t85 * t1
+            + p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t15 + t18
+            + t16 * p.m_left_wheel * t86 * t1 + t16 * p.iyy_left_wheel * t1
+            - p.iyz_left_wheel * t15;
+        out0[39] = t100 + t101 + t102 + t103 + t104 - t105 + t106 - t107 + t18;
+        let t108 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        (t100, t101, t102, t103, t104, t105, t106, t107, t108)
     };
-    let (t106, t107, t108, t109, t110, t111, t112, t113, t114) = {
-        out0[37] = t47 * p.m_right_wheel * p.cx_right_wheel * t1
-            - t50 * p.m_left_wheel * p.cx_left_wheel * t1;
-        out0[38] = t5 + t11;
-        out0[39] = t15 + t16 + t17 + t18 + t20 - t22 + t23 - t25 + t27;
-        let t106 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1;
-        let t107 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t108 = t107 * p.ixy_right_wheel * t1;
-        let t109 = t3 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1;
-        let t110 = t107 * p.ixy_left_wheel * t1;
-        out0[40] = t106 - t24 * p.m_right_wheel * p.cx_right_wheel * t1 - t108 + t109
-            + t26 * p.m_left_wheel * p.cx_left_wheel * t1 - t110;
-        let t111 = t3 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4;
-        let t112 = t107 * p.ixz_right_wheel * t4;
-        let t113 = t3 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4;
-        let t114 = t107 * p.ixz_left_wheel * t4;
-        (t106, t107, t108, t109, t110, t111, t112, t113, t114)
-    };
-    let (t115,) = {
-        out0[41] = t47 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1 - t93
-            + t111
-            - nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cx_right_wheel
-                * t1 - t48 * p.m_right_wheel * p.cz_right_wheel * t4
-            - t24 * p.ixy_right_wheel * t1 - t112
-            - t50 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1 + t113
-            - t80 * p.m_left_wheel * p.cx_left_wheel * t1 + t26 * p.ixy_left_wheel * t1
-            - t114;
-        out0[42] = t35 * p.m_right_wheel * p.cz_right_wheel * t4
-            - t51 * p.m_left_wheel * p.cz_left_wheel * t4 + t72 + t73 + t74 - t75 + t76
-            + t77 - t78 - t79 - t81 - t82;
-        out0[43] = t83 - t84 - t85 + t86 + t87 - t88
-            + t35 * p.m_right_wheel * p.cx_right_wheel * p.cz_right_wheel * t4
-            - nalgebra::convert::<f64, T>(0.03_f64) * p.m_right_wheel * p.cz_right_wheel
-                * t4 - t21 * p.ixz_right_wheel * t4
-            - t51 * p.m_left_wheel * p.cx_left_wheel * p.cz_left_wheel * t4
-            + t90 * p.m_left_wheel * p.cz_left_wheel * t4 + t19 * p.ixz_left_wheel * t4;
-        out0[44] = t92 * p.m_right_wheel * p.cx_right_wheel * t1
-            - t48 * p.m_left_wheel * p.cx_left_wheel * t1;
-        let t115 = nalgebra::convert::<f64, T>(0.08_f64);
-        out0[45] = t28 + t29 + t30 + t31 + t96 + t55 - t57 + t58 - t59 + t97
-            + t92 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
-            - t115 * p.m_right_wheel * p.cx_right_wheel * t1
-            - t48 * p.ixy_right_wheel * t1
-            - t48 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
-            - t115 * p.m_left_wheel * p.cx_left_wheel * t1 + t92 * p.ixy_left_wheel * t1;
-        out0[46] = t111 - t112 + t113 - t114 + t92 * p.m_base_link
-            + t3 * p.m_base_link * p.cx_base_link
-            + t3 * p.m_right_wheel * p.cx_right_wheel
-            + t94 * p.m_right_wheel * p.cx_right_wheel * t1
-            + t3 * p.m_left_wheel * p.cx_left_wheel
-            + t94 * p.m_left_wheel * p.cx_left_wheel * t1 + t95 * p.m_carriage
-            + t3 * p.m_carriage * p.cx_carriage;
-        out0[47] = t106 - t108 + t109 - t110
-            - t48 * p.m_right_wheel * p.cx_right_wheel * t1
-            + t92 * p.m_left_wheel * p.cx_left_wheel * t1;
-        out0[48] = t94 * p.m_right_wheel * p.cx_right_wheel * p.cy_right_wheel * t1
-            - nalgebra::convert::<f64, T>(0.016_f64) * p.m_right_wheel * p.cx_right_wheel
-                * t1 - t115 * p.ixy_right_wheel * t1
-            + t94 * p.m_left_wheel * p.cx_left_wheel * p.cy_left_wheel * t1
-            + nalgebra::convert::<f64, T>(0.016_f64) * p.m_left_wheel * p.cx_left_wheel
-                * t1 - t115 * p.ixy_left_wheel * t1;
-        (t115,)
+    let (t109, t110, t111, t112, t113, t114, t115) = {
+        let t109 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t110 = p.m_right_wheel * p.cy_right_wheel * p.cy_right_wheel;
+        let t111 = p.m_right_wheel * t83;
+        let t112 = p.m_left_wheel * p.cy_left_wheel * p.cy_left_wheel;
+        let t113 = p.m_left_wheel * t85;
+        let t114 = p.m_carriage * p.cy_carriage * p.cy_carriage;
+        let t115 = p.m_carriage * p.cx_carriage * p.cx_carriage;
+        out0[5] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel + p.izz_carriage
+            + t108 + t109 + t110 + t111 + t112 + t113 + t114 + t115
+            + t17 * p.m_left_wheel * p.cy_left_wheel
+            + nalgebra::convert::<f64, T>(0.10250000000000001_f64) * p.m_left_wheel
+            - t30 * p.m_right_wheel * p.cy_right_wheel + t46 * p.m_right_wheel
+            + t6 * p.m_carriage * p.cy_carriage + t9 * p.m_carriage * p.cx_carriage
+            + nalgebra::convert::<f64, T>(0.0229_f64) * p.m_carriage
+            - t12 * p.m_left_wheel * p.cx_left_wheel
+            - t12 * p.m_right_wheel * p.cx_right_wheel + t41 * p.m_right_wheel * t83 * t1
+            - t30 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t15
+            + nalgebra::convert::<f64, T>(0.045_f64) * p.m_right_wheel * p.cz_right_wheel
+                * t15 + t41 * p.m_right_wheel * t84 * t1 + t41 * p.iyy_right_wheel * t1
+            + t9 * p.iyz_right_wheel * t15 + t46 * p.m_left_wheel * t85 * t1
+            + t17 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t15
+            + nalgebra::convert::<f64, T>(0.125_f64) * p.m_left_wheel * p.cz_left_wheel
+                * t15 + t46 * p.m_left_wheel * t86 * t1 + t46 * p.iyy_left_wheel * t1
+            - t10 * p.iyz_left_wheel * t15;
+        out0[26] = p.izz_base_link + p.izz_right_wheel + p.izz_left_wheel
+            + p.izz_carriage + t108 + t109 + t110 + t111 + t112 + t113 + t114 + t115
+            + nalgebra::convert::<f64, T>(0.0425_f64) * p.m_base_link
+            + t11 * p.m_base_link * p.cx_base_link
+            - nalgebra::convert::<f64, T>(0.1_f64) * p.m_base_link * p.cy_base_link
+            + nalgebra::convert::<f64, T>(0.039999999999999994_f64) * p.m_right_wheel
+            + t6 * p.m_right_wheel * t83 * t1 - t12 * p.m_right_wheel * p.cy_right_wheel
+            - t12 * p.m_right_wheel * p.cy_right_wheel * p.cz_right_wheel * t15
+            + t13 * p.m_right_wheel * p.cz_right_wheel * t15
+            + t6 * p.m_right_wheel * t84 * t1 + t6 * p.iyy_right_wheel * t1
+            + t11 * p.iyz_right_wheel * t15 + t6 * p.m_left_wheel
+            + t6 * p.m_left_wheel * t85 * t1 + t11 * p.m_left_wheel * p.cy_left_wheel
+            + t11 * p.m_left_wheel * p.cy_left_wheel * p.cz_left_wheel * t15
+            + t13 * p.m_left_wheel * p.cz_left_wheel * t15
+            + t6 * p.m_left_wheel * t86 * t1 + t6 * p.iyy_left_wheel * t1
+            - t12 * p.iyz_left_wheel * t15
+            + nalgebra::convert::<f64, T>(0.12340000000000001_f64) * p.m_carriage
+            + t28 * p.m_carriage * p.cx_carriage
+            - nalgebra::convert::<f64, T>(0.060000000000000005_f64) * p.m_carriage
+                * p.cy_carriage;
+        (t109, t110, t111, t112, t113, t114, t115)
     };
     out0
 }
@@ -2021,169 +2021,170 @@ pub fn regressor<T: nalgebra::RealField + Copy>(
     nudot: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 3, 40> {
     let mut out0 = nalgebra::SMatrix::<T, 3, 40>::zeros();
-    let (t0, t1, t2, t3, t4, t5, t6) = {
+    let (t0, t1, t2) = {
         let t0 = nalgebra::convert::<f64, T>(0.05_f64);
         let t1 = nalgebra::convert::<f64, T>(0.2_f64);
-        let t2 = nu[1] * nu[1];
-        out0[(0, 0)] = nudot[0] + t0 * nudot[1] - t1 * t2;
-        let t3 = nalgebra::convert::<f64, T>(0.2_f64);
         out0[(1, 0)] = t0 * nudot[0]
             + nalgebra::convert::<f64, T>(0.04250000000000001_f64) * nudot[1]
-            + t3 * nu[0] * nu[1];
-        let t4 = t2;
-        out0[(0, 1)] = -t4;
-        let t5 = nu[0] * nu[1];
-        let t6 = nalgebra::convert::<f64, T>(0.4_f64);
-        (t0, t1, t2, t3, t4, t5, t6)
-    };
-    let (t7, t8, t9, t10, t11) = {
-        let t7 = t6 * nudot[1];
-        out0[(1, 1)] = t5 + t7;
+            + t1 * nu[0] * nu[1];
         out0[(0, 2)] = -nudot[1];
-        let t8 = nalgebra::convert::<f64, T>(0.1_f64);
-        out0[(1, 2)] = -(nudot[0] + t8 * nudot[1]);
+        let t2 = nalgebra::convert::<f64, T>(0.1_f64);
+        out0[(1, 2)] = -(nudot[0] + t2 * nudot[1]);
         out0[(1, 9)] = nudot[1];
-        out0[(0, 10)] = nudot[0] + t3 * nudot[1];
-        let t9 = nalgebra::convert::<f64, T>(0.04_f64);
-        let t10 = t9 * nudot[1];
-        let t11 = nalgebra::convert::<f64, T>(0.1_f64);
-        (t7, t8, t9, t10, t11)
-    };
-    let (t12, t13, t14, t15, t16, t17, t18, t19, t20) = {
-        let t12 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t13 = t0 * nu[1];
-        let t14 = nu[0] + t13;
-        let t15 = t14;
-        let t16 = nalgebra::convert::<f64, T>(0.15_f64);
-        out0[(1, 10)] = t3 * nudot[0] + t10
-            + nu[1]
-                * (t11 * (nu[0] + t12 * nu[1] - t15)
-                    + t11 * (t16 * nu[1] - ((nu[0] + t3 * nu[1] - t15)))
-                    - nalgebra::convert::<f64, T>(0.030000000000000006_f64) * nu[1]);
-        let t17 = T::one() / p.r;
-        let t18 = nalgebra::convert::<f64, T>(9.81_f64) * t17;
-        let t19 = t16 * nu[1] * t17;
-        let t20 = t17 * t14;
-        (t12, t13, t14, t15, t16, t17, t18, t19, t20)
-    };
-    let (t21, t22, t23, t24, t25) = {
-        let t21 = t19 + t20;
-        let t22 = nu[0] * t17 * t21;
-        let t23 = t1 * t17 * t21;
-        out0[(0, 11)] = -(t18 + t22 + nu[1] * (nu[1] + t23));
-        out0[(1, 11)] = nu[0] * (nu[1] - t23)
-            + nu[1]
-                * (t13 - t0 * (nu[1] + nalgebra::convert::<f64, T>(0.15_f64) * t17 * t21)
-                    - nalgebra::convert::<f64, T>(0.0325_f64) * t17 * t21)
-            - nalgebra::convert::<f64, T>(1.9620000000000002_f64) * t17;
+        out0[(0, 10)] = nudot[0] + t1 * nudot[1];
         out0[(0, 12)] = -nudot[1];
         out0[(1, 12)] = -(nudot[0]
             + nalgebra::convert::<f64, T>(0.39999999999999997_f64) * nudot[1]);
-        let t24 = nalgebra::convert::<f64, T>(2.0_f64) * t17 * nudot[0];
-        out0[(0, 13)] = t24 + t6 * t17 * nudot[1];
-        let t25 = nalgebra::convert::<f64, T>(0.08_f64) * t17 * nudot[1];
-        (t21, t22, t23, t24, t25)
+        (t0, t1, t2)
     };
-    let (t26, t27, t28, t29, t30) = {
-        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.5_f64);
-        out0[(1, 13)] = t6 * t17 * nudot[0] + t25
-            + nu[1]
-                * (t3 * (t19 + t26 * t21) + t3 * (t3 * nu[1] * t17 - t27 * t21)
-                    - nalgebra::convert::<f64, T>(0.07_f64) * nu[1] * t17);
-        let t28 = t19 + t20 - t21;
-        out0[(0, 15)] = -(t27 * nu[1] * t17 * t28);
-        out0[(1, 15)] = -(t22 + nu[1] * (t23 + t8 * t17 * t28));
-        let t29 = t17 * t2;
-        out0[(0, 16)] = t29;
-        let t30 = nu[0] * nu[1] * t17;
-        out0[(1, 16)] = -t30;
-        (t26, t27, t28, t29, t30)
-    };
-    let (t31, t32, t33, t34, t35) = {
-        let t31 = T::one() / (p.r * p.r);
-        let t32 = nudot[0] * t31;
-        out0[(0, 17)] = t32 + t3 * nudot[1] * t31;
-        let t33 = t9 * nudot[1] * t31;
-        out0[(1, 17)] = t3 * nudot[0] * t31 + t33;
-        let t34 = t17 * nudot[1];
-        out0[(0, 18)] = t34;
-        let t35 = t17 * nudot[0];
-        out0[(1, 18)] = t35
-            + nalgebra::convert::<f64, T>(0.39999999999999997_f64) * t17 * nudot[1];
+    let (t3, t4) = {
         out0[(1, 19)] = nudot[1];
-        (t31, t32, t33, t34, t35)
-    };
-    let (t36, t37, t38, t39, t40, t41) = {
-        out0[(0, 20)] = nudot[0] - t1 * nudot[1];
-        let t36 = nalgebra::convert::<f64, T>(0.25_f64);
-        out0[(1, 20)] = t10 - t1 * nudot[0]
-            + nu[1]
-                * (t11 * (nu[0] - t15 - nalgebra::convert::<f64, T>(0.45_f64) * nu[1])
-                    - t11 * (t36 * nu[1] + (nu[0] - t1 * nu[1] - t15))
-                    + nalgebra::convert::<f64, T>(0.05000000000000001_f64) * nu[1]);
-        let t37 = nalgebra::convert::<f64, T>(0.25_f64) * nu[1] * t17;
-        let t38 = t17 * t14;
-        let t39 = t37 - t38;
-        let t40 = nu[0] * t17 * t39;
-        let t41 = t1 * t17 * t39;
-        out0[(0, 21)] = t40 - t18 - nu[1] * (nu[1] + t41);
-        out0[(1, 21)] = nu[0] * (nu[1] - t41)
-            + nu[1]
-                * (t13 - t0 * (nu[1] + t36 * t17 * t39)
-                    + nalgebra::convert::<f64, T>(0.0525_f64) * t17 * t39)
-            + nalgebra::convert::<f64, T>(1.9620000000000002_f64) * t17;
-        (t36, t37, t38, t39, t40, t41)
-    };
-    let (t42, t43, t44) = {
+        let t3 = nalgebra::convert::<f64, T>(0.2_f64);
+        out0[(0, 20)] = nudot[0] - t3 * nudot[1];
         out0[(0, 22)] = -nudot[1];
-        out0[(1, 22)] = t7 - nudot[0];
-        let t42 = nalgebra::convert::<f64, T>(0.4_f64);
-        let t43 = t42 * t17 * nudot[1];
-        out0[(0, 23)] = t24 - t43;
-        out0[(1, 23)] = t25 - t42 * t17 * nudot[0]
-            + nu[1]
-                * (t3 * (t26 * t39 - t1 * nu[1] * t17)
-                    - t3 * (t27 * t39 + t36 * nu[1] * t17)
-                    + nalgebra::convert::<f64, T>(0.09000000000000002_f64) * nu[1]
-                        * t17);
-        let t44 = t37 - t38 - t39;
-        out0[(0, 25)] = -(t27 * nu[1] * t17 * t44);
-        out0[(1, 25)] = t40 + nu[1] * (t11 * t17 * t44 - t41);
-        out0[(0, 26)] = t29;
-        (t42, t43, t44)
-    };
-    let (t45,) = {
-        out0[(1, 26)] = -t30;
-        out0[(0, 27)] = t32 - t1 * nudot[1] * t31;
-        out0[(1, 27)] = t33 - t1 * nudot[0] * t31;
-        out0[(0, 28)] = t34;
-        out0[(1, 28)] = t35 - t43;
         out0[(1, 29)] = nudot[1];
-        let t45 = nalgebra::convert::<f64, T>(0.030000000000000002_f64);
-        out0[(0, 30)] = nudot[0] + t45 * nudot[1]
-            - nalgebra::convert::<f64, T>(0.35_f64) * t2;
-        out0[(1, 30)] = t45 * nudot[0]
-            + nalgebra::convert::<f64, T>(0.1234_f64) * nudot[1] + t12 * nu[0] * nu[1]
-            + nu[1]
-                * (t11
-                    * (nu[0] - t15
-                        + nalgebra::convert::<f64, T>(0.010000000000000002_f64) * nu[1])
-                    - t11
-                        * (nalgebra::convert::<f64, T>(0.02_f64) * nu[1]
-                            + (nu[0] + t45 * nu[1] - t15))
-                    + nalgebra::convert::<f64, T>(0.003999999999999998_f64) * nu[1]);
         out0[(2, 30)] = nalgebra::convert::<f64, T>(9.81_f64) + nudot[2];
-        (t45,)
-    };
-    {
-        out0[(0, 31)] = -t4;
-        out0[(1, 31)] = t5 + nalgebra::convert::<f64, T>(0.7_f64) * nudot[1];
         out0[(0, 32)] = -nudot[1];
         out0[(1, 32)] = -(nudot[0]
             + nalgebra::convert::<f64, T>(0.060000000000000005_f64) * nudot[1]);
         out0[(1, 39)] = nudot[1];
-    }
+        let t4 = nu[1] * nu[1];
+        (t3, t4)
+    };
+    let (t5, t6, t7, t8, t9) = {
+        out0[(0, 0)] = nudot[0] + t0 * nudot[1] - t3 * t4;
+        let t5 = nalgebra::convert::<f64, T>(0.030000000000000002_f64);
+        out0[(0, 30)] = nudot[0] + t5 * nudot[1]
+            - nalgebra::convert::<f64, T>(0.35_f64) * t4;
+        let t6 = t4;
+        out0[(0, 1)] = -t6;
+        out0[(0, 31)] = -t6;
+        let t7 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t8 = t7 * nudot[1];
+        out0[(1, 22)] = t8 - nudot[0];
+        let t9 = nu[0] * nu[1];
+        (t5, t6, t7, t8, t9)
+    };
+    let (t10, t11, t12, t13, t14) = {
+        out0[(1, 1)] = t9 + t8;
+        out0[(1, 31)] = t9 + nalgebra::convert::<f64, T>(0.7_f64) * nudot[1];
+        let t10 = T::one() / p.r;
+        let t11 = t10 * t4;
+        out0[(0, 16)] = t11;
+        out0[(0, 26)] = t11;
+        let t12 = nalgebra::convert::<f64, T>(2.0_f64) * t10 * nudot[0];
+        out0[(0, 13)] = t12 + t7 * t10 * nudot[1];
+        let t13 = nalgebra::convert::<f64, T>(0.4_f64);
+        let t14 = t13 * t10 * nudot[1];
+        (t10, t11, t12, t13, t14)
+    };
+    let (t15, t16, t17) = {
+        out0[(0, 23)] = t12 - t14;
+        let t15 = t10 * nudot[0];
+        out0[(1, 28)] = t15 - t14;
+        out0[(1, 18)] = t15
+            + nalgebra::convert::<f64, T>(0.39999999999999997_f64) * t10 * nudot[1];
+        let t16 = nu[0] * nu[1] * t10;
+        out0[(1, 16)] = -t16;
+        out0[(1, 26)] = -t16;
+        let t17 = t10 * nudot[1];
+        out0[(0, 18)] = t17;
+        out0[(0, 28)] = t17;
+        (t15, t16, t17)
+    };
+    let (t18, t19, t20, t21, t22, t23) = {
+        let t18 = T::one() / (p.r * p.r);
+        let t19 = nudot[0] * t18;
+        out0[(0, 17)] = t19 + t1 * nudot[1] * t18;
+        out0[(0, 27)] = t19 - t3 * nudot[1] * t18;
+        let t20 = nalgebra::convert::<f64, T>(0.04_f64);
+        let t21 = t20 * nudot[1] * t18;
+        out0[(1, 17)] = t1 * nudot[0] * t18 + t21;
+        out0[(1, 27)] = t21 - t3 * nudot[0] * t18;
+        let t22 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t23 = nalgebra::convert::<f64, T>(0.1_f64);
+        (t18, t19, t20, t21, t22, t23)
+    };
+    let (t24, t25, t26, t27, t28, t29, t30) = {
+        let t24 = t0 * nu[1];
+        let t25 = nu[0] + t24;
+        let t26 = t25;
+        out0[(1, 30)] = t5 * nudot[0]
+            + nalgebra::convert::<f64, T>(0.1234_f64) * nudot[1] + t22 * nu[0] * nu[1]
+            + nu[1]
+                * (t23
+                    * (nu[0] - t26
+                        + nalgebra::convert::<f64, T>(0.010000000000000002_f64) * nu[1])
+                    - t23
+                        * (nalgebra::convert::<f64, T>(0.02_f64) * nu[1]
+                            + (nu[0] + t5 * nu[1] - t26))
+                    + nalgebra::convert::<f64, T>(0.003999999999999998_f64) * nu[1]);
+        let t27 = t20 * nudot[1];
+        let t28 = nalgebra::convert::<f64, T>(0.15_f64);
+        out0[(1, 10)] = t1 * nudot[0] + t27
+            + nu[1]
+                * (t23 * (nu[0] + t22 * nu[1] - t26)
+                    + t23 * (t28 * nu[1] - ((nu[0] + t1 * nu[1] - t26)))
+                    - nalgebra::convert::<f64, T>(0.030000000000000006_f64) * nu[1]);
+        let t29 = nalgebra::convert::<f64, T>(0.25_f64);
+        out0[(1, 20)] = t27 - t3 * nudot[0]
+            + nu[1]
+                * (t23 * (nu[0] - t26 - nalgebra::convert::<f64, T>(0.45_f64) * nu[1])
+                    - t23 * (t29 * nu[1] + (nu[0] - t3 * nu[1] - t26))
+                    + nalgebra::convert::<f64, T>(0.05000000000000001_f64) * nu[1]);
+        let t30 = t28 * nu[1] * t10;
+        (t24, t25, t26, t27, t28, t29, t30)
+    };
+    let (t31, t32, t33, t34, t35, t36, t37) = {
+        let t31 = t10 * t25;
+        let t32 = t30 + t31;
+        let t33 = t3 * t10 * t32;
+        out0[(1, 11)] = nu[0] * (nu[1] - t33)
+            + nu[1]
+                * (t24 - t0 * (nu[1] + nalgebra::convert::<f64, T>(0.15_f64) * t10 * t32)
+                    - nalgebra::convert::<f64, T>(0.0325_f64) * t10 * t32)
+            - nalgebra::convert::<f64, T>(1.9620000000000002_f64) * t10;
+        let t34 = nalgebra::convert::<f64, T>(0.08_f64) * t10 * nudot[1];
+        let t35 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t36 = nalgebra::convert::<f64, T>(0.5_f64);
+        out0[(1, 13)] = t7 * t10 * nudot[0] + t34
+            + nu[1]
+                * (t1 * (t30 + t35 * t32) + t1 * (t1 * nu[1] * t10 - t36 * t32)
+                    - nalgebra::convert::<f64, T>(0.07_f64) * nu[1] * t10);
+        let t37 = t30 + t31 - t32;
+        out0[(0, 15)] = -(t36 * nu[1] * t10 * t37);
+        (t31, t32, t33, t34, t35, t36, t37)
+    };
+    let (t38, t39, t40, t41, t42, t43, t44) = {
+        let t38 = nu[0] * t10 * t32;
+        out0[(1, 15)] = -(t38 + nu[1] * (t33 + t2 * t10 * t37));
+        let t39 = nalgebra::convert::<f64, T>(9.81_f64) * t10;
+        out0[(0, 11)] = -(t39 + t38 + nu[1] * (nu[1] + t33));
+        let t40 = nalgebra::convert::<f64, T>(0.25_f64) * nu[1] * t10;
+        let t41 = t10 * t25;
+        let t42 = t40 - t41;
+        out0[(1, 23)] = t34 - t13 * t10 * nudot[0]
+            + nu[1]
+                * (t1 * (t35 * t42 - t3 * nu[1] * t10)
+                    - t1 * (t36 * t42 + t29 * nu[1] * t10)
+                    + nalgebra::convert::<f64, T>(0.09000000000000002_f64) * nu[1]
+                        * t10);
+        let t43 = nu[0] * t10 * t42;
+        let t44 = t3 * t10 * t42;
+        (t38, t39, t40, t41, t42, t43, t44)
+    };
+    let (t45,) = {
+        out0[(0, 21)] = t43 - t39 - nu[1] * (nu[1] + t44);
+        let t45 = t40 - t41 - t42;
+        out0[(1, 25)] = t43 + nu[1] * (t23 * t10 * t45 - t44);
+        out0[(1, 21)] = nu[0] * (nu[1] - t44)
+            + nu[1]
+                * (t24 - t0 * (nu[1] + t29 * t10 * t42)
+                    + nalgebra::convert::<f64, T>(0.0525_f64) * t10 * t42)
+            + nalgebra::convert::<f64, T>(1.9620000000000002_f64) * t10;
+        out0[(0, 25)] = -(t36 * nu[1] * t10 * t45);
+        (t45,)
+    };
     out0
 }
 /// Y_b(q, nu, nudot), NV x NB: the columns BASE_COLUMNS of Y, with Y_b base_parameters(theta) = Y theta.

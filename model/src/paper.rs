@@ -814,50 +814,50 @@ pub fn mass_matrix<T: nalgebra::RealField + Copy>(
         let w49 = k[13] * sc[1].1;
         (w40, w41, w42, w43, w44, w45, w46, w47, w48, w49)
     };
-    let (w50, t0, t1, t2) = {
+    let (w50, t0) = {
         let w50 = k[14] * sc[1].0;
         out0[(0, 0)] = k[0] + w18;
         out0[(1, 0)] = w17;
+        out0[(0, 1)] = w17;
+        out0[(1, 1)] = k[8] - w18;
+        out0[(2, 2)] = k[9] + w47 + w48;
+        out0[(4, 4)] = k[15];
         let t0 = w24 - w19 - w21 - w27 - w34 - w40 - w29 - w35 - w42 - w46;
         out0[(2, 0)] = t0;
+        out0[(0, 2)] = t0;
+        (w50, t0)
+    };
+    let (t1, t2, t3, t4) = {
         let t1 = w24 - w21 - w27 - w34 - w40 - w29 - w35 - w42;
         out0[(3, 0)] = t1;
+        out0[(0, 3)] = t1;
         let t2 = w32 + w37 - w26 - w43;
         out0[(4, 0)] = t2;
-        out0[(0, 1)] = w17;
-        (w50, t0, t1, t2)
-    };
-    let (t3, t4, t5) = {
-        out0[(1, 1)] = k[8] - w18;
+        out0[(0, 4)] = t2;
         let t3 = w25 + w33 + w38 + w45 - w22 - w23 - w31 - w20 - w36 - w44;
         out0[(2, 1)] = t3;
+        out0[(1, 2)] = t3;
         let t4 = w25 + w33 + w38 - w22 - w23 - w31 - w36 - w44;
+        (t1, t2, t3, t4)
+    };
+    let (t5, t6, t7) = {
         out0[(3, 1)] = t4;
+        out0[(1, 3)] = t4;
         let t5 = w39 + w41 - w28 - w30;
         out0[(4, 1)] = t5;
-        out0[(0, 2)] = t0;
-        out0[(1, 2)] = t3;
-        out0[(2, 2)] = k[9] + w47 + w48;
-        (t3, t4, t5)
-    };
-    let (t6, t7) = {
+        out0[(1, 4)] = t5;
         let t6 = k[12] + w47 + w48;
         out0[(3, 2)] = t6;
-        let t7 = w50 - w49;
-        out0[(4, 2)] = t7;
-        out0[(0, 3)] = t1;
-        out0[(1, 3)] = t4;
         out0[(2, 3)] = t6;
         out0[(3, 3)] = t6;
-        out0[(4, 3)] = t7;
-        out0[(0, 4)] = t2;
-        (t6, t7)
+        let t7 = w50 - w49;
+        (t5, t6, t7)
     };
     {
-        out0[(1, 4)] = t5;
+        out0[(4, 2)] = t7;
+        out0[(4, 3)] = t7;
         out0[(2, 4)] = t7;
         out0[(3, 4)] = t7;
-        out0[(4, 4)] = k[15];
     }
     out0
 }
@@ -1069,23 +1069,23 @@ pub fn coriolis_matrix<T: nalgebra::RealField + Copy>(
             + w109 + w129 + w131 - w8 * k[17] - qd[1] * k[17] + w11 * k[17] - w4 * k[21]
             - w102 - w95 - w5 * k[20] - w86 - w106 - w87 - w99 - w107 - w112;
         out0[(2, 2)] = w115 + w1 * k[26] + w3 * k[26] + qd[2] * k[27] - w135 - w118;
-        let t0 = w115 - w135 - w118;
-        out0[(3, 2)] = t0;
-        let t1 = w116 + w117 + w133 + w134 - w113 - w114;
-        out0[(4, 2)] = t1;
         out0[(0, 3)] = w74 + w75 + w78 + w79 + w84 + w88 + w90 + w91 + w96 + w100 + w104
             - w81 - w97 - w85 + w108 - w93 - w101 - w105 - w110 - w111;
         out0[(1, 3)] = w76 + w80 + w92 - w73 - w94 - w83 - w89 - w77 - w98 - w82 - w103
             + w109 - w102 - w95 - w86 - w106 - w87 - w99 - w107 - w112;
-        out0[(2, 3)] = t0;
-        out0[(3, 3)] = t0;
-        out0[(4, 3)] = t1;
         out0[(0, 4)] = k[4] * w40 - w39 * k[6] - k[6] * w41 + k[4] * w42 - k[6] * w47
             + k[4] * w48 - k[6] * w49 + k[4] * w50 - k[4] * w55 - k[6] * w56 + k[4] * w67
             + k[6] * w70;
         out0[(1, 4)] = w37 * k[6] - w38 * k[4] - k[6] * w43 + k[4] * w44 + k[6] * w45
             - k[4] * w46 - k[6] * w51 + k[4] * w52 - k[4] * w58 - k[6] * w60 - k[4] * w62
             - k[6] * w65;
+        let t0 = w115 - w135 - w118;
+        out0[(3, 2)] = t0;
+        out0[(2, 3)] = t0;
+        out0[(3, 3)] = t0;
+        let t1 = w116 + w117 + w133 + w134 - w113 - w114;
+        out0[(4, 2)] = t1;
+        out0[(4, 3)] = t1;
         (t0, t1)
     };
     let (t2,) = {
@@ -1261,28 +1261,28 @@ pub fn reduced_mass_matrix<T: nalgebra::RealField + Copy>(
     let w21 = k[42] * w3;
     let w22 = k[43] * sc[0].0;
     out0[(0, 0)] = k[8];
-    let t0 = w9 + w12 + w10 + w7 + k[2];
-    out0[(1, 0)] = -t0;
-    let t1 = w9 + w12 + w10 + w7;
-    out0[(2, 0)] = -t1;
-    let t2 = w11 - w8;
-    out0[(3, 0)] = t2;
-    out0[(0, 1)] = -t0;
     out0[(1, 1)] = w13 + w14 + k[35] + sc[0].1 * k[36] + w1 * k[37] + w2 * k[38]
         - sc[0].0 * k[39];
+    out0[(2, 2)] = k[12] + w13 + w14;
+    out0[(3, 3)] = k[15];
+    let t0 = w9 + w12 + w10 + w7 + k[2];
+    out0[(1, 0)] = -t0;
+    out0[(0, 1)] = -t0;
+    let t1 = w9 + w12 + w10 + w7;
+    out0[(2, 0)] = -t1;
+    out0[(0, 2)] = -t1;
+    let t2 = w11 - w8;
+    out0[(3, 0)] = t2;
+    out0[(0, 3)] = t2;
     let t3 = k[12] + w13 + w14 + w17 + w18 + w20 - w22;
     out0[(2, 1)] = t3;
+    out0[(1, 2)] = t3;
     let t4 = w16 + w21 - w19 - w15;
     out0[(3, 1)] = t4;
-    out0[(0, 2)] = -t1;
-    out0[(1, 2)] = t3;
-    out0[(2, 2)] = k[12] + w13 + w14;
+    out0[(1, 3)] = t4;
     let t5 = w16 - w15;
     out0[(3, 2)] = t5;
-    out0[(0, 3)] = t2;
-    out0[(1, 3)] = t4;
     out0[(2, 3)] = t5;
-    out0[(3, 3)] = k[15];
     out0
 }
 ///  Cbar(q, nu) = S^T (M Sdot + C S), 4 x 4, with d/dt(Mbar) - 2 Cbar skew.
@@ -1596,7 +1596,7 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w71 = k[41] * w7;
         (w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71)
     };
-    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, t0) = {
+    let (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81) = {
         let w72 = k[41] * w12;
         let w73 = k[42] * w13;
         let w74 = k[42] * w18;
@@ -1608,41 +1608,17 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         let w80 = k[43] * w3;
         let w81 = k[43] * sc[1].0;
         out.0[(0, 0)] = k[8];
-        let t0 = w33 + w48 + w42 + k[2] + w39;
-        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, t0)
-    };
-    let (t1, t2, t3, t4) = {
-        out.0[(1, 0)] = -t0;
-        let t1 = w33 + w48 + w42 + w39;
-        out.0[(2, 0)] = -t1;
-        let t2 = w47 - w38;
-        out.0[(3, 0)] = t2;
-        out.0[(0, 1)] = -t0;
         out.0[(1, 1)] = w52 + w56 + k[35] + sc[1].1 * k[36] + w7 * k[37] + w8 * k[38]
             - sc[1].0 * k[39];
-        let t3 = k[12] + w52 + w56 + w66 + w71 + w77 - w81;
-        out.0[(2, 1)] = t3;
-        let t4 = w60 - w58 + w78 - w72;
-        out.0[(3, 1)] = t4;
-        out.0[(0, 2)] = -t1;
-        (t1, t2, t3, t4)
+        (w72, w73, w74, w75, w76, w77, w78, w79, w80, w81)
     };
-    let (t5,) = {
-        out.0[(1, 2)] = t3;
+    {
         out.0[(2, 2)] = k[12] + w52 + w56;
-        let t5 = w60 - w58;
-        out.0[(3, 2)] = t5;
-        out.0[(0, 3)] = t2;
-        out.0[(1, 3)] = t4;
-        out.0[(2, 3)] = t5;
         out.0[(3, 3)] = k[15];
         out.1[(0, 0)] = -(nu[0] * k[16] + nu[1] * k[17]);
         out.1[(1, 0)] = w34 + w40 + w43 - w31 + nu[0] * k[23] + nu[1] * k[45];
         out.1[(2, 0)] = w34 + w40 + w43 - w31;
         out.1[(3, 0)] = w44 - w35;
-        (t5,)
-    };
-    {
         out.1[(0, 1)] = w31 + w32 + w37 - w41 - w43 - w40 - w36 - w45 - w34 - w46
             - nu[0] * k[17] - nu[1] * k[44];
         out.1[(1, 1)] = w51 - w63 + w76 - w65 - w70 - w55 + nu[0] * k[26] + nu[1] * k[27]
@@ -1652,6 +1628,8 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
         out.1[(0, 2)] = w31 + w32 + w37 - w41 - w43 - w40 - w36 - w45 - w34 - w46;
         out.1[(1, 2)] = w51 - w63 + w76 - w65 - w70 - w55 - w74 - w64 - w80 - w69 - w75
             - w79 - w68;
+    }
+    {
         out.1[(2, 2)] = w51 - w63 - w55;
         out.1[(3, 2)] = w53 + w54 + w61 + w62 - w49 - w50;
         out.1[(0, 3)] = w35 - w44 - w21 * k[6] + w24 * k[4] - k[4] * w25 - k[6] * w26;
@@ -1659,26 +1637,49 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
             + w19 * k[42] - w20 * k[41] - w27 * k[41] - w30 * k[42];
         out.1[(2, 3)] = w49 + w50 + w57 + w59 - w54 - w53 - w61 - w62;
         out.2[0] = -k[29];
-    }
-    {
         out.2[1] = -k[30];
         out.2[3] = -(sc[2].1 * k[31] + sc[2].0 * k[32]);
         out.3[(0, 0)] = k[33];
         out.3[(1, 0)] = k[34];
         out.3[(0, 1)] = k[33];
         out.3[(1, 1)] = -k[34];
+    }
+    let (t0,) = {
         out.3[(2, 2)] = T::one();
         out.3[(3, 3)] = T::one();
         out.4[(0, 0)] = sc[0].1;
         out.4[(1, 0)] = sc[0].0;
         out.4[(0, 1)] = -(nalgebra::convert::<f64, T>(0.001_f64) * sc[0].0);
         out.4[(1, 1)] = nalgebra::convert::<f64, T>(0.001_f64) * sc[0].1;
-    }
-    {
         out.4[(2, 1)] = T::one();
         out.4[(3, 2)] = T::one();
         out.4[(4, 3)] = T::one();
-    }
+        let t0 = w33 + w48 + w42 + k[2] + w39;
+        out.0[(1, 0)] = -t0;
+        out.0[(0, 1)] = -t0;
+        (t0,)
+    };
+    let (t1, t2, t3, t4) = {
+        let t1 = w33 + w48 + w42 + w39;
+        out.0[(2, 0)] = -t1;
+        out.0[(0, 2)] = -t1;
+        let t2 = w47 - w38;
+        out.0[(3, 0)] = t2;
+        out.0[(0, 3)] = t2;
+        let t3 = k[12] + w52 + w56 + w66 + w71 + w77 - w81;
+        out.0[(2, 1)] = t3;
+        out.0[(1, 2)] = t3;
+        let t4 = w60 - w58 + w78 - w72;
+        out.0[(3, 1)] = t4;
+        out.0[(1, 3)] = t4;
+        (t1, t2, t3, t4)
+    };
+    let (t5,) = {
+        let t5 = w60 - w58;
+        out.0[(3, 2)] = t5;
+        out.0[(2, 3)] = t5;
+        (t5,)
+    };
     out
 }
 ///  b(q, qd) = C(q, qd) qd + G(q), 5: the bias of M qdd + b = B tau + A^T lambda (what
@@ -2222,7 +2223,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w95 = k[41] * w12;
         (w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95)
     };
-    let (w96, w97, w98, w99, w100, w101, w102, w103, t0, t1) = {
+    let (w96, w97, w98, w99, w100, w101, w102, w103) = {
         let w96 = k[41] * w17;
         let w97 = k[42] * w13;
         let w98 = k[42] * w14;
@@ -2232,34 +2233,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w102 = k[59] * w46;
         let w103 = k[59] * w62;
         out.mbar[(0, 0)] = k[8];
-        let t0 = w80 + w85 + w77 + w82 + k[2];
-        out.mbar[(1, 0)] = -t0;
-        let t1 = w80 + w85 + w77 + w82;
-        (w96, w97, w98, w99, w100, w101, w102, w103, t0, t1)
-    };
-    let (t2, t3, t4) = {
-        out.mbar[(2, 0)] = -t1;
-        let t2 = w84 - w79;
-        out.mbar[(3, 0)] = t2;
-        out.mbar[(0, 1)] = -t0;
         out.mbar[(1, 1)] = w88 + w89 + k[35] + sc[0].1 * k[36] + w12 * k[37]
             + k[38] * w13 - k[39] * sc[0].0;
-        let t3 = k[12] + w88 + w89 + w94 + w95 + w97 - w99;
-        out.mbar[(2, 1)] = t3;
-        let t4 = w93 + w98 - w91 - w96;
-        out.mbar[(3, 1)] = t4;
-        out.mbar[(0, 2)] = -t1;
-        out.mbar[(1, 2)] = t3;
         out.mbar[(2, 2)] = k[12] + w88 + w89;
-        (t2, t3, t4)
-    };
-    let (t5,) = {
-        let t5 = w93 - w91;
-        out.mbar[(3, 2)] = t5;
-        out.mbar[(0, 3)] = t2;
-        out.mbar[(1, 3)] = t4;
-        out.mbar[(2, 3)] = t5;
         out.mbar[(3, 3)] = k[15];
+        (w96, w97, w98, w99, w100, w101, w102, w103)
+    };
+    {
         out.bias[0] = w21 * k[53] - k[29] - w1 * k[48] - w4 * k[16] - w20 * k[50]
             - w33 * k[51] - w34 * k[52] - w44 * k[52] + w48 * k[51] - w9 * k[44]
             - k[5] * w22 - k[4] * w49 - k[6] * w50 + k[3] * w23 - w60 * k[52]
@@ -2278,19 +2258,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             - k[32] * sc[1].0;
         out.bbar[(0, 0)] = k[33];
         out.bbar[(1, 0)] = k[34];
-        (t5,)
-    };
-    {
         out.bbar[(0, 1)] = k[33];
         out.bbar[(1, 1)] = -k[34];
         out.bbar[(2, 2)] = T::one();
         out.bbar[(3, 3)] = T::one();
         out.qd[0] = w2 - nalgebra::convert::<f64, T>(0.001_f64) * w8;
         out.qd[1] = w3 + nalgebra::convert::<f64, T>(0.001_f64) * w7;
+    }
+    let (t0, t1, t2) = {
         out.qd[2] = nu[1];
         out.qd[3] = nu[2];
         out.qd[4] = nu[3];
-    }
+        let t0 = w80 + w85 + w77 + w82 + k[2];
+        out.mbar[(1, 0)] = -t0;
+        out.mbar[(0, 1)] = -t0;
+        let t1 = w80 + w85 + w77 + w82;
+        out.mbar[(2, 0)] = -t1;
+        out.mbar[(0, 2)] = -t1;
+        let t2 = w84 - w79;
+        out.mbar[(3, 0)] = t2;
+        out.mbar[(0, 3)] = t2;
+        (t0, t1, t2)
+    };
+    let (t3, t4, t5) = {
+        let t3 = k[12] + w88 + w89 + w94 + w95 + w97 - w99;
+        out.mbar[(2, 1)] = t3;
+        out.mbar[(1, 2)] = t3;
+        let t4 = w93 + w98 - w91 - w96;
+        out.mbar[(3, 1)] = t4;
+        out.mbar[(1, 3)] = t4;
+        let t5 = w93 - w91;
+        out.mbar[(3, 2)] = t5;
+        out.mbar[(2, 3)] = t5;
+        (t3, t4, t5)
+    };
     out
 }
 ///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 4 x 5, 4 x 4 and 5 x 5, with the
@@ -3029,300 +3030,330 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
 ) -> nalgebra::SVector<T, 68> {
     let mut out0 = nalgebra::SVector::<T, 68>::zeros();
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12) = {
+    let (t0, t1, t2) = {
         out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
-        let t0 = p.cx_wheel_r * p.cx_wheel_r;
-        let t1 = T::one() / (p.r * p.r);
-        let t2 = p.m_wheel_r * t0 * t1;
-        let t3 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t4 = T::one() / p.r;
-        let t5 = t3 * p.m_wheel_r * p.cz_wheel_r * t4;
-        let t6 = p.cz_wheel_r * p.cz_wheel_r;
-        let t7 = p.m_wheel_r * t6 * t1;
-        let t8 = p.iyy_wheel_r * t1;
-        let t9 = p.cx_wheel_l * p.cx_wheel_l;
-        let t10 = p.m_wheel_l * t9 * t1;
-        let t11 = t3 * p.m_wheel_l * p.cz_wheel_l * t4;
-        let t12 = p.cz_wheel_l * p.cz_wheel_l;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12)
-    };
-    let (t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25) = {
-        let t13 = p.m_wheel_l * t12 * t1;
-        let t14 = p.iyy_wheel_l * t1;
-        out0[1] = t2 + t5 + t7 + t8 + t10 + t11 + t13 + t14;
-        let t15 = p.m_base_link * p.cy_base_link;
-        let t16 = p.m_wheel_r * p.cy_wheel_r;
-        let t17 = p.m_wheel_l * p.cy_wheel_l;
-        let t18 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t19 = t18 * p.m_wheel_l;
-        let t20 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t21 = t20 * p.m_wheel_r;
-        let t22 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t23 = t22 * p.m_wheel_r * p.cz_wheel_r * t4;
-        let t24 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t25 = t24 * p.m_wheel_l * p.cz_wheel_l * t4;
-        (t13, t14, t15, t16, t17, t18, t19, t20, t21, t22, t23, t24, t25)
-    };
-    let (t26, t27, t28, t29, t30, t31, t32) = {
-        out0[2] = t15 + t16 + t17 + t19 - t21 - t20 * p.m_wheel_r * t0 * t1
-            + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t4 - t23
-            - t20 * p.m_wheel_r * t6 * t1 - t20 * p.iyy_wheel_r * t1 - p.iyz_wheel_r * t4
-            + t18 * p.m_wheel_l * t9 * t1
-            + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t4 + t25
-            + t18 * p.m_wheel_l * t12 * t1 + t18 * p.iyy_wheel_l * t1
-            - p.iyz_wheel_l * t4;
         out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
         out0[4] = p.m_link2 * p.cx_link2;
         out0[5] = p.m_link1 * p.cx_link1;
         out0[6] = p.m_link2 * p.cz_link2;
-        let t26 = p.m_base_link * p.cx_base_link;
-        let t27 = p.m_wheel_r * p.cx_wheel_r;
-        let t28 = p.m_wheel_l * p.cx_wheel_l;
-        let t29 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t30 = t29 * p.m_wheel_l;
-        let t31 = t29 * p.m_wheel_r;
-        out0[7] = t26 + t27 + t28 - t30 - t31;
-        out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t2
-            + t5 + t7 + t8 + t10 + t11 + t13 + t14;
-        let t32 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        (t26, t27, t28, t29, t30, t31, t32)
-    };
-    let (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46) = {
-        let t33 = p.m_base_link * p.cx_base_link * p.cx_base_link;
-        let t34 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
-        let t35 = p.m_wheel_r * t0;
-        let t36 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
-        let t37 = p.m_wheel_l * t9;
-        let t38 = p.m_link1 * p.cy_link1 * p.cy_link1;
-        let t39 = p.m_link1 * p.cx_link1 * p.cx_link1;
-        let t40 = p.cz_link2 * p.cz_link2;
-        let t41 = p.m_link2 * t40;
-        let t42 = p.m_link2 * p.cy_link2 * p.cy_link2;
-        let t43 = t24 * p.m_wheel_l * p.cy_wheel_l;
-        let t44 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
-        let t45 = t22 * p.m_wheel_r * p.cy_wheel_r;
-        let t46 = nalgebra::convert::<f64, T>(0.002_f64);
-        (t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46)
-    };
-    let (t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60) = {
-        let t47 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t48 = t47 * p.m_wheel_r * t0 * t1;
-        let t49 = t22 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t4;
-        let t50 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t51 = t50 * p.m_wheel_r * p.cz_wheel_r * t4;
-        let t52 = t47 * p.m_wheel_r * t6 * t1;
-        let t53 = t47 * p.iyy_wheel_r * t1;
-        let t54 = t24 * p.iyz_wheel_r * t4;
-        let t55 = t47 * p.m_wheel_l * t9 * t1;
-        let t56 = t24 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t4;
-        let t57 = t50 * p.m_wheel_l * p.cz_wheel_l * t4;
-        let t58 = t47 * p.m_wheel_l * t12 * t1;
-        let t59 = t47 * p.iyy_wheel_l * t1;
-        let t60 = t22 * p.iyz_wheel_l * t4;
-        (t47, t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60)
-    };
-    let (t61, t62, t63, t64, t65) = {
-        out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-            + p.ixx_link2 + t32 + t33 + t34 + t35 + t36 + t37 + t38 + t39 + t41 + t42
-            + t43 + t44 * p.m_wheel_l - t45 + t44 * p.m_wheel_r
-            - t46 * p.m_wheel_l * p.cx_wheel_l - t46 * p.m_wheel_r * p.cx_wheel_r + t48
-            - t49 + t51 + t52 + t53 + t54 + t55 + t56 + t57 + t58 + t59 - t60;
-        let t61 = nalgebra::convert::<f64, T>(2.0_f64);
-        out0[10] = t3 * p.m_link2 * p.cx_link2 * p.cz_link2 - t61 * p.ixz_link2;
-        let t62 = p.cx_link2 * p.cx_link2;
-        let t63 = p.m_link2 * t62;
-        out0[11] = p.izz_link2 + t63 - p.m_link2 * t40 - p.ixx_link2;
-        out0[12] = p.izz_link1 + p.ixx_link2 + t38 + t39 + t41 + t42;
+        let t0 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t1 = nalgebra::convert::<f64, T>(2.0_f64);
+        out0[10] = t0 * p.m_link2 * p.cx_link2 * p.cz_link2 - t1 * p.ixz_link2;
         out0[13] = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
         out0[14] = p.m_link2 * p.cx_link2 * p.cy_link2 - p.ixy_link2;
-        out0[15] = p.iyy_link2 + t41 + t63;
-        out0[16] = p.m_wheel_r * p.cx_wheel_r * t1 + p.m_wheel_l * p.cx_wheel_l * t1;
-        out0[17] = t18 * p.m_wheel_r * p.cx_wheel_r * t1
-            - t20 * p.m_wheel_l * p.cx_wheel_l * t1;
-        let t64 = p.m_wheel_r * p.cz_wheel_r * t4;
-        let t65 = p.m_wheel_l * p.cz_wheel_l * t4;
-        (t61, t62, t63, t64, t65)
-    };
-    let (t66, t67, t68, t69, t70, t71, t72, t73, t74) = {
-        out0[18] = t64 + t65;
-        let t66 = nalgebra::convert::<f64, T>(0.5_f64);
-        out0[19] = t66 * p.m_wheel_r * p.cz_wheel_r * t4
-            + t66 * p.m_wheel_l * p.cz_wheel_l * t4;
-        let t67 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4;
-        let t68 = t47 * p.m_wheel_r * p.cx_wheel_r * t1;
-        let t69 = t29 * p.m_wheel_r * p.cz_wheel_r * t4;
-        let t70 = p.ixz_wheel_r * t4;
-        let t71 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4;
-        let t72 = t47 * p.m_wheel_l * p.cx_wheel_l * t1;
-        let t73 = t29 * p.m_wheel_l * p.cz_wheel_l * t4;
-        let t74 = p.ixz_wheel_l * t4;
-        out0[20] = t26 + t27 + t28 - t30 - t31 + t67 + t68 - t69 - t70 + t71 + t72 - t73
-            - t74;
-        out0[21] = t15 + t16 + t17 + t19 - t21
-            - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
-                * p.cz_wheel_r * t4
-            + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
-                * p.cz_wheel_l * t4;
-        out0[22] = t64 + t65 + t2 + t7 + t8 + t10 + t13 + t14;
-        (t66, t67, t68, t69, t70, t71, t72, t73, t74)
-    };
-    let (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86) = {
-        out0[23] = t18 * p.m_wheel_l * p.cx_wheel_l * t1
-            - t20 * p.m_wheel_r * p.cx_wheel_r * t1
-            + p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1 - p.ixy_wheel_r * t1
-            + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1 - p.ixy_wheel_l * t1;
-        let t75 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t76 = t75 * p.m_wheel_r * p.cx_wheel_r * t1;
-        let t77 = t75 * p.m_wheel_l * p.cx_wheel_l * t1;
-        let t78 = t18 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1;
-        let t79 = t20 * p.ixy_wheel_r * t1;
-        let t80 = t20 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1;
-        let t81 = t18 * p.ixy_wheel_l * t1;
-        out0[24] = t67 - t76 - t77 - t69 - t70 + t71 - t73 - t74 + t78 - t79 - t80 + t81;
-        let t82 = p.iyz_wheel_r * t4;
-        let t83 = p.iyz_wheel_l * t4;
-        let t84 = t18 * p.m_wheel_r * t0 * t1;
-        let t85 = p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t4;
-        let t86 = t18 * p.m_wheel_r * t6 * t1;
-        (t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85, t86)
-    };
-    let (t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97) = {
-        let t87 = t18 * p.iyy_wheel_r * t1;
-        let t88 = t20 * p.m_wheel_l * t9 * t1;
-        let t89 = p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t4;
-        let t90 = t20 * p.m_wheel_l * t12 * t1;
-        let t91 = t20 * p.iyy_wheel_l * t1;
-        out0[25] = t82 + t83 + t84 - t85
-            + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t4
-            + t86 + t87 - t88 - t89
-            - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t4
-            - t90 - t91;
-        out0[26] = t78 - t76 - t77 - t79 - t80 + t81;
-        let t92 = t47 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1;
-        let t93 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
-            * p.cx_wheel_r * t1;
-        let t94 = t75 * p.ixy_wheel_r * t1;
-        let t95 = t47 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1;
-        let t96 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
-            * p.cx_wheel_l * t1;
-        let t97 = t75 * p.ixy_wheel_l * t1;
-        out0[27] = t92 - t93 - t94 + t95 + t96 - t97;
-        (t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97)
-    };
-    let (t98, t99, t100) = {
         out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
-        let t98 = nalgebra::convert::<f64, T>(9.81_f64);
-        out0[29] = t98 * p.m_wheel_r * p.cx_wheel_r * t4
-            + t98 * p.m_wheel_l * p.cx_wheel_l * t4;
-        out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
-            * t4
-            - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l * t4;
-        out0[31] = t98 * p.m_link2 * p.cx_link2;
-        out0[32] = t98 * p.m_link2 * p.cz_link2;
-        out0[33] = t4;
-        out0[34] = t18 * t4;
-        let t99 = nalgebra::convert::<f64, T>(1e-6_f64);
-        let t100 = nalgebra::convert::<f64, T>(0.002_f64);
-        out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-            + p.ixx_link2 + t32 + t33 + t34 + t35 + t36 + t37 + t38 + t39 + t41 + t42
-            + t43 + t47 * p.m_wheel_l - t45 + t47 * p.m_wheel_r + t48 - t49 + t51 + t52
-            + t53 + t54 + t55 + t56 + t57 + t58 + t59 - t60 + t99 * p.m_base_link
-            + t100 * p.m_base_link * p.cx_base_link + t99 * p.m_link1 + t99 * p.m_link2;
-        out0[36] = t100 * p.m_link1 * p.cx_link1;
-        out0[37] = t100 * p.m_link2 * p.cx_link2;
-        out0[38] = t100 * p.m_link2 * p.cz_link2;
-        (t98, t99, t100)
+        let t2 = nalgebra::convert::<f64, T>(9.81_f64);
+        out0[31] = t2 * p.m_link2 * p.cx_link2;
+        out0[32] = t2 * p.m_link2 * p.cz_link2;
+        (t0, t1, t2)
     };
-    let (t101, t102, t103, t104, t105) = {
-        out0[39] = t100 * p.m_link1 * p.cy_link1 + t100 * p.m_link2 * p.cy_link2;
-        let t101 = nalgebra::convert::<f64, T>(0.001_f64);
-        out0[40] = t101 * p.m_link1 * p.cx_link1;
-        out0[41] = t101 * p.m_link2 * p.cx_link2;
-        out0[42] = t101 * p.m_link2 * p.cz_link2;
-        out0[43] = t101 * p.m_link1 * p.cy_link1 + t101 * p.m_link2 * p.cy_link2;
-        let t102 = t101 * p.m_base_link;
-        let t103 = t101 * p.m_link1;
-        let t104 = t101 * p.m_link2;
-        out0[44] = t26 + t27 + t28 + t67 + t68 - t70 + t71 + t72 - t74 + t102 + t103
-            + t104;
-        out0[45] = t26 + t27 + t28 - t76 - t77 + t67 - t70 + t71 - t74 + t78 - t79 - t80
-            + t81 + t102 + t103 + t104;
-        out0[46] = t3 * p.m_wheel_r * p.cx_wheel_r * t1
-            + t3 * p.m_wheel_l * p.cx_wheel_l * t1;
-        let t105 = nalgebra::convert::<f64, T>(3.0_f64);
-        out0[47] = t2 + t7 + t8 + t10 + t13 + t14
-            + t105 * p.m_wheel_r * p.cz_wheel_r * t4
-            + t105 * p.m_wheel_l * p.cz_wheel_l * t4;
-        (t101, t102, t103, t104, t105)
+    let (t3, t4) = {
+        let t3 = nalgebra::convert::<f64, T>(0.002_f64);
+        out0[36] = t3 * p.m_link1 * p.cx_link1;
+        out0[37] = t3 * p.m_link2 * p.cx_link2;
+        out0[38] = t3 * p.m_link2 * p.cz_link2;
+        out0[39] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
+        let t4 = nalgebra::convert::<f64, T>(0.001_f64);
+        out0[40] = t4 * p.m_link1 * p.cx_link1;
+        out0[41] = t4 * p.m_link2 * p.cx_link2;
+        out0[42] = t4 * p.m_link2 * p.cz_link2;
+        out0[43] = t4 * p.m_link1 * p.cy_link1 + t4 * p.m_link2 * p.cy_link2;
+        out0[50] = t0 * p.m_link1 * p.cx_link1;
+        out0[51] = t0 * p.m_link2 * p.cx_link2;
+        out0[52] = t0 * p.m_link2 * p.cz_link2;
+        out0[53] = t0 * p.m_link1 * p.cy_link1 + t0 * p.m_link2 * p.cy_link2;
+        (t3, t4)
     };
-    let (t106, t107, t108, t109, t110, t111) = {
-        out0[48] = t24 * p.m_wheel_r * p.cx_wheel_r * t1
-            - t22 * p.m_wheel_l * p.cx_wheel_l * t1;
-        out0[49] = t5 + t11;
-        out0[50] = t3 * p.m_link1 * p.cx_link1;
-        out0[51] = t3 * p.m_link2 * p.cx_link2;
-        out0[52] = t3 * p.m_link2 * p.cz_link2;
-        out0[53] = t3 * p.m_link1 * p.cy_link1 + t3 * p.m_link2 * p.cy_link2;
-        out0[54] = t15 + t16 + t17 + t19 - t21 - t23 + t25;
-        out0[55] = t3 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1
-            - t22 * p.m_wheel_r * p.cx_wheel_r * t1 - t61 * p.ixy_wheel_r * t1
-            + t3 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1
-            + t24 * p.m_wheel_l * p.cx_wheel_l * t1 - t61 * p.ixy_wheel_l * t1;
-        let t106 = t24 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1;
-        let t107 = t3 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4;
-        let t108 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t109 = t108 * p.m_wheel_r * p.cx_wheel_r * t1;
-        let t110 = t22 * p.ixy_wheel_r * t1;
-        let t111 = t61 * p.ixz_wheel_r * t4;
-        (t106, t107, t108, t109, t110, t111)
-    };
-    let (t112, t113, t114, t115, t116, t117, t118) = {
-        let t112 = t22 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1;
-        let t113 = t3 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4;
-        let t114 = t108 * p.m_wheel_l * p.cx_wheel_l * t1;
-        let t115 = t24 * p.ixy_wheel_l * t1;
-        let t116 = t61 * p.ixz_wheel_l * t4;
-        out0[56] = t106 + t107 - t109 - t46 * p.m_wheel_r * p.cz_wheel_r * t4 - t110
-            - t111 - t112 + t113 - t114 - t46 * p.m_wheel_l * p.cz_wheel_l * t4 + t115
-            - t116;
-        out0[57] = t18 * p.m_wheel_r * p.cz_wheel_r * t4
-            - t20 * p.m_wheel_l * p.cz_wheel_l * t4 + t82 + t83 + t84 - t85 + t86 + t87
-            - t88 - t89 - t90 - t91;
-        out0[58] = t3 * p.m_link2 * t62 - t61 * p.m_link2 * t40 - t61 * p.ixx_link2
-            + t3 * p.izz_link2;
-        let t117 = nalgebra::convert::<f64, T>(4.0_f64);
-        let t118 = nalgebra::convert::<f64, T>(4.0_f64);
-        out0[59] = t117 * p.m_link2 * p.cx_link2 * p.cz_link2 - t118 * p.ixz_link2;
-        out0[60] = t92 - t93 - t94 + t95 + t96 - t97
-            + t18 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t4
-            - nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_r * p.cz_wheel_r * t4
-            - t20 * p.ixz_wheel_r * t4
-            - t20 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t4
-            + nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_l * p.cz_wheel_l * t4
-            + t18 * p.ixz_wheel_l * t4;
-        out0[61] = t26 + t27 + t28 + t67 - t70 + t71 - t74 + t102 + t103 + t104 + t106
-            - t109 - t110 - t112 - t114 + t115;
+    let (t5, t6, t7, t8, t9, t10) = {
+        let t5 = nalgebra::convert::<f64, T>(4.0_f64);
+        let t6 = nalgebra::convert::<f64, T>(4.0_f64);
+        out0[59] = t5 * p.m_link2 * p.cx_link2 * p.cz_link2 - t6 * p.ixz_link2;
         out0[62] = nalgebra::convert::<f64, T>(8.0_f64) * p.m_link2 * p.cx_link2
             * p.cz_link2 - nalgebra::convert::<f64, T>(8.0_f64) * p.ixz_link2;
-        (t112, t113, t114, t115, t116, t117, t118)
+        out0[66] = t0 * p.m_link2 * p.cx_link2 * p.cy_link2 - t1 * p.ixy_link2;
+        out0[67] = t0 * p.m_link2 * p.cy_link2 * p.cz_link2 - t1 * p.iyz_link2;
+        let t7 = T::one() / (p.r * p.r);
+        out0[16] = p.m_wheel_r * p.cx_wheel_r * t7 + p.m_wheel_l * p.cx_wheel_l * t7;
+        let t8 = nalgebra::convert::<f64, T>(0.175_f64);
+        let t9 = nalgebra::convert::<f64, T>(0.175_f64);
+        out0[17] = t8 * p.m_wheel_r * p.cx_wheel_r * t7
+            - t9 * p.m_wheel_l * p.cx_wheel_l * t7;
+        out0[23] = t8 * p.m_wheel_l * p.cx_wheel_l * t7
+            - t9 * p.m_wheel_r * p.cx_wheel_r * t7
+            + p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7 - p.ixy_wheel_r * t7
+            + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7 - p.ixy_wheel_l * t7;
+        out0[46] = t0 * p.m_wheel_r * p.cx_wheel_r * t7
+            + t0 * p.m_wheel_l * p.cx_wheel_l * t7;
+        let t10 = nalgebra::convert::<f64, T>(0.35_f64);
+        (t5, t6, t7, t8, t9, t10)
     };
-    {
-        out0[63] = t117 * p.m_link2 * t62 - t118 * p.m_link2 * t40 - t118 * p.ixx_link2
-            + t117 * p.izz_link2;
-        out0[64] = t107 - t111 + t113 - t116 + t100 * p.m_base_link
-            + t3 * p.m_base_link * p.cx_base_link + t3 * p.m_wheel_r * p.cx_wheel_r
-            + t50 * p.m_wheel_r * p.cx_wheel_r * t1 + t3 * p.m_wheel_l * p.cx_wheel_l
-            + t50 * p.m_wheel_l * p.cx_wheel_l * t1 + t100 * p.m_link1
-            + t100 * p.m_link2;
-        out0[65] = t50 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t1
+    let (t11, t12, t13, t14, t15, t16) = {
+        let t11 = nalgebra::convert::<f64, T>(0.35_f64);
+        out0[48] = t10 * p.m_wheel_r * p.cx_wheel_r * t7
+            - t11 * p.m_wheel_l * p.cx_wheel_l * t7;
+        out0[55] = t0 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7
+            - t11 * p.m_wheel_r * p.cx_wheel_r * t7 - t1 * p.ixy_wheel_r * t7
+            + t0 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7
+            + t10 * p.m_wheel_l * p.cx_wheel_l * t7 - t1 * p.ixy_wheel_l * t7;
+        let t12 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        out0[65] = t12 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7
             - nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_r
-                * p.cx_wheel_r * t1 - t108 * p.ixy_wheel_r * t1
-            + t50 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t1
+                * p.cx_wheel_r * t7 - t13 * p.ixy_wheel_r * t7
+            + t12 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7
             + nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_l
-                * p.cx_wheel_l * t1 - t108 * p.ixy_wheel_l * t1;
-        out0[66] = t3 * p.m_link2 * p.cx_link2 * p.cy_link2 - t61 * p.ixy_link2;
-        out0[67] = t3 * p.m_link2 * p.cy_link2 * p.cz_link2 - t61 * p.iyz_link2;
-    }
+                * p.cx_wheel_l * t7 - t13 * p.ixy_wheel_l * t7;
+        let t14 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t15 = T::one() / p.r;
+        out0[19] = t14 * p.m_wheel_r * p.cz_wheel_r * t15
+            + t14 * p.m_wheel_l * p.cz_wheel_l * t15;
+        out0[29] = t2 * p.m_wheel_r * p.cx_wheel_r * t15
+            + t2 * p.m_wheel_l * p.cx_wheel_l * t15;
+        out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
+            * t15
+            - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l
+                * t15;
+        out0[33] = t15;
+        out0[34] = t8 * t15;
+        let t16 = p.m_wheel_r * p.cz_wheel_r * t15;
+        (t11, t12, t13, t14, t15, t16)
+    };
+    let (t17, t18, t19, t20, t21, t22, t23, t24) = {
+        let t17 = p.m_wheel_l * p.cz_wheel_l * t15;
+        out0[18] = t16 + t17;
+        let t18 = t0 * p.m_wheel_r * p.cz_wheel_r * t15;
+        let t19 = t0 * p.m_wheel_l * p.cz_wheel_l * t15;
+        out0[49] = t18 + t19;
+        let t20 = p.cx_link2 * p.cx_link2;
+        let t21 = p.cz_link2 * p.cz_link2;
+        out0[58] = t0 * p.m_link2 * t20 - t1 * p.m_link2 * t21 - t1 * p.ixx_link2
+            + t0 * p.izz_link2;
+        out0[63] = t5 * p.m_link2 * t20 - t6 * p.m_link2 * t21 - t6 * p.ixx_link2
+            + t5 * p.izz_link2;
+        let t22 = p.m_link2 * t20;
+        out0[11] = p.izz_link2 + t22 - p.m_link2 * t21 - p.ixx_link2;
+        let t23 = p.m_link2 * t21;
+        out0[15] = p.iyy_link2 + t23 + t22;
+        let t24 = p.m_link1 * p.cy_link1 * p.cy_link1;
+        (t17, t18, t19, t20, t21, t22, t23, t24)
+    };
+    let (t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35, t36) = {
+        let t25 = p.m_link1 * p.cx_link1 * p.cx_link1;
+        let t26 = p.m_link2 * p.cy_link2 * p.cy_link2;
+        out0[12] = p.izz_link1 + p.ixx_link2 + t24 + t25 + t23 + t26;
+        let t27 = t0 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t15;
+        let t28 = t1 * p.ixz_wheel_r * t15;
+        let t29 = t0 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t15;
+        let t30 = t1 * p.ixz_wheel_l * t15;
+        out0[64] = t27 - t28 + t29 - t30 + t3 * p.m_base_link
+            + t0 * p.m_base_link * p.cx_base_link + t0 * p.m_wheel_r * p.cx_wheel_r
+            + t12 * p.m_wheel_r * p.cx_wheel_r * t7 + t0 * p.m_wheel_l * p.cx_wheel_l
+            + t12 * p.m_wheel_l * p.cx_wheel_l * t7 + t3 * p.m_link1 + t3 * p.m_link2;
+        let t31 = t10 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7;
+        let t32 = t13 * p.m_wheel_r * p.cx_wheel_r * t7;
+        let t33 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t34 = t11 * p.ixy_wheel_r * t7;
+        let t35 = t11 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7;
+        let t36 = t13 * p.m_wheel_l * p.cx_wheel_l * t7;
+        (t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35, t36)
+    };
+    let (t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47, t48) = {
+        let t37 = t10 * p.ixy_wheel_l * t7;
+        out0[56] = t31 + t27 - t32 - t33 * p.m_wheel_r * p.cz_wheel_r * t15 - t34 - t28
+            - t35 + t29 - t36 - t33 * p.m_wheel_l * p.cz_wheel_l * t15 + t37 - t30;
+        let t38 = p.m_base_link * p.cx_base_link;
+        let t39 = p.m_wheel_r * p.cx_wheel_r;
+        let t40 = p.m_wheel_l * p.cx_wheel_l;
+        let t41 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t15;
+        let t42 = p.ixz_wheel_r * t15;
+        let t43 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t15;
+        let t44 = p.ixz_wheel_l * t15;
+        let t45 = t4 * p.m_base_link;
+        let t46 = t4 * p.m_link1;
+        let t47 = t4 * p.m_link2;
+        out0[61] = t38 + t39 + t40 + t41 - t42 + t43 - t44 + t45 + t46 + t47 + t31 - t32
+            - t34 - t35 - t36 + t37;
+        let t48 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        (t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47, t48)
+    };
+    let (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
+        let t49 = t48 * p.m_wheel_r * p.cx_wheel_r * t7;
+        let t50 = t48 * p.m_wheel_l * p.cx_wheel_l * t7;
+        out0[44] = t38 + t39 + t40 + t41 + t49 - t42 + t43 + t50 - t44 + t45 + t46 + t47;
+        let t51 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t52 = t51 * p.m_wheel_l;
+        let t53 = t51 * p.m_wheel_r;
+        let t54 = t51 * p.m_wheel_r * p.cz_wheel_r * t15;
+        let t55 = t51 * p.m_wheel_l * p.cz_wheel_l * t15;
+        out0[20] = t38 + t39 + t40 - t52 - t53 + t41 + t49 - t54 - t42 + t43 + t50 - t55
+            - t44;
+        out0[7] = t38 + t39 + t40 - t52 - t53;
+        let t56 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t57 = t56 * p.m_wheel_r * p.cx_wheel_r * t7;
+        let t58 = t56 * p.m_wheel_l * p.cx_wheel_l * t7;
+        let t59 = t8 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7;
+        (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
+    };
+    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
+        let t60 = t9 * p.ixy_wheel_r * t7;
+        let t61 = t9 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7;
+        let t62 = t8 * p.ixy_wheel_l * t7;
+        out0[45] = t38 + t39 + t40 - t57 - t58 + t41 - t42 + t43 - t44 + t59 - t60 - t61
+            + t62 + t45 + t46 + t47;
+        out0[24] = t41 - t57 - t58 - t54 - t42 + t43 - t55 - t44 + t59 - t60 - t61 + t62;
+        out0[26] = t59 - t57 - t58 - t60 - t61 + t62;
+        let t63 = p.m_base_link * p.cy_base_link;
+        let t64 = p.m_wheel_r * p.cy_wheel_r;
+        let t65 = p.m_wheel_l * p.cy_wheel_l;
+        let t66 = t8 * p.m_wheel_l;
+        let t67 = t9 * p.m_wheel_r;
+        out0[21] = t63 + t64 + t65 + t66 - t67
+            - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
+                * p.cz_wheel_r * t15
+            + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
+                * p.cz_wheel_l * t15;
+        let t68 = t11 * p.m_wheel_r * p.cz_wheel_r * t15;
+        let t69 = t10 * p.m_wheel_l * p.cz_wheel_l * t15;
+        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+    };
+    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
+        out0[54] = t63 + t64 + t65 + t66 - t67 - t68 + t69;
+        let t70 = p.cx_wheel_r * p.cx_wheel_r;
+        let t71 = p.cz_wheel_r * p.cz_wheel_r;
+        let t72 = p.cx_wheel_l * p.cx_wheel_l;
+        let t73 = p.cz_wheel_l * p.cz_wheel_l;
+        out0[2] = t63 + t64 + t65 + t66 - t67 - t9 * p.m_wheel_r * t70 * t7
+            + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15 - t68
+            - t9 * p.m_wheel_r * t71 * t7 - t9 * p.iyy_wheel_r * t7 - p.iyz_wheel_r * t15
+            + t8 * p.m_wheel_l * t72 * t7
+            + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15 + t69
+            + t8 * p.m_wheel_l * t73 * t7 + t8 * p.iyy_wheel_l * t7
+            - p.iyz_wheel_l * t15;
+        let t74 = p.m_wheel_r * t70 * t7;
+        let t75 = p.m_wheel_r * t71 * t7;
+        let t76 = p.iyy_wheel_r * t7;
+        let t77 = p.m_wheel_l * t72 * t7;
+        let t78 = p.m_wheel_l * t73 * t7;
+        let t79 = p.iyy_wheel_l * t7;
+        out0[22] = t16 + t17 + t74 + t75 + t76 + t77 + t78 + t79;
+        out0[1] = t74 + t18 + t75 + t76 + t77 + t19 + t78 + t79;
+        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    };
+    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
+        out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t74
+            + t18 + t75 + t76 + t77 + t19 + t78 + t79;
+        let t80 = nalgebra::convert::<f64, T>(3.0_f64);
+        out0[47] = t74 + t75 + t76 + t77 + t78 + t79
+            + t80 * p.m_wheel_r * p.cz_wheel_r * t15
+            + t80 * p.m_wheel_l * p.cz_wheel_l * t15;
+        let t81 = t48 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7;
+        let t82 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
+            * p.cx_wheel_r * t7;
+        let t83 = t56 * p.ixy_wheel_r * t7;
+        let t84 = t48 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7;
+        let t85 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
+            * p.cx_wheel_l * t7;
+        let t86 = t56 * p.ixy_wheel_l * t7;
+        out0[60] = t81 - t82 - t83 + t84 + t85 - t86
+            + t8 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t15
+            - nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_r * p.cz_wheel_r
+                * t15 - t9 * p.ixz_wheel_r * t15
+            - t9 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t15
+            + nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_l * p.cz_wheel_l
+                * t15 + t8 * p.ixz_wheel_l * t15;
+        out0[27] = t81 - t82 - t83 + t84 + t85 - t86;
+        let t87 = p.iyz_wheel_r * t15;
+        let t88 = p.iyz_wheel_l * t15;
+        let t89 = t8 * p.m_wheel_r * t70 * t7;
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+    };
+    let (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101) = {
+        let t90 = p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15;
+        let t91 = t8 * p.m_wheel_r * t71 * t7;
+        let t92 = t8 * p.iyy_wheel_r * t7;
+        let t93 = t9 * p.m_wheel_l * t72 * t7;
+        let t94 = p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15;
+        let t95 = t9 * p.m_wheel_l * t73 * t7;
+        let t96 = t9 * p.iyy_wheel_l * t7;
+        out0[25] = t87 + t88 + t89 - t90
+            + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t15
+            + t91 + t92 - t93 - t94
+            - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t15
+            - t95 - t96;
+        out0[57] = t8 * p.m_wheel_r * p.cz_wheel_r * t15
+            - t9 * p.m_wheel_l * p.cz_wheel_l * t15 + t87 + t88 + t89 - t90 + t91 + t92
+            - t93 - t94 - t95 - t96;
+        let t97 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        let t98 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t99 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
+        let t100 = p.m_wheel_r * t70;
+        let t101 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
+        (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101)
+    };
+    let (
+        t102,
+        t103,
+        t104,
+        t105,
+        t106,
+        t107,
+        t108,
+        t109,
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+    ) = {
+        let t102 = p.m_wheel_l * t72;
+        let t103 = t10 * p.m_wheel_l * p.cy_wheel_l;
+        let t104 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
+        let t105 = t11 * p.m_wheel_r * p.cy_wheel_r;
+        let t106 = t48 * p.m_wheel_r * t70 * t7;
+        let t107 = t11 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15;
+        let t108 = t12 * p.m_wheel_r * p.cz_wheel_r * t15;
+        let t109 = t48 * p.m_wheel_r * t71 * t7;
+        let t110 = t48 * p.iyy_wheel_r * t7;
+        let t111 = t10 * p.iyz_wheel_r * t15;
+        let t112 = t48 * p.m_wheel_l * t72 * t7;
+        let t113 = t10 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15;
+        let t114 = t12 * p.m_wheel_l * p.cz_wheel_l * t15;
+        let t115 = t48 * p.m_wheel_l * t73 * t7;
+        (
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
+            t107,
+            t108,
+            t109,
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+        )
+    };
+    let (t116, t117, t118) = {
+        let t116 = t48 * p.iyy_wheel_l * t7;
+        let t117 = t11 * p.iyz_wheel_l * t15;
+        out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
+            + p.ixx_link2 + t97 + t98 + t99 + t100 + t101 + t102 + t24 + t25 + t23 + t26
+            + t103 + t104 * p.m_wheel_l - t105 + t104 * p.m_wheel_r
+            - t33 * p.m_wheel_l * p.cx_wheel_l - t33 * p.m_wheel_r * p.cx_wheel_r + t106
+            - t107 + t108 + t109 + t110 + t111 + t112 + t113 + t114 + t115 + t116 - t117;
+        let t118 = nalgebra::convert::<f64, T>(1e-6_f64);
+        out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
+            + p.ixx_link2 + t97 + t98 + t99 + t100 + t101 + t102 + t24 + t25 + t23 + t26
+            + t103 + t48 * p.m_wheel_l - t105 + t48 * p.m_wheel_r + t106 - t107 + t108
+            + t109 + t110 + t111 + t112 + t113 + t114 + t115 + t116 - t117
+            + t118 * p.m_base_link + t3 * p.m_base_link * p.cx_base_link
+            + t118 * p.m_link1 + t118 * p.m_link2;
+        (t116, t117, t118)
+    };
     out0
 }
 /// Number of standard inertial parameters: ten per lumped link.
@@ -3681,290 +3712,289 @@ pub fn regressor<T: nalgebra::RealField + Copy>(
     nudot: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SMatrix<T, 4, 50> {
     let mut out0 = nalgebra::SMatrix::<T, 4, 50>::zeros();
-    let (t0, t1, t2, t3, t4, t5, t6) = {
+    let (t0, t1, t2, t3, t4) = {
         let t0 = crate::trig::sin_cos_n([q[3], q[4]]);
-        let t1 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t2 = nu[1] * nu[1];
-        let t3 = nudot[0] - t1 * t2;
-        out0[(0, 0)] = t3;
-        let t4 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t5 = nalgebra::convert::<f64, T>(1e-6_f64) * nudot[1] + t4 * nu[0] * nu[1];
-        out0[(1, 0)] = t5;
-        out0[(0, 1)] = -t2;
-        let t6 = nalgebra::convert::<f64, T>(0.002_f64);
-        out0[(1, 1)] = nu[0] * nu[1] + t6 * nudot[1];
+        let t1 = nalgebra::convert::<f64, T>(0.002_f64);
+        out0[(1, 1)] = nu[0] * nu[1] + t1 * nudot[1];
         out0[(0, 2)] = -nudot[1];
         out0[(1, 2)] = -nudot[0];
         out0[(1, 9)] = nudot[1];
-        (t0, t1, t2, t3, t4, t5, t6)
-    };
-    let (t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17, t18) = {
-        let t7 = nalgebra::convert::<f64, T>(0.175_f64);
-        out0[(0, 10)] = nudot[0] + t7 * nudot[1];
-        let t8 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t9 = t8 * nudot[1];
-        out0[(1, 10)] = t7 * nudot[0] + t9;
-        let t10 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t11 = T::one() / p.r;
-        let t12 = t10 * t11;
-        let t13 = t7 * nu[1] * t11;
-        let t14 = nu[0] * t11;
-        let t15 = t13 + t14;
-        let t16 = nu[0] * t11 * t15;
-        let t17 = nalgebra::convert::<f64, T>(0.175_f64);
-        let t18 = t17 * t11 * t15;
-        (t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17, t18)
-    };
-    let (t19, t20, t21, t22, t23, t24, t25, t26, t27) = {
-        out0[(0, 11)] = -(t12 + t16 + nu[1] * (nu[1] + t18));
-        let t19 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        out0[(1, 11)] = nu[0] * (nu[1] - t18)
-            - nalgebra::convert::<f64, T>(1.71675_f64) * t11 - t19 * nu[1] * t11 * t15;
+        let t2 = nalgebra::convert::<f64, T>(0.175_f64);
+        out0[(0, 10)] = nudot[0] + t2 * nudot[1];
         out0[(0, 12)] = -nudot[1];
-        let t20 = nalgebra::convert::<f64, T>(0.35_f64);
-        out0[(1, 12)] = -(nudot[0] + t20 * nudot[1]);
-        let t21 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t22 = t21 * t11 * nudot[0];
-        let t23 = nalgebra::convert::<f64, T>(0.35_f64);
-        let t24 = t23 * t11 * nudot[1];
-        out0[(0, 13)] = t22 + t24;
-        let t25 = nalgebra::convert::<f64, T>(0.06124999999999999_f64) * t11 * nudot[1];
-        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t27 = nalgebra::convert::<f64, T>(0.5_f64);
-        (t19, t20, t21, t22, t23, t24, t25, t26, t27)
-    };
-    let (t28, t29, t30, t31, t32, t33, t34) = {
-        out0[(1, 13)] = t23 * t11 * nudot[0] + t25
-            + nu[1]
-                * (t4 * (t13 + t26 * t15)
-                    - nalgebra::convert::<f64, T>(0.00035_f64) * nu[1] * t11
-                    + t4 * (t13 - t27 * t15));
-        let t28 = t13 + t14 - t15;
-        out0[(0, 15)] = -(t27 * nu[1] * t11 * t28);
-        out0[(1, 15)] = -(t16
-            + nu[1] * (t18 + nalgebra::convert::<f64, T>(0.0875_f64) * t11 * t28));
-        let t29 = t11 * t2;
-        out0[(0, 16)] = t29;
-        let t30 = nu[0] * nu[1] * t11;
-        out0[(1, 16)] = -t30;
-        let t31 = T::one() / (p.r * p.r);
-        let t32 = nudot[0] * t31;
-        out0[(0, 17)] = t32 + t7 * nudot[1] * t31;
-        let t33 = t8 * nudot[1] * t31;
-        out0[(1, 17)] = t7 * nudot[0] * t31 + t33;
-        let t34 = t11 * nudot[1];
-        (t28, t29, t30, t31, t32, t33, t34)
-    };
-    let (t35, t36, t37, t38, t39) = {
-        out0[(0, 18)] = t34;
-        let t35 = t11 * nudot[0];
-        out0[(1, 18)] = t24 + t35;
+        let t3 = nalgebra::convert::<f64, T>(0.35_f64);
+        out0[(1, 12)] = -(nudot[0] + t3 * nudot[1]);
         out0[(1, 19)] = nudot[1];
-        out0[(0, 20)] = nudot[0] - t17 * nudot[1];
-        out0[(1, 20)] = t9 - t17 * nudot[0];
-        let t36 = t17 * nu[1] * t11;
-        let t37 = t14 - t36;
-        let t38 = nu[0] * t11 * t37;
-        let t39 = t7 * t11 * t37;
-        out0[(0, 21)] = nu[1] * (t39 - nu[1]) - t12 - t38;
-        out0[(1, 21)] = nalgebra::convert::<f64, T>(1.71675_f64) * t11
-            + nu[0] * (nu[1] + t39) - t19 * nu[1] * t11 * t37;
+        let t4 = nalgebra::convert::<f64, T>(0.175_f64);
+        out0[(0, 20)] = nudot[0] - t4 * nudot[1];
+        (t0, t1, t2, t3, t4)
+    };
+    let (t5, t6, t7, t8) = {
         out0[(0, 22)] = -nudot[1];
-        out0[(1, 22)] = t23 * nudot[1] - nudot[0];
-        (t35, t36, t37, t38, t39)
-    };
-    let (t40, t41) = {
-        let t40 = t20 * t11 * nudot[1];
-        out0[(0, 23)] = t22 - t40;
-        out0[(1, 23)] = t25 - t20 * t11 * nudot[0]
-            + nu[1]
-                * (t4 * (t26 * t37 - t36)
-                    + nalgebra::convert::<f64, T>(0.00035_f64) * nu[1] * t11
-                    - t4 * (t36 + t27 * t37));
-        let t41 = t14 - t36 - t37;
-        out0[(0, 25)] = -(t27 * nu[1] * t11 * t41);
-        out0[(1, 25)] = nu[1]
-            * (t39 + nalgebra::convert::<f64, T>(0.0875_f64) * t11 * t41) - t38;
-        out0[(0, 26)] = t29;
-        out0[(1, 26)] = -t30;
-        out0[(0, 27)] = t32 - t17 * nudot[1] * t31;
-        out0[(1, 27)] = t33 - t17 * nudot[0] * t31;
-        out0[(0, 28)] = t34;
-        out0[(1, 28)] = t35 - t40;
+        let t5 = nalgebra::convert::<f64, T>(0.35_f64);
+        out0[(1, 22)] = t5 * nudot[1] - nudot[0];
         out0[(1, 29)] = nudot[1];
-        out0[(0, 30)] = t3;
-        (t40, t41)
+        out0[(3, 45)] = -(t0[1].0 * nudot[1] + t0[1].0 * nudot[2]);
+        out0[(3, 47)] = nudot[3];
+        out0[(3, 48)] = t0[1].1 * nudot[1] + t0[1].1 * nudot[2];
+        let t6 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t7 = nalgebra::convert::<f64, T>(1e-6_f64) * nudot[1] + t6 * nu[0] * nu[1];
+        out0[(1, 0)] = t7;
+        out0[(1, 30)] = t7;
+        out0[(1, 40)] = t7;
+        let t8 = nu[1] * nu[1];
+        out0[(0, 1)] = -t8;
+        (t5, t6, t7, t8)
     };
-    let (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53) = {
-        out0[(1, 30)] = t5;
-        let t42 = nu[1] * t0[0].1;
-        let t43 = nu[1] + nu[2];
-        let t44 = nu[2] * t0[0].1;
-        let t45 = t42 + t0[0].1 * t43 + t44;
-        out0[(0, 31)] = -(t0[0].0 * nudot[1] + t0[0].0 * nudot[2] + t26 * nu[1] * t45
-            + nu[2] * t0[0].1 * t43);
-        let t46 = t0[0].0 * nudot[0];
+    let (t9, t10, t11, t12, t13, t14) = {
+        let t9 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t10 = nudot[0] - t9 * t8;
+        out0[(0, 0)] = t10;
+        out0[(0, 30)] = t10;
+        out0[(0, 40)] = t10;
+        let t11 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t12 = t11 * nudot[1];
+        out0[(1, 10)] = t2 * nudot[0] + t12;
+        out0[(1, 20)] = t12 - t4 * nudot[0];
+        let t13 = nudot[1] + nudot[2];
+        out0[(1, 39)] = t13;
+        out0[(2, 39)] = t13;
+        let t14 = nu[1] + nu[2];
+        out0[(3, 44)] = -(nu[1] * t0[1].1 * t0[1].0 * t14
+            + nu[2] * t0[1].1 * t0[1].0 * t14);
+        (t9, t10, t11, t12, t13, t14)
+    };
+    let (t15, t16, t17, t18, t19, t20, t21) = {
+        out0[(3, 49)] = nu[1] * t0[1].1 * t0[1].0 * t14
+            + nu[2] * t0[1].1 * t0[1].0 * t14;
+        let t15 = T::one() / p.r;
+        let t16 = t15 * t8;
+        out0[(0, 16)] = t16;
+        out0[(0, 26)] = t16;
+        let t17 = nu[0] * nu[1] * t15;
+        out0[(1, 16)] = -t17;
+        out0[(1, 26)] = -t17;
+        let t18 = t15 * nudot[1];
+        out0[(0, 18)] = t18;
+        out0[(0, 28)] = t18;
+        let t19 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t20 = t19 * t15 * nudot[0];
+        let t21 = t5 * t15 * nudot[1];
+        (t15, t16, t17, t18, t19, t20, t21)
+    };
+    let (t22, t23, t24, t25, t26, t27, t28, t29, t30) = {
+        out0[(0, 13)] = t20 + t21;
+        let t22 = t15 * nudot[0];
+        out0[(1, 18)] = t21 + t22;
+        let t23 = t3 * t15 * nudot[1];
+        out0[(0, 23)] = t20 - t23;
+        out0[(1, 28)] = t22 - t23;
+        let t24 = t0[0].0 * nudot[0];
+        let t25 = nu[1] * t0[0].1;
+        let t26 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t27 = nu[1] + nu[2] - t14;
+        let t28 = nalgebra::convert::<f64, T>(0.0005_f64);
+        out0[(2, 31)] = t6 * t0[0].1 * nudot[1] - t24
+            + nu[0] * (t25 + t26 * t0[0].1 * t27)
+            + nu[1]
+                * (t26 * (t19 * nu[0] * t0[0].1 + t1 * nu[1] * t0[0].0) - nu[0] * t0[0].1
+                    + t28 * t0[0].0 * t27);
+        let t29 = t0[1].0 * t0[1].0;
+        let t30 = t0[1].1 * t0[1].1;
+        (t22, t23, t24, t25, t26, t27, t28, t29, t30)
+    };
+    let (t31, t32, t33, t34, t35, t36, t37, t38) = {
+        let t31 = t29 * t14 - t30 * t14;
+        out0[(3, 46)] = -(nu[1] * t31 + nu[2] * t31);
+        let t32 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t34 = t19 * nu[3] * t30 - t32 * nu[3] * t29;
+        let t35 = t32 * t0[1].1 * t0[1].0 * nudot[1] + t32 * t0[1].1 * t0[1].0 * nudot[2]
+            + t33 * nu[1] * t34 + t33 * nu[2] * t34 + nu[3] * (t30 * t14 - t29 * t14);
+        out0[(1, 46)] = -t35;
+        out0[(2, 46)] = -t35;
+        let t36 = T::one() / (p.r * p.r);
+        let t37 = nudot[0] * t36;
+        out0[(0, 17)] = t37 + t2 * nudot[1] * t36;
+        out0[(0, 27)] = t37 - t4 * nudot[1] * t36;
+        let t38 = t11 * nudot[1] * t36;
+        out0[(1, 17)] = t2 * nudot[0] * t36 + t38;
+        (t31, t32, t33, t34, t35, t36, t37, t38)
+    };
+    let (t39, t40, t41, t42, t43, t44, t45) = {
+        out0[(1, 27)] = t38 - t4 * nudot[0] * t36;
+        let t39 = nu[3] * nu[3];
+        let t40 = t0[1].0 * nudot[3] + t0[1].1 * t39;
+        out0[(1, 45)] = -t40;
+        out0[(2, 45)] = -t40;
+        let t41 = t0[1].1 * nudot[3] - t0[1].0 * t39;
+        out0[(1, 48)] = t41;
+        out0[(2, 48)] = t41;
+        let t42 = t30 - t29;
+        let t43 = t26 - t33 * t42;
+        let t44 = nudot[1] * t43 + nudot[2] * t43 + nu[1] * nu[3] * t0[1].1 * t0[1].0
+            + nu[2] * nu[3] * t0[1].1 * t0[1].0 + nu[3] * t0[1].1 * t0[1].0 * t14;
+        out0[(1, 44)] = t44;
+        out0[(2, 44)] = t44;
+        let t45 = t26 + t26 * t42;
+        (t39, t40, t41, t42, t43, t44, t45)
+    };
+    let (t46, t47, t48, t49, t50, t51, t52, t53, t54, t55) = {
+        let t46 = nudot[1] * t45 + nudot[2] * t45 - nu[1] * nu[3] * t0[1].1 * t0[1].0
+            - nu[2] * nu[3] * t0[1].1 * t0[1].0 - nu[3] * t0[1].1 * t0[1].0 * t14;
+        out0[(1, 49)] = t46;
+        out0[(2, 49)] = t46;
         let t47 = nu[1] * t0[0].1;
-        let t48 = t0[0].1 * t43 - t42 - t44;
-        let t49 = t4 * nu[1] * t0[0].0;
-        let t50 = nalgebra::convert::<f64, T>(0.0005_f64);
-        let t51 = nu[2] * t0[0].0;
-        let t52 = t0[0].0 * t43;
-        let t53 = nu[1] * t0[0].0;
-        (t42, t43, t44, t45, t46, t47, t48, t49, t50, t51, t52, t53)
+        let t48 = nu[2] * t0[0].1;
+        let t49 = t47 + t0[0].1 * t14 + t48;
+        out0[(0, 31)] = -(t0[0].0 * nudot[1] + t0[0].0 * nudot[2] + t26 * nu[1] * t49
+            + nu[2] * t0[0].1 * t14);
+        let t50 = t0[0].1 * t14 - t47 - t48;
+        let t51 = t6 * nu[1] * t0[0].0;
+        let t52 = nu[2] * t0[0].0;
+        let t53 = t0[0].0 * t14;
+        let t54 = nu[1] * t0[0].0;
+        let t55 = t0[0].0 * t14;
+        out0[(1, 31)] = t1 * t0[0].1 * nudot[1] - t24 + t6 * t0[0].1 * nudot[2]
+            + nu[0] * (t25 + t26 * t50)
+            + nu[1] * (t51 - t28 * (t52 + t53 + t54) + t28 * (t55 - t52 - t54))
+            - t9 * nu[2] * t0[0].0 * t14;
+        (t46, t47, t48, t49, t50, t51, t52, t53, t54, t55)
     };
-    let (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63) = {
-        let t54 = t0[0].0 * t43;
-        out0[(1, 31)] = t6 * t0[0].1 * nudot[1] - t46 + t4 * t0[0].1 * nudot[2]
-            + nu[0] * (t47 + t26 * t48)
-            + nu[1] * (t49 - t50 * (t51 + t52 + t53) + t50 * (t54 - t51 - t53))
-            - t1 * nu[2] * t0[0].0 * t43;
-        let t55 = nu[1] + nu[2] - t43;
-        out0[(2, 31)] = t4 * t0[0].1 * nudot[1] - t46
-            + nu[0] * (t47 + t26 * t0[0].1 * t55)
-            + nu[1]
-                * (t26 * (t21 * nu[0] * t0[0].1 + t6 * nu[1] * t0[0].0) - nu[0] * t0[0].1
-                    + t50 * t0[0].0 * t55);
-        let t56 = nu[1] * t0[0].0;
-        let t57 = nu[2] * t0[0].0;
-        let t58 = nu[2] * t0[0].0 * t43 - t0[0].1 * nudot[1] - t0[0].1 * nudot[2]
-            + t26 * nu[1] * (t56 + t54 + t57);
-        out0[(0, 32)] = t58;
-        let t59 = t0[0].1 * nudot[0];
-        let t60 = t4 * nu[1] * t0[0].1;
-        let t61 = nu[0] * (t26 * (t56 - t52 + t57) - t53) - t59
+    let (t56, t57, t58, t59, t60, t61, t62, t63, t64) = {
+        let t56 = t0[0].0 * t0[1].0 * nudot[0];
+        let t57 = nu[0] * t0[0].1 + t51;
+        out0[(2, 43)] = t6 * t0[0].1 * t0[1].0 * nudot[1] - t56
+            + nu[0] * nu[1] * t0[0].1 * t0[1].0
+            + nu[1] * (t0[1].0 * t57 - nu[0] * t0[0].1 * t0[1].0);
+        let t58 = nu[1] * t0[0].0;
+        let t59 = nu[2] * t0[0].0;
+        let t60 = nu[2] * t0[0].0 * t14 - t0[0].1 * nudot[1] - t0[0].1 * nudot[2]
+            + t26 * nu[1] * (t58 + t55 + t59);
+        out0[(0, 32)] = t60;
+        out0[(0, 42)] = t60;
+        let t61 = t0[0].1 * nudot[0];
+        let t62 = t6 * nu[1] * t0[0].1;
+        let t63 = nu[0] * (t26 * (t58 - t53 + t59) - t54) - t61
             - nalgebra::convert::<f64, T>(0.002_f64) * t0[0].0 * nudot[1]
-            - t1 * t0[0].0 * nudot[2] + nu[1] * (t60 - t50 * t45 + t50 * t48)
-            - t1 * nu[2] * t0[0].1 * t43;
-        out0[(1, 32)] = t61;
-        let t62 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t63 = t6 * nu[1] * t0[0].1 - t62 * nu[0] * t0[0].0;
-        (t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
+            - t9 * t0[0].0 * nudot[2] + nu[1] * (t62 - t28 * t49 + t28 * t50)
+            - t9 * nu[2] * t0[0].1 * t14;
+        out0[(1, 32)] = t63;
+        out0[(1, 42)] = t63;
+        let t64 = t0[0].0 * t0[1].1 * nudot[0];
+        (t56, t57, t58, t59, t60, t61, t62, t63, t64)
     };
-    let (t64, t65, t66, t67, t68, t69, t70, t71) = {
-        let t64 = nu[1] * (nu[0] * t0[0].0 + t26 * t63) - t59 - t1 * t0[0].0 * nudot[1]
-            - nu[0] * nu[1] * t0[0].0;
-        out0[(2, 32)] = t64;
-        let t65 = nudot[1] + nudot[2];
-        out0[(1, 39)] = t65;
-        out0[(2, 39)] = t65;
-        out0[(0, 40)] = t3;
-        out0[(1, 40)] = t5;
-        let t66 = nu[1] * t0[0].1 * t0[1].1;
-        let t67 = nu[3] * t0[0].0 * t0[1].0;
-        let t68 = t0[0].1 * t0[1].1 * t43;
-        let t69 = t68 - t67;
-        let t70 = (nu[2] * t0[0].1 * t0[1].1 - t67);
-        out0[(0, 41)] = nu[2] * (nu[3] * t0[0].0 * t0[1].0 - t0[0].1 * t0[1].1 * t43)
-            - t0[0].0 * t0[1].1 * nudot[1] - t0[0].0 * t0[1].1 * nudot[2]
-            - t0[0].1 * t0[1].0 * nudot[3] - t26 * nu[1] * (t66 + t69 + t70)
-            + nu[3] * (t0[0].0 * t0[1].0 * t43 - nu[3] * t0[0].1 * t0[1].1);
-        let t71 = t0[0].0 * t0[1].1 * nudot[0];
-        (t64, t65, t66, t67, t68, t69, t70, t71)
-    };
-    let (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81) = {
-        let t72 = t0[0].0 * t0[1].1 * t43;
-        let t73 = nu[1] * t0[0].0 * t0[1].1;
-        let t74 = nu[2] * t0[0].0 * t0[1].1;
-        let t75 = nu[3] * t0[0].1 * t0[1].0;
-        let t76 = t75 + t72;
-        let t77 = nu[0] * t0[0].0;
-        let t78 = t60 - t77;
-        let t79 = t60 - t77 - t78;
-        let t80 = nu[3] * t0[0].0 * t0[1].1 + t0[0].1 * t0[1].0 * t43;
-        out0[(1, 41)] = t6 * t0[0].1 * t0[1].1 * nudot[1] - t71
-            + t4 * t0[0].1 * t0[1].1 * nudot[2] - t1 * t0[0].0 * t0[1].0 * nudot[3]
-            + nu[0] * (nu[1] * t0[0].1 * t0[1].1 + t26 * (t68 - t67 - t66 - t70))
-            + nu[1]
-                * (t4 * nu[1] * t0[0].0 * t0[1].1
-                    - t50 * (t72 + t73 + t74 + t62 * nu[3] * t0[0].1 * t0[1].0)
-                    + t50 * (t76 - t75 - t73 - t74)) - t4 * nu[2] * t76
-            - nu[3] * (t27 * t0[1].0 * t79 + t4 * t80);
-        let t81 = nu[0] * t0[0].1 + t49;
-        out0[(2, 41)] = t4 * t0[0].1 * t0[1].1 * nudot[1] - t71
+    let (t65, t66, t67, t68, t69, t70, t71, t72, t73) = {
+        let t65 = nu[0] * t0[0].0;
+        let t66 = t62 - t65;
+        let t67 = t62 - t65 - t66;
+        out0[(2, 41)] = t6 * t0[0].1 * t0[1].1 * nudot[1] - t64
             + nu[0] * nu[1] * t0[0].1 * t0[1].1
-            + nu[1] * (t0[1].1 * t81 - nu[0] * t0[0].1 * t0[1].1)
-            - t27 * nu[3] * t0[1].0 * t79;
-        out0[(3, 41)] = nu[1] * (t0[1].0 * t78 + nu[0] * t0[0].0 * t0[1].0)
-            - t10 * t0[1].1 - t0[0].1 * t0[1].0 * nudot[0]
-            - t1 * t0[0].0 * t0[1].0 * nudot[1] - nu[0] * nu[1] * t0[0].0 * t0[1].0;
-        out0[(0, 42)] = t58;
-        (t72, t73, t74, t75, t76, t77, t78, t79, t80, t81)
+            + nu[1] * (t0[1].1 * t57 - nu[0] * t0[0].1 * t0[1].1)
+            - t33 * nu[3] * t0[1].0 * t67;
+        let t68 = nalgebra::convert::<f64, T>(9.81_f64);
+        out0[(3, 41)] = nu[1] * (t0[1].0 * t66 + nu[0] * t0[0].0 * t0[1].0)
+            - t68 * t0[1].1 - t0[0].1 * t0[1].0 * nudot[0]
+            - t9 * t0[0].0 * t0[1].0 * nudot[1] - nu[0] * nu[1] * t0[0].0 * t0[1].0;
+        let t69 = t1 * nu[1] * t0[0].1 - t32 * nu[0] * t0[0].0;
+        let t70 = t33 * t0[1].1 * t69;
+        out0[(3, 43)] = t0[0].1 * t0[1].1 * nudot[0] - t68 * t0[1].0
+            + t6 * t0[0].0 * t0[1].1 * nudot[1] + nu[0] * nu[1] * t0[0].0 * t0[1].1
+            - nu[1] * (t70 + nu[0] * t0[0].0 * t0[1].1) + nu[2] * (t0[1].1 * t66 - t70);
+        let t71 = nu[1] * (nu[0] * t0[0].0 + t26 * t69) - t61 - t9 * t0[0].0 * nudot[1]
+            - nu[0] * nu[1] * t0[0].0;
+        out0[(2, 32)] = t71;
+        out0[(2, 42)] = t71;
+        let t72 = nu[3] * t0[0].0 * t0[1].0;
+        let t73 = t0[0].1 * t0[1].1 * t14;
+        (t65, t66, t67, t68, t69, t70, t71, t72, t73)
     };
-    let (t82, t83, t84, t85, t86, t87, t88, t89, t90, t91) = {
-        out0[(1, 42)] = t61;
-        out0[(2, 42)] = t64;
-        let t82 = nu[1] * t0[0].1 * t0[1].0;
-        let t83 = nu[3] * t0[0].0 * t0[1].1;
-        let t84 = t0[0].1 * t0[1].0 * t43;
-        let t85 = (t83 + nu[2] * t0[0].1 * t0[1].0);
+    let (t74, t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85) = {
+        let t74 = nu[1] * t0[0].1 * t0[1].1;
+        let t75 = (nu[2] * t0[0].1 * t0[1].1 - t72);
+        let t76 = t0[0].0 * t0[1].1 * t14;
+        let t77 = nu[1] * t0[0].0 * t0[1].1;
+        let t78 = nu[2] * t0[0].0 * t0[1].1;
+        let t79 = nu[3] * t0[0].1 * t0[1].0;
+        let t80 = t79 + t76;
+        let t81 = nu[3] * t0[0].0 * t0[1].1 + t0[0].1 * t0[1].0 * t14;
+        out0[(1, 41)] = t1 * t0[0].1 * t0[1].1 * nudot[1] - t64
+            + t6 * t0[0].1 * t0[1].1 * nudot[2] - t9 * t0[0].0 * t0[1].0 * nudot[3]
+            + nu[0] * (nu[1] * t0[0].1 * t0[1].1 + t26 * (t73 - t72 - t74 - t75))
+            + nu[1]
+                * (t6 * nu[1] * t0[0].0 * t0[1].1
+                    - t28 * (t76 + t77 + t78 + t32 * nu[3] * t0[0].1 * t0[1].0)
+                    + t28 * (t80 - t79 - t77 - t78)) - t6 * nu[2] * t80
+            - nu[3] * (t33 * t0[1].0 * t67 + t6 * t81);
+        let t82 = t73 - t72;
+        out0[(0, 41)] = nu[2] * (nu[3] * t0[0].0 * t0[1].0 - t0[0].1 * t0[1].1 * t14)
+            - t0[0].0 * t0[1].1 * nudot[1] - t0[0].0 * t0[1].1 * nudot[2]
+            - t0[0].1 * t0[1].0 * nudot[3] - t26 * nu[1] * (t74 + t82 + t75)
+            + nu[3] * (t0[0].0 * t0[1].0 * t14 - nu[3] * t0[0].1 * t0[1].1);
+        let t83 = nu[1] * t0[0].1 * t0[1].0;
+        let t84 = nu[3] * t0[0].0 * t0[1].1;
+        let t85 = t0[0].1 * t0[1].0 * t14;
+        (t74, t75, t76, t77, t78, t79, t80, t81, t82, t83, t84, t85)
+    };
+    let (t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96) = {
+        let t86 = (t84 + nu[2] * t0[0].1 * t0[1].0);
         out0[(0, 43)] = t0[0].1 * t0[1].1 * nudot[3] - t0[0].0 * t0[1].0 * nudot[1]
-            - t0[0].0 * t0[1].0 * nudot[2] - t26 * nu[1] * (t82 + (t83 + t84) + t85)
-            - nu[2] * t80 - nu[3] * t76;
-        let t86 = t0[0].0 * t0[1].0 * nudot[0];
+            - t0[0].0 * t0[1].0 * nudot[2] - t26 * nu[1] * (t83 + (t84 + t85) + t86)
+            - nu[2] * t81 - nu[3] * t80;
         let t87 = nu[1] * t0[0].0 * t0[1].0;
-        let t88 = t0[0].0 * t0[1].0 * t43;
+        let t88 = t0[0].0 * t0[1].0 * t14;
         let t89 = nu[2] * t0[0].0 * t0[1].0;
         let t90 = nu[3] * t0[0].1 * t0[1].1;
         let t91 = t90 - t88;
-        out0[(1, 43)] = t6 * t0[0].1 * t0[1].0 * nudot[1] - t86
-            + t4 * t0[0].1 * t0[1].0 * nudot[2] + t4 * t0[0].0 * t0[1].1 * nudot[3]
-            + nu[0] * (nu[1] * t0[0].1 * t0[1].0 + t26 * (t83 + t84 - t82 - t85))
+        out0[(1, 43)] = t1 * t0[0].1 * t0[1].0 * nudot[1] - t56
+            + t6 * t0[0].1 * t0[1].0 * nudot[2] + t6 * t0[0].0 * t0[1].1 * nudot[3]
+            + nu[0] * (nu[1] * t0[0].1 * t0[1].0 + t26 * (t84 + t85 - t83 - t86))
             + nu[1]
-                * (t50 * (t21 * nu[3] * t0[0].1 * t0[1].1 - t87 - t88 - t89)
-                    + t4 * nu[1] * t0[0].0 * t0[1].0 + t50 * (t90 - t87 - t89 - t91))
-            + t4 * nu[2] * t91 + t4 * nu[3] * t69;
-        (t82, t83, t84, t85, t86, t87, t88, t89, t90, t91)
+                * (t28 * (t19 * nu[3] * t0[0].1 * t0[1].1 - t87 - t88 - t89)
+                    + t6 * nu[1] * t0[0].0 * t0[1].0 + t28 * (t90 - t87 - t89 - t91))
+            + t6 * nu[2] * t91 + t6 * nu[3] * t82;
+        let t92 = t2 * nu[1] * t15;
+        let t93 = nu[0] * t15;
+        let t94 = t92 + t93;
+        let t95 = t4 * t15 * t94;
+        let t96 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        out0[(1, 11)] = nu[0] * (nu[1] - t95)
+            - nalgebra::convert::<f64, T>(1.71675_f64) * t15 - t96 * nu[1] * t15 * t94;
+        (t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96)
     };
-    let (t92, t93, t94, t95, t96, t97, t98, t99) = {
-        out0[(2, 43)] = t4 * t0[0].1 * t0[1].0 * nudot[1] - t86
-            + nu[0] * nu[1] * t0[0].1 * t0[1].0
-            + nu[1] * (t0[1].0 * t81 - nu[0] * t0[0].1 * t0[1].0);
-        let t92 = t27 * t0[1].1 * t63;
-        out0[(3, 43)] = t0[0].1 * t0[1].1 * nudot[0] - t10 * t0[1].0
-            + t4 * t0[0].0 * t0[1].1 * nudot[1] + nu[0] * nu[1] * t0[0].0 * t0[1].1
-            - nu[1] * (t92 + nu[0] * t0[0].0 * t0[1].1) + nu[2] * (t0[1].1 * t78 - t92);
-        let t93 = t0[1].1 * t0[1].1;
-        let t94 = t0[1].0 * t0[1].0;
-        let t95 = t93 - t94;
-        let t96 = t26 - t27 * t95;
-        let t97 = nudot[1] * t96 + nudot[2] * t96 + nu[1] * nu[3] * t0[1].1 * t0[1].0
-            + nu[2] * nu[3] * t0[1].1 * t0[1].0 + nu[3] * t0[1].1 * t0[1].0 * t43;
-        out0[(1, 44)] = t97;
-        out0[(2, 44)] = t97;
-        out0[(3, 44)] = -(nu[1] * t0[1].1 * t0[1].0 * t43
-            + nu[2] * t0[1].1 * t0[1].0 * t43);
-        let t98 = nu[3] * nu[3];
-        let t99 = t0[1].0 * nudot[3] + t0[1].1 * t98;
-        out0[(1, 45)] = -t99;
-        (t92, t93, t94, t95, t96, t97, t98, t99)
-    };
-    let (t100, t101, t102, t103, t104) = {
-        out0[(2, 45)] = -t99;
-        out0[(3, 45)] = -(t0[1].0 * nudot[1] + t0[1].0 * nudot[2]);
-        let t100 = t21 * nu[3] * t93 - t62 * nu[3] * t94;
-        let t101 = t62 * t0[1].1 * t0[1].0 * nudot[1]
-            + t62 * t0[1].1 * t0[1].0 * nudot[2] + t27 * nu[1] * t100
-            + t27 * nu[2] * t100 + nu[3] * (t93 * t43 - t94 * t43);
-        out0[(1, 46)] = -t101;
-        out0[(2, 46)] = -t101;
-        let t102 = t94 * t43 - t93 * t43;
-        out0[(3, 46)] = -(nu[1] * t102 + nu[2] * t102);
-        out0[(3, 47)] = nudot[3];
-        let t103 = t0[1].1 * nudot[3] - t0[1].0 * t98;
-        out0[(1, 48)] = t103;
-        out0[(2, 48)] = t103;
-        out0[(3, 48)] = t0[1].1 * nudot[1] + t0[1].1 * nudot[2];
-        let t104 = t26 + t26 * t95;
-        (t100, t101, t102, t103, t104)
+    let (t97, t98, t99, t100, t101, t102, t103, t104) = {
+        let t97 = nalgebra::convert::<f64, T>(0.06124999999999999_f64) * t15 * nudot[1];
+        out0[(1, 13)] = t5 * t15 * nudot[0] + t97
+            + nu[1]
+                * (t6 * (t92 + t26 * t94)
+                    - nalgebra::convert::<f64, T>(0.00035_f64) * nu[1] * t15
+                    + t6 * (t92 - t33 * t94));
+        let t98 = t92 + t93 - t94;
+        out0[(0, 15)] = -(t33 * nu[1] * t15 * t98);
+        let t99 = nu[0] * t15 * t94;
+        out0[(1, 15)] = -(t99
+            + nu[1] * (t95 + nalgebra::convert::<f64, T>(0.0875_f64) * t15 * t98));
+        let t100 = t68 * t15;
+        out0[(0, 11)] = -(t100 + t99 + nu[1] * (nu[1] + t95));
+        let t101 = t4 * nu[1] * t15;
+        let t102 = t93 - t101;
+        out0[(1, 23)] = t97 - t3 * t15 * nudot[0]
+            + nu[1]
+                * (t6 * (t26 * t102 - t101)
+                    + nalgebra::convert::<f64, T>(0.00035_f64) * nu[1] * t15
+                    - t6 * (t101 + t33 * t102));
+        let t103 = nu[0] * t15 * t102;
+        let t104 = t2 * t15 * t102;
+        out0[(0, 21)] = nu[1] * (t104 - nu[1]) - t100 - t103;
+        (t97, t98, t99, t100, t101, t102, t103, t104)
     };
     let (t105,) = {
-        let t105 = nudot[1] * t104 + nudot[2] * t104 - nu[1] * nu[3] * t0[1].1 * t0[1].0
-            - nu[2] * nu[3] * t0[1].1 * t0[1].0 - nu[3] * t0[1].1 * t0[1].0 * t43;
-        out0[(1, 49)] = t105;
-        out0[(2, 49)] = t105;
-        out0[(3, 49)] = nu[1] * t0[1].1 * t0[1].0 * t43
-            + nu[2] * t0[1].1 * t0[1].0 * t43;
+        let t105 = t93 - t101 - t102;
+        out0[(1, 25)] = nu[1]
+            * (t104 + nalgebra::convert::<f64, T>(0.0875_f64) * t15 * t105) - t103;
+        out0[(1, 21)] = nalgebra::convert::<f64, T>(1.71675_f64) * t15
+            + nu[0] * (nu[1] + t104) - t96 * nu[1] * t15 * t102;
+        out0[(0, 25)] = -(t33 * nu[1] * t15 * t105);
         (t105,)
     };
     out0

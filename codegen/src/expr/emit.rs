@@ -7,16 +7,17 @@
 //! are `nalgebra::convert::<f64, T>(lit)` with `lit` Rust's shortest round-trip
 //! form, so f64 instantiations see exactly the arena's constants.
 //!
-//! Statements follow the outputs, not the arena: each output entry (in column-major order, the
-//! matrix's storage order) is preceded by the temporaries it needs that are not emitted yet and
-//! stored as soon as they are (`schedule`). Emitting every temporary first and every store
-//! last kept hundreds of values alive across the whole function, which the 16 SSE registers of a
-//! portable x86-64 build turned into stack spills (two thirds of a 7-DoF arm's Coriolis matrix's
-//! instructions were moves).
+//! Statements follow the outputs, not the arena: each output entry is preceded by the temporaries
+//! it needs that are not emitted yet and stored as soon as they are, and the entries come in the
+//! order of [`schedule`](super::schedule), which keeps the number of live temporaries low.
+//! Emitting every temporary first and every store last kept hundreds of values alive across the
+//! whole function, which the 16 SSE registers of a portable x86-64 build turned into stack spills
+//! (two thirds of a 7-DoF arm's Coriolis matrix's instructions were moves).
 
 use super::arena::{Arena, Id, Node};
 use super::count::{OpCount, tree_ops};
 use super::cse::{is_signed_symbol, is_unit_literal, plan};
+use super::schedule::{Step, schedule};
 use crate::Error;
 use proc_macro2::{Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -192,55 +193,6 @@ fn product(items: &[Form], ops: &mut OpCount) -> TokenStream {
         ops.mul += 1;
     }
     ts
-}
-
-/// One step of the emitted body: compute plan node `i`, or store entry `k` of output `o`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Step {
-    Node(usize),
-    Store(usize, usize),
-}
-
-/// The order of the body: for each nonzero output entry in column-major order, its not yet
-/// scheduled dependencies depth-first (operands before users, in operand order), then its store.
-/// Deterministic: it depends only on the outputs and the arena.
-fn schedule(arena: &Arena, plan: &super::cse::Plan, outputs: &[Output]) -> Vec<Step> {
-    let mut done = vec![false; plan.order.len()];
-    let mut steps = Vec::with_capacity(plan.order.len() + outputs.len());
-    // An explicit stack (node position, next operand) keeps deep chains off the call stack.
-    let mut stack: Vec<(usize, usize)> = Vec::new();
-    for (o, out) in outputs.iter().enumerate() {
-        for col in 0..out.cols {
-            for row in 0..out.rows {
-                let k = row * out.cols + col;
-                let e = out.data[k];
-                if arena.as_num(e) == Some(0.0) {
-                    continue;
-                }
-                let root = plan.pos(e);
-                if !done[root] {
-                    stack.push((root, 0));
-                }
-                while let Some(&mut (at, ref mut next)) = stack.last_mut() {
-                    let ops = arena.operands(plan.order[at]);
-                    if let Some(&child) = ops.get(*next) {
-                        *next += 1;
-                        let c = plan.pos(child);
-                        if !done[c] {
-                            done[c] = true;
-                            stack.push((c, 0));
-                        }
-                    } else {
-                        done[at] = true;
-                        steps.push(Step::Node(at));
-                        stack.pop();
-                    }
-                }
-                steps.push(Step::Store(o, k));
-            }
-        }
-    }
-    steps
 }
 
 /// The lanes of the batched trigonometry: each argument symbol whose sine or cosine the plan

@@ -20,6 +20,7 @@ pub mod eval;
 pub mod matrix;
 pub mod nf;
 pub mod poly;
+mod schedule;
 pub mod simplify;
 mod subst;
 
