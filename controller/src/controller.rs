@@ -154,14 +154,24 @@ where
     /// A sample the estimator accepts is also checked by the stuck-sensor residual (`controller/arm_residual.rs`:
     /// code `ArmStale`), and the estimate is recorded for the pose fixes ([`Self::pose_fix`]).
     pub fn step(&mut self, sensors: &Sensors<T, NA>) -> StepOutput<T, NA> {
-        let out = self.step_checked(sensors);
+        self.step_monitored(sensors, true)
+    }
+
+    /// [`Self::step`], with the Lyapunov monitor's V4 (`telemetry.v4`, which needs the reduced mass
+    /// matrix) evaluated only when `monitor` is true (and `monitor.enabled`); otherwise `telemetry.v4`
+    /// is zero. V4 is telemetry only, so the commands, the learning and every other value are those
+    /// of [`Self::step`]. For a caller that reads V4 on some steps only (the simulator logs a row
+    /// every 1 / log_rate, 20 Hz by default): the mass matrix and the quadratic form were about 2 %
+    /// of a simulated step.
+    pub fn step_monitored(&mut self, sensors: &Sensors<T, NA>, monitor: bool) -> StepOutput<T, NA> {
+        let out = self.step_checked(sensors, monitor);
         self.residual.written(&out.commands);
         self.history.record(sensors.time, self.est.odometry.pose);
         out
     }
 
-    /// [`Self::step`] without its bookkeeping.
-    fn step_checked(&mut self, sensors: &Sensors<T, NA>) -> StepOutput<T, NA> {
+    /// [`Self::step_monitored`] without its bookkeeping.
+    fn step_checked(&mut self, sensors: &Sensors<T, NA>, monitor: bool) -> StepOutput<T, NA> {
         let mut tel = Telemetry::zero();
         tel.time = if sensors.time.is_finite() {
             sensors.time
@@ -192,7 +202,7 @@ where
         if !self.fault.admit(self.cfg.faults.recovery_samples) {
             return self.safe(tel, FaultCode::Recovering);
         }
-        let mut out = self.law(tel, sensors, dt);
+        let mut out = self.law(tel, sensors, dt, monitor);
         if out.fault == FaultCode::None {
             self.law_ran = true;
             self.blend(&mut out.commands);
@@ -244,9 +254,16 @@ where
     /// term in the computed-torque modes; Gbar(q) alone with `gravity_feedforward`) with
     /// E = (e_c, r), K = blockdiag(k4, k5), nu_d = (v_c, qdot_rd + Lambda e_r) and
     /// nudot_d = (vdot_c, qddot_rd + Lambda edot_r); wheel torques solve Bbar_v tau_w = taubar_v (LU).
-    fn law(&mut self, mut tel: Telemetry<T, NA>, s: &Sensors<T, NA>, dt: T) -> StepOutput<T, NA> {
+    fn law(
+        &mut self,
+        mut tel: Telemetry<T, NA>,
+        s: &Sensors<T, NA>,
+        dt: T,
+        monitor: bool,
+    ) -> StepOutput<T, NA> {
         // Borrowed, not copied: the configuration holds both networks' settings (about 1 kB in f64).
         let cfg = &self.cfg;
+        let monitor = monitor && cfg.monitor.enabled;
         let g = &cfg.gains;
         let lim = &cfg.limits;
         self.reference.advance(dt);
@@ -378,12 +395,7 @@ where
                     ff = SVector::zeros();
                 }
             }
-            (
-                cfg.monitor
-                    .enabled
-                    .then(|| self.model.reduced_mass_matrix(&q)),
-                bbar,
-            )
+            (monitor.then(|| self.model.reduced_mass_matrix(&q)), bbar)
         } else {
             if cfg.gravity_feedforward {
                 let gbar = self.model.reduced_gravity_vector(&q);
@@ -393,9 +405,7 @@ where
                 }
             }
             (
-                cfg.monitor
-                    .enabled
-                    .then(|| self.model.reduced_mass_matrix(&q)),
+                monitor.then(|| self.model.reduced_mass_matrix(&q)),
                 self.model.reduced_input_matrix(&q),
             )
         };
@@ -451,9 +461,7 @@ where
         }
 
         let v4 = match mbar {
-            Some(m) if cfg.monitor.enabled => {
-                monitor::v4_reduced(&m, &e, kin.heading_error.1, &big_e, g.k2)
-            }
+            Some(m) if monitor => monitor::v4_reduced(&m, &e, kin.heading_error.1, &big_e, g.k2),
             _ => T::zero(),
         };
         tel.reference_time = rs.time;

@@ -301,6 +301,37 @@ pub fn fast_tanh<T: RealField + Copy>(x: T) -> T {
     (p / q).max(-T::one()).min(T::one())
 }
 
+/// y += sum over the units k of w_k sigma_k, unit by unit in order. Inlined into the callers, so
+/// that a call with whole arrays has a loop of compile-time length.
+#[inline(always)]
+fn output_layer<T: RealField + Copy, const NO: usize>(y: &mut [T; NO], sigma: &[T], w: &[[T; NO]]) {
+    for (s, wrow) in sigma.iter().zip(w.iter()) {
+        for (yi, wi) in y.iter_mut().zip(wrow.iter()) {
+            *yi += *wi * *s;
+        }
+    }
+}
+
+/// The tuning step of the hidden units' rows of W: w_k = (w_k + gain sigma_k e) leak, and the squares
+/// of the new weights added to `norm2`, output by output. Inlined like [`output_layer`].
+#[inline(always)]
+fn update_rows<T: RealField + Copy, const NO: usize>(
+    w: &mut [[T; NO]],
+    sigma: &[T],
+    e: &[T; NO],
+    gain: T,
+    leak: T,
+    norm2: &mut [T; NO],
+) {
+    for (wrow, s) in w.iter_mut().zip(sigma.iter()) {
+        let gs = gain * *s;
+        for ((wi, ei), n2) in wrow.iter_mut().zip(e.iter()).zip(norm2.iter_mut()) {
+            *wi = (*wi + gs * *ei) * leak;
+            *n2 += *wi * *wi;
+        }
+    }
+}
+
 /// A uniform sample in [-1, 1) from the top 53 bits of a u64.
 fn uniform<T: RealField + Copy>(rng: &mut ChaCha8Rng) -> T {
     let u = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
@@ -430,10 +461,17 @@ impl<T: RealField + Copy, const NO: usize, const NI: usize, const NH: usize> Rvf
         for (yi, wi) in y.iter_mut().zip(self.w0.iter()) {
             *yi += *wi * T::one();
         }
-        for (s, wrow) in self.sigma.iter().zip(self.w.iter()).take(self.n_hid) {
-            for (yi, wi) in y.iter_mut().zip(wrow.iter()) {
-                *yi += *wi * *s;
-            }
+        // Every unit of the storage in use (the paper's networks): a loop of compile-time length,
+        // unrolled, instead of one counted to L (the same sums in the same order).
+        if self.n_hid == NH {
+            output_layer(&mut y, &self.sigma, &self.w);
+        } else {
+            let n = self.n_hid.min(NH);
+            output_layer(
+                &mut y,
+                self.sigma.get(..n).unwrap_or(&[]),
+                self.w.get(..n).unwrap_or(&[]),
+            );
         }
         y
     }
@@ -502,12 +540,19 @@ impl<T: RealField + Copy, const NO: usize, const NI: usize, const NH: usize> Rvf
             *wi = (*wi + gs * *ei) * leak;
             *n2 += *wi * *wi;
         }
-        for (wrow, s) in self.w.iter_mut().zip(self.sigma.iter()).take(self.n_hid) {
-            let gs = gain * *s;
-            for ((wi, ei), n2) in wrow.iter_mut().zip(e.iter()).zip(norm2.iter_mut()) {
-                *wi = (*wi + gs * *ei) * leak;
-                *n2 += *wi * *wi;
-            }
+        // As in the forward pass: every unit of the storage in use is a loop of compile-time length.
+        if self.n_hid == NH {
+            update_rows(&mut self.w, &self.sigma, e, gain, leak, &mut norm2);
+        } else {
+            let n = self.n_hid.min(NH);
+            update_rows(
+                self.w.get_mut(..n).unwrap_or(&mut []),
+                self.sigma.get(..n).unwrap_or(&[]),
+                e,
+                gain,
+                leak,
+                &mut norm2,
+            );
         }
         let norm = norm2.iter().fold(T::zero(), |a, x| a + *x).sqrt();
         self.norm = norm;

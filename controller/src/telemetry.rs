@@ -94,13 +94,14 @@ impl<T: RealField + Copy, const NA: usize> Telemetry<T, NA> {
 
     /// Replaces any non-finite value by zero, so that logs and plots never see NaN.
     ///
-    /// x * 0 is NaN exactly when x is infinite or NaN (and +-0 otherwise), so one pass of multiply-adds
-    /// tells whether any value needs fixing; only then does the second pass test and replace values one
-    /// by one.
+    /// The sum of all values is finite only when every value is (a NaN stays NaN, an infinity stays
+    /// infinite or meets the opposite one in a NaN), so one pass of adds tells that nothing needs
+    /// fixing; only otherwise (or when finite values overflow the sum, which is harmless) does the
+    /// second pass test and replace values one by one.
     pub fn sanitize(&mut self) {
         let zero = T::zero();
         let mut probe = zero;
-        self.visit_values(|x| probe += *x * zero);
+        self.visit_values(|x| probe += *x);
         if probe.is_finite() {
             return;
         }

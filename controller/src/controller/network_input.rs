@@ -22,39 +22,78 @@ pub(super) struct SignalValues<T, const NA: usize> {
 }
 
 impl<T: RealField + Copy, const NA: usize> SignalValues<T, NA> {
-    fn get(&self, s: Signal) -> &[T] {
-        match s {
-            Signal::Vc => &self.v_c,
-            Signal::VcDot => &self.v_c_dot,
-            Signal::Ec => &self.e_c,
-            Signal::EcDot => &self.e_c_dot,
-            Signal::Nu => &self.nu,
-            Signal::SgnWheel => &self.sgn_wheel,
-            Signal::Er => &self.e_r,
-            Signal::ErDot => &self.e_r_dot,
-            Signal::R => &self.r,
-            Signal::QrDot => &self.qd,
-            Signal::QrdDot => &self.qd_ref,
-            Signal::QrdDDot => &self.qdd_ref,
-            Signal::SgnArm => &self.sgn_arm,
+    /// x = concat(scale_i * signal_i) into `out` (entries beyond the end of `out` are dropped).
+    pub(super) fn fill(&self, inputs: &[Option<(Signal, T)>], out: &mut [T]) {
+        // The free slots as the tail of `out`, cut off in front of each signal: one shared slot
+        // iterator zipped with each signal would lose a slot at the end of every signal (zip polls
+        // its left side first), which is the bug the tests below pin. Each signal is copied as the
+        // fixed-size array it is (2 or NA entries: unrolled, no per-entry bounds), and the
+        // configuration's slots are read with a plain loop; a `skip` over `out` per signal and a
+        // flattening iterator over the slots cost about 340 instructions per network per step.
+        let mut rest = out;
+        for slot in inputs {
+            let Some((s, scale)) = *slot else {
+                continue;
+            };
+            rest = match self.get_fixed(s) {
+                Fixed::Vehicle(v) => scaled_into(rest, v, scale),
+                Fixed::Arm(a) => scaled_into(rest, a, scale),
+            };
+            if rest.is_empty() {
+                break;
+            }
         }
     }
 
-    /// x = concat(scale_i * signal_i) into `out` (entries beyond the end of `out` are dropped).
-    pub(super) fn fill(&self, inputs: &[Option<(Signal, T)>], out: &mut [T]) {
-        // A fresh iterator over the free slots for every signal: one shared slot iterator zipped
-        // with each signal would lose a slot at the end of every signal (zip polls its left side
-        // first), which is the bug the tests below pin.
-        let mut at = 0;
-        for (s, scale) in inputs.iter().flatten() {
-            let mut n = 0;
-            for (d, v) in out.iter_mut().skip(at).zip(self.get(*s)) {
-                *d = *scale * *v;
-                n += 1;
-            }
-            at += n;
+    /// A signal's values, with their length in the type.
+    fn get_fixed(&self, s: Signal) -> Fixed<'_, T, NA> {
+        match s {
+            Signal::Vc => Fixed::Vehicle(&self.v_c),
+            Signal::VcDot => Fixed::Vehicle(&self.v_c_dot),
+            Signal::Ec => Fixed::Vehicle(&self.e_c),
+            Signal::EcDot => Fixed::Vehicle(&self.e_c_dot),
+            Signal::Nu => Fixed::Vehicle(&self.nu),
+            Signal::SgnWheel => Fixed::Vehicle(&self.sgn_wheel),
+            Signal::Er => Fixed::Arm(&self.e_r),
+            Signal::ErDot => Fixed::Arm(&self.e_r_dot),
+            Signal::R => Fixed::Arm(&self.r),
+            Signal::QrDot => Fixed::Arm(&self.qd),
+            Signal::QrdDot => Fixed::Arm(&self.qd_ref),
+            Signal::QrdDDot => Fixed::Arm(&self.qdd_ref),
+            Signal::SgnArm => Fixed::Arm(&self.sgn_arm),
         }
     }
+}
+
+/// A signal's values as a vehicle pair or an arm vector.
+enum Fixed<'a, T, const NA: usize> {
+    Vehicle(&'a [T; 2]),
+    Arm(&'a [T; NA]),
+}
+
+/// Writes scale * v into the front of `out` (as much of it as fits) and returns the rest of `out`.
+#[inline(always)]
+fn scaled_into<'a, T: RealField + Copy, const N: usize>(
+    out: &'a mut [T],
+    v: &[T; N],
+    scale: T,
+) -> &'a mut [T] {
+    let Some((head, tail)) = out.split_at_mut_checked(N.min(out.len())) else {
+        return &mut [];
+    };
+    match <&mut [T; N]>::try_from(&mut *head) {
+        Ok(whole) => {
+            for (d, x) in whole.iter_mut().zip(v) {
+                *d = scale * *x;
+            }
+        }
+        Err(_) => {
+            for (d, x) in head.iter_mut().zip(v) {
+                *d = scale * *x;
+            }
+        }
+    }
+    tail
 }
 
 /// Smooth sign tanh(x / 0.1): the friction direction without chattering on quantised rates.

@@ -63,7 +63,7 @@ impl FrictionParams {
     /// separately so that it can be held constant over an integration step.
     #[inline]
     pub fn slip(&self, w: f64, direction: f64) -> f64 {
-        (self.a0 + self.a1 * libm::exp(-self.a2 * w.abs())) * direction + self.viscous * w
+        (self.a0 + self.a1 * exp(-self.a2 * w.abs())) * direction + self.viscous * w
     }
 
     /// The paper's literal law a0 sgn(w) + a1 exp(-a2 |w|) sgn(w) + b w (sgn(0) = 0), used for reference.
@@ -77,6 +77,33 @@ impl FrictionParams {
         };
         self.slip(w, s)
     }
+}
+
+/// The coefficients P1..P5 of `libm::exp`'s rational kernel (fdlibm's `e_exp.c`).
+const EXP_P: [f64; 5] = [
+    f64::from_bits(0x3FC5_5555_5555_553E),
+    f64::from_bits(0xBF66_C16C_16BE_BD93),
+    f64::from_bits(0x3F11_566A_AF25_DE2C),
+    f64::from_bits(0xBEBB_BD41_C5D2_6BF1),
+    f64::from_bits(0x3E66_3769_72BE_A4D0),
+];
+
+/// `libm::exp(x)`, bit for bit, with its primary range 2^-28 < |x| <= ln(2) / 2 inlined: there the
+/// library takes no argument reduction (k = 0, hi = x, lo = 0), so its result is
+/// 1 + (x c / (2 - c) - 0 + x) with the same kernel c, which is what this evaluates (subtracting
+/// lo = +0 changes no value, -0 included). The friction law's argument -a2 |w| is there for every
+/// rate below 34 rad/s at the paper's a2 = 0.01; the other arguments go to the library. Inlined,
+/// it takes about half the instructions of the call (16 per plant step).
+#[inline(always)]
+fn exp(x: f64) -> f64 {
+    let hx = ((x.to_bits() >> 32) as u32) & 0x7fff_ffff;
+    if hx > 0x3fd6_2e42 || hx <= 0x3e30_0000 {
+        return libm::exp(x);
+    }
+    let [p1, p2, p3, p4, p5] = EXP_P;
+    let xx = x * x;
+    let c = x - xx * (p1 + xx * (p2 + xx * (p3 + xx * (p4 + xx * p5))));
+    1.0 + (x * c / (2.0 - c) + x)
 }
 
 /// Stick-slip state of one friction coordinate.
@@ -137,5 +164,52 @@ impl<const NU: usize> Friction<NU> {
     /// Whether any coordinate has friction.
     pub fn is_active(&self) -> bool {
         self.params.iter().any(FrictionParams::is_active)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The inlined exponential gives `libm::exp`'s bits: across its primary range, next to the range's
+    /// edges, and beyond them (where it calls the library).
+    #[test]
+    fn exp_is_libm_exp_bit_for_bit() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let half_ln2 = f64::from_bits(0x3fd6_2e42_0000_0000);
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1e-9,
+            -1e-9,
+            2e-9,
+            f64::NAN,
+            f64::INFINITY,
+            -1.0,
+            3.0,
+        ];
+        for edge in [half_ln2, 2f64.powi(-28)] {
+            let b = edge.to_bits();
+            for d in 0..2000u64 {
+                for x in [f64::from_bits(b + d), f64::from_bits(b - d)] {
+                    xs.extend([x, -x]);
+                }
+            }
+        }
+        for _ in 0..200_000 {
+            let u = next();
+            xs.extend([(2.0 * u - 1.0) * 0.4, -u * 0.01, (2.0 * u - 1.0) * 50.0]);
+        }
+        for x in xs {
+            let (a, b) = (super::exp(x), libm::exp(x));
+            assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                "{x}: {a} {b}"
+            );
+        }
     }
 }

@@ -69,7 +69,12 @@ pub struct SimHardware<
 /// a hardware counter.
 pub fn encoder_count(angle: f64, counts_per_turn: f64) -> i32 {
     let c = (angle / core::f64::consts::TAU * counts_per_turn).floor();
-    // rem_euclid keeps the counter wrapping like a 32-bit register even far beyond i32 range.
+    // Within +-2^53 the count is an exact integer in i64, whose low 32 bits are the register's
+    // (what rem_euclid by 2^32 gives, without its fmod call); beyond, rem_euclid keeps the counter
+    // wrapping like a 32-bit register however far it went.
+    if c.abs() <= 9_007_199_254_740_992.0 {
+        return (c as i64) as u32 as i32;
+    }
     let wrapped = c.rem_euclid(4_294_967_296.0);
     let as_u32 = wrapped as u32;
     as_u32 as i32

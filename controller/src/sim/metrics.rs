@@ -9,7 +9,15 @@ use serde::Serialize;
 
 /// Wraps an angle into (-pi, pi].
 pub fn wrap_angle(a: f64) -> f64 {
-    let w = a.rem_euclid(core::f64::consts::TAU);
+    use core::f64::consts::TAU;
+    // rem_euclid without its fmod call where the remainder is a itself (fmod is exact) or a + 2 pi.
+    let w = if (0.0..TAU).contains(&a) {
+        a
+    } else if (-TAU..0.0).contains(&a) {
+        a + TAU
+    } else {
+        a.rem_euclid(TAU)
+    };
     if w > core::f64::consts::PI {
         w - core::f64::consts::TAU
     } else {

@@ -564,7 +564,11 @@ where
             }
         };
         counts = Some((wc, unwrapped));
-        let out = ctrl.step(&sample);
+        // V4 only where it is read: the logged rows, the last step (the final metrics) and every
+        // step of a run with injected faults (a skipped last period leaves an earlier step's V4 as
+        // the final one).
+        let monitor = !inj.faults().is_empty() || k % log_every == 0 || k + 1 == steps;
+        let out = ctrl.step_monitored(&sample, monitor);
         hw.write(&out.commands);
         if let Some(p) = pose_sensor.as_mut() {
             for fix in p.poll(st.time, period, pose) {
@@ -575,10 +579,15 @@ where
         let tel = &out.telemetry;
         let c = &out.commands;
         report.count(c, &lim);
-        let jump = last_commands.map_or(0.0, |p| fault_metrics::command_jump(&p, c, &lim));
-        last_commands = Some(*c);
-        last_reference = tel.reference_pose;
-        weights = tel.weight_norms[0].hypot(tel.weight_norms[1]);
+        // The command jump, the last reference and the weights feed the per-fault records only.
+        let recording = !inj.faults().is_empty();
+        let mut jump = 0.0;
+        if recording {
+            jump = last_commands.map_or(0.0, |p| fault_metrics::command_jump(&p, c, &lim));
+            last_commands = Some(*c);
+            last_reference = tel.reference_pose;
+            weights = tel.weight_norms[0].hypot(tel.weight_norms[1]);
+        }
         // The controller's own q_rd at this instant (the same sinusoids at the same time).
         let arm_ref = tel.arm_reference;
         let arm_err = (0..NA)
@@ -589,7 +598,7 @@ where
             + (tel.reference_pose[1] - pose[1]).powi(2))
         .sqrt();
         let eh = wrap_angle(tel.reference_pose[2] - pose[2]);
-        if !inj.faults().is_empty() {
+        if recording {
             records.push(StepRecord {
                 t: st.time,
                 position_error: ep,
