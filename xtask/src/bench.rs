@@ -202,12 +202,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let h = harness::Harness {
         dir: bench_dir.join("harness"),
         root: root.clone(),
-        target_dir: if args.native {
-            target_dir()?.join("bench-native")
+        target_dir: target_dir()?.join(if args.native {
+            "bench-native"
         } else {
-            target_dir()?
-        },
-        rustflags: args.native.then(|| "-C target-cpu=native".to_owned()),
+            "bench-portable"
+        }),
+        rustflags: Some(if args.native {
+            "-C target-cpu=native".to_owned()
+        } else {
+            harness::PORTABLE_RUSTFLAGS.to_owned()
+        }),
     };
     h.write(&entries)?;
     let build_times = h.build(&entries, &progress)?;

@@ -5,14 +5,26 @@
 //! times it next to the oracle, and `runner/` that calls each robot and prints one JSON line per
 //! robot. Each robot is its own crate so that its release build time is measured on its own: the
 //! generated functions are generic, so their machine code is produced where they are instantiated,
-//! which is that crate. Dependencies come through the shared `CARGO_TARGET_DIR` with the
-//! workspace's `Cargo.lock` and profiles, so they are built once and reused; `codegen`, `model`
-//! and `tests` are copied in at write time, so the run is immune to edits made meanwhile.
+//! which is that crate. Dependencies are built once into the harness's own target directory (see
+//! [`PORTABLE_RUSTFLAGS`]) with the workspace's `Cargo.lock` and profiles, and reused; `codegen`,
+//! `model` and `tests` are copied in at write time, so the run is immune to edits made meanwhile.
 
 use anyhow::{Context, bail};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
+
+/// The rustc flags of the portable harness build: the workspace's release profile (opt-level 3)
+/// without LLVM's SLP vectorizer, which rustc runs at opt-level 3 only.
+///
+/// In the generated straight-line functions that pass packs pairs of unrelated scalar operations
+/// into SSE2 registers; the shuffles that gather them and the 16-byte spills of the pairs made
+/// arm7's `coriolis_matrix` 38.2 KB of machine code against 33.7 KB without it, on a core whose
+/// instruction cache holds 32 KB (BENCHMARKS.md, "The SLP vectorizer and the emission order"). The
+/// generated code is the same either way; docs/generated-api.md says how to build it the same way.
+/// The harness builds in a target directory of its own (`target/bench-portable`), so that the
+/// project's artifacts, built without these flags, are neither rebuilt nor replaced.
+pub const PORTABLE_RUSTFLAGS: &str = "-C no-vectorize-slp";
 
 /// The timing kit's source.
 const KIT_LIB: &str = include_str!("template/kit_lib.rs");
@@ -37,9 +49,10 @@ pub struct Harness {
     pub dir: PathBuf,
     /// The project's workspace root (path dependencies on `model`, `tests`, `codegen`).
     pub root: PathBuf,
-    /// The Cargo target directory (the project's, or one of its own for `--native`).
+    /// The Cargo target directory (`target/bench-portable`, or `target/bench-native` for `--native`).
     pub target_dir: PathBuf,
-    /// RUSTFLAGS for the harness build (`-C target-cpu=native` for `--native`), or none.
+    /// RUSTFLAGS for the harness build ([`PORTABLE_RUSTFLAGS`], or `-C target-cpu=native` for
+    /// `--native`), or none.
     pub rustflags: Option<String>,
 }
 
