@@ -9,7 +9,7 @@
 //!
 //! Statements follow the outputs, not the arena: each output entry is preceded by the temporaries
 //! it needs that are not emitted yet and stored as soon as they are, and the entries come in the
-//! order of [`schedule`](super::schedule), which keeps the number of live temporaries low.
+//! order of `schedule.rs` (the entry that changes the number of live temporaries least comes next).
 //! Emitting every temporary first and every store last kept hundreds of values alive across the
 //! whole function, which the 16 SSE registers of a portable x86-64 build turned into stack spills
 //! (two thirds of a 7-DoF arm's Coriolis matrix's instructions were moves).

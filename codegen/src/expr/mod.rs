@@ -8,7 +8,7 @@
 //! - [`nf`]: the trig-polynomial normal form (exact zero tests), its coefficients exact
 //!   dyadic rationals (`dyadic`);
 //! - [`poly`]: entries rewritten as coefficient x monomial sums from the normal form;
-//! - [`cse`] and [`emit`]: temporaries and Rust emission.
+//! - [`cse`], `schedule` and [`emit`]: temporaries, statement order and Rust emission.
 
 pub mod arena;
 pub mod count;

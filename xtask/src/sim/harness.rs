@@ -5,6 +5,12 @@
 //! dependency versions and lock file, the crates copied in at write time (so edits made meanwhile
 //! neither trigger rebuilds nor mix versions) and the project's target directory (so dependencies
 //! are built once).
+//!
+//! The copies live under `snapshot/`, not at the top of the harness workspace. Cargo derives a path
+//! package's artifact names from its path relative to the workspace root, so copies at `model/` and
+//! `controller/` would share the project's own release artifacts of those packages: each build of
+//! one would replace the other's, and the project's next build would take the harness copy's
+//! fingerprint for its own and could link a stale controller.
 
 use crate::bench::harness::{copy_tree, inherited_manifest, write};
 use anyhow::{Context, bail};
@@ -37,16 +43,35 @@ fn main() -> std::process::ExitCode {
 }
 ";
 
+/// The manifest with the workspace dependencies on the copied crates pointing into `snapshot/`.
+fn snapshot_paths(manifest: &str) -> String {
+    let mut out = manifest.to_owned();
+    for krate in SNAPSHOT {
+        out = out.replace(
+            &format!("{{ path = \"{krate}\""),
+            &format!("{{ path = \"snapshot/{krate}\""),
+        );
+    }
+    out
+}
+
+/// The crates the harness copies (under `snapshot/`).
+const SNAPSHOT: [&str; 2] = ["model", "controller"];
+
 /// The manifest without the profile overrides of packages the harness does not hold (`codegen`,
-/// `tests`), which cargo would warn about on every build.
+/// `tests`, `model-eval`), which cargo would warn about on every build.
 fn without_absent_packages(manifest: &str) -> String {
     let mut out = String::new();
     let mut skip = false;
     for line in manifest.lines() {
         let t = line.trim();
         if t.starts_with('[') {
+            // `[profile.dev.package."*"]` and the copied crates' overrides stay.
             skip = t.starts_with("[profile.")
-                && (t.ends_with(".package.codegen]") || t.ends_with(".package.tests]"));
+                && t.split_once(".package.").is_some_and(|(_, rest)| {
+                    let name = rest.trim_end_matches(']').trim_matches('"');
+                    name != "*" && !SNAPSHOT.contains(&name)
+                });
         }
         if !skip {
             out.push_str(line);
@@ -67,12 +92,12 @@ pub fn run(root: &Path, yaml: &Path, sim_args: &[OsString]) -> anyhow::Result<()
         &dir.join("Cargo.toml"),
         &format!(
             "# Written by cargo xtask sim; do not edit.\n[workspace]\nresolver = \"3\"\n\
-             members = [\"runner\", \"model\", \"controller\"]\n\n{}",
-            without_absent_packages(&inherited_manifest(&manifest))
+             members = [\"runner\", \"snapshot/model\", \"snapshot/controller\"]\n\n{}",
+            snapshot_paths(&without_absent_packages(&inherited_manifest(&manifest)))
         ),
     )?;
-    for krate in ["model", "controller"] {
-        let dst = dir.join(krate);
+    for krate in SNAPSHOT {
+        let dst = dir.join("snapshot").join(krate);
         if dst.exists() {
             std::fs::remove_dir_all(&dst)
                 .with_context(|| format!("{}: cannot clear", dst.display()))?;
@@ -89,8 +114,8 @@ pub fn run(root: &Path, yaml: &Path, sim_args: &[OsString]) -> anyhow::Result<()
     write(
         &runner.join("Cargo.toml"),
         "[package]\nname = \"sim_harness\"\nversion = \"0.0.0\"\nedition = \"2024\"\npublish = false\n\n\
-         [dependencies]\nmodel = { path = \"../model\", features = [\"std\"] }\n\
-         controller = { path = \"../controller\", features = [\"sim\"] }\n\
+         [dependencies]\nmodel = { path = \"../snapshot/model\", features = [\"std\"] }\n\
+         controller = { path = \"../snapshot/controller\", features = [\"sim\"] }\n\
          nalgebra = { version = \"0.35\", features = [\"std\"] }\n",
     )?;
     write(
