@@ -207,11 +207,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         } else {
             "bench-portable"
         }),
-        rustflags: Some(if args.native {
+        rustflags: if args.native {
             "-C target-cpu=native".to_owned()
         } else {
             harness::PORTABLE_RUSTFLAGS.to_owned()
-        }),
+        },
     };
     h.write(&entries)?;
     let build_times = h.build(&entries, &progress)?;

@@ -484,11 +484,10 @@ where
     let schedule = s.fault_schedule(where_)?;
     faults::check_joints(&schedule, NA, where_)?;
     let mut inj = Injector::new(schedule, period);
-    let mut records = Vec::with_capacity(if inj.faults().is_empty() {
-        0
-    } else {
-        steps as usize
-    });
+    // A run with injected faults keeps per-step records (and the values only they read); the
+    // schedule is fixed for the run.
+    let recording = !inj.faults().is_empty();
+    let mut records = Vec::with_capacity(if recording { steps as usize } else { 0 });
     let mut report = FaultReport::default();
     let mut last_commands: Option<Commands<f64, NA>> = None;
     let mut last_reference = [0.0; 3];
@@ -567,7 +566,7 @@ where
         // V4 only where it is read: the logged rows, the last step (the final metrics) and every
         // step of a run with injected faults (a skipped last period leaves an earlier step's V4 as
         // the final one).
-        let monitor = !inj.faults().is_empty() || k % log_every == 0 || k + 1 == steps;
+        let monitor = recording || k % log_every == 0 || k + 1 == steps;
         let out = ctrl.step_monitored(&sample, monitor);
         hw.write(&out.commands);
         if let Some(p) = pose_sensor.as_mut() {
@@ -580,7 +579,6 @@ where
         let c = &out.commands;
         report.count(c, &lim);
         // The command jump, the last reference and the weights feed the per-fault records only.
-        let recording = !inj.faults().is_empty();
         let mut jump = 0.0;
         if recording {
             jump = last_commands.map_or(0.0, |p| fault_metrics::command_jump(&p, c, &lim));

@@ -52,8 +52,8 @@ pub struct Harness {
     /// The Cargo target directory (`target/bench-portable`, or `target/bench-native` for `--native`).
     pub target_dir: PathBuf,
     /// RUSTFLAGS for the harness build ([`PORTABLE_RUSTFLAGS`], or `-C target-cpu=native` for
-    /// `--native`), or none.
-    pub rustflags: Option<String>,
+    /// `--native`).
+    pub rustflags: String,
 }
 
 pub(crate) fn write(path: &Path, text: &str) -> anyhow::Result<()> {
@@ -229,7 +229,7 @@ impl Harness {
             ])
             .arg(self.dir.join("Cargo.toml"))
             .env("CARGO_TARGET_DIR", &self.target_dir)
-            .envs(self.rustflags.iter().map(|f| ("RUSTFLAGS", f)))
+            .env("RUSTFLAGS", &self.rustflags)
             .output()
             .with_context(|| format!("cannot run cargo to build harness package {package}"))?;
         let elapsed = t.elapsed();
