@@ -82,18 +82,73 @@ const COS_COEFFS: [f64; 6] = [
     -1.135_964_755_778_819_5e-11,
 ];
 
+/// Lanes per chunk of [`sin_cos_f64_n`]. LLVM unrolls the lane loop of [`sin_cos_f64_lanes`] (and
+/// packs lane pairs into SSE2 registers) up to eight lanes. A longer batch it compiles as a loop,
+/// vectorised two lanes at a time: as fast per lane for an even count (8.6 ns per lane for 10 and
+/// 16 lanes, against 8.7 for 8), but an odd count leaves a scalar remainder loop that cost 110 ns for
+/// 9 lanes and 158-173 ns for 13. Odd batches beyond eight lanes are therefore evaluated as chunks of
+/// eight and a tail (82 and 128 ns); chunks of four or six measured slower for every size.
+const CHUNK: usize = 8;
+
 /// (sin x_i, cos x_i) in double precision, every lane at once: x = k pi/2 + r with |r| <= pi/4
 /// (k by rounding, r by the four-part reduction above), the fdlibm kernels on r, and the quadrant
 /// k mod 4 applied by bit operations (a swap mask and two sign bits), so that a lane has no branch
-/// (and LLVM can pack two lanes into one SSE2 register, as it did for a 10-lane batch). Within 1.05 ulp of `libm::sincos` (checked in the
-/// tests over random arguments up to the range and next to the multiples of pi/2), the same bits on
-/// every target (IEEE adds, multiplies and integer operations only, no fused multiply-add). When any
-/// lane is NaN, infinite or beyond [`F64_FAST_RANGE`], every lane goes to `libm::sincos`.
+/// (and LLVM can pack two lanes into one SSE2 register). Within 1.05 ulp of `libm::sincos` (checked
+/// in the tests over random arguments up to the range and next to the multiples of pi/2), the same
+/// bits on every target (IEEE adds, multiplies and integer operations only, no fused multiply-add).
+/// When any lane is NaN, infinite or beyond [`F64_FAST_RANGE`], every lane goes to `libm::sincos`.
+///
+/// Odd batches of more than [`CHUNK`] lanes are evaluated in chunks of eight and a tail of N mod 8
+/// (every size known at compile time); each lane's operations are the same whichever chunk it is in,
+/// so the result does not depend on the chunking.
 #[inline(always)]
 pub fn sin_cos_f64_n<const N: usize>(x: [f64; N]) -> [(f64, f64); N] {
     if !x.iter().all(|v| v.abs() <= F64_FAST_RANGE) {
         return x.map(libm::sincos);
     }
+    if N <= CHUNK || N & 1 == 0 {
+        return sin_cos_f64_lanes(x);
+    }
+    let mut out = [(0.0, 0.0); N];
+    let mut chunks = x.chunks_exact(CHUNK);
+    for (o, c) in out.chunks_exact_mut(CHUNK).zip(&mut chunks) {
+        store(o, sin_cos_f64_lanes(lanes::<CHUNK>(c)));
+    }
+    let (xs, os) = (
+        chunks.remainder(),
+        out.chunks_exact_mut(CHUNK).into_remainder(),
+    );
+    // N mod 8 is a constant: every arm but one is removed at compile time.
+    match N % CHUNK {
+        1 => store(os, sin_cos_f64_lanes(lanes::<1>(xs))),
+        2 => store(os, sin_cos_f64_lanes(lanes::<2>(xs))),
+        3 => store(os, sin_cos_f64_lanes(lanes::<3>(xs))),
+        4 => store(os, sin_cos_f64_lanes(lanes::<4>(xs))),
+        5 => store(os, sin_cos_f64_lanes(lanes::<5>(xs))),
+        6 => store(os, sin_cos_f64_lanes(lanes::<6>(xs))),
+        7 => store(os, sin_cos_f64_lanes(lanes::<7>(xs))),
+        _ => {}
+    }
+    out
+}
+
+/// The first M entries of `x` as an array (zero where `x` is shorter, which the callers never are).
+#[inline(always)]
+fn lanes<const M: usize>(x: &[f64]) -> [f64; M] {
+    core::array::from_fn(|i| x.get(i).copied().unwrap_or(0.0))
+}
+
+/// Writes a chunk's results into its place in the output.
+#[inline(always)]
+fn store<const M: usize>(out: &mut [(f64, f64)], r: [(f64, f64); M]) {
+    for (o, v) in out.iter_mut().zip(r) {
+        *o = v;
+    }
+}
+
+/// [`sin_cos_f64_n`]'s lanes, every argument already within [`F64_FAST_RANGE`].
+#[inline(always)]
+fn sin_cos_f64_lanes<const N: usize>(x: [f64; N]) -> [(f64, f64); N] {
     let [s1, s2, s3, s4, s5, s6] = SIN_COEFFS;
     let [c1, c2, c3, c4, c5, c6] = COS_COEFFS;
     // Sines and cosines in separate arrays (the layout that measured fastest of those tried).
@@ -244,6 +299,32 @@ mod tests {
         for (x, p) in xf.iter().zip(super::sin_cos_n(xf)) {
             assert_eq!(p, super::sin_cos(*x));
         }
+    }
+
+    /// A batch evaluated in chunks (odd sizes beyond eight lanes) gives every lane the bits that lane
+    /// alone gets: the chunks and the tail land in their own places.
+    #[test]
+    fn chunked_batches_equal_lane_by_lane_evaluation() {
+        fn check<const N: usize>() {
+            let x: [f64; N] =
+                core::array::from_fn(|i| 0.37 + 1.13 * i as f64 - 0.5 * (i % 3) as f64);
+            let batch = super::sin_cos_f64_n(x);
+            for (xi, (s, c)) in x.iter().zip(batch) {
+                let [(es, ec)] = super::sin_cos_f64_n([*xi]);
+                assert_eq!(
+                    (s.to_bits(), c.to_bits()),
+                    (es.to_bits(), ec.to_bits()),
+                    "N = {N}, x = {xi}"
+                );
+            }
+        }
+        check::<9>();
+        check::<10>();
+        check::<11>();
+        check::<13>();
+        check::<15>();
+        check::<17>();
+        check::<23>();
     }
 
     /// The single-precision path against f64 sin and cos of the same f32 argument, in ulps of the
