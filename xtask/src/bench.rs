@@ -58,27 +58,10 @@ pub struct Args {
     child_out: Option<PathBuf>,
 }
 
-/// The Cargo target directory this binary was built in (`<target>/<profile>/xtask`).
-fn target_dir() -> anyhow::Result<PathBuf> {
-    if let Some(dir) = std::env::var_os("CARGO_TARGET_DIR") {
-        let dir = PathBuf::from(dir);
-        return Ok(if dir.is_absolute() {
-            dir
-        } else {
-            crate::workspace::root()?.join(dir)
-        });
-    }
-    let exe = std::env::current_exe().context("cannot locate the running xtask binary")?;
-    exe.parent()
-        .and_then(Path::parent)
-        .map(Path::to_path_buf)
-        .context("the xtask binary is not inside a Cargo target directory")
-}
-
 /// An unoptimised xtask would measure an unoptimised generator: rebuild in release and re-execute.
 fn reexec_in_release() -> anyhow::Result<()> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let target = target_dir()?;
+    let target = crate::workspace::target_dir()?;
     eprintln!("bench: building xtask in release (derivation is timed optimised)");
     let status = std::process::Command::new(cargo)
         .args([
@@ -174,7 +157,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         list.retain(|(name, _, _)| pinocchio::ROBOTS.contains(&name.as_str()));
     }
     // Pinocchio is installed and its program compiled first: a failure there costs no timing run.
-    let pin_dir = target_dir()?.join("pinocchio");
+    let pin_dir = crate::workspace::target_dir()?.join("pinocchio");
     let pin_exe = if against {
         Some(pinocchio::prepare(&pin_dir, &progress)?)
     } else {
@@ -202,7 +185,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let h = harness::Harness {
         dir: bench_dir.join("harness"),
         root: root.clone(),
-        target_dir: target_dir()?.join(if args.native {
+        target_dir: crate::workspace::target_dir()?.join(if args.native {
             "bench-native"
         } else {
             "bench-portable"

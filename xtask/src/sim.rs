@@ -39,6 +39,40 @@ pub struct Args {
     /// model in every run, in place of each scenario's `nominal_params_file`.
     #[arg(long, value_name = "FILE")]
     pub nominal_params: Option<PathBuf>,
+    /// Build the simulator for this machine's CPU (`-C target-cpu=native`, in the target directory
+    /// `sim-native` of its own). The outputs are the same; the runs are faster.
+    #[arg(long)]
+    pub native: bool,
+}
+
+/// The target directory, under the project's, of `--native` builds: their artifacts differ from the
+/// portable build's, which would otherwise be rebuilt after every switch between the two.
+const NATIVE_TARGET: &str = "sim-native";
+
+/// Makes the cargo invocation `cmd` build for this machine's CPU, in [`NATIVE_TARGET`], keeping any
+/// RUSTFLAGS of the caller.
+///
+/// Rust never contracts a multiply and an add into a fused multiply-add, and the controller's and
+/// the model's functions are plain IEEE arithmetic (libm in software), so the wider instructions
+/// change the speed but not a bit of the results.
+pub(crate) fn build_native(cmd: &mut std::process::Command) -> anyhow::Result<()> {
+    let caller = std::env::var("RUSTFLAGS").ok();
+    cmd.env("CARGO_TARGET_DIR", native_target()?)
+        .env("RUSTFLAGS", native_rustflags(caller.as_deref()));
+    Ok(())
+}
+
+/// The caller's RUSTFLAGS (if any) followed by `-C target-cpu=native`.
+fn native_rustflags(caller: Option<&str>) -> String {
+    match caller.map(str::trim).filter(|f| !f.is_empty()) {
+        Some(f) => format!("{f} -C target-cpu=native"),
+        None => "-C target-cpu=native".to_owned(),
+    }
+}
+
+/// The target directory of `--native` builds.
+pub(crate) fn native_target() -> anyhow::Result<PathBuf> {
+    Ok(crate::workspace::target_dir()?.join(NATIVE_TARGET))
 }
 
 /// Whether a `--robot` value names a description file rather than a robot under model/robots/.
@@ -106,6 +140,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if !args.scenarios.is_empty() || !names.is_empty() || paths.is_empty() {
         let mut cmd = crate::workspace::simulator_bin(&root, "sim", false);
+        if args.native {
+            build_native(&mut cmd)?;
+        }
         for s in &args.scenarios {
             // Paths given relative to the caller's directory stay valid from the workspace root.
             let p = Path::new(s);
@@ -131,7 +168,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     for p in paths {
         let yaml = std::fs::canonicalize(p).with_context(|| format!("--robot {p}: cannot read"))?;
-        harness::run(&root, &yaml, &common_args(&args, &out)?)?;
+        harness::run(&root, &yaml, &common_args(&args, &out)?, args.native)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::native_rustflags;
+
+    #[test]
+    fn native_builds_keep_the_callers_rustflags() {
+        assert_eq!(native_rustflags(None), "-C target-cpu=native");
+        assert_eq!(native_rustflags(Some("  ")), "-C target-cpu=native");
+        assert_eq!(
+            native_rustflags(Some("-C debuginfo=0")),
+            "-C debuginfo=0 -C target-cpu=native"
+        );
+    }
 }

@@ -24,6 +24,27 @@ pub fn root() -> Result<PathBuf> {
     }
 }
 
+/// The Cargo target directory this binary was built in (`<target>/<profile>/xtask`).
+///
+/// # Errors
+/// When the running binary's path cannot be read or is not inside a target directory.
+pub fn target_dir() -> Result<PathBuf> {
+    if let Some(dir) = std::env::var_os("CARGO_TARGET_DIR") {
+        let dir = PathBuf::from(dir);
+        return Ok(if dir.is_absolute() {
+            dir
+        } else {
+            root()?.join(dir)
+        });
+    }
+    let exe = std::env::current_exe()
+        .map_err(|e| anyhow::anyhow!("cannot locate the running xtask binary: {e}"))?;
+    exe.parent()
+        .and_then(Path::parent)
+        .map(Path::to_path_buf)
+        .ok_or_else(|| anyhow::anyhow!("the xtask binary is not inside a Cargo target directory"))
+}
+
 /// `cargo run --release [-q] -p controller --features sim --bin <bin> --` from `root`: one of the
 /// simulator's binaries (sim, pil, identify), built if needed, its arguments appended by the caller.
 /// `quiet` hides cargo's own output.

@@ -82,8 +82,9 @@ fn without_absent_packages(manifest: &str) -> String {
 }
 
 /// Generates `yaml`, writes the harness, builds it (release) and runs the robot's default scenario
-/// with the simulator options `sim_args`.
-pub fn run(root: &Path, yaml: &Path, sim_args: &[OsString]) -> anyhow::Result<()> {
+/// with the simulator options `sim_args`; `native` builds it for this machine's CPU
+/// ([`super::build_native`]).
+pub fn run(root: &Path, yaml: &Path, sim_args: &[OsString], native: bool) -> anyhow::Result<()> {
     let g = codegen::generate::generate(yaml).map_err(|e| anyhow::anyhow!("{e}"))?;
     let dir = root.join("target/sim/harness");
     let manifest = std::fs::read_to_string(root.join("Cargo.toml"))
@@ -124,11 +125,19 @@ pub fn run(root: &Path, yaml: &Path, sim_args: &[OsString]) -> anyhow::Result<()
     )?;
     write(&runner.join(format!("src/{}.rs", g.name)), &g.source)?;
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let target = root.join("target");
-    let status = Command::new(&cargo)
+    let mut build = Command::new(&cargo);
+    build
         .args(["build", "--release", "-p", "sim_harness", "--manifest-path"])
-        .arg(dir.join("Cargo.toml"))
-        .env("CARGO_TARGET_DIR", &target)
+        .arg(dir.join("Cargo.toml"));
+    let target = if native {
+        super::build_native(&mut build)?;
+        super::native_target()?
+    } else {
+        let target = root.join("target");
+        build.env("CARGO_TARGET_DIR", &target);
+        target
+    };
+    let status = build
         .status()
         .context("cannot run cargo to build the simulator harness")?;
     if !status.success() {
