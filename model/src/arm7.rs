@@ -9634,7 +9634,7 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 10> {
     let mut out0 = nalgebra::SVector::<T, 10>::zeros();
-    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15) = {
         let t0 = crate::trig::sin_cos_n([
             q[3],
             q[4],
@@ -9645,26 +9645,26 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             q[9],
             q[2],
         ]);
-        let t1 = nalgebra::convert::<f64, T>(48.33_f64);
-        let t2 = qd[1] * t0[7].1 - qd[0] * t0[7].0;
-        let t3 = nalgebra::convert::<f64, T>(1.2411906061213647_f64) * qd[2] + t1 * t2;
-        let t4 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t5 = t4 * t0[0].1
+        let t1 = qd[2] * qd[2];
+        let t2 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t3 = t2 * t0[0].1
             - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].0;
-        let t6 = nalgebra::convert::<f64, T>(3.36188_f64);
-        let t7 = qd[2] + qd[3];
-        let t8 = t7 * t7;
-        let t9 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
-        let t10 = qd[4] * t0[2].1 + t0[1].0 * t0[2].0 * t7;
-        let t11 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
-        let t13 = qd[4] * t0[2].0 - t0[1].0 * t0[2].1 * t7;
-        let t14 = t11 * t10 + t12 * t13;
-        let t15 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
-        let t16 = qd[5] + t0[1].1 * t7;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16)
+        let t4 = nalgebra::convert::<f64, T>(3.36188_f64);
+        let t5 = qd[2] + qd[3];
+        let t6 = t5 * t5;
+        let t7 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
+        let t8 = qd[4] * t0[2].1 + t0[1].0 * t0[2].0 * t5;
+        let t9 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
+        let t10 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
+        let t11 = qd[4] * t0[2].0 - t0[1].0 * t0[2].1 * t5;
+        let t12 = t9 * t8 + t10 * t11;
+        let t13 = qd[5] + t0[1].1 * t5;
+        let t14 = t13 * t13;
+        let t15 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15)
     };
     let (
+        t16,
         t17,
         t18,
         t19,
@@ -9680,47 +9680,28 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t29,
         t30,
         t31,
-        t32,
-        t33,
     ) = {
-        let t17 = t16 * t16;
-        let t18 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
-        let t19 = qd[4] * t0[1].1 * t0[2].0 * t7 - qd[5] * t13;
-        let t20 = t0[3].1 * t16 + t0[3].0 * t13;
-        let t21 = nalgebra::convert::<f64, T>(0.522025_f64);
-        let t22 = t0[3].1 * t13 - t0[3].0 * t16;
-        let t23 = t21 * t20 + t18 * t22;
-        let t24 = nalgebra::convert::<f64, T>(0.522025_f64);
-        let t25 = qd[6] + t10;
-        let t26 = t25 * t25;
-        let t27 = nalgebra::convert::<f64, T>(0.05828_f64);
-        let t28 = qd[5] * t10 - qd[4] * t0[1].1 * t0[2].1 * t7;
-        let t29 = qd[4] * t0[1].0 * t0[3].1 * t7 - t0[3].0 * t28 - qd[6] * t22;
-        let t30 = t0[4].1 * t22 + t0[4].0 * t25;
-        let t31 = t0[4].1 * t25 - t0[4].0 * t22;
-        let t32 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t33 = t0[3].1 * t28 + qd[4] * t0[1].0 * t0[3].0 * t7 - qd[6] * t20;
-        (
-            t17,
-            t18,
-            t19,
-            t20,
-            t21,
-            t22,
-            t23,
-            t24,
-            t25,
-            t26,
-            t27,
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-        )
+        let t16 = qd[4] * t0[1].1 * t0[2].0 * t5 - qd[5] * t11;
+        let t17 = t0[3].1 * t13 + t0[3].0 * t11;
+        let t18 = nalgebra::convert::<f64, T>(0.522025_f64);
+        let t19 = t0[3].1 * t11 - t0[3].0 * t13;
+        let t20 = t18 * t17 + t15 * t19;
+        let t21 = qd[6] + t8;
+        let t22 = t21 * t21;
+        let t23 = nalgebra::convert::<f64, T>(0.05828_f64);
+        let t24 = qd[5] * t8 - qd[4] * t0[1].1 * t0[2].1 * t5;
+        let t25 = qd[4] * t0[1].0 * t0[3].1 * t5 - t0[3].0 * t24 - qd[6] * t19;
+        let t26 = t0[4].1 * t19 + t0[4].0 * t21;
+        let t27 = t0[4].1 * t21 - t0[4].0 * t19;
+        let t28 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t29 = t0[3].1 * t24 + qd[4] * t0[1].0 * t0[3].0 * t5 - qd[6] * t17;
+        let t30 = t0[4].1 * t16 - t0[4].0 * t29 - qd[7] * t26;
+        let t31 = qd[7] + t17;
+        (t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
     };
     let (
+        t32,
+        t33,
         t34,
         t35,
         t36,
@@ -9735,48 +9716,29 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t45,
         t46,
         t47,
+    ) = {
+        let t32 = t0[5].1 * t31 + t0[5].0 * t26;
+        let t33 = nalgebra::convert::<f64, T>(0.22504_f64);
+        let t34 = t0[5].1 * t26 - t0[5].0 * t31;
+        let t35 = t33 * t32 + t28 * t34;
+        let t36 = qd[8] + t27;
+        let t37 = t36 * t36;
+        let t38 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t39 = t0[4].1 * t29 + t0[4].0 * t16 + qd[7] * t27;
+        let t40 = t0[5].1 * t25 - t0[5].0 * t39 - qd[8] * t34;
+        let t41 = t0[6].1 * t36 + t0[6].0 * t34;
+        let t42 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t43 = t0[6].1 * t34 - t0[6].0 * t36;
+        let t44 = t42 * t41 + t38 * t43;
+        let t45 = qd[9] - t32;
+        let t46 = t45 * t45;
+        let t47 = t38 * t40 + (t41 * t44 + t42 * t46);
+        (t32, t33, t34, t35, t36, t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47)
+    };
+    let (
         t48,
         t49,
         t50,
-    ) = {
-        let t34 = t0[4].1 * t19 - t0[4].0 * t33 - qd[7] * t30;
-        let t35 = qd[7] + t20;
-        let t36 = t0[5].1 * t35 + t0[5].0 * t30;
-        let t37 = nalgebra::convert::<f64, T>(0.22504_f64);
-        let t38 = t0[5].1 * t30 - t0[5].0 * t35;
-        let t39 = t37 * t36 + t32 * t38;
-        let t40 = nalgebra::convert::<f64, T>(0.22504_f64);
-        let t41 = qd[8] + t31;
-        let t42 = t41 * t41;
-        let t43 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t44 = t0[4].1 * t33 + t0[4].0 * t19 + qd[7] * t31;
-        let t45 = t0[5].1 * t29 - t0[5].0 * t44 - qd[8] * t38;
-        let t46 = t0[6].1 * t41 + t0[6].0 * t38;
-        let t47 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t48 = t0[6].1 * t38 - t0[6].0 * t41;
-        let t49 = t47 * t46 + t43 * t48;
-        let t50 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        (
-            t34,
-            t35,
-            t36,
-            t37,
-            t38,
-            t39,
-            t40,
-            t41,
-            t42,
-            t43,
-            t44,
-            t45,
-            t46,
-            t47,
-            t48,
-            t49,
-            t50,
-        )
-    };
-    let (
         t51,
         t52,
         t53,
@@ -9790,50 +9752,31 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t61,
         t62,
         t63,
+    ) = {
+        let t48 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t49 = t42 * t40 - ((t48 * t46 + t43 * t44));
+        let t50 = t28 * t30 + (t32 * t35 + t33 * t37) + t0[6].1 * t47 + t0[6].0 * t49;
+        let t51 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t52 = t0[5].1 * t39 + t0[5].0 * t25 - qd[8] * t32;
+        let t53 = t0[6].1 * t30 + t0[6].0 * t52 + qd[9] * t43;
+        let t54 = t0[6].1 * t52 - t0[6].0 * t30 - qd[9] * t41;
+        let t55 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t56 = (t42 * t53 + t38 * t54) - ((t38 * t41 * t45 - t55 * t43 * t45));
+        let t57 = t33 * t30 - ((t51 * t37 + t34 * t35)) + t56;
+        let t58 = t23 * t25 + t23 * t26 * t27 - (t0[5].1 * t50 + t0[5].0 * t57);
+        let t59 = nalgebra::convert::<f64, T>(0.22504_f64);
+        let t60 = t0[6].1 * t49 - t0[6].0 * t47;
+        let t61 = (t23 * t31 * t31 + t23 * t26 * t26) + (t33 * t40 - t28 * t52)
+            + (t28 * t32 * t36 - t59 * t34 * t36) + t60;
+        let t62 = t0[4].1 * t58 + t0[4].0 * t61;
+        let t63 = t15 * t16 + (t17 * t20 + t18 * t22) + t62;
+        (t48, t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60, t61, t62, t63)
+    };
+    let (
         t64,
         t65,
         t66,
         t67,
-    ) = {
-        let t51 = qd[9] - t36;
-        let t52 = t51 * t51;
-        let t53 = t43 * t45 + t46 * t49 + t50 * t52;
-        let t54 = t47 * t45 - (t43 * t52 + t48 * t49);
-        let t55 = t32 * t34 + t36 * t39 + t40 * t42 + t0[6].1 * t53 + t0[6].0 * t54;
-        let t56 = t0[5].1 * t44 + t0[5].0 * t29 - qd[8] * t36;
-        let t57 = t0[6].1 * t34 + t0[6].0 * t56 + qd[9] * t48;
-        let t58 = t0[6].1 * t56 - t0[6].0 * t34 - qd[9] * t46;
-        let t59 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t60 = (t47 * t57 + t43 * t58) + t47 * t48 * t51 - t59 * t46 * t51;
-        let t61 = t37 * t34 - (t32 * t42 + t38 * t39) + t60;
-        let t62 = t27 * t29 + t27 * t30 * t31 - (t0[5].1 * t55 + t0[5].0 * t61);
-        let t63 = nalgebra::convert::<f64, T>(0.05828_f64);
-        let t64 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t65 = t0[6].1 * t54 - t0[6].0 * t53;
-        let t66 = t37 * t38 * t41 - t64 * t36 * t41 - ((t37 * t45 - t32 * t56)) - t65
-            - (t63 * t35 * t35 + t63 * t30 * t30);
-        let t67 = t0[4].1 * t62 - t0[4].0 * t66;
-        (
-            t51,
-            t52,
-            t53,
-            t54,
-            t55,
-            t56,
-            t57,
-            t58,
-            t59,
-            t60,
-            t61,
-            t62,
-            t63,
-            t64,
-            t65,
-            t66,
-            t67,
-        )
-    };
-    let (
         t68,
         t69,
         t70,
@@ -9846,81 +9789,62 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t77,
         t78,
         t79,
-        t80,
-        t81,
-        t82,
-        t83,
-        t84,
     ) = {
-        let t68 = t18 * t19 + t20 * t23 + t24 * t26 + t67;
-        let t69 = t27 * t44 + t27 * t31 * t35 - ((t0[5].1 * t61 - t0[5].0 * t55));
-        let t70 = t18 * t26 + t22 * t23 - t21 * t19 - t69;
-        let t71 = t0[3].1 * t68 - t0[3].0 * t70
-            - (t9 * qd[4] * t0[1].0 * t7 + t10 * t14 + t15 * t17);
-        let t72 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
-        let t73 = t0[4].0 * t62 + t0[4].1 * t66;
-        let t74 = t72 * t20 * t25 - t21 * t22 * t25 - ((t18 * t33 - t21 * t29)) + t73;
-        let t75 = t12 * t17 + t13 * t14 - t15 * qd[4] * t0[1].0 * t7 + t74;
-        let t76 = t0[2].1 * t71 - t0[2].0 * t75;
-        let t77 = nalgebra::convert::<f64, T>(3.36188_f64);
-        let t78 = t0[1].0 * t0[1].0;
-        let t79 = t0[3].0 * t68 + t0[3].1 * t70;
-        let t80 = t0[1].1 * (t76 - t6 * t0[1].1 * t0[1].0 * t8)
+        let t64 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
+        let t65 = t23 * t39 + t23 * t27 * t31 - ((t0[5].1 * t57 - t0[5].0 * t50));
+        let t66 = (t64 * t22 + t19 * t20) - t18 * t16 - t65;
+        let t67 = t0[3].1 * t63 - t0[3].0 * t66
+            - (t7 * qd[4] * t0[1].0 * t5 + (t8 * t12 + t9 * t14));
+        let t68 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
+        let t69 = nalgebra::convert::<f64, T>(0.522025_f64);
+        let t70 = t0[4].0 * t58 - t0[4].1 * t61;
+        let t71 = t70 - ((t15 * t29 - t18 * t25) + (t69 * t19 * t21 - t15 * t17 * t21));
+        let t72 = (t7 * t14 + t11 * t12) - t68 * qd[4] * t0[1].0 * t5 + t71;
+        let t73 = t0[2].1 * t67 - t0[2].0 * t72;
+        let t74 = t0[1].0 * t0[1].0;
+        let t75 = t0[3].0 * t63 + t0[3].1 * t66;
+        let t76 = t0[1].1 * (t73 - t4 * t0[1].1 * t0[1].0 * t6)
             - t0[1].0
-                * (t77 * qd[4] * qd[4] + t77 * t78 * t8
-                    - ((t11 * t13 * t16 - t9 * t10 * t16 - ((t11 * t19 + t12 * t28))
-                        - t79)));
-        let t81 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
-            + t4 * t0[0].0;
-        let t82 = nalgebra::convert::<f64, T>(0.0213_f64);
-        let t83 = t0[2].0 * t71 + t0[2].1 * t75;
-        let t84 = t82 * t8
-            + nalgebra::convert::<f64, T>(6.72376_f64) * qd[4] * t0[1].1 * t7 + t83;
-        (
-            t68,
-            t69,
-            t70,
-            t71,
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
-            t77,
-            t78,
-            t79,
-            t80,
-            t81,
-            t82,
-            t83,
-            t84,
-        )
+                * ((t4 * qd[4] * qd[4] + t4 * t74 * t6)
+                    + ((t9 * t16 + t10 * t24) + (t10 * t8 * t13 - t68 * t11 * t13)
+                        + t75));
+        let t77 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
+            + t2 * t0[0].0;
+        let t78 = nalgebra::convert::<f64, T>(0.0213_f64);
+        let t79 = t0[2].0 * t67 + t0[2].1 * t72;
+        (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
-    let (t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98, t99) = {
-        let t85 = t1 * qd[2] * t2 - qd[2] * t3 + t5 * t80 - t81 * t84;
-        let t86 = qd[0] * t0[7].1 + qd[1] * t0[7].0;
-        let t87 = nalgebra::convert::<f64, T>(0.0036234897721241777_f64);
-        let t88 = t1 * t86 + t87 * qd[2];
-        let t89 = t81 * t80 + t5 * t84;
-        let t90 = qd[2] * t88 - nalgebra::convert::<f64, T>(48.33_f64) * qd[2] * t86
-            + t89;
-        let t91 = nalgebra::convert::<f64, T>(0.10888888888888888_f64);
-        let t92 = nalgebra::convert::<f64, T>(11.11111111111111_f64) * qd[1] * qd[2]
+    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93) = {
+        let t80 = t78 * t6
+            + nalgebra::convert::<f64, T>(6.72376_f64) * qd[4] * t0[1].1 * t5 + t79;
+        let t81 = t3 * t76 - t77 * t80
+            - nalgebra::convert::<f64, T>(1.2411906061213647_f64) * t1;
+        let t82 = t77 * t76 + t3 * t80;
+        let t83 = nalgebra::convert::<f64, T>(0.0036234897721241777_f64) * t1 + t82;
+        let t84 = nalgebra::convert::<f64, T>(0.10888888888888888_f64);
+        let t85 = nalgebra::convert::<f64, T>(11.11111111111111_f64) * qd[1] * qd[2]
             * t0[7].1
             - nalgebra::convert::<f64, T>(11.11111111111111_f64) * qd[0] * qd[2]
                 * t0[7].0;
-        out0[0] = t0[7].1 * t85 - t0[7].0 * t90 + t91 * t0[7].1 * t92;
-        out0[1] = t0[7].0 * t85 + t0[7].1 * t90 + t91 * t0[7].0 * t92;
-        let t93 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t94 = t93 * t58;
-        let t95 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t96 = t95 * t57;
-        let t97 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t98 = t97 * t45;
-        let t99 = nalgebra::convert::<f64, T>(0.12_f64);
-        (t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98, t99)
+        out0[0] = t0[7].1 * t81 - t0[7].0 * t83 + t84 * t0[7].1 * t85;
+        out0[1] = t0[7].0 * t81 + t0[7].1 * t83 + t84 * t0[7].0 * t85;
+        let t86 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t87 = t86 * t54;
+        let t88 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t89 = t88 * t53;
+        let t90 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t91 = t90 * t40;
+        let t92 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t93 = t88 * t45 - t92 * t43;
+        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93)
     };
     let (
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
         t100,
         t101,
         t102,
@@ -9931,32 +9855,30 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t107,
         t108,
         t109,
-        t110,
-        t111,
-        t112,
-        t113,
-        t114,
-        t115,
-        t116,
     ) = {
-        let t100 = t2 + t99 * qd[2];
-        let t101 = t5 * t86 + t81 * t100;
-        let t102 = qd[2] * t5 * t86 + qd[2] * t81 * t2 + qd[3] * t101;
-        let t103 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t104 = t103 * qd[4] * t0[1].1 * t7 - t102;
-        let t105 = t5 * t100 - t81 * t86;
-        let t106 = qd[2] * t5 * t2 - qd[2] * t81 * t86 + qd[3] * t105;
-        let t107 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t108 = t0[1].1 * t106 - t107 * t0[1].0 - qd[4] * t0[1].0 * t101;
-        let t109 = t0[1].1 * t101 + t103 * qd[4];
-        let t110 = t105 + t103 * t0[1].0 * t7;
-        let t111 = t0[2].1 * t109 + t0[2].0 * t110;
-        let t112 = t0[2].1 * t104 - t0[2].0 * t108 - qd[5] * t111;
-        let t113 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t114 = t112 - t113 * qd[4] * t0[1].0 * t7;
-        let t115 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t116 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t94 = t43 * t93;
+        let t95 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t96 = t95 * t43 + t92 * t41 - t86 * t45;
+        let t97 = t41 * t96;
+        let t98 = qd[0] * t0[7].1 + qd[1] * t0[7].0;
+        let t99 = qd[1] * t0[7].1 - qd[0] * t0[7].0;
+        let t100 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t101 = t99 + t100 * qd[2];
+        let t102 = t3 * t98 + t77 * t101;
+        let t103 = qd[2] * t3 * t98 + qd[2] * t77 * t99 + qd[3] * t102;
+        let t104 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t105 = t104 * qd[4] * t0[1].1 * t5 - t103;
+        let t106 = t3 * t101 - t77 * t98;
+        let t107 = qd[2] * t3 * t99 - qd[2] * t77 * t98 + qd[3] * t106;
+        let t108 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t109 = t0[1].1 * t107 - t108 * t0[1].0 - qd[4] * t0[1].0 * t102;
         (
+            t94,
+            t95,
+            t96,
+            t97,
+            t98,
+            t99,
             t100,
             t101,
             t102,
@@ -9967,16 +9889,16 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t107,
             t108,
             t109,
-            t110,
-            t111,
-            t112,
-            t113,
-            t114,
-            t115,
-            t116,
         )
     };
     let (
+        t110,
+        t111,
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
         t117,
         t118,
         t119,
@@ -9986,33 +9908,31 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t123,
         t124,
         t125,
-        t126,
-        t127,
-        t128,
-        t129,
-        t130,
-        t131,
-        t132,
-        t133,
     ) = {
-        let t117 = t114 + t116 * t29 - t115 * t33;
-        let t118 = t0[2].1 * t110 - t0[2].0 * t109;
-        let t119 = t0[2].1 * t108 + t0[2].0 * t104 + qd[5] * t118;
-        let t120 = t107 * t0[1].1 + t0[1].0 * t106 + qd[4] * t0[1].1 * t101;
-        let t121 = t113 * t19;
-        let t122 = t120 - t121;
-        let t123 = t0[1].0 * t101 - t113 * t10;
-        let t124 = t0[3].1 * t123 + t0[3].0 * t111;
-        let t125 = t0[3].1 * t119 - t0[3].0 * t122 - qd[6] * t124;
-        let t126 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t127 = t125 + t126 * t19;
-        let t128 = t0[3].1 * t111 - t0[3].0 * t123;
-        let t129 = t128 + t126 * t25;
-        let t130 = t118 + t116 * t16;
-        let t131 = t130 - (t115 * t22 + t116 * t20);
-        let t132 = t0[4].1 * t129 + t0[4].0 * t131;
-        let t133 = t0[4].1 * t117 - t0[4].0 * t127 - qd[7] * t132;
+        let t110 = t0[1].1 * t102 + t104 * qd[4];
+        let t111 = t106 + t104 * t0[1].0 * t5;
+        let t112 = t0[2].1 * t110 + t0[2].0 * t111;
+        let t113 = t0[2].1 * t105 - t0[2].0 * t109 - qd[5] * t112;
+        let t114 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t115 = t113 - t114 * qd[4] * t0[1].0 * t5;
+        let t116 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t117 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t118 = t115 + t117 * t25 - t116 * t29;
+        let t119 = t0[2].1 * t111 - t0[2].0 * t110;
+        let t120 = t0[2].1 * t109 + t0[2].0 * t105 + qd[5] * t119;
+        let t121 = (t108 * t0[1].1 + t0[1].0 * t107 + qd[4] * t0[1].1 * t102);
+        let t122 = t114 * t16;
+        let t123 = t121 - t122;
+        let t124 = t0[1].0 * t102 - t114 * t8;
+        let t125 = t0[3].1 * t124 + t0[3].0 * t112;
         (
+            t110,
+            t111,
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
             t117,
             t118,
             t119,
@@ -10022,17 +9942,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t123,
             t124,
             t125,
-            t126,
-            t127,
-            t128,
-            t129,
-            t130,
-            t131,
-            t132,
-            t133,
         )
     };
     let (
+        t126,
+        t127,
+        t128,
+        t129,
+        t130,
+        t131,
+        t132,
+        t133,
         t134,
         t135,
         t136,
@@ -10041,6 +9961,43 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t139,
         t140,
         t141,
+    ) = {
+        let t126 = t0[3].1 * t120 - t0[3].0 * t123 - qd[6] * t125;
+        let t127 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t128 = t126 + t127 * t16;
+        let t129 = t0[3].1 * t112 - t0[3].0 * t124;
+        let t130 = t129 + t127 * t21;
+        let t131 = t119 + t117 * t13;
+        let t132 = t131 - (t116 * t19 + t117 * t17);
+        let t133 = t0[4].1 * t130 + t0[4].0 * t132;
+        let t134 = t0[4].1 * t118 - t0[4].0 * t128 - qd[7] * t133;
+        let t135 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t136 = t134 - t135 * t40;
+        let t137 = t0[4].1 * t132 - t0[4].0 * t130;
+        let t138 = t0[4].1 * t128 + t0[4].0 * t118 + qd[7] * t137;
+        let t139 = t0[3].1 * t123 + t0[3].0 * t120 + qd[6] * t129;
+        let t140 = t122 + t139;
+        let t141 = t125 + t114 * t21;
+        (
+            t126,
+            t127,
+            t128,
+            t129,
+            t130,
+            t131,
+            t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+        )
+    };
+    let (
         t142,
         t143,
         t144,
@@ -10050,33 +10007,33 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t148,
         t149,
         t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
     ) = {
-        let t134 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t135 = t133 - t134 * t45;
-        let t136 = t0[4].1 * t131 - t0[4].0 * t129;
-        let t137 = t0[4].1 * t127 + t0[4].0 * t117 + qd[7] * t136;
-        let t138 = t0[3].1 * t122 + t0[3].0 * t119 + qd[6] * t128;
-        let t139 = t121 + t138;
-        let t140 = t124 + t113 * t25;
-        let t141 = t0[5].1 * t140 + t0[5].0 * t132;
-        let t142 = t0[5].1 * t137 - t0[5].0 * t139 - qd[8] * t141;
-        let t143 = t0[5].1 * t132 - t0[5].0 * t140;
-        let t144 = t136 + t134 * t36;
-        let t145 = t0[6].1 * t143 - t0[6].0 * t144;
-        let t146 = t47 * (t0[6].1 * t135 + t0[6].0 * t142 + qd[9] * t145);
-        let t147 = t0[6].1 * t144 + t0[6].0 * t143;
-        let t148 = t43 * (t0[6].1 * t142 - t0[6].0 * t135 - qd[9] * t147);
-        let t149 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t150 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t142 = t0[5].1 * t141 + t0[5].0 * t133;
+        let t143 = t0[5].1 * t138 - t0[5].0 * t140 - qd[8] * t142;
+        let t144 = t0[5].1 * t133 - t0[5].0 * t141;
+        let t145 = t137 + t135 * t32;
+        let t146 = t0[6].1 * t144 - t0[6].0 * t145;
+        let t147 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t148 = t147 * t36 - t142;
+        let t149 = t42
+            * (t146 * t45 - t148 * t43
+                - (t0[6].1 * t136 + t0[6].0 * t143 + qd[9] * t146));
+        let t150 = t0[6].1 * t145 + t0[6].0 * t144;
+        let t151 = t38
+            * (t0[6].1 * t143 - t0[6].0 * t136 - qd[9] * t150 + t150 * t45 - t148 * t41);
+        out0[9] = t91 - t87 - t89 + t94 + t97 + t149 - t151;
+        let t152 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t153 = t152 * t52;
+        let t154 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t155 = t154 * t40;
+        let t156 = nalgebra::convert::<f64, T>(0.051639004999999995_f64);
         (
-            t134,
-            t135,
-            t136,
-            t137,
-            t138,
-            t139,
-            t140,
-            t141,
             t142,
             t143,
             t144,
@@ -10086,15 +10043,15 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t148,
             t149,
             t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
+            t156,
         )
     };
     let (
-        t151,
-        t152,
-        t153,
-        t154,
-        t155,
-        t156,
         t157,
         t158,
         t159,
@@ -10105,31 +10062,31 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t164,
         t165,
         t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
     ) = {
-        let t151 = t150 * t41 - t141;
-        let t152 = t95 * t51 - t149 * t48 - t50 * t151;
-        let t153 = t48 * t152;
-        let t154 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t155 = t154 * t48 + t149 * t46 - t93 * t51 + t59 * t151;
-        let t156 = t46 * t155;
-        let t157 = t47 * t145 * t51;
-        let t158 = t59 * t147 * t51;
-        out0[9] = t98 - t94 - t96 - t146 - t148 + t153 + t156 + t157 - t158;
-        let t159 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t160 = t159 * t56;
-        let t161 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t162 = t161 * t45;
-        let t163 = nalgebra::convert::<f64, T>(0.051639004999999995_f64);
-        let t164 = t163 * t34;
-        let t165 = t0[5].1 * t139 + t0[5].0 * t137 + qd[8] * t143;
-        let t166 = t37 * t165;
+        let t157 = t156 * t30;
+        let t158 = nalgebra::convert::<f64, T>(0.013825780999999997_f64);
+        let t159 = t158 * t34 + t154 * t36;
+        let t160 = t34 * t159;
+        let t161 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
+        let t162 = t161 * t34 + t158 * t32 + t152 * t36;
+        let t163 = t32 * t162;
+        let t164 = t0[5].1 * t140 + t0[5].0 * t138 + qd[8] * t144;
+        let t165 = t33 * (t144 * t36 - t137 * t34 - t164);
+        let t166 = t28 * (t143 + t142 * t36 - t137 * t32);
+        let t167 = t90 * t45 - t86 * t43 - t88 * t41;
+        let t168 = t147 * t30 - t164 + t41 * t146 - t43 * t150;
+        let t169 = t95 * t54 + t92 * t53 - t86 * t40 - (t41 * t167 + t45 * t93)
+            + t48 * t168;
+        let t170 = t88 * t40 - t92 * t54 + t45 * t96 - t43 * t167 - t55 * t168;
+        let t171 = (t0[6].0 * t169 + t0[6].1 * t170);
+        let t172 = t147 * t56;
         (
-            t151,
-            t152,
-            t153,
-            t154,
-            t155,
-            t156,
             t157,
             t158,
             t159,
@@ -10140,15 +10097,15 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t164,
             t165,
             t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
         )
     };
     let (
-        t167,
-        t168,
-        t169,
-        t170,
-        t171,
-        t172,
         t173,
         t174,
         t175,
@@ -10159,34 +10116,31 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t180,
         t181,
         t182,
+        t183,
+        t184,
+        t185,
+        t186,
+        t187,
     ) = {
-        let t167 = t32 * t142;
-        let t168 = nalgebra::convert::<f64, T>(0.013825780999999997_f64);
-        let t169 = t168 * t38 + t161 * t41 + t40 * t136;
-        let t170 = t38 * t169;
-        let t171 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
-        let t172 = t171 * t38 + t168 * t36 + t159 * t41 + t64 * t136;
-        let t173 = t36 * t172;
-        let t174 = t37 * t143 * t41;
-        let t175 = t64 * t141 * t41;
-        let t176 = t150 * t34 - t165;
-        let t177 = t97 * t51 - t93 * t48 - t95 * t46 - (t47 * t147 + t43 * t145);
-        let t178 = t154 * t58 + t149 * t57 - t93 * t45 + t59 * t176
-            - (t46 * t177 + t51 * t152 + t147 * t49 + t50 * t151 * t51);
-        let t179 = t95 * t45 - t149 * t58 - t50 * t176 + t51 * t155 - t48 * t177
-            - (t43 * t151 * t51 + t145 * t49);
-        let t180 = (t0[6].0 * t178 + t0[6].1 * t179);
-        let t181 = t150 * t60;
-        out0[8] = t160 - t162 + t164 - t166 - t167 - t170 + t173 + t174 - t175 - t180
-            + t181;
-        let t182 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        out0[8] = t153 - t155 + t157 - t160 + t163 + t165 - t166 - t171 + t172;
+        let t173 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t174 = t173 * t39;
+        let t175 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t176 = t175 * t30;
+        let t177 = nalgebra::convert::<f64, T>(0.032694794_f64) * t25;
+        let t178 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t179 = t178 * t26 + t175 * t31;
+        let t180 = t26 * t179;
+        let t181 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
+        let t182 = t181 * t26 + t178 * t27 - t173 * t31;
+        let t183 = t27 * t182;
+        let t184 = nalgebra::convert::<f64, T>(0.05828_f64)
+            * (t138 + t141 * t27 - t137 * t31);
+        let t185 = t152 * t34 + t154 * t32 + t156 * t36;
+        let t186 = t134 + t32 * t144 - t34 * t142;
+        let t187 = t161 * t52 - t158 * t40 + t152 * t30 + t36 * t159 - t32 * t185
+            + t51 * t186 + t0[6].1 * t169 - t0[6].0 * t170;
         (
-            t167,
-            t168,
-            t169,
-            t170,
-            t171,
-            t172,
             t173,
             t174,
             t175,
@@ -10197,14 +10151,14 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t180,
             t181,
             t182,
+            t183,
+            t184,
+            t185,
+            t186,
+            t187,
         )
     };
     let (
-        t183,
-        t184,
-        t185,
-        t186,
-        t187,
         t188,
         t189,
         t190,
@@ -10216,34 +10170,29 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t196,
         t197,
         t198,
+        t199,
+        t200,
+        t201,
+        t202,
     ) = {
-        let t183 = t182 * t44;
-        let t184 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t185 = t184 * t34;
-        let t186 = nalgebra::convert::<f64, T>(0.032694794_f64) * t29;
-        let t187 = t63 * t137;
-        let t188 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t189 = t188 * t30 + t184 * t35;
-        let t190 = t30 * t189;
-        let t191 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
-        let t192 = t191 * t30 + t188 * t31 - t182 * t35 + t63 * t140;
-        let t193 = t31 * t192;
-        let t194 = t27 * t136 * t35;
-        let t195 = t159 * t38 + t161 * t36 + t163 * t41 - (t37 * t141 + t32 * t143);
-        let t196 = t171 * t56 - t168 * t45 + t159 * t34 + t64 * t133 + t41 * t169
-            - t36 * t195 - (t141 * t39 + t40 * t136 * t41) + t0[6].1 * t178
-            - t0[6].0 * t179;
-        let t197 = t41 * t172 - t38 * t195 - (t32 * t136 * t41 + t143 * t39)
-            - (t168 * t56 + t161 * t34 + t40 * t133) + t98 - t94 - t96 - (t146 + t148)
-            + t153 + t156 + t157 - t158 + t150 * t65;
-        let t198 = (t0[5].0 * t196 + t0[5].1 * t197);
-        out0[7] = t185 - t183 - t186 - t187 + t190 - t193 + t194 - t198;
+        let t188 = t36 * t162 - t34 * t185 - (t158 * t52 + t154 * t30) - t59 * t186 + t91
+            - t87 - t89 + t94 + t97 + t149 - t151 + t147 * t60;
+        let t189 = (t0[5].0 * t187 + t0[5].1 * t188);
+        out0[7] = t176 - t174 - t177 + t180 - t183 - t184 - t189;
+        let t190 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t191 = t190 * t29;
+        let t192 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t193 = t192 * t25;
+        let t194 = nalgebra::convert::<f64, T>(0.6999621025_f64);
+        let t195 = t194 * t16;
+        let t196 = nalgebra::convert::<f64, T>(0.14901185700000003_f64);
+        let t197 = t196 * t19 + t192 * t21;
+        let t198 = t19 * t197;
+        let t199 = nalgebra::convert::<f64, T>(0.6131687175_f64);
+        let t200 = t199 * t19 + t196 * t17 - t190 * t21;
+        let t201 = t17 * t200;
+        let t202 = t18 * (t129 * t21 - t131 * t19 - t139);
         (
-            t183,
-            t184,
-            t185,
-            t186,
-            t187,
             t188,
             t189,
             t190,
@@ -10255,13 +10204,13 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t196,
             t197,
             t198,
+            t199,
+            t200,
+            t201,
+            t202,
         )
     };
     let (
-        t199,
-        t200,
-        t201,
-        t202,
         t203,
         t204,
         t205,
@@ -10275,30 +10224,33 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t213,
         t214,
         t215,
+        t216,
+        t217,
     ) = {
-        let t199 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t200 = t199 * t33;
-        let t201 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t202 = t201 * t29;
-        let t203 = nalgebra::convert::<f64, T>(0.6999621025_f64);
-        let t204 = t203 * t19;
-        let t205 = t21 * t138;
-        let t206 = t18 * t125;
-        let t207 = nalgebra::convert::<f64, T>(0.14901185700000003_f64);
-        let t208 = t24 * t130 - (t207 * t22 + t201 * t25);
-        let t209 = t22 * t208;
-        let t210 = nalgebra::convert::<f64, T>(0.6131687175_f64);
-        let t211 = t210 * t22 + t207 * t20 - t199 * t25 - t72 * t130;
-        let t212 = t20 * t211;
-        let t213 = t21 * t128 * t25;
-        let t214 = t72 * t124 * t25;
-        let t215 = t184 * t31 - t182 * t30
-            + nalgebra::convert::<f64, T>(0.032694794_f64) * t35 - t63 * t132;
+        let t203 = t15 * (t126 + t125 * t21 - t131 * t17);
+        let t204 = t175 * t27 - t173 * t26
+            + nalgebra::convert::<f64, T>(0.032694794_f64) * t31;
+        let t205 = t181 * t39 + t178 * t30
+            + nalgebra::convert::<f64, T>(0.00281083_f64) * t25 + t27 * t204 - t31 * t179
+            + t23 * (t140 + t26 * t137 - t27 * t133) + t0[5].1 * t187 - t0[5].0 * t188;
+        let t206 = t0[4].0 * t205;
+        let t207 = t178 * t39 - nalgebra::convert::<f64, T>(0.00813829_f64) * t25
+            + t31 * t182 - t26 * t204 + t153 - t155 + t157 + t163 - t160 + t165 - t166
+            + t172 - t171;
+        let t208 = t0[4].1 * t207;
+        let t209 = t117 * t65;
+        let t210 = t127 * t62;
+        out0[6] = t195 - t191 - t193 - t198 + t201 - t202 + t203 + t206 + t208 + t209
+            + t210;
+        let t211 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t212 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t213 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t214 = t212 * qd[4] - t213 * t0[1].0 * t5;
+        let t215 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
+        let t216 = nalgebra::convert::<f64, T>(0.000287981_f64) * qd[4]
+            - t215 * t0[1].0 * t5 - t213 * t0[1].1 * t5;
+        let t217 = nalgebra::convert::<f64, T>(0.002489749999999999_f64);
         (
-            t199,
-            t200,
-            t201,
-            t202,
             t203,
             t204,
             t205,
@@ -10312,11 +10264,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t213,
             t214,
             t215,
+            t216,
+            t217,
         )
     };
     let (
-        t216,
-        t217,
         t218,
         t219,
         t220,
@@ -10331,33 +10283,40 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t229,
         t230,
         t231,
+        t232,
     ) = {
-        let t216 = t191 * t44 + t188 * t34
-            + nalgebra::convert::<f64, T>(0.00281083_f64) * t29 + t63 * t139 + t31 * t215
-            - t35 * t189 + t27 * t30 * t136 + t0[5].1 * t196 - t0[5].0 * t197;
-        let t217 = t0[4].0 * t216;
-        let t218 = t188 * t44 - nalgebra::convert::<f64, T>(0.00813829_f64) * t29
-            + t35 * t192 - t30 * t215 - (t27 * t140 * t35 + t63 * t30 * t132) + t160
-            - t162 + t164 - (t166 + t167) + t173 - t170 + t174 - t175 + t181 - t180;
-        let t219 = t0[4].1 * t218;
-        let t220 = t116 * t69;
-        let t221 = t126 * t67;
-        out0[6] = t204 - t200 - t202 + t205 + t206 + t209 + t212 - t213 + t214 + t217
-            + t219 + t220 + t221;
-        let t222 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t223 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t224 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t225 = t223 * qd[4] - t224 * t0[1].0 * t7;
-        let t226 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
-        let t227 = nalgebra::convert::<f64, T>(0.000287981_f64) * qd[4]
-            - t226 * t0[1].0 * t7 - t224 * t0[1].1 * t7 - t6 * t105;
-        let t228 = nalgebra::convert::<f64, T>(0.002489749999999999_f64);
-        let t229 = nalgebra::convert::<f64, T>(0.002559837_f64);
-        let t230 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t231 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t218 = nalgebra::convert::<f64, T>(0.002559837_f64);
+        let t219 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t220 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t221 = t219 * t11 + t220 * t8
+            + nalgebra::convert::<f64, T>(0.12197010500000001_f64) * t13;
+        let t222 = t218 * t11 + t220 * t13;
+        let t223 = t121 + t11 * t119 - t8 * t112;
+        let t224 = t192 * t17 - t190 * t19 + t194 * t21;
+        let t225 = t115 + t17 * t129 - t19 * t125;
+        let t226 = t199 * t29 - t196 * t25 - t190 * t16 + t21 * t197 - t17 * t224
+            - t64 * t225 + t0[4].1 * t205 - t0[4].0 * t207 - t116 * t70;
+        let t227 = t21 * t200 - t19 * t224 - (t196 * t29 + t192 * t16) + t69 * t225
+            + t117 * t70 - ((t176 - t174 - t177 + t180 - t183 - t184 - t189));
+        let t228 = t218 * t16 - t217 * t24
+            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * qd[4] * t0[1].0
+                * t5 + t8 * t221 - t13 * t222 - t7 * t223 + t0[3].1 * t226
+            - t0[3].0 * t227;
+        let t229 = t218 * t8 - t217 * t11 + t219 * t13;
+        let t230 = t218 * t24
+            - nalgebra::convert::<f64, T>(0.002074249_f64) * qd[4] * t0[1].0 * t5
+            + t13 * t229 - t11 * t221 - t68 * t223 + t195 - t191 - t193 + t201 - t198
+            + t203 - t202 + t206 + t208 + t209 + t210 + t117 * t75;
+        out0[4] = t212 * qd[4] * t0[1].0 * t5 - t211 * qd[4] * t0[1].1 * t5
+            - t0[1].0 * t5 * t214 + t0[1].1 * t5 * t216
+            + nalgebra::convert::<f64, T>(3.36188_f64)
+                * (t109 + qd[4] * t0[1].0 * t102 - t0[1].1 * t106 * t5) + t0[2].0 * t228
+            + t0[2].1 * t230 + t104 * t73;
+        let t231 = t78 * (t107 - t106 * t5);
+        let t232 = nalgebra::convert::<f64, T>(1.0770574925000003_f64) * qd[4]
+            - t211 * t0[1].0 * t5
+            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t5;
         (
-            t216,
-            t217,
             t218,
             t219,
             t220,
@@ -10372,107 +10331,33 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t229,
             t230,
             t231,
-        )
-    };
-    let (
-        t232,
-        t233,
-        t234,
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
-        t240,
-        t241,
-        t242,
-        t243,
-        t244,
-        t245,
-        t246,
-        t247,
-    ) = {
-        let t232 = t230 * t13 + t231 * t10
-            + nalgebra::convert::<f64, T>(0.12197010500000001_f64) * t16 + t11 * t118
-            + t12 * t111;
-        let t233 = t229 * t13 + t231 * t16 - t15 * t0[1].0 * t101;
-        let t234 = t201 * t20 - t199 * t22 + t203 * t25 + t21 * t124 + t18 * t128;
-        let t235 = t210 * t33 - t207 * t29 - t199 * t19 - t72 * t114 + t124 * t23
-            + t24 * t130 * t25 - (t20 * t234 + t25 * t208) + t0[4].1 * t216
-            - t0[4].0 * t218 - t115 * t73;
-        let t236 = t24 * t114 - (t207 * t33 + t201 * t19) + t25 * t211 - t22 * t234
-            + t18 * t130 * t25 + t128 * t23 + t116 * t73
-            - ((t185 - t183 - t186 - t187 + t190 - t193 + t194 - t198));
-        let t237 = t229 * t19 - t228 * t28
-            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * qd[4] * t0[1].0
-                * t7 - t12 * t120 + t10 * t232 - t16 * t233
-            - (t118 * t14 + t15 * t0[1].0 * t101 * t16) + t0[3].1 * t235
-            - t0[3].0 * t236;
-        let t238 = t229 * t10 - t228 * t13 + t230 * t16 - t9 * t0[1].0 * t101;
-        let t239 = t229 * t28
-            - nalgebra::convert::<f64, T>(0.002074249_f64) * qd[4] * t0[1].0 * t7
-            - t11 * t120 + t16 * t238 - t13 * t232 + t12 * t0[1].0 * t101 * t16
-            + t111 * t14 + t204 - t200 - t202 + t205 + t206 + t209 + t212 + t214 - t213
-            + t217 + t219 + t220 + t221 + t116 * t79;
-        out0[4] = t223 * qd[4] * t0[1].0 * t7 - t222 * qd[4] * t0[1].1 * t7 + t77 * t108
-            - t0[1].0 * t7 * t225 + t0[1].1 * t7 * t227 + t77 * qd[4] * t0[1].0 * t101
-            + t0[2].0 * t237 + t0[2].1 * t239 + t103 * t76;
-        let t240 = t82 * t106;
-        let t241 = nalgebra::convert::<f64, T>(0.0213_f64) * t105 * t7;
-        let t242 = nalgebra::convert::<f64, T>(1.0770574925000003_f64) * qd[4]
-            - t222 * t0[1].0 * t7
-            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t7
-            + t77 * t0[1].1 * t101;
-        let t243 = t230 * t28;
-        let t244 = t231 * t19;
-        let t245 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * qd[4] * t0[1].0
-            * t7;
-        let t246 = t11 * t112;
-        let t247 = t12 * t119;
-        (
             t232,
-            t233,
-            t234,
-            t235,
-            t236,
-            t237,
-            t238,
-            t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
-            t245,
-            t246,
-            t247,
         )
     };
-    let (t248, t249, t250, t251, t252, t253, t254) = {
-        let t248 = t13 * t233;
-        let t249 = t10 * t238;
-        let t250 = t11 * t111 * t16;
-        let t251 = t9 * t118 * t16;
-        let t252 = (t0[3].0 * t235 + t0[3].1 * t236);
-        let t253 = t116 * t74;
-        let t254 = (t0[1].0
-            * (nalgebra::convert::<f64, T>(0.00298574_f64) * qd[4] * t0[1].0 * t7
-                - t226 * qd[4] * t0[1].1 * t7 + t6 * t102
-                - (t0[1].1 * t7 * t242 + qd[4] * t225 + t6 * t78 * t101 * t7)
-                + t0[2].1 * t237 - t0[2].0 * t239
-                - nalgebra::convert::<f64, T>(0.316_f64) * t83)
+    let (t233, t234, t235, t236, t237, t238, t239, t240, t241, t242) = {
+        let t233 = t219 * t24;
+        let t234 = t220 * t16;
+        let t235 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * qd[4] * t0[1].0
+            * t5;
+        let t236 = t11 * t222;
+        let t237 = t8 * t229;
+        let t238 = t9 * (t113 + t112 * t13 - t0[1].0 * t102 * t11);
+        let t239 = t10 * (t120 + t0[1].0 * t102 * t8 - t119 * t13);
+        let t240 = (t0[3].0 * t226 + t0[3].1 * t227);
+        let t241 = t117 * t71;
+        let t242 = (t0[1].0
+            * (nalgebra::convert::<f64, T>(0.00298574_f64) * qd[4] * t0[1].0 * t5
+                - t215 * qd[4] * t0[1].1 * t5 - (t0[1].1 * t5 * t232 + qd[4] * t214)
+                - t4 * (t74 * t102 * t5 + t102 * t5 * t0[1].1 * t0[1].1 - t103)
+                + t0[2].1 * t228 - t0[2].0 * t230
+                - nalgebra::convert::<f64, T>(0.316_f64) * t79)
             + t0[1].1
-                * (qd[4] * t227 + t0[1].0 * t7 * t242 + t77 * qd[4] * t105
-                    - t6 * t0[1].1 * t0[1].0 * t101 * t7 - t224 * qd[4] * t0[1].1 * t7
-                    - ((t243 + t244 - t245 + t246 + t247 + t248 - t249 + t250 - t251
-                        + t253 - t252))));
-        out0[2] = t87 * qd[2] * t2
-            - nalgebra::convert::<f64, T>(1.2411906061213647_f64) * qd[2] * t86
-            + t86 * t3 - t2 * t88 + t240 - t241 - t254 + t99 * t89;
-        out0[3] = t240 - t241 - t254;
-        out0[5] = t243 + t244 - t245 + t246 + t247 + t248 - t249 + t250 - t251 - t252
-            + t253;
-        (t248, t249, t250, t251, t252, t253, t254)
+                * (qd[4] * t216 + t0[1].0 * t5 * t232 - t213 * qd[4] * t0[1].1 * t5
+                    - ((t233 + t234 - t235 + t236 - t237 + t238 + t239 + t241 - t240))));
+        out0[2] = t231 - t242 + t100 * t82;
+        out0[3] = t231 - t242;
+        out0[5] = t233 + t234 - t235 + t236 - t237 + t238 + t239 - t240 + t241;
+        (t233, t234, t235, t236, t237, t238, t239, t240, t241, t242)
     };
     out0
 }
@@ -10534,10 +10419,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let t11 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
         let t12 = nu[3] * t0[2].0 - t0[1].0 * t0[2].1 * t4;
         let t13 = t10 * t9 + t11 * t12;
-        let t14 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
-        let t15 = nu[4] + t0[1].1 * t4;
-        let t16 = t15 * t15;
-        let t17 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
+        let t14 = nu[4] + t0[1].1 * t4;
+        let t15 = t14 * t14;
+        let t16 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
+        let t17 = nu[3] * t0[1].1 * t0[2].0 * t4 - nu[4] * t12;
         (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
     };
     let (
@@ -10560,24 +10445,24 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t34,
         t35,
     ) = {
-        let t18 = nu[3] * t0[1].1 * t0[2].0 * t4 - nu[4] * t12;
-        let t19 = t0[3].1 * t15 + t0[3].0 * t12;
-        let t20 = nalgebra::convert::<f64, T>(0.522025_f64);
-        let t21 = t0[3].1 * t12 - t0[3].0 * t15;
-        let t22 = t20 * t19 + t17 * t21;
-        let t23 = nalgebra::convert::<f64, T>(0.522025_f64);
-        let t24 = nu[5] + t7 + t8;
-        let t25 = t24 * t24;
-        let t26 = nalgebra::convert::<f64, T>(0.05828_f64);
-        let t27 = nu[4] * t9 - nu[3] * t0[1].1 * t0[2].1 * t4;
-        let t28 = nu[3] * t0[1].0 * t0[3].1 * t4 - t0[3].0 * t27 - nu[5] * t21;
-        let t29 = t0[4].1 * t21 + t0[4].0 * t24;
-        let t30 = t0[4].1 * t24;
-        let t31 = t0[4].0 * t21;
-        let t32 = t30 - t31;
-        let t33 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t34 = t0[3].1 * t27 + nu[3] * t0[1].0 * t0[3].0 * t4 - nu[5] * t19;
-        let t35 = t0[4].1 * t18 - t0[4].0 * t34 - nu[6] * t29;
+        let t18 = t0[3].1 * t14 + t0[3].0 * t12;
+        let t19 = nalgebra::convert::<f64, T>(0.522025_f64);
+        let t20 = t0[3].1 * t12 - t0[3].0 * t14;
+        let t21 = t19 * t18 + t16 * t20;
+        let t22 = nu[5] + t7 + t8;
+        let t23 = t22 * t22;
+        let t24 = nalgebra::convert::<f64, T>(0.05828_f64);
+        let t25 = nu[4] * t9 - nu[3] * t0[1].1 * t0[2].1 * t4;
+        let t26 = nu[3] * t0[1].0 * t0[3].1 * t4 - t0[3].0 * t25 - nu[5] * t20;
+        let t27 = t0[4].1 * t20 + t0[4].0 * t22;
+        let t28 = t0[4].1 * t22;
+        let t29 = t0[4].0 * t20;
+        let t30 = t28 - t29;
+        let t31 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t32 = t0[3].1 * t25 + nu[3] * t0[1].0 * t0[3].0 * t4 - nu[5] * t18;
+        let t33 = t0[4].1 * t17 - t0[4].0 * t32 - nu[6] * t27;
+        let t34 = nu[6] + t18;
+        let t35 = t0[5].1 * t34;
         (
             t18,
             t19,
@@ -10619,24 +10504,24 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t52,
         t53,
     ) = {
-        let t36 = nu[6] + t19;
-        let t37 = t0[5].1 * t36;
-        let t38 = t0[5].0 * t29;
-        let t39 = t37 + t38;
-        let t40 = nalgebra::convert::<f64, T>(0.22504_f64);
-        let t41 = t0[5].1 * t29 - t0[5].0 * t36;
-        let t42 = t40 * t39 + t33 * t41;
-        let t43 = nalgebra::convert::<f64, T>(0.22504_f64);
-        let t44 = nu[7] + t30 - t31;
-        let t45 = t44 * t44;
-        let t46 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t47 = t0[4].1 * t34 + t0[4].0 * t18 + nu[6] * t32;
-        let t48 = t0[5].1 * t28 - t0[5].0 * t47 - nu[7] * t41;
-        let t49 = t0[6].1 * t44 + t0[6].0 * t41;
-        let t50 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t51 = t0[6].1 * t41 - t0[6].0 * t44;
-        let t52 = t50 * t49 + t46 * t51;
-        let t53 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t36 = t0[5].0 * t27;
+        let t37 = t35 + t36;
+        let t38 = nalgebra::convert::<f64, T>(0.22504_f64);
+        let t39 = t0[5].1 * t27 - t0[5].0 * t34;
+        let t40 = t38 * t37 + t31 * t39;
+        let t41 = nu[7] + t28 - t29;
+        let t42 = t41 * t41;
+        let t43 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t44 = t0[4].1 * t32 + t0[4].0 * t17 + nu[6] * t30;
+        let t45 = t0[5].1 * t26 - t0[5].0 * t44 - nu[7] * t39;
+        let t46 = t0[6].1 * t41 + t0[6].0 * t39;
+        let t47 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t48 = t0[6].1 * t39 - t0[6].0 * t41;
+        let t49 = t47 * t46 + t43 * t48;
+        let t50 = nu[8] - t35 - t36;
+        let t51 = t50 * t50;
+        let t52 = t43 * t45 + (t46 * t49 + t47 * t51);
+        let t53 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
         (
             t36,
             t37,
@@ -10678,24 +10563,25 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t70,
         t71,
     ) = {
-        let t54 = nu[8] - t37 - t38;
-        let t55 = t54 * t54;
-        let t56 = t46 * t48 + t49 * t52 + t53 * t55;
-        let t57 = t50 * t48 - t46 * t55 - t51 * t52;
-        let t58 = t33 * t35 + t39 * t42 + t43 * t45 + t0[6].1 * t56 + t0[6].0 * t57;
-        let t59 = t0[5].1 * t47 + t0[5].0 * t28 - nu[7] * t39;
-        let t60 = t0[6].1 * t35 + t0[6].0 * t59 + nu[8] * t51;
-        let t61 = t0[6].1 * t59 - t0[6].0 * t35 - nu[8] * t49;
-        let t62 = (t50 * t60 + t46 * t61);
-        let t63 = t50 * t51 * t54;
-        let t64 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t65 = t64 * t49 * t54;
-        let t66 = t40 * t35 - t33 * t45 - t41 * t42 + t62 + t63 - t65;
-        let t67 = t26 * t28 + t26 * t29 * t32 - t0[5].1 * t58 - t0[5].0 * t66;
-        let t68 = t0[4].1 * t67;
-        let t69 = nalgebra::convert::<f64, T>(0.05828_f64);
-        let t70 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t71 = t0[6].1 * t57 - t0[6].0 * t56;
+        let t54 = t47 * t45 - ((t53 * t51 + t48 * t49));
+        let t55 = t31 * t33 + (t37 * t40 + t38 * t42) + t0[6].1 * t52 + t0[6].0 * t54;
+        let t56 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t57 = t0[5].1 * t44 + t0[5].0 * t26 - nu[7] * t37;
+        let t58 = t0[6].1 * t33 + t0[6].0 * t57 + nu[8] * t48;
+        let t59 = t0[6].1 * t57 - t0[6].0 * t33 - nu[8] * t46;
+        let t60 = (t47 * t58 + t43 * t59);
+        let t61 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t62 = (t43 * t46 * t50 - t61 * t48 * t50);
+        let t63 = t38 * t33 - ((t56 * t42 + t39 * t40)) + t60 - t62;
+        let t64 = t24 * t26 + t24 * t27 * t30 - t0[5].1 * t55 - t0[5].0 * t63;
+        let t65 = t0[4].1 * t64;
+        let t66 = nalgebra::convert::<f64, T>(0.22504_f64);
+        let t67 = t0[6].1 * t54 - t0[6].0 * t52;
+        let t68 = (t24 * t34 * t34 + t24 * t27 * t27) + (t38 * t45 - t31 * t57)
+            + (t31 * t37 * t41 - t66 * t39 * t41) + t67;
+        let t69 = t0[4].0 * t68;
+        let t70 = t16 * t17 + (t18 * t21 + t19 * t23) + t65 + t69;
+        let t71 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
         (
             t54,
             t55,
@@ -10737,27 +10623,31 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t88,
         t89,
     ) = {
-        let t72 = t40 * t41 * t44 - t69 * t36 * t36 - t69 * t29 * t29
-            - ((t40 * t48 - t33 * t59)) - t70 * t39 * t44 - t71;
-        let t73 = t0[4].0 * t72;
-        let t74 = t17 * t18 + t19 * t22 + t23 * t25 + t68 - t73;
-        let t75 = t26 * t47 + t26 * t32 * t36 - ((t0[5].1 * t66 - t0[5].0 * t58));
-        let t76 = t17 * t25 - t20 * t18 + t21 * t22 - t75;
-        let t77 = t0[3].1 * t74 - t6 * nu[3] * t0[1].0 * t4 - t9 * t13 - t14 * t16
-            - t0[3].0 * t76;
-        let t78 = t0[2].1 * t77;
-        let t79 = (t17 * t34 - t20 * t28);
-        let t80 = t20 * t21 * t24;
-        let t81 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
-        let t82 = t81 * t19 * t24;
-        let t83 = t0[4].0 * t67;
-        let t84 = t0[4].1 * t72;
-        let t85 = t11 * t16 - t14 * nu[3] * t0[1].0 * t4 + t12 * t13 - t79 - t80 + t82
-            + t83 + t84;
-        let t86 = t0[2].0 * t85;
-        let t87 = nalgebra::convert::<f64, T>(3.36188_f64);
-        let t88 = t0[1].0 * t0[1].0;
-        let t89 = t0[3].0 * t74 + t0[3].1 * t76;
+        let t72 = t24 * t44 + t24 * t30 * t34 - ((t0[5].1 * t63 - t0[5].0 * t55));
+        let t73 = (t71 * t23 + t20 * t21) - t19 * t17 - t72;
+        let t74 = t0[3].1 * t70 - t6 * nu[3] * t0[1].0 * t4 - ((t9 * t13 + t10 * t15))
+            - t0[3].0 * t73;
+        let t75 = t0[2].1 * t74;
+        let t76 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
+        let t77 = (t16 * t32 - t19 * t26);
+        let t78 = nalgebra::convert::<f64, T>(0.522025_f64);
+        let t79 = (t78 * t20 * t22 - t16 * t18 * t22);
+        let t80 = t0[4].0 * t64;
+        let t81 = t0[4].1 * t68;
+        let t82 = (t6 * t15 + t12 * t13) - t76 * nu[3] * t0[1].0 * t4 - t77 - t79 + t80
+            - t81;
+        let t83 = t0[2].0 * t82;
+        let t84 = t0[1].0 * t0[1].0;
+        let t85 = t0[3].0 * t70 + t0[3].1 * t73;
+        let t86 = t0[1].1 * (t75 - t3 * t0[1].1 * t0[1].0 * t5 - t83)
+            - t0[1].0
+                * ((t3 * nu[3] * nu[3] + t3 * t84 * t5)
+                    + ((t10 * t17 + t11 * t25) + (t11 * t9 * t14 - t76 * t12 * t14)
+                        + t85));
+        let t87 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
+            + t1 * t0[0].0;
+        let t88 = nalgebra::convert::<f64, T>(0.0213_f64);
+        let t89 = t0[2].0 * t74;
         (
             t72,
             t73,
@@ -10798,33 +10688,28 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t105,
         t106,
     ) = {
-        let t90 = t0[1].1 * (t78 - t3 * t0[1].1 * t0[1].0 * t5 - t86)
-            - t0[1].0
-                * (t87 * nu[3] * nu[3] + t87 * t88 * t5
-                    - ((t10 * t12 * t15 - ((t10 * t18 + t11 * t27)) - t6 * t9 * t15
-                        - t89)));
-        let t91 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
-            + t1 * t0[0].0;
-        let t92 = nalgebra::convert::<f64, T>(0.0213_f64);
-        let t93 = t0[2].0 * t77;
-        let t94 = t0[2].1 * t85;
-        let t95 = t92 * t5
-            + nalgebra::convert::<f64, T>(6.72376_f64) * nu[3] * t0[1].1 * t4 + t93
-            + t94;
-        out0[0] = t2 * t90
+        let t90 = t0[2].1 * t82;
+        let t91 = t88 * t5
+            + nalgebra::convert::<f64, T>(6.72376_f64) * nu[3] * t0[1].1 * t4 + t89
+            + t90;
+        out0[0] = t2 * t86
             - nalgebra::convert::<f64, T>(1.2411906061213647_f64) * nu[1] * nu[1]
-            - t91 * t95;
-        let t96 = t46 * t0[6].1 + t53 * t0[6].0;
-        let t97 = t50 * t0[6].1 - t46 * t0[6].0;
-        let t98 = t0[4].0 * t97 - t0[4].1 * t0[5].1 * t96;
-        let t99 = t0[3].1 * t98 + t0[3].0 * t0[5].0 * t96;
-        let t100 = t0[4].0 * t0[5].1 * t96 + t0[4].1 * t97;
-        let t101 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t102 = t101 * t61;
-        let t103 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t104 = t103 * t60;
-        let t105 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t106 = t105 * t48;
+            - t87 * t91;
+        let t92 = t43 * t0[6].1 + t61 * t0[6].0;
+        let t93 = t47 * t0[6].1 - t43 * t0[6].0;
+        let t94 = t0[4].0 * t93 - t0[4].1 * t0[5].1 * t92;
+        let t95 = t0[3].1 * t94 + t0[3].0 * t0[5].0 * t92;
+        let t96 = t0[4].0 * t0[5].1 * t92 + t0[4].1 * t93;
+        let t97 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t98 = t97 * t59;
+        let t99 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        let t100 = t99 * t58;
+        let t101 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t102 = t101 * t45;
+        let t103 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t104 = t99 * t50 - t103 * t48;
+        let t105 = t48 * t104;
+        let t106 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
         (
             t90,
             t91,
@@ -10865,24 +10750,24 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t123,
         t124,
     ) = {
-        let t107 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t108 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t109 = t108 * nu[3] * t0[1].0 * t4;
-        let t110 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t111 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t112 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t113 = nu[0] * nu[1] * t2;
-        let t114 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t115 = t114 * nu[1] * t91 + nu[0] * t2;
-        let t116 = nu[2] * t115;
-        let t117 = t112 * nu[3] * t0[1].1 * t4 - t113 - t116;
-        let t118 = t0[2].1 * t117;
-        let t119 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t120 = t114 * nu[1] * t2;
-        let t121 = nu[0] * t91;
-        let t122 = t120 - t121;
-        let t123 = nu[2] * t122 - nu[0] * nu[1] * t91;
-        let t124 = t0[1].1 * t123 - t119 * t0[1].0 - nu[3] * t0[1].0 * t115;
+        let t107 = t106 * t48 + t103 * t46 - t97 * t50;
+        let t108 = t46 * t107;
+        let t109 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t110 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t111 = t110 * nu[3] * t0[1].0 * t4;
+        let t112 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t113 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t114 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t115 = nu[0] * nu[1] * t2;
+        let t116 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t117 = t116 * nu[1] * t87 + nu[0] * t2;
+        let t118 = nu[2] * t117;
+        let t119 = t114 * nu[3] * t0[1].1 * t4 - t115 - t118;
+        let t120 = t0[2].1 * t119;
+        let t121 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t122 = t121 * t0[1].0;
+        let t123 = nu[0] * nu[1] * t87;
+        let t124 = t116 * nu[1] * t2;
         (
             t107,
             t108,
@@ -10924,24 +10809,24 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t141,
         t142,
     ) = {
-        let t125 = t0[2].0 * t124;
-        let t126 = t112 * nu[3] + t0[1].1 * t115;
-        let t127 = t120 + t112 * t0[1].0 * t4 - t121;
-        let t128 = t0[2].1 * t126 + t0[2].0 * t127;
-        let t129 = nu[4] * t128;
-        let t130 = t111 * t28 - t109 - t110 * t34 + t118 - t125 - t129;
-        let t131 = t0[4].1 * t130;
-        let t132 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t133 = t0[2].1 * t127;
-        let t134 = t0[2].0 * t126;
-        let t135 = t133 - t134;
-        let t136 = t0[2].1 * t124 + t0[2].0 * t117 + nu[4] * t135;
-        let t137 = t0[3].1 * t136;
-        let t138 = t108 * t18;
-        let t139 = t119 * t0[1].1 + t0[1].0 * t123 + nu[3] * t0[1].1 * t115;
-        let t140 = t139 - t138;
-        let t141 = t0[3].0 * t140;
-        let t142 = t0[1].0 * t115 - t108 * t9;
+        let t125 = nu[0] * t87;
+        let t126 = t124 - t125;
+        let t127 = nu[2] * t126;
+        let t128 = t127 - t123;
+        let t129 = t0[1].1 * t128;
+        let t130 = t129 - t122 - nu[3] * t0[1].0 * t117;
+        let t131 = t0[2].0 * t130;
+        let t132 = t114 * nu[3] + t0[1].1 * t117;
+        let t133 = t124 + t114 * t0[1].0 * t4 - t125;
+        let t134 = t0[2].1 * t132 + t0[2].0 * t133;
+        let t135 = nu[4] * t134;
+        let t136 = t113 * t26 - t111 - t112 * t32 + t120 - t131 - t135;
+        let t137 = t0[4].1 * t136;
+        let t138 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t139 = t0[2].1 * t130;
+        let t140 = t0[2].0 * t119;
+        let t141 = t0[2].1 * t133;
+        let t142 = t0[2].0 * t132;
         (
             t125,
             t126,
@@ -10983,24 +10868,24 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t159,
         t160,
     ) = {
-        let t143 = t0[3].1 * t142;
-        let t144 = t0[3].0 * t128;
-        let t145 = t143 + t144;
-        let t146 = nu[5] * t145;
-        let t147 = t132 * t18 + t137 - t141 - t146;
-        let t148 = t0[4].0 * t147;
-        let t149 = t0[3].1 * t128;
-        let t150 = t0[3].0 * t142;
-        let t151 = t132 * t24 + t149 - t150;
-        let t152 = t111 * t15;
-        let t153 = t152 - t110 * t21 - t111 * t19 + t133 - t134;
-        let t154 = t0[4].1 * t151 + t0[4].0 * t153;
-        let t155 = nu[6] * t154;
-        let t156 = t131 - t107 * t48 - t148 - t155;
-        let t157 = t0[4].1 * t153;
-        let t158 = t0[4].0 * t151;
-        let t159 = t157 - t158;
-        let t160 = t0[4].1 * t147 + t0[4].0 * t130 + nu[6] * t159;
+        let t143 = t141 - t142;
+        let t144 = nu[4] * t143;
+        let t145 = t139 + t140 + t144;
+        let t146 = t0[3].1 * t145;
+        let t147 = t110 * t17;
+        let t148 = (t121 * t0[1].1 + t0[1].0 * t128 + nu[3] * t0[1].1 * t117);
+        let t149 = t148 - t147;
+        let t150 = t0[3].0 * t149;
+        let t151 = t0[1].0 * t117 - t110 * t9;
+        let t152 = t0[3].1 * t151;
+        let t153 = t0[3].0 * t134;
+        let t154 = t152 + t153;
+        let t155 = nu[5] * t154;
+        let t156 = t138 * t17 + t146 - t150 - t155;
+        let t157 = t0[4].0 * t156;
+        let t158 = t0[3].1 * t134;
+        let t159 = t0[3].0 * t151;
+        let t160 = t138 * t22 + t158 - t159;
         (
             t143,
             t144,
@@ -11042,24 +10927,24 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t177,
         t178,
     ) = {
-        let t161 = t0[3].1 * t140;
-        let t162 = t0[3].0 * t136;
-        let t163 = t149 - t150;
-        let t164 = nu[5] * t163;
-        let t165 = t138 + t161 + t162 + t164;
-        let t166 = t108 * t24 + t143 + t144;
-        let t167 = t0[5].1 * t166;
-        let t168 = t0[5].0 * t154;
-        let t169 = t167 + t168;
-        let t170 = t0[5].1 * t160 - t0[5].0 * t165 - nu[7] * t169;
-        let t171 = t0[5].1 * t154 - t0[5].0 * t166;
-        let t172 = t107 * t39 + t157 - t158;
-        let t173 = t0[6].1 * t171 - t0[6].0 * t172;
-        let t174 = t50 * (t0[6].1 * t156 + t0[6].0 * t170 + nu[8] * t173);
-        let t175 = t0[6].1 * t172 + t0[6].0 * t171;
-        let t176 = t46 * (t0[6].1 * t170 - t0[6].0 * t156 - nu[8] * t175);
-        let t177 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t178 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t161 = t113 * t14;
+        let t162 = t161 - t112 * t20 - t113 * t18 + t141 - t142;
+        let t163 = t0[4].1 * t160 + t0[4].0 * t162;
+        let t164 = nu[6] * t163;
+        let t165 = t137 - t109 * t45 - t157 - t164;
+        let t166 = t0[4].1 * t156;
+        let t167 = t0[4].0 * t136;
+        let t168 = t0[4].1 * t162;
+        let t169 = t0[4].0 * t160;
+        let t170 = t168 - t169;
+        let t171 = nu[6] * t170;
+        let t172 = t166 + t167 + t171;
+        let t173 = t0[5].1 * t172;
+        let t174 = t0[3].1 * t149;
+        let t175 = t0[3].0 * t145;
+        let t176 = t158 - t159;
+        let t177 = nu[5] * t176;
+        let t178 = t147 + t174 + t175 + t177;
         (
             t161,
             t162,
@@ -11100,29 +10985,31 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t194,
         t195,
     ) = {
-        let t179 = t178 * t44 - t167 - t168;
-        let t180 = t103 * t54 - t177 * t51 - t53 * t179;
-        let t181 = t51 * t180;
-        let t182 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        let t183 = t182 * t51 + t177 * t49 - t101 * t54 + t64 * t179;
-        let t184 = t49 * t183;
-        let t185 = t50 * t54 * t173;
-        let t186 = t64 * t54 * t175;
+        let t179 = t0[5].0 * t178;
+        let t180 = t110 * t22 + t152 + t153;
+        let t181 = t0[5].1 * t180;
+        let t182 = t0[5].0 * t163;
+        let t183 = t181 + t182;
+        let t184 = nu[7] * t183;
+        let t185 = t173 - t179 - t184;
+        let t186 = t0[5].1 * t163 - t0[5].0 * t180;
+        let t187 = t109 * t37 + t168 - t169;
+        let t188 = t0[6].1 * t186 - t0[6].0 * t187;
+        let t189 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t190 = t189 * t41 - t181 - t182;
+        let t191 = t47
+            * (t50 * t188 - t0[6].1 * t165 - t0[6].0 * t185 - nu[8] * t188 - t48 * t190);
+        let t192 = t0[6].1 * t187 + t0[6].0 * t186;
+        let t193 = t43
+            * (t0[6].1 * t185 - t0[6].0 * t165 - nu[8] * t192 - t46 * t190 + t50 * t192);
         out0[8] = nu[0] * nu[1]
-            * (t91
-                * (t0[1].1 * (t0[2].1 * t99 + t0[2].0 * t100)
-                    - t0[1].0 * (t0[3].0 * t98 - t0[3].1 * t0[5].0 * t96))
-                + t2 * (t0[2].0 * t99 - t0[2].1 * t100)) - t102 - t104 + t106 - t174
-            - t176 + t181 + t184 + t185 - t186;
-        let t187 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t188 = t187 * t59;
-        let t189 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t190 = t189 * t48;
-        let t191 = nalgebra::convert::<f64, T>(0.051639004999999995_f64);
-        let t192 = t191 * t35;
-        let t193 = t178 * (t62 + t63 - t65);
-        let t194 = t0[5].1 * t165;
-        let t195 = t0[5].0 * t160;
+            * (t87
+                * (t0[1].1 * (t0[2].1 * t95 + t0[2].0 * t96)
+                    - t0[1].0 * (t0[3].0 * t94 - t0[3].1 * t0[5].0 * t92))
+                + t2 * (t0[2].0 * t95 - t0[2].1 * t96)) - t98 - t100 + t102 + t105 + t108
+            + t191 - t193;
+        let t194 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t195 = t194 * t57;
         (
             t179,
             t180,
@@ -11163,26 +11050,24 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t212,
         t213,
     ) = {
-        let t196 = nu[7] * t171;
-        let t197 = t40 * (t194 + t195 + t196);
-        let t198 = t33 * t170;
-        let t199 = nalgebra::convert::<f64, T>(0.013825780999999997_f64);
-        let t200 = t199 * t41 + t189 * t44 + t43 * t159;
-        let t201 = t41 * t200;
-        let t202 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
-        let t203 = t202 * t41 + t199 * t39 + t187 * t44 + t70 * t159;
-        let t204 = t39 * t203;
-        let t205 = t40 * t44 * t171;
-        let t206 = t70 * t44 * t169;
-        let t207 = t178 * t35 - t194 - t195 - t196;
-        let t208 = t105 * t54 - t101 * t51 - t103 * t49 - t50 * t175 - t46 * t173;
-        let t209 = t182 * t61 + t177 * t60 - t101 * t48 + t64 * t207 - t49 * t208
-            - t54 * t180 - t52 * t175 - t53 * t54 * t179;
-        let t210 = t103 * t48 - t177 * t61 - t53 * t207 + t54 * t183 - t51 * t208
-            - t46 * t54 * t179 - t52 * t173;
-        let t211 = (t0[6].0 * t209 + t0[6].1 * t210);
-        let t212 = t40 + t97;
-        let t213 = t33 * t0[5].1 + t0[5].0 * t212;
+        let t196 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t197 = t196 * t45;
+        let t198 = nalgebra::convert::<f64, T>(0.051639004999999995_f64);
+        let t199 = t198 * t33;
+        let t200 = nalgebra::convert::<f64, T>(0.013825780999999997_f64);
+        let t201 = t200 * t39 + t196 * t41;
+        let t202 = t39 * t201;
+        let t203 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
+        let t204 = t203 * t39 + t200 * t37 + t194 * t41;
+        let t205 = t37 * t204;
+        let t206 = t189 * (t60 - t62);
+        let t207 = t0[5].1 * t178;
+        let t208 = t0[5].0 * t172;
+        let t209 = nu[7] * t186;
+        let t210 = t38 * (t41 * t186 - t207 - t208 - t209 - t39 * t170);
+        let t211 = t31 * (t173 - t179 - t184 - t37 * t170 + t41 * t183);
+        let t212 = t101 * t50 - t97 * t48 - t99 * t46;
+        let t213 = t189 * t33 - t207 - t208 - t209 - t48 * t192 + t46 * t188;
         (
             t196,
             t197,
@@ -11223,30 +11108,30 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t229,
         t230,
     ) = {
-        let t214 = t0[5].1 * t212 - t33 * t0[5].0;
-        let t215 = t0[3].1 * t0[4].1 * t213 + t0[3].0 * t214;
-        out0[7] = t188 - t190 + t192 + t193 - t197 - t198 - t201 + t204 + t205 - t206
-            - t211
+        let t214 = t106 * t59 + t103 * t58 - t97 * t45 - t46 * t212 - t50 * t104
+            + t53 * t213;
+        let t215 = t99 * t45 - t103 * t59 + t50 * t107 - t48 * t212 - t61 * t213;
+        let t216 = (t0[6].0 * t214 + t0[6].1 * t215);
+        let t217 = t38 + t93;
+        let t218 = t31 * t0[5].1 + t0[5].0 * t217;
+        let t219 = t0[5].1 * t217 - t31 * t0[5].0;
+        let t220 = t0[3].1 * t0[4].1 * t218 + t0[3].0 * t219;
+        out0[7] = t195 - t197 + t199 - t202 + t205 + t206 + t210 - t211 - t216
             + nu[0] * nu[1]
-                * (t91
-                    * (t0[1].1 * (t0[2].0 * t0[4].0 * t213 - t0[2].1 * t215)
-                        - t0[1].0 * (t0[3].1 * t214 - t0[3].0 * t0[4].1 * t213))
-                    - t2 * (t0[2].0 * t215 + t0[2].1 * t0[4].0 * t213));
-        let t216 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t217 = t216 * t47;
-        let t218 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t219 = t218 * t35;
-        let t220 = nalgebra::convert::<f64, T>(0.032694794_f64) * t28;
-        let t221 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t222 = t221 * t29 + t218 * t36;
-        let t223 = t29 * t222;
-        let t224 = t69 * t160;
-        let t225 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
-        let t226 = t225 * t29 + t221 * t32 - t216 * t36 + t69 * t166;
-        let t227 = t32 * t226;
-        let t228 = t26 * t36 * t159;
-        let t229 = t131 - t148 - t155;
-        let t230 = t187 * t41 + t189 * t39 + t191 * t44 - t40 * t169 - t33 * t171;
+                * (t87
+                    * (t0[1].1 * (t0[2].0 * t0[4].0 * t218 - t0[2].1 * t220)
+                        - t0[1].0 * (t0[3].1 * t219 - t0[3].0 * t0[4].1 * t218))
+                    - t2 * (t0[2].0 * t220 + t0[2].1 * t0[4].0 * t218));
+        let t221 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t222 = t221 * t44;
+        let t223 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t224 = t223 * t33;
+        let t225 = nalgebra::convert::<f64, T>(0.032694794_f64) * t26;
+        let t226 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t227 = t226 * t27 + t223 * t34;
+        let t228 = t27 * t227;
+        let t229 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
+        let t230 = t229 * t27 + t226 * t30 - t221 * t34;
         (
             t214,
             t215,
@@ -11286,32 +11171,31 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t246,
         t247,
     ) = {
-        let t231 = t202 * t59 - t199 * t48 + t187 * t35 + t70 * t229 - t39 * t230
-            + t44 * t200 - t42 * t169 - t43 * t44 * t159 + t0[6].1 * t209
-            - t0[6].0 * t210;
-        let t232 = t106 - t199 * t59 - t189 * t35 - t102 - t104 + t178 * t71 - t43 * t229
-            + t44 * t203 - t41 * t230 - t33 * t44 * t159 - t42 * t171 - t174 - t176
-            + t181 + t184 + t185 - t186;
-        let t233 = (t0[5].0 * t231 + t0[5].1 * t232);
-        let t234 = t26 - ((t50 * t0[6].0 + t64 * t0[6].1));
-        let t235 = t0[4].1 * t234 + t0[4].0 * t214;
-        let t236 = t0[4].1 * t214 - t0[4].0 * t234;
-        out0[6] = t219 - t217 - t220 + t223 - t224 - t227 + t228 - t233
+        let t231 = t30 * t230;
+        let t232 = nalgebra::convert::<f64, T>(0.05828_f64)
+            * (t166 + t167 + t171 + t30 * t180 - t34 * t170);
+        let t233 = t194 * t39 + t196 * t37 + t198 * t41;
+        let t234 = t137 - t157 - t164 - t39 * t183 + t37 * t186;
+        let t235 = t203 * t57 - t200 * t45 + t194 * t33 - t37 * t233 + t41 * t201
+            + t56 * t234 + t0[6].1 * t214 - t0[6].0 * t215;
+        let t236 = t41 * t204 - t200 * t57 - t196 * t33 - t39 * t233 - t98 - t100 + t102
+            + t105 + t108 + t189 * t67 - t66 * t234 + t191 - t193;
+        let t237 = (t0[5].0 * t235 + t0[5].1 * t236);
+        let t238 = t24 - ((t47 * t0[6].0 + t53 * t0[6].1));
+        let t239 = t0[4].1 * t238 + t0[4].0 * t219;
+        let t240 = t0[4].1 * t219 - t0[4].0 * t238;
+        out0[6] = t224 - t222 - t225 + t228 - t231 - t232 - t237
             + nu[0] * nu[1]
-                * (t91
-                    * (t0[1].0 * t0[3].0 * t235
-                        - t0[1].1 * (t0[2].1 * t0[3].1 * t235 + t0[2].0 * t236))
-                    + t2 * (t0[2].1 * t236 - t0[2].0 * t0[3].1 * t235));
-        let t237 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t238 = t237 * t34;
-        let t239 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t240 = t239 * t28;
-        let t241 = nalgebra::convert::<f64, T>(0.6999621025_f64);
-        let t242 = t241 * t18;
-        let t243 = t111 * t75;
-        let t244 = t132 * (t68 - t73);
-        let t245 = t20 * (t161 + t162 + t164);
-        let t246 = t17 * (t137 - t141 - t146);
+                * (t87
+                    * (t0[1].0 * t0[3].0 * t239
+                        - t0[1].1 * (t0[2].1 * t0[3].1 * t239 + t0[2].0 * t240))
+                    + t2 * (t0[2].1 * t240 - t0[2].0 * t0[3].1 * t239));
+        let t241 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t242 = t241 * t32;
+        let t243 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t244 = t243 * t26;
+        let t245 = nalgebra::convert::<f64, T>(0.6999621025_f64);
+        let t246 = t245 * t17;
         let t247 = nalgebra::convert::<f64, T>(0.14901185700000003_f64);
         (
             t231,
@@ -11351,34 +11235,31 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t262,
         t263,
         t264,
+        t265,
     ) = {
-        let t248 = t152 + t133 - t134;
-        let t249 = t23 * t248 - t247 * t21 - t239 * t24;
-        let t250 = t21 * t249;
-        let t251 = nalgebra::convert::<f64, T>(0.6131687175_f64);
-        let t252 = t251 * t21 + t247 * t19 - t237 * t24 - t81 * t248;
-        let t253 = t19 * t252;
-        let t254 = t20 * t24 * t163;
-        let t255 = t81 * t24 * t145;
-        let t256 = t218 * t32 - t216 * t29
-            + nalgebra::convert::<f64, T>(0.032694794_f64) * t36 - t69 * t154;
-        let t257 = t225 * t47 + t221 * t35
-            + nalgebra::convert::<f64, T>(0.00281083_f64) * t28 - t36 * t222 + t69 * t165
-            + t32 * t256 + t26 * t29 * t159 + t0[5].1 * t231 - t0[5].0 * t232;
-        let t258 = t0[4].0 * t257;
-        let t259 = t221 * t47 - nalgebra::convert::<f64, T>(0.00813829_f64) * t28 + t188
-            - t190 + t192 + t193 + t36 * t226 - t29 * t256 - t26 * t36 * t166
-            - t69 * t29 * t154 - t197 - t198 - t201 + t204 + t205 - t206 - t211;
-        let t260 = t0[4].1 * t259;
-        let t261 = t0[5].0 * t212 + t70 * t0[5].1 - t81;
-        let t262 = t236 - t20;
-        let t263 = t0[3].1 * t261 + t0[3].0 * t262;
-        let t264 = t0[3].1 * t262 - t0[3].0 * t261;
-        out0[5] = t242 - t238 - t240 + t243 + t244 + t245 + t246 + t250 + t253 - t254
-            + t255 + t258 + t260
-            - nu[0] * nu[1]
-                * (t91 * (t0[1].1 * t0[2].1 * t263 + t0[1].0 * t264)
-                    + t2 * t0[2].0 * t263);
+        let t248 = t247 * t20 + t243 * t22;
+        let t249 = t20 * t248;
+        let t250 = nalgebra::convert::<f64, T>(0.6131687175_f64);
+        let t251 = t250 * t20 + t247 * t18 - t241 * t22;
+        let t252 = t18 * t251;
+        let t253 = t113 * t72;
+        let t254 = t138 * (t65 + t69);
+        let t255 = t161 + t141 - t142;
+        let t256 = t19 * (t22 * t176 - t174 - t175 - t177 - t20 * t255);
+        let t257 = t16 * (t146 - t150 - t155 - t18 * t255 + t22 * t154);
+        let t258 = t223 * t30 - t221 * t27
+            + nalgebra::convert::<f64, T>(0.032694794_f64) * t34;
+        let t259 = t229 * t44 + t226 * t33
+            + nalgebra::convert::<f64, T>(0.00281083_f64) * t26 + t30 * t258 - t34 * t227
+            + t24 * (t178 + t27 * t170 - t30 * t163) + t0[5].1 * t235 - t0[5].0 * t236;
+        let t260 = t0[4].0 * t259;
+        let t261 = t226 * t44 - nalgebra::convert::<f64, T>(0.00813829_f64) * t26
+            + t34 * t230 - t27 * t258 + t195 - t197 + t199 - t202 + t205 + t206 + t210
+            - t211 - t216;
+        let t262 = t0[4].1 * t261;
+        let t263 = t0[5].0 * t217 + t56 * t0[5].1 - t71;
+        let t264 = t240 - t19;
+        let t265 = t0[3].1 * t263 + t0[3].0 * t264;
         (
             t248,
             t249,
@@ -11397,10 +11278,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t262,
             t263,
             t264,
+            t265,
         )
     };
     let (
-        t265,
         t266,
         t267,
         t268,
@@ -11419,36 +11300,31 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t281,
         t282,
     ) = {
-        let t265 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t266 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t267 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t268 = t266 * nu[3] - t267 * t0[1].0 * t4;
-        let t269 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
-        let t270 = nalgebra::convert::<f64, T>(0.000287981_f64) * nu[3]
-            - t269 * t0[1].0 * t4 - t267 * t0[1].1 * t4 - t3 * t122;
-        let t271 = nalgebra::convert::<f64, T>(0.002489749999999999_f64);
-        let t272 = nalgebra::convert::<f64, T>(0.002559837_f64);
-        let t273 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t274 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t275 = t273 * t12 + t274 * t9
-            + nalgebra::convert::<f64, T>(0.12197010500000001_f64) * t15 + t10 * t135
-            + t11 * t128;
-        let t276 = t272 * t12 + t274 * t15 - t14 * t0[1].0 * t115;
-        let t277 = t83 + t84;
-        let t278 = t118 - t109 - t125 - t129;
-        let t279 = t239 * t19 - t237 * t21 + t241 * t24 + t20 * t145 + t17 * t163;
-        let t280 = t251 * t34 - t247 * t28 - t237 * t18 - t110 * t277 - t81 * t278
-            - t19 * t279 - t24 * t249 + t22 * t145 + t23 * t24 * t248 + t0[4].1 * t257
-            - t0[4].0 * t259;
-        let t281 = t111 * t277 - t247 * t34 - t239 * t18 + t23 * t278 + t24 * t252
-            - t21 * t279 + t17 * t24 * t248 + t22 * t163
-            - ((t219 - t217 - t220 + t223 - t224 - t227 + t228 - t233));
-        let t282 = t272 * t18 - t271 * t27
-            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * nu[3] * t0[1].0
-                * t4 - t11 * t139 + t9 * t275 - t15 * t276 - t13 * t135
-            - t14 * t0[1].0 * t15 * t115 + t0[3].1 * t280 - t0[3].0 * t281;
+        let t266 = t0[3].1 * t264 - t0[3].0 * t263;
+        out0[5] = t246 - t242 - t244 - t249 + t252 + t253 + t254 - t256 + t257 + t260
+            + t262
+            - nu[0] * nu[1]
+                * (t87 * (t0[1].1 * t0[2].1 * t265 + t0[1].0 * t266)
+                    + t2 * t0[2].0 * t265);
+        let t267 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t268 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t269 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t270 = t268 * nu[3] - t269 * t0[1].0 * t4;
+        let t271 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
+        let t272 = nalgebra::convert::<f64, T>(0.000287981_f64) * nu[3]
+            - t271 * t0[1].0 * t4 - t269 * t0[1].1 * t4;
+        let t273 = nalgebra::convert::<f64, T>(0.002489749999999999_f64);
+        let t274 = nalgebra::convert::<f64, T>(0.002559837_f64);
+        let t275 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t276 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t277 = t275 * t12 + t276 * t9
+            + nalgebra::convert::<f64, T>(0.12197010500000001_f64) * t14;
+        let t278 = t274 * t12 + t276 * t14;
+        let t279 = t148 + t12 * t143 - t9 * t134;
+        let t280 = t243 * t18 - t241 * t20 + t245 * t22;
+        let t281 = t80 - t81;
+        let t282 = t120 - t111 - t131 - t135 - t20 * t154 + t18 * t176;
         (
-            t265,
             t266,
             t267,
             t268,
@@ -11487,32 +11363,39 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t298,
         t299,
     ) = {
-        let t283 = t272 * t9 - t271 * t12 + t273 * t15 - t6 * t0[1].0 * t115;
-        let t284 = t272 * t27
-            - nalgebra::convert::<f64, T>(0.002074249_f64) * nu[3] * t0[1].0 * t4 - t238
-            - t240 + t242 + t243 + t244 + t111 * t89 - t10 * t139 + t15 * t283
-            - t12 * t275 + t11 * t0[1].0 * t15 * t115 + t13 * t128 + t245 + t246 + t250
-            + t253 - t254 + t255 + t258 + t260;
-        let t285 = t0[3].0 * t262 + t0[3].1 * t261 - t3;
-        let t286 = t10 + t264;
-        let t287 = t0[4].0 * t214 + t0[4].1 * t234 - t6;
-        let t288 = t0[2].1 * t286 - t0[2].0 * t287;
-        out0[3] = t266 * nu[3] * t0[1].0 * t4 - t265 * nu[3] * t0[1].1 * t4
-            - t0[1].0 * t4 * t268 + t112 * (t78 - t86) + t87 * t124 + t0[1].1 * t4 * t270
-            + t87 * nu[3] * t0[1].0 * t115 + t0[2].0 * t282 + t0[2].1 * t284
-            - nu[0] * nu[1] * t91 * (t0[1].1 * t285 + t0[1].0 * t288);
-        let t289 = t273 * t27;
-        let t290 = t274 * t18;
-        let t291 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * nu[3] * t0[1].0
+        let t283 = t250 * t32 - t247 * t26 - t241 * t17 - t18 * t280 + t22 * t248
+            - t112 * t281 - t71 * t282 + t0[4].1 * t259 - t0[4].0 * t261;
+        let t284 = t22 * t251 - t247 * t32 - t243 * t17 - t20 * t280 + t113 * t281
+            + t78 * t282 - ((t224 - t222 - t225 + t228 - t231 - t232 - t237));
+        let t285 = t274 * t17 - t273 * t25
+            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * nu[3] * t0[1].0
+                * t4 + t9 * t277 - t14 * t278 - t6 * t279 + t0[3].1 * t283
+            - t0[3].0 * t284;
+        let t286 = t274 * t9 - t273 * t12 + t275 * t14;
+        let t287 = t274 * t25
+            - nalgebra::convert::<f64, T>(0.002074249_f64) * nu[3] * t0[1].0 * t4
+            + t14 * t286 - t12 * t277 - t242 - t244 + t246 - t249 + t252 + t253 + t254
+            + t113 * t85 - t76 * t279 - t256 + t257 + t260 + t262;
+        let t288 = t0[3].0 * t264 + t0[3].1 * t263 - t3;
+        let t289 = t10 + t266;
+        let t290 = t0[4].0 * t219 + t0[4].1 * t238 - t6;
+        let t291 = t0[2].1 * t289 - t0[2].0 * t290;
+        out0[3] = t268 * nu[3] * t0[1].0 * t4 - t267 * nu[3] * t0[1].1 * t4
+            - t0[1].0 * t4 * t270 + t0[1].1 * t4 * t272 + t114 * (t75 - t83)
+            + nalgebra::convert::<f64, T>(3.36188_f64)
+                * (t129 - t122 - t0[1].1 * t4 * t126) + t0[2].0 * t285 + t0[2].1 * t287
+            - nu[0] * nu[1] * t87 * (t0[1].1 * t288 + t0[1].0 * t291);
+        let t292 = t88 * (t127 - t123 - t4 * t126);
+        let t293 = nalgebra::convert::<f64, T>(1.0770574925000003_f64) * nu[3]
+            - t267 * t0[1].0 * t4
+            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t4;
+        let t294 = t275 * t25;
+        let t295 = t276 * t17;
+        let t296 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * nu[3] * t0[1].0
             * t4;
-        let t292 = t111 * (t82 - t79 - t80 + t83 + t84);
-        let t293 = t10 * (t118 - t125 - t129);
-        let t294 = t11 * t136;
-        let t295 = t12 * t276;
-        let t296 = t9 * t283;
-        let t297 = t10 * t15 * t128;
-        let t298 = t6 * t15 * t135;
-        let t299 = (t0[3].0 * t280 + t0[3].1 * t281);
+        let t297 = t12 * t278;
+        let t298 = t9 * t286;
+        let t299 = t113 * (t80 - t77 - t79 - t81);
         (
             t283,
             t284,
@@ -11533,36 +11416,31 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t299,
         )
     };
-    let (t300, t301, t302, t303, t304, t305, t306) = {
-        out0[4] = t289 + t290 - t291 + t292 + t293 + t294 + t295 - t296 + t297 - t298
-            - t299
-            + nu[0] * nu[1]
-                * (t2 * t288 - t91 * t0[1].1 * (t0[2].1 * t287 + t0[2].0 * t286));
-        let t300 = t92 * t123;
-        let t301 = nalgebra::convert::<f64, T>(0.0213_f64);
-        let t302 = t301 * t4 * t122;
-        let t303 = nalgebra::convert::<f64, T>(1.0770574925000003_f64) * nu[3]
-            - t265 * t0[1].0 * t4
-            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t4
-            + t87 * t0[1].1 * t115;
-        let t304 = (t0[1].0
+    let (t300, t301, t302, t303, t304, t305) = {
+        let t300 = t10 * (t120 - t131 - t135 + t14 * t134 - t0[1].0 * t12 * t117);
+        let t301 = t11 * (t139 + t140 + t144 + t0[1].0 * t9 * t117 - t14 * t143);
+        let t302 = (t0[3].0 * t283 + t0[3].1 * t284);
+        let t303 = (t0[1].0
             * (nalgebra::convert::<f64, T>(0.00298574_f64) * nu[3] * t0[1].0 * t4
-                - t269 * nu[3] * t0[1].1 * t4 - nu[3] * t268
-                - nalgebra::convert::<f64, T>(0.316_f64) * (t93 + t94)
-                + t3 * (t113 + t116) - t0[1].1 * t4 * t303 - t3 * t88 * t4 * t115
-                + t0[2].1 * t282 - t0[2].0 * t284)
+                - t271 * nu[3] * t0[1].1 * t4 - t0[1].1 * t4 * t293 - nu[3] * t270
+                - nalgebra::convert::<f64, T>(0.316_f64) * (t89 + t90)
+                - t3 * (t84 * t4 * t117 - t115 - t118 + t4 * t117 * t0[1].1 * t0[1].1)
+                + t0[2].1 * t285 - t0[2].0 * t287)
             + t0[1].1
-                * (nu[3] * t270 - t267 * nu[3] * t0[1].1 * t4 + t0[1].0 * t4 * t303
-                    + t87 * nu[3] * t122 - t3 * t0[1].1 * t0[1].0 * t4 * t115
-                    - ((t289 + t290 - t291 + t292 + t293 + t294 + t295 - t296 + t297
-                        - t298 - t299))));
-        let t305 = t2 * (t0[1].1 * t288 - t0[1].0 * t285);
-        let t306 = t91 * (t0[2].0 * t286 + t0[2].1 * t287 - t301);
-        out0[1] = t114 * (t91 * t90 + t2 * t95) + t300 - t302 - t304
+                * (nu[3] * t272 - t269 * nu[3] * t0[1].1 * t4 + t0[1].0 * t4 * t293
+                    - ((t294 + t295 - t296 + t297 - t298 + t299 + t300 + t301 - t302))));
+        let t304 = t2 * (t0[1].1 * t291 - t0[1].0 * t288);
+        let t305 = t87
+            * (t0[2].0 * t289 + t0[2].1 * t290
+                - nalgebra::convert::<f64, T>(0.0213_f64));
+        out0[1] = t116 * (t87 * t86 + t2 * t91) + t292 - t303
             + nu[0] * nu[1]
-                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t305 - t306);
-        out0[2] = t300 - t302 - t304 + nu[0] * nu[1] * (t305 - t306);
-        (t300, t301, t302, t303, t304, t305, t306)
+                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t304 - t305);
+        out0[2] = t292 - t303 + nu[0] * nu[1] * (t304 - t305);
+        out0[4] = t294 + t295 - t296 + t297 - t298 + t299 + t300 + t301 - t302
+            + nu[0] * nu[1]
+                * (t2 * t291 - t87 * t0[1].1 * (t0[2].1 * t290 + t0[2].0 * t289));
+        (t300, t301, t302, t303, t304, t305)
     };
     out0
 }
@@ -12046,18 +11924,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         out.mbar[(3, 0)] = -t125;
         out.mbar[(0, 3)] = -t125;
         let t126 = t0[1].1 * t119 - t0[1].0 * t123;
-        let t127 = nalgebra::convert::<f64, T>(0.0213_f64);
-        let t128 = t0[2].0 * t117 + t0[2].1 * t115;
-        let t129 = t128 - t127;
-        let t130 = (t61 * t126 + t59 * t129
+        let t127 = t0[2].0 * t117 + t0[2].1 * t115;
+        let t128 = t127 - nalgebra::convert::<f64, T>(0.0213_f64);
+        let t129 = (t61 * t126 + t59 * t128
             - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        out.mbar[(1, 0)] = -t130;
-        out.mbar[(0, 1)] = -t130;
-        let t131 = t59 * t129 + t61 * t126;
-        out.mbar[(2, 0)] = -t131;
-        out.mbar[(0, 2)] = -t131;
-        let t132 = nalgebra::convert::<f64, T>(0.032694794_f64);
-        let t133 = nalgebra::convert::<f64, T>(0.5_f64);
+        out.mbar[(1, 0)] = -t129;
+        out.mbar[(0, 1)] = -t129;
+        let t130 = t59 * t128 + t61 * t126;
+        out.mbar[(2, 0)] = -t130;
+        out.mbar[(0, 2)] = -t130;
+        let t131 = nalgebra::convert::<f64, T>(0.032694794_f64);
+        let t132 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t133 = t1 + t19;
         (
             t117,
             t118,
@@ -12102,31 +11980,31 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t154,
         t155,
     ) = {
-        let t134 = t1 + t19;
-        let t135 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
-        let t136 = t135 + t15 + t17;
-        let t137 = t133 * (t134 + t136);
-        let t138 = t0[5].1 * t0[5].1 - t0[5].0 * t0[5].0;
-        let t139 = t136 - t134;
-        let t140 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t141 = nalgebra::convert::<f64, T>(0.013825780999999997_f64);
-        let t142 = t141 + t7;
-        let t143 = t133 * t138 * t139 + t140 * t0[5].1 * t0[5].0 * t142;
-        let t144 = t143;
-        out.mbar[(6, 6)] = t132 + t137 - t144;
-        let t145 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t146 = t145 + (t0[5].1 * t0[5].0 * t139 - t138 * t142);
-        let t147 = t0[4].0 * t146;
-        let t148 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t149 = t148 - t29;
-        let t150 = t0[4].1 * t149;
-        let t151 = t44 * t97;
-        let t152 = t150 - t147 - t151;
-        out.mbar[(6, 5)] = t152;
-        out.mbar[(5, 6)] = t152;
-        let t153 = t30 * t98;
-        let t154 = t0[4].1 * t146 + t0[4].0 * t149;
-        let t155 = t154 + t36 * t98;
+        let t134 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
+        let t135 = t134 + t15 + t17;
+        let t136 = t132 * (t133 + t135);
+        let t137 = t0[5].1 * t0[5].1 - t0[5].0 * t0[5].0;
+        let t138 = t135 - t133;
+        let t139 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t140 = nalgebra::convert::<f64, T>(0.013825780999999997_f64);
+        let t141 = t140 + t7;
+        let t142 = t132 * t137 * t138 + t139 * t0[5].1 * t0[5].0 * t141;
+        let t143 = t142;
+        out.mbar[(6, 6)] = t131 + t136 - t143;
+        let t144 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t145 = t144 + (t0[5].1 * t0[5].0 * t138 - t137 * t141);
+        let t146 = t0[4].0 * t145;
+        let t147 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t148 = t147 - t29;
+        let t149 = t0[4].1 * t148;
+        let t150 = t44 * t97;
+        let t151 = t149 - t146 - t150;
+        out.mbar[(6, 5)] = t151;
+        out.mbar[(5, 6)] = t151;
+        let t152 = t30 * t98;
+        let t153 = t0[4].1 * t145 + t0[4].0 * t148;
+        let t154 = t153 + t36 * t98;
+        let t155 = t131 + t136 - t143;
         (
             t134,
             t135,
@@ -12171,32 +12049,32 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t171,
         t172,
     ) = {
-        let t156 = t132 + t137 - t144;
-        let t157 = t153 - t156;
-        let t158 = t153 - ((t0[3].1 * t157 - t0[3].0 * t155));
-        out.mbar[(6, 4)] = t158;
-        out.mbar[(4, 6)] = t158;
-        let t159 = t0[3].1 * t155 + t0[3].0 * t157;
-        let t160 = t150 - t147;
-        let t161 = t160 - t151 - t30 * t0[3].0 * t97;
-        let t162 = (t0[1].0 * (t0[2].1 * t159 + t0[2].0 * t161 + t51 * t101)
-            + t0[1].1 * t158);
-        out.mbar[(6, 2)] = t162;
-        out.mbar[(2, 6)] = t162;
-        let t163 = t0[2].1 * t161 - t0[2].0 * t159 - t55 * t99;
-        out.mbar[(6, 3)] = t163;
-        out.mbar[(3, 6)] = t163;
-        let t164 = t61 * t100 + t59 * t101;
-        let t165 = t162 + t63 * t164;
-        out.mbar[(6, 1)] = t165;
-        out.mbar[(1, 6)] = t165;
-        let t166 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t167 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
-        let t168 = t167 + t137 + t143;
-        let t169 = t168 - t73;
-        let t170 = t0[4].1 * t0[4].1 - t0[4].0 * t0[4].0;
-        let t171 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t172 = t171 + t71;
+        let t156 = t152 - t155;
+        let t157 = t152 - ((t0[3].1 * t156 - t0[3].0 * t154));
+        out.mbar[(6, 4)] = t157;
+        out.mbar[(4, 6)] = t157;
+        let t158 = t0[3].1 * t154 + t0[3].0 * t156;
+        let t159 = t149 - t146;
+        let t160 = t159 - t150 - t30 * t0[3].0 * t97;
+        let t161 = (t0[1].0 * (t0[2].1 * t158 + t0[2].0 * t160 + t51 * t101)
+            + t0[1].1 * t157);
+        out.mbar[(6, 2)] = t161;
+        out.mbar[(2, 6)] = t161;
+        let t162 = t0[2].1 * t160 - t0[2].0 * t158 - t55 * t99;
+        out.mbar[(6, 3)] = t162;
+        out.mbar[(3, 6)] = t162;
+        let t163 = t61 * t100 + t59 * t101;
+        let t164 = t161 + t63 * t163;
+        out.mbar[(6, 1)] = t164;
+        out.mbar[(1, 6)] = t164;
+        let t165 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t166 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
+        let t167 = t166 + t136 + t142;
+        let t168 = t167 - t73;
+        let t169 = t0[4].1 * t0[4].1 - t0[4].0 * t0[4].0;
+        let t170 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t171 = t170 + t71;
+        let t172 = t0[4].1 * t0[4].0 * t168 + t169 * t171 + t30 * t114 - t165;
         (
             t156,
             t157,
@@ -12235,34 +12113,33 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t187,
         t188,
         t189,
-        t190,
     ) = {
-        let t173 = t0[4].1 * t0[4].0 * t169 + t170 * t172 + t30 * t114 - t166;
-        let t174 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t175 = t44 * t114 - t160 - t174;
-        let t176 = t0[3].0 * t173 + t0[3].1 * t175;
-        let t177 = t176;
-        out.mbar[(5, 4)] = -t177;
-        out.mbar[(4, 5)] = -t177;
-        let t178 = nalgebra::convert::<f64, T>(0.6999621025_f64);
-        let t179 = t133 * (t73 + t168);
-        let t180 = t133 * t170 * t169 - t140 * t0[4].1 * t0[4].0 * t172;
-        let t181 = t180;
-        let t182 = nalgebra::convert::<f64, T>(0.768_f64) * t105;
-        let t183 = nalgebra::convert::<f64, T>(0.165_f64) * t98;
-        out.mbar[(5, 5)] = t178 + t179 - t181 - t182 - t183;
-        let t184 = t0[3].1 * t173 - t0[3].0 * t175;
-        let t185 = t178 + t179 - t181 - t182 - t183;
-        let t186 = t185 + t30 * t110;
-        let t187 = (t0[1].0 * (t0[2].1 * t184 - t0[2].0 * t186 + t51 * t0[2].0 * t109)
-            + t0[1].1 * t176);
-        out.mbar[(5, 2)] = -t187;
-        out.mbar[(2, 5)] = -t187;
-        let t188 = t0[2].0 * t184 + t0[2].1 * t186 - t55 * t0[2].1 * t109;
-        out.mbar[(5, 3)] = t188;
-        out.mbar[(3, 5)] = t188;
-        let t189 = t61 * t111 + t59 * t0[2].0 * t109;
-        let t190 = t187 + t63 * t189;
+        let t173 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t174 = t44 * t114 - t159 - t173;
+        let t175 = t0[3].0 * t172 + t0[3].1 * t174;
+        let t176 = t175;
+        out.mbar[(5, 4)] = -t176;
+        out.mbar[(4, 5)] = -t176;
+        let t177 = nalgebra::convert::<f64, T>(0.6999621025_f64);
+        let t178 = t132 * (t73 + t167);
+        let t179 = t132 * t169 * t168 - t139 * t0[4].1 * t0[4].0 * t171;
+        let t180 = t179;
+        let t181 = nalgebra::convert::<f64, T>(0.768_f64) * t105;
+        let t182 = nalgebra::convert::<f64, T>(0.165_f64) * t98;
+        out.mbar[(5, 5)] = t177 + t178 - t180 - t181 - t182;
+        let t183 = t0[3].1 * t172 - t0[3].0 * t174;
+        let t184 = t177 + t178 - t180 - t181 - t182;
+        let t185 = t184 + t30 * t110;
+        let t186 = (t0[1].0 * (t0[2].1 * t183 - t0[2].0 * t185 + t51 * t0[2].0 * t109)
+            + t0[1].1 * t175);
+        out.mbar[(5, 2)] = -t186;
+        out.mbar[(2, 5)] = -t186;
+        let t187 = t0[2].0 * t183 + t0[2].1 * t185 - t55 * t0[2].1 * t109;
+        out.mbar[(5, 3)] = t187;
+        out.mbar[(3, 5)] = t187;
+        let t188 = t61 * t111 + t59 * t0[2].0 * t109;
+        let t189 = t186 + t63 * t188;
+        out.mbar[(5, 1)] = -t189;
         (
             t173,
             t174,
@@ -12281,10 +12158,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t187,
             t188,
             t189,
-            t190,
         )
     };
     let (
+        t190,
         t191,
         t192,
         t193,
@@ -12306,32 +12183,33 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t209,
         t210,
     ) = {
-        out.mbar[(5, 1)] = -t190;
-        out.mbar[(1, 5)] = -t190;
-        let t191 = nalgebra::convert::<f64, T>(0.12197010500000001_f64);
-        let t192 = t156 - t183;
-        let t193 = nalgebra::convert::<f64, T>(0.6131687175_f64);
-        let t194 = t193 + t179 + t180 - t182;
-        let t195 = t133 * (t192 + t194);
-        let t196 = t0[3].1 * t0[3].1 - t0[3].0 * t0[3].0;
-        let t197 = t194 - t192;
-        let t198 = nalgebra::convert::<f64, T>(0.14901185700000003_f64);
-        let t199 = t154 + t44 * t98 + t30 * t105 - t198;
-        let t200 = t133 * t196 * t197 - t140 * t0[3].1 * t0[3].0 * t199;
-        let t201 = t200;
-        let t202 = nalgebra::convert::<f64, T>(0.165_f64) * t110;
-        out.mbar[(4, 4)] = t191 + t195 - t201 + t202;
-        let t203 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t204 = t203 + t30 * t122 - ((t0[3].1 * t0[3].0 * t197 + t196 * t199));
-        let t205 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t206 = t205 - t177;
-        let t207 = t0[2].1 * t204 - t0[2].0 * t206;
-        let t208 = t191 + t195 - t201 + t202;
-        let t209 = (t0[1].0 * (t207 - t51 * t119) - t0[1].1 * t208);
-        out.mbar[(4, 2)] = -t209;
-        out.mbar[(2, 4)] = -t209;
-        let t210 = t59 * t119 - t61 * t0[1].1 * t118;
+        out.mbar[(1, 5)] = -t189;
+        let t190 = nalgebra::convert::<f64, T>(0.12197010500000001_f64);
+        let t191 = t155 - t182;
+        let t192 = nalgebra::convert::<f64, T>(0.6131687175_f64);
+        let t193 = t192 + t178 + t179 - t181;
+        let t194 = t132 * (t191 + t193);
+        let t195 = t0[3].1 * t0[3].1 - t0[3].0 * t0[3].0;
+        let t196 = t193 - t191;
+        let t197 = nalgebra::convert::<f64, T>(0.14901185700000003_f64);
+        let t198 = t153 + t44 * t98 + t30 * t105 - t197;
+        let t199 = t132 * t195 * t196 - t139 * t0[3].1 * t0[3].0 * t198;
+        let t200 = t199;
+        let t201 = nalgebra::convert::<f64, T>(0.165_f64) * t110;
+        out.mbar[(4, 4)] = t190 + t194 - t200 + t201;
+        let t202 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t203 = t202 + t30 * t122 - ((t0[3].1 * t0[3].0 * t196 + t195 * t198));
+        let t204 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t205 = t204 - t176;
+        let t206 = t0[2].1 * t203 - t0[2].0 * t205;
+        let t207 = t190 + t194 - t200 + t201;
+        let t208 = (t0[1].0 * (t206 - t51 * t119) - t0[1].1 * t207);
+        out.mbar[(4, 2)] = -t208;
+        out.mbar[(2, 4)] = -t208;
+        let t209 = t59 * t119 - t61 * t0[1].1 * t118;
+        let t210 = t63 * t209 - t208;
         (
+            t190,
             t191,
             t192,
             t193,
@@ -12373,32 +12251,32 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t226,
         t227,
     ) = {
-        let t211 = t63 * t210 - t209;
-        out.mbar[(4, 1)] = t211;
-        out.mbar[(1, 4)] = t211;
-        let t212 = t0[2].0 * t204;
-        let t213 = t0[2].1 * t206;
-        let t214 = t212 + t213 - t55 * t118;
-        out.mbar[(4, 3)] = t214;
-        out.mbar[(3, 4)] = t214;
-        let t215 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t216 = nalgebra::convert::<f64, T>(0.002489749999999999_f64);
-        let t217 = t195 + t200 - t216;
-        let t218 = t185 + t202;
-        let t219 = t217 - t218;
-        let t220 = t0[2].1 * t0[2].1 - t0[2].0 * t0[2].0;
-        let t221 = nalgebra::convert::<f64, T>(0.002559837_f64);
-        let t222 = t221 + t184 - t42 * t114;
-        let t223 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t224 = (t0[1].0 * (t215 + t0[2].1 * t0[2].0 * t219 + t220 * t222)
-            + t0[1].1 * (t223 + t55 * t128 - ((t212 + t213))));
-        out.mbar[(3, 2)] = -t224;
-        out.mbar[(2, 3)] = -t224;
-        let t225 = t224 + t63 * t61 * t124;
-        out.mbar[(3, 1)] = -t225;
-        out.mbar[(1, 3)] = -t225;
-        let t226 = nalgebra::convert::<f64, T>(1.0770574925000003_f64);
-        let t227 = t133 * (t218 + t217);
+        out.mbar[(4, 1)] = t210;
+        out.mbar[(1, 4)] = t210;
+        let t211 = t0[2].0 * t203;
+        let t212 = t0[2].1 * t205;
+        let t213 = t211 + t212 - t55 * t118;
+        out.mbar[(4, 3)] = t213;
+        out.mbar[(3, 4)] = t213;
+        let t214 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t215 = nalgebra::convert::<f64, T>(0.002489749999999999_f64);
+        let t216 = t194 + t199 - t215;
+        let t217 = t184 + t201;
+        let t218 = t216 - t217;
+        let t219 = t0[2].1 * t0[2].1 - t0[2].0 * t0[2].0;
+        let t220 = nalgebra::convert::<f64, T>(0.002559837_f64);
+        let t221 = t220 + t183 - t42 * t114;
+        let t222 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t223 = (t0[1].0 * (t214 + t0[2].1 * t0[2].0 * t218 + t219 * t221)
+            + t0[1].1 * (t222 + t55 * t127 - ((t211 + t212))));
+        out.mbar[(3, 2)] = -t223;
+        out.mbar[(2, 3)] = -t223;
+        let t224 = t223 + t63 * t61 * t124;
+        out.mbar[(3, 1)] = -t224;
+        out.mbar[(1, 3)] = -t224;
+        let t225 = nalgebra::convert::<f64, T>(1.0770574925000003_f64);
+        let t226 = t132 * (t217 + t216);
+        let t227 = t132 * t219 * t218 - t139 * t0[2].1 * t0[2].0 * t221;
         (
             t211,
             t212,
@@ -12441,24 +12319,24 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t246,
         t247,
     ) = {
-        let t228 = t133 * t220 * t219 - t140 * t0[2].1 * t0[2].0 * t222;
-        let t229 = nalgebra::convert::<f64, T>(0.632_f64) * t122;
-        out.mbar[(3, 3)] = t226 + t227 - t228 - t229;
-        let t230 = nalgebra::convert::<f64, T>(0.0303608_f64);
-        let t231 = nalgebra::convert::<f64, T>(1.0675550925000001_f64) + t227 + t228
-            - t229;
-        let t232 = t133 * (t208 + t231);
+        let t228 = nalgebra::convert::<f64, T>(0.632_f64) * t122;
+        out.mbar[(3, 3)] = t225 + t226 - t227 - t228;
+        let t229 = nalgebra::convert::<f64, T>(0.0303608_f64);
+        let t230 = nalgebra::convert::<f64, T>(1.0675550925000001_f64) + t226 + t227
+            - t228;
+        let t231 = t132 * (t207 + t230);
+        let t232 = t0[1].1 * t0[1].1;
         let t233 = t0[1].0 * t0[1].0;
         let t234 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t235 = (t133 * (t0[1].1 * t0[1].1 - t233) * (t231 - t208)
-            - t140 * t0[1].1 * t0[1].0 * (t234 + t55 * t119 - t207));
-        out.mbar[(2, 2)] = t230 + t232 - t235;
+        let t235 = (t132 * (t232 - t233) * (t230 - t207)
+            - t139 * t0[1].1 * t0[1].0 * (t234 + t55 * t119 - t206));
+        out.mbar[(2, 2)] = t229 + t231 - t235;
         let t236 = t59 * t126;
-        let t237 = t61 * t129;
+        let t237 = t61 * t128;
         let t238 = t236 - t237;
-        out.mbar[(1, 1)] = nalgebra::convert::<f64, T>(1.8269959343580162_f64) + t232
+        out.mbar[(1, 1)] = nalgebra::convert::<f64, T>(1.8269959343580162_f64) + t231
             - t235 + nalgebra::convert::<f64, T>(0.24_f64) * t238;
-        let t239 = t230 + t232 - t235 + t63 * t238;
+        let t239 = t229 + t231 - t235 + t63 * t238;
         out.mbar[(2, 1)] = t239;
         out.mbar[(1, 2)] = t239;
         let t240 = nu[1] + nu[2];
@@ -12519,31 +12397,31 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t271,
         t272,
     ) = {
-        let t248 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
-        let t249 = nu[4] + t0[1].1 * t240;
-        let t250 = t249 * t249;
-        let t251 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
-        let t252 = nu[3] * t0[1].1 * t0[2].0 * t240 - nu[4] * t246;
-        let t253 = t0[3].1 * t249 + t0[3].0 * t246;
-        let t254 = t0[3].1 * t246 - t0[3].0 * t249;
-        let t255 = t107 * t253 + t251 * t254;
-        let t256 = nalgebra::convert::<f64, T>(0.522025_f64);
-        let t257 = nu[5] + t242 + t243;
-        let t258 = t257 * t257;
-        let t259 = nu[4] * t244 - nu[3] * t0[1].1 * t0[2].1 * t240;
-        let t260 = nu[3] * t0[1].0 * t0[3].1 * t240 - t0[3].0 * t259 - nu[5] * t254;
-        let t261 = t0[4].1 * t254 + t0[4].0 * t257;
-        let t262 = t0[4].1 * t257;
-        let t263 = t0[4].0 * t254;
-        let t264 = t262 - t263;
-        let t265 = t0[3].1 * t259 + nu[3] * t0[1].0 * t0[3].0 * t240 - nu[5] * t253;
-        let t266 = t0[4].1 * t252 - t0[4].0 * t265 - nu[6] * t261;
-        let t267 = nu[6] + t253;
-        let t268 = t0[5].1 * t267;
-        let t269 = t0[5].0 * t261;
-        let t270 = t268 + t269;
-        let t271 = t0[5].1 * t261 - t0[5].0 * t267;
-        let t272 = t67 * t270 + t66 * t271;
+        let t248 = nu[4] + t0[1].1 * t240;
+        let t249 = t248 * t248;
+        let t250 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
+        let t251 = nu[3] * t0[1].1 * t0[2].0 * t240 - nu[4] * t246;
+        let t252 = t0[3].1 * t248 + t0[3].0 * t246;
+        let t253 = t0[3].1 * t246 - t0[3].0 * t248;
+        let t254 = t107 * t252 + t250 * t253;
+        let t255 = nu[5] + t242 + t243;
+        let t256 = t255 * t255;
+        let t257 = nu[4] * t244 - nu[3] * t0[1].1 * t0[2].1 * t240;
+        let t258 = nu[3] * t0[1].0 * t0[3].1 * t240 - t0[3].0 * t257 - nu[5] * t253;
+        let t259 = t0[4].1 * t253 + t0[4].0 * t255;
+        let t260 = t0[4].1 * t255;
+        let t261 = t0[4].0 * t253;
+        let t262 = t260 - t261;
+        let t263 = t0[3].1 * t257 + nu[3] * t0[1].0 * t0[3].0 * t240 - nu[5] * t252;
+        let t264 = t0[4].1 * t251 - t0[4].0 * t263 - nu[6] * t259;
+        let t265 = nu[6] + t252;
+        let t266 = t0[5].1 * t265;
+        let t267 = t0[5].0 * t259;
+        let t268 = t266 + t267;
+        let t269 = t0[5].1 * t259 - t0[5].0 * t265;
+        let t270 = t67 * t268 + t66 * t269;
+        let t271 = nu[7] + t260 - t261;
+        let t272 = t271 * t271;
         (
             t248,
             t249,
@@ -12599,33 +12477,33 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t296,
         t297,
     ) = {
-        let t273 = nalgebra::convert::<f64, T>(0.22504_f64);
-        let t274 = nu[7] + t262 - t263;
-        let t275 = t274 * t274;
-        let t276 = t0[4].1 * t265 + t0[4].0 * t252 + nu[6] * t264;
-        let t277 = t0[5].1 * t260 - t0[5].0 * t276 - nu[7] * t271;
-        let t278 = t0[6].1 * t274 + t0[6].0 * t271;
-        let t279 = t0[6].1 * t271 - t0[6].0 * t274;
-        let t280 = t9 * t278 + t10 * t279;
-        let t281 = nu[8] - t268 - t269;
-        let t282 = t281 * t281;
-        let t283 = t10 * t277 + t278 * t280 + t31 * t282;
-        let t284 = t9 * t277 - t10 * t282 - t279 * t280;
-        let t285 = t66 * t266 + t270 * t272 + t273 * t275 + t0[6].1 * t283
-            + t0[6].0 * t284;
-        let t286 = t0[5].1 * t276 + t0[5].0 * t260 - nu[7] * t270;
-        let t287 = t0[6].1 * t266 + t0[6].0 * t286 + nu[8] * t279;
-        let t288 = t0[6].1 * t286 - t0[6].0 * t266 - nu[8] * t278;
-        let t289 = (t9 * t287 + t10 * t288);
-        let t290 = t9 * t279 * t281;
-        let t291 = t23 * t278 * t281;
-        let t292 = t67 * t266 - t66 * t275 - t271 * t272 + t289 + t290 - t291;
-        let t293 = t95 * t260 + t95 * t261 * t264 - t0[5].1 * t285 - t0[5].0 * t292;
-        let t294 = t0[4].1 * t293;
-        let t295 = nalgebra::convert::<f64, T>(0.05828_f64);
-        let t296 = t0[6].1 * t284 - t0[6].0 * t283;
-        let t297 = t67 * t271 * t274 - t295 * t267 * t267 - t295 * t261 * t261
-            - ((t67 * t277 - t66 * t286)) - t104 * t270 * t274 - t296;
+        let t273 = t0[4].1 * t263 + t0[4].0 * t251 + nu[6] * t262;
+        let t274 = t0[5].1 * t258 - t0[5].0 * t273 - nu[7] * t269;
+        let t275 = t0[6].1 * t271 + t0[6].0 * t269;
+        let t276 = t0[6].1 * t269 - t0[6].0 * t271;
+        let t277 = t9 * t275 + t10 * t276;
+        let t278 = nu[8] - t266 - t267;
+        let t279 = t278 * t278;
+        let t280 = t10 * t274 + (t275 * t277 + t9 * t279);
+        let t281 = t9 * t274 - ((t23 * t279 + t276 * t277));
+        let t282 = t66 * t264 + (t268 * t270 + t67 * t272) + t0[6].1 * t280
+            + t0[6].0 * t281;
+        let t283 = t0[5].1 * t273 + t0[5].0 * t258 - nu[7] * t268;
+        let t284 = t0[6].1 * t264 + t0[6].0 * t283 + nu[8] * t276;
+        let t285 = t0[6].1 * t283 - t0[6].0 * t264 - nu[8] * t275;
+        let t286 = (t9 * t284 + t10 * t285);
+        let t287 = (t10 * t275 * t278 - t31 * t276 * t278);
+        let t288 = t67 * t264 - ((t104 * t272 + t269 * t270)) + t286 - t287;
+        let t289 = t95 * t258 + t95 * t259 * t262 - t0[5].1 * t282 - t0[5].0 * t288;
+        let t290 = t0[4].1 * t289;
+        let t291 = nalgebra::convert::<f64, T>(0.22504_f64);
+        let t292 = t0[6].1 * t281 - t0[6].0 * t280;
+        let t293 = (t95 * t265 * t265 + t95 * t259 * t259) + (t67 * t274 - t66 * t283)
+            + (t66 * t268 * t271 - t291 * t269 * t271) + t292;
+        let t294 = t0[4].0 * t293;
+        let t295 = t250 * t251 + (t252 * t254 + t107 * t256) + t290 + t294;
+        let t296 = t95 * t273 + t95 * t262 * t265 - ((t0[5].1 * t288 - t0[5].0 * t282));
+        let t297 = (t103 * t256 + t253 * t254) - t107 * t251 - t296;
         (
             t273,
             t274,
@@ -12680,40 +12558,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t320,
         t321,
     ) = {
-        let t298 = t0[4].0 * t297;
-        let t299 = t251 * t252 + t253 * t255 + t256 * t258 + t294 - t298;
-        let t300 = t95 * t276 + t95 * t264 * t267 - ((t0[5].1 * t292 - t0[5].0 * t285));
-        let t301 = t251 * t258 - t107 * t252 + t254 * t255 - t300;
-        let t302 = t0[3].1 * t299 - t113 * nu[3] * t0[1].0 * t240 - t244 * t247
-            - t248 * t250 - t0[3].0 * t301;
-        let t303 = t0[2].1 * t302;
-        let t304 = (t251 * t265 - t107 * t260);
-        let t305 = t107 * t254 * t257;
-        let t306 = t103 * t253 * t257;
-        let t307 = t0[4].0 * t293;
-        let t308 = t0[4].1 * t297;
-        let t309 = t245 * t250 - t248 * nu[3] * t0[1].0 * t240 + t246 * t247 - t304
-            - t305 + t306 + t307 + t308;
-        let t310 = t0[2].0 * t309;
-        let t311 = nalgebra::convert::<f64, T>(3.36188_f64);
-        let t312 = t0[3].0 * t299 + t0[3].1 * t301;
-        let t313 = t0[1].1 * (t303 - t121 * t0[1].1 * t0[1].0 * t241 - t310)
+        let t298 = t0[3].1 * t295 - t113 * nu[3] * t0[1].0 * t240
+            - ((t244 * t247 + t116 * t249)) - t0[3].0 * t297;
+        let t299 = t0[2].1 * t298;
+        let t300 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
+        let t301 = (t250 * t263 - t107 * t258);
+        let t302 = nalgebra::convert::<f64, T>(0.522025_f64);
+        let t303 = (t302 * t253 * t255 - t250 * t252 * t255);
+        let t304 = t0[4].0 * t289;
+        let t305 = t0[4].1 * t293;
+        let t306 = (t113 * t249 + t246 * t247) - t300 * nu[3] * t0[1].0 * t240 - t301
+            - t303 + t304 - t305;
+        let t307 = t0[2].0 * t306;
+        let t308 = t0[3].0 * t295 + t0[3].1 * t297;
+        let t309 = t0[1].1 * (t299 - t121 * t0[1].1 * t0[1].0 * t241 - t307)
             - t0[1].0
-                * (t311 * nu[3] * nu[3] + t311 * t233 * t241
-                    - ((t116 * t246 * t249 - ((t116 * t252 + t245 * t259))
-                        - t113 * t244 * t249 - t312)));
-        let t314 = nalgebra::convert::<f64, T>(0.0213_f64);
-        let t315 = t0[2].0 * t302;
-        let t316 = t0[2].1 * t309;
-        let t317 = t314 * t241
-            + nalgebra::convert::<f64, T>(6.72376_f64) * nu[3] * t0[1].1 * t240 + t315
-            + t316;
-        out.bias[0] = t59 * t313
+                * ((t121 * nu[3] * nu[3] + t121 * t233 * t241)
+                    + ((t116 * t251 + t245 * t257)
+                        + (t245 * t244 * t248 - t300 * t246 * t248) + t308));
+        let t310 = nalgebra::convert::<f64, T>(0.0213_f64);
+        let t311 = t0[2].0 * t298;
+        let t312 = t0[2].1 * t306;
+        let t313 = t310 * t241
+            + nalgebra::convert::<f64, T>(6.72376_f64) * nu[3] * t0[1].1 * t240 + t311
+            + t312;
+        out.bias[0] = t59 * t309
             - nalgebra::convert::<f64, T>(1.2411906061213647_f64) * nu[1] * nu[1]
-            - t61 * t317;
-        let t318 = t3 * t288;
-        let t319 = t4 * t287;
-        let t320 = t1 * t277;
+            - t61 * t313;
+        let t314 = t3 * t285;
+        let t315 = t4 * t284;
+        let t316 = t1 * t274;
+        let t317 = t4 * t278 - t22 * t276;
+        let t318 = t276 * t317;
+        let t319 = t21 * t276 + t22 * t275 - t3 * t278;
+        let t320 = t275 * t319;
         let t321 = nalgebra::convert::<f64, T>(0.088_f64);
         (
             t298,
@@ -12776,24 +12654,24 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t326 = t55 * nu[3] * t0[1].1 * t240 - t323 - t325;
         let t327 = t0[2].1 * t326;
         let t328 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t329 = t63 * nu[1] * t59;
-        let t330 = nu[0] * t61;
-        let t331 = t329 - t330;
-        let t332 = nu[2] * t331 - nu[0] * nu[1] * t61;
-        let t333 = t0[1].1 * t332 - t328 * t0[1].0 - nu[3] * t0[1].0 * t324;
-        let t334 = t0[2].0 * t333;
-        let t335 = t55 * nu[3] + t0[1].1 * t324;
-        let t336 = t329 + t55 * t0[1].0 * t240 - t330;
-        let t337 = t0[2].1 * t335 + t0[2].0 * t336;
-        let t338 = nu[4] * t337;
-        let t339 = t30 * t260 - t322 - t36 * t265 + t327 - t334 - t338;
-        let t340 = t0[4].1 * t339;
-        let t341 = t0[2].1 * t336;
-        let t342 = t0[2].0 * t335;
-        let t343 = t341 - t342;
-        let t344 = t0[2].1 * t333 + t0[2].0 * t326 + nu[4] * t343;
-        let t345 = t0[3].1 * t344;
-        let t346 = t42 * t252;
+        let t329 = t328 * t0[1].0;
+        let t330 = nu[0] * nu[1] * t61;
+        let t331 = t63 * nu[1] * t59;
+        let t332 = nu[0] * t61;
+        let t333 = t331 - t332;
+        let t334 = nu[2] * t333;
+        let t335 = t334 - t330;
+        let t336 = t0[1].1 * t335;
+        let t337 = t336 - t329 - nu[3] * t0[1].0 * t324;
+        let t338 = t0[2].0 * t337;
+        let t339 = t55 * nu[3] + t0[1].1 * t324;
+        let t340 = t331 + t55 * t0[1].0 * t240 - t332;
+        let t341 = t0[2].1 * t339 + t0[2].0 * t340;
+        let t342 = nu[4] * t341;
+        let t343 = t30 * t258 - t322 - t36 * t263 + t327 - t338 - t342;
+        let t344 = t0[4].1 * t343;
+        let t345 = t0[2].1 * t337;
+        let t346 = t0[2].0 * t326;
         (
             t322,
             t323,
@@ -12849,31 +12727,31 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t370,
         t371,
     ) = {
-        let t347 = t328 * t0[1].1 + t0[1].0 * t332 + nu[3] * t0[1].1 * t324;
-        let t348 = t347 - t346;
-        let t349 = t0[3].0 * t348;
-        let t350 = t0[1].0 * t324 - t42 * t244;
-        let t351 = t0[3].1 * t350;
-        let t352 = t0[3].0 * t337;
-        let t353 = t351 + t352;
-        let t354 = nu[5] * t353;
-        let t355 = t44 * t252 + t345 - t349 - t354;
-        let t356 = t0[4].0 * t355;
-        let t357 = t0[3].1 * t337;
-        let t358 = t0[3].0 * t350;
-        let t359 = t44 * t257 + t357 - t358;
-        let t360 = t30 * t249;
-        let t361 = t360 - t36 * t254 - t30 * t253 + t341 - t342;
-        let t362 = t0[4].1 * t359 + t0[4].0 * t361;
-        let t363 = nu[6] * t362;
-        let t364 = t340 - t321 * t277 - t356 - t363;
-        let t365 = t0[4].1 * t361;
-        let t366 = t0[4].0 * t359;
-        let t367 = t365 - t366;
-        let t368 = t0[4].1 * t355 + t0[4].0 * t339 + nu[6] * t367;
-        let t369 = t0[3].1 * t348;
-        let t370 = t0[3].0 * t344;
-        let t371 = t357 - t358;
+        let t347 = t0[2].1 * t340;
+        let t348 = t0[2].0 * t339;
+        let t349 = t347 - t348;
+        let t350 = nu[4] * t349;
+        let t351 = t345 + t346 + t350;
+        let t352 = t0[3].1 * t351;
+        let t353 = t42 * t251;
+        let t354 = (t328 * t0[1].1 + t0[1].0 * t335 + nu[3] * t0[1].1 * t324);
+        let t355 = t354 - t353;
+        let t356 = t0[3].0 * t355;
+        let t357 = t0[1].0 * t324 - t42 * t244;
+        let t358 = t0[3].1 * t357;
+        let t359 = t0[3].0 * t341;
+        let t360 = t358 + t359;
+        let t361 = nu[5] * t360;
+        let t362 = t44 * t251 + t352 - t356 - t361;
+        let t363 = t0[4].0 * t362;
+        let t364 = t0[3].1 * t341;
+        let t365 = t0[3].0 * t357;
+        let t366 = t44 * t255 + t364 - t365;
+        let t367 = t30 * t248;
+        let t368 = t367 - t36 * t253 - t30 * t252 + t347 - t348;
+        let t369 = t0[4].1 * t366 + t0[4].0 * t368;
+        let t370 = nu[6] * t369;
+        let t371 = t344 - t321 * t274 - t363 - t370;
         (
             t347,
             t348,
@@ -12927,33 +12805,35 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t393,
         t394,
         t395,
+        t396,
     ) = {
-        let t372 = nu[5] * t371;
-        let t373 = t346 + t369 + t370 + t372;
-        let t374 = t42 * t257 + t351 + t352;
-        let t375 = t0[5].1 * t374;
-        let t376 = t0[5].0 * t362;
-        let t377 = t375 + t376;
-        let t378 = t0[5].1 * t368 - t0[5].0 * t373 - nu[7] * t377;
-        let t379 = t0[5].1 * t362 - t0[5].0 * t374;
-        let t380 = t321 * t270 + t365 - t366;
-        let t381 = t0[6].1 * t379 - t0[6].0 * t380;
-        let t382 = t9 * (t0[6].1 * t364 + t0[6].0 * t378 + nu[8] * t381);
-        let t383 = t0[6].1 * t380 + t0[6].0 * t379;
-        let t384 = t10 * (t0[6].1 * t378 - t0[6].0 * t364 - nu[8] * t383);
-        let t385 = t8 * t274 - t375 - t376;
-        let t386 = t4 * t281 - t22 * t279 - t31 * t385;
-        let t387 = t279 * t386;
-        let t388 = t21 * t279 + t22 * t278 - t3 * t281 + t23 * t385;
-        let t389 = t278 * t388;
-        let t390 = t9 * t281 * t381;
-        let t391 = t23 * t281 * t383;
-        out.bias[8] = nu[0] * nu[1] * t64 - t318 - t319 + t320 - t382 - t384 + t387
-            + t389 + t390 - t391;
-        let t392 = t20 * t286;
-        let t393 = t26 * t277;
-        let t394 = t72 * t266;
-        let t395 = t8 * (t289 + t290 - t291);
+        let t372 = t0[4].1 * t362;
+        let t373 = t0[4].0 * t343;
+        let t374 = t0[4].1 * t368;
+        let t375 = t0[4].0 * t366;
+        let t376 = t374 - t375;
+        let t377 = nu[6] * t376;
+        let t378 = t372 + t373 + t377;
+        let t379 = t0[5].1 * t378;
+        let t380 = t0[3].1 * t355;
+        let t381 = t0[3].0 * t351;
+        let t382 = t364 - t365;
+        let t383 = nu[5] * t382;
+        let t384 = t353 + t380 + t381 + t383;
+        let t385 = t0[5].0 * t384;
+        let t386 = t42 * t255 + t358 + t359;
+        let t387 = t0[5].1 * t386;
+        let t388 = t0[5].0 * t369;
+        let t389 = t387 + t388;
+        let t390 = nu[7] * t389;
+        let t391 = t379 - t385 - t390;
+        let t392 = t0[5].1 * t369 - t0[5].0 * t386;
+        let t393 = t321 * t268 + t374 - t375;
+        let t394 = t0[6].1 * t392 - t0[6].0 * t393;
+        let t395 = t8 * t271 - t387 - t388;
+        let t396 = t9
+            * (t278 * t394 - t0[6].1 * t371 - t0[6].0 * t391 - nu[8] * t394
+                - t276 * t395);
         (
             t372,
             t373,
@@ -12979,10 +12859,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t393,
             t394,
             t395,
+            t396,
         )
     };
     let (
-        t396,
         t397,
         t398,
         t399,
@@ -13007,36 +12887,37 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t418,
         t419,
     ) = {
-        let t396 = t0[5].1 * t373;
-        let t397 = t0[5].0 * t368;
-        let t398 = nu[7] * t379;
-        let t399 = t67 * (t396 + t397 + t398);
-        let t400 = t66 * t378;
-        let t401 = t141 * t271 + t26 * t274 + t273 * t367;
-        let t402 = t271 * t401;
-        let t403 = t135 * t271 + t141 * t270 + t20 * t274 + t104 * t367;
-        let t404 = t270 * t403;
-        let t405 = t67 * t274 * t379;
-        let t406 = t104 * t274 * t377;
-        let t407 = t8 * t266 - t396 - t397 - t398;
-        let t408 = t1 * t281 - t3 * t279 - t4 * t278 - t9 * t383 - t10 * t381;
-        let t409 = t21 * t288 + t22 * t287 - t3 * t277 + t23 * t407 - t278 * t408
-            - t281 * t386 - t280 * t383 - t31 * t281 * t385;
-        let t410 = t4 * t277 - t22 * t288 - t31 * t407 + t281 * t388 - t279 * t408
-            - t10 * t281 * t385 - t280 * t381;
-        let t411 = (t0[6].0 * t409 + t0[6].1 * t410);
-        out.bias[7] = t392 - t393 + t394 + t395 - t399 - t400 - t402 + t404 + t405 - t406
-            - t411 + nu[0] * nu[1] * t93;
-        let t412 = t145 * t276;
-        let t413 = t148 * t266;
-        let t414 = nalgebra::convert::<f64, T>(0.032694794_f64) * t260;
-        let t415 = t171 * t261 + t148 * t267;
-        let t416 = t261 * t415;
-        let t417 = t295 * t368;
-        let t418 = t167 * t261 + t171 * t264 - t145 * t267 + t295 * t374;
-        let t419 = t264 * t418;
+        let t397 = t0[6].1 * t393 + t0[6].0 * t392;
+        let t398 = t10
+            * (t0[6].1 * t391 - t0[6].0 * t371 - nu[8] * t397 - t275 * t395
+                + t278 * t397);
+        out.bias[8] = nu[0] * nu[1] * t64 - t314 - t315 + t316 + t318 + t320 + t396
+            - t398;
+        let t399 = t20 * t283;
+        let t400 = t26 * t274;
+        let t401 = t72 * t264;
+        let t402 = t140 * t269 + t26 * t271;
+        let t403 = t269 * t402;
+        let t404 = t134 * t269 + t140 * t268 + t20 * t271;
+        let t405 = t268 * t404;
+        let t406 = t8 * (t286 - t287);
+        let t407 = t0[5].1 * t384;
+        let t408 = t0[5].0 * t378;
+        let t409 = nu[7] * t392;
+        let t410 = t67 * (t271 * t392 - t407 - t408 - t409 - t269 * t376);
+        let t411 = t66 * (t379 - t385 - t390 - t268 * t376 + t271 * t389);
+        let t412 = t1 * t278 - t3 * t276 - t4 * t275;
+        let t413 = t8 * t264 - t407 - t408 - t409 - t276 * t397 + t275 * t394;
+        let t414 = t21 * t285 + t22 * t284 - t3 * t274 - t275 * t412 - t278 * t317
+            + t23 * t413;
+        let t415 = t4 * t274 - t22 * t285 + t278 * t319 - t276 * t412 - t31 * t413;
+        let t416 = (t0[6].0 * t414 + t0[6].1 * t415);
+        out.bias[7] = t399 - t400 + t401 - t403 + t405 + t406 + t410 - t411 - t416
+            + nu[0] * nu[1] * t93;
+        let t417 = t144 * t273;
+        let t418 = t147 * t264;
+        let t419 = nalgebra::convert::<f64, T>(0.032694794_f64) * t258;
         (
-            t396,
             t397,
             t398,
             t399,
@@ -13088,41 +12969,38 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t442,
         t443,
     ) = {
-        let t420 = t95 * t267 * t367;
-        let t421 = t340 - t356 - t363;
-        let t422 = t20 * t271 + t26 * t270 + t72 * t274 - t67 * t377 - t66 * t379;
-        let t423 = t135 * t286 - t141 * t277 + t20 * t266 + t104 * t421 - t270 * t422
-            + t274 * t401 - t272 * t377 - t273 * t274 * t367 + t0[6].1 * t409
-            - t0[6].0 * t410;
-        let t424 = t320 - t141 * t286 - t26 * t266 - t318 - t319 + t8 * t296
-            - t273 * t421 + t274 * t403 - t271 * t422 - t66 * t274 * t367 - t272 * t379
-            - t382 - t384 + t387 + t389 + t390 - t391;
-        let t425 = (t0[5].0 * t423 + t0[5].1 * t424);
-        out.bias[6] = t413 - t412 - t414 + t416 - t417 - t419 + t420 - t425
-            + nu[0] * nu[1] * t164;
-        let t426 = t166 * t265;
-        let t427 = t174 * t260;
-        let t428 = t178 * t252;
-        let t429 = t30 * t300;
-        let t430 = t44 * (t294 - t298);
-        let t431 = t107 * (t369 + t370 + t372);
-        let t432 = t251 * (t345 - t349 - t354);
-        let t433 = t360 + t341 - t342;
-        let t434 = t256 * t433 - t198 * t254 - t174 * t257;
-        let t435 = t254 * t434;
-        let t436 = t193 * t254 + t198 * t253 - t166 * t257 - t103 * t433;
-        let t437 = t253 * t436;
-        let t438 = t107 * t257 * t371;
-        let t439 = t103 * t257 * t353;
-        let t440 = t148 * t264 - t145 * t261 + t132 * t267 - t295 * t362;
-        let t441 = t167 * t276 + t171 * t266
-            + nalgebra::convert::<f64, T>(0.00281083_f64) * t260 - t267 * t415
-            + t295 * t373 + t264 * t440 + t95 * t261 * t367 + t0[5].1 * t423
-            - t0[5].0 * t424;
-        let t442 = t0[4].0 * t441;
-        let t443 = t171 * t276 - nalgebra::convert::<f64, T>(0.00813829_f64) * t260
-            + t392 - t393 + t394 + t395 + t267 * t418 - t261 * t440 - t95 * t267 * t374
-            - t295 * t261 * t362 - t399 - t400 - t402 + t404 + t405 - t406 - t411;
+        let t420 = t170 * t259 + t147 * t265;
+        let t421 = t259 * t420;
+        let t422 = t166 * t259 + t170 * t262 - t144 * t265;
+        let t423 = t262 * t422;
+        let t424 = nalgebra::convert::<f64, T>(0.05828_f64)
+            * (t372 + t373 + t377 + t262 * t386 - t265 * t376);
+        let t425 = t20 * t269 + t26 * t268 + t72 * t271;
+        let t426 = t344 - t363 - t370 - t269 * t389 + t268 * t392;
+        let t427 = t134 * t283 - t140 * t274 + t20 * t264 - t268 * t425 + t271 * t402
+            + t104 * t426 + t0[6].1 * t414 - t0[6].0 * t415;
+        let t428 = t271 * t404 - t140 * t283 - t26 * t264 - t269 * t425 - t314 - t315
+            + t316 + t318 + t320 + t8 * t292 - t291 * t426 + t396 - t398;
+        let t429 = (t0[5].0 * t427 + t0[5].1 * t428);
+        out.bias[6] = t418 - t417 - t419 + t421 - t423 - t424 - t429
+            + nu[0] * nu[1] * t163;
+        let t430 = t165 * t263;
+        let t431 = t173 * t258;
+        let t432 = t177 * t251;
+        let t433 = t197 * t253 + t173 * t255;
+        let t434 = t253 * t433;
+        let t435 = t192 * t253 + t197 * t252 - t165 * t255;
+        let t436 = t252 * t435;
+        let t437 = t30 * t296;
+        let t438 = t44 * (t290 + t294);
+        let t439 = t367 + t347 - t348;
+        let t440 = t107 * (t255 * t382 - t380 - t381 - t383 - t253 * t439);
+        let t441 = t250 * (t352 - t356 - t361 - t252 * t439 + t255 * t360);
+        let t442 = t147 * t262 - t144 * t259 + t131 * t265;
+        let t443 = t166 * t273 + t170 * t264
+            + nalgebra::convert::<f64, T>(0.00281083_f64) * t258 + t262 * t442
+            - t265 * t420 + t95 * (t384 + t259 * t376 - t262 * t369) + t0[5].1 * t427
+            - t0[5].0 * t428;
         (
             t420,
             t421,
@@ -13175,48 +13053,47 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t465,
         t466,
     ) = {
-        let t444 = t0[4].1 * t443;
-        out.bias[5] = t428 - t426 - t427 + t429 + t430 + t431 + t432 + t435 + t437 - t438
-            + t439 + t442 + t444 - nu[0] * nu[1] * t189;
-        let t445 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t446 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t447 = t223 * nu[3] - t446 * t0[1].0 * t240;
-        let t448 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
-        let t449 = t215 * nu[3] - t448 * t0[1].0 * t240 - t446 * t0[1].1 * t240
-            - t121 * t331;
-        let t450 = t203 * t246 + t205 * t244 + t191 * t249 + t116 * t343 + t245 * t337;
-        let t451 = t221 * t246 + t205 * t249 - t248 * t0[1].0 * t324;
-        let t452 = t307 + t308;
-        let t453 = t327 - t322 - t334 - t338;
-        let t454 = t174 * t253 - t166 * t254 + t178 * t257 + t107 * t353 + t251 * t371;
-        let t455 = t193 * t265 - t198 * t260 - t166 * t252 - t36 * t452 - t103 * t453
-            - t253 * t454 - t257 * t434 + t255 * t353 + t256 * t257 * t433
-            + t0[4].1 * t441 - t0[4].0 * t443;
-        let t456 = t30 * t452 - t198 * t265 - t174 * t252 + t256 * t453 + t257 * t436
-            - t254 * t454 + t251 * t257 * t433 + t255 * t371
-            - ((t413 - t412 - t414 + t416 - t417 - t419 + t420 - t425));
-        let t457 = t221 * t252 - t216 * t259
+        let t444 = t0[4].0 * t443;
+        let t445 = t170 * t273 - nalgebra::convert::<f64, T>(0.00813829_f64) * t258
+            + t265 * t422 - t259 * t442 + t399 - t400 + t401 - t403 + t405 + t406 + t410
+            - t411 - t416;
+        let t446 = t0[4].1 * t445;
+        out.bias[5] = t432 - t430 - t431 - t434 + t436 + t437 + t438 - t440 + t441 + t444
+            + t446 - nu[0] * nu[1] * t188;
+        let t447 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t448 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t449 = t222 * nu[3] - t448 * t0[1].0 * t240;
+        let t450 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
+        let t451 = t214 * nu[3] - t450 * t0[1].0 * t240 - t448 * t0[1].1 * t240;
+        let t452 = t202 * t246 + t204 * t244 + t190 * t248;
+        let t453 = t220 * t246 + t204 * t248;
+        let t454 = t354 + t246 * t349 - t244 * t341;
+        let t455 = t173 * t252 - t165 * t253 + t177 * t255;
+        let t456 = t304 - t305;
+        let t457 = t327 - t322 - t338 - t342 - t253 * t360 + t252 * t382;
+        let t458 = t192 * t263 - t197 * t258 - t165 * t251 - t252 * t455 + t255 * t433
+            - t36 * t456 - t103 * t457 + t0[4].1 * t443 - t0[4].0 * t445;
+        let t459 = t255 * t435 - t197 * t263 - t173 * t251 - t253 * t455 + t30 * t456
+            + t302 * t457 - ((t418 - t417 - t419 + t421 - t423 - t424 - t429));
+        let t460 = t220 * t251 - t215 * t257
             - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * nu[3] * t0[1].0
-                * t240 - t245 * t347 + t244 * t450 - t249 * t451 - t247 * t343
-            - t248 * t0[1].0 * t249 * t324 + t0[3].1 * t455 - t0[3].0 * t456;
-        let t458 = t221 * t244 - t216 * t246 + t203 * t249 - t113 * t0[1].0 * t324;
-        let t459 = t221 * t259
+                * t240 + t244 * t452 - t248 * t453 - t113 * t454 + t0[3].1 * t458
+            - t0[3].0 * t459;
+        let t461 = t220 * t244 - t215 * t246 + t202 * t248;
+        let t462 = t220 * t257
             - nalgebra::convert::<f64, T>(0.002074249_f64) * nu[3] * t0[1].0 * t240
-            - t426 - t427 + t428 + t429 + t430 + t30 * t312 - t116 * t347 + t249 * t458
-            - t246 * t450 + t245 * t0[1].0 * t249 * t324 + t247 * t337 + t431 + t432
-            + t435 + t437 - t438 + t439 + t442 + t444;
-        out.bias[3] = t223 * nu[3] * t0[1].0 * t240 - t445 * nu[3] * t0[1].1 * t240
-            - t0[1].0 * t240 * t447 + t55 * (t303 - t310) + t311 * t333
-            + t0[1].1 * t240 * t449 + t311 * nu[3] * t0[1].0 * t324 + t0[2].0 * t457
-            + t0[2].1 * t459 - nu[0] * nu[1] * t61 * t124;
-        let t460 = t203 * t259;
-        let t461 = t205 * t252;
-        let t462 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * nu[3] * t0[1].0
-            * t240;
-        let t463 = t30 * (t306 - t304 - t305 + t307 + t308);
-        let t464 = t116 * (t327 - t334 - t338);
-        let t465 = t245 * t344;
-        let t466 = t246 * t451;
+            + t248 * t461 - t246 * t452 - t430 - t431 + t432 - t434 + t436 + t437 + t438
+            + t30 * t308 - t300 * t454 - t440 + t441 + t444 + t446;
+        out.bias[3] = t222 * nu[3] * t0[1].0 * t240 - t447 * nu[3] * t0[1].1 * t240
+            - t0[1].0 * t240 * t449 + t0[1].1 * t240 * t451 + t55 * (t299 - t307)
+            + nalgebra::convert::<f64, T>(3.36188_f64)
+                * (t336 - t329 - t0[1].1 * t240 * t333) + t0[2].0 * t460 + t0[2].1 * t462
+            - nu[0] * nu[1] * t61 * t124;
+        let t463 = t310 * (t334 - t330 - t240 * t333);
+        let t464 = t225 * nu[3] - t447 * t0[1].0 * t240
+            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t240;
+        let t465 = t202 * t257;
+        let t466 = t204 * t251;
         (
             t444,
             t445,
@@ -13244,31 +13121,28 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         )
     };
     let (t467, t468, t469, t470, t471, t472, t473, t474) = {
-        let t467 = t244 * t458;
-        let t468 = t116 * t249 * t337;
-        let t469 = t113 * t249 * t343;
-        let t470 = (t0[3].0 * t455 + t0[3].1 * t456);
-        out.bias[4] = t460 + t461 - t462 + t463 + t464 + t465 + t466 - t467 + t468 - t469
-            - t470 + nu[0] * nu[1] * t210;
-        let t471 = t314 * t332;
-        let t472 = t127 * t240 * t331;
-        let t473 = t226 * nu[3] - t445 * t0[1].0 * t240
-            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t240
-            + t311 * t0[1].1 * t324;
+        let t467 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * nu[3] * t0[1].0
+            * t240;
+        let t468 = t246 * t453;
+        let t469 = t244 * t461;
+        let t470 = t30 * (t304 - t301 - t303 - t305);
+        let t471 = t116 * (t327 - t338 - t342 + t248 * t341 - t0[1].0 * t246 * t324);
+        let t472 = t245 * (t345 + t346 + t350 + t0[1].0 * t244 * t324 - t248 * t349);
+        let t473 = (t0[3].0 * t458 + t0[3].1 * t459);
         let t474 = (t0[1].0
-            * (t234 * nu[3] * t0[1].0 * t240 - t448 * nu[3] * t0[1].1 * t240
-                - nu[3] * t447 - t51 * (t315 + t316) + t121 * (t323 + t325)
-                - t0[1].1 * t240 * t473 - t121 * t233 * t240 * t324 + t0[2].1 * t457
-                - t0[2].0 * t459)
+            * (t234 * nu[3] * t0[1].0 * t240 - t450 * nu[3] * t0[1].1 * t240
+                - t0[1].1 * t240 * t464 - nu[3] * t449 - t51 * (t311 + t312)
+                - t121 * (t233 * t240 * t324 - t323 - t325 + t232 * t240 * t324)
+                + t0[2].1 * t460 - t0[2].0 * t462)
             + t0[1].1
-                * (nu[3] * t449 - t446 * nu[3] * t0[1].1 * t240 + t0[1].0 * t240 * t473
-                    + t311 * nu[3] * t331 - t121 * t0[1].1 * t0[1].0 * t240 * t324
-                    - ((t460 + t461 - t462 + t463 + t464 + t465 + t466 - t467 + t468
-                        - t469 - t470))));
-        out.bias[1] = t63 * (t61 * t313 + t59 * t317) + t471 - t472 - t474
+                * (nu[3] * t451 - t448 * nu[3] * t0[1].1 * t240 + t0[1].0 * t240 * t464
+                    - ((t465 + t466 - t467 + t468 - t469 + t470 + t471 + t472 - t473))));
+        out.bias[1] = t63 * (t61 * t309 + t59 * t313) + t463 - t474
             + nu[0] * nu[1]
                 * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t236 - t237);
-        out.bias[2] = t471 - t472 - t474 + nu[0] * nu[1] * t238;
+        out.bias[2] = t463 - t474 + nu[0] * nu[1] * t238;
+        out.bias[4] = t465 + t466 - t467 + t468 - t469 + t470 + t471 + t472 - t473
+            + nu[0] * nu[1] * t209;
         (t467, t468, t469, t470, t471, t472, t473, t474)
     };
     out

@@ -11904,9 +11904,8 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         let t31 = p.izz_link7 + t29 + t30;
         let t32 = t0[5].1 * t14 - t0[5].0 * t13 - qd[8] * t21;
         let t33 = t31 * t32;
-        let t34 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t35 = t34 * t0[0].1
-            - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].0;
+        let t34 = p.ixy_link7 - p.m_link7 * p.cx_link7 * p.cy_link7;
+        let t35 = qd[9] - t17;
         (
             t18,
             t19,
@@ -11948,25 +11947,26 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t52,
         t53,
     ) = {
-        let t36 = qd[0] * t0[7].1 + qd[1] * t0[7].0;
-        let t37 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
-            + t34 * t0[0].0;
-        let t38 = qd[1] * t0[7].1 - qd[0] * t0[7].0;
-        let t39 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t40 = t38 + t39 * qd[2];
-        let t41 = t35 * t36 + t37 * t40;
-        let t42 = qd[2] * t35 * t36 + qd[2] * t37 * t38 + qd[3] * t41;
-        let t43 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t44 = t43 * qd[4] * t0[1].1 * t2 - t42;
-        let t45 = t35 * t40 - t37 * t36;
-        let t46 = qd[2] * t35 * t38 - qd[2] * t37 * t36 + qd[3] * t45;
-        let t47 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t48 = t0[1].1 * t46 - t47 * t0[1].0 - qd[4] * t0[1].0 * t41;
-        let t49 = t0[1].1 * t41 + t43 * qd[4];
-        let t50 = t45 + t43 * t0[1].0 * t2;
-        let t51 = t0[2].1 * t49 + t0[2].0 * t50;
-        let t52 = t0[2].1 * t44 - t0[2].0 * t48 - qd[5] * t51;
-        let t53 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t36 = t34 * t26 + t25 * t35;
+        let t37 = t26 * t36;
+        let t38 = p.m_link7 * p.cz_link7 * p.cz_link7;
+        let t39 = p.iyy_link7 + t38 + t30;
+        let t40 = p.ixx_link7 + t29 + t38 - t39;
+        let t41 = t40 * t26 - t34 * t22 + t1 * t35;
+        let t42 = t22 * t41;
+        let t43 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t44 = t43 * t0[0].1
+            - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].0;
+        let t45 = qd[0] * t0[7].1 + qd[1] * t0[7].0;
+        let t46 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
+            + t43 * t0[0].0;
+        let t47 = qd[1] * t0[7].1 - qd[0] * t0[7].0;
+        let t48 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t49 = t47 + t48 * qd[2];
+        let t50 = t44 * t45 + t46 * t49;
+        let t51 = qd[2] * t44 * t45 + qd[2] * t46 * t47 + qd[3] * t50;
+        let t52 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t53 = t52 * qd[4] * t0[1].1 * t2 - t51;
         (
             t36,
             t37,
@@ -12008,24 +12008,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t70,
         t71,
     ) = {
-        let t54 = t52 - t53 * qd[4] * t0[1].0 * t2;
-        let t55 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t57 = t54 + t56 * t14 - t55 * t8;
-        let t58 = t0[2].1 * t50 - t0[2].0 * t49;
-        let t59 = t0[2].1 * t48 + t0[2].0 * t44 + qd[5] * t58;
-        let t60 = t47 * t0[1].1 + t0[1].0 * t46 + qd[4] * t0[1].1 * t41;
-        let t61 = t53 * t9;
-        let t62 = t60 - t61;
-        let t63 = t0[1].0 * t41 - t53 * t3;
-        let t64 = t0[3].1 * t63 + t0[3].0 * t51;
-        let t65 = t0[3].1 * t59 - t0[3].0 * t62 - qd[6] * t64;
-        let t66 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t67 = t65 + t66 * t9;
-        let t68 = t0[3].1 * t51 - t0[3].0 * t63;
-        let t69 = t68 + t66 * t10;
-        let t70 = t58 + t56 * t5;
-        let t71 = t70 - (t55 * t11 + t56 * t7);
+        let t54 = t44 * t49 - t46 * t45;
+        let t55 = qd[2] * t44 * t47 - qd[2] * t46 * t45 + qd[3] * t54;
+        let t56 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t57 = t0[1].1 * t55 - t56 * t0[1].0 - qd[4] * t0[1].0 * t50;
+        let t58 = t0[1].1 * t50 + t52 * qd[4];
+        let t59 = t54 + t52 * t0[1].0 * t2;
+        let t60 = t0[2].1 * t58 + t0[2].0 * t59;
+        let t61 = t0[2].1 * t53 - t0[2].0 * t57 - qd[5] * t60;
+        let t62 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t63 = t61 - t62 * qd[4] * t0[1].0 * t2;
+        let t64 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t65 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t66 = t63 + t65 * t14 - t64 * t8;
+        let t67 = t0[2].1 * t59 - t0[2].0 * t58;
+        let t68 = t0[2].1 * t57 + t0[2].0 * t53 + qd[5] * t67;
+        let t69 = t56 * t0[1].1 + t0[1].0 * t55 + qd[4] * t0[1].1 * t50;
+        let t70 = t69;
+        let t71 = t62 * t9;
         (
             t54,
             t55,
@@ -12067,24 +12067,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t88,
         t89,
     ) = {
-        let t72 = t0[4].1 * t69 + t0[4].0 * t71;
-        let t73 = t0[4].1 * t57 - t0[4].0 * t67 - qd[7] * t72;
-        let t74 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t75 = t73 - t74 * t32;
-        let t76 = t0[4].1 * t71 - t0[4].0 * t69;
-        let t77 = t0[4].1 * t67 + t0[4].0 * t57 + qd[7] * t76;
-        let t78 = t0[3].1 * t62 + t0[3].0 * t59 + qd[6] * t68;
-        let t79 = t61 + t78;
-        let t80 = t64 + t53 * t10;
-        let t81 = t0[5].1 * t80 + t0[5].0 * t72;
-        let t82 = t0[5].1 * t77 - t0[5].0 * t79 - qd[8] * t81;
-        let t83 = t0[5].1 * t72 - t0[5].0 * t80;
-        let t84 = t76 + t74 * t17;
-        let t85 = t0[6].1 * t83 - t0[6].0 * t84;
-        let t86 = p.m_link7 * p.cx_link7 * (t0[6].1 * t75 + t0[6].0 * t82 + qd[9] * t85);
-        let t87 = t0[6].1 * t84 + t0[6].0 * t83;
-        let t88 = p.m_link7 * p.cy_link7 * (t0[6].1 * t82 - t0[6].0 * t75 - qd[9] * t87);
-        let t89 = p.ixy_link7 - p.m_link7 * p.cx_link7 * p.cy_link7;
+        let t72 = t70 - t71;
+        let t73 = t0[1].0 * t50 - t62 * t3;
+        let t74 = t0[3].1 * t73 + t0[3].0 * t60;
+        let t75 = t0[3].1 * t68 - t0[3].0 * t72 - qd[6] * t74;
+        let t76 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t77 = t75 + t76 * t9;
+        let t78 = t0[3].1 * t60 - t0[3].0 * t73;
+        let t79 = t78 + t76 * t10;
+        let t80 = t67 + t65 * t5;
+        let t81 = t80 - (t64 * t11 + t65 * t7);
+        let t82 = t0[4].1 * t79 + t0[4].0 * t81;
+        let t83 = t0[4].1 * t66 - t0[4].0 * t77 - qd[7] * t82;
+        let t84 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t85 = t83 - t84 * t32;
+        let t86 = t0[4].1 * t81 - t0[4].0 * t79;
+        let t87 = t0[4].1 * t77 + t0[4].0 * t66 + qd[7] * t86;
+        let t88 = t0[3].1 * t72 + t0[3].0 * t68 + qd[6] * t78;
+        let t89 = t71 + t88;
         (
             t72,
             t73,
@@ -12125,24 +12125,26 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t105,
         t106,
     ) = {
-        let t90 = qd[9] - t17;
-        let t91 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t92 = t91 * t20 - t81;
-        let t93 = t89 * t26 + t25 * t90 - p.m_link7 * p.cx_link7 * t92;
-        let t94 = t26 * t93;
-        let t95 = p.m_link7 * p.cz_link7 * p.cz_link7;
-        let t96 = p.iyy_link7 + t95 + t30;
-        let t97 = p.ixx_link7 + t29 + t95 - t96;
-        let t98 = t97 * t26 - t89 * t22 + t1 * t90 + p.m_link7 * p.cy_link7 * t92;
-        let t99 = t22 * t98;
-        let t100 = p.m_link7 * p.cx_link7 * t85 * t90;
-        let t101 = p.m_link7 * p.cy_link7 * t87 * t90;
-        out0[9] = t24 - t28 + t33 - t86 - t88 + t94 + t99 + t100 - t101;
-        let t102 = p.m_link6 * p.cx_link6 * p.cz_link6 - p.ixz_link6;
-        let t103 = t102 * t18;
-        let t104 = p.iyz_link6 - p.m_link6 * p.cy_link6 * p.cz_link6;
-        let t105 = t104 * t32;
-        let t106 = p.m_link6 * p.cy_link6 * p.cy_link6;
+        let t90 = t74 + t62 * t10;
+        let t91 = t0[5].1 * t90 + t0[5].0 * t82;
+        let t92 = t0[5].1 * t87 - t0[5].0 * t89 - qd[8] * t91;
+        let t93 = t0[5].1 * t82 - t0[5].0 * t90;
+        let t94 = t86 + t84 * t17;
+        let t95 = t0[6].1 * t93 - t0[6].0 * t94;
+        let t96 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t97 = t96 * t20 - t91;
+        let t98 = p.m_link7 * p.cx_link7
+            * (t95 * t35 - t97 * t26 - (t0[6].1 * t85 + t0[6].0 * t92 + qd[9] * t95));
+        let t99 = t0[6].1 * t94 + t0[6].0 * t93;
+        let t100 = p.m_link7 * p.cy_link7
+            * (t0[6].1 * t92 - t0[6].0 * t85 - qd[9] * t99 + t99 * t35 - t97 * t22);
+        out0[9] = t24 - t28 + t33 + t37 + t42 + t98 - t100;
+        let t101 = p.m_link6 * p.cx_link6 * p.cz_link6 - p.ixz_link6;
+        let t102 = t101 * t18;
+        let t103 = p.iyz_link6 - p.m_link6 * p.cy_link6 * p.cz_link6;
+        let t104 = t103 * t32;
+        let t105 = p.m_link6 * p.cy_link6 * p.cy_link6;
+        let t106 = p.m_link6 * p.cx_link6 * p.cx_link6;
         (
             t90,
             t91,
@@ -12183,25 +12185,25 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t123,
         t124,
     ) = {
-        let t107 = p.m_link6 * p.cx_link6 * p.cx_link6;
-        let t108 = nalgebra::convert::<f64, T>(0.007743999999999999_f64) * p.m_link7;
-        let t109 = p.izz_link6 + t106 + t107 + t96 + t108;
-        let t110 = t109 * t19;
-        let t111 = p.m_link6 * p.cx_link6 + t91 * p.m_link7;
-        let t112 = t0[5].1 * t79 + t0[5].0 * t77 + qd[8] * t83;
-        let t113 = t111 * t112;
-        let t114 = p.m_link7 * p.cz_link7 - p.m_link6 * p.cy_link6;
-        let t115 = t114 * t82;
-        let t116 = p.m_link6 * p.cx_link6 * p.cy_link6 - p.ixy_link6
-            - t74 * p.m_link7 * p.cz_link7;
-        let t117 = t116 * t21 + t104 * t20 - t111 * t76;
-        let t118 = t21 * t117;
-        let t119 = p.m_link6 * p.cz_link6 * p.cz_link6;
-        let t120 = p.iyy_link6 + t119 + t107 + t108;
-        let t121 = p.ixx_link6 + t106 + t119 + t96 - t120;
-        let t122 = t121 * t21 - t116 * t17 + t102 * t20 + t114 * t76;
-        let t123 = t17 * t122;
-        let t124 = t111 * t83 * t20;
+        let t107 = nalgebra::convert::<f64, T>(0.007743999999999999_f64) * p.m_link7;
+        let t108 = p.izz_link6 + t105 + t106 + t39 + t107;
+        let t109 = t108 * t19;
+        let t110 = p.m_link6 * p.cx_link6 * p.cy_link6 - p.ixy_link6
+            - t84 * p.m_link7 * p.cz_link7;
+        let t111 = t110 * t21 + t103 * t20;
+        let t112 = t21 * t111;
+        let t113 = p.m_link6 * p.cz_link6 * p.cz_link6;
+        let t114 = p.iyy_link6 + t113 + t106 + t107;
+        let t115 = p.ixx_link6 + t105 + t113 + t39 - t114;
+        let t116 = t115 * t21 - t110 * t17 + t101 * t20;
+        let t117 = t17 * t116;
+        let t118 = p.m_link6 * p.cx_link6 + t96 * p.m_link7;
+        let t119 = t0[5].1 * t89 + t0[5].0 * t87 + qd[8] * t93;
+        let t120 = t118 * (t93 * t20 - t86 * t21 - t119);
+        let t121 = p.m_link7 * p.cz_link7 - p.m_link6 * p.cy_link6;
+        let t122 = t121 * (t92 + t91 * t20 - t86 * t17);
+        let t123 = t1 * t26 - t25 * t22 + t31 * t35;
+        let t124 = t96 * t19 - t119 + t22 * t95 - t26 * t99;
         (
             t107,
             t108,
@@ -12242,29 +12244,28 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t140,
         t141,
     ) = {
-        let t125 = t114 * t81 * t20;
-        let t126 = t91 * t19 - t112;
-        let t127 = t1 * t26 - t25 * t22 + t31 * t90
-            - (p.m_link7 * p.cx_link7 * t87 + p.m_link7 * p.cy_link7 * t85);
-        let t128 = p.m_link7 * p.cx_link7 * t22 + p.m_link7 * p.cy_link7 * t26;
-        let t129 = t97 * t23 - t89 * t27 + t1 * t32 + p.m_link7 * p.cy_link7 * t126
-            - (t22 * t127 + t90 * t93 + t87 * t128 + p.m_link7 * p.cx_link7 * t92 * t90);
-        let t130 = t89 * t23 + t25 * t32 - p.m_link7 * p.cx_link7 * t126 + t90 * t98
-            - t26 * t127 - (p.m_link7 * p.cy_link7 * t92 * t90 + t85 * t128);
-        let t131 = (t0[6].0 * t129 + t0[6].1 * t130);
-        let t132 = (p.m_link7 * p.cx_link7 * t27 + p.m_link7 * p.cy_link7 * t23)
-            + p.m_link7 * p.cx_link7 * t26 * t90 - p.m_link7 * p.cy_link7 * t22 * t90;
-        let t133 = t91 * t132;
-        out0[8] = t103 + t105 + t110 - t113 - t115 + t118 + t123 + t124 - t125 - t131
-            + t133;
-        let t134 = p.ixz_link5 - p.m_link5 * p.cx_link5 * p.cz_link5;
-        let t135 = t134 * t13;
-        let t136 = p.iyz_link5 - p.m_link5 * p.cy_link5 * p.cz_link5;
-        let t137 = t136 * t19;
-        let t138 = p.m_link5 * p.cy_link5 * p.cy_link5;
-        let t139 = p.m_link5 * p.cx_link5 * p.cx_link5;
-        let t140 = p.izz_link5 + t138 + t139 + t120;
-        let t141 = t140 * t14;
+        let t125 = t40 * t23 - t34 * t27 + t1 * t32 - (t22 * t123 + t35 * t36)
+            + p.m_link7 * p.cy_link7 * t124;
+        let t126 = t34 * t23 + t25 * t32 + t35 * t41 - t26 * t123
+            - p.m_link7 * p.cx_link7 * t124;
+        let t127 = (t0[6].0 * t125 + t0[6].1 * t126);
+        let t128 = (p.m_link7 * p.cx_link7 * t27 + p.m_link7 * p.cy_link7 * t23)
+            - ((p.m_link7 * p.cy_link7 * t22 * t35
+                - p.m_link7 * p.cx_link7 * t26 * t35));
+        let t129 = t96 * t128;
+        out0[8] = t102 + t104 + t109 + t112 + t117 + t120 - t122 - t127 + t129;
+        let t130 = p.ixz_link5 - p.m_link5 * p.cx_link5 * p.cz_link5;
+        let t131 = t130 * t13;
+        let t132 = p.iyz_link5 - p.m_link5 * p.cy_link5 * p.cz_link5;
+        let t133 = t132 * t19;
+        let t134 = p.m_link5 * p.cy_link5 * p.cy_link5;
+        let t135 = p.m_link5 * p.cx_link5 * p.cx_link5;
+        let t136 = p.izz_link5 + t134 + t135 + t114;
+        let t137 = t136 * t14;
+        let t138 = p.ixy_link5 - p.m_link5 * p.cx_link5 * p.cy_link5;
+        let t139 = t138 * t16 + t132 * t15;
+        let t140 = t16 * t139;
+        let t141 = p.m_link5 * p.cz_link5 * p.cz_link5;
         (
             t125,
             t126,
@@ -12303,29 +12304,29 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t156,
         t157,
         t158,
-        t159,
     ) = {
-        let t142 = p.m_link5 * p.cx_link5 * t73;
-        let t143 = p.m_link5 * p.cy_link5 - p.m_link6 * p.cz_link6;
-        let t144 = t143 * t77;
-        let t145 = p.ixy_link5 - p.m_link5 * p.cx_link5 * p.cy_link5;
-        let t146 = t145 * t16 + t136 * t15 - p.m_link5 * p.cx_link5 * t80;
-        let t147 = t16 * t146;
-        let t148 = p.m_link5 * p.cz_link5 * p.cz_link5;
-        let t149 = p.iyy_link5 + t148 + t139;
-        let t150 = p.ixx_link5 + t138 + t148 + t120 - t149;
-        let t151 = t150 * t16 + t145 * t12 + t134 * t15 + t143 * t80;
-        let t152 = t12 * t151;
-        let t153 = p.m_link5 * p.cx_link5 * t72 * t15;
-        let t154 = t143 * t76 * t15;
-        let t155 = t102 * t21 - t104 * t17 + t109 * t20 - (t111 * t81 + t114 * t83);
-        let t156 = t111 * t17 + t114 * t21;
-        let t157 = t121 * t18 + t116 * t32 + t102 * t19 + t114 * t73
-            - (t17 * t155 + t20 * t117 + t81 * t156 + t111 * t76 * t20) + t0[6].1 * t129
-            - t0[6].0 * t130;
-        let t158 = t90 * t90;
-        let t159 = p.m_link7 * p.cy_link7 * t32 + t22 * t128
-            + p.m_link7 * p.cx_link7 * t158;
+        let t142 = p.iyy_link5 + t141 + t135;
+        let t143 = p.ixx_link5 + t134 + t141 + t114 - t142;
+        let t144 = t143 * t16 + t138 * t12 + t130 * t15;
+        let t145 = t12 * t144;
+        let t146 = p.m_link5 * p.cx_link5 * (t83 + t82 * t15 - t90 * t16);
+        let t147 = p.m_link5 * p.cy_link5 - p.m_link6 * p.cz_link6;
+        let t148 = t147 * (t87 + t90 * t12 - t86 * t15);
+        let t149 = t101 * t21 - t103 * t17 + t108 * t20;
+        let t150 = t83 + t17 * t93 - t21 * t91;
+        let t151 = t115 * t18 + t110 * t32 + t101 * t19 - (t17 * t149 + t20 * t111)
+            + t121 * t150 + t0[6].1 * t125 - t0[6].0 * t126;
+        let t152 = p.m_link7 * p.cx_link7 * t22 + p.m_link7 * p.cy_link7 * t26;
+        let t153 = t35 * t35;
+        let t154 = p.m_link7 * p.cy_link7 * t32
+            + (t22 * t152 + p.m_link7 * p.cx_link7 * t153);
+        let t155 = p.m_link7 * p.cx_link7 * t32
+            - ((p.m_link7 * p.cy_link7 * t153 + t26 * t152));
+        let t156 = t0[6].1 * t155 - t0[6].0 * t154;
+        let t157 = t110 * t18 + t103 * t19 + t20 * t116 - t21 * t149 - t118 * t150 + t24
+            - t28 + t33 + t37 + t42 + t98 - t100 + t96 * t156;
+        let t158 = (t0[5].0 * t151 + t0[5].1 * t157);
+        out0[7] = t131 + t133 - t137 + t140 - t145 + t146 - t148 - t158;
         (
             t142,
             t143,
@@ -12344,10 +12345,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t156,
             t157,
             t158,
-            t159,
         )
     };
     let (
+        t159,
         t160,
         t161,
         t162,
@@ -12366,29 +12367,30 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t175,
         t176,
     ) = {
-        let t160 = p.m_link7 * p.cx_link7 * t32
-            - (p.m_link7 * p.cy_link7 * t158 + t26 * t128);
-        let t161 = t0[6].1 * t160 - t0[6].0 * t159;
-        let t162 = t116 * t18 + t104 * t19 - t111 * t73 + t20 * t122 - t21 * t155
-            - (t114 * t76 * t20 + t83 * t156) + t24 - t28 + t33 - (t86 + t88) + t94 + t99
-            + t100 - t101 + t91 * t161;
-        let t163 = (t0[5].0 * t157 + t0[5].1 * t162);
-        out0[7] = t135 + t137 - t141 + t142 - t144 + t147 - t152 + t153 + t154 - t163;
-        let t164 = p.m_link4 * p.cx_link4 * p.cz_link4 - p.ixz_link4;
-        let t165 = t164 * t8;
-        let t166 = p.iyz_link4 - p.m_link4 * p.cy_link4 * p.cz_link4;
-        let t167 = t166 * t14;
-        let t168 = p.m_link4 * p.cy_link4 * p.cy_link4;
-        let t169 = p.m_link4 * p.cx_link4 * p.cx_link4;
-        let t170 = nalgebra::convert::<f64, T>(0.768_f64) * p.m_link5 * p.cz_link5;
-        let t171 = p.m_link5 + p.m_link6 + p.m_link7;
-        let t172 = p.izz_link4 + t168 + t169 + t149 + t170
-            + nalgebra::convert::<f64, T>(0.15426225000000002_f64) * t171;
-        let t173 = t172 * t9;
-        let t174 = p.m_link4 * p.cx_link4 - t53 * t171;
-        let t175 = t174 * t78;
-        let t176 = p.m_link4 * p.cy_link4 + p.m_link5 * p.cz_link5 + t55 * t171;
+        let t159 = p.m_link4 * p.cx_link4 * p.cz_link4 - p.ixz_link4;
+        let t160 = t159 * t8;
+        let t161 = p.iyz_link4 - p.m_link4 * p.cy_link4 * p.cz_link4;
+        let t162 = t161 * t14;
+        let t163 = p.m_link4 * p.cy_link4 * p.cy_link4;
+        let t164 = p.m_link4 * p.cx_link4 * p.cx_link4;
+        let t165 = nalgebra::convert::<f64, T>(0.768_f64) * p.m_link5 * p.cz_link5;
+        let t166 = p.m_link5 + p.m_link6 + p.m_link7;
+        let t167 = p.izz_link4 + t163 + t164 + t142 + t165
+            + nalgebra::convert::<f64, T>(0.15426225000000002_f64) * t166;
+        let t168 = t167 * t9;
+        let t169 = p.m_link4 * p.cx_link4 * p.cy_link4 - p.ixy_link4
+            - (t62 * p.m_link5 * p.cz_link5
+                + nalgebra::convert::<f64, T>(0.03168_f64) * t166);
+        let t170 = t169 * t11 + t161 * t10;
+        let t171 = t11 * t170;
+        let t172 = p.m_link4 * p.cz_link4 * p.cz_link4;
+        let t173 = nalgebra::convert::<f64, T>(0.006806250000000001_f64);
+        let t174 = p.iyy_link4 + t172 + t164 + t173 * t166;
+        let t175 = p.ixx_link4 + t163 + t172 + t142 + t165
+            + nalgebra::convert::<f64, T>(0.147456_f64) * t166 - t174;
+        let t176 = t175 * t11 - t169 * t7 + t159 * t10;
         (
+            t159,
             t160,
             t161,
             t162,
@@ -12428,32 +12430,30 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t193,
         t194,
     ) = {
-        let t177 = t176 * t65;
-        let t178 = p.m_link4 * p.cx_link4 * p.cy_link4 - p.ixy_link4
-            - (t53 * p.m_link5 * p.cz_link5
-                + nalgebra::convert::<f64, T>(0.03168_f64) * t171);
-        let t179 = t178 * t11 + t166 * t10 - t174 * t70;
-        let t180 = t11 * t179;
-        let t181 = p.m_link4 * p.cz_link4 * p.cz_link4;
-        let t182 = nalgebra::convert::<f64, T>(0.006806250000000001_f64);
-        let t183 = p.iyy_link4 + t181 + t169 + t182 * t171;
-        let t184 = p.ixx_link4 + t168 + t181 + t149 + t170
-            + nalgebra::convert::<f64, T>(0.147456_f64) * t171 - t183;
-        let t185 = t184 * t11 - t178 * t7 + t164 * t10 - t176 * t70;
-        let t186 = t7 * t185;
-        let t187 = t174 * t68 * t10;
-        let t188 = t176 * t64 * t10;
-        let t189 = t134 * t16 + t136 * t12 + t140 * t15 + p.m_link5 * p.cx_link5 * t76
-            - t143 * t72;
-        let t190 = p.m_link5 * p.cx_link5 * t12 - t143 * t16;
-        let t191 = t150 * t13 + t145 * t19 - t134 * t14 + t143 * t79 + t12 * t189
-            - t15 * t146 - (t76 * t190 + p.m_link5 * p.cx_link5 * t80 * t15)
-            + t0[5].1 * t157 - t0[5].0 * t162;
-        let t192 = t0[4].0 * t191;
-        let t193 = t145 * t13 - t136 * t14 - p.m_link5 * p.cx_link5 * t79 + t15 * t151
-            - t16 * t189 + t72 * t190 - t143 * t80 * t15 + t103 + t105 + t110
-            - (t113 + t115) + t118 + t123 + t124 - t125 + t133 - t131;
-        let t194 = t0[4].1 * t193;
+        let t177 = t7 * t176;
+        let t178 = p.m_link4 * p.cx_link4 - t62 * t166;
+        let t179 = t178 * (t78 * t10 - t80 * t11 - t88);
+        let t180 = p.m_link4 * p.cy_link4 + p.m_link5 * p.cz_link5 + t64 * t166;
+        let t181 = t180 * (t75 + t74 * t10 - t80 * t7);
+        let t182 = t130 * t16 + t132 * t12 + t136 * t15;
+        let t183 = t89 + t16 * t86 - t12 * t82;
+        let t184 = t143 * t13 + t138 * t19 - t130 * t14 + t12 * t182 - t15 * t139
+            + t147 * t183 + t0[5].1 * t151 - t0[5].0 * t157;
+        let t185 = t0[4].0 * t184;
+        let t186 = t138 * t13 - t132 * t14 + t15 * t144 - t16 * t182
+            - p.m_link5 * p.cx_link5 * t183 + t102 + t104 + t109 + t112 + t117 + t120
+            - t122 + t129 - t127;
+        let t187 = t0[4].1 * t186;
+        let t188 = t118 * t17 + t121 * t21;
+        let t189 = t20 * t20;
+        let t190 = t121 * t19 + (t17 * t188 + t118 * t189) + t0[6].1 * t154
+            + t0[6].0 * t155;
+        let t191 = t118 * t19 - ((t121 * t189 + t21 * t188)) + t128;
+        let t192 = (p.m_link5 * p.cx_link5 * t16 * t15 + t147 * t12 * t15)
+            - ((p.m_link5 * p.cx_link5 * t19 - t147 * t13))
+            - ((t0[5].1 * t191 - t0[5].0 * t190));
+        let t193 = t65 * t192;
+        let t194 = p.m_link5 * p.cx_link5 * t12 - t147 * t16;
         (
             t177,
             t178,
@@ -12494,30 +12494,28 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t210,
         t211,
     ) = {
-        let t195 = t20 * t20;
-        let t196 = t114 * t19 + t17 * t156 + t111 * t195 + t0[6].1 * t159
-            + t0[6].0 * t160;
-        let t197 = t111 * t19 - (t114 * t195 + t21 * t156) + t132;
-        let t198 = p.m_link5 * p.cx_link5 * t16 * t15 + t143 * t12 * t15
-            - ((p.m_link5 * p.cx_link5 * t19 - t143 * t13))
-            - ((t0[5].1 * t197 - t0[5].0 * t196));
-        let t199 = t56 * t198;
-        let t200 = t15 * t15;
-        let t201 = t143 * t14 - (t12 * t190 + p.m_link5 * p.cx_link5 * t200)
-            - (t0[5].1 * t196 + t0[5].0 * t197);
-        let t202 = t16 * t190 - t143 * t200 - p.m_link5 * p.cx_link5 * t14
-            + t111 * t21 * t20 - t114 * t17 * t20 - ((t111 * t32 - t114 * t18)) - t161;
-        let t203 = t0[4].1 * t201 - t0[4].0 * t202;
-        let t204 = t66 * t203;
-        out0[6] = t165 + t167 + t173 - t175 + t177 + t180 + t186 + t187 + t188 + t192
-            + t194 + t199 + t204;
-        let t205 = p.ixz_link3 - p.m_link3 * p.cx_link3 * p.cz_link3;
-        let t206 = t205 * t4;
-        let t207 = p.iyz_link3 - p.m_link3 * p.cy_link3 * p.cz_link3;
-        let t208 = t207 * t9;
-        let t209 = p.m_link3 * p.cy_link3 * p.cy_link3;
-        let t210 = p.m_link3 * p.cx_link3 * p.cx_link3;
-        let t211 = p.m_link4 + t171;
+        let t195 = t15 * t15;
+        let t196 = t147 * t14 - ((t12 * t194 + p.m_link5 * p.cx_link5 * t195))
+            - (t0[5].1 * t190 + t0[5].0 * t191);
+        let t197 = p.m_link5 * p.cx_link5 * t14 + (t147 * t195 - t16 * t194)
+            + (t118 * t32 - t121 * t18) + (t121 * t17 * t20 - t118 * t21 * t20) + t156;
+        let t198 = t0[4].1 * t196 + t0[4].0 * t197;
+        let t199 = t76 * t198;
+        out0[6] = t160 + t162 + t168 + t171 + t177 + t179 + t181 + t185 + t187 + t193
+            + t199;
+        let t200 = p.ixz_link3 - p.m_link3 * p.cx_link3 * p.cz_link3;
+        let t201 = t200 * t4;
+        let t202 = p.iyz_link3 - p.m_link3 * p.cy_link3 * p.cz_link3;
+        let t203 = t202 * t9;
+        let t204 = p.m_link3 * p.cy_link3 * p.cy_link3;
+        let t205 = p.m_link3 * p.cx_link3 * p.cx_link3;
+        let t206 = p.m_link4 + t166;
+        let t207 = t173 * t206;
+        let t208 = p.izz_link3 + t204 + t205 + t174 + t207;
+        let t209 = qd[4] * t0[1].0 * t208 * t2;
+        let t210 = p.ixy_link3 - p.m_link3 * p.cx_link3 * p.cy_link3
+            + t65 * p.m_link4 * p.cz_link4;
+        let t211 = t210 * t6 + t202 * t5;
         (
             t195,
             t196,
@@ -12558,25 +12556,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t228,
         t229,
     ) = {
-        let t212 = t182 * t211;
-        let t213 = p.izz_link3 + t209 + t210 + t183 + t212;
-        let t214 = qd[4] * t0[1].0 * t213 * t2;
-        let t215 = p.m_link3 * p.cx_link3 + t56 * t211;
-        let t216 = t215 * t52;
-        let t217 = p.m_link3 * p.cy_link3 - p.m_link4 * p.cz_link4;
-        let t218 = t217 * t59;
-        let t219 = p.ixy_link3 - p.m_link3 * p.cx_link3 * p.cy_link3
-            + t56 * p.m_link4 * p.cz_link4;
-        let t220 = t219 * t6 + t207 * t5 - t0[1].0 * t215 * t41;
-        let t221 = t6 * t220;
-        let t222 = p.m_link3 * p.cz_link3 * p.cz_link3;
-        let t223 = p.iyy_link3 + t222 + t210 + t212;
-        let t224 = p.ixx_link3 + t209 + t222 + t183 - t223;
-        let t225 = t224 * t6 + t219 * t3 + t205 * t5 + t0[1].0 * t217 * t41;
-        let t226 = t3 * t225;
-        let t227 = t215 * t51 * t5;
-        let t228 = t217 * t58 * t5;
-        let t229 = t164 * t11 - t166 * t7 + t172 * t10 + t176 * t68 - t174 * t64;
+        let t212 = t6 * t211;
+        let t213 = p.m_link3 * p.cz_link3 * p.cz_link3;
+        let t214 = p.iyy_link3 + t213 + t205 + t207;
+        let t215 = p.ixx_link3 + t204 + t213 + t174 - t214;
+        let t216 = t215 * t6 + t210 * t3 + t200 * t5;
+        let t217 = t3 * t216;
+        let t218 = p.m_link3 * p.cx_link3 + t65 * t206;
+        let t219 = t218 * (t61 + t60 * t5 - t0[1].0 * t50 * t6);
+        let t220 = p.m_link3 * p.cy_link3 - p.m_link4 * p.cz_link4;
+        let t221 = t220 * (t68 + t0[1].0 * t50 * t3 - t67 * t5);
+        let t222 = t159 * t11 - t161 * t7 + t167 * t10;
+        let t223 = t63 + t7 * t78 - t11 * t74;
+        let t224 = t0[4].0 * t196 - t0[4].1 * t197;
+        let t225 = t175 * t8 + t169 * t14 + t159 * t9 - (t7 * t222 + t10 * t170)
+            - t180 * t223 + t0[4].1 * t184 - t0[4].0 * t186 - t64 * t224;
+        let t226 = t169 * t8 + t161 * t9 + t10 * t176 - t11 * t222 - t178 * t223
+            + t65 * t224 - ((t131 + t133 - t137 + t140 - t145 + t146 - t148 - t158));
+        let t227 = (t0[3].0 * t225 + t0[3].1 * t226);
+        let t228 = (t178 * t11 * t10 + t180 * t7 * t10) - ((t178 * t14 + t180 * t8))
+            + t224;
+        let t229 = t65 * t228;
         (
             t212,
             t213,
@@ -12617,31 +12617,26 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t245,
         t246,
     ) = {
-        let t230 = t176 * t11 - t174 * t7;
-        let t231 = t0[4].0 * t201 + t0[4].1 * t202;
-        let t232 = t184 * t8 + t178 * t14 + t164 * t9 - t176 * t54 + t64 * t230
-            - t174 * t70 * t10 - (t7 * t229 + t10 * t179) + t0[4].1 * t191
-            - t0[4].0 * t193 - t55 * t231;
-        let t233 = t178 * t8 + t166 * t9 - t174 * t54 + t10 * t185 - t11 * t229
-            + t176 * t70 * t10 + t68 * t230 + t56 * t231
-            - ((t135 + t137 - t141 + t142 - t144 + t147 - t152 + t153 + t154 - t163));
-        let t234 = (t0[3].0 * t232 + t0[3].1 * t233);
-        let t235 = t174 * t11 * t10 + t176 * t7 * t10 - ((t174 * t14 + t176 * t8))
-            + t231;
-        let t236 = t56 * t235;
-        out0[5] = t206 + t208 - t214 + t216 - t218 + t221 - t226 + t227 + t228 - t234
-            + t236;
-        let t237 = p.ixz_link2 - p.m_link2 * p.cx_link2 * p.cz_link2;
-        let t238 = p.iyz_link2 - p.m_link2 * p.cy_link2 * p.cz_link2;
-        let t239 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t240 = p.m_link3 + t211;
-        let t241 = p.m_link2 * p.cy_link2 - (p.m_link3 * p.cz_link3 + t239 * t240);
-        let t242 = p.ixy_link2 - p.m_link2 * p.cx_link2 * p.cy_link2;
-        let t243 = qd[4] * t238 - t0[1].0 * t242 * t2 - p.m_link2 * p.cx_link2 * t45;
-        let t244 = p.m_link2 * p.cy_link2 * p.cy_link2;
-        let t245 = p.m_link2 * p.cz_link2 * p.cz_link2;
-        let t246 = t223 + nalgebra::convert::<f64, T>(0.632_f64) * p.m_link3 * p.cz_link3
-            + nalgebra::convert::<f64, T>(0.099856_f64) * t240;
+        out0[5] = t201 + t203 - t209 + t212 - t217 + t219 - t221 - t227 + t229;
+        let t230 = p.ixz_link2 - p.m_link2 * p.cx_link2 * p.cz_link2;
+        let t231 = p.iyz_link2 - p.m_link2 * p.cy_link2 * p.cz_link2;
+        let t232 = p.ixy_link2 - p.m_link2 * p.cx_link2 * p.cy_link2;
+        let t233 = qd[4] * t231 - t0[1].0 * t232 * t2;
+        let t234 = p.m_link2 * p.cy_link2 * p.cy_link2;
+        let t235 = p.m_link2 * p.cz_link2 * p.cz_link2;
+        let t236 = p.m_link3 + t206;
+        let t237 = t214 + nalgebra::convert::<f64, T>(0.632_f64) * p.m_link3 * p.cz_link3
+            + nalgebra::convert::<f64, T>(0.099856_f64) * t236;
+        let t238 = p.m_link2 * p.cx_link2 * p.cx_link2;
+        let t239 = p.ixx_link2 + t234 + t235 + t237 - ((p.iyy_link2 + t235 + t238));
+        let t240 = qd[4] * t230 - t0[1].0 * t239 * t2 - t0[1].1 * t232 * t2;
+        let t241 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t242 = p.m_link2 * p.cy_link2 - (p.m_link3 * p.cz_link3 + t241 * t236);
+        let t243 = t200 * t6 + t202 * t3 + t208 * t5;
+        let t244 = t70 + t6 * t67 - t3 * t60;
+        let t245 = t215 * t4 + t210 * t9 - qd[4] * t0[1].0 * t200 * t2 + t3 * t243
+            - t5 * t211 + t220 * t244 + t0[3].1 * t225 - t0[3].0 * t226;
+        let t246 = t180 * t11 - t178 * t7;
         (
             t230,
             t231,
@@ -12681,34 +12676,39 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t262,
         t263,
     ) = {
-        let t247 = p.m_link2 * p.cx_link2 * p.cx_link2;
-        let t248 = p.ixx_link2 + t244 + t245 + t246 - ((p.iyy_link2 + t245 + t247));
-        let t249 = qd[4] * t237 - t0[1].0 * t248 * t2 - t0[1].1 * t242 * t2 + t241 * t45;
-        let t250 = t205 * t6 + t207 * t3 + t213 * t5 + t215 * t58 - t217 * t51;
-        let t251 = t215 * t3 - t217 * t6;
-        let t252 = t224 * t4 + t219 * t9 - qd[4] * t0[1].0 * t205 * t2 + t217 * t60
-            + t3 * t250 - t5 * t220 - (t58 * t251 + t0[1].0 * t215 * t41 * t5)
-            + t0[3].1 * t232 - t0[3].0 * t233;
-        let t253 = t10 * t10;
-        let t254 = t176 * t9 + t7 * t230 - t174 * t253 + t203;
-        let t255 = t174 * t9 + t176 * t253 + t11 * t230 - t198;
-        let t256 = t0[3].0 * t254 + t0[3].1 * t255;
-        let t257 = t219 * t4 - qd[4] * t0[1].0 * t207 * t2 - t215 * t60 + t5 * t225
-            - t6 * t250 + t51 * t251 - t0[1].0 * t217 * t41 * t5 + t165 + t167 + t173
-            + t177 - t175 + t180 + t186 + t187 + t188 + t192 + t194 + t199 + t204
-            + t56 * t256;
-        let t258 = t5 * t5;
-        let t259 = qd[4] * t0[1].0 * t217 * t2 - (t3 * t251 + t215 * t258)
-            + t0[3].1 * t254 - t0[3].0 * t255;
-        let t260 = t6 * t251 - t217 * t258 - qd[4] * t0[1].0 * t215 * t2 + t235;
-        let t261 = t0[2].1 * t259 - t0[2].0 * t260;
-        out0[4] = qd[4] * t0[1].0 * t238 * t2 - qd[4] * t0[1].1 * t237 * t2
-            - p.m_link2 * p.cx_link2 * t60 - t241 * t48 - t0[1].0 * t2 * t243
-            + t0[1].1 * t2 * t249 + qd[4] * p.m_link2 * p.cx_link2 * t0[1].1 * t41
-            - qd[4] * t0[1].0 * t241 * t41 + t0[2].0 * t252 + t0[2].1 * t257
-            + t43 * t261;
-        let t262 = p.m_link1 * p.cx_link1 * t42;
-        let t263 = p.m_link1 * p.cy_link1 + p.m_link2 * p.cz_link2;
+        let t247 = t10 * t10;
+        let t248 = t180 * t9 - ((t178 * t247 - t7 * t246)) + t198;
+        let t249 = t178 * t9 + (t180 * t247 + t11 * t246) - t192;
+        let t250 = t0[3].0 * t248 + t0[3].1 * t249;
+        let t251 = t210 * t4 - qd[4] * t0[1].0 * t202 * t2 + t5 * t216 - t6 * t243
+            - t218 * t244 + t160 + t162 + t168 + t171 + t177 + t179 + t181 + t185 + t187
+            + t193 + t199 + t65 * t250;
+        let t252 = t218 * t3 - t220 * t6;
+        let t253 = t5 * t5;
+        let t254 = qd[4] * t0[1].0 * t220 * t2 - ((t3 * t252 + t218 * t253))
+            + t0[3].1 * t248 - t0[3].0 * t249;
+        let t255 = t228 - (qd[4] * t0[1].0 * t218 * t2 + (t220 * t253 - t6 * t252));
+        let t256 = t0[2].1 * t254 - t0[2].0 * t255;
+        out0[4] = qd[4] * t0[1].0 * t231 * t2 - qd[4] * t0[1].1 * t230 * t2
+            - t0[1].0 * t2 * t233 + t0[1].1 * t2 * t240
+            + p.m_link2 * p.cx_link2 * (qd[4] * t0[1].1 * t50 + t0[1].0 * t54 * t2 - t69)
+            - t242 * (t57 + qd[4] * t0[1].0 * t50 - t0[1].1 * t54 * t2) + t0[2].0 * t245
+            + t0[2].1 * t251 + t52 * t256;
+        let t257 = p.m_link1 * p.cx_link1 * (t50 * t2 - t51);
+        let t258 = p.m_link1 * p.cy_link1 + p.m_link2 * p.cz_link2;
+        let t259 = t258 * (t55 - t54 * t2);
+        let t260 = qd[4] * (p.izz_link2 + t234 + t238 + t237) - t0[1].0 * t230 * t2
+            - t0[1].1 * t231 * t2;
+        let t261 = t50 * t2 * t0[1].0 * t0[1].0 + t50 * t2 * t0[1].1 * t0[1].1 - t51;
+        let t262 = t0[2].0 * t254 + t0[2].1 * t255;
+        let t263 = (t0[1].0
+            * (qd[4] * t0[1].0 * t232 * t2 - qd[4] * t0[1].1 * t239 * t2
+                - (t0[1].1 * t2 * t260 + qd[4] * t233) + t242 * t261 + t0[2].1 * t245
+                - t0[2].0 * t251 - t241 * t262)
+            + t0[1].1
+                * (qd[4] * t240 + t0[1].0 * t2 * t260 - qd[4] * t0[1].1 * t232 * t2
+                    - p.m_link2 * p.cx_link2 * t261
+                    - ((t201 + t203 - t209 + t212 - t217 + t219 - t221 + t229 - t227))));
         (
             t247,
             t248,
@@ -12748,37 +12748,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t279,
         t280,
     ) = {
-        let t264 = t263 * t46;
-        let t265 = p.m_link1 * p.cx_link1 * t41 * t2;
-        let t266 = t263 * t45 * t2;
-        let t267 = qd[4] * (p.izz_link2 + t244 + t247 + t246) - t0[1].0 * t237 * t2
-            - t0[1].1 * t238 * t2
-            - (p.m_link2 * p.cx_link2 * t0[1].0 * t41 + t0[1].1 * t241 * t41);
-        let t268 = t0[1].0 * t241 * t2 - p.m_link2 * p.cx_link2 * t0[1].1 * t2;
-        let t269 = t0[2].0 * t259 + t0[2].1 * t260;
-        let t270 = (t0[1].0
-            * (qd[4] * t0[1].0 * t242 * t2 - qd[4] * t0[1].1 * t248 * t2 - t241 * t42
-                + t0[1].0 * t41 * t268 - qd[4] * p.m_link2 * p.cx_link2 * t45
-                - (t0[1].1 * t2 * t267 + qd[4] * t243) + t0[2].1 * t252 - t0[2].0 * t257
-                - t239 * t269)
-            + t0[1].1
-                * (p.m_link2 * p.cx_link2 * t42 - qd[4] * t0[1].1 * t242 * t2
-                    + qd[4] * t249 + t0[1].0 * t2 * t267 + t0[1].1 * t41 * t268
-                    - qd[4] * t241 * t45
-                    - ((t206 + t208 - t214 + t216 - t218 + t221 - t226 + t227 + t228
-                        + t236 - t234))));
-        out0[3] = t265 - t262 - t264 + t266 - t270;
-        let t271 = p.m_link1 + p.m_link2 + t240;
-        let t272 = p.m_base_link * p.cx_base_link + t39 * t271;
-        let t273 = nalgebra::convert::<f64, T>(0.24_f64);
-        let t274 = nalgebra::convert::<f64, T>(0.24_f64);
-        let t275 = p.m_base_link * p.cy_base_link + p.m_wheel_l * p.cz_wheel_l
-            + t273 * p.m_wheel_l + p.m_wheel_r * p.cz_wheel_r - t274 * p.m_wheel_r;
-        let t276 = p.m_wheel_r + p.m_wheel_l + p.m_base_link + t271;
-        let t277 = qd[2] * t272 + t276 * t38;
-        let t278 = t276 * t36 - qd[2] * t275;
-        let t279 = t2 * t2;
-        let t280 = qd[4] * qd[4];
+        out0[3] = t257 - t259 - t263;
+        let t264 = t2 * t2;
+        let t265 = t0[1].0 * t242 * t2 - p.m_link2 * p.cx_link2 * t0[1].1 * t2;
+        let t266 = qd[4] * qd[4];
+        let t267 = t0[1].1
+            * (t256 - ((p.m_link2 * p.cx_link2 * t266 - t0[1].1 * t2 * t265)))
+            + t0[1].0
+                * ((t242 * t266 + t0[1].0 * t2 * t265)
+                    + ((t218 * t6 * t5 + t220 * t3 * t5) - ((t218 * t9 - t220 * t4))
+                        - t250)) - p.m_link1 * p.cx_link1 * t264;
+        let t268 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t269 = t262
+            - t268
+                * (qd[4] * p.m_link2 * p.cx_link2 * t0[1].0 * t2
+                    + qd[4] * t0[1].1 * t242 * t2) - t258 * t264;
+        let t270 = t46 * t267 + t44 * t269;
+        let t271 = p.ixy_wheel_l - p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l;
+        let t272 = T::one() / p.r;
+        let t273 = qd[0] * t0[7].1 * t272;
+        let t274 = qd[1] * t0[7].0 * t272;
+        let t275 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t276 = t273 + t274 - t275 * qd[2] * t272;
+        let t277 = qd[1] * qd[2] * t0[7].1 * t272 - qd[0] * qd[2] * t0[7].0 * t272;
+        let t278 = p.ixz_wheel_l - p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l;
+        let t279 = t278 * t276 - qd[2] * t271;
+        let t280 = qd[2] * t45;
         (
             t264,
             t265,
@@ -12814,37 +12809,49 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t292,
         t293,
         t294,
-        t295,
-        t296,
-        t297,
-        t298,
     ) = {
-        let t281 = t0[1].1 * (t0[1].1 * t2 * t268 - p.m_link2 * p.cx_link2 * t280 + t261)
-            + t0[1].0
-                * (t241 * t280 + t0[1].0 * t2 * t268
-                    + (t215 * t6 * t5 + t217 * t3 * t5 - ((t215 * t9 - t217 * t4))
-                        - t256)) - p.m_link1 * p.cx_link1 * t279;
-        let t282 = t269
-            - ((qd[4] * p.m_link2 * p.cx_link2 * t0[1].0 * t2
-                + qd[4] * t0[1].1 * t241 * t2) + qd[4] * t0[1].1 * t241 * t2
-                + qd[4] * p.m_link2 * p.cx_link2 * t0[1].0 * t2) - t263 * t279;
-        let t283 = t37 * t281 + t35 * t282;
-        let t284 = p.ixy_wheel_l - p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l;
-        let t285 = T::one() / p.r;
-        let t286 = qd[0] * t0[7].1 * t285;
-        let t287 = qd[1] * t0[7].0 * t285;
-        let t288 = t286 + t287 - t274 * qd[2] * t285;
-        let t289 = qd[1] * qd[2] * t0[7].1 * t285 - qd[0] * qd[2] * t0[7].0 * t285;
-        let t290 = p.ixz_wheel_l - p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l;
-        let t291 = t290 * t288 - qd[2] * t284 + p.m_wheel_l * p.cy_wheel_l * t38;
-        let t292 = t36 - t274 * qd[2];
-        let t293 = qd[2] * qd[2];
-        let t294 = p.m_wheel_l * p.cy_wheel_l * t289 + p.m_wheel_l * p.cx_wheel_l * t293
-            + p.m_wheel_l * p.cx_wheel_l * t288 * t288;
-        let t295 = p.ixy_wheel_r - p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r;
-        let t296 = t286 + t287 + t273 * qd[2] * t285;
-        let t297 = p.ixz_wheel_r - p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r;
-        let t298 = t297 * t296 - qd[2] * t295 + p.m_wheel_r * p.cy_wheel_r * t38;
+        let t281 = t45 - t275 * qd[2];
+        let t282 = qd[2] * qd[2];
+        let t283 = p.m_wheel_l * p.cy_wheel_l * t277
+            + (p.m_wheel_l * p.cx_wheel_l * t282
+                + p.m_wheel_l * p.cx_wheel_l * t276 * t276);
+        let t284 = p.ixy_wheel_r - p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r;
+        let t285 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t286 = t273 + t274 + t285 * qd[2] * t272;
+        let t287 = p.ixz_wheel_r - p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r;
+        let t288 = t287 * t286 - qd[2] * t284;
+        let t289 = t45 + t285 * qd[2];
+        let t290 = p.m_wheel_r * p.cy_wheel_r * t277
+            + (p.m_wheel_r * p.cx_wheel_r * t282
+                + p.m_wheel_r * p.cx_wheel_r * t286 * t286);
+        let t291 = (p.izz_wheel_r + p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r
+            + p.m_wheel_r * p.cx_wheel_r * p.cx_wheel_r) * t277 - qd[2] * t287 * t286
+            + qd[2] * t288
+            + p.m_wheel_r * p.cx_wheel_r * (t286 * t289 - (t56 + t286 * t289));
+        let t292 = (p.izz_wheel_l + p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l
+            + p.m_wheel_l * p.cx_wheel_l * p.cx_wheel_l) * t277 - qd[2] * t278 * t276
+            + qd[2] * t279
+            + p.m_wheel_l * p.cx_wheel_l * (t276 * t281 - (t56 + t276 * t281));
+        out0[2] = t257 - t259 - t263 + t48 * t270
+            - (((p.iyz_wheel_l - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l) * t277
+                - qd[2] * t271 * t276 + t276 * t279
+                - p.m_wheel_l * p.cx_wheel_l * (qd[2] * t281 - t280))) + t275 * t283
+            - (((p.iyz_wheel_r - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r) * t277
+                - qd[2] * t284 * t286 + t286 * t288
+                - p.m_wheel_r * p.cx_wheel_r * (qd[2] * t289 - t280))) - t285 * t290
+            + t285 * t272 * t291 - t275 * t272 * t292;
+        let t293 = t44 * t267 - t46 * t269
+            - (p.m_base_link * p.cx_base_link + t48 * (p.m_link1 + p.m_link2 + t236))
+                * t282 - t290 - t283;
+        let t294 = t270
+            - (p.m_base_link * p.cy_base_link + p.m_wheel_l * p.cz_wheel_l
+                + t285 * p.m_wheel_l + p.m_wheel_r * p.cz_wheel_r - t275 * p.m_wheel_r)
+                * t282 - t268 * qd[2] * p.m_wheel_r * p.cy_wheel_r * t286
+            - t268 * qd[2] * p.m_wheel_l * p.cy_wheel_l * t276;
+        out0[0] = t0[7].1 * t293 - t0[7].0 * t294 + t0[7].1 * t272 * t291
+            + t0[7].1 * t272 * t292;
+        out0[1] = t0[7].0 * t293 + t0[7].1 * t294 + t0[7].0 * t272 * t291
+            + t0[7].0 * t272 * t292;
         (
             t281,
             t282,
@@ -12860,50 +12867,7 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t292,
             t293,
             t294,
-            t295,
-            t296,
-            t297,
-            t298,
         )
-    };
-    let (t299, t300, t301, t302, t303, t304, t305) = {
-        let t299 = t36 + t273 * qd[2];
-        let t300 = p.m_wheel_r * p.cy_wheel_r * t289 + p.m_wheel_r * p.cx_wheel_r * t293
-            + p.m_wheel_r * p.cx_wheel_r * t296 * t296;
-        let t301 = (p.izz_wheel_r + p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r
-            + p.m_wheel_r * p.cx_wheel_r * p.cx_wheel_r) * t289 - qd[2] * t297 * t296
-            - (p.m_wheel_r * p.cx_wheel_r * (t47 + t296 * t299)
-                + qd[2] * p.m_wheel_r * p.cy_wheel_r * t38) + qd[2] * t298
-            + p.m_wheel_r * p.cx_wheel_r * t296 * t299;
-        let t302 = (p.izz_wheel_l + p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l
-            + p.m_wheel_l * p.cx_wheel_l * p.cx_wheel_l) * t289 - qd[2] * t290 * t288
-            - (p.m_wheel_l * p.cx_wheel_l * (t47 + t288 * t292)
-                + qd[2] * p.m_wheel_l * p.cy_wheel_l * t38) + qd[2] * t291
-            + p.m_wheel_l * p.cx_wheel_l * t288 * t292;
-        out0[2] = t36 * t277 - qd[2] * t272 * t36 - qd[2] * t275 * t38 - t38 * t278
-            - t262 - t264 + t265 + t266 - t270 + t39 * t283
-            - (((p.iyz_wheel_l - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l) * t289
-                - qd[2] * t284 * t288 + qd[2] * p.m_wheel_l * p.cx_wheel_l * t36
-                + t288 * t291
-                - (p.m_wheel_l * p.cy_wheel_l * t288 * t38
-                    + qd[2] * p.m_wheel_l * p.cx_wheel_l * t292))) + t274 * t294
-            - (((p.iyz_wheel_r - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r) * t289
-                - qd[2] * t295 * t296 + qd[2] * p.m_wheel_r * p.cx_wheel_r * t36
-                + t296 * t298
-                - (p.m_wheel_r * p.cy_wheel_r * t296 * t38
-                    + qd[2] * p.m_wheel_r * p.cx_wheel_r * t299))) - t273 * t300
-            + t273 * t285 * t301 - t274 * t285 * t302;
-        let t303 = qd[2] * t276 * t38 - qd[2] * t277 - t300 - t294 + t35 * t281
-            - t37 * t282;
-        let t304 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t305 = qd[2] * t278 - qd[2] * t276 * t36
-            - t304 * qd[2] * p.m_wheel_r * p.cy_wheel_r * t296
-            - t304 * qd[2] * p.m_wheel_l * p.cy_wheel_l * t288 + t283;
-        out0[0] = t0[7].1 * t303 - t0[7].0 * t305 + t0[7].1 * t285 * t301
-            + t0[7].1 * t285 * t302;
-        out0[1] = t0[7].0 * t303 + t0[7].1 * t305 + t0[7].0 * t285 * t301
-            + t0[7].0 * t285 * t302;
-        (t299, t300, t301, t302, t303, t304, t305)
     };
     out0
 }

@@ -10864,20 +10864,21 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         let t1 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
         let t2 = qd[2] + qd[11];
         let t3 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t4 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t5 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t6 = qd[1] * t0[9].1 - qd[0] * t0[9].0;
-        let t7 = qd[0] * t0[9].1 + qd[1] * t0[9].0;
-        let t8 = nalgebra::convert::<f64, T>(0.062_f64);
-        let t9 = t6 - t8 * qd[2];
-        let t10 = nalgebra::convert::<f64, T>(0.02_f64);
-        let t11 = t9 + t10 * qd[2];
-        let t12 = t0[7].1 * t11 - t0[7].0 * t7;
-        let t13 = qd[2] * t0[7].1 * t6 - qd[2] * t0[7].0 * t7 + qd[11] * t12;
-        let t14 = t0[7].1 * t7 + t0[7].0 * t11;
-        let t15 = t0[8].1 * t14 - qd[3] * t0[8].0;
-        let t16 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t17 = qd[3] * t0[8].1 + t0[8].0 * t14;
+        let t4 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t5 = t4 * t0[8].0 * t2 + t3 * qd[12];
+        let t6 = nalgebra::convert::<f64, T>(0.0016200097666666667_f64);
+        let t7 = t6 * t0[8].0 * t2 - t4 * t0[8].1 * t2
+            + nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * qd[12];
+        let t8 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t9 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t10 = qd[1] * t0[9].1 - qd[0] * t0[9].0;
+        let t11 = qd[0] * t0[9].1 + qd[1] * t0[9].0;
+        let t12 = nalgebra::convert::<f64, T>(0.062_f64);
+        let t13 = t10 - t12 * qd[2];
+        let t14 = nalgebra::convert::<f64, T>(0.02_f64);
+        let t15 = t13 + t14 * qd[2];
+        let t16 = t0[7].1 * t15 - t0[7].0 * t11;
+        let t17 = qd[2] * t0[7].1 * t10 - qd[2] * t0[7].0 * t11 + qd[11] * t16;
         (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
     };
     let (
@@ -10897,54 +10898,43 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t31,
         t32,
         t33,
-        t34,
     ) = {
-        let t18 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
-        let t19 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t21 = t12 + t20 * t2;
-        let t22 = t18 * t0[8].0 * t2 + t3 * qd[12] + t19 * t21;
-        let t23 = nalgebra::convert::<f64, T>(0.0016200097666666667_f64);
-        let t24 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t25 = t23 * t0[8].0 * t2 - t18 * t0[8].1 * t2
-            + nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * qd[12]
-            - t24 * t21;
-        out0[12] = t16 * (t0[8].1 * t13 - t5 * t0[8].0 - qd[12] * t17)
-            - t1 * qd[12] * t0[8].1 * t2 - t3 * qd[12] * t0[8].0 * t2
-            - t4 * (t5 * t0[8].1 + t0[8].0 * t13 + qd[12] * t15) + t0[8].0 * t2 * t22
-            + t0[8].1 * t2 * t25 + t4 * qd[12] * t15 + t24 * qd[12] * t17;
-        let t26 = nalgebra::convert::<f64, T>(0.09020008_f64);
-        let t27 = qd[2] * t0[7].1 * t7 + qd[2] * t0[7].0 * t6 + qd[11] * t14;
-        let t28 = t26 * t27;
-        let t29 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t30 = t29 * t13;
-        let t31 = t26 * t14 * t2;
-        let t32 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t12 * t2;
-        let t33 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t2
-            - t1 * t0[8].0 * t2 + nalgebra::convert::<f64, T>(0.0041600489_f64) * qd[12]
-            + t16 * t15 - t4 * t17;
-        let t34 = t19 * t0[8].1 * t2 + t24 * t0[8].0 * t2;
-        (
-            t18,
-            t19,
-            t20,
-            t21,
-            t22,
-            t23,
-            t24,
-            t25,
-            t26,
-            t27,
-            t28,
-            t29,
-            t30,
-            t31,
-            t32,
-            t33,
-            t34,
-        )
+        let t18 = t0[7].1 * t11 + t0[7].0 * t15;
+        let t19 = t0[8].1 * t18 - qd[3] * t0[8].0;
+        let t20 = t16 + nalgebra::convert::<f64, T>(0.08_f64) * t2;
+        let t21 = qd[3] * t0[8].1 + t0[8].0 * t18;
+        out0[12] = t0[8].0 * t2 * t5 - t1 * qd[12] * t0[8].1 * t2
+            - t3 * qd[12] * t0[8].0 * t2 + t0[8].1 * t2 * t7
+            + t8
+                * (qd[12] * t19 + t0[8].0 * t2 * t20
+                    - (t9 * t0[8].1 + t0[8].0 * t17 + qd[12] * t19))
+            + nalgebra::convert::<f64, T>(0.022500030000000004_f64)
+                * (t0[8].1 * t17 - t9 * t0[8].0 - qd[12] * t21 + qd[12] * t21
+                    - t0[8].1 * t2 * t20);
+        let t22 = qd[2] * t0[7].1 * t11 + qd[2] * t0[7].0 * t10 + qd[11] * t18;
+        let t23 = nalgebra::convert::<f64, T>(0.09020008_f64) * (t18 * t2 - t22);
+        let t24 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t25 = t24 * (t17 - t16 * t2);
+        let t26 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t2
+            - t1 * t0[8].0 * t2 + nalgebra::convert::<f64, T>(0.0041600489_f64) * qd[12];
+        let t27 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t28 = t0[8].0 * t2 * t21 + t0[8].1 * t2 * t19 - t22;
+        let t29 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t30 = (t0[8].0
+            * (t6 * qd[12] * t0[8].1 * t2
+                + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * qd[12]
+                    * t0[8].0 * t2 + qd[12] * t5 - t0[8].1 * t2 * t26 - t27 * t28)
+            + t0[8].1
+                * (qd[12] * t7 + t0[8].0 * t2 * t26 - t4 * qd[12] * t0[8].1 * t2
+                    - t29 * t28));
+        let t31 = t8 * qd[12] * t0[8].0 * t2 - t27 * qd[12] * t0[8].1 * t2;
+        let t32 = nalgebra::convert::<f64, T>(0.16_f64) * t31;
+        out0[11] = t23 - t25 - t30 - t32;
+        let t33 = t29 * t0[8].1 * t2 + t27 * t0[8].0 * t2;
+        (t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32, t33)
     };
     let (
+        t34,
         t35,
         t36,
         t37,
@@ -10963,33 +10953,26 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t50,
         t51,
     ) = {
-        let t35 = (t0[8].0
-            * (t23 * qd[12] * t0[8].1 * t2
-                + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * qd[12]
-                    * t0[8].0 * t2 + t24 * t27 + qd[12] * t22 - t0[8].1 * t2 * t33
-                - (t17 * t34 + t19 * qd[12] * t21))
-            + t0[8].1
-                * (t19 * t27 - t18 * qd[12] * t0[8].1 * t2 + qd[12] * t25
-                    + t0[8].0 * t2 * t33 + t16 * qd[12] * t21 - t15 * t34));
-        let t36 = t16 * qd[12] * t0[8].1 * t2 - t19 * qd[12] * t0[8].0 * t2
-            - ((t4 * qd[12] * t0[8].0 * t2 - t24 * qd[12] * t0[8].1 * t2));
-        let t37 = t20 * t36;
-        out0[11] = t31 - t28 - t30 + t32 - t35 + t37;
-        let t38 = qd[12] * qd[12];
-        let t39 = t0[8].1 * t2 * t34 + t19 * t38;
-        let t40 = t16 * t38 + t0[8].0 * t2 * t34;
-        let t41 = qd[2] + qd[4];
-        let t42 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t43 = nalgebra::convert::<f64, T>(3.333592032_f64);
-        let t44 = t42 * t0[1].1 * t41 - t43 * t0[1].0 * t41;
-        let t45 = qd[5] * qd[5];
+        let t34 = qd[12] * qd[12];
+        let t35 = t0[8].1 * t2 * t33 + t8 * t34;
+        let t36 = t27 * t34 + t0[8].0 * t2 * t33;
+        let t37 = qd[2] + qd[4];
+        let t38 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t39 = nalgebra::convert::<f64, T>(3.333592032_f64);
+        let t40 = t38 * t0[1].1 * t37 - t39 * t0[1].0 * t37;
+        let t41 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t42 = qd[5] * qd[5];
+        let t43 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t44 = qd[5] * t0[2].1 + t0[1].0 * t0[2].0 * t37;
+        let t45 = nalgebra::convert::<f64, T>(0.744067665_f64);
         let t46 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t47 = qd[5] * t0[2].1 + t0[1].0 * t0[2].0 * t41;
-        let t48 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t49 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t50 = qd[5] * t0[2].0 - t0[1].0 * t0[2].1 * t41;
-        let t51 = t48 * t47 - t49 * t50;
+        let t47 = qd[5] * t0[2].0 - t0[1].0 * t0[2].1 * t37;
+        let t48 = t45 * t44 - t46 * t47;
+        let t49 = qd[6] + t0[1].1 * t37;
+        let t50 = t49 * t49;
+        let t51 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
         (
+            t34,
             t35,
             t36,
             t37,
@@ -11029,24 +11012,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t68,
         t69,
     ) = {
-        let t52 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t53 = qd[6] + t0[1].1 * t41;
-        let t54 = t53 * t53;
+        let t52 = qd[5] * t0[1].1 * t0[2].0 * t37 - qd[6] * t47;
+        let t53 = t0[3].1 * t49 - t0[3].0 * t47;
+        let t54 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
         let t55 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t56 = qd[5] * t0[1].1 * t0[2].0 * t41 - qd[6] * t50;
-        let t57 = t0[3].1 * t53 - t0[3].0 * t50;
-        let t58 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t59 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t60 = t0[3].1 * t50 + t0[3].0 * t53;
-        let t61 = t58 * t57 + t59 * t60;
-        let t62 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t63 = qd[7] - t47;
-        let t64 = t63 * t63;
-        let t65 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t66 = qd[6] * t47 - qd[5] * t0[1].1 * t0[2].1 * t41;
-        let t67 = qd[5] * t0[1].0 * t0[3].1 * t41 + t0[3].0 * t66 + qd[7] * t60;
-        let t68 = t0[4].1 * t63 + t0[4].0 * t60;
-        let t69 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t56 = t0[3].1 * t47 + t0[3].0 * t49;
+        let t57 = t54 * t53 + t55 * t56;
+        let t58 = qd[7] - t44;
+        let t59 = t58 * t58;
+        let t60 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t61 = qd[6] * t44 - qd[5] * t0[1].1 * t0[2].1 * t37;
+        let t62 = qd[5] * t0[1].0 * t0[3].1 * t37 + t0[3].0 * t61 + qd[7] * t56;
+        let t63 = t0[4].1 * t58 + t0[4].0 * t56;
+        let t64 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t65 = t0[4].1 * t56 - t0[4].0 * t58;
+        let t66 = t64 * t63 - t60 * t65;
+        let t67 = qd[8] + t53;
+        let t68 = t67 * t67;
+        let t69 = nalgebra::convert::<f64, T>(0.1686299708_f64);
         (
             t52,
             t53,
@@ -11088,24 +11071,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t86,
         t87,
     ) = {
-        let t70 = t0[4].1 * t60 - t0[4].0 * t63;
-        let t71 = t69 * t68 - t65 * t70;
-        let t72 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t73 = qd[8] + t57;
-        let t74 = t73 * t73;
-        let t75 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t76 = t0[3].1 * t66 - qd[5] * t0[1].0 * t0[3].0 * t41 + qd[7] * t57;
-        let t77 = t0[4].1 * t56 - t0[4].0 * t76 - qd[8] * t70;
-        let t78 = t0[5].1 * t73 - t0[5].0 * t70;
-        let t79 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
-        let t80 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t81 = t0[5].1 * t70 + t0[5].0 * t73;
-        let t82 = t79 * t78 + t80 * t81;
-        let t83 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
-        let t84 = qd[9] + t68;
-        let t85 = t84 * t84;
-        let t86 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t87 = t0[4].1 * t76 + t0[4].0 * t56 - qd[8] * t68;
+        let t70 = t0[3].1 * t61 - qd[5] * t0[1].0 * t0[3].0 * t37 + qd[7] * t53;
+        let t71 = t0[4].1 * t52 - t0[4].0 * t70 - qd[8] * t65;
+        let t72 = t0[5].1 * t67 - t0[5].0 * t65;
+        let t73 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t74 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t75 = t0[5].1 * t65 + t0[5].0 * t67;
+        let t76 = t73 * t72 + t74 * t75;
+        let t77 = qd[9] + t63;
+        let t78 = t77 * t77;
+        let t79 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t80 = t0[4].1 * t70 + t0[4].0 * t52 - qd[8] * t63;
+        let t81 = t0[5].1 * t62 + t0[5].0 * t80 + qd[9] * t75;
+        let t82 = t0[6].1 * t77 - t0[6].0 * t75;
+        let t83 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t84 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t85 = t0[6].1 * t75 + t0[6].0 * t77;
+        let t86 = t83 * t82 + t84 * t85;
+        let t87 = qd[10] - t72;
         (
             t70,
             t71,
@@ -11147,24 +11130,25 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t104,
         t105,
     ) = {
-        let t88 = t0[5].1 * t67 + t0[5].0 * t87 + qd[9] * t81;
-        let t89 = t0[6].1 * t84 - t0[6].0 * t81;
+        let t88 = t87 * t87;
+        let t89 = t79 * t81 - ((t82 * t86 + t83 * t88));
         let t90 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t91 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t92 = t0[6].1 * t81 + t0[6].0 * t84;
-        let t93 = t90 * t89 + t91 * t92;
-        let t94 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t95 = qd[10] - t78;
-        let t96 = t95 * t95;
-        let t97 = t86 * t88 - (t89 * t93 + t94 * t96);
-        let t98 = t94 * t88 + t91 * t96 + t92 * t93;
-        let t99 = t0[6].1 * t97 - t0[6].0 * t98 - (t75 * t77 + t78 * t82 + t83 * t85);
-        let t100 = t0[5].1 * t87 - t0[5].0 * t67 + qd[9] * t78;
-        let t101 = t0[6].1 * t77 + t0[6].0 * t100 + qd[10] * t92;
-        let t102 = t0[6].1 * t100 - t0[6].0 * t77 + qd[10] * t89;
-        let t103 = t90 * t92 * t95 - t86 * t89 * t95 - ((t91 * t102 - t90 * t101));
-        let t104 = t80 * t85 + t81 * t82 - t83 * t77 - t103;
-        let t105 = t65 * t67 + t68 * t71 + t72 * t74 + t0[5].1 * t99 - t0[5].0 * t104;
+        let t91 = t90 * t81 + (t79 * t88 + t85 * t86);
+        let t92 = t0[6].1 * t89 - t0[6].0 * t91 - (t69 * t71 + (t72 * t76 + t73 * t78));
+        let t93 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t94 = t0[5].1 * t80 - t0[5].0 * t62 + qd[9] * t72;
+        let t95 = t0[6].1 * t71 + t0[6].0 * t94 + qd[10] * t85;
+        let t96 = t0[6].1 * t94 - t0[6].0 * t71 + qd[10] * t82;
+        let t97 = (t84 * t96 - t83 * t95) + (t84 * t82 * t87 - t90 * t85 * t87);
+        let t98 = (t69 * t78 + t75 * t76) - t93 * t71 + t97;
+        let t99 = t60 * t62 + (t63 * t66 + t64 * t68) + t0[5].1 * t92 - t0[5].0 * t98;
+        let t100 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t101 = t0[6].0 * t89 + t0[6].1 * t91;
+        let t102 = t64 * t62 - ((t100 * t68 - t65 * t66))
+            - ((t101 - ((t74 * t94 - t73 * t81) + (t74 * t72 * t77 - t93 * t75 * t77))));
+        let t103 = t0[4].1 * t99 - t0[4].0 * t102;
+        let t104 = t51 * t52 + (t53 * t57 + t54 * t59) + t103;
+        let t105 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
         (
             t88,
             t89,
@@ -11205,29 +11189,29 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t121,
         t122,
     ) = {
-        let t106 = t0[6].0 * t97 + t0[6].1 * t98;
-        let t107 = t69 * t67 + t70 * t71 - t65 * t74
-            - ((t79 * t81 * t84 - t75 * t78 * t84 - ((t80 * t100 - t79 * t88)) + t106));
-        let t108 = t0[4].1 * t105 - t0[4].0 * t107;
-        let t109 = t55 * t56 + t57 * t61 + t62 * t64 + t108;
-        let t110 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t111 = (t69 * t77 + t65 * t87) - (t69 * t70 * t73 + t110 * t68 * t73)
-            + t0[5].0 * t99 + t0[5].1 * t104;
-        let t112 = t62 * t56 - (t59 * t64 + t60 * t61) + t111;
-        let t113 = t46 * qd[5] * t0[1].0 * t41 - (t47 * t51 + t52 * t54) + t0[3].1 * t109
-            - t0[3].0 * t112;
-        let t114 = t0[4].0 * t105 + t0[4].1 * t107;
-        let t115 = t55 * t57 * t63 - t58 * t60 * t63 - ((t58 * t67 - t59 * t76)) - t114;
-        let t116 = t50 * t51 - t49 * t54 - t52 * qd[5] * t0[1].0 * t41 - t115;
-        let t117 = t0[2].1 * t113 - t0[2].0 * t116;
-        let t118 = t0[1].1 * t41 * t44 + t42 * t45 + t117;
-        let t119 = nalgebra::convert::<f64, T>(3.333592032_f64);
-        let t120 = t0[3].0 * t109 + t0[3].1 * t112;
-        let t121 = t119 * t45 - t0[1].0 * t41 * t44
-            - ((t48 * t50 * t53 + t46 * t47 * t53 - ((t48 * t56 - t49 * t66)) + t120));
+        let t106 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t107 = (t64 * t71 + t60 * t80) - ((t106 * t65 * t67 + t60 * t63 * t67))
+            + t0[5].0 * t92 + t0[5].1 * t98;
+        let t108 = t105 * t52 - ((t51 * t59 + t56 * t57)) + t107;
+        let t109 = t43 * qd[5] * t0[1].0 * t37 - ((t44 * t48 + t45 * t50))
+            + t0[3].1 * t104 - t0[3].0 * t108;
+        let t110 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t111 = t0[4].0 * t99 + t0[4].1 * t102;
+        let t112 = (t54 * t62 - t55 * t70) + (t105 * t56 * t58 - t55 * t53 * t58) + t111;
+        let t113 = t112 - (t110 * qd[5] * t0[1].0 * t37 + (t43 * t50 - t47 * t48));
+        let t114 = t0[2].1 * t109 - t0[2].0 * t113;
+        let t115 = (t0[1].1 * t37 * t40 + t41 * t42) + t114;
+        let t116 = t0[3].0 * t104 + t0[3].1 * t108;
+        let t117 = (t0[1].0 * t37 * t40 - t39 * t42)
+            + ((t110 * t47 * t49 + t46 * t44 * t49) - ((t45 * t52 - t46 * t61)) + t116);
         out0[3] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-            - ((t0[8].1 * t40 - t0[8].0 * t39)) - ((t0[1].0 * t118 + t0[1].1 * t121));
-        let t122 = nalgebra::convert::<f64, T>(41.870001_f64);
+            - ((t0[8].1 * t36 - t0[8].0 * t35)) - ((t0[1].0 * t115 - t0[1].1 * t117));
+        let t118 = qd[2] * qd[2];
+        let t119 = qd[2] * t10 - qd[2] * t13;
+        let t120 = t2 * t2;
+        let t121 = nalgebra::convert::<f64, T>(0.09020008_f64) * t120 + t0[8].1 * t35
+            + t0[8].0 * t36;
+        let t122 = nalgebra::convert::<f64, T>(2.0_f64);
         (
             t106,
             t107,
@@ -11265,36 +11249,33 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t136,
         t137,
         t138,
-        t139,
-        t140,
     ) = {
-        let t123 = t122 * t6
-            - nalgebra::convert::<f64, T>(1.4860000199999999_f64) * qd[2];
-        let t124 = nalgebra::convert::<f64, T>(28.587003000000003_f64);
-        let t125 = nalgebra::convert::<f64, T>(2.53520032_f64) * qd[2] + t124 * t9;
-        let t126 = t2 * t2;
-        let t127 = nalgebra::convert::<f64, T>(0.09020008_f64) * t126 + t0[8].1 * t39
-            + t0[8].0 * t40;
-        let t128 = t36 - t29 * t126;
-        let t129 = t41 * t41;
-        let t130 = t0[1].1 * t118 - t0[1].0 * t121
-            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t129;
-        let t131 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
-        let t132 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t133 = t0[2].0 * t113 + t0[2].1 * t116;
-        let t134 = (t132 * qd[5] * t0[1].0 * t41 + t43 * qd[5] * t0[1].1 * t41)
-            + t119 * qd[5] * t0[1].1 * t41 + t42 * qd[5] * t0[1].0 * t41 + t133
-            - t131 * t129;
-        let t135 = t122 * qd[2] * t6 - qd[2] * t123 + t124 * qd[2] * t6 - qd[2] * t125
-            - (t0[7].1 * t127 + t0[7].0 * t128) + t0[0].1 * t130 - t0[0].0 * t134;
-        let t136 = t122 * t7
-            - nalgebra::convert::<f64, T>(0.07600000000000001_f64) * qd[2];
-        let t137 = t124 * t7 - nalgebra::convert::<f64, T>(0.0095_f64) * qd[2];
-        let t138 = t0[7].1 * t128 - t0[7].0 * t127;
-        let t139 = t0[0].0 * t130 + t0[0].1 * t134;
-        let t140 = qd[2] * t137
-            - nalgebra::convert::<f64, T>(28.587003000000003_f64) * qd[2] * t7 + t138
-            + t139;
+        let t123 = t24 * t120 + t122 * t31;
+        let t124 = t37 * t37;
+        let t125 = t0[1].1 * t115 + t0[1].0 * t117
+            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t124;
+        let t126 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
+        let t127 = t0[2].0 * t109 + t0[2].1 * t113;
+        let t128 = t122 * (t41 * qd[5] * t0[1].0 * t37 + t39 * qd[5] * t0[1].1 * t37)
+            + t127 - t126 * t124;
+        let t129 = nalgebra::convert::<f64, T>(1.4860000199999999_f64) * t118
+            + nalgebra::convert::<f64, T>(28.587003000000003_f64) * t119
+            - nalgebra::convert::<f64, T>(2.53520032_f64) * t118 + t0[7].0 * t123
+            - t0[7].1 * t121 + t0[0].1 * t125 - t0[0].0 * t128;
+        let t130 = nalgebra::convert::<f64, T>(0.0095_f64);
+        let t131 = t0[7].0 * t121 + t0[7].1 * t123;
+        let t132 = t0[0].0 * t125 + t0[0].1 * t128;
+        let t133 = t132 - t130 * t118 - t131;
+        let t134 = t133 - nalgebra::convert::<f64, T>(0.07600000000000001_f64) * t118;
+        let t135 = nalgebra::convert::<f64, T>(0.15837563451776648_f64);
+        let t136 = nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[1] * qd[2]
+            * t0[9].1
+            - nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[0] * qd[2]
+                * t0[9].0;
+        out0[0] = t0[9].1 * t129 - t0[9].0 * t134 + t135 * t0[9].1 * t136;
+        out0[1] = t0[9].0 * t129 + t0[9].1 * t134 + t135 * t0[9].0 * t136;
+        let t137 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t138 = t137 * t96;
         (
             t123,
             t124,
@@ -11312,11 +11293,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t136,
             t137,
             t138,
-            t139,
-            t140,
         )
     };
     let (
+        t139,
+        t140,
         t141,
         t142,
         t143,
@@ -11334,29 +11315,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t155,
         t156,
     ) = {
-        let t141 = qd[2] * t136 - nalgebra::convert::<f64, T>(41.870001_f64) * qd[2] * t7
-            + t140;
-        let t142 = nalgebra::convert::<f64, T>(0.15837563451776648_f64);
-        let t143 = nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[1] * qd[2]
-            * t0[9].1
-            - nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[0] * qd[2]
-                * t0[9].0;
-        out0[0] = t0[9].1 * t135 - t0[9].0 * t141 + t142 * t0[9].1 * t143;
-        out0[1] = t0[9].0 * t135 + t0[9].1 * t141 + t142 * t0[9].0 * t143;
-        let t144 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t145 = t144 * t102;
-        let t146 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t147 = t146 * t101;
-        let t148 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t88;
-        let t149 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t150 = t9 + t149 * qd[2];
-        let t151 = t0[0].1 * t7 + t0[0].0 * t150;
-        let t152 = qd[2] * t0[0].1 * t7 + qd[2] * t0[0].0 * t6 + qd[4] * t151;
-        let t153 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t154 = t153 * qd[5] * t0[1].1 * t41 - t152;
-        let t155 = t0[0].1 * t150 - t0[0].0 * t7;
-        let t156 = qd[2] * t0[0].1 * t6 - qd[2] * t0[0].0 * t7 + qd[4] * t155;
+        let t139 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t140 = t139 * t95;
+        let t141 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t81;
+        let t142 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t143 = t142 * t85 + t139 * t87;
+        let t144 = t85 * t143;
+        let t145 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t146 = t145 * t85 - t142 * t82 - t137 * t87;
+        let t147 = t82 * t146;
+        let t148 = nalgebra::convert::<f64, T>(0.15_f64);
+        let t149 = t13 + t148 * qd[2];
+        let t150 = t0[0].1 * t11 + t0[0].0 * t149;
+        let t151 = qd[2] * t0[0].1 * t11 + qd[2] * t0[0].0 * t10 + qd[4] * t150;
+        let t152 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t153 = t152 * qd[5] * t0[1].1 * t37 - t151;
+        let t154 = t0[0].1 * t149 - t0[0].0 * t11;
+        let t155 = qd[2] * t0[0].1 * t10 - qd[2] * t0[0].0 * t11 + qd[4] * t154;
+        let t156 = qd[3] * t0[1].1 + t0[1].0 * t150;
         (
+            t139,
+            t140,
             t141,
             t142,
             t143,
@@ -11395,24 +11374,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t173,
         t174,
     ) = {
-        let t157 = qd[3] * t0[1].1 + t0[1].0 * t151;
-        let t158 = t0[1].1 * t156 - t5 * t0[1].0 - qd[5] * t157;
-        let t159 = t0[1].1 * t151 - qd[3] * t0[1].0;
-        let t160 = t159 + t153 * qd[5];
-        let t161 = t155 + t153 * t0[1].0 * t41;
-        let t162 = t0[2].1 * t160 + t0[2].0 * t161;
-        let t163 = t0[2].1 * t154 - t0[2].0 * t158 - qd[6] * t162;
-        let t164 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t165 = t163 - t164 * qd[5] * t0[1].0 * t41;
-        let t166 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t167 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t168 = t166 * t76 - t167 * t67 - t165;
-        let t169 = t0[2].1 * t161 - t0[2].0 * t160;
-        let t170 = t0[2].1 * t158 + t0[2].0 * t154 + qd[6] * t169;
-        let t171 = t5 * t0[1].1 + t0[1].0 * t156 + qd[5] * t159;
-        let t172 = t171 - t164 * t56;
-        let t173 = t157 - t164 * t47;
-        let t174 = t0[3].1 * t173 - t0[3].0 * t162;
+        let t157 = t0[1].1 * t155 - t9 * t0[1].0 - qd[5] * t156;
+        let t158 = t0[1].1 * t150 - qd[3] * t0[1].0;
+        let t159 = t158 + t152 * qd[5];
+        let t160 = t154 + t152 * t0[1].0 * t37;
+        let t161 = t0[2].1 * t159 + t0[2].0 * t160;
+        let t162 = t0[2].1 * t153 - t0[2].0 * t157 - qd[6] * t161;
+        let t163 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t164 = (t162 - t163 * qd[5] * t0[1].0 * t37);
+        let t165 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t166 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t167 = t165 * t70 - t166 * t62 - t164;
+        let t168 = t0[2].1 * t160 - t0[2].0 * t159;
+        let t169 = t0[2].1 * t157 + t0[2].0 * t153 + qd[6] * t168;
+        let t170 = t9 * t0[1].1 + t0[1].0 * t155 + qd[5] * t158;
+        let t171 = t170;
+        let t172 = t171 - t163 * t52;
+        let t173 = t156 - t163 * t44;
+        let t174 = t0[3].1 * t173 - t0[3].0 * t161;
         (
             t157,
             t158,
@@ -11454,24 +11433,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t191,
         t192,
     ) = {
-        let t175 = t0[3].1 * t170 + t0[3].0 * t172 + qd[7] * t174;
-        let t176 = t175 + t166 * t56;
-        let t177 = t0[3].1 * t162 + t0[3].0 * t173;
+        let t175 = t0[3].1 * t169 + t0[3].0 * t172 + qd[7] * t174;
+        let t176 = t175 + t165 * t52;
+        let t177 = t0[3].1 * t161 + t0[3].0 * t173;
         let t178 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t179 = t177 - t178 * t63;
-        let t180 = t169 + t167 * t53;
-        let t181 = t166 * t60 + t167 * t57 - t180;
+        let t179 = t177 - t178 * t58;
+        let t180 = t168 + t166 * t49;
+        let t181 = t165 * t56 + t166 * t53 - t180;
         let t182 = t0[4].1 * t179 - t0[4].0 * t181;
-        let t183 = t0[4].1 * t168 + t0[4].0 * t176 + qd[8] * t182;
-        let t184 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t185 = t183 + t184 * t88;
-        let t186 = t0[4].1 * t181 + t0[4].0 * t179;
-        let t187 = t0[4].1 * t176 - t0[4].0 * t168 - qd[8] * t186;
-        let t188 = t0[3].1 * t172 - t0[3].0 * t170 - qd[7] * t177;
-        let t189 = t167 * t56 + t188;
-        let t190 = t174 - t164 * t63;
-        let t191 = t0[5].1 * t190 - t0[5].0 * t182;
-        let t192 = t0[5].1 * t187 + t0[5].0 * t189 + qd[9] * t191;
+        let t183 = t0[4].1 * t167 + t0[4].0 * t176 + qd[8] * t182;
+        let t184 = t183;
+        let t185 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t186 = t184 + t185 * t81;
+        let t187 = t0[4].1 * t181 + t0[4].0 * t179;
+        let t188 = t0[4].1 * t176 - t0[4].0 * t167 - qd[8] * t187;
+        let t189 = t0[3].1 * t172 - t0[3].0 * t169 - qd[7] * t177;
+        let t190 = t166 * t52 + t189;
+        let t191 = t174 - t163 * t58;
+        let t192 = t0[5].1 * t191 - t0[5].0 * t182;
         (
             t175,
             t176,
@@ -11512,24 +11491,28 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t208,
         t209,
     ) = {
-        let t193 = t0[5].1 * t182 + t0[5].0 * t190;
-        let t194 = t186 - t184 * t78;
-        let t195 = t0[6].1 * t193 + t0[6].0 * t194;
-        let t196 = t90 * (t0[6].1 * t185 - t0[6].0 * t192 - qd[10] * t195);
-        let t197 = t0[6].1 * t194 - t0[6].0 * t193;
-        let t198 = t91 * (t0[6].1 * t192 + t0[6].0 * t185 + qd[10] * t197);
-        let t199 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t200 = t191 + nalgebra::convert::<f64, T>(0.088_f64) * t84;
-        let t201 = t90 * t200 - (t199 * t92 + t146 * t95);
-        let t202 = t92 * t201;
-        let t203 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t204 = t203 * t92 - t199 * t89 - t144 * t95 + t91 * t200;
-        let t205 = t89 * t204;
-        let t206 = t90 * t195 * t95;
-        let t207 = t86 * t197 * t95;
-        out0[10] = t147 - t145 + t148 + t196 + t198 + t202 - t205 + t206 - t207;
-        let t208 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t209 = t208 * t100;
+        let t193 = t0[5].1 * t188 + t0[5].0 * t190 + qd[9] * t192;
+        let t194 = t0[5].1 * t182 + t0[5].0 * t191;
+        let t195 = t187 - t185 * t72;
+        let t196 = t0[6].1 * t194 + t0[6].0 * t195;
+        let t197 = t192 + nalgebra::convert::<f64, T>(0.088_f64) * t77;
+        let t198 = t83
+            * (t0[6].1 * t186 - t0[6].0 * t193 - qd[10] * t196 + t196 * t87
+                + t197 * t85);
+        let t199 = t0[6].1 * t195 - t0[6].0 * t194;
+        let t200 = t84
+            * (t0[6].1 * t193 + t0[6].0 * t186 + qd[10] * t199
+                - (t197 * t82 + t199 * t87));
+        out0[10] = t140 - t138 + t141 - t144 - t147 + t198 + t200;
+        let t201 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t202 = t201 * t94;
+        let t203 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t204 = t203 * t81;
+        let t205 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t71;
+        let t206 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
+        let t207 = t206 * t75 - t203 * t77;
+        let t208 = t75 * t207;
+        let t209 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
         (
             t193,
             t194,
@@ -11568,29 +11551,30 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t224,
         t225,
         t226,
-        t227,
     ) = {
-        let t210 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t211 = t210 * t88;
-        let t212 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t77;
-        let t213 = t0[5].1 * t189 - t0[5].0 * t187 - qd[9] * t193;
-        let t214 = t79 * t213;
-        let t215 = t80 * t192;
-        let t216 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
-        let t217 = t216 * t81 - t210 * t84 - t79 * t186;
-        let t218 = t81 * t217;
-        let t219 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
-        let t220 = t219 * t81 + t216 * t78 - t208 * t84 - t80 * t186;
-        let t221 = t78 * t220;
-        let t222 = t79 * t193 * t84;
-        let t223 = t75 * t191 * t84;
-        let t224 = t213 - t184 * t77;
-        let t225 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t95
-            - t144 * t92 - t146 * t89 + t90 * t197 + t91 * t195;
-        let t226 = t203 * t102 + t199 * t101
-            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t88 + t91 * t224
-            + t89 * t225 - t95 * t201 + t90 * t200 * t95 - t197 * t93;
-        let t227 = t0[6].0 * t226;
+        let t210 = t209 * t75 + t206 * t72 - t201 * t77;
+        let t211 = t72 * t210;
+        let t212 = t0[5].1 * t190 - t0[5].0 * t188 - qd[9] * t194;
+        let t213 = t73 * (t212 + t194 * t77 - t187 * t75);
+        let t214 = t74 * (t193 + t187 * t72 - t192 * t77);
+        let t215 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t87
+            - t137 * t85 - t139 * t82;
+        let t216 = t85 * t199 - t82 * t196 - ((t212 - t185 * t71));
+        let t217 = t145 * t96 + t142 * t95
+            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t81 + t82 * t215
+            + t87 * t143 - t79 * t216;
+        let t218 = t0[6].0 * t217;
+        let t219 = t87 * t146 - t85 * t215
+            - (t142 * t96 + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t81)
+            - t90 * t216;
+        let t220 = t0[6].1 * t219;
+        let t221 = t185 * t97;
+        out0[9] = t204 - t202 - t205 + t208 - t211 + t213 + t214 + t218 + t220 + t221;
+        let t222 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t223 = t222 * t80;
+        let t224 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t225 = t224 * t71;
+        let t226 = nalgebra::convert::<f64, T>(0.032564153298_f64);
         (
             t210,
             t211,
@@ -11609,10 +11593,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t224,
             t225,
             t226,
-            t227,
         )
     };
     let (
+        t227,
         t228,
         t229,
         t230,
@@ -11629,31 +11613,34 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t241,
         t242,
         t243,
-        t244,
     ) = {
-        let t228 = t90 * t224
-            - (t199 * t102
-                + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t88)
-            + t95 * t204 - t92 * t225 + t195 * t93 - t86 * t200 * t95;
-        let t229 = t0[6].1 * t228;
-        let t230 = t184 * t103;
-        out0[9] = t211 - t209 - t212 + t214 + t215 + t218 - t221 + t222 - t223 + t227
-            + t229 - t230;
-        let t231 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t232 = t231 * t87;
-        let t233 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t234 = t233 * t77;
-        let t235 = nalgebra::convert::<f64, T>(0.032564153298_f64);
-        let t236 = t235 * t67;
-        let t237 = t69 * t183;
-        let t238 = t65 * t187;
-        let t239 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t240 = t233 * t73 - t239 * t70 + t72 * t190;
-        let t241 = t70 * t240;
-        let t242 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
-        let t243 = t242 * t70 + t239 * t68 - t231 * t73 + t110 * t190;
-        let t244 = t68 * t243;
+        let t227 = t226 * t62;
+        let t228 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t229 = t224 * t67 - t228 * t65;
+        let t230 = t65 * t229;
+        let t231 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
+        let t232 = t231 * t65 + t228 * t63 - t222 * t67;
+        let t233 = t63 * t232;
+        let t234 = t64 * (t182 * t67 - t191 * t65 - t183);
+        let t235 = t60 * (t188 + t187 * t67 - t191 * t63);
+        let t236 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t77
+            - t201 * t75 - t203 * t72;
+        let t237 = t184 + t75 * t192 - t72 * t194;
+        let t238 = t209 * t94 - t206 * t81
+            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t71 + t72 * t236
+            - t77 * t207 - t69 * t237 + t0[6].1 * t217 - t0[6].0 * t219;
+        let t239 = t0[5].0 * t238;
+        let t240 = t206 * t94
+            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t71 + t77 * t210
+            - t75 * t236 - t93 * t237
+            - ((t140 - t138 + t141 - (t144 + t147) + t198 + t200) + t185 * t101);
+        let t241 = t0[5].1 * t240;
+        out0[8] = t225 - t223 - t227 + t230 + t233 - t234 - t235 + t239 + t241;
+        let t242 = nalgebra::convert::<f64, T>(0.019382999999999997_f64)
+            * (t150 * t37 - t151);
+        let t243 = t126 * (t155 - t154 * t37);
         (
+            t227,
             t228,
             t229,
             t230,
@@ -11670,10 +11657,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t241,
             t242,
             t243,
-            t244,
         )
     };
     let (
+        t244,
         t245,
         t246,
         t247,
@@ -11692,37 +11679,29 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t260,
         t261,
     ) = {
-        let t245 = t69 * t182 * t73;
-        let t246 = t110 * t186 * t73;
-        let t247 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t84
-            - t208 * t81 - t210 * t78 + t79 * t191 + t80 * t193;
-        let t248 = t219 * t100 - t216 * t88
-            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t77 - t80 * t183
-            + t78 * t247 - t84 * t217 - (t191 * t82 + t79 * t186 * t84) + t0[6].1 * t226
-            - t0[6].0 * t228;
-        let t249 = t0[5].0 * t248;
-        let t250 = t216 * t100
-            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t77 - t79 * t183
-            + t84 * t220 - t81 * t247 + t75 * t186 * t84 + t193 * t82
-            - ((t147 - t145 + t148 + t196 + t198 + t202 - t205 + t206 - t207)
-                + t184 * t106);
-        let t251 = t0[5].1 * t250;
-        out0[8] = t234 - t232 - t236 + t237 - t238 + t241 + t244 - t245 - t246 + t249
-            + t251;
-        let t252 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t253 = t252 * t152;
-        let t254 = t131 * t156;
-        let t255 = t252 * t151 * t41;
-        let t256 = nalgebra::convert::<f64, T>(0.012181199999999998_f64) * t155 * t41;
-        let t257 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
-        let t258 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t259 = nalgebra::convert::<f64, T>(1.1129807139544998_f64) * qd[5]
-            - t258 * t0[1].0 * t41
-            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t41
-            + t132 * t157 + t119 * t159;
-        let t260 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t261 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t244 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
+        let t245 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t246 = nalgebra::convert::<f64, T>(1.1129807139544998_f64) * qd[5]
+            - t245 * t0[1].0 * t37
+            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t37;
+        let t247 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t248 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t249 = t247 * t0[1].0 * t37 + t248 * qd[5];
+        let t250 = t0[1].0 * t37 * t156 + t0[1].1 * t37 * t158 - t151;
+        let t251 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
+        let t252 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
+        let t253 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t254 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t255 = nalgebra::convert::<f64, T>(0.134381931695_f64) * t49 - t253 * t47
+            - t254 * t44;
+        let t256 = t252 * t47 + t254 * t49;
+        let t257 = t171 + t47 * t168 - t44 * t161;
+        let t258 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
+        let t259 = nalgebra::convert::<f64, T>(0.15541112366_f64);
+        let t260 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t261 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
         (
+            t244,
             t245,
             t246,
             t247,
@@ -11762,35 +11741,34 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t278,
         t279,
     ) = {
-        let t262 = t260 * t0[1].0 * t41 + t261 * qd[5] + t42 * t155;
-        let t263 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
-        let t264 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
-        let t265 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t266 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t267 = nalgebra::convert::<f64, T>(0.134381931695_f64) * t53 - t265 * t50
-            - t266 * t47 + t48 * t169 - t49 * t162;
-        let t268 = t264 * t50 + t266 * t53 + t48 * t157;
-        let t269 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
-        let t270 = nalgebra::convert::<f64, T>(0.15541112366_f64);
-        let t271 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t272 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t273 = t271 * t60 - t272 * t57
-            + nalgebra::convert::<f64, T>(0.6958489984045_f64) * t63
-            - (t58 * t174 + t59 * t177);
-        let t274 = t270 * t60 - t272 * t63 - t58 * t180;
-        let t275 = t235 * t73 - t231 * t70 - t233 * t68 + t69 * t186 - t65 * t182;
-        let t276 = t242 * t87 - t239 * t77 + t231 * t67 + t110 * t189 + t186 * t71
-            + t72 * t190 * t73 - (t68 * t275 + t73 * t240) + t0[5].1 * t248
-            - t0[5].0 * t250;
-        let t277 = t72 * t189 - (t239 * t87 + t233 * t67) + t73 * t243 - t70 * t275
-            + t182 * t71 - t65 * t190 * t73
-            - ((t211 - t209 - t212 + t214 + t215 + t218 - t221 + t222 - t223 + t227
-                + t229 - t230));
-        let t278 = t269 * t76 - t270 * t67
-            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t56 - t59 * t165
-            + t57 * t273 - t63 * t274 + t174 * t61 - t58 * t180 * t63 + t0[4].1 * t276
-            - t0[4].0 * t277 - t178 * t114;
-        let t279 = t269 * t60 + t270 * t57 + t271 * t63 - t59 * t180;
+        let t262 = t260 * t56 - t261 * t53
+            + nalgebra::convert::<f64, T>(0.6958489984045_f64) * t58;
+        let t263 = t259 * t56 - t261 * t58;
+        let t264 = t56 * t174 - t53 * t177 - t164;
+        let t265 = t226 * t67 - t222 * t65 - t224 * t63;
+        let t266 = t190 + t63 * t182 - t65 * t187;
+        let t267 = t231 * t80 - t228 * t71 + t222 * t62 - (t63 * t265 + t67 * t229)
+            + t100 * t266 + t0[5].1 * t238 - t0[5].0 * t240;
+        let t268 = t67 * t232 - t65 * t265 - (t228 * t80 + t224 * t62) + t106 * t266
+            - ((t204 - t202 - t205 + t208 - t211 + t213 + t214 + t218 + t220 + t221));
+        let t269 = t258 * t70 - t259 * t62
+            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t52 + t53 * t262
+            - t58 * t263 + t51 * t264 + t0[4].1 * t267 - t0[4].0 * t268 - t178 * t111;
+        let t270 = t258 * t56 + t259 * t53 + t260 * t58;
+        let t271 = t259 * t70
+            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t52 + t58 * t270
+            - t56 * t262 + t105 * t264 + t225 - t223 - t227 + t230 + t233 - (t234 + t235)
+            + t239 + t241 - t163 * t111;
+        let t272 = t251 * t61 - t252 * t52
+            + nalgebra::convert::<f64, T>(0.005487918_f64) * qd[5] * t0[1].0 * t37
+            + t44 * t255 + t49 * t256 + t43 * t257 + t0[3].1 * t269 - t0[3].0 * t271;
+        let t273 = t251 * t47 - t252 * t44 - t253 * t49;
+        let t274 = t260 * t70;
+        let t275 = t261 * t62;
+        let t276 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t52;
+        let t277 = t56 * t263;
+        let t278 = t53 * t270;
+        let t279 = t54 * (t189 + t177 * t58 + t180 * t56);
         (
             t262,
             t263,
@@ -11830,38 +11808,41 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t294,
         t295,
         t296,
-        t297,
     ) = {
-        let t280 = t270 * t76
-            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t56 - t58 * t165
-            + t63 * t279 - t60 * t273 + t55 * t180 * t63 - t177 * t61 + t234 - t232
-            - t236 + t237 - t238 + t241 + t244 - (t245 + t246) + t249 + t251
-            - t164 * t114;
-        let t281 = t263 * t66 - t264 * t56
-            + nalgebra::convert::<f64, T>(0.005487918_f64) * qd[5] * t0[1].0 * t41
-            + t49 * t171 + t47 * t267 + t53 * t268 - (t169 * t51 + t48 * t157 * t53)
-            + t0[3].1 * t278 - t0[3].0 * t280;
-        let t282 = t263 * t50 - t264 * t47 - t265 * t53 + t49 * t157;
-        let t283 = t271 * t76;
-        let t284 = t272 * t67;
-        let t285 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t56;
-        let t286 = t58 * t188;
-        let t287 = t59 * t175;
-        let t288 = t60 * t274;
-        let t289 = t57 * t279;
-        let t290 = t58 * t177 * t63;
-        let t291 = t55 * t174 * t63;
-        let t292 = (t0[4].0 * t276 + t0[4].1 * t277);
-        let t293 = t164 * t111;
-        let t294 = t178 * t108;
-        let t295 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * qd[5]
-            * t0[1].0 * t41 - t264 * t66 - t48 * t171 + t53 * t282 - t50 * t267
-            + t162 * t51 - t46 * t157 * t53
-            - ((t283 + t284 - t285 - (t286 + t287) + t288 - t289 + t291 - t290
-                - (t292 + t293 + t294)) + t164 * t120);
-        let t296 = t260 * t0[1].1 * t41 - t257 * t0[1].0 * t41
-            + nalgebra::convert::<f64, T>(0.00010540702_f64) * qd[5] - t43 * t155;
-        let t297 = t265 * t66;
+        let t280 = t55 * (t175 - (t180 * t53 + t174 * t58));
+        let t281 = (t0[4].0 * t267 + t0[4].1 * t268);
+        let t282 = t163 * t107;
+        let t283 = t178 * t103;
+        let t284 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * qd[5]
+            * t0[1].0 * t37 - t252 * t61 + t49 * t273 - t47 * t255 - t110 * t257
+            - ((t274 + t275 - t276 + t277 - t278 - (t279 + t280) - (t281 + t282 + t283))
+                + t163 * t116);
+        let t285 = t247 * t0[1].1 * t37 - t244 * t0[1].0 * t37
+            + nalgebra::convert::<f64, T>(0.00010540702_f64) * qd[5];
+        let t286 = t253 * t61;
+        let t287 = t254 * t52;
+        let t288 = nalgebra::convert::<f64, T>(0.134381931695_f64) * qd[5] * t0[1].0
+            * t37;
+        let t289 = t47 * t256;
+        let t290 = t44 * t273;
+        let t291 = t45 * (t162 + t161 * t49 - t156 * t47);
+        let t292 = t46 * (t169 + t156 * t44 - t168 * t49);
+        let t293 = t0[3].0 * t269;
+        let t294 = t0[3].1 * t271;
+        let t295 = t163 * t112;
+        let t296 = (t0[1].0
+            * (t0[2].1 * t272 - t0[2].0 * t284
+                - nalgebra::convert::<f64, T>(0.316_f64) * t127
+                - (t244 * qd[5] * t0[1].1 * t37
+                    + nalgebra::convert::<f64, T>(0.00315747462_f64) * qd[5] * t0[1].0
+                        * t37 + t0[1].1 * t37 * t246 + qd[5] * t249 + t39 * t250))
+            + t0[1].1
+                * (t247 * qd[5] * t0[1].1 * t37 + qd[5] * t285 + t0[1].0 * t37 * t246
+                    + t38 * t250
+                    - ((t291 - t292 - (t286 + t287 + t288) - (t289 + t290) + t293 + t294
+                        + t295))));
+        out0[2] = t242 - t130 * t119 - t243 + t23 - t25 - t30 - t32 - t14 * t131 - t296
+            + t148 * t132 - t12 * t133;
         (
             t280,
             t281,
@@ -11880,49 +11861,19 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t294,
             t295,
             t296,
-            t297,
         )
     };
-    let (t298, t299, t300, t301, t302, t303, t304, t305, t306, t307, t308, t309) = {
-        let t298 = t266 * t56;
-        let t299 = nalgebra::convert::<f64, T>(0.134381931695_f64) * qd[5] * t0[1].0
-            * t41;
-        let t300 = t48 * t163;
-        let t301 = t49 * t170;
-        let t302 = t50 * t268;
-        let t303 = t47 * t282;
-        let t304 = t48 * t162 * t53;
-        let t305 = t46 * t169 * t53;
-        let t306 = t0[3].0 * t278;
-        let t307 = t0[3].1 * t280;
-        let t308 = t164 * t115;
-        let t309 = (t0[1].0
-            * (t43 * t152
-                - (t257 * qd[5] * t0[1].1 * t41
-                    + nalgebra::convert::<f64, T>(0.00315747462_f64) * qd[5] * t0[1].0
-                        * t41) + t157 * t44 + t42 * qd[5] * t155
-                - (t0[1].1 * t41 * t259 + qd[5] * t262) + t0[2].1 * t281 - t0[2].0 * t295
-                - nalgebra::convert::<f64, T>(0.316_f64) * t133)
-            + t0[1].1
-                * (t260 * qd[5] * t0[1].1 * t41 - t42 * t152 + qd[5] * t296
-                    + t0[1].0 * t41 * t259 + t119 * qd[5] * t155 + t159 * t44
-                    - ((t300 - t301 - (t297 + t298 + t299) + t304 + t305 - (t302 + t303)
-                        + t306 + t307 - t308))));
-        out0[2] = t7 * t123 - t6 * t136 + t7 * t125 - t9 * t137 - t253 - t254 + t255
-            + t256 - t28 - t30 + t31 + t32 - t35 + t37 + t10 * t138 - t309 + t149 * t139
-            - t8 * t140 - nalgebra::convert::<f64, T>(0.0855_f64) * qd[2] * t6
-            - nalgebra::convert::<f64, T>(1.0492003_f64) * qd[2] * t7;
-        out0[4] = t255 - t253 - t254 + t256 - t309;
-        out0[5] = t261 * qd[5] * t0[1].0 * t41 - t258 * qd[5] * t0[1].1 * t41
-            + t132 * t171 + t119 * t158 - t0[1].0 * t41 * t262 + t0[1].1 * t41 * t296
-            - t132 * qd[5] * t159 + t43 * qd[5] * t157 + t0[2].0 * t281 + t0[2].1 * t295
-            + t153 * t117;
-        out0[6] = t300 - t297 - t298 - t299 - t301 - t302 - t303 + t304 + t305 + t306
-            + t307 - t308;
-        out0[7] = t283 + t284 - t285 - t286 - t287 + t288 - t289 - t290 + t291 - t292
-            - t293 - t294;
-        (t298, t299, t300, t301, t302, t303, t304, t305, t306, t307, t308, t309)
-    };
+    {
+        out0[4] = t242 - t243 - t296;
+        out0[5] = t248 * qd[5] * t0[1].0 * t37 - t245 * qd[5] * t0[1].1 * t37
+            - t0[1].0 * t37 * t249 + t0[1].1 * t37 * t285
+            - t41 * (qd[5] * t158 + t0[1].0 * t154 * t37 - t170)
+            + nalgebra::convert::<f64, T>(3.333592032_f64)
+                * (t157 + qd[5] * t156 - t0[1].1 * t154 * t37) + t0[2].0 * t272
+            + t0[2].1 * t284 + t152 * t114;
+        out0[6] = t291 - t286 - t287 - t288 - t289 - t290 - t292 + t293 + t294 + t295;
+        out0[7] = t274 + t275 - t276 + t277 - t278 - t279 - t280 - t281 - t282 - t283;
+    }
     out0
 }
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 12: the reduced bias, contracted with nu before
@@ -11986,20 +11937,21 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let t3 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
         let t4 = nu[1] + nu[10];
         let t5 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t7 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t8 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t9 = t8 * nu[1] * t0[7].1;
-        let t10 = nu[0] * t0[7].0;
-        let t11 = t9 + t10;
-        let t12 = nu[0] * nu[1] * t0[7].0 + nu[10] * t11;
-        let t13 = nu[0] * t0[7].1 - t8 * nu[1] * t0[7].0;
-        let t14 = t0[8].1 * t13 - nu[2] * t0[8].0;
-        let t15 = nu[2] * t0[8].1 + t0[8].0 * t13;
-        let t16 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
-        let t17 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t18 = t17 * t4 - t9 - t10;
-        let t19 = t16 * t0[8].0 * t4 + t5 * nu[11] + t2 * t18;
+        let t6 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t7 = t6 * t0[8].0 * t4 + t5 * nu[11];
+        let t8 = nalgebra::convert::<f64, T>(0.0016200097666666667_f64);
+        let t9 = t8 * t0[8].0 * t4 - t6 * t0[8].1 * t4
+            + nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11];
+        let t10 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t11 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t12 = nu[0] * nu[1] * t0[7].0;
+        let t13 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t14 = t13 * nu[1] * t0[7].1;
+        let t15 = nu[0] * t0[7].0;
+        let t16 = t14 + t15;
+        let t17 = nu[10] * t16;
+        let t18 = t12 + t17;
+        let t19 = nalgebra::convert::<f64, T>(0.08_f64) * t4 - t14 - t15;
         (
             t0,
             t1,
@@ -12042,43 +11994,39 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t35,
         t36,
         t37,
-        t38,
     ) = {
-        let t20 = nalgebra::convert::<f64, T>(0.0016200097666666667_f64);
-        let t21 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t22 = t20 * t0[8].0 * t4 - t16 * t0[8].1 * t4
-            + nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11]
-            - t21 * t18;
         out0[11] = nu[0] * nu[1] * t0[7].0 * (t1 * t0[8].1 - t2 * t0[8].0)
-            - t3 * nu[11] * t0[8].1 * t4 - t5 * nu[11] * t0[8].0 * t4
-            + t6 * (t0[8].0 * t12 - t7 * t0[8].1 - nu[11] * t14)
-            - t1 * (t7 * t0[8].0 + t0[8].1 * t12 + nu[11] * t15) + t0[8].0 * t4 * t19
-            + t0[8].1 * t4 * t22 + t6 * nu[11] * t14 + t21 * nu[11] * t15;
-        let t23 = t1 * nu[11] * t0[8].1 * t4;
-        let t24 = (t6 * nu[11] * t0[8].0 * t4 - t21 * nu[11] * t0[8].1 * t4);
-        let t25 = t2 * nu[11] * t0[8].0 * t4;
-        let t26 = t17 * (t23 - t24 - t25);
-        let t27 = nalgebra::convert::<f64, T>(0.09020008_f64);
-        let t28 = nu[0] * nu[1] * t0[7].1 + nu[10] * t13;
-        let t29 = t27 * t28;
-        let t30 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t31 = t30 * t12;
-        let t32 = t27 * t4 * t13;
-        let t33 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t4 * t11;
-        let t34 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t4
-            - t3 * t0[8].0 * t4 + nalgebra::convert::<f64, T>(0.0041600489_f64) * nu[11]
-            - t6 * t15 + t1 * t14;
-        let t35 = t2 * t0[8].1 * t4 + t21 * t0[8].0 * t4;
-        let t36 = (t0[8].0
-            * (t20 * nu[11] * t0[8].1 * t4
+            - t3 * nu[11] * t0[8].1 * t4 - t5 * nu[11] * t0[8].0 * t4 + t0[8].0 * t4 * t7
+            + t0[8].1 * t4 * t9
+            + t10 * (t0[8].0 * t18 - t11 * t0[8].1 + t0[8].0 * t4 * t19)
+            - t1 * (t11 * t0[8].0 + t0[8].1 * t18 + t0[8].1 * t4 * t19);
+        let t20 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t21 = t10 * nu[11] * t0[8].0 * t4 - t20 * nu[11] * t0[8].1 * t4;
+        let t22 = nalgebra::convert::<f64, T>(0.16_f64) * t21;
+        let t23 = nalgebra::convert::<f64, T>(0.09020008_f64);
+        let t24 = nu[0] * nu[1] * t0[7].1;
+        let t25 = nu[0] * t0[7].1 - t13 * nu[1] * t0[7].0;
+        let t26 = nu[10] * t25;
+        let t27 = t23 * (t4 * t25 - t24 - t26);
+        let t28 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t29 = t28 * (t4 * t16 - t12 - t17);
+        let t30 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t4
+            - t3 * t0[8].0 * t4 + nalgebra::convert::<f64, T>(0.0041600489_f64) * nu[11];
+        let t31 = t0[8].0 * t4 * (nu[2] * t0[8].1 + t0[8].0 * t25) - t24 - t26
+            + t0[8].1 * t4 * (t0[8].1 * t25 - nu[2] * t0[8].0);
+        let t32 = (t0[8].0
+            * (t8 * nu[11] * t0[8].1 * t4
                 + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * nu[11]
-                    * t0[8].0 * t4 + t21 * t28 - t0[8].1 * t4 * t34 + nu[11] * t19
-                - t35 * t15 - t2 * nu[11] * t18)
+                    * t0[8].0 * t4 - t0[8].1 * t4 * t30 + nu[11] * t7 - t20 * t31)
             + t0[8].1
-                * (t2 * t28 - t16 * nu[11] * t0[8].1 * t4 + nu[11] * t22
-                    + t0[8].0 * t4 * t34 + t1 * nu[11] * t18 - t35 * t14));
-        let t37 = t0[7].1 * (t27 + t6 * t0[8].1 + t1 * t0[8].0);
-        let t38 = t30 * t0[7].0;
+                * (nu[11] * t9 - t6 * nu[11] * t0[8].1 * t4 + t0[8].0 * t4 * t30
+                    - t2 * t31));
+        let t33 = t0[7].1 * (t23 + t10 * t0[8].1 + t1 * t0[8].0);
+        let t34 = t28 * t0[7].0;
+        out0[10] = t27 - t22 - t29 - t32 + nu[0] * nu[1] * (t33 - t34);
+        let t35 = t2 * t0[8].1 * t4 + t20 * t0[8].0 * t4;
+        let t36 = nu[11] * nu[11];
+        let t37 = t0[8].1 * t4 * t35 + t10 * t36;
         (
             t20,
             t21,
@@ -12098,10 +12046,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t35,
             t36,
             t37,
-            t38,
         )
     };
     let (
+        t38,
         t39,
         t40,
         t41,
@@ -12122,27 +12070,28 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t56,
         t57,
     ) = {
-        out0[10] = t26 - t29 + t31 + t32 - t33 - t36 + nu[0] * nu[1] * (t37 - t38);
-        let t39 = nu[11] * nu[11];
-        let t40 = t0[8].1 * t4 * t35 + t2 * t39;
-        let t41 = t1 * t39 + t0[8].0 * t4 * t35;
-        let t42 = nu[1] + nu[3];
+        let t38 = t20 * t36 + t0[8].0 * t4 * t35;
+        let t39 = nu[1] + nu[3];
+        let t40 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t41 = nalgebra::convert::<f64, T>(3.333592032_f64);
+        let t42 = t40 * t0[1].1 * t39 - t41 * t0[1].0 * t39;
         let t43 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t44 = nalgebra::convert::<f64, T>(3.333592032_f64);
-        let t45 = t43 * t0[1].1 * t42 - t44 * t0[1].0 * t42;
-        let t46 = nu[4] * nu[4];
-        let t47 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t48 = nu[4] * t0[2].1 + t0[1].0 * t0[2].0 * t42;
-        let t49 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t50 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t51 = nu[4] * t0[2].0 - t0[1].0 * t0[2].1 * t42;
-        let t52 = t49 * t48 - t50 * t51;
-        let t53 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t54 = nu[5] + t0[1].1 * t42;
-        let t55 = t54 * t54;
-        let t56 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t57 = nu[4] * t0[1].1 * t0[2].0 * t42 - nu[5] * t51;
+        let t44 = nu[4] * nu[4];
+        let t45 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t46 = nu[4] * t0[2].1 + t0[1].0 * t0[2].0 * t39;
+        let t47 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t48 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t49 = nu[4] * t0[2].0 - t0[1].0 * t0[2].1 * t39;
+        let t50 = t47 * t46 - t48 * t49;
+        let t51 = nu[5] + t0[1].1 * t39;
+        let t52 = t51 * t51;
+        let t53 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t54 = nu[4] * t0[1].1 * t0[2].0 * t39 - nu[5] * t49;
+        let t55 = t0[3].1 * t51;
+        let t56 = t0[3].0 * t49;
+        let t57 = t55 - t56;
         (
+            t38,
             t39,
             t40,
             t41,
@@ -12186,26 +12135,26 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t76,
         t77,
     ) = {
-        let t58 = t0[3].1 * t54;
-        let t59 = t0[3].0 * t51;
-        let t60 = t58 - t59;
-        let t61 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t62 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t63 = t0[3].1 * t51 + t0[3].0 * t54;
-        let t64 = t61 * t60 + t62 * t63;
-        let t65 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t66 = nu[6] - t48;
-        let t67 = t66 * t66;
-        let t68 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t69 = nu[5] * t48 - nu[4] * t0[1].1 * t0[2].1 * t42;
-        let t70 = nu[4] * t0[1].0 * t0[3].1 * t42 + t0[3].0 * t69 + nu[6] * t63;
-        let t71 = t0[4].1 * t66 + t0[4].0 * t63;
-        let t72 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t73 = t0[4].1 * t63 - t0[4].0 * t66;
-        let t74 = t72 * t71 - t68 * t73;
-        let t75 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t76 = nu[7] + t58 - t59;
-        let t77 = t76 * t76;
+        let t58 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
+        let t59 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t60 = t0[3].1 * t49 + t0[3].0 * t51;
+        let t61 = t58 * t57 + t59 * t60;
+        let t62 = nu[6] - t46;
+        let t63 = t62 * t62;
+        let t64 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t65 = nu[5] * t46 - nu[4] * t0[1].1 * t0[2].1 * t39;
+        let t66 = nu[4] * t0[1].0 * t0[3].1 * t39 + t0[3].0 * t65 + nu[6] * t60;
+        let t67 = t0[4].1 * t62 + t0[4].0 * t60;
+        let t68 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t69 = t0[4].1 * t60 - t0[4].0 * t62;
+        let t70 = t68 * t67 - t64 * t69;
+        let t71 = nu[7] + t55 - t56;
+        let t72 = t71 * t71;
+        let t73 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t74 = t0[3].1 * t65 - nu[4] * t0[1].0 * t0[3].0 * t39 + nu[6] * t57;
+        let t75 = t0[4].1 * t54 - t0[4].0 * t74 - nu[7] * t69;
+        let t76 = t0[5].1 * t71 - t0[5].0 * t69;
+        let t77 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
         (
             t58,
             t59,
@@ -12252,25 +12201,25 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t97,
     ) = {
         let t78 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t79 = t0[3].1 * t69 - nu[4] * t0[1].0 * t0[3].0 * t42 + nu[6] * t60;
-        let t80 = t0[4].1 * t57 - t0[4].0 * t79 - nu[7] * t73;
-        let t81 = t0[5].1 * t76 - t0[5].0 * t73;
-        let t82 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
-        let t83 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t84 = t0[5].1 * t73 + t0[5].0 * t76;
-        let t85 = t82 * t81 + t83 * t84;
-        let t86 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
-        let t87 = nu[8] + t71;
-        let t88 = t87 * t87;
-        let t89 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t90 = t0[4].1 * t79 + t0[4].0 * t57 - nu[7] * t71;
-        let t91 = t0[5].1 * t70 + t0[5].0 * t90 + nu[8] * t84;
-        let t92 = t0[6].1 * t87 - t0[6].0 * t84;
-        let t93 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t94 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t95 = t0[6].1 * t84 + t0[6].0 * t87;
-        let t96 = t93 * t92 + t94 * t95;
-        let t97 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t79 = t0[5].1 * t69 + t0[5].0 * t71;
+        let t80 = t77 * t76 + t78 * t79;
+        let t81 = nu[8] + t67;
+        let t82 = t81 * t81;
+        let t83 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t84 = t0[4].1 * t74 + t0[4].0 * t54 - nu[7] * t67;
+        let t85 = t0[5].1 * t66 + t0[5].0 * t84 + nu[8] * t79;
+        let t86 = t0[6].1 * t81 - t0[6].0 * t79;
+        let t87 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t89 = t0[6].1 * t79 + t0[6].0 * t81;
+        let t90 = t87 * t86 + t88 * t89;
+        let t91 = nu[9] - t76;
+        let t92 = t91 * t91;
+        let t93 = t83 * t85 - ((t86 * t90 + t87 * t92));
+        let t94 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t95 = t94 * t85 + (t83 * t92 + t89 * t90);
+        let t96 = t0[6].1 * t93 - t73 * t75 - ((t76 * t80 + t77 * t82)) - t0[6].0 * t95;
+        let t97 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
         (
             t78,
             t79,
@@ -12316,28 +12265,28 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t116,
         t117,
     ) = {
-        let t98 = nu[9] - t81;
-        let t99 = t98 * t98;
-        let t100 = t89 * t91 - t92 * t96 - t97 * t99;
-        let t101 = t97 * t91 + t94 * t99 + t95 * t96;
-        let t102 = t0[6].1 * t100 - t78 * t80 - t81 * t85 - t86 * t88 - t0[6].0 * t101;
-        let t103 = t0[5].1 * t90 - t0[5].0 * t70 + nu[8] * t81;
-        let t104 = t0[6].1 * t80 + t0[6].0 * t103 + nu[9] * t95;
-        let t105 = t0[6].1 * t103 - t0[6].0 * t80 + nu[9] * t92;
-        let t106 = t93 * t95 * t98 - ((t94 * t105 - t93 * t104)) - t89 * t92 * t98;
-        let t107 = t83 * t88 - t86 * t80 + t84 * t85 - t106;
-        let t108 = t68 * t70 + t71 * t74 + t75 * t77 + t0[5].1 * t102 - t0[5].0 * t107;
-        let t109 = t0[4].1 * t108;
-        let t110 = t0[6].0 * t100;
-        let t111 = t0[6].1 * t101;
-        let t112 = t72 * t70 - t68 * t77 + t73 * t74
-            - ((t82 * t84 * t87 - ((t83 * t103 - t82 * t91)) - t78 * t81 * t87 + t110
-                + t111));
-        let t113 = t0[4].0 * t112;
-        let t114 = t56 * t57 + t60 * t64 + t65 * t67 + t109 - t113;
-        let t115 = (t72 * t80 + t68 * t90);
-        let t116 = t72 * t73 * t76;
-        let t117 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t98 = t0[5].1 * t84 - t0[5].0 * t66 + nu[8] * t76;
+        let t99 = t0[6].1 * t75 + t0[6].0 * t98 + nu[9] * t89;
+        let t100 = t0[6].1 * t98 - t0[6].0 * t75 + nu[9] * t86;
+        let t101 = (t88 * t100 - t87 * t99) + (t88 * t86 * t91 - t94 * t89 * t91);
+        let t102 = (t73 * t82 + t79 * t80) - t97 * t75 + t101;
+        let t103 = t64 * t66 + (t67 * t70 + t68 * t72) + t0[5].1 * t96 - t0[5].0 * t102;
+        let t104 = t0[4].1 * t103;
+        let t105 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t106 = t0[6].0 * t93;
+        let t107 = t0[6].1 * t95;
+        let t108 = t68 * t66 - ((t105 * t72 - t69 * t70))
+            - ((t106 - ((t78 * t98 - t77 * t85)) - ((t78 * t76 * t81 - t97 * t79 * t81))
+                + t107));
+        let t109 = t0[4].0 * t108;
+        let t110 = t53 * t54 + (t57 * t61 + t58 * t63) + t104 - t109;
+        let t111 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
+        let t112 = (t68 * t75 + t64 * t84);
+        let t113 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t114 = (t113 * t69 * t71 + t64 * t67 * t71);
+        let t115 = t0[5].0 * t96;
+        let t116 = t0[5].1 * t102;
+        let t117 = t111 * t54 - ((t53 * t63 + t60 * t61)) + t112 - t114 + t115 + t116;
         (
             t98,
             t99,
@@ -12382,31 +12331,33 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t135,
         t136,
     ) = {
-        let t118 = t117 * t71 * t76;
-        let t119 = t0[5].0 * t102;
-        let t120 = t0[5].1 * t107;
-        let t121 = t65 * t57 - t62 * t67 - t63 * t64 + t115 - t116 - t118 + t119 + t120;
-        let t122 = t47 * nu[4] * t0[1].0 * t42 - t48 * t52 - t53 * t55 + t0[3].1 * t114
-            - t0[3].0 * t121;
-        let t123 = t0[2].1 * t122;
-        let t124 = t0[4].0 * t108 + t0[4].1 * t112;
-        let t125 = t56 * t60 * t66 - ((t61 * t70 - t62 * t79)) - t61 * t63 * t66 - t124;
-        let t126 = t51 * t52 - t53 * nu[4] * t0[1].0 * t42 - t50 * t55 - t125;
-        let t127 = t0[2].0 * t126;
-        let t128 = t0[1].1 * t42 * t45 + t43 * t46 + t123 - t127;
-        let t129 = nalgebra::convert::<f64, T>(3.333592032_f64);
-        let t130 = t0[3].0 * t114;
-        let t131 = t0[3].1 * t121;
-        let t132 = t129 * t46 - t0[1].0 * t42 * t45
-            - ((t49 * t51 * t54 - ((t49 * t57 - t50 * t69)) + t47 * t48 * t54 + t130
-                + t131));
+        let t118 = t45 * nu[4] * t0[1].0 * t39 - ((t46 * t50 + t47 * t52))
+            + t0[3].1 * t110 - t0[3].0 * t117;
+        let t119 = t0[2].1 * t118;
+        let t120 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t121 = t0[4].0 * t103 + t0[4].1 * t108;
+        let t122 = (t58 * t66 - t59 * t74) + (t111 * t60 * t62 - t59 * t57 * t62) + t121;
+        let t123 = t122 - t120 * nu[4] * t0[1].0 * t39 - ((t45 * t52 - t49 * t50));
+        let t124 = t0[2].0 * t123;
+        let t125 = (t0[1].1 * t39 * t42 + t43 * t44) + t119 - t124;
+        let t126 = t0[3].0 * t110;
+        let t127 = t0[3].1 * t117;
+        let t128 = (t0[1].0 * t39 * t42 - t41 * t44)
+            + ((t120 * t49 * t51 + t48 * t46 * t51) - ((t47 * t54 - t48 * t65)) + t126
+                + t127);
         out0[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-            - ((t0[8].1 * t41 - t0[8].0 * t40)) - ((t0[1].0 * t128 + t0[1].1 * t132));
-        let t133 = t4 * t4;
-        let t134 = nalgebra::convert::<f64, T>(0.09020008_f64) * t133 + t0[8].1 * t40
-            + t0[8].0 * t41;
-        let t135 = t23 - t30 * t133 - t24 - t25;
-        let t136 = t42 * t42;
+            - ((t0[8].1 * t38 - t0[8].0 * t37)) - ((t0[1].0 * t125 - t0[1].1 * t128));
+        let t129 = t4 * t4;
+        let t130 = nalgebra::convert::<f64, T>(0.09020008_f64) * t129 + t0[8].1 * t37
+            + t0[8].0 * t38;
+        let t131 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t132 = t28 * t129 + t131 * t21;
+        let t133 = t39 * t39;
+        let t134 = t0[1].1 * t125
+            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t133
+            + t0[1].0 * t128;
+        let t135 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
+        let t136 = t0[2].0 * t118;
         (
             t118,
             t119,
@@ -12450,31 +12401,28 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t154,
         t155,
     ) = {
-        let t137 = t0[1].1 * t128
-            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t136
-            - t0[1].0 * t132;
-        let t138 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
-        let t139 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t140 = t0[2].0 * t122;
-        let t141 = t0[2].1 * t126;
-        let t142 = t129 * nu[4] * t0[1].1 * t42 - t138 * t136
-            + (t139 * nu[4] * t0[1].0 * t42 + t44 * nu[4] * t0[1].1 * t42)
-            + t43 * nu[4] * t0[1].0 * t42 + t140 + t141;
-        out0[0] = t0[0].1 * t137 - t0[7].1 * t134 - t0[7].0 * t135 - t0[0].0 * t142
-            + nalgebra::convert::<f64, T>(0.723193886_f64) * nu[1] * nu[1];
-        let t143 = t94 * t0[6].1 - t97 * t0[6].0;
-        let t144 = t93 * t0[6].1 + t94 * t0[6].0;
-        let t145 = t0[4].1 * t0[5].1 * t143 + t0[4].0 * t144;
-        let t146 = t0[3].1 * t145 - t0[3].0 * t0[5].0 * t143;
-        let t147 = t0[4].0 * t0[5].1 * t143 - t0[4].1 * t144;
-        let t148 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t149 = t148 * t105;
-        let t150 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t151 = t150 * t104;
-        let t152 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t91;
-        let t153 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t154 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t155 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t137 = t0[2].1 * t123;
+        let t138 = t131 * (t43 * nu[4] * t0[1].0 * t39 + t41 * nu[4] * t0[1].1 * t39)
+            - t135 * t133 + t136 + t137;
+        let t139 = nu[1] * nu[1];
+        out0[0] = t0[7].0 * t132 - t0[7].1 * t130 + t0[0].1 * t134 - t0[0].0 * t138
+            + nalgebra::convert::<f64, T>(0.723193886_f64) * t139;
+        let t140 = t88 * t0[6].1 - t94 * t0[6].0;
+        let t141 = t87 * t0[6].1 + t88 * t0[6].0;
+        let t142 = t0[4].1 * t0[5].1 * t140 + t0[4].0 * t141;
+        let t143 = t0[3].1 * t142 - t0[3].0 * t0[5].0 * t140;
+        let t144 = t0[4].0 * t0[5].1 * t140 - t0[4].1 * t141;
+        let t145 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t146 = t145 * t100;
+        let t147 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t148 = t147 * t99;
+        let t149 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t85;
+        let t150 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t151 = t150 * t89 + t147 * t91;
+        let t152 = t89 * t151;
+        let t153 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t154 = t153 * t89 - t150 * t86 - t145 * t91;
+        let t155 = t86 * t154;
         (
             t137,
             t138,
@@ -12519,26 +12467,26 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t174,
         t175,
     ) = {
-        let t156 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t157 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t158 = nu[0] * nu[1] * t0[0].1;
-        let t159 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t160 = t159 * nu[1] * t0[0].0 + nu[0] * t0[0].1;
-        let t161 = nu[3] * t160;
-        let t162 = t157 * nu[4] * t0[1].1 * t42 - t158 - t161;
-        let t163 = t0[2].1 * t162;
-        let t164 = t159 * nu[1] * t0[0].1;
-        let t165 = nu[0] * t0[0].0;
-        let t166 = t164 - t165;
-        let t167 = nu[3] * t166 - nu[0] * nu[1] * t0[0].0;
-        let t168 = nu[2] * t0[1].1 + t0[1].0 * t160;
-        let t169 = t0[1].1 * t167 - t7 * t0[1].0 - nu[4] * t168;
-        let t170 = t0[2].0 * t169;
-        let t171 = nu[2] * t0[1].0;
-        let t172 = t0[1].1 * t160;
-        let t173 = t157 * nu[4] - t171 + t172;
-        let t174 = t164 + t157 * t0[1].0 * t42 - t165;
-        let t175 = t0[2].1 * t173 + t0[2].0 * t174;
+        let t156 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t157 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t158 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t159 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t160 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t161 = nu[0] * nu[1] * t0[0].1;
+        let t162 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t163 = t162 * nu[1] * t0[0].0 + nu[0] * t0[0].1;
+        let t164 = nu[3] * t163;
+        let t165 = t160 * nu[4] * t0[1].1 * t39 - t161 - t164;
+        let t166 = t0[2].1 * t165;
+        let t167 = t11 * t0[1].0;
+        let t168 = nu[0] * nu[1] * t0[0].0;
+        let t169 = t162 * nu[1] * t0[0].1;
+        let t170 = nu[0] * t0[0].0;
+        let t171 = t169 - t170;
+        let t172 = nu[3] * t171;
+        let t173 = t172 - t168;
+        let t174 = t0[1].1 * t173;
+        let t175 = nu[2] * t0[1].1 + t0[1].0 * t163;
         (
             t156,
             t157,
@@ -12584,26 +12532,26 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t194,
         t195,
     ) = {
-        let t176 = nu[5] * t175;
-        let t177 = t163 - t156 * nu[4] * t0[1].0 * t42 - t170 - t176;
-        let t178 = t154 * t79 - t155 * t70 - t177;
-        let t179 = t0[2].1 * t174;
-        let t180 = t0[2].0 * t173;
-        let t181 = t179 - t180;
-        let t182 = t0[2].1 * t169 + t0[2].0 * t162 + nu[5] * t181;
-        let t183 = t0[3].1 * t182;
-        let t184 = t172 - t171;
-        let t185 = t7 * t0[1].1 + t0[1].0 * t167 + nu[4] * t184;
-        let t186 = t185 - t156 * t57;
-        let t187 = t0[3].0 * t186;
-        let t188 = t168 - t156 * t48;
-        let t189 = t0[3].1 * t188;
-        let t190 = t0[3].0 * t175;
+        let t176 = t174 - t167 - nu[4] * t175;
+        let t177 = t0[2].0 * t176;
+        let t178 = nu[2] * t0[1].0;
+        let t179 = t0[1].1 * t163;
+        let t180 = t160 * nu[4] - t178 + t179;
+        let t181 = t169 + t160 * t0[1].0 * t39 - t170;
+        let t182 = t0[2].1 * t180 + t0[2].0 * t181;
+        let t183 = nu[5] * t182;
+        let t184 = (t166 - t159 * nu[4] * t0[1].0 * t39 - t177 - t183);
+        let t185 = t157 * t74 - t158 * t66 - t184;
+        let t186 = t0[4].1 * t185;
+        let t187 = t0[2].1 * t176;
+        let t188 = t0[2].0 * t165;
+        let t189 = t0[2].1 * t181;
+        let t190 = t0[2].0 * t180;
         let t191 = t189 - t190;
-        let t192 = nu[6] * t191;
-        let t193 = t154 * t57 + t183 + t187 + t192;
-        let t194 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t195 = t0[3].1 * t175;
+        let t192 = nu[5] * t191;
+        let t193 = t187 + t188 + t192;
+        let t194 = t0[3].1 * t193;
+        let t195 = t11 * t0[1].1;
         (
             t176,
             t177,
@@ -12649,26 +12597,26 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t214,
         t215,
     ) = {
-        let t196 = t0[3].0 * t188;
-        let t197 = t195 - t194 * t66 + t196;
-        let t198 = t155 * t54 + t179 - t180;
-        let t199 = t154 * t63 + t155 * t60 - t198;
-        let t200 = t0[4].1 * t197 - t0[4].0 * t199;
-        let t201 = t0[4].1 * t178 + t0[4].0 * t193 + nu[7] * t200;
-        let t202 = t153 * t91 + t201;
-        let t203 = t0[4].1 * t199 + t0[4].0 * t197;
-        let t204 = t0[4].1 * t193 - t0[4].0 * t178 - nu[7] * t203;
-        let t205 = t0[3].1 * t186;
-        let t206 = t0[3].0 * t182;
-        let t207 = t195 + t196;
-        let t208 = nu[6] * t207;
-        let t209 = t155 * t57 + t205 - t206 - t208;
-        let t210 = t189 - t156 * t66 - t190;
-        let t211 = t0[5].1 * t210;
-        let t212 = t0[5].0 * t200;
-        let t213 = t211 - t212;
-        let t214 = t0[5].1 * t204 + t0[5].0 * t209 + nu[8] * t213;
-        let t215 = t0[5].1 * t200 + t0[5].0 * t210;
+        let t196 = t0[1].0 * t173;
+        let t197 = t179 - t178;
+        let t198 = (t195 + t196 + nu[4] * t197);
+        let t199 = t198 - t159 * t54;
+        let t200 = t0[3].0 * t199;
+        let t201 = t175 - t159 * t46;
+        let t202 = t0[3].1 * t201;
+        let t203 = t0[3].0 * t182;
+        let t204 = t202 - t203;
+        let t205 = nu[6] * t204;
+        let t206 = t157 * t54 + t194 + t200 + t205;
+        let t207 = t0[4].0 * t206;
+        let t208 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t209 = t0[3].1 * t182;
+        let t210 = t0[3].0 * t201;
+        let t211 = t209 - t208 * t62 + t210;
+        let t212 = t158 * t51 + t189 - t190;
+        let t213 = t157 * t60 + t158 * t57 - t212;
+        let t214 = t0[4].1 * t211 - t0[4].0 * t213;
+        let t215 = nu[7] * t214;
         (
             t196,
             t197,
@@ -12712,32 +12660,28 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t232,
         t233,
         t234,
+        t235,
     ) = {
-        let t216 = t203 - t153 * t81;
-        let t217 = t0[6].1 * t215 + t0[6].0 * t216;
-        let t218 = t93 * (t0[6].1 * t202 - t0[6].0 * t214 - nu[9] * t217);
-        let t219 = t0[6].1 * t216 - t0[6].0 * t215;
-        let t220 = t94 * (t0[6].1 * t214 + t0[6].0 * t202 + nu[9] * t219);
-        let t221 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t222 = t159 * t87 + t211 - t212;
-        let t223 = t93 * t222 - t221 * t95 - t150 * t98;
-        let t224 = t95 * t223;
-        let t225 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t226 = t225 * t95 - t221 * t92 - t148 * t98 + t94 * t222;
-        let t227 = t92 * t226;
-        let t228 = t93 * t98 * t217;
-        let t229 = t89 * t98 * t219;
-        out0[9] = nu[0] * nu[1]
-            * (t0[0].0
-                * (t0[1].1 * (t0[2].1 * t146 - t0[2].0 * t147)
-                    + t0[1].0 * (t0[3].0 * t145 + t0[3].1 * t0[5].0 * t143))
-                + t0[0].1 * (t0[2].0 * t146 + t0[2].1 * t147)) - t149 + t151 + t152
-            + t218 + t220 + t224 - t227 + t228 - t229;
-        let t230 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t231 = t230 * t103;
-        let t232 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t233 = t232 * t91;
-        let t234 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t80;
+        let t216 = (t186 + t207 + t215);
+        let t217 = t156 * t85 + t216;
+        let t218 = t0[4].1 * t206;
+        let t219 = t0[4].0 * t185;
+        let t220 = t0[4].1 * t213 + t0[4].0 * t211;
+        let t221 = nu[7] * t220;
+        let t222 = t218 - t219 - t221;
+        let t223 = t0[5].1 * t222;
+        let t224 = t158 * t54;
+        let t225 = t0[3].1 * t199;
+        let t226 = t0[3].0 * t193;
+        let t227 = t209 + t210;
+        let t228 = nu[6] * t227;
+        let t229 = t224 + t225 - t226 - t228;
+        let t230 = t0[5].0 * t229;
+        let t231 = t202 - t159 * t62 - t203;
+        let t232 = t0[5].1 * t231;
+        let t233 = t0[5].0 * t214;
+        let t234 = t232 - t233;
+        let t235 = nu[8] * t234;
         (
             t216,
             t217,
@@ -12758,10 +12702,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t232,
             t233,
             t234,
+            t235,
         )
     };
     let (
-        t235,
         t236,
         t237,
         t238,
@@ -12782,33 +12726,34 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t253,
         t254,
     ) = {
-        let t235 = t153 * t106;
-        let t236 = t0[5].1 * t209;
-        let t237 = t0[5].0 * t204;
-        let t238 = nu[8] * t215;
-        let t239 = t82 * (t236 - t237 - t238);
-        let t240 = t83 * t214;
-        let t241 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
-        let t242 = t241 * t84 - t232 * t87 - t82 * t203;
-        let t243 = t84 * t242;
-        let t244 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
-        let t245 = t244 * t84 + t241 * t81 - t230 * t87 - t83 * t203;
-        let t246 = t81 * t245;
-        let t247 = t82 * t87 * t215;
-        let t248 = t78 * t87 * t213;
-        let t249 = t236 - t153 * t80 - t237 - t238;
-        let t250 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t98
-            - t148 * t95 - t150 * t92 + t93 * t219 + t94 * t217;
-        let t251 = t225 * t105 + t221 * t104
-            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t91 + t94 * t249
-            + t92 * t250 - t98 * t223 - t96 * t219 + t93 * t98 * t222;
-        let t252 = t0[6].0 * t251;
-        let t253 = t93 * t249 - t221 * t105
-            - nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t91 + t98 * t226
-            - t95 * t250 - t89 * t98 * t222 + t96 * t217;
-        let t254 = t0[6].1 * t253;
+        let t236 = t223 + t230 + t235;
+        let t237 = t0[5].1 * t214 + t0[5].0 * t231;
+        let t238 = t220 - t156 * t76;
+        let t239 = t0[6].1 * t237 + t0[6].0 * t238;
+        let t240 = t162 * t81 + t232 - t233;
+        let t241 = t87
+            * (t0[6].1 * t217 - t0[6].0 * t236 - nu[9] * t239 + t91 * t239 + t89 * t240);
+        let t242 = t0[6].1 * t238 - t0[6].0 * t237;
+        let t243 = t88
+            * (t0[6].1 * t236 + t0[6].0 * t217 + nu[9] * t242 - t86 * t240 - t91 * t242);
+        out0[9] = nu[0] * nu[1]
+            * (t0[0].0
+                * (t0[1].1 * (t0[2].1 * t143 - t0[2].0 * t144)
+                    + t0[1].0 * (t0[3].0 * t142 + t0[3].1 * t0[5].0 * t140))
+                + t0[0].1 * (t0[2].0 * t143 + t0[2].1 * t144)) - t146 + t148 + t149
+            - t152 - t155 + t241 + t243;
+        let t244 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t245 = t244 * t98;
+        let t246 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t247 = t246 * t85;
+        let t248 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t75;
+        let t249 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
+        let t250 = t249 * t79 - t246 * t81;
+        let t251 = t79 * t250;
+        let t252 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
+        let t253 = t252 * t79 + t249 * t76 - t244 * t81;
+        let t254 = t76 * t253;
         (
-            t235,
             t236,
             t237,
             t238,
@@ -12851,32 +12796,36 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t272,
         t273,
     ) = {
-        let t255 = t82 + t144;
-        let t256 = t83 * t0[5].1 - t0[5].0 * t255;
-        let t257 = t0[5].1 * t255 + t83 * t0[5].0;
-        let t258 = t0[3].1 * t0[4].1 * t256 - t0[3].0 * t257;
-        out0[8] = t233 - t231 - t234 - t235 + t239 + t240 + t243 - t246 + t247 - t248
-            + t252 + t254
+        let t255 = t156 * t101;
+        let t256 = t0[5].1 * t229;
+        let t257 = t0[5].0 * t222;
+        let t258 = nu[8] * t237;
+        let t259 = t77 * (t256 - t257 - t258 + t81 * t237 - t79 * t220);
+        let t260 = t78 * (t223 + t230 + t235 + t76 * t220 - t81 * t234);
+        let t261 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t91
+            - t145 * t89 - t147 * t86;
+        let t262 = t89 * t242 - ((t256 - t156 * t75 - t257 - t258)) - t86 * t239;
+        let t263 = t153 * t100 + t150 * t99
+            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t85 + t86 * t261
+            + t91 * t151 - t83 * t262;
+        let t264 = t0[6].0 * t263;
+        let t265 = t91 * t154 - t150 * t100
+            - nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t85 - t89 * t261
+            - t94 * t262;
+        let t266 = t0[6].1 * t265;
+        let t267 = t77 + t141;
+        let t268 = t78 * t0[5].1 - t0[5].0 * t267;
+        let t269 = t0[5].1 * t267 + t78 * t0[5].0;
+        let t270 = t0[3].1 * t0[4].1 * t268 - t0[3].0 * t269;
+        out0[8] = t247 - t245 - t248 + t251 - t254 + t255 + t259 + t260 + t264 + t266
             + nu[0] * nu[1]
                 * (t0[0].0
-                    * (t0[1].1 * (t0[2].1 * t258 - t0[2].0 * t0[4].0 * t256)
-                        + t0[1].0 * (t0[3].0 * t0[4].1 * t256 + t0[3].1 * t257))
-                    + t0[0].1 * (t0[2].0 * t258 + t0[2].1 * t0[4].0 * t256));
-        let t259 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t260 = t259 * t90;
-        let t261 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t262 = t261 * t80;
-        let t263 = nalgebra::convert::<f64, T>(0.032564153298_f64);
-        let t264 = t263 * t70;
-        let t265 = t72 * t201;
-        let t266 = t68 * t204;
-        let t267 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t268 = t261 * t76 - t267 * t73 + t75 * t210;
-        let t269 = t73 * t268;
-        let t270 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
-        let t271 = t270 * t73 + t267 * t71 - t259 * t76 + t117 * t210;
-        let t272 = t71 * t271;
-        let t273 = t72 * t76 * t200;
+                    * (t0[1].1 * (t0[2].1 * t270 - t0[2].0 * t0[4].0 * t268)
+                        + t0[1].0 * (t0[3].0 * t0[4].1 * t268 + t0[3].1 * t269))
+                    + t0[0].1 * (t0[2].0 * t270 + t0[2].1 * t0[4].0 * t268));
+        let t271 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t272 = t271 * t84;
+        let t273 = nalgebra::convert::<f64, T>(0.007503119_f64);
         (
             t255,
             t256,
@@ -12919,42 +12868,34 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t290,
         t291,
         t292,
+        t293,
     ) = {
-        let t274 = t117 * t76 * t203;
-        let t275 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t87
-            - t230 * t84 - t232 * t81 + t82 * t213 + t83 * t215;
-        let t276 = t244 * t103 - t241 * t91
-            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t80 - t83 * t201
-            + t81 * t275 - t87 * t242 - t85 * t213 - t82 * t87 * t203 + t0[6].1 * t251
-            - t0[6].0 * t253;
-        let t277 = t0[5].0 * t276;
-        let t278 = t241 * t103
-            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t80
-            - t153 * (t110 + t111) - t82 * t201 + t87 * t245 - t84 * t275
-            + t78 * t87 * t203 + t85 * t215
-            - ((t151 - t149 + t152 + t218 + t220 + t224 - t227 + t228 - t229));
-        let t279 = t0[5].1 * t278;
-        let t280 = t117 - ((t93 * t0[6].0 - t89 * t0[6].1));
-        let t281 = t257 - t72;
-        let t282 = t0[4].1 * t280 + t0[4].0 * t281;
-        let t283 = t0[4].1 * t281 - t0[4].0 * t280;
-        out0[7] = t262 - t260 - t264 + t265 - t266 + t269 + t272 - t273 - t274 + t277
-            + t279
-            + nu[0] * nu[1]
-                * (t0[0].1 * (t0[2].1 * t283 - t0[2].0 * t0[3].1 * t282)
-                    - t0[0].0
-                        * (t0[1].1 * (t0[2].1 * t0[3].1 * t282 + t0[2].0 * t283)
-                            + t0[1].0 * t0[3].0 * t282));
-        let t284 = t0[7].0 * t134;
-        let t285 = t0[7].1 * t135;
-        let t286 = t0[0].0 * t137;
-        let t287 = t0[0].1 * t142;
-        let t288 = nalgebra::convert::<f64, T>(28.587003000000003_f64) * nu[0]
-            - nalgebra::convert::<f64, T>(0.0095_f64) * nu[1];
-        let t289 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t290 = t158 + t161;
-        let t291 = t289 * t290;
-        let t292 = t138 * t167;
+        let t274 = t273 * t75;
+        let t275 = nalgebra::convert::<f64, T>(0.032564153298_f64);
+        let t276 = t275 * t66;
+        let t277 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t278 = t273 * t71 - t277 * t69;
+        let t279 = t69 * t278;
+        let t280 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
+        let t281 = t280 * t69 + t277 * t67 - t271 * t71;
+        let t282 = t67 * t281;
+        let t283 = t68 * (t71 * t214 - t186 - t207 - t215 - t69 * t231);
+        let t284 = t64 * (t218 - t219 - t221 - t67 * t231 + t71 * t220);
+        let t285 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t81
+            - t244 * t79 - t246 * t76;
+        let t286 = t216 + t79 * t234 - t76 * t237;
+        let t287 = t252 * t98 - t249 * t85
+            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t75 + t76 * t285
+            - t81 * t250 - t73 * t286 + t0[6].1 * t263 - t0[6].0 * t265;
+        let t288 = t0[5].0 * t287;
+        let t289 = t249 * t98
+            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t75 + t81 * t253
+            - t79 * t285 - t156 * (t106 + t107) - t97 * t286
+            - ((t148 - t146 + t149 - t152 - t155 + t241 + t243));
+        let t290 = t0[5].1 * t289;
+        let t291 = t105 - ((t87 * t0[6].0 - t83 * t0[6].1));
+        let t292 = t269 - t68;
+        let t293 = t0[4].1 * t291 + t0[4].0 * t292;
         (
             t274,
             t275,
@@ -12975,10 +12916,10 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t290,
             t291,
             t292,
+            t293,
         )
     };
     let (
-        t293,
         t294,
         t295,
         t296,
@@ -12999,34 +12940,34 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t311,
         t312,
     ) = {
-        let t293 = t289 * t42 * t160;
-        let t294 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
-        let t295 = t294 * t42 * t166;
-        let t296 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
-        let t297 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t298 = nalgebra::convert::<f64, T>(1.1129807139544998_f64) * nu[4]
-            - t297 * t0[1].0 * t42
-            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t42
-            + t139 * t168 + t129 * t184;
-        let t299 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t300 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t301 = t299 * t0[1].0 * t42 + t300 * nu[4] + t43 * t166;
-        let t302 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
-        let t303 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
-        let t304 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t305 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t306 = nalgebra::convert::<f64, T>(0.134381931695_f64) * t54 - t304 * t51
-            - t305 * t48 + t49 * t181 - t50 * t175;
-        let t307 = t303 * t51 + t305 * t54 + t49 * t168;
-        let t308 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
-        let t309 = nalgebra::convert::<f64, T>(0.15541112366_f64);
-        let t310 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t312 = t310 * t63 - t311 * t60
-            + nalgebra::convert::<f64, T>(0.6958489984045_f64) * t66 - t61 * t191
-            - t62 * t207;
+        let t294 = t0[4].1 * t292 - t0[4].0 * t291;
+        out0[7] = t274 - t272 - t276 + t279 + t282 - t283 - t284 + t288 + t290
+            + nu[0] * nu[1]
+                * (t0[0].1 * (t0[2].1 * t294 - t0[2].0 * t0[3].1 * t293)
+                    - t0[0].0
+                        * (t0[1].1 * (t0[2].1 * t0[3].1 * t293 + t0[2].0 * t294)
+                            + t0[1].0 * t0[3].0 * t293));
+        let t295 = t0[7].0 * t130;
+        let t296 = t0[7].1 * t132;
+        let t297 = t0[0].0 * t134;
+        let t298 = t0[0].1 * t138;
+        let t299 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t300 = t299 * (t39 * t163 - t161 - t164);
+        let t301 = t135 * (t172 - t168 - t39 * t171);
+        let t302 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
+        let t303 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t304 = nalgebra::convert::<f64, T>(1.1129807139544998_f64) * nu[4]
+            - t303 * t0[1].0 * t39
+            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t39;
+        let t305 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t306 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t307 = t305 * t0[1].0 * t39 + t306 * nu[4];
+        let t308 = t0[1].0 * t39 * t175 - t161 - t164 + t0[1].1 * t39 * t197;
+        let t309 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
+        let t310 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
+        let t311 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t312 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
         (
-            t293,
             t294,
             t295,
             t296,
@@ -13070,41 +13011,37 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t331,
         t332,
     ) = {
-        let t313 = t309 * t63 - t311 * t66 - t61 * t198;
-        let t314 = t263 * t76 - t259 * t73 - t261 * t71 + t72 * t203 - t68 * t200;
-        let t315 = t270 * t90 - t267 * t80 + t259 * t70 + t117 * t209 - t71 * t314
-            - t76 * t268 + t74 * t203 + t75 * t76 * t210 + t0[5].1 * t276
-            - t0[5].0 * t278;
-        let t316 = t75 * t209 - t267 * t90 - t261 * t70 + t76 * t271 - t73 * t314
-            - t68 * t76 * t210 + t74 * t200
-            - ((t233 - t231 - t234 - t235 + t239 + t240 + t243 - t246 + t247 - t248
-                + t252 + t254));
-        let t317 = t308 * t79 - t309 * t70
-            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t57 - t194 * t124
-            - t62 * t177 + t60 * t312 - t66 * t313 + t64 * t191 - t61 * t66 * t198
-            + t0[4].1 * t315 - t0[4].0 * t316;
-        let t318 = t308 * t63 + t309 * t60 + t310 * t66 - t62 * t198;
-        let t319 = t309 * t79
-            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t57 - t260 + t262
-            - t264 - t156 * t124 - t61 * t177 + t66 * t318 - t63 * t312
-            + t56 * t66 * t198 - t64 * t207 + t265 - t266 + t269 + t272 - t273 - t274
-            + t277 + t279;
-        let t320 = t302 * t69 - t303 * t57
-            + nalgebra::convert::<f64, T>(0.005487918_f64) * nu[4] * t0[1].0 * t42
-            + t50 * t185 + t48 * t306 + t54 * t307 - t52 * t181 - t49 * t54 * t168
-            + t0[3].1 * t317 - t0[3].0 * t319;
-        let t321 = t302 * t51 - t303 * t48 - t304 * t54 + t50 * t168;
-        let t322 = t310 * t79;
-        let t323 = t311 * t70;
-        let t324 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t57;
-        let t325 = t156 * (t115 - t116 - t118 + t119 + t120);
-        let t326 = t194 * (t109 - t113);
-        let t327 = t61 * (t205 - t206 - t208);
-        let t328 = t62 * (t183 + t187 + t192);
-        let t329 = t63 * t313;
-        let t330 = t60 * t318;
-        let t331 = t61 * t66 * t207;
-        let t332 = t56 * t66 * t191;
+        let t313 = nalgebra::convert::<f64, T>(0.134381931695_f64) * t51 - t311 * t49
+            - t312 * t46;
+        let t314 = t310 * t49 + t312 * t51;
+        let t315 = t198 + t49 * t191 - t46 * t182;
+        let t316 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
+        let t317 = nalgebra::convert::<f64, T>(0.15541112366_f64);
+        let t318 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t319 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t320 = t318 * t60 - t319 * t57
+            + nalgebra::convert::<f64, T>(0.6958489984045_f64) * t62;
+        let t321 = t317 * t60 - t319 * t62;
+        let t322 = t60 * t204 - t184 - t57 * t227;
+        let t323 = t275 * t71 - t271 * t69 - t273 * t67;
+        let t324 = t224 + t225 - t226 - t228 - t69 * t220 + t67 * t214;
+        let t325 = t280 * t84 - t277 * t75 + t271 * t66 - t67 * t323 - t71 * t278
+            + t105 * t324 + t0[5].1 * t287 - t0[5].0 * t289;
+        let t326 = t71 * t281 - t277 * t84 - t273 * t66 - t69 * t323 + t113 * t324
+            - ((t247 - t245 - t248 + t251 - t254 + t255 + t259 + t260 + t264 + t266));
+        let t327 = t316 * t74 - t317 * t66
+            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t54 + t57 * t320
+            - t62 * t321 - t208 * t121 + t53 * t322 + t0[4].1 * t325 - t0[4].0 * t326;
+        let t328 = t316 * t60 + t317 * t57 + t318 * t62;
+        let t329 = t317 * t74
+            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t54 + t62 * t328
+            - t60 * t320 - t272 + t274 - t276 + t279 + t282 - t159 * t121 + t111 * t322
+            - t283 - t284 + t288 + t290;
+        let t330 = t309 * t65 - t310 * t54
+            + nalgebra::convert::<f64, T>(0.005487918_f64) * nu[4] * t0[1].0 * t39
+            + t46 * t313 + t51 * t314 + t45 * t315 + t0[3].1 * t327 - t0[3].0 * t329;
+        let t331 = t309 * t49 - t310 * t46 - t311 * t51;
+        let t332 = t318 * t74;
         (
             t313,
             t314,
@@ -13150,42 +13087,31 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t351,
         t352,
     ) = {
-        let t333 = (t0[4].0 * t315 + t0[4].1 * t316);
-        let t334 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * nu[4]
-            * t0[1].0 * t42 - t303 * t69 - t156 * (t130 + t131) - t49 * t185 + t54 * t321
-            - t51 * t306 - t47 * t54 * t168 + t52 * t175
-            - ((t322 + t323 - t324 - t325 - t326 - t327 - t328 + t329 - t330 - t331
-                + t332 - t333));
-        let t335 = t299 * t0[1].1 * t42 - t296 * t0[1].0 * t42
-            + nalgebra::convert::<f64, T>(0.00010540702_f64) * nu[4] - t44 * t166;
-        let t336 = t304 * t69;
-        let t337 = t305 * t57;
-        let t338 = nalgebra::convert::<f64, T>(0.134381931695_f64) * nu[4] * t0[1].0
-            * t42;
-        let t339 = t156 * t125;
-        let t340 = t49 * (t163 - t170 - t176);
-        let t341 = t50 * t182;
-        let t342 = t51 * t307;
-        let t343 = t48 * t321;
-        let t344 = t49 * t54 * t175;
-        let t345 = t47 * t54 * t181;
-        let t346 = t0[3].0 * t317;
-        let t347 = t0[3].1 * t319;
-        let t348 = (t0[1].0
-            * (t44 * t290 - t296 * nu[4] * t0[1].1 * t42
-                - nalgebra::convert::<f64, T>(0.00315747462_f64) * nu[4] * t0[1].0 * t42
-                - nalgebra::convert::<f64, T>(0.316_f64) * (t140 + t141)
-                - t0[1].1 * t42 * t298 - nu[4] * t301 + t45 * t168 + t43 * nu[4] * t166
-                + t0[2].1 * t320 - t0[2].0 * t334)
-            + t0[1].1
-                * (t299 * nu[4] * t0[1].1 * t42 - t43 * t290 + nu[4] * t335
-                    + t0[1].0 * t42 * t298 + t129 * nu[4] * t166 + t45 * t184
-                    - ((t340 - t336 - t337 - t338 - t339 - t341 - t342 - t343 + t344
-                        + t345 + t346 + t347))));
-        let t349 = t283 - t61;
-        let t350 = t56 + t0[5].0 * t255 - t78 * t0[5].1;
-        let t351 = t0[3].1 * t349 - t0[3].0 * t350;
-        let t352 = t49 + t351;
+        let t333 = t319 * t66;
+        let t334 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t54;
+        let t335 = t60 * t321;
+        let t336 = t57 * t328;
+        let t337 = t159 * (t112 - t114 + t115 + t116);
+        let t338 = t208 * (t104 - t109);
+        let t339 = t58 * (t225 - t226 - t228 + t62 * t227 + t60 * t212);
+        let t340 = t59 * (t194 + t200 + t205 - t57 * t212 - t62 * t204);
+        let t341 = (t0[4].0 * t325 + t0[4].1 * t326);
+        let t342 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * nu[4]
+            * t0[1].0 * t39 - t310 * t65 + t51 * t331 - t49 * t313 - t159 * (t126 + t127)
+            - t120 * t315
+            - ((t332 + t333 - t334 + t335 - t336 - t337 - t338 - t339 - t340 - t341));
+        let t343 = t305 * t0[1].1 * t39 - t302 * t0[1].0 * t39
+            + nalgebra::convert::<f64, T>(0.00010540702_f64) * nu[4];
+        let t344 = t311 * t65;
+        let t345 = t312 * t54;
+        let t346 = nalgebra::convert::<f64, T>(0.134381931695_f64) * nu[4] * t0[1].0
+            * t39;
+        let t347 = t49 * t314;
+        let t348 = t46 * t331;
+        let t349 = t159 * t122;
+        let t350 = t47 * (t166 - t177 - t183 + t51 * t182 - t49 * t175);
+        let t351 = t48 * (t187 + t188 + t192 + t46 * t175 - t51 * t191);
+        let t352 = t0[3].0 * t327;
         (
             t333,
             t334,
@@ -13209,43 +13135,57 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t352,
         )
     };
-    let (t353, t354, t355, t356, t357, t358, t359) = {
-        let t353 = t47 + t0[4].0 * t281 + t0[4].1 * t280;
-        let t354 = t0[2].1 * t352 - t0[2].0 * t353;
-        let t355 = t354 - t139;
-        let t356 = t44 + (t0[3].0 * t349 + t0[3].1 * t350);
-        let t357 = t0[0].1 * (t289 + t0[1].1 * t355 + t0[1].0 * t356);
-        let t358 = t0[0].0 * (t294 + t0[2].0 * t352 + t0[2].1 * t353);
-        out0[1] = t26 + nalgebra::convert::<f64, T>(0.02_f64) * (t285 - t284)
-            + nalgebra::convert::<f64, T>(0.15_f64) * (t286 + t287)
-            + nalgebra::convert::<f64, T>(0.062_f64) * nu[1] * t288 - t291 - t292 + t293
-            + t295 - t29 + t31 + t32 - t33 - t36 - t348
+    let (t353, t354, t355, t356, t357, t358, t359, t360, t361, t362, t363, t364, t365) = {
+        let t353 = t0[3].1 * t329;
+        let t354 = (t0[1].0
+            * (t0[2].1 * t330 - t302 * nu[4] * t0[1].1 * t39
+                - nalgebra::convert::<f64, T>(0.00315747462_f64) * nu[4] * t0[1].0 * t39
+                - t0[1].1 * t39 * t304 - nu[4] * t307
+                - nalgebra::convert::<f64, T>(0.316_f64) * (t136 + t137) - t41 * t308
+                - t0[2].0 * t342)
+            + t0[1].1
+                * (t305 * nu[4] * t0[1].1 * t39 + nu[4] * t343 + t0[1].0 * t39 * t304
+                    + t40 * t308
+                    - ((t349 - t344 - t345 - t346 - t347 - t348 + t350 - t351 + t352
+                        + t353))));
+        let t355 = t294 - t58;
+        let t356 = t53 + t0[5].0 * t267 - t73 * t0[5].1;
+        let t357 = t0[3].1 * t355 - t0[3].0 * t356;
+        let t358 = t47 + t357;
+        let t359 = t45 + t0[4].0 * t292 + t0[4].1 * t291;
+        let t360 = t0[2].1 * t358 - t0[2].0 * t359;
+        let t361 = t360 - t43;
+        let t362 = t41 + (t0[3].0 * t355 + t0[3].1 * t356);
+        let t363 = t0[0].1 * (t299 + t0[1].1 * t361 + t0[1].0 * t362);
+        let t364 = t0[0].0
+            * (nalgebra::convert::<f64, T>(0.012181199999999998_f64) + t0[2].0 * t358
+                + t0[2].1 * t359);
+        out0[1] = nalgebra::convert::<f64, T>(0.15_f64) * (t297 + t298)
+            - nalgebra::convert::<f64, T>(0.000589_f64) * t139 - t22
+            - nalgebra::convert::<f64, T>(0.02_f64) * (t295 + t296)
             - nalgebra::convert::<f64, T>(0.062_f64)
-                * (t285 - t284 + t286 + t287
-                    - nalgebra::convert::<f64, T>(28.587003000000003_f64) * nu[0] * nu[1]
-                    + nu[1] * t288)
-            - nalgebra::convert::<f64, T>(1.772394186_f64) * nu[0] * nu[1]
+                * (t297 - nalgebra::convert::<f64, T>(0.0095_f64) * t139 - t295 - t296
+                    + t298) + t300 - t301 + t27 - t29 - t32 - t354
             + nu[0] * nu[1]
-                * (t37 - nalgebra::convert::<f64, T>(0.7231938860000002_f64) - t38 + t357
-                    - t358);
-        out0[3] = t293 - t291 - t292 + t295 - t348 + nu[0] * nu[1] * (t357 - t358);
-        out0[4] = t300 * nu[4] * t0[1].0 * t42 - t297 * nu[4] * t0[1].1 * t42
-            + t157 * (t123 - t127) + t139 * t185 + t129 * t169 - t0[1].0 * t42 * t301
-            + t0[1].1 * t42 * t335 - t139 * nu[4] * t184 + t44 * nu[4] * t168
-            + t0[2].0 * t320 + t0[2].1 * t334
-            + nu[0] * nu[1] * t0[0].0 * (t0[1].1 * t356 - t0[1].0 * t355);
-        out0[5] = t340 - t336 - t337 - t338 - t339 - t341 - t342 - t343 + t344 + t345
-            + t346 + t347
+                * (t33 - nalgebra::convert::<f64, T>(0.7231938860000002_f64) - t34 + t363
+                    - t364);
+        out0[3] = t300 - t301 - t354 + nu[0] * nu[1] * (t363 - t364);
+        out0[4] = t306 * nu[4] * t0[1].0 * t39 - t303 * nu[4] * t0[1].1 * t39
+            - t0[1].0 * t39 * t307 + t0[1].1 * t39 * t343 + t160 * (t119 - t124)
+            - t43 * (t0[1].0 * t39 * t171 - t195 - t196)
+            + nalgebra::convert::<f64, T>(3.333592032_f64)
+                * (t174 - t167 - t0[1].1 * t39 * t171) + t0[2].0 * t330 + t0[2].1 * t342
+            + nu[0] * nu[1] * t0[0].0 * (t0[1].1 * t362 - t0[1].0 * t361);
+        out0[5] = t349 - t344 - t345 - t346 - t347 - t348 + t350 - t351 + t352 + t353
             + nu[0] * nu[1]
-                * (t0[0].1 * t354
-                    - t0[0].0 * t0[1].1 * (t0[2].1 * t353 + t0[2].0 * t352));
-        let t359 = t0[3].1 * t350 + t0[3].0 * t349;
-        out0[6] = t322 + t323 - t324 - t325 - t326 - t327 - t328 + t329 - t330 - t331
-            + t332 - t333
+                * (t0[0].1 * t360
+                    - t0[0].0 * t0[1].1 * (t0[2].1 * t359 + t0[2].0 * t358));
+        let t365 = t0[3].1 * t356 + t0[3].0 * t355;
+        out0[6] = t332 + t333 - t334 + t335 - t336 - t337 - t338 - t339 - t340 - t341
             + nu[0] * nu[1]
-                * (t0[0].0 * (t0[1].0 * t351 - t0[1].1 * t0[2].1 * t359)
-                    - t0[0].1 * t0[2].0 * t359);
-        (t353, t354, t355, t356, t357, t358, t359)
+                * (t0[0].0 * (t0[1].0 * t357 - t0[1].1 * t0[2].1 * t365)
+                    - t0[0].1 * t0[2].0 * t365);
+        (t353, t354, t355, t356, t357, t358, t359, t360, t361, t362, t363, t364, t365)
     };
     out0
 }
@@ -13277,7 +13217,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         bbar: nalgebra::SMatrix::<T, 12, 12>::zeros(),
         qd: nalgebra::SVector::<T, 13>::zeros(),
     };
-    let (t0, t1, t2, t3, t4) = {
+    let (t0, t1, t2, t3) = {
         let t0 = crate::trig::sin_cos_n([
             q[4],
             q[5],
@@ -13291,16 +13231,15 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             q[2],
         ]);
         out.mbar[(0, 0)] = nalgebra::convert::<f64, T>(72.06487846210932_f64);
-        let t1 = nalgebra::convert::<f64, T>(28.587003000000003_f64);
-        out.mbar[(2, 2)] = t1;
-        let t2 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        out.mbar[(9, 9)] = t2;
-        let t3 = nalgebra::convert::<f64, T>(0.0041600489_f64);
-        out.mbar[(11, 11)] = t3;
-        let t4 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
-        out.bbar[(0, 0)] = t4;
+        out.mbar[(2, 2)] = nalgebra::convert::<f64, T>(28.587003000000003_f64);
+        let t1 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        out.mbar[(9, 9)] = t1;
+        let t2 = nalgebra::convert::<f64, T>(0.0041600489_f64);
+        out.mbar[(11, 11)] = t2;
+        let t3 = nalgebra::convert::<f64, T>(10.152284263959391_f64);
+        out.bbar[(0, 0)] = t3;
         out.bbar[(1, 0)] = nalgebra::convert::<f64, T>(2.052791878172589_f64);
-        out.bbar[(0, 1)] = t4;
+        out.bbar[(0, 1)] = t3;
         out.bbar[(1, 1)] = -nalgebra::convert::<f64, T>(2.052791878172589_f64);
         out.bbar[(2, 2)] = T::one();
         out.bbar[(3, 3)] = T::one();
@@ -13316,10 +13255,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         out.qd[1] = nu[0] * t0[9].0;
         out.qd[2] = nu[1];
         out.qd[3] = nu[2];
-        (t0, t1, t2, t3, t4)
-    };
-    let (t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16) = {
         out.qd[4] = nu[3];
+        (t0, t1, t2, t3)
+    };
+    let (t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15) = {
         out.qd[5] = nu[4];
         out.qd[6] = nu[5];
         out.qd[7] = nu[6];
@@ -13328,27 +13267,29 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         out.qd[10] = nu[9];
         out.qd[11] = nu[10];
         out.qd[12] = nu[11];
-        let t5 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t6 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t7 = t5 * t0[6].0 + t6 * t0[6].1;
-        out.mbar[(9, 8)] = -t7;
-        out.mbar[(8, 9)] = -t7;
-        let t8 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
-        let t9 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
-        let t10 = (t8 * t0[8].0 - t9 * t0[8].1);
-        out.mbar[(11, 10)] = -t10;
-        out.mbar[(10, 11)] = -t10;
-        let t11 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t12 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t14 = t12 * t0[8].1 - t13 * t0[8].0;
-        let t15 = t10 + t11 * t0[7].0 * t14;
-        out.mbar[(11, 1)] = -t15;
-        out.mbar[(1, 11)] = -t15;
-        let t16 = t0[7].1 * t14;
-        (t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16)
+        let t4 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t5 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t6 = t4 * t0[6].0 + t5 * t0[6].1;
+        out.mbar[(9, 8)] = -t6;
+        out.mbar[(8, 9)] = -t6;
+        let t7 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t8 = nalgebra::convert::<f64, T>(4.99994e-5_f64);
+        let t9 = (t7 * t0[8].0 - t8 * t0[8].1);
+        out.mbar[(11, 10)] = -t9;
+        out.mbar[(10, 11)] = -t9;
+        let t10 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t13 = t11 * t0[8].1 - t12 * t0[8].0;
+        let t14 = t9 + t10 * t0[7].0 * t13;
+        out.mbar[(11, 1)] = -t14;
+        out.mbar[(1, 11)] = -t14;
+        let t15 = t0[7].1 * t13;
+        out.mbar[(11, 0)] = t15;
+        (t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15)
     };
     let (
+        t16,
         t17,
         t18,
         t19,
@@ -13368,37 +13309,38 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t33,
         t34,
     ) = {
-        out.mbar[(11, 0)] = t16;
-        out.mbar[(0, 11)] = t16;
-        let t17 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t18 = t17 * t0[8].1 + t12 * t0[8].0;
-        let t19 = t18;
-        out.mbar[(11, 2)] = -t19;
-        out.mbar[(2, 11)] = -t19;
-        let t20 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t21 = nalgebra::convert::<f64, T>(0.09020008_f64);
-        let t22 = t21 + t18;
-        let t23 = t20 * t0[7].1 + t0[7].0 * t22;
-        out.mbar[(10, 0)] = -t23;
-        out.mbar[(0, 10)] = -t23;
-        let t24 = nalgebra::convert::<f64, T>(0.011137058083333333_f64);
-        let t25 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
+        out.mbar[(0, 11)] = t15;
+        let t16 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
+        let t17 = t16 * t0[8].1 + t11 * t0[8].0;
+        let t18 = t17;
+        out.mbar[(11, 2)] = -t18;
+        out.mbar[(2, 11)] = -t18;
+        let t19 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t20 = nalgebra::convert::<f64, T>(0.09020008_f64);
+        let t21 = t20 + t17;
+        let t22 = t19 * t0[7].1 + t0[7].0 * t21;
+        out.mbar[(10, 0)] = -t22;
+        out.mbar[(0, 10)] = -t22;
+        let t23 = nalgebra::convert::<f64, T>(0.011137058083333333_f64);
+        let t24 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
             * (t0[8].1 * t0[8].1 - t0[8].0 * t0[8].0)
             + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * t0[8].1
                 * t0[8].0);
-        let t26 = nalgebra::convert::<f64, T>(0.16_f64) * t18;
-        out.mbar[(10, 10)] = t24 + t25 + t26;
-        let t27 = t0[7].1 * t22;
-        let t28 = t20 * t0[7].0;
-        let t29 = t27 - t28;
-        let t30 = t24 + t25 + t26 - t11 * t29;
-        out.mbar[(10, 1)] = t30;
-        out.mbar[(1, 10)] = t30;
-        let t31 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t32 = t31 * t0[6].0 - t5 * t0[6].1;
-        let t33 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t25 = nalgebra::convert::<f64, T>(0.16_f64) * t17;
+        out.mbar[(10, 10)] = t23 + t24 + t25;
+        let t26 = t0[7].1 * t21;
+        let t27 = t19 * t0[7].0;
+        let t28 = t26 - t27;
+        let t29 = t23 + t24 + t25 - t10 * t28;
+        out.mbar[(10, 1)] = t29;
+        out.mbar[(1, 10)] = t29;
+        let t30 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t31 = t30 * t0[6].0 - t4 * t0[6].1;
+        let t32 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t33 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t34 = nalgebra::convert::<f64, T>(0.0077175_f64);
         (
+            t16,
             t17,
             t18,
             t19,
@@ -13443,34 +13385,34 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t55,
         t56,
     ) = {
-        let t35 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t36 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t37 = t35 * t0[6].1 + t36 * t0[6].0;
-        let t38 = t33 + t34 * t37;
-        let t39 = t0[5].0 * t32 - t0[5].1 * t38;
-        out.mbar[(9, 7)] = t39;
-        out.mbar[(7, 9)] = t39;
-        let t40 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64);
-        let t41 = t0[6].1 * t0[6].1 - t0[6].0 * t0[6].0;
-        let t42 = t40 * t41
+        let t35 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t36 = t34 * t0[6].1 + t35 * t0[6].0;
+        let t37 = t32 + t33 * t36;
+        let t38 = t0[5].0 * t31 - t0[5].1 * t37;
+        out.mbar[(9, 7)] = t38;
+        out.mbar[(7, 9)] = t38;
+        let t39 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64);
+        let t40 = t0[6].1 * t0[6].1 - t0[6].0 * t0[6].0;
+        let t41 = t39 * t40
             + nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * t0[6].1 * t0[6].0;
-        let t43 = t42;
-        let t44 = nalgebra::convert::<f64, T>(0.176_f64) * t37;
-        out.mbar[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t43 + t44;
-        let t45 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t49 = t35 * t0[6].0 - t48 * t0[6].1;
-        let t50 = t46 * t0[6].1 * t0[6].0 - t47 * t41 - t34 * t49 - t45;
-        let t51 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t52 = t7 - t51;
-        let t53 = t0[5].0 * t50 + t0[5].1 * t52;
-        out.mbar[(8, 7)] = t53;
-        out.mbar[(7, 8)] = t53;
-        let t54 = t0[5].1 * t32 + t0[5].0 * t38;
-        let t55 = (t0[4].0 * t54 + t0[4].1 * t7);
-        let t56 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t42 = t41;
+        let t43 = nalgebra::convert::<f64, T>(0.176_f64) * t36;
+        out.mbar[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t42 + t43;
+        let t44 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t46 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t47 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t48 = t34 * t0[6].0 - t47 * t0[6].1;
+        let t49 = t45 * t0[6].1 * t0[6].0 - t46 * t40 - t33 * t48 - t44;
+        let t50 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t51 = t6 - t50;
+        let t52 = t0[5].0 * t49 + t0[5].1 * t51;
+        out.mbar[(8, 7)] = t52;
+        out.mbar[(7, 8)] = t52;
+        let t53 = t0[5].1 * t31 + t0[5].0 * t37;
+        let t54 = (t0[4].0 * t53 + t0[4].1 * t6);
+        let t55 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.0077175_f64);
         (
             t35,
             t36,
@@ -13517,35 +13459,34 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t74,
         t75,
         t76,
-        t77,
     ) = {
-        let t57 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t58 = t36 * t0[6].1 - t57 * t0[6].0;
-        let t59 = t56 * t0[5].0 * t58;
-        let t60 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t61 = t0[4].1 * t0[5].1 * t58 + t0[4].0 * t37;
-        let t62 = t60 * t61;
-        let t63 = t55 + t59 + t62;
-        out.mbar[(9, 6)] = -t63;
-        out.mbar[(6, 9)] = -t63;
-        let t64 = t0[3].1 * t61 - t0[3].0 * t0[5].0 * t58;
-        let t65 = t0[4].0 * t0[5].1 * t58 - t0[4].1 * t37;
-        let t66 = t0[2].1 * t64 - t0[2].0 * t65;
-        let t67 = t0[3].0 * t61 + t0[3].1 * t0[5].0 * t58;
-        let t68 = (t0[1].0 * t66 - t0[1].1 * t67);
-        out.mbar[(9, 2)] = -t68;
-        out.mbar[(2, 9)] = -t68;
-        let t69 = t0[1].1 * t66 + t0[1].0 * t67;
-        let t70 = t0[2].0 * t64 + t0[2].1 * t65;
-        let t71 = t0[0].1 * t69 - t0[0].0 * t70;
-        out.mbar[(9, 0)] = t71;
-        out.mbar[(0, 9)] = t71;
-        let t72 = t0[4].1 * t54 - t0[4].0 * t7 - t60 * t65;
-        let t73 = t39 - t56 * t65;
-        let t74 = t0[3].1 * t72 - t0[3].0 * t73;
-        let t75 = (t55 + t59 + t62) - t56 * t67;
-        let t76 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t77 = t0[2].0 * t74 + t0[2].1 * t75 + t76 * t66;
+        let t57 = t35 * t0[6].1 - t56 * t0[6].0;
+        let t58 = t55 * t0[5].0 * t57;
+        let t59 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t60 = t0[4].1 * t0[5].1 * t57 + t0[4].0 * t36;
+        let t61 = t59 * t60;
+        let t62 = t54 + t58 + t61;
+        out.mbar[(9, 6)] = -t62;
+        out.mbar[(6, 9)] = -t62;
+        let t63 = t0[3].1 * t60 - t0[3].0 * t0[5].0 * t57;
+        let t64 = t0[4].0 * t0[5].1 * t57 - t0[4].1 * t36;
+        let t65 = t0[2].1 * t63 - t0[2].0 * t64;
+        let t66 = t0[3].0 * t60 + t0[3].1 * t0[5].0 * t57;
+        let t67 = (t0[1].0 * t65 - t0[1].1 * t66);
+        out.mbar[(9, 2)] = -t67;
+        out.mbar[(2, 9)] = -t67;
+        let t68 = t0[1].1 * t65 + t0[1].0 * t66;
+        let t69 = t0[2].0 * t63 + t0[2].1 * t64;
+        let t70 = t0[0].1 * t68 - t0[0].0 * t69;
+        out.mbar[(9, 0)] = t70;
+        out.mbar[(0, 9)] = t70;
+        let t71 = t0[4].1 * t53 - t0[4].0 * t6 - t59 * t64;
+        let t72 = t38 - t55 * t64;
+        let t73 = t0[3].1 * t71 - t0[3].0 * t72;
+        let t74 = (t54 + t58 + t61) - t55 * t66;
+        let t75 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t76 = t0[2].0 * t73 + t0[2].1 * t74 + t75 * t65;
+        out.mbar[(9, 4)] = t76;
         (
             t57,
             t58,
@@ -13567,10 +13508,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t74,
             t75,
             t76,
-            t77,
         )
     };
     let (
+        t77,
         t78,
         t79,
         t80,
@@ -13589,37 +13530,37 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t93,
         t94,
         t95,
-        t96,
     ) = {
-        out.mbar[(9, 4)] = t77;
-        out.mbar[(4, 9)] = t77;
-        let t78 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t79 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t80 = t79 * t65;
-        let t81 = t0[3].0 * t72;
-        let t82 = t0[3].1 * t73;
-        let t83 = (t0[1].0 * (t0[2].1 * t74 - t0[2].0 * t75 - t78 * t70)
-            - t0[1].1 * (t80 + t81 + t82));
-        out.mbar[(9, 3)] = -t83;
-        out.mbar[(3, 9)] = -t83;
-        let t84 = t80 + t81 + t82;
-        out.mbar[(9, 5)] = t84;
-        out.mbar[(5, 9)] = t84;
-        let t85 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t86 = t0[0].0 * t69 + t0[0].1 * t70;
-        let t87 = t85 * t86 - t83;
-        out.mbar[(9, 1)] = t87;
-        out.mbar[(1, 9)] = t87;
-        let t88 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t89 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
-        let t90 = t89 + t37;
-        let t91 = t88 * t0[5].1 - t0[5].0 * t90;
-        let t92 = t0[5].1 * t90 + t88 * t0[5].0;
-        let t93 = t0[3].1 * t0[4].1 * t91 - t0[3].0 * t92;
-        let t94 = t0[2].1 * t93 - t0[2].0 * t0[4].0 * t91;
-        let t95 = t0[3].0 * t0[4].1 * t91 + t0[3].1 * t92;
-        let t96 = (t0[1].0 * t94 - t0[1].1 * t95);
+        out.mbar[(4, 9)] = t76;
+        let t77 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t79 = t78 * t64;
+        let t80 = t0[3].0 * t71;
+        let t81 = t0[3].1 * t72;
+        let t82 = (t0[1].0 * (t0[2].1 * t73 - t0[2].0 * t74 - t77 * t69)
+            - t0[1].1 * (t79 + t80 + t81));
+        out.mbar[(9, 3)] = -t82;
+        out.mbar[(3, 9)] = -t82;
+        let t83 = t79 + t80 + t81;
+        out.mbar[(9, 5)] = t83;
+        out.mbar[(5, 9)] = t83;
+        let t84 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t85 = t0[0].0 * t68 + t0[0].1 * t69;
+        let t86 = t84 * t85 - t82;
+        out.mbar[(9, 1)] = t86;
+        out.mbar[(1, 9)] = t86;
+        let t87 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t88 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t89 = t88 + t36;
+        let t90 = t87 * t0[5].1 - t0[5].0 * t89;
+        let t91 = t0[5].1 * t89 + t87 * t0[5].0;
+        let t92 = t0[3].1 * t0[4].1 * t90 - t0[3].0 * t91;
+        let t93 = t0[2].1 * t92 - t0[2].0 * t0[4].0 * t90;
+        let t94 = t0[3].0 * t0[4].1 * t90 + t0[3].1 * t91;
+        let t95 = (t0[1].0 * t93 - t0[1].1 * t94);
+        out.mbar[(8, 2)] = -t95;
         (
+            t77,
             t78,
             t79,
             t80,
@@ -13638,10 +13579,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t93,
             t94,
             t95,
-            t96,
         )
     };
     let (
+        t96,
         t97,
         t98,
         t99,
@@ -13660,37 +13601,37 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t112,
         t113,
         t114,
-        t115,
     ) = {
-        out.mbar[(8, 2)] = -t96;
-        out.mbar[(2, 8)] = -t96;
-        let t97 = t0[1].1 * t94 + t0[1].0 * t95;
-        let t98 = t0[2].0 * t93 + t0[2].1 * t0[4].0 * t91;
-        let t99 = t0[0].1 * t97 - t0[0].0 * t98;
-        out.mbar[(8, 0)] = t99;
-        out.mbar[(0, 8)] = t99;
-        let t100 = t0[5].1 * t50 - t0[5].0 * t52;
-        let t101 = nalgebra::convert::<f64, T>(0.05062718734431999_f64);
-        let t102 = t101 + t40 - t43 + t44;
-        let t103 = (t0[4].0 * t100 - t0[4].1 * t102);
-        let t104 = t56 * t92;
-        let t105 = t60 * t0[4].1 * t91;
-        let t106 = t103 + t104 + t105;
-        out.mbar[(8, 6)] = -t106;
-        out.mbar[(6, 8)] = -t106;
-        let t107 = t0[4].1 * t100 + t0[4].0 * t102 - t60 * t0[4].0 * t91;
-        let t108 = t53 - t56 * t0[4].0 * t91;
-        let t109 = t0[3].1 * t107 - t0[3].0 * t108;
-        let t110 = (t103 + t104 + t105) - t56 * t95;
-        let t111 = t0[2].0 * t109 + t0[2].1 * t110 + t76 * t94;
-        out.mbar[(8, 4)] = t111;
-        out.mbar[(4, 8)] = t111;
-        let t112 = t79 * t0[4].0 * t91;
-        let t113 = t0[3].0 * t107;
-        let t114 = t0[3].1 * t108;
-        let t115 = (t0[1].0 * (t0[2].1 * t109 - t0[2].0 * t110 - t78 * t98)
-            - t0[1].1 * (t112 + t113 + t114));
+        out.mbar[(2, 8)] = -t95;
+        let t96 = t0[1].1 * t93 + t0[1].0 * t94;
+        let t97 = t0[2].0 * t92 + t0[2].1 * t0[4].0 * t90;
+        let t98 = t0[0].1 * t96 - t0[0].0 * t97;
+        out.mbar[(8, 0)] = t98;
+        out.mbar[(0, 8)] = t98;
+        let t99 = t0[5].1 * t49 - t0[5].0 * t51;
+        let t100 = nalgebra::convert::<f64, T>(0.05062718734431999_f64);
+        let t101 = t100 + t39 - t42 + t43;
+        let t102 = (t0[4].0 * t99 - t0[4].1 * t101);
+        let t103 = t55 * t91;
+        let t104 = t59 * t0[4].1 * t90;
+        let t105 = t102 + t103 + t104;
+        out.mbar[(8, 6)] = -t105;
+        out.mbar[(6, 8)] = -t105;
+        let t106 = t0[4].1 * t99 + t0[4].0 * t101 - t59 * t0[4].0 * t90;
+        let t107 = t52 - t55 * t0[4].0 * t90;
+        let t108 = t0[3].1 * t106 - t0[3].0 * t107;
+        let t109 = (t102 + t103 + t104) - t55 * t94;
+        let t110 = t0[2].0 * t108 + t0[2].1 * t109 + t75 * t93;
+        out.mbar[(8, 4)] = t110;
+        out.mbar[(4, 8)] = t110;
+        let t111 = t78 * t0[4].0 * t90;
+        let t112 = t0[3].0 * t106;
+        let t113 = t0[3].1 * t107;
+        let t114 = (t0[1].0 * (t0[2].1 * t108 - t0[2].0 * t109 - t77 * t97)
+            - t0[1].1 * (t111 + t112 + t113));
+        out.mbar[(8, 3)] = -t114;
         (
+            t96,
             t97,
             t98,
             t99,
@@ -13709,10 +13650,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t112,
             t113,
             t114,
-            t115,
         )
     };
     let (
+        t115,
         t116,
         t117,
         t118,
@@ -13731,34 +13672,35 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t131,
         t132,
     ) = {
-        out.mbar[(8, 3)] = -t115;
-        out.mbar[(3, 8)] = -t115;
-        let t116 = t112 + t113 + t114;
-        out.mbar[(8, 5)] = t116;
-        out.mbar[(5, 8)] = t116;
-        let t117 = t0[0].0 * t97 + t0[0].1 * t98;
-        let t118 = t85 * t117 - t115;
-        out.mbar[(8, 1)] = t118;
-        out.mbar[(1, 8)] = t118;
-        let t119 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t120 = t119 - t49;
-        let t121 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t122 = t92 - t121;
-        let t123 = t0[4].1 * t120 + t0[4].0 * t122;
-        let t124 = t0[4].1 * t122 - t0[4].0 * t120;
-        let t125 = t0[2].1 * t0[3].1 * t123 + t0[2].0 * t124;
-        let t126 = (t0[1].1 * t0[3].0 * t123 - t0[1].0 * t125);
-        out.mbar[(7, 2)] = -t126;
-        out.mbar[(2, 7)] = -t126;
-        let t127 = t0[1].1 * t125 + t0[1].0 * t0[3].0 * t123;
-        let t128 = t0[2].1 * t124 - t0[2].0 * t0[3].1 * t123;
-        let t129 = t0[0].1 * t127 + t0[0].0 * t128;
-        out.mbar[(7, 0)] = -t129;
-        out.mbar[(0, 7)] = -t129;
-        let t130 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t131 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t132 = t0[5].0 * t90 - t131 * t0[5].1;
+        out.mbar[(3, 8)] = -t114;
+        let t115 = t111 + t112 + t113;
+        out.mbar[(8, 5)] = t115;
+        out.mbar[(5, 8)] = t115;
+        let t116 = t0[0].0 * t96 + t0[0].1 * t97;
+        let t117 = t84 * t116 - t114;
+        out.mbar[(8, 1)] = t117;
+        out.mbar[(1, 8)] = t117;
+        let t118 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t119 = t118 - t48;
+        let t120 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t121 = t91 - t120;
+        let t122 = t0[4].1 * t119 + t0[4].0 * t121;
+        let t123 = t0[4].1 * t121 - t0[4].0 * t119;
+        let t124 = t0[2].1 * t0[3].1 * t122 + t0[2].0 * t123;
+        let t125 = (t0[1].1 * t0[3].0 * t122 - t0[1].0 * t124);
+        out.mbar[(7, 2)] = -t125;
+        out.mbar[(2, 7)] = -t125;
+        let t126 = t0[1].1 * t124 + t0[1].0 * t0[3].0 * t122;
+        let t127 = t0[2].1 * t123 - t0[2].0 * t0[3].1 * t122;
+        let t128 = t0[0].1 * t126 + t0[0].0 * t127;
+        out.mbar[(7, 0)] = -t128;
+        out.mbar[(0, 7)] = -t128;
+        let t129 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t130 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t131 = t0[5].0 * t89 - t130 * t0[5].1;
+        let t132 = t129 + t131;
         (
+            t115,
             t116,
             t117,
             t118,
@@ -13799,33 +13741,33 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t150,
         t151,
     ) = {
-        let t133 = t130 + t132;
-        let t134 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t135 = t124 - t134;
-        let t136 = t0[3].1 * t133 + t0[3].0 * t135;
-        let t137 = t0[3].1 * t135 - t0[3].0 * t133;
-        let t138 = (t0[1].0 * t0[2].1 * t136 + t0[1].1 * t137);
-        out.mbar[(6, 2)] = t138;
-        out.mbar[(2, 6)] = t138;
-        let t139 = t0[1].0 * t137 - t0[1].1 * t0[2].1 * t136;
-        let t140 = t0[0].1 * t139 + t0[0].0 * t0[2].0 * t136;
-        out.mbar[(6, 0)] = t140;
-        out.mbar[(0, 6)] = t140;
-        let t141 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t142 = t0[4].0 * t122 + t0[4].1 * t120;
-        let t143 = t141 + t142;
-        let t144 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t145 = t144 + t137;
-        let t146 = t0[2].1 * t143 + t0[2].0 * t145;
-        let t147 = t0[1].0 * t146;
-        out.mbar[(5, 2)] = t147;
-        out.mbar[(2, 5)] = t147;
-        let t148 = t0[2].1 * t145 - t0[2].0 * t143;
-        let t149 = t0[0].1 * t0[1].1 * t146 + t0[0].0 * t148;
-        out.mbar[(5, 0)] = -t149;
-        out.mbar[(0, 5)] = -t149;
-        let t150 = nalgebra::convert::<f64, T>(3.333592032_f64);
-        let t151 = t0[3].0 * t135 + t0[3].1 * t133;
+        let t133 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
+        let t134 = t123 - t133;
+        let t135 = t0[3].1 * t132 + t0[3].0 * t134;
+        let t136 = t0[3].1 * t134 - t0[3].0 * t132;
+        let t137 = (t0[1].0 * t0[2].1 * t135 + t0[1].1 * t136);
+        out.mbar[(6, 2)] = t137;
+        out.mbar[(2, 6)] = t137;
+        let t138 = t0[1].0 * t136 - t0[1].1 * t0[2].1 * t135;
+        let t139 = t0[0].1 * t138 + t0[0].0 * t0[2].0 * t135;
+        out.mbar[(6, 0)] = t139;
+        out.mbar[(0, 6)] = t139;
+        let t140 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t141 = t0[4].0 * t121 + t0[4].1 * t119;
+        let t142 = t140 + t141;
+        let t143 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t144 = t143 + t136;
+        let t145 = t0[2].1 * t142 + t0[2].0 * t144;
+        let t146 = t0[1].0 * t145;
+        out.mbar[(5, 2)] = t146;
+        out.mbar[(2, 5)] = t146;
+        let t147 = t0[2].1 * t144 - t0[2].0 * t142;
+        let t148 = t0[0].1 * t0[1].1 * t145 + t0[0].0 * t147;
+        out.mbar[(5, 0)] = -t148;
+        out.mbar[(0, 5)] = -t148;
+        let t149 = nalgebra::convert::<f64, T>(3.333592032_f64);
+        let t150 = t0[3].0 * t134 + t0[3].1 * t132;
+        let t151 = t149 + t150;
         (
             t133,
             t134,
@@ -13869,35 +13811,36 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t169,
         t170,
     ) = {
-        let t152 = t150 + t151;
-        let t153 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t154 = t148 - t153;
-        let t155 = t0[1].1 * t152 - t0[1].0 * t154;
-        let t156 = t0[0].1 * t155;
-        out.mbar[(4, 0)] = t156;
-        out.mbar[(0, 4)] = t156;
-        let t157 = t0[1].1 * t154 + t0[1].0 * t152;
-        let t158 = t157;
-        out.mbar[(4, 2)] = -t158;
-        out.mbar[(2, 4)] = -t158;
-        let t159 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t160 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t161 = t160 + t157;
-        let t162 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
-        let t163 = t0[2].0 * t145 + t0[2].1 * t143;
-        let t164 = t162 + t163;
-        let t165 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t0[7].0 * t22 + t159 * t0[7].1
-            + t0[0].0 * t161 + t0[0].1 * t164);
-        out.mbar[(1, 0)] = -t165;
-        out.mbar[(0, 1)] = -t165;
-        let t166 = t0[0].1 * t164 + t0[0].0 * t161;
-        out.mbar[(3, 0)] = -t166;
-        out.mbar[(0, 3)] = -t166;
-        let t167 = nalgebra::convert::<f64, T>(0.032564153298_f64);
-        let t168 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t169 = t2 + t44;
-        let t170 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
+        let t152 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t153 = t147 - t152;
+        let t154 = t0[1].1 * t151 - t0[1].0 * t153;
+        let t155 = t0[0].1 * t154;
+        out.mbar[(4, 0)] = t155;
+        out.mbar[(0, 4)] = t155;
+        let t156 = t0[1].1 * t153 + t0[1].0 * t151;
+        let t157 = t156;
+        out.mbar[(4, 2)] = -t157;
+        out.mbar[(2, 4)] = -t157;
+        let t158 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
+        let t159 = t158 + t156;
+        let t160 = t0[2].0 * t144 + t0[2].1 * t142;
+        let t161 = nalgebra::convert::<f64, T>(0.012181199999999998_f64) + t160;
+        let t162 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t0[7].0 * t21
+            + nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t0[7].1
+            + t0[0].0 * t159 + t0[0].1 * t161);
+        out.mbar[(1, 0)] = -t162;
+        out.mbar[(0, 1)] = -t162;
+        let t163 = t0[0].1 * t161 + t0[0].0 * t159;
+        out.mbar[(3, 0)] = -t163;
+        out.mbar[(0, 3)] = -t163;
+        let t164 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t165 = nu[1] + nu[10];
+        let t166 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
+        let t167 = t166 * t0[8].0 * t165 + t8 * nu[11];
+        let t168 = nalgebra::convert::<f64, T>(0.0016200097666666667_f64);
+        let t169 = t168 * t0[8].0 * t165 - t166 * t0[8].1 * t165 + t7 * nu[11];
+        let t170 = nalgebra::convert::<f64, T>(9.81_f64);
         (
             t152,
             t153,
@@ -13944,34 +13887,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t191,
         t192,
         t193,
+        t194,
+        t195,
     ) = {
-        let t171 = t170 + t40 + t42;
-        let t172 = t168 * (t169 + t171);
-        let t173 = t0[5].1 * t0[5].1 - t0[5].0 * t0[5].0;
-        let t174 = t171 - t169;
-        let t175 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t176 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
-        let t177 = t176 - t32;
-        let t178 = t168 * t173 * t174 - t175 * t0[5].1 * t0[5].0 * t177;
-        let t179 = t178;
-        out.mbar[(7, 7)] = t167 + t172 - t179;
-        let t180 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t181 = t0[5].1 * t0[5].0 * t174 + t173 * t177 - t180;
-        let t182 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t183 = t182 - t53;
-        let t184 = (t0[4].0 * t181 + t0[4].1 * t183);
-        let t185 = t60 * t123 - t184;
-        out.mbar[(7, 6)] = t185;
-        out.mbar[(6, 7)] = t185;
-        let t186 = t0[4].1 * t181 - t0[4].0 * t183;
-        let t187 = t60 * t124;
-        let t188 = t186 - t187;
-        let t189 = t167 + t172 - t179;
-        let t190 = t189 - t56 * t124;
-        let t191 = t0[3].1 * t188 - t0[3].0 * t190;
-        let t192 = t56 * t0[3].0 * t123 - t185;
-        let t193 = t0[2].0 * t191 + t0[2].1 * t192 - t76 * t125;
-        out.mbar[(7, 4)] = t193;
+        let t171 = nu[0] * nu[1] * t0[7].0;
+        let t172 = t10 * nu[1] * t0[7].1;
+        let t173 = nu[0] * t0[7].0;
+        let t174 = t172 + t173;
+        let t175 = nu[10] * t174;
+        let t176 = t171 + t175;
+        let t177 = nalgebra::convert::<f64, T>(0.08_f64) * t165 - t172 - t173;
+        out.bias[11] = nu[0] * nu[1] * t0[7].0 * t13 - t164 * nu[11] * t0[8].1 * t165
+            - t8 * nu[11] * t0[8].0 * t165 + t0[8].0 * t165 * t167
+            + t0[8].1 * t165 * t169
+            + t16 * (t0[8].0 * t176 - t170 * t0[8].1 + t0[8].0 * t165 * t177)
+            - t11 * (t170 * t0[8].0 + t0[8].1 * t176 + t0[8].1 * t165 * t177);
+        let t178 = nalgebra::convert::<f64, T>(0.032564153298_f64);
+        let t179 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t180 = t1 + t43;
+        let t181 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
+        let t182 = t181 + t39 + t41;
+        let t183 = t179 * (t180 + t182);
+        let t184 = t0[5].1 * t0[5].1 - t0[5].0 * t0[5].0;
+        let t185 = t182 - t180;
+        let t186 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t187 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
+        let t188 = t187 - t31;
+        let t189 = t179 * t184 * t185 - t186 * t0[5].1 * t0[5].0 * t188;
+        let t190 = t189;
+        out.mbar[(7, 7)] = t178 + t183 - t190;
+        let t191 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t192 = t0[5].1 * t0[5].0 * t185 + t184 * t188 - t191;
+        let t193 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t194 = t193 - t52;
+        let t195 = (t0[4].0 * t192 + t0[4].1 * t194);
         (
             t171,
             t172,
@@ -13996,11 +13945,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t191,
             t192,
             t193,
+            t194,
+            t195,
         )
     };
     let (
-        t194,
-        t195,
         t196,
         t197,
         t198,
@@ -14018,39 +13967,36 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t210,
         t211,
         t212,
-        t213,
     ) = {
-        out.mbar[(4, 7)] = t193;
-        let t194 = t79 * t124;
-        let t195 = t0[3].0 * t188;
-        let t196 = t0[3].1 * t190;
-        let t197 = (t0[1].0 * (t0[2].1 * t191 - t0[2].0 * t192 - t78 * t128)
-            - t0[1].1 * (t194 + t195 + t196));
-        out.mbar[(7, 3)] = -t197;
-        out.mbar[(3, 7)] = -t197;
-        let t198 = t194 + t195 + t196;
-        out.mbar[(7, 5)] = t198;
-        out.mbar[(5, 7)] = t198;
-        let t199 = t0[0].1 * t128 - t0[0].0 * t127;
-        let t200 = t85 * t199 - t197;
-        out.mbar[(7, 1)] = t200;
-        out.mbar[(1, 7)] = t200;
-        let t201 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t202 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
-        let t203 = t202 + t172 + t178;
-        let t204 = t203 - t102;
-        let t205 = t0[4].1 * t0[4].1 - t0[4].0 * t0[4].0;
-        let t206 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t207 = t206 + t100;
-        let t208 = t56 * t142;
-        let t209 = t201 - ((t0[4].1 * t0[4].0 * t204 - t205 * t207) + t208);
-        let t210 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t211 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t212 = t211 * t142 - t184 - t210;
-        let t213 = t0[3].0 * t209 + t0[3].1 * t212;
+        let t196 = t59 * t122 - t195;
+        out.mbar[(7, 6)] = t196;
+        out.mbar[(6, 7)] = t196;
+        let t197 = t0[4].1 * t192 - t0[4].0 * t194;
+        let t198 = t59 * t123;
+        let t199 = t197 - t198;
+        let t200 = t178 + t183 - t190;
+        let t201 = t200 - t55 * t123;
+        let t202 = t0[3].1 * t199 - t0[3].0 * t201;
+        let t203 = t55 * t0[3].0 * t122 - t196;
+        let t204 = t0[2].0 * t202 + t0[2].1 * t203 - t75 * t124;
+        out.mbar[(7, 4)] = t204;
+        out.mbar[(4, 7)] = t204;
+        let t205 = t78 * t123;
+        let t206 = t0[3].0 * t199;
+        let t207 = t0[3].1 * t201;
+        let t208 = (t0[1].0 * (t0[2].1 * t202 - t0[2].0 * t203 - t77 * t127)
+            - t0[1].1 * (t205 + t206 + t207));
+        out.mbar[(7, 3)] = -t208;
+        out.mbar[(3, 7)] = -t208;
+        let t209 = t205 + t206 + t207;
+        out.mbar[(7, 5)] = t209;
+        out.mbar[(5, 7)] = t209;
+        let t210 = t0[0].1 * t127 - t0[0].0 * t126;
+        let t211 = t84 * t210 - t208;
+        out.mbar[(7, 1)] = t211;
+        out.mbar[(1, 7)] = t211;
+        let t212 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
         (
-            t194,
-            t195,
             t196,
             t197,
             t198,
@@ -14068,10 +14014,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t210,
             t211,
             t212,
-            t213,
         )
     };
     let (
+        t213,
         t214,
         t215,
         t216,
@@ -14090,36 +14036,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t229,
         t230,
         t231,
+        t232,
+        t233,
+        t234,
     ) = {
-        out.mbar[(6, 5)] = t213;
-        out.mbar[(5, 6)] = t213;
-        let t214 = nalgebra::convert::<f64, T>(0.6958489984045_f64);
-        let t215 = t168 * (t102 + t203);
-        let t216 = t168 * t205 * t204 + t175 * t0[4].1 * t0[4].0 * t207;
-        let t217 = t216;
-        let t218 = nalgebra::convert::<f64, T>(0.768_f64) * t132;
-        let t219 = nalgebra::convert::<f64, T>(0.165_f64) * t124;
-        out.mbar[(6, 6)] = t214 + t215 - t217 + t218 - t219;
-        let t220 = t0[3].1 * t209 - t0[3].0 * t212;
-        let t221 = t214 + t215 - t217 + t218 - t219;
-        let t222 = t221 + t56 * t137;
-        let t223 = (t0[1].0 * (t0[2].1 * t220 + t0[2].0 * t222 + t78 * t0[2].0 * t136)
-            - t0[1].1 * t213);
-        out.mbar[(6, 3)] = -t223;
-        out.mbar[(3, 6)] = -t223;
-        let t224 = t0[2].0 * t220 - t0[2].1 * t222 - t76 * t0[2].1 * t136;
-        out.mbar[(6, 4)] = t224;
-        out.mbar[(4, 6)] = t224;
-        let t225 = t0[0].0 * t139 - t0[0].1 * t0[2].0 * t136;
-        let t226 = t85 * t225 - t223;
-        out.mbar[(6, 1)] = t226;
-        out.mbar[(1, 6)] = t226;
-        let t227 = nalgebra::convert::<f64, T>(0.134381931695_f64);
-        let t228 = t189 - t219;
-        let t229 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
-        let t230 = t229 + t215 + t216 + t218;
-        let t231 = t168 * (t228 + t230);
+        let t213 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
+        let t214 = t213 + t183 + t189;
+        let t215 = t214 - t101;
+        let t216 = t0[4].1 * t0[4].1 - t0[4].0 * t0[4].0;
+        let t217 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t218 = t217 + t99;
+        let t219 = t55 * t141;
+        let t220 = t212 - ((t0[4].1 * t0[4].0 * t215 - t216 * t218) + t219);
+        let t221 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t222 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t223 = t222 * t141 - t195 - t221;
+        let t224 = t0[3].0 * t220 + t0[3].1 * t223;
+        out.mbar[(6, 5)] = t224;
+        out.mbar[(5, 6)] = t224;
+        let t225 = nalgebra::convert::<f64, T>(0.6958489984045_f64);
+        let t226 = t179 * (t101 + t214);
+        let t227 = t179 * t216 * t215 + t186 * t0[4].1 * t0[4].0 * t218;
+        let t228 = t227;
+        let t229 = nalgebra::convert::<f64, T>(0.768_f64) * t131;
+        let t230 = nalgebra::convert::<f64, T>(0.165_f64) * t123;
+        out.mbar[(6, 6)] = t225 + t226 - t228 + t229 - t230;
+        let t231 = t0[3].1 * t220 - t0[3].0 * t223;
+        let t232 = t225 + t226 - t228 + t229 - t230;
+        let t233 = t232 + t55 * t136;
+        let t234 = (t0[1].0 * (t0[2].1 * t231 + t0[2].0 * t233 + t77 * t0[2].0 * t135)
+            - t0[1].1 * t224);
+        out.mbar[(6, 3)] = -t234;
+        out.mbar[(3, 6)] = -t234;
         (
+            t213,
             t214,
             t215,
             t216,
@@ -14138,12 +14088,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t229,
             t230,
             t231,
+            t232,
+            t233,
+            t234,
         )
     };
     let (
-        t232,
-        t233,
-        t234,
         t235,
         t236,
         t237,
@@ -14161,38 +14111,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t249,
         t250,
         t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
     ) = {
-        let t232 = t0[3].1 * t0[3].1 - t0[3].0 * t0[3].0;
-        let t233 = t230 - t228;
-        let t234 = nalgebra::convert::<f64, T>(0.15541112366_f64);
-        let t235 = t234 + t186 - t187 + t79 * t132;
-        let t236 = t168 * t232 * t233 - t175 * t0[3].1 * t0[3].0 * t235;
-        let t237 = t236;
-        let t238 = nalgebra::convert::<f64, T>(0.165_f64) * t137;
-        out.mbar[(5, 5)] = t227 + t231 - t237 + t238;
-        let t239 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t240 = t0[3].1 * t0[3].0 * t233 + t232 * t235 - t56 * t151 - t239;
-        let t241 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t242 = t241 + t213;
-        let t243 = t0[2].1 * t240 + t0[2].0 * t242;
-        let t244 = t227 + t231 - t237 + t238;
-        let t245 = (t0[1].0 * (t243 - t78 * t148) - t0[1].1 * t244);
-        out.mbar[(5, 3)] = -t245;
-        out.mbar[(3, 5)] = -t245;
-        let t246 = t0[0].1 * t148 - t0[0].0 * t0[1].1 * t146;
-        let t247 = t85 * t246 - t245;
-        out.mbar[(5, 1)] = t247;
-        out.mbar[(1, 5)] = t247;
-        let t248 = t0[2].0 * t240;
-        let t249 = t0[2].1 * t242;
-        let t250 = t248 - t249 - t76 * t146;
-        out.mbar[(5, 4)] = t250;
-        out.mbar[(4, 5)] = t250;
-        let t251 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t235 = t0[2].0 * t231 - t0[2].1 * t233 - t75 * t0[2].1 * t135;
+        out.mbar[(6, 4)] = t235;
+        out.mbar[(4, 6)] = t235;
+        let t236 = t0[0].0 * t138 - t0[0].1 * t0[2].0 * t135;
+        let t237 = t84 * t236 - t234;
+        out.mbar[(6, 1)] = t237;
+        out.mbar[(1, 6)] = t237;
+        let t238 = nalgebra::convert::<f64, T>(0.134381931695_f64);
+        let t239 = t200 - t230;
+        let t240 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
+        let t241 = t240 + t226 + t227 + t229;
+        let t242 = t179 * (t239 + t241);
+        let t243 = t0[3].1 * t0[3].1 - t0[3].0 * t0[3].0;
+        let t244 = t241 - t239;
+        let t245 = nalgebra::convert::<f64, T>(0.15541112366_f64);
+        let t246 = t245 + t197 - t198 + t78 * t131;
+        let t247 = t179 * t243 * t244 - t186 * t0[3].1 * t0[3].0 * t246;
+        let t248 = t247;
+        let t249 = nalgebra::convert::<f64, T>(0.165_f64) * t136;
+        out.mbar[(5, 5)] = t238 + t242 - t248 + t249;
+        let t250 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t251 = t0[3].1 * t0[3].0 * t244 + t243 * t246 - t55 * t150 - t250;
+        let t252 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t253 = t252 + t224;
+        let t254 = t0[2].1 * t251 + t0[2].0 * t253;
+        let t255 = t238 + t242 - t248 + t249;
+        let t256 = (t0[1].0 * (t254 - t77 * t147) - t0[1].1 * t255);
         (
-            t232,
-            t233,
-            t234,
             t235,
             t236,
             t237,
@@ -14210,14 +14162,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t249,
             t250,
             t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
         )
     };
     let (
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
         t257,
         t258,
         t259,
@@ -14234,43 +14186,37 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t270,
         t271,
         t272,
+        t273,
     ) = {
-        let t252 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
-        let t253 = t252 + t231 + t236;
-        let t254 = t221 + t238;
-        let t255 = t253 - t254;
-        let t256 = t0[2].1 * t0[2].1 - t0[2].0 * t0[2].0;
-        let t257 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
-        let t258 = t257 + t208 + t220;
-        let t259 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t260 = (t0[1].0 * (t251 + t0[2].1 * t0[2].0 * t255 - t256 * t258)
-            + t0[1].1 * (t259 + t76 * t163 - ((t248 - t249))));
-        out.mbar[(4, 3)] = -t260;
-        out.mbar[(3, 4)] = -t260;
-        let t261 = t85 * t0[0].0 * t155 - t260;
-        out.mbar[(4, 1)] = t261;
-        out.mbar[(1, 4)] = t261;
-        let t262 = nalgebra::convert::<f64, T>(1.1129807139544998_f64);
-        let t263 = t168 * (t254 + t253);
-        let t264 = t168 * t256 * t255 + t175 * t0[2].1 * t0[2].0 * t258;
-        let t265 = nalgebra::convert::<f64, T>(0.632_f64) * t151;
-        out.mbar[(4, 4)] = t262 + t263 - t264 + t265;
-        let t266 = nalgebra::convert::<f64, T>(0.0373084288_f64);
-        let t267 = nalgebra::convert::<f64, T>(1.0668682978344999_f64) + t263 + t264
-            + t265;
-        let t268 = t168 * (t244 + t267);
-        let t269 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t270 = (t168 * (t0[1].1 * t0[1].1 - t0[1].0 * t0[1].0) * (t267 - t244)
-            - t175 * t0[1].1 * t0[1].0 * (t76 * t148 - t243 - t269));
-        out.mbar[(3, 3)] = t266 + t268 - t270;
-        let t271 = t0[0].1 * t161;
-        let t272 = t0[0].0 * t164;
+        out.mbar[(5, 3)] = -t256;
+        out.mbar[(3, 5)] = -t256;
+        let t257 = t0[0].1 * t147 - t0[0].0 * t0[1].1 * t145;
+        let t258 = t84 * t257 - t256;
+        out.mbar[(5, 1)] = t258;
+        out.mbar[(1, 5)] = t258;
+        let t259 = t0[2].0 * t251;
+        let t260 = t0[2].1 * t253;
+        let t261 = t259 - t260 - t75 * t145;
+        out.mbar[(5, 4)] = t261;
+        out.mbar[(4, 5)] = t261;
+        let t262 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t263 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
+        let t264 = t263 + t242 + t247;
+        let t265 = t232 + t249;
+        let t266 = t264 - t265;
+        let t267 = t0[2].1 * t0[2].1 - t0[2].0 * t0[2].0;
+        let t268 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
+        let t269 = t268 + t219 + t231;
+        let t270 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t271 = (t0[1].0 * (t262 + t0[2].1 * t0[2].0 * t266 - t267 * t269)
+            + t0[1].1 * (t270 + t75 * t160 - ((t259 - t260))));
+        out.mbar[(4, 3)] = -t271;
+        out.mbar[(3, 4)] = -t271;
+        let t272 = t84 * t0[0].0 * t154 - t271;
+        out.mbar[(4, 1)] = t272;
+        out.mbar[(1, 4)] = t272;
+        let t273 = nalgebra::convert::<f64, T>(1.1129807139544998_f64);
         (
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
             t257,
             t258,
             t259,
@@ -14287,10 +14233,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t270,
             t271,
             t272,
+            t273,
         )
     };
     let (
-        t273,
         t274,
         t275,
         t276,
@@ -14314,45 +14260,42 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t294,
         t295,
     ) = {
-        let t273 = t271 - t272;
-        out.mbar[(1, 1)] = nalgebra::convert::<f64, T>(2.8388739540054235_f64) + t25
-            + t26 + nalgebra::convert::<f64, T>(0.04_f64) * t29 + t268 - t270
-            + nalgebra::convert::<f64, T>(0.3_f64) * t273
+        let t274 = t179 * (t265 + t264);
+        let t275 = t179 * t267 * t266 + t186 * t0[2].1 * t0[2].0 * t269;
+        let t276 = nalgebra::convert::<f64, T>(0.632_f64) * t150;
+        out.mbar[(4, 4)] = t273 + t274 - t275 + t276;
+        let t277 = nalgebra::convert::<f64, T>(0.0373084288_f64);
+        let t278 = nalgebra::convert::<f64, T>(1.0668682978344999_f64) + t274 + t275
+            + t276;
+        let t279 = t179 * (t255 + t278);
+        let t280 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t281 = (t179 * (t0[1].1 * t0[1].1 - t0[1].0 * t0[1].0) * (t278 - t255)
+            - t186 * t0[1].1 * t0[1].0 * (t75 * t147 - t254 - t280));
+        out.mbar[(3, 3)] = t277 + t279 - t281;
+        let t282 = t0[0].1 * t159;
+        let t283 = t0[0].0 * t161;
+        let t284 = t282 - t283;
+        out.mbar[(1, 1)] = nalgebra::convert::<f64, T>(2.8388739540054235_f64) + t24
+            + t25 + nalgebra::convert::<f64, T>(0.04_f64) * t28 + t279 - t281
+            + nalgebra::convert::<f64, T>(0.3_f64) * t284
             - nalgebra::convert::<f64, T>(0.124_f64)
-                * (nalgebra::convert::<f64, T>(2.53520032_f64) + t29 + t273);
-        let t274 = t266 + t268 - t270 + t85 * t273;
-        out.mbar[(3, 1)] = t274;
-        out.mbar[(1, 3)] = t274;
-        let t275 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
-        let t276 = nu[1] + nu[10];
-        let t277 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t278 = t11 * nu[1] * t0[7].1;
-        let t279 = nu[0] * t0[7].0;
-        let t280 = t278 + t279;
-        let t281 = nu[0] * nu[1] * t0[7].0 + nu[10] * t280;
-        let t282 = nu[0] * t0[7].1 - t11 * nu[1] * t0[7].0;
-        let t283 = t0[8].1 * t282 - nu[2] * t0[8].0;
-        let t284 = nu[2] * t0[8].1 + t0[8].0 * t282;
-        let t285 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
-        let t286 = nalgebra::convert::<f64, T>(0.08_f64);
-        let t287 = t286 * t276 - t278 - t279;
-        let t288 = t285 * t0[8].0 * t276 + t9 * nu[11] + t13 * t287;
-        let t289 = nalgebra::convert::<f64, T>(0.0016200097666666667_f64);
-        let t290 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t291 = t289 * t0[8].0 * t276 - t285 * t0[8].1 * t276 + t8 * nu[11]
-            - t290 * t287;
-        out.bias[11] = nu[0] * nu[1] * t0[7].0 * t14 - t275 * nu[11] * t0[8].1 * t276
-            - t9 * nu[11] * t0[8].0 * t276
-            + t17 * (t0[8].0 * t281 - t277 * t0[8].1 - nu[11] * t283)
-            - t12 * (t277 * t0[8].0 + t0[8].1 * t281 + nu[11] * t284)
-            + t0[8].0 * t276 * t288 + t0[8].1 * t276 * t291 + t17 * nu[11] * t283
-            + t290 * nu[11] * t284;
-        let t292 = t12 * nu[11] * t0[8].1 * t276;
-        let t293 = (t17 * nu[11] * t0[8].0 * t276 - t290 * nu[11] * t0[8].1 * t276);
-        let t294 = t13 * nu[11] * t0[8].0 * t276;
-        let t295 = t286 * (t292 - t293 - t294);
+                * (nalgebra::convert::<f64, T>(2.53520032_f64) + t28 + t284);
+        let t285 = t277 + t279 - t281 + t84 * t284;
+        out.mbar[(3, 1)] = t285;
+        out.mbar[(1, 3)] = t285;
+        let t286 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t287 = t16 * nu[11] * t0[8].0 * t165 - t286 * nu[11] * t0[8].1 * t165;
+        let t288 = nalgebra::convert::<f64, T>(0.16_f64) * t287;
+        let t289 = nu[0] * nu[1] * t0[7].1;
+        let t290 = nu[0] * t0[7].1 - t10 * nu[1] * t0[7].0;
+        let t291 = nu[10] * t290;
+        let t292 = t20 * (t165 * t290 - t289 - t291);
+        let t293 = t19 * (t165 * t174 - t171 - t175);
+        let t294 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t165
+            - t164 * t0[8].0 * t165 + t2 * nu[11];
+        let t295 = t0[8].0 * t165 * (nu[2] * t0[8].1 + t0[8].0 * t290) - t289 - t291
+            + t0[8].1 * t165 * (t0[8].1 * t290 - nu[2] * t0[8].0);
         (
-            t273,
             t274,
             t275,
             t276,
@@ -14405,41 +14348,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t320,
         t321,
     ) = {
-        let t296 = nu[0] * nu[1] * t0[7].1 + nu[10] * t282;
-        let t297 = t21 * t296;
-        let t298 = t20 * t281;
-        let t299 = t21 * t276 * t282;
-        let t300 = t159 * t276 * t280;
-        let t301 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t276
-            - t275 * t0[8].0 * t276 + t3 * nu[11] - t17 * t284 + t12 * t283;
-        let t302 = t13 * t0[8].1 * t276 + t290 * t0[8].0 * t276;
-        let t303 = (t0[8].0
-            * (t289 * nu[11] * t0[8].1 * t276
+        let t296 = (t0[8].0
+            * (t168 * nu[11] * t0[8].1 * t165
                 + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * nu[11]
-                    * t0[8].0 * t276 + t290 * t296 - t0[8].1 * t276 * t301
-                + nu[11] * t288 - t302 * t284 - t13 * nu[11] * t287)
+                    * t0[8].0 * t165 - t0[8].1 * t165 * t294 + nu[11] * t167
+                - t286 * t295)
             + t0[8].1
-                * (t13 * t296 - t285 * nu[11] * t0[8].1 * t276 + nu[11] * t291
-                    + t0[8].0 * t276 * t301 + t12 * nu[11] * t287 - t302 * t283));
-        out.bias[10] = t295 - t297 + t298 + t299 - t300 - t303 + nu[0] * nu[1] * t29;
-        let t304 = nu[11] * nu[11];
-        let t305 = t0[8].1 * t276 * t302 + t13 * t304;
-        let t306 = t12 * t304 + t0[8].0 * t276 * t302;
-        let t307 = nu[1] + nu[3];
-        let t308 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t309 = t308 * t0[1].1 * t307 - t150 * t0[1].0 * t307;
-        let t310 = nu[4] * nu[4];
-        let t311 = nu[4] * t0[2].1 + t0[1].0 * t0[2].0 * t307;
-        let t312 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t313 = nu[4] * t0[2].0 - t0[1].0 * t0[2].1 * t307;
-        let t314 = t144 * t311 - t312 * t313;
-        let t315 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t316 = nu[5] + t0[1].1 * t307;
-        let t317 = t316 * t316;
-        let t318 = nu[4] * t0[1].1 * t0[2].0 * t307 - nu[5] * t313;
-        let t319 = t0[3].1 * t316;
-        let t320 = t0[3].0 * t313;
-        let t321 = t319 - t320;
+                * (nu[11] * t169 - t166 * nu[11] * t0[8].1 * t165 + t0[8].0 * t165 * t294
+                    - t12 * t295));
+        out.bias[10] = t292 - t288 - t293 - t296 + nu[0] * nu[1] * t28;
+        let t297 = t12 * t0[8].1 * t165 + t286 * t0[8].0 * t165;
+        let t298 = nu[11] * nu[11];
+        let t299 = t0[8].1 * t165 * t297 + t16 * t298;
+        let t300 = t286 * t298 + t0[8].0 * t165 * t297;
+        let t301 = nu[1] + nu[3];
+        let t302 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t303 = t302 * t0[1].1 * t301 - t149 * t0[1].0 * t301;
+        let t304 = nu[4] * nu[4];
+        let t305 = nu[4] * t0[2].1 + t0[1].0 * t0[2].0 * t301;
+        let t306 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t307 = nu[4] * t0[2].0 - t0[1].0 * t0[2].1 * t301;
+        let t308 = t143 * t305 - t306 * t307;
+        let t309 = nu[5] + t0[1].1 * t301;
+        let t310 = t309 * t309;
+        let t311 = nu[4] * t0[1].1 * t0[2].0 * t301 - nu[5] * t307;
+        let t312 = t0[3].1 * t309;
+        let t313 = t0[3].0 * t307;
+        let t314 = t312 - t313;
+        let t315 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t316 = t0[3].1 * t307 + t0[3].0 * t309;
+        let t317 = t133 * t314 + t315 * t316;
+        let t318 = nu[6] - t305;
+        let t319 = t318 * t318;
+        let t320 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t321 = nu[5] * t305 - nu[4] * t0[1].1 * t0[2].1 * t301;
         (
             t296,
             t297,
@@ -14498,33 +14440,34 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t347,
         t348,
     ) = {
-        let t322 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t323 = t0[3].1 * t313 + t0[3].0 * t316;
-        let t324 = t134 * t321 + t322 * t323;
-        let t325 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t326 = nu[6] - t311;
+        let t322 = nu[4] * t0[1].0 * t0[3].1 * t301 + t0[3].0 * t321 + nu[6] * t316;
+        let t323 = t0[4].1 * t318 + t0[4].0 * t316;
+        let t324 = t0[4].1 * t316 - t0[4].0 * t318;
+        let t325 = t120 * t323 - t320 * t324;
+        let t326 = nu[7] + t312 - t313;
         let t327 = t326 * t326;
-        let t328 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t329 = nu[5] * t311 - nu[4] * t0[1].1 * t0[2].1 * t307;
-        let t330 = nu[4] * t0[1].0 * t0[3].1 * t307 + t0[3].0 * t329 + nu[6] * t323;
-        let t331 = t0[4].1 * t326 + t0[4].0 * t323;
-        let t332 = t0[4].1 * t323 - t0[4].0 * t326;
-        let t333 = t121 * t331 - t328 * t332;
-        let t334 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t335 = nu[7] + t319 - t320;
-        let t336 = t335 * t335;
-        let t337 = t0[3].1 * t329 - nu[4] * t0[1].0 * t0[3].0 * t307 + nu[6] * t321;
-        let t338 = t0[4].1 * t318 - t0[4].0 * t337 - nu[7] * t332;
-        let t339 = t0[5].1 * t335 - t0[5].0 * t332;
-        let t340 = t0[5].1 * t332 + t0[5].0 * t335;
-        let t341 = t89 * t339 + t88 * t340;
-        let t342 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
-        let t343 = nu[8] + t331;
-        let t344 = t343 * t343;
-        let t345 = t0[4].1 * t337 + t0[4].0 * t318 - nu[7] * t331;
-        let t346 = t0[5].1 * t330 + t0[5].0 * t345 + nu[8] * t340;
-        let t347 = t0[6].1 * t343 - t0[6].0 * t340;
-        let t348 = t0[6].1 * t340 + t0[6].0 * t343;
+        let t328 = t0[3].1 * t321 - nu[4] * t0[1].0 * t0[3].0 * t301 + nu[6] * t314;
+        let t329 = t0[4].1 * t311 - t0[4].0 * t328 - nu[7] * t324;
+        let t330 = t0[5].1 * t326 - t0[5].0 * t324;
+        let t331 = t0[5].1 * t324 + t0[5].0 * t326;
+        let t332 = t88 * t330 + t87 * t331;
+        let t333 = nu[8] + t323;
+        let t334 = t333 * t333;
+        let t335 = t0[4].1 * t328 + t0[4].0 * t311 - nu[7] * t323;
+        let t336 = t0[5].1 * t322 + t0[5].0 * t335 + nu[8] * t331;
+        let t337 = t0[6].1 * t333 - t0[6].0 * t331;
+        let t338 = t0[6].1 * t331 + t0[6].0 * t333;
+        let t339 = t34 * t337 + t35 * t338;
+        let t340 = nu[9] - t330;
+        let t341 = t340 * t340;
+        let t342 = t47 * t336 - ((t337 * t339 + t34 * t341));
+        let t343 = t56 * t336 + (t47 * t341 + t338 * t339);
+        let t344 = t0[6].1 * t342 - t130 * t329 - ((t330 * t332 + t88 * t334))
+            - t0[6].0 * t343;
+        let t345 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t346 = t0[5].1 * t335 - t0[5].0 * t322 + nu[8] * t330;
+        let t347 = t0[6].1 * t329 + t0[6].0 * t346 + nu[9] * t338;
+        let t348 = t0[6].1 * t346 - t0[6].0 * t329 + nu[9] * t337;
         (
             t322,
             t323,
@@ -14584,39 +14527,41 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t374,
         t375,
     ) = {
-        let t349 = t35 * t347 + t36 * t348;
-        let t350 = nu[9] - t339;
-        let t351 = t350 * t350;
-        let t352 = t48 * t346 - t347 * t349 - t57 * t351;
-        let t353 = t57 * t346 + t36 * t351 + t348 * t349;
-        let t354 = t0[6].1 * t352 - t131 * t338 - t339 * t341 - t342 * t344
-            - t0[6].0 * t353;
-        let t355 = t0[5].1 * t345 - t0[5].0 * t330 + nu[8] * t339;
-        let t356 = t0[6].1 * t338 + t0[6].0 * t355 + nu[9] * t348;
-        let t357 = t0[6].1 * t355 - t0[6].0 * t338 + nu[9] * t347;
-        let t358 = t35 * t348 * t350 - ((t36 * t357 - t35 * t356)) - t48 * t347 * t350;
-        let t359 = t88 * t344 - t342 * t338 + t340 * t341 - t358;
-        let t360 = t328 * t330 + t331 * t333 + t334 * t336 + t0[5].1 * t354
-            - t0[5].0 * t359;
-        let t361 = t0[4].1 * t360;
-        let t362 = t0[6].0 * t352;
-        let t363 = t0[6].1 * t353;
-        let t364 = t121 * t330 - t328 * t336 + t332 * t333
-            - ((t89 * t340 * t343 - ((t88 * t355 - t89 * t346)) - t131 * t339 * t343
-                + t362 + t363));
-        let t365 = t0[4].0 * t364;
-        let t366 = t130 * t318 + t321 * t324 + t325 * t327 + t361 - t365;
-        let t367 = (t121 * t338 + t328 * t345);
-        let t368 = t121 * t332 * t335;
-        let t369 = t119 * t331 * t335;
-        let t370 = t0[5].0 * t354;
-        let t371 = t0[5].1 * t359;
-        let t372 = t325 * t318 - t322 * t327 - t323 * t324 + t367 - t368 - t369 + t370
-            + t371;
-        let t373 = t141 * nu[4] * t0[1].0 * t307 - t311 * t314 - t315 * t317
-            + t0[3].1 * t366 - t0[3].0 * t372;
-        let t374 = t0[2].1 * t373;
-        let t375 = t0[4].0 * t360 + t0[4].1 * t364;
+        let t349 = (t35 * t348 - t34 * t347) + (t35 * t337 * t340 - t56 * t338 * t340);
+        let t350 = (t130 * t334 + t331 * t332) - t345 * t329 + t349;
+        let t351 = t320 * t322 + (t323 * t325 + t120 * t327) + t0[5].1 * t344
+            - t0[5].0 * t350;
+        let t352 = t0[4].1 * t351;
+        let t353 = t0[6].0 * t342;
+        let t354 = t0[6].1 * t343;
+        let t355 = t120 * t322 - ((t118 * t327 - t324 * t325))
+            - ((t353 - ((t87 * t346 - t88 * t336))
+                - ((t87 * t330 * t333 - t345 * t331 * t333)) + t354));
+        let t356 = t0[4].0 * t355;
+        let t357 = t129 * t311 + (t314 * t317 + t133 * t319) + t352 - t356;
+        let t358 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
+        let t359 = (t120 * t329 + t320 * t335);
+        let t360 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t361 = (t360 * t324 * t326 + t320 * t323 * t326);
+        let t362 = t0[5].0 * t344;
+        let t363 = t0[5].1 * t350;
+        let t364 = t358 * t311 - ((t129 * t319 + t316 * t317)) + t359 - t361 + t362
+            + t363;
+        let t365 = t140 * nu[4] * t0[1].0 * t301 - ((t305 * t308 + t143 * t310))
+            + t0[3].1 * t357 - t0[3].0 * t364;
+        let t366 = t0[2].1 * t365;
+        let t367 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t368 = t0[4].0 * t351 + t0[4].1 * t355;
+        let t369 = (t133 * t322 - t315 * t328)
+            + (t358 * t316 * t318 - t315 * t314 * t318) + t368;
+        let t370 = t369 - t367 * nu[4] * t0[1].0 * t301 - ((t140 * t310 - t307 * t308));
+        let t371 = t0[2].0 * t370;
+        let t372 = (t0[1].1 * t301 * t303 + t152 * t304) + t366 - t371;
+        let t373 = t0[3].0 * t357;
+        let t374 = t0[3].1 * t364;
+        let t375 = (t0[1].0 * t301 * t303 - t149 * t304)
+            + ((t367 * t307 * t309 + t306 * t305 * t309) - ((t143 * t311 - t306 * t321))
+                + t373 + t374);
         (
             t349,
             t350,
@@ -14674,43 +14619,39 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t399,
         t400,
     ) = {
-        let t376 = t130 * t321 * t326 - ((t134 * t330 - t322 * t337))
-            - t134 * t323 * t326 - t375;
-        let t377 = t313 * t314 - t315 * nu[4] * t0[1].0 * t307 - t312 * t317 - t376;
-        let t378 = t0[2].0 * t377;
-        let t379 = t0[1].1 * t307 * t309 + t308 * t310 + t374 - t378;
-        let t380 = nalgebra::convert::<f64, T>(3.333592032_f64);
-        let t381 = t0[3].0 * t366;
-        let t382 = t0[3].1 * t372;
-        let t383 = t380 * t310 - t0[1].0 * t307 * t309
-            - ((t144 * t313 * t316 - ((t144 * t318 - t312 * t329)) + t141 * t311 * t316
-                + t381 + t382));
         out.bias[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-            - ((t0[8].1 * t306 - t0[8].0 * t305)) - ((t0[1].0 * t379 + t0[1].1 * t383));
-        let t384 = t276 * t276;
-        let t385 = nalgebra::convert::<f64, T>(0.09020008_f64) * t384 + t0[8].1 * t305
-            + t0[8].0 * t306;
-        let t386 = t292 - t20 * t384 - t293 - t294;
-        let t387 = t307 * t307;
-        let t388 = t0[1].1 * t379
-            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t387
-            - t0[1].0 * t383;
-        let t389 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
-        let t390 = t0[2].0 * t373;
-        let t391 = t0[2].1 * t377;
-        let t392 = t380 * nu[4] * t0[1].1 * t307 - t389 * t387
-            + (t153 * nu[4] * t0[1].0 * t307 + t150 * nu[4] * t0[1].1 * t307)
-            + t308 * nu[4] * t0[1].0 * t307 + t390 + t391;
-        out.bias[0] = t0[0].1 * t388 - t0[7].1 * t385 - t0[7].0 * t386 - t0[0].0 * t392
-            + nalgebra::convert::<f64, T>(0.723193886_f64) * nu[1] * nu[1];
-        let t393 = t5 * t357;
-        let t394 = t6 * t356;
-        let t395 = t33 * t346;
-        let t396 = nu[0] * nu[1] * t0[0].1;
-        let t397 = t85 * nu[1] * t0[0].0 + nu[0] * t0[0].1;
-        let t398 = nu[3] * t397;
-        let t399 = t76 * nu[4] * t0[1].1 * t307 - t396 - t398;
-        let t400 = t0[2].1 * t399;
+            - ((t0[8].1 * t300 - t0[8].0 * t299)) - ((t0[1].0 * t372 - t0[1].1 * t375));
+        let t376 = t165 * t165;
+        let t377 = nalgebra::convert::<f64, T>(0.09020008_f64) * t376 + t0[8].1 * t299
+            + t0[8].0 * t300;
+        let t378 = t19 * t376 + t186 * t287;
+        let t379 = t301 * t301;
+        let t380 = t0[1].1 * t372
+            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t379
+            + t0[1].0 * t375;
+        let t381 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
+        let t382 = t0[2].0 * t365;
+        let t383 = t0[2].1 * t370;
+        let t384 = t186 * (t152 * nu[4] * t0[1].0 * t301 + t149 * nu[4] * t0[1].1 * t301)
+            - t381 * t379 + t382 + t383;
+        let t385 = nu[1] * nu[1];
+        out.bias[0] = t0[7].0 * t378 - t0[7].1 * t377 + t0[0].1 * t380 - t0[0].0 * t384
+            + nalgebra::convert::<f64, T>(0.723193886_f64) * t385;
+        let t386 = t4 * t348;
+        let t387 = t5 * t347;
+        let t388 = t32 * t336;
+        let t389 = t46 * t338 + t5 * t340;
+        let t390 = t338 * t389;
+        let t391 = t45 * t338 - t46 * t337 - t4 * t340;
+        let t392 = t337 * t391;
+        let t393 = nu[0] * nu[1] * t0[0].1;
+        let t394 = t84 * nu[1] * t0[0].0 + nu[0] * t0[0].1;
+        let t395 = nu[3] * t394;
+        let t396 = t75 * nu[4] * t0[1].1 * t301 - t393 - t395;
+        let t397 = t0[2].1 * t396;
+        let t398 = t170 * t0[1].0;
+        let t399 = nu[0] * nu[1] * t0[0].0;
+        let t400 = t84 * nu[1] * t0[0].1;
         (
             t376,
             t377,
@@ -14768,33 +14709,33 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t426,
         t427,
     ) = {
-        let t401 = t85 * nu[1] * t0[0].1;
-        let t402 = nu[0] * t0[0].0;
-        let t403 = t401 - t402;
-        let t404 = nu[3] * t403 - nu[0] * nu[1] * t0[0].0;
-        let t405 = nu[2] * t0[1].1 + t0[1].0 * t397;
-        let t406 = t0[1].1 * t404 - t277 * t0[1].0 - nu[4] * t405;
-        let t407 = t0[2].0 * t406;
-        let t408 = nu[2] * t0[1].0;
-        let t409 = t0[1].1 * t397;
-        let t410 = t76 * nu[4] - t408 + t409;
-        let t411 = t401 + t76 * t0[1].0 * t307 - t402;
-        let t412 = t0[2].1 * t410 + t0[2].0 * t411;
-        let t413 = nu[5] * t412;
-        let t414 = t400 - t56 * nu[4] * t0[1].0 * t307 - t407 - t413;
-        let t415 = t211 * t337 - t79 * t330 - t414;
-        let t416 = t0[2].1 * t411;
-        let t417 = t0[2].0 * t410;
-        let t418 = t416 - t417;
-        let t419 = t0[2].1 * t406 + t0[2].0 * t399 + nu[5] * t418;
-        let t420 = t0[3].1 * t419;
-        let t421 = t409 - t408;
-        let t422 = t277 * t0[1].1 + t0[1].0 * t404 + nu[4] * t421;
-        let t423 = t422 - t56 * t318;
-        let t424 = t0[3].0 * t423;
-        let t425 = t405 - t56 * t311;
-        let t426 = t0[3].1 * t425;
-        let t427 = t0[3].0 * t412;
+        let t401 = nu[0] * t0[0].0;
+        let t402 = t400 - t401;
+        let t403 = nu[3] * t402;
+        let t404 = t403 - t399;
+        let t405 = t0[1].1 * t404;
+        let t406 = nu[2] * t0[1].1 + t0[1].0 * t394;
+        let t407 = t405 - t398 - nu[4] * t406;
+        let t408 = t0[2].0 * t407;
+        let t409 = nu[2] * t0[1].0;
+        let t410 = t0[1].1 * t394;
+        let t411 = t75 * nu[4] - t409 + t410;
+        let t412 = t400 + t75 * t0[1].0 * t301 - t401;
+        let t413 = t0[2].1 * t411 + t0[2].0 * t412;
+        let t414 = nu[5] * t413;
+        let t415 = (t397 - t55 * nu[4] * t0[1].0 * t301 - t408 - t414);
+        let t416 = t222 * t328 - t78 * t322 - t415;
+        let t417 = t0[4].1 * t416;
+        let t418 = t0[2].1 * t407;
+        let t419 = t0[2].0 * t396;
+        let t420 = t0[2].1 * t412;
+        let t421 = t0[2].0 * t411;
+        let t422 = t420 - t421;
+        let t423 = nu[5] * t422;
+        let t424 = t418 + t419 + t423;
+        let t425 = t0[3].1 * t424;
+        let t426 = t170 * t0[1].1;
+        let t427 = t0[1].0 * t404;
         (
             t401,
             t402,
@@ -14854,33 +14795,33 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t453,
         t454,
     ) = {
-        let t428 = t426 - t427;
-        let t429 = nu[6] * t428;
-        let t430 = t211 * t318 + t420 + t424 + t429;
-        let t431 = t0[3].1 * t412;
-        let t432 = t0[3].0 * t425;
-        let t433 = t431 - t60 * t326 + t432;
-        let t434 = t79 * t316 + t416 - t417;
-        let t435 = t211 * t323 + t79 * t321 - t434;
-        let t436 = t0[4].1 * t433 - t0[4].0 * t435;
-        let t437 = t0[4].1 * t415 + t0[4].0 * t430 + nu[7] * t436;
-        let t438 = t34 * t346 + t437;
-        let t439 = t0[4].1 * t435 + t0[4].0 * t433;
-        let t440 = t0[4].1 * t430 - t0[4].0 * t415 - nu[7] * t439;
-        let t441 = t0[3].1 * t423;
-        let t442 = t0[3].0 * t419;
-        let t443 = t431 + t432;
-        let t444 = nu[6] * t443;
-        let t445 = t79 * t318 + t441 - t442 - t444;
-        let t446 = t426 - t56 * t326 - t427;
-        let t447 = t0[5].1 * t446;
-        let t448 = t0[5].0 * t436;
-        let t449 = t447 - t448;
-        let t450 = t0[5].1 * t440 + t0[5].0 * t445 + nu[8] * t449;
-        let t451 = t0[5].1 * t436 + t0[5].0 * t446;
-        let t452 = t439 - t34 * t339;
-        let t453 = t0[6].1 * t451 + t0[6].0 * t452;
-        let t454 = t35 * (t0[6].1 * t438 - t0[6].0 * t450 - nu[9] * t453);
+        let t428 = t410 - t409;
+        let t429 = (t426 + t427 + nu[4] * t428);
+        let t430 = t429 - t55 * t311;
+        let t431 = t0[3].0 * t430;
+        let t432 = t406 - t55 * t305;
+        let t433 = t0[3].1 * t432;
+        let t434 = t0[3].0 * t413;
+        let t435 = t433 - t434;
+        let t436 = nu[6] * t435;
+        let t437 = t222 * t311 + t425 + t431 + t436;
+        let t438 = t0[4].0 * t437;
+        let t439 = t0[3].1 * t413;
+        let t440 = t0[3].0 * t432;
+        let t441 = t439 - t59 * t318 + t440;
+        let t442 = t78 * t309 + t420 - t421;
+        let t443 = t222 * t316 + t78 * t314 - t442;
+        let t444 = t0[4].1 * t441 - t0[4].0 * t443;
+        let t445 = nu[7] * t444;
+        let t446 = (t417 + t438 + t445);
+        let t447 = t33 * t336 + t446;
+        let t448 = t0[4].1 * t437;
+        let t449 = t0[4].0 * t416;
+        let t450 = t0[4].1 * t443 + t0[4].0 * t441;
+        let t451 = nu[7] * t450;
+        let t452 = t448 - t449 - t451;
+        let t453 = t0[5].1 * t452;
+        let t454 = t78 * t311;
         (
             t428,
             t429,
@@ -14939,34 +14880,38 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t479,
         t480,
     ) = {
-        let t455 = t0[6].1 * t452 - t0[6].0 * t451;
-        let t456 = t36 * (t0[6].1 * t450 + t0[6].0 * t438 + nu[9] * t455);
-        let t457 = t85 * t343 + t447 - t448;
-        let t458 = t35 * t457 - t47 * t348 - t6 * t350;
-        let t459 = t348 * t458;
-        let t460 = t46 * t348 - t47 * t347 - t5 * t350 + t36 * t457;
-        let t461 = t347 * t460;
-        let t462 = t35 * t350 * t453;
-        let t463 = t48 * t350 * t455;
-        out.bias[9] = nu[0] * nu[1] * t86 - t393 + t394 + t395 + t454 + t456 + t459
-            - t461 + t462 - t463;
-        let t464 = t45 * t355;
-        let t465 = t51 * t346;
-        let t466 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t338;
-        let t467 = t34 * t358;
-        let t468 = t0[5].1 * t445;
-        let t469 = t0[5].0 * t440;
-        let t470 = nu[8] * t451;
-        let t471 = t89 * (t468 - t469 - t470);
-        let t472 = t88 * t450;
-        let t473 = t176 * t340 - t51 * t343 - t89 * t439;
-        let t474 = t340 * t473;
-        let t475 = t170 * t340 + t176 * t339 - t45 * t343 - t88 * t439;
-        let t476 = t339 * t475;
-        let t477 = t89 * t343 * t451;
-        let t478 = t131 * t343 * t449;
-        let t479 = t468 - t34 * t338 - t469 - t470;
-        let t480 = t2 * t350 - t5 * t348 - t6 * t347 + t35 * t455 + t36 * t453;
+        let t455 = t0[3].1 * t430;
+        let t456 = t0[3].0 * t424;
+        let t457 = t439 + t440;
+        let t458 = nu[6] * t457;
+        let t459 = t454 + t455 - t456 - t458;
+        let t460 = t0[5].0 * t459;
+        let t461 = t433 - t55 * t318 - t434;
+        let t462 = t0[5].1 * t461;
+        let t463 = t0[5].0 * t444;
+        let t464 = t462 - t463;
+        let t465 = nu[8] * t464;
+        let t466 = t453 + t460 + t465;
+        let t467 = t0[5].1 * t444 + t0[5].0 * t461;
+        let t468 = t450 - t33 * t330;
+        let t469 = t0[6].1 * t467 + t0[6].0 * t468;
+        let t470 = t84 * t333 + t462 - t463;
+        let t471 = t34
+            * (t0[6].1 * t447 - t0[6].0 * t466 - nu[9] * t469 + t340 * t469
+                + t338 * t470);
+        let t472 = t0[6].1 * t468 - t0[6].0 * t467;
+        let t473 = t35
+            * (t0[6].1 * t466 + t0[6].0 * t447 + nu[9] * t472 - t337 * t470
+                - t340 * t472);
+        out.bias[9] = nu[0] * nu[1] * t85 - t386 + t387 + t388 - t390 - t392 + t471
+            + t473;
+        let t474 = t44 * t346;
+        let t475 = t50 * t336;
+        let t476 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t329;
+        let t477 = t187 * t331 - t50 * t333;
+        let t478 = t331 * t477;
+        let t479 = t181 * t331 + t187 * t330 - t44 * t333;
+        let t480 = t330 * t479;
         (
             t455,
             t456,
@@ -15022,46 +14967,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t503,
         t504,
         t505,
+        t506,
     ) = {
-        let t481 = t46 * t357 + t47 * t356
-            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t346 + t36 * t479
-            + t347 * t480 - t350 * t458 - t349 * t455 + t35 * t350 * t457;
-        let t482 = t0[6].0 * t481;
-        let t483 = t35 * t479 - t47 * t357 - t31 * t346 + t350 * t460 - t348 * t480
-            - t48 * t350 * t457 + t349 * t453;
-        let t484 = t0[6].1 * t483;
-        out.bias[8] = t465 - t464 - t466 - t467 + t471 + t472 + t474 - t476 + t477 - t478
-            + t482 + t484 + nu[0] * nu[1] * t117;
-        let t485 = t180 * t345;
-        let t486 = t182 * t338;
-        let t487 = t167 * t330;
-        let t488 = t121 * t437;
-        let t489 = t328 * t440;
-        let t490 = t182 * t335 - t206 * t332 + t334 * t446;
-        let t491 = t332 * t490;
-        let t492 = t202 * t332 + t206 * t331 - t180 * t335 + t119 * t446;
-        let t493 = t331 * t492;
-        let t494 = t121 * t335 * t436;
-        let t495 = t119 * t335 * t439;
-        let t496 = t101 * t343 - t45 * t340 - t51 * t339 + t89 * t449 + t88 * t451;
-        let t497 = t170 * t355 - t176 * t346
-            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t338 - t88 * t437
-            + t339 * t496 - t343 * t473 - t341 * t449 - t89 * t343 * t439
-            + t0[6].1 * t481 - t0[6].0 * t483;
-        let t498 = t0[5].0 * t497;
-        let t499 = t176 * t355
-            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t338
-            - t34 * (t362 + t363) - t89 * t437 + t343 * t475 - t340 * t496
-            + t131 * t343 * t439 + t341 * t451
-            - ((t394 - t393 + t395 + t454 + t456 + t459 - t461 + t462 - t463));
-        let t500 = t0[5].1 * t499;
-        out.bias[7] = t486 - t485 - t487 + t488 - t489 + t491 + t493 - t494 - t495 + t498
-            + t500 + nu[0] * nu[1] * t199;
-        let t501 = t0[7].0 * t385;
-        let t502 = t0[7].1 * t386;
-        let t503 = t0[0].0 * t388;
-        let t504 = t0[0].1 * t392;
-        let t505 = t1 * nu[0] - nalgebra::convert::<f64, T>(0.0095_f64) * nu[1];
+        let t481 = t33 * t349;
+        let t482 = t0[5].1 * t459;
+        let t483 = t0[5].0 * t452;
+        let t484 = nu[8] * t467;
+        let t485 = t88 * (t482 - t483 - t484 + t333 * t467 - t331 * t450);
+        let t486 = t87 * (t453 + t460 + t465 + t330 * t450 - t333 * t464);
+        let t487 = t1 * t340 - t4 * t338 - t5 * t337;
+        let t488 = t338 * t472 - ((t482 - t33 * t329 - t483 - t484)) - t337 * t469;
+        let t489 = t45 * t348 + t46 * t347
+            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t336 + t337 * t487
+            + t340 * t389 - t47 * t488;
+        let t490 = t0[6].0 * t489;
+        let t491 = t340 * t391 - t46 * t348 - t30 * t336 - t338 * t487 - t56 * t488;
+        let t492 = t0[6].1 * t491;
+        out.bias[8] = t475 - t474 - t476 + t478 - t480 + t481 + t485 + t486 + t490 + t492
+            + nu[0] * nu[1] * t116;
+        let t493 = t191 * t335;
+        let t494 = t193 * t329;
+        let t495 = t178 * t322;
+        let t496 = t193 * t326 - t217 * t324;
+        let t497 = t324 * t496;
+        let t498 = t213 * t324 + t217 * t323 - t191 * t326;
+        let t499 = t323 * t498;
+        let t500 = t120 * (t326 * t444 - t417 - t438 - t445 - t324 * t461);
+        let t501 = t320 * (t448 - t449 - t451 - t323 * t461 + t326 * t450);
+        let t502 = t100 * t333 - t44 * t331 - t50 * t330;
+        let t503 = t446 + t331 * t464 - t330 * t467;
+        let t504 = t181 * t346 - t187 * t336
+            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t329
+            + t330 * t502 - t333 * t477 - t130 * t503 + t0[6].1 * t489 - t0[6].0 * t491;
+        let t505 = t0[5].0 * t504;
+        let t506 = t187 * t346
+            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t329 + t333 * t479
+            - t331 * t502 - t33 * (t353 + t354) - t345 * t503
+            - ((t387 - t386 + t388 - t390 - t392 + t471 + t473));
         (
             t481,
             t482,
@@ -15088,10 +15030,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t503,
             t504,
             t505,
+            t506,
         )
     };
     let (
-        t506,
         t507,
         t508,
         t509,
@@ -15119,52 +15061,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t531,
         t532,
     ) = {
-        let t506 = t396 + t398;
-        let t507 = t160 * t506;
-        let t508 = t389 * t404;
-        let t509 = t160 * t307 * t397;
-        let t510 = t162 * t307 * t403;
-        let t511 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
-        let t512 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t513 = t262 * nu[4] - t512 * t0[1].0 * t307
-            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t307
-            + t153 * t405 + t380 * t421;
-        let t514 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t515 = t514 * t0[1].0 * t307 + t259 * nu[4] + t308 * t403;
-        let t516 = t227 * t316 - t239 * t313 - t241 * t311 + t144 * t418 - t312 * t412;
-        let t517 = t257 * t313 + t241 * t316 + t144 * t405;
-        let t518 = t201 * t323 - t210 * t321 + t214 * t326 - t134 * t428 - t322 * t443;
-        let t519 = t234 * t323 - t210 * t326 - t134 * t434;
-        let t520 = t167 * t335 - t180 * t332 - t182 * t331 + t121 * t439 - t328 * t436;
-        let t521 = t202 * t345 - t206 * t338 + t180 * t330 + t119 * t445 - t331 * t520
-            - t335 * t490 + t333 * t439 + t334 * t335 * t446 + t0[5].1 * t497
-            - t0[5].0 * t499;
-        let t522 = t334 * t445 - t206 * t345 - t182 * t330 + t335 * t492 - t332 * t520
-            - t328 * t335 * t446 + t333 * t436
-            - ((t465 - t464 - t466 - t467 + t471 + t472 + t474 - t476 + t477 - t478
-                + t482 + t484));
-        let t523 = t229 * t337 - t234 * t330
-            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t318 - t60 * t375
-            - t322 * t414 + t321 * t518 - t326 * t519 + t324 * t428 - t134 * t326 * t434
-            + t0[4].1 * t521 - t0[4].0 * t522;
-        let t524 = t229 * t323 + t234 * t321 + t201 * t326 - t322 * t434;
-        let t525 = t234 * t337
-            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t318 - t485 + t486
-            - t487 - t56 * t375 - t134 * t414 + t326 * t524 - t323 * t518
-            + t130 * t326 * t434 - t324 * t443 + t488 - t489 + t491 + t493 - t494 - t495
-            + t498 + t500;
-        let t526 = t252 * t329 - t257 * t318
-            + nalgebra::convert::<f64, T>(0.005487918_f64) * nu[4] * t0[1].0 * t307
-            + t312 * t422 + t311 * t516 + t316 * t517 - t314 * t418 - t144 * t316 * t405
-            + t0[3].1 * t523 - t0[3].0 * t525;
-        let t527 = t252 * t313 - t257 * t311 - t239 * t316 + t312 * t405;
-        let t528 = t201 * t337;
-        let t529 = t210 * t330;
-        let t530 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t318;
-        let t531 = t56 * (t367 - t368 - t369 + t370 + t371);
-        let t532 = t60 * (t361 - t365);
+        let t507 = t0[5].1 * t506;
+        out.bias[7] = t494 - t493 - t495 + t497 + t499 - t500 - t501 + t505 + t507
+            + nu[0] * nu[1] * t210;
+        let t508 = t0[7].0 * t377;
+        let t509 = t0[7].1 * t378;
+        let t510 = t0[0].0 * t380;
+        let t511 = t0[0].1 * t384;
+        let t512 = t158 * (t301 * t394 - t393 - t395);
+        let t513 = t381 * (t403 - t399 - t301 * t402);
+        let t514 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
+        let t515 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t516 = t273 * nu[4] - t515 * t0[1].0 * t301
+            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t301;
+        let t517 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t518 = t517 * t0[1].0 * t301 + t270 * nu[4];
+        let t519 = t0[1].0 * t301 * t406 - t393 - t395 + t0[1].1 * t301 * t428;
+        let t520 = t238 * t309 - t250 * t307 - t252 * t305;
+        let t521 = t268 * t307 + t252 * t309;
+        let t522 = t429 + t307 * t422 - t305 * t413;
+        let t523 = t212 * t316 - t221 * t314 + t225 * t318;
+        let t524 = t245 * t316 - t221 * t318;
+        let t525 = t316 * t435 - t415 - t314 * t457;
+        let t526 = t178 * t326 - t191 * t324 - t193 * t323;
+        let t527 = t454 + t455 - t456 - t458 - t324 * t450 + t323 * t444;
+        let t528 = t213 * t335 - t217 * t329 + t191 * t322 - t323 * t526 - t326 * t496
+            + t118 * t527 + t0[5].1 * t504 - t0[5].0 * t506;
+        let t529 = t326 * t498 - t217 * t335 - t193 * t322 - t324 * t526 + t360 * t527
+            - ((t475 - t474 - t476 + t478 - t480 + t481 + t485 + t486 + t490 + t492));
+        let t530 = t240 * t328 - t245 * t322
+            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t311 + t314 * t523
+            - t318 * t524 - t59 * t368 + t129 * t525 + t0[4].1 * t528 - t0[4].0 * t529;
+        let t531 = t240 * t316 + t245 * t314 + t212 * t318;
+        let t532 = t245 * t328
+            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t311 + t318 * t531
+            - t316 * t523 - t493 + t494 - t495 + t497 + t499 - t55 * t368 + t358 * t525
+            - t500 - t501 + t505 + t507;
         (
-            t506,
             t507,
             t508,
             t509,
@@ -15216,65 +15149,59 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t552,
         t553,
         t554,
+        t555,
+        t556,
+        t557,
     ) = {
-        let t533 = t134 * (t441 - t442 - t444);
-        let t534 = t322 * (t420 + t424 + t429);
-        let t535 = t323 * t519;
-        let t536 = t321 * t524;
-        let t537 = t134 * t326 * t443;
-        let t538 = t130 * t326 * t428;
-        let t539 = (t0[4].0 * t521 + t0[4].1 * t522);
-        let t540 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * nu[4]
-            * t0[1].0 * t307 - t257 * t329 - t56 * (t381 + t382) - t144 * t422
-            + t316 * t527 - t313 * t516 - t141 * t316 * t405 + t314 * t412
-            - ((t528 + t529 - t530 - t531 - t532 - t533 - t534 + t535 - t536 - t537
-                + t538 - t539));
-        let t541 = t514 * t0[1].1 * t307 - t511 * t0[1].0 * t307 + t251 * nu[4]
-            - t150 * t403;
-        let t542 = t239 * t329;
-        let t543 = t241 * t318;
-        let t544 = nalgebra::convert::<f64, T>(0.134381931695_f64) * nu[4] * t0[1].0
-            * t307;
-        let t545 = t56 * t376;
-        let t546 = t144 * (t400 - t407 - t413);
-        let t547 = t312 * t419;
-        let t548 = t313 * t517;
-        let t549 = t311 * t527;
-        let t550 = t144 * t316 * t412;
-        let t551 = t141 * t316 * t418;
-        let t552 = t0[3].0 * t523;
-        let t553 = t0[3].1 * t525;
-        let t554 = (t0[1].0
-            * (t150 * t506 - t511 * nu[4] * t0[1].1 * t307
-                - t269 * nu[4] * t0[1].0 * t307 - t78 * (t390 + t391)
-                - t0[1].1 * t307 * t513 - nu[4] * t515 + t309 * t405
-                + t308 * nu[4] * t403 + t0[2].1 * t526 - t0[2].0 * t540)
+        let t533 = t263 * t321 - t268 * t311
+            + nalgebra::convert::<f64, T>(0.005487918_f64) * nu[4] * t0[1].0 * t301
+            + t305 * t520 + t309 * t521 + t140 * t522 + t0[3].1 * t530 - t0[3].0 * t532;
+        let t534 = t263 * t307 - t268 * t305 - t250 * t309;
+        let t535 = t212 * t328;
+        let t536 = t221 * t322;
+        let t537 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t311;
+        let t538 = t316 * t524;
+        let t539 = t314 * t531;
+        let t540 = t55 * (t359 - t361 + t362 + t363);
+        let t541 = t59 * (t352 - t356);
+        let t542 = t133 * (t455 - t456 - t458 + t318 * t457 + t316 * t442);
+        let t543 = t315 * (t425 + t431 + t436 - t314 * t442 - t318 * t435);
+        let t544 = (t0[4].0 * t528 + t0[4].1 * t529);
+        let t545 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * nu[4]
+            * t0[1].0 * t301 - t268 * t321 + t309 * t534 - t307 * t520
+            - t55 * (t373 + t374) - t367 * t522
+            - ((t535 + t536 - t537 + t538 - t539 - t540 - t541 - t542 - t543 - t544));
+        let t546 = t517 * t0[1].1 * t301 - t514 * t0[1].0 * t301 + t262 * nu[4];
+        let t547 = t250 * t321;
+        let t548 = t252 * t311;
+        let t549 = nalgebra::convert::<f64, T>(0.134381931695_f64) * nu[4] * t0[1].0
+            * t301;
+        let t550 = t307 * t521;
+        let t551 = t305 * t534;
+        let t552 = t55 * t369;
+        let t553 = t143 * (t397 - t408 - t414 + t309 * t413 - t307 * t406);
+        let t554 = t306 * (t418 + t419 + t423 + t305 * t406 - t309 * t422);
+        let t555 = t0[3].0 * t530;
+        let t556 = t0[3].1 * t532;
+        let t557 = (t0[1].0
+            * (t0[2].1 * t533 - t514 * nu[4] * t0[1].1 * t301
+                - t280 * nu[4] * t0[1].0 * t301 - t0[1].1 * t301 * t516 - nu[4] * t518
+                - t77 * (t382 + t383) - t149 * t519 - t0[2].0 * t545)
             + t0[1].1
-                * (t514 * nu[4] * t0[1].1 * t307 - t308 * t506 + nu[4] * t541
-                    + t0[1].0 * t307 * t513 + t380 * nu[4] * t403 + t309 * t421
-                    - ((t546 - t542 - t543 - t544 - t545 - t547 - t548 - t549 + t550
-                        + t551 + t552 + t553))));
-        out.bias[1] = t295 + nalgebra::convert::<f64, T>(0.02_f64) * (t502 - t501)
-            + nalgebra::convert::<f64, T>(0.15_f64) * (t503 + t504)
-            + nalgebra::convert::<f64, T>(0.062_f64) * nu[1] * t505 - t507 - t508 + t509
-            + t510 - t297 + t298 + t299 - t300 - t303 - t554
+                * (t517 * nu[4] * t0[1].1 * t301 + nu[4] * t546 + t0[1].0 * t301 * t516
+                    + t302 * t519
+                    - ((t552 - t547 - t548 - t549 - t550 - t551 + t553 - t554 + t555
+                        + t556))));
+        out.bias[1] = nalgebra::convert::<f64, T>(0.15_f64) * (t510 + t511)
+            - nalgebra::convert::<f64, T>(0.000589_f64) * t385 - t288
+            - nalgebra::convert::<f64, T>(0.02_f64) * (t508 + t509)
             - nalgebra::convert::<f64, T>(0.062_f64)
-                * (t502 - t501 + t503 + t504
-                    - nalgebra::convert::<f64, T>(28.587003000000003_f64) * nu[0] * nu[1]
-                    + nu[1] * t505)
-            - nalgebra::convert::<f64, T>(1.772394186_f64) * nu[0] * nu[1]
+                * (t510 - nalgebra::convert::<f64, T>(0.0095_f64) * t385 - t508 - t509
+                    + t511) + t512 - t513 + t292 - t293 - t296 - t557
             + nu[0] * nu[1]
-                * (t27 - nalgebra::convert::<f64, T>(0.7231938860000002_f64) - t28 + t271
-                    - t272);
-        out.bias[3] = t509 - t507 - t508 + t510 - t554 + nu[0] * nu[1] * t273;
-        out.bias[4] = t259 * nu[4] * t0[1].0 * t307 - t512 * nu[4] * t0[1].1 * t307
-            + t76 * (t374 - t378) + t153 * t422 + t380 * t406 - t0[1].0 * t307 * t515
-            + t0[1].1 * t307 * t541 - t153 * nu[4] * t421 + t150 * nu[4] * t405
-            + t0[2].0 * t526 + t0[2].1 * t540 + nu[0] * nu[1] * t0[0].0 * t155;
-        out.bias[5] = t546 - t542 - t543 - t544 - t545 - t547 - t548 - t549 + t550 + t551
-            + t552 + t553 + nu[0] * nu[1] * t246;
-        out.bias[6] = t528 + t529 - t530 - t531 - t532 - t533 - t534 + t535 - t536 - t537
-            + t538 - t539 + nu[0] * nu[1] * t225;
+                * (t26 - nalgebra::convert::<f64, T>(0.7231938860000002_f64) - t27 + t282
+                    - t283);
+        out.bias[3] = t512 - t513 - t557 + nu[0] * nu[1] * t284;
         (
             t533,
             t534,
@@ -15298,8 +15225,23 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t552,
             t553,
             t554,
+            t555,
+            t556,
+            t557,
         )
     };
+    {
+        out.bias[4] = t270 * nu[4] * t0[1].0 * t301 - t515 * nu[4] * t0[1].1 * t301
+            - t0[1].0 * t301 * t518 + t0[1].1 * t301 * t546 + t75 * (t366 - t371)
+            - t152 * (t0[1].0 * t301 * t402 - t426 - t427)
+            + nalgebra::convert::<f64, T>(3.333592032_f64)
+                * (t405 - t398 - t0[1].1 * t301 * t402) + t0[2].0 * t533 + t0[2].1 * t545
+            + nu[0] * nu[1] * t0[0].0 * t154;
+        out.bias[5] = t552 - t547 - t548 - t549 - t550 - t551 + t553 - t554 + t555 + t556
+            + nu[0] * nu[1] * t257;
+        out.bias[6] = t535 + t536 - t537 + t538 - t539 - t540 - t541 - t542 - t543 - t544
+            + nu[0] * nu[1] * t236;
+    }
     out
 }
 ///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 12 x 13, 12 x 12 and 13 x 13, with the

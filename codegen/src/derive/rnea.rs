@@ -9,11 +9,11 @@
 //!
 //! where RNEA_f(q_f, qd_f, qdd_f) = M_f qdd_f + C_f qd_f + G_f is one forward pass of velocities and
 //! accelerations (a_child = X a_parent + S qdd + v x S qd, gravity as the base's acceleration +g e_z)
-//! and one backward pass of forces (f = I a + v x* I v, carried up and projected on each S). Its cost
-//! grows with the number of links, not with their square as C does. The joint frames, transforms and
+//! and one backward pass of forces (f = I a + v x* I v, in the form of [`body_force`], carried up and
+//! projected on each S). Its cost grows with the number of links, not with their square as C does. The joint frames, transforms and
 //! inertias are the CRBA's ([`Recursion`]), so this is the same model as M_f, C_f and G_f.
 
-use super::crba::{Recursion, Spatial, force_cross, inertia_times, motion_cross};
+use super::crba::{Recursion, Spatial, body_force, motion_cross};
 use super::kinematics::{V3, yaw_rotate};
 use crate::expr::{Arena, Id, Matrix};
 use std::collections::BTreeMap;
@@ -82,12 +82,7 @@ fn rnea_full(
     }
     // Backward pass: each link's force I a + v x* I v, plus its children's carried up.
     let mut parts: Vec<Vec<Spatial>> = (0..nl)
-        .map(|k| {
-            let ia = inertia_times(a, &rec.body[k], &acc[k]);
-            let iv = inertia_times(a, &rec.body[k], &vel[k]);
-            let vxiv = force_cross(a, &vel[k], &iv);
-            vec![add(a, &ia, &vxiv)]
-        })
+        .map(|k| vec![body_force(a, &rec.body[k], &vel[k], &acc[k])])
         .collect();
     let sum = |a: &mut Arena, xs: &[Spatial]| -> Spatial {
         let n: V3 =
