@@ -98,7 +98,7 @@ const CHUNK: usize = 8;
 /// bits on every target (IEEE adds, multiplies and integer operations only, no fused multiply-add).
 /// When any lane is NaN, infinite or beyond [`F64_FAST_RANGE`], every lane goes to `libm::sincos`.
 ///
-/// Odd batches of more than [`CHUNK`] lanes are evaluated in chunks of eight and a tail of N mod 8
+/// Odd batches of more than eight lanes are evaluated in chunks of eight and a tail of N mod 8
 /// (every size known at compile time); each lane's operations are the same whichever chunk it is in,
 /// so the result does not depend on the chunking.
 #[inline(always)]
