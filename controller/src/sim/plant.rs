@@ -303,8 +303,15 @@ where
     ) -> Rate<NQ, NV, NU> {
         let m = &self.model;
         let w = m.reduced_input_map_transpose(bbar, nu);
-        let friction = self.friction_forces(bbar, factor, tau, h, &w);
-        let nud = m.solve_reduced_mass(factor, &(m.reduced_input_map(bbar, &(tau - friction)) - h));
+        // Without friction on any coordinate the forces are zero (no coordinate sticks or slips), and
+        // tau - 0 is tau to the bit, so the stage skips the friction logic and the subtraction.
+        let (friction, net) = if self.any_active {
+            let friction = self.friction_forces(bbar, factor, tau, h, &w);
+            (friction, tau - friction)
+        } else {
+            (SVector::zeros(), *tau)
+        };
+        let nud = m.solve_reduced_mass(factor, &(m.reduced_input_map(bbar, &net) - h));
         Rate {
             qd: *qd,
             phid: [w[0], w[1]],
@@ -457,25 +464,35 @@ where
     /// Friction modes are decided once at the start of the step and held for its four stages; the
     /// holding forces of sticking coordinates are re-solved at every stage.
     pub fn step(&mut self, tau: &SVector<f64, NU>, dt: f64) -> Result<(), Error> {
-        // Whatever follows changes the state: the kept terms are used once more and dropped.
-        let mut k0 = match self.current_terms.take() {
-            Some(k) => k,
-            None => self.terms(self.state.time, &self.state.q, &self.state.nu)?,
+        let k1 = match &self.current_terms {
+            // Without friction the modes never change, so the kept terms are read where they are:
+            // taking them out of the plant copied them (a memcpy of the whole `Terms` per step).
+            Some(k) if !self.any_active => self.rate_from(k, &self.state.nu, tau),
+            _ => {
+                let mut k0 = match self.current_terms.take() {
+                    Some(k) => k,
+                    None => self.terms(self.state.time, &self.state.q, &self.state.nu)?,
+                };
+                if self.any_active && self.update_modes(tau, &k0) {
+                    self.project_stuck();
+                    k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
+                }
+                // Only a coordinate with friction can stick (`sticks` is false for every one
+                // otherwise).
+                let all_stuck = self.any_active && (0..NU).all(|i| self.sticks(i));
+                if all_stuck {
+                    // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the
+                    // robot stays exactly where it is; only the holding forces are recorded.
+                    self.last_friction = self.rate_from(&k0, &self.state.nu, tau).friction;
+                    self.state.time += dt;
+                    return Ok(());
+                }
+                self.rate_from(&k0, &self.state.nu, tau)
+            }
         };
-        if self.any_active && self.update_modes(tau, &k0) {
-            self.project_stuck();
-            k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
-        }
+        // Whatever follows changes the state: the kept terms have been used once more and are dropped.
+        self.current_terms = None;
         let s = self.state;
-        let all_stuck = (0..NU).all(|i| self.sticks(i));
-        if all_stuck {
-            // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the robot stays
-            // exactly where it is; only the holding forces are recorded.
-            self.last_friction = self.rate_from(&k0, &s.nu, tau).friction;
-            self.state.time = s.time + dt;
-            return Ok(());
-        }
-        let k1 = self.rate_from(&k0, &s.nu, tau);
         let h2 = 0.5 * dt;
         let k2 = self.rate(s.time + h2, &(s.q + k1.qd * h2), &(s.nu + k1.nud * h2), tau)?;
         let k3 = self.rate(s.time + h2, &(s.q + k2.qd * h2), &(s.nu + k2.nud * h2), tau)?;
@@ -486,7 +503,7 @@ where
         // The arm's end stops (`joint_stops.rs`): untouched while every joint is inside its range.
         super::joint_stops::apply(&self.model, &mut self.state.q, &mut self.state.nu);
         for i in 0..2 {
-            if self.sticks(i) {
+            if self.any_active && self.sticks(i) {
                 continue; // a stuck wheel does not turn, whatever rounding says
             }
             self.state.wheel_angles[i] = s.wheel_angles[i]
