@@ -31,7 +31,7 @@ use estimator::{Estimator, low_pass};
 use fault_state::FaultState;
 use model::Dynamics;
 use nalgebra::{RealField, SVector};
-use network_input::{SignalValues, smooth_sign};
+use network_input::{InputPlan, SignalValues, smooth_sign};
 use torque::{clamp_abs, head, solve_wheels, stack, wheel_block};
 
 /// The NN-compensated tracking controller for a robot model D with NA arm joints, its two networks
@@ -64,6 +64,9 @@ pub struct Controller<
     e_c_dot: [T; 2],
     nn_vehicle: Rvfl<T, 2, NI, NH>,
     nn_arm: Rvfl<T, NA, NI, NH>,
+    /// The input configurations of the vehicle and the arm network, resolved once
+    /// ([`network_input::InputPlan`]).
+    input_plans: [InputPlan<T>; 2],
     fault: FaultState,
     /// Last configuration q at which the law ran (for the holding effort).
     hold_q: SVector<T, NQ>,
@@ -329,24 +332,29 @@ where
         let mut nn_a = [T::zero(); NA];
         if cfg.mode.uses_nn() {
             let sig = SignalValues {
-                v_c,
-                v_c_dot,
-                e_c,
-                e_c_dot: self.e_c_dot,
-                nu: velocity,
-                sgn_wheel: self.est.wheel_speed.map(smooth_sign),
-                e_r,
-                e_r_dot,
-                r,
-                qd: self.est.arm_rate,
-                qd_ref: rs.qd,
-                qdd_ref: rs.qdd,
-                sgn_arm: self.est.arm_rate.map(smooth_sign),
+                vehicle: [
+                    v_c,
+                    v_c_dot,
+                    e_c,
+                    self.e_c_dot,
+                    velocity,
+                    self.est.wheel_speed.map(smooth_sign),
+                ],
+                arm: [
+                    e_r,
+                    e_r_dot,
+                    r,
+                    self.est.arm_rate,
+                    rs.qd,
+                    rs.qdd,
+                    self.est.arm_rate.map(smooth_sign),
+                ],
             };
+            let [plan_v, plan_a] = &self.input_plans;
             let mut x = [T::zero(); NI];
-            sig.fill(&cfg.nn_vehicle.inputs, &mut x);
+            sig.fill_planned(plan_v, &mut x);
             nn_v = self.nn_vehicle.forward(&x);
-            sig.fill(&cfg.nn_arm.inputs, &mut x);
+            sig.fill_planned(plan_a, &mut x);
             nn_a = self.nn_arm.forward(&x);
         }
 

@@ -5,6 +5,7 @@
 use super::Controller;
 use super::estimator::Estimator;
 use super::fault_state::FaultState;
+use super::network_input::InputPlan;
 use super::torque::wheel_block;
 use crate::config::Config;
 use crate::hardware::Commands;
@@ -36,6 +37,10 @@ macro_rules! initial_state {
             e_c_dot: [T::zero(); 2],
             nn_vehicle: Rvfl::zeroed(),
             nn_arm: Rvfl::zeroed(),
+            input_plans: [
+                InputPlan::new::<NA>(&config.nn_vehicle.inputs),
+                InputPlan::new::<NA>(&config.nn_arm.inputs),
+            ],
             fault: FaultState::new(),
             hold_q: SVector::zeros(),
             law_ran: false,
