@@ -63,19 +63,25 @@ pub struct SimHardware<
     slip_rate: [f64; 2],
     /// Per wheel: accumulated angle in excess of rolling, rad (what the encoder sees on top of rolling).
     slip_angle: [f64; 2],
+    /// The last duration [`SimHardware::advance`] was given and its number of plant steps.
+    steps_for: Option<(f64, usize)>,
 }
 
 /// Encoder counter for a wheel angle phi: floor(phi / 2 pi * counts_per_turn), wrapped into i32 like
 /// a hardware counter.
 pub fn encoder_count(angle: f64, counts_per_turn: f64) -> i32 {
-    let c = (angle / core::f64::consts::TAU * counts_per_turn).floor();
+    let x = angle / core::f64::consts::TAU * counts_per_turn;
     // Within +-2^53 the count is an exact integer in i64, whose low 32 bits are the register's
     // (what rem_euclid by 2^32 gives, without its fmod call); beyond, rem_euclid keeps the counter
-    // wrapping like a 32-bit register however far it went.
-    if c.abs() <= 9_007_199_254_740_992.0 {
-        return (c as i64) as u32 as i32;
+    // wrapping like a 32-bit register however far it went. In that range the floor is the
+    // truncation, less one where truncating rounded a negative fraction up: exact, and without
+    // `floor`, which is a library call on x86-64 without SSE4.1 (about 25 instructions).
+    if x.abs() <= 9_007_199_254_740_992.0 {
+        let t = x as i64;
+        let c = if (t as f64) > x { t - 1 } else { t };
+        return c as u32 as i32;
     }
-    let wrapped = c.rem_euclid(4_294_967_296.0);
+    let wrapped = x.floor().rem_euclid(4_294_967_296.0);
     let as_u32 = wrapped as u32;
     as_u32 as i32
 }
@@ -128,6 +134,7 @@ where
             faults: ActuatorFaults::default(),
             slip_rate: [0.0; 2],
             slip_angle: [0.0; 2],
+            steps_for: None,
         })
     }
 
@@ -154,7 +161,16 @@ where
     /// rate w + s; the base receives c tau_m, and the excess rate s follows J sdot = (1 - c) tau_m
     /// (explicit Euler at the plant step).
     pub fn advance(&mut self, duration: f64) -> Result<(), Error> {
-        let steps = ((duration / self.plant_dt).round() as usize).max(1);
+        // A run advances by the same duration every control period: the step count is kept for it
+        // rather than divided and rounded (a library call) again each time.
+        let steps = match self.steps_for {
+            Some((d, n)) if d.to_bits() == duration.to_bits() => n,
+            _ => {
+                let n = ((duration / self.plant_dt).round() as usize).max(1);
+                self.steps_for = Some((duration, n));
+                n
+            }
+        };
         for _ in 0..steps {
             // The plant keeps the model terms it evaluates here for the step below, at the same state.
             let w = self.plant.joint_rates_for_step()?;
@@ -229,5 +245,31 @@ where
             wheel_duty: commands.wheel_duty.map(clean),
             arm_effort: commands.arm_effort.map(clean),
         };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::encoder_count;
+
+    /// The count is floor(angle / 2 pi * counts_per_turn) wrapped into i32, as computed with
+    /// `floor`, for angles around zero, at integer counts and next to them, and far out.
+    #[test]
+    fn encoder_count_is_the_wrapped_floor() {
+        let reference = |angle: f64, cpt: f64| -> i32 {
+            let c = (angle / core::f64::consts::TAU * cpt).floor();
+            c.rem_euclid(4_294_967_296.0) as u32 as i32
+        };
+        let cpt = 1_000_000.0;
+        let mut angles = vec![
+            0.0, -0.0, 1e-300, -1e-300, 1e9, -1e9, 3e12, -3e12, 1e300, -1e300,
+        ];
+        for k in -2000..2000 {
+            let a = f64::from(k) * core::f64::consts::TAU / cpt;
+            angles.extend([a, a.next_up(), a.next_down(), a * 1.37e3, -a * 7.1e5]);
+        }
+        for a in angles {
+            assert_eq!(encoder_count(a, cpt), reference(a, cpt), "angle {a:e}");
+        }
     }
 }
