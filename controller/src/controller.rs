@@ -82,6 +82,12 @@ pub struct Controller<
     held: u32,
     /// Consecutive steps the law has run.
     streak: u32,
+    /// The control periods in `faults.hold_time` and in `faults.resume_time`, and the ultimate
+    /// bound of ||E|| ([`monitor::ultimate_bound`]): fixed by the configuration, so worked out once
+    /// when the controller is built rather than at every step.
+    hold_steps: u32,
+    resume_steps: u32,
+    e_bound: T,
     /// The stuck-arm-sensor residual ([`arm_residual`]).
     residual: arm_residual::ArmResidual<T, NA>,
     /// The recorded poses absolute pose fixes are fused against ([`crate::pose_fix`]).
@@ -213,17 +219,11 @@ where
             // The hold is granted again only once the law has run for a whole hold time: a fault that
             // keeps coming back (a counter frozen for good) gets the safe command at once.
             self.streak = self.streak.saturating_add(1);
-            if self.streak >= self.steps(self.cfg.faults.hold_time) {
+            if self.streak >= self.hold_steps {
                 self.held = 0;
             }
         }
         out
-    }
-
-    /// The number of control periods in `time`, rounded up.
-    fn steps(&self, time: T) -> u32 {
-        let n: f64 = nalgebra::try_convert((time / self.cfg.period).ceil()).unwrap_or(0.0);
-        n.clamp(0.0, 1e6) as u32
     }
 
     /// Applies the resumption ramp to the law's commands (see [`Self::step`]).
@@ -494,7 +494,7 @@ where
         tel.weight_norms = [self.nn_vehicle.weight_norm(), self.nn_arm.weight_norm()];
         tel.e_norm = e_norm;
         tel.v4 = v4;
-        tel.e_bound = monitor::ultimate_bound(g, &cfg.monitor);
+        tel.e_bound = self.e_bound;
         tel.saturated = saturated;
         tel.learning = learning;
 
@@ -529,10 +529,9 @@ where
     /// is stale).
     fn safe(&mut self, mut tel: Telemetry<T, NA>, fault: FaultCode) -> StepOutput<T, NA> {
         self.streak = 0;
-        let hold =
-            self.law_ran && fault.holds() && self.held < self.steps(self.cfg.faults.hold_time);
+        let hold = self.law_ran && fault.holds() && self.held < self.hold_steps;
         if self.law_ran {
-            let n = self.steps(self.cfg.faults.resume_time);
+            let n = self.resume_steps;
             self.ramp = (n, n);
             self.e_c_prev = None;
         }
@@ -549,7 +548,7 @@ where
         tel.reference_pose = rs.pose;
         tel.arm_reference = rs.q;
         tel.weight_norms = [self.nn_vehicle.weight_norm(), self.nn_arm.weight_norm()];
-        tel.e_bound = monitor::ultimate_bound(&self.cfg.gains, &self.cfg.monitor);
+        tel.e_bound = self.e_bound;
         let mut out = safe_output::output(arm_effort, tel, fault);
         if hold {
             // The robot keeps moving under the held command, so the reference moves on with it, by the
@@ -565,4 +564,10 @@ where
         self.safe_commands = out.commands;
         out
     }
+}
+
+/// The number of control periods in `time`, rounded up (at most 10^6).
+fn periods<T: RealField + Copy>(time: T, period: T) -> u32 {
+    let n: f64 = nalgebra::try_convert((time / period).ceil()).unwrap_or(0.0);
+    n.clamp(0.0, 1e6) as u32
 }

@@ -55,6 +55,9 @@ macro_rules! initial_state {
             },
             held: 0,
             streak: 0,
+            hold_steps: super::periods(config.faults.hold_time, config.period),
+            resume_steps: super::periods(config.faults.resume_time, config.period),
+            e_bound: crate::monitor::ultimate_bound(&config.gains, &config.monitor),
             residual: super::arm_residual::ArmResidual::new(),
             history: PoseHistory::new(PoseHistory::stride_for(
                 config.estimator.pose_fix_max_latency,
