@@ -173,16 +173,36 @@ where
     /// every 1 / log_rate, 20 Hz by default): the mass matrix and the quadratic form were about 2 %
     /// of a simulated step.
     pub fn step_monitored(&mut self, sensors: &Sensors<T, NA>, monitor: bool) -> StepOutput<T, NA> {
-        let out = self.step_checked(sensors, monitor);
-        self.residual.written(&out.commands);
-        self.history.record(sensors.time, self.est.odometry.pose);
+        let mut out = StepOutput::zero();
+        self.step_into(sensors, monitor, &mut out);
         out
     }
 
-    /// [`Self::step_monitored`] without its bookkeeping.
-    fn step_checked(&mut self, sensors: &Sensors<T, NA>, monitor: bool) -> StepOutput<T, NA> {
-        let mut tel = Telemetry::zero();
-        tel.time = if sensors.time.is_finite() {
+    /// [`Self::step_monitored`] written into `out` (whatever it held is replaced), for a caller that
+    /// keeps one output across its steps: the output is built where it is read. Returned by value
+    /// it was built inside the step and copied out twice (two memcpys of the whole output, about
+    /// 130 instructions per simulated step).
+    pub fn step_into(
+        &mut self,
+        sensors: &Sensors<T, NA>,
+        monitor: bool,
+        out: &mut StepOutput<T, NA>,
+    ) {
+        self.step_checked(sensors, monitor, out);
+        self.residual.written(&out.commands);
+        self.history.record(sensors.time, self.est.odometry.pose);
+    }
+
+    /// [`Self::step_into`] without its bookkeeping.
+    fn step_checked(
+        &mut self,
+        sensors: &Sensors<T, NA>,
+        monitor: bool,
+        out: &mut StepOutput<T, NA>,
+    ) {
+        // The telemetry starts from zero only on the paths that write the safe command; the law
+        // builds its own whole (a zeroed copy passed to it was set field by field and copied out).
+        let time = if sensors.time.is_finite() {
             sensors.time
         } else {
             T::zero()
@@ -191,7 +211,8 @@ where
             Ok(dt) => dt,
             Err(code) => {
                 self.fault.trip(code);
-                return self.safe(tel, code);
+                *out = self.safe(Telemetry::at(time), code);
+                return;
             }
         };
         let nu = stack::<T, NV, NA>(self.est.velocity, &self.est.arm_rate);
@@ -206,12 +227,14 @@ where
             &self.cfg,
         ) {
             self.fault.trip(FaultCode::ArmStale);
-            return self.safe(tel, FaultCode::ArmStale);
+            *out = self.safe(Telemetry::at(time), FaultCode::ArmStale);
+            return;
         }
         if !self.fault.admit(self.cfg.faults.recovery_samples) {
-            return self.safe(tel, FaultCode::Recovering);
+            *out = self.safe(Telemetry::at(time), FaultCode::Recovering);
+            return;
         }
-        let mut out = self.law(tel, sensors, dt, monitor);
+        self.law(time, sensors, dt, monitor, out);
         if out.fault == FaultCode::None {
             self.law_ran = true;
             self.blend(&mut out.commands);
@@ -223,7 +246,6 @@ where
                 self.held = 0;
             }
         }
-        out
     }
 
     /// Applies the resumption ramp to the law's commands (see [`Self::step`]).
@@ -259,11 +281,12 @@ where
     /// nudot_d = (vdot_c, qddot_rd + Lambda edot_r); wheel torques solve Bbar_v tau_w = taubar_v (LU).
     fn law(
         &mut self,
-        mut tel: Telemetry<T, NA>,
+        time: T,
         s: &Sensors<T, NA>,
         dt: T,
         monitor: bool,
-    ) -> StepOutput<T, NA> {
+        out: &mut StepOutput<T, NA>,
+    ) {
         // Borrowed, not copied: the configuration holds both networks' settings (about 1 kB in f64).
         let cfg = &self.cfg;
         let monitor = monitor && cfg.monitor.enabled;
@@ -423,7 +446,8 @@ where
         let Some(tau_w) = wheel_block::<T, NV, NU>(&bbar).and_then(|b| solve_wheels(&b, taubar_v))
         else {
             self.fault.trip(FaultCode::SingularInput);
-            return self.safe(tel, FaultCode::SingularInput);
+            *out = self.safe(Telemetry::at(time), FaultCode::SingularInput);
+            return;
         };
         let mut saturated = false;
         let mut wheel_torque = [T::zero(); 2];
@@ -472,31 +496,43 @@ where
             Some(m) if monitor => monitor::v4_reduced(&m, &e, kin.heading_error.1, &big_e, g.k2),
             _ => T::zero(),
         };
-        tel.reference_time = rs.time;
-        tel.reference_pose = rs.pose;
-        tel.pose = pose;
-        tel.velocity = velocity;
-        tel.e = e;
-        tel.v_c = v_c;
-        tel.v_c_dot = v_c_dot;
-        tel.e_c = e_c;
-        tel.arm_reference = rs.q;
-        tel.e_r = e_r;
-        tel.r = r;
-        tel.nn_vehicle = nn_v;
-        tel.nn_arm = nn_a;
-        tel.feedforward_vehicle = head(&ff);
-        tel.feedforward_arm =
-            core::array::from_fn(|j| ff.get(j + 2).copied().unwrap_or_else(T::zero));
-        tel.taubar_v = taubar_v;
-        tel.wheel_torque = wheel_torque;
-        tel.wheel_speed = self.est.wheel_speed;
-        tel.weight_norms = [self.nn_vehicle.weight_norm(), self.nn_arm.weight_norm()];
-        tel.e_norm = e_norm;
-        tel.v4 = v4;
-        tel.e_bound = self.e_bound;
-        tel.saturated = saturated;
-        tel.learning = learning;
+        // The output is built whole, in place, and sanitised there.
+        *out = StepOutput {
+            commands: Commands {
+                wheel_duty,
+                arm_effort,
+            },
+            telemetry: Telemetry {
+                time,
+                reference_time: rs.time,
+                reference_pose: rs.pose,
+                pose,
+                velocity,
+                e,
+                v_c,
+                v_c_dot,
+                e_c,
+                arm_reference: rs.q,
+                e_r,
+                r,
+                nn_vehicle: nn_v,
+                nn_arm: nn_a,
+                feedforward_vehicle: head(&ff),
+                feedforward_arm: core::array::from_fn(|j| {
+                    ff.get(j + 2).copied().unwrap_or_else(T::zero)
+                }),
+                taubar_v,
+                wheel_torque,
+                wheel_speed: self.est.wheel_speed,
+                weight_norms: [self.nn_vehicle.weight_norm(), self.nn_arm.weight_norm()],
+                e_norm,
+                v4,
+                e_bound: self.e_bound,
+                saturated,
+                learning,
+            },
+            fault: FaultCode::None,
+        };
 
         // Final guard: a non-finite internal value never reaches the actuators.
         let finite = wheel_duty
@@ -508,18 +544,11 @@ where
             self.nn_vehicle.reset();
             self.nn_arm.reset();
             self.fault.trip(FaultCode::NonFiniteState);
-            return self.safe(tel, FaultCode::NonFiniteState);
+            *out = self.safe(out.telemetry, FaultCode::NonFiniteState);
+            return;
         }
         self.hold_q = q;
-        tel.sanitize();
-        StepOutput {
-            commands: Commands {
-                wheel_duty,
-                arm_effort,
-            },
-            telemetry: tel,
-            fault: FaultCode::None,
-        }
+        out.telemetry.sanitize();
     }
 
     /// The safe command of a faulted period ([`safe_output`]), with the telemetry of what the

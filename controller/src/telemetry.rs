@@ -92,6 +92,14 @@ impl<T: RealField + Copy, const NA: usize> Telemetry<T, NA> {
         }
     }
 
+    /// All zero but the sensor time stamp `time`.
+    pub fn at(time: T) -> Self {
+        Self {
+            time,
+            ..Self::zero()
+        }
+    }
+
     /// Replaces any non-finite value by zero, so that logs and plots never see NaN.
     ///
     /// The sum of all values is finite only when every value is (a NaN stays NaN, an infinity stays
@@ -162,4 +170,18 @@ pub struct StepOutput<T, const NA: usize> {
     pub telemetry: Telemetry<T, NA>,
     /// Fault code; anything but `None` means `commands` is the safe command.
     pub fault: FaultCode,
+}
+
+impl<T: RealField + Copy, const NA: usize> StepOutput<T, NA> {
+    /// All zero, fault code `None`: the storage a caller of `Controller::step_into` starts from.
+    pub fn zero() -> Self {
+        Self {
+            commands: Commands {
+                wheel_duty: [T::zero(); 2],
+                arm_effort: [T::zero(); NA],
+            },
+            telemetry: Telemetry::zero(),
+            fault: FaultCode::None,
+        }
+    }
 }

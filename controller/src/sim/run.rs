@@ -507,6 +507,8 @@ where
         .as_ref()
         .map(|p| super::pose_fix::PoseFixSensor::new(p, s.seed.wrapping_add(3000)));
     let mut delivered = 0u64;
+    // The controller writes each step's output here (a returned output was copied out each step).
+    let mut out = crate::StepOutput::zero();
     for k in 0..steps {
         inj.begin_step(k);
         if inj.payload_changed() {
@@ -567,7 +569,7 @@ where
         // step of a run with injected faults (a skipped last period leaves an earlier step's V4 as
         // the final one).
         let monitor = recording || k % log_every == 0 || k + 1 == steps;
-        let out = ctrl.step_monitored(&sample, monitor);
+        ctrl.step_into(&sample, monitor, &mut out);
         hw.write(&out.commands);
         if let Some(p) = pose_sensor.as_mut() {
             for fix in p.poll(st.time, period, pose) {
