@@ -107,12 +107,20 @@ impl<T: RealField + Copy, const NA: usize> Telemetry<T, NA> {
     /// fixing; only otherwise (or when finite values overflow the sum, which is harmless) does the
     /// second pass test and replace values one by one.
     pub fn sanitize(&mut self) {
-        let zero = T::zero();
-        let mut probe = zero;
+        let mut probe = T::zero();
         self.visit_values(|x| probe += *x);
-        if probe.is_finite() {
-            return;
+        if !probe.is_finite() {
+            self.zero_non_finite();
         }
+    }
+
+    /// The second pass of [`Self::sanitize`], out of line: inlined, the values the first pass loaded
+    /// were kept for it, spilled to the stack on every call (sanitize took 128 instructions a step,
+    /// 52 with the pass out of line), though it runs only when a value is not finite.
+    #[cold]
+    #[inline(never)]
+    fn zero_non_finite(&mut self) {
+        let zero = T::zero();
         self.visit_values(|x| {
             if !x.is_finite() {
                 *x = zero;
