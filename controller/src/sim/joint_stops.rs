@@ -14,13 +14,43 @@
 use model::Dynamics;
 use nalgebra::SVector;
 
-/// Puts every bounded arm joint of `q` that is beyond a URDF limit of `D::ARM_JOINTS` back on that
-/// limit, and removes its rate into the stop from nu by the stop's impulse (see the module
+/// The arm joints of a model that have stops (both URDF limits finite, lower < upper): (joint
+/// index, lower, upper), at most NU of them. Found once, when the plant is built: found from
+/// `D::ARM_JOINTS` at every plant step, they cost about 18 instructions a step more.
+#[derive(Clone, Copy, Debug)]
+pub struct Stops<const NU: usize> {
+    joints: [(usize, f64, f64); NU],
+    len: usize,
+}
+
+impl<const NU: usize> Stops<NU> {
+    /// The stops of model type `D`.
+    pub fn of<D, const NQ: usize, const NV: usize, const NC: usize>() -> Self
+    where
+        D: Dynamics<f64, NQ, NV, NU, NC>,
+    {
+        let mut joints = [(0, 0.0, 0.0); NU];
+        let mut len = 0;
+        let bounded = D::ARM_JOINTS
+            .iter()
+            .enumerate()
+            .filter(|(_, joint)| joint.is_bounded() && joint.lower < joint.upper);
+        for ((j, joint), slot) in bounded.zip(joints.iter_mut()) {
+            *slot = (j, joint.lower, joint.upper);
+            len += 1;
+        }
+        Self { joints, len }
+    }
+}
+
+/// Puts every joint of `stops` (the bounded arm joints of `D::ARM_JOINTS`) that `q` has beyond a
+/// limit back on that limit, and removes its rate into the stop from nu by the stop's impulse (see the module
 /// documentation). Arm joint j is coordinate 3 + j of q and input 2 + j of Bbar. Returns whether a
 /// joint was at a stop. Joints are handled one after the other; an impulse that gives another stopped
 /// joint a small rate into its stop again is removed on the next pass (at most NA passes).
 pub fn apply<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
     model: &D,
+    stops: &Stops<NU>,
     q: &mut SVector<f64, NQ>,
     nu: &mut SVector<f64, NV>,
 ) -> bool
@@ -30,18 +60,15 @@ where
     // (joint index, +1 at the upper stop, -1 at the lower one) for every joint at a stop.
     let mut at_stop = [(0usize, 0.0f64); NU];
     let mut n = 0;
-    for (j, joint) in D::ARM_JOINTS.iter().enumerate() {
-        if !(joint.is_bounded() && joint.lower < joint.upper) {
-            continue;
-        }
+    for &(j, lower, upper) in stops.joints.get(..stops.len).unwrap_or(&[]) {
         let Some(qj) = q.get_mut(3 + j) else {
             continue;
         };
-        let side = if *qj > joint.upper {
-            *qj = joint.upper;
+        let side = if *qj > upper {
+            *qj = upper;
             1.0
-        } else if *qj < joint.lower {
-            *qj = joint.lower;
+        } else if *qj < lower {
+            *qj = lower;
             -1.0
         } else {
             continue;

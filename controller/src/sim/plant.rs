@@ -24,6 +24,7 @@
 use super::disturbance::Disturbance;
 use super::error::Error;
 use super::friction::{Friction, SlipMode};
+use super::joint_stops::Stops;
 use model::{Dynamics, MassFactor};
 use nalgebra::{SMatrix, SVector};
 
@@ -86,6 +87,8 @@ pub struct Plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC:
     /// the hardware reads before a step): the step that follows starts from them instead of evaluating
     /// the model again at the same state. Cleared whenever the state or the disturbance changes.
     current_terms: Option<Terms<NQ, NV, NU>>,
+    /// The arm's end stops (`joint_stops.rs`), fixed by the model's type.
+    stops: Stops<NU>,
 }
 
 impl<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize> Plant<D, NQ, NV, NU, NC>
@@ -122,6 +125,7 @@ where
             disturbed: false,
             last_friction: SVector::zeros(),
             current_terms: None,
+            stops: Stops::of::<D, NQ, NV, NC>(),
         })
     }
 
@@ -501,7 +505,12 @@ where
         self.state.q = s.q + (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) * w6;
         self.state.nu = s.nu + (k1.nud + 2.0 * k2.nud + 2.0 * k3.nud + k4.nud) * w6;
         // The arm's end stops (`joint_stops.rs`): untouched while every joint is inside its range.
-        super::joint_stops::apply(&self.model, &mut self.state.q, &mut self.state.nu);
+        super::joint_stops::apply(
+            &self.model,
+            &self.stops,
+            &mut self.state.q,
+            &mut self.state.nu,
+        );
         for i in 0..2 {
             if self.any_active && self.sticks(i) {
                 continue; // a stuck wheel does not turn, whatever rounding says
