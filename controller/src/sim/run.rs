@@ -510,29 +510,33 @@ where
     // The controller writes each step's output here (a returned output was copied out each step).
     let mut out = crate::StepOutput::zero();
     for k in 0..steps {
-        inj.begin_step(k);
-        if inj.payload_changed() {
-            let list: Vec<(&str, f64)> = inj.payloads().collect();
-            let model = if list.is_empty() {
-                plant_model.clone()
-            } else {
-                payload(&list).ok_or_else(|| Error::Scenario {
-                    path: where_.into(),
-                    element: "faults".into(),
-                    problem: format!(
-                        "robot '{}' has no parameter {} for a payload (a payload needs a robot \
-                         generated with symbolic parameters and a link name it has)",
-                        s.robot,
-                        list.iter().map(|(p, _)| *p).collect::<Vec<_>>().join(", ")
-                    ),
-                })?
-            };
-            hw.plant.model = model;
-            // Re-setting the state drops the model terms the plant kept for the old model.
-            let st = *hw.plant.state();
-            hw.plant.set_state(st);
+        // A run without injected faults never has one active: the injector is not consulted (the
+        // hardware keeps the no-fault default it was built with, and no sample is corrupted).
+        if recording {
+            inj.begin_step(k);
+            if inj.payload_changed() {
+                let list: Vec<(&str, f64)> = inj.payloads().collect();
+                let model = if list.is_empty() {
+                    plant_model.clone()
+                } else {
+                    payload(&list).ok_or_else(|| Error::Scenario {
+                        path: where_.into(),
+                        element: "faults".into(),
+                        problem: format!(
+                            "robot '{}' has no parameter {} for a payload (a payload needs a robot \
+                             generated with symbolic parameters and a link name it has)",
+                            s.robot,
+                            list.iter().map(|(p, _)| *p).collect::<Vec<_>>().join(", ")
+                        ),
+                    })?
+                };
+                hw.plant.model = model;
+                // Re-setting the state drops the model terms the plant kept for the old model.
+                let st = *hw.plant.state();
+                hw.plant.set_state(st);
+            }
+            hw.faults = inj.actuators();
         }
-        hw.faults = inj.actuators();
         let st = *hw.plant.state();
         let (sn, cs) = st.q[2].sin_cos();
         let pose = [
@@ -540,7 +544,7 @@ where
             st.q[1] + sn * a[0] + cs * a[1],
             st.q[2],
         ];
-        if inj.skips() {
+        if recording && inj.skips() {
             // A missed period: no sample is read, no command written; the last commands stay applied.
             let ep = ((last_reference[0] - pose[0]).powi(2)
                 + (last_reference[1] - pose[1]).powi(2))
@@ -556,7 +560,9 @@ where
             continue;
         }
         let mut sample = hw.read();
-        inj.corrupt(&mut sample);
+        if recording {
+            inj.corrupt(&mut sample);
+        }
         let wc = sample.wheel_counts;
         let unwrapped = match counts {
             None => wc.map(i64::from),
