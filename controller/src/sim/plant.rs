@@ -240,16 +240,23 @@ where
         f
     }
 
-    /// taubar_d(t), NV; the zero vector without evaluating the disturbance when there is none. Kept
-    /// out of line: `terms` then keeps the shape it has with a plain call, and the stages copy no more
-    /// than they did (an inlined test here cost three memcpys of the terms per step on big13).
+    /// bias + taubar_d(t), NV. Without a disturbance the zero vector's add is made as it was, + 0
+    /// (which turns -0 into +0), but without calling out for the zeros.
+    #[inline(always)]
+    fn disturbed_bias(&self, t: f64, bias: &SVector<f64, NV>) -> SVector<f64, NV> {
+        if self.disturbed {
+            bias + self.disturbance_at(t)
+        } else {
+            bias.add_scalar(0.0)
+        }
+    }
+
+    /// taubar_d(t), NV. Kept out of line: `terms` then keeps the shape it has with a plain call, and
+    /// the stages copy no more than they did (the disturbance inlined cost three memcpys of the
+    /// terms per step on big13).
     #[inline(never)]
     fn disturbance_at(&self, t: f64) -> SVector<f64, NV> {
-        if self.disturbed {
-            self.disturbance.at(t)
-        } else {
-            SVector::zeros()
-        }
+        self.disturbance.at(t)
     }
 
     /// Mbar = L^T D L at time t, or the error naming the time when a pivot is not positive and finite.
@@ -273,7 +280,7 @@ where
         // Cbar nu + Gbar contracted with nu when generated (Cbar is never formed), Bbar and S nu.
         let r = self.model.reduced_forward_terms(q, nu);
         let factor = self.factor_at(t, &r.mbar)?;
-        let h = r.bias + self.disturbance_at(t);
+        let h = self.disturbed_bias(t, &r.bias);
         Ok(Terms {
             factor,
             bbar: r.bbar,
@@ -337,7 +344,7 @@ where
     ) -> Result<Rate<NQ, NV, NU>, Error> {
         let r = self.model.reduced_forward_terms(q, nu);
         let factor = self.factor_at(t, &r.mbar)?;
-        let h = r.bias + self.disturbance_at(t);
+        let h = self.disturbed_bias(t, &r.bias);
         Ok(self.rate_of(&factor, &r.bbar, &h, &r.qd, nu, tau))
     }
 
