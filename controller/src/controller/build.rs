@@ -5,6 +5,7 @@
 use super::Controller;
 use super::estimator::Estimator;
 use super::fault_state::FaultState;
+use super::network_input::InputPlan;
 use super::torque::wheel_block;
 use crate::config::Config;
 use crate::hardware::Commands;
@@ -36,6 +37,10 @@ macro_rules! initial_state {
             e_c_dot: [T::zero(); 2],
             nn_vehicle: Rvfl::zeroed(),
             nn_arm: Rvfl::zeroed(),
+            input_plans: [
+                InputPlan::new::<NA>(&config.nn_vehicle.inputs),
+                InputPlan::new::<NA>(&config.nn_arm.inputs),
+            ],
             fault: FaultState::new(),
             hold_q: SVector::zeros(),
             law_ran: false,
@@ -50,6 +55,9 @@ macro_rules! initial_state {
             },
             held: 0,
             streak: 0,
+            hold_steps: super::periods(config.faults.hold_time, config.period),
+            resume_steps: super::periods(config.faults.resume_time, config.period),
+            e_bound: crate::monitor::ultimate_bound(&config.gains, &config.monitor),
             residual: super::arm_residual::ArmResidual::new(),
             history: PoseHistory::new(PoseHistory::stride_for(
                 config.estimator.pose_fix_max_latency,

@@ -24,6 +24,7 @@
 use super::disturbance::Disturbance;
 use super::error::Error;
 use super::friction::{Friction, SlipMode};
+use super::joint_stops::Stops;
 use model::{Dynamics, MassFactor};
 use nalgebra::{SMatrix, SVector};
 
@@ -86,6 +87,8 @@ pub struct Plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC:
     /// the hardware reads before a step): the step that follows starts from them instead of evaluating
     /// the model again at the same state. Cleared whenever the state or the disturbance changes.
     current_terms: Option<Terms<NQ, NV, NU>>,
+    /// The arm's end stops (`joint_stops.rs`), fixed by the model's type.
+    stops: Stops<NU>,
 }
 
 impl<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize> Plant<D, NQ, NV, NU, NC>
@@ -122,6 +125,7 @@ where
             disturbed: false,
             last_friction: SVector::zeros(),
             current_terms: None,
+            stops: Stops::of::<D, NQ, NV, NC>(),
         })
     }
 
@@ -236,16 +240,23 @@ where
         f
     }
 
-    /// taubar_d(t), NV; the zero vector without evaluating the disturbance when there is none. Kept
-    /// out of line: `terms` then keeps the shape it has with a plain call, and the stages copy no more
-    /// than they did (an inlined test here cost three memcpys of the terms per step on big13).
+    /// bias + taubar_d(t), NV. Without a disturbance the zero vector's add is made as it was, + 0
+    /// (which turns -0 into +0), but without calling out for the zeros.
+    #[inline(always)]
+    fn disturbed_bias(&self, t: f64, bias: &SVector<f64, NV>) -> SVector<f64, NV> {
+        if self.disturbed {
+            bias + self.disturbance_at(t)
+        } else {
+            bias.add_scalar(0.0)
+        }
+    }
+
+    /// taubar_d(t), NV. Kept out of line: `terms` then keeps the shape it has with a plain call, and
+    /// the stages copy no more than they did (the disturbance inlined cost three memcpys of the
+    /// terms per step on big13).
     #[inline(never)]
     fn disturbance_at(&self, t: f64) -> SVector<f64, NV> {
-        if self.disturbed {
-            self.disturbance.at(t)
-        } else {
-            SVector::zeros()
-        }
+        self.disturbance.at(t)
     }
 
     /// Mbar = L^T D L at time t, or the error naming the time when a pivot is not positive and finite.
@@ -269,7 +280,7 @@ where
         // Cbar nu + Gbar contracted with nu when generated (Cbar is never formed), Bbar and S nu.
         let r = self.model.reduced_forward_terms(q, nu);
         let factor = self.factor_at(t, &r.mbar)?;
-        let h = r.bias + self.disturbance_at(t);
+        let h = self.disturbed_bias(t, &r.bias);
         Ok(Terms {
             factor,
             bbar: r.bbar,
@@ -303,8 +314,15 @@ where
     ) -> Rate<NQ, NV, NU> {
         let m = &self.model;
         let w = m.reduced_input_map_transpose(bbar, nu);
-        let friction = self.friction_forces(bbar, factor, tau, h, &w);
-        let nud = m.solve_reduced_mass(factor, &(m.reduced_input_map(bbar, &(tau - friction)) - h));
+        // Without friction on any coordinate the forces are zero (no coordinate sticks or slips), and
+        // tau - 0 is tau to the bit, so the stage skips the friction logic and the subtraction.
+        let (friction, net) = if self.any_active {
+            let friction = self.friction_forces(bbar, factor, tau, h, &w);
+            (friction, tau - friction)
+        } else {
+            (SVector::zeros(), *tau)
+        };
+        let nud = m.solve_reduced_mass(factor, &(m.reduced_input_map(bbar, &net) - h));
         Rate {
             qd: *qd,
             phid: [w[0], w[1]],
@@ -326,7 +344,7 @@ where
     ) -> Result<Rate<NQ, NV, NU>, Error> {
         let r = self.model.reduced_forward_terms(q, nu);
         let factor = self.factor_at(t, &r.mbar)?;
-        let h = r.bias + self.disturbance_at(t);
+        let h = self.disturbed_bias(t, &r.bias);
         Ok(self.rate_of(&factor, &r.bbar, &h, &r.qd, nu, tau))
     }
 
@@ -457,25 +475,35 @@ where
     /// Friction modes are decided once at the start of the step and held for its four stages; the
     /// holding forces of sticking coordinates are re-solved at every stage.
     pub fn step(&mut self, tau: &SVector<f64, NU>, dt: f64) -> Result<(), Error> {
-        // Whatever follows changes the state: the kept terms are used once more and dropped.
-        let mut k0 = match self.current_terms.take() {
-            Some(k) => k,
-            None => self.terms(self.state.time, &self.state.q, &self.state.nu)?,
+        let k1 = match &self.current_terms {
+            // Without friction the modes never change, so the kept terms are read where they are:
+            // taking them out of the plant copied them (a memcpy of the whole `Terms` per step).
+            Some(k) if !self.any_active => self.rate_from(k, &self.state.nu, tau),
+            _ => {
+                let mut k0 = match self.current_terms.take() {
+                    Some(k) => k,
+                    None => self.terms(self.state.time, &self.state.q, &self.state.nu)?,
+                };
+                if self.any_active && self.update_modes(tau, &k0) {
+                    self.project_stuck();
+                    k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
+                }
+                // Only a coordinate with friction can stick (`sticks` is false for every one
+                // otherwise).
+                let all_stuck = self.any_active && (0..NU).all(|i| self.sticks(i));
+                if all_stuck {
+                    // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the
+                    // robot stays exactly where it is; only the holding forces are recorded.
+                    self.last_friction = self.rate_from(&k0, &self.state.nu, tau).friction;
+                    self.state.time += dt;
+                    return Ok(());
+                }
+                self.rate_from(&k0, &self.state.nu, tau)
+            }
         };
-        if self.any_active && self.update_modes(tau, &k0) {
-            self.project_stuck();
-            k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
-        }
+        // Whatever follows changes the state: the kept terms have been used once more and are dropped.
+        self.current_terms = None;
         let s = self.state;
-        let all_stuck = (0..NU).all(|i| self.sticks(i));
-        if all_stuck {
-            // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the robot stays
-            // exactly where it is; only the holding forces are recorded.
-            self.last_friction = self.rate_from(&k0, &s.nu, tau).friction;
-            self.state.time = s.time + dt;
-            return Ok(());
-        }
-        let k1 = self.rate_from(&k0, &s.nu, tau);
         let h2 = 0.5 * dt;
         let k2 = self.rate(s.time + h2, &(s.q + k1.qd * h2), &(s.nu + k1.nud * h2), tau)?;
         let k3 = self.rate(s.time + h2, &(s.q + k2.qd * h2), &(s.nu + k2.nud * h2), tau)?;
@@ -484,9 +512,14 @@ where
         self.state.q = s.q + (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) * w6;
         self.state.nu = s.nu + (k1.nud + 2.0 * k2.nud + 2.0 * k3.nud + k4.nud) * w6;
         // The arm's end stops (`joint_stops.rs`): untouched while every joint is inside its range.
-        super::joint_stops::apply(&self.model, &mut self.state.q, &mut self.state.nu);
+        super::joint_stops::apply(
+            &self.model,
+            &self.stops,
+            &mut self.state.q,
+            &mut self.state.nu,
+        );
         for i in 0..2 {
-            if self.sticks(i) {
+            if self.any_active && self.sticks(i) {
                 continue; // a stuck wheel does not turn, whatever rounding says
             }
             self.state.wheel_angles[i] = s.wheel_angles[i]
