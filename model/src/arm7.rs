@@ -9801,25 +9801,25 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         let t71 = t70 - ((t15 * t29 - t18 * t25) + (t69 * t19 * t21 - t15 * t17 * t21));
         let t72 = (t7 * t14 + t11 * t12) - t68 * qd[4] * t0[1].0 * t5 + t71;
         let t73 = t0[2].1 * t67 - t0[2].0 * t72;
-        let t74 = t0[1].0 * t0[1].0;
-        let t75 = t0[3].0 * t63 + t0[3].1 * t66;
-        let t76 = t0[1].1 * (t73 - t4 * t0[1].1 * t0[1].0 * t6)
+        let t74 = qd[4] * qd[4];
+        let t75 = t0[1].0 * t0[1].0;
+        let t76 = t0[3].0 * t63 + t0[3].1 * t66;
+        let t77 = t0[1].1 * (t73 - t4 * t0[1].1 * t0[1].0 * t6)
             - t0[1].0
-                * ((t4 * qd[4] * qd[4] + t4 * t74 * t6)
+                * ((t4 * t74 + t4 * t75 * t6)
                     + ((t9 * t16 + t10 * t24) + (t10 * t8 * t13 - t68 * t11 * t13)
-                        + t75));
-        let t77 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
+                        + t76));
+        let t78 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
             + t2 * t0[0].0;
-        let t78 = nalgebra::convert::<f64, T>(0.0213_f64);
         let t79 = t0[2].0 * t67 + t0[2].1 * t72;
         (t64, t65, t66, t67, t68, t69, t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
     };
     let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93) = {
-        let t80 = t78 * t6
+        let t80 = nalgebra::convert::<f64, T>(0.0213_f64) * t6
             + nalgebra::convert::<f64, T>(6.72376_f64) * qd[4] * t0[1].1 * t5 + t79;
-        let t81 = t3 * t76 - t77 * t80
+        let t81 = t3 * t77 - t78 * t80
             - nalgebra::convert::<f64, T>(1.2411906061213647_f64) * t1;
-        let t82 = t77 * t76 + t3 * t80;
+        let t82 = t78 * t77 + t3 * t80;
         let t83 = nalgebra::convert::<f64, T>(0.0036234897721241777_f64) * t1 + t82;
         let t84 = nalgebra::convert::<f64, T>(0.10888888888888888_f64);
         let t85 = nalgebra::convert::<f64, T>(11.11111111111111_f64) * qd[1] * qd[2]
@@ -9860,18 +9860,20 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         let t95 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
         let t96 = t95 * t43 + t92 * t41 - t86 * t45;
         let t97 = t41 * t96;
-        let t98 = qd[0] * t0[7].1 + qd[1] * t0[7].0;
-        let t99 = qd[1] * t0[7].1 - qd[0] * t0[7].0;
-        let t100 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t101 = t99 + t100 * qd[2];
-        let t102 = t3 * t98 + t77 * t101;
-        let t103 = qd[2] * t3 * t98 + qd[2] * t77 * t99 + qd[3] * t102;
-        let t104 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t105 = t104 * qd[4] * t0[1].1 * t5 - t103;
-        let t106 = t3 * t101 - t77 * t98;
-        let t107 = qd[2] * t3 * t99 - qd[2] * t77 * t98 + qd[3] * t106;
-        let t108 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t109 = t0[1].1 * t107 - t108 * t0[1].0 - qd[4] * t0[1].0 * t102;
+        let t98 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t99 = t98 * t78 * t1
+            + nalgebra::convert::<f64, T>(0.632_f64) * qd[4] * t0[1].1 * t5;
+        let t100 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t101 = nalgebra::convert::<f64, T>(0.12_f64) * t3 * t0[1].1 * t1
+            + t100 * t0[1].0;
+        let t102 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t103 = t101 + t102 * t0[1].1 * t0[1].0 * t6;
+        let t104 = t0[2].1 * t99 + t0[2].0 * t103;
+        let t105 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t106 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t107 = t104 + t105 * t11 * t8 - t106 * qd[4] * t0[1].0 * t5;
+        let t108 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t109 = t107 + t108 * t17 * t21 - t106 * t19 * t21 + t105 * t25 - t108 * t29;
         (
             t94,
             t95,
@@ -9909,22 +9911,23 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t124,
         t125,
     ) = {
-        let t110 = t0[1].1 * t102 + t104 * qd[4];
-        let t111 = t106 + t104 * t0[1].0 * t5;
-        let t112 = t0[2].1 * t110 + t0[2].0 * t111;
-        let t113 = t0[2].1 * t105 - t0[2].0 * t109 - qd[5] * t112;
-        let t114 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t115 = t113 - t114 * qd[4] * t0[1].0 * t5;
-        let t116 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t117 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t118 = t115 + t117 * t25 - t116 * t29;
-        let t119 = t0[2].1 * t111 - t0[2].0 * t110;
-        let t120 = t0[2].1 * t109 + t0[2].0 * t105 + qd[5] * t119;
-        let t121 = (t108 * t0[1].1 + t0[1].0 * t107 + qd[4] * t0[1].1 * t102);
-        let t122 = t114 * t16;
-        let t123 = t121 - t122;
-        let t124 = t0[1].0 * t102 - t114 * t8;
-        let t125 = t0[3].1 * t124 + t0[3].0 * t112;
+        let t110 = t0[2].0 * t99 - t0[2].1 * t103;
+        let t111 = t110 - (t106 * t8 * t8 + t106 * t14);
+        let t112 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t113 = t98 * t3 * t0[1].0 * t1 - t100 * t0[1].1 + t112 * t74
+            + t112 * t75 * t6;
+        let t114 = t106 * t16;
+        let t115 = t105 * t11 * t13 - t113 - t114;
+        let t116 = t0[3].1 * t111 - t0[3].0 * t115;
+        let t117 = t108 * t19 + t105 * t17;
+        let t118 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t119 = t116 + t17 * t117 + t105 * t22 + t118 * t16;
+        let t120 = t0[4].1 * t109 - t0[4].0 * t119;
+        let t121 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t122 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t123 = t120 + t121 * t34 * t36 - t122 * t40;
+        let t124 = t0[4].1 * t119 + t0[4].0 * t109;
+        let t125 = t0[3].1 * t115 + t0[3].0 * t111;
         (
             t110,
             t111,
@@ -9960,24 +9963,23 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t138,
         t139,
         t140,
-        t141,
     ) = {
-        let t126 = t0[3].1 * t120 - t0[3].0 * t123 - qd[6] * t125;
-        let t127 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t128 = t126 + t127 * t16;
-        let t129 = t0[3].1 * t112 - t0[3].0 * t124;
-        let t130 = t129 + t127 * t21;
-        let t131 = t119 + t117 * t13;
-        let t132 = t131 - (t116 * t19 + t117 * t17);
-        let t133 = t0[4].1 * t130 + t0[4].0 * t132;
-        let t134 = t0[4].1 * t118 - t0[4].0 * t128 - qd[7] * t133;
-        let t135 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t136 = t134 - t135 * t40;
-        let t137 = t0[4].1 * t132 - t0[4].0 * t130;
-        let t138 = t0[4].1 * t128 + t0[4].0 * t118 + qd[7] * t137;
-        let t139 = t0[3].1 * t123 + t0[3].0 * t120 + qd[6] * t129;
-        let t140 = t122 + t139;
-        let t141 = t125 + t114 * t21;
+        let t126 = t118 * t22 + t19 * t117 - t114 - t125;
+        let t127 = t0[5].1 * t124 + t0[5].0 * t126;
+        let t128 = t127 - (t122 * t32 * t32 + t122 * t37);
+        let t129 = t42 * (t0[6].1 * t123 + t0[6].0 * t128);
+        let t130 = t38 * (t0[6].1 * t128 - t0[6].0 * t123);
+        out0[9] = t91 - t87 - t89 + t94 + t97 - t129 - t130;
+        let t131 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t132 = t131 * t52;
+        let t133 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t134 = t133 * t40;
+        let t135 = nalgebra::convert::<f64, T>(0.051639004999999995_f64);
+        let t136 = t135 * t30;
+        let t137 = nalgebra::convert::<f64, T>(0.013825780999999997_f64);
+        let t138 = t137 * t34 + t133 * t36;
+        let t139 = t34 * t138;
+        let t140 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
         (
             t126,
             t127,
@@ -9994,10 +9996,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t138,
             t139,
             t140,
-            t141,
         )
     };
     let (
+        t141,
         t142,
         t143,
         t144,
@@ -10012,28 +10014,26 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t153,
         t154,
         t155,
-        t156,
     ) = {
-        let t142 = t0[5].1 * t141 + t0[5].0 * t133;
-        let t143 = t0[5].1 * t138 - t0[5].0 * t140 - qd[8] * t142;
-        let t144 = t0[5].1 * t133 - t0[5].0 * t141;
-        let t145 = t137 + t135 * t32;
-        let t146 = t0[6].1 * t144 - t0[6].0 * t145;
-        let t147 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t148 = t147 * t36 - t142;
-        let t149 = t42
-            * (t146 * t45 - t148 * t43
-                - (t0[6].1 * t136 + t0[6].0 * t143 + qd[9] * t146));
-        let t150 = t0[6].1 * t145 + t0[6].0 * t144;
-        let t151 = t38
-            * (t0[6].1 * t143 - t0[6].0 * t136 - qd[9] * t150 + t150 * t45 - t148 * t41);
-        out0[9] = t91 - t87 - t89 + t94 + t97 + t149 - t151;
-        let t152 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t153 = t152 * t52;
-        let t154 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t155 = t154 * t40;
-        let t156 = nalgebra::convert::<f64, T>(0.051639004999999995_f64);
+        let t141 = t140 * t34 + t137 * t32 + t131 * t36;
+        let t142 = t32 * t141;
+        let t143 = t0[5].1 * t126 - t0[5].0 * t124;
+        let t144 = t33 * t143;
+        let t145 = t28 * t127;
+        let t146 = t90 * t45 - t86 * t43 - t88 * t41;
+        let t147 = t143 - t121 * t34 * t32 + t121 * t30;
+        let t148 = t95 * t54 + t92 * t53 - t86 * t40 - (t41 * t146 + t45 * t93)
+            + t48 * t147;
+        let t149 = t88 * t40 - t92 * t54 + t45 * t96 - t43 * t146 - t55 * t147;
+        let t150 = (t0[6].0 * t148 + t0[6].1 * t149);
+        let t151 = t121 * t56;
+        out0[8] = t132 - t134 + t136 - t139 + t142 + t144 - t145 - t150 + t151;
+        let t152 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t153 = t152 * t39;
+        let t154 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t155 = t154 * t30;
         (
+            t141,
             t142,
             t143,
             t144,
@@ -10048,10 +10048,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t153,
             t154,
             t155,
-            t156,
         )
     };
     let (
+        t156,
         t157,
         t158,
         t159,
@@ -10066,27 +10066,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t168,
         t169,
         t170,
-        t171,
-        t172,
     ) = {
-        let t157 = t156 * t30;
-        let t158 = nalgebra::convert::<f64, T>(0.013825780999999997_f64);
-        let t159 = t158 * t34 + t154 * t36;
-        let t160 = t34 * t159;
-        let t161 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
-        let t162 = t161 * t34 + t158 * t32 + t152 * t36;
-        let t163 = t32 * t162;
-        let t164 = t0[5].1 * t140 + t0[5].0 * t138 + qd[8] * t144;
-        let t165 = t33 * (t144 * t36 - t137 * t34 - t164);
-        let t166 = t28 * (t143 + t142 * t36 - t137 * t32);
-        let t167 = t90 * t45 - t86 * t43 - t88 * t41;
-        let t168 = t147 * t30 - t164 + t41 * t146 - t43 * t150;
-        let t169 = t95 * t54 + t92 * t53 - t86 * t40 - (t41 * t167 + t45 * t93)
-            + t48 * t168;
-        let t170 = t88 * t40 - t92 * t54 + t45 * t96 - t43 * t167 - t55 * t168;
-        let t171 = (t0[6].0 * t169 + t0[6].1 * t170);
-        let t172 = t147 * t56;
+        let t156 = nalgebra::convert::<f64, T>(0.032694794_f64) * t25;
+        let t157 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t158 = t157 * t26 + t154 * t31;
+        let t159 = t26 * t158;
+        let t160 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
+        let t161 = t160 * t26 + t157 * t27 - t152 * t31;
+        let t162 = t27 * t161;
+        let t163 = nalgebra::convert::<f64, T>(0.05828_f64);
+        let t164 = t163 * t124;
+        let t165 = t131 * t34 + t133 * t32 + t135 * t36;
+        let t166 = t140 * t52 - t137 * t40 + t131 * t30 + t36 * t138 - t32 * t165
+            + t51 * t120 + t0[6].1 * t148 - t0[6].0 * t149;
+        let t167 = t36 * t141 - t34 * t165 - (t137 * t52 + t133 * t30) - t59 * t120 + t91
+            - t87 - t89 + t94 + t97 - (t129 + t130) + t121 * t60;
+        let t168 = (t0[5].0 * t166 + t0[5].1 * t167);
+        out0[7] = t155 - t153 - t156 + t159 - t162 - t164 - t168;
+        let t169 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t170 = t169 * t29;
         (
+            t156,
             t157,
             t158,
             t159,
@@ -10101,11 +10101,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t168,
             t169,
             t170,
-            t171,
-            t172,
         )
     };
     let (
+        t171,
+        t172,
         t173,
         t174,
         t175,
@@ -10120,27 +10120,31 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t184,
         t185,
         t186,
-        t187,
     ) = {
-        out0[8] = t153 - t155 + t157 - t160 + t163 + t165 - t166 - t171 + t172;
-        let t173 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t174 = t173 * t39;
-        let t175 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t176 = t175 * t30;
-        let t177 = nalgebra::convert::<f64, T>(0.032694794_f64) * t25;
-        let t178 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t179 = t178 * t26 + t175 * t31;
-        let t180 = t26 * t179;
-        let t181 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
-        let t182 = t181 * t26 + t178 * t27 - t173 * t31;
-        let t183 = t27 * t182;
-        let t184 = nalgebra::convert::<f64, T>(0.05828_f64)
-            * (t138 + t141 * t27 - t137 * t31);
-        let t185 = t152 * t34 + t154 * t32 + t156 * t36;
-        let t186 = t134 + t32 * t144 - t34 * t142;
-        let t187 = t161 * t52 - t158 * t40 + t152 * t30 + t36 * t159 - t32 * t185
-            + t51 * t186 + t0[6].1 * t169 - t0[6].0 * t170;
+        let t171 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t172 = t171 * t25;
+        let t173 = nalgebra::convert::<f64, T>(0.6999621025_f64);
+        let t174 = t173 * t16;
+        let t175 = nalgebra::convert::<f64, T>(0.14901185700000003_f64);
+        let t176 = t175 * t19 + t171 * t21;
+        let t177 = t19 * t176;
+        let t178 = nalgebra::convert::<f64, T>(0.6131687175_f64);
+        let t179 = t178 * t19 + t175 * t17 - t169 * t21;
+        let t180 = t17 * t179;
+        let t181 = t18 * t125;
+        let t182 = t15 * t116;
+        let t183 = t154 * t27 - t152 * t26
+            + nalgebra::convert::<f64, T>(0.032694794_f64) * t31;
+        let t184 = t160 * t39 + t157 * t30
+            + nalgebra::convert::<f64, T>(0.00281083_f64) * t25 + t27 * t183 - t31 * t158
+            - t163 * t126 + t0[5].1 * t166 - t0[5].0 * t167;
+        let t185 = t0[4].0 * t184;
+        let t186 = t157 * t39 - nalgebra::convert::<f64, T>(0.00813829_f64) * t25
+            + t31 * t161 - t26 * t183 + t132 - t134 + t136 + t142 - t139 + t144 - t145
+            + t151 - t150;
         (
+            t171,
+            t172,
             t173,
             t174,
             t175,
@@ -10155,10 +10159,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t184,
             t185,
             t186,
-            t187,
         )
     };
     let (
+        t187,
         t188,
         t189,
         t190,
@@ -10173,26 +10177,28 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t199,
         t200,
         t201,
-        t202,
     ) = {
-        let t188 = t36 * t162 - t34 * t185 - (t158 * t52 + t154 * t30) - t59 * t186 + t91
-            - t87 - t89 + t94 + t97 + t149 - t151 + t147 * t60;
-        let t189 = (t0[5].0 * t187 + t0[5].1 * t188);
-        out0[7] = t176 - t174 - t177 + t180 - t183 - t184 - t189;
-        let t190 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t191 = t190 * t29;
-        let t192 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t193 = t192 * t25;
-        let t194 = nalgebra::convert::<f64, T>(0.6999621025_f64);
-        let t195 = t194 * t16;
-        let t196 = nalgebra::convert::<f64, T>(0.14901185700000003_f64);
-        let t197 = t196 * t19 + t192 * t21;
-        let t198 = t19 * t197;
-        let t199 = nalgebra::convert::<f64, T>(0.6131687175_f64);
-        let t200 = t199 * t19 + t196 * t17 - t190 * t21;
-        let t201 = t17 * t200;
-        let t202 = t18 * (t129 * t21 - t131 * t19 - t139);
+        let t187 = t0[4].1 * t186;
+        let t188 = t105 * t65;
+        let t189 = t118 * t62;
+        out0[6] = t174 - t170 - t172 - t177 + t180 + t181 + t182 + t185 + t187 + t188
+            + t189;
+        let t190 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t191 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t192 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t193 = t191 * qd[4] - t192 * t0[1].0 * t5;
+        let t194 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
+        let t195 = nalgebra::convert::<f64, T>(0.000287981_f64) * qd[4]
+            - t194 * t0[1].0 * t5 - t192 * t0[1].1 * t5;
+        let t196 = nalgebra::convert::<f64, T>(0.002489749999999999_f64);
+        let t197 = nalgebra::convert::<f64, T>(0.002559837_f64);
+        let t198 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t199 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t200 = t198 * t11 + t199 * t8
+            + nalgebra::convert::<f64, T>(0.12197010500000001_f64) * t13;
+        let t201 = t197 * t11 + t199 * t13;
         (
+            t187,
             t188,
             t189,
             t190,
@@ -10207,10 +10213,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t199,
             t200,
             t201,
-            t202,
         )
     };
     let (
+        t202,
         t203,
         t204,
         t205,
@@ -10225,32 +10231,39 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t214,
         t215,
         t216,
-        t217,
     ) = {
-        let t203 = t15 * (t126 + t125 * t21 - t131 * t17);
-        let t204 = t175 * t27 - t173 * t26
-            + nalgebra::convert::<f64, T>(0.032694794_f64) * t31;
-        let t205 = t181 * t39 + t178 * t30
-            + nalgebra::convert::<f64, T>(0.00281083_f64) * t25 + t27 * t204 - t31 * t179
-            + t23 * (t140 + t26 * t137 - t27 * t133) + t0[5].1 * t187 - t0[5].0 * t188;
-        let t206 = t0[4].0 * t205;
-        let t207 = t178 * t39 - nalgebra::convert::<f64, T>(0.00813829_f64) * t25
-            + t31 * t182 - t26 * t204 + t153 - t155 + t157 + t163 - t160 + t165 - t166
-            + t172 - t171;
-        let t208 = t0[4].1 * t207;
-        let t209 = t117 * t65;
-        let t210 = t127 * t62;
-        out0[6] = t195 - t191 - t193 - t198 + t201 - t202 + t203 + t206 + t208 + t209
-            + t210;
-        let t211 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t212 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t213 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t214 = t212 * qd[4] - t213 * t0[1].0 * t5;
-        let t215 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
-        let t216 = nalgebra::convert::<f64, T>(0.000287981_f64) * qd[4]
-            - t215 * t0[1].0 * t5 - t213 * t0[1].1 * t5;
-        let t217 = nalgebra::convert::<f64, T>(0.002489749999999999_f64);
+        let t202 = t171 * t17 - t169 * t19 + t173 * t21;
+        let t203 = t178 * t29 - t175 * t25 - t169 * t16 + t21 * t176 - t17 * t202
+            - t64 * t107 + t0[4].1 * t184 - t0[4].0 * t186 - t108 * t70;
+        let t204 = t21 * t179 - t19 * t202 - (t175 * t29 + t171 * t16) + t69 * t107
+            + t105 * t70 - ((t155 - t153 - t156 + t159 - t162 - t164 - t168));
+        let t205 = t197 * t16 - t196 * t24
+            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * qd[4] * t0[1].0
+                * t5 + t8 * t200 - t13 * t201 + t10 * t113 + t0[3].1 * t203
+            - t0[3].0 * t204;
+        let t206 = t197 * t8 - t196 * t11 + t198 * t13;
+        let t207 = t197 * t24
+            - nalgebra::convert::<f64, T>(0.002074249_f64) * qd[4] * t0[1].0 * t5
+            + t13 * t206 - t11 * t200 + t9 * t113 + t174 - t170 - t172 + t180 - t177
+            + t181 + t182 + t185 + t187 + t188 + t189 + t105 * t76;
+        out0[4] = t191 * qd[4] * t0[1].0 * t5 - t190 * qd[4] * t0[1].1 * t5
+            - t0[1].0 * t5 * t193 + t0[1].1 * t5 * t195
+            - nalgebra::convert::<f64, T>(3.36188_f64) * t101 + t0[2].0 * t205
+            + t0[2].1 * t207 + t112 * t73;
+        let t208 = nalgebra::convert::<f64, T>(0.0025559999999999997_f64) * t3 * t1;
+        let t209 = nalgebra::convert::<f64, T>(1.0770574925000003_f64) * qd[4]
+            - t190 * t0[1].0 * t5
+            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t5;
+        let t210 = t198 * t24;
+        let t211 = t199 * t16;
+        let t212 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * qd[4] * t0[1].0
+            * t5;
+        let t213 = t11 * t201;
+        let t214 = t8 * t206;
+        let t215 = t9 * t104;
+        let t216 = t10 * t110;
         (
+            t202,
             t203,
             t204,
             t205,
@@ -10265,99 +10278,23 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t214,
             t215,
             t216,
-            t217,
         )
     };
-    let (
-        t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
-        t225,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
-    ) = {
-        let t218 = nalgebra::convert::<f64, T>(0.002559837_f64);
-        let t219 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t220 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t221 = t219 * t11 + t220 * t8
-            + nalgebra::convert::<f64, T>(0.12197010500000001_f64) * t13;
-        let t222 = t218 * t11 + t220 * t13;
-        let t223 = t121 + t11 * t119 - t8 * t112;
-        let t224 = t192 * t17 - t190 * t19 + t194 * t21;
-        let t225 = t115 + t17 * t129 - t19 * t125;
-        let t226 = t199 * t29 - t196 * t25 - t190 * t16 + t21 * t197 - t17 * t224
-            - t64 * t225 + t0[4].1 * t205 - t0[4].0 * t207 - t116 * t70;
-        let t227 = t21 * t200 - t19 * t224 - (t196 * t29 + t192 * t16) + t69 * t225
-            + t117 * t70 - ((t176 - t174 - t177 + t180 - t183 - t184 - t189));
-        let t228 = t218 * t16 - t217 * t24
-            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * qd[4] * t0[1].0
-                * t5 + t8 * t221 - t13 * t222 - t7 * t223 + t0[3].1 * t226
-            - t0[3].0 * t227;
-        let t229 = t218 * t8 - t217 * t11 + t219 * t13;
-        let t230 = t218 * t24
-            - nalgebra::convert::<f64, T>(0.002074249_f64) * qd[4] * t0[1].0 * t5
-            + t13 * t229 - t11 * t221 - t68 * t223 + t195 - t191 - t193 + t201 - t198
-            + t203 - t202 + t206 + t208 + t209 + t210 + t117 * t75;
-        out0[4] = t212 * qd[4] * t0[1].0 * t5 - t211 * qd[4] * t0[1].1 * t5
-            - t0[1].0 * t5 * t214 + t0[1].1 * t5 * t216
-            + nalgebra::convert::<f64, T>(3.36188_f64)
-                * (t109 + qd[4] * t0[1].0 * t102 - t0[1].1 * t106 * t5) + t0[2].0 * t228
-            + t0[2].1 * t230 + t104 * t73;
-        let t231 = t78 * (t107 - t106 * t5);
-        let t232 = nalgebra::convert::<f64, T>(1.0770574925000003_f64) * qd[4]
-            - t211 * t0[1].0 * t5
-            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t5;
-        (
-            t218,
-            t219,
-            t220,
-            t221,
-            t222,
-            t223,
-            t224,
-            t225,
-            t226,
-            t227,
-            t228,
-            t229,
-            t230,
-            t231,
-            t232,
-        )
-    };
-    let (t233, t234, t235, t236, t237, t238, t239, t240, t241, t242) = {
-        let t233 = t219 * t24;
-        let t234 = t220 * t16;
-        let t235 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * qd[4] * t0[1].0
-            * t5;
-        let t236 = t11 * t222;
-        let t237 = t8 * t229;
-        let t238 = t9 * (t113 + t112 * t13 - t0[1].0 * t102 * t11);
-        let t239 = t10 * (t120 + t0[1].0 * t102 * t8 - t119 * t13);
-        let t240 = (t0[3].0 * t226 + t0[3].1 * t227);
-        let t241 = t117 * t71;
-        let t242 = (t0[1].0
+    let (t217, t218, t219) = {
+        let t217 = (t0[3].0 * t203 + t0[3].1 * t204);
+        let t218 = t105 * t71;
+        let t219 = (t0[1].0
             * (nalgebra::convert::<f64, T>(0.00298574_f64) * qd[4] * t0[1].0 * t5
-                - t215 * qd[4] * t0[1].1 * t5 - (t0[1].1 * t5 * t232 + qd[4] * t214)
-                - t4 * (t74 * t102 * t5 + t102 * t5 * t0[1].1 * t0[1].1 - t103)
-                + t0[2].1 * t228 - t0[2].0 * t230
-                - nalgebra::convert::<f64, T>(0.316_f64) * t79)
+                - t194 * qd[4] * t0[1].1 * t5 - (t0[1].1 * t5 * t209 + qd[4] * t193)
+                - nalgebra::convert::<f64, T>(0.4034256_f64) * t78 * t1 + t0[2].1 * t205
+                - t0[2].0 * t207 - t102 * t79)
             + t0[1].1
-                * (qd[4] * t216 + t0[1].0 * t5 * t232 - t213 * qd[4] * t0[1].1 * t5
-                    - ((t233 + t234 - t235 + t236 - t237 + t238 + t239 + t241 - t240))));
-        out0[2] = t231 - t242 + t100 * t82;
-        out0[3] = t231 - t242;
-        out0[5] = t233 + t234 - t235 + t236 - t237 + t238 + t239 - t240 + t241;
-        (t233, t234, t235, t236, t237, t238, t239, t240, t241, t242)
+                * (qd[4] * t195 + t0[1].0 * t5 * t209 - t192 * qd[4] * t0[1].1 * t5
+                    - ((t210 + t211 - t212 + t213 - t214 + t215 + t216 + t218 - t217))));
+        out0[2] = t98 * t82 - t208 - t219;
+        out0[3] = -(t208 + t219);
+        out0[5] = t210 + t211 - t212 + t213 - t214 + t215 + t216 - t217 + t218;
+        (t217, t218, t219)
     };
     out0
 }
@@ -10384,48 +10321,29 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SVector<T, 9> {
     let mut out0 = nalgebra::SVector::<T, 9>::zeros();
-    let (
-        t0,
-        t1,
-        t2,
-        t3,
-        t4,
-        t5,
-        t6,
-        t7,
-        t8,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t14,
-        t15,
-        t16,
-        t17,
-    ) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16) = {
         let t0 = crate::trig::sin_cos_n([q[3], q[4], q[5], q[6], q[7], q[8], q[9]]);
-        let t1 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t2 = t1 * t0[0].1
+        let t1 = nu[1] * nu[1];
+        let t2 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t3 = t2 * t0[0].1
             - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].0;
-        let t3 = nalgebra::convert::<f64, T>(3.36188_f64);
-        let t4 = nu[1] + nu[2];
-        let t5 = t4 * t4;
-        let t6 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
-        let t7 = nu[3] * t0[2].1;
-        let t8 = t0[1].0 * t0[2].0 * t4;
-        let t9 = t7 + t8;
-        let t10 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
-        let t11 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
-        let t12 = nu[3] * t0[2].0 - t0[1].0 * t0[2].1 * t4;
-        let t13 = t10 * t9 + t11 * t12;
-        let t14 = nu[4] + t0[1].1 * t4;
-        let t15 = t14 * t14;
-        let t16 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
-        let t17 = nu[3] * t0[1].1 * t0[2].0 * t4 - nu[4] * t12;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
+        let t4 = nalgebra::convert::<f64, T>(3.36188_f64);
+        let t5 = nu[1] + nu[2];
+        let t6 = t5 * t5;
+        let t7 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
+        let t8 = nu[3] * t0[2].1;
+        let t9 = t0[1].0 * t0[2].0 * t5;
+        let t10 = t8 + t9;
+        let t11 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
+        let t12 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
+        let t13 = nu[3] * t0[2].0 - t0[1].0 * t0[2].1 * t5;
+        let t14 = t11 * t10 + t12 * t13;
+        let t15 = nu[4] + t0[1].1 * t5;
+        let t16 = t15 * t15;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16)
     };
     let (
+        t17,
         t18,
         t19,
         t20,
@@ -10442,28 +10360,26 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t31,
         t32,
         t33,
-        t34,
-        t35,
     ) = {
-        let t18 = t0[3].1 * t14 + t0[3].0 * t12;
-        let t19 = nalgebra::convert::<f64, T>(0.522025_f64);
-        let t20 = t0[3].1 * t12 - t0[3].0 * t14;
-        let t21 = t19 * t18 + t16 * t20;
-        let t22 = nu[5] + t7 + t8;
-        let t23 = t22 * t22;
-        let t24 = nalgebra::convert::<f64, T>(0.05828_f64);
-        let t25 = nu[4] * t9 - nu[3] * t0[1].1 * t0[2].1 * t4;
-        let t26 = nu[3] * t0[1].0 * t0[3].1 * t4 - t0[3].0 * t25 - nu[5] * t20;
-        let t27 = t0[4].1 * t20 + t0[4].0 * t22;
-        let t28 = t0[4].1 * t22;
-        let t29 = t0[4].0 * t20;
-        let t30 = t28 - t29;
-        let t31 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t32 = t0[3].1 * t25 + nu[3] * t0[1].0 * t0[3].0 * t4 - nu[5] * t18;
-        let t33 = t0[4].1 * t17 - t0[4].0 * t32 - nu[6] * t27;
-        let t34 = nu[6] + t18;
-        let t35 = t0[5].1 * t34;
+        let t17 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
+        let t18 = nu[3] * t0[1].1 * t0[2].0 * t5 - nu[4] * t13;
+        let t19 = t0[3].1 * t15 + t0[3].0 * t13;
+        let t20 = nalgebra::convert::<f64, T>(0.522025_f64);
+        let t21 = t0[3].1 * t13 - t0[3].0 * t15;
+        let t22 = t20 * t19 + t17 * t21;
+        let t23 = nu[5] + t8 + t9;
+        let t24 = t23 * t23;
+        let t25 = nalgebra::convert::<f64, T>(0.05828_f64);
+        let t26 = nu[4] * t10 - nu[3] * t0[1].1 * t0[2].1 * t5;
+        let t27 = nu[3] * t0[1].0 * t0[3].1 * t5 - t0[3].0 * t26 - nu[5] * t21;
+        let t28 = t0[4].1 * t21 + t0[4].0 * t23;
+        let t29 = t0[4].1 * t23;
+        let t30 = t0[4].0 * t21;
+        let t31 = t29 - t30;
+        let t32 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t33 = t0[3].1 * t26 + nu[3] * t0[1].0 * t0[3].0 * t5 - nu[5] * t19;
         (
+            t17,
             t18,
             t19,
             t20,
@@ -10480,11 +10396,11 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t31,
             t32,
             t33,
-            t34,
-            t35,
         )
     };
     let (
+        t34,
+        t35,
         t36,
         t37,
         t38,
@@ -10500,29 +10416,27 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t48,
         t49,
         t50,
-        t51,
-        t52,
-        t53,
     ) = {
-        let t36 = t0[5].0 * t27;
-        let t37 = t35 + t36;
-        let t38 = nalgebra::convert::<f64, T>(0.22504_f64);
-        let t39 = t0[5].1 * t27 - t0[5].0 * t34;
-        let t40 = t38 * t37 + t31 * t39;
-        let t41 = nu[7] + t28 - t29;
-        let t42 = t41 * t41;
-        let t43 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
-        let t44 = t0[4].1 * t32 + t0[4].0 * t17 + nu[6] * t30;
-        let t45 = t0[5].1 * t26 - t0[5].0 * t44 - nu[7] * t39;
-        let t46 = t0[6].1 * t41 + t0[6].0 * t39;
-        let t47 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t48 = t0[6].1 * t39 - t0[6].0 * t41;
-        let t49 = t47 * t46 + t43 * t48;
-        let t50 = nu[8] - t35 - t36;
-        let t51 = t50 * t50;
-        let t52 = t43 * t45 + (t46 * t49 + t47 * t51);
-        let t53 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t34 = t0[4].1 * t18 - t0[4].0 * t33 - nu[6] * t28;
+        let t35 = nu[6] + t19;
+        let t36 = t0[5].1 * t35;
+        let t37 = t0[5].0 * t28;
+        let t38 = t36 + t37;
+        let t39 = nalgebra::convert::<f64, T>(0.22504_f64);
+        let t40 = t0[5].1 * t28 - t0[5].0 * t35;
+        let t41 = t39 * t38 + t32 * t40;
+        let t42 = nu[7] + t29 - t30;
+        let t43 = t42 * t42;
+        let t44 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t45 = t0[4].1 * t33 + t0[4].0 * t18 + nu[6] * t31;
+        let t46 = t0[5].1 * t27 - t0[5].0 * t45 - nu[7] * t40;
+        let t47 = t0[6].1 * t42 + t0[6].0 * t40;
+        let t48 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t49 = t0[6].1 * t40 - t0[6].0 * t42;
+        let t50 = t48 * t47 + t44 * t49;
         (
+            t34,
+            t35,
             t36,
             t37,
             t38,
@@ -10538,12 +10452,12 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t48,
             t49,
             t50,
-            t51,
-            t52,
-            t53,
         )
     };
     let (
+        t51,
+        t52,
+        t53,
         t54,
         t55,
         t56,
@@ -10558,31 +10472,28 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t65,
         t66,
         t67,
-        t68,
-        t69,
-        t70,
-        t71,
     ) = {
-        let t54 = t47 * t45 - ((t53 * t51 + t48 * t49));
-        let t55 = t31 * t33 + (t37 * t40 + t38 * t42) + t0[6].1 * t52 + t0[6].0 * t54;
-        let t56 = nalgebra::convert::<f64, T>(0.15571_f64);
-        let t57 = t0[5].1 * t44 + t0[5].0 * t26 - nu[7] * t37;
-        let t58 = t0[6].1 * t33 + t0[6].0 * t57 + nu[8] * t48;
-        let t59 = t0[6].1 * t57 - t0[6].0 * t33 - nu[8] * t46;
-        let t60 = (t47 * t58 + t43 * t59);
-        let t61 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
-        let t62 = (t43 * t46 * t50 - t61 * t48 * t50);
-        let t63 = t38 * t33 - ((t56 * t42 + t39 * t40)) + t60 - t62;
-        let t64 = t24 * t26 + t24 * t27 * t30 - t0[5].1 * t55 - t0[5].0 * t63;
-        let t65 = t0[4].1 * t64;
-        let t66 = nalgebra::convert::<f64, T>(0.22504_f64);
-        let t67 = t0[6].1 * t54 - t0[6].0 * t52;
-        let t68 = (t24 * t34 * t34 + t24 * t27 * t27) + (t38 * t45 - t31 * t57)
-            + (t31 * t37 * t41 - t66 * t39 * t41) + t67;
-        let t69 = t0[4].0 * t68;
-        let t70 = t16 * t17 + (t18 * t21 + t19 * t23) + t65 + t69;
-        let t71 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
+        let t51 = nu[8] - t36 - t37;
+        let t52 = t51 * t51;
+        let t53 = t44 * t46 + (t47 * t50 + t48 * t52);
+        let t54 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
+        let t55 = t48 * t46 - ((t54 * t52 + t49 * t50));
+        let t56 = t32 * t34 + (t38 * t41 + t39 * t43) + t0[6].1 * t53 + t0[6].0 * t55;
+        let t57 = nalgebra::convert::<f64, T>(0.15571_f64);
+        let t58 = t0[5].1 * t45 + t0[5].0 * t27 - nu[7] * t38;
+        let t59 = t0[6].1 * t34 + t0[6].0 * t58 + nu[8] * t49;
+        let t60 = t0[6].1 * t58 - t0[6].0 * t34 - nu[8] * t47;
+        let t61 = (t48 * t59 + t44 * t60);
+        let t62 = nalgebra::convert::<f64, T>(0.00838237590053236_f64);
+        let t63 = (t44 * t47 * t51 - t62 * t49 * t51);
+        let t64 = t39 * t34 - ((t57 * t43 + t40 * t41)) + t61 - t63;
+        let t65 = t25 * t27 + t25 * t28 * t31 - t0[5].1 * t56 - t0[5].0 * t64;
+        let t66 = t0[4].1 * t65;
+        let t67 = nalgebra::convert::<f64, T>(0.22504_f64);
         (
+            t51,
+            t52,
+            t53,
             t54,
             t55,
             t56,
@@ -10597,13 +10508,13 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t65,
             t66,
             t67,
-            t68,
-            t69,
-            t70,
-            t71,
         )
     };
     let (
+        t68,
+        t69,
+        t70,
+        t71,
         t72,
         t73,
         t74,
@@ -10617,38 +10528,32 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t82,
         t83,
         t84,
-        t85,
-        t86,
-        t87,
-        t88,
-        t89,
     ) = {
-        let t72 = t24 * t44 + t24 * t30 * t34 - ((t0[5].1 * t63 - t0[5].0 * t55));
-        let t73 = (t71 * t23 + t20 * t21) - t19 * t17 - t72;
-        let t74 = t0[3].1 * t70 - t6 * nu[3] * t0[1].0 * t4 - ((t9 * t13 + t10 * t15))
-            - t0[3].0 * t73;
-        let t75 = t0[2].1 * t74;
-        let t76 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
-        let t77 = (t16 * t32 - t19 * t26);
-        let t78 = nalgebra::convert::<f64, T>(0.522025_f64);
-        let t79 = (t78 * t20 * t22 - t16 * t18 * t22);
-        let t80 = t0[4].0 * t64;
-        let t81 = t0[4].1 * t68;
-        let t82 = (t6 * t15 + t12 * t13) - t76 * nu[3] * t0[1].0 * t4 - t77 - t79 + t80
-            - t81;
-        let t83 = t0[2].0 * t82;
-        let t84 = t0[1].0 * t0[1].0;
-        let t85 = t0[3].0 * t70 + t0[3].1 * t73;
-        let t86 = t0[1].1 * (t75 - t3 * t0[1].1 * t0[1].0 * t5 - t83)
-            - t0[1].0
-                * ((t3 * nu[3] * nu[3] + t3 * t84 * t5)
-                    + ((t10 * t17 + t11 * t25) + (t11 * t9 * t14 - t76 * t12 * t14)
-                        + t85));
-        let t87 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
-            + t1 * t0[0].0;
-        let t88 = nalgebra::convert::<f64, T>(0.0213_f64);
-        let t89 = t0[2].0 * t74;
+        let t68 = t0[6].1 * t55 - t0[6].0 * t53;
+        let t69 = (t25 * t35 * t35 + t25 * t28 * t28) + (t39 * t46 - t32 * t58)
+            + (t32 * t38 * t42 - t67 * t40 * t42) + t68;
+        let t70 = t0[4].0 * t69;
+        let t71 = t17 * t18 + (t19 * t22 + t20 * t24) + t66 + t70;
+        let t72 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
+        let t73 = t25 * t45 + t25 * t31 * t35 - ((t0[5].1 * t64 - t0[5].0 * t56));
+        let t74 = (t72 * t24 + t21 * t22) - t20 * t18 - t73;
+        let t75 = t0[3].1 * t71 - t7 * nu[3] * t0[1].0 * t5 - ((t10 * t14 + t11 * t16))
+            - t0[3].0 * t74;
+        let t76 = t0[2].1 * t75;
+        let t77 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
+        let t78 = (t17 * t33 - t20 * t27);
+        let t79 = nalgebra::convert::<f64, T>(0.522025_f64);
+        let t80 = (t79 * t21 * t23 - t17 * t19 * t23);
+        let t81 = t0[4].0 * t65;
+        let t82 = t0[4].1 * t69;
+        let t83 = (t7 * t16 + t13 * t14) - t77 * nu[3] * t0[1].0 * t5 - t78 - t80 + t81
+            - t82;
+        let t84 = t0[2].0 * t83;
         (
+            t68,
+            t69,
+            t70,
+            t71,
             t72,
             t73,
             t74,
@@ -10662,14 +10567,14 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t82,
             t83,
             t84,
-            t85,
-            t86,
-            t87,
-            t88,
-            t89,
         )
     };
     let (
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
         t90,
         t91,
         t92,
@@ -10681,56 +10586,41 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t98,
         t99,
         t100,
+    ) = {
+        let t85 = nu[3] * nu[3];
+        let t86 = t0[1].0 * t0[1].0;
+        let t87 = t0[3].0 * t71 + t0[3].1 * t74;
+        let t88 = t0[1].1 * (t76 - t4 * t0[1].1 * t0[1].0 * t6 - t84)
+            - t0[1].0
+                * ((t4 * t85 + t4 * t86 * t6)
+                    + ((t11 * t18 + t12 * t26) + (t12 * t10 * t15 - t77 * t13 * t15)
+                        + t87));
+        let t89 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
+            + t2 * t0[0].0;
+        let t90 = t0[2].0 * t75;
+        let t91 = t0[2].1 * t83;
+        let t92 = nalgebra::convert::<f64, T>(0.0213_f64) * t6
+            + nalgebra::convert::<f64, T>(6.72376_f64) * nu[3] * t0[1].1 * t5 + t90
+            + t91;
+        out0[0] = t3 * t88 - nalgebra::convert::<f64, T>(1.2411906061213647_f64) * t1
+            - t89 * t92;
+        let t93 = t44 * t0[6].1 + t62 * t0[6].0;
+        let t94 = t48 * t0[6].1 - t44 * t0[6].0;
+        let t95 = t0[4].0 * t94 - t0[4].1 * t0[5].1 * t93;
+        let t96 = t0[3].1 * t95 + t0[3].0 * t0[5].0 * t93;
+        let t97 = t0[4].0 * t0[5].1 * t93 + t0[4].1 * t94;
+        let t98 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
+        let t99 = t98 * t60;
+        let t100 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
+        (t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100)
+    };
+    let (
         t101,
         t102,
         t103,
         t104,
         t105,
         t106,
-    ) = {
-        let t90 = t0[2].1 * t82;
-        let t91 = t88 * t5
-            + nalgebra::convert::<f64, T>(6.72376_f64) * nu[3] * t0[1].1 * t4 + t89
-            + t90;
-        out0[0] = t2 * t86
-            - nalgebra::convert::<f64, T>(1.2411906061213647_f64) * nu[1] * nu[1]
-            - t87 * t91;
-        let t92 = t43 * t0[6].1 + t61 * t0[6].0;
-        let t93 = t47 * t0[6].1 - t43 * t0[6].0;
-        let t94 = t0[4].0 * t93 - t0[4].1 * t0[5].1 * t92;
-        let t95 = t0[3].1 * t94 + t0[3].0 * t0[5].0 * t92;
-        let t96 = t0[4].0 * t0[5].1 * t92 + t0[4].1 * t93;
-        let t97 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
-        let t98 = t97 * t59;
-        let t99 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
-        let t100 = t99 * t58;
-        let t101 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
-        let t102 = t101 * t45;
-        let t103 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
-        let t104 = t99 * t50 - t103 * t48;
-        let t105 = t48 * t104;
-        let t106 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        (
-            t90,
-            t91,
-            t92,
-            t93,
-            t94,
-            t95,
-            t96,
-            t97,
-            t98,
-            t99,
-            t100,
-            t101,
-            t102,
-            t103,
-            t104,
-            t105,
-            t106,
-        )
-    };
-    let (
         t107,
         t108,
         t109,
@@ -10742,33 +10632,32 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t115,
         t116,
         t117,
-        t118,
-        t119,
-        t120,
-        t121,
-        t122,
-        t123,
-        t124,
     ) = {
-        let t107 = t106 * t48 + t103 * t46 - t97 * t50;
-        let t108 = t46 * t107;
-        let t109 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t110 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t111 = t110 * nu[3] * t0[1].0 * t4;
-        let t112 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t113 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t114 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t115 = nu[0] * nu[1] * t2;
-        let t116 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t117 = t116 * nu[1] * t87 + nu[0] * t2;
-        let t118 = nu[2] * t117;
-        let t119 = t114 * nu[3] * t0[1].1 * t4 - t115 - t118;
-        let t120 = t0[2].1 * t119;
-        let t121 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t122 = t121 * t0[1].0;
-        let t123 = nu[0] * nu[1] * t87;
-        let t124 = t116 * nu[1] * t2;
+        let t101 = t100 * t59;
+        let t102 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
+        let t103 = t102 * t46;
+        let t104 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
+        let t105 = t100 * t51 - t104 * t49;
+        let t106 = t49 * t105;
+        let t107 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
+        let t108 = t107 * t49 + t104 * t47 - t98 * t51;
+        let t109 = t47 * t108;
+        let t110 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t111 = t110 * t89 * t1
+            + nalgebra::convert::<f64, T>(0.632_f64) * nu[3] * t0[1].1 * t5;
+        let t112 = t0[2].1 * t111;
+        let t113 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t114 = t113 * t0[1].0;
+        let t115 = nalgebra::convert::<f64, T>(0.12_f64) * t3 * t0[1].1 * t1;
+        let t116 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t117 = t114 + t115 + t116 * t0[1].1 * t0[1].0 * t6;
         (
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
             t107,
             t108,
             t109,
@@ -10780,16 +10669,16 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t115,
             t116,
             t117,
-            t118,
-            t119,
-            t120,
-            t121,
-            t122,
-            t123,
-            t124,
         )
     };
     let (
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
         t125,
         t126,
         t127,
@@ -10800,34 +10689,34 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t132,
         t133,
         t134,
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
-        t140,
-        t141,
-        t142,
     ) = {
-        let t125 = nu[0] * t87;
-        let t126 = t124 - t125;
-        let t127 = nu[2] * t126;
-        let t128 = t127 - t123;
-        let t129 = t0[1].1 * t128;
-        let t130 = t129 - t122 - nu[3] * t0[1].0 * t117;
-        let t131 = t0[2].0 * t130;
-        let t132 = t114 * nu[3] + t0[1].1 * t117;
-        let t133 = t124 + t114 * t0[1].0 * t4 - t125;
-        let t134 = t0[2].1 * t132 + t0[2].0 * t133;
-        let t135 = nu[4] * t134;
-        let t136 = t113 * t26 - t111 - t112 * t32 + t120 - t131 - t135;
-        let t137 = t0[4].1 * t136;
-        let t138 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t139 = t0[2].1 * t130;
-        let t140 = t0[2].0 * t119;
-        let t141 = t0[2].1 * t133;
-        let t142 = t0[2].0 * t132;
+        let t118 = t0[2].0 * t117;
+        let t119 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t120 = t119 * t13 * t10;
+        let t121 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t122 = t121 * nu[3] * t0[1].0 * t5;
+        let t123 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t124 = t112 + t118 + t120 - t122 - t121 * t21 * t23 + t123 * t19 * t23
+            - t123 * t33 + t119 * t27;
+        let t125 = t0[4].1 * t124;
+        let t126 = t0[2].1 * t117;
+        let t127 = t0[2].0 * t111;
+        let t128 = t127 - t126 - t121 * t10 * t10 - t121 * t16;
+        let t129 = t0[3].1 * t128;
+        let t130 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t131 = t110 * t3 * t0[1].0 * t1 - t113 * t0[1].1 + t130 * t85
+            + t130 * t86 * t6;
+        let t132 = t121 * t18;
+        let t133 = t119 * t13 * t15 - t131 - t132;
+        let t134 = t0[3].0 * t133;
         (
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
             t125,
             t126,
             t127,
@@ -10838,17 +10727,17 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t132,
             t133,
             t134,
-            t135,
-            t136,
-            t137,
-            t138,
-            t139,
-            t140,
-            t141,
-            t142,
         )
     };
     let (
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
+        t142,
         t143,
         t144,
         t145,
@@ -10857,6 +10746,49 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t148,
         t149,
         t150,
+    ) = {
+        let t135 = t123 * t21 + t119 * t19;
+        let t136 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t137 = t129 - t134 + t19 * t135 + t119 * t24 + t136 * t18;
+        let t138 = t0[4].0 * t137;
+        let t139 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t140 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t141 = t125 - t138 + t139 * t40 * t42 - t140 * t46;
+        let t142 = t0[4].1 * t137 + t0[4].0 * t124;
+        let t143 = t0[5].1 * t142;
+        let t144 = t0[3].1 * t133;
+        let t145 = t0[3].0 * t128;
+        let t146 = t136 * t24 - t132 - t144 - t145 + t21 * t135;
+        let t147 = t0[5].0 * t146;
+        let t148 = t143 + t147 - t140 * t38 * t38 - t140 * t43;
+        let t149 = t48 * (t0[6].1 * t141 + t0[6].0 * t148);
+        let t150 = t44 * (t0[6].1 * t148 - t0[6].0 * t141);
+        out0[8] = nu[0] * nu[1]
+            * (t89
+                * (t0[1].1 * (t0[2].1 * t96 + t0[2].0 * t97)
+                    - t0[1].0 * (t0[3].0 * t95 - t0[3].1 * t0[5].0 * t93))
+                + t3 * (t0[2].0 * t96 - t0[2].1 * t97)) - t99 - t101 + t103 + t106 + t109
+            - t149 - t150;
+        (
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+            t150,
+        )
+    };
+    let (
         t151,
         t152,
         t153,
@@ -10867,34 +10799,32 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t158,
         t159,
         t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
+        t167,
     ) = {
-        let t143 = t141 - t142;
-        let t144 = nu[4] * t143;
-        let t145 = t139 + t140 + t144;
-        let t146 = t0[3].1 * t145;
-        let t147 = t110 * t17;
-        let t148 = (t121 * t0[1].1 + t0[1].0 * t128 + nu[3] * t0[1].1 * t117);
-        let t149 = t148 - t147;
-        let t150 = t0[3].0 * t149;
-        let t151 = t0[1].0 * t117 - t110 * t9;
-        let t152 = t0[3].1 * t151;
-        let t153 = t0[3].0 * t134;
-        let t154 = t152 + t153;
-        let t155 = nu[5] * t154;
-        let t156 = t138 * t17 + t146 - t150 - t155;
-        let t157 = t0[4].0 * t156;
-        let t158 = t0[3].1 * t134;
-        let t159 = t0[3].0 * t151;
-        let t160 = t138 * t22 + t158 - t159;
+        let t151 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t152 = t151 * t58;
+        let t153 = nalgebra::convert::<f64, T>(0.000226071_f64);
+        let t154 = t153 * t46;
+        let t155 = nalgebra::convert::<f64, T>(0.051639004999999995_f64);
+        let t156 = t155 * t34;
+        let t157 = nalgebra::convert::<f64, T>(0.013825780999999997_f64);
+        let t158 = t157 * t40 + t153 * t42;
+        let t159 = t40 * t158;
+        let t160 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
+        let t161 = t160 * t40 + t157 * t38 + t151 * t42;
+        let t162 = t38 * t161;
+        let t163 = t0[5].1 * t146;
+        let t164 = t0[5].0 * t142;
+        let t165 = t39 * (t163 - t164);
+        let t166 = t32 * (t143 + t147);
+        let t167 = t102 * t51 - t98 * t49 - t100 * t47;
         (
-            t143,
-            t144,
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
-            t150,
             t151,
             t152,
             t153,
@@ -10905,16 +10835,16 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t158,
             t159,
             t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
+            t167,
         )
     };
     let (
-        t161,
-        t162,
-        t163,
-        t164,
-        t165,
-        t166,
-        t167,
         t168,
         t169,
         t170,
@@ -10926,33 +10856,36 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t176,
         t177,
         t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
     ) = {
-        let t161 = t113 * t14;
-        let t162 = t161 - t112 * t20 - t113 * t18 + t141 - t142;
-        let t163 = t0[4].1 * t160 + t0[4].0 * t162;
-        let t164 = nu[6] * t163;
-        let t165 = t137 - t109 * t45 - t157 - t164;
-        let t166 = t0[4].1 * t156;
-        let t167 = t0[4].0 * t136;
-        let t168 = t0[4].1 * t162;
-        let t169 = t0[4].0 * t160;
-        let t170 = t168 - t169;
-        let t171 = nu[6] * t170;
-        let t172 = t166 + t167 + t171;
-        let t173 = t0[5].1 * t172;
-        let t174 = t0[3].1 * t149;
-        let t175 = t0[3].0 * t145;
-        let t176 = t158 - t159;
-        let t177 = nu[5] * t176;
-        let t178 = t147 + t174 + t175 + t177;
+        let t168 = t163 - t164 - t139 * t40 * t38 + t139 * t34;
+        let t169 = t107 * t60 + t104 * t59 - t98 * t46 - t47 * t167 - t51 * t105
+            + t54 * t168;
+        let t170 = t100 * t46 - t104 * t60 + t51 * t108 - t49 * t167 - t62 * t168;
+        let t171 = (t0[6].0 * t169 + t0[6].1 * t170);
+        let t172 = t139 * (t61 - t63);
+        let t173 = t39 + t94;
+        let t174 = t32 * t0[5].1 + t0[5].0 * t173;
+        let t175 = t0[5].1 * t173 - t32 * t0[5].0;
+        let t176 = t0[3].1 * t0[4].1 * t174 + t0[3].0 * t175;
+        out0[7] = t152 - t154 + t156 - t159 + t162 + t165 - t166 - t171 + t172
+            + nu[0] * nu[1]
+                * (t89
+                    * (t0[1].1 * (t0[2].0 * t0[4].0 * t174 - t0[2].1 * t176)
+                        - t0[1].0 * (t0[3].1 * t175 - t0[3].0 * t0[4].1 * t174))
+                    - t3 * (t0[2].0 * t176 + t0[2].1 * t0[4].0 * t174));
+        let t177 = nalgebra::convert::<f64, T>(0.00281083_f64);
+        let t178 = t177 * t45;
+        let t179 = nalgebra::convert::<f64, T>(0.00813829_f64);
+        let t180 = t179 * t34;
+        let t181 = nalgebra::convert::<f64, T>(0.032694794_f64) * t27;
+        let t182 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t183 = t182 * t28 + t179 * t35;
         (
-            t161,
-            t162,
-            t163,
-            t164,
-            t165,
-            t166,
-            t167,
             t168,
             t169,
             t170,
@@ -10964,14 +10897,14 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t176,
             t177,
             t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
         )
     };
     let (
-        t179,
-        t180,
-        t181,
-        t182,
-        t183,
         t184,
         t185,
         t186,
@@ -10984,38 +10917,36 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t193,
         t194,
         t195,
+        t196,
+        t197,
+        t198,
+        t199,
     ) = {
-        let t179 = t0[5].0 * t178;
-        let t180 = t110 * t22 + t152 + t153;
-        let t181 = t0[5].1 * t180;
-        let t182 = t0[5].0 * t163;
-        let t183 = t181 + t182;
-        let t184 = nu[7] * t183;
-        let t185 = t173 - t179 - t184;
-        let t186 = t0[5].1 * t163 - t0[5].0 * t180;
-        let t187 = t109 * t37 + t168 - t169;
-        let t188 = t0[6].1 * t186 - t0[6].0 * t187;
-        let t189 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t190 = t189 * t41 - t181 - t182;
-        let t191 = t47
-            * (t50 * t188 - t0[6].1 * t165 - t0[6].0 * t185 - nu[8] * t188 - t48 * t190);
-        let t192 = t0[6].1 * t187 + t0[6].0 * t186;
-        let t193 = t43
-            * (t0[6].1 * t185 - t0[6].0 * t165 - nu[8] * t192 - t46 * t190 + t50 * t192);
-        out0[8] = nu[0] * nu[1]
-            * (t87
-                * (t0[1].1 * (t0[2].1 * t95 + t0[2].0 * t96)
-                    - t0[1].0 * (t0[3].0 * t94 - t0[3].1 * t0[5].0 * t92))
-                + t2 * (t0[2].0 * t95 - t0[2].1 * t96)) - t98 - t100 + t102 + t105 + t108
-            + t191 - t193;
-        let t194 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t195 = t194 * t57;
+        let t184 = t28 * t183;
+        let t185 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
+        let t186 = t185 * t28 + t182 * t31 - t177 * t35;
+        let t187 = t31 * t186;
+        let t188 = nalgebra::convert::<f64, T>(0.05828_f64);
+        let t189 = t188 * t142;
+        let t190 = t151 * t40 + t153 * t38 + t155 * t42;
+        let t191 = t125 - t138;
+        let t192 = t160 * t58 - t157 * t46 + t151 * t34 - t38 * t190 + t42 * t158
+            + t57 * t191 + t0[6].1 * t169 - t0[6].0 * t170;
+        let t193 = t42 * t161 - t157 * t58 - t153 * t34 - t40 * t190 - t67 * t191 - t99
+            - t101 + t103 + t106 + t109 - t149 - t150 + t139 * t68;
+        let t194 = (t0[5].0 * t192 + t0[5].1 * t193);
+        let t195 = t25 - ((t48 * t0[6].0 + t54 * t0[6].1));
+        let t196 = t0[4].1 * t195 + t0[4].0 * t175;
+        let t197 = t0[4].1 * t175 - t0[4].0 * t195;
+        out0[6] = t180 - t178 - t181 + t184 - t187 - t189 - t194
+            + nu[0] * nu[1]
+                * (t89
+                    * (t0[1].0 * t0[3].0 * t196
+                        - t0[1].1 * (t0[2].1 * t0[3].1 * t196 + t0[2].0 * t197))
+                    + t3 * (t0[2].1 * t197 - t0[2].0 * t0[3].1 * t196));
+        let t198 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t199 = t198 * t33;
         (
-            t179,
-            t180,
-            t181,
-            t182,
-            t183,
             t184,
             t185,
             t186,
@@ -11028,13 +10959,13 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t193,
             t194,
             t195,
+            t196,
+            t197,
+            t198,
+            t199,
         )
     };
     let (
-        t196,
-        t197,
-        t198,
-        t199,
         t200,
         t201,
         t202,
@@ -11049,30 +10980,33 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t211,
         t212,
         t213,
+        t214,
+        t215,
+        t216,
     ) = {
-        let t196 = nalgebra::convert::<f64, T>(0.000226071_f64);
-        let t197 = t196 * t45;
-        let t198 = nalgebra::convert::<f64, T>(0.051639004999999995_f64);
-        let t199 = t198 * t33;
-        let t200 = nalgebra::convert::<f64, T>(0.013825780999999997_f64);
-        let t201 = t200 * t39 + t196 * t41;
-        let t202 = t39 * t201;
-        let t203 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
-        let t204 = t203 * t39 + t200 * t37 + t194 * t41;
-        let t205 = t37 * t204;
-        let t206 = t189 * (t60 - t62);
-        let t207 = t0[5].1 * t178;
-        let t208 = t0[5].0 * t172;
-        let t209 = nu[7] * t186;
-        let t210 = t38 * (t41 * t186 - t207 - t208 - t209 - t39 * t170);
-        let t211 = t31 * (t173 - t179 - t184 - t37 * t170 + t41 * t183);
-        let t212 = t101 * t50 - t97 * t48 - t99 * t46;
-        let t213 = t189 * t33 - t207 - t208 - t209 - t48 * t192 + t46 * t188;
+        let t200 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
+        let t201 = t200 * t27;
+        let t202 = nalgebra::convert::<f64, T>(0.6999621025_f64);
+        let t203 = t202 * t18;
+        let t204 = nalgebra::convert::<f64, T>(0.14901185700000003_f64);
+        let t205 = t204 * t21 + t200 * t23;
+        let t206 = t21 * t205;
+        let t207 = nalgebra::convert::<f64, T>(0.6131687175_f64);
+        let t208 = t207 * t21 + t204 * t19 - t198 * t23;
+        let t209 = t19 * t208;
+        let t210 = t20 * (t144 + t145);
+        let t211 = t17 * (t129 - t134);
+        let t212 = t179 * t31 - t177 * t28
+            + nalgebra::convert::<f64, T>(0.032694794_f64) * t35;
+        let t213 = t185 * t45 + t182 * t34
+            + nalgebra::convert::<f64, T>(0.00281083_f64) * t27 + t31 * t212 - t35 * t183
+            - t188 * t146 + t0[5].1 * t192 - t0[5].0 * t193;
+        let t214 = t0[4].0 * t213;
+        let t215 = t182 * t45 - nalgebra::convert::<f64, T>(0.00813829_f64) * t27
+            + t35 * t186 - t28 * t212 + t152 - t154 + t156 - t159 + t162 + t165 - t166
+            - t171 + t172;
+        let t216 = t0[4].1 * t215;
         (
-            t196,
-            t197,
-            t198,
-            t199,
             t200,
             t201,
             t202,
@@ -11087,12 +11021,12 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t211,
             t212,
             t213,
+            t214,
+            t215,
+            t216,
         )
     };
     let (
-        t214,
-        t215,
-        t216,
         t217,
         t218,
         t219,
@@ -11107,35 +11041,32 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t228,
         t229,
         t230,
+        t231,
+        t232,
     ) = {
-        let t214 = t106 * t59 + t103 * t58 - t97 * t45 - t46 * t212 - t50 * t104
-            + t53 * t213;
-        let t215 = t99 * t45 - t103 * t59 + t50 * t107 - t48 * t212 - t61 * t213;
-        let t216 = (t0[6].0 * t214 + t0[6].1 * t215);
-        let t217 = t38 + t93;
-        let t218 = t31 * t0[5].1 + t0[5].0 * t217;
-        let t219 = t0[5].1 * t217 - t31 * t0[5].0;
-        let t220 = t0[3].1 * t0[4].1 * t218 + t0[3].0 * t219;
-        out0[7] = t195 - t197 + t199 - t202 + t205 + t206 + t210 - t211 - t216
-            + nu[0] * nu[1]
-                * (t87
-                    * (t0[1].1 * (t0[2].0 * t0[4].0 * t218 - t0[2].1 * t220)
-                        - t0[1].0 * (t0[3].1 * t219 - t0[3].0 * t0[4].1 * t218))
-                    - t2 * (t0[2].0 * t220 + t0[2].1 * t0[4].0 * t218));
-        let t221 = nalgebra::convert::<f64, T>(0.00281083_f64);
-        let t222 = t221 * t44;
-        let t223 = nalgebra::convert::<f64, T>(0.00813829_f64);
-        let t224 = t223 * t33;
-        let t225 = nalgebra::convert::<f64, T>(0.032694794_f64) * t26;
-        let t226 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t227 = t226 * t27 + t223 * t34;
-        let t228 = t27 * t227;
-        let t229 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
-        let t230 = t229 * t27 + t226 * t30 - t221 * t34;
+        let t217 = t119 * t73;
+        let t218 = t136 * (t66 + t70);
+        let t219 = t0[5].0 * t173 + t57 * t0[5].1 - t72;
+        let t220 = t197 - t20;
+        let t221 = t0[3].1 * t219 + t0[3].0 * t220;
+        let t222 = t0[3].1 * t220 - t0[3].0 * t219;
+        out0[5] = t203 - t199 - t201 - t206 + t209 + t210 + t211 + t214 + t216 + t217
+            + t218
+            - nu[0] * nu[1]
+                * (t89 * (t0[1].1 * t0[2].1 * t221 + t0[1].0 * t222)
+                    + t3 * t0[2].0 * t221);
+        let t223 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t224 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
+        let t225 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t226 = t224 * nu[3] - t225 * t0[1].0 * t5;
+        let t227 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
+        let t228 = nalgebra::convert::<f64, T>(0.000287981_f64) * nu[3]
+            - t227 * t0[1].0 * t5 - t225 * t0[1].1 * t5;
+        let t229 = nalgebra::convert::<f64, T>(0.002489749999999999_f64);
+        let t230 = nalgebra::convert::<f64, T>(0.002559837_f64);
+        let t231 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t232 = nalgebra::convert::<f64, T>(0.002074249_f64);
         (
-            t214,
-            t215,
-            t216,
             t217,
             t218,
             t219,
@@ -11150,11 +11081,11 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t228,
             t229,
             t230,
+            t231,
+            t232,
         )
     };
     let (
-        t231,
-        t232,
         t233,
         t234,
         t235,
@@ -11170,36 +11101,39 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t245,
         t246,
         t247,
+        t248,
     ) = {
-        let t231 = t30 * t230;
-        let t232 = nalgebra::convert::<f64, T>(0.05828_f64)
-            * (t166 + t167 + t171 + t30 * t180 - t34 * t170);
-        let t233 = t194 * t39 + t196 * t37 + t198 * t41;
-        let t234 = t137 - t157 - t164 - t39 * t183 + t37 * t186;
-        let t235 = t203 * t57 - t200 * t45 + t194 * t33 - t37 * t233 + t41 * t201
-            + t56 * t234 + t0[6].1 * t214 - t0[6].0 * t215;
-        let t236 = t41 * t204 - t200 * t57 - t196 * t33 - t39 * t233 - t98 - t100 + t102
-            + t105 + t108 + t189 * t67 - t66 * t234 + t191 - t193;
-        let t237 = (t0[5].0 * t235 + t0[5].1 * t236);
-        let t238 = t24 - ((t47 * t0[6].0 + t53 * t0[6].1));
-        let t239 = t0[4].1 * t238 + t0[4].0 * t219;
-        let t240 = t0[4].1 * t219 - t0[4].0 * t238;
-        out0[6] = t224 - t222 - t225 + t228 - t231 - t232 - t237
-            + nu[0] * nu[1]
-                * (t87
-                    * (t0[1].0 * t0[3].0 * t239
-                        - t0[1].1 * (t0[2].1 * t0[3].1 * t239 + t0[2].0 * t240))
-                    + t2 * (t0[2].1 * t240 - t0[2].0 * t0[3].1 * t239));
-        let t241 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t242 = t241 * t32;
-        let t243 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
-        let t244 = t243 * t26;
-        let t245 = nalgebra::convert::<f64, T>(0.6999621025_f64);
-        let t246 = t245 * t17;
-        let t247 = nalgebra::convert::<f64, T>(0.14901185700000003_f64);
+        let t233 = t231 * t13 + t232 * t10
+            + nalgebra::convert::<f64, T>(0.12197010500000001_f64) * t15;
+        let t234 = t230 * t13 + t232 * t15;
+        let t235 = t200 * t19 - t198 * t21 + t202 * t23;
+        let t236 = t112 + t118 + t120 - t122;
+        let t237 = t81 - t82;
+        let t238 = t207 * t33 - t204 * t27 - t198 * t18 - t19 * t235 + t23 * t205
+            - t72 * t236 + t0[4].1 * t213 - t0[4].0 * t215 - t123 * t237;
+        let t239 = t23 * t208 - t204 * t33 - t200 * t18 - t21 * t235 + t79 * t236
+            - ((t180 - t178 - t181 + t184 - t187 - t189 - t194)) + t119 * t237;
+        let t240 = t230 * t18 - t229 * t26
+            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * nu[3] * t0[1].0
+                * t5 + t10 * t233 - t15 * t234 + t12 * t131 + t0[3].1 * t238
+            - t0[3].0 * t239;
+        let t241 = t230 * t10 - t229 * t13 + t231 * t15;
+        let t242 = t230 * t26
+            - nalgebra::convert::<f64, T>(0.002074249_f64) * nu[3] * t0[1].0 * t5
+            + t15 * t241 - t13 * t233 + t11 * t131 - t199 - t201 + t203 - t206 + t209
+            + t210 + t211 + t214 + t216 + t217 + t218 + t119 * t87;
+        let t243 = t0[3].0 * t220 + t0[3].1 * t219 - t4;
+        let t244 = t11 + t222;
+        let t245 = t0[4].0 * t175 + t0[4].1 * t195 - t7;
+        let t246 = t0[2].1 * t244 - t0[2].0 * t245;
+        out0[3] = t224 * nu[3] * t0[1].0 * t5 - t223 * nu[3] * t0[1].1 * t5
+            - t0[1].0 * t5 * t226 + t0[1].1 * t5 * t228
+            - nalgebra::convert::<f64, T>(3.36188_f64) * (t114 + t115) + t0[2].0 * t240
+            + t0[2].1 * t242 + t130 * (t76 - t84)
+            - nu[0] * nu[1] * t89 * (t0[1].1 * t243 + t0[1].0 * t246);
+        let t247 = t231 * t26;
+        let t248 = t232 * t18;
         (
-            t231,
-            t232,
             t233,
             t234,
             t235,
@@ -11215,232 +11149,42 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t245,
             t246,
             t247,
-        )
-    };
-    let (
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
-        t263,
-        t264,
-        t265,
-    ) = {
-        let t248 = t247 * t20 + t243 * t22;
-        let t249 = t20 * t248;
-        let t250 = nalgebra::convert::<f64, T>(0.6131687175_f64);
-        let t251 = t250 * t20 + t247 * t18 - t241 * t22;
-        let t252 = t18 * t251;
-        let t253 = t113 * t72;
-        let t254 = t138 * (t65 + t69);
-        let t255 = t161 + t141 - t142;
-        let t256 = t19 * (t22 * t176 - t174 - t175 - t177 - t20 * t255);
-        let t257 = t16 * (t146 - t150 - t155 - t18 * t255 + t22 * t154);
-        let t258 = t223 * t30 - t221 * t27
-            + nalgebra::convert::<f64, T>(0.032694794_f64) * t34;
-        let t259 = t229 * t44 + t226 * t33
-            + nalgebra::convert::<f64, T>(0.00281083_f64) * t26 + t30 * t258 - t34 * t227
-            + t24 * (t178 + t27 * t170 - t30 * t163) + t0[5].1 * t235 - t0[5].0 * t236;
-        let t260 = t0[4].0 * t259;
-        let t261 = t226 * t44 - nalgebra::convert::<f64, T>(0.00813829_f64) * t26
-            + t34 * t230 - t27 * t258 + t195 - t197 + t199 - t202 + t205 + t206 + t210
-            - t211 - t216;
-        let t262 = t0[4].1 * t261;
-        let t263 = t0[5].0 * t217 + t56 * t0[5].1 - t71;
-        let t264 = t240 - t19;
-        let t265 = t0[3].1 * t263 + t0[3].0 * t264;
-        (
             t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
-            t263,
-            t264,
-            t265,
         )
     };
-    let (
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
-        t281,
-        t282,
-    ) = {
-        let t266 = t0[3].1 * t264 - t0[3].0 * t263;
-        out0[5] = t246 - t242 - t244 - t249 + t252 + t253 + t254 - t256 + t257 + t260
-            + t262
-            - nu[0] * nu[1]
-                * (t87 * (t0[1].1 * t0[2].1 * t265 + t0[1].0 * t266)
-                    + t2 * t0[2].0 * t265);
-        let t267 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t268 = nalgebra::convert::<f64, T>(0.006158550000000002_f64);
-        let t269 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t270 = t268 * nu[3] - t269 * t0[1].0 * t4;
-        let t271 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
-        let t272 = nalgebra::convert::<f64, T>(0.000287981_f64) * nu[3]
-            - t271 * t0[1].0 * t4 - t269 * t0[1].1 * t4;
-        let t273 = nalgebra::convert::<f64, T>(0.002489749999999999_f64);
-        let t274 = nalgebra::convert::<f64, T>(0.002559837_f64);
-        let t275 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t276 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t277 = t275 * t12 + t276 * t9
-            + nalgebra::convert::<f64, T>(0.12197010500000001_f64) * t14;
-        let t278 = t274 * t12 + t276 * t14;
-        let t279 = t148 + t12 * t143 - t9 * t134;
-        let t280 = t243 * t18 - t241 * t20 + t245 * t22;
-        let t281 = t80 - t81;
-        let t282 = t120 - t111 - t131 - t135 - t20 * t154 + t18 * t176;
-        (
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
-            t281,
-            t282,
-        )
-    };
-    let (
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
-        t299,
-    ) = {
-        let t283 = t250 * t32 - t247 * t26 - t241 * t17 - t18 * t280 + t22 * t248
-            - t112 * t281 - t71 * t282 + t0[4].1 * t259 - t0[4].0 * t261;
-        let t284 = t22 * t251 - t247 * t32 - t243 * t17 - t20 * t280 + t113 * t281
-            + t78 * t282 - ((t224 - t222 - t225 + t228 - t231 - t232 - t237));
-        let t285 = t274 * t17 - t273 * t25
-            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * nu[3] * t0[1].0
-                * t4 + t9 * t277 - t14 * t278 - t6 * t279 + t0[3].1 * t283
-            - t0[3].0 * t284;
-        let t286 = t274 * t9 - t273 * t12 + t275 * t14;
-        let t287 = t274 * t25
-            - nalgebra::convert::<f64, T>(0.002074249_f64) * nu[3] * t0[1].0 * t4
-            + t14 * t286 - t12 * t277 - t242 - t244 + t246 - t249 + t252 + t253 + t254
-            + t113 * t85 - t76 * t279 - t256 + t257 + t260 + t262;
-        let t288 = t0[3].0 * t264 + t0[3].1 * t263 - t3;
-        let t289 = t10 + t266;
-        let t290 = t0[4].0 * t219 + t0[4].1 * t238 - t6;
-        let t291 = t0[2].1 * t289 - t0[2].0 * t290;
-        out0[3] = t268 * nu[3] * t0[1].0 * t4 - t267 * nu[3] * t0[1].1 * t4
-            - t0[1].0 * t4 * t270 + t0[1].1 * t4 * t272 + t114 * (t75 - t83)
-            + nalgebra::convert::<f64, T>(3.36188_f64)
-                * (t129 - t122 - t0[1].1 * t4 * t126) + t0[2].0 * t285 + t0[2].1 * t287
-            - nu[0] * nu[1] * t87 * (t0[1].1 * t288 + t0[1].0 * t291);
-        let t292 = t88 * (t127 - t123 - t4 * t126);
-        let t293 = nalgebra::convert::<f64, T>(1.0770574925000003_f64) * nu[3]
-            - t267 * t0[1].0 * t4
-            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t4;
-        let t294 = t275 * t25;
-        let t295 = t276 * t17;
-        let t296 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * nu[3] * t0[1].0
-            * t4;
-        let t297 = t12 * t278;
-        let t298 = t9 * t286;
-        let t299 = t113 * (t80 - t77 - t79 - t81);
-        (
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-            t297,
-            t298,
-            t299,
-        )
-    };
-    let (t300, t301, t302, t303, t304, t305) = {
-        let t300 = t10 * (t120 - t131 - t135 + t14 * t134 - t0[1].0 * t12 * t117);
-        let t301 = t11 * (t139 + t140 + t144 + t0[1].0 * t9 * t117 - t14 * t143);
-        let t302 = (t0[3].0 * t283 + t0[3].1 * t284);
-        let t303 = (t0[1].0
-            * (nalgebra::convert::<f64, T>(0.00298574_f64) * nu[3] * t0[1].0 * t4
-                - t271 * nu[3] * t0[1].1 * t4 - t0[1].1 * t4 * t293 - nu[3] * t270
-                - nalgebra::convert::<f64, T>(0.316_f64) * (t89 + t90)
-                - t3 * (t84 * t4 * t117 - t115 - t118 + t4 * t117 * t0[1].1 * t0[1].1)
-                + t0[2].1 * t285 - t0[2].0 * t287)
+    let (t249, t250, t251, t252, t253, t254, t255, t256, t257, t258, t259, t260) = {
+        let t249 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * nu[3] * t0[1].0
+            * t5;
+        let t250 = t13 * t234;
+        let t251 = t10 * t241;
+        let t252 = t11 * (t112 + t118);
+        let t253 = t12 * (t127 - t126);
+        let t254 = (t0[3].0 * t238 + t0[3].1 * t239);
+        let t255 = t119 * (t81 - t78 - t80 - t82);
+        out0[4] = t247 + t248 - t249 + t250 - t251 + t252 + t253 - t254 + t255
+            + nu[0] * nu[1]
+                * (t3 * t246 - t89 * t0[1].1 * (t0[2].1 * t245 + t0[2].0 * t244));
+        let t256 = nalgebra::convert::<f64, T>(0.0025559999999999997_f64) * t3 * t1;
+        let t257 = nalgebra::convert::<f64, T>(1.0770574925000003_f64) * nu[3]
+            - t223 * t0[1].0 * t5
+            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t5;
+        let t258 = (t0[1].0
+            * (nalgebra::convert::<f64, T>(0.00298574_f64) * nu[3] * t0[1].0 * t5
+                - t227 * nu[3] * t0[1].1 * t5 - t0[1].1 * t5 * t257 - nu[3] * t226
+                - nalgebra::convert::<f64, T>(0.4034256_f64) * t89 * t1 + t0[2].1 * t240
+                - t0[2].0 * t242 - t116 * (t90 + t91))
             + t0[1].1
-                * (nu[3] * t272 - t269 * nu[3] * t0[1].1 * t4 + t0[1].0 * t4 * t293
-                    - ((t294 + t295 - t296 + t297 - t298 + t299 + t300 + t301 - t302))));
-        let t304 = t2 * (t0[1].1 * t291 - t0[1].0 * t288);
-        let t305 = t87
-            * (t0[2].0 * t289 + t0[2].1 * t290
+                * (nu[3] * t228 - t225 * nu[3] * t0[1].1 * t5 + t0[1].0 * t5 * t257
+                    - ((t247 + t248 - t249 + t250 - t251 + t252 + t253 - t254 + t255))));
+        let t259 = t3 * (t0[1].1 * t246 - t0[1].0 * t243);
+        let t260 = t89
+            * (t0[2].0 * t244 + t0[2].1 * t245
                 - nalgebra::convert::<f64, T>(0.0213_f64));
-        out0[1] = t116 * (t87 * t86 + t2 * t91) + t292 - t303
+        out0[1] = t110 * (t89 * t88 + t3 * t92) - t256 - t258
             + nu[0] * nu[1]
-                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t304 - t305);
-        out0[2] = t292 - t303 + nu[0] * nu[1] * (t304 - t305);
-        out0[4] = t294 + t295 - t296 + t297 - t298 + t299 + t300 + t301 - t302
-            + nu[0] * nu[1]
-                * (t2 * t291 - t87 * t0[1].1 * (t0[2].1 * t290 + t0[2].0 * t289));
-        (t300, t301, t302, t303, t304, t305)
+                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t259 - t260);
+        out0[2] = nu[0] * nu[1] * (t259 - t260) - t256 - t258;
+        (t249, t250, t251, t252, t253, t254, t255, t256, t257, t258, t259, t260)
     };
     out0
 }
@@ -11506,30 +11250,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         out.qd[5] = nu[4];
         out.qd[6] = nu[5];
         out.qd[7] = nu[6];
-        out.qd[8] = nu[7];
         (t0, t1, t2)
     };
-    let (
-        t3,
-        t4,
-        t5,
-        t6,
-        t7,
-        t8,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t14,
-        t15,
-        t16,
-        t17,
-        t18,
-        t19,
-        t20,
-        t21,
-    ) = {
+    let (t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17, t18, t19) = {
+        out.qd[8] = nu[7];
         out.qd[9] = nu[8];
         let t3 = nalgebra::convert::<f64, T>(0.0024667954983729327_f64);
         let t4 = nalgebra::convert::<f64, T>(0.0003407585016270667_f64);
@@ -11555,31 +11279,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t18 = t17;
         let t19 = nalgebra::convert::<f64, T>(0.176_f64) * t11;
         out.mbar[(7, 7)] = nalgebra::convert::<f64, T>(0.053220906_f64) - t18 + t19;
-        let t20 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
-        let t21 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
-        (
-            t3,
-            t4,
-            t5,
-            t6,
-            t7,
-            t8,
-            t9,
-            t10,
-            t11,
-            t12,
-            t13,
-            t14,
-            t15,
-            t16,
-            t17,
-            t18,
-            t19,
-            t20,
-            t21,
-        )
+        (t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17, t18, t19)
     };
     let (
+        t20,
+        t21,
         t22,
         t23,
         t24,
@@ -11598,10 +11302,9 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t37,
         t38,
         t39,
-        t40,
-        t41,
-        t42,
     ) = {
+        let t20 = nalgebra::convert::<f64, T>(0.00012121799999999998_f64);
+        let t21 = nalgebra::convert::<f64, T>(0.0031638020000000038_f64);
         let t22 = nalgebra::convert::<f64, T>(0.0005583919999999997_f64);
         let t23 = nalgebra::convert::<f64, T>(0.00404237590053236_f64);
         let t24 = t9 * t0[6].0 + t23 * t0[6].1;
@@ -11624,10 +11327,9 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t39 = t34 + (t0[3].0 * t37 + t0[3].1 * t38);
         out.mbar[(8, 4)] = -t39;
         out.mbar[(4, 8)] = -t39;
-        let t40 = t0[4].0 * t35;
-        let t41 = t0[4].1 * t5;
-        let t42 = nalgebra::convert::<f64, T>(0.0825_f64);
         (
+            t20,
+            t21,
             t22,
             t23,
             t24,
@@ -11646,12 +11348,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t37,
             t38,
             t39,
-            t40,
-            t41,
-            t42,
         )
     };
     let (
+        t40,
+        t41,
+        t42,
         t43,
         t44,
         t45,
@@ -11667,11 +11369,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t55,
         t56,
         t57,
-        t58,
-        t59,
-        t60,
-        t61,
     ) = {
+        let t40 = t0[4].0 * t35;
+        let t41 = t0[4].1 * t5;
+        let t42 = nalgebra::convert::<f64, T>(0.0825_f64);
         let t43 = t42 * t0[5].0 * t32;
         let t44 = nalgebra::convert::<f64, T>(0.384_f64);
         let t45 = t0[4].0 * t11 - t0[4].1 * t0[5].1 * t32;
@@ -11694,13 +11395,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t57 = t0[2].0 * t48 + t0[2].1 * t50 + t55 * t56;
         out.mbar[(8, 3)] = t57;
         out.mbar[(3, 8)] = t57;
-        let t58 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t59 = t58 * t0[0].1
-            - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].0;
-        let t60 = t0[1].1 * t56 - t0[1].0 * t49;
-        let t61 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
-            + t58 * t0[0].0;
         (
+            t40,
+            t41,
+            t42,
             t43,
             t44,
             t45,
@@ -11716,13 +11414,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t55,
             t56,
             t57,
-            t58,
-            t59,
-            t60,
-            t61,
         )
     };
     let (
+        t58,
+        t59,
+        t60,
+        t61,
         t62,
         t63,
         t64,
@@ -11738,11 +11436,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t74,
         t75,
         t76,
-        t77,
-        t78,
-        t79,
-        t80,
     ) = {
+        let t58 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t59 = t58 * t0[0].1
+            - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].0;
+        let t60 = t0[1].1 * t56 - t0[1].0 * t49;
+        let t61 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
+            + t58 * t0[0].0;
         let t62 = t59 * t60 - t61 * t53;
         out.mbar[(8, 0)] = t62;
         out.mbar[(0, 8)] = t62;
@@ -11763,12 +11463,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t75 = t28 - t70;
         let t76 = t70 + (t0[3].0 * t74 + t0[3].1 * t75);
         out.mbar[(7, 4)] = -t76;
-        out.mbar[(4, 7)] = -t76;
-        let t77 = t0[4].0 * t71;
-        let t78 = t0[4].1 * t73;
-        let t79 = t0[5].1 * t68 - t66 * t0[5].0;
-        let t80 = t42 * t79;
         (
+            t58,
+            t59,
+            t60,
+            t61,
             t62,
             t63,
             t64,
@@ -11784,13 +11483,31 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t74,
             t75,
             t76,
-            t77,
-            t78,
-            t79,
-            t80,
         )
     };
-    let (t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95) = {
+    let (
+        t77,
+        t78,
+        t79,
+        t80,
+        t81,
+        t82,
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+    ) = {
+        out.mbar[(4, 7)] = -t76;
+        let t77 = t0[4].0 * t71;
+        let t78 = t0[4].1 * t73;
+        let t79 = t0[5].1 * t68 - t66 * t0[5].0;
+        let t80 = t42 * t79;
         let t81 = t44 * t0[4].1 * t69;
         let t82 = t77 + t78 - t80 - t81;
         out.mbar[(7, 5)] = t82;
@@ -11811,15 +11528,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t91 = t0[1].1 * t89 - t0[1].0 * t84;
         let t92 = t59 * t91 + t61 * t87;
         out.mbar[(7, 0)] = t92;
-        out.mbar[(0, 7)] = t92;
-        let t93 = t61 * t91 - t59 * t87;
-        let t94 = t63 * t93 - t88;
-        out.mbar[(7, 1)] = t94;
-        out.mbar[(1, 7)] = t94;
-        let t95 = nalgebra::convert::<f64, T>(0.05828_f64);
-        (t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95)
+        (t77, t78, t79, t80, t81, t82, t83, t84, t85, t86, t87, t88, t89, t90, t91, t92)
     };
     let (
+        t93,
+        t94,
+        t95,
         t96,
         t97,
         t98,
@@ -11836,12 +11550,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t109,
         t110,
         t111,
-        t112,
-        t113,
-        t114,
-        t115,
-        t116,
     ) = {
+        out.mbar[(0, 7)] = t92;
+        let t93 = t61 * t91 - t59 * t87;
+        let t94 = t63 * t93 - t88;
+        out.mbar[(7, 1)] = t94;
+        out.mbar[(1, 7)] = t94;
+        let t95 = nalgebra::convert::<f64, T>(0.05828_f64);
         let t96 = t95 - t24;
         let t97 = t0[4].1 * t96 + t0[4].0 * t79;
         let t98 = t0[4].1 * t79 - t0[4].0 * t96;
@@ -11860,14 +11575,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t109 = t0[3].1 * t106 + t0[3].0 * t108;
         let t110 = t0[3].1 * t108 - t0[3].0 * t106;
         let t111 = t0[1].1 * t0[2].1 * t109 + t0[1].0 * t110;
-        let t112 = t61 * t0[2].0 * t109 - t59 * t111;
-        out.mbar[(5, 0)] = t112;
-        out.mbar[(0, 5)] = t112;
-        let t113 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
-        let t114 = t0[4].0 * t79 + t0[4].1 * t96;
-        let t115 = t114 - t113;
-        let t116 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
         (
+            t93,
+            t94,
+            t95,
             t96,
             t97,
             t98,
@@ -11884,14 +11595,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t109,
             t110,
             t111,
-            t112,
-            t113,
-            t114,
-            t115,
-            t116,
         )
     };
     let (
+        t112,
+        t113,
+        t114,
+        t115,
+        t116,
         t117,
         t118,
         t119,
@@ -11905,11 +11616,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t127,
         t128,
         t129,
-        t130,
-        t131,
-        t132,
-        t133,
     ) = {
+        let t112 = t61 * t0[2].0 * t109 - t59 * t111;
+        out.mbar[(5, 0)] = t112;
+        out.mbar[(0, 5)] = t112;
+        let t113 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
+        let t114 = t0[4].0 * t79 + t0[4].1 * t96;
+        let t115 = t114 - t113;
+        let t116 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
         let t117 = t116 + t110;
         let t118 = t0[2].1 * t115 + t0[2].0 * t117;
         let t119 = t0[2].1 * t117 - t0[2].0 * t115;
@@ -11928,15 +11642,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t128 = t127 - nalgebra::convert::<f64, T>(0.0213_f64);
         let t129 = (t61 * t126 + t59 * t128
             - nalgebra::convert::<f64, T>(0.0036234897721241777_f64));
-        out.mbar[(1, 0)] = -t129;
-        out.mbar[(0, 1)] = -t129;
-        let t130 = t59 * t128 + t61 * t126;
-        out.mbar[(2, 0)] = -t130;
-        out.mbar[(0, 2)] = -t130;
-        let t131 = nalgebra::convert::<f64, T>(0.032694794_f64);
-        let t132 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t133 = t1 + t19;
         (
+            t112,
+            t113,
+            t114,
+            t115,
+            t116,
             t117,
             t118,
             t119,
@@ -11950,13 +11661,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t127,
             t128,
             t129,
-            t130,
-            t131,
-            t132,
-            t133,
         )
     };
     let (
+        t130,
+        t131,
+        t132,
+        t133,
         t134,
         t135,
         t136,
@@ -11972,14 +11683,15 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t146,
         t147,
         t148,
-        t149,
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
-        t155,
     ) = {
+        out.mbar[(1, 0)] = -t129;
+        out.mbar[(0, 1)] = -t129;
+        let t130 = t59 * t128 + t61 * t126;
+        out.mbar[(2, 0)] = -t130;
+        out.mbar[(0, 2)] = -t130;
+        let t131 = nalgebra::convert::<f64, T>(0.032694794_f64);
+        let t132 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t133 = t1 + t19;
         let t134 = nalgebra::convert::<f64, T>(0.011162704999999995_f64);
         let t135 = t134 + t15 + t17;
         let t136 = t132 * (t133 + t135);
@@ -11996,16 +11708,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t146 = t0[4].0 * t145;
         let t147 = nalgebra::convert::<f64, T>(0.00813829_f64);
         let t148 = t147 - t29;
-        let t149 = t0[4].1 * t148;
-        let t150 = t44 * t97;
-        let t151 = t149 - t146 - t150;
-        out.mbar[(6, 5)] = t151;
-        out.mbar[(5, 6)] = t151;
-        let t152 = t30 * t98;
-        let t153 = t0[4].1 * t145 + t0[4].0 * t148;
-        let t154 = t153 + t36 * t98;
-        let t155 = t131 + t136 - t143;
         (
+            t130,
+            t131,
+            t132,
+            t133,
             t134,
             t135,
             t136,
@@ -12021,16 +11728,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t146,
             t147,
             t148,
-            t149,
-            t150,
-            t151,
-            t152,
-            t153,
-            t154,
-            t155,
         )
     };
     let (
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
         t156,
         t157,
         t158,
@@ -12040,15 +11747,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t162,
         t163,
         t164,
-        t165,
-        t166,
-        t167,
-        t168,
-        t169,
-        t170,
-        t171,
-        t172,
     ) = {
+        let t149 = t0[4].1 * t148;
+        let t150 = t44 * t97;
+        let t151 = t149 - t146 - t150;
+        out.mbar[(6, 5)] = t151;
+        out.mbar[(5, 6)] = t151;
+        let t152 = t30 * t98;
+        let t153 = t0[4].1 * t145 + t0[4].0 * t148;
+        let t154 = t153 + t36 * t98;
+        let t155 = t131 + t136 - t143;
         let t156 = t152 - t155;
         let t157 = t152 - ((t0[3].1 * t156 - t0[3].0 * t154));
         out.mbar[(6, 4)] = t157;
@@ -12065,17 +11773,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         out.mbar[(3, 6)] = t162;
         let t163 = t61 * t100 + t59 * t101;
         let t164 = t161 + t63 * t163;
-        out.mbar[(6, 1)] = t164;
-        out.mbar[(1, 6)] = t164;
-        let t165 = nalgebra::convert::<f64, T>(0.002160447_f64);
-        let t166 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
-        let t167 = t166 + t136 + t142;
-        let t168 = t167 - t73;
-        let t169 = t0[4].1 * t0[4].1 - t0[4].0 * t0[4].0;
-        let t170 = nalgebra::convert::<f64, T>(0.00171828_f64);
-        let t171 = t170 + t71;
-        let t172 = t0[4].1 * t0[4].0 * t168 + t169 * t171 + t30 * t114 - t165;
         (
+            t149,
+            t150,
+            t151,
+            t152,
+            t153,
+            t154,
+            t155,
             t156,
             t157,
             t158,
@@ -12085,17 +11790,17 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t162,
             t163,
             t164,
-            t165,
-            t166,
-            t167,
-            t168,
-            t169,
-            t170,
-            t171,
-            t172,
         )
     };
     let (
+        t165,
+        t166,
+        t167,
+        t168,
+        t169,
+        t170,
+        t171,
+        t172,
         t173,
         t174,
         t175,
@@ -12107,13 +11812,17 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t181,
         t182,
         t183,
-        t184,
-        t185,
-        t186,
-        t187,
-        t188,
-        t189,
     ) = {
+        out.mbar[(6, 1)] = t164;
+        out.mbar[(1, 6)] = t164;
+        let t165 = nalgebra::convert::<f64, T>(0.002160447_f64);
+        let t166 = nalgebra::convert::<f64, T>(0.02854138399999999_f64);
+        let t167 = t166 + t136 + t142;
+        let t168 = t167 - t73;
+        let t169 = t0[4].1 * t0[4].1 - t0[4].0 * t0[4].0;
+        let t170 = nalgebra::convert::<f64, T>(0.00171828_f64);
+        let t171 = t170 + t71;
+        let t172 = t0[4].1 * t0[4].0 * t168 + t169 * t171 + t30 * t114 - t165;
         let t173 = nalgebra::convert::<f64, T>(0.0010079300000000004_f64);
         let t174 = t44 * t114 - t159 - t173;
         let t175 = t0[3].0 * t172 + t0[3].1 * t174;
@@ -12128,19 +11837,15 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t182 = nalgebra::convert::<f64, T>(0.165_f64) * t98;
         out.mbar[(5, 5)] = t177 + t178 - t180 - t181 - t182;
         let t183 = t0[3].1 * t172 - t0[3].0 * t174;
-        let t184 = t177 + t178 - t180 - t181 - t182;
-        let t185 = t184 + t30 * t110;
-        let t186 = (t0[1].0 * (t0[2].1 * t183 - t0[2].0 * t185 + t51 * t0[2].0 * t109)
-            + t0[1].1 * t175);
-        out.mbar[(5, 2)] = -t186;
-        out.mbar[(2, 5)] = -t186;
-        let t187 = t0[2].0 * t183 + t0[2].1 * t185 - t55 * t0[2].1 * t109;
-        out.mbar[(5, 3)] = t187;
-        out.mbar[(3, 5)] = t187;
-        let t188 = t61 * t111 + t59 * t0[2].0 * t109;
-        let t189 = t186 + t63 * t188;
-        out.mbar[(5, 1)] = -t189;
         (
+            t165,
+            t166,
+            t167,
+            t168,
+            t169,
+            t170,
+            t171,
+            t172,
             t173,
             t174,
             t175,
@@ -12152,15 +11857,15 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t181,
             t182,
             t183,
-            t184,
-            t185,
-            t186,
-            t187,
-            t188,
-            t189,
         )
     };
     let (
+        t184,
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
         t190,
         t191,
         t192,
@@ -12173,16 +11878,19 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t199,
         t200,
         t201,
-        t202,
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
-        t210,
     ) = {
+        let t184 = t177 + t178 - t180 - t181 - t182;
+        let t185 = t184 + t30 * t110;
+        let t186 = (t0[1].0 * (t0[2].1 * t183 - t0[2].0 * t185 + t51 * t0[2].0 * t109)
+            + t0[1].1 * t175);
+        out.mbar[(5, 2)] = -t186;
+        out.mbar[(2, 5)] = -t186;
+        let t187 = t0[2].0 * t183 + t0[2].1 * t185 - t55 * t0[2].1 * t109;
+        out.mbar[(5, 3)] = t187;
+        out.mbar[(3, 5)] = t187;
+        let t188 = t61 * t111 + t59 * t0[2].0 * t109;
+        let t189 = t186 + t63 * t188;
+        out.mbar[(5, 1)] = -t189;
         out.mbar[(1, 5)] = -t189;
         let t190 = nalgebra::convert::<f64, T>(0.12197010500000001_f64);
         let t191 = t155 - t182;
@@ -12196,19 +11904,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t199 = t132 * t195 * t196 - t139 * t0[3].1 * t0[3].0 * t198;
         let t200 = t199;
         let t201 = nalgebra::convert::<f64, T>(0.165_f64) * t110;
-        out.mbar[(4, 4)] = t190 + t194 - t200 + t201;
-        let t202 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
-        let t203 = t202 + t30 * t122 - ((t0[3].1 * t0[3].0 * t196 + t195 * t198));
-        let t204 = nalgebra::convert::<f64, T>(0.002074249_f64);
-        let t205 = t204 - t176;
-        let t206 = t0[2].1 * t203 - t0[2].0 * t205;
-        let t207 = t190 + t194 - t200 + t201;
-        let t208 = (t0[1].0 * (t206 - t51 * t119) - t0[1].1 * t207);
-        out.mbar[(4, 2)] = -t208;
-        out.mbar[(2, 4)] = -t208;
-        let t209 = t59 * t119 - t61 * t0[1].1 * t118;
-        let t210 = t63 * t209 - t208;
         (
+            t184,
+            t185,
+            t186,
+            t187,
+            t188,
+            t189,
             t190,
             t191,
             t192,
@@ -12221,18 +11923,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t199,
             t200,
             t201,
-            t202,
-            t203,
-            t204,
-            t205,
-            t206,
-            t207,
-            t208,
-            t209,
-            t210,
         )
     };
     let (
+        t202,
+        t203,
+        t204,
+        t205,
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
         t211,
         t212,
         t213,
@@ -12241,16 +11943,19 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t216,
         t217,
         t218,
-        t219,
-        t220,
-        t221,
-        t222,
-        t223,
-        t224,
-        t225,
-        t226,
-        t227,
     ) = {
+        out.mbar[(4, 4)] = t190 + t194 - t200 + t201;
+        let t202 = nalgebra::convert::<f64, T>(0.0019621499999999993_f64);
+        let t203 = t202 + t30 * t122 - ((t0[3].1 * t0[3].0 * t196 + t195 * t198));
+        let t204 = nalgebra::convert::<f64, T>(0.002074249_f64);
+        let t205 = t204 - t176;
+        let t206 = t0[2].1 * t203 - t0[2].0 * t205;
+        let t207 = t190 + t194 - t200 + t201;
+        let t208 = (t0[1].0 * (t206 - t51 * t119) - t0[1].1 * t207);
+        out.mbar[(4, 2)] = -t208;
+        out.mbar[(2, 4)] = -t208;
+        let t209 = t59 * t119 - t61 * t0[1].1 * t118;
+        let t210 = t63 * t209 - t208;
         out.mbar[(4, 1)] = t210;
         out.mbar[(1, 4)] = t210;
         let t211 = t0[2].0 * t203;
@@ -12263,6 +11968,46 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t216 = t194 + t199 - t215;
         let t217 = t184 + t201;
         let t218 = t216 - t217;
+        (
+            t202,
+            t203,
+            t204,
+            t205,
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
+            t216,
+            t217,
+            t218,
+        )
+    };
+    let (
+        t219,
+        t220,
+        t221,
+        t222,
+        t223,
+        t224,
+        t225,
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+    ) = {
         let t219 = t0[2].1 * t0[2].1 - t0[2].0 * t0[2].0;
         let t220 = nalgebra::convert::<f64, T>(0.002559837_f64);
         let t221 = t220 + t183 - t42 * t114;
@@ -12277,15 +12022,20 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t225 = nalgebra::convert::<f64, T>(1.0770574925000003_f64);
         let t226 = t132 * (t217 + t216);
         let t227 = t132 * t219 * t218 - t139 * t0[2].1 * t0[2].0 * t221;
+        let t228 = nalgebra::convert::<f64, T>(0.632_f64) * t122;
+        out.mbar[(3, 3)] = t225 + t226 - t227 - t228;
+        let t229 = nalgebra::convert::<f64, T>(0.0303608_f64);
+        let t230 = nalgebra::convert::<f64, T>(1.0675550925000001_f64) + t226 + t227
+            - t228;
+        let t231 = t132 * (t207 + t230);
+        let t232 = t0[1].0 * t0[1].0;
+        let t233 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t234 = (t132 * (t0[1].1 * t0[1].1 - t232) * (t230 - t207)
+            - t139 * t0[1].1 * t0[1].0 * (t233 + t55 * t119 - t206));
+        out.mbar[(2, 2)] = t229 + t231 - t234;
+        let t235 = t59 * t126;
+        let t236 = t61 * t128;
         (
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
-            t216,
-            t217,
-            t218,
             t219,
             t220,
             t221,
@@ -12295,18 +12045,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t225,
             t226,
             t227,
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
         )
     };
     let (
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
-        t233,
-        t234,
-        t235,
-        t236,
         t237,
         t238,
         t239,
@@ -12318,45 +12068,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t245,
         t246,
         t247,
+        t248,
+        t249,
+        t250,
+        t251,
+        t252,
+        t253,
+        t254,
+        t255,
+        t256,
+        t257,
     ) = {
-        let t228 = nalgebra::convert::<f64, T>(0.632_f64) * t122;
-        out.mbar[(3, 3)] = t225 + t226 - t227 - t228;
-        let t229 = nalgebra::convert::<f64, T>(0.0303608_f64);
-        let t230 = nalgebra::convert::<f64, T>(1.0675550925000001_f64) + t226 + t227
-            - t228;
-        let t231 = t132 * (t207 + t230);
-        let t232 = t0[1].1 * t0[1].1;
-        let t233 = t0[1].0 * t0[1].0;
-        let t234 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t235 = (t132 * (t232 - t233) * (t230 - t207)
-            - t139 * t0[1].1 * t0[1].0 * (t234 + t55 * t119 - t206));
-        out.mbar[(2, 2)] = t229 + t231 - t235;
-        let t236 = t59 * t126;
-        let t237 = t61 * t128;
-        let t238 = t236 - t237;
+        let t237 = t235 - t236;
         out.mbar[(1, 1)] = nalgebra::convert::<f64, T>(1.8269959343580162_f64) + t231
-            - t235 + nalgebra::convert::<f64, T>(0.24_f64) * t238;
-        let t239 = t229 + t231 - t235 + t63 * t238;
-        out.mbar[(2, 1)] = t239;
-        out.mbar[(1, 2)] = t239;
-        let t240 = nu[1] + nu[2];
-        let t241 = t240 * t240;
-        let t242 = nu[3] * t0[2].1;
-        let t243 = t0[1].0 * t0[2].0 * t240;
-        let t244 = t242 + t243;
-        let t245 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
-        let t246 = nu[3] * t0[2].0 - t0[1].0 * t0[2].1 * t240;
-        let t247 = t116 * t244 + t245 * t246;
+            - t234 + nalgebra::convert::<f64, T>(0.24_f64) * t237;
+        let t238 = t229 + t231 - t234 + t63 * t237;
+        out.mbar[(2, 1)] = t238;
+        out.mbar[(1, 2)] = t238;
+        let t239 = nu[1] + nu[2];
+        let t240 = nu[3] * t0[2].1;
+        let t241 = t0[1].0 * t0[2].0 * t239;
+        let t242 = t240 + t241;
+        let t243 = nu[4] * t242 - nu[3] * t0[1].1 * t0[2].1 * t239;
+        let t244 = nu[4] + t0[1].1 * t239;
+        let t245 = nu[3] * t0[2].0 - t0[1].0 * t0[2].1 * t239;
+        let t246 = t0[3].1 * t244 + t0[3].0 * t245;
+        let t247 = t0[3].1 * t243 + nu[3] * t0[1].0 * t0[3].0 * t239 - nu[5] * t246;
+        let t248 = nu[3] * t0[1].1 * t0[2].0 * t239 - nu[4] * t245;
+        let t249 = nu[5] + t240 + t241;
+        let t250 = t0[4].1 * t249;
+        let t251 = t0[3].1 * t245 - t0[3].0 * t244;
+        let t252 = t0[4].0 * t251;
+        let t253 = t250 - t252;
+        let t254 = t0[4].1 * t247 + t0[4].0 * t248 + nu[6] * t253;
+        let t255 = nu[3] * t0[1].0 * t0[3].1 * t239 - t0[3].0 * t243 - nu[5] * t251;
+        let t256 = nu[6] + t246;
+        let t257 = t0[5].1 * t256;
         (
-            t228,
-            t229,
-            t230,
-            t231,
-            t232,
-            t233,
-            t234,
-            t235,
-            t236,
             t237,
             t238,
             t239,
@@ -12368,19 +12116,19 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t245,
             t246,
             t247,
+            t248,
+            t249,
+            t250,
+            t251,
+            t252,
+            t253,
+            t254,
+            t255,
+            t256,
+            t257,
         )
     };
     let (
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
         t258,
         t259,
         t260,
@@ -12396,43 +12144,42 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t270,
         t271,
         t272,
+        t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
     ) = {
-        let t248 = nu[4] + t0[1].1 * t240;
-        let t249 = t248 * t248;
-        let t250 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
-        let t251 = nu[3] * t0[1].1 * t0[2].0 * t240 - nu[4] * t246;
-        let t252 = t0[3].1 * t248 + t0[3].0 * t246;
-        let t253 = t0[3].1 * t246 - t0[3].0 * t248;
-        let t254 = t107 * t252 + t250 * t253;
-        let t255 = nu[5] + t242 + t243;
-        let t256 = t255 * t255;
-        let t257 = nu[4] * t244 - nu[3] * t0[1].1 * t0[2].1 * t240;
-        let t258 = nu[3] * t0[1].0 * t0[3].1 * t240 - t0[3].0 * t257 - nu[5] * t253;
-        let t259 = t0[4].1 * t253 + t0[4].0 * t255;
-        let t260 = t0[4].1 * t255;
-        let t261 = t0[4].0 * t253;
-        let t262 = t260 - t261;
-        let t263 = t0[3].1 * t257 + nu[3] * t0[1].0 * t0[3].0 * t240 - nu[5] * t252;
-        let t264 = t0[4].1 * t251 - t0[4].0 * t263 - nu[6] * t259;
-        let t265 = nu[6] + t252;
-        let t266 = t0[5].1 * t265;
-        let t267 = t0[5].0 * t259;
-        let t268 = t266 + t267;
-        let t269 = t0[5].1 * t259 - t0[5].0 * t265;
-        let t270 = t67 * t268 + t66 * t269;
-        let t271 = nu[7] + t260 - t261;
-        let t272 = t271 * t271;
+        let t258 = t0[4].1 * t251 + t0[4].0 * t249;
+        let t259 = t0[5].0 * t258;
+        let t260 = t257 + t259;
+        let t261 = t0[5].1 * t254 + t0[5].0 * t255 - nu[7] * t260;
+        let t262 = t0[4].1 * t248 - t0[4].0 * t247 - nu[6] * t258;
+        let t263 = nu[7] + t250 - t252;
+        let t264 = t0[5].1 * t258 - t0[5].0 * t256;
+        let t265 = t0[6].1 * t263 + t0[6].0 * t264;
+        let t266 = t0[6].1 * t261 - t0[6].0 * t262 - nu[8] * t265;
+        let t267 = t3 * t266;
+        let t268 = t0[6].1 * t264 - t0[6].0 * t263;
+        let t269 = t0[6].1 * t262 + t0[6].0 * t261 + nu[8] * t268;
+        let t270 = t4 * t269;
+        let t271 = t0[5].1 * t255 - t0[5].0 * t254 - nu[7] * t264;
+        let t272 = t1 * t271;
+        let t273 = nu[8] - t257 - t259;
+        let t274 = t4 * t273 - t22 * t268;
+        let t275 = t268 * t274;
+        let t276 = t21 * t268 + t22 * t265 - t3 * t273;
+        let t277 = t265 * t276;
+        let t278 = nu[1] * nu[1];
+        let t279 = t63 * t61 * t278
+            + nalgebra::convert::<f64, T>(0.632_f64) * nu[3] * t0[1].1 * t239;
+        let t280 = t0[2].1 * t279;
+        let t281 = nalgebra::convert::<f64, T>(9.81_f64);
         (
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
             t258,
             t259,
             t260,
@@ -12448,18 +12195,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t270,
             t271,
             t272,
+            t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
         )
     };
     let (
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
-        t281,
         t282,
         t283,
         t284,
@@ -12476,44 +12223,42 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t295,
         t296,
         t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
+        t305,
     ) = {
-        let t273 = t0[4].1 * t263 + t0[4].0 * t251 + nu[6] * t262;
-        let t274 = t0[5].1 * t258 - t0[5].0 * t273 - nu[7] * t269;
-        let t275 = t0[6].1 * t271 + t0[6].0 * t269;
-        let t276 = t0[6].1 * t269 - t0[6].0 * t271;
-        let t277 = t9 * t275 + t10 * t276;
-        let t278 = nu[8] - t266 - t267;
-        let t279 = t278 * t278;
-        let t280 = t10 * t274 + (t275 * t277 + t9 * t279);
-        let t281 = t9 * t274 - ((t23 * t279 + t276 * t277));
-        let t282 = t66 * t264 + (t268 * t270 + t67 * t272) + t0[6].1 * t280
-            + t0[6].0 * t281;
-        let t283 = t0[5].1 * t273 + t0[5].0 * t258 - nu[7] * t268;
-        let t284 = t0[6].1 * t264 + t0[6].0 * t283 + nu[8] * t276;
-        let t285 = t0[6].1 * t283 - t0[6].0 * t264 - nu[8] * t275;
-        let t286 = (t9 * t284 + t10 * t285);
-        let t287 = (t10 * t275 * t278 - t31 * t276 * t278);
-        let t288 = t67 * t264 - ((t104 * t272 + t269 * t270)) + t286 - t287;
-        let t289 = t95 * t258 + t95 * t259 * t262 - t0[5].1 * t282 - t0[5].0 * t288;
+        let t282 = t281 * t0[1].0;
+        let t283 = nalgebra::convert::<f64, T>(0.12_f64) * t59 * t0[1].1 * t278;
+        let t284 = t239 * t239;
+        let t285 = t282 + t283 + t51 * t0[1].1 * t0[1].0 * t284;
+        let t286 = t0[2].0 * t285;
+        let t287 = t30 * t245 * t242;
+        let t288 = t42 * nu[3] * t0[1].0 * t239;
+        let t289 = t280 + t286 + t287 - t288 - t42 * t251 * t249 + t36 * t246 * t249
+            - t36 * t247 + t30 * t255;
         let t290 = t0[4].1 * t289;
-        let t291 = nalgebra::convert::<f64, T>(0.22504_f64);
-        let t292 = t0[6].1 * t281 - t0[6].0 * t280;
-        let t293 = (t95 * t265 * t265 + t95 * t259 * t259) + (t67 * t274 - t66 * t283)
-            + (t66 * t268 * t271 - t291 * t269 * t271) + t292;
-        let t294 = t0[4].0 * t293;
-        let t295 = t250 * t251 + (t252 * t254 + t107 * t256) + t290 + t294;
-        let t296 = t95 * t273 + t95 * t262 * t265 - ((t0[5].1 * t288 - t0[5].0 * t282));
-        let t297 = (t103 * t256 + t253 * t254) - t107 * t251 - t296;
+        let t291 = t0[2].1 * t285;
+        let t292 = t0[2].0 * t279;
+        let t293 = t244 * t244;
+        let t294 = t292 - t291 - t42 * t242 * t242 - t42 * t293;
+        let t295 = t0[3].1 * t294;
+        let t296 = nu[3] * nu[3];
+        let t297 = t63 * t59 * t0[1].0 * t278 - t281 * t0[1].1 + t55 * t296
+            + t55 * t232 * t284;
+        let t298 = t42 * t248;
+        let t299 = t30 * t245 * t244 - t297 - t298;
+        let t300 = t0[3].0 * t299;
+        let t301 = t36 * t251 + t30 * t246;
+        let t302 = t249 * t249;
+        let t303 = t295 - t300 + t246 * t301 + t30 * t302 + t44 * t248;
+        let t304 = t0[4].0 * t303;
+        let t305 = nalgebra::convert::<f64, T>(0.088_f64);
         (
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
-            t281,
             t282,
             t283,
             t284,
@@ -12530,17 +12275,17 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t295,
             t296,
             t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
+            t305,
         )
     };
     let (
-        t298,
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
-        t305,
         t306,
         t307,
         t308,
@@ -12557,51 +12302,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t319,
         t320,
         t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
     ) = {
-        let t298 = t0[3].1 * t295 - t113 * nu[3] * t0[1].0 * t240
-            - ((t244 * t247 + t116 * t249)) - t0[3].0 * t297;
-        let t299 = t0[2].1 * t298;
-        let t300 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
-        let t301 = (t250 * t263 - t107 * t258);
-        let t302 = nalgebra::convert::<f64, T>(0.522025_f64);
-        let t303 = (t302 * t253 * t255 - t250 * t252 * t255);
-        let t304 = t0[4].0 * t289;
-        let t305 = t0[4].1 * t293;
-        let t306 = (t113 * t249 + t246 * t247) - t300 * nu[3] * t0[1].0 * t240 - t301
-            - t303 + t304 - t305;
-        let t307 = t0[2].0 * t306;
-        let t308 = t0[3].0 * t295 + t0[3].1 * t297;
-        let t309 = t0[1].1 * (t299 - t121 * t0[1].1 * t0[1].0 * t241 - t307)
-            - t0[1].0
-                * ((t121 * nu[3] * nu[3] + t121 * t233 * t241)
-                    + ((t116 * t251 + t245 * t257)
-                        + (t245 * t244 * t248 - t300 * t246 * t248) + t308));
-        let t310 = nalgebra::convert::<f64, T>(0.0213_f64);
-        let t311 = t0[2].0 * t298;
-        let t312 = t0[2].1 * t306;
-        let t313 = t310 * t241
-            + nalgebra::convert::<f64, T>(6.72376_f64) * nu[3] * t0[1].1 * t240 + t311
-            + t312;
-        out.bias[0] = t59 * t309
-            - nalgebra::convert::<f64, T>(1.2411906061213647_f64) * nu[1] * nu[1]
-            - t61 * t313;
-        let t314 = t3 * t285;
-        let t315 = t4 * t284;
-        let t316 = t1 * t274;
-        let t317 = t4 * t278 - t22 * t276;
-        let t318 = t276 * t317;
-        let t319 = t21 * t276 + t22 * t275 - t3 * t278;
-        let t320 = t275 * t319;
-        let t321 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t306 = t290 - t304 + t8 * t264 * t263 - t305 * t271;
+        let t307 = t0[4].1 * t303 + t0[4].0 * t289;
+        let t308 = t0[5].1 * t307;
+        let t309 = t0[3].1 * t299;
+        let t310 = t0[3].0 * t294;
+        let t311 = t44 * t302 - t298 - t309 - t310 + t251 * t301;
+        let t312 = t0[5].0 * t311;
+        let t313 = t263 * t263;
+        let t314 = t308 + t312 - t305 * t260 * t260 - t305 * t313;
+        let t315 = t9 * (t0[6].1 * t306 + t0[6].0 * t314);
+        let t316 = t10 * (t0[6].1 * t314 - t0[6].0 * t306);
+        out.bias[8] = nu[0] * nu[1] * t64 - t267 - t270 + t272 + t275 + t277 - t315
+            - t316;
+        let t317 = t20 * t261;
+        let t318 = t26 * t271;
+        let t319 = t72 * t262;
+        let t320 = t140 * t264 + t26 * t263;
+        let t321 = t264 * t320;
+        let t322 = t134 * t264 + t140 * t260 + t20 * t263;
+        let t323 = t260 * t322;
+        let t324 = t0[5].1 * t311;
+        let t325 = t0[5].0 * t307;
+        let t326 = t67 * (t324 - t325);
+        let t327 = t66 * (t308 + t312);
+        let t328 = t1 * t273 - t3 * t268 - t4 * t265;
         (
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
             t306,
             t307,
             t308,
@@ -12618,16 +12352,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t319,
             t320,
             t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
         )
     };
     let (
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
         t329,
         t330,
         t331,
@@ -12646,40 +12380,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t344,
         t345,
         t346,
+        t347,
+        t348,
+        t349,
+        t350,
+        t351,
     ) = {
-        let t322 = t42 * nu[3] * t0[1].0 * t240;
-        let t323 = nu[0] * nu[1] * t59;
-        let t324 = t63 * nu[1] * t61 + nu[0] * t59;
-        let t325 = nu[2] * t324;
-        let t326 = t55 * nu[3] * t0[1].1 * t240 - t323 - t325;
-        let t327 = t0[2].1 * t326;
-        let t328 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t329 = t328 * t0[1].0;
-        let t330 = nu[0] * nu[1] * t61;
-        let t331 = t63 * nu[1] * t59;
-        let t332 = nu[0] * t61;
-        let t333 = t331 - t332;
-        let t334 = nu[2] * t333;
-        let t335 = t334 - t330;
-        let t336 = t0[1].1 * t335;
-        let t337 = t336 - t329 - nu[3] * t0[1].0 * t324;
-        let t338 = t0[2].0 * t337;
-        let t339 = t55 * nu[3] + t0[1].1 * t324;
-        let t340 = t331 + t55 * t0[1].0 * t240 - t332;
-        let t341 = t0[2].1 * t339 + t0[2].0 * t340;
-        let t342 = nu[4] * t341;
-        let t343 = t30 * t258 - t322 - t36 * t263 + t327 - t338 - t342;
-        let t344 = t0[4].1 * t343;
-        let t345 = t0[2].1 * t337;
-        let t346 = t0[2].0 * t326;
+        let t329 = t324 - t325 - t8 * t264 * t260 + t8 * t262;
+        let t330 = t21 * t266 + t22 * t269 - t3 * t271 - t265 * t328 - t273 * t274
+            + t23 * t329;
+        let t331 = t4 * t271 - t22 * t266 + t273 * t276 - t268 * t328 - t31 * t329;
+        let t332 = (t0[6].0 * t330 + t0[6].1 * t331);
+        let t333 = (t9 * t269 + t10 * t266);
+        let t334 = (t10 * t265 * t273 - t31 * t268 * t273);
+        let t335 = t8 * (t333 - t334);
+        out.bias[7] = t317 - t318 + t319 - t321 + t323 + t326 - t327 - t332 + t335
+            + nu[0] * nu[1] * t93;
+        let t336 = t144 * t254;
+        let t337 = t147 * t262;
+        let t338 = nalgebra::convert::<f64, T>(0.032694794_f64) * t255;
+        let t339 = t170 * t258 + t147 * t256;
+        let t340 = t258 * t339;
+        let t341 = t166 * t258 + t170 * t253 - t144 * t256;
+        let t342 = t253 * t341;
+        let t343 = nalgebra::convert::<f64, T>(0.05828_f64);
+        let t344 = t343 * t307;
+        let t345 = t20 * t264 + t26 * t260 + t72 * t263;
+        let t346 = t290 - t304;
+        let t347 = t134 * t261 - t140 * t271 + t20 * t262 - t260 * t345 + t263 * t320
+            + t104 * t346 + t0[6].1 * t330 - t0[6].0 * t331;
+        let t348 = nalgebra::convert::<f64, T>(0.22504_f64);
+        let t349 = t9 * t265 + t10 * t268;
+        let t350 = t273 * t273;
+        let t351 = t10 * t271 + (t265 * t349 + t9 * t350);
         (
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
             t329,
             t330,
             t331,
@@ -12698,14 +12432,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t344,
             t345,
             t346,
+            t347,
+            t348,
+            t349,
+            t350,
+            t351,
         )
     };
     let (
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
         t352,
         t353,
         t354,
@@ -12726,38 +12460,42 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t369,
         t370,
         t371,
+        t372,
+        t373,
+        t374,
     ) = {
-        let t347 = t0[2].1 * t340;
-        let t348 = t0[2].0 * t339;
-        let t349 = t347 - t348;
-        let t350 = nu[4] * t349;
-        let t351 = t345 + t346 + t350;
-        let t352 = t0[3].1 * t351;
-        let t353 = t42 * t251;
-        let t354 = (t328 * t0[1].1 + t0[1].0 * t335 + nu[3] * t0[1].1 * t324);
-        let t355 = t354 - t353;
-        let t356 = t0[3].0 * t355;
-        let t357 = t0[1].0 * t324 - t42 * t244;
-        let t358 = t0[3].1 * t357;
-        let t359 = t0[3].0 * t341;
-        let t360 = t358 + t359;
-        let t361 = nu[5] * t360;
-        let t362 = t44 * t251 + t352 - t356 - t361;
-        let t363 = t0[4].0 * t362;
-        let t364 = t0[3].1 * t341;
-        let t365 = t0[3].0 * t357;
-        let t366 = t44 * t255 + t364 - t365;
-        let t367 = t30 * t248;
-        let t368 = t367 - t36 * t253 - t30 * t252 + t347 - t348;
-        let t369 = t0[4].1 * t366 + t0[4].0 * t368;
-        let t370 = nu[6] * t369;
-        let t371 = t344 - t321 * t274 - t363 - t370;
+        let t352 = t9 * t271 - ((t23 * t350 + t268 * t349));
+        let t353 = t0[6].1 * t352 - t0[6].0 * t351;
+        let t354 = t263 * t322 - t140 * t261 - t26 * t262 - t264 * t345 - t348 * t346
+            - t267 - t270 + t272 + t275 + t277 - t315 - t316 + t8 * t353;
+        let t355 = (t0[5].0 * t347 + t0[5].1 * t354);
+        out.bias[6] = t337 - t336 - t338 + t340 - t342 - t344 - t355
+            + nu[0] * nu[1] * t163;
+        let t356 = t165 * t247;
+        let t357 = t173 * t255;
+        let t358 = t177 * t248;
+        let t359 = t197 * t251 + t173 * t249;
+        let t360 = t251 * t359;
+        let t361 = t192 * t251 + t197 * t246 - t165 * t249;
+        let t362 = t246 * t361;
+        let t363 = t107 * (t309 + t310);
+        let t364 = nalgebra::convert::<f64, T>(1.8623199999999998_f64);
+        let t365 = t364 * (t295 - t300);
+        let t366 = t147 * t253 - t144 * t258 + t131 * t256;
+        let t367 = t166 * t254 + t170 * t262
+            + nalgebra::convert::<f64, T>(0.00281083_f64) * t255 + t253 * t366
+            - t256 * t339 - t343 * t311 + t0[5].1 * t347 - t0[5].0 * t354;
+        let t368 = t0[4].0 * t367;
+        let t369 = t170 * t254 - nalgebra::convert::<f64, T>(0.00813829_f64) * t255
+            + t256 * t341 - t258 * t366 + t317 - t318 + t319 - t321 + t323 + t326 - t327
+            - t332 + t335;
+        let t370 = t0[4].1 * t369;
+        let t371 = t67 * t260 + t66 * t264;
+        let t372 = t66 * t262 + (t260 * t371 + t67 * t313) + t0[6].1 * t351
+            + t0[6].0 * t352;
+        let t373 = t67 * t262 - ((t104 * t313 + t264 * t371)) + t333 - t334;
+        let t374 = t95 * t254 + t95 * t253 * t256 - ((t0[5].1 * t373 - t0[5].0 * t372));
         (
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
             t352,
             t353,
             t354,
@@ -12778,12 +12516,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t369,
             t370,
             t371,
+            t372,
+            t373,
+            t374,
         )
     };
     let (
-        t372,
-        t373,
-        t374,
         t375,
         t376,
         t377,
@@ -12806,38 +12544,41 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t394,
         t395,
         t396,
+        t397,
     ) = {
-        let t372 = t0[4].1 * t362;
-        let t373 = t0[4].0 * t343;
-        let t374 = t0[4].1 * t368;
-        let t375 = t0[4].0 * t366;
-        let t376 = t374 - t375;
-        let t377 = nu[6] * t376;
-        let t378 = t372 + t373 + t377;
-        let t379 = t0[5].1 * t378;
-        let t380 = t0[3].1 * t355;
-        let t381 = t0[3].0 * t351;
-        let t382 = t364 - t365;
-        let t383 = nu[5] * t382;
-        let t384 = t353 + t380 + t381 + t383;
-        let t385 = t0[5].0 * t384;
-        let t386 = t42 * t255 + t358 + t359;
-        let t387 = t0[5].1 * t386;
-        let t388 = t0[5].0 * t369;
-        let t389 = t387 + t388;
-        let t390 = nu[7] * t389;
-        let t391 = t379 - t385 - t390;
-        let t392 = t0[5].1 * t369 - t0[5].0 * t386;
-        let t393 = t321 * t268 + t374 - t375;
-        let t394 = t0[6].1 * t392 - t0[6].0 * t393;
-        let t395 = t8 * t271 - t387 - t388;
-        let t396 = t9
-            * (t278 * t394 - t0[6].1 * t371 - t0[6].0 * t391 - nu[8] * t394
-                - t276 * t395);
+        let t375 = t30 * t374;
+        let t376 = t95 * t255 + t95 * t258 * t253 - t0[5].1 * t372 - t0[5].0 * t373;
+        let t377 = t0[4].1 * t376;
+        let t378 = (t95 * t256 * t256 + t95 * t258 * t258) + (t67 * t271 - t66 * t261)
+            + (t66 * t260 * t263 - t348 * t264 * t263) + t353;
+        let t379 = t0[4].0 * t378;
+        let t380 = t44 * (t377 + t379);
+        out.bias[5] = t358 - t356 - t357 - t360 + t362 + t363 + t365 + t368 + t370 + t375
+            + t380 - nu[0] * nu[1] * t188;
+        let t381 = nalgebra::convert::<f64, T>(0.0050000000000000044_f64);
+        let t382 = t116 * t242 + t381 * t245;
+        let t383 = t107 * t246 + t364 * t251;
+        let t384 = t364 * t248 + (t246 * t383 + t107 * t302) + t377 + t379;
+        let t385 = (t103 * t302 + t251 * t383) - t107 * t248 - t374;
+        let t386 = t0[3].1 * t384 - t113 * nu[3] * t0[1].0 * t239
+            - ((t242 * t382 + t116 * t293)) - t0[3].0 * t385;
+        let t387 = t0[2].1 * t386;
+        let t388 = nalgebra::convert::<f64, T>(0.7433250000000001_f64);
+        let t389 = (t364 * t247 - t107 * t255);
+        let t390 = nalgebra::convert::<f64, T>(0.522025_f64);
+        let t391 = (t390 * t251 * t249 - t364 * t246 * t249);
+        let t392 = t0[4].0 * t376;
+        let t393 = t0[4].1 * t378;
+        let t394 = (t113 * t293 + t245 * t382) - t388 * nu[3] * t0[1].0 * t239 - t389
+            - t391 + t392 - t393;
+        let t395 = t0[2].0 * t394;
+        let t396 = t0[3].0 * t384 + t0[3].1 * t385;
+        let t397 = t0[1].1 * (t387 - t121 * t0[1].1 * t0[1].0 * t284 - t395)
+            - t0[1].0
+                * ((t121 * t296 + t121 * t232 * t284)
+                    + ((t116 * t248 + t381 * t243)
+                        + (t381 * t242 * t244 - t388 * t245 * t244) + t396));
         (
-            t372,
-            t373,
-            t374,
             t375,
             t376,
             t377,
@@ -12860,10 +12601,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t394,
             t395,
             t396,
+            t397,
         )
     };
     let (
-        t397,
         t398,
         t399,
         t400,
@@ -12887,38 +12628,46 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t418,
         t419,
     ) = {
-        let t397 = t0[6].1 * t393 + t0[6].0 * t392;
-        let t398 = t10
-            * (t0[6].1 * t391 - t0[6].0 * t371 - nu[8] * t397 - t275 * t395
-                + t278 * t397);
-        out.bias[8] = nu[0] * nu[1] * t64 - t314 - t315 + t316 + t318 + t320 + t396
-            - t398;
-        let t399 = t20 * t283;
-        let t400 = t26 * t274;
-        let t401 = t72 * t264;
-        let t402 = t140 * t269 + t26 * t271;
-        let t403 = t269 * t402;
-        let t404 = t134 * t269 + t140 * t268 + t20 * t271;
-        let t405 = t268 * t404;
-        let t406 = t8 * (t286 - t287);
-        let t407 = t0[5].1 * t384;
-        let t408 = t0[5].0 * t378;
-        let t409 = nu[7] * t392;
-        let t410 = t67 * (t271 * t392 - t407 - t408 - t409 - t269 * t376);
-        let t411 = t66 * (t379 - t385 - t390 - t268 * t376 + t271 * t389);
-        let t412 = t1 * t278 - t3 * t276 - t4 * t275;
-        let t413 = t8 * t264 - t407 - t408 - t409 - t276 * t397 + t275 * t394;
-        let t414 = t21 * t285 + t22 * t284 - t3 * t274 - t275 * t412 - t278 * t317
-            + t23 * t413;
-        let t415 = t4 * t274 - t22 * t285 + t278 * t319 - t276 * t412 - t31 * t413;
-        let t416 = (t0[6].0 * t414 + t0[6].1 * t415);
-        out.bias[7] = t399 - t400 + t401 - t403 + t405 + t406 + t410 - t411 - t416
-            + nu[0] * nu[1] * t93;
-        let t417 = t144 * t273;
-        let t418 = t147 * t264;
-        let t419 = nalgebra::convert::<f64, T>(0.032694794_f64) * t258;
+        let t398 = t0[2].0 * t386;
+        let t399 = t0[2].1 * t394;
+        let t400 = nalgebra::convert::<f64, T>(0.0213_f64) * t284
+            + nalgebra::convert::<f64, T>(6.72376_f64) * nu[3] * t0[1].1 * t239 + t398
+            + t399;
+        out.bias[0] = t59 * t397
+            - nalgebra::convert::<f64, T>(1.2411906061213647_f64) * t278 - t61 * t400;
+        let t401 = nalgebra::convert::<f64, T>(0.000287981_f64);
+        let t402 = nalgebra::convert::<f64, T>(0.00298574_f64);
+        let t403 = t222 * nu[3] - t402 * t0[1].0 * t239;
+        let t404 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
+        let t405 = t214 * nu[3] - t404 * t0[1].0 * t239 - t402 * t0[1].1 * t239;
+        let t406 = t202 * t245 + t204 * t242 + t190 * t244;
+        let t407 = t220 * t245 + t204 * t244;
+        let t408 = t173 * t246 - t165 * t251 + t177 * t249;
+        let t409 = t280 + t286 + t287 - t288;
+        let t410 = t392 - t393;
+        let t411 = t192 * t247 - t197 * t255 - t165 * t248 - t246 * t408 + t249 * t359
+            - t103 * t409 + t0[4].1 * t367 - t0[4].0 * t369 - t36 * t410;
+        let t412 = t249 * t361 - t197 * t247 - t173 * t248 - t251 * t408 + t390 * t409
+            - ((t337 - t336 - t338 + t340 - t342 - t344 - t355)) + t30 * t410;
+        let t413 = t220 * t248 - t215 * t243
+            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * nu[3] * t0[1].0
+                * t239 + t242 * t406 - t244 * t407 + t381 * t297 + t0[3].1 * t411
+            - t0[3].0 * t412;
+        let t414 = t220 * t242 - t215 * t245 + t202 * t244;
+        let t415 = t220 * t243
+            - nalgebra::convert::<f64, T>(0.002074249_f64) * nu[3] * t0[1].0 * t239
+            + t244 * t414 - t245 * t406 + t116 * t297 - t356 - t357 + t358 - t360 + t362
+            + t363 + t365 + t368 + t370 + t375 + t380 + t30 * t396;
+        out.bias[3] = t222 * nu[3] * t0[1].0 * t239 - t401 * nu[3] * t0[1].1 * t239
+            - t0[1].0 * t239 * t403 + t0[1].1 * t239 * t405
+            - nalgebra::convert::<f64, T>(3.36188_f64) * (t282 + t283) + t0[2].0 * t413
+            + t0[2].1 * t415 + t55 * (t387 - t395) - nu[0] * nu[1] * t61 * t124;
+        let t416 = t202 * t243;
+        let t417 = t204 * t248;
+        let t418 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * nu[3] * t0[1].0
+            * t239;
+        let t419 = t245 * t407;
         (
-            t397,
             t398,
             t399,
             t400,
@@ -12943,207 +12692,30 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t419,
         )
     };
-    let (
-        t420,
-        t421,
-        t422,
-        t423,
-        t424,
-        t425,
-        t426,
-        t427,
-        t428,
-        t429,
-        t430,
-        t431,
-        t432,
-        t433,
-        t434,
-        t435,
-        t436,
-        t437,
-        t438,
-        t439,
-        t440,
-        t441,
-        t442,
-        t443,
-    ) = {
-        let t420 = t170 * t259 + t147 * t265;
-        let t421 = t259 * t420;
-        let t422 = t166 * t259 + t170 * t262 - t144 * t265;
-        let t423 = t262 * t422;
-        let t424 = nalgebra::convert::<f64, T>(0.05828_f64)
-            * (t372 + t373 + t377 + t262 * t386 - t265 * t376);
-        let t425 = t20 * t269 + t26 * t268 + t72 * t271;
-        let t426 = t344 - t363 - t370 - t269 * t389 + t268 * t392;
-        let t427 = t134 * t283 - t140 * t274 + t20 * t264 - t268 * t425 + t271 * t402
-            + t104 * t426 + t0[6].1 * t414 - t0[6].0 * t415;
-        let t428 = t271 * t404 - t140 * t283 - t26 * t264 - t269 * t425 - t314 - t315
-            + t316 + t318 + t320 + t8 * t292 - t291 * t426 + t396 - t398;
-        let t429 = (t0[5].0 * t427 + t0[5].1 * t428);
-        out.bias[6] = t418 - t417 - t419 + t421 - t423 - t424 - t429
-            + nu[0] * nu[1] * t163;
-        let t430 = t165 * t263;
-        let t431 = t173 * t258;
-        let t432 = t177 * t251;
-        let t433 = t197 * t253 + t173 * t255;
-        let t434 = t253 * t433;
-        let t435 = t192 * t253 + t197 * t252 - t165 * t255;
-        let t436 = t252 * t435;
-        let t437 = t30 * t296;
-        let t438 = t44 * (t290 + t294);
-        let t439 = t367 + t347 - t348;
-        let t440 = t107 * (t255 * t382 - t380 - t381 - t383 - t253 * t439);
-        let t441 = t250 * (t352 - t356 - t361 - t252 * t439 + t255 * t360);
-        let t442 = t147 * t262 - t144 * t259 + t131 * t265;
-        let t443 = t166 * t273 + t170 * t264
-            + nalgebra::convert::<f64, T>(0.00281083_f64) * t258 + t262 * t442
-            - t265 * t420 + t95 * (t384 + t259 * t376 - t262 * t369) + t0[5].1 * t427
-            - t0[5].0 * t428;
-        (
-            t420,
-            t421,
-            t422,
-            t423,
-            t424,
-            t425,
-            t426,
-            t427,
-            t428,
-            t429,
-            t430,
-            t431,
-            t432,
-            t433,
-            t434,
-            t435,
-            t436,
-            t437,
-            t438,
-            t439,
-            t440,
-            t441,
-            t442,
-            t443,
-        )
-    };
-    let (
-        t444,
-        t445,
-        t446,
-        t447,
-        t448,
-        t449,
-        t450,
-        t451,
-        t452,
-        t453,
-        t454,
-        t455,
-        t456,
-        t457,
-        t458,
-        t459,
-        t460,
-        t461,
-        t462,
-        t463,
-        t464,
-        t465,
-        t466,
-    ) = {
-        let t444 = t0[4].0 * t443;
-        let t445 = t170 * t273 - nalgebra::convert::<f64, T>(0.00813829_f64) * t258
-            + t265 * t422 - t259 * t442 + t399 - t400 + t401 - t403 + t405 + t406 + t410
-            - t411 - t416;
-        let t446 = t0[4].1 * t445;
-        out.bias[5] = t432 - t430 - t431 - t434 + t436 + t437 + t438 - t440 + t441 + t444
-            + t446 - nu[0] * nu[1] * t188;
-        let t447 = nalgebra::convert::<f64, T>(0.000287981_f64);
-        let t448 = nalgebra::convert::<f64, T>(0.00298574_f64);
-        let t449 = t222 * nu[3] - t448 * t0[1].0 * t240;
-        let t450 = nalgebra::convert::<f64, T>(1.0675550925000001_f64);
-        let t451 = t214 * nu[3] - t450 * t0[1].0 * t240 - t448 * t0[1].1 * t240;
-        let t452 = t202 * t246 + t204 * t244 + t190 * t248;
-        let t453 = t220 * t246 + t204 * t248;
-        let t454 = t354 + t246 * t349 - t244 * t341;
-        let t455 = t173 * t252 - t165 * t253 + t177 * t255;
-        let t456 = t304 - t305;
-        let t457 = t327 - t322 - t338 - t342 - t253 * t360 + t252 * t382;
-        let t458 = t192 * t263 - t197 * t258 - t165 * t251 - t252 * t455 + t255 * t433
-            - t36 * t456 - t103 * t457 + t0[4].1 * t443 - t0[4].0 * t445;
-        let t459 = t255 * t435 - t197 * t263 - t173 * t251 - t253 * t455 + t30 * t456
-            + t302 * t457 - ((t418 - t417 - t419 + t421 - t423 - t424 - t429));
-        let t460 = t220 * t251 - t215 * t257
-            - nalgebra::convert::<f64, T>(0.0019621499999999993_f64) * nu[3] * t0[1].0
-                * t240 + t244 * t452 - t248 * t453 - t113 * t454 + t0[3].1 * t458
-            - t0[3].0 * t459;
-        let t461 = t220 * t244 - t215 * t246 + t202 * t248;
-        let t462 = t220 * t257
-            - nalgebra::convert::<f64, T>(0.002074249_f64) * nu[3] * t0[1].0 * t240
-            + t248 * t461 - t246 * t452 - t430 - t431 + t432 - t434 + t436 + t437 + t438
-            + t30 * t308 - t300 * t454 - t440 + t441 + t444 + t446;
-        out.bias[3] = t222 * nu[3] * t0[1].0 * t240 - t447 * nu[3] * t0[1].1 * t240
-            - t0[1].0 * t240 * t449 + t0[1].1 * t240 * t451 + t55 * (t299 - t307)
-            + nalgebra::convert::<f64, T>(3.36188_f64)
-                * (t336 - t329 - t0[1].1 * t240 * t333) + t0[2].0 * t460 + t0[2].1 * t462
-            - nu[0] * nu[1] * t61 * t124;
-        let t463 = t310 * (t334 - t330 - t240 * t333);
-        let t464 = t225 * nu[3] - t447 * t0[1].0 * t240
-            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t240;
-        let t465 = t202 * t257;
-        let t466 = t204 * t251;
-        (
-            t444,
-            t445,
-            t446,
-            t447,
-            t448,
-            t449,
-            t450,
-            t451,
-            t452,
-            t453,
-            t454,
-            t455,
-            t456,
-            t457,
-            t458,
-            t459,
-            t460,
-            t461,
-            t462,
-            t463,
-            t464,
-            t465,
-            t466,
-        )
-    };
-    let (t467, t468, t469, t470, t471, t472, t473, t474) = {
-        let t467 = nalgebra::convert::<f64, T>(0.12197010500000001_f64) * nu[3] * t0[1].0
-            * t240;
-        let t468 = t246 * t453;
-        let t469 = t244 * t461;
-        let t470 = t30 * (t304 - t301 - t303 - t305);
-        let t471 = t116 * (t327 - t338 - t342 + t248 * t341 - t0[1].0 * t246 * t324);
-        let t472 = t245 * (t345 + t346 + t350 + t0[1].0 * t244 * t324 - t248 * t349);
-        let t473 = (t0[3].0 * t458 + t0[3].1 * t459);
-        let t474 = (t0[1].0
-            * (t234 * nu[3] * t0[1].0 * t240 - t450 * nu[3] * t0[1].1 * t240
-                - t0[1].1 * t240 * t464 - nu[3] * t449 - t51 * (t311 + t312)
-                - t121 * (t233 * t240 * t324 - t323 - t325 + t232 * t240 * t324)
-                + t0[2].1 * t460 - t0[2].0 * t462)
-            + t0[1].1
-                * (nu[3] * t451 - t448 * nu[3] * t0[1].1 * t240 + t0[1].0 * t240 * t464
-                    - ((t465 + t466 - t467 + t468 - t469 + t470 + t471 + t472 - t473))));
-        out.bias[1] = t63 * (t61 * t309 + t59 * t313) + t463 - t474
-            + nu[0] * nu[1]
-                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t236 - t237);
-        out.bias[2] = t463 - t474 + nu[0] * nu[1] * t238;
-        out.bias[4] = t465 + t466 - t467 + t468 - t469 + t470 + t471 + t472 - t473
+    let (t420, t421, t422, t423, t424, t425, t426, t427) = {
+        let t420 = t242 * t414;
+        let t421 = t116 * (t280 + t286);
+        let t422 = t381 * (t292 - t291);
+        let t423 = (t0[3].0 * t411 + t0[3].1 * t412);
+        let t424 = t30 * (t392 - t389 - t391 - t393);
+        out.bias[4] = t416 + t417 - t418 + t419 - t420 + t421 + t422 - t423 + t424
             + nu[0] * nu[1] * t209;
-        (t467, t468, t469, t470, t471, t472, t473, t474)
+        let t425 = nalgebra::convert::<f64, T>(0.0025559999999999997_f64) * t59 * t278;
+        let t426 = t225 * nu[3] - t401 * t0[1].0 * t239
+            - nalgebra::convert::<f64, T>(0.006158550000000002_f64) * t0[1].1 * t239;
+        let t427 = (t0[1].0
+            * (t233 * nu[3] * t0[1].0 * t239 - t404 * nu[3] * t0[1].1 * t239
+                - t0[1].1 * t239 * t426 - nu[3] * t403
+                - nalgebra::convert::<f64, T>(0.4034256_f64) * t61 * t278
+                + t0[2].1 * t413 - t0[2].0 * t415 - t51 * (t398 + t399))
+            + t0[1].1
+                * (nu[3] * t405 - t402 * nu[3] * t0[1].1 * t239 + t0[1].0 * t239 * t426
+                    - ((t416 + t417 - t418 + t419 - t420 + t421 + t422 - t423 + t424))));
+        out.bias[1] = t63 * (t61 * t397 + t59 * t400) - t425 - t427
+            + nu[0] * nu[1]
+                * (nalgebra::convert::<f64, T>(1.2411906061213647_f64) + t235 - t236);
+        out.bias[2] = nu[0] * nu[1] * t237 - t425 - t427;
+        (t420, t421, t422, t423, t424, t425, t426, t427)
     };
     out
 }

@@ -11819,26 +11819,7 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 10> {
     let mut out0 = nalgebra::SVector::<T, 10>::zeros();
-    let (
-        t0,
-        t1,
-        t2,
-        t3,
-        t4,
-        t5,
-        t6,
-        t7,
-        t8,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t14,
-        t15,
-        t16,
-        t17,
-    ) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16) = {
         let t0 = crate::trig::sin_cos_n([
             q[3],
             q[4],
@@ -11865,10 +11846,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         let t14 = qd[4] * t0[1].0 * t0[3].1 * t2 - t0[3].0 * t4 - qd[6] * t11;
         let t15 = qd[7] + t7;
         let t16 = t0[4].1 * t11 + t0[4].0 * t10;
-        let t17 = t0[5].1 * t15 + t0[5].0 * t16;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16)
     };
     let (
+        t17,
         t18,
         t19,
         t20,
@@ -11885,9 +11866,8 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t31,
         t32,
         t33,
-        t34,
-        t35,
     ) = {
+        let t17 = t0[5].1 * t15 + t0[5].0 * t16;
         let t18 = t0[5].1 * t13 + t0[5].0 * t14 - qd[8] * t17;
         let t19 = t0[4].1 * t9 - t0[4].0 * t8 - qd[7] * t16;
         let t20 = qd[8] + t12;
@@ -11904,9 +11884,8 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         let t31 = p.izz_link7 + t29 + t30;
         let t32 = t0[5].1 * t14 - t0[5].0 * t13 - qd[8] * t21;
         let t33 = t31 * t32;
-        let t34 = p.ixy_link7 - p.m_link7 * p.cx_link7 * p.cy_link7;
-        let t35 = qd[9] - t17;
         (
+            t17,
             t18,
             t19,
             t20,
@@ -11923,11 +11902,11 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t31,
             t32,
             t33,
-            t34,
-            t35,
         )
     };
     let (
+        t34,
+        t35,
         t36,
         t37,
         t38,
@@ -11943,10 +11922,9 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t48,
         t49,
         t50,
-        t51,
-        t52,
-        t53,
     ) = {
+        let t34 = p.ixy_link7 - p.m_link7 * p.cx_link7 * p.cy_link7;
+        let t35 = qd[9] - t17;
         let t36 = t34 * t26 + t25 * t35;
         let t37 = t26 * t36;
         let t38 = p.m_link7 * p.cz_link7 * p.cz_link7;
@@ -11954,20 +11932,19 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         let t40 = p.ixx_link7 + t29 + t38 - t39;
         let t41 = t40 * t26 - t34 * t22 + t1 * t35;
         let t42 = t22 * t41;
-        let t43 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
-        let t44 = t43 * t0[0].1
+        let t43 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t44 = nalgebra::convert::<f64, T>(0.9987502603949663_f64);
+        let t45 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
+            + t44 * t0[0].0;
+        let t46 = qd[2] * qd[2];
+        let t47 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t48 = t43 * t45 * t46 + t47 * qd[4] * t0[1].1 * t2;
+        let t49 = nalgebra::convert::<f64, T>(0.12_f64);
+        let t50 = t44 * t0[0].1
             - nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].0;
-        let t45 = qd[0] * t0[7].1 + qd[1] * t0[7].0;
-        let t46 = nalgebra::convert::<f64, T>(0.04997916927067833_f64) * t0[0].1
-            + t43 * t0[0].0;
-        let t47 = qd[1] * t0[7].1 - qd[0] * t0[7].0;
-        let t48 = nalgebra::convert::<f64, T>(0.12_f64);
-        let t49 = t47 + t48 * qd[2];
-        let t50 = t44 * t45 + t46 * t49;
-        let t51 = qd[2] * t44 * t45 + qd[2] * t46 * t47 + qd[3] * t50;
-        let t52 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t53 = t52 * qd[4] * t0[1].1 * t2 - t51;
         (
+            t34,
+            t35,
             t36,
             t37,
             t38,
@@ -11983,12 +11960,12 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t48,
             t49,
             t50,
-            t51,
-            t52,
-            t53,
         )
     };
     let (
+        t51,
+        t52,
+        t53,
         t54,
         t55,
         t56,
@@ -12003,30 +11980,28 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t65,
         t66,
         t67,
-        t68,
-        t69,
-        t70,
-        t71,
     ) = {
-        let t54 = t44 * t49 - t46 * t45;
-        let t55 = qd[2] * t44 * t47 - qd[2] * t46 * t45 + qd[3] * t54;
-        let t56 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t57 = t0[1].1 * t55 - t56 * t0[1].0 - qd[4] * t0[1].0 * t50;
-        let t58 = t0[1].1 * t50 + t52 * qd[4];
-        let t59 = t54 + t52 * t0[1].0 * t2;
-        let t60 = t0[2].1 * t58 + t0[2].0 * t59;
-        let t61 = t0[2].1 * t53 - t0[2].0 * t57 - qd[5] * t60;
-        let t62 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t63 = t61 - t62 * qd[4] * t0[1].0 * t2;
-        let t64 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t65 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t66 = t63 + t65 * t14 - t64 * t8;
-        let t67 = t0[2].1 * t59 - t0[2].0 * t58;
-        let t68 = t0[2].1 * t57 + t0[2].0 * t53 + qd[5] * t67;
-        let t69 = t56 * t0[1].1 + t0[1].0 * t55 + qd[4] * t0[1].1 * t50;
-        let t70 = t69;
-        let t71 = t62 * t9;
+        let t51 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t52 = t49 * t50 * t0[1].1 * t46 + t51 * t0[1].0;
+        let t53 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t54 = t2 * t2;
+        let t55 = t52 + t53 * t0[1].1 * t0[1].0 * t54;
+        let t56 = t0[2].1 * t48 + t0[2].0 * t55;
+        let t57 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t59 = t56 + t57 * t6 * t3 - t58 * qd[4] * t0[1].0 * t2;
+        let t60 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t61 = t59 + t60 * t7 * t10 - t58 * t11 * t10 + t57 * t14 - t60 * t8;
+        let t62 = t0[2].0 * t48 - t0[2].1 * t55;
+        let t63 = t5 * t5;
+        let t64 = t62 - (t58 * t3 * t3 + t58 * t63);
+        let t65 = t43 * t50 * t0[1].0 * t46 - t51 * t0[1].1;
+        let t66 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t67 = qd[4] * qd[4];
         (
+            t51,
+            t52,
+            t53,
             t54,
             t55,
             t56,
@@ -12041,13 +12016,13 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t65,
             t66,
             t67,
-            t68,
-            t69,
-            t70,
-            t71,
         )
     };
     let (
+        t68,
+        t69,
+        t70,
+        t71,
         t72,
         t73,
         t74,
@@ -12061,31 +12036,29 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t82,
         t83,
         t84,
-        t85,
-        t86,
-        t87,
-        t88,
-        t89,
     ) = {
-        let t72 = t70 - t71;
-        let t73 = t0[1].0 * t50 - t62 * t3;
-        let t74 = t0[3].1 * t73 + t0[3].0 * t60;
-        let t75 = t0[3].1 * t68 - t0[3].0 * t72 - qd[6] * t74;
-        let t76 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t77 = t75 + t76 * t9;
-        let t78 = t0[3].1 * t60 - t0[3].0 * t73;
-        let t79 = t78 + t76 * t10;
-        let t80 = t67 + t65 * t5;
-        let t81 = t80 - (t64 * t11 + t65 * t7);
-        let t82 = t0[4].1 * t79 + t0[4].0 * t81;
-        let t83 = t0[4].1 * t66 - t0[4].0 * t77 - qd[7] * t82;
-        let t84 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t85 = t83 - t84 * t32;
-        let t86 = t0[4].1 * t81 - t0[4].0 * t79;
-        let t87 = t0[4].1 * t77 + t0[4].0 * t66 + qd[7] * t86;
-        let t88 = t0[3].1 * t72 + t0[3].0 * t68 + qd[6] * t78;
-        let t89 = t71 + t88;
+        let t68 = t65 + t66 * t67 + t66 * t54 * t0[1].0 * t0[1].0;
+        let t69 = t58 * t9;
+        let t70 = t57 * t6 * t5 - t68 - t69;
+        let t71 = t0[3].1 * t64 - t0[3].0 * t70;
+        let t72 = t60 * t11 + t57 * t7;
+        let t73 = t10 * t10;
+        let t74 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t75 = t71 + t7 * t72 + t57 * t73 + t74 * t9;
+        let t76 = t0[4].1 * t61 - t0[4].0 * t75;
+        let t77 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t78 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t79 = t76 + t77 * t21 * t20 - t78 * t32;
+        let t80 = t0[4].1 * t75 + t0[4].0 * t61;
+        let t81 = t0[3].1 * t70 + t0[3].0 * t64;
+        let t82 = t74 * t73 + t11 * t72 - t69 - t81;
+        let t83 = t0[5].1 * t80 + t0[5].0 * t82;
+        let t84 = t20 * t20;
         (
+            t68,
+            t69,
+            t70,
+            t71,
             t72,
             t73,
             t74,
@@ -12099,14 +12072,14 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t82,
             t83,
             t84,
-            t85,
-            t86,
-            t87,
-            t88,
-            t89,
         )
     };
     let (
+        t85,
+        t86,
+        t87,
+        t88,
+        t89,
         t90,
         t91,
         t92,
@@ -12118,54 +12091,34 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t98,
         t99,
         t100,
+    ) = {
+        let t85 = t83 - (t78 * t17 * t17 + t78 * t84);
+        let t86 = p.m_link7 * p.cx_link7 * (t0[6].1 * t79 + t0[6].0 * t85);
+        let t87 = p.m_link7 * p.cy_link7 * (t0[6].1 * t85 - t0[6].0 * t79);
+        out0[9] = t24 - t28 + t33 + t37 + t42 - t86 - t87;
+        let t88 = p.m_link6 * p.cx_link6 * p.cz_link6 - p.ixz_link6;
+        let t89 = t88 * t18;
+        let t90 = p.iyz_link6 - p.m_link6 * p.cy_link6 * p.cz_link6;
+        let t91 = t90 * t32;
+        let t92 = p.m_link6 * p.cy_link6 * p.cy_link6;
+        let t93 = p.m_link6 * p.cx_link6 * p.cx_link6;
+        let t94 = nalgebra::convert::<f64, T>(0.007743999999999999_f64) * p.m_link7;
+        let t95 = p.izz_link6 + t92 + t93 + t39 + t94;
+        let t96 = t95 * t19;
+        let t97 = p.m_link6 * p.cx_link6 * p.cy_link6 - p.ixy_link6
+            - t78 * p.m_link7 * p.cz_link7;
+        let t98 = t97 * t21 + t90 * t20;
+        let t99 = t21 * t98;
+        let t100 = p.m_link6 * p.cz_link6 * p.cz_link6;
+        (t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100)
+    };
+    let (
         t101,
         t102,
         t103,
         t104,
         t105,
         t106,
-    ) = {
-        let t90 = t74 + t62 * t10;
-        let t91 = t0[5].1 * t90 + t0[5].0 * t82;
-        let t92 = t0[5].1 * t87 - t0[5].0 * t89 - qd[8] * t91;
-        let t93 = t0[5].1 * t82 - t0[5].0 * t90;
-        let t94 = t86 + t84 * t17;
-        let t95 = t0[6].1 * t93 - t0[6].0 * t94;
-        let t96 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t97 = t96 * t20 - t91;
-        let t98 = p.m_link7 * p.cx_link7
-            * (t95 * t35 - t97 * t26 - (t0[6].1 * t85 + t0[6].0 * t92 + qd[9] * t95));
-        let t99 = t0[6].1 * t94 + t0[6].0 * t93;
-        let t100 = p.m_link7 * p.cy_link7
-            * (t0[6].1 * t92 - t0[6].0 * t85 - qd[9] * t99 + t99 * t35 - t97 * t22);
-        out0[9] = t24 - t28 + t33 + t37 + t42 + t98 - t100;
-        let t101 = p.m_link6 * p.cx_link6 * p.cz_link6 - p.ixz_link6;
-        let t102 = t101 * t18;
-        let t103 = p.iyz_link6 - p.m_link6 * p.cy_link6 * p.cz_link6;
-        let t104 = t103 * t32;
-        let t105 = p.m_link6 * p.cy_link6 * p.cy_link6;
-        let t106 = p.m_link6 * p.cx_link6 * p.cx_link6;
-        (
-            t90,
-            t91,
-            t92,
-            t93,
-            t94,
-            t95,
-            t96,
-            t97,
-            t98,
-            t99,
-            t100,
-            t101,
-            t102,
-            t103,
-            t104,
-            t105,
-            t106,
-        )
-    };
-    let (
         t107,
         t108,
         t109,
@@ -12176,35 +12129,35 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t114,
         t115,
         t116,
-        t117,
-        t118,
-        t119,
-        t120,
-        t121,
-        t122,
-        t123,
-        t124,
     ) = {
-        let t107 = nalgebra::convert::<f64, T>(0.007743999999999999_f64) * p.m_link7;
-        let t108 = p.izz_link6 + t105 + t106 + t39 + t107;
-        let t109 = t108 * t19;
-        let t110 = p.m_link6 * p.cx_link6 * p.cy_link6 - p.ixy_link6
-            - t84 * p.m_link7 * p.cz_link7;
-        let t111 = t110 * t21 + t103 * t20;
-        let t112 = t21 * t111;
-        let t113 = p.m_link6 * p.cz_link6 * p.cz_link6;
-        let t114 = p.iyy_link6 + t113 + t106 + t107;
-        let t115 = p.ixx_link6 + t105 + t113 + t39 - t114;
-        let t116 = t115 * t21 - t110 * t17 + t101 * t20;
-        let t117 = t17 * t116;
-        let t118 = p.m_link6 * p.cx_link6 + t96 * p.m_link7;
-        let t119 = t0[5].1 * t89 + t0[5].0 * t87 + qd[8] * t93;
-        let t120 = t118 * (t93 * t20 - t86 * t21 - t119);
-        let t121 = p.m_link7 * p.cz_link7 - p.m_link6 * p.cy_link6;
-        let t122 = t121 * (t92 + t91 * t20 - t86 * t17);
-        let t123 = t1 * t26 - t25 * t22 + t31 * t35;
-        let t124 = t96 * t19 - t119 + t22 * t95 - t26 * t99;
+        let t101 = p.iyy_link6 + t100 + t93 + t94;
+        let t102 = p.ixx_link6 + t92 + t100 + t39 - t101;
+        let t103 = t102 * t21 - t97 * t17 + t88 * t20;
+        let t104 = t17 * t103;
+        let t105 = p.m_link6 * p.cx_link6 + t77 * p.m_link7;
+        let t106 = t0[5].1 * t82 - t0[5].0 * t80;
+        let t107 = t105 * t106;
+        let t108 = p.m_link7 * p.cz_link7 - p.m_link6 * p.cy_link6;
+        let t109 = t108 * t83;
+        let t110 = t1 * t26 - t25 * t22 + t31 * t35;
+        let t111 = t106 - t77 * t21 * t17 + t77 * t19;
+        let t112 = t40 * t23 - t34 * t27 + t1 * t32 - (t22 * t110 + t35 * t36)
+            + p.m_link7 * p.cy_link7 * t111;
+        let t113 = t34 * t23 + t25 * t32 + t35 * t41 - t26 * t110
+            - p.m_link7 * p.cx_link7 * t111;
+        let t114 = (t0[6].0 * t112 + t0[6].1 * t113);
+        let t115 = (p.m_link7 * p.cx_link7 * t27 + p.m_link7 * p.cy_link7 * t23)
+            - ((p.m_link7 * p.cy_link7 * t22 * t35
+                - p.m_link7 * p.cx_link7 * t26 * t35));
+        let t116 = t77 * t115;
+        out0[8] = t89 + t91 + t96 + t99 + t104 + t107 - t109 - t114 + t116;
         (
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
+            t106,
             t107,
             t108,
             t109,
@@ -12215,17 +12168,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t114,
             t115,
             t116,
-            t117,
-            t118,
-            t119,
-            t120,
-            t121,
-            t122,
-            t123,
-            t124,
         )
     };
     let (
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
+        t123,
+        t124,
         t125,
         t126,
         t127,
@@ -12235,38 +12188,33 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t131,
         t132,
         t133,
-        t134,
-        t135,
-        t136,
-        t137,
-        t138,
-        t139,
-        t140,
-        t141,
     ) = {
-        let t125 = t40 * t23 - t34 * t27 + t1 * t32 - (t22 * t123 + t35 * t36)
-            + p.m_link7 * p.cy_link7 * t124;
-        let t126 = t34 * t23 + t25 * t32 + t35 * t41 - t26 * t123
-            - p.m_link7 * p.cx_link7 * t124;
-        let t127 = (t0[6].0 * t125 + t0[6].1 * t126);
-        let t128 = (p.m_link7 * p.cx_link7 * t27 + p.m_link7 * p.cy_link7 * t23)
-            - ((p.m_link7 * p.cy_link7 * t22 * t35
-                - p.m_link7 * p.cx_link7 * t26 * t35));
-        let t129 = t96 * t128;
-        out0[8] = t102 + t104 + t109 + t112 + t117 + t120 - t122 - t127 + t129;
-        let t130 = p.ixz_link5 - p.m_link5 * p.cx_link5 * p.cz_link5;
-        let t131 = t130 * t13;
-        let t132 = p.iyz_link5 - p.m_link5 * p.cy_link5 * p.cz_link5;
-        let t133 = t132 * t19;
-        let t134 = p.m_link5 * p.cy_link5 * p.cy_link5;
-        let t135 = p.m_link5 * p.cx_link5 * p.cx_link5;
-        let t136 = p.izz_link5 + t134 + t135 + t114;
-        let t137 = t136 * t14;
-        let t138 = p.ixy_link5 - p.m_link5 * p.cx_link5 * p.cy_link5;
-        let t139 = t138 * t16 + t132 * t15;
-        let t140 = t16 * t139;
-        let t141 = p.m_link5 * p.cz_link5 * p.cz_link5;
+        let t117 = p.ixz_link5 - p.m_link5 * p.cx_link5 * p.cz_link5;
+        let t118 = t117 * t13;
+        let t119 = p.iyz_link5 - p.m_link5 * p.cy_link5 * p.cz_link5;
+        let t120 = t119 * t19;
+        let t121 = p.m_link5 * p.cy_link5 * p.cy_link5;
+        let t122 = p.m_link5 * p.cx_link5 * p.cx_link5;
+        let t123 = p.izz_link5 + t121 + t122 + t101;
+        let t124 = t123 * t14;
+        let t125 = p.ixy_link5 - p.m_link5 * p.cx_link5 * p.cy_link5;
+        let t126 = t125 * t16 + t119 * t15;
+        let t127 = t16 * t126;
+        let t128 = p.m_link5 * p.cz_link5 * p.cz_link5;
+        let t129 = p.iyy_link5 + t128 + t122;
+        let t130 = p.ixx_link5 + t121 + t128 + t101 - t129;
+        let t131 = t130 * t16 + t125 * t12 + t117 * t15;
+        let t132 = t12 * t131;
+        let t133 = p.m_link5 * p.cx_link5 * t76;
         (
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
+            t123,
+            t124,
             t125,
             t126,
             t127,
@@ -12276,17 +12224,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t131,
             t132,
             t133,
-            t134,
-            t135,
-            t136,
-            t137,
-            t138,
-            t139,
-            t140,
-            t141,
         )
     };
     let (
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
+        t139,
+        t140,
+        t141,
         t142,
         t143,
         t144,
@@ -12295,6 +12243,48 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t147,
         t148,
         t149,
+    ) = {
+        let t134 = p.m_link5 * p.cy_link5 - p.m_link6 * p.cz_link6;
+        let t135 = t134 * t80;
+        let t136 = t88 * t21 - t90 * t17 + t95 * t20;
+        let t137 = t102 * t18 + t97 * t32 + t88 * t19 - (t17 * t136 + t20 * t98)
+            + t108 * t76 + t0[6].1 * t112 - t0[6].0 * t113;
+        let t138 = p.m_link7 * p.cx_link7 * t22 + p.m_link7 * p.cy_link7 * t26;
+        let t139 = t35 * t35;
+        let t140 = p.m_link7 * p.cy_link7 * t32
+            + (t22 * t138 + p.m_link7 * p.cx_link7 * t139);
+        let t141 = p.m_link7 * p.cx_link7 * t32
+            - ((p.m_link7 * p.cy_link7 * t139 + t26 * t138));
+        let t142 = t0[6].1 * t141 - t0[6].0 * t140;
+        let t143 = t97 * t18 + t90 * t19 + t20 * t103 - t21 * t136 - t105 * t76 + t24
+            - t28 + t33 + t37 + t42 - (t86 + t87) + t77 * t142;
+        let t144 = (t0[5].0 * t137 + t0[5].1 * t143);
+        out0[7] = t118 + t120 - t124 + t127 - t132 + t133 - t135 - t144;
+        let t145 = p.m_link4 * p.cx_link4 * p.cz_link4 - p.ixz_link4;
+        let t146 = t145 * t8;
+        let t147 = p.iyz_link4 - p.m_link4 * p.cy_link4 * p.cz_link4;
+        let t148 = t147 * t14;
+        let t149 = p.m_link4 * p.cy_link4 * p.cy_link4;
+        (
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
+            t139,
+            t140,
+            t141,
+            t142,
+            t143,
+            t144,
+            t145,
+            t146,
+            t147,
+            t148,
+            t149,
+        )
+    };
+    let (
         t150,
         t151,
         t152,
@@ -12304,38 +12294,37 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t156,
         t157,
         t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+        t165,
+        t166,
     ) = {
-        let t142 = p.iyy_link5 + t141 + t135;
-        let t143 = p.ixx_link5 + t134 + t141 + t114 - t142;
-        let t144 = t143 * t16 + t138 * t12 + t130 * t15;
-        let t145 = t12 * t144;
-        let t146 = p.m_link5 * p.cx_link5 * (t83 + t82 * t15 - t90 * t16);
-        let t147 = p.m_link5 * p.cy_link5 - p.m_link6 * p.cz_link6;
-        let t148 = t147 * (t87 + t90 * t12 - t86 * t15);
-        let t149 = t101 * t21 - t103 * t17 + t108 * t20;
-        let t150 = t83 + t17 * t93 - t21 * t91;
-        let t151 = t115 * t18 + t110 * t32 + t101 * t19 - (t17 * t149 + t20 * t111)
-            + t121 * t150 + t0[6].1 * t125 - t0[6].0 * t126;
-        let t152 = p.m_link7 * p.cx_link7 * t22 + p.m_link7 * p.cy_link7 * t26;
-        let t153 = t35 * t35;
-        let t154 = p.m_link7 * p.cy_link7 * t32
-            + (t22 * t152 + p.m_link7 * p.cx_link7 * t153);
-        let t155 = p.m_link7 * p.cx_link7 * t32
-            - ((p.m_link7 * p.cy_link7 * t153 + t26 * t152));
-        let t156 = t0[6].1 * t155 - t0[6].0 * t154;
-        let t157 = t110 * t18 + t103 * t19 + t20 * t116 - t21 * t149 - t118 * t150 + t24
-            - t28 + t33 + t37 + t42 + t98 - t100 + t96 * t156;
-        let t158 = (t0[5].0 * t151 + t0[5].1 * t157);
-        out0[7] = t131 + t133 - t137 + t140 - t145 + t146 - t148 - t158;
+        let t150 = p.m_link4 * p.cx_link4 * p.cx_link4;
+        let t151 = nalgebra::convert::<f64, T>(0.768_f64) * p.m_link5 * p.cz_link5;
+        let t152 = p.m_link5 + p.m_link6 + p.m_link7;
+        let t153 = p.izz_link4 + t149 + t150 + t129 + t151
+            + nalgebra::convert::<f64, T>(0.15426225000000002_f64) * t152;
+        let t154 = t153 * t9;
+        let t155 = p.m_link4 * p.cx_link4 * p.cy_link4 - p.ixy_link4
+            - (t58 * p.m_link5 * p.cz_link5
+                + nalgebra::convert::<f64, T>(0.03168_f64) * t152);
+        let t156 = t155 * t11 + t147 * t10;
+        let t157 = t11 * t156;
+        let t158 = p.m_link4 * p.cz_link4 * p.cz_link4;
+        let t159 = nalgebra::convert::<f64, T>(0.006806250000000001_f64);
+        let t160 = p.iyy_link4 + t158 + t150 + t159 * t152;
+        let t161 = p.ixx_link4 + t149 + t158 + t129 + t151
+            + nalgebra::convert::<f64, T>(0.147456_f64) * t152 - t160;
+        let t162 = t161 * t11 - t155 * t7 + t145 * t10;
+        let t163 = t7 * t162;
+        let t164 = p.m_link4 * p.cx_link4 - t58 * t152;
+        let t165 = t164 * t81;
+        let t166 = p.m_link4 * p.cy_link4 + p.m_link5 * p.cz_link5 + t60 * t152;
         (
-            t142,
-            t143,
-            t144,
-            t145,
-            t146,
-            t147,
-            t148,
-            t149,
             t150,
             t151,
             t152,
@@ -12345,17 +12334,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t156,
             t157,
             t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
+            t165,
+            t166,
         )
     };
     let (
-        t159,
-        t160,
-        t161,
-        t162,
-        t163,
-        t164,
-        t165,
-        t166,
         t167,
         t168,
         t169,
@@ -12366,38 +12355,40 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t174,
         t175,
         t176,
+        t177,
+        t178,
+        t179,
+        t180,
+        t181,
+        t182,
+        t183,
     ) = {
-        let t159 = p.m_link4 * p.cx_link4 * p.cz_link4 - p.ixz_link4;
-        let t160 = t159 * t8;
-        let t161 = p.iyz_link4 - p.m_link4 * p.cy_link4 * p.cz_link4;
-        let t162 = t161 * t14;
-        let t163 = p.m_link4 * p.cy_link4 * p.cy_link4;
-        let t164 = p.m_link4 * p.cx_link4 * p.cx_link4;
-        let t165 = nalgebra::convert::<f64, T>(0.768_f64) * p.m_link5 * p.cz_link5;
-        let t166 = p.m_link5 + p.m_link6 + p.m_link7;
-        let t167 = p.izz_link4 + t163 + t164 + t142 + t165
-            + nalgebra::convert::<f64, T>(0.15426225000000002_f64) * t166;
-        let t168 = t167 * t9;
-        let t169 = p.m_link4 * p.cx_link4 * p.cy_link4 - p.ixy_link4
-            - (t62 * p.m_link5 * p.cz_link5
-                + nalgebra::convert::<f64, T>(0.03168_f64) * t166);
-        let t170 = t169 * t11 + t161 * t10;
-        let t171 = t11 * t170;
-        let t172 = p.m_link4 * p.cz_link4 * p.cz_link4;
-        let t173 = nalgebra::convert::<f64, T>(0.006806250000000001_f64);
-        let t174 = p.iyy_link4 + t172 + t164 + t173 * t166;
-        let t175 = p.ixx_link4 + t163 + t172 + t142 + t165
-            + nalgebra::convert::<f64, T>(0.147456_f64) * t166 - t174;
-        let t176 = t175 * t11 - t169 * t7 + t159 * t10;
+        let t167 = t166 * t71;
+        let t168 = t117 * t16 + t119 * t12 + t123 * t15;
+        let t169 = t130 * t13 + t125 * t19 - t117 * t14 + t12 * t168 - t15 * t126
+            - t134 * t82 + t0[5].1 * t137 - t0[5].0 * t143;
+        let t170 = t0[4].0 * t169;
+        let t171 = t125 * t13 - t119 * t14 + t15 * t131 - t16 * t168
+            + p.m_link5 * p.cx_link5 * t82 + t89 + t91 + t96 + t99 + t104 + t107 - t109
+            + t116 - t114;
+        let t172 = t0[4].1 * t171;
+        let t173 = t105 * t17 + t108 * t21;
+        let t174 = t108 * t19 + (t17 * t173 + t105 * t84) + t0[6].1 * t140
+            + t0[6].0 * t141;
+        let t175 = t105 * t19 - ((t108 * t84 + t21 * t173)) + t115;
+        let t176 = (p.m_link5 * p.cx_link5 * t16 * t15 + t134 * t12 * t15)
+            - ((p.m_link5 * p.cx_link5 * t19 - t134 * t13))
+            - ((t0[5].1 * t175 - t0[5].0 * t174));
+        let t177 = t57 * t176;
+        let t178 = p.m_link5 * p.cx_link5 * t12 - t134 * t16;
+        let t179 = t15 * t15;
+        let t180 = t134 * t14 - ((t12 * t178 + p.m_link5 * p.cx_link5 * t179))
+            - (t0[5].1 * t174 + t0[5].0 * t175);
+        let t181 = p.m_link5 * p.cx_link5 * t14 + (t134 * t179 - t16 * t178)
+            + (t105 * t32 - t108 * t18) + (t108 * t17 * t20 - t105 * t21 * t20) + t142;
+        let t182 = t0[4].1 * t180 + t0[4].0 * t181;
+        let t183 = t74 * t182;
         (
-            t159,
-            t160,
-            t161,
-            t162,
-            t163,
-            t164,
-            t165,
-            t166,
             t167,
             t168,
             t169,
@@ -12408,16 +12399,16 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t174,
             t175,
             t176,
+            t177,
+            t178,
+            t179,
+            t180,
+            t181,
+            t182,
+            t183,
         )
     };
     let (
-        t177,
-        t178,
-        t179,
-        t180,
-        t181,
-        t182,
-        t183,
         t184,
         t185,
         t186,
@@ -12429,39 +12420,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t192,
         t193,
         t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
     ) = {
-        let t177 = t7 * t176;
-        let t178 = p.m_link4 * p.cx_link4 - t62 * t166;
-        let t179 = t178 * (t78 * t10 - t80 * t11 - t88);
-        let t180 = p.m_link4 * p.cy_link4 + p.m_link5 * p.cz_link5 + t64 * t166;
-        let t181 = t180 * (t75 + t74 * t10 - t80 * t7);
-        let t182 = t130 * t16 + t132 * t12 + t136 * t15;
-        let t183 = t89 + t16 * t86 - t12 * t82;
-        let t184 = t143 * t13 + t138 * t19 - t130 * t14 + t12 * t182 - t15 * t139
-            + t147 * t183 + t0[5].1 * t151 - t0[5].0 * t157;
-        let t185 = t0[4].0 * t184;
-        let t186 = t138 * t13 - t132 * t14 + t15 * t144 - t16 * t182
-            - p.m_link5 * p.cx_link5 * t183 + t102 + t104 + t109 + t112 + t117 + t120
-            - t122 + t129 - t127;
-        let t187 = t0[4].1 * t186;
-        let t188 = t118 * t17 + t121 * t21;
-        let t189 = t20 * t20;
-        let t190 = t121 * t19 + (t17 * t188 + t118 * t189) + t0[6].1 * t154
-            + t0[6].0 * t155;
-        let t191 = t118 * t19 - ((t121 * t189 + t21 * t188)) + t128;
-        let t192 = (p.m_link5 * p.cx_link5 * t16 * t15 + t147 * t12 * t15)
-            - ((p.m_link5 * p.cx_link5 * t19 - t147 * t13))
-            - ((t0[5].1 * t191 - t0[5].0 * t190));
-        let t193 = t65 * t192;
-        let t194 = p.m_link5 * p.cx_link5 * t12 - t147 * t16;
+        out0[6] = t146 + t148 + t154 + t157 + t163 - t165 + t167 + t170 + t172 + t177
+            + t183;
+        let t184 = p.ixz_link3 - p.m_link3 * p.cx_link3 * p.cz_link3;
+        let t185 = t184 * t4;
+        let t186 = p.iyz_link3 - p.m_link3 * p.cy_link3 * p.cz_link3;
+        let t187 = t186 * t9;
+        let t188 = p.m_link3 * p.cy_link3 * p.cy_link3;
+        let t189 = p.m_link3 * p.cx_link3 * p.cx_link3;
+        let t190 = p.m_link4 + t152;
+        let t191 = t159 * t190;
+        let t192 = p.izz_link3 + t188 + t189 + t160 + t191;
+        let t193 = qd[4] * t0[1].0 * t192 * t2;
+        let t194 = p.ixy_link3 - p.m_link3 * p.cx_link3 * p.cy_link3
+            + t57 * p.m_link4 * p.cz_link4;
+        let t195 = t194 * t6 + t186 * t5;
+        let t196 = t6 * t195;
+        let t197 = p.m_link3 * p.cz_link3 * p.cz_link3;
+        let t198 = p.iyy_link3 + t197 + t189 + t191;
+        let t199 = p.ixx_link3 + t188 + t197 + t160 - t198;
         (
-            t177,
-            t178,
-            t179,
-            t180,
-            t181,
-            t182,
-            t183,
             t184,
             t185,
             t186,
@@ -12473,14 +12457,14 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t192,
             t193,
             t194,
+            t195,
+            t196,
+            t197,
+            t198,
+            t199,
         )
     };
     let (
-        t195,
-        t196,
-        t197,
-        t198,
-        t199,
         t200,
         t201,
         t202,
@@ -12493,35 +12477,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t209,
         t210,
         t211,
+        t212,
+        t213,
+        t214,
+        t215,
     ) = {
-        let t195 = t15 * t15;
-        let t196 = t147 * t14 - ((t12 * t194 + p.m_link5 * p.cx_link5 * t195))
-            - (t0[5].1 * t190 + t0[5].0 * t191);
-        let t197 = p.m_link5 * p.cx_link5 * t14 + (t147 * t195 - t16 * t194)
-            + (t118 * t32 - t121 * t18) + (t121 * t17 * t20 - t118 * t21 * t20) + t156;
-        let t198 = t0[4].1 * t196 + t0[4].0 * t197;
-        let t199 = t76 * t198;
-        out0[6] = t160 + t162 + t168 + t171 + t177 + t179 + t181 + t185 + t187 + t193
-            + t199;
-        let t200 = p.ixz_link3 - p.m_link3 * p.cx_link3 * p.cz_link3;
-        let t201 = t200 * t4;
-        let t202 = p.iyz_link3 - p.m_link3 * p.cy_link3 * p.cz_link3;
-        let t203 = t202 * t9;
-        let t204 = p.m_link3 * p.cy_link3 * p.cy_link3;
-        let t205 = p.m_link3 * p.cx_link3 * p.cx_link3;
-        let t206 = p.m_link4 + t166;
-        let t207 = t173 * t206;
-        let t208 = p.izz_link3 + t204 + t205 + t174 + t207;
-        let t209 = qd[4] * t0[1].0 * t208 * t2;
-        let t210 = p.ixy_link3 - p.m_link3 * p.cx_link3 * p.cy_link3
-            + t65 * p.m_link4 * p.cz_link4;
-        let t211 = t210 * t6 + t202 * t5;
+        let t200 = t199 * t6 + t194 * t3 + t184 * t5;
+        let t201 = t3 * t200;
+        let t202 = p.m_link3 * p.cx_link3 + t57 * t190;
+        let t203 = t202 * t56;
+        let t204 = p.m_link3 * p.cy_link3 - p.m_link4 * p.cz_link4;
+        let t205 = t204 * t62;
+        let t206 = t145 * t11 - t147 * t7 + t153 * t10;
+        let t207 = t0[4].0 * t180 - t0[4].1 * t181;
+        let t208 = t161 * t8 + t155 * t14 + t145 * t9 - (t7 * t206 + t10 * t156)
+            - t166 * t59 + t0[4].1 * t169 - t0[4].0 * t171 - t60 * t207;
+        let t209 = t155 * t8 + t147 * t9 + t10 * t162 - t11 * t206 - t164 * t59
+            + t57 * t207 - ((t118 + t120 - t124 + t127 - t132 + t133 - t135 - t144));
+        let t210 = (t0[3].0 * t208 + t0[3].1 * t209);
+        let t211 = (t164 * t11 * t10 + t166 * t7 * t10) - ((t164 * t14 + t166 * t8))
+            + t207;
+        let t212 = t57 * t211;
+        out0[5] = t185 + t187 - t193 + t196 - t201 + t203 - t205 - t210 + t212;
+        let t213 = p.ixz_link2 - p.m_link2 * p.cx_link2 * p.cz_link2;
+        let t214 = p.iyz_link2 - p.m_link2 * p.cy_link2 * p.cz_link2;
+        let t215 = p.ixy_link2 - p.m_link2 * p.cx_link2 * p.cy_link2;
         (
-            t195,
-            t196,
-            t197,
-            t198,
-            t199,
             t200,
             t201,
             t202,
@@ -12534,13 +12515,13 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t209,
             t210,
             t211,
+            t212,
+            t213,
+            t214,
+            t215,
         )
     };
     let (
-        t212,
-        t213,
-        t214,
-        t215,
         t216,
         t217,
         t218,
@@ -12555,33 +12536,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t227,
         t228,
         t229,
+        t230,
+        t231,
+        t232,
     ) = {
-        let t212 = t6 * t211;
-        let t213 = p.m_link3 * p.cz_link3 * p.cz_link3;
-        let t214 = p.iyy_link3 + t213 + t205 + t207;
-        let t215 = p.ixx_link3 + t204 + t213 + t174 - t214;
-        let t216 = t215 * t6 + t210 * t3 + t200 * t5;
-        let t217 = t3 * t216;
-        let t218 = p.m_link3 * p.cx_link3 + t65 * t206;
-        let t219 = t218 * (t61 + t60 * t5 - t0[1].0 * t50 * t6);
-        let t220 = p.m_link3 * p.cy_link3 - p.m_link4 * p.cz_link4;
-        let t221 = t220 * (t68 + t0[1].0 * t50 * t3 - t67 * t5);
-        let t222 = t159 * t11 - t161 * t7 + t167 * t10;
-        let t223 = t63 + t7 * t78 - t11 * t74;
-        let t224 = t0[4].0 * t196 - t0[4].1 * t197;
-        let t225 = t175 * t8 + t169 * t14 + t159 * t9 - (t7 * t222 + t10 * t170)
-            - t180 * t223 + t0[4].1 * t184 - t0[4].0 * t186 - t64 * t224;
-        let t226 = t169 * t8 + t161 * t9 + t10 * t176 - t11 * t222 - t178 * t223
-            + t65 * t224 - ((t131 + t133 - t137 + t140 - t145 + t146 - t148 - t158));
-        let t227 = (t0[3].0 * t225 + t0[3].1 * t226);
-        let t228 = (t178 * t11 * t10 + t180 * t7 * t10) - ((t178 * t14 + t180 * t8))
-            + t224;
-        let t229 = t65 * t228;
+        let t216 = qd[4] * t214 - t0[1].0 * t215 * t2;
+        let t217 = p.m_link2 * p.cy_link2 * p.cy_link2;
+        let t218 = p.m_link2 * p.cz_link2 * p.cz_link2;
+        let t219 = p.m_link3 + t190;
+        let t220 = t198 + t47 * p.m_link3 * p.cz_link3
+            + nalgebra::convert::<f64, T>(0.099856_f64) * t219;
+        let t221 = p.m_link2 * p.cx_link2 * p.cx_link2;
+        let t222 = p.ixx_link2 + t217 + t218 + t220 - ((p.iyy_link2 + t218 + t221));
+        let t223 = qd[4] * t213 - t0[1].0 * t222 * t2 - t0[1].1 * t215 * t2;
+        let t224 = p.m_link2 * p.cy_link2 - (p.m_link3 * p.cz_link3 + t53 * t219);
+        let t225 = t184 * t6 + t186 * t3 + t192 * t5;
+        let t226 = t199 * t4 + t194 * t9 - qd[4] * t0[1].0 * t184 * t2 + t3 * t225
+            - t5 * t195 - t204 * t68 + t0[3].1 * t208 - t0[3].0 * t209;
+        let t227 = t166 * t11 - t164 * t7;
+        let t228 = t166 * t9 - ((t164 * t73 - t7 * t227)) + t182;
+        let t229 = t164 * t9 + (t166 * t73 + t11 * t227) - t176;
+        let t230 = t0[3].0 * t228 + t0[3].1 * t229;
+        let t231 = t194 * t4 - qd[4] * t0[1].0 * t186 * t2 + t5 * t200 - t6 * t225
+            + t202 * t68 + t146 + t148 + t154 + t157 + t163 + t167 - t165 + t170 + t172
+            + t177 + t183 + t57 * t230;
+        let t232 = t202 * t3 - t204 * t6;
         (
-            t212,
-            t213,
-            t214,
-            t215,
             t216,
             t217,
             t218,
@@ -12596,12 +12576,12 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t227,
             t228,
             t229,
+            t230,
+            t231,
+            t232,
         )
     };
     let (
-        t230,
-        t231,
-        t232,
         t233,
         t234,
         t235,
@@ -12616,31 +12596,45 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t244,
         t245,
         t246,
+        t247,
     ) = {
-        out0[5] = t201 + t203 - t209 + t212 - t217 + t219 - t221 - t227 + t229;
-        let t230 = p.ixz_link2 - p.m_link2 * p.cx_link2 * p.cz_link2;
-        let t231 = p.iyz_link2 - p.m_link2 * p.cy_link2 * p.cz_link2;
-        let t232 = p.ixy_link2 - p.m_link2 * p.cx_link2 * p.cy_link2;
-        let t233 = qd[4] * t231 - t0[1].0 * t232 * t2;
-        let t234 = p.m_link2 * p.cy_link2 * p.cy_link2;
-        let t235 = p.m_link2 * p.cz_link2 * p.cz_link2;
-        let t236 = p.m_link3 + t206;
-        let t237 = t214 + nalgebra::convert::<f64, T>(0.632_f64) * p.m_link3 * p.cz_link3
-            + nalgebra::convert::<f64, T>(0.099856_f64) * t236;
-        let t238 = p.m_link2 * p.cx_link2 * p.cx_link2;
-        let t239 = p.ixx_link2 + t234 + t235 + t237 - ((p.iyy_link2 + t235 + t238));
-        let t240 = qd[4] * t230 - t0[1].0 * t239 * t2 - t0[1].1 * t232 * t2;
-        let t241 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t242 = p.m_link2 * p.cy_link2 - (p.m_link3 * p.cz_link3 + t241 * t236);
-        let t243 = t200 * t6 + t202 * t3 + t208 * t5;
-        let t244 = t70 + t6 * t67 - t3 * t60;
-        let t245 = t215 * t4 + t210 * t9 - qd[4] * t0[1].0 * t200 * t2 + t3 * t243
-            - t5 * t211 + t220 * t244 + t0[3].1 * t225 - t0[3].0 * t226;
-        let t246 = t180 * t11 - t178 * t7;
+        let t233 = qd[4] * t0[1].0 * t204 * t2 - ((t3 * t232 + t202 * t63))
+            + t0[3].1 * t228 - t0[3].0 * t229;
+        let t234 = t211 - (qd[4] * t0[1].0 * t202 * t2 + (t204 * t63 - t6 * t232));
+        let t235 = t0[2].1 * t233 - t0[2].0 * t234;
+        out0[4] = qd[4] * t0[1].0 * t214 * t2 - qd[4] * t0[1].1 * t213 * t2
+            - t0[1].0 * t2 * t216 + t0[1].1 * t2 * t223 + p.m_link2 * p.cx_link2 * t65
+            + t224 * t52 + t0[2].0 * t226 + t0[2].1 * t231 + t66 * t235;
+        let t236 = t43 * p.m_link1 * p.cx_link1 * t45 * t46;
+        let t237 = p.m_link1 * p.cy_link1 + p.m_link2 * p.cz_link2;
+        let t238 = t43 * t50 * t237 * t46;
+        let t239 = qd[4] * (p.izz_link2 + t217 + t221 + t220) - t0[1].0 * t213 * t2
+            - t0[1].1 * t214 * t2;
+        let t240 = t0[2].0 * t233 + t0[2].1 * t234;
+        let t241 = (t0[1].0
+            * (qd[4] * t0[1].0 * t215 * t2 - qd[4] * t0[1].1 * t222 * t2
+                - (t0[1].1 * t2 * t239 + qd[4] * t216) + t43 * t45 * t224 * t46
+                + t0[2].1 * t226 - t0[2].0 * t231 - t53 * t240)
+            + t0[1].1
+                * (qd[4] * t223 + t0[1].0 * t2 * t239 - qd[4] * t0[1].1 * t215 * t2
+                    - t49 * p.m_link2 * p.cx_link2 * t45 * t46
+                    - ((t185 + t187 - t193 + t196 - t201 + t203 - t205 + t212 - t210))));
+        out0[3] = t236 + t238 - t241;
+        let t242 = t0[1].0 * t224 * t2 - p.m_link2 * p.cx_link2 * t0[1].1 * t2;
+        let t243 = t0[1].1
+            * (t235 - ((p.m_link2 * p.cx_link2 * t67 - t0[1].1 * t2 * t242)))
+            + t0[1].0
+                * ((t224 * t67 + t0[1].0 * t2 * t242)
+                    + ((t202 * t6 * t5 + t204 * t3 * t5) - ((t202 * t9 - t204 * t4))
+                        - t230)) - p.m_link1 * p.cx_link1 * t54;
+        let t244 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t245 = t240
+            - t244
+                * (qd[4] * p.m_link2 * p.cx_link2 * t0[1].0 * t2
+                    + qd[4] * t0[1].1 * t224 * t2) - t237 * t54;
+        let t246 = t45 * t243 + t50 * t245;
+        let t247 = p.ixy_wheel_l - p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l;
         (
-            t230,
-            t231,
-            t232,
             t233,
             t234,
             t235,
@@ -12655,10 +12649,10 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t244,
             t245,
             t246,
+            t247,
         )
     };
     let (
-        t247,
         t248,
         t249,
         t250,
@@ -12675,42 +12669,34 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t261,
         t262,
         t263,
+        t264,
     ) = {
-        let t247 = t10 * t10;
-        let t248 = t180 * t9 - ((t178 * t247 - t7 * t246)) + t198;
-        let t249 = t178 * t9 + (t180 * t247 + t11 * t246) - t192;
-        let t250 = t0[3].0 * t248 + t0[3].1 * t249;
-        let t251 = t210 * t4 - qd[4] * t0[1].0 * t202 * t2 + t5 * t216 - t6 * t243
-            - t218 * t244 + t160 + t162 + t168 + t171 + t177 + t179 + t181 + t185 + t187
-            + t193 + t199 + t65 * t250;
-        let t252 = t218 * t3 - t220 * t6;
-        let t253 = t5 * t5;
-        let t254 = qd[4] * t0[1].0 * t220 * t2 - ((t3 * t252 + t218 * t253))
-            + t0[3].1 * t248 - t0[3].0 * t249;
-        let t255 = t228 - (qd[4] * t0[1].0 * t218 * t2 + (t220 * t253 - t6 * t252));
-        let t256 = t0[2].1 * t254 - t0[2].0 * t255;
-        out0[4] = qd[4] * t0[1].0 * t231 * t2 - qd[4] * t0[1].1 * t230 * t2
-            - t0[1].0 * t2 * t233 + t0[1].1 * t2 * t240
-            + p.m_link2 * p.cx_link2 * (qd[4] * t0[1].1 * t50 + t0[1].0 * t54 * t2 - t69)
-            - t242 * (t57 + qd[4] * t0[1].0 * t50 - t0[1].1 * t54 * t2) + t0[2].0 * t245
-            + t0[2].1 * t251 + t52 * t256;
-        let t257 = p.m_link1 * p.cx_link1 * (t50 * t2 - t51);
-        let t258 = p.m_link1 * p.cy_link1 + p.m_link2 * p.cz_link2;
-        let t259 = t258 * (t55 - t54 * t2);
-        let t260 = qd[4] * (p.izz_link2 + t234 + t238 + t237) - t0[1].0 * t230 * t2
-            - t0[1].1 * t231 * t2;
-        let t261 = t50 * t2 * t0[1].0 * t0[1].0 + t50 * t2 * t0[1].1 * t0[1].1 - t51;
-        let t262 = t0[2].0 * t254 + t0[2].1 * t255;
-        let t263 = (t0[1].0
-            * (qd[4] * t0[1].0 * t232 * t2 - qd[4] * t0[1].1 * t239 * t2
-                - (t0[1].1 * t2 * t260 + qd[4] * t233) + t242 * t261 + t0[2].1 * t245
-                - t0[2].0 * t251 - t241 * t262)
-            + t0[1].1
-                * (qd[4] * t240 + t0[1].0 * t2 * t260 - qd[4] * t0[1].1 * t232 * t2
-                    - p.m_link2 * p.cx_link2 * t261
-                    - ((t201 + t203 - t209 + t212 - t217 + t219 - t221 + t229 - t227))));
+        let t248 = T::one() / p.r;
+        let t249 = qd[0] * t0[7].1 * t248;
+        let t250 = qd[1] * t0[7].0 * t248;
+        let t251 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t252 = t249 + t250 - t251 * qd[2] * t248;
+        let t253 = qd[1] * qd[2] * t0[7].1 * t248 - qd[0] * qd[2] * t0[7].0 * t248;
+        let t254 = p.ixz_wheel_l - p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l;
+        let t255 = t254 * t252 - qd[2] * t247;
+        let t256 = nalgebra::convert::<f64, T>(0.24_f64);
+        let t257 = p.m_wheel_l * p.cy_wheel_l * t253
+            + (p.m_wheel_l * p.cx_wheel_l * t46
+                + p.m_wheel_l * p.cx_wheel_l * t252 * t252);
+        let t258 = p.ixy_wheel_r - p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r;
+        let t259 = t249 + t250 + t256 * qd[2] * t248;
+        let t260 = p.ixz_wheel_r - p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r;
+        let t261 = t260 * t259 - qd[2] * t258;
+        let t262 = p.m_wheel_r * p.cy_wheel_r * t253
+            + (p.m_wheel_r * p.cx_wheel_r * t46
+                + p.m_wheel_r * p.cx_wheel_r * t259 * t259);
+        let t263 = (p.izz_wheel_r + p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r
+            + p.m_wheel_r * p.cx_wheel_r * p.cx_wheel_r) * t253 - qd[2] * t260 * t259
+            - t51 * p.m_wheel_r * p.cx_wheel_r + qd[2] * t261;
+        let t264 = (p.izz_wheel_l + p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l
+            + p.m_wheel_l * p.cx_wheel_l * p.cx_wheel_l) * t253 - qd[2] * t254 * t252
+            - t51 * p.m_wheel_l * p.cx_wheel_l + qd[2] * t255;
         (
-            t247,
             t248,
             t249,
             t250,
@@ -12727,147 +12713,31 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t261,
             t262,
             t263,
-        )
-    };
-    let (
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
-    ) = {
-        out0[3] = t257 - t259 - t263;
-        let t264 = t2 * t2;
-        let t265 = t0[1].0 * t242 * t2 - p.m_link2 * p.cx_link2 * t0[1].1 * t2;
-        let t266 = qd[4] * qd[4];
-        let t267 = t0[1].1
-            * (t256 - ((p.m_link2 * p.cx_link2 * t266 - t0[1].1 * t2 * t265)))
-            + t0[1].0
-                * ((t242 * t266 + t0[1].0 * t2 * t265)
-                    + ((t218 * t6 * t5 + t220 * t3 * t5) - ((t218 * t9 - t220 * t4))
-                        - t250)) - p.m_link1 * p.cx_link1 * t264;
-        let t268 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t269 = t262
-            - t268
-                * (qd[4] * p.m_link2 * p.cx_link2 * t0[1].0 * t2
-                    + qd[4] * t0[1].1 * t242 * t2) - t258 * t264;
-        let t270 = t46 * t267 + t44 * t269;
-        let t271 = p.ixy_wheel_l - p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l;
-        let t272 = T::one() / p.r;
-        let t273 = qd[0] * t0[7].1 * t272;
-        let t274 = qd[1] * t0[7].0 * t272;
-        let t275 = nalgebra::convert::<f64, T>(0.24_f64);
-        let t276 = t273 + t274 - t275 * qd[2] * t272;
-        let t277 = qd[1] * qd[2] * t0[7].1 * t272 - qd[0] * qd[2] * t0[7].0 * t272;
-        let t278 = p.ixz_wheel_l - p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l;
-        let t279 = t278 * t276 - qd[2] * t271;
-        let t280 = qd[2] * t45;
-        (
             t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
         )
     };
-    let (
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-    ) = {
-        let t281 = t45 - t275 * qd[2];
-        let t282 = qd[2] * qd[2];
-        let t283 = p.m_wheel_l * p.cy_wheel_l * t277
-            + (p.m_wheel_l * p.cx_wheel_l * t282
-                + p.m_wheel_l * p.cx_wheel_l * t276 * t276);
-        let t284 = p.ixy_wheel_r - p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r;
-        let t285 = nalgebra::convert::<f64, T>(0.24_f64);
-        let t286 = t273 + t274 + t285 * qd[2] * t272;
-        let t287 = p.ixz_wheel_r - p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r;
-        let t288 = t287 * t286 - qd[2] * t284;
-        let t289 = t45 + t285 * qd[2];
-        let t290 = p.m_wheel_r * p.cy_wheel_r * t277
-            + (p.m_wheel_r * p.cx_wheel_r * t282
-                + p.m_wheel_r * p.cx_wheel_r * t286 * t286);
-        let t291 = (p.izz_wheel_r + p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r
-            + p.m_wheel_r * p.cx_wheel_r * p.cx_wheel_r) * t277 - qd[2] * t287 * t286
-            + qd[2] * t288
-            + p.m_wheel_r * p.cx_wheel_r * (t286 * t289 - (t56 + t286 * t289));
-        let t292 = (p.izz_wheel_l + p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l
-            + p.m_wheel_l * p.cx_wheel_l * p.cx_wheel_l) * t277 - qd[2] * t278 * t276
-            + qd[2] * t279
-            + p.m_wheel_l * p.cx_wheel_l * (t276 * t281 - (t56 + t276 * t281));
-        out0[2] = t257 - t259 - t263 + t48 * t270
-            - (((p.iyz_wheel_l - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l) * t277
-                - qd[2] * t271 * t276 + t276 * t279
-                - p.m_wheel_l * p.cx_wheel_l * (qd[2] * t281 - t280))) + t275 * t283
-            - (((p.iyz_wheel_r - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r) * t277
-                - qd[2] * t284 * t286 + t286 * t288
-                - p.m_wheel_r * p.cx_wheel_r * (qd[2] * t289 - t280))) - t285 * t290
-            + t285 * t272 * t291 - t275 * t272 * t292;
-        let t293 = t44 * t267 - t46 * t269
-            - (p.m_base_link * p.cx_base_link + t48 * (p.m_link1 + p.m_link2 + t236))
-                * t282 - t290 - t283;
-        let t294 = t270
+    let (t265, t266) = {
+        out0[2] = t236 + t238 - t241 + t43 * t246
+            - (((p.iyz_wheel_l - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l) * t253
+                - qd[2] * t247 * t252 + t252 * t255
+                + t256 * p.m_wheel_l * p.cx_wheel_l * t46)) + t251 * t257
+            - (((p.iyz_wheel_r - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r) * t253
+                - qd[2] * t258 * t259 + t259 * t261
+                - t251 * p.m_wheel_r * p.cx_wheel_r * t46)) - t256 * t262
+            + t256 * t248 * t263 - t251 * t248 * t264;
+        let t265 = t50 * t243 - t45 * t245
+            - (p.m_base_link * p.cx_base_link + t43 * (p.m_link1 + p.m_link2 + t219))
+                * t46 - t262 - t257;
+        let t266 = t246
             - (p.m_base_link * p.cy_base_link + p.m_wheel_l * p.cz_wheel_l
-                + t285 * p.m_wheel_l + p.m_wheel_r * p.cz_wheel_r - t275 * p.m_wheel_r)
-                * t282 - t268 * qd[2] * p.m_wheel_r * p.cy_wheel_r * t286
-            - t268 * qd[2] * p.m_wheel_l * p.cy_wheel_l * t276;
-        out0[0] = t0[7].1 * t293 - t0[7].0 * t294 + t0[7].1 * t272 * t291
-            + t0[7].1 * t272 * t292;
-        out0[1] = t0[7].0 * t293 + t0[7].1 * t294 + t0[7].0 * t272 * t291
-            + t0[7].0 * t272 * t292;
-        (
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-        )
+                + t256 * p.m_wheel_l + p.m_wheel_r * p.cz_wheel_r - t251 * p.m_wheel_r)
+                * t46 - t244 * qd[2] * p.m_wheel_r * p.cy_wheel_r * t259
+            - t244 * qd[2] * p.m_wheel_l * p.cy_wheel_l * t252;
+        out0[0] = t0[7].1 * t265 - t0[7].0 * t266 + t0[7].1 * t248 * t263
+            + t0[7].1 * t248 * t264;
+        out0[1] = t0[7].0 * t265 + t0[7].1 * t266 + t0[7].0 * t248 * t263
+            + t0[7].0 * t248 * t264;
+        (t265, t266)
     };
     out0
 }

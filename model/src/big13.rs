@@ -10829,26 +10829,7 @@ pub fn bias<T: nalgebra::RealField + Copy>(
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 13> {
     let mut out0 = nalgebra::SVector::<T, 13>::zeros();
-    let (
-        t0,
-        t1,
-        t2,
-        t3,
-        t4,
-        t5,
-        t6,
-        t7,
-        t8,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t14,
-        t15,
-        t16,
-        t17,
-    ) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15) = {
         let t0 = crate::trig::sin_cos_n([
             q[4],
             q[5],
@@ -10871,17 +10852,24 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             + nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * qd[12];
         let t8 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
         let t9 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t10 = qd[1] * t0[9].1 - qd[0] * t0[9].0;
-        let t11 = qd[0] * t0[9].1 + qd[1] * t0[9].0;
-        let t12 = nalgebra::convert::<f64, T>(0.062_f64);
-        let t13 = t10 - t12 * qd[2];
-        let t14 = nalgebra::convert::<f64, T>(0.02_f64);
-        let t15 = t13 + t14 * qd[2];
-        let t16 = t0[7].1 * t15 - t0[7].0 * t11;
-        let t17 = qd[2] * t0[7].1 * t10 - qd[2] * t0[7].0 * t11 + qd[11] * t16;
-        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16, t17)
+        let t10 = qd[2] * qd[2];
+        let t11 = t2 * t2;
+        let t12 = nalgebra::convert::<f64, T>(0.041999999999999996_f64) * t0[7].1 * t10
+            - nalgebra::convert::<f64, T>(0.08_f64) * t11;
+        out0[12] = t0[8].0 * t2 * t5 - t1 * qd[12] * t0[8].1 * t2
+            - t3 * qd[12] * t0[8].0 * t2 + t0[8].1 * t2 * t7
+            - t8 * (t9 * t0[8].1 + t0[8].0 * t12)
+            + nalgebra::convert::<f64, T>(0.022500030000000004_f64)
+                * (t0[8].1 * t12 - t9 * t0[8].0);
+        let t13 = nalgebra::convert::<f64, T>(0.0037884033599999995_f64) * t0[7].0 * t10;
+        let t14 = nalgebra::convert::<f64, T>(8.399999999999998e-10_f64) * t0[7].1 * t10;
+        let t15 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t2
+            - t1 * t0[8].0 * t2 + nalgebra::convert::<f64, T>(0.0041600489_f64) * qd[12];
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15)
     };
     let (
+        t16,
+        t17,
         t18,
         t19,
         t20,
@@ -10896,44 +10884,37 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t29,
         t30,
         t31,
-        t32,
-        t33,
     ) = {
-        let t18 = t0[7].1 * t11 + t0[7].0 * t15;
-        let t19 = t0[8].1 * t18 - qd[3] * t0[8].0;
-        let t20 = t16 + nalgebra::convert::<f64, T>(0.08_f64) * t2;
-        let t21 = qd[3] * t0[8].1 + t0[8].0 * t18;
-        out0[12] = t0[8].0 * t2 * t5 - t1 * qd[12] * t0[8].1 * t2
-            - t3 * qd[12] * t0[8].0 * t2 + t0[8].1 * t2 * t7
-            + t8
-                * (qd[12] * t19 + t0[8].0 * t2 * t20
-                    - (t9 * t0[8].1 + t0[8].0 * t17 + qd[12] * t19))
-            + nalgebra::convert::<f64, T>(0.022500030000000004_f64)
-                * (t0[8].1 * t17 - t9 * t0[8].0 - qd[12] * t21 + qd[12] * t21
-                    - t0[8].1 * t2 * t20);
-        let t22 = qd[2] * t0[7].1 * t11 + qd[2] * t0[7].0 * t10 + qd[11] * t18;
-        let t23 = nalgebra::convert::<f64, T>(0.09020008_f64) * (t18 * t2 - t22);
-        let t24 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t25 = t24 * (t17 - t16 * t2);
-        let t26 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t2
-            - t1 * t0[8].0 * t2 + nalgebra::convert::<f64, T>(0.0041600489_f64) * qd[12];
-        let t27 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t28 = t0[8].0 * t2 * t21 + t0[8].1 * t2 * t19 - t22;
-        let t29 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
-        let t30 = (t0[8].0
+        let t16 = (t0[8].0
             * (t6 * qd[12] * t0[8].1 * t2
                 + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * qd[12]
-                    * t0[8].0 * t2 + qd[12] * t5 - t0[8].1 * t2 * t26 - t27 * t28)
+                    * t0[8].0 * t2 + qd[12] * t5 - t0[8].1 * t2 * t15
+                + nalgebra::convert::<f64, T>(0.00094500126_f64) * t0[7].0 * t10)
             + t0[8].1
-                * (qd[12] * t7 + t0[8].0 * t2 * t26 - t4 * qd[12] * t0[8].1 * t2
-                    - t29 * t28));
-        let t31 = t8 * qd[12] * t0[8].0 * t2 - t27 * qd[12] * t0[8].1 * t2;
-        let t32 = nalgebra::convert::<f64, T>(0.16_f64) * t31;
-        out0[11] = t23 - t25 - t30 - t32;
-        let t33 = t29 * t0[8].1 * t2 + t27 * t0[8].0 * t2;
-        (t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31, t32, t33)
+                * (qd[12] * t7 + t0[8].0 * t2 * t15 - t4 * qd[12] * t0[8].1 * t2
+                    + nalgebra::convert::<f64, T>(0.0018270021000000001_f64) * t0[7].0
+                        * t10));
+        let t17 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t18 = t8 * qd[12] * t0[8].0 * t2 - t17 * qd[12] * t0[8].1 * t2;
+        let t19 = nalgebra::convert::<f64, T>(0.16_f64) * t18;
+        out0[11] = -(t13 + t14 + t16 + t19);
+        let t20 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t21 = qd[2] + qd[4];
+        let t22 = qd[5] * t0[2].1 + t0[1].0 * t0[2].0 * t21;
+        let t23 = qd[6] * t22 - qd[5] * t0[1].1 * t0[2].1 * t21;
+        let t24 = qd[6] + t0[1].1 * t21;
+        let t25 = qd[5] * t0[2].0 - t0[1].0 * t0[2].1 * t21;
+        let t26 = t0[3].1 * t24 - t0[3].0 * t25;
+        let t27 = t0[3].1 * t23 - qd[5] * t0[1].0 * t0[3].0 * t21 + qd[7] * t26;
+        let t28 = qd[5] * t0[1].1 * t0[2].0 * t21 - qd[6] * t25;
+        let t29 = qd[7] - t22;
+        let t30 = t0[3].1 * t25 + t0[3].0 * t24;
+        let t31 = t0[4].1 * t29 + t0[4].0 * t30;
+        (t16, t17, t18, t19, t20, t21, t22, t23, t24, t25, t26, t27, t28, t29, t30, t31)
     };
     let (
+        t32,
+        t33,
         t34,
         t35,
         t36,
@@ -10949,29 +10930,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t46,
         t47,
         t48,
-        t49,
-        t50,
-        t51,
     ) = {
-        let t34 = qd[12] * qd[12];
-        let t35 = t0[8].1 * t2 * t33 + t8 * t34;
-        let t36 = t27 * t34 + t0[8].0 * t2 * t33;
-        let t37 = qd[2] + qd[4];
-        let t38 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t39 = nalgebra::convert::<f64, T>(3.333592032_f64);
-        let t40 = t38 * t0[1].1 * t37 - t39 * t0[1].0 * t37;
-        let t41 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t42 = qd[5] * qd[5];
-        let t43 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t44 = qd[5] * t0[2].1 + t0[1].0 * t0[2].0 * t37;
-        let t45 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t47 = qd[5] * t0[2].0 - t0[1].0 * t0[2].1 * t37;
-        let t48 = t45 * t44 - t46 * t47;
-        let t49 = qd[6] + t0[1].1 * t37;
-        let t50 = t49 * t49;
-        let t51 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t32 = t0[4].1 * t27 + t0[4].0 * t28 - qd[8] * t31;
+        let t33 = qd[5] * t0[1].0 * t0[3].1 * t21 + t0[3].0 * t23 + qd[7] * t30;
+        let t34 = qd[8] + t26;
+        let t35 = t0[4].1 * t30 - t0[4].0 * t29;
+        let t36 = t0[5].1 * t34 - t0[5].0 * t35;
+        let t37 = t0[5].1 * t32 - t0[5].0 * t33 + qd[9] * t36;
+        let t38 = t0[4].1 * t28 - t0[4].0 * t27 - qd[8] * t35;
+        let t39 = qd[9] + t31;
+        let t40 = t0[5].1 * t35 + t0[5].0 * t34;
+        let t41 = t0[6].1 * t39 - t0[6].0 * t40;
+        let t42 = t0[6].1 * t37 - t0[6].0 * t38 + qd[10] * t41;
+        let t43 = t20 * t42;
+        let t44 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t45 = t0[6].1 * t40 + t0[6].0 * t39;
+        let t46 = t0[6].1 * t38 + t0[6].0 * t37 + qd[10] * t45;
+        let t47 = t44 * t46;
+        let t48 = t0[5].1 * t33 + t0[5].0 * t32 + qd[9] * t40;
         (
+            t32,
+            t33,
             t34,
             t35,
             t36,
@@ -10987,12 +10966,12 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t46,
             t47,
             t48,
-            t49,
-            t50,
-            t51,
         )
     };
     let (
+        t49,
+        t50,
+        t51,
         t52,
         t53,
         t54,
@@ -11007,30 +10986,29 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t63,
         t64,
         t65,
-        t66,
-        t67,
-        t68,
-        t69,
     ) = {
-        let t52 = qd[5] * t0[1].1 * t0[2].0 * t37 - qd[6] * t47;
-        let t53 = t0[3].1 * t49 - t0[3].0 * t47;
-        let t54 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t55 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t56 = t0[3].1 * t47 + t0[3].0 * t49;
-        let t57 = t54 * t53 + t55 * t56;
-        let t58 = qd[7] - t44;
-        let t59 = t58 * t58;
-        let t60 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t61 = qd[6] * t44 - qd[5] * t0[1].1 * t0[2].1 * t37;
-        let t62 = qd[5] * t0[1].0 * t0[3].1 * t37 + t0[3].0 * t61 + qd[7] * t56;
-        let t63 = t0[4].1 * t58 + t0[4].0 * t56;
-        let t64 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t65 = t0[4].1 * t56 - t0[4].0 * t58;
-        let t66 = t64 * t63 - t60 * t65;
-        let t67 = qd[8] + t53;
-        let t68 = t67 * t67;
-        let t69 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t49 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t48;
+        let t50 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t51 = qd[10] - t36;
+        let t52 = t50 * t45 + t44 * t51;
+        let t53 = t45 * t52;
+        let t54 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t55 = t54 * t45 - t50 * t41 - t20 * t51;
+        let t56 = t41 * t55;
+        let t57 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t58 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t59 = t58 * t0[0].0 * t10
+            + nalgebra::convert::<f64, T>(0.632_f64) * qd[5] * t0[1].1 * t21;
+        let t60 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t61 = t60 * t0[0].1 * t0[1].1 * t10 + t9 * t0[1].0;
+        let t62 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t63 = t21 * t21;
+        let t64 = t61 + t62 * t0[1].1 * t0[1].0 * t63;
+        let t65 = t0[2].1 * t59 + t0[2].0 * t64;
         (
+            t49,
+            t50,
+            t51,
             t52,
             t53,
             t54,
@@ -11045,13 +11023,13 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t63,
             t64,
             t65,
-            t66,
-            t67,
-            t68,
-            t69,
         )
     };
     let (
+        t66,
+        t67,
+        t68,
+        t69,
         t70,
         t71,
         t72,
@@ -11065,31 +11043,29 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t80,
         t81,
         t82,
-        t83,
-        t84,
-        t85,
-        t86,
-        t87,
     ) = {
-        let t70 = t0[3].1 * t61 - qd[5] * t0[1].0 * t0[3].0 * t37 + qd[7] * t53;
-        let t71 = t0[4].1 * t52 - t0[4].0 * t70 - qd[8] * t65;
-        let t72 = t0[5].1 * t67 - t0[5].0 * t65;
-        let t73 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
-        let t74 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t75 = t0[5].1 * t65 + t0[5].0 * t67;
-        let t76 = t73 * t72 + t74 * t75;
-        let t77 = qd[9] + t63;
-        let t78 = t77 * t77;
-        let t79 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t80 = t0[4].1 * t70 + t0[4].0 * t52 - qd[8] * t63;
-        let t81 = t0[5].1 * t62 + t0[5].0 * t80 + qd[9] * t75;
-        let t82 = t0[6].1 * t77 - t0[6].0 * t75;
-        let t83 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t84 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t85 = t0[6].1 * t75 + t0[6].0 * t77;
-        let t86 = t83 * t82 + t84 * t85;
-        let t87 = qd[10] - t72;
+        let t66 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t68 = t65 + t66 * t25 * t22 - t67 * qd[5] * t0[1].0 * t21;
+        let t69 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t70 = t69 * t26 * t29 - t67 * t30 * t29 - t68 + t69 * t27 - t66 * t33;
+        let t71 = t0[2].0 * t59 - t0[2].1 * t64;
+        let t72 = t24 * t24;
+        let t73 = t71 - (t67 * t22 * t22 + t67 * t72);
+        let t74 = t58 * t0[0].1 * t0[1].0 * t10 - t9 * t0[1].1;
+        let t75 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t76 = qd[5] * qd[5];
+        let t77 = t74 + t75 * t76 + t75 * t63 * t0[1].0 * t0[1].0;
+        let t78 = t66 * t25 * t24 - t77 - t67 * t28;
+        let t79 = t0[3].1 * t73 + t0[3].0 * t78;
+        let t80 = t69 * t30 + t66 * t26;
+        let t81 = t29 * t29;
+        let t82 = t79 + t26 * t80 + t66 * t81 + t69 * t28;
         (
+            t66,
+            t67,
+            t68,
+            t69,
             t70,
             t71,
             t72,
@@ -11103,14 +11079,14 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t80,
             t81,
             t82,
-            t83,
-            t84,
-            t85,
-            t86,
-            t87,
         )
     };
     let (
+        t83,
+        t84,
+        t85,
+        t86,
+        t87,
         t88,
         t89,
         t90,
@@ -11122,6 +11098,27 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t96,
         t97,
         t98,
+    ) = {
+        let t83 = t0[4].1 * t70 + t0[4].0 * t82;
+        let t84 = t83 + t58 * t40 * t39 + t60 * t48;
+        let t85 = t0[4].1 * t82 - t0[4].0 * t70;
+        let t86 = t0[3].1 * t78 - t0[3].0 * t73;
+        let t87 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t88 = t66 * t28 + t86 - (t87 * t81 + t30 * t80);
+        let t89 = t0[5].1 * t85 + t0[5].0 * t88;
+        let t90 = t39 * t39;
+        let t91 = t89 - (t60 * t36 * t36 + t60 * t90);
+        let t92 = t57 * (t0[6].1 * t84 - t0[6].0 * t91);
+        let t93 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t94 = t93 * (t0[6].1 * t91 + t0[6].0 * t84);
+        out0[10] = t47 - t43 + t49 - t53 - t56 + t92 + t94;
+        let t95 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t96 = t95 * t37;
+        let t97 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t98 = t97 * t48;
+        (t83, t84, t85, t86, t87, t88, t89, t90, t91, t92, t93, t94, t95, t96, t97, t98)
+    };
+    let (
         t99,
         t100,
         t101,
@@ -11129,48 +11126,6 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t103,
         t104,
         t105,
-    ) = {
-        let t88 = t87 * t87;
-        let t89 = t79 * t81 - ((t82 * t86 + t83 * t88));
-        let t90 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t91 = t90 * t81 + (t79 * t88 + t85 * t86);
-        let t92 = t0[6].1 * t89 - t0[6].0 * t91 - (t69 * t71 + (t72 * t76 + t73 * t78));
-        let t93 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
-        let t94 = t0[5].1 * t80 - t0[5].0 * t62 + qd[9] * t72;
-        let t95 = t0[6].1 * t71 + t0[6].0 * t94 + qd[10] * t85;
-        let t96 = t0[6].1 * t94 - t0[6].0 * t71 + qd[10] * t82;
-        let t97 = (t84 * t96 - t83 * t95) + (t84 * t82 * t87 - t90 * t85 * t87);
-        let t98 = (t69 * t78 + t75 * t76) - t93 * t71 + t97;
-        let t99 = t60 * t62 + (t63 * t66 + t64 * t68) + t0[5].1 * t92 - t0[5].0 * t98;
-        let t100 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t101 = t0[6].0 * t89 + t0[6].1 * t91;
-        let t102 = t64 * t62 - ((t100 * t68 - t65 * t66))
-            - ((t101 - ((t74 * t94 - t73 * t81) + (t74 * t72 * t77 - t93 * t75 * t77))));
-        let t103 = t0[4].1 * t99 - t0[4].0 * t102;
-        let t104 = t51 * t52 + (t53 * t57 + t54 * t59) + t103;
-        let t105 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        (
-            t88,
-            t89,
-            t90,
-            t91,
-            t92,
-            t93,
-            t94,
-            t95,
-            t96,
-            t97,
-            t98,
-            t99,
-            t100,
-            t101,
-            t102,
-            t103,
-            t104,
-            t105,
-        )
-    };
-    let (
         t106,
         t107,
         t108,
@@ -11181,38 +11136,37 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t113,
         t114,
         t115,
-        t116,
-        t117,
-        t118,
-        t119,
-        t120,
-        t121,
-        t122,
     ) = {
-        let t106 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t107 = (t64 * t71 + t60 * t80) - ((t106 * t65 * t67 + t60 * t63 * t67))
-            + t0[5].0 * t92 + t0[5].1 * t98;
-        let t108 = t105 * t52 - ((t51 * t59 + t56 * t57)) + t107;
-        let t109 = t43 * qd[5] * t0[1].0 * t37 - ((t44 * t48 + t45 * t50))
-            + t0[3].1 * t104 - t0[3].0 * t108;
-        let t110 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t111 = t0[4].0 * t99 + t0[4].1 * t102;
-        let t112 = (t54 * t62 - t55 * t70) + (t105 * t56 * t58 - t55 * t53 * t58) + t111;
-        let t113 = t112 - (t110 * qd[5] * t0[1].0 * t37 + (t43 * t50 - t47 * t48));
-        let t114 = t0[2].1 * t109 - t0[2].0 * t113;
-        let t115 = (t0[1].1 * t37 * t40 + t41 * t42) + t114;
-        let t116 = t0[3].0 * t104 + t0[3].1 * t108;
-        let t117 = (t0[1].0 * t37 * t40 - t39 * t42)
-            + ((t110 * t47 * t49 + t46 * t44 * t49) - ((t45 * t52 - t46 * t61)) + t116);
-        out0[3] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-            - ((t0[8].1 * t36 - t0[8].0 * t35)) - ((t0[1].0 * t115 - t0[1].1 * t117));
-        let t118 = qd[2] * qd[2];
-        let t119 = qd[2] * t10 - qd[2] * t13;
-        let t120 = t2 * t2;
-        let t121 = nalgebra::convert::<f64, T>(0.09020008_f64) * t120 + t0[8].1 * t35
-            + t0[8].0 * t36;
-        let t122 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t99 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t38;
+        let t100 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
+        let t101 = t100 * t40 - t97 * t39;
+        let t102 = t40 * t101;
+        let t103 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
+        let t104 = t103 * t40 + t100 * t36 - t95 * t39;
+        let t105 = t36 * t104;
+        let t106 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t107 = t0[5].1 * t88 - t0[5].0 * t85;
+        let t108 = t106 * t107;
+        let t109 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t110 = t109 * t89;
+        let t111 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t51
+            - t20 * t45 - t44 * t41;
+        let t112 = t107 + t58 * t40 * t36 - t60 * t38;
+        let t113 = t54 * t42 + t50 * t46
+            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t48 + t41 * t111
+            + t51 * t52 + t93 * t112;
+        let t114 = t0[6].0 * t113;
+        let t115 = t51 * t55 - t45 * t111
+            - (t50 * t42 + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t48)
+            + t57 * t112;
         (
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
             t106,
             t107,
             t108,
@@ -11223,16 +11177,16 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t113,
             t114,
             t115,
-            t116,
-            t117,
-            t118,
-            t119,
-            t120,
-            t121,
-            t122,
         )
     };
     let (
+        t116,
+        t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
         t123,
         t124,
         t125,
@@ -11242,41 +11196,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t129,
         t130,
         t131,
-        t132,
-        t133,
-        t134,
-        t135,
-        t136,
-        t137,
-        t138,
     ) = {
-        let t123 = t24 * t120 + t122 * t31;
-        let t124 = t37 * t37;
-        let t125 = t0[1].1 * t115 + t0[1].0 * t117
-            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t124;
-        let t126 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
-        let t127 = t0[2].0 * t109 + t0[2].1 * t113;
-        let t128 = t122 * (t41 * qd[5] * t0[1].0 * t37 + t39 * qd[5] * t0[1].1 * t37)
-            + t127 - t126 * t124;
-        let t129 = nalgebra::convert::<f64, T>(1.4860000199999999_f64) * t118
-            + nalgebra::convert::<f64, T>(28.587003000000003_f64) * t119
-            - nalgebra::convert::<f64, T>(2.53520032_f64) * t118 + t0[7].0 * t123
-            - t0[7].1 * t121 + t0[0].1 * t125 - t0[0].0 * t128;
-        let t130 = nalgebra::convert::<f64, T>(0.0095_f64);
-        let t131 = t0[7].0 * t121 + t0[7].1 * t123;
-        let t132 = t0[0].0 * t125 + t0[0].1 * t128;
-        let t133 = t132 - t130 * t118 - t131;
-        let t134 = t133 - nalgebra::convert::<f64, T>(0.07600000000000001_f64) * t118;
-        let t135 = nalgebra::convert::<f64, T>(0.15837563451776648_f64);
-        let t136 = nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[1] * qd[2]
-            * t0[9].1
-            - nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[0] * qd[2]
-                * t0[9].0;
-        out0[0] = t0[9].1 * t129 - t0[9].0 * t134 + t135 * t0[9].1 * t136;
-        out0[1] = t0[9].0 * t129 + t0[9].1 * t134 + t135 * t0[9].0 * t136;
-        let t137 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t138 = t137 * t96;
+        let t116 = t0[6].1 * t115;
+        let t117 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t118 = (t93 * t42 - t57 * t46) + (t93 * t41 * t51 - t117 * t45 * t51);
+        let t119 = t60 * t118;
+        out0[9] = t98 - t96 - t99 + t102 - t105 + t108 + t110 + t114 + t116 + t119;
+        let t120 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t121 = t120 * t32;
+        let t122 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t123 = t122 * t38;
+        let t124 = nalgebra::convert::<f64, T>(0.032564153298_f64);
+        let t125 = t124 * t33;
+        let t126 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t127 = t122 * t34 - t126 * t35;
+        let t128 = t35 * t127;
+        let t129 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
+        let t130 = t129 * t35 + t126 * t31 - t120 * t34;
+        let t131 = t31 * t130;
         (
+            t116,
+            t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
             t123,
             t124,
             t125,
@@ -11286,16 +11231,16 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t129,
             t130,
             t131,
-            t132,
-            t133,
-            t134,
-            t135,
-            t136,
-            t137,
-            t138,
         )
     };
     let (
+        t132,
+        t133,
+        t134,
+        t135,
+        t136,
+        t137,
+        t138,
         t139,
         t140,
         t141,
@@ -11305,35 +11250,38 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t145,
         t146,
         t147,
-        t148,
-        t149,
-        t150,
-        t151,
-        t152,
-        t153,
-        t154,
-        t155,
-        t156,
     ) = {
-        let t139 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t140 = t139 * t95;
-        let t141 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t81;
-        let t142 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t143 = t142 * t85 + t139 * t87;
-        let t144 = t85 * t143;
-        let t145 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t146 = t145 * t85 - t142 * t82 - t137 * t87;
-        let t147 = t82 * t146;
-        let t148 = nalgebra::convert::<f64, T>(0.15_f64);
-        let t149 = t13 + t148 * qd[2];
-        let t150 = t0[0].1 * t11 + t0[0].0 * t149;
-        let t151 = qd[2] * t0[0].1 * t11 + qd[2] * t0[0].0 * t10 + qd[4] * t150;
-        let t152 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t153 = t152 * qd[5] * t0[1].1 * t37 - t151;
-        let t154 = t0[0].1 * t149 - t0[0].0 * t11;
-        let t155 = qd[2] * t0[0].1 * t10 - qd[2] * t0[0].0 * t11 + qd[4] * t154;
-        let t156 = qd[3] * t0[1].1 + t0[1].0 * t150;
+        let t132 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t133 = t132 * t83;
+        let t134 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t135 = t134 * t85;
+        let t136 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t39 - t95 * t40
+            - t97 * t36;
+        let t137 = t103 * t37 - t100 * t48
+            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t38 + t36 * t136
+            - t39 * t101 - t109 * t83 + t0[6].1 * t113 - t0[6].0 * t115;
+        let t138 = t0[5].0 * t137;
+        let t139 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t140 = t57 * t41 + t93 * t45;
+        let t141 = t51 * t51;
+        let t142 = t139 * t48 - ((t41 * t140 + t57 * t141));
+        let t143 = t117 * t48 + (t139 * t141 + t45 * t140);
+        let t144 = t0[6].0 * t142 + t0[6].1 * t143;
+        let t145 = t100 * t37
+            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t38 + t39 * t104
+            - t40 * t136 - t106 * t83
+            - ((t47 - t43 + t49 - (t53 + t56) + t92 + t94) + t60 * t144);
+        let t146 = t0[5].1 * t145;
+        out0[8] = t123 - t121 - t125 + t128 + t131 + t133 - t135 + t138 + t146;
+        let t147 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
         (
+            t132,
+            t133,
+            t134,
+            t135,
+            t136,
+            t137,
+            t138,
             t139,
             t140,
             t141,
@@ -11343,6 +11291,46 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t145,
             t146,
             t147,
+        )
+    };
+    let (
+        t148,
+        t149,
+        t150,
+        t151,
+        t152,
+        t153,
+        t154,
+        t155,
+        t156,
+        t157,
+        t158,
+        t159,
+        t160,
+        t161,
+        t162,
+        t163,
+        t164,
+    ) = {
+        let t148 = t147 * t27;
+        let t149 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t150 = t149 * t33;
+        let t151 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t28;
+        let t152 = nalgebra::convert::<f64, T>(0.15541112366_f64);
+        let t153 = t152 * t30 - t149 * t29;
+        let t154 = t30 * t153;
+        let t155 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
+        let t156 = t155 * t30 + t152 * t26 + t147 * t29;
+        let t157 = t26 * t156;
+        let t158 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
+        let t159 = t158 * t86;
+        let t160 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t161 = t160 * t79;
+        let t162 = t124 * t34 - t120 * t35 - t122 * t31;
+        let t163 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t164 = t129 * t32 - t126 * t38 + t120 * t33 - (t31 * t162 + t34 * t127)
+            + t163 * t88 + t0[5].1 * t137 - t0[5].0 * t145;
+        (
             t148,
             t149,
             t150,
@@ -11352,17 +11340,17 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t154,
             t155,
             t156,
+            t157,
+            t158,
+            t159,
+            t160,
+            t161,
+            t162,
+            t163,
+            t164,
         )
     };
     let (
-        t157,
-        t158,
-        t159,
-        t160,
-        t161,
-        t162,
-        t163,
-        t164,
         t165,
         t166,
         t167,
@@ -11373,34 +11361,37 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t172,
         t173,
         t174,
+        t175,
+        t176,
+        t177,
+        t178,
+        t179,
+        t180,
     ) = {
-        let t157 = t0[1].1 * t155 - t9 * t0[1].0 - qd[5] * t156;
-        let t158 = t0[1].1 * t150 - qd[3] * t0[1].0;
-        let t159 = t158 + t152 * qd[5];
-        let t160 = t154 + t152 * t0[1].0 * t37;
-        let t161 = t0[2].1 * t159 + t0[2].0 * t160;
-        let t162 = t0[2].1 * t153 - t0[2].0 * t157 - qd[6] * t161;
-        let t163 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t164 = (t162 - t163 * qd[5] * t0[1].0 * t37);
-        let t165 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t166 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t167 = t165 * t70 - t166 * t62 - t164;
-        let t168 = t0[2].1 * t160 - t0[2].0 * t159;
-        let t169 = t0[2].1 * t157 + t0[2].0 * t153 + qd[6] * t168;
-        let t170 = t9 * t0[1].1 + t0[1].0 * t155 + qd[5] * t158;
-        let t171 = t170;
-        let t172 = t171 - t163 * t52;
-        let t173 = t156 - t163 * t44;
-        let t174 = t0[3].1 * t173 - t0[3].0 * t161;
+        let t165 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t166 = t34 * t130 - t35 * t162 - (t126 * t32 + t122 * t33) + t165 * t88
+            - ((t98 - t96 - t99 + t102 - t105 + t108 + t110 + t114 + t116 + t119));
+        let t167 = (t0[4].0 * t164 + t0[4].1 * t166);
+        let t168 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t169 = t106 * t36 + t109 * t40;
+        let t170 = t0[6].1 * t142 - t0[6].0 * t143
+            - (t168 * t38 + (t36 * t169 + t106 * t90));
+        let t171 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t172 = (t168 * t90 + t40 * t169) - t171 * t38 + t118;
+        let t173 = (t132 * t38 + t134 * t32) - ((t165 * t35 * t34 + t134 * t31 * t34))
+            + t0[5].0 * t170 + t0[5].1 * t172;
+        let t174 = t67 * t173;
+        let t175 = t132 * t31 - t134 * t35;
+        let t176 = t34 * t34;
+        let t177 = t134 * t33 + (t31 * t175 + t132 * t176) + t0[5].1 * t170
+            - t0[5].0 * t172;
+        let t178 = t132 * t33 - ((t163 * t176 - t35 * t175))
+            - ((t144
+                - ((t109 * t37 - t106 * t48) + (t109 * t36 * t39 - t171 * t40 * t39))));
+        let t179 = t0[4].1 * t177 - t0[4].0 * t178;
+        let t180 = t87 * t179;
+        out0[7] = t148 + t150 - t151 + t154 - t157 - t159 - t161 - t167 - t174 - t180;
         (
-            t157,
-            t158,
-            t159,
-            t160,
-            t161,
-            t162,
-            t163,
-            t164,
             t165,
             t166,
             t167,
@@ -11411,15 +11402,15 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t172,
             t173,
             t174,
+            t175,
+            t176,
+            t177,
+            t178,
+            t179,
+            t180,
         )
     };
     let (
-        t175,
-        t176,
-        t177,
-        t178,
-        t179,
-        t180,
         t181,
         t182,
         t183,
@@ -11432,32 +11423,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t190,
         t191,
         t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
     ) = {
-        let t175 = t0[3].1 * t169 + t0[3].0 * t172 + qd[7] * t174;
-        let t176 = t175 + t165 * t52;
-        let t177 = t0[3].1 * t161 + t0[3].0 * t173;
-        let t178 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t179 = t177 - t178 * t58;
-        let t180 = t168 + t166 * t49;
-        let t181 = t165 * t56 + t166 * t53 - t180;
-        let t182 = t0[4].1 * t179 - t0[4].0 * t181;
-        let t183 = t0[4].1 * t167 + t0[4].0 * t176 + qd[8] * t182;
-        let t184 = t183;
-        let t185 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t186 = t184 + t185 * t81;
-        let t187 = t0[4].1 * t181 + t0[4].0 * t179;
-        let t188 = t0[4].1 * t176 - t0[4].0 * t167 - qd[8] * t187;
-        let t189 = t0[3].1 * t172 - t0[3].0 * t169 - qd[7] * t177;
-        let t190 = t166 * t52 + t189;
-        let t191 = t174 - t163 * t58;
-        let t192 = t0[5].1 * t191 - t0[5].0 * t182;
+        let t181 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t182 = t181 * t23;
+        let t183 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t184 = t183 * t28;
+        let t185 = nalgebra::convert::<f64, T>(0.134381931695_f64) * qd[5] * t0[1].0
+            * t21;
+        let t186 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
+        let t187 = t186 * t25 + t183 * t24;
+        let t188 = t25 * t187;
+        let t189 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
+        let t190 = t189 * t25 - t186 * t22 - t181 * t24;
+        let t191 = t22 * t190;
+        let t192 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t193 = t192 * t65;
+        let t194 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t195 = t194 * t71;
+        let t196 = t147 * t30 - t149 * t26
+            + nalgebra::convert::<f64, T>(0.6958489984045_f64) * t29;
+        let t197 = t0[4].0 * t177 + t0[4].1 * t178;
         (
-            t175,
-            t176,
-            t177,
-            t178,
-            t179,
-            t180,
             t181,
             t182,
             t183,
@@ -11470,14 +11461,14 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t190,
             t191,
             t192,
+            t193,
+            t194,
+            t195,
+            t196,
+            t197,
         )
     };
     let (
-        t193,
-        t194,
-        t195,
-        t196,
-        t197,
         t198,
         t199,
         t200,
@@ -11490,35 +11481,39 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t207,
         t208,
         t209,
+        t210,
+        t211,
+        t212,
+        t213,
     ) = {
-        let t193 = t0[5].1 * t188 + t0[5].0 * t190 + qd[9] * t192;
-        let t194 = t0[5].1 * t182 + t0[5].0 * t191;
-        let t195 = t187 - t185 * t72;
-        let t196 = t0[6].1 * t194 + t0[6].0 * t195;
-        let t197 = t192 + nalgebra::convert::<f64, T>(0.088_f64) * t77;
-        let t198 = t83
-            * (t0[6].1 * t186 - t0[6].0 * t193 - qd[10] * t196 + t196 * t87
-                + t197 * t85);
-        let t199 = t0[6].1 * t195 - t0[6].0 * t194;
-        let t200 = t84
-            * (t0[6].1 * t193 + t0[6].0 * t186 + qd[10] * t199
-                - (t197 * t82 + t199 * t87));
-        out0[10] = t140 - t138 + t141 - t144 - t147 + t198 + t200;
-        let t201 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t202 = t201 * t94;
-        let t203 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t204 = t203 * t81;
-        let t205 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t71;
-        let t206 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
-        let t207 = t206 * t75 - t203 * t77;
-        let t208 = t75 * t207;
-        let t209 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
+        let t198 = t155 * t27 - t152 * t33
+            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t28 + t26 * t196
+            - t29 * t153 - t160 * t68 + t0[4].1 * t164 - t0[4].0 * t166 - t87 * t197;
+        let t199 = t0[3].0 * t198;
+        let t200 = t152 * t27
+            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t28 + t29 * t156
+            - t30 * t196 - t158 * t68 + t123 - t121 - t125 + t128 + t131 + t133 - t135
+            + t138 + t146 - t67 * t197;
+        let t201 = t0[3].1 * t200;
+        let t202 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
+        let t203 = (t158 * t33 - t160 * t27) + (t202 * t30 * t29 - t160 * t26 * t29)
+            + t197;
+        let t204 = t67 * t203;
+        out0[6] = t193 - t182 - t184 - t185 - t188 - t191 - t195 + t199 + t201 + t204;
+        let t205 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t206 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t207 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t208 = t207 * t0[1].0 * t21 + t206 * qd[5];
+        let t209 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
+        let t210 = t207 * t0[1].1 * t21 - t209 * t0[1].0 * t21
+            + nalgebra::convert::<f64, T>(0.00010540702_f64) * qd[5];
+        let t211 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t212 = nalgebra::convert::<f64, T>(0.134381931695_f64) * t24 - t181 * t25
+            - t183 * t22;
+        let t213 = t189 * t23 - t186 * t28
+            + nalgebra::convert::<f64, T>(0.005487918_f64) * qd[5] * t0[1].0 * t21
+            + t22 * t212 + t24 * t187 - t194 * t77 + t0[3].1 * t198 - t0[3].0 * t200;
         (
-            t193,
-            t194,
-            t195,
-            t196,
-            t197,
             t198,
             t199,
             t200,
@@ -11531,13 +11526,13 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t207,
             t208,
             t209,
+            t210,
+            t211,
+            t212,
+            t213,
         )
     };
     let (
-        t210,
-        t211,
-        t212,
-        t213,
         t214,
         t215,
         t216,
@@ -11551,35 +11546,39 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t224,
         t225,
         t226,
+        t227,
+        t228,
+        t229,
     ) = {
-        let t210 = t209 * t75 + t206 * t72 - t201 * t77;
-        let t211 = t72 * t210;
-        let t212 = t0[5].1 * t190 - t0[5].0 * t188 - qd[9] * t194;
-        let t213 = t73 * (t212 + t194 * t77 - t187 * t75);
-        let t214 = t74 * (t193 + t187 * t72 - t192 * t77);
-        let t215 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t87
-            - t137 * t85 - t139 * t82;
-        let t216 = t85 * t199 - t82 * t196 - ((t212 - t185 * t71));
-        let t217 = t145 * t96 + t142 * t95
-            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t81 + t82 * t215
-            + t87 * t143 - t79 * t216;
-        let t218 = t0[6].0 * t217;
-        let t219 = t87 * t146 - t85 * t215
-            - (t142 * t96 + nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t81)
-            - t90 * t216;
-        let t220 = t0[6].1 * t219;
-        let t221 = t185 * t97;
-        out0[9] = t204 - t202 - t205 + t208 - t211 + t213 + t214 + t218 + t220 + t221;
-        let t222 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t223 = t222 * t80;
-        let t224 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t225 = t224 * t71;
-        let t226 = nalgebra::convert::<f64, T>(0.032564153298_f64);
+        let t214 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t215 = t158 * t26 + t160 * t30;
+        let t216 = t214 * t28 + (t26 * t215 + t158 * t81) + t179;
+        let t217 = t202 * t28 - ((t214 * t81 + t30 * t215)) + t173;
+        let t218 = t0[3].0 * t216 + t0[3].1 * t217;
+        let t219 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * qd[5]
+            * t0[1].0 * t21 - t186 * t23 + t24 * t190 - t25 * t212 + t192 * t77
+            - ((t148 + t150 - t151 + t154 - t157 - (t159 + t161) - (t167 + t174 + t180))
+                + t67 * t218);
+        let t220 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t221 = t192 * t22 - t194 * t25;
+        let t222 = t220 * qd[5] * t0[1].0 * t21 - ((t22 * t221 + t192 * t72))
+            + t0[3].1 * t216 - t0[3].0 * t217;
+        let t223 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t224 = t203 - (t223 * qd[5] * t0[1].0 * t21 + (t220 * t72 - t25 * t221));
+        let t225 = t0[2].1 * t222 - t0[2].0 * t224;
+        out0[5] = t206 * qd[5] * t0[1].0 * t21 - t205 * qd[5] * t0[1].1 * t21
+            - t0[1].0 * t21 * t208 + t0[1].1 * t21 * t210 - t211 * t74
+            - nalgebra::convert::<f64, T>(3.333592032_f64) * t61 + t0[2].0 * t213
+            + t0[2].1 * t219 + t75 * t225;
+        let t226 = nalgebra::convert::<f64, T>(0.0017057039999999997_f64) * t0[0].0
+            * t10;
+        let t227 = nalgebra::convert::<f64, T>(0.0010719455999999997_f64) * t0[0].1
+            * t10;
+        let t228 = nalgebra::convert::<f64, T>(1.1129807139544998_f64) * qd[5]
+            - t205 * t0[1].0 * t21
+            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t21;
+        let t229 = t0[2].0 * t222 + t0[2].1 * t224;
         (
-            t210,
-            t211,
-            t212,
-            t213,
             t214,
             t215,
             t216,
@@ -11593,12 +11592,12 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t224,
             t225,
             t226,
+            t227,
+            t228,
+            t229,
         )
     };
     let (
-        t227,
-        t228,
-        t229,
         t230,
         t231,
         t232,
@@ -11613,36 +11612,46 @@ pub fn bias<T: nalgebra::RealField + Copy>(
         t241,
         t242,
         t243,
+        t244,
+        t245,
     ) = {
-        let t227 = t226 * t62;
-        let t228 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t229 = t224 * t67 - t228 * t65;
-        let t230 = t65 * t229;
-        let t231 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
-        let t232 = t231 * t65 + t228 * t63 - t222 * t67;
-        let t233 = t63 * t232;
-        let t234 = t64 * (t182 * t67 - t191 * t65 - t183);
-        let t235 = t60 * (t188 + t187 * t67 - t191 * t63);
-        let t236 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t77
-            - t201 * t75 - t203 * t72;
-        let t237 = t184 + t75 * t192 - t72 * t194;
-        let t238 = t209 * t94 - t206 * t81
-            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t71 + t72 * t236
-            - t77 * t207 - t69 * t237 + t0[6].1 * t217 - t0[6].0 * t219;
-        let t239 = t0[5].0 * t238;
-        let t240 = t206 * t94
-            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t71 + t77 * t210
-            - t75 * t236 - t93 * t237
-            - ((t140 - t138 + t141 - (t144 + t147) + t198 + t200) + t185 * t101);
-        let t241 = t0[5].1 * t240;
-        out0[8] = t225 - t223 - t227 + t230 + t233 - t234 - t235 + t239 + t241;
-        let t242 = nalgebra::convert::<f64, T>(0.019382999999999997_f64)
-            * (t150 * t37 - t151);
-        let t243 = t126 * (t155 - t154 * t37);
+        let t230 = (t0[1].0
+            * (t0[2].1 * t213 - t0[2].0 * t219 - t62 * t229
+                - (t209 * qd[5] * t0[1].1 * t21
+                    + nalgebra::convert::<f64, T>(0.00315747462_f64) * qd[5] * t0[1].0
+                        * t21 + t0[1].1 * t21 * t228 + qd[5] * t208
+                    + nalgebra::convert::<f64, T>(0.293356098816_f64) * t0[0].0 * t10))
+            + t0[1].1
+                * (t207 * qd[5] * t0[1].1 * t21 + qd[5] * t210 + t0[1].0 * t21 * t228
+                    + nalgebra::convert::<f64, T>(0.00017622879999999998_f64) * t0[0].0
+                        * t10
+                    - ((t193 - t195 - (t182 + t184 + t185) - (t188 + t191) + t199 + t201
+                        + t204))));
+        out0[4] = t226 + t227 - t230;
+        let t231 = nalgebra::convert::<f64, T>(0.043500050000000005_f64) * t0[8].1 * t2
+            + t17 * t0[8].0 * t2;
+        let t232 = qd[12] * qd[12];
+        let t233 = t0[8].1 * t2 * t231 + t8 * t232;
+        let t234 = t17 * t232 + t0[8].0 * t2 * t231;
+        let t235 = nalgebra::convert::<f64, T>(0.09020008_f64) * t11 + t0[8].1 * t233
+            + t0[8].0 * t234;
+        let t236 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t237 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t11
+            + t236 * t18;
+        let t238 = t0[7].0 * t235 + t0[7].1 * t237;
+        let t239 = nalgebra::convert::<f64, T>(3.333592032_f64);
+        let t240 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64) * t0[1].1 * t21
+            - t239 * t0[1].0 * t21;
+        let t241 = (t0[1].1 * t21 * t240 + t211 * t76) + t225;
+        let t242 = (t0[1].0 * t21 * t240 - t239 * t76)
+            + ((t223 * t25 * t24 + t194 * t22 * t24) - ((t192 * t28 - t194 * t23))
+                + t218);
+        let t243 = t0[1].1 * t241 + t0[1].0 * t242
+            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t63;
+        let t244 = t236 * (t211 * qd[5] * t0[1].0 * t21 + t239 * qd[5] * t0[1].1 * t21)
+            + t229 - nalgebra::convert::<f64, T>(0.012181199999999998_f64) * t63;
+        let t245 = t0[0].0 * t243 + t0[0].1 * t244;
         (
-            t227,
-            t228,
-            t229,
             t230,
             t231,
             t232,
@@ -11657,223 +11666,32 @@ pub fn bias<T: nalgebra::RealField + Copy>(
             t241,
             t242,
             t243,
-        )
-    };
-    let (
-        t244,
-        t245,
-        t246,
-        t247,
-        t248,
-        t249,
-        t250,
-        t251,
-        t252,
-        t253,
-        t254,
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
-    ) = {
-        let t244 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
-        let t245 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t246 = nalgebra::convert::<f64, T>(1.1129807139544998_f64) * qd[5]
-            - t245 * t0[1].0 * t37
-            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t37;
-        let t247 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t248 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t249 = t247 * t0[1].0 * t37 + t248 * qd[5];
-        let t250 = t0[1].0 * t37 * t156 + t0[1].1 * t37 * t158 - t151;
-        let t251 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
-        let t252 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
-        let t253 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t254 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t255 = nalgebra::convert::<f64, T>(0.134381931695_f64) * t49 - t253 * t47
-            - t254 * t44;
-        let t256 = t252 * t47 + t254 * t49;
-        let t257 = t171 + t47 * t168 - t44 * t161;
-        let t258 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
-        let t259 = nalgebra::convert::<f64, T>(0.15541112366_f64);
-        let t260 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t261 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        (
             t244,
             t245,
-            t246,
-            t247,
-            t248,
-            t249,
-            t250,
-            t251,
-            t252,
-            t253,
-            t254,
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
         )
     };
-    let (
-        t262,
-        t263,
-        t264,
-        t265,
-        t266,
-        t267,
-        t268,
-        t269,
-        t270,
-        t271,
-        t272,
-        t273,
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
-    ) = {
-        let t262 = t260 * t56 - t261 * t53
-            + nalgebra::convert::<f64, T>(0.6958489984045_f64) * t58;
-        let t263 = t259 * t56 - t261 * t58;
-        let t264 = t56 * t174 - t53 * t177 - t164;
-        let t265 = t226 * t67 - t222 * t65 - t224 * t63;
-        let t266 = t190 + t63 * t182 - t65 * t187;
-        let t267 = t231 * t80 - t228 * t71 + t222 * t62 - (t63 * t265 + t67 * t229)
-            + t100 * t266 + t0[5].1 * t238 - t0[5].0 * t240;
-        let t268 = t67 * t232 - t65 * t265 - (t228 * t80 + t224 * t62) + t106 * t266
-            - ((t204 - t202 - t205 + t208 - t211 + t213 + t214 + t218 + t220 + t221));
-        let t269 = t258 * t70 - t259 * t62
-            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t52 + t53 * t262
-            - t58 * t263 + t51 * t264 + t0[4].1 * t267 - t0[4].0 * t268 - t178 * t111;
-        let t270 = t258 * t56 + t259 * t53 + t260 * t58;
-        let t271 = t259 * t70
-            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t52 + t58 * t270
-            - t56 * t262 + t105 * t264 + t225 - t223 - t227 + t230 + t233 - (t234 + t235)
-            + t239 + t241 - t163 * t111;
-        let t272 = t251 * t61 - t252 * t52
-            + nalgebra::convert::<f64, T>(0.005487918_f64) * qd[5] * t0[1].0 * t37
-            + t44 * t255 + t49 * t256 + t43 * t257 + t0[3].1 * t269 - t0[3].0 * t271;
-        let t273 = t251 * t47 - t252 * t44 - t253 * t49;
-        let t274 = t260 * t70;
-        let t275 = t261 * t62;
-        let t276 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t52;
-        let t277 = t56 * t263;
-        let t278 = t53 * t270;
-        let t279 = t54 * (t189 + t177 * t58 + t180 * t56);
-        (
-            t262,
-            t263,
-            t264,
-            t265,
-            t266,
-            t267,
-            t268,
-            t269,
-            t270,
-            t271,
-            t272,
-            t273,
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
-        )
+    let (t246, t247, t248, t249, t250) = {
+        let t246 = t245 - nalgebra::convert::<f64, T>(0.0095_f64) * t10 - t238;
+        out0[2] = t226 - nalgebra::convert::<f64, T>(0.000589_f64) * t10 + t227 - t13
+            - t14 - t16 - t19 - nalgebra::convert::<f64, T>(0.02_f64) * t238 - t230
+            + nalgebra::convert::<f64, T>(0.15_f64) * t245
+            - nalgebra::convert::<f64, T>(0.062_f64) * t246;
+        out0[3] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
+            - ((t0[8].1 * t234 - t0[8].0 * t233)) - ((t0[1].0 * t241 - t0[1].1 * t242));
+        let t247 = nalgebra::convert::<f64, T>(1.4860000199999999_f64) * t10
+            + t0[7].0 * t237 - t0[7].1 * t235
+            - nalgebra::convert::<f64, T>(0.7628061339999999_f64) * t10 + t0[0].1 * t243
+            - t0[0].0 * t244;
+        let t248 = t246 - nalgebra::convert::<f64, T>(0.07600000000000001_f64) * t10;
+        let t249 = nalgebra::convert::<f64, T>(0.15837563451776648_f64);
+        let t250 = nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[1] * qd[2]
+            * t0[9].1
+            - nalgebra::convert::<f64, T>(10.152284263959391_f64) * qd[0] * qd[2]
+                * t0[9].0;
+        out0[0] = t0[9].1 * t247 - t0[9].0 * t248 + t249 * t0[9].1 * t250;
+        out0[1] = t0[9].0 * t247 + t0[9].1 * t248 + t249 * t0[9].0 * t250;
+        (t246, t247, t248, t249, t250)
     };
-    let (
-        t280,
-        t281,
-        t282,
-        t283,
-        t284,
-        t285,
-        t286,
-        t287,
-        t288,
-        t289,
-        t290,
-        t291,
-        t292,
-        t293,
-        t294,
-        t295,
-        t296,
-    ) = {
-        let t280 = t55 * (t175 - (t180 * t53 + t174 * t58));
-        let t281 = (t0[4].0 * t267 + t0[4].1 * t268);
-        let t282 = t163 * t107;
-        let t283 = t178 * t103;
-        let t284 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * qd[5]
-            * t0[1].0 * t37 - t252 * t61 + t49 * t273 - t47 * t255 - t110 * t257
-            - ((t274 + t275 - t276 + t277 - t278 - (t279 + t280) - (t281 + t282 + t283))
-                + t163 * t116);
-        let t285 = t247 * t0[1].1 * t37 - t244 * t0[1].0 * t37
-            + nalgebra::convert::<f64, T>(0.00010540702_f64) * qd[5];
-        let t286 = t253 * t61;
-        let t287 = t254 * t52;
-        let t288 = nalgebra::convert::<f64, T>(0.134381931695_f64) * qd[5] * t0[1].0
-            * t37;
-        let t289 = t47 * t256;
-        let t290 = t44 * t273;
-        let t291 = t45 * (t162 + t161 * t49 - t156 * t47);
-        let t292 = t46 * (t169 + t156 * t44 - t168 * t49);
-        let t293 = t0[3].0 * t269;
-        let t294 = t0[3].1 * t271;
-        let t295 = t163 * t112;
-        let t296 = (t0[1].0
-            * (t0[2].1 * t272 - t0[2].0 * t284
-                - nalgebra::convert::<f64, T>(0.316_f64) * t127
-                - (t244 * qd[5] * t0[1].1 * t37
-                    + nalgebra::convert::<f64, T>(0.00315747462_f64) * qd[5] * t0[1].0
-                        * t37 + t0[1].1 * t37 * t246 + qd[5] * t249 + t39 * t250))
-            + t0[1].1
-                * (t247 * qd[5] * t0[1].1 * t37 + qd[5] * t285 + t0[1].0 * t37 * t246
-                    + t38 * t250
-                    - ((t291 - t292 - (t286 + t287 + t288) - (t289 + t290) + t293 + t294
-                        + t295))));
-        out0[2] = t242 - t130 * t119 - t243 + t23 - t25 - t30 - t32 - t14 * t131 - t296
-            + t148 * t132 - t12 * t133;
-        (
-            t280,
-            t281,
-            t282,
-            t283,
-            t284,
-            t285,
-            t286,
-            t287,
-            t288,
-            t289,
-            t290,
-            t291,
-            t292,
-            t293,
-            t294,
-            t295,
-            t296,
-        )
-    };
-    {
-        out0[4] = t242 - t243 - t296;
-        out0[5] = t248 * qd[5] * t0[1].0 * t37 - t245 * qd[5] * t0[1].1 * t37
-            - t0[1].0 * t37 * t249 + t0[1].1 * t37 * t285
-            - t41 * (qd[5] * t158 + t0[1].0 * t154 * t37 - t170)
-            + nalgebra::convert::<f64, T>(3.333592032_f64)
-                * (t157 + qd[5] * t156 - t0[1].1 * t154 * t37) + t0[2].0 * t272
-            + t0[2].1 * t284 + t152 * t114;
-        out0[6] = t291 - t286 - t287 - t288 - t289 - t290 - t292 + t293 + t294 + t295;
-        out0[7] = t274 + t275 - t276 + t277 - t278 - t279 - t280 - t281 - t282 - t283;
-    }
     out0
 }
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 12: the reduced bias, contracted with nu before
@@ -11899,28 +11717,7 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     nu: &nalgebra::SVector<T, NV>,
 ) -> nalgebra::SVector<T, 12> {
     let mut out0 = nalgebra::SVector::<T, 12>::zeros();
-    let (
-        t0,
-        t1,
-        t2,
-        t3,
-        t4,
-        t5,
-        t6,
-        t7,
-        t8,
-        t9,
-        t10,
-        t11,
-        t12,
-        t13,
-        t14,
-        t15,
-        t16,
-        t17,
-        t18,
-        t19,
-    ) = {
+    let (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16) = {
         let t0 = crate::trig::sin_cos_n([
             q[4],
             q[5],
@@ -11944,38 +11741,22 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             + nalgebra::convert::<f64, T>(0.00010002583333333333_f64) * nu[11];
         let t10 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
         let t11 = nalgebra::convert::<f64, T>(9.81_f64);
-        let t12 = nu[0] * nu[1] * t0[7].0;
-        let t13 = nalgebra::convert::<f64, T>(0.041999999999999996_f64);
-        let t14 = t13 * nu[1] * t0[7].1;
-        let t15 = nu[0] * t0[7].0;
-        let t16 = t14 + t15;
-        let t17 = nu[10] * t16;
-        let t18 = t12 + t17;
-        let t19 = nalgebra::convert::<f64, T>(0.08_f64) * t4 - t14 - t15;
-        (
-            t0,
-            t1,
-            t2,
-            t3,
-            t4,
-            t5,
-            t6,
-            t7,
-            t8,
-            t9,
-            t10,
-            t11,
-            t12,
-            t13,
-            t14,
-            t15,
-            t16,
-            t17,
-            t18,
-            t19,
-        )
+        let t12 = nu[1] * nu[1];
+        let t13 = t4 * t4;
+        let t14 = nalgebra::convert::<f64, T>(0.041999999999999996_f64) * t0[7].1 * t12
+            - nalgebra::convert::<f64, T>(0.08_f64) * t13;
+        out0[11] = nu[0] * nu[1] * t0[7].0 * (t1 * t0[8].1 - t2 * t0[8].0)
+            - t3 * nu[11] * t0[8].1 * t4 - t5 * nu[11] * t0[8].0 * t4 + t0[8].0 * t4 * t7
+            + t0[8].1 * t4 * t9 - t10 * (t11 * t0[8].1 + t0[8].0 * t14)
+            + t1 * (t0[8].1 * t14 - t11 * t0[8].0);
+        let t15 = nalgebra::convert::<f64, T>(0.0037884033599999995_f64) * t0[7].0 * t12;
+        let t16 = nalgebra::convert::<f64, T>(8.399999999999998e-10_f64) * t0[7].1 * t12;
+        (t0, t1, t2, t3, t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15, t16)
     };
     let (
+        t17,
+        t18,
+        t19,
         t20,
         t21,
         t22,
@@ -11990,44 +11771,41 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t31,
         t32,
         t33,
-        t34,
-        t35,
-        t36,
-        t37,
     ) = {
-        out0[11] = nu[0] * nu[1] * t0[7].0 * (t1 * t0[8].1 - t2 * t0[8].0)
-            - t3 * nu[11] * t0[8].1 * t4 - t5 * nu[11] * t0[8].0 * t4 + t0[8].0 * t4 * t7
-            + t0[8].1 * t4 * t9
-            + t10 * (t0[8].0 * t18 - t11 * t0[8].1 + t0[8].0 * t4 * t19)
-            - t1 * (t11 * t0[8].0 + t0[8].1 * t18 + t0[8].1 * t4 * t19);
-        let t20 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t21 = t10 * nu[11] * t0[8].0 * t4 - t20 * nu[11] * t0[8].1 * t4;
-        let t22 = nalgebra::convert::<f64, T>(0.16_f64) * t21;
-        let t23 = nalgebra::convert::<f64, T>(0.09020008_f64);
-        let t24 = nu[0] * nu[1] * t0[7].1;
-        let t25 = nu[0] * t0[7].1 - t13 * nu[1] * t0[7].0;
-        let t26 = nu[10] * t25;
-        let t27 = t23 * (t4 * t25 - t24 - t26);
-        let t28 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t29 = t28 * (t4 * t16 - t12 - t17);
-        let t30 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t4
+        let t17 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t4
             - t3 * t0[8].0 * t4 + nalgebra::convert::<f64, T>(0.0041600489_f64) * nu[11];
-        let t31 = t0[8].0 * t4 * (nu[2] * t0[8].1 + t0[8].0 * t25) - t24 - t26
-            + t0[8].1 * t4 * (t0[8].1 * t25 - nu[2] * t0[8].0);
-        let t32 = (t0[8].0
+        let t18 = (t0[8].0
             * (t8 * nu[11] * t0[8].1 * t4
                 + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * nu[11]
-                    * t0[8].0 * t4 - t0[8].1 * t4 * t30 + nu[11] * t7 - t20 * t31)
+                    * t0[8].0 * t4 - t0[8].1 * t4 * t17 + nu[11] * t7
+                + nalgebra::convert::<f64, T>(0.00094500126_f64) * t0[7].0 * t12)
             + t0[8].1
-                * (nu[11] * t9 - t6 * nu[11] * t0[8].1 * t4 + t0[8].0 * t4 * t30
-                    - t2 * t31));
-        let t33 = t0[7].1 * (t23 + t10 * t0[8].1 + t1 * t0[8].0);
-        let t34 = t28 * t0[7].0;
-        out0[10] = t27 - t22 - t29 - t32 + nu[0] * nu[1] * (t33 - t34);
-        let t35 = t2 * t0[8].1 * t4 + t20 * t0[8].0 * t4;
-        let t36 = nu[11] * nu[11];
-        let t37 = t0[8].1 * t4 * t35 + t10 * t36;
+                * (nu[11] * t9 - t6 * nu[11] * t0[8].1 * t4 + t0[8].0 * t4 * t17
+                    + nalgebra::convert::<f64, T>(0.0018270021000000001_f64) * t0[7].0
+                        * t12));
+        let t19 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t20 = t10 * nu[11] * t0[8].0 * t4 - t19 * nu[11] * t0[8].1 * t4;
+        let t21 = nalgebra::convert::<f64, T>(0.16_f64) * t20;
+        let t22 = t0[7].1
+            * (nalgebra::convert::<f64, T>(0.09020008_f64) + t10 * t0[8].1
+                + t1 * t0[8].0);
+        let t23 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
+        let t24 = t23 * t0[7].0;
+        out0[10] = nu[0] * nu[1] * (t22 - t24) - t15 - t16 - t18 - t21;
+        let t25 = t2 * t0[8].1 * t4 + t19 * t0[8].0 * t4;
+        let t26 = nu[11] * nu[11];
+        let t27 = t0[8].1 * t4 * t25 + t10 * t26;
+        let t28 = t19 * t26 + t0[8].0 * t4 * t25;
+        let t29 = nu[1] + nu[3];
+        let t30 = nalgebra::convert::<f64, T>(3.333592032_f64);
+        let t31 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64) * t0[1].1 * t29
+            - t30 * t0[1].0 * t29;
+        let t32 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t33 = nu[4] * nu[4];
         (
+            t17,
+            t18,
+            t19,
             t20,
             t21,
             t22,
@@ -12042,13 +11820,13 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t31,
             t32,
             t33,
-            t34,
-            t35,
-            t36,
-            t37,
         )
     };
     let (
+        t34,
+        t35,
+        t36,
+        t37,
         t38,
         t39,
         t40,
@@ -12063,34 +11841,30 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t49,
         t50,
         t51,
-        t52,
-        t53,
-        t54,
-        t55,
-        t56,
-        t57,
     ) = {
-        let t38 = t20 * t36 + t0[8].0 * t4 * t35;
-        let t39 = nu[1] + nu[3];
-        let t40 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t41 = nalgebra::convert::<f64, T>(3.333592032_f64);
-        let t42 = t40 * t0[1].1 * t39 - t41 * t0[1].0 * t39;
-        let t43 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t44 = nu[4] * nu[4];
-        let t45 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t46 = nu[4] * t0[2].1 + t0[1].0 * t0[2].0 * t39;
-        let t47 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t48 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t49 = nu[4] * t0[2].0 - t0[1].0 * t0[2].1 * t39;
-        let t50 = t47 * t46 - t48 * t49;
-        let t51 = nu[5] + t0[1].1 * t39;
-        let t52 = t51 * t51;
-        let t53 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t54 = nu[4] * t0[1].1 * t0[2].0 * t39 - nu[5] * t49;
-        let t55 = t0[3].1 * t51;
-        let t56 = t0[3].0 * t49;
-        let t57 = t55 - t56;
+        let t34 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t35 = nu[4] * t0[2].1 + t0[1].0 * t0[2].0 * t29;
+        let t36 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t37 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t38 = nu[4] * t0[2].0 - t0[1].0 * t0[2].1 * t29;
+        let t39 = t36 * t35 - t37 * t38;
+        let t40 = nu[5] + t0[1].1 * t29;
+        let t41 = t40 * t40;
+        let t42 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t43 = nu[4] * t0[1].1 * t0[2].0 * t29 - nu[5] * t38;
+        let t44 = t0[3].1 * t40;
+        let t45 = t0[3].0 * t38;
+        let t46 = t44 - t45;
+        let t47 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
+        let t48 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t49 = t0[3].1 * t38 + t0[3].0 * t40;
+        let t50 = t47 * t46 + t48 * t49;
+        let t51 = nu[6] - t35;
         (
+            t34,
+            t35,
+            t36,
+            t37,
             t38,
             t39,
             t40,
@@ -12105,15 +11879,15 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t49,
             t50,
             t51,
-            t52,
-            t53,
-            t54,
-            t55,
-            t56,
-            t57,
         )
     };
     let (
+        t52,
+        t53,
+        t54,
+        t55,
+        t56,
+        t57,
         t58,
         t59,
         t60,
@@ -12126,36 +11900,32 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t67,
         t68,
         t69,
-        t70,
-        t71,
-        t72,
-        t73,
-        t74,
-        t75,
-        t76,
-        t77,
     ) = {
-        let t58 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t59 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t60 = t0[3].1 * t49 + t0[3].0 * t51;
-        let t61 = t58 * t57 + t59 * t60;
-        let t62 = nu[6] - t46;
-        let t63 = t62 * t62;
-        let t64 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t65 = nu[5] * t46 - nu[4] * t0[1].1 * t0[2].1 * t39;
-        let t66 = nu[4] * t0[1].0 * t0[3].1 * t39 + t0[3].0 * t65 + nu[6] * t60;
-        let t67 = t0[4].1 * t62 + t0[4].0 * t60;
-        let t68 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t69 = t0[4].1 * t60 - t0[4].0 * t62;
-        let t70 = t68 * t67 - t64 * t69;
-        let t71 = nu[7] + t55 - t56;
-        let t72 = t71 * t71;
-        let t73 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t74 = t0[3].1 * t65 - nu[4] * t0[1].0 * t0[3].0 * t39 + nu[6] * t57;
-        let t75 = t0[4].1 * t54 - t0[4].0 * t74 - nu[7] * t69;
-        let t76 = t0[5].1 * t71 - t0[5].0 * t69;
-        let t77 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t52 = t51 * t51;
+        let t53 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t54 = nu[5] * t35 - nu[4] * t0[1].1 * t0[2].1 * t29;
+        let t55 = nu[4] * t0[1].0 * t0[3].1 * t29 + t0[3].0 * t54 + nu[6] * t49;
+        let t56 = t0[4].1 * t51 + t0[4].0 * t49;
+        let t57 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t58 = t0[4].1 * t49 - t0[4].0 * t51;
+        let t59 = t57 * t56 - t53 * t58;
+        let t60 = nu[7] + t44 - t45;
+        let t61 = t60 * t60;
+        let t62 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t63 = t0[3].1 * t54 - nu[4] * t0[1].0 * t0[3].0 * t29 + nu[6] * t46;
+        let t64 = t0[4].1 * t43 - t0[4].0 * t63 - nu[7] * t58;
+        let t65 = t0[5].1 * t60 - t0[5].0 * t58;
+        let t66 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t67 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t68 = t0[5].1 * t58 + t0[5].0 * t60;
+        let t69 = t66 * t65 + t67 * t68;
         (
+            t52,
+            t53,
+            t54,
+            t55,
+            t56,
+            t57,
             t58,
             t59,
             t60,
@@ -12168,17 +11938,17 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t67,
             t68,
             t69,
-            t70,
-            t71,
-            t72,
-            t73,
-            t74,
-            t75,
-            t76,
-            t77,
         )
     };
     let (
+        t70,
+        t71,
+        t72,
+        t73,
+        t74,
+        t75,
+        t76,
+        t77,
         t78,
         t79,
         t80,
@@ -12189,38 +11959,34 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t85,
         t86,
         t87,
-        t88,
-        t89,
-        t90,
-        t91,
-        t92,
-        t93,
-        t94,
-        t95,
-        t96,
-        t97,
     ) = {
-        let t78 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t79 = t0[5].1 * t69 + t0[5].0 * t71;
-        let t80 = t77 * t76 + t78 * t79;
-        let t81 = nu[8] + t67;
-        let t82 = t81 * t81;
-        let t83 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t84 = t0[4].1 * t74 + t0[4].0 * t54 - nu[7] * t67;
-        let t85 = t0[5].1 * t66 + t0[5].0 * t84 + nu[8] * t79;
-        let t86 = t0[6].1 * t81 - t0[6].0 * t79;
-        let t87 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t89 = t0[6].1 * t79 + t0[6].0 * t81;
-        let t90 = t87 * t86 + t88 * t89;
-        let t91 = nu[9] - t76;
-        let t92 = t91 * t91;
-        let t93 = t83 * t85 - ((t86 * t90 + t87 * t92));
-        let t94 = nalgebra::convert::<f64, T>(0.0077175_f64);
-        let t95 = t94 * t85 + (t83 * t92 + t89 * t90);
-        let t96 = t0[6].1 * t93 - t73 * t75 - ((t76 * t80 + t77 * t82)) - t0[6].0 * t95;
-        let t97 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t70 = nu[8] + t56;
+        let t71 = t70 * t70;
+        let t72 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t73 = t0[4].1 * t63 + t0[4].0 * t43 - nu[7] * t56;
+        let t74 = t0[5].1 * t55 + t0[5].0 * t73 + nu[8] * t68;
+        let t75 = t0[6].1 * t70 - t0[6].0 * t68;
+        let t76 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t77 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t78 = t0[6].1 * t68 + t0[6].0 * t70;
+        let t79 = t76 * t75 + t77 * t78;
+        let t80 = nu[9] - t65;
+        let t81 = t80 * t80;
+        let t82 = t72 * t74 - ((t75 * t79 + t76 * t81));
+        let t83 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t84 = t83 * t74 + (t72 * t81 + t78 * t79);
+        let t85 = t0[6].1 * t82 - t62 * t64 - ((t65 * t69 + t66 * t71)) - t0[6].0 * t84;
+        let t86 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t87 = t0[5].1 * t73 - t0[5].0 * t55 + nu[8] * t65;
         (
+            t70,
+            t71,
+            t72,
+            t73,
+            t74,
+            t75,
+            t76,
+            t77,
             t78,
             t79,
             t80,
@@ -12231,6 +11997,49 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t85,
             t86,
             t87,
+        )
+    };
+    let (
+        t88,
+        t89,
+        t90,
+        t91,
+        t92,
+        t93,
+        t94,
+        t95,
+        t96,
+        t97,
+        t98,
+        t99,
+        t100,
+        t101,
+        t102,
+        t103,
+        t104,
+        t105,
+    ) = {
+        let t88 = t0[6].1 * t64 + t0[6].0 * t87 + nu[9] * t78;
+        let t89 = t0[6].1 * t87 - t0[6].0 * t64 + nu[9] * t75;
+        let t90 = (t77 * t89 - t76 * t88) + (t77 * t75 * t80 - t83 * t78 * t80);
+        let t91 = (t62 * t71 + t68 * t69) - t86 * t64 + t90;
+        let t92 = t53 * t55 + (t56 * t59 + t57 * t61) + t0[5].1 * t85 - t0[5].0 * t91;
+        let t93 = t0[4].1 * t92;
+        let t94 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t95 = t0[6].0 * t82;
+        let t96 = t0[6].1 * t84;
+        let t97 = t57 * t55 - ((t94 * t61 - t58 * t59))
+            - ((t95 - ((t67 * t87 - t66 * t74)) - ((t67 * t65 * t70 - t86 * t68 * t70))
+                + t96));
+        let t98 = t0[4].0 * t97;
+        let t99 = t42 * t43 + (t46 * t50 + t47 * t52) + t93 - t98;
+        let t100 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
+        let t101 = (t57 * t64 + t53 * t73);
+        let t102 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t103 = (t102 * t58 * t60 + t53 * t56 * t60);
+        let t104 = t0[5].0 * t85;
+        let t105 = t0[5].1 * t91;
+        (
             t88,
             t89,
             t90,
@@ -12241,17 +12050,17 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t95,
             t96,
             t97,
+            t98,
+            t99,
+            t100,
+            t101,
+            t102,
+            t103,
+            t104,
+            t105,
         )
     };
     let (
-        t98,
-        t99,
-        t100,
-        t101,
-        t102,
-        t103,
-        t104,
-        t105,
         t106,
         t107,
         t108,
@@ -12264,38 +12073,38 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t115,
         t116,
         t117,
+        t118,
+        t119,
+        t120,
+        t121,
+        t122,
     ) = {
-        let t98 = t0[5].1 * t84 - t0[5].0 * t66 + nu[8] * t76;
-        let t99 = t0[6].1 * t75 + t0[6].0 * t98 + nu[9] * t89;
-        let t100 = t0[6].1 * t98 - t0[6].0 * t75 + nu[9] * t86;
-        let t101 = (t88 * t100 - t87 * t99) + (t88 * t86 * t91 - t94 * t89 * t91);
-        let t102 = (t73 * t82 + t79 * t80) - t97 * t75 + t101;
-        let t103 = t64 * t66 + (t67 * t70 + t68 * t72) + t0[5].1 * t96 - t0[5].0 * t102;
-        let t104 = t0[4].1 * t103;
-        let t105 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t106 = t0[6].0 * t93;
-        let t107 = t0[6].1 * t95;
-        let t108 = t68 * t66 - ((t105 * t72 - t69 * t70))
-            - ((t106 - ((t78 * t98 - t77 * t85)) - ((t78 * t76 * t81 - t97 * t79 * t81))
-                + t107));
-        let t109 = t0[4].0 * t108;
-        let t110 = t53 * t54 + (t57 * t61 + t58 * t63) + t104 - t109;
-        let t111 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t112 = (t68 * t75 + t64 * t84);
-        let t113 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t114 = (t113 * t69 * t71 + t64 * t67 * t71);
-        let t115 = t0[5].0 * t96;
-        let t116 = t0[5].1 * t102;
-        let t117 = t111 * t54 - ((t53 * t63 + t60 * t61)) + t112 - t114 + t115 + t116;
+        let t106 = t100 * t43 - ((t42 * t52 + t49 * t50)) + t101 - t103 + t104 + t105;
+        let t107 = t34 * nu[4] * t0[1].0 * t29 - ((t35 * t39 + t36 * t41))
+            + t0[3].1 * t99 - t0[3].0 * t106;
+        let t108 = t0[2].1 * t107;
+        let t109 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t110 = t0[4].0 * t92 + t0[4].1 * t97;
+        let t111 = (t47 * t55 - t48 * t63) + (t100 * t49 * t51 - t48 * t46 * t51) + t110;
+        let t112 = t111 - t109 * nu[4] * t0[1].0 * t29 - ((t34 * t41 - t38 * t39));
+        let t113 = t0[2].0 * t112;
+        let t114 = (t0[1].1 * t29 * t31 + t32 * t33) + t108 - t113;
+        let t115 = t0[3].0 * t99;
+        let t116 = t0[3].1 * t106;
+        let t117 = (t0[1].0 * t29 * t31 - t30 * t33)
+            + ((t109 * t38 * t40 + t37 * t35 * t40) - ((t36 * t43 - t37 * t54)) + t115
+                + t116);
+        out0[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
+            - ((t0[8].1 * t28 - t0[8].0 * t27)) - ((t0[1].0 * t114 - t0[1].1 * t117));
+        let t118 = nalgebra::convert::<f64, T>(0.09020008_f64) * t13 + t0[8].1 * t27
+            + t0[8].0 * t28;
+        let t119 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t120 = t23 * t13 + t119 * t20;
+        let t121 = t29 * t29;
+        let t122 = t0[1].1 * t114
+            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t121
+            + t0[1].0 * t117;
         (
-            t98,
-            t99,
-            t100,
-            t101,
-            t102,
-            t103,
-            t104,
-            t105,
             t106,
             t107,
             t108,
@@ -12308,14 +12117,14 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t115,
             t116,
             t117,
+            t118,
+            t119,
+            t120,
+            t121,
+            t122,
         )
     };
     let (
-        t118,
-        t119,
-        t120,
-        t121,
-        t122,
         t123,
         t124,
         t125,
@@ -12330,40 +12139,31 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t134,
         t135,
         t136,
+        t137,
+        t138,
+        t139,
     ) = {
-        let t118 = t45 * nu[4] * t0[1].0 * t39 - ((t46 * t50 + t47 * t52))
-            + t0[3].1 * t110 - t0[3].0 * t117;
-        let t119 = t0[2].1 * t118;
-        let t120 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t121 = t0[4].0 * t103 + t0[4].1 * t108;
-        let t122 = (t58 * t66 - t59 * t74) + (t111 * t60 * t62 - t59 * t57 * t62) + t121;
-        let t123 = t122 - t120 * nu[4] * t0[1].0 * t39 - ((t45 * t52 - t49 * t50));
-        let t124 = t0[2].0 * t123;
-        let t125 = (t0[1].1 * t39 * t42 + t43 * t44) + t119 - t124;
-        let t126 = t0[3].0 * t110;
-        let t127 = t0[3].1 * t117;
-        let t128 = (t0[1].0 * t39 * t42 - t41 * t44)
-            + ((t120 * t49 * t51 + t48 * t46 * t51) - ((t47 * t54 - t48 * t65)) + t126
-                + t127);
-        out0[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-            - ((t0[8].1 * t38 - t0[8].0 * t37)) - ((t0[1].0 * t125 - t0[1].1 * t128));
-        let t129 = t4 * t4;
-        let t130 = nalgebra::convert::<f64, T>(0.09020008_f64) * t129 + t0[8].1 * t37
-            + t0[8].0 * t38;
-        let t131 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t132 = t28 * t129 + t131 * t21;
-        let t133 = t39 * t39;
-        let t134 = t0[1].1 * t125
-            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t133
-            + t0[1].0 * t128;
-        let t135 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
-        let t136 = t0[2].0 * t118;
+        let t123 = t0[2].0 * t107;
+        let t124 = t0[2].1 * t112;
+        let t125 = t119 * (t32 * nu[4] * t0[1].0 * t29 + t30 * nu[4] * t0[1].1 * t29)
+            - nalgebra::convert::<f64, T>(0.012181199999999998_f64) * t121 + t123 + t124;
+        out0[0] = t0[7].0 * t120 - t0[7].1 * t118 + t0[0].1 * t122 - t0[0].0 * t125
+            + nalgebra::convert::<f64, T>(0.723193886_f64) * t12;
+        let t126 = t77 * t0[6].1 - t83 * t0[6].0;
+        let t127 = t76 * t0[6].1 + t77 * t0[6].0;
+        let t128 = t0[4].1 * t0[5].1 * t126 + t0[4].0 * t127;
+        let t129 = t0[3].1 * t128 - t0[3].0 * t0[5].0 * t126;
+        let t130 = t0[4].0 * t0[5].1 * t126 - t0[4].1 * t127;
+        let t131 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
+        let t132 = t131 * t89;
+        let t133 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t134 = t133 * t88;
+        let t135 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t74;
+        let t136 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t137 = t136 * t78 + t133 * t80;
+        let t138 = t78 * t137;
+        let t139 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
         (
-            t118,
-            t119,
-            t120,
-            t121,
-            t122,
             t123,
             t124,
             t125,
@@ -12378,12 +12178,12 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t134,
             t135,
             t136,
+            t137,
+            t138,
+            t139,
         )
     };
     let (
-        t137,
-        t138,
-        t139,
         t140,
         t141,
         t142,
@@ -12400,33 +12200,29 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t153,
         t154,
         t155,
+        t156,
+        t157,
     ) = {
-        let t137 = t0[2].1 * t123;
-        let t138 = t131 * (t43 * nu[4] * t0[1].0 * t39 + t41 * nu[4] * t0[1].1 * t39)
-            - t135 * t133 + t136 + t137;
-        let t139 = nu[1] * nu[1];
-        out0[0] = t0[7].0 * t132 - t0[7].1 * t130 + t0[0].1 * t134 - t0[0].0 * t138
-            + nalgebra::convert::<f64, T>(0.723193886_f64) * t139;
-        let t140 = t88 * t0[6].1 - t94 * t0[6].0;
-        let t141 = t87 * t0[6].1 + t88 * t0[6].0;
-        let t142 = t0[4].1 * t0[5].1 * t140 + t0[4].0 * t141;
-        let t143 = t0[3].1 * t142 - t0[3].0 * t0[5].0 * t140;
-        let t144 = t0[4].0 * t0[5].1 * t140 - t0[4].1 * t141;
-        let t145 = nalgebra::convert::<f64, T>(0.0015738545000000004_f64);
-        let t146 = t145 * t100;
-        let t147 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t148 = t147 * t99;
-        let t149 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t85;
-        let t150 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t151 = t150 * t89 + t147 * t91;
-        let t152 = t89 * t151;
-        let t153 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t154 = t153 * t89 - t150 * t86 - t145 * t91;
-        let t155 = t86 * t154;
+        let t140 = t139 * t78 - t136 * t75 - t131 * t80;
+        let t141 = t75 * t140;
+        let t142 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t143 = t142 * t0[0].0 * t12
+            + nalgebra::convert::<f64, T>(0.632_f64) * nu[4] * t0[1].1 * t29;
+        let t144 = t0[2].1 * t143;
+        let t145 = t11 * t0[1].0;
+        let t146 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t147 = t146 * t0[0].1 * t0[1].1 * t12;
+        let t148 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t149 = t145 + t147 + t148 * t0[1].1 * t0[1].0 * t121;
+        let t150 = t0[2].0 * t149;
+        let t151 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t152 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t153 = t144 + t150 + t151 * t38 * t35 - t152 * nu[4] * t0[1].0 * t29;
+        let t154 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t155 = t154 * t46 * t51 - t153 - t152 * t49 * t51 + t154 * t63 - t151 * t55;
+        let t156 = t0[2].1 * t149;
+        let t157 = t0[2].0 * t143;
         (
-            t137,
-            t138,
-            t139,
             t140,
             t141,
             t142,
@@ -12443,11 +12239,11 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t153,
             t154,
             t155,
+            t156,
+            t157,
         )
     };
     let (
-        t156,
-        t157,
         t158,
         t159,
         t160,
@@ -12467,29 +12263,25 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t174,
         t175,
     ) = {
-        let t156 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t157 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t158 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t159 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t160 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t161 = nu[0] * nu[1] * t0[0].1;
-        let t162 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t163 = t162 * nu[1] * t0[0].0 + nu[0] * t0[0].1;
-        let t164 = nu[3] * t163;
-        let t165 = t160 * nu[4] * t0[1].1 * t39 - t161 - t164;
-        let t166 = t0[2].1 * t165;
-        let t167 = t11 * t0[1].0;
-        let t168 = nu[0] * nu[1] * t0[0].0;
-        let t169 = t162 * nu[1] * t0[0].1;
-        let t170 = nu[0] * t0[0].0;
-        let t171 = t169 - t170;
-        let t172 = nu[3] * t171;
-        let t173 = t172 - t168;
-        let t174 = t0[1].1 * t173;
-        let t175 = nu[2] * t0[1].1 + t0[1].0 * t163;
+        let t158 = t157 - t156 - t152 * t35 * t35 - t152 * t41;
+        let t159 = t0[3].1 * t158;
+        let t160 = t11 * t0[1].1;
+        let t161 = t142 * t0[0].1 * t0[1].0 * t12;
+        let t162 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t163 = t161 - t160 + t162 * t33 + t162 * t121 * t0[1].0 * t0[1].0;
+        let t164 = t151 * t38 * t40 - t163 - t152 * t43;
+        let t165 = t0[3].0 * t164;
+        let t166 = t154 * t49 + t151 * t46;
+        let t167 = t159 + t165 + t46 * t166 + t151 * t52 + t154 * t43;
+        let t168 = t0[4].1 * t155 + t0[4].0 * t167;
+        let t169 = t168 + t142 * t68 * t70 + t146 * t74;
+        let t170 = t0[4].1 * t167 - t0[4].0 * t155;
+        let t171 = t0[5].1 * t170;
+        let t172 = t0[3].1 * t164;
+        let t173 = t0[3].0 * t158;
+        let t174 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t175 = t151 * t43 + t172 - t173 - t174 * t52 - t49 * t166;
         (
-            t156,
-            t157,
             t158,
             t159,
             t160,
@@ -12528,30 +12320,30 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t190,
         t191,
         t192,
-        t193,
-        t194,
-        t195,
     ) = {
-        let t176 = t174 - t167 - nu[4] * t175;
-        let t177 = t0[2].0 * t176;
-        let t178 = nu[2] * t0[1].0;
-        let t179 = t0[1].1 * t163;
-        let t180 = t160 * nu[4] - t178 + t179;
-        let t181 = t169 + t160 * t0[1].0 * t39 - t170;
-        let t182 = t0[2].1 * t180 + t0[2].0 * t181;
-        let t183 = nu[5] * t182;
-        let t184 = (t166 - t159 * nu[4] * t0[1].0 * t39 - t177 - t183);
-        let t185 = t157 * t74 - t158 * t66 - t184;
-        let t186 = t0[4].1 * t185;
-        let t187 = t0[2].1 * t176;
-        let t188 = t0[2].0 * t165;
-        let t189 = t0[2].1 * t181;
-        let t190 = t0[2].0 * t180;
-        let t191 = t189 - t190;
-        let t192 = nu[5] * t191;
-        let t193 = t187 + t188 + t192;
-        let t194 = t0[3].1 * t193;
-        let t195 = t11 * t0[1].1;
+        let t176 = t0[5].0 * t175;
+        let t177 = t171 + t176 - t146 * t65 * t65 - t146 * t71;
+        let t178 = t76 * (t0[6].1 * t169 - t0[6].0 * t177);
+        let t179 = t77 * (t0[6].1 * t177 + t0[6].0 * t169);
+        out0[9] = nu[0] * nu[1]
+            * (t0[0].0
+                * (t0[1].1 * (t0[2].1 * t129 - t0[2].0 * t130)
+                    + t0[1].0 * (t0[3].0 * t128 + t0[3].1 * t0[5].0 * t126))
+                + t0[0].1 * (t0[2].0 * t129 + t0[2].1 * t130)) - t132 + t134 + t135
+            - t138 - t141 + t178 + t179;
+        let t180 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
+        let t181 = t180 * t87;
+        let t182 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t183 = t182 * t74;
+        let t184 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t64;
+        let t185 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
+        let t186 = t185 * t68 - t182 * t70;
+        let t187 = t68 * t186;
+        let t188 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
+        let t189 = t188 * t68 + t185 * t65 - t180 * t70;
+        let t190 = t65 * t189;
+        let t191 = t0[5].1 * t175;
+        let t192 = t0[5].0 * t170;
         (
             t176,
             t177,
@@ -12570,12 +12362,12 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t190,
             t191,
             t192,
-            t193,
-            t194,
-            t195,
         )
     };
     let (
+        t193,
+        t194,
+        t195,
         t196,
         t197,
         t198,
@@ -12590,34 +12382,39 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t207,
         t208,
         t209,
-        t210,
-        t211,
-        t212,
-        t213,
-        t214,
-        t215,
     ) = {
-        let t196 = t0[1].0 * t173;
-        let t197 = t179 - t178;
-        let t198 = (t195 + t196 + nu[4] * t197);
-        let t199 = t198 - t159 * t54;
-        let t200 = t0[3].0 * t199;
-        let t201 = t175 - t159 * t46;
-        let t202 = t0[3].1 * t201;
-        let t203 = t0[3].0 * t182;
-        let t204 = t202 - t203;
-        let t205 = nu[6] * t204;
-        let t206 = t157 * t54 + t194 + t200 + t205;
-        let t207 = t0[4].0 * t206;
-        let t208 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t209 = t0[3].1 * t182;
-        let t210 = t0[3].0 * t201;
-        let t211 = t209 - t208 * t62 + t210;
-        let t212 = t158 * t51 + t189 - t190;
-        let t213 = t157 * t60 + t158 * t57 - t212;
-        let t214 = t0[4].1 * t211 - t0[4].0 * t213;
-        let t215 = nu[7] * t214;
+        let t193 = t66 * (t191 - t192);
+        let t194 = t67 * (t171 + t176);
+        let t195 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t80
+            - t131 * t78 - t133 * t75;
+        let t196 = t191 - t192 + t142 * t68 * t65 - t146 * t64;
+        let t197 = t139 * t89 + t136 * t88
+            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t74 + t75 * t195
+            + t80 * t137 + t77 * t196;
+        let t198 = t0[6].0 * t197;
+        let t199 = t80 * t140 - t136 * t89
+            - nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t74 - t78 * t195
+            + t76 * t196;
+        let t200 = t0[6].1 * t199;
+        let t201 = t146 * t90;
+        let t202 = t66 + t127;
+        let t203 = t67 * t0[5].1 - t0[5].0 * t202;
+        let t204 = t0[5].1 * t202 + t67 * t0[5].0;
+        let t205 = t0[3].1 * t0[4].1 * t203 - t0[3].0 * t204;
+        out0[8] = t183 - t181 - t184 + t187 - t190 + t193 + t194 + t198 + t200 + t201
+            + nu[0] * nu[1]
+                * (t0[0].0
+                    * (t0[1].1 * (t0[2].1 * t205 - t0[2].0 * t0[4].0 * t203)
+                        + t0[1].0 * (t0[3].0 * t0[4].1 * t203 + t0[3].1 * t204))
+                    + t0[0].1 * (t0[2].0 * t205 + t0[2].1 * t0[4].0 * t203));
+        let t206 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t207 = t206 * t73;
+        let t208 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t209 = t208 * t64;
         (
+            t193,
+            t194,
+            t195,
             t196,
             t197,
             t198,
@@ -12632,15 +12429,15 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t207,
             t208,
             t209,
-            t210,
-            t211,
-            t212,
-            t213,
-            t214,
-            t215,
         )
     };
     let (
+        t210,
+        t211,
+        t212,
+        t213,
+        t214,
+        t215,
         t216,
         t217,
         t218,
@@ -12653,36 +12450,38 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t225,
         t226,
         t227,
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
-        t233,
-        t234,
-        t235,
     ) = {
-        let t216 = (t186 + t207 + t215);
-        let t217 = t156 * t85 + t216;
-        let t218 = t0[4].1 * t206;
-        let t219 = t0[4].0 * t185;
-        let t220 = t0[4].1 * t213 + t0[4].0 * t211;
-        let t221 = nu[7] * t220;
-        let t222 = t218 - t219 - t221;
-        let t223 = t0[5].1 * t222;
-        let t224 = t158 * t54;
-        let t225 = t0[3].1 * t199;
-        let t226 = t0[3].0 * t193;
-        let t227 = t209 + t210;
-        let t228 = nu[6] * t227;
-        let t229 = t224 + t225 - t226 - t228;
-        let t230 = t0[5].0 * t229;
-        let t231 = t202 - t159 * t62 - t203;
-        let t232 = t0[5].1 * t231;
-        let t233 = t0[5].0 * t214;
-        let t234 = t232 - t233;
-        let t235 = nu[8] * t234;
+        let t210 = nalgebra::convert::<f64, T>(0.032564153298_f64);
+        let t211 = t210 * t55;
+        let t212 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t213 = t208 * t60 - t212 * t58;
+        let t214 = t58 * t213;
+        let t215 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
+        let t216 = t215 * t58 + t212 * t56 - t206 * t60;
+        let t217 = t56 * t216;
+        let t218 = t57 * t168;
+        let t219 = t53 * t170;
+        let t220 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t70
+            - t180 * t68 - t182 * t65;
+        let t221 = t188 * t87 - t185 * t74
+            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t64 + t65 * t220
+            - t70 * t186 - t67 * t168 + t0[6].1 * t197 - t0[6].0 * t199;
+        let t222 = t0[5].0 * t221;
+        let t223 = t185 * t87
+            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t64 + t70 * t189
+            - t68 * t220 - t66 * t168
+            - ((t134 - t132 + t135 - t138 - t141 + t178 + t179)) - t146 * (t95 + t96);
+        let t224 = t0[5].1 * t223;
+        let t225 = t94 - ((t76 * t0[6].0 - t72 * t0[6].1));
+        let t226 = t204 - t57;
+        let t227 = t0[4].1 * t225 + t0[4].0 * t226;
         (
+            t210,
+            t211,
+            t212,
+            t213,
+            t214,
+            t215,
             t216,
             t217,
             t218,
@@ -12695,17 +12494,17 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t225,
             t226,
             t227,
-            t228,
-            t229,
-            t230,
-            t231,
-            t232,
-            t233,
-            t234,
-            t235,
         )
     };
     let (
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
         t236,
         t237,
         t238,
@@ -12715,6 +12514,53 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t242,
         t243,
         t244,
+    ) = {
+        let t228 = t0[4].1 * t226 - t0[4].0 * t225;
+        out0[7] = t209 - t207 - t211 + t214 + t217 + t218 - t219 + t222 + t224
+            + nu[0] * nu[1]
+                * (t0[0].1 * (t0[2].1 * t228 - t0[2].0 * t0[3].1 * t227)
+                    - t0[0].0
+                        * (t0[1].1 * (t0[2].1 * t0[3].1 * t227 + t0[2].0 * t228)
+                            + t0[1].0 * t0[3].0 * t227));
+        let t229 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t230 = t229 * t63;
+        let t231 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t232 = t231 * t55;
+        let t233 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t43;
+        let t234 = nalgebra::convert::<f64, T>(0.15541112366_f64);
+        let t235 = t234 * t49 - t231 * t51;
+        let t236 = t49 * t235;
+        let t237 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
+        let t238 = t237 * t49 + t234 * t46 + t229 * t51;
+        let t239 = t46 * t238;
+        let t240 = t47 * (t172 - t173);
+        let t241 = t48 * (t159 + t165);
+        let t242 = t210 * t60 - t206 * t58 - t208 * t56;
+        let t243 = t215 * t73 - t212 * t64 + t206 * t55 - t56 * t242 - t60 * t213
+            + t94 * t175 + t0[5].1 * t221 - t0[5].0 * t223;
+        let t244 = t60 * t216 - t212 * t73 - t208 * t55 - t58 * t242 + t102 * t175
+            - ((t183 - t181 - t184 + t187 - t190 + t193 + t194 + t198 + t200 + t201));
+        (
+            t228,
+            t229,
+            t230,
+            t231,
+            t232,
+            t233,
+            t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
+            t243,
+            t244,
+        )
+    };
+    let (
         t245,
         t246,
         t247,
@@ -12725,44 +12571,40 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t252,
         t253,
         t254,
+        t255,
+        t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
     ) = {
-        let t236 = t223 + t230 + t235;
-        let t237 = t0[5].1 * t214 + t0[5].0 * t231;
-        let t238 = t220 - t156 * t76;
-        let t239 = t0[6].1 * t237 + t0[6].0 * t238;
-        let t240 = t162 * t81 + t232 - t233;
-        let t241 = t87
-            * (t0[6].1 * t217 - t0[6].0 * t236 - nu[9] * t239 + t91 * t239 + t89 * t240);
-        let t242 = t0[6].1 * t238 - t0[6].0 * t237;
-        let t243 = t88
-            * (t0[6].1 * t236 + t0[6].0 * t217 + nu[9] * t242 - t86 * t240 - t91 * t242);
-        out0[9] = nu[0] * nu[1]
-            * (t0[0].0
-                * (t0[1].1 * (t0[2].1 * t143 - t0[2].0 * t144)
-                    + t0[1].0 * (t0[3].0 * t142 + t0[3].1 * t0[5].0 * t140))
-                + t0[0].1 * (t0[2].0 * t143 + t0[2].1 * t144)) - t146 + t148 + t149
-            - t152 - t155 + t241 + t243;
-        let t244 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t245 = t244 * t98;
-        let t246 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t247 = t246 * t85;
-        let t248 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t75;
-        let t249 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
-        let t250 = t249 * t79 - t246 * t81;
-        let t251 = t79 * t250;
-        let t252 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
-        let t253 = t252 * t79 + t249 * t76 - t244 * t81;
-        let t254 = t76 * t253;
+        let t245 = (t0[4].0 * t243 + t0[4].1 * t244);
+        let t246 = t152 * (t101 - t103 + t104 + t105);
+        let t247 = t174 * (t93 - t98);
+        let t248 = t42 + t0[5].0 * t202 - t62 * t0[5].1;
+        let t249 = t228 - t47;
+        let t250 = t0[3].1 * t248 + t0[3].0 * t249;
+        let t251 = t0[3].1 * t249 - t0[3].0 * t248;
+        out0[6] = t230 + t232 - t233 + t236 - t239 - t240 - t241 - t245 - t246 - t247
+            + nu[0] * nu[1]
+                * (t0[0].0 * (t0[1].0 * t251 - t0[1].1 * t0[2].1 * t250)
+                    - t0[0].1 * t0[2].0 * t250);
+        let t252 = nalgebra::convert::<f64, T>(0.0017057039999999997_f64) * t0[0].0
+            * t12;
+        let t253 = nalgebra::convert::<f64, T>(0.0010719455999999997_f64) * t0[0].1
+            * t12;
+        let t254 = t0[7].0 * t118;
+        let t255 = t0[7].1 * t120;
+        let t256 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
+        let t257 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t258 = nalgebra::convert::<f64, T>(1.1129807139544998_f64) * nu[4]
+            - t257 * t0[1].0 * t29
+            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t29;
+        let t259 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t260 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t261 = t259 * t0[1].0 * t29 + t260 * nu[4];
         (
-            t236,
-            t237,
-            t238,
-            t239,
-            t240,
-            t241,
-            t242,
-            t243,
-            t244,
             t245,
             t246,
             t247,
@@ -12773,16 +12615,16 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t252,
             t253,
             t254,
+            t255,
+            t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
         )
     };
     let (
-        t255,
-        t256,
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
         t262,
         t263,
         t264,
@@ -12795,45 +12637,46 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t271,
         t272,
         t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
     ) = {
-        let t255 = t156 * t101;
-        let t256 = t0[5].1 * t229;
-        let t257 = t0[5].0 * t222;
-        let t258 = nu[8] * t237;
-        let t259 = t77 * (t256 - t257 - t258 + t81 * t237 - t79 * t220);
-        let t260 = t78 * (t223 + t230 + t235 + t76 * t220 - t81 * t234);
-        let t261 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64) * t91
-            - t145 * t89 - t147 * t86;
-        let t262 = t89 * t242 - ((t256 - t156 * t75 - t257 - t258)) - t86 * t239;
-        let t263 = t153 * t100 + t150 * t99
-            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t85 + t86 * t261
-            + t91 * t151 - t83 * t262;
-        let t264 = t0[6].0 * t263;
-        let t265 = t91 * t154 - t150 * t100
-            - nalgebra::convert::<f64, T>(0.0005059452999999999_f64) * t85 - t89 * t261
-            - t94 * t262;
-        let t266 = t0[6].1 * t265;
-        let t267 = t77 + t141;
-        let t268 = t78 * t0[5].1 - t0[5].0 * t267;
-        let t269 = t0[5].1 * t267 + t78 * t0[5].0;
-        let t270 = t0[3].1 * t0[4].1 * t268 - t0[3].0 * t269;
-        out0[8] = t247 - t245 - t248 + t251 - t254 + t255 + t259 + t260 + t264 + t266
-            + nu[0] * nu[1]
-                * (t0[0].0
-                    * (t0[1].1 * (t0[2].1 * t270 - t0[2].0 * t0[4].0 * t268)
-                        + t0[1].0 * (t0[3].0 * t0[4].1 * t268 + t0[3].1 * t269))
-                    + t0[0].1 * (t0[2].0 * t270 + t0[2].1 * t0[4].0 * t268));
-        let t271 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t272 = t271 * t84;
-        let t273 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t262 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
+        let t263 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
+        let t264 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t265 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t266 = nalgebra::convert::<f64, T>(0.134381931695_f64) * t40 - t264 * t38
+            - t265 * t35;
+        let t267 = t263 * t38 + t265 * t40;
+        let t268 = t229 * t49 - t231 * t46
+            + nalgebra::convert::<f64, T>(0.6958489984045_f64) * t51;
+        let t269 = t237 * t63 - t234 * t55
+            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t43 + t46 * t268
+            - t51 * t235 - t48 * t153 + t0[4].1 * t243 - t0[4].0 * t244 - t174 * t110;
+        let t270 = t234 * t63
+            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t43 + t51 * t238
+            - t49 * t268 - t47 * t153 - t207 + t209 - t211 + t214 + t217 + t218 - t219
+            + t222 + t224 - t152 * t110;
+        let t271 = t262 * t54 - t263 * t43
+            + nalgebra::convert::<f64, T>(0.005487918_f64) * nu[4] * t0[1].0 * t29
+            + t35 * t266 + t40 * t267 - t37 * t163 + t0[3].1 * t269 - t0[3].0 * t270;
+        let t272 = t262 * t38 - t263 * t35 - t264 * t40;
+        let t273 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * nu[4]
+            * t0[1].0 * t29 - t263 * t54 + t40 * t272 - t38 * t266 + t36 * t163
+            - ((t230 + t232 - t233 + t236 - t239 - t240 - t241 - t245 - t246 - t247))
+            - t152 * (t115 + t116);
+        let t274 = t259 * t0[1].1 * t29 - t256 * t0[1].0 * t29
+            + nalgebra::convert::<f64, T>(0.00010540702_f64) * nu[4];
+        let t275 = t264 * t54;
+        let t276 = t265 * t43;
+        let t277 = nalgebra::convert::<f64, T>(0.134381931695_f64) * nu[4] * t0[1].0
+            * t29;
+        let t278 = t38 * t267;
+        let t279 = t35 * t272;
         (
-            t255,
-            t256,
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
             t262,
             t263,
             t264,
@@ -12846,15 +12689,15 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t271,
             t272,
             t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
         )
     };
     let (
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
         t280,
         t281,
         t282,
@@ -12869,40 +12712,54 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         t291,
         t292,
         t293,
+        t294,
     ) = {
-        let t274 = t273 * t75;
-        let t275 = nalgebra::convert::<f64, T>(0.032564153298_f64);
-        let t276 = t275 * t66;
-        let t277 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t278 = t273 * t71 - t277 * t69;
-        let t279 = t69 * t278;
-        let t280 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
-        let t281 = t280 * t69 + t277 * t67 - t271 * t71;
-        let t282 = t67 * t281;
-        let t283 = t68 * (t71 * t214 - t186 - t207 - t215 - t69 * t231);
-        let t284 = t64 * (t218 - t219 - t221 - t67 * t231 + t71 * t220);
-        let t285 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t81
-            - t244 * t79 - t246 * t76;
-        let t286 = t216 + t79 * t234 - t76 * t237;
-        let t287 = t252 * t98 - t249 * t85
-            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t75 + t76 * t285
-            - t81 * t250 - t73 * t286 + t0[6].1 * t263 - t0[6].0 * t265;
-        let t288 = t0[5].0 * t287;
-        let t289 = t249 * t98
-            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t75 + t81 * t253
-            - t79 * t285 - t156 * (t106 + t107) - t97 * t286
-            - ((t148 - t146 + t149 - t152 - t155 + t241 + t243));
-        let t290 = t0[5].1 * t289;
-        let t291 = t105 - ((t87 * t0[6].0 - t83 * t0[6].1));
-        let t292 = t269 - t68;
-        let t293 = t0[4].1 * t291 + t0[4].0 * t292;
+        let t280 = t36 * (t144 + t150);
+        let t281 = t37 * (t157 - t156);
+        let t282 = t0[3].0 * t269;
+        let t283 = t0[3].1 * t270;
+        let t284 = t152 * t111;
+        let t285 = (t0[1].0
+            * (t0[2].1 * t271 - t256 * nu[4] * t0[1].1 * t29
+                - nalgebra::convert::<f64, T>(0.00315747462_f64) * nu[4] * t0[1].0 * t29
+                - t0[1].1 * t29 * t258 - nu[4] * t261
+                - nalgebra::convert::<f64, T>(0.293356098816_f64) * t0[0].0 * t12
+                - t0[2].0 * t273 - t148 * (t123 + t124))
+            + t0[1].1
+                * (t259 * nu[4] * t0[1].1 * t29 + nu[4] * t274 + t0[1].0 * t29 * t258
+                    + nalgebra::convert::<f64, T>(0.00017622879999999998_f64) * t0[0].0
+                        * t12
+                    - ((t280 - t275 - t276 - t277 - t278 - t279 - t281 + t282 + t283
+                        + t284))));
+        let t286 = t0[0].0 * t122;
+        let t287 = t0[0].1 * t125;
+        let t288 = t36 + t251;
+        let t289 = t34 + t0[4].0 * t226 + t0[4].1 * t225;
+        let t290 = t0[2].1 * t288 - t0[2].0 * t289;
+        let t291 = t290 - t32;
+        let t292 = t30 + (t0[3].0 * t249 + t0[3].1 * t248);
+        let t293 = t0[0].1
+            * (nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t0[1].1 * t291
+                + t0[1].0 * t292);
+        let t294 = t0[0].0
+            * (nalgebra::convert::<f64, T>(0.012181199999999998_f64) + t0[2].0 * t288
+                + t0[2].1 * t289);
+        out0[1] = t252 - nalgebra::convert::<f64, T>(0.000589_f64) * t12 + t253 - t15
+            - t16 - t18 - t21 - nalgebra::convert::<f64, T>(0.02_f64) * (t254 + t255)
+            - t285 + nalgebra::convert::<f64, T>(0.15_f64) * (t286 + t287)
+            - nalgebra::convert::<f64, T>(0.062_f64)
+                * (t286 - nalgebra::convert::<f64, T>(0.0095_f64) * t12 - t254 - t255
+                    + t287)
+            + nu[0] * nu[1]
+                * (t22 - nalgebra::convert::<f64, T>(0.7231938860000002_f64) - t24 + t293
+                    - t294);
+        out0[3] = t252 + t253 - t285 + nu[0] * nu[1] * (t293 - t294);
+        out0[4] = t260 * nu[4] * t0[1].0 * t29 - t257 * nu[4] * t0[1].1 * t29
+            - t0[1].0 * t29 * t261 + t0[1].1 * t29 * t274 - t32 * (t161 - t160)
+            - nalgebra::convert::<f64, T>(3.333592032_f64) * (t145 + t147)
+            + t0[2].0 * t271 + t0[2].1 * t273 + t162 * (t108 - t113)
+            + nu[0] * nu[1] * t0[0].0 * (t0[1].1 * t292 - t0[1].0 * t291);
         (
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
             t280,
             t281,
             t282,
@@ -12917,276 +12774,15 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
             t291,
             t292,
             t293,
-        )
-    };
-    let (
-        t294,
-        t295,
-        t296,
-        t297,
-        t298,
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
-        t305,
-        t306,
-        t307,
-        t308,
-        t309,
-        t310,
-        t311,
-        t312,
-    ) = {
-        let t294 = t0[4].1 * t292 - t0[4].0 * t291;
-        out0[7] = t274 - t272 - t276 + t279 + t282 - t283 - t284 + t288 + t290
-            + nu[0] * nu[1]
-                * (t0[0].1 * (t0[2].1 * t294 - t0[2].0 * t0[3].1 * t293)
-                    - t0[0].0
-                        * (t0[1].1 * (t0[2].1 * t0[3].1 * t293 + t0[2].0 * t294)
-                            + t0[1].0 * t0[3].0 * t293));
-        let t295 = t0[7].0 * t130;
-        let t296 = t0[7].1 * t132;
-        let t297 = t0[0].0 * t134;
-        let t298 = t0[0].1 * t138;
-        let t299 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t300 = t299 * (t39 * t163 - t161 - t164);
-        let t301 = t135 * (t172 - t168 - t39 * t171);
-        let t302 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
-        let t303 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t304 = nalgebra::convert::<f64, T>(1.1129807139544998_f64) * nu[4]
-            - t303 * t0[1].0 * t39
-            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t39;
-        let t305 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t306 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t307 = t305 * t0[1].0 * t39 + t306 * nu[4];
-        let t308 = t0[1].0 * t39 * t175 - t161 - t164 + t0[1].1 * t39 * t197;
-        let t309 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
-        let t310 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
-        let t311 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t312 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        (
             t294,
-            t295,
-            t296,
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
-            t305,
-            t306,
-            t307,
-            t308,
-            t309,
-            t310,
-            t311,
-            t312,
         )
     };
-    let (
-        t313,
-        t314,
-        t315,
-        t316,
-        t317,
-        t318,
-        t319,
-        t320,
-        t321,
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
-        t331,
-        t332,
-    ) = {
-        let t313 = nalgebra::convert::<f64, T>(0.134381931695_f64) * t51 - t311 * t49
-            - t312 * t46;
-        let t314 = t310 * t49 + t312 * t51;
-        let t315 = t198 + t49 * t191 - t46 * t182;
-        let t316 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
-        let t317 = nalgebra::convert::<f64, T>(0.15541112366_f64);
-        let t318 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        let t319 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t320 = t318 * t60 - t319 * t57
-            + nalgebra::convert::<f64, T>(0.6958489984045_f64) * t62;
-        let t321 = t317 * t60 - t319 * t62;
-        let t322 = t60 * t204 - t184 - t57 * t227;
-        let t323 = t275 * t71 - t271 * t69 - t273 * t67;
-        let t324 = t224 + t225 - t226 - t228 - t69 * t220 + t67 * t214;
-        let t325 = t280 * t84 - t277 * t75 + t271 * t66 - t67 * t323 - t71 * t278
-            + t105 * t324 + t0[5].1 * t287 - t0[5].0 * t289;
-        let t326 = t71 * t281 - t277 * t84 - t273 * t66 - t69 * t323 + t113 * t324
-            - ((t247 - t245 - t248 + t251 - t254 + t255 + t259 + t260 + t264 + t266));
-        let t327 = t316 * t74 - t317 * t66
-            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t54 + t57 * t320
-            - t62 * t321 - t208 * t121 + t53 * t322 + t0[4].1 * t325 - t0[4].0 * t326;
-        let t328 = t316 * t60 + t317 * t57 + t318 * t62;
-        let t329 = t317 * t74
-            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t54 + t62 * t328
-            - t60 * t320 - t272 + t274 - t276 + t279 + t282 - t159 * t121 + t111 * t322
-            - t283 - t284 + t288 + t290;
-        let t330 = t309 * t65 - t310 * t54
-            + nalgebra::convert::<f64, T>(0.005487918_f64) * nu[4] * t0[1].0 * t39
-            + t46 * t313 + t51 * t314 + t45 * t315 + t0[3].1 * t327 - t0[3].0 * t329;
-        let t331 = t309 * t49 - t310 * t46 - t311 * t51;
-        let t332 = t318 * t74;
-        (
-            t313,
-            t314,
-            t315,
-            t316,
-            t317,
-            t318,
-            t319,
-            t320,
-            t321,
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
-            t330,
-            t331,
-            t332,
-        )
-    };
-    let (
-        t333,
-        t334,
-        t335,
-        t336,
-        t337,
-        t338,
-        t339,
-        t340,
-        t341,
-        t342,
-        t343,
-        t344,
-        t345,
-        t346,
-        t347,
-        t348,
-        t349,
-        t350,
-        t351,
-        t352,
-    ) = {
-        let t333 = t319 * t66;
-        let t334 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t54;
-        let t335 = t60 * t321;
-        let t336 = t57 * t328;
-        let t337 = t159 * (t112 - t114 + t115 + t116);
-        let t338 = t208 * (t104 - t109);
-        let t339 = t58 * (t225 - t226 - t228 + t62 * t227 + t60 * t212);
-        let t340 = t59 * (t194 + t200 + t205 - t57 * t212 - t62 * t204);
-        let t341 = (t0[4].0 * t325 + t0[4].1 * t326);
-        let t342 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * nu[4]
-            * t0[1].0 * t39 - t310 * t65 + t51 * t331 - t49 * t313 - t159 * (t126 + t127)
-            - t120 * t315
-            - ((t332 + t333 - t334 + t335 - t336 - t337 - t338 - t339 - t340 - t341));
-        let t343 = t305 * t0[1].1 * t39 - t302 * t0[1].0 * t39
-            + nalgebra::convert::<f64, T>(0.00010540702_f64) * nu[4];
-        let t344 = t311 * t65;
-        let t345 = t312 * t54;
-        let t346 = nalgebra::convert::<f64, T>(0.134381931695_f64) * nu[4] * t0[1].0
-            * t39;
-        let t347 = t49 * t314;
-        let t348 = t46 * t331;
-        let t349 = t159 * t122;
-        let t350 = t47 * (t166 - t177 - t183 + t51 * t182 - t49 * t175);
-        let t351 = t48 * (t187 + t188 + t192 + t46 * t175 - t51 * t191);
-        let t352 = t0[3].0 * t327;
-        (
-            t333,
-            t334,
-            t335,
-            t336,
-            t337,
-            t338,
-            t339,
-            t340,
-            t341,
-            t342,
-            t343,
-            t344,
-            t345,
-            t346,
-            t347,
-            t348,
-            t349,
-            t350,
-            t351,
-            t352,
-        )
-    };
-    let (t353, t354, t355, t356, t357, t358, t359, t360, t361, t362, t363, t364, t365) = {
-        let t353 = t0[3].1 * t329;
-        let t354 = (t0[1].0
-            * (t0[2].1 * t330 - t302 * nu[4] * t0[1].1 * t39
-                - nalgebra::convert::<f64, T>(0.00315747462_f64) * nu[4] * t0[1].0 * t39
-                - t0[1].1 * t39 * t304 - nu[4] * t307
-                - nalgebra::convert::<f64, T>(0.316_f64) * (t136 + t137) - t41 * t308
-                - t0[2].0 * t342)
-            + t0[1].1
-                * (t305 * nu[4] * t0[1].1 * t39 + nu[4] * t343 + t0[1].0 * t39 * t304
-                    + t40 * t308
-                    - ((t349 - t344 - t345 - t346 - t347 - t348 + t350 - t351 + t352
-                        + t353))));
-        let t355 = t294 - t58;
-        let t356 = t53 + t0[5].0 * t267 - t73 * t0[5].1;
-        let t357 = t0[3].1 * t355 - t0[3].0 * t356;
-        let t358 = t47 + t357;
-        let t359 = t45 + t0[4].0 * t292 + t0[4].1 * t291;
-        let t360 = t0[2].1 * t358 - t0[2].0 * t359;
-        let t361 = t360 - t43;
-        let t362 = t41 + (t0[3].0 * t355 + t0[3].1 * t356);
-        let t363 = t0[0].1 * (t299 + t0[1].1 * t361 + t0[1].0 * t362);
-        let t364 = t0[0].0
-            * (nalgebra::convert::<f64, T>(0.012181199999999998_f64) + t0[2].0 * t358
-                + t0[2].1 * t359);
-        out0[1] = nalgebra::convert::<f64, T>(0.15_f64) * (t297 + t298)
-            - nalgebra::convert::<f64, T>(0.000589_f64) * t139 - t22
-            - nalgebra::convert::<f64, T>(0.02_f64) * (t295 + t296)
-            - nalgebra::convert::<f64, T>(0.062_f64)
-                * (t297 - nalgebra::convert::<f64, T>(0.0095_f64) * t139 - t295 - t296
-                    + t298) + t300 - t301 + t27 - t29 - t32 - t354
+    {
+        out0[5] = t280 - t275 - t276 - t277 - t278 - t279 - t281 + t282 + t283 + t284
             + nu[0] * nu[1]
-                * (t33 - nalgebra::convert::<f64, T>(0.7231938860000002_f64) - t34 + t363
-                    - t364);
-        out0[3] = t300 - t301 - t354 + nu[0] * nu[1] * (t363 - t364);
-        out0[4] = t306 * nu[4] * t0[1].0 * t39 - t303 * nu[4] * t0[1].1 * t39
-            - t0[1].0 * t39 * t307 + t0[1].1 * t39 * t343 + t160 * (t119 - t124)
-            - t43 * (t0[1].0 * t39 * t171 - t195 - t196)
-            + nalgebra::convert::<f64, T>(3.333592032_f64)
-                * (t174 - t167 - t0[1].1 * t39 * t171) + t0[2].0 * t330 + t0[2].1 * t342
-            + nu[0] * nu[1] * t0[0].0 * (t0[1].1 * t362 - t0[1].0 * t361);
-        out0[5] = t349 - t344 - t345 - t346 - t347 - t348 + t350 - t351 + t352 + t353
-            + nu[0] * nu[1]
-                * (t0[0].1 * t360
-                    - t0[0].0 * t0[1].1 * (t0[2].1 * t359 + t0[2].0 * t358));
-        let t365 = t0[3].1 * t356 + t0[3].0 * t355;
-        out0[6] = t332 + t333 - t334 + t335 - t336 - t337 - t338 - t339 - t340 - t341
-            + nu[0] * nu[1]
-                * (t0[0].0 * (t0[1].0 * t357 - t0[1].1 * t0[2].1 * t365)
-                    - t0[0].1 * t0[2].0 * t365);
-        (t353, t354, t355, t356, t357, t358, t359, t360, t361, t362, t363, t364, t365)
-    };
+                * (t0[0].1 * t290
+                    - t0[0].0 * t0[1].1 * (t0[2].1 * t289 + t0[2].0 * t288));
+    }
     out0
 }
 ///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
@@ -13255,10 +12851,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         out.qd[1] = nu[0] * t0[9].0;
         out.qd[2] = nu[1];
         out.qd[3] = nu[2];
-        out.qd[4] = nu[3];
         (t0, t1, t2, t3)
     };
-    let (t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15) = {
+    let (t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14) = {
+        out.qd[4] = nu[3];
         out.qd[5] = nu[4];
         out.qd[6] = nu[5];
         out.qd[7] = nu[6];
@@ -13284,11 +12880,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let t14 = t9 + t10 * t0[7].0 * t13;
         out.mbar[(11, 1)] = -t14;
         out.mbar[(1, 11)] = -t14;
-        let t15 = t0[7].1 * t13;
-        out.mbar[(11, 0)] = t15;
-        (t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14, t15)
+        (t4, t5, t6, t7, t8, t9, t10, t11, t12, t13, t14)
     };
     let (
+        t15,
         t16,
         t17,
         t18,
@@ -13305,10 +12900,9 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t29,
         t30,
         t31,
-        t32,
-        t33,
-        t34,
     ) = {
+        let t15 = t0[7].1 * t13;
+        out.mbar[(11, 0)] = t15;
         out.mbar[(0, 11)] = t15;
         let t16 = nalgebra::convert::<f64, T>(0.043500050000000005_f64);
         let t17 = t16 * t0[8].1 + t11 * t0[8].0;
@@ -13316,30 +12910,28 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         out.mbar[(11, 2)] = -t18;
         out.mbar[(2, 11)] = -t18;
         let t19 = nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64);
-        let t20 = nalgebra::convert::<f64, T>(0.09020008_f64);
-        let t21 = t20 + t17;
-        let t22 = t19 * t0[7].1 + t0[7].0 * t21;
-        out.mbar[(10, 0)] = -t22;
-        out.mbar[(0, 10)] = -t22;
-        let t23 = nalgebra::convert::<f64, T>(0.011137058083333333_f64);
-        let t24 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
+        let t20 = nalgebra::convert::<f64, T>(0.09020008_f64) + t17;
+        let t21 = t19 * t0[7].1 + t0[7].0 * t20;
+        out.mbar[(10, 0)] = -t21;
+        out.mbar[(0, 10)] = -t21;
+        let t22 = nalgebra::convert::<f64, T>(0.011137058083333333_f64);
+        let t23 = (nalgebra::convert::<f64, T>(0.0008100048833333334_f64)
             * (t0[8].1 * t0[8].1 - t0[8].0 * t0[8].0)
             + nalgebra::convert::<f64, T>(0.0022900030000000005_f64) * t0[8].1
                 * t0[8].0);
-        let t25 = nalgebra::convert::<f64, T>(0.16_f64) * t17;
-        out.mbar[(10, 10)] = t23 + t24 + t25;
-        let t26 = t0[7].1 * t21;
-        let t27 = t19 * t0[7].0;
-        let t28 = t26 - t27;
-        let t29 = t23 + t24 + t25 - t10 * t28;
-        out.mbar[(10, 1)] = t29;
-        out.mbar[(1, 10)] = t29;
-        let t30 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
-        let t31 = t30 * t0[6].0 - t4 * t0[6].1;
-        let t32 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
-        let t33 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t34 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t24 = nalgebra::convert::<f64, T>(0.16_f64) * t17;
+        out.mbar[(10, 10)] = t22 + t23 + t24;
+        let t25 = t0[7].1 * t20;
+        let t26 = t19 * t0[7].0;
+        let t27 = t25 - t26;
+        let t28 = t22 + t23 + t24 - t10 * t27;
+        out.mbar[(10, 1)] = t28;
+        out.mbar[(1, 10)] = t28;
+        let t29 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
+        let t30 = nu[1] + nu[10];
+        let t31 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
         (
+            t15,
             t16,
             t17,
             t18,
@@ -13356,12 +12948,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t29,
             t30,
             t31,
-            t32,
-            t33,
-            t34,
         )
     };
     let (
+        t32,
+        t33,
+        t34,
         t35,
         t36,
         t37,
@@ -13381,39 +12973,42 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t51,
         t52,
         t53,
-        t54,
-        t55,
-        t56,
     ) = {
-        let t35 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t36 = t34 * t0[6].1 + t35 * t0[6].0;
-        let t37 = t32 + t33 * t36;
-        let t38 = t0[5].0 * t31 - t0[5].1 * t37;
-        out.mbar[(9, 7)] = t38;
-        out.mbar[(7, 9)] = t38;
-        let t39 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64);
-        let t40 = t0[6].1 * t0[6].1 - t0[6].0 * t0[6].0;
-        let t41 = t39 * t40
+        let t32 = t31 * t0[8].0 * t30 + t8 * nu[11];
+        let t33 = nalgebra::convert::<f64, T>(0.0016200097666666667_f64);
+        let t34 = t33 * t0[8].0 * t30 - t31 * t0[8].1 * t30 + t7 * nu[11];
+        let t35 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t36 = nu[1] * nu[1];
+        let t37 = t30 * t30;
+        let t38 = nalgebra::convert::<f64, T>(0.041999999999999996_f64) * t0[7].1 * t36
+            - nalgebra::convert::<f64, T>(0.08_f64) * t37;
+        out.bias[11] = nu[0] * nu[1] * t0[7].0 * t13 - t29 * nu[11] * t0[8].1 * t30
+            - t8 * nu[11] * t0[8].0 * t30 + t0[8].0 * t30 * t32 + t0[8].1 * t30 * t34
+            - t16 * (t35 * t0[8].1 + t0[8].0 * t38)
+            + t11 * (t0[8].1 * t38 - t35 * t0[8].0);
+        let t39 = nalgebra::convert::<f64, T>(0.0005059452999999999_f64);
+        let t40 = t39 * t0[6].0 - t4 * t0[6].1;
+        let t41 = nalgebra::convert::<f64, T>(0.0071946258999999995_f64);
+        let t42 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t43 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t44 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t45 = t43 * t0[6].1 + t44 * t0[6].0;
+        let t46 = t41 + t42 * t45;
+        let t47 = t0[5].0 * t40 - t0[5].1 * t46;
+        out.mbar[(9, 7)] = t47;
+        out.mbar[(7, 9)] = t47;
+        let t48 = nalgebra::convert::<f64, T>(0.0012162782000000004_f64);
+        let t49 = t0[6].1 * t0[6].1 - t0[6].0 * t0[6].0;
+        let t50 = t48 * t49
             + nalgebra::convert::<f64, T>(0.0027336313000000004_f64) * t0[6].1 * t0[6].0;
-        let t42 = t41;
-        let t43 = nalgebra::convert::<f64, T>(0.176_f64) * t36;
-        out.mbar[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t42 + t43;
-        let t44 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
-        let t45 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
-        let t46 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
-        let t47 = nalgebra::convert::<f64, T>(0.0031605_f64);
-        let t48 = t34 * t0[6].0 - t47 * t0[6].1;
-        let t49 = t45 * t0[6].1 * t0[6].0 - t46 * t40 - t33 * t48 - t44;
-        let t50 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
-        let t51 = t6 - t50;
-        let t52 = t0[5].0 * t49 + t0[5].1 * t51;
-        out.mbar[(8, 7)] = t52;
-        out.mbar[(7, 8)] = t52;
-        let t53 = t0[5].1 * t31 + t0[5].0 * t37;
-        let t54 = (t0[4].0 * t53 + t0[4].1 * t6);
-        let t55 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t56 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t51 = t50;
+        let t52 = nalgebra::convert::<f64, T>(0.176_f64) * t45;
+        out.mbar[(8, 8)] = nalgebra::convert::<f64, T>(0.05184346554432_f64) - t51 + t52;
+        let t53 = nalgebra::convert::<f64, T>(0.00016041600000000003_f64);
         (
+            t32,
+            t33,
+            t34,
             t35,
             t36,
             t37,
@@ -13433,12 +13028,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t51,
             t52,
             t53,
-            t54,
-            t55,
-            t56,
         )
     };
     let (
+        t54,
+        t55,
+        t56,
         t57,
         t58,
         t59,
@@ -13460,34 +13055,45 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t75,
         t76,
     ) = {
-        let t57 = t35 * t0[6].1 - t56 * t0[6].0;
-        let t58 = t55 * t0[5].0 * t57;
-        let t59 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t60 = t0[4].1 * t0[5].1 * t57 + t0[4].0 * t36;
-        let t61 = t59 * t60;
-        let t62 = t54 + t58 + t61;
-        out.mbar[(9, 6)] = -t62;
-        out.mbar[(6, 9)] = -t62;
-        let t63 = t0[3].1 * t60 - t0[3].0 * t0[5].0 * t57;
-        let t64 = t0[4].0 * t0[5].1 * t57 - t0[4].1 * t36;
-        let t65 = t0[2].1 * t63 - t0[2].0 * t64;
-        let t66 = t0[3].0 * t60 + t0[3].1 * t0[5].0 * t57;
-        let t67 = (t0[1].0 * t65 - t0[1].1 * t66);
-        out.mbar[(9, 2)] = -t67;
-        out.mbar[(2, 9)] = -t67;
-        let t68 = t0[1].1 * t65 + t0[1].0 * t66;
-        let t69 = t0[2].0 * t63 + t0[2].1 * t64;
-        let t70 = t0[0].1 * t68 - t0[0].0 * t69;
-        out.mbar[(9, 0)] = t70;
-        out.mbar[(0, 9)] = t70;
-        let t71 = t0[4].1 * t53 - t0[4].0 * t6 - t59 * t64;
-        let t72 = t38 - t55 * t64;
-        let t73 = t0[3].1 * t71 - t0[3].0 * t72;
-        let t74 = (t54 + t58 + t61) - t55 * t66;
-        let t75 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t76 = t0[2].0 * t73 + t0[2].1 * t74 + t75 * t65;
-        out.mbar[(9, 4)] = t76;
+        let t54 = nalgebra::convert::<f64, T>(0.002432556400000001_f64);
+        let t55 = nalgebra::convert::<f64, T>(0.0013668156500000002_f64);
+        let t56 = nalgebra::convert::<f64, T>(0.0031605_f64);
+        let t57 = t43 * t0[6].0 - t56 * t0[6].1;
+        let t58 = t54 * t0[6].1 * t0[6].0 - t55 * t49 - t42 * t57 - t53;
+        let t59 = nalgebra::convert::<f64, T>(0.0005443022399999999_f64);
+        let t60 = t6 - t59;
+        let t61 = t0[5].0 * t58 + t0[5].1 * t60;
+        out.mbar[(8, 7)] = t61;
+        out.mbar[(7, 8)] = t61;
+        let t62 = nalgebra::convert::<f64, T>(0.0037884033599999995_f64) * t0[7].0 * t36;
+        let t63 = nalgebra::convert::<f64, T>(8.399999999999998e-10_f64) * t0[7].1 * t36;
+        let t64 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t30
+            - t29 * t0[8].0 * t30 + t2 * nu[11];
+        let t65 = (t0[8].0
+            * (t33 * nu[11] * t0[8].1 * t30
+                + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * nu[11]
+                    * t0[8].0 * t30 - t0[8].1 * t30 * t64 + nu[11] * t32
+                + nalgebra::convert::<f64, T>(0.00094500126_f64) * t0[7].0 * t36)
+            + t0[8].1
+                * (nu[11] * t34 - t31 * nu[11] * t0[8].1 * t30 + t0[8].0 * t30 * t64
+                    + nalgebra::convert::<f64, T>(0.0018270021000000001_f64) * t0[7].0
+                        * t36));
+        let t66 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
+        let t67 = t16 * nu[11] * t0[8].0 * t30 - t66 * nu[11] * t0[8].1 * t30;
+        let t68 = nalgebra::convert::<f64, T>(0.16_f64) * t67;
+        out.bias[10] = nu[0] * nu[1] * t27 - t62 - t63 - t65 - t68;
+        let t69 = t0[5].1 * t40 + t0[5].0 * t46;
+        let t70 = (t0[4].0 * t69 + t0[4].1 * t6);
+        let t71 = nalgebra::convert::<f64, T>(0.0825_f64);
+        let t72 = nalgebra::convert::<f64, T>(0.0077175_f64);
+        let t73 = t44 * t0[6].1 - t72 * t0[6].0;
+        let t74 = t71 * t0[5].0 * t73;
+        let t75 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t76 = t0[4].1 * t0[5].1 * t73 + t0[4].0 * t45;
         (
+            t54,
+            t55,
+            t56,
             t57,
             t58,
             t59,
@@ -13529,36 +13135,33 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t92,
         t93,
         t94,
-        t95,
     ) = {
-        out.mbar[(4, 9)] = t76;
-        let t77 = nalgebra::convert::<f64, T>(0.316_f64);
-        let t78 = nalgebra::convert::<f64, T>(0.0825_f64);
-        let t79 = t78 * t64;
-        let t80 = t0[3].0 * t71;
-        let t81 = t0[3].1 * t72;
-        let t82 = (t0[1].0 * (t0[2].1 * t73 - t0[2].0 * t74 - t77 * t69)
-            - t0[1].1 * (t79 + t80 + t81));
-        out.mbar[(9, 3)] = -t82;
-        out.mbar[(3, 9)] = -t82;
-        let t83 = t79 + t80 + t81;
-        out.mbar[(9, 5)] = t83;
-        out.mbar[(5, 9)] = t83;
-        let t84 = nalgebra::convert::<f64, T>(0.088_f64);
-        let t85 = t0[0].0 * t68 + t0[0].1 * t69;
-        let t86 = t84 * t85 - t82;
-        out.mbar[(9, 1)] = t86;
-        out.mbar[(1, 9)] = t86;
-        let t87 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t88 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
-        let t89 = t88 + t36;
-        let t90 = t87 * t0[5].1 - t0[5].0 * t89;
-        let t91 = t0[5].1 * t89 + t87 * t0[5].0;
-        let t92 = t0[3].1 * t0[4].1 * t90 - t0[3].0 * t91;
-        let t93 = t0[2].1 * t92 - t0[2].0 * t0[4].0 * t90;
-        let t94 = t0[3].0 * t0[4].1 * t90 + t0[3].1 * t91;
-        let t95 = (t0[1].0 * t93 - t0[1].1 * t94);
-        out.mbar[(8, 2)] = -t95;
+        let t77 = t75 * t76;
+        let t78 = t70 + t74 + t77;
+        out.mbar[(9, 6)] = -t78;
+        out.mbar[(6, 9)] = -t78;
+        let t79 = t0[3].1 * t76 - t0[3].0 * t0[5].0 * t73;
+        let t80 = t0[4].0 * t0[5].1 * t73 - t0[4].1 * t45;
+        let t81 = t0[2].1 * t79 - t0[2].0 * t80;
+        let t82 = t0[3].0 * t76 + t0[3].1 * t0[5].0 * t73;
+        let t83 = (t0[1].0 * t81 - t0[1].1 * t82);
+        out.mbar[(9, 2)] = -t83;
+        out.mbar[(2, 9)] = -t83;
+        let t84 = t0[1].1 * t81 + t0[1].0 * t82;
+        let t85 = t0[2].0 * t79 + t0[2].1 * t80;
+        let t86 = t0[0].1 * t84 - t0[0].0 * t85;
+        out.mbar[(9, 0)] = t86;
+        out.mbar[(0, 9)] = t86;
+        let t87 = t0[4].1 * t69 - t0[4].0 * t6 - t75 * t80;
+        let t88 = t47 - t71 * t80;
+        let t89 = t0[3].1 * t87 - t0[3].0 * t88;
+        let t90 = (t70 + t74 + t77) - t71 * t82;
+        let t91 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t92 = t0[2].0 * t89 + t0[2].1 * t90 + t91 * t81;
+        out.mbar[(9, 4)] = t92;
+        out.mbar[(4, 9)] = t92;
+        let t93 = nalgebra::convert::<f64, T>(0.316_f64);
+        let t94 = nalgebra::convert::<f64, T>(0.0825_f64);
         (
             t77,
             t78,
@@ -13578,10 +13181,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t92,
             t93,
             t94,
-            t95,
         )
     };
     let (
+        t95,
         t96,
         t97,
         t98,
@@ -13599,38 +13202,36 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t110,
         t111,
         t112,
-        t113,
-        t114,
     ) = {
-        out.mbar[(2, 8)] = -t95;
-        let t96 = t0[1].1 * t93 + t0[1].0 * t94;
-        let t97 = t0[2].0 * t92 + t0[2].1 * t0[4].0 * t90;
-        let t98 = t0[0].1 * t96 - t0[0].0 * t97;
-        out.mbar[(8, 0)] = t98;
-        out.mbar[(0, 8)] = t98;
-        let t99 = t0[5].1 * t49 - t0[5].0 * t51;
-        let t100 = nalgebra::convert::<f64, T>(0.05062718734431999_f64);
-        let t101 = t100 + t39 - t42 + t43;
-        let t102 = (t0[4].0 * t99 - t0[4].1 * t101);
-        let t103 = t55 * t91;
-        let t104 = t59 * t0[4].1 * t90;
-        let t105 = t102 + t103 + t104;
-        out.mbar[(8, 6)] = -t105;
-        out.mbar[(6, 8)] = -t105;
-        let t106 = t0[4].1 * t99 + t0[4].0 * t101 - t59 * t0[4].0 * t90;
-        let t107 = t52 - t55 * t0[4].0 * t90;
-        let t108 = t0[3].1 * t106 - t0[3].0 * t107;
-        let t109 = (t102 + t103 + t104) - t55 * t94;
-        let t110 = t0[2].0 * t108 + t0[2].1 * t109 + t75 * t93;
-        out.mbar[(8, 4)] = t110;
-        out.mbar[(4, 8)] = t110;
-        let t111 = t78 * t0[4].0 * t90;
-        let t112 = t0[3].0 * t106;
-        let t113 = t0[3].1 * t107;
-        let t114 = (t0[1].0 * (t0[2].1 * t108 - t0[2].0 * t109 - t77 * t97)
-            - t0[1].1 * (t111 + t112 + t113));
-        out.mbar[(8, 3)] = -t114;
+        let t95 = t94 * t80;
+        let t96 = t0[3].0 * t87;
+        let t97 = t0[3].1 * t88;
+        let t98 = (t0[1].0 * (t0[2].1 * t89 - t0[2].0 * t90 - t93 * t85)
+            - t0[1].1 * (t95 + t96 + t97));
+        out.mbar[(9, 3)] = -t98;
+        out.mbar[(3, 9)] = -t98;
+        let t99 = t95 + t96 + t97;
+        out.mbar[(9, 5)] = t99;
+        out.mbar[(5, 9)] = t99;
+        let t100 = nalgebra::convert::<f64, T>(0.088_f64);
+        let t101 = t0[0].0 * t84 + t0[0].1 * t85;
+        let t102 = t100 * t101 - t98;
+        out.mbar[(9, 1)] = t102;
+        out.mbar[(1, 9)] = t102;
+        let t103 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t104 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t105 = t104 + t45;
+        let t106 = t103 * t0[5].1 - t0[5].0 * t105;
+        let t107 = t0[5].1 * t105 + t103 * t0[5].0;
+        let t108 = t0[3].1 * t0[4].1 * t106 - t0[3].0 * t107;
+        let t109 = t0[2].1 * t108 - t0[2].0 * t0[4].0 * t106;
+        let t110 = t0[3].0 * t0[4].1 * t106 + t0[3].1 * t107;
+        let t111 = (t0[1].0 * t109 - t0[1].1 * t110);
+        out.mbar[(8, 2)] = -t111;
+        out.mbar[(2, 8)] = -t111;
+        let t112 = t0[1].1 * t109 + t0[1].0 * t110;
         (
+            t95,
             t96,
             t97,
             t98,
@@ -13648,11 +13249,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t110,
             t111,
             t112,
-            t113,
-            t114,
         )
     };
     let (
+        t113,
+        t114,
         t115,
         t116,
         t117,
@@ -13669,37 +13270,37 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t128,
         t129,
         t130,
-        t131,
-        t132,
     ) = {
-        out.mbar[(3, 8)] = -t114;
-        let t115 = t111 + t112 + t113;
-        out.mbar[(8, 5)] = t115;
-        out.mbar[(5, 8)] = t115;
-        let t116 = t0[0].0 * t96 + t0[0].1 * t97;
-        let t117 = t84 * t116 - t114;
-        out.mbar[(8, 1)] = t117;
-        out.mbar[(1, 8)] = t117;
-        let t118 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t119 = t118 - t48;
-        let t120 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t121 = t91 - t120;
-        let t122 = t0[4].1 * t119 + t0[4].0 * t121;
-        let t123 = t0[4].1 * t121 - t0[4].0 * t119;
-        let t124 = t0[2].1 * t0[3].1 * t122 + t0[2].0 * t123;
-        let t125 = (t0[1].1 * t0[3].0 * t122 - t0[1].0 * t124);
-        out.mbar[(7, 2)] = -t125;
-        out.mbar[(2, 7)] = -t125;
-        let t126 = t0[1].1 * t124 + t0[1].0 * t0[3].0 * t122;
-        let t127 = t0[2].1 * t123 - t0[2].0 * t0[3].1 * t122;
-        let t128 = t0[0].1 * t126 + t0[0].0 * t127;
-        out.mbar[(7, 0)] = -t128;
-        out.mbar[(0, 7)] = -t128;
-        let t129 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t130 = nalgebra::convert::<f64, T>(0.1686299708_f64);
-        let t131 = t0[5].0 * t89 - t130 * t0[5].1;
-        let t132 = t129 + t131;
+        let t113 = t0[2].0 * t108 + t0[2].1 * t0[4].0 * t106;
+        let t114 = t0[0].1 * t112 - t0[0].0 * t113;
+        out.mbar[(8, 0)] = t114;
+        out.mbar[(0, 8)] = t114;
+        let t115 = t0[5].1 * t58 - t0[5].0 * t60;
+        let t116 = nalgebra::convert::<f64, T>(0.05062718734431999_f64);
+        let t117 = t116 + t48 - t51 + t52;
+        let t118 = (t0[4].0 * t115 - t0[4].1 * t117);
+        let t119 = t71 * t107;
+        let t120 = t75 * t0[4].1 * t106;
+        let t121 = t118 + t119 + t120;
+        out.mbar[(8, 6)] = -t121;
+        out.mbar[(6, 8)] = -t121;
+        let t122 = t0[4].1 * t115 + t0[4].0 * t117 - t75 * t0[4].0 * t106;
+        let t123 = t61 - t71 * t0[4].0 * t106;
+        let t124 = t0[3].1 * t122 - t0[3].0 * t123;
+        let t125 = (t118 + t119 + t120) - t71 * t110;
+        let t126 = t0[2].0 * t124 + t0[2].1 * t125 + t91 * t109;
+        out.mbar[(8, 4)] = t126;
+        out.mbar[(4, 8)] = t126;
+        let t127 = t94 * t0[4].0 * t106;
+        let t128 = t0[3].0 * t122;
+        let t129 = t0[3].1 * t123;
+        let t130 = (t0[1].0 * (t0[2].1 * t124 - t0[2].0 * t125 - t93 * t113)
+            - t0[1].1 * (t127 + t128 + t129));
+        out.mbar[(8, 3)] = -t130;
+        out.mbar[(3, 8)] = -t130;
         (
+            t113,
+            t114,
             t115,
             t116,
             t117,
@@ -13716,11 +13317,11 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t128,
             t129,
             t130,
-            t131,
-            t132,
         )
     };
     let (
+        t131,
+        t132,
         t133,
         t134,
         t135,
@@ -13737,38 +13338,36 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t146,
         t147,
         t148,
-        t149,
-        t150,
-        t151,
     ) = {
-        let t133 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t134 = t123 - t133;
-        let t135 = t0[3].1 * t132 + t0[3].0 * t134;
-        let t136 = t0[3].1 * t134 - t0[3].0 * t132;
-        let t137 = (t0[1].0 * t0[2].1 * t135 + t0[1].1 * t136);
-        out.mbar[(6, 2)] = t137;
-        out.mbar[(2, 6)] = t137;
-        let t138 = t0[1].0 * t136 - t0[1].1 * t0[2].1 * t135;
-        let t139 = t0[0].1 * t138 + t0[0].0 * t0[2].0 * t135;
-        out.mbar[(6, 0)] = t139;
-        out.mbar[(0, 6)] = t139;
-        let t140 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t141 = t0[4].0 * t121 + t0[4].1 * t119;
-        let t142 = t140 + t141;
-        let t143 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t144 = t143 + t136;
-        let t145 = t0[2].1 * t142 + t0[2].0 * t144;
-        let t146 = t0[1].0 * t145;
-        out.mbar[(5, 2)] = t146;
-        out.mbar[(2, 5)] = t146;
-        let t147 = t0[2].1 * t144 - t0[2].0 * t142;
-        let t148 = t0[0].1 * t0[1].1 * t145 + t0[0].0 * t147;
-        out.mbar[(5, 0)] = -t148;
-        out.mbar[(0, 5)] = -t148;
-        let t149 = nalgebra::convert::<f64, T>(3.333592032_f64);
-        let t150 = t0[3].0 * t134 + t0[3].1 * t132;
-        let t151 = t149 + t150;
+        let t131 = t127 + t128 + t129;
+        out.mbar[(8, 5)] = t131;
+        out.mbar[(5, 8)] = t131;
+        let t132 = t0[0].0 * t112 + t0[0].1 * t113;
+        let t133 = t100 * t132 - t130;
+        out.mbar[(8, 1)] = t133;
+        out.mbar[(1, 8)] = t133;
+        let t134 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t135 = t134 - t57;
+        let t136 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t137 = t107 - t136;
+        let t138 = t0[4].1 * t135 + t0[4].0 * t137;
+        let t139 = t0[4].1 * t137 - t0[4].0 * t135;
+        let t140 = t0[2].1 * t0[3].1 * t138 + t0[2].0 * t139;
+        let t141 = (t0[1].1 * t0[3].0 * t138 - t0[1].0 * t140);
+        out.mbar[(7, 2)] = -t141;
+        out.mbar[(2, 7)] = -t141;
+        let t142 = t0[1].1 * t140 + t0[1].0 * t0[3].0 * t138;
+        let t143 = t0[2].1 * t139 - t0[2].0 * t0[3].1 * t138;
+        let t144 = t0[0].1 * t142 + t0[0].0 * t143;
+        out.mbar[(7, 0)] = -t144;
+        out.mbar[(0, 7)] = -t144;
+        let t145 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t146 = nalgebra::convert::<f64, T>(0.1686299708_f64);
+        let t147 = t0[5].0 * t105 - t146 * t0[5].1;
+        let t148 = t145 + t147;
         (
+            t131,
+            t132,
             t133,
             t134,
             t135,
@@ -13785,12 +13384,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t146,
             t147,
             t148,
-            t149,
-            t150,
-            t151,
         )
     };
     let (
+        t149,
+        t150,
+        t151,
         t152,
         t153,
         t154,
@@ -13806,42 +13405,37 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t164,
         t165,
         t166,
-        t167,
-        t168,
-        t169,
-        t170,
     ) = {
-        let t152 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t153 = t147 - t152;
-        let t154 = t0[1].1 * t151 - t0[1].0 * t153;
-        let t155 = t0[0].1 * t154;
-        out.mbar[(4, 0)] = t155;
-        out.mbar[(0, 4)] = t155;
-        let t156 = t0[1].1 * t153 + t0[1].0 * t151;
-        let t157 = t156;
-        out.mbar[(4, 2)] = -t157;
-        out.mbar[(2, 4)] = -t157;
-        let t158 = nalgebra::convert::<f64, T>(0.019382999999999997_f64);
-        let t159 = t158 + t156;
-        let t160 = t0[2].0 * t144 + t0[2].1 * t142;
-        let t161 = nalgebra::convert::<f64, T>(0.012181199999999998_f64) + t160;
-        let t162 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
-            + nalgebra::convert::<f64, T>(0.0095_f64) + t0[7].0 * t21
-            + nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t0[7].1
-            + t0[0].0 * t159 + t0[0].1 * t161);
-        out.mbar[(1, 0)] = -t162;
-        out.mbar[(0, 1)] = -t162;
-        let t163 = t0[0].1 * t161 + t0[0].0 * t159;
-        out.mbar[(3, 0)] = -t163;
-        out.mbar[(0, 3)] = -t163;
-        let t164 = nalgebra::convert::<f64, T>(0.00010002583333333333_f64);
-        let t165 = nu[1] + nu[10];
-        let t166 = nalgebra::convert::<f64, T>(0.0011450015000000003_f64);
-        let t167 = t166 * t0[8].0 * t165 + t8 * nu[11];
-        let t168 = nalgebra::convert::<f64, T>(0.0016200097666666667_f64);
-        let t169 = t168 * t0[8].0 * t165 - t166 * t0[8].1 * t165 + t7 * nu[11];
-        let t170 = nalgebra::convert::<f64, T>(9.81_f64);
+        let t149 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
+        let t150 = t139 - t149;
+        let t151 = t0[3].1 * t148 + t0[3].0 * t150;
+        let t152 = t0[3].1 * t150 - t0[3].0 * t148;
+        let t153 = (t0[1].0 * t0[2].1 * t151 + t0[1].1 * t152);
+        out.mbar[(6, 2)] = t153;
+        out.mbar[(2, 6)] = t153;
+        let t154 = t0[1].0 * t152 - t0[1].1 * t0[2].1 * t151;
+        let t155 = t0[0].1 * t154 + t0[0].0 * t0[2].0 * t151;
+        out.mbar[(6, 0)] = t155;
+        out.mbar[(0, 6)] = t155;
+        let t156 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t157 = t0[4].0 * t137 + t0[4].1 * t135;
+        let t158 = t156 + t157;
+        let t159 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t160 = t159 + t152;
+        let t161 = t0[2].1 * t158 + t0[2].0 * t160;
+        let t162 = t0[1].0 * t161;
+        out.mbar[(5, 2)] = t162;
+        out.mbar[(2, 5)] = t162;
+        let t163 = t0[2].1 * t160 - t0[2].0 * t158;
+        let t164 = t0[0].1 * t0[1].1 * t161 + t0[0].0 * t163;
+        out.mbar[(5, 0)] = -t164;
+        out.mbar[(0, 5)] = -t164;
+        let t165 = nalgebra::convert::<f64, T>(3.333592032_f64);
+        let t166 = t0[3].0 * t150 + t0[3].1 * t148;
         (
+            t149,
+            t150,
+            t151,
             t152,
             t153,
             t154,
@@ -13857,13 +13451,13 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t164,
             t165,
             t166,
-            t167,
-            t168,
-            t169,
-            t170,
         )
     };
     let (
+        t167,
+        t168,
+        t169,
+        t170,
         t171,
         t172,
         t173,
@@ -13878,50 +13472,41 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t182,
         t183,
         t184,
-        t185,
-        t186,
-        t187,
-        t188,
-        t189,
-        t190,
-        t191,
-        t192,
-        t193,
-        t194,
-        t195,
     ) = {
-        let t171 = nu[0] * nu[1] * t0[7].0;
-        let t172 = t10 * nu[1] * t0[7].1;
-        let t173 = nu[0] * t0[7].0;
-        let t174 = t172 + t173;
-        let t175 = nu[10] * t174;
-        let t176 = t171 + t175;
-        let t177 = nalgebra::convert::<f64, T>(0.08_f64) * t165 - t172 - t173;
-        out.bias[11] = nu[0] * nu[1] * t0[7].0 * t13 - t164 * nu[11] * t0[8].1 * t165
-            - t8 * nu[11] * t0[8].0 * t165 + t0[8].0 * t165 * t167
-            + t0[8].1 * t165 * t169
-            + t16 * (t0[8].0 * t176 - t170 * t0[8].1 + t0[8].0 * t165 * t177)
-            - t11 * (t170 * t0[8].0 + t0[8].1 * t176 + t0[8].1 * t165 * t177);
-        let t178 = nalgebra::convert::<f64, T>(0.032564153298_f64);
-        let t179 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t180 = t1 + t43;
-        let t181 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
-        let t182 = t181 + t39 + t41;
-        let t183 = t179 * (t180 + t182);
-        let t184 = t0[5].1 * t0[5].1 - t0[5].0 * t0[5].0;
-        let t185 = t182 - t180;
-        let t186 = nalgebra::convert::<f64, T>(2.0_f64);
-        let t187 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
-        let t188 = t187 - t31;
-        let t189 = t179 * t184 * t185 - t186 * t0[5].1 * t0[5].0 * t188;
-        let t190 = t189;
-        out.mbar[(7, 7)] = t178 + t183 - t190;
-        let t191 = nalgebra::convert::<f64, T>(0.0054748245_f64);
-        let t192 = t0[5].1 * t0[5].0 * t185 + t184 * t188 - t191;
-        let t193 = nalgebra::convert::<f64, T>(0.007503119_f64);
-        let t194 = t193 - t52;
-        let t195 = (t0[4].0 * t192 + t0[4].1 * t194);
+        let t167 = t165 + t166;
+        let t168 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
+        let t169 = t163 - t168;
+        let t170 = t0[1].1 * t167 - t0[1].0 * t169;
+        let t171 = t0[0].1 * t170;
+        out.mbar[(4, 0)] = t171;
+        out.mbar[(0, 4)] = t171;
+        let t172 = t0[1].1 * t169 + t0[1].0 * t167;
+        let t173 = t172;
+        out.mbar[(4, 2)] = -t173;
+        out.mbar[(2, 4)] = -t173;
+        let t174 = nalgebra::convert::<f64, T>(0.019382999999999997_f64) + t172;
+        let t175 = t0[2].0 * t160 + t0[2].1 * t158;
+        let t176 = nalgebra::convert::<f64, T>(0.012181199999999998_f64) + t175;
+        let t177 = (nalgebra::convert::<f64, T>(0.07600000000000001_f64)
+            + nalgebra::convert::<f64, T>(0.0095_f64) + t0[7].0 * t20
+            + nalgebra::convert::<f64, T>(1.9999999999999997e-8_f64) * t0[7].1
+            + t0[0].0 * t174 + t0[0].1 * t176);
+        out.mbar[(1, 0)] = -t177;
+        out.mbar[(0, 1)] = -t177;
+        let t178 = t0[0].1 * t176 + t0[0].0 * t174;
+        out.mbar[(3, 0)] = -t178;
+        out.mbar[(0, 3)] = -t178;
+        let t179 = nalgebra::convert::<f64, T>(0.032564153298_f64);
+        let t180 = nalgebra::convert::<f64, T>(0.5_f64);
+        let t181 = t1 + t52;
+        let t182 = nalgebra::convert::<f64, T>(0.009042036368320003_f64);
+        let t183 = t182 + t48 + t50;
+        let t184 = t180 * (t181 + t183);
         (
+            t167,
+            t168,
+            t169,
+            t170,
             t171,
             t172,
             t173,
@@ -13936,6 +13521,58 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t182,
             t183,
             t184,
+        )
+    };
+    let (
+        t185,
+        t186,
+        t187,
+        t188,
+        t189,
+        t190,
+        t191,
+        t192,
+        t193,
+        t194,
+        t195,
+        t196,
+        t197,
+        t198,
+        t199,
+        t200,
+        t201,
+        t202,
+        t203,
+        t204,
+        t205,
+    ) = {
+        let t185 = t0[5].1 * t0[5].1 - t0[5].0 * t0[5].0;
+        let t186 = t183 - t181;
+        let t187 = nalgebra::convert::<f64, T>(2.0_f64);
+        let t188 = nalgebra::convert::<f64, T>(0.0142817006304_f64);
+        let t189 = t188 - t40;
+        let t190 = t180 * t185 * t186 - t187 * t0[5].1 * t0[5].0 * t189;
+        let t191 = t190;
+        out.mbar[(7, 7)] = t179 + t184 - t191;
+        let t192 = nalgebra::convert::<f64, T>(0.0054748245_f64);
+        let t193 = t0[5].1 * t0[5].0 * t186 + t185 * t189 - t192;
+        let t194 = nalgebra::convert::<f64, T>(0.007503119_f64);
+        let t195 = t194 - t61;
+        let t196 = (t0[4].0 * t193 + t0[4].1 * t195);
+        let t197 = t75 * t138 - t196;
+        out.mbar[(7, 6)] = t197;
+        out.mbar[(6, 7)] = t197;
+        let t198 = t0[4].1 * t193 - t0[4].0 * t195;
+        let t199 = t75 * t139;
+        let t200 = t198 - t199;
+        let t201 = t179 + t184 - t191;
+        let t202 = t201 - t71 * t139;
+        let t203 = t0[3].1 * t200 - t0[3].0 * t202;
+        let t204 = t71 * t0[3].0 * t138 - t197;
+        let t205 = t0[2].0 * t203 + t0[2].1 * t204 - t91 * t140;
+        out.mbar[(7, 4)] = t205;
+        out.mbar[(4, 7)] = t205;
+        (
             t185,
             t186,
             t187,
@@ -13947,56 +13584,6 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t193,
             t194,
             t195,
-        )
-    };
-    let (
-        t196,
-        t197,
-        t198,
-        t199,
-        t200,
-        t201,
-        t202,
-        t203,
-        t204,
-        t205,
-        t206,
-        t207,
-        t208,
-        t209,
-        t210,
-        t211,
-        t212,
-    ) = {
-        let t196 = t59 * t122 - t195;
-        out.mbar[(7, 6)] = t196;
-        out.mbar[(6, 7)] = t196;
-        let t197 = t0[4].1 * t192 - t0[4].0 * t194;
-        let t198 = t59 * t123;
-        let t199 = t197 - t198;
-        let t200 = t178 + t183 - t190;
-        let t201 = t200 - t55 * t123;
-        let t202 = t0[3].1 * t199 - t0[3].0 * t201;
-        let t203 = t55 * t0[3].0 * t122 - t196;
-        let t204 = t0[2].0 * t202 + t0[2].1 * t203 - t75 * t124;
-        out.mbar[(7, 4)] = t204;
-        out.mbar[(4, 7)] = t204;
-        let t205 = t78 * t123;
-        let t206 = t0[3].0 * t199;
-        let t207 = t0[3].1 * t201;
-        let t208 = (t0[1].0 * (t0[2].1 * t202 - t0[2].0 * t203 - t77 * t127)
-            - t0[1].1 * (t205 + t206 + t207));
-        out.mbar[(7, 3)] = -t208;
-        out.mbar[(3, 7)] = -t208;
-        let t209 = t205 + t206 + t207;
-        out.mbar[(7, 5)] = t209;
-        out.mbar[(5, 7)] = t209;
-        let t210 = t0[0].1 * t127 - t0[0].0 * t126;
-        let t211 = t84 * t210 - t208;
-        out.mbar[(7, 1)] = t211;
-        out.mbar[(1, 7)] = t211;
-        let t212 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
-        (
             t196,
             t197,
             t198,
@@ -14007,16 +13594,16 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t203,
             t204,
             t205,
-            t206,
-            t207,
-            t208,
-            t209,
-            t210,
-            t211,
-            t212,
         )
     };
     let (
+        t206,
+        t207,
+        t208,
+        t209,
+        t210,
+        t211,
+        t212,
         t213,
         t214,
         t215,
@@ -14030,45 +13617,42 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t223,
         t224,
         t225,
-        t226,
-        t227,
-        t228,
-        t229,
-        t230,
-        t231,
-        t232,
-        t233,
-        t234,
     ) = {
-        let t213 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
-        let t214 = t213 + t183 + t189;
-        let t215 = t214 - t101;
-        let t216 = t0[4].1 * t0[4].1 - t0[4].0 * t0[4].0;
-        let t217 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
-        let t218 = t217 + t99;
-        let t219 = t55 * t141;
-        let t220 = t212 - ((t0[4].1 * t0[4].0 * t215 - t216 * t218) + t219);
-        let t221 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
-        let t222 = nalgebra::convert::<f64, T>(0.384_f64);
-        let t223 = t222 * t141 - t195 - t221;
-        let t224 = t0[3].0 * t220 + t0[3].1 * t223;
-        out.mbar[(6, 5)] = t224;
-        out.mbar[(5, 6)] = t224;
-        let t225 = nalgebra::convert::<f64, T>(0.6958489984045_f64);
-        let t226 = t179 * (t101 + t214);
-        let t227 = t179 * t216 * t215 + t186 * t0[4].1 * t0[4].0 * t218;
-        let t228 = t227;
-        let t229 = nalgebra::convert::<f64, T>(0.768_f64) * t131;
-        let t230 = nalgebra::convert::<f64, T>(0.165_f64) * t123;
-        out.mbar[(6, 6)] = t225 + t226 - t228 + t229 - t230;
-        let t231 = t0[3].1 * t220 - t0[3].0 * t223;
-        let t232 = t225 + t226 - t228 + t229 - t230;
-        let t233 = t232 + t55 * t136;
-        let t234 = (t0[1].0 * (t0[2].1 * t231 + t0[2].0 * t233 + t77 * t0[2].0 * t135)
-            - t0[1].1 * t224);
-        out.mbar[(6, 3)] = -t234;
-        out.mbar[(3, 6)] = -t234;
+        let t206 = t94 * t139;
+        let t207 = t0[3].0 * t200;
+        let t208 = t0[3].1 * t202;
+        let t209 = (t0[1].0 * (t0[2].1 * t203 - t0[2].0 * t204 - t93 * t143)
+            - t0[1].1 * (t206 + t207 + t208));
+        out.mbar[(7, 3)] = -t209;
+        out.mbar[(3, 7)] = -t209;
+        let t210 = t206 + t207 + t208;
+        out.mbar[(7, 5)] = t210;
+        out.mbar[(5, 7)] = t210;
+        let t211 = t0[0].1 * t143 - t0[0].0 * t142;
+        let t212 = t100 * t211 - t209;
+        out.mbar[(7, 1)] = t212;
+        out.mbar[(1, 7)] = t212;
+        let t213 = nalgebra::convert::<f64, T>(0.003928698160000001_f64);
+        let t214 = nalgebra::convert::<f64, T>(0.029490403798000005_f64);
+        let t215 = t214 + t184 + t190;
+        let t216 = t215 - t117;
+        let t217 = t0[4].1 * t0[4].1 - t0[4].0 * t0[4].0;
+        let t218 = nalgebra::convert::<f64, T>(0.0014640579999999999_f64);
+        let t219 = t218 + t115;
+        let t220 = t71 * t157;
+        let t221 = t213 - ((t0[4].1 * t0[4].0 * t216 - t217 * t219) + t220);
+        let t222 = nalgebra::convert::<f64, T>(0.0016706571000000003_f64);
+        let t223 = nalgebra::convert::<f64, T>(0.384_f64);
+        let t224 = t223 * t157 - t196 - t222;
+        let t225 = t0[3].0 * t221 + t0[3].1 * t224;
         (
+            t206,
+            t207,
+            t208,
+            t209,
+            t210,
+            t211,
+            t212,
             t213,
             t214,
             t215,
@@ -14082,6 +13666,55 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t223,
             t224,
             t225,
+        )
+    };
+    let (
+        t226,
+        t227,
+        t228,
+        t229,
+        t230,
+        t231,
+        t232,
+        t233,
+        t234,
+        t235,
+        t236,
+        t237,
+        t238,
+        t239,
+        t240,
+        t241,
+        t242,
+    ) = {
+        out.mbar[(6, 5)] = t225;
+        out.mbar[(5, 6)] = t225;
+        let t226 = nalgebra::convert::<f64, T>(0.6958489984045_f64);
+        let t227 = t180 * (t117 + t215);
+        let t228 = t180 * t217 * t216 + t187 * t0[4].1 * t0[4].0 * t219;
+        let t229 = t228;
+        let t230 = nalgebra::convert::<f64, T>(0.768_f64) * t147;
+        let t231 = nalgebra::convert::<f64, T>(0.165_f64) * t139;
+        out.mbar[(6, 6)] = t226 + t227 - t229 + t230 - t231;
+        let t232 = t0[3].1 * t221 - t0[3].0 * t224;
+        let t233 = t226 + t227 - t229 + t230 - t231;
+        let t234 = t233 + t71 * t152;
+        let t235 = (t0[1].0 * (t0[2].1 * t232 + t0[2].0 * t234 + t93 * t0[2].0 * t151)
+            - t0[1].1 * t225);
+        out.mbar[(6, 3)] = -t235;
+        out.mbar[(3, 6)] = -t235;
+        let t236 = t0[2].0 * t232 - t0[2].1 * t234 - t91 * t0[2].1 * t151;
+        out.mbar[(6, 4)] = t236;
+        out.mbar[(4, 6)] = t236;
+        let t237 = t0[0].0 * t154 - t0[0].1 * t0[2].0 * t151;
+        let t238 = t100 * t237 - t235;
+        out.mbar[(6, 1)] = t238;
+        out.mbar[(1, 6)] = t238;
+        let t239 = nalgebra::convert::<f64, T>(0.134381931695_f64);
+        let t240 = t201 - t231;
+        let t241 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
+        let t242 = t241 + t227 + t228 + t230;
+        (
             t226,
             t227,
             t228,
@@ -14091,17 +13724,17 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t232,
             t233,
             t234,
+            t235,
+            t236,
+            t237,
+            t238,
+            t239,
+            t240,
+            t241,
+            t242,
         )
     };
     let (
-        t235,
-        t236,
-        t237,
-        t238,
-        t239,
-        t240,
-        t241,
-        t242,
         t243,
         t244,
         t245,
@@ -14116,43 +13749,40 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t254,
         t255,
         t256,
+        t257,
+        t258,
+        t259,
+        t260,
+        t261,
+        t262,
     ) = {
-        let t235 = t0[2].0 * t231 - t0[2].1 * t233 - t75 * t0[2].1 * t135;
-        out.mbar[(6, 4)] = t235;
-        out.mbar[(4, 6)] = t235;
-        let t236 = t0[0].0 * t138 - t0[0].1 * t0[2].0 * t135;
-        let t237 = t84 * t236 - t234;
-        out.mbar[(6, 1)] = t237;
-        out.mbar[(1, 6)] = t237;
-        let t238 = nalgebra::convert::<f64, T>(0.134381931695_f64);
-        let t239 = t200 - t230;
-        let t240 = nalgebra::convert::<f64, T>(0.5942487794195_f64);
-        let t241 = t240 + t226 + t227 + t229;
-        let t242 = t179 * (t239 + t241);
-        let t243 = t0[3].1 * t0[3].1 - t0[3].0 * t0[3].0;
-        let t244 = t241 - t239;
-        let t245 = nalgebra::convert::<f64, T>(0.15541112366_f64);
-        let t246 = t245 + t197 - t198 + t78 * t131;
-        let t247 = t179 * t243 * t244 - t186 * t0[3].1 * t0[3].0 * t246;
-        let t248 = t247;
-        let t249 = nalgebra::convert::<f64, T>(0.165_f64) * t136;
-        out.mbar[(5, 5)] = t238 + t242 - t248 + t249;
-        let t250 = nalgebra::convert::<f64, T>(0.005487918_f64);
-        let t251 = t0[3].1 * t0[3].0 * t244 + t243 * t246 - t55 * t150 - t250;
-        let t252 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
-        let t253 = t252 + t224;
-        let t254 = t0[2].1 * t251 + t0[2].0 * t253;
-        let t255 = t238 + t242 - t248 + t249;
-        let t256 = (t0[1].0 * (t254 - t77 * t147) - t0[1].1 * t255);
+        let t243 = t180 * (t240 + t242);
+        let t244 = t0[3].1 * t0[3].1 - t0[3].0 * t0[3].0;
+        let t245 = t242 - t240;
+        let t246 = nalgebra::convert::<f64, T>(0.15541112366_f64);
+        let t247 = t246 + t198 - t199 + t94 * t147;
+        let t248 = t180 * t244 * t245 - t187 * t0[3].1 * t0[3].0 * t247;
+        let t249 = t248;
+        let t250 = nalgebra::convert::<f64, T>(0.165_f64) * t152;
+        out.mbar[(5, 5)] = t239 + t243 - t249 + t250;
+        let t251 = nalgebra::convert::<f64, T>(0.005487918_f64);
+        let t252 = t0[3].1 * t0[3].0 * t245 + t244 * t247 - t71 * t166 - t251;
+        let t253 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64);
+        let t254 = t253 + t225;
+        let t255 = t0[2].1 * t252 + t0[2].0 * t254;
+        let t256 = t239 + t243 - t249 + t250;
+        let t257 = (t0[1].0 * (t255 - t93 * t163) - t0[1].1 * t256);
+        out.mbar[(5, 3)] = -t257;
+        out.mbar[(3, 5)] = -t257;
+        let t258 = t0[0].1 * t163 - t0[0].0 * t0[1].1 * t161;
+        let t259 = t100 * t258 - t257;
+        out.mbar[(5, 1)] = t259;
+        out.mbar[(1, 5)] = t259;
+        let t260 = t0[2].0 * t252;
+        let t261 = t0[2].1 * t254;
+        let t262 = t260 - t261 - t91 * t161;
+        out.mbar[(5, 4)] = t262;
         (
-            t235,
-            t236,
-            t237,
-            t238,
-            t239,
-            t240,
-            t241,
-            t242,
             t243,
             t244,
             t245,
@@ -14167,15 +13797,15 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t254,
             t255,
             t256,
+            t257,
+            t258,
+            t259,
+            t260,
+            t261,
+            t262,
         )
     };
     let (
-        t257,
-        t258,
-        t259,
-        t260,
-        t261,
-        t262,
         t263,
         t264,
         t265,
@@ -14187,42 +13817,45 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t271,
         t272,
         t273,
+        t274,
+        t275,
+        t276,
+        t277,
+        t278,
+        t279,
+        t280,
+        t281,
+        t282,
     ) = {
-        out.mbar[(5, 3)] = -t256;
-        out.mbar[(3, 5)] = -t256;
-        let t257 = t0[0].1 * t147 - t0[0].0 * t0[1].1 * t145;
-        let t258 = t84 * t257 - t256;
-        out.mbar[(5, 1)] = t258;
-        out.mbar[(1, 5)] = t258;
-        let t259 = t0[2].0 * t251;
-        let t260 = t0[2].1 * t253;
-        let t261 = t259 - t260 - t75 * t145;
-        out.mbar[(5, 4)] = t261;
-        out.mbar[(4, 5)] = t261;
-        let t262 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t263 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
-        let t264 = t263 + t242 + t247;
-        let t265 = t232 + t249;
-        let t266 = t264 - t265;
-        let t267 = t0[2].1 * t0[2].1 - t0[2].0 * t0[2].0;
-        let t268 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
-        let t269 = t268 + t219 + t231;
-        let t270 = nalgebra::convert::<f64, T>(0.00075005854_f64);
-        let t271 = (t0[1].0 * (t262 + t0[2].1 * t0[2].0 * t266 - t267 * t269)
-            + t0[1].1 * (t270 + t75 * t160 - ((t259 - t260))));
-        out.mbar[(4, 3)] = -t271;
-        out.mbar[(3, 4)] = -t271;
-        let t272 = t84 * t0[0].0 * t154 - t271;
-        out.mbar[(4, 1)] = t272;
-        out.mbar[(1, 4)] = t272;
-        let t273 = nalgebra::convert::<f64, T>(1.1129807139544998_f64);
+        out.mbar[(4, 5)] = t262;
+        let t263 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t264 = nalgebra::convert::<f64, T>(0.011675466970000006_f64);
+        let t265 = t264 + t243 + t248;
+        let t266 = t233 + t250;
+        let t267 = t265 - t266;
+        let t268 = t0[2].1 * t0[2].1 - t0[2].0 * t0[2].0;
+        let t269 = nalgebra::convert::<f64, T>(0.0001802474999999977_f64);
+        let t270 = t269 + t220 + t232;
+        let t271 = nalgebra::convert::<f64, T>(0.00075005854_f64);
+        let t272 = (t0[1].0 * (t263 + t0[2].1 * t0[2].0 * t267 - t268 * t270)
+            + t0[1].1 * (t271 + t91 * t175 - ((t260 - t261))));
+        out.mbar[(4, 3)] = -t272;
+        out.mbar[(3, 4)] = -t272;
+        let t273 = t100 * t0[0].0 * t170 - t272;
+        out.mbar[(4, 1)] = t273;
+        out.mbar[(1, 4)] = t273;
+        let t274 = nalgebra::convert::<f64, T>(1.1129807139544998_f64);
+        let t275 = t180 * (t266 + t265);
+        let t276 = t180 * t268 * t267 + t187 * t0[2].1 * t0[2].0 * t270;
+        let t277 = nalgebra::convert::<f64, T>(0.632_f64);
+        let t278 = t277 * t166;
+        out.mbar[(4, 4)] = t274 + t275 - t276 + t278;
+        let t279 = nalgebra::convert::<f64, T>(1.0668682978344999_f64) + t275 + t276
+            + t278;
+        let t280 = t180 * (t256 + t279);
+        let t281 = t0[1].0 * t0[1].0;
+        let t282 = nalgebra::convert::<f64, T>(0.00315747462_f64);
         (
-            t257,
-            t258,
-            t259,
-            t260,
-            t261,
-            t262,
             t263,
             t264,
             t265,
@@ -14234,18 +13867,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t271,
             t272,
             t273,
+            t274,
+            t275,
+            t276,
+            t277,
+            t278,
+            t279,
+            t280,
+            t281,
+            t282,
         )
     };
     let (
-        t274,
-        t275,
-        t276,
-        t277,
-        t278,
-        t279,
-        t280,
-        t281,
-        t282,
         t283,
         t284,
         t285,
@@ -14259,52 +13892,48 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t293,
         t294,
         t295,
+        t296,
+        t297,
+        t298,
+        t299,
+        t300,
+        t301,
+        t302,
+        t303,
+        t304,
     ) = {
-        let t274 = t179 * (t265 + t264);
-        let t275 = t179 * t267 * t266 + t186 * t0[2].1 * t0[2].0 * t269;
-        let t276 = nalgebra::convert::<f64, T>(0.632_f64) * t150;
-        out.mbar[(4, 4)] = t273 + t274 - t275 + t276;
-        let t277 = nalgebra::convert::<f64, T>(0.0373084288_f64);
-        let t278 = nalgebra::convert::<f64, T>(1.0668682978344999_f64) + t274 + t275
-            + t276;
-        let t279 = t179 * (t255 + t278);
-        let t280 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t281 = (t179 * (t0[1].1 * t0[1].1 - t0[1].0 * t0[1].0) * (t278 - t255)
-            - t186 * t0[1].1 * t0[1].0 * (t75 * t147 - t254 - t280));
-        out.mbar[(3, 3)] = t277 + t279 - t281;
-        let t282 = t0[0].1 * t159;
-        let t283 = t0[0].0 * t161;
-        let t284 = t282 - t283;
-        out.mbar[(1, 1)] = nalgebra::convert::<f64, T>(2.8388739540054235_f64) + t24
-            + t25 + nalgebra::convert::<f64, T>(0.04_f64) * t28 + t279 - t281
-            + nalgebra::convert::<f64, T>(0.3_f64) * t284
+        let t283 = (t180 * (t0[1].1 * t0[1].1 - t281) * (t279 - t256)
+            - t187 * t0[1].1 * t0[1].0 * (t91 * t163 - t255 - t282));
+        let t284 = t0[0].1 * t174;
+        let t285 = t0[0].0 * t176;
+        let t286 = t284 - t285;
+        out.mbar[(1, 1)] = nalgebra::convert::<f64, T>(2.8388739540054235_f64) + t23
+            + t24 + nalgebra::convert::<f64, T>(0.04_f64) * t27 + t280 - t283
+            + nalgebra::convert::<f64, T>(0.3_f64) * t286
             - nalgebra::convert::<f64, T>(0.124_f64)
-                * (nalgebra::convert::<f64, T>(2.53520032_f64) + t28 + t284);
-        let t285 = t277 + t279 - t281 + t84 * t284;
-        out.mbar[(3, 1)] = t285;
-        out.mbar[(1, 3)] = t285;
-        let t286 = nalgebra::convert::<f64, T>(0.022500030000000004_f64);
-        let t287 = t16 * nu[11] * t0[8].0 * t165 - t286 * nu[11] * t0[8].1 * t165;
-        let t288 = nalgebra::convert::<f64, T>(0.16_f64) * t287;
-        let t289 = nu[0] * nu[1] * t0[7].1;
-        let t290 = nu[0] * t0[7].1 - t10 * nu[1] * t0[7].0;
-        let t291 = nu[10] * t290;
-        let t292 = t20 * (t165 * t290 - t289 - t291);
-        let t293 = t19 * (t165 * t174 - t171 - t175);
-        let t294 = nalgebra::convert::<f64, T>(4.99994e-5_f64) * t0[8].1 * t165
-            - t164 * t0[8].0 * t165 + t2 * nu[11];
-        let t295 = t0[8].0 * t165 * (nu[2] * t0[8].1 + t0[8].0 * t290) - t289 - t291
-            + t0[8].1 * t165 * (t0[8].1 * t290 - nu[2] * t0[8].0);
+                * (nalgebra::convert::<f64, T>(2.53520032_f64) + t27 + t286);
+        let t287 = nalgebra::convert::<f64, T>(0.0373084288_f64);
+        out.mbar[(3, 3)] = t287 + t280 - t283;
+        let t288 = t287 + t280 - t283 + t100 * t286;
+        out.mbar[(3, 1)] = t288;
+        out.mbar[(1, 3)] = t288;
+        let t289 = nu[1] + nu[3];
+        let t290 = nu[4] * t0[2].1 + t0[1].0 * t0[2].0 * t289;
+        let t291 = nu[5] * t290 - nu[4] * t0[1].1 * t0[2].1 * t289;
+        let t292 = nu[5] + t0[1].1 * t289;
+        let t293 = t0[3].1 * t292;
+        let t294 = nu[4] * t0[2].0 - t0[1].0 * t0[2].1 * t289;
+        let t295 = t0[3].0 * t294;
+        let t296 = t293 - t295;
+        let t297 = t0[3].1 * t291 - nu[4] * t0[1].0 * t0[3].0 * t289 + nu[6] * t296;
+        let t298 = nu[4] * t0[1].1 * t0[2].0 * t289 - nu[5] * t294;
+        let t299 = nu[6] - t290;
+        let t300 = t0[3].1 * t294 + t0[3].0 * t292;
+        let t301 = t0[4].1 * t299 + t0[4].0 * t300;
+        let t302 = t0[4].1 * t297 + t0[4].0 * t298 - nu[7] * t301;
+        let t303 = nu[4] * t0[1].0 * t0[3].1 * t289 + t0[3].0 * t291 + nu[6] * t300;
+        let t304 = nu[7] + t293 - t295;
         (
-            t274,
-            t275,
-            t276,
-            t277,
-            t278,
-            t279,
-            t280,
-            t281,
-            t282,
             t283,
             t284,
             t285,
@@ -14318,18 +13947,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t293,
             t294,
             t295,
+            t296,
+            t297,
+            t298,
+            t299,
+            t300,
+            t301,
+            t302,
+            t303,
+            t304,
         )
     };
     let (
-        t296,
-        t297,
-        t298,
-        t299,
-        t300,
-        t301,
-        t302,
-        t303,
-        t304,
         t305,
         t306,
         t307,
@@ -14347,51 +13976,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t319,
         t320,
         t321,
+        t322,
+        t323,
+        t324,
+        t325,
+        t326,
+        t327,
+        t328,
+        t329,
+        t330,
     ) = {
-        let t296 = (t0[8].0
-            * (t168 * nu[11] * t0[8].1 * t165
-                + nalgebra::convert::<f64, T>(0.0011450015000000003_f64) * nu[11]
-                    * t0[8].0 * t165 - t0[8].1 * t165 * t294 + nu[11] * t167
-                - t286 * t295)
-            + t0[8].1
-                * (nu[11] * t169 - t166 * nu[11] * t0[8].1 * t165 + t0[8].0 * t165 * t294
-                    - t12 * t295));
-        out.bias[10] = t292 - t288 - t293 - t296 + nu[0] * nu[1] * t28;
-        let t297 = t12 * t0[8].1 * t165 + t286 * t0[8].0 * t165;
-        let t298 = nu[11] * nu[11];
-        let t299 = t0[8].1 * t165 * t297 + t16 * t298;
-        let t300 = t286 * t298 + t0[8].0 * t165 * t297;
-        let t301 = nu[1] + nu[3];
-        let t302 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64);
-        let t303 = t302 * t0[1].1 * t301 - t149 * t0[1].0 * t301;
-        let t304 = nu[4] * nu[4];
-        let t305 = nu[4] * t0[2].1 + t0[1].0 * t0[2].0 * t301;
-        let t306 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
-        let t307 = nu[4] * t0[2].0 - t0[1].0 * t0[2].1 * t301;
-        let t308 = t143 * t305 - t306 * t307;
-        let t309 = nu[5] + t0[1].1 * t301;
-        let t310 = t309 * t309;
-        let t311 = nu[4] * t0[1].1 * t0[2].0 * t301 - nu[5] * t307;
-        let t312 = t0[3].1 * t309;
-        let t313 = t0[3].0 * t307;
-        let t314 = t312 - t313;
-        let t315 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
-        let t316 = t0[3].1 * t307 + t0[3].0 * t309;
-        let t317 = t133 * t314 + t315 * t316;
-        let t318 = nu[6] - t305;
-        let t319 = t318 * t318;
-        let t320 = nalgebra::convert::<f64, T>(0.0682864_f64);
-        let t321 = nu[5] * t305 - nu[4] * t0[1].1 * t0[2].1 * t301;
+        let t305 = t0[4].1 * t300 - t0[4].0 * t299;
+        let t306 = t0[5].1 * t304 - t0[5].0 * t305;
+        let t307 = t0[5].1 * t302 - t0[5].0 * t303 + nu[8] * t306;
+        let t308 = t0[4].1 * t298 - t0[4].0 * t297 - nu[7] * t305;
+        let t309 = nu[8] + t301;
+        let t310 = t0[5].1 * t305 + t0[5].0 * t304;
+        let t311 = t0[6].1 * t309 - t0[6].0 * t310;
+        let t312 = t0[6].1 * t307 - t0[6].0 * t308 + nu[9] * t311;
+        let t313 = t4 * t312;
+        let t314 = t0[6].1 * t310 + t0[6].0 * t309;
+        let t315 = t0[6].1 * t308 + t0[6].0 * t307 + nu[9] * t314;
+        let t316 = t5 * t315;
+        let t317 = t0[5].1 * t303 + t0[5].0 * t302 + nu[8] * t310;
+        let t318 = t41 * t317;
+        let t319 = nu[9] - t306;
+        let t320 = t55 * t314 + t5 * t319;
+        let t321 = t314 * t320;
+        let t322 = t54 * t314 - t55 * t311 - t4 * t319;
+        let t323 = t311 * t322;
+        let t324 = t100 * t0[0].0 * t36 + t277 * nu[4] * t0[1].1 * t289;
+        let t325 = t0[2].1 * t324;
+        let t326 = t35 * t0[1].0;
+        let t327 = t42 * t0[0].1 * t0[1].1 * t36;
+        let t328 = t289 * t289;
+        let t329 = t326 + t327 + t93 * t0[1].1 * t0[1].0 * t328;
+        let t330 = t0[2].0 * t329;
         (
-            t296,
-            t297,
-            t298,
-            t299,
-            t300,
-            t301,
-            t302,
-            t303,
-            t304,
             t305,
             t306,
             t307,
@@ -14409,18 +14030,18 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t319,
             t320,
             t321,
+            t322,
+            t323,
+            t324,
+            t325,
+            t326,
+            t327,
+            t328,
+            t329,
+            t330,
         )
     };
     let (
-        t322,
-        t323,
-        t324,
-        t325,
-        t326,
-        t327,
-        t328,
-        t329,
-        t330,
         t331,
         t332,
         t333,
@@ -14439,45 +14060,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t346,
         t347,
         t348,
+        t349,
+        t350,
+        t351,
+        t352,
+        t353,
+        t354,
+        t355,
+        t356,
     ) = {
-        let t322 = nu[4] * t0[1].0 * t0[3].1 * t301 + t0[3].0 * t321 + nu[6] * t316;
-        let t323 = t0[4].1 * t318 + t0[4].0 * t316;
-        let t324 = t0[4].1 * t316 - t0[4].0 * t318;
-        let t325 = t120 * t323 - t320 * t324;
-        let t326 = nu[7] + t312 - t313;
-        let t327 = t326 * t326;
-        let t328 = t0[3].1 * t321 - nu[4] * t0[1].0 * t0[3].0 * t301 + nu[6] * t314;
-        let t329 = t0[4].1 * t311 - t0[4].0 * t328 - nu[7] * t324;
-        let t330 = t0[5].1 * t326 - t0[5].0 * t324;
-        let t331 = t0[5].1 * t324 + t0[5].0 * t326;
-        let t332 = t88 * t330 + t87 * t331;
-        let t333 = nu[8] + t323;
-        let t334 = t333 * t333;
-        let t335 = t0[4].1 * t328 + t0[4].0 * t311 - nu[7] * t323;
-        let t336 = t0[5].1 * t322 + t0[5].0 * t335 + nu[8] * t331;
-        let t337 = t0[6].1 * t333 - t0[6].0 * t331;
-        let t338 = t0[6].1 * t331 + t0[6].0 * t333;
-        let t339 = t34 * t337 + t35 * t338;
-        let t340 = nu[9] - t330;
-        let t341 = t340 * t340;
-        let t342 = t47 * t336 - ((t337 * t339 + t34 * t341));
-        let t343 = t56 * t336 + (t47 * t341 + t338 * t339);
-        let t344 = t0[6].1 * t342 - t130 * t329 - ((t330 * t332 + t88 * t334))
-            - t0[6].0 * t343;
-        let t345 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
-        let t346 = t0[5].1 * t335 - t0[5].0 * t322 + nu[8] * t330;
-        let t347 = t0[6].1 * t329 + t0[6].0 * t346 + nu[9] * t338;
-        let t348 = t0[6].1 * t346 - t0[6].0 * t329 + nu[9] * t337;
+        let t331 = t325 + t330 + t94 * t294 * t290 - t71 * nu[4] * t0[1].0 * t289;
+        let t332 = t223 * t296 * t299 - t331 - t71 * t300 * t299 + t223 * t297
+            - t94 * t303;
+        let t333 = t0[2].1 * t329;
+        let t334 = t0[2].0 * t324;
+        let t335 = t292 * t292;
+        let t336 = t334 - t333 - t71 * t290 * t290 - t71 * t335;
+        let t337 = t0[3].1 * t336;
+        let t338 = t35 * t0[1].1;
+        let t339 = t100 * t0[0].1 * t0[1].0 * t36;
+        let t340 = nu[4] * nu[4];
+        let t341 = t339 - t338 + t91 * t340 + t91 * t281 * t328;
+        let t342 = t94 * t294 * t292 - t341 - t71 * t298;
+        let t343 = t0[3].0 * t342;
+        let t344 = t223 * t300 + t94 * t296;
+        let t345 = t299 * t299;
+        let t346 = t337 + t343 + t296 * t344 + t94 * t345 + t223 * t298;
+        let t347 = t0[4].1 * t332 + t0[4].0 * t346;
+        let t348 = t347 + t100 * t310 * t309 + t42 * t317;
+        let t349 = t0[4].1 * t346 - t0[4].0 * t332;
+        let t350 = t0[5].1 * t349;
+        let t351 = t0[3].1 * t342;
+        let t352 = t0[3].0 * t336;
+        let t353 = t94 * t298 + t351 - t352 - t75 * t345 - t300 * t344;
+        let t354 = t0[5].0 * t353;
+        let t355 = t309 * t309;
+        let t356 = t350 + t354 - t42 * t306 * t306 - t42 * t355;
         (
-            t322,
-            t323,
-            t324,
-            t325,
-            t326,
-            t327,
-            t328,
-            t329,
-            t330,
             t331,
             t332,
             t333,
@@ -14496,17 +14115,17 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t346,
             t347,
             t348,
+            t349,
+            t350,
+            t351,
+            t352,
+            t353,
+            t354,
+            t355,
+            t356,
         )
     };
     let (
-        t349,
-        t350,
-        t351,
-        t352,
-        t353,
-        t354,
-        t355,
-        t356,
         t357,
         t358,
         t359,
@@ -14526,51 +14145,43 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t373,
         t374,
         t375,
+        t376,
+        t377,
+        t378,
+        t379,
+        t380,
     ) = {
-        let t349 = (t35 * t348 - t34 * t347) + (t35 * t337 * t340 - t56 * t338 * t340);
-        let t350 = (t130 * t334 + t331 * t332) - t345 * t329 + t349;
-        let t351 = t320 * t322 + (t323 * t325 + t120 * t327) + t0[5].1 * t344
-            - t0[5].0 * t350;
-        let t352 = t0[4].1 * t351;
-        let t353 = t0[6].0 * t342;
-        let t354 = t0[6].1 * t343;
-        let t355 = t120 * t322 - ((t118 * t327 - t324 * t325))
-            - ((t353 - ((t87 * t346 - t88 * t336))
-                - ((t87 * t330 * t333 - t345 * t331 * t333)) + t354));
-        let t356 = t0[4].0 * t355;
-        let t357 = t129 * t311 + (t314 * t317 + t133 * t319) + t352 - t356;
-        let t358 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
-        let t359 = (t120 * t329 + t320 * t335);
-        let t360 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
-        let t361 = (t360 * t324 * t326 + t320 * t323 * t326);
-        let t362 = t0[5].0 * t344;
-        let t363 = t0[5].1 * t350;
-        let t364 = t358 * t311 - ((t129 * t319 + t316 * t317)) + t359 - t361 + t362
-            + t363;
-        let t365 = t140 * nu[4] * t0[1].0 * t301 - ((t305 * t308 + t143 * t310))
-            + t0[3].1 * t357 - t0[3].0 * t364;
-        let t366 = t0[2].1 * t365;
-        let t367 = nalgebra::convert::<f64, T>(0.744067665_f64);
-        let t368 = t0[4].0 * t351 + t0[4].1 * t355;
-        let t369 = (t133 * t322 - t315 * t328)
-            + (t358 * t316 * t318 - t315 * t314 * t318) + t368;
-        let t370 = t369 - t367 * nu[4] * t0[1].0 * t301 - ((t140 * t310 - t307 * t308));
-        let t371 = t0[2].0 * t370;
-        let t372 = (t0[1].1 * t301 * t303 + t152 * t304) + t366 - t371;
-        let t373 = t0[3].0 * t357;
-        let t374 = t0[3].1 * t364;
-        let t375 = (t0[1].0 * t301 * t303 - t149 * t304)
-            + ((t367 * t307 * t309 + t306 * t305 * t309) - ((t143 * t311 - t306 * t321))
-                + t373 + t374);
+        let t357 = t43 * (t0[6].1 * t348 - t0[6].0 * t356);
+        let t358 = t44 * (t0[6].1 * t356 + t0[6].0 * t348);
+        out.bias[9] = nu[0] * nu[1] * t101 - t313 + t316 + t318 - t321 - t323 + t357
+            + t358;
+        let t359 = t53 * t307;
+        let t360 = t59 * t317;
+        let t361 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t308;
+        let t362 = t188 * t310 - t59 * t309;
+        let t363 = t310 * t362;
+        let t364 = t182 * t310 + t188 * t306 - t53 * t309;
+        let t365 = t306 * t364;
+        let t366 = t0[5].1 * t353;
+        let t367 = t0[5].0 * t349;
+        let t368 = t104 * (t366 - t367);
+        let t369 = t103 * (t350 + t354);
+        let t370 = t1 * t319 - t4 * t314 - t5 * t311;
+        let t371 = t366 - t367 + t100 * t310 * t306 - t42 * t308;
+        let t372 = t54 * t312 + t55 * t315
+            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t317 + t311 * t370
+            + t319 * t320 + t44 * t371;
+        let t373 = t0[6].0 * t372;
+        let t374 = t319 * t322 - t55 * t312 - t39 * t317 - t314 * t370 + t43 * t371;
+        let t375 = t0[6].1 * t374;
+        let t376 = (t44 * t312 - t43 * t315) + (t44 * t311 * t319 - t72 * t314 * t319);
+        let t377 = t42 * t376;
+        out.bias[8] = t360 - t359 - t361 + t363 - t365 + t368 + t369 + t373 + t375 + t377
+            + nu[0] * nu[1] * t132;
+        let t378 = t192 * t302;
+        let t379 = t194 * t308;
+        let t380 = t179 * t303;
         (
-            t349,
-            t350,
-            t351,
-            t352,
-            t353,
-            t354,
-            t355,
-            t356,
             t357,
             t358,
             t359,
@@ -14590,14 +14201,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t373,
             t374,
             t375,
+            t376,
+            t377,
+            t378,
+            t379,
+            t380,
         )
     };
     let (
-        t376,
-        t377,
-        t378,
-        t379,
-        t380,
         t381,
         t382,
         t383,
@@ -14618,46 +14229,45 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t398,
         t399,
         t400,
+        t401,
+        t402,
+        t403,
+        t404,
+        t405,
     ) = {
-        out.bias[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
-            - ((t0[8].1 * t300 - t0[8].0 * t299)) - ((t0[1].0 * t372 - t0[1].1 * t375));
-        let t376 = t165 * t165;
-        let t377 = nalgebra::convert::<f64, T>(0.09020008_f64) * t376 + t0[8].1 * t299
-            + t0[8].0 * t300;
-        let t378 = t19 * t376 + t186 * t287;
-        let t379 = t301 * t301;
-        let t380 = t0[1].1 * t372
-            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t379
-            + t0[1].0 * t375;
-        let t381 = nalgebra::convert::<f64, T>(0.012181199999999998_f64);
-        let t382 = t0[2].0 * t365;
-        let t383 = t0[2].1 * t370;
-        let t384 = t186 * (t152 * nu[4] * t0[1].0 * t301 + t149 * nu[4] * t0[1].1 * t301)
-            - t381 * t379 + t382 + t383;
-        let t385 = nu[1] * nu[1];
-        out.bias[0] = t0[7].0 * t378 - t0[7].1 * t377 + t0[0].1 * t380 - t0[0].0 * t384
-            + nalgebra::convert::<f64, T>(0.723193886_f64) * t385;
-        let t386 = t4 * t348;
-        let t387 = t5 * t347;
-        let t388 = t32 * t336;
-        let t389 = t46 * t338 + t5 * t340;
-        let t390 = t338 * t389;
-        let t391 = t45 * t338 - t46 * t337 - t4 * t340;
-        let t392 = t337 * t391;
-        let t393 = nu[0] * nu[1] * t0[0].1;
-        let t394 = t84 * nu[1] * t0[0].0 + nu[0] * t0[0].1;
-        let t395 = nu[3] * t394;
-        let t396 = t75 * nu[4] * t0[1].1 * t301 - t393 - t395;
-        let t397 = t0[2].1 * t396;
-        let t398 = t170 * t0[1].0;
-        let t399 = nu[0] * nu[1] * t0[0].0;
-        let t400 = t84 * nu[1] * t0[0].1;
+        let t381 = t194 * t304 - t218 * t305;
+        let t382 = t305 * t381;
+        let t383 = t214 * t305 + t218 * t301 - t192 * t304;
+        let t384 = t301 * t383;
+        let t385 = t136 * t347;
+        let t386 = nalgebra::convert::<f64, T>(0.0682864_f64);
+        let t387 = t386 * t349;
+        let t388 = t116 * t309 - t53 * t310 - t59 * t306;
+        let t389 = t182 * t307 - t188 * t317
+            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t308
+            + t306 * t388 - t309 * t362 - t103 * t347 + t0[6].1 * t372 - t0[6].0 * t374;
+        let t390 = t0[5].0 * t389;
+        let t391 = t43 * t311 + t44 * t314;
+        let t392 = t319 * t319;
+        let t393 = t56 * t317 - ((t311 * t391 + t43 * t392));
+        let t394 = t0[6].0 * t393;
+        let t395 = t72 * t317 + (t56 * t392 + t314 * t391);
+        let t396 = t0[6].1 * t395;
+        let t397 = t188 * t307
+            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t308 + t309 * t364
+            - t310 * t388 - t104 * t347
+            - ((t316 - t313 + t318 - t321 - t323 + t357 + t358)) - t42 * (t394 + t396);
+        let t398 = t0[5].1 * t397;
+        out.bias[7] = t379 - t378 - t380 + t382 + t384 + t385 - t387 + t390 + t398
+            + nu[0] * nu[1] * t211;
+        let t399 = t213 * t297;
+        let t400 = t222 * t303;
+        let t401 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t298;
+        let t402 = t246 * t300 - t222 * t299;
+        let t403 = t300 * t402;
+        let t404 = t241 * t300 + t246 * t296 + t213 * t299;
+        let t405 = t296 * t404;
         (
-            t376,
-            t377,
-            t378,
-            t379,
-            t380,
             t381,
             t382,
             t383,
@@ -14678,14 +14288,14 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t398,
             t399,
             t400,
+            t401,
+            t402,
+            t403,
+            t404,
+            t405,
         )
     };
     let (
-        t401,
-        t402,
-        t403,
-        t404,
-        t405,
         t406,
         t407,
         t408,
@@ -14708,40 +14318,44 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t425,
         t426,
         t427,
+        t428,
+        t429,
+        t430,
     ) = {
-        let t401 = nu[0] * t0[0].0;
-        let t402 = t400 - t401;
-        let t403 = nu[3] * t402;
-        let t404 = t403 - t399;
-        let t405 = t0[1].1 * t404;
-        let t406 = nu[2] * t0[1].1 + t0[1].0 * t394;
-        let t407 = t405 - t398 - nu[4] * t406;
-        let t408 = t0[2].0 * t407;
-        let t409 = nu[2] * t0[1].0;
-        let t410 = t0[1].1 * t394;
-        let t411 = t75 * nu[4] - t409 + t410;
-        let t412 = t400 + t75 * t0[1].0 * t301 - t401;
-        let t413 = t0[2].1 * t411 + t0[2].0 * t412;
-        let t414 = nu[5] * t413;
-        let t415 = (t397 - t55 * nu[4] * t0[1].0 * t301 - t408 - t414);
-        let t416 = t222 * t328 - t78 * t322 - t415;
-        let t417 = t0[4].1 * t416;
-        let t418 = t0[2].1 * t407;
-        let t419 = t0[2].0 * t396;
-        let t420 = t0[2].1 * t412;
-        let t421 = t0[2].0 * t411;
-        let t422 = t420 - t421;
-        let t423 = nu[5] * t422;
-        let t424 = t418 + t419 + t423;
-        let t425 = t0[3].1 * t424;
-        let t426 = t170 * t0[1].1;
-        let t427 = t0[1].0 * t404;
+        let t406 = t149 * (t351 - t352);
+        let t407 = nalgebra::convert::<f64, T>(1.9223512680000001_f64);
+        let t408 = t407 * (t337 + t343);
+        let t409 = t179 * t304 - t192 * t305 - t194 * t301;
+        let t410 = t214 * t302 - t218 * t308 + t192 * t303 - t301 * t409 - t304 * t381
+            + t134 * t353 + t0[5].1 * t389 - t0[5].0 * t397;
+        let t411 = nalgebra::convert::<f64, T>(0.014577500000000002_f64);
+        let t412 = t304 * t383 - t218 * t302 - t194 * t303 - t305 * t409 + t411 * t353
+            - ((t360 - t359 - t361 + t363 - t365 + t368 + t369 + t373 + t375 + t377));
+        let t413 = (t0[4].0 * t410 + t0[4].1 * t412);
+        let t414 = (t136 * t308 + t386 * t302);
+        let t415 = (t411 * t305 * t304 + t386 * t301 * t304);
+        let t416 = t104 * t306 + t103 * t310;
+        let t417 = t0[6].1 * t393 - t146 * t308 - ((t306 * t416 + t104 * t355))
+            - t0[6].0 * t395;
+        let t418 = t0[5].0 * t417;
+        let t419 = nalgebra::convert::<f64, T>(0.22888017599999996_f64);
+        let t420 = (t146 * t355 + t310 * t416) - t419 * t308 + t376;
+        let t421 = t0[5].1 * t420;
+        let t422 = t71 * (t414 - t415 + t418 + t421);
+        let t423 = t136 * t301 - t386 * t305;
+        let t424 = t304 * t304;
+        let t425 = t386 * t303 + (t301 * t423 + t136 * t424) + t0[5].1 * t417
+            - t0[5].0 * t420;
+        let t426 = t0[4].1 * t425;
+        let t427 = t136 * t303 - ((t134 * t424 - t305 * t423))
+            - ((t394 - ((t103 * t307 - t104 * t317))
+                - ((t103 * t306 * t309 - t419 * t310 * t309)) + t396));
+        let t428 = t0[4].0 * t427;
+        let t429 = t75 * (t426 - t428);
+        out.bias[6] = t399 + t400 - t401 + t403 - t405 - t406 - t408 - t413 - t422 - t429
+            + nu[0] * nu[1] * t237;
+        let t430 = t251 * t291;
         (
-            t401,
-            t402,
-            t403,
-            t404,
-            t405,
             t406,
             t407,
             t408,
@@ -14764,12 +14378,12 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t425,
             t426,
             t427,
+            t428,
+            t429,
+            t430,
         )
     };
     let (
-        t428,
-        t429,
-        t430,
         t431,
         t432,
         t433,
@@ -14794,38 +14408,45 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t452,
         t453,
         t454,
+        t455,
     ) = {
-        let t428 = t410 - t409;
-        let t429 = (t426 + t427 + nu[4] * t428);
-        let t430 = t429 - t55 * t311;
-        let t431 = t0[3].0 * t430;
-        let t432 = t406 - t55 * t305;
-        let t433 = t0[3].1 * t432;
-        let t434 = t0[3].0 * t413;
-        let t435 = t433 - t434;
-        let t436 = nu[6] * t435;
-        let t437 = t222 * t311 + t425 + t431 + t436;
-        let t438 = t0[4].0 * t437;
-        let t439 = t0[3].1 * t413;
-        let t440 = t0[3].0 * t432;
-        let t441 = t439 - t59 * t318 + t440;
-        let t442 = t78 * t309 + t420 - t421;
-        let t443 = t222 * t316 + t78 * t314 - t442;
-        let t444 = t0[4].1 * t441 - t0[4].0 * t443;
-        let t445 = nu[7] * t444;
-        let t446 = (t417 + t438 + t445);
-        let t447 = t33 * t336 + t446;
-        let t448 = t0[4].1 * t437;
-        let t449 = t0[4].0 * t416;
-        let t450 = t0[4].1 * t443 + t0[4].0 * t441;
-        let t451 = nu[7] * t450;
-        let t452 = t448 - t449 - t451;
-        let t453 = t0[5].1 * t452;
-        let t454 = t78 * t311;
+        let t431 = t253 * t298;
+        let t432 = nalgebra::convert::<f64, T>(0.134381931695_f64) * nu[4] * t0[1].0
+            * t289;
+        let t433 = t269 * t294 + t253 * t292;
+        let t434 = t294 * t433;
+        let t435 = t264 * t294 - t269 * t290 - t251 * t292;
+        let t436 = t290 * t435;
+        let t437 = t159 * (t325 + t330);
+        let t438 = nalgebra::convert::<f64, T>(0.028576600000000008_f64);
+        let t439 = t438 * (t334 - t333);
+        let t440 = t213 * t300 - t222 * t296 + t226 * t299;
+        let t441 = t0[4].0 * t425 + t0[4].1 * t427;
+        let t442 = t241 * t297 - t246 * t303
+            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t298 + t296 * t440
+            - t299 * t402 - t407 * t331 + t0[4].1 * t410 - t0[4].0 * t412 - t75 * t441;
+        let t443 = t0[3].0 * t442;
+        let t444 = t246 * t297
+            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t298 + t299 * t404
+            - t300 * t440 - t149 * t331 - t378 + t379 - t380 + t382 + t384 + t385 - t387
+            + t390 + t398 - t71 * t441;
+        let t445 = t0[3].1 * t444;
+        let t446 = nalgebra::convert::<f64, T>(0.5501985650000001_f64);
+        let t447 = (t149 * t303 - t407 * t297)
+            + (t446 * t300 * t299 - t407 * t296 * t299) + t441;
+        let t448 = t71 * t447;
+        out.bias[5] = t437 - t430 - t431 - t432 - t434 - t436 - t439 + t443 + t445 + t448
+            + nu[0] * nu[1] * t258;
+        let t449 = nalgebra::convert::<f64, T>(0.00010540702_f64);
+        let t450 = nalgebra::convert::<f64, T>(0.00315747462_f64);
+        let t451 = t450 * t0[1].0 * t289 + t271 * nu[4];
+        let t452 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
+        let t453 = t450 * t0[1].1 * t289 - t452 * t0[1].0 * t289 + t263 * nu[4];
+        let t454 = t239 * t292 - t251 * t294 - t253 * t290;
+        let t455 = t264 * t291 - t269 * t298
+            + nalgebra::convert::<f64, T>(0.005487918_f64) * nu[4] * t0[1].0 * t289
+            + t290 * t454 + t292 * t433 - t438 * t341 + t0[3].1 * t442 - t0[3].0 * t444;
         (
-            t428,
-            t429,
-            t430,
             t431,
             t432,
             t433,
@@ -14850,10 +14471,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t452,
             t453,
             t454,
+            t455,
         )
     };
     let (
-        t455,
         t456,
         t457,
         t458,
@@ -14878,42 +14499,57 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         t477,
         t478,
         t479,
-        t480,
     ) = {
-        let t455 = t0[3].1 * t430;
-        let t456 = t0[3].0 * t424;
-        let t457 = t439 + t440;
-        let t458 = nu[6] * t457;
-        let t459 = t454 + t455 - t456 - t458;
-        let t460 = t0[5].0 * t459;
-        let t461 = t433 - t55 * t318 - t434;
-        let t462 = t0[5].1 * t461;
-        let t463 = t0[5].0 * t444;
-        let t464 = t462 - t463;
-        let t465 = nu[8] * t464;
-        let t466 = t453 + t460 + t465;
-        let t467 = t0[5].1 * t444 + t0[5].0 * t461;
-        let t468 = t450 - t33 * t330;
-        let t469 = t0[6].1 * t467 + t0[6].0 * t468;
-        let t470 = t84 * t333 + t462 - t463;
-        let t471 = t34
-            * (t0[6].1 * t447 - t0[6].0 * t466 - nu[9] * t469 + t340 * t469
-                + t338 * t470);
-        let t472 = t0[6].1 * t468 - t0[6].0 * t467;
-        let t473 = t35
-            * (t0[6].1 * t466 + t0[6].0 * t447 + nu[9] * t472 - t337 * t470
-                - t340 * t472);
-        out.bias[9] = nu[0] * nu[1] * t85 - t386 + t387 + t388 - t390 - t392 + t471
-            + t473;
-        let t474 = t44 * t346;
-        let t475 = t50 * t336;
-        let t476 = nalgebra::convert::<f64, T>(0.05062718734431999_f64) * t329;
-        let t477 = t187 * t331 - t50 * t333;
-        let t478 = t331 * t477;
-        let t479 = t181 * t331 + t187 * t330 - t44 * t333;
-        let t480 = t330 * t479;
+        let t456 = t149 * t296 + t407 * t300;
+        let t457 = t145 * t298 + (t296 * t456 + t149 * t345) + t426 - t428;
+        let t458 = t0[3].0 * t457;
+        let t459 = t446 * t298 - ((t145 * t345 + t300 * t456)) + t414 - t415 + t418
+            + t421;
+        let t460 = t0[3].1 * t459;
+        let t461 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * nu[4]
+            * t0[1].0 * t289 - t269 * t291 + t292 * t435 - t294 * t454 + t159 * t341
+            - ((t399 + t400 - t401 + t403 - t405 - t406 - t408 - t413 - t422 - t429))
+            - t71 * (t458 + t460);
+        let t462 = t159 * t290 - t438 * t294;
+        let t463 = t156 * nu[4] * t0[1].0 * t289 - ((t290 * t462 + t159 * t335))
+            + t0[3].1 * t457 - t0[3].0 * t459;
+        let t464 = t0[2].1 * t463;
+        let t465 = nalgebra::convert::<f64, T>(0.744067665_f64);
+        let t466 = t447 - t465 * nu[4] * t0[1].0 * t289 - ((t156 * t335 - t294 * t462));
+        let t467 = t0[2].0 * t466;
+        out.bias[4] = t271 * nu[4] * t0[1].0 * t289 - t449 * nu[4] * t0[1].1 * t289
+            - t0[1].0 * t289 * t451 + t0[1].1 * t289 * t453 - t168 * (t339 - t338)
+            - nalgebra::convert::<f64, T>(3.333592032_f64) * (t326 + t327)
+            + t0[2].0 * t455 + t0[2].1 * t461 + t91 * (t464 - t467)
+            + nu[0] * nu[1] * t0[0].0 * t170;
+        let t468 = nalgebra::convert::<f64, T>(0.0017057039999999997_f64) * t0[0].0
+            * t36;
+        let t469 = nalgebra::convert::<f64, T>(0.0010719455999999997_f64) * t0[0].1
+            * t36;
+        let t470 = t274 * nu[4] - t449 * t0[1].0 * t289
+            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t289;
+        let t471 = t0[2].0 * t463;
+        let t472 = t0[2].1 * t466;
+        let t473 = (t0[1].0
+            * (t0[2].1 * t455 - t452 * nu[4] * t0[1].1 * t289
+                - t282 * nu[4] * t0[1].0 * t289 - t0[1].1 * t289 * t470 - nu[4] * t451
+                - nalgebra::convert::<f64, T>(0.293356098816_f64) * t0[0].0 * t36
+                - t0[2].0 * t461 - t93 * (t471 + t472))
+            + t0[1].1
+                * (t450 * nu[4] * t0[1].1 * t289 + nu[4] * t453 + t0[1].0 * t289 * t470
+                    + nalgebra::convert::<f64, T>(0.00017622879999999998_f64) * t0[0].0
+                        * t36
+                    - ((t437 - t430 - t431 - t432 - t434 - t436 - t439 + t443 + t445
+                        + t448))));
+        out.bias[3] = t468 + t469 - t473 + nu[0] * nu[1] * t286;
+        let t474 = t12 * t0[8].1 * t30 + t66 * t0[8].0 * t30;
+        let t475 = nu[11] * nu[11];
+        let t476 = t0[8].1 * t30 * t474 + t16 * t475;
+        let t477 = t66 * t475 + t0[8].0 * t30 * t474;
+        let t478 = nalgebra::convert::<f64, T>(0.09020008_f64) * t37 + t0[8].1 * t476
+            + t0[8].0 * t477;
+        let t479 = t0[7].0 * t478;
         (
-            t455,
             t456,
             t457,
             t458,
@@ -14938,310 +14574,39 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
             t477,
             t478,
             t479,
-            t480,
         )
     };
-    let (
-        t481,
-        t482,
-        t483,
-        t484,
-        t485,
-        t486,
-        t487,
-        t488,
-        t489,
-        t490,
-        t491,
-        t492,
-        t493,
-        t494,
-        t495,
-        t496,
-        t497,
-        t498,
-        t499,
-        t500,
-        t501,
-        t502,
-        t503,
-        t504,
-        t505,
-        t506,
-    ) = {
-        let t481 = t33 * t349;
-        let t482 = t0[5].1 * t459;
-        let t483 = t0[5].0 * t452;
-        let t484 = nu[8] * t467;
-        let t485 = t88 * (t482 - t483 - t484 + t333 * t467 - t331 * t450);
-        let t486 = t87 * (t453 + t460 + t465 + t330 * t450 - t333 * t464);
-        let t487 = t1 * t340 - t4 * t338 - t5 * t337;
-        let t488 = t338 * t472 - ((t482 - t33 * t329 - t483 - t484)) - t337 * t469;
-        let t489 = t45 * t348 + t46 * t347
-            - nalgebra::convert::<f64, T>(0.0015738545000000004_f64) * t336 + t337 * t487
-            + t340 * t389 - t47 * t488;
-        let t490 = t0[6].0 * t489;
-        let t491 = t340 * t391 - t46 * t348 - t30 * t336 - t338 * t487 - t56 * t488;
-        let t492 = t0[6].1 * t491;
-        out.bias[8] = t475 - t474 - t476 + t478 - t480 + t481 + t485 + t486 + t490 + t492
-            + nu[0] * nu[1] * t116;
-        let t493 = t191 * t335;
-        let t494 = t193 * t329;
-        let t495 = t178 * t322;
-        let t496 = t193 * t326 - t217 * t324;
-        let t497 = t324 * t496;
-        let t498 = t213 * t324 + t217 * t323 - t191 * t326;
-        let t499 = t323 * t498;
-        let t500 = t120 * (t326 * t444 - t417 - t438 - t445 - t324 * t461);
-        let t501 = t320 * (t448 - t449 - t451 - t323 * t461 + t326 * t450);
-        let t502 = t100 * t333 - t44 * t331 - t50 * t330;
-        let t503 = t446 + t331 * t464 - t330 * t467;
-        let t504 = t181 * t346 - t187 * t336
-            + nalgebra::convert::<f64, T>(0.00016041600000000003_f64) * t329
-            + t330 * t502 - t333 * t477 - t130 * t503 + t0[6].1 * t489 - t0[6].0 * t491;
-        let t505 = t0[5].0 * t504;
-        let t506 = t187 * t346
-            + nalgebra::convert::<f64, T>(0.0005443022399999999_f64) * t329 + t333 * t479
-            - t331 * t502 - t33 * (t353 + t354) - t345 * t503
-            - ((t387 - t386 + t388 - t390 - t392 + t471 + t473));
-        (
-            t481,
-            t482,
-            t483,
-            t484,
-            t485,
-            t486,
-            t487,
-            t488,
-            t489,
-            t490,
-            t491,
-            t492,
-            t493,
-            t494,
-            t495,
-            t496,
-            t497,
-            t498,
-            t499,
-            t500,
-            t501,
-            t502,
-            t503,
-            t504,
-            t505,
-            t506,
-        )
-    };
-    let (
-        t507,
-        t508,
-        t509,
-        t510,
-        t511,
-        t512,
-        t513,
-        t514,
-        t515,
-        t516,
-        t517,
-        t518,
-        t519,
-        t520,
-        t521,
-        t522,
-        t523,
-        t524,
-        t525,
-        t526,
-        t527,
-        t528,
-        t529,
-        t530,
-        t531,
-        t532,
-    ) = {
-        let t507 = t0[5].1 * t506;
-        out.bias[7] = t494 - t493 - t495 + t497 + t499 - t500 - t501 + t505 + t507
-            + nu[0] * nu[1] * t210;
-        let t508 = t0[7].0 * t377;
-        let t509 = t0[7].1 * t378;
-        let t510 = t0[0].0 * t380;
-        let t511 = t0[0].1 * t384;
-        let t512 = t158 * (t301 * t394 - t393 - t395);
-        let t513 = t381 * (t403 - t399 - t301 * t402);
-        let t514 = nalgebra::convert::<f64, T>(1.0668682978344999_f64);
-        let t515 = nalgebra::convert::<f64, T>(0.00010540702_f64);
-        let t516 = t273 * nu[4] - t515 * t0[1].0 * t301
-            - nalgebra::convert::<f64, T>(0.00075005854_f64) * t0[1].1 * t301;
-        let t517 = nalgebra::convert::<f64, T>(0.00315747462_f64);
-        let t518 = t517 * t0[1].0 * t301 + t270 * nu[4];
-        let t519 = t0[1].0 * t301 * t406 - t393 - t395 + t0[1].1 * t301 * t428;
-        let t520 = t238 * t309 - t250 * t307 - t252 * t305;
-        let t521 = t268 * t307 + t252 * t309;
-        let t522 = t429 + t307 * t422 - t305 * t413;
-        let t523 = t212 * t316 - t221 * t314 + t225 * t318;
-        let t524 = t245 * t316 - t221 * t318;
-        let t525 = t316 * t435 - t415 - t314 * t457;
-        let t526 = t178 * t326 - t191 * t324 - t193 * t323;
-        let t527 = t454 + t455 - t456 - t458 - t324 * t450 + t323 * t444;
-        let t528 = t213 * t335 - t217 * t329 + t191 * t322 - t323 * t526 - t326 * t496
-            + t118 * t527 + t0[5].1 * t504 - t0[5].0 * t506;
-        let t529 = t326 * t498 - t217 * t335 - t193 * t322 - t324 * t526 + t360 * t527
-            - ((t475 - t474 - t476 + t478 - t480 + t481 + t485 + t486 + t490 + t492));
-        let t530 = t240 * t328 - t245 * t322
-            - nalgebra::convert::<f64, T>(0.003928698160000001_f64) * t311 + t314 * t523
-            - t318 * t524 - t59 * t368 + t129 * t525 + t0[4].1 * t528 - t0[4].0 * t529;
-        let t531 = t240 * t316 + t245 * t314 + t212 * t318;
-        let t532 = t245 * t328
-            + nalgebra::convert::<f64, T>(0.0016706571000000003_f64) * t311 + t318 * t531
-            - t316 * t523 - t493 + t494 - t495 + t497 + t499 - t55 * t368 + t358 * t525
-            - t500 - t501 + t505 + t507;
-        (
-            t507,
-            t508,
-            t509,
-            t510,
-            t511,
-            t512,
-            t513,
-            t514,
-            t515,
-            t516,
-            t517,
-            t518,
-            t519,
-            t520,
-            t521,
-            t522,
-            t523,
-            t524,
-            t525,
-            t526,
-            t527,
-            t528,
-            t529,
-            t530,
-            t531,
-            t532,
-        )
-    };
-    let (
-        t533,
-        t534,
-        t535,
-        t536,
-        t537,
-        t538,
-        t539,
-        t540,
-        t541,
-        t542,
-        t543,
-        t544,
-        t545,
-        t546,
-        t547,
-        t548,
-        t549,
-        t550,
-        t551,
-        t552,
-        t553,
-        t554,
-        t555,
-        t556,
-        t557,
-    ) = {
-        let t533 = t263 * t321 - t268 * t311
-            + nalgebra::convert::<f64, T>(0.005487918_f64) * nu[4] * t0[1].0 * t301
-            + t305 * t520 + t309 * t521 + t140 * t522 + t0[3].1 * t530 - t0[3].0 * t532;
-        let t534 = t263 * t307 - t268 * t305 - t250 * t309;
-        let t535 = t212 * t328;
-        let t536 = t221 * t322;
-        let t537 = nalgebra::convert::<f64, T>(0.6958489984045_f64) * t311;
-        let t538 = t316 * t524;
-        let t539 = t314 * t531;
-        let t540 = t55 * (t359 - t361 + t362 + t363);
-        let t541 = t59 * (t352 - t356);
-        let t542 = t133 * (t455 - t456 - t458 + t318 * t457 + t316 * t442);
-        let t543 = t315 * (t425 + t431 + t436 - t314 * t442 - t318 * t435);
-        let t544 = (t0[4].0 * t528 + t0[4].1 * t529);
-        let t545 = nalgebra::convert::<f64, T>(0.0043510973599999985_f64) * nu[4]
-            * t0[1].0 * t301 - t268 * t321 + t309 * t534 - t307 * t520
-            - t55 * (t373 + t374) - t367 * t522
-            - ((t535 + t536 - t537 + t538 - t539 - t540 - t541 - t542 - t543 - t544));
-        let t546 = t517 * t0[1].1 * t301 - t514 * t0[1].0 * t301 + t262 * nu[4];
-        let t547 = t250 * t321;
-        let t548 = t252 * t311;
-        let t549 = nalgebra::convert::<f64, T>(0.134381931695_f64) * nu[4] * t0[1].0
-            * t301;
-        let t550 = t307 * t521;
-        let t551 = t305 * t534;
-        let t552 = t55 * t369;
-        let t553 = t143 * (t397 - t408 - t414 + t309 * t413 - t307 * t406);
-        let t554 = t306 * (t418 + t419 + t423 + t305 * t406 - t309 * t422);
-        let t555 = t0[3].0 * t530;
-        let t556 = t0[3].1 * t532;
-        let t557 = (t0[1].0
-            * (t0[2].1 * t533 - t514 * nu[4] * t0[1].1 * t301
-                - t280 * nu[4] * t0[1].0 * t301 - t0[1].1 * t301 * t516 - nu[4] * t518
-                - t77 * (t382 + t383) - t149 * t519 - t0[2].0 * t545)
-            + t0[1].1
-                * (t517 * nu[4] * t0[1].1 * t301 + nu[4] * t546 + t0[1].0 * t301 * t516
-                    + t302 * t519
-                    - ((t552 - t547 - t548 - t549 - t550 - t551 + t553 - t554 + t555
-                        + t556))));
-        out.bias[1] = nalgebra::convert::<f64, T>(0.15_f64) * (t510 + t511)
-            - nalgebra::convert::<f64, T>(0.000589_f64) * t385 - t288
-            - nalgebra::convert::<f64, T>(0.02_f64) * (t508 + t509)
+    let (t480, t481, t482, t483, t484, t485, t486, t487, t488) = {
+        let t480 = t19 * t37 + t187 * t67;
+        let t481 = t0[7].1 * t480;
+        let t482 = nalgebra::convert::<f64, T>(0.0020025999999999998_f64) * t0[1].1
+            * t289 - t165 * t0[1].0 * t289;
+        let t483 = (t0[1].1 * t289 * t482 + t168 * t340) + t464 - t467;
+        let t484 = (t0[1].0 * t289 * t482 - t165 * t340)
+            + ((t465 * t294 * t292 + t438 * t290 * t292) - ((t159 * t298 - t438 * t291))
+                + t458 + t460);
+        let t485 = t0[1].1 * t483
+            - nalgebra::convert::<f64, T>(0.019382999999999997_f64) * t328
+            + t0[1].0 * t484;
+        let t486 = t0[0].0 * t485;
+        let t487 = t187 * (t168 * nu[4] * t0[1].0 * t289 + t165 * nu[4] * t0[1].1 * t289)
+            - nalgebra::convert::<f64, T>(0.012181199999999998_f64) * t328 + t471 + t472;
+        let t488 = t0[0].1 * t487;
+        out.bias[1] = t468 - nalgebra::convert::<f64, T>(0.000589_f64) * t36 + t469 - t62
+            - t63 - t65 - t68 - nalgebra::convert::<f64, T>(0.02_f64) * (t479 + t481)
+            - t473 + nalgebra::convert::<f64, T>(0.15_f64) * (t486 + t488)
             - nalgebra::convert::<f64, T>(0.062_f64)
-                * (t510 - nalgebra::convert::<f64, T>(0.0095_f64) * t385 - t508 - t509
-                    + t511) + t512 - t513 + t292 - t293 - t296 - t557
+                * (t486 - nalgebra::convert::<f64, T>(0.0095_f64) * t36 - t479 - t481
+                    + t488)
             + nu[0] * nu[1]
-                * (t26 - nalgebra::convert::<f64, T>(0.7231938860000002_f64) - t27 + t282
-                    - t283);
-        out.bias[3] = t512 - t513 - t557 + nu[0] * nu[1] * t284;
-        (
-            t533,
-            t534,
-            t535,
-            t536,
-            t537,
-            t538,
-            t539,
-            t540,
-            t541,
-            t542,
-            t543,
-            t544,
-            t545,
-            t546,
-            t547,
-            t548,
-            t549,
-            t550,
-            t551,
-            t552,
-            t553,
-            t554,
-            t555,
-            t556,
-            t557,
-        )
+                * (t25 - nalgebra::convert::<f64, T>(0.7231938860000002_f64) - t26 + t284
+                    - t285);
+        out.bias[0] = t0[7].0 * t480 - t0[7].1 * t478 + t0[0].1 * t485 - t0[0].0 * t487
+            + nalgebra::convert::<f64, T>(0.723193886_f64) * t36;
+        out.bias[2] = nalgebra::convert::<f64, T>(280.43849943000004_f64)
+            - ((t0[8].1 * t477 - t0[8].0 * t476)) - ((t0[1].0 * t483 - t0[1].1 * t484));
+        (t480, t481, t482, t483, t484, t485, t486, t487, t488)
     };
-    {
-        out.bias[4] = t270 * nu[4] * t0[1].0 * t301 - t515 * nu[4] * t0[1].1 * t301
-            - t0[1].0 * t301 * t518 + t0[1].1 * t301 * t546 + t75 * (t366 - t371)
-            - t152 * (t0[1].0 * t301 * t402 - t426 - t427)
-            + nalgebra::convert::<f64, T>(3.333592032_f64)
-                * (t405 - t398 - t0[1].1 * t301 * t402) + t0[2].0 * t533 + t0[2].1 * t545
-            + nu[0] * nu[1] * t0[0].0 * t154;
-        out.bias[5] = t552 - t547 - t548 - t549 - t550 - t551 + t553 - t554 + t555 + t556
-            + nu[0] * nu[1] * t257;
-        out.bias[6] = t535 + t536 - t537 + t538 - t539 - t540 - t541 - t542 - t543 - t544
-            + nu[0] * nu[1] * t236;
-    }
     out
 }
 ///  (dr/dq, dr/dnu, d(S nu)/dq) at (q, nu, a, tau), 12 x 13, 12 x 12 and 13 x 13, with the

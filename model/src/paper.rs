@@ -544,7 +544,7 @@ impl<T: Copy> Params<T> {
     }
 }
 /// Number of parameter polynomials in [`Coefficients`].
-pub const NK: usize = 68;
+pub const NK: usize = 62;
 /// The parameter polynomials K_i(p) of the functions emitted as sums of K_i times a
 /// state monomial ([`coefficients`]).
 pub type Coefficients<T> = nalgebra::SVector<T, NK>;
@@ -1700,235 +1700,93 @@ pub fn reduced_dynamics<T: nalgebra::RealField + Copy>(
     clippy::precedence
 )]
 pub fn bias<T: nalgebra::RealField + Copy>(
-    _p: &Params<T>,
-    k: &Coefficients<T>,
+    p: &Params<T>,
+    _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
     qd: &nalgebra::SVector<T, NQ>,
 ) -> nalgebra::SVector<T, 5> {
     let mut out0 = nalgebra::SVector::<T, 5>::zeros();
-    let (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12) = {
-        let sc = crate::trig::sin_cos_n([q[2], q[4], q[3]]);
-        let w1 = qd[0] * qd[2];
-        let w2 = qd[1] * qd[2];
-        let w3 = qd[1] * qd[1];
-        let w4 = qd[2] * qd[3];
-        let w5 = qd[2] * qd[4];
-        let w6 = qd[2] * qd[2];
-        let w7 = qd[3] * qd[4];
-        let w8 = qd[3] * qd[3];
-        let w9 = qd[1] * qd[0];
-        let w10 = w9 * sc[0].1;
-        let w11 = w1 * sc[0].1;
-        let w12 = w1 * sc[0].0;
-        (sc, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12)
-    };
-    let (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25) = {
-        let w13 = w2 * sc[0].1;
-        let w14 = w2 * sc[0].0;
-        let w15 = w3 * sc[0].1;
-        let w16 = w3 * sc[0].0;
-        let w17 = w6 * sc[0].1;
-        let w18 = w6 * sc[0].0;
-        let w19 = qd[4] * qd[4];
-        let w20 = w19 * sc[1].1;
-        let w21 = w19 * sc[1].0;
-        let w22 = w10 * sc[0].0;
-        let w23 = w12 * sc[0].1;
-        let w24 = w11 * sc[0].1;
-        let w25 = qd[0] * qd[0];
-        (w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25)
-    };
-    let (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38) = {
-        let w26 = w25 * sc[0].1;
-        let w27 = w26 * sc[0].1;
-        let w28 = w14 * sc[0].1;
-        let w29 = w13 * sc[0].1;
-        let w30 = w15 * sc[0].1;
-        let w31 = w4 * sc[0].1;
-        let w32 = w31 * sc[2].1;
-        let w33 = w31 * sc[2].0;
-        let w34 = w4 * sc[2].1;
-        let w35 = w34 * sc[0].0;
-        let w36 = w4 * sc[1].1;
-        let w37 = w36 * sc[1].0;
-        let w38 = w36 * sc[1].1;
-        (w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38)
-    };
-    let (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51) = {
-        let w39 = w4 * sc[0].0;
-        let w40 = w39 * sc[2].0;
-        let w41 = w5 * sc[1].1;
-        let w42 = w41 * sc[1].0;
-        let w43 = w41 * sc[1].1;
-        let w44 = w17 * sc[2].1;
-        let w45 = w17 * sc[2].0;
-        let w46 = w18 * sc[2].1;
-        let w47 = w6 * sc[1].1;
-        let w48 = w47 * sc[1].0;
-        let w49 = w47 * sc[1].1;
-        let w50 = w18 * sc[2].0;
-        let w51 = w7 * sc[1].1;
-        (w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51)
-    };
-    let (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64) = {
-        let w52 = w51 * sc[1].0;
-        let w53 = w51 * sc[1].1;
-        let w54 = w8 * sc[0].1;
-        let w55 = w54 * sc[2].1;
-        let w56 = w54 * sc[2].0;
-        let w57 = w8 * sc[2].1;
-        let w58 = w57 * sc[0].0;
-        let w59 = w8 * sc[1].1;
-        let w60 = w59 * sc[1].0;
-        let w61 = w59 * sc[1].1;
-        let w62 = w8 * sc[0].0;
-        let w63 = w62 * sc[2].0;
-        let w64 = w22 * sc[0].1;
-        (w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64)
-    };
-    let (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77) = {
-        let w65 = w10 * sc[0].1;
-        let w66 = w65 * sc[0].1;
-        let w67 = w27 * sc[0].0;
-        let w68 = w27 * sc[0].1;
-        let w69 = w30 * sc[0].0;
-        let w70 = w30 * sc[0].1;
-        let w71 = w32 * sc[1].1;
-        let w72 = w32 * sc[1].0;
-        let w73 = w33 * sc[1].1;
-        let w74 = w33 * sc[1].0;
-        let w75 = w35 * sc[1].1;
-        let w76 = w35 * sc[1].0;
-        let w77 = w40 * sc[1].1;
-        (w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77)
-    };
-    let (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90) = {
-        let w78 = w40 * sc[1].0;
-        let w79 = w5 * sc[0].1;
-        let w80 = w79 * sc[2].1;
-        let w81 = w80 * sc[1].1;
-        let w82 = w80 * sc[1].0;
-        let w83 = w41 * sc[0].1;
-        let w84 = w83 * sc[2].0;
-        let w85 = w79 * sc[2].0;
-        let w86 = w85 * sc[1].0;
-        let w87 = w41 * sc[2].1;
-        let w88 = w87 * sc[0].0;
-        let w89 = w5 * sc[2].1;
-        let w90 = w89 * sc[0].0;
-        (w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90)
-    };
-    let (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103) = {
-        let w91 = w90 * sc[1].0;
-        let w92 = w41 * sc[0].0;
-        let w93 = w92 * sc[2].0;
-        let w94 = w5 * sc[0].0;
-        let w95 = w94 * sc[2].0;
-        let w96 = w95 * sc[1].0;
-        let w97 = w44 * sc[1].1;
-        let w98 = w44 * sc[1].0;
-        let w99 = w45 * sc[1].1;
-        let w100 = w45 * sc[1].0;
-        let w101 = w46 * sc[1].1;
-        let w102 = w46 * sc[1].0;
-        let w103 = w50 * sc[1].1;
-        (w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103)
-    };
-    let (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116) = {
-        let w104 = w50 * sc[1].0;
-        let w105 = w7 * sc[0].1;
-        let w106 = w105 * sc[2].1;
-        let w107 = w106 * sc[1].1;
-        let w108 = w106 * sc[1].0;
-        let w109 = w51 * sc[0].1;
-        let w110 = w109 * sc[2].0;
-        let w111 = w105 * sc[2].0;
-        let w112 = w111 * sc[1].0;
-        let w113 = w51 * sc[2].1;
-        let w114 = w113 * sc[0].0;
-        let w115 = w7 * sc[2].1;
-        let w116 = w115 * sc[0].0;
-        (w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116)
-    };
-    let (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129) = {
-        let w117 = w116 * sc[1].0;
-        let w118 = w51 * sc[0].0;
-        let w119 = w118 * sc[2].0;
-        let w120 = w7 * sc[0].0;
-        let w121 = w120 * sc[2].0;
-        let w122 = w121 * sc[1].0;
-        let w123 = w55 * sc[1].1;
-        let w124 = w55 * sc[1].0;
-        let w125 = w56 * sc[1].1;
-        let w126 = w56 * sc[1].0;
-        let w127 = w58 * sc[1].1;
-        let w128 = w58 * sc[1].0;
-        let w129 = w63 * sc[1].1;
-        (w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129)
-    };
-    let (w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142) = {
-        let w130 = w63 * sc[1].0;
-        let w131 = w19 * sc[0].1;
-        let w132 = w131 * sc[2].1;
-        let w133 = w132 * sc[1].1;
-        let w134 = w132 * sc[1].0;
-        let w135 = w20 * sc[0].1;
-        let w136 = w135 * sc[2].0;
-        let w137 = w131 * sc[2].0;
-        let w138 = w137 * sc[1].0;
-        let w139 = w20 * sc[2].1;
-        let w140 = w139 * sc[0].0;
-        let w141 = w19 * sc[2].1;
-        let w142 = w141 * sc[0].0;
-        (w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142)
-    };
-    let (w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155) = {
-        let w143 = w142 * sc[1].0;
-        let w144 = w20 * sc[0].0;
-        let w145 = w144 * sc[2].0;
-        let w146 = w19 * sc[0].0;
-        let w147 = w146 * sc[2].0;
-        let w148 = w147 * sc[1].0;
-        let w149 = k[10] * w5;
-        let w150 = k[10] * w7;
-        let w151 = k[13] * w21;
-        let w152 = k[14] * w20;
-        let w153 = k[58] * w42;
-        let w154 = k[58] * w52;
-        let w155 = k[59] * w43;
-        (w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155)
-    };
-    let (w156,) = {
-        let w156 = k[59] * w53;
-        out0[0] = w29 * k[47] - w64 * k[46] - w23 * k[47] - w24 * k[48] - w68 * k[16]
-            - w2 * k[49] - w28 * k[48] - w15 * k[16] + w70 * k[16] - w32 * k[50]
-            - w71 * k[51] - w72 * k[52] + w33 * k[53] + w35 * k[53] + w77 * k[51]
-            + w40 * k[50] + w78 * k[52] - w84 * k[52] + w86 * k[51] - w88 * k[52]
-            + w91 * k[51] - w17 * k[20] - k[5] * w44 - k[4] * w97 - k[6] * w98
-            + k[3] * w45 + k[3] * w46 + k[4] * w103 + w18 * k[54] + k[5] * w50
-            + k[6] * w104 - w110 * k[52] + w112 * k[51] - w114 * k[52] + w117 * k[51]
-            - k[5] * w55 - k[4] * w123 - k[6] * w124 + k[3] * w56 + k[3] * w58
-            + k[4] * w129 + k[5] * w63 + k[6] * w130 - k[4] * w133 - k[6] * w134
-            + k[4] * w145 + k[6] * w148 - k[29] * sc[0].1;
-        out0[1] = w66 * k[46] - w10 * k[46] - w1 * k[22] - w23 * k[48] + w24 * k[47]
-            - w67 * k[16] - w2 * k[48] + w28 * k[47] + w29 * k[48] + w69 * k[16]
-            - w16 * k[16] - w32 * k[53] - w73 * k[51] - w33 * k[50] - w74 * k[52]
-            - w75 * k[51] - w35 * k[50] - w76 * k[52] + w40 * k[53] + w81 * k[52]
-            - w82 * k[51] - w93 * k[52] + w96 * k[51] - w17 * k[54] - k[3] * w44
-            - k[4] * w99 - k[5] * w45 - k[6] * w100 - k[4] * w101 - k[5] * w46
-            - k[6] * w102 - k[20] * w18 + k[3] * w50 + w107 * k[52] - w108 * k[51]
-            - w119 * k[52] + w122 * k[51] - k[3] * w55 - k[4] * w125 - k[5] * w56
-            - k[6] * w126 - k[4] * w127 - k[5] * w58 - k[6] * w128 + k[3] * w63
-            - k[4] * w136 - k[6] * w138 - k[4] * w140 - k[6] * w143 - k[29] * sc[0].0;
-        out0[2] = w151 + w152 + w155 + w156 - w153 - w150 - w154 - w149 - k[30]
-            + w22 * k[55] + w11 * k[56] - w12 * k[57] + w27 * k[23] + w13 * k[57]
-            + w14 * k[56] + w3 * k[23] - w30 * k[23] + w6 * k[60];
-        out0[3] = w151 + w152 + w155 + w156 - w153 - w150 - w154 - w149;
-        out0[4] = k[10] * w4 + w37 * k[58] - w38 * k[59] + w6 * k[28] + k[11] * w48
-            - k[10] * w49 + k[28] * w8 + k[11] * w60 - k[10] * w61 - k[31] * sc[1].1
-            - k[32] * sc[1].0;
-        (w156,)
-    };
+    let t0 = crate::trig::sin_cos_n([q[3], q[4], q[2]]);
+    let t1 = nalgebra::convert::<f64, T>(9.81_f64);
+    let t2 = p.ixy_link2 - p.m_link2 * p.cx_link2 * p.cy_link2;
+    let t3 = qd[2] + qd[3];
+    let t4 = p.m_link2 * p.cy_link2 * p.cz_link2 - p.iyz_link2;
+    let t5 = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
+    let t6 = qd[4] * t4 - t0[1].0 * t5 * t3;
+    let t7 = p.m_link2 * p.cz_link2 * p.cz_link2;
+    let t8 = p.m_link2 * p.cy_link2 * p.cy_link2;
+    let t9 = p.m_link2 * p.cx_link2 * p.cx_link2;
+    let t10 = p.ixx_link2 + t7 + t8 - ((p.izz_link2 + t8 + t9));
+    let t11 = qd[4] * t2 - t0[1].0 * t10 * t3 - t0[1].1 * t5 * t3;
+    out0[4] = qd[4] * t0[1].0 * t4 * t3 - t1 * p.m_link2 * p.cz_link2 * t0[1].0
+        - t1 * p.m_link2 * p.cx_link2 * t0[1].1 - qd[4] * t0[1].1 * t2 * t3
+        - t0[1].0 * t3 * t6 + t0[1].1 * t3 * t11;
+    let t12 = qd[4] * (p.iyy_link2 + t7 + t9) - t0[1].0 * t2 * t3 - t0[1].1 * t4 * t3;
+    let t13 = (t0[1].0
+        * (qd[4] * t0[1].0 * t5 * t3 - qd[4] * t0[1].1 * t10 * t3
+            - (t0[1].1 * t3 * t12 + qd[4] * t6))
+        + t0[1].1 * (qd[4] * t11 + t0[1].0 * t3 * t12 - qd[4] * t0[1].1 * t5 * t3));
+    out0[3] = -t13;
+    let t14 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l - p.ixz_wheel_l;
+    let t15 = T::one() / p.r;
+    let t16 = qd[0] * t0[2].1 * t15;
+    let t17 = qd[1] * t0[2].0 * t15;
+    let t18 = nalgebra::convert::<f64, T>(0.175_f64);
+    let t19 = t16 + t17 - t18 * qd[2] * t15;
+    let t20 = qd[1] * qd[2] * t0[2].1 * t15 - qd[0] * qd[2] * t0[2].0 * t15;
+    let t21 = p.ixy_wheel_l - p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l;
+    let t22 = t21 * t19 - qd[2] * t14;
+    let t23 = nalgebra::convert::<f64, T>(0.175_f64);
+    let t24 = qd[2] * qd[2];
+    let t25 = nalgebra::convert::<f64, T>(0.002_f64);
+    let t26 = p.m_wheel_l * p.cz_wheel_l * t20
+        - ((p.m_wheel_l * p.cx_wheel_l * t24 + p.m_wheel_l * p.cx_wheel_l * t19 * t19));
+    let t27 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r - p.ixz_wheel_r;
+    let t28 = t16 + t17 + t23 * qd[2] * t15;
+    let t29 = p.ixy_wheel_r - p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r;
+    let t30 = t29 * t28 - qd[2] * t27;
+    let t31 = p.m_wheel_r * p.cz_wheel_r * t20
+        - ((p.m_wheel_r * p.cx_wheel_r * t24 + p.m_wheel_r * p.cx_wheel_r * t28 * t28));
+    let t32 = nalgebra::convert::<f64, T>(0.001_f64);
+    let t33 = (p.iyy_wheel_r + p.m_wheel_r * p.cz_wheel_r * p.cz_wheel_r
+        + p.m_wheel_r * p.cx_wheel_r * p.cx_wheel_r) * t20 - qd[2] * t29 * t28
+        + qd[2] * t30 + t32 * p.m_wheel_r * p.cz_wheel_r * t24
+        - t1 * p.m_wheel_r * p.cx_wheel_r;
+    let t34 = (p.iyy_wheel_l + p.m_wheel_l * p.cz_wheel_l * p.cz_wheel_l
+        + p.m_wheel_l * p.cx_wheel_l * p.cx_wheel_l) * t20 - qd[2] * t21 * t19
+        + qd[2] * t22 + t32 * p.m_wheel_l * p.cz_wheel_l * t24
+        - t1 * p.m_wheel_l * p.cx_wheel_l;
+    out0[2] = t23 * t31 - t13
+        - (((p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l - p.iyz_wheel_l) * t20
+            - qd[2] * t14 * t19 + t19 * t22 + t23 * p.m_wheel_l * p.cx_wheel_l * t24))
+        - t25 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t19 - t18 * t26
+        - (((p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r - p.iyz_wheel_r) * t20
+            - qd[2] * t27 * t28 + t28 * t30 - t18 * p.m_wheel_r * p.cx_wheel_r * t24))
+        - t25 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t28 + t23 * t15 * t33
+        - t18 * t15 * t34;
+    let t35 = nalgebra::convert::<f64, T>(0.001_f64);
+    let t36 = t3 * t3;
+    let t37 = p.m_link2 * p.cx_link2 * t0[1].1 * t3
+        + p.m_link2 * p.cz_link2 * t0[1].0 * t3;
+    let t38 = qd[4] * qd[4];
+    let t39 = p.m_link1 * p.cx_link1 * t36
+        + t0[1].1 * (t0[1].1 * t3 * t37 + p.m_link2 * p.cx_link2 * t38)
+        + t0[1].0 * (p.m_link2 * p.cz_link2 * t38 + t0[1].0 * t3 * t37);
+    let t40 = (p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2) * t36
+        + nalgebra::convert::<f64, T>(2.0_f64)
+            * (qd[4] * p.m_link2 * p.cx_link2 * t0[1].0 * t3
+                - qd[4] * p.m_link2 * p.cz_link2 * t0[1].1 * t3);
+    let t41 = t31
+        - (p.m_base_link * p.cx_base_link - t35 * p.m_wheel_l - t35 * p.m_wheel_r) * t24
+        + t26 + t0[0].0 * t40 - t0[0].1 * t39;
+    let t42 = nalgebra::convert::<f64, T>(2.0_f64);
+    let t43 = t42 * qd[2] * p.m_wheel_r * p.cz_wheel_r * t28
+        - (p.m_base_link * p.cy_base_link + p.m_wheel_l * p.cy_wheel_l
+            + t23 * p.m_wheel_l + p.m_wheel_r * p.cy_wheel_r - t18 * p.m_wheel_r) * t24
+        + t42 * qd[2] * p.m_wheel_l * p.cz_wheel_l * t19
+        - (t0[0].0 * t39 + t0[0].1 * t40);
+    out0[0] = t0[2].1 * t41 - t0[2].0 * t43 + t0[2].1 * t15 * t33 + t0[2].1 * t15 * t34;
+    out0[1] = t0[2].0 * t41 + t0[2].1 * t43 + t0[2].0 * t15 * t33 + t0[2].0 * t15 * t34;
     out0
 }
 ///  h(q, nu) = Cbar(q, nu) nu + Gbar(q), 4: the reduced bias, contracted with nu before
@@ -2050,17 +1908,17 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
         let w71 = k[10] * w6;
         let w72 = k[13] * w18;
         let w73 = k[14] * w17;
-        let w74 = k[58] * w35;
-        let w75 = k[58] * w51;
-        let w76 = k[59] * w36;
-        let w77 = k[59] * w52;
-        out0[0] = w11 * k[53] - k[4] * w62 - k[29] - w1 * k[48] - w2 * k[16]
-            - w10 * k[50] - w23 * k[51] - w24 * k[52] - w34 * k[52] + w38 * k[51]
+        let w74 = k[52] * w35;
+        let w75 = k[52] * w51;
+        let w76 = k[53] * w36;
+        let w77 = k[53] * w52;
+        out0[0] = w11 * k[50] - k[4] * w62 - k[29] - w1 * k[46] - w2 * k[16]
+            - w10 * k[47] - w23 * k[48] - w24 * k[49] - w34 * k[49] + w38 * k[48]
             - w5 * k[44] - k[5] * w12 - k[4] * w39 - k[6] * w40 + k[3] * w13
-            - w50 * k[52] + w54 * k[51] - k[5] * w14 - k[4] * w55 - k[6] * w56
+            - w50 * k[49] + w54 * k[48] - k[5] * w14 - k[4] * w55 - k[6] * w56
             + k[3] * w15 - k[6] * w63;
         out0[1] = w67 + w68 + w69 + w72 + w73 + w76 + w77 - w70 - w75 - w71 - w66
-            + w2 * k[23] - k[30] - w74 + w1 * k[61] - w10 * k[39] - w25 * k[37]
+            + w2 * k[23] - k[30] - w74 + w1 * k[51] - w10 * k[39] - w25 * k[37]
             - w11 * k[36] - w29 * k[38] + w31 * k[38] - w32 * k[37] + w5 * k[27]
             + w47 * k[38] - w48 * k[37] - w14 * k[43] - w57 * k[41] - w15 * k[40]
             - w61 * k[42] - w64 * k[41] - w65 * k[42];
@@ -2069,7 +1927,7 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     {
         out0[2] = w67 + w68 + w69 + w72 + w73 + w76 + w77 - w70 - w75 - w71 - w66 - w74
             + w12 * k[43] + w41 * k[41] + w13 * k[40] + w45 * k[42];
-        out0[3] = w21 * k[6] - w22 * k[4] + w3 * k[10] + w27 * k[58] - w28 * k[59]
+        out0[3] = w21 * k[6] - w22 * k[4] + w3 * k[10] + w27 * k[52] - w28 * k[53]
             + w5 * k[28] - w39 * k[42] + w40 * k[41] + k[11] * w43 - k[10] * w44
             + w7 * k[28] + k[11] * w59 - k[10] * w60 - sc[0].1 * k[31] - sc[0].0 * k[32];
     }
@@ -2228,10 +2086,10 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         let w97 = k[42] * w13;
         let w98 = k[42] * w14;
         let w99 = k[43] * sc[0].0;
-        let w100 = k[58] * w45;
-        let w101 = k[58] * w61;
-        let w102 = k[59] * w46;
-        let w103 = k[59] * w62;
+        let w100 = k[52] * w45;
+        let w101 = k[52] * w61;
+        let w102 = k[53] * w46;
+        let w103 = k[53] * w62;
         out.mbar[(0, 0)] = k[8];
         out.mbar[(1, 1)] = w88 + w89 + k[35] + sc[0].1 * k[36] + w12 * k[37]
             + k[38] * w13 - k[39] * sc[0].0;
@@ -2240,19 +2098,19 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         (w96, w97, w98, w99, w100, w101, w102, w103)
     };
     {
-        out.bias[0] = w21 * k[53] - k[29] - w1 * k[48] - w4 * k[16] - w20 * k[50]
-            - w33 * k[51] - w34 * k[52] - w44 * k[52] + w48 * k[51] - w9 * k[44]
-            - k[5] * w22 - k[4] * w49 - k[6] * w50 + k[3] * w23 - w60 * k[52]
-            + w64 * k[51] - k[5] * w24 - k[4] * w65 - k[6] * w66 + k[3] * w25
+        out.bias[0] = w21 * k[50] - k[29] - w1 * k[46] - w4 * k[16] - w20 * k[47]
+            - w33 * k[48] - w34 * k[49] - w44 * k[49] + w48 * k[48] - w9 * k[44]
+            - k[5] * w22 - k[4] * w49 - k[6] * w50 + k[3] * w23 - w60 * k[49]
+            + w64 * k[48] - k[5] * w24 - k[4] * w65 - k[6] * w66 + k[3] * w25
             - k[4] * w72 - k[6] * w73;
         out.bias[1] = w78 + w81 + w83 + w90 + w92 + w102 + w103 - w86 - w101 - w87 - w76
-            - w100 - k[30] + w1 * k[61] + w4 * k[23] - w20 * k[39] - w35 * k[37]
+            - w100 - k[30] + w1 * k[51] + w4 * k[23] - w20 * k[39] - w35 * k[37]
             - w21 * k[36] - w39 * k[38] + w41 * k[38] - w42 * k[37] + w9 * k[27]
             + w57 * k[38] - w58 * k[37] - w24 * k[43] - w67 * k[41] - w25 * k[40]
             - w71 * k[42] - w74 * k[41] - w75 * k[42];
         out.bias[2] = w78 + w81 + w83 + w90 + w92 + w102 + w103 - w86 - w101 - w87 - w76
             - w100 + w22 * k[43] + w51 * k[41] + w23 * k[40] + w55 * k[42];
-        out.bias[3] = w31 * k[6] - w32 * k[4] + w5 * k[10] + w37 * k[58] - w38 * k[59]
+        out.bias[3] = w31 * k[6] - w32 * k[4] + w5 * k[10] + w37 * k[52] - w38 * k[53]
             + w9 * k[28] - w49 * k[42] + w50 * k[41] + k[11] * w53 - k[10] * w54
             + w11 * k[28] + k[11] * w69 - k[10] * w70 - k[31] * sc[1].1
             - k[32] * sc[1].0;
@@ -2694,15 +2552,15 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         let w168 = k[42] * w102;
         let w169 = k[42] * w68;
         let w170 = k[42] * w73;
-        let w171 = k[50] * w8;
-        let w172 = k[50] * w13;
-        let w173 = k[51] * w38;
-        let w174 = k[51] * w47;
-        let w175 = k[51] * w61;
-        let w176 = k[52] * w39;
-        let w177 = k[52] * w48;
-        let w178 = k[52] * w58;
-        let w179 = k[53] * w10;
+        let w171 = k[47] * w8;
+        let w172 = k[47] * w13;
+        let w173 = k[48] * w38;
+        let w174 = k[48] * w47;
+        let w175 = k[48] * w61;
+        let w176 = k[49] * w39;
+        let w177 = k[49] * w48;
+        let w178 = k[49] * w58;
+        let w179 = k[50] * w10;
         (
             w165,
             w166,
@@ -2738,21 +2596,21 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         w193,
         w194,
     ) = {
-        let w180 = k[53] * w14;
-        let w181 = k[58] * w6;
-        let w182 = k[58] * w42;
-        let w183 = k[58] * w12;
-        let w184 = k[58] * w51;
-        let w185 = k[58] * w59;
-        let w186 = k[58] * w71;
-        let w187 = k[58] * w77;
-        let w188 = k[59] * w43;
-        let w189 = k[59] * w52;
-        let w190 = k[59] * w60;
-        let w191 = k[59] * w72;
-        let w192 = k[59] * w78;
-        let w193 = k[62] * w97;
-        let w194 = k[62] * w109;
+        let w180 = k[50] * w14;
+        let w181 = k[52] * w6;
+        let w182 = k[52] * w42;
+        let w183 = k[52] * w12;
+        let w184 = k[52] * w51;
+        let w185 = k[52] * w59;
+        let w186 = k[52] * w71;
+        let w187 = k[52] * w77;
+        let w188 = k[53] * w43;
+        let w189 = k[53] * w52;
+        let w190 = k[53] * w60;
+        let w191 = k[53] * w72;
+        let w192 = k[53] * w78;
+        let w193 = k[54] * w97;
+        let w194 = k[54] * w109;
         (
             w180,
             w181,
@@ -2772,13 +2630,13 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         )
     };
     let (w195, w196, w197, w198) = {
-        let w195 = k[63] * w98;
-        let w196 = k[63] * w110;
-        let w197 = k[66] * w16;
-        let w198 = k[67] * w17;
-        out.0[(0, 3)] = w36 * k[53] + w90 * k[51] + w37 * k[50] + w93 * k[52]
-            - w94 * k[52] + w95 * k[51] + k[3] * w45 + k[4] * w102 + k[5] * w46
-            + k[6] * w105 - w106 * k[52] + w107 * k[51] + k[3] * w54 + k[4] * w114
+        let w195 = k[55] * w98;
+        let w196 = k[55] * w110;
+        let w197 = k[60] * w16;
+        let w198 = k[61] * w17;
+        out.0[(0, 3)] = w90 * k[48] + w36 * k[50] + w37 * k[47] + w93 * k[49]
+            - w94 * k[49] + w95 * k[48] + k[3] * w45 + k[4] * w102 + k[5] * w46
+            + k[6] * w105 - w106 * k[49] + w107 * k[48] + k[3] * w54 + k[4] * w114
             + k[5] * w55 + k[6] * w117 + k[4] * w120 + k[6] * w121 - k[5] * w20
             - k[4] * w68 - k[6] * w69 + k[3] * w22 - k[5] * w24 - k[4] * w74 - k[6] * w75
             + k[3] * w26 - k[6] * w82 + k[4] * w83;
@@ -2791,8 +2649,8 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
         out.0[(2, 3)] = w125 - w132 - w140 - w127 - w135 + w163 + w167 - w122 - w137
             - w130 - w166 - w170 + w45 * k[40] - w46 * k[43] - k[43] * w20 - k[40] * w22;
         out.0[(3, 3)] = w131 + w136 - w126 - w141 + w168 + w169 - w164 - w165;
-        out.0[(0, 4)] = w89 * k[51] - k[6] * w76 - k[6] * w81 - w88 * k[52] + w96 * k[51]
-            + w99 * k[52] - k[6] * w100 + k[4] * w101 + w108 * k[51] + w111 * k[52]
+        out.0[(0, 4)] = w89 * k[48] - w88 * k[49] - k[6] * w76 - k[6] * w81 + w96 * k[48]
+            + w99 * k[49] - k[6] * w100 + k[4] * w101 + w108 * k[48] + w111 * k[49]
             - k[6] * w112 + k[4] * w113 - k[6] * w118 + k[4] * w119 - k[6] * w70
             + k[4] * w73 + k[4] * w79 - k[4] * w80;
         out.0[(1, 4)] = w131 + w136 + w147 + w148 + w150 - w126 - w145 - w141 - w149
@@ -2805,21 +2663,21 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             + w168 + w169 + w181 + w183 - w146 - w186 - w164 - w165 + w191 + w192 - w193
             - w195 - w194 - w196 - w187;
         out.0[(3, 4)] = w163 - w140 - w127 + w167 - w137 - w130 - w166 - w170
-            - w5 * k[58] + w91 * k[62] + w92 * k[63] - k[11] * w11 + w103 * k[59]
-            + w104 * k[58] - k[11] * w15 + w115 * k[59] + w116 * k[58] + k[14] * w21
+            - w5 * k[52] + w91 * k[54] + w92 * k[55] - k[11] * w11 + w103 * k[53]
+            + w104 * k[52] - k[11] * w15 + w115 * k[53] + w116 * k[52] + k[14] * w21
             + k[13] * w23 + k[14] * w25 + k[13] * w27 - k[32] * sc[0].1
             + k[31] * sc[0].0;
-        out.1[(0, 0)] = -(nu[0] * k[46] + nu[1] * k[48]);
-        out.1[(1, 0)] = w129 + w134 + w139 - w124 + nu[0] * k[55] + nu[1] * k[61];
+        out.1[(0, 0)] = -(nu[0] * k[56] + nu[1] * k[46]);
+        out.1[(1, 0)] = w129 + w134 + w139 - w124 + nu[0] * k[58] + nu[1] * k[51];
         out.1[(2, 0)] = w129 + w134 + w139 - w124;
         (w195, w196, w197, w198)
     };
     let (t0,) = {
         out.1[(3, 0)] = k[6] * w40 - k[4] * w44;
         out.1[(0, 1)] = w175 + w179 + w180 - w173 - w178 - w172 - w174 - w177 - w171
-            - nu[0] * k[48] - nu[1] * k[64] - w176;
+            - nu[0] * k[46] - nu[1] * k[57] - w176;
         out.1[(1, 1)] = w128 + w133 + w138 - w123 + w160 - w144 - w152 - w156 - w162
-            - w185 - w155 - w159 + w190 + nu[0] * k[61] + nu[1] * k[65];
+            - w185 - w155 - w159 + w190 + nu[0] * k[51] + nu[1] * k[59];
         out.1[(2, 1)] = w128 + w133 + w138 + w151 + w154 - w123 + w158 + w161 - w144
             - w185 + w190;
         out.1[(3, 1)] = w142 + w143 + w153 + w182 + w184 - w157 + w34 * k[6] - w35 * k[4]
@@ -2830,8 +2688,8 @@ pub fn reduced_dynamics_partials<T: nalgebra::RealField + Copy>(
             - w185 - w155 - w159 + w190;
         out.1[(2, 2)] = w190 - w144 - w185;
         out.1[(3, 2)] = w142 + w143 + w182 + w184 - w188 - w189;
-        out.1[(0, 3)] = w44 * k[51] - w40 * k[52] - w49 * k[52] + w53 * k[51]
-            - w56 * k[51] - w57 * k[52];
+        out.1[(0, 3)] = w44 * k[48] - w40 * k[49] - w49 * k[49] + w53 * k[48]
+            - w56 * k[48] - w57 * k[49];
         out.1[(1, 3)] = w157 - w153 - w182 - w184 - w142 - w143 + w188 + w189 + w197
             + w198 + w47 * k[38] - w48 * k[37] - k[37] * w58 - k[38] * w61;
         out.1[(2, 3)] = w188 - w182 - w184 - w142 - w143 + w189 + w197 + w198;
@@ -3028,8 +2886,8 @@ pub fn reduced_forward_dynamics<T: nalgebra::RealField + Copy>(
 )]
 pub fn coefficients<T: nalgebra::RealField + Copy>(
     p: &Params<T>,
-) -> nalgebra::SVector<T, 68> {
-    let mut out0 = nalgebra::SVector::<T, 68>::zeros();
+) -> nalgebra::SVector<T, 62> {
+    let mut out0 = nalgebra::SVector::<T, 62>::zeros();
     let (t0, t1, t2) = {
         out0[0] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2;
         out0[3] = p.m_link1 * p.cy_link1 + p.m_link2 * p.cy_link2;
@@ -3044,10 +2902,10 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         out0[28] = p.m_link2 * p.cx_link2 * p.cz_link2 - p.ixz_link2;
         let t2 = nalgebra::convert::<f64, T>(9.81_f64);
         out0[31] = t2 * p.m_link2 * p.cx_link2;
-        out0[32] = t2 * p.m_link2 * p.cz_link2;
         (t0, t1, t2)
     };
     let (t3, t4) = {
+        out0[32] = t2 * p.m_link2 * p.cz_link2;
         let t3 = nalgebra::convert::<f64, T>(0.002_f64);
         out0[36] = t3 * p.m_link1 * p.cx_link1;
         out0[37] = t3 * p.m_link2 * p.cx_link2;
@@ -3058,301 +2916,231 @@ pub fn coefficients<T: nalgebra::RealField + Copy>(
         out0[41] = t4 * p.m_link2 * p.cx_link2;
         out0[42] = t4 * p.m_link2 * p.cz_link2;
         out0[43] = t4 * p.m_link1 * p.cy_link1 + t4 * p.m_link2 * p.cy_link2;
-        out0[50] = t0 * p.m_link1 * p.cx_link1;
-        out0[51] = t0 * p.m_link2 * p.cx_link2;
-        out0[52] = t0 * p.m_link2 * p.cz_link2;
-        out0[53] = t0 * p.m_link1 * p.cy_link1 + t0 * p.m_link2 * p.cy_link2;
+        out0[47] = t0 * p.m_link1 * p.cx_link1;
+        out0[48] = t0 * p.m_link2 * p.cx_link2;
         (t3, t4)
     };
-    let (t5, t6, t7, t8, t9, t10) = {
+    let (t5, t6, t7, t8, t9) = {
+        out0[49] = t0 * p.m_link2 * p.cz_link2;
+        out0[50] = t0 * p.m_link1 * p.cy_link1 + t0 * p.m_link2 * p.cy_link2;
         let t5 = nalgebra::convert::<f64, T>(4.0_f64);
         let t6 = nalgebra::convert::<f64, T>(4.0_f64);
-        out0[59] = t5 * p.m_link2 * p.cx_link2 * p.cz_link2 - t6 * p.ixz_link2;
-        out0[62] = nalgebra::convert::<f64, T>(8.0_f64) * p.m_link2 * p.cx_link2
+        out0[53] = t5 * p.m_link2 * p.cx_link2 * p.cz_link2 - t6 * p.ixz_link2;
+        out0[54] = nalgebra::convert::<f64, T>(8.0_f64) * p.m_link2 * p.cx_link2
             * p.cz_link2 - nalgebra::convert::<f64, T>(8.0_f64) * p.ixz_link2;
-        out0[66] = t0 * p.m_link2 * p.cx_link2 * p.cy_link2 - t1 * p.ixy_link2;
-        out0[67] = t0 * p.m_link2 * p.cy_link2 * p.cz_link2 - t1 * p.iyz_link2;
+        out0[60] = t0 * p.m_link2 * p.cx_link2 * p.cy_link2 - t1 * p.ixy_link2;
+        out0[61] = t0 * p.m_link2 * p.cy_link2 * p.cz_link2 - t1 * p.iyz_link2;
         let t7 = T::one() / (p.r * p.r);
         out0[16] = p.m_wheel_r * p.cx_wheel_r * t7 + p.m_wheel_l * p.cx_wheel_l * t7;
         let t8 = nalgebra::convert::<f64, T>(0.175_f64);
         let t9 = nalgebra::convert::<f64, T>(0.175_f64);
         out0[17] = t8 * p.m_wheel_r * p.cx_wheel_r * t7
             - t9 * p.m_wheel_l * p.cx_wheel_l * t7;
+        (t5, t6, t7, t8, t9)
+    };
+    let (t10, t11, t12, t13, t14, t15, t16) = {
         out0[23] = t8 * p.m_wheel_l * p.cx_wheel_l * t7
             - t9 * p.m_wheel_r * p.cx_wheel_r * t7
             + p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7 - p.ixy_wheel_r * t7
             + p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7 - p.ixy_wheel_l * t7;
-        out0[46] = t0 * p.m_wheel_r * p.cx_wheel_r * t7
+        let t10 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        let t11 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
+        out0[27] = t10 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7
+            - nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
+                * p.cx_wheel_r * t7 - t11 * p.ixy_wheel_r * t7
+            + t10 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7
+            + nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
+                * p.cx_wheel_l * t7 - t11 * p.ixy_wheel_l * t7;
+        let t12 = nalgebra::convert::<f64, T>(0.35_f64);
+        let t13 = nalgebra::convert::<f64, T>(0.35_f64);
+        out0[46] = t12 * p.m_wheel_r * p.cx_wheel_r * t7
+            - t13 * p.m_wheel_l * p.cx_wheel_l * t7;
+        out0[56] = t0 * p.m_wheel_r * p.cx_wheel_r * t7
             + t0 * p.m_wheel_l * p.cx_wheel_l * t7;
-        let t10 = nalgebra::convert::<f64, T>(0.35_f64);
-        (t5, t6, t7, t8, t9, t10)
-    };
-    let (t11, t12, t13, t14, t15, t16) = {
-        let t11 = nalgebra::convert::<f64, T>(0.35_f64);
-        out0[48] = t10 * p.m_wheel_r * p.cx_wheel_r * t7
-            - t11 * p.m_wheel_l * p.cx_wheel_l * t7;
-        out0[55] = t0 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7
-            - t11 * p.m_wheel_r * p.cx_wheel_r * t7 - t1 * p.ixy_wheel_r * t7
+        out0[58] = t0 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7
+            - t13 * p.m_wheel_r * p.cx_wheel_r * t7 - t1 * p.ixy_wheel_r * t7
             + t0 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7
-            + t10 * p.m_wheel_l * p.cx_wheel_l * t7 - t1 * p.ixy_wheel_l * t7;
-        let t12 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        let t13 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
-        out0[65] = t12 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7
+            + t12 * p.m_wheel_l * p.cx_wheel_l * t7 - t1 * p.ixy_wheel_l * t7;
+        let t14 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        let t15 = nalgebra::convert::<f64, T>(0.06124999999999999_f64);
+        out0[59] = t14 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7
             - nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_r
-                * p.cx_wheel_r * t7 - t13 * p.ixy_wheel_r * t7
-            + t12 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7
+                * p.cx_wheel_r * t7 - t15 * p.ixy_wheel_r * t7
+            + t14 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7
             + nalgebra::convert::<f64, T>(0.010718749999999997_f64) * p.m_wheel_l
-                * p.cx_wheel_l * t7 - t13 * p.ixy_wheel_l * t7;
-        let t14 = nalgebra::convert::<f64, T>(0.5_f64);
-        let t15 = T::one() / p.r;
-        out0[19] = t14 * p.m_wheel_r * p.cz_wheel_r * t15
-            + t14 * p.m_wheel_l * p.cz_wheel_l * t15;
-        out0[29] = t2 * p.m_wheel_r * p.cx_wheel_r * t15
-            + t2 * p.m_wheel_l * p.cx_wheel_l * t15;
-        out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
-            * t15
-            - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l
-                * t15;
-        out0[33] = t15;
-        out0[34] = t8 * t15;
-        let t16 = p.m_wheel_r * p.cz_wheel_r * t15;
-        (t11, t12, t13, t14, t15, t16)
+                * p.cx_wheel_l * t7 - t15 * p.ixy_wheel_l * t7;
+        let t16 = T::one() / p.r;
+        (t10, t11, t12, t13, t14, t15, t16)
     };
-    let (t17, t18, t19, t20, t21, t22, t23, t24) = {
-        let t17 = p.m_wheel_l * p.cz_wheel_l * t15;
-        out0[18] = t16 + t17;
-        let t18 = t0 * p.m_wheel_r * p.cz_wheel_r * t15;
-        let t19 = t0 * p.m_wheel_l * p.cz_wheel_l * t15;
-        out0[49] = t18 + t19;
+    let (t17, t18, t19, t20, t21) = {
+        out0[57] = t0 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t16
+            - t1 * p.ixz_wheel_r * t16
+            + t0 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t16
+            - t1 * p.ixz_wheel_l * t16 + t3 * p.m_base_link
+            + t0 * p.m_base_link * p.cx_base_link + t0 * p.m_wheel_r * p.cx_wheel_r
+            + t14 * p.m_wheel_r * p.cx_wheel_r * t7 + t0 * p.m_wheel_l * p.cx_wheel_l
+            + t14 * p.m_wheel_l * p.cx_wheel_l * t7 + t3 * p.m_link1 + t3 * p.m_link2;
+        let t17 = nalgebra::convert::<f64, T>(0.5_f64);
+        out0[19] = t17 * p.m_wheel_r * p.cz_wheel_r * t16
+            + t17 * p.m_wheel_l * p.cz_wheel_l * t16;
+        out0[29] = t2 * p.m_wheel_r * p.cx_wheel_r * t16
+            + t2 * p.m_wheel_l * p.cx_wheel_l * t16;
+        out0[30] = nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_r * p.cx_wheel_r
+            * t16
+            - nalgebra::convert::<f64, T>(1.71675_f64) * p.m_wheel_l * p.cx_wheel_l
+                * t16;
+        out0[33] = t16;
+        out0[34] = t8 * t16;
+        let t18 = p.m_wheel_r * p.cz_wheel_r * t16;
+        let t19 = p.m_wheel_l * p.cz_wheel_l * t16;
+        out0[18] = t18 + t19;
         let t20 = p.cx_link2 * p.cx_link2;
         let t21 = p.cz_link2 * p.cz_link2;
-        out0[58] = t0 * p.m_link2 * t20 - t1 * p.m_link2 * t21 - t1 * p.ixx_link2
+        out0[52] = t0 * p.m_link2 * t20 - t1 * p.m_link2 * t21 - t1 * p.ixx_link2
             + t0 * p.izz_link2;
-        out0[63] = t5 * p.m_link2 * t20 - t6 * p.m_link2 * t21 - t6 * p.ixx_link2
+        (t17, t18, t19, t20, t21)
+    };
+    let (t22, t23, t24, t25, t26, t27, t28, t29, t30) = {
+        out0[55] = t5 * p.m_link2 * t20 - t6 * p.m_link2 * t21 - t6 * p.ixx_link2
             + t5 * p.izz_link2;
         let t22 = p.m_link2 * t20;
         out0[11] = p.izz_link2 + t22 - p.m_link2 * t21 - p.ixx_link2;
         let t23 = p.m_link2 * t21;
         out0[15] = p.iyy_link2 + t23 + t22;
         let t24 = p.m_link1 * p.cy_link1 * p.cy_link1;
-        (t17, t18, t19, t20, t21, t22, t23, t24)
-    };
-    let (t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35, t36) = {
         let t25 = p.m_link1 * p.cx_link1 * p.cx_link1;
         let t26 = p.m_link2 * p.cy_link2 * p.cy_link2;
         out0[12] = p.izz_link1 + p.ixx_link2 + t24 + t25 + t23 + t26;
-        let t27 = t0 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t15;
-        let t28 = t1 * p.ixz_wheel_r * t15;
-        let t29 = t0 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t15;
-        let t30 = t1 * p.ixz_wheel_l * t15;
-        out0[64] = t27 - t28 + t29 - t30 + t3 * p.m_base_link
-            + t0 * p.m_base_link * p.cx_base_link + t0 * p.m_wheel_r * p.cx_wheel_r
-            + t12 * p.m_wheel_r * p.cx_wheel_r * t7 + t0 * p.m_wheel_l * p.cx_wheel_l
-            + t12 * p.m_wheel_l * p.cx_wheel_l * t7 + t3 * p.m_link1 + t3 * p.m_link2;
-        let t31 = t10 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7;
-        let t32 = t13 * p.m_wheel_r * p.cx_wheel_r * t7;
-        let t33 = nalgebra::convert::<f64, T>(0.002_f64);
-        let t34 = t11 * p.ixy_wheel_r * t7;
-        let t35 = t11 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7;
-        let t36 = t13 * p.m_wheel_l * p.cx_wheel_l * t7;
-        (t25, t26, t27, t28, t29, t30, t31, t32, t33, t34, t35, t36)
+        let t27 = p.cx_wheel_r * p.cx_wheel_r;
+        let t28 = p.cz_wheel_r * p.cz_wheel_r;
+        let t29 = p.cx_wheel_l * p.cx_wheel_l;
+        let t30 = p.cz_wheel_l * p.cz_wheel_l;
+        (t22, t23, t24, t25, t26, t27, t28, t29, t30)
     };
-    let (t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47, t48) = {
-        let t37 = t10 * p.ixy_wheel_l * t7;
-        out0[56] = t31 + t27 - t32 - t33 * p.m_wheel_r * p.cz_wheel_r * t15 - t34 - t28
-            - t35 + t29 - t36 - t33 * p.m_wheel_l * p.cz_wheel_l * t15 + t37 - t30;
-        let t38 = p.m_base_link * p.cx_base_link;
-        let t39 = p.m_wheel_r * p.cx_wheel_r;
-        let t40 = p.m_wheel_l * p.cx_wheel_l;
-        let t41 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t15;
-        let t42 = p.ixz_wheel_r * t15;
-        let t43 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t15;
-        let t44 = p.ixz_wheel_l * t15;
-        let t45 = t4 * p.m_base_link;
-        let t46 = t4 * p.m_link1;
-        let t47 = t4 * p.m_link2;
-        out0[61] = t38 + t39 + t40 + t41 - t42 + t43 - t44 + t45 + t46 + t47 + t31 - t32
-            - t34 - t35 - t36 + t37;
-        let t48 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        (t37, t38, t39, t40, t41, t42, t43, t44, t45, t46, t47, t48)
+    let (t31, t32, t33, t34, t35, t36, t37, t38, t39) = {
+        out0[25] = p.iyz_wheel_r * t16 + p.iyz_wheel_l * t16
+            + t8 * p.m_wheel_r * t27 * t7
+            - p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t16
+            + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t16
+            + t8 * p.m_wheel_r * t28 * t7 + t8 * p.iyy_wheel_r * t7
+            - t9 * p.m_wheel_l * t29 * t7
+            - p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t16
+            - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t16
+            - t9 * p.m_wheel_l * t30 * t7 - t9 * p.iyy_wheel_l * t7;
+        let t31 = p.m_wheel_r * t27 * t7;
+        let t32 = p.m_wheel_r * t28 * t7;
+        let t33 = p.iyy_wheel_r * t7;
+        let t34 = p.m_wheel_l * t29 * t7;
+        let t35 = p.m_wheel_l * t30 * t7;
+        let t36 = p.iyy_wheel_l * t7;
+        out0[22] = t18 + t19 + t31 + t32 + t33 + t34 + t35 + t36;
+        let t37 = t0 * p.m_wheel_r * p.cz_wheel_r * t16;
+        let t38 = t0 * p.m_wheel_l * p.cz_wheel_l * t16;
+        out0[1] = t31 + t37 + t32 + t33 + t34 + t38 + t35 + t36;
+        out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t31
+            + t37 + t32 + t33 + t34 + t38 + t35 + t36;
+        let t39 = p.m_base_link * p.cy_base_link;
+        (t31, t32, t33, t34, t35, t36, t37, t38, t39)
     };
-    let (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59) = {
-        let t49 = t48 * p.m_wheel_r * p.cx_wheel_r * t7;
-        let t50 = t48 * p.m_wheel_l * p.cx_wheel_l * t7;
-        out0[44] = t38 + t39 + t40 + t41 + t49 - t42 + t43 + t50 - t44 + t45 + t46 + t47;
-        let t51 = nalgebra::convert::<f64, T>(0.001_f64);
-        let t52 = t51 * p.m_wheel_l;
-        let t53 = t51 * p.m_wheel_r;
-        let t54 = t51 * p.m_wheel_r * p.cz_wheel_r * t15;
-        let t55 = t51 * p.m_wheel_l * p.cz_wheel_l * t15;
-        out0[20] = t38 + t39 + t40 - t52 - t53 + t41 + t49 - t54 - t42 + t43 + t50 - t55
-            - t44;
-        out0[7] = t38 + t39 + t40 - t52 - t53;
-        let t56 = nalgebra::convert::<f64, T>(0.030624999999999996_f64);
-        let t57 = t56 * p.m_wheel_r * p.cx_wheel_r * t7;
-        let t58 = t56 * p.m_wheel_l * p.cx_wheel_l * t7;
-        let t59 = t8 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7;
-        (t49, t50, t51, t52, t53, t54, t55, t56, t57, t58, t59)
-    };
-    let (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
-        let t60 = t9 * p.ixy_wheel_r * t7;
-        let t61 = t9 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7;
-        let t62 = t8 * p.ixy_wheel_l * t7;
-        out0[45] = t38 + t39 + t40 - t57 - t58 + t41 - t42 + t43 - t44 + t59 - t60 - t61
-            + t62 + t45 + t46 + t47;
-        out0[24] = t41 - t57 - t58 - t54 - t42 + t43 - t55 - t44 + t59 - t60 - t61 + t62;
-        out0[26] = t59 - t57 - t58 - t60 - t61 + t62;
-        let t63 = p.m_base_link * p.cy_base_link;
-        let t64 = p.m_wheel_r * p.cy_wheel_r;
-        let t65 = p.m_wheel_l * p.cy_wheel_l;
-        let t66 = t8 * p.m_wheel_l;
-        let t67 = t9 * p.m_wheel_r;
-        out0[21] = t63 + t64 + t65 + t66 - t67
+    let (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49) = {
+        let t40 = p.m_wheel_r * p.cy_wheel_r;
+        let t41 = p.m_wheel_l * p.cy_wheel_l;
+        let t42 = t8 * p.m_wheel_l;
+        let t43 = t9 * p.m_wheel_r;
+        out0[2] = t39 + t40 + t41 + t42 - t43 - t9 * p.m_wheel_r * t27 * t7
+            + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t16
+            - t13 * p.m_wheel_r * p.cz_wheel_r * t16 - t9 * p.m_wheel_r * t28 * t7
+            - t9 * p.iyy_wheel_r * t7 - p.iyz_wheel_r * t16 + t8 * p.m_wheel_l * t29 * t7
+            + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t16
+            + t12 * p.m_wheel_l * p.cz_wheel_l * t16 + t8 * p.m_wheel_l * t30 * t7
+            + t8 * p.iyy_wheel_l * t7 - p.iyz_wheel_l * t16;
+        out0[21] = t39 + t40 + t41 + t42 - t43
             - nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_r
-                * p.cz_wheel_r * t15
+                * p.cz_wheel_r * t16
             + nalgebra::convert::<f64, T>(0.26249999999999996_f64) * p.m_wheel_l
-                * p.cz_wheel_l * t15;
-        let t68 = t11 * p.m_wheel_r * p.cz_wheel_r * t15;
-        let t69 = t10 * p.m_wheel_l * p.cz_wheel_l * t15;
-        (t60, t61, t62, t63, t64, t65, t66, t67, t68, t69)
+                * p.cz_wheel_l * t16;
+        let t44 = p.m_base_link * p.cx_base_link;
+        let t45 = p.m_wheel_r * p.cx_wheel_r;
+        let t46 = p.m_wheel_l * p.cx_wheel_l;
+        let t47 = nalgebra::convert::<f64, T>(0.001_f64);
+        let t48 = t47 * p.m_wheel_l;
+        let t49 = t47 * p.m_wheel_r;
+        out0[7] = t44 + t45 + t46 - t48 - t49;
+        (t40, t41, t42, t43, t44, t45, t46, t47, t48, t49)
     };
-    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79) = {
-        out0[54] = t63 + t64 + t65 + t66 - t67 - t68 + t69;
-        let t70 = p.cx_wheel_r * p.cx_wheel_r;
-        let t71 = p.cz_wheel_r * p.cz_wheel_r;
-        let t72 = p.cx_wheel_l * p.cx_wheel_l;
-        let t73 = p.cz_wheel_l * p.cz_wheel_l;
-        out0[2] = t63 + t64 + t65 + t66 - t67 - t9 * p.m_wheel_r * t70 * t7
-            + p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15 - t68
-            - t9 * p.m_wheel_r * t71 * t7 - t9 * p.iyy_wheel_r * t7 - p.iyz_wheel_r * t15
-            + t8 * p.m_wheel_l * t72 * t7
-            + p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15 + t69
-            + t8 * p.m_wheel_l * t73 * t7 + t8 * p.iyy_wheel_l * t7
-            - p.iyz_wheel_l * t15;
-        let t74 = p.m_wheel_r * t70 * t7;
-        let t75 = p.m_wheel_r * t71 * t7;
-        let t76 = p.iyy_wheel_r * t7;
-        let t77 = p.m_wheel_l * t72 * t7;
-        let t78 = p.m_wheel_l * t73 * t7;
-        let t79 = p.iyy_wheel_l * t7;
-        out0[22] = t16 + t17 + t74 + t75 + t76 + t77 + t78 + t79;
-        out0[1] = t74 + t18 + t75 + t76 + t77 + t19 + t78 + t79;
-        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79)
+    let (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60) = {
+        let t50 = p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t16;
+        let t51 = t10 * p.m_wheel_r * p.cx_wheel_r * t7;
+        let t52 = t47 * p.m_wheel_r * p.cz_wheel_r * t16;
+        let t53 = p.ixz_wheel_r * t16;
+        let t54 = p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t16;
+        let t55 = t10 * p.m_wheel_l * p.cx_wheel_l * t7;
+        let t56 = t47 * p.m_wheel_l * p.cz_wheel_l * t16;
+        let t57 = p.ixz_wheel_l * t16;
+        out0[20] = t44 + t45 + t46 - t48 - t49 + t50 + t51 - t52 - t53 + t54 + t55 - t56
+            - t57;
+        let t58 = t4 * p.m_base_link;
+        let t59 = t4 * p.m_link1;
+        let t60 = t4 * p.m_link2;
+        out0[44] = t44 + t45 + t46 + t50 + t51 - t53 + t54 + t55 - t57 + t58 + t59 + t60;
+        (t50, t51, t52, t53, t54, t55, t56, t57, t58, t59, t60)
     };
-    let (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89) = {
-        out0[8] = p.m_base_link + p.m_wheel_r + p.m_wheel_l + p.m_link1 + p.m_link2 + t74
-            + t18 + t75 + t76 + t77 + t19 + t78 + t79;
-        let t80 = nalgebra::convert::<f64, T>(3.0_f64);
-        out0[47] = t74 + t75 + t76 + t77 + t78 + t79
-            + t80 * p.m_wheel_r * p.cz_wheel_r * t15
-            + t80 * p.m_wheel_l * p.cz_wheel_l * t15;
-        let t81 = t48 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7;
-        let t82 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_r
-            * p.cx_wheel_r * t7;
-        let t83 = t56 * p.ixy_wheel_r * t7;
-        let t84 = t48 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7;
-        let t85 = nalgebra::convert::<f64, T>(0.005359374999999999_f64) * p.m_wheel_l
-            * p.cx_wheel_l * t7;
-        let t86 = t56 * p.ixy_wheel_l * t7;
-        out0[60] = t81 - t82 - t83 + t84 + t85 - t86
-            + t8 * p.m_wheel_r * p.cx_wheel_r * p.cz_wheel_r * t15
-            - nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_r * p.cz_wheel_r
-                * t15 - t9 * p.ixz_wheel_r * t15
-            - t9 * p.m_wheel_l * p.cx_wheel_l * p.cz_wheel_l * t15
-            + nalgebra::convert::<f64, T>(0.000175_f64) * p.m_wheel_l * p.cz_wheel_l
-                * t15 + t8 * p.ixz_wheel_l * t15;
-        out0[27] = t81 - t82 - t83 + t84 + t85 - t86;
-        let t87 = p.iyz_wheel_r * t15;
-        let t88 = p.iyz_wheel_l * t15;
-        let t89 = t8 * p.m_wheel_r * t70 * t7;
-        (t80, t81, t82, t83, t84, t85, t86, t87, t88, t89)
+    let (t61, t62, t63, t64, t65, t66, t67, t68, t69) = {
+        out0[51] = t44 + t45 + t46 + t50 - t53 + t54 - t57 + t58 + t59 + t60
+            + t12 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7
+            - t15 * p.m_wheel_r * p.cx_wheel_r * t7 - t13 * p.ixy_wheel_r * t7
+            - t13 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7
+            - t15 * p.m_wheel_l * p.cx_wheel_l * t7 + t12 * p.ixy_wheel_l * t7;
+        let t61 = t11 * p.m_wheel_r * p.cx_wheel_r * t7;
+        let t62 = t11 * p.m_wheel_l * p.cx_wheel_l * t7;
+        let t63 = t8 * p.m_wheel_r * p.cx_wheel_r * p.cy_wheel_r * t7;
+        let t64 = t9 * p.ixy_wheel_r * t7;
+        let t65 = t9 * p.m_wheel_l * p.cx_wheel_l * p.cy_wheel_l * t7;
+        let t66 = t8 * p.ixy_wheel_l * t7;
+        out0[45] = t44 + t45 + t46 - t61 - t62 + t50 - t53 + t54 - t57 + t63 - t64 - t65
+            + t66 + t58 + t59 + t60;
+        out0[24] = t50 - t61 - t62 - t52 - t53 + t54 - t56 - t57 + t63 - t64 - t65 + t66;
+        out0[26] = t63 - t61 - t62 - t64 - t65 + t66;
+        let t67 = p.m_base_link * p.cy_base_link * p.cy_base_link;
+        let t68 = p.m_base_link * p.cx_base_link * p.cx_base_link;
+        let t69 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
+        (t61, t62, t63, t64, t65, t66, t67, t68, t69)
     };
-    let (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101) = {
-        let t90 = p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15;
-        let t91 = t8 * p.m_wheel_r * t71 * t7;
-        let t92 = t8 * p.iyy_wheel_r * t7;
-        let t93 = t9 * p.m_wheel_l * t72 * t7;
-        let t94 = p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15;
-        let t95 = t9 * p.m_wheel_l * t73 * t7;
-        let t96 = t9 * p.iyy_wheel_l * t7;
-        out0[25] = t87 + t88 + t89 - t90
-            + nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_r * p.cz_wheel_r * t15
-            + t91 + t92 - t93 - t94
-            - nalgebra::convert::<f64, T>(0.0875_f64) * p.m_wheel_l * p.cz_wheel_l * t15
-            - t95 - t96;
-        out0[57] = t8 * p.m_wheel_r * p.cz_wheel_r * t15
-            - t9 * p.m_wheel_l * p.cz_wheel_l * t15 + t87 + t88 + t89 - t90 + t91 + t92
-            - t93 - t94 - t95 - t96;
-        let t97 = p.m_base_link * p.cy_base_link * p.cy_base_link;
-        let t98 = p.m_base_link * p.cx_base_link * p.cx_base_link;
-        let t99 = p.m_wheel_r * p.cy_wheel_r * p.cy_wheel_r;
-        let t100 = p.m_wheel_r * t70;
-        let t101 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
-        (t90, t91, t92, t93, t94, t95, t96, t97, t98, t99, t100, t101)
+    let (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82) = {
+        let t70 = p.m_wheel_r * t27;
+        let t71 = p.m_wheel_l * p.cy_wheel_l * p.cy_wheel_l;
+        let t72 = p.m_wheel_l * t29;
+        let t73 = t12 * p.m_wheel_l * p.cy_wheel_l;
+        let t74 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
+        let t75 = t13 * p.m_wheel_r * p.cy_wheel_r;
+        let t76 = nalgebra::convert::<f64, T>(0.002_f64);
+        let t77 = t10 * p.m_wheel_r * t27 * t7;
+        let t78 = t13 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t16;
+        let t79 = t14 * p.m_wheel_r * p.cz_wheel_r * t16;
+        let t80 = t10 * p.m_wheel_r * t28 * t7;
+        let t81 = t10 * p.iyy_wheel_r * t7;
+        let t82 = t12 * p.iyz_wheel_r * t16;
+        (t70, t71, t72, t73, t74, t75, t76, t77, t78, t79, t80, t81, t82)
     };
-    let (
-        t102,
-        t103,
-        t104,
-        t105,
-        t106,
-        t107,
-        t108,
-        t109,
-        t110,
-        t111,
-        t112,
-        t113,
-        t114,
-        t115,
-    ) = {
-        let t102 = p.m_wheel_l * t72;
-        let t103 = t10 * p.m_wheel_l * p.cy_wheel_l;
-        let t104 = nalgebra::convert::<f64, T>(0.030625999999999997_f64);
-        let t105 = t11 * p.m_wheel_r * p.cy_wheel_r;
-        let t106 = t48 * p.m_wheel_r * t70 * t7;
-        let t107 = t11 * p.m_wheel_r * p.cy_wheel_r * p.cz_wheel_r * t15;
-        let t108 = t12 * p.m_wheel_r * p.cz_wheel_r * t15;
-        let t109 = t48 * p.m_wheel_r * t71 * t7;
-        let t110 = t48 * p.iyy_wheel_r * t7;
-        let t111 = t10 * p.iyz_wheel_r * t15;
-        let t112 = t48 * p.m_wheel_l * t72 * t7;
-        let t113 = t10 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t15;
-        let t114 = t12 * p.m_wheel_l * p.cz_wheel_l * t15;
-        let t115 = t48 * p.m_wheel_l * t73 * t7;
-        (
-            t102,
-            t103,
-            t104,
-            t105,
-            t106,
-            t107,
-            t108,
-            t109,
-            t110,
-            t111,
-            t112,
-            t113,
-            t114,
-            t115,
-        )
-    };
-    let (t116, t117, t118) = {
-        let t116 = t48 * p.iyy_wheel_l * t7;
-        let t117 = t11 * p.iyz_wheel_l * t15;
+    let (t83, t84, t85, t86, t87, t88, t89) = {
+        let t83 = t10 * p.m_wheel_l * t29 * t7;
+        let t84 = t12 * p.m_wheel_l * p.cy_wheel_l * p.cz_wheel_l * t16;
+        let t85 = t14 * p.m_wheel_l * p.cz_wheel_l * t16;
+        let t86 = t10 * p.m_wheel_l * t30 * t7;
+        let t87 = t10 * p.iyy_wheel_l * t7;
+        let t88 = t13 * p.iyz_wheel_l * t16;
         out0[9] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-            + p.ixx_link2 + t97 + t98 + t99 + t100 + t101 + t102 + t24 + t25 + t23 + t26
-            + t103 + t104 * p.m_wheel_l - t105 + t104 * p.m_wheel_r
-            - t33 * p.m_wheel_l * p.cx_wheel_l - t33 * p.m_wheel_r * p.cx_wheel_r + t106
-            - t107 + t108 + t109 + t110 + t111 + t112 + t113 + t114 + t115 + t116 - t117;
-        let t118 = nalgebra::convert::<f64, T>(1e-6_f64);
+            + p.ixx_link2 + t67 + t68 + t69 + t70 + t71 + t72 + t24 + t25 + t23 + t26
+            + t73 + t74 * p.m_wheel_l - t75 + t74 * p.m_wheel_r
+            - t76 * p.m_wheel_l * p.cx_wheel_l - t76 * p.m_wheel_r * p.cx_wheel_r + t77
+            - t78 + t79 + t80 + t81 + t82 + t83 + t84 + t85 + t86 + t87 - t88;
+        let t89 = nalgebra::convert::<f64, T>(1e-6_f64);
         out0[35] = p.izz_base_link + p.izz_wheel_r + p.izz_wheel_l + p.izz_link1
-            + p.ixx_link2 + t97 + t98 + t99 + t100 + t101 + t102 + t24 + t25 + t23 + t26
-            + t103 + t48 * p.m_wheel_l - t105 + t48 * p.m_wheel_r + t106 - t107 + t108
-            + t109 + t110 + t111 + t112 + t113 + t114 + t115 + t116 - t117
-            + t118 * p.m_base_link + t3 * p.m_base_link * p.cx_base_link
-            + t118 * p.m_link1 + t118 * p.m_link2;
-        (t116, t117, t118)
+            + p.ixx_link2 + t67 + t68 + t69 + t70 + t71 + t72 + t24 + t25 + t23 + t26
+            + t73 + t10 * p.m_wheel_l - t75 + t10 * p.m_wheel_r + t77 - t78 + t79 + t80
+            + t81 + t82 + t83 + t84 + t85 + t86 + t87 - t88 + t89 * p.m_base_link
+            + t3 * p.m_base_link * p.cx_base_link + t89 * p.m_link1 + t89 * p.m_link2;
+        (t83, t84, t85, t86, t87, t88, t89)
     };
     out0
 }

@@ -58,7 +58,13 @@ fn check_robot(yaml: &Path, robot: &Robot, expected: &[String], states: usize) -
     let mats = [
         &d.m, &d.c, &d.g, &d.a, &d.s, &d.b, &d.mbar, &d.cbar, &d.gbar, &d.bbar,
     ];
-    let outs: Vec<Id> = mats.iter().flat_map(|m| m.data.iter().copied()).collect();
+    // The recursive Newton-Euler bias b = C qd + G follows the matrices (its own derivation, checked
+    // against the oracle's C qd + G).
+    let outs: Vec<Id> = mats
+        .iter()
+        .flat_map(|m| m.data.iter().copied())
+        .chain(d.bias.data.iter().copied())
+        .collect();
     let ev = Evaluator::new(&d.arena, &outs);
     let mut sampler = Sampler::new(&d, 11);
     let mut worst = 0.0f64;
@@ -91,6 +97,12 @@ fn check_robot(yaml: &Path, robot: &Robot, expected: &[String], states: usize) -
         ];
         let qd_max = qd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let nu_max = nu.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let bias = nalgebra::DVector::from_column_slice(&vals[off..off + d.bias.data.len()]);
+        let want_bias = &want[1] * nalgebra::DVector::from_column_slice(&qd) + &want[2];
+        let bias_floor = want[0].amax() * (qd_max * qd_max + 1e-3);
+        let r = (&bias - &want_bias).amax() / want_bias.amax().max(bias_floor);
+        assert!(r.is_finite(), "{}: the bias is not finite", yaml.display());
+        worst = worst.max(r);
         let names = QUANTITIES;
         for (k, (x, y)) in got.iter().zip(&want).enumerate() {
             let floor = error_floor(names[k], want[0].amax(), want[6].amax(), qd_max, nu_max);

@@ -267,6 +267,57 @@ impl Link {
         (w, v)
     }
 
+    /// The child's angular velocity, angular acceleration and the classical (not spatial) linear
+    /// acceleration of its origin, in its frame, from the parent's (w, wd, acc), with the joint's
+    /// `rate` and `accel`:
+    ///
+    /// ```text
+    /// acc' = E^T (acc + wd x r + w x (w x r))    (+ 2 w' x e_z rate + e_z accel, prismatic)
+    /// w'   = E^T w                                (+ e_z rate, revolute)
+    /// wd'  = E^T wd                               (+ (E^T w) x e_z rate + e_z accel, revolute)
+    /// ```
+    ///
+    /// The linear velocities drop out: a body's force needs only these three (see [`body_force`]).
+    pub(super) fn classical_down(
+        &self,
+        a: &mut Arena,
+        (w, wd, acc): (&V3, &V3, &V3),
+        rate: Id,
+        accel: Id,
+    ) -> (V3, V3, V3) {
+        let wr = cross(a, w, &self.r);
+        let wwr = cross(a, w, &wr);
+        let wdr = cross(a, wd, &self.r);
+        let at = [0, 1, 2].map(|k| a.add_grouped(&[acc[k], wdr[k], wwr[k]]));
+        let (mut wc, mut wdc, mut ac) = (self.down(a, w), self.down(a, wd), self.down(a, &at));
+        if self.revolute {
+            // (E^T w) x e_z rate = (w'_y rate, -w'_x rate, 0), before w' takes the joint's rate.
+            let (p, q) = (a.mul(&[wc[1], rate]), a.mul(&[wc[0], rate]));
+            wdc[0] = a.add_grouped(&[wdc[0], p]);
+            wdc[1] = gsub(a, wdc[1], q);
+            wdc[2] = a.add_grouped(&[wdc[2], accel]);
+            wc[2] = a.add_grouped(&[wc[2], rate]);
+        } else {
+            // The Coriolis acceleration 2 w' x e_z rate = 2 rate (w'_y, -w'_x, 0).
+            let two = a.num(2.0);
+            let (p, q) = (a.mul(&[two, wc[1], rate]), a.mul(&[two, wc[0], rate]));
+            ac[0] = a.add_grouped(&[ac[0], p]);
+            ac[1] = gsub(a, ac[1], q);
+            ac[2] = a.add_grouped(&[ac[2], accel]);
+        }
+        (wc, wdc, ac)
+    }
+
+    /// E^T u: a vector in the parent's axes in the child's.
+    fn down(&self, a: &mut Arena, u: &V3) -> V3 {
+        let kt = self.k.transpose();
+        let mut u = const_mul(a, &kt, u);
+        if let Some(z) = &self.rot {
+            u = z.apply_t(a, &u);
+        }
+        u
+    }
+
     /// An inertia in the child's frame expressed in the parent's through the joint's constant part
     /// (K, then the origin shift r), as at q = 0; the whole transfer turns by Rz(q + delta) first.
     fn inertia_up_fixed(&self, a: &mut Arena, x: &Inertia) -> Inertia {
@@ -339,24 +390,19 @@ pub(super) fn inertia_times(a: &mut Arena, x: &Inertia, (w, v): &Spatial) -> Spa
 }
 
 /// The force f = I a + v x* (I v) a body of inertia `x` (m, h = m c, Ibar about the frame's origin)
-/// needs to move with velocity (w; v) and spatial acceleration (wd; vd), in the form
+/// needs, from its angular velocity w, angular acceleration wd and the classical acceleration a' of
+/// the frame's origin (a' = vd + w x v for the spatial acceleration (wd; vd) and velocity (w; v)):
 ///
 /// ```text
-/// a' = vd + w x v                            (the origin's classical acceleration)
-/// n  = Ibar wd + w x (Ibar w) + h x a'
-/// f  = m a' - h x wd - w x (h x w)
+/// n = Ibar wd + w x (Ibar w) + h x a'
+/// f = m a' - h x wd - w x (h x w)
 /// ```
 ///
-/// which is the same vector: v x* (I v) = (w x (Ibar w + h x v) + v x (m v - h x w); w x (m v - h x w)),
-/// where v x (m v) vanishes and w x (h x v) - v x (h x w) = h x (w x v) by the Jacobi identity. It
-/// takes three cross products and two inertia products where [`inertia_times`] twice and
-/// [`force_cross`] take seven and two.
-pub(super) fn body_force(
-    a: &mut Arena,
-    x: &Inertia,
-    (w, v): &Spatial,
-    (wd, vd): &Spatial,
-) -> Spatial {
+/// This is I a + v x* (I v) written out: v x* (I v) = (w x (Ibar w + h x v) + v x (m v - h x w);
+/// w x (m v - h x w)), where v x (m v) vanishes and w x (h x v) - v x (h x w) = h x (w x v) by the
+/// Jacobi identity. The linear velocity does not appear, and it takes three cross products and two
+/// inertia products where [`inertia_times`] twice and [`force_cross`] take seven and two.
+pub(super) fn body_force(a: &mut Arena, x: &Inertia, w: &V3, wd: &V3, acc: &V3) -> Spatial {
     let ib = |r: usize, c: usize| x.i[sym(r, c)];
     let times_ibar = |a: &mut Arena, u: &V3| -> V3 {
         [0, 1, 2].map(|r| {
@@ -364,11 +410,9 @@ pub(super) fn body_force(
             a.add_grouped(&t)
         })
     };
-    let wxv = cross(a, w, v);
-    let acc: V3 = [0, 1, 2].map(|k| a.add_grouped(&[vd[k], wxv[k]]));
     let (iwd, iw) = (times_ibar(a, wd), times_ibar(a, w));
     let gyro = cross(a, w, &iw);
-    let ha = cross(a, &x.h, &acc);
+    let ha = cross(a, &x.h, acc);
     let n = [0, 1, 2].map(|k| a.add_grouped(&[iwd[k], gyro[k], ha[k]]));
     let hwd = cross(a, &x.h, wd);
     let hw = cross(a, &x.h, w);
