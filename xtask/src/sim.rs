@@ -50,16 +50,17 @@ pub struct Args {
 const NATIVE_TARGET: &str = "sim-native";
 
 /// Makes the cargo invocation `cmd` build for this machine's CPU, in [`NATIVE_TARGET`], keeping any
-/// RUSTFLAGS of the caller.
+/// RUSTFLAGS of the caller; returns that target directory.
 ///
 /// Rust never contracts a multiply and an add into a fused multiply-add, and the controller's and
 /// the model's functions are plain IEEE arithmetic (libm in software), so the wider instructions
 /// change the speed but not a bit of the results.
-pub(crate) fn build_native(cmd: &mut std::process::Command) -> anyhow::Result<()> {
+pub(crate) fn build_native(cmd: &mut std::process::Command) -> anyhow::Result<PathBuf> {
+    let target = crate::workspace::target_dir()?.join(NATIVE_TARGET);
     let caller = std::env::var("RUSTFLAGS").ok();
-    cmd.env("CARGO_TARGET_DIR", native_target()?)
+    cmd.env("CARGO_TARGET_DIR", &target)
         .env("RUSTFLAGS", native_rustflags(caller.as_deref()));
-    Ok(())
+    Ok(target)
 }
 
 /// The caller's RUSTFLAGS (if any) followed by `-C target-cpu=native`.
@@ -68,11 +69,6 @@ fn native_rustflags(caller: Option<&str>) -> String {
         Some(f) => format!("{f} -C target-cpu=native"),
         None => "-C target-cpu=native".to_owned(),
     }
-}
-
-/// The target directory of `--native` builds.
-pub(crate) fn native_target() -> anyhow::Result<PathBuf> {
-    Ok(crate::workspace::target_dir()?.join(NATIVE_TARGET))
 }
 
 /// Whether a `--robot` value names a description file rather than a robot under model/robots/.

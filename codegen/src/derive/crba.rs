@@ -258,13 +258,7 @@ impl Link {
     pub(super) fn motion_down(&self, a: &mut Arena, (w, v): &Spatial) -> Spatial {
         let wr = cross(a, w, &self.r);
         let v = [0, 1, 2].map(|k| a.add_grouped(&[v[k], wr[k]]));
-        let kt = self.k.transpose();
-        let (mut w, mut v) = (const_mul(a, &kt, w), const_mul(a, &kt, &v));
-        if let Some(z) = &self.rot {
-            w = z.apply_t(a, &w);
-            v = z.apply_t(a, &v);
-        }
-        (w, v)
+        (self.down(a, w), self.down(a, &v))
     }
 
     /// The child's angular velocity, angular acceleration and the classical (not spatial) linear
@@ -373,13 +367,17 @@ pub(super) fn force_cross(a: &mut Arena, (w, v): &Spatial, (n, f): &Spatial) -> 
     ([0, 1, 2].map(|k| a.add_grouped(&[wn[k], vf[k]])), wf)
 }
 
+/// Ibar u for the rotational inertia Ibar of `x` (about the frame's origin).
+fn ibar_times(a: &mut Arena, x: &Inertia, u: &V3) -> V3 {
+    [0, 1, 2].map(|r| {
+        let t: Vec<Id> = (0..3).map(|c| a.mul(&[x.i[sym(r, c)], u[c]])).collect();
+        a.add_grouped(&t)
+    })
+}
+
 /// The spatial force I (w; v) = (Ibar w + h x v; m v - h x w) of an inertia moving with (w; v).
 pub(super) fn inertia_times(a: &mut Arena, x: &Inertia, (w, v): &Spatial) -> Spatial {
-    let ib = |r: usize, c: usize| x.i[sym(r, c)];
-    let iw: V3 = [0, 1, 2].map(|r| {
-        let t: Vec<Id> = (0..3).map(|c| a.mul(&[ib(r, c), w[c]])).collect();
-        a.add_grouped(&t)
-    });
+    let iw = ibar_times(a, x, w);
     let (hv, hw) = (cross(a, &x.h, v), cross(a, &x.h, w));
     let n = [0, 1, 2].map(|k| a.add_grouped(&[iw[k], hv[k]]));
     let f = [0, 1, 2].map(|k| {
@@ -403,14 +401,7 @@ pub(super) fn inertia_times(a: &mut Arena, x: &Inertia, (w, v): &Spatial) -> Spa
 /// Jacobi identity. The linear velocity does not appear, and it takes three cross products and two
 /// inertia products where [`inertia_times`] twice and [`force_cross`] take seven and two.
 pub(super) fn body_force(a: &mut Arena, x: &Inertia, w: &V3, wd: &V3, acc: &V3) -> Spatial {
-    let ib = |r: usize, c: usize| x.i[sym(r, c)];
-    let times_ibar = |a: &mut Arena, u: &V3| -> V3 {
-        [0, 1, 2].map(|r| {
-            let t: Vec<Id> = (0..3).map(|c| a.mul(&[ib(r, c), u[c]])).collect();
-            a.add_grouped(&t)
-        })
-    };
-    let (iwd, iw) = (times_ibar(a, wd), times_ibar(a, w));
+    let (iwd, iw) = (ibar_times(a, x, wd), ibar_times(a, x, w));
     let gyro = cross(a, w, &iw);
     let ha = cross(a, &x.h, acc);
     let n = [0, 1, 2].map(|k| a.add_grouped(&[iwd[k], gyro[k], ha[k]]));

@@ -130,8 +130,7 @@ pub fn run(root: &Path, yaml: &Path, sim_args: &[OsString], native: bool) -> any
         .args(["build", "--release", "-p", "sim_harness", "--manifest-path"])
         .arg(dir.join("Cargo.toml"));
     let target = if native {
-        super::build_native(&mut build)?;
-        super::native_target()?
+        super::build_native(&mut build)?
     } else {
         let target = root.join("target");
         build.env("CARGO_TARGET_DIR", &target);
