@@ -82,9 +82,13 @@ fn without_absent_packages(manifest: &str) -> String {
 }
 
 /// Generates `yaml`, writes the harness, builds it (release) and runs the robot's default scenario
-/// with the simulator options `sim_args`; `native` builds it for this machine's CPU
-/// ([`super::build_native`]).
-pub fn run(root: &Path, yaml: &Path, sim_args: &[OsString], native: bool) -> anyhow::Result<()> {
+/// with the simulator options `sim_args`, compiled as `build` says ([`super::Build`]).
+pub fn run(
+    root: &Path,
+    yaml: &Path,
+    sim_args: &[OsString],
+    build_for: super::Build,
+) -> anyhow::Result<()> {
     let g = codegen::generate::generate(yaml).map_err(|e| anyhow::anyhow!("{e}"))?;
     let dir = root.join("target/sim/harness");
     let manifest = std::fs::read_to_string(root.join("Cargo.toml"))
@@ -129,13 +133,7 @@ pub fn run(root: &Path, yaml: &Path, sim_args: &[OsString], native: bool) -> any
     build
         .args(["build", "--release", "-p", "sim_harness", "--manifest-path"])
         .arg(dir.join("Cargo.toml"));
-    let target = if native {
-        super::build_native(&mut build)?
-    } else {
-        let target = root.join("target");
-        build.env("CARGO_TARGET_DIR", &target);
-        target
-    };
+    let target = build_for.apply(&mut build)?;
     let status = build
         .status()
         .context("cannot run cargo to build the simulator harness")?;
