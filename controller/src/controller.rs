@@ -470,13 +470,12 @@ where
             *duty = dc;
             saturated |= c1 || c2 || (d.abs() >= T::one());
         }
+        // Joint by joint from its index: an iterator over the matrix's entries skipping the vehicle
+        // part compiled to a loop with an out-of-line `nth` call and spilled registers around it
+        // (about 100 instructions per step for the paper's robot).
         let mut arm_effort = [T::zero(); NA];
-        for ((out, tb), l) in arm_effort
-            .iter_mut()
-            .zip(taubar.iter().skip(2))
-            .zip(lim.arm_effort.iter())
-        {
-            let (v, c) = clamp_abs(*tb, *l);
+        for (j, (out, l)) in arm_effort.iter_mut().zip(lim.arm_effort.iter()).enumerate() {
+            let (v, c) = clamp_abs(taubar.get(j + 2).copied().unwrap_or_else(T::zero), *l);
             *out = v;
             saturated |= c;
         }

@@ -211,7 +211,17 @@ pub fn max_count_increment<T: RealField + Copy>(
     counts_per_turn: T,
     margin: T,
 ) -> T {
-    margin * max_wheel_speed * dt * counts_per_turn / T::two_pi() + nalgebra::convert(2.0)
+    max_count_increment_at(margin * max_wheel_speed, dt, counts_per_turn)
+}
+
+/// [`max_count_increment`] with its leading product margin * max_wheel_speed given (a caller that
+/// keeps the configuration works it out once): the same value, bit for bit.
+pub fn max_count_increment_at<T: RealField + Copy>(
+    margin_speed: T,
+    dt: T,
+    counts_per_turn: T,
+) -> T {
+    margin_speed * dt * counts_per_turn / T::two_pi() + nalgebra::convert(2.0)
 }
 
 /// The largest plausible wheel speed, rad/s: the motor's no-load speed, or twice the wheel speed of the

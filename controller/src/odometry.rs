@@ -32,19 +32,61 @@ pub struct WheelGeometry<T> {
 impl<T: RealField + Copy> WheelGeometry<T> {
     /// Forward rolling angles (rho_R, rho_L) = s 2 pi dn / counts_per_turn, rad, of count increments dn.
     pub fn rolling_angles(&self, dn: [i32; 2]) -> [T; 2] {
-        let k = T::two_pi() / self.counts_per_turn;
+        self.factors().rolling_angles(dn)
+    }
+
+    /// Body displacement (ds, dtheta) = ((r/2)(rho_R + rho_L), (r/2l)(rho_R - rho_L)).
+    pub fn displacement(&self, rho: [T; 2]) -> [T; 2] {
+        self.factors().displacement(rho)
+    }
+
+    /// The geometry's factors of [`Self::rolling_angles`] and [`Self::displacement`], for a caller
+    /// that integrates many periods with one geometry ([`Odometry::update_with`]).
+    pub fn factors(&self) -> GeometryFactors<T> {
+        let half_r = self.radius / (T::one() + T::one());
+        GeometryFactors {
+            signs: self.signs,
+            k: T::two_pi() / self.counts_per_turn,
+            half_r,
+            turn: half_r / self.half_axle,
+        }
+    }
+}
+
+/// What [`WheelGeometry::rolling_angles`] and [`WheelGeometry::displacement`] work out from the
+/// geometry before they use the increments: three divisions, done once per geometry rather than
+/// at every period. The results are those of the two methods, bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GeometryFactors<T> {
+    signs: [T; 2],
+    /// 2 pi / counts_per_turn, rad per count.
+    k: T,
+    /// r / 2.
+    half_r: T,
+    /// (r / 2) / l.
+    turn: T,
+}
+
+impl<T: RealField + Copy> GeometryFactors<T> {
+    /// 2 pi / counts_per_turn, rad per count.
+    pub fn rad_per_count(&self) -> T {
+        self.k
+    }
+
+    /// [`WheelGeometry::rolling_angles`].
+    pub fn rolling_angles(&self, dn: [i32; 2]) -> [T; 2] {
+        let k = self.k;
         [
             self.signs[0] * k * nalgebra::convert::<f64, T>(f64::from(dn[0])),
             self.signs[1] * k * nalgebra::convert::<f64, T>(f64::from(dn[1])),
         ]
     }
 
-    /// Body displacement (ds, dtheta) = ((r/2)(rho_R + rho_L), (r/2l)(rho_R - rho_L)).
+    /// [`WheelGeometry::displacement`].
     pub fn displacement(&self, rho: [T; 2]) -> [T; 2] {
-        let half_r = self.radius / (T::one() + T::one());
         [
-            half_r * (rho[0] + rho[1]),
-            half_r / self.half_axle * (rho[0] - rho[1]),
+            self.half_r * (rho[0] + rho[1]),
+            self.turn * (rho[0] - rho[1]),
         ]
     }
 }
@@ -66,7 +108,14 @@ impl<T: RealField + Copy> Odometry<T> {
 
     /// Integrates one period's count increments with eq. (76); returns (ds, dtheta).
     pub fn update(&mut self, dn: [i32; 2]) -> [T; 2] {
-        let d = self.geometry.displacement(self.geometry.rolling_angles(dn));
+        let f = self.geometry.factors();
+        self.update_with(dn, &f)
+    }
+
+    /// [`Self::update`] with the geometry's factors given (`self.geometry.factors()`, worked out
+    /// once by a caller that keeps the geometry).
+    pub fn update_with(&mut self, dn: [i32; 2], f: &GeometryFactors<T>) -> [T; 2] {
+        let d = f.displacement(f.rolling_angles(dn));
         let [ds, dth] = d;
         let h = dth / (T::one() + T::one());
         let (sm, cm) = model::trig::sin_cos(self.pose[2] + h);

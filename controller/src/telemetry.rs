@@ -4,6 +4,9 @@ use crate::faults::FaultCode;
 use crate::hardware::Commands;
 use nalgebra::RealField;
 
+/// The partial sums of [`Telemetry::sanitize`]'s finiteness test.
+const PROBES: usize = 4;
+
 /// Everything the controller computed in one step; values not computed (during a fault) are zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Telemetry<T, const NA: usize> {
@@ -106,9 +109,21 @@ impl<T: RealField + Copy, const NA: usize> Telemetry<T, NA> {
     /// infinite or meets the opposite one in a NaN), so one pass of adds tells that nothing needs
     /// fixing; only otherwise (or when finite values overflow the sum, which is harmless) does the
     /// second pass test and replace values one by one.
+    ///
+    /// The values go round-robin into four partial sums, each finite only when all its values
+    /// are, and the partial sums are added at the end: one chain of about 45 dependent adds was
+    /// bound by the add latency, the partial chains overlap.
     pub fn sanitize(&mut self) {
-        let mut probe = T::zero();
-        self.visit_values(|x| probe += *x);
+        let mut probes = [T::zero(); PROBES];
+        let mut k = 0;
+        self.visit_values(|x| {
+            // The index is a compile-time constant once the visit is unrolled.
+            if let Some(p) = probes.get_mut(k % PROBES) {
+                *p += *x;
+            }
+            k += 1;
+        });
+        let probe = probes.iter().fold(T::zero(), |s, p| s + *p);
         if !probe.is_finite() {
             self.zero_non_finite();
         }

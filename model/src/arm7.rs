@@ -29415,10 +29415,19 @@ pub fn factor_reduced_mass<T: nalgebra::RealField + Copy>(
     let l1_0 = h1_0_118 * r1;
     let h0_0_120 = h0_0_119 - l1_0 * h1_0_118;
     let d0 = h0_0_120;
-    let d = nalgebra::SVector::<T, 9>::from([d0, d1, d2, d3, d4, d5, d6, d7, d8]);
-    if !d.iter().all(|x| *x > T::zero() && x.is_finite()) {
+    if !((d0 > T::zero()) & (d0 * T::zero() == T::zero()) & (d1 > T::zero())
+        & (d1 * T::zero() == T::zero()) & (d2 > T::zero())
+        & (d2 * T::zero() == T::zero()) & (d3 > T::zero())
+        & (d3 * T::zero() == T::zero()) & (d4 > T::zero())
+        & (d4 * T::zero() == T::zero()) & (d5 > T::zero())
+        & (d5 * T::zero() == T::zero()) & (d6 > T::zero())
+        & (d6 * T::zero() == T::zero()) & (d7 > T::zero())
+        & (d7 * T::zero() == T::zero()) & (d8 > T::zero())
+        & (d8 * T::zero() == T::zero()))
+    {
         return None;
     }
+    let d = nalgebra::SVector::<T, 9>::from([d0, d1, d2, d3, d4, d5, d6, d7, d8]);
     let mut l = nalgebra::SMatrix::<T, 9, 9>::identity();
     l[(8, 7)] = l8_7;
     l[(8, 6)] = l8_6;

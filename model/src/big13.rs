@@ -32345,13 +32345,25 @@ pub fn factor_reduced_mass<T: nalgebra::RealField + Copy>(
     let l1_0 = h1_0_179 * r1;
     let h0_0_181 = h0_0_180 - l1_0 * h1_0_179;
     let d0 = h0_0_181;
+    if !((d0 > T::zero()) & (d0 * T::zero() == T::zero()) & (d1 > T::zero())
+        & (d1 * T::zero() == T::zero()) & (d2 > T::zero())
+        & (d2 * T::zero() == T::zero()) & (d3 > T::zero())
+        & (d3 * T::zero() == T::zero()) & (d4 > T::zero())
+        & (d4 * T::zero() == T::zero()) & (d5 > T::zero())
+        & (d5 * T::zero() == T::zero()) & (d6 > T::zero())
+        & (d6 * T::zero() == T::zero()) & (d7 > T::zero())
+        & (d7 * T::zero() == T::zero()) & (d8 > T::zero())
+        & (d8 * T::zero() == T::zero()) & (d9 > T::zero())
+        & (d9 * T::zero() == T::zero()) & (d10 > T::zero())
+        & (d10 * T::zero() == T::zero()) & (d11 > T::zero())
+        & (d11 * T::zero() == T::zero()))
+    {
+        return None;
+    }
     let d = nalgebra::SVector::<
         T,
         12,
     >::from([d0, d1, d2, d3, d4, d5, d6, d7, d8, d9, d10, d11]);
-    if !d.iter().all(|x| *x > T::zero() && x.is_finite()) {
-        return None;
-    }
     let mut l = nalgebra::SMatrix::<T, 12, 12>::identity();
     l[(11, 10)] = l11_10;
     l[(11, 2)] = l11_2;

@@ -1260,10 +1260,13 @@ pub fn factor_reduced_mass<T: nalgebra::RealField + Copy>(
     let l1_0 = m[(1, 0)] * r1;
     let h0_0_1 = m[(0, 0)] - l1_0 * m[(1, 0)];
     let d0 = h0_0_1;
-    let d = nalgebra::SVector::<T, 3>::from([d0, d1, d2]);
-    if !d.iter().all(|x| *x > T::zero() && x.is_finite()) {
+    if !((d0 > T::zero()) & (d0 * T::zero() == T::zero()) & (d1 > T::zero())
+        & (d1 * T::zero() == T::zero()) & (d2 > T::zero())
+        & (d2 * T::zero() == T::zero()))
+    {
         return None;
     }
+    let d = nalgebra::SVector::<T, 3>::from([d0, d1, d2]);
     let mut l = nalgebra::SMatrix::<T, 3, 3>::identity();
     l[(1, 0)] = l1_0;
     Some(crate::MassFactor { l, d })

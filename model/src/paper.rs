@@ -2735,10 +2735,14 @@ pub fn factor_reduced_mass<T: nalgebra::RealField + Copy>(
     let l1_0 = h1_0_8 * r1;
     let h0_0_10 = h0_0_9 - l1_0 * h1_0_8;
     let d0 = h0_0_10;
-    let d = nalgebra::SVector::<T, 4>::from([d0, d1, d2, d3]);
-    if !d.iter().all(|x| *x > T::zero() && x.is_finite()) {
+    if !((d0 > T::zero()) & (d0 * T::zero() == T::zero()) & (d1 > T::zero())
+        & (d1 * T::zero() == T::zero()) & (d2 > T::zero())
+        & (d2 * T::zero() == T::zero()) & (d3 > T::zero())
+        & (d3 * T::zero() == T::zero()))
+    {
         return None;
     }
+    let d = nalgebra::SVector::<T, 4>::from([d0, d1, d2, d3]);
     let mut l = nalgebra::SMatrix::<T, 4, 4>::identity();
     l[(3, 2)] = l3_2;
     l[(3, 1)] = l3_1;

@@ -226,7 +226,8 @@ fn branching_robot_factor_is_sparse() {
     );
 }
 
-/// A matrix that is not positive definite is refused, by the generated factor and by the default.
+/// A matrix that is not positive definite, or whose pivots are not finite, is refused, by the
+/// generated factor and by the default.
 #[test]
 fn non_positive_pivot_is_none_not_nan() {
     use model::big13 as m;
@@ -239,6 +240,13 @@ fn non_positive_pivot_is_none_not_nan() {
     let mut nan = model.reduced_mass_matrix(&q);
     nan[(0, 0)] = f64::NAN;
     assert!(model.factor_reduced_mass(&nan).is_none());
+    // An infinite pivot is positive but not finite: the last pivot is the entry itself, the first
+    // is an infinity reached through the elimination.
+    for k in [11, 0] {
+        let mut inf = model.reduced_mass_matrix(&q);
+        inf[(k, k)] = f64::INFINITY;
+        assert!(model.factor_reduced_mass(&inf).is_none(), "pivot {k}");
+    }
     // The dense default agrees with the generated sparse factor.
     let good = model.reduced_mass_matrix(&q);
     let (a, b) = (

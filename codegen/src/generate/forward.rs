@@ -152,10 +152,13 @@ fn factor_fn(lower: &[Vec<bool>], n: usize) -> TokenStream {
             m: &nalgebra::SMatrix<T, #nl, #nl>,
         ) -> Option<crate::MassFactor<T, #nl>> {
             #(#body)*
-            let d = nalgebra::SVector::<T, #nl>::from([#(#d_idents),*]);
-            if !d.iter().all(|x| *x > T::zero() && x.is_finite()) {
+            // Each pivot positive and finite, tested without branches as d > 0 and d * 0 == 0 (an
+            // infinity or a NaN times zero is NaN): the verdict of `is_finite`, which through the
+            // generic `RealField` compiled to some 26 integer instructions per pivot.
+            if !(#((#d_idents > T::zero()) & (#d_idents * T::zero() == T::zero()))&*) {
                 return None;
             }
+            let d = nalgebra::SVector::<T, #nl>::from([#(#d_idents),*]);
             let mut l = nalgebra::SMatrix::<T, #nl, #nl>::identity();
             #(#l_sets)*
             Some(crate::MassFactor { l, d })

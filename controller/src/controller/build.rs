@@ -32,7 +32,7 @@ macro_rules! initial_state {
         };
         Self {
             reference: Reference::new(config.reference),
-            est: Estimator::new(geometry, config.estimator.initial_pose),
+            est: Estimator::new(geometry, &config),
             e_c_prev: None,
             e_c_dot: [T::zero(); 2],
             nn_vehicle: Rvfl::zeroed(),

@@ -4,7 +4,7 @@
 use crate::config::Config;
 use crate::faults::{self, FaultCode, LastSample};
 use crate::hardware::Sensors;
-use crate::odometry::{Odometry, WheelGeometry, count_increment};
+use crate::odometry::{GeometryFactors, Odometry, WheelGeometry, count_increment};
 use nalgebra::RealField;
 
 /// What the controller knows of the robot's motion: the odometry pose, the last accepted sample and the
@@ -34,6 +34,47 @@ pub(super) struct Estimator<T, const NA: usize> {
     /// reading beyond the limits is trusted when it is rate-consistent with it:
     /// [`faults::check_arm_trusting`]).
     arm_previous: Option<(T, [T; NA])>,
+    /// The factors of the checks and of the odometry that depend on the configuration and the
+    /// geometry only, worked out once.
+    factors: Factors<T>,
+}
+
+/// What the encoder checks and the odometry work out from the configuration and the geometry alone:
+/// seven divisions per step before, now made once when the estimator is built. Each is the
+/// leading part of the expression it comes from, evaluated in the same order, so the per-step
+/// values are the same bits.
+#[derive(Clone, Copy, Debug)]
+struct Factors<T> {
+    /// The odometry's factors ([`WheelGeometry::factors`]).
+    geometry: GeometryFactors<T>,
+    /// `faults.encoder_margin` times [`faults::wheel_speed_bound`]: the leading factors of
+    /// [`faults::max_count_increment`].
+    margin_speed: T,
+    /// `faults.stale_fraction * limits.v_command / radius`, the stale limit's leading factors.
+    stale_rate: T,
+}
+
+impl<T: RealField + Copy> Factors<T> {
+    fn new<const NA: usize>(g: &WheelGeometry<T>, cfg: &Config<T, NA>) -> Self {
+        let f = &cfg.faults;
+        Self {
+            geometry: g.factors(),
+            margin_speed: f.encoder_margin
+                * faults::wheel_speed_bound(
+                    cfg.motor.max_wheel_speed(),
+                    cfg.limits.v_command,
+                    cfg.limits.omega_command,
+                    g.radius,
+                    g.half_axle,
+                ),
+            stale_rate: f.stale_fraction * cfg.limits.v_command / g.radius,
+        }
+    }
+
+    /// [`faults::max_count_increment`] over dt, from the leading product worked out once.
+    fn max_count_increment<const NA: usize>(&self, dt: T, cfg: &Config<T, NA>) -> T {
+        faults::max_count_increment_at(self.margin_speed, dt, cfg.estimator.counts_per_turn)
+    }
 }
 
 /// First-order low-pass x += alpha (raw - x), alpha = dt / (tau + dt).
@@ -42,10 +83,12 @@ pub(super) fn low_pass<T: RealField + Copy>(x: &mut T, raw: T, dt: T, tau: T) {
 }
 
 impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
-    /// An estimator at the configured initial pose, at rest, with no sample seen yet.
-    pub(super) fn new(geometry: WheelGeometry<T>, initial_pose: [T; 3]) -> Self {
+    /// An estimator at the configured initial pose, at rest, with no sample seen yet. `geometry`
+    /// counts `cfg.estimator.counts_per_turn` per turn.
+    pub(super) fn new(geometry: WheelGeometry<T>, cfg: &Config<T, NA>) -> Self {
         Self {
-            odometry: Odometry::new(geometry, initial_pose),
+            factors: Factors::new(&geometry, cfg),
+            odometry: Odometry::new(geometry, cfg.estimator.initial_pose),
             last: None,
             velocity: [T::zero(); 2],
             wheel_speed: [T::zero(); 2],
@@ -125,7 +168,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                 // The counters are right even when the stamp is not: integrate them over a nominal
                 // period, then re-seed from this sample.
                 let (dn, _) = self.wheel_increments(raw, cfg.period, cfg);
-                self.odometry.update(dn);
+                self.odometry.update_with(dn, &self.factors.geometry);
                 self.last = Some(sample);
                 return Err(first(clock));
             }
@@ -133,7 +176,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         }
         self.last = Some(sample);
         let (dn, enc) = self.wheel_increments(raw, dt, cfg);
-        let [ds, dth] = self.odometry.update(dn);
+        let [ds, dth] = self.odometry.update_with(dn, &self.factors.geometry);
         // After a long gap the filtered rates are stale: restart them from the average over the gap.
         let tau = if clock == FaultCode::ClockJump {
             T::zero()
@@ -142,7 +185,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         };
         low_pass(&mut self.velocity[0], ds / dt, dt, tau);
         low_pass(&mut self.velocity[1], dth / dt, dt, tau);
-        let k = T::two_pi() / cfg.estimator.counts_per_turn;
+        let k = self.factors.geometry.rad_per_count();
         for (w, d) in self.wheel_speed.iter_mut().zip(dn) {
             low_pass(
                 w,
@@ -222,21 +265,8 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         dt: T,
         cfg: &Config<T, NA>,
     ) -> ([i32; 2], FaultCode) {
-        let f = cfg.faults;
-        let g = &self.odometry.geometry;
-        let max = faults::max_count_increment(
-            faults::wheel_speed_bound(
-                cfg.motor.max_wheel_speed(),
-                cfg.limits.v_command,
-                cfg.limits.omega_command,
-                g.radius,
-                g.half_axle,
-            ),
-            dt,
-            cfg.estimator.counts_per_turn,
-            f.encoder_margin,
-        );
-        let k = T::two_pi() / cfg.estimator.counts_per_turn;
+        let max = self.factors.max_count_increment(dt, cfg);
+        let k = self.factors.geometry.rad_per_count();
         let real = |d: i32| nalgebra::convert::<f64, T>(f64::from(d));
         let jump = raw.map(|d| faults::check_encoders([d, 0], max).is_fault());
         // The other wheel's increment times the trusted ratio w_i / w_j, in counts.
@@ -247,8 +277,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             let dj = *raw.get(j)?;
             (!jump.get(j).copied().unwrap_or(true) && wj != T::zero()).then(|| real(dj) * wi / wj)
         };
-        let limit =
-            f.stale_fraction * cfg.limits.v_command / self.odometry.geometry.radius * dt / k;
+        let limit = self.factors.stale_rate * dt / k;
         let accepted = self.accepted;
         let frozen = self.frozen;
         // A counter already found frozen stays stale while the other wheel turns at all.
@@ -301,5 +330,50 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         let [bad_r, bad_l] = bad;
         let dn = [pick(0, bad_r, bad_l, raw_r), pick(1, bad_l, bad_r, raw_l)];
         (dn, code)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Factors;
+    use crate::config::Config;
+    use crate::faults;
+    use crate::odometry::WheelGeometry;
+
+    /// The factors worked out once give the bits of the checks' own expressions, over periods
+    /// from far below to far above the nominal one.
+    #[test]
+    fn factors_give_the_expressions_bits() {
+        let cfg = Config::<f64, 2>::paper();
+        let g = WheelGeometry {
+            radius: 0.0825,
+            half_axle: 0.1685,
+            signs: [1.0, -1.0],
+            counts_per_turn: cfg.estimator.counts_per_turn,
+        };
+        let f = Factors::new(&g, &cfg);
+        let fc = &cfg.faults;
+        for i in 0..200 {
+            let dt = cfg.period * (0.01 + 0.37 * f64::from(i));
+            let want = faults::max_count_increment(
+                faults::wheel_speed_bound(
+                    cfg.motor.max_wheel_speed(),
+                    cfg.limits.v_command,
+                    cfg.limits.omega_command,
+                    g.radius,
+                    g.half_axle,
+                ),
+                dt,
+                cfg.estimator.counts_per_turn,
+                fc.encoder_margin,
+            );
+            assert_eq!(f.max_count_increment(dt, &cfg).to_bits(), want.to_bits());
+            let k = <f64 as nalgebra::RealField>::two_pi() / cfg.estimator.counts_per_turn;
+            let limit = fc.stale_fraction * cfg.limits.v_command / g.radius * dt / k;
+            assert_eq!(
+                (f.stale_rate * dt / f.geometry.rad_per_count()).to_bits(),
+                limit.to_bits()
+            );
+        }
     }
 }

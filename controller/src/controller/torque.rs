@@ -9,12 +9,19 @@
 use crate::lit;
 use nalgebra::{Matrix2, RealField, SMatrix, SVector, Vector2};
 
-/// x clamped to [-limit, limit], and whether it was clamped; a non-finite x gives (0, true).
+/// x clamped to [-limit, limit] (limit >= 0, as every configured limit is), and whether it was
+/// clamped; a non-finite x gives (0, true).
+///
+/// Each bound is a comparison of the value it bounds, `min(limit, x)` then `max(-limit, .)` in the
+/// x86 sense (`a < b ? a : b`), which are one `minsd` and one `maxsd`; `RealField::clamp` tests x
+/// against both bounds, which compiled to a compare-and-blend of seven instructions per clamp. For
+/// limit >= 0 the two give the same value, signed zeros and NaN included.
 pub(super) fn clamp_abs<T: RealField + Copy>(x: T, limit: T) -> (T, bool) {
     if !x.is_finite() {
         return (T::zero(), true);
     }
-    let y = x.clamp(-limit, limit);
+    let upper = if limit < x { limit } else { x };
+    let y = if upper < -limit { -limit } else { upper };
     (y, y != x)
 }
 

@@ -171,39 +171,51 @@ where
                 n
             }
         };
+        // Borrowed, not copied: the faults are read at most twice a plant step.
+        let (commands, faults, motor, plant_dt) =
+            (&self.commands, &self.faults, &self.motor, self.plant_dt);
+        let (slip_rate, slip_angle) = (&mut self.slip_rate, &mut self.slip_angle);
+        let applied = &mut self.torque;
         for _ in 0..steps {
-            // The plant keeps the model terms it evaluates here for the step below, at the same state.
-            let w = self.plant.joint_rates_for_step()?;
-            let mut tau = SVector::<f64, NU>::zeros();
-            let f = self.faults;
-            for i in 0..2 {
-                let mut duty = self.commands.wheel_duty[i];
-                if let Some(l) = f.duty_limit[i] {
-                    duty = duty.clamp(-l, l);
-                }
-                let slip = f.slip[i];
-                if slip.is_none() {
-                    self.slip_rate[i] = 0.0;
-                }
-                let t = if f.dead[i] {
-                    0.0
-                } else {
-                    self.motor.torque_for_duty(duty, w[i] + self.slip_rate[i])
-                };
-                tau[i] = match slip {
-                    Some((traction, inertia)) => {
-                        self.slip_rate[i] += self.plant_dt * (1.0 - traction) * t / inertia;
-                        self.slip_angle[i] += self.plant_dt * self.slip_rate[i];
-                        traction * t
+            // The wheel torques follow the joint rates w at the start of each plant step, which the
+            // plant takes from the model terms of the step's first stage. The closure is inlined
+            // into both versions of the step (with and without friction): called out of line it
+            // cost about 30 instructions a step more (its captures read through a pointer).
+            self.plant.step_driven(
+                plant_dt,
+                #[inline(always)]
+                |w| {
+                    let mut tau = SVector::<f64, NU>::zeros();
+                    for i in 0..2 {
+                        let mut duty = commands.wheel_duty[i];
+                        if let Some(l) = faults.duty_limit[i] {
+                            duty = duty.clamp(-l, l);
+                        }
+                        let slip = faults.slip[i];
+                        if slip.is_none() {
+                            slip_rate[i] = 0.0;
+                        }
+                        let t = if faults.dead[i] {
+                            0.0
+                        } else {
+                            motor.torque_for_duty(duty, w[i] + slip_rate[i])
+                        };
+                        tau[i] = match slip {
+                            Some((traction, inertia)) => {
+                                slip_rate[i] += plant_dt * (1.0 - traction) * t / inertia;
+                                slip_angle[i] += plant_dt * slip_rate[i];
+                                traction * t
+                            }
+                            None => t,
+                        };
                     }
-                    None => t,
-                };
-            }
-            for (k, e) in self.commands.arm_effort.iter().enumerate() {
-                tau[k + 2] = *e;
-            }
-            self.torque = tau;
-            self.plant.step(&tau, self.plant_dt)?;
+                    for (k, e) in commands.arm_effort.iter().enumerate() {
+                        tau[k + 2] = *e;
+                    }
+                    *applied = tau;
+                    tau
+                },
+            )?;
         }
         Ok(())
     }

@@ -21,6 +21,12 @@ use nalgebra::SVector;
 pub struct Stops<const NU: usize> {
     joints: [(usize, f64, f64); NU],
     len: usize,
+    /// The same limits by arm joint (entry j for q_{3 + j}), -inf and +inf for a joint without a stop:
+    /// the test whether any joint is beyond a limit then reads them in order, two comparisons a
+    /// joint and no branch, instead of going through the list (about 50 instructions a step on the
+    /// paper robot's two stops, against about 15).
+    lower: [f64; NU],
+    upper: [f64; NU],
 }
 
 impl<const NU: usize> Stops<NU> {
@@ -31,6 +37,8 @@ impl<const NU: usize> Stops<NU> {
     {
         let mut joints = [(0, 0.0, 0.0); NU];
         let mut len = 0;
+        let mut lower = [f64::NEG_INFINITY; NU];
+        let mut upper = [f64::INFINITY; NU];
         let bounded = D::ARM_JOINTS
             .iter()
             .enumerate()
@@ -38,8 +46,16 @@ impl<const NU: usize> Stops<NU> {
         for ((j, joint), slot) in bounded.zip(joints.iter_mut()) {
             *slot = (j, joint.lower, joint.upper);
             len += 1;
+            if let (Some(lo), Some(up)) = (lower.get_mut(j), upper.get_mut(j)) {
+                (*lo, *up) = (joint.lower, joint.upper);
+            }
         }
-        Self { joints, len }
+        Self {
+            joints,
+            len,
+            lower,
+            upper,
+        }
     }
 }
 
@@ -57,6 +73,16 @@ pub fn apply<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usi
 where
     D: Dynamics<f64, NQ, NV, NU, NC>,
 {
+    // Nothing to do while every arm joint is within its limits (a NaN is beyond none, as below).
+    let arm = q.as_slice().get(3..).unwrap_or(&[]);
+    let beyond = arm
+        .iter()
+        .zip(&stops.lower)
+        .zip(&stops.upper)
+        .fold(false, |b, ((x, lo), up)| b | (x > up) | (x < lo));
+    if !beyond {
+        return false;
+    }
     // (joint index, +1 at the upper stop, -1 at the lower one) for every joint at a stop.
     let mut at_stop = [(0usize, 0.0f64); NU];
     let mut n = 0;

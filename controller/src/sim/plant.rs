@@ -83,10 +83,6 @@ pub struct Plant<D, const NQ: usize, const NV: usize, const NU: usize, const NC:
     /// Whether the disturbance is nonzero anywhere: without one, the RK4 stages skip evaluating it.
     disturbed: bool,
     last_friction: SVector<f64, NU>,
-    /// The model terms at the current state when they have already been evaluated (for the joint rates
-    /// the hardware reads before a step): the step that follows starts from them instead of evaluating
-    /// the model again at the same state. Cleared whenever the state or the disturbance changes.
-    current_terms: Option<Terms<NQ, NV, NU>>,
     /// The arm's end stops (`joint_stops.rs`), fixed by the model's type.
     stops: Stops<NU>,
 }
@@ -124,7 +120,6 @@ where
             disturbance: Disturbance::none(),
             disturbed: false,
             last_friction: SVector::zeros(),
-            current_terms: None,
             stops: Stops::of::<D, NQ, NV, NC>(),
         })
     }
@@ -141,20 +136,17 @@ where
     pub fn with_disturbance(mut self, disturbance: Disturbance<NV>) -> Self {
         self.disturbed = disturbance.bound().iter().any(|a| *a != 0.0);
         self.disturbance = disturbance;
-        self.current_terms = None;
         self
     }
 
     /// Sets the independent velocities (e.g. an initial condition).
     pub fn set_velocity(&mut self, nu: SVector<f64, NV>) {
         self.state.nu = nu;
-        self.current_terms = None;
     }
 
     /// Replaces the whole state (time, q, wheel angles, nu).
     pub fn set_state(&mut self, state: PlantState<NQ, NV>) {
         self.state = state;
-        self.current_terms = None;
     }
 
     /// The current state.
@@ -179,23 +171,6 @@ where
             .reduced_input_map_transpose(&bbar, &self.state.nu)
     }
 
-    /// [`Plant::joint_rates`] from the model terms at the current state, which are kept for the next
-    /// [`Plant::step`] (it would evaluate them at this same state first): one evaluation of the model
-    /// instead of two per step when the caller needs the rates before stepping, as the motors do.
-    pub fn joint_rates_for_step(&mut self) -> Result<SVector<f64, NU>, Error> {
-        if let Some(k) = &self.current_terms {
-            return Ok(self
-                .model
-                .reduced_input_map_transpose(&k.bbar, &self.state.nu));
-        }
-        let k = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
-        let w = self
-            .model
-            .reduced_input_map_transpose(&k.bbar, &self.state.nu);
-        self.current_terms = Some(k);
-        Ok(w)
-    }
-
     /// Kinetic energy 1/2 nu^T Mbar(q) nu, J.
     pub fn kinetic_energy(&self) -> f64 {
         let m = self.model.reduced_mass_matrix(&self.state.q);
@@ -203,14 +178,9 @@ where
     }
 
     /// The constraint residual A(q) qdot with qdot = S(q) nu (NC), which must vanish to rounding.
-    /// qdot comes from the model terms kept for the next step when they are at hand.
     pub fn constraint_residual(&self) -> SVector<f64, NC> {
         let q = &self.state.q;
-        let qd = match &self.current_terms {
-            Some(k) => k.qd,
-            None => self.model.null_space(q) * self.state.nu,
-        };
-        self.model.constraint_matrix(q) * qd
+        self.model.constraint_matrix(q) * (self.model.null_space(q) * self.state.nu)
     }
 
     /// Whether coordinate i has friction and is held by it (stick mode). The mode is tested first:
@@ -291,19 +261,25 @@ where
 
     /// The state derivative at a state whose terms are `k`, under joint torques tau, modes held.
     #[inline(always)]
-    fn rate_from(
+    fn rate_from<const FRICTION: bool>(
         &self,
         k: &Terms<NQ, NV, NU>,
         nu: &SVector<f64, NV>,
         tau: &SVector<f64, NU>,
     ) -> Rate<NQ, NV, NU> {
-        self.rate_of(&k.factor, &k.bbar, &k.h, &k.qd, nu, tau)
+        self.rate_of::<FRICTION>(&k.factor, &k.bbar, &k.h, &k.qd, nu, tau)
     }
 
     /// The state derivative from the terms at a state (Mbar's factor, Bbar, h and qdot = S nu), under
     /// joint torques tau, modes held: nudot = Mbar^-1 (Bbar (tau - friction) - h).
+    ///
+    /// `FRICTION` is whether any coordinate has friction (`any_active`), fixed at compile time for
+    /// each of the step's two versions ([`Plant::step_driven`]). Without friction the forces are zero
+    /// (no coordinate sticks or slips) and tau - 0 is tau to the bit, so that version has no friction
+    /// logic and no subtraction; and, with no friction solve left to take the factor and Bbar by
+    /// reference, it keeps them in registers instead of storing them for every stage.
     #[inline(always)]
-    fn rate_of(
+    fn rate_of<const FRICTION: bool>(
         &self,
         factor: &MassFactor<f64, NV>,
         bbar: &SMatrix<f64, NV, NU>,
@@ -314,9 +290,7 @@ where
     ) -> Rate<NQ, NV, NU> {
         let m = &self.model;
         let w = m.reduced_input_map_transpose(bbar, nu);
-        // Without friction on any coordinate the forces are zero (no coordinate sticks or slips), and
-        // tau - 0 is tau to the bit, so the stage skips the friction logic and the subtraction.
-        let (friction, net) = if self.any_active {
+        let (friction, net) = if FRICTION {
             let friction = self.friction_forces(bbar, factor, tau, h, &w);
             (friction, tau - friction)
         } else {
@@ -335,7 +309,7 @@ where
     /// terms are read where the model returns them, never gathered into a [`Terms`]: the inner RK4
     /// stages would otherwise copy Bbar and the factor once more each.
     #[inline(always)]
-    fn rate(
+    fn rate<const FRICTION: bool>(
         &self,
         t: f64,
         q: &SVector<f64, NQ>,
@@ -345,7 +319,7 @@ where
         let r = self.model.reduced_forward_terms(q, nu);
         let factor = self.factor_at(t, &r.mbar)?;
         let h = self.disturbed_bias(t, &r.bias);
-        Ok(self.rate_of(&factor, &r.bbar, &h, &r.qd, nu, tau))
+        Ok(self.rate_of::<FRICTION>(&factor, &r.bbar, &h, &r.qd, nu, tau))
     }
 
     /// Decides the stick-slip modes at the start of a step (Karnopp): a coordinate inside the dead band,
@@ -475,39 +449,74 @@ where
     /// Friction modes are decided once at the start of the step and held for its four stages; the
     /// holding forces of sticking coordinates are re-solved at every stage.
     pub fn step(&mut self, tau: &SVector<f64, NU>, dt: f64) -> Result<(), Error> {
-        let k1 = match &self.current_terms {
-            // Without friction the modes never change, so the kept terms are read where they are:
-            // taking them out of the plant copied them (a memcpy of the whole `Terms` per step).
-            Some(k) if !self.any_active => self.rate_from(k, &self.state.nu, tau),
-            _ => {
-                let mut k0 = match self.current_terms.take() {
-                    Some(k) => k,
-                    None => self.terms(self.state.time, &self.state.q, &self.state.nu)?,
-                };
-                if self.any_active && self.update_modes(tau, &k0) {
-                    self.project_stuck();
-                    k0 = self.terms(self.state.time, &self.state.q, &self.state.nu)?;
-                }
-                // Only a coordinate with friction can stick (`sticks` is false for every one
-                // otherwise).
-                let all_stuck = self.any_active && (0..NU).all(|i| self.sticks(i));
-                if all_stuck {
-                    // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the
-                    // robot stays exactly where it is; only the holding forces are recorded.
-                    self.last_friction = self.rate_from(&k0, &self.state.nu, tau).friction;
-                    self.state.time += dt;
-                    return Ok(());
-                }
-                self.rate_from(&k0, &self.state.nu, tau)
+        self.step_driven(dt, |_| *tau)
+    }
+
+    /// [`Plant::step`] under the joint torques `torque(w)` gives for the joint rates
+    /// w = Bbar(q)^T nu at the start of the step (what a motor's back-EMF needs), held over the step.
+    ///
+    /// The rates come from the model terms the step's first stage uses anyway, so the model is
+    /// evaluated four times per step, not five; and the terms stay local to the step (kept in the
+    /// plant between a rate query and the step, they were stored and read back, about 100
+    /// instructions a step).
+    pub fn step_driven(
+        &mut self,
+        dt: f64,
+        torque: impl FnOnce(&SVector<f64, NU>) -> SVector<f64, NU>,
+    ) -> Result<(), Error> {
+        if self.any_active {
+            self.step_with::<true>(dt, torque)
+        } else {
+            self.step_with::<false>(dt, torque)
+        }
+    }
+
+    /// [`Plant::step_driven`] with `FRICTION` = `any_active` (see [`Plant::rate_of`]).
+    #[inline(always)]
+    fn step_with<const FRICTION: bool>(
+        &mut self,
+        dt: f64,
+        torque: impl FnOnce(&SVector<f64, NU>) -> SVector<f64, NU>,
+    ) -> Result<(), Error> {
+        let (t, nu) = (self.state.time, self.state.nu);
+        let (k1, tau) = if FRICTION {
+            let mut k0 = self.terms(t, &self.state.q, &nu)?;
+            let tau = torque(&self.model.reduced_input_map_transpose(&k0.bbar, &nu));
+            if self.update_modes(&tau, &k0) {
+                self.project_stuck();
+                k0 = self.terms(t, &self.state.q, &self.state.nu)?;
             }
+            // Only a coordinate with friction can stick (`sticks` is false for every one otherwise).
+            if (0..NU).all(|i| self.sticks(i)) {
+                // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the
+                // robot stays exactly where it is; only the holding forces are recorded.
+                self.last_friction = self.rate_from::<true>(&k0, &self.state.nu, &tau).friction;
+                self.state.time += dt;
+                return Ok(());
+            }
+            (self.rate_from::<true>(&k0, &self.state.nu, &tau), tau)
+        } else {
+            // Without friction the modes never change: the first stage's terms are read where the
+            // model returns them, as in `rate`. Gathered into a `Terms` (which `update_modes` takes
+            // by reference), they were copied into it, about 45 stores a step.
+            let r = self.model.reduced_forward_terms(&self.state.q, &nu);
+            let factor = self.factor_at(t, &r.mbar)?;
+            let h = self.disturbed_bias(t, &r.bias);
+            let tau = torque(&self.model.reduced_input_map_transpose(&r.bbar, &nu));
+            (
+                self.rate_of::<false>(&factor, &r.bbar, &h, &r.qd, &nu, &tau),
+                tau,
+            )
         };
-        // Whatever follows changes the state: the kept terms have been used once more and are dropped.
-        self.current_terms = None;
+        let tau = &tau;
         let s = self.state;
         let h2 = 0.5 * dt;
-        let k2 = self.rate(s.time + h2, &(s.q + k1.qd * h2), &(s.nu + k1.nud * h2), tau)?;
-        let k3 = self.rate(s.time + h2, &(s.q + k2.qd * h2), &(s.nu + k2.nud * h2), tau)?;
-        let k4 = self.rate(s.time + dt, &(s.q + k3.qd * dt), &(s.nu + k3.nud * dt), tau)?;
+        let k2 =
+            self.rate::<FRICTION>(s.time + h2, &(s.q + k1.qd * h2), &(s.nu + k1.nud * h2), tau)?;
+        let k3 =
+            self.rate::<FRICTION>(s.time + h2, &(s.q + k2.qd * h2), &(s.nu + k2.nud * h2), tau)?;
+        let k4 =
+            self.rate::<FRICTION>(s.time + dt, &(s.q + k3.qd * dt), &(s.nu + k3.nud * dt), tau)?;
         let w6 = dt / 6.0;
         self.state.q = s.q + (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) * w6;
         self.state.nu = s.nu + (k1.nud + 2.0 * k2.nud + 2.0 * k3.nud + k4.nud) * w6;
@@ -519,7 +528,7 @@ where
             &mut self.state.nu,
         );
         for i in 0..2 {
-            if self.any_active && self.sticks(i) {
+            if FRICTION && self.sticks(i) {
                 continue; // a stuck wheel does not turn, whatever rounding says
             }
             self.state.wheel_angles[i] = s.wheel_angles[i]
@@ -527,16 +536,10 @@ where
         }
         self.state.time = s.time + dt;
         self.last_friction = k1.friction;
-        if self.any_active {
+        if FRICTION {
             self.project_stuck();
         }
-        let finite = self
-            .state
-            .q
-            .iter()
-            .chain(self.state.nu.iter())
-            .all(|x| x.is_finite());
-        if !finite {
+        if !all_finite(&self.state.q, &self.state.nu) {
             return Err(Error::Plant {
                 time: self.state.time,
                 problem: "state became non-finite".into(),
@@ -544,6 +547,18 @@ where
         }
         Ok(())
     }
+}
+
+/// Whether every entry of q and nu is finite: x 0 is a zero for a finite x and NaN for an infinite or
+/// NaN one, so the sum of the products is zero exactly when every entry is finite. One multiply and
+/// one add per entry, without the branch per entry of testing each in turn.
+#[inline(always)]
+fn all_finite<const NQ: usize, const NV: usize>(
+    q: &SVector<f64, NQ>,
+    nu: &SVector<f64, NV>,
+) -> bool {
+    let z = q.iter().chain(nu.iter()).fold(0.0, |acc, x| acc + x * 0.0);
+    z == 0.0
 }
 
 /// P J^T restricted to the stuck columns: column i is P b_i (b_i column i of Bbar, P = Mbar^-1) when
