@@ -14,17 +14,14 @@
 use model::Dynamics;
 use nalgebra::SVector;
 
-/// The arm joints of a model that have stops (both URDF limits finite, lower < upper): (joint
-/// index, lower, upper), at most NU of them. Found once, when the plant is built: found from
-/// `D::ARM_JOINTS` at every plant step, they cost about 18 instructions a step more.
+/// The limits of the arm joints of a model that have stops (both URDF limits finite, lower < upper),
+/// by arm joint: entry j for q_{3 + j}, -inf and +inf for a joint without a stop, which no position
+/// is beyond. Found once, when the plant is built: found from `D::ARM_JOINTS` at every plant step,
+/// they cost about 18 instructions a step more. Read in joint order, the test whether any joint is
+/// beyond a limit is two comparisons a joint and no branch (about 15 instructions a step on the
+/// paper robot's two stops, against about 50 through a list of the bounded joints).
 #[derive(Clone, Copy, Debug)]
 pub struct Stops<const NU: usize> {
-    joints: [(usize, f64, f64); NU],
-    len: usize,
-    /// The same limits by arm joint (entry j for q_{3 + j}), -inf and +inf for a joint without a stop:
-    /// the test whether any joint is beyond a limit then reads them in order, two comparisons a
-    /// joint and no branch, instead of going through the list (about 50 instructions a step on the
-    /// paper robot's two stops, against about 15).
     lower: [f64; NU],
     upper: [f64; NU],
 }
@@ -35,27 +32,18 @@ impl<const NU: usize> Stops<NU> {
     where
         D: Dynamics<f64, NQ, NV, NU, NC>,
     {
-        let mut joints = [(0, 0.0, 0.0); NU];
-        let mut len = 0;
         let mut lower = [f64::NEG_INFINITY; NU];
         let mut upper = [f64::INFINITY; NU];
         let bounded = D::ARM_JOINTS
             .iter()
             .enumerate()
             .filter(|(_, joint)| joint.is_bounded() && joint.lower < joint.upper);
-        for ((j, joint), slot) in bounded.zip(joints.iter_mut()) {
-            *slot = (j, joint.lower, joint.upper);
-            len += 1;
+        for (j, joint) in bounded {
             if let (Some(lo), Some(up)) = (lower.get_mut(j), upper.get_mut(j)) {
                 (*lo, *up) = (joint.lower, joint.upper);
             }
         }
-        Self {
-            joints,
-            len,
-            lower,
-            upper,
-        }
+        Self { lower, upper }
     }
 }
 
@@ -86,7 +74,8 @@ where
     // (joint index, +1 at the upper stop, -1 at the lower one) for every joint at a stop.
     let mut at_stop = [(0usize, 0.0f64); NU];
     let mut n = 0;
-    for &(j, lower, upper) in stops.joints.get(..stops.len).unwrap_or(&[]) {
+    // A joint without a stop has infinite limits, which no position (NaN included) is beyond.
+    for (j, (&lower, &upper)) in stops.lower.iter().zip(&stops.upper).enumerate() {
         let Some(qj) = q.get_mut(3 + j) else {
             continue;
         };

@@ -261,13 +261,14 @@ where
 
     /// The state derivative at a state whose terms are `k`, under joint torques tau, modes held.
     #[inline(always)]
-    fn rate_from<const FRICTION: bool>(
+    fn rate_from(
         &self,
         k: &Terms<NQ, NV, NU>,
         nu: &SVector<f64, NV>,
         tau: &SVector<f64, NU>,
     ) -> Rate<NQ, NV, NU> {
-        self.rate_of::<FRICTION>(&k.factor, &k.bbar, &k.h, &k.qd, nu, tau)
+        // Only the step with friction gathers its terms (the one without reads them in place).
+        self.rate_of::<true>(&k.factor, &k.bbar, &k.h, &k.qd, nu, tau)
     }
 
     /// The state derivative from the terms at a state (Mbar's factor, Bbar, h and qdot = S nu), under
@@ -490,11 +491,11 @@ where
             if (0..NU).all(|i| self.sticks(i)) {
                 // Every joint is held by static friction and Bbar^T is invertible, so nu = 0: the
                 // robot stays exactly where it is; only the holding forces are recorded.
-                self.last_friction = self.rate_from::<true>(&k0, &self.state.nu, &tau).friction;
+                self.last_friction = self.rate_from(&k0, &self.state.nu, &tau).friction;
                 self.state.time += dt;
                 return Ok(());
             }
-            (self.rate_from::<true>(&k0, &self.state.nu, &tau), tau)
+            (self.rate_from(&k0, &self.state.nu, &tau), tau)
         } else {
             // Without friction the modes never change: the first stage's terms are read where the
             // model returns them, as in `rate`. Gathered into a `Terms` (which `update_modes` takes
