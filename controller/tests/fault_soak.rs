@@ -8,13 +8,30 @@
 //!
 //! `cargo test` runs 32 schedules; the ignored test runs 10 000 in release, as CI does:
 //! `cargo test --release -p controller --features sim --test fault_soak -- --ignored`.
+//!
+//! The schedules are drawn from a fixed seed ([`SEED`]), so every run of the soak, CI's included, checks
+//! the same loops on any machine and a failure reproduces. `PROPTEST_RNG_SEED=<u64>` draws another set
+//! (the way to search for new failures); a schedule found that way belongs in `schedules_the_soak_found`.
 #![cfg(feature = "sim")]
 
 use controller::sim::faults::KINDS;
 use controller::sim::scenario::Scenario;
 use model::paper;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use std::path::Path;
+
+/// The seed the schedules are drawn from unless `PROPTEST_RNG_SEED` names another.
+const SEED: u64 = 20_261_217;
+
+/// `cases` cases drawn from [`SEED`], or from the environment's seed when one is set.
+fn config(cases: u32) -> ProptestConfig {
+    let mut config = ProptestConfig::with_cases(cases);
+    if config.rng_seed == RngSeed::Random {
+        config.rng_seed = RngSeed::Fixed(SEED);
+    }
+    config
+}
 
 /// One random fault: kind index, start, length, wheel, joint, a magnitude in [0, 1].
 type FaultDraw = (usize, f64, f64, bool, usize, f64);
@@ -107,7 +124,7 @@ fn schedule() -> impl Strategy<Value = Vec<FaultDraw>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(32))]
+    #![proptest_config(config(32))]
     #[test]
     fn random_fault_schedules_keep_the_invariants(
         faults in schedule(),
@@ -121,7 +138,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(10_000))]
+    #![proptest_config(config(10_000))]
     #[test]
     #[ignore = "10 000 closed loops: run in release (CI does)"]
     fn ten_thousand_random_fault_schedules_keep_the_invariants(
@@ -136,10 +153,14 @@ proptest! {
 }
 
 /// Schedules the 10 000-case soak once failed on, kept as regressions: the resumption blend rounding a
-/// command past its limit, and a frozen counter's stale check firing long after the freeze ended.
+/// command past its limit, a frozen counter's stale check firing long after the freeze ended, and a
+/// wheel that braked to one count a period while the other wheel's counter was frozen: its last accepted
+/// increment was still the one from before the freeze, so when the frozen counter moved again the
+/// braked wheel was taken for frozen, and the latch held it so through every restart (each time the
+/// other wheel broke away first against the 0.3 N m Coulomb friction).
 #[test]
 fn schedules_the_soak_found() {
-    let cases: [(&[FaultDraw], f64, f64, f64, u64); 2] = [
+    let cases: [(&[FaultDraw], f64, f64, f64, u64); 3] = [
         (
             &[
                 (2, 0.5146555673769876, 0.32450720364415914, false, 0, 0.0),
@@ -160,6 +181,24 @@ fn schedules_the_soak_found() {
             1.2196534096647096,
             0.34626042709972005,
             87,
+        ),
+        (
+            &[
+                (1, 1.3075584415095696, 0.10569671275176501, true, 0, 0.0),
+                (
+                    5,
+                    1.0790057753128433,
+                    0.20413976710220486,
+                    false,
+                    0,
+                    0.28514298831359236,
+                ),
+                (4, 0.5225810160988569, 0.33149092043270767, false, 0, 0.0),
+            ],
+            0.8947467020400962,
+            1.1378376341437375,
+            0.2985392133274758,
+            105,
         ),
     ];
     for (faults, mass, inertia, a0, seed) in cases {

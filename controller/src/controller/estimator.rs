@@ -22,7 +22,8 @@ pub(super) struct Estimator<T, const NA: usize> {
     /// Wheel rates (right, left), rad/s, of the last sample whose increments were both plausible and
     /// large enough to give their ratio: the curvature an untrusted increment is predicted with.
     trusted_rates: Option<[T; 2]>,
-    /// The last increments that passed the encoder checks, counts.
+    /// Per wheel, its last increment that passed the encoder checks (whatever the other wheel's did),
+    /// counts.
     accepted: [i32; 2],
     /// Per wheel: its counter was found frozen and has not moved since. Its last moving increment is
     /// kept in `accepted`, so that the counter stays stale while the other wheel turns even once the
@@ -258,7 +259,8 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
     /// cannot stop within one period from such a speed). An implausible increment is replaced by that
     /// prediction, dn_i = dn_j w_i / w_j (the robot keeps its curvature, as it does under a held
     /// command), or, when both are implausible, by the trusted rates times dt. The trusted rates are
-    /// updated from samples whose increments are both plausible and at least 3 counts.
+    /// updated from samples whose increments are both plausible and at least 3 counts; a wheel's last
+    /// accepted increment from each of its own plausible increments, whatever the other wheel's.
     fn wheel_increments(
         &mut self,
         raw: [i32; 2],
@@ -297,6 +299,19 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         let [jump_r, jump_l] = jump;
         let [stale_r, stale_l] = stale;
         let bad = [jump_r || stale_r, jump_l || stale_l];
+        // A plausible increment is the wheel's last accepted one even when the other wheel's is not:
+        // a wheel that braked while the other's counter was frozen must not be judged by its speed
+        // from before the fault once the frozen counter moves again.
+        for ((a, d), (b, f)) in self
+            .accepted
+            .iter_mut()
+            .zip(raw)
+            .zip(bad.iter().zip(self.frozen))
+        {
+            if !(*b || f) {
+                *a = d;
+            }
+        }
         let code = if jump.iter().any(|b| *b) {
             FaultCode::EncoderJump
         } else if stale.iter().any(|b| *b) {
@@ -304,11 +319,6 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         } else {
             if raw.iter().all(|d| d.abs() >= 3) {
                 self.trusted_rates = Some(raw.map(|d| k * real(d) / dt));
-            }
-            for ((a, d), f) in self.accepted.iter_mut().zip(raw).zip(self.frozen) {
-                if !f {
-                    *a = d;
-                }
             }
             return (raw, FaultCode::None);
         };
