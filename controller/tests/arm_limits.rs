@@ -114,3 +114,53 @@ fn a_reading_that_jumps_beyond_the_limits_or_lies_far_out_is_not_trusted() {
     // After the hold time, the safe command: zero wheel duty.
     assert_eq!(last.expect("steps").commands.wheel_duty, [0.0; 2]);
 }
+
+/// Joint 1 runs at 1 rad/s (five times `faults.arm_stale_speed`) from 0.9 rad to `stop` and its reading
+/// then stays there, to the bit, for 50 periods, with the reference of joint 1 at `target`; the codes of
+/// the samples from the arrival on.
+fn run_into(stop: f64, upper: f64, target: f64) -> Vec<FaultCode> {
+    let mut c = Config::<f64, 2>::paper();
+    c.limits.arm_position[0] = (-upper, upper);
+    c.reference.arm[0].amp = 0.0;
+    c.reference.arm[0].bias = target;
+    let mut ctl: PaperCtl = Controller::new(paper::Model::default(), c).expect("controller");
+    let mut k = 0;
+    let mut q = 0.9;
+    for _ in 0..10 {
+        ctl.step(&sample(k, q));
+        k += 1;
+    }
+    while q < stop {
+        q = (q + 0.01).min(stop);
+        ctl.step(&sample(k, q));
+        k += 1;
+    }
+    (0..50)
+        .map(|_| {
+            let out = ctl.step(&sample(k, stop));
+            k += 1;
+            out.fault
+        })
+        .collect()
+}
+
+#[test]
+fn a_joint_that_runs_into_its_stop_is_not_a_stuck_sensor() {
+    // On its upper limit, pushed outwards by the law (reference beyond the limit): the end stop holds
+    // it, neither the rate check nor the residual may call the sensor stuck.
+    let held = run_into(1.0, 1.0, 1.5);
+    assert!(
+        held.iter().all(|c| *c == FaultCode::None),
+        "held by its stop: {held:?}"
+    );
+    // The same reading mid-range (limit at 2 rad): a joint at 1 rad/s does not stop within a period.
+    let mid = run_into(1.0, 2.0, 1.5);
+    assert_eq!(mid[0], FaultCode::ArmStale, "mid-range: {mid:?}");
+    // On the limit but pulled inwards (reference at 0 rad): the joint would leave its stop, so a
+    // reading that stays there is a stuck sensor, found by the residual.
+    let pulled = run_into(1.0, 1.0, 0.0);
+    assert!(
+        pulled.contains(&FaultCode::ArmStale),
+        "pulled off its stop: {pulled:?}"
+    );
+}

@@ -187,6 +187,65 @@ fn a_sensor_stuck_on_a_slow_joint_is_seen_by_the_residual() {
     assert!(f.recovery_s.is_some(), "{f:?}");
 }
 
+/// arm7 (ideal motors, 1 kHz, quiet arm sensors) with its right wheel counter frozen for 0.37 s while
+/// the arm moved fast: under the safe command the arm coasted, and the law's return drove joints 1, 3 and
+/// 4 onto their URDF limits, where the plant's end stops hold them. A reading that repeats on a limit the
+/// joint was moving towards, or on which the effort pushes outwards, is a joint at its stop, not a stuck
+/// sensor: found by a random fault soak on arm7, the stuck-sensor residual used to flag the held joints
+/// for good (every later sample of the nn run `arm_stale`). tests/arm_limits.rs checks the two
+/// exemptions one by one.
+#[test]
+fn joints_held_by_their_end_stops_are_not_stuck_sensors() {
+    let text = "robot: arm7
+duration: 4.0
+plant_rate: 1000.0
+controller_rate: 1000.0
+log_rate: 1000.0
+seed: 537
+runs: [nn, computed_torque_nn]
+start: { x: -5.0, y: -5.0, theta_deg: 0.0 }
+sensors: { encoder_ppr: 250000, quadrature: 4 }
+motor: { kind: ideal }
+friction: { a0: 0.2, a1: 0.02, a2: 0.01 }
+controller: { k6: 0.001, learning_rate: 10.0, vehicle_learning_rate: 50.0, w_max: 100.0 }
+faults:
+  - { at: 2.2406297120673875, duration: 0.3716285248317338, kind: encoder_frozen, wheel: right }
+";
+    let path = Path::new("<arm7 stops>");
+    let s = Scenario::parse(text, path).expect("scenario");
+    let runs = controller::sim_run!(arm7, &s, path, None, &mut |_, _| {}).expect("run");
+    let limits: Vec<(f64, f64)> = arm7::ARM_JOINTS
+        .iter()
+        .map(|j| (j.lower, j.upper))
+        .collect();
+    for r in &runs {
+        let name = &r.metrics.controller;
+        // The joints the law drove onto a limit after the freeze (the case this test is about).
+        let on_limit: Vec<usize> = (0..limits.len())
+            .filter(|&j| {
+                r.rows.iter().any(|row| {
+                    let (lo, hi) = limits[j];
+                    row.t > 2.6 && (row.arm[j] <= lo || row.arm[j] >= hi)
+                })
+            })
+            .collect();
+        assert!(
+            on_limit.len() >= 2,
+            "{name}: joints on a limit {on_limit:?}"
+        );
+        let tail: Vec<u8> = r
+            .rows
+            .iter()
+            .filter(|row| row.t >= 3.6)
+            .map(|row| row.fault)
+            .collect();
+        assert!(
+            !tail.is_empty() && tail.iter().all(|c| *c == 0),
+            "{name}: not back in normal operation: {tail:?}"
+        );
+    }
+}
+
 /// The `nn` run of 14 s with a wheel slipping for 1 s at 6 s (after the start-up transient), with or without a
 /// pose sensor: the slip's metrics, the pose-fix report, and the largest odometry error
 /// |true - estimated position| over the last 2 s.

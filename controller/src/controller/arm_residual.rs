@@ -20,7 +20,9 @@
 //! displacement x_j is so a lower bound of the motion; once |x_j| > `faults.arm_resolution` the sensor
 //! is stuck (code `ArmStale`) and stays so until its reading changes. A reading that changes restarts
 //! the prediction. The residual runs only once the law has run, so that the command is the
-//! controller's own.
+//! controller's own. A joint on (or beyond) a position limit whose predicted acceleration points
+//! outwards is taken as held by its end stop, which the model does not have: no motion is predicted
+//! for it.
 
 use crate::config::Config;
 use crate::hardware::Commands;
@@ -153,6 +155,23 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
                 .fold(T::zero(), |s, (p, f)| s + p.abs() * *f);
             let a = accel.get(j + 2).copied().unwrap_or_else(T::zero);
             if !(a.is_finite() && allowance.is_finite()) {
+                continue;
+            }
+            // A joint on (or beyond) a position limit and pushed outwards may be held by its end
+            // stop, a force the model does not have: no motion is predicted. Pushed inwards, it obeys
+            // the residual like any other joint.
+            let tolerance = cfg.faults.arm_resolution;
+            let held =
+                reading
+                    .get(j)
+                    .zip(lim.arm_position.get(j))
+                    .is_some_and(|(x, (lower, upper))| {
+                        (*x >= *upper - tolerance && a > T::zero())
+                            || (*x <= *lower + tolerance && a < T::zero())
+                    });
+            if held {
+                *rate = T::zero();
+                *moved = T::zero();
                 continue;
             }
             let (v, x) = least_motion(*rate, a, allowance, dt);

@@ -199,14 +199,22 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             return Err(arm);
         }
         // A joint whose reading repeats to the bit right after a period in which it moved faster than
-        // `arm_stale_speed` is a stuck sensor (unfiltered rates: a filtered one lags a joint that stops).
-        // The sample keeps the last accepted arm and its rates.
+        // `arm_stale_speed` is a stuck sensor (unfiltered rates: a filtered one lags a joint that stops),
+        // unless the reading is on (or beyond) the position limit it was moving towards: a joint that
+        // runs into its end stop does stop within a period. The sample keeps the last accepted arm and
+        // its rates.
+        let tolerance = f.arm_resolution;
         let stuck = last
             .arm
             .iter()
             .zip(s.arm_positions.iter())
             .zip(self.arm_raw.iter())
-            .any(|((a, b), w)| a == b && w.abs() > f.arm_stale_speed);
+            .zip(cfg.limits.arm_position.iter())
+            .any(|(((a, b), w), (lower, upper))| {
+                let at_stop = (*b >= *upper - tolerance && *w > T::zero())
+                    || (*b <= *lower + tolerance && *w < T::zero());
+                a == b && w.abs() > f.arm_stale_speed && !at_stop
+            });
         if stuck {
             if let Some(l) = self.last.as_mut() {
                 l.arm = last.arm;
