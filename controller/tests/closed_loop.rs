@@ -349,9 +349,14 @@ fn faults_write_the_safe_command_and_name_the_cause() {
         },
         FaultCode::ClockEarly,
     );
+    // From here the arm readings move by a micro-radian per sample, as a live sensor's do: readings
+    // repeated to the bit after the arm's motion would be a stuck sensor, and the arm jump below
+    // would then be judged over the whole time since the last accepted reading.
+    let live = |k: f64| [good.arm_positions[0] + 1e-6 * k, good.arm_positions[1]];
     expect(
         controller::Sensors {
             time: t + 0.5,
+            arm_positions: live(1.0),
             ..good
         },
         FaultCode::ClockJump,
@@ -359,6 +364,7 @@ fn faults_write_the_safe_command_and_name_the_cause() {
     expect(
         controller::Sensors {
             time: t + 0.52,
+            arm_positions: live(2.0),
             ..good
         },
         FaultCode::Overrun,
@@ -372,12 +378,13 @@ fn faults_write_the_safe_command_and_name_the_cause() {
         controller::Sensors {
             time: t + 0.53,
             wheel_counts: c,
-            ..good
+            arm_positions: live(3.0),
         },
         FaultCode::EncoderJump,
     );
     let good = controller::Sensors {
         wheel_counts: c,
+        arm_positions: live(3.0),
         ..good
     };
     expect(

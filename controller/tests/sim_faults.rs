@@ -246,6 +246,52 @@ faults:
     }
 }
 
+/// arm7 on its reference from the start, joint 1's reading NaN for 0.36 s while the arm moves. The
+/// first good reading after the gap is compared with the last one before it over the whole gap, not
+/// over one period: found by a random fault soak on arm7, it used to be taken for a jump (`arm_jump`)
+/// and its rate, 0.36 s of motion over 1 ms, entered the filtered arm rates (up to 105 rad/s); the
+/// stuck-sensor checks then predicted Coriolis accelerations of hundreds of rad/s^2 and the nn run
+/// stayed `arm_stale` to its end.
+#[test]
+fn the_arm_rates_after_a_gap_in_the_readings_span_the_gap() {
+    let text = "robot: arm7
+duration: 2.0
+plant_rate: 1000.0
+controller_rate: 1000.0
+log_rate: 1000.0
+seed: 1
+runs: [nn, computed_torque_nn]
+start: { x: 0.0, y: 0.0, theta_deg: 0.0 }
+sensors: { encoder_ppr: 250000, quadrature: 4 }
+motor: { kind: ideal }
+friction: { a0: 0.2, a1: 0.02, a2: 0.01 }
+controller: { k6: 0.001, learning_rate: 10.0, vehicle_learning_rate: 50.0, w_max: 100.0 }
+faults:
+  - { at: 1.0, duration: 0.3563115366235502, kind: arm_nan, joint: 0 }
+";
+    let path = Path::new("<arm7 gap>");
+    let s = Scenario::parse(text, path).expect("scenario");
+    let runs = controller::sim_run!(arm7, &s, path, None, &mut |_, _| {}).expect("run");
+    for r in &runs {
+        let name = &r.metrics.controller;
+        // Every sample after the gap is sane: the law runs again once `recovery_samples` have passed.
+        let after: Vec<(f64, u8)> = r
+            .rows
+            .iter()
+            .filter(|row| row.t > 1.3573 && row.fault != 0)
+            .map(|row| (row.t, row.fault))
+            .collect();
+        assert!(
+            after.iter().all(|(t, c)| *t < 1.37 && *c == 2),
+            "{name}: codes after the gap {after:?}"
+        );
+        assert_eq!(
+            r.faults.faults[0].detected_as.as_deref(),
+            Some("non_finite_arm")
+        );
+    }
+}
+
 /// The `nn` run of 14 s with a wheel slipping for 1 s at 6 s (after the start-up transient), with or without a
 /// pose sensor: the slip's metrics, the pose-fix report, and the largest odometry error
 /// |true - estimated position| over the last 2 s.

@@ -35,6 +35,9 @@ pub(super) struct Estimator<T, const NA: usize> {
     /// reading beyond the limits is trusted when it is rate-consistent with it:
     /// [`faults::check_arm_trusting`]).
     arm_previous: Option<(T, [T; NA])>,
+    /// The time stamp of the last accepted sample's arm positions, which a bad arm sample keeps: the
+    /// arm rates of the next good reading span the whole gap since.
+    arm_time: T,
     /// The factors of the checks and of the odometry that depend on the configuration and the
     /// geometry only, worked out once.
     factors: Factors<T>,
@@ -99,6 +102,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             frozen: [false; 2],
             arm_raw: [T::zero(); NA],
             arm_previous: None,
+            arm_time: T::zero(),
         }
     }
 
@@ -107,7 +111,10 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
     /// A non-finite time drops the sample whole (the next sample is compared with the last accepted
     /// one). A bad arm sample (non-finite, outside its limits and not trusted by [`faults::check_arm_trusting`], or stuck: a reading repeated to the bit
     /// while the joint's rate exceeds `faults.arm_stale_speed`) keeps the last accepted arm positions
-    /// and rates while the wheels' counters are still integrated. A stalled or early clock also keeps the last sample, so the next period covers the
+    /// and rates while the wheels' counters are still integrated; the next good reading is then compared
+    /// with the last accepted one over the whole gap (its rate check, and the filtered rates restarted
+    /// from the average over the gap), and a step the rate check finds implausible does not enter the
+    /// filtered rates. A stalled or early clock also keeps the last sample, so the next period covers the
     /// whole interval. A clock going backwards integrates the counters over a nominal period and re-seeds the
     /// estimator. Otherwise the
     /// sample is accepted and its encoder increments are checked per wheel ([`Self::wheel_increments`]):
@@ -145,6 +152,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                 counts: s.wheel_counts,
                 arm: s.arm_positions,
             });
+            self.arm_time = s.time;
             return Err(FaultCode::Starting);
         };
         let sample = LastSample {
@@ -158,6 +166,10 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         };
         let first = |code: FaultCode| if arm.is_fault() { arm } else { code };
         let dt = s.time - last.time;
+        // The arm's period: longer than dt when bad arm samples came between (then equal to the bit
+        // otherwise, since both differences start from the same stamp).
+        let arm_dt = s.time - self.arm_time;
+        let arm_time = self.arm_time;
         let clock = faults::check_clock(dt, cfg.period, &f);
         let raw = [
             count_increment(last.counts[0], s.wheel_counts[0]),
@@ -171,11 +183,15 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                 let (dn, _) = self.wheel_increments(raw, cfg.period, cfg);
                 self.odometry.update_with(dn, &self.factors.geometry);
                 self.last = Some(sample);
+                self.arm_time = s.time;
                 return Err(first(clock));
             }
             _ => {}
         }
         self.last = Some(sample);
+        if !arm.is_fault() {
+            self.arm_time = s.time;
+        }
         let (dn, enc) = self.wheel_increments(raw, dt, cfg);
         let [ds, dth] = self.odometry.update_with(dn, &self.factors.geometry);
         // After a long gap the filtered rates are stale: restart them from the average over the gap.
@@ -215,11 +231,27 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                     || (*b <= *lower + tolerance && *w < T::zero());
                 a == b && w.abs() > f.arm_stale_speed && !at_stop
             });
+        let arm_rate = faults::check_arm_rate(
+            &last.arm,
+            &s.arm_positions,
+            arm_dt,
+            cfg.limits.arm_speed,
+            f.encoder_margin,
+        );
+        if arm_rate.is_fault() {
+            // The rate of an implausible step is unknown: neither the filtered rates nor the
+            // stuck-sensor check may use it.
+            self.arm_raw = [T::zero(); NA];
+        }
         if stuck {
             if let Some(l) = self.last.as_mut() {
                 l.arm = last.arm;
             }
-        } else {
+            self.arm_time = arm_time;
+        } else if !arm_rate.is_fault() {
+            // After a gap in the arm readings the filtered rates are stale: restart them from the
+            // average over the gap.
+            let arm_tau = if arm_dt > dt { T::zero() } else { tau };
             for (((w, raw), a), b) in self
                 .arm_rate
                 .iter_mut()
@@ -227,20 +259,14 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                 .zip(last.arm.iter())
                 .zip(s.arm_positions.iter())
             {
-                *raw = (*b - *a) / dt;
-                low_pass(w, *raw, dt, tau);
+                *raw = (*b - *a) / arm_dt;
+                low_pass(w, *raw, arm_dt, arm_tau);
             }
-        }
-        let arm_rate = faults::check_arm_rate(
-            &last.arm,
-            &s.arm_positions,
-            dt,
-            cfg.limits.arm_speed,
-            f.encoder_margin,
-        );
-        if arm_rate.is_fault() {
-            // The rate of an implausible step is unknown: the stuck-sensor check must not use it.
-            self.arm_raw = [T::zero(); NA];
+            if arm_dt > dt {
+                // An average over a gap says nothing of the joint's rate just before the next reading:
+                // the stuck-sensor check must not take a joint that is at rest now for a stopped one.
+                self.arm_raw = [T::zero(); NA];
+            }
         }
         if enc.is_fault() {
             return Err(enc);
