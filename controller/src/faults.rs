@@ -184,6 +184,21 @@ pub fn check_arm_trusting<T: RealField + Copy, const NA: usize>(
     }
 }
 
+/// Whether a joint at `x` is on (or beyond) the position limit that `direction` points to, within
+/// `tolerance`: x >= upper - tolerance with direction > 0, or x <= lower + tolerance with
+/// direction < 0. `direction` is a rate (the rate check: the joint was moving towards the limit) or an
+/// acceleration (the residual: the joint is pushed against it); zero points to neither limit. A joint
+/// there may be held by its end stop, which the controller's model does not have.
+pub fn on_limit_towards<T: RealField + Copy>(
+    x: T,
+    (lower, upper): (T, T),
+    direction: T,
+    tolerance: T,
+) -> bool {
+    (x >= upper - tolerance && direction > T::zero())
+        || (x <= lower + tolerance && direction < T::zero())
+}
+
 /// Checks the clock: dt = now - before against the configured period.
 pub fn check_clock<T: RealField + Copy>(dt: T, period: T, f: &FaultConfig<T>) -> FaultCode {
     if !dt.is_finite() {
@@ -267,5 +282,28 @@ pub fn check_arm_rate<T: RealField + Copy, const NA: usize>(
         FaultCode::None
     } else {
         FaultCode::ArmJump
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::on_limit_towards;
+
+    #[test]
+    fn a_joint_is_on_the_limit_its_direction_points_to() {
+        let (limits, tolerance) = ((-1.0, 2.0), 1e-3);
+        // On, within the tolerance of, and beyond the upper limit, moving or pushed towards it.
+        assert!(on_limit_towards(2.0, limits, 0.5, tolerance));
+        assert!(on_limit_towards(2.0 - 0.5e-3, limits, 0.5, tolerance));
+        assert!(on_limit_towards(2.1, limits, 0.5, tolerance));
+        // The same at the lower limit.
+        assert!(on_limit_towards(-1.0, limits, -0.5, tolerance));
+        assert!(on_limit_towards(-1.1, limits, -0.5, tolerance));
+        // Pointing away from the limit it is on, or nowhere, or inside the range.
+        assert!(!on_limit_towards(2.0, limits, -0.5, tolerance));
+        assert!(!on_limit_towards(-1.0, limits, 0.5, tolerance));
+        assert!(!on_limit_towards(2.0, limits, 0.0, tolerance));
+        assert!(!on_limit_towards(2.0 - 2e-3, limits, 0.5, tolerance));
+        assert!(!on_limit_towards(0.5, limits, 0.5, tolerance));
     }
 }

@@ -29,6 +29,28 @@ faults:
     )
 }
 
+/// arm7 as the random fault soak ran it: ideal motors, fine encoders, quiet arm sensors, the plant
+/// and the controller at 1 kHz, both learning controllers, logged every period; `duration` s from
+/// (`start`, `start`) with heading 0 (-5 m: the start-up transient; 0: on the reference).
+fn arm7_text(duration: f64, start: f64, seed: u64, faults: &str) -> String {
+    format!(
+        "robot: arm7
+duration: {duration:?}
+plant_rate: 1000.0
+controller_rate: 1000.0
+log_rate: 1000.0
+seed: {seed}
+runs: [nn, computed_torque_nn]
+start: {{ x: {start:?}, y: {start:?}, theta_deg: 0.0 }}
+sensors: {{ encoder_ppr: 250000, quadrature: 4 }}
+motor: {{ kind: ideal }}
+friction: {{ a0: 0.2, a1: 0.02, a2: 0.01 }}
+controller: {{ k6: 0.001, learning_rate: 10.0, vehicle_learning_rate: 50.0, w_max: 100.0 }}
+faults:
+{faults}"
+    )
+}
+
 fn parse_error(faults: &str) -> String {
     match Scenario::parse(&text(faults), Path::new("scenarios/x.yaml")) {
         Ok(_) => panic!("accepted: {faults}"),
@@ -196,23 +218,14 @@ fn a_sensor_stuck_on_a_slow_joint_is_seen_by_the_residual() {
 /// exemptions one by one.
 #[test]
 fn joints_held_by_their_end_stops_are_not_stuck_sensors() {
-    let text = "robot: arm7
-duration: 4.0
-plant_rate: 1000.0
-controller_rate: 1000.0
-log_rate: 1000.0
-seed: 537
-runs: [nn, computed_torque_nn]
-start: { x: -5.0, y: -5.0, theta_deg: 0.0 }
-sensors: { encoder_ppr: 250000, quadrature: 4 }
-motor: { kind: ideal }
-friction: { a0: 0.2, a1: 0.02, a2: 0.01 }
-controller: { k6: 0.001, learning_rate: 10.0, vehicle_learning_rate: 50.0, w_max: 100.0 }
-faults:
-  - { at: 2.2406297120673875, duration: 0.3716285248317338, kind: encoder_frozen, wheel: right }
-";
+    let text = arm7_text(
+        4.0,
+        -5.0,
+        537,
+        "  - { at: 2.2406297120673875, duration: 0.3716285248317338, kind: encoder_frozen, wheel: right }\n",
+    );
     let path = Path::new("<arm7 stops>");
-    let s = Scenario::parse(text, path).expect("scenario");
+    let s = Scenario::parse(&text, path).expect("scenario");
     let runs = controller::sim_run!(arm7, &s, path, None, &mut |_, _| {}).expect("run");
     let limits: Vec<(f64, f64)> = arm7::ARM_JOINTS
         .iter()
@@ -254,23 +267,14 @@ faults:
 /// stayed `arm_stale` to its end.
 #[test]
 fn the_arm_rates_after_a_gap_in_the_readings_span_the_gap() {
-    let text = "robot: arm7
-duration: 2.0
-plant_rate: 1000.0
-controller_rate: 1000.0
-log_rate: 1000.0
-seed: 1
-runs: [nn, computed_torque_nn]
-start: { x: 0.0, y: 0.0, theta_deg: 0.0 }
-sensors: { encoder_ppr: 250000, quadrature: 4 }
-motor: { kind: ideal }
-friction: { a0: 0.2, a1: 0.02, a2: 0.01 }
-controller: { k6: 0.001, learning_rate: 10.0, vehicle_learning_rate: 50.0, w_max: 100.0 }
-faults:
-  - { at: 1.0, duration: 0.3563115366235502, kind: arm_nan, joint: 0 }
-";
+    let text = arm7_text(
+        2.0,
+        0.0,
+        1,
+        "  - { at: 1.0, duration: 0.3563115366235502, kind: arm_nan, joint: 0 }\n",
+    );
     let path = Path::new("<arm7 gap>");
-    let s = Scenario::parse(text, path).expect("scenario");
+    let s = Scenario::parse(&text, path).expect("scenario");
     let runs = controller::sim_run!(arm7, &s, path, None, &mut |_, _| {}).expect("run");
     for r in &runs {
         let name = &r.metrics.controller;

@@ -161,14 +161,12 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
             // stop, a force the model does not have: no motion is predicted. Pushed inwards, it obeys
             // the residual like any other joint.
             let tolerance = cfg.faults.arm_resolution;
-            let held =
-                reading
-                    .get(j)
-                    .zip(lim.arm_position.get(j))
-                    .is_some_and(|(x, (lower, upper))| {
-                        (*x >= *upper - tolerance && a > T::zero())
-                            || (*x <= *lower + tolerance && a < T::zero())
-                    });
+            let held = reading
+                .get(j)
+                .zip(lim.arm_position.get(j))
+                .is_some_and(|(x, limits)| {
+                    crate::faults::on_limit_towards(*x, *limits, a, tolerance)
+                });
             if held {
                 *rate = T::zero();
                 *moved = T::zero();

@@ -169,7 +169,6 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         // The arm's period: longer than dt when bad arm samples came between (then equal to the bit
         // otherwise, since both differences start from the same stamp).
         let arm_dt = s.time - self.arm_time;
-        let arm_time = self.arm_time;
         let clock = faults::check_clock(dt, cfg.period, &f);
         let raw = [
             count_increment(last.counts[0], s.wheel_counts[0]),
@@ -189,9 +188,6 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             _ => {}
         }
         self.last = Some(sample);
-        if !arm.is_fault() {
-            self.arm_time = s.time;
-        }
         let (dn, enc) = self.wheel_increments(raw, dt, cfg);
         let [ds, dth] = self.odometry.update_with(dn, &self.factors.geometry);
         // After a long gap the filtered rates are stale: restart them from the average over the gap.
@@ -226,10 +222,10 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             .zip(s.arm_positions.iter())
             .zip(self.arm_raw.iter())
             .zip(cfg.limits.arm_position.iter())
-            .any(|(((a, b), w), (lower, upper))| {
-                let at_stop = (*b >= *upper - tolerance && *w > T::zero())
-                    || (*b <= *lower + tolerance && *w < T::zero());
-                a == b && w.abs() > f.arm_stale_speed && !at_stop
+            .any(|(((a, b), w), limits)| {
+                a == b
+                    && w.abs() > f.arm_stale_speed
+                    && !faults::on_limit_towards(*b, *limits, *w, tolerance)
             });
         let arm_rate = faults::check_arm_rate(
             &last.arm,
@@ -244,28 +240,34 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             self.arm_raw = [T::zero(); NA];
         }
         if stuck {
+            // The stuck reading is not accepted: the last accepted one and its time stamp stay.
             if let Some(l) = self.last.as_mut() {
                 l.arm = last.arm;
             }
-            self.arm_time = arm_time;
-        } else if !arm_rate.is_fault() {
-            // After a gap in the arm readings the filtered rates are stale: restart them from the
-            // average over the gap.
-            let arm_tau = if arm_dt > dt { T::zero() } else { tau };
-            for (((w, raw), a), b) in self
-                .arm_rate
-                .iter_mut()
-                .zip(self.arm_raw.iter_mut())
-                .zip(last.arm.iter())
-                .zip(s.arm_positions.iter())
-            {
-                *raw = (*b - *a) / arm_dt;
-                low_pass(w, *raw, arm_dt, arm_tau);
-            }
-            if arm_dt > dt {
-                // An average over a gap says nothing of the joint's rate just before the next reading:
-                // the stuck-sensor check must not take a joint that is at rest now for a stopped one.
-                self.arm_raw = [T::zero(); NA];
+        } else {
+            // This reading is the last accepted one now (a bad arm sample returned above and keeps
+            // the earlier one with its stamp).
+            self.arm_time = s.time;
+            if !arm_rate.is_fault() {
+                // After a gap in the arm readings the filtered rates are stale: restart them from
+                // the average over the gap.
+                let arm_tau = if arm_dt > dt { T::zero() } else { tau };
+                for (((w, raw), a), b) in self
+                    .arm_rate
+                    .iter_mut()
+                    .zip(self.arm_raw.iter_mut())
+                    .zip(last.arm.iter())
+                    .zip(s.arm_positions.iter())
+                {
+                    *raw = (*b - *a) / arm_dt;
+                    low_pass(w, *raw, arm_dt, arm_tau);
+                }
+                if arm_dt > dt {
+                    // An average over a gap says nothing of the joint's rate just before the next
+                    // reading: the stuck-sensor check must not take a joint that is at rest now for
+                    // a stopped one.
+                    self.arm_raw = [T::zero(); NA];
+                }
             }
         }
         if enc.is_fault() {

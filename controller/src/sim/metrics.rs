@@ -143,6 +143,51 @@ impl Accumulator {
         m.rms_position_second_half = rms(self.sum_sq[1][0], self.n[1]);
         m.rms_heading_second_half = rms(self.sum_sq[1][1], self.n[1]);
         m.rms_arm_second_half = rms(self.sum_sq[1][2], self.n[1]);
+        // Without a normal-operation sample (in the run, or in its second half) there is no largest
+        // error either: NaN (null in metrics.json, as the RMS errors), where 0 would read as perfect
+        // tracking.
+        if self.n[0] == 0 {
+            m.max_position_error = f64::NAN;
+            m.max_heading_error = f64::NAN;
+            m.max_arm_error = f64::NAN;
+        }
+        if self.n[1] == 0 {
+            m.max_position_error_second_half = f64::NAN;
+            m.max_arm_error_second_half = f64::NAN;
+        }
         self.m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Accumulator;
+
+    /// The largest errors are over normal-operation samples, as the RMS errors: NaN (null in
+    /// metrics.json) where there is none, in the whole run or in its second half.
+    #[test]
+    fn the_largest_errors_without_samples_are_nan() {
+        let m = Accumulator::new("nn", 10.0).finish();
+        assert!(m.max_position_error.is_nan() && m.max_heading_error.is_nan());
+        assert!(m.max_arm_error.is_nan() && m.rms_position.is_nan());
+        assert!(m.max_position_error_second_half.is_nan() && m.max_arm_error_second_half.is_nan());
+        let mut a = Accumulator::new("nn", 10.0);
+        a.add_errors(1.0, 0.5, -0.2, 0.1);
+        let m = a.finish();
+        assert_eq!(
+            (m.max_position_error, m.max_heading_error, m.max_arm_error),
+            (0.5, 0.2, 0.1)
+        );
+        assert!(m.max_position_error_second_half.is_nan() && m.rms_position_second_half.is_nan());
+        let mut a = Accumulator::new("nn", 10.0);
+        a.add_errors(6.0, 0.5, -0.2, 0.1);
+        let m = a.finish();
+        assert_eq!(
+            (
+                m.max_position_error_second_half,
+                m.max_arm_error_second_half
+            ),
+            (0.5, 0.1)
+        );
     }
 }

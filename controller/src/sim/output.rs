@@ -267,8 +267,8 @@ pub fn table_header() -> String {
 /// One line of the summary table (units: m, rad, rad, m, N m, -, ms; the wall time is the whole
 /// scenario's, the same on each of its lines).
 pub fn table_line(scenario: &str, m: &Metrics, wall_ms: f64) -> String {
-    // A second half without a sample in normal operation has no RMS (NaN in the metrics, null in
-    // metrics.json): the table shows a dash.
+    // A run (or its second half) without a sample in normal operation has no RMS and no largest
+    // error (NaN in the metrics, null in metrics.json): the table shows a dash.
     let rms = |x: f64| {
         if x.is_finite() {
             format!("{x:.3e}")
@@ -276,14 +276,21 @@ pub fn table_line(scenario: &str, m: &Metrics, wall_ms: f64) -> String {
             "-".to_string()
         }
     };
+    let fixed = |x: f64| {
+        if x.is_finite() {
+            format!("{x:.3}")
+        } else {
+            "-".to_string()
+        }
+    };
     format!(
-        "{:<28} {:<20} {:>11} {:>11} {:>11} {:>10.3} {:>9.3} {:>9.3} {:>6.0}ms",
+        "{:<28} {:<20} {:>11} {:>11} {:>11} {:>10} {:>9.3} {:>9.3} {:>6.0}ms",
         scenario,
         m.controller,
         rms(m.rms_position_second_half),
         rms(m.rms_heading_second_half),
         rms(m.rms_arm_second_half),
-        m.max_position_error,
+        fixed(m.max_position_error),
         m.peak_wheel_torque,
         m.final_weight_norm_vehicle,
         wall_ms
@@ -294,8 +301,8 @@ pub fn table_line(scenario: &str, m: &Metrics, wall_ms: f64) -> String {
 mod tests {
     use super::{Metrics, table_line};
 
-    /// A run without a normal-operation sample in its second half prints dashes, not NaN; a run with
-    /// them prints the figures as before.
+    /// A run without a normal-operation sample in its second half prints dashes, not NaN, and so does
+    /// one without any (its largest error too); a run with them prints the figures as before.
     #[test]
     fn a_second_half_without_samples_prints_dashes() {
         let m = Metrics {
@@ -303,6 +310,7 @@ mod tests {
             rms_position_second_half: f64::NAN,
             rms_heading_second_half: f64::NAN,
             rms_arm_second_half: f64::NAN,
+            max_position_error: 7.131,
             ..Metrics::default()
         };
         let line = table_line("s", &m, 1.0);
@@ -310,6 +318,18 @@ mod tests {
         assert_eq!(
             line.split_whitespace().filter(|w| *w == "-").count(),
             3,
+            "{line}"
+        );
+        assert!(line.contains("      7.131 "), "{line}");
+        let none = Metrics {
+            max_position_error: f64::NAN,
+            ..m.clone()
+        };
+        let line = table_line("s", &none, 1.0);
+        assert!(!line.contains("NaN"), "{line}");
+        assert_eq!(
+            line.split_whitespace().filter(|w| *w == "-").count(),
+            4,
             "{line}"
         );
         let m = Metrics {
