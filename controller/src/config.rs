@@ -121,6 +121,10 @@ pub struct Limits<T, const NA: usize> {
     pub arm_position: [(T, T); NA],
     /// Largest plausible arm joint speed, rad/s or m/s (larger jumps between samples are faults).
     pub arm_speed: T,
+    /// |rate| limit of each arm joint, rad/s or m/s (the URDF's `velocity`; +inf for none): the law's
+    /// desired joint rate qdot_rd + Lambda e_r is limited to it, so that a large position error (after a
+    /// fault, or at the start) does not drive a joint beyond its rated speed.
+    pub arm_velocity: [T; NA],
 }
 
 /// What learning does while an actuator saturates.
@@ -313,6 +317,7 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 omega_command: lit(4.0),
                 arm_position: [(lit(-core::f64::consts::PI), lit(core::f64::consts::PI)); NA],
                 arm_speed: lit(20.0),
+                arm_velocity: [lit(f64::INFINITY); NA],
             },
             estimator: EstimatorConfig {
                 counts_per_turn: lit::<T>(600.0 * 4.0) * motor.gear_ratio,
@@ -396,6 +401,12 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 && a.effort > 0.0
             {
                 *e = lit(a.effort);
+            }
+            if let Some(v) = c.limits.arm_velocity.get_mut(j)
+                && a.velocity.is_finite()
+                && a.velocity > 0.0
+            {
+                *v = lit(a.velocity);
             }
             if let Some(r) = c.reference.arm.get_mut(j) {
                 r.bias = lit(centre);
@@ -525,6 +536,16 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
         pos("limits.v_command", l.v_command)?;
         pos("limits.omega_command", l.omega_command)?;
         pos("limits.arm_speed", l.arm_speed)?;
+        // Positive; +inf stands for no limit.
+        if l.arm_velocity
+            .iter()
+            .any(|v| v.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater))
+        {
+            return Err(Error::Config {
+                field: "limits.arm_velocity",
+                problem: "must be positive (+inf for none)",
+            });
+        }
         for (lo, hi) in &l.arm_position {
             finite("limits.arm_position", *lo)?;
             finite("limits.arm_position", *hi)?;

@@ -333,11 +333,30 @@ where
                 .map_or(T::zero(), |(a, b)| *a - *b)
         });
         let lam = |j: usize| g.lambda.get(j).copied().unwrap_or_else(T::zero);
-        let r: [T; NA] = core::array::from_fn(|j| {
-            e_r_dot
+        // The desired joint rate qdot_rd + Lambda e_r, limited to the joint's rated speed
+        // (`limits.arm_velocity`): Some(limited rate) where the limit holds it, None where it does not
+        // (the rate and r = edot_r + Lambda e_r are then exactly those of the unlimited law).
+        let limited: [Option<T>; NA] = core::array::from_fn(|j| {
+            let desired = rs
+                .qd
                 .get(j)
                 .zip(e_r.get(j))
-                .map_or(T::zero(), |(d, x)| *d + lam(j) * *x)
+                .map_or(T::zero(), |(a, b)| *a + lam(j) * *b);
+            let v = lim.arm_velocity.get(j).copied().unwrap_or_else(T::zero);
+            // A non-finite rate is left to the final guard, as without the limit.
+            match clamp_abs(desired, v) {
+                (rate, true) if desired.is_finite() => Some(rate),
+                _ => None,
+            }
+        });
+        let r: [T; NA] = core::array::from_fn(|j| {
+            match (limited.get(j).copied().flatten(), self.est.arm_rate.get(j)) {
+                (Some(rate), Some(w)) => rate - *w,
+                _ => e_r_dot
+                    .get(j)
+                    .zip(e_r.get(j))
+                    .map_or(T::zero(), |(d, x)| *d + lam(j) * *x),
+            }
         });
 
         // Configuration of the base frame: the axle midpoint sits at a in the base frame.
@@ -395,22 +414,27 @@ where
         // need only Bbar (and Mbar when the monitor runs, Gbar with the gravity feedforward).
         let mut ff = SVector::<T, NV>::zeros();
         let (mbar, bbar) = if cfg.mode.uses_model() {
+            // A limited desired rate is constant: its derivative is zero (as for a limited v_c).
             let nu_d = stack::<T, NV, NA>(
                 v_c,
-                &core::array::from_fn(|j| {
-                    rs.qd
+                &core::array::from_fn(|j| match limited.get(j).copied().flatten() {
+                    Some(rate) => rate,
+                    None => rs
+                        .qd
                         .get(j)
                         .zip(e_r.get(j))
-                        .map_or(T::zero(), |(a, b)| *a + lam(j) * *b)
+                        .map_or(T::zero(), |(a, b)| *a + lam(j) * *b),
                 }),
             );
             let nudot_d = stack::<T, NV, NA>(
                 v_c_dot,
-                &core::array::from_fn(|j| {
-                    rs.qdd
+                &core::array::from_fn(|j| match limited.get(j).copied().flatten() {
+                    Some(_) => T::zero(),
+                    None => rs
+                        .qdd
                         .get(j)
                         .zip(e_r_dot.get(j))
-                        .map_or(T::zero(), |(a, b)| *a + lam(j) * *b)
+                        .map_or(T::zero(), |(a, b)| *a + lam(j) * *b),
                 }),
             );
             // The model's inverse dynamics tau_ff = Bbar^+ (Mbar nudot_d + Cbar(q, nu_d) nu_d + Gbar), Cbar

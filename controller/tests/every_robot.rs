@@ -36,7 +36,7 @@ fn get_all(runs: &[run::RunResult]) -> impl Iterator<Item = &Metrics> {
 }
 
 /// Reference amplitudes of `Config::for_arm`: centred in the URDF range, inside its middle half and
-/// below half the velocity limit.
+/// below half the velocity limit; the position, effort and rate limits are the URDF's.
 #[test]
 fn references_fit_the_urdf_limits() {
     fn check<const NA: usize>(joints: &[model::ArmJoint; NA]) {
@@ -52,6 +52,9 @@ fn references_fit_the_urdf_limits() {
             }
             if a.velocity.is_finite() {
                 assert!(r.amp * r.freq <= 0.5 * a.velocity + 1e-12, "{}", a.name);
+                assert_eq!(c.limits.arm_velocity[j], a.velocity, "{}", a.name);
+            } else {
+                assert_eq!(c.limits.arm_velocity[j], f64::INFINITY, "{}", a.name);
             }
             if a.effort.is_finite() {
                 assert_eq!(c.limits.arm_effort[j], a.effort);
