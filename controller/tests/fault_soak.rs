@@ -1,22 +1,28 @@
-//! Soak: many short closed loops of the paper's robot on the experiment-like configuration (100 Hz,
-//! quantised encoders, PWM, friction, arm noise), each with a random fault schedule and a random plant.
+//! Soak: many short closed loops with a random fault schedule each: the paper's robot on the
+//! experiment-like configuration (100 Hz, quantised encoders, PWM, friction, arm noise, a random
+//! plant), and arm7 (a 7-DoF arm on the base, 10 coordinates) on its default configuration (1 kHz,
+//! ideal actuators, both learning controllers) from 7 m off the reference.
 //!
 //! Invariants of every loop: the run completes (no panic, no plant failure), every command is finite
 //! and within its limits (the run's `non_finite_commands` and `out_of_limit_commands` are 0), the
 //! network weights stay finite, and after the last fault has ended the controller is back in normal
-//! operation (fault code `None`) for the last 0.3 s of the run.
+//! operation (fault code `None`) for the rest of the run (the last 0.3 s on the paper robot, 0.4 s on
+//! arm7).
 //!
-//! `cargo test` runs 32 schedules; the ignored test runs 10 000 in release, as CI does:
-//! `cargo test --release -p controller --features sim --test fault_soak -- --ignored`.
+//! `cargo test` runs 32 paper and 4 arm7 schedules; the ignored tests run 10 000 and 1 000 in release,
+//! as CI does: `cargo test --release -p controller --features sim --test fault_soak -- --ignored`.
 //!
 //! The schedules are drawn from a fixed seed ([`SEED`]), so every run of the soak, CI's included, checks
 //! the same loops on any machine and a failure reproduces. `PROPTEST_RNG_SEED=<u64>` draws another set
-//! (the way to search for new failures); a schedule found that way belongs in `schedules_the_soak_found`.
+//! (the way to search for new failures); a schedule found that way belongs in `schedules_the_soak_found`
+//! (or `arm7_schedules_the_soak_found`).
 #![cfg(feature = "sim")]
+
+mod common_arm7;
 
 use controller::sim::faults::KINDS;
 use controller::sim::scenario::Scenario;
-use model::paper;
+use model::{arm7, paper};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use std::path::Path;
@@ -36,11 +42,16 @@ fn config(cases: u32) -> ProptestConfig {
 /// One random fault: kind index, start, length, wheel, joint, a magnitude in [0, 1].
 type FaultDraw = (usize, f64, f64, bool, usize, f64);
 
-/// The scenario text of one loop: 3 s of the fig9_experiment configuration.
-fn scenario(faults: &[FaultDraw], mass: f64, inertia: f64, a0: f64, seed: u64) -> String {
+/// The scenario's `faults` entries of a schedule. A payload goes on `payload_link`; a robot without
+/// symbolic parameters (None) has no payload faults, so they are left out.
+fn fault_list(faults: &[FaultDraw], payload_link: Option<&str>) -> String {
     let mut list = String::new();
     for &(k, at, duration, right, joint, x) in faults {
         let (kind, _) = KINDS[k % KINDS.len()];
+        if kind == "payload" && payload_link.is_none() {
+            continue;
+        }
+        let link = payload_link.unwrap_or_default();
         let wheel = if right { "right" } else { "left" };
         let extra = match kind {
             "encoder_glitch" => format!(", wheel: {wheel}, counts: {}", 1 + (x * 20000.0) as i64),
@@ -49,13 +60,19 @@ fn scenario(faults: &[FaultDraw], mass: f64, inertia: f64, a0: f64, seed: u64) -
             "wheel_slip" => format!(", wheel: {wheel}, traction: {}", 0.9 * x),
             "arm_nan" | "arm_inf" | "arm_stuck" => format!(", joint: {joint}"),
             "time_backwards" | "time_forward" => format!(", offset: {}", 0.001 + x),
-            "payload" => format!(", link: link2, mass: {}", 5.0 * x),
+            "payload" => format!(", link: {link}, mass: {}", 5.0 * x),
             _ => String::new(),
         };
         list.push_str(&format!(
             "  - {{ at: {at}, duration: {duration}, kind: {kind}{extra} }}\n"
         ));
     }
+    list
+}
+
+/// The scenario text of one paper-robot loop: 3 s of the fig9_experiment configuration.
+fn scenario(faults: &[FaultDraw], mass: f64, inertia: f64, a0: f64, seed: u64) -> String {
+    let list = fault_list(faults, Some("link2"));
     format!(
         "robot: paper
 duration: 3.0
@@ -79,14 +96,33 @@ faults:
     )
 }
 
-/// Runs one loop and checks its invariants.
+/// Runs one paper-robot loop and checks its invariants.
 fn check(faults: &[FaultDraw], mass: f64, inertia: f64, a0: f64, seed: u64) -> Result<(), String> {
     let text = scenario(faults, mass, inertia, a0, seed);
     let path = Path::new("<soak>");
     let s = Scenario::parse(&text, path).map_err(|e| format!("{e}\n{text}"))?;
     let runs = controller::sim_run!(paper, &s, path, None, &mut |_, _| {})
         .map_err(|e| format!("run failed: {e}\n{text}"))?;
-    for r in &runs {
+    invariants(&runs, 2.7, &text)
+}
+
+/// Runs one arm7 loop and checks its invariants.
+fn check_arm7(list: &str, start: f64, seed: u64) -> Result<(), String> {
+    let text = common_arm7::arm7_text(4.0, 100.0, start, seed, list);
+    let path = Path::new("<arm7 soak>");
+    let s = Scenario::parse(&text, path).map_err(|e| format!("{e}\n{text}"))?;
+    let runs = controller::sim_run!(arm7, &s, path, None, &mut |_, _| {})
+        .map_err(|e| format!("run failed: {e}\n{text}"))?;
+    invariants(&runs, 3.6, &text)
+}
+
+/// The invariants of the module documentation for every run, with normal operation from `tail_from` s.
+fn invariants(
+    runs: &[controller::sim::run::RunResult],
+    tail_from: f64,
+    text: &str,
+) -> Result<(), String> {
+    for r in runs {
         let f = &r.faults;
         if f.non_finite_commands != 0 || f.out_of_limit_commands != 0 {
             return Err(format!(
@@ -98,10 +134,13 @@ fn check(faults: &[FaultDraw], mass: f64, inertia: f64, a0: f64, seed: u64) -> R
         if !(m.max_weight_norm_vehicle.is_finite() && m.max_weight_norm_arm.is_finite()) {
             return Err(format!("weights not finite\n{text}"));
         }
-        let tail: Vec<_> = r.rows.iter().filter(|row| row.t >= 2.7).collect();
+        let tail: Vec<_> = r.rows.iter().filter(|row| row.t >= tail_from).collect();
         if tail.is_empty() || tail.iter().any(|row| row.fault != 0) {
             let codes: Vec<u8> = tail.iter().map(|row| row.fault).collect();
-            return Err(format!("not recovered at the end: codes {codes:?}\n{text}"));
+            return Err(format!(
+                "{} not recovered at the end: codes {codes:?}\n{text}",
+                r.metrics.controller
+            ));
         }
     }
     Ok(())
@@ -117,6 +156,22 @@ fn schedule() -> impl Strategy<Value = Vec<FaultDraw>> {
             0.0..0.4f64,
             any::<bool>(),
             0..2usize,
+            0.0..1.0f64,
+        ),
+        1..=3,
+    )
+}
+
+/// A random arm7 schedule: one to three faults (on any of its seven joints) starting in [1.0, 2.5] s,
+/// each at most 0.4 s long, so that the last one ends by 2.9 s and the run has 1.1 s to recover.
+fn arm7_schedule() -> impl Strategy<Value = Vec<FaultDraw>> {
+    prop::collection::vec(
+        (
+            0..KINDS.len(),
+            1.0..2.5f64,
+            0.0..0.4f64,
+            any::<bool>(),
+            0..7usize,
             0.0..1.0f64,
         ),
         1..=3,
@@ -149,6 +204,60 @@ proptest! {
         seed in 0..1000u64,
     ) {
         check(&faults, mass, inertia, a0, seed).map_err(TestCaseError::fail)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(config(4))]
+    #[test]
+    fn arm7_random_fault_schedules_keep_the_invariants(
+        faults in arm7_schedule(),
+        seed in 0..1000u64,
+    ) {
+        check_arm7(&fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(config(1_000))]
+    #[test]
+    #[ignore = "1 000 closed loops of arm7: run in release (CI does)"]
+    fn a_thousand_arm7_fault_schedules_keep_the_invariants(
+        faults in arm7_schedule(),
+        seed in 0..1000u64,
+    ) {
+        check_arm7(&fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
+    }
+}
+
+/// Schedules of a random arm7 soak started on the reference (1 400 schedules, 2026-12-17) that did not
+/// end in normal operation, kept as regressions. In both, after arm sensor faults or frozen and glitched
+/// counters, the law drove the arm's joints far beyond their URDF speed of 2.1 rad/s (Lambda times a
+/// large error), the arm's reaction spun the base, and the wheels' speed then exceeded the encoder
+/// plausibility bound (`encoder_jump` to the end): the desired joint rate is limited since
+/// (docs/design.md).
+#[test]
+fn arm7_schedules_the_soak_found() {
+    let cases = [
+        (
+            "  - { at: 1.034692002461966, duration: 0.08961992896277766, kind: arm_stuck, joint: 1 }
+  - { at: 2.278830921482994, duration: 0.15595829045337536, kind: arm_nan, joint: 4 }
+  - { at: 1.7931227609466998, duration: 0.3525910730911658, kind: arm_inf, joint: 4 }
+",
+            408,
+        ),
+        (
+            "  - { at: 1.8390587534338652, duration: 0.3601623442194732, kind: encoder_frozen, wheel: right }
+  - { at: 1.3090315529260157, duration: 0.3337854974295795, kind: encoder_glitch, wheel: right, counts: 8757 }
+  - { at: 1.5706924800536555, duration: 0.2304974803698816, kind: overrun }
+",
+            517,
+        ),
+    ];
+    for (list, seed) in cases {
+        if let Err(e) = check_arm7(list, 0.0, seed) {
+            panic!("{e}");
+        }
     }
 }
 

@@ -3,6 +3,10 @@
 //! filled in.
 #![cfg(feature = "sim")]
 
+mod common_arm7;
+
+use common_arm7::arm7_text;
+
 use controller::sim::fault_metrics::FaultMetrics;
 use controller::sim::scenario::Scenario;
 use model::{arm7, paper};
@@ -24,28 +28,6 @@ reference:
 params: {{ iyy_wheel_r: 0.001, iyy_wheel_l: 0.001, ixx_wheel_r: 0.0005, ixx_wheel_l: 0.0005, izz_wheel_r: 0.0005, izz_wheel_l: 0.0005 }}
 friction: {{ a0: 0.2, a1: 0.02, a2: 0.01 }}
 controller: {{ k6: 0.1, learning_rate: 10.0 }}
-faults:
-{faults}"
-    )
-}
-
-/// arm7 as the random fault soak ran it: ideal motors, fine encoders, quiet arm sensors, the plant
-/// and the controller at 1 kHz, both learning controllers, logged every period; `duration` s from
-/// (`start`, `start`) with heading 0 (-5 m: the start-up transient; 0: on the reference).
-fn arm7_text(duration: f64, start: f64, seed: u64, faults: &str) -> String {
-    format!(
-        "robot: arm7
-duration: {duration:?}
-plant_rate: 1000.0
-controller_rate: 1000.0
-log_rate: 1000.0
-seed: {seed}
-runs: [nn, computed_torque_nn]
-start: {{ x: {start:?}, y: {start:?}, theta_deg: 0.0 }}
-sensors: {{ encoder_ppr: 250000, quadrature: 4 }}
-motor: {{ kind: ideal }}
-friction: {{ a0: 0.2, a1: 0.02, a2: 0.01 }}
-controller: {{ k6: 0.001, learning_rate: 10.0, vehicle_learning_rate: 50.0, w_max: 100.0 }}
 faults:
 {faults}"
     )
@@ -220,6 +202,7 @@ fn a_sensor_stuck_on_a_slow_joint_is_seen_by_the_residual() {
 fn joints_held_by_their_end_stops_are_not_stuck_sensors() {
     let text = arm7_text(
         4.0,
+        1000.0,
         -5.0,
         537,
         "  - { at: 2.2406297120673875, duration: 0.3716285248317338, kind: encoder_frozen, wheel: right }\n",
@@ -269,6 +252,7 @@ fn joints_held_by_their_end_stops_are_not_stuck_sensors() {
 fn the_arm_rates_after_a_gap_in_the_readings_span_the_gap() {
     let text = arm7_text(
         2.0,
+        1000.0,
         0.0,
         1,
         "  - { at: 1.0, duration: 0.3563115366235502, kind: arm_nan, joint: 0 }\n",
