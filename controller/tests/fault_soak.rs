@@ -1,28 +1,29 @@
 //! Soak: many short closed loops with a random fault schedule each: the paper's robot on the
 //! experiment-like configuration (100 Hz, quantised encoders, PWM, friction, arm noise, a random
-//! plant), and arm7 (a 7-DoF arm on the base, 10 coordinates) on its default configuration (1 kHz,
-//! ideal actuators, both learning controllers) from 7 m off the reference.
+//! plant), and arm7 (a 7-DoF arm on the base, 10 coordinates) and big13 (torso, 7-DoF arm and head,
+//! 13) on their default configuration (1 kHz, ideal actuators, both learning controllers) from 7 m
+//! off the reference.
 //!
 //! Invariants of every loop: the run completes (no panic, no plant failure), every command is finite
 //! and within its limits (the run's `non_finite_commands` and `out_of_limit_commands` are 0), the
 //! network weights stay finite, and after the last fault has ended the controller is back in normal
 //! operation (fault code `None`) for the rest of the run (the last 0.3 s on the paper robot, 0.4 s on
-//! arm7).
+//! the others).
 //!
-//! `cargo test` runs 32 paper and 4 arm7 schedules; the ignored tests run 10 000 and 1 000 in release,
-//! as CI does: `cargo test --release -p controller --features sim --test fault_soak -- --ignored`.
+//! `cargo test` runs 32 paper, 4 arm7 and 2 big13 schedules; the ignored tests run 10 000, 1 000 and
+//! 300 in release, as CI does: `cargo test --release -p controller --features sim --test fault_soak -- --ignored`.
 //!
 //! The schedules are drawn from a fixed seed ([`SEED`]), so every run of the soak, CI's included, checks
 //! the same loops on any machine and a failure reproduces. `PROPTEST_RNG_SEED=<u64>` draws another set
 //! (the way to search for new failures); a schedule found that way belongs in `schedules_the_soak_found`
-//! (or `arm7_schedules_the_soak_found`).
+//! (or `numeric_robot_schedules_the_soak_found`).
 #![cfg(feature = "sim")]
 
-mod common_arm7;
+mod common_robots;
 
 use controller::sim::faults::KINDS;
 use controller::sim::scenario::Scenario;
-use model::{arm7, paper};
+use model::{arm7, big13, paper};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use std::path::Path;
@@ -106,13 +107,17 @@ fn check(faults: &[FaultDraw], mass: f64, inertia: f64, a0: f64, seed: u64) -> R
     invariants(&runs, 2.7, &text)
 }
 
-/// Runs one arm7 loop and checks its invariants.
-fn check_arm7(list: &str, start: f64, seed: u64) -> Result<(), String> {
-    let text = common_arm7::arm7_text(4.0, 100.0, start, seed, list);
-    let path = Path::new("<arm7 soak>");
+/// Runs one loop of `robot` ("arm7" or "big13", 4 s) and checks its invariants.
+fn check_robot(robot: &str, list: &str, start: f64, seed: u64) -> Result<(), String> {
+    let text = common_robots::robot_text(robot, 4.0, 100.0, start, seed, list);
+    let path = Path::new("<soak>");
     let s = Scenario::parse(&text, path).map_err(|e| format!("{e}\n{text}"))?;
-    let runs = controller::sim_run!(arm7, &s, path, None, &mut |_, _| {})
-        .map_err(|e| format!("run failed: {e}\n{text}"))?;
+    let runs = if robot == "big13" {
+        controller::sim_run!(big13, &s, path, None, &mut |_, _| {})
+    } else {
+        controller::sim_run!(arm7, &s, path, None, &mut |_, _| {})
+    }
+    .map_err(|e| format!("run failed: {e}\n{text}"))?;
     invariants(&runs, 3.6, &text)
 }
 
@@ -162,16 +167,17 @@ fn schedule() -> impl Strategy<Value = Vec<FaultDraw>> {
     )
 }
 
-/// A random arm7 schedule: one to three faults (on any of its seven joints) starting in [1.0, 2.5] s,
-/// each at most 0.4 s long, so that the last one ends by 2.9 s and the run has 1.1 s to recover.
-fn arm7_schedule() -> impl Strategy<Value = Vec<FaultDraw>> {
+/// A random schedule of a robot with `joints` arm joints: one to three faults (on any wheel or joint)
+/// starting in [1.0, 2.5] s, each at most 0.4 s long, so that the last one ends by 2.9 s and the run
+/// has 1.1 s to recover.
+fn robot_schedule(joints: usize) -> impl Strategy<Value = Vec<FaultDraw>> {
     prop::collection::vec(
         (
             0..KINDS.len(),
             1.0..2.5f64,
             0.0..0.4f64,
             any::<bool>(),
-            0..7usize,
+            0..joints,
             0.0..1.0f64,
         ),
         1..=3,
@@ -211,10 +217,10 @@ proptest! {
     #![proptest_config(config(4))]
     #[test]
     fn arm7_random_fault_schedules_keep_the_invariants(
-        faults in arm7_schedule(),
+        faults in robot_schedule(7),
         seed in 0..1000u64,
     ) {
-        check_arm7(&fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
+        check_robot("arm7", &fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
     }
 }
 
@@ -223,23 +229,56 @@ proptest! {
     #[test]
     #[ignore = "1 000 closed loops of arm7: run in release (CI does)"]
     fn a_thousand_arm7_fault_schedules_keep_the_invariants(
-        faults in arm7_schedule(),
+        faults in robot_schedule(7),
         seed in 0..1000u64,
     ) {
-        check_arm7(&fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
+        check_robot("arm7", &fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
     }
 }
 
-/// Schedules of a random arm7 soak started on the reference (1 400 schedules, 2026-12-17) that did not
-/// end in normal operation, kept as regressions. In both, after arm sensor faults or frozen and glitched
-/// counters, the law drove the arm's joints far beyond their URDF speed of 2.1 rad/s (Lambda times a
-/// large error), the arm's reaction spun the base, and the wheels' speed then exceeded the encoder
-/// plausibility bound (`encoder_jump` to the end): the desired joint rate is limited since
-/// (docs/design.md).
+proptest! {
+    #![proptest_config(config(2))]
+    #[test]
+    fn big13_random_fault_schedules_keep_the_invariants(
+        faults in robot_schedule(10),
+        seed in 0..1000u64,
+    ) {
+        check_robot("big13", &fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(config(300))]
+    #[test]
+    #[ignore = "300 closed loops of big13: run in release (CI does)"]
+    fn three_hundred_big13_fault_schedules_keep_the_invariants(
+        faults in robot_schedule(10),
+        seed in 0..1000u64,
+    ) {
+        check_robot("big13", &fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
+    }
+}
+
+/// Schedules random soaks of arm7 and big13 did not end in normal operation on, kept as
+/// regressions. arm7, started on the reference (1 400 schedules, 2026-12-17): after arm sensor faults,
+/// or frozen and glitched counters, the law drove the arm's joints far beyond their URDF speed of
+/// 2.1 rad/s (Lambda times a large error), the arm's reaction spun the base, and the wheels' speed then
+/// exceeded the encoder plausibility bound (`encoder_jump` to the end); the desired joint rate is
+/// limited since (docs/design.md). big13, from the start-up transient (2026-12-18): a glitch on the
+/// left counter while it was frozen moved the frozen reading by 11 338 counts and back, both within
+/// the jump bound; the two steps entered the odometry and the trusted wheel-rate ratio, the predictions
+/// for the frozen wheel turned the heading estimate by 1.8 rad, and the computed-torque run never
+/// recovered. A frozen counter's first step is not motion since (`estimator.rs`). And a counter
+/// frozen through a missed run of 130 periods (an overrun): the stale check compared its last accepted
+/// increment, of one 1 ms period, with the limit for the 131 ms period after the overrun, so the frozen
+/// wheel read as a wheel at rest and the heading estimate jumped by 0.96 rad; the increment is compared
+/// with the limit of its own period since.
 #[test]
-fn arm7_schedules_the_soak_found() {
+fn numeric_robot_schedules_the_soak_found() {
     let cases = [
         (
+            "arm7",
+            0.0,
             "  - { at: 1.034692002461966, duration: 0.08961992896277766, kind: arm_stuck, joint: 1 }
   - { at: 2.278830921482994, duration: 0.15595829045337536, kind: arm_nan, joint: 4 }
   - { at: 1.7931227609466998, duration: 0.3525910730911658, kind: arm_inf, joint: 4 }
@@ -247,16 +286,36 @@ fn arm7_schedules_the_soak_found() {
             408,
         ),
         (
+            "arm7",
+            0.0,
             "  - { at: 1.8390587534338652, duration: 0.3601623442194732, kind: encoder_frozen, wheel: right }
   - { at: 1.3090315529260157, duration: 0.3337854974295795, kind: encoder_glitch, wheel: right, counts: 8757 }
   - { at: 1.5706924800536555, duration: 0.2304974803698816, kind: overrun }
 ",
             517,
         ),
+        (
+            "big13",
+            -5.0,
+            "  - { at: 1.4660739910077698, duration: 0.3718128061989177, kind: arm_nan, joint: 0 }
+  - { at: 2.178160608222243, duration: 0.08485813419687716, kind: encoder_glitch, wheel: left, counts: 11338 }
+  - { at: 2.115156377145202, duration: 0.25142855426978744, kind: encoder_frozen, wheel: left }
+",
+            982,
+        ),
+        (
+            "big13",
+            -5.0,
+            "  - { at: 1.6175188879504223, duration: 0.1297053309773854, kind: overrun }
+  - { at: 1, duration: 0.39308558488026013, kind: overrun }
+  - { at: 1.6160565319517275, duration: 0.3208381270790186, kind: encoder_frozen, wheel: right }
+",
+            198,
+        ),
     ];
-    for (list, seed) in cases {
-        if let Err(e) = check_arm7(list, 0.0, seed) {
-            panic!("{e}");
+    for (robot, start, list, seed) in cases {
+        if let Err(e) = check_robot(robot, list, start, seed) {
+            panic!("{robot}: {e}");
         }
     }
 }

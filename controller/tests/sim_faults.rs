@@ -3,9 +3,9 @@
 //! filled in.
 #![cfg(feature = "sim")]
 
-mod common_arm7;
+mod common_robots;
 
-use common_arm7::arm7_text;
+use common_robots::robot_text;
 
 use controller::sim::fault_metrics::FaultMetrics;
 use controller::sim::scenario::Scenario;
@@ -200,7 +200,8 @@ fn a_sensor_stuck_on_a_slow_joint_is_seen_by_the_residual() {
 /// exemptions one by one.
 #[test]
 fn joints_held_by_their_end_stops_are_not_stuck_sensors() {
-    let text = arm7_text(
+    let text = robot_text(
+        "arm7",
         4.0,
         1000.0,
         -5.0,
@@ -250,7 +251,8 @@ fn joints_held_by_their_end_stops_are_not_stuck_sensors() {
 /// stayed `arm_stale` to its end.
 #[test]
 fn the_arm_rates_after_a_gap_in_the_readings_span_the_gap() {
-    let text = arm7_text(
+    let text = robot_text(
+        "arm7",
         2.0,
         1000.0,
         0.0,
@@ -327,6 +329,31 @@ fn a_slip_is_recovered_with_a_pose_fix_and_not_without() {
         "odometry error {alone} alone, {with_fix} with fixes"
     );
     assert!(fused.recovery_s.is_some_and(|r| r < 4.0), "{fused:?}");
+}
+
+/// A glitch on a counter that is frozen: the frozen reading moves by 60 counts (within the jump
+/// bound, so it looks like one period's motion) and back 0.1 s later, while the counter stays frozen
+/// for 0.3 s. Neither step is motion: found by a random fault soak on big13, where the two steps entered
+/// the odometry and the trusted wheel-rate ratio, and the predictions for the frozen wheel then turned
+/// the heading estimate by 1.8 rad. Here, before the fix, the estimate ended 0.62 m and 0.81 rad off
+/// the true pose; the predictions alone leave about 1 cm.
+#[test]
+fn a_glitch_on_a_frozen_counter_is_not_motion() {
+    let t = text(
+        "  - { at: 2.0, duration: 0.3, kind: encoder_frozen, wheel: left }
+  - { at: 2.1, duration: 0.1, kind: encoder_glitch, wheel: left, counts: 60 }
+",
+    );
+    let path = Path::new("<glitch on a frozen counter>");
+    let s = Scenario::parse(&t, path).expect("scenario");
+    let runs = controller::sim_run!(paper, &s, path, None, &mut |_, _| {}).expect("runs");
+    let end = runs[0].rows.last().expect("rows");
+    let position = (end.pose[0] - end.estimate[0]).hypot(end.pose[1] - end.estimate[1]);
+    let heading = (end.pose[2] - end.estimate[2]).abs();
+    assert!(
+        position < 0.05 && heading < 0.02,
+        "odometry {position} m and {heading} rad off at the end"
+    );
 }
 
 #[test]

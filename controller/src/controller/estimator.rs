@@ -25,6 +25,10 @@ pub(super) struct Estimator<T, const NA: usize> {
     /// Per wheel, its last increment that passed the encoder checks (whatever the other wheel's did),
     /// counts.
     accepted: [i32; 2],
+    /// Per wheel, the stale limit (counts) over the period its accepted increment came from: the
+    /// increment is compared with the limit of its own period, not of the current one, which after a
+    /// clock jump (a missed run of periods) is many times longer.
+    accepted_limit: [T; 2],
     /// Per wheel: its counter was found frozen and has not moved since. Its last moving increment is
     /// kept in `accepted`, so that the counter stays stale while the other wheel turns even once the
     /// robot has stopped (a frozen counter at rest reads like a wheel at rest).
@@ -99,6 +103,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             arm_rate: [T::zero(); NA],
             trusted_rates: None,
             accepted: [0; 2],
+            accepted_limit: [T::zero(); 2],
             frozen: [false; 2],
             arm_raw: [T::zero(); NA],
             arm_previous: None,
@@ -290,13 +295,21 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
     ///
     /// Wheel i's increment is implausible when |dn_i| exceeds [`faults::max_count_increment`] at the
     /// speed of [`faults::wheel_speed_bound`] (`EncoderJump`), or when dn_i = 0 while both its own last
-    /// accepted increment and the other wheel's increment scaled by the ratio of the trusted wheel rates
-    /// give a rim speed above `faults.stale_fraction * limits.v_command` (`EncoderStale`: a counter
+    /// accepted increment (over the period it came from) and the other wheel's increment scaled by the
+    /// ratio of the trusted wheel rates (over this one) give a rim speed above
+    /// `faults.stale_fraction * limits.v_command` (`EncoderStale`: a counter
     /// cannot stop within one period from such a speed). An implausible increment is replaced by that
     /// prediction, dn_i = dn_j w_i / w_j (the robot keeps its curvature, as it does under a held
     /// command), or, when both are implausible, by the trusted rates times dt. The trusted rates are
     /// updated from samples whose increments are both plausible and at least 3 counts; a wheel's last
     /// accepted increment from each of its own plausible increments, whatever the other wheel's.
+    ///
+    /// The first nonzero increment of a counter found frozen is not one period's motion either, even
+    /// within the jump bound: a counter that resumes delivers the motion of the whole freeze at once,
+    /// which the predictions have already integrated, and one that moves while it should be frozen (a
+    /// glitch on a frozen counter) delivers an offset. It is replaced by the prediction as well, without
+    /// a fault code of its own, and it updates neither the trusted rates nor the wheel's last accepted
+    /// increment.
     fn wheel_increments(
         &mut self,
         raw: [i32; 2],
@@ -317,6 +330,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         };
         let limit = self.factors.stale_rate * dt / k;
         let accepted = self.accepted;
+        let accepted_limit = self.accepted_limit;
         let frozen = self.frozen;
         // A counter already found frozen stays stale while the other wheel turns at all.
         let stale: [bool; 2] = core::array::from_fn(|i| {
@@ -326,32 +340,48 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                         && !jump.get(1 - i).copied().unwrap_or(true)
                 } else {
                     predict(i).is_some_and(|p| p.abs() > limit)
-                        && accepted.get(i).is_some_and(|a| real(*a).abs() > limit)
+                        && accepted
+                            .get(i)
+                            .zip(accepted_limit.get(i))
+                            .is_some_and(|(a, l)| real(*a).abs() > *l)
                 }
+        });
+        let resumed: [bool; 2] = core::array::from_fn(|i| {
+            frozen.get(i).copied().unwrap_or(false)
+                && raw.get(i).is_some_and(|d| *d != 0)
+                && !jump.get(i).copied().unwrap_or(true)
         });
         for (f, (s, d)) in self.frozen.iter_mut().zip(stale.iter().zip(raw.iter())) {
             *f = *s || (*f && *d == 0);
         }
         let [jump_r, jump_l] = jump;
         let [stale_r, stale_l] = stale;
-        let bad = [jump_r || stale_r, jump_l || stale_l];
+        let [resumed_r, resumed_l] = resumed;
+        let bad = [
+            jump_r || stale_r || resumed_r,
+            jump_l || stale_l || resumed_l,
+        ];
         // A plausible increment is the wheel's last accepted one even when the other wheel's is not:
         // a wheel that braked while the other's counter was frozen must not be judged by its speed
         // from before the fault once the frozen counter moves again.
-        for ((a, d), (b, f)) in self
+        for (((a, l), d), (b, f)) in self
             .accepted
             .iter_mut()
+            .zip(self.accepted_limit.iter_mut())
             .zip(raw)
             .zip(bad.iter().zip(self.frozen))
         {
             if !(*b || f) {
                 *a = d;
+                *l = limit;
             }
         }
         let code = if jump.iter().any(|b| *b) {
             FaultCode::EncoderJump
         } else if stale.iter().any(|b| *b) {
             FaultCode::EncoderStale
+        } else if resumed.iter().any(|b| *b) {
+            FaultCode::None
         } else {
             if raw.iter().all(|d| d.abs() >= 3) {
                 self.trusted_rates = Some(raw.map(|d| k * real(d) / dt));

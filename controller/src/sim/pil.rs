@@ -137,20 +137,21 @@ pub fn config_f32<const NA: usize>(c: &Config<f64, NA>) -> Config<f32, NA> {
 /// its derived `Debug` text, a valid struct expression once the enum variants are imported; the
 /// parameters are set by name (`Params::get_mut`) on the description's defaults, which works for
 /// every generated robot, numeric models without parameters included. An f32 printed by `Debug`
-/// (shortest round-trip form) parses back to the same bits. Fails on a non-finite value, which has
-/// no literal form.
+/// (shortest round-trip form) parses back to the same bits. An infinite configuration value (a limit
+/// that is not there, such as `limits.arm_velocity` without a URDF velocity) is written as
+/// `f32::INFINITY`; a NaN, or a non-finite parameter, fails.
 pub fn firmware_settings<const NA: usize>(
     source: &str,
     config: &Config<f32, NA>,
     params: &[(&str, f32)],
 ) -> Result<String, Error> {
-    let c = format!("{config:?}");
+    let c = infinities_as_constants(&format!("{config:?}"));
     let bad = |what: &str| Error::Scenario {
         path: source.into(),
         element: what.into(),
         problem: "a value is not finite, the firmware cannot be configured with it".into(),
     };
-    if c.contains("inf") || c.contains("NaN") {
+    if c.contains("NaN") {
         return Err(bad("controller configuration"));
     }
     let mut values = String::new();
@@ -188,6 +189,30 @@ pub fn firmware_settings<const NA: usize>(
          \x20   p\n\
          }}\n"
     ))
+}
+
+/// `Debug` text with every `inf` value (a whole token: not part of a name) written as the constant
+/// `f32::INFINITY`, which has a source form; `-inf` becomes `-f32::INFINITY`.
+fn infinities_as_constants(text: &str) -> String {
+    let word = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_');
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find("inf") {
+        let before = rest[..at]
+            .chars()
+            .next_back()
+            .or_else(|| out.chars().next_back());
+        let after = rest[at + 3..].chars().next();
+        out.push_str(&rest[..at]);
+        out.push_str(if word(before) || word(after) {
+            "inf"
+        } else {
+            "f32::INFINITY"
+        });
+        rest = &rest[at + 3..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// One controller step computed outside the host: sensors in, commands and fault code out.
@@ -351,4 +376,36 @@ where
 
 fn m_max(m: &mut f64, t: f64) {
     *m = m.max(t.abs());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{config_f32, firmware_settings, infinities_as_constants};
+    use crate::Config;
+
+    #[test]
+    fn infinite_values_are_written_as_the_constant_and_names_are_left_alone() {
+        assert_eq!(
+            infinities_as_constants("a: [inf, -inf, 1.0], info: inf, x_inf: 2.0, inf_y: inf }"),
+            "a: [f32::INFINITY, -f32::INFINITY, 1.0], info: f32::INFINITY, x_inf: 2.0, \
+             inf_y: f32::INFINITY }"
+        );
+        assert_eq!(infinities_as_constants("inf"), "f32::INFINITY");
+    }
+
+    /// The paper's configuration has no joint rate limits (+inf): the firmware's settings spell them
+    /// `f32::INFINITY`; a NaN anywhere is still refused.
+    #[test]
+    fn the_firmware_settings_carry_an_absent_limit_and_refuse_a_nan() {
+        let c = config_f32(&Config::<f64, 2>::paper());
+        let text = firmware_settings("paper.yaml", &c, &[]).expect("settings");
+        assert!(
+            text.contains("arm_velocity: [f32::INFINITY, f32::INFINITY]"),
+            "{text}"
+        );
+        let mut bad = c;
+        bad.gains.k1 = f32::NAN;
+        let e = firmware_settings("paper.yaml", &bad, &[]).expect_err("NaN accepted");
+        assert!(e.to_string().contains("paper.yaml"), "{e}");
+    }
 }
