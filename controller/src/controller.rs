@@ -334,30 +334,29 @@ where
         });
         let lam = |j: usize| g.lambda.get(j).copied().unwrap_or_else(T::zero);
         // The desired joint rate qdot_rd + Lambda e_r, limited to the joint's rated speed
-        // (`limits.arm_velocity`): Some(limited rate) where the limit holds it, None where it does not
-        // (the rate and r = edot_r + Lambda e_r are then exactly those of the unlimited law).
-        let limited: [Option<T>; NA] = core::array::from_fn(|j| {
-            let desired = rs
+        // (`limits.arm_velocity`), and whether the limit holds it. Where it does not, the rate and
+        // r = edot_r + Lambda e_r are exactly those of the unlimited law; a non-finite rate is left to
+        // the final guard, as without the limit.
+        let desired: [(T, bool); NA] = core::array::from_fn(|j| {
+            let rate = rs
                 .qd
                 .get(j)
                 .zip(e_r.get(j))
                 .map_or(T::zero(), |(a, b)| *a + lam(j) * *b);
             let v = lim.arm_velocity.get(j).copied().unwrap_or_else(T::zero);
-            // A non-finite rate is left to the final guard, as without the limit.
-            match clamp_abs(desired, v) {
-                (rate, true) if desired.is_finite() => Some(rate),
-                _ => None,
+            match clamp_abs(rate, v) {
+                (held, true) if rate.is_finite() => (held, true),
+                _ => (rate, false),
             }
         });
-        let r: [T; NA] = core::array::from_fn(|j| {
-            match (limited.get(j).copied().flatten(), self.est.arm_rate.get(j)) {
-                (Some(rate), Some(w)) => rate - *w,
+        let r: [T; NA] =
+            core::array::from_fn(|j| match (desired.get(j), self.est.arm_rate.get(j)) {
+                (Some((rate, true)), Some(w)) => *rate - *w,
                 _ => e_r_dot
                     .get(j)
                     .zip(e_r.get(j))
                     .map_or(T::zero(), |(d, x)| *d + lam(j) * *x),
-            }
-        });
+            });
 
         // Configuration of the base frame: the axle midpoint sits at a in the base frame.
         let [ax, ay] = self.model.axle_offset();
@@ -417,20 +416,13 @@ where
             // A limited desired rate is constant: its derivative is zero (as for a limited v_c).
             let nu_d = stack::<T, NV, NA>(
                 v_c,
-                &core::array::from_fn(|j| match limited.get(j).copied().flatten() {
-                    Some(rate) => rate,
-                    None => rs
-                        .qd
-                        .get(j)
-                        .zip(e_r.get(j))
-                        .map_or(T::zero(), |(a, b)| *a + lam(j) * *b),
-                }),
+                &core::array::from_fn(|j| desired.get(j).map_or(T::zero(), |(rate, _)| *rate)),
             );
             let nudot_d = stack::<T, NV, NA>(
                 v_c_dot,
-                &core::array::from_fn(|j| match limited.get(j).copied().flatten() {
-                    Some(_) => T::zero(),
-                    None => rs
+                &core::array::from_fn(|j| match desired.get(j) {
+                    Some((_, true)) => T::zero(),
+                    _ => rs
                         .qdd
                         .get(j)
                         .zip(e_r_dot.get(j))

@@ -112,10 +112,10 @@ fn check_robot(robot: &str, list: &str, start: f64, seed: u64) -> Result<(), Str
     let text = common_robots::robot_text(robot, 4.0, 100.0, start, seed, list);
     let path = Path::new("<soak>");
     let s = Scenario::parse(&text, path).map_err(|e| format!("{e}\n{text}"))?;
-    let runs = if robot == "big13" {
-        controller::sim_run!(big13, &s, path, None, &mut |_, _| {})
-    } else {
-        controller::sim_run!(arm7, &s, path, None, &mut |_, _| {})
+    let runs = match robot {
+        "arm7" => controller::sim_run!(arm7, &s, path, None, &mut |_, _| {}),
+        "big13" => controller::sim_run!(big13, &s, path, None, &mut |_, _| {}),
+        _ => return Err(format!("no soak for robot {robot}")),
     }
     .map_err(|e| format!("run failed: {e}\n{text}"))?;
     invariants(&runs, 3.6, &text)
@@ -151,30 +151,15 @@ fn invariants(
     Ok(())
 }
 
-/// A random schedule: one to three faults starting in [0.5, 1.6] s, each at most 0.4 s long, so that the
-/// last one ends by 2.0 s and the run has 0.7 s to recover.
-fn schedule() -> impl Strategy<Value = Vec<FaultDraw>> {
+/// A random schedule: one to three faults (on any wheel, or on any of `joints` arm joints) starting
+/// in `start`, each at most 0.4 s long. The paper robot's start in [0.5, 1.6] s, so that the last fault
+/// ends by 2.0 s and its 3 s run has 0.7 s to recover; arm7's and big13's in [1.0, 2.5] s, ending by
+/// 2.9 s, 1.1 s before the end of their 4 s runs.
+fn schedule(start: std::ops::Range<f64>, joints: usize) -> impl Strategy<Value = Vec<FaultDraw>> {
     prop::collection::vec(
         (
             0..KINDS.len(),
-            0.5..1.6f64,
-            0.0..0.4f64,
-            any::<bool>(),
-            0..2usize,
-            0.0..1.0f64,
-        ),
-        1..=3,
-    )
-}
-
-/// A random schedule of a robot with `joints` arm joints: one to three faults (on any wheel or joint)
-/// starting in [1.0, 2.5] s, each at most 0.4 s long, so that the last one ends by 2.9 s and the run
-/// has 1.1 s to recover.
-fn robot_schedule(joints: usize) -> impl Strategy<Value = Vec<FaultDraw>> {
-    prop::collection::vec(
-        (
-            0..KINDS.len(),
-            1.0..2.5f64,
+            start,
             0.0..0.4f64,
             any::<bool>(),
             0..joints,
@@ -188,7 +173,7 @@ proptest! {
     #![proptest_config(config(32))]
     #[test]
     fn random_fault_schedules_keep_the_invariants(
-        faults in schedule(),
+        faults in schedule(0.5..1.6, 2),
         mass in 0.8..1.25f64,
         inertia in 0.8..1.25f64,
         a0 in 0.0..0.4f64,
@@ -203,7 +188,7 @@ proptest! {
     #[test]
     #[ignore = "10 000 closed loops: run in release (CI does)"]
     fn ten_thousand_random_fault_schedules_keep_the_invariants(
-        faults in schedule(),
+        faults in schedule(0.5..1.6, 2),
         mass in 0.8..1.25f64,
         inertia in 0.8..1.25f64,
         a0 in 0.0..0.4f64,
@@ -217,7 +202,7 @@ proptest! {
     #![proptest_config(config(4))]
     #[test]
     fn arm7_random_fault_schedules_keep_the_invariants(
-        faults in robot_schedule(7),
+        faults in schedule(1.0..2.5, 7),
         seed in 0..1000u64,
     ) {
         check_robot("arm7", &fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
@@ -229,7 +214,7 @@ proptest! {
     #[test]
     #[ignore = "1 000 closed loops of arm7: run in release (CI does)"]
     fn a_thousand_arm7_fault_schedules_keep_the_invariants(
-        faults in robot_schedule(7),
+        faults in schedule(1.0..2.5, 7),
         seed in 0..1000u64,
     ) {
         check_robot("arm7", &fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
@@ -240,7 +225,7 @@ proptest! {
     #![proptest_config(config(2))]
     #[test]
     fn big13_random_fault_schedules_keep_the_invariants(
-        faults in robot_schedule(10),
+        faults in schedule(1.0..2.5, 10),
         seed in 0..1000u64,
     ) {
         check_robot("big13", &fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;
@@ -252,7 +237,7 @@ proptest! {
     #[test]
     #[ignore = "300 closed loops of big13: run in release (CI does)"]
     fn three_hundred_big13_fault_schedules_keep_the_invariants(
-        faults in robot_schedule(10),
+        faults in schedule(1.0..2.5, 10),
         seed in 0..1000u64,
     ) {
         check_robot("big13", &fault_list(&faults, None), -5.0, seed).map_err(TestCaseError::fail)?;

@@ -269,28 +269,19 @@ pub fn table_header() -> String {
 pub fn table_line(scenario: &str, m: &Metrics, wall_ms: f64) -> String {
     // A run (or its second half) without a sample in normal operation has no RMS and no largest
     // error (NaN in the metrics, null in metrics.json): the table shows a dash.
-    let rms = |x: f64| {
-        if x.is_finite() {
-            format!("{x:.3e}")
-        } else {
-            "-".to_string()
-        }
-    };
-    let fixed = |x: f64| {
-        if x.is_finite() {
-            format!("{x:.3}")
-        } else {
-            "-".to_string()
-        }
+    let cell = |x: f64, scientific: bool| match (x.is_finite(), scientific) {
+        (false, _) => "-".to_string(),
+        (true, true) => format!("{x:.3e}"),
+        (true, false) => format!("{x:.3}"),
     };
     format!(
         "{:<28} {:<20} {:>11} {:>11} {:>11} {:>10} {:>9.3} {:>9.3} {:>6.0}ms",
         scenario,
         m.controller,
-        rms(m.rms_position_second_half),
-        rms(m.rms_heading_second_half),
-        rms(m.rms_arm_second_half),
-        fixed(m.max_position_error),
+        cell(m.rms_position_second_half, true),
+        cell(m.rms_heading_second_half, true),
+        cell(m.rms_arm_second_half, true),
+        cell(m.max_position_error, false),
         m.peak_wheel_torque,
         m.final_weight_norm_vehicle,
         wall_ms
