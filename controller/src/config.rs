@@ -136,6 +136,20 @@ pub enum SaturationPolicy {
     Learn,
 }
 
+/// How a wheel torque pair beyond `limits.wheel_torque` is brought within it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WheelSaturation {
+    /// Each wheel clamped on its own ([`Config::paper`]: the paper's robot and every result measured
+    /// on it). A large turning demand then takes both wheels to opposite limits and leaves no forward
+    /// force.
+    PerWheel,
+    /// Both wheels scaled by one factor, so the force and the yaw torque keep their ratio
+    /// ([`Config::for_arm`]: every other robot). On the paper's robot's one-hour fault soak it made the
+    /// odometry-dominated errors about five times larger (docs/results.md), so the paper's
+    /// configuration keeps `PerWheel`.
+    Proportional,
+}
+
 /// What the arm receives while a fault is active.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SafeArm {
@@ -244,6 +258,8 @@ pub struct Config<T, const NA: usize> {
     pub nn_arm: NnConfig<T>,
     /// Learning while saturated.
     pub saturation: SaturationPolicy,
+    /// How a wheel torque pair beyond its limit is limited.
+    pub wheel_saturation: WheelSaturation,
     /// Wheel motor.
     pub motor: MotorModel<T>,
     /// Limits.
@@ -308,6 +324,7 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
             nn_vehicle: NnConfig::paper_vehicle(),
             nn_arm: NnConfig::paper_arm(),
             saturation: SaturationPolicy::Freeze,
+            wheel_saturation: WheelSaturation::PerWheel,
             motor,
             limits: Limits {
                 wheel_torque: motor.gear_ratio * motor.stall_torque(),
@@ -417,6 +434,7 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
         c.nn_vehicle.hidden = hidden;
         c.nn_arm.hidden = hidden;
         c.gravity_feedforward = true;
+        c.wheel_saturation = WheelSaturation::Proportional;
         c
     }
 
@@ -426,8 +444,10 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
     /// paper's k5 = 10 on its 1 kg m^2 links is a bandwidth k5 / Mbar_jj of about 10 s^-1; a real arm's
     /// joints differ by three orders of magnitude (a lifting torso of 30 kg, a wrist of 0.005 kg m^2),
     /// so one k5 for all would leave the heavy joints sagging and make the light ones ring at 1 kHz.
-    /// The floor keeps the light joints' loop from losing to friction. Fails when the model's joint
-    /// count differs from NA or Mbar is not finite there.
+    /// The floor keeps the light joints' loop from losing to friction. The wheel torque limit is the
+    /// smaller of the motor's stall torque at the wheel and the wheel joints' URDF `effort`
+    /// ([`Config::with_wheel_efforts`]). Fails when the model's joint count differs from NA or Mbar
+    /// is not finite there.
     pub fn for_robot<D, const NQ: usize, const NV: usize, const NU: usize, const NC: usize>(
         model: &D,
     ) -> Result<Self, Error>
@@ -442,7 +462,7 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 nu: NU,
                 na: NA,
             })?;
-        let mut c = Self::for_arm(joints);
+        let mut c = Self::for_arm(joints).with_wheel_efforts(&D::WHEEL_JOINTS);
         let q = nalgebra::SVector::<T, NQ>::from_fn(|i, _| {
             i.checked_sub(3)
                 .and_then(|j| c.reference.arm.get(j))
@@ -460,6 +480,20 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
             *k5 = lit::<T>(10.0) * mjj.max(lit(0.3));
         }
         Ok(c)
+    }
+
+    /// This configuration with `limits.wheel_torque` no larger than either wheel joint's `effort`
+    /// (N m at the wheel, as `WHEEL_JOINTS` of a generated module gives it; an infinite effort, a
+    /// URDF without one, leaves the limit alone). A robot's rated wheel torque bounds every command
+    /// whatever motor model computes the duty.
+    #[must_use]
+    pub fn with_wheel_efforts(mut self, wheels: &[model::ArmJoint; 2]) -> Self {
+        for w in wheels {
+            if w.effort.is_finite() && w.effort > 0.0 {
+                self.limits.wheel_torque = self.limits.wheel_torque.min(lit(w.effort));
+            }
+        }
+        self
     }
 
     /// Checks every field: finite, positive where a gain or limit, ordered limits, valid network sizes.

@@ -17,7 +17,7 @@ mod network_input;
 mod safe_output;
 mod torque;
 
-use crate::config::{Config, SaturationPolicy};
+use crate::config::{Config, SaturationPolicy, WheelSaturation};
 use crate::faults::FaultCode;
 use crate::hardware::{Commands, Hardware, Sensors};
 use crate::kinematics::kinematic_law;
@@ -32,7 +32,9 @@ use fault_state::FaultState;
 use model::Dynamics;
 use nalgebra::{RealField, SVector};
 use network_input::{InputPlan, SignalValues, smooth_sign};
-use torque::{clamp_abs, head, solve_wheels, stack, wheel_block};
+use torque::{
+    achievable_acceleration, clamp_abs, head, scale_to_limit, solve_wheels, stack, wheel_block,
+};
 
 /// The NN-compensated tracking controller for a robot model D with NA arm joints, its two networks
 /// sized for up to NI inputs and NH hidden units each.
@@ -413,13 +415,19 @@ where
         // need only Bbar (and Mbar when the monitor runs, Gbar with the gravity feedforward).
         let mut ff = SVector::<T, NV>::zeros();
         let (mbar, bbar) = if cfg.mode.uses_model() {
+            let bbar = self.model.reduced_input_matrix(&q);
+            let mbar = self.model.reduced_mass_matrix(&q);
             // A limited desired rate is constant: its derivative is zero (as for a limited v_c).
             let nu_d = stack::<T, NV, NA>(
                 v_c,
                 &core::array::from_fn(|j| desired.get(j).map_or(T::zero(), |(rate, _)| *rate)),
             );
+            // The vehicle acceleration asked of the model is what the wheels can give: far from the
+            // reference, with the wheels at their limit, the kinematic law's vdot_c asked for more, and
+            // the arm's feedforward then countered a base acceleration that never came (arm7 at its
+            // URDF 8 N m spun in place from (-5, -5) instead of converging).
             let nudot_d = stack::<T, NV, NA>(
-                v_c_dot,
+                achievable_acceleration(v_c_dot, &bbar, &mbar, lim.wheel_torque),
                 &core::array::from_fn(|j| match desired.get(j) {
                     Some((_, true)) => T::zero(),
                     _ => rs
@@ -433,7 +441,6 @@ where
             // at nu_d; the feedforward enters taubar (and the telemetry) in reduced coordinates,
             // ff = Bbar tau_ff, which is Mbar nudot_d + Cbar nu_d + Gbar itself since Bbar is invertible
             // (checked in new).
-            let bbar = self.model.reduced_input_matrix(&q);
             if let Some(tau_ff) = self.model.inverse_dynamics(&q, &nu_d, &nudot_d) {
                 ff = bbar * tau_ff;
                 if ff.iter().all(|x| x.is_finite()) {
@@ -442,7 +449,7 @@ where
                     ff = SVector::zeros();
                 }
             }
-            (monitor.then(|| self.model.reduced_mass_matrix(&q)), bbar)
+            (monitor.then_some(mbar), bbar)
         } else {
             if cfg.gravity_feedforward {
                 let gbar = self.model.reduced_gravity_vector(&q);
@@ -468,6 +475,17 @@ where
         let mut saturated = false;
         let mut wheel_torque = [T::zero(); 2];
         let mut wheel_duty = [T::zero(); 2];
+        // Proportional: both wheels scaled by one factor when either exceeds the limit, so a saturated
+        // command still drives and turns in the proportion asked. Clamped wheel by wheel (below), a
+        // large turning demand takes the whole limit with opposite signs and leaves no forward force.
+        let tau_w = match cfg.wheel_saturation {
+            WheelSaturation::Proportional => {
+                let (t, scaled) = scale_to_limit(tau_w, lim.wheel_torque);
+                saturated |= scaled;
+                t
+            }
+            WheelSaturation::PerWheel => tau_w,
+        };
         for (((tq, duty), t), w) in wheel_torque
             .iter_mut()
             .zip(wheel_duty.iter_mut())

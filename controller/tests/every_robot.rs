@@ -70,6 +70,51 @@ fn references_fit_the_urdf_limits() {
     check(&paper::ARM_JOINTS);
 }
 
+/// The wheels' URDF effort bounds the controller's wheel torque (`Config::for_robot`, and the
+/// scenario configuration whatever the motor) and is the ideal motor's stall torque in the simulator;
+/// a robot whose URDF rates no wheel keeps the motor's limit (the paper's 2000 N m ideal source).
+#[test]
+fn the_urdf_wheel_effort_is_the_wheel_torque_limit() {
+    assert_eq!(arm7::WHEEL_JOINTS.map(|w| w.effort), [8.0, 8.0]);
+    // The paper's motor gives 1.4 N m at the wheel: below arm7's rating, so for_robot keeps it.
+    let paper_default = Config::<f64, 2>::paper().limits.wheel_torque;
+    let c = Config::<f64, { arm7::NA }>::for_robot(&arm7::Model::default()).unwrap();
+    assert_eq!(c.limits.wheel_torque, paper_default.min(8.0));
+    let rated = |effort: [f64; 2]| {
+        let mut w = arm7::WHEEL_JOINTS;
+        w[0].effort = effort[0];
+        w[1].effort = effort[1];
+        Config::<f64, 2>::paper()
+            .with_wheel_efforts(&w)
+            .limits
+            .wheel_torque
+    };
+    assert_eq!(rated([0.5, f64::INFINITY]), 0.5);
+    assert_eq!(rated([0.9, 0.7]), 0.7);
+    assert_eq!(rated([f64::INFINITY; 2]), paper_default);
+    for motor in ["ideal", "paper"] {
+        let mut s = Scenario::default_for("arm7").unwrap();
+        s.motor.kind = Some(motor.into());
+        let c =
+            run::config::<_, { arm7::NQ }, { arm7::NV }, { arm7::NU }, { arm7::NC }, { arm7::NA }>(
+                &s,
+                controller::Mode::Feedback,
+                &arm7::Model::default(),
+            )
+            .unwrap();
+        let expected = if motor == "ideal" {
+            8.0
+        } else {
+            paper_default.min(8.0)
+        };
+        assert_eq!(c.limits.wheel_torque, expected, "{motor}");
+    }
+    let s = Scenario::default_for("arm7").unwrap();
+    assert_eq!(run::motor(&s, &arm7::WHEEL_JOINTS).stall_torque(), 8.0);
+    let s = Scenario::default_for("big13").unwrap();
+    assert_eq!(run::motor(&s, &big13::WHEEL_JOINTS).stall_torque(), 2000.0);
+}
+
 /// Every robot builds a controller in f64 from its own joints, 10 arm joints included.
 #[test]
 fn every_robot_builds_a_controller() {
@@ -235,6 +280,38 @@ fn nn_beats_feedback_on_big13() {
         nn_beats_feedback(
             &default_run!(big13, 100.0, seed),
             &format!("big13 seed {seed}"),
+        );
+    }
+}
+
+/// arm7 at its URDF wheel torque (8 N m; the default runs asked up to 170 N m of an unlimited
+/// source): from (-5 m, -5 m) every controller's wheel torque stays at the rating (the ideal
+/// source's back-EMF term adds at most 1e-5 of it while a wheel turns against the command) and
+/// the computed-torque controllers converge like the others. Clamped wheel by wheel with the
+/// kinematic law's whole vdot_c in the feedforward, both computed-torque runs spun in place with
+/// the two wheels at opposite limits (second-half RMS position errors 5-12 m).
+#[test]
+#[ignore = "100 s scenarios: run in release"]
+fn computed_torque_converges_at_the_urdf_wheel_torque_on_arm7() {
+    let runs = default_run!(arm7, 100.0);
+    for m in get_all(&runs) {
+        assert!(
+            m.peak_wheel_torque <= 8.0 * (1.0 + 1e-4),
+            "{}: {}",
+            m.controller,
+            m.peak_wheel_torque
+        );
+        assert!(
+            m.peak_wheel_torque >= 8.0 * (1.0 - 1e-3),
+            "{}: the start-up saturates",
+            m.controller
+        );
+    }
+    for label in ["computed_torque", "computed_torque_nn"] {
+        let m = get(&runs, label);
+        assert!(
+            m.max_position_error_second_half < 0.05 && m.rms_arm_second_half < 0.05,
+            "{label}: {m:?}"
         );
     }
 }

@@ -200,6 +200,26 @@ pub const ARM_JOINTS: [crate::ArmJoint; NA] = [
         velocity: 3.0_f64,
     },
 ];
+/// The driven wheels' joints (right, left), with the description's effort (N m) and
+/// velocity (rad/s) limits (infinite where it gives none; no position bounds).
+pub const WHEEL_JOINTS: [crate::ArmJoint; 2] = [
+    crate::ArmJoint {
+        name: "wheel_right_joint",
+        kind: crate::JointKind::Continuous,
+        lower: f64::NEG_INFINITY,
+        upper: f64::INFINITY,
+        effort: f64::INFINITY,
+        velocity: f64::INFINITY,
+    },
+    crate::ArmJoint {
+        name: "wheel_left_joint",
+        kind: crate::JointKind::Continuous,
+        lower: f64::NEG_INFINITY,
+        upper: f64::INFINITY,
+        effort: f64::INFINITY,
+        velocity: f64::INFINITY,
+    },
+];
 /// Parameters of the model: none, every number is baked into this numeric model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params<T> {
@@ -278,6 +298,7 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     const VELOCITIES: [&'static str; NV] = VELOCITIES;
     const INPUTS: [&'static str; NU] = INPUTS;
     const ARM_JOINTS: &'static [crate::ArmJoint] = &ARM_JOINTS;
+    const WHEEL_JOINTS: [crate::ArmJoint; 2] = WHEEL_JOINTS;
     const PARAM_NAMES: &'static [&'static str] = &Params::<T>::NAMES;
     /// Wheel radius r, m (a constant of this numeric model).
     fn wheel_radius(&self) -> T {

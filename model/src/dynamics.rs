@@ -26,7 +26,8 @@ impl JointKind {
     }
 }
 
-/// One arm coordinate as the robot's description gives it.
+/// One joint as the robot's description gives it: an arm coordinate (`ARM_JOINTS`) or a driven
+/// wheel (`WHEEL_JOINTS`, whose position bounds are always infinite: a wheel turns without end).
 ///
 /// Units follow the kind: rad, rad/s and N m for revolute and continuous joints, m, m/s and N
 /// for prismatic ones. A bound the description does not give is infinite.
@@ -47,6 +48,19 @@ pub struct ArmJoint {
 }
 
 impl ArmJoint {
+    /// A continuous joint called `name` with no limit of any kind (a hand-written model's unrated
+    /// wheel, or a freely turning joint).
+    pub const fn continuous(name: &'static str) -> Self {
+        Self {
+            name,
+            kind: JointKind::Continuous,
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+            effort: f64::INFINITY,
+            velocity: f64::INFINITY,
+        }
+    }
+
     /// Whether both position bounds are finite.
     pub fn is_bounded(&self) -> bool {
         self.lower.is_finite() && self.upper.is_finite()
@@ -205,6 +219,9 @@ pub trait Dynamics<
     const INPUTS: [&'static str; NU];
     /// The arm coordinates q_r as the description gives them (NV - 2 entries): kind and limits.
     const ARM_JOINTS: &'static [ArmJoint];
+    /// The driven wheels' joints (right, left) as the description gives them: kind, and the
+    /// `effort` (N m at the wheel) and `velocity` (rad/s) limits, infinite where it gives none.
+    const WHEEL_JOINTS: [ArmJoint; 2];
     /// Names of the model's parameters (`m_<link>`, `cx_<link>`, ..., `wheel_radius`), in the
     /// declaration order of its `Params`; empty for a numeric model.
     const PARAM_NAMES: &'static [&'static str];

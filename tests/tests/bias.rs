@@ -93,6 +93,7 @@ fn the_default_reduced_bias_equals_the_generated_one() {
         const VELOCITIES: [&'static str; NV] = model::paper::VELOCITIES;
         const INPUTS: [&'static str; NU] = model::paper::INPUTS;
         const ARM_JOINTS: &'static [model::ArmJoint] = &model::paper::ARM_JOINTS;
+        const WHEEL_JOINTS: [model::ArmJoint; 2] = model::paper::WHEEL_JOINTS;
         const PARAM_NAMES: &'static [&'static str] = &[];
         fn wheel_radius(&self) -> f64 {
             self.0.wheel_radius()

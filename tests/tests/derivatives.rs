@@ -332,6 +332,7 @@ mod plain {
         const VELOCITIES: [&'static str; NV] = model::paper::VELOCITIES;
         const INPUTS: [&'static str; NU] = model::paper::INPUTS;
         const ARM_JOINTS: &'static [model::ArmJoint] = &model::paper::ARM_JOINTS;
+        const WHEEL_JOINTS: [model::ArmJoint; 2] = model::paper::WHEEL_JOINTS;
         const PARAM_NAMES: &'static [&'static str] = &[];
         fn wheel_radius(&self) -> f64 {
             self.inner.wheel_radius()

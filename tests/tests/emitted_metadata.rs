@@ -1,5 +1,5 @@
-//! The metadata every generated module carries (arm joints with kinds and limits, parameters by
-//! name) checked against the robots' URDFs read directly with urdf-rs, not through the generator.
+//! The metadata every generated module carries (arm and wheel joints with kinds and limits,
+//! parameters by name) checked against the robots' URDFs read directly with urdf-rs, not through the generator.
 
 use model::{ArmJoint, Dynamics, JointKind};
 use std::path::PathBuf;
@@ -33,7 +33,7 @@ fn expected(urdf: &urdf_rs::Robot, name: &str) -> (JointKind, [f64; 4]) {
         urdf_rs::JointType::Revolute => JointKind::Revolute,
         urdf_rs::JointType::Continuous => JointKind::Continuous,
         urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-        ref other => panic!("arm joint {name} is {other:?}"),
+        ref other => panic!("joint {name} is {other:?}"),
     };
     let l = &j.limit;
     let inf = f64::INFINITY;
@@ -76,6 +76,49 @@ fn arm_joints_match_each_urdf() {
             check_joints(robot, &m::COORDINATES, &m::ARM_JOINTS);
         }, _ => unreachable!("{robot} listed in ROBOTS but not dispatched"));
     }
+}
+
+/// The value of `key:` in `model/robots/<name>/robot.yaml` (the wheel joints' names).
+fn yaml_entry(name: &str, key: &str) -> String {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../model/robots")
+        .join(name)
+        .join("robot.yaml");
+    let yaml = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{name}/robot.yaml: {e}"));
+    yaml.lines()
+        .find_map(|l| l.trim().strip_prefix(key)?.strip_prefix(':'))
+        .map(|v| v.trim().trim_matches(['"', '\'']).to_string())
+        .unwrap_or_else(|| panic!("{name}/robot.yaml has no {key} entry"))
+}
+
+/// Each robot's `WHEEL_JOINTS` are its YAML's right and left wheel joints, with the URDF's kind,
+/// effort and velocity limits (infinite where it gives none) and no position bounds.
+#[test]
+fn wheel_joints_match_each_urdf() {
+    let mut rated = 0;
+    for robot in model::ROBOTS {
+        model::dispatch!(robot, m => {
+            assert_eq!(
+                <m::Model<f64> as Dynamics<f64, { m::NQ }, { m::NV }, { m::NU }, { m::NC }>>::WHEEL_JOINTS,
+                m::WHEEL_JOINTS
+            );
+            let urdf = urdf_of(robot);
+            for (j, key) in m::WHEEL_JOINTS.iter().zip(["right_wheel", "left_wheel"]) {
+                assert_eq!(j.name, yaml_entry(robot, key), "{robot}: {key}");
+                let (kind, [_, _, effort, velocity]) = expected(&urdf, j.name);
+                assert_eq!(j.kind, kind, "{robot}/{}: kind", j.name);
+                assert_eq!(
+                    [j.lower, j.upper, j.effort, j.velocity],
+                    [f64::NEG_INFINITY, f64::INFINITY, effort, velocity],
+                    "{robot}/{}: limits",
+                    j.name
+                );
+                rated += usize::from(effort.is_finite());
+            }
+        }, _ => unreachable!("{robot} listed in ROBOTS but not dispatched"));
+    }
+    // arm7 and arm7_sym rate both wheels: the finite limits are exercised too.
+    assert!(rated >= 4, "{rated} rated wheels");
 }
 
 /// Setting each parameter by name changes exactly the field of that name (read back through the

@@ -141,6 +141,7 @@ pub(crate) fn items(
             const VELOCITIES: [&'static str; NV] = VELOCITIES;
             const INPUTS: [&'static str; NU] = INPUTS;
             const ARM_JOINTS: &'static [crate::ArmJoint] = &ARM_JOINTS;
+            const WHEEL_JOINTS: [crate::ArmJoint; 2] = WHEEL_JOINTS;
             const PARAM_NAMES: &'static [&'static str] = &Params::<T>::NAMES;
             #[doc = #radius_doc]
             fn wheel_radius(&self) -> T {

@@ -1,5 +1,5 @@
-//! The description's metadata a generated module carries for its users: the arm joints (kind and
-//! limits) and access to the parameters by name.
+//! The description's metadata a generated module carries for its users: the arm and wheel joints
+//! (kind and limits) and access to the parameters by name.
 //!
 //! A simulator or a controller configured from a scenario file names joints and parameters as
 //! strings; these items let it do so for any generated robot without a hand-written table per
@@ -42,36 +42,56 @@ pub(crate) fn joint_limits(joint: &Joint) -> [f64; 4] {
     [lower, upper, positive(l.effort), positive(l.velocity)]
 }
 
-/// `NA` and `ARM_JOINTS: [ArmJoint; NA]`, one entry per arm coordinate in coordinate order.
+/// One `crate::ArmJoint { .. }` literal: the joint's name, kind and `limits`
+/// (lower, upper, effort, velocity).
+fn emit_joint(joint: &Joint, limits: [f64; 4]) -> TokenStream {
+    let name = &joint.name;
+    let kind = match joint.kind {
+        JointKind::Revolute => quote!(crate::JointKind::Revolute),
+        JointKind::Continuous => quote!(crate::JointKind::Continuous),
+        JointKind::Prismatic => quote!(crate::JointKind::Prismatic),
+    };
+    let [lower, upper, effort, velocity] = limits.map(bound);
+    quote! {
+        crate::ArmJoint {
+            name: #name,
+            kind: #kind,
+            lower: #lower,
+            upper: #upper,
+            effort: #effort,
+            velocity: #velocity,
+        }
+    }
+}
+
+/// `NA` and `ARM_JOINTS: [ArmJoint; NA]`, one entry per arm coordinate in coordinate order, and
+/// `WHEEL_JOINTS: [ArmJoint; 2]`, the driven wheels (right, left).
+///
+/// A wheel's position bounds are always infinite (a URDF may declare a wheel `revolute` with a
+/// range, but a driven wheel turns without end); its effort and velocity limits are the URDF's,
+/// the rated torque and speed of the wheel's drive that a controller and a simulator honour.
 pub(crate) fn emit_arm_joints(d: &Derived) -> TokenStream {
     let robot = &d.robot;
     let na = Literal::usize_unsuffixed(robot.arm_joints.len());
     let entries = robot.arm_joints.iter().map(|&k| {
         let j = &robot.joints[k];
-        let name = &j.name;
-        let kind = match j.kind {
-            JointKind::Revolute => quote!(crate::JointKind::Revolute),
-            JointKind::Continuous => quote!(crate::JointKind::Continuous),
-            JointKind::Prismatic => quote!(crate::JointKind::Prismatic),
-        };
-        let [lower, upper, effort, velocity] = joint_limits(j).map(bound);
-        quote! {
-            crate::ArmJoint {
-                name: #name,
-                kind: #kind,
-                lower: #lower,
-                upper: #upper,
-                effort: #effort,
-                velocity: #velocity,
-            }
-        }
+        emit_joint(j, joint_limits(j))
     });
+    let wheels = [robot.right_wheel, robot.left_wheel].map(|k| {
+        let j = &robot.joints[k];
+        let [_, _, effort, velocity] = joint_limits(j);
+        emit_joint(j, [f64::NEG_INFINITY, f64::INFINITY, effort, velocity])
+    });
+    let [right, left] = wheels;
     quote! {
         /// Number of arm coordinates q_r (NQ - 3).
         pub const NA: usize = #na;
         /// The arm coordinates in order, with their kind and the description's limits
         /// (infinite where it gives none).
         pub const ARM_JOINTS: [crate::ArmJoint; NA] = [#(#entries),*];
+        /// The driven wheels' joints (right, left), with the description's effort (N m) and
+        /// velocity (rad/s) limits (infinite where it gives none; no position bounds).
+        pub const WHEEL_JOINTS: [crate::ArmJoint; 2] = [#right, #left];
     }
 }
 

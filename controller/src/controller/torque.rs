@@ -25,6 +25,42 @@ pub(super) fn clamp_abs<T: RealField + Copy>(x: T, limit: T) -> (T, bool) {
     (y, y != x)
 }
 
+/// The wheel pair t scaled by limit / max|t_i| when that is below one (limit >= 0), and whether it
+/// was: the ratio of the two, and so the direction of the force and yaw torque they give, is kept. A
+/// non-finite entry leaves t to [`clamp_abs`] (which zeroes it).
+pub(super) fn scale_to_limit<T: RealField + Copy>(t: [T; 2], limit: T) -> ([T; 2], bool) {
+    let peak = t[0].abs().max(t[1].abs());
+    if !peak.is_finite() || peak <= limit {
+        return (t, false);
+    }
+    let s = limit / peak;
+    ([t[0] * s, t[1] * s], true)
+}
+
+/// The vehicle accelerations a = (vdot, omegadot) limited to what the wheels can give at this state:
+/// |vdot| <= F_max / Mbar_00 and |omegadot| <= N_max / Mbar_11, where F_max = (|Bbar_00| + |Bbar_01|)
+/// tau_max and N_max = (|Bbar_10| + |Bbar_11|) tau_max are the force and the yaw torque of both wheels
+/// at their limit tau_max (N m). Each bound takes the whole limit for its own axis, so it never
+/// restricts an acceleration the wheels could give; an unlimited or non-finite bound leaves a alone.
+pub(super) fn achievable_acceleration<T: RealField + Copy, const NV: usize, const NU: usize>(
+    a: [T; 2],
+    bbar: &SMatrix<T, NV, NU>,
+    mbar: &SMatrix<T, NV, NV>,
+    tau_max: T,
+) -> [T; 2] {
+    core::array::from_fn(|i| {
+        let at = |m: &SMatrix<T, NV, NU>, j: usize| m.get((i, j)).map_or(T::zero(), |x| x.abs());
+        let bound = (at(bbar, 0) + at(bbar, 1)) * tau_max
+            / mbar.get((i, i)).copied().unwrap_or_else(T::one);
+        let x = a.get(i).copied().unwrap_or_else(T::zero);
+        if bound.is_finite() && bound >= T::zero() && x.is_finite() {
+            clamp_abs(x, bound).0
+        } else {
+            x
+        }
+    })
+}
+
 /// The 2 x 2 wheel block Bbar_v of Bbar, if it is well conditioned: |det| > 1e-9 max|entry|^2.
 pub(super) fn wheel_block<T: RealField + Copy, const NV: usize, const NU: usize>(
     b: &SMatrix<T, NV, NU>,
@@ -63,4 +99,52 @@ pub(super) fn head<T: RealField + Copy, const NV: usize>(v: &SVector<T, NV>) -> 
         v.get(0).copied().unwrap_or_else(T::zero),
         v.get(1).copied().unwrap_or_else(T::zero),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3x2;
+
+    #[test]
+    fn a_pair_over_the_limit_is_scaled_as_a_whole() {
+        // Below or at the limit: untouched, to the bit.
+        assert_eq!(scale_to_limit([3.0, -8.0], 8.0), ([3.0, -8.0], false));
+        // A turning demand of +-60 with 20 forward: (80, -40) scaled by 0.1 keeps the forward part.
+        let (t, s) = scale_to_limit([80.0_f64, -40.0], 8.0);
+        assert!(s);
+        assert!(
+            (t[0] - 8.0).abs() < 1e-12 && (t[1] + 4.0).abs() < 1e-12,
+            "{t:?}"
+        );
+        assert!(t[0] + t[1] > 0.0, "the forward force survives");
+        // A non-finite entry is left for the clamp, which zeroes it.
+        assert!(!scale_to_limit([f64::NAN, 1.0], 8.0).1);
+        assert!(!scale_to_limit([f64::INFINITY, 1.0], 8.0).1);
+    }
+
+    #[test]
+    fn the_feedforward_acceleration_is_bounded_by_what_the_wheels_give() {
+        // A differential drive with r = 0.1 m, l = 0.25 m: F = (tau_R + tau_L) / r,
+        // N = l (tau_R - tau_L) / r; Mbar_00 = 40 kg, Mbar_11 = 5 kg m^2.
+        let (r, l) = (0.1, 0.25);
+        let b = Matrix3x2::new(1.0 / r, 1.0 / r, l / r, -l / r, 0.0, 0.0);
+        let m = nalgebra::Matrix3::new(40.0, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 1.0);
+        let bbar = SMatrix::<f64, 3, 3>::from_fn(|i, j| if j < 2 { b[(i, j)] } else { 0.0 });
+        // 8 N m per wheel: F_max = 160 N -> 4 m/s^2; N_max = 40 N m -> 8 rad/s^2.
+        let a = achievable_acceleration([10.0, -20.0], &bbar, &m, 8.0);
+        assert!(
+            (a[0] - 4.0).abs() < 1e-12 && (a[1] + 8.0).abs() < 1e-12,
+            "{a:?}"
+        );
+        // Inside the bounds, or without a limit: the same bits.
+        assert_eq!(
+            achievable_acceleration([3.9, 7.9], &bbar, &m, 8.0),
+            [3.9, 7.9]
+        );
+        assert_eq!(
+            achievable_acceleration([1e9, -1e9], &bbar, &m, f64::INFINITY),
+            [1e9, -1e9]
+        );
+    }
 }

@@ -78,6 +78,7 @@ pub fn config_f32<const NA: usize>(c: &Config<f64, NA>) -> Config<f32, NA> {
         nn_vehicle: nn(&c.nn_vehicle),
         nn_arm: nn(&c.nn_arm),
         saturation: c.saturation,
+        wheel_saturation: c.wheel_saturation,
         motor: MotorModel {
             rated_torque: f(c.motor.rated_torque),
             rated_speed: f(c.motor.rated_speed),
@@ -167,7 +168,7 @@ pub fn firmware_settings<const NA: usize>(
          // nominal parameters of the firmware. Do not edit.\n\
          #[allow(unused_imports)]\n\
          use controller::config::{{Config, EstimatorConfig, FaultConfig, Gains, Limits, MonitorBounds,\n\
-         ReferenceConfig, Sinusoid, Mode::*, SafeArm::*, SaturationPolicy::*}};\n\
+         ReferenceConfig, Sinusoid, Mode::*, SafeArm::*, SaturationPolicy::*, WheelSaturation::*}};\n\
          #[allow(unused_imports)]\n\
          use controller::nn::{{NnConfig, Signal::*}};\n\
          #[allow(unused_imports)]\n\
@@ -277,7 +278,7 @@ where
         .collect();
     let mut hw: SimHardware<D, NQ, NV, NU, NC, NA> = SimHardware::new(
         plant(s, plant_model.clone(), &arm_centre)?,
-        motor(s),
+        motor(s, &D::WHEEL_JOINTS),
         sensors,
         1.0 / s.plant_rate,
     )?;

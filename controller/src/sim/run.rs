@@ -110,13 +110,23 @@ pub use super::parallel::Progress;
 
 /// Wheel motor of a scenario: the paper's, or an ideal torque source.
 ///
-/// The ideal motor is the same DC-motor model with a 2000 N m stall torque and a 10^6 rad/s no-load
-/// speed, so duty maps to torque linearly and the back-EMF term is negligible: the controller's torque
-/// reaches the wheels, as in the paper's simulation.
-pub fn motor(s: &Scenario) -> MotorModel<f64> {
+/// The ideal motor is the same DC-motor model with a 10^6 rad/s no-load speed, so duty maps to torque
+/// linearly and the back-EMF term is negligible: the controller's torque reaches the wheels, as in the
+/// paper's simulation. Its stall torque is the smaller `effort` of the two `wheels` (the URDF's rated
+/// wheel torque, N m) where the description gives one, 2000 N m otherwise (the paper's robot, which
+/// rates no joint).
+pub fn motor(s: &Scenario, wheels: &[model::ArmJoint; 2]) -> MotorModel<f64> {
     if s.motor_kind() == "ideal" {
+        // The ideal source's stall torque (rated x w_nl / (w_nl - w_rated) = 2 x rated) is the
+        // wheels' URDF effort where the description rates them, 2000 N m otherwise.
+        let stall = wheels
+            .iter()
+            .map(|w| w.effort)
+            .filter(|e| e.is_finite() && *e > 0.0)
+            .reduce(f64::min)
+            .unwrap_or(2000.0);
         MotorModel {
-            rated_torque: 1000.0,
+            rated_torque: 0.5 * stall,
             rated_speed: 5e5,
             supply_voltage: 24.0,
             no_load_speed: 1e6,
@@ -226,8 +236,10 @@ where
     c.reference.omega = r.omega_deg.to_sinusoid(deg);
     c.reference.arm = arm_reference::<NA>(s, &c.reference.arm);
     c.gravity_feedforward = s.gravity_feedforward();
-    c.motor = motor(s);
+    c.motor = motor(s, &D::WHEEL_JOINTS);
     c.limits.wheel_torque = c.motor.gear_ratio * c.motor.stall_torque();
+    // The URDF's rated wheel torque bounds the commands of any motor model (the paper's too).
+    c = c.with_wheel_efforts(&D::WHEEL_JOINTS);
     c.estimator.counts_per_turn = counts_per_turn(s);
     c.estimator.initial_pose = [s.start.x, s.start.y, s.start.theta_deg * deg];
     c.nn_vehicle.seed = s.seed.wrapping_mul(2).wrapping_add(1);
@@ -469,7 +481,7 @@ where
     let sensors = sensor_config(s);
     let mut hw: SimHardware<D, NQ, NV, NU, NC, NA> = SimHardware::new(
         plant(s, plant_model.clone(), &cfg.reference.arm.map(|a| a.bias))?,
-        motor(s),
+        motor(s, &D::WHEEL_JOINTS),
         sensors,
         1.0 / s.plant_rate,
     )?;

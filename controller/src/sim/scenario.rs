@@ -236,7 +236,8 @@ pub struct SensorSpec {
     pub pose_fix: Option<super::pose_fix::PoseFixSpec>,
 }
 
-/// The wheel motor: the paper's, or an ideal torque source (very large stall torque, no back-EMF limit).
+/// The wheel motor: the paper's, or an ideal torque source (no back-EMF limit; its stall torque is the
+/// wheels' URDF effort, or 2000 N m where the description rates no wheel: [`super::run::motor`]).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MotorSpec {

@@ -134,6 +134,11 @@ impl<T: RealField + Copy> Dynamics<T, 5, 4, 4, 1> for Fixture<T> {
             velocity: f64::INFINITY,
         },
     ];
+    // Unrated wheels: the limits come from the motor model alone.
+    const WHEEL_JOINTS: [model::ArmJoint; 2] = [
+        model::ArmJoint::continuous("wheel_r"),
+        model::ArmJoint::continuous("wheel_l"),
+    ];
     const PARAM_NAMES: &'static [&'static str] = &[];
 
     fn wheel_radius(&self) -> T {

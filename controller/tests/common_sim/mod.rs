@@ -77,22 +77,13 @@ impl Dynamics<f64, 5, 4, 4, 1> for Rig {
     // Continuous joints: the rig's pendulums turn freely, so no end stop takes energy out of the
     // conservation checks.
     const ARM_JOINTS: &'static [model::ArmJoint] = &[
-        model::ArmJoint {
-            name: "j1",
-            kind: model::JointKind::Continuous,
-            lower: f64::NEG_INFINITY,
-            upper: f64::INFINITY,
-            effort: f64::INFINITY,
-            velocity: f64::INFINITY,
-        },
-        model::ArmJoint {
-            name: "j2",
-            kind: model::JointKind::Continuous,
-            lower: f64::NEG_INFINITY,
-            upper: f64::INFINITY,
-            effort: f64::INFINITY,
-            velocity: f64::INFINITY,
-        },
+        model::ArmJoint::continuous("j1"),
+        model::ArmJoint::continuous("j2"),
+    ];
+    // Unrated wheels: the limits come from the motor model alone.
+    const WHEEL_JOINTS: [model::ArmJoint; 2] = [
+        model::ArmJoint::continuous("wheel_r"),
+        model::ArmJoint::continuous("wheel_l"),
     ];
     const PARAM_NAMES: &'static [&'static str] = &[];
 
