@@ -185,10 +185,17 @@ fn run_one(
         .collect())
 }
 
-/// The scenario with `--nominal-params`, when given, as its `nominal_params_file`.
+/// The scenario with `--nominal-params`, when given, as its `nominal_params_file`. A relative path
+/// on the command line is the caller's, relative to the working directory (a scenario's own
+/// `nominal_params_file` is relative to the scenario file), so it is made absolute here.
 fn with_nominal(mut s: Scenario, args: &Args) -> Scenario {
     if let Some(p) = &args.nominal_params {
-        s.nominal_params_file = Some(p.clone());
+        let abs = if p.is_relative() {
+            std::env::current_dir().map_or_else(|_| p.clone(), |d| d.join(p))
+        } else {
+            p.clone()
+        };
+        s.nominal_params_file = Some(abs);
     }
     s
 }
@@ -319,4 +326,30 @@ macro_rules! sim_run {
             })
         })
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--nominal-params` is the caller's path: a relative one is taken from the working directory,
+    /// not from the scenario file's folder (where a scenario's own `nominal_params_file` is).
+    #[test]
+    fn a_relative_nominal_params_path_is_the_callers() {
+        let s = Scenario::default_for("paper").unwrap();
+        let args = Args::parse_from(["sim", "--nominal-params", "target/identify/paper.yaml"]);
+        let p = with_nominal(s.clone(), &args).nominal_params_file.unwrap();
+        assert!(p.is_absolute(), "{}", p.display());
+        assert_eq!(
+            p,
+            std::env::current_dir()
+                .unwrap()
+                .join("target/identify/paper.yaml")
+        );
+        let args = Args::parse_from(["sim", "--nominal-params", "/abs/fit.yaml"]);
+        assert_eq!(
+            with_nominal(s, &args).nominal_params_file.unwrap(),
+            PathBuf::from("/abs/fit.yaml")
+        );
+    }
 }
