@@ -150,6 +150,16 @@ pub enum WheelSaturation {
     Proportional,
 }
 
+/// The smaller finite, positive `effort` of the two wheel joints (N m at the wheel: the drive's
+/// rated torque), or None when the description rates neither wheel.
+pub fn rated_wheel_torque(wheels: &[model::ArmJoint; 2]) -> Option<f64> {
+    wheels
+        .iter()
+        .map(|w| w.effort)
+        .filter(|e| e.is_finite() && *e > 0.0)
+        .reduce(f64::min)
+}
+
 /// What the arm receives while a fault is active.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SafeArm {
@@ -488,10 +498,8 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
     /// whatever motor model computes the duty.
     #[must_use]
     pub fn with_wheel_efforts(mut self, wheels: &[model::ArmJoint; 2]) -> Self {
-        for w in wheels {
-            if w.effort.is_finite() && w.effort > 0.0 {
-                self.limits.wheel_torque = self.limits.wheel_torque.min(lit(w.effort));
-            }
+        if let Some(e) = rated_wheel_torque(wheels) {
+            self.limits.wheel_torque = self.limits.wheel_torque.min(lit(e));
         }
         self
     }

@@ -4,20 +4,27 @@
 use model::{ArmJoint, Dynamics, JointKind};
 use std::path::PathBuf;
 
+/// `model/robots/<name>/`.
+fn robot_dir(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../model/robots")
+        .join(name)
+}
+
+/// The value of `key:` in `model/robots/<name>/robot.yaml` (top-level or nested, quotes removed).
+fn yaml_entry(name: &str, key: &str) -> String {
+    let path = robot_dir(name).join("robot.yaml");
+    let yaml = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{name}/robot.yaml: {e}"));
+    yaml.lines()
+        .find_map(|l| l.trim().strip_prefix(key)?.strip_prefix(':'))
+        .map(|v| v.trim().trim_matches(['"', '\'']).to_string())
+        .unwrap_or_else(|| panic!("{name}/robot.yaml has no {key} entry"))
+}
+
 /// The URDF of a checked-in robot: the `urdf:` entry of `model/robots/<name>/robot.yaml`, relative
 /// to that directory (`robot.urdf`, or another robot's, as `arm7_sym` reuses `../arm7/robot.urdf`).
 fn urdf_of(name: &str) -> urdf_rs::Robot {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../model/robots")
-        .join(name);
-    let yaml = std::fs::read_to_string(dir.join("robot.yaml"))
-        .unwrap_or_else(|e| panic!("{name}/robot.yaml: {e}"));
-    let file = yaml
-        .lines()
-        .find_map(|l| l.strip_prefix("urdf:"))
-        .map(|v| v.trim().trim_matches(['"', '\'']))
-        .unwrap_or_else(|| panic!("{name}/robot.yaml has no urdf entry"));
-    let path = dir.join(file);
+    let path = robot_dir(name).join(yaml_entry(name, "urdf"));
     urdf_rs::read_file(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -76,19 +83,6 @@ fn arm_joints_match_each_urdf() {
             check_joints(robot, &m::COORDINATES, &m::ARM_JOINTS);
         }, _ => unreachable!("{robot} listed in ROBOTS but not dispatched"));
     }
-}
-
-/// The value of `key:` in `model/robots/<name>/robot.yaml` (the wheel joints' names).
-fn yaml_entry(name: &str, key: &str) -> String {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../model/robots")
-        .join(name)
-        .join("robot.yaml");
-    let yaml = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{name}/robot.yaml: {e}"));
-    yaml.lines()
-        .find_map(|l| l.trim().strip_prefix(key)?.strip_prefix(':'))
-        .map(|v| v.trim().trim_matches(['"', '\'']).to_string())
-        .unwrap_or_else(|| panic!("{name}/robot.yaml has no {key} entry"))
 }
 
 /// Each robot's `WHEEL_JOINTS` are its YAML's right and left wheel joints, with the URDF's kind,

@@ -49,9 +49,8 @@ pub(super) fn achievable_acceleration<T: RealField + Copy, const NV: usize, cons
     tau_max: T,
 ) -> [T; 2] {
     core::array::from_fn(|i| {
-        let at = |m: &SMatrix<T, NV, NU>, j: usize| m.get((i, j)).map_or(T::zero(), |x| x.abs());
-        let bound = (at(bbar, 0) + at(bbar, 1)) * tau_max
-            / mbar.get((i, i)).copied().unwrap_or_else(T::one);
+        let b = |j: usize| bbar.get((i, j)).map_or(T::zero(), |x| x.abs());
+        let bound = (b(0) + b(1)) * tau_max / mbar.get((i, i)).copied().unwrap_or_else(T::one);
         let x = a.get(i).copied().unwrap_or_else(T::zero);
         if bound.is_finite() && bound >= T::zero() && x.is_finite() {
             clamp_abs(x, bound).0

@@ -119,12 +119,7 @@ pub fn motor(s: &Scenario, wheels: &[model::ArmJoint; 2]) -> MotorModel<f64> {
     if s.motor_kind() == "ideal" {
         // The ideal source's stall torque (rated x w_nl / (w_nl - w_rated) = 2 x rated) is the
         // wheels' URDF effort where the description rates them, 2000 N m otherwise.
-        let stall = wheels
-            .iter()
-            .map(|w| w.effort)
-            .filter(|e| e.is_finite() && *e > 0.0)
-            .reduce(f64::min)
-            .unwrap_or(2000.0);
+        let stall = crate::config::rated_wheel_torque(wheels).unwrap_or(2000.0);
         MotorModel {
             rated_torque: 0.5 * stall,
             rated_speed: 5e5,
