@@ -8,8 +8,11 @@
 //! - `safe_steps`: steps in [s, n) on which the controller wrote its safe command;
 //! - pre-fault level: the largest position error over the law's steps in the second before s, at least
 //!   1e-3 wheel radii (so that a perfect simulation does not ask for an error of zero);
-//! - `recovery_s`: time from e to the first step in [e, n) on which the law ran with the position error
-//!   within twice the pre-fault level, null if none;
+//! - `recovery_s`: time from e to the first step k in [e, n) from which the return lasts: on every
+//!   step of [k, min(k + 1 s, n)) the law ran with the position error within twice the pre-fault
+//!   level (held for a second, or up to the next fault or the end of the run when that comes first);
+//!   null if there is no such step. An error that only passes through the band on its way elsewhere
+//!   (the odometry error of a long freeze, growing through zero) is not a recovery;
 //! - `peak_position_error`: the largest position error over [s, recovery step] (or [s, n));
 //! - `max_command_jump`: the largest change of one command between consecutive controller outputs over
 //!   [e, min(e + 2 s, n)), relative to its limit (duty limit, effort limit): 1 is a full-range jump;
@@ -53,7 +56,8 @@ pub struct FaultMetrics {
     pub detected_as: Option<String>,
     /// Steps with the safe command.
     pub safe_steps: u64,
-    /// Time from the end of the fault until the position error is back within 2x its pre-fault level, s.
+    /// Time from the end of the fault until the position error is back within 2x its pre-fault level
+    /// and stays there for a second (or up to the next fault or the end of the run), s.
     pub recovery_s: Option<f64>,
     /// The pre-fault level of the position error, m.
     pub pre_fault_position_error: f64,
@@ -185,8 +189,9 @@ pub fn compute(
                 .map(|r| r.position_error)
                 .fold(floor, f64::max);
             let t_end = get(e).map_or(f.at + f.duration, |r| r.t);
-            let recovered = (e..next)
-                .find(|&k| get(k).is_some_and(|r| r.code == 0 && r.position_error <= 2.0 * level));
+            let recovered = lasting_return(e, next, second, |k| {
+                get(k).is_some_and(|r| r.code == 0 && r.position_error <= 2.0 * level)
+            });
             let peak_end = recovered.map_or(next, |k| k + 1);
             let peak = (s..peak_end)
                 .filter_map(get)
@@ -213,4 +218,105 @@ pub fn compute(
             }
         })
         .collect()
+}
+
+/// The first step k in [from, to) with `good` on every step of [k, min(k + hold, to)), if any: the
+/// start of the first run of good steps that lasts `hold` steps or reaches `to`. One pass: a bad step
+/// restarts the run after it.
+fn lasting_return(from: u64, to: u64, hold: u64, good: impl Fn(u64) -> bool) -> Option<u64> {
+    let mut start = None;
+    for k in from..to {
+        if !good(k) {
+            start = None;
+            continue;
+        }
+        let s = *start.get_or_insert(k);
+        if k + 1 - s >= hold.max(1) {
+            return Some(s);
+        }
+    }
+    start
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(errors: &[f64], period: f64) -> Vec<StepRecord> {
+        errors
+            .iter()
+            .enumerate()
+            .map(|(k, &e)| StepRecord {
+                t: k as f64 * period,
+                position_error: e,
+                code: 0,
+                jump: 0.0,
+                weights: 0.0,
+            })
+            .collect()
+    }
+
+    fn fault(at: f64, duration: f64) -> Fault {
+        Fault {
+            name: "encoder_frozen".into(),
+            kind: super::super::faults::FaultKind::EncoderFrozen { wheel: 0 },
+            at,
+            duration,
+            entry: 0,
+        }
+    }
+
+    #[test]
+    fn a_lasting_return_is_the_start_of_the_first_good_run_that_holds() {
+        let good = |k: u64| !(3..5).contains(&k) && k != 9;
+        // Steps 0-2 good (3 < hold 4), 3-4 bad, 5-8 good: the run from 5 holds for 4 steps.
+        assert_eq!(lasting_return(0, 20, 4, good), Some(5));
+        // A run cut by the end of the window counts: 10-11 are good up to the end.
+        assert_eq!(lasting_return(9, 12, 4, good), Some(10));
+        assert_eq!(lasting_return(3, 5, 4, good), None);
+        assert_eq!(lasting_return(7, 7, 4, good), None);
+        // hold 0 means the first good step.
+        assert_eq!(lasting_return(3, 20, 0, good), Some(5));
+    }
+
+    #[test]
+    fn an_error_passing_through_the_band_is_not_a_recovery() {
+        // 10 Hz: one second is 10 steps. Pre-fault error 0.01 m for a second, a fault over steps
+        // 10-14, then an error that falls through the band (step 16) and grows to the end.
+        let period = 0.1;
+        let mut e = vec![0.01; 10];
+        e.extend([0.5, 0.4, 0.3, 0.2, 0.1, 0.05, 0.015, 0.05, 0.1, 0.2]);
+        e.extend((0..20).map(|k| 0.2 + 0.1 * f64::from(k)));
+        let steps = record(&e, period);
+        let windows = [(10, 15)];
+        let m = compute(
+            &[fault(1.0, 0.5)],
+            &windows,
+            &steps,
+            period,
+            1.0,
+            3,
+            &|_| "x".into(),
+        );
+        // The first-crossing rule gave 0.1 s here (step 16).
+        assert_eq!(m[0].recovery_s, None, "{m:?}");
+        assert!((m[0].peak_position_error - e.iter().copied().fold(0.0, f64::max)).abs() < 1e-12);
+        // The same error staying in the band from step 16 on recovers there.
+        let mut settled = e.clone();
+        for x in settled.iter_mut().skip(16) {
+            *x = 0.012;
+        }
+        let m = compute(
+            &[fault(1.0, 0.5)],
+            &windows,
+            &record(&settled, period),
+            period,
+            1.0,
+            3,
+            &|_| "x".into(),
+        );
+        let r = m[0].recovery_s.expect("recovers");
+        assert!((r - 0.1).abs() < 1e-9, "{r}");
+        assert!((m[0].peak_position_error - 0.5).abs() < 1e-12);
+    }
 }
