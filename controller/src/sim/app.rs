@@ -181,7 +181,7 @@ fn run_one(
     }
     Ok(runs
         .iter()
-        .map(|r| output::table_line(stem, &r.metrics, wall_ms))
+        .map(|r| output::table_line(stem, &r.metrics, wall_ms, scenario.duration))
         .collect())
 }
 

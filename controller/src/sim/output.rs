@@ -251,7 +251,7 @@ pub fn metrics_json(file: &MetricsFile<'_>) -> String {
 /// The summary table's header line.
 pub fn table_header() -> String {
     format!(
-        "{:<28} {:<20} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9} {:>8}",
+        "{:<28} {:<20} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9} {:>8} {:>9}",
         "scenario",
         "controller",
         "rms pos 2h",
@@ -260,13 +260,15 @@ pub fn table_header() -> String {
         "max pos",
         "peak tau",
         "||W1||",
-        "wall"
+        "wall",
+        "real time"
     )
 }
 
 /// One line of the summary table (units: m, rad, rad, m, N m, -, ms; the wall time is the whole
-/// scenario's, the same on each of its lines).
-pub fn table_line(scenario: &str, m: &Metrics, wall_ms: f64) -> String {
+/// scenario's, the same on each of its lines), ending with how many times faster than real time the
+/// scenario's `duration_s` seconds were simulated (a dash for a wall time of zero).
+pub fn table_line(scenario: &str, m: &Metrics, wall_ms: f64, duration_s: f64) -> String {
     // A run (or its second half) without a sample in normal operation has no RMS and no largest
     // error (NaN in the metrics, null in metrics.json): the table shows a dash.
     let cell = |x: f64, scientific: bool| match (x.is_finite(), scientific) {
@@ -274,8 +276,14 @@ pub fn table_line(scenario: &str, m: &Metrics, wall_ms: f64) -> String {
         (true, true) => format!("{x:.3e}"),
         (true, false) => format!("{x:.3}"),
     };
+    let speed = 1e3 * duration_s / wall_ms;
+    let speed = if speed.is_finite() {
+        format!("{speed:.0}x")
+    } else {
+        "-".to_string()
+    };
     format!(
-        "{:<28} {:<20} {:>11} {:>11} {:>11} {:>10} {:>9.3} {:>9.3} {:>6.0}ms",
+        "{:<28} {:<20} {:>11} {:>11} {:>11} {:>10} {:>9.3} {:>9.3} {:>6.0}ms {:>9}",
         scenario,
         m.controller,
         cell(m.rms_position_second_half, true),
@@ -284,13 +292,14 @@ pub fn table_line(scenario: &str, m: &Metrics, wall_ms: f64) -> String {
         cell(m.max_position_error, false),
         m.peak_wheel_torque,
         m.final_weight_norm_vehicle,
-        wall_ms
+        wall_ms,
+        speed
     )
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{Metrics, table_line};
+    use super::{Metrics, table_header, table_line};
 
     /// A run without a normal-operation sample in its second half prints dashes, not NaN, and so does
     /// one without any (its largest error too); a run with them prints the figures as before.
@@ -304,7 +313,7 @@ mod tests {
             max_position_error: 7.131,
             ..Metrics::default()
         };
-        let line = table_line("s", &m, 1.0);
+        let line = table_line("s", &m, 1.0, 100.0);
         assert!(!line.contains("NaN"), "{line}");
         assert_eq!(
             line.split_whitespace().filter(|w| *w == "-").count(),
@@ -316,7 +325,7 @@ mod tests {
             max_position_error: f64::NAN,
             ..m.clone()
         };
-        let line = table_line("s", &none, 1.0);
+        let line = table_line("s", &none, 1.0, 100.0);
         assert!(!line.contains("NaN"), "{line}");
         assert_eq!(
             line.split_whitespace().filter(|w| *w == "-").count(),
@@ -327,7 +336,20 @@ mod tests {
             rms_position_second_half: 8.281e-4,
             ..m
         };
-        let line = table_line("s", &m, 1.0);
+        let line = table_line("s", &m, 1.0, 100.0);
         assert!(line.contains("    8.281e-4 "), "{line}");
+    }
+
+    /// The last column is the scenario's duration over the wall time: 100 s in 102 ms is 980x.
+    #[test]
+    fn the_last_column_is_the_real_time_factor() {
+        let m = Metrics {
+            controller: "nn".into(),
+            ..Metrics::default()
+        };
+        let line = table_line("s", &m, 102.0, 100.0);
+        assert!(line.ends_with("  102ms      980x"), "{line}");
+        assert!(table_line("s", &m, 0.0, 100.0).ends_with(" -"));
+        assert_eq!(table_header().len(), line.len(), "{line}");
     }
 }
