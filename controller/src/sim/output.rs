@@ -6,7 +6,7 @@
 use super::error::Error;
 use super::fault_metrics::FaultReport;
 use super::metrics::Metrics;
-use super::run::{IdentRow, Row, RunResult};
+use super::run::{IdentLog, Row, RunResult};
 use super::scenario::Scenario;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -98,23 +98,16 @@ pub fn identification_header(nq: usize, nu: usize) -> String {
     h
 }
 
-/// The identification log of one run ([`IdentRow`] per control step).
-pub fn identification_csv(rows: &[IdentRow]) -> String {
-    let (nq, nu) = rows.first().map_or((0, 0), |r| (r.q.len(), r.tau.len()));
+/// The identification log of one run ([`IdentLog`]: a row per control step, in the header's order).
+pub fn identification_csv(log: &IdentLog) -> String {
+    let (nq, nu) = log.dims();
     let mut out = identification_header(nq, nu);
-    for r in rows {
-        let _ = write!(out, "{}", r.t);
-        let fields =
-            r.q.iter()
-                .chain(&r.wheel_angles)
-                .chain(&r.velocity_estimate)
-                .chain(&r.tau)
-                .chain(&r.q_true)
-                .chain(&r.nu_true)
-                .chain(&r.nudot_true)
-                .chain(&r.friction_true);
-        for x in fields {
-            let _ = write!(out, ",{x}");
+    for row in log.rows() {
+        if let Some((t, rest)) = row.split_first() {
+            let _ = write!(out, "{t}");
+            for x in rest {
+                let _ = write!(out, ",{x}");
+            }
         }
         out.push('\n');
     }
@@ -338,6 +331,37 @@ mod tests {
         };
         let line = table_line("s", &m, 1.0, 100.0);
         assert!(line.contains("    8.281e-4 "), "{line}");
+    }
+
+    /// The flat identification log writes each row's parts in the header's column order.
+    #[test]
+    fn the_identification_csv_keeps_the_column_order() {
+        let mut log = super::IdentLog::new(2, 1, 2);
+        for k in 0..2 {
+            let x = f64::from(k);
+            log.push(
+                0.5 * x,
+                &[1.0 + x, 2.0],
+                [3.0, 4.0],
+                [5.0, 6.0, 7.0, 8.0],
+                &[9.0],
+                &[10.0, 11.0],
+                &[12.0],
+                [13.0].into_iter(),
+                &[14.0],
+            );
+        }
+        assert_eq!(log.len(), 2);
+        let csv = super::identification_csv(&log);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(
+            lines[0],
+            "t,q_meas0,q_meas1,phi_r_meas,phi_l_meas,v_est,omega_est,w_r_est,w_l_est,tau0,\
+             q_true0,q_true1,nu_true0,nudot_true0,friction_true0"
+        );
+        assert_eq!(lines[1], "0,1,2,3,4,5,6,7,8,9,10,11,12,13,14");
+        assert_eq!(lines[2], "0.5,2,2,3,4,5,6,7,8,9,10,11,12,13,14");
+        assert_eq!(lines.len(), 3);
     }
 
     /// The last column is the scenario's duration over the wall time: 100 s in 102 ms is 980x.

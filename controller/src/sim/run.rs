@@ -60,28 +60,87 @@ pub struct Row {
     pub fault: u8,
 }
 
-/// One control step of the identification log (`identification_log: true`): what a robot's log holds,
-/// then the plant's truth (simulation only).
-#[derive(Clone, Debug, PartialEq)]
-pub struct IdentRow {
-    /// Sensor time t_k, s.
-    pub t: f64,
-    /// Measured q (NQ): the odometry pose (x, y, theta) and the arm position sensors, noise included.
-    pub q: Vec<f64>,
-    /// Wheel angles (right, left) from the encoder counters, rad (quantised, unwrapped).
-    pub wheel_angles: [f64; 2],
-    /// The controller's velocity estimate (v, omega) and wheel rate estimates (right, left).
-    pub velocity_estimate: [f64; 4],
-    /// Joint torques tau (NU) the plant receives during the control period from t_k.
-    pub tau: Vec<f64>,
-    /// The plant's true q (NQ) at t_k.
-    pub q_true: Vec<f64>,
-    /// The plant's true nu (NV) at t_k.
-    pub nu_true: Vec<f64>,
-    /// The plant's mean nudot (NV) over the control period from t_k: (nu(t_k+1) - nu(t_k)) / period.
-    pub nudot_true: Vec<f64>,
-    /// The friction (NU, joint units) the plant applied in the last plant step of that period.
-    pub friction_true: Vec<f64>,
+/// The identification log of a run (`identification_log: true`): one row per control step, what a
+/// robot's log holds, then the plant's truth (simulation only), in the CSV's column order: the sensor
+/// time t_k (s); the measured q (NQ: the odometry pose and the arm position sensors, noise included);
+/// the wheel angles from the encoder counters (right, left; rad, quantised, unwrapped); the
+/// controller's velocity estimate (v, omega) and wheel rate estimates (right, left); the joint torques
+/// (NU) the plant receives during the control period from t_k; the plant's true q (NQ) and nu (NV) at
+/// t_k, its mean nudot (NV) over that period, (nu(t_k+1) - nu(t_k)) / period, and the friction (NU,
+/// joint units) it applied in the period's last plant step. NV = NU (the plant's requirement).
+///
+/// The rows are stored flat, one buffer for the run, so that logging a control step allocates
+/// nothing: with a vector per field the log took a third of an identification run's time.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct IdentLog {
+    nq: usize,
+    nu: usize,
+    data: Vec<f64>,
+}
+
+impl IdentLog {
+    /// An empty log for NQ coordinates and NU inputs, with room for `rows` rows.
+    pub fn new(nq: usize, nu: usize, rows: usize) -> Self {
+        Self {
+            nq,
+            nu,
+            data: Vec::with_capacity(rows * Self::width_of(nq, nu)),
+        }
+    }
+
+    /// Values per row: t, q (NQ), 2 wheel angles, 4 rate estimates, tau (NU), q (NQ), nu, nudot and
+    /// friction (NU each).
+    pub const fn width_of(nq: usize, nu: usize) -> usize {
+        1 + nq + 6 + nu + nq + 3 * nu
+    }
+
+    /// (NQ, NU).
+    pub fn dims(&self) -> (usize, usize) {
+        (self.nq, self.nu)
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.data.len() / Self::width_of(self.nq, self.nu)
+    }
+
+    /// Whether no row was logged.
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+
+    /// The rows, each in the column order above.
+    pub fn rows(&self) -> impl Iterator<Item = &[f64]> {
+        self.data.chunks_exact(Self::width_of(self.nq, self.nu))
+    }
+
+    /// Appends one row from its parts (the lengths as the column order says; a row of another width
+    /// would shift every later one, so it is checked).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn push(
+        &mut self,
+        t: f64,
+        q_meas: &[f64],
+        wheel_angles: [f64; 2],
+        rates: [f64; 4],
+        tau: &[f64],
+        q_true: &[f64],
+        nu_true: &[f64],
+        nudot_true: impl Iterator<Item = f64>,
+        friction_true: &[f64],
+    ) {
+        let before = self.data.len();
+        self.data.push(t);
+        self.data.extend_from_slice(q_meas);
+        self.data.extend_from_slice(&wheel_angles);
+        self.data.extend_from_slice(&rates);
+        self.data.extend_from_slice(tau);
+        self.data.extend_from_slice(q_true);
+        self.data.extend_from_slice(nu_true);
+        self.data.extend(nudot_true);
+        self.data.extend_from_slice(friction_true);
+        debug_assert_eq!(self.data.len() - before, Self::width_of(self.nq, self.nu));
+    }
 }
 
 /// The result of one controller variant.
@@ -94,7 +153,7 @@ pub struct RunResult {
     /// The injected faults' metrics and the command checks.
     pub faults: FaultReport,
     /// The identification log, every control step (empty unless the scenario asks for it).
-    pub ident: Vec<IdentRow>,
+    pub ident: IdentLog,
     /// The plant's parameters by name (`Params::NAMES`; empty for a numeric model), set by
     /// `sim_run!`.
     pub plant_params: Vec<(String, f64)>,
@@ -500,11 +559,15 @@ where
     let mut last_reference = [0.0; 3];
     let mut weights = 0.0;
     let lim = cfg.limits;
-    let mut ident = Vec::with_capacity(if s.identification_log {
-        steps as usize
-    } else {
-        0
-    });
+    let mut ident = IdentLog::new(
+        NQ,
+        NU,
+        if s.identification_log {
+            steps as usize
+        } else {
+            0
+        },
+    );
     // Encoder counters unwrapped across the i32 wrap, as a logger on the robot would.
     let mut counts: Option<([i32; 2], [i64; 2])> = None;
     let cpt = sensors.counts_per_turn;
@@ -675,25 +738,30 @@ where
         if s.identification_log {
             let after = hw.plant.state();
             let tel = &out.telemetry;
-            let mut q: Vec<f64> = tel.pose.to_vec();
-            q.extend(sample.arm_positions);
+            let mut q_meas = [0.0; NQ];
+            for (x, v) in q_meas
+                .iter_mut()
+                .zip(tel.pose.iter().chain(&sample.arm_positions))
+            {
+                *x = *v;
+            }
             let turn = core::f64::consts::TAU / cpt;
-            ident.push(IdentRow {
-                t: st.time,
-                q,
-                wheel_angles: unwrapped.map(|c| c as f64 * turn),
-                velocity_estimate: [
+            ident.push(
+                st.time,
+                &q_meas,
+                unwrapped.map(|c| c as f64 * turn),
+                [
                     tel.velocity[0],
                     tel.velocity[1],
                     tel.wheel_speed[0],
                     tel.wheel_speed[1],
                 ],
-                tau: tau.iter().copied().collect(),
-                q_true: st.q.iter().copied().collect(),
-                nu_true: st.nu.iter().copied().collect(),
-                nudot_true: (after.nu - st.nu).iter().map(|d| d / period).collect(),
-                friction_true: hw.plant.friction_output().iter().copied().collect(),
-            });
+                tau.as_slice(),
+                st.q.as_slice(),
+                st.nu.as_slice(),
+                (after.nu - st.nu).iter().map(|d| d / period),
+                hw.plant.friction_output().as_slice(),
+            );
         }
         if k % 1000 == 0 {
             progress(name, k as f64 / steps as f64);
