@@ -162,3 +162,128 @@ fn fixture_null_space_annihilates_constraint() {
     let a_s = rig.constraint_matrix(&q) * rig.null_space(&q);
     assert!(a_s.norm() < 1e-15);
 }
+
+/// One RK4 step of qdot = S(q) nu, nudot = reduced_forward_dynamics(q, nu, tau), every stage evaluated
+/// directly (its own sines and cosines): the reference the plant's step with rotated stage angles must
+/// follow.
+fn reference_rk4<D, const NQ: usize, const NV: usize, const NU: usize>(
+    m: &D,
+    q: SVector<f64, NQ>,
+    nu: SVector<f64, NV>,
+    tau: &SVector<f64, NU>,
+    dt: f64,
+) -> (SVector<f64, NQ>, SVector<f64, NV>)
+where
+    D: Dynamics<f64, NQ, NV, NU, 1>,
+{
+    let f = |q: &SVector<f64, NQ>, nu: &SVector<f64, NV>| {
+        let nud = m
+            .reduced_forward_dynamics(q, nu, tau)
+            .expect("Mbar positive definite");
+        (m.null_space(q) * nu, nud)
+    };
+    let (a1, b1) = f(&q, &nu);
+    let (a2, b2) = f(&(q + a1 * (0.5 * dt)), &(nu + b1 * (0.5 * dt)));
+    let (a3, b3) = f(&(q + a2 * (0.5 * dt)), &(nu + b2 * (0.5 * dt)));
+    let (a4, b4) = f(&(q + a3 * dt), &(nu + b3 * dt));
+    let w = dt / 6.0;
+    (
+        q + (a1 + a2 * 2.0 + a3 * 2.0 + a4) * w,
+        nu + (b1 + b2 * 2.0 + b3 * 2.0 + b4) * w,
+    )
+}
+
+/// The plant's RK4 stages 2 to 4 take their angles' sines and cosines by rotating the first stage's
+/// (`model::trig::rotate`); a step of 0.1 s (increments beyond the rotation's range) evaluates them
+/// instead. Either way each plant step must be what a direct evaluation of every stage gives from the
+/// same state, to rounding, over 1 s of a generated robot under varying torques (steps that end with an
+/// arm joint beyond its limits, where the plant's end stops act, are not compared).
+fn rotated_stages_follow_the_direct_rk4<D, const NQ: usize, const NV: usize, const NU: usize>(
+    m: D,
+    dt: f64,
+) where
+    D: Dynamics<f64, NQ, NV, NU, 1> + Clone,
+{
+    // The arm at the middle of each joint's range (offset a little), so that the run stays inside.
+    let q0: SVector<f64, NQ> = SVector::from_fn(|i, _| {
+        let wiggle = 0.2 * ((i as f64) * 0.7 + 0.3).sin();
+        match D::ARM_JOINTS.get(i.wrapping_sub(3)) {
+            Some(a) if a.lower.is_finite() && a.upper.is_finite() => {
+                0.5 * (a.lower + a.upper) + 0.1 * wiggle * (a.upper - a.lower)
+            }
+            _ => wiggle,
+        }
+    });
+    // Rates that take each joint across a fifth of its range in a second at most.
+    let nu0: SVector<f64, NV> = SVector::from_fn(|i, _| {
+        let reach = match D::ARM_JOINTS.get(i.wrapping_sub(2)) {
+            Some(a) if a.lower.is_finite() && a.upper.is_finite() => 0.2 * (a.upper - a.lower),
+            _ => 0.4,
+        };
+        reach * ((i as f64) * 1.3 + 0.5).cos()
+    });
+    let mut p = Plant::<D, NQ, NV, NU, 1>::new(m.clone(), q0).expect("dimensions fit");
+    p.set_velocity(nu0);
+    let inside = |q: &SVector<f64, NQ>| {
+        D::ARM_JOINTS
+            .iter()
+            .enumerate()
+            .all(|(j, a)| q[3 + j] > a.lower && q[3 + j] < a.upper)
+    };
+    let steps = (1.0 / dt).round() as usize;
+    let mut compared = 0;
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        let before = *p.state();
+        // The torques that hold the present motion (gravity and bias), plus a varying part on the
+        // wheels: the base turns and accelerates, the arm keeps its rates and stays in its ranges.
+        let hold = m
+            .inverse_dynamics(&before.q, &before.nu, &SVector::zeros())
+            .expect("Bbar has full rank");
+        let tau: SVector<f64, NU> = SVector::from_fn(|i, _| {
+            hold[i]
+                + if i < 2 {
+                    0.3 * ((i as f64) + 2.0 * t).sin()
+                } else {
+                    0.0
+                }
+        });
+        p.step(&tau, dt).expect("integrates");
+        let (q, nu) = reference_rk4(&m, before.q, before.nu, &tau, dt);
+        if !inside(&q) {
+            continue;
+        }
+        compared += 1;
+        let s = p.state();
+        let scale = q.amax().max(nu.amax()).max(1.0);
+        let (dq, dnu) = ((s.q - q).amax(), (s.nu - nu).amax());
+        assert!(
+            dq <= 1e-13 * scale && dnu <= 1e-12 * scale,
+            "{}: step {k} at dt = {dt}: |dq| = {dq:e}, |dnu| = {dnu:e}",
+            D::NAME
+        );
+    }
+    assert!(
+        compared * 2 > steps,
+        "{}: only {compared} of {steps} steps inside the limits",
+        D::NAME
+    );
+    // The run must have moved the angles well beyond rounding.
+    assert!(
+        (p.state().q - q0).amax() > 0.05,
+        "{}: the robot did not move",
+        D::NAME
+    );
+}
+
+#[test]
+fn rotated_stage_trigonometry_integrates_what_direct_evaluation_does() {
+    rotated_stages_follow_the_direct_rk4::<_, 5, 4, 4>(model::paper::Model::<f64>::default(), 1e-3);
+    rotated_stages_follow_the_direct_rk4::<_, 10, 9, 9>(model::arm7::Model::<f64>::default(), 1e-3);
+    rotated_stages_follow_the_direct_rk4::<_, 13, 12, 12>(
+        model::big13::Model::<f64>::default(),
+        1e-3,
+    );
+    // 0.1 s steps: the stage increments exceed the rotation's range and are evaluated directly.
+    rotated_stages_follow_the_direct_rk4::<_, 5, 4, 4>(model::paper::Model::<f64>::default(), 0.1);
+}

@@ -345,6 +345,20 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     ) -> crate::ForwardTerms<T, NQ, NV, NU> {
         reduced_forward_terms(&self.params, &self.k, q, nu)
     }
+    fn forward_trig_mask(&self) -> [bool; NQ] {
+        FORWARD_TRIG
+    }
+    fn forward_trig(&self, q: &SVector<T, NQ>) -> [(T, T); NQ] {
+        forward_trig(q)
+    }
+    fn reduced_forward_terms_trig(
+        &self,
+        sc: &[(T, T); NQ],
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> crate::ForwardTerms<T, NQ, NV, NU> {
+        reduced_forward_terms_trig(sc, &self.params, &self.k, q, nu)
+    }
     fn reduced_dynamics_partials(
         &self,
         q: &SVector<T, NQ>,
@@ -11209,8 +11223,53 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     };
     out0
 }
-///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
-///  step Mbar nudot = Bbar tau - h, qd = S nu reads, sharing trigonometry and subexpressions.
+/// The coordinates whose sine and cosine `reduced_forward_terms_trig` reads from its `sc`
+/// argument (the joint angles of the fused terms).
+pub const FORWARD_TRIG: [bool; NQ] = {
+    let mut m = [false; NQ];
+    m[2] = true;
+    m[3] = true;
+    m[4] = true;
+    m[5] = true;
+    m[6] = true;
+    m[7] = true;
+    m[8] = true;
+    m[9] = true;
+    m
+};
+/// (sin q_i, cos q_i) of every coordinate `reduced_forward_terms_trig` reads through
+/// its sine and cosine (those of [`FORWARD_TRIG`]), from the same batched call the fused
+/// function makes, so the wrapper's bits are the fused function's; (0, 1) elsewhere.
+pub fn forward_trig<T: nalgebra::RealField + Copy>(
+    q: &nalgebra::SVector<T, NQ>,
+) -> [(T, T); NQ] {
+    let t = crate::trig::sin_cos_n([q[2], q[3], q[4], q[5], q[6], q[7], q[8], q[9]]);
+    let mut sc = [(T::zero(), T::one()); NQ];
+    sc[2] = t[0];
+    sc[3] = t[1];
+    sc[4] = t[2];
+    sc[5] = t[3];
+    sc[6] = t[4];
+    sc[7] = t[5];
+    sc[8] = t[6];
+    sc[9] = t[7];
+    sc
+}
+/// (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
+/// step Mbar nudot = Bbar tau - h, qd = S nu reads, sharing trigonometry and subexpressions.
+#[inline]
+pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> crate::ForwardTerms<T, NQ, NV, NU> {
+    reduced_forward_terms_trig(&forward_trig(q), p, k, q, nu)
+}
+/// [`reduced_forward_terms`] with the sines and cosines of the coordinates marked in
+/// [`FORWARD_TRIG`] given: `sc[i]` = (sin q_i, cos q_i) (other entries are not read). With
+/// `sc = forward_trig(q)` it is `reduced_forward_terms` to the bit; an integrator that
+/// has (sin, cos) of a nearby angle can rotate them instead (`crate::trig::rotate`).
 #[allow(
     unused_variables,
     clippy::too_many_lines,
@@ -11225,7 +11284,8 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     clippy::suboptimal_flops,
     clippy::precedence
 )]
-pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
+pub fn reduced_forward_terms_trig<T: nalgebra::RealField + Copy>(
+    sc: &[(T, T); NQ],
     _p: &Params<T>,
     _k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
@@ -11238,16 +11298,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         qd: nalgebra::SVector::<T, 10>::zeros(),
     };
     let (t0, t1, t2) = {
-        let t0 = crate::trig::sin_cos_n([
-            q[3],
-            q[4],
-            q[5],
-            q[6],
-            q[7],
-            q[8],
-            q[9],
-            q[2],
-        ]);
+        let t0 = [sc[3], sc[4], sc[5], sc[6], sc[7], sc[8], sc[9], sc[2]];
         out.mbar[(0, 0)] = nalgebra::convert::<f64, T>(49.53987654320987_f64);
         let t1 = nalgebra::convert::<f64, T>(0.007831577999999999_f64);
         out.mbar[(8, 8)] = t1;

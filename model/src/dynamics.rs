@@ -292,6 +292,36 @@ pub trait Dynamics<
         self.reduced_coriolis_matrix(q, nu) * nu + self.reduced_gravity_vector(q)
     }
 
+    /// The coordinates whose sine and cosine [`Dynamics::reduced_forward_terms_trig`] reads from its
+    /// `sc` argument (the joint angles of the fused terms). None by default, where that method
+    /// ignores `sc`.
+    fn forward_trig_mask(&self) -> [bool; NQ] {
+        [false; NQ]
+    }
+
+    /// (sin q_i, cos q_i) of the coordinates of [`Dynamics::forward_trig_mask`], (0, 1) elsewhere:
+    /// the `sc` with which [`Dynamics::reduced_forward_terms_trig`] is
+    /// [`Dynamics::reduced_forward_terms`] to the bit.
+    fn forward_trig(&self, q: &SVector<T, NQ>) -> [(T, T); NQ] {
+        let _ = q;
+        [(T::zero(), T::one()); NQ]
+    }
+
+    /// [`Dynamics::reduced_forward_terms`] with the sines and cosines of the coordinates marked in
+    /// [`Dynamics::forward_trig_mask`] given, `sc[i]` = (sin q_i, cos q_i). An integrator that has
+    /// them for a nearby angle (an RK4 stage, from its step's first stage) rotates them by the
+    /// increment ([`crate::trig::rotate`]) instead of evaluating each angle again. This default
+    /// ignores `sc`.
+    fn reduced_forward_terms_trig(
+        &self,
+        sc: &[(T, T); NQ],
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> ForwardTerms<T, NQ, NV, NU> {
+        let _ = sc;
+        self.reduced_forward_terms(q, nu)
+    }
+
     /// (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call, what a forward-dynamics
     /// step Mbar nudot = Bbar tau - h reads. Generated models override this with one fused
     /// function; this default builds it from [`Dynamics::reduced_dynamics`].

@@ -596,6 +596,20 @@ impl<T: RealField + Copy> Dynamics<T, NQ, NV, NU, NC> for Model<T> {
     ) -> crate::ForwardTerms<T, NQ, NV, NU> {
         reduced_forward_terms(&self.params, &self.k, q, nu)
     }
+    fn forward_trig_mask(&self) -> [bool; NQ] {
+        FORWARD_TRIG
+    }
+    fn forward_trig(&self, q: &SVector<T, NQ>) -> [(T, T); NQ] {
+        forward_trig(q)
+    }
+    fn reduced_forward_terms_trig(
+        &self,
+        sc: &[(T, T); NQ],
+        q: &SVector<T, NQ>,
+        nu: &SVector<T, NV>,
+    ) -> crate::ForwardTerms<T, NQ, NV, NU> {
+        reduced_forward_terms_trig(sc, &self.params, &self.k, q, nu)
+    }
     fn reduced_dynamics_partials(
         &self,
         q: &SVector<T, NQ>,
@@ -1158,8 +1172,39 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     out0[2] = k[21];
     out0
 }
-///  (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
-///  step Mbar nudot = Bbar tau - h, qd = S nu reads, sharing trigonometry and subexpressions.
+/// The coordinates whose sine and cosine `reduced_forward_terms_trig` reads from its `sc`
+/// argument (the joint angles of the fused terms).
+pub const FORWARD_TRIG: [bool; NQ] = {
+    let mut m = [false; NQ];
+    m[2] = true;
+    m
+};
+/// (sin q_i, cos q_i) of every coordinate `reduced_forward_terms_trig` reads through
+/// its sine and cosine (those of [`FORWARD_TRIG`]), from the same batched call the fused
+/// function makes, so the wrapper's bits are the fused function's; (0, 1) elsewhere.
+pub fn forward_trig<T: nalgebra::RealField + Copy>(
+    q: &nalgebra::SVector<T, NQ>,
+) -> [(T, T); NQ] {
+    let t = crate::trig::sin_cos_n([q[2]]);
+    let mut sc = [(T::zero(), T::one()); NQ];
+    sc[2] = t[0];
+    sc
+}
+/// (Mbar, h = Cbar nu + Gbar, Bbar, qd = S nu) at (q, nu) in one call: what a forward-dynamics
+/// step Mbar nudot = Bbar tau - h, qd = S nu reads, sharing trigonometry and subexpressions.
+#[inline]
+pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
+    p: &Params<T>,
+    k: &Coefficients<T>,
+    q: &nalgebra::SVector<T, NQ>,
+    nu: &nalgebra::SVector<T, NV>,
+) -> crate::ForwardTerms<T, NQ, NV, NU> {
+    reduced_forward_terms_trig(&forward_trig(q), p, k, q, nu)
+}
+/// [`reduced_forward_terms`] with the sines and cosines of the coordinates marked in
+/// [`FORWARD_TRIG`] given: `sc[i]` = (sin q_i, cos q_i) (other entries are not read). With
+/// `sc = forward_trig(q)` it is `reduced_forward_terms` to the bit; an integrator that
+/// has (sin, cos) of a nearby angle can rotate them instead (`crate::trig::rotate`).
 #[allow(
     unused_variables,
     clippy::too_many_lines,
@@ -1174,7 +1219,8 @@ pub fn reduced_bias<T: nalgebra::RealField + Copy>(
     clippy::suboptimal_flops,
     clippy::precedence
 )]
-pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
+pub fn reduced_forward_terms_trig<T: nalgebra::RealField + Copy>(
+    sc: &[(T, T); NQ],
     _p: &Params<T>,
     k: &Coefficients<T>,
     q: &nalgebra::SVector<T, NQ>,
@@ -1186,7 +1232,7 @@ pub fn reduced_forward_terms<T: nalgebra::RealField + Copy>(
         bbar: nalgebra::SMatrix::<T, 3, 3>::zeros(),
         qd: nalgebra::SVector::<T, 4>::zeros(),
     };
-    let sc = crate::trig::sin_cos_n([q[2]]);
+    let sc = [sc[2]];
     let w1 = nu[1] * nu[0];
     let w2 = nu[0] * sc[0].1;
     let w3 = nu[0] * sc[0].0;

@@ -207,6 +207,20 @@ pub(crate) fn items(
             ) -> crate::ForwardTerms<T, NQ, NV, NU> {
                 reduced_forward_terms(&self.params, &self.k, q, nu)
             }
+            fn forward_trig_mask(&self) -> [bool; NQ] {
+                FORWARD_TRIG
+            }
+            fn forward_trig(&self, q: &SVector<T, NQ>) -> [(T, T); NQ] {
+                forward_trig(q)
+            }
+            fn reduced_forward_terms_trig(
+                &self,
+                sc: &[(T, T); NQ],
+                q: &SVector<T, NQ>,
+                nu: &SVector<T, NV>,
+            ) -> crate::ForwardTerms<T, NQ, NV, NU> {
+                reduced_forward_terms_trig(sc, &self.params, &self.k, q, nu)
+            }
             fn reduced_dynamics_partials(
                 &self,
                 q: &SVector<T, NQ>,

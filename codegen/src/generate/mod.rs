@@ -26,6 +26,7 @@ pub mod regressor;
 pub mod report;
 mod shared;
 pub mod summary;
+mod trig_input;
 
 pub use shared::HEADER;
 

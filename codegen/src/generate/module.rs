@@ -501,6 +501,9 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
             before = add_counts(before, stats.ops_before);
             after = add_counts(after, stats.ops_after);
         }
+        if def.name == "reduced_forward_terms" {
+            tokens = super::trig_input::emit_trig_items(tokens, &def.doc);
+        }
         fns.push(tokens);
     }
     fns.push(forward::functions(d));

@@ -238,17 +238,41 @@ where
         })
     }
 
+    /// (sin, cos) of an RK4 stage's angles q = q0 + d from the step's first stage's `sc0` by
+    /// [`model::trig::rotate`] when every angle's increment d_i is within its range (a 1 kHz step's
+    /// increments are below 0.01 rad), otherwise evaluated at q. The rotation takes a short chain of
+    /// multiply-adds where the evaluation reduces each angle and runs two polynomials on the step's
+    /// critical path, three times a step (fig5's 100 s nn run: 118.5 -> 107.5 ms, medians of 40
+    /// interleaved runs, BENCHMARKS.md). Lanes
+    /// that are not angles are rotated too (branch-free) but never read.
+    #[inline(always)]
+    fn stage_trig(
+        &self,
+        sc0: &[(f64, f64); NQ],
+        d: &SVector<f64, NQ>,
+        q: &SVector<f64, NQ>,
+    ) -> [(f64, f64); NQ] {
+        let mask = self.model.forward_trig_mask();
+        if (0..NQ).all(|i| !mask[i] || d[i].abs() <= model::trig::ROTATE_RANGE) {
+            core::array::from_fn(|i| model::trig::rotate(sc0[i], d[i]))
+        } else {
+            self.model.forward_trig(q)
+        }
+    }
+
     /// Mbar (factored as L^T D L), Bbar, h = Cbar nu + Gbar + taubar_d and qdot = S nu at (t, q, nu).
     #[inline(always)]
     fn terms(
         &self,
         t: f64,
+        sc: &[(f64, f64); NQ],
         q: &SVector<f64, NQ>,
         nu: &SVector<f64, NV>,
     ) -> Result<Terms<NQ, NV, NU>, Error> {
         // One fused call for exactly what the step reads (the plant's hot path): Mbar, the bias
-        // Cbar nu + Gbar contracted with nu when generated (Cbar is never formed), Bbar and S nu.
-        let r = self.model.reduced_forward_terms(q, nu);
+        // Cbar nu + Gbar contracted with nu when generated (Cbar is never formed), Bbar and S nu,
+        // with the angles' sines and cosines `sc` given.
+        let r = self.model.reduced_forward_terms_trig(sc, q, nu);
         let factor = self.factor_at(t, &r.mbar)?;
         let h = self.disturbed_bias(t, &r.bias);
         Ok(Terms {
@@ -313,11 +337,12 @@ where
     fn rate<const FRICTION: bool>(
         &self,
         t: f64,
+        sc: &[(f64, f64); NQ],
         q: &SVector<f64, NQ>,
         nu: &SVector<f64, NV>,
         tau: &SVector<f64, NU>,
     ) -> Result<Rate<NQ, NV, NU>, Error> {
-        let r = self.model.reduced_forward_terms(q, nu);
+        let r = self.model.reduced_forward_terms_trig(sc, q, nu);
         let factor = self.factor_at(t, &r.mbar)?;
         let h = self.disturbed_bias(t, &r.bias);
         Ok(self.rate_of::<FRICTION>(&factor, &r.bbar, &h, &r.qd, nu, tau))
@@ -480,12 +505,14 @@ where
         torque: impl FnOnce(&SVector<f64, NU>) -> SVector<f64, NU>,
     ) -> Result<(), Error> {
         let (t, nu) = (self.state.time, self.state.nu);
+        // The angles' sines and cosines at the step's start; the later stages rotate them.
+        let sc0 = self.model.forward_trig(&self.state.q);
         let (k1, tau) = if FRICTION {
-            let mut k0 = self.terms(t, &self.state.q, &nu)?;
+            let mut k0 = self.terms(t, &sc0, &self.state.q, &nu)?;
             let tau = torque(&self.model.reduced_input_map_transpose(&k0.bbar, &nu));
             if self.update_modes(&tau, &k0) {
                 self.project_stuck();
-                k0 = self.terms(t, &self.state.q, &self.state.nu)?;
+                k0 = self.terms(t, &sc0, &self.state.q, &self.state.nu)?;
             }
             // Only a coordinate with friction can stick (`sticks` is false for every one otherwise).
             if (0..NU).all(|i| self.sticks(i)) {
@@ -500,7 +527,9 @@ where
             // Without friction the modes never change: the first stage's terms are read where the
             // model returns them, as in `rate`. Gathered into a `Terms` (which `update_modes` takes
             // by reference), they were copied into it, about 45 stores a step.
-            let r = self.model.reduced_forward_terms(&self.state.q, &nu);
+            let r = self
+                .model
+                .reduced_forward_terms_trig(&sc0, &self.state.q, &nu);
             let factor = self.factor_at(t, &r.mbar)?;
             let h = self.disturbed_bias(t, &r.bias);
             let tau = torque(&self.model.reduced_input_map_transpose(&r.bbar, &nu));
@@ -512,12 +541,33 @@ where
         let tau = &tau;
         let s = self.state;
         let h2 = 0.5 * dt;
-        let k2 =
-            self.rate::<FRICTION>(s.time + h2, &(s.q + k1.qd * h2), &(s.nu + k1.nud * h2), tau)?;
-        let k3 =
-            self.rate::<FRICTION>(s.time + h2, &(s.q + k2.qd * h2), &(s.nu + k2.nud * h2), tau)?;
-        let k4 =
-            self.rate::<FRICTION>(s.time + dt, &(s.q + k3.qd * dt), &(s.nu + k3.nud * dt), tau)?;
+        let d2 = k1.qd * h2;
+        let q2 = s.q + d2;
+        let k2 = self.rate::<FRICTION>(
+            s.time + h2,
+            &self.stage_trig(&sc0, &d2, &q2),
+            &q2,
+            &(s.nu + k1.nud * h2),
+            tau,
+        )?;
+        let d3 = k2.qd * h2;
+        let q3 = s.q + d3;
+        let k3 = self.rate::<FRICTION>(
+            s.time + h2,
+            &self.stage_trig(&sc0, &d3, &q3),
+            &q3,
+            &(s.nu + k2.nud * h2),
+            tau,
+        )?;
+        let d4 = k3.qd * dt;
+        let q4 = s.q + d4;
+        let k4 = self.rate::<FRICTION>(
+            s.time + dt,
+            &self.stage_trig(&sc0, &d4, &q4),
+            &q4,
+            &(s.nu + k3.nud * dt),
+            tau,
+        )?;
         let w6 = dt / 6.0;
         self.state.q = s.q + (k1.qd + 2.0 * k2.qd + 2.0 * k3.qd + k4.qd) * w6;
         self.state.nu = s.nu + (k1.nud + 2.0 * k2.nud + 2.0 * k3.nud + k4.nud) * w6;
