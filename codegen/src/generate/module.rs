@@ -502,7 +502,7 @@ pub fn emit_module(d: &Derived, report: &VerifyReport) -> Result<EmittedModule, 
             after = add_counts(after, stats.ops_after);
         }
         if def.name == "reduced_forward_terms" {
-            tokens = super::trig_input::emit_trig_items(tokens, &def.doc);
+            tokens = super::trig_input::emit_trig_items(tokens, &def.doc, &trig[1]);
         }
         fns.push(tokens);
     }

@@ -4,7 +4,8 @@
 //!
 //! The emitted fused function computes the (sin, cos) of every joint angle it reads in one batched
 //! call at its start, `crate::trig::sin_cos_n([q[a], q[b], ...])` (the DAG emission and the
-//! normal-form rewrite both write that call). [`with_trig_argument`] rewrites the emitted tokens:
+//! normal-form rewrite both write that call, with the batch path of `shared::trig_paths`, which is
+//! passed in here too). [`with_trig_argument`] rewrites the emitted tokens:
 //! every such call whose lanes are all coordinates `q[i]` becomes `[sc[a], sc[b], ...]`, read from a
 //! new first argument `sc: &[(T, T); NQ]` indexed by coordinate, and the function is renamed. The
 //! rest of the body is untouched, so the variant given the same sines and cosines computes the same
@@ -16,9 +17,15 @@ use proc_macro2::{Delimiter, Group, Ident, Literal, Span, TokenStream, TokenTree
 use quote::quote;
 
 /// The emitted function `f` renamed to `name`, with `sc: &[(T, T); NQ]` as its first argument and
-/// its batched trigonometry read from it; also the coordinates read that way (sorted, each once).
-/// Documentation attributes of `f` are dropped (the caller writes the variant's own).
-pub fn with_trig_argument(f: TokenStream, name: &Ident) -> (TokenStream, Vec<usize>) {
+/// its batched trigonometry (calls of `batch`, the path of a `fn([T; N]) -> [(T, T); N]`) read from
+/// it; also the coordinates read that way (sorted, each once). Documentation attributes of `f` are
+/// dropped (the caller writes the variant's own).
+pub fn with_trig_argument(
+    f: TokenStream,
+    name: &Ident,
+    batch: &TokenStream,
+) -> (TokenStream, Vec<usize>) {
+    let path: Vec<String> = batch.clone().into_iter().map(|t| t.to_string()).collect();
     let mut coords = Vec::new();
     let mut out = Vec::new();
     let mut toks = f.into_iter().peekable();
@@ -54,7 +61,7 @@ pub fn with_trig_argument(f: TokenStream, name: &Ident) -> (TokenStream, Vec<usi
                 args_done = true;
             }
             TokenTree::Group(g) if args_done => {
-                out.push(TokenTree::Group(rewrite_group(g, &mut coords)));
+                out.push(TokenTree::Group(rewrite_group(g, &path, &mut coords)));
             }
             _ => out.push(t),
         }
@@ -69,21 +76,22 @@ fn is_doc(g: &Group) -> bool {
     matches!(g.stream().into_iter().next(), Some(TokenTree::Ident(i)) if i == "doc")
 }
 
-/// `g` with every batched trigonometry call inside it (at any depth) replaced by reads of `sc`.
-fn rewrite_group(g: &Group, coords: &mut Vec<usize>) -> Group {
-    let mut ng = Group::new(g.delimiter(), rewrite_stream(g.stream(), coords));
+/// `g` with every batched trigonometry call inside it (at any depth) replaced by reads of `sc`;
+/// `path` is the batch function's path, token by token.
+fn rewrite_group(g: &Group, path: &[String], coords: &mut Vec<usize>) -> Group {
+    let mut ng = Group::new(g.delimiter(), rewrite_stream(g.stream(), path, coords));
     ng.set_span(g.span());
     ng
 }
 
-/// The tokens of `ts` with each `crate::trig::sin_cos_n([q[a], ...])` whose lanes are all `q[i]`
-/// replaced by `[sc[a], ...]`.
-fn rewrite_stream(ts: TokenStream, coords: &mut Vec<usize>) -> TokenStream {
+/// The tokens of `ts` with each `path([q[a], ...])` whose lanes are all `q[i]` replaced by
+/// `[sc[a], ...]`.
+fn rewrite_stream(ts: TokenStream, path: &[String], coords: &mut Vec<usize>) -> TokenStream {
     let toks: Vec<TokenTree> = ts.into_iter().collect();
     let mut out = Vec::with_capacity(toks.len());
     let mut i = 0;
     while i < toks.len() {
-        if let Some((lanes, used)) = batch_call_at(&toks[i..]) {
+        if let Some((lanes, used)) = batch_call_at(&toks[i..], path) {
             let reads = lanes.iter().map(|&c| {
                 let c = Literal::usize_unsuffixed(c);
                 quote!(sc[#c])
@@ -94,7 +102,7 @@ fn rewrite_stream(ts: TokenStream, coords: &mut Vec<usize>) -> TokenStream {
             continue;
         }
         match &toks[i] {
-            TokenTree::Group(g) => out.push(TokenTree::Group(rewrite_group(g, coords))),
+            TokenTree::Group(g) => out.push(TokenTree::Group(rewrite_group(g, path, coords))),
             t => out.push(t.clone()),
         }
         i += 1;
@@ -102,22 +110,17 @@ fn rewrite_stream(ts: TokenStream, coords: &mut Vec<usize>) -> TokenStream {
     out.into_iter().collect()
 }
 
-/// If `t` starts with `crate :: trig :: sin_cos_n ( [ q [ a ] , q [ b ] ... ] )`, the lanes' coordinates
-/// and the number of tokens the call spans (7 path tokens and the argument group).
-fn batch_call_at(t: &[TokenTree]) -> Option<(Vec<usize>, usize)> {
-    let path = ["crate", ":", ":", "trig", ":", ":", "sin_cos_n"];
+/// If `t` starts with `path ( [ q [ a ] , q [ b ] ... ] )`, the lanes' coordinates and the number of
+/// tokens the call spans (the path's tokens and the argument group).
+fn batch_call_at(t: &[TokenTree], path: &[String]) -> Option<(Vec<usize>, usize)> {
     if t.len() < path.len() + 1 {
         return None;
     }
-    for (tok, want) in t.iter().zip(path) {
-        let ok = match tok {
-            TokenTree::Ident(i) => i == want,
-            TokenTree::Punct(p) => p.as_char().to_string() == want,
-            _ => false,
-        };
-        if !ok {
-            return None;
-        }
+    let is_path = t.iter().zip(path).all(|(tok, want)| {
+        matches!(tok, TokenTree::Ident(_) | TokenTree::Punct(_)) && tok.to_string() == *want
+    });
+    if !is_path {
+        return None;
     }
     let TokenTree::Group(args) = &t[path.len()] else {
         return None;
@@ -155,9 +158,10 @@ fn batch_call_at(t: &[TokenTree]) -> Option<(Vec<usize>, usize)> {
 /// The items that replace the emitted `reduced_forward_terms` `f` (whose documentation `doc` is
 /// kept for the wrapper): `FORWARD_TRIG`, `forward_trig`, the variant `reduced_forward_terms_trig`
 /// and the wrapper `reduced_forward_terms`, which evaluates `forward_trig` and calls the variant.
-pub fn emit_trig_items(f: TokenStream, doc: &str) -> TokenStream {
+/// `batch` is the batched trigonometry's path that `f` was emitted with; `forward_trig` calls it.
+pub fn emit_trig_items(f: TokenStream, doc: &str, batch: &TokenStream) -> TokenStream {
     let variant = Ident::new("reduced_forward_terms_trig", Span::call_site());
-    let (body, coords) = with_trig_argument(f, &variant);
+    let (body, coords) = with_trig_argument(f, &variant, batch);
     let lanes: Vec<TokenStream> = coords
         .iter()
         .map(|&c| {
@@ -187,7 +191,7 @@ pub fn emit_trig_items(f: TokenStream, doc: &str) -> TokenStream {
             /// its sine and cosine (those of [`FORWARD_TRIG`]), from the same batched call the fused
             /// function makes, so the wrapper's bits are the fused function's; (0, 1) elsewhere.
             pub fn forward_trig<T: nalgebra::RealField + Copy>(q: &nalgebra::SVector<T, NQ>) -> [(T, T); NQ] {
-                let t = crate::trig::sin_cos_n([#(#lanes),*]);
+                let t = #batch([#(#lanes),*]);
                 let mut sc = [(T::zero(), T::one()); NQ];
                 #(#stores)*
                 sc
@@ -242,11 +246,12 @@ mod tests {
                     (sc, w1)
                 };
                 let other = crate::trig::sin_cos_n([p.a]);
+                let elsewhere = other::sin_cos_n([q[1]]);
                 w1 + sc[1].0
             }
         };
         let name = format_ident!("renamed");
-        let (out, coords) = with_trig_argument(f, &name);
+        let (out, coords) = with_trig_argument(f, &name, &quote!(crate::trig::sin_cos_n));
         let s = out.to_string();
         assert_eq!(coords, vec![2, 3, 4]);
         assert!(s.contains("fn renamed"), "{s}");
@@ -255,5 +260,7 @@ mod tests {
         // A lane that is not a coordinate keeps its call; the documentation goes.
         assert!(s.contains("crate :: trig :: sin_cos_n ([p . a])"), "{s}");
         assert!(!s.contains("old") && s.contains("allow"), "{s}");
+        // Only calls of the given path are batches.
+        assert!(s.contains("other :: sin_cos_n ([q [1]])"), "{s}");
     }
 }

@@ -243,8 +243,8 @@ where
     /// increments are below 0.01 rad), otherwise evaluated at q. The rotation takes a short chain of
     /// multiply-adds where the evaluation reduces each angle and runs two polynomials on the step's
     /// critical path, three times a step (fig5's 100 s nn run: 118.5 -> 107.5 ms, medians of 40
-    /// interleaved runs, BENCHMARKS.md). Lanes
-    /// that are not angles are rotated too (branch-free) but never read.
+    /// interleaved runs, BENCHMARKS.md). Lanes that are not angles are rotated too (branch-free) but
+    /// never read.
     #[inline(always)]
     fn stage_trig(
         &self,
@@ -541,6 +541,8 @@ where
         let tau = &tau;
         let s = self.state;
         let h2 = 0.5 * dt;
+        // The three stages written out: folded into a closure or an inlined method they measured
+        // 15 M and 1.5 M more instructions per fig5 nn run (callgrind, 880.9 M as written).
         let d2 = k1.qd * h2;
         let q2 = s.q + d2;
         let k2 = self.rate::<FRICTION>(
