@@ -120,7 +120,7 @@ reference:
             .map(|w| {
                 (
                     w[1].t,
-                    (w[1].arm[0] - w[0].arm[0]).abs() / (w[1].t - w[0].t),
+                    (w[1].arm()[0] - w[0].arm()[0]).abs() / (w[1].t - w[0].t),
                 )
             })
             .collect();
@@ -138,7 +138,7 @@ reference:
         );
         let end = r.rows.last().expect("rows");
         assert!(
-            (end.arm_reference[0] - end.arm[0]).abs() < 0.01,
+            (end.arm_reference()[0] - end.arm()[0]).abs() < 0.01,
             "{name}: joint 1 did not reach its reference: {end:?}"
         );
     }

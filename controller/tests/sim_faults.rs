@@ -222,7 +222,7 @@ fn joints_held_by_their_end_stops_are_not_stuck_sensors() {
             .filter(|&j| {
                 r.rows.iter().any(|row| {
                     let (lo, hi) = limits[j];
-                    row.t > 2.6 && (row.arm[j] <= lo || row.arm[j] >= hi)
+                    row.t > 2.6 && (row.arm()[j] <= lo || row.arm()[j] >= hi)
                 })
             })
             .collect();

@@ -43,12 +43,12 @@ fn push_row(out: &mut String, controller: &str, r: &Row) {
     v.extend(r.estimate);
     v.extend(r.errors);
     v.extend(r.e_c);
-    for j in 0..r.arm.len() {
-        v.extend([r.arm_reference[j], r.arm[j], r.r[j]]);
+    for ((qd, q), e) in r.arm_reference().iter().zip(r.arm()).zip(r.r()) {
+        v.extend([*qd, *q, *e]);
     }
-    v.extend(&r.torque);
-    v.extend(&r.friction);
-    v.extend(&r.nn);
+    v.extend(r.torque());
+    v.extend(r.friction());
+    v.extend(r.nn());
     v.extend(r.weight_norms);
     v.extend(r.lyapunov);
     out.push_str(controller);
@@ -63,7 +63,7 @@ pub fn csv(runs: &[RunResult]) -> String {
     let na = runs
         .first()
         .and_then(|r| r.rows.first())
-        .map_or(0, |r| r.arm.len());
+        .map_or(0, |r| r.arm().len());
     let mut out = csv_header(na);
     for run in runs {
         for row in &run.rows {

@@ -158,7 +158,7 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
     let Some(first) = runs.first() else {
         return Ok(());
     };
-    let na = first.rows.first().map_or(0, |r| r.arm.len());
+    let na = first.rows.first().map_or(0, |r| r.arm().len());
     let name = |r: &RunResult| r.metrics.controller.clone();
     let windows: Vec<(f64, f64)> = first
         .faults
@@ -190,11 +190,11 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
 
     figure(&dir.join("arm.png"), (1000, 320), na.max(1), |j, a| {
         let mut s = vec![black("reference", &first.rows, |r| {
-            (r.t, r.arm_reference.get(j).copied().unwrap_or(0.0))
+            (r.t, r.arm_reference().get(j).copied().unwrap_or(0.0))
         })];
         s.extend(runs.iter().enumerate().map(|(i, run)| {
             series(i, &name(run), &run.rows, |r| {
-                (r.t, r.arm.get(j).copied().unwrap_or(0.0))
+                (r.t, r.arm().get(j).copied().unwrap_or(0.0))
             })
         }));
         panel(
@@ -229,7 +229,7 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
     let nn_runs: Vec<(usize, &RunResult)> = runs
         .iter()
         .enumerate()
-        .filter(|(_, r)| r.rows.iter().any(|row| row.nn.iter().any(|x| *x != 0.0)))
+        .filter(|(_, r)| r.rows.iter().any(|row| row.nn().iter().any(|x| *x != 0.0)))
         .collect();
     let friction_source = nn_runs.first().map_or(first, |(_, r)| *r);
     figure(
@@ -243,11 +243,11 @@ pub fn draw_all(dir: &Path, scenario: &str, runs: &[RunResult]) -> Result<(), Er
                 j => format!("arm joint {} (N m or N)", j - 1),
             };
             let mut s = vec![black("friction Bbar f", &friction_source.rows, |r| {
-                (r.t, r.friction.get(c).copied().unwrap_or(0.0))
+                (r.t, r.friction().get(c).copied().unwrap_or(0.0))
             })];
             s.extend(nn_runs.iter().map(|(i, run)| {
                 series(*i, &format!("{} output", name(run)), &run.rows, |r| {
-                    (r.t, r.nn.get(c).copied().unwrap_or(0.0))
+                    (r.t, r.nn().get(c).copied().unwrap_or(0.0))
                 })
             }));
             panel(

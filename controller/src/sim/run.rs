@@ -26,6 +26,10 @@ use model::Dynamics;
 use nalgebra::SVector;
 
 /// One logged instant of a run.
+///
+/// The parts whose length depends on the robot (the arm's NA entries, the NU torques, the NV friction
+/// forces, the 2 + NA network outputs) share one buffer, read through the methods below: a vector
+/// each made six allocations a row, about 40 % of a run logged at every control step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
     /// Sensor time, s.
@@ -38,26 +42,111 @@ pub struct Row {
     pub estimate: [f64; 3],
     /// Position error, m, and heading error, rad.
     pub errors: [f64; 2],
-    /// Desired arm positions q_rd, rad.
-    pub arm_reference: Vec<f64>,
-    /// True arm positions, rad.
-    pub arm: Vec<f64>,
     /// Velocity error e_c = (v_c - v, omega_c - omega) from the controller.
     pub e_c: [f64; 2],
-    /// Arm filtered error r.
-    pub r: Vec<f64>,
-    /// Joint torques applied to the plant (right wheel, left wheel, arm), N m.
-    pub torque: Vec<f64>,
-    /// Friction in reduced coordinates Bbar f (v: N, omega: N m, arm: N m).
-    pub friction: Vec<f64>,
-    /// Network outputs (vehicle 2, arm NA), reduced coordinates.
-    pub nn: Vec<f64>,
     /// ||W1||_F, ||W2||_F.
     pub weight_norms: [f64; 2],
     /// V4, ||E|| and its ultimate bound.
     pub lyapunov: [f64; 3],
     /// Fault code.
     pub fault: u8,
+    /// NA, NU and NV: where each part of `parts` ends.
+    lens: [usize; 3],
+    /// q_rd (NA), q_r (NA), r (NA), the torques (NU), the friction (NV), the network outputs (2 + NA).
+    parts: Vec<f64>,
+}
+
+impl Row {
+    /// A row with empty arm, torque, friction and network parts, to be filled by [`Row::with_parts`].
+    fn new(t: f64) -> Self {
+        Self {
+            t,
+            reference: [0.0; 3],
+            pose: [0.0; 3],
+            estimate: [0.0; 3],
+            errors: [0.0; 2],
+            e_c: [0.0; 2],
+            weight_norms: [0.0; 2],
+            lyapunov: [0.0; 3],
+            fault: 0,
+            lens: [0; 3],
+            parts: Vec::new(),
+        }
+    }
+
+    /// The row with its robot-sized parts: q_rd, q_r and r (NA each), the torques (NU), the friction
+    /// (NV) and the network outputs (vehicle 2, then arm NA). `arm` and `r` are cut or padded with
+    /// zeros to `arm_reference`'s length.
+    #[allow(clippy::too_many_arguments)]
+    fn with_parts(
+        mut self,
+        arm_reference: &[f64],
+        arm: impl IntoIterator<Item = f64>,
+        r: &[f64],
+        torque: impl IntoIterator<Item = f64>,
+        friction: impl IntoIterator<Item = f64>,
+        nn: impl IntoIterator<Item = f64>,
+    ) -> Self {
+        let na = arm_reference.len();
+        let mut parts = Vec::with_capacity(6 * na + 16);
+        parts.extend_from_slice(arm_reference);
+        parts.extend(arm.into_iter().chain(core::iter::repeat(0.0)).take(na));
+        parts.extend(r.iter().copied().chain(core::iter::repeat(0.0)).take(na));
+        let before = parts.len();
+        parts.extend(torque);
+        let nu = parts.len() - before;
+        parts.extend(friction);
+        let nv = parts.len() - before - nu;
+        parts.extend(nn);
+        self.lens = [na, nu, nv];
+        self.parts = parts;
+        self
+    }
+
+    /// Part `k` of `parts` (in the order of [`Row::with_parts`]).
+    fn part(&self, k: usize) -> &[f64] {
+        let [na, nu, nv] = self.lens;
+        let ends = [
+            na,
+            2 * na,
+            3 * na,
+            3 * na + nu,
+            3 * na + nu + nv,
+            self.parts.len(),
+        ];
+        let start = if k == 0 { 0 } else { ends[k - 1] };
+        &self.parts[start..ends[k]]
+    }
+
+    /// Desired arm positions q_rd, rad (NA).
+    pub fn arm_reference(&self) -> &[f64] {
+        self.part(0)
+    }
+
+    /// True arm positions, rad (NA).
+    pub fn arm(&self) -> &[f64] {
+        self.part(1)
+    }
+
+    /// Arm filtered error r (NA).
+    pub fn r(&self) -> &[f64] {
+        self.part(2)
+    }
+
+    /// Joint torques applied to the plant (right wheel, left wheel, arm), N m (NU).
+    pub fn torque(&self) -> &[f64] {
+        self.part(3)
+    }
+
+    /// Friction in reduced coordinates Bbar f (v: N, omega: N m, arm: N m) (NV).
+    pub fn friction(&self) -> &[f64] {
+        self.part(4)
+    }
+
+    /// Network outputs (vehicle 2, arm NA), reduced coordinates.
+    pub fn nn(&self) -> &[f64] {
+        self.part(5)
+    }
 }
 
 /// The identification log of a run (`identification_log: true`): one row per control step, what a
@@ -709,28 +798,27 @@ where
         if k % log_every == 0 {
             let q = st.q;
             let friction = hw.plant.model.reduced_input_matrix(&q) * hw.plant.friction_output();
-            rows.push(Row {
-                t: st.time,
-                reference: tel.reference_pose,
-                pose,
-                estimate: tel.pose,
-                errors: [ep, eh],
-                arm_reference: arm_ref.to_vec(),
-                arm: (0..NA).map(|j| q[3 + j]).collect(),
-                e_c: tel.e_c,
-                r: tel.r.to_vec(),
-                torque: hw.applied_torque().iter().copied().collect(),
-                friction: friction.iter().copied().collect(),
-                nn: tel
-                    .nn_vehicle
-                    .iter()
-                    .chain(tel.nn_arm.iter())
-                    .copied()
-                    .collect(),
-                weight_norms: tel.weight_norms,
-                lyapunov: [tel.v4, tel.e_norm, tel.e_bound],
-                fault: out.fault as u8,
-            });
+            rows.push(
+                Row {
+                    reference: tel.reference_pose,
+                    pose,
+                    estimate: tel.pose,
+                    errors: [ep, eh],
+                    e_c: tel.e_c,
+                    weight_norms: tel.weight_norms,
+                    lyapunov: [tel.v4, tel.e_norm, tel.e_bound],
+                    fault: out.fault as u8,
+                    ..Row::new(st.time)
+                }
+                .with_parts(
+                    &arm_ref,
+                    (0..NA).map(|j| q[3 + j]),
+                    &tel.r,
+                    hw.applied_torque().iter().copied(),
+                    friction.iter().copied(),
+                    tel.nn_vehicle.iter().chain(tel.nn_arm.iter()).copied(),
+                ),
+            );
         }
         hw.advance(period)?;
         let tau = hw.applied_torque();
@@ -806,6 +894,83 @@ fn m_peak<const NU: usize>(m: &mut Metrics, tau: &SVector<f64, NU>) {
             m.peak_wheel_torque = m.peak_wheel_torque.max(t.abs());
         } else {
             m.peak_arm_effort = m.peak_arm_effort.max(t.abs());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Row, RunResult};
+    use crate::sim::output;
+
+    /// Each robot-sized part of a row (NA = 2, NU = NV = 4) reads back as given, and every value lands
+    /// in the CSV column its header names: the parts share one buffer, so an off-by-one in its bounds
+    /// would hand a plot the wrong series or move a column.
+    #[test]
+    fn row_parts_land_in_their_named_columns() {
+        let row = Row {
+            reference: [1.0, 2.0, 3.0],
+            pose: [4.0, 5.0, 6.0],
+            estimate: [7.0, 8.0, 9.0],
+            errors: [10.0, 11.0],
+            e_c: [12.0, 13.0],
+            weight_norms: [14.0, 15.0],
+            lyapunov: [16.0, 17.0, 18.0],
+            fault: 3,
+            ..Row::new(0.5)
+        }
+        .with_parts(
+            &[20.0, 21.0],
+            [22.0, 23.0, 99.0],
+            &[24.0],
+            [30.0, 31.0, 32.0, 33.0],
+            [40.0, 41.0, 42.0, 43.0],
+            [50.0, 51.0, 52.0, 53.0],
+        );
+        // `arm` is cut to NA and `r` padded with zeros; the plots read each part on its own.
+        assert_eq!(row.arm_reference(), &[20.0, 21.0]);
+        assert_eq!(row.arm(), &[22.0, 23.0]);
+        assert_eq!(row.r(), &[24.0, 0.0]);
+        assert_eq!(row.torque(), &[30.0, 31.0, 32.0, 33.0]);
+        assert_eq!(row.friction(), &[40.0, 41.0, 42.0, 43.0]);
+        assert_eq!(row.nn(), &[50.0, 51.0, 52.0, 53.0]);
+        let run = RunResult {
+            metrics: Default::default(),
+            rows: vec![row],
+            faults: Default::default(),
+            ident: Default::default(),
+            plant_params: Vec::new(),
+            nominal_params: Vec::new(),
+        };
+        let csv = output::csv(&[run]);
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+        let values: Vec<&str> = lines.next().expect("row").split(',').collect();
+        assert_eq!(header.len(), values.len(), "{csv}");
+        let at = |name: &str| values[header.iter().position(|h| *h == name).expect(name)];
+        let expect = [
+            ("t", "0.5"),
+            ("theta_ref", "3"),
+            ("theta_est", "9"),
+            ("e_c_omega", "13"),
+            ("q0_ref", "20"),
+            ("q1_ref", "21"),
+            ("q0", "22"),
+            ("q1", "23"),
+            ("r0", "24"),
+            ("r1", "0"),
+            ("tau_wheel_r", "30"),
+            ("tau_arm1", "33"),
+            ("friction_v", "40"),
+            ("friction_arm1", "43"),
+            ("nn_v", "50"),
+            ("nn_arm1", "53"),
+            ("w2_norm", "15"),
+            ("e_bound", "18"),
+            ("fault", "3"),
+        ];
+        for (name, v) in expect {
+            assert_eq!(at(name), v, "column {name}");
         }
     }
 }
