@@ -77,7 +77,6 @@ impl Row {
     /// The row with its robot-sized parts: q_rd, q_r and r (NA each), the torques (NU), the friction
     /// (NV) and the network outputs (vehicle 2, then arm NA). `arm` and `r` are cut or padded with
     /// zeros to `arm_reference`'s length.
-    #[allow(clippy::too_many_arguments)]
     fn with_parts(
         mut self,
         arm_reference: &[f64],
@@ -88,6 +87,7 @@ impl Row {
         nn: impl IntoIterator<Item = f64>,
     ) -> Self {
         let na = arm_reference.len();
+        // 6 NA + 6 entries where NU = NV = 2 + NA (every simulated robot), with room to spare.
         let mut parts = Vec::with_capacity(6 * na + 16);
         parts.extend_from_slice(arm_reference);
         parts.extend(arm.into_iter().chain(core::iter::repeat(0.0)).take(na));
