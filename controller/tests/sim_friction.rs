@@ -156,3 +156,62 @@ fn slip_law_matches_the_paper() {
     assert_eq!(fp.literal(0.0), 0.0);
     assert!((fp.breakaway() - 0.22).abs() < 1e-15);
 }
+
+/// Friction never does positive work: on arm7 (ten coordinates, nine with friction) driven by
+/// square-wave torques above breakaway, so that its joints reverse every few tenths of a second and
+/// push each other through the mass matrix, every coordinate that slides at a step's start (outside
+/// the dead band) gets a friction force that opposes its rate, -f w <= 0 (`friction_output` has the
+/// sign of the rate it resists). A coordinate released from a stick test slid towards the force it
+/// had needed to stay, even when it was moving the other way; its friction then pushed it along,
+/// step after step, until it stuck dead from a speed friction cannot stop within a step.
+#[test]
+fn friction_always_opposes_a_sliding_coordinate() {
+    use model::{Dynamics, arm7};
+    let model = arm7::Model::default();
+    let mut q0 = SVector::<f64, { arm7::NQ }>::zeros();
+    for (j, joint) in arm7::ARM_JOINTS.iter().enumerate() {
+        q0[3 + j] = 0.5 * (joint.lower + joint.upper);
+    }
+    let mut p = Plant::<_, { arm7::NQ }, { arm7::NV }, { arm7::NU }, { arm7::NC }>::new(model, q0)
+        .expect("dimensions fit")
+        .with_friction(Friction::uniform(FrictionParams::PAPER));
+    let dead_band = Friction::<{ arm7::NU }>::uniform(FrictionParams::PAPER).dead_band;
+    // Square waves of incommensurate periods, a few times each input's breakaway (0.22 N m).
+    let amplitude = [1.5, -1.2, 6.0, 5.0, 4.0, 3.0, 0.8, 0.7, 0.5];
+    let period = [0.9, 1.3, 0.37, 0.53, 0.29, 0.41, 0.23, 0.31, 0.19];
+    let (mut sliding, mut checked) = (0usize, 0usize);
+    for k in 0..6_000 {
+        let t = k as f64 * DT;
+        let tau = SVector::<f64, { arm7::NU }>::from_fn(|i, _| {
+            let phase = (t / period[i]).fract();
+            if phase < 0.5 {
+                amplitude[i]
+            } else {
+                -amplitude[i]
+            }
+        });
+        let s = *p.state();
+        let w = model.reduced_input_matrix(&s.q).transpose() * s.nu;
+        p.step(&tau, DT).expect("integrates");
+        let f = p.friction_output();
+        for i in 0..arm7::NU {
+            checked += 1;
+            if p.modes()[i] == SlipMode::Stick || w[i].abs() < dead_band {
+                continue;
+            }
+            sliding += 1;
+            assert!(
+                f[i] * w[i] > 0.0,
+                "step {k}, input {i}: friction {} on a coordinate moving at {} rad/s (mode {:?})",
+                f[i],
+                w[i],
+                p.modes()[i]
+            );
+        }
+    }
+    // The drive keeps most coordinates sliding most of the time, so the check has something to see.
+    assert!(
+        sliding > checked / 2,
+        "{sliding} of {checked} coordinate steps slid"
+    );
+}

@@ -7,6 +7,8 @@
 //! - a coordinate whose rate is inside a dead band |w| < `dead_band` (or whose rate crossed zero during the
 //!   last step) is a *stick candidate*; the friction it needs to stay at rest is solved from the coupled
 //!   dynamics (see `plant.rs`), and it sticks while that force is within the breakaway level a0 + a1;
+//!   one that does not stick slides the way it moves, or, inside the dead band, the way that force
+//!   pushes it, so friction always opposes the motion (it never does positive work);
 //! - a sticking coordinate has its rate projected to exactly zero after every step by an impulse through
 //!   the reduced input matrix, so a body at rest does not drift;
 //! - a sliding coordinate uses the slip law with the sign held over the whole RK4 step, so the friction

@@ -350,7 +350,8 @@ where
 
     /// Decides the stick-slip modes at the start of a step (Karnopp): a coordinate inside the dead band,
     /// or one whose rate crossed zero during the last step, sticks if its holding force is within the
-    /// breakaway level; otherwise it slips in the direction the holding force would have to resist.
+    /// breakaway level; otherwise it slips the way it moves, or, from rest inside the dead band, the way
+    /// the holding force would have to resist.
     /// Returns whether a sticking coordinate still has a nonzero rate (it then needs projecting).
     fn update_modes(&mut self, tau: &SVector<f64, NU>, k: &Terms<NQ, NV, NU>) -> bool {
         let w = self
@@ -390,7 +391,20 @@ where
                 }
             }
             match worst {
-                Some((i, _)) => self.modes[i] = SlipMode::slip_towards(raw[i]),
+                // A coordinate at rest starts to slide where the force it needed to stay pushes it. One
+                // that is moving (a zero crossing inside the last step leaves it moving the other way)
+                // slides the way it moves: released towards that force instead, when the force opposes
+                // the motion, its friction pushed it along (positive power), and every following step
+                // found the rate against the mode, took that for a crossing, and released it so again,
+                // until it stuck dead from a speed no friction could stop within a step.
+                Some((i, _)) => {
+                    let towards = if w[i].abs() < self.friction.dead_band {
+                        raw[i]
+                    } else {
+                        w[i]
+                    };
+                    self.modes[i] = SlipMode::slip_towards(towards);
+                }
                 None => break,
             }
         }
