@@ -40,8 +40,12 @@ pub(super) struct Estimator<T, const NA: usize> {
     /// [`faults::check_arm_trusting`]).
     arm_previous: Option<(T, [T; NA])>,
     /// The time stamp of the last accepted sample's arm positions, which a bad arm sample keeps: the
-    /// arm rates of the next good reading span the whole gap since.
-    arm_time: T,
+    /// arm rates of the next good reading span the whole gap since. None when the clock was re-seeded
+    /// (it went backwards) while the arm samples were bad: that reading has no stamp in the new clock,
+    /// so the next good one is accepted without a rate.
+    arm_time: Option<T>,
+    /// The next arm rate restarts the filtered rates (the reading before it had no stamp).
+    arm_restart: bool,
     /// The factors of the checks and of the odometry that depend on the configuration and the
     /// geometry only, worked out once.
     factors: Factors<T>,
@@ -107,7 +111,8 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
             frozen: [false; 2],
             arm_raw: [T::zero(); NA],
             arm_previous: None,
-            arm_time: T::zero(),
+            arm_time: None,
+            arm_restart: false,
         }
     }
 
@@ -121,7 +126,8 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
     /// from the average over the gap), and a step the rate check finds implausible does not enter the
     /// filtered rates. A stalled or early clock also keeps the last sample, so the next period covers the
     /// whole interval. A clock going backwards integrates the counters over a nominal period and re-seeds the
-    /// estimator. Otherwise the
+    /// estimator (a bad arm sample then leaves the last accepted arm reading without a stamp in the new
+    /// clock: the next good one is accepted without a rate, and the one after it restarts the rates). Otherwise the
     /// sample is accepted and its encoder increments are checked per wheel ([`Self::wheel_increments`]):
     /// an implausible one (a jump, or a frozen counter) is replaced by its prediction from the other
     /// wheel, so the pose keeps integrating through the fault, and the sample is a fault.
@@ -157,7 +163,7 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                 counts: s.wheel_counts,
                 arm: s.arm_positions,
             });
-            self.arm_time = s.time;
+            self.arm_time = Some(s.time);
             return Err(FaultCode::Starting);
         };
         let sample = LastSample {
@@ -172,8 +178,9 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         let first = |code: FaultCode| if arm.is_fault() { arm } else { code };
         let dt = s.time - last.time;
         // The arm's period: longer than dt when bad arm samples came between (then equal to the bit
-        // otherwise, since both differences start from the same stamp).
-        let arm_dt = s.time - self.arm_time;
+        // otherwise, since both differences start from the same stamp); None when the last accepted
+        // reading has no stamp in the current clock.
+        let arm_dt = self.arm_time.map(|t| s.time - t);
         let clock = faults::check_clock(dt, cfg.period, &f);
         let raw = [
             count_increment(last.counts[0], s.wheel_counts[0]),
@@ -187,7 +194,12 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                 let (dn, _) = self.wheel_increments(raw, cfg.period, cfg);
                 self.odometry.update_with(dn, &self.factors.geometry);
                 self.last = Some(sample);
-                self.arm_time = s.time;
+                // A good arm reading is re-seeded with this stamp. A bad one leaves the last accepted
+                // reading, whose stamp in the old clock no stamp of the new one can be compared
+                // with: paired with this stamp, the next good reading's rates would span the wrong
+                // interval (after a clock that ran 0.9 s ahead for 0.3 s during a 0.4 s arm fault,
+                // 0.17 s instead of 0.4 s, and arm7's joints 2.3 times too fast).
+                self.arm_time = (!arm.is_fault()).then_some(s.time);
                 return Err(first(clock));
             }
             _ => {}
@@ -232,13 +244,16 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                     && w.abs() > f.arm_stale_speed
                     && !faults::on_limit_towards(*b, *limits, *w, tolerance)
             });
-        let arm_rate = faults::check_arm_rate(
-            &last.arm,
-            &s.arm_positions,
-            arm_dt,
-            cfg.limits.arm_speed,
-            f.encoder_margin,
-        );
+        // Without the interval the step cannot be judged: it is accepted, without a rate.
+        let arm_rate = arm_dt.map_or(FaultCode::None, |arm_dt| {
+            faults::check_arm_rate(
+                &last.arm,
+                &s.arm_positions,
+                arm_dt,
+                cfg.limits.arm_speed,
+                f.encoder_margin,
+            )
+        });
         if arm_rate.is_fault() {
             // The rate of an implausible step is unknown: neither the filtered rates nor the
             // stuck-sensor check may use it.
@@ -252,11 +267,16 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         } else {
             // This reading is the last accepted one now (a bad arm sample returned above and keeps
             // the earlier one with its stamp).
-            self.arm_time = s.time;
-            if !arm_rate.is_fault() {
+            self.arm_time = Some(s.time);
+            if let (Some(arm_dt), false) = (arm_dt, arm_rate.is_fault()) {
                 // After a gap in the arm readings the filtered rates are stale: restart them from
-                // the average over the gap.
-                let arm_tau = if arm_dt > dt { T::zero() } else { tau };
+                // the average over the gap (or, after a reading without a stamp, from this one).
+                let arm_tau = if arm_dt > dt || self.arm_restart {
+                    T::zero()
+                } else {
+                    tau
+                };
+                self.arm_restart = false;
                 for (((w, raw), a), b) in self
                     .arm_rate
                     .iter_mut()
@@ -273,6 +293,11 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                     // a stopped one.
                     self.arm_raw = [T::zero(); NA];
                 }
+            } else if arm_dt.is_none() {
+                // A reading without a stamp before it: no rate over an unknown interval; the filtered
+                // rates keep their values until the next reading restarts them.
+                self.arm_raw = [T::zero(); NA];
+                self.arm_restart = true;
             }
         }
         if enc.is_fault() {
@@ -450,6 +475,53 @@ mod tests {
                 (f.stale_rate * dt / f.geometry.rad_per_count()).to_bits(),
                 limit.to_bits()
             );
+        }
+    }
+    /// A clock that runs ahead for a while and then comes back (re-seeding the estimator) while the
+    /// arm samples are bad: the first good reading after it has no stamp to span, and the one after
+    /// it restarts the rates from its own period. Paired with the re-seed's stamp, the last accepted
+    /// reading's gap had read as 0.30 s instead of 0.41 s, and the rates restarted 1.37 times the
+    /// joints' (still 0.58 for 0.5 rad/s two periods later).
+    #[test]
+    fn arm_rates_after_a_clock_reseed_during_an_arm_fault_span_a_known_interval() {
+        use super::Estimator;
+        use crate::faults::FaultCode;
+        use crate::hardware::Sensors;
+        let cfg = Config::<f64, 2>::paper();
+        let g = WheelGeometry {
+            radius: 0.0825,
+            half_axle: 0.1685,
+            signs: [1.0, -1.0],
+            counts_per_turn: cfg.estimator.counts_per_turn,
+        };
+        let mut est = Estimator::new(g, &cfg);
+        let rate = [0.5, -0.3];
+        // 100 Hz; the clock reads 0.9 s ahead from period 50 to 69, the arm reads NaN from 60 to 99,
+        // and the clock is back from period 70 on (a backwards step while the arm is bad).
+        let sample = |k: u32| {
+            let t = 0.01 * f64::from(k);
+            let ahead = if (50..70).contains(&k) { 0.9 } else { 0.0 };
+            let arm = if (60..100).contains(&k) {
+                [f64::NAN; 2]
+            } else {
+                [0.1 + rate[0] * t, -0.2 + rate[1] * t]
+            };
+            Sensors {
+                time: t + ahead,
+                wheel_counts: [0, 0],
+                arm_positions: arm,
+            }
+        };
+        let mut codes = Vec::new();
+        for k in 0..103 {
+            codes.push(est.ingest(&sample(k), &cfg).err());
+        }
+        assert_eq!(codes[70], Some(FaultCode::NonFiniteArm), "{codes:?}");
+        // The first good arm reading (period 100) is accepted without a rate; the next one restarts
+        // the filtered rates from a whole period of motion, so they are the joints' to rounding.
+        assert_eq!(codes[100], None, "{codes:?}");
+        for (w, want) in est.arm_rate.iter().zip(rate) {
+            assert!((w - want).abs() < 1e-9, "arm rate {w} for {want}");
         }
     }
 }
