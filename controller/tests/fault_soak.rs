@@ -257,10 +257,60 @@ proptest! {
 /// frozen through a missed run of 130 periods (an overrun): the stale check compared its last accepted
 /// increment, of one 1 ms period, with the limit for the 131 ms period after the overrun, so the frozen
 /// wheel read as a wheel at rest and the heading estimate jumped by 0.96 rad; the increment is compared
-/// with the limit of its own period since.
+/// with the limit of its own period since. arm7 from the start-up transient, seed 780 of the
+/// 1 000-schedule soak (2026-12-18), computed_torque_nn in `arm_stale` in the last 0.4 s. The first
+/// schedule: a clock 0.9 s ahead for 0.3 s during a 0.4 s arm NaN fault; after it the stuck-sensor
+/// residual flagged joints pinned at their end stops, and later a joint that the plant's friction had
+/// stopped dead from 0.6 rad/s (a joint released from a stick test slid towards the force that would
+/// have held it, so its friction pushed it along until it stuck: fixed in `plant.rs`) took the rate
+/// check for a stuck sensor. The second (a slip, a glitch and a frozen right counter, the arm whirled by
+/// its base at up to 42 rad/s) failed once the plant was fixed. In both the residual predicted the pinned
+/// joints from the configuration before the fault and from their filtered rates (Coriolis terms of
+/// 660-1 060 rad/s^2 away from the stops); it evaluates the model at the current reading with the
+/// frozen joints at rest since, which alone makes both pass. The third (the second with a partial
+/// slip), in the nn run: joint 1 hit its end stop at 1.4 rad/s and the impact, through the mass matrix,
+/// stopped the wrist from 0.27 rad/s within the period; the rate check took the wrist for a stuck sensor.
+/// No repeat is one while some joint is on the limit it was moving towards since. And seed 783's
+/// schedule, computed_torque_nn: after a 0.39 s overrun the wrist, come to rest meanwhile, read as
+/// moving at its 0.25 rad/s average over the gap, and its next repeated reading as a stuck sensor; after
+/// a clock fault the unfiltered rates are unknown since, like after a gap in the arm readings.
 #[test]
 fn numeric_robot_schedules_the_soak_found() {
     let cases = [
+        (
+            "arm7",
+            -5.0,
+            "  - { at: 2.390164323251502, duration: 0.30048667362486553, kind: time_forward, offset: 0.9009239335580772 }
+  - { at: 2.461023666519116, duration: 0.3995429856868407, kind: arm_nan, joint: 0 }
+",
+            497,
+        ),
+        (
+            "arm7",
+            -5.0,
+            "  - { at: 1.4421825993596429, duration: 0.2543552297895934, kind: encoder_glitch, wheel: left, counts: 11727 }
+  - { at: 2.4435856673270897, duration: 0.34702054289830686, kind: encoder_frozen, wheel: right }
+  - { at: 1, duration: 0.3832052572605723, kind: wheel_slip, wheel: right, traction: 0 }
+",
+            326,
+        ),
+        (
+            "arm7",
+            -5.0,
+            "  - { at: 1.4421825993596429, duration: 0.2543552297895934, kind: encoder_glitch, wheel: left, counts: 11727 }
+  - { at: 2.4435856673270897, duration: 0.34702054289830686, kind: encoder_frozen, wheel: right }
+  - { at: 1.3897409049822864, duration: 0.3832052572605723, kind: wheel_slip, wheel: right, traction: 0.30228975804512176 }
+",
+            435,
+        ),
+        (
+            "arm7",
+            -5.0,
+            "  - { at: 1.1116871818655447, duration: 0.38845330960941, kind: overrun }
+  - { at: 1.5452504011701917, duration: 0.1402845130809227, kind: arm_stuck, joint: 2 }
+",
+            175,
+        ),
         (
             "arm7",
             0.0,

@@ -7,9 +7,10 @@
 //! reference moves away from the stuck reading. While joint j's reading repeats to the bit, the residual
 //! asks the model how the commands written for the period accelerate the joint if it were at rest:
 //!
-//!   a = Mbar^-1 (Bbar tau - Cbar nu nu - Gbar) at the last configuration where the law ran, nu the
-//!   estimated velocities (the frozen joint's rate is then zero), tau the wheel torques of the written
-//!   duties at the estimated wheel speeds (the controller's motor model) and the written arm efforts.
+//!   a = Mbar^-1 (Bbar tau - Cbar nu nu - Gbar) at the arm's current reading (the base's pose from
+//!   the last period the law ran, on which the reduced terms do not depend), nu the estimated
+//!   velocities with the frozen joints' rates set to zero, tau the wheel torques of the written duties
+//!   at the estimated wheel speeds (the controller's motor model) and the written arm efforts.
 //!
 //! Friction, which the controller does not know, may hold the joint: a friction force f_k of at most
 //! F_k on every input coordinate k (F_k = `faults.arm_residual_effort` times that coordinate's effort or
@@ -64,7 +65,8 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
     }
 
     /// Checks the reading of an accepted sample, dt s after the previous one, with the model at the
-    /// configuration `q` of the last period the law ran, the estimated velocities `nu` and wheel speeds
+    /// configuration `q` of the last period the law ran with the arm's part replaced by the reading,
+    /// the estimated velocities `nu` (the frozen joints' rates replaced by zero) and wheel speeds
     /// `wheel_speed` (rad/s); `active` is false until the law has run. True when a joint's sensor is
     /// stuck.
     #[allow(clippy::too_many_arguments)]
@@ -99,6 +101,25 @@ impl<T: RealField + Copy, const NA: usize> ArmResidual<T, NA> {
             return false;
         }
         // The model only when a reading repeats: rare with a noisy sensor, short with a quiet one.
+        // At the arm's current reading (the law's configuration is older when faults kept the law
+        // from running) with the frozen joints at rest, the premise the residual tests: with the
+        // configuration from before a 0.35 s fault and a frozen joint's filtered rate still at 17 rad/s
+        // (arm7 whirled by its base, the joint pinned at its end stop), the Coriolis terms
+        // predicted 660 rad/s^2 away from the stop that held it.
+        let q = SVector::<T, NQ>::from_fn(|i, _| {
+            i.checked_sub(3)
+                .and_then(|j| reading.get(j))
+                .copied()
+                .unwrap_or(q[i])
+        });
+        let nu = SVector::<T, NV>::from_fn(|i, _| {
+            if i.checked_sub(2).and_then(|j| frozen.get(j)) == Some(&true) {
+                T::zero()
+            } else {
+                nu[i]
+            }
+        });
+        let (q, nu) = (&q, &nu);
         let r = model.reduced_forward_terms(q, nu);
         let Some(factor) = model.factor_reduced_mass(&r.mbar) else {
             return self.stuck.contains(&true);

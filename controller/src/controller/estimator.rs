@@ -229,21 +229,25 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         }
         // A joint whose reading repeats to the bit right after a period in which it moved faster than
         // `arm_stale_speed` is a stuck sensor (unfiltered rates: a filtered one lags a joint that stops),
-        // unless the reading is on (or beyond) the position limit it was moving towards: a joint that
-        // runs into its end stop does stop within a period. The sample keeps the last accepted arm and
-        // its rates.
+        // unless some joint's reading is on (or beyond) the position limit it was moving towards: a
+        // joint that runs into its end stop does stop within a period, and the stop's impact moves
+        // every joint through the mass matrix (arm7's wrist went from 0.27 rad/s to rest as joint 1
+        // hit its stop at 1.4 rad/s). The residual still sees a stuck sensor on a joint that the
+        // effort moves. The sample keeps the last accepted arm and its rates.
         let tolerance = f.arm_resolution;
-        let stuck = last
-            .arm
+        let impact = s
+            .arm_positions
             .iter()
-            .zip(s.arm_positions.iter())
             .zip(self.arm_raw.iter())
             .zip(cfg.limits.arm_position.iter())
-            .any(|(((a, b), w), limits)| {
-                a == b
-                    && w.abs() > f.arm_stale_speed
-                    && !faults::on_limit_towards(*b, *limits, *w, tolerance)
-            });
+            .any(|((b, w), limits)| faults::on_limit_towards(*b, *limits, *w, tolerance));
+        let stuck = !impact
+            && last
+                .arm
+                .iter()
+                .zip(s.arm_positions.iter())
+                .zip(self.arm_raw.iter())
+                .any(|((a, b), w)| a == b && w.abs() > f.arm_stale_speed);
         // Without the interval the step cannot be judged: it is accepted, without a rate.
         let arm_rate = arm_dt.map_or(FaultCode::None, |arm_dt| {
             faults::check_arm_rate(
@@ -287,10 +291,12 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
                     *raw = (*b - *a) / arm_dt;
                     low_pass(w, *raw, arm_dt, arm_tau);
                 }
-                if arm_dt > dt {
+                if arm_dt > dt || clock.is_fault() {
                     // An average over a gap says nothing of the joint's rate just before the next
                     // reading: the stuck-sensor check must not take a joint that is at rest now for
-                    // a stopped one.
+                    // a stopped one. The gap may be the clock's too (an overrun or a jump: the
+                    // controller did not run): after a 0.39 s overrun arm7's wrist, come to rest
+                    // meanwhile, read as moving at its average of 0.25 rad/s over the gap.
                     self.arm_raw = [T::zero(); NA];
                 }
             } else if arm_dt.is_none() {
