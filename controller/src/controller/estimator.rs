@@ -447,17 +447,22 @@ mod tests {
     use crate::faults;
     use crate::odometry::WheelGeometry;
 
+    /// The paper robot's wheels, counted as `cfg` says.
+    fn paper_geometry(cfg: &Config<f64, 2>) -> WheelGeometry<f64> {
+        WheelGeometry {
+            radius: 0.0825,
+            half_axle: 0.1685,
+            signs: [1.0, -1.0],
+            counts_per_turn: cfg.estimator.counts_per_turn,
+        }
+    }
+
     /// The factors worked out once give the bits of the checks' own expressions, over periods
     /// from far below to far above the nominal one.
     #[test]
     fn factors_give_the_expressions_bits() {
         let cfg = Config::<f64, 2>::paper();
-        let g = WheelGeometry {
-            radius: 0.0825,
-            half_axle: 0.1685,
-            signs: [1.0, -1.0],
-            counts_per_turn: cfg.estimator.counts_per_turn,
-        };
+        let g = paper_geometry(&cfg);
         let f = Factors::new(&g, &cfg);
         let fc = &cfg.faults;
         for i in 0..200 {
@@ -494,12 +499,7 @@ mod tests {
         use crate::faults::FaultCode;
         use crate::hardware::Sensors;
         let cfg = Config::<f64, 2>::paper();
-        let g = WheelGeometry {
-            radius: 0.0825,
-            half_axle: 0.1685,
-            signs: [1.0, -1.0],
-            counts_per_turn: cfg.estimator.counts_per_turn,
-        };
+        let g = paper_geometry(&cfg);
         let mut est = Estimator::new(g, &cfg);
         let rate = [0.5, -0.3];
         // 100 Hz; the clock reads 0.9 s ahead from period 50 to 69, the arm reads NaN from 60 to 99,
