@@ -235,19 +235,19 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         // hit its stop at 1.4 rad/s). The residual still sees a stuck sensor on a joint that the
         // effort moves. The sample keeps the last accepted arm and its rates.
         let tolerance = f.arm_resolution;
-        let impact = s
-            .arm_positions
+        // The repeats first: they are rare, so the limits are looked at only then.
+        let stuck = last
+            .arm
             .iter()
+            .zip(s.arm_positions.iter())
             .zip(self.arm_raw.iter())
-            .zip(cfg.limits.arm_position.iter())
-            .any(|((b, w), limits)| faults::on_limit_towards(*b, *limits, *w, tolerance));
-        let stuck = !impact
-            && last
-                .arm
+            .any(|((a, b), w)| a == b && w.abs() > f.arm_stale_speed)
+            && !s
+                .arm_positions
                 .iter()
-                .zip(s.arm_positions.iter())
                 .zip(self.arm_raw.iter())
-                .any(|((a, b), w)| a == b && w.abs() > f.arm_stale_speed);
+                .zip(cfg.limits.arm_position.iter())
+                .any(|((b, w), limits)| faults::on_limit_towards(*b, *limits, *w, tolerance));
         // Without the interval the step cannot be judged: it is accepted, without a rate.
         let arm_rate = arm_dt.map_or(FaultCode::None, |arm_dt| {
             faults::check_arm_rate(
