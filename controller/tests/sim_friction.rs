@@ -172,10 +172,10 @@ fn friction_always_opposes_a_sliding_coordinate() {
     for (j, joint) in arm7::ARM_JOINTS.iter().enumerate() {
         q0[3 + j] = 0.5 * (joint.lower + joint.upper);
     }
+    let friction = Friction::<{ arm7::NU }>::uniform(FrictionParams::PAPER);
     let mut p = Plant::<_, { arm7::NQ }, { arm7::NV }, { arm7::NU }, { arm7::NC }>::new(model, q0)
         .expect("dimensions fit")
-        .with_friction(Friction::uniform(FrictionParams::PAPER));
-    let dead_band = Friction::<{ arm7::NU }>::uniform(FrictionParams::PAPER).dead_band;
+        .with_friction(friction);
     // Square waves of incommensurate periods, a few times each input's breakaway (0.22 N m).
     let amplitude = [1.5, -1.2, 6.0, 5.0, 4.0, 3.0, 0.8, 0.7, 0.5];
     let period = [0.9, 1.3, 0.37, 0.53, 0.29, 0.41, 0.23, 0.31, 0.19];
@@ -196,7 +196,7 @@ fn friction_always_opposes_a_sliding_coordinate() {
         let f = p.friction_output();
         for i in 0..arm7::NU {
             checked += 1;
-            if p.modes()[i] == SlipMode::Stick || w[i].abs() < dead_band {
+            if p.modes()[i] == SlipMode::Stick || w[i].abs() < friction.dead_band {
                 continue;
             }
             sliding += 1;

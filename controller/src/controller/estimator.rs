@@ -488,6 +488,7 @@ mod tests {
             );
         }
     }
+
     /// A clock that runs ahead for a while and then comes back (re-seeding the estimator) while the
     /// arm samples are bad: the first good reading after it has no stamp to span, and the one after
     /// it restarts the rates from its own period. Paired with the re-seed's stamp, the last accepted
