@@ -125,6 +125,14 @@ pub struct Limits<T, const NA: usize> {
     /// desired joint rate qdot_rd + Lambda e_r is limited to it, so that a large position error (after a
     /// fault, or at the start) does not drive a joint beyond its rated speed.
     pub arm_velocity: [T; NA],
+    /// The largest forward acceleration the ground's grip can give the vehicle, m/s^2: mu g, the
+    /// tyre-ground friction coefficient times gravity (default 9.81, mu = 1 under standard gravity,
+    /// more than rubber grips on dry ground; +inf for none). The computed-torque feedforward asks each
+    /// wheel for at most the torque the ground takes, mu g Mbar_00 r / 2 (the whole weight on the two
+    /// driven wheels, and Mbar_00 >= the vehicle's mass): with an actuator rated far above its grip
+    /// (the ideal motor's 2000 N m where a description rates no wheel), the wheel limit alone let
+    /// the feedforward ask big13 (70 kg) for up to 580 m/s^2.
+    pub traction_acceleration: T,
 }
 
 /// What learning does while an actuator saturates.
@@ -345,6 +353,7 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 arm_position: [(lit(-core::f64::consts::PI), lit(core::f64::consts::PI)); NA],
                 arm_speed: lit(20.0),
                 arm_velocity: [lit(f64::INFINITY); NA],
+                traction_acceleration: lit(9.81),
             },
             estimator: EstimatorConfig {
                 counts_per_turn: lit::<T>(600.0 * 4.0) * motor.gear_ratio,
@@ -578,6 +587,13 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
         pos("limits.v_command", l.v_command)?;
         pos("limits.omega_command", l.omega_command)?;
         pos("limits.arm_speed", l.arm_speed)?;
+        // Positive; +inf stands for no limit.
+        if l.traction_acceleration.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater) {
+            return Err(Error::Config {
+                field: "limits.traction_acceleration",
+                problem: "must be positive (+inf for none)",
+            });
+        }
         // Positive; +inf stands for no limit.
         if l.arm_velocity
             .iter()

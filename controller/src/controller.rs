@@ -33,7 +33,8 @@ use model::Dynamics;
 use nalgebra::{RealField, SVector};
 use network_input::{InputPlan, SignalValues, smooth_sign};
 use torque::{
-    achievable_acceleration, clamp_abs, head, scale_to_limit, solve_wheels, stack, wheel_block,
+    achievable_acceleration, clamp_abs, head, scale_to_limit, solve_wheels, stack, traction_torque,
+    wheel_block,
 };
 
 /// The NN-compensated tracking controller for a robot model D with NA arm joints, its two networks
@@ -425,9 +426,17 @@ where
             // The vehicle acceleration asked of the model is what the wheels can give: far from the
             // reference, with the wheels at their limit, the kinematic law's vdot_c asked for more, and
             // the arm's feedforward then countered a base acceleration that never came (arm7 at its
-            // URDF 8 N m spun in place from (-5, -5) instead of converging).
+            // URDF 8 N m spun in place from (-5, -5) instead of converging). Nor more than the ground
+            // takes: big13, 7 m off after a slip and turning at 3.9 rad/s, had vdot_c of hundreds of
+            // m/s^2 when v_c left its limit, and its 2000 N m wheels were asked for 1 135 N m.
+            let grip = traction_torque(&mbar, self.model.wheel_radius(), lim.traction_acceleration);
+            let wheel_torque = if grip < lim.wheel_torque {
+                grip
+            } else {
+                lim.wheel_torque
+            };
             let nudot_d = stack::<T, NV, NA>(
-                achievable_acceleration(v_c_dot, &bbar, &mbar, lim.wheel_torque),
+                achievable_acceleration(v_c_dot, &bbar, &mbar, wheel_torque),
                 &core::array::from_fn(|j| match desired.get(j) {
                     Some((_, true)) => T::zero(),
                     _ => rs

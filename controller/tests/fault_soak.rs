@@ -273,7 +273,11 @@ proptest! {
 /// No repeat is one while some joint is on the limit it was moving towards since. And seed 783's
 /// schedule, computed_torque_nn: after a 0.39 s overrun the wrist, come to rest meanwhile, read as
 /// moving at its 0.25 rad/s average over the gap, and its next repeated reading as a stuck sensor; after
-/// a clock fault the unfiltered rates are unknown since, like after a gap in the arm readings.
+/// a clock fault the unfiltered rates are unknown since, like after a gap in the arm readings. big13,
+/// seed 903 of the 300-schedule soak (2026-12-18), computed_torque_nn in `encoder_jump` to the end: the
+/// slip left the odometry 4.5 m and 1.1 rad off, and when the kinematic law's v_c left its limit the
+/// feedforward asked the 2000 N m wheels for 1 135 N m (vdot_c of hundreds of m/s^2); the robot reached
+/// 13 m/s. The feedforward asks no wheel for more than the ground's grip takes since (`torque.rs`).
 #[test]
 fn numeric_robot_schedules_the_soak_found() {
     let cases = [
@@ -346,6 +350,15 @@ fn numeric_robot_schedules_the_soak_found() {
   - { at: 1.6160565319517275, duration: 0.3208381270790186, kind: encoder_frozen, wheel: right }
 ",
             198,
+        ),
+        (
+            "big13",
+            -5.0,
+            "  - { at: 2.147770580573417, duration: 0.1261584036768482, kind: encoder_frozen, wheel: left }
+  - { at: 1.6750532182052955, duration: 0.3987928200581893, kind: wheel_slip, wheel: right, traction: 0.8042324690079992 }
+  - { at: 1.6320828901119757, duration: 0.251470031708383, kind: arm_nan, joint: 5 }
+",
+            771,
         ),
     ];
     for (robot, start, list, seed) in cases {

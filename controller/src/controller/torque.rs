@@ -60,6 +60,20 @@ pub(super) fn achievable_acceleration<T: RealField + Copy, const NV: usize, cons
     })
 }
 
+/// The torque at each wheel that the ground's grip takes, a Mbar_00 r / 2 for a traction acceleration
+/// a = mu g (m/s^2), wheel radius r (m) and forward inertia Mbar_00 (kg): the friction force mu m g of
+/// the whole weight on the two driven wheels, with Mbar_00 (the mass plus the wheels' reflected spin
+/// inertia) standing for m, so the bound is never below the grip. +inf when a is; NaN for a NaN entry
+/// (a comparison with it is false, so a caller taking the lower of it and a limit keeps the limit).
+pub(super) fn traction_torque<T: RealField + Copy, const NV: usize>(
+    mbar: &SMatrix<T, NV, NV>,
+    radius: T,
+    accel: T,
+) -> T {
+    let m = mbar.get((0, 0)).copied().unwrap_or_else(T::zero);
+    accel * m * radius.abs() * lit::<T>(0.5)
+}
+
 /// The 2 x 2 wheel block Bbar_v of Bbar, if it is well conditioned: |det| > 1e-9 max|entry|^2.
 pub(super) fn wheel_block<T: RealField + Copy, const NV: usize, const NU: usize>(
     b: &SMatrix<T, NV, NU>,
@@ -122,14 +136,19 @@ mod tests {
         assert!(!scale_to_limit([f64::INFINITY, 1.0], 8.0).1);
     }
 
-    #[test]
-    fn the_feedforward_acceleration_is_bounded_by_what_the_wheels_give() {
-        // A differential drive with r = 0.1 m, l = 0.25 m: F = (tau_R + tau_L) / r,
-        // N = l (tau_R - tau_L) / r; Mbar_00 = 40 kg, Mbar_11 = 5 kg m^2.
+    /// A differential drive with r = 0.1 m, l = 0.25 m and one arm joint: F = (tau_R + tau_L) / r,
+    /// N = l (tau_R - tau_L) / r; Mbar_00 = 40 kg, Mbar_11 = 5 kg m^2. Returns (r, Bbar, Mbar).
+    fn differential_drive() -> (f64, SMatrix<f64, 3, 3>, nalgebra::Matrix3<f64>) {
         let (r, l) = (0.1, 0.25);
         let b = Matrix3x2::new(1.0 / r, 1.0 / r, l / r, -l / r, 0.0, 0.0);
         let m = nalgebra::Matrix3::new(40.0, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 1.0);
         let bbar = SMatrix::<f64, 3, 3>::from_fn(|i, j| if j < 2 { b[(i, j)] } else { 0.0 });
+        (r, bbar, m)
+    }
+
+    #[test]
+    fn the_feedforward_acceleration_is_bounded_by_what_the_wheels_give() {
+        let (_, bbar, m) = differential_drive();
         // 8 N m per wheel: F_max = 160 N -> 4 m/s^2; N_max = 40 N m -> 8 rad/s^2.
         let a = achievable_acceleration([10.0, -20.0], &bbar, &m, 8.0);
         assert!(
@@ -145,5 +164,24 @@ mod tests {
             achievable_acceleration([1e9, -1e9], &bbar, &m, f64::INFINITY),
             [1e9, -1e9]
         );
+    }
+
+    #[test]
+    fn the_grip_bounds_the_forward_acceleration_by_mu_g() {
+        let (r, bbar, m) = differential_drive();
+        // mu g = 6 m/s^2 (mu = 0.6): mu m g r / 2 = 6 * 40 * 0.1 / 2 = 12 N m per wheel.
+        let grip = traction_torque(&m, r, 6.0);
+        assert!((grip - 12.0).abs() < 1e-12, "{grip}");
+        // Forward: both wheels at the grip give exactly mu g. Yaw: the friction torque mu m g l of
+        // the two wheels pushing opposite ways over Mbar_11, 6 * 40 * 0.25 / 5 = 12 rad/s^2.
+        let a = achievable_acceleration([100.0, -100.0], &bbar, &m, grip);
+        assert!(
+            (a[0] - 6.0).abs() < 1e-12 && (a[1] + 12.0).abs() < 1e-12,
+            "{a:?}"
+        );
+        // A negative radius (a wheel mounted the other way round) bounds the same; no grip limit is
+        // an infinite torque, which leaves the wheel limit in force.
+        assert_eq!(traction_torque(&m, -r, 6.0), grip);
+        assert_eq!(traction_torque(&m, r, f64::INFINITY), f64::INFINITY);
     }
 }

@@ -95,6 +95,7 @@ pub fn config_f32<const NA: usize>(c: &Config<f64, NA>) -> Config<f32, NA> {
             arm_position: l.arm_position.map(|(a, b)| (f(a), f(b))),
             arm_speed: f(l.arm_speed),
             arm_velocity: l.arm_velocity.map(f),
+            traction_acceleration: f(l.traction_acceleration),
         },
         estimator: EstimatorConfig {
             counts_per_turn: f(e.counts_per_turn),

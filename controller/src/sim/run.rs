@@ -436,6 +436,9 @@ where
     if let Some(x) = k.omega_command {
         c.limits.omega_command = x;
     }
+    if let Some(x) = k.traction_acceleration {
+        c.limits.traction_acceleration = x;
+    }
     Ok(c)
 }
 

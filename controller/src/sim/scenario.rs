@@ -330,6 +330,10 @@ pub struct ControllerSpec {
     /// |omega_c| limit, rad/s.
     #[serde(default)]
     pub omega_command: Option<f64>,
+    /// The ground's grip mu g, m/s^2 (`Limits::traction_acceleration`; default 9.81): the computed-torque
+    /// feedforward asks each wheel for at most the torque it takes.
+    #[serde(default)]
+    pub traction_acceleration: Option<f64>,
     /// Gravity feedforward taubar += Gbar(q) in the feedback and NN modes (`Config::gravity_feedforward`);
     /// absent: off for the paper's robot, on for every other robot.
     #[serde(default)]
