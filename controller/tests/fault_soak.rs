@@ -278,6 +278,11 @@ proptest! {
 /// slip left the odometry 4.5 m and 1.1 rad off, and when the kinematic law's v_c left its limit the
 /// feedforward asked the 2000 N m wheels for 1 135 N m (vdot_c of hundreds of m/s^2); the robot reached
 /// 13 m/s. The feedforward asks no wheel for more than the ground's grip takes since (`torque.rs`).
+/// arm7, seed 786 of the 1 000-schedule soak (2026-12-18), computed_torque_nn in `arm_stale` to the
+/// end: the left counter froze while the robot pivoted on its right wheel (0.13 and 20 rad/s), the
+/// trusted ratio then predicted the frozen wheel at 975 rad/s, and the filtered wheel speed put Coriolis
+/// terms of 66 000 rad/s^2 into the residual of a joint pinned at its end stop. The predictions are held
+/// to the jump bound since (`estimator.rs`).
 #[test]
 fn numeric_robot_schedules_the_soak_found() {
     let cases = [
@@ -359,6 +364,15 @@ fn numeric_robot_schedules_the_soak_found() {
   - { at: 1.6320828901119757, duration: 0.251470031708383, kind: arm_nan, joint: 5 }
 ",
             771,
+        ),
+        (
+            "arm7",
+            -5.0,
+            "  - { at: 1.1777261615701171, duration: 0.3378051131543972, kind: arm_nan, joint: 1 }
+  - { at: 1.603103219815206, duration: 0.33258983959936395, kind: encoder_frozen, wheel: left }
+  - { at: 2.181689551587116, duration: 0.031140800961230786, kind: arm_stuck, joint: 3 }
+",
+            383,
         ),
     ];
     for (robot, start, list, seed) in cases {

@@ -331,7 +331,8 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
     /// `faults.stale_fraction * limits.v_command` (`EncoderStale`: a counter
     /// cannot stop within one period from such a speed). An implausible increment is replaced by that
     /// prediction, dn_i = dn_j w_i / w_j (the robot keeps its curvature, as it does under a held
-    /// command), or, when both are implausible, by the trusted rates times dt. The trusted rates are
+    /// command) held to the jump bound, or, when both are implausible, by the trusted rates times dt.
+    /// The trusted rates are
     /// updated from samples whose increments are both plausible and at least 3 counts; a wheel's last
     /// accepted increment from each of its own plausible increments, whatever the other wheel's.
     ///
@@ -351,13 +352,19 @@ impl<T: RealField + Copy, const NA: usize> Estimator<T, NA> {
         let k = self.factors.geometry.rad_per_count();
         let real = |d: i32| nalgebra::convert::<f64, T>(f64::from(d));
         let jump = raw.map(|d| faults::check_encoders([d, 0], max).is_fault());
-        // The other wheel's increment times the trusted ratio w_i / w_j, in counts.
+        // The other wheel's increment times the trusted ratio w_i / w_j, in counts, held to what the
+        // wheel can turn in dt (the jump bound), as a measured increment is: the ratio is exact while
+        // the robot keeps its turning radius, not after it changed. arm7, pivoting on its right wheel
+        // (0.13 and 20 rad/s) when the left counter froze, was predicted at 975 rad/s once the right
+        // wheel sped up to 6 rad/s: the odometry turned by 36 rad in 0.33 s, and the filtered wheel
+        // speed of 950 rad/s put Coriolis terms of 66 000 rad/s^2 into the stuck-sensor residual.
         let predict = |i: usize| -> Option<T> {
             let j = 1 - i;
             let w = self.trusted_rates?;
             let (wi, wj) = (*w.get(i)?, *w.get(j)?);
             let dj = *raw.get(j)?;
-            (!jump.get(j).copied().unwrap_or(true) && wj != T::zero()).then(|| real(dj) * wi / wj)
+            (!jump.get(j).copied().unwrap_or(true) && wj != T::zero())
+                .then(|| (real(dj) * wi / wj).max(-max).min(max))
         };
         let limit = self.factors.stale_rate * dt / k;
         let accepted = self.accepted;
@@ -530,5 +537,51 @@ mod tests {
         for (w, want) in est.arm_rate.iter().zip(rate) {
             assert!((w - want).abs() < 1e-9, "arm rate {w} for {want}");
         }
+    }
+
+    /// A counter that freezes while the robot pivots on the other wheel (3 counts a period on the
+    /// right, half the jump bound on the left), after which the right wheel speeds up a hundredfold:
+    /// the ratio of the trusted rates predicts the frozen left wheel at 50 times what it can turn.
+    /// The prediction is held to the jump bound, so the filtered wheel speed stays within the bound's
+    /// speed (without the hold: 17 times it in the first period of the speed-up).
+    #[test]
+    fn a_frozen_counter_is_predicted_no_faster_than_its_wheel_can_turn() {
+        use super::Estimator;
+        use crate::faults::FaultCode;
+        use crate::hardware::Sensors;
+        let cfg = Config::<f64, 2>::paper();
+        let g = paper_geometry(&cfg);
+        let mut est = Estimator::new(g, &cfg);
+        let dt = cfg.period;
+        let max = est.factors.max_count_increment(dt, &cfg);
+        let fast = (max / 2.0).floor() as i32;
+        assert!(fast > 300 && 300.0 < max, "jump bound {max} counts");
+        let bound = est.factors.geometry.rad_per_count() * max / dt;
+        let (mut right, mut left) = (0i32, 0i32);
+        let mut codes = Vec::new();
+        for k in 0..100u32 {
+            let frozen = k >= 50;
+            right += if k >= 60 { 300 } else { 3 };
+            if !frozen {
+                left += fast;
+            }
+            let s = Sensors {
+                time: dt * f64::from(k),
+                wheel_counts: [right, left],
+                arm_positions: [0.1, -0.2],
+            };
+            codes.push(est.ingest(&s, &cfg).err());
+            if frozen {
+                assert!(
+                    est.wheel_speed[1].abs() <= bound * (1.0 + 1e-12),
+                    "period {k}: left wheel at {} rad/s, bound {bound}",
+                    est.wheel_speed[1]
+                );
+            }
+        }
+        assert!(
+            codes[60..].contains(&Some(FaultCode::EncoderStale)),
+            "the freeze was not seen: {codes:?}"
+        );
     }
 }
