@@ -535,6 +535,17 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
                 })
             }
         };
+        // Positive, +inf standing for no limit; NaN is refused (it compares as nothing).
+        let pos_or_inf = |field: &'static str, x: T| {
+            if x.partial_cmp(&T::zero()) == Some(core::cmp::Ordering::Greater) {
+                Ok(())
+            } else {
+                Err(Error::Config {
+                    field,
+                    problem: "must be positive (+inf for none)",
+                })
+            }
+        };
         let finite = |field: &'static str, x: T| {
             if x.is_finite() {
                 Ok(())
@@ -587,23 +598,10 @@ impl<T: RealField + Copy, const NA: usize> Config<T, NA> {
         pos("limits.v_command", l.v_command)?;
         pos("limits.omega_command", l.omega_command)?;
         pos("limits.arm_speed", l.arm_speed)?;
-        // Positive; +inf stands for no limit.
-        if l.traction_acceleration.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater) {
-            return Err(Error::Config {
-                field: "limits.traction_acceleration",
-                problem: "must be positive (+inf for none)",
-            });
-        }
-        // Positive; +inf stands for no limit.
-        if l.arm_velocity
+        pos_or_inf("limits.traction_acceleration", l.traction_acceleration)?;
+        l.arm_velocity
             .iter()
-            .any(|v| v.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater))
-        {
-            return Err(Error::Config {
-                field: "limits.arm_velocity",
-                problem: "must be positive (+inf for none)",
-            });
-        }
+            .try_for_each(|v| pos_or_inf("limits.arm_velocity", *v))?;
         for (lo, hi) in &l.arm_position {
             finite("limits.arm_position", *lo)?;
             finite("limits.arm_position", *hi)?;
